@@ -1,0 +1,26 @@
+/* cli.h — armdyn-cli: every workflow step as a command.
+ *
+ * Each command lives in its own file cmd-<name>.c and has the signature of
+ * AdCliCommandFn: argv[0] is the command name; it returns the process exit
+ * status (0 success, 1 bad input or failure, 2 usage error) and writes
+ * errors to stderr as "armdyn-cli <command>: <file>:<line>: <reason>".
+ */
+#ifndef ARMDYN_CLI_H
+#define ARMDYN_CLI_H
+
+typedef struct {
+  const char *db_path; /* --db FILE or ARMDYN_DB, NULL for the default */
+} AdCliGlobal;
+
+typedef int (*AdCliCommandFn)(const AdCliGlobal *g, int argc, char **argv);
+
+/* Command implementations (one per cmd-*.c). */
+int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
+
+/* Shared helpers (cli-util.c). */
+void ad_cli_error(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Returns the value following option `name` at argv[*i] (advancing *i), or
+ * NULL after printing a usage error when it is missing. */
+const char *ad_cli_value(const char *command, int argc, char **argv, int *i);
+
+#endif

@@ -1,0 +1,55 @@
+/* main.c — armdyn-cli: dispatches to one command per workflow step. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  const char *name;
+  AdCliCommandFn fn;
+  const char *summary;
+} AdCliCommand;
+
+static const AdCliCommand commands[] = {
+  {"demo", ad_cli_demo, "print a worked example of the inverse dynamics"},
+};
+
+static void usage(FILE *out)
+{
+  fprintf(out, "usage: armdyn-cli [--db FILE] COMMAND [OPTIONS]\n\ncommands:\n");
+  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+    fprintf(out, "  %-14s %s\n", commands[i].name, commands[i].summary);
+  fprintf(out, "\nRun 'armdyn-cli COMMAND --help' for the options of a command.\n");
+}
+
+int main(int argc, char **argv)
+{
+  AdCliGlobal g = {getenv("ARMDYN_DB")};
+  int i = 1;
+  for (; i < argc && argv[i][0] == '-'; i++) {
+    if (strcmp(argv[i], "--db") == 0) {
+      const char *v = ad_cli_value("", argc, argv, &i);
+      if (!v)
+        return 2;
+      g.db_path = v;
+    } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      usage(stdout);
+      return 0;
+    } else {
+      fprintf(stderr, "armdyn-cli: unknown option %s\n", argv[i]);
+      usage(stderr);
+      return 2;
+    }
+  }
+  if (i >= argc) {
+    usage(stderr);
+    return 2;
+  }
+  for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
+    if (strcmp(argv[i], commands[c].name) == 0)
+      return commands[c].fn(&g, argc - i, argv + i);
+  fprintf(stderr, "armdyn-cli: unknown command '%s'\n", argv[i]);
+  usage(stderr);
+  return 2;
+}

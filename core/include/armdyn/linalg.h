@@ -1,0 +1,38 @@
+/* linalg.h — the only gateway to LAPACK (implemented in src/common/linalg.c).
+ *
+ * Matrices are dense, row-major, with their dimensions spelled out; outputs
+ * come first. Every LAPACK `info` is checked and mapped to an AdStatus.
+ * These functions are thread-safe (no shared state) and do not keep any
+ * pointer they are given.
+ */
+#ifndef ARMDYN_LINALG_H
+#define ARMDYN_LINALG_H
+
+#include "armdyn/status.h"
+
+/* LU factorisation in place of the n×n matrix a (row-major), with partial
+ * pivoting (ipiv: n entries). *rcond receives the reciprocal condition
+ * number in the 1-norm (0 for a singular matrix); rcond may be NULL.
+ * AD_ERR_SINGULAR when an exact zero pivot appears. */
+AdStatus ad_la_lu_factor(double *a, int n, int *ipiv, double *rcond);
+
+/* Solves with the factors of ad_la_lu_factor: b (n×nrhs, row-major) is
+ * overwritten by the solution. */
+AdStatus ad_la_lu_solve(const double *lu, int n, const int *ipiv, double *b, int nrhs);
+
+/* Least-squares / minimum-norm solution of a x = b by SVD (dgelsd).
+ * a: m×n row-major, destroyed. b: max(m,n)×nrhs row-major; on return its
+ * first n rows hold x. Singular values below rcond_limit·s_max are treated
+ * as zero; *rank (may be NULL) receives the effective rank. */
+AdStatus ad_la_lstsq(double *a, int m, int n, double *b, int nrhs,
+                     double rcond_limit, int *rank);
+
+/* Thin SVD a = U diag(s) Vᵀ of the m×n matrix a (destroyed).
+ * s: min(m,n). u: m×min(m,n) or NULL. vt: min(m,n)×n or NULL. */
+AdStatus ad_la_svd(double *u, double *s, double *vt, double *a, int m, int n);
+
+/* Eigen-decomposition of the symmetric n×n matrix a: eigenvalues w
+ * (ascending) and, in a, the eigenvectors as columns. */
+AdStatus ad_la_sym_eig(double *w, double *a, int n);
+
+#endif

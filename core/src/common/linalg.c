@@ -1,0 +1,86 @@
+/* linalg.c — every LAPACK call of the core lives here (STYLE §2).
+ * Row-major LAPACKE; each `info` mapped to an AdStatus. */
+#include "armdyn/linalg.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+
+static AdStatus status_from_info(lapack_int info)
+{
+  if (info == 0)
+    return AD_OK;
+  if (info < 0)
+    return AD_ERR_BAD_INPUT; /* an argument was illegal: a programmer error */
+  return AD_ERR_SINGULAR;
+}
+
+AdStatus ad_la_lu_factor(double *a, int n, int *ipiv, double *rcond)
+{
+  AD_ASSERT(a && ipiv && n > 0);
+  double anorm = 0.0;
+  if (rcond) {
+    /* 1-norm: largest column sum of |a|, needed before a is overwritten. */
+    for (int j = 0; j < n; j++) {
+      double s = 0.0;
+      for (int i = 0; i < n; i++)
+        s += fabs(a[i * n + j]);
+      if (s > anorm)
+        anorm = s;
+    }
+    *rcond = 0.0;
+  }
+  lapack_int info = LAPACKE_dgetrf(LAPACK_ROW_MAJOR, n, n, a, n, ipiv);
+  if (info != 0)
+    return status_from_info(info);
+  if (rcond) {
+    double rc = 0.0;
+    info = LAPACKE_dgecon(LAPACK_ROW_MAJOR, '1', n, a, n, anorm, &rc);
+    if (info != 0)
+      return status_from_info(info);
+    *rcond = rc;
+  }
+  return AD_OK;
+}
+
+AdStatus ad_la_lu_solve(const double *lu, int n, const int *ipiv, double *b, int nrhs)
+{
+  AD_ASSERT(lu && ipiv && b && n > 0 && nrhs > 0);
+  return status_from_info(LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', n, nrhs, lu, n, ipiv, b, nrhs));
+}
+
+AdStatus ad_la_lstsq(double *a, int m, int n, double *b, int nrhs, double rcond_limit, int *rank)
+{
+  AD_ASSERT(a && b && m > 0 && n > 0 && nrhs > 0);
+  int k = m < n ? m : n;
+  double *s = malloc(sizeof *s * (size_t)k);
+  if (!s)
+    return AD_ERR_NOMEM;
+  lapack_int r = 0;
+  lapack_int info = LAPACKE_dgelsd(LAPACK_ROW_MAJOR, m, n, nrhs, a, n, b, nrhs, s,
+                                   rcond_limit, &r);
+  free(s);
+  if (rank)
+    *rank = (int)r;
+  return info > 0 ? AD_ERR_NO_CONVERGE : status_from_info(info);
+}
+
+AdStatus ad_la_svd(double *u, double *s, double *vt, double *a, int m, int n)
+{
+  AD_ASSERT(a && s && m > 0 && n > 0);
+  int k = m < n ? m : n;
+  double *superb = malloc(sizeof *superb * (size_t)(k > 1 ? k : 2));
+  if (!superb)
+    return AD_ERR_NOMEM;
+  lapack_int info = LAPACKE_dgesvd(LAPACK_ROW_MAJOR, u ? 'S' : 'N', vt ? 'S' : 'N', m, n, a, n,
+                                   s, u, u ? k : 1, vt, n, superb);
+  free(superb);
+  return info > 0 ? AD_ERR_NO_CONVERGE : status_from_info(info);
+}
+
+AdStatus ad_la_sym_eig(double *w, double *a, int n)
+{
+  AD_ASSERT(w && a && n > 0);
+  lapack_int info = LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'U', n, a, n, w);
+  return info > 0 ? AD_ERR_NO_CONVERGE : status_from_info(info);
+}

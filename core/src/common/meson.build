@@ -1,0 +1,4 @@
+core_sources += files(
+  'status.c',
+  'linalg.c',
+)

@@ -1,0 +1,1 @@
+# data/: see DESIGN §2.

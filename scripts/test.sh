@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Quick start, command 2: install what is missing, build, and run every test:
+#   1. a normal build with warnings as errors, all suites (UI ones under Xvfb);
+#   2. a build with AddressSanitizer + UndefinedBehaviorSanitizer, all suites;
+#   3. the core suite under valgrind (memcheck, errors fatal).
+# The last line printed is "N passed, N failed".
+set -uo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+"$top/scripts/deps.sh" || { echo "0 passed, 1 failed"; exit 1; }
+
+export ARMDYN_CONFORMANCE_DATA=${ARMDYN_CONFORMANCE_DATA:-$(cd "$top/.." && pwd)/shared/data}
+export LC_ALL=C.UTF-8
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+status=0
+run_suite() { # name builddir [meson test args]
+  local name=$1 dir=$2; shift 2
+  echo "=== $name"
+  dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" \
+    meson test -C "$dir" --print-errorlogs --num-processes 2 --logbase "ci-$name" "$@" || status=1
+  cp "$dir/meson-logs/ci-$name.json" "$top/build-logs/$name.json" 2>/dev/null || true
+}
+mkdir -p "$top/build-logs"
+rm -f "$top/build-logs/"*.json
+
+if "$top/scripts/build.sh" build -Dwerror=true; then
+  run_suite normal build
+else
+  echo "build failed"; status=1
+fi
+if "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true; then
+  # GTK and fontconfig keep caches for the life of the process: leaks are
+  # checked by valgrind on the core instead.
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 run_suite sanitizers build-asan
+else
+  echo "sanitizer build failed"; status=1
+fi
+run_suite valgrind build --suite core --no-rebuild \
+  --wrap "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
+  --timeout-multiplier 20
+
+python3 - "$top/build-logs" "$status" <<'PY'
+import json, sys, pathlib
+passed = failed = skipped = 0
+for f in sorted(pathlib.Path(sys.argv[1]).glob("*.json")):
+    for line in f.read_text().splitlines():
+        if not line.strip():
+            continue
+        r = json.loads(line)["result"]
+        if r in ("OK", "EXPECTEDFAIL"):
+            passed += 1
+        elif r == "SKIP":
+            skipped += 1
+        else:
+            failed += 1
+if passed + failed == 0 or sys.argv[2] != "0" and failed == 0:
+    failed += 1  # no test ran, or a build failed
+print(f"{passed} passed, {failed} failed, {skipped} skipped")
+sys.exit(1 if failed else 0)
+PY

@@ -1,0 +1,1 @@
+# ui/: see DESIGN §2.
