@@ -2,10 +2,20 @@
 cli_sources = files(
   'cli/main.c',
   'cli/cli-util.c',
-  'cli/cmd-demo.c',
 )
 cli_deps = [core_dep]
+
+# core-dynamics
+cli_sources += files('cli/cmd-demo.c')
+
+# calibrate-reconstruct
+
+# motion-analysis
+
+# database (adds db_dep to cli_deps)
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   dependencies: cli_deps,
   install: true)
+
+# app-shell: the GTK application (app/gui)

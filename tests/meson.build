@@ -9,3 +9,7 @@ endif
 test_env.set('LC_ALL', 'C.UTF-8')
 
 subdir('core')
+subdir('db')
+subdir('cli')
+subdir('ui')
+subdir('bench')

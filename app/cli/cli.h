@@ -15,7 +15,15 @@ typedef struct {
 typedef int (*AdCliCommandFn)(const AdCliGlobal *g, int argc, char **argv);
 
 /* Command implementations (one per cmd-*.c). */
+/* core-dynamics */
 int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
+
+/* calibrate-reconstruct */
+
+/* motion-analysis */
+
+/* database */
+
 
 /* Shared helpers (cli-util.c). */
 void ad_cli_error(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

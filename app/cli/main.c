@@ -12,7 +12,15 @@ typedef struct {
 } AdCliCommand;
 
 static const AdCliCommand commands[] = {
+  /* core-dynamics */
   {"demo", ad_cli_demo, "print a worked example of the inverse dynamics"},
+
+  /* calibrate-reconstruct */
+
+  /* motion-analysis */
+
+  /* database */
+
 };
 
 static void usage(FILE *out)

@@ -1,0 +1,18 @@
+# Benchmarks: separate executables that print figures; they are not tests.
+# Build them with `ninja -C build benchmarks` and run e.g. build/tests/bench/bench-invdyn.
+# Each area appends its executables to bench_targets.
+bench_targets = []
+
+# core-dynamics
+
+# calibrate-reconstruct
+
+# motion-analysis
+
+# database
+
+# app-shell
+
+if bench_targets.length() > 0
+  alias_target('benchmarks', bench_targets)
+endif

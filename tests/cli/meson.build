@@ -1,0 +1,1 @@
+# cli tests: shell/python scripts driving armdyn-cli, suite: 'cli'

@@ -1,0 +1,1 @@
+# core calibrate tests: test(..., suite: 'core')

@@ -1,0 +1,1 @@
+# core dynamics tests: test(..., suite: 'core')

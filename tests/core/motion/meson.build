@@ -1,0 +1,1 @@
+# core motion tests: test(..., suite: 'core')

@@ -1,0 +1,1 @@
+# db tests: test(..., suite: 'db')

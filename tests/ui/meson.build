@@ -1,0 +1,1 @@
+# ui tests (run under Xvfb by scripts/test.sh): test(..., suite: 'ui')
