@@ -31,6 +31,18 @@ thread_dep = dependency('threads')
 
 conformance_dir = get_option('conformance_data')
 
+# config.h for the GLib/GTK layers and the programs (never for core/).
+conf = configuration_data()
+conf.set_quoted('APP_ID', app_id)
+conf.set_quoted('APP_RESOURCE_PATH', app_resource_path)
+conf.set_quoted('GETTEXT_PACKAGE', meson.project_name())
+conf.set_quoted('LOCALEDIR', get_option('prefix') / get_option('localedir'))
+conf.set_quoted('PACKAGE_VERSION', meson.project_version())
+conf.set_quoted('PKGDATADIR', get_option('prefix') / get_option('datadir') / meson.project_name())
+conf.set_quoted('SOURCE_DATADIR', meson.project_source_root() / 'data')
+configure_file(output: 'config.h', configuration: conf)
+config_inc = include_directories('.')
+
 subdir('core')
 subdir('db')
 subdir('ui')

@@ -15,6 +15,7 @@ cli_sources += files('cli/cmd-demo.c')
 # database (adds db_dep to cli_deps)
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
+  include_directories: config_inc,
   dependencies: cli_deps,
   install: true)
 

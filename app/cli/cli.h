@@ -8,6 +8,12 @@
 #ifndef ARMDYN_CLI_H
 #define ARMDYN_CLI_H
 
+#include <libintl.h>
+
+/* Every message a person reads goes through gettext (po/). */
+#define _(s) gettext(s)
+#define N_(s) (s)
+
 typedef struct {
   const char *db_path; /* --db FILE or ARMDYN_DB, NULL for the default */
 } AdCliGlobal;

@@ -1,6 +1,10 @@
 /* main.c — armdyn-cli: dispatches to one command per workflow step. */
 #include "cli.h"
 
+#include "config.h"
+
+#include <locale.h>
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +17,7 @@ typedef struct {
 
 static const AdCliCommand commands[] = {
   /* core-dynamics */
-  {"demo", ad_cli_demo, "print a worked example of the inverse dynamics"},
+  {"demo", ad_cli_demo, N_("print a worked example of the inverse dynamics")},
 
   /* calibrate-reconstruct */
 
@@ -25,14 +29,21 @@ static const AdCliCommand commands[] = {
 
 static void usage(FILE *out)
 {
-  fprintf(out, "usage: armdyn-cli [--db FILE] COMMAND [OPTIONS]\n\ncommands:\n");
+  fprintf(out, "%s", _("usage: armdyn-cli [--db FILE] COMMAND [OPTIONS]\n\ncommands:\n"));
   for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-    fprintf(out, "  %-14s %s\n", commands[i].name, commands[i].summary);
-  fprintf(out, "\nRun 'armdyn-cli COMMAND --help' for the options of a command.\n");
+    fprintf(out, "  %-14s %s\n", commands[i].name, _(commands[i].summary));
+  fprintf(out, "%s", _("\nRun 'armdyn-cli COMMAND --help' for the options of a command.\n"));
 }
 
 int main(int argc, char **argv)
 {
+  setlocale(LC_ALL, "");
+  /* Numbers in files stay in the C locale whatever the user's language. */
+  setlocale(LC_NUMERIC, "C");
+  bindtextdomain(GETTEXT_PACKAGE, LOCALEDIR);
+  textdomain(GETTEXT_PACKAGE);
+  bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
+
   AdCliGlobal g = {getenv("ARMDYN_DB")};
   int i = 1;
   for (; i < argc && argv[i][0] == '-'; i++) {
@@ -45,7 +56,7 @@ int main(int argc, char **argv)
       usage(stdout);
       return 0;
     } else {
-      fprintf(stderr, "armdyn-cli: unknown option %s\n", argv[i]);
+      fprintf(stderr, _("armdyn-cli: unknown option %s\n"), argv[i]);
       usage(stderr);
       return 2;
     }
@@ -57,7 +68,7 @@ int main(int argc, char **argv)
   for (size_t c = 0; c < sizeof commands / sizeof commands[0]; c++)
     if (strcmp(argv[i], commands[c].name) == 0)
       return commands[c].fn(&g, argc - i, argv + i);
-  fprintf(stderr, "armdyn-cli: unknown command '%s'\n", argv[i]);
+  fprintf(stderr, _("armdyn-cli: unknown command '%s'\n"), argv[i]);
   usage(stderr);
   return 2;
 }
