@@ -35,4 +35,24 @@ AdStatus ad_la_svd(double *u, double *s, double *vt, double *a, int m, int n);
  * (ascending) and, in a, the eigenvectors as columns. */
 AdStatus ad_la_sym_eig(double *w, double *a, int n);
 
+/* motion-analysis */
+
+/* Cholesky factorisation in place of the symmetric positive definite band
+ * matrix a (n×n, kd sub-diagonals). Storage: ab is an n×(kd+1) row-major
+ * array whose row j holds column j's lower band, ab[j*(kd+1) + k] = a(j+k, j)
+ * for k = 0..kd (entries past the matrix end are ignored). On return ab
+ * holds the factor L (a = L Lᵀ) in the same layout.
+ * AD_ERR_SINGULAR when a is not positive definite. */
+AdStatus ad_la_band_chol_factor(double *ab, int n, int kd);
+
+/* Solves a x = b with the factor of ad_la_band_chol_factor; b (n) is
+ * overwritten by x. */
+AdStatus ad_la_band_chol_solve(const double *ab, int n, int kd, double *b);
+
+/* Solves a x = b for a small symmetric positive definite a (n×n
+ * row-major, lower triangle used, destroyed) by Cholesky; b (n×nrhs,
+ * row-major) is overwritten by x. AD_ERR_SINGULAR when a is not positive
+ * definite. */
+AdStatus ad_la_spd_solve(double *a, int n, double *b, int nrhs);
+
 #endif

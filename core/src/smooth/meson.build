@@ -1,2 +1,5 @@
 core_sources += files(
+  'spline.c',
+  'butterworth.c',
+  'smooth.c',
 )

@@ -1,0 +1,133 @@
+/* smooth.h — smoothing and differentiation of sampled trajectories.
+ *
+ * Pipeline position: after 3D reconstruction (marker coordinates) or after
+ * the per-frame joint-angle fit (angles), before segment poses and inverse
+ * dynamics. One signal at a time: a scalar sampled at a constant rate, with
+ * some samples possibly missing (gaps).
+ *
+ * Smoothers:
+ *  - cubic smoothing spline in Reinsch's form (Green & Silverman 1994), the
+ *    smoothing parameter chosen by generalised cross-validation (Craven &
+ *    Wahba 1979) with the O(n) trace of Hutchinson & de Hoog (1985), or
+ *    derived from a cut-off frequency;
+ *  - 4th-order zero-lag Butterworth low-pass (2nd order, forward and
+ *    backward, Winter 2009), cut-off corrected by 0.802, ends padded.
+ *
+ * Cut-off convention (every smoother): the frequency where the gain of the
+ * whole smoother is 1/√2 (−3 dB). For the cubic spline the gain is
+ * H(f) = 1/(1 + α T (2πf)⁴) (T the sample interval, α the weight of
+ * ∫g''² against the unweighted residual sum of squares), so
+ * α = (√2 − 1) / (T (2π fc)⁴)   (REFERENCE §2, M = 2, −3 dB form).
+ *
+ * Gaps: runs of at most max_gap_frames missing samples between present
+ * samples are filled by the smoother itself (the spline is fitted on the
+ * present samples only and evaluated in the gap; the Butterworth path first
+ * interpolates the gap with a natural cubic spline). Longer gaps split the
+ * signal into independent runs: their frames are excluded (valid = 0), and
+ * nothing is invented across them. Missing samples before the first or
+ * after the last present sample are excluded too.
+ *
+ * Thread-safety: an AdSmoother is a per-thread workspace; the functions
+ * keep no state elsewhere.
+ */
+#ifndef ARMDYN_SMOOTH_H
+#define ARMDYN_SMOOTH_H
+
+#include <stddef.h>
+
+#include "armdyn/status.h"
+
+typedef enum {
+  AD_SMOOTH_SPLINE_GCV = 0, /* cubic spline, smoothing chosen by GCV (the default) */
+  AD_SMOOTH_SPLINE_CUTOFF,  /* cubic spline, smoothing from cutoff_hz */
+  AD_SMOOTH_BUTTERWORTH     /* 4th-order zero-lag Butterworth at cutoff_hz */
+} AdSmoothMethod;
+
+typedef struct {
+  AdSmoothMethod method;
+  double cutoff_hz;   /* Hz, −3 dB cut-off for SPLINE_CUTOFF and BUTTERWORTH;
+                         must be > 0 and below 0.4 × the sample rate */
+  int max_gap_frames; /* longest run of missing samples that is filled, frames (≥ 0) */
+  int min_run_frames; /* runs of present samples shorter than this are excluded (≥ 4) */
+} AdSmoothOptions;
+
+/* GCV spline, cut-off 15 Hz for the fixed methods (the paper's value),
+ * gaps up to 10 frames filled, runs shorter than 8 frames excluded. */
+AdSmoothOptions ad_smooth_default_options(void);
+
+/* What a call did. For GCV, cutoff_hz is the effective cut-off the chosen
+ * α corresponds to (of the longest run when there are several). */
+typedef struct {
+  double cutoff_hz;  /* Hz, −3 dB, effective (GCV) or as requested */
+  double alpha;      /* spline smoothing weight α (s³ · unit² per unit² of
+                        ∫g''²), 0 for the Butterworth */
+  double dof;        /* spline: equivalent degrees of freedom tr(A) of the
+                        longest run; Butterworth: 0 */
+  int n_runs;        /* runs of present samples that were smoothed */
+  int n_filled;      /* missing frames filled across short gaps */
+  int n_excluded;    /* frames left invalid (long gaps, ends, short runs) */
+} AdSmoothReport;
+
+typedef struct AdSmoother AdSmoother;
+
+/* A workspace for signals of up to n_max samples (n_max ≥ 4). NULL when
+ * out of memory. Free with ad_smoother_free (NULL accepted). */
+AdSmoother *ad_smoother_new(size_t n_max);
+void ad_smoother_free(AdSmoother *w);
+
+/* Smooths the signal y (n samples at rate_hz, any unit u) and
+ * differentiates it.
+ *   present: n flags (1 = sample measured, 0 = missing) or NULL for all
+ *            present; a present sample must be finite.
+ *   s, sd, sdd: n values each (u, u/s, u/s²); sd and sdd may be NULL.
+ *   valid: n flags or NULL; 1 where the outputs are estimates, 0 where the
+ *          frame is excluded — there s, sd, sdd are NaN (never plausible
+ *          numbers), so check valid.
+ *   rep: may be NULL.
+ * Statuses: AD_ERR_BAD_INPUT (non-finite present sample — err->frame names
+ * it —, bad options or rate, n > n_max), AD_ERR_DEGENERATE (no run long
+ * enough to smooth), AD_ERR_SINGULAR (a factorisation failed). */
+AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
+                   const double *y, const unsigned char *present, double *s, double *sd,
+                   double *sdd, unsigned char *valid, AdSmoothReport *rep, AdError *err);
+
+/* The spline's α for a −3 dB cut-off fc_hz at sample interval dt_s, and
+ * back (see the convention above). */
+double ad_spline_alpha_from_cutoff(double fc_hz, double dt_s);
+double ad_spline_cutoff_from_alpha(double alpha, double dt_s);
+
+/* Reinsch cubic smoothing spline on knots t (n ≥ 3, strictly increasing, s)
+ * with data y: minimises Σ (y_i − g(t_i))² + α ∫ g''² (α ≥ 0; α = 0 is the
+ * natural interpolating spline). Outputs g (n knot values) and gam (n
+ * second derivatives at the knots, gam[0] = gam[n−1] = 0). When trace is
+ * non-NULL it receives tr(I − A), A the hat matrix (Hutchinson–de Hoog,
+ * O(n)). Uses w's buffers (n ≤ n_max). AD_ERR_SINGULAR if the band
+ * Cholesky fails. */
+AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y, double alpha,
+                       double *g, double *gam, double *trace);
+
+/* Chooses α by minimising GCV(α) = n·RSS(α) / tr(I − A(α))² over cut-offs
+ * between fc_min_hz and fc_max_hz (−3 dB, at the mean knot interval), then
+ * fits with it (outputs as ad_spline_fit). *alpha receives the choice. */
+AdStatus ad_spline_fit_gcv(AdSmoother *w, size_t n, const double *t, const double *y,
+                           double fc_min_hz, double fc_max_hz, double *alpha, double *g,
+                           double *gam, double *trace);
+
+/* Value, first and second derivative at x of the spline (t, g, gam) of
+ * ad_spline_fit; x outside [t0, t_{n−1}] is extrapolated linearly, as a
+ * natural spline is. d and dd may be NULL. */
+void ad_spline_eval(size_t n, const double *t, const double *g, const double *gam, double x,
+                    double *v, double *d, double *dd);
+
+/* 4th-order zero-lag Butterworth low-pass of x (n ≥ 2 samples at rate_hz)
+ * into y (n), −3 dB at fc_hz (0 < fc_hz < 0.4 rate_hz): the 2nd-order
+ * section designed at fc/0.802 runs forward and backward over x padded at
+ * each end by pad samples reflected through the end value. yd, ydd (may
+ * be NULL) receive the central-difference derivatives of the filtered
+ * signal (u/s, u/s²), computed on the padded signal so the ends are
+ * central differences too. Uses w's buffers (n + 2·pad ≤ 3 n_max).
+ * AD_ERR_BAD_INPUT for a bad cut-off. */
+AdStatus ad_butterworth(AdSmoother *w, size_t n, const double *x, double rate_hz, double fc_hz,
+                        double *y, double *yd, double *ydd);
+
+#endif
