@@ -1,5 +1,5 @@
 # core motion tests: test(..., suite: 'core')
-foreach name : ['smooth', 'smooth_conformance']
+foreach name : ['smooth', 'smooth_conformance', 'pose']
   test('core-motion-' + name,
     executable('test-core-motion-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep),

@@ -1,0 +1,109 @@
+/* rigid_fit.c — least-squares rotation and translation of a marker set
+ * (SVD with the reflection fix; see pose.h and REFERENCE §3).
+ *
+ * Pipeline position: per segment and frame, between the smoothed (or
+ * measured) dynamic markers and the segment's pose in ground.
+ */
+#include "armdyn/linalg.h"
+#include "armdyn/pose.h"
+
+#include <math.h>
+
+static AdVec3 centroid(const AdVec3 *p, const unsigned char *present, size_t n, int *count)
+{
+  AdVec3 c = ad_v3(0, 0, 0);
+  int k = 0;
+  for (size_t i = 0; i < n; i++)
+    if (!present || present[i]) {
+      c = ad_v3_add(c, p[i]);
+      k++;
+    }
+  *count = k;
+  return k > 0 ? ad_v3_scale(c, 1.0 / k) : c;
+}
+
+double ad_pose_line_spread(const AdVec3 *p, const unsigned char *present, size_t n)
+{
+  int k;
+  AdVec3 c = centroid(p, present, n, &k);
+  if (k < 2)
+    return 0.0;
+  /* Scatter matrix; its two smallest eigenvalues sum the squared
+   * distances from the principal line. */
+  double s[9] = {0};
+  for (size_t i = 0; i < n; i++) {
+    if (present && !present[i])
+      continue;
+    double r[3] = {p[i].x - c.x, p[i].y - c.y, p[i].z - c.z};
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++)
+        s[3 * a + b] += r[a] * r[b];
+  }
+  double w[3];
+  if (ad_la_sym_eig(w, s, 3) != AD_OK)
+    return 0.0;
+  double perp = w[0] + w[1];
+  return perp > 0.0 ? sqrt(perp / k) : 0.0;
+}
+
+AdStatus ad_pose_rigid_fit(AdRigidFit *out, const AdVec3 *ref, const AdVec3 *obs,
+                           const unsigned char *present, size_t n, double min_spread_m,
+                           AdError *err)
+{
+  AD_ASSERT(out && ref && obs);
+  int k = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (present && !present[i])
+      continue;
+    if (!ad_v3_isfinite(ref[i]) || !ad_v3_isfinite(obs[i]))
+      return ad_error_set(err, AD_ERR_BAD_INPUT, "marker %zu has a non-finite coordinate", i);
+    k++;
+  }
+  if (k < 3)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%d markers present, a rigid fit needs 3", k);
+  double spread_ref = ad_pose_line_spread(ref, present, n);
+  double spread_obs = ad_pose_line_spread(obs, present, n);
+  if (spread_ref < min_spread_m || spread_obs < min_spread_m)
+    return ad_error_set(err, AD_ERR_DEGENERATE,
+                        "markers are collinear (%.2f mm reference, %.2f mm observed from a line, "
+                        "at least %.2f mm needed)",
+                        spread_ref * 1e3, spread_obs * 1e3, min_spread_m * 1e3);
+  AdVec3 ca = centroid(ref, present, n, &k), cb = centroid(obs, present, n, &k);
+  double c[9] = {0};
+  for (size_t i = 0; i < n; i++) {
+    if (present && !present[i])
+      continue;
+    double a[3] = {ref[i].x - ca.x, ref[i].y - ca.y, ref[i].z - ca.z};
+    double b[3] = {obs[i].x - cb.x, obs[i].y - cb.y, obs[i].z - cb.z};
+    for (int r = 0; r < 3; r++)
+      for (int s = 0; s < 3; s++)
+        c[3 * r + s] += b[r] * a[s];
+  }
+  double u[9], sv[3], vt[9];
+  if (ad_la_svd(u, sv, vt, c, 3, 3) != AD_OK)
+    return ad_error_set(err, AD_ERR_NO_CONVERGE, "the SVD of the marker cross-covariance failed");
+  /* det(U Vᵀ) = det U · det Vᵀ, each ±1. */
+  double du = u[0] * (u[4] * u[8] - u[5] * u[7]) - u[1] * (u[3] * u[8] - u[5] * u[6]) +
+              u[2] * (u[3] * u[7] - u[4] * u[6]);
+  double dv = vt[0] * (vt[4] * vt[8] - vt[5] * vt[7]) - vt[1] * (vt[3] * vt[8] - vt[5] * vt[6]) +
+              vt[2] * (vt[3] * vt[7] - vt[4] * vt[6]);
+  double dd[3] = {1.0, 1.0, du * dv < 0.0 ? -1.0 : 1.0};
+  for (int r = 0; r < 3; r++)
+    for (int s = 0; s < 3; s++) {
+      double v = 0.0;
+      for (int q = 0; q < 3; q++)
+        v += u[3 * r + q] * dd[q] * vt[3 * q + s];
+      out->R.m[r][s] = v;
+    }
+  out->d = ad_v3_sub(cb, ad_m3_mul_v(out->R, ca));
+  double ss = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    if (present && !present[i])
+      continue;
+    AdVec3 e = ad_v3_sub(ad_v3_add(ad_m3_mul_v(out->R, ref[i]), out->d), obs[i]);
+    ss += ad_v3_dot(e, e);
+  }
+  out->rms_m = sqrt(ss / k);
+  out->n_used = k;
+  return AD_OK;
+}
