@@ -1,3 +1,5 @@
 core_sources += files(
   'csv.c',
+  'textfile.c',
+  'trc.c',
 )

@@ -1,0 +1,25 @@
+/* textfile.h — private helpers of core/src/io: whole-file reading and line
+ * splitting shared by the TRC and calib.ini parsers. Not a public API. */
+#ifndef ARMDYN_IO_TEXTFILE_H
+#define ARMDYN_IO_TEXTFILE_H
+
+#include <stddef.h>
+
+#include "armdyn/status.h"
+
+/* Reads the whole file into a NUL-terminated buffer *out (free()). A NUL
+ * byte inside the file is an AD_ERR_PARSE; AD_ERR_IO, AD_ERR_NOMEM. */
+AdStatus ad_io_read_text(const char *path, char **out, size_t *len, AdError *err);
+
+/* Cuts the next line off *cursor in place (the '\n' and a trailing '\r'
+ * are removed) and advances *cursor; returns NULL at the end of text. */
+char *ad_io_next_line(char **cursor);
+
+/* Parses the whole of s (leading and trailing blanks allowed) as a finite
+ * double; returns 0 on success, -1 otherwise. */
+int ad_io_parse_double(const char *s, double *value);
+
+/* Same for a base-10 long. */
+int ad_io_parse_long(const char *s, long *value);
+
+#endif
