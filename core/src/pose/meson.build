@@ -1,3 +1,5 @@
 core_sources += files(
   'rigid_fit.c',
+  'protocol.c',
+  'static_trial.c',
 )

@@ -1,0 +1,88 @@
+/* protocol.h — the marker protocol: which marker names play which role
+ * (DESIGN §4), and the static trial that turns them into joint centres,
+ * anatomical frames, segment lengths, the valgus angle and the dynamic
+ * markers' positions on their segments.
+ *
+ * Pipeline position: right after the static trial's TRC file is read and
+ * before any dynamic trial is analysed; its AdStaticTrial is read-only
+ * afterwards and can be shared between threads.
+ *
+ * Conventions (DESIGN §3–4). Analysis frame: the lab frame (Z up, X
+ * anterior, Y = Z × X) translated so that the shoulder centre of the static
+ * trial is the origin and, for a left arm, mirrored through the sagittal
+ * plane (Y → −Y) so that it is analysed as a right arm. Joint centres:
+ * shoulder = SHO, elbow = mid(ELL, ELM), wrist = mid(WRR, WRU), hand end =
+ * mid(MC2, MC5). Anatomical frames: x from the distal to the proximal joint
+ * centre; y towards medial (arm ELM − ELL, forearm WRU − WRR, hand
+ * MC5 − MC2) made orthogonal to x; z = x × y. The valgus angle α is the
+ * angle between the arm's y and the forearm's x.
+ */
+#ifndef ARMDYN_PROTOCOL_H
+#define ARMDYN_PROTOCOL_H
+
+#include "armdyn/status.h"
+#include "armdyn/trc.h"
+#include "armdyn/vec.h"
+
+/* Marker roles, in the order of data/protocols/default.csv. */
+typedef enum {
+  AD_MK_SHOULDER = 0, /* SHO: shoulder centre estimate (static only) */
+  AD_MK_ELBOW_LAT,    /* ELL: lateral epicondyle (static only) */
+  AD_MK_ELBOW_MED,    /* ELM: medial epicondyle (static only) */
+  AD_MK_WRIST_RAD,    /* WRR: radial styloid (static only) */
+  AD_MK_WRIST_ULN,    /* WRU: ulnar styloid (static only) */
+  AD_MK_HAND_RAD,     /* MC2: 2nd metacarpal head (static only) */
+  AD_MK_HAND_ULN,     /* MC5: 5th metacarpal head (static only) */
+  AD_MK_DYNAMIC,      /* first of the 9 dynamic markers: segment s, k-th = AD_MK_DYNAMIC + 3s + k */
+  AD_MK_N_ROLES = AD_MK_DYNAMIC + 9
+} AdMarkerRole;
+
+#define AD_MARKER_NAME_MAX 64
+
+typedef struct {
+  char name[AD_MK_N_ROLES][AD_MARKER_NAME_MAX]; /* marker name of each role */
+} AdProtocol;
+
+/* The default protocol of DESIGN §4 (the content of
+ * data/protocols/default.csv). */
+AdProtocol ad_protocol_default(void);
+
+/* The role names of the protocol file ("shoulder_centre", …, "hand_3"). */
+const char *ad_protocol_role_name(AdMarkerRole role);
+
+/* Reads a protocol CSV (columns role, marker; every role exactly once,
+ * marker names unique, non-empty, shorter than AD_MARKER_NAME_MAX).
+ * Errors name the file and line: AD_ERR_IO, AD_ERR_PARSE. */
+AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err);
+
+typedef enum { AD_SIDE_RIGHT = 0, AD_SIDE_LEFT } AdSide;
+
+/* Everything the static trial measures. Positions in the analysis frame. */
+typedef struct {
+  AdSide side;
+  AdVec3 origin_lab;      /* m, lab frame: the static shoulder centre (the analysis origin) */
+  AdVec3 joint[4];        /* m, analysis frame: shoulder, elbow, wrist, hand end */
+  AdMat3 R_ground_anat[3];/* anatomical frame of arm, forearm, hand (columns x, y, z) */
+  double length_m[3];     /* m, joint-centre lengths a + b: shoulder–elbow, elbow–wrist, wrist–hand end */
+  double alpha_rad;       /* rad, valgus angle: acos(arm y · forearm x) */
+  double wrist_dot;       /* forearm y · hand z in the static pose (0 for the model's cardan wrist) */
+  AdVec3 marker[3][3];    /* m, analysis frame: the dynamic markers of each segment */
+  AdVec3 marker_anat[3][3]; /* m, segment's anatomical frame, origin at its proximal joint centre */
+  int n_frames;           /* static frames averaged */
+} AdStaticTrial;
+
+/* Maps a lab-frame point (m) of this subject into the analysis frame, and
+ * back. Mirroring applies to left arms only. */
+AdVec3 ad_static_to_analysis(const AdStaticTrial *st, AdVec3 p_lab);
+AdVec3 ad_static_to_lab(const AdStaticTrial *st, AdVec3 p_analysis);
+
+/* Builds the static trial from trc (every role's marker present in at
+ * least one frame; each marker is averaged over the frames where it is
+ * present). Errors: AD_ERR_BAD_INPUT naming a marker that is missing from
+ * the file or never present; AD_ERR_DEGENERATE for coincident joint
+ * centres, epicondyles/styloids/metacarpals on the segment axis, or a
+ * segment's dynamic markers collinear. */
+AdStatus ad_static_trial_build(AdStaticTrial *out, const AdTrc *trc, const AdProtocol *p,
+                               AdSide side, AdError *err);
+
+#endif

@@ -1,0 +1,114 @@
+/* static_trial.c — joint centres, anatomical frames, segment lengths, the
+ * valgus angle and the dynamic markers' positions on their segments, from
+ * the static trial (DESIGN §4; conventions in protocol.h).
+ *
+ * Pipeline position: once per subject, before the dynamic trials; the
+ * segment lengths feed the anthropometry, α the arm model, and the marker
+ * positions the pose fits of every frame.
+ */
+#include "armdyn/pose.h"
+#include "armdyn/protocol.h"
+
+#include <math.h>
+
+AdVec3 ad_static_to_analysis(const AdStaticTrial *st, AdVec3 p_lab)
+{
+  AdVec3 p = ad_v3_sub(p_lab, st->origin_lab);
+  if (st->side == AD_SIDE_LEFT)
+    p.y = -p.y;
+  return p;
+}
+
+AdVec3 ad_static_to_lab(const AdStaticTrial *st, AdVec3 p)
+{
+  if (st->side == AD_SIDE_LEFT)
+    p.y = -p.y;
+  return ad_v3_add(p, st->origin_lab);
+}
+
+/* Anatomical frame: x along proximal − distal, y along `medial` made
+ * orthogonal to x, z = x × y. 0 when the directions are degenerate. */
+static int frame(AdMat3 *r, AdVec3 proximal, AdVec3 distal, AdVec3 medial)
+{
+  AdVec3 x = ad_v3_sub(proximal, distal);
+  double len = ad_v3_norm(x);
+  if (len < 1e-3)
+    return 0;
+  x = ad_v3_scale(x, 1.0 / len);
+  AdVec3 y = ad_v3_sub(medial, ad_v3_scale(x, ad_v3_dot(medial, x)));
+  /* The medial vector must have a real component across the axis: 20 %
+   * of its length at least (about 11° off the axis). */
+  if (ad_v3_norm(y) < 0.2 * ad_v3_norm(medial) || ad_v3_norm(y) < 1e-3)
+    return 0;
+  y = ad_v3_unit(y);
+  *r = ad_m3_from_cols(x, y, ad_v3_cross(x, y));
+  return 1;
+}
+
+AdStatus ad_static_trial_build(AdStaticTrial *out, const AdTrc *trc, const AdProtocol *p,
+                               AdSide side, AdError *err)
+{
+  AD_ASSERT(out && trc && p);
+  AdStaticTrial st = {0};
+  st.side = side;
+  AdVec3 m_lab[AD_MK_N_ROLES];
+  for (int r = 0; r < AD_MK_N_ROLES; r++) {
+    int idx = ad_trc_find(trc, p->name[r]);
+    if (idx < 0)
+      return ad_error_set(err, AD_ERR_BAD_INPUT,
+                          "static trial: marker %s (%s) is not in the file", p->name[r],
+                          ad_protocol_role_name((AdMarkerRole)r));
+    AdVec3 sum = ad_v3(0, 0, 0);
+    int k = 0;
+    for (size_t f = 0; f < trc->n_frames; f++)
+      if (ad_trc_is_valid(trc, f, (size_t)idx)) {
+        sum = ad_v3_add(sum, ad_trc_point(trc, f, (size_t)idx));
+        k++;
+      }
+    if (k == 0)
+      return ad_error_set(err, AD_ERR_BAD_INPUT,
+                          "static trial: marker %s (%s) is missing in every frame", p->name[r],
+                          ad_protocol_role_name((AdMarkerRole)r));
+    m_lab[r] = ad_v3_scale(sum, 1.0 / k);
+    if (st.n_frames == 0 || k < st.n_frames)
+      st.n_frames = k;
+  }
+  st.origin_lab = m_lab[AD_MK_SHOULDER];
+  AdVec3 m[AD_MK_N_ROLES];
+  for (int r = 0; r < AD_MK_N_ROLES; r++)
+    m[r] = ad_static_to_analysis(&st, m_lab[r]);
+  AdVec3 mid_e = ad_v3_scale(ad_v3_add(m[AD_MK_ELBOW_LAT], m[AD_MK_ELBOW_MED]), 0.5);
+  AdVec3 mid_w = ad_v3_scale(ad_v3_add(m[AD_MK_WRIST_RAD], m[AD_MK_WRIST_ULN]), 0.5);
+  AdVec3 mid_h = ad_v3_scale(ad_v3_add(m[AD_MK_HAND_RAD], m[AD_MK_HAND_ULN]), 0.5);
+  st.joint[0] = m[AD_MK_SHOULDER];
+  st.joint[1] = mid_e;
+  st.joint[2] = mid_w;
+  st.joint[3] = mid_h;
+  AdVec3 medial[3] = {ad_v3_sub(m[AD_MK_ELBOW_MED], m[AD_MK_ELBOW_LAT]),
+                      ad_v3_sub(m[AD_MK_WRIST_ULN], m[AD_MK_WRIST_RAD]),
+                      ad_v3_sub(m[AD_MK_HAND_ULN], m[AD_MK_HAND_RAD])};
+  static const char *const seg_name[3] = {"upper arm", "forearm", "hand"};
+  for (int s = 0; s < 3; s++) {
+    if (!frame(&st.R_ground_anat[s], st.joint[s], st.joint[s + 1], medial[s]))
+      return ad_error_set(err, AD_ERR_DEGENERATE,
+                          "static trial: the %s's joint centres coincide or its medial markers "
+                          "lie along its axis",
+                          seg_name[s]);
+    st.length_m[s] = ad_v3_norm(ad_v3_sub(st.joint[s], st.joint[s + 1]));
+    for (int k = 0; k < 3; k++) {
+      st.marker[s][k] = m[AD_MK_DYNAMIC + 3 * s + k];
+      st.marker_anat[s][k] =
+          ad_m3_tmul_v(st.R_ground_anat[s], ad_v3_sub(st.marker[s][k], st.joint[s]));
+    }
+    if (ad_pose_line_spread(st.marker[s], NULL, 3) < AD_POSE_MIN_SPREAD_M)
+      return ad_error_set(err, AD_ERR_DEGENERATE,
+                          "static trial: the %s's dynamic markers %s, %s, %s are collinear",
+                          seg_name[s], p->name[AD_MK_DYNAMIC + 3 * s],
+                          p->name[AD_MK_DYNAMIC + 3 * s + 1], p->name[AD_MK_DYNAMIC + 3 * s + 2]);
+  }
+  double c = ad_v3_dot(ad_m3_col(st.R_ground_anat[0], 1), ad_m3_col(st.R_ground_anat[1], 0));
+  st.alpha_rad = acos(fmax(-1.0, fmin(1.0, c)));
+  st.wrist_dot = ad_v3_dot(ad_m3_col(st.R_ground_anat[1], 1), ad_m3_col(st.R_ground_anat[2], 2));
+  *out = st;
+  return AD_OK;
+}
