@@ -6,18 +6,20 @@
  * some samples possibly missing (gaps).
  *
  * Smoothers:
- *  - cubic smoothing spline in Reinsch's form (Green & Silverman 1994), the
- *    smoothing parameter chosen by generalised cross-validation (Craven &
- *    Wahba 1979) with the O(n) trace of Hutchinson & de Hoog (1985), or
+ *  - cubic smoothing spline in Reinsch's form (Green & Silverman 1994), or
+ *    the quintic one (Woltring 1986) in a B-spline basis, the smoothing
+ *    parameter chosen by generalised cross-validation (Craven & Wahba 1979)
+ *    with the O(n) band-inverse trace of Hutchinson & de Hoog (1985), or
  *    derived from a cut-off frequency;
  *  - 4th-order zero-lag Butterworth low-pass (2nd order, forward and
  *    backward, Winter 2009), cut-off corrected by 0.802, ends padded.
  *
  * Cut-off convention (every smoother): the frequency where the gain of the
- * whole smoother is 1/√2 (−3 dB). For the cubic spline the gain is
- * H(f) = 1/(1 + α T (2πf)⁴) (T the sample interval, α the weight of
- * ∫g''² against the unweighted residual sum of squares), so
- * α = (√2 − 1) / (T (2π fc)⁴)   (REFERENCE §2, M = 2, −3 dB form).
+ * whole smoother is 1/√2 (−3 dB). For the spline of order 2M the gain is
+ * H(f) = 1/(1 + α T (2πf)^(2M)) (T the sample interval, α the weight of
+ * ∫(g⁽ᴹ⁾)² against the unweighted residual sum of squares), so
+ * α = (√2 − 1) / (T (2π fc)^(2M)) (REFERENCE §2, −3 dB form); for the
+ * cubic (M = 2) α = (√2 − 1) / (T (2π fc)⁴).
  *
  * Gaps: runs of at most max_gap_frames missing samples between present
  * samples are filled by the smoother itself (the spline is fitted on the
@@ -38,29 +40,31 @@
 #include "armdyn/status.h"
 
 typedef enum {
-  AD_SMOOTH_SPLINE_GCV = 0, /* cubic spline, smoothing chosen by GCV (the default) */
-  AD_SMOOTH_SPLINE_CUTOFF,  /* cubic spline, smoothing from cutoff_hz */
+  AD_SMOOTH_SPLINE_GCV = 0, /* spline, smoothing chosen by GCV (the default) */
+  AD_SMOOTH_SPLINE_CUTOFF,  /* spline, smoothing from cutoff_hz */
   AD_SMOOTH_BUTTERWORTH     /* 4th-order zero-lag Butterworth at cutoff_hz */
 } AdSmoothMethod;
 
 typedef struct {
   AdSmoothMethod method;
+  int spline_m;       /* spline half-order: 2 cubic (Reinsch form), 3 quintic
+                         (Woltring's choice for accelerations; B-spline form) */
   double cutoff_hz;   /* Hz, −3 dB cut-off for SPLINE_CUTOFF and BUTTERWORTH;
                          must be > 0 and below 0.4 × the sample rate */
   int max_gap_frames; /* longest run of missing samples that is filled, frames (≥ 0) */
   int min_run_frames; /* runs of present samples shorter than this are excluded (≥ 4) */
 } AdSmoothOptions;
 
-/* GCV spline, cut-off 15 Hz for the fixed methods (the paper's value),
- * gaps up to 10 frames filled, runs shorter than 8 frames excluded. */
+/* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's
+ * value), gaps up to 10 frames filled, runs shorter than 8 frames excluded. */
 AdSmoothOptions ad_smooth_default_options(void);
 
 /* What a call did. For GCV, cutoff_hz is the effective cut-off the chosen
  * α corresponds to (of the longest run when there are several). */
 typedef struct {
   double cutoff_hz;  /* Hz, −3 dB, effective (GCV) or as requested */
-  double alpha;      /* spline smoothing weight α (s³ · unit² per unit² of
-                        ∫g''²), 0 for the Butterworth */
+  double alpha;      /* spline smoothing weight α, s^(2M−1) (so that α∫(g⁽ᴹ⁾)²
+                        has the unit² of the residuals), 0 for the Butterworth */
   double dof;        /* spline: equivalent degrees of freedom tr(A) of the
                         longest run; Butterworth: 0 */
   int n_runs;        /* runs of present samples that were smoothed */
@@ -91,10 +95,11 @@ AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, si
                    const double *y, const unsigned char *present, double *s, double *sd,
                    double *sdd, unsigned char *valid, AdSmoothReport *rep, AdError *err);
 
-/* The spline's α for a −3 dB cut-off fc_hz at sample interval dt_s, and
- * back (see the convention above). */
-double ad_spline_alpha_from_cutoff(double fc_hz, double dt_s);
-double ad_spline_cutoff_from_alpha(double alpha, double dt_s);
+/* The α of the spline of order 2m (m = 2 cubic, 3 quintic) for a −3 dB
+ * cut-off fc_hz at sample interval dt_s, and back: the gain is
+ * 1/(1 + α T (2πf)^(2m)), so α = (√2 − 1) / (T (2π fc)^(2m)). */
+double ad_spline_alpha_from_cutoff(int m, double fc_hz, double dt_s);
+double ad_spline_cutoff_from_alpha(int m, double alpha, double dt_s);
 
 /* Reinsch cubic smoothing spline on knots t (n ≥ 3, strictly increasing, s)
  * with data y: minimises Σ (y_i − g(t_i))² + α ∫ g''² (α ≥ 0; α = 0 is the
@@ -106,12 +111,20 @@ double ad_spline_cutoff_from_alpha(double alpha, double dt_s);
 AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y, double alpha,
                        double *g, double *gam, double *trace);
 
-/* Chooses α by minimising GCV(α) = n·RSS(α) / tr(I − A(α))² over cut-offs
- * between fc_min_hz and fc_max_hz (−3 dB, at the mean knot interval), then
- * fits with it (outputs as ad_spline_fit). *alpha receives the choice. */
-AdStatus ad_spline_fit_gcv(AdSmoother *w, size_t n, const double *t, const double *y,
-                           double fc_min_hz, double fc_max_hz, double *alpha, double *g,
-                           double *gam, double *trace);
+/* General-order natural smoothing spline of order 2m (m = 2 cubic, m = 3
+ * quintic) on the same data: minimises Σ (y_i − s(t_i))² + α ∫ (s⁽ᵐ⁾)², in
+ * a B-spline basis of degree 2m − 1 with knots at the data (the minimiser
+ * is the natural spline, which that space contains). g receives the n
+ * fitted values, trace (may be NULL) tr(I − A). The fit stays in w until
+ * the next fit: ad_spline_eval_bspline evaluates it. n ≥ m + 1, α > 0
+ * (α = 0 leaves the basis underdetermined: AD_ERR_SINGULAR).
+ * AD_ERR_SINGULAR if the band Cholesky fails. */
+AdStatus ad_spline_fit_bspline(AdSmoother *w, int m, size_t n, const double *t, const double *y,
+                               double alpha, double *g, double *trace);
+
+/* Value, first and second derivative at x (t0 ≤ x ≤ t_{n−1}) of the last
+ * ad_spline_fit_bspline fit held in w. d and dd may be NULL. */
+void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d, double *dd);
 
 /* Value, first and second derivative at x of the spline (t, g, gam) of
  * ad_spline_fit; x outside [t0, t_{n−1}] is extrapolated linearly, as a

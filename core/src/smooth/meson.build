@@ -1,5 +1,6 @@
 core_sources += files(
   'spline.c',
+  'spline_bspline.c',
   'butterworth.c',
   'smooth.c',
 )

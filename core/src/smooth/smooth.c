@@ -21,7 +21,7 @@
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
-  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 15.0, 10, 8};
+  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8};
   return o;
 }
 
@@ -35,11 +35,19 @@ AdSmoother *ad_smoother_new(size_t n_max)
   w->n_max = n_max;
   double **one[] = {&w->h, &w->rhs, &w->t, &w->y, &w->g, &w->gam, &w->fill};
   double **three[] = {&w->ab, &w->qq, &w->sb, &w->pad_a, &w->pad_b};
+  double **band[] = {&w->bs_val, &w->bs_btb, &w->bs_om, &w->bs_fac, &w->bs_inv};
+  size_t nb = n_max + 2 * SM_MAX_DEGREE;
   int ok = 1;
   for (size_t i = 0; i < sizeof one / sizeof one[0]; i++)
     ok &= (*one[i] = malloc(sizeof(double) * n_max)) != NULL;
   for (size_t i = 0; i < sizeof three / sizeof three[0]; i++)
     ok &= (*three[i] = malloc(sizeof(double) * 3 * n_max)) != NULL;
+  for (size_t i = 0; i < sizeof band / sizeof band[0]; i++)
+    ok &= (*band[i] = malloc(sizeof(double) * SM_BW * nb)) != NULL;
+  ok &= (w->bs_tau = malloc(sizeof(double) * (nb + SM_BW))) != NULL;
+  ok &= (w->bs_bty = malloc(sizeof(double) * nb)) != NULL;
+  ok &= (w->bs_coef = malloc(sizeof(double) * nb)) != NULL;
+  ok &= (w->bs_span = malloc(sizeof(size_t) * n_max)) != NULL;
   if (!ok) {
     ad_smoother_free(w);
     return NULL;
@@ -63,6 +71,15 @@ void ad_smoother_free(AdSmoother *w)
   free(w->sb);
   free(w->pad_a);
   free(w->pad_b);
+  free(w->bs_val);
+  free(w->bs_btb);
+  free(w->bs_om);
+  free(w->bs_fac);
+  free(w->bs_inv);
+  free(w->bs_tau);
+  free(w->bs_bty);
+  free(w->bs_coef);
+  free(w->bs_span);
   free(w);
 }
 
@@ -111,23 +128,22 @@ static AdStatus smooth_run(AdSmoother *w, const AdSmoothOptions *opt, double rat
     }
     return st;
   }
-  if (opt->method == AD_SMOOTH_SPLINE_GCV) {
-    st = ad_spline_fit_gcv(w, np, w->t, w->y, 0.05, 0.4 * rate_hz, &alpha, w->g, w->gam,
-                           &trace);
-  } else {
-    alpha = ad_spline_alpha_from_cutoff(opt->cutoff_hz, dt);
-    st = ad_spline_fit(w, np, w->t, w->y, alpha, w->g, w->gam, &trace);
-  }
+  int m = opt->spline_m;
+  if (opt->method == AD_SMOOTH_SPLINE_GCV)
+    st = sm_fit_gcv(w, m, np, w->t, w->y, 0.05, 0.4 * rate_hz, &alpha, &trace);
+  else
+    st = sm_fit(w, m, np, w->t, w->y, alpha = ad_spline_alpha_from_cutoff(m, opt->cutoff_hz, dt),
+                &trace);
   if (st != AD_OK)
     return st;
   if (longest) {
     rep->alpha = alpha;
-    rep->cutoff_hz = ad_spline_cutoff_from_alpha(alpha, dt);
+    rep->cutoff_hz = ad_spline_cutoff_from_alpha(m, alpha, dt);
     rep->dof = (double)np - trace;
   }
   for (size_t f = first; f <= last; f++) {
     double v, d, dd;
-    ad_spline_eval(np, w->t, w->g, w->gam, (double)f / rate_hz, &v, &d, &dd);
+    sm_eval(w, m, np, w->t, (double)f / rate_hz, &v, &d, &dd);
     s[f] = v;
     put(sd, f, d);
     put(sdd, f, dd);
@@ -150,6 +166,9 @@ AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, si
   if (n > w->n_max)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%zu samples exceed the workspace (%zu)", n,
                         w->n_max);
+  if (opt->method != AD_SMOOTH_BUTTERWORTH && opt->spline_m != 2 && opt->spline_m != 3)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "spline order M = %d: only 2 (cubic) and 3 "
+                        "(quintic) are available", opt->spline_m);
   if (opt->max_gap_frames < 0 || opt->min_run_frames < 4)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "gap length %d must be >= 0 and minimum run %d frames >= 4",

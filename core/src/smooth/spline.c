@@ -2,7 +2,9 @@
  * smoothing weight chosen by generalised cross-validation.
  *
  * Pipeline position: inside ad_smooth() (smooth.c), which calls it once per
- * run of samples of a marker coordinate or joint angle.
+ * run of samples of a marker coordinate or joint angle. The GCV search and
+ * the order-generic entry points (cubic here, quintic in
+ * spline_bspline.c) are here too.
  *
  * Method (Green & Silverman 1994, ch. 2; Reinsch 1967): with knot
  * intervals h_i, the tridiagonal Q (n×(n−2)) and R ((n−2)×(n−2)) of
@@ -21,42 +23,43 @@
 
 #include <math.h>
 
-/* −3 dB of H(f) = 1/(1 + αT(2πf)⁴): αT(2πfc)⁴ = √2 − 1 (smooth.h). */
-double ad_spline_alpha_from_cutoff(double fc_hz, double dt_s)
+/* −3 dB of H(f) = 1/(1 + αT(2πf)^(2m)): αT(2πfc)^(2m) = √2 − 1 (smooth.h). */
+double ad_spline_alpha_from_cutoff(int m, double fc_hz, double dt_s)
 {
-  double w = 2.0 * SM_PI * fc_hz;
-  return (SM_SQRT2 - 1.0) / (dt_s * w * w * w * w);
+  return (SM_SQRT2 - 1.0) / (dt_s * pow(2.0 * SM_PI * fc_hz, 2.0 * m));
 }
 
-double ad_spline_cutoff_from_alpha(double alpha, double dt_s)
+double ad_spline_cutoff_from_alpha(int m, double alpha, double dt_s)
 {
-  return pow((SM_SQRT2 - 1.0) / (alpha * dt_s), 0.25) / (2.0 * SM_PI);
+  return pow((SM_SQRT2 - 1.0) / (alpha * dt_s), 1.0 / (2.0 * m)) / (2.0 * SM_PI);
 }
 
-/* Band of S = B⁻¹ (|i − j| ≤ 2) from the band Cholesky factor L of B
- * (B = L Lᵀ). From Lᵀ S = L⁻¹, upper triangular part:
- *   S_ij = (δ_ij / L_ii − Σ_{k=i+1}^{i+2} L_ki S_kj) / L_ii,  j = i..i+2,
- * for i from the last row up; S_kj with k, j > i are already known. */
-static void band_inverse(double *sb, const double *lb, size_t m)
+/* Band of S = B⁻¹ from the band Cholesky factor L of B (B = L Lᵀ),
+ * Hutchinson & de Hoog (1985). From Lᵀ S = L⁻¹, upper triangular part:
+ *   S_ij = (δ_ij / L_ii − Σ_{k=i+1}^{i+kd} L_ki S_kj) / L_ii,  j = i..i+kd,
+ * for i from the last row up; the S_kj needed (k, j > i, |k − j| ≤ kd) are
+ * already known. O(m kd²). */
+void sm_band_inverse(double *sb, const double *lb, size_t m, int kd)
 {
+  size_t w = (size_t)kd + 1;
   for (size_t ii = m; ii-- > 0;) {
-    double lii = lb[3 * ii];
-    size_t last = ii + 2 < m ? ii + 2 : m - 1;
+    double lii = lb[w * ii];
+    size_t last = ii + (size_t)kd < m ? ii + (size_t)kd : m - 1;
     /* Off-diagonal entries first (j = last … ii+1), then the diagonal. */
     for (size_t j = last; j > ii; j--) {
       double sum = 0.0;
       for (size_t k = ii + 1; k <= last; k++) {
         size_t a = k < j ? k : j, b = k < j ? j : k;
-        sum += lb[3 * ii + (k - ii)] * sb[3 * a + (b - a)];
+        sum += lb[w * ii + (k - ii)] * sb[w * a + (b - a)];
       }
-      sb[3 * ii + (j - ii)] = -sum / lii;
+      sb[w * ii + (j - ii)] = -sum / lii;
     }
     double sum = 0.0;
     for (size_t k = ii + 1; k <= last; k++)
-      sum += lb[3 * ii + (k - ii)] * sb[3 * ii + (k - ii)];
-    sb[3 * ii] = (1.0 / lii - sum) / lii;
-    for (size_t k = last + 1; k <= ii + 2; k++)
-      sb[3 * ii + (k - ii)] = 0.0;
+      sum += lb[w * ii + (k - ii)] * sb[w * ii + (k - ii)];
+    sb[w * ii] = (1.0 / lii - sum) / lii;
+    for (size_t k = last + 1; k <= ii + (size_t)kd; k++)
+      sb[w * ii + (k - ii)] = 0.0;
   }
 }
 
@@ -104,7 +107,7 @@ AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y
     g[i] = y[i] - alpha * qg;
   }
   if (trace) {
-    band_inverse(w->sb, ab, m);
+    sm_band_inverse(w->sb, ab, m, 2);
     double tr = 0.0;
     for (size_t j = 0; j < m; j++)
       tr += w->sb[3 * j] * qq[3 * j] + 2.0 * w->sb[3 * j + 1] * qq[3 * j + 1] +
@@ -114,29 +117,50 @@ AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y
   return AD_OK;
 }
 
-/* GCV score at log α = u; the fit lands in g, gam. */
-static AdStatus gcv_score(AdSmoother *w, size_t n, const double *t, const double *y, double u,
-                          double *g, double *gam, double *score)
+AdStatus sm_fit(AdSmoother *w, int m, size_t n, const double *t, const double *y, double alpha,
+                double *trace)
+{
+  if (m == 2)
+    return ad_spline_fit(w, n, t, y, alpha, w->g, w->gam, trace);
+  sm_bspline_assemble(w, m, n, t, y);
+  return sm_bspline_solve(w, alpha, w->g, trace);
+}
+
+void sm_eval(const AdSmoother *w, int m, size_t n, const double *t, double x, double *v,
+             double *d, double *dd)
+{
+  if (m == 2)
+    ad_spline_eval(n, t, w->g, w->gam, x, v, d, dd);
+  else
+    ad_spline_eval_bspline(w, x, v, d, dd);
+}
+
+/* GCV score at log α = u; the fit lands in w. For the B-spline form the
+ * problem is assembled once by sm_fit_gcv and only re-solved here. */
+static AdStatus gcv_score(AdSmoother *w, int m, size_t n, const double *t, const double *y,
+                          double u, double *score)
 {
   double tr = 0.0;
-  AdStatus st = ad_spline_fit(w, n, t, y, exp(u), g, gam, &tr);
+  AdStatus st = m == 2 ? ad_spline_fit(w, n, t, y, exp(u), w->g, w->gam, &tr)
+                       : sm_bspline_solve(w, exp(u), w->g, &tr);
   if (st != AD_OK)
     return st;
   double rss = 0.0;
   for (size_t i = 0; i < n; i++)
-    rss += (y[i] - g[i]) * (y[i] - g[i]);
+    rss += (y[i] - w->g[i]) * (y[i] - w->g[i]);
   *score = tr > 0.0 ? (double)n * rss / (tr * tr) : HUGE_VAL;
   return AD_OK;
 }
 
-AdStatus ad_spline_fit_gcv(AdSmoother *w, size_t n, const double *t, const double *y,
-                           double fc_min_hz, double fc_max_hz, double *alpha, double *g,
-                           double *gam, double *trace)
+AdStatus sm_fit_gcv(AdSmoother *w, int m, size_t n, const double *t, const double *y,
+                    double fc_min_hz, double fc_max_hz, double *alpha, double *trace)
 {
   AD_ASSERT(n >= 3 && fc_min_hz > 0.0 && fc_max_hz > fc_min_hz);
+  if (m != 2)
+    sm_bspline_assemble(w, m, n, t, y);
   double dt = (t[n - 1] - t[0]) / (double)(n - 1);
-  double u_lo = log(ad_spline_alpha_from_cutoff(fc_max_hz, dt));
-  double u_hi = log(ad_spline_alpha_from_cutoff(fc_min_hz, dt));
+  double u_lo = log(ad_spline_alpha_from_cutoff(m, fc_max_hz, dt));
+  double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min_hz, dt));
   /* A coarse scan guards against local minima; golden section refines. */
   enum { GRID = 24 };
   double best_u = u_lo, best_v = HUGE_VAL;
@@ -144,7 +168,7 @@ AdStatus ad_spline_fit_gcv(AdSmoother *w, size_t n, const double *t, const doubl
   for (int k = 0; k < GRID; k++) {
     double u = u_lo + (u_hi - u_lo) * k / (GRID - 1);
     double v;
-    AdStatus st = gcv_score(w, n, t, y, u, g, gam, &v);
+    AdStatus st = gcv_score(w, m, n, t, y, u, &v);
     if (st != AD_OK)
       return st;
     if (v < best_v) {
@@ -158,38 +182,38 @@ AdStatus ad_spline_fit_gcv(AdSmoother *w, size_t n, const double *t, const doubl
   double b = best_k < GRID - 1 ? best_u + step : best_u;
   const double ratio = 0.6180339887498949;
   double c = b - ratio * (b - a), d = a + ratio * (b - a), vc, vd;
-  AdStatus st = gcv_score(w, n, t, y, c, g, gam, &vc);
+  AdStatus st = gcv_score(w, m, n, t, y, c, &vc);
   if (st == AD_OK)
-    st = gcv_score(w, n, t, y, d, g, gam, &vd);
-  for (int it = 0; st == AD_OK && it < 30 && b - a > 1e-4; it++) {
+    st = gcv_score(w, m, n, t, y, d, &vd);
+  for (int it = 0; st == AD_OK && it < 30 && b - a > 1e-3; it++) {
     if (vc < vd) {
       b = d;
       d = c;
       vd = vc;
       c = b - ratio * (b - a);
-      st = gcv_score(w, n, t, y, c, g, gam, &vc);
+      st = gcv_score(w, m, n, t, y, c, &vc);
     } else {
       a = c;
       c = d;
       vc = vd;
       d = a + ratio * (b - a);
-      st = gcv_score(w, n, t, y, d, g, gam, &vd);
+      st = gcv_score(w, m, n, t, y, d, &vd);
     }
   }
   if (st != AD_OK)
     return st;
-  double u = 0.5 * (a + b);
-  double vu;
-  st = gcv_score(w, n, t, y, u, g, gam, &vu);
+  double u = 0.5 * (a + b), vu;
+  st = gcv_score(w, m, n, t, y, u, &vu);
   if (st == AD_OK && best_v < vu) { /* the bracket's midpoint lost to the grid */
     u = best_u;
-    st = gcv_score(w, n, t, y, u, g, gam, &vu);
+    st = gcv_score(w, m, n, t, y, u, &vu);
   }
   if (st != AD_OK)
     return st;
   *alpha = exp(u);
-  if (trace)
-    return ad_spline_fit(w, n, t, y, *alpha, g, gam, trace);
+  if (trace) /* the last score was computed at u: its fit is in w */
+    return m == 2 ? ad_spline_fit(w, n, t, y, *alpha, w->g, w->gam, trace)
+                  : sm_bspline_solve(w, *alpha, w->g, trace);
   return AD_OK;
 }
 

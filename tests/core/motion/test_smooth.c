@@ -132,11 +132,13 @@ static void test_known_curve_derivatives(void)
   }
   AdSmoother *w = ad_smoother_new(N);
   AdSmoothMethod methods[] = {AD_SMOOTH_SPLINE_GCV, AD_SMOOTH_SPLINE_CUTOFF,
-                              AD_SMOOTH_BUTTERWORTH};
-  double tol_dd[] = {0.01, 0.03, 0.03}; /* of the acceleration's amplitude 20 */
-  for (int m = 0; m < 3; m++) {
+                              AD_SMOOTH_BUTTERWORTH, AD_SMOOTH_SPLINE_GCV,
+                              AD_SMOOTH_SPLINE_CUTOFF};
+  double tol_dd[] = {0.01, 0.03, 0.03, 0.01, 0.03}; /* of the acceleration's amplitude 20 */
+  for (int m = 0; m < 5; m++) {
     AdSmoothOptions o = ad_smooth_default_options();
     o.method = methods[m];
+    o.spline_m = m < 3 ? 2 : 3;
     o.cutoff_hz = 15.0;
     AdSmoothReport rep;
     AdError err;
@@ -162,10 +164,12 @@ static void test_gain_at_cutoff(void)
   for (int i = 0; i < N; i++)
     y[i] = sin(2.0 * PI * fc * i / rate);
   AdSmoother *w = ad_smoother_new(N);
-  AdSmoothMethod methods[] = {AD_SMOOTH_SPLINE_CUTOFF, AD_SMOOTH_BUTTERWORTH};
-  for (int m = 0; m < 2; m++) {
+  AdSmoothMethod methods[] = {AD_SMOOTH_SPLINE_CUTOFF, AD_SMOOTH_SPLINE_CUTOFF,
+                              AD_SMOOTH_BUTTERWORTH};
+  for (int m = 0; m < 3; m++) {
     AdSmoothOptions o = ad_smooth_default_options();
     o.method = methods[m];
+    o.spline_m = m == 0 ? 2 : 3;
     o.cutoff_hz = fc;
     AD_CHECK(ad_smooth(w, &o, rate, N, y, NULL, s, NULL, NULL, NULL, NULL, NULL) == AD_OK);
     double num = 0.0, den = 0.0; /* least-squares gain on the middle half */
@@ -176,8 +180,9 @@ static void test_gain_at_cutoff(void)
     AD_CHECK_ABS(num / den, 1.0 / sqrt(2.0), 0.02);
   }
   /* and α ↔ fc round trip */
-  AD_CHECK_REL(ad_spline_cutoff_from_alpha(ad_spline_alpha_from_cutoff(7.5, 0.01), 0.01), 7.5,
-               1e-12, 0);
+  for (int m = 2; m <= 3; m++)
+    AD_CHECK_REL(ad_spline_cutoff_from_alpha(m, ad_spline_alpha_from_cutoff(m, 7.5, 0.01), 0.01),
+                 7.5, 1e-12, 0);
   ad_smoother_free(w);
 }
 
@@ -194,7 +199,9 @@ static void test_gcv_noisy_curve(void)
     y[i] = x[i] + sigma * gauss();
   }
   AdSmoother *w = ad_smoother_new(N);
+  for (int m = 2; m <= 3; m++) {
   AdSmoothOptions o = ad_smooth_default_options();
+  o.spline_m = m;
   AdSmoothReport rep;
   AD_CHECK(ad_smooth(w, &o, rate, N, y, NULL, s, NULL, sdd, NULL, &rep, NULL) == AD_OK);
   double rss = 0, err_s = 0, err_y = 0;
@@ -211,6 +218,7 @@ static void test_gcv_noisy_curve(void)
   for (double fc = 1.0; fc < 20.0; fc *= 1.1) {
     AdSmoothOptions f = ad_smooth_default_options();
     f.method = AD_SMOOTH_SPLINE_CUTOFF;
+    f.spline_m = m;
     f.cutoff_hz = fc;
     double sf[N], e = 0.0;
     AD_CHECK(ad_smooth(w, &f, rate, N, y, NULL, sf, NULL, NULL, NULL, NULL, NULL) == AD_OK);
@@ -219,10 +227,11 @@ static void test_gcv_noisy_curve(void)
     best = fmin(best, e);
   }
   AD_CHECK_MSG(err_s < 1.3 * best, "GCV error %g, best fixed %g", err_s, best);
-  AD_CHECK_REL(rep.cutoff_hz, ad_spline_cutoff_from_alpha(rep.alpha, 1.0 / rate), 1e-12, 0);
+  AD_CHECK_REL(rep.cutoff_hz, ad_spline_cutoff_from_alpha(m, rep.alpha, 1.0 / rate), 1e-12, 0);
   AD_CHECK(rep.cutoff_hz > 2.0 && rep.cutoff_hz < 10.0);
-  printf("GCV on a 0.7+1.9 Hz curve, 3 mm noise: effective cut-off %.2f Hz, %.1f dof\n",
-         rep.cutoff_hz, rep.dof);
+  printf("GCV (M = %d) on a 0.7+1.9 Hz curve, 3 mm noise: effective cut-off %.2f Hz, "
+         "%.1f dof\n", m, rep.cutoff_hz, rep.dof);
+  }
   ad_smoother_free(w);
 }
 
@@ -243,10 +252,11 @@ static void test_gaps(void)
   for (int i = 0; i < 3; i++)    /* 3 leading frames: excluded */
     present[i] = 0;
   AdSmoother *w = ad_smoother_new(N);
-  AdSmoothMethod methods[] = {AD_SMOOTH_SPLINE_GCV, AD_SMOOTH_BUTTERWORTH};
-  for (int m = 0; m < 2; m++) {
+  AdSmoothMethod methods[] = {AD_SMOOTH_SPLINE_GCV, AD_SMOOTH_SPLINE_GCV, AD_SMOOTH_BUTTERWORTH};
+  for (int m = 0; m < 3; m++) {
     AdSmoothOptions o = ad_smooth_default_options();
     o.method = methods[m];
+    o.spline_m = m == 0 ? 2 : 3;
     o.cutoff_hz = 6.0;
     AdSmoothReport rep;
     AdError err;
@@ -265,6 +275,62 @@ static void test_gaps(void)
     AD_CHECK(bad_flags == 0);
     AD_CHECK_MSG(fill_err < 1e-3, "method %d: gap fill error %g", m, fill_err);
   }
+  ad_smoother_free(w);
+}
+
+/* Two independent algorithms for the cubic smoothing spline: Reinsch's
+ * form and the general B-spline form with M = 2 must agree; the quintic
+ * (M = 3) keeps quadratics exactly (they have no third derivative) and its
+ * trace matches the brute-force hat matrix. */
+static void test_bspline_form(void)
+{
+  enum { N = 35 };
+  double t[N], y[N], g[N], gam[N], gb[N], tr_r, tr_b;
+  for (int i = 0; i < N; i++) {
+    t[i] = 0.02 * i + (i == 11 ? 0.008 : 0.0);
+    y[i] = sin(9.0 * t[i]) + 0.05 * gauss();
+  }
+  AdSmoother *w = ad_smoother_new(N);
+  double alphas[] = {1e-9, 1e-7, 1e-5, 1e-3}; /* the B-spline form needs α > 0 */
+  for (int a = 0; a < 4; a++) {
+    AD_CHECK(ad_spline_fit(w, N, t, y, alphas[a], g, gam, &tr_r) == AD_OK);
+    AD_CHECK(ad_spline_fit_bspline(w, 2, N, t, y, alphas[a], gb, &tr_b) == AD_OK);
+    double e = 0, ed = 0, edd = 0;
+    for (int i = 0; i < N; i++)
+      e = fmax(e, fabs(g[i] - gb[i]));
+    for (double x = t[0]; x <= t[N - 1]; x += 0.0037) {
+      double v1, d1, dd1, v2, d2, dd2;
+      ad_spline_eval(N, t, g, gam, x, &v1, &d1, &dd1);
+      ad_spline_eval_bspline(w, x, &v2, &d2, &dd2);
+      e = fmax(e, fabs(v1 - v2));
+      ed = fmax(ed, fabs(d1 - d2));
+      edd = fmax(edd, fabs(dd1 - dd2));
+    }
+    AD_CHECK_MSG(e < 1e-9 && ed < 1e-7 && edd < 1e-5, "alpha %g: %g %g %g", alphas[a], e, ed,
+                 edd);
+    AD_CHECK_REL(tr_b, tr_r, 1e-9, 1e-9);
+  }
+  /* Quintic: a quadratic is kept for any α. */
+  for (int i = 0; i < N; i++)
+    y[i] = 1.0 - 2.0 * t[i] + 3.0 * t[i] * t[i];
+  AD_CHECK(ad_spline_fit_bspline(w, 3, N, t, y, 1e-5, gb, NULL) == AD_OK);
+  double e = 0;
+  for (double x = t[0]; x <= t[N - 1]; x += 0.0041) {
+    double v, d, dd;
+    ad_spline_eval_bspline(w, x, &v, &d, &dd);
+    e = fmax(e, fabs(v - (1.0 - 2.0 * x + 3.0 * x * x)) + fabs(d - (-2.0 + 6.0 * x)) +
+                    fabs(dd - 6.0));
+  }
+  AD_CHECK_ABS(e, 0.0, 1e-7);
+  /* Quintic trace against the hat matrix column by column. */
+  double ek[N], tr = 0, diag = 0;
+  for (int k = 0; k < N; k++) {
+    for (int i = 0; i < N; i++)
+      ek[i] = i == k;
+    AD_CHECK(ad_spline_fit_bspline(w, 3, N, t, ek, 3e-9, gb, k == 0 ? &tr : NULL) == AD_OK);
+    diag += gb[k];
+  }
+  AD_CHECK_REL(tr, N - diag, 1e-8, 1e-9);
   ad_smoother_free(w);
 }
 
@@ -309,6 +375,7 @@ int main(void)
   AD_TEST_RUN(test_gain_at_cutoff);
   AD_TEST_RUN(test_gcv_noisy_curve);
   AD_TEST_RUN(test_gaps);
+  AD_TEST_RUN(test_bspline_form);
   AD_TEST_RUN(test_bad_input);
   return ad_test_finish();
 }

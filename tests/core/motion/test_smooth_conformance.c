@@ -61,12 +61,15 @@ static void test_pezzack(void)
   struct {
     const char *name;
     AdSmoothMethod method;
+    int m;
     double fc;
     double bound_all, bound_mid; /* rad/s², RMS over all / middle samples */
   } cases[] = {
-      {"GCV cubic spline", AD_SMOOTH_SPLINE_GCV, 0.0, 8.0, 8.5},
-      {"cubic spline, 5 Hz", AD_SMOOTH_SPLINE_CUTOFF, 5.0, 6.0, 6.0},
-      {"Butterworth, 5 Hz", AD_SMOOTH_BUTTERWORTH, 5.0, 6.0, 6.0},
+      {"GCV quintic spline", AD_SMOOTH_SPLINE_GCV, 3, 0.0, 5.0, 5.0},
+      {"GCV cubic spline", AD_SMOOTH_SPLINE_GCV, 2, 0.0, 8.0, 8.5},
+      {"quintic spline, 5 Hz", AD_SMOOTH_SPLINE_CUTOFF, 3, 5.0, 5.0, 5.0},
+      {"cubic spline, 5 Hz", AD_SMOOTH_SPLINE_CUTOFF, 2, 5.0, 5.5, 5.5},
+      {"Butterworth, 5 Hz", AD_SMOOTH_BUTTERWORTH, 2, 5.0, 5.0, 5.5},
   };
   const char *col_name[] = {"", "raw", "noisy"};
   for (int col = 1; col <= 2; col++) {
@@ -76,6 +79,7 @@ static void test_pezzack(void)
       AdSmoother *w = ad_smoother_new((size_t)n);
       AdSmoothOptions o = ad_smooth_default_options();
       o.method = cases[c].method;
+      o.spline_m = cases[c].m;
       o.cutoff_hz = cases[c].fc > 0 ? cases[c].fc : o.cutoff_hz;
       AdSmoothReport rep;
       AdError err;
@@ -106,17 +110,22 @@ static void test_balltoss(void)
   for (int i = 0; i < n; i++)
     y[i] = rows_[i][2];
   AdSmoother *w = ad_smoother_new((size_t)n);
-  AdSmoothOptions o = ad_smooth_default_options();
-  AdSmoothReport rep;
-  AD_CHECK(ad_smooth(w, &o, rate, (size_t)n, y, NULL, s, NULL, sdd, NULL, &rep, NULL) == AD_OK);
-  /* The cubic's acceleration is 0 at the ends: average the middle. */
-  double g = 0.0;
-  int k = 0;
-  for (int i = 4; i < n - 4; i++, k++)
-    g += sdd[i];
-  g /= k;
-  printf("ball toss: GCV cut-off %.2f Hz, vertical acceleration %.3f m/s^2\n", rep.cutoff_hz, g);
-  AD_CHECK_ABS(g, -9.81, 0.3);
+  for (int m = 2; m <= 3; m++) {
+    AdSmoothOptions o = ad_smooth_default_options();
+    o.spline_m = m;
+    AdSmoothReport rep;
+    AD_CHECK(ad_smooth(w, &o, rate, (size_t)n, y, NULL, s, NULL, sdd, NULL, &rep, NULL) ==
+             AD_OK);
+    /* The cubic's acceleration is 0 at the ends: average the middle. */
+    double g = 0.0;
+    int k = 0;
+    for (int i = 4; i < n - 4; i++, k++)
+      g += sdd[i];
+    g /= k;
+    printf("ball toss: GCV spline M = %d, cut-off %.2f Hz, vertical acceleration %.3f m/s^2\n",
+           m, rep.cutoff_hz, g);
+    AD_CHECK_ABS(g, -9.81, 0.3);
+  }
   ad_smoother_free(w);
 }
 

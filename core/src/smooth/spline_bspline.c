@@ -1,0 +1,220 @@
+/* spline_bspline.c — the natural smoothing spline of any order 2M (used for
+ * the quintic, M = 3) in a B-spline basis with knots at the data.
+ *
+ * Pipeline position: inside ad_smooth() (smooth.c) when the quintic spline
+ * is asked for; the cubic uses Reinsch's form (spline.c), and the tests
+ * check that this general form reproduces it for M = 2.
+ *
+ * Method: minimise Σ (y_i − s(u_i))² + α_u ∫ (s⁽ᴹ⁾)² over splines of
+ * degree k = 2M − 1 with simple knots at the data and k + 1 fold end knots.
+ * That space contains the natural spline, the minimiser over all smooth
+ * functions (Schoenberg; Woltring 1986), so its minimiser is that spline.
+ * With B the n × (n + k − 1) collocation matrix and Ω the Gram matrix of
+ * the M-th derivatives (Gauss–Legendre, exact), the coefficients solve
+ * (BᵀB + α_u Ω) c = Bᵀ y, a band system of half-width k (band Cholesky).
+ * The hat matrix is A = B (BᵀB + α_u Ω)⁻¹ Bᵀ; each row of B has k + 1
+ * consecutive non-zeros, so tr A needs only the band of the inverse, which
+ * sm_band_inverse gives in O(n k²) (Hutchinson & de Hoog 1985).
+ * Time is scaled to u = (t − t0)/T (T the mean interval) so the matrices
+ * stay well scaled: α_u = α T^(1 − 2M).
+ */
+#include "armdyn/linalg.h"
+#include "armdyn/smooth.h"
+#include "smoother.h"
+
+#include <math.h>
+
+typedef struct {
+  double v[SM_MAX_DEGREE + 1][SM_MAX_DEGREE + 1]; /* v[p][r] = B_{μ−p+r, p}(x) */
+} Triangle;
+
+/* All non-zero B-splines of degrees 0..k at x in knot span μ (Cox–de Boor). */
+static void triangle(Triangle *tr, const double *tau, size_t mu, int k, double x)
+{
+  tr->v[0][0] = 1.0;
+  for (int p = 1; p <= k; p++)
+    for (int r = 0; r <= p; r++) {
+      size_t j = mu - (size_t)p + (size_t)r;
+      double v = 0.0;
+      if (r >= 1) {
+        double den = tau[j + (size_t)p] - tau[j];
+        if (den > 0.0)
+          v += (x - tau[j]) / den * tr->v[p - 1][r - 1];
+      }
+      if (r <= p - 1) {
+        double den = tau[j + (size_t)p + 1] - tau[j + 1];
+        if (den > 0.0)
+          v += (tau[j + (size_t)p + 1] - x) / den * tr->v[p - 1][r];
+      }
+      tr->v[p][r] = v;
+    }
+}
+
+/* d-th derivative of B_{j,p} at the triangle's x:
+ * D B_{j,p} = p (B_{j,p−1} / (τ_{j+p} − τ_j) − B_{j+1,p−1} / (τ_{j+p+1} − τ_{j+1})). */
+static double deriv(const Triangle *tr, const double *tau, size_t mu, size_t j, int p, int d)
+{
+  if (d == 0) {
+    long r = (long)j - ((long)mu - p);
+    return r >= 0 && r <= p ? tr->v[p][r] : 0.0;
+  }
+  double v = 0.0, den1 = tau[j + (size_t)p] - tau[j], den2 = tau[j + (size_t)p + 1] - tau[j + 1];
+  if (den1 > 0.0)
+    v += p / den1 * deriv(tr, tau, mu, j, p - 1, d - 1);
+  if (den2 > 0.0)
+    v -= p / den2 * deriv(tr, tau, mu, j + 1, p - 1, d - 1);
+  return v;
+}
+
+/* Knot span of x: τ_μ ≤ x < τ_{μ+1}, the last span for the right end. */
+static size_t span_of(const AdSmoother *w, double x)
+{
+  int k = 2 * w->bs_m - 1;
+  size_t lo = (size_t)k, hi = (size_t)k + w->bs_n - 1; /* spans lo .. hi−1 */
+  if (x >= w->bs_tau[hi - 1])
+    return hi - 1;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (w->bs_tau[mid] <= x)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+void sm_bspline_assemble(AdSmoother *w, int m, size_t n, const double *t, const double *y)
+{
+  AD_ASSERT(w && (m == 2 || m == 3) && n >= (size_t)m + 1 && n <= w->n_max);
+  int k = 2 * m - 1;
+  size_t nb = n + (size_t)k - 1;
+  w->bs_m = m;
+  w->bs_n = n;
+  w->bs_nb = nb;
+  w->bs_t0 = t[0];
+  w->bs_T = (t[n - 1] - t[0]) / (double)(n - 1);
+  double *tau = w->bs_tau;
+  for (int i = 0; i <= k; i++) {
+    tau[i] = 0.0;
+    tau[(size_t)k + n - 1 + (size_t)i] = (t[n - 1] - t[0]) / w->bs_T;
+  }
+  for (size_t i = 1; i + 1 < n; i++)
+    tau[(size_t)k + i] = (t[i] - t[0]) / w->bs_T;
+  for (size_t j = 0; j < nb * SM_BW; j++)
+    w->bs_btb[j] = w->bs_om[j] = 0.0;
+  for (size_t j = 0; j < nb; j++)
+    w->bs_bty[j] = 0.0;
+  /* Collocation: BᵀB and Bᵀy. */
+  Triangle tr;
+  for (size_t i = 0; i < n; i++) {
+    double x = i + 1 < n ? tau[(size_t)k + i] : tau[(size_t)k + n - 1];
+    size_t mu = i + 1 < n ? (size_t)k + i : (size_t)k + n - 2;
+    w->bs_span[i] = mu;
+    triangle(&tr, tau, mu, k, x);
+    double *bv = w->bs_val + i * SM_BW;
+    for (int r = 0; r <= k; r++)
+      bv[r] = tr.v[k][r];
+    size_t j0 = mu - (size_t)k;
+    for (int r = 0; r <= k; r++) {
+      w->bs_bty[j0 + (size_t)r] += bv[r] * y[i];
+      for (int s = 0; s <= r; s++)
+        w->bs_btb[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += bv[r] * bv[s];
+    }
+  }
+  /* Roughness Ω_jl = ∫ D^M B_j D^M B_l: the integrand is a polynomial of
+   * degree 2(k − M) ≤ 4 per span, which 3-point Gauss–Legendre integrates
+   * exactly. */
+  static const double gx[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+  static const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  for (size_t mu = (size_t)k; mu + 1 < (size_t)k + n; mu++) {
+    double a = tau[mu], h = tau[mu + 1] - a;
+    if (!(h > 0.0))
+      continue;
+    for (int q = 0; q < 3; q++) {
+      double x = a + 0.5 * h * (1.0 + gx[q]), wq = 0.5 * h * gw[q];
+      triangle(&tr, tau, mu, k, x);
+      double dm[SM_MAX_DEGREE + 1];
+      size_t j0 = mu - (size_t)k;
+      for (int r = 0; r <= k; r++)
+        dm[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, m);
+      for (int r = 0; r <= k; r++)
+        for (int s = 0; s <= r; s++)
+          w->bs_om[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += wq * dm[r] * dm[s];
+    }
+  }
+}
+
+AdStatus sm_bspline_solve(AdSmoother *w, double alpha, double *g, double *trace)
+{
+  int m = w->bs_m, k = 2 * m - 1;
+  size_t nb = w->bs_nb, n = w->bs_n, bw = (size_t)k + 1;
+  double au = alpha * pow(w->bs_T, 1.0 - 2.0 * m);
+  /* Repack from the SM_BW-wide arrays into the k+1-wide band LAPACK gets. */
+  double *fac = w->bs_fac;
+  for (size_t j = 0; j < nb; j++)
+    for (size_t o = 0; o < bw; o++)
+      fac[j * bw + o] = j + o < nb ? w->bs_btb[j * SM_BW + o] + au * w->bs_om[j * SM_BW + o] : 0.0;
+  AdStatus st = ad_la_band_chol_factor(fac, (int)nb, k);
+  if (st != AD_OK)
+    return st;
+  for (size_t j = 0; j < nb; j++)
+    w->bs_coef[j] = w->bs_bty[j];
+  st = ad_la_band_chol_solve(fac, (int)nb, k, w->bs_coef);
+  if (st != AD_OK)
+    return st;
+  for (size_t i = 0; i < n; i++) {
+    const double *bv = w->bs_val + i * SM_BW;
+    size_t j0 = w->bs_span[i] - (size_t)k;
+    double v = 0.0;
+    for (int r = 0; r <= k; r++)
+      v += bv[r] * w->bs_coef[j0 + (size_t)r];
+    g[i] = v;
+  }
+  if (trace) {
+    double *inv = w->bs_inv;
+    sm_band_inverse(inv, fac, nb, k);
+    double tr = 0.0;
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW;
+      size_t j0 = w->bs_span[i] - (size_t)k;
+      for (int r = 0; r <= k; r++) {
+        tr += bv[r] * bv[r] * inv[(j0 + (size_t)r) * bw];
+        for (int s = 0; s < r; s++)
+          tr += 2.0 * bv[r] * bv[s] * inv[(j0 + (size_t)s) * bw + (size_t)(r - s)];
+      }
+    }
+    *trace = (double)n - tr;
+  }
+  return AD_OK;
+}
+
+AdStatus ad_spline_fit_bspline(AdSmoother *w, int m, size_t n, const double *t, const double *y,
+                               double alpha, double *g, double *trace)
+{
+  AD_ASSERT(w && t && y && g && alpha >= 0.0);
+  sm_bspline_assemble(w, m, n, t, y);
+  return sm_bspline_solve(w, alpha, g, trace);
+}
+
+void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d, double *dd)
+{
+  int k = 2 * w->bs_m - 1;
+  double u = (x - w->bs_t0) / w->bs_T;
+  size_t mu = span_of(w, u), j0 = mu - (size_t)k;
+  Triangle tr;
+  triangle(&tr, w->bs_tau, mu, k, u);
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  for (int r = 0; r <= k; r++) {
+    double c = w->bs_coef[j0 + (size_t)r];
+    s0 += c * tr.v[k][r];
+    if (d)
+      s1 += c * deriv(&tr, w->bs_tau, mu, j0 + (size_t)r, k, 1);
+    if (dd)
+      s2 += c * deriv(&tr, w->bs_tau, mu, j0 + (size_t)r, k, 2);
+  }
+  *v = s0;
+  if (d)
+    *d = s1 / w->bs_T;
+  if (dd)
+    *dd = s2 / (w->bs_T * w->bs_T);
+}
