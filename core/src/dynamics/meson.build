@@ -1,2 +1,8 @@
 core_sources += files(
+  'euler.c',
+  'model.c',
+  'constraints.c',
+  'eom_mass.c',
+  'eom_forces.c',
+  'eom_torques.c',
 )

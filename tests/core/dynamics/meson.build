@@ -1,1 +1,7 @@
 # core dynamics tests: test(..., suite: 'core')
+foreach name : ['euler', 'constraints', 'eom']
+  test('core-dynamics-' + name,
+    executable('test-core-dynamics-' + name, 'test_' + name + '.c',
+      include_directories: test_inc, dependencies: core_dep),
+    suite: 'core', env: test_env)
+endforeach

@@ -1,0 +1,117 @@
+/* euler.h — Euler parameters (unit quaternions) and Haug's G, E matrices.
+ *
+ * Pipeline position: the orientation layer under everything in dynamics/
+ * (model, constraints, eq. 30) and under pose/ and kinematics/, which turn
+ * marker frames into Euler parameters and their derivatives.
+ *
+ * Conventions (DESIGN §3, REFERENCE §4):
+ *   e = (e0, e1, e2, e3), e0 the scalar part, ê = (e1, e2, e3);
+ *   A(e) = (e0² − ê·ê) I + 2 ê êᵀ + 2 e0 [ê×] maps body coordinates to
+ *   ground (A = R_ground_body);
+ *   G(e) = [−ê | e0 I − [ê×]],  E(e) = [−ê | e0 I + [ê×]]  (3×4), A = E Gᵀ;
+ *   ω' = 2 G ė (body frame), ω = 2 E ė (ground), ė = ½ Gᵀ ω',
+ *   ë = ½ Gᵀ ω̇' − ¼ |ω'|² e, ω̇' = 2 G ë (because G(ė) ė = 0);
+ *   Ġ = G(ė): G is linear in e (REFERENCE §0.1; the paper's eq. 8 is the
+ *   transposed identity Ġᵀ = ½ (Gᵀ ω̃' − e ω'ᵀ)).
+ * All functions are pure (no state, thread-safe). A(e), G, E are evaluated
+ * for the e given, unit or not: callers that need a rotation normalise first.
+ */
+#ifndef ARMDYN_EULER_H
+#define ARMDYN_EULER_H
+
+#include "armdyn/status.h"
+#include "armdyn/vec.h"
+
+/* Euler parameters: e[0] = e0 (scalar), e[1..3] = ê. Dimensionless. */
+typedef struct {
+  double e[4];
+} AdQuat;
+
+/* A 3×4 matrix, row-major: m[row][col] (G, E, B below). */
+typedef struct {
+  double m[3][4];
+} AdMat34;
+
+static inline AdQuat ad_quat(double e0, double e1, double e2, double e3)
+{
+  AdQuat q = {{e0, e1, e2, e3}};
+  return q;
+}
+static inline AdQuat ad_quat_identity(void) { return ad_quat(1.0, 0.0, 0.0, 0.0); }
+static inline double ad_quat_dot(AdQuat a, AdQuat b)
+{
+  return a.e[0] * b.e[0] + a.e[1] * b.e[1] + a.e[2] * b.e[2] + a.e[3] * b.e[3];
+}
+static inline double ad_quat_norm(AdQuat a) { return sqrt(ad_quat_dot(a, a)); }
+static inline AdQuat ad_quat_scale(AdQuat a, double s)
+{
+  return ad_quat(a.e[0] * s, a.e[1] * s, a.e[2] * s, a.e[3] * s);
+}
+static inline AdQuat ad_quat_add(AdQuat a, AdQuat b)
+{
+  return ad_quat(a.e[0] + b.e[0], a.e[1] + b.e[1], a.e[2] + b.e[2], a.e[3] + b.e[3]);
+}
+static inline int ad_quat_isfinite(AdQuat a)
+{
+  return isfinite(a.e[0]) && isfinite(a.e[1]) && isfinite(a.e[2]) && isfinite(a.e[3]);
+}
+/* The vector part ê. */
+static inline AdVec3 ad_quat_vec(AdQuat a) { return ad_v3(a.e[1], a.e[2], a.e[3]); }
+
+/* Scales *e to unit length. AD_ERR_BAD_INPUT (e unchanged) when e is not
+ * finite or its norm is below 1e-12. */
+AdStatus ad_quat_normalize(AdQuat *e);
+
+/* Rotation by `angle` (rad) about `axis` (any non-zero length; it is
+ * normalised): e = (cos(angle/2), sin(angle/2) axis/|axis|). */
+AdQuat ad_quat_from_axis_angle(AdVec3 axis, double angle);
+
+/* Product p ⊗ q such that A(p ⊗ q) = A(p) A(q). */
+AdQuat ad_quat_mul(AdQuat p, AdQuat q);
+
+/* Conjugate (e0, −ê): A(conj e) = A(e)ᵀ for unit e. */
+AdQuat ad_quat_conj(AdQuat e);
+
+/* A(e) = E Gᵀ, body → ground. For a non-unit e this is |e|² times a
+ * rotation (no normalisation is done). */
+AdMat3 ad_quat_to_rot(AdQuat e);
+
+/* Euler parameters of the rotation matrix R (body → ground) by Shepperd's
+ * method: the largest of tr R, R00, R11, R22 picks the stable formula, so
+ * the result stays accurate up to and at 180°. The result is unit length
+ * with e0 ≥ 0. R is assumed orthonormal (for a noisy matrix the result is
+ * that of its nearby rotation only approximately). */
+AdQuat ad_quat_from_rot(AdMat3 R);
+
+/* Returns e or −e, whichever is closer to prev (e · prev ≥ 0): keeps
+ * successive frames of a trial on one sign before smoothing. */
+AdQuat ad_quat_continuous(AdQuat prev, AdQuat e);
+
+/* G(e) = [−ê | e0 I − [ê×]] and E(e) = [−ê | e0 I + [ê×]]. Both are linear
+ * in e, so G(ė) is Ġ and E(ė) is Ė. */
+AdMat34 ad_quat_G(AdQuat e);
+AdMat34 ad_quat_E(AdQuat e);
+
+/* M x (3×4 times 4-vector) and Mᵀ v (4×3 times 3-vector). */
+AdVec3 ad_mat34_mul(const AdMat34 *M, AdQuat x);
+AdQuat ad_mat34_tmul(const AdMat34 *M, AdVec3 v);
+
+/* ω' = 2 G(e) ė: angular velocity in body coordinates, rad/s. */
+AdVec3 ad_quat_omega_body(AdQuat e, AdQuat ed);
+/* ω = 2 E(e) ė: angular velocity in ground coordinates, rad/s. */
+AdVec3 ad_quat_omega_ground(AdQuat e, AdQuat ed);
+/* ω̇' = 2 G(e) ë: angular acceleration in body coordinates, rad/s². */
+AdVec3 ad_quat_omegadot_body(AdQuat e, AdQuat edd);
+/* ė = ½ Gᵀ(e) ω' (1/s); e should be unit length. */
+AdQuat ad_quat_rate_from_omega_body(AdQuat e, AdVec3 omega_body);
+/* ë = ½ Gᵀ(e) ω̇' − ¼ |ω'|² e (1/s²); e should be unit length. */
+AdQuat ad_quat_accel_from_body(AdQuat e, AdVec3 omega_body, AdVec3 omegadot_body);
+
+/* B(e, s') = ∂(A(e) s')/∂e (3×4), the Jacobian of a body point s' (body
+ * coordinates, any unit) in ground: B = 2[(e0 I + [ê×]) s', ê s'ᵀ −
+ * (e0 I + [ê×]) [s'×]] (Haug). Linear in e; B(e, s') e = 2 A(e) s'. */
+AdMat34 ad_quat_B(AdQuat e, AdVec3 s_body);
+/* B(e, s')ᵀ x without forming B. */
+AdQuat ad_quat_B_tmul(AdQuat e, AdVec3 s_body, AdVec3 x);
+
+#endif

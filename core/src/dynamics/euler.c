@@ -1,0 +1,161 @@
+/* euler.c — Euler parameters: A(e), Haug's G and E, rates, Shepperd's
+ * conversion (see euler.h for the conventions; REFERENCE §3, §4). */
+#include "armdyn/euler.h"
+
+AdStatus ad_quat_normalize(AdQuat *e)
+{
+  AD_ASSERT(e);
+  double n = ad_quat_norm(*e);
+  if (!isfinite(n) || n < 1e-12)
+    return AD_ERR_BAD_INPUT;
+  *e = ad_quat_scale(*e, 1.0 / n);
+  return AD_OK;
+}
+
+AdQuat ad_quat_from_axis_angle(AdVec3 axis, double angle)
+{
+  AdVec3 u = ad_v3_unit(axis);
+  double s = sin(0.5 * angle);
+  return ad_quat(cos(0.5 * angle), s * u.x, s * u.y, s * u.z);
+}
+
+AdQuat ad_quat_mul(AdQuat p, AdQuat q)
+{
+  AdVec3 pv = ad_quat_vec(p), qv = ad_quat_vec(q);
+  double s = p.e[0] * q.e[0] - ad_v3_dot(pv, qv);
+  AdVec3 v = ad_v3_add(ad_v3_add(ad_v3_scale(qv, p.e[0]), ad_v3_scale(pv, q.e[0])),
+                       ad_v3_cross(pv, qv));
+  return ad_quat(s, v.x, v.y, v.z);
+}
+
+AdQuat ad_quat_conj(AdQuat e) { return ad_quat(e.e[0], -e.e[1], -e.e[2], -e.e[3]); }
+
+AdMat3 ad_quat_to_rot(AdQuat q)
+{
+  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
+  double d = e0 * e0 - e1 * e1 - e2 * e2 - e3 * e3;
+  AdMat3 A = {{{d + 2 * e1 * e1, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2)},
+               {2 * (e1 * e2 + e0 * e3), d + 2 * e2 * e2, 2 * (e2 * e3 - e0 * e1)},
+               {2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), d + 2 * e3 * e3}}};
+  return A;
+}
+
+AdQuat ad_quat_from_rot(AdMat3 R)
+{
+  double (*r)[3] = R.m;
+  double tr = r[0][0] + r[1][1] + r[2][2];
+  AdQuat q;
+  /* Shepperd: divide by the largest of 4e0, 4e1, 4e2, 4e3. */
+  if (tr >= r[0][0] && tr >= r[1][1] && tr >= r[2][2]) {
+    double s = 2.0 * sqrt(1.0 + tr); /* 4 e0 */
+    q = ad_quat(0.25 * s, (r[2][1] - r[1][2]) / s, (r[0][2] - r[2][0]) / s, (r[1][0] - r[0][1]) / s);
+  } else if (r[0][0] >= r[1][1] && r[0][0] >= r[2][2]) {
+    double s = 2.0 * sqrt(1.0 + 2.0 * r[0][0] - tr); /* 4 e1 */
+    q = ad_quat((r[2][1] - r[1][2]) / s, 0.25 * s, (r[0][1] + r[1][0]) / s, (r[0][2] + r[2][0]) / s);
+  } else if (r[1][1] >= r[2][2]) {
+    double s = 2.0 * sqrt(1.0 + 2.0 * r[1][1] - tr); /* 4 e2 */
+    q = ad_quat((r[0][2] - r[2][0]) / s, (r[0][1] + r[1][0]) / s, 0.25 * s, (r[1][2] + r[2][1]) / s);
+  } else {
+    double s = 2.0 * sqrt(1.0 + 2.0 * r[2][2] - tr); /* 4 e3 */
+    q = ad_quat((r[1][0] - r[0][1]) / s, (r[0][2] + r[2][0]) / s, (r[1][2] + r[2][1]) / s, 0.25 * s);
+  }
+  if (q.e[0] < 0.0)
+    q = ad_quat_scale(q, -1.0);
+  (void)ad_quat_normalize(&q); /* |q| ≈ 1 already; removes rounding drift */
+  return q;
+}
+
+AdQuat ad_quat_continuous(AdQuat prev, AdQuat e)
+{
+  return ad_quat_dot(prev, e) < 0.0 ? ad_quat_scale(e, -1.0) : e;
+}
+
+AdMat34 ad_quat_G(AdQuat q)
+{
+  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
+  AdMat34 G = {{{-e1, e0, e3, -e2}, {-e2, -e3, e0, e1}, {-e3, e2, -e1, e0}}};
+  return G;
+}
+
+AdMat34 ad_quat_E(AdQuat q)
+{
+  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
+  AdMat34 E = {{{-e1, e0, -e3, e2}, {-e2, e3, e0, -e1}, {-e3, -e2, e1, e0}}};
+  return E;
+}
+
+AdVec3 ad_mat34_mul(const AdMat34 *M, AdQuat x)
+{
+  double r[3];
+  for (int i = 0; i < 3; i++)
+    r[i] = M->m[i][0] * x.e[0] + M->m[i][1] * x.e[1] + M->m[i][2] * x.e[2] + M->m[i][3] * x.e[3];
+  return ad_v3(r[0], r[1], r[2]);
+}
+
+AdQuat ad_mat34_tmul(const AdMat34 *M, AdVec3 v)
+{
+  AdQuat r;
+  for (int j = 0; j < 4; j++)
+    r.e[j] = M->m[0][j] * v.x + M->m[1][j] * v.y + M->m[2][j] * v.z;
+  return r;
+}
+
+AdVec3 ad_quat_omega_body(AdQuat e, AdQuat ed)
+{
+  AdMat34 G = ad_quat_G(e);
+  return ad_v3_scale(ad_mat34_mul(&G, ed), 2.0);
+}
+
+AdVec3 ad_quat_omega_ground(AdQuat e, AdQuat ed)
+{
+  AdMat34 E = ad_quat_E(e);
+  return ad_v3_scale(ad_mat34_mul(&E, ed), 2.0);
+}
+
+AdVec3 ad_quat_omegadot_body(AdQuat e, AdQuat edd)
+{
+  return ad_quat_omega_body(e, edd);
+}
+
+AdQuat ad_quat_rate_from_omega_body(AdQuat e, AdVec3 omega_body)
+{
+  AdMat34 G = ad_quat_G(e);
+  return ad_quat_scale(ad_mat34_tmul(&G, omega_body), 0.5);
+}
+
+AdQuat ad_quat_accel_from_body(AdQuat e, AdVec3 omega_body, AdVec3 omegadot_body)
+{
+  AdMat34 G = ad_quat_G(e);
+  AdQuat a = ad_quat_scale(ad_mat34_tmul(&G, omegadot_body), 0.5);
+  return ad_quat_add(a, ad_quat_scale(e, -0.25 * ad_v3_dot(omega_body, omega_body)));
+}
+
+AdMat34 ad_quat_B(AdQuat e, AdVec3 s)
+{
+  AdVec3 ev = ad_quat_vec(e);
+  double e0 = e.e[0];
+  /* first column: 2 (e0 s + ê × s) */
+  AdVec3 c0 = ad_v3_scale(ad_v3_add(ad_v3_scale(s, e0), ad_v3_cross(ev, s)), 2.0);
+  /* columns 1..3: 2 (ê sᵀ − (e0 I + [ê×]) [s×]) */
+  AdMat3 S = ad_m3_skew(s), Ex = ad_m3_skew(ev);
+  AdMat3 P = ad_m3_mul(Ex, S);
+  AdMat34 B;
+  double c[3] = {c0.x, c0.y, c0.z}, ea[3] = {ev.x, ev.y, ev.z}, sa[3] = {s.x, s.y, s.z};
+  for (int i = 0; i < 3; i++) {
+    B.m[i][0] = c[i];
+    for (int j = 0; j < 3; j++)
+      B.m[i][j + 1] = 2.0 * (ea[i] * sa[j] - e0 * S.m[i][j] - P.m[i][j]);
+  }
+  return B;
+}
+
+AdQuat ad_quat_B_tmul(AdQuat e, AdVec3 s, AdVec3 x)
+{
+  AdVec3 ev = ad_quat_vec(e);
+  double e0 = e.e[0];
+  double first = 2.0 * ad_v3_dot(x, ad_v3_add(ad_v3_scale(s, e0), ad_v3_cross(ev, s)));
+  /* 2 ((ê·x) s + s × (e0 x − ê × x)) */
+  AdVec3 w = ad_v3_sub(ad_v3_scale(x, e0), ad_v3_cross(ev, x));
+  AdVec3 rest = ad_v3_scale(ad_v3_add(ad_v3_scale(s, ad_v3_dot(ev, x)), ad_v3_cross(s, w)), 2.0);
+  return ad_quat(first, rest.x, rest.y, rest.z);
+}
