@@ -1,2 +1,4 @@
 core_sources += files(
+  'dlt_model.c',
+  'dlt_calibrate.c',
 )

@@ -1,2 +1,5 @@
 core_sources += files(
+  'triangulate.c',
+  'control_error.c',
+  'trial.c',
 )

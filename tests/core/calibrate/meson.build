@@ -1,1 +1,7 @@
 # core calibrate tests: test(..., suite: 'core')
+foreach name : ['dlt_conformance']
+  test('core-calibrate-' + name,
+    executable('test-core-calibrate-' + name, 'test_' + name + '.c',
+      include_directories: test_inc, dependencies: core_dep),
+    suite: 'core', env: test_env)
+endforeach
