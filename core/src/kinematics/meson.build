@@ -1,2 +1,4 @@
 core_sources += files(
+  'trial_data.c',
+  'raw.c',
 )

@@ -129,11 +129,15 @@ static AdStatus smooth_run(AdSmoother *w, const AdSmoothOptions *opt, double rat
     return st;
   }
   int m = opt->spline_m;
-  if (opt->method == AD_SMOOTH_SPLINE_GCV)
-    st = sm_fit_gcv(w, m, np, w->t, w->y, 0.05, 0.4 * rate_hz, &alpha, &trace);
-  else
-    st = sm_fit(w, m, np, w->t, w->y, alpha = ad_spline_alpha_from_cutoff(m, opt->cutoff_hz, dt),
-                &trace);
+  if (opt->method == AD_SMOOTH_SPLINE_GCV) {
+    /* Below about one cycle per run the spline is the null-space polynomial
+     * already; lower cut-offs only make the band system ill-conditioned. */
+    double fc_min = fmax(0.05, rate_hz / (double)(last - first + 1));
+    st = sm_fit_gcv(w, m, np, w->t, w->y, fc_min, 0.4 * rate_hz, &alpha, &trace);
+  } else {
+    alpha = ad_spline_alpha_from_cutoff(m, opt->cutoff_hz, dt);
+    st = sm_fit(w, m, np, w->t, w->y, alpha, &trace);
+  }
   if (st != AD_OK)
     return st;
   if (longest) {

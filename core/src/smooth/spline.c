@@ -143,6 +143,12 @@ static AdStatus gcv_score(AdSmoother *w, int m, size_t n, const double *t, const
   double tr = 0.0;
   AdStatus st = m == 2 ? ad_spline_fit(w, n, t, y, exp(u), w->g, w->gam, &tr)
                        : sm_bspline_solve(w, exp(u), w->g, &tr);
+  if (st == AD_ERR_SINGULAR) {
+    /* At extreme α the band matrix is too ill-conditioned to factor: that
+     * α is simply not a candidate. */
+    *score = HUGE_VAL;
+    return AD_OK;
+  }
   if (st != AD_OK)
     return st;
   double rss = 0.0;
@@ -210,6 +216,8 @@ AdStatus sm_fit_gcv(AdSmoother *w, int m, size_t n, const double *t, const doubl
   }
   if (st != AD_OK)
     return st;
+  if (!(vu < HUGE_VAL))
+    return AD_ERR_SINGULAR;
   *alpha = exp(u);
   if (trace) /* the last score was computed at u: its fit is in w */
     return m == 2 ? ad_spline_fit(w, n, t, y, *alpha, w->g, w->gam, trace)

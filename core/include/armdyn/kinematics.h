@@ -1,0 +1,91 @@
+/* kinematics.h — from the dynamic markers of a trial to the generalised
+ * coordinates q, q̇, q̈ of eq. 30, by the paper's direct path ("raw") or
+ * the constraint-consistent path (joint angles fitted to the markers).
+ *
+ * Pipeline position: after the static trial (protocol.h) and the model
+ * (model.h), before inverse dynamics. The marker trial is the dynamic TRC
+ * file's 9 dynamic markers in the analysis frame (protocol.h).
+ *
+ * Raw path (paper §3): each marker coordinate is smoothed and
+ * differentiated (smooth.h); per frame each segment's pose is the rigid fit
+ * (pose.h) of its smoothed markers to their static positions, its angular
+ * velocity and acceleration come from the markers' velocities and
+ * accelerations (the momentum analogy, REFERENCE §3: with r_k = b_k − b̄
+ * and I_m = Σ (|r_k|² I − r_k r_kᵀ), ω = I_m⁻¹ Σ r_k × (v_k − v̄),
+ * ω̇ = I_m⁻¹ Σ r_k × (a_k − ā − ω × (ω × r_k))), then q = (CoM, e) with
+ * e kept on one sign from frame to frame, ė = ½ Gᵀ ω', ë = ½ Gᵀ ω̇' −
+ * ¼ |ω'|² e (euler.h). Nothing forces Ψ(q) = 0.
+ *
+ * Every array is caller-visible, row-major, with the sizes stated.
+ */
+#ifndef ARMDYN_KINEMATICS_H
+#define ARMDYN_KINEMATICS_H
+
+#include <stddef.h>
+
+#include "armdyn/model.h"
+#include "armdyn/protocol.h"
+#include "armdyn/smooth.h"
+#include "armdyn/status.h"
+#include "armdyn/trc.h"
+
+#define AD_N_DYN_MARKERS 9 /* 3 per segment; segment s, marker k at 3 s + k */
+
+/* A dynamic trial's dynamic markers, analysis frame. Owned by the caller:
+ * ad_marker_trial_from_trc / ad_marker_trial_new → ad_marker_trial_free. */
+typedef struct {
+  size_t n_frames;
+  double rate_hz;         /* Hz, > 0 */
+  AdVec3 *pos;            /* n_frames × 9, m, analysis frame; unspecified where not present */
+  unsigned char *present; /* n_frames × 9, 1 = measured */
+} AdMarkerTrial;
+
+AdMarkerTrial *ad_marker_trial_new(size_t n_frames, double rate_hz);
+void ad_marker_trial_free(AdMarkerTrial *mt);
+
+/* Picks the protocol's 9 dynamic markers out of trc and maps them into the
+ * analysis frame of st. AD_ERR_BAD_INPUT naming the marker when the file
+ * lacks one (mismatched names between files) or has fewer than 8 frames;
+ * AD_ERR_NOMEM. */
+AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const AdProtocol *p,
+                                  const AdStaticTrial *st, AdError *err);
+
+typedef enum {
+  AD_KIN_CONSISTENT = 0, /* joint angles fitted per frame, then smoothed (default) */
+  AD_KIN_RAW             /* the paper's path: smoothed markers → poses */
+} AdKinPath;
+
+/* Kinematics of a trial. Owned by the caller (ad_kinematics_new → _free). */
+typedef struct {
+  size_t n_frames;
+  double rate_hz;
+  double *q;             /* n_frames × 21 (model.h layout): m, Euler parameters */
+  double *qd;            /* n_frames × 21: m/s, 1/s */
+  double *qdd;           /* n_frames × 21: m/s², 1/s² */
+  double *theta;         /* n_frames × 7 joint angles, rad (consistent path; raw: NaN) */
+  double *theta_d;       /* n_frames × 7, rad/s */
+  double *theta_dd;      /* n_frames × 7, rad/s² */
+  double *residual_m;    /* n_frames × 3: per segment, RMS distance of its markers from
+                            the fitted pose (raw: rigid fit of the smoothed markers;
+                            consistent: model fit of the measured markers), m */
+  unsigned char *valid;  /* n_frames: 1 when q, q̇, q̈ are estimates; 0 = excluded frame
+                            (long gap, collinear or missing markers, failed fit) —
+                            its arrays hold NaN */
+  double cutoff_min_hz;  /* Hz, lowest and highest effective cut-off over the smoothed */
+  double cutoff_max_hz;  /*     signals (GCV: what it chose; fixed: the one given) */
+  int n_filled;          /* sample frames filled across short gaps, all signals */
+} AdKinematics;
+
+AdKinematics *ad_kinematics_new(size_t n_frames, double rate_hz);
+void ad_kinematics_free(AdKinematics *k);
+
+/* The raw path (see above): fills out (same n_frames as mt). The model
+ * gives a_i (the CoM on the segment axis). Frames where a segment has
+ * fewer than 3 markers after gap filling, or collinear ones, are excluded.
+ * AD_ERR_BAD_INPUT / AD_ERR_DEGENERATE (from smoothing: no run long
+ * enough), AD_ERR_NOMEM. */
+AdStatus ad_kinematics_raw(AdKinematics *out, const AdModel *m, const AdStaticTrial *st,
+                           const AdMarkerTrial *mt, const AdSmoothOptions *smooth,
+                           AdError *err);
+
+#endif

@@ -1,0 +1,186 @@
+/* raw.c — the paper's direct kinematics path: smoothed markers → segment
+ * poses, angular velocities and accelerations → q, q̇, q̈ (kinematics.h).
+ *
+ * Pipeline position: the "raw" alternative between the marker trial and
+ * inverse dynamics (eq. 30). It does not enforce Ψ(q) = 0: the shoulder,
+ * elbow and wrist points of adjacent segments only coincide as well as the
+ * markers say.
+ */
+#include "armdyn/euler.h"
+#include "armdyn/kinematics.h"
+#include "armdyn/pose.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* x = I⁻¹ b for a symmetric positive definite 3×3 I (adjugate); 0 when
+ * singular. */
+static int solve3(AdVec3 *x, AdMat3 mat, AdVec3 b)
+{
+  double (*im)[3] = mat.m;
+  double c00 = im[1][1] * im[2][2] - im[1][2] * im[2][1];
+  double c01 = im[1][2] * im[2][0] - im[1][0] * im[2][2];
+  double c02 = im[1][0] * im[2][1] - im[1][1] * im[2][0];
+  double det = im[0][0] * c00 + im[0][1] * c01 + im[0][2] * c02;
+  if (!(fabs(det) > 1e-30))
+    return 0;
+  double c11 = im[0][0] * im[2][2] - im[0][2] * im[2][0];
+  double c12 = im[0][1] * im[2][0] - im[0][0] * im[2][1];
+  double c22 = im[0][0] * im[1][1] - im[0][1] * im[1][0];
+  /* symmetric: the cofactor matrix is symmetric too */
+  *x = ad_v3((c00 * b.x + c01 * b.y + c02 * b.z) / det, (c01 * b.x + c11 * b.y + c12 * b.z) / det,
+             (c02 * b.x + c12 * b.y + c22 * b.z) / det);
+  return 1;
+}
+
+static void set_nan_frame(AdKinematics *out, size_t f)
+{
+  for (int j = 0; j < AD_NQ; j++)
+    out->q[f * AD_NQ + j] = out->qd[f * AD_NQ + j] = out->qdd[f * AD_NQ + j] = NAN;
+  out->valid[f] = 0;
+}
+
+AdStatus ad_kinematics_raw(AdKinematics *out, const AdModel *m, const AdStaticTrial *st,
+                           const AdMarkerTrial *mt, const AdSmoothOptions *smooth,
+                           AdError *err)
+{
+  AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
+  size_t n = mt->n_frames;
+  enum { NS = 3 * AD_N_DYN_MARKERS };
+  /* Smoothed coordinates, velocities and accelerations: NS signals × n. */
+  double *buf = malloc(sizeof(double) * (size_t)NS * n * 4 + 1);
+  unsigned char *flags = malloc((size_t)NS * n * 2 + 1);
+  AdSmoother *w = ad_smoother_new(n);
+  if (!buf || !flags || !w) {
+    free(buf);
+    free(flags);
+    ad_smoother_free(w);
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+  }
+  double *ys = buf, *ss = buf + (size_t)NS * n, *sv = ss + (size_t)NS * n,
+         *sa = sv + (size_t)NS * n;
+  unsigned char *pres = flags, *val = flags + (size_t)NS * n;
+  AdStatus status = AD_OK;
+  out->cutoff_min_hz = HUGE_VAL;
+  out->cutoff_max_hz = 0.0;
+  out->n_filled = 0;
+  for (int sgl = 0; sgl < NS && status == AD_OK; sgl++) {
+    int mk = sgl / 3, c = sgl % 3;
+    double *y = ys + (size_t)sgl * n;
+    unsigned char *pr = pres + (size_t)sgl * n;
+    for (size_t f = 0; f < n; f++) {
+      AdVec3 p = mt->pos[f * AD_N_DYN_MARKERS + (size_t)mk];
+      pr[f] = mt->present[f * AD_N_DYN_MARKERS + (size_t)mk];
+      y[f] = pr[f] ? (c == 0 ? p.x : c == 1 ? p.y : p.z) : 0.0;
+    }
+    AdSmoothReport rep;
+    status = ad_smooth(w, smooth, mt->rate_hz, n, y, pr, ss + (size_t)sgl * n,
+                       sv + (size_t)sgl * n, sa + (size_t)sgl * n, val + (size_t)sgl * n, &rep,
+                       err);
+    if (status != AD_OK) {
+      static const char *const seg[3] = {"upper arm", "forearm", "hand"};
+      char why[AD_ERROR_MESSAGE_SIZE];
+      snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
+      ad_error_set(err, status, "%s marker %d, coordinate %c: %s", seg[mk / 3], mk % 3 + 1,
+                   "XYZ"[c], why);
+      break;
+    }
+    out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
+    out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
+    out->n_filled += rep.n_filled;
+  }
+  ad_smoother_free(w);
+  if (status != AD_OK) {
+    free(buf);
+    free(flags);
+    return status;
+  }
+  AdQuat prev[3] = {ad_quat_identity(), ad_quat_identity(), ad_quat_identity()};
+  int have_prev[3] = {0, 0, 0};
+  for (size_t f = 0; f < n; f++) {
+    int ok = 1;
+    for (int s = 0; s < 3 && ok; s++) {
+      AdVec3 b[3], v[3], a[3];
+      for (int k = 0; k < 3; k++) {
+        int mk = 3 * s + k;
+        for (int c = 0; c < 3; c++)
+          ok &= val[(size_t)(3 * mk + c) * n + f];
+        if (!ok)
+          break;
+        size_t i0 = (size_t)(3 * mk) * n + f, i1 = i0 + n, i2 = i1 + n;
+        b[k] = ad_v3(ss[i0], ss[i1], ss[i2]);
+        v[k] = ad_v3(sv[i0], sv[i1], sv[i2]);
+        a[k] = ad_v3(sa[i0], sa[i1], sa[i2]);
+      }
+      if (!ok)
+        break;
+      AdRigidFit fit;
+      if (ad_pose_rigid_fit(&fit, st->marker[s], b, NULL, 3, AD_POSE_MIN_SPREAD_M, NULL) != AD_OK) {
+        ok = 0;
+        break;
+      }
+      AdVec3 bc = ad_v3_scale(ad_v3_add(ad_v3_add(b[0], b[1]), b[2]), 1.0 / 3.0);
+      AdVec3 vc = ad_v3_scale(ad_v3_add(ad_v3_add(v[0], v[1]), v[2]), 1.0 / 3.0);
+      AdVec3 ac = ad_v3_scale(ad_v3_add(ad_v3_add(a[0], a[1]), a[2]), 1.0 / 3.0);
+      AdMat3 im = {{{0}}};
+      AdVec3 hv = ad_v3(0, 0, 0);
+      AdVec3 r[3];
+      for (int k = 0; k < 3; k++) {
+        r[k] = ad_v3_sub(b[k], bc);
+        double rr = ad_v3_dot(r[k], r[k]);
+        double rv[3] = {r[k].x, r[k].y, r[k].z};
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++)
+            im.m[i][j] += (i == j ? rr : 0.0) - rv[i] * rv[j];
+        hv = ad_v3_add(hv, ad_v3_cross(r[k], ad_v3_sub(v[k], vc)));
+      }
+      AdVec3 omega, omegad;
+      if (!solve3(&omega, im, hv)) {
+        ok = 0;
+        break;
+      }
+      AdVec3 ha = ad_v3(0, 0, 0);
+      for (int k = 0; k < 3; k++) {
+        AdVec3 centripetal = ad_v3_cross(omega, ad_v3_cross(omega, r[k]));
+        ha = ad_v3_add(ha, ad_v3_cross(r[k], ad_v3_sub(ad_v3_sub(a[k], ac), centripetal)));
+      }
+      solve3(&omegad, im, ha);
+      /* Body frame = fitted motion of the static anatomical frame. */
+      AdMat3 A = ad_m3_mul(fit.R, st->R_ground_anat[s]);
+      AdVec3 x_axis = ad_m3_col(st->R_ground_anat[s], 0);
+      AdVec3 com_static = ad_v3_sub(st->joint[s], ad_v3_scale(x_axis, m->body[s].a));
+      AdVec3 st_centroid = ad_v3_scale(
+          ad_v3_add(ad_v3_add(st->marker[s][0], st->marker[s][1]), st->marker[s][2]), 1.0 / 3.0);
+      AdVec3 rho = ad_m3_mul_v(fit.R, ad_v3_sub(com_static, st_centroid));
+      AdVec3 rc = ad_v3_add(bc, rho);
+      AdVec3 rcd = ad_v3_add(vc, ad_v3_cross(omega, rho));
+      AdVec3 rcdd = ad_v3_add(ad_v3_add(ac, ad_v3_cross(omegad, rho)),
+                              ad_v3_cross(omega, ad_v3_cross(omega, rho)));
+      AdQuat e = ad_quat_from_rot(A);
+      if (have_prev[s])
+        e = ad_quat_continuous(prev[s], e);
+      prev[s] = e;
+      have_prev[s] = 1;
+      AdVec3 wb = ad_m3_tmul_v(A, omega), wdb = ad_m3_tmul_v(A, omegad);
+      double *q = out->q + f * AD_NQ, *qd = out->qd + f * AD_NQ, *qdd = out->qdd + f * AD_NQ;
+      ad_q_set_pos(q, s, rc);
+      ad_q_set_pos(qd, s, rcd);
+      ad_q_set_pos(qdd, s, rcdd);
+      ad_q_set_eul(q, s, e);
+      ad_q_set_eul(qd, s, ad_quat_rate_from_omega_body(e, wb));
+      ad_q_set_eul(qdd, s, ad_quat_accel_from_body(e, wb, wdb));
+      out->residual_m[f * 3 + (size_t)s] = fit.rms_m;
+    }
+    if (ok) {
+      out->valid[f] = 1;
+    } else {
+      set_nan_frame(out, f);
+      for (int s = 0; s < 3; s++)
+        out->residual_m[f * 3 + (size_t)s] = NAN;
+    }
+  }
+  free(buf);
+  free(flags);
+  return AD_OK;
+}
