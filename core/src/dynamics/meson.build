@@ -6,3 +6,9 @@ core_sources += files(
   'eom_forces.c',
   'eom_torques.c',
 )
+core_sources += files(
+  'invdyn.c',
+  'invdyn_dense.c',
+  'invdyn_fast.c',
+  'joint_moments.c',
+)

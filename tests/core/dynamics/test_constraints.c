@@ -151,7 +151,7 @@ static void test_rank(void)
   for (int n = 0; n < 10; n++) {
     double th[7], thd[7], thdd[7], q[21], qd[21], qdd[21];
     truth_random_joints(&st, th, thd, thdd);
-    th[6] *= 0.5; /* stay away from the cardan's gimbal lock */
+    th[5] *= 0.5; /* stay away from wrist flexion ±90° (see test_invdyn) */
     arm_truth(q, qd, qdd, &m, th, thd, thdd);
     for (int form = 0; form < 2; form++) {
       double R[21 * 7], J[14 * 21], a[21 * 21], s[21];
