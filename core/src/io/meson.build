@@ -3,3 +3,5 @@ core_sources += files(
   'textfile.c',
   'trc.c',
 )
+# core-dynamics: the K.csv kinematics file of invdyn
+core_sources += files('kinematics_csv.c')
