@@ -42,6 +42,7 @@
 #ifndef ARMDYN_ANTHROPOMETRY_H
 #define ARMDYN_ANTHROPOMETRY_H
 
+#include "armdyn/model.h"
 #include "armdyn/status.h"
 
 #ifdef __cplusplus
@@ -70,15 +71,10 @@ typedef struct {
                          0 = not measured (derived from height), else 0.02 … 1 */
 } AdAnthroInput;
 
-/* Inertial and geometric parameters of one body (DESIGN §3 body frame). */
-typedef struct {
-  double mass; /* kg */
-  double a;    /* m, CoM → proximal joint centre, along +x */
-  double b;    /* m, CoM → distal joint centre, along −x */
-  double Jxx;  /* kg·m², about the long axis x through the CoM */
-  double Jyy;  /* kg·m², about the flexion (medio-lateral) axis y through the CoM */
-  double Jzz;  /* kg·m², about z = x × y (antero-posterior) through the CoM */
-} AdSegmentParams;
+/* Inertial and geometric parameters of one body (DESIGN §3 body frame):
+ * the model's AdBodyParams (mass kg; a, b m; Jxx, Jyy, Jzz kg·m² about the
+ * CoM), so the output feeds ad_model_init() directly. */
+typedef AdBodyParams AdSegmentParams;
 
 /* Dimensionless constants of one method for one segment, as the source
  * tabulates them (for the conformance test against the published tables). */

@@ -6,3 +6,8 @@ core_sources += files(
   'eom_forces.c',
   'eom_torques.c',
 )
+
+# Forward kinematics and forward dynamics (sim branch).
+core_sources += files(
+  'forward_kinematics.c',
+)

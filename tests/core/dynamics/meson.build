@@ -5,3 +5,11 @@ foreach name : ['euler', 'constraints', 'eom']
       include_directories: test_inc, dependencies: core_dep),
     suite: 'core', env: test_env)
 endforeach
+
+# Forward kinematics, simulator, virtual-lab motions (sim branch).
+foreach name : ['forward_kinematics']
+  test('core-dynamics-' + name,
+    executable('test-core-dynamics-' + name, 'test_' + name + '.c',
+      include_directories: test_inc, dependencies: core_dep),
+    suite: 'core', env: test_env)
+endforeach
