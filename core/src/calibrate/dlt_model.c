@@ -143,6 +143,12 @@ AdStatus ad_dlt_epipolar_line(double line[3], const AdDltCamera *a, const AdDltC
   double e[3], x[3];
   project_h(b, ch, e); /* the epipole */
   project_h(b, dh, x); /* the vanishing point of the ray */
+  double scale = 1.0 + fabs(c.x) + fabs(c.y) + fabs(c.z);
+  double lb = 1.0;
+  for (int k = 0; k < 11; k++)
+    lb += fabs(b->L[k]);
+  if (!(sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) > 1e-10 * scale * lb))
+    return AD_ERR_DEGENERATE; /* a's centre projects nowhere in b: the same centre */
   double l[3] = {e[1] * x[2] - e[2] * x[1], e[2] * x[0] - e[0] * x[2], e[0] * x[1] - e[1] * x[0]};
   double s = hypot(l[0], l[1]);
   if (!(s > 0.0) || !isfinite(s))

@@ -1,2 +1,6 @@
 core_sources += files(
+  # calibrate-reconstruct: cube, cameras, noise, rendered frames
+  'rng.c',
+  'cube.c',
+  'cameras.c',
 )
