@@ -1,3 +1,7 @@
 core_sources += files(
   'motions.c',
+  # calibrate-reconstruct: cube, cameras, noise, rendered frames
+  'rng.c',
+  'cube.c',
+  'cameras.c',
 )
