@@ -55,7 +55,7 @@ typedef enum {
   AD_KIN_RAW             /* the paper's path: smoothed markers → poses */
 } AdKinPath;
 
-/* Kinematics of a trial. Owned by the caller (ad_kinematics_new → _free). */
+/* Kinematics of a trial. Owned by the caller (ad_trial_kinematics_new → _free). */
 typedef struct {
   size_t n_frames;
   double rate_hz;
@@ -74,17 +74,17 @@ typedef struct {
   double cutoff_min_hz;  /* Hz, lowest and highest effective cut-off over the smoothed */
   double cutoff_max_hz;  /*     signals (GCV: what it chose; fixed: the one given) */
   int n_filled;          /* sample frames filled across short gaps, all signals */
-} AdKinematics;
+} AdTrialKinematics;
 
-AdKinematics *ad_kinematics_new(size_t n_frames, double rate_hz);
-void ad_kinematics_free(AdKinematics *k);
+AdTrialKinematics *ad_trial_kinematics_new(size_t n_frames, double rate_hz);
+void ad_trial_kinematics_free(AdTrialKinematics *k);
 
 /* The raw path (see above): fills out (same n_frames as mt). The model
  * gives a_i (the CoM on the segment axis). Frames where a segment has
  * fewer than 3 markers after gap filling, or collinear ones, are excluded.
  * AD_ERR_BAD_INPUT / AD_ERR_DEGENERATE (from smoothing: no run long
  * enough), AD_ERR_NOMEM. */
-AdStatus ad_kinematics_raw(AdKinematics *out, const AdModel *m, const AdStaticTrial *st,
+AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth,
                            AdError *err);
 

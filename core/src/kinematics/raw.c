@@ -34,14 +34,14 @@ static int solve3(AdVec3 *x, AdMat3 mat, AdVec3 b)
   return 1;
 }
 
-static void set_nan_frame(AdKinematics *out, size_t f)
+static void set_nan_frame(AdTrialKinematics *out, size_t f)
 {
   for (int j = 0; j < AD_NQ; j++)
     out->q[f * AD_NQ + j] = out->qd[f * AD_NQ + j] = out->qdd[f * AD_NQ + j] = NAN;
   out->valid[f] = 0;
 }
 
-AdStatus ad_kinematics_raw(AdKinematics *out, const AdModel *m, const AdStaticTrial *st,
+AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth,
                            AdError *err)
 {

@@ -66,9 +66,9 @@ AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const A
   return AD_OK;
 }
 
-AdKinematics *ad_kinematics_new(size_t n_frames, double rate_hz)
+AdTrialKinematics *ad_trial_kinematics_new(size_t n_frames, double rate_hz)
 {
-  AdKinematics *k = calloc(1, sizeof *k);
+  AdTrialKinematics *k = calloc(1, sizeof *k);
   if (!k)
     return NULL;
   k->n_frames = n_frames;
@@ -84,7 +84,7 @@ AdKinematics *ad_kinematics_new(size_t n_frames, double rate_hz)
   k->valid = calloc(n, 1);
   if (!k->q || !k->qd || !k->qdd || !k->theta || !k->theta_d || !k->theta_dd ||
       !k->residual_m || !k->valid) {
-    ad_kinematics_free(k);
+    ad_trial_kinematics_free(k);
     return NULL;
   }
   for (size_t i = 0; i < n * AD_NQ; i++)
@@ -96,7 +96,7 @@ AdKinematics *ad_kinematics_new(size_t n_frames, double rate_hz)
   return k;
 }
 
-void ad_kinematics_free(AdKinematics *k)
+void ad_trial_kinematics_free(AdTrialKinematics *k)
 {
   if (!k)
     return;

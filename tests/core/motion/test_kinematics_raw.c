@@ -73,7 +73,7 @@ static void test_analytic_motion(void)
         mt->present[f * 9 + (size_t)(3 * s + k)] = 1;
       }
     }
-  AdKinematics *kin = ad_kinematics_new(n, rate);
+  AdTrialKinematics *kin = ad_trial_kinematics_new(n, rate);
   AdSmoothOptions so = ad_smooth_default_options();
   AdError err;
   AD_CHECK_MSG(ad_kinematics_raw(kin, &m, &st, mt, &so, &err) == AD_OK, "%s", err.message);
@@ -139,7 +139,7 @@ static void test_analytic_motion(void)
   }
   AD_CHECK(bad == 0);
   AD_CHECK(kin->n_filled == 15);
-  ad_kinematics_free(kin);
+  ad_trial_kinematics_free(kin);
   ad_marker_trial_free(mt);
 }
 
