@@ -13,6 +13,7 @@ subdir('src/reconstruct')   # 3D points from >= 2 views
 subdir('src/smooth')        # gap filling, splines, Butterworth
 subdir('src/pose')          # segment poses from markers, anatomical frames
 subdir('src/kinematics')    # q, qd, qdd for eq. 30 (raw and consistent)
+subdir('src/analysis')      # motion-analysis: one whole analysis, static trial to torques
 subdir('src/virtual_lab')   # known motions, cameras, rendered frames
 
 core_lib = static_library('armdyn-core', core_sources,

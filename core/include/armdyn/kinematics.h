@@ -16,6 +16,21 @@
  * e kept on one sign from frame to frame, ė = ½ Gᵀ ω', ë = ½ Gᵀ ω̇' −
  * ¼ |ω'|² e (euler.h). Nothing forces Ψ(q) = 0.
  *
+ * Consistent path (beyond the paper, DESIGN §3a): per frame the 7 joint
+ * angles of forward_kinematics.h are fitted to the measured markers by
+ * Gauss–Newton (damped, 7 unknowns, 3 residuals per present marker): the
+ * markers sit at fixed body-frame positions measured in the static trial
+ * (protocol.h: p' = marker_anat + (a, 0, 0)) and move with the model's
+ * bodies. The Jacobian columns are exact: forward kinematics with a unit
+ * rate of one joint gives each marker's velocity, i.e. ∂marker/∂θ_j. The
+ * first frame (and the first after an unfitted one) starts from the angles
+ * of the SVD poses (ad_fk_angles_from_rotations), later frames from the
+ * previous solution. Frames where a segment has fewer than 3 markers, or
+ * the fit fails, are gaps of the angle signals; the angles are then
+ * smoothed and differentiated (smooth.h, short gaps filled, long ones
+ * excluded) and forward kinematics gives q, q̇, q̈, which satisfy Ψ = 0,
+ * Ψq q̇ = 0 and Ψq q̈ = γ to rounding.
+ *
  * Every array is caller-visible, row-major, with the sizes stated.
  */
 #ifndef ARMDYN_KINEMATICS_H
@@ -87,5 +102,23 @@ void ad_trial_kinematics_free(AdTrialKinematics *k);
 AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth,
                            AdError *err);
+
+/* The consistent path (see above): fills out, including theta, theta_d,
+ * theta_dd. The model must be the one of this subject (segment lengths and
+ * α of st). Statuses as ad_kinematics_raw; AD_ERR_DEGENERATE when no frame
+ * could be fitted. */
+AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
+                                  const AdStaticTrial *st, const AdMarkerTrial *mt,
+                                  const AdSmoothOptions *smooth, AdError *err);
+
+/* Fits the 7 joint angles to one frame's markers (the Gauss–Newton of the
+ * consistent path). pos, present: the frame's 9 markers (analysis frame,
+ * m) and flags; angle: in = starting guess, out = fit (rad);
+ * residual_m: 3 per-segment RMS marker distances (m), may be NULL.
+ * AD_ERR_BAD_INPUT when a segment has fewer than 3 markers,
+ * AD_ERR_NO_CONVERGE when 30 iterations do not settle. */
+AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const AdModel *m,
+                                 const AdStaticTrial *st, const AdVec3 pos[AD_N_DYN_MARKERS],
+                                 const unsigned char present[AD_N_DYN_MARKERS]);
 
 #endif

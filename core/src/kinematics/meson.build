@@ -1,4 +1,5 @@
 core_sources += files(
   'trial_data.c',
   'raw.c',
+  'consistent.c',
 )

@@ -1,0 +1,86 @@
+/* analysis.h — one whole analysis of a dynamic trial: static trial →
+ * subject model → kinematics (consistent or raw) → inverse dynamics
+ * (eq. 30) → derived kinematics (joint angles, hand position and speed).
+ *
+ * Pipeline position: the headless "Analysis" step of the workflow (DESIGN
+ * §1 step 6) after 3D reconstruction; `armdyn-cli analyse`, the GUI and the
+ * benchmarks call it. Everything it computes lands in one AdAnalysis owned
+ * by the caller; the inputs are read-only, so several analyses can run on
+ * different threads.
+ *
+ * Conventions:
+ *  - subject model: anthropometry (anthropometry.h) from mass, height, sex
+ *    and the segment lengths measured in the static trial; α measured in
+ *    the static trial; g = 9.81 m/s² along −Z; shoulder centre = the
+ *    analysis origin (protocol.h).
+ *  - torques: eq. 27 components (invdyn.h) about the segments' anatomical
+ *    axes. For a left arm the trial is mirrored (Y → −Y) and analysed as a
+ *    right arm, so every torque component and joint angle keeps its
+ *    anatomical meaning (e.g. elbow flexion positive on both sides);
+ *    positions (the hand) are mirrored back into the lab frame.
+ *  - joint angles: forward_kinematics.h (shoulder flexion, abduction,
+ *    internal rotation; elbow flexion; pronation; wrist flexion, ulnar
+ *    deviation; positive in those directions; all 0 with the arm hanging,
+ *    elbow extended, palm forward).
+ *  - frames: a frame is valid when its kinematics exist (no long gap, a
+ *    successful fit) and eq. 30 was solved; near_singular marks the frames
+ *    eq. 30 flags (wrist flexion near ±90°). Invalid frames hold NaN and
+ *    must not be plotted as numbers.
+ */
+#ifndef ARMDYN_ANALYSIS_H
+#define ARMDYN_ANALYSIS_H
+
+#include <stddef.h>
+
+#include "armdyn/anthropometry.h"
+#include "armdyn/invdyn.h"
+#include "armdyn/kinematics.h"
+#include "armdyn/model.h"
+#include "armdyn/protocol.h"
+#include "armdyn/smooth.h"
+#include "armdyn/trc.h"
+
+typedef struct {
+  double mass_kg;              /* body mass, kg */
+  double height_m;             /* stature, m */
+  AdSex sex;
+  AdAnthroMethod anthropometry;/* default Dempster/Winter (matches Table II) */
+  AdSide side;                 /* default right */
+  AdKinPath path;              /* default consistent */
+  AdSmoothOptions smooth;      /* default ad_smooth_default_options() (GCV quintic) */
+  AdInvdynSolver solver;       /* default fast */
+  AdProtocol protocol;         /* default ad_protocol_default() */
+} AdAnalysisOptions;
+
+/* Defaults above; mass_kg and height_m are 0 and must be set. */
+AdAnalysisOptions ad_analysis_default_options(void);
+
+typedef struct {
+  size_t n_frames;
+  double rate_hz;            /* Hz, of the dynamic trial */
+  double *time_s;            /* n_frames, s, the dynamic TRC's Time column */
+  AdModel model;             /* the subject model used */
+  AdStaticTrial static_trial;/* what the static trial measured */
+  AdTrialKinematics *kin;    /* q, q̇, q̈ (and angles for the consistent path) */
+  AdInvdynResult *id;        /* n_frames: eq. 30 per frame (zeroed where invalid) */
+  double *torque;            /* n_frames × 7, N·m, eq. 27 order; NaN where invalid */
+  double *angle;             /* n_frames × 7 joint angles, rad; NaN where invalid */
+  AdVec3 *hand_lab;          /* n_frames: hand end mid(MC2, MC5), m, lab frame */
+  double *hand_speed;        /* n_frames: its speed, m/s */
+  unsigned char *valid;      /* n_frames: 1 when torque and angles are estimates */
+  unsigned char *near_singular; /* n_frames: eq. 30 flagged the frame */
+  int n_valid;               /* frames with valid = 1 */
+} AdAnalysis;
+
+void ad_analysis_free(AdAnalysis *a);
+
+/* Runs the analysis. On success *out owns the result (ad_analysis_free).
+ * Errors (err names the marker, frame or reason): AD_ERR_BAD_INPUT (bad
+ * options, a marker missing from a file, mismatched names), AD_ERR_DEGENERATE
+ * (collinear markers in the static trial, nothing to smooth or fit),
+ * AD_ERR_NOMEM. A frame that cannot be analysed is not an error: it is
+ * excluded (valid 0). */
+AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc *dynamic_trc,
+                         const AdAnalysisOptions *opt, AdError *err);
+
+#endif

@@ -1,0 +1,166 @@
+/* analysis.c — ad_analysis_run(): the stages of one analysis in order
+ * (see analysis.h). Each stage lives in its own file; this one only wires
+ * them and derives the hand's path.
+ *
+ * Pipeline position: the whole of DESIGN §1 step 6 after reconstruction.
+ */
+#include "armdyn/analysis.h"
+#include "armdyn/forward_kinematics.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+AdAnalysisOptions ad_analysis_default_options(void)
+{
+  AdAnalysisOptions o;
+  memset(&o, 0, sizeof o);
+  o.sex = AD_SEX_MALE;
+  o.anthropometry = AD_ANTHRO_DEMPSTER_WINTER;
+  o.side = AD_SIDE_RIGHT;
+  o.path = AD_KIN_CONSISTENT;
+  o.smooth = ad_smooth_default_options();
+  o.solver = AD_SOLVER_FAST;
+  o.protocol = ad_protocol_default();
+  return o;
+}
+
+void ad_analysis_free(AdAnalysis *a)
+{
+  if (!a)
+    return;
+  ad_trial_kinematics_free(a->kin);
+  free(a->time_s);
+  free(a->id);
+  free(a->torque);
+  free(a->angle);
+  free(a->hand_lab);
+  free(a->hand_speed);
+  free(a->valid);
+  free(a->near_singular);
+  free(a);
+}
+
+static AdAnalysis *alloc_analysis(size_t n, double rate)
+{
+  AdAnalysis *a = calloc(1, sizeof *a);
+  if (!a)
+    return NULL;
+  a->n_frames = n;
+  a->rate_hz = rate;
+  a->kin = ad_trial_kinematics_new(n, rate);
+  a->time_s = malloc(sizeof(double) * (n + 1));
+  a->id = calloc(n + 1, sizeof *a->id);
+  a->torque = malloc(sizeof(double) * (n + 1) * AD_NTORQUE);
+  a->angle = malloc(sizeof(double) * (n + 1) * AD_N_JOINT_ANGLES);
+  a->hand_lab = malloc(sizeof(AdVec3) * (n + 1));
+  a->hand_speed = malloc(sizeof(double) * (n + 1));
+  a->valid = calloc(n + 1, 1);
+  a->near_singular = calloc(n + 1, 1);
+  if (!a->kin || !a->time_s || !a->id || !a->torque || !a->angle || !a->hand_lab ||
+      !a->hand_speed || !a->valid || !a->near_singular) {
+    ad_analysis_free(a);
+    return NULL;
+  }
+  return a;
+}
+
+/* The subject's model: anthropometry scaled to the static trial's lengths,
+ * its α, gravity along −Z, shoulder at the analysis origin. */
+static AdStatus subject_model(AdModel *m, const AdStaticTrial *st, const AdAnalysisOptions *opt,
+                              AdError *err)
+{
+  AdAnthroInput in = {opt->mass_kg, opt->height_m, opt->sex, {0, 0, 0}};
+  for (int s = 0; s < 3; s++)
+    in.length_m[s] = st->length_m[s];
+  AdSegmentParams seg[3];
+  AdStatus status = ad_anthropometry_compute(seg, opt->anthropometry, &in, err);
+  if (status != AD_OK)
+    return status;
+  AdBodyParams body[3];
+  for (int s = 0; s < 3; s++) {
+    body[s].mass = seg[s].mass;
+    body[s].a = seg[s].a;
+    body[s].b = seg[s].b;
+    body[s].Jxx = seg[s].Jxx;
+    body[s].Jyy = seg[s].Jyy;
+    body[s].Jzz = seg[s].Jzz;
+  }
+  return ad_model_init(m, body, st->alpha_rad, ad_v3(0, 0, -9.81), ad_v3(0, 0, 0), err);
+}
+
+AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc *dynamic_trc,
+                         const AdAnalysisOptions *opt, AdError *err)
+{
+  AD_ASSERT(out && static_trc && dynamic_trc && opt);
+  *out = NULL;
+  AdStaticTrial st;
+  AdStatus status = ad_static_trial_build(&st, static_trc, &opt->protocol, opt->side, err);
+  if (status != AD_OK)
+    return status;
+  AdModel model;
+  status = subject_model(&model, &st, opt, err);
+  if (status != AD_OK)
+    return status;
+  AdMarkerTrial *mt = NULL;
+  status = ad_marker_trial_from_trc(&mt, dynamic_trc, &opt->protocol, &st, err);
+  if (status != AD_OK)
+    return status;
+  size_t n = mt->n_frames;
+  AdAnalysis *a = alloc_analysis(n, mt->rate_hz);
+  if (!a) {
+    ad_marker_trial_free(mt);
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+  }
+  a->model = model;
+  a->static_trial = st;
+  for (size_t f = 0; f < n; f++)
+    a->time_s[f] = dynamic_trc->time_s[f];
+  status = opt->path == AD_KIN_RAW
+               ? ad_kinematics_raw(a->kin, &model, &st, mt, &opt->smooth, err)
+               : ad_kinematics_consistent(a->kin, &model, &st, mt, &opt->smooth, err);
+  ad_marker_trial_free(mt);
+  if (status != AD_OK) {
+    ad_analysis_free(a);
+    return status;
+  }
+  AdInvdynWork work;
+  a->n_valid = 0;
+  for (size_t f = 0; f < n; f++) {
+    double *tq = a->torque + f * AD_NTORQUE, *ang = a->angle + f * AD_N_JOINT_ANGLES;
+    for (int j = 0; j < AD_NTORQUE; j++)
+      tq[j] = NAN;
+    for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
+      ang[j] = NAN;
+    a->hand_lab[f] = ad_v3(NAN, NAN, NAN);
+    a->hand_speed[f] = NAN;
+    a->valid[f] = 0;
+    if (!a->kin->valid[f])
+      continue;
+    const double *q = a->kin->q + f * AD_NQ, *qd = a->kin->qd + f * AD_NQ,
+                 *qdd = a->kin->qdd + f * AD_NQ;
+    if (ad_invdyn_frame(&a->id[f], &model, &work, opt->solver, q, qd, qdd, NULL) != AD_OK)
+      continue;
+    if (opt->path == AD_KIN_RAW) {
+      if (ad_fk_angles_from_q(q, model.alpha, ang, NULL, NULL) != AD_OK)
+        continue;
+    } else {
+      memcpy(ang, a->kin->theta + f * AD_N_JOINT_ANGLES, sizeof(double) * AD_N_JOINT_ANGLES);
+    }
+    memcpy(tq, a->id[f].torque, sizeof a->id[f].torque);
+    a->near_singular[f] = (unsigned char)a->id[f].near_singular;
+    /* Hand end = hand CoM + A3 (−b3, 0, 0); velocity adds ω × that arm. */
+    AdQuat e3 = ad_q_eul(q, AD_BODY_HAND);
+    ad_quat_normalize(&e3);
+    AdVec3 lever = ad_m3_mul_v(ad_quat_to_rot(e3), ad_v3(-model.body[AD_BODY_HAND].b, 0, 0));
+    AdVec3 hand = ad_v3_add(ad_q_pos(q, AD_BODY_HAND), lever);
+    AdVec3 omega = ad_quat_omega_ground(e3, ad_q_eul(qd, AD_BODY_HAND));
+    AdVec3 v = ad_v3_add(ad_q_pos(qd, AD_BODY_HAND), ad_v3_cross(omega, lever));
+    a->hand_lab[f] = ad_static_to_lab(&st, hand);
+    a->hand_speed[f] = ad_v3_norm(v);
+    a->valid[f] = 1;
+    a->n_valid++;
+  }
+  *out = a;
+  return AD_OK;
+}
