@@ -11,6 +11,7 @@ cli_sources += files('cli/cmd-demo.c')
 # calibrate-reconstruct
 
 # motion-analysis
+cli_sources += files('cli/cmd-analyse.c', 'cli/cmd-synth.c')
 
 # database (adds db_dep to cli_deps)
 

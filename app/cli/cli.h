@@ -27,6 +27,8 @@ int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
 /* calibrate-reconstruct */
 
 /* motion-analysis */
+int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv);
 
 /* database */
 

@@ -22,6 +22,8 @@ static const AdCliCommand commands[] = {
   /* calibrate-reconstruct */
 
   /* motion-analysis */
+  {"analyse", ad_cli_analyse, N_("markers of a trial and its static trial to joint torques")},
+  {"synth", ad_cli_synth, N_("write a virtual-lab trial: cube, views, tracks, truth")},
 
   /* database */
 

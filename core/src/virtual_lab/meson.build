@@ -1,5 +1,7 @@
 core_sources += files(
   'motions.c',
+  # motion-analysis: markers, static trial and truth of a virtual trial
+  'trial.c',
   # calibrate-reconstruct: cube, cameras, noise, rendered frames
   'rng.c',
   'cube.c',

@@ -1,0 +1,201 @@
+/* cmd-analyse.c — `armdyn-cli analyse`: a dynamic trial's markers and the
+ * static trial → joint torques, joint angles and the hand's path (issue 4).
+ *
+ *   armdyn-cli analyse --markers dyn.trc --static static.trc --mass KG
+ *       --height M [--anthropometry dempster|clauser|deleva|paper]
+ *       [--sex male|female] [--side right|left] [--kinematics raw|consistent]
+ *       [--cutoff HZ] [--smoother spline|butterworth] [--spline cubic|quintic]
+ *       [--max-gap FRAMES] [--protocol FILE] --out torques.csv
+ *
+ * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
+ * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
+ * position (m, lab frame) and speed (m/s). Excluded frames have empty cells
+ * and valid = 0.
+ */
+#include "cli.h"
+
+#include "armdyn/analysis.h"
+#include "armdyn/forward_kinematics.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const angle_cols[AD_N_JOINT_ANGLES] = {
+    "shoulder_flexion_deg", "shoulder_abduction_deg", "shoulder_rotation_deg",
+    "elbow_flexion_deg",    "pronation_deg",          "wrist_flexion_deg",
+    "wrist_deviation_deg"};
+
+static void usage(FILE *f)
+{
+  fprintf(f, "%s",
+          _("usage: armdyn-cli analyse --markers dyn.trc --static static.trc --mass KG "
+            "--height M\n"
+            "         [--anthropometry dempster|clauser|deleva|paper] [--sex male|female]\n"
+            "         [--side right|left] [--kinematics raw|consistent] [--cutoff HZ]\n"
+            "         [--smoother spline|butterworth] [--spline cubic|quintic]\n"
+            "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"));
+}
+
+static int parse_double(const char *s, double *v)
+{
+  char *end;
+  *v = strtod(s, &end);
+  return end != s && *end == '\0' && isfinite(*v);
+}
+
+static int write_csv(const char *path, const AdAnalysis *a)
+{
+  FILE *f = fopen(path, "w");
+  if (!f)
+    return 0;
+  fprintf(f, "t,T10x1,T10y1,T10z1,T12y1,T21x2,T32y2,T32z2,rcond,valid,near_singular");
+  for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
+    fprintf(f, ",%s", angle_cols[j]);
+  fprintf(f, ",hand_x_m,hand_y_m,hand_z_m,hand_speed_m_s\n");
+  for (size_t i = 0; i < a->n_frames; i++) {
+    fprintf(f, "%.6f", a->time_s[i]);
+    if (a->valid[i]) {
+      for (int j = 0; j < AD_NTORQUE; j++)
+        fprintf(f, ",%.9g", a->torque[i * AD_NTORQUE + (size_t)j]);
+      fprintf(f, ",%.6g,1,%d", a->id[i].rcond, a->near_singular[i]);
+      for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
+        fprintf(f, ",%.6f", a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] * 180.0 / AD_PI);
+      fprintf(f, ",%.6f,%.6f,%.6f,%.6f\n", a->hand_lab[i].x, a->hand_lab[i].y, a->hand_lab[i].z,
+              a->hand_speed[i]);
+    } else {
+      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,\n");
+    }
+  }
+  return fclose(f) == 0;
+}
+
+int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
+{
+  (void)g;
+  const char *cmd = "analyse";
+  const char *markers = NULL, *stat = NULL, *outp = NULL, *protocol = NULL;
+  AdAnalysisOptions o = ad_analysis_default_options();
+  double mass = NAN, height = NAN;
+  int smoother_bw = 0;
+  double cutoff = 0.0;
+  for (int i = 1; i < argc; i++) {
+    const char *opt = argv[i];
+    if (strcmp(opt, "--help") == 0 || strcmp(opt, "-h") == 0) {
+      usage(stdout);
+      return 0;
+    }
+    const char *v = ad_cli_value(cmd, argc, argv, &i);
+    if (!v) {
+      usage(stderr);
+      return 2;
+    }
+    int ok = 1;
+    if (strcmp(opt, "--markers") == 0)
+      markers = v;
+    else if (strcmp(opt, "--static") == 0)
+      stat = v;
+    else if (strcmp(opt, "--out") == 0)
+      outp = v;
+    else if (strcmp(opt, "--protocol") == 0)
+      protocol = v;
+    else if (strcmp(opt, "--mass") == 0)
+      ok = parse_double(v, &mass) && mass > 0;
+    else if (strcmp(opt, "--height") == 0)
+      ok = parse_double(v, &height) && height > 0;
+    else if (strcmp(opt, "--cutoff") == 0)
+      ok = parse_double(v, &cutoff) && cutoff > 0;
+    else if (strcmp(opt, "--anthropometry") == 0)
+      ok = ad_anthro_method_parse(v, &o.anthropometry, NULL) == AD_OK;
+    else if (strcmp(opt, "--sex") == 0)
+      ok = strcmp(v, "male") == 0 ? (o.sex = AD_SEX_MALE, 1)
+           : strcmp(v, "female") == 0 ? (o.sex = AD_SEX_FEMALE, 1) : 0;
+    else if (strcmp(opt, "--side") == 0)
+      ok = strcmp(v, "right") == 0 ? (o.side = AD_SIDE_RIGHT, 1)
+           : strcmp(v, "left") == 0 ? (o.side = AD_SIDE_LEFT, 1) : 0;
+    else if (strcmp(opt, "--kinematics") == 0)
+      ok = strcmp(v, "consistent") == 0 ? (o.path = AD_KIN_CONSISTENT, 1)
+           : strcmp(v, "raw") == 0 ? (o.path = AD_KIN_RAW, 1) : 0;
+    else if (strcmp(opt, "--smoother") == 0)
+      ok = strcmp(v, "spline") == 0 ? (smoother_bw = 0, 1)
+           : strcmp(v, "butterworth") == 0 ? (smoother_bw = 1, 1) : 0;
+    else if (strcmp(opt, "--spline") == 0)
+      ok = strcmp(v, "cubic") == 0 ? (o.smooth.spline_m = 2, 1)
+           : strcmp(v, "quintic") == 0 ? (o.smooth.spline_m = 3, 1) : 0;
+    else if (strcmp(opt, "--max-gap") == 0) {
+      char *end;
+      long k = strtol(v, &end, 10);
+      ok = *v && *end == '\0' && k >= 0 && k < 100000;
+      o.smooth.max_gap_frames = (int)k;
+    } else {
+      ad_cli_error(cmd, _("unknown option %s"), opt);
+      usage(stderr);
+      return 2;
+    }
+    if (!ok) {
+      ad_cli_error(cmd, _("invalid value '%s' for %s"), v, opt);
+      return 2;
+    }
+  }
+  if (!markers || !stat || !outp || isnan(mass) || isnan(height)) {
+    ad_cli_error(cmd, "%s", _("--markers, --static, --mass, --height and --out are required"));
+    usage(stderr);
+    return 2;
+  }
+  if (smoother_bw && cutoff == 0.0) {
+    ad_cli_error(cmd, "%s", _("--smoother butterworth needs --cutoff HZ"));
+    return 2;
+  }
+  o.mass_kg = mass;
+  o.height_m = height;
+  if (cutoff > 0.0) {
+    o.smooth.method = smoother_bw ? AD_SMOOTH_BUTTERWORTH : AD_SMOOTH_SPLINE_CUTOFF;
+    o.smooth.cutoff_hz = cutoff;
+  }
+  AdError err;
+  ad_error_clear(&err);
+  if (protocol && ad_protocol_read(&o.protocol, protocol, &err) != AD_OK) {
+    ad_cli_error(cmd, "%s", err.message);
+    return 1;
+  }
+  AdTrc *st = NULL, *dy = NULL;
+  if (ad_trc_read(stat, &st, &err) != AD_OK) {
+    ad_cli_error(cmd, "%s", err.message);
+    return 1;
+  }
+  if (ad_trc_read(markers, &dy, &err) != AD_OK) {
+    ad_cli_error(cmd, "%s", err.message);
+    ad_trc_free(st);
+    return 1;
+  }
+  AdAnalysis *a = NULL;
+  AdStatus status = ad_analysis_run(&a, st, dy, &o, &err);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  if (status != AD_OK) {
+    /* Name the file the problem is in: the static trial's own messages say so. */
+    const char *file = strncmp(err.message, "static trial", 12) == 0 ? stat : markers;
+    ad_cli_error(cmd, "%s: %s", file, err.message);
+    return 1;
+  }
+  if (!write_csv(outp, a)) {
+    ad_cli_error(cmd, _("%s: cannot write the file"), outp);
+    ad_analysis_free(a);
+    return 1;
+  }
+  int n_sing = 0;
+  for (size_t i = 0; i < a->n_frames; i++)
+    n_sing += a->near_singular[i];
+  const AdStaticTrial *s = &a->static_trial;
+  /* TRANSLATORS: segment lengths in metres and the valgus angle in degrees */
+  printf(_("static trial: upper arm %.3f m, forearm %.3f m, hand %.3f m, valgus angle %.1f°\n"),
+         s->length_m[0], s->length_m[1], s->length_m[2], s->alpha_rad * 180.0 / AD_PI);
+  /* TRANSLATORS: the smoothing cut-off range in hertz */
+  printf(_("smoothing: effective cut-off %.1f–%.1f Hz\n"), a->kin->cutoff_min_hz,
+         a->kin->cutoff_max_hz);
+  printf(_("%d of %zu frames analysed, %zu excluded, %d near-singular; written to %s\n"),
+         a->n_valid, a->n_frames, a->n_frames - (size_t)a->n_valid, n_sing, outp);
+  ad_analysis_free(a);
+  return 0;
+}

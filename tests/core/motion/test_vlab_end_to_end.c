@@ -1,0 +1,166 @@
+/* End to end in the virtual lab: known motions of the reference arm,
+ * markers on its segments, two calibrated cameras, 2D tracks → DLT
+ * calibration from the cube views → 3D reconstruction → analysis, against
+ * the truth the trial started from: the static trial's α and lengths, the
+ * fitted joint angles, the consistent q satisfying Ψ = 0, and the torques
+ * (noise-free: within 2 % of their range away from the first and last
+ * half second; the issue's bar). With 0.5 px noise the figures are printed
+ * and loosely bounded (the benchmark has the full table). */
+#include "ad_test.h"
+#include "armdyn/analysis.h"
+#include "armdyn/constraints.h"
+#include "armdyn/reconstruct.h"
+#include "armdyn/vlab_trial.h"
+
+#include <math.h>
+
+static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                      "T21x2", "T32y2", "T32z2"};
+
+/* Markers seen by the cameras → reconstructed TRC named by the protocol. */
+static AdTrc *reconstruct(const AdVec3 *pts, size_t n_frames, size_t n_markers, int first_role,
+                          const AdDltCamera dlt[2], const AdVlabCamera cams[2], double noise,
+                          AdRng *rng, double rate)
+{
+  double *uv = malloc(sizeof(double) * n_frames * n_markers * 4);
+  ad_vlab_observe_trial(uv, pts, n_frames, n_markers, cams, 2, noise, rng);
+  AdTrc *t = ad_trc_new(n_frames, n_markers, rate);
+  AdProtocol p = ad_protocol_default();
+  for (size_t k = 0; k < n_markers; k++)
+    ad_trc_set_name(t, k, p.name[first_role + (int)k]);
+  AdReconOptions ro = ad_recon_default_options();
+  AD_CHECK(ad_recon_trial(t, NULL, NULL, dlt, 2, uv, &ro, NULL) == AD_OK);
+  free(uv);
+  return t;
+}
+
+static void calibrate(AdDltCamera dlt[2], const AdVlabCamera cams[2], double noise, AdRng *rng)
+{
+  AdVec3 cube[AD_VLAB_CUBE_POINTS];
+  int ids[AD_VLAB_CUBE_POINTS];
+  ad_vlab_cube_points(cube, ids, 1.0);
+  for (int c = 0; c < 2; c++) {
+    double uv[2 * AD_VLAB_CUBE_POINTS];
+    AD_CHECK(ad_vlab_observe(&cams[c], cube, AD_VLAB_CUBE_POINTS, noise, rng, uv) ==
+             AD_VLAB_CUBE_POINTS);
+    AdDltOptions o = ad_dlt_default_options();
+    AD_CHECK(ad_dlt_calibrate(&dlt[c], NULL, NULL, cube, uv, AD_VLAB_CUBE_POINTS, &o, NULL) ==
+             AD_OK);
+  }
+}
+
+/* Worst RMS torque error in % of range, 0.5 s from either end. */
+static double torque_error(const AdAnalysis *a, const AdVlabTrial *t, double pct[7])
+{
+  double worst = 0.0, t_end = (double)(t->n_frames - 1) / t->rate_hz;
+  for (int j = 0; j < 7; j++) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL, ss = 0.0;
+    int k = 0;
+    for (size_t f = 0; f < t->n_frames; f++) {
+      double v = t->torque[f * 7 + (size_t)j], tt = (double)f / t->rate_hz;
+      lo = fmin(lo, v);
+      hi = fmax(hi, v);
+      if (tt < 0.5 || tt > t_end - 0.5)
+        continue;
+      double e = a->valid[f] ? a->torque[f * 7 + (size_t)j] - v : HUGE_VAL;
+      ss += e * e;
+      k++;
+    }
+    pct[j] = 100.0 * sqrt(ss / k) / (hi - lo);
+    worst = fmax(worst, pct[j]);
+  }
+  return worst;
+}
+
+static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPath path,
+                     double bound)
+{
+  AdVlabSubject s;
+  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+  AdMotion mo;
+  AdError err;
+  if (kind == AD_MOTION_LIFT)
+    AD_CHECK(ad_motion_lift(&mo, s.model.alpha, 6.0, &err) == AD_OK);
+  else if (kind == AD_MOTION_REACH)
+    AD_CHECK(ad_motion_reach(&mo, &s.model,
+                             ad_v3_add(s.model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), 6.0,
+                             &err) == AD_OK);
+  else
+    AD_CHECK(ad_motion_random(&mo, 7, 6.0, &err) == AD_OK);
+  AdVlabTrial *t = NULL;
+  AD_CHECK_MSG(ad_vlab_trial_new(&t, &s, &mo, 60.0, 360, 30, &err) == AD_OK, "%s", err.message);
+  if (!t)
+    return;
+  AdVlabCamera cams[2];
+  ad_vlab_camera_default(&cams[0], 0, AD_VLAB_VGA, 0);
+  ad_vlab_camera_default(&cams[1], 1, AD_VLAB_VGA, 0);
+  AdRng rng;
+  ad_rng_seed(&rng, 42);
+  AdDltCamera dlt[2];
+  calibrate(dlt, cams, noise, &rng);
+  AdTrc *st = reconstruct(t->static_markers, 30, AD_MK_N_ROLES, 0, dlt, cams, noise, &rng, 60.0);
+  AdTrc *dy = reconstruct(t->markers, 360, 9, AD_MK_DYNAMIC, dlt, cams, noise, &rng, 60.0);
+  AdAnalysisOptions o = ad_analysis_default_options();
+  o.mass_kg = 65.0;
+  o.height_m = 1.74;
+  o.anthropometry = AD_ANTHRO_PAPER;
+  o.path = path;
+  AdAnalysis *a = NULL;
+  AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
+  if (a) {
+    double pct[7], worst = torque_error(a, t, pct);
+    printf("%-32s noise %.1f px, cut-offs %4.1f-%4.1f Hz: torque RMS error %% of range", label,
+           noise, a->kin->cutoff_min_hz, a->kin->cutoff_max_hz);
+    for (int j = 0; j < 7; j++)
+      printf(" %s %.2f", tnames[j], pct[j]);
+    printf("\n");
+    AD_CHECK_MSG(worst < bound, "%s: worst component %.3f %% > %.3f %%", label, worst, bound);
+    if (noise == 0.0) {
+      /* The static trial measures the model it came from. */
+      AD_CHECK_ABS(a->static_trial.alpha_rad, s.model.alpha, 1e-6);
+      for (int g = 0; g < 3; g++)
+        AD_CHECK_ABS(a->static_trial.length_m[g], s.model.body[g].a + s.model.body[g].b, 1e-6);
+      double ea = 0.0, psi_max = 0.0;
+      for (size_t f = 0; f < t->n_frames; f++) {
+        AD_CHECK(a->valid[f]);
+        if (!a->valid[f])
+          continue;
+        for (int j = 0; j < 7; j++)
+          ea = fmax(ea, fabs(a->angle[f * 7 + (size_t)j] - t->angle[f * 7 + (size_t)j]));
+        if (path == AD_KIN_CONSISTENT) {
+          double psi[AD_NCONS];
+          ad_constraints_eval(psi, &a->model, a->kin->q + f * AD_NQ, AD_ELBOW_DOT);
+          for (int c = 0; c < AD_NCONS; c++)
+            psi_max = fmax(psi_max, fabs(psi[c]));
+        }
+      }
+      AD_CHECK_MSG(ea < 1e-4, "%s: joint angles off by %g rad", label, ea);
+      AD_CHECK_MSG(psi_max < 1e-12, "%s: |Psi| = %g", label, psi_max);
+    }
+    ad_analysis_free(a);
+  }
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_vlab_trial_free(t);
+}
+
+static void test_noise_free(void)
+{
+  run_case("lift, consistent", AD_MOTION_LIFT, 0.0, AD_KIN_CONSISTENT, 2.0);
+  run_case("reach, consistent", AD_MOTION_REACH, 0.0, AD_KIN_CONSISTENT, 2.0);
+  run_case("random, consistent", AD_MOTION_RANDOM, 0.0, AD_KIN_CONSISTENT, 2.0);
+  run_case("lift, raw", AD_MOTION_LIFT, 0.0, AD_KIN_RAW, 2.0);
+}
+
+static void test_half_pixel(void)
+{
+  run_case("lift, consistent", AD_MOTION_LIFT, 0.5, AD_KIN_CONSISTENT, 15.0);
+  run_case("lift, raw", AD_MOTION_LIFT, 0.5, AD_KIN_RAW, 60.0);
+}
+
+int main(void)
+{
+  AD_TEST_RUN(test_noise_free);
+  AD_TEST_RUN(test_half_pixel);
+  return ad_test_finish();
+}
