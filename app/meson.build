@@ -7,6 +7,7 @@ cli_deps = [core_dep]
 
 # core-dynamics
 cli_sources += files('cli/cmd-demo.c')
+cli_sources += files('cli/cmd-invdyn.c')
 
 # calibrate-reconstruct
 

@@ -23,6 +23,7 @@ typedef int (*AdCliCommandFn)(const AdCliGlobal *g, int argc, char **argv);
 /* Command implementations (one per cmd-*.c). */
 /* core-dynamics */
 int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_invdyn(const AdCliGlobal *g, int argc, char **argv);
 
 /* calibrate-reconstruct */
 

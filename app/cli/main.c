@@ -18,6 +18,7 @@ typedef struct {
 static const AdCliCommand commands[] = {
   /* core-dynamics */
   {"demo", ad_cli_demo, N_("print a worked example of the inverse dynamics")},
+  {"invdyn", ad_cli_invdyn, N_("joint torques of every frame of a kinematics file (eq. 30)")},
 
   /* calibrate-reconstruct */
 

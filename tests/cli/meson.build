@@ -1,1 +1,9 @@
 # cli tests: shell/python scripts driving armdyn-cli, suite: 'cli'
+python3 = find_program('python3')
+
+# core-dynamics
+foreach mode : ['golden', 'errors']
+  test('cli-invdyn-' + mode, python3,
+    args: [files('test_invdyn.py'), armdyn_cli, mode],
+    suite: 'cli', env: test_env)
+endforeach

@@ -4,3 +4,8 @@ foreach name : ['csv']
       include_directories: test_inc, dependencies: core_dep),
     suite: 'core', env: test_env)
 endforeach
+# core-dynamics: the K.csv reader
+test('core-io-kinematics-csv',
+  executable('test-core-io-kinematics-csv', 'test_kinematics_csv.c',
+    include_directories: test_inc, dependencies: core_dep),
+  suite: 'core', env: test_env)
