@@ -4,6 +4,9 @@
 bench_targets = []
 
 # core-dynamics
+bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
+  include_directories: [test_inc, include_directories('../core/dynamics')],
+  dependencies: core_dep)
 
 # calibrate-reconstruct
 

@@ -13,7 +13,8 @@
  *   ë = ½ Gᵀ ω̇' − ¼ |ω'|² e, ω̇' = 2 G ë (because G(ė) ė = 0);
  *   Ġ = G(ė): G is linear in e (REFERENCE §0.1; the paper's eq. 8 is the
  *   transposed identity Ġᵀ = ½ (Gᵀ ω̃' − e ω'ᵀ)).
- * All functions are pure (no state, thread-safe). A(e), G, E are evaluated
+ * All functions are pure (no state, thread-safe); the small ones used in
+ * the per-frame inner loops are inline here. A(e), G, E are evaluated
  * for the e given, unit or not: callers that need a rotation normalise first.
  */
 #ifndef ARMDYN_EULER_H
@@ -74,7 +75,15 @@ AdQuat ad_quat_conj(AdQuat e);
 
 /* A(e) = E Gᵀ, body → ground. For a non-unit e this is |e|² times a
  * rotation (no normalisation is done). */
-AdMat3 ad_quat_to_rot(AdQuat e);
+static inline AdMat3 ad_quat_to_rot(AdQuat q)
+{
+  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
+  double d = e0 * e0 - e1 * e1 - e2 * e2 - e3 * e3;
+  AdMat3 A = {{{d + 2 * e1 * e1, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2)},
+               {2 * (e1 * e2 + e0 * e3), d + 2 * e2 * e2, 2 * (e2 * e3 - e0 * e1)},
+               {2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), d + 2 * e3 * e3}}};
+  return A;
+}
 
 /* Euler parameters of the rotation matrix R (body → ground) by Shepperd's
  * method: the largest of tr R, R00, R11, R22 picks the stable formula, so
@@ -89,12 +98,34 @@ AdQuat ad_quat_continuous(AdQuat prev, AdQuat e);
 
 /* G(e) = [−ê | e0 I − [ê×]] and E(e) = [−ê | e0 I + [ê×]]. Both are linear
  * in e, so G(ė) is Ġ and E(ė) is Ė. */
-AdMat34 ad_quat_G(AdQuat e);
-AdMat34 ad_quat_E(AdQuat e);
+static inline AdMat34 ad_quat_G(AdQuat q)
+{
+  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
+  AdMat34 G = {{{-e1, e0, e3, -e2}, {-e2, -e3, e0, e1}, {-e3, e2, -e1, e0}}};
+  return G;
+}
+static inline AdMat34 ad_quat_E(AdQuat q)
+{
+  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
+  AdMat34 E = {{{-e1, e0, -e3, e2}, {-e2, e3, e0, -e1}, {-e3, -e2, e1, e0}}};
+  return E;
+}
 
 /* M x (3×4 times 4-vector) and Mᵀ v (4×3 times 3-vector). */
-AdVec3 ad_mat34_mul(const AdMat34 *M, AdQuat x);
-AdQuat ad_mat34_tmul(const AdMat34 *M, AdVec3 v);
+static inline AdVec3 ad_mat34_mul(const AdMat34 *M, AdQuat x)
+{
+  double r[3];
+  for (int i = 0; i < 3; i++)
+    r[i] = M->m[i][0] * x.e[0] + M->m[i][1] * x.e[1] + M->m[i][2] * x.e[2] + M->m[i][3] * x.e[3];
+  return ad_v3(r[0], r[1], r[2]);
+}
+static inline AdQuat ad_mat34_tmul(const AdMat34 *M, AdVec3 v)
+{
+  AdQuat r;
+  for (int j = 0; j < 4; j++)
+    r.e[j] = M->m[0][j] * v.x + M->m[1][j] * v.y + M->m[2][j] * v.z;
+  return r;
+}
 
 /* ω' = 2 G(e) ė: angular velocity in body coordinates, rad/s. */
 AdVec3 ad_quat_omega_body(AdQuat e, AdQuat ed);
@@ -112,6 +143,15 @@ AdQuat ad_quat_accel_from_body(AdQuat e, AdVec3 omega_body, AdVec3 omegadot_body
  * (e0 I + [ê×]) [s'×]] (Haug). Linear in e; B(e, s') e = 2 A(e) s'. */
 AdMat34 ad_quat_B(AdQuat e, AdVec3 s_body);
 /* B(e, s')ᵀ x without forming B. */
-AdQuat ad_quat_B_tmul(AdQuat e, AdVec3 s_body, AdVec3 x);
+static inline AdQuat ad_quat_B_tmul(AdQuat e, AdVec3 s, AdVec3 x)
+{
+  AdVec3 ev = ad_quat_vec(e);
+  double e0 = e.e[0];
+  double first = 2.0 * ad_v3_dot(x, ad_v3_add(ad_v3_scale(s, e0), ad_v3_cross(ev, s)));
+  /* 2 ((ê·x) s + s × (e0 x − ê × x)) */
+  AdVec3 w = ad_v3_sub(ad_v3_scale(x, e0), ad_v3_cross(ev, x));
+  AdVec3 rest = ad_v3_scale(ad_v3_add(ad_v3_scale(s, ad_v3_dot(ev, x)), ad_v3_cross(s, w)), 2.0);
+  return ad_quat(first, rest.x, rest.y, rest.z);
+}
 
 #endif

@@ -30,15 +30,6 @@ AdQuat ad_quat_mul(AdQuat p, AdQuat q)
 
 AdQuat ad_quat_conj(AdQuat e) { return ad_quat(e.e[0], -e.e[1], -e.e[2], -e.e[3]); }
 
-AdMat3 ad_quat_to_rot(AdQuat q)
-{
-  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
-  double d = e0 * e0 - e1 * e1 - e2 * e2 - e3 * e3;
-  AdMat3 A = {{{d + 2 * e1 * e1, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2)},
-               {2 * (e1 * e2 + e0 * e3), d + 2 * e2 * e2, 2 * (e2 * e3 - e0 * e1)},
-               {2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), d + 2 * e3 * e3}}};
-  return A;
-}
 
 AdQuat ad_quat_from_rot(AdMat3 R)
 {
@@ -70,35 +61,9 @@ AdQuat ad_quat_continuous(AdQuat prev, AdQuat e)
   return ad_quat_dot(prev, e) < 0.0 ? ad_quat_scale(e, -1.0) : e;
 }
 
-AdMat34 ad_quat_G(AdQuat q)
-{
-  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
-  AdMat34 G = {{{-e1, e0, e3, -e2}, {-e2, -e3, e0, e1}, {-e3, e2, -e1, e0}}};
-  return G;
-}
 
-AdMat34 ad_quat_E(AdQuat q)
-{
-  double e0 = q.e[0], e1 = q.e[1], e2 = q.e[2], e3 = q.e[3];
-  AdMat34 E = {{{-e1, e0, -e3, e2}, {-e2, e3, e0, -e1}, {-e3, -e2, e1, e0}}};
-  return E;
-}
 
-AdVec3 ad_mat34_mul(const AdMat34 *M, AdQuat x)
-{
-  double r[3];
-  for (int i = 0; i < 3; i++)
-    r[i] = M->m[i][0] * x.e[0] + M->m[i][1] * x.e[1] + M->m[i][2] * x.e[2] + M->m[i][3] * x.e[3];
-  return ad_v3(r[0], r[1], r[2]);
-}
 
-AdQuat ad_mat34_tmul(const AdMat34 *M, AdVec3 v)
-{
-  AdQuat r;
-  for (int j = 0; j < 4; j++)
-    r.e[j] = M->m[0][j] * v.x + M->m[1][j] * v.y + M->m[2][j] * v.z;
-  return r;
-}
 
 AdVec3 ad_quat_omega_body(AdQuat e, AdQuat ed)
 {
@@ -149,13 +114,3 @@ AdMat34 ad_quat_B(AdQuat e, AdVec3 s)
   return B;
 }
 
-AdQuat ad_quat_B_tmul(AdQuat e, AdVec3 s, AdVec3 x)
-{
-  AdVec3 ev = ad_quat_vec(e);
-  double e0 = e.e[0];
-  double first = 2.0 * ad_v3_dot(x, ad_v3_add(ad_v3_scale(s, e0), ad_v3_cross(ev, s)));
-  /* 2 ((ê·x) s + s × (e0 x − ê × x)) */
-  AdVec3 w = ad_v3_sub(ad_v3_scale(x, e0), ad_v3_cross(ev, x));
-  AdVec3 rest = ad_v3_scale(ad_v3_add(ad_v3_scale(s, ad_v3_dot(ev, x)), ad_v3_cross(s, w)), 2.0);
-  return ad_quat(first, rest.x, rest.y, rest.z);
-}
