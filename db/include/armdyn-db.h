@@ -1,0 +1,10 @@
+/* armdyn-db.h — the whole public API of the ArmDyn store (db/).
+ * Include this, or the one header of the aggregate you use. */
+#ifndef ARMDYN_DB_H
+#define ARMDYN_DB_H
+
+#include "ad-db.h"
+#include "ad-patient.h"
+#include "ad-session.h"
+
+#endif
