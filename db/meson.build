@@ -1,11 +1,25 @@
 # db/: the SQLite store, the only code that speaks SQL (DESIGN §2).
 # GLib + SQLite; one module per aggregate; public headers in include/.
 db_inc = include_directories('include')
+db_private_inc = include_directories('src')
 glib_dep = dependency('glib-2.0', version: '>= 2.74')
 sqlite_dep = dependency('sqlite3', version: '>= 3.40')
 
-# Until the implementation lands in the next commit the dependency only
-# carries the headers.
+db_sources = files(
+  'src/ad-db.c',       # open, checks, migrations driver, backup, shared helpers
+  'src/ad-schema.c',   # the schema of every version
+  'src/ad-text.c',     # search key folding, validation helpers
+  'src/ad-patient.c',
+  'src/ad-session.c',
+  'src/ad-demo.c',
+)
+
+db_lib = static_library('armdyn-db', db_sources,
+  include_directories: [db_inc, config_inc],
+  dependencies: [glib_dep, sqlite_dep, m_dep],
+  install: false)
+
 db_dep = declare_dependency(
+  link_with: db_lib,
   include_directories: db_inc,
   dependencies: [glib_dep, sqlite_dep])

@@ -1,1 +1,11 @@
-# db tests: test(..., suite: 'db')
+# db tests: no display; each program works in its own temporary folder.
+db_tests = {
+  'patient': files('test_patient.c'),
+}
+foreach name, src : db_tests
+  test('db-' + name,
+    executable('test-db-' + name, src,
+      include_directories: [test_inc, db_private_inc, config_inc],
+      dependencies: [db_dep]),
+    suite: 'db', env: test_env, timeout: 60)
+endforeach

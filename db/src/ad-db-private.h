@@ -1,0 +1,81 @@
+/* ad-db-private.h — what the modules of db/ share and nobody else sees:
+ * the connection struct, the statement cache, transactions, SQLite error
+ * conversion, the audit log writer and the validation helpers.
+ */
+#ifndef AD_DB_PRIVATE_H
+#define AD_DB_PRIVATE_H
+
+#include "ad-db.h"
+
+#include "config.h"
+
+#include <glib/gi18n-lib.h>
+#include <sqlite3.h>
+
+struct _AdDb {
+  sqlite3 *conn;          /* the one connection; NULL after close */
+  gchar *path;            /* file name as opened */
+  gchar *actor;           /* who the audit log names */
+  int schema_version;     /* PRAGMA user_version after open/migration */
+  GHashTable *stmts;      /* SQL text (static string) → prepared sqlite3_stmt* */
+  int tx_depth;           /* nesting of ad_db_begin() */
+  gboolean tx_failed;     /* an inner level asked for a rollback */
+};
+
+/* The cached, reset statement for `sql` (a string literal: the cache keys
+ * on its text), prepared once with SQLITE_PREPARE_PERSISTENT. Bindings are
+ * cleared. NULL with error on failure. */
+sqlite3_stmt *ad_db_stmt(AdDb *db, const char *sql, GError **error);
+
+/* Sets *error from the connection's current extended code and message,
+ * read at once; `what` says what was being done ("adding the patient").
+ * Maps BUSY/LOCKED to AD_DB_ERROR_BUSY, CONSTRAINT to ..._CONSTRAINT,
+ * CORRUPT/NOTADB to ..._CORRUPT. Always returns FALSE. */
+gboolean ad_db_fail(AdDb *db, GError **error, const char *what);
+
+/* Steps a statement that returns no rows; anything but SQLITE_DONE is an
+ * error. The statement is reset afterwards. */
+gboolean ad_db_step_done(AdDb *db, sqlite3_stmt *st, GError **error, const char *what);
+
+/* Runs SQL without parameters (schema scripts, PRAGMAs). */
+gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what);
+
+/* Transactions: BEGIN IMMEDIATE at the outermost level; ad_db_end()
+ * commits when every level succeeded, else rolls back. Returns FALSE (with
+ * error) when `ok` was FALSE or the commit failed; error may already be set
+ * by the caller when ok is FALSE (it is then left as it is). */
+gboolean ad_db_begin(AdDb *db, GError **error);
+gboolean ad_db_end(AdDb *db, gboolean ok, GError **error);
+
+/* Appends an audit entry inside the current transaction. action is
+ * "insert", "update" or "delete"; detail may be NULL. */
+gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 entity_id,
+                     const char *detail, GError **error);
+
+/* Now in UTC as "YYYY-MM-DDTHH:MM:SSZ" (g_free). */
+gchar *ad_db_now_utc(void);
+
+/* Text binding that keeps the bytes exactly (NULL binds SQL NULL). */
+int ad_db_bind_text(sqlite3_stmt *st, int index, const char *text);
+/* Column as a new string, NULL for SQL NULL; exact bytes. */
+gchar *ad_db_column_text(sqlite3_stmt *st, int col);
+
+/* Validation helpers: each sets AD_DB_ERROR_INVALID naming `field`. */
+gboolean ad_db_check_text(const char *text, gboolean required, const char *field, GError **error);
+/* Strict "YYYY-MM-DD" of a real calendar day; when not_future, not after
+ * today's local date. */
+gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_future,
+                          const char *field, GError **error);
+gboolean ad_db_check_finite_range(double v, double lo, double hi, const char *field,
+                                  const char *unit, GError **error);
+
+/* Schema (ad-schema.c). */
+/* SQL script that creates version `version` from version - 1 (1 ≤ version ≤
+ * AD_DB_SCHEMA_VERSION). Used by the migrations and by the tests that make
+ * files of every old version. */
+const char *ad_db_schema_step(int version);
+/* Migrates the open connection to AD_DB_SCHEMA_VERSION, each step in its
+ * own BEGIN IMMEDIATE … COMMIT that also sets user_version. */
+gboolean ad_db_migrate(AdDb *db, GError **error);
+
+#endif

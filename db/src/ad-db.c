@@ -1,0 +1,564 @@
+/* ad-db.c — opening, checking, migrating, backing up and closing the
+ * store, plus the helpers every module shares (statement cache, errors,
+ * transactions, audit log). See ad-db.h for the rules it enforces.
+ *
+ * Order on open matters: nothing is written to a file before it has been
+ * recognised as ours (application_id, or a brand-new empty file) and has
+ * passed the integrity check — even `journal_mode=WAL` rewrites the
+ * header, so it comes after. A corrupt or foreign file is left
+ * byte-identical.
+ */
+#include "ad-db-private.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <glib/gstdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+G_DEFINE_QUARK(ad-db-error-quark, ad_db_error)
+
+/* ---- shared helpers ---------------------------------------------------- */
+
+static AdDbErrorCode code_for_sqlite(int rc)
+{
+  switch (rc & 0xff) {
+  case SQLITE_BUSY:
+  case SQLITE_LOCKED: return AD_DB_ERROR_BUSY;
+  case SQLITE_CONSTRAINT: return AD_DB_ERROR_CONSTRAINT;
+  case SQLITE_CORRUPT:
+  case SQLITE_NOTADB: return AD_DB_ERROR_CORRUPT;
+  case SQLITE_CANTOPEN:
+  case SQLITE_IOERR:
+  case SQLITE_FULL:
+  case SQLITE_READONLY: return AD_DB_ERROR_IO;
+  default: return AD_DB_ERROR_SQLITE;
+  }
+}
+
+gboolean ad_db_fail(AdDb *db, GError **error, const char *what)
+{
+  /* Code and message are read together, before anything else can touch
+   * the connection. */
+  int rc = sqlite3_extended_errcode(db->conn);
+  const char *msg = sqlite3_errmsg(db->conn);
+  g_set_error(error, AD_DB_ERROR, code_for_sqlite(rc),
+              _("%s: %s failed: %s (SQLite error %d)."), db->path, what, msg, rc);
+  return FALSE;
+}
+
+sqlite3_stmt *ad_db_stmt(AdDb *db, const char *sql, GError **error)
+{
+  sqlite3_stmt *st = g_hash_table_lookup(db->stmts, sql);
+  if (st) {
+    sqlite3_reset(st);
+    sqlite3_clear_bindings(st);
+    return st;
+  }
+  if (sqlite3_prepare_v3(db->conn, sql, -1, SQLITE_PREPARE_PERSISTENT, &st, NULL) != SQLITE_OK) {
+    ad_db_fail(db, error, _("preparing a query"));
+    sqlite3_finalize(st);
+    return NULL;
+  }
+  g_hash_table_insert(db->stmts, (gpointer)sql, st);
+  return st;
+}
+
+gboolean ad_db_step_done(AdDb *db, sqlite3_stmt *st, GError **error, const char *what)
+{
+  int rc = sqlite3_step(st);
+  gboolean ok = rc == SQLITE_DONE;
+  if (!ok)
+    ad_db_fail(db, error, what);
+  sqlite3_reset(st);
+  return ok;
+}
+
+gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what)
+{
+  if (sqlite3_exec(db->conn, sql, NULL, NULL, NULL) != SQLITE_OK)
+    return ad_db_fail(db, error, what);
+  return TRUE;
+}
+
+gboolean ad_db_begin(AdDb *db, GError **error)
+{
+  if (db->tx_depth == 0) {
+    sqlite3_stmt *st = ad_db_stmt(db, "BEGIN IMMEDIATE", error);
+    if (!st || !ad_db_step_done(db, st, error, _("starting a transaction")))
+      return FALSE;
+    db->tx_failed = FALSE;
+  }
+  db->tx_depth++;
+  return TRUE;
+}
+
+static void rollback(AdDb *db)
+{
+  /* After some errors SQLite has already rolled back by itself. */
+  if (!sqlite3_get_autocommit(db->conn))
+    sqlite3_exec(db->conn, "ROLLBACK", NULL, NULL, NULL);
+}
+
+gboolean ad_db_end(AdDb *db, gboolean ok, GError **error)
+{
+  g_return_val_if_fail(db->tx_depth > 0, FALSE);
+  if (!ok)
+    db->tx_failed = TRUE;
+  if (--db->tx_depth > 0)
+    return ok;
+  if (db->tx_failed) {
+    rollback(db);
+    return FALSE;
+  }
+  GError *local = NULL;
+  sqlite3_stmt *st = ad_db_stmt(db, "COMMIT", &local);
+  if (st && ad_db_step_done(db, st, &local, _("saving the changes")))
+    return TRUE;
+  rollback(db);
+  g_propagate_error(error, local);
+  return FALSE;
+}
+
+gchar *ad_db_now_utc(void)
+{
+  GDateTime *now = g_date_time_new_now_utc();
+  gchar *s = g_date_time_format(now, "%Y-%m-%dT%H:%M:%SZ");
+  g_date_time_unref(now);
+  return s;
+}
+
+int ad_db_bind_text(sqlite3_stmt *st, int index, const char *text)
+{
+  if (!text)
+    return sqlite3_bind_null(st, index);
+  return sqlite3_bind_text(st, index, text, (int)strlen(text), SQLITE_TRANSIENT);
+}
+
+gchar *ad_db_column_text(sqlite3_stmt *st, int col)
+{
+  if (sqlite3_column_type(st, col) == SQLITE_NULL)
+    return NULL;
+  const unsigned char *t = sqlite3_column_text(st, col);
+  int n = sqlite3_column_bytes(st, col);
+  return g_strndup((const char *)t, (gsize)n);
+}
+
+gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 entity_id,
+                     const char *detail, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db,
+      "INSERT INTO audit_log (at_utc, actor, action, entity, entity_id, detail)"
+      " VALUES (?1, ?2, ?3, ?4, ?5, ?6)", error);
+  if (!st)
+    return FALSE;
+  gchar *now = ad_db_now_utc();
+  ad_db_bind_text(st, 1, now);
+  ad_db_bind_text(st, 2, db->actor);
+  ad_db_bind_text(st, 3, action);
+  ad_db_bind_text(st, 4, entity);
+  sqlite3_bind_int64(st, 5, entity_id);
+  ad_db_bind_text(st, 6, detail);
+  g_free(now);
+  return ad_db_step_done(db, st, error, _("writing the audit log"));
+}
+
+/* ---- paths ------------------------------------------------------------- */
+
+gchar *ad_db_default_path(void)
+{
+  return g_build_filename(g_get_user_data_dir(), "armdyn", "armdyn.db", NULL);
+}
+
+gchar *ad_db_resolve_path(const char *override)
+{
+  if (override && *override)
+    return g_strdup(override);
+  const char *env = g_getenv("ARMDYN_DB");
+  if (env && *env)
+    return g_strdup(env);
+  return ad_db_default_path();
+}
+
+/* Creates an empty file readable by its owner only (SQLite gives the -wal
+ * and -shm files the same mode). FALSE with error when it exists or
+ * cannot be made. */
+static gboolean create_private_file(const char *path, GError **error)
+{
+  gchar *dir = g_path_get_dirname(path);
+  int made = g_mkdir_with_parents(dir, 0700);
+  int saved = errno;
+  if (made != 0) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: cannot create the folder: %s."), dir,
+                g_strerror(saved));
+    g_free(dir);
+    return FALSE;
+  }
+  g_free(dir);
+  int fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    saved = errno;
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: cannot create the file: %s."), path,
+                g_strerror(saved));
+    return FALSE;
+  }
+  /* The umask may have taken bits away, never added: 0600 holds. */
+  close(fd);
+  return TRUE;
+}
+
+/* ---- open -------------------------------------------------------------- */
+
+static AdDb *db_alloc(const char *path)
+{
+  AdDb *db = g_new0(AdDb, 1);
+  db->path = g_strdup(path);
+  db->actor = g_strdup(g_get_user_name());
+  db->stmts = g_hash_table_new(g_str_hash, g_str_equal);
+  return db;
+}
+
+void ad_db_close(AdDb *db)
+{
+  if (!db)
+    return;
+  if (db->conn) {
+    GHashTableIter it;
+    gpointer st;
+    g_hash_table_iter_init(&it, db->stmts);
+    while (g_hash_table_iter_next(&it, NULL, &st))
+      sqlite3_finalize(st);
+    sqlite3_close_v2(db->conn);
+  }
+  g_hash_table_destroy(db->stmts);
+  g_free(db->path);
+  g_free(db->actor);
+  g_free(db);
+}
+
+static gboolean query_int(AdDb *db, const char *sql, gint64 *out, GError **error,
+                          const char *what)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
+  if (!st)
+    return FALSE;
+  int rc = sqlite3_step(st);
+  if (rc != SQLITE_ROW) {
+    ad_db_fail(db, error, what);
+    sqlite3_reset(st);
+    return FALSE;
+  }
+  *out = sqlite3_column_int64(st, 0);
+  sqlite3_reset(st);
+  return TRUE;
+}
+
+/* Problems reported by integrity_check/quick_check or foreign_key_check;
+ * an empty array when clean. */
+static GPtrArray *integrity_problems(AdDb *db, gboolean quick, gboolean foreign_keys,
+                                     GError **error)
+{
+  GPtrArray *problems = g_ptr_array_new_with_free_func(g_free);
+  sqlite3_stmt *st = ad_db_stmt(db, quick ? "PRAGMA quick_check" : "PRAGMA integrity_check",
+                                error);
+  if (!st)
+    goto fail;
+  int rc;
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+    const char *line = (const char *)sqlite3_column_text(st, 0);
+    if (line && strcmp(line, "ok") != 0)
+      g_ptr_array_add(problems, g_strdup(line));
+  }
+  sqlite3_reset(st);
+  if (rc != SQLITE_DONE) {
+    /* A file so damaged that the check cannot run is corrupt too. */
+    int xrc = sqlite3_extended_errcode(db->conn);
+    if ((xrc & 0xff) == SQLITE_CORRUPT || (xrc & 0xff) == SQLITE_NOTADB) {
+      g_ptr_array_add(problems, g_strdup(sqlite3_errmsg(db->conn)));
+      return problems;
+    }
+    ad_db_fail(db, error, _("checking the integrity"));
+    goto fail;
+  }
+  if (foreign_keys) {
+    st = ad_db_stmt(db, "PRAGMA foreign_key_check", error);
+    if (!st)
+      goto fail;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW)
+      g_ptr_array_add(problems,
+                      g_strdup_printf(_("row %lld of table %s refers to a missing row of %s"),
+                                      (long long)sqlite3_column_int64(st, 1),
+                                      (const char *)sqlite3_column_text(st, 0),
+                                      (const char *)sqlite3_column_text(st, 2)));
+    sqlite3_reset(st);
+    if (rc != SQLITE_DONE) {
+      ad_db_fail(db, error, _("checking foreign keys"));
+      goto fail;
+    }
+  }
+  return problems;
+fail:
+  g_ptr_array_unref(problems);
+  return NULL;
+}
+
+static gboolean set_corrupt_error(AdDb *db, GPtrArray *problems, GError **error)
+{
+  GString *all = g_string_new(NULL);
+  for (guint i = 0; i < problems->len && i < 5; i++)
+    g_string_append_printf(all, "%s%s", i ? "; " : "", (const char *)problems->pdata[i]);
+  g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_CORRUPT,
+              _("%s is damaged and was not changed (%u problems: %s). Restore it from a backup."),
+              db->path, problems->len, all->str);
+  g_string_free(all, TRUE);
+  return FALSE;
+}
+
+/* Recognises the file before anything is written: ours, new and empty,
+ * or refused. */
+static gboolean identify(AdDb *db, gboolean *is_new, GError **error)
+{
+  gint64 app_id = 0, version = 0, objects = 0;
+  GError *local = NULL;
+  if (!query_int(db, "PRAGMA application_id", &app_id, &local, "reading the header") ||
+      !query_int(db, "PRAGMA user_version", &version, &local, "reading the header") ||
+      !query_int(db, "SELECT count(*) FROM sqlite_schema", &objects, &local,
+                 "reading the header")) {
+    int rc = sqlite3_extended_errcode(db->conn) & 0xff;
+    if (rc == SQLITE_NOTADB) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_FOREIGN,
+                  _("%s is not an ArmDyn database (not an SQLite file); it was not changed."),
+                  db->path);
+      g_error_free(local);
+    } else if (rc == SQLITE_CORRUPT) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_CORRUPT,
+                  _("%s is damaged and was not changed (%s). Restore it from a backup."),
+                  db->path, local->message);
+      g_error_free(local);
+    } else {
+      g_propagate_error(error, local);
+    }
+    return FALSE;
+  }
+  *is_new = app_id == 0 && version == 0 && objects == 0;
+  if (!*is_new && app_id != AD_DB_APPLICATION_ID) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_FOREIGN,
+                _("%s is an SQLite file of another program (application id %lld); it was not changed."),
+                db->path, (long long)app_id);
+    return FALSE;
+  }
+  if (version > AD_DB_SCHEMA_VERSION) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_TOO_NEW,
+                _("%s was written by a newer ArmDyn (schema version %lld, this program knows %d); update ArmDyn to open it."),
+                db->path, (long long)version, AD_DB_SCHEMA_VERSION);
+    return FALSE;
+  }
+  db->schema_version = (int)version;
+  return TRUE;
+}
+
+static gboolean configure(AdDb *db, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, "PRAGMA journal_mode = WAL", error);
+  if (!st)
+    return FALSE;
+  if (sqlite3_step(st) != SQLITE_ROW) {
+    ad_db_fail(db, error, _("switching to write-ahead logging"));
+    sqlite3_reset(st);
+    return FALSE;
+  }
+  gboolean wal = g_ascii_strcasecmp((const char *)sqlite3_column_text(st, 0), "wal") == 0;
+  sqlite3_reset(st);
+  if (!wal) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("%s: write-ahead logging is not available on this file system."), db->path);
+    return FALSE;
+  }
+  if (!ad_db_exec(db, "PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON", error,
+                  _("configuring the connection")))
+    return FALSE;
+  gint64 fk = 0;
+  if (!query_int(db, "PRAGMA foreign_keys", &fk, error, _("configuring the connection")))
+    return FALSE;
+  if (fk != 1) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_SQLITE,
+                _("%s: this SQLite cannot enforce foreign keys."), db->path);
+    return FALSE;
+  }
+  return TRUE;
+}
+
+/* "<path>.v<N>.<UTC time>.bak", made before the first migration. */
+static gboolean backup_before_migration(AdDb *db, GError **error)
+{
+  GDateTime *now = g_date_time_new_now_utc();
+  gchar *stamp = g_date_time_format(now, "%Y%m%dT%H%M%SZ");
+  g_date_time_unref(now);
+  gchar *dest = g_strdup_printf("%s.v%d.%s.bak", db->path, db->schema_version, stamp);
+  g_free(stamp);
+  gboolean ok = ad_db_backup(db, dest, error);
+  g_free(dest);
+  return ok;
+}
+
+AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
+{
+  g_return_val_if_fail(path && *path, NULL);
+  if (!g_file_test(path, G_FILE_TEST_EXISTS)) {
+    if (!(flags & AD_DB_OPEN_CREATE)) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: no such database."), path);
+      return NULL;
+    }
+    GError *local = NULL;
+    /* Losing a creation race to another process is fine: open theirs. */
+    if (!create_private_file(path, &local) && !g_file_test(path, G_FILE_TEST_EXISTS)) {
+      g_propagate_error(error, local);
+      return NULL;
+    }
+    g_clear_error(&local);
+  }
+  AdDb *db = db_alloc(path);
+  int rc = sqlite3_open_v2(path, &db->conn, SQLITE_OPEN_READWRITE | SQLITE_OPEN_EXRESCODE, NULL);
+  if (rc != SQLITE_OK) {
+    if (db->conn)
+      ad_db_fail(db, error, _("opening"));
+    else
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: cannot open: %s."), path,
+                  sqlite3_errstr(rc));
+    ad_db_close(db);
+    return NULL;
+  }
+  sqlite3_busy_timeout(db->conn, AD_DB_BUSY_TIMEOUT_MS);
+  gboolean is_new = FALSE;
+  if (!identify(db, &is_new, error))
+    goto fail;
+  if (!is_new) {
+    GPtrArray *problems = integrity_problems(db, (flags & AD_DB_OPEN_QUICK_CHECK) != 0, FALSE,
+                                             error);
+    if (!problems)
+      goto fail;
+    gboolean clean = problems->len == 0;
+    if (!clean)
+      set_corrupt_error(db, problems, error);
+    g_ptr_array_unref(problems);
+    if (!clean)
+      goto fail;
+  }
+  if (!configure(db, error))
+    goto fail;
+  if (!is_new && db->schema_version < AD_DB_SCHEMA_VERSION && !backup_before_migration(db, error))
+    goto fail;
+  if (!ad_db_migrate(db, error))
+    goto fail;
+  return db;
+fail:
+  ad_db_close(db);
+  return NULL;
+}
+
+const char *ad_db_get_path(const AdDb *db)
+{
+  return db->path;
+}
+
+int ad_db_get_schema_version(const AdDb *db)
+{
+  return db->schema_version;
+}
+
+void ad_db_set_actor(AdDb *db, const char *actor)
+{
+  g_free(db->actor);
+  db->actor = g_strdup(actor && *actor ? actor : g_get_user_name());
+}
+
+const char *ad_db_get_actor(const AdDb *db)
+{
+  return db->actor;
+}
+
+/* ---- check and backup -------------------------------------------------- */
+
+gboolean ad_db_check(AdDb *db, GPtrArray **problems, GError **error)
+{
+  GPtrArray *found = integrity_problems(db, FALSE, TRUE, error);
+  if (!found)
+    return FALSE;
+  gboolean clean = found->len == 0;
+  if (!clean)
+    set_corrupt_error(db, found, error);
+  if (problems)
+    *problems = found;
+  else
+    g_ptr_array_unref(found);
+  return clean;
+}
+
+gboolean ad_db_backup(AdDb *db, const char *dest_path, GError **error)
+{
+  g_return_val_if_fail(dest_path && *dest_path, FALSE);
+  if (g_file_test(dest_path, G_FILE_TEST_EXISTS)) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("%s already exists; a backup never overwrites a file."), dest_path);
+    return FALSE;
+  }
+  if (!create_private_file(dest_path, error))
+    return FALSE;
+  sqlite3 *dest = NULL;
+  int rc = sqlite3_open_v2(dest_path, &dest, SQLITE_OPEN_READWRITE | SQLITE_OPEN_EXRESCODE, NULL);
+  if (rc == SQLITE_OK) {
+    sqlite3_backup *b = sqlite3_backup_init(dest, "main", db->conn, "main");
+    if (b) {
+      /* Copy in one go; if another connection holds a lock, wait and retry
+       * (a step restarts when the source changes under it). */
+      while ((rc = sqlite3_backup_step(b, -1)) == SQLITE_BUSY || rc == SQLITE_LOCKED)
+        sqlite3_sleep(20);
+      sqlite3_backup_finish(b);
+    }
+    rc = sqlite3_extended_errcode(dest);
+  }
+  if (rc != SQLITE_OK && rc != SQLITE_DONE) {
+    g_set_error(error, AD_DB_ERROR, code_for_sqlite(rc),
+                _("%s: the backup failed: %s (SQLite error %d)."), dest_path,
+                dest ? sqlite3_errmsg(dest) : sqlite3_errstr(rc), rc);
+    sqlite3_close_v2(dest);
+    g_unlink(dest_path);
+    return FALSE;
+  }
+  sqlite3_close_v2(dest);
+  return TRUE;
+}
+
+/* ---- counts ------------------------------------------------------------ */
+
+gchar *ad_db_counts_describe(const AdDbCounts *c)
+{
+  GString *s = g_string_new(NULL);
+  struct {
+    gint64 n;
+    const char *one, *many;
+  } parts[] = {
+    /* Translators: parts of "2 sessions, 7 trials" in a delete confirmation. */
+    {c->sessions, N_("%lld session"), N_("%lld sessions")},
+    {c->calibrations, N_("%lld calibration"), N_("%lld calibrations")},
+    {c->trials, N_("%lld trial"), N_("%lld trials")},
+    {c->points, N_("%lld digitised point"), N_("%lld digitised points")},
+    {c->analyses, N_("%lld analysis"), N_("%lld analyses")},
+    {c->reports, N_("%lld report"), N_("%lld reports")},
+  };
+  for (gsize i = 0; i < G_N_ELEMENTS(parts); i++) {
+    if (parts[i].n <= 0)
+      continue;
+    if (s->len)
+      g_string_append(s, _(", "));
+    const char *fmt = g_dngettext(GETTEXT_PACKAGE, parts[i].one, parts[i].many,
+                                  (gulong)parts[i].n);
+    /* The formats come from the table above (all "%lld …"). */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+    g_string_append_printf(s, fmt, (long long)parts[i].n);
+#pragma GCC diagnostic pop
+  }
+  return g_string_free(s, FALSE);
+}

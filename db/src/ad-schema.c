@@ -1,0 +1,274 @@
+/* ad-schema.c — the schema of the store, version by version, and the
+ * migrations N → N+1 (PRAGMA user_version).
+ *
+ * Every old step is kept verbatim: a migration from version k runs the
+ * steps k+1 … AD_DB_SCHEMA_VERSION in order, and the tests build a file of
+ * each old version by running the first steps only. Never edit a step that
+ * has shipped; add a new one.
+ *
+ * Conventions: STRICT tables; every physical quantity carries its unit in
+ * the column name (mass_kg, u_px, frame_rate_hz); times are UTC text
+ * "YYYY-MM-DDTHH:MM:SSZ", dates "YYYY-MM-DD"; owned rows cascade on delete.
+ */
+#include "ad-db-private.h"
+
+/* Version 1: patients, sessions and the audit log. */
+static const char schema_v1[] =
+  "CREATE TABLE patients ("
+  "  id INTEGER PRIMARY KEY,"
+  "  name TEXT NOT NULL CHECK (length(name) > 0),"
+  "  code TEXT,"
+  /* ad_text_fold(name) '\n' ad_text_fold(code): kept by the API for search */
+  "  search_key TEXT NOT NULL,"
+  "  birth_date TEXT NOT NULL CHECK (birth_date GLOB '[0-9][0-9][0-9][0-9]-[0-1][0-9]-[0-3][0-9]'),"
+  "  sex TEXT NOT NULL CHECK (sex IN ('F', 'M')),"
+  "  mass_kg REAL NOT NULL CHECK (mass_kg > 0),"
+  "  height_m REAL NOT NULL CHECK (height_m > 0),"
+  "  dominant_side TEXT CHECK (dominant_side IN ('left', 'right')),"
+  "  affected_side TEXT CHECK (affected_side IN ('left', 'right', 'both', 'none')),"
+  "  diagnosis TEXT,"
+  "  notes TEXT,"
+  "  consent INTEGER NOT NULL CHECK (consent IN (0, 1)),"
+  "  consent_date TEXT,"
+  "  created_at TEXT NOT NULL,"
+  "  updated_at TEXT NOT NULL"
+  ") STRICT;"
+  "CREATE INDEX patients_by_search_key ON patients (search_key);"
+  "CREATE TABLE sessions ("
+  "  id INTEGER PRIMARY KEY,"
+  "  patient_id INTEGER NOT NULL REFERENCES patients (id) ON DELETE CASCADE,"
+  "  session_date TEXT NOT NULL CHECK (session_date GLOB '[0-9][0-9][0-9][0-9]-[0-1][0-9]-[0-3][0-9]'),"
+  "  workshop TEXT,"
+  "  technician TEXT,"
+  "  vehicle TEXT,"
+  "  goal TEXT,"
+  "  notes TEXT,"
+  "  created_at TEXT NOT NULL,"
+  "  updated_at TEXT NOT NULL"
+  ") STRICT;"
+  "CREATE INDEX sessions_by_patient ON sessions (patient_id, session_date);"
+  "CREATE TABLE audit_log ("
+  "  id INTEGER PRIMARY KEY,"
+  "  at_utc TEXT NOT NULL,"
+  "  actor TEXT NOT NULL,"
+  "  action TEXT NOT NULL CHECK (action IN ('insert', 'update', 'delete')),"
+  "  entity TEXT NOT NULL,"
+  "  entity_id INTEGER NOT NULL,"
+  "  detail TEXT"
+  ") STRICT;"
+  "CREATE INDEX audit_by_entity ON audit_log (entity, entity_id);";
+
+/* Version 2: the measuring chain — marker protocols and cube definitions
+ * as data, cameras and their DLT calibrations, trials with their videos,
+ * and the digitised 2D points. */
+static const char schema_v2[] =
+  "CREATE TABLE marker_protocols ("
+  "  id INTEGER PRIMARY KEY,"
+  "  name TEXT NOT NULL UNIQUE,"
+  "  description TEXT"
+  ") STRICT;"
+  "CREATE TABLE protocol_markers ("
+  "  protocol_id INTEGER NOT NULL REFERENCES marker_protocols (id) ON DELETE CASCADE,"
+  "  marker_index INTEGER NOT NULL CHECK (marker_index >= 0),"
+  "  label TEXT NOT NULL,"
+  "  segment TEXT NOT NULL CHECK (segment IN ('arm', 'forearm', 'hand', 'trunk')),"
+  "  role TEXT NOT NULL CHECK (role IN ('static', 'dynamic')),"
+  "  PRIMARY KEY (protocol_id, marker_index),"
+  "  UNIQUE (protocol_id, label)"
+  ") STRICT;"
+  "CREATE TABLE cube_definitions ("
+  "  id INTEGER PRIMARY KEY,"
+  "  name TEXT NOT NULL UNIQUE,"
+  "  description TEXT"
+  ") STRICT;"
+  "CREATE TABLE cube_points ("
+  "  cube_id INTEGER NOT NULL REFERENCES cube_definitions (id) ON DELETE CASCADE,"
+  "  point_index INTEGER NOT NULL CHECK (point_index >= 0),"
+  "  label TEXT NOT NULL,"
+  "  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL," /* cube frame */
+  "  PRIMARY KEY (cube_id, point_index)"
+  ") STRICT;"
+  "CREATE TABLE cameras ("
+  "  id INTEGER PRIMARY KEY,"
+  "  session_id INTEGER NOT NULL REFERENCES sessions (id) ON DELETE CASCADE,"
+  "  camera_index INTEGER NOT NULL CHECK (camera_index >= 0),"
+  "  label TEXT,"
+  "  width_px INTEGER CHECK (width_px > 0),"
+  "  height_px INTEGER CHECK (height_px > 0),"
+  "  UNIQUE (session_id, camera_index)"
+  ") STRICT;"
+  "CREATE TABLE calibrations ("
+  "  id INTEGER PRIMARY KEY,"
+  "  camera_id INTEGER NOT NULL REFERENCES cameras (id) ON DELETE CASCADE,"
+  "  cube_id INTEGER REFERENCES cube_definitions (id),"
+  "  image_path TEXT,"
+  "  image_frame INTEGER CHECK (image_frame >= 0),"
+  /* DLT L1..L11 (+ L12..L16 distortion, NULL when absent), REFERENCE §1;
+   * units: L1-L3, L5-L7 px/m, L4, L8 px, L9-L11 1/m, L12.. per the terms */
+  "  dlt_params BLOB NOT NULL CHECK (length(dlt_params) IN (88, 128)),"
+  "  rms_residual_px REAL CHECK (rms_residual_px >= 0),"
+  "  error_3d_mm REAL CHECK (error_3d_mm >= 0),"
+  "  created_at TEXT NOT NULL"
+  ") STRICT;"
+  "CREATE INDEX calibrations_by_camera ON calibrations (camera_id);"
+  "CREATE TABLE calibration_points ("
+  "  calibration_id INTEGER NOT NULL REFERENCES calibrations (id) ON DELETE CASCADE,"
+  "  point_index INTEGER NOT NULL CHECK (point_index >= 0)," /* index in the cube */
+  "  u_px REAL NOT NULL, v_px REAL NOT NULL,"
+  "  residual_px REAL CHECK (residual_px >= 0),"
+  "  excluded INTEGER NOT NULL CHECK (excluded IN (0, 1)),"
+  "  PRIMARY KEY (calibration_id, point_index)"
+  ") STRICT, WITHOUT ROWID;"
+  "CREATE TABLE trials ("
+  "  id INTEGER PRIMARY KEY,"
+  "  session_id INTEGER NOT NULL REFERENCES sessions (id) ON DELETE CASCADE,"
+  "  kind TEXT NOT NULL CHECK (kind IN ('static', 'dynamic')),"
+  "  label TEXT,"
+  "  protocol_id INTEGER REFERENCES marker_protocols (id),"
+  "  frame_rate_hz REAL NOT NULL CHECK (frame_rate_hz > 0),"
+  "  frame_count INTEGER NOT NULL CHECK (frame_count >= 0),"
+  "  notes TEXT,"
+  "  created_at TEXT NOT NULL"
+  ") STRICT;"
+  "CREATE INDEX trials_by_session ON trials (session_id);"
+  "CREATE TABLE trial_videos ("
+  "  trial_id INTEGER NOT NULL REFERENCES trials (id) ON DELETE CASCADE,"
+  "  camera_id INTEGER NOT NULL REFERENCES cameras (id) ON DELETE CASCADE,"
+  "  video_path TEXT NOT NULL,"
+  "  video_sha256 TEXT CHECK (video_sha256 GLOB '[0-9a-f]*' AND length(video_sha256) = 64),"
+  /* frame of this video that shows trial frame 0 */
+  "  sync_offset_frames INTEGER NOT NULL,"
+  "  PRIMARY KEY (trial_id, camera_id)"
+  ") STRICT, WITHOUT ROWID;"
+  "CREATE INDEX trial_videos_by_camera ON trial_videos (camera_id);"
+  "CREATE TABLE points ("
+  "  trial_id INTEGER NOT NULL REFERENCES trials (id) ON DELETE CASCADE,"
+  "  camera_id INTEGER NOT NULL REFERENCES cameras (id) ON DELETE CASCADE,"
+  "  marker_index INTEGER NOT NULL CHECK (marker_index >= 0),"
+  "  frame INTEGER NOT NULL CHECK (frame >= 0),"                    /* trial frame */
+  "  u_px REAL, v_px REAL,"               /* image coordinates, NULL when occluded */
+  "  source TEXT NOT NULL CHECK (source IN ('manual', 'tracked', 'predicted')),"
+  "  occluded INTEGER NOT NULL CHECK (occluded IN (0, 1)),"
+  "  CHECK (occluded = 1 OR (u_px IS NOT NULL AND v_px IS NOT NULL)),"
+  "  PRIMARY KEY (trial_id, camera_id, marker_index, frame)"
+  ") STRICT, WITHOUT ROWID;"
+  "CREATE INDEX points_by_camera ON points (camera_id);";
+
+/* Version 3: analyses and their results, reports, and the technician's
+ * recommendations on the session. */
+static const char schema_v3[] =
+  "ALTER TABLE sessions ADD COLUMN recommendations TEXT;"
+  "CREATE TABLE analyses ("
+  "  id INTEGER PRIMARY KEY,"
+  "  trial_id INTEGER NOT NULL REFERENCES trials (id) ON DELETE CASCADE,"
+  "  parameters TEXT NOT NULL,"      /* "key=value" lines, as the CLI options */
+  "  engine_version TEXT NOT NULL,"
+  "  created_at TEXT NOT NULL"
+  ") STRICT;"
+  "CREATE INDEX analyses_by_trial ON analyses (trial_id);"
+  "CREATE TABLE analysis_series ("
+  "  analysis_id INTEGER NOT NULL REFERENCES analyses (id) ON DELETE CASCADE,"
+  "  name TEXT NOT NULL,"            /* e.g. "T12y1" */
+  "  unit TEXT NOT NULL,"            /* SI unit of the samples, e.g. "N.m" */
+  "  t0_s REAL NOT NULL,"
+  "  rate_hz REAL NOT NULL CHECK (rate_hz > 0),"
+  "  sample_count INTEGER NOT NULL CHECK (sample_count >= 0),"
+  "  samples BLOB NOT NULL CHECK (length(samples) = 8 * sample_count)," /* float64 LE */
+  "  PRIMARY KEY (analysis_id, name)"
+  ") STRICT, WITHOUT ROWID;"
+  "CREATE TABLE analysis_peaks ("
+  "  analysis_id INTEGER NOT NULL REFERENCES analyses (id) ON DELETE CASCADE,"
+  "  name TEXT NOT NULL,"            /* e.g. "peak elbow flexion torque" */
+  "  unit TEXT NOT NULL,"
+  "  value REAL NOT NULL,"           /* in `unit` */
+  "  at_s REAL,"                     /* trial time of the peak, s */
+  "  PRIMARY KEY (analysis_id, name)"
+  ") STRICT, WITHOUT ROWID;"
+  "CREATE TABLE reports ("
+  "  id INTEGER PRIMARY KEY,"
+  "  session_id INTEGER NOT NULL REFERENCES sessions (id) ON DELETE CASCADE,"
+  "  file_path TEXT NOT NULL,"
+  "  file_sha256 TEXT NOT NULL CHECK (file_sha256 GLOB '[0-9a-f]*' AND length(file_sha256) = 64),"
+  "  created_at TEXT NOT NULL"
+  ") STRICT;"
+  "CREATE INDEX reports_by_session ON reports (session_id);";
+
+const char *ad_db_schema_step(int version)
+{
+  switch (version) {
+  case 1: return schema_v1;
+  case 2: return schema_v2;
+  case 3: return schema_v3;
+  default: return NULL;
+  }
+}
+
+static gboolean read_user_version(AdDb *db, int *version, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, "PRAGMA user_version", error);
+  if (!st)
+    return FALSE;
+  if (sqlite3_step(st) != SQLITE_ROW)
+    return ad_db_fail(db, error, _("reading the schema version"));
+  *version = sqlite3_column_int(st, 0);
+  sqlite3_reset(st);
+  return TRUE;
+}
+
+/* foreign_key_check inside the migration's transaction: any row means the
+ * step would leave dangling references, so it is rolled back. */
+static gboolean foreign_keys_clean(AdDb *db, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, "PRAGMA foreign_key_check", error);
+  if (!st)
+    return FALSE;
+  int rc = sqlite3_step(st);
+  if (rc == SQLITE_ROW) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_CORRUPT,
+                _("%s: table %s has a reference to a missing row of %s; the migration was not made."),
+                db->path, (const char *)sqlite3_column_text(st, 0),
+                (const char *)sqlite3_column_text(st, 2));
+    sqlite3_reset(st);
+    return FALSE;
+  }
+  sqlite3_reset(st);
+  if (rc != SQLITE_DONE)
+    return ad_db_fail(db, error, _("checking foreign keys"));
+  return TRUE;
+}
+
+static gboolean migrate_one(AdDb *db, int to, GError **error)
+{
+  if (!ad_db_begin(db, error))
+    return FALSE;
+  /* Another process may have migrated the file while we waited. */
+  int now = 0;
+  gboolean ok = read_user_version(db, &now, error);
+  if (ok && now < to) {
+    ok = ad_db_exec(db, ad_db_schema_step(to), error, _("updating the database structure"));
+    if (ok) {
+      gchar *sql = g_strdup_printf("PRAGMA application_id = %d; PRAGMA user_version = %d;",
+                                   AD_DB_APPLICATION_ID, to);
+      ok = ad_db_exec(db, sql, error, _("recording the schema version"));
+      g_free(sql);
+    }
+    if (ok)
+      ok = foreign_keys_clean(db, error);
+  }
+  return ad_db_end(db, ok, error);
+}
+
+gboolean ad_db_migrate(AdDb *db, GError **error)
+{
+  for (;;) {
+    int version = 0;
+    if (!read_user_version(db, &version, error))
+      return FALSE;
+    if (version >= AD_DB_SCHEMA_VERSION) {
+      db->schema_version = version;
+      return TRUE;
+    }
+    if (!migrate_one(db, version + 1, error))
+      return FALSE;
+  }
+}

@@ -1,0 +1,169 @@
+/* ad-text.c — text rules of the store: the accent- and case-insensitive
+ * search key, side names, and the validation helpers that name the field
+ * in their message. No SQL here.
+ */
+#include "ad-db-private.h"
+#include "ad-patient.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Letters that Unicode does not decompose into a base letter + accent,
+ * but that a person typing without accents writes as these (lower case:
+ * they are looked up after case folding). */
+static const char *fold_special(gunichar c)
+{
+  switch (c) {
+  case 0x00E6: return "ae"; /* æ */
+  case 0x00F0: return "d";  /* ð */
+  case 0x00F8: return "o";  /* ø */
+  case 0x00FE: return "th"; /* þ */
+  case 0x0111: return "d";  /* đ */
+  case 0x0127: return "h";  /* ħ */
+  case 0x0131: return "i";  /* dotless ı */
+  case 0x0142: return "l";  /* ł */
+  case 0x0153: return "oe"; /* œ */
+  case 0x0167: return "t";  /* ŧ */
+  case 0x2019: return "'";  /* right single quotation mark, as in O’Brien */
+  default: return NULL;
+  }
+}
+
+gchar *ad_text_fold(const char *text)
+{
+  if (!text || !g_utf8_validate(text, -1, NULL))
+    return g_strdup("");
+  /* Fold case first (ß → ss, İ → i + dot), then decompose and drop every
+   * combining mark, so "É", "é" and "e\u0301" all become "e". */
+  gchar *folded = g_utf8_casefold(text, -1);
+  gchar *nfkd = g_utf8_normalize(folded, -1, G_NORMALIZE_NFKD);
+  g_free(folded);
+  GString *out = g_string_sized_new(strlen(nfkd));
+  for (const gchar *q = nfkd; *q; q = g_utf8_next_char(q)) {
+    gunichar c = g_utf8_get_char(q);
+    switch (g_unichar_type(c)) {
+    case G_UNICODE_NON_SPACING_MARK:
+    case G_UNICODE_SPACING_MARK:
+    case G_UNICODE_ENCLOSING_MARK:
+      continue;
+    default:
+      break;
+    }
+    const char *rep = fold_special(c);
+    if (rep)
+      g_string_append(out, rep);
+    else
+      g_string_append_unichar(out, c);
+  }
+  g_free(nfkd);
+  return g_string_free(out, FALSE);
+}
+
+const char *ad_side_to_string(AdSide side)
+{
+  switch (side) {
+  case AD_SIDE_LEFT: return "left";
+  case AD_SIDE_RIGHT: return "right";
+  case AD_SIDE_BOTH: return "both";
+  case AD_SIDE_NONE: return "none";
+  case AD_SIDE_UNSPECIFIED: break;
+  }
+  return "";
+}
+
+gboolean ad_side_from_string(const char *text, AdSide *side)
+{
+  static const AdSide all[] = {AD_SIDE_LEFT, AD_SIDE_RIGHT, AD_SIDE_BOTH, AD_SIDE_NONE};
+  if (!text || !*text) {
+    *side = AD_SIDE_UNSPECIFIED;
+    return TRUE;
+  }
+  for (gsize i = 0; i < G_N_ELEMENTS(all); i++)
+    if (g_ascii_strcasecmp(text, ad_side_to_string(all[i])) == 0) {
+      *side = all[i];
+      return TRUE;
+    }
+  return FALSE;
+}
+
+gboolean ad_db_check_text(const char *text, gboolean required, const char *field, GError **error)
+{
+  if (!text || !*text) {
+    if (!required)
+      return TRUE;
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s is required."), field);
+    return FALSE;
+  }
+  gsize n = strlen(text);
+  if (n > AD_TEXT_MAX_BYTES) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                _("%s is too long (%zu bytes, at most %d)."), field, n, AD_TEXT_MAX_BYTES);
+    return FALSE;
+  }
+  if (!g_utf8_validate(text, (gssize)n, NULL)) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                _("%s is not valid UTF-8 text."), field);
+    return FALSE;
+  }
+  if (required) {
+    /* A name made only of spaces is no name. */
+    gboolean blank = TRUE;
+    for (const gchar *q = text; *q && blank; q = g_utf8_next_char(q))
+      blank = g_unichar_isspace(g_utf8_get_char(q));
+    if (blank) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s is required."), field);
+      return FALSE;
+    }
+  }
+  return TRUE;
+}
+
+gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_future,
+                          const char *field, GError **error)
+{
+  if (!date || !*date) {
+    if (!required)
+      return TRUE;
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s is required."), field);
+    return FALSE;
+  }
+  gboolean shape = strlen(date) == 10 && date[4] == '-' && date[7] == '-';
+  for (int i = 0; shape && i < 10; i++)
+    if (i != 4 && i != 7)
+      shape = g_ascii_isdigit(date[i]);
+  int y = 0, m = 0, d = 0;
+  if (shape) {
+    y = atoi(date);
+    m = atoi(date + 5);
+    d = atoi(date + 8);
+  }
+  if (!shape || y < 1 || !g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y)) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                _("%s must be a calendar date written YYYY-MM-DD (got \"%s\")."), field, date);
+    return FALSE;
+  }
+  if (not_future) {
+    GDateTime *now = g_date_time_new_now_local();
+    gchar *today = g_date_time_format(now, "%Y-%m-%d");
+    g_date_time_unref(now);
+    gboolean future = strcmp(date, today) > 0; /* same fixed-width form: text order = date order */
+    if (future)
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                  _("%s cannot be in the future (%s is after today, %s)."), field, date, today);
+    g_free(today);
+    if (future)
+      return FALSE;
+  }
+  return TRUE;
+}
+
+gboolean ad_db_check_finite_range(double v, double lo, double hi, const char *field,
+                                  const char *unit, GError **error)
+{
+  if (isfinite(v) && v >= lo && v <= hi)
+    return TRUE;
+  /* Translators: "Body mass must be between 20 and 250 kg." */
+  g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s must be between %g and %g %s."),
+              field, lo, hi, unit);
+  return FALSE;
+}

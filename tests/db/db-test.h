@@ -1,0 +1,60 @@
+/* db-test.h — helpers of the db tests: a fresh temporary folder per
+ * program (removed at the end), and a valid patient to start from. */
+#ifndef DB_TEST_H
+#define DB_TEST_H
+
+#include "ad_test.h"
+#include "armdyn-db.h"
+
+#include <glib/gstdio.h>
+
+static gchar *db_test_dir;
+
+/* A path inside the temporary folder (g_free). */
+static inline gchar *db_test_path(const char *name)
+{
+  if (!db_test_dir)
+    db_test_dir = g_dir_make_tmp("armdyn-db-test-XXXXXX", NULL);
+  return g_build_filename(db_test_dir, name, NULL);
+}
+
+static inline void db_test_cleanup(void)
+{
+  if (!db_test_dir)
+    return;
+  GDir *d = g_dir_open(db_test_dir, 0, NULL);
+  const char *n;
+  while (d && (n = g_dir_read_name(d))) {
+    gchar *p = g_build_filename(db_test_dir, n, NULL);
+    g_unlink(p);
+    g_free(p);
+  }
+  if (d)
+    g_dir_close(d);
+  g_rmdir(db_test_dir);
+  g_clear_pointer(&db_test_dir, g_free);
+}
+
+static inline AdPatient *db_test_patient(const char *name)
+{
+  AdPatient *p = ad_patient_new();
+  p->name = g_strdup(name);
+  p->birth_date = g_strdup("1980-05-17");
+  p->sex = AD_SEX_MALE;
+  p->mass_kg = 75.5;
+  p->height_m = 1.78;
+  return p;
+}
+
+static inline gboolean db_test_files_equal(const char *a, const char *b)
+{
+  gchar *ca = NULL, *cb = NULL;
+  gsize na = 0, nb = 0;
+  gboolean ok = g_file_get_contents(a, &ca, &na, NULL) && g_file_get_contents(b, &cb, &nb, NULL) &&
+                na == nb && memcmp(ca, cb, na) == 0;
+  g_free(ca);
+  g_free(cb);
+  return ok;
+}
+
+#endif
