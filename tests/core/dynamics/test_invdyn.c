@@ -197,6 +197,40 @@ static void test_static_poses(void)
   double slever = sa * (b[1].mass * b[1].a + b[2].mass * (L2 + b[2].a));
   AD_CHECK_REL(jm.shoulder_flexion, G * slever, 1e-12, 1e-12);
   printf("  elbow at 90 deg: elbow flexion moment %.6f N·m (hand calc %.6f)\n", jm.elbow_flexion, flex);
+
+  /* Arm abducted 90° (hanging pose turned about +z1 = −X: x1 = +Y,
+   * y1 = −Z), elbow extended: the trunk holds the arm with an abduction
+   * moment Σ m_i g |y_i|, the lateral levers of the three CoMs. */
+  AdMat3 Rc[3];
+  Rc[0] = ad_m3_from_cols(ad_v3(0, 1, 0), ad_v3(0, 0, -1), ad_v3(-1, 0, 0));
+  Rc[1] = ad_m3_from_cols(ad_v3(0, sa, -ca), ad_v3(0, ca, sa), ad_v3(1, 0, 0));
+  Rc[2] = Rc[1];
+  static_result(&m, Rc, &r, q);
+  ad_joint_moments(&jm, &m, q, &r);
+  double lat = 0;
+  for (int i = 0; i < 3; i++)
+    lat += b[i].mass * -q[AD_Q_POS(i) + 1];
+  AD_CHECK(lat > 0.5);
+  AD_CHECK_REL(jm.shoulder_abduction, G * lat, 1e-12, 1e-12);
+  AD_CHECK_REL(r.torque[2], G * lat, 1e-12, 1e-12);
+  AD_CHECK_ABS(jm.shoulder_flexion, 0.0, 1e-12);
+
+  /* Forearm horizontal forward, thumb up (x2 = −X, y2 = −Z ulnar side
+   * down, z2 = −Y), hand in line: the hand's weight would deviate it
+   * ulnarly, so the wrist holds it with a radial deviation moment m3 g a3.
+   * The arm hangs, turned about Z so that g12 · f22 = cos α. */
+  AdMat3 Rd[3];
+  Rd[0] = ad_m3_from_cols(ad_v3(0, 0, 1), ad_v3(-ca, sa, 0), ad_v3(-sa, -ca, 0));
+  Rd[1] = ad_m3_from_cols(ad_v3(-1, 0, 0), ad_v3(0, 0, -1), ad_v3(0, -1, 0));
+  Rd[2] = Rd[1];
+  static_result(&m, Rd, &r, q);
+  ad_joint_moments(&jm, &m, q, &r);
+  AD_CHECK_REL(jm.wrist_radial_dev, G * b[2].mass * b[2].a, 1e-12, 1e-12);
+  AD_CHECK_ABS(jm.wrist_flexion, 0.0, 1e-12);
+  /* the elbow holds forearm and hand, whose CoMs are a2 and L2 + a3 in
+   * front of it; the flexion axis g12 is turned by 90° − α from Y */
+  AD_CHECK_REL(jm.elbow_flexion, G * sa * (b[1].mass * b[1].a + b[2].mass * (L2 + b[2].a)),
+               1e-12, 1e-12);
 }
 
 /* REFERENCE §0.2: with tangent-form joint Jacobians (Ψ_e (I − e eᵀ)), each
