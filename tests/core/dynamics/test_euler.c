@@ -156,6 +156,14 @@ static void test_point_jacobian(void)
     AdQuat bt = ad_quat_B_tmul(e, s, x), bt2 = ad_mat34_tmul(&B, x);
     for (int k = 0; k < 4; k++)
       AD_CHECK_ABS(bt.e[k], bt2.e[k], 1e-14);
+    /* the projections the fast solver relies on, for non-unit e too:
+     * G Bᵀ x = 2 s × (A(e)ᵀ x) and eᵀ Bᵀ x = 2 (A(e) s) · x */
+    AdMat34 G = ad_quat_G(e);
+    AdMat3 A = ad_quat_to_rot(e);
+    AdVec3 gb = ad_mat34_mul(&G, bt);
+    AdVec3 mom = ad_v3_scale(ad_v3_cross(s, ad_m3_tmul_v(A, x)), 2.0);
+    AD_CHECK(ad_v3_norm(ad_v3_sub(gb, mom)) < 1e-14);
+    AD_CHECK_ABS(ad_quat_dot(e, bt), 2.0 * ad_v3_dot(ad_m3_mul_v(A, s), x), 1e-14);
   }
 }
 
