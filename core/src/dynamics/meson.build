@@ -10,4 +10,5 @@ core_sources += files(
 # Forward kinematics and forward dynamics (sim branch).
 core_sources += files(
   'forward_kinematics.c',
+  'simulate.c',
 )

@@ -7,7 +7,7 @@ foreach name : ['euler', 'constraints', 'eom']
 endforeach
 
 # Forward kinematics, simulator, virtual-lab motions (sim branch).
-foreach name : ['forward_kinematics', 'motions']
+foreach name : ['forward_kinematics', 'motions', 'simulate']
   test('core-dynamics-' + name,
     executable('test-core-dynamics-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep),
