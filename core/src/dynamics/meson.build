@@ -6,6 +6,12 @@ core_sources += files(
   'eom_forces.c',
   'eom_torques.c',
 )
+core_sources += files(
+  'invdyn.c',
+  'invdyn_dense.c',
+  'invdyn_fast.c',
+  'joint_moments.c',
+)
 
 # Forward kinematics and forward dynamics (sim branch).
 core_sources += files(
