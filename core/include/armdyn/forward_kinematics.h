@@ -10,14 +10,15 @@
  *
  * Joint angles (rad), right arm (a left arm is mirrored before), each a
  * rotation of the distal frame about an axis fixed in it, applied in this
- * order, positive as a clinician reads it:
+ * order, positive as a clinician reads it (the same axes and signs as the
+ * clinical moments of joint_moments.h):
  *   0 shoulder flexion      about −y1 (y1 = arm y, medial at rest)
  *   1 shoulder abduction    about +z1 (z1 = x1 × y1, posterior at rest)
  *   2 shoulder int. rotation about +x1 (the humerus, pointing to the shoulder)
  *   3 elbow flexion         about −g12 (= −y1)
  *   4 pronation             about +f22 (= forearm x)
  *   5 wrist flexion         about −g23 (= forearm y)
- *   6 wrist ulnar deviation about −h33 (= hand z)
+ *   6 wrist radial deviation about +h33 (= hand z)
  * Shoulder: an intrinsic y–z–x Cardan sequence from the rest pose
  * R_ground_arm = Rot_Y(−90°) (arm hanging along −Z, y1 = +Y, z1 = −X). Its
  * singularity is at abduction ±90° (humerus horizontal to the side), far
@@ -25,7 +26,7 @@
  * virtual-lab motions keep |abduction| ≤ 60°.
  * Elbow: R_arm_forearm = Rot_y(−flexion) · Rot_z(π/2 − α) · Rot_x(pronation),
  * so g12 · f22 = cos α for every angle (the valgus α of the model).
- * Wrist: R_forearm_hand = Rot_y(−flexion) · Rot_z(−deviation), so
+ * Wrist: R_forearm_hand = Rot_y(−flexion) · Rot_z(radial deviation), so
  * g23 · h33 = 0 for every angle. The model must have the DESIGN §3 axes
  * (g12 = arm y, f22 = forearm x, g23 = forearm y, h33 = hand z); joint
  * points are read from the model. All zero: arm hanging, elbow extended

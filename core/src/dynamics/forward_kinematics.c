@@ -81,12 +81,12 @@ static void chain_hand(Frame *f, const AdJointState *js)
 {
   const double *a = js->angle, *r = js->rate, *c = js->accel;
   chain_step(f, 1, -a[5], -r[5], -c[5]);
-  chain_step(f, 2, -a[6], -r[6], -c[6]);
+  chain_step(f, 2, a[6], r[6], c[6]);
 }
 
 static const char *const angle_names[AD_N_JOINT_ANGLES] = {
   "shoulder flexion", "shoulder abduction", "shoulder rotation", "elbow flexion",
-  "pronation", "wrist flexion", "wrist deviation",
+  "pronation", "wrist flexion", "wrist radial deviation",
 };
 
 const char *ad_fk_angle_name(int j)
@@ -228,7 +228,7 @@ AdStatus ad_fk_angles_from_rotations(const AdMat3 R[3], double valgus_rad,
     return ad_error_set(err, AD_ERR_DEGENERATE,
                         "joint angles: hand axis along the wrist flexion axis");
   angle[5] = -a;
-  angle[6] = -b;
+  angle[6] = b;
   if (off) {
     off[0] = off0;
     off[1] = cw;

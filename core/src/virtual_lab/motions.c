@@ -11,8 +11,8 @@
 
 void ad_motion_joint_limits(double lo[AD_N_JOINT_ANGLES], double hi[AD_N_JOINT_ANGLES])
 {
-  static const double l[AD_N_JOINT_ANGLES] = {-20, -10, -30, 5, -10, -40, -20};
-  static const double h[AD_N_JOINT_ANGLES] = {120, 60, 60, 130, 100, 40, 25};
+  static const double l[AD_N_JOINT_ANGLES] = {-20, -10, -30, 5, -10, -40, -25};
+  static const double h[AD_N_JOINT_ANGLES] = {120, 60, 60, 130, 100, 40, 20};
   for (int j = 0; j < AD_N_JOINT_ANGLES; j++) {
     lo[j] = l[j] * DEG;
     hi[j] = h[j] * DEG;

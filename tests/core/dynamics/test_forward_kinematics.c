@@ -196,8 +196,8 @@ static void test_hand_calculated_poses(void)
   AD_CHECK(ad_fk_solve(&m, &js, &r, NULL) == AD_OK);
   AdVec3 hd = ad_v3_sub(r.point[AD_FK_HAND_END], r.point[AD_FK_WRIST]);
   AD_CHECK_MSG(hd.x > 0.99 * L3, "wrist flexion: hand (%g %g %g)", hd.x, hd.y, hd.z);
-  /* Ulnar deviation 30°: the hand swings medially (+Y) past the forearm line. */
-  const double u30[7] = {0, 0, 0, 0, 0, 0, 30};
+  /* Radial deviation −30° (ulnar 30°): the hand swings medially (+Y). */
+  const double u30[7] = {0, 0, 0, 0, 0, 0, -30};
   js = pose(u30);
   AD_CHECK(ad_fk_solve(&m, &js, &r, NULL) == AD_OK);
   hd = ad_v3_sub(r.point[AD_FK_HAND_END], r.point[AD_FK_WRIST]);

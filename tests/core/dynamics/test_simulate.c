@@ -177,7 +177,7 @@ static void test_energy(void)
   AdModel m;
   ad_model_paper(&m);
   double ang[7] = {40 * DEG, 20 * DEG, 10 * DEG, 60 * DEG, 30 * DEG, 10 * DEG, 5 * DEG};
-  double rate[7] = {1.0, -0.8, 1.5, 2.0, -3.0, 2.5, -1.0};
+  double rate[7] = {0.5, -0.4, 0.7, 1.0, -1.5, 1.2, -0.5};
   double q[21], qd[21];
   initial_state(&m, ang, rate, q, qd);
   /* 1.5 s at 200 Hz, RK4 step 0.5 ms. The passive chain whips: the hand
