@@ -7,7 +7,7 @@ foreach name : ['euler', 'constraints', 'eom', 'invdyn', 'golden']
 endforeach
 
 # Forward kinematics, simulator, virtual-lab motions (sim branch).
-foreach name : ['forward_kinematics', 'motions', 'simulate']
+foreach name : ['forward_kinematics', 'motions', 'simulate', 'simulate_invdyn']
   test('core-dynamics-' + name,
     executable('test-core-dynamics-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep),
