@@ -7,3 +7,5 @@ foreach mode : ['golden', 'errors']
     args: [files('test_invdyn.py'), armdyn_cli, mode],
     suite: 'cli', env: test_env)
 endforeach
+test('cli-demo', python3, args: [files('test_demo.py'), armdyn_cli],
+  suite: 'cli', env: test_env)
