@@ -1,6 +1,7 @@
-foreach name : ['csv', 'trc']
+foreach name : ['csv', 'trc', 'calib_ini', 'points']
   test('core-io-' + name,
     executable('test-core-io-' + name, 'test_' + name + '.c',
-      include_directories: test_inc, dependencies: core_dep),
+      include_directories: test_inc, dependencies: core_dep,
+      c_args: '-DARMDYN_SOURCE_DIR="' + meson.project_source_root() + '"'),
     suite: 'core', env: test_env)
 endforeach
