@@ -4,4 +4,5 @@ core_sources += files(
   'trc.c',
   'points_csv.c',
   'calib_ini.c',
+  'pgm.c',
 )

@@ -3,4 +3,5 @@ core_sources += files(
   'rng.c',
   'cube.c',
   'cameras.c',
+  'render.c',
 )
