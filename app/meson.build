@@ -9,6 +9,7 @@ cli_deps = [core_dep]
 cli_sources += files('cli/cmd-demo.c')
 
 # calibrate-reconstruct
+cli_sources += files('cli/cmd-calibrate.c', 'cli/cmd-reconstruct.c', 'cli/cmd-synth-cameras.c')
 
 # motion-analysis
 

@@ -25,6 +25,9 @@ typedef int (*AdCliCommandFn)(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
 
 /* calibrate-reconstruct */
+int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv);
 
 /* motion-analysis */
 

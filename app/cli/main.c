@@ -20,6 +20,9 @@ static const AdCliCommand commands[] = {
   {"demo", ad_cli_demo, N_("print a worked example of the inverse dynamics")},
 
   /* calibrate-reconstruct */
+  {"calibrate", ad_cli_calibrate, N_("calibrate cameras (DLT) from a cube's control points")},
+  {"reconstruct", ad_cli_reconstruct, N_("3D markers (TRC) from the tracks of calibrated cameras")},
+  {"synth-cameras", ad_cli_synth_cameras, N_("write a virtual-lab cube, views and tracks to try them")},
 
   /* motion-analysis */
 

@@ -24,6 +24,7 @@
 #include "armdyn/dlt.h"
 #include "armdyn/rng.h"
 #include "armdyn/status.h"
+#include "armdyn/trc.h"
 #include "armdyn/vec.h"
 
 #ifdef __cplusplus
@@ -99,6 +100,13 @@ AdStatus ad_vlab_camera_dlt(const AdVlabCamera *cam, AdDltCamera *dlt);
  * number of points seen. */
 size_t ad_vlab_observe(const AdVlabCamera *cam, const AdVec3 *X, size_t n, double sigma_px,
                        AdRng *rng, double *uv);
+
+/* ---- demo trajectories ------------------------------------------------ */
+
+/* Fills out (allocated by the caller with ad_trc_new; any size) with
+ * markers named P1, P2 … moving on smooth Lissajous paths inside the 1 m
+ * cube (within 0.2 … 0.8 m on each axis), at out's times. AD_ERR_NOMEM. */
+AdStatus ad_vlab_demo_points(AdTrc *out);
 
 #ifdef __cplusplus
 }

@@ -4,4 +4,5 @@ core_sources += files(
   'cube.c',
   'cameras.c',
   'render.c',
+  'demo_points.c',
 )
