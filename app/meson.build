@@ -10,6 +10,7 @@ cli_sources += files('cli/cmd-demo.c')
 cli_sources += files('cli/cmd-invdyn.c')
 
 # calibrate-reconstruct
+cli_sources += files('cli/cmd-calibrate.c', 'cli/cmd-reconstruct.c', 'cli/cmd-synth-cameras.c')
 
 # motion-analysis
 cli_sources += files('cli/cmd-analyse.c', 'cli/cmd-synth.c')

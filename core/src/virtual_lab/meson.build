@@ -6,4 +6,6 @@ core_sources += files(
   'rng.c',
   'cube.c',
   'cameras.c',
+  'render.c',
+  'demo_points.c',
 )
