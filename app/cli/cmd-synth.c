@@ -2,7 +2,7 @@
  * (issue 4), which `calibrate`, `reconstruct` and `analyse` take in turn:
  *
  *   armdyn-cli synth --motion lift|reach|random --noise PX --out DIR
- *       [--duration S] [--rate HZ] [--seed N] [--resolution vga|hd]
+ *       [--duration S] [--rate HZ] [--seed N] [--resolution 640x480|1920x1080]
  *       [--distortion]
  *
  * DIR receives: cube.csv (id,X,Y,Z, m: the default 1 m cube), cam1.csv and
@@ -32,7 +32,7 @@ static void usage(FILE *f)
 {
   fprintf(f, "%s",
           _("usage: armdyn-cli synth --motion lift|reach|random --noise PX --out DIR\n"
-            "         [--duration S] [--rate HZ] [--seed N] [--resolution vga|hd] "
+            "         [--duration S] [--rate HZ] [--seed N] [--resolution 640x480|1920x1080] "
             "[--distortion]\n"));
 }
 
@@ -119,8 +119,8 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
       seed = strtoull(v, &end, 10);
       ok = *v && *end == '\0';
     } else if (strcmp(opt, "--resolution") == 0) {
-      ok = strcmp(v, "vga") == 0 ? (res = AD_VLAB_VGA, 1)
-           : strcmp(v, "hd") == 0 ? (res = AD_VLAB_HD, 1) : 0;
+      ok = strcmp(v, "640x480") == 0 ? (res = AD_VLAB_VGA, 1)
+           : strcmp(v, "1920x1080") == 0 ? (res = AD_VLAB_HD, 1) : 0;
     } else {
       ad_cli_error(cmd, _("unknown option %s"), opt);
       usage(stderr);

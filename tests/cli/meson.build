@@ -16,3 +16,8 @@ test('cli-calibrate', find_program('test_calibrate.sh'),
   suite: 'cli', env: test_env, timeout: 120)
 
 # motion-analysis
+foreach mode : ['chain', 'conformance', 'errors']
+  test('cli-analyse-' + mode, python3,
+    args: [files('test_analyse.py'), armdyn_cli, mode],
+    suite: 'cli', env: test_env, timeout: 120)
+endforeach
