@@ -11,6 +11,8 @@ bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
 # calibrate-reconstruct
 
 # motion-analysis
+bench_targets += executable('bench-motion', 'bench_motion.c',
+  include_directories: test_inc, dependencies: core_dep)
 
 # database
 

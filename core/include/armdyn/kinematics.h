@@ -21,8 +21,9 @@
  * Gauss–Newton (damped, 7 unknowns, 3 residuals per present marker): the
  * markers sit at fixed body-frame positions measured in the static trial
  * (protocol.h: p' = marker_anat + (a, 0, 0)) and move with the model's
- * bodies. The Jacobian columns are exact: forward kinematics with a unit
- * rate of one joint gives each marker's velocity, i.e. ∂marker/∂θ_j. The
+ * bodies. The Jacobian columns are analytic: a marker distal to joint j
+ * turns about that joint's ground axis a_j through its centre P_j, so
+ * ∂marker/∂θ_j = a_j × (marker − P_j). The
  * first frame (and the first after an unfitted one) starts from the angles
  * of the SVD poses (ad_fk_angles_from_rotations), later frames from the
  * previous solution. Frames where a segment has fewer than 3 markers, or
@@ -111,14 +112,28 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
                                   const AdStaticTrial *st, const AdMarkerTrial *mt,
                                   const AdSmoothOptions *smooth, AdError *err);
 
+/* Largest per-segment RMS marker residual (m) a joint-angle fit may
+ * leave: beyond it the fit found a wrong local minimum (or the markers do
+ * not belong to this subject) and the frame counts as not fitted. */
+#define AD_KIN_MAX_RESIDUAL_M 0.03
+
 /* Fits the 7 joint angles to one frame's markers (the Gauss–Newton of the
  * consistent path). pos, present: the frame's 9 markers (analysis frame,
  * m) and flags; angle: in = starting guess, out = fit (rad);
  * residual_m: 3 per-segment RMS marker distances (m), may be NULL.
  * AD_ERR_BAD_INPUT when a segment has fewer than 3 markers,
- * AD_ERR_NO_CONVERGE when 30 iterations do not settle. */
+ * AD_ERR_NO_CONVERGE when 50 iterations do not settle or a segment's
+ * residual exceeds AD_KIN_MAX_RESIDUAL_M (angle is then unchanged). */
 AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const AdModel *m,
                                  const AdStaticTrial *st, const AdVec3 pos[AD_N_DYN_MARKERS],
                                  const unsigned char present[AD_N_DYN_MARKERS]);
+
+/* The model's 9 marker positions at joint angles `angle` (pred, analysis
+ * frame, m) and their Jacobian jac (27 × 7 row-major, m/rad: row 3i + c is
+ * coordinate c of marker i), as the fit uses them. AD_ERR_BAD_INPUT for a
+ * non-finite angle. */
+AdStatus ad_kinematics_marker_jacobian(double jac[27 * 7], AdVec3 pred[AD_N_DYN_MARKERS],
+                                       const AdModel *m, const AdStaticTrial *st,
+                                       const double angle[7]);
 
 #endif

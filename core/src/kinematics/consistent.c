@@ -42,34 +42,50 @@ static AdStatus predict(AdVec3 pred[AD_N_DYN_MARKERS], AdFkResult *fk, const AdM
   return AD_OK;
 }
 
-/* ∂marker/∂θ_j for all markers: forward kinematics with a unit rate on
- * joint j gives every body point's velocity. jac: 27 × 7 row-major. */
-static AdStatus jacobian(double jac[27 * NJ], const AdModel *m, const AdStaticTrial *st,
-                         const double th[NJ])
+/* ∂marker/∂θ_j for all markers: a marker on body s moves with every joint
+ * j proximal to it as a point on a body turning about the ground axis a_j
+ * through the joint centre P_j, ∂m/∂θ_j = a_j × (m − P_j). The axes are
+ * those of the elementary rotations of forward_kinematics.h, in ground,
+ * at the pose fk: shoulder −Y, then Rot_Y(−π/2 − θ0) ẑ, then the arm's x;
+ * elbow −(arm y), then the forearm's x; wrist −(forearm y), then the
+ * hand's z. (The tests check these columns against finite differences of
+ * the forward kinematics.) jac: 27 × 7 row-major. */
+static void jacobian(double jac[27 * NJ], const AdFkResult *fk, const double th[NJ],
+                     const AdVec3 pred[AD_N_DYN_MARKERS])
 {
-  AdJointState js;
-  memset(&js, 0, sizeof js);
-  memcpy(js.angle, th, sizeof js.angle);
-  for (int j = 0; j < NJ; j++) {
-    for (int i = 0; i < NJ; i++)
-      js.rate[i] = i == j;
-    AdFkResult fk;
-    AdStatus status = ad_fk_solve(m, &js, &fk, NULL);
-    if (status != AD_OK)
-      return status;
-    for (int s = 0; s < 3; s++) {
-      AdVec3 w = ad_m3_mul_v(fk.R[s], fk.omega[s]);
-      AdVec3 vc = ad_q_pos(fk.qd, s);
-      for (int k = 0; k < 3; k++) {
-        AdVec3 v = ad_v3_add(vc, ad_v3_cross(w, ad_m3_mul_v(fk.R[s], marker_body(m, st, s, k))));
-        int row = 3 * (3 * s + k);
-        jac[(row + 0) * NJ + j] = v.x;
-        jac[(row + 1) * NJ + j] = v.y;
-        jac[(row + 2) * NJ + j] = v.z;
-      }
+  double phi = -AD_PI / 2 - th[0];
+  AdVec3 axis[NJ] = {ad_v3(0, -1, 0),
+                     ad_v3(sin(phi), 0, cos(phi)),
+                     ad_m3_col(fk->R[0], 0),
+                     ad_v3_scale(ad_m3_col(fk->R[0], 1), -1.0),
+                     ad_m3_col(fk->R[1], 0),
+                     ad_v3_scale(ad_m3_col(fk->R[1], 1), -1.0),
+                     ad_m3_col(fk->R[2], 2)};
+  static const int body_of[NJ] = {0, 0, 0, 1, 1, 2, 2};
+  static const int centre_of[NJ] = {AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_ELBOW,
+                                    AD_FK_ELBOW, AD_FK_WRIST, AD_FK_WRIST};
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    int s = i / 3;
+    for (int j = 0; j < NJ; j++) {
+      AdVec3 v = body_of[j] <= s
+                     ? ad_v3_cross(axis[j], ad_v3_sub(pred[i], fk->point[centre_of[j]]))
+                     : ad_v3(0, 0, 0);
+      jac[(3 * i + 0) * NJ + j] = v.x;
+      jac[(3 * i + 1) * NJ + j] = v.y;
+      jac[(3 * i + 2) * NJ + j] = v.z;
     }
   }
-  return AD_OK;
+}
+
+AdStatus ad_kinematics_marker_jacobian(double jac[27 * 7], AdVec3 pred[AD_N_DYN_MARKERS],
+                                       const AdModel *m, const AdStaticTrial *st,
+                                       const double angle[7])
+{
+  AdFkResult fk;
+  AdStatus status = predict(pred, &fk, m, st, angle);
+  if (status == AD_OK)
+    jacobian(jac, &fk, angle, pred);
+  return status;
 }
 
 static double cost(const AdVec3 pred[AD_N_DYN_MARKERS], const AdVec3 pos[AD_N_DYN_MARKERS],
@@ -105,10 +121,8 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
     return status;
   double c = cost(pred, pos, present), mu = 1e-6;
   int converged = 0;
-  for (int it = 0; it < 30 && !converged; it++) {
-    status = jacobian(jac, m, st, th);
-    if (status != AD_OK)
-      return status;
+  for (int it = 0; it < 50 && !converged; it++) {
+    jacobian(jac, &fk, th, pred);
     double jtj[NJ * NJ] = {0}, jtr[NJ] = {0};
     for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
       if (!present[i])
@@ -152,7 +166,8 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
       if (ct <= c || norm < 1e-12) {
         memcpy(th, trial, sizeof th);
         memcpy(pred, pt, sizeof pred);
-        converged = norm < 1e-9 || c - ct < 1e-14 * (1.0 + c);
+        fk = fkt;
+        converged = norm < 1e-10 || c - ct <= 1e-15 + 1e-12 * c;
         c = ct;
         mu = fmax(mu * 0.1, 1e-9);
         break;
@@ -164,16 +179,22 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
   }
   if (!converged)
     return AD_ERR_NO_CONVERGE;
-  memcpy(angle, th, sizeof th);
-  if (residual_m)
-    for (int s = 0; s < 3; s++) {
-      double ss = 0.0;
-      for (int k = 0; k < 3; k++) {
-        AdVec3 e = ad_v3_sub(pred[3 * s + k], pos[3 * s + k]);
-        ss += ad_v3_dot(e, e);
-      }
-      residual_m[s] = sqrt(ss / 3.0);
+  double res[3];
+  for (int s = 0; s < 3; s++) {
+    double ss = 0.0;
+    for (int k = 0; k < 3; k++) {
+      AdVec3 e = ad_v3_sub(pred[3 * s + k], pos[3 * s + k]);
+      ss += ad_v3_dot(e, e);
     }
+    res[s] = sqrt(ss / 3.0);
+  }
+  if (residual_m)
+    memcpy(residual_m, res, sizeof res);
+  /* A local minimum far from the markers is a failed fit, not a pose. */
+  if (res[0] > AD_KIN_MAX_RESIDUAL_M || res[1] > AD_KIN_MAX_RESIDUAL_M ||
+      res[2] > AD_KIN_MAX_RESIDUAL_M)
+    return AD_ERR_NO_CONVERGE;
+  memcpy(angle, th, sizeof th);
   return AD_OK;
 }
 
@@ -222,18 +243,20 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     for (int i = 0; i < AD_N_DYN_MARKERS; i++)
       all &= pr[i] != 0;
     if (all) {
-      double guess[NJ];
-      memcpy(guess, th, sizeof guess);
-      if (!have && !initial_guess(guess, m, st, pos))
-        all = 0;
-      if (all && ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
-        memcpy(th, guess, sizeof th);
-        fitted[f] = 1;
-        have = 1;
-        n_fitted++;
-      } else {
-        have = 0; /* restart from the SVD poses after a failure */
+      /* From the previous frame's angles, or (first frame, after a gap, or
+       * when that fails) from the SVD poses of the segments. */
+      for (int attempt = have ? 0 : 1; attempt < 2 && !fitted[f]; attempt++) {
+        double guess[NJ];
+        memcpy(guess, th, sizeof guess);
+        if (attempt == 1 && !initial_guess(guess, m, st, pos))
+          break;
+        if (ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
+          memcpy(th, guess, sizeof th);
+          fitted[f] = 1;
+          n_fitted++;
+        }
       }
+      have = fitted[f];
     } else {
       have = 0;
     }

@@ -1,0 +1,125 @@
+/* The per-frame joint-angle fit of the consistent path
+ * (core/src/kinematics/consistent.c): its analytic marker Jacobian against
+ * central finite differences of the forward kinematics, exact recovery of
+ * known angles from noise-free markers of the virtual lab's subject from
+ * a distant start, the least-squares property with noisy markers, and a
+ * segment with a missing marker refused. */
+#include "ad_test.h"
+#include "armdyn/kinematics.h"
+#include "armdyn/vlab_trial.h"
+
+#include <math.h>
+
+/* The static trial of the virtual subject, in its analysis frame. */
+static AdStaticTrial subject_static(AdVlabSubject *s, AdModel *m)
+{
+  ad_vlab_subject_default(s, ad_v3(0.3, 0.5, 0.9));
+  AdVec3 mk[AD_MK_N_ROLES];
+  ad_vlab_markers(mk, s, s->static_angle, NULL);
+  AdTrc *t = ad_trc_new(1, AD_MK_N_ROLES, 60.0);
+  AdProtocol p = ad_protocol_default();
+  for (int r = 0; r < AD_MK_N_ROLES; r++) {
+    ad_trc_set_name(t, (size_t)r, p.name[r]);
+    ad_trc_set_point(t, 0, (size_t)r, mk[r]);
+  }
+  AdStaticTrial st;
+  AD_CHECK(ad_static_trial_build(&st, t, &p, AD_SIDE_RIGHT, NULL) == AD_OK);
+  ad_trc_free(t);
+  *m = s->model;
+  m->shoulder_centre = ad_v3(0, 0, 0); /* the analysis frame's origin */
+  return st;
+}
+
+static const double poses[3][7] = {{0.3, 0.2, -0.1, 0.8, 0.4, 0.1, -0.05},
+                                   {1.2, 0.5, 0.6, 1.9, 1.2, -0.5, 0.3},
+                                   {-0.2, -0.1, 0.3, 0.2, -0.1, 0.6, -0.3}};
+
+static void test_jacobian_fd(void)
+{
+  AdVlabSubject s;
+  AdModel m;
+  AdStaticTrial st = subject_static(&s, &m);
+  for (int p = 0; p < 3; p++) {
+    double jac[27 * 7], th[7];
+    AdVec3 pred[9], plus[9], minus[9];
+    for (int j = 0; j < 7; j++)
+      th[j] = poses[p][j];
+    AD_CHECK(ad_kinematics_marker_jacobian(jac, pred, &m, &st, th) == AD_OK);
+    double worst = 0.0;
+    for (int j = 0; j < 7; j++) {
+      double h = 1e-6, tp[7], tm[7], dummy[27 * 7];
+      for (int k = 0; k < 7; k++)
+        tp[k] = tm[k] = th[k];
+      tp[j] += h;
+      tm[j] -= h;
+      ad_kinematics_marker_jacobian(dummy, plus, &m, &st, tp);
+      ad_kinematics_marker_jacobian(dummy, minus, &m, &st, tm);
+      for (int i = 0; i < 9; i++) {
+        AdVec3 fd = ad_v3_scale(ad_v3_sub(plus[i], minus[i]), 0.5 / h);
+        double an[3] = {jac[(3 * i) * 7 + j], jac[(3 * i + 1) * 7 + j], jac[(3 * i + 2) * 7 + j]};
+        worst = fmax(worst, fabs(fd.x - an[0]) + fabs(fd.y - an[1]) + fabs(fd.z - an[2]));
+      }
+    }
+    AD_CHECK_MSG(worst < 1e-8, "pose %d: Jacobian differs from finite differences by %g", p,
+                 worst);
+  }
+}
+
+static void test_fit_recovers_angles(void)
+{
+  AdVlabSubject s;
+  AdModel m;
+  AdStaticTrial st = subject_static(&s, &m);
+  for (int p = 0; p < 3; p++) {
+    double jac[27 * 7], th[7], fit[7], res[3];
+    AdVec3 pos[9];
+    unsigned char present[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+    for (int j = 0; j < 7; j++) {
+      th[j] = poses[p][j];
+      fit[j] = th[j] + (j % 2 ? 0.25 : -0.2); /* ≈ 13° off every joint */
+    }
+    ad_kinematics_marker_jacobian(jac, pos, &m, &st, th);
+    AD_CHECK(ad_kinematics_fit_frame(fit, res, &m, &st, pos, present) == AD_OK);
+    for (int j = 0; j < 7; j++)
+      AD_CHECK_ABS(fit[j], th[j], 1e-8);
+    for (int g = 0; g < 3; g++)
+      AD_CHECK_ABS(res[g], 0.0, 1e-9);
+    /* Noisy markers: the fit is a least-squares minimum (stationary). */
+    AdVec3 noisy[9];
+    for (int i = 0; i < 9; i++)
+      noisy[i] = ad_v3_add(pos[i], ad_v3(0.003 * sin(3.0 * i + p), 0.003 * cos(5.0 * i),
+                                         0.002 * sin(7.0 * i + 1)));
+    double f2[7];
+    for (int j = 0; j < 7; j++)
+      f2[j] = th[j];
+    AD_CHECK(ad_kinematics_fit_frame(f2, res, &m, &st, noisy, present) == AD_OK);
+    AdVec3 pr[9];
+    ad_kinematics_marker_jacobian(jac, pr, &m, &st, f2);
+    double g[7] = {0}, gmax = 0;
+    for (int i = 0; i < 9; i++) {
+      AdVec3 e = ad_v3_sub(pr[i], noisy[i]);
+      for (int j = 0; j < 7; j++)
+        g[j] += jac[(3 * i) * 7 + j] * e.x + jac[(3 * i + 1) * 7 + j] * e.y +
+                jac[(3 * i + 2) * 7 + j] * e.z;
+    }
+    for (int j = 0; j < 7; j++)
+      gmax = fmax(gmax, fabs(g[j]));
+    AD_CHECK_MSG(gmax < 1e-10, "pose %d: gradient %g at the fit", p, gmax);
+    /* From far away (all angles 0) the extreme pose lands in a wrong local
+     * minimum: that must be an error, not a silent pose. */
+    if (p == 1) {
+      double z[7] = {0.1, 0.1, 0, 0.5, 0, 0, 0};
+      AD_CHECK(ad_kinematics_fit_frame(z, res, &m, &st, pos, present) == AD_ERR_NO_CONVERGE);
+    }
+    /* A segment with two markers is refused, not guessed. */
+    present[7] = 0;
+    AD_CHECK(ad_kinematics_fit_frame(f2, res, &m, &st, noisy, present) == AD_ERR_BAD_INPUT);
+  }
+}
+
+int main(void)
+{
+  AD_TEST_RUN(test_jacobian_fd);
+  AD_TEST_RUN(test_fit_recovers_angles);
+  return ad_test_finish();
+}
