@@ -10,7 +10,7 @@
  *     of 9 markers, then static trial → smoothing → poses → eq. 30 →
  *     derived kinematics (goal ≤ 10 ms).
  * Not a test: it prints figures. Run: build/tests/bench/bench-motion
- * [--quick]. */
+ * [--quick | --timing]. */
 #include "armdyn/analysis.h"
 #include "armdyn/reconstruct.h"
 #include "armdyn/vlab_trial.h"
@@ -238,6 +238,7 @@ static void timing(const AdVlabTrial *t)
 int main(int argc, char **argv)
 {
   int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+  int timing_only = argc > 1 && strcmp(argv[1], "--timing") == 0;
   AdVlabSubject s;
   ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
   AdMotion lift, rnd;
@@ -252,6 +253,11 @@ int main(int argc, char **argv)
   }
   printf("# motion-analysis benchmark: torque RMS error, %% of the true range\n");
   timing(tr);
+  if (timing_only) {
+    ad_vlab_trial_free(tl);
+    ad_vlab_trial_free(tr);
+    return 0;
+  }
   accuracy_table("lift-and-lower (paper, sagittal)", tl, quick ? 1 : 3);
   accuracy_table("random 3D motion", tr, quick ? 1 : 3);
   ad_vlab_trial_free(tl);

@@ -95,6 +95,18 @@ AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, si
                    const double *y, const unsigned char *present, double *s, double *sd,
                    double *sdd, unsigned char *valid, AdSmoothReport *rep, AdError *err);
 
+/* Several signals sampled alike — the same present flags, e.g. the three
+ * coordinates of a marker or the 7 joint angles — in one call: y, s, sd,
+ * sdd are n_sig × n row-major (signal-major), present and valid n flags
+ * shared by all signals, rep NULL or n_sig reports. Same statuses as
+ * ad_smooth (err->frame names a non-finite sample). For the splines the
+ * band factorisations and traces, which depend on the knots and α only,
+ * are computed once for all signals. Each signal gets its own GCV choice. */
+AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
+                        size_t n_sig, const double *y, const unsigned char *present, double *s,
+                        double *sd, double *sdd, unsigned char *valid, AdSmoothReport *rep,
+                        AdError *err);
+
 /* The α of the spline of order 2m (m = 2 cubic, 3 quintic) for a −3 dB
  * cut-off fc_hz at sample interval dt_s, and back: the gain is
  * 1/(1 + α T (2πf)^(2m)), so α = (√2 − 1) / (T (2π fc)^(2m)). */

@@ -85,24 +85,29 @@ AdStatus ad_la_sym_eig(double *w, double *a, int n)
   return info > 0 ? AD_ERR_NO_CONVERGE : status_from_info(info);
 }
 
-/* motion-analysis: banded and small symmetric positive definite systems. */
+/* motion-analysis: banded and small symmetric positive definite systems.
+ * The _work entry points skip LAPACKE's NaN scan and transposition: the
+ * callers check their data, and these run thousands of times per trial. */
 
 AdStatus ad_la_band_chol_factor(double *ab, int n, int kd)
 {
   AD_ASSERT(ab && n > 0 && kd >= 0);
   /* Row j of our n×(kd+1) array is column j of LAPACK's lower band
    * storage, i.e. LAPACK's column-major (kd+1)×n array with ldab = kd+1. */
-  return status_from_info(LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'L', n, kd, ab, kd + 1));
+  return status_from_info(LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', n, kd, ab, kd + 1));
 }
 
 AdStatus ad_la_band_chol_solve(const double *ab, int n, int kd, double *b)
 {
   AD_ASSERT(ab && b && n > 0 && kd >= 0);
-  return status_from_info(LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', n, kd, 1, ab, kd + 1, b, n));
+  return status_from_info(LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', n, kd, 1, ab, kd + 1, b, n));
 }
 
 AdStatus ad_la_spd_solve(double *a, int n, double *b, int nrhs)
 {
   AD_ASSERT(a && b && n > 0 && nrhs > 0);
+  /* The row-major lower triangle is the column-major upper one. */
+  if (nrhs == 1)
+    return status_from_info(LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', n, 1, a, n, b, n));
   return status_from_info(LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', n, nrhs, a, n, b, nrhs));
 }

@@ -167,7 +167,7 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
         memcpy(th, trial, sizeof th);
         memcpy(pred, pt, sizeof pred);
         fk = fkt;
-        converged = norm < 1e-10 || c - ct <= 1e-15 + 1e-12 * c;
+        converged = norm < 1e-8 || c - ct <= 1e-15 + 1e-12 * c;
         c = ct;
         mu = fmax(mu * 0.1, 1e-9);
         break;
@@ -231,8 +231,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   double *sig = ang + n * NJ, *sd = sig + n * NJ, *sdd = sd + n * NJ;
   unsigned char *valid_sig = fitted + n;
   /* 1. Per-frame fit. */
-  double th[NJ] = {0};
-  int have = 0;
+  double th[NJ] = {0}, th_prev[NJ] = {0};
+  int have = 0; /* consecutive fitted frames just before this one (capped at 2) */
   size_t n_fitted = 0;
   for (size_t f = 0; f < n; f++) {
     const AdVec3 *pos = mt->pos + f * AD_N_DYN_MARKERS;
@@ -247,16 +247,19 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
        * when that fails) from the SVD poses of the segments. */
       for (int attempt = have ? 0 : 1; attempt < 2 && !fitted[f]; attempt++) {
         double guess[NJ];
-        memcpy(guess, th, sizeof guess);
+        /* Extrapolate the last two fitted frames (fewer iterations). */
+        for (int j = 0; j < NJ; j++)
+          guess[j] = have >= 2 ? 2.0 * th[j] - th_prev[j] : th[j];
         if (attempt == 1 && !initial_guess(guess, m, st, pos))
           break;
         if (ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
+          memcpy(th_prev, th, sizeof th);
           memcpy(th, guess, sizeof th);
           fitted[f] = 1;
           n_fitted++;
         }
       }
-      have = fitted[f];
+      have = fitted[f] ? (have < 2 ? have + 1 : 2) : 0;
     } else {
       have = 0;
     }
@@ -277,20 +280,19 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   out->cutoff_max_hz = 0.0;
   out->n_filled = 0;
   AdStatus status = AD_OK;
-  for (int j = 0; j < NJ && status == AD_OK; j++) {
-    AdSmoothReport rep;
-    status = ad_smooth(w, smooth, mt->rate_hz, n, ang + (size_t)j * n, fitted,
-                       sig + (size_t)j * n, sd + (size_t)j * n, sdd + (size_t)j * n,
-                       j == 0 ? valid_sig : NULL, &rep, err);
-    if (status != AD_OK) {
-      char why[AD_ERROR_MESSAGE_SIZE];
-      snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
-      ad_error_set(err, status, "%s angle: %s", ad_fk_angle_name(j), why);
-      break;
+  AdSmoothReport rep[NJ];
+  status = ad_smooth_many(w, smooth, mt->rate_hz, n, NJ, ang, fitted, sig, sd, sdd, valid_sig,
+                          rep, err);
+  if (status != AD_OK) {
+    char why[AD_ERROR_MESSAGE_SIZE];
+    snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
+    ad_error_set(err, status, "joint angles: %s", why);
+  } else {
+    for (int j = 0; j < NJ; j++) {
+      out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep[j].cutoff_hz);
+      out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep[j].cutoff_hz);
+      out->n_filled += rep[j].n_filled;
     }
-    out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
-    out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
-    out->n_filled += rep.n_filled;
   }
   /* 3. Forward kinematics of the smoothed angles. */
   for (size_t f = 0; f < n && status == AD_OK; f++) {

@@ -13,6 +13,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* x = I⁻¹ b for a symmetric positive definite 3×3 I (adjugate); 0 when
  * singular. */
@@ -65,7 +66,7 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
   out->cutoff_min_hz = HUGE_VAL;
   out->cutoff_max_hz = 0.0;
   out->n_filled = 0;
-  for (int sgl = 0; sgl < NS && status == AD_OK; sgl++) {
+  for (int sgl = 0; sgl < NS; sgl++) {
     int mk = sgl / 3, c = sgl % 3;
     double *y = ys + (size_t)sgl * n;
     unsigned char *pr = pres + (size_t)sgl * n;
@@ -74,21 +75,36 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
       pr[f] = mt->present[f * AD_N_DYN_MARKERS + (size_t)mk];
       y[f] = pr[f] ? (c == 0 ? p.x : c == 1 ? p.y : p.z) : 0.0;
     }
-    AdSmoothReport rep;
-    status = ad_smooth(w, smooth, mt->rate_hz, n, y, pr, ss + (size_t)sgl * n,
-                       sv + (size_t)sgl * n, sa + (size_t)sgl * n, val + (size_t)sgl * n, &rep,
-                       err);
+  }
+  /* Markers with the same gaps are smoothed together (shared band
+   * factorisations); without gaps that is all 27 coordinates at once. */
+  int same = 1;
+  for (int mk = 1; mk < AD_N_DYN_MARKERS && same; mk++)
+    same = memcmp(pres, pres + (size_t)(3 * mk) * n, n) == 0;
+  int groups = same ? 1 : AD_N_DYN_MARKERS, per = NS / groups;
+  AdSmoothReport rep[NS];
+  for (int gi = 0; gi < groups && status == AD_OK; gi++) {
+    size_t off = (size_t)(gi * per) * n;
+    status = ad_smooth_many(w, smooth, mt->rate_hz, n, (size_t)per, ys + off, pres + off,
+                            ss + off, sv + off, sa + off, val + off, rep + gi * per, err);
     if (status != AD_OK) {
       static const char *const seg[3] = {"upper arm", "forearm", "hand"};
       char why[AD_ERROR_MESSAGE_SIZE];
       snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
-      ad_error_set(err, status, "%s marker %d, coordinate %c: %s", seg[mk / 3], mk % 3 + 1,
-                   "XYZ"[c], why);
+      if (groups > 1)
+        ad_error_set(err, status, "%s marker %d: %s", seg[gi / 3], gi % 3 + 1, why);
+      else
+        ad_error_set(err, status, "markers: %s", why);
       break;
     }
-    out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
-    out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
-    out->n_filled += rep.n_filled;
+    /* valid is shared by the group: copy it to each signal's slot. */
+    for (int k = 1; k < per; k++)
+      memcpy(val + off + (size_t)k * n, val + off, n);
+    for (int k = 0; k < per; k++) {
+      out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep[gi * per + k].cutoff_hz);
+      out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep[gi * per + k].cutoff_hz);
+      out->n_filled += rep[gi * per + k].n_filled;
+    }
   }
   ad_smoother_free(w);
   if (status != AD_OK) {

@@ -1,23 +1,34 @@
-/* smooth.c — ad_smooth(): gaps, runs and the choice of smoother for one
- * sampled signal (see smooth.h).
+/* smooth.c — ad_smooth() and ad_smooth_many(): gaps, runs and the choice
+ * of smoother for sampled signals (see smooth.h).
  *
- * Pipeline position: called per marker coordinate (raw kinematics) or per
- * joint angle (consistent kinematics) before poses and inverse dynamics.
+ * Pipeline position: called for the marker coordinates (raw kinematics)
+ * or the joint angles (consistent kinematics) before poses and inverse
+ * dynamics.
  *
- * A signal is split into runs of present samples separated by gaps longer
- * than max_gap_frames. Each run is smoothed on its own: the spline is
- * fitted on the run's present samples (unequal knot spacing across short
- * gaps is native to Reinsch's form) and evaluated at every frame of the run,
- * which fills the short gaps; the Butterworth needs equal spacing, so the
- * short gaps of a run are first interpolated by the natural cubic spline
- * (α = 0) through the present samples. Frames outside every run are
- * excluded: NaN and valid = 0.
+ * The signals are split into runs of present samples separated by gaps
+ * longer than max_gap_frames. Each run is smoothed on its own: the spline
+ * is fitted on the run's present samples (unequal knot spacing across short
+ * gaps is native to both spline forms) and evaluated at every frame of the
+ * run, which fills the short gaps; the Butterworth needs equal spacing, so
+ * the short gaps of a run are first interpolated by the natural cubic
+ * spline (α = 0) through the present samples. Frames outside every run
+ * are excluded: NaN and valid = 0.
+ *
+ * GCV: on a grid of α (GCV_GRID = 24 values, log-spaced between the cut-offs
+ * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) the
+ * band system is factored and its trace computed once for all signals;
+ * each signal is solved (two band triangular solves) for its GCV score;
+ * its minimum is refined by a parabola through the three grid points
+ * around it (in log α, log V); the signal is then fitted at that α.
  */
 #include "armdyn/smooth.h"
 #include "smoother.h"
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
+
+enum { GCV_GRID = 24 };
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
@@ -35,7 +46,8 @@ AdSmoother *ad_smoother_new(size_t n_max)
   w->n_max = n_max;
   double **one[] = {&w->h, &w->rhs, &w->t, &w->y, &w->g, &w->gam, &w->fill};
   double **three[] = {&w->ab, &w->qq, &w->sb, &w->pad_a, &w->pad_b};
-  double **band[] = {&w->bs_val, &w->bs_btb, &w->bs_om, &w->bs_fac, &w->bs_inv};
+  double **band[] = {&w->bs_val, &w->bs_d1, &w->bs_d2, &w->bs_btb,
+                     &w->bs_om,  &w->bs_fac, &w->bs_inv};
   size_t nb = n_max + 2 * SM_MAX_DEGREE;
   int ok = 1;
   for (size_t i = 0; i < sizeof one / sizeof one[0]; i++)
@@ -45,7 +57,6 @@ AdSmoother *ad_smoother_new(size_t n_max)
   for (size_t i = 0; i < sizeof band / sizeof band[0]; i++)
     ok &= (*band[i] = malloc(sizeof(double) * SM_BW * nb)) != NULL;
   ok &= (w->bs_tau = malloc(sizeof(double) * (nb + SM_BW))) != NULL;
-  ok &= (w->bs_bty = malloc(sizeof(double) * nb)) != NULL;
   ok &= (w->bs_coef = malloc(sizeof(double) * nb)) != NULL;
   ok &= (w->bs_span = malloc(sizeof(size_t) * n_max)) != NULL;
   if (!ok) {
@@ -59,120 +70,199 @@ void ad_smoother_free(AdSmoother *w)
 {
   if (!w)
     return;
-  free(w->h);
-  free(w->rhs);
-  free(w->t);
-  free(w->y);
-  free(w->g);
-  free(w->gam);
-  free(w->fill);
-  free(w->ab);
-  free(w->qq);
-  free(w->sb);
-  free(w->pad_a);
-  free(w->pad_b);
-  free(w->bs_val);
-  free(w->bs_btb);
-  free(w->bs_om);
-  free(w->bs_fac);
-  free(w->bs_inv);
-  free(w->bs_tau);
-  free(w->bs_bty);
-  free(w->bs_coef);
+  double *all[] = {w->h,      w->rhs,    w->t,      w->y,     w->g,      w->gam,
+                   w->fill,   w->ab,     w->qq,     w->sb,    w->pad_a,  w->pad_b,
+                   w->bs_val, w->bs_d1,  w->bs_d2,  w->bs_btb, w->bs_om, w->bs_fac,
+                   w->bs_inv, w->bs_tau, w->bs_coef};
+  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+    free(all[i]);
   free(w->bs_span);
   free(w);
 }
 
-static void put(double *a, size_t i, double v)
+/* One run (frames first..last) of n_sig signals; the knots are in w->t
+ * (np of them) and knot_of[f − first] gives the knot of a present frame or
+ * −1. Outputs go to s, sd, sdd (n_sig × n). */
+typedef struct {
+  const AdSmoothOptions *opt;
+  double rate_hz;
+  size_t n, n_sig;
+  const double *y;
+  double *s, *sd, *sdd;
+  AdSmoothReport *rep; /* n_sig entries, never NULL here */
+  double *score;       /* n_sig × GCV_GRID */
+  long *knot_of;       /* n entries */
+} Job;
+
+static void gather(AdSmoother *w, const Job *job, size_t sig, size_t first, size_t last)
 {
-  if (a)
-    a[i] = v;
+  const double *y = job->y + sig * job->n;
+  for (size_t f = first; f <= last; f++)
+    if (job->knot_of[f] >= 0)
+      w->y[job->knot_of[f]] = y[f];
 }
 
-/* Smooths frames first..last (a run); present flags mark the knots. */
-static AdStatus smooth_run(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz,
-                           size_t first, size_t last, const double *y,
-                           const unsigned char *present, double *s, double *sd, double *sdd,
-                           AdSmoothReport *rep, int longest)
+static void emit(const AdSmoother *w, const Job *job, size_t sig, size_t first, size_t last)
 {
-  size_t np = 0;
-  for (size_t f = first; f <= last; f++)
-    if (!present || present[f]) {
-      w->t[np] = (double)f / rate_hz;
-      w->y[np] = y[f];
-      np++;
-    }
-  double dt = 1.0 / rate_hz;
-  AdStatus st = AD_OK;
-  double alpha = 0.0, trace = 0.0;
-  if (opt->method == AD_SMOOTH_BUTTERWORTH) {
-    size_t len = last - first + 1;
-    if (np < len) {
-      st = ad_spline_fit(w, np, w->t, w->y, 0.0, w->g, w->gam, NULL);
-      if (st != AD_OK)
-        return st;
-      for (size_t f = first; f <= last; f++)
-        ad_spline_eval(np, w->t, w->g, w->gam, (double)f / rate_hz, &w->fill[f - first], NULL,
-                       NULL);
-    } else {
-      for (size_t f = first; f <= last; f++)
-        w->fill[f - first] = y[f];
-    }
-    /* pad_a/pad_b are the filter's; the outputs go straight to s, sd, sdd. */
-    st = ad_butterworth(w, len, w->fill, rate_hz, opt->cutoff_hz, s + first,
-                        sd ? sd + first : NULL, sdd ? sdd + first : NULL);
-    if (st == AD_OK && longest) {
-      rep->cutoff_hz = opt->cutoff_hz;
-      rep->alpha = 0.0;
-      rep->dof = 0.0;
-    }
-    return st;
-  }
-  int m = opt->spline_m;
-  if (opt->method == AD_SMOOTH_SPLINE_GCV) {
-    /* Below about one cycle per run the spline is the null-space polynomial
-     * already; lower cut-offs only make the band system ill-conditioned. */
-    double fc_min = fmax(0.05, rate_hz / (double)(last - first + 1));
-    st = sm_fit_gcv(w, m, np, w->t, w->y, fc_min, 0.4 * rate_hz, &alpha, &trace);
-  } else {
-    alpha = ad_spline_alpha_from_cutoff(m, opt->cutoff_hz, dt);
-    st = sm_fit(w, m, np, w->t, w->y, alpha, &trace);
-  }
-  if (st != AD_OK)
-    return st;
-  if (longest) {
-    rep->alpha = alpha;
-    rep->cutoff_hz = ad_spline_cutoff_from_alpha(m, alpha, dt);
-    rep->dof = (double)np - trace;
-  }
+  size_t base = sig * job->n;
   for (size_t f = first; f <= last; f++) {
     double v, d, dd;
-    sm_eval(w, m, np, w->t, (double)f / rate_hz, &v, &d, &dd);
-    s[f] = v;
-    put(sd, f, d);
-    put(sdd, f, dd);
+    if (job->knot_of[f] >= 0)
+      sm_eval_knot(w, (size_t)job->knot_of[f], &v, &d, &dd);
+    else
+      sm_eval(w, (double)f / job->rate_hz, &v, &d, &dd);
+    job->s[base + f] = v;
+    if (job->sd)
+      job->sd[base + f] = d;
+    if (job->sdd)
+      job->sdd[base + f] = dd;
+  }
+}
+
+static void report(const Job *job, size_t sig, int m, double alpha, double trace, size_t np)
+{
+  AdSmoothReport *r = &job->rep[sig];
+  r->alpha = alpha;
+  r->cutoff_hz = ad_spline_cutoff_from_alpha(m, alpha, 1.0 / job->rate_hz);
+  r->dof = (double)np - trace;
+}
+
+static AdStatus run_butterworth(AdSmoother *w, const Job *job, size_t first, size_t last,
+                                size_t np, int longest)
+{
+  size_t len = last - first + 1;
+  for (size_t sig = 0; sig < job->n_sig; sig++) {
+    const double *y = job->y + sig * job->n;
+    if (np < len) {
+      gather(w, job, sig, first, last);
+      sm_prepare(w, 2, np, w->t);
+      AdStatus st = sm_factor(w, 0.0, NULL);
+      if (st == AD_OK)
+        st = sm_solve(w, w->y, w->g);
+      if (st != AD_OK)
+        return st;
+      for (size_t f = first; f <= last; f++) {
+        double d, dd;
+        sm_eval(w, (double)f / job->rate_hz, &w->fill[f - first], &d, &dd);
+      }
+    } else {
+      memcpy(w->fill, y + first, sizeof(double) * len);
+    }
+    size_t base = sig * job->n + first;
+    AdStatus st = ad_butterworth(w, len, w->fill, job->rate_hz, job->opt->cutoff_hz,
+                                 job->s + base, job->sd ? job->sd + base : NULL,
+                                 job->sdd ? job->sdd + base : NULL);
+    if (st != AD_OK)
+      return st;
+    if (longest) {
+      job->rep[sig].cutoff_hz = job->opt->cutoff_hz;
+      job->rep[sig].alpha = 0.0;
+      job->rep[sig].dof = 0.0;
+    }
   }
   return AD_OK;
 }
 
-AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
-                   const double *y, const unsigned char *present, double *s, double *sd,
-                   double *sdd, unsigned char *valid, AdSmoothReport *rep, AdError *err)
+static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t last, size_t np,
+                           int longest)
 {
-  AD_ASSERT(w && opt && y && s);
-  AdSmoothReport local;
-  if (!rep)
-    rep = &local;
-  AdSmoothReport zero = {0};
-  *rep = zero;
+  int m = job->opt->spline_m;
+  double dt = 1.0 / job->rate_hz, trace = 0.0;
+  sm_prepare(w, m, np, w->t);
+  if (job->opt->method == AD_SMOOTH_SPLINE_CUTOFF) {
+    double alpha = ad_spline_alpha_from_cutoff(m, job->opt->cutoff_hz, dt);
+    AdStatus st = sm_factor(w, alpha, &trace);
+    for (size_t sig = 0; st == AD_OK && sig < job->n_sig; sig++) {
+      gather(w, job, sig, first, last);
+      st = sm_solve(w, w->y, w->g);
+      if (st == AD_OK) {
+        emit(w, job, sig, first, last);
+        if (longest)
+          report(job, sig, m, alpha, trace, np);
+      }
+    }
+    return st;
+  }
+  /* GCV on a shared grid. Below about one cycle per run the spline is the
+   * null-space polynomial already; lower cut-offs only make the band
+   * system ill-conditioned. */
+  double fc_min = fmax(0.05, job->rate_hz / (double)(last - first + 1));
+  double u_lo = log(ad_spline_alpha_from_cutoff(m, 0.4 * job->rate_hz, dt));
+  double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min, dt));
+  double step = (u_hi - u_lo) / (GCV_GRID - 1);
+  for (int k = 0; k < GCV_GRID; k++) {
+    AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
+    for (size_t sig = 0; sig < job->n_sig; sig++) {
+      double *sc = job->score + sig * GCV_GRID;
+      if (st != AD_OK || !(trace > 0.0)) {
+        /* At extreme α the band matrix is too ill-conditioned to factor:
+         * that α is simply not a candidate. */
+        sc[k] = HUGE_VAL;
+        continue;
+      }
+      gather(w, job, sig, first, last);
+      if (sm_solve(w, w->y, w->g) != AD_OK) {
+        sc[k] = HUGE_VAL;
+        continue;
+      }
+      double rss = 0.0;
+      for (size_t i = 0; i < np; i++)
+        rss += (w->y[i] - w->g[i]) * (w->y[i] - w->g[i]);
+      sc[k] = (double)np * rss / (trace * trace);
+    }
+  }
+  for (size_t sig = 0; sig < job->n_sig; sig++) {
+    const double *sc = job->score + sig * GCV_GRID;
+    int best = -1;
+    for (int k = 0; k < GCV_GRID; k++)
+      if (sc[k] < HUGE_VAL && (best < 0 || sc[k] < sc[best]))
+        best = k;
+    if (best < 0)
+      return AD_ERR_SINGULAR;
+    double u = u_lo + step * best;
+    if (best > 0 && best < GCV_GRID - 1 && sc[best - 1] < HUGE_VAL && sc[best + 1] < HUGE_VAL &&
+        sc[best] > 0.0) {
+      /* Vertex of the parabola through the three log V values. */
+      double a = log(sc[best - 1]), b = log(sc[best]), c = log(sc[best + 1]);
+      double den = a - 2.0 * b + c;
+      if (den > 0.0)
+        u += 0.5 * step * (a - c) / den;
+    }
+    double alpha = exp(u);
+    /* The trace only feeds the report (degrees of freedom). */
+    double *tr = longest ? &trace : NULL;
+    AdStatus st = sm_factor(w, alpha, tr);
+    if (st != AD_OK) { /* fall back on the grid point itself */
+      alpha = exp(u_lo + step * best);
+      st = sm_factor(w, alpha, tr);
+    }
+    gather(w, job, sig, first, last);
+    if (st == AD_OK)
+      st = sm_solve(w, w->y, w->g);
+    if (st != AD_OK)
+      return st;
+    emit(w, job, sig, first, last);
+    if (longest)
+      report(job, sig, m, alpha, trace, np);
+  }
+  return AD_OK;
+}
+
+AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
+                        size_t n_sig, const double *y, const unsigned char *present, double *s,
+                        double *sd, double *sdd, unsigned char *valid, AdSmoothReport *rep,
+                        AdError *err)
+{
+  AD_ASSERT(w && opt && y && s && n_sig >= 1);
   if (!(rate_hz > 0.0) || !isfinite(rate_hz))
     return ad_error_set(err, AD_ERR_BAD_INPUT, "sample rate %g Hz is not positive", rate_hz);
   if (n > w->n_max)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%zu samples exceed the workspace (%zu)", n,
                         w->n_max);
   if (opt->method != AD_SMOOTH_BUTTERWORTH && opt->spline_m != 2 && opt->spline_m != 3)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "spline order M = %d: only 2 (cubic) and 3 "
-                        "(quintic) are available", opt->spline_m);
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "spline order M = %d: only 2 (cubic) and 3 (quintic) are available",
+                        opt->spline_m);
   if (opt->max_gap_frames < 0 || opt->min_run_frames < 4)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "gap length %d must be >= 0 and minimum run %d frames >= 4",
@@ -182,24 +272,49 @@ AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, si
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "cut-off %g Hz must be above 0 and below %g Hz (0.4 x the rate)",
                         opt->cutoff_hz, 0.4 * rate_hz);
-  for (size_t f = 0; f < n; f++)
-    if ((!present || present[f]) && !isfinite(y[f])) {
-      if (err)
-        err->frame = (long)f;
-      return ad_error_set(err, AD_ERR_BAD_INPUT, "frame %zu: sample is not a finite number", f);
-    }
-  for (size_t f = 0; f < n; f++) {
-    s[f] = NAN;
-    put(sd, f, NAN);
-    put(sdd, f, NAN);
-    if (valid)
-      valid[f] = 0;
+  for (size_t sig = 0; sig < n_sig; sig++)
+    for (size_t f = 0; f < n; f++)
+      if ((!present || present[f]) && !isfinite(y[sig * n + f])) {
+        if (err)
+          err->frame = (long)f;
+        return ad_error_set(err, AD_ERR_BAD_INPUT, "frame %zu: sample is not a finite number",
+                            f);
+      }
+  AdSmoothReport local, zero = {0};
+  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL};
+  if (!rep && n_sig > 1) {
+    job.rep = malloc(sizeof *job.rep * n_sig);
+    if (!job.rep)
+      return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   }
-  /* Find the runs; remember the longest for the report. */
+  for (size_t sig = 0; sig < n_sig; sig++)
+    job.rep[sig] = zero;
+  job.score = malloc(sizeof(double) * n_sig * GCV_GRID);
+  job.knot_of = malloc(sizeof(long) * (n + 1));
+  if (!job.score || !job.knot_of) {
+    free(job.score);
+    free(job.knot_of);
+    if (job.rep != rep && job.rep != &local)
+      free(job.rep);
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+  }
+  for (size_t i = 0; i < n_sig * n; i++) {
+    s[i] = NAN;
+    if (sd)
+      sd[i] = NAN;
+    if (sdd)
+      sdd[i] = NAN;
+  }
+  if (valid)
+    memset(valid, 0, n);
+  /* Find the runs (pass 0), remember the longest for the report, then
+   * smooth them (pass 1). */
   size_t best_first = 0, best_len = 0;
-  for (int pass = 0; pass < 2; pass++) {
+  int n_runs = 0, n_filled = 0;
+  AdStatus status = AD_OK;
+  for (int pass = 0; pass < 2 && status == AD_OK; pass++) {
     size_t f = 0;
-    while (f < n) {
+    while (f < n && status == AD_OK) {
       while (f < n && present && !present[f])
         f++;
       if (f >= n)
@@ -221,28 +336,57 @@ AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, si
             best_first = first;
           }
         } else {
-          AdStatus st = smooth_run(w, opt, rate_hz, first, last, y, present, s, sd, sdd, rep,
-                                   first == best_first);
-          if (st != AD_OK)
-            return ad_error_set(err, st, "frames %zu-%zu: smoothing failed (%s)", first, last,
-                                ad_status_str(st));
-          rep->n_runs++;
-          rep->n_filled += (int)(len - np);
+          size_t k = 0;
+          for (size_t g = first; g <= last; g++) {
+            if (!present || present[g]) {
+              w->t[k] = (double)g / rate_hz;
+              job.knot_of[g] = (long)k++;
+            } else {
+              job.knot_of[g] = -1;
+            }
+          }
+          int longest = first == best_first;
+          status = opt->method == AD_SMOOTH_BUTTERWORTH
+                       ? run_butterworth(w, &job, first, last, np, longest)
+                       : run_spline(w, &job, first, last, np, longest);
+          if (status != AD_OK) {
+            ad_error_set(err, status, "frames %zu-%zu: smoothing failed (%s)", first, last,
+                         ad_status_str(status));
+            break;
+          }
+          n_runs++;
+          n_filled += (int)(len - np);
           if (valid)
-            for (size_t k = first; k <= last; k++)
-              valid[k] = 1;
+            memset(valid + first, 1, len);
         }
       }
       f = last + 1;
     }
   }
-  if (best_len == 0)
-    return ad_error_set(err, AD_ERR_DEGENERATE,
-                        "no run of at least %d frames with 4 samples to smooth",
-                        opt->min_run_frames);
-  int excluded = 0;
-  for (size_t f = 0; f < n; f++)
-    excluded += !isfinite(s[f]);
-  rep->n_excluded = excluded;
-  return AD_OK;
+  if (status == AD_OK && best_len == 0)
+    status = ad_error_set(err, AD_ERR_DEGENERATE,
+                          "no run of at least %d frames with 4 samples to smooth",
+                          opt->min_run_frames);
+  if (status == AD_OK) {
+    int excluded = 0;
+    for (size_t f = 0; f < n; f++)
+      excluded += !isfinite(s[f]);
+    for (size_t sig = 0; sig < n_sig; sig++) {
+      job.rep[sig].n_runs = n_runs;
+      job.rep[sig].n_filled = n_filled;
+      job.rep[sig].n_excluded = excluded;
+    }
+  }
+  free(job.score);
+  free(job.knot_of);
+  if (job.rep != rep && job.rep != &local)
+    free(job.rep);
+  return status;
+}
+
+AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
+                   const double *y, const unsigned char *present, double *s, double *sd,
+                   double *sdd, unsigned char *valid, AdSmoothReport *rep, AdError *err)
+{
+  return ad_smooth_many(w, opt, rate_hz, n, 1, y, present, s, sd, sdd, valid, rep, err);
 }

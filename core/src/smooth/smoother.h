@@ -18,34 +18,39 @@
 
 struct AdSmoother {
   size_t n_max; /* largest signal length the buffers hold */
-  /* spline.c (Reinsch): knot intervals, the band of R + αQᵀQ (then its
-   * Cholesky factor), the band of QᵀQ, the band of the inverse, the right
-   * side. Band layout of linalg.h, 3 entries per row. */
+  /* The prepared problem (sm_prepare): order, knots, α of the factor. */
+  int cur_form;     /* 0 Reinsch form (cubic), 1 B-spline form (bs_m) */
+  size_t cur_n;     /* knots */
+  double cur_alpha; /* α of the current factor */
+  /* Reinsch form (spline.c): knot intervals, the band of QᵀQ, the band of
+   * R + αQᵀQ (then its Cholesky factor), the band of its inverse, the
+   * right side. Band layout of linalg.h, 3 entries per row. */
   double *h;   /* n_max, s */
   double *ab;  /* 3·n_max */
   double *qq;  /* 3·n_max */
   double *sb;  /* 3·n_max */
   double *rhs; /* n_max */
-  /* spline_bspline.c: one assembled B-spline problem, α-independent parts
-   * kept so GCV can re-solve cheaply. Time is scaled to u = (t − t0)/T. */
-  int bs_m;          /* half-order M of the assembled problem */
-  size_t bs_n;       /* data points */
+  /* B-spline form (spline_bspline.c): the α- and y-independent parts of
+   * one problem, kept so that GCV and several signals re-use them. Time is
+   * scaled to u = (t − t0)/T. */
+  int bs_m;          /* half-order M of the B-spline problem */
   size_t bs_nb;      /* basis functions, n + 2M − 2 */
   double bs_t0, bs_T;/* s: origin and unit of u */
   double *bs_tau;    /* n_max + 2·SM_MAX_DEGREE knots (u) */
   size_t *bs_span;   /* n_max: knot span of each data point */
   double *bs_val;    /* n_max × SM_BW: nonzero basis values at each data point */
+  double *bs_d1;     /* n_max × SM_BW: their first derivatives (d/du) */
+  double *bs_d2;     /* n_max × SM_BW: their second derivatives (d²/du²) */
   double *bs_btb;    /* (n_max + 4) × SM_BW band of BᵀB */
   double *bs_om;     /* (n_max + 4) × SM_BW band of the roughness matrix Ω (in u) */
   double *bs_fac;    /* (n_max + 4) × SM_BW band of BᵀB + αΩ, then its factor */
   double *bs_inv;    /* (n_max + 4) × SM_BW band of the inverse */
-  double *bs_bty;    /* n_max + 4: Bᵀy */
-  double *bs_coef;   /* n_max + 4: coefficients of the last fit */
-  /* smooth.c: one run's knots, data, fit and second derivatives. */
-  double *t;   /* n_max, s */
-  double *y;   /* n_max */
-  double *g;   /* n_max */
-  double *gam; /* n_max */
+  double *bs_coef;   /* n_max + 4: coefficients of the last solve */
+  /* The last solve: knots, data, fitted values, second derivatives. */
+  double *t;   /* n_max, s: knots of the prepared problem */
+  double *y;   /* n_max: data at the knots */
+  double *g;   /* n_max: fitted values at the knots */
+  double *gam; /* n_max: Reinsch second derivatives at the knots */
   double *fill; /* n_max: a run with its short gaps interpolated */
   /* butterworth.c: padded signal and the two passes. */
   double *pad_a; /* 3·n_max */
@@ -56,20 +61,25 @@ struct AdSmoother {
  * Cholesky factor lb of the m×m matrix B (spline.c). */
 void sm_band_inverse(double *sb, const double *lb, size_t m, int kd);
 
-/* B-spline form in two steps: assemble the α-independent parts for data
- * (t, y), then solve for one α (g: fitted values, trace: tr(I − A) or
- * NULL). spline_bspline.c. */
-void sm_bspline_assemble(AdSmoother *w, int m, size_t n, const double *t, const double *y);
-AdStatus sm_bspline_solve(AdSmoother *w, double alpha, double *g, double *trace);
+/* The smoothing spline of order 2m in three steps, so that GCV and
+ * several signals on the same knots share the work:
+ *  sm_prepare: knots t (n, copied to w->t), m = 2 (Reinsch) or 3 (B-spline);
+ *  sm_factor: the band system for α, factored; trace (may be NULL)
+ *             receives tr(I − A) (Hutchinson–de Hoog);
+ *  sm_solve:  the fit of data y (n) with the current factor: fitted values
+ *             in g (n, may be w->g) and the coefficients kept in w;
+ *  sm_eval / sm_eval_knot: value and derivatives of the last solve at any
+ *             x in [t0, t_{n−1}] / at knot i (faster).
+ * spline.c dispatches; the B-spline parts are in spline_bspline.c. */
+void sm_prepare(AdSmoother *w, int m, size_t n, const double *t);
+AdStatus sm_factor(AdSmoother *w, double alpha, double *trace);
+AdStatus sm_solve(AdSmoother *w, const double *y, double *g);
+void sm_eval(const AdSmoother *w, double x, double *v, double *d, double *dd);
+void sm_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 
-/* Order-generic fit used by smooth.c: m = 2 Reinsch (w->g, w->gam), m = 3
- * B-spline (w->g and the coefficients). GCV picks α between cut-offs
- * fc_min_hz and fc_max_hz. Evaluation at any x of the run. spline.c. */
-AdStatus sm_fit(AdSmoother *w, int m, size_t n, const double *t, const double *y, double alpha,
-                double *trace);
-AdStatus sm_fit_gcv(AdSmoother *w, int m, size_t n, const double *t, const double *y,
-                    double fc_min_hz, double fc_max_hz, double *alpha, double *trace);
-void sm_eval(const AdSmoother *w, int m, size_t n, const double *t, double x, double *v,
-             double *d, double *dd);
+void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t);
+AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace);
+AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
+void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 
 #endif

@@ -1,10 +1,9 @@
-/* spline.c — the cubic smoothing spline in Reinsch's form, with the
- * smoothing weight chosen by generalised cross-validation.
+/* spline.c — the cubic smoothing spline in Reinsch's form, and the
+ * order-generic prepare / factor / solve / evaluate steps that smooth.c
+ * uses for both spline orders (the quintic's are in spline_bspline.c).
  *
- * Pipeline position: inside ad_smooth() (smooth.c), which calls it once per
- * run of samples of a marker coordinate or joint angle. The GCV search and
- * the order-generic entry points (cubic here, quintic in
- * spline_bspline.c) are here too.
+ * Pipeline position: inside ad_smooth() (smooth.c), once per run of
+ * samples of the marker coordinates or joint angles.
  *
  * Method (Green & Silverman 1994, ch. 2; Reinsch 1967): with knot
  * intervals h_i, the tridiagonal Q (n×(n−2)) and R ((n−2)×(n−2)) of
@@ -14,14 +13,15 @@
  * is A = I − α Q (R + αQᵀQ)⁻¹ Qᵀ, so tr(I − A) = α tr((R + αQᵀQ)⁻¹ QᵀQ),
  * which needs only the band of the inverse; Hutchinson & de Hoog (1985)
  * obtain that band from the Cholesky factor in O(n) with the recursion of
- * band_inverse() below. GCV (Craven & Wahba 1979) minimises
- * V(α) = n RSS(α) / tr(I − A)².
+ * sm_band_inverse() below. The factor and the trace depend on the knots
+ * and α only, not on y: signals sampled alike share them.
  */
 #include "armdyn/linalg.h"
 #include "armdyn/smooth.h"
 #include "smoother.h"
 
 #include <math.h>
+#include <string.h>
 
 /* −3 dB of H(f) = 1/(1 + αT(2πf)^(2m)): αT(2πfc)^(2m) = √2 − 1 (smooth.h). */
 double ad_spline_alpha_from_cutoff(int m, double fc_hz, double dt_s)
@@ -63,12 +63,13 @@ void sm_band_inverse(double *sb, const double *lb, size_t m, int kd)
   }
 }
 
-AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y, double alpha,
-                       double *g, double *gam, double *trace)
+/* ---- Reinsch form ------------------------------------------------------ */
+
+static void reinsch_prepare(AdSmoother *w, size_t n)
 {
-  AD_ASSERT(w && t && y && g && gam && n >= 3 && n <= w->n_max && alpha >= 0.0);
   size_t m = n - 2; /* interior knots; interior j is knot j + 1 */
-  double *h = w->h, *ab = w->ab, *qq = w->qq, *r = w->rhs;
+  const double *t = w->t;
+  double *h = w->h, *qq = w->qq;
   for (size_t i = 0; i + 1 < n; i++) {
     h[i] = t[i + 1] - t[i];
     AD_ASSERT(h[i] > 0.0);
@@ -80,32 +81,23 @@ AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y
     qq[3 * j] = im * im + qd * qd + ip * ip;
     qq[3 * j + 1] = j + 1 < m ? qd * ip + ip * (-ip - 1.0 / h[i + 1]) : 0.0;
     qq[3 * j + 2] = j + 2 < m ? ip / h[i + 1] : 0.0;
+  }
+}
+
+static AdStatus reinsch_factor(AdSmoother *w, double alpha, double *trace)
+{
+  size_t m = w->cur_n - 2;
+  const double *h = w->h, *qq = w->qq;
+  double *ab = w->ab;
+  for (size_t j = 0; j < m; j++) {
+    size_t i = j + 1;
     ab[3 * j] = (h[i - 1] + h[i]) / 3.0 + alpha * qq[3 * j];
     ab[3 * j + 1] = (j + 1 < m ? h[i] / 6.0 : 0.0) + alpha * qq[3 * j + 1];
     ab[3 * j + 2] = alpha * qq[3 * j + 2];
-    r[j] = (y[i + 1] - y[i]) * ip - (y[i] - y[i - 1]) * im;
   }
   AdStatus st = ad_la_band_chol_factor(ab, (int)m, 2);
   if (st != AD_OK)
     return st;
-  st = ad_la_band_chol_solve(ab, (int)m, 2, r);
-  if (st != AD_OK)
-    return st;
-  gam[0] = 0.0;
-  gam[n - 1] = 0.0;
-  for (size_t j = 0; j < m; j++)
-    gam[j + 1] = r[j];
-  /* g = y − α Q γ; (Qγ)_i sums the interior columns touching row i. */
-  for (size_t i = 0; i < n; i++) {
-    double qg = 0.0;
-    if (i >= 1 && i - 1 >= 1)
-      qg += gam[i - 1] / h[i - 1];
-    if (i >= 1 && i + 1 < n)
-      qg += (-1.0 / h[i - 1] - 1.0 / h[i]) * gam[i];
-    if (i + 2 < n)
-      qg += gam[i + 1] / h[i];
-    g[i] = y[i] - alpha * qg;
-  }
   if (trace) {
     sm_band_inverse(w->sb, ab, m, 2);
     double tr = 0.0;
@@ -117,112 +109,73 @@ AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y
   return AD_OK;
 }
 
-AdStatus sm_fit(AdSmoother *w, int m, size_t n, const double *t, const double *y, double alpha,
-                double *trace)
+static AdStatus reinsch_solve(AdSmoother *w, const double *y, double *g)
 {
-  if (m == 2)
-    return ad_spline_fit(w, n, t, y, alpha, w->g, w->gam, trace);
-  sm_bspline_assemble(w, m, n, t, y);
-  return sm_bspline_solve(w, alpha, w->g, trace);
+  size_t n = w->cur_n, m = n - 2;
+  const double *h = w->h;
+  double *r = w->rhs, *gam = w->gam, alpha = w->cur_alpha;
+  for (size_t j = 0; j < m; j++) {
+    size_t i = j + 1;
+    r[j] = (y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1];
+  }
+  AdStatus st = ad_la_band_chol_solve(w->ab, (int)m, 2, r);
+  if (st != AD_OK)
+    return st;
+  gam[0] = 0.0;
+  gam[n - 1] = 0.0;
+  for (size_t j = 0; j < m; j++)
+    gam[j + 1] = r[j];
+  /* g = y − α Q γ; (Qγ)_i sums the interior columns touching row i. */
+  for (size_t i = 0; i < n; i++) {
+    double qg = 0.0;
+    if (i >= 2)
+      qg += gam[i - 1] / h[i - 1];
+    if (i >= 1 && i + 1 < n)
+      qg += (-1.0 / h[i - 1] - 1.0 / h[i]) * gam[i];
+    if (i + 2 < n)
+      qg += gam[i + 1] / h[i];
+    w->g[i] = y[i] - alpha * qg;
+  }
+  if (g != w->g)
+    memcpy(g, w->g, sizeof(double) * n);
+  return AD_OK;
 }
 
-void sm_eval(const AdSmoother *w, int m, size_t n, const double *t, double x, double *v,
-             double *d, double *dd)
+/* ---- order-generic steps ----------------------------------------------- */
+
+void sm_prepare(AdSmoother *w, int m, size_t n, const double *t)
 {
+  AD_ASSERT(w && (m == 2 || m == 3) && n >= 3 && n <= w->n_max);
+  if (t != w->t)
+    memcpy(w->t, t, sizeof(double) * n);
+  w->cur_form = m == 2 ? 0 : 1;
+  w->cur_n = n;
+  w->cur_alpha = -1.0;
   if (m == 2)
-    ad_spline_eval(n, t, w->g, w->gam, x, v, d, dd);
+    reinsch_prepare(w, n);
+  else
+    sm_bspline_prepare(w, m, n, w->t);
+}
+
+AdStatus sm_factor(AdSmoother *w, double alpha, double *trace)
+{
+  AD_ASSERT(alpha >= 0.0);
+  w->cur_alpha = alpha;
+  return w->cur_form == 0 ? reinsch_factor(w, alpha, trace) : sm_bspline_factor(w, alpha, trace);
+}
+
+AdStatus sm_solve(AdSmoother *w, const double *y, double *g)
+{
+  AD_ASSERT(w->cur_alpha >= 0.0);
+  return w->cur_form == 0 ? reinsch_solve(w, y, g) : sm_bspline_solve(w, y, g);
+}
+
+void sm_eval(const AdSmoother *w, double x, double *v, double *d, double *dd)
+{
+  if (w->cur_form == 0)
+    ad_spline_eval(w->cur_n, w->t, w->g, w->gam, x, v, d, dd);
   else
     ad_spline_eval_bspline(w, x, v, d, dd);
-}
-
-/* GCV score at log α = u; the fit lands in w. For the B-spline form the
- * problem is assembled once by sm_fit_gcv and only re-solved here. */
-static AdStatus gcv_score(AdSmoother *w, int m, size_t n, const double *t, const double *y,
-                          double u, double *score)
-{
-  double tr = 0.0;
-  AdStatus st = m == 2 ? ad_spline_fit(w, n, t, y, exp(u), w->g, w->gam, &tr)
-                       : sm_bspline_solve(w, exp(u), w->g, &tr);
-  if (st == AD_ERR_SINGULAR) {
-    /* At extreme α the band matrix is too ill-conditioned to factor: that
-     * α is simply not a candidate. */
-    *score = HUGE_VAL;
-    return AD_OK;
-  }
-  if (st != AD_OK)
-    return st;
-  double rss = 0.0;
-  for (size_t i = 0; i < n; i++)
-    rss += (y[i] - w->g[i]) * (y[i] - w->g[i]);
-  *score = tr > 0.0 ? (double)n * rss / (tr * tr) : HUGE_VAL;
-  return AD_OK;
-}
-
-AdStatus sm_fit_gcv(AdSmoother *w, int m, size_t n, const double *t, const double *y,
-                    double fc_min_hz, double fc_max_hz, double *alpha, double *trace)
-{
-  AD_ASSERT(n >= 3 && fc_min_hz > 0.0 && fc_max_hz > fc_min_hz);
-  if (m != 2)
-    sm_bspline_assemble(w, m, n, t, y);
-  double dt = (t[n - 1] - t[0]) / (double)(n - 1);
-  double u_lo = log(ad_spline_alpha_from_cutoff(m, fc_max_hz, dt));
-  double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min_hz, dt));
-  /* A coarse scan guards against local minima; golden section refines. */
-  enum { GRID = 24 };
-  double best_u = u_lo, best_v = HUGE_VAL;
-  int best_k = 0;
-  for (int k = 0; k < GRID; k++) {
-    double u = u_lo + (u_hi - u_lo) * k / (GRID - 1);
-    double v;
-    AdStatus st = gcv_score(w, m, n, t, y, u, &v);
-    if (st != AD_OK)
-      return st;
-    if (v < best_v) {
-      best_v = v;
-      best_u = u;
-      best_k = k;
-    }
-  }
-  double step = (u_hi - u_lo) / (GRID - 1);
-  double a = best_k > 0 ? best_u - step : best_u;
-  double b = best_k < GRID - 1 ? best_u + step : best_u;
-  const double ratio = 0.6180339887498949;
-  double c = b - ratio * (b - a), d = a + ratio * (b - a), vc, vd;
-  AdStatus st = gcv_score(w, m, n, t, y, c, &vc);
-  if (st == AD_OK)
-    st = gcv_score(w, m, n, t, y, d, &vd);
-  for (int it = 0; st == AD_OK && it < 30 && b - a > 1e-3; it++) {
-    if (vc < vd) {
-      b = d;
-      d = c;
-      vd = vc;
-      c = b - ratio * (b - a);
-      st = gcv_score(w, m, n, t, y, c, &vc);
-    } else {
-      a = c;
-      c = d;
-      vc = vd;
-      d = a + ratio * (b - a);
-      st = gcv_score(w, m, n, t, y, d, &vd);
-    }
-  }
-  if (st != AD_OK)
-    return st;
-  double u = 0.5 * (a + b), vu;
-  st = gcv_score(w, m, n, t, y, u, &vu);
-  if (st == AD_OK && best_v < vu) { /* the bracket's midpoint lost to the grid */
-    u = best_u;
-    st = gcv_score(w, m, n, t, y, u, &vu);
-  }
-  if (st != AD_OK)
-    return st;
-  if (!(vu < HUGE_VAL))
-    return AD_ERR_SINGULAR;
-  *alpha = exp(u);
-  if (trace) /* the last score was computed at u: its fit is in w */
-    return m == 2 ? ad_spline_fit(w, n, t, y, *alpha, w->g, w->gam, trace)
-                  : sm_bspline_solve(w, *alpha, w->g, trace);
-  return AD_OK;
 }
 
 /* The cubic on [t_i, t_i + h] in powers of x − t_i (a = g_i, c = γ_i/2). */
@@ -233,6 +186,60 @@ static void piece(const double *t, const double *g, const double *gam, size_t i,
   *b = (g[i + 1] - g[i]) / h - h * (2.0 * gam[i] + gam[i + 1]) / 6.0;
   *c = 0.5 * gam[i];
   *d = (gam[i + 1] - gam[i]) / (6.0 * h);
+}
+
+void sm_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd)
+{
+  if (w->cur_form != 0) {
+    sm_bspline_eval_knot(w, i, v, d, dd);
+    return;
+  }
+  size_t n = w->cur_n;
+  double b, c, e;
+  *v = w->g[i];
+  if (i + 1 < n) {
+    piece(w->t, w->g, w->gam, i, &b, &c, &e);
+    *d = b;
+  } else {
+    piece(w->t, w->g, w->gam, n - 2, &b, &c, &e);
+    double h = w->t[n - 1] - w->t[n - 2];
+    *d = b + 2.0 * c * h + 3.0 * e * h * h;
+  }
+  *dd = w->gam[i];
+}
+
+/* ---- public one-shot entry points --------------------------------------- */
+
+AdStatus ad_spline_fit(AdSmoother *w, size_t n, const double *t, const double *y, double alpha,
+                       double *g, double *gam, double *trace)
+{
+  AD_ASSERT(w && t && y && g && gam && n >= 3 && n <= w->n_max && alpha >= 0.0);
+  sm_prepare(w, 2, n, t);
+  AdStatus st = sm_factor(w, alpha, trace);
+  if (st == AD_OK)
+    st = sm_solve(w, y, g);
+  if (st == AD_OK && gam != w->gam)
+    memcpy(gam, w->gam, sizeof(double) * n);
+  return st;
+}
+
+AdStatus ad_spline_fit_bspline(AdSmoother *w, int m, size_t n, const double *t, const double *y,
+                               double alpha, double *g, double *trace)
+{
+  AD_ASSERT(w && t && y && g && alpha >= 0.0 && (m == 2 || m == 3));
+  /* sm_prepare would pick Reinsch for m = 2: call the B-spline steps. */
+  w->cur_alpha = -1.0;
+  AD_ASSERT(n >= (size_t)m + 1 && n <= w->n_max);
+  if (t != w->t)
+    memcpy(w->t, t, sizeof(double) * n);
+  w->cur_form = 1;
+  w->cur_n = n;
+  sm_bspline_prepare(w, m, n, w->t);
+  w->cur_alpha = alpha;
+  AdStatus st = sm_bspline_factor(w, alpha, trace);
+  if (st == AD_OK)
+    st = sm_bspline_solve(w, y, g);
+  return st;
 }
 
 void ad_spline_eval(size_t n, const double *t, const double *g, const double *gam, double x,

@@ -70,7 +70,7 @@ static double deriv(const Triangle *tr, const double *tau, size_t mu, size_t j, 
 static size_t span_of(const AdSmoother *w, double x)
 {
   int k = 2 * w->bs_m - 1;
-  size_t lo = (size_t)k, hi = (size_t)k + w->bs_n - 1; /* spans lo .. hi−1 */
+  size_t lo = (size_t)k, hi = (size_t)k + w->cur_n - 1; /* spans lo .. hi−1 */
   if (x >= w->bs_tau[hi - 1])
     return hi - 1;
   while (hi - lo > 1) {
@@ -83,13 +83,12 @@ static size_t span_of(const AdSmoother *w, double x)
   return lo;
 }
 
-void sm_bspline_assemble(AdSmoother *w, int m, size_t n, const double *t, const double *y)
+void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
 {
   AD_ASSERT(w && (m == 2 || m == 3) && n >= (size_t)m + 1 && n <= w->n_max);
   int k = 2 * m - 1;
   size_t nb = n + (size_t)k - 1;
   w->bs_m = m;
-  w->bs_n = n;
   w->bs_nb = nb;
   w->bs_t0 = t[0];
   w->bs_T = (t[n - 1] - t[0]) / (double)(n - 1);
@@ -102,24 +101,23 @@ void sm_bspline_assemble(AdSmoother *w, int m, size_t n, const double *t, const 
     tau[(size_t)k + i] = (t[i] - t[0]) / w->bs_T;
   for (size_t j = 0; j < nb * SM_BW; j++)
     w->bs_btb[j] = w->bs_om[j] = 0.0;
-  for (size_t j = 0; j < nb; j++)
-    w->bs_bty[j] = 0.0;
-  /* Collocation: BᵀB and Bᵀy. */
+  /* Collocation: BᵀB, and the basis (with 2 derivatives) at the data. */
   Triangle tr;
   for (size_t i = 0; i < n; i++) {
     double x = i + 1 < n ? tau[(size_t)k + i] : tau[(size_t)k + n - 1];
     size_t mu = i + 1 < n ? (size_t)k + i : (size_t)k + n - 2;
     w->bs_span[i] = mu;
     triangle(&tr, tau, mu, k, x);
-    double *bv = w->bs_val + i * SM_BW;
-    for (int r = 0; r <= k; r++)
-      bv[r] = tr.v[k][r];
+    double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW, *b2 = w->bs_d2 + i * SM_BW;
     size_t j0 = mu - (size_t)k;
     for (int r = 0; r <= k; r++) {
-      w->bs_bty[j0 + (size_t)r] += bv[r] * y[i];
+      bv[r] = tr.v[k][r];
+      b1[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 1);
+      b2[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 2);
+    }
+    for (int r = 0; r <= k; r++)
       for (int s = 0; s <= r; s++)
         w->bs_btb[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += bv[r] * bv[s];
-    }
   }
   /* Roughness Ω_jl = ∫ D^M B_j D^M B_l: the integrand is a polynomial of
    * degree 2(k − M) ≤ 4 per span, which 3-point Gauss–Legendre integrates
@@ -144,10 +142,10 @@ void sm_bspline_assemble(AdSmoother *w, int m, size_t n, const double *t, const 
   }
 }
 
-AdStatus sm_bspline_solve(AdSmoother *w, double alpha, double *g, double *trace)
+AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
 {
   int m = w->bs_m, k = 2 * m - 1;
-  size_t nb = w->bs_nb, n = w->bs_n, bw = (size_t)k + 1;
+  size_t nb = w->bs_nb, n = w->cur_n, bw = (size_t)k + 1;
   double au = alpha * pow(w->bs_T, 1.0 - 2.0 * m);
   /* Repack from the SM_BW-wide arrays into the k+1-wide band LAPACK gets. */
   double *fac = w->bs_fac;
@@ -155,11 +153,38 @@ AdStatus sm_bspline_solve(AdSmoother *w, double alpha, double *g, double *trace)
     for (size_t o = 0; o < bw; o++)
       fac[j * bw + o] = j + o < nb ? w->bs_btb[j * SM_BW + o] + au * w->bs_om[j * SM_BW + o] : 0.0;
   AdStatus st = ad_la_band_chol_factor(fac, (int)nb, k);
-  if (st != AD_OK)
+  if (st != AD_OK || !trace)
     return st;
+  double *inv = w->bs_inv;
+  sm_band_inverse(inv, fac, nb, k);
+  double tr = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    const double *bv = w->bs_val + i * SM_BW;
+    size_t j0 = w->bs_span[i] - (size_t)k;
+    for (int r = 0; r <= k; r++) {
+      tr += bv[r] * bv[r] * inv[(j0 + (size_t)r) * bw];
+      for (int s = 0; s < r; s++)
+        tr += 2.0 * bv[r] * bv[s] * inv[(j0 + (size_t)s) * bw + (size_t)(r - s)];
+    }
+  }
+  *trace = (double)n - tr;
+  return AD_OK;
+}
+
+AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g)
+{
+  int k = 2 * w->bs_m - 1;
+  size_t nb = w->bs_nb, n = w->cur_n;
+  double *c = w->bs_coef;
   for (size_t j = 0; j < nb; j++)
-    w->bs_coef[j] = w->bs_bty[j];
-  st = ad_la_band_chol_solve(fac, (int)nb, k, w->bs_coef);
+    c[j] = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    const double *bv = w->bs_val + i * SM_BW;
+    size_t j0 = w->bs_span[i] - (size_t)k;
+    for (int r = 0; r <= k; r++)
+      c[j0 + (size_t)r] += bv[r] * y[i];
+  }
+  AdStatus st = ad_la_band_chol_solve(w->bs_fac, (int)nb, k, c);
   if (st != AD_OK)
     return st;
   for (size_t i = 0; i < n; i++) {
@@ -167,33 +192,27 @@ AdStatus sm_bspline_solve(AdSmoother *w, double alpha, double *g, double *trace)
     size_t j0 = w->bs_span[i] - (size_t)k;
     double v = 0.0;
     for (int r = 0; r <= k; r++)
-      v += bv[r] * w->bs_coef[j0 + (size_t)r];
+      v += bv[r] * c[j0 + (size_t)r];
     g[i] = v;
-  }
-  if (trace) {
-    double *inv = w->bs_inv;
-    sm_band_inverse(inv, fac, nb, k);
-    double tr = 0.0;
-    for (size_t i = 0; i < n; i++) {
-      const double *bv = w->bs_val + i * SM_BW;
-      size_t j0 = w->bs_span[i] - (size_t)k;
-      for (int r = 0; r <= k; r++) {
-        tr += bv[r] * bv[r] * inv[(j0 + (size_t)r) * bw];
-        for (int s = 0; s < r; s++)
-          tr += 2.0 * bv[r] * bv[s] * inv[(j0 + (size_t)s) * bw + (size_t)(r - s)];
-      }
-    }
-    *trace = (double)n - tr;
   }
   return AD_OK;
 }
 
-AdStatus ad_spline_fit_bspline(AdSmoother *w, int m, size_t n, const double *t, const double *y,
-                               double alpha, double *g, double *trace)
+void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd)
 {
-  AD_ASSERT(w && t && y && g && alpha >= 0.0);
-  sm_bspline_assemble(w, m, n, t, y);
-  return sm_bspline_solve(w, alpha, g, trace);
+  int k = 2 * w->bs_m - 1;
+  size_t j0 = w->bs_span[i] - (size_t)k;
+  const double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW,
+               *b2 = w->bs_d2 + i * SM_BW, *c = w->bs_coef + j0;
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  for (int r = 0; r <= k; r++) {
+    s0 += c[r] * bv[r];
+    s1 += c[r] * b1[r];
+    s2 += c[r] * b2[r];
+  }
+  *v = s0;
+  *d = s1 / w->bs_T;
+  *dd = s2 / (w->bs_T * w->bs_T);
 }
 
 void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d, double *dd)
