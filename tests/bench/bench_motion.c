@@ -24,10 +24,12 @@
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
 
+/* CPU time of this process: the machine is shared, wall time is not a
+ * measure of the code. */
 static double now_s(void)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -229,7 +231,7 @@ static void timing(const AdVlabTrial *t)
       best = fmin(best, t2 - t0);
     }
     printf("whole analysis of a %.0f s, 60 Hz trial, %s: %.2f ms (reconstruction %.2f ms; "
-           "best of 15; goal <= 10 ms)\n",
+           "CPU time, best of 15; goal <= 10 ms)\n",
            (double)t->n_frames / 60.0, label[p], best * 1e3, best_rec * 1e3);
   }
   free_lab(&lab);

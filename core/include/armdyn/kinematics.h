@@ -18,7 +18,9 @@
  *
  * Consistent path (beyond the paper, DESIGN §3a): per frame the 7 joint
  * angles of forward_kinematics.h are fitted to the measured markers by
- * Gauss–Newton (damped, 7 unknowns, 3 residuals per present marker): the
+ * damped Newton iterations (Levenberg–Marquardt on JᵀJ plus the
+ * residual-weighted second derivatives; 7 unknowns, 3 residuals per
+ * present marker): the
  * markers sit at fixed body-frame positions measured in the static trial
  * (protocol.h: p' = marker_anat + (a, 0, 0)) and move with the model's
  * bodies. The Jacobian columns are analytic: a marker distal to joint j

@@ -50,29 +50,68 @@ static AdStatus predict(AdVec3 pred[AD_N_DYN_MARKERS], AdFkResult *fk, const AdM
  * elbow −(arm y), then the forearm's x; wrist −(forearm y), then the
  * hand's z. (The tests check these columns against finite differences of
  * the forward kinematics.) jac: 27 × 7 row-major. */
+static const int body_of[NJ] = {0, 0, 0, 1, 1, 2, 2};
+
+static void joint_axes(AdVec3 axis[NJ], AdVec3 centre[NJ], const AdFkResult *fk,
+                       const double th[NJ])
+{
+  double phi = -AD_PI / 2 - th[0];
+  axis[0] = ad_v3(0, -1, 0);
+  axis[1] = ad_v3(sin(phi), 0, cos(phi));
+  axis[2] = ad_m3_col(fk->R[0], 0);
+  axis[3] = ad_v3_scale(ad_m3_col(fk->R[0], 1), -1.0);
+  axis[4] = ad_m3_col(fk->R[1], 0);
+  axis[5] = ad_v3_scale(ad_m3_col(fk->R[1], 1), -1.0);
+  axis[6] = ad_m3_col(fk->R[2], 2);
+  static const int centre_of[NJ] = {AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_ELBOW,
+                                    AD_FK_ELBOW, AD_FK_WRIST, AD_FK_WRIST};
+  for (int j = 0; j < NJ; j++)
+    centre[j] = fk->point[centre_of[j]];
+}
+
 static void jacobian(double jac[27 * NJ], const AdFkResult *fk, const double th[NJ],
                      const AdVec3 pred[AD_N_DYN_MARKERS])
 {
-  double phi = -AD_PI / 2 - th[0];
-  AdVec3 axis[NJ] = {ad_v3(0, -1, 0),
-                     ad_v3(sin(phi), 0, cos(phi)),
-                     ad_m3_col(fk->R[0], 0),
-                     ad_v3_scale(ad_m3_col(fk->R[0], 1), -1.0),
-                     ad_m3_col(fk->R[1], 0),
-                     ad_v3_scale(ad_m3_col(fk->R[1], 1), -1.0),
-                     ad_m3_col(fk->R[2], 2)};
-  static const int body_of[NJ] = {0, 0, 0, 1, 1, 2, 2};
-  static const int centre_of[NJ] = {AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_ELBOW,
-                                    AD_FK_ELBOW, AD_FK_WRIST, AD_FK_WRIST};
+  AdVec3 axis[NJ], centre[NJ];
+  joint_axes(axis, centre, fk, th);
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
     int s = i / 3;
     for (int j = 0; j < NJ; j++) {
-      AdVec3 v = body_of[j] <= s
-                     ? ad_v3_cross(axis[j], ad_v3_sub(pred[i], fk->point[centre_of[j]]))
-                     : ad_v3(0, 0, 0);
+      AdVec3 v = body_of[j] <= s ? ad_v3_cross(axis[j], ad_v3_sub(pred[i], centre[j]))
+                                 : ad_v3(0, 0, 0);
       jac[(3 * i + 0) * NJ + j] = v.x;
       jac[(3 * i + 1) * NJ + j] = v.y;
       jac[(3 * i + 2) * NJ + j] = v.z;
+    }
+  }
+}
+
+/* The second-order part of the Hessian of ½ Σ |m_i − p_i|²:
+ * S_jk = Σ_i (m_i − p_i) · ∂²m_i/∂θ_j∂θ_k. Turning joint k (proximal to or
+ * equal to j) turns a_j, P_j and m_i rigidly about a_k, so for k ≤ j
+ *   ∂²m/∂θ_k∂θ_j = (a_k × a_j) × (m − P_j) + a_j × (a_k × (m − P_j)).
+ * Adding S to JᵀJ makes the step Newton's: quadratic convergence even
+ * where the noisy markers leave a direction (the humeral rotation) weakly
+ * determined, where Gauss–Newton alone converges only linearly.
+ * s_low: lower triangle (j ≥ k), NJ × NJ row-major, added to. */
+static void second_order(double s_low[NJ * NJ], const AdFkResult *fk, const double th[NJ],
+                         const AdVec3 pred[AD_N_DYN_MARKERS], const AdVec3 pos[AD_N_DYN_MARKERS],
+                         const unsigned char present[AD_N_DYN_MARKERS])
+{
+  AdVec3 axis[NJ], centre[NJ];
+  joint_axes(axis, centre, fk, th);
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    if (!present[i])
+      continue;
+    int s = i / 3;
+    AdVec3 e = ad_v3_sub(pred[i], pos[i]);
+    for (int j = 0; j < NJ && body_of[j] <= s; j++) {
+      AdVec3 r = ad_v3_sub(pred[i], centre[j]);
+      for (int k = 0; k <= j; k++) {
+        AdVec3 d2 = ad_v3_add(ad_v3_cross(ad_v3_cross(axis[k], axis[j]), r),
+                              ad_v3_cross(axis[j], ad_v3_cross(axis[k], r)));
+        s_low[j * NJ + k] += ad_v3_dot(e, d2);
+      }
     }
   }
 }
@@ -124,6 +163,7 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
   for (int it = 0; it < 50 && !converged; it++) {
     jacobian(jac, &fk, th, pred);
     double jtj[NJ * NJ] = {0}, jtr[NJ] = {0};
+    second_order(jtj, &fk, th, pred, pos, present);
     for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
       if (!present[i])
         continue;
@@ -138,7 +178,8 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
         }
       }
     }
-    /* Levenberg–Marquardt: damp until the step lowers the cost. */
+    /* Levenberg–Marquardt on the Newton matrix: damp until the step lowers
+     * the cost (and while the matrix is not positive definite). */
     for (int tries = 0; tries < 12; tries++) {
       double a[NJ * NJ], step[NJ];
       for (int r = 0; r < NJ; r++) {
@@ -167,7 +208,9 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
         memcpy(th, trial, sizeof th);
         memcpy(pred, pt, sizeof pred);
         fk = fkt;
-        converged = norm < 1e-8 || c - ct <= 1e-15 + 1e-12 * c;
+        /* Newton converges quadratically: after a step of 1e-6 rad the
+         * remaining error is of order 1e-12 rad. */
+        converged = norm < 1e-6 || c - ct <= 1e-15 + 1e-12 * c;
         c = ct;
         mu = fmax(mu * 0.1, 1e-9);
         break;

@@ -105,12 +105,22 @@ static void test_fit_recovers_angles(void)
     for (int j = 0; j < 7; j++)
       gmax = fmax(gmax, fabs(g[j]));
     AD_CHECK_MSG(gmax < 1e-10, "pose %d: gradient %g at the fit", p, gmax);
-    /* From far away (all angles 0) the extreme pose lands in a wrong local
-     * minimum: that must be an error, not a silent pose. */
-    if (p == 1) {
-      double z[7] = {0.1, 0.1, 0, 0.5, 0, 0, 0};
-      AD_CHECK(ad_kinematics_fit_frame(z, res, &m, &st, pos, present) == AD_ERR_NO_CONVERGE);
+    /* From far-away starts the fit either lands on the markers or says it
+     * failed: never a pose that leaves them centimetres away. */
+    int landed = 0;
+    for (int k = 0; k < 12; k++) {
+      double z[7];
+      for (int j = 0; j < 7; j++)
+        z[j] = th[j] + 1.5 * sin(1.7 * k + 2.3 * j);
+      AdStatus r = ad_kinematics_fit_frame(z, res, &m, &st, pos, present);
+      AD_CHECK(r == AD_OK || r == AD_ERR_NO_CONVERGE);
+      if (r == AD_OK) {
+        AD_CHECK(res[0] <= AD_KIN_MAX_RESIDUAL_M && res[1] <= AD_KIN_MAX_RESIDUAL_M &&
+                 res[2] <= AD_KIN_MAX_RESIDUAL_M);
+        landed += res[0] + res[1] + res[2] < 1e-9;
+      }
     }
+    AD_CHECK(landed > 0);
     /* A segment with two markers is refused, not guessed. */
     present[7] = 0;
     AD_CHECK(ad_kinematics_fit_frame(f2, res, &m, &st, noisy, present) == AD_ERR_BAD_INPUT);
