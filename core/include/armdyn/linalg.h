@@ -52,7 +52,8 @@ AdStatus ad_la_band_chol_solve(const double *ab, int n, int kd, double *b);
 /* Solves a x = b for a small symmetric positive definite a (n×n
  * row-major, lower triangle used, destroyed) by Cholesky; b (n×nrhs,
  * row-major) is overwritten by x. AD_ERR_SINGULAR when a is not positive
- * definite. */
+ * definite. For n ≤ 8 the factorisation is done here without LAPACK (its
+ * call overhead dominates at that size); larger n use dposv. */
 AdStatus ad_la_spd_solve(double *a, int n, double *b, int nrhs);
 
 #endif

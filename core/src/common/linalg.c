@@ -106,8 +106,40 @@ AdStatus ad_la_band_chol_solve(const double *ab, int n, int kd, double *b)
 AdStatus ad_la_spd_solve(double *a, int n, double *b, int nrhs)
 {
   AD_ASSERT(a && b && n > 0 && nrhs > 0);
-  /* The row-major lower triangle is the column-major upper one. */
-  if (nrhs == 1)
-    return status_from_info(LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'U', n, 1, a, n, b, n));
+  if (n <= 8) {
+    /* Unblocked Cholesky in place (lower triangle, row-major): at this size
+     * LAPACK's call and blocking overhead costs more than the arithmetic,
+     * and the per-frame joint-angle fit solves thousands of these. */
+    for (int j = 0; j < n; j++) {
+      double d = a[j * n + j];
+      for (int k = 0; k < j; k++)
+        d -= a[j * n + k] * a[j * n + k];
+      if (!(d > 0.0))
+        return AD_ERR_SINGULAR;
+      d = sqrt(d);
+      a[j * n + j] = d;
+      for (int i = j + 1; i < n; i++) {
+        double v = a[i * n + j];
+        for (int k = 0; k < j; k++)
+          v -= a[i * n + k] * a[j * n + k];
+        a[i * n + j] = v / d;
+      }
+    }
+    for (int c = 0; c < nrhs; c++) {
+      for (int i = 0; i < n; i++) { /* L y = b */
+        double v = b[i * nrhs + c];
+        for (int k = 0; k < i; k++)
+          v -= a[i * n + k] * b[k * nrhs + c];
+        b[i * nrhs + c] = v / a[i * n + i];
+      }
+      for (int i = n - 1; i >= 0; i--) { /* Lᵀ x = y */
+        double v = b[i * nrhs + c];
+        for (int k = i + 1; k < n; k++)
+          v -= a[k * n + i] * b[k * nrhs + c];
+        b[i * nrhs + c] = v / a[i * n + i];
+      }
+    }
+    return AD_OK;
+  }
   return status_from_info(LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', n, nrhs, a, n, b, nrhs));
 }

@@ -100,19 +100,21 @@ static void second_order(double s_low[NJ * NJ], const AdFkResult *fk, const doub
 {
   AdVec3 axis[NJ], centre[NJ];
   joint_axes(axis, centre, fk, th);
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    if (!present[i])
-      continue;
-    int s = i / 3;
-    AdVec3 e = ad_v3_sub(pred[i], pos[i]);
-    for (int j = 0; j < NJ && body_of[j] <= s; j++) {
-      AdVec3 r = ad_v3_sub(pred[i], centre[j]);
-      for (int k = 0; k <= j; k++) {
-        AdVec3 d2 = ad_v3_add(ad_v3_cross(ad_v3_cross(axis[k], axis[j]), r),
-                              ad_v3_cross(axis[j], ad_v3_cross(axis[k], r)));
-        s_low[j * NJ + k] += ad_v3_dot(e, d2);
-      }
+  /* With r = m − P_j and e = m − p: e·((a_k × a_j) × r) = (a_k × a_j)·(r × e)
+   * and e·(a_j × (a_k × r)) = a_k·(r × (e × a_j)); the marker sums
+   * W_j = Σ r × e and V_j = Σ r × (e × a_j) are taken once per joint. */
+  for (int j = 0; j < NJ; j++) {
+    AdVec3 wsum = ad_v3(0, 0, 0), vsum = ad_v3(0, 0, 0);
+    for (int i = 3 * body_of[j]; i < AD_N_DYN_MARKERS; i++) {
+      if (!present[i])
+        continue;
+      AdVec3 r = ad_v3_sub(pred[i], centre[j]), e = ad_v3_sub(pred[i], pos[i]);
+      wsum = ad_v3_add(wsum, ad_v3_cross(r, e));
+      vsum = ad_v3_add(vsum, ad_v3_cross(r, ad_v3_cross(e, axis[j])));
     }
+    for (int k = 0; k <= j; k++)
+      s_low[j * NJ + k] +=
+          ad_v3_dot(ad_v3_cross(axis[k], axis[j]), wsum) + ad_v3_dot(axis[k], vsum);
   }
 }
 
