@@ -210,9 +210,9 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
         memcpy(th, trial, sizeof th);
         memcpy(pred, pt, sizeof pred);
         fk = fkt;
-        /* Newton converges quadratically: after a step of 1e-6 rad the
-         * remaining error is of order 1e-12 rad. */
-        converged = norm < 1e-6 || c - ct <= 1e-15 + 1e-12 * c;
+        /* Newton converges quadratically: after a step of 1e-5 rad the
+         * remaining error is of order 1e-10 rad. */
+        converged = norm < 1e-5 || c - ct <= 1e-15 + 1e-12 * c;
         c = ct;
         mu = fmax(mu * 0.1, 1e-9);
         break;
