@@ -107,6 +107,21 @@ def errors(cli):
             # shoulder force carries the whole weight, 3.29 kg x 9.81
             check(abs(float(rows[0]["lambda3"]) - 3.29 * 9.81) < 1e-9, "shoulder force at rest")
 
+        # wrist flexion 89.9 deg (hand turned about the forearm's y axis):
+        # near the one singular pose, flagged on stderr, still written
+        import math
+        r = good_row(0.0)
+        h = math.radians(89.9) / 2
+        r["e0_3"], r["e2_3"] = math.cos(h), math.sin(h)
+        sing = os.path.join(d, "singular.csv")
+        write(sing, cols, [good_row(0.0), r])
+        for solver in ("dense", "fast"):
+            rc, so, se = run(cli, "--kinematics", sing, "--solver", solver, "--out", out)
+            check(rc == 0, f"near-singular {solver}: exit {rc} {se}")
+            check(f"{sing}:3: warning: frame 1 is near-singular" in se, f"{solver}: {se!r}")
+            check(f"{sing}:2:" not in se, f"{solver}: frame 0 flagged: {se!r}")
+            check("1 near-singular" in so, f"{solver}: summary {so!r}")
+
         def bad(name, cols_, rows, expect_in, status=1):
             path = os.path.join(d, name)
             write(path, cols_, rows)
