@@ -53,9 +53,12 @@ static inline void ne_solve3(double x[3], AdVec3 c0, AdVec3 c1, AdVec3 c2, AdVec
 
 /* Outputs: T[7] (eq. 27 order), F[3] joint forces on the distal bodies
  * (ground), mu[2] the elbow and wrist angle-constraint moment magnitudes
- * (moment on the forearm mu0 g12 × f22, on the hand mu1 g23 × h33). */
-static inline void ne_inverse_dynamics(double T[7], AdVec3 F[3], double mu[2], const AdModel *m,
-                                       const double q[21], const double qd[21], const double qdd[21])
+ * (moment on the forearm mu0 g12 × f22, on the hand mu1 g23 × h33), and,
+ * when M is not NULL, M[3] the net joint moments on the distal bodies
+ * (ground; shoulder on the arm, elbow on the forearm, wrist on the hand). */
+static inline void ne_inverse_dynamics_m(double T[7], AdVec3 F[3], double mu[2], AdVec3 *M,
+                                         const AdModel *m, const double q[21], const double qd[21],
+                                         const double qdd[21])
 {
   NeQuat e[3];
   AdVec3 r[3], a[3], N[3];
@@ -105,6 +108,17 @@ static inline void ne_inverse_dynamics(double T[7], AdVec3 F[3], double mu[2], c
   F[0] = Fs;
   F[1] = Fe;
   F[2] = Fw;
+  if (M) {
+    M[0] = Ms;
+    M[1] = Me;
+    M[2] = Mw;
+  }
+}
+
+static inline void ne_inverse_dynamics(double T[7], AdVec3 F[3], double mu[2], const AdModel *m,
+                                       const double q[21], const double qd[21], const double qdd[21])
+{
+  ne_inverse_dynamics_m(T, F, mu, NULL, m, q, qd, qdd);
 }
 
 #endif

@@ -42,8 +42,8 @@ static void test_newton_euler_oracle(void)
     truth_random_joints(&st, th, thd, thdd);
     arm_truth(q, qd, qdd, &m, th, thd, thdd);
     double T[7], mu[2];
-    AdVec3 F[3];
-    ne_inverse_dynamics(T, F, mu, &m, q, qd, qdd);
+    AdVec3 F[3], M[3];
+    ne_inverse_dynamics_m(T, F, mu, M, &m, q, qd, qdd);
     for (int s = 0; s < 2; s++) {
       AdInvdynResult r;
       AD_CHECK(ad_invdyn_frame(&r, &m, &w, (AdInvdynSolver)s, q, qd, qdd, NULL) == AD_OK);
@@ -56,6 +56,25 @@ static void test_newton_euler_oracle(void)
         AD_CHECK(ad_v3_norm(ad_v3_sub(Fr[j], F[j])) <= 1e-9 * ad_v3_norm(F[j]));
       AD_CHECK_REL(r.lambda[AD_CONS_ELBOW_ANGLE], mu[0], 1e-9, vmax(T, 7));
       AD_CHECK_REL(r.lambda[AD_CONS_WRIST_ANGLE], mu[1], 1e-9, vmax(T, 7));
+      /* clinical moments: the net moment vectors are the Newton–Euler ones */
+      AdJointMoments jm;
+      ad_joint_moments(&jm, &m, q, &r);
+      for (int j = 0; j < 3; j++)
+        AD_CHECK(ad_v3_norm(ad_v3_sub(jm.net[j], M[j])) <= 1e-9 * vmax(T, 7));
+      AdVec3 x1 = ne_rot(ne_at(q, 0), ad_v3(1, 0, 0)), y1 = ne_rot(ne_at(q, 0), ad_v3(0, 1, 0));
+      AdVec3 g12 = y1, f22 = ne_rot(ne_at(q, 1), ad_v3(1, 0, 0));
+      AdVec3 g23 = ne_rot(ne_at(q, 1), ad_v3(0, 1, 0)), h33 = ne_rot(ne_at(q, 2), ad_v3(0, 0, 1));
+      AD_CHECK_REL(jm.shoulder_flexion, -ad_v3_dot(M[0], y1), 1e-9, vmax(T, 7));
+      AD_CHECK_REL(jm.shoulder_int_rotation, ad_v3_dot(M[0], x1), 1e-9, vmax(T, 7));
+      AD_CHECK_REL(jm.elbow_flexion, -ad_v3_dot(M[1], g12), 1e-9, vmax(T, 7));
+      AD_CHECK_REL(jm.elbow_pronation, ad_v3_dot(M[1], f22), 1e-9, vmax(T, 7));
+      AD_CHECK_REL(jm.wrist_flexion, -ad_v3_dot(M[2], g23), 1e-9, vmax(T, 7));
+      AD_CHECK_REL(jm.wrist_radial_dev, ad_v3_dot(M[2], h33), 1e-9, vmax(T, 7));
+      /* REFERENCE §0.4: on consistent data the elbow projections follow from
+       * the oblique components */
+      double c = m.cos_alpha;
+      AD_CHECK_REL(jm.elbow_flexion, r.torque[3] - c * r.torque[4], 1e-9, vmax(T, 7));
+      AD_CHECK_REL(jm.elbow_pronation, r.torque[4] - c * r.torque[3], 1e-9, vmax(T, 7));
     }
   }
   printf("  worst torque difference to Newton-Euler: %.3g relative\n", worst);
