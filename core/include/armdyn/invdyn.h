@@ -62,7 +62,7 @@
 #include "armdyn/model.h"
 
 typedef enum {
-  AD_SOLVER_FAST = 0,  /* block elimination (default for analyses) */
+  AD_SOLVER_FAST = 0,  /* block elimination (for analyses; the CLI defaults to dense) */
   AD_SOLVER_DENSE = 1  /* 21×21 LAPACK LU, the reference */
 } AdInvdynSolver;
 

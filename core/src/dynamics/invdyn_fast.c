@@ -7,7 +7,8 @@
  *   Σ_c 2 G_iᵀ n_c T_c − Σ_k (∂Ψ_k/∂e_i)ᵀ λ_k = 4 G_iᵀ J_i G_i ë_i − Fc_i,
  * and since G_i G_iᵀ = |e_i|² I and G_i e_i = 0, premultiplying by G_i
  * leaves 3 equations without the normalisation multiplier, and by e_iᵀ one
- * equation that gives it. The translational rows give the spherical
+ * equation that gives it; the constraint columns then become moments of
+ * the joint forces, 2 s' × Aᵀλ (proj_point). The translational rows give the spherical
  * reactions: λw = m3 (r̈3 − g), λe = m2 (r̈2 − g) + λw, λs = m1 (r̈1 − g) + λe.
  */
 #include "armdyn/invdyn.h"
