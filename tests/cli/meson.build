@@ -9,3 +9,8 @@ foreach mode : ['golden', 'errors']
 endforeach
 test('cli-demo', python3, args: [files('test_demo.py'), armdyn_cli],
   suite: 'cli', env: test_env)
+
+# calibrate-reconstruct
+test('cli-calibrate', find_program('test_calibrate.sh'),
+  args: [armdyn_cli, meson.project_source_root()],
+  suite: 'cli', env: test_env, timeout: 120)
