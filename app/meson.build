@@ -13,6 +13,9 @@ cli_sources += files('cli/cmd-demo.c')
 # motion-analysis
 
 # database (adds db_dep to cli_deps)
+cli_deps += [db_dep]
+cli_sources += files('cli/cli-db.c', 'cli/cmd-patient.c', 'cli/cmd-session.c',
+  'cli/cmd-backup.c', 'cli/cmd-check.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -29,6 +29,11 @@ int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
 /* motion-analysis */
 
 /* database */
+int ad_cli_patient(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_session(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_backup(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_restore(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_check(const AdCliGlobal *g, int argc, char **argv);
 
 
 /* Shared helpers (cli-util.c). */

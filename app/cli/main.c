@@ -24,6 +24,11 @@ static const AdCliCommand commands[] = {
   /* motion-analysis */
 
   /* database */
+  {"patient", ad_cli_patient, N_("add, list, search, show, edit and delete patients")},
+  {"session", ad_cli_session, N_("add, list, show and edit the sessions of a patient")},
+  {"backup", ad_cli_backup, N_("copy the whole database to a new file")},
+  {"restore", ad_cli_restore, N_("put a backup back into the database")},
+  {"check", ad_cli_check, N_("check the integrity of the database")},
 
 };
 

@@ -101,9 +101,24 @@ const char *ad_db_get_actor(const AdDb *db);
 gboolean ad_db_check(AdDb *db, GPtrArray **problems, GError **error);
 
 /* Copies the whole store, consistent at one instant, to `dest_path` with
- * sqlite3_backup (mode 0600). Refuses an existing destination
+ * sqlite3_backup (mode 0600), as one self-contained file (rollback
+ * journal, no -wal beside it). Refuses an existing destination
  * (AD_DB_ERROR_IO) so that a backup never overwrites anything. */
 gboolean ad_db_backup(AdDb *db, const char *dest_path, GError **error);
+
+/* Checks a file without writing to it (read-only): an ArmDyn store, not
+ * newer than this program, integrity and foreign keys clean. Used to
+ * verify a backup. `schema_version` (may be NULL) receives its version. */
+gboolean ad_db_verify_file(const char *path, int *schema_version, GError **error);
+
+/* Replaces the whole content of the open store with the backup file at
+ * `backup_path` (sqlite3_backup), after checking that the backup is a
+ * sound ArmDyn store (application id, integrity, version not newer). The
+ * current content is first copied to "<path>.before-restore.<UTC time>".
+ * A backup of an older schema version is migrated after the restore.
+ * Errors: AD_DB_ERROR_FOREIGN, _CORRUPT, _TOO_NEW for the backup;
+ * _IO, _SQLITE, _BUSY otherwise (the store is then unchanged). */
+gboolean ad_db_restore(AdDb *db, const char *backup_path, GError **error);
 
 /* Counts of what an aggregate holds, for delete confirmations. */
 typedef struct {

@@ -517,6 +517,11 @@ gboolean ad_db_backup(AdDb *db, const char *dest_path, GError **error)
       sqlite3_backup_finish(b);
     }
     rc = sqlite3_extended_errcode(dest);
+    /* The copy carries the source's WAL flag; a backup is one self-contained
+     * file, so it goes back to a rollback journal. */
+    if (rc == SQLITE_OK &&
+        sqlite3_exec(dest, "PRAGMA journal_mode = DELETE", NULL, NULL, NULL) != SQLITE_OK)
+      rc = sqlite3_extended_errcode(dest);
   }
   if (rc != SQLITE_OK && rc != SQLITE_DONE) {
     g_set_error(error, AD_DB_ERROR, code_for_sqlite(rc),
@@ -528,6 +533,87 @@ gboolean ad_db_backup(AdDb *db, const char *dest_path, GError **error)
   }
   sqlite3_close_v2(dest);
   return TRUE;
+}
+
+/* Opens `path` read-only and checks it as ad_db_open() would (ours, not
+ * empty, not newer, integrity and foreign keys clean). Returns the
+ * connection for reading, or NULL with error. */
+static AdDb *open_verified(const char *path, GError **error)
+{
+  if (!g_file_test(path, G_FILE_TEST_IS_REGULAR)) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: no such file."), path);
+    return NULL;
+  }
+  AdDb *src = db_alloc(path);
+  int rc = sqlite3_open_v2(path, &src->conn, SQLITE_OPEN_READONLY | SQLITE_OPEN_EXRESCODE, NULL);
+  gboolean ok = rc == SQLITE_OK;
+  if (!ok)
+    ad_db_fail(src, error, _("opening"));
+  gboolean is_new = FALSE;
+  if (ok)
+    ok = identify(src, &is_new, error);
+  if (ok && is_new) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_FOREIGN, _("%s is empty, not an ArmDyn database."),
+                path);
+    ok = FALSE;
+  }
+  if (ok) {
+    GPtrArray *problems = integrity_problems(src, FALSE, TRUE, error);
+    ok = problems != NULL;
+    if (ok && problems->len > 0)
+      ok = set_corrupt_error(src, problems, error);
+    if (problems)
+      g_ptr_array_unref(problems);
+  }
+  if (!ok) {
+    ad_db_close(src);
+    return NULL;
+  }
+  return src;
+}
+
+gboolean ad_db_verify_file(const char *path, int *schema_version, GError **error)
+{
+  AdDb *src = open_verified(path, error);
+  if (!src)
+    return FALSE;
+  if (schema_version)
+    *schema_version = src->schema_version;
+  ad_db_close(src);
+  return TRUE;
+}
+
+gboolean ad_db_restore(AdDb *db, const char *backup_path, GError **error)
+{
+  g_return_val_if_fail(db->tx_depth == 0, FALSE);
+  AdDb *src = open_verified(backup_path, error);
+  if (!src)
+    return FALSE;
+  GDateTime *now = g_date_time_new_now_utc();
+  gchar *stamp = g_date_time_format(now, "%Y%m%dT%H%M%SZ");
+  g_date_time_unref(now);
+  gchar *keep = g_strdup_printf("%s.before-restore.%s", db->path, stamp);
+  g_free(stamp);
+  gboolean ok = ad_db_backup(db, keep, error);
+  g_free(keep);
+  if (ok) {
+    sqlite3_backup *b = sqlite3_backup_init(db->conn, "main", src->conn, "main");
+    if (!b) {
+      ok = ad_db_fail(db, error, _("restoring the backup"));
+    } else {
+      int rc;
+      while ((rc = sqlite3_backup_step(b, -1)) == SQLITE_BUSY || rc == SQLITE_LOCKED)
+        sqlite3_sleep(20);
+      sqlite3_backup_finish(b);
+      if (rc != SQLITE_DONE)
+        ok = ad_db_fail(db, error, _("restoring the backup"));
+    }
+  }
+  ad_db_close(src);
+  /* A backup of an older version is brought up to date in place. */
+  if (ok)
+    ok = ad_db_migrate(db, error);
+  return ok;
 }
 
 /* ---- counts ------------------------------------------------------------ */
