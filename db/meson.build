@@ -11,6 +11,9 @@ db_sources = files(
   'src/ad-text.c',     # search key folding, validation helpers
   'src/ad-patient.c',
   'src/ad-session.c',
+  'src/ad-camera.c',   # cameras and DLT calibrations
+  'src/ad-trial.c',    # trials and their videos
+  'src/ad-points.c',   # digitised 2D points (the digitiser's hot path)
   'src/ad-demo.c',
 )
 

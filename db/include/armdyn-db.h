@@ -6,5 +6,8 @@
 #include "ad-db.h"
 #include "ad-patient.h"
 #include "ad-session.h"
+#include "ad-camera.h"
+#include "ad-trial.h"
+#include "ad-points.h"
 
 #endif

@@ -60,6 +60,9 @@ int ad_db_bind_text(sqlite3_stmt *st, int index, const char *text);
 /* Column as a new string, NULL for SQL NULL; exact bytes. */
 gchar *ad_db_column_text(sqlite3_stmt *st, int col);
 
+/* REAL column, NAN for SQL NULL (values that were "not computed"). */
+double ad_db_column_double_or_nan(sqlite3_stmt *st, int col);
+
 /* Validation helpers: each sets AD_DB_ERROR_INVALID naming `field`. */
 gboolean ad_db_check_text(const char *text, gboolean required, const char *field, GError **error);
 /* Strict "YYYY-MM-DD" of a real calendar day; when not_future, not after

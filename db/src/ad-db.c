@@ -12,6 +12,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <glib/gstdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -143,6 +144,13 @@ gchar *ad_db_column_text(sqlite3_stmt *st, int col)
   const unsigned char *t = sqlite3_column_text(st, col);
   int n = sqlite3_column_bytes(st, col);
   return g_strndup((const char *)t, (gsize)n);
+}
+
+double ad_db_column_double_or_nan(sqlite3_stmt *st, int col)
+{
+  if (sqlite3_column_type(st, col) == SQLITE_NULL)
+    return (double)NAN;
+  return sqlite3_column_double(st, col);
 }
 
 gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 entity_id,
@@ -389,16 +397,30 @@ static gboolean configure(AdDb *db, GError **error)
   return TRUE;
 }
 
-/* "<path>.v<N>.<UTC time>.bak", made before the first migration. */
-static gboolean backup_before_migration(AdDb *db, GError **error)
+/* "<path><infix><UTC time><suffix>" that does not exist yet; a counter
+ * is added when two copies fall in the same second. */
+static gchar *fresh_copy_path(const char *path, const char *infix, const char *suffix)
 {
   GDateTime *now = g_date_time_new_now_utc();
   gchar *stamp = g_date_time_format(now, "%Y%m%dT%H%M%SZ");
   g_date_time_unref(now);
-  gchar *dest = g_strdup_printf("%s.v%d.%s.bak", db->path, db->schema_version, stamp);
+  gchar *dest = g_strdup_printf("%s%s%s%s", path, infix, stamp, suffix);
+  for (int i = 2; g_file_test(dest, G_FILE_TEST_EXISTS); i++) {
+    g_free(dest);
+    dest = g_strdup_printf("%s%s%s-%d%s", path, infix, stamp, i, suffix);
+  }
   g_free(stamp);
+  return dest;
+}
+
+/* "<path>.v<N>.<UTC time>.bak", made before the first migration. */
+static gboolean backup_before_migration(AdDb *db, GError **error)
+{
+  gchar *infix = g_strdup_printf(".v%d.", db->schema_version);
+  gchar *dest = fresh_copy_path(db->path, infix, ".bak");
   gboolean ok = ad_db_backup(db, dest, error);
   g_free(dest);
+  g_free(infix);
   return ok;
 }
 
@@ -589,11 +611,7 @@ gboolean ad_db_restore(AdDb *db, const char *backup_path, GError **error)
   AdDb *src = open_verified(backup_path, error);
   if (!src)
     return FALSE;
-  GDateTime *now = g_date_time_new_now_utc();
-  gchar *stamp = g_date_time_format(now, "%Y%m%dT%H%M%SZ");
-  g_date_time_unref(now);
-  gchar *keep = g_strdup_printf("%s.before-restore.%s", db->path, stamp);
-  g_free(stamp);
+  gchar *keep = fresh_copy_path(db->path, ".before-restore.", "");
   gboolean ok = ad_db_backup(db, keep, error);
   g_free(keep);
   if (ok) {

@@ -1,11 +1,12 @@
 # db tests: no display; each program works in its own temporary folder.
 db_tests = {
   'patient': files('test_patient.c'),
+  'store': files('test_store.c'),
 }
 foreach name, src : db_tests
   test('db-' + name,
     executable('test-db-' + name, src,
       include_directories: [test_inc, db_private_inc, config_inc],
-      dependencies: [db_dep]),
+      dependencies: [db_dep, thread_dep]),
     suite: 'db', env: test_env, timeout: 60)
 endforeach
