@@ -2,6 +2,8 @@
 db_tests = {
   'patient': files('test_patient.c'),
   'store': files('test_store.c'),
+  'crash': files('test_crash.c'),
+  'concurrency': files('test_concurrency.c'),
 }
 foreach name, src : db_tests
   test('db-' + name,

@@ -1,0 +1,203 @@
+/* test_crash.c — crash safety: a child process saves digitised points in
+ * a loop (single clicks and bulk tracking saves), reporting each
+ * acknowledged write through a pipe, and is killed with SIGKILL at a
+ * random instant — also while it is opening the file. After every kill
+ * the file must open (integrity check), pass ad_db_check, and hold every
+ * point the child had reported as saved, with its exact values. */
+#include "db-test.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define KILLS 40
+
+static gint64 trial_id, camera_ids[2];
+
+static AdPoint point_for(gint64 key)
+{
+  AdPoint p = {
+    .marker_index = (int)(key % 9),
+    .frame = (int)(key / 9),
+    .u_px = (double)key * 0.25,
+    .v_px = 1000.0 - (double)key * 0.5,
+    .source = key % 3 == 0 ? AD_POINT_TRACKED : AD_POINT_MANUAL,
+    .occluded = key % 17 == 0,
+  };
+  return p;
+}
+
+static gint64 camera_for(gint64 key)
+{
+  return camera_ids[key % 2];
+}
+
+static void setup(const char *path)
+{
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  AdPatient *p = db_test_patient("Crash Test");
+  gint64 pid = ad_patient_add(db, p, NULL);
+  ad_patient_free(p);
+  AdSession *s = ad_session_new();
+  s->patient_id = pid;
+  s->date = g_strdup("2024-01-01");
+  gint64 sid = ad_session_add(db, s, NULL);
+  ad_session_free(s);
+  for (int c = 0; c < 2; c++) {
+    AdCamera *cam = ad_camera_new();
+    cam->session_id = sid;
+    cam->camera_index = c;
+    camera_ids[c] = ad_camera_add(db, cam, NULL);
+    ad_camera_free(cam);
+  }
+  AdTrial *t = ad_trial_new();
+  t->session_id = sid;
+  t->frame_rate_hz = 60.0;
+  t->frame_count = 600;
+  trial_id = ad_trial_add(db, t, NULL);
+  ad_trial_free(t);
+  AD_CHECK(trial_id > 0 && camera_ids[0] > 0 && camera_ids[1] > 0);
+  ad_db_close(db);
+}
+
+static void write_key(int fd, gint64 key)
+{
+  if (write(fd, &key, sizeof key) != (ssize_t)sizeof key)
+    _exit(4);
+}
+
+/* The child: never returns. Keys start at `base` so that every run
+ * writes points of its own. */
+G_GNUC_NORETURN static void child(const char *path, int fd, gint64 base)
+{
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, NULL);
+  if (!db)
+    _exit(3);
+  for (gint64 k = 0;; k++) {
+    if (k % 25 == 24) {
+      /* A tracking run: 12 points of one camera in one transaction. */
+      AdPoint batch[12];
+      gint64 keys[12];
+      int n = 0;
+      for (gint64 j = 0; n < 12; j++) {
+        gint64 key = base + k * 100 + j;
+        if (camera_for(key) != camera_ids[0])
+          continue;
+        keys[n] = key;
+        batch[n++] = point_for(key);
+      }
+      if (!ad_points_set_many(db, trial_id, camera_ids[0], batch, 12, NULL))
+        _exit(5);
+      for (int i = 0; i < 12; i++)
+        write_key(fd, keys[i]);
+    } else {
+      gint64 key = base + k * 100;
+      AdPoint p = point_for(key);
+      if (!ad_points_set(db, trial_id, camera_for(key), &p, NULL))
+        _exit(6);
+      write_key(fd, key);
+    }
+  }
+}
+
+static gboolean same_point(const AdPoint *a, const AdPoint *b)
+{
+  if (a->marker_index != b->marker_index || a->frame != b->frame || a->source != b->source ||
+      a->occluded != b->occluded)
+    return FALSE;
+  return a->occluded || (a->u_px == b->u_px && a->v_px == b->v_px);
+}
+
+static void test_kill_while_writing(void)
+{
+  gchar *path = db_test_path("crash.db");
+  setup(path);
+  GRand *rand = g_rand_new_with_seed(20261212);
+  gint64 acked_total = 0;
+  int kills_during_writes = 0;
+  for (int run = 0; run < KILLS; run++) {
+    int fds[2];
+    AD_CHECK(pipe(fds) == 0);
+    gint64 base = (gint64)run * 100000000;
+    pid_t pid = fork();
+    if (pid == 0) {
+      close(fds[0]);
+      child(path, fds[1], base);
+    }
+    close(fds[1]);
+    /* From 0 ms (inside the open) to 120 ms (many writes). */
+    g_usleep((gulong)g_rand_int_range(rand, 0, 120000));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    AD_CHECK_MSG(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL,
+                 "run %d: the child stopped by itself (status %d)", run, status);
+    GArray *acked = g_array_new(FALSE, FALSE, sizeof(gint64));
+    gint64 key;
+    while (read(fds[0], &key, sizeof key) == (ssize_t)sizeof key)
+      g_array_append_val(acked, key);
+    close(fds[0]);
+    acked_total += acked->len;
+    kills_during_writes += acked->len > 0;
+
+    GError *err = NULL;
+    AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
+    AD_CHECK_MSG(db != NULL, "run %d: %s", run, err ? err->message : "");
+    g_clear_error(&err);
+    if (!db) {
+      g_array_unref(acked);
+      break;
+    }
+    AD_CHECK_MSG(ad_db_check(db, NULL, &err), "run %d: %s", run, err ? err->message : "");
+    g_clear_error(&err);
+    GHashTable *stored = g_hash_table_new(g_int64_hash, g_int64_equal);
+    GArray *cams[2];
+    for (int c = 0; c < 2; c++) {
+      cams[c] = ad_points_get(db, trial_id, camera_ids[c], NULL);
+      AD_CHECK(cams[c] != NULL);
+      for (guint i = 0; cams[c] && i < cams[c]->len; i++) {
+        AdPoint *p = &g_array_index(cams[c], AdPoint, i);
+        gint64 *k = g_new(gint64, 1);
+        *k = (gint64)p->frame * 9 + p->marker_index;
+        g_hash_table_insert(stored, k, p);
+      }
+    }
+    int missing = 0;
+    for (guint i = 0; i < acked->len; i++) {
+      gint64 k = g_array_index(acked, gint64, i);
+      AdPoint want = point_for(k);
+      AdPoint *got = g_hash_table_lookup(stored, &k);
+      if (!got || !same_point(got, &want))
+        missing++;
+    }
+    AD_CHECK_MSG(missing == 0, "run %d: %d of %u acknowledged points lost", run, missing,
+                 acked->len);
+    GHashTableIter it;
+    gpointer hk;
+    g_hash_table_iter_init(&it, stored);
+    while (g_hash_table_iter_next(&it, &hk, NULL))
+      g_free(hk);
+    g_hash_table_destroy(stored);
+    for (int c = 0; c < 2; c++)
+      if (cams[c])
+        g_array_unref(cams[c]);
+    g_array_unref(acked);
+    ad_db_close(db);
+  }
+  /* The test means something only if the kills hit writes. */
+  printf("%lld acknowledged writes over %d kills, %d of them during writes\n",
+         (long long)acked_total, KILLS, kills_during_writes);
+  AD_CHECK(kills_during_writes >= KILLS / 2);
+  g_rand_free(rand);
+  g_free(path);
+}
+
+int main(void)
+{
+  AD_TEST_RUN(test_kill_while_writing);
+  db_test_cleanup();
+  return ad_test_finish();
+}
