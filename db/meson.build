@@ -14,6 +14,10 @@ db_sources = files(
   'src/ad-camera.c',   # cameras and DLT calibrations
   'src/ad-trial.c',    # trials and their videos
   'src/ad-points.c',   # digitised 2D points (the digitiser's hot path)
+  'src/ad-analysis.c', # analyses, result series and peaks
+  'src/ad-report.c',   # reports issued for a session
+  'src/ad-protocol.c', # marker protocols and cube definitions as data
+  'src/ad-audit.c',    # reading the audit log
   'src/ad-demo.c',
 )
 

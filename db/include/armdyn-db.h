@@ -9,5 +9,9 @@
 #include "ad-camera.h"
 #include "ad-trial.h"
 #include "ad-points.h"
+#include "ad-analysis.h"
+#include "ad-report.h"
+#include "ad-protocol.h"
+#include "ad-audit.h"
 
 #endif

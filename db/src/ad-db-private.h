@@ -73,10 +73,10 @@ gboolean ad_db_check_finite_range(double v, double lo, double hi, const char *fi
                                   const char *unit, GError **error);
 
 /* Schema (ad-schema.c). */
-/* SQL script that creates version `version` from version - 1 (1 ≤ version ≤
- * AD_DB_SCHEMA_VERSION). Used by the migrations and by the tests that make
- * files of every old version. */
-const char *ad_db_schema_step(int version);
+/* SQL scripts (NULL-terminated list, run in order) that make version
+ * `version` from version - 1 (1 ≤ version ≤ AD_DB_SCHEMA_VERSION). Used by
+ * the migrations and by the tests that make files of every old version. */
+const char *const *ad_db_schema_step(int version);
 /* Migrates the open connection to AD_DB_SCHEMA_VERSION, each step in its
  * own BEGIN IMMEDIATE … COMMIT that also sets user_version. */
 gboolean ad_db_migrate(AdDb *db, GError **error);

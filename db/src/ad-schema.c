@@ -61,7 +61,7 @@ static const char schema_v1[] =
 /* Version 2: the measuring chain — marker protocols and cube definitions
  * as data, cameras and their DLT calibrations, trials with their videos,
  * and the digitised 2D points. */
-static const char schema_v2[] =
+static const char schema_v2_measuring[] =
   "CREATE TABLE marker_protocols ("
   "  id INTEGER PRIMARY KEY,"
   "  name TEXT NOT NULL UNIQUE,"
@@ -139,7 +139,9 @@ static const char schema_v2[] =
   /* frame of this video that shows trial frame 0 */
   "  sync_offset_frames INTEGER NOT NULL,"
   "  PRIMARY KEY (trial_id, camera_id)"
-  ") STRICT, WITHOUT ROWID;"
+  ") STRICT, WITHOUT ROWID;";
+
+static const char schema_v2_points[] =
   "CREATE INDEX trial_videos_by_camera ON trial_videos (camera_id);"
   "CREATE TABLE points ("
   "  trial_id INTEGER NOT NULL REFERENCES trials (id) ON DELETE CASCADE,"
@@ -153,6 +155,21 @@ static const char schema_v2[] =
   "  PRIMARY KEY (trial_id, camera_id, marker_index, frame)"
   ") STRICT, WITHOUT ROWID;"
   "CREATE INDEX points_by_camera ON points (camera_id);";
+
+static const char schema_v2_data[] =
+  /* The default marker protocol of DESIGN §4: the 9 dynamic markers first
+   * (the digitiser's order), then the static-only landmarks. */
+  "INSERT INTO marker_protocols (id, name, description) VALUES (1, 'armdyn-default',"
+  " 'DESIGN 4: 3 markers per segment, epicondyles, styloids, metacarpal heads');"
+  "INSERT INTO protocol_markers (protocol_id, marker_index, label, segment, role) VALUES"
+  " (1, 0, 'UA1', 'arm', 'dynamic'), (1, 1, 'UA2', 'arm', 'dynamic'),"
+  " (1, 2, 'UA3', 'arm', 'dynamic'), (1, 3, 'FA1', 'forearm', 'dynamic'),"
+  " (1, 4, 'FA2', 'forearm', 'dynamic'), (1, 5, 'FA3', 'forearm', 'dynamic'),"
+  " (1, 6, 'HA1', 'hand', 'dynamic'), (1, 7, 'HA2', 'hand', 'dynamic'),"
+  " (1, 8, 'HA3', 'hand', 'dynamic'), (1, 9, 'SHO', 'trunk', 'static'),"
+  " (1, 10, 'ELL', 'arm', 'static'), (1, 11, 'ELM', 'arm', 'static'),"
+  " (1, 12, 'WRR', 'forearm', 'static'), (1, 13, 'WRU', 'forearm', 'static'),"
+  " (1, 14, 'MC2', 'hand', 'static'), (1, 15, 'MC5', 'hand', 'static');";
 
 /* Version 3: analyses and their results, reports, and the technician's
  * recommendations on the session. */
@@ -193,12 +210,17 @@ static const char schema_v3[] =
   ") STRICT;"
   "CREATE INDEX reports_by_session ON reports (session_id);";
 
-const char *ad_db_schema_step(int version)
+/* ISO C limits string literals to 4095 characters: a step is a list. */
+static const char *const step_v1[] = {schema_v1, NULL};
+static const char *const step_v2[] = {schema_v2_measuring, schema_v2_points, schema_v2_data, NULL};
+static const char *const step_v3[] = {schema_v3, NULL};
+
+const char *const *ad_db_schema_step(int version)
 {
   switch (version) {
-  case 1: return schema_v1;
-  case 2: return schema_v2;
-  case 3: return schema_v3;
+  case 1: return step_v1;
+  case 2: return step_v2;
+  case 3: return step_v3;
   default: return NULL;
   }
 }
@@ -245,7 +267,8 @@ static gboolean migrate_one(AdDb *db, int to, GError **error)
   int now = 0;
   gboolean ok = read_user_version(db, &now, error);
   if (ok && now < to) {
-    ok = ad_db_exec(db, ad_db_schema_step(to), error, _("updating the database structure"));
+    for (const char *const *sql = ad_db_schema_step(to); ok && *sql; sql++)
+      ok = ad_db_exec(db, *sql, error, _("updating the database structure"));
     if (ok) {
       gchar *sql = g_strdup_printf("PRAGMA application_id = %d; PRAGMA user_version = %d;",
                                    AD_DB_APPLICATION_ID, to);

@@ -2,6 +2,7 @@
 db_tests = {
   'patient': files('test_patient.c'),
   'store': files('test_store.c'),
+  'measure': files('test_measure.c'),
   'crash': files('test_crash.c'),
   'concurrency': files('test_concurrency.c'),
 }

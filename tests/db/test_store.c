@@ -202,7 +202,8 @@ static void make_old_file(const char *path, int version)
   sqlite3 *c = NULL;
   AD_CHECK(sqlite3_open(path, &c) == SQLITE_OK);
   for (int v = 1; v <= version; v++)
-    AD_CHECK(sqlite3_exec(c, ad_db_schema_step(v), NULL, NULL, NULL) == SQLITE_OK);
+    for (const char *const *sql = ad_db_schema_step(v); *sql; sql++)
+      AD_CHECK(sqlite3_exec(c, *sql, NULL, NULL, NULL) == SQLITE_OK);
   gchar *sql = g_strdup_printf("PRAGMA application_id = %d; PRAGMA user_version = %d;",
                                AD_DB_APPLICATION_ID, version);
   AD_CHECK(sqlite3_exec(c, sql, NULL, NULL, NULL) == SQLITE_OK);

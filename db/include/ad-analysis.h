@@ -1,0 +1,63 @@
+/* ad-analysis.h — analyses of a trial (DESIGN §1 step 6) and their
+ * results: time series (torques, angles, speeds…) and peak values. An
+ * analysis is saved whole, with all its results, in one transaction, and
+ * never edited afterwards: a new run is a new analysis.
+ */
+#ifndef AD_ANALYSIS_H
+#define AD_ANALYSIS_H
+
+#include "ad-db.h"
+
+G_BEGIN_DECLS
+
+typedef struct {
+  gchar *name;       /* unique within the analysis, e.g. "T12y1" */
+  gchar *unit;       /* SI unit of the samples, e.g. "N.m", "rad", "m/s" */
+  double t0_s;       /* time of the first sample, s (trial time) */
+  double rate_hz;    /* samples per second, > 0 */
+  gsize n_samples;
+  double *samples;   /* n_samples values in `unit`; NAN marks a gap */
+} AdSeries;
+
+typedef struct {
+  gchar *name;       /* e.g. "peak elbow flexion torque" */
+  gchar *unit;       /* e.g. "N.m" */
+  double value;      /* in `unit`, finite */
+  double at_s;       /* trial time of the peak, s; NAN when not a moment */
+} AdPeak;
+
+typedef struct {
+  gint64 id;             /* row id; 0 before ad_analysis_add() */
+  gint64 trial_id;
+  gchar *parameters;     /* "key=value" lines (cut-off, model, options…) */
+  gchar *engine_version; /* version of the engine that computed it */
+  gchar *created_at;     /* read-only, UTC */
+  GPtrArray *series;     /* of AdSeries* (owned) */
+  GArray *peaks;         /* of AdPeak (strings owned) */
+} AdAnalysis;
+
+AdAnalysis *ad_analysis_new(void);
+void ad_analysis_free(AdAnalysis *a); /* NULL accepted */
+G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdAnalysis, ad_analysis_free)
+
+/* Appends a series (name, unit and samples copied). */
+void ad_analysis_add_series(AdAnalysis *a, const char *name, const char *unit, double t0_s,
+                            double rate_hz, const double *samples, gsize n_samples);
+/* Appends a peak (strings copied). */
+void ad_analysis_add_peak(AdAnalysis *a, const char *name, const char *unit, double value,
+                          double at_s);
+
+/* Validates (names unique and non-empty, rate > 0, finite peaks) and saves
+ * the analysis with every series and peak in one transaction. */
+gint64 ad_analysis_add(AdDb *db, AdAnalysis *a, GError **error);
+
+/* The analysis with all its series and peaks. */
+AdAnalysis *ad_analysis_get(AdDb *db, gint64 id, GError **error);
+
+/* Analyses of a trial, newest first, without their series and peaks
+ * (series and peaks arrays empty): new array of AdAnalysis*. */
+GPtrArray *ad_analysis_list(AdDb *db, gint64 trial_id, GError **error);
+
+G_END_DECLS
+
+#endif
