@@ -15,6 +15,9 @@ cli_sources += files('cli/cmd-calibrate.c', 'cli/cmd-reconstruct.c', 'cli/cmd-sy
 # motion-analysis
 
 # database (adds db_dep to cli_deps)
+cli_deps += [db_dep]
+cli_sources += files('cli/cli-db.c', 'cli/cmd-patient.c', 'cli/cmd-session.c',
+  'cli/cmd-backup.c', 'cli/cmd-check.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -33,6 +33,11 @@ int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv);
 /* motion-analysis */
 
 /* database */
+int ad_cli_patient(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_session(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_backup(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_restore(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_check(const AdCliGlobal *g, int argc, char **argv);
 
 
 /* Shared helpers (cli-util.c). */

@@ -60,6 +60,9 @@ int ad_db_bind_text(sqlite3_stmt *st, int index, const char *text);
 /* Column as a new string, NULL for SQL NULL; exact bytes. */
 gchar *ad_db_column_text(sqlite3_stmt *st, int col);
 
+/* REAL column, NAN for SQL NULL (values that were "not computed"). */
+double ad_db_column_double_or_nan(sqlite3_stmt *st, int col);
+
 /* Validation helpers: each sets AD_DB_ERROR_INVALID naming `field`. */
 gboolean ad_db_check_text(const char *text, gboolean required, const char *field, GError **error);
 /* Strict "YYYY-MM-DD" of a real calendar day; when not_future, not after
@@ -70,10 +73,10 @@ gboolean ad_db_check_finite_range(double v, double lo, double hi, const char *fi
                                   const char *unit, GError **error);
 
 /* Schema (ad-schema.c). */
-/* SQL script that creates version `version` from version - 1 (1 ≤ version ≤
- * AD_DB_SCHEMA_VERSION). Used by the migrations and by the tests that make
- * files of every old version. */
-const char *ad_db_schema_step(int version);
+/* SQL scripts (NULL-terminated list, run in order) that make version
+ * `version` from version - 1 (1 ≤ version ≤ AD_DB_SCHEMA_VERSION). Used by
+ * the migrations and by the tests that make files of every old version. */
+const char *const *ad_db_schema_step(int version);
 /* Migrates the open connection to AD_DB_SCHEMA_VERSION, each step in its
  * own BEGIN IMMEDIATE … COMMIT that also sets user_version. */
 gboolean ad_db_migrate(AdDb *db, GError **error);
