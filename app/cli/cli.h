@@ -31,6 +31,8 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv);
 
 /* motion-analysis */
+int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv);
 
 /* database */
 int ad_cli_patient(const AdCliGlobal *g, int argc, char **argv);

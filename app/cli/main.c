@@ -26,6 +26,8 @@ static const AdCliCommand commands[] = {
   {"synth-cameras", ad_cli_synth_cameras, N_("write a virtual-lab cube, views and tracks to try them")},
 
   /* motion-analysis */
+  {"analyse", ad_cli_analyse, N_("markers of a trial and its static trial to joint torques")},
+  {"synth", ad_cli_synth, N_("write a virtual-lab trial: cube, views, tracks, truth")},
 
   /* database */
   {"patient", ad_cli_patient, N_("add, list, search, show, edit and delete patients")},

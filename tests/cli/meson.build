@@ -14,3 +14,5 @@ test('cli-demo', python3, args: [files('test_demo.py'), armdyn_cli],
 test('cli-calibrate', find_program('test_calibrate.sh'),
   args: [armdyn_cli, meson.project_source_root()],
   suite: 'cli', env: test_env, timeout: 120)
+
+# motion-analysis
