@@ -23,3 +23,7 @@ armdyn_cli = executable('armdyn-cli', cli_sources,
   install: true)
 
 # app-shell: the GTK application (app/gui)
+armdyn_gui = executable('armdyn', 'gui/main.c',
+  include_directories: config_inc,
+  dependencies: [ui_dep],
+  install: true)

@@ -1,0 +1,110 @@
+/* ad-format.c — dates, numbers and units as the technician reads them.
+ *
+ * Shared by every page and dialog of the GUI so that a mass or a date
+ * looks the same everywhere (and is translated in one place).
+ */
+#include "config.h"
+
+#include "ad-format.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static GDateTime *parse_iso_date(const char *iso)
+{
+  int y, m, d;
+  char tail;
+  if (!iso || sscanf(iso, "%4d-%2d-%2d%c", &y, &m, &d, &tail) != 3)
+    return NULL;
+  if (!g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y))
+    return NULL;
+  return g_date_time_new_local(y, m, d, 12, 0, 0);
+}
+
+char *ad_format_date(const char *iso_date)
+{
+  if (!iso_date || !*iso_date)
+    return g_strdup("—");
+  g_autoptr(GDateTime) dt = parse_iso_date(iso_date);
+  if (!dt)
+    return g_strdup(iso_date);
+  /* Translators: how a date is shown (strftime format), with the year in
+   * four digits: "%d/%m/%Y" in Italian. */
+  char *s = g_date_time_format(dt, _("%Y-%m-%d"));
+  return s ? s : g_strdup(iso_date);
+}
+
+int ad_age_years(const char *iso_birth_date)
+{
+  g_autoptr(GDateTime) birth = parse_iso_date(iso_birth_date);
+  if (!birth)
+    return -1;
+  g_autoptr(GDateTime) now = g_date_time_new_now_local();
+  int years = g_date_time_get_year(now) - g_date_time_get_year(birth);
+  if (g_date_time_get_month(now) < g_date_time_get_month(birth) ||
+      (g_date_time_get_month(now) == g_date_time_get_month(birth) &&
+       g_date_time_get_day_of_month(now) < g_date_time_get_day_of_month(birth)))
+    years--;
+  return years;
+}
+
+char *ad_format_mass(double mass_kg)
+{
+  /* Translators: a body mass in kilograms, e.g. "72.5 kg". */
+  return g_strdup_printf(_("%.1f kg"), mass_kg);
+}
+
+char *ad_format_height(double height_m)
+{
+  /* Translators: a standing height in metres, e.g. "1.68 m". */
+  return g_strdup_printf(_("%.2f m"), height_m);
+}
+
+gboolean ad_parse_number(const char *text, double *value)
+{
+  if (!text)
+    return FALSE;
+  g_autofree char *s = g_strstrip(g_strdup(text));
+  if (!*s)
+    return FALSE;
+  /* Accept the decimal comma of most European locales. */
+  for (char *p = s; *p; p++)
+    if (*p == ',')
+      *p = '.';
+  char *end = NULL;
+  double v = g_ascii_strtod(s, &end);
+  if (end == s || *end != '\0' || !isfinite(v))
+    return FALSE;
+  *value = v;
+  return TRUE;
+}
+
+char *ad_today_iso(void)
+{
+  g_autoptr(GDateTime) now = g_date_time_new_now_local();
+  return g_date_time_format(now, "%Y-%m-%d");
+}
+
+const char *ad_sex_label(AdSex sex)
+{
+  return sex == AD_SEX_MALE ? _("Male") : _("Female");
+}
+
+const char *ad_side_label(AdSide side)
+{
+  switch (side) {
+  case AD_SIDE_LEFT:
+    return _("Left");
+  case AD_SIDE_RIGHT:
+    return _("Right");
+  case AD_SIDE_BOTH:
+    return _("Both");
+  case AD_SIDE_NONE:
+    return _("None");
+  case AD_SIDE_UNSPECIFIED:
+  default:
+    return _("Not recorded");
+  }
+}

@@ -1,0 +1,125 @@
+/* ad-session-dialog.c — a new visit of the patient, validated inline. */
+#include "config.h"
+
+#include "ad-session-dialog.h"
+
+#include "ad-format.h"
+
+#include <glib/gi18n.h>
+
+struct _AdSessionDialog {
+  GtkDialog parent_instance;
+  GtkEntry *date_entry, *goal_entry, *vehicle_entry, *technician_entry, *workshop_entry;
+  GtkLabel *date_error, *goal_error, *vehicle_error, *technician_error, *workshop_error;
+  GtkWidget *save_button;
+  gint64 patient_id;
+  gboolean valid;
+};
+
+G_DEFINE_FINAL_TYPE(AdSessionDialog, ad_session_dialog, GTK_TYPE_DIALOG)
+
+static char *text_or_null(GtkEntry *e)
+{
+  const char *t = gtk_entry_get_text(e);
+  return t && *t ? g_strdup(t) : NULL;
+}
+
+AdSession *ad_session_dialog_get_session(AdSessionDialog *self)
+{
+  g_return_val_if_fail(AD_IS_SESSION_DIALOG(self), NULL);
+  AdSession *s = ad_session_new();
+  s->patient_id = self->patient_id;
+  s->date = g_strdup(gtk_entry_get_text(self->date_entry));
+  s->goal = text_or_null(self->goal_entry);
+  s->vehicle = text_or_null(self->vehicle_entry);
+  s->technician = text_or_null(self->technician_entry);
+  s->workshop = text_or_null(self->workshop_entry);
+  return s;
+}
+
+static void validate(AdSessionDialog *self)
+{
+  g_autoptr(AdSession) s = ad_session_dialog_get_session(self);
+  const struct {
+    AdSessionField field;
+    GtkEntry *entry;
+    GtkLabel *error;
+  } fields[] = {
+      {AD_SESSION_FIELD_DATE, self->date_entry, self->date_error},
+      {AD_SESSION_FIELD_GOAL, self->goal_entry, self->goal_error},
+      {AD_SESSION_FIELD_VEHICLE, self->vehicle_entry, self->vehicle_error},
+      {AD_SESSION_FIELD_TECHNICIAN, self->technician_entry, self->technician_error},
+      {AD_SESSION_FIELD_WORKSHOP, self->workshop_entry, self->workshop_error},
+  };
+  gboolean ok = TRUE;
+  for (size_t i = 0; i < G_N_ELEMENTS(fields); i++) {
+    g_autoptr(GError) error = NULL;
+    GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(fields[i].entry));
+    if (!ad_session_validate_field(s, fields[i].field, &error)) {
+      ok = FALSE;
+      gtk_label_set_text(fields[i].error, error ? error->message : _("This value is not valid."));
+      gtk_widget_show(GTK_WIDGET(fields[i].error));
+      gtk_style_context_add_class(ctx, "error");
+    } else {
+      gtk_widget_hide(GTK_WIDGET(fields[i].error));
+      gtk_style_context_remove_class(ctx, "error");
+    }
+  }
+  self->valid = ok;
+  gtk_widget_set_sensitive(self->save_button, ok);
+}
+
+static void on_field_changed(AdSessionDialog *self, GtkEntry *entry)
+{
+  validate(self);
+}
+
+static void ad_session_dialog_class_init(AdSessionDialogClass *klass)
+{
+  GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
+  gtk_widget_class_set_template_from_resource(wc, APP_RESOURCE_PATH "/ui/ad-session-dialog.ui");
+#define BIND(name) gtk_widget_class_bind_template_child(wc, AdSessionDialog, name)
+  BIND(date_entry);
+  BIND(goal_entry);
+  BIND(vehicle_entry);
+  BIND(technician_entry);
+  BIND(workshop_entry);
+  BIND(date_error);
+  BIND(goal_error);
+  BIND(vehicle_error);
+  BIND(technician_error);
+  BIND(workshop_error);
+  BIND(save_button);
+#undef BIND
+  gtk_widget_class_bind_template_callback(wc, on_field_changed);
+}
+
+static void ad_session_dialog_init(AdSessionDialog *self)
+{
+  gtk_widget_init_template(GTK_WIDGET(self));
+  gtk_dialog_set_default_response(GTK_DIALOG(self), GTK_RESPONSE_ACCEPT);
+}
+
+AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
+                                       const char *workshop)
+{
+  AdSessionDialog *self = g_object_new(AD_TYPE_SESSION_DIALOG, "use-header-bar", TRUE,
+                                       "transient-for", parent, "title", _("New Session"), NULL);
+  self->patient_id = patient_id;
+  g_autofree char *today = ad_today_iso();
+  gtk_entry_set_text(self->date_entry, today);
+  const char *real = g_get_real_name();
+  if (real && g_strcmp0(real, "Unknown") != 0)
+    gtk_entry_set_text(self->technician_entry, real);
+  if (workshop)
+    gtk_entry_set_text(self->workshop_entry, workshop);
+  validate(self);
+  gtk_widget_grab_focus(GTK_WIDGET(self->goal_entry));
+  return self;
+}
+
+gboolean ad_session_dialog_is_valid(AdSessionDialog *self)
+{
+  g_return_val_if_fail(AD_IS_SESSION_DIALOG(self), FALSE);
+  return self->valid;
+}

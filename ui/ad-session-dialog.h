@@ -1,0 +1,32 @@
+/* ad-session-dialog.h — the New Session dialog.
+ *
+ * Validates as it is typed with the store's rules (ad_session_validate_field)
+ * and does not write: on GTK_RESPONSE_ACCEPT the caller takes
+ * ad_session_dialog_get_session() and adds it.
+ */
+#ifndef AD_SESSION_DIALOG_H
+#define AD_SESSION_DIALOG_H
+
+#include "armdyn-db.h"
+
+#include <gtk/gtk.h>
+
+G_BEGIN_DECLS
+
+#define AD_TYPE_SESSION_DIALOG (ad_session_dialog_get_type())
+G_DECLARE_FINAL_TYPE(AdSessionDialog, ad_session_dialog, AD, SESSION_DIALOG, GtkDialog)
+
+/* A form for a new session of `patient_id`, dated today, the workshop
+ * from the preferences (`workshop`, may be NULL) and the technician from
+ * the login's real name. */
+AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
+                                       const char *workshop);
+
+/* The form as a session (transfer full). */
+AdSession *ad_session_dialog_get_session(AdSessionDialog *self);
+
+gboolean ad_session_dialog_is_valid(AdSessionDialog *self);
+
+G_END_DECLS
+
+#endif

@@ -1,0 +1,836 @@
+/* ad-window.c — the main window: header bar, levels, store, actions.
+ *
+ * The window owns the one AdDb of the GUI (opened in a worker thread, then
+ * used on the main thread only) and moves between the levels of UI.md.
+ * The win.* actions are what the header bar, the menus, the accelerators
+ * and the tests use; each level sets the one primary (suggested) action.
+ */
+#include "config.h"
+
+#include "ad-window.h"
+
+#include "ad-format.h"
+#include "ad-message.h"
+#include "ad-patient-dialog.h"
+#include "ad-patient-page.h"
+#include "ad-session-dialog.h"
+#include "ad-settings.h"
+
+#include <glib/gi18n.h>
+#include <errno.h>
+#include <glib/gstdio.h>
+
+/* How long an in-app notification stays (s). */
+#define AD_NOTIFICATION_SECONDS 6
+
+struct _AdWindow {
+  GtkApplicationWindow parent_instance;
+
+  GtkHeaderBar *header_bar;
+  GtkWidget *back_button;
+  GtkButton *primary_button;
+  GtkWidget *saved_label;
+  AdWorkerBar *worker_bar;
+  GtkStack *stack;
+  AdPatientList *patient_list;
+  AdPatientPage *patient_page;
+  AdSessionPage *session_page;
+  GtkRevealer *notification_revealer;
+  GtkLabel *notification_label;
+  GtkLabel *welcome_title;
+  GtkLabel *welcome_text;
+  GMenu *recent_section;
+
+  GSettings *settings; /* the application's, referenced */
+  AdDb *db;            /* owned; NULL on the welcome page */
+  guint notification_timeout;
+  gboolean exit_when_ready; /* ARMDYN_EXIT_WHEN_READY: benchmark of the start-up */
+  gulong ready_handler;     /* "draw" handler that reports the first usable frame */
+};
+
+G_DEFINE_FINAL_TYPE(AdWindow, ad_window, GTK_TYPE_APPLICATION_WINDOW)
+
+static void update_header(AdWindow *self);
+
+/* ---- notifications ------------------------------------------------------ */
+
+static gboolean hide_notification(gpointer user_data)
+{
+  AdWindow *self = user_data;
+  self->notification_timeout = 0;
+  gtk_revealer_set_reveal_child(self->notification_revealer, FALSE);
+  return G_SOURCE_REMOVE;
+}
+
+static void on_notification_dismiss(AdWindow *self, GtkButton *button)
+{
+  g_clear_handle_id(&self->notification_timeout, g_source_remove);
+  gtk_revealer_set_reveal_child(self->notification_revealer, FALSE);
+}
+
+void ad_window_notify(AdWindow *self, const char *text)
+{
+  g_return_if_fail(AD_IS_WINDOW(self));
+  gtk_label_set_text(self->notification_label, text);
+  gtk_revealer_set_reveal_child(self->notification_revealer, TRUE);
+  g_clear_handle_id(&self->notification_timeout, g_source_remove);
+  self->notification_timeout =
+      g_timeout_add_seconds(AD_NOTIFICATION_SECONDS, hide_notification, self);
+}
+
+/* ---- the store ---------------------------------------------------------- */
+
+char *ad_window_demo_path(void)
+{
+  return g_build_filename(g_get_user_data_dir(), "armdyn", "demo.db", NULL);
+}
+
+typedef struct {
+  char *path;
+  gboolean create; /* AD_DB_OPEN_CREATE */
+  gboolean demo;   /* make the demo store first when the file is missing */
+} OpenRequest;
+
+static void open_request_free(gpointer p)
+{
+  OpenRequest *r = p;
+  g_free(r->path);
+  g_free(r);
+}
+
+static void db_close_notify(gpointer p)
+{
+  ad_db_close(p);
+}
+
+/* Worker thread: may take long on a big file (full integrity check). */
+static gpointer open_job(AdJob *job, gpointer data, GError **error)
+{
+  OpenRequest *r = data;
+  if (r->demo && !g_file_test(r->path, G_FILE_TEST_EXISTS)) {
+    ad_job_set_progress(job, -1.0, _("Making the demo patients…"));
+    g_autofree char *dir = g_path_get_dirname(r->path);
+    if (g_mkdir_with_parents(dir, 0700) != 0) {
+      g_set_error(error, G_FILE_ERROR, g_file_error_from_errno(errno),
+                  _("Cannot create the folder %s: %s"), dir, g_strerror(errno));
+      return NULL;
+    }
+    if (!ad_db_create_demo(r->path, error))
+      return NULL;
+  }
+  if (ad_job_is_cancelled(job))
+    return ad_job_return_cancelled(error);
+  ad_job_set_progress(job, -1.0, _("Checking the file…"));
+  AdDb *db = ad_db_open(r->path, r->create ? AD_DB_OPEN_CREATE : AD_DB_OPEN_DEFAULT, error);
+  if (db && ad_job_is_cancelled(job)) {
+    ad_db_close(db);
+    return ad_job_return_cancelled(error);
+  }
+  return db;
+}
+
+static gboolean report_ready(gpointer user_data)
+{
+  AdWindow *self = user_data;
+  /* Read by tests/bench/bench-app-startup.c. */
+  g_print("armdyn: ready, %u patients listed\n", ad_patient_list_get_n_rows(self->patient_list));
+  g_application_quit(g_application_get_default());
+  return G_SOURCE_REMOVE;
+}
+
+static gboolean on_first_draw(GtkWidget *widget, cairo_t *cr, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(widget);
+  g_clear_signal_handler(&self->ready_handler, widget);
+  g_idle_add(report_ready, self);
+  return FALSE;
+}
+
+static void set_db(AdWindow *self, AdDb *db)
+{
+  ad_patient_list_set_db(self->patient_list, NULL);
+  ad_db_close(self->db);
+  self->db = db;
+  ad_patient_list_set_db(self->patient_list, db);
+  if (db) {
+    ad_application_note_recent(AD_APPLICATION(gtk_window_get_application(GTK_WINDOW(self))),
+                               ad_db_get_path(db));
+    gtk_stack_set_visible_child_name(self->stack, "patients");
+  } else {
+    gtk_stack_set_visible_child_name(self->stack, "welcome");
+  }
+  update_header(self);
+}
+
+static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_worker_bar_finish(AD_WORKER_BAR(source), result, &error);
+  if (!db) {
+    if (!g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
+      ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
+    if (!self->db)
+      gtk_stack_set_visible_child_name(self->stack, "welcome");
+    update_header(self);
+    g_object_unref(self);
+    return;
+  }
+  set_db(self, db);
+  if (self->exit_when_ready)
+    self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_first_draw), NULL);
+  g_object_unref(self);
+}
+
+static void open_path(AdWindow *self, const char *path, gboolean create, gboolean demo)
+{
+  OpenRequest *r = g_new0(OpenRequest, 1);
+  r->path = g_strdup(path);
+  r->create = create;
+  r->demo = demo;
+  g_autofree char *base = g_path_get_basename(path);
+  /* Translators: shown while a database file is opened; %s is its name. */
+  g_autofree char *title = g_strdup_printf(_("Opening %s"), base);
+  if (!ad_worker_bar_run(self->worker_bar, title, open_job, r, open_request_free,
+                         db_close_notify, open_done, g_object_ref(self))) {
+    open_request_free(r);
+    g_object_unref(self);
+    ad_window_notify(self, _("Wait for the work under way to finish, or cancel it."));
+  }
+}
+
+void ad_window_open_file(AdWindow *self, GFile *file)
+{
+  g_return_if_fail(AD_IS_WINDOW(self));
+  g_autofree char *path = g_file_get_path(file);
+  if (!path) {
+    g_autoptr(GError) error =
+        g_error_new(G_IO_ERROR, G_IO_ERROR_NOT_SUPPORTED,
+                    _("Only local files can hold an ArmDyn database."));
+    ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
+    return;
+  }
+  open_path(self, path, TRUE, FALSE);
+}
+
+void ad_window_open_demo(AdWindow *self)
+{
+  g_return_if_fail(AD_IS_WINDOW(self));
+  g_autofree char *path = ad_window_demo_path();
+  open_path(self, path, FALSE, TRUE);
+}
+
+void ad_window_open_default(AdWindow *self)
+{
+  g_return_if_fail(AD_IS_WINDOW(self));
+  g_auto(GStrv) recent = g_settings_get_strv(self->settings, AD_SETTINGS_RECENT_DATABASES);
+  for (int i = 0; recent[i]; i++)
+    if (g_file_test(recent[i], G_FILE_TEST_IS_REGULAR)) {
+      open_path(self, recent[i], FALSE, FALSE);
+      return;
+    }
+  g_autofree char *path = ad_db_resolve_path(NULL);
+  if (g_file_test(path, G_FILE_TEST_IS_REGULAR)) {
+    open_path(self, path, FALSE, FALSE);
+    return;
+  }
+  if (!g_settings_get_boolean(self->settings, AD_SETTINGS_FIRST_RUN)) {
+    gtk_label_set_text(self->welcome_title, _("No Database Open"));
+    gtk_label_set_text(self->welcome_text,
+                       _("The database used last is no longer there. Open another one, start "
+                         "an empty one, or look around in the demo database."));
+  }
+  gtk_stack_set_visible_child_name(self->stack, "welcome");
+  update_header(self);
+}
+
+AdDb *ad_window_get_db(AdWindow *self)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
+  return self->db;
+}
+
+/* ---- levels ------------------------------------------------------------- */
+
+static void enable(AdWindow *self, const char *name, gboolean on)
+{
+  GAction *a = g_action_map_lookup_action(G_ACTION_MAP(self), name);
+  if (a)
+    g_simple_action_set_enabled(G_SIMPLE_ACTION(a), on);
+}
+
+static void set_primary(AdWindow *self, const char *label, const char *action,
+                        const char *tooltip)
+{
+  gtk_widget_set_visible(GTK_WIDGET(self->primary_button), label != NULL);
+  if (!label)
+    return;
+  gtk_button_set_label(self->primary_button, label);
+  gtk_actionable_set_action_name(GTK_ACTIONABLE(self->primary_button), action);
+  gtk_widget_set_tooltip_text(GTK_WIDGET(self->primary_button), tooltip);
+}
+
+static void set_titles(AdWindow *self, const char *title, const char *subtitle)
+{
+  /* The window manager's title (and xdotool's, in the tests); it is set
+   * first because GtkWindow copies it into the header bar. */
+  if (g_strcmp0(title, "ArmDyn") == 0) {
+    gtk_window_set_title(GTK_WINDOW(self), title);
+  } else {
+    g_autofree char *wm = g_strdup_printf("%s — ArmDyn", title);
+    gtk_window_set_title(GTK_WINDOW(self), wm);
+  }
+  gtk_header_bar_set_title(self->header_bar, title);
+  gtk_header_bar_set_subtitle(self->header_bar, subtitle);
+}
+
+static void update_header(AdWindow *self)
+{
+  const char *level = gtk_stack_get_visible_child_name(self->stack);
+  gboolean have_db = self->db != NULL;
+  gboolean patients = g_strcmp0(level, "patients") == 0;
+  gboolean patient = g_strcmp0(level, "patient") == 0;
+  gboolean session = g_strcmp0(level, "session") == 0;
+
+  gtk_widget_set_visible(self->back_button, patient || session);
+  gtk_widget_set_visible(self->saved_label, session);
+  enable(self, "go-back", patient || session);
+  enable(self, "new-patient", have_db);
+  enable(self, "search", have_db);
+  enable(self, "check-database", have_db);
+  enable(self, "edit-patient", patient);
+  enable(self, "delete-patient", patient);
+  enable(self, "new-session", patient);
+
+  if (patients) {
+    g_autofree char *base = g_path_get_basename(ad_db_get_path(self->db));
+    set_titles(self, _("Patients"), base);
+    set_primary(self, _("_New Patient"), "win.new-patient", _("Add a patient (Ctrl+N)"));
+  } else if (patient) {
+    const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
+    guint n = ad_patient_page_get_n_sessions(self->patient_page);
+    g_autofree char *sub = g_strdup_printf(ngettext("%u session", "%u sessions", n), n);
+    set_titles(self, p ? p->name : _("Patient"), sub);
+    set_primary(self, _("New _Session"), "win.new-session",
+                _("Start a session with this patient (Ctrl+Shift+N)"));
+  } else if (session) {
+    const AdSession *s = ad_session_page_get_session(self->session_page);
+    const AdPatient *p = ad_session_page_get_patient(self->session_page);
+    g_autofree char *date = s ? ad_format_date(s->date) : g_strdup("");
+    /* Translators: header bar subtitle of a session; %s is its date. */
+    g_autofree char *sub = g_strdup_printf(_("Session of %s"), date);
+    set_titles(self, p ? p->name : _("Session"), sub);
+    set_primary(self, _("_Analyse"), "win.analyse",
+                _("Calibrate the cameras and digitise a trial first"));
+  } else {
+    set_titles(self, "ArmDyn", NULL);
+    set_primary(self, NULL, NULL, NULL);
+  }
+}
+
+const char *ad_window_get_level(AdWindow *self)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
+  return gtk_stack_get_visible_child_name(self->stack);
+}
+
+gboolean ad_window_show_patient(AdWindow *self, gint64 patient_id)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), FALSE);
+  g_autoptr(GError) error = NULL;
+  if (!self->db || !ad_patient_page_load(self->patient_page, self->db, patient_id, &error)) {
+    if (error)
+      ad_show_error(GTK_WINDOW(self), _("Cannot Show the Patient"), error);
+    return FALSE;
+  }
+  gtk_stack_set_visible_child_name(self->stack, "patient");
+  update_header(self);
+  return TRUE;
+}
+
+gboolean ad_window_show_session(AdWindow *self, gint64 session_id)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), FALSE);
+  g_autoptr(GError) error = NULL;
+  if (!self->db || !ad_session_page_load(self->session_page, self->db, session_id, &error)) {
+    if (error)
+      ad_show_error(GTK_WINDOW(self), _("Cannot Show the Session"), error);
+    return FALSE;
+  }
+  gtk_stack_set_visible_child_name(self->stack, "session");
+  update_header(self);
+  return TRUE;
+}
+
+void ad_window_go_back(AdWindow *self)
+{
+  g_return_if_fail(AD_IS_WINDOW(self));
+  const char *level = gtk_stack_get_visible_child_name(self->stack);
+  if (g_strcmp0(level, "session") == 0) {
+    const AdSession *s = ad_session_page_get_session(self->session_page);
+    if (s)
+      ad_window_show_patient(self, s->patient_id);
+    else
+      gtk_stack_set_visible_child_name(self->stack, "patients");
+  } else if (g_strcmp0(level, "patient") == 0) {
+    /* The patient may have changed: the list shows it as it is now. */
+    ad_patient_list_refresh(self->patient_list, NULL);
+    gtk_stack_set_visible_child_name(self->stack, "patients");
+  }
+  update_header(self);
+}
+
+static void on_patient_activated(AdPatientList *list, gint64 id, AdWindow *self)
+{
+  ad_window_show_patient(self, id);
+}
+
+static void on_session_activated(AdPatientPage *page, gint64 id, AdWindow *self)
+{
+  ad_window_show_session(self, id);
+}
+
+AdPatientList *ad_window_get_patient_list(AdWindow *self)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
+  return self->patient_list;
+}
+
+AdSessionPage *ad_window_get_session_page(AdWindow *self)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
+  return self->session_page;
+}
+
+AdWorkerBar *ad_window_get_worker_bar(AdWindow *self)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
+  return self->worker_bar;
+}
+
+/* ---- patient actions ---------------------------------------------------- */
+
+static void on_patient_dialog_response(GtkDialog *dialog, int response, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(user_data);
+  if (response != GTK_RESPONSE_ACCEPT) {
+    gtk_widget_destroy(GTK_WIDGET(dialog));
+    return;
+  }
+  AdPatientDialog *pd = AD_PATIENT_DIALOG(dialog);
+  if (!ad_patient_dialog_is_valid(pd) || !self->db)
+    return; /* Enter on an invalid form: the messages already say why */
+  g_autoptr(AdPatient) p = ad_patient_dialog_get_patient(pd);
+  g_autoptr(GError) error = NULL;
+  gboolean is_new = p->id == 0;
+  gboolean ok = is_new ? ad_patient_add(self->db, p, &error) > 0
+                       : ad_patient_update(self->db, p, &error);
+  if (!ok) {
+    AdPatientField bad = AD_PATIENT_FIELD_NONE;
+    if (g_error_matches(error, AD_DB_ERROR, AD_DB_ERROR_INVALID) &&
+        !ad_patient_validate(p, &bad, NULL) && bad != AD_PATIENT_FIELD_NONE)
+      ad_patient_dialog_set_field_error(pd, bad, error->message);
+    else
+      ad_show_error(GTK_WINDOW(dialog), _("Cannot Save the Patient"), error);
+    return; /* the form stays open with what was typed */
+  }
+  gtk_widget_destroy(GTK_WIDGET(dialog));
+  ad_patient_list_refresh(self->patient_list, NULL);
+  /* Translators: in-app notification; %s is the patient's name. */
+  g_autofree char *msg = g_strdup_printf(is_new ? _("Patient “%s” added") : _("Patient “%s” saved"),
+                                         p->name);
+  ad_window_notify(self, msg);
+  ad_window_show_patient(self, p->id);
+}
+
+static void on_new_patient(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  AdPatientDialog *dialog = ad_patient_dialog_new(GTK_WINDOW(self), NULL);
+  g_signal_connect(dialog, "response", G_CALLBACK(on_patient_dialog_response), self);
+  gtk_window_present(GTK_WINDOW(dialog));
+}
+
+static void on_edit_patient(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
+  if (!p)
+    return;
+  AdPatientDialog *dialog = ad_patient_dialog_new(GTK_WINDOW(self), p);
+  g_signal_connect(dialog, "response", G_CALLBACK(on_patient_dialog_response), self);
+  gtk_window_present(GTK_WINDOW(dialog));
+}
+
+typedef struct {
+  AdWindow *window;
+  gint64 id;
+  char *name;
+} DeleteRequest;
+
+static void on_delete_confirmed(gboolean confirmed, gpointer user_data)
+{
+  DeleteRequest *r = user_data;
+  if (confirmed && r->window->db) {
+    g_autoptr(GError) error = NULL;
+    if (ad_patient_delete(r->window->db, r->id, &error)) {
+      gtk_stack_set_visible_child_name(r->window->stack, "patients");
+      ad_patient_list_refresh(r->window->patient_list, NULL);
+      update_header(r->window);
+      /* Translators: in-app notification; %s is the patient's name. */
+      g_autofree char *msg = g_strdup_printf(_("Patient “%s” deleted"), r->name);
+      ad_window_notify(r->window, msg);
+    } else {
+      ad_show_error(GTK_WINDOW(r->window), _("Cannot Delete the Patient"), error);
+    }
+  }
+  g_object_unref(r->window);
+  g_free(r->name);
+  g_free(r);
+}
+
+static void on_delete_patient(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
+  if (!p || !self->db)
+    return;
+  AdDbCounts counts = {0};
+  g_autoptr(GError) error = NULL;
+  if (!ad_patient_count_contents(self->db, p->id, &counts, &error)) {
+    ad_show_error(GTK_WINDOW(self), _("Cannot Delete the Patient"), error);
+    return;
+  }
+  g_autofree char *what = ad_db_counts_describe(&counts);
+  /* Translators: %s is the patient's name. */
+  g_autofree char *question = g_strdup_printf(_("Delete “%s”?"), p->name);
+  /* Translators: %s lists what goes with the patient, e.g. "2 sessions, 7 trials". */
+  g_autofree char *detail =
+      what && *what ? g_strdup_printf(_("Deleted with the patient: %s. This cannot be undone."),
+                                      what)
+                    : g_strdup(_("The patient has no sessions. This cannot be undone."));
+  DeleteRequest *r = g_new0(DeleteRequest, 1);
+  r->window = g_object_ref(self);
+  r->id = p->id;
+  r->name = g_strdup(p->name);
+  ad_confirm_destructive(GTK_WINDOW(self), question, detail, _("_Delete"), on_delete_confirmed, r);
+}
+
+static void on_search(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  if (!self->db)
+    return;
+  if (g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "patients") != 0) {
+    gtk_stack_set_visible_child_name(self->stack, "patients");
+    update_header(self);
+  }
+  ad_patient_list_focus_search(self->patient_list);
+}
+
+/* ---- session actions ---------------------------------------------------- */
+
+static void on_session_dialog_response(GtkDialog *dialog, int response, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(user_data);
+  if (response != GTK_RESPONSE_ACCEPT) {
+    gtk_widget_destroy(GTK_WIDGET(dialog));
+    return;
+  }
+  AdSessionDialog *sd = AD_SESSION_DIALOG(dialog);
+  if (!ad_session_dialog_is_valid(sd) || !self->db)
+    return;
+  g_autoptr(AdSession) s = ad_session_dialog_get_session(sd);
+  g_autoptr(GError) error = NULL;
+  if (ad_session_add(self->db, s, &error) <= 0) {
+    ad_show_error(GTK_WINDOW(dialog), _("Cannot Create the Session"), error);
+    return;
+  }
+  gtk_widget_destroy(GTK_WIDGET(dialog));
+  ad_window_show_session(self, s->id);
+}
+
+static void on_new_session(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
+  if (!p)
+    return;
+  g_autofree char *workshop = g_settings_get_string(self->settings, AD_SETTINGS_WORKSHOP_NAME);
+  AdSessionDialog *dialog =
+      ad_session_dialog_new(GTK_WINDOW(self), p->id, workshop && *workshop ? workshop : NULL);
+  g_signal_connect(dialog, "response", G_CALLBACK(on_session_dialog_response), self);
+  gtk_window_present(GTK_WINDOW(dialog));
+}
+
+/* ---- database actions --------------------------------------------------- */
+
+static void add_db_filters(GtkFileChooser *chooser)
+{
+  GtkFileFilter *f = gtk_file_filter_new();
+  gtk_file_filter_set_name(f, _("ArmDyn databases"));
+  gtk_file_filter_add_pattern(f, "*.db");
+  gtk_file_filter_add_pattern(f, "*.armdyn");
+  gtk_file_filter_add_pattern(f, "*.sqlite");
+  gtk_file_chooser_add_filter(chooser, f);
+  f = gtk_file_filter_new();
+  gtk_file_filter_set_name(f, _("All files"));
+  gtk_file_filter_add_pattern(f, "*");
+  gtk_file_chooser_add_filter(chooser, f);
+}
+
+static void on_chooser_response(GtkNativeDialog *chooser, int response, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  if (response == GTK_RESPONSE_ACCEPT) {
+    g_autoptr(GFile) file = gtk_file_chooser_get_file(GTK_FILE_CHOOSER(chooser));
+    if (file)
+      ad_window_open_file(self, file);
+  }
+  g_object_unref(chooser);
+}
+
+static void choose_database(AdWindow *self, gboolean create)
+{
+  GtkFileChooserNative *chooser = gtk_file_chooser_native_new(
+      create ? _("New Database") : _("Open Database"), GTK_WINDOW(self),
+      create ? GTK_FILE_CHOOSER_ACTION_SAVE : GTK_FILE_CHOOSER_ACTION_OPEN,
+      create ? _("_Create") : _("_Open"), _("_Cancel"));
+  add_db_filters(GTK_FILE_CHOOSER(chooser));
+  if (create)
+    gtk_file_chooser_set_current_name(GTK_FILE_CHOOSER(chooser), _("workshop.db"));
+  g_signal_connect(chooser, "response", G_CALLBACK(on_chooser_response), self);
+  gtk_native_dialog_set_modal(GTK_NATIVE_DIALOG(chooser), TRUE);
+  gtk_native_dialog_show(GTK_NATIVE_DIALOG(chooser));
+}
+
+static void on_open_database(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  choose_database(AD_WINDOW(user_data), FALSE);
+}
+
+static void on_new_database(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  choose_database(AD_WINDOW(user_data), TRUE);
+}
+
+static void on_open_default(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  g_autofree char *path = ad_db_resolve_path(NULL);
+  open_path(self, path, TRUE, FALSE);
+}
+
+static void on_open_recent(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  open_path(self, g_variant_get_string(v, NULL), FALSE, FALSE);
+}
+
+/* Worker thread: a connection of its own on the same file (ad-db.h). */
+static gpointer check_job(AdJob *job, gpointer data, GError **error)
+{
+  const char *path = data;
+  ad_job_set_progress(job, -1.0, _("Integrity and foreign key checks…"));
+  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, error);
+  if (!db)
+    return NULL;
+  if (ad_job_is_cancelled(job))
+    return ad_job_return_cancelled(error);
+  GPtrArray *problems = NULL;
+  if (!ad_db_check(db, &problems, error) && !problems)
+    return NULL;
+  g_clear_error(error);
+  ad_job_set_progress(job, 1.0, NULL);
+  return problems;
+}
+
+static void check_done(GObject *source, GAsyncResult *result, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  g_autoptr(GError) error = NULL;
+  g_autoptr(GPtrArray) problems = ad_worker_bar_finish(AD_WORKER_BAR(source), result, &error);
+  if (!problems) {
+    if (!g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
+      ad_show_error(GTK_WINDOW(self), _("Cannot Check the Database"), error);
+  } else if (problems->len == 0) {
+    ad_window_notify(self, _("Database checked: no problem found"));
+  } else {
+    g_autoptr(GString) text = g_string_new(NULL);
+    for (guint i = 0; i < problems->len && i < 10; i++)
+      g_string_append_printf(text, "%s\n", (const char *)problems->pdata[i]);
+    g_autoptr(GError) e = g_error_new_literal(AD_DB_ERROR, AD_DB_ERROR_CORRUPT, text->str);
+    ad_show_error(GTK_WINDOW(self), _("The Database Has Problems"), e);
+  }
+  g_object_unref(self);
+}
+
+static void on_check_database(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  if (!self->db)
+    return;
+  if (!ad_worker_bar_run(self->worker_bar, _("Checking the database"), check_job,
+                         g_strdup(ad_db_get_path(self->db)), g_free,
+                         (GDestroyNotify)g_ptr_array_unref, check_done, g_object_ref(self))) {
+    g_object_unref(self);
+    ad_window_notify(self, _("Wait for the work under way to finish, or cancel it."));
+  }
+}
+
+static void on_go_back(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  ad_window_go_back(AD_WINDOW(user_data));
+}
+
+static void on_close(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  gtk_window_close(GTK_WINDOW(user_data));
+}
+
+static void on_analyse(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  /* Disabled until the analysis screens exist (see update_header). */
+}
+
+static const GActionEntry win_entries[] = {
+    {.name = "go-back", .activate = on_go_back},
+    {.name = "open-database", .activate = on_open_database},
+    {.name = "new-database", .activate = on_new_database},
+    {.name = "open-default", .activate = on_open_default},
+    {.name = "open-recent", .activate = on_open_recent, .parameter_type = "s"},
+    {.name = "check-database", .activate = on_check_database},
+    {.name = "new-patient", .activate = on_new_patient},
+    {.name = "edit-patient", .activate = on_edit_patient},
+    {.name = "delete-patient", .activate = on_delete_patient},
+    {.name = "search", .activate = on_search},
+    {.name = "new-session", .activate = on_new_session},
+    {.name = "analyse", .activate = on_analyse},
+    {.name = "close", .activate = on_close},
+};
+
+/* ---- recent files and geometry ------------------------------------------ */
+
+static void rebuild_recent(AdWindow *self)
+{
+  g_menu_remove_all(self->recent_section);
+  g_auto(GStrv) recent = g_settings_get_strv(self->settings, AD_SETTINGS_RECENT_DATABASES);
+  for (int i = 0; recent[i]; i++) {
+    g_autofree char *base = g_path_get_basename(recent[i]);
+    g_autoptr(GMenuItem) item = g_menu_item_new(base, NULL);
+    g_menu_item_set_action_and_target_value(item, "win.open-recent",
+                                            g_variant_new_string(recent[i]));
+    g_menu_append_item(self->recent_section, item);
+  }
+  if (!recent[0]) {
+    g_autoptr(GMenuItem) item = g_menu_item_new(_("No recent databases"), "win.none");
+    g_menu_append_item(self->recent_section, item);
+  }
+}
+
+static void on_recent_changed(GSettings *settings, const char *key, AdWindow *self)
+{
+  rebuild_recent(self);
+}
+
+static gboolean on_delete_event(GtkWidget *widget, GdkEventAny *event)
+{
+  AdWindow *self = AD_WINDOW(widget);
+  gboolean maximized = gtk_window_is_maximized(GTK_WINDOW(self));
+  g_settings_set_boolean(self->settings, AD_SETTINGS_WINDOW_MAXIMIZED, maximized);
+  if (!maximized) {
+    int w, h;
+    gtk_window_get_size(GTK_WINDOW(self), &w, &h);
+    g_settings_set_int(self->settings, AD_SETTINGS_WINDOW_WIDTH, w);
+    g_settings_set_int(self->settings, AD_SETTINGS_WINDOW_HEIGHT, h);
+  }
+  return GTK_WIDGET_CLASS(ad_window_parent_class)->delete_event
+             ? GTK_WIDGET_CLASS(ad_window_parent_class)->delete_event(widget, event)
+             : FALSE;
+}
+
+/* ---- GObject ------------------------------------------------------------ */
+
+static void ad_window_dispose(GObject *object)
+{
+  AdWindow *self = AD_WINDOW(object);
+  g_clear_handle_id(&self->notification_timeout, g_source_remove);
+  if (self->patient_list)
+    ad_patient_list_set_db(self->patient_list, NULL);
+  g_clear_pointer(&self->db, ad_db_close);
+  if (self->settings)
+    g_signal_handlers_disconnect_by_data(self->settings, self);
+  g_clear_object(&self->settings);
+  G_OBJECT_CLASS(ad_window_parent_class)->dispose(object);
+}
+
+static void ad_window_class_init(AdWindowClass *klass)
+{
+  GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
+  G_OBJECT_CLASS(klass)->dispose = ad_window_dispose;
+  wc->delete_event = on_delete_event;
+
+  g_type_ensure(AD_TYPE_WORKER_BAR);
+  g_type_ensure(AD_TYPE_PATIENT_LIST);
+  g_type_ensure(AD_TYPE_PATIENT_PAGE);
+  g_type_ensure(AD_TYPE_SESSION_PAGE);
+  gtk_widget_class_set_template_from_resource(wc, APP_RESOURCE_PATH "/ui/ad-window.ui");
+#define BIND(name) gtk_widget_class_bind_template_child(wc, AdWindow, name)
+  BIND(header_bar);
+  BIND(back_button);
+  BIND(primary_button);
+  BIND(saved_label);
+  BIND(worker_bar);
+  BIND(stack);
+  BIND(patient_list);
+  BIND(patient_page);
+  BIND(session_page);
+  BIND(notification_revealer);
+  BIND(notification_label);
+  BIND(welcome_title);
+  BIND(welcome_text);
+  BIND(recent_section);
+#undef BIND
+  gtk_widget_class_bind_template_callback(wc, on_patient_activated);
+  gtk_widget_class_bind_template_callback(wc, on_session_activated);
+  gtk_widget_class_bind_template_callback(wc, on_notification_dismiss);
+}
+
+static void load_css(void)
+{
+  static gsize done = 0;
+  if (g_once_init_enter(&done)) {
+    GtkCssProvider *css = gtk_css_provider_new();
+    gtk_css_provider_load_from_resource(css, APP_RESOURCE_PATH "/ui/style.css");
+    gtk_style_context_add_provider_for_screen(gdk_screen_get_default(), GTK_STYLE_PROVIDER(css),
+                                              GTK_STYLE_PROVIDER_PRIORITY_APPLICATION);
+    g_object_unref(css);
+    g_once_init_leave(&done, 1);
+  }
+}
+
+static void ad_window_init(AdWindow *self)
+{
+  load_css();
+  gtk_widget_init_template(GTK_WIDGET(self));
+  g_action_map_add_action_entries(G_ACTION_MAP(self), win_entries, G_N_ELEMENTS(win_entries),
+                                  self);
+  enable(self, "analyse", FALSE);
+  self->exit_when_ready = g_getenv("ARMDYN_EXIT_WHEN_READY") != NULL;
+}
+
+AdWindow *ad_window_new(AdApplication *app)
+{
+  AdWindow *self = g_object_new(AD_TYPE_WINDOW, "application", app, NULL);
+  self->settings = g_object_ref(ad_application_get_settings(app));
+  g_signal_connect(self->settings, "changed::" AD_SETTINGS_RECENT_DATABASES,
+                   G_CALLBACK(on_recent_changed), self);
+  rebuild_recent(self);
+  gtk_window_set_default_size(GTK_WINDOW(self),
+                              g_settings_get_int(self->settings, AD_SETTINGS_WINDOW_WIDTH),
+                              g_settings_get_int(self->settings, AD_SETTINGS_WINDOW_HEIGHT));
+  if (g_settings_get_boolean(self->settings, AD_SETTINGS_WINDOW_MAXIMIZED))
+    gtk_window_maximize(GTK_WINDOW(self));
+  update_header(self);
+  return self;
+}
