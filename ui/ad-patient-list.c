@@ -120,6 +120,7 @@ gboolean ad_patient_list_refresh(AdPatientList *self, GError **error)
     /* Translators: %s is what was typed in the search entry. */
     g_autofree char *msg = g_strdup_printf(_("No patient matches “%s”"), text);
     gtk_label_set_text(self->no_result_label, msg);
+    gtk_label_set_text(self->count_label, "");
     gtk_stack_set_visible_child_name(self->stack, "no-results");
   } else {
     gtk_stack_set_visible_child_name(self->stack, "empty");

@@ -272,14 +272,8 @@ static void set_primary(AdWindow *self, const char *label, const char *action,
 
 static void set_titles(AdWindow *self, const char *title, const char *subtitle)
 {
-  /* The window manager's title (and xdotool's, in the tests); it is set
-   * first because GtkWindow copies it into the header bar. */
-  if (g_strcmp0(title, "ArmDyn") == 0) {
-    gtk_window_set_title(GTK_WINDOW(self), title);
-  } else {
-    g_autofree char *wm = g_strdup_printf("%s — ArmDyn", title);
-    gtk_window_set_title(GTK_WINDOW(self), wm);
-  }
+  /* The window manager's title too (xdotool finds windows by it). */
+  gtk_window_set_title(GTK_WINDOW(self), title);
   gtk_header_bar_set_title(self->header_bar, title);
   gtk_header_bar_set_subtitle(self->header_bar, subtitle);
 }

@@ -1,1 +1,26 @@
-# ui tests (run under Xvfb by scripts/test.sh): test(..., suite: 'ui')
+# ui tests (run under Xvfb by scripts/test.sh): test(..., suite: 'ui').
+# Environment of STYLE §4: X11 backend, settings in memory, the schema from
+# the build folder, a fixed theme; XDG folders are made per test so that
+# nothing of the user's is read or written.
+ui_test_env = environment()
+ui_test_env.set('GDK_BACKEND', 'x11')
+ui_test_env.set('GSETTINGS_BACKEND', 'memory')
+ui_test_env.set('GSETTINGS_SCHEMA_DIR', meson.project_build_root() / 'data')
+ui_test_env.set('NO_AT_BRIDGE', '1')
+ui_test_env.set('G_DEBUG', 'fatal-criticals')
+ui_test_env.set('LC_ALL', 'C.UTF-8')
+ui_test_env.set('GTK_THEME', 'Adwaita')
+ui_test_env.set('ARMDYN_LOCALEDIR', meson.project_build_root() / 'po')
+ui_test_env.set('ARTEFACTS', meson.current_build_dir())
+
+db_probe = executable('db-probe', 'db-probe.c',
+  dependencies: [db_dep],
+  install: false)
+
+# End to end on the real window (xdotool): create, refuse, find, store.
+test('e2e-patient', files('e2e-patient.sh'),
+  args: [armdyn_gui, db_probe],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)

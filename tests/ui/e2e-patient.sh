@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# End to end through the real window (xdotool on X11): the application
+# starts on a store holding the demo patients; a patient is created through
+# the New Patient dialog — which first refuses a mass of 500 kg and stays
+# open — then found again with an accent- and case-free search, opened, given
+# a session; the application quits cleanly and the store, read through the
+# db API (db-probe), holds exactly what was typed.
+# Screenshots (test artefacts) go to $ARTEFACTS (default: this folder).
+# usage: e2e-patient.sh ARMDYN DB_PROBE
+set -uo pipefail
+app=$1 probe=$2
+out=${ARTEFACTS:-$(dirname "$0")}
+if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
+command -v xdotool >/dev/null || { echo "SKIP: xdotool is not installed"; exit 77; }
+command -v import >/dev/null || { echo "SKIP: imagemagick (import) is not installed"; exit 77; }
+
+tmp=$(mktemp -d)
+pid=
+cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config XDG_CACHE_HOME=$tmp/cache
+mkdir -p "$XDG_DATA_HOME"
+db=$tmp/e2e.db
+fail() { echo "FAIL: $*"; import -window root "$out/e2e-failure.png" 2>/dev/null; exit 1; }
+# Waits for a visible window whose title matches the regex $1; prints its id.
+wait_window() {
+  local id
+  id=$(timeout 15 xdotool search --sync --onlyvisible --name "$1" 2>/dev/null | head -1)
+  [ -n "$id" ] || fail "no window titled /$1/ appeared"
+  echo "$id"
+}
+title_is() { # window, expected title, what
+  local t i
+  for i in $(seq 50); do
+    t=$(xdotool getwindowname "$1" 2>/dev/null)
+    [ "$t" = "$2" ] && return 0
+    sleep 0.1
+  done
+  fail "$3: the window title is '$t', expected '$2'"
+}
+keys() { xdotool key --delay 40 "$@"; }
+type_text() { xdotool type --delay 25 "$1"; }
+
+"$probe" demo "$db" || fail "cannot make the demo store"
+"$app" --db "$db" &
+pid=$!
+
+win=$(wait_window '^Patients$')
+xdotool windowfocus --sync "$win"
+title_is "$win" "Patients" "start"
+
+keys ctrl+n
+dlg=$(wait_window '^New Patient$')
+xdotool windowfocus --sync "$dlg"
+type_text 'Niccolò Rossi'
+keys alt+b; type_text '1958-03-12'
+keys alt+s Down Down            # Female, then Male
+keys alt+h; type_text '1.68'
+keys alt+m; type_text '500'
+keys Return
+sleep 0.5
+# An invalid mass: Save is insensitive, Enter does nothing, the dialog stays.
+xdotool getwindowname "$dlg" >/dev/null 2>&1 || fail "the dialog closed on a mass of 500 kg"
+[ "$(xdotool getwindowname "$dlg")" = "New Patient" ] || fail "the dialog is gone after an invalid mass"
+import -window "$dlg" "$out/e2e-invalid-mass.png"
+keys alt+m ctrl+a; type_text '72.5'
+keys Return
+# Saved: the dialog closes and the window shows the new patient.
+title_is "$win" "Niccolò Rossi" "after saving"
+
+keys ctrl+shift+n
+sdlg=$(wait_window '^New Session$')
+xdotool windowfocus --sync "$sdlg"
+type_text 'steering with the left arm'
+keys alt+v; type_text 'Fiat Panda'
+keys Return
+title_is "$win" "Niccolò Rossi" "after creating the session"
+sleep 0.5
+import -window "$win" "$out/e2e-session.png"
+
+keys alt+Left
+title_is "$win" "Niccolò Rossi" "back to the patient"
+keys alt+Left
+title_is "$win" "Patients" "back to the patients"
+
+# Search without accent and in another case: the list holds 4 patients,
+# Enter opens the first match, so a search that does not filter would
+# open "Demo Giulia Ferrari" instead.
+keys ctrl+f; type_text 'NICCOLO'
+sleep 0.5
+import -window "$win" "$out/e2e-search.png"
+keys Return
+title_is "$win" "Niccolò Rossi" "the search for NICCOLO"
+keys alt+Left
+title_is "$win" "Patients" "back after the search"
+keys ctrl+f; keys Escape
+sleep 0.6
+import -window root "$out/main-window.png"
+
+keys ctrl+q
+for i in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$pid" 2>/dev/null && fail "the application did not quit on Ctrl+Q"
+wait "$pid"; rc=$?; pid=
+[ "$rc" -eq 0 ] || fail "the application exited with status $rc"
+
+found=$("$probe" find "$db" niccolo)
+expected='Niccolò Rossi|1958-03-12|M|72.50|1.68|1'
+[ "$found" = "$expected" ] || fail "the store holds '$found', expected '$expected'"
+all=$("$probe" find "$db" "" | wc -l)
+[ "$all" -eq 4 ] || fail "the store holds $all patients, expected 3 demo ones + 1"
+echo "ok: created, refused 500 kg, found by 'NICCOLO', session added, stored: $found"
