@@ -104,6 +104,22 @@ static const struct {
     {"win.close", {"<Primary>w", NULL}},
 };
 
+void ad_application_load_style(void)
+{
+  static gsize done = 0;
+  if (g_once_init_enter(&done)) {
+    GtkCssProvider *css = gtk_css_provider_new();
+    gtk_css_provider_load_from_resource(css, APP_RESOURCE_PATH "/ui/style.css");
+    gtk_style_context_add_provider_for_screen(gdk_screen_get_default(), GTK_STYLE_PROVIDER(css),
+                                              GTK_STYLE_PROVIDER_PRIORITY_APPLICATION);
+    g_object_unref(css);
+    /* The icon is in the resource too, for the About dialog and the
+     * welcome page before (or without) an installation. */
+    gtk_icon_theme_add_resource_path(gtk_icon_theme_get_default(), APP_RESOURCE_PATH "/icons");
+    g_once_init_leave(&done, 1);
+  }
+}
+
 static void ad_application_startup(GApplication *app)
 {
   AdApplication *self = AD_APPLICATION(app);
@@ -115,6 +131,7 @@ static void ad_application_startup(GApplication *app)
     gtk_application_set_accels_for_action(GTK_APPLICATION(self), accels[i].action,
                                           accels[i].accels);
   gtk_window_set_default_icon_name(APP_ID);
+  ad_application_load_style();
 }
 
 static void ad_application_activate(GApplication *app)

@@ -26,6 +26,11 @@ GSettings *ad_application_get_settings(AdApplication *app);
  * and in the desktop's recent files. */
 void ad_application_note_recent(AdApplication *app, const char *path);
 
+/* Loads the application's CSS (data/ui/style.css) and its icon resource
+ * path for the default screen, once. startup calls it; widget tests call
+ * it themselves. */
+void ad_application_load_style(void);
+
 G_END_DECLS
 
 #endif

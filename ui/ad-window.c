@@ -790,22 +790,9 @@ static void ad_window_class_init(AdWindowClass *klass)
   gtk_widget_class_bind_template_callback(wc, on_notification_dismiss);
 }
 
-static void load_css(void)
-{
-  static gsize done = 0;
-  if (g_once_init_enter(&done)) {
-    GtkCssProvider *css = gtk_css_provider_new();
-    gtk_css_provider_load_from_resource(css, APP_RESOURCE_PATH "/ui/style.css");
-    gtk_style_context_add_provider_for_screen(gdk_screen_get_default(), GTK_STYLE_PROVIDER(css),
-                                              GTK_STYLE_PROVIDER_PRIORITY_APPLICATION);
-    g_object_unref(css);
-    g_once_init_leave(&done, 1);
-  }
-}
-
 static void ad_window_init(AdWindow *self)
 {
-  load_css();
+  ad_application_load_style();
   gtk_widget_init_template(GTK_WIDGET(self));
   g_action_map_add_action_entries(G_ACTION_MAP(self), win_entries, G_N_ELEMENTS(win_entries),
                                   self);

@@ -24,3 +24,22 @@ test('e2e-patient', files('e2e-patient.sh'),
   suite: 'ui',
   is_parallel: false,
   timeout: 120)
+
+# A corrupt or foreign database gives an error dialog, not a crash.
+test('e2e-corrupt-database', files('e2e-corrupt.sh'),
+  args: [armdyn_gui, db_probe],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)
+
+# Widgets on their real templates (gtk_test_init).
+test_widgets = executable('test-widgets', 'test-widgets.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('widgets', test_widgets,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)

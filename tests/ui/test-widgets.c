@@ -1,0 +1,623 @@
+/* test-widgets.c — the GUI's widgets on their real templates (gtk_test_init,
+ * under Xvfb): the patient dialog's inline validation, the worker bar
+ * (progress, result, Cancel, the main loop never blocked), the patient
+ * list's search/sort/empty states against a store filled here, the session
+ * workspace, the window's levels and actions, and the preferences bound to
+ * GSettings. Expected values are the inputs the test itself wrote (names,
+ * birth dates) and the limits of UI.md ("between 20 and 250 kg"), never
+ * output of the code under test captured earlier.
+ * Writes dialog-invalid-mass.png and window-patients.png as artefacts.
+ */
+#include "config.h"
+
+#include "ad-application.h"
+#include "ad-patient-dialog.h"
+#include "ad-patient-list.h"
+#include "ad-preferences.h"
+#include "ad-session-page.h"
+#include "ad-settings.h"
+#include "ad-window.h"
+#include "ad-worker-bar.h"
+#include "ad_test.h"
+#include "armdyn-db.h"
+
+#include <glib/gstdio.h>
+#include <gtk/gtk.h>
+
+static char *tmp_dir;
+
+/* ---- helpers ------------------------------------------------------------ */
+
+static void remove_tree(const char *dir)
+{
+  GDir *d = g_dir_open(dir, 0, NULL);
+  const char *name;
+  while (d && (name = g_dir_read_name(d))) {
+    g_autofree char *path = g_build_filename(dir, name, NULL);
+    if (g_file_test(path, G_FILE_TEST_IS_DIR))
+      remove_tree(path);
+    else
+      g_unlink(path);
+  }
+  if (d)
+    g_dir_close(d);
+  g_rmdir(dir);
+}
+
+static void spin_until(gboolean (*done)(gpointer), gpointer data, double max_s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
+  while (!done(data) && g_get_monotonic_time() < end)
+    g_main_context_iteration(NULL, FALSE) || (g_usleep(1000), TRUE);
+}
+
+static void spin_for(double s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(s * G_USEC_PER_SEC);
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
+/* The first descendant of `w` whose accessible name is `name`. */
+static GtkWidget *find_by_name(GtkWidget *w, const char *name)
+{
+  AtkObject *acc = gtk_widget_get_accessible(w);
+  if (acc && g_strcmp0(atk_object_get_name(acc), name) == 0)
+    return w;
+  if (!GTK_IS_CONTAINER(w))
+    return NULL;
+  GList *children = gtk_container_get_children(GTK_CONTAINER(w));
+  GtkWidget *found = NULL;
+  for (GList *l = children; l && !found; l = l->next)
+    found = find_by_name(l->data, name);
+  g_list_free(children);
+  return found;
+}
+
+static void set_entry(GtkWidget *root, const char *name, const char *text)
+{
+  GtkWidget *e = find_by_name(root, name);
+  AD_CHECK_MSG(GTK_IS_ENTRY(e), "no entry named %s", name);
+  if (GTK_IS_ENTRY(e))
+    gtk_entry_set_text(GTK_ENTRY(e), text);
+}
+
+static void set_combo(GtkWidget *root, const char *name, const char *id)
+{
+  GtkWidget *c = find_by_name(root, name);
+  AD_CHECK_MSG(GTK_IS_COMBO_BOX(c), "no combo named %s", name);
+  if (GTK_IS_COMBO_BOX(c))
+    gtk_combo_box_set_active_id(GTK_COMBO_BOX(c), id);
+}
+
+static void write_png(GtkWidget *w, const char *file)
+{
+  int width = gtk_widget_get_allocated_width(w), height = gtk_widget_get_allocated_height(w);
+  if (width <= 1 || height <= 1)
+    return;
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+  cairo_t *cr = cairo_create(s);
+  gtk_widget_draw(w, cr);
+  cairo_destroy(cr);
+  const char *dir = g_getenv("ARTEFACTS");
+  g_autofree char *path = g_build_filename(dir ? dir : ".", file, NULL);
+  AD_CHECK(cairo_surface_write_to_png(s, path) == CAIRO_STATUS_SUCCESS);
+  cairo_surface_destroy(s);
+}
+
+static AdPatient *make_patient(const char *name, const char *birth, double mass, double height)
+{
+  AdPatient *p = ad_patient_new();
+  p->name = g_strdup(name);
+  p->birth_date = g_strdup(birth);
+  p->sex = AD_SEX_FEMALE;
+  p->mass_kg = mass;
+  p->height_m = height;
+  return p;
+}
+
+static AdDb *new_store(const char *file)
+{
+  g_autofree char *path = g_build_filename(tmp_dir, file, NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
+  return db;
+}
+
+/* ---- the patient dialog ------------------------------------------------- */
+
+static void fill_valid(GtkWidget *d)
+{
+  set_entry(d, "Name", "Anna Bianchi");
+  set_entry(d, "Birth date", "1971-05-20");
+  set_combo(d, "Sex", "F");
+  set_entry(d, "Body mass", "64.5");
+  set_entry(d, "Height", "1.66");
+}
+
+static void test_dialog_fresh_form(void)
+{
+  AdPatientDialog *d = ad_patient_dialog_new(NULL, NULL);
+  /* Nothing typed yet: Save waits, but no field shouts. */
+  AD_CHECK(!ad_patient_dialog_is_valid(d));
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_NAME) == NULL);
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_MASS) == NULL);
+  AD_CHECK_MSG(g_strcmp0(gtk_window_get_title(GTK_WINDOW(d)), "New Patient") == 0, "%s",
+               gtk_window_get_title(GTK_WINDOW(d)));
+  GtkWidget *save = gtk_dialog_get_widget_for_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
+  AD_CHECK(save && !gtk_widget_get_sensitive(save));
+  gtk_widget_destroy(GTK_WIDGET(d));
+}
+
+static void test_dialog_refuses_invalid_mass(void)
+{
+  AdPatientDialog *d = ad_patient_dialog_new(NULL, NULL);
+  GtkWidget *w = GTK_WIDGET(d);
+  gtk_widget_show(w);
+  fill_valid(w);
+  GtkWidget *save = gtk_dialog_get_widget_for_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  AD_CHECK(gtk_widget_get_sensitive(save));
+
+  set_entry(w, "Body mass", "500");
+  AD_CHECK(!ad_patient_dialog_is_valid(d));
+  AD_CHECK(!gtk_widget_get_sensitive(save));
+  const char *msg = ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_MASS);
+  /* UI.md: "Body mass must be between 20 and 250 kg". */
+  AD_CHECK_MSG(msg && g_str_has_prefix(msg, "Body mass must be between 20 and 250 kg"), "%s",
+               msg ? msg : "(none)");
+  GtkWidget *mass = find_by_name(w, "Body mass");
+  AD_CHECK(mass && gtk_style_context_has_class(gtk_widget_get_style_context(mass), "error"));
+  /* The other fields stay clean. */
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_NAME) == NULL);
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_HEIGHT) == NULL);
+
+  /* The message sits right under the mass field. */
+  spin_for(0.3);
+  GtkAllocation ma, la;
+  gtk_widget_get_allocation(mass, &ma);
+  GtkWidget *label = NULL;
+  {
+    GList *stack = g_list_prepend(NULL, w);
+    while (stack && !label) {
+      GtkWidget *x = stack->data;
+      stack = g_list_delete_link(stack, stack);
+      if (GTK_IS_LABEL(x) && g_strcmp0(gtk_label_get_text(GTK_LABEL(x)), msg) == 0)
+        label = x;
+      else if (GTK_IS_CONTAINER(x)) {
+        GList *c = gtk_container_get_children(GTK_CONTAINER(x));
+        stack = g_list_concat(c, stack);
+      }
+    }
+    g_list_free(stack);
+  }
+  AD_CHECK(label != NULL && gtk_widget_get_visible(label));
+  if (label) {
+    int lx, ly, mx, my;
+    gtk_widget_translate_coordinates(label, w, 0, 0, &lx, &ly);
+    gtk_widget_translate_coordinates(mass, w, 0, 0, &mx, &my);
+    gtk_widget_get_allocation(label, &la);
+    AD_CHECK_MSG(ly >= my + ma.height && ly <= my + ma.height + 24, "label y %d, field %d+%d", ly,
+                 my, ma.height);
+    AD_CHECK_ABS(lx, mx, 1);
+  }
+  write_png(w, "dialog-invalid-mass.png");
+
+  /* Not a number at all, then too light, then a decimal comma. */
+  set_entry(w, "Body mass", "heavy");
+  msg = ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_MASS);
+  AD_CHECK(msg && strstr(msg, "number") != NULL);
+  set_entry(w, "Body mass", "19.9");
+  AD_CHECK(!ad_patient_dialog_is_valid(d));
+  set_entry(w, "Body mass", "72,5");
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  AD_CHECK(gtk_widget_get_sensitive(save));
+  g_autoptr(AdPatient) p = ad_patient_dialog_get_patient(d);
+  AD_CHECK_ABS(p->mass_kg, 72.5, 1e-12);
+  AD_CHECK_ABS(p->height_m, 1.66, 1e-12);
+  AD_CHECK(g_strcmp0(p->name, "Anna Bianchi") == 0);
+  AD_CHECK(p->sex == AD_SEX_FEMALE);
+  gtk_widget_destroy(w);
+}
+
+static void test_dialog_other_fields(void)
+{
+  AdPatientDialog *d = ad_patient_dialog_new(NULL, NULL);
+  GtkWidget *w = GTK_WIDGET(d);
+  fill_valid(w);
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  set_entry(w, "Height", "3.10");
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_HEIGHT) != NULL);
+  set_entry(w, "Height", "1.66");
+  set_entry(w, "Birth date", "2999-01-01");
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_BIRTH_DATE) != NULL);
+  AD_CHECK(!ad_patient_dialog_is_valid(d));
+  set_entry(w, "Birth date", "1971-02-30");
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_BIRTH_DATE) != NULL);
+  set_entry(w, "Birth date", "1971-05-20");
+  set_entry(w, "Name", "");
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_NAME) != NULL);
+  AD_CHECK(!ad_patient_dialog_is_valid(d));
+  set_entry(w, "Name", "Anna Bianchi");
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  gtk_widget_destroy(w);
+
+  /* Editing pre-fills every field and keeps the id. */
+  g_autoptr(AdPatient) p = make_patient("Luca Verdi", "1980-01-31", 81.0, 1.79);
+  p->id = 42;
+  p->sex = AD_SEX_MALE;
+  p->affected_side = AD_SIDE_LEFT;
+  d = ad_patient_dialog_new(NULL, p);
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(d)), "Edit Patient") == 0);
+  g_autoptr(AdPatient) q = ad_patient_dialog_get_patient(d);
+  AD_CHECK(q->id == 42);
+  AD_CHECK(g_strcmp0(q->name, "Luca Verdi") == 0 && g_strcmp0(q->birth_date, "1980-01-31") == 0);
+  AD_CHECK(q->sex == AD_SEX_MALE && q->affected_side == AD_SIDE_LEFT);
+  AD_CHECK_ABS(q->mass_kg, 81.0, 1e-12);
+  AD_CHECK_ABS(q->height_m, 1.79, 1e-12);
+  gtk_widget_destroy(GTK_WIDGET(d));
+}
+
+/* ---- the worker bar ------------------------------------------------------ */
+
+typedef struct {
+  gint release;  /* atomic: the test saw the progress */
+  gint steps;    /* atomic: steps done by the job */
+  gboolean done; /* callback ran */
+  gpointer result;
+  GError *error;
+} JobState;
+
+static gpointer counting_job(AdJob *job, gpointer data, GError **error)
+{
+  JobState *st = data;
+  ad_job_set_progress(job, 0.5, "half way");
+  /* Wait until the main thread has shown the progress (at most 5 s). */
+  for (int i = 0; i < 5000 && !g_atomic_int_get(&st->release); i++)
+    g_usleep(1000);
+  /* release 1: finish after 21 steps; release 2: run until cancelled. */
+  for (int i = 0; i < 2000; i++) {
+    if (ad_job_is_cancelled(job))
+      return ad_job_return_cancelled(error);
+    g_atomic_int_inc(&st->steps);
+    g_usleep(500);
+    if (i >= 20 && g_atomic_int_get(&st->release) != 2)
+      break;
+  }
+  int *r = g_new(int, 1);
+  *r = g_atomic_int_get(&st->steps);
+  return r;
+}
+
+static void job_finished(GObject *source, GAsyncResult *res, gpointer user_data)
+{
+  JobState *st = user_data;
+  st->result = ad_worker_bar_finish(AD_WORKER_BAR(source), res, &st->error);
+  st->done = TRUE;
+}
+
+static gboolean is_done(gpointer p)
+{
+  return ((JobState *)p)->done;
+}
+
+typedef struct {
+  AdWorkerBar *bar;
+  double target;
+} FractionWait;
+
+static gboolean fraction_reached(gpointer p)
+{
+  FractionWait *f = p;
+  return ad_worker_bar_get_fraction(f->bar) >= f->target - 1e-9;
+}
+
+static gboolean count_tick(gpointer p)
+{
+  (*(int *)p)++;
+  return G_SOURCE_CONTINUE;
+}
+
+static void test_worker_bar(void)
+{
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  AdWorkerBar *bar = AD_WORKER_BAR(ad_worker_bar_new());
+  gtk_container_add(GTK_CONTAINER(win), GTK_WIDGET(bar));
+  gtk_widget_show_all(win);
+
+  /* A job that finishes: progress shown, result delivered, bar hidden. */
+  JobState st = {0};
+  int ticks = 0;
+  guint tick = g_timeout_add(10, count_tick, &ticks);
+  AD_CHECK(ad_worker_bar_run(bar, "Counting", counting_job, &st, NULL, g_free, job_finished, &st));
+  AD_CHECK(ad_worker_bar_is_busy(bar));
+  AD_CHECK(gtk_revealer_get_reveal_child(GTK_REVEALER(bar)));
+  /* One job at a time. */
+  JobState other = {0};
+  AD_CHECK(!ad_worker_bar_run(bar, "Other", counting_job, &other, NULL, g_free, job_finished,
+                              &other));
+  FractionWait fw = {bar, 0.5};
+  spin_until(fraction_reached, &fw, 5.0);
+  AD_CHECK_ABS(ad_worker_bar_get_fraction(bar), 0.5, 1e-9);
+  g_atomic_int_set(&st.release, 1);
+  spin_until(is_done, &st, 10.0);
+  AD_CHECK(st.done && st.result != NULL && st.error == NULL);
+  if (st.result)
+    AD_CHECK(*(int *)st.result >= 21);
+  g_free(st.result);
+  AD_CHECK(!ad_worker_bar_is_busy(bar));
+  AD_CHECK(!gtk_revealer_get_reveal_child(GTK_REVEALER(bar)));
+  /* The main loop ran all along (the 10 ms timer kept ticking). */
+  AD_CHECK_MSG(ticks >= 2, "%d ticks", ticks);
+
+  /* A job that is cancelled: G_IO_ERROR_CANCELLED, and no result. */
+  JobState c = {0};
+  AD_CHECK(ad_worker_bar_run(bar, "Endless", counting_job, &c, NULL, g_free, job_finished, &c));
+  g_atomic_int_set(&c.release, 2);
+  spin_for(0.05);
+  ad_worker_bar_cancel(bar);
+  spin_until(is_done, &c, 10.0);
+  AD_CHECK(c.done && c.result == NULL);
+  AD_CHECK(g_error_matches(c.error, G_IO_ERROR, G_IO_ERROR_CANCELLED));
+  AD_CHECK_MSG(g_atomic_int_get(&c.steps) < 2000, "the job ran to its end: %d steps",
+               g_atomic_int_get(&c.steps));
+  g_clear_error(&c.error);
+  g_source_remove(tick);
+  gtk_widget_destroy(win);
+}
+
+/* ---- the patient list ---------------------------------------------------- */
+
+static const struct {
+  const char *name, *birth;
+} people[] = {
+    {"Émile Zola", "1950-04-02"},
+    {"José Muñoz", "1990-11-03"},
+    {"Anna Bianchi", "1971-05-20"},
+    {"Jörg Müller", "1962-08-15"},
+    {"Zoë Lindqvist", "1985-01-09"},
+};
+
+static void test_patient_list(void)
+{
+  AdDb *db = new_store("list.db");
+  AdPatientList *list = AD_PATIENT_LIST(ad_patient_list_new());
+  g_object_ref_sink(list);
+  ad_patient_list_set_db(list, db);
+  AD_CHECK(g_strcmp0(ad_patient_list_get_state(list), "empty") == 0);
+  AD_CHECK(ad_patient_list_get_n_rows(list) == 0);
+
+  for (size_t i = 0; i < G_N_ELEMENTS(people); i++) {
+    g_autoptr(AdPatient) p = make_patient(people[i].name, people[i].birth, 70.0, 1.70);
+    g_autoptr(GError) error = NULL;
+    AD_CHECK_MSG(ad_patient_add(db, p, &error) > 0, "%s", error ? error->message : "");
+  }
+  AD_CHECK(ad_patient_list_refresh(list, NULL));
+  AD_CHECK(g_strcmp0(ad_patient_list_get_state(list), "list") == 0);
+  AD_CHECK(ad_patient_list_get_n_rows(list) == G_N_ELEMENTS(people));
+
+  /* By name (the default), accent-blind: Anna, Émile, Jörg, José, Zoë. */
+  const char *by_name[] = {"Anna Bianchi", "Émile Zola", "Jörg Müller", "José Muñoz",
+                           "Zoë Lindqvist"};
+  for (guint i = 0; i < G_N_ELEMENTS(by_name); i++) {
+    g_autofree char *n = ad_patient_list_get_row_name(list, i);
+    AD_CHECK_MSG(g_strcmp0(n, by_name[i]) == 0, "row %u: %s, expected %s", i, n, by_name[i]);
+  }
+  /* By birth date, oldest first, then newest first. */
+  const char *by_birth[] = {"Émile Zola", "Jörg Müller", "Anna Bianchi", "Zoë Lindqvist",
+                            "José Muñoz"};
+  ad_patient_list_set_sort(list, AD_PATIENT_SORT_BIRTH_DATE, FALSE);
+  for (guint i = 0; i < G_N_ELEMENTS(by_birth); i++) {
+    g_autofree char *n = ad_patient_list_get_row_name(list, i);
+    AD_CHECK_MSG(g_strcmp0(n, by_birth[i]) == 0, "row %u: %s, expected %s", i, n, by_birth[i]);
+  }
+  ad_patient_list_set_sort(list, AD_PATIENT_SORT_BIRTH_DATE, TRUE);
+  {
+    g_autofree char *n = ad_patient_list_get_row_name(list, 0);
+    AD_CHECK(g_strcmp0(n, "José Muñoz") == 0);
+  }
+  ad_patient_list_set_sort(list, AD_PATIENT_SORT_NAME, FALSE);
+
+  /* Search ignores case and accents, over name words. */
+  const struct {
+    const char *text, *expect;
+  } searches[] = {{"jose", "José Muñoz"}, {"MULLER", "Jörg Müller"}, {"emile", "Émile Zola"},
+                  {"zoe lind", "Zoë Lindqvist"}, {"Muñoz", "José Muñoz"}};
+  for (size_t i = 0; i < G_N_ELEMENTS(searches); i++) {
+    ad_patient_list_set_search_text(list, searches[i].text);
+    AD_CHECK_MSG(ad_patient_list_get_n_rows(list) == 1, "'%s': %u rows", searches[i].text,
+                 ad_patient_list_get_n_rows(list));
+    g_autofree char *n = ad_patient_list_get_row_name(list, 0);
+    AD_CHECK_MSG(g_strcmp0(n, searches[i].expect) == 0, "'%s' found %s", searches[i].text, n);
+  }
+  ad_patient_list_set_search_text(list, "nobody here");
+  AD_CHECK(ad_patient_list_get_n_rows(list) == 0);
+  AD_CHECK(g_strcmp0(ad_patient_list_get_state(list), "no-results") == 0);
+  ad_patient_list_set_search_text(list, "");
+  AD_CHECK(ad_patient_list_get_n_rows(list) == G_N_ELEMENTS(people));
+
+  ad_patient_list_set_db(list, NULL);
+  g_object_unref(list);
+  ad_db_close(db);
+}
+
+/* ---- the session workspace ------------------------------------------------ */
+
+static void test_session_page(void)
+{
+  AdDb *db = new_store("session.db");
+  g_autoptr(AdPatient) p = make_patient("Anna Bianchi", "1971-05-20", 64.5, 1.66);
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0);
+  g_autoptr(AdSession) s = ad_session_new();
+  s->patient_id = p->id;
+  s->date = g_strdup("2024-03-01");
+  s->goal = g_strdup("steering with the left arm");
+  g_autoptr(GError) error = NULL;
+  AD_CHECK_MSG(ad_session_add(db, s, &error) > 0, "%s", error ? error->message : "");
+
+  AdSessionPage *page = AD_SESSION_PAGE(ad_session_page_new());
+  g_object_ref_sink(page);
+  AD_CHECK(ad_session_page_load(page, db, s->id, NULL));
+  AD_CHECK(ad_session_page_get_session(page)->id == s->id);
+  AD_CHECK(g_strcmp0(ad_session_page_get_patient(page)->name, "Anna Bianchi") == 0);
+  const char *names[AD_N_STEPS] = {"Calibration", "Static trial", "Dynamic trials", "Analysis",
+                                   "Report"};
+  for (int i = 0; i < AD_N_STEPS; i++) {
+    AD_CHECK(g_strcmp0(ad_session_step_name((AdSessionStep)i), names[i]) == 0);
+    AD_CHECK(ad_session_page_get_step_state(page, (AdSessionStep)i) == AD_STEP_STATE_TODO);
+    /* Every row can be found by a screen reader with its state. */
+    g_autofree char *prefix = g_strdup_printf("%s: To do.", names[i]);
+    GtkWidget *row = NULL;
+    GList *stack = g_list_prepend(NULL, page);
+    while (stack && !row) {
+      GtkWidget *x = stack->data;
+      stack = g_list_delete_link(stack, stack);
+      const char *n = atk_object_get_name(gtk_widget_get_accessible(x));
+      if (GTK_IS_LIST_BOX_ROW(x) && n && g_str_has_prefix(n, prefix))
+        row = x;
+      else if (GTK_IS_CONTAINER(x))
+        stack = g_list_concat(gtk_container_get_children(GTK_CONTAINER(x)), stack);
+    }
+    g_list_free(stack);
+    AD_CHECK_MSG(row != NULL, "no row '%s…'", prefix);
+  }
+  AD_CHECK(ad_session_page_get_current_step(page) == AD_STEP_CALIBRATION);
+  ad_session_page_set_step_state(page, AD_STEP_CALIBRATION, AD_STEP_STATE_ATTENTION,
+                                 "camera 2: 3D error 6.1 mm");
+  AD_CHECK(ad_session_page_get_step_state(page, AD_STEP_CALIBRATION) == AD_STEP_STATE_ATTENTION);
+  ad_session_page_show_step(page, AD_STEP_REPORT);
+  AD_CHECK(ad_session_page_get_current_step(page) == AD_STEP_REPORT);
+  GtkWidget *screen = gtk_label_new("the report screen");
+  ad_session_page_set_step_widget(page, AD_STEP_REPORT, screen);
+  AD_CHECK(ad_session_page_get_current_step(page) == AD_STEP_REPORT);
+  g_object_unref(page);
+  ad_db_close(db);
+}
+
+/* ---- the window, through the application ----------------------------------- */
+
+typedef struct {
+  AdWindow *win;
+  const char *level;
+} LevelWait;
+
+static gboolean level_reached(gpointer p)
+{
+  LevelWait *w = p;
+  return g_strcmp0(ad_window_get_level(w->win), w->level) == 0 &&
+         !ad_worker_bar_is_busy(ad_window_get_worker_bar(w->win));
+}
+
+static void test_window(void)
+{
+  AdApplication *app = ad_application_new();
+  AD_CHECK(app != NULL);
+  if (!app)
+    return;
+  g_application_set_flags(G_APPLICATION(app),
+                          G_APPLICATION_HANDLES_OPEN | G_APPLICATION_NON_UNIQUE);
+  AD_CHECK(g_application_register(G_APPLICATION(app), NULL, NULL));
+
+  /* Accelerators of UI.md. */
+  g_auto(GStrv) acc = gtk_application_get_accels_for_action(GTK_APPLICATION(app),
+                                                            "win.new-patient");
+  AD_CHECK(acc && acc[0] && g_strcmp0(acc[0], "<Primary>n") == 0);
+  g_auto(GStrv) back = gtk_application_get_accels_for_action(GTK_APPLICATION(app), "win.go-back");
+  AD_CHECK(back && back[0] && g_strcmp0(back[0], "<Alt>Left") == 0);
+  g_auto(GStrv) search = gtk_application_get_accels_for_action(GTK_APPLICATION(app), "win.search");
+  AD_CHECK(search && search[0] && g_strcmp0(search[0], "<Primary>f") == 0);
+
+  AdWindow *win = ad_window_new(app);
+  gtk_widget_show(GTK_WIDGET(win));
+  AD_CHECK(g_action_group_has_action(G_ACTION_GROUP(win), "show-help-overlay"));
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "welcome") == 0);
+  AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "new-patient"));
+  AD_CHECK(!gtk_widget_get_visible(GTK_WIDGET(ad_window_get_worker_bar(win))) ||
+           !gtk_revealer_get_reveal_child(GTK_REVEALER(ad_window_get_worker_bar(win))));
+
+  /* A store with one patient and a session, opened as a file. */
+  g_autofree char *path = g_build_filename(tmp_dir, "window.db", NULL);
+  {
+    g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+    g_autoptr(AdPatient) p = make_patient("Anna Bianchi", "1971-05-20", 64.5, 1.66);
+    AD_CHECK(db && ad_patient_add(db, p, NULL) > 0);
+    g_autoptr(AdSession) s = ad_session_new();
+    s->patient_id = p->id;
+    s->date = g_strdup("2024-03-01");
+    AD_CHECK(ad_session_add(db, s, NULL) > 0);
+  }
+  g_autoptr(GFile) file = g_file_new_for_path(path);
+  ad_window_open_file(win, file);
+  LevelWait lw = {win, "patients"};
+  spin_until(level_reached, &lw, 10.0);
+  AD_CHECK_MSG(g_strcmp0(ad_window_get_level(win), "patients") == 0, "level %s",
+               ad_window_get_level(win));
+  AD_CHECK(ad_window_get_db(win) != NULL);
+  AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "new-patient"));
+  AD_CHECK(ad_patient_list_get_n_rows(ad_window_get_patient_list(win)) == 1);
+  AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(win)), "Patients") == 0);
+  /* The file is now the most recent database. */
+  GSettings *settings = ad_application_get_settings(app);
+  g_auto(GStrv) recent = g_settings_get_strv(settings, AD_SETTINGS_RECENT_DATABASES);
+  AD_CHECK(recent[0] && g_strcmp0(recent[0], path) == 0);
+  AD_CHECK(!g_settings_get_boolean(settings, AD_SETTINGS_FIRST_RUN));
+  spin_for(0.3);
+  write_png(GTK_WIDGET(win), "window-patients.png");
+
+  /* Down the levels and back up with the actions. */
+  gint64 id = ad_patient_list_get_row_id(ad_window_get_patient_list(win), 0);
+  AD_CHECK(ad_window_show_patient(win, id));
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "patient") == 0);
+  AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(win)), "Anna Bianchi") == 0);
+  AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "delete-patient"));
+  g_autoptr(GPtrArray) sessions = ad_session_list(ad_window_get_db(win), id, NULL);
+  AD_CHECK(sessions && sessions->len == 1);
+  AD_CHECK(ad_window_show_session(win, ((AdSession *)sessions->pdata[0])->id));
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "session") == 0);
+  AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "analyse"));
+  spin_for(0.3);
+  write_png(GTK_WIDGET(win), "window-session.png");
+  g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "patient") == 0);
+  g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "patients") == 0);
+  AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "go-back"));
+
+  /* Preferences write GSettings through their widgets. */
+  AdPreferences *prefs = ad_preferences_new(GTK_WINDOW(win), settings);
+  GtkWidget *cut = find_by_name(GTK_WIDGET(prefs), "Default cut-off frequency in hertz");
+  AD_CHECK(GTK_IS_SPIN_BUTTON(cut));
+  if (GTK_IS_SPIN_BUTTON(cut)) {
+    AD_CHECK_ABS(gtk_spin_button_get_value(GTK_SPIN_BUTTON(cut)), 15.0, 1e-12);
+    gtk_spin_button_set_value(GTK_SPIN_BUTTON(cut), 10.0);
+    AD_CHECK_ABS(g_settings_get_double(settings, AD_SETTINGS_CUTOFF_HZ), 10.0, 1e-12);
+  }
+  gtk_widget_destroy(GTK_WIDGET(prefs));
+
+  gtk_widget_destroy(GTK_WIDGET(win));
+  g_object_unref(app);
+}
+
+int main(int argc, char **argv)
+{
+  if (!g_getenv("DISPLAY")) {
+    printf("SKIP: no X display (run under xvfb-run)\n");
+    return 77;
+  }
+  gtk_test_init(&argc, &argv, NULL);
+  ad_application_load_style();
+  tmp_dir = g_dir_make_tmp("armdyn-ui-XXXXXX", NULL);
+  AD_TEST_RUN(test_dialog_fresh_form);
+  AD_TEST_RUN(test_dialog_refuses_invalid_mass);
+  AD_TEST_RUN(test_dialog_other_fields);
+  AD_TEST_RUN(test_worker_bar);
+  AD_TEST_RUN(test_patient_list);
+  AD_TEST_RUN(test_session_page);
+  AD_TEST_RUN(test_window);
+  remove_tree(tmp_dir);
+  g_free(tmp_dir);
+  return ad_test_finish();
+}
