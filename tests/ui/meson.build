@@ -43,3 +43,8 @@ test('widgets', test_widgets,
   suite: 'ui',
   is_parallel: false,
   timeout: 60)
+
+# The Italian catalogue compiles and covers every string.
+test('po-italian-complete', files('check-translations.sh'),
+  args: [meson.project_source_root()],
+  suite: 'ui')

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The Italian catalogue compiles (msgfmt --check) and covers every string:
+# a .pot made now from po/POTFILES.in with the keywords of meson's glib
+# preset, merged into po/it.po, leaves no untranslated and no fuzzy entry.
+# usage: check-translations.sh SOURCE_ROOT
+set -uo pipefail
+src=$1
+for t in xgettext msgmerge msgfmt msgattrib; do
+  command -v $t >/dev/null || { echo "SKIP: $t is not installed (gettext)"; exit 77; }
+done
+tmp=${KEEP_POT_DIR:-$(mktemp -d)}; [ -n "${KEEP_POT_DIR:-}" ] || trap 'rm -rf "$tmp"' EXIT
+cd "$src" || exit 1
+grep -v '^\s*#' po/POTFILES.in | sed '/^\s*$/d' > "$tmp/files"
+while read -r f; do [ -f "$f" ] || { echo "FAIL: po/POTFILES.in lists $f, which does not exist"; exit 1; }; done < "$tmp/files"
+# Every source file that marks strings is listed.
+missing=$(grep -lE '\b(N?_|ngettext)\(' app/*/*.c ui/*.c db/src/*.c 2>/dev/null | sort | comm -23 - <(sort "$tmp/files"))
+[ -z "$missing" ] || { echo "FAIL: files with translatable strings missing from po/POTFILES.in:"; echo "$missing"; exit 1; }
+
+xgettext --package-name=armdyn --from-code=UTF-8 --add-comments \
+  --keyword=_ --keyword=N_ --keyword=C_:1c,2 --keyword=NC_:1c,2 \
+  --keyword=g_dcgettext:2 --keyword=g_dngettext:2,3 --keyword=g_dpgettext2:2c,3 \
+  --flag=N_:1:pass-c-format --flag=C_:2:pass-c-format --flag=NC_:2:pass-c-format \
+  --flag=g_dngettext:2:pass-c-format --flag=g_strdup_printf:1:c-format \
+  --flag=g_string_printf:2:c-format --flag=g_string_append_printf:2:c-format \
+  --flag=g_error_new:3:c-format --flag=g_set_error:4:c-format \
+  --flag=g_printerr:1:c-format --flag=g_print:1:c-format \
+  -f "$tmp/files" -o "$tmp/armdyn.pot" || { echo "FAIL: xgettext"; exit 1; }
+msgfmt --check -o /dev/null po/it.po || { echo "FAIL: po/it.po does not compile"; exit 1; }
+msgmerge --quiet --no-fuzzy-matching -o "$tmp/it.po" po/it.po "$tmp/armdyn.pot" || exit 1
+msgfmt --check -o /dev/null "$tmp/it.po" || { echo "FAIL: merged catalogue does not compile"; exit 1; }
+untranslated=$(msgattrib --untranslated --no-obsolete "$tmp/it.po" | grep -c '^msgid ' )
+fuzzy=$(msgattrib --only-fuzzy --no-obsolete "$tmp/it.po" | grep -c '^msgid ')
+total=$(grep -c '^msgid ' "$tmp/armdyn.pot")
+# msgattrib prints the header entry (msgid "") when anything is listed.
+[ "$untranslated" -gt 0 ] && untranslated=$((untranslated - 1))
+[ "$fuzzy" -gt 0 ] && fuzzy=$((fuzzy - 1))
+if [ "$untranslated" -ne 0 ] || [ "$fuzzy" -ne 0 ]; then
+  echo "FAIL: po/it.po: $untranslated untranslated, $fuzzy fuzzy of $((total - 1)) strings:"
+  msgattrib --untranslated --no-obsolete "$tmp/it.po" | grep -A1 '^msgid ' | head -40
+  exit 1
+fi
+echo "ok: po/it.po translates all $((total - 1)) strings"
