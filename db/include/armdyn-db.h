@@ -6,5 +6,12 @@
 #include "ad-db.h"
 #include "ad-patient.h"
 #include "ad-session.h"
+#include "ad-camera.h"
+#include "ad-trial.h"
+#include "ad-points.h"
+#include "ad-analysis.h"
+#include "ad-report.h"
+#include "ad-protocol.h"
+#include "ad-audit.h"
 
 #endif

@@ -12,3 +12,9 @@ core_sources += files(
   'invdyn_fast.c',
   'joint_moments.c',
 )
+
+# Forward kinematics and forward dynamics (sim branch).
+core_sources += files(
+  'forward_kinematics.c',
+  'simulate.c',
+)
