@@ -78,7 +78,7 @@ int ad_cli_invdyn(const AdCliGlobal *g, int argc, char **argv)
     } else if (strcmp(a, "--solver") == 0) {
       dst = &solver_name;
     } else {
-      ad_cli_error("invdyn", _("unknown option %s"), a);
+      ad_cli_error("invdyn", _("unknown option %s (see --help)"), a);
       usage(stderr);
       return 2;
     }
