@@ -2,7 +2,8 @@
  * solve of eq. 30, T and λ): the dense 21×21 LAPACK reference, the fast
  * block-elimination solver, and, side by side, the per-body Newton–Euler
  * of the tests (a recursive-Newton–Euler-like pass over the same arm).
- * Not a test: prints µs/frame (DESIGN §6 goal: fast ≈ RNEA ≈ 0.6 µs).
+ * Not a test: prints µs/frame of process CPU time (DESIGN §6 goal: fast ≈
+ * RNEA ≈ 0.6 µs).
  * Usage: bench-invdyn [repetitions of the 1000-frame set, default 200] */
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,7 +18,7 @@
 static double now(void)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts); /* CPU time: robust to a shared machine */
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
