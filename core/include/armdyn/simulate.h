@@ -10,7 +10,12 @@
  *   [ Ψq  0   ] [ λ  ] = [ γ             ]      (35×35, LU with pivoting)
  *
  * (eq. 29: R T − Ψqᵀ λ = M q̈ − Fw − Fc, so λ is the same multiplier that
- * eq. 30 returns). Integration: classical fixed-step Runge–Kutta 4 on
+ * eq. 30 returns). The integrator solves it by a Schur complement: adding
+ * e eᵀ ë = −e ėᵀė (the normalisation rows of Ψq q̈ = γ) to the Euler-
+ * parameter rows makes the block-diagonal M̃ = M + diag(0, e eᵀ) invertible
+ * in closed form, then (Ψq M̃⁻¹ Ψqᵀ) λ = Ψq M̃⁻¹ Q − γ (14×14) and
+ * q̈ = M̃⁻¹ (Q − Ψqᵀ λ) — about 3× cheaper than the dense 35×35 LU, which
+ * stays as the reference it is tested against. Integration: classical fixed-step Runge–Kutta 4 on
  * (q, q̇). Stabilisation: coordinate projection after every step (not
  * Baumgarte) — q is moved back onto Ψ(q) = 0 by minimum-norm Gauss–Newton
  * steps Δq = −Ψqᵀ (Ψq Ψqᵀ)⁻¹ Ψ, then q̇ onto Ψq q̇ = 0 the same way. This
@@ -82,13 +87,20 @@ AdStatus ad_sim_run(const AdModel *m, const AdSimOptions *opt, double t0, const 
                     const double qd0[AD_NQ], double sample_rate_hz, size_t n_samples,
                     AdSimSample *out, size_t *n_done, AdError *err);
 
-/* One forward-dynamics evaluation: q̈ and λ at (q, q̇) under torques T.
+/* One forward-dynamics evaluation by the dense 35×35 LU (the reference):
+ * q̈ and λ at (q, q̇) under torques T.
  * qdd[21], lambda[14] (may be NULL). AD_ERR_SINGULAR when the augmented
  * matrix is singular; rcond (may be NULL) receives its reciprocal
  * condition number. */
 AdStatus ad_sim_accelerations(double qdd[AD_NQ], double lambda[AD_NCONS], double *rcond,
                               const AdModel *m, const double q[AD_NQ], const double qd[AD_NQ],
                               const double torque[AD_NTORQUE]);
+
+/* The same q̈ and λ by the Schur complement described above (what the
+ * integrator uses). AD_ERR_SINGULAR when Ψq M̃⁻¹ Ψqᵀ is singular. */
+AdStatus ad_sim_accelerations_schur(double qdd[AD_NQ], double lambda[AD_NCONS], const AdModel *m,
+                                    const double q[AD_NQ], const double qd[AD_NQ],
+                                    const double torque[AD_NTORQUE]);
 
 #ifdef __cplusplus
 }

@@ -71,6 +71,80 @@ static double max_abs(const double *v, int n)
   return r;
 }
 
+/* out = M̃⁻¹ v for M̃ = M + diag(0, e eᵀ) per body. With G Gᵀ = |e|² I,
+ * G e = 0 and Gᵀ G = |e|² I − e eᵀ, the Euler block (4 Gᵀ J G + e eᵀ) has
+ * the inverse (¼ Gᵀ J⁻¹ G + e eᵀ) / |e|⁴. */
+static void mtilde_solve(double out[AD_NQ], const AdModel *m, const double q[AD_NQ],
+                         const double v[AD_NQ])
+{
+  for (int b = 0; b < AD_N_BODIES; b++) {
+    const AdBodyParams *p = &m->body[b];
+    for (int k = 0; k < 3; k++)
+      out[AD_Q_POS(b) + k] = v[AD_Q_POS(b) + k] / p->mass;
+    AdQuat e = ad_q_eul(q, b), x = ad_q_eul(v, b);
+    AdMat34 G = ad_quat_G(e);
+    AdVec3 w = ad_mat34_mul(&G, x);
+    w = ad_v3(w.x / p->Jxx, w.y / p->Jyy, w.z / p->Jzz);
+    double n2 = ad_quat_dot(e, e);
+    AdQuat r = ad_quat_add(ad_quat_scale(ad_mat34_tmul(&G, w), 0.25),
+                           ad_quat_scale(e, ad_quat_dot(e, x)));
+    ad_q_set_eul(out, b, ad_quat_scale(r, 1.0 / (n2 * n2)));
+  }
+}
+
+AdStatus ad_sim_accelerations_schur(double qdd[AD_NQ], double lambda[AD_NCONS], const AdModel *m,
+                                    const double q[AD_NQ], const double qd[AD_NQ],
+                                    const double torque[AD_NTORQUE])
+{
+  double jac[AD_NCONS * AD_NQ], x[AD_NCONS][AD_NQ], s[AD_NCONS * AD_NCONS];
+  double Q[AD_NQ], fc[AD_NQ], rt[AD_NQ], mq[AD_NQ], gam[AD_NCONS], lam[AD_NCONS];
+  int ipiv[AD_NCONS];
+  ad_eom_weight(Q, m);
+  ad_eom_quadratic_velocity(fc, m, q, qd);
+  ad_eom_torque_force(rt, m, q, torque);
+  for (int i = 0; i < AD_NQ; i++)
+    Q[i] += fc[i] + rt[i];
+  /* Add e eᵀ ë = −e (ėᵀ ė) (the normalisation row of Ψq q̈ = γ) to both sides. */
+  for (int b = 0; b < AD_N_BODIES; b++) {
+    AdQuat e = ad_q_eul(q, b), ed = ad_q_eul(qd, b);
+    double edot2 = ad_quat_dot(ed, ed);
+    for (int k = 0; k < 4; k++)
+      Q[AD_Q_EUL(b) + k] -= e.e[k] * edot2;
+  }
+  ad_constraints_jacobian(jac, m, q, AD_ELBOW_DOT);
+  ad_constraints_gamma(gam, m, q, qd);
+  /* x_r = M̃⁻¹ (row r of Ψq)ᵀ; S = Ψq M̃⁻¹ Ψqᵀ; S λ = Ψq M̃⁻¹ Q − γ. */
+  for (int r = 0; r < AD_NCONS; r++)
+    mtilde_solve(x[r], m, q, jac + r * AD_NQ);
+  mtilde_solve(mq, m, q, Q);
+  for (int r = 0; r < AD_NCONS; r++) {
+    double b = -gam[r];
+    for (int c = 0; c < AD_NQ; c++)
+      b += jac[r * AD_NQ + c] * mq[c];
+    lam[r] = b;
+    for (int k = 0; k <= r; k++) {
+      double v = 0.0;
+      for (int c = 0; c < AD_NQ; c++)
+        v += jac[r * AD_NQ + c] * x[k][c];
+      s[r * AD_NCONS + k] = s[k * AD_NCONS + r] = v;
+    }
+  }
+  AdStatus st = ad_la_lu_factor(s, AD_NCONS, ipiv, NULL);
+  if (st == AD_OK)
+    st = ad_la_lu_solve(s, AD_NCONS, ipiv, lam, 1);
+  if (st != AD_OK)
+    return st;
+  for (int c = 0; c < AD_NQ; c++) {
+    double v = mq[c];
+    for (int r = 0; r < AD_NCONS; r++)
+      v -= x[r][c] * lam[r];
+    qdd[c] = v;
+  }
+  if (lambda)
+    memcpy(lambda, lam, sizeof lam);
+  return AD_OK;
+}
+
 /* Minimum-norm correction x ← x − Jᵀ (J Jᵀ)⁻¹ r, J = Ψq(q) (14×21); returns
  * max |Δx| through *dx. */
 static AdStatus min_norm_correct(double x[AD_NQ], const double jac[AD_NCONS * AD_NQ],
@@ -170,7 +244,7 @@ static AdStatus deriv(const AdModel *m, const AdSimOptions *o, double t0, double
     return ad_error_set(err, st, "simulation: the torque at t = %.6f s is not finite", t);
   if (st != AD_OK)
     return ad_error_set(err, st, "simulation: the torque callback failed at t = %.6f s", t);
-  st = ad_sim_accelerations(qdd, lambda, NULL, m, q, qd, T);
+  st = ad_sim_accelerations_schur(qdd, lambda, m, q, qd, T);
   if (st != AD_OK)
     return ad_error_set(err, st, "simulation: singular augmented matrix at t = %.6f s", t);
   return AD_OK;

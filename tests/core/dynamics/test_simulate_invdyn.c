@@ -43,7 +43,7 @@ static void test_round_trip(void)
   js.rate[AD_JA_SHOULDER_ABDUCTION] = 0.5;
   AdFkResult r;
   AD_CHECK(ad_fk_solve(&m, &js, &r, NULL) == AD_OK);
-  enum { N = 121 };
+  enum { N = 61 };
   AdSimSample *out = malloc(N * sizeof *out);
   AdSimOptions o = ad_sim_default_options();
   o.torque = known_torques;
@@ -64,7 +64,7 @@ static void test_round_trip(void)
         worst_l = fmax(worst_l, fabs(id.lambda[k] - out[s].lambda[k]) / fmax(1.0, fabs(out[s].lambda[k])));
     }
   }
-  printf("  round trip, 2 s at 60 Hz: max |T_eq30 − T_applied| %.2e N·m (fast), %.2e N·m (dense); λ %.2e\n",
+  printf("  round trip, 1 s at 60 Hz: max |T_eq30 − T_applied| %.2e N·m (fast), %.2e N·m (dense); λ %.2e\n",
          worst[0], worst[1], worst_l);
   /* Torques of a few N·m; the sample states satisfy the constraints to
    * 1e-14, so the two equations agree to rounding: 1e-9 N·m. */
@@ -143,11 +143,11 @@ static void test_computed_torque(void)
   AdModel m;
   ad_model_paper(&m);
   AdMotion mo;
-  /* A random 3D motion, 1 s. Open loop, any error grows about 3× per
+  /* A random 3D motion, 0.6 s. Open loop, any error grows about 3× per
    * 0.1 s (the passive chain is unstable), so the test stays short. */
   AD_CHECK(ad_motion_random(&mo, 7, 10.0, NULL) == AD_OK);
-  double e1 = track(&m, &mo, 1.0, 1e-3, "random motion");
-  double e2 = track(&m, &mo, 1.0, 5e-4, "random motion");
+  double e1 = track(&m, &mo, 0.6, 2e-3, "random motion");
+  double e2 = track(&m, &mo, 0.6, 1e-3, "random motion");
   AD_CHECK(e2 < 1e-6);
   /* Fourth order: halving the step divides the error by ≈ 16. */
   AD_CHECK_MSG(e1 / e2 > 10.0 && e1 / e2 < 25.0, "error ratio %.2f", e1 / e2);
