@@ -87,8 +87,20 @@ typedef struct {
 
 /* Forward kinematics of model `m` at joint state `js` into `out`.
  * AD_ERR_BAD_INPUT (naming the joint) when an angle, rate or acceleration is
- * not finite. */
+ * not finite, or when the model's joint axes are not those of DESIGN §3. */
 AdStatus ad_fk_solve(const AdModel *m, const AdJointState *js, AdFkResult *out, AdError *err);
+
+/* Jacobians of the pose with respect to the joint angles at `angle`
+ * (rad), for fitting angles to markers (the velocities of a unit rate of
+ * angle j, exact):
+ *   dq[21 × 7] (row-major, dq[i * 7 + j] = ∂q_i/∂angle_j; m/rad, 1/rad),
+ *   domega[3][3 × 7] or NULL: body angular velocity ω'_b (body frame) per
+ *   unit rate of angle j, domega[b][k * 7 + j] (rad/rad); a body point s'
+ *   then moves by ∂(r_b + A_b s')/∂angle_j = dq_pos_b,j + A_b (ω'_bj × s').
+ * Same statuses as ad_fk_solve. */
+AdStatus ad_fk_jacobian(const AdModel *m, const double angle[AD_N_JOINT_ANGLES],
+                        double dq[AD_NQ * AD_N_JOINT_ANGLES],
+                        double domega[3][3 * AD_N_JOINT_ANGLES], AdError *err);
 
 /* Joint angles from the three body orientations (R_ground_body, arm,
  * forearm, hand), for a model of valgus `valgus_rad` (α). Angles are the

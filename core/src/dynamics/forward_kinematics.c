@@ -168,6 +168,33 @@ AdStatus ad_fk_solve(const AdModel *m, const AdJointState *js, AdFkResult *out, 
   return AD_OK;
 }
 
+AdStatus ad_fk_jacobian(const AdModel *m, const double angle[AD_N_JOINT_ANGLES],
+                        double dq[AD_NQ * AD_N_JOINT_ANGLES],
+                        double domega[3][3 * AD_N_JOINT_ANGLES], AdError *err)
+{
+  AD_ASSERT(m && angle && dq);
+  for (int j = 0; j < AD_N_JOINT_ANGLES; j++) {
+    /* Velocities are linear in the rates: a unit rate of angle j gives column j. */
+    AdJointState js;
+    memset(&js, 0, sizeof js);
+    memcpy(js.angle, angle, sizeof js.angle);
+    js.rate[j] = 1.0;
+    AdFkResult r;
+    AdStatus st = ad_fk_solve(m, &js, &r, err);
+    if (st != AD_OK)
+      return st;
+    for (int i = 0; i < AD_NQ; i++)
+      dq[i * AD_N_JOINT_ANGLES + j] = r.qd[i];
+    if (domega)
+      for (int b = 0; b < 3; b++) {
+        domega[b][0 * AD_N_JOINT_ANGLES + j] = r.omega[b].x;
+        domega[b][1 * AD_N_JOINT_ANGLES + j] = r.omega[b].y;
+        domega[b][2 * AD_N_JOINT_ANGLES + j] = r.omega[b].z;
+      }
+  }
+  return AD_OK;
+}
+
 /* Intrinsic y–z–x Cardan angles of M = Rot_y(a) Rot_z(b) Rot_x(c):
  * M x̂ = (cos a cos b, sin b, −sin a cos b), ŷᵀ M = (sin b, cos b cos c, −cos b sin c). */
 static int cardan_yzx(AdMat3 M, double *a, double *b, double *c)

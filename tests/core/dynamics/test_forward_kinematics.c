@@ -254,6 +254,51 @@ static void test_round_trip(void)
   AD_CHECK_ABS(off[0], 0.02, 1e-12);
 }
 
+/* ∂q/∂angle and the ω' columns against central differences of the pose. */
+static void test_jacobian(void)
+{
+  AdModel m;
+  ad_model_paper(&m);
+  unsigned long s = 4242;
+  double worst = 0.0, worst_w = 0.0;
+  for (int trial = 0; trial < 20; trial++) {
+    AdJointState js;
+    random_state(&s, &js);
+    double dq[21 * 7], dw[3][21];
+    AD_CHECK(ad_fk_jacobian(&m, js.angle, dq, dw, NULL) == AD_OK);
+    AdJointState z = js;
+    memset(z.rate, 0, sizeof z.rate);
+    memset(z.accel, 0, sizeof z.accel);
+    AdFkResult r0;
+    AD_CHECK(ad_fk_solve(&m, &z, &r0, NULL) == AD_OK);
+    for (int j = 0; j < 7; j++) {
+      const double h = 1e-6;
+      AdJointState p = z, n = z;
+      p.angle[j] += h;
+      n.angle[j] -= h;
+      AdFkResult rp, rn;
+      AD_CHECK(ad_fk_solve(&m, &p, &rp, NULL) == AD_OK);
+      AD_CHECK(ad_fk_solve(&m, &n, &rn, NULL) == AD_OK);
+      for (int i = 0; i < 21; i++)
+        worst = fmax(worst, fabs((rp.q[i] - rn.q[i]) / (2 * h) - dq[i * 7 + j]));
+      /* ω' column: [ω'×] = Aᵀ dA/dangle. */
+      for (int b = 0; b < 3; b++) {
+        AdMat3 dA;
+        for (int r = 0; r < 3; r++)
+          for (int c = 0; c < 3; c++)
+            dA.m[r][c] = (rp.R[b].m[r][c] - rn.R[b].m[r][c]) / (2 * h);
+        AdMat3 W = ad_m3_mul(ad_m3_transpose(r0.R[b]), dA);
+        worst_w = fmax(worst_w, fabs(W.m[2][1] - dw[b][0 * 7 + j]));
+        worst_w = fmax(worst_w, fabs(W.m[0][2] - dw[b][1 * 7 + j]));
+        worst_w = fmax(worst_w, fabs(W.m[1][0] - dw[b][2 * 7 + j]));
+      }
+    }
+  }
+  printf("  Jacobians vs central differences: dq %.2e, ω' %.2e\n", worst, worst_w);
+  AD_CHECK(worst < 1e-8);
+  AD_CHECK(worst_w < 1e-8);
+}
+
 static void test_bad_input(void)
 {
   AdModel m;
@@ -295,6 +340,7 @@ int main(void)
   AD_TEST_RUN(test_finite_differences);
   AD_TEST_RUN(test_hand_calculated_poses);
   AD_TEST_RUN(test_round_trip);
+  AD_TEST_RUN(test_jacobian);
   AD_TEST_RUN(test_bad_input);
   return ad_test_finish();
 }
