@@ -26,10 +26,20 @@ int ad_cli_demo(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_invdyn(const AdCliGlobal *g, int argc, char **argv);
 
 /* calibrate-reconstruct */
+int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv);
 
 /* motion-analysis */
+int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv);
 
 /* database */
+int ad_cli_patient(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_session(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_backup(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_restore(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_check(const AdCliGlobal *g, int argc, char **argv);
 
 
 /* Shared helpers (cli-util.c). */

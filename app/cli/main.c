@@ -21,10 +21,20 @@ static const AdCliCommand commands[] = {
   {"invdyn", ad_cli_invdyn, N_("joint torques of every frame of a kinematics file (eq. 30)")},
 
   /* calibrate-reconstruct */
+  {"calibrate", ad_cli_calibrate, N_("calibrate cameras (DLT) from a cube's control points")},
+  {"reconstruct", ad_cli_reconstruct, N_("3D markers (TRC) from the tracks of calibrated cameras")},
+  {"synth-cameras", ad_cli_synth_cameras, N_("write a virtual-lab cube, views and tracks to try them")},
 
   /* motion-analysis */
+  {"analyse", ad_cli_analyse, N_("markers of a trial and its static trial to joint torques")},
+  {"synth", ad_cli_synth, N_("write a virtual-lab trial: cube, views, tracks, truth")},
 
   /* database */
+  {"patient", ad_cli_patient, N_("add, list, search, show, edit and delete patients")},
+  {"session", ad_cli_session, N_("add, list, show and edit the sessions of a patient")},
+  {"backup", ad_cli_backup, N_("copy the whole database to a new file")},
+  {"restore", ad_cli_restore, N_("put a backup back into the database")},
+  {"check", ad_cli_check, N_("check the integrity of the database")},
 
 };
 
