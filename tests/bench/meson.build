@@ -7,6 +7,7 @@ bench_targets = []
 bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
   include_directories: [test_inc, include_directories('../core/dynamics')],
   dependencies: core_dep)
+bench_targets += executable('bench-simulate', 'bench_simulate.c', dependencies: core_dep)
 
 # calibrate-reconstruct
 
