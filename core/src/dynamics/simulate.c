@@ -181,10 +181,13 @@ static AdStatus min_norm_correct(double x[AD_NQ], const double jac[AD_NCONS * AD
 static AdStatus project(const AdModel *m, double q[AD_NQ], double qd[AD_NQ], double *corr)
 {
   double psi[AD_NCONS], jac[AD_NCONS * AD_NQ], psid[AD_NCONS], dx;
+  /* Rounding level of the joint positions (m), whatever the ground origin. */
+  const double tol = 1e-14 * (1.0 + ad_v3_norm(m->shoulder_centre));
   *corr = 0.0;
   for (int it = 0;; it++) {
     ad_constraints_eval(psi, m, q, AD_ELBOW_DOT);
-    if (max_abs(psi, AD_NCONS) <= 1e-14)
+    double worst = max_abs(psi, AD_NCONS);
+    if (worst <= tol || (it == 8 && worst <= 1e3 * tol))
       break;
     if (it == 8)
       return AD_ERR_NO_CONVERGE;

@@ -263,6 +263,20 @@ static void test_torque_table(void)
    * carrying angle, so it swings a little towards the vertical. */
   AD_CHECK(moved < 0.05);
   AD_CHECK(fabs(b[20].t - 0.4) < 1e-12);
+
+  /* Far from the ground origin the projection still converges (its
+   * tolerance follows the rounding of the coordinates). */
+  AdModel far = m;
+  far.shoulder_centre = ad_v3(300.0, -150.0, 80.0);
+  initial_state(&far, zero, zero, q, qd);
+  AdError err;
+  ad_error_clear(&err);
+  AD_CHECK_MSG(ad_sim_run(&far, &o, 0.0, q, qd, 50.0, 21, b, NULL, &err) == AD_OK, "%s", err.message);
+  AD_CHECK(b[20].drift_pos < 1e-11);
+  double moved_far = 0.0;
+  for (int i = 0; i < 21; i++)
+    moved_far = fmax(moved_far, fabs((b[20].q[i] - q[i])));
+  AD_CHECK_ABS(moved_far, moved, 1e-8);
 }
 
 /* The Schur-complement solve (used by the integrator) against the dense
