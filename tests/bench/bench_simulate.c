@@ -14,7 +14,7 @@
 static double now(void)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts); /* CPU time: stable on a shared machine */
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
