@@ -6,6 +6,7 @@ bench_targets = []
 # core-dynamics
 
 # calibrate-reconstruct
+bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 
 # motion-analysis
 

@@ -16,6 +16,8 @@
  *   rms_px = 0.61            ; optional: RMS reprojection residual
  *   L1 = … L11 = …           ; required: the DLT parameters (px, m; dlt.h)
  *   L12 = … L16 = …          ; optional lens-distortion terms (default 0)
+ *   u0_px = …  v0_px = …     ; optional: centre of the distortion terms, px
+ *                            ; (absent: the principal point of L1..L11)
  *
  * Numbers are written with 17 significant digits, so reading a written
  * file gives back exactly the same doubles. Optional figures that are

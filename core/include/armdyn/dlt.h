@@ -14,11 +14,18 @@
  *   u + Δu = (L1 X + L2 Y + L3 Z + L4) / R,  v + Δv = (L5 X + L6 Y + L7 Z + L8) / R,
  *   R = L9 X + L10 Y + L11 Z + 1,
  * where (u, v) is the observed (distorted) pixel and, with ξ = u − u0,
- * η = v − v0, r² = ξ² + η² and (u0, v0) the principal point of L1..L11,
+ * η = v − v0, r² = ξ² + η² and (u0, v0) the distortion centre,
  *   Δu = ξ (L12 r² + L13 r⁴ + L14 r⁶) + L15 (r² + 2 ξ²) + L16 ξ η,
  *   Δv = η (L12 r² + L13 r⁴ + L14 r⁶) + L15 ξ η + L16 (r² + 2 η²).
  * The same sign convention is used to calibrate and to correct points
- * before reconstruction. All functions are thread-safe (no shared state).
+ * before reconstruction. The distortion centre is the principal point of
+ * the linear (11-parameter) solution, held fixed while the distortion
+ * terms are refined: REFERENCE §1 lets it follow the principal point of
+ * the refined L1..L11, but with a cube's few points that centre is barely
+ * determined and Levenberg–Marquardt drifts along it to far-off centres
+ * (tests/core/calibrate/test_dlt.c shows the fixed centre converging).
+ * A camera read from elsewhere without a centre uses the principal point.
+ * All functions are thread-safe (no shared state).
  */
 #ifndef ARMDYN_DLT_H
 #define ARMDYN_DLT_H
@@ -37,6 +44,9 @@ typedef struct {
   double L[11];   /* L1..L11: L1–L3, L5–L7 in px/m; L4, L8 in px; L9–L11 in 1/m */
   double dist[5]; /* L12 (px⁻²), L13 (px⁻⁴), L14 (px⁻⁶) radial; L15, L16 (px⁻¹)
                      decentring; all 0 for a distortion-free camera */
+  int has_centre; /* 1: (u0, v0) of the distortion terms is centre_px, fixed at
+                     calibration; 0: it is the principal point of L1..L11 (Kwon) */
+  double centre_px[2]; /* px, used when has_centre */
 } AdDltCamera;
 
 typedef enum {
@@ -103,6 +113,10 @@ int ad_dlt_project(const AdDltCamera *cam, AdVec3 X, double *u, double *v);
 
 /* 1 when any distortion term is non-zero. */
 int ad_dlt_has_distortion(const AdDltCamera *cam);
+
+/* Centre (u0, v0) of the distortion terms, px: centre_px when has_centre,
+ * else the principal point. */
+void ad_dlt_distortion_centre(const AdDltCamera *cam, double *u0, double *v0);
 
 /* Principal point (u0, v0), px (REFERENCE §1). */
 void ad_dlt_principal_point(const AdDltCamera *cam, double *u0, double *v0);

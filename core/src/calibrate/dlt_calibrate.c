@@ -243,6 +243,7 @@ typedef struct {
   size_t n;
   int n_radial, decentring;
   int n_params;     /* 11 + n_radial + 2·decentring */
+  double centre[2]; /* distortion centre, normalised px (fixed) */
 } Problem;
 
 /* θ = [Pn / Pn[2][3] without its last entry (11), radial terms, decentring
@@ -251,6 +252,9 @@ static void unpack(const Problem *pb, const double *theta, AdDltCamera *cam)
 {
   memcpy(cam->L, theta, 11 * sizeof *theta);
   memset(cam->dist, 0, sizeof cam->dist);
+  cam->has_centre = 1;
+  cam->centre_px[0] = pb->centre[0];
+  cam->centre_px[1] = pb->centre[1];
   for (int k = 0; k < pb->n_radial; k++)
     cam->dist[k] = theta[11 + k];
   if (pb->decentring) {
@@ -299,9 +303,17 @@ static AdStatus refine(const Problem *pb, double *theta, int max_iter, int *iter
     st = AD_ERR_NO_CONVERGE;
     goto done;
   }
-  double lambda = 1e-3;
+  double lambda = 1e-3, nu = 2.0;
+  /* Cost 10 iterations ago: with few control points the distortion terms
+   * and L1..L11 are correlated, and Gauss–Newton then crawls along a flat
+   * valley; once 10 iterations improve the RMS residual by less than one
+   * part in a million, nothing a technician could see is left to gain. */
+  double history[10];
   int it = 0;
   for (; it < max_iter; it++) {
+    if (it >= 10 && history[it % 10] - cost <= 2e-6 * cost)
+      break;
+    history[it % 10] = cost;
     /* Central-difference Jacobian: the model is cheap and smooth, and the
      * principal point's dependence on L1..L11 comes for free. */
     for (int k = 0; k < p; k++) {
@@ -337,6 +349,9 @@ static AdStatus refine(const Problem *pb, double *theta, int max_iter, int *iter
       gmax = fmax(gmax, fabs(g[a]));
     if (gmax < 1e-15 * (1.0 + cost) || cost < 1e-28 * (double)m)
       break; /* stationary, or an exact fit (noise-free data) */
+    /* Nielsen's damping update: λ shrinks only as far as the quadratic
+     * model predicts the actual decrease (gain ratio ρ), which stops the
+     * zig-zag of undamped Gauss–Newton steps across a curved valley. */
     int accepted = 0;
     while (!accepted) {
       memcpy(A, JtJ, (size_t)(p * p) * sizeof *A);
@@ -346,28 +361,41 @@ static AdStatus refine(const Problem *pb, double *theta, int max_iter, int *iter
         trial[a] = -g[a];
       if (ad_la_lu_factor(A, p, ipiv, NULL) != AD_OK ||
           ad_la_lu_solve(A, p, ipiv, trial, 1) != AD_OK) {
-        lambda *= 10.0;
+        lambda *= nu;
+        nu *= 2.0;
       } else {
-        double step = 0.0, size = 0.0;
+        /* predicted decrease of |r|²: −2 gᵀδ − δᵀ JᵀJ δ */
+        double pred = 0.0, step = 0.0, size = 0.0;
+        for (int a = 0; a < p; a++) {
+          double q = 0.0;
+          for (int b = 0; b < p; b++)
+            q += JtJ[a * p + b] * trial[b];
+          pred -= 2.0 * g[a] * trial[a] + trial[a] * q;
+        }
         for (int a = 0; a < p; a++) {
           step += trial[a] * trial[a];
           size += theta[a] * theta[a];
           trial[a] += theta[a];
         }
         double c = residuals(pb, trial, rt);
-        if (c < cost) {
+        double rho = pred > 0 ? (cost - c) / pred : -1.0;
+        if (c < cost && rho > 0) {
           double gain = cost - c;
           memcpy(theta, trial, (size_t)p * sizeof *theta);
           memcpy(r, rt, m * sizeof *r);
           cost = c;
-          lambda = fmax(lambda / 10.0, 1e-12);
+          double t = 2.0 * rho - 1.0;
+          lambda *= fmax(1.0 / 3.0, 1.0 - t * t * t);
+          lambda = fmax(lambda, 1e-12);
+          nu = 2.0;
           accepted = 1;
-          if (gain <= 1e-14 * cost || step <= 1e-24 * size) {
+          if (gain <= 1e-10 * cost || step <= 1e-20 * size) {
             it++;
             goto converged;
           }
         } else {
-          lambda *= 10.0;
+          lambda *= nu;
+          nu *= 2.0;
         }
       }
       if (lambda > 1e12)
@@ -453,7 +481,11 @@ AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residua
       un[2 * i] = nm.s2 * (uv[2 * i] - nm.cu);
       un[2 * i + 1] = nm.s2 * (uv[2 * i + 1] - nm.cv);
     }
-    Problem pb = {&nm, xn, un, n, opt.n_radial, opt.decentring ? 1 : 0, n_params};
+    /* The distortion centre: the linear solution's principal point. */
+    double u0, v0;
+    ad_dlt_principal_point(&c, &u0, &v0);
+    Problem pb = {&nm, xn, un, n, opt.n_radial, opt.decentring ? 1 : 0, n_params,
+                  {nm.s2 * (u0 - nm.cu), nm.s2 * (v0 - nm.cv)}};
     double theta[16] = {0};
     double q[12];
     normalise_camera(q, c.L, &nm);
@@ -474,6 +506,9 @@ AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residua
       c.dist[2] = cn.dist[2] * pow(s2, 6);
       c.dist[3] = cn.dist[3] * s2;
       c.dist[4] = cn.dist[4] * s2;
+      c.has_centre = 1;
+      c.centre_px[0] = u0;
+      c.centre_px[1] = v0;
     }
     free(xn);
     free(un);

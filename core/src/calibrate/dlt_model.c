@@ -28,6 +28,16 @@ void ad_dlt_principal_point(const AdDltCamera *cam, double *u0, double *v0)
   *v0 = (L[4] * L[8] + L[5] * L[9] + L[6] * L[10]) / n;
 }
 
+void ad_dlt_distortion_centre(const AdDltCamera *cam, double *u0, double *v0)
+{
+  if (cam->has_centre) {
+    *u0 = cam->centre_px[0];
+    *v0 = cam->centre_px[1];
+  } else {
+    ad_dlt_principal_point(cam, u0, v0);
+  }
+}
+
 int ad_dlt_has_distortion(const AdDltCamera *cam)
 {
   for (int i = 0; i < 5; i++)
@@ -56,7 +66,7 @@ static void distortion(const double d[5], double xi, double eta, double delta[2]
 void ad_dlt_correct(const AdDltCamera *cam, double u, double v, double *uc, double *vc)
 {
   double u0, v0, delta[2];
-  ad_dlt_principal_point(cam, &u0, &v0);
+  ad_dlt_distortion_centre(cam, &u0, &v0);
   distortion(cam->dist, u - u0, v - v0, delta, NULL);
   *uc = u + delta[0];
   *vc = v + delta[1];
@@ -74,7 +84,7 @@ int ad_dlt_project(const AdDltCamera *cam, AdVec3 X, double *u, double *v)
   }
   /* Newton on (u, v) + Δ(u − u0, v − v0) = (tu, tv), from the target. */
   double u0, v0;
-  ad_dlt_principal_point(cam, &u0, &v0);
+  ad_dlt_distortion_centre(cam, &u0, &v0);
   double x = tu, y = tv;
   for (int it = 0; it < 50; it++) {
     double delta[2], j[4];

@@ -71,6 +71,9 @@ AdStatus ad_calib_write(const char *path, const AdCalib *calib, AdError *err)
       fprintf(f, "L%d = %.17g\n", i + 1, calib->cameras[k].L[i]);
     for (int i = 0; i < 5; i++)
       fprintf(f, "L%d = %.17g\n", i + 12, calib->cameras[k].dist[i]);
+    if (calib->cameras[k].has_centre)
+      fprintf(f, "u0_px = %.17g\nv0_px = %.17g\n", calib->cameras[k].centre_px[0],
+              calib->cameras[k].centre_px[1]);
   }
   int bad = ferror(f);
   if (fclose(f) != 0 || bad)
@@ -106,7 +109,7 @@ static AdStatus fail(AdError *err, const char *name, long line, const char *fmt,
 }
 
 /* Keys seen per section, to refuse duplicates and find missing L's. */
-enum { KEY_L = 0, KEY_VIEW = 16, KEY_POINTS, KEY_RMS, N_CAM_KEYS };
+enum { KEY_L = 0, KEY_VIEW = 16, KEY_POINTS, KEY_RMS, KEY_U0, KEY_V0, N_CAM_KEYS };
 enum { KEY_FORMAT = 0, KEY_CAMERAS, KEY_CUBE, KEY_RMS3D, KEY_MEAN3D, KEY_MAX3D, N_CAL_KEYS };
 
 static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError *err)
@@ -211,6 +214,10 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
       k = KEY_POINTS;
     else if (strcmp(key, "rms_px") == 0)
       k = KEY_RMS;
+    else if (strcmp(key, "u0_px") == 0)
+      k = KEY_U0;
+    else if (strcmp(key, "v0_px") == 0)
+      k = KEY_V0;
     if (k < 0)
       continue;
     if (cam_seen[cam][k])
@@ -228,6 +235,8 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
         return fail(err, name, lineno, "%s = '%s' is not a finite number", key, val);
       if (k == KEY_RMS)
         calib->rms_px[cam] = x;
+      else if (k == KEY_U0 || k == KEY_V0)
+        calib->cameras[cam].centre_px[k - KEY_U0] = x;
       else if (k < 11)
         calib->cameras[cam].L[k] = x;
       else
@@ -249,6 +258,9 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
     for (int i = 0; i < 11; i++)
       if (!cam_seen[c][KEY_L + i])
         return fail(err, name, section_line[c], "[camera %d] lacks L%d", c + 1, i + 1);
+    if (!cam_seen[c][KEY_U0] != !cam_seen[c][KEY_V0])
+      return fail(err, name, section_line[c], "[camera %d]: u0_px and v0_px go together", c + 1);
+    calib->cameras[c].has_centre = cam_seen[c][KEY_U0] != 0;
   }
   calib->n_cameras = (size_t)cameras;
   return AD_OK;

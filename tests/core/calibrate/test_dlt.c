@@ -181,6 +181,52 @@ static void test_distortion_terms_cut_the_error(void)
   AD_CHECK_MSG(hypot(u - ut, v - vt) < 0.2, "%.3f px", hypot(u - ut, v - vt));
 }
 
+/* With the cube's 26 points, the distortion centre is barely determined by
+ * the data; held at the linear principal point (dlt.h), the refinement
+ * converges in a few iterations for every noise draw. (Letting it follow
+ * the refined L1..L11, as REFERENCE §1 reads, failed 10 of these 400 runs
+ * at 100 iterations, drifting towards far-off centres.) */
+static void test_distortion_refinement_converges(void)
+{
+  AdVec3 X[NC];
+  cube(X);
+  int worst = 0, failed = 0;
+  double worst_off = 0;
+  for (int res = 0; res < 2; res++) {
+    AdVlabCamera cams[2];
+    for (int c = 0; c < 2; c++)
+      ad_vlab_camera_default(&cams[c], c, (AdVlabResolution)res, 1);
+    AdRng rng;
+    ad_rng_seed(&rng, 12346);
+    AdDltOptions opt = ad_dlt_default_options();
+    opt.n_radial = 3;
+    opt.decentring = 1;
+    for (int t = 0; t < 100; t++)
+      for (int c = 0; c < 2; c++) {
+        double uv[2 * NC];
+        ad_vlab_observe(&cams[c], X, NC, 0.5, &rng, uv);
+        AdDltCamera d;
+        AdDltReport r;
+        if (ad_dlt_calibrate(&d, &r, NULL, X, uv, NC, &opt, NULL) != AD_OK) {
+          failed++;
+          continue;
+        }
+        if (r.iterations > worst)
+          worst = r.iterations;
+        double u0, v0;
+        ad_dlt_distortion_centre(&d, &u0, &v0);
+        /* A DLT's principal point is uncertain by several px with 26
+         * points; the centre is only needed near the true one. */
+        double off = hypot(u0 - cams[c].cx_px, v0 - cams[c].cy_px);
+        worst_off = fmax(worst_off, off / cams[c].width_px);
+      }
+  }
+  AD_CHECK_MSG(failed == 0 && worst <= 30, "%d failed, up to %d iterations", failed, worst);
+  AD_CHECK_MSG(worst_off < 0.06, "distortion centre up to %.3f image widths off", worst_off);
+  printf("distortion refinement: at most %d iterations; centre at most %.1f %% of the width off\n",
+         worst, 100 * worst_off);
+}
+
 static void test_epipolar_line(void)
 {
   AdVlabCamera cams[2];
@@ -386,6 +432,7 @@ int main(void)
   AD_TEST_RUN(test_zero_noise_is_exact);
   AD_TEST_RUN(test_noise_within_what_it_allows);
   AD_TEST_RUN(test_distortion_terms_cut_the_error);
+  AD_TEST_RUN(test_distortion_refinement_converges);
   AD_TEST_RUN(test_epipolar_line);
   AD_TEST_RUN(test_reconstruction_gaps_and_residuals);
   AD_TEST_RUN(test_trial_to_trc);

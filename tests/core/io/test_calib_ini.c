@@ -15,6 +15,11 @@ static void test_round_trip(void)
       c.cameras[k].L[i] = (i % 2 ? -1.0 : 1.0) * (1.0 + (double)i) / (3.0 + (double)k) * 123.456789;
     for (int i = 0; i < 5; i++)
       c.cameras[k].dist[i] = k == 1 ? 1e-7 / (double)(i + 1) : 0.0;
+    if (k == 1) {
+      c.cameras[k].has_centre = 1;
+      c.cameras[k].centre_px[0] = 321.123456789;
+      c.cameras[k].centre_px[1] = 239.987654321;
+    }
     c.rms_px[k] = 0.1 * (double)(k + 1) / 3.0;
     c.n_points[k] = 20 + k;
     snprintf(c.view[k], sizeof c.view[k], "cam%zu view.csv", k + 1);
@@ -33,6 +38,9 @@ static void test_round_trip(void)
   for (size_t k = 0; k < 3; k++) {
     AD_CHECK(memcmp(r.cameras[k].L, c.cameras[k].L, sizeof c.cameras[k].L) == 0);
     AD_CHECK(memcmp(r.cameras[k].dist, c.cameras[k].dist, sizeof c.cameras[k].dist) == 0);
+    AD_CHECK(r.cameras[k].has_centre == (k == 1));
+    if (k == 1)
+      AD_CHECK(memcmp(r.cameras[k].centre_px, c.cameras[k].centre_px, sizeof c.cameras[k].centre_px) == 0);
     AD_CHECK(r.rms_px[k] == c.rms_px[k] && r.n_points[k] == c.n_points[k]);
     AD_CHECK(strcmp(r.view[k], c.view[k]) == 0);
   }
@@ -87,6 +95,8 @@ static void test_errors(void)
   expect("[calibration]\n[camera 17]\n", "c.ini:2: [camera 17]: cameras are numbered 1 to 16");
   expect("[calibration]\ncameras = 1\nnonsense\n", "c.ini:3: expected 'key = value'");
   expect("[calibration]\nformat = other 2\n", "c.ini:2: format 'other 2'");
+  snprintf(buf, sizeof buf, "%s%su0_px = 3\n", good_head, ls);
+  expect(buf, "c.ini:3: [camera 1]: u0_px and v0_px go together");
 }
 
 int main(void)
