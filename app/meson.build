@@ -7,13 +7,18 @@ cli_deps = [core_dep]
 
 # core-dynamics
 cli_sources += files('cli/cmd-demo.c')
+cli_sources += files('cli/cmd-invdyn.c')
 
 # calibrate-reconstruct
 cli_sources += files('cli/cmd-calibrate.c', 'cli/cmd-reconstruct.c', 'cli/cmd-synth-cameras.c')
 
 # motion-analysis
+cli_sources += files('cli/cmd-analyse.c', 'cli/cmd-synth.c')
 
 # database (adds db_dep to cli_deps)
+cli_deps += [db_dep]
+cli_sources += files('cli/cli-db.c', 'cli/cmd-patient.c', 'cli/cmd-session.c',
+  'cli/cmd-backup.c', 'cli/cmd-check.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
@@ -21,3 +26,7 @@ armdyn_cli = executable('armdyn-cli', cli_sources,
   install: true)
 
 # app-shell: the GTK application (app/gui)
+armdyn_gui = executable('armdyn', 'gui/main.c',
+  include_directories: config_inc,
+  dependencies: [ui_dep],
+  install: true)

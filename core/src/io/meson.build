@@ -6,3 +6,5 @@ core_sources += files(
   'calib_ini.c',
   'pgm.c',
 )
+# core-dynamics: the K.csv kinematics file of invdyn
+core_sources += files('kinematics_csv.c')

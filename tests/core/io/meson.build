@@ -5,3 +5,8 @@ foreach name : ['csv', 'trc', 'calib_ini', 'points']
       c_args: '-DARMDYN_SOURCE_DIR="' + meson.project_source_root() + '"'),
     suite: 'core', env: test_env)
 endforeach
+# core-dynamics: the K.csv reader
+test('core-io-kinematics-csv',
+  executable('test-core-io-kinematics-csv', 'test_kinematics_csv.c',
+    include_directories: test_inc, dependencies: core_dep),
+  suite: 'core', env: test_env)
