@@ -227,9 +227,14 @@ int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv)
     ad_cli_error(CMD, "%s", err.message);
     goto done;
   }
-  /* TRANSLATORS: folder, resolution in pixels, noise in pixels */
-  printf(_("wrote the virtual lab to %s: 2 cameras %dx%d, noise %.2f px%s\n"), dir,
-         cams[0].width_px, cams[0].height_px, noise, distorted ? _(", distorted lenses") : "");
+  if (distorted)
+    /* TRANSLATORS: folder, image size in pixels, noise in pixels */
+    printf(_("wrote the virtual lab to %s: 2 cameras %dx%d with distorted lenses, noise %.2f px\n"),
+           dir, cams[0].width_px, cams[0].height_px, noise);
+  else
+    /* TRANSLATORS: folder, image size in pixels, noise in pixels */
+    printf(_("wrote the virtual lab to %s: 2 cameras %dx%d, noise %.2f px\n"), dir,
+           cams[0].width_px, cams[0].height_px, noise);
   printf(_("try: armdyn-cli calibrate --cube %s/cube.csv --view %s/cam1.csv --view %s/cam2.csv "
            "--out %s/calib.ini\n"), dir, dir, dir, dir);
   printf(_("then: armdyn-cli reconstruct --calib %s/calib.ini --track %s/track1.csv --track "
