@@ -106,9 +106,15 @@ int ad_dlt_project_linear(const AdDltCamera *cam, AdVec3 X, double *u, double *v
 /* Corrects an observed pixel for lens distortion: (u + Δu, v + Δv). */
 void ad_dlt_correct(const AdDltCamera *cam, double u, double v, double *uc, double *vc);
 
-/* Full projection: the observed (distorted) pixel of X, inverting
- * ad_dlt_correct by Newton iterations. Returns 0, or -1 when the linear
- * projection fails or the inversion does not converge. */
+/* Inverse of ad_dlt_correct: the observed pixel (u, v) whose correction
+ * is (uc, vc), by Newton iterations (for drawing a corrected-space line,
+ * e.g. the epipolar line, on the image as the curve the lens makes of it).
+ * Returns 0, or -1 when the iteration does not converge. */
+int ad_dlt_uncorrect(const AdDltCamera *cam, double uc, double vc, double *u, double *v);
+
+/* Full projection: the observed (distorted) pixel of X, i.e.
+ * ad_dlt_uncorrect of the linear projection. Returns 0, or -1 when the
+ * linear projection fails or the inversion does not converge. */
 int ad_dlt_project(const AdDltCamera *cam, AdVec3 X, double *u, double *v);
 
 /* 1 when any distortion term is non-zero. */
@@ -130,7 +136,8 @@ AdStatus ad_dlt_camera_centre(const AdDltCamera *cam, AdVec3 *centre);
  * line[0] u + line[1] v + line[2] = 0 in b's corrected pixel coordinates,
  * scaled so that line[0]² + line[1]² = 1 (so line·(u, v, 1) is a signed
  * distance in px). The ray of camera a through the pixel is projected
- * into b. AD_ERR_DEGENERATE when the two cameras share a centre. */
+ * into b. With lens distortion, draw it on b's image through
+ * ad_dlt_uncorrect. AD_ERR_DEGENERATE when the two cameras share a centre. */
 AdStatus ad_dlt_epipolar_line(double line[3], const AdDltCamera *a, const AdDltCamera *b,
                               double ua, double va);
 

@@ -72,24 +72,21 @@ void ad_dlt_correct(const AdDltCamera *cam, double u, double v, double *uc, doub
   *vc = v + delta[1];
 }
 
-int ad_dlt_project(const AdDltCamera *cam, AdVec3 X, double *u, double *v)
+int ad_dlt_uncorrect(const AdDltCamera *cam, double uc, double vc, double *u, double *v)
 {
-  double tu, tv;
-  if (ad_dlt_project_linear(cam, X, &tu, &tv) != 0)
-    return -1;
   if (!ad_dlt_has_distortion(cam)) {
-    *u = tu;
-    *v = tv;
+    *u = uc;
+    *v = vc;
     return 0;
   }
-  /* Newton on (u, v) + Δ(u − u0, v − v0) = (tu, tv), from the target. */
+  /* Newton on (u, v) + Δ(u − u0, v − v0) = (uc, vc), from (uc, vc). */
   double u0, v0;
   ad_dlt_distortion_centre(cam, &u0, &v0);
-  double x = tu, y = tv;
+  double x = uc, y = vc;
   for (int it = 0; it < 50; it++) {
     double delta[2], j[4];
     distortion(cam->dist, x - u0, y - v0, delta, j);
-    double fx = x + delta[0] - tu, fy = y + delta[1] - tv;
+    double fx = x + delta[0] - uc, fy = y + delta[1] - vc;
     double a = 1.0 + j[0], b = j[1], c = j[2], d = 1.0 + j[3];
     double det = a * d - b * c;
     if (!(fabs(det) > 1e-12))
@@ -106,6 +103,14 @@ int ad_dlt_project(const AdDltCamera *cam, AdVec3 X, double *u, double *v)
     }
   }
   return -1;
+}
+
+int ad_dlt_project(const AdDltCamera *cam, AdVec3 X, double *u, double *v)
+{
+  double tu, tv;
+  if (ad_dlt_project_linear(cam, X, &tu, &tv) != 0)
+    return -1;
+  return ad_dlt_uncorrect(cam, tu, tv, u, v);
 }
 
 AdStatus ad_dlt_camera_centre(const AdDltCamera *cam, AdVec3 *centre)

@@ -357,7 +357,12 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
     goto done;
   }
   for (size_t m = 0; m < (size_t)n_markers; m++) {
-    if (ad_trc_set_name(t, m, names[m]) != AD_OK) {
+    AdStatus ns = ad_trc_set_name(t, m, names[m]);
+    if (ns == AD_ERR_BAD_INPUT) {
+      st = fail_at(c, 4, "the name of marker %zu contains a control character", m + 1);
+      goto done;
+    }
+    if (ns != AD_OK) {
       st = ad_error_set(c->err, AD_ERR_NOMEM, "%s: out of memory", c->name);
       goto done;
     }

@@ -174,6 +174,18 @@ static void test_distortion_terms_cut_the_error(void)
   AD_CHECK(ad_dlt_project_linear(&dist[0], P, &ul, &vl) == 0);
   AD_CHECK_ABS(uc, ul, 1e-8);
   AD_CHECK_ABS(vc, vl, 1e-8);
+  double ub, vb;
+  AD_CHECK(ad_dlt_uncorrect(&dist[0], uc, vc, &ub, &vb) == 0);
+  AD_CHECK_ABS(ub, u, 1e-8);
+  AD_CHECK_ABS(vb, v, 1e-8);
+  /* The epipolar line of a point seen in camera 0, drawn through camera
+   * 1's lens, passes through the point's observed pixel in camera 1. */
+  double l[3], u1, v1, c1u, c1v, ou, ov;
+  AD_CHECK(ad_dlt_project(&dist[0], P, &ou, &ov) == 0);
+  AD_CHECK(ad_dlt_epipolar_line(l, &dist[0], &dist[1], ou, ov) == AD_OK);
+  AD_CHECK(ad_dlt_project(&dist[1], P, &u1, &v1) == 0);
+  ad_dlt_correct(&dist[1], u1, v1, &c1u, &c1v);
+  AD_CHECK_ABS(l[0] * c1u + l[1] * c1v + l[2], 0.0, 1e-6);
   /* And the estimated lens is close to the true one where the cube is:
    * observed pixel of P vs the truth, no noise. */
   double ut, vt;
