@@ -10,6 +10,7 @@ bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
 bench_targets += executable('bench-simulate', 'bench_simulate.c', dependencies: core_dep)
 
 # calibrate-reconstruct
+bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 
 # motion-analysis
 bench_targets += executable('bench-motion', 'bench_motion.c',
