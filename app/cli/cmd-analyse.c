@@ -9,8 +9,9 @@
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
- * position (m, lab frame) and speed (m/s). Excluded frames have empty cells
- * and valid = 0.
+ * position (m, lab frame) and speed (m/s), and the clinical net joint
+ * moments (N·m, joint_moments.h). Excluded frames have empty cells and
+ * valid = 0.
  */
 #include "cli.h"
 
@@ -26,6 +27,11 @@ static const char *const angle_cols[AD_N_JOINT_ANGLES] = {
     "shoulder_flexion_deg", "shoulder_abduction_deg", "shoulder_rotation_deg",
     "elbow_flexion_deg",    "pronation_deg",          "wrist_flexion_deg",
     "wrist_deviation_deg"};
+
+static const char *const moment_cols[7] = {
+    "shoulder_flexion_Nm", "shoulder_abduction_Nm", "shoulder_int_rotation_Nm",
+    "elbow_flexion_Nm",    "elbow_pronation_Nm",    "wrist_flexion_Nm",
+    "wrist_radial_dev_Nm"};
 
 static void usage(FILE *f)
 {
@@ -53,7 +59,10 @@ static int write_csv(const char *path, const AdAnalysis *a)
   fprintf(f, "t,T10x1,T10y1,T10z1,T12y1,T21x2,T32y2,T32z2,rcond,valid,near_singular");
   for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
     fprintf(f, ",%s", angle_cols[j]);
-  fprintf(f, ",hand_x_m,hand_y_m,hand_z_m,hand_speed_m_s\n");
+  fprintf(f, ",hand_x_m,hand_y_m,hand_z_m,hand_speed_m_s");
+  for (int j = 0; j < 7; j++)
+    fprintf(f, ",%s", moment_cols[j]);
+  fprintf(f, "\n");
   for (size_t i = 0; i < a->n_frames; i++) {
     fprintf(f, "%.6f", a->time_s[i]);
     if (a->valid[i]) {
@@ -62,10 +71,14 @@ static int write_csv(const char *path, const AdAnalysis *a)
       fprintf(f, ",%.6g,1,%d", a->id[i].rcond, a->near_singular[i]);
       for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
         fprintf(f, ",%.6f", a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] * 180.0 / AD_PI);
-      fprintf(f, ",%.6f,%.6f,%.6f,%.6f\n", a->hand_lab[i].x, a->hand_lab[i].y, a->hand_lab[i].z,
+      fprintf(f, ",%.6f,%.6f,%.6f,%.6f", a->hand_lab[i].x, a->hand_lab[i].y, a->hand_lab[i].z,
               a->hand_speed[i]);
+      const AdJointMoments *mo = &a->moments[i];
+      fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", mo->shoulder_flexion,
+              mo->shoulder_abduction, mo->shoulder_int_rotation, mo->elbow_flexion,
+              mo->elbow_pronation, mo->wrist_flexion, mo->wrist_radial_dev);
     } else {
-      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,\n");
+      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,,,,,,,,\n");
     }
   }
   return fclose(f) == 0;
@@ -194,6 +207,8 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   /* TRANSLATORS: the smoothing cut-off range in hertz */
   printf(_("smoothing: effective cut-off %.1f–%.1f Hz\n"), a->kin->cutoff_min_hz,
          a->kin->cutoff_max_hz);
+  if (a->n_rejected > 0)
+    printf(_("%zu segment-frames with collinear markers treated as missing\n"), a->n_rejected);
   printf(_("%d of %zu frames analysed, %zu excluded, %d near-singular; written to %s\n"),
          a->n_valid, a->n_frames, a->n_frames - (size_t)a->n_valid, n_sing, outp);
   ad_analysis_free(a);

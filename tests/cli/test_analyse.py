@@ -203,6 +203,22 @@ def errors(tmp):
         check(all(rows[i]["T10y1"] == "" for i in range(30, 90)), "excluded frames hold numbers")
         check(flags[10] == "1" and flags[110] == "1", "frames around the gap not analysed")
         check(all(r_["T10y1"] != "nan" for r_ in rows), "a NaN reached the file")
+        with open(out) as f:
+            widths = {len(line.rstrip("\n").split(",")) for line in f}
+        check(len(widths) == 1, f"rows of different widths: {widths}")
+    # Collinear hand markers in frames 40-69 (impossible on a rigid hand):
+    # rejected as missing, so those frames are excluded, the rest analysed.
+    coll = os.path.join(tmp, "dyn_collinear.trc")
+    collinear_hand(dy, coll, frames=range(40, 70))
+    out = os.path.join(tmp, "coll.csv")
+    r = run("analyse", "--markers", coll, "--static", st, "--mass", "65", "--height", "1.74",
+            "--out", out)
+    check(r.returncode == 0, "collinear frames: " + r.stderr)
+    check("30 segment-frames with collinear markers" in r.stdout, "summary: " + r.stdout)
+    if r.returncode == 0:
+        rows = read_csv(out)
+        check(all(rows[i]["valid"] == "0" for i in range(40, 70)), "collinear frames analysed")
+        check(rows[20]["valid"] == "1" and rows[100]["valid"] == "1", "other frames lost")
 
 
 def replace_in(src, dst, old, new):
@@ -212,16 +228,16 @@ def replace_in(src, dst, old, new):
         f.write(text.replace(old, new))
 
 
-def collinear_hand(src, dst):
-    """Moves HA3 onto the line through HA1 and HA2 in every frame."""
+def collinear_hand(src, dst, frames=None):
+    """Moves HA3 onto the line through HA1 and HA2 in every frame (or those given)."""
     with open(src) as f:
         lines = f.read().split("\n")
     names = [c for c in lines[3].split("\t")[2:] if c]
     i1, i2, i3 = (names.index(n) for n in ("HA1", "HA2", "HA3"))
     out = lines[:6]
-    for line in lines[6:]:
+    for k, line in enumerate(lines[6:]):
         cells = line.split("\t")
-        if len(cells) < 5:
+        if len(cells) < 5 or (frames is not None and k not in frames):
             out.append(line)
             continue
         for c in range(3):

@@ -34,6 +34,7 @@
 
 #include "armdyn/anthropometry.h"
 #include "armdyn/invdyn.h"
+#include "armdyn/joint_moments.h"
 #include "armdyn/kinematics.h"
 #include "armdyn/model.h"
 #include "armdyn/protocol.h"
@@ -69,7 +70,10 @@ typedef struct {
   double *hand_speed;        /* n_frames: its speed, m/s */
   unsigned char *valid;      /* n_frames: 1 when torque and angles are estimates */
   unsigned char *near_singular; /* n_frames: eq. 30 flagged the frame */
+  AdJointMoments *moments;   /* n_frames: clinical net joint moments (joint_moments.h), N·m;
+                                zeroed where invalid */
   int n_valid;               /* frames with valid = 1 */
+  size_t n_rejected;         /* segment-frames of collinear markers set missing (kinematics.h) */
 } AdAnalysis;
 
 void ad_analysis_free(AdAnalysis *a);

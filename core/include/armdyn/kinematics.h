@@ -56,15 +56,20 @@ typedef struct {
   double rate_hz;         /* Hz, > 0 */
   AdVec3 *pos;            /* n_frames × 9, m, analysis frame; unspecified where not present */
   unsigned char *present; /* n_frames × 9, 1 = measured */
+  size_t n_rejected;      /* segment-frames whose 3 markers were collinear (< AD_POSE_MIN_SPREAD_M
+                             from a line: impossible for markers fixed on a segment) and were
+                             therefore set missing by ad_marker_trial_from_trc */
 } AdMarkerTrial;
 
 AdMarkerTrial *ad_marker_trial_new(size_t n_frames, double rate_hz);
 void ad_marker_trial_free(AdMarkerTrial *mt);
 
 /* Picks the protocol's 9 dynamic markers out of trc and maps them into the
- * analysis frame of st. AD_ERR_BAD_INPUT naming the marker when the file
- * lacks one (mismatched names between files) or has fewer than 8 frames;
- * AD_ERR_NOMEM. */
+ * analysis frame of st. A frame where a segment's 3 markers are collinear
+ * is bad data: those 3 markers are set missing there (n_rejected counts
+ * them), so the frame becomes a gap — filled if short, excluded if long.
+ * AD_ERR_BAD_INPUT naming the marker when the file lacks one (mismatched
+ * names between files) or has fewer than 8 frames; AD_ERR_NOMEM. */
 AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const AdProtocol *p,
                                   const AdStaticTrial *st, AdError *err);
 

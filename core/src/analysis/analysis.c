@@ -38,6 +38,7 @@ void ad_analysis_free(AdAnalysis *a)
   free(a->hand_speed);
   free(a->valid);
   free(a->near_singular);
+  free(a->moments);
   free(a);
 }
 
@@ -57,7 +58,8 @@ static AdAnalysis *alloc_analysis(size_t n, double rate)
   a->hand_speed = malloc(sizeof(double) * (n + 1));
   a->valid = calloc(n + 1, 1);
   a->near_singular = calloc(n + 1, 1);
-  if (!a->kin || !a->time_s || !a->id || !a->torque || !a->angle || !a->hand_lab ||
+  a->moments = calloc(n + 1, sizeof *a->moments);
+  if (!a->moments || !a->kin || !a->time_s || !a->id || !a->torque || !a->angle || !a->hand_lab ||
       !a->hand_speed || !a->valid || !a->near_singular) {
     ad_analysis_free(a);
     return NULL;
@@ -116,6 +118,7 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
   a->static_trial = st;
   for (size_t f = 0; f < n; f++)
     a->time_s[f] = dynamic_trc->time_s[f];
+  a->n_rejected = mt->n_rejected;
   status = opt->path == AD_KIN_RAW
                ? ad_kinematics_raw(a->kin, &model, &st, mt, &opt->smooth, err)
                : ad_kinematics_consistent(a->kin, &model, &st, mt, &opt->smooth, err);
@@ -148,6 +151,7 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
       memcpy(ang, a->kin->theta + f * AD_N_JOINT_ANGLES, sizeof(double) * AD_N_JOINT_ANGLES);
     }
     memcpy(tq, a->id[f].torque, sizeof a->id[f].torque);
+    ad_joint_moments(&a->moments[f], &model, q, &a->id[f]);
     a->near_singular[f] = (unsigned char)a->id[f].near_singular;
     /* Hand end = hand CoM + A3 (−b3, 0, 0); velocity adds ω × that arm. */
     AdQuat e3 = ad_q_eul(q, AD_BODY_HAND);

@@ -6,6 +6,7 @@
  * kinematics path, and between those and inverse dynamics.
  */
 #include "armdyn/kinematics.h"
+#include "armdyn/pose.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -61,6 +62,15 @@ AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const A
       mt->present[j] = (unsigned char)ad_trc_is_valid(trc, f, (size_t)idx[k]);
       mt->pos[j] = mt->present[j] ? ad_static_to_analysis(st, ad_trc_point(trc, f, (size_t)idx[k]))
                                   : ad_v3(0, 0, 0);
+    }
+  for (size_t f = 0; f < trc->n_frames; f++)
+    for (int s = 0; s < 3; s++) {
+      size_t j = f * AD_N_DYN_MARKERS + (size_t)(3 * s);
+      if (mt->present[j] && mt->present[j + 1] && mt->present[j + 2] &&
+          ad_pose_line_spread(mt->pos + j, NULL, 3) < AD_POSE_MIN_SPREAD_M) {
+        mt->present[j] = mt->present[j + 1] = mt->present[j + 2] = 0;
+        mt->n_rejected++;
+      }
     }
   *out = mt;
   return AD_OK;
