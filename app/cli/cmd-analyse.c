@@ -9,9 +9,9 @@
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
- * position (m, lab frame) and speed (m/s), and the clinical net joint
- * moments (N·m, joint_moments.h). Excluded frames have empty cells and
- * valid = 0.
+ * position (m, lab frame) and speed (m/s), the clinical net joint moments
+ * (N·m, joint_moments.h), and each segment's marker residual (mm, empty in
+ * a filled gap). Excluded frames have empty cells and valid = 0.
  */
 #include "cli.h"
 
@@ -62,7 +62,7 @@ static int write_csv(const char *path, const AdAnalysis *a)
   fprintf(f, ",hand_x_m,hand_y_m,hand_z_m,hand_speed_m_s");
   for (int j = 0; j < 7; j++)
     fprintf(f, ",%s", moment_cols[j]);
-  fprintf(f, "\n");
+  fprintf(f, ",residual_arm_mm,residual_forearm_mm,residual_hand_mm\n");
   for (size_t i = 0; i < a->n_frames; i++) {
     fprintf(f, "%.6f", a->time_s[i]);
     if (a->valid[i]) {
@@ -74,11 +74,20 @@ static int write_csv(const char *path, const AdAnalysis *a)
       fprintf(f, ",%.6f,%.6f,%.6f,%.6f", a->hand_lab[i].x, a->hand_lab[i].y, a->hand_lab[i].z,
               a->hand_speed[i]);
       const AdJointMoments *mo = &a->moments[i];
-      fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", mo->shoulder_flexion,
+      fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", mo->shoulder_flexion,
               mo->shoulder_abduction, mo->shoulder_int_rotation, mo->elbow_flexion,
               mo->elbow_pronation, mo->wrist_flexion, mo->wrist_radial_dev);
+      /* The fit residual of the frame itself; a filled gap has none. */
+      for (int s = 0; s < 3; s++) {
+        double r = a->kin->residual_m[i * 3 + (size_t)s];
+        if (isfinite(r))
+          fprintf(f, ",%.4f", r * 1e3);
+        else
+          fprintf(f, ",");
+      }
+      fprintf(f, "\n");
     } else {
-      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,,,,,,,,\n");
+      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,,,,,,,,,,,\n");
     }
   }
   return fclose(f) == 0;
