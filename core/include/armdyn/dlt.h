@@ -20,10 +20,12 @@
  * The same sign convention is used to calibrate and to correct points
  * before reconstruction. The distortion centre is the principal point of
  * the linear (11-parameter) solution, held fixed while the distortion
- * terms are refined: REFERENCE §1 lets it follow the principal point of
- * the refined L1..L11, but with a cube's few points that centre is barely
- * determined and Levenberg–Marquardt drifts along it to far-off centres
- * (tests/core/calibrate/test_dlt.c shows the fixed centre converging).
+ * terms are refined. REFERENCE §1 lets it follow the principal point of
+ * the refined L1..L11 (option centre_follows_L); with a cube's 26 points
+ * that point is barely determined, and Levenberg–Marquardt then crawls
+ * along a flat valley (3× the iterations, up to 66 against 8) to centres
+ * twice as far from the true one, for the same 3D accuracy
+ * (test_dlt.c: test_distortion_refinement_converges).
  * A camera read from elsewhere without a centre uses the principal point.
  * All functions are thread-safe (no shared state).
  */
@@ -59,11 +61,15 @@ typedef struct {
   int n_radial;   /* radial distortion terms to estimate: 0 (none) … 3 (L12..L14) */
   int decentring; /* 1: also estimate L15, L16 */
   int max_iterations;       /* Levenberg–Marquardt iterations (distortion only) */
+  int centre_follows_L;     /* 1: the distortion centre is the principal point of the
+                               refined L1..L11 (Kwon's model as REFERENCE §1 reads);
+                               0 (default): held at the linear solution's (see above) */
   double planarity_limit;   /* smallest/largest singular value of the centred control points
                                below which they count as coplanar (default 0.01) */
 } AdDltOptions;
 
-/* Defaults: normalised linear DLT, no distortion, 100 iterations, 0.01. */
+/* Defaults: normalised linear DLT, no distortion, 100 iterations, fixed
+ * distortion centre, planarity limit 0.01. */
 AdDltOptions ad_dlt_default_options(void);
 
 /* What a calibration measured. */

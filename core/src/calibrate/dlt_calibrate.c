@@ -20,7 +20,8 @@
 
 AdDltOptions ad_dlt_default_options(void)
 {
-  AdDltOptions o = {AD_DLT_NORMALISED, 0, 0, 100, 0.01};
+  AdDltOptions o = {.method = AD_DLT_NORMALISED, .n_radial = 0, .decentring = 0,
+                    .max_iterations = 100, .centre_follows_L = 0, .planarity_limit = 0.01};
   return o;
 }
 
@@ -244,6 +245,7 @@ typedef struct {
   int n_radial, decentring;
   int n_params;     /* 11 + n_radial + 2·decentring */
   double centre[2]; /* distortion centre, normalised px (fixed) */
+  int follow;       /* 1: the centre is the principal point of θ instead */
 } Problem;
 
 /* θ = [Pn / Pn[2][3] without its last entry (11), radial terms, decentring
@@ -252,7 +254,7 @@ static void unpack(const Problem *pb, const double *theta, AdDltCamera *cam)
 {
   memcpy(cam->L, theta, 11 * sizeof *theta);
   memset(cam->dist, 0, sizeof cam->dist);
-  cam->has_centre = 1;
+  cam->has_centre = !pb->follow;
   cam->centre_px[0] = pb->centre[0];
   cam->centre_px[1] = pb->centre[1];
   for (int k = 0; k < pb->n_radial; k++)
@@ -485,7 +487,7 @@ AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residua
     double u0, v0;
     ad_dlt_principal_point(&c, &u0, &v0);
     Problem pb = {&nm, xn, un, n, opt.n_radial, opt.decentring ? 1 : 0, n_params,
-                  {nm.s2 * (u0 - nm.cu), nm.s2 * (v0 - nm.cv)}};
+                  {nm.s2 * (u0 - nm.cu), nm.s2 * (v0 - nm.cv)}, opt.centre_follows_L ? 1 : 0};
     double theta[16] = {0};
     double q[12];
     normalise_camera(q, c.L, &nm);
@@ -506,9 +508,9 @@ AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residua
       c.dist[2] = cn.dist[2] * pow(s2, 6);
       c.dist[3] = cn.dist[3] * s2;
       c.dist[4] = cn.dist[4] * s2;
-      c.has_centre = 1;
-      c.centre_px[0] = u0;
-      c.centre_px[1] = v0;
+      c.has_centre = !pb.follow;
+      c.centre_px[0] = pb.follow ? 0.0 : u0;
+      c.centre_px[1] = pb.follow ? 0.0 : v0;
     }
     free(xn);
     free(un);

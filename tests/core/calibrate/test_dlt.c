@@ -193,50 +193,65 @@ static void test_distortion_terms_cut_the_error(void)
   AD_CHECK_MSG(hypot(u - ut, v - vt) < 0.2, "%.3f px", hypot(u - ut, v - vt));
 }
 
-/* With the cube's 26 points, the distortion centre is barely determined by
- * the data; held at the linear principal point (dlt.h), the refinement
- * converges in a few iterations for every noise draw. (Letting it follow
- * the refined L1..L11, as REFERENCE §1 reads, failed 10 of these 400 runs
- * at 100 iterations, drifting towards far-off centres.) */
+/* With the cube's 26 points the distortion centre is barely determined by
+ * the data. Held at the linear principal point (dlt.h), the refinement
+ * converges in a few iterations for every noise draw; letting it follow
+ * the refined L1..L11, as REFERENCE §1 reads, it crawls (several times the
+ * iterations) to centres farther from the true principal point, for the
+ * same 3D accuracy (measured once: 4.45 against 4.46 mm at 640×480 and
+ * 0.5 px, 1.968 against 1.968 mm at 1920×1080). */
 static void test_distortion_refinement_converges(void)
 {
   AdVec3 X[NC];
   cube(X);
-  int worst = 0, failed = 0;
-  double worst_off = 0;
-  for (int res = 0; res < 2; res++) {
-    AdVlabCamera cams[2];
-    for (int c = 0; c < 2; c++)
-      ad_vlab_camera_default(&cams[c], c, (AdVlabResolution)res, 1);
-    AdRng rng;
-    ad_rng_seed(&rng, 12346);
-    AdDltOptions opt = ad_dlt_default_options();
-    opt.n_radial = 3;
-    opt.decentring = 1;
-    for (int t = 0; t < 100; t++)
-      for (int c = 0; c < 2; c++) {
-        double uv[2 * NC];
-        ad_vlab_observe(&cams[c], X, NC, 0.5, &rng, uv);
-        AdDltCamera d;
-        AdDltReport r;
-        if (ad_dlt_calibrate(&d, &r, NULL, X, uv, NC, &opt, NULL) != AD_OK) {
-          failed++;
-          continue;
+  int worst[2] = {0, 0}, failed[2] = {0, 0};
+  double mean[2] = {0, 0}, off2[2] = {0, 0}, worst_off = 0;
+  int n = 0;
+  for (int follow = 0; follow < 2; follow++) {
+    n = 0;
+    for (int res = 0; res < 2; res++) {
+      AdVlabCamera cams[2];
+      for (int c = 0; c < 2; c++)
+        ad_vlab_camera_default(&cams[c], c, (AdVlabResolution)res, 1);
+      AdRng rng;
+      ad_rng_seed(&rng, 12346);
+      AdDltOptions opt = ad_dlt_default_options();
+      opt.n_radial = 3;
+      opt.decentring = 1;
+      opt.centre_follows_L = follow;
+      for (int t = 0; t < 100; t++)
+        for (int c = 0; c < 2; c++) {
+          double uv[2 * NC];
+          ad_vlab_observe(&cams[c], X, NC, 0.5, &rng, uv);
+          AdDltCamera d;
+          AdDltReport r;
+          if (ad_dlt_calibrate(&d, &r, NULL, X, uv, NC, &opt, NULL) != AD_OK) {
+            failed[follow]++;
+            continue;
+          }
+          worst[follow] = r.iterations > worst[follow] ? r.iterations : worst[follow];
+          mean[follow] += r.iterations;
+          AD_CHECK(d.has_centre == !follow);
+          double u0, v0;
+          ad_dlt_distortion_centre(&d, &u0, &v0);
+          double off = hypot(u0 - cams[c].cx_px, v0 - cams[c].cy_px);
+          off2[follow] += off * off;
+          if (!follow)
+            worst_off = fmax(worst_off, off / cams[c].width_px);
+          n++;
         }
-        if (r.iterations > worst)
-          worst = r.iterations;
-        double u0, v0;
-        ad_dlt_distortion_centre(&d, &u0, &v0);
-        /* A DLT's principal point is uncertain by several px with 26
-         * points; the centre is only needed near the true one. */
-        double off = hypot(u0 - cams[c].cx_px, v0 - cams[c].cy_px);
-        worst_off = fmax(worst_off, off / cams[c].width_px);
-      }
+    }
+    mean[follow] /= n;
+    off2[follow] = sqrt(off2[follow] / n);
   }
-  AD_CHECK_MSG(failed == 0 && worst <= 30, "%d failed, up to %d iterations", failed, worst);
+  printf("distortion refinement, fixed centre: %.1f iterations (at most %d), centre %.1f px RMS "
+         "off; following L: %.1f (at most %d), %.1f px\n", mean[0], worst[0], off2[0], mean[1],
+         worst[1], off2[1]);
+  AD_CHECK_MSG(failed[0] == 0 && worst[0] <= 12, "%d failed, up to %d iterations", failed[0], worst[0]);
+  /* A DLT's principal point is uncertain by several px with 26 points:
+   * the centre only needs to be near the true one. */
   AD_CHECK_MSG(worst_off < 0.06, "distortion centre up to %.3f image widths off", worst_off);
-  printf("distortion refinement: at most %d iterations; centre at most %.1f %% of the width off\n",
-         worst, 100 * worst_off);
+  AD_CHECK(mean[1] > 2.0 * mean[0] && off2[1] > 1.5 * off2[0]);
 }
 
 static void test_epipolar_line(void)
