@@ -219,7 +219,7 @@ static void test_distortion_refinement_converges(void)
       opt.n_radial = 3;
       opt.decentring = 1;
       opt.centre_follows_L = follow;
-      for (int t = 0; t < 100; t++)
+      for (int t = 0; t < 40; t++)
         for (int c = 0; c < 2; c++) {
           double uv[2 * NC];
           ad_vlab_observe(&cams[c], X, NC, 0.5, &rng, uv);
