@@ -327,19 +327,31 @@ static gboolean set_corrupt_error(AdDb *db, GPtrArray *problems, GError **error)
  * or refused. */
 static gboolean identify(AdDb *db, gboolean *is_new, GError **error)
 {
+  /* One statement, so one read transaction: another process creating the
+   * store at the same moment is seen either before or after, never half. */
   gint64 app_id = 0, version = 0, objects = 0;
   GError *local = NULL;
-  if (!query_int(db, "PRAGMA application_id", &app_id, &local, "reading the header") ||
-      !query_int(db, "PRAGMA user_version", &version, &local, "reading the header") ||
-      !query_int(db, "SELECT count(*) FROM sqlite_schema", &objects, &local,
-                 "reading the header")) {
-    int rc = sqlite3_extended_errcode(db->conn) & 0xff;
-    if (rc == SQLITE_NOTADB) {
+  sqlite3_stmt *st = ad_db_stmt(db, "SELECT (SELECT application_id FROM pragma_application_id),"
+                                    " (SELECT user_version FROM pragma_user_version),"
+                                    " (SELECT count(*) FROM sqlite_schema)", &local);
+  int rc = st ? sqlite3_step(st) : SQLITE_ERROR;
+  if (rc == SQLITE_ROW) {
+    app_id = sqlite3_column_int64(st, 0);
+    version = sqlite3_column_int64(st, 1);
+    objects = sqlite3_column_int64(st, 2);
+  } else if (st) {
+    ad_db_fail(db, &local, "reading the header");
+  }
+  if (st)
+    sqlite3_reset(st);
+  if (rc != SQLITE_ROW) {
+    int xrc = sqlite3_extended_errcode(db->conn) & 0xff;
+    if (xrc == SQLITE_NOTADB) {
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_FOREIGN,
                   _("%s is not an ArmDyn database (not an SQLite file); it was not changed."),
                   db->path);
       g_error_free(local);
-    } else if (rc == SQLITE_CORRUPT) {
+    } else if (xrc == SQLITE_CORRUPT) {
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_CORRUPT,
                   _("%s is damaged and was not changed (%s). Restore it from a backup."),
                   db->path, local->message);
@@ -371,7 +383,17 @@ static gboolean configure(AdDb *db, GError **error)
   sqlite3_stmt *st = ad_db_stmt(db, "PRAGMA journal_mode = WAL", error);
   if (!st)
     return FALSE;
-  if (sqlite3_step(st) != SQLITE_ROW) {
+  /* Switching a new file to WAL needs it alone for a moment, and SQLite
+   * does not always call the busy handler here: retry up to the timeout
+   * when another process opens the same new file. */
+  int rc;
+  for (int waited_ms = 0;
+       ((rc = sqlite3_step(st)) & 0xff) == SQLITE_BUSY && waited_ms < AD_DB_BUSY_TIMEOUT_MS;
+       waited_ms += 10) {
+    sqlite3_reset(st);
+    sqlite3_sleep(10);
+  }
+  if (rc != SQLITE_ROW) {
     ad_db_fail(db, error, _("switching to write-ahead logging"));
     sqlite3_reset(st);
     return FALSE;

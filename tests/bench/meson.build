@@ -10,6 +10,9 @@ bench_targets = []
 # motion-analysis
 
 # database
+bench_targets += executable('bench-db', 'bench_db.c',
+  include_directories: [db_private_inc, config_inc],
+  dependencies: [db_dep, m_dep])
 
 # app-shell
 

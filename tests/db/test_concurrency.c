@@ -99,14 +99,20 @@ static void test_two_processes(void)
   g_free(path);
 }
 
-static void test_racing_creation(void)
+static void race_once(int round)
 {
   /* Two processes open a file that does not exist yet. */
-  gchar *path = db_test_path("race.db");
+  gchar *name = g_strdup_printf("race-%d.db", round);
+  gchar *path = db_test_path(name);
+  g_free(name);
   pid_t pid = fork();
   if (pid == 0) {
-    AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+    GError *child_err = NULL;
+    AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &child_err);
     gboolean ok = db != NULL;
+    if (!ok)
+      fprintf(stderr, "child: %s\n", child_err ? child_err->message : "?");
+    g_clear_error(&child_err);
     ad_db_close(db);
     _exit(ok ? 0 : 1);
   }
@@ -120,6 +126,12 @@ static void test_racing_creation(void)
   AD_CHECK(db && ad_db_get_schema_version(db) == AD_DB_SCHEMA_VERSION);
   ad_db_close(db);
   g_free(path);
+}
+
+static void test_racing_creation(void)
+{
+  for (int round = 0; round < 30; round++)
+    race_once(round);
 }
 
 int main(void)
