@@ -288,8 +288,12 @@ int main(int argc, char **argv)
 
   g_unlink(spath);
   g_unlink(report);
-  g_unlink(path);
-  g_rmdir(dir);
+  if (g_getenv("ARMDYN_BENCH_KEEP")) {
+    printf("kept %s\n", path);
+  } else {
+    g_unlink(path);
+    g_rmdir(dir);
+  }
   g_free(spath);
   g_free(report);
   g_free(path);

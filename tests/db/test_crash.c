@@ -76,6 +76,7 @@ G_GNUC_NORETURN static void child(const char *path, int fd, gint64 base)
   AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, NULL);
   if (!db)
     _exit(3);
+  write_key(fd, -1); /* ready: the file is open */
   for (gint64 k = 0;; k++) {
     if (k % 25 == 24) {
       /* A tracking run: 12 points of one camera in one transaction. */
@@ -128,20 +129,29 @@ static void test_kill_while_writing(void)
       child(path, fds[1], base);
     }
     close(fds[1]);
-    /* From 0 ms (inside the open) to 120 ms (many writes). */
-    g_usleep((gulong)g_rand_int_range(rand, 0, 120000));
+    GArray *acked = g_array_new(FALSE, FALSE, sizeof(gint64));
+    gint64 key;
+    gboolean during_open = run % 5 == 0;
+    if (during_open) {
+      /* Anywhere in the first milliseconds: often inside the open. */
+      g_usleep((gulong)g_rand_int_range(rand, 0, 15000));
+    } else {
+      /* Wait until the child is writing, then 0 to 100 ms more, so that the
+       * kill lands among the writes even on a loaded machine. */
+      AD_CHECK(read(fds[0], &key, sizeof key) == (ssize_t)sizeof key && key == -1);
+      g_usleep((gulong)g_rand_int_range(rand, 0, 100000));
+    }
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     AD_CHECK_MSG(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL,
                  "run %d: the child stopped by itself (status %d)", run, status);
-    GArray *acked = g_array_new(FALSE, FALSE, sizeof(gint64));
-    gint64 key;
     while (read(fds[0], &key, sizeof key) == (ssize_t)sizeof key)
-      g_array_append_val(acked, key);
+      if (key >= 0)
+        g_array_append_val(acked, key);
     close(fds[0]);
     acked_total += acked->len;
-    kills_during_writes += acked->len > 0;
+    kills_during_writes += !during_open && acked->len > 0;
 
     GError *err = NULL;
     AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
@@ -190,7 +200,8 @@ static void test_kill_while_writing(void)
   /* The test means something only if the kills hit writes. */
   printf("%lld acknowledged writes over %d kills, %d of them during writes\n",
          (long long)acked_total, KILLS, kills_during_writes);
-  AD_CHECK(kills_during_writes >= KILLS / 2);
+  AD_CHECK_MSG(kills_during_writes >= KILLS / 2 && acked_total >= KILLS,
+               "too few kills among writes to mean anything");
   g_rand_free(rand);
   g_free(path);
 }
