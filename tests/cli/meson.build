@@ -1,4 +1,21 @@
 # cli tests: shell/python scripts driving armdyn-cli, suite: 'cli'
+python3 = find_program('python3')
+
+# core-dynamics
+foreach mode : ['golden', 'errors']
+  test('cli-invdyn-' + mode, python3,
+    args: [files('test_invdyn.py'), armdyn_cli, mode],
+    suite: 'cli', env: test_env)
+endforeach
+test('cli-demo', python3, args: [files('test_demo.py'), armdyn_cli],
+  suite: 'cli', env: test_env)
+
+# calibrate-reconstruct
+test('cli-calibrate', find_program('test_calibrate.sh'),
+  args: [armdyn_cli, meson.project_source_root()],
+  suite: 'cli', env: test_env, timeout: 120)
+
+# motion-analysis
 
 # database
 test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],

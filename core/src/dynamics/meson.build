@@ -1,2 +1,20 @@
 core_sources += files(
+  'euler.c',
+  'model.c',
+  'constraints.c',
+  'eom_mass.c',
+  'eom_forces.c',
+  'eom_torques.c',
+)
+core_sources += files(
+  'invdyn.c',
+  'invdyn_dense.c',
+  'invdyn_fast.c',
+  'joint_moments.c',
+)
+
+# Forward kinematics and forward dynamics (sim branch).
+core_sources += files(
+  'forward_kinematics.c',
+  'simulate.c',
 )

@@ -1,3 +1,10 @@
 core_sources += files(
   'csv.c',
+  'textfile.c',
+  'trc.c',
+  'points_csv.c',
+  'calib_ini.c',
+  'pgm.c',
 )
+# core-dynamics: the K.csv kinematics file of invdyn
+core_sources += files('kinematics_csv.c')
