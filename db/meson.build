@@ -23,10 +23,10 @@ db_sources = files(
 
 db_lib = static_library('armdyn-db', db_sources,
   include_directories: [db_inc, config_inc],
-  dependencies: [glib_dep, sqlite_dep, m_dep],
+  dependencies: [glib_dep, sqlite_dep, m_dep, core_dep],
   install: false)
 
 db_dep = declare_dependency(
   link_with: db_lib,
   include_directories: db_inc,
-  dependencies: [glib_dep, sqlite_dep])
+  dependencies: [glib_dep, sqlite_dep, core_dep])

@@ -92,18 +92,18 @@ const char *ad_sex_label(AdSex sex)
   return sex == AD_SEX_MALE ? _("Male") : _("Female");
 }
 
-const char *ad_side_label(AdSide side)
+const char *ad_side_label(AdPatientSide side)
 {
   switch (side) {
-  case AD_SIDE_LEFT:
+  case AD_PATIENT_SIDE_LEFT:
     return _("Left");
-  case AD_SIDE_RIGHT:
+  case AD_PATIENT_SIDE_RIGHT:
     return _("Right");
-  case AD_SIDE_BOTH:
+  case AD_PATIENT_SIDE_BOTH:
     return _("Both");
-  case AD_SIDE_NONE:
+  case AD_PATIENT_SIDE_NONE:
     return _("None");
-  case AD_SIDE_UNSPECIFIED:
+  case AD_PATIENT_SIDE_UNSPECIFIED:
   default:
     return _("Not recorded");
   }

@@ -32,7 +32,7 @@ char *ad_today_iso(void);
 
 /* Translated names (static strings, not to be freed). */
 const char *ad_sex_label(AdSex sex);
-const char *ad_side_label(AdSide side);
+const char *ad_side_label(AdPatientSide side);
 
 G_END_DECLS
 

@@ -76,15 +76,15 @@ static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboo
   if (!*height_ok)
     p->height_m = NAN;
 
-  AdSide side = AD_SIDE_UNSPECIFIED;
+  AdPatientSide side = AD_PATIENT_SIDE_UNSPECIFIED;
   if (!ad_side_from_string(gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->dominant_combo)),
                            &side))
-    side = AD_SIDE_UNSPECIFIED;
+    side = AD_PATIENT_SIDE_UNSPECIFIED;
   p->dominant_side = side;
-  side = AD_SIDE_UNSPECIFIED;
+  side = AD_PATIENT_SIDE_UNSPECIFIED;
   if (!ad_side_from_string(gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->affected_combo)),
                            &side))
-    side = AD_SIDE_UNSPECIFIED;
+    side = AD_PATIENT_SIDE_UNSPECIFIED;
   p->affected_side = side;
 
   g_free(p->diagnosis);

@@ -54,9 +54,9 @@ static int apply(AdPatient *p, const AdCliOpt o[N_FIELD_OPTS], gboolean no_conse
   set_text(&p->diagnosis, &o[O_DIAGNOSIS]);
   set_text(&p->notes, &o[O_NOTES]);
   if (o[O_SEX].seen) {
-    const char *s = o[O_SEX].value;
     /* Anything but F or M is left to the validation, which names the field. */
-    p->sex = (AdSex)(s[0] && !s[1] ? g_ascii_toupper(s[0]) : '?');
+    if (!ad_sex_from_string(o[O_SEX].value, &p->sex))
+      p->sex = (AdSex)-1;
   }
   if (o[O_MASS].seen && !ad_cli_parse_double(CMD, "--mass", o[O_MASS].value, &p->mass_kg))
     return 2;
@@ -100,7 +100,7 @@ static void csv_header(FILE *out)
 
 static void csv_row(FILE *out, const AdPatient *p)
 {
-  char id[32], sex[2] = {(char)p->sex, 0}, mass[32], height[32];
+  char id[32], mass[32], height[32];
   g_snprintf(id, sizeof id, "%lld", (long long)p->id);
   format_double(mass, p->mass_kg);
   format_double(height, p->height_m);
@@ -108,7 +108,7 @@ static void csv_row(FILE *out, const AdPatient *p)
   ad_cli_csv_field(out, p->name, FALSE);
   ad_cli_csv_field(out, p->code, FALSE);
   ad_cli_csv_field(out, p->birth_date, FALSE);
-  ad_cli_csv_field(out, sex, FALSE);
+  ad_cli_csv_field(out, ad_sex_to_string(p->sex), FALSE);
   ad_cli_csv_field(out, mass, FALSE);
   ad_cli_csv_field(out, height, FALSE);
   ad_cli_csv_field(out, ad_side_to_string(p->dominant_side), FALSE);
@@ -146,7 +146,8 @@ static void print_table(GPtrArray *list, gboolean csv)
     const char *last = p->last_session_date ? p->last_session_date : "—";
     /* Pad by characters, not bytes ("—" is three bytes). */
     int width = 12 + (int)(strlen(last) - (size_t)g_utf8_strlen(last, -1));
-    printf("%6lld  %s  %-3c  %8s  %6s  %-*s  %s", (long long)p->id, p->birth_date, (char)p->sex,
+    printf("%6lld  %s  %-3s  %8s  %6s  %-*s  %s", (long long)p->id, p->birth_date,
+           ad_sex_to_string(p->sex),
            mass, height, width, last, p->name);
     if (p->diagnosis && *p->diagnosis)
       printf(" — %s", p->diagnosis);
@@ -275,7 +276,7 @@ static int cmd_show(const AdCliGlobal *g, int argc, char **argv)
     show_line(_("Name:"), p->name);
     show_line(_("Record number:"), p->code);
     show_line(_("Birth date:"), p->birth_date);
-    show_line(_("Sex:"), p->sex == AD_SEX_MALE ? "M" : "F");
+    show_line(_("Sex:"), ad_sex_to_string(p->sex));
     g_snprintf(buf, sizeof buf, _("%.1f kg"), p->mass_kg);
     show_line(_("Body mass:"), buf);
     g_snprintf(buf, sizeof buf, _("%.2f m"), p->height_m);

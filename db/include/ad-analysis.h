@@ -27,36 +27,36 @@ typedef struct {
 } AdPeak;
 
 typedef struct {
-  gint64 id;             /* row id; 0 before ad_analysis_add() */
+  gint64 id;             /* row id; 0 before ad_analysis_record_add() */
   gint64 trial_id;
   gchar *parameters;     /* "key=value" lines (cut-off, model, options…) */
   gchar *engine_version; /* version of the engine that computed it */
   gchar *created_at;     /* read-only, UTC */
   GPtrArray *series;     /* of AdSeries* (owned) */
   GArray *peaks;         /* of AdPeak (strings owned) */
-} AdAnalysis;
+} AdAnalysisRecord;
 
-AdAnalysis *ad_analysis_new(void);
-void ad_analysis_free(AdAnalysis *a); /* NULL accepted */
-G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdAnalysis, ad_analysis_free)
+AdAnalysisRecord *ad_analysis_record_new(void);
+void ad_analysis_record_free(AdAnalysisRecord *a); /* NULL accepted */
+G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdAnalysisRecord, ad_analysis_record_free)
 
 /* Appends a series (name, unit and samples copied). */
-void ad_analysis_add_series(AdAnalysis *a, const char *name, const char *unit, double t0_s,
+void ad_analysis_record_add_series(AdAnalysisRecord *a, const char *name, const char *unit, double t0_s,
                             double rate_hz, const double *samples, gsize n_samples);
 /* Appends a peak (strings copied). */
-void ad_analysis_add_peak(AdAnalysis *a, const char *name, const char *unit, double value,
+void ad_analysis_record_add_peak(AdAnalysisRecord *a, const char *name, const char *unit, double value,
                           double at_s);
 
 /* Validates (names unique and non-empty, rate > 0, finite peaks) and saves
  * the analysis with every series and peak in one transaction. */
-gint64 ad_analysis_add(AdDb *db, AdAnalysis *a, GError **error);
+gint64 ad_analysis_record_add(AdDb *db, AdAnalysisRecord *a, GError **error);
 
 /* The analysis with all its series and peaks. */
-AdAnalysis *ad_analysis_get(AdDb *db, gint64 id, GError **error);
+AdAnalysisRecord *ad_analysis_record_get(AdDb *db, gint64 id, GError **error);
 
 /* Analyses of a trial, newest first, without their series and peaks
- * (series and peaks arrays empty): new array of AdAnalysis*. */
-GPtrArray *ad_analysis_list(AdDb *db, gint64 trial_id, GError **error);
+ * (series and peaks arrays empty): new array of AdAnalysisRecord*. */
+GPtrArray *ad_analysis_record_list(AdDb *db, gint64 trial_id, GError **error);
 
 G_END_DECLS
 

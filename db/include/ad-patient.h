@@ -11,26 +11,31 @@
 
 #include "ad-db.h"
 
+#include "armdyn/anthropometry.h"
+
 G_BEGIN_DECLS
 
-typedef enum {
-  AD_SEX_FEMALE = 'F',
-  AD_SEX_MALE = 'M'
-} AdSex;
+/* AdSex (AD_SEX_MALE, AD_SEX_FEMALE) is the core's, so that a patient's
+ * sex goes to the anthropometry as it is. */
+
+/* "F" or "M" (the CLI's and the file's letters). */
+const char *ad_sex_to_string(AdSex sex);
+/* Parses "F"/"M" (case-insensitive); FALSE for anything else. */
+gboolean ad_sex_from_string(const char *text, AdSex *sex);
 
 typedef enum {
-  AD_SIDE_UNSPECIFIED = 0, /* not recorded (NULL in the file) */
-  AD_SIDE_LEFT,
-  AD_SIDE_RIGHT,
-  AD_SIDE_BOTH, /* affected side only */
-  AD_SIDE_NONE  /* affected side only: no impaired side */
-} AdSide;
+  AD_PATIENT_SIDE_UNSPECIFIED = 0, /* not recorded (NULL in the file) */
+  AD_PATIENT_SIDE_LEFT,
+  AD_PATIENT_SIDE_RIGHT,
+  AD_PATIENT_SIDE_BOTH, /* affected side only */
+  AD_PATIENT_SIDE_NONE  /* affected side only: no impaired side */
+} AdPatientSide;
 
 /* "left", "right", "both", "none", or "" for unspecified. Never NULL. */
-const char *ad_side_to_string(AdSide side);
+const char *ad_side_to_string(AdPatientSide side);
 /* Parses the strings above (case-insensitive; "" and NULL give
- * AD_SIDE_UNSPECIFIED). Returns FALSE for anything else. */
-gboolean ad_side_from_string(const char *text, AdSide *side);
+ * AD_PATIENT_SIDE_UNSPECIFIED). Returns FALSE for anything else. */
+gboolean ad_side_from_string(const char *text, AdPatientSide *side);
 
 /* Limits of the validation (the UI shows them in its messages). */
 #define AD_PATIENT_MASS_MIN_KG 20.0
@@ -47,8 +52,8 @@ typedef struct {
   AdSex sex;           /* required */
   double mass_kg;      /* body mass, kg, AD_PATIENT_MASS_MIN_KG..MAX */
   double height_m;     /* standing height, m, AD_PATIENT_HEIGHT_MIN_M..MAX */
-  AdSide dominant_side; /* LEFT, RIGHT or UNSPECIFIED */
-  AdSide affected_side; /* LEFT, RIGHT, BOTH, NONE or UNSPECIFIED */
+  AdPatientSide dominant_side; /* LEFT, RIGHT or UNSPECIFIED */
+  AdPatientSide affected_side; /* LEFT, RIGHT, BOTH, NONE or UNSPECIFIED */
   gchar *diagnosis;    /* free text, may be NULL */
   gchar *notes;        /* free text, may be NULL */
   gboolean consent;    /* informed consent to store and use the data */
@@ -75,7 +80,7 @@ typedef enum {
   AD_PATIENT_FIELD_CONSENT
 } AdPatientField;
 
-/* A zeroed patient (sex F, sides unspecified). Free with ad_patient_free. */
+/* A zeroed patient (AD_SEX_FEMALE, sides unspecified). Free with ad_patient_free. */
 AdPatient *ad_patient_new(void);
 AdPatient *ad_patient_copy(const AdPatient *p);
 void ad_patient_free(AdPatient *p); /* NULL accepted */

@@ -24,16 +24,16 @@ static void peak_clear(gpointer data)
   g_free(p->unit);
 }
 
-AdAnalysis *ad_analysis_new(void)
+AdAnalysisRecord *ad_analysis_record_new(void)
 {
-  AdAnalysis *a = g_new0(AdAnalysis, 1);
+  AdAnalysisRecord *a = g_new0(AdAnalysisRecord, 1);
   a->series = g_ptr_array_new_with_free_func(series_free);
   a->peaks = g_array_new(FALSE, TRUE, sizeof(AdPeak));
   g_array_set_clear_func(a->peaks, peak_clear);
   return a;
 }
 
-void ad_analysis_free(AdAnalysis *a)
+void ad_analysis_record_free(AdAnalysisRecord *a)
 {
   if (!a)
     return;
@@ -45,7 +45,7 @@ void ad_analysis_free(AdAnalysis *a)
   g_free(a);
 }
 
-void ad_analysis_add_series(AdAnalysis *a, const char *name, const char *unit, double t0_s,
+void ad_analysis_record_add_series(AdAnalysisRecord *a, const char *name, const char *unit, double t0_s,
                             double rate_hz, const double *samples, gsize n_samples)
 {
   AdSeries *s = g_new0(AdSeries, 1);
@@ -58,14 +58,14 @@ void ad_analysis_add_series(AdAnalysis *a, const char *name, const char *unit, d
   g_ptr_array_add(a->series, s);
 }
 
-void ad_analysis_add_peak(AdAnalysis *a, const char *name, const char *unit, double value,
+void ad_analysis_record_add_peak(AdAnalysisRecord *a, const char *name, const char *unit, double value,
                           double at_s)
 {
   AdPeak p = {g_strdup(name), g_strdup(unit), value, at_s};
   g_array_append_val(a->peaks, p);
 }
 
-static gboolean validate(const AdAnalysis *a, GError **error)
+static gboolean validate(const AdAnalysisRecord *a, GError **error)
 {
   if (!ad_db_check_text(a->parameters, TRUE, _("Analysis parameters"), error) ||
       !ad_db_check_text(a->engine_version, TRUE, _("Engine version"), error))
@@ -118,7 +118,7 @@ static guint8 *pack_samples(const double *v, gsize n)
   return blob;
 }
 
-gint64 ad_analysis_add(AdDb *db, AdAnalysis *a, GError **error)
+gint64 ad_analysis_record_add(AdDb *db, AdAnalysisRecord *a, GError **error)
 {
   if (!validate(a, error))
     return 0;
@@ -179,9 +179,9 @@ gint64 ad_analysis_add(AdDb *db, AdAnalysis *a, GError **error)
   return id;
 }
 
-static AdAnalysis *analysis_from_row(sqlite3_stmt *st)
+static AdAnalysisRecord *analysis_from_row(sqlite3_stmt *st)
 {
-  AdAnalysis *a = ad_analysis_new();
+  AdAnalysisRecord *a = ad_analysis_record_new();
   a->id = sqlite3_column_int64(st, 0);
   a->trial_id = sqlite3_column_int64(st, 1);
   a->parameters = ad_db_column_text(st, 2);
@@ -190,7 +190,7 @@ static AdAnalysis *analysis_from_row(sqlite3_stmt *st)
   return a;
 }
 
-static gboolean load_results(AdDb *db, AdAnalysis *a, GError **error)
+static gboolean load_results(AdDb *db, AdAnalysisRecord *a, GError **error)
 {
   sqlite3_stmt *st = ad_db_stmt(db, "SELECT name, unit, t0_s, rate_hz, sample_count, samples"
                                     " FROM analysis_series WHERE analysis_id = ?1 ORDER BY name",
@@ -235,7 +235,7 @@ static gboolean load_results(AdDb *db, AdAnalysis *a, GError **error)
   return TRUE;
 }
 
-AdAnalysis *ad_analysis_get(AdDb *db, gint64 id, GError **error)
+AdAnalysisRecord *ad_analysis_record_get(AdDb *db, gint64 id, GError **error)
 {
   sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, trial_id, parameters, engine_version, created_at"
                                     " FROM analyses WHERE id = ?1", error);
@@ -243,7 +243,7 @@ AdAnalysis *ad_analysis_get(AdDb *db, gint64 id, GError **error)
     return NULL;
   sqlite3_bind_int64(st, 1, id);
   int rc = sqlite3_step(st);
-  AdAnalysis *a = NULL;
+  AdAnalysisRecord *a = NULL;
   if (rc == SQLITE_ROW)
     a = analysis_from_row(st);
   else if (rc == SQLITE_DONE)
@@ -253,18 +253,18 @@ AdAnalysis *ad_analysis_get(AdDb *db, gint64 id, GError **error)
     ad_db_fail(db, error, _("reading the analysis"));
   sqlite3_reset(st);
   if (a && !load_results(db, a, error))
-    g_clear_pointer(&a, ad_analysis_free);
+    g_clear_pointer(&a, ad_analysis_record_free);
   return a;
 }
 
-GPtrArray *ad_analysis_list(AdDb *db, gint64 trial_id, GError **error)
+GPtrArray *ad_analysis_record_list(AdDb *db, gint64 trial_id, GError **error)
 {
   sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, trial_id, parameters, engine_version, created_at"
                                     " FROM analyses WHERE trial_id = ?1 ORDER BY id DESC", error);
   if (!st)
     return NULL;
   sqlite3_bind_int64(st, 1, trial_id);
-  GPtrArray *out = g_ptr_array_new_with_free_func((GDestroyNotify)ad_analysis_free);
+  GPtrArray *out = g_ptr_array_new_with_free_func((GDestroyNotify)ad_analysis_record_free);
   int rc;
   while ((rc = sqlite3_step(st)) == SQLITE_ROW)
     g_ptr_array_add(out, analysis_from_row(st));

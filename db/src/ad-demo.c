@@ -10,7 +10,7 @@ typedef struct {
   const char *name, *code, *birth;
   AdSex sex;
   double mass_kg, height_m;
-  AdSide dominant, affected;
+  AdPatientSide dominant, affected;
   const char *diagnosis;
 } DemoPatient;
 
@@ -20,12 +20,12 @@ typedef struct {
 } DemoSession;
 
 static const DemoPatient demo_patients[] = {
-  {"Demo Giulia Ferrari", "DEMO-001", "1978-04-12", AD_SEX_FEMALE, 62.0, 1.66, AD_SIDE_RIGHT,
-   AD_SIDE_RIGHT, "Right brachial plexus injury (C5-C6), 2019"},
-  {"Demo José Muñoz", "DEMO-002", "1990-11-03", AD_SEX_MALE, 81.5, 1.79, AD_SIDE_LEFT,
-   AD_SIDE_LEFT, "Left hemiparesis after stroke"},
+  {"Demo Giulia Ferrari", "DEMO-001", "1978-04-12", AD_SEX_FEMALE, 62.0, 1.66, AD_PATIENT_SIDE_RIGHT,
+   AD_PATIENT_SIDE_RIGHT, "Right brachial plexus injury (C5-C6), 2019"},
+  {"Demo José Muñoz", "DEMO-002", "1990-11-03", AD_SEX_MALE, 81.5, 1.79, AD_PATIENT_SIDE_LEFT,
+   AD_PATIENT_SIDE_LEFT, "Left hemiparesis after stroke"},
   {"Demo Zoë Lindqvist-Ødegård", "DEMO-003", "1965-07-28", AD_SEX_FEMALE, 70.2, 1.71,
-   AD_SIDE_RIGHT, AD_SIDE_BOTH, "Rheumatoid arthritis, both shoulders"},
+   AD_PATIENT_SIDE_RIGHT, AD_PATIENT_SIDE_BOTH, "Rheumatoid arthritis, both shoulders"},
 };
 
 static const DemoSession demo_sessions[] = {

@@ -84,14 +84,14 @@ gboolean ad_patient_validate_field(const AdPatient *p, AdPatientField field, GEr
     return ad_db_check_finite_range(p->height_m, AD_PATIENT_HEIGHT_MIN_M,
                                     AD_PATIENT_HEIGHT_MAX_M, _("Height"), "m", error);
   case AD_PATIENT_FIELD_DOMINANT_SIDE:
-    if (p->dominant_side == AD_SIDE_UNSPECIFIED || p->dominant_side == AD_SIDE_LEFT ||
-        p->dominant_side == AD_SIDE_RIGHT)
+    if (p->dominant_side == AD_PATIENT_SIDE_UNSPECIFIED || p->dominant_side == AD_PATIENT_SIDE_LEFT ||
+        p->dominant_side == AD_PATIENT_SIDE_RIGHT)
       return TRUE;
     g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
                 _("Dominant side must be left or right."));
     return FALSE;
   case AD_PATIENT_FIELD_AFFECTED_SIDE:
-    if (p->affected_side >= AD_SIDE_UNSPECIFIED && p->affected_side <= AD_SIDE_NONE)
+    if (p->affected_side >= AD_PATIENT_SIDE_UNSPECIFIED && p->affected_side <= AD_PATIENT_SIDE_NONE)
       return TRUE;
     g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
                 _("Affected side must be left, right, both or none."));
@@ -137,9 +137,9 @@ static gchar *search_key(const AdPatient *p)
   return key;
 }
 
-static AdSide side_from_column(sqlite3_stmt *st, int col)
+static AdPatientSide side_from_column(sqlite3_stmt *st, int col)
 {
-  AdSide s = AD_SIDE_UNSPECIFIED;
+  AdPatientSide s = AD_PATIENT_SIDE_UNSPECIFIED;
   ad_side_from_string((const char *)sqlite3_column_text(st, col), &s);
   return s;
 }
@@ -151,8 +151,8 @@ static AdPatient *patient_from_row(sqlite3_stmt *st)
   p->name = ad_db_column_text(st, 1);
   p->code = ad_db_column_text(st, 2);
   p->birth_date = ad_db_column_text(st, 3);
-  const char *sex = (const char *)sqlite3_column_text(st, 4);
-  p->sex = sex && sex[0] == 'M' ? AD_SEX_MALE : AD_SEX_FEMALE;
+  if (!ad_sex_from_string((const char *)sqlite3_column_text(st, 4), &p->sex))
+    p->sex = AD_SEX_FEMALE; /* unreachable: CHECK (sex IN ('F', 'M')) */
   p->mass_kg = sqlite3_column_double(st, 5);
   p->height_m = sqlite3_column_double(st, 6);
   p->dominant_side = side_from_column(st, 7);
@@ -170,12 +170,11 @@ static AdPatient *patient_from_row(sqlite3_stmt *st)
 /* Binds the editable fields as ?1..?13 (same order in INSERT and UPDATE). */
 static void bind_fields(sqlite3_stmt *st, const AdPatient *p, const char *key, const char *now)
 {
-  char sex[2] = {(char)p->sex, 0};
   ad_db_bind_text(st, 1, p->name);
   ad_db_bind_text(st, 2, p->code && *p->code ? p->code : NULL);
   ad_db_bind_text(st, 3, key);
   ad_db_bind_text(st, 4, p->birth_date);
-  ad_db_bind_text(st, 5, sex);
+  ad_db_bind_text(st, 5, ad_sex_to_string(p->sex));
   sqlite3_bind_double(st, 6, p->mass_kg);
   sqlite3_bind_double(st, 7, p->height_m);
   ad_db_bind_text(st, 8, p->dominant_side ? ad_side_to_string(p->dominant_side) : NULL);

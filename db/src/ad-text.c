@@ -59,23 +59,39 @@ gchar *ad_text_fold(const char *text)
   return g_string_free(out, FALSE);
 }
 
-const char *ad_side_to_string(AdSide side)
+const char *ad_sex_to_string(AdSex sex)
+{
+  return sex == AD_SEX_MALE ? "M" : "F";
+}
+
+gboolean ad_sex_from_string(const char *text, AdSex *sex)
+{
+  if (text && g_ascii_strcasecmp(text, "M") == 0)
+    *sex = AD_SEX_MALE;
+  else if (text && g_ascii_strcasecmp(text, "F") == 0)
+    *sex = AD_SEX_FEMALE;
+  else
+    return FALSE;
+  return TRUE;
+}
+
+const char *ad_side_to_string(AdPatientSide side)
 {
   switch (side) {
-  case AD_SIDE_LEFT: return "left";
-  case AD_SIDE_RIGHT: return "right";
-  case AD_SIDE_BOTH: return "both";
-  case AD_SIDE_NONE: return "none";
-  case AD_SIDE_UNSPECIFIED: break;
+  case AD_PATIENT_SIDE_LEFT: return "left";
+  case AD_PATIENT_SIDE_RIGHT: return "right";
+  case AD_PATIENT_SIDE_BOTH: return "both";
+  case AD_PATIENT_SIDE_NONE: return "none";
+  case AD_PATIENT_SIDE_UNSPECIFIED: break;
   }
   return "";
 }
 
-gboolean ad_side_from_string(const char *text, AdSide *side)
+gboolean ad_side_from_string(const char *text, AdPatientSide *side)
 {
-  static const AdSide all[] = {AD_SIDE_LEFT, AD_SIDE_RIGHT, AD_SIDE_BOTH, AD_SIDE_NONE};
+  static const AdPatientSide all[] = {AD_PATIENT_SIDE_LEFT, AD_PATIENT_SIDE_RIGHT, AD_PATIENT_SIDE_BOTH, AD_PATIENT_SIDE_NONE};
   if (!text || !*text) {
-    *side = AD_SIDE_UNSPECIFIED;
+    *side = AD_PATIENT_SIDE_UNSPECIFIED;
     return TRUE;
   }
   for (gsize i = 0; i < G_N_ELEMENTS(all); i++)

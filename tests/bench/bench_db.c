@@ -143,7 +143,7 @@ static void typical_session(AdDb *db, gint64 patient_id, const char *report_file
       ad_points_set_many(db, tid, cams[c], pts, (gsize)n, NULL);
     }
     if (!stat_trial) {
-      AdAnalysis *a = ad_analysis_new();
+      AdAnalysisRecord *a = ad_analysis_record_new();
       a->trial_id = tid;
       a->parameters = g_strdup("cutoff_hz=15\nmodel=paper\nkinematics=consistent\nmc_samples=1000");
       a->engine_version = g_strdup("armdyn 0.1.0");
@@ -152,16 +152,16 @@ static void typical_session(AdDb *db, gint64 patient_id, const char *report_file
         for (int i = 0; i < 600; i++)
           v[i] = sin(0.01 * i * (s + 1)) * 10.0;
         gchar *name = g_strdup_printf("series-%02d", s);
-        ad_analysis_add_series(a, name, "N.m", 0.0, 60.0, v, 600);
+        ad_analysis_record_add_series(a, name, "N.m", 0.0, 60.0, v, 600);
         g_free(name);
       }
       for (int p = 0; p < 20; p++) {
         gchar *name = g_strdup_printf("peak-%02d", p);
-        ad_analysis_add_peak(a, name, "N.m", 12.5 + p, 2.0 + 0.1 * p);
+        ad_analysis_record_add_peak(a, name, "N.m", 12.5 + p, 2.0 + 0.1 * p);
         g_free(name);
       }
-      ad_analysis_add(db, a, NULL);
-      ad_analysis_free(a);
+      ad_analysis_record_add(db, a, NULL);
+      ad_analysis_record_free(a);
     }
   }
   g_free(pts);

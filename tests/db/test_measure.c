@@ -237,7 +237,7 @@ static void test_points(void)
 
 static void test_analysis(void)
 {
-  AdAnalysis *a = ad_analysis_new();
+  AdAnalysisRecord *a = ad_analysis_record_new();
   a->trial_id = trial_id;
   a->parameters = g_strdup("cutoff_hz=15\nmodel=paper\nkinematics=consistent");
   a->engine_version = g_strdup("armdyn 0.1.0");
@@ -245,15 +245,15 @@ static void test_analysis(void)
   for (int i = 0; i < 600; i++)
     torque[i] = sin(i * 0.01) * 12.3456789;
   torque[250] = NAN; /* a gap */
-  ad_analysis_add_series(a, "T12y1", "N.m", 0.5, 60.0, torque, 600);
-  ad_analysis_add_series(a, "empty", "rad", 0.0, 60.0, NULL, 0);
-  ad_analysis_add_peak(a, "peak elbow flexion torque", "N.m", 12.3, 2.25);
-  ad_analysis_add_peak(a, "workspace volume", "m3", 0.081, NAN);
+  ad_analysis_record_add_series(a, "T12y1", "N.m", 0.5, 60.0, torque, 600);
+  ad_analysis_record_add_series(a, "empty", "rad", 0.0, 60.0, NULL, 0);
+  ad_analysis_record_add_peak(a, "peak elbow flexion torque", "N.m", 12.3, 2.25);
+  ad_analysis_record_add_peak(a, "workspace volume", "m3", 0.081, NAN);
   GError *err = NULL;
-  gint64 id = ad_analysis_add(db, a, &err);
+  gint64 id = ad_analysis_record_add(db, a, &err);
   AD_CHECK_MSG(id > 0, "%s", err ? err->message : "");
   g_clear_error(&err);
-  AdAnalysis *b = ad_analysis_get(db, id, NULL);
+  AdAnalysisRecord *b = ad_analysis_record_get(db, id, NULL);
   AD_CHECK(b && b->series->len == 2 && b->peaks->len == 2);
   if (b && b->series->len == 2) {
     AdSeries *s = b->series->pdata[0]; /* ordered by name: "T12y1" < "empty" */
@@ -267,15 +267,15 @@ static void test_analysis(void)
     AdPeak *p0 = &g_array_index(b->peaks, AdPeak, 0), *p1 = &g_array_index(b->peaks, AdPeak, 1);
     AD_CHECK(p0->value == 12.3 && p0->at_s == 2.25 && isnan(p1->at_s));
   }
-  ad_analysis_free(b);
+  ad_analysis_record_free(b);
   /* Duplicate series names are refused, and nothing is saved. */
-  ad_analysis_add_series(a, "T12y1", "N.m", 0.0, 60.0, torque, 10);
-  AD_CHECK(ad_analysis_add(db, a, &err) == 0 && err && strstr(err->message, "twice"));
+  ad_analysis_record_add_series(a, "T12y1", "N.m", 0.0, 60.0, torque, 10);
+  AD_CHECK(ad_analysis_record_add(db, a, &err) == 0 && err && strstr(err->message, "twice"));
   g_clear_error(&err);
-  GPtrArray *list = ad_analysis_list(db, trial_id, NULL);
+  GPtrArray *list = ad_analysis_record_list(db, trial_id, NULL);
   AD_CHECK(list && list->len == 1);
   g_ptr_array_unref(list);
-  ad_analysis_free(a);
+  ad_analysis_record_free(a);
 }
 
 static void test_report_protocol_cube(void)

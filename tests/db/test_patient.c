@@ -45,8 +45,8 @@ static void test_round_trip(void)
   p->sex = AD_SEX_FEMALE;
   p->mass_kg = 63.123456789012345;
   p->height_m = 1.6180339887498949;
-  p->dominant_side = AD_SIDE_LEFT;
-  p->affected_side = AD_SIDE_BOTH;
+  p->dominant_side = AD_PATIENT_SIDE_LEFT;
+  p->affected_side = AD_PATIENT_SIDE_BOTH;
   p->diagnosis = hostile_text(2);
   p->notes = hostile_text(3);
   p->consent = TRUE;
@@ -78,8 +78,8 @@ static void test_round_trip(void)
     AD_CHECK(q->sex == AD_SEX_FEMALE);
     AD_CHECK(q->mass_kg == p->mass_kg);   /* REAL keeps every bit of a double */
     AD_CHECK(q->height_m == p->height_m);
-    AD_CHECK(q->dominant_side == AD_SIDE_LEFT);
-    AD_CHECK(q->affected_side == AD_SIDE_BOTH);
+    AD_CHECK(q->dominant_side == AD_PATIENT_SIDE_LEFT);
+    AD_CHECK(q->affected_side == AD_PATIENT_SIDE_BOTH);
     AD_CHECK(strcmp(q->diagnosis, p->diagnosis) == 0);
     AD_CHECK(strcmp(q->notes, p->notes) == 0);
     AD_CHECK(q->consent);
@@ -122,13 +122,13 @@ static void test_round_trip(void)
     g_free(q->name);
     q->name = g_strdup("Zoë \"Q\" O'Hara");
     q->mass_kg = 20.0;
-    q->affected_side = AD_SIDE_NONE;
+    q->affected_side = AD_PATIENT_SIDE_NONE;
     g_clear_pointer(&q->code, g_free);
     AD_CHECK(ad_patient_update(db, q, &err));
     g_clear_error(&err);
     AdPatient *u = ad_patient_get(db, id, NULL);
     AD_CHECK(u && strcmp(u->name, "Zoë \"Q\" O'Hara") == 0 && u->mass_kg == 20.0 &&
-             u->affected_side == AD_SIDE_NONE && u->code == NULL);
+             u->affected_side == AD_PATIENT_SIDE_NONE && u->code == NULL);
     ad_patient_free(u);
   }
   ad_patient_free(r);
@@ -199,9 +199,9 @@ static void test_validation(void)
   p->sex = (AdSex)'X';
   expect_invalid(db, p, AD_PATIENT_FIELD_SEX, "Sex");
   p->sex = AD_SEX_MALE;
-  p->dominant_side = AD_SIDE_BOTH;
+  p->dominant_side = AD_PATIENT_SIDE_BOTH;
   expect_invalid(db, p, AD_PATIENT_FIELD_DOMINANT_SIDE, "Dominant side");
-  p->dominant_side = AD_SIDE_RIGHT;
+  p->dominant_side = AD_PATIENT_SIDE_RIGHT;
   p->consent = TRUE;
   expect_invalid(db, p, AD_PATIENT_FIELD_CONSENT, "Consent date");
   p->consent_date = g_strdup(tomorrow);

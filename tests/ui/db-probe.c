@@ -40,7 +40,7 @@ int main(int argc, char **argv)
       g_autoptr(GPtrArray) sessions = ad_session_list(db, p->id, &error);
       if (!sessions)
         return fail("sessions", error);
-      printf("%s|%s|%c|%.2f|%.2f|%u\n", p->name, p->birth_date, (char)p->sex, p->mass_kg,
+      printf("%s|%s|%s|%.2f|%.2f|%u\n", p->name, p->birth_date, ad_sex_to_string(p->sex), p->mass_kg,
              p->height_m, sessions->len);
     }
     return 0;

@@ -248,14 +248,14 @@ static void test_dialog_other_fields(void)
   g_autoptr(AdPatient) p = make_patient("Luca Verdi", "1980-01-31", 81.0, 1.79);
   p->id = 42;
   p->sex = AD_SEX_MALE;
-  p->affected_side = AD_SIDE_LEFT;
+  p->affected_side = AD_PATIENT_SIDE_LEFT;
   d = ad_patient_dialog_new(NULL, p);
   AD_CHECK(ad_patient_dialog_is_valid(d));
   AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(d)), "Edit Patient") == 0);
   g_autoptr(AdPatient) q = ad_patient_dialog_get_patient(d);
   AD_CHECK(q->id == 42);
   AD_CHECK(g_strcmp0(q->name, "Luca Verdi") == 0 && g_strcmp0(q->birth_date, "1980-01-31") == 0);
-  AD_CHECK(q->sex == AD_SEX_MALE && q->affected_side == AD_SIDE_LEFT);
+  AD_CHECK(q->sex == AD_SEX_MALE && q->affected_side == AD_PATIENT_SIDE_LEFT);
   AD_CHECK_ABS(q->mass_kg, 81.0, 1e-12);
   AD_CHECK_ABS(q->height_m, 1.79, 1e-12);
   gtk_widget_destroy(GTK_WIDGET(d));
