@@ -27,7 +27,7 @@ typedef struct {
 } AdPeak;
 
 typedef struct {
-  gint64 id;             /* row id; 0 before ad_analysis_record_add() */
+  gint64 id;             /* row id; 0 before ad_analysis_add() */
   gint64 trial_id;
   gchar *parameters;     /* "key=value" lines (cut-off, model, options…) */
   gchar *engine_version; /* version of the engine that computed it */
@@ -49,14 +49,14 @@ void ad_analysis_record_add_peak(AdAnalysisRecord *a, const char *name, const ch
 
 /* Validates (names unique and non-empty, rate > 0, finite peaks) and saves
  * the analysis with every series and peak in one transaction. */
-gint64 ad_analysis_record_add(AdDb *db, AdAnalysisRecord *a, GError **error);
+gint64 ad_analysis_add(AdDb *db, AdAnalysisRecord *a, GError **error);
 
 /* The analysis with all its series and peaks. */
-AdAnalysisRecord *ad_analysis_record_get(AdDb *db, gint64 id, GError **error);
+AdAnalysisRecord *ad_analysis_get(AdDb *db, gint64 id, GError **error);
 
 /* Analyses of a trial, newest first, without their series and peaks
  * (series and peaks arrays empty): new array of AdAnalysisRecord*. */
-GPtrArray *ad_analysis_record_list(AdDb *db, gint64 trial_id, GError **error);
+GPtrArray *ad_analysis_list(AdDb *db, gint64 trial_id, GError **error);
 
 G_END_DECLS
 

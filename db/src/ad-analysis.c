@@ -118,7 +118,7 @@ static guint8 *pack_samples(const double *v, gsize n)
   return blob;
 }
 
-gint64 ad_analysis_record_add(AdDb *db, AdAnalysisRecord *a, GError **error)
+gint64 ad_analysis_add(AdDb *db, AdAnalysisRecord *a, GError **error)
 {
   if (!validate(a, error))
     return 0;
@@ -235,7 +235,7 @@ static gboolean load_results(AdDb *db, AdAnalysisRecord *a, GError **error)
   return TRUE;
 }
 
-AdAnalysisRecord *ad_analysis_record_get(AdDb *db, gint64 id, GError **error)
+AdAnalysisRecord *ad_analysis_get(AdDb *db, gint64 id, GError **error)
 {
   sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, trial_id, parameters, engine_version, created_at"
                                     " FROM analyses WHERE id = ?1", error);
@@ -257,7 +257,7 @@ AdAnalysisRecord *ad_analysis_record_get(AdDb *db, gint64 id, GError **error)
   return a;
 }
 
-GPtrArray *ad_analysis_record_list(AdDb *db, gint64 trial_id, GError **error)
+GPtrArray *ad_analysis_list(AdDb *db, gint64 trial_id, GError **error)
 {
   sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, trial_id, parameters, engine_version, created_at"
                                     " FROM analyses WHERE trial_id = ?1 ORDER BY id DESC", error);

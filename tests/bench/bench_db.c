@@ -160,7 +160,7 @@ static void typical_session(AdDb *db, gint64 patient_id, const char *report_file
         ad_analysis_record_add_peak(a, name, "N.m", 12.5 + p, 2.0 + 0.1 * p);
         g_free(name);
       }
-      ad_analysis_record_add(db, a, NULL);
+      ad_analysis_add(db, a, NULL);
       ad_analysis_record_free(a);
     }
   }

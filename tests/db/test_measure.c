@@ -250,10 +250,10 @@ static void test_analysis(void)
   ad_analysis_record_add_peak(a, "peak elbow flexion torque", "N.m", 12.3, 2.25);
   ad_analysis_record_add_peak(a, "workspace volume", "m3", 0.081, NAN);
   GError *err = NULL;
-  gint64 id = ad_analysis_record_add(db, a, &err);
+  gint64 id = ad_analysis_add(db, a, &err);
   AD_CHECK_MSG(id > 0, "%s", err ? err->message : "");
   g_clear_error(&err);
-  AdAnalysisRecord *b = ad_analysis_record_get(db, id, NULL);
+  AdAnalysisRecord *b = ad_analysis_get(db, id, NULL);
   AD_CHECK(b && b->series->len == 2 && b->peaks->len == 2);
   if (b && b->series->len == 2) {
     AdSeries *s = b->series->pdata[0]; /* ordered by name: "T12y1" < "empty" */
@@ -270,9 +270,9 @@ static void test_analysis(void)
   ad_analysis_record_free(b);
   /* Duplicate series names are refused, and nothing is saved. */
   ad_analysis_record_add_series(a, "T12y1", "N.m", 0.0, 60.0, torque, 10);
-  AD_CHECK(ad_analysis_record_add(db, a, &err) == 0 && err && strstr(err->message, "twice"));
+  AD_CHECK(ad_analysis_add(db, a, &err) == 0 && err && strstr(err->message, "twice"));
   g_clear_error(&err);
-  GPtrArray *list = ad_analysis_record_list(db, trial_id, NULL);
+  GPtrArray *list = ad_analysis_list(db, trial_id, NULL);
   AD_CHECK(list && list->len == 1);
   g_ptr_array_unref(list);
   ad_analysis_record_free(a);
