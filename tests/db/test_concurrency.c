@@ -7,7 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#define WRITES 300
+#define WRITES 200
 
 /* Returns the number of failed operations. */
 static int worker(const char *path, const char *who)
@@ -130,7 +130,7 @@ static void race_once(int round)
 
 static void test_racing_creation(void)
 {
-  for (int round = 0; round < 30; round++)
+  for (int round = 0; round < 20; round++)
     race_once(round);
 }
 

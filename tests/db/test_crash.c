@@ -136,9 +136,12 @@ static void test_kill_while_writing(void)
       /* Anywhere in the first milliseconds: often inside the open. */
       g_usleep((gulong)g_rand_int_range(rand, 0, 15000));
     } else {
-      /* Wait until the child is writing, then 0 to 100 ms more, so that the
-       * kill lands among the writes even on a loaded machine. */
+      /* Wait for the child's first acknowledged write, then 0 to 100 ms
+       * more, so that the kill lands among the writes however slow the
+       * machine (or valgrind) is. */
       AD_CHECK(read(fds[0], &key, sizeof key) == (ssize_t)sizeof key && key == -1);
+      AD_CHECK(read(fds[0], &key, sizeof key) == (ssize_t)sizeof key && key >= 0);
+      g_array_append_val(acked, key);
       g_usleep((gulong)g_rand_int_range(rand, 0, 100000));
     }
     kill(pid, SIGKILL);
@@ -200,8 +203,7 @@ static void test_kill_while_writing(void)
   /* The test means something only if the kills hit writes. */
   printf("%lld acknowledged writes over %d kills, %d of them during writes\n",
          (long long)acked_total, KILLS, kills_during_writes);
-  AD_CHECK_MSG(kills_during_writes >= KILLS / 2 && acked_total >= KILLS,
-               "too few kills among writes to mean anything");
+  AD_CHECK(kills_during_writes == KILLS - (KILLS + 4) / 5);
   g_rand_free(rand);
   g_free(path);
 }

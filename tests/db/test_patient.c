@@ -158,7 +158,9 @@ static void test_validation(void)
   AdDb *db = fresh_db("validation.db");
   if (!db)
     return;
-  GDateTime *tomorrow_dt = g_date_time_add_days(g_date_time_new_now_local(), 1);
+  GDateTime *today_dt = g_date_time_new_now_local();
+  GDateTime *tomorrow_dt = g_date_time_add_days(today_dt, 1);
+  g_date_time_unref(today_dt);
   gchar *tomorrow = g_date_time_format(tomorrow_dt, "%Y-%m-%d");
   g_date_time_unref(tomorrow_dt);
   AdPatient *p;
