@@ -15,6 +15,9 @@ bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 # motion-analysis
 
 # database
+bench_targets += executable('bench-db', 'bench_db.c',
+  include_directories: [db_private_inc, config_inc],
+  dependencies: [db_dep, m_dep])
 
 # app-shell
 

@@ -16,3 +16,7 @@ test('cli-calibrate', find_program('test_calibrate.sh'),
   suite: 'cli', env: test_env, timeout: 120)
 
 # motion-analysis
+
+# database
+test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 60)
