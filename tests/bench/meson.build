@@ -13,6 +13,8 @@ bench_targets += executable('bench-simulate', 'bench_simulate.c', dependencies: 
 bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 
 # motion-analysis
+bench_targets += executable('bench-motion', 'bench_motion.c',
+  include_directories: test_inc, dependencies: core_dep)
 
 # database
 bench_targets += executable('bench-db', 'bench_db.c',

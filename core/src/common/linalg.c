@@ -85,24 +85,61 @@ AdStatus ad_la_sym_eig(double *w, double *a, int n)
   return info > 0 ? AD_ERR_NO_CONVERGE : status_from_info(info);
 }
 
-/* motion-analysis: banded and small symmetric positive definite systems. */
+/* motion-analysis: banded and small symmetric positive definite systems.
+ * The _work entry points skip LAPACKE's NaN scan and transposition: the
+ * callers check their data, and these run thousands of times per trial. */
 
 AdStatus ad_la_band_chol_factor(double *ab, int n, int kd)
 {
   AD_ASSERT(ab && n > 0 && kd >= 0);
   /* Row j of our n×(kd+1) array is column j of LAPACK's lower band
    * storage, i.e. LAPACK's column-major (kd+1)×n array with ldab = kd+1. */
-  return status_from_info(LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'L', n, kd, ab, kd + 1));
+  return status_from_info(LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', n, kd, ab, kd + 1));
 }
 
 AdStatus ad_la_band_chol_solve(const double *ab, int n, int kd, double *b)
 {
   AD_ASSERT(ab && b && n > 0 && kd >= 0);
-  return status_from_info(LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', n, kd, 1, ab, kd + 1, b, n));
+  return status_from_info(LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', n, kd, 1, ab, kd + 1, b, n));
 }
 
 AdStatus ad_la_spd_solve(double *a, int n, double *b, int nrhs)
 {
   AD_ASSERT(a && b && n > 0 && nrhs > 0);
+  if (n <= 8) {
+    /* Unblocked Cholesky in place (lower triangle, row-major): at this size
+     * LAPACK's call and blocking overhead costs more than the arithmetic,
+     * and the per-frame joint-angle fit solves thousands of these. */
+    for (int j = 0; j < n; j++) {
+      double d = a[j * n + j];
+      for (int k = 0; k < j; k++)
+        d -= a[j * n + k] * a[j * n + k];
+      if (!(d > 0.0))
+        return AD_ERR_SINGULAR;
+      d = sqrt(d);
+      a[j * n + j] = d;
+      for (int i = j + 1; i < n; i++) {
+        double v = a[i * n + j];
+        for (int k = 0; k < j; k++)
+          v -= a[i * n + k] * a[j * n + k];
+        a[i * n + j] = v / d;
+      }
+    }
+    for (int c = 0; c < nrhs; c++) {
+      for (int i = 0; i < n; i++) { /* L y = b */
+        double v = b[i * nrhs + c];
+        for (int k = 0; k < i; k++)
+          v -= a[i * n + k] * b[k * nrhs + c];
+        b[i * nrhs + c] = v / a[i * n + i];
+      }
+      for (int i = n - 1; i >= 0; i--) { /* Lᵀ x = y */
+        double v = b[i * nrhs + c];
+        for (int k = i + 1; k < n; k++)
+          v -= a[k * n + i] * b[k * nrhs + c];
+        b[i * nrhs + c] = v / a[i * n + i];
+      }
+    }
+    return AD_OK;
+  }
   return status_from_info(LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', n, nrhs, a, n, b, nrhs));
 }

@@ -42,34 +42,91 @@ static AdStatus predict(AdVec3 pred[AD_N_DYN_MARKERS], AdFkResult *fk, const AdM
   return AD_OK;
 }
 
-/* ∂marker/∂θ_j for all markers: forward kinematics with a unit rate on
- * joint j gives every body point's velocity. jac: 27 × 7 row-major. */
-static AdStatus jacobian(double jac[27 * NJ], const AdModel *m, const AdStaticTrial *st,
-                         const double th[NJ])
+/* ∂marker/∂θ_j for all markers: a marker on body s moves with every joint
+ * j proximal to it as a point on a body turning about the ground axis a_j
+ * through the joint centre P_j, ∂m/∂θ_j = a_j × (m − P_j). The axes are
+ * those of the elementary rotations of forward_kinematics.h, in ground,
+ * at the pose fk: shoulder −Y, then Rot_Y(−π/2 − θ0) ẑ, then the arm's x;
+ * elbow −(arm y), then the forearm's x; wrist −(forearm y), then the
+ * hand's z. (The tests check these columns against finite differences of
+ * the forward kinematics.) jac: 27 × 7 row-major. */
+static const int body_of[NJ] = {0, 0, 0, 1, 1, 2, 2};
+
+static void joint_axes(AdVec3 axis[NJ], AdVec3 centre[NJ], const AdFkResult *fk,
+                       const double th[NJ])
 {
-  AdJointState js;
-  memset(&js, 0, sizeof js);
-  memcpy(js.angle, th, sizeof js.angle);
-  for (int j = 0; j < NJ; j++) {
-    for (int i = 0; i < NJ; i++)
-      js.rate[i] = i == j;
-    AdFkResult fk;
-    AdStatus status = ad_fk_solve(m, &js, &fk, NULL);
-    if (status != AD_OK)
-      return status;
-    for (int s = 0; s < 3; s++) {
-      AdVec3 w = ad_m3_mul_v(fk.R[s], fk.omega[s]);
-      AdVec3 vc = ad_q_pos(fk.qd, s);
-      for (int k = 0; k < 3; k++) {
-        AdVec3 v = ad_v3_add(vc, ad_v3_cross(w, ad_m3_mul_v(fk.R[s], marker_body(m, st, s, k))));
-        int row = 3 * (3 * s + k);
-        jac[(row + 0) * NJ + j] = v.x;
-        jac[(row + 1) * NJ + j] = v.y;
-        jac[(row + 2) * NJ + j] = v.z;
-      }
+  double phi = -AD_PI / 2 - th[0];
+  axis[0] = ad_v3(0, -1, 0);
+  axis[1] = ad_v3(sin(phi), 0, cos(phi));
+  axis[2] = ad_m3_col(fk->R[0], 0);
+  axis[3] = ad_v3_scale(ad_m3_col(fk->R[0], 1), -1.0);
+  axis[4] = ad_m3_col(fk->R[1], 0);
+  axis[5] = ad_v3_scale(ad_m3_col(fk->R[1], 1), -1.0);
+  axis[6] = ad_m3_col(fk->R[2], 2);
+  static const int centre_of[NJ] = {AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_ELBOW,
+                                    AD_FK_ELBOW, AD_FK_WRIST, AD_FK_WRIST};
+  for (int j = 0; j < NJ; j++)
+    centre[j] = fk->point[centre_of[j]];
+}
+
+static void jacobian(double jac[27 * NJ], const AdFkResult *fk, const double th[NJ],
+                     const AdVec3 pred[AD_N_DYN_MARKERS])
+{
+  AdVec3 axis[NJ], centre[NJ];
+  joint_axes(axis, centre, fk, th);
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    int s = i / 3;
+    for (int j = 0; j < NJ; j++) {
+      AdVec3 v = body_of[j] <= s ? ad_v3_cross(axis[j], ad_v3_sub(pred[i], centre[j]))
+                                 : ad_v3(0, 0, 0);
+      jac[(3 * i + 0) * NJ + j] = v.x;
+      jac[(3 * i + 1) * NJ + j] = v.y;
+      jac[(3 * i + 2) * NJ + j] = v.z;
     }
   }
-  return AD_OK;
+}
+
+/* The second-order part of the Hessian of ½ Σ |m_i − p_i|²:
+ * S_jk = Σ_i (m_i − p_i) · ∂²m_i/∂θ_j∂θ_k. Turning joint k (proximal to or
+ * equal to j) turns a_j, P_j and m_i rigidly about a_k, so for k ≤ j
+ *   ∂²m/∂θ_k∂θ_j = (a_k × a_j) × (m − P_j) + a_j × (a_k × (m − P_j)).
+ * Adding S to JᵀJ makes the step Newton's: quadratic convergence even
+ * where the noisy markers leave a direction (the humeral rotation) weakly
+ * determined, where Gauss–Newton alone converges only linearly.
+ * s_low: lower triangle (j ≥ k), NJ × NJ row-major, added to. */
+static void second_order(double s_low[NJ * NJ], const AdFkResult *fk, const double th[NJ],
+                         const AdVec3 pred[AD_N_DYN_MARKERS], const AdVec3 pos[AD_N_DYN_MARKERS],
+                         const unsigned char present[AD_N_DYN_MARKERS])
+{
+  AdVec3 axis[NJ], centre[NJ];
+  joint_axes(axis, centre, fk, th);
+  /* With r = m − P_j and e = m − p: e·((a_k × a_j) × r) = (a_k × a_j)·(r × e)
+   * and e·(a_j × (a_k × r)) = a_k·(r × (e × a_j)); the marker sums
+   * W_j = Σ r × e and V_j = Σ r × (e × a_j) are taken once per joint. */
+  for (int j = 0; j < NJ; j++) {
+    AdVec3 wsum = ad_v3(0, 0, 0), vsum = ad_v3(0, 0, 0);
+    for (int i = 3 * body_of[j]; i < AD_N_DYN_MARKERS; i++) {
+      if (!present[i])
+        continue;
+      AdVec3 r = ad_v3_sub(pred[i], centre[j]), e = ad_v3_sub(pred[i], pos[i]);
+      wsum = ad_v3_add(wsum, ad_v3_cross(r, e));
+      vsum = ad_v3_add(vsum, ad_v3_cross(r, ad_v3_cross(e, axis[j])));
+    }
+    for (int k = 0; k <= j; k++)
+      s_low[j * NJ + k] +=
+          ad_v3_dot(ad_v3_cross(axis[k], axis[j]), wsum) + ad_v3_dot(axis[k], vsum);
+  }
+}
+
+AdStatus ad_kinematics_marker_jacobian(double jac[27 * 7], AdVec3 pred[AD_N_DYN_MARKERS],
+                                       const AdModel *m, const AdStaticTrial *st,
+                                       const double angle[7])
+{
+  AdFkResult fk;
+  AdStatus status = predict(pred, &fk, m, st, angle);
+  if (status == AD_OK)
+    jacobian(jac, &fk, angle, pred);
+  return status;
 }
 
 static double cost(const AdVec3 pred[AD_N_DYN_MARKERS], const AdVec3 pos[AD_N_DYN_MARKERS],
@@ -105,11 +162,10 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
     return status;
   double c = cost(pred, pos, present), mu = 1e-6;
   int converged = 0;
-  for (int it = 0; it < 30 && !converged; it++) {
-    status = jacobian(jac, m, st, th);
-    if (status != AD_OK)
-      return status;
+  for (int it = 0; it < 50 && !converged; it++) {
+    jacobian(jac, &fk, th, pred);
     double jtj[NJ * NJ] = {0}, jtr[NJ] = {0};
+    second_order(jtj, &fk, th, pred, pos, present);
     for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
       if (!present[i])
         continue;
@@ -124,7 +180,8 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
         }
       }
     }
-    /* Levenberg–Marquardt: damp until the step lowers the cost. */
+    /* Levenberg–Marquardt on the Newton matrix: damp until the step lowers
+     * the cost (and while the matrix is not positive definite). */
     for (int tries = 0; tries < 12; tries++) {
       double a[NJ * NJ], step[NJ];
       for (int r = 0; r < NJ; r++) {
@@ -152,7 +209,10 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
       if (ct <= c || norm < 1e-12) {
         memcpy(th, trial, sizeof th);
         memcpy(pred, pt, sizeof pred);
-        converged = norm < 1e-9 || c - ct < 1e-14 * (1.0 + c);
+        fk = fkt;
+        /* Newton converges quadratically: after a step of 1e-5 rad the
+         * remaining error is of order 1e-10 rad. */
+        converged = norm < 1e-5 || c - ct <= 1e-15 + 1e-12 * c;
         c = ct;
         mu = fmax(mu * 0.1, 1e-9);
         break;
@@ -164,16 +224,22 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
   }
   if (!converged)
     return AD_ERR_NO_CONVERGE;
-  memcpy(angle, th, sizeof th);
-  if (residual_m)
-    for (int s = 0; s < 3; s++) {
-      double ss = 0.0;
-      for (int k = 0; k < 3; k++) {
-        AdVec3 e = ad_v3_sub(pred[3 * s + k], pos[3 * s + k]);
-        ss += ad_v3_dot(e, e);
-      }
-      residual_m[s] = sqrt(ss / 3.0);
+  double res[3];
+  for (int s = 0; s < 3; s++) {
+    double ss = 0.0;
+    for (int k = 0; k < 3; k++) {
+      AdVec3 e = ad_v3_sub(pred[3 * s + k], pos[3 * s + k]);
+      ss += ad_v3_dot(e, e);
     }
+    res[s] = sqrt(ss / 3.0);
+  }
+  if (residual_m)
+    memcpy(residual_m, res, sizeof res);
+  /* A local minimum far from the markers is a failed fit, not a pose. */
+  if (res[0] > AD_KIN_MAX_RESIDUAL_M || res[1] > AD_KIN_MAX_RESIDUAL_M ||
+      res[2] > AD_KIN_MAX_RESIDUAL_M)
+    return AD_ERR_NO_CONVERGE;
+  memcpy(angle, th, sizeof th);
   return AD_OK;
 }
 
@@ -210,8 +276,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   double *sig = ang + n * NJ, *sd = sig + n * NJ, *sdd = sd + n * NJ;
   unsigned char *valid_sig = fitted + n;
   /* 1. Per-frame fit. */
-  double th[NJ] = {0};
-  int have = 0;
+  double th[NJ] = {0}, th_prev[NJ] = {0};
+  int have = 0; /* consecutive fitted frames just before this one (capped at 2) */
   size_t n_fitted = 0;
   for (size_t f = 0; f < n; f++) {
     const AdVec3 *pos = mt->pos + f * AD_N_DYN_MARKERS;
@@ -222,18 +288,23 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     for (int i = 0; i < AD_N_DYN_MARKERS; i++)
       all &= pr[i] != 0;
     if (all) {
-      double guess[NJ];
-      memcpy(guess, th, sizeof guess);
-      if (!have && !initial_guess(guess, m, st, pos))
-        all = 0;
-      if (all && ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
-        memcpy(th, guess, sizeof th);
-        fitted[f] = 1;
-        have = 1;
-        n_fitted++;
-      } else {
-        have = 0; /* restart from the SVD poses after a failure */
+      /* From the previous frame's angles, or (first frame, after a gap, or
+       * when that fails) from the SVD poses of the segments. */
+      for (int attempt = have ? 0 : 1; attempt < 2 && !fitted[f]; attempt++) {
+        double guess[NJ];
+        /* Extrapolate the last two fitted frames (fewer iterations). */
+        for (int j = 0; j < NJ; j++)
+          guess[j] = have >= 2 ? 2.0 * th[j] - th_prev[j] : th[j];
+        if (attempt == 1 && !initial_guess(guess, m, st, pos))
+          break;
+        if (ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
+          memcpy(th_prev, th, sizeof th);
+          memcpy(th, guess, sizeof th);
+          fitted[f] = 1;
+          n_fitted++;
+        }
       }
+      have = fitted[f] ? (have < 2 ? have + 1 : 2) : 0;
     } else {
       have = 0;
     }
@@ -254,20 +325,19 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   out->cutoff_max_hz = 0.0;
   out->n_filled = 0;
   AdStatus status = AD_OK;
-  for (int j = 0; j < NJ && status == AD_OK; j++) {
-    AdSmoothReport rep;
-    status = ad_smooth(w, smooth, mt->rate_hz, n, ang + (size_t)j * n, fitted,
-                       sig + (size_t)j * n, sd + (size_t)j * n, sdd + (size_t)j * n,
-                       j == 0 ? valid_sig : NULL, &rep, err);
-    if (status != AD_OK) {
-      char why[AD_ERROR_MESSAGE_SIZE];
-      snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
-      ad_error_set(err, status, "%s angle: %s", ad_fk_angle_name(j), why);
-      break;
+  AdSmoothReport rep[NJ];
+  status = ad_smooth_many(w, smooth, mt->rate_hz, n, NJ, ang, fitted, sig, sd, sdd, valid_sig,
+                          rep, err);
+  if (status != AD_OK) {
+    char why[AD_ERROR_MESSAGE_SIZE];
+    snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
+    ad_error_set(err, status, "joint angles: %s", why);
+  } else {
+    for (int j = 0; j < NJ; j++) {
+      out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep[j].cutoff_hz);
+      out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep[j].cutoff_hz);
+      out->n_filled += rep[j].n_filled;
     }
-    out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
-    out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
-    out->n_filled += rep.n_filled;
   }
   /* 3. Forward kinematics of the smoothed angles. */
   for (size_t f = 0; f < n && status == AD_OK; f++) {
