@@ -46,6 +46,7 @@ struct _AdWindow {
   guint notification_timeout;
   gboolean exit_when_ready; /* ARMDYN_EXIT_WHEN_READY: benchmark of the start-up */
   gulong ready_handler;     /* "draw" handler that reports the first usable frame */
+  gulong first_frame_handler; /* "draw" handler that reports the first frame at all */
 };
 
 G_DEFINE_FINAL_TYPE(AdWindow, ad_window, GTK_TYPE_APPLICATION_WINDOW)
@@ -129,20 +130,39 @@ static gpointer open_job(AdJob *job, gpointer data, GError **error)
   return db;
 }
 
+/* Milliseconds since ARMDYN_BENCH_T0 (a g_get_monotonic_time() value, in
+ * µs, that the benchmark sets when it starts the process), or -1. */
+static double bench_ms(void)
+{
+  const char *t0 = g_getenv("ARMDYN_BENCH_T0");
+  if (!t0)
+    return -1.0;
+  return (double)(g_get_monotonic_time() - g_ascii_strtoll(t0, NULL, 10)) / 1e3;
+}
+
 static gboolean report_ready(gpointer user_data)
 {
   AdWindow *self = user_data;
   /* Read by tests/bench/bench-app-startup.c. */
-  g_print("armdyn: ready, %u patients listed\n", ad_patient_list_get_n_rows(self->patient_list));
+  g_print("armdyn: ready at %.1f ms, %u patients listed\n", bench_ms(),
+          ad_patient_list_get_n_rows(self->patient_list));
   g_application_quit(g_application_get_default());
   return G_SOURCE_REMOVE;
 }
 
-static gboolean on_first_draw(GtkWidget *widget, cairo_t *cr, gpointer user_data)
+static gboolean on_ready_draw(GtkWidget *widget, cairo_t *cr, gpointer user_data)
 {
   AdWindow *self = AD_WINDOW(widget);
   g_clear_signal_handler(&self->ready_handler, widget);
   g_idle_add(report_ready, self);
+  return FALSE;
+}
+
+static gboolean on_first_frame(GtkWidget *widget, cairo_t *cr, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(widget);
+  g_clear_signal_handler(&self->first_frame_handler, widget);
+  g_print("armdyn: first frame at %.1f ms\n", bench_ms());
   return FALSE;
 }
 
@@ -178,7 +198,7 @@ static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
   }
   set_db(self, db);
   if (self->exit_when_ready)
-    self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_first_draw), NULL);
+    self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_ready_draw), NULL);
   g_object_unref(self);
 }
 
@@ -798,6 +818,9 @@ static void ad_window_init(AdWindow *self)
                                   self);
   enable(self, "analyse", FALSE);
   self->exit_when_ready = g_getenv("ARMDYN_EXIT_WHEN_READY") != NULL;
+  if (self->exit_when_ready)
+    self->first_frame_handler =
+        g_signal_connect_after(self, "draw", G_CALLBACK(on_first_frame), NULL);
 }
 
 AdWindow *ad_window_new(AdApplication *app)

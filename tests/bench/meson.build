@@ -11,7 +11,15 @@ bench_targets = []
 
 # database
 
-# app-shell
+# app-shell: start to usable window, and patient search among 100 000
+# (run under xvfb-run: build/tests/bench/bench-app-startup).
+bench_app_startup = executable('bench-app-startup', 'bench-app-startup.c',
+  include_directories: config_inc,
+  c_args: ['-DBUILD_ROOT="@0@"'.format(meson.project_build_root())],
+  dependencies: [ui_dep],
+  build_by_default: false,
+  install: false)
+bench_targets += bench_app_startup
 
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
