@@ -48,3 +48,11 @@ test('widgets', test_widgets,
 test('po-italian-complete', files('check-translations.sh'),
   args: [meson.project_source_root()],
   suite: 'ui')
+
+# `meson install --destdir` gives a complete application.
+test('install-destdir', files('check-install.sh'),
+  args: [meson.project_build_root(), get_option('prefix'), get_option('datadir')],
+  depends: [armdyn_gui, armdyn_cli],
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)
