@@ -102,6 +102,7 @@ static const struct {
     {"win.new-session", {"<Primary><Shift>n", NULL}},
     {"win.show-help-overlay", {"<Primary>question", "<Primary>F1", NULL}},
     {"win.close", {"<Primary>w", NULL}},
+    {"win.show-menu", {"F10", NULL}},
 };
 
 void ad_application_load_style(void)

@@ -104,6 +104,8 @@ gboolean ad_patient_list_refresh(AdPatientList *self, GError **error)
                                       p->code ? p->code : "", -1);
   }
   gtk_tree_view_set_model(self->tree, GTK_TREE_MODEL(self->store));
+  /* Setting the model again clears the columns' sort arrows. */
+  show_sort_indicator(self);
 
   g_autofree char *count = NULL;
   if (rows->len > AD_PATIENT_LIST_MAX_ROWS)
@@ -198,6 +200,19 @@ void ad_patient_list_set_sort(AdPatientList *self, AdPatientSort sort, gboolean 
   self->descending = descending;
   show_sort_indicator(self);
   ad_patient_list_refresh(self, NULL);
+}
+
+gboolean ad_patient_list_handle_key(AdPatientList *self, GdkEvent *event)
+{
+  g_return_val_if_fail(AD_IS_PATIENT_LIST(self), GDK_EVENT_PROPAGATE);
+  if (gtk_widget_has_focus(GTK_WIDGET(self->search_entry)))
+    return GDK_EVENT_PROPAGATE;
+  gboolean handled = gtk_search_entry_handle_event(self->search_entry, event);
+  if (handled == GDK_EVENT_STOP) {
+    gtk_widget_grab_focus(GTK_WIDGET(self->search_entry));
+    gtk_editable_set_position(GTK_EDITABLE(self->search_entry), -1);
+  }
+  return handled;
 }
 
 void ad_patient_list_focus_search(AdPatientList *self)

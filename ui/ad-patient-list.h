@@ -31,6 +31,10 @@ void ad_patient_list_set_db(AdPatientList *self, AdDb *db);
  * FALSE (and shows the reason in the count line) when the query failed. */
 gboolean ad_patient_list_refresh(AdPatientList *self, GError **error);
 
+/* Type-to-search: a printable key typed anywhere on the Patients level
+ * starts a search. Returns GDK_EVENT_STOP when the key was taken. */
+gboolean ad_patient_list_handle_key(AdPatientList *self, GdkEvent *event);
+
 /* Puts the keyboard focus in the search entry, its text selected. */
 void ad_patient_list_focus_search(AdPatientList *self);
 

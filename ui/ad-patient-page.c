@@ -26,24 +26,36 @@ G_DEFINE_FINAL_TYPE(AdPatientPage, ad_patient_page, GTK_TYPE_SCROLLED_WINDOW)
 enum { SIGNAL_SESSION_ACTIVATED, N_SIGNALS };
 static guint signals[N_SIGNALS];
 
-static void add_detail(GtkGrid *grid, int index, const char *label, const char *value)
+/* Two label/value pairs per row, so the details fit in a glance; a
+ * `wide` value (notes) takes a whole row of its own. */
+static void add_detail(GtkGrid *grid, int *index, const char *label, const char *value,
+                       gboolean wide)
 {
-  /* Two label/value pairs per row: the details fit in a glance. */
-  int row = index / 2, col = (index % 2) * 2;
+  if (wide && *index % 2)
+    (*index)++;
+  int row = *index / 2, col = (*index % 2) * 2;
   GtkWidget *l = gtk_label_new(label);
   gtk_label_set_xalign(GTK_LABEL(l), 1.0);
+  gtk_widget_set_valign(l, GTK_ALIGN_START);
   gtk_style_context_add_class(gtk_widget_get_style_context(l), "dim-label");
   GtkWidget *v = gtk_label_new(value && *value ? value : "—");
   gtk_label_set_xalign(GTK_LABEL(v), 0.0);
   gtk_label_set_selectable(GTK_LABEL(v), TRUE);
-  gtk_label_set_line_wrap(GTK_LABEL(v), TRUE);
-  gtk_label_set_max_width_chars(GTK_LABEL(v), 40);
+  gtk_widget_set_can_focus(v, FALSE);
   gtk_widget_set_hexpand(v, TRUE);
-  gtk_widget_set_valign(l, GTK_ALIGN_START);
+  if (wide) {
+    gtk_label_set_line_wrap(GTK_LABEL(v), TRUE);
+    gtk_label_set_width_chars(GTK_LABEL(v), 60);
+    gtk_label_set_max_width_chars(GTK_LABEL(v), 100);
+  } else {
+    gtk_label_set_ellipsize(GTK_LABEL(v), PANGO_ELLIPSIZE_END);
+    gtk_widget_set_tooltip_text(v, value);
+  }
   gtk_grid_attach(grid, l, col, row, 1, 1);
-  gtk_grid_attach(grid, v, col + 1, row, 1, 1);
+  gtk_grid_attach(grid, v, col + 1, row, wide ? 3 : 1, 1);
   gtk_widget_show(l);
   gtk_widget_show(v);
+  *index += wide ? 2 : 1;
 }
 
 static GtkWidget *session_row(const AdSession *s)
@@ -136,14 +148,15 @@ gboolean ad_patient_page_load(AdPatientPage *self, AdDb *db, gint64 id, GError *
   g_autofree char *consent = p->consent ? g_strdup_printf(_("Given on %s"), consent_date)
                                         : g_strdup(_("Not recorded"));
   int i = 0;
-  add_detail(self->details_grid, i++, _("Body mass"), mass);
-  add_detail(self->details_grid, i++, _("Height"), height);
-  add_detail(self->details_grid, i++, _("Dominant side"), ad_side_label(p->dominant_side));
-  add_detail(self->details_grid, i++, _("Affected side"), ad_side_label(p->affected_side));
-  add_detail(self->details_grid, i++, _("Diagnosis"), p->diagnosis);
-  add_detail(self->details_grid, i++, _("Record number"), p->code);
-  add_detail(self->details_grid, i++, _("Consent"), consent);
-  add_detail(self->details_grid, i++, _("Notes"), p->notes);
+  GtkGrid *g = self->details_grid;
+  add_detail(g, &i, _("Body mass"), mass, FALSE);
+  add_detail(g, &i, _("Height"), height, FALSE);
+  add_detail(g, &i, _("Dominant side"), ad_side_label(p->dominant_side), FALSE);
+  add_detail(g, &i, _("Affected side"), ad_side_label(p->affected_side), FALSE);
+  add_detail(g, &i, _("Record number"), p->code, FALSE);
+  add_detail(g, &i, _("Consent"), consent, FALSE);
+  add_detail(g, &i, _("Diagnosis"), p->diagnosis, TRUE);
+  add_detail(g, &i, _("Notes"), p->notes, TRUE);
 
   children = gtk_container_get_children(GTK_CONTAINER(self->session_list));
   for (GList *l = children; l; l = l->next)

@@ -28,6 +28,7 @@ struct _AdWindow {
 
   GtkHeaderBar *header_bar;
   GtkWidget *back_button;
+  GtkMenuButton *menu_button;
   GtkButton *primary_button;
   GtkWidget *saved_label;
   AdWorkerBar *worker_bar;
@@ -707,6 +708,13 @@ static void on_analyse(GSimpleAction *a, GVariant *v, gpointer user_data)
   /* Disabled until the analysis screens exist (see update_header). */
 }
 
+static void on_show_menu(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(self->menu_button),
+                               !gtk_toggle_button_get_active(GTK_TOGGLE_BUTTON(self->menu_button)));
+}
+
 static const GActionEntry win_entries[] = {
     {.name = "go-back", .activate = on_go_back},
     {.name = "open-database", .activate = on_open_database},
@@ -721,6 +729,7 @@ static const GActionEntry win_entries[] = {
     {.name = "new-session", .activate = on_new_session},
     {.name = "analyse", .activate = on_analyse},
     {.name = "close", .activate = on_close},
+    {.name = "show-menu", .activate = on_show_menu},
 };
 
 /* ---- recent files and geometry ------------------------------------------ */
@@ -745,6 +754,18 @@ static void rebuild_recent(AdWindow *self)
 static void on_recent_changed(GSettings *settings, const char *key, AdWindow *self)
 {
   rebuild_recent(self);
+}
+
+static gboolean on_key_press(GtkWidget *widget, GdkEventKey *event)
+{
+  AdWindow *self = AD_WINDOW(widget);
+  /* Accelerators and the focused widget first (an entry keeps its keys);
+   * what is left on the Patients level goes to the search. */
+  if (GTK_WIDGET_CLASS(ad_window_parent_class)->key_press_event(widget, event))
+    return GDK_EVENT_STOP;
+  if (g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "patients") == 0)
+    return ad_patient_list_handle_key(self->patient_list, (GdkEvent *)event);
+  return GDK_EVENT_PROPAGATE;
 }
 
 static gboolean on_delete_event(GtkWidget *widget, GdkEventAny *event)
@@ -783,6 +804,7 @@ static void ad_window_class_init(AdWindowClass *klass)
   GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
   G_OBJECT_CLASS(klass)->dispose = ad_window_dispose;
   wc->delete_event = on_delete_event;
+  wc->key_press_event = on_key_press;
 
   g_type_ensure(AD_TYPE_WORKER_BAR);
   g_type_ensure(AD_TYPE_PATIENT_LIST);
@@ -792,6 +814,7 @@ static void ad_window_class_init(AdWindowClass *klass)
 #define BIND(name) gtk_widget_class_bind_template_child(wc, AdWindow, name)
   BIND(header_bar);
   BIND(back_button);
+  BIND(menu_button);
   BIND(primary_button);
   BIND(saved_label);
   BIND(worker_bar);
