@@ -56,3 +56,11 @@ test('install-destdir', files('check-install.sh'),
   suite: 'ui',
   is_parallel: false,
   timeout: 120)
+
+# One instance: a second start hands its file to the running window.
+test('e2e-single-instance', files('e2e-single-instance.sh'),
+  args: [armdyn_gui, db_probe],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)

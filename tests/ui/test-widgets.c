@@ -597,6 +597,50 @@ static void test_window(void)
   }
   gtk_widget_destroy(GTK_WIDGET(prefs));
 
+  /* Delete asks first and names what goes with the patient (1 session);
+   * Cancel keeps everything, Delete removes the patient and its session. */
+  for (int attempt = 0; attempt < 2; attempt++) {
+    AD_CHECK(ad_window_show_patient(win, id));
+    g_action_group_activate_action(G_ACTION_GROUP(win), "delete-patient", NULL);
+    GtkWidget *confirm = NULL;
+    GList *tops = gtk_window_list_toplevels();
+    for (GList *l = tops; l; l = l->next)
+      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
+        confirm = l->data;
+    g_list_free(tops);
+    AD_CHECK(confirm != NULL);
+    if (!confirm)
+      break;
+    g_autofree char *primary = NULL, *secondary = NULL;
+    g_object_get(confirm, "text", &primary, "secondary-text", &secondary, NULL);
+    AD_CHECK_MSG(g_strcmp0(primary, "Delete “Anna Bianchi”?") == 0, "%s", primary);
+    AD_CHECK_MSG(secondary && strstr(secondary, "1 session") != NULL, "%s", secondary);
+    gtk_dialog_response(GTK_DIALOG(confirm), attempt == 0 ? GTK_RESPONSE_CANCEL
+                                                          : GTK_RESPONSE_ACCEPT);
+    g_autoptr(GError) gerr = NULL;
+    g_autoptr(AdPatient) still = ad_patient_get(ad_window_get_db(win), id, &gerr);
+    if (attempt == 0) {
+      AD_CHECK(still != NULL);
+    } else {
+      AD_CHECK(still == NULL && g_error_matches(gerr, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND));
+      AD_CHECK(g_strcmp0(ad_window_get_level(win), "patients") == 0);
+      AD_CHECK(g_strcmp0(ad_patient_list_get_state(ad_window_get_patient_list(win)), "empty") ==
+               0);
+    }
+  }
+
+  /* Type-to-search: a letter typed on the list starts the search. */
+  ad_patient_list_set_search_text(ad_window_get_patient_list(win), "");
+  GdkEvent *key = gdk_event_new(GDK_KEY_PRESS);
+  key->key.window = g_object_ref(gtk_widget_get_window(GTK_WIDGET(win)));
+  key->key.keyval = GDK_KEY_q;
+  key->key.string = g_strdup("q");
+  key->key.length = 1;
+  gdk_event_set_device(key, gdk_seat_get_keyboard(gdk_display_get_default_seat(
+                                gtk_widget_get_display(GTK_WIDGET(win)))));
+  AD_CHECK(ad_patient_list_handle_key(ad_window_get_patient_list(win), key) == GDK_EVENT_STOP);
+  gdk_event_free(key);
+
   gtk_widget_destroy(GTK_WIDGET(win));
   g_object_unref(app);
 }
