@@ -52,7 +52,8 @@ gnome.post_install(
   gtk_update_icon_cache: true,
   update_desktop_database: true)
 
-# calibrate-reconstruct (cubes/)
+# calibrate-reconstruct: calibration cube definitions
+install_data('cubes/cube-1m.csv', install_dir: get_option('datadir') / meson.project_name() / 'cubes')
 
 # motion-analysis (protocols/)
 
