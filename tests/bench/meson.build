@@ -13,6 +13,9 @@ bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
 # motion-analysis
 
 # database
+bench_targets += executable('bench-db', 'bench_db.c',
+  include_directories: [db_private_inc, config_inc],
+  dependencies: [db_dep, m_dep])
 
 # app-shell: start to usable window, and patient search among 100 000
 # (run under xvfb-run: build/tests/bench/bench-app-startup).
