@@ -2,14 +2,14 @@
  *
  * The frame that the calibration, digitising, analysis and report screens
  * plug into. A step's state comes from what the store holds for the
- * session; until those tables exist in the store API every step starts
- * "to do" with the reason saying what it waits for.
+ * session (ad-session-state.c).
  */
 #include "config.h"
 
 #include "ad-session-page.h"
 
 #include "ad-format.h"
+#include "ad-session-state.h"
 
 #include <glib/gi18n.h>
 
@@ -235,14 +235,21 @@ gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError *
     ad_session_free(s);
     return FALSE;
   }
+  AdStepStatus status[AD_N_STEPS] = {{AD_STEP_STATE_TODO, NULL}};
+  if (!ad_session_state_compute(db, id, status, error)) {
+    ad_session_free(s);
+    ad_patient_free(p);
+    return FALSE;
+  }
   ad_session_free(self->session);
   ad_patient_free(self->patient);
   self->session = s;
   self->patient = p;
   for (int i = 0; i < AD_N_STEPS; i++)
-    ad_session_page_set_step_state(self, (AdSessionStep)i, AD_STEP_STATE_TODO,
-                                   _(steps[i].todo_reason));
+    ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
+  ad_step_status_clear(status);
   int first = 0;
+  /* The first step that is not done is what to do next. */
   while (first < AD_N_STEPS - 1 && self->step[first].state == AD_STEP_STATE_DONE)
     first++;
   ad_session_page_show_step(self, (AdSessionStep)first);

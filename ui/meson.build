@@ -21,6 +21,7 @@ ui_sources = files(
   'ad-preferences.c',
   'ad-session-dialog.c',
   'ad-session-page.c',
+  'ad-session-state.c',
   'ad-window.c',
   'ad-worker-bar.c',
 )

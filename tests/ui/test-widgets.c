@@ -15,6 +15,7 @@
 #include "ad-patient-list.h"
 #include "ad-preferences.h"
 #include "ad-session-page.h"
+#include "ad-session-state.h"
 #include "ad-settings.h"
 #include "ad-window.h"
 #include "ad-worker-bar.h"
@@ -493,6 +494,88 @@ static void test_session_page(void)
   GtkWidget *screen = gtk_label_new("the report screen");
   ad_session_page_set_step_widget(page, AD_STEP_REPORT, screen);
   AD_CHECK(ad_session_page_get_current_step(page) == AD_STEP_REPORT);
+
+  /* The states follow what the store holds. Two cameras, camera 2 with a
+   * 3D error of 6.1 mm (> 5 mm): the calibration needs attention and says
+   * which camera and why. */
+  gint64 cam[2];
+  for (int i = 0; i < 2; i++) {
+    g_autoptr(AdCamera) c = ad_camera_new();
+    c->session_id = s->id;
+    c->camera_index = i;
+    cam[i] = ad_camera_add(db, c, &error);
+    AD_CHECK_MSG(cam[i] > 0, "%s", error ? error->message : "");
+    g_clear_error(&error);
+  }
+  const double err_mm[2][2] = {{1.2, 6.1}, {1.2, 1.8}};
+  AdStepStatus st[AD_N_STEPS] = {{AD_STEP_STATE_TODO, NULL}};
+  AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
+  AD_CHECK(st[AD_STEP_CALIBRATION].state == AD_STEP_STATE_TODO);
+  AD_CHECK(g_strcmp0(st[AD_STEP_CALIBRATION].reason, "No camera calibrated yet") == 0);
+  for (int round = 0; round < 2; round++) {
+    for (int i = 0; i < 2; i++) {
+      g_autoptr(AdCalibration) k = ad_calibration_new();
+      k->camera_id = cam[i];
+      k->image_frame = -1;
+      k->n_params = 11;
+      for (int j = 0; j < 11; j++)
+        k->dlt[j] = 1.0 + j;
+      k->rms_residual_px = 0.4;
+      k->error_3d_mm = err_mm[round][i];
+      AD_CHECK_MSG(ad_calibration_add(db, k, &error) > 0, "%s", error ? error->message : "");
+      g_clear_error(&error);
+    }
+    AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
+    if (round == 0) {
+      AD_CHECK(st[AD_STEP_CALIBRATION].state == AD_STEP_STATE_ATTENTION);
+      AD_CHECK_MSG(g_strcmp0(st[AD_STEP_CALIBRATION].reason, "camera 2: 3D error 6.1 mm") == 0,
+                   "%s", st[AD_STEP_CALIBRATION].reason);
+    } else {
+      /* Recalibrated: the latest calibration counts. */
+      AD_CHECK(st[AD_STEP_CALIBRATION].state == AD_STEP_STATE_DONE);
+      AD_CHECK_MSG(g_strcmp0(st[AD_STEP_CALIBRATION].reason,
+                             "2 cameras, 3D error up to 1.8 mm") == 0,
+                   "%s", st[AD_STEP_CALIBRATION].reason);
+    }
+  }
+  AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_TODO);
+  AD_CHECK(st[AD_STEP_ANALYSIS].state == AD_STEP_STATE_TODO);
+  /* A static and two dynamic trials, one of them analysed. */
+  gint64 dyn[2] = {0, 0};
+  for (int i = 0; i < 3; i++) {
+    g_autoptr(AdTrial) t = ad_trial_new();
+    t->session_id = s->id;
+    t->kind = i == 0 ? AD_TRIAL_STATIC : AD_TRIAL_DYNAMIC;
+    t->frame_rate_hz = 60.0;
+    t->frame_count = 600;
+    gint64 tid = ad_trial_add(db, t, &error);
+    AD_CHECK_MSG(tid > 0, "%s", error ? error->message : "");
+    g_clear_error(&error);
+    if (i > 0)
+      dyn[i - 1] = tid;
+  }
+  {
+    g_autoptr(AdAnalysis) a = ad_analysis_new();
+    a->trial_id = dyn[0];
+    a->parameters = g_strdup("cutoff_hz=15");
+    a->engine_version = g_strdup("test");
+    AD_CHECK_MSG(ad_analysis_add(db, a, &error) > 0, "%s", error ? error->message : "");
+    g_clear_error(&error);
+  }
+  AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
+  AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_DONE);
+  AD_CHECK(st[AD_STEP_DYNAMIC_TRIALS].state == AD_STEP_STATE_DONE);
+  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, "2 trials recorded") == 0, "%s",
+               st[AD_STEP_DYNAMIC_TRIALS].reason);
+  AD_CHECK(st[AD_STEP_ANALYSIS].state == AD_STEP_STATE_TODO);
+  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_ANALYSIS].reason, "1 of 2 trials analysed") == 0, "%s",
+               st[AD_STEP_ANALYSIS].reason);
+  AD_CHECK(st[AD_STEP_REPORT].state == AD_STEP_STATE_TODO);
+  /* The page shows the first step not done: the analysis. */
+  AD_CHECK(ad_session_page_load(page, db, s->id, NULL));
+  AD_CHECK(ad_session_page_get_step_state(page, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE);
+  AD_CHECK(ad_session_page_get_current_step(page) == AD_STEP_ANALYSIS);
+  ad_step_status_clear(st);
   g_object_unref(page);
   ad_db_close(db);
 }

@@ -1,0 +1,160 @@
+/* ad-session-state.c — each workflow step's state from the store.
+ *
+ * The rules follow DESIGN §1 and UI.md: a session needs at least two
+ * calibrated cameras (3D reconstruction uses two views), a calibration
+ * whose 3D error exceeds AD_CALIBRATION_ACCEPTABLE_MM needs attention, a
+ * static trial, at least one dynamic trial, an analysis of every dynamic
+ * trial and a report. A later step that waits for an earlier one says so.
+ */
+#include "config.h"
+
+#include "ad-session-state.h"
+
+#include "ad-format.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <string.h>
+
+void ad_step_status_clear(AdStepStatus status[AD_N_STEPS])
+{
+  for (int i = 0; i < AD_N_STEPS; i++)
+    g_clear_pointer(&status[i].reason, g_free);
+}
+
+static void set(AdStepStatus *s, AdStepState state, char *reason)
+{
+  s->state = state;
+  g_free(s->reason);
+  s->reason = reason;
+}
+
+static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, GError **error)
+{
+  g_autoptr(GPtrArray) cameras = ad_camera_list(db, session_id, error);
+  if (!cameras)
+    return FALSE;
+  guint calibrated = 0;
+  double worst_mm = 0.0;
+  for (guint i = 0; i < cameras->len; i++) {
+    const AdCamera *c = cameras->pdata[i];
+    g_autoptr(GError) local = NULL;
+    g_autoptr(AdCalibration) k = ad_calibration_latest(db, c->id, &local);
+    if (!k) {
+      if (!g_error_matches(local, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND)) {
+        g_propagate_error(error, g_steal_pointer(&local));
+        return FALSE;
+      }
+      continue;
+    }
+    calibrated++;
+    if (isfinite(k->error_3d_mm) && k->error_3d_mm > AD_CALIBRATION_ACCEPTABLE_MM) {
+      /* Translators: a calibration that needs redoing; "%d" is the camera
+       * number (from 1), "%.1f mm" its 3D error. */
+      set(s, AD_STEP_STATE_ATTENTION,
+          g_strdup_printf(_("camera %d: 3D error %.1f mm"), c->camera_index + 1, k->error_3d_mm));
+      return TRUE;
+    }
+    if (isfinite(k->error_3d_mm) && k->error_3d_mm > worst_mm)
+      worst_mm = k->error_3d_mm;
+  }
+  if (calibrated == 0)
+    set(s, AD_STEP_STATE_TODO, g_strdup(_("No camera calibrated yet")));
+  else if (calibrated < 2 || calibrated < cameras->len)
+    set(s, AD_STEP_STATE_TODO,
+        /* Translators: %u of %u cameras calibrated. */
+        g_strdup_printf(_("%u of %u cameras calibrated; two are needed"), calibrated,
+                        MAX(cameras->len, 2u)));
+  else
+    set(s, AD_STEP_STATE_DONE,
+        /* Translators: all cameras calibrated; "%.1f mm" is the largest 3D error. */
+        g_strdup_printf(ngettext("%u camera, 3D error up to %.1f mm",
+                                 "%u cameras, 3D error up to %.1f mm", calibrated),
+                        calibrated, worst_mm));
+  return TRUE;
+}
+
+gboolean ad_session_state_compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS],
+                                  GError **error)
+{
+  g_return_val_if_fail(db != NULL, FALSE);
+  AdStepStatus st[AD_N_STEPS] = {{AD_STEP_STATE_TODO, NULL}};
+  if (!calibration_state(db, session_id, &st[AD_STEP_CALIBRATION], error))
+    return FALSE;
+  gboolean calibrated = st[AD_STEP_CALIBRATION].state == AD_STEP_STATE_DONE;
+
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, session_id, error);
+  if (!trials) {
+    ad_step_status_clear(st);
+    return FALSE;
+  }
+  guint n_static = 0, n_dynamic = 0, n_analysed = 0;
+  for (guint i = 0; i < trials->len; i++) {
+    const AdTrial *t = trials->pdata[i];
+    if (t->kind == AD_TRIAL_STATIC) {
+      n_static++;
+      continue;
+    }
+    n_dynamic++;
+    g_autoptr(GPtrArray) analyses = ad_analysis_list(db, t->id, error);
+    if (!analyses) {
+      ad_step_status_clear(st);
+      return FALSE;
+    }
+    if (analyses->len > 0)
+      n_analysed++;
+  }
+  g_autoptr(GPtrArray) reports = ad_report_list(db, session_id, error);
+  if (!reports) {
+    ad_step_status_clear(st);
+    return FALSE;
+  }
+
+  if (n_static > 0)
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("Recorded")));
+  else
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_TODO,
+        g_strdup(calibrated ? _("No static trial yet") : _("Waits for the calibration")));
+
+  if (n_dynamic > 0)
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_DONE,
+        g_strdup_printf(ngettext("%u trial recorded", "%u trials recorded", n_dynamic),
+                        n_dynamic));
+  else
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_TODO, g_strdup(_("No trial recorded yet")));
+
+  if (n_dynamic > 0 && n_analysed == n_dynamic)
+    set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_DONE,
+        g_strdup_printf(ngettext("%u trial analysed", "%u trials analysed", n_analysed),
+                        n_analysed));
+  else if (n_analysed > 0)
+    set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_TODO,
+        /* Translators: some of the dynamic trials are analysed. */
+        g_strdup_printf(_("%u of %u trials analysed"), n_analysed, n_dynamic));
+  else if (n_static > 0 && n_dynamic > 0)
+    set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_TODO, g_strdup(_("Ready to analyse")));
+  else
+    set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_TODO,
+        g_strdup(_("Needs a static and a dynamic trial")));
+
+  if (reports->len > 0) {
+    const AdReport *r = reports->pdata[reports->len - 1];
+    g_autofree char *date = NULL;
+    if (r->created_at && strlen(r->created_at) >= 10) {
+      g_autofree char *day = g_strndup(r->created_at, 10);
+      date = ad_format_date(day);
+    }
+    set(&st[AD_STEP_REPORT], AD_STEP_STATE_DONE,
+        /* Translators: %s is the date the report was made. */
+        date ? g_strdup_printf(_("Made on %s"), date) : g_strdup(_("Made")));
+  } else {
+    set(&st[AD_STEP_REPORT], AD_STEP_STATE_TODO,
+        g_strdup(st[AD_STEP_ANALYSIS].state == AD_STEP_STATE_DONE ? _("Ready to write")
+                                                                   : _("Needs an analysis")));
+  }
+  for (int i = 0; i < AD_N_STEPS; i++) {
+    g_free(out[i].reason);
+    out[i] = st[i];
+  }
+  return TRUE;
+}
