@@ -162,7 +162,9 @@ static int ad_application_handle_local_options(GApplication *app, GVariantDict *
     return 0;
   }
   const char *db = NULL;
-  gboolean demo = g_variant_dict_lookup(options, "demo", "b", &demo) && demo;
+  gboolean demo = FALSE;
+  if (!g_variant_dict_lookup(options, "demo", "b", &demo))
+    demo = FALSE;
   if (!g_variant_dict_lookup(options, "db", "^&ay", &db))
     db = NULL;
   if (!db && !demo)

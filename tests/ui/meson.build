@@ -64,3 +64,11 @@ test('e2e-single-instance', files('e2e-single-instance.sh'),
   suite: 'ui',
   is_parallel: false,
   timeout: 120)
+
+# The language follows the system (Italian here).
+test('e2e-italian', files('e2e-italian.sh'),
+  args: [armdyn_gui, db_probe],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)
