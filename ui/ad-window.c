@@ -28,6 +28,7 @@ struct _AdWindow {
 
   GtkHeaderBar *header_bar;
   GtkWidget *back_button;
+  GtkMenuButton *menu_button;
   GtkButton *primary_button;
   GtkWidget *saved_label;
   AdWorkerBar *worker_bar;
@@ -46,6 +47,7 @@ struct _AdWindow {
   guint notification_timeout;
   gboolean exit_when_ready; /* ARMDYN_EXIT_WHEN_READY: benchmark of the start-up */
   gulong ready_handler;     /* "draw" handler that reports the first usable frame */
+  gulong first_frame_handler; /* "draw" handler that reports the first frame at all */
 };
 
 G_DEFINE_FINAL_TYPE(AdWindow, ad_window, GTK_TYPE_APPLICATION_WINDOW)
@@ -129,20 +131,39 @@ static gpointer open_job(AdJob *job, gpointer data, GError **error)
   return db;
 }
 
+/* Milliseconds since ARMDYN_BENCH_T0 (a g_get_monotonic_time() value, in
+ * µs, that the benchmark sets when it starts the process), or -1. */
+static double bench_ms(void)
+{
+  const char *t0 = g_getenv("ARMDYN_BENCH_T0");
+  if (!t0)
+    return -1.0;
+  return (double)(g_get_monotonic_time() - g_ascii_strtoll(t0, NULL, 10)) / 1e3;
+}
+
 static gboolean report_ready(gpointer user_data)
 {
   AdWindow *self = user_data;
   /* Read by tests/bench/bench-app-startup.c. */
-  g_print("armdyn: ready, %u patients listed\n", ad_patient_list_get_n_rows(self->patient_list));
+  g_print("armdyn: ready at %.1f ms, %u patients listed\n", bench_ms(),
+          ad_patient_list_get_n_rows(self->patient_list));
   g_application_quit(g_application_get_default());
   return G_SOURCE_REMOVE;
 }
 
-static gboolean on_first_draw(GtkWidget *widget, cairo_t *cr, gpointer user_data)
+static gboolean on_ready_draw(GtkWidget *widget, cairo_t *cr, gpointer user_data)
 {
   AdWindow *self = AD_WINDOW(widget);
   g_clear_signal_handler(&self->ready_handler, widget);
   g_idle_add(report_ready, self);
+  return FALSE;
+}
+
+static gboolean on_first_frame(GtkWidget *widget, cairo_t *cr, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(widget);
+  g_clear_signal_handler(&self->first_frame_handler, widget);
+  g_print("armdyn: first frame at %.1f ms\n", bench_ms());
   return FALSE;
 }
 
@@ -178,7 +199,7 @@ static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
   }
   set_db(self, db);
   if (self->exit_when_ready)
-    self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_first_draw), NULL);
+    self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_ready_draw), NULL);
   g_object_unref(self);
 }
 
@@ -687,6 +708,13 @@ static void on_analyse(GSimpleAction *a, GVariant *v, gpointer user_data)
   /* Disabled until the analysis screens exist (see update_header). */
 }
 
+static void on_show_menu(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(self->menu_button),
+                               !gtk_toggle_button_get_active(GTK_TOGGLE_BUTTON(self->menu_button)));
+}
+
 static const GActionEntry win_entries[] = {
     {.name = "go-back", .activate = on_go_back},
     {.name = "open-database", .activate = on_open_database},
@@ -701,6 +729,7 @@ static const GActionEntry win_entries[] = {
     {.name = "new-session", .activate = on_new_session},
     {.name = "analyse", .activate = on_analyse},
     {.name = "close", .activate = on_close},
+    {.name = "show-menu", .activate = on_show_menu},
 };
 
 /* ---- recent files and geometry ------------------------------------------ */
@@ -725,6 +754,18 @@ static void rebuild_recent(AdWindow *self)
 static void on_recent_changed(GSettings *settings, const char *key, AdWindow *self)
 {
   rebuild_recent(self);
+}
+
+static gboolean on_key_press(GtkWidget *widget, GdkEventKey *event)
+{
+  AdWindow *self = AD_WINDOW(widget);
+  /* Accelerators and the focused widget first (an entry keeps its keys);
+   * what is left on the Patients level goes to the search. */
+  if (GTK_WIDGET_CLASS(ad_window_parent_class)->key_press_event(widget, event))
+    return GDK_EVENT_STOP;
+  if (g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "patients") == 0)
+    return ad_patient_list_handle_key(self->patient_list, (GdkEvent *)event);
+  return GDK_EVENT_PROPAGATE;
 }
 
 static gboolean on_delete_event(GtkWidget *widget, GdkEventAny *event)
@@ -763,6 +804,7 @@ static void ad_window_class_init(AdWindowClass *klass)
   GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
   G_OBJECT_CLASS(klass)->dispose = ad_window_dispose;
   wc->delete_event = on_delete_event;
+  wc->key_press_event = on_key_press;
 
   g_type_ensure(AD_TYPE_WORKER_BAR);
   g_type_ensure(AD_TYPE_PATIENT_LIST);
@@ -772,6 +814,7 @@ static void ad_window_class_init(AdWindowClass *klass)
 #define BIND(name) gtk_widget_class_bind_template_child(wc, AdWindow, name)
   BIND(header_bar);
   BIND(back_button);
+  BIND(menu_button);
   BIND(primary_button);
   BIND(saved_label);
   BIND(worker_bar);
@@ -798,6 +841,9 @@ static void ad_window_init(AdWindow *self)
                                   self);
   enable(self, "analyse", FALSE);
   self->exit_when_ready = g_getenv("ARMDYN_EXIT_WHEN_READY") != NULL;
+  if (self->exit_when_ready)
+    self->first_frame_handler =
+        g_signal_connect_after(self, "draw", G_CALLBACK(on_first_frame), NULL);
 }
 
 AdWindow *ad_window_new(AdApplication *app)
