@@ -555,7 +555,7 @@ static void test_session_page(void)
       dyn[i - 1] = tid;
   }
   {
-    g_autoptr(AdAnalysis) a = ad_analysis_new();
+    g_autoptr(AdAnalysisRecord) a = ad_analysis_record_new();
     a->trial_id = dyn[0];
     a->parameters = g_strdup("cutoff_hz=15");
     a->engine_version = g_strdup("test");
