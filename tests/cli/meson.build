@@ -21,3 +21,7 @@ foreach mode : ['chain', 'conformance', 'errors']
     args: [files('test_analyse.py'), armdyn_cli, mode],
     suite: 'cli', env: test_env, timeout: 120)
 endforeach
+
+# database
+test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 60)
