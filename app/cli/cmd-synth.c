@@ -268,7 +268,8 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
             "ArmDyn virtual-lab trial: motion %s, %.1f s at %g Hz, pixel noise %g px, "
             "seed %llu, %s cameras%s.\n"
             "Subject: the paper's arm (Table II), 65 kg, 1.74 m, right side, valgus 95 deg.\n\n"
-            "armdyn-cli calibrate --cube cube.csv --view cam1.csv --view cam2.csv --out calib.ini\n"
+            "armdyn-cli calibrate --cube cube.csv --view cam1.csv --view cam2.csv --out "
+            "calib.ini%s\n"
             "armdyn-cli reconstruct --calib calib.ini --track static_cam1.csv --track "
             "static_cam2.csv --rate %g --out static.trc\n"
             "armdyn-cli reconstruct --calib calib.ini --track dyn_cam1.csv --track "
@@ -277,7 +278,8 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
             "--anthropometry paper --out torques.csv\n\n"
             "Compare torques.csv with truth_torques.csv (same columns).\n",
             motion_name, duration, rate, noise, seed, res == AD_VLAB_VGA ? "640x480" : "1920x1080",
-            distorted ? " with lens distortion" : "", rate, rate);
+            distorted ? " with lens distortion" : "", distorted ? " --distortion" : "", rate,
+            rate);
     ok &= fclose(f) == 0;
   }
   ad_vlab_trial_free(trial);

@@ -108,10 +108,12 @@ def chain(tmp):
         check(dy < 1e-6, f"left hand y is not mirrored back ({dy})")
     # The paper's fixed 15 Hz and the raw path run too.
     for extra in (["--cutoff", "15"], ["--kinematics", "raw"],
-                  ["--smoother", "butterworth", "--cutoff", "10"], ["--spline", "cubic"]):
+                  ["--smoother", "butterworth", "--cutoff", "10"], ["--spline", "cubic"],
+                  ["--anthropometry", "clauser"], ["--anthropometry", "deleva", "--sex", "female"],
+                  ["--max-gap", "3"]):
+        anthro = [] if "--anthropometry" in extra else ["--anthropometry", "paper"]
         r = run("analyse", "--markers", p("dyn.trc"), "--static", p("static.trc"), "--mass",
-                "65", "--height", "1.74", "--anthropometry", "paper", *extra, "--out",
-                p("t2.csv"))
+                "65", "--height", "1.74", *anthro, *extra, "--out", p("t2.csv"))
         check(r.returncode == 0, f"analyse {extra}: {r.stderr}")
 
 
