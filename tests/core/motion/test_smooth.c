@@ -334,6 +334,46 @@ static void test_bspline_form(void)
   ad_smoother_free(w);
 }
 
+/* Several signals in one call (shared factorisations) give exactly what
+ * one call per signal gives, with gaps too. */
+static void test_many_equals_single(void)
+{
+  enum { N = 240, S = 4 };
+  double y[S * N], s1[S * N], d1[S * N], a1[S * N], s2[N], d2[N], a2[N];
+  unsigned char present[N], v1[N], v2[N];
+  for (int i = 0; i < N; i++) {
+    present[i] = !(i >= 50 && i < 55) && !(i >= 120 && i < 140);
+    for (int k = 0; k < S; k++)
+      y[k * N + i] = sin(0.05 * i * (k + 1)) + 0.01 * k * gauss();
+  }
+  AdSmoother *w = ad_smoother_new(N);
+  for (int variant = 0; variant < 4; variant++) {
+    AdSmoothOptions o = ad_smooth_default_options();
+    o.spline_m = variant % 2 ? 2 : 3;
+    o.method = variant < 2 ? AD_SMOOTH_SPLINE_GCV : AD_SMOOTH_SPLINE_CUTOFF;
+    o.cutoff_hz = 4.0;
+    AdSmoothReport rep[S], r1;
+    AD_CHECK(ad_smooth_many(w, &o, 50.0, N, S, y, present, s1, d1, a1, v1, rep, NULL) == AD_OK);
+    double worst = 0.0;
+    int flags = 0;
+    for (int k = 0; k < S; k++) {
+      AD_CHECK(ad_smooth(w, &o, 50.0, N, y + k * N, present, s2, d2, a2, v2, &r1, NULL) == AD_OK);
+      AD_CHECK_REL(rep[k].alpha, r1.alpha, 1e-12, 0);
+      for (int i = 0; i < N; i++) {
+        flags += v1[i] != v2[i];
+        if (v2[i])
+          worst = fmax(worst, fabs(s1[k * N + i] - s2[i]) + fabs(d1[k * N + i] - d2[i]) +
+                                  fabs(a1[k * N + i] - a2[i]));
+        else
+          flags += !isnan(s1[k * N + i]);
+      }
+    }
+    AD_CHECK(flags == 0);
+    AD_CHECK_MSG(worst < 1e-9, "variant %d: %g", variant, worst);
+  }
+  ad_smoother_free(w);
+}
+
 static void test_bad_input(void)
 {
   enum { N = 50 };
@@ -376,6 +416,7 @@ int main(void)
   AD_TEST_RUN(test_gcv_noisy_curve);
   AD_TEST_RUN(test_gaps);
   AD_TEST_RUN(test_bspline_form);
+  AD_TEST_RUN(test_many_equals_single);
   AD_TEST_RUN(test_bad_input);
   return ad_test_finish();
 }
