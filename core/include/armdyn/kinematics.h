@@ -124,7 +124,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
  * not belong to this subject) and the frame counts as not fitted. */
 #define AD_KIN_MAX_RESIDUAL_M 0.03
 
-/* Fits the 7 joint angles to one frame's markers (the Gauss–Newton of the
+/* Fits the 7 joint angles to one frame's markers (the damped Newton of the
  * consistent path). pos, present: the frame's 9 markers (analysis frame,
  * m) and flags; angle: in = starting guess, out = fit (rad);
  * residual_m: 3 per-segment RMS marker distances (m), may be NULL.
