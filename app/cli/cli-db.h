@@ -8,6 +8,10 @@
 
 #include "armdyn-db.h"
 
+#include "armdyn/analysis.h"
+#include "armdyn/calib_io.h"
+#include "armdyn/points_io.h"
+
 #include <stdio.h>
 
 /* Opens the store for `command`; prints the error and returns NULL on
@@ -42,5 +46,28 @@ gboolean ad_cli_parse_id(const char *command, const char *what, const char *text
 /* CSV (RFC 4180): fields quoted when they hold a comma, quote or line
  * break; NULL is an empty field. `last` ends the record. */
 void ad_cli_csv_field(FILE *out, const char *text, gboolean last);
+
+/* The camera of `session_id` with 0-based `index`, created (labelled with
+ * the base name of `label`) when missing. Returns its id, or 0 with error. */
+gint64 ad_cli_db_camera(AdDb *db, gint64 session_id, int index, const char *label, GError **error);
+
+/* Engine results into the store (cli-db-store.c). Each returns the exit
+ * status: 0, or 1 after printing the error; nothing is saved on error. */
+int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint64 session_id,
+                                const AdCalib *calib, const char *cube_path,
+                                const AdPointTable *cube, const double *uv_all,
+                                const double *res_all);
+/* reconstruct --trial: the calibration from the store (latest of every
+ * camera of the trial's session); the trial's points as one core track per
+ * camera (marker names from the trial's protocol, occluded = gap); or the
+ * tracks read from files saved as the trial's points. */
+int ad_cli_db_load_calibration(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                               AdCalib *calib);
+int ad_cli_db_load_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                          AdTrack **tracks, size_t max, size_t *n_tracks);
+int ad_cli_db_store_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                           AdTrack *const *tracks, size_t n_tracks);
+int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                             const AdAnalysis *a, int argc, char **argv);
 
 #endif

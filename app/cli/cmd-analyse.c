@@ -13,6 +13,7 @@
  * and valid = 0.
  */
 #include "cli.h"
+#include "cli-db.h"
 
 #include "armdyn/analysis.h"
 #include "armdyn/forward_kinematics.h"
@@ -35,7 +36,8 @@ static void usage(FILE *f)
             "         [--anthropometry dempster|clauser|deleva|paper] [--sex male|female]\n"
             "         [--side right|left] [--kinematics raw|consistent] [--cutoff HZ]\n"
             "         [--smoother spline|butterworth] [--spline cubic|quintic]\n"
-            "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"));
+            "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"
+            "         [--trial ID]   also save the results with trial ID of the database\n"));
 }
 
 static int parse_double(const char *s, double *v)
@@ -73,8 +75,8 @@ static int write_csv(const char *path, const AdAnalysis *a)
 
 int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
 {
-  (void)g;
   const char *cmd = "analyse";
+  gint64 trial_id = 0; /* --trial: also save in the store */
   const char *markers = NULL, *stat = NULL, *outp = NULL, *protocol = NULL;
   AdAnalysisOptions o = ad_analysis_default_options();
   double mass = NAN, height = NAN;
@@ -98,7 +100,11 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       stat = v;
     else if (strcmp(opt, "--out") == 0)
       outp = v;
-    else if (strcmp(opt, "--protocol") == 0)
+    else if (strcmp(opt, "--trial") == 0) {
+      char *end;
+      trial_id = g_ascii_strtoll(v, &end, 10);
+      ok = *v && *end == '\0' && trial_id > 0;
+    } else if (strcmp(opt, "--protocol") == 0)
       protocol = v;
     else if (strcmp(opt, "--mass") == 0)
       ok = parse_double(v, &mass) && mass > 0;
@@ -196,6 +202,7 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
          a->kin->cutoff_max_hz);
   printf(_("%d of %zu frames analysed, %zu excluded, %d near-singular; written to %s\n"),
          a->n_valid, a->n_frames, a->n_frames - (size_t)a->n_valid, n_sing, outp);
+  int rc = trial_id ? ad_cli_db_store_analysis(g, cmd, trial_id, a, argc, argv) : 0;
   ad_analysis_free(a);
-  return 0;
+  return rc;
 }

@@ -4,6 +4,7 @@
  * whether the calibration is good enough), and calib.ini for every later
  * command. Workflow step 3 (DESIGN §1). */
 #include "cli.h"
+#include "cli-db.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -33,7 +34,9 @@ static void usage(FILE *out)
             "  --decentring       estimate the 2 decentring distortion terms\n"
             "  --exclude ID       leave control point ID out (all cameras); CAM:ID for camera CAM only\n"
             "  --method M         normalised (default) or plain linear least squares\n"
-            "  --points           print the residual of every point\n"));
+            "  --points           print the residual of every point\n"
+            "  --session ID       also save the cameras, the cube and the calibrations in\n"
+            "                     session ID of the database (--db, ARMDYN_DB)\n"));
 }
 
 typedef struct {
@@ -53,8 +56,8 @@ static const char *verdict(double rms_mm)
 
 int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
 {
-  (void)g;
   const char *cube_path = NULL, *out_path = NULL;
+  gint64 session_id = 0; /* --session: also save in the store */
   const char *views[AD_CALIB_MAX_CAMERAS];
   size_t n_views = 0, n_excl = 0;
   Exclusion excl[MAX_EXCLUDE];
@@ -127,6 +130,9 @@ int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
         e.id = colon + 1;
       }
       excl[n_excl++] = e;
+    } else if (strcmp(a, "--session") == 0) {
+      if (!(v = ad_cli_value(CMD, argc, argv, &i)) || !ad_cli_parse_id(CMD, "--session", v, &session_id))
+        return 2;
     } else if (strcmp(a, "--points") == 0) {
       list_points = 1;
     } else {
@@ -290,6 +296,9 @@ int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
     ad_cli_error(CMD, "%s", err.message);
     goto done;
   }
+  if (session_id &&
+      ad_cli_db_store_calibration(g, CMD, session_id, &calib, cube_path, cube, uv_all, res_all))
+    goto done;
   status = 0;
 done:
   for (size_t c = 0; c < n_views; c++)

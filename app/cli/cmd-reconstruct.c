@@ -3,6 +3,7 @@
  * file in mm. Start of workflow step 6 (DESIGN §1); markers seen by fewer
  * than two cameras in a frame stay gaps. */
 #include "cli.h"
+#include "cli-db.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -26,7 +27,10 @@ static void usage(FILE *out)
             "  --track FILE   one per camera, in the calibration's camera order:\n"
             "                 frame,marker,u,v (frames from 0, a missing row is a gap)\n"
             "  --out FILE     3D markers, OpenSim TRC format, millimetres\n"
-            "  --rate HZ      frame rate of the videos (default 60)\n"));
+            "  --rate HZ      frame rate of the videos (default 60)\n"
+            "  --trial ID     with --track: also save the tracks as the trial's digitised points;\n"
+            "                 without --track: reconstruct the points digitised in the database,\n"
+            "                 and without --calib with the session's calibrations there\n"));
 }
 
 /* Index of name in names[0..n), or -1. */
@@ -40,8 +44,8 @@ static long find_name(char *const *names, size_t n, const char *name)
 
 int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
 {
-  (void)g;
   const char *calib_path = NULL, *out_path = NULL;
+  gint64 trial_id = 0; /* --trial: read/write the store */
   const char *tracks[AD_CALIB_MAX_CAMERAS];
   size_t n_tracks = 0;
   double rate = 60.0;
@@ -64,6 +68,9 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
         return 2;
       }
       tracks[n_tracks++] = v;
+    } else if (strcmp(a, "--trial") == 0) {
+      if (!(v = ad_cli_value(CMD, argc, argv, &i)) || !ad_cli_parse_id(CMD, "--trial", v, &trial_id))
+        return 2;
     } else if (strcmp(a, "--rate") == 0) {
       if (!(v = ad_cli_value(CMD, argc, argv, &i)))
         return 2;
@@ -79,7 +86,7 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
       return 2;
     }
   }
-  if (!calib_path || n_tracks < 2 || !out_path) {
+  if ((!calib_path && !trial_id) || (n_tracks < 2 && !(trial_id && n_tracks == 0)) || !out_path) {
     ad_cli_error(CMD, "%s", _("--calib, at least two --track and --out are required"));
     usage(stderr);
     return 2;
@@ -93,19 +100,28 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
   size_t n_names = 0;
   double *uv = NULL, *res = NULL;
   AdTrc *trc = NULL;
-  if (ad_calib_read(calib_path, &calib, &err) != AD_OK) {
+  /* With --trial, what no file gives comes from the store. */
+  gboolean tracks_from_files = n_tracks > 0;
+  if (trial_id && n_tracks == 0 &&
+      ad_cli_db_load_tracks(g, CMD, trial_id, tr, AD_CALIB_MAX_CAMERAS, &n_tracks))
+    goto done;
+  if (!calib_path) {
+    if (ad_cli_db_load_calibration(g, CMD, trial_id, &calib))
+      goto done;
+  } else if (ad_calib_read(calib_path, &calib, &err) != AD_OK) {
     ad_cli_error(CMD, "%s", err.message);
     goto done;
   }
   if (calib.n_cameras != n_tracks) {
     ad_cli_error(CMD, _("%s: %zu cameras are calibrated but %zu tracks were given (one per camera, "
-                        "in order)"), calib_path, calib.n_cameras, n_tracks);
+                        "in order)"), calib_path ? calib_path : _("the database"),
+                 calib.n_cameras, n_tracks);
     goto done;
   }
   size_t total_rows = 0;
   long max_frame = -1;
   for (size_t c = 0; c < n_tracks; c++) {
-    if (ad_track_read(tracks[c], &tr[c], &err) != AD_OK) {
+    if (!tr[c] && ad_track_read(tracks[c], &tr[c], &err) != AD_OK) {
       ad_cli_error(CMD, "%s", err.message);
       goto done;
     }
@@ -114,6 +130,8 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
       if (tr[c]->frame[r] > max_frame)
         max_frame = tr[c]->frame[r];
   }
+  if (trial_id && tracks_from_files && ad_cli_db_store_tracks(g, CMD, trial_id, tr, n_tracks))
+    goto done;
   if (max_frame < 0) {
     ad_cli_error(CMD, "%s", _("the tracks hold no points"));
     goto done;

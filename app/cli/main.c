@@ -35,6 +35,7 @@ static const AdCliCommand commands[] = {
   {"backup", ad_cli_backup, N_("copy the whole database to a new file")},
   {"restore", ad_cli_restore, N_("put a backup back into the database")},
   {"check", ad_cli_check, N_("check the integrity of the database")},
+  {"trial", ad_cli_trial, N_("add and list the trials of a session")},
 
 };
 

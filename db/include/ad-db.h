@@ -93,6 +93,15 @@ int ad_db_get_schema_version(const AdDb *db);
 void ad_db_set_actor(AdDb *db, const char *actor);
 const char *ad_db_get_actor(const AdDb *db);
 
+/* Groups several changes made through db into one transaction (all or
+ * nothing), e.g. the calibrations of every camera of a session. Levels
+ * nest; the outermost ad_db_transaction_end() commits when `ok` was TRUE
+ * at every level, and rolls everything back otherwise (returning FALSE).
+ * Every API function already runs in its own transaction when called
+ * outside one. */
+gboolean ad_db_transaction_begin(AdDb *db, GError **error);
+gboolean ad_db_transaction_end(AdDb *db, gboolean ok, GError **error);
+
 /* Full check: PRAGMA integrity_check and foreign_key_check. Returns TRUE
  * when both are clean. When `problems` is non-NULL it receives a new array
  * of strings (g_ptr_array_unref), one per problem found (empty when clean).

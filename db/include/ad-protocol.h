@@ -41,6 +41,8 @@ void ad_marker_protocol_add_marker(AdMarkerProtocol *p, int index, const char *l
 /* Saves a protocol with its markers in one transaction (name, index and
  * label unique). Returns the id or 0. */
 gint64 ad_marker_protocol_add(AdDb *db, AdMarkerProtocol *p, GError **error);
+/* By id, or NULL with AD_DB_ERROR_NOT_FOUND. */
+AdMarkerProtocol *ad_marker_protocol_get(AdDb *db, gint64 id, GError **error);
 /* By name, or NULL with AD_DB_ERROR_NOT_FOUND. */
 AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GError **error);
 

@@ -122,6 +122,16 @@ gboolean ad_db_end(AdDb *db, gboolean ok, GError **error)
   return FALSE;
 }
 
+gboolean ad_db_transaction_begin(AdDb *db, GError **error)
+{
+  return ad_db_begin(db, error);
+}
+
+gboolean ad_db_transaction_end(AdDb *db, gboolean ok, GError **error)
+{
+  return ad_db_end(db, ok, error);
+}
+
 gchar *ad_db_now_utc(void)
 {
   GDateTime *now = g_date_time_new_now_utc();

@@ -100,6 +100,25 @@ gint64 ad_marker_protocol_add(AdDb *db, AdMarkerProtocol *p, GError **error)
   return id;
 }
 
+AdMarkerProtocol *ad_marker_protocol_get(AdDb *db, gint64 id, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, "SELECT name FROM marker_protocols WHERE id = ?1", error);
+  if (!st)
+    return NULL;
+  sqlite3_bind_int64(st, 1, id);
+  int rc = sqlite3_step(st);
+  gchar *name = rc == SQLITE_ROW ? ad_db_column_text(st, 0) : NULL;
+  if (rc == SQLITE_DONE)
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND,
+                _("There is no marker protocol %lld."), (long long)id);
+  else if (rc != SQLITE_ROW)
+    ad_db_fail(db, error, _("reading the protocol"));
+  sqlite3_reset(st);
+  AdMarkerProtocol *p = name ? ad_marker_protocol_get_by_name(db, name, error) : NULL;
+  g_free(name);
+  return p;
+}
+
 AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GError **error)
 {
   sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, description FROM marker_protocols WHERE name = ?1",

@@ -20,3 +20,5 @@ test('cli-calibrate', find_program('test_calibrate.sh'),
 # database
 test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
+test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 120)

@@ -1,0 +1,399 @@
+/* cli-db-store.c — what the engine commands keep in the store when they
+ * are given a session or a trial (issue 5): `calibrate --session ID` saves
+ * the cameras, the cube and each camera's DLT calibration with its clicked
+ * points; `analyse --trial ID` saves the analysis with its time series and
+ * peak values. Files are written as before; the store gets the same
+ * numbers, in one transaction per command. */
+#include "cli-db.h"
+
+#include "config.h"
+
+#include "armdyn/analysis.h"
+#include "armdyn/forward_kinematics.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+gint64 ad_cli_db_camera(AdDb *db, gint64 session_id, int index, const char *label,
+                         GError **error)
+{
+  GPtrArray *cams = ad_camera_list(db, session_id, error);
+  if (!cams)
+    return 0;
+  gint64 id = 0;
+  for (guint i = 0; i < cams->len; i++)
+    if (((AdCamera *)cams->pdata[i])->camera_index == index)
+      id = ((AdCamera *)cams->pdata[i])->id;
+  g_ptr_array_unref(cams);
+  if (id)
+    return id;
+  g_autoptr(AdCamera) c = ad_camera_new();
+  c->session_id = session_id;
+  c->camera_index = index;
+  c->label = g_path_get_basename(label);
+  return ad_camera_add(db, c, error);
+}
+
+/* The cube definition named after its file, stored on first use. */
+static gint64 cube_for(AdDb *db, const char *cube_path, const AdPointTable *cube, GError **error)
+{
+  GError *local = NULL;
+  AdCubeDefinition *known = ad_cube_definition_get_by_name(db, cube_path, &local);
+  if (known) {
+    gint64 id = known->id;
+    ad_cube_definition_free(known);
+    return id;
+  }
+  if (!g_error_matches(local, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND)) {
+    g_propagate_error(error, local);
+    return 0;
+  }
+  g_clear_error(&local);
+  g_autoptr(AdCubeDefinition) c = ad_cube_definition_new(cube_path);
+  for (size_t i = 0; i < cube->n; i++)
+    ad_cube_definition_add_point(c, (int)i, cube->ids[i], cube->xyz[3 * i], cube->xyz[3 * i + 1],
+                                 cube->xyz[3 * i + 2]);
+  return ad_cube_definition_add(db, c, error);
+}
+
+static gboolean has_distortion(const AdDltCamera *cam)
+{
+  for (int k = 0; k < 5; k++)
+    if (cam->dist[k] != 0.0)
+      return TRUE;
+  return FALSE;
+}
+
+int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint64 session_id,
+                                const AdCalib *calib, const char *cube_path,
+                                const AdPointTable *cube, const double *uv_all,
+                                const double *res_all)
+{
+  AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
+  if (!db)
+    return 1;
+  GError *err = NULL;
+  size_t nv = calib->n_cameras;
+  gint64 ids[AD_CALIB_MAX_CAMERAS] = {0};
+  AdSession *s = ad_session_get(db, session_id, &err);
+  gboolean ok = s != NULL;
+  ad_session_free(s);
+  if (ok)
+    ok = ad_db_transaction_begin(db, &err);
+  if (ok) {
+    gint64 cube_id = cube_for(db, cube_path, cube, &err);
+    ok = cube_id > 0;
+    for (size_t c = 0; ok && c < nv; c++) {
+      g_autoptr(AdCalibration) k = ad_calibration_new();
+      k->camera_id = ad_cli_db_camera(db, session_id, (int)c, calib->view[c], &err);
+      ok = k->camera_id > 0;
+      if (!ok)
+        break;
+      k->cube_id = cube_id;
+      k->image_path = g_strdup(calib->view[c]);
+      const AdDltCamera *cam = &calib->cameras[c];
+      k->n_params = has_distortion(cam) ? 16 : 11;
+      memcpy(k->dlt, cam->L, sizeof cam->L);
+      memcpy(k->dlt + 11, cam->dist, sizeof cam->dist);
+      k->rms_residual_px = calib->rms_px[c];
+      k->error_3d_mm = isfinite(calib->rms_3d_m) ? 1e3 * calib->rms_3d_m : (double)NAN;
+      k->points = g_array_new(FALSE, FALSE, sizeof(AdCalibrationPoint));
+      for (size_t i = 0; i < cube->n; i++) {
+        const double *uv = &uv_all[(i * nv + c) * 2];
+        if (!isfinite(uv[0]) || !isfinite(uv[1]))
+          continue; /* not clicked in this view, or excluded */
+        AdCalibrationPoint p = {(int)i, uv[0], uv[1], res_all[i * nv + c], FALSE};
+        g_array_append_val(k->points, p);
+      }
+      ids[c] = ad_calibration_add(db, k, &err);
+      ok = ids[c] > 0;
+    }
+    ok = ad_db_transaction_end(db, ok, &err);
+  }
+  int rc = 0;
+  if (!ok) {
+    rc = ad_cli_db_fail(command, db, NULL, err);
+  } else {
+    for (size_t c = 0; c < nv; c++)
+      /* TRANSLATORS: camera number, calibration id, session id */
+      printf(_("camera %zu: calibration %lld saved in session %lld\n"), c + 1, (long long)ids[c],
+             (long long)session_id);
+  }
+  g_clear_error(&err);
+  ad_db_close(db);
+  return rc;
+}
+
+/* Largest |value| of a series and when. */
+static void add_peak(AdAnalysisRecord *r, const AdAnalysis *a, const double *v, size_t stride,
+                     const char *name, const char *unit)
+{
+  double best = 0.0, at = NAN;
+  gboolean any = FALSE;
+  for (size_t i = 0; i < a->n_frames; i++)
+    if (a->valid[i] && isfinite(v[i * stride]) && (!any || fabs(v[i * stride]) > fabs(best))) {
+      best = v[i * stride];
+      at = a->time_s[i];
+      any = TRUE;
+    }
+  if (any)
+    ad_analysis_record_add_peak(r, name, unit, best, at);
+}
+
+int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                             const AdAnalysis *a, int argc, char **argv)
+{
+  static const char *const torques[AD_NTORQUE] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                                  "T21x2", "T32y2", "T32z2"};
+  static const char *const angles[AD_N_JOINT_ANGLES] = {
+    "shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion",
+    "pronation", "wrist_flexion", "wrist_deviation"};
+  AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
+  if (!db)
+    return 1;
+  GError *err = NULL;
+  AdTrial *trial = ad_trial_get(db, trial_id, &err);
+  if (!trial) {
+    int rc = ad_cli_db_fail(command, db, NULL, err);
+    g_clear_error(&err);
+    ad_db_close(db);
+    return rc;
+  }
+  ad_trial_free(trial);
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
+  r->trial_id = trial_id;
+  /* The options as given, one per line, so the run can be repeated. */
+  GString *params = g_string_new(NULL);
+  for (int i = 1; i < argc; i++)
+    g_string_append_printf(params, "%s%s", argv[i],
+                           i + 1 < argc && argv[i + 1][0] != '-' ? "=" : "\n");
+  r->parameters = g_string_free(params, FALSE);
+  r->engine_version = g_strdup("armdyn " PACKAGE_VERSION);
+  size_t n = a->n_frames;
+  double t0 = n ? a->time_s[0] : 0.0;
+  double rate = a->rate_hz > 0 ? a->rate_hz : 1.0;
+  double *v = g_new(double, n ? n : 1);
+  for (int j = 0; j < AD_NTORQUE; j++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = a->valid[i] ? a->torque[i * AD_NTORQUE + (size_t)j] : (double)NAN;
+    ad_analysis_record_add_series(r, torques[j], "N.m", t0, rate, v, n);
+    gchar *peak = g_strdup_printf("peak %s", torques[j]);
+    add_peak(r, a, a->torque + j, AD_NTORQUE, peak, "N.m");
+    g_free(peak);
+  }
+  for (int j = 0; j < AD_N_JOINT_ANGLES; j++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = a->valid[i] ? a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] : (double)NAN;
+    ad_analysis_record_add_series(r, angles[j], "rad", t0, rate, v, n);
+  }
+  for (size_t i = 0; i < n; i++)
+    v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
+  ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);
+  const char *axes[3] = {"hand_x", "hand_y", "hand_z"};
+  for (int k = 0; k < 3; k++) {
+    for (size_t i = 0; i < n; i++) {
+      const AdVec3 *h = &a->hand_lab[i];
+      v[i] = k == 0 ? h->x : k == 1 ? h->y : h->z;
+    }
+    ad_analysis_record_add_series(r, axes[k], "m", t0, rate, v, n);
+  }
+  ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
+  add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
+  g_free(v);
+  gint64 id = ad_analysis_add(db, r, &err);
+  int rc = 0;
+  if (!id)
+    rc = ad_cli_db_fail(command, db, NULL, err);
+  else
+    /* TRANSLATORS: analysis id, trial id */
+    printf(_("analysis %lld saved with trial %lld\n"), (long long)id, (long long)trial_id);
+  g_clear_error(&err);
+  ad_db_close(db);
+  return rc;
+}
+
+/* ---- reconstruct --trial ------------------------------------------------ */
+
+/* The trial, its protocol and its session's cameras (index order). */
+typedef struct {
+  AdTrial *trial;
+  AdMarkerProtocol *protocol;
+  GPtrArray *cameras;
+} TrialContext;
+
+static void context_clear(TrialContext *t)
+{
+  ad_trial_free(t->trial);
+  ad_marker_protocol_free(t->protocol);
+  if (t->cameras)
+    g_ptr_array_unref(t->cameras);
+}
+
+static gboolean context_load(AdDb *db, gint64 trial_id, TrialContext *t, GError **error)
+{
+  memset(t, 0, sizeof *t);
+  t->trial = ad_trial_get(db, trial_id, error);
+  if (!t->trial)
+    return FALSE;
+  t->protocol = t->trial->protocol_id
+                    ? ad_marker_protocol_get(db, t->trial->protocol_id, error)
+                    : ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, error);
+  if (!t->protocol)
+    return FALSE;
+  t->cameras = ad_camera_list(db, t->trial->session_id, error);
+  return t->cameras != NULL;
+}
+
+int ad_cli_db_load_calibration(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                               AdCalib *calib)
+{
+  AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
+  if (!db)
+    return 1;
+  GError *err = NULL;
+  TrialContext t;
+  gboolean ok = context_load(db, trial_id, &t, &err);
+  ad_calib_init(calib);
+  for (guint c = 0; ok && c < t.cameras->len && c < AD_CALIB_MAX_CAMERAS; c++) {
+    const AdCamera *cam = t.cameras->pdata[c];
+    AdCalibration *k = ad_calibration_latest(db, cam->id, &err);
+    if (!k) {
+      g_prefix_error(&err, _("camera %u of session %lld is not calibrated: "), c + 1,
+                     (long long)t.trial->session_id);
+      ok = FALSE;
+      break;
+    }
+    memcpy(calib->cameras[c].L, k->dlt, sizeof calib->cameras[c].L);
+    for (int j = 0; j < 5; j++)
+      calib->cameras[c].dist[j] = k->n_params == 16 ? k->dlt[11 + j] : 0.0;
+    calib->rms_px[c] = k->rms_residual_px;
+    calib->n_cameras = c + 1;
+    ad_calibration_free(k);
+  }
+  if (ok && calib->n_cameras < 2) {
+    g_set_error(&err, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                _("session %lld has %zu calibrated cameras; reconstruction needs two."),
+                (long long)t.trial->session_id, calib->n_cameras);
+    ok = FALSE;
+  }
+  int rc = ok ? 0 : ad_cli_db_fail(command, db, NULL, err);
+  context_clear(&t);
+  g_clear_error(&err);
+  ad_db_close(db);
+  return rc;
+}
+
+static const char *marker_label(const AdMarkerProtocol *p, int index)
+{
+  for (guint i = 0; i < p->markers->len; i++)
+    if (g_array_index(p->markers, AdProtocolMarker, i).index == index)
+      return g_array_index(p->markers, AdProtocolMarker, i).label;
+  return NULL;
+}
+
+int ad_cli_db_load_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                          AdTrack **tracks, size_t max, size_t *n_tracks)
+{
+  AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
+  if (!db)
+    return 1;
+  GError *err = NULL;
+  TrialContext t;
+  gboolean ok = context_load(db, trial_id, &t, &err);
+  *n_tracks = 0;
+  for (guint c = 0; ok && c < t.cameras->len && c < max; c++) {
+    const AdCamera *cam = t.cameras->pdata[c];
+    GArray *pts = ad_points_get(db, trial_id, cam->id, &err);
+    ok = pts != NULL;
+    if (!ok)
+      break;
+    /* The core's track, allocated as ad_track_free() expects. */
+    AdTrack *tr = calloc(1, sizeof *tr);
+    size_t n = pts->len;
+    tr->frame = malloc((n ? n : 1) * sizeof *tr->frame);
+    tr->marker = calloc(n ? n : 1, sizeof *tr->marker);
+    tr->uv = malloc((n ? n : 1) * 2 * sizeof *tr->uv);
+    tr->lines = calloc(n ? n : 1, sizeof *tr->lines);
+    gchar *name = g_strdup_printf("%s: trial %lld, camera %u", ad_db_get_path(db),
+                                  (long long)trial_id, c + 1);
+    tr->name = strdup(name);
+    g_free(name);
+    for (guint i = 0; i < n; i++) {
+      const AdPoint *p = &g_array_index(pts, AdPoint, i);
+      const char *label = marker_label(t.protocol, p->marker_index);
+      if (p->occluded)
+        continue; /* a gap, as a missing row in a track file */
+      if (!label) {
+        g_set_error(&err, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                    _("trial %lld: marker %d is not in protocol %s."), (long long)trial_id,
+                    p->marker_index, t.protocol->name);
+        ok = FALSE;
+        break;
+      }
+      tr->frame[tr->n] = p->frame;
+      tr->marker[tr->n] = strdup(label);
+      tr->uv[2 * tr->n] = p->u_px;
+      tr->uv[2 * tr->n + 1] = p->v_px;
+      tr->n++;
+    }
+    g_array_unref(pts);
+    tracks[(*n_tracks)++] = tr;
+  }
+  int rc = ok ? 0 : ad_cli_db_fail(command, db, NULL, err);
+  context_clear(&t);
+  g_clear_error(&err);
+  ad_db_close(db);
+  return rc;
+}
+
+int ad_cli_db_store_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
+                           AdTrack *const *tracks, size_t n_tracks)
+{
+  AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
+  if (!db)
+    return 1;
+  GError *err = NULL;
+  TrialContext t;
+  gboolean ok = context_load(db, trial_id, &t, &err) && ad_db_transaction_begin(db, &err);
+  gsize saved = 0;
+  if (ok) {
+    for (size_t c = 0; ok && c < n_tracks; c++) {
+      const AdTrack *tr = tracks[c];
+      gint64 cam = ad_cli_db_camera(db, t.trial->session_id, (int)c, tr->name, &err);
+      ok = cam > 0;
+      AdPoint *pts = g_new(AdPoint, tr->n ? tr->n : 1);
+      for (size_t r = 0; ok && r < tr->n; r++) {
+        int index = -1;
+        for (guint m = 0; m < t.protocol->markers->len && index < 0; m++)
+          if (strcmp(g_array_index(t.protocol->markers, AdProtocolMarker, m).label,
+                     tr->marker[r]) == 0)
+            index = g_array_index(t.protocol->markers, AdProtocolMarker, m).index;
+        if (index < 0) {
+          g_set_error(&err, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                      _("%s:%ld: marker %s is not in protocol %s."), tr->name, tr->lines[r],
+                      tr->marker[r], t.protocol->name);
+          ok = FALSE;
+          break;
+        }
+        pts[r] = (AdPoint){index, (int)tr->frame[r], tr->uv[2 * r], tr->uv[2 * r + 1],
+                           AD_POINT_TRACKED, FALSE};
+      }
+      if (ok)
+        ok = ad_points_set_many(db, trial_id, cam, pts, tr->n, &err);
+      saved += ok ? tr->n : 0;
+      g_free(pts);
+    }
+    ok = ad_db_transaction_end(db, ok, &err);
+  }
+  int rc = 0;
+  if (!ok)
+    rc = ad_cli_db_fail(command, db, NULL, err);
+  else
+    /* TRANSLATORS: number of points, trial id */
+    printf(_("%zu digitised points saved with trial %lld\n"), saved, (long long)trial_id);
+  context_clear(&t);
+  g_clear_error(&err);
+  ad_db_close(db);
+  return rc;
+}

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# test_db_engine.sh — the engine commands with the store (issue 5):
+# calibrate --session saves the cameras and calibrations, reconstruct
+# --trial saves the tracks as digitised points and can reconstruct from the
+# store alone (points and calibrations), analyse --trial saves the results.
+# The independent truth: the file chain (calib.ini, track files) and the
+# store chain must give byte-identical torques, because the store keeps
+# every number exactly.
+set -u
+cli=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+checks=0
+check() {
+  local what=$1; shift
+  checks=$((checks + 1))
+  "$@" || { echo "FAIL: $what" >&2; failures=$((failures + 1)); }
+}
+status_is() {
+  local want=$1; shift
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  [ "$got" -eq "$want" ] || { echo "  status $got, expected $want: $*" >&2; cat "$tmp/err" >&2; return 1; }
+}
+has() { grep -qF -- "$2" "$1" || { echo "  '$2' not in $1:" >&2; cat "$1" >&2; return 1; }; }
+
+export ARMDYN_DB=$tmp/store.db
+lab=$tmp/lab
+"$cli" synth --motion lift --noise 0.5 --duration 1.5 --out "$lab" >/dev/null || { echo "synth failed"; exit 1; }
+pid=$("$cli" patient add --name "Lab Subject" --birth 1980-01-01 --sex M --mass 65 --height 1.74)
+sid=$("$cli" session add --patient "$pid" --date 2024-06-01)
+
+check "calibrate --session" status_is 0 "$cli" calibrate --cube "$lab/cube.csv" --view "$lab/cam1.csv" \
+  --view "$lab/cam2.csv" --out "$tmp/calib.ini" --session "$sid"
+check "  says saved" has "$tmp/out" "saved in session $sid"
+check "session holds them" status_is 0 "$cli" session show "$sid"
+check "  2 calibrations" has "$tmp/out" "2 calibrations"
+check "calibrate --session unknown" status_is 1 "$cli" calibrate --cube "$lab/cube.csv" \
+  --view "$lab/cam1.csv" --view "$lab/cam2.csv" --out "$tmp/calib2.ini" --session 999
+check "  says so" has "$tmp/err" "no session 999"
+
+st=$("$cli" trial add --session "$sid" --kind static --rate 60 --label static)
+dt=$("$cli" trial add --session "$sid" --kind dynamic --rate 60 --frames 90 --label lift \
+  --video "$lab/cam1.csv" --video "$lab/cam2.csv@3")
+check "trial ids" [ -n "$st" ] && [ -n "$dt" ] && [ "$st" != "$dt" ]
+check "trial add needs --kind" status_is 2 "$cli" trial add --session "$sid" --rate 60
+
+# File chain.
+for t in static dyn; do
+  check "reconstruct $t from files" status_is 0 "$cli" reconstruct --calib "$tmp/calib.ini" \
+    --track "$lab/${t}_cam1.csv" --track "$lab/${t}_cam2.csv" --out "$tmp/$t-file.trc" \
+    --trial "$([ $t = static ] && echo "$st" || echo "$dt")"
+  check "  points saved" has "$tmp/out" "digitised points saved"
+done
+check "analyse from files" status_is 0 "$cli" analyse --markers "$tmp/dyn-file.trc" \
+  --static "$tmp/static-file.trc" --mass 65 --height 1.74 --anthropometry paper \
+  --out "$tmp/torques-file.csv" --trial "$dt"
+check "  results saved" has "$tmp/out" "saved with trial $dt"
+
+# Store chain: points and calibrations read back from the database only.
+for t in static dyn; do
+  check "reconstruct $t from the store" status_is 0 "$cli" reconstruct \
+    --out "$tmp/$t-db.trc" --trial "$([ $t = static ] && echo "$st" || echo "$dt")"
+done
+check "analyse the store's reconstruction" status_is 0 "$cli" analyse --markers "$tmp/dyn-db.trc" \
+  --static "$tmp/static-db.trc" --mass 65 --height 1.74 --anthropometry paper \
+  --out "$tmp/torques-db.csv"
+check "identical torques through the store" cmp -s "$tmp/torques-file.csv" "$tmp/torques-db.csv"
+
+check "trial list" status_is 0 "$cli" trial list --session "$sid" --csv
+check "  dynamic trial with its points and analysis" grep -q "^$dt,$sid,dynamic,lift,60,90,[1-9][0-9]*,1," "$tmp/out"
+check "analyse --trial unknown" status_is 1 "$cli" analyse --markers "$tmp/dyn-file.trc" \
+  --static "$tmp/static-file.trc" --mass 65 --height 1.74 --out "$tmp/t3.csv" --trial 999
+check "  says so" has "$tmp/err" "no trial 999"
+# A session without calibrations cannot reconstruct from the store.
+s2=$("$cli" session add --patient "$pid" --date 2024-06-02)
+t2=$("$cli" trial add --session "$s2" --kind dynamic --rate 60)
+check "reconstruct without calibration" status_is 1 "$cli" reconstruct --out "$tmp/x.trc" --trial "$t2"
+check "  says why" has "$tmp/err" "calibrat"
+check "store sound" status_is 0 "$cli" check
+
+echo "$checks checks, $failures failed"
+[ "$failures" -eq 0 ]
