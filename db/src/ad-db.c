@@ -484,6 +484,14 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
     return NULL;
   }
   sqlite3_busy_timeout(db->conn, AD_DB_BUSY_TIMEOUT_MS);
+  /* SQLite quietly opens a file it may not write read-only; every save
+   * would then fail, so say it now. */
+  if (sqlite3_db_readonly(db->conn, "main") == 1) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("%s cannot be written (check its permissions and its folder's); it was not changed."),
+                path);
+    goto fail;
+  }
   gboolean is_new = FALSE;
   if (!identify(db, &is_new, error))
     goto fail;

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 static const char *first_names[] = {
   "José", "Maria", "Giulia", "Luca", "Zoë", "François", "Jürgen", "Åsa", "Łukasz", "Ana",
@@ -27,6 +28,15 @@ static const char *surnames[] = {
 static double now_ms(void)
 {
   return (double)g_get_monotonic_time() / 1000.0;
+}
+
+/* CPU time of this process, ms: the machine is shared, so wall time alone
+ * can hide what the search itself costs. */
+static double cpu_ms(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -50,19 +60,21 @@ static void die(const char *what, GError *err)
 static void bench_search(AdDb *db, const char *query, guint limit)
 {
   enum { RUNS = 15 };
-  double t[RUNS];
+  double t[RUNS], cpu[RUNS];
   guint hits = 0;
   for (int r = 0; r < RUNS; r++) {
-    double t0 = now_ms();
+    double t0 = now_ms(), c0 = cpu_ms();
     GPtrArray *res = ad_patient_search(db, query, AD_PATIENT_SORT_NAME, FALSE, limit, NULL);
     t[r] = now_ms() - t0;
+    cpu[r] = cpu_ms() - c0;
     hits = res ? res->len : 0;
     if (res)
       g_ptr_array_unref(res);
   }
   qsort(t, RUNS, sizeof t[0], cmp_double);
-  printf("  search %-22s limit %-6u %6u hits   median %7.2f ms   max %7.2f ms\n", query, limit,
-         hits, t[RUNS / 2], t[RUNS - 1]);
+  qsort(cpu, RUNS, sizeof cpu[0], cmp_double);
+  printf("  search %-22s limit %-4u %5u hits  wall median %7.2f ms, max %7.2f ms;"
+         " CPU median %6.2f ms\n", query, limit, hits, t[RUNS / 2], t[RUNS - 1], cpu[RUNS / 2]);
 }
 
 static gint64 add_session_tree(AdDb *db, gint64 patient_id, gint64 *trial_out, gint64 cams[2])
@@ -210,17 +222,20 @@ int main(int argc, char **argv)
 
   /* 2. Open with the integrity check. */
   t0 = now_ms();
+  double c0 = cpu_ms();
   db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
-  double open_full = now_ms() - t0;
+  double open_full = now_ms() - t0, open_full_cpu = cpu_ms() - c0;
   if (!db)
     die("reopen", err);
   ad_db_close(db);
   t0 = now_ms();
+  c0 = cpu_ms();
   db = ad_db_open(path, AD_DB_OPEN_QUICK_CHECK, &err);
-  double open_quick = now_ms() - t0;
+  double open_quick = now_ms() - t0, open_quick_cpu = cpu_ms() - c0;
   if (!db)
     die("reopen", err);
-  printf("open (integrity_check): %.1f ms; open (quick_check): %.1f ms\n", open_full, open_quick);
+  printf("open (integrity_check): %.1f ms wall, %.1f ms CPU; open (quick_check): %.1f ms wall,"
+         " %.1f ms CPU\n", open_full, open_full_cpu, open_quick, open_quick_cpu);
 
   /* 3. Search (goal: <= 50 ms among 100 000). */
   printf("\npatient search among %ld (name or record number, case and accent folded):\n", n);
@@ -241,10 +256,10 @@ int main(int argc, char **argv)
   t0 = now_ms();
   for (int i = 0; i < CLICKS; i++) {
     AdPoint p = {i % 9, i / 9, 100.0 + i, 200.0 + i, AD_POINT_MANUAL, FALSE};
-    double c0 = now_ms();
+    double k0 = now_ms();
     if (!ad_points_set(db, trial, cams[i % 2], &p, &err))
       die("click", err);
-    lat[i] = now_ms() - c0;
+    lat[i] = now_ms() - k0;
   }
   double click_ms = now_ms() - t0;
   qsort(lat, CLICKS, sizeof lat[0], cmp_double);

@@ -424,6 +424,38 @@ static void test_full_disk(void)
   g_free(path);
 }
 
+static void test_read_only_file(void)
+{
+  if (geteuid() == 0) {
+    /* root writes through any file mode: nothing to test here. */
+    printf("note: test_read_only_file needs a non-root user; skipped as root\n");
+    return;
+  }
+  gchar *path = db_test_path("read-only.db");
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  AdPatient *p = db_test_patient("Read Only");
+  AD_CHECK(db && ad_patient_add(db, p, NULL) > 0);
+  ad_patient_free(p);
+  ad_db_close(db);
+  g_chmod(path, 0400);
+  gchar *copy = db_test_path("read-only.copy");
+  gchar *data = NULL;
+  gsize n = 0;
+  g_file_get_contents(path, &data, &n, NULL);
+  g_file_set_contents(copy, data, (gssize)n, NULL);
+  g_free(data);
+  GError *err = NULL;
+  db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
+  AD_CHECK(db == NULL);
+  AD_CHECK_MSG(err && strstr(err->message, path), "%s", err ? err->message : "");
+  g_clear_error(&err);
+  ad_db_close(db);
+  AD_CHECK(db_test_files_equal(path, copy));
+  g_chmod(path, 0600);
+  g_free(copy);
+  g_free(path);
+}
+
 typedef struct {
   const char *path;
   int hold_ms;
@@ -479,6 +511,7 @@ int main(void)
   AD_TEST_RUN(test_migrations);
   AD_TEST_RUN(test_backup_restore);
   AD_TEST_RUN(test_full_disk);
+  AD_TEST_RUN(test_read_only_file);
   AD_TEST_RUN(test_second_connection_holds_lock);
   db_test_cleanup();
   return ad_test_finish();
