@@ -456,6 +456,38 @@ static gboolean backup_before_migration(AdDb *db, GError **error)
   return ok;
 }
 
+/* The checks of ad_db_open() that must not write: ours (or new and
+ * empty), not newer, integrity. On a read-only connection. */
+static gboolean probe(const char *path, AdDbOpenFlags flags, GError **error)
+{
+  AdDb *ro = db_alloc(path);
+  int rc = sqlite3_open_v2(path, &ro->conn, SQLITE_OPEN_READONLY | SQLITE_OPEN_EXRESCODE, NULL);
+  gboolean ok = rc == SQLITE_OK;
+  if (!ok) {
+    if (ro->conn)
+      ad_db_fail(ro, error, _("opening"));
+    else
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: cannot open: %s."), path,
+                  sqlite3_errstr(rc));
+  }
+  if (ok)
+    sqlite3_busy_timeout(ro->conn, AD_DB_BUSY_TIMEOUT_MS);
+  gboolean is_new = FALSE;
+  if (ok)
+    ok = identify(ro, &is_new, error);
+  if (ok && !is_new) {
+    GPtrArray *problems = integrity_problems(ro, (flags & AD_DB_OPEN_QUICK_CHECK) != 0, FALSE,
+                                             error);
+    ok = problems != NULL;
+    if (ok && problems->len > 0)
+      ok = set_corrupt_error(ro, problems, error);
+    if (problems)
+      g_ptr_array_unref(problems);
+  }
+  ad_db_close(ro);
+  return ok;
+}
+
 AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
 {
   g_return_val_if_fail(path && *path, NULL);
@@ -472,6 +504,11 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
     }
     g_clear_error(&local);
   }
+  /* Recognise and check the file on a read-only connection first: even
+   * closing a read-write connection may checkpoint a left-over WAL into
+   * the file, and a refused file must stay byte-identical. */
+  if (!probe(path, flags, error))
+    return NULL;
   AdDb *db = db_alloc(path);
   int rc = sqlite3_open_v2(path, &db->conn, SQLITE_OPEN_READWRITE | SQLITE_OPEN_EXRESCODE, NULL);
   if (rc != SQLITE_OK) {
@@ -492,21 +529,11 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
                 path);
     goto fail;
   }
+  /* Again on this connection: another process may have created the store
+   * since the probe. */
   gboolean is_new = FALSE;
   if (!identify(db, &is_new, error))
     goto fail;
-  if (!is_new) {
-    GPtrArray *problems = integrity_problems(db, (flags & AD_DB_OPEN_QUICK_CHECK) != 0, FALSE,
-                                             error);
-    if (!problems)
-      goto fail;
-    gboolean clean = problems->len == 0;
-    if (!clean)
-      set_corrupt_error(db, problems, error);
-    g_ptr_array_unref(problems);
-    if (!clean)
-      goto fail;
-  }
   if (!configure(db, error))
     goto fail;
   if (!is_new && db->schema_version < AD_DB_SCHEMA_VERSION && !backup_before_migration(db, error))

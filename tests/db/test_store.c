@@ -7,6 +7,8 @@
 #include "ad-db-private.h"
 
 #include <pthread.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -108,10 +110,16 @@ static void test_resolve_path(void)
 static void expect_refused(const char *path, AdDbErrorCode code, const char *word)
 {
   gchar *before = g_strconcat(path, ".before", NULL);
+  gchar *wal = g_strconcat(path, "-wal", NULL);
+  gchar *wal_before = g_strconcat(path, "-wal.before", NULL);
   gchar *data = NULL;
   gsize n = 0;
   AD_CHECK(g_file_get_contents(path, &data, &n, NULL));
   AD_CHECK(g_file_set_contents(before, data, (gssize)n, NULL));
+  g_free(data);
+  gboolean had_wal = g_file_get_contents(wal, &data, &n, NULL) && n > 0;
+  if (had_wal)
+    g_file_set_contents(wal_before, data, (gssize)n, NULL);
   g_free(data);
   GError *err = NULL;
   AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &err);
@@ -123,9 +131,12 @@ static void expect_refused(const char *path, AdDbErrorCode code, const char *wor
   g_clear_error(&err);
   ad_db_close(db);
   AD_CHECK_MSG(db_test_files_equal(path, before), "%s was changed", path);
-  gchar *wal = g_strconcat(path, "-wal", NULL);
-  AD_CHECK(!g_file_test(wal, G_FILE_TEST_EXISTS) || db_test_files_equal(wal, "/dev/null"));
+  if (had_wal) /* a left-over WAL is not checkpointed into a refused file */
+    AD_CHECK_MSG(db_test_files_equal(wal, wal_before), "%s was changed", wal);
+  else
+    AD_CHECK(!g_file_test(wal, G_FILE_TEST_EXISTS) || db_test_files_equal(wal, "/dev/null"));
   g_free(wal);
+  g_free(wal_before);
   g_free(before);
 }
 
@@ -192,6 +203,49 @@ static void test_refuse_corrupt(void)
   AD_CHECK(g_file_set_contents(path, data, (gssize)n, NULL));
   g_free(data);
   g_chmod(path, 0600);
+  expect_refused(path, AD_DB_ERROR_CORRUPT, "damaged");
+  g_free(path);
+}
+
+/* A process killed after a commit leaves its WAL; if the main file is
+ * damaged meanwhile, refusing it must not checkpoint that WAL into it. */
+static void test_refuse_corrupt_with_wal(void)
+{
+  gchar *path = db_test_path("corrupt-wal.db");
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  for (int i = 0; i < 300; i++) {
+    gchar *name = g_strdup_printf("Patient %d %0200d", i, i);
+    AdPatient *p = db_test_patient(name);
+    AD_CHECK(ad_patient_add(db, p, NULL) > 0);
+    ad_patient_free(p);
+    g_free(name);
+  }
+  ad_db_close(db);
+  pid_t pid = fork();
+  if (pid == 0) {
+    AdDb *c = ad_db_open(path, AD_DB_OPEN_DEFAULT, NULL);
+    AdPatient *p = db_test_patient("Zz Last Before The Crash");
+    ad_patient_add(c, p, NULL);
+    raise(SIGKILL); /* no close: the WAL stays */
+    _exit(1);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  gchar *wal = g_strconcat(path, "-wal", NULL);
+  gchar *data = NULL;
+  gsize n = 0;
+  AD_CHECK(g_file_get_contents(wal, &data, &n, NULL) && n > 0);
+  g_free(data);
+  g_free(wal);
+  AD_CHECK(g_file_get_contents(path, &data, &n, NULL));
+  gsize page = n / 4096 / 2;
+  for (gsize i = 100; i < 4000; i++)
+    data[page * 4096 + i] = (char)(i * 53 + 7);
+  AD_CHECK(g_file_set_contents(path, data, (gssize)n, NULL));
+  g_free(data);
   expect_refused(path, AD_DB_ERROR_CORRUPT, "damaged");
   g_free(path);
 }
@@ -508,6 +562,7 @@ int main(void)
   AD_TEST_RUN(test_resolve_path);
   AD_TEST_RUN(test_refuse_foreign_and_newer);
   AD_TEST_RUN(test_refuse_corrupt);
+  AD_TEST_RUN(test_refuse_corrupt_with_wal);
   AD_TEST_RUN(test_migrations);
   AD_TEST_RUN(test_backup_restore);
   AD_TEST_RUN(test_full_disk);
