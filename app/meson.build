@@ -18,7 +18,8 @@ cli_sources += files('cli/cmd-analyse.c', 'cli/cmd-synth.c')
 # database (adds db_dep to cli_deps)
 cli_deps += [db_dep]
 cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
-  'cli/cmd-session.c', 'cli/cmd-backup.c', 'cli/cmd-check.c', 'cli/cmd-trial.c')
+  'cli/cmd-session.c', 'cli/cmd-backup.c', 'cli/cmd-check.c', 'cli/cmd-trial.c',
+  'cli/cmd-audit.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -14,6 +14,7 @@ static void usage(FILE *out)
           "       armdyn-cli session list --patient ID [--csv]\n"
           "       armdyn-cli session show ID [--csv]\n"
           "       armdyn-cli session edit ID [the options of add, without --patient]\n"
+          "       armdyn-cli session delete ID [--yes]\n"
           "'add' prints the new session's id; the date defaults to today.\n"),
         out);
 }
@@ -228,6 +229,35 @@ static int cmd_edit(const AdCliGlobal *g, int argc, char **argv)
   return rc;
 }
 
+static int cmd_delete(const AdCliGlobal *g, int argc, char **argv)
+{
+  AdCliOpt f[] = {{"--yes", NULL, FALSE}};
+  gint64 id = 0;
+  int rc = get_id(argc, argv, NULL, 0, f, 1, "delete", &id);
+  if (rc)
+    return rc;
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  if (!db)
+    return 1;
+  GError *err = NULL;
+  AdDbCounts c;
+  if (!ad_session_count_contents(db, id, &c, &err)) {
+    rc = ad_cli_db_fail(CMD, db, NULL, err);
+  } else if (!f[0].seen) {
+    gchar *what = ad_db_counts_describe(&c);
+    ad_cli_error(CMD, *what ? _("delete: session %lld holds %s; add --yes to delete it with all that")
+                            : _("delete: add --yes to delete session %lld%s"),
+                 (long long)id, what);
+    g_free(what);
+    rc = 1;
+  } else if (!ad_session_delete(db, id, &err)) {
+    rc = ad_cli_db_fail(CMD, db, NULL, err);
+  }
+  g_clear_error(&err);
+  ad_db_close(db);
+  return rc;
+}
+
 int ad_cli_session(const AdCliGlobal *g, int argc, char **argv)
 {
   if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
@@ -248,6 +278,8 @@ int ad_cli_session(const AdCliGlobal *g, int argc, char **argv)
     return cmd_show(g, argc, argv);
   if (strcmp(sub, "edit") == 0)
     return cmd_edit(g, argc, argv);
+  if (strcmp(sub, "delete") == 0)
+    return cmd_delete(g, argc, argv);
   ad_cli_error(CMD, _("unknown subcommand '%s' (see --help)"), sub);
   return 2;
 }

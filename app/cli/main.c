@@ -31,11 +31,12 @@ static const AdCliCommand commands[] = {
 
   /* database */
   {"patient", ad_cli_patient, N_("add, list, search, show, edit and delete patients")},
-  {"session", ad_cli_session, N_("add, list, show and edit the sessions of a patient")},
+  {"session", ad_cli_session, N_("add, list, show, edit and delete the sessions of a patient")},
   {"backup", ad_cli_backup, N_("copy the whole database to a new file")},
   {"restore", ad_cli_restore, N_("put a backup back into the database")},
   {"check", ad_cli_check, N_("check the integrity of the database")},
   {"trial", ad_cli_trial, N_("add and list the trials of a session")},
+  {"audit", ad_cli_audit, N_("who changed what in the database, and when")},
 
 };
 

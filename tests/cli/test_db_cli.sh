@@ -95,6 +95,17 @@ check "session list needs --patient" status_is 2 run session list
 check "delete needs --yes" status_is 1 run patient delete 1
 check "  names what goes" has "$tmp/err" "1 session"
 
+# session delete, audit log
+s2=$(run session add --patient 2 --date 2024-03-03 --goal "to delete")
+check "session delete needs --yes" status_is 1 run session delete "$s2"
+check "session delete" status_is 0 run session delete "$s2" --yes
+check "  gone" status_is 1 run session show "$s2"
+check "audit" status_is 0 run audit --entity session --id "$s2" --csv
+check "  insert and delete, by whom" grep -q ",$(id -un),delete,session,$s2," "$tmp/out"
+check "  both" [ "$(wc -l <"$tmp/out")" = 3 ]
+check "audit of a patient edit" status_is 0 run audit --entity patient --id 1
+check "  names the fields" has "$tmp/out" "mass_kg,notes"
+
 # backup, check, restore
 check "check" status_is 0 run check
 check "  ok" has "$tmp/out" "ok"
