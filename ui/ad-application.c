@@ -102,6 +102,7 @@ static const struct {
     {"win.new-session", {"<Primary><Shift>n", NULL}},
     {"win.show-help-overlay", {"<Primary>question", "<Primary>F1", NULL}},
     {"win.close", {"<Primary>w", NULL}},
+    {"win.show-menu", {"F10", NULL}},
 };
 
 void ad_application_load_style(void)
@@ -161,7 +162,9 @@ static int ad_application_handle_local_options(GApplication *app, GVariantDict *
     return 0;
   }
   const char *db = NULL;
-  gboolean demo = g_variant_dict_lookup(options, "demo", "b", &demo) && demo;
+  gboolean demo = FALSE;
+  if (!g_variant_dict_lookup(options, "demo", "b", &demo))
+    demo = FALSE;
   if (!g_variant_dict_lookup(options, "db", "^&ay", &db))
     db = NULL;
   if (!db && !demo)

@@ -48,3 +48,27 @@ test('widgets', test_widgets,
 test('po-italian-complete', files('check-translations.sh'),
   args: [meson.project_source_root()],
   suite: 'ui')
+
+# `meson install --destdir` gives a complete application.
+test('install-destdir', files('check-install.sh'),
+  args: [meson.project_build_root(), get_option('prefix'), get_option('datadir')],
+  depends: [armdyn_gui, armdyn_cli],
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)
+
+# One instance: a second start hands its file to the running window.
+test('e2e-single-instance', files('e2e-single-instance.sh'),
+  args: [armdyn_gui, db_probe],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)
+
+# The language follows the system (Italian here).
+test('e2e-italian', files('e2e-italian.sh'),
+  args: [armdyn_gui, db_probe],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 120)
