@@ -14,6 +14,7 @@
 
 #include <glib/gi18n.h>
 #include <math.h>
+#include <stdio.h>
 
 typedef struct {
   AdPatientField field;
@@ -36,6 +37,8 @@ struct _AdPatientDialog {
   GtkLabel *name_error, *code_error, *birth_error, *sex_error, *mass_error, *height_error;
   GtkLabel *diagnosis_error, *consent_error;
   GtkWidget *save_button;
+  GtkCalendar *birth_calendar;
+  GtkPopover *birth_popover;
 
   Field fields[N_FIELDS];
   gint64 patient_id; /* 0 for a new patient */
@@ -166,6 +169,34 @@ static void on_consent_toggled(AdPatientDialog *self, GtkToggleButton *check)
   validate(self);
 }
 
+/* The calendar opens on the date typed so far (or 1960 when there is none:
+ * most patients are adults), and a double click writes the day back. */
+static void on_birth_button_toggled(AdPatientDialog *self, GtkToggleButton *button)
+{
+  if (!gtk_toggle_button_get_active(button))
+    return;
+  int y, m, d;
+  char tail;
+  const char *text = gtk_entry_get_text(self->birth_entry);
+  if (sscanf(text, "%4d-%2d-%2d%c", &y, &m, &d, &tail) == 3 && m >= 1 && m <= 12 && d >= 1 &&
+      d <= 31) {
+    gtk_calendar_select_month(self->birth_calendar, (guint)(m - 1), (guint)y);
+    gtk_calendar_select_day(self->birth_calendar, (guint)d);
+  } else {
+    gtk_calendar_select_month(self->birth_calendar, 0, 1960);
+    gtk_calendar_select_day(self->birth_calendar, 1);
+  }
+}
+
+static void on_birth_day_chosen(AdPatientDialog *self, GtkCalendar *calendar)
+{
+  guint y, m, d;
+  gtk_calendar_get_date(calendar, &y, &m, &d);
+  g_autofree char *iso = g_strdup_printf("%04u-%02u-%02u", y, m + 1, d);
+  gtk_entry_set_text(self->birth_entry, iso);
+  gtk_popover_popdown(self->birth_popover);
+}
+
 static void ad_patient_dialog_finalize(GObject *object)
 {
   AdPatientDialog *self = AD_PATIENT_DIALOG(object);
@@ -200,9 +231,13 @@ static void ad_patient_dialog_class_init(AdPatientDialogClass *klass)
   BIND(diagnosis_error);
   BIND(consent_error);
   BIND(save_button);
+  BIND(birth_calendar);
+  BIND(birth_popover);
 #undef BIND
   gtk_widget_class_bind_template_callback(wc, on_field_changed);
   gtk_widget_class_bind_template_callback(wc, on_consent_toggled);
+  gtk_widget_class_bind_template_callback(wc, on_birth_button_toggled);
+  gtk_widget_class_bind_template_callback(wc, on_birth_day_chosen);
 }
 
 static void ad_patient_dialog_init(AdPatientDialog *self)

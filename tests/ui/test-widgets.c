@@ -227,6 +227,7 @@ static void test_dialog_other_fields(void)
 {
   AdPatientDialog *d = ad_patient_dialog_new(NULL, NULL);
   GtkWidget *w = GTK_WIDGET(d);
+  gtk_widget_show(w);
   fill_valid(w);
   AD_CHECK(ad_patient_dialog_is_valid(d));
   set_entry(w, "Height", "3.10");
@@ -238,6 +239,24 @@ static void test_dialog_other_fields(void)
   set_entry(w, "Birth date", "1971-02-30");
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_BIRTH_DATE) != NULL);
   set_entry(w, "Birth date", "1971-05-20");
+  /* The calendar button opens on the typed date; a chosen day is written
+   * back in ISO form. */
+  GtkWidget *cal_button = find_by_name(w, "Choose the birth date");
+  AD_CHECK(GTK_IS_MENU_BUTTON(cal_button));
+  if (GTK_IS_MENU_BUTTON(cal_button)) {
+    gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(cal_button), TRUE);
+    GtkWidget *pop = GTK_WIDGET(gtk_menu_button_get_popover(GTK_MENU_BUTTON(cal_button)));
+    GtkCalendar *cal = GTK_CALENDAR(gtk_bin_get_child(GTK_BIN(pop)));
+    guint y, m, dd;
+    gtk_calendar_get_date(cal, &y, &m, &dd);
+    AD_CHECK(y == 1971 && m == 4 && dd == 20);
+    gtk_calendar_select_month(cal, 1, 1969);
+    gtk_calendar_select_day(cal, 28);
+    g_signal_emit_by_name(cal, "day-selected-double-click");
+    GtkWidget *birth = find_by_name(w, "Birth date");
+    AD_CHECK(g_strcmp0(gtk_entry_get_text(GTK_ENTRY(birth)), "1969-02-28") == 0);
+    gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(cal_button), FALSE);
+  }
   set_entry(w, "Name", "");
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_NAME) != NULL);
   AD_CHECK(!ad_patient_dialog_is_valid(d));
