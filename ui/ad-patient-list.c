@@ -162,6 +162,20 @@ static void on_search_activate(AdPatientList *self, GtkSearchEntry *entry)
     emit_activated(self, &iter);
 }
 
+/* Down in the search entry goes to the first row of the list. */
+static gboolean on_search_key(AdPatientList *self, GdkEventKey *event, GtkSearchEntry *entry)
+{
+  if (event->keyval != GDK_KEY_Down && event->keyval != GDK_KEY_KP_Down)
+    return GDK_EVENT_PROPAGATE;
+  GtkTreeIter iter;
+  if (!gtk_tree_model_get_iter_first(GTK_TREE_MODEL(self->store), &iter))
+    return GDK_EVENT_PROPAGATE;
+  g_autoptr(GtkTreePath) path = gtk_tree_path_new_first();
+  gtk_tree_view_set_cursor(self->tree, path, NULL, FALSE);
+  gtk_widget_grab_focus(GTK_WIDGET(self->tree));
+  return GDK_EVENT_STOP;
+}
+
 static void on_search_stop(AdPatientList *self, GtkSearchEntry *entry)
 {
   gtk_entry_set_text(GTK_ENTRY(entry), "");
@@ -282,6 +296,7 @@ static void ad_patient_list_class_init(AdPatientListClass *klass)
   gtk_widget_class_bind_template_callback(wc, on_search_changed);
   gtk_widget_class_bind_template_callback(wc, on_search_activate);
   gtk_widget_class_bind_template_callback(wc, on_search_stop);
+  gtk_widget_class_bind_template_callback(wc, on_search_key);
   gtk_widget_class_bind_template_callback(wc, on_row_activated);
   gtk_widget_class_bind_template_callback(wc, on_column_clicked);
 

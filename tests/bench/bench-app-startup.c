@@ -72,6 +72,8 @@ static char *big_store(void)
   return path;
 }
 
+static char *bench_home; /* XDG folders of the started processes */
+
 static double start_once(const char *app, const char *db, double *first_ms)
 {
   g_autofree char *schema_dir = g_build_filename(BUILD_ROOT, "data", NULL);
@@ -81,6 +83,8 @@ static double start_once(const char *app, const char *db, double *first_ms)
   env = g_environ_setenv(env, "GSETTINGS_SCHEMA_DIR", schema_dir, FALSE);
   env = g_environ_setenv(env, "GDK_BACKEND", "x11", TRUE);
   env = g_environ_setenv(env, "NO_AT_BRIDGE", "1", TRUE);
+  env = g_environ_setenv(env, "XDG_DATA_HOME", bench_home, TRUE);
+  env = g_environ_setenv(env, "XDG_CONFIG_HOME", bench_home, TRUE);
   const char *argv[] = {app, "--db", db, NULL};
   g_autoptr(GError) error = NULL;
   g_autofree char *out = NULL;
@@ -174,6 +178,7 @@ int main(int argc, char **argv)
   const char *app = argc > 1 ? argv[1] : BUILD_ROOT "/app/armdyn";
 
   g_autofree char *tmp = g_dir_make_tmp("armdyn-bench-XXXXXX", NULL);
+  bench_home = g_build_filename(tmp, "home", NULL);
   g_autofree char *demo = g_build_filename(tmp, "demo.db", NULL);
   g_autoptr(GError) error = NULL;
   if (!ad_db_create_demo(demo, &error)) {
@@ -189,6 +194,11 @@ int main(int argc, char **argv)
   g_unlink(wal);
   g_unlink(shm);
   g_unlink(demo);
+  /* What the started processes left there (recent files). */
+  g_autofree char *recent = g_build_filename(bench_home, "recently-used.xbel", NULL);
+  g_unlink(recent);
+  g_rmdir(bench_home);
+  g_free(bench_home);
   g_rmdir(tmp);
   return 0;
 }

@@ -93,6 +93,13 @@ keys Return
 title_is "$win" "Niccolò Rossi" "the search for NICCOLO"
 keys alt+Left
 title_is "$win" "Patients" "back after the search"
+# Down from the search entry goes into the list, Enter opens the row.
+keys ctrl+f; type_text 'zoe'
+sleep 0.5
+keys Down Return
+title_is "$win" "Demo Zoë Lindqvist-Ødegård" "Down and Enter on the search for zoe"
+keys alt+Left
+title_is "$win" "Patients" "back after the second search"
 keys ctrl+f; keys Escape
 sleep 0.6
 import -window root "$out/main-window.png"

@@ -753,9 +753,15 @@ int main(int argc, char **argv)
     printf("SKIP: no X display (run under xvfb-run)\n");
     return 77;
   }
+  /* Nothing of the user's is read or written (recent files, stores). */
+  tmp_dir = g_dir_make_tmp("armdyn-ui-XXXXXX", NULL);
+  g_autofree char *data_home = g_build_filename(tmp_dir, "data", NULL);
+  g_autofree char *config_home = g_build_filename(tmp_dir, "config", NULL);
+  g_setenv("XDG_DATA_HOME", data_home, TRUE);
+  g_setenv("XDG_CONFIG_HOME", config_home, TRUE);
+  g_unsetenv("ARMDYN_DB");
   gtk_test_init(&argc, &argv, NULL);
   ad_application_load_style();
-  tmp_dir = g_dir_make_tmp("armdyn-ui-XXXXXX", NULL);
   AD_TEST_RUN(test_dialog_fresh_form);
   AD_TEST_RUN(test_dialog_refuses_invalid_mass);
   AD_TEST_RUN(test_dialog_other_fields);
