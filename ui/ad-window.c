@@ -80,6 +80,14 @@ void ad_window_notify(AdWindow *self, const char *text)
       g_timeout_add_seconds(AD_NOTIFICATION_SECONDS, hide_notification, self);
 }
 
+const char *ad_window_get_notification(AdWindow *self)
+{
+  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
+  if (!gtk_revealer_get_reveal_child(self->notification_revealer))
+    return NULL;
+  return gtk_label_get_text(self->notification_label);
+}
+
 /* ---- the store ---------------------------------------------------------- */
 
 char *ad_window_demo_path(void)
@@ -113,8 +121,9 @@ static gpointer open_job(AdJob *job, gpointer data, GError **error)
     ad_job_set_progress(job, -1.0, _("Making the demo patients…"));
     g_autofree char *dir = g_path_get_dirname(r->path);
     if (g_mkdir_with_parents(dir, 0700) != 0) {
-      g_set_error(error, G_FILE_ERROR, g_file_error_from_errno(errno),
-                  _("Cannot create the folder %s: %s"), dir, g_strerror(errno));
+      int err = errno;
+      g_set_error(error, G_FILE_ERROR, g_file_error_from_errno(err),
+                  _("Cannot create the folder %s: %s"), dir, g_strerror(err));
       return NULL;
     }
     if (!ad_db_create_demo(r->path, error))

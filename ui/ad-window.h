@@ -52,6 +52,8 @@ void ad_window_go_back(AdWindow *self);
 /* An in-app notification (UI.md) that can be dismissed; hides by itself
  * after a few seconds. */
 void ad_window_notify(AdWindow *self, const char *text);
+/* The notification shown now (owned by the window), NULL when none. */
+const char *ad_window_get_notification(AdWindow *self);
 
 AdPatientList *ad_window_get_patient_list(AdWindow *self);
 AdSessionPage *ad_window_get_session_page(AdWindow *self);

@@ -669,6 +669,14 @@ static void test_window(void)
   spin_for(0.3);
   write_png(GTK_WIDGET(win), "window-patients.png");
 
+  /* Check Database runs in the worker and reports in a notification. */
+  g_action_group_activate_action(G_ACTION_GROUP(win), "check-database", NULL);
+  AD_CHECK(ad_worker_bar_is_busy(ad_window_get_worker_bar(win)));
+  spin_until(level_reached, &lw, 10.0);
+  AD_CHECK_MSG(g_strcmp0(ad_window_get_notification(win), "Database checked: no problem found") ==
+                   0,
+               "%s", ad_window_get_notification(win));
+
   /* Down the levels and back up with the actions. */
   gint64 id = ad_patient_list_get_row_id(ad_window_get_patient_list(win), 0);
   AD_CHECK(ad_window_show_patient(win, id));
