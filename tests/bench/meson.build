@@ -7,10 +7,14 @@ bench_targets = []
 bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
   include_directories: [test_inc, include_directories('../core/dynamics')],
   dependencies: core_dep)
+bench_targets += executable('bench-simulate', 'bench_simulate.c', dependencies: core_dep)
 
 # calibrate-reconstruct
+bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 
 # motion-analysis
+bench_targets += executable('bench-motion', 'bench_motion.c',
+  include_directories: test_inc, dependencies: core_dep)
 
 # database
 bench_targets += executable('bench-db', 'bench_db.c',

@@ -174,11 +174,84 @@ static void test_distortion_terms_cut_the_error(void)
   AD_CHECK(ad_dlt_project_linear(&dist[0], P, &ul, &vl) == 0);
   AD_CHECK_ABS(uc, ul, 1e-8);
   AD_CHECK_ABS(vc, vl, 1e-8);
+  double ub, vb;
+  AD_CHECK(ad_dlt_uncorrect(&dist[0], uc, vc, &ub, &vb) == 0);
+  AD_CHECK_ABS(ub, u, 1e-8);
+  AD_CHECK_ABS(vb, v, 1e-8);
+  /* The epipolar line of a point seen in camera 0, drawn through camera
+   * 1's lens, passes through the point's observed pixel in camera 1. */
+  double l[3], u1, v1, c1u, c1v, ou, ov;
+  AD_CHECK(ad_dlt_project(&dist[0], P, &ou, &ov) == 0);
+  AD_CHECK(ad_dlt_epipolar_line(l, &dist[0], &dist[1], ou, ov) == AD_OK);
+  AD_CHECK(ad_dlt_project(&dist[1], P, &u1, &v1) == 0);
+  ad_dlt_correct(&dist[1], u1, v1, &c1u, &c1v);
+  AD_CHECK_ABS(l[0] * c1u + l[1] * c1v + l[2], 0.0, 1e-6);
   /* And the estimated lens is close to the true one where the cube is:
    * observed pixel of P vs the truth, no noise. */
   double ut, vt;
   AD_CHECK(ad_vlab_project(&cams[0], P, &ut, &vt) == 0);
   AD_CHECK_MSG(hypot(u - ut, v - vt) < 0.2, "%.3f px", hypot(u - ut, v - vt));
+}
+
+/* With the cube's 26 points the distortion centre is barely determined by
+ * the data. Held at the linear principal point (dlt.h), the refinement
+ * converges in a few iterations for every noise draw; letting it follow
+ * the refined L1..L11, as REFERENCE §1 reads, it crawls (several times the
+ * iterations) to centres farther from the true principal point, for the
+ * same 3D accuracy (measured once: 4.45 against 4.46 mm at 640×480 and
+ * 0.5 px, 1.968 against 1.968 mm at 1920×1080). */
+static void test_distortion_refinement_converges(void)
+{
+  AdVec3 X[NC];
+  cube(X);
+  int worst[2] = {0, 0}, failed[2] = {0, 0};
+  double mean[2] = {0, 0}, off2[2] = {0, 0}, worst_off = 0;
+  int n = 0;
+  for (int follow = 0; follow < 2; follow++) {
+    n = 0;
+    for (int res = 0; res < 2; res++) {
+      AdVlabCamera cams[2];
+      for (int c = 0; c < 2; c++)
+        ad_vlab_camera_default(&cams[c], c, (AdVlabResolution)res, 1);
+      AdRng rng;
+      ad_rng_seed(&rng, 12346);
+      AdDltOptions opt = ad_dlt_default_options();
+      opt.n_radial = 3;
+      opt.decentring = 1;
+      opt.centre_follows_L = follow;
+      for (int t = 0; t < 40; t++)
+        for (int c = 0; c < 2; c++) {
+          double uv[2 * NC];
+          ad_vlab_observe(&cams[c], X, NC, 0.5, &rng, uv);
+          AdDltCamera d;
+          AdDltReport r;
+          if (ad_dlt_calibrate(&d, &r, NULL, X, uv, NC, &opt, NULL) != AD_OK) {
+            failed[follow]++;
+            continue;
+          }
+          worst[follow] = r.iterations > worst[follow] ? r.iterations : worst[follow];
+          mean[follow] += r.iterations;
+          AD_CHECK(d.has_centre == !follow);
+          double u0, v0;
+          ad_dlt_distortion_centre(&d, &u0, &v0);
+          double off = hypot(u0 - cams[c].cx_px, v0 - cams[c].cy_px);
+          off2[follow] += off * off;
+          if (!follow)
+            worst_off = fmax(worst_off, off / cams[c].width_px);
+          n++;
+        }
+    }
+    mean[follow] /= n;
+    off2[follow] = sqrt(off2[follow] / n);
+  }
+  printf("distortion refinement, fixed centre: %.1f iterations (at most %d), centre %.1f px RMS "
+         "off; following L: %.1f (at most %d), %.1f px\n", mean[0], worst[0], off2[0], mean[1],
+         worst[1], off2[1]);
+  AD_CHECK_MSG(failed[0] == 0 && worst[0] <= 12, "%d failed, up to %d iterations", failed[0], worst[0]);
+  /* A DLT's principal point is uncertain by several px with 26 points:
+   * the centre only needs to be near the true one. */
+  AD_CHECK_MSG(worst_off < 0.06, "distortion centre up to %.3f image widths off", worst_off);
+  AD_CHECK(mean[1] > 2.0 * mean[0] && off2[1] > 1.5 * off2[0]);
 }
 
 static void test_epipolar_line(void)
@@ -386,6 +459,7 @@ int main(void)
   AD_TEST_RUN(test_zero_noise_is_exact);
   AD_TEST_RUN(test_noise_within_what_it_allows);
   AD_TEST_RUN(test_distortion_terms_cut_the_error);
+  AD_TEST_RUN(test_distortion_refinement_converges);
   AD_TEST_RUN(test_epipolar_line);
   AD_TEST_RUN(test_reconstruction_gaps_and_residuals);
   AD_TEST_RUN(test_trial_to_trc);
