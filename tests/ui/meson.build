@@ -72,3 +72,15 @@ test('e2e-italian', files('e2e-italian.sh'),
   suite: 'ui',
   is_parallel: false,
   timeout: 120)
+
+# End to end through the accessibility tree (AT-SPI, dogtail): the system
+# Python, where Debian installs python3-dogtail and python3-pyatspi.
+system_python = find_program('/usr/bin/python3', 'python3', required: false)
+if system_python.found()
+  test('e2e-a11y', system_python,
+    args: [files('e2e-a11y.py'), armdyn_gui, db_probe],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 120)
+endif
