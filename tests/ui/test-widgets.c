@@ -739,6 +739,33 @@ static void test_window(void)
     }
   }
 
+  /* The demo database: made on first use under the data folder, its
+   * patients are the documented "Demo …" ones. */
+  g_action_group_activate_action(G_ACTION_GROUP(app), "open-demo", NULL);
+  spin_until(level_reached, &lw, 15.0);
+  g_autofree char *demo = ad_window_demo_path();
+  AD_CHECK(g_str_has_prefix(demo, tmp_dir));
+  AD_CHECK(g_file_test(demo, G_FILE_TEST_IS_REGULAR));
+  AD_CHECK(g_strcmp0(ad_db_get_path(ad_window_get_db(win)), demo) == 0);
+  guint n_demo = ad_patient_list_get_n_rows(ad_window_get_patient_list(win));
+  AD_CHECK(n_demo >= 2);
+  for (guint i = 0; i < n_demo; i++) {
+    g_autofree char *n = ad_patient_list_get_row_name(ad_window_get_patient_list(win), i);
+    AD_CHECK_MSG(g_str_has_prefix(n, "Demo "), "%s", n);
+  }
+  /* Start an Empty Database: the default file, created for its owner only. */
+  g_action_group_activate_action(G_ACTION_GROUP(win), "open-default", NULL);
+  spin_until(level_reached, &lw, 15.0);
+  g_autofree char *def = ad_db_default_path();
+  AD_CHECK(g_strcmp0(ad_db_get_path(ad_window_get_db(win)), def) == 0);
+  GStatBuf sb;
+  AD_CHECK(g_stat(def, &sb) == 0 && (sb.st_mode & 0777) == 0600);
+  AD_CHECK(g_strcmp0(ad_patient_list_get_state(ad_window_get_patient_list(win)), "empty") == 0);
+  /* Both are in the recent databases now, the latest first. */
+  g_auto(GStrv) recent2 = g_settings_get_strv(settings, AD_SETTINGS_RECENT_DATABASES);
+  AD_CHECK(recent2[0] && g_strcmp0(recent2[0], def) == 0);
+  AD_CHECK(recent2[0] && recent2[1] && g_strcmp0(recent2[1], demo) == 0);
+
   /* Type-to-search: a letter typed on the list starts the search. */
   ad_patient_list_set_search_text(ad_window_get_patient_list(win), "");
   GdkEvent *key = gdk_event_new(GDK_KEY_PRESS);
