@@ -82,10 +82,10 @@ def golden(cli):
             worst = 0.0
             for g, r in zip(got, ref):
                 check(abs(float(g["t"]) - float(r["t"])) <= 1e-15, "time column")
-                scale = max(abs(float(r[n])) for n in TORQUES)
                 for n in TORQUES:
+                    # each component against its own size (1e-12 N·m floor)
                     a, b = float(g[n]), float(r[n])
-                    rel = abs(a - b) / max(abs(b), scale)
+                    rel = abs(a - b) / max(abs(b), 1e-12)
                     worst = max(worst, rel)
                     check(rel <= 1e-9, f"{solver} t={r['t']} {n}: {a} vs {b}")
                 check(0 < float(g["rcond"]) <= 1, "rcond in (0, 1]")

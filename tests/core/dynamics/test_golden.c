@@ -1,6 +1,9 @@
 /* Conformance: the golden vectors of shared/data/vectors (an independent
  * Newton–Euler of the reference arm, cross-checked against RBDL) are
- * reproduced by eq. 30 with both solvers to ≤ 1e-9 relative. Skips (77)
+ * reproduced by eq. 30 with both solvers to ≤ 1e-9 relative, component by
+ * component (each torque against its own size: the smallest golden
+ * component is ≈ 1e-3 N·m, 1000× below the largest, so a floor at the
+ * frame's largest torque would let it be wrong by 1e-6 relative). Skips (77)
  * when ARMDYN_CONFORMANCE_DATA is not set. */
 #include "ad_test.h"
 #include "armdyn/csv.h"
@@ -32,22 +35,20 @@ int main(void)
   AdInvdynWork w;
   double worst[2] = {0, 0};
   for (size_t f = 0; f < k->n_frames && f < ad_csv_n_rows(tor); f++) {
-    double ref[7], scale = 0, t;
+    double ref[7], t;
     AD_CHECK(ad_csv_double(tor, f, (size_t)tcol, &t, &err) == AD_OK);
     AD_CHECK_ABS(t, k->t[f], 1e-15);
-    for (int c = 0; c < 7; c++) {
+    for (int c = 0; c < 7; c++)
       AD_CHECK(ad_csv_double(tor, f, (size_t)cols[c], &ref[c], &err) == AD_OK);
-      scale = fmax(scale, fabs(ref[c]));
-    }
     for (int s = 0; s < 2; s++) {
       AdInvdynResult r;
       AD_CHECK(ad_invdyn_frame(&r, &m, &w, (AdInvdynSolver)s, k->q + f * AD_NQ, k->qd + f * AD_NQ,
                                k->qdd + f * AD_NQ, &err) == AD_OK);
       AD_CHECK(!r.near_singular);
       for (int c = 0; c < 7; c++) {
-        /* relative to the component, with the frame's largest torque as floor */
-        AD_CHECK_REL(r.torque[c], ref[c], 1e-9, scale);
-        worst[s] = fmax(worst[s], fabs(r.torque[c] - ref[c]) / fmax(fabs(ref[c]), scale));
+        /* relative to the component itself; 1e-12 N·m floor for a zero crossing */
+        AD_CHECK_REL(r.torque[c], ref[c], 1e-9, 1e-12);
+        worst[s] = fmax(worst[s], fabs(r.torque[c] - ref[c]) / fmax(fabs(ref[c]), 1e-12));
       }
     }
   }
