@@ -252,6 +252,54 @@ static void test_static_poses(void)
                1e-12, 1e-12);
 }
 
+/* The signs of pronation and internal rotation against hand calculations
+ * (the other clinical components are checked in test_static_poses). */
+static void test_static_rotation_poses(void)
+{
+  AdModel m;
+  ad_model_paper(&m);
+  const double G = 9.81, ca = cos(m.alpha), sa = sin(m.alpha);
+  const AdBodyParams *b = m.body;
+  double L2 = b[1].a + b[1].b;
+  double q[21];
+  AdInvdynResult r;
+  AdJointMoments jm;
+
+  /* Forearm horizontal forward, thumb up (x2 = −X, y2 = −Z, z2 = −Y, the
+   * palm medial), wrist flexed by 45° so the hand points forward and
+   * medially: hand CoM a3 sin 45° medial of the forearm axis. Its weight
+   * turns the palm down (pronation, about +f22 = −X), so the elbow holds it
+   * with a supination moment: elbow_pronation = −m3 g a3 sin 45°. The
+   * flexion in the horizontal plane needs no wrist flexion moment; the
+   * hand's weight still needs m3 g a3 of radial deviation. */
+  const double th = 45.0 * AD_PI / 180.0;
+  AdMat3 Rp[3];
+  Rp[0] = ad_m3_from_cols(ad_v3(0, 0, 1), ad_v3(-ca, sa, 0), ad_v3(-sa, -ca, 0));
+  Rp[1] = ad_m3_from_cols(ad_v3(-1, 0, 0), ad_v3(0, 0, -1), ad_v3(0, -1, 0));
+  Rp[2] = ad_m3_from_cols(ad_v3(-cos(th), -sin(th), 0), ad_v3(0, 0, -1),
+                          ad_v3(sin(th), -cos(th), 0));
+  static_result(&m, Rp, &r, q);
+  ad_joint_moments(&jm, &m, q, &r);
+  AD_CHECK_REL(jm.elbow_pronation, -G * b[2].mass * b[2].a * sin(th), 1e-12, 1e-12);
+  AD_CHECK_ABS(jm.wrist_flexion, 0.0, 1e-12);
+  AD_CHECK_REL(jm.wrist_radial_dev, G * b[2].mass * b[2].a, 1e-12, 1e-12);
+
+  /* Arm abducted 90° to the side (x1 = +Y, the elbow at −Y; y1 tilted by
+   * the valgus so that g12 · f22 = cos α), elbow flexed 90° with forearm
+   * and hand horizontal forward (x2 = −X): their weights, a2 and L2 + a3
+   * in front of the humerus, turn it internally (about +x1 = +Y), so the
+   * trunk holds it with an external rotation moment. */
+  AdMat3 Ri[3];
+  Ri[0] = ad_m3_from_cols(ad_v3(0, 1, 0), ad_v3(-ca, 0, -sa), ad_v3(-sa, 0, ca));
+  Ri[1] = ad_m3_from_cols(ad_v3(-1, 0, 0), ad_v3(0, 0, -1), ad_v3(0, -1, 0));
+  Ri[2] = Ri[1];
+  static_result(&m, Ri, &r, q);
+  ad_joint_moments(&jm, &m, q, &r);
+  double ext = G * (b[1].mass * b[1].a + b[2].mass * (L2 + b[2].a));
+  AD_CHECK_REL(jm.shoulder_int_rotation, -ext, 1e-12, 1e-12);
+  AD_CHECK_REL(r.torque[0], -ext, 1e-12, 1e-12);
+}
+
 /* REFERENCE §0.2: with tangent-form joint Jacobians (Ψ_e (I − e eᵀ)), each
  * body's normalisation multiplier is ω'ᵀ J ω'; the torques do not change. */
 static void test_normalisation_multiplier(void)
@@ -375,6 +423,7 @@ int main(void)
   AD_TEST_RUN(test_newton_euler_oracle);
   AD_TEST_RUN(test_fast_matches_dense);
   AD_TEST_RUN(test_static_poses);
+  AD_TEST_RUN(test_static_rotation_poses);
   AD_TEST_RUN(test_normalisation_multiplier);
   AD_TEST_RUN(test_near_singular);
   AD_TEST_RUN(test_bad_input);
