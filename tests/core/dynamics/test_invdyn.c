@@ -370,6 +370,13 @@ static void test_near_singular(void)
     AD_CHECK(ad_invdyn_frame(&rf, &m, &w, AD_SOLVER_FAST, q, qd, qdd, NULL) == AD_OK);
     printf("  wrist flexion %6.2f deg: rcond dense %.3g fast %.3g, flags %d %d\n", dev_deg[k],
            rd.rcond, rf.rcond, rd.near_singular, rf.near_singular);
+    /* the two solvers agree where the frame is usable, and still closely
+     * (1e-8, rounding amplified by 1/rcond) where it is flagged */
+    double tol = fabs(dev_deg[k]) <= 88 ? 1e-10 : 1e-8;
+    double d = 0;
+    for (int c = 0; c < 7; c++)
+      d = fmax(d, fabs(rf.torque[c] - rd.torque[c]) / fmax(fabs(rd.torque[c]), vmax(rd.torque, 7)));
+    AD_CHECK_MSG(d <= tol, "wrist flexion %g deg: fast/dense differ by %.3g", dev_deg[k], d);
     int expect = fabs(dev_deg[k]) > 89.45;
     if (fabs(dev_deg[k]) <= 88 || fabs(dev_deg[k]) >= 89.9) {
       AD_CHECK_MSG(rd.near_singular == expect, "dense at %g deg", dev_deg[k]);
