@@ -17,13 +17,6 @@
 
 static const char *const segment_names[AD_N_SEGMENTS] = {"upper arm", "forearm", "hand"};
 
-/* Paper, Table II (65 kg, 1.74 m male subject). */
-static const AdSegmentParams table2[AD_N_SEGMENTS] = {
-  {1.85, 0.118, 0.151, 0.42e-2, 1.40e-2, 1.40e-2},
-  {1.05, 0.114, 0.151, 2.05e-3, 6.85e-3, 6.85e-3},
-  {0.39, 0.039, 0.038, 1.28e-4, 2.13e-4, 2.13e-4},
-};
-
 /* Dempster via Winter (Biomechanics and Motor Control of Human Movement,
  * Table 4.1): mass, CoM from proximal, Rg about the CoM; longitudinal ratio
  * Jxx/Jtransverse (REFERENCE §0.3). */
@@ -156,7 +149,9 @@ AdStatus ad_anthropometry_compute(AdSegmentParams out[3], AdAnthroMethod method,
       return st;
   }
   if (method == AD_ANTHRO_PAPER) {
-    memcpy(out, table2, sizeof table2);
+    /* Table II lives in one place: the model's paper preset */
+    for (int s = 0; s < AD_N_SEGMENTS; s++)
+      out[s] = ad_model_paper_body(s);
     return AD_OK;
   }
 
