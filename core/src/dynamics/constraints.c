@@ -164,6 +164,28 @@ void ad_constraints_jacobian(double jac[AD_NCONS * AD_NQ], const AdModel *m,
     put_row4(jac, AD_CONS_NORM + i, i, e[i], 2.0);
 }
 
+/* Dot joint k at (e, ė): body axes a, b, their ground vectors u = A_i a,
+ * v = A_j b and rates u̇ = B(e_i, a) ė_i, v̇ = B(e_j, b) ė_j (shared by
+ * Ψq q̇ and γ). */
+typedef struct {
+  AdVec3 a, b, u, v, ud, vd;
+} DotRates;
+
+static DotRates dot_rates(const AdModel *m, int k, const AdQuat e[AD_N_BODIES],
+                          const AdQuat ed[AD_N_BODIES])
+{
+  const DotJoint *j = &dot_joints[k];
+  DotRates d;
+  double c;
+  dot_axes(m, k, &d.a, &d.b, &c);
+  d.u = ad_m3_mul_v(ad_quat_to_rot(e[j->bi]), d.a);
+  d.v = ad_m3_mul_v(ad_quat_to_rot(e[j->bj]), d.b);
+  AdMat34 Bi = ad_quat_B(e[j->bi], d.a), Bj = ad_quat_B(e[j->bj], d.b);
+  d.ud = ad_mat34_mul(&Bi, ed[j->bi]);
+  d.vd = ad_mat34_mul(&Bj, ed[j->bj]);
+  return d;
+}
+
 void ad_constraints_velocity(double psid[AD_NCONS], const AdModel *m, const double q[AD_NQ],
                              const double qd[AD_NQ])
 {
@@ -187,14 +209,8 @@ void ad_constraints_velocity(double psid[AD_NCONS], const AdModel *m, const doub
     put3(psid + j->row, v);
   }
   for (int k = 0; k < 2; k++) {
-    const DotJoint *j = &dot_joints[k];
-    AdVec3 a, b;
-    double c;
-    dot_axes(m, k, &a, &b, &c);
-    AdVec3 u = ad_m3_mul_v(ad_quat_to_rot(e[j->bi]), a), v = ad_m3_mul_v(ad_quat_to_rot(e[j->bj]), b);
-    AdMat34 Bi = ad_quat_B(e[j->bi], a), Bj = ad_quat_B(e[j->bj], b);
-    AdVec3 ud = ad_mat34_mul(&Bi, ed[j->bi]), vd = ad_mat34_mul(&Bj, ed[j->bj]);
-    psid[j->row] = ad_v3_dot(ud, v) + ad_v3_dot(u, vd);
+    DotRates d = dot_rates(m, k, e, ed);
+    psid[dot_joints[k].row] = ad_v3_dot(d.ud, d.v) + ad_v3_dot(d.u, d.vd);
   }
   for (int i = 0; i < AD_N_BODIES; i++)
     psid[AD_CONS_NORM + i] = 2.0 * ad_quat_dot(e[i], ed[i]);
@@ -223,15 +239,10 @@ void ad_constraints_gamma(double gamma[AD_NCONS], const AdModel *m, const double
   }
   for (int k = 0; k < 2; k++) {
     const DotJoint *j = &dot_joints[k];
-    AdVec3 a, b;
-    double c;
-    dot_axes(m, k, &a, &b, &c);
-    AdVec3 u = ad_m3_mul_v(ad_quat_to_rot(e[j->bi]), a), v = ad_m3_mul_v(ad_quat_to_rot(e[j->bj]), b);
-    AdMat34 Bi = ad_quat_B(e[j->bi], a), Bj = ad_quat_B(e[j->bj], b);
-    AdVec3 ud = ad_mat34_mul(&Bi, ed[j->bi]), vd = ad_mat34_mul(&Bj, ed[j->bj]);
+    DotRates d = dot_rates(m, k, e, ed);
     /* (u·v)¨ = ü·v + 2 u̇·v̇ + u·v̈, the q̈-free part of ü being 2 A(ė_i) a */
-    gamma[j->row] = -(2.0 * ad_v3_dot(ad_m3_mul_v(Ad[j->bi], a), v) + 2.0 * ad_v3_dot(ud, vd) +
-                      2.0 * ad_v3_dot(u, ad_m3_mul_v(Ad[j->bj], b)));
+    gamma[j->row] = -(2.0 * ad_v3_dot(ad_m3_mul_v(Ad[j->bi], d.a), d.v) + 2.0 * ad_v3_dot(d.ud, d.vd) +
+                      2.0 * ad_v3_dot(d.u, ad_m3_mul_v(Ad[j->bj], d.b)));
   }
   for (int i = 0; i < AD_N_BODIES; i++)
     gamma[AD_CONS_NORM + i] = -2.0 * ad_quat_dot(ed[i], ed[i]);
