@@ -36,6 +36,19 @@ static AdStatus check_duration(double d, AdError *err)
   return AD_OK;
 }
 
+/* Clears m and sets the phases of a point-to-point motion: rest 10 % of
+ * the duration, move f_move, hold f_hold, move back f_move, rest. */
+static void point_to_point(AdMotion *m, AdMotionKind kind, double duration_s, double f_move,
+                           double f_hold)
+{
+  memset(m, 0, sizeof *m);
+  m->kind = kind;
+  m->duration = duration_s;
+  m->t_start = 0.1 * duration_s;
+  m->t_move = f_move * duration_s;
+  m->t_hold = f_hold * duration_s;
+}
+
 AdStatus ad_motion_lift(AdMotion *m, double valgus_rad, double duration_s, AdError *err)
 {
   AD_ASSERT(m);
@@ -45,12 +58,7 @@ AdStatus ad_motion_lift(AdMotion *m, double valgus_rad, double duration_s, AdErr
   if (!isfinite(valgus_rad) || fabs(valgus_rad - AD_PI / 2) > 30.0 * DEG)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "motion: valgus angle %g rad is not within 30° of 90°", valgus_rad);
-  memset(m, 0, sizeof *m);
-  m->kind = AD_MOTION_LIFT;
-  m->duration = duration_s;
-  m->t_start = 0.1 * duration_s;
-  m->t_move = 0.3 * duration_s;
-  m->t_hold = 0.2 * duration_s;
+  point_to_point(m, AD_MOTION_LIFT, duration_s, 0.3, 0.2);
   m->target[AD_JA_SHOULDER_FLEXION] = 90.0 * DEG;
   m->target[AD_JA_ELBOW_FLEXION] = 90.0 * DEG;
   /* With g12 rolled by π/2 − α about the humerus the cone the forearm axis
@@ -168,12 +176,7 @@ AdStatus ad_motion_reach(AdMotion *mo, const AdModel *model, AdVec3 target, doub
       continue;
     if (x[0] < lo[0] || x[0] > hi[0] || x[1] < lo[1] || x[1] > hi[1] || x[2] < lo[3] || x[2] > hi[3])
       continue;
-    memset(mo, 0, sizeof *mo);
-    mo->kind = AD_MOTION_REACH;
-    mo->duration = duration_s;
-    mo->t_start = 0.1 * duration_s;
-    mo->t_move = 0.35 * duration_s;
-    mo->t_hold = 0.1 * duration_s;
+    point_to_point(mo, AD_MOTION_REACH, duration_s, 0.35, 0.1);
     memcpy(mo->target, base, sizeof base);
     mo->target[AD_JA_SHOULDER_FLEXION] = x[0];
     mo->target[AD_JA_SHOULDER_ABDUCTION] = x[1];
