@@ -150,12 +150,40 @@ static void test_cube_4views(void)
       uv[(i * 4 + (size_t)c) * 2 + 1] = cell(img, i, name);
     }
   }
+  /* reference_results_blessed.txt: RMS per view, L1..L11 per view (cm,
+   * L12 = 1), the 4-view reconstruction of the corners and its mean error. */
   const double rms_norm[4] = {2.57965902006, 3.04214261951, 6.16791729721, 2.79210779319};
   const double rms_plain[4] = {2.581, 3.045, 6.173, 2.791};
-  /* upstream L1 and L9 of view 1 (coordinates in cm: L1 in px/cm) */
-  const double L1_view1[11] = {2.95265206e+01, -8.97370130e+00, -6.96531802e-01, 1.30358419e+03,
-                               -4.06246400e+00, -8.02186056e+00, -2.44358618e+01, 1.14686150e+03,
-                               4.94180751e-03, 6.18568358e-03, -1.68242140e-03};
+  const double L_up[4][11] = {
+    {2.95265206e+01, -8.97370130e+00, -6.96531802e-01, 1.30358419e+03, -4.06246400e+00,
+     -8.02186056e+00, -2.44358618e+01, 1.14686150e+03, 4.94180751e-03, 6.18568358e-03,
+     -1.68242140e-03},
+    {3.19407422e+01, 1.26911035e+01, -4.63671185e+00, 1.09701804e+03, 1.86877074e+00,
+     -9.99243817e+00, -2.56231471e+01, 1.18695817e+03, 1.43560285e-03, 9.01401595e-03,
+     -2.88449313e-03},
+    {1.16209215e+01, 2.44307350e+01, -8.06307139e-01, 1.07849968e+03, 5.33446749e+00,
+     -5.99924577e+00, -2.22602954e+01, 8.68588147e+02, -4.81341554e-03, 3.71965408e-03,
+     3.40587076e-04},
+    {3.04486953e+01, 2.06678879e+00, -1.52883726e+01, 1.20481687e+03, -7.87459694e-01,
+     -2.66125606e+01, -1.32016005e+01, 1.50953468e+03, 6.16247151e-04, 2.74227353e-03,
+     -1.03889378e-02}};
+  const double rec_up[8][3] = {{-8.09297218e-02, -7.60766130e-02, 8.18317612e-02},
+                               {6.14967987e-02, 1.23308395e+01, -3.34614720e-02},
+                               {1.43971386e+01, 1.22842067e+01, -1.01040774e-01},
+                               {1.46310434e+01, 6.92701815e-02, 5.15954438e-02},
+                               {9.68520833e-03, 6.59756252e-02, 1.44007915e+01},
+                               {1.07361971e-02, 1.22785425e+01, 1.45588380e+01},
+                               {1.45309228e+01, 1.23050727e+01, 1.45759737e+01},
+                               {1.44428869e+01, -6.01772394e-02, 1.44702910e+01}};
+  /* Upstream scales both point sets by the standard deviation of all
+   * their coordinates pooled (numpy's np.std), we by Hartley's RMS
+   * distance √3 / √2 (REFERENCE §1): with 8 points for 11 parameters the
+   * algebraic minimum moves a little. (Upstream's scaling, tried outside
+   * the project, gives all of its figures to the printed digits.) The
+   * tolerances below hold that gap with a margin and are all smaller than
+   * the gap of an unnormalised DLT, which fails them (measured: L up to
+   * 3e-3 relative against 2e-2 … 0.44, corners 0.025 mm against 0.077 mm,
+   * mean error 0.10821 against 0.10793 cm for upstream's 0.10873). */
   for (int method = 0; method < 2; method++) {
     AdDltCamera cams[4];
     for (int c = 0; c < 4; c++) {
@@ -171,20 +199,15 @@ static void test_cube_4views(void)
       AD_CHECK_MSG(ad_dlt_calibrate(&cams[c], &rep, NULL, X, v, 8, &opt, &err) == AD_OK, "%s",
                    err.message);
       printf("%s view %d: RMS %.6f px\n", method ? "plain" : "normalised", c + 1, rep.rms_px);
-      /* Upstream scales both point sets by the standard deviation of all
-       * their coordinates pooled (numpy's np.std), we by Hartley's RMS
-       * distance √3 / √2: with 8 points for 11 parameters the algebraic
-       * minimum moves by ~1e-4 relative. (Upstream's scaling, tried
-       * outside the project, gives its 6.16791730 px exactly.) */
       if (method == 0)
         AD_CHECK_ABS(rep.rms_px, rms_norm[c], 1e-3);
       else
         AD_CHECK_ABS(rep.rms_px, rms_plain[c], 1e-3);
-      if (method == 0 && c == 0) {
+      if (method == 0) {
         /* metres → cm: L1..L3, L5..L7 and L9..L11 scale by 1/100 */
         for (int k = 0; k < 11; k++) {
           double scale = (k == 3 || k == 7) ? 1.0 : 0.01;
-          AD_CHECK_REL(cams[0].L[k] * scale, L1_view1[k], 1e-3, 1e-6);
+          AD_CHECK_REL(cams[c].L[k] * scale, L_up[c][k], 5e-3, 0);
         }
       }
     }
@@ -194,7 +217,15 @@ static void test_cube_4views(void)
     AdError err;
     AD_CHECK(ad_recon_control_error(&ce, NULL, cams, 4, X, uv, 8, &ro, &err) == AD_OK);
     printf("%s: mean 3D error %.6f cm\n", method ? "plain" : "normalised", ce.mean_m * 100);
-    AD_CHECK_ABS(ce.mean_m * 100, method ? 0.1079 : 0.10873080, method ? 1e-4 : 1e-3);
+    AD_CHECK_ABS(ce.mean_m * 100, method ? 0.1079 : 0.10873080, method ? 1e-4 : 6e-4);
+    if (method == 0)
+      for (size_t i = 0; i < 8; i++) {
+        AdVec3 p;
+        AD_CHECK(ad_recon_point(&p, NULL, NULL, cams, 4, uv + i * 8, &ro) == AD_OK);
+        double d = ad_v3_norm(ad_v3_sub(ad_v3_scale(p, 100.0),
+                                        ad_v3(rec_up[i][0], rec_up[i][1], rec_up[i][2])));
+        AD_CHECK_MSG(d < 0.004, "corner %zu: %.5f cm from upstream", i + 1, d);
+      }
   }
   ad_csv_free(obj);
   ad_csv_free(img);
