@@ -92,8 +92,9 @@ void ad_trc_set_missing(AdTrc *trc, size_t f, size_t m);
 /* Reads a TRC file. On success *out owns the block (ad_trc_free).
  * Errors name the file and line (err->line set) and the reason:
  * AD_ERR_IO (cannot open/read), AD_ERR_PARSE (empty file, missing or
- * malformed header line, unknown Units, a number that is not one, fewer or more data rows than NumFrames, marker
- * names that do not match NumMarkers), AD_ERR_NOMEM. */
+ * malformed header line, unknown Units, a number that is not one, fewer
+ * or more data rows than NumFrames, marker names that do not match
+ * NumMarkers, a marker name used twice), AD_ERR_NOMEM. */
 AdStatus ad_trc_read(const char *path, AdTrc **out, AdError *err);
 
 /* Same, from a NUL-terminated buffer; name is used in messages. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "armdyn/csv.h"
+#include "textfile.h"
 
 static char *dup_str(const char *s)
 {
@@ -37,47 +38,6 @@ long ad_point_table_find(const AdPointTable *t, const char *id)
     if (strcmp(t->ids[i], id) == 0)
       return (long)i;
   return -1;
-}
-
-
-/* Sort helper for duplicate detection: indices ordered by their string. */
-typedef struct {
-  char **s;
-  size_t i;
-} Keyed;
-
-static int cmp_keyed(const void *a, const void *b)
-{
-  const Keyed *x = a, *y = b;
-  int c = strcmp(x->s[x->i], y->s[y->i]);
-  if (c)
-    return c;
-  return x->i < y->i ? -1 : x->i > y->i;
-}
-
-/* Finds two equal strings among n; returns 1 and their indices (first < second). */
-static int find_duplicate(char **s, size_t n, size_t *first, size_t *second, int *nomem)
-{
-  *nomem = 0;
-  if (n < 2)
-    return 0;
-  Keyed *k = malloc(n * sizeof *k);
-  if (!k) {
-    *nomem = 1;
-    return 0;
-  }
-  for (size_t i = 0; i < n; i++)
-    k[i] = (Keyed){s, i};
-  qsort(k, n, sizeof *k, cmp_keyed);
-  int found = 0;
-  for (size_t i = 1; i < n && !found; i++)
-    if (strcmp(s[k[i - 1].i], s[k[i].i]) == 0) {
-      *first = k[i - 1].i;
-      *second = k[i].i;
-      found = 1;
-    }
-  free(k);
-  return found;
 }
 
 static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdError *err)
@@ -131,7 +91,7 @@ static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdErro
   ad_csv_free(csv);
   size_t a = 0, b = 0;
   int nomem = 0;
-  if (st == AD_OK && find_duplicate(t->ids, n, &a, &b, &nomem))
+  if (st == AD_OK && ad_io_find_duplicate(t->ids, n, &a, &b, &nomem))
     st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: point id '%s' is used twice (also line %ld)",
                       path, t->lines[b], t->ids[b], t->lines[a]);
   if (st == AD_OK && nomem)

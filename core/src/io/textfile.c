@@ -1,5 +1,6 @@
-/* textfile.c — whole-file reading and number parsing for the text formats
- * of core/src/io (TRC, calib.ini). See textfile.h. */
+/* textfile.c — whole-file reading, number parsing and duplicate finding
+ * for the text formats of core/src/io (TRC, calib.ini, point tables). See
+ * textfile.h. */
 #include "textfile.h"
 
 #include <errno.h>
@@ -94,4 +95,43 @@ int ad_io_parse_long(const char *s, long *value)
     return -1;
   *value = v;
   return 0;
+}
+
+/* Sort helper for duplicate detection: indices ordered by their string. */
+typedef struct {
+  char *const *s;
+  size_t i;
+} Keyed;
+
+static int cmp_keyed(const void *a, const void *b)
+{
+  const Keyed *x = a, *y = b;
+  int c = strcmp(x->s[x->i], y->s[y->i]);
+  if (c)
+    return c;
+  return x->i < y->i ? -1 : x->i > y->i;
+}
+
+int ad_io_find_duplicate(char *const *s, size_t n, size_t *first, size_t *second, int *nomem)
+{
+  *nomem = 0;
+  if (n < 2)
+    return 0;
+  Keyed *k = malloc(n * sizeof *k);
+  if (!k) {
+    *nomem = 1;
+    return 0;
+  }
+  for (size_t i = 0; i < n; i++)
+    k[i] = (Keyed){s, i};
+  qsort(k, n, sizeof *k, cmp_keyed);
+  int found = 0;
+  for (size_t i = 1; i < n && !found; i++)
+    if (strcmp(s[k[i - 1].i], s[k[i].i]) == 0) {
+      *first = k[i - 1].i;
+      *second = k[i].i;
+      found = 1;
+    }
+  free(k);
+  return found;
 }

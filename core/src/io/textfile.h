@@ -1,5 +1,6 @@
 /* textfile.h — private helpers of core/src/io: whole-file reading and line
- * splitting shared by the TRC and calib.ini parsers. Not a public API. */
+ * splitting shared by the TRC, calib.ini and point-table readers. Not a
+ * public API. */
 #ifndef ARMDYN_IO_TEXTFILE_H
 #define ARMDYN_IO_TEXTFILE_H
 
@@ -21,5 +22,10 @@ int ad_io_parse_double(const char *s, double *value);
 
 /* Same for a base-10 long. */
 int ad_io_parse_long(const char *s, long *value);
+
+/* Finds two equal strings among s[0..n): returns 1 with their indices in
+ * *first < *second (the pair that sorts first), 0 when all differ or when
+ * out of memory (*nomem then 1). O(n log n). */
+int ad_io_find_duplicate(char *const *s, size_t n, size_t *first, size_t *second, int *nomem);
 
 #endif

@@ -8,7 +8,7 @@
  * of three, rows that stop early at a missing marker, rows carrying an
  * unnamed trajectory after the last named marker) and strict where a
  * silent guess could corrupt a trial (row count against NumFrames, units,
- * non-numbers): those are errors naming the line.
+ * non-numbers, a marker name used twice): those are errors naming the line.
  */
 #include "armdyn/trc.h"
 
@@ -367,6 +367,19 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
       goto done;
     }
   }
+  /* Later stages find markers by name: a second marker of the same name
+   * would be shadowed by the first without a word. */
+  size_t d1 = 0, d2 = 0;
+  int nomem = 0;
+  if (ad_io_find_duplicate(t->names, t->n_markers, &d1, &d2, &nomem)) {
+    st = fail_at(c, 4, "marker name '%s' is used twice (markers %zu and %zu)", t->names[d1],
+                 d1 + 1, d2 + 1);
+    goto done;
+  }
+  if (nomem) {
+    st = ad_error_set(c->err, AD_ERR_NOMEM, "%s: out of memory", c->name);
+    goto done;
+  }
 
   /* Line 5 (X1 Y1 Z1 …) and the rows. */
   size_t row = 0;
@@ -494,11 +507,14 @@ AdStatus ad_trc_write(const char *path, const AdTrc *trc, const char *units, AdE
   for (size_t m = 0; m < trc->n_markers; m++) {
     if (!trc->names[m] || !trc->names[m][0])
       return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: marker %zu has no name", path, m + 1);
-    for (size_t k = 0; k < m; k++)
-      if (strcmp(trc->names[k], trc->names[m]) == 0)
-        return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: marker name '%s' is used twice", path,
-                            trc->names[m]);
   }
+  size_t d1 = 0, d2 = 0;
+  int nomem = 0;
+  if (ad_io_find_duplicate(trc->names, trc->n_markers, &d1, &d2, &nomem))
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: marker name '%s' is used twice", path,
+                        trc->names[d1]);
+  if (nomem)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
   for (size_t f = 0; f < trc->n_frames; f++)
     if (!isfinite(trc->time_s[f])) {
       AdStatus st = ad_error_set(err, AD_ERR_BAD_INPUT, "%s: frame %zu has no finite time", path, f);

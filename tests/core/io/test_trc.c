@@ -90,6 +90,11 @@ static void test_errors_name_line_and_reason(void)
   snprintf(buf, sizeof buf, "%s60\t60\t99999999\t1\tmm\nFrame#\tTime\tP\n1\t0\t1\t2\t3\n", head);
   expect_error(buf, "larger than the file can hold");
   expect_error("PathFileType\t4\nDataRate\tUnits\n60\tmm\n", "header key 'NumFrames' is missing");
+  /* Two markers of one name: every later stage finds markers by name, so
+   * the second would be silently shadowed by the first. */
+  snprintf(buf, sizeof buf, "%s60\t60\t1\t3\tmm\nFrame#\tTime\tP\t\t\tQ\t\t\tP\n\t\tX1\tY1\tZ1\n"
+           "1\t0\t1\t2\t3\t4\t5\t6\t7\t8\t9\n", head);
+  expect_error(buf, "bad.trc:4: marker name 'P' is used twice (markers 1 and 3)");
 
   AdTrc *t = NULL;
   AdError err;
