@@ -5,7 +5,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -93,21 +92,6 @@ static char *trim(char *s)
   return s;
 }
 
-__attribute__((format(printf, 4, 5)))
-static AdStatus fail(AdError *err, const char *name, long line, const char *fmt, ...)
-{
-  char reason[400];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(reason, sizeof reason, fmt, ap);
-  va_end(ap);
-  AdStatus st = line > 0 ? ad_error_set(err, AD_ERR_PARSE, "%s:%ld: %s", name, line, reason)
-                         : ad_error_set(err, AD_ERR_PARSE, "%s: %s", name, reason);
-  if (err)
-    err->line = line > 0 ? line : -1;
-  return st;
-}
-
 /* Keys seen per section, to refuse duplicates and find missing L's. */
 enum { KEY_L = 0, KEY_VIEW = 16, KEY_POINTS, KEY_RMS, KEY_U0, KEY_V0, N_CAM_KEYS };
 enum { KEY_FORMAT = 0, KEY_CAMERAS, KEY_CUBE, KEY_RMS3D, KEY_MEAN3D, KEY_MAX3D, N_CAL_KEYS };
@@ -131,7 +115,7 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
     if (*s == '[') {
       char *end = strchr(s, ']');
       if (!end || *trim(end + 1) != '\0')
-        return fail(err, name, lineno, "malformed section header '%s'", s);
+        return ad_io_parse_error(err, name, lineno, "malformed section header '%s'", s);
       *end = '\0';
       char *sec = trim(s + 1);
       in_cal = in_other = 0;
@@ -139,16 +123,16 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
       long k = 0;
       if (strcmp(sec, "calibration") == 0) {
         if (any_cal)
-          return fail(err, name, lineno, "section [calibration] appears twice");
+          return ad_io_parse_error(err, name, lineno, "section [calibration] appears twice");
         in_cal = any_cal = 1;
       } else if (strncmp(sec, "camera", 6) == 0 && (sec[6] == ' ' || sec[6] == '\t')) {
         if (ad_io_parse_long(sec + 7, &k) != 0 || k < 1 || k > AD_CALIB_MAX_CAMERAS)
-          return fail(err, name, lineno, "[%s]: cameras are numbered 1 to %d", sec,
-                      AD_CALIB_MAX_CAMERAS);
+          return ad_io_parse_error(err, name, lineno, "[%s]: cameras are numbered 1 to %d", sec,
+                                   AD_CALIB_MAX_CAMERAS);
         cam = (int)k - 1;
         if (section_line[cam])
-          return fail(err, name, lineno, "[camera %ld] appears twice (also line %ld)", k,
-                      section_line[cam]);
+          return ad_io_parse_error(err, name, lineno, "[camera %ld] appears twice (also line %ld)",
+                                   k, section_line[cam]);
         section_line[cam] = lineno;
       } else {
         in_other = 1; /* sections of later versions or other tools: kept out */
@@ -157,13 +141,14 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
     }
     char *eq = strchr(s, '=');
     if (!eq)
-      return fail(err, name, lineno, "expected 'key = value' or a [section], found '%s'", s);
+      return ad_io_parse_error(err, name, lineno,
+                               "expected 'key = value' or a [section], found '%s'", s);
     *eq = '\0';
     char *key = trim(s), *val = trim(eq + 1);
     if (in_other)
       continue;
     if (!in_cal && cam < 0)
-      return fail(err, name, lineno, "'%s' comes before any [section]", key);
+      return ad_io_parse_error(err, name, lineno, "'%s' comes before any [section]", key);
     double x = 0.0;
     long iv = 0;
     if (in_cal) {
@@ -176,17 +161,20 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
       if (k < 0)
         continue; /* unknown keys are for newer versions */
       if (cal_seen[k])
-        return fail(err, name, lineno, "'%s' is given twice (also line %ld)", key, cal_seen[k]);
+        return ad_io_parse_error(err, name, lineno, "'%s' is given twice (also line %ld)", key,
+                                 cal_seen[k]);
       cal_seen[k] = lineno;
       switch (k) {
       case KEY_FORMAT:
         if (strncmp(val, "armdyn-dlt", 10) != 0)
-          return fail(err, name, lineno, "format '%s' is not an ArmDyn DLT calibration", val);
+          return ad_io_parse_error(err, name, lineno,
+                                   "format '%s' is not an ArmDyn DLT calibration", val);
         break;
       case KEY_CAMERAS:
         if (ad_io_parse_long(val, &iv) != 0 || iv < 1 || iv > AD_CALIB_MAX_CAMERAS)
-          return fail(err, name, lineno, "cameras = '%s': a number from 1 to %d is expected", val,
-                      AD_CALIB_MAX_CAMERAS);
+          return ad_io_parse_error(err, name, lineno,
+                                   "cameras = '%s': a number from 1 to %d is expected", val,
+                                   AD_CALIB_MAX_CAMERAS);
         cameras = iv;
         break;
       case KEY_CUBE:
@@ -194,7 +182,8 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
         break;
       default:
         if (ad_io_parse_double(val, &x) != 0 || x < 0)
-          return fail(err, name, lineno, "%s = '%s' is not a distance in mm", key, val);
+          return ad_io_parse_error(err, name, lineno, "%s = '%s' is not a distance in mm", key,
+                                   val);
         if (k == KEY_RMS3D)
           calib->rms_3d_m = x * 1e-3;
         else if (k == KEY_MEAN3D)
@@ -221,18 +210,19 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
     if (k < 0)
       continue;
     if (cam_seen[cam][k])
-      return fail(err, name, lineno, "[camera %d]: '%s' is given twice (also line %ld)", cam + 1,
-                  key, cam_seen[cam][k]);
+      return ad_io_parse_error(err, name, lineno,
+                               "[camera %d]: '%s' is given twice (also line %ld)", cam + 1, key,
+                               cam_seen[cam][k]);
     cam_seen[cam][k] = lineno;
     if (k == KEY_VIEW) {
       snprintf(calib->view[cam], sizeof calib->view[cam], "%s", val);
     } else if (k == KEY_POINTS) {
       if (ad_io_parse_long(val, &iv) != 0 || iv < 0)
-        return fail(err, name, lineno, "points = '%s' is not a count", val);
+        return ad_io_parse_error(err, name, lineno, "points = '%s' is not a count", val);
       calib->n_points[cam] = (size_t)iv;
     } else {
       if (ad_io_parse_double(val, &x) != 0)
-        return fail(err, name, lineno, "%s = '%s' is not a finite number", key, val);
+        return ad_io_parse_error(err, name, lineno, "%s = '%s' is not a finite number", key, val);
       if (k == KEY_RMS)
         calib->rms_px[cam] = x;
       else if (k == KEY_U0 || k == KEY_V0)
@@ -244,22 +234,26 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
     }
   }
   if (!any_cal)
-    return fail(err, name, 0, "no [calibration] section: not an ArmDyn calibration file");
+    return ad_io_parse_error(err, name, 0,
+                             "no [calibration] section: not an ArmDyn calibration file");
   if (cameras < 0)
-    return fail(err, name, cal_seen[KEY_FORMAT], "[calibration] lacks 'cameras'");
+    return ad_io_parse_error(err, name, cal_seen[KEY_FORMAT], "[calibration] lacks 'cameras'");
   for (int c = 0; c < AD_CALIB_MAX_CAMERAS; c++) {
     if (c >= cameras) {
       if (section_line[c])
-        return fail(err, name, section_line[c], "[camera %d] but cameras = %ld", c + 1, cameras);
+        return ad_io_parse_error(err, name, section_line[c], "[camera %d] but cameras = %ld", c + 1,
+                                 cameras);
       continue;
     }
     if (!section_line[c])
-      return fail(err, name, 0, "cameras = %ld but there is no [camera %d]", cameras, c + 1);
+      return ad_io_parse_error(err, name, 0, "cameras = %ld but there is no [camera %d]", cameras,
+                               c + 1);
     for (int i = 0; i < 11; i++)
       if (!cam_seen[c][KEY_L + i])
-        return fail(err, name, section_line[c], "[camera %d] lacks L%d", c + 1, i + 1);
+        return ad_io_parse_error(err, name, section_line[c], "[camera %d] lacks L%d", c + 1, i + 1);
     if (!cam_seen[c][KEY_U0] != !cam_seen[c][KEY_V0])
-      return fail(err, name, section_line[c], "[camera %d]: u0_px and v0_px go together", c + 1);
+      return ad_io_parse_error(err, name, section_line[c],
+                               "[camera %d]: u0_px and v0_px go together", c + 1);
     calib->cameras[c].has_centre = cam_seen[c][KEY_U0] != 0;
   }
   calib->n_cameras = (size_t)cameras;
@@ -269,11 +263,9 @@ static AdStatus parse_text(char *text, const char *name, AdCalib *calib, AdError
 AdStatus ad_calib_parse(const char *text, const char *name, AdCalib *calib, AdError *err)
 {
   ad_error_clear(err);
-  size_t n = strlen(text) + 1;
-  char *copy = malloc(n);
+  char *copy = ad_io_copy_text(text);
   if (!copy)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", name);
-  memcpy(copy, text, n);
   AdStatus st = parse_text(copy, name, calib, err);
   free(copy);
   return st;

@@ -9,15 +9,6 @@
 #include "armdyn/csv.h"
 #include "textfile.h"
 
-static char *dup_str(const char *s)
-{
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (d)
-    memcpy(d, s, n);
-  return d;
-}
-
 void ad_point_table_free(AdPointTable *t)
 {
   if (!t)
@@ -66,7 +57,7 @@ static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdErro
     t->ids = calloc(n, sizeof *t->ids);
     t->xyz = malloc(n * (size_t)dim * sizeof *t->xyz);
     t->lines = malloc(n * sizeof *t->lines);
-    t->name = dup_str(path);
+    t->name = ad_io_copy_text(path);
   }
   if (!t || !t->ids || !t->xyz || !t->lines || !t->name) {
     ad_point_table_free(t);
@@ -81,7 +72,7 @@ static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdErro
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: empty point id", path, t->lines[r]);
       break;
     }
-    if (!(t->ids[r] = dup_str(id))) {
+    if (!(t->ids[r] = ad_io_copy_text(id))) {
       st = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
       break;
     }
@@ -172,7 +163,7 @@ AdStatus ad_track_read(const char *path, AdTrack **out, AdError *err)
     t->marker = calloc(cap, sizeof *t->marker);
     t->uv = malloc(cap * 2 * sizeof *t->uv);
     t->lines = malloc(cap * sizeof *t->lines);
-    t->name = dup_str(path);
+    t->name = ad_io_copy_text(path);
   }
   if (!t || !t->frame || !t->marker || !t->uv || !t->lines || !t->name) {
     ad_track_free(t);
@@ -195,7 +186,7 @@ AdStatus ad_track_read(const char *path, AdTrack **out, AdError *err)
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: empty marker name", path, t->lines[r]);
       break;
     }
-    if (!(t->marker[r] = dup_str(m))) {
+    if (!(t->marker[r] = ad_io_copy_text(m))) {
       st = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
       break;
     }

@@ -5,6 +5,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,11 +69,34 @@ char *ad_io_next_line(char **cursor)
   return p;
 }
 
-static int only_blanks(const char *s)
+int ad_io_is_blank(const char *s)
 {
   while (*s == ' ' || *s == '\t')
     s++;
   return *s == '\0';
+}
+
+char *ad_io_copy_text(const char *text)
+{
+  size_t n = strlen(text) + 1;
+  char *copy = malloc(n);
+  if (copy)
+    memcpy(copy, text, n);
+  return copy;
+}
+
+AdStatus ad_io_parse_error(AdError *err, const char *name, long line, const char *fmt, ...)
+{
+  char reason[400];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(reason, sizeof reason, fmt, ap);
+  va_end(ap);
+  AdStatus st = line > 0 ? ad_error_set(err, AD_ERR_PARSE, "%s:%ld: %s", name, line, reason)
+                         : ad_error_set(err, AD_ERR_PARSE, "%s: %s", name, reason);
+  if (err)
+    err->line = line > 0 ? line : -1;
+  return st;
 }
 
 int ad_io_parse_double(const char *s, double *value)
@@ -80,7 +104,7 @@ int ad_io_parse_double(const char *s, double *value)
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
-  if (end == s || !only_blanks(end) || errno == ERANGE || !isfinite(v))
+  if (end == s || !ad_io_is_blank(end) || errno == ERANGE || !isfinite(v))
     return -1;
   *value = v;
   return 0;
@@ -91,7 +115,7 @@ int ad_io_parse_long(const char *s, long *value)
   char *end = NULL;
   errno = 0;
   long v = strtol(s, &end, 10);
-  if (end == s || !only_blanks(end) || errno == ERANGE)
+  if (end == s || !ad_io_is_blank(end) || errno == ERANGE)
     return -1;
   *value = v;
   return 0;

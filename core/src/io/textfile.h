@@ -16,6 +16,18 @@ AdStatus ad_io_read_text(const char *path, char **out, size_t *len, AdError *err
  * are removed) and advances *cursor; returns NULL at the end of text. */
 char *ad_io_next_line(char **cursor);
 
+/* 1 when s holds nothing but spaces and tabs. */
+int ad_io_is_blank(const char *s);
+
+/* A malloc'ed copy of the NUL-terminated text (for the parsers, which cut
+ * lines in place); NULL when out of memory. */
+char *ad_io_copy_text(const char *text);
+
+/* Sets err to AD_ERR_PARSE with "name:line: reason" (line > 0) or
+ * "name: reason", and err->line to line (or -1); returns AD_ERR_PARSE. */
+__attribute__((format(printf, 4, 5)))
+AdStatus ad_io_parse_error(AdError *err, const char *name, long line, const char *fmt, ...);
+
 /* Parses the whole of s (leading and trailing blanks allowed) as a finite
  * double; returns 0 on success, -1 otherwise. */
 int ad_io_parse_double(const char *s, double *value);

@@ -14,7 +14,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,11 +73,9 @@ AdStatus ad_trc_set_name(AdTrc *trc, size_t m, const char *name)
   AD_ASSERT(trc && m < trc->n_markers && name);
   if (name[0] == '\0' || strpbrk(name, "\t\r\n"))
     return AD_ERR_BAD_INPUT;
-  size_t n = strlen(name) + 1;
-  char *copy = malloc(n);
+  char *copy = ad_io_copy_text(name);
   if (!copy)
     return AD_ERR_NOMEM;
-  memcpy(copy, name, n);
   free(trc->names[m]);
   trc->names[m] = copy;
   return AD_OK;
@@ -158,13 +155,6 @@ static int split_tabs(Fields *fl, char *line)
   return 0;
 }
 
-static int is_blank(const char *s)
-{
-  while (*s == ' ' || *s == '\t')
-    s++;
-  return *s == '\0';
-}
-
 static long find_key(const Fields *keys, const char *key)
 {
   for (size_t i = 0; i < keys->n; i++)
@@ -189,24 +179,6 @@ typedef struct {
   const char *name; /* file name for messages */
   AdError *err;
 } Ctx;
-
-__attribute__((format(printf, 3, 4)))
-static AdStatus fail_at(const Ctx *c, long line, const char *fmt, ...)
-{
-  char reason[400];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(reason, sizeof reason, fmt, ap);
-  va_end(ap);
-  AdStatus st;
-  if (line > 0)
-    st = ad_error_set(c->err, AD_ERR_PARSE, "%s:%ld: %s", c->name, line, reason);
-  else
-    st = ad_error_set(c->err, AD_ERR_PARSE, "%s: %s", c->name, reason);
-  if (c->err)
-    c->err->line = line > 0 ? line : -1;
-  return st;
-}
 
 /* Marker names of the Frame# line: normally at fields 2, 5, 8 … with two
  * empty fields after each; some writers put them one per field. */
@@ -255,12 +227,13 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
 
   line = ad_io_next_line(&cursor);
   lineno = 1;
-  if (!line || (is_blank(line) && *cursor == '\0')) {
-    st = fail_at(c, 0, "the file is empty: not a TRC file");
+  if (!line || (ad_io_is_blank(line) && *cursor == '\0')) {
+    st = ad_io_parse_error(c->err, c->name, 0, "the file is empty: not a TRC file");
     goto done;
   }
   if (strncmp(line, "PathFileType", 12) != 0) {
-    st = fail_at(c, 1, "not a TRC file: the first line must start with 'PathFileType'");
+    st = ad_io_parse_error(c->err, c->name, 1,
+                           "not a TRC file: the first line must start with 'PathFileType'");
     goto done;
   }
 
@@ -268,9 +241,10 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   char *keys_line = ad_io_next_line(&cursor);
   char *vals_line = keys_line ? ad_io_next_line(&cursor) : NULL;
   if (!vals_line) {
-    st = fail_at(c, keys_line ? 2 : 1,
-                 "the file ends inside the header (line 3, the values of DataRate, NumFrames, "
-                 "NumMarkers, Units …, is missing)");
+    st = ad_io_parse_error(
+        c->err, c->name, keys_line ? 2 : 1,
+        "the file ends inside the header (line 3, the values of DataRate, NumFrames, "
+        "NumMarkers, Units …, is missing)");
     goto done;
   }
   Fields keys = {0};
@@ -286,7 +260,7 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
                       : k_markers < 0 ? "NumMarkers" : k_units < 0 ? "Units" : NULL;
   free(keys.f);
   if (missing) {
-    st = fail_at(c, 2, "header key '%s' is missing", missing);
+    st = ad_io_parse_error(c->err, c->name, 2, "header key '%s' is missing", missing);
     goto done;
   }
   long maxk = k_rate > k_frames ? k_rate : k_frames;
@@ -294,38 +268,43 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   maxk = maxk > k_units ? maxk : k_units;
   maxk = maxk > k_cam ? maxk : k_cam;
   if ((long)fl.n <= maxk) {
-    st = fail_at(c, 3, "fewer header values than header keys on line 2");
+    st = ad_io_parse_error(c->err, c->name, 3, "fewer header values than header keys on line 2");
     goto done;
   }
   double rate = 0.0, cam_rate = 0.0;
   long n_frames = 0, n_markers = 0;
   if (ad_io_parse_double(fl.f[k_rate], &rate) != 0 || rate <= 0.0) {
-    st = fail_at(c, 3, "DataRate '%s' is not a positive number", fl.f[k_rate]);
+    st = ad_io_parse_error(c->err, c->name, 3, "DataRate '%s' is not a positive number",
+                           fl.f[k_rate]);
     goto done;
   }
   cam_rate = rate;
   if (k_cam >= 0 && (ad_io_parse_double(fl.f[k_cam], &cam_rate) != 0 || cam_rate <= 0.0)) {
-    st = fail_at(c, 3, "CameraRate '%s' is not a positive number", fl.f[k_cam]);
+    st = ad_io_parse_error(c->err, c->name, 3, "CameraRate '%s' is not a positive number",
+                           fl.f[k_cam]);
     goto done;
   }
   if (ad_io_parse_long(fl.f[k_frames], &n_frames) != 0 || n_frames < 0) {
-    st = fail_at(c, 3, "NumFrames '%s' is not a count of frames", fl.f[k_frames]);
+    st = ad_io_parse_error(c->err, c->name, 3, "NumFrames '%s' is not a count of frames",
+                           fl.f[k_frames]);
     goto done;
   }
   if (ad_io_parse_long(fl.f[k_markers], &n_markers) != 0 || n_markers <= 0) {
-    st = fail_at(c, 3, "NumMarkers '%s' is not a positive count of markers", fl.f[k_markers]);
+    st = ad_io_parse_error(c->err, c->name, 3, "NumMarkers '%s' is not a positive count of markers",
+                           fl.f[k_markers]);
     goto done;
   }
   double scale = unit_scale(fl.f[k_units]);
   if (scale == 0.0) {
-    st = fail_at(c, 3, "Units '%s' is not one of mm, cm, m", fl.f[k_units]);
+    st = ad_io_parse_error(c->err, c->name, 3, "Units '%s' is not one of mm, cm, m", fl.f[k_units]);
     goto done;
   }
   /* Each frame needs at least a line of its own, each marker a name: a
    * header promising more than the file can hold is corrupt (and must
    * not make us allocate it). */
   if ((size_t)n_frames > text_len / 2 || (size_t)n_markers > text_len / 2) {
-    st = fail_at(c, 3, "NumFrames or NumMarkers is larger than the file can hold");
+    st = ad_io_parse_error(c->err, c->name, 3,
+                           "NumFrames or NumMarkers is larger than the file can hold");
     goto done;
   }
 
@@ -333,8 +312,9 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   line = ad_io_next_line(&cursor);
   lineno = 4;
   if (!line) {
-    st = fail_at(c, 3, "the file ends inside the header (line 4, 'Frame#  Time' and the marker "
-                 "names, is missing)");
+    st = ad_io_parse_error(c->err, c->name, 3,
+                           "the file ends inside the header (line 4, 'Frame#  Time' and the marker "
+                           "names, is missing)");
     goto done;
   }
   if (split_tabs(&fl, line) != 0) {
@@ -342,7 +322,7 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
     goto done;
   }
   if (fl.n < 2 || strcmp(fl.f[0], "Frame#") != 0 || strcasecmp(fl.f[1], "Time") != 0) {
-    st = fail_at(c, 4, "expected 'Frame#', 'Time' and the marker names");
+    st = ad_io_parse_error(c->err, c->name, 4, "expected 'Frame#', 'Time' and the marker names");
     goto done;
   }
   t = ad_trc_new((size_t)n_frames, (size_t)n_markers, rate);
@@ -353,13 +333,15 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   }
   t->camera_rate_hz = cam_rate;
   if (collect_names(&fl, (size_t)n_markers, names) != 0) {
-    st = fail_at(c, 4, "the marker names do not match NumMarkers = %ld", n_markers);
+    st = ad_io_parse_error(c->err, c->name, 4, "the marker names do not match NumMarkers = %ld",
+                           n_markers);
     goto done;
   }
   for (size_t m = 0; m < (size_t)n_markers; m++) {
     AdStatus ns = ad_trc_set_name(t, m, names[m]);
     if (ns == AD_ERR_BAD_INPUT) {
-      st = fail_at(c, 4, "the name of marker %zu contains a control character", m + 1);
+      st = ad_io_parse_error(c->err, c->name, 4,
+                             "the name of marker %zu contains a control character", m + 1);
       goto done;
     }
     if (ns != AD_OK) {
@@ -372,8 +354,9 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   size_t d1 = 0, d2 = 0;
   int nomem = 0;
   if (ad_io_find_duplicate(t->names, t->n_markers, &d1, &d2, &nomem)) {
-    st = fail_at(c, 4, "marker name '%s' is used twice (markers %zu and %zu)", t->names[d1],
-                 d1 + 1, d2 + 1);
+    st = ad_io_parse_error(c->err, c->name, 4,
+                           "marker name '%s' is used twice (markers %zu and %zu)", t->names[d1],
+                           d1 + 1, d2 + 1);
     goto done;
   }
   if (nomem) {
@@ -386,7 +369,7 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   int labels_seen = 0;
   while ((line = ad_io_next_line(&cursor)) != NULL) {
     lineno++;
-    if (is_blank(line))
+    if (ad_io_is_blank(line))
       continue;
     if (split_tabs(&fl, line) != 0) {
       st = ad_error_set(c->err, AD_ERR_NOMEM, "%s: out of memory", c->name);
@@ -399,16 +382,18 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
     }
     labels_seen = 1;
     if (row == t->n_frames) {
-      st = fail_at(c, lineno, "more data rows than NumFrames = %ld", n_frames);
+      st = ad_io_parse_error(c->err, c->name, lineno, "more data rows than NumFrames = %ld",
+                             n_frames);
       goto done;
     }
     if (ad_io_parse_long(fl.f[0], &frame_no) != 0) {
-      st = fail_at(c, lineno, "Frame# '%s' is not an integer", fl.f[0]);
+      st = ad_io_parse_error(c->err, c->name, lineno, "Frame# '%s' is not an integer", fl.f[0]);
       goto done;
     }
     double time = 0.0;
     if (fl.n < 2 || ad_io_parse_double(fl.f[1], &time) != 0) {
-      st = fail_at(c, lineno, "Time '%s' is not a number", fl.n < 2 ? "" : fl.f[1]);
+      st = ad_io_parse_error(c->err, c->name, lineno, "Time '%s' is not a number",
+                             fl.n < 2 ? "" : fl.f[1]);
       goto done;
     }
     /* Fields beyond 2 + 3 × NumMarkers belong to no named marker (some
@@ -426,8 +411,9 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
           continue;
         }
         if (ad_io_parse_double(s, &v[a]) != 0) {
-          st = fail_at(c, lineno, "field %zu ('%s', %c of marker %s) is not a number", k + 1, s,
-                       "XYZ"[a], t->names[m]);
+          st = ad_io_parse_error(c->err, c->name, lineno,
+                                 "field %zu ('%s', %c of marker %s) is not a number", k + 1, s,
+                                 "XYZ"[a], t -> names[m]);
           if (c->err)
             c->err->column = (long)k + 1;
           goto done;
@@ -439,8 +425,9 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
     row++;
   }
   if (row < t->n_frames) {
-    st = fail_at(c, lineno, "the file ends after %zu data rows but NumFrames = %ld (truncated?)",
-                 row, n_frames);
+    st = ad_io_parse_error(c->err, c->name, lineno,
+                           "the file ends after %zu data rows but NumFrames = %ld (truncated?)",
+                           row, n_frames);
     goto done;
   }
 
@@ -459,11 +446,9 @@ AdStatus ad_trc_parse(const char *text, const char *name, AdTrc **out, AdError *
 {
   ad_error_clear(err);
   *out = NULL;
-  size_t n = strlen(text) + 1;
-  char *copy = malloc(n);
+  char *copy = ad_io_copy_text(text);
   if (!copy)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", name);
-  memcpy(copy, text, n);
   Ctx c = {name, err};
   AdStatus st = parse_lines(copy, &c, out);
   free(copy);
@@ -517,7 +502,8 @@ AdStatus ad_trc_write(const char *path, const AdTrc *trc, const char *units, AdE
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
   for (size_t f = 0; f < trc->n_frames; f++)
     if (!isfinite(trc->time_s[f])) {
-      AdStatus st = ad_error_set(err, AD_ERR_BAD_INPUT, "%s: frame %zu has no finite time", path, f);
+      AdStatus st =
+          ad_error_set(err, AD_ERR_BAD_INPUT, "%s: frame %zu has no finite time", path, f);
       if (err)
         err->frame = (long)f;
       return st;
