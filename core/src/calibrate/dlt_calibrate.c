@@ -102,6 +102,22 @@ static void make_norm(Norm *nm, const AdVec3 *X, const double *uv, size_t n)
   nm->s2 = d2 > 0 ? sqrt(2.0 * (double)n / d2) : 1.0;
 }
 
+/* The two rows of a control point in the homogeneous DLT system
+ * (REFERENCE §1): [X Y Z 1 0 0 0 0 −uX −uY −uZ −u] and
+ * [0 0 0 0 X Y Z 1 −vX −vY −vZ −v], times the 12-vector of L1..L11, L12. */
+static void dlt_row_pair(double r1[12], double r2[12], AdVec3 p, double u, double v)
+{
+  const double h[4] = {p.x, p.y, p.z, 1.0};
+  for (int k = 0; k < 4; k++) {
+    r1[k] = h[k];
+    r1[4 + k] = 0.0;
+    r1[8 + k] = -u * h[k];
+    r2[k] = 0.0;
+    r2[4 + k] = h[k];
+    r2[8 + k] = -v * h[k];
+  }
+}
+
 /* Homogeneous normalised DLT: the 3×4 matrix pn (row-major) in normalised
  * coordinates, the last right-singular vector of the 2n×12 system, and
  * s[10]/s[0], how well the 11 dimensions of the solution are determined. */
@@ -117,16 +133,7 @@ static AdStatus solve_normalised(double pn[12], double *rank_ratio, const Norm *
     for (size_t i = 0; i < n; i++) {
       AdVec3 p = ad_v3_scale(ad_v3_sub(X[i], nm->c3), nm->s3);
       double u = nm->s2 * (uv[2 * i] - nm->cu), v = nm->s2 * (uv[2 * i + 1] - nm->cv);
-      double *r1 = a + 2 * i * 12, *r2 = r1 + 12;
-      double h[4] = {p.x, p.y, p.z, 1.0};
-      for (int k = 0; k < 4; k++) {
-        r1[k] = h[k];
-        r1[4 + k] = 0.0;
-        r1[8 + k] = -u * h[k];
-        r2[k] = 0.0;
-        r2[4 + k] = h[k];
-        r2[8 + k] = -v * h[k];
-      }
+      dlt_row_pair(a + 2 * i * 12, a + (2 * i + 1) * 12, p, u, v);
     }
     st = ad_la_svd(NULL, s, vt, a, (int)rows, 12);
     if (st == AD_OK) {
@@ -150,21 +157,11 @@ static AdStatus solve_plain(double L[11], const AdVec3 *X, const double *uv, siz
   AdStatus st = AD_ERR_NOMEM;
   if (a && b) {
     for (size_t i = 0; i < n; i++) {
-      double u = uv[2 * i], v = uv[2 * i + 1];
-      double h[3] = {X[i].x, X[i].y, X[i].z};
-      double *r1 = a + 2 * i * 11, *r2 = r1 + 11;
-      for (int k = 0; k < 3; k++) {
-        r1[k] = h[k];
-        r1[4 + k] = 0.0;
-        r1[8 + k] = -u * h[k];
-        r2[k] = 0.0;
-        r2[4 + k] = h[k];
-        r2[8 + k] = -v * h[k];
-      }
-      r1[3] = 1.0;
-      r1[7] = 0.0;
-      r2[3] = 0.0;
-      r2[7] = 1.0;
+      /* L12 = 1: the 12th column, −u (−v), moves to the right-hand side. */
+      double u = uv[2 * i], v = uv[2 * i + 1], r1[12], r2[12];
+      dlt_row_pair(r1, r2, X[i], u, v);
+      memcpy(a + 2 * i * 11, r1, 11 * sizeof *a);
+      memcpy(a + (2 * i + 1) * 11, r2, 11 * sizeof *a);
       b[2 * i] = u;
       b[2 * i + 1] = v;
     }
