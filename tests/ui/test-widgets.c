@@ -227,6 +227,7 @@ static void test_dialog_other_fields(void)
 {
   AdPatientDialog *d = ad_patient_dialog_new(NULL, NULL);
   GtkWidget *w = GTK_WIDGET(d);
+  gtk_widget_show(w);
   fill_valid(w);
   AD_CHECK(ad_patient_dialog_is_valid(d));
   set_entry(w, "Height", "3.10");
@@ -238,6 +239,24 @@ static void test_dialog_other_fields(void)
   set_entry(w, "Birth date", "1971-02-30");
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_BIRTH_DATE) != NULL);
   set_entry(w, "Birth date", "1971-05-20");
+  /* The calendar button opens on the typed date; a chosen day is written
+   * back in ISO form. */
+  GtkWidget *cal_button = find_by_name(w, "Choose the birth date");
+  AD_CHECK(GTK_IS_MENU_BUTTON(cal_button));
+  if (GTK_IS_MENU_BUTTON(cal_button)) {
+    gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(cal_button), TRUE);
+    GtkWidget *pop = GTK_WIDGET(gtk_menu_button_get_popover(GTK_MENU_BUTTON(cal_button)));
+    GtkCalendar *cal = GTK_CALENDAR(gtk_bin_get_child(GTK_BIN(pop)));
+    guint y, m, dd;
+    gtk_calendar_get_date(cal, &y, &m, &dd);
+    AD_CHECK(y == 1971 && m == 4 && dd == 20);
+    gtk_calendar_select_month(cal, 1, 1969);
+    gtk_calendar_select_day(cal, 28);
+    g_signal_emit_by_name(cal, "day-selected-double-click");
+    GtkWidget *birth = find_by_name(w, "Birth date");
+    AD_CHECK(g_strcmp0(gtk_entry_get_text(GTK_ENTRY(birth)), "1969-02-28") == 0);
+    gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(cal_button), FALSE);
+  }
   set_entry(w, "Name", "");
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_NAME) != NULL);
   AD_CHECK(!ad_patient_dialog_is_valid(d));
@@ -650,6 +669,14 @@ static void test_window(void)
   spin_for(0.3);
   write_png(GTK_WIDGET(win), "window-patients.png");
 
+  /* Check Database runs in the worker and reports in a notification. */
+  g_action_group_activate_action(G_ACTION_GROUP(win), "check-database", NULL);
+  AD_CHECK(ad_worker_bar_is_busy(ad_window_get_worker_bar(win)));
+  spin_until(level_reached, &lw, 10.0);
+  AD_CHECK_MSG(g_strcmp0(ad_window_get_notification(win), "Database checked: no problem found") ==
+                   0,
+               "%s", ad_window_get_notification(win));
+
   /* Down the levels and back up with the actions. */
   gint64 id = ad_patient_list_get_row_id(ad_window_get_patient_list(win), 0);
   AD_CHECK(ad_window_show_patient(win, id));
@@ -712,6 +739,33 @@ static void test_window(void)
     }
   }
 
+  /* The demo database: made on first use under the data folder, its
+   * patients are the documented "Demo …" ones. */
+  g_action_group_activate_action(G_ACTION_GROUP(app), "open-demo", NULL);
+  spin_until(level_reached, &lw, 15.0);
+  g_autofree char *demo = ad_window_demo_path();
+  AD_CHECK(g_str_has_prefix(demo, tmp_dir));
+  AD_CHECK(g_file_test(demo, G_FILE_TEST_IS_REGULAR));
+  AD_CHECK(g_strcmp0(ad_db_get_path(ad_window_get_db(win)), demo) == 0);
+  guint n_demo = ad_patient_list_get_n_rows(ad_window_get_patient_list(win));
+  AD_CHECK(n_demo >= 2);
+  for (guint i = 0; i < n_demo; i++) {
+    g_autofree char *n = ad_patient_list_get_row_name(ad_window_get_patient_list(win), i);
+    AD_CHECK_MSG(g_str_has_prefix(n, "Demo "), "%s", n);
+  }
+  /* Start an Empty Database: the default file, created for its owner only. */
+  g_action_group_activate_action(G_ACTION_GROUP(win), "open-default", NULL);
+  spin_until(level_reached, &lw, 15.0);
+  g_autofree char *def = ad_db_default_path();
+  AD_CHECK(g_strcmp0(ad_db_get_path(ad_window_get_db(win)), def) == 0);
+  GStatBuf sb;
+  AD_CHECK(g_stat(def, &sb) == 0 && (sb.st_mode & 0777) == 0600);
+  AD_CHECK(g_strcmp0(ad_patient_list_get_state(ad_window_get_patient_list(win)), "empty") == 0);
+  /* Both are in the recent databases now, the latest first. */
+  g_auto(GStrv) recent2 = g_settings_get_strv(settings, AD_SETTINGS_RECENT_DATABASES);
+  AD_CHECK(recent2[0] && g_strcmp0(recent2[0], def) == 0);
+  AD_CHECK(recent2[0] && recent2[1] && g_strcmp0(recent2[1], demo) == 0);
+
   /* Type-to-search: a letter typed on the list starts the search. */
   ad_patient_list_set_search_text(ad_window_get_patient_list(win), "");
   GdkEvent *key = gdk_event_new(GDK_KEY_PRESS);
@@ -734,9 +788,15 @@ int main(int argc, char **argv)
     printf("SKIP: no X display (run under xvfb-run)\n");
     return 77;
   }
+  /* Nothing of the user's is read or written (recent files, stores). */
+  tmp_dir = g_dir_make_tmp("armdyn-ui-XXXXXX", NULL);
+  g_autofree char *data_home = g_build_filename(tmp_dir, "data", NULL);
+  g_autofree char *config_home = g_build_filename(tmp_dir, "config", NULL);
+  g_setenv("XDG_DATA_HOME", data_home, TRUE);
+  g_setenv("XDG_CONFIG_HOME", config_home, TRUE);
+  g_unsetenv("ARMDYN_DB");
   gtk_test_init(&argc, &argv, NULL);
   ad_application_load_style();
-  tmp_dir = g_dir_make_tmp("armdyn-ui-XXXXXX", NULL);
   AD_TEST_RUN(test_dialog_fresh_form);
   AD_TEST_RUN(test_dialog_refuses_invalid_mass);
   AD_TEST_RUN(test_dialog_other_fields);

@@ -1,9 +1,11 @@
-/* textfile.c — whole-file reading and number parsing for the text formats
- * of core/src/io (TRC, calib.ini). See textfile.h. */
+/* textfile.c — whole-file reading, number parsing and duplicate finding
+ * for the text formats of core/src/io (TRC, calib.ini, point tables). See
+ * textfile.h. */
 #include "textfile.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,11 +69,34 @@ char *ad_io_next_line(char **cursor)
   return p;
 }
 
-static int only_blanks(const char *s)
+int ad_io_is_blank(const char *s)
 {
   while (*s == ' ' || *s == '\t')
     s++;
   return *s == '\0';
+}
+
+char *ad_io_copy_text(const char *text)
+{
+  size_t n = strlen(text) + 1;
+  char *copy = malloc(n);
+  if (copy)
+    memcpy(copy, text, n);
+  return copy;
+}
+
+AdStatus ad_io_parse_error(AdError *err, const char *name, long line, const char *fmt, ...)
+{
+  char reason[400];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(reason, sizeof reason, fmt, ap);
+  va_end(ap);
+  AdStatus st = line > 0 ? ad_error_set(err, AD_ERR_PARSE, "%s:%ld: %s", name, line, reason)
+                         : ad_error_set(err, AD_ERR_PARSE, "%s: %s", name, reason);
+  if (err)
+    err->line = line > 0 ? line : -1;
+  return st;
 }
 
 int ad_io_parse_double(const char *s, double *value)
@@ -79,7 +104,7 @@ int ad_io_parse_double(const char *s, double *value)
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
-  if (end == s || !only_blanks(end) || errno == ERANGE || !isfinite(v))
+  if (end == s || !ad_io_is_blank(end) || errno == ERANGE || !isfinite(v))
     return -1;
   *value = v;
   return 0;
@@ -90,8 +115,47 @@ int ad_io_parse_long(const char *s, long *value)
   char *end = NULL;
   errno = 0;
   long v = strtol(s, &end, 10);
-  if (end == s || !only_blanks(end) || errno == ERANGE)
+  if (end == s || !ad_io_is_blank(end) || errno == ERANGE)
     return -1;
   *value = v;
   return 0;
+}
+
+/* Sort helper for duplicate detection: indices ordered by their string. */
+typedef struct {
+  char *const *s;
+  size_t i;
+} Keyed;
+
+static int cmp_keyed(const void *a, const void *b)
+{
+  const Keyed *x = a, *y = b;
+  int c = strcmp(x->s[x->i], y->s[y->i]);
+  if (c)
+    return c;
+  return x->i < y->i ? -1 : x->i > y->i;
+}
+
+int ad_io_find_duplicate(char *const *s, size_t n, size_t *first, size_t *second, int *nomem)
+{
+  *nomem = 0;
+  if (n < 2)
+    return 0;
+  Keyed *k = malloc(n * sizeof *k);
+  if (!k) {
+    *nomem = 1;
+    return 0;
+  }
+  for (size_t i = 0; i < n; i++)
+    k[i] = (Keyed){s, i};
+  qsort(k, n, sizeof *k, cmp_keyed);
+  int found = 0;
+  for (size_t i = 1; i < n && !found; i++)
+    if (strcmp(s[k[i - 1].i], s[k[i].i]) == 0) {
+      *first = k[i - 1].i;
+      *second = k[i].i;
+      found = 1;
+    }
+  free(k);
+  return found;
 }
