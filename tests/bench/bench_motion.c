@@ -14,6 +14,7 @@
 #include "armdyn/analysis.h"
 #include "armdyn/reconstruct.h"
 #include "armdyn/vlab_trial.h"
+#include "motion_lab.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -39,43 +40,17 @@ typedef struct {
   double *uv; /* dynamic 2D tracks */
 } Lab;
 
-static AdTrc *recon(const AdVec3 *pts, size_t nf, size_t nm, int first_role, const AdDltCamera *dlt,
-                    const AdVlabCamera *cams, double noise, AdRng *rng, double **uv_keep)
-{
-  double *uv = malloc(sizeof(double) * nf * nm * 4);
-  ad_vlab_observe_trial(uv, pts, nf, nm, cams, 2, noise, rng);
-  AdTrc *t = ad_trc_new(nf, nm, 60.0);
-  AdProtocol p = ad_protocol_default();
-  for (size_t k = 0; k < nm; k++)
-    ad_trc_set_name(t, k, p.name[first_role + (int)k]);
-  AdReconOptions ro = ad_recon_default_options();
-  ad_recon_trial(t, NULL, NULL, dlt, 2, uv, &ro, NULL);
-  if (uv_keep)
-    *uv_keep = uv;
-  else
-    free(uv);
-  return t;
-}
-
 static void make_lab(Lab *lab, const AdVlabTrial *t, double noise, unsigned seed)
 {
   AdVlabCamera cams[2];
-  ad_vlab_camera_default(&cams[0], 0, AD_VLAB_VGA, 0);
-  ad_vlab_camera_default(&cams[1], 1, AD_VLAB_VGA, 0);
+  ml_cameras(cams);
   AdRng rng;
   ad_rng_seed(&rng, seed);
-  AdVec3 cube[AD_VLAB_CUBE_POINTS];
-  int ids[AD_VLAB_CUBE_POINTS];
-  ad_vlab_cube_points(cube, ids, 1.0);
-  for (int c = 0; c < 2; c++) {
-    double uv[2 * AD_VLAB_CUBE_POINTS];
-    ad_vlab_observe(&cams[c], cube, AD_VLAB_CUBE_POINTS, noise, &rng, uv);
-    AdDltOptions o = ad_dlt_default_options();
-    ad_dlt_calibrate(&lab->dlt[c], NULL, NULL, cube, uv, AD_VLAB_CUBE_POINTS, &o, NULL);
-  }
-  lab->st = recon(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, lab->dlt, cams, noise, &rng,
-                  NULL);
-  lab->dy = recon(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, lab->dlt, cams, noise, &rng, &lab->uv);
+  ml_calibrate(lab->dlt, cams, noise, &rng);
+  lab->st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, lab->dlt, cams,
+                           noise, &rng, 60.0, NULL);
+  lab->dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, lab->dlt, cams, noise,
+                           &rng, 60.0, &lab->uv);
 }
 
 static void free_lab(Lab *lab)
@@ -101,22 +76,7 @@ static int errors(double pct[7], const AdVlabTrial *t, const Lab *lab, AdKinPath
     fprintf(stderr, "analysis failed: %s\n", err.message);
     return 0;
   }
-  double t_end = (double)(t->n_frames - 1) / t->rate_hz;
-  for (int j = 0; j < 7; j++) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL, ss = 0.0;
-    int k = 0;
-    for (size_t f = 0; f < t->n_frames; f++) {
-      double v = t->torque[f * 7 + (size_t)j], tt = (double)f / t->rate_hz;
-      lo = fmin(lo, v);
-      hi = fmax(hi, v);
-      if (tt < 0.5 || tt > t_end - 0.5 || !a->valid[f])
-        continue;
-      double e = a->torque[f * 7 + (size_t)j] - v;
-      ss += e * e;
-      k++;
-    }
-    pct[j] = 100.0 * sqrt(ss / k) / (hi - lo);
-  }
+  ml_torque_error(pct, a, t);
   ad_analysis_free(a);
   return 1;
 }

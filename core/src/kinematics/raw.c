@@ -8,6 +8,7 @@
  */
 #include "armdyn/euler.h"
 #include "armdyn/kinematics.h"
+#include "armdyn/linalg.h"
 #include "armdyn/pose.h"
 
 #include <math.h>
@@ -15,23 +16,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* x = I⁻¹ b for a symmetric positive definite 3×3 I (adjugate); 0 when
- * singular. */
-static int solve3(AdVec3 *x, AdMat3 mat, AdVec3 b)
+/* x = I⁻¹ b for the symmetric positive definite 3×3 I (non-collinear
+ * markers); 0 when it is not. */
+static int solve3(AdVec3 *x, AdMat3 im, AdVec3 b)
 {
-  double (*im)[3] = mat.m;
-  double c00 = im[1][1] * im[2][2] - im[1][2] * im[2][1];
-  double c01 = im[1][2] * im[2][0] - im[1][0] * im[2][2];
-  double c02 = im[1][0] * im[2][1] - im[1][1] * im[2][0];
-  double det = im[0][0] * c00 + im[0][1] * c01 + im[0][2] * c02;
-  if (!(fabs(det) > 1e-30))
+  double a[9], v[3] = {b.x, b.y, b.z};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      a[3 * i + j] = im.m[i][j];
+  if (ad_la_spd_solve(a, 3, v, 1) != AD_OK)
     return 0;
-  double c11 = im[0][0] * im[2][2] - im[0][2] * im[2][0];
-  double c12 = im[0][1] * im[2][0] - im[0][0] * im[2][1];
-  double c22 = im[0][0] * im[1][1] - im[0][1] * im[1][0];
-  /* symmetric: the cofactor matrix is symmetric too */
-  *x = ad_v3((c00 * b.x + c01 * b.y + c02 * b.z) / det, (c01 * b.x + c11 * b.y + c12 * b.z) / det,
-             (c02 * b.x + c12 * b.y + c22 * b.z) / det);
+  *x = ad_v3(v[0], v[1], v[2]);
   return 1;
 }
 

@@ -11,66 +11,12 @@
 #include "armdyn/constraints.h"
 #include "armdyn/reconstruct.h"
 #include "armdyn/vlab_trial.h"
+#include "motion_lab.h"
 
 #include <math.h>
 
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
-
-/* Markers seen by the cameras → reconstructed TRC named by the protocol. */
-static AdTrc *reconstruct(const AdVec3 *pts, size_t n_frames, size_t n_markers, int first_role,
-                          const AdDltCamera dlt[2], const AdVlabCamera cams[2], double noise,
-                          AdRng *rng, double rate)
-{
-  double *uv = malloc(sizeof(double) * n_frames * n_markers * 4);
-  ad_vlab_observe_trial(uv, pts, n_frames, n_markers, cams, 2, noise, rng);
-  AdTrc *t = ad_trc_new(n_frames, n_markers, rate);
-  AdProtocol p = ad_protocol_default();
-  for (size_t k = 0; k < n_markers; k++)
-    ad_trc_set_name(t, k, p.name[first_role + (int)k]);
-  AdReconOptions ro = ad_recon_default_options();
-  AD_CHECK(ad_recon_trial(t, NULL, NULL, dlt, 2, uv, &ro, NULL) == AD_OK);
-  free(uv);
-  return t;
-}
-
-static void calibrate(AdDltCamera dlt[2], const AdVlabCamera cams[2], double noise, AdRng *rng)
-{
-  AdVec3 cube[AD_VLAB_CUBE_POINTS];
-  int ids[AD_VLAB_CUBE_POINTS];
-  ad_vlab_cube_points(cube, ids, 1.0);
-  for (int c = 0; c < 2; c++) {
-    double uv[2 * AD_VLAB_CUBE_POINTS];
-    AD_CHECK(ad_vlab_observe(&cams[c], cube, AD_VLAB_CUBE_POINTS, noise, rng, uv) ==
-             AD_VLAB_CUBE_POINTS);
-    AdDltOptions o = ad_dlt_default_options();
-    AD_CHECK(ad_dlt_calibrate(&dlt[c], NULL, NULL, cube, uv, AD_VLAB_CUBE_POINTS, &o, NULL) ==
-             AD_OK);
-  }
-}
-
-/* Worst RMS torque error in % of range, 0.5 s from either end. */
-static double torque_error(const AdAnalysis *a, const AdVlabTrial *t, double pct[7])
-{
-  double worst = 0.0, t_end = (double)(t->n_frames - 1) / t->rate_hz;
-  for (int j = 0; j < 7; j++) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL, ss = 0.0;
-    int k = 0;
-    for (size_t f = 0; f < t->n_frames; f++) {
-      double v = t->torque[f * 7 + (size_t)j], tt = (double)f / t->rate_hz;
-      lo = fmin(lo, v);
-      hi = fmax(hi, v);
-      if (tt < 0.5 || tt > t_end - 0.5)
-        continue;
-      double e = a->valid[f] ? a->torque[f * 7 + (size_t)j] - v : HUGE_VAL;
-      ss += e * e;
-      k++;
-    }
-    pct[j] = 100.0 * sqrt(ss / k) / (hi - lo);
-    worst = fmax(worst, pct[j]);
-  }
-  return worst;
-}
 
 static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPath path,
                      double bound)
@@ -92,14 +38,15 @@ static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPa
   if (!t)
     return;
   AdVlabCamera cams[2];
-  ad_vlab_camera_default(&cams[0], 0, AD_VLAB_VGA, 0);
-  ad_vlab_camera_default(&cams[1], 1, AD_VLAB_VGA, 0);
+  ml_cameras(cams);
   AdRng rng;
   ad_rng_seed(&rng, 42);
   AdDltCamera dlt[2];
-  calibrate(dlt, cams, noise, &rng);
-  AdTrc *st = reconstruct(t->static_markers, 30, AD_MK_N_ROLES, 0, dlt, cams, noise, &rng, 60.0);
-  AdTrc *dy = reconstruct(t->markers, 360, 9, AD_MK_DYNAMIC, dlt, cams, noise, &rng, 60.0);
+  AD_CHECK(ml_calibrate(dlt, cams, noise, &rng));
+  AdTrc *st = ml_reconstruct(t->static_markers, 30, AD_MK_N_ROLES, 0, dlt, cams, noise, &rng,
+                             60.0, NULL);
+  AdTrc *dy = ml_reconstruct(t->markers, 360, 9, AD_MK_DYNAMIC, dlt, cams, noise, &rng, 60.0,
+                             NULL);
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
@@ -108,7 +55,7 @@ static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPa
   AdAnalysis *a = NULL;
   AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
   if (a) {
-    double pct[7], worst = torque_error(a, t, pct);
+    double pct[7], worst = ml_torque_error(pct, a, t);
     printf("%-32s noise %.1f px, cut-offs %4.1f-%4.1f Hz: torque RMS error %% of range", label,
            noise, a->kin->cutoff_min_hz, a->kin->cutoff_max_hz);
     for (int j = 0; j < 7; j++)
