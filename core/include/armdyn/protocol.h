@@ -47,6 +47,10 @@ typedef struct {
  * data/protocols/default.csv). */
 AdProtocol ad_protocol_default(void);
 
+/* "upper arm", "forearm", "hand" for segment 0, 1, 2 (the dynamic markers
+ * AD_MK_DYNAMIC + 3 s …); "unknown" otherwise. For messages. */
+const char *ad_protocol_segment_name(int segment);
+
 /* The role names of the protocol file ("shoulder_centre", …, "hand_3"). */
 const char *ad_protocol_role_name(AdMarkerRole role);
 

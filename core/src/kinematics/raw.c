@@ -30,6 +30,11 @@ static int solve3(AdVec3 *x, AdMat3 im, AdVec3 b)
   return 1;
 }
 
+static AdVec3 mean3(const AdVec3 p[3])
+{
+  return ad_v3_scale(ad_v3_add(ad_v3_add(p[0], p[1]), p[2]), 1.0 / 3.0);
+}
+
 static void set_nan_frame(AdTrialKinematics *out, size_t f)
 {
   for (int j = 0; j < AD_NQ; j++)
@@ -83,11 +88,10 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
     status = ad_smooth_many(w, smooth, mt->rate_hz, n, (size_t)per, ys + off, pres + off,
                             ss + off, sv + off, sa + off, val + off, rep + gi * per, err);
     if (status != AD_OK) {
-      static const char *const seg[3] = {"upper arm", "forearm", "hand"};
       char why[AD_ERROR_MESSAGE_SIZE];
       snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
       if (groups > 1)
-        ad_error_set(err, status, "%s marker %d: %s", seg[gi / 3], gi % 3 + 1, why);
+        ad_error_set(err, status, "%s marker %d: %s", ad_protocol_segment_name(gi / 3), gi % 3 + 1, why);
       else
         ad_error_set(err, status, "markers: %s", why);
       break;
@@ -131,9 +135,7 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
         ok = 0;
         break;
       }
-      AdVec3 bc = ad_v3_scale(ad_v3_add(ad_v3_add(b[0], b[1]), b[2]), 1.0 / 3.0);
-      AdVec3 vc = ad_v3_scale(ad_v3_add(ad_v3_add(v[0], v[1]), v[2]), 1.0 / 3.0);
-      AdVec3 ac = ad_v3_scale(ad_v3_add(ad_v3_add(a[0], a[1]), a[2]), 1.0 / 3.0);
+      AdVec3 bc = mean3(b), vc = mean3(v), ac = mean3(a);
       AdMat3 im = {{{0}}};
       AdVec3 hv = ad_v3(0, 0, 0);
       AdVec3 r[3];
@@ -161,8 +163,7 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
       AdMat3 A = ad_m3_mul(fit.R, st->R_ground_anat[s]);
       AdVec3 x_axis = ad_m3_col(st->R_ground_anat[s], 0);
       AdVec3 com_static = ad_v3_sub(st->joint[s], ad_v3_scale(x_axis, m->body[s].a));
-      AdVec3 st_centroid = ad_v3_scale(
-          ad_v3_add(ad_v3_add(st->marker[s][0], st->marker[s][1]), st->marker[s][2]), 1.0 / 3.0);
+      AdVec3 st_centroid = mean3(st->marker[s]);
       AdVec3 rho = ad_m3_mul_v(fit.R, ad_v3_sub(com_static, st_centroid));
       AdVec3 rc = ad_v3_add(bc, rho);
       AdVec3 rcd = ad_v3_add(vc, ad_v3_cross(omega, rho));

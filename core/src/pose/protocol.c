@@ -19,6 +19,12 @@ static const char *const default_markers[AD_MK_N_ROLES] = {
     "SHO", "ELL", "ELM", "WRR", "WRU", "MC2", "MC5", "UA1",
     "UA2", "UA3", "FA1", "FA2", "FA3", "HA1", "HA2", "HA3"};
 
+const char *ad_protocol_segment_name(int segment)
+{
+  static const char *const names[3] = {"upper arm", "forearm", "hand"};
+  return segment >= 0 && segment < 3 ? names[segment] : "unknown";
+}
+
 const char *ad_protocol_role_name(AdMarkerRole role)
 {
   return role >= 0 && role < AD_MK_N_ROLES ? role_names[role] : "unknown";

@@ -87,13 +87,12 @@ AdStatus ad_static_trial_build(AdStaticTrial *out, const AdTrc *trc, const AdPro
   AdVec3 medial[3] = {ad_v3_sub(m[AD_MK_ELBOW_MED], m[AD_MK_ELBOW_LAT]),
                       ad_v3_sub(m[AD_MK_WRIST_ULN], m[AD_MK_WRIST_RAD]),
                       ad_v3_sub(m[AD_MK_HAND_ULN], m[AD_MK_HAND_RAD])};
-  static const char *const seg_name[3] = {"upper arm", "forearm", "hand"};
   for (int s = 0; s < 3; s++) {
     if (!frame(&st.R_ground_anat[s], st.joint[s], st.joint[s + 1], medial[s]))
       return ad_error_set(err, AD_ERR_DEGENERATE,
                           "static trial: the %s's joint centres coincide or its medial markers "
                           "lie along its axis",
-                          seg_name[s]);
+                          ad_protocol_segment_name(s));
     st.length_m[s] = ad_v3_norm(ad_v3_sub(st.joint[s], st.joint[s + 1]));
     for (int k = 0; k < 3; k++) {
       st.marker[s][k] = m[AD_MK_DYNAMIC + 3 * s + k];
@@ -103,7 +102,7 @@ AdStatus ad_static_trial_build(AdStaticTrial *out, const AdTrc *trc, const AdPro
     if (ad_pose_line_spread(st.marker[s], NULL, 3) < AD_POSE_MIN_SPREAD_M)
       return ad_error_set(err, AD_ERR_DEGENERATE,
                           "static trial: the %s's dynamic markers %s, %s, %s are collinear",
-                          seg_name[s], p->name[AD_MK_DYNAMIC + 3 * s],
+                          ad_protocol_segment_name(s), p->name[AD_MK_DYNAMIC + 3 * s],
                           p->name[AD_MK_DYNAMIC + 3 * s + 1], p->name[AD_MK_DYNAMIC + 3 * s + 2]);
   }
   double c = ad_v3_dot(ad_m3_col(st.R_ground_anat[0], 1), ad_m3_col(st.R_ground_anat[1], 0));
