@@ -27,7 +27,7 @@
 static const char *const angle_cols[AD_N_JOINT_ANGLES] = {
     "shoulder_flexion_deg", "shoulder_abduction_deg", "shoulder_rotation_deg",
     "elbow_flexion_deg",    "pronation_deg",          "wrist_flexion_deg",
-    "wrist_deviation_deg"};
+    "wrist_radial_deviation_deg"};
 
 static const char *const moment_cols[7] = {
     "shoulder_flexion_Nm", "shoulder_abduction_Nm", "shoulder_int_rotation_Nm",

@@ -252,7 +252,7 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
   ok &= f != NULL;
   if (f) {
     fprintf(f, "t,shoulder_flexion_deg,shoulder_abduction_deg,shoulder_rotation_deg,"
-               "elbow_flexion_deg,pronation_deg,wrist_flexion_deg,wrist_deviation_deg\n");
+               "elbow_flexion_deg,pronation_deg,wrist_flexion_deg,wrist_radial_deviation_deg\n");
     for (size_t i = 0; i < n; i++) {
       fprintf(f, "%.6f", (double)i / rate);
       for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
