@@ -171,9 +171,11 @@ AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const Ad
         continue;
       AdVec3 e = ad_v3_sub(pos[i], pred[i]);
       double ev[3] = {e.x, e.y, e.z};
+      /* A marker moves with the joints proximal to its segment only. */
+      int ncol = i < 3 ? 3 : i < 6 ? 5 : NJ;
       for (int r = 0; r < 3; r++) {
         const double *row = jac + (3 * i + r) * NJ;
-        for (int a = 0; a < NJ; a++) {
+        for (int a = 0; a < ncol; a++) {
           jtr[a] += row[a] * ev[r];
           for (int b = 0; b <= a; b++)
             jtj[a * NJ + b] += row[a] * row[b];

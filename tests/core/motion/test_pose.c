@@ -158,8 +158,33 @@ static void test_bad_input(void)
   AD_CHECK(ad_pose_rigid_fit(&fit, ref, obs, NULL, 3, AD_POSE_MIN_SPREAD_M, &err) == AD_OK);
 }
 
+/* The closed form for three points against the eigenvalue path: the same
+ * three points given twice have the same best line and spread. */
+static void test_line_spread(void)
+{
+  for (int trial = 0; trial < 40; trial++) {
+    double flat = trial < 20 ? 1.0 : 1e-3 * trial; /* down to nearly collinear */
+    AdVec3 p[6];
+    for (int i = 0; i < 3; i++) {
+      p[i] = ad_v3(uniform(-0.1, 0.1), flat * uniform(-0.1, 0.1), flat * uniform(-0.1, 0.1));
+      p[i + 3] = p[i];
+    }
+    double s3 = ad_pose_line_spread(p, NULL, 3), s6 = ad_pose_line_spread(p, NULL, 6);
+    AD_CHECK_REL(s3, s6, 1e-7, 1e-12);
+  }
+  AdVec3 line[3] = {{0, 0, 0}, {0.1, 0.1, 0}, {0.3, 0.3, 0}};
+  AD_CHECK_ABS(ad_pose_line_spread(line, NULL, 3), 0.0, 1e-12);
+  /* Right triangle legs 0.3 and 0.1: the line is along the long leg's
+   * principal axis; its RMS distance is what the 4-point path gives. */
+  AdVec3 tri[4] = {{0, 0, 0}, {0.3, 0, 0}, {0, 0.1, 0}, {0.5, 0.5, 0.5}};
+  unsigned char use[4] = {1, 1, 1, 0};
+  AdVec3 twice[6] = {tri[0], tri[1], tri[2], tri[0], tri[1], tri[2]};
+  AD_CHECK_REL(ad_pose_line_spread(tri, use, 4), ad_pose_line_spread(twice, NULL, 6), 1e-9, 0);
+}
+
 int main(void)
 {
+  AD_TEST_RUN(test_line_spread);
   AD_TEST_RUN(test_exact_recovery);
   AD_TEST_RUN(test_noisy_agrees_with_horn);
   AD_TEST_RUN(test_reflection_fix);
