@@ -14,7 +14,7 @@
  * spline (α = 0) through the present samples. Frames outside every run
  * are excluded: NaN and valid = 0.
  *
- * GCV: on a grid of α (GCV_GRID = 24 values, log-spaced between the cut-offs
+ * GCV: on a grid of α (GCV_GRID = 20 values, log-spaced between the cut-offs
  * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) the
  * band system is factored and its trace computed once for all signals;
  * each signal is solved (two band triangular solves) for its GCV score;
@@ -28,7 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { GCV_GRID = 24 };
+enum { GCV_GRID = 20 };
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
