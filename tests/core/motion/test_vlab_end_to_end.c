@@ -67,22 +67,38 @@ static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPa
       AD_CHECK_ABS(a->static_trial.alpha_rad, s.model.alpha, 1e-6);
       for (int g = 0; g < 3; g++)
         AD_CHECK_ABS(a->static_trial.length_m[g], s.model.body[g].a + s.model.body[g].b, 1e-6);
-      double ea = 0.0, psi_max = 0.0;
+      double ea = 0.0;
       for (size_t f = 0; f < t->n_frames; f++) {
         AD_CHECK(a->valid[f]);
-        if (!a->valid[f])
-          continue;
-        for (int j = 0; j < 7; j++)
+        for (int j = 0; a->valid[f] && j < 7; j++)
           ea = fmax(ea, fabs(a->angle[f * 7 + (size_t)j] - t->angle[f * 7 + (size_t)j]));
-        if (path == AD_KIN_CONSISTENT) {
-          double psi[AD_NCONS];
-          ad_constraints_eval(psi, &a->model, a->kin->q + f * AD_NQ, AD_ELBOW_DOT);
-          for (int c = 0; c < AD_NCONS; c++)
-            psi_max = fmax(psi_max, fabs(psi[c]));
-        }
       }
       AD_CHECK_MSG(ea < 1e-4, "%s: joint angles off by %g rad", label, ea);
-      AD_CHECK_MSG(psi_max < 1e-12, "%s: |Psi| = %g", label, psi_max);
+    }
+    if (path == AD_KIN_CONSISTENT) {
+      /* Whatever the noise: Ψ = 0, Ψq q̇ = 0 and Ψq q̈ = γ hold. */
+      double e0 = 0.0, e1 = 0.0, e2 = 0.0;
+      for (size_t f = 0; f < t->n_frames; f++) {
+        if (!a->valid[f])
+          continue;
+        const double *q = a->kin->q + f * AD_NQ, *qd = a->kin->qd + f * AD_NQ,
+                     *qdd = a->kin->qdd + f * AD_NQ;
+        double psi[AD_NCONS], psid[AD_NCONS], gam[AD_NCONS], jac[AD_NCONS * AD_NQ];
+        ad_constraints_eval(psi, &a->model, q, AD_ELBOW_DOT);
+        ad_constraints_velocity(psid, &a->model, q, qd);
+        ad_constraints_gamma(gam, &a->model, q, qd);
+        ad_constraints_jacobian(jac, &a->model, q, AD_ELBOW_DOT);
+        for (int c = 0; c < AD_NCONS; c++) {
+          double acc = -gam[c];
+          for (int k = 0; k < AD_NQ; k++)
+            acc += jac[c * AD_NQ + k] * qdd[k];
+          e0 = fmax(e0, fabs(psi[c]));
+          e1 = fmax(e1, fabs(psid[c]));
+          e2 = fmax(e2, fabs(acc));
+        }
+      }
+      AD_CHECK_MSG(e0 < 1e-12 && e1 < 1e-11 && e2 < 1e-9,
+                   "%s: |Psi| %g, |Psi_q qd| %g, |Psi_q qdd - gamma| %g", label, e0, e1, e2);
     }
     ad_analysis_free(a);
   }
