@@ -185,6 +185,32 @@ def errors(tmp):
     r = run("analyse", "--markers", bad_dyn, "--static", st, *base)
     check(r.returncode == 1 and "FA2" in r.stderr and "dyn_renamed.trc" in r.stderr,
           "mismatched marker names: " + r.stderr)
+    # Another lab's marker names, given by a protocol file: the same result.
+    proto = os.path.join(tmp, "protocol.csv")
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data",
+                           "protocols", "default.csv")) as f:
+        text = f.read()
+    with open(proto, "w") as f:
+        f.write(text.replace(",FA2", ",FOREARM2").replace(",SHO", ",ACROMION"))
+    st2, dy2 = os.path.join(tmp, "st2.trc"), os.path.join(tmp, "dy2.trc")
+    replace_in(st, st2, "FA2", "FOREARM2")
+    replace_in(st2, st2, "SHO", "ACROMION")
+    replace_in(dy, dy2, "FA2", "FOREARM2")
+    o1, o2 = os.path.join(tmp, "p1.csv"), os.path.join(tmp, "p2.csv")
+    r1 = run("analyse", "--markers", dy, "--static", st, "--mass", "65", "--height", "1.74",
+             "--out", o1)
+    r2 = run("analyse", "--markers", dy2, "--static", st2, "--mass", "65", "--height", "1.74",
+             "--protocol", proto, "--out", o2)
+    check(r1.returncode == 0 and r2.returncode == 0, "protocol file: " + r2.stderr)
+    if r1.returncode == 0 and r2.returncode == 0:
+        check(read_csv(o1)[50]["T12y1"] == read_csv(o2)[50]["T12y1"], "protocol changes torques")
+    bad_proto = os.path.join(tmp, "bad_protocol.csv")
+    with open(bad_proto, "w") as f:
+        f.write(text.replace("hand_3,HA3", "hand_3,HA1"))
+    r = run("analyse", "--markers", dy, "--static", st, "--mass", "65", "--height", "1.74",
+            "--protocol", bad_proto, "--out", o2)
+    check(r.returncode == 1 and "bad_protocol.csv:" in r.stderr and "HA1" in r.stderr,
+          "protocol with a marker used twice: " + r.stderr)
     # Collinear dynamic markers in the static trial.
     bad = os.path.join(tmp, "static_collinear.trc")
     collinear_hand(st, bad)
