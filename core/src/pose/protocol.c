@@ -74,11 +74,13 @@ AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err)
     }
     for (int q = 0; q < AD_MK_N_ROLES; q++)
       if (seen[q] && strcmp(p.name[q], marker) == 0) {
+        /* The message first: marker points into the table freed next. */
+        st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: marker '%s' already plays role '%s'",
+                          path, line, marker, role_names[q]);
         if (err)
           err->line = line;
         ad_csv_free(csv);
-        return ad_error_set(err, AD_ERR_PARSE, "%s:%ld: marker '%s' already plays role '%s'",
-                            path, line, marker, role_names[q]);
+        return st;
       }
     snprintf(p.name[r], sizeof p.name[r], "%s", marker);
     seen[r] = 1;
