@@ -7,6 +7,7 @@
 #include "armdyn/protocol.h"
 
 #include <math.h>
+#include <unistd.h>
 
 #define PI 3.14159265358979323846
 
@@ -153,6 +154,41 @@ static void test_protocol_file(void)
   for (int r = 0; r < AD_MK_N_ROLES; r++)
     AD_CHECK(strcmp(file.name[r], def.name[r]) == 0);
   AD_CHECK(ad_protocol_read(&file, "/nonexistent/p.csv", &err) == AD_ERR_IO);
+  /* Bad protocol files: the error names the file and the line. */
+  static const struct {
+    const char *from, *to, *needle;
+  } bad[] = {
+      {"hand_3,HA3", "hand_9,HA3", ":22: unknown marker role 'hand_9'"},
+      {"hand_3,HA3", "hand_2,HA3", ":22: role 'hand_2' given twice"},
+      {"hand_3,HA3", "hand_3,HA1", ":22: marker 'HA1' already plays role 'hand_1'"},
+      {"hand_3,HA3\n", "", "role 'hand_3' has no marker"},
+  };
+  FILE *in = fopen(AD_DATA_DIR "/protocols/default.csv", "r");
+  char text[4096];
+  size_t len = in ? fread(text, 1, sizeof text - 1, in) : 0;
+  if (in)
+    fclose(in);
+  text[len] = '\0';
+  for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++) {
+    char out[4096], path[256];
+    const char *at = strstr(text, bad[b].from);
+    AD_CHECK(at != NULL);
+    if (!at)
+      continue;
+    snprintf(out, sizeof out, "%.*s%s%s", (int)(at - text), text, bad[b].to,
+             at + strlen(bad[b].from));
+    snprintf(path, sizeof path, "/tmp/armdyn-protocol-test-%d-%zu.csv", (int)getpid(), b);
+    FILE *f = fopen(path, "w");
+    AD_CHECK(f != NULL);
+    if (!f)
+      continue;
+    fputs(out, f);
+    fclose(f);
+    ad_error_clear(&err);
+    AD_CHECK(ad_protocol_read(&file, path, &err) == AD_ERR_PARSE);
+    AD_CHECK_MSG(strstr(err.message, bad[b].needle) != NULL, "%s", err.message);
+    remove(path);
+  }
 }
 
 static void test_arm_trial_static(void)
