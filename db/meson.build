@@ -19,6 +19,7 @@ db_sources = files(
   'src/ad-protocol.c', # marker protocols and cube definitions as data
   'src/ad-audit.c',    # reading the audit log
   'src/ad-demo.c',
+  'src/ad-demo-lab.c', # the demo's recordings, made by the core's virtual lab
 )
 
 db_lib = static_library('armdyn-db', db_sources,

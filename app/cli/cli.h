@@ -42,6 +42,7 @@ int ad_cli_restore(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_check(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_trial(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_audit(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv);
 
 
 /* Shared helpers (cli-util.c). */

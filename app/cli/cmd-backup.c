@@ -63,3 +63,28 @@ int ad_cli_restore(const AdCliGlobal *g, int argc, char **argv)
   ad_db_close(db);
   return rc;
 }
+
+int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv)
+{
+  (void)g;
+  AdCliOpt o[] = {{"--to", NULL, FALSE}};
+  AdCliOpt f[] = {{"--help", NULL, FALSE}};
+  int rc = ad_cli_parse("demo-db", argc, argv, 1, o, 1, f, 1, NULL, 0, NULL);
+  if (rc)
+    return rc;
+  if (f[0].seen || !o[0].seen) {
+    fputs(_("usage: armdyn-cli demo-db --to FILE\n"
+            "Writes the demo database to a new FILE: invented patients and sessions, and for\n"
+            "the first session two calibrated cameras and a static and a dynamic trial\n"
+            "digitised in both views (virtual lab).\n"),
+          f[0].seen ? stdout : stderr);
+    return f[0].seen ? 0 : 2;
+  }
+  GError *err = NULL;
+  if (!ad_db_create_demo(o[0].value, &err))
+    rc = ad_cli_db_fail("demo-db", NULL, o[0].value, err);
+  else
+    printf(_("Demo database written to %s\n"), o[0].value);
+  g_clear_error(&err);
+  return rc;
+}

@@ -144,7 +144,9 @@ typedef struct {
 gchar *ad_db_counts_describe(const AdDbCounts *counts);
 
 /* Adds the demo material to an open store: a few demo patients (names
- * start with "Demo"), each with sessions, in one transaction. Returns the
+ * start with "Demo"), each with sessions; the first session also holds two
+ * calibrated cameras and a static and a dynamic trial digitised in both
+ * views (made by the core's virtual lab). One transaction. Returns the
  * number of patients added, or -1 with error. */
 int ad_db_add_demo(AdDb *db, GError **error);
 

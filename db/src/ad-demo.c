@@ -3,6 +3,7 @@
  * database") and the tests and screenshots have fixed content.
  */
 #include "ad-db-private.h"
+#include "ad-demo-lab.h"
 #include "ad-patient.h"
 #include "ad-session.h"
 
@@ -72,7 +73,11 @@ int ad_db_add_demo(AdDb *db, GError **error)
     s->technician = g_strdup(d->technician);
     s->vehicle = g_strdup(d->vehicle);
     s->goal = g_strdup(d->goal);
-    ok = ad_session_add(db, s, error) > 0;
+    gint64 sid = ad_session_add(db, s, error);
+    ok = sid > 0;
+    /* The first session also has its recordings. */
+    if (ok && i == 0)
+      ok = ad_demo_add_measurements(db, sid, error);
   }
   if (!ad_db_end(db, ok, error))
     return -1;

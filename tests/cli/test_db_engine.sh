@@ -80,5 +80,21 @@ check "reconstruct without calibration" status_is 1 "$cli" reconstruct --out "$t
 check "  says why" has "$tmp/err" "calibrat"
 check "store sound" status_is 0 "$cli" check
 
+# The demo database is ready to reconstruct and analyse.
+check "demo-db" status_is 0 "$cli" demo-db --to "$tmp/demo.db"
+check "demo-db never overwrites" status_is 1 "$cli" demo-db --to "$tmp/demo.db"
+check "demo trials" status_is 0 "$cli" --db "$tmp/demo.db" trial list --session 1 --csv
+read -r dst ddy < <(awk -F, 'NR > 1 { printf "%s ", $1 }' "$tmp/out")
+check "  static and dynamic" [ -n "$dst" ] && [ -n "$ddy" ]
+check "demo static from the store" status_is 0 "$cli" --db "$tmp/demo.db" reconstruct --trial "$dst" \
+  --out "$tmp/demo-static.trc"
+check "demo dynamic from the store" status_is 0 "$cli" --db "$tmp/demo.db" reconstruct --trial "$ddy" \
+  --out "$tmp/demo-dyn.trc"
+check "demo analysis" status_is 0 "$cli" --db "$tmp/demo.db" analyse --markers "$tmp/demo-dyn.trc" \
+  --static "$tmp/demo-static.trc" --mass 62 --height 1.66 --anthropometry paper \
+  --out "$tmp/demo-torques.csv" --trial "$ddy"
+check "  frames analysed" grep -q "of 240 frames analysed" "$tmp/out"
+check "  saved" has "$tmp/out" "saved with trial $ddy"
+
 echo "$checks checks, $failures failed"
 [ "$failures" -eq 0 ]

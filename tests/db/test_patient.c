@@ -3,6 +3,8 @@
  * accents, sorting, cascading delete with its counts, audit log. */
 #include "db-test.h"
 
+#include "armdyn/vlab_cameras.h"
+
 #include <sqlite3.h>
 #include <sys/stat.h>
 
@@ -438,6 +440,67 @@ static void test_delete_cascade(void)
   g_free(path);
 }
 
+/* The first demo session's recordings against the virtual lab they came
+ * from: each stored calibration reprojects the cube like the true camera
+ * (within the 0.5 px noise), and the trials hold every marker of every
+ * frame in both views. */
+static void check_demo_recordings(AdDb *db)
+{
+  GPtrArray *r = ad_patient_search(db, "giulia", AD_PATIENT_SORT_NAME, FALSE, 0, NULL);
+  AD_CHECK(r && r->len == 1);
+  if (!r || r->len != 1)
+    return;
+  GPtrArray *ss = ad_session_list(db, ((AdPatient *)r->pdata[0])->id, NULL);
+  g_ptr_array_unref(r);
+  AD_CHECK(ss && ss->len == 2);
+  if (!ss || ss->len != 2)
+    return;
+  /* Oldest session (the list is newest first). */
+  gint64 sid = ((AdSession *)ss->pdata[1])->id;
+  g_ptr_array_unref(ss);
+  GPtrArray *cams = ad_camera_list(db, sid, NULL);
+  AD_CHECK(cams && cams->len == 2);
+  AdVec3 cube[AD_VLAB_CUBE_POINTS];
+  int ids[AD_VLAB_CUBE_POINTS];
+  ad_vlab_cube_points(cube, ids, 1.0);
+  for (guint c = 0; cams && c < cams->len; c++) {
+    AdCalibration *k = ad_calibration_latest(db, ((AdCamera *)cams->pdata[c])->id, NULL);
+    AD_CHECK(k != NULL);
+    if (!k)
+      continue;
+    AD_CHECK_MSG(k->rms_residual_px > 0.2 && k->rms_residual_px < 1.0, "RMS %g px",
+                 k->rms_residual_px);
+    AD_CHECK(k->points && k->points->len == AD_VLAB_CUBE_POINTS);
+    AdVlabCamera truth;
+    ad_vlab_camera_default(&truth, (int)c, AD_VLAB_VGA, 0);
+    double worst = 0.0;
+    for (int i = 0; i < AD_VLAB_CUBE_POINTS; i++) {
+      double u = 0, v = 0;
+      ad_vlab_project(&truth, cube[i], &u, &v);
+      const double *L = k->dlt;
+      double R = L[8] * cube[i].x + L[9] * cube[i].y + L[10] * cube[i].z + 1.0;
+      double us = (L[0] * cube[i].x + L[1] * cube[i].y + L[2] * cube[i].z + L[3]) / R;
+      double vs = (L[4] * cube[i].x + L[5] * cube[i].y + L[6] * cube[i].z + L[7]) / R;
+      worst = fmax(worst, hypot(us - u, vs - v));
+    }
+    AD_CHECK_MSG(worst < 1.5, "camera %u: stored DLT is %.2f px from the true camera", c, worst);
+    ad_calibration_free(k);
+  }
+  if (cams)
+    g_ptr_array_unref(cams);
+  GPtrArray *trials = ad_trial_list(db, sid, NULL);
+  AD_CHECK(trials && trials->len == 2);
+  if (trials && trials->len == 2) {
+    const AdTrial *st = trials->pdata[0], *dy = trials->pdata[1];
+    AD_CHECK(st->kind == AD_TRIAL_STATIC && dy->kind == AD_TRIAL_DYNAMIC);
+    AD_CHECK(ad_points_count(db, st->id, NULL) == 2 * st->frame_count * 16);
+    AD_CHECK(ad_points_count(db, dy->id, NULL) == 2 * dy->frame_count * 9);
+    AD_CHECK(dy->frame_count == 240 && dy->frame_rate_hz == 60.0);
+  }
+  if (trials)
+    g_ptr_array_unref(trials);
+}
+
 static void test_demo(void)
 {
   gchar *path = db_test_path("demo.db");
@@ -459,6 +522,7 @@ static void test_demo(void)
       g_ptr_array_unref(ss);
     }
     g_ptr_array_unref(r);
+    check_demo_recordings(db);
     ad_db_close(db);
   }
   struct stat sb;

@@ -1,0 +1,197 @@
+/* ad-demo-lab.c — the measured part of the demo store, made by the core's
+ * virtual lab (DESIGN §5): for the first demo session, two VGA cameras
+ * calibrated on the 1 m cube (26 control points clicked with 0.5 px of
+ * noise, DLT solved by the core), a static trial and a 4 s "lift" trial at
+ * 60 Hz whose markers are digitised in both views (tracked, with the
+ * occasional manual click). What the application's digitiser, the
+ * reconstruction and the analysis can work on straight away.
+ */
+#include "ad-db-private.h"
+#include "ad-demo-lab.h"
+#include "ad-camera.h"
+#include "ad-points.h"
+#include "ad-protocol.h"
+#include "ad-trial.h"
+
+#include "armdyn/dlt.h"
+#include "armdyn/motions.h"
+#include "armdyn/protocol.h"
+#include "armdyn/rng.h"
+#include "armdyn/vlab_cameras.h"
+#include "armdyn/vlab_trial.h"
+
+#include <math.h>
+#include <string.h>
+
+#define DEMO_NOISE_PX 0.5
+#define DEMO_RATE_HZ 60.0
+#define DEMO_SECONDS 4.0
+#define DEMO_STATIC_FRAMES 30
+
+static gboolean core_failed(const AdError *e, GError **error)
+{
+  g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("demo material: %s"), e->message);
+  return FALSE;
+}
+
+/* Store index of a core protocol role, by its label in the store's protocol. */
+static int store_index(const AdMarkerProtocol *stored, const char *label)
+{
+  for (guint i = 0; i < stored->markers->len; i++)
+    if (strcmp(g_array_index(stored->markers, AdProtocolMarker, i).label, label) == 0)
+      return g_array_index(stored->markers, AdProtocolMarker, i).index;
+  return -1;
+}
+
+static gboolean save_points(AdDb *db, gint64 trial, const gint64 cams[2], const double *uv,
+                            size_t n_frames, size_t n_markers, const int *index, GError **error)
+{
+  AdPoint *pts = g_new(AdPoint, n_frames * n_markers);
+  gboolean ok = TRUE;
+  for (size_t c = 0; ok && c < 2; c++) {
+    size_t n = 0;
+    for (size_t f = 0; f < n_frames; f++)
+      for (size_t k = 0; k < n_markers; k++) {
+        const double *o = uv + ((f * n_markers + k) * 2 + c) * 2;
+        gboolean seen = isfinite(o[0]) && isfinite(o[1]);
+        /* Every 30th frame clicked by hand, the rest tracked. */
+        pts[n++] = (AdPoint){index[k], (int)f, seen ? o[0] : (double)NAN,
+                             seen ? o[1] : (double)NAN,
+                             f % 30 == 0 ? AD_POINT_MANUAL : AD_POINT_TRACKED, !seen};
+      }
+    ok = ad_points_set_many(db, trial, cams[c], pts, n, error);
+  }
+  g_free(pts);
+  return ok;
+}
+
+gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
+{
+  AdError e;
+  ad_error_clear(&e);
+  AdRng rng;
+  ad_rng_seed(&rng, 20261212);
+  AdVlabCamera vcam[2];
+  gint64 cams[2] = {0, 0};
+  for (int c = 0; c < 2; c++) {
+    ad_vlab_camera_default(&vcam[c], c, AD_VLAB_VGA, 0);
+    g_autoptr(AdCamera) cam = ad_camera_new();
+    cam->session_id = session_id;
+    cam->camera_index = c;
+    cam->label = g_strdup(c ? "right" : "left");
+    cam->width_px = 640;
+    cam->height_px = 480;
+    cams[c] = ad_camera_add(db, cam, error);
+    if (!cams[c])
+      return FALSE;
+  }
+
+  /* The cube and the two calibrations. */
+  AdVec3 cube[AD_VLAB_CUBE_POINTS];
+  int ids[AD_VLAB_CUBE_POINTS];
+  ad_vlab_cube_points(cube, ids, 1.0);
+  g_autoptr(AdCubeDefinition) cd = ad_cube_definition_new("cube-1m");
+  cd->description = g_strdup("1 m calibration cube, 26 control points (data/cubes/cube-1m.csv)");
+  for (int k = 0; k < AD_VLAB_CUBE_POINTS; k++) {
+    gchar *label = g_strdup_printf("%d", ids[k]);
+    ad_cube_definition_add_point(cd, k, label, cube[k].x, cube[k].y, cube[k].z);
+    g_free(label);
+  }
+  GError *local = NULL;
+  AdCubeDefinition *known = ad_cube_definition_get_by_name(db, "cube-1m", &local);
+  gint64 cube_id = known ? known->id : ad_cube_definition_add(db, cd, error);
+  ad_cube_definition_free(known);
+  g_clear_error(&local);
+  if (!cube_id)
+    return FALSE;
+  AdDltOptions opt = ad_dlt_default_options();
+  for (int c = 0; c < 2; c++) {
+    double uv[2 * AD_VLAB_CUBE_POINTS], uv_seen[2 * AD_VLAB_CUBE_POINTS];
+    double res[AD_VLAB_CUBE_POINTS];
+    AdVec3 X[AD_VLAB_CUBE_POINTS];
+    int which[AD_VLAB_CUBE_POINTS];
+    ad_vlab_observe(&vcam[c], cube, AD_VLAB_CUBE_POINTS, DEMO_NOISE_PX, &rng, uv);
+    size_t n = 0;
+    for (int k = 0; k < AD_VLAB_CUBE_POINTS; k++)
+      if (isfinite(uv[2 * k]) && isfinite(uv[2 * k + 1])) {
+        X[n] = cube[k];
+        uv_seen[2 * n] = uv[2 * k];
+        uv_seen[2 * n + 1] = uv[2 * k + 1];
+        which[n++] = k;
+      }
+    AdDltCamera dlt;
+    AdDltReport rep;
+    if (ad_dlt_calibrate(&dlt, &rep, res, X, uv_seen, n, &opt, &e) != AD_OK)
+      return core_failed(&e, error);
+    g_autoptr(AdCalibration) k = ad_calibration_new();
+    k->camera_id = cams[c];
+    k->cube_id = cube_id;
+    k->image_frame = 0;
+    k->n_params = 11;
+    memcpy(k->dlt, dlt.L, sizeof dlt.L);
+    k->rms_residual_px = rep.rms_px;
+    k->points = g_array_new(FALSE, FALSE, sizeof(AdCalibrationPoint));
+    for (size_t i = 0; i < n; i++) {
+      AdCalibrationPoint p = {which[i], uv_seen[2 * i], uv_seen[2 * i + 1], res[i], FALSE};
+      g_array_append_val(k->points, p);
+    }
+    if (!ad_calibration_add(db, k, error))
+      return FALSE;
+  }
+
+  /* The static and the dynamic trial, digitised. */
+  AdVlabSubject subj;
+  ad_vlab_subject_default(&subj, ad_v3(0.3, 0.5, 0.9));
+  AdMotion motion;
+  AdVlabTrial *lab = NULL;
+  size_t n = (size_t)(DEMO_SECONDS * DEMO_RATE_HZ);
+  if (ad_motion_lift(&motion, subj.model.alpha, DEMO_SECONDS, &e) != AD_OK ||
+      ad_vlab_trial_new(&lab, &subj, &motion, DEMO_RATE_HZ, n, DEMO_STATIC_FRAMES, &e) != AD_OK)
+    return core_failed(&e, error);
+  AdMarkerProtocol *stored = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, error);
+  gboolean ok = stored != NULL;
+  int index[AD_MK_N_ROLES];
+  AdProtocol names = ad_protocol_default();
+  for (int r = 0; ok && r < AD_MK_N_ROLES; r++) {
+    index[r] = store_index(stored, names.name[r]);
+    if (index[r] < 0) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                  _("demo material: marker %s is not in protocol %s."), names.name[r],
+                  AD_DEFAULT_PROTOCOL_NAME);
+      ok = FALSE;
+    }
+  }
+  double *uv_s = g_new(double, DEMO_STATIC_FRAMES * AD_MK_N_ROLES * 4);
+  double *uv_d = g_new(double, n * 9 * 4);
+  ad_vlab_observe_trial(uv_s, lab->static_markers, DEMO_STATIC_FRAMES, AD_MK_N_ROLES, vcam, 2,
+                        DEMO_NOISE_PX, &rng);
+  ad_vlab_observe_trial(uv_d, lab->markers, n, 9, vcam, 2, DEMO_NOISE_PX, &rng);
+  struct {
+    AdTrialKind kind;
+    const char *label;
+    size_t frames, markers;
+    const double *uv;
+    const int *index;
+  } trials[2] = {
+    {AD_TRIAL_STATIC, "static, arm hanging", DEMO_STATIC_FRAMES, AD_MK_N_ROLES, uv_s, index},
+    {AD_TRIAL_DYNAMIC, "lift forward to horizontal", n, 9, uv_d, index + AD_MK_DYNAMIC},
+  };
+  for (int t = 0; ok && t < 2; t++) {
+    g_autoptr(AdTrial) tr = ad_trial_new();
+    tr->session_id = session_id;
+    tr->kind = trials[t].kind;
+    tr->label = g_strdup(trials[t].label);
+    tr->protocol_id = stored->id;
+    tr->frame_rate_hz = DEMO_RATE_HZ;
+    tr->frame_count = (int)trials[t].frames;
+    tr->notes = g_strdup(_("Virtual-lab recording of the demo database (0.5 px noise)."));
+    gint64 id = ad_trial_add(db, tr, error);
+    ok = id > 0 && save_points(db, id, cams, trials[t].uv, trials[t].frames, trials[t].markers,
+                               trials[t].index, error);
+  }
+  g_free(uv_s);
+  g_free(uv_d);
+  ad_marker_protocol_free(stored);
+  ad_vlab_trial_free(lab);
+  return ok;
+}
