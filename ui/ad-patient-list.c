@@ -128,6 +128,8 @@ gboolean ad_patient_list_refresh(AdPatientList *self, GError **error)
     gtk_stack_set_visible_child_name(self->stack, "empty");
     gtk_label_set_text(self->count_label, "");
   }
+  /* Nothing to search in an empty store. */
+  gtk_widget_set_sensitive(GTK_WIDGET(self->search_entry), shown > 0 || *text);
   return TRUE;
 }
 
@@ -167,6 +169,8 @@ static gboolean on_search_key(AdPatientList *self, GdkEventKey *event, GtkSearch
 {
   if (event->keyval != GDK_KEY_Down && event->keyval != GDK_KEY_KP_Down)
     return GDK_EVENT_PROPAGATE;
+  /* The entry's typing delay may not have run yet: search now. */
+  ad_patient_list_refresh(self, NULL);
   GtkTreeIter iter;
   if (!gtk_tree_model_get_iter_first(GTK_TREE_MODEL(self->store), &iter))
     return GDK_EVENT_PROPAGATE;

@@ -105,10 +105,14 @@ def names_listed():
     return [c.name for c in cells]
 
 
-wait_for(lambda: "Chiara Conti" in names_listed(), "Chiara Conti in the list")
-listed = names_listed()
-if any(n.startswith("Demo ") for n in listed):
-    fail("the search for CONTI lists other patients: %r" % listed)
+def only_conti():
+    listed = names_listed()
+    return "Chiara Conti" in listed and not any(n.startswith("Demo ") for n in listed)
+
+
+# The entry searches a moment after the last key: wait for the list to be
+# exactly the one match (a search that does not filter never gets there).
+wait_for(only_conti, "the list to show Chiara Conti alone")
 
 proc.terminate()
 proc.wait(timeout=10)
