@@ -7,15 +7,7 @@
 #include <string.h>
 
 #include "armdyn/csv.h"
-
-static char *dup_str(const char *s)
-{
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (d)
-    memcpy(d, s, n);
-  return d;
-}
+#include "textfile.h"
 
 void ad_point_table_free(AdPointTable *t)
 {
@@ -37,47 +29,6 @@ long ad_point_table_find(const AdPointTable *t, const char *id)
     if (strcmp(t->ids[i], id) == 0)
       return (long)i;
   return -1;
-}
-
-
-/* Sort helper for duplicate detection: indices ordered by their string. */
-typedef struct {
-  char **s;
-  size_t i;
-} Keyed;
-
-static int cmp_keyed(const void *a, const void *b)
-{
-  const Keyed *x = a, *y = b;
-  int c = strcmp(x->s[x->i], y->s[y->i]);
-  if (c)
-    return c;
-  return x->i < y->i ? -1 : x->i > y->i;
-}
-
-/* Finds two equal strings among n; returns 1 and their indices (first < second). */
-static int find_duplicate(char **s, size_t n, size_t *first, size_t *second, int *nomem)
-{
-  *nomem = 0;
-  if (n < 2)
-    return 0;
-  Keyed *k = malloc(n * sizeof *k);
-  if (!k) {
-    *nomem = 1;
-    return 0;
-  }
-  for (size_t i = 0; i < n; i++)
-    k[i] = (Keyed){s, i};
-  qsort(k, n, sizeof *k, cmp_keyed);
-  int found = 0;
-  for (size_t i = 1; i < n && !found; i++)
-    if (strcmp(s[k[i - 1].i], s[k[i].i]) == 0) {
-      *first = k[i - 1].i;
-      *second = k[i].i;
-      found = 1;
-    }
-  free(k);
-  return found;
 }
 
 static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdError *err)
@@ -106,7 +57,7 @@ static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdErro
     t->ids = calloc(n, sizeof *t->ids);
     t->xyz = malloc(n * (size_t)dim * sizeof *t->xyz);
     t->lines = malloc(n * sizeof *t->lines);
-    t->name = dup_str(path);
+    t->name = ad_io_copy_text(path);
   }
   if (!t || !t->ids || !t->xyz || !t->lines || !t->name) {
     ad_point_table_free(t);
@@ -121,7 +72,7 @@ static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdErro
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: empty point id", path, t->lines[r]);
       break;
     }
-    if (!(t->ids[r] = dup_str(id))) {
+    if (!(t->ids[r] = ad_io_copy_text(id))) {
       st = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
       break;
     }
@@ -131,7 +82,7 @@ static AdStatus read_table(const char *path, int dim, AdPointTable **out, AdErro
   ad_csv_free(csv);
   size_t a = 0, b = 0;
   int nomem = 0;
-  if (st == AD_OK && find_duplicate(t->ids, n, &a, &b, &nomem))
+  if (st == AD_OK && ad_io_find_duplicate(t->ids, n, &a, &b, &nomem))
     st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: point id '%s' is used twice (also line %ld)",
                       path, t->lines[b], t->ids[b], t->lines[a]);
   if (st == AD_OK && nomem)
@@ -212,7 +163,7 @@ AdStatus ad_track_read(const char *path, AdTrack **out, AdError *err)
     t->marker = calloc(cap, sizeof *t->marker);
     t->uv = malloc(cap * 2 * sizeof *t->uv);
     t->lines = malloc(cap * sizeof *t->lines);
-    t->name = dup_str(path);
+    t->name = ad_io_copy_text(path);
   }
   if (!t || !t->frame || !t->marker || !t->uv || !t->lines || !t->name) {
     ad_track_free(t);
@@ -235,7 +186,7 @@ AdStatus ad_track_read(const char *path, AdTrack **out, AdError *err)
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: empty marker name", path, t->lines[r]);
       break;
     }
-    if (!(t->marker[r] = dup_str(m))) {
+    if (!(t->marker[r] = ad_io_copy_text(m))) {
       st = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
       break;
     }
