@@ -35,7 +35,7 @@ static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, 
   if (!cameras)
     return FALSE;
   guint calibrated = 0;
-  double worst_mm = 0.0;
+  double worst_mm = -1.0; /* largest known 3D error, mm; < 0 while none is known */
   for (guint i = 0; i < cameras->len; i++) {
     const AdCamera *c = cameras->pdata[i];
     g_autoptr(GError) local = NULL;
@@ -55,7 +55,7 @@ static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, 
           g_strdup_printf(_("camera %d: 3D error %.1f mm"), c->camera_index + 1, k->error_3d_mm));
       return TRUE;
     }
-    if (isfinite(k->error_3d_mm) && k->error_3d_mm > worst_mm)
+    if (isfinite(k->error_3d_mm) && (worst_mm < 0 || k->error_3d_mm > worst_mm))
       worst_mm = k->error_3d_mm;
   }
   if (calibrated == 0)
@@ -65,11 +65,15 @@ static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, 
         /* Translators: %u of %u cameras calibrated. */
         g_strdup_printf(_("%u of %u cameras calibrated; two are needed"), calibrated,
                         MAX(cameras->len, 2u)));
+  else if (worst_mm < 0)
+    set(s, AD_STEP_STATE_DONE,
+        g_strdup_printf(ngettext("%u camera calibrated", "%u cameras calibrated", calibrated),
+                        calibrated));
   else
     set(s, AD_STEP_STATE_DONE,
-        /* Translators: all cameras calibrated; "%.1f mm" is the largest 3D error. */
-        g_strdup_printf(ngettext("%u camera, 3D error up to %.1f mm",
-                                 "%u cameras, 3D error up to %.1f mm", calibrated),
+        /* Translators: all cameras calibrated; "%.2f mm" is the largest 3D error. */
+        g_strdup_printf(ngettext("%u camera, 3D error up to %.2f mm",
+                                 "%u cameras, 3D error up to %.2f mm", calibrated),
                         calibrated, worst_mm));
   return TRUE;
 }

@@ -553,7 +553,7 @@ static void test_session_page(void)
       /* Recalibrated: the latest calibration counts. */
       AD_CHECK(st[AD_STEP_CALIBRATION].state == AD_STEP_STATE_DONE);
       AD_CHECK_MSG(g_strcmp0(st[AD_STEP_CALIBRATION].reason,
-                             "2 cameras, 3D error up to 1.8 mm") == 0,
+                             "2 cameras, 3D error up to 1.80 mm") == 0,
                    "%s", st[AD_STEP_CALIBRATION].reason);
     }
   }
