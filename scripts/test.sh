@@ -16,9 +16,14 @@ status=0
 run_suite() { # name builddir [meson test args]
   local name=$1 dir=$2; shift 2
   echo "=== $name"
+  rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
   dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" \
     meson test -C "$dir" --print-errorlogs --num-processes 2 --logbase "ci-$name" "$@" || status=1
-  cp "$dir/meson-logs/ci-$name.json" "$top/build-logs/$name.json" 2>/dev/null || true
+  # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json).
+  local f
+  for f in "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json; do
+    if [ -f "$f" ]; then cp "$f" "$top/build-logs/$name.json"; fi
+  done
 }
 mkdir -p "$top/build-logs"
 rm -f "$top/build-logs/"*.json
