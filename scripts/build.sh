@@ -5,6 +5,10 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 dir=$1; shift
 cd "$top"
 if [ ! -f "$dir/build.ninja" ]; then
-  meson setup "$dir" -Dconformance_data="$(cd "$top/.." && pwd)/shared/data" "$@"
+  # The conformance data: $ARMDYN_CONFORMANCE_DATA, else ../shared/data if it
+  # exists (a path that does not exist would make the tests fail, not skip).
+  data=${ARMDYN_CONFORMANCE_DATA:-}
+  [ -n "$data" ] || [ ! -d "$top/../shared/data" ] || data=$(cd "$top/../shared/data" && pwd)
+  meson setup "$dir" -Dconformance_data="$data" "$@"
 fi
 ninja -C "$dir"

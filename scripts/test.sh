@@ -9,7 +9,13 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 "$top/scripts/deps.sh" || { echo "0 passed, 1 failed"; exit 1; }
 
-export ARMDYN_CONFORMANCE_DATA=${ARMDYN_CONFORMANCE_DATA:-$(cd "$top/.." && pwd)/shared/data}
+# The public conformance data beside the clone (../shared/data). Where it is
+# absent the conformance tests skip, as the README says; exporting a path that
+# does not exist would make them fail with "cannot open" instead.
+if [ -z "${ARMDYN_CONFORMANCE_DATA:-}" ] && [ -d "$top/../shared/data" ]; then
+  export ARMDYN_CONFORMANCE_DATA=$(cd "$top/../shared/data" && pwd)
+fi
+echo "conformance data: ${ARMDYN_CONFORMANCE_DATA:-none (no $(cd "$top/.." && pwd)/shared/data): the conformance tests skip}"
 export LC_ALL=C.UTF-8
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
