@@ -11,4 +11,5 @@ if [ ! -f "$dir/build.ninja" ]; then
   [ -n "$data" ] || [ ! -d "$top/../shared/data" ] || data=$(cd "$top/../shared/data" && pwd)
   meson setup "$dir" -Dconformance_data="$data" "$@"
 fi
-ninja -C "$dir"
+# ARMDYN_JOBS caps the compile jobs (ninja's default is the CPU count + 2).
+ninja -C "$dir" ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"}
