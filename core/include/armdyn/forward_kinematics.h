@@ -10,8 +10,11 @@
  *
  * Joint angles (rad), right arm (a left arm is mirrored before), each a
  * rotation of the distal frame about an axis fixed in it, applied in this
- * order, positive as a clinician reads it (the same axes and signs as the
- * clinical moments of joint_moments.h):
+ * order, positive as a clinician reads it (the signs of the clinical
+ * moments of joint_moments.h; the elbow and wrist moments are about these
+ * very axes, the shoulder moments about the arm's current y1, z1, x1, which
+ * are the flexion and abduction axes below only at zero abduction and
+ * rotation — the flexion axis here is the trunk's, fixed in ground):
  *   0 shoulder flexion      about −y1 (y1 = arm y, medial at rest)
  *   1 shoulder abduction    about +z1 (z1 = x1 × y1, posterior at rest)
  *   2 shoulder int. rotation about +x1 (the humerus, pointing to the shoulder)

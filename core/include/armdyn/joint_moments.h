@@ -26,7 +26,15 @@
  *   wrist_radial_dev      = +M_w · h33 (radial deviation about +h33)
  * The elbow components are projections on the two elbow axes, which are α
  * (≈ 95°) apart: T12y1 and T21x2 are oblique components, not projections
- * (REFERENCE §0.4).
+ * (REFERENCE §0.4). Elbow and wrist components are about the joint axes of
+ * forward_kinematics.h, so each times its angle rate is that joint's power.
+ * The shoulder components are about the humerus's own current axes (what a
+ * dynamometer aligned with the arm reads), not about the trunk-fixed
+ * flexion axis and floating abduction axis of the shoulder angles: a
+ * humeral rotation θ mixes flexion and abduction by cos θ and sin θ (the
+ * demo's top pose, θ = −5°: 5.919 N·m of flexion against 5.942 N·m about
+ * the trunk's lateral axis), and their products with the angle rates are
+ * not joint powers.
  */
 #ifndef ARMDYN_JOINT_MOMENTS_H
 #define ARMDYN_JOINT_MOMENTS_H
