@@ -18,17 +18,10 @@ import subprocess
 import sys
 import time
 
+from dyn_checks import Checks
+
 cli = sys.argv[1]
-failures = 0
-checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
+check = Checks()
 
 
 def number(pattern, text):
@@ -69,5 +62,4 @@ check(bad.returncode == 2, "unknown option exits 2 (got %d)" % bad.returncode)
 check("armdyn-cli demo:" in bad.stderr, "usage error names the command")
 
 print("demo: peak shoulder flexion %.3f N·m, static hand calculation %.3f N·m, %.3f s" % (peak, M, elapsed))
-print("%d checks, %d failed" % (checks, failures))
-sys.exit(1 if failures else 0)
+check.finish()

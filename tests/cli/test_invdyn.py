@@ -16,18 +16,11 @@ import subprocess
 import sys
 import tempfile
 
+from dyn_checks import Checks
+
 NAMES = ["x", "y", "z", "e0", "e1", "e2", "e3"]
 TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
-failures = 0
-checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
+check = Checks()
 
 
 def run(cli, *args):
@@ -160,8 +153,7 @@ def errors(cli):
 def main():
     cli, mode = sys.argv[1], sys.argv[2]
     golden(cli) if mode == "golden" else errors(cli)
-    print(f"{checks} checks, {failures} failed")
-    sys.exit(1 if failures or not checks else 0)
+    check.finish()
 
 
 main()
