@@ -50,6 +50,9 @@ static void test_newton_euler_oracle(void)
       for (int k = 0; k < 7; k++)
         worst = fmax(worst, fabs(r.torque[k] - T[k]) / fmax(fabs(T[k]), vmax(T, 7)));
       AD_CHECK_MSG(close_vec(r.torque, T, 7, 1e-9), "solver %d frame %d", s, n);
+      /* and each component against its own size (1e-12 N·m floor) */
+      for (int k = 0; k < 7; k++)
+        AD_CHECK_REL(r.torque[k], T[k], 1e-9, 1e-12);
       AdVec3 Fr[3];
       ad_invdyn_reactions(Fr, &r);
       for (int j = 0; j < 3; j++)
