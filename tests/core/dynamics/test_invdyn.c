@@ -8,6 +8,7 @@
 #include "newton_euler.h"
 #include "armdyn/constraints.h"
 #include "armdyn/eom.h"
+#include "armdyn/forward_kinematics.h"
 #include "armdyn/invdyn.h"
 #include "armdyn/joint_moments.h"
 #include "armdyn/linalg.h"
@@ -303,6 +304,40 @@ static void test_static_rotation_poses(void)
   AD_CHECK_REL(r.torque[0], -ext, 1e-12, 1e-12);
 }
 
+/* The elbow and wrist clinical components are about the axes of the joint
+ * angles (joint_moments.h): each joint's power, net moment · relative
+ * angular velocity, is Σ component × angle rate of forward_kinematics.h. */
+static void test_joint_power(void)
+{
+  AdModel m;
+  ad_model_paper(&m);
+  unsigned long st = 36;
+  for (int n = 0; n < 50; n++) {
+    AdJointState js;
+    for (int j = 0; j < AD_N_JOINT_ANGLES; j++) {
+      js.angle[j] = truth_rand(&st, -1.2, 1.2);
+      js.rate[j] = truth_rand(&st, -4.0, 4.0);
+      js.accel[j] = truth_rand(&st, -30.0, 30.0);
+    }
+    AdFkResult fk;
+    AdInvdynResult r;
+    AdJointMoments jm;
+    AD_CHECK(ad_fk_solve(&m, &js, &fk, NULL) == AD_OK);
+    AD_CHECK(ad_invdyn_frame(&r, &m, NULL, AD_SOLVER_FAST, fk.q, fk.qd, fk.qdd, NULL) == AD_OK);
+    ad_joint_moments(&jm, &m, fk.q, &r);
+    AdVec3 w[3];
+    for (int i = 0; i < 3; i++)
+      w[i] = ad_m3_mul_v(fk.R[i], fk.omega[i]);
+    double pe = ad_v3_dot(jm.net[1], ad_v3_sub(w[1], w[0]));
+    double pw = ad_v3_dot(jm.net[2], ad_v3_sub(w[2], w[1]));
+    double scale = vmax(r.torque, 7) * 4.0;
+    AD_CHECK_REL(pe, jm.elbow_flexion * js.rate[AD_JA_ELBOW_FLEXION] +
+                         jm.elbow_pronation * js.rate[AD_JA_PRONATION], 1e-12, scale);
+    AD_CHECK_REL(pw, jm.wrist_flexion * js.rate[AD_JA_WRIST_FLEXION] +
+                         jm.wrist_radial_dev * js.rate[AD_JA_WRIST_DEVIATION], 1e-12, scale);
+  }
+}
+
 /* REFERENCE §0.2: with tangent-form joint Jacobians (Ψ_e (I − e eᵀ)), each
  * body's normalisation multiplier is ω'ᵀ J ω'; the torques do not change. */
 static void test_normalisation_multiplier(void)
@@ -434,6 +469,7 @@ int main(void)
   AD_TEST_RUN(test_fast_matches_dense);
   AD_TEST_RUN(test_static_poses);
   AD_TEST_RUN(test_static_rotation_poses);
+  AD_TEST_RUN(test_joint_power);
   AD_TEST_RUN(test_normalisation_multiplier);
   AD_TEST_RUN(test_near_singular);
   AD_TEST_RUN(test_bad_input);
