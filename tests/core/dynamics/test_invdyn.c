@@ -84,6 +84,38 @@ static void test_newton_euler_oracle(void)
   printf("  worst torque difference to Newton-Euler: %.3g relative\n", worst);
 }
 
+/* A model away from the paper's defaults: shoulder centre off the origin,
+ * gravity not along −Z, another valgus angle; both solvers against the
+ * Newton–Euler oracle. */
+static void test_other_model(void)
+{
+  AdBodyParams b[3];
+  for (int i = 0; i < 3; i++)
+    b[i] = ad_model_paper_body(i);
+  AdModel m;
+  AD_CHECK(ad_model_init(&m, b, 82.0 * AD_PI / 180.0, ad_v3(0.5, -1.0, -9.7),
+                         ad_v3(0.3, -0.2, 1.4), NULL) == AD_OK);
+  unsigned long st = 37;
+  AdInvdynWork w;
+  for (int n = 0; n < 40; n++) {
+    double th[7], thd[7], thdd[7], q[21], qd[21], qdd[21], T[7], mu[2];
+    AdVec3 F[3];
+    truth_random_joints(&st, th, thd, thdd);
+    arm_truth(q, qd, qdd, &m, th, thd, thdd);
+    ne_inverse_dynamics(T, F, mu, &m, q, qd, qdd);
+    for (int s = 0; s < 2; s++) {
+      AdInvdynResult r;
+      AD_CHECK(ad_invdyn_frame(&r, &m, &w, (AdInvdynSolver)s, q, qd, qdd, NULL) == AD_OK);
+      for (int k = 0; k < 7; k++)
+        AD_CHECK_REL(r.torque[k], T[k], 1e-9, 1e-12);
+      AdVec3 Fr[3];
+      ad_invdyn_reactions(Fr, &r);
+      for (int j = 0; j < 3; j++)
+        AD_CHECK(ad_v3_norm(ad_v3_sub(Fr[j], F[j])) <= 1e-9 * ad_v3_norm(F[j]));
+    }
+  }
+}
+
 /* Random frames: consistent ones, and inconsistent ones (random q, q̇, q̈,
  * Euler parameters off unit length by up to 1e-3). */
 static void test_fast_matches_dense(void)
@@ -466,6 +498,7 @@ static void test_bad_input(void)
 int main(void)
 {
   AD_TEST_RUN(test_newton_euler_oracle);
+  AD_TEST_RUN(test_other_model);
   AD_TEST_RUN(test_fast_matches_dense);
   AD_TEST_RUN(test_static_poses);
   AD_TEST_RUN(test_static_rotation_poses);
