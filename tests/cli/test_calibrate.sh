@@ -103,6 +103,10 @@ expect 1 "5 control points: the DLT needs at least 6" "$cli" calibrate --cube "$
 expect 1 "armdyn-cli calibrate: $dir/unknown.csv:28: point '99' is not in the cube" "$cli" calibrate --cube "$d/cube.csv" --view "$dir/unknown.csv" --out "$dir/c.ini"
 { cat "$d/cam1.csv"; sed -n 4p "$d/cam1.csv"; } >"$dir/dup.csv"
 expect 1 "$dir/dup.csv:28: point id '3' is used twice (also line 4)" "$cli" calibrate --cube "$d/cube.csv" --view "$dir/dup.csv" --out "$dir/c.ini"
+# Every click one id late (started at the wrong corner): no camera fits.
+awk -F, 'NR == 1 { print; next } { id[NR] = $1; uv[NR] = $2 "," $3 }
+  END { for (i = 2; i <= NR; i++) print id[i] "," uv[i == NR ? 2 : i + 1] }' "$d/cam1.csv" >"$dir/late.csv"
+expect 1 "armdyn-cli calibrate: $dir/late.csv: the image points do not fit a view of these control points" "$cli" calibrate --cube "$d/cube.csv" --view "$dir/late.csv" --out "$dir/c.ini"
 { cat "$d/cube.csv"; echo "5,3,3,3"; } >"$dir/dupcube.csv"
 expect 1 "point id '5' is used twice" "$cli" calibrate --cube "$dir/dupcube.csv" --view "$d/cam1.csv" --out "$dir/c.ini"
 expect 1 "2 cameras are calibrated but 3 tracks" "$cli" reconstruct --calib "$d/calib.ini" --track "$d/track1.csv" --track "$d/track2.csv" --track "$d/track2.csv" --out "$dir/m.trc"

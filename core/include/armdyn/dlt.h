@@ -66,10 +66,13 @@ typedef struct {
                                0 (default): held at the linear solution's (see above) */
   double planarity_limit;   /* smallest/largest singular value of the centred control points
                                below which they count as coplanar (default 0.01) */
+  double mismatch_limit;    /* RMS reprojection residual / RMS distance of the image points
+                               from their centroid above which the clicks do not belong to
+                               the control points (default 0.25; 0: no check) */
 } AdDltOptions;
 
 /* Defaults: normalised linear DLT, no distortion, 100 iterations, fixed
- * distortion centre, planarity limit 0.01. */
+ * distortion centre, planarity limit 0.01, mismatch limit 0.25. */
 AdDltOptions ad_dlt_default_options(void);
 
 /* What a calibration measured. */
@@ -91,7 +94,9 @@ typedef struct {
  * the distortion asked, a non-finite coordinate: the message names the
  * point, counted from 1), AD_ERR_DEGENERATE (collinear or
  * coplanar control points, found by the SVD of the centred cloud; image
- * points that leave the system rank deficient), AD_ERR_NO_CONVERGE,
+ * points that leave the system rank deficient; image points that fit no
+ * camera, i.e. an RMS residual above mismatch_limit × their spread, as
+ * when the clicks are not in the order of the ids), AD_ERR_NO_CONVERGE,
  * AD_ERR_NOMEM. Nothing is written to *cam unless AD_OK. */
 AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residual_px,
                           const AdVec3 *X, const double *uv, size_t n,

@@ -21,7 +21,8 @@
 AdDltOptions ad_dlt_default_options(void)
 {
   AdDltOptions o = {.method = AD_DLT_NORMALISED, .n_radial = 0, .decentring = 0,
-                    .max_iterations = 100, .centre_follows_L = 0, .planarity_limit = 0.01};
+                    .max_iterations = 100, .centre_follows_L = 0, .planarity_limit = 0.01,
+                    .mismatch_limit = 0.25};
   return o;
 }
 
@@ -424,7 +425,7 @@ AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residua
   ad_error_clear(err);
   AdDltOptions opt = options ? *options : ad_dlt_default_options();
   if (opt.n_radial < 0 || opt.n_radial > 3 || opt.max_iterations < 0 ||
-      !(opt.planarity_limit >= 0.0))
+      !(opt.planarity_limit >= 0.0) || !(opt.mismatch_limit >= 0.0))
     return ad_error_set(err, AD_ERR_BAD_INPUT, "invalid calibration options");
   AdStatus st = ad_dlt_check_geometry(X, n, opt.planarity_limit, err);
   if (st != AD_OK)
@@ -537,10 +538,21 @@ AdStatus ad_dlt_calibrate(AdDltCamera *cam, AdDltReport *report, double *residua
     sum += d * d;
     worst = fmax(worst, d);
   }
+  /* Clicks that belong to other ids: the fit is no camera. A real view's
+   * RMS residual is a few px at most (vailá's 8 cameras: ≤ 3.3 % of the
+   * points' spread); every click one id late gives 8× the spread, one
+   * swapped pair of 26 more than the spread. */
+  double rms = sqrt(sum / (double)n), spread = sqrt(2.0) / nm.s2;
+  if (opt.mismatch_limit > 0.0 && rms > opt.mismatch_limit * spread)
+    return ad_error_set(err, AD_ERR_DEGENERATE,
+                        "the image points do not fit a view of these control points (RMS "
+                        "residual %.0f px, %.0f %% of the %.0f px spread of the points): are the "
+                        "clicks in the order of the control points?",
+                        rms, 100.0 * rms / spread, spread);
   if (report) {
     report->n_points = n;
     report->n_params = (size_t)n_params;
-    report->rms_px = sqrt(sum / (double)n);
+    report->rms_px = rms;
     report->max_px = worst;
     report->iterations = iterations;
     report->rank_ratio = rank_ratio;

@@ -438,6 +438,23 @@ static void test_degenerate_inputs(void)
     uvc[2 * i + 1] = 200;
   }
   expect_calib_error(X, uvc, NC, NULL, AD_ERR_DEGENERATE, "do not determine the camera");
+  /* A view whose clicks do not belong to these ids: the technician started
+   * at the wrong corner (every click one id late), or swapped two points.
+   * Eleven parameters fit anything somehow; the fit's residual (hundreds
+   * of px, more than the points' own spread) says it is no camera. */
+  double uvs[2 * NC];
+  for (int i = 0; i < NC; i++) {
+    uvs[2 * i] = uv[2 * ((i + 1) % NC)];
+    uvs[2 * i + 1] = uv[2 * ((i + 1) % NC) + 1];
+  }
+  expect_calib_error(X, uvs, NC, NULL, AD_ERR_DEGENERATE,
+                     "the image points do not fit a view of these control points");
+  memcpy(uvs, uv, sizeof uvs);
+  uvs[2 * 2] = uv[2 * 19];
+  uvs[2 * 2 + 1] = uv[2 * 19 + 1];
+  uvs[2 * 19] = uv[2 * 2];
+  uvs[2 * 19 + 1] = uv[2 * 2 + 1];
+  expect_calib_error(X, uvs, NC, NULL, AD_ERR_DEGENERATE, "in the order of the control points?");
   /* Distortion terms need more points than the 11 parameters do. */
   AdDltOptions opt = ad_dlt_default_options();
   opt.n_radial = 3;
