@@ -148,7 +148,9 @@ AdStatus ad_dlt_camera_centre(const AdDltCamera *cam, AdVec3 *centre);
  * scaled so that line[0]² + line[1]² = 1 (so line·(u, v, 1) is a signed
  * distance in px). The ray of camera a through the pixel is projected
  * into b. With lens distortion, draw it on b's image through
- * ad_dlt_uncorrect. AD_ERR_DEGENERATE when the two cameras share a centre. */
+ * ad_dlt_uncorrect. AD_ERR_SINGULAR when a has no camera centre (its
+ * L1–L3, L5–L7, L9–L11 are singular); AD_ERR_DEGENERATE when the two
+ * cameras share a centre. */
 AdStatus ad_dlt_epipolar_line(double line[3], const AdDltCamera *a, const AdDltCamera *b,
                               double ua, double va);
 

@@ -104,16 +104,15 @@ AdStatus ad_recon_point(AdVec3 *X, double *residual_px, int *n_views, const AdDl
   AdVec3 p = ad_v3(x[0], x[1], x[2]);
   if (!ad_v3_isfinite(p))
     return AD_ERR_DEGENERATE;
-  *X = p;
-  if (residual_px) {
-    double s = 0.0;
-    for (size_t k = 0; k < m; k++) {
-      double pu, pv;
-      if (ad_dlt_project_linear(&cams[idx[k]], p, &pu, &pv) != 0)
-        return AD_ERR_DEGENERATE;
-      s += (pu - cu[k]) * (pu - cu[k]) + (pv - cv[k]) * (pv - cv[k]);
-    }
-    *residual_px = sqrt(s / (double)m);
+  double s = 0.0;
+  for (size_t k = 0; k < m; k++) {
+    double pu, pv;
+    if (ad_dlt_project_linear(&cams[idx[k]], p, &pu, &pv) != 0)
+      return AD_ERR_DEGENERATE; /* X stays NaN, as documented */
+    s += (pu - cu[k]) * (pu - cu[k]) + (pv - cv[k]) * (pv - cv[k]);
   }
+  *X = p;
+  if (residual_px)
+    *residual_px = sqrt(s / (double)m);
   return AD_OK;
 }
