@@ -10,12 +10,15 @@ void ad_vlab_draw_disc(AdImage8 *img, double u, double v, double radius_px, unsi
 {
   if (!(radius_px > 0) || !isfinite(u) || !isfinite(v))
     return;
-  int i0 = (int)floor(u - radius_px - 1), i1 = (int)ceil(u + radius_px + 1);
-  int j0 = (int)floor(v - radius_px - 1), j1 = (int)ceil(v + radius_px + 1);
-  if (i0 < 0) i0 = 0;
-  if (j0 < 0) j0 = 0;
-  if (i1 > img->width - 1) i1 = img->width - 1;
-  if (j1 > img->height - 1) j1 = img->height - 1;
+  /* The pixel box of the disc, clipped to the image in floating point
+   * (a centre or radius beyond int range must not overflow the casts). */
+  double fi0 = fmax(floor(u - radius_px - 1), 0.0);
+  double fi1 = fmin(ceil(u + radius_px + 1), img->width - 1.0);
+  double fj0 = fmax(floor(v - radius_px - 1), 0.0);
+  double fj1 = fmin(ceil(v + radius_px + 1), img->height - 1.0);
+  if (!(fi0 <= fi1 && fj0 <= fj1))
+    return; /* entirely outside the image */
+  int i0 = (int)fi0, i1 = (int)fi1, j0 = (int)fj0, j1 = (int)fj1;
   for (int j = j0; j <= j1; j++)
     for (int i = i0; i <= i1; i++) {
       /* Coverage of the pixel by the disc: 4 × 4 supersampling of the
@@ -57,9 +60,10 @@ void ad_vlab_render_cube(AdImage8 *img, const AdVlabCamera *cam, double side_m,
       if (ad_vlab_project(cam, a, &ua, &va) != 0 ||
           ad_vlab_project(cam, ad_v3_add(a, d), &ub, &vb) != 0)
         continue;
-      int steps = (int)ceil(2.0 * hypot(ub - ua, vb - va)) + 1;
-      if (steps > 100000)
-        continue;
+      double length_px = hypot(ub - ua, vb - va);
+      if (!(length_px < 50000.0))
+        continue; /* an edge through the camera's plane: not drawn */
+      int steps = (int)ceil(2.0 * length_px) + 1;
       for (int s = 0; s <= steps; s++) {
         double u, v;
         if (ad_vlab_project(cam, ad_v3_add(a, ad_v3_scale(d, (double)s / steps)), &u, &v) == 0)

@@ -172,6 +172,25 @@ static void test_render(void)
       sum += img->pixels[j * 200 + i] - (double)AD_VLAB_BACKGROUND;
   AD_CHECK_REL(sum, 3.14159265 * 2.2 * 2.2 * (AD_VLAB_MARKER - AD_VLAB_BACKGROUND), 0.03, 0);
 
+  /* Far outside the image, nothing is drawn; a disc larger than the
+   * image covers all of it (no int overflow on the way). */
+  AdImage8 *small = ad_image8_new(8, 6, AD_VLAB_BACKGROUND);
+  AD_CHECK(small != NULL);
+  if (small) {
+    ad_vlab_draw_disc(small, 1e12, 3, 2, AD_VLAB_MARKER);
+    ad_vlab_draw_disc(small, 4, -1e15, 2, AD_VLAB_MARKER);
+    int touched = 0;
+    for (int i = 0; i < 48; i++)
+      touched += small->pixels[i] != AD_VLAB_BACKGROUND;
+    AD_CHECK(touched == 0);
+    ad_vlab_draw_disc(small, 4, 3, 1e12, AD_VLAB_MARKER);
+    int full = 0;
+    for (int i = 0; i < 48; i++)
+      full += small->pixels[i] == AD_VLAB_MARKER;
+    AD_CHECK_MSG(full == 48, "%d of 48 pixels covered", full);
+    ad_image8_free(small);
+  }
+
   char path[] = "/tmp/armdyn-pgm-XXXXXX";
   int fd = mkstemp(path);
   close(fd);
