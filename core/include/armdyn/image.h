@@ -25,7 +25,8 @@ void ad_image8_free(AdImage8 *img);
 AdStatus ad_pgm_write(const char *path, const AdImage8 *img, AdError *err);
 
 /* Reads a binary PGM with maxval 255 (comments allowed in the header).
- * AD_ERR_IO, AD_ERR_PARSE (not P5, bad header, truncated data), AD_ERR_NOMEM. */
+ * AD_ERR_IO, AD_ERR_PARSE (not P5, bad header — sizes 1 … 65536 —, truncated
+ * data), AD_ERR_NOMEM. */
 AdStatus ad_pgm_read(const char *path, AdImage8 **out, AdError *err);
 
 #ifdef __cplusplus

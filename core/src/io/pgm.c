@@ -89,10 +89,11 @@ AdStatus ad_pgm_read(const char *path, AdImage8 **out, AdError *err)
     return ad_error_set(err, AD_ERR_PARSE, "%s: not a binary PGM (P5) image", path);
   }
   long w = header_int(f), h = header_int(f), maxval = header_int(f);
-  if (w <= 0 || h <= 0 || maxval != 255) {
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || maxval != 255) {
     fclose(f);
     return ad_error_set(err, AD_ERR_PARSE,
-                        "%s: bad PGM header (width, height and maxval 255 expected)", path);
+                        "%s: bad PGM header (width and height from 1 to 65536 and maxval 255 "
+                        "expected)", path);
   }
   AdImage8 *img = ad_image8_new((int)w, (int)h, 0);
   if (!img) {

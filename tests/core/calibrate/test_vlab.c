@@ -211,6 +211,12 @@ static void test_render(void)
   fputs("P2\n1 1\n255\n0\n", f);
   fclose(f);
   AD_CHECK(ad_pgm_read(path, &back, &err) == AD_ERR_PARSE && strstr(err.message, "not a binary PGM"));
+  /* A size no image of ours has is a bad header, not a memory shortage. */
+  f = fopen(path, "wb");
+  fputs("P5\n100000 2\n255\n", f);
+  fclose(f);
+  AD_CHECK_MSG(ad_pgm_read(path, &back, &err) == AD_ERR_PARSE && strstr(err.message, "bad PGM header"),
+               "%s", err.message);
   remove(path);
   ad_image8_free(img);
 
