@@ -75,13 +75,23 @@ int main(void)
           for (int i = 0; i < POINTS; i++) {
             AdVec3 P = ad_v3(ad_rng_uniform(&rng), ad_rng_uniform(&rng), ad_rng_uniform(&rng));
             double uv[4], ut[4];
+            int ok = 1;
             for (int c = 0; c < 2; c++) {
-              ad_vlab_observe(&cams[c], &P, 1, noises[k], &rng, uv + 2 * c);
-              ad_vlab_undistort(&cams[c], uv[2 * c], uv[2 * c + 1], &ut[2 * c], &ut[2 * c + 1]);
+              ok &= ad_vlab_observe(&cams[c], &P, 1, noises[k], &rng, uv + 2 * c) == 1;
+              ok &= ad_vlab_undistort(&cams[c], uv[2 * c], uv[2 * c + 1], &ut[2 * c],
+                                      &ut[2 * c + 1]) == 0;
             }
             AdVec3 Q, R;
-            ad_recon_point(&Q, NULL, NULL, dlt, 2, uv, NULL);
-            ad_recon_point(&R, NULL, NULL, truth, 2, ut, NULL);
+            int views_q = 0, views_r = 0;
+            ok = ok && ad_recon_point(&Q, NULL, &views_q, dlt, 2, uv, NULL) == AD_OK &&
+                 ad_recon_point(&R, NULL, &views_r, truth, 2, ut, NULL) == AD_OK &&
+                 views_q == 2 && views_r == 2;
+            if (!ok) {
+              /* Every test point must count for both, or the two figures
+               * would not compare the same points. */
+              printf("point (%.3f, %.3f, %.3f) m not observed or reconstructed\n", P.x, P.y, P.z);
+              return 1;
+            }
             AdVec3 dq = ad_v3_sub(Q, P), dr = ad_v3_sub(R, P);
             s_dlt += ad_v3_dot(dq, dq);
             s_true += ad_v3_dot(dr, dr);
