@@ -132,11 +132,12 @@ static void test_noise_within_what_it_allows(void)
     /* E[Σ residual²] = σ² (2n − 11): RMS distance² = σ² (2n − 11) / n. */
     double expect = sigma * sqrt((2.0 * NC - 11.0) / NC);
     AD_CHECK_REL(sqrt(rms2 / trials), expect, 0.1, 0);
-    /* The calibrated cameras lose little against the true ones. */
+    /* The calibrated cameras lose little against the true ones: DESIGN §6
+     * asks for at most 1.1 × the true cameras' error. */
     double ratio = ratio_sum / trials;
     printf("resolution %d: RMS %.3f px (expected %.3f), 3D error ratio DLT/true %.3f\n", res,
            sqrt(rms2 / trials), expect, ratio);
-    AD_CHECK_MSG(ratio < 1.15 && ratio > 0.95, "ratio %.3f", ratio);
+    AD_CHECK_MSG(ratio < 1.1 && ratio > 0.95, "ratio %.3f", ratio);
   }
 }
 
