@@ -1,5 +1,6 @@
 core_sources += files(
   'dlt_model.c',
   'dlt_calibrate.c',
+  'dlt_refine.c',
   'control_points.c',
 )
