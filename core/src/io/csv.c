@@ -305,7 +305,9 @@ AdStatus ad_csv_double(const AdCsv *csv, size_t row, size_t col, double *value, 
   double v = strtod(s, &end);
   if (end == s || *end != '\0')
     return cell_error(csv, row, col, err, "is not a number");
-  if (!isfinite(v) || errno == ERANGE)
+  /* ERANGE with a finite result is an underflow to a tiny or subnormal
+   * value, which is a valid number; only overflow (±HUGE_VAL) is refused. */
+  if (!isfinite(v) || (errno == ERANGE && fabs(v) == HUGE_VAL))
     return cell_error(csv, row, col, err, "is not a finite number");
   *value = v;
   return AD_OK;

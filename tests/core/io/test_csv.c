@@ -38,6 +38,11 @@ static void test_rejects_bad_files(void)
   AD_CHECK(ad_csv_double(csv, 0, 0, &v, &err) == AD_ERR_PARSE);
   AD_CHECK(ad_csv_double(csv, 0, 1, &v, &err) == AD_OK && v == 1.0);
   ad_csv_free(csv);
+  /* A subnormal is a number; an overflow is not. */
+  AD_CHECK(ad_csv_parse("a,b\n1e-320,1e999\n", "s.csv", &csv, &err) == AD_OK);
+  AD_CHECK(ad_csv_double(csv, 0, 0, &v, &err) == AD_OK && v > 0.0 && v < 1e-300);
+  AD_CHECK(ad_csv_double(csv, 0, 1, &v, &err) == AD_ERR_PARSE);
+  ad_csv_free(csv);
   AD_CHECK(ad_csv_read("/nonexistent/k.csv", &csv, &err) == AD_ERR_IO);
   AD_CHECK(strstr(err.message, "/nonexistent/k.csv") != NULL);
 }
