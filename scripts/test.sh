@@ -9,16 +9,27 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 "$top/scripts/deps.sh" || { echo "0 passed, 1 failed"; exit 1; }
 
-export ARMDYN_CONFORMANCE_DATA=${ARMDYN_CONFORMANCE_DATA:-$(cd "$top/.." && pwd)/shared/data}
+# The public conformance data beside the clone (../shared/data). Where it is
+# absent the conformance tests skip, as the README says; exporting a path that
+# does not exist would make them fail with "cannot open" instead.
+if [ -z "${ARMDYN_CONFORMANCE_DATA:-}" ] && [ -d "$top/../shared/data" ]; then
+  export ARMDYN_CONFORMANCE_DATA=$(cd "$top/../shared/data" && pwd)
+fi
+echo "conformance data: ${ARMDYN_CONFORMANCE_DATA:-none (no $(cd "$top/.." && pwd)/shared/data): the conformance tests skip}"
 export LC_ALL=C.UTF-8
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
 run_suite() { # name builddir [meson test args]
   local name=$1 dir=$2; shift 2
   echo "=== $name"
+  rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
   dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" \
     meson test -C "$dir" --print-errorlogs --num-processes 2 --logbase "ci-$name" "$@" || status=1
-  cp "$dir/meson-logs/ci-$name.json" "$top/build-logs/$name.json" 2>/dev/null || true
+  # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json).
+  local f
+  for f in "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json; do
+    if [ -f "$f" ]; then cp "$f" "$top/build-logs/$name.json"; fi
+  done
 }
 mkdir -p "$top/build-logs"
 rm -f "$top/build-logs/"*.json
