@@ -183,6 +183,8 @@ static void test_gain_at_cutoff(void)
   for (int m = 2; m <= 3; m++)
     AD_CHECK_REL(ad_spline_cutoff_from_alpha(m, ad_spline_alpha_from_cutoff(m, 7.5, 0.01), 0.01),
                  7.5, 1e-12, 0);
+  /* REFERENCE §2: at 60 Hz, 15 Hz, M = 3, p = 3.55e-11 for −3 dB. */
+  AD_CHECK_REL(ad_spline_alpha_from_cutoff(3, 15.0, 1.0 / 60.0), 3.55e-11, 2e-3, 0);
   ad_smoother_free(w);
 }
 
