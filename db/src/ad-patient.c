@@ -11,7 +11,7 @@
   "p.id, p.name, p.code, p.birth_date, p.sex, p.mass_kg, p.height_m,"            \
   " p.dominant_side, p.affected_side, p.diagnosis, p.notes, p.consent,"          \
   " p.consent_date, p.created_at, p.updated_at,"                                 \
-  " (SELECT max(s.session_date) FROM sessions s WHERE s.patient_id = p.id) AS last_session"
+  " p.last_session_date AS last_session"
 
 AdPatient *ad_patient_new(void)
 {
@@ -417,8 +417,8 @@ static const char *order_clause(AdPatientSort sort, gboolean desc)
     return desc ? "p.birth_date DESC, p.id DESC" : "p.birth_date, p.id";
   case AD_PATIENT_SORT_LAST_SESSION:
     /* Patients without a session go last either way. */
-    return desc ? "last_session IS NULL, last_session DESC, p.id DESC"
-                : "last_session IS NULL, last_session, p.id";
+    return desc ? "p.last_session_date IS NULL, p.last_session_date DESC, p.id DESC"
+                : "p.last_session_date IS NULL, p.last_session_date, p.id";
   case AD_PATIENT_SORT_DIAGNOSIS:
     return desc ? "p.diagnosis IS NULL, p.diagnosis COLLATE NOCASE DESC, p.id DESC"
                 : "p.diagnosis IS NULL, p.diagnosis COLLATE NOCASE, p.id";

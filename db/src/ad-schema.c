@@ -210,10 +210,37 @@ static const char schema_v3[] =
   ") STRICT;"
   "CREATE INDEX reports_by_session ON reports (session_id);";
 
+/* Version 4: sorting the patient list by birth date or by latest session
+ * without reading every patient (the list columns of UI.md besides the
+ * name, which has its index since v1). The date of each patient's latest
+ * session is kept on the patient by triggers, so cascades and every writer
+ * keep it right; it is indexed in both directions because patients without
+ * a session stay last either way. Each index costs file size and open-time
+ * integrity checking, so the rarer sorts (diagnosis, updated) go without. */
+static const char schema_v4[] =
+  "ALTER TABLE patients ADD COLUMN last_session_date TEXT;"
+  "UPDATE patients SET last_session_date ="
+  "  (SELECT max(s.session_date) FROM sessions s WHERE s.patient_id = patients.id);"
+  "CREATE TRIGGER sessions_insert_last AFTER INSERT ON sessions BEGIN"
+  "  UPDATE patients SET last_session_date = (SELECT max(session_date) FROM sessions"
+  "    WHERE patient_id = NEW.patient_id) WHERE id = NEW.patient_id; END;"
+  "CREATE TRIGGER sessions_update_last AFTER UPDATE OF session_date, patient_id ON sessions BEGIN"
+  "  UPDATE patients SET last_session_date = (SELECT max(session_date) FROM sessions"
+  "    WHERE patient_id = patients.id) WHERE id IN (NEW.patient_id, OLD.patient_id); END;"
+  "CREATE TRIGGER sessions_delete_last AFTER DELETE ON sessions BEGIN"
+  "  UPDATE patients SET last_session_date = (SELECT max(session_date) FROM sessions"
+  "    WHERE patient_id = OLD.patient_id) WHERE id = OLD.patient_id; END;"
+  "CREATE INDEX patients_by_birth ON patients (birth_date, id);"
+  "CREATE INDEX patients_by_last_session ON patients"
+  "  (last_session_date IS NULL, last_session_date, id);"
+  "CREATE INDEX patients_by_last_session_desc ON patients"
+  "  (last_session_date IS NULL, last_session_date DESC, id DESC);";
+
 /* ISO C limits string literals to 4095 characters: a step is a list. */
 static const char *const step_v1[] = {schema_v1, NULL};
 static const char *const step_v2[] = {schema_v2_measuring, schema_v2_points, schema_v2_data, NULL};
 static const char *const step_v3[] = {schema_v3, NULL};
+static const char *const step_v4[] = {schema_v4, NULL};
 
 const char *const *ad_db_schema_step(int version)
 {
@@ -221,6 +248,7 @@ const char *const *ad_db_schema_step(int version)
   case 1: return step_v1;
   case 2: return step_v2;
   case 3: return step_v3;
+  case 4: return step_v4;
   default: return NULL;
   }
 }

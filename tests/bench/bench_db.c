@@ -57,14 +57,15 @@ static void die(const char *what, GError *err)
   exit(1);
 }
 
-static void bench_search(AdDb *db, const char *query, guint limit)
+static void bench_search_sorted(AdDb *db, const char *query, guint limit, AdPatientSort sort,
+                                const char *sort_name)
 {
   enum { RUNS = 15 };
   double t[RUNS], cpu[RUNS];
   guint hits = 0;
   for (int r = 0; r < RUNS; r++) {
     double t0 = now_ms(), c0 = cpu_ms();
-    GPtrArray *res = ad_patient_search(db, query, AD_PATIENT_SORT_NAME, FALSE, limit, NULL);
+    GPtrArray *res = ad_patient_search(db, query, sort, FALSE, limit, NULL);
     t[r] = now_ms() - t0;
     cpu[r] = cpu_ms() - c0;
     hits = res ? res->len : 0;
@@ -73,8 +74,14 @@ static void bench_search(AdDb *db, const char *query, guint limit)
   }
   qsort(t, RUNS, sizeof t[0], cmp_double);
   qsort(cpu, RUNS, sizeof cpu[0], cmp_double);
-  printf("  search %-22s limit %-4u %5u hits  wall median %7.2f ms, max %7.2f ms;"
-         " CPU median %6.2f ms\n", query, limit, hits, t[RUNS / 2], t[RUNS - 1], cpu[RUNS / 2]);
+  printf("  search %-20s by %-12s limit %-4u %5u hits  wall median %7.2f ms, max %7.2f ms;"
+         " CPU median %6.2f ms\n", query, sort_name, limit, hits, t[RUNS / 2], t[RUNS - 1],
+         cpu[RUNS / 2]);
+}
+
+static void bench_search(AdDb *db, const char *query, guint limit)
+{
+  bench_search_sorted(db, query, limit, AD_PATIENT_SORT_NAME, "name");
 }
 
 static gint64 add_session_tree(AdDb *db, gint64 patient_id, gint64 *trial_out, gint64 cams[2])
@@ -247,6 +254,10 @@ int main(int argc, char **argv)
   bench_search(db, "54321", 0);
   bench_search(db, "W-0999", 0);
   bench_search(db, "", 100);
+  bench_search_sorted(db, "", 100, AD_PATIENT_SORT_BIRTH_DATE, "birth date");
+  bench_search_sorted(db, "", 100, AD_PATIENT_SORT_LAST_SESSION, "last session");
+  bench_search_sorted(db, "", 100, AD_PATIENT_SORT_DIAGNOSIS, "diagnosis");
+  bench_search_sorted(db, "rossi", 100, AD_PATIENT_SORT_LAST_SESSION, "last session");
 
   /* 4. Durable single clicks. */
   gint64 cams[2], trial;

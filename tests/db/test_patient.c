@@ -361,6 +361,30 @@ static void test_search_and_sort(void)
   AD_CHECK(r && r->len == 4 && ((AdPatient *)r->pdata[0])->id == zoe &&
            ((AdPatient *)r->pdata[1])->id == bob);
   g_ptr_array_unref(r);
+
+  /* The latest session date follows every change of the sessions. */
+  AdSession *later = ad_session_new();
+  later->patient_id = zoe;
+  later->date = g_strdup("2023-03-03");
+  AD_CHECK(ad_session_add(db, later, NULL) > 0);
+  AdPatient *z = ad_patient_get(db, zoe, NULL);
+  AD_CHECK(z && g_strcmp0(z->last_session_date, "2023-03-03") == 0);
+  ad_patient_free(z);
+  g_free(later->date);
+  later->date = g_strdup("2020-12-31"); /* moved before the first one */
+  AD_CHECK(ad_session_update(db, later, NULL));
+  z = ad_patient_get(db, zoe, NULL);
+  AD_CHECK(z && g_strcmp0(z->last_session_date, "2021-01-01") == 0);
+  ad_patient_free(z);
+  GPtrArray *zs = ad_session_list(db, zoe, NULL);
+  for (guint i = 0; zs && i < zs->len; i++)
+    AD_CHECK(ad_session_delete(db, ((AdSession *)zs->pdata[i])->id, NULL));
+  if (zs)
+    g_ptr_array_unref(zs);
+  z = ad_patient_get(db, zoe, NULL);
+  AD_CHECK(z && z->last_session_date == NULL);
+  ad_patient_free(z);
+  ad_session_free(later);
   ad_db_close(db);
 }
 
