@@ -293,7 +293,7 @@ static const char *marker_label(const AdMarkerProtocol *p, int index)
 }
 
 int ad_cli_db_load_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
-                          AdTrack **tracks, size_t max, size_t *n_tracks)
+                          AdTrack **tracks, size_t max, size_t *n_tracks, double *rate_hz)
 {
   AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
   if (!db)
@@ -302,6 +302,8 @@ int ad_cli_db_load_tracks(const AdCliGlobal *g, const char *command, gint64 tria
   TrialContext t;
   gboolean ok = context_load(db, trial_id, &t, &err);
   *n_tracks = 0;
+  if (ok)
+    *rate_hz = t.trial->frame_rate_hz;
   for (guint c = 0; ok && c < t.cameras->len && c < max; c++) {
     const AdCamera *cam = t.cameras->pdata[c];
     GArray *pts = ad_points_get(db, trial_id, cam->id, &err);

@@ -64,7 +64,7 @@ int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint6
 int ad_cli_db_load_calibration(const AdCliGlobal *g, const char *command, gint64 trial_id,
                                AdCalib *calib);
 int ad_cli_db_load_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
-                          AdTrack **tracks, size_t max, size_t *n_tracks);
+                          AdTrack **tracks, size_t max, size_t *n_tracks, double *rate_hz);
 int ad_cli_db_store_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
                            AdTrack *const *tracks, size_t n_tracks);
 int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,

@@ -30,7 +30,8 @@ static void usage(FILE *out)
             "  --rate HZ      frame rate of the videos (default 60)\n"
             "  --trial ID     with --track: also save the tracks as the trial's digitised points;\n"
             "                 without --track: reconstruct the points digitised in the database,\n"
-            "                 and without --calib with the session's calibrations there\n"));
+            "                 and without --calib with the session's calibrations there\n"
+            "                 (and, without --rate, at the trial's frame rate)\n"));
 }
 
 /* Index of name in names[0..n), or -1. */
@@ -49,6 +50,7 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
   const char *tracks[AD_CALIB_MAX_CAMERAS];
   size_t n_tracks = 0;
   double rate = 60.0;
+  gboolean rate_given = FALSE;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = NULL;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -76,6 +78,7 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
         return 2;
       char *end = NULL;
       rate = strtod(v, &end);
+      rate_given = TRUE;
       if (end == v || *end != '\0' || !isfinite(rate) || rate <= 0) {
         ad_cli_error(CMD, _("--rate %s: a frame rate in Hz, greater than 0"), v);
         return 2;
@@ -102,9 +105,12 @@ int ad_cli_reconstruct(const AdCliGlobal *g, int argc, char **argv)
   AdTrc *trc = NULL;
   /* With --trial, what no file gives comes from the store. */
   gboolean tracks_from_files = n_tracks > 0;
+  double trial_rate = rate;
   if (trial_id && n_tracks == 0 &&
-      ad_cli_db_load_tracks(g, CMD, trial_id, tr, AD_CALIB_MAX_CAMERAS, &n_tracks))
+      ad_cli_db_load_tracks(g, CMD, trial_id, tr, AD_CALIB_MAX_CAMERAS, &n_tracks, &trial_rate))
     goto done;
+  if (!rate_given)
+    rate = trial_rate; /* the trial's own frame rate when read from the store */
   if (!calib_path) {
     if (ad_cli_db_load_calibration(g, CMD, trial_id, &calib))
       goto done;

@@ -68,6 +68,13 @@ check "analyse the store's reconstruction" status_is 0 "$cli" analyse --markers 
   --out "$tmp/torques-db.csv"
 check "identical torques through the store" cmp -s "$tmp/torques-file.csv" "$tmp/torques-db.csv"
 
+# Read from the store, the trial's own frame rate is used.
+t50=$("$cli" trial add --session "$sid" --kind dynamic --rate 50 --label "at 50 Hz")
+check "tracks into a 50 Hz trial" status_is 0 "$cli" reconstruct --calib "$tmp/calib.ini" \
+  --track "$lab/dyn_cam1.csv" --track "$lab/dyn_cam2.csv" --out "$tmp/t50-file.trc" --trial "$t50"
+check "reconstruct it from the store" status_is 0 "$cli" reconstruct --trial "$t50" --out "$tmp/t50.trc"
+check "  at 50 Hz" grep -q "^50	50	" "$tmp/t50.trc"
+
 check "trial list" status_is 0 "$cli" trial list --session "$sid" --csv
 check "  dynamic trial with its points and analysis" grep -q "^$dt,$sid,dynamic,lift,60,90,[1-9][0-9]*,1," "$tmp/out"
 check "analyse --trial unknown" status_is 1 "$cli" analyse --markers "$tmp/dyn-file.trc" \
