@@ -11,41 +11,52 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
-static GDateTime *parse_iso_date(const char *iso)
+/* Reads "YYYY-MM-DD" into a GDate (a calendar day, no time zone). */
+static gboolean parse_iso_day(const char *iso, GDate *date)
 {
   int y, m, d;
   char tail;
   if (!iso || sscanf(iso, "%4d-%2d-%2d%c", &y, &m, &d, &tail) != 3)
-    return NULL;
+    return FALSE;
   if (!g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y))
-    return NULL;
-  return g_date_time_new_local(y, m, d, 12, 0, 0);
+    return FALSE;
+  g_date_clear(date, 1);
+  g_date_set_dmy(date, (GDateDay)d, (GDateMonth)m, (GDateYear)y);
+  return TRUE;
 }
 
 char *ad_format_date(const char *iso_date)
 {
   if (!iso_date || !*iso_date)
     return g_strdup("—");
-  g_autoptr(GDateTime) dt = parse_iso_date(iso_date);
-  if (!dt)
+  GDate date;
+  if (!parse_iso_day(iso_date, &date))
     return g_strdup(iso_date);
   /* Translators: how a date is shown (strftime format), with the year in
    * four digits: "%d/%m/%Y" in Italian. */
-  char *s = g_date_time_format(dt, _("%Y-%m-%d"));
-  return s ? s : g_strdup(iso_date);
+  const char *format = _("%Y-%m-%d");
+  char buf[64];
+  /* A calendar day needs no time zone: GDate is much cheaper than
+   * GDateTime, which matters when a list shows a thousand rows. */
+  if (g_date_strftime(buf, sizeof buf, format, &date) == 0)
+    return g_strdup(iso_date);
+  return g_strdup(buf);
 }
 
 int ad_age_years(const char *iso_birth_date)
 {
-  g_autoptr(GDateTime) birth = parse_iso_date(iso_birth_date);
-  if (!birth)
+  GDate birth;
+  if (!parse_iso_day(iso_birth_date, &birth))
     return -1;
-  g_autoptr(GDateTime) now = g_date_time_new_now_local();
-  int years = g_date_time_get_year(now) - g_date_time_get_year(birth);
-  if (g_date_time_get_month(now) < g_date_time_get_month(birth) ||
-      (g_date_time_get_month(now) == g_date_time_get_month(birth) &&
-       g_date_time_get_day_of_month(now) < g_date_time_get_day_of_month(birth)))
+  GDate today;
+  g_date_clear(&today, 1);
+  g_date_set_time_t(&today, time(NULL));
+  int years = g_date_get_year(&today) - g_date_get_year(&birth);
+  if (g_date_get_month(&today) < g_date_get_month(&birth) ||
+      (g_date_get_month(&today) == g_date_get_month(&birth) &&
+       g_date_get_day(&today) < g_date_get_day(&birth)))
     years--;
   return years;
 }

@@ -156,9 +156,19 @@ static void bench_search(const char *path)
       rows = ad_patient_list_get_n_rows(list);
     }
     qsort(ms, N_RUNS, sizeof ms[0], cmp_double);
+    /* The store's query alone, as the list makes it: what of the figure
+     * is the store's and what is the list's. */
+    double qms[N_RUNS];
+    for (int i = 0; i < N_RUNS; i++) {
+      gint64 t0 = g_get_monotonic_time();
+      g_autoptr(GPtrArray) r = ad_patient_search(db, queries[q], AD_PATIENT_SORT_NAME, FALSE,
+                                                 AD_PATIENT_LIST_MAX_ROWS + 1, NULL);
+      qms[i] = (double)(g_get_monotonic_time() - t0) / 1e3;
+    }
+    qsort(qms, N_RUNS, sizeof qms[0], cmp_double);
     printf("search among %d patients for \"%s\": median %.1f ms, worst %.1f ms, %u rows shown "
-           "(goal <= 50 ms)\n",
-           N_PATIENTS, queries[q], ms[N_RUNS / 2], ms[N_RUNS - 1], rows);
+           "(goal <= 50 ms); the store's query alone: median %.1f ms\n",
+           N_PATIENTS, queries[q], ms[N_RUNS / 2], ms[N_RUNS - 1], rows, qms[N_RUNS / 2]);
   }
   ad_patient_list_set_db(list, NULL);
   gtk_widget_destroy(win);

@@ -11,6 +11,7 @@
 #include "config.h"
 
 #include "ad-application.h"
+#include "ad-format.h"
 #include "ad-patient-dialog.h"
 #include "ad-patient-list.h"
 #include "ad-preferences.h"
@@ -125,6 +126,32 @@ static AdDb *new_store(const char *file)
   AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
   AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
   return db;
+}
+
+/* ---- formatting ----------------------------------------------------------- */
+
+static void test_format(void)
+{
+  /* English shows ISO dates (the Italian catalogue gives %d/%m/%Y). */
+  g_autofree char *a = ad_format_date("1958-03-12");
+  AD_CHECK_MSG(g_strcmp0(a, "1958-03-12") == 0, "%s", a);
+  g_autofree char *b = ad_format_date("1971-02-30");
+  AD_CHECK(g_strcmp0(b, "1971-02-30") == 0); /* not a day: shown as given */
+  g_autofree char *c = ad_format_date(NULL);
+  AD_CHECK(g_strcmp0(c, "—") == 0);
+  /* Age: 40 on the 40th birthday, 39 the day before. */
+  g_autoptr(GDateTime) now = g_date_time_new_now_local();
+  g_autoptr(GDateTime) born = g_date_time_add_years(now, -40);
+  g_autoptr(GDateTime) born_late = g_date_time_add_days(born, 1);
+  g_autofree char *iso40 = g_date_time_format(born, "%Y-%m-%d");
+  g_autofree char *iso39 = g_date_time_format(born_late, "%Y-%m-%d");
+  AD_CHECK_MSG(ad_age_years(iso40) == 40, "%s: %d", iso40, ad_age_years(iso40));
+  AD_CHECK_MSG(ad_age_years(iso39) == 39, "%s: %d", iso39, ad_age_years(iso39));
+  AD_CHECK(ad_age_years("garbage") == -1);
+  double v = 0;
+  AD_CHECK(ad_parse_number(" 72,5 ", &v) && v == 72.5);
+  AD_CHECK(ad_parse_number("1.68", &v) && v == 1.68);
+  AD_CHECK(!ad_parse_number("72kg", &v) && !ad_parse_number("", &v) && !ad_parse_number("nan", &v));
 }
 
 /* ---- the patient dialog ------------------------------------------------- */
@@ -797,6 +824,7 @@ int main(int argc, char **argv)
   g_unsetenv("ARMDYN_DB");
   gtk_test_init(&argc, &argv, NULL);
   ad_application_load_style();
+  AD_TEST_RUN(test_format);
   AD_TEST_RUN(test_dialog_fresh_form);
   AD_TEST_RUN(test_dialog_refuses_invalid_mass);
   AD_TEST_RUN(test_dialog_other_fields);
