@@ -9,6 +9,8 @@ ui_test_env.set('GSETTINGS_SCHEMA_DIR', meson.project_build_root() / 'data')
 ui_test_env.set('NO_AT_BRIDGE', '1')
 ui_test_env.set('G_DEBUG', 'fatal-criticals')
 ui_test_env.set('LC_ALL', 'C.UTF-8')
+# English messages whatever the caller's LANGUAGE (e2e-italian asks for Italian itself).
+ui_test_env.set('LANGUAGE', 'en')
 ui_test_env.set('GTK_THEME', 'Adwaita')
 ui_test_env.set('ARMDYN_LOCALEDIR', meson.project_build_root() / 'po')
 ui_test_env.set('ARTEFACTS', meson.current_build_dir())
