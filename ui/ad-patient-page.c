@@ -23,7 +23,7 @@ struct _AdPatientPage {
 
 G_DEFINE_FINAL_TYPE(AdPatientPage, ad_patient_page, GTK_TYPE_SCROLLED_WINDOW)
 
-enum { SIGNAL_SESSION_ACTIVATED, N_SIGNALS };
+enum { SIGNAL_SESSION_ACTIVATED, SIGNAL_SESSION_DELETE, N_SIGNALS };
 static guint signals[N_SIGNALS];
 
 /* Two label/value pairs per row, so the details fit in a glance; a
@@ -58,7 +58,14 @@ static void add_detail(GtkGrid *grid, int *index, const char *label, const char 
   *index += wide ? 2 : 1;
 }
 
-static GtkWidget *session_row(const AdSession *s)
+static void on_delete_clicked(GtkButton *button, AdPatientPage *self)
+{
+  const gint64 *id = g_object_get_data(G_OBJECT(button), "ad-session-id");
+  if (id)
+    g_signal_emit(self, signals[SIGNAL_SESSION_DELETE], 0, *id);
+}
+
+static GtkWidget *session_row(AdPatientPage *self, const AdSession *s)
 {
   GtkWidget *row = gtk_list_box_row_new();
   GtkWidget *box = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 18);
@@ -99,9 +106,18 @@ static GtkWidget *session_row(const AdSession *s)
     gtk_box_pack_start(GTK_BOX(text), sub, FALSE, FALSE, 0);
 
   GtkWidget *arrow = gtk_image_new_from_icon_name("go-next-symbolic", GTK_ICON_SIZE_BUTTON);
+  GtkWidget *trash = gtk_button_new_from_icon_name("user-trash-symbolic", GTK_ICON_SIZE_BUTTON);
+  gtk_button_set_relief(GTK_BUTTON(trash), GTK_RELIEF_NONE);
+  gtk_widget_set_valign(trash, GTK_ALIGN_CENTER);
+  gtk_widget_set_tooltip_text(trash, _("Delete this session…"));
+  gint64 *trash_id = g_new(gint64, 1);
+  *trash_id = s->id;
+  g_object_set_data_full(G_OBJECT(trash), "ad-session-id", trash_id, g_free);
+  g_signal_connect(trash, "clicked", G_CALLBACK(on_delete_clicked), self);
   gtk_box_pack_start(GTK_BOX(box), date_label, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(box), text, TRUE, TRUE, 0);
   gtk_box_pack_end(GTK_BOX(box), arrow, FALSE, FALSE, 0);
+  gtk_box_pack_end(GTK_BOX(box), trash, FALSE, FALSE, 0);
   gtk_container_add(GTK_CONTAINER(row), box);
   gint64 *id = g_new(gint64, 1);
   *id = s->id;
@@ -109,6 +125,9 @@ static GtkWidget *session_row(const AdSession *s)
   /* Translators: accessible name of a session row; %s is its date. */
   g_autofree char *acc = g_strdup_printf(_("Session of %s"), date);
   atk_object_set_name(gtk_widget_get_accessible(row), acc);
+  /* Translators: accessible name of a session's delete button; %s is its date. */
+  g_autofree char *acc_del = g_strdup_printf(_("Delete the session of %s"), date);
+  atk_object_set_name(gtk_widget_get_accessible(trash), acc_del);
   gtk_widget_show_all(row);
   return row;
 }
@@ -163,7 +182,7 @@ gboolean ad_patient_page_load(AdPatientPage *self, AdDb *db, gint64 id, GError *
     gtk_widget_destroy(l->data);
   g_list_free(children);
   for (guint k = 0; k < sessions->len; k++)
-    gtk_container_add(GTK_CONTAINER(self->session_list), session_row(sessions->pdata[k]));
+    gtk_container_add(GTK_CONTAINER(self->session_list), session_row(self, sessions->pdata[k]));
   self->n_sessions = sessions->len;
   return TRUE;
 }
@@ -204,6 +223,9 @@ static void ad_patient_page_class_init(AdPatientPageClass *klass)
   gtk_widget_class_bind_template_child(wc, AdPatientPage, details_grid);
   gtk_widget_class_bind_template_child(wc, AdPatientPage, session_list);
   gtk_widget_class_bind_template_callback(wc, on_session_row_activated);
+  signals[SIGNAL_SESSION_DELETE] =
+      g_signal_new("session-delete-requested", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0,
+                   NULL, NULL, NULL, G_TYPE_NONE, 1, G_TYPE_INT64);
   signals[SIGNAL_SESSION_ACTIVATED] =
       g_signal_new("session-activated", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0, NULL,
                    NULL, NULL, G_TYPE_NONE, 1, G_TYPE_INT64);

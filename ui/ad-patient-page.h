@@ -1,5 +1,7 @@
 /* ad-patient-page.h — the Patient level: details and sessions.
  * Signal "session-activated" (gint64 session id): a session row was opened.
+ * Signal "session-delete-requested" (gint64 session id): its delete button
+ * was pressed (the window asks for confirmation and deletes).
  */
 #ifndef AD_PATIENT_PAGE_H
 #define AD_PATIENT_PAGE_H

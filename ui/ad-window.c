@@ -414,6 +414,56 @@ static void on_session_activated(AdPatientPage *page, gint64 id, AdWindow *self)
   ad_window_show_session(self, id);
 }
 
+typedef struct {
+  AdWindow *window;
+  gint64 session_id;
+  gint64 patient_id;
+} SessionDeleteRequest;
+
+static void on_session_delete_confirmed(gboolean confirmed, gpointer user_data)
+{
+  SessionDeleteRequest *r = user_data;
+  if (confirmed && r->window->db) {
+    g_autoptr(GError) error = NULL;
+    if (ad_session_delete(r->window->db, r->session_id, &error)) {
+      ad_window_show_patient(r->window, r->patient_id);
+      ad_window_notify(r->window, _("Session deleted"));
+    } else {
+      ad_show_error(GTK_WINDOW(r->window), _("Cannot Delete the Session"), error);
+    }
+  }
+  g_object_unref(r->window);
+  g_free(r);
+}
+
+static void on_session_delete_requested(AdPatientPage *page, gint64 id, AdWindow *self)
+{
+  if (!self->db)
+    return;
+  g_autoptr(GError) error = NULL;
+  g_autoptr(AdSession) s = ad_session_get(self->db, id, &error);
+  AdDbCounts counts = {0};
+  if (!s || !ad_session_count_contents(self->db, id, &counts, &error)) {
+    ad_show_error(GTK_WINDOW(self), _("Cannot Delete the Session"), error);
+    return;
+  }
+  g_autofree char *date = ad_format_date(s->date);
+  g_autofree char *what = ad_db_counts_describe(&counts);
+  /* Translators: %s is the session's date. */
+  g_autofree char *question = g_strdup_printf(_("Delete the session of %s?"), date);
+  /* Translators: %s lists what goes with the session, e.g. "2 trials, 1 analysis". */
+  g_autofree char *detail =
+      what && *what ? g_strdup_printf(_("Deleted with the session: %s. This cannot be undone."),
+                                      what)
+                    : g_strdup(_("The session holds nothing yet. This cannot be undone."));
+  SessionDeleteRequest *r = g_new0(SessionDeleteRequest, 1);
+  r->window = g_object_ref(self);
+  r->session_id = id;
+  r->patient_id = s->patient_id;
+  ad_confirm_destructive(GTK_WINDOW(self), question, detail, _("_Delete"),
+                         on_session_delete_confirmed, r);
+}
+
 AdPatientList *ad_window_get_patient_list(AdWindow *self)
 {
   g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
@@ -839,6 +889,7 @@ static void ad_window_class_init(AdWindowClass *klass)
 #undef BIND
   gtk_widget_class_bind_template_callback(wc, on_patient_activated);
   gtk_widget_class_bind_template_callback(wc, on_session_activated);
+  gtk_widget_class_bind_template_callback(wc, on_session_delete_requested);
   gtk_widget_class_bind_template_callback(wc, on_notification_dismiss);
 }
 

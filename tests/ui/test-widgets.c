@@ -677,6 +677,10 @@ static void test_window(void)
     s->patient_id = p->id;
     s->date = g_strdup("2024-03-01");
     AD_CHECK(ad_session_add(db, s, NULL) > 0);
+    g_autoptr(AdSession) s2 = ad_session_new();
+    s2->patient_id = p->id;
+    s2->date = g_strdup("2024-05-02");
+    AD_CHECK(ad_session_add(db, s2, NULL) > 0);
   }
   g_autoptr(GFile) file = g_file_new_for_path(path);
   ad_window_open_file(win, file);
@@ -711,7 +715,7 @@ static void test_window(void)
   AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(win)), "Anna Bianchi") == 0);
   AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "delete-patient"));
   g_autoptr(GPtrArray) sessions = ad_session_list(ad_window_get_db(win), id, NULL);
-  AD_CHECK(sessions && sessions->len == 1);
+  AD_CHECK(sessions && sessions->len == 2);
   AD_CHECK(ad_window_show_session(win, ((AdSession *)sessions->pdata[0])->id));
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "session") == 0);
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "analyse"));
@@ -733,6 +737,37 @@ static void test_window(void)
     AD_CHECK_ABS(g_settings_get_double(settings, AD_SETTINGS_CUTOFF_HZ), 10.0, 1e-12);
   }
   gtk_widget_destroy(GTK_WIDGET(prefs));
+
+  /* A session's delete button asks first; Cancel keeps it, Delete removes
+   * it and the page lists the one left. */
+  for (int attempt = 0; attempt < 2; attempt++) {
+    AD_CHECK(ad_window_show_patient(win, id));
+    GtkWidget *del = find_by_name(GTK_WIDGET(win), "Delete the session of 2024-05-02");
+    AD_CHECK(GTK_IS_BUTTON(del));
+    if (!GTK_IS_BUTTON(del))
+      break;
+    gtk_button_clicked(GTK_BUTTON(del));
+    GtkWidget *confirm = NULL;
+    GList *tops = gtk_window_list_toplevels();
+    for (GList *l = tops; l; l = l->next)
+      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
+        confirm = l->data;
+    g_list_free(tops);
+    AD_CHECK(confirm != NULL);
+    if (!confirm)
+      break;
+    g_autofree char *primary = NULL, *secondary = NULL;
+    g_object_get(confirm, "text", &primary, "secondary-text", &secondary, NULL);
+    AD_CHECK_MSG(g_strcmp0(primary, "Delete the session of 2024-05-02?") == 0, "%s", primary);
+    AD_CHECK_MSG(g_strcmp0(secondary, "The session holds nothing yet. This cannot be undone.") ==
+                     0,
+                 "%s", secondary);
+    gtk_dialog_response(GTK_DIALOG(confirm), attempt == 0 ? GTK_RESPONSE_CANCEL
+                                                          : GTK_RESPONSE_ACCEPT);
+    g_autoptr(GPtrArray) left = ad_session_list(ad_window_get_db(win), id, NULL);
+    AD_CHECK(left && left->len == (attempt == 0 ? 2u : 1u));
+  }
+  AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(win)), "Anna Bianchi") == 0);
 
   /* Delete asks first and names what goes with the patient (1 session);
    * Cancel keeps everything, Delete removes the patient and its session. */
