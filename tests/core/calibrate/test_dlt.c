@@ -132,11 +132,12 @@ static void test_noise_within_what_it_allows(void)
     /* E[Σ residual²] = σ² (2n − 11): RMS distance² = σ² (2n − 11) / n. */
     double expect = sigma * sqrt((2.0 * NC - 11.0) / NC);
     AD_CHECK_REL(sqrt(rms2 / trials), expect, 0.1, 0);
-    /* The calibrated cameras lose little against the true ones. */
+    /* The calibrated cameras lose little against the true ones: DESIGN §6
+     * asks for at most 1.1 × the true cameras' error. */
     double ratio = ratio_sum / trials;
     printf("resolution %d: RMS %.3f px (expected %.3f), 3D error ratio DLT/true %.3f\n", res,
            sqrt(rms2 / trials), expect, ratio);
-    AD_CHECK_MSG(ratio < 1.15 && ratio > 0.95, "ratio %.3f", ratio);
+    AD_CHECK_MSG(ratio < 1.1 && ratio > 0.95, "ratio %.3f", ratio);
   }
 }
 
@@ -438,6 +439,23 @@ static void test_degenerate_inputs(void)
     uvc[2 * i + 1] = 200;
   }
   expect_calib_error(X, uvc, NC, NULL, AD_ERR_DEGENERATE, "do not determine the camera");
+  /* A view whose clicks do not belong to these ids: the technician started
+   * at the wrong corner (every click one id late), or swapped two points.
+   * Eleven parameters fit anything somehow; the fit's residual (hundreds
+   * of px, more than the points' own spread) says it is no camera. */
+  double uvs[2 * NC];
+  for (int i = 0; i < NC; i++) {
+    uvs[2 * i] = uv[2 * ((i + 1) % NC)];
+    uvs[2 * i + 1] = uv[2 * ((i + 1) % NC) + 1];
+  }
+  expect_calib_error(X, uvs, NC, NULL, AD_ERR_DEGENERATE,
+                     "the image points do not fit a view of these control points");
+  memcpy(uvs, uv, sizeof uvs);
+  uvs[2 * 2] = uv[2 * 19];
+  uvs[2 * 2 + 1] = uv[2 * 19 + 1];
+  uvs[2 * 19] = uv[2 * 2];
+  uvs[2 * 19 + 1] = uv[2 * 2 + 1];
+  expect_calib_error(X, uvs, NC, NULL, AD_ERR_DEGENERATE, "in the order of the control points?");
   /* Distortion terms need more points than the 11 parameters do. */
   AdDltOptions opt = ad_dlt_default_options();
   opt.n_radial = 3;
