@@ -101,6 +101,10 @@ int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv)
     } else if (strcmp(a, "--seed") == 0) {
       if (!(v = ad_cli_value(CMD, argc, argv, &i)) || parse_positive(a, v, &seed_d) != 0)
         return 2;
+      if (seed_d != floor(seed_d) || seed_d > 9007199254740992.0) { /* 2^53: exact, castable */
+        ad_cli_error(CMD, _("--seed %s: a whole number from 0 to 2^53"), v);
+        return 2;
+      }
     } else if (strcmp(a, "--frames") == 0) {
       if (!(v = ad_cli_value(CMD, argc, argv, &i)) || parse_positive(a, v, &frames_d) != 0)
         return 2;

@@ -91,6 +91,7 @@ expect 2 "--rate abc" "$cli" reconstruct --calib "$d/calib.ini" --track a --trac
 expect 2 "at least two --track" "$cli" reconstruct --calib "$d/calib.ini" --track a --out x
 expect 2 "--resolution 800x600" "$cli" synth-cameras --out "$dir/z" --resolution 800x600
 expect 2 "option --out needs a value" "$cli" synth-cameras --out
+expect 2 "--seed 1e30: a whole number" "$cli" synth-cameras --out "$dir/z" --seed 1e30
 
 # 4. Bad input: exit 1 with the file, line and reason.
 expect 1 "armdyn-cli calibrate: /nonexistent.csv: cannot open" "$cli" calibrate --cube /nonexistent.csv --view "$d/cam1.csv" --out "$dir/c.ini"
