@@ -2,6 +2,8 @@ core_sources += files(
   'csv.c',
   'textfile.c',
   'trc.c',
+  'trc_read.c',
+  'trc_write.c',
   'points_csv.c',
   'calib_ini.c',
   'pgm.c',
