@@ -126,6 +126,10 @@ static void test_vaila_8cam(void)
   /* Our own calibration gives the same figure (it reproduces the coefficients). */
   AD_CHECK(ad_recon_control_error(&ce, NULL, mine, 8, X, uv_all, 25, &ro, &err) == AD_OK);
   AD_CHECK_ABS(ce.mean_m, 0.035, 0.0005);
+  AD_CHECK_ABS(ce.max_m, 0.086, 0.0005);
+  AD_CHECK(ad_recon_control_error(&ce, NULL, mine, 2, X, uv12, 25, &ro, &err) == AD_OK);
+  AD_CHECK_ABS(ce.mean_m, 0.033, 0.0005);
+  AD_CHECK_ABS(ce.max_m, 0.082, 0.0006);
 }
 
 /* A 14.5 × 12.3 × 14.5 cm box in 4 photographs (upstream normalised DLT). */
