@@ -128,6 +128,8 @@ gboolean ad_patient_list_refresh(AdPatientList *self, GError **error)
     gtk_stack_set_visible_child_name(self->stack, "empty");
     gtk_label_set_text(self->count_label, "");
   }
+  /* Nothing to search in an empty store. */
+  gtk_widget_set_sensitive(GTK_WIDGET(self->search_entry), shown > 0 || *text);
   return TRUE;
 }
 
@@ -160,6 +162,22 @@ static void on_search_activate(AdPatientList *self, GtkSearchEntry *entry)
   GtkTreeIter iter;
   if (gtk_tree_model_get_iter_first(GTK_TREE_MODEL(self->store), &iter))
     emit_activated(self, &iter);
+}
+
+/* Down in the search entry goes to the first row of the list. */
+static gboolean on_search_key(AdPatientList *self, GdkEventKey *event, GtkSearchEntry *entry)
+{
+  if (event->keyval != GDK_KEY_Down && event->keyval != GDK_KEY_KP_Down)
+    return GDK_EVENT_PROPAGATE;
+  /* The entry's typing delay may not have run yet: search now. */
+  ad_patient_list_refresh(self, NULL);
+  GtkTreeIter iter;
+  if (!gtk_tree_model_get_iter_first(GTK_TREE_MODEL(self->store), &iter))
+    return GDK_EVENT_PROPAGATE;
+  g_autoptr(GtkTreePath) path = gtk_tree_path_new_first();
+  gtk_tree_view_set_cursor(self->tree, path, NULL, FALSE);
+  gtk_widget_grab_focus(GTK_WIDGET(self->tree));
+  return GDK_EVENT_STOP;
 }
 
 static void on_search_stop(AdPatientList *self, GtkSearchEntry *entry)
@@ -282,6 +300,7 @@ static void ad_patient_list_class_init(AdPatientListClass *klass)
   gtk_widget_class_bind_template_callback(wc, on_search_changed);
   gtk_widget_class_bind_template_callback(wc, on_search_activate);
   gtk_widget_class_bind_template_callback(wc, on_search_stop);
+  gtk_widget_class_bind_template_callback(wc, on_search_key);
   gtk_widget_class_bind_template_callback(wc, on_row_activated);
   gtk_widget_class_bind_template_callback(wc, on_column_clicked);
 

@@ -9,10 +9,12 @@
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
- * position (m, lab frame) and speed (m/s). Excluded frames have empty cells
- * and valid = 0.
+ * position (m, lab frame) and speed (m/s), the clinical net joint moments
+ * (N·m, joint_moments.h), and each segment's marker residual (mm, empty in
+ * a filled gap). Excluded frames have empty cells and valid = 0.
  */
 #include "cli.h"
+#include "cli-db.h"
 
 #include "armdyn/analysis.h"
 #include "armdyn/forward_kinematics.h"
@@ -25,7 +27,12 @@
 static const char *const angle_cols[AD_N_JOINT_ANGLES] = {
     "shoulder_flexion_deg", "shoulder_abduction_deg", "shoulder_rotation_deg",
     "elbow_flexion_deg",    "pronation_deg",          "wrist_flexion_deg",
-    "wrist_deviation_deg"};
+    "wrist_radial_deviation_deg"};
+
+static const char *const moment_cols[7] = {
+    "shoulder_flexion_Nm", "shoulder_abduction_Nm", "shoulder_int_rotation_Nm",
+    "elbow_flexion_Nm",    "elbow_pronation_Nm",    "wrist_flexion_Nm",
+    "wrist_radial_dev_Nm"};
 
 static void usage(FILE *f)
 {
@@ -35,7 +42,8 @@ static void usage(FILE *f)
             "         [--anthropometry dempster|clauser|deleva|paper] [--sex male|female]\n"
             "         [--side right|left] [--kinematics raw|consistent] [--cutoff HZ]\n"
             "         [--smoother spline|butterworth] [--spline cubic|quintic]\n"
-            "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"));
+            "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"
+            "         [--trial ID]   also save the results with trial ID of the database\n"));
 }
 
 static int parse_double(const char *s, double *v)
@@ -53,7 +61,10 @@ static int write_csv(const char *path, const AdAnalysis *a)
   fprintf(f, "t,T10x1,T10y1,T10z1,T12y1,T21x2,T32y2,T32z2,rcond,valid,near_singular");
   for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
     fprintf(f, ",%s", angle_cols[j]);
-  fprintf(f, ",hand_x_m,hand_y_m,hand_z_m,hand_speed_m_s\n");
+  fprintf(f, ",hand_x_m,hand_y_m,hand_z_m,hand_speed_m_s");
+  for (int j = 0; j < 7; j++)
+    fprintf(f, ",%s", moment_cols[j]);
+  fprintf(f, ",residual_arm_mm,residual_forearm_mm,residual_hand_mm\n");
   for (size_t i = 0; i < a->n_frames; i++) {
     fprintf(f, "%.6f", a->time_s[i]);
     if (a->valid[i]) {
@@ -62,10 +73,23 @@ static int write_csv(const char *path, const AdAnalysis *a)
       fprintf(f, ",%.6g,1,%d", a->id[i].rcond, a->near_singular[i]);
       for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
         fprintf(f, ",%.6f", a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] * 180.0 / AD_PI);
-      fprintf(f, ",%.6f,%.6f,%.6f,%.6f\n", a->hand_lab[i].x, a->hand_lab[i].y, a->hand_lab[i].z,
+      fprintf(f, ",%.6f,%.6f,%.6f,%.6f", a->hand_lab[i].x, a->hand_lab[i].y, a->hand_lab[i].z,
               a->hand_speed[i]);
+      const AdJointMoments *mo = &a->moments[i];
+      fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", mo->shoulder_flexion,
+              mo->shoulder_abduction, mo->shoulder_int_rotation, mo->elbow_flexion,
+              mo->elbow_pronation, mo->wrist_flexion, mo->wrist_radial_dev);
+      /* The fit residual of the frame itself; a filled gap has none. */
+      for (int s = 0; s < 3; s++) {
+        double r = a->kin->residual_m[i * 3 + (size_t)s];
+        if (isfinite(r))
+          fprintf(f, ",%.4f", r * 1e3);
+        else
+          fprintf(f, ",");
+      }
+      fprintf(f, "\n");
     } else {
-      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,\n");
+      fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,,,,,,,,,,,\n");
     }
   }
   return fclose(f) == 0;
@@ -73,8 +97,8 @@ static int write_csv(const char *path, const AdAnalysis *a)
 
 int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
 {
-  (void)g;
   const char *cmd = "analyse";
+  gint64 trial_id = 0; /* --trial: also save in the store */
   const char *markers = NULL, *stat = NULL, *outp = NULL, *protocol = NULL;
   AdAnalysisOptions o = ad_analysis_default_options();
   double mass = NAN, height = NAN;
@@ -98,7 +122,11 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       stat = v;
     else if (strcmp(opt, "--out") == 0)
       outp = v;
-    else if (strcmp(opt, "--protocol") == 0)
+    else if (strcmp(opt, "--trial") == 0) {
+      char *end;
+      trial_id = g_ascii_strtoll(v, &end, 10);
+      ok = *v && *end == '\0' && trial_id > 0;
+    } else if (strcmp(opt, "--protocol") == 0)
       protocol = v;
     else if (strcmp(opt, "--mass") == 0)
       ok = parse_double(v, &mass) && mass > 0;
@@ -194,8 +222,11 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   /* TRANSLATORS: the smoothing cut-off range in hertz */
   printf(_("smoothing: effective cut-off %.1f–%.1f Hz\n"), a->kin->cutoff_min_hz,
          a->kin->cutoff_max_hz);
+  if (a->n_rejected > 0)
+    printf(_("%zu segment-frames with collinear markers treated as missing\n"), a->n_rejected);
   printf(_("%d of %zu frames analysed, %zu excluded, %d near-singular; written to %s\n"),
          a->n_valid, a->n_frames, a->n_frames - (size_t)a->n_valid, n_sing, outp);
+  int rc = trial_id ? ad_cli_db_store_analysis(g, cmd, trial_id, a, argc, argv) : 0;
   ad_analysis_free(a);
-  return 0;
+  return rc;
 }

@@ -93,6 +93,15 @@ int ad_db_get_schema_version(const AdDb *db);
 void ad_db_set_actor(AdDb *db, const char *actor);
 const char *ad_db_get_actor(const AdDb *db);
 
+/* Groups several changes made through db into one transaction (all or
+ * nothing), e.g. the calibrations of every camera of a session. Levels
+ * nest; the outermost ad_db_transaction_end() commits when `ok` was TRUE
+ * at every level, and rolls everything back otherwise (returning FALSE).
+ * Every API function already runs in its own transaction when called
+ * outside one. */
+gboolean ad_db_transaction_begin(AdDb *db, GError **error);
+gboolean ad_db_transaction_end(AdDb *db, gboolean ok, GError **error);
+
 /* Full check: PRAGMA integrity_check and foreign_key_check. Returns TRUE
  * when both are clean. When `problems` is non-NULL it receives a new array
  * of strings (g_ptr_array_unref), one per problem found (empty when clean).
@@ -135,7 +144,9 @@ typedef struct {
 gchar *ad_db_counts_describe(const AdDbCounts *counts);
 
 /* Adds the demo material to an open store: a few demo patients (names
- * start with "Demo"), each with sessions, in one transaction. Returns the
+ * start with "Demo"), each with sessions; the first session also holds two
+ * calibrated cameras and a static and a dynamic trial digitised in both
+ * views (made by the core's virtual lab). One transaction. Returns the
  * number of patients added, or -1 with error. */
 int ad_db_add_demo(AdDb *db, GError **error);
 

@@ -16,18 +16,11 @@ import subprocess
 import sys
 import tempfile
 
+from dyn_checks import Checks
+
 NAMES = ["x", "y", "z", "e0", "e1", "e2", "e3"]
 TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
-failures = 0
-checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
+check = Checks()
 
 
 def run(cli, *args):
@@ -82,10 +75,10 @@ def golden(cli):
             worst = 0.0
             for g, r in zip(got, ref):
                 check(abs(float(g["t"]) - float(r["t"])) <= 1e-15, "time column")
-                scale = max(abs(float(r[n])) for n in TORQUES)
                 for n in TORQUES:
+                    # each component against its own size (1e-12 N·m floor)
                     a, b = float(g[n]), float(r[n])
-                    rel = abs(a - b) / max(abs(b), scale)
+                    rel = abs(a - b) / max(abs(b), 1e-12)
                     worst = max(worst, rel)
                     check(rel <= 1e-9, f"{solver} t={r['t']} {n}: {a} vs {b}")
                 check(0 < float(g["rcond"]) <= 1, "rcond in (0, 1]")
@@ -160,8 +153,7 @@ def errors(cli):
 def main():
     cli, mode = sys.argv[1], sys.argv[2]
     golden(cli) if mode == "golden" else errors(cli)
-    print(f"{checks} checks, {failures} failed")
-    sys.exit(1 if failures or not checks else 0)
+    check.finish()
 
 
 main()
