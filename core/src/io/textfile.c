@@ -104,7 +104,9 @@ int ad_io_parse_double(const char *s, double *value)
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
-  if (end == s || !ad_io_is_blank(end) || errno == ERANGE || !isfinite(v))
+  /* ERANGE with a finite result is an underflow to a tiny or subnormal
+   * value, a valid number (as in csv.c); only overflow is refused. */
+  if (end == s || !ad_io_is_blank(end) || !isfinite(v) || (errno == ERANGE && fabs(v) == HUGE_VAL))
     return -1;
   *value = v;
   return 0;

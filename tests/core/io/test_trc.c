@@ -46,6 +46,17 @@ static void test_parse_units_and_gaps(void)
   AD_CHECK_ABS(t->time_s[1], 0.02, 1e-15);
   ad_trc_free(t);
 
+  /* A subnormal value is a number (strtod's underflow ERANGE), as in the
+   * CSV reader; an overflow is not (below). */
+  const char tiny_trc[] = "PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\t"
+                          "NumMarkers\tUnits\n60\t60\t1\t1\tm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n"
+                          "1\t0\t1e-310\t-1.5\t2\n";
+  AD_CHECK_MSG(ad_trc_parse(tiny_trc, "t.trc", &t, &err) == AD_OK, "%s", err.message);
+  if (t) {
+    AD_CHECK(ad_trc_is_valid(t, 0, 0) && ad_trc_point(t, 0, 0).x > 0.0);
+    ad_trc_free(t);
+  }
+
   /* Metres are kept as they are. */
   const char m_trc[] = "PathFileType\t4\t(X/Y/Z)\tm.trc\nDataRate\tCameraRate\tNumFrames\t"
                        "NumMarkers\tUnits\n60\t60\t1\t1\tm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n"
@@ -79,6 +90,8 @@ static void test_errors_name_line_and_reason(void)
   expect_error(buf, "bad.trc:3: Units 'inch'");
   snprintf(buf, sizeof buf, "%s60\t60\t1\t1\tmm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n1\t0\t1\tx2\t3\n", head);
   expect_error(buf, "bad.trc:6: field 4 ('x2', Y of marker P) is not a number");
+  snprintf(buf, sizeof buf, "%s60\t60\t1\t1\tmm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n1\t0\t1\t1e999\t3\n", head);
+  expect_error(buf, "bad.trc:6: field 4 ('1e999', Y of marker P) is not a number");
   snprintf(buf, sizeof buf, "%s60\t60\t3\t1\tmm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n", head);
   expect_error(buf, "ends after 1 data rows but NumFrames = 3");
   snprintf(buf, sizeof buf, "%s60\t60\t1\t1\tmm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.1\t1\t2\t3\n", head);
