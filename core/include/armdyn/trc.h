@@ -94,7 +94,8 @@ void ad_trc_set_missing(AdTrc *trc, size_t f, size_t m);
  * AD_ERR_IO (cannot open/read), AD_ERR_PARSE (empty file, missing or
  * malformed header line, unknown Units, a number that is not one, fewer
  * or more data rows than NumFrames, marker names that do not match
- * NumMarkers, a marker name used twice), AD_ERR_NOMEM. */
+ * NumMarkers, a marker name used twice, a last row that stops early
+ * without an end of line, i.e. a file cut short), AD_ERR_NOMEM. */
 AdStatus ad_trc_read(const char *path, AdTrc **out, AdError *err);
 
 /* Same, from a NUL-terminated buffer; name is used in messages. */

@@ -8,7 +8,8 @@
  * of three, rows that stop early at a missing marker, rows carrying an
  * unnamed trajectory after the last named marker) and strict where a
  * silent guess could corrupt a trial (row count against NumFrames, units,
- * non-numbers, a marker name used twice): those are errors naming the line.
+ * non-numbers, a marker name used twice, a last row cut short without its
+ * end of line): those are errors naming the line.
  */
 #include "armdyn/trc.h"
 
@@ -125,6 +126,9 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
   long lineno = 0;
   char *line;
   size_t text_len = strlen(text);
+  /* A file cut short ends without an end of line (read before the lines
+   * are cut in place). */
+  int unterminated = text_len > 0 && text[text_len - 1] != '\n';
 
   /* Skip a UTF-8 byte order mark. */
   if ((unsigned char)cursor[0] == 0xEF && (unsigned char)cursor[1] == 0xBB &&
@@ -327,6 +331,16 @@ static AdStatus parse_lines(char *text, const Ctx *c, AdTrc **out)
       }
       if (present)
         ad_trc_set_point(t, row, m, ad_v3(v[0] * scale, v[1] * scale, v[2] * scale));
+    }
+    /* A row may stop early at a missing marker, but not the unterminated
+     * last line of a file: there the rest was lost, and its last number
+     * may be cut too. */
+    if (unterminated && *cursor == '\0' && fl.n < 2 + 3 * (size_t)n_markers) {
+      st = ad_io_parse_error(c->err, c->name, lineno,
+                             "the last row stops after field %zu without an end of line: the "
+                             "file seems cut short",
+                             fl.n);
+      goto done;
     }
     row++;
   }

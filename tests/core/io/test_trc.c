@@ -98,6 +98,21 @@ static void test_errors_name_line_and_reason(void)
   expect_error(buf, "bad.trc:7: more data rows than NumFrames = 1");
   snprintf(buf, sizeof buf, "%s60\t60\t1\t2\tmm\nFrame#\tTime\tP\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n", head);
   expect_error(buf, "bad.trc:4: the marker names do not match NumMarkers = 2");
+  /* A file cut inside its last row (disk full, interrupted copy): the row
+   * stops early and has no end of line. With its end of line, the same
+   * short row is a legitimate gap. */
+  const char *two = "60\t60\t2\t2\tmm\nFrame#\tTime\tP\t\t\tQ\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+                    "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.0167\t1\t2\t3\t4";
+  snprintf(buf, sizeof buf, "%s%s", head, two);
+  expect_error(buf, "bad.trc:7: the last row stops after field 6 without an end of line");
+  snprintf(buf, sizeof buf, "%s%s\n", head, two);
+  AdTrc *cut = NULL;
+  AdError cut_err;
+  AD_CHECK_MSG(ad_trc_parse(buf, "ok.trc", &cut, &cut_err) == AD_OK, "%s", cut_err.message);
+  if (cut) {
+    AD_CHECK(ad_trc_is_valid(cut, 1, 0) && !ad_trc_is_valid(cut, 1, 1));
+    ad_trc_free(cut);
+  }
   snprintf(buf, sizeof buf, "%s-60\t60\t1\t1\tmm\nFrame#\tTime\tP\n1\t0\t1\t2\t3\n", head);
   expect_error(buf, "DataRate '-60'");
   snprintf(buf, sizeof buf, "%s60\t60\t99999999\t1\tmm\nFrame#\tTime\tP\n1\t0\t1\t2\t3\n", head);
