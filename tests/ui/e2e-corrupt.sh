@@ -4,6 +4,7 @@
 # and the file is left byte for byte as it was.
 # usage: e2e-corrupt.sh ARMDYN DB_PROBE
 set -uo pipefail
+. "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
 out=${ARTEFACTS:-$(dirname "$0")}
 if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
@@ -33,14 +34,14 @@ for f in damaged foreign other; do
   before=$(sha256sum "$file" | cut -d' ' -f1)
   "$app" --db "$file" &
   pid=$!
-  dlg=$(timeout 15 xdotool search --sync --onlyvisible --name '^Cannot Open the Database$' | head -1)
+  dlg=$(find_window '^Cannot Open the Database$')
   [ -n "$dlg" ] || fail "$f: no error dialog appeared"
   kill -0 "$pid" 2>/dev/null || fail "$f: the application died"
   sleep 0.3
   import -window root "$out/e2e-corrupt-$f.png"
   xdotool windowfocus --sync "$dlg"
   xdotool key Return
-  win=$(timeout 15 xdotool search --sync --onlyvisible --name '^ArmDyn$' | head -1)
+  win=$(find_window '^ArmDyn$')
   [ -n "$win" ] || fail "$f: the main window is not on its welcome page after the error"
   xdotool windowfocus --sync "$win"
   xdotool key ctrl+q

@@ -4,6 +4,7 @@
 # Writes main-window-it.png and dialog-it.png.
 # usage: e2e-italian.sh ARMDYN DB_PROBE
 set -uo pipefail
+. "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
 out=${ARTEFACTS:-$(dirname "$0")}
 if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
@@ -20,13 +21,13 @@ fail() { echo "FAIL: $*"; import -window root "$out/e2e-italian-failure.png" 2>/
 "$probe" demo "$tmp/demo.db" || fail "cannot make the demo store"
 LANGUAGE=it "$app" --db "$tmp/demo.db" &
 pid=$!
-win=$(timeout 15 xdotool search --sync --onlyvisible --name '^Pazienti$' | head -1)
+win=$(find_window '^Pazienti$')
 [ -n "$win" ] || fail "no window titled 'Pazienti'"
 sleep 0.5
 import -window "$win" "$out/main-window-it.png"
 xdotool windowfocus --sync "$win"
 xdotool key ctrl+n
-dlg=$(timeout 15 xdotool search --sync --onlyvisible --name '^Nuovo paziente$' | head -1)
+dlg=$(find_window '^Nuovo paziente$')
 [ -n "$dlg" ] || fail "no dialog titled 'Nuovo paziente'"
 xdotool windowfocus --sync "$dlg"
 xdotool key alt+m; xdotool type --delay 25 '500'

@@ -8,6 +8,7 @@
 # Screenshots (test artefacts) go to $ARTEFACTS (default: this folder).
 # usage: e2e-patient.sh ARMDYN DB_PROBE
 set -uo pipefail
+. "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
 out=${ARTEFACTS:-$(dirname "$0")}
 if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
@@ -25,7 +26,7 @@ fail() { echo "FAIL: $*"; import -window root "$out/e2e-failure.png" 2>/dev/null
 # Waits for a visible window whose title matches the regex $1; prints its id.
 wait_window() {
   local id
-  id=$(timeout 15 xdotool search --sync --onlyvisible --name "$1" 2>/dev/null | head -1)
+  id=$(find_window "$1")
   [ -n "$id" ] || fail "no window titled /$1/ appeared"
   echo "$id"
 }

@@ -3,6 +3,7 @@
 # application and exits; the one window then shows OTHER's patients.
 # usage: e2e-single-instance.sh ARMDYN DB_PROBE
 set -uo pipefail
+. "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
 if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
 if [ -z "${DBUS_SESSION_BUS_ADDRESS:-}" ]; then echo "SKIP: no D-Bus session bus (run under dbus-run-session)"; exit 77; fi
@@ -17,7 +18,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 "$app" --db "$tmp/first.db" &
 pid=$!
-win=$(timeout 15 xdotool search --sync --onlyvisible --name '^Patients$' | head -1)
+win=$(find_window '^Patients$')
 [ -n "$win" ] || fail "the first instance shows no window"
 "$probe" demo "$tmp/second.db" || fail "cannot make the demo store"
 timeout 15 "$app" --db "$tmp/second.db"; rc=$?
