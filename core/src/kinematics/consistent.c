@@ -299,6 +299,12 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
           guess[j] = have >= 2 ? 2.0 * th[j] - th_prev[j] : th[j];
         if (attempt == 1 && !initial_guess(guess, m, st, pos))
           break;
+        /* The SVD start's angles lie in (−π, π]: put each on the branch of
+         * the last fitted frame, or a joint passing ±180° across a short
+         * gap would jump by 2π inside one smoothed run. */
+        if (attempt == 1 && n_fitted > 0)
+          for (int j = 0; j < NJ; j++)
+            guess[j] = th[j] + remainder(guess[j] - th[j], 2.0 * AD_PI);
         if (ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
           memcpy(th_prev, th, sizeof th);
           memcpy(th, guess, sizeof th);
