@@ -150,7 +150,8 @@ def conformance(tmp):
         errs = torque_errors(out, os.path.join(d, "truth_torques.csv"))
         print("arm-trial through the CLI: torque RMS error % of range",
               " ".join(f"{k} {v:.4f}" for k, v in errs.items()))
-        check(max(errs.values()) < 0.5, f"arm-trial: {errs}")
+        # Noise-free trial: the default quintic reproduces it to ~3e-4 % of range.
+        check(max(errs.values()) < 0.01, f"arm-trial: {errs}")
 
 
 def errors(tmp):

@@ -70,11 +70,14 @@ static void test_arm_trial(void)
     const char *name;
     AdKinPath path;
     int m;
-    double bound; /* % of range, worst component */
+    /* % of range, worst component: the trial is noise-free, so the
+     * quintic reproduces it to ~3e-4 %, the cubic (its accelerations
+     * tied to 0 at the ends) to ~0.08 %. */
+    double bound;
   } cases[] = {
-      {"consistent, GCV quintic", AD_KIN_CONSISTENT, 3, 0.5},
-      {"consistent, GCV cubic", AD_KIN_CONSISTENT, 2, 0.5},
-      {"raw, GCV quintic", AD_KIN_RAW, 3, 0.5},
+      {"consistent, GCV quintic", AD_KIN_CONSISTENT, 3, 0.01},
+      {"consistent, GCV cubic", AD_KIN_CONSISTENT, 2, 0.2},
+      {"raw, GCV quintic", AD_KIN_RAW, 3, 0.01},
   };
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     AdAnalysisOptions o = ad_analysis_default_options();
