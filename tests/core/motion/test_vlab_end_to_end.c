@@ -3,9 +3,10 @@
  * calibration from the cube views → 3D reconstruction → analysis, against
  * the truth the trial started from: the static trial's α and lengths, the
  * fitted joint angles, the consistent q satisfying Ψ = 0, and the torques
- * (noise-free: within 2 % of their range away from the first and last
- * half second; the issue's bar). With 0.5 px noise the figures are printed
- * and loosely bounded (the benchmark has the full table). */
+ * (noise-free: within 0.2 % of their range away from the first and last
+ * half second, tighter than the issue's 2 %). With 0.5 px noise the figures
+ * are printed, the DESIGN §6 goals checked on the lift's in-plane
+ * components (the benchmark has the full table). */
 #include "ad_test.h"
 #include "armdyn/analysis.h"
 #include "armdyn/constraints.h"
@@ -18,8 +19,10 @@
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
 
+/* bound: % of range for the worst component; comp (7 values, may be
+ * NULL): a bound per component as well. */
 static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPath path,
-                     double bound)
+                     double bound, const double *comp)
 {
   AdVlabSubject s;
   ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
@@ -62,6 +65,9 @@ static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPa
       printf(" %s %.2f", tnames[j], pct[j]);
     printf("\n");
     AD_CHECK_MSG(worst < bound, "%s: worst component %.3f %% > %.3f %%", label, worst, bound);
+    for (int j = 0; comp && j < 7; j++)
+      AD_CHECK_MSG(pct[j] < comp[j], "%s: %s %.3f %% > %.3f %%", label, tnames[j], pct[j],
+                   comp[j]);
     if (noise == 0.0) {
       /* The static trial measures the model it came from. */
       AD_CHECK_ABS(a->static_trial.alpha_rad, s.model.alpha, 1e-6);
@@ -107,18 +113,26 @@ static void run_case(const char *label, AdMotionKind kind, double noise, AdKinPa
   ad_vlab_trial_free(t);
 }
 
+/* Noise-free the chain is exact up to smoothing and reconstruction
+ * rounding: ~0.04 % of range at worst, bounded at 0.2 % (the issue's bar
+ * is 2 %). */
 static void test_noise_free(void)
 {
-  run_case("lift, consistent", AD_MOTION_LIFT, 0.0, AD_KIN_CONSISTENT, 2.0);
-  run_case("reach, consistent", AD_MOTION_REACH, 0.0, AD_KIN_CONSISTENT, 2.0);
-  run_case("random, consistent", AD_MOTION_RANDOM, 0.0, AD_KIN_CONSISTENT, 2.0);
-  run_case("lift, raw", AD_MOTION_LIFT, 0.0, AD_KIN_RAW, 2.0);
+  run_case("lift, consistent", AD_MOTION_LIFT, 0.0, AD_KIN_CONSISTENT, 0.2, NULL);
+  run_case("reach, consistent", AD_MOTION_REACH, 0.0, AD_KIN_CONSISTENT, 0.2, NULL);
+  run_case("random, consistent", AD_MOTION_RANDOM, 0.0, AD_KIN_CONSISTENT, 0.2, NULL);
+  run_case("lift, raw", AD_MOTION_LIFT, 0.0, AD_KIN_RAW, 0.2, NULL);
 }
 
+/* 0.5 px: the default meets DESIGN §6 on the sagittal lift's in-plane
+ * components (shoulder and elbow flexion T10y1, T12y1 ≤ 2 %; pronation
+ * T21x2 and wrist T32y2 ≤ 5 %); the out-of-plane ones are nearly zero in
+ * truth, so only loosely bounded in % of their tiny range. */
 static void test_half_pixel(void)
 {
-  run_case("lift, consistent", AD_MOTION_LIFT, 0.5, AD_KIN_CONSISTENT, 15.0);
-  run_case("lift, raw", AD_MOTION_LIFT, 0.5, AD_KIN_RAW, 60.0);
+  static const double design[7] = {HUGE_VAL, 2.0, HUGE_VAL, 2.0, 5.0, 5.0, HUGE_VAL};
+  run_case("lift, consistent", AD_MOTION_LIFT, 0.5, AD_KIN_CONSISTENT, 15.0, design);
+  run_case("lift, raw", AD_MOTION_LIFT, 0.5, AD_KIN_RAW, 60.0, NULL);
 }
 
 int main(void)
