@@ -197,13 +197,33 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
     ad_trc_free(st);
     return 1;
   }
+  /* The cut-off's upper limit depends on the dynamic trial's rate: check
+   * it here as the option error it is (the smoothers' limit, smooth.h). */
+  if (cutoff > 0.0 && !(cutoff < 0.4 * dy->rate_hz)) {
+    /* TRANSLATORS: the cut-off limit and the trial's sample rate, in hertz */
+    ad_cli_error(cmd, _("invalid value '%g' for --cutoff: must be below %g Hz (0.4 x the %g Hz "
+                        "rate of %s)"),
+                 cutoff, 0.4 * dy->rate_hz, dy->rate_hz, markers);
+    ad_trc_free(st);
+    ad_trc_free(dy);
+    return 2;
+  }
   AdAnalysis *a = NULL;
   AdStatus status = ad_analysis_run(&a, st, dy, &o, &err);
   ad_trc_free(st);
   ad_trc_free(dy);
   if (status != AD_OK) {
-    /* Name the file the problem is in: the static trial's own messages say so. */
-    const char *file = strncmp(err.message, "static trial", 12) == 0 ? stat : markers;
+    /* Name the file the problem is in: the static trial's own messages say
+     * so; the anthropometry's are about --mass/--height, no file's, except
+     * a segment length, which the static trial measured. */
+    if (strncmp(err.message, "anthropometry", 13) == 0 && !strstr(err.message, "length")) {
+      ad_cli_error(cmd, "%s", err.message);
+      return 1;
+    }
+    const char *file = strncmp(err.message, "static trial", 12) == 0 ||
+                               strncmp(err.message, "anthropometry", 13) == 0
+                           ? stat
+                           : markers;
     ad_cli_error(cmd, "%s: %s", file, err.message);
     return 1;
   }

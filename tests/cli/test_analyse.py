@@ -171,6 +171,15 @@ def errors(tmp):
         r = run("analyse", *args)
         check(r.returncode == 2, f"usage error {args}: exit {r.returncode} {r.stderr}")
         check(r.stderr.startswith("armdyn-cli analyse:"), f"usage message: {r.stderr}")
+    # Bad option values the files are not to blame for: the message names
+    # the option, not the dynamic trial.
+    r = run("analyse", "--markers", dy, "--static", st, "--mass", "5000", "--height", "1.74",
+            "--out", os.path.join(tmp, "o.csv"))
+    check(r.returncode == 1 and "5000" in r.stderr and "truth_dyn.trc" not in r.stderr,
+          "implausible mass: " + r.stderr)
+    r = run("analyse", "--markers", dy, "--static", st, *base, "--cutoff", "100")
+    check(r.returncode == 2 and "--cutoff" in r.stderr and "truth_dyn.trc: joint" not in r.stderr,
+          "cut-off above 0.4 x the rate: " + r.stderr)
     # A file that does not exist.
     r = run("analyse", "--markers", os.path.join(tmp, "none.trc"), "--static", st, *base)
     check(r.returncode == 1 and "none.trc" in r.stderr, "missing file: " + r.stderr)
