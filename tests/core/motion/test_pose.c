@@ -180,6 +180,13 @@ static void test_line_spread(void)
   unsigned char use[4] = {1, 1, 1, 0};
   AdVec3 twice[6] = {tri[0], tri[1], tri[2], tri[0], tri[1], tri[2]};
   AD_CHECK_REL(ad_pose_line_spread(tri, use, 4), ad_pose_line_spread(twice, NULL, 6), 1e-9, 0);
+  /* By hand: centred scatter of that triangle Sxx = 0.06, Syy = 0.006/0.9,
+   * Sxy = −0.01; the smaller eigenvalue is (T − √((Sxx − Syy)² + 4Sxy²))/2
+   * and the RMS distance from the best line √(λ/3). */
+  double sxx = 0.06, syy = 0.006 / 0.9, sxy = -0.01;
+  double lam = 0.5 * (sxx + syy - sqrt((sxx - syy) * (sxx - syy) + 4.0 * sxy * sxy));
+  AD_CHECK_REL(ad_pose_line_spread(tri, NULL, 3), sqrt(lam / 3.0), 1e-12, 0);
+  AD_CHECK_REL(ad_pose_line_spread(twice, NULL, 6), sqrt(lam / 3.0), 1e-12, 0);
 }
 
 int main(void)
