@@ -189,6 +189,12 @@ def errors(tmp):
     r = run("analyse", "--markers", dy, "--static", bad_static, *base)
     check(r.returncode == 1 and "WRU" in r.stderr and "static_nowru.trc" in r.stderr,
           "static trial lacking a marker: " + r.stderr)
+    # A static trial whose marker column is there but empty in every frame.
+    blank_static = os.path.join(tmp, "static_blank.trc")
+    blank_marker(st, blank_static, marker_index=4, first=0, last=10**9)
+    r = run("analyse", "--markers", dy, "--static", blank_static, *base)
+    check(r.returncode == 1 and "static_blank.trc" in r.stderr and "WRU" in r.stderr
+          and "missing" in r.stderr, "static marker missing in every frame: " + r.stderr)
     # Mismatched names between the files: the dynamic file calls FA2 something else.
     bad_dyn = os.path.join(tmp, "dyn_renamed.trc")
     replace_in(dy, bad_dyn, "FA2", "F_A2")
