@@ -1,7 +1,8 @@
 /* The raw kinematics path (core/src/kinematics/raw.c) against an analytic
  * rigid motion of each segment: markers moved by a known rotation about a
  * fixed axis and a known translation; q, q̇, q̈ compared with the
- * closed-form Euler parameters and their derivatives. Also: gaps longer
+ * closed-form Euler parameters and their derivatives; whole turns keep
+ * the Euler parameters on one sign. Also: gaps longer
  * than the limit give excluded, flagged frames, never NaN-valued valid
  * ones. */
 #include "ad_test.h"
@@ -143,8 +144,55 @@ static void test_analytic_motion(void)
   ad_marker_trial_free(mt);
 }
 
+/* Each segment turning whole turns about its axis (φ = 2π·0.4·t, three
+ * turns in 7.5 s): any canonical Euler parameters of the poses change
+ * sign twice a turn; the path must keep them on one sign, so that q and
+ * its derivatives (q̇ from the markers) agree with central differences of q. */
+static void test_full_turns_keep_sign(void)
+{
+  AdModel m;
+  ad_model_paper(&m);
+  AdStaticTrial st = make_static();
+  size_t n = 450;
+  double rate = 60.0, w = 2.0 * PI * 0.4;
+  AdMarkerTrial *mt = ad_marker_trial_new(n, rate);
+  for (size_t f = 0; f < n; f++)
+    for (int s = 0; s < 3; s++) {
+      AdMat3 r = ad_quat_to_rot(ad_quat_from_axis_angle(axes[s], w * (double)f / rate));
+      AdVec3 com = ad_v3_sub(st.joint[s], ad_v3_scale(ad_m3_col(st.R_ground_anat[s], 0), m.body[s].a));
+      for (int k = 0; k < 3; k++) {
+        mt->pos[f * 9 + (size_t)(3 * s + k)] =
+            ad_v3_add(ad_m3_mul_v(r, ad_v3_sub(st.marker[s][k], com)), com);
+        mt->present[f * 9 + (size_t)(3 * s + k)] = 1;
+      }
+    }
+  AdTrialKinematics *kin = ad_trial_kinematics_new(n, rate);
+  AdSmoothOptions so = ad_smooth_default_options();
+  AdError err;
+  AD_CHECK_MSG(ad_kinematics_raw(kin, &m, &st, mt, &so, &err) == AD_OK, "%s", err.message);
+  int flips = 0;
+  double efd = 0.0;
+  for (size_t f = 1; f + 1 < n; f++)
+    for (int s = 0; s < 3; s++) {
+      flips += ad_quat_dot(ad_q_eul(kin->q + f * AD_NQ, s),
+                           ad_q_eul(kin->q + (f - 1) * AD_NQ, s)) < 0;
+      if (f < 30 || f + 30 > n)
+        continue;
+      AdQuat a = ad_q_eul(kin->q + (f + 1) * AD_NQ, s), b = ad_q_eul(kin->q + (f - 1) * AD_NQ, s);
+      AdQuat d = ad_q_eul(kin->qd + f * AD_NQ, s);
+      for (int c = 0; c < 4; c++)
+        efd = fmax(efd, fabs((a.e[c] - b.e[c]) * rate / 2.0 - d.e[c]));
+    }
+  AD_CHECK_MSG(flips == 0, "%d sign flips of the Euler parameters", flips);
+  /* |ė| = ω/2 ≈ 1.26 /s; central differences err by ~ (ω/2)³h²/6 ≈ 1e-4. */
+  AD_CHECK_MSG(efd < 1e-3, "Euler parameter rates differ from central differences by %g", efd);
+  ad_trial_kinematics_free(kin);
+  ad_marker_trial_free(mt);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_analytic_motion);
+  AD_TEST_RUN(test_full_turns_keep_sign);
   return ad_test_finish();
 }
