@@ -228,7 +228,7 @@ def errors(tmp):
     check(r.returncode == 1 and "bad_protocol.csv:" in r.stderr and "HA1" in r.stderr,
           "protocol with a marker used twice: " + r.stderr)
     # Collinear dynamic markers in the static trial.
-    bad = os.path.join(tmp, "static_collinear.trc")
+    bad = os.path.join(tmp, "static_flat_hand.trc")  # no "collinear" in the name
     collinear_hand(st, bad)
     r = run("analyse", "--markers", dy, "--static", bad, *base)
     check(r.returncode == 1 and "collinear" in r.stderr, "collinear markers: " + r.stderr)
@@ -250,6 +250,13 @@ def errors(tmp):
         with open(out) as f:
             widths = {len(line.rstrip("\n").split(",")) for line in f}
         check(len(widths) == 1, f"rows of different widths: {widths}")
+    # Collinear hand markers in every frame: an error that says why.
+    coll_all = os.path.join(tmp, "dyn_flat_hand.trc")  # no "collinear" in the name
+    collinear_hand(dy, coll_all)
+    for kin in ("consistent", "raw"):
+        r = run("analyse", "--markers", coll_all, "--static", st, *base, "--kinematics", kin)
+        check(r.returncode == 1 and "collinear" in r.stderr and "dyn_flat_hand.trc" in r.stderr,
+              f"{kin}: hand markers collinear in every frame: " + r.stderr)
     # Collinear hand markers in frames 40-69 (impossible on a rigid hand):
     # rejected as missing, so those frames are excluded, the rest analysed.
     coll = os.path.join(tmp, "dyn_collinear.trc")

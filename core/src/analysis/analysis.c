@@ -8,6 +8,7 @@
 #include "armdyn/forward_kinematics.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -124,6 +125,13 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
                : ad_kinematics_consistent(a->kin, &model, &st, mt, &opt->smooth, err);
   ad_marker_trial_free(mt);
   if (status != AD_OK) {
+    /* Say why markers were missing when collinear frames made them so. */
+    if (err && a->n_rejected > 0) {
+      char why[AD_ERROR_MESSAGE_SIZE];
+      snprintf(why, sizeof why, "%s", err->message);
+      ad_error_set(err, status, "%s (%zu segment-frames had collinear markers, treated as missing)",
+                   why, a->n_rejected);
+    }
     ad_analysis_free(a);
     return status;
   }
