@@ -183,24 +183,25 @@ def errors(tmp):
     # A file that does not exist.
     r = run("analyse", "--markers", os.path.join(tmp, "none.trc"), "--static", st, *base)
     check(r.returncode == 1 and "none.trc" in r.stderr, "missing file: " + r.stderr)
+    def bad_file(what, markers, static, file_name, *needles, extra=()):
+        """analyse fails with exit 1 naming file_name and every needle."""
+        r = run("analyse", "--markers", markers, "--static", static, *base, *extra)
+        check(r.returncode == 1 and file_name in r.stderr and all(n in r.stderr for n in needles),
+              f"{what}: exit {r.returncode} {r.stderr}")
+
     # A static trial lacking a marker: rename WRU.
     bad_static = os.path.join(tmp, "static_nowru.trc")
     replace_in(st, bad_static, "WRU", "WRX")
-    r = run("analyse", "--markers", dy, "--static", bad_static, *base)
-    check(r.returncode == 1 and "WRU" in r.stderr and "static_nowru.trc" in r.stderr,
-          "static trial lacking a marker: " + r.stderr)
+    bad_file("static trial lacking a marker", dy, bad_static, "static_nowru.trc", "WRU")
     # A static trial whose marker column is there but empty in every frame.
     blank_static = os.path.join(tmp, "static_blank.trc")
     blank_marker(st, blank_static, marker_index=4, first=0, last=10**9)
-    r = run("analyse", "--markers", dy, "--static", blank_static, *base)
-    check(r.returncode == 1 and "static_blank.trc" in r.stderr and "WRU" in r.stderr
-          and "missing" in r.stderr, "static marker missing in every frame: " + r.stderr)
+    bad_file("static marker missing in every frame", dy, blank_static, "static_blank.trc", "WRU",
+             "missing")
     # Mismatched names between the files: the dynamic file calls FA2 something else.
     bad_dyn = os.path.join(tmp, "dyn_renamed.trc")
     replace_in(dy, bad_dyn, "FA2", "F_A2")
-    r = run("analyse", "--markers", bad_dyn, "--static", st, *base)
-    check(r.returncode == 1 and "FA2" in r.stderr and "dyn_renamed.trc" in r.stderr,
-          "mismatched marker names: " + r.stderr)
+    bad_file("mismatched marker names", bad_dyn, st, "dyn_renamed.trc", "FA2")
     # Another lab's marker names, given by a protocol file: the same result.
     proto = os.path.join(tmp, "protocol.csv")
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data",
@@ -230,8 +231,7 @@ def errors(tmp):
     # Collinear dynamic markers in the static trial.
     bad = os.path.join(tmp, "static_flat_hand.trc")  # no "collinear" in the name
     collinear_hand(st, bad)
-    r = run("analyse", "--markers", dy, "--static", bad, *base)
-    check(r.returncode == 1 and "collinear" in r.stderr, "collinear markers: " + r.stderr)
+    bad_file("collinear markers in the static trial", dy, bad, "static_flat_hand.trc", "collinear")
     # A dynamic trial whose hand marker disappears for 1 s: those frames are
     # excluded (valid 0, empty cells), the others analysed.
     gappy = os.path.join(tmp, "dyn_gap.trc")
@@ -254,9 +254,8 @@ def errors(tmp):
     coll_all = os.path.join(tmp, "dyn_flat_hand.trc")  # no "collinear" in the name
     collinear_hand(dy, coll_all)
     for kin in ("consistent", "raw"):
-        r = run("analyse", "--markers", coll_all, "--static", st, *base, "--kinematics", kin)
-        check(r.returncode == 1 and "collinear" in r.stderr and "dyn_flat_hand.trc" in r.stderr,
-              f"{kin}: hand markers collinear in every frame: " + r.stderr)
+        bad_file(f"{kin}: hand markers collinear in every frame", coll_all, st,
+                 "dyn_flat_hand.trc", "collinear", extra=("--kinematics", kin))
     # Collinear hand markers in frames 40-69 (impossible on a rigid hand):
     # rejected as missing, so those frames are excluded, the rest analysed.
     coll = os.path.join(tmp, "dyn_collinear.trc")
