@@ -150,7 +150,8 @@ def conformance(tmp):
         errs = torque_errors(out, os.path.join(d, "truth_torques.csv"))
         print("arm-trial through the CLI: torque RMS error % of range",
               " ".join(f"{k} {v:.4f}" for k, v in errs.items()))
-        check(max(errs.values()) < 0.5, f"arm-trial: {errs}")
+        # Noise-free trial: the default quintic reproduces it to ~3e-4 % of range.
+        check(max(errs.values()) < 0.01, f"arm-trial: {errs}")
 
 
 def errors(tmp):
@@ -170,21 +171,37 @@ def errors(tmp):
         r = run("analyse", *args)
         check(r.returncode == 2, f"usage error {args}: exit {r.returncode} {r.stderr}")
         check(r.stderr.startswith("armdyn-cli analyse:"), f"usage message: {r.stderr}")
+    # Bad option values the files are not to blame for: the message names
+    # the option, not the dynamic trial.
+    r = run("analyse", "--markers", dy, "--static", st, "--mass", "5000", "--height", "1.74",
+            "--out", os.path.join(tmp, "o.csv"))
+    check(r.returncode == 1 and "5000" in r.stderr and "truth_dyn.trc" not in r.stderr,
+          "implausible mass: " + r.stderr)
+    r = run("analyse", "--markers", dy, "--static", st, *base, "--cutoff", "100")
+    check(r.returncode == 2 and "--cutoff" in r.stderr and "truth_dyn.trc: joint" not in r.stderr,
+          "cut-off above 0.4 x the rate: " + r.stderr)
     # A file that does not exist.
     r = run("analyse", "--markers", os.path.join(tmp, "none.trc"), "--static", st, *base)
     check(r.returncode == 1 and "none.trc" in r.stderr, "missing file: " + r.stderr)
+    def bad_file(what, markers, static, file_name, *needles, extra=()):
+        """analyse fails with exit 1 naming file_name and every needle."""
+        r = run("analyse", "--markers", markers, "--static", static, *base, *extra)
+        check(r.returncode == 1 and file_name in r.stderr and all(n in r.stderr for n in needles),
+              f"{what}: exit {r.returncode} {r.stderr}")
+
     # A static trial lacking a marker: rename WRU.
     bad_static = os.path.join(tmp, "static_nowru.trc")
     replace_in(st, bad_static, "WRU", "WRX")
-    r = run("analyse", "--markers", dy, "--static", bad_static, *base)
-    check(r.returncode == 1 and "WRU" in r.stderr and "static_nowru.trc" in r.stderr,
-          "static trial lacking a marker: " + r.stderr)
+    bad_file("static trial lacking a marker", dy, bad_static, "static_nowru.trc", "WRU")
+    # A static trial whose marker column is there but empty in every frame.
+    blank_static = os.path.join(tmp, "static_blank.trc")
+    blank_marker(st, blank_static, marker_index=4, first=0, last=10**9)
+    bad_file("static marker missing in every frame", dy, blank_static, "static_blank.trc", "WRU",
+             "missing")
     # Mismatched names between the files: the dynamic file calls FA2 something else.
     bad_dyn = os.path.join(tmp, "dyn_renamed.trc")
     replace_in(dy, bad_dyn, "FA2", "F_A2")
-    r = run("analyse", "--markers", bad_dyn, "--static", st, *base)
-    check(r.returncode == 1 and "FA2" in r.stderr and "dyn_renamed.trc" in r.stderr,
-          "mismatched marker names: " + r.stderr)
+    bad_file("mismatched marker names", bad_dyn, st, "dyn_renamed.trc", "FA2")
     # Another lab's marker names, given by a protocol file: the same result.
     proto = os.path.join(tmp, "protocol.csv")
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data",
@@ -212,10 +229,9 @@ def errors(tmp):
     check(r.returncode == 1 and "bad_protocol.csv:" in r.stderr and "HA1" in r.stderr,
           "protocol with a marker used twice: " + r.stderr)
     # Collinear dynamic markers in the static trial.
-    bad = os.path.join(tmp, "static_collinear.trc")
+    bad = os.path.join(tmp, "static_flat_hand.trc")  # no "collinear" in the name
     collinear_hand(st, bad)
-    r = run("analyse", "--markers", dy, "--static", bad, *base)
-    check(r.returncode == 1 and "collinear" in r.stderr, "collinear markers: " + r.stderr)
+    bad_file("collinear markers in the static trial", dy, bad, "static_flat_hand.trc", "collinear")
     # A dynamic trial whose hand marker disappears for 1 s: those frames are
     # excluded (valid 0, empty cells), the others analysed.
     gappy = os.path.join(tmp, "dyn_gap.trc")
@@ -234,6 +250,12 @@ def errors(tmp):
         with open(out) as f:
             widths = {len(line.rstrip("\n").split(",")) for line in f}
         check(len(widths) == 1, f"rows of different widths: {widths}")
+    # Collinear hand markers in every frame: an error that says why.
+    coll_all = os.path.join(tmp, "dyn_flat_hand.trc")  # no "collinear" in the name
+    collinear_hand(dy, coll_all)
+    for kin in ("consistent", "raw"):
+        bad_file(f"{kin}: hand markers collinear in every frame", coll_all, st,
+                 "dyn_flat_hand.trc", "collinear", extra=("--kinematics", kin))
     # Collinear hand markers in frames 40-69 (impossible on a rigid hand):
     # rejected as missing, so those frames are excluded, the rest analysed.
     coll = os.path.join(tmp, "dyn_collinear.trc")
