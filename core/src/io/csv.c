@@ -2,6 +2,8 @@
  * cube definitions, clicked points, tracks). See csv.h. */
 #include "armdyn/csv.h"
 
+#include "textfile.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,15 +20,6 @@ struct AdCsv {
   long header_line;
   char *storage;  /* one buffer owning every cell */
 };
-
-static char *dup_str(const char *s)
-{
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (d)
-    memcpy(d, s, n);
-  return d;
-}
 
 /* Splits one line in place into fields; returns the count, or -1 for an
  * unterminated quote. fields may be NULL to count only (then the line is
@@ -95,8 +88,8 @@ AdStatus ad_csv_parse(const char *text, const char *name, AdCsv **out, AdError *
   AdCsv *csv = calloc(1, sizeof *csv);
   if (!csv)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", name);
-  csv->name = dup_str(name);
-  csv->storage = dup_str(text);
+  csv->name = ad_io_copy_text(name);
+  csv->storage = ad_io_copy_text(text);
   if (!csv->name || !csv->storage) {
     ad_csv_free(csv);
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", name);
@@ -191,39 +184,11 @@ AdStatus ad_csv_read(const char *path, AdCsv **out, AdError *err)
 {
   ad_error_clear(err);
   *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return ad_error_set(err, AD_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-  size_t cap = 1 << 16, len = 0;
-  char *buf = malloc(cap);
-  while (buf) {
-    size_t got = fread(buf + len, 1, cap - len - 1, f);
-    len += got;
-    if (len < cap - 1)
-      break;
-    cap *= 2;
-    char *nb = realloc(buf, cap);
-    if (!nb) {
-      free(buf);
-      buf = NULL;
-    } else {
-      buf = nb;
-    }
-  }
-  int failed = ferror(f);
-  fclose(f);
-  if (!buf)
-    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
-  if (failed) {
-    free(buf);
-    return ad_error_set(err, AD_ERR_IO, "%s: read error", path);
-  }
-  buf[len] = '\0';
-  if (memchr(buf, '\0', len)) {
-    free(buf);
-    return ad_error_set(err, AD_ERR_PARSE, "%s: binary data (NUL byte) in a text file", path);
-  }
-  AdStatus st = ad_csv_parse(buf, path, out, err);
+  char *buf = NULL;
+  AdStatus st = ad_io_read_text(path, &buf, NULL, err);
+  if (st != AD_OK)
+    return st;
+  st = ad_csv_parse(buf, path, out, err);
   free(buf);
   return st;
 }
