@@ -1,16 +1,115 @@
 /* test_crash.c — crash safety: a child process saves digitised points in
  * a loop (single clicks and bulk tracking saves), reporting each
- * acknowledged write through a pipe, and is killed with SIGKILL at a
- * random instant — also while it is opening the file. After every kill
- * the file must open (integrity check), pass ad_db_check, and hold every
- * point the child had reported as saved, with its exact values. */
+ * acknowledged write through a pipe, and is killed with SIGKILL. After
+ * every kill the file must open (integrity check), pass ad_db_check, and
+ * hold every point the child had reported as saved, with its exact values.
+ *
+ * Three kinds of kill, in turn:
+ *  - during the open: the parent kills 0-15 ms after the fork;
+ *  - at a random instant among the writes: after the first acknowledged
+ *    write, 0-100 ms later (timing decides where it lands);
+ *  - inside a write, by construction: the child wraps SQLite's file layer
+ *    and kills itself with SIGKILL just before or just after its N-th
+ *    write or sync of the database or WAL file (N random), so the kill hits
+ *    the middle of a commit — WAL frames written but not synced, synced but
+ *    not acknowledged — however loaded or slow (ASan, valgrind) the
+ *    machine is. Such a kill must find the child inside a write (it said
+ *    "starting" and not yet "done"); the test asserts it did, every time. */
 #include "db-test.h"
 
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #define KILLS 40
+
+/* Messages on the pipe besides acknowledged keys (which are >= 0). */
+#define MSG_READY ((gint64)-1) /* the file is open */
+#define MSG_BEGIN ((gint64)-2) /* a write starts */
+
+/* ---- the child's self-kill at its N-th file write or sync ---------------
+ * Only ever set up in the forked child, after the fork: the parent's
+ * SQLite is untouched. Globals are fine in a test's child. */
+static sqlite3_vfs kill_vfs;
+static const sqlite3_vfs *real_vfs;
+/* The database, the WAL and the journals have different method tables
+ * (the side files take no locks): each real table gets a wrapped copy. */
+#define KILL_IO_KINDS 4
+static const sqlite3_io_methods *real_io[KILL_IO_KINDS];
+static sqlite3_io_methods kill_io[KILL_IO_KINDS];
+static long io_left = -1; /* writes/syncs until the kill; < 0 = off */
+static gboolean kill_after; /* kill after the call rather than before */
+
+static const sqlite3_io_methods *real_methods(const sqlite3_file *f)
+{
+  for (int i = 0; i < KILL_IO_KINDS; i++)
+    if (f->pMethods == &kill_io[i])
+      return real_io[i];
+  _exit(8);
+}
+
+static void maybe_kill(gboolean after)
+{
+  if (io_left == 0 && after == kill_after)
+    raise(SIGKILL);
+}
+
+static void count_io(void)
+{
+  if (io_left > 0)
+    io_left--;
+  maybe_kill(FALSE);
+}
+
+static int kill_write(sqlite3_file *f, const void *buf, int n, sqlite3_int64 off)
+{
+  count_io();
+  int rc = real_methods(f)->xWrite(f, buf, n, off);
+  maybe_kill(TRUE);
+  return rc;
+}
+
+static int kill_sync(sqlite3_file *f, int flags)
+{
+  count_io();
+  int rc = real_methods(f)->xSync(f, flags);
+  maybe_kill(TRUE);
+  return rc;
+}
+
+static int kill_open(sqlite3_vfs *vfs, const char *name, sqlite3_file *f, int flags,
+                     int *out_flags)
+{
+  (void)vfs;
+  int rc = real_vfs->xOpen((sqlite3_vfs *)real_vfs, name, f, flags, out_flags);
+  if (rc != SQLITE_OK || !f->pMethods)
+    return rc;
+  for (int i = 0; i < KILL_IO_KINDS; i++) {
+    if (!real_io[i]) {
+      real_io[i] = f->pMethods;
+      kill_io[i] = *f->pMethods;
+      kill_io[i].xWrite = kill_write;
+      kill_io[i].xSync = kill_sync;
+    }
+    if (real_io[i] == f->pMethods) {
+      f->pMethods = &kill_io[i];
+      return rc;
+    }
+  }
+  _exit(9); /* more kinds of file than expected */
+}
+
+/* Makes the wrapping file layer the default one; counting starts off. */
+static void install_kill_vfs(void)
+{
+  real_vfs = sqlite3_vfs_find(NULL);
+  kill_vfs = *real_vfs;
+  kill_vfs.zName = "armdyn-crash-test";
+  kill_vfs.xOpen = kill_open;
+  if (sqlite3_vfs_register(&kill_vfs, 1) != SQLITE_OK)
+    _exit(7);
+}
 
 static gint64 trial_id, camera_ids[2];
 
@@ -70,15 +169,23 @@ static void write_key(int fd, gint64 key)
 }
 
 /* The child: never returns. Keys start at `base` so that every run
- * writes points of its own. */
-G_GNUC_NORETURN static void child(const char *path, int fd, gint64 base)
+ * writes points of its own. With io_kill > 0 it kills itself at its
+ * io_kill-th file write or sync after the open (after the call when
+ * `after`). Each write is announced (MSG_BEGIN) and acknowledged. */
+G_GNUC_NORETURN static void child(const char *path, int fd, gint64 base, long io_kill,
+                                  gboolean after)
 {
+  if (io_kill > 0)
+    install_kill_vfs();
   AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, NULL);
   if (!db)
     _exit(3);
-  write_key(fd, -1); /* ready: the file is open */
+  write_key(fd, MSG_READY);
+  kill_after = after;
+  io_left = io_kill > 0 ? io_kill : -1;
   for (gint64 k = 0;; k++) {
-    if (k % 25 == 24) {
+    write_key(fd, MSG_BEGIN);
+    if (k % 10 == 4) {
       /* A tracking run: 12 points of one camera in one transaction. */
       AdPoint batch[12];
       gint64 keys[12];
@@ -118,43 +225,66 @@ static void test_kill_while_writing(void)
   setup(path);
   GRand *rand = g_rand_new_with_seed(20261212);
   gint64 acked_total = 0;
-  int kills_during_writes = 0;
+  int random_in_write = 0, forced = 0, forced_in_write = 0;
   for (int run = 0; run < KILLS; run++) {
     int fds[2];
     AD_CHECK(pipe(fds) == 0);
     gint64 base = (gint64)run * 100000000;
+    gboolean during_open = run % 5 == 0;
+    /* Half the other runs kill inside a write by construction: at one of
+     * the first 120 writes/syncs (some 40 single clicks, or a tracking
+     * run), alternately before and after the call. */
+    gboolean in_write = run % 5 >= 3;
+    long io_kill = in_write ? (long)g_rand_int_range(rand, 1, 121) : 0;
+    gboolean after = run % 2 == 1;
     pid_t pid = fork();
     if (pid == 0) {
       close(fds[0]);
-      child(path, fds[1], base);
+      child(path, fds[1], base, io_kill, after);
     }
     close(fds[1]);
     GArray *acked = g_array_new(FALSE, FALSE, sizeof(gint64));
-    gint64 key;
-    gboolean during_open = run % 5 == 0;
-    if (during_open) {
+    gint64 key = MSG_READY;
+    gint64 last = 0; /* the last message read */
+    if (in_write) {
+      /* The child kills itself. */
+    } else if (during_open) {
       /* Anywhere in the first milliseconds: often inside the open. */
       g_usleep((gulong)g_rand_int_range(rand, 0, 15000));
     } else {
       /* Wait for the child's first acknowledged write, then 0 to 100 ms
        * more, so that the kill lands among the writes however slow the
        * machine (or valgrind) is. */
-      AD_CHECK(read(fds[0], &key, sizeof key) == (ssize_t)sizeof key && key == -1);
-      AD_CHECK(read(fds[0], &key, sizeof key) == (ssize_t)sizeof key && key >= 0);
-      g_array_append_val(acked, key);
+      while (read(fds[0], &key, sizeof key) == (ssize_t)sizeof key && key < 0)
+        ;
+      AD_CHECK_MSG(key >= 0, "run %d: the child acknowledged no write", run);
+      if (key >= 0)
+        g_array_append_val(acked, key);
       g_usleep((gulong)g_rand_int_range(rand, 0, 100000));
     }
-    kill(pid, SIGKILL);
+    if (!in_write)
+      kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     AD_CHECK_MSG(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL,
                  "run %d: the child stopped by itself (status %d)", run, status);
-    while (read(fds[0], &key, sizeof key) == (ssize_t)sizeof key)
+    while (read(fds[0], &key, sizeof key) == (ssize_t)sizeof key) {
+      last = key;
       if (key >= 0)
         g_array_append_val(acked, key);
+    }
     close(fds[0]);
     acked_total += acked->len;
-    kills_during_writes += !during_open && acked->len > 0;
+    /* The child said a write started and never said it was done. */
+    gboolean hit_write = last == MSG_BEGIN;
+    if (in_write) {
+      forced++;
+      forced_in_write += hit_write;
+      AD_CHECK_MSG(hit_write, "run %d: the kill at write/sync %ld missed the writes", run,
+                   io_kill);
+    } else if (!during_open) {
+      random_in_write += hit_write;
+    }
 
     GError *err = NULL;
     AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
@@ -200,10 +330,12 @@ static void test_kill_while_writing(void)
     g_array_unref(acked);
     ad_db_close(db);
   }
-  /* The test means something only if the kills hit writes. */
-  printf("%lld acknowledged writes over %d kills, %d of them during writes\n",
-         (long long)acked_total, KILLS, kills_during_writes);
-  AD_CHECK(kills_during_writes == KILLS - (KILLS + 4) / 5);
+  /* The test means something only if the kills hit writes: the forced
+   * ones always do (checked per run above); the random ones are reported. */
+  printf("%lld acknowledged writes over %d kills; %d of %d forced kills inside a write, "
+         "%d random kills among the writes landed inside one\n",
+         (long long)acked_total, KILLS, forced_in_write, forced, random_in_write);
+  AD_CHECK(forced == 2 * KILLS / 5 && forced_in_write == forced);
   g_rand_free(rand);
   g_free(path);
 }
