@@ -4,6 +4,7 @@
  * must be there at the end. */
 #include "db-test.h"
 
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -96,6 +97,18 @@ static void test_two_processes(void)
     AD_CHECK(ad_db_check(db, NULL, NULL));
     ad_db_close(db);
   }
+  /* Every point of both is there too (each wrote one per frame of its own
+   * trial), read by plain SQL rather than through the code under test. */
+  sqlite3 *c = NULL;
+  AD_CHECK(sqlite3_open_v2(path, &c, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK);
+  sqlite3_stmt *st = NULL;
+  AD_CHECK(sqlite3_prepare_v2(c, "SELECT count(*), count(DISTINCT trial_id) FROM points", -1, &st,
+                              NULL) == SQLITE_OK);
+  AD_CHECK(st && sqlite3_step(st) == SQLITE_ROW);
+  AD_CHECK_MSG(sqlite3_column_int(st, 0) == 2 * WRITES && sqlite3_column_int(st, 1) == 2,
+               "%d points in %d trials", sqlite3_column_int(st, 0), sqlite3_column_int(st, 1));
+  sqlite3_finalize(st);
+  sqlite3_close(c);
   g_free(path);
 }
 
