@@ -96,7 +96,8 @@ const char *ad_db_get_actor(const AdDb *db);
 /* Groups several changes made through db into one transaction (all or
  * nothing), e.g. the calibrations of every camera of a session. Levels
  * nest; the outermost ad_db_transaction_end() commits when `ok` was TRUE
- * at every level, and rolls everything back otherwise (returning FALSE).
+ * at every level, and rolls everything back otherwise (returning FALSE,
+ * with error set — also when only an inner level failed).
  * Every API function already runs in its own transaction when called
  * outside one. */
 gboolean ad_db_transaction_begin(AdDb *db, GError **error);

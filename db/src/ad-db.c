@@ -111,6 +111,12 @@ gboolean ad_db_end(AdDb *db, gboolean ok, GError **error)
     return ok;
   if (db->tx_failed) {
     rollback(db);
+    /* The failing step set its own error; the caller who ends with ok =
+     * TRUE must still learn why FALSE comes back. */
+    if (ok)
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_SQLITE,
+                  _("%s: a step of the transaction failed, so none of its changes were saved."),
+                  db->path);
     return FALSE;
   }
   GError *local = NULL;

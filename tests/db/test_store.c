@@ -556,6 +556,37 @@ static void test_second_connection_holds_lock(void)
   g_free(path);
 }
 
+/* An inner step fails inside the caller's transaction, and the caller
+ * still ends it with ok = TRUE: nothing is saved, and the FALSE comes with
+ * an error saying so (GError rule: FALSE always sets it). */
+static void test_failed_inner_step_rolls_back(void)
+{
+  gchar *path = db_test_path("nested.db");
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  AD_CHECK(ad_db_transaction_begin(db, NULL));
+  AdPatient *p = db_test_patient("Rolled Back");
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0);
+  AdSession *s = ad_session_new();
+  s->patient_id = 999999; /* no such patient: this step fails */
+  s->date = g_strdup("2024-01-01");
+  GError *err = NULL;
+  AD_CHECK(ad_session_add(db, s, &err) == 0 && err != NULL);
+  g_clear_error(&err);
+  AD_CHECK(!ad_db_transaction_end(db, TRUE, &err));
+  AD_CHECK_MSG(err != NULL && err->domain == AD_DB_ERROR, "FALSE without an error");
+  g_clear_error(&err);
+  AD_CHECK(ad_patient_count(db, NULL) == 0);
+  /* The connection is usable afterwards. */
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0 && ad_patient_count(db, NULL) == 1);
+  ad_session_free(s);
+  ad_patient_free(p);
+  ad_db_close(db);
+  g_free(path);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_create);
@@ -568,6 +599,7 @@ int main(void)
   AD_TEST_RUN(test_full_disk);
   AD_TEST_RUN(test_read_only_file);
   AD_TEST_RUN(test_second_connection_holds_lock);
+  AD_TEST_RUN(test_failed_inner_step_rolls_back);
   db_test_cleanup();
   return ad_test_finish();
 }
