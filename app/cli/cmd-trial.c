@@ -66,9 +66,13 @@ static int cmd_add(const AdCliGlobal *g, int argc, char **argv)
   if (!ad_cli_parse_double(CMD, "--rate", o[2].value, &t->frame_rate_hz))
     return 2;
   if (o[3].seen) {
-    double frames = 0;
-    if (!ad_cli_parse_double(CMD, "--frames", o[3].value, &frames))
+    /* A whole number: 2.5 is not silently made 2, nor 1e12 an overflow. */
+    guint64 frames = 0;
+    if (!g_ascii_string_to_unsigned(o[3].value, 10, 0, G_MAXINT, &frames, NULL)) {
+      ad_cli_error(CMD, _("--frames: '%s' is not a whole number of frames (0 to %d)"),
+                   o[3].value, G_MAXINT);
       return 2;
+    }
     t->frame_count = (int)frames;
   }
   t->label = o[4].seen ? g_strdup(o[4].value) : NULL;
