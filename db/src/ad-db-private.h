@@ -37,6 +37,11 @@ gboolean ad_db_fail(AdDb *db, GError **error, const char *what);
  * error. The statement is reset afterwards. */
 gboolean ad_db_step_done(AdDb *db, sqlite3_stmt *st, GError **error, const char *what);
 
+/* Runs `sql` (a literal, cached) with ?1 bound to `id`; *out receives the
+ * first column of its one row (a count). FALSE with error otherwise. */
+gboolean ad_db_count(AdDb *db, const char *sql, gint64 id, gint64 *out, GError **error,
+                     const char *what);
+
 /* Runs SQL without parameters (schema scripts, PRAGMAs). */
 gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what);
 

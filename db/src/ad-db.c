@@ -76,6 +76,22 @@ gboolean ad_db_step_done(AdDb *db, sqlite3_stmt *st, GError **error, const char 
   return ok;
 }
 
+gboolean ad_db_count(AdDb *db, const char *sql, gint64 id, gint64 *out, GError **error,
+                     const char *what)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
+  if (!st)
+    return FALSE;
+  sqlite3_bind_int64(st, 1, id);
+  int rc = sqlite3_step(st);
+  if (rc == SQLITE_ROW)
+    *out = sqlite3_column_int64(st, 0);
+  else
+    ad_db_fail(db, error, what);
+  sqlite3_reset(st);
+  return rc == SQLITE_ROW;
+}
+
 gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what)
 {
   if (sqlite3_exec(db->conn, sql, NULL, NULL, NULL) != SQLITE_OK)

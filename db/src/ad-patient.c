@@ -351,17 +351,7 @@ gboolean ad_patient_delete(AdDb *db, gint64 id, GError **error)
 
 static gboolean count_one(AdDb *db, const char *sql, gint64 id, gint64 *out, GError **error)
 {
-  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
-  if (!st)
-    return FALSE;
-  sqlite3_bind_int64(st, 1, id);
-  int rc = sqlite3_step(st);
-  if (rc == SQLITE_ROW)
-    *out = sqlite3_column_int64(st, 0);
-  else
-    ad_db_fail(db, error, _("counting what the patient holds"));
-  sqlite3_reset(st);
-  return rc == SQLITE_ROW;
+  return ad_db_count(db, sql, id, out, error, _("counting what the patient holds"));
 }
 
 gboolean ad_patient_count_contents(AdDb *db, gint64 id, AdDbCounts *c, GError **error)

@@ -179,15 +179,9 @@ GArray *ad_points_get(AdDb *db, gint64 trial_id, gint64 camera_id, GError **erro
 
 gint64 ad_points_count(AdDb *db, gint64 trial_id, GError **error)
 {
-  sqlite3_stmt *st = ad_db_stmt(db, "SELECT count(*) FROM points WHERE trial_id = ?1", error);
-  if (!st)
-    return -1;
-  sqlite3_bind_int64(st, 1, trial_id);
   gint64 n = -1;
-  if (sqlite3_step(st) == SQLITE_ROW)
-    n = sqlite3_column_int64(st, 0);
-  else
-    ad_db_fail(db, error, _("counting the points"));
-  sqlite3_reset(st);
+  if (!ad_db_count(db, "SELECT count(*) FROM points WHERE trial_id = ?1", trial_id, &n, error,
+                   _("counting the points")))
+    return -1;
   return n;
 }
