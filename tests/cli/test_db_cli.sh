@@ -26,6 +26,8 @@ status_is() { # expected status, command...
 }
 has() { grep -qF -- "$2" "$1" || { echo "  '$2' not in $1:" >&2; cat "$1" >&2; return 1; }; }
 
+# No umask to hide a too-open mode: 0600/0700 must come from the program.
+umask 000
 export HOME=$tmp/home XDG_DATA_HOME=$tmp/xdg
 unset ARMDYN_DB
 db=$tmp/a.db

@@ -29,6 +29,8 @@ static gint64 raw_int(const char *path, const char *sql)
 
 static void test_create(void)
 {
+  /* No umask to hide a too-open mode: 0600 must come from the code. */
+  mode_t old_mask = umask(0);
   gchar *path = db_test_path("sub/dir/new.db");
   GError *err = NULL;
   AD_CHECK(ad_db_open(path, AD_DB_OPEN_DEFAULT, &err) == NULL); /* no CREATE: refused */
@@ -39,6 +41,7 @@ static void test_create(void)
   AD_CHECK_MSG(db != NULL, "%s", err ? err->message : "");
   g_clear_error(&err);
   if (!db) {
+    umask(old_mask);
     g_free(path);
     return;
   }
@@ -85,7 +88,11 @@ static void test_create(void)
   AD_CHECK(ad_db_check(db, &problems, NULL));
   AD_CHECK(problems && problems->len == 0);
   g_ptr_array_unref(problems);
+  gchar *shm = g_strconcat(path, "-shm", NULL);
+  AD_CHECK(stat(shm, &sb) == 0 && (sb.st_mode & 0777) == 0600);
+  g_free(shm);
   ad_db_close(db);
+  umask(old_mask);
   g_free(path);
 }
 
