@@ -134,7 +134,10 @@ static int cmd_list(const AdCliGlobal *g, int argc, char **argv)
   if (!db)
     return 1;
   GError *err = NULL;
-  GPtrArray *list = ad_trial_list(db, sid, &err);
+  /* An unknown session is an error, not an empty list: a typo must show. */
+  AdSession *session = ad_session_get(db, sid, &err);
+  GPtrArray *list = session ? ad_trial_list(db, sid, &err) : NULL;
+  ad_session_free(session);
   if (!list) {
     rc = ad_cli_db_fail(CMD, db, NULL, err);
   } else {

@@ -45,6 +45,8 @@ dt=$("$cli" trial add --session "$sid" --kind dynamic --rate 60 --frames 90 --la
   --video "$lab/cam1.csv" --video "$lab/cam2.csv@3")
 check "trial ids" [ -n "$st" ] && [ -n "$dt" ] && [ "$st" != "$dt" ]
 check "trial add needs --kind" status_is 2 "$cli" trial add --session "$sid" --rate 60
+check "trial list of an unknown session" status_is 1 "$cli" trial list --session 999
+check "  says so" has "$tmp/err" "no session 999"
 # --frames is a whole number of frames: no silent truncation, no overflow
 for bad in 2.5 1e12 -3 nan 90x; do
   check "trial add --frames $bad refused" status_is 2 "$cli" trial add --session "$sid" \
