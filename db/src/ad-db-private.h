@@ -57,6 +57,10 @@ gboolean ad_db_end(AdDb *db, gboolean ok, GError **error);
 gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 entity_id,
                      const char *detail, GError **error);
 
+/* Appends `column` to the comma-separated list `changed` when `differs`:
+ * the audit detail of an update ("mass_kg,notes"). */
+void ad_db_note_change(GString *changed, gboolean differs, const char *column);
+
 /* Now in UTC as "YYYY-MM-DDTHH:MM:SSZ" (g_free). */
 gchar *ad_db_now_utc(void);
 

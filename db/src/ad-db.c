@@ -204,6 +204,12 @@ gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 en
   return ad_db_step_done(db, st, error, _("writing the audit log"));
 }
 
+void ad_db_note_change(GString *changed, gboolean differs, const char *column)
+{
+  if (differs)
+    g_string_append_printf(changed, "%s%s", changed->len ? "," : "", column);
+}
+
 /* ---- paths ------------------------------------------------------------- */
 
 gchar *ad_db_default_path(void)

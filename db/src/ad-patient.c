@@ -253,28 +253,22 @@ gint64 ad_patient_add(AdDb *db, AdPatient *p, GError **error)
   return id;
 }
 
-static void note_change(GString *changed, gboolean differs, const char *column)
-{
-  if (differs)
-    g_string_append_printf(changed, "%s%s", changed->len ? "," : "", column);
-}
-
 /* The columns whose value changes, for the audit log ("mass_kg,notes"). */
 static gchar *changed_columns(const AdPatient *a, const AdPatient *b)
 {
   GString *c = g_string_new(NULL);
-  note_change(c, g_strcmp0(a->name, b->name) != 0, "name");
-  note_change(c, g_strcmp0(a->code, b->code && *b->code ? b->code : NULL) != 0, "code");
-  note_change(c, g_strcmp0(a->birth_date, b->birth_date) != 0, "birth_date");
-  note_change(c, a->sex != b->sex, "sex");
-  note_change(c, a->mass_kg != b->mass_kg, "mass_kg");
-  note_change(c, a->height_m != b->height_m, "height_m");
-  note_change(c, a->dominant_side != b->dominant_side, "dominant_side");
-  note_change(c, a->affected_side != b->affected_side, "affected_side");
-  note_change(c, g_strcmp0(a->diagnosis, b->diagnosis) != 0, "diagnosis");
-  note_change(c, g_strcmp0(a->notes, b->notes) != 0, "notes");
-  note_change(c, a->consent != b->consent, "consent");
-  note_change(c, g_strcmp0(a->consent_date, b->consent_date && *b->consent_date ? b->consent_date : NULL) != 0,
+  ad_db_note_change(c, g_strcmp0(a->name, b->name) != 0, "name");
+  ad_db_note_change(c, g_strcmp0(a->code, b->code && *b->code ? b->code : NULL) != 0, "code");
+  ad_db_note_change(c, g_strcmp0(a->birth_date, b->birth_date) != 0, "birth_date");
+  ad_db_note_change(c, a->sex != b->sex, "sex");
+  ad_db_note_change(c, a->mass_kg != b->mass_kg, "mass_kg");
+  ad_db_note_change(c, a->height_m != b->height_m, "height_m");
+  ad_db_note_change(c, a->dominant_side != b->dominant_side, "dominant_side");
+  ad_db_note_change(c, a->affected_side != b->affected_side, "affected_side");
+  ad_db_note_change(c, g_strcmp0(a->diagnosis, b->diagnosis) != 0, "diagnosis");
+  ad_db_note_change(c, g_strcmp0(a->notes, b->notes) != 0, "notes");
+  ad_db_note_change(c, a->consent != b->consent, "consent");
+  ad_db_note_change(c, g_strcmp0(a->consent_date, b->consent_date && *b->consent_date ? b->consent_date : NULL) != 0,
               "consent_date");
   return g_string_free(c, FALSE);
 }

@@ -210,6 +210,21 @@ gint64 ad_session_add(AdDb *db, AdSession *s, GError **error)
   return id;
 }
 
+/* The columns whose value changes, for the audit log ("goal,notes"). */
+static gchar *changed_columns(const AdSession *a, const AdSession *b)
+{
+  GString *c = g_string_new(NULL);
+  ad_db_note_change(c, g_strcmp0(a->date, b->date) != 0, "session_date");
+  ad_db_note_change(c, g_strcmp0(a->workshop, b->workshop) != 0, "workshop");
+  ad_db_note_change(c, g_strcmp0(a->technician, b->technician) != 0, "technician");
+  ad_db_note_change(c, g_strcmp0(a->vehicle, b->vehicle) != 0, "vehicle");
+  ad_db_note_change(c, g_strcmp0(a->goal, b->goal) != 0, "goal");
+  ad_db_note_change(c, g_strcmp0(a->notes, b->notes) != 0, "notes");
+  ad_db_note_change(c, g_strcmp0(a->recommendations, b->recommendations) != 0,
+                    "recommendations");
+  return g_string_free(c, FALSE);
+}
+
 gboolean ad_session_update(AdDb *db, AdSession *s, GError **error)
 {
   if (!ad_session_validate(s, NULL, error))
@@ -225,7 +240,9 @@ gboolean ad_session_update(AdDb *db, AdSession *s, GError **error)
   }
   if (ok)
     ok = check_against_patient(db, s, error);
-  if (ok) {
+  /* Nothing changes: nothing is written, and the audit log stays true. */
+  gchar *changed = ok ? changed_columns(old, s) : NULL;
+  if (ok && *changed) {
     gchar *now = ad_db_now_utc();
     sqlite3_stmt *st = ad_db_stmt(db,
         "UPDATE sessions SET session_date = ?1, workshop = ?2, technician = ?3, vehicle = ?4,"
@@ -237,9 +254,10 @@ gboolean ad_session_update(AdDb *db, AdSession *s, GError **error)
       ok = ad_db_step_done(db, st, error, _("saving the session"));
     }
     g_free(now);
+    if (ok)
+      ok = ad_db_audit(db, "update", "session", s->id, changed, error);
   }
-  if (ok)
-    ok = ad_db_audit(db, "update", "session", s->id, NULL, error);
+  g_free(changed);
   ad_session_free(old);
   if (!ad_db_end(db, ok, error))
     return FALSE;

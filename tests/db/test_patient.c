@@ -555,6 +555,47 @@ static void test_demo(void)
   g_free(path);
 }
 
+/* The audit log says which columns an edit changed — for sessions as for
+ * patients — and an edit that changes nothing writes no entry. */
+static void test_audit_of_edits(void)
+{
+  AdDb *db = fresh_db("audit-edits.db");
+  if (!db)
+    return;
+  AdPatient *p = db_test_patient("Audit Edits");
+  gint64 pid = ad_patient_add(db, p, NULL);
+  AdSession *s = ad_session_new();
+  s->patient_id = pid;
+  s->date = g_strdup("2024-04-04");
+  s->goal = g_strdup("reach");
+  gint64 sid = ad_session_add(db, s, NULL);
+  AD_CHECK(pid > 0 && sid > 0);
+  g_free(s->goal);
+  s->goal = g_strdup("reach further");
+  s->notes = g_strdup("new note");
+  AD_CHECK(ad_session_update(db, s, NULL));
+  AD_CHECK(ad_session_update(db, s, NULL)); /* nothing changes */
+  p->mass_kg = 76.0;
+  AD_CHECK(ad_patient_update(db, p, NULL));
+  AD_CHECK(ad_patient_update(db, p, NULL)); /* nothing changes */
+  GPtrArray *se = ad_audit_list(db, "session", sid, 0, NULL);
+  AD_CHECK_MSG(se && se->len == 2, "%u session entries", se ? se->len : 0);
+  if (se && se->len == 2) {
+    AdAuditEntry *e = se->pdata[0]; /* newest first */
+    AD_CHECK(strcmp(e->action, "update") == 0);
+    AD_CHECK_MSG(g_strcmp0(e->detail, "goal,notes") == 0, "detail '%s'", e->detail);
+  }
+  GPtrArray *pe = ad_audit_list(db, "patient", pid, 0, NULL);
+  AD_CHECK(pe && pe->len == 2 && g_strcmp0(((AdAuditEntry *)pe->pdata[0])->detail, "mass_kg") == 0);
+  if (se)
+    g_ptr_array_unref(se);
+  if (pe)
+    g_ptr_array_unref(pe);
+  ad_session_free(s);
+  ad_patient_free(p);
+  ad_db_close(db);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_round_trip);
@@ -563,6 +604,7 @@ int main(void)
   AD_TEST_RUN(test_search_and_sort);
   AD_TEST_RUN(test_delete_cascade);
   AD_TEST_RUN(test_demo);
+  AD_TEST_RUN(test_audit_of_edits);
   db_test_cleanup();
   return ad_test_finish();
 }
