@@ -34,6 +34,8 @@ int ad_cli_audit(const AdCliGlobal *g, int argc, char **argv)
   } else {
     if (f[0].seen)
       puts("id,at_utc,actor,action,entity,entity_id,detail");
+    else if (log->len == 0)
+      puts(_("No entries."));
     for (guint i = 0; i < log->len; i++) {
       const AdAuditEntry *e = log->pdata[i];
       if (f[0].seen) {

@@ -105,6 +105,8 @@ check "  gone" status_is 1 run session show "$s2"
 check "audit" status_is 0 run audit --entity session --id "$s2" --csv
 check "  insert and delete, by whom" grep -q ",$(id -un),delete,session,$s2," "$tmp/out"
 check "  both" [ "$(wc -l <"$tmp/out")" = 3 ]
+check "audit without entries" status_is 0 run audit --entity patient --id 999
+check "  says so" has "$tmp/out" "No entries."
 check "audit of a patient edit" status_is 0 run audit --entity patient --id 1
 check "  names the fields" has "$tmp/out" "mass_kg,notes"
 
