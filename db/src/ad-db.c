@@ -519,6 +519,12 @@ static gboolean probe(const char *path, AdDbOpenFlags flags, GError **error)
 AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
 {
   g_return_val_if_fail(path && *path, NULL);
+  if (g_file_test(path, G_FILE_TEST_IS_DIR)) {
+    /* SQLite would only say "disk I/O error". */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("%s is a folder, not a database file."), path);
+    return NULL;
+  }
   if (!g_file_test(path, G_FILE_TEST_EXISTS)) {
     if (!(flags & AD_DB_OPEN_CREATE)) {
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: no such database."), path);

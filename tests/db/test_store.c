@@ -96,6 +96,21 @@ static void test_create(void)
   g_free(path);
 }
 
+/* A folder given as the database: a clear refusal naming it. */
+static void test_folder_refused(void)
+{
+  gchar *dir = db_test_path("a-folder.db");
+  AD_CHECK(g_mkdir(dir, 0700) == 0);
+  GError *err = NULL;
+  AD_CHECK(ad_db_open(dir, AD_DB_OPEN_CREATE, &err) == NULL);
+  AD_CHECK(g_error_matches(err, AD_DB_ERROR, AD_DB_ERROR_IO));
+  AD_CHECK_MSG(err && strstr(err->message, dir) && strstr(err->message, "is a folder"), "%s",
+               err ? err->message : "");
+  g_clear_error(&err);
+  g_rmdir(dir);
+  g_free(dir);
+}
+
 static void test_resolve_path(void)
 {
   g_setenv("ARMDYN_DB", "/tmp/from-env.db", TRUE);
@@ -598,6 +613,7 @@ int main(void)
 {
   AD_TEST_RUN(test_create);
   AD_TEST_RUN(test_resolve_path);
+  AD_TEST_RUN(test_folder_refused);
   AD_TEST_RUN(test_refuse_foreign_and_newer);
   AD_TEST_RUN(test_refuse_corrupt);
   AD_TEST_RUN(test_refuse_corrupt_with_wal);
