@@ -37,6 +37,11 @@ gboolean ad_db_fail(AdDb *db, GError **error, const char *what);
  * error. The statement is reset afterwards. */
 gboolean ad_db_step_done(AdDb *db, sqlite3_stmt *st, GError **error, const char *what);
 
+/* Runs `sql` (a literal, cached) with ?1 bound to `id`; *out receives the
+ * first column of its one row (a count). FALSE with error otherwise. */
+gboolean ad_db_count(AdDb *db, const char *sql, gint64 id, gint64 *out, GError **error,
+                     const char *what);
+
 /* Runs SQL without parameters (schema scripts, PRAGMAs). */
 gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what);
 
@@ -51,6 +56,10 @@ gboolean ad_db_end(AdDb *db, gboolean ok, GError **error);
  * "insert", "update" or "delete"; detail may be NULL. */
 gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 entity_id,
                      const char *detail, GError **error);
+
+/* Appends `column` to the comma-separated list `changed` when `differs`:
+ * the audit detail of an update ("mass_kg,notes"). */
+void ad_db_note_change(GString *changed, gboolean differs, const char *column);
 
 /* Now in UTC as "YYYY-MM-DDTHH:MM:SSZ" (g_free). */
 gchar *ad_db_now_utc(void);

@@ -76,6 +76,22 @@ gboolean ad_db_step_done(AdDb *db, sqlite3_stmt *st, GError **error, const char 
   return ok;
 }
 
+gboolean ad_db_count(AdDb *db, const char *sql, gint64 id, gint64 *out, GError **error,
+                     const char *what)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
+  if (!st)
+    return FALSE;
+  sqlite3_bind_int64(st, 1, id);
+  int rc = sqlite3_step(st);
+  if (rc == SQLITE_ROW)
+    *out = sqlite3_column_int64(st, 0);
+  else
+    ad_db_fail(db, error, what);
+  sqlite3_reset(st);
+  return rc == SQLITE_ROW;
+}
+
 gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what)
 {
   if (sqlite3_exec(db->conn, sql, NULL, NULL, NULL) != SQLITE_OK)
@@ -111,6 +127,12 @@ gboolean ad_db_end(AdDb *db, gboolean ok, GError **error)
     return ok;
   if (db->tx_failed) {
     rollback(db);
+    /* The failing step set its own error; the caller who ends with ok =
+     * TRUE must still learn why FALSE comes back. */
+    if (ok)
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_SQLITE,
+                  _("%s: a step of the transaction failed, so none of its changes were saved."),
+                  db->path);
     return FALSE;
   }
   GError *local = NULL;
@@ -180,6 +202,12 @@ gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 en
   ad_db_bind_text(st, 6, detail);
   g_free(now);
   return ad_db_step_done(db, st, error, _("writing the audit log"));
+}
+
+void ad_db_note_change(GString *changed, gboolean differs, const char *column)
+{
+  if (differs)
+    g_string_append_printf(changed, "%s%s", changed->len ? "," : "", column);
 }
 
 /* ---- paths ------------------------------------------------------------- */
@@ -491,6 +519,12 @@ static gboolean probe(const char *path, AdDbOpenFlags flags, GError **error)
 AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
 {
   g_return_val_if_fail(path && *path, NULL);
+  if (g_file_test(path, G_FILE_TEST_IS_DIR)) {
+    /* SQLite would only say "disk I/O error". */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("%s is a folder, not a database file."), path);
+    return NULL;
+  }
   if (!g_file_test(path, G_FILE_TEST_EXISTS)) {
     if (!(flags & AD_DB_OPEN_CREATE)) {
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: no such database."), path);

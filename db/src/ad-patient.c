@@ -253,28 +253,22 @@ gint64 ad_patient_add(AdDb *db, AdPatient *p, GError **error)
   return id;
 }
 
-static void note_change(GString *changed, gboolean differs, const char *column)
-{
-  if (differs)
-    g_string_append_printf(changed, "%s%s", changed->len ? "," : "", column);
-}
-
 /* The columns whose value changes, for the audit log ("mass_kg,notes"). */
 static gchar *changed_columns(const AdPatient *a, const AdPatient *b)
 {
   GString *c = g_string_new(NULL);
-  note_change(c, g_strcmp0(a->name, b->name) != 0, "name");
-  note_change(c, g_strcmp0(a->code, b->code && *b->code ? b->code : NULL) != 0, "code");
-  note_change(c, g_strcmp0(a->birth_date, b->birth_date) != 0, "birth_date");
-  note_change(c, a->sex != b->sex, "sex");
-  note_change(c, a->mass_kg != b->mass_kg, "mass_kg");
-  note_change(c, a->height_m != b->height_m, "height_m");
-  note_change(c, a->dominant_side != b->dominant_side, "dominant_side");
-  note_change(c, a->affected_side != b->affected_side, "affected_side");
-  note_change(c, g_strcmp0(a->diagnosis, b->diagnosis) != 0, "diagnosis");
-  note_change(c, g_strcmp0(a->notes, b->notes) != 0, "notes");
-  note_change(c, a->consent != b->consent, "consent");
-  note_change(c, g_strcmp0(a->consent_date, b->consent_date && *b->consent_date ? b->consent_date : NULL) != 0,
+  ad_db_note_change(c, g_strcmp0(a->name, b->name) != 0, "name");
+  ad_db_note_change(c, g_strcmp0(a->code, b->code && *b->code ? b->code : NULL) != 0, "code");
+  ad_db_note_change(c, g_strcmp0(a->birth_date, b->birth_date) != 0, "birth_date");
+  ad_db_note_change(c, a->sex != b->sex, "sex");
+  ad_db_note_change(c, a->mass_kg != b->mass_kg, "mass_kg");
+  ad_db_note_change(c, a->height_m != b->height_m, "height_m");
+  ad_db_note_change(c, a->dominant_side != b->dominant_side, "dominant_side");
+  ad_db_note_change(c, a->affected_side != b->affected_side, "affected_side");
+  ad_db_note_change(c, g_strcmp0(a->diagnosis, b->diagnosis) != 0, "diagnosis");
+  ad_db_note_change(c, g_strcmp0(a->notes, b->notes) != 0, "notes");
+  ad_db_note_change(c, a->consent != b->consent, "consent");
+  ad_db_note_change(c, g_strcmp0(a->consent_date, b->consent_date && *b->consent_date ? b->consent_date : NULL) != 0,
               "consent_date");
   return g_string_free(c, FALSE);
 }
@@ -351,17 +345,7 @@ gboolean ad_patient_delete(AdDb *db, gint64 id, GError **error)
 
 static gboolean count_one(AdDb *db, const char *sql, gint64 id, gint64 *out, GError **error)
 {
-  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
-  if (!st)
-    return FALSE;
-  sqlite3_bind_int64(st, 1, id);
-  int rc = sqlite3_step(st);
-  if (rc == SQLITE_ROW)
-    *out = sqlite3_column_int64(st, 0);
-  else
-    ad_db_fail(db, error, _("counting what the patient holds"));
-  sqlite3_reset(st);
-  return rc == SQLITE_ROW;
+  return ad_db_count(db, sql, id, out, error, _("counting what the patient holds"));
 }
 
 gboolean ad_patient_count_contents(AdDb *db, gint64 id, AdDbCounts *c, GError **error)

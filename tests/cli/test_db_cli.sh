@@ -26,6 +26,8 @@ status_is() { # expected status, command...
 }
 has() { grep -qF -- "$2" "$1" || { echo "  '$2' not in $1:" >&2; cat "$1" >&2; return 1; }; }
 
+# No umask to hide a too-open mode: 0600/0700 must come from the program.
+umask 000
 export HOME=$tmp/home XDG_DATA_HOME=$tmp/xdg
 unset ARMDYN_DB
 db=$tmp/a.db
@@ -103,6 +105,8 @@ check "  gone" status_is 1 run session show "$s2"
 check "audit" status_is 0 run audit --entity session --id "$s2" --csv
 check "  insert and delete, by whom" grep -q ",$(id -un),delete,session,$s2," "$tmp/out"
 check "  both" [ "$(wc -l <"$tmp/out")" = 3 ]
+check "audit without entries" status_is 0 run audit --entity patient --id 999
+check "  says so" has "$tmp/out" "No entries."
 check "audit of a patient edit" status_is 0 run audit --entity patient --id 1
 check "  names the fields" has "$tmp/out" "mass_kg,notes"
 

@@ -29,6 +29,8 @@ static gint64 raw_int(const char *path, const char *sql)
 
 static void test_create(void)
 {
+  /* No umask to hide a too-open mode: 0600 must come from the code. */
+  mode_t old_mask = umask(0);
   gchar *path = db_test_path("sub/dir/new.db");
   GError *err = NULL;
   AD_CHECK(ad_db_open(path, AD_DB_OPEN_DEFAULT, &err) == NULL); /* no CREATE: refused */
@@ -39,6 +41,7 @@ static void test_create(void)
   AD_CHECK_MSG(db != NULL, "%s", err ? err->message : "");
   g_clear_error(&err);
   if (!db) {
+    umask(old_mask);
     g_free(path);
     return;
   }
@@ -85,8 +88,27 @@ static void test_create(void)
   AD_CHECK(ad_db_check(db, &problems, NULL));
   AD_CHECK(problems && problems->len == 0);
   g_ptr_array_unref(problems);
+  gchar *shm = g_strconcat(path, "-shm", NULL);
+  AD_CHECK(stat(shm, &sb) == 0 && (sb.st_mode & 0777) == 0600);
+  g_free(shm);
   ad_db_close(db);
+  umask(old_mask);
   g_free(path);
+}
+
+/* A folder given as the database: a clear refusal naming it. */
+static void test_folder_refused(void)
+{
+  gchar *dir = db_test_path("a-folder.db");
+  AD_CHECK(g_mkdir(dir, 0700) == 0);
+  GError *err = NULL;
+  AD_CHECK(ad_db_open(dir, AD_DB_OPEN_CREATE, &err) == NULL);
+  AD_CHECK(g_error_matches(err, AD_DB_ERROR, AD_DB_ERROR_IO));
+  AD_CHECK_MSG(err && strstr(err->message, dir) && strstr(err->message, "is a folder"), "%s",
+               err ? err->message : "");
+  g_clear_error(&err);
+  g_rmdir(dir);
+  g_free(dir);
 }
 
 static void test_resolve_path(void)
@@ -556,10 +578,42 @@ static void test_second_connection_holds_lock(void)
   g_free(path);
 }
 
+/* An inner step fails inside the caller's transaction, and the caller
+ * still ends it with ok = TRUE: nothing is saved, and the FALSE comes with
+ * an error saying so (GError rule: FALSE always sets it). */
+static void test_failed_inner_step_rolls_back(void)
+{
+  gchar *path = db_test_path("nested.db");
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  AD_CHECK(ad_db_transaction_begin(db, NULL));
+  AdPatient *p = db_test_patient("Rolled Back");
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0);
+  AdSession *s = ad_session_new();
+  s->patient_id = 999999; /* no such patient: this step fails */
+  s->date = g_strdup("2024-01-01");
+  GError *err = NULL;
+  AD_CHECK(ad_session_add(db, s, &err) == 0 && err != NULL);
+  g_clear_error(&err);
+  AD_CHECK(!ad_db_transaction_end(db, TRUE, &err));
+  AD_CHECK_MSG(err != NULL && err->domain == AD_DB_ERROR, "FALSE without an error");
+  g_clear_error(&err);
+  AD_CHECK(ad_patient_count(db, NULL) == 0);
+  /* The connection is usable afterwards. */
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0 && ad_patient_count(db, NULL) == 1);
+  ad_session_free(s);
+  ad_patient_free(p);
+  ad_db_close(db);
+  g_free(path);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_create);
   AD_TEST_RUN(test_resolve_path);
+  AD_TEST_RUN(test_folder_refused);
   AD_TEST_RUN(test_refuse_foreign_and_newer);
   AD_TEST_RUN(test_refuse_corrupt);
   AD_TEST_RUN(test_refuse_corrupt_with_wal);
@@ -568,6 +622,7 @@ int main(void)
   AD_TEST_RUN(test_full_disk);
   AD_TEST_RUN(test_read_only_file);
   AD_TEST_RUN(test_second_connection_holds_lock);
+  AD_TEST_RUN(test_failed_inner_step_rolls_back);
   db_test_cleanup();
   return ad_test_finish();
 }
