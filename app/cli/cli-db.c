@@ -6,6 +6,14 @@
 AdDb *ad_cli_db_open(const char *command, const AdCliGlobal *g, AdDbOpenFlags flags)
 {
   gchar *path = ad_db_resolve_path(g->db_path);
+  if (!(flags & AD_DB_OPEN_CREATE) && !g_file_test(path, G_FILE_TEST_EXISTS)) {
+    /* Reading never creates a file: a mistyped --db must not look like an
+     * empty store. */
+    ad_cli_error(command, _("%s: no database there yet — check --db or ARMDYN_DB; "
+                            "'armdyn-cli patient add' creates one"), path);
+    g_free(path);
+    return NULL;
+  }
   GError *err = NULL;
   AdDb *db = ad_db_open(path, flags, &err);
   if (!db)

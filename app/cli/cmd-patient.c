@@ -221,7 +221,7 @@ static int cmd_list(const AdCliGlobal *g, int argc, char **argv, gboolean search
   gint64 limit = 0;
   if (o[1].seen && !ad_cli_parse_id(CMD, "--limit", o[1].value, &limit))
     return 2;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -258,7 +258,7 @@ static int cmd_show(const AdCliGlobal *g, int argc, char **argv)
   }
   if (!ad_cli_parse_id(CMD, "show", pos[0], &id))
     return 2;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -320,7 +320,7 @@ static int cmd_edit(const AdCliGlobal *g, int argc, char **argv)
   }
   if (!ad_cli_parse_id(CMD, "edit", pos[0], &id))
     return 2;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -352,7 +352,7 @@ static int cmd_delete(const AdCliGlobal *g, int argc, char **argv)
   }
   if (!ad_cli_parse_id(CMD, "delete", pos[0], &id))
     return 2;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;

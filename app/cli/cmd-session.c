@@ -91,7 +91,7 @@ static int cmd_add(const AdCliGlobal *g, int argc, char **argv)
   s->date = g_date_time_format(now, "%Y-%m-%d");
   g_date_time_unref(now);
   apply(s, o);
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -119,7 +119,7 @@ static int cmd_list(const AdCliGlobal *g, int argc, char **argv)
   }
   if (!ad_cli_parse_id(CMD, "--patient", o[0].value, &pid))
     return 2;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -175,7 +175,7 @@ static int cmd_show(const AdCliGlobal *g, int argc, char **argv)
   int rc = get_id(argc, argv, NULL, 0, f, 1, "show", &id);
   if (rc)
     return rc;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -214,7 +214,7 @@ static int cmd_edit(const AdCliGlobal *g, int argc, char **argv)
   int rc = get_id(argc, argv, o + 1, N_OPTS - 1, NULL, 0, "edit", &id);
   if (rc)
     return rc;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -236,7 +236,7 @@ static int cmd_delete(const AdCliGlobal *g, int argc, char **argv)
   int rc = get_id(argc, argv, NULL, 0, f, 1, "delete", &id);
   if (rc)
     return rc;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;

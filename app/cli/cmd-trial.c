@@ -77,7 +77,7 @@ static int cmd_add(const AdCliGlobal *g, int argc, char **argv)
   }
   t->label = o[4].seen ? g_strdup(o[4].value) : NULL;
   t->notes = o[5].seen ? g_strdup(o[5].value) : NULL;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;
@@ -130,7 +130,7 @@ static int cmd_list(const AdCliGlobal *g, int argc, char **argv)
   }
   if (!ad_cli_parse_id(CMD, "--session", o[0].value, &sid))
     return 2;
-  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_CREATE);
+  AdDb *db = ad_cli_db_open(CMD, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
   GError *err = NULL;

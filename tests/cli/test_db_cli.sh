@@ -33,6 +33,13 @@ unset ARMDYN_DB
 db=$tmp/a.db
 run() { "$cli" --db "$db" "$@"; }
 
+# reading never creates a store: a mistyped --db is an error, not an empty list
+check "list on a missing file refused" status_is 1 "$cli" --db "$tmp/typo.db" patient list
+check "  says so" has "$tmp/err" "no database there yet"
+check "  and creates nothing" [ ! -e "$tmp/typo.db" ]
+check "session list on a missing file refused" status_is 1 "$cli" --db "$tmp/typo.db" session list --patient 1
+check "  and creates nothing" [ ! -e "$tmp/typo.db" ]
+
 # add prints the new id
 id1=$(run patient add --name "José Müller" --birth 1970-01-02 --sex M --mass 80.5 --height 1.8 \
   --diagnosis 'stroke, "left"' --dominant right --affected left)
