@@ -640,6 +640,11 @@ static gboolean level_reached(gpointer p)
          !ad_worker_bar_is_busy(ad_window_get_worker_bar(w->win));
 }
 
+static gboolean worker_idle(gpointer p)
+{
+  return !ad_worker_bar_is_busy(ad_window_get_worker_bar(p));
+}
+
 static void test_window(void)
 {
   AdApplication *app = ad_application_new();
@@ -666,6 +671,29 @@ static void test_window(void)
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "new-patient"));
   AD_CHECK(!gtk_widget_get_visible(GTK_WIDGET(ad_window_get_worker_bar(win))) ||
            !gtk_revealer_get_reveal_child(GTK_REVEALER(ad_window_get_worker_bar(win))));
+
+  /* A file that is not a database, opened with nothing else open: the
+   * welcome page says why, and no dialog is stacked over it. */
+  g_autofree char *foreign = g_build_filename(tmp_dir, "foreign.db", NULL);
+  AD_CHECK(g_file_set_contents(foreign, "Patient list exported from another program\n"
+                               "Rossi;Mario;1950-01-01\n", -1, NULL));
+  {
+    g_autoptr(GFile) ffile = g_file_new_for_path(foreign);
+    ad_window_open_file(win, ffile);
+    spin_for(0.1);
+    spin_until(worker_idle, win, 10.0);
+    AD_CHECK(g_strcmp0(ad_window_get_level(win), "welcome") == 0);
+    AD_CHECK(ad_window_get_db(win) == NULL);
+    AD_CHECK_MSG(g_strcmp0(ad_window_get_welcome_title(win), "Cannot Open the Database") == 0,
+                 "welcome title %s", ad_window_get_welcome_title(win));
+    int n_dialogs = 0;
+    GList *tops = gtk_window_list_toplevels();
+    for (GList *l = tops; l; l = l->next)
+      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
+        n_dialogs++;
+    g_list_free(tops);
+    AD_CHECK_MSG(n_dialogs == 0, "%d message dialogs over the welcome page", n_dialogs);
+  }
 
   /* A store with one patient and a session, opened as a file. */
   g_autofree char *path = g_build_filename(tmp_dir, "window.db", NULL);
