@@ -98,9 +98,24 @@ char *ad_today_iso(void)
   return g_date_time_format(now, "%Y-%m-%d");
 }
 
-const char *ad_sex_label(AdSex sex)
+char *ad_format_patient_summary(AdSex sex, const char *birth, int age)
 {
-  return sex == AD_SEX_MALE ? _("Male") : _("Female");
+  /* Whole sentences per sex, never a sex label glued in: languages such as
+   * Italian agree "born" with it (nata / nato). */
+  if (age < 0)
+    return sex == AD_SEX_MALE ? g_strdup_printf(_("Male · born %s"), birth)
+                              : g_strdup_printf(_("Female · born %s"), birth);
+  if (sex == AD_SEX_MALE)
+    /* Translators: a male patient's line under his name; %s is the birth
+     * date, %d the age in years. */
+    return g_strdup_printf(ngettext("Male · born %s, %d year old", "Male · born %s, %d years old",
+                                    (unsigned long)age),
+                           birth, age);
+  /* Translators: a female patient's line under her name; %s is the birth
+   * date, %d the age in years. */
+  return g_strdup_printf(ngettext("Female · born %s, %d year old",
+                                  "Female · born %s, %d years old", (unsigned long)age),
+                         birth, age);
 }
 
 const char *ad_side_label(AdPatientSide side)

@@ -30,8 +30,12 @@ gboolean ad_parse_number(const char *text, double *value);
 /* Today's local date as "YYYY-MM-DD". */
 char *ad_today_iso(void);
 
+/* The line under a patient's name: sex, birth date (already formatted,
+ * e.g. by ad_format_date) and the age in years, or without the age when
+ * `age` < 0. A whole translated sentence per sex. Free with g_free. */
+char *ad_format_patient_summary(AdSex sex, const char *birth, int age);
+
 /* Translated names (static strings, not to be freed). */
-const char *ad_sex_label(AdSex sex);
 const char *ad_side_label(AdPatientSide side);
 
 G_END_DECLS

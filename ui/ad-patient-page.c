@@ -149,11 +149,7 @@ gboolean ad_patient_page_load(AdPatientPage *self, AdDb *db, gint64 id, GError *
   gtk_label_set_text(self->name_label, p->name);
   g_autofree char *birth = ad_format_date(p->birth_date);
   int age = ad_age_years(p->birth_date);
-  g_autofree char *summary =
-      age >= 0 ? g_strdup_printf(ngettext("%s · born %s, %d year old", "%s · born %s, %d years old",
-                                          age),
-                                 ad_sex_label(p->sex), birth, age)
-               : g_strdup_printf(_("%s · born %s"), ad_sex_label(p->sex), birth);
+  g_autofree char *summary = ad_format_patient_summary(p->sex, birth, age);
   gtk_label_set_text(self->summary_label, summary);
 
   GList *children = gtk_container_get_children(GTK_CONTAINER(self->details_grid));

@@ -148,6 +148,13 @@ static void test_format(void)
   AD_CHECK_MSG(ad_age_years(iso40) == 40, "%s: %d", iso40, ad_age_years(iso40));
   AD_CHECK_MSG(ad_age_years(iso39) == 39, "%s: %d", iso39, ad_age_years(iso39));
   AD_CHECK(ad_age_years("garbage") == -1);
+  /* The line under a patient's name: one sentence per sex, singular at 1. */
+  g_autofree char *f48 = ad_format_patient_summary(AD_SEX_FEMALE, "1978-04-12", 48);
+  AD_CHECK_MSG(g_strcmp0(f48, "Female · born 1978-04-12, 48 years old") == 0, "%s", f48);
+  g_autofree char *m1 = ad_format_patient_summary(AD_SEX_MALE, "2025-01-02", 1);
+  AD_CHECK_MSG(g_strcmp0(m1, "Male · born 2025-01-02, 1 year old") == 0, "%s", m1);
+  g_autofree char *mx = ad_format_patient_summary(AD_SEX_MALE, "—", -1);
+  AD_CHECK_MSG(g_strcmp0(mx, "Male · born —") == 0, "%s", mx);
   double v = 0;
   AD_CHECK(ad_parse_number(" 72,5 ", &v) && v == 72.5);
   AD_CHECK(ad_parse_number("1.68", &v) && v == 1.68);
