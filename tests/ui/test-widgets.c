@@ -727,6 +727,13 @@ static void test_window(void)
   AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "new-patient"));
   AD_CHECK(ad_patient_list_get_n_rows(ad_window_get_patient_list(win)) == 1);
   AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(win)), "Patients") == 0);
+  /* The list's columns scroll instead of widening the window: the window
+   * fits half of a 1366 px laptop screen (GNOME side-by-side tiling). */
+  {
+    int min_w = 0, nat_w = 0;
+    gtk_widget_get_preferred_width(GTK_WIDGET(win), &min_w, &nat_w);
+    AD_CHECK_MSG(min_w <= 683, "the patients window is at least %d px wide", min_w);
+  }
   /* The file is now the most recent database. */
   GSettings *settings = ad_application_get_settings(app);
   g_auto(GStrv) recent = g_settings_get_strv(settings, AD_SETTINGS_RECENT_DATABASES);
