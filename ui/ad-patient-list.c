@@ -264,6 +264,38 @@ gint64 ad_patient_list_get_row_id(AdPatientList *self, guint i)
   return id;
 }
 
+gboolean ad_patient_list_focus_patient(AdPatientList *self, gint64 id)
+{
+  g_return_val_if_fail(AD_IS_PATIENT_LIST(self), FALSE);
+  GtkTreeModel *model = GTK_TREE_MODEL(self->store);
+  GtkTreeIter iter;
+  for (gboolean ok = gtk_tree_model_get_iter_first(model, &iter); ok;
+       ok = gtk_tree_model_iter_next(model, &iter)) {
+    gint64 row_id = 0;
+    gtk_tree_model_get(model, &iter, COL_ID, &row_id, -1);
+    if (row_id != id)
+      continue;
+    g_autoptr(GtkTreePath) path = gtk_tree_model_get_path(model, &iter);
+    gtk_tree_view_set_cursor(self->tree, path, NULL, FALSE);
+    gtk_tree_view_scroll_to_cell(self->tree, path, NULL, FALSE, 0.0f, 0.0f);
+    gtk_widget_grab_focus(GTK_WIDGET(self->tree));
+    return TRUE;
+  }
+  return FALSE;
+}
+
+gint64 ad_patient_list_get_cursor_id(AdPatientList *self)
+{
+  g_return_val_if_fail(AD_IS_PATIENT_LIST(self), 0);
+  g_autoptr(GtkTreePath) path = NULL;
+  gtk_tree_view_get_cursor(self->tree, &path, NULL);
+  GtkTreeIter iter;
+  gint64 id = 0;
+  if (path && gtk_tree_model_get_iter(GTK_TREE_MODEL(self->store), &iter, path))
+    gtk_tree_model_get(GTK_TREE_MODEL(self->store), &iter, COL_ID, &id, -1);
+  return id;
+}
+
 char *ad_patient_list_get_row_name(AdPatientList *self, guint i)
 {
   g_return_val_if_fail(AD_IS_PATIENT_LIST(self), NULL);

@@ -44,6 +44,11 @@ void ad_patient_list_set_search_text(AdPatientList *self, const char *text);
 /* Rows listed now and the id and name of row `i` (for tests). */
 guint ad_patient_list_get_n_rows(AdPatientList *self);
 gint64 ad_patient_list_get_row_id(AdPatientList *self, guint i);
+/* Puts the keyboard cursor (and the focus) on the listed row of patient
+ * `id`; FALSE, and nothing moved, when that patient is not listed. */
+gboolean ad_patient_list_focus_patient(AdPatientList *self, gint64 id);
+/* The patient id of the cursor row, or 0 when there is none. */
+gint64 ad_patient_list_get_cursor_id(AdPatientList *self);
 char *ad_patient_list_get_row_name(AdPatientList *self, guint i); /* g_free */
 
 /* The sort in force and a way to change it (as a column click does). */

@@ -424,9 +424,14 @@ void ad_window_go_back(AdWindow *self)
     else
       gtk_stack_set_visible_child_name(self->stack, "patients");
   } else if (g_strcmp0(level, "patient") == 0) {
-    /* The patient may have changed: the list shows it as it is now. */
+    /* The patient may have changed: the list shows it as it is now, with
+     * the keyboard on the patient just left. */
+    const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
+    gint64 id = p ? p->id : 0;
     ad_patient_list_refresh(self->patient_list, NULL);
     gtk_stack_set_visible_child_name(self->stack, "patients");
+    if (id > 0)
+      ad_patient_list_focus_patient(self->patient_list, id);
   }
   update_header(self);
 }

@@ -768,6 +768,11 @@ static void test_window(void)
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "patients") == 0);
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "go-back"));
+  /* Back on the list, the keyboard is on the patient just left (Enter
+   * opens it again, arrows move on), not lost. */
+  AD_CHECK_MSG(ad_patient_list_get_cursor_id(ad_window_get_patient_list(win)) == id,
+               "cursor on %" G_GINT64_FORMAT ", not %" G_GINT64_FORMAT,
+               ad_patient_list_get_cursor_id(ad_window_get_patient_list(win)), id);
 
   /* Preferences write GSettings through their widgets. */
   AdPreferences *prefs = ad_preferences_new(GTK_WINDOW(win), settings);
