@@ -647,6 +647,24 @@ static gboolean level_reached(gpointer p)
          !ad_worker_bar_is_busy(ad_window_get_worker_bar(w->win));
 }
 
+/* The last visible message dialog (error or confirmation), or NULL; their
+ * number in `*n` when `n` is not NULL. */
+static GtkWidget *visible_message_dialog(int *n)
+{
+  GtkWidget *found = NULL;
+  int count = 0;
+  GList *tops = gtk_window_list_toplevels();
+  for (GList *l = tops; l; l = l->next)
+    if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data)) {
+      found = l->data;
+      count++;
+    }
+  g_list_free(tops);
+  if (n)
+    *n = count;
+  return found;
+}
+
 static gboolean worker_idle(gpointer p)
 {
   return !ad_worker_bar_is_busy(ad_window_get_worker_bar(p));
@@ -694,11 +712,7 @@ static void test_window(void)
     AD_CHECK_MSG(g_strcmp0(ad_window_get_welcome_title(win), "Cannot Open the Database") == 0,
                  "welcome title %s", ad_window_get_welcome_title(win));
     int n_dialogs = 0;
-    GList *tops = gtk_window_list_toplevels();
-    for (GList *l = tops; l; l = l->next)
-      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
-        n_dialogs++;
-    g_list_free(tops);
+    visible_message_dialog(&n_dialogs);
     AD_CHECK_MSG(n_dialogs == 0, "%d message dialogs over the welcome page", n_dialogs);
   }
 
@@ -794,12 +808,7 @@ static void test_window(void)
     if (!GTK_IS_BUTTON(del))
       break;
     gtk_button_clicked(GTK_BUTTON(del));
-    GtkWidget *confirm = NULL;
-    GList *tops = gtk_window_list_toplevels();
-    for (GList *l = tops; l; l = l->next)
-      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
-        confirm = l->data;
-    g_list_free(tops);
+    GtkWidget *confirm = visible_message_dialog(NULL);
     AD_CHECK(confirm != NULL);
     if (!confirm)
       break;
@@ -821,12 +830,7 @@ static void test_window(void)
   for (int attempt = 0; attempt < 2; attempt++) {
     AD_CHECK(ad_window_show_patient(win, id));
     g_action_group_activate_action(G_ACTION_GROUP(win), "delete-patient", NULL);
-    GtkWidget *confirm = NULL;
-    GList *tops = gtk_window_list_toplevels();
-    for (GList *l = tops; l; l = l->next)
-      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
-        confirm = l->data;
-    g_list_free(tops);
+    GtkWidget *confirm = visible_message_dialog(NULL);
     AD_CHECK(confirm != NULL);
     if (!confirm)
       break;
