@@ -148,6 +148,13 @@ static void test_format(void)
   AD_CHECK_MSG(ad_age_years(iso40) == 40, "%s: %d", iso40, ad_age_years(iso40));
   AD_CHECK_MSG(ad_age_years(iso39) == 39, "%s: %d", iso39, ad_age_years(iso39));
   AD_CHECK(ad_age_years("garbage") == -1);
+  /* The line under a patient's name: one sentence per sex, singular at 1. */
+  g_autofree char *f48 = ad_format_patient_summary(AD_SEX_FEMALE, "1978-04-12", 48);
+  AD_CHECK_MSG(g_strcmp0(f48, "Female · born 1978-04-12, 48 years old") == 0, "%s", f48);
+  g_autofree char *m1 = ad_format_patient_summary(AD_SEX_MALE, "2025-01-02", 1);
+  AD_CHECK_MSG(g_strcmp0(m1, "Male · born 2025-01-02, 1 year old") == 0, "%s", m1);
+  g_autofree char *mx = ad_format_patient_summary(AD_SEX_MALE, "—", -1);
+  AD_CHECK_MSG(g_strcmp0(mx, "Male · born —") == 0, "%s", mx);
   double v = 0;
   AD_CHECK(ad_parse_number(" 72,5 ", &v) && v == 72.5);
   AD_CHECK(ad_parse_number("1.68", &v) && v == 1.68);
@@ -640,6 +647,29 @@ static gboolean level_reached(gpointer p)
          !ad_worker_bar_is_busy(ad_window_get_worker_bar(w->win));
 }
 
+/* The last visible message dialog (error or confirmation), or NULL; their
+ * number in `*n` when `n` is not NULL. */
+static GtkWidget *visible_message_dialog(int *n)
+{
+  GtkWidget *found = NULL;
+  int count = 0;
+  GList *tops = gtk_window_list_toplevels();
+  for (GList *l = tops; l; l = l->next)
+    if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data)) {
+      found = l->data;
+      count++;
+    }
+  g_list_free(tops);
+  if (n)
+    *n = count;
+  return found;
+}
+
+static gboolean worker_idle(gpointer p)
+{
+  return !ad_worker_bar_is_busy(ad_window_get_worker_bar(p));
+}
+
 static void test_window(void)
 {
   AdApplication *app = ad_application_new();
@@ -667,6 +697,25 @@ static void test_window(void)
   AD_CHECK(!gtk_widget_get_visible(GTK_WIDGET(ad_window_get_worker_bar(win))) ||
            !gtk_revealer_get_reveal_child(GTK_REVEALER(ad_window_get_worker_bar(win))));
 
+  /* A file that is not a database, opened with nothing else open: the
+   * welcome page says why, and no dialog is stacked over it. */
+  g_autofree char *foreign = g_build_filename(tmp_dir, "foreign.db", NULL);
+  AD_CHECK(g_file_set_contents(foreign, "Patient list exported from another program\n"
+                               "Rossi;Mario;1950-01-01\n", -1, NULL));
+  {
+    g_autoptr(GFile) ffile = g_file_new_for_path(foreign);
+    ad_window_open_file(win, ffile);
+    spin_for(0.1);
+    spin_until(worker_idle, win, 10.0);
+    AD_CHECK(g_strcmp0(ad_window_get_level(win), "welcome") == 0);
+    AD_CHECK(ad_window_get_db(win) == NULL);
+    AD_CHECK_MSG(g_strcmp0(ad_window_get_welcome_title(win), "Cannot Open the Database") == 0,
+                 "welcome title %s", ad_window_get_welcome_title(win));
+    int n_dialogs = 0;
+    visible_message_dialog(&n_dialogs);
+    AD_CHECK_MSG(n_dialogs == 0, "%d message dialogs over the welcome page", n_dialogs);
+  }
+
   /* A store with one patient and a session, opened as a file. */
   g_autofree char *path = g_build_filename(tmp_dir, "window.db", NULL);
   {
@@ -692,6 +741,13 @@ static void test_window(void)
   AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "new-patient"));
   AD_CHECK(ad_patient_list_get_n_rows(ad_window_get_patient_list(win)) == 1);
   AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(win)), "Patients") == 0);
+  /* The list's columns scroll instead of widening the window: the window
+   * fits half of a 1366 px laptop screen (GNOME side-by-side tiling). */
+  {
+    int min_w = 0, nat_w = 0;
+    gtk_widget_get_preferred_width(GTK_WIDGET(win), &min_w, &nat_w);
+    AD_CHECK_MSG(min_w <= 683, "the patients window is at least %d px wide", min_w);
+  }
   /* The file is now the most recent database. */
   GSettings *settings = ad_application_get_settings(app);
   g_auto(GStrv) recent = g_settings_get_strv(settings, AD_SETTINGS_RECENT_DATABASES);
@@ -726,6 +782,11 @@ static void test_window(void)
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "patients") == 0);
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "go-back"));
+  /* Back on the list, the keyboard is on the patient just left (Enter
+   * opens it again, arrows move on), not lost. */
+  AD_CHECK_MSG(ad_patient_list_get_cursor_id(ad_window_get_patient_list(win)) == id,
+               "cursor on %" G_GINT64_FORMAT ", not %" G_GINT64_FORMAT,
+               ad_patient_list_get_cursor_id(ad_window_get_patient_list(win)), id);
 
   /* Preferences write GSettings through their widgets. */
   AdPreferences *prefs = ad_preferences_new(GTK_WINDOW(win), settings);
@@ -747,12 +808,7 @@ static void test_window(void)
     if (!GTK_IS_BUTTON(del))
       break;
     gtk_button_clicked(GTK_BUTTON(del));
-    GtkWidget *confirm = NULL;
-    GList *tops = gtk_window_list_toplevels();
-    for (GList *l = tops; l; l = l->next)
-      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
-        confirm = l->data;
-    g_list_free(tops);
+    GtkWidget *confirm = visible_message_dialog(NULL);
     AD_CHECK(confirm != NULL);
     if (!confirm)
       break;
@@ -774,12 +830,7 @@ static void test_window(void)
   for (int attempt = 0; attempt < 2; attempt++) {
     AD_CHECK(ad_window_show_patient(win, id));
     g_action_group_activate_action(G_ACTION_GROUP(win), "delete-patient", NULL);
-    GtkWidget *confirm = NULL;
-    GList *tops = gtk_window_list_toplevels();
-    for (GList *l = tops; l; l = l->next)
-      if (GTK_IS_MESSAGE_DIALOG(l->data) && gtk_widget_get_visible(l->data))
-        confirm = l->data;
-    g_list_free(tops);
+    GtkWidget *confirm = visible_message_dialog(NULL);
     AD_CHECK(confirm != NULL);
     if (!confirm)
       break;
