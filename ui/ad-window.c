@@ -192,37 +192,16 @@ static void set_db(AdWindow *self, AdDb *db)
   update_header(self);
 }
 
-/* The welcome page in its error state: the reason of the failed open, then
- * what the technician can do next (the page's buttons). */
-static void show_open_error(AdWindow *self, const GError *error)
-{
-  gtk_label_set_text(self->welcome_title, _("Cannot Open the Database"));
-  /* Translators: %s is the reason a database file could not be opened; the
-   * buttons under this text open the demo, an empty or another database. */
-  g_autofree char *text = g_strdup_printf(_("%s\n\nOpen another database file, start an empty "
-                                            "one, or look around in the demo database."),
-                                          error->message);
-  gtk_label_set_text(self->welcome_text, text);
-}
-
 static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
 {
   AdWindow *self = user_data;
   g_autoptr(GError) error = NULL;
   AdDb *db = ad_worker_bar_finish(AD_WORKER_BAR(source), result, &error);
   if (!db) {
-    gboolean cancelled = g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED);
-    if (self->db) {
-      /* The patients stay in view: the reason comes in a dialog over them. */
-      if (!cancelled)
-        ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
-    } else {
-      /* Nothing else is open: the welcome page itself says what went wrong
-       * and offers the ways on, instead of a dialog stacked over it. */
-      if (!cancelled)
-        show_open_error(self, error);
+    if (!g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
+      ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
+    if (!self->db)
       gtk_stack_set_visible_child_name(self->stack, "welcome");
-    }
     update_header(self);
     g_object_unref(self);
     return;
@@ -371,12 +350,6 @@ static void update_header(AdWindow *self)
     set_titles(self, "ArmDyn", NULL);
     set_primary(self, NULL, NULL, NULL);
   }
-}
-
-const char *ad_window_get_welcome_title(AdWindow *self)
-{
-  g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
-  return gtk_label_get_text(self->welcome_title);
 }
 
 const char *ad_window_get_level(AdWindow *self)

@@ -43,10 +43,6 @@ char *ad_window_demo_path(void);
 /* The open store (transfer none) or NULL. */
 AdDb *ad_window_get_db(AdWindow *self);
 
-/* The welcome page's title: "Welcome to ArmDyn", or "Cannot Open the
- * Database" after a failed open with no database open. Owned by the window. */
-const char *ad_window_get_welcome_title(AdWindow *self);
-
 /* Levels: "welcome", "patients", "patient", "session". */
 const char *ad_window_get_level(AdWindow *self);
 gboolean ad_window_show_patient(AdWindow *self, gint64 patient_id);

@@ -1,9 +1,7 @@
 #!/usr/bin/env bash
-# A damaged or foreign file given to `armdyn --db` is refused without a
-# crash: with nothing else open, the welcome page itself says "Cannot Open
-# the Database" and why (no dialog stacked over the page; the page's text is
-# checked by tests/ui/test-widgets.c), the window stays usable, the
-# application quits normally and the file is left byte for byte as it was.
+# A damaged or foreign file given to `armdyn --db` gives an error dialog
+# (not a crash), the window stays usable, the application quits normally
+# and the file is left byte for byte as it was.
 # usage: e2e-corrupt.sh ARMDYN DB_PROBE
 set -uo pipefail
 . "$(dirname "$0")/xdo.sh"
@@ -36,14 +34,15 @@ for f in damaged foreign other; do
   before=$(sha256sum "$file" | cut -d' ' -f1)
   "$app" --db "$file" &
   pid=$!
+  dlg=$(find_window '^Cannot Open the Database$')
+  [ -n "$dlg" ] || fail "$f: no error dialog appeared"
+  kill -0 "$pid" 2>/dev/null || fail "$f: the application died"
+  sleep 0.3
+  import -window root "$out/e2e-corrupt-$f.png"
+  xdotool windowfocus --sync "$dlg"
+  xdotool key Return
   win=$(find_window '^ArmDyn$')
   [ -n "$win" ] || fail "$f: the main window is not on its welcome page after the error"
-  # the check of the file runs in a worker: give it time to finish.
-  sleep 1.5
-  kill -0 "$pid" 2>/dev/null || fail "$f: the application died"
-  [ -z "$(find_window '^Cannot Open the Database$' 1)" ] ||
-    fail "$f: a dialog covers the welcome page"
-  import -window root "$out/e2e-corrupt-$f.png"
   xdotool windowfocus --sync "$win"
   xdotool key ctrl+q
   for i in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
@@ -52,5 +51,5 @@ for f in damaged foreign other; do
   [ "$rc" -eq 0 ] || fail "$f: the application exited with status $rc"
   after=$(sha256sum "$file" | cut -d' ' -f1)
   [ "$before" = "$after" ] || fail "$f: the file was changed"
-  echo "ok: $f file refused on the welcome page, file untouched"
+  echo "ok: $f file refused with a dialog, file untouched"
 done

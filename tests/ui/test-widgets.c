@@ -697,8 +697,8 @@ static void test_window(void)
   AD_CHECK(!gtk_widget_get_visible(GTK_WIDGET(ad_window_get_worker_bar(win))) ||
            !gtk_revealer_get_reveal_child(GTK_REVEALER(ad_window_get_worker_bar(win))));
 
-  /* A file that is not a database, opened with nothing else open: the
-   * welcome page says why, and no dialog is stacked over it. */
+  /* A file that is not a database, opened with nothing else open: an
+   * error dialog says why (issue 6), the file is not taken, no crash. */
   g_autofree char *foreign = g_build_filename(tmp_dir, "foreign.db", NULL);
   AD_CHECK(g_file_set_contents(foreign, "Patient list exported from another program\n"
                                "Rossi;Mario;1950-01-01\n", -1, NULL));
@@ -709,11 +709,11 @@ static void test_window(void)
     spin_until(worker_idle, win, 10.0);
     AD_CHECK(g_strcmp0(ad_window_get_level(win), "welcome") == 0);
     AD_CHECK(ad_window_get_db(win) == NULL);
-    AD_CHECK_MSG(g_strcmp0(ad_window_get_welcome_title(win), "Cannot Open the Database") == 0,
-                 "welcome title %s", ad_window_get_welcome_title(win));
     int n_dialogs = 0;
-    visible_message_dialog(&n_dialogs);
-    AD_CHECK_MSG(n_dialogs == 0, "%d message dialogs over the welcome page", n_dialogs);
+    GtkWidget *dialog = visible_message_dialog(&n_dialogs);
+    AD_CHECK_MSG(n_dialogs == 1, "%d message dialogs", n_dialogs);
+    if (dialog)
+      gtk_widget_destroy(dialog);
   }
 
   /* A store with one patient and a session, opened as a file. */
