@@ -23,6 +23,25 @@ AdDb *ad_cli_db_open(const char *command, const AdCliGlobal *g, AdDbOpenFlags fl
   return db;
 }
 
+int ad_cli_dispatch(const char *command, const AdCliGlobal *g, int argc, char **argv,
+                    const AdCliSubcommand *subs, gsize n_subs, void (*usage)(FILE *out))
+{
+  if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+    usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  for (int i = 2; i < argc; i++)
+    if (strcmp(argv[i], "--help") == 0) {
+      usage(stdout);
+      return 0;
+    }
+  for (gsize i = 0; i < n_subs; i++)
+    if (strcmp(argv[1], subs[i].name) == 0)
+      return subs[i].fn(g, argc, argv);
+  ad_cli_error(command, _("unknown subcommand '%s' (see --help)"), argv[1]);
+  return 2;
+}
+
 int ad_cli_db_fail(const char *command, AdDb *db, const char *path, GError *error)
 {
   const char *file = db ? ad_db_get_path(db) : path;

@@ -37,6 +37,18 @@ int ad_cli_parse(const char *command, int argc, char **argv, int first, AdCliOpt
                  gsize n_opts, AdCliOpt *flags, gsize n_flags, const char **positional,
                  int max_positional, int *n_positional);
 
+/* One subcommand of a command with subcommands ("patient add"). */
+typedef struct {
+  const char *name;  /* "add" */
+  AdCliCommandFn fn; /* gets the whole argv: argv[0] the command, argv[1] the subcommand */
+} AdCliSubcommand;
+
+/* Runs the subcommand named by argv[1]. No subcommand: usage on stderr,
+ * exit 2; --help or -h as the subcommand, or --help anywhere after it:
+ * usage on stdout, exit 0; an unknown subcommand: a usage error, exit 2. */
+int ad_cli_dispatch(const char *command, const AdCliGlobal *g, int argc, char **argv,
+                    const AdCliSubcommand *subs, gsize n_subs, void (*usage)(FILE *out));
+
 /* Strict number parsing for options: FALSE (after a usage message) when
  * `text` is not entirely a number. */
 gboolean ad_cli_parse_double(const char *command, const char *option, const char *text,

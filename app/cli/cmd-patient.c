@@ -374,30 +374,21 @@ static int cmd_delete(const AdCliGlobal *g, int argc, char **argv)
   return rc;
 }
 
+static int cmd_list_all(const AdCliGlobal *g, int argc, char **argv)
+{
+  return cmd_list(g, argc, argv, FALSE);
+}
+
+static int cmd_search(const AdCliGlobal *g, int argc, char **argv)
+{
+  return cmd_list(g, argc, argv, TRUE);
+}
+
 int ad_cli_patient(const AdCliGlobal *g, int argc, char **argv)
 {
-  if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-    usage(argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
-  }
-  for (int i = 2; i < argc; i++)
-    if (strcmp(argv[i], "--help") == 0) {
-      usage(stdout);
-      return 0;
-    }
-  const char *sub = argv[1];
-  if (strcmp(sub, "add") == 0)
-    return cmd_add(g, argc, argv);
-  if (strcmp(sub, "list") == 0)
-    return cmd_list(g, argc, argv, FALSE);
-  if (strcmp(sub, "search") == 0)
-    return cmd_list(g, argc, argv, TRUE);
-  if (strcmp(sub, "show") == 0)
-    return cmd_show(g, argc, argv);
-  if (strcmp(sub, "edit") == 0)
-    return cmd_edit(g, argc, argv);
-  if (strcmp(sub, "delete") == 0)
-    return cmd_delete(g, argc, argv);
-  ad_cli_error(CMD, _("unknown subcommand '%s' (see --help)"), sub);
-  return 2;
+  static const AdCliSubcommand subs[] = {
+    {"add", cmd_add},   {"list", cmd_list_all}, {"search", cmd_search},
+    {"show", cmd_show}, {"edit", cmd_edit},     {"delete", cmd_delete},
+  };
+  return ad_cli_dispatch(CMD, g, argc, argv, subs, G_N_ELEMENTS(subs), usage);
 }

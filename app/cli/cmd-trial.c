@@ -188,19 +188,9 @@ static int cmd_list(const AdCliGlobal *g, int argc, char **argv)
 
 int ad_cli_trial(const AdCliGlobal *g, int argc, char **argv)
 {
-  if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-    usage(argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
-  }
-  for (int i = 2; i < argc; i++)
-    if (strcmp(argv[i], "--help") == 0) {
-      usage(stdout);
-      return 0;
-    }
-  if (strcmp(argv[1], "add") == 0)
-    return cmd_add(g, argc, argv);
-  if (strcmp(argv[1], "list") == 0)
-    return cmd_list(g, argc, argv);
-  ad_cli_error(CMD, _("unknown subcommand '%s' (see --help)"), argv[1]);
-  return 2;
+  static const AdCliSubcommand subs[] = {
+    {"add", cmd_add},
+    {"list", cmd_list},
+  };
+  return ad_cli_dispatch(CMD, g, argc, argv, subs, G_N_ELEMENTS(subs), usage);
 }
