@@ -48,6 +48,22 @@ static gboolean invalid_if_constraint(GError **error, const char *what, const ch
   }
   return FALSE;
 }
+/* Inserts the (name, description) head row of a protocol or a cube with
+ * `sql`; returns its id, or 0 with error set. Inside the caller's
+ * transaction. */
+static gint64 insert_named(AdDb *db, const char *sql, const char *name, const char *description,
+                           const char *what, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
+  if (!st)
+    return 0;
+  ad_db_bind_text(st, 1, name);
+  ad_db_bind_text(st, 2, description);
+  if (!ad_db_step_done(db, st, error, what))
+    return 0;
+  return sqlite3_last_insert_rowid(db->conn);
+}
+
 
 gint64 ad_marker_protocol_add(AdDb *db, AdMarkerProtocol *p, GError **error)
 {
@@ -65,20 +81,12 @@ gint64 ad_marker_protocol_add(AdDb *db, AdMarkerProtocol *p, GError **error)
   }
   if (!ad_db_begin(db, error))
     return 0;
-  sqlite3_stmt *st = ad_db_stmt(db, "INSERT INTO marker_protocols (name, description)"
-                                    " VALUES (?1, ?2)", error);
-  gboolean ok = st != NULL;
-  gint64 id = 0;
-  if (ok) {
-    ad_db_bind_text(st, 1, p->name);
-    ad_db_bind_text(st, 2, p->description);
-    ok = ad_db_step_done(db, st, error, _("saving the protocol"));
-  }
-  if (ok)
-    id = sqlite3_last_insert_rowid(db->conn);
+  gint64 id = insert_named(db, "INSERT INTO marker_protocols (name, description) VALUES (?1, ?2)",
+                           p->name, p->description, _("saving the protocol"), error);
+  gboolean ok = id > 0;
   for (guint i = 0; ok && i < p->markers->len; i++) {
     const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, i);
-    st = ad_db_stmt(db, "INSERT INTO protocol_markers (protocol_id, marker_index, label, segment,"
+    sqlite3_stmt *st = ad_db_stmt(db, "INSERT INTO protocol_markers (protocol_id, marker_index, label, segment,"
                         " role) VALUES (?1, ?2, ?3, ?4, ?5)", error);
     ok = st != NULL;
     if (ok) {
@@ -219,20 +227,12 @@ gint64 ad_cube_definition_add(AdDb *db, AdCubeDefinition *c, GError **error)
   }
   if (!ad_db_begin(db, error))
     return 0;
-  sqlite3_stmt *st = ad_db_stmt(db, "INSERT INTO cube_definitions (name, description)"
-                                    " VALUES (?1, ?2)", error);
-  gboolean ok = st != NULL;
-  gint64 id = 0;
-  if (ok) {
-    ad_db_bind_text(st, 1, c->name);
-    ad_db_bind_text(st, 2, c->description);
-    ok = ad_db_step_done(db, st, error, _("saving the cube"));
-  }
-  if (ok)
-    id = sqlite3_last_insert_rowid(db->conn);
+  gint64 id = insert_named(db, "INSERT INTO cube_definitions (name, description) VALUES (?1, ?2)",
+                           c->name, c->description, _("saving the cube"), error);
+  gboolean ok = id > 0;
   for (guint i = 0; ok && i < c->points->len; i++) {
     const AdCubePoint *p = &g_array_index(c->points, AdCubePoint, i);
-    st = ad_db_stmt(db, "INSERT INTO cube_points (cube_id, point_index, label, x_m, y_m, z_m)"
+    sqlite3_stmt *st = ad_db_stmt(db, "INSERT INTO cube_points (cube_id, point_index, label, x_m, y_m, z_m)"
                         " VALUES (?1, ?2, ?3, ?4, ?5, ?6)", error);
     ok = st != NULL;
     if (ok) {
