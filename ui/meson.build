@@ -12,18 +12,19 @@ ui_resources = gnome.compile_resources('ad-resources',
   c_name: 'ad_resources')
 
 ui_sources = files(
-  'ad-application.c',
-  'ad-format.c',
-  'ad-message.c',
-  'ad-patient-dialog.c',
-  'ad-patient-list.c',
-  'ad-patient-page.c',
-  'ad-preferences.c',
-  'ad-session-dialog.c',
-  'ad-session-page.c',
-  'ad-session-state.c',
-  'ad-window.c',
-  'ad-worker-bar.c',
+  'shell/ad-application.c',
+  'shell/ad-format.c',
+  'shell/ad-message.c',
+  'shell/ad-patient-dialog.c',
+  'shell/ad-patient-list.c',
+  'shell/ad-patient-page.c',
+  'shell/ad-preferences.c',
+  'shell/ad-session-dialog.c',
+  'shell/ad-session-page.c',
+  'shell/ad-session-state.c',
+  'shell/ad-step-screen.c',
+  'shell/ad-window.c',
+  'shell/ad-worker-bar.c',
 )
 
 # The generated resource bundle is one long string literal: pedantic C
@@ -34,7 +35,7 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: config_inc,
+  include_directories: [config_inc, include_directories('shell')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
@@ -43,5 +44,5 @@ ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.'),
+  include_directories: include_directories('.', 'shell'),
   dependencies: [gtk_dep, db_dep])

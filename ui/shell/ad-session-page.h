@@ -3,9 +3,9 @@
  * A sidebar of the steps of DESIGN §1 — Calibration, Static trial, Dynamic
  * trials, Analysis, Report — each with its state (to do, done, needs
  * attention: an icon of its own shape, never colour alone) and a one-line
- * reason, and the step's screen beside it. Until the screens of the later
- * issues exist, each step shows a page that says what it will hold; they
- * plug in with ad_session_page_set_step_widget().
+ * reason, and the step's screen beside it. A screen is an AdStepScreen
+ * (ad-step-screen.h) named in the table of steps in ad-session-page.c; a
+ * step without one shows a page that says what it will hold.
  */
 #ifndef AD_SESSION_PAGE_H
 #define AD_SESSION_PAGE_H
@@ -40,6 +40,13 @@ GtkWidget *ad_session_page_new(void);
  * (transfer none), resets the steps to their states and shows the first
  * step that is not done. */
 gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError **error);
+
+/* Unloads the step screens (before the store closes). */
+void ad_session_page_unload(AdSessionPage *self);
+
+/* Reads the steps' states and reasons again from the store, keeping the
+ * step shown (a screen calls this through "store-changed"). */
+gboolean ad_session_page_refresh_states(AdSessionPage *self, GError **error);
 
 const AdSession *ad_session_page_get_session(AdSessionPage *self); /* owned, may be NULL */
 const AdPatient *ad_session_page_get_patient(AdSessionPage *self); /* owned, may be NULL */

@@ -10,6 +10,7 @@
 
 #include "ad-format.h"
 #include "ad-session-state.h"
+#include "ad-step-screen.h"
 
 #include <glib/gi18n.h>
 
@@ -19,6 +20,9 @@ typedef struct {
   const char *icon;      /* symbolic icon of the step */
   const char *holds;     /* N_(): what the page will hold */
   const char *todo_reason; /* N_(): why it is to do at the start */
+  /* The step's screen (an AdStepScreen), or NULL for a page that says
+   * what the screen will hold. */
+  GtkWidget *(*screen_new)(void);
 } StepInfo;
 
 static const StepInfo steps[AD_N_STEPS] = {
@@ -69,6 +73,7 @@ struct _AdSessionPage {
   Step step[AD_N_STEPS];
   AdSession *session; /* owned */
   AdPatient *patient; /* owned */
+  AdDb *db;           /* transfer none: the window's store while a session is shown */
 };
 
 G_DEFINE_FINAL_TYPE(AdSessionPage, ad_session_page, GTK_TYPE_BOX)
@@ -224,6 +229,41 @@ static void on_step_selected(AdSessionPage *self, GtkListBoxRow *row, GtkListBox
       gtk_stack_set_visible_child(self->step_stack, self->step[i].page);
 }
 
+static void unload_screens(AdSessionPage *self)
+{
+  for (int i = 0; i < AD_N_STEPS; i++)
+    if (AD_IS_STEP_SCREEN(self->step[i].page))
+      ad_step_screen_unload(AD_STEP_SCREEN(self->step[i].page));
+  self->db = NULL;
+}
+
+void ad_session_page_unload(AdSessionPage *self)
+{
+  g_return_if_fail(AD_IS_SESSION_PAGE(self));
+  unload_screens(self);
+}
+
+gboolean ad_session_page_refresh_states(AdSessionPage *self, GError **error)
+{
+  g_return_val_if_fail(AD_IS_SESSION_PAGE(self), FALSE);
+  if (!self->db || !self->session)
+    return TRUE;
+  AdStepStatus status[AD_N_STEPS] = {{AD_STEP_STATE_TODO, NULL}};
+  if (!ad_session_state_compute(self->db, self->session->id, status, error))
+    return FALSE;
+  for (int i = 0; i < AD_N_STEPS; i++)
+    ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
+  ad_step_status_clear(status);
+  return TRUE;
+}
+
+static void on_store_changed(AdSessionPage *self, AdStepScreen *screen)
+{
+  g_autoptr(GError) error = NULL;
+  if (!ad_session_page_refresh_states(self, &error))
+    g_warning("cannot read the session's steps again: %s", error->message);
+}
+
 gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError **error)
 {
   g_return_val_if_fail(AD_IS_SESSION_PAGE(self), FALSE);
@@ -248,6 +288,12 @@ gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError *
   for (int i = 0; i < AD_N_STEPS; i++)
     ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
   ad_step_status_clear(status);
+  unload_screens(self);
+  self->db = db;
+  for (int i = 0; i < AD_N_STEPS; i++)
+    if (AD_IS_STEP_SCREEN(self->step[i].page) &&
+        !ad_step_screen_load(AD_STEP_SCREEN(self->step[i].page), db, id, error))
+      return FALSE;
   int first = 0;
   /* The first step that is not done is what to do next. */
   while (first < AD_N_STEPS - 1 && self->step[first].state == AD_STEP_STATE_DONE)
@@ -268,6 +314,12 @@ const AdPatient *ad_session_page_get_patient(AdSessionPage *self)
   return self->patient;
 }
 
+static void ad_session_page_dispose(GObject *object)
+{
+  unload_screens(AD_SESSION_PAGE(object));
+  G_OBJECT_CLASS(ad_session_page_parent_class)->dispose(object);
+}
+
 static void ad_session_page_finalize(GObject *object)
 {
   AdSessionPage *self = AD_SESSION_PAGE(object);
@@ -279,6 +331,7 @@ static void ad_session_page_finalize(GObject *object)
 static void ad_session_page_class_init(AdSessionPageClass *klass)
 {
   GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
+  G_OBJECT_CLASS(klass)->dispose = ad_session_page_dispose;
   G_OBJECT_CLASS(klass)->finalize = ad_session_page_finalize;
   gtk_widget_class_set_template_from_resource(wc, APP_RESOURCE_PATH "/ui/ad-session-page.ui");
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_list);
@@ -291,7 +344,10 @@ static void ad_session_page_init(AdSessionPage *self)
   gtk_widget_init_template(GTK_WIDGET(self));
   for (int i = 0; i < AD_N_STEPS; i++) {
     gtk_container_add(GTK_CONTAINER(self->step_list), make_row(self, (AdSessionStep)i));
-    self->step[i].page = make_placeholder((AdSessionStep)i);
+    GtkWidget *screen = steps[i].screen_new ? steps[i].screen_new() : NULL;
+    self->step[i].page = screen ? screen : make_placeholder((AdSessionStep)i);
+    if (screen && AD_IS_STEP_SCREEN(screen))
+      g_signal_connect_swapped(screen, "store-changed", G_CALLBACK(on_store_changed), self);
     gtk_stack_add_named(self->step_stack, self->step[i].page, steps[i].id);
     ad_session_page_set_step_state(self, (AdSessionStep)i, AD_STEP_STATE_TODO,
                                    _(steps[i].todo_reason));

@@ -179,6 +179,7 @@ static gboolean on_first_frame(GtkWidget *widget, cairo_t *cr, gpointer user_dat
 static void set_db(AdWindow *self, AdDb *db)
 {
   ad_patient_list_set_db(self->patient_list, NULL);
+  ad_session_page_unload(self->session_page);
   ad_db_close(self->db);
   self->db = db;
   ad_patient_list_set_db(self->patient_list, db);
@@ -856,6 +857,8 @@ static void ad_window_dispose(GObject *object)
   g_clear_handle_id(&self->notification_timeout, g_source_remove);
   if (self->patient_list)
     ad_patient_list_set_db(self->patient_list, NULL);
+  if (self->session_page)
+    ad_session_page_unload(self->session_page);
   g_clear_pointer(&self->db, ad_db_close);
   if (self->settings)
     g_signal_handlers_disconnect_by_data(self->settings, self);
