@@ -9,6 +9,7 @@
  * byte-identical.
  */
 #include "ad-db-private.h"
+#include "ad-patient.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -416,8 +417,19 @@ static gboolean identify(AdDb *db, gboolean *is_new, GError **error)
   return TRUE;
 }
 
+/* ad_fold(text): the search key of a text (ad_text_fold), for the
+ * migration that re-keys the patients when the folding rules change. */
+static void sql_fold(sqlite3_context *ctx, int argc, sqlite3_value **argv)
+{
+  gchar *folded = ad_text_fold((const char *)sqlite3_value_text(argv[0]));
+  sqlite3_result_text(ctx, folded, -1, g_free);
+}
+
 static gboolean configure(AdDb *db, GError **error)
 {
+  if (sqlite3_create_function(db->conn, "ad_fold", 1, SQLITE_UTF8 | SQLITE_DETERMINISTIC, NULL,
+                              sql_fold, NULL, NULL) != SQLITE_OK)
+    return ad_db_fail(db, error, _("configuring the connection"));
   sqlite3_stmt *st = ad_db_stmt(db, "PRAGMA journal_mode = WAL", error);
   if (!st)
     return FALSE;

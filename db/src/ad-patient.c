@@ -438,6 +438,11 @@ GPtrArray *ad_patient_search(AdDb *db, const char *text, AdPatientSort sort, gbo
   for (gchar **q = words; *q && w < SEARCH_WORDS; q++)
     if (**q)
       ad_db_bind_text(st, ++w, *q);
+  /* Only punctuation typed ("%", "'"): it matches nobody, not everybody. */
+  gchar *typed = g_strstrip(g_strdup(text ? text : ""));
+  if (w == 0 && *typed)
+    ad_db_bind_text(st, ++w, "\n\n");
+  g_free(typed);
   for (int i = w + 1; i <= SEARCH_WORDS; i++)
     ad_db_bind_text(st, i, "");
   /* A number also finds the patient with that id. */

@@ -236,11 +236,18 @@ static const char schema_v4[] =
   "CREATE INDEX patients_by_last_session_desc ON patients"
   "  (last_session_date IS NULL, last_session_date DESC, id DESC);";
 
+/* Version 5: the search key also ignores punctuation (`obrien` finds
+ * O'Brien, `annamaria` Anna-Maria): every patient is keyed again with the
+ * folding of this version (ad_fold, registered on every connection). */
+static const char schema_v5[] =
+  "UPDATE patients SET search_key = ad_fold(name) || char(10) || ad_fold(code);";
+
 /* ISO C limits string literals to 4095 characters: a step is a list. */
 static const char *const step_v1[] = {schema_v1, NULL};
 static const char *const step_v2[] = {schema_v2_measuring, schema_v2_points, schema_v2_data, NULL};
 static const char *const step_v3[] = {schema_v3, NULL};
 static const char *const step_v4[] = {schema_v4, NULL};
+static const char *const step_v5[] = {schema_v5, NULL};
 
 const char *const *ad_db_schema_step(int version)
 {
@@ -249,6 +256,7 @@ const char *const *ad_db_schema_step(int version)
   case 2: return step_v2;
   case 3: return step_v3;
   case 4: return step_v4;
+  case 5: return step_v5;
   default: return NULL;
   }
 }

@@ -1,5 +1,5 @@
-/* ad-text.c — text rules of the store: the accent- and case-insensitive
- * search key, side names, and the validation helpers that name the field
+/* ad-text.c — text rules of the store: the accent-, case- and
+ * punctuation-insensitive search key, side names, and the validation helpers that name the field
  * in their message. No SQL here.
  */
 #include "ad-db-private.h"
@@ -24,7 +24,6 @@ static const char *fold_special(gunichar c)
   case 0x0142: return "l";  /* ł */
   case 0x0153: return "oe"; /* œ */
   case 0x0167: return "t";  /* ŧ */
-  case 0x2019: return "'";  /* right single quotation mark, as in O’Brien */
   default: return NULL;
   }
 }
@@ -45,6 +44,15 @@ gchar *ad_text_fold(const char *text)
     case G_UNICODE_NON_SPACING_MARK:
     case G_UNICODE_SPACING_MARK:
     case G_UNICODE_ENCLOSING_MARK:
+    /* Punctuation is typed or left out at will (O'Brien, O’Brien,
+     * OBrien; Anna-Maria; R-77): the key has none. */
+    case G_UNICODE_CONNECT_PUNCTUATION:
+    case G_UNICODE_DASH_PUNCTUATION:
+    case G_UNICODE_CLOSE_PUNCTUATION:
+    case G_UNICODE_FINAL_PUNCTUATION:
+    case G_UNICODE_INITIAL_PUNCTUATION:
+    case G_UNICODE_OTHER_PUNCTUATION:
+    case G_UNICODE_OPEN_PUNCTUATION:
       continue;
     default:
       break;

@@ -254,7 +254,8 @@ static void test_fold(void)
     {"José MUÑOZ", "jose munoz"}, {"Jose\xcc\x81", "jose"}, {"Straße", "strasse"},
     {"Ødegård", "odegard"}, {"Łukasz Żółć", "lukasz zolc"}, {"Ærø", "aero"},
     {"İstanbul", "istanbul"}, {"Dvořák", "dvorak"}, {"Nguyễn", "nguyen"},
-    {"O\xe2\x80\x99" "Brien", "o'brien"},
+    {"O\xe2\x80\x99" "Brien", "obrien"}, {"O'Brien", "obrien"}, {"Anna-Maria", "annamaria"},
+    {"R-77/b", "r77b"}, {"Dr. (Ugo) Rossi", "dr ugo rossi"},
   };
   for (gsize i = 0; i < G_N_ELEMENTS(cases); i++) {
     gchar *f = ad_text_fold(cases[i].in);
@@ -301,6 +302,7 @@ static void test_search_and_sort(void)
     {"jose", jose, zoe}, {"MULLER", jose, anna}, {"müll", jose, bob}, {"JOSÉ müller", jose, zoe},
     {"muller jose", jose, zoe}, {"zoe odegard", zoe, jose}, {"ØDEGÅRD", zoe, anna},
     {"rossi anna", anna, bob}, {"o'neil", bob, jose}, {"  ROSSI  ", anna, zoe},
+    {"oneil", bob, jose}, {"O\xe2\x80\x99Neil", bob, anna}, {"bob o-neil", bob, zoe},
   };
   for (gsize i = 0; i < G_N_ELEMENTS(cases); i++) {
     GPtrArray *r = ad_patient_search(db, cases[i].query, AD_PATIENT_SORT_NAME, FALSE, 0, NULL);

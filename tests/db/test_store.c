@@ -338,6 +338,12 @@ static void test_migrations(void)
       AD_CHECK(p && strcmp(p->name, "Ada O'Old") == 0 && p->mass_kg == 55.5 &&
                g_strcmp0(p->last_session_date, "2020-02-02") == 0);
       ad_patient_free(p);
+      /* Keyed again by v5's folding: found without the apostrophe. */
+      GPtrArray *hits = ad_patient_search(db, "ooLD", AD_PATIENT_SORT_NAME, FALSE, 0, NULL);
+      AD_CHECK_MSG(hits && hits->len == 1, "from v%d: 'oold' finds %u patients", version,
+                   hits ? hits->len : 0);
+      if (hits)
+        g_ptr_array_unref(hits);
       AdSession *s = ad_session_get(db, 3, NULL);
       AD_CHECK(s && strcmp(s->goal, "old goal") == 0 && s->recommendations == NULL);
       ad_session_free(s);
