@@ -13,7 +13,7 @@ cd "$src" || exit 1
 grep -v '^\s*#' po/POTFILES.in | sed '/^\s*$/d' > "$tmp/files"
 while read -r f; do [ -f "$f" ] || { echo "FAIL: po/POTFILES.in lists $f, which does not exist"; exit 1; }; done < "$tmp/files"
 # Every source file that marks strings is listed.
-missing=$(grep -lE '\b(N?_|ngettext)\(' app/*/*.c ui/*.c db/src/*.c 2>/dev/null | sort | comm -23 - <(sort "$tmp/files"))
+missing=$(grep -lE '\b(N?_|ngettext)\(' app/*/*.c ui/*.c ui/*/*.c db/src/*.c 2>/dev/null | sort | comm -23 - <(sort "$tmp/files"))
 [ -z "$missing" ] || { echo "FAIL: files with translatable strings missing from po/POTFILES.in:"; echo "$missing"; exit 1; }
 
 xgettext --package-name=armdyn --from-code=UTF-8 --add-comments \

@@ -183,6 +183,19 @@ static void test_dialog_fresh_form(void)
                gtk_window_get_title(GTK_WINDOW(d)));
   GtkWidget *save = gtk_dialog_get_widget_for_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
   AD_CHECK(save && !gtk_widget_get_sensitive(save));
+  /* ...and says why: the blank Sex choice has a quiet hint from the start,
+   * and the insensitive Save button's tooltip names what is missing. */
+  const char *sex = ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_SEX);
+  AD_CHECK_MSG(sex && strstr(sex, "Choose the sex"), "sex hint: %s", sex ? sex : "(none)");
+  g_autofree char *why = save ? gtk_widget_get_tooltip_text(save) : NULL;
+  AD_CHECK_MSG(why && g_str_has_prefix(why, "Not ready to save: "), "save tooltip: %s",
+               why ? why : "(none)");
+  /* Once everything is valid, Save has no such tooltip and Sex no hint. */
+  fill_valid(GTK_WIDGET(d));
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_SEX) == NULL);
+  g_autofree char *none = gtk_widget_get_tooltip_text(save);
+  AD_CHECK_MSG(none == NULL, "tooltip of a valid form: %s", none);
   gtk_widget_destroy(GTK_WIDGET(d));
 }
 

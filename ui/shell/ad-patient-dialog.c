@@ -44,6 +44,7 @@ struct _AdPatientDialog {
   gint64 patient_id; /* 0 for a new patient */
   AdPatient *original; /* read-only fields kept for editing, may be NULL */
   gboolean valid;
+  gchar *problem[N_FIELDS]; /* the store's message of each field, owned */
 };
 
 G_DEFINE_FINAL_TYPE(AdPatientDialog, ad_patient_dialog, GTK_TYPE_DIALOG)
@@ -109,6 +110,19 @@ static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboo
 static void show_field_error(Field *f, const char *message)
 {
   GtkStyleContext *ctx = gtk_widget_get_style_context(f->input);
+  GtkStyleContext *label_ctx = gtk_widget_get_style_context(GTK_WIDGET(f->error));
+  /* A blank choice has no placeholder text to say it is wanted: before it
+   * is touched its reason shows as a quiet hint, not as an error. */
+  gboolean hint = message && !f->touched && GTK_IS_COMBO_BOX(f->input) &&
+                  f->field == AD_PATIENT_FIELD_SEX;
+  if (hint) {
+    gtk_label_set_text(f->error, message);
+    gtk_widget_show(GTK_WIDGET(f->error));
+    gtk_style_context_add_class(label_ctx, "dim-label");
+    gtk_style_context_remove_class(ctx, "error");
+    return;
+  }
+  gtk_style_context_remove_class(label_ctx, "dim-label");
   if (message && f->touched) {
     gtk_label_set_text(f->error, message);
     gtk_widget_show(GTK_WIDGET(f->error));
@@ -124,6 +138,25 @@ static void show_field_error(Field *f, const char *message)
   }
 }
 
+/* What is wrong with field i of the form, or NULL. The text stays valid
+ * until the next call (it may live in self->problem). */
+static const char *first_problem(AdPatientDialog *self, const AdPatient *p, int i,
+                                 gboolean mass_ok, gboolean height_ok, gboolean sex_ok)
+{
+  if (i == FIELD_MASS && !mass_ok)
+    return _("Enter the body mass as a number of kilograms, e.g. 72.5.");
+  if (i == FIELD_HEIGHT && !height_ok)
+    return _("Enter the height as a number of metres, e.g. 1.68.");
+  if (i == FIELD_SEX && !sex_ok)
+    return _("Choose the sex: it selects the anthropometric tables.");
+  g_autoptr(GError) error = NULL;
+  if (ad_patient_validate_field(p, self->fields[i].field, &error))
+    return NULL;
+  g_free(self->problem[i]);
+  self->problem[i] = g_strdup(error ? error->message : _("This value is not valid."));
+  return self->problem[i];
+}
+
 static void validate(AdPatientDialog *self)
 {
   gboolean mass_ok, height_ok, sex_ok;
@@ -131,22 +164,23 @@ static void validate(AdPatientDialog *self)
   gboolean all_valid = TRUE;
   for (int i = 0; i < N_FIELDS; i++) {
     Field *f = &self->fields[i];
-    g_autoptr(GError) error = NULL;
-    const char *message = NULL;
-    if (i == FIELD_MASS && !mass_ok)
-      message = _("Enter the body mass as a number of kilograms, e.g. 72.5.");
-    else if (i == FIELD_HEIGHT && !height_ok)
-      message = _("Enter the height as a number of metres, e.g. 1.68.");
-    else if (i == FIELD_SEX && !sex_ok)
-      message = _("Choose the sex: it selects the anthropometric tables.");
-    else if (!ad_patient_validate_field(p, f->field, &error))
-      message = error ? error->message : _("This value is not valid.");
+    const char *message = first_problem(self, p, i, mass_ok, height_ok, sex_ok);
     if (message)
       all_valid = FALSE;
     show_field_error(f, message);
   }
   self->valid = all_valid;
   gtk_widget_set_sensitive(self->save_button, all_valid);
+  /* Why Save is insensitive, on the button itself (shown on hover). */
+  g_autofree char *why = NULL;
+  for (int i = 0; i < N_FIELDS && !all_valid && !why; i++) {
+    const char *m = first_problem(self, p, i, mass_ok, height_ok, sex_ok);
+    if (m)
+      /* Translators: tooltip of the insensitive Save button; %s is the
+       * sentence that says what is missing or wrong. */
+      why = g_strdup_printf(_("Not ready to save: %s"), m);
+  }
+  gtk_widget_set_tooltip_text(self->save_button, why);
 }
 
 static void on_field_changed(AdPatientDialog *self, GtkWidget *widget)
@@ -201,6 +235,8 @@ static void ad_patient_dialog_finalize(GObject *object)
 {
   AdPatientDialog *self = AD_PATIENT_DIALOG(object);
   ad_patient_free(self->original);
+  for (int i = 0; i < N_FIELDS; i++)
+    g_free(self->problem[i]);
   G_OBJECT_CLASS(ad_patient_dialog_parent_class)->finalize(object);
 }
 
