@@ -15,6 +15,7 @@
 #include "ad-patient-dialog.h"
 #include "ad-patient-list.h"
 #include "ad-preferences.h"
+#include "ad-session-dialog.h"
 #include "ad-session-page.h"
 #include "ad-session-state.h"
 #include "ad-settings.h"
@@ -683,6 +684,76 @@ static gboolean worker_idle(gpointer p)
   return !ad_worker_bar_is_busy(ad_window_get_worker_bar(p));
 }
 
+static GtkWidget *visible_session_dialog(void)
+{
+  GtkWidget *found = NULL;
+  GList *all = gtk_window_list_toplevels();
+  for (GList *l = all; l; l = l->next)
+    if (AD_IS_SESSION_DIALOG(l->data) && gtk_widget_get_visible(l->data))
+      found = l->data;
+  g_list_free(all);
+  return found;
+}
+
+/* Session editing in the window (issue 12): Edit Session… (Ctrl+E at this
+ * level) opens the form filled in; what is saved is what was typed, and
+ * the recommendations, which the form does not show, stay as they were. */
+static void edit_session_in_window(AdWindow *win, gint64 session_id)
+{
+  AdDb *db = ad_window_get_db(win);
+  g_autoptr(AdSession) before = ad_session_get(db, session_id, NULL);
+  AD_CHECK(before != NULL);
+  if (!before)
+    return;
+  g_free(before->recommendations);
+  before->recommendations = g_strdup("Power steering; spinner knob on the left.");
+  AD_CHECK(ad_session_update(db, before, NULL));
+  AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "edit-session"));
+  AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "edit-patient"));
+  g_auto(GStrv) acts = gtk_application_get_actions_for_accel(
+      gtk_window_get_application(GTK_WINDOW(win)), "<Primary>e");
+  AD_CHECK(acts && g_strv_contains((const char *const *)acts, "win.edit-session"));
+  g_action_group_activate_action(G_ACTION_GROUP(win), "edit-session", NULL);
+  GtkWidget *d = visible_session_dialog();
+  AD_CHECK_MSG(d != NULL, "no Edit Session dialog");
+  if (!d)
+    return;
+  AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(d)), "Edit Session") == 0);
+  GtkWidget *date = find_by_name(d, "Session date");
+  AD_CHECK(GTK_IS_ENTRY(date) && g_strcmp0(gtk_entry_get_text(GTK_ENTRY(date)), before->date) == 0);
+  set_entry(d, "Goal", "steering with the left arm");
+  set_entry(d, "Vehicle", "Fiat Doblò, automatic");
+  set_entry(d, "Session date", "2024-03-02");
+  GtkWidget *notes = find_by_name(d, "Session notes");
+  AD_CHECK(GTK_IS_TEXT_VIEW(notes));
+  if (GTK_IS_TEXT_VIEW(notes))
+    gtk_text_buffer_set_text(gtk_text_view_get_buffer(GTK_TEXT_VIEW(notes)),
+                             "Tired after the second trial.\nRetest in 3 months.", -1);
+  AD_CHECK(ad_session_dialog_is_valid(AD_SESSION_DIALOG(d)));
+  /* A date in the future is refused inline, as in the New Session form. */
+  set_entry(d, "Session date", "2999-01-01");
+  AD_CHECK(!ad_session_dialog_is_valid(AD_SESSION_DIALOG(d)));
+  set_entry(d, "Session date", "2024-03-02");
+  gtk_dialog_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
+  spin_for(0.1);
+  AD_CHECK(visible_session_dialog() == NULL);
+  g_autoptr(AdSession) after = ad_session_get(db, session_id, NULL);
+  AD_CHECK(after && g_strcmp0(after->goal, "steering with the left arm") == 0 &&
+           g_strcmp0(after->vehicle, "Fiat Doblò, automatic") == 0 &&
+           g_strcmp0(after->date, "2024-03-02") == 0 &&
+           g_strcmp0(after->notes, "Tired after the second trial.\nRetest in 3 months.") == 0 &&
+           g_strcmp0(after->recommendations, before->recommendations) == 0 &&
+           after->patient_id == before->patient_id);
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "session") == 0);
+  const char *sub = gtk_header_bar_get_subtitle(GTK_HEADER_BAR(gtk_window_get_titlebar(GTK_WINDOW(win))));
+  g_autofree char *shown = ad_format_date("2024-03-02");
+  AD_CHECK_MSG(sub && strstr(sub, shown), "subtitle after the edit: %s", sub ? sub : "");
+  /* The rest of the test knows the session by its first date. */
+  g_free(after->date);
+  after->date = g_strdup(before->date);
+  AD_CHECK(ad_session_update(db, after, NULL));
+}
+
 static void test_window(void)
 {
   AdApplication *app = ad_application_new();
@@ -790,6 +861,7 @@ static void test_window(void)
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "analyse"));
   spin_for(0.3);
   write_png(GTK_WIDGET(win), "window-session.png");
+  edit_session_in_window(win, ((AdSession *)sessions->pdata[0])->id);
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "patient") == 0);
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);

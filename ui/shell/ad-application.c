@@ -98,7 +98,10 @@ static const struct {
     {"win.new-patient", {"<Primary>n", NULL}},
     {"win.search", {"<Primary>f", NULL}},
     {"win.go-back", {"<Alt>Left", "Back", NULL}},
+    /* Ctrl+E edits what is shown: the patient, or the session (only one
+     * of the two actions is enabled at a time). */
     {"win.edit-patient", {"<Primary>e", NULL}},
+    {"win.edit-session", {"<Primary>e", NULL}},
     {"win.new-session", {"<Primary><Shift>n", NULL}},
     {"win.show-help-overlay", {"<Primary>question", "<Primary>F1", NULL}},
     {"win.close", {"<Primary>w", NULL}},

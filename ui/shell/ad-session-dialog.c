@@ -1,4 +1,5 @@
-/* ad-session-dialog.c — a new visit of the patient, validated inline. */
+/* ad-session-dialog.c — a visit of the patient, new or edited, validated
+ * inline. */
 #include "config.h"
 
 #include "ad-session-dialog.h"
@@ -11,8 +12,10 @@ struct _AdSessionDialog {
   GtkDialog parent_instance;
   GtkEntry *date_entry, *goal_entry, *vehicle_entry, *technician_entry, *workshop_entry;
   GtkLabel *date_error, *goal_error, *vehicle_error, *technician_error, *workshop_error;
+  GtkTextView *notes_view;
   GtkWidget *save_button;
   gint64 patient_id;
+  AdSession *original; /* the session edited (owned), NULL for a new one */
   gboolean valid;
 };
 
@@ -27,13 +30,26 @@ static char *text_or_null(GtkEntry *e)
 AdSession *ad_session_dialog_get_session(AdSessionDialog *self)
 {
   g_return_val_if_fail(AD_IS_SESSION_DIALOG(self), NULL);
-  AdSession *s = ad_session_new();
+  /* An edit keeps what the form does not show (id, recommendations…). */
+  AdSession *s = self->original ? ad_session_copy(self->original) : ad_session_new();
   s->patient_id = self->patient_id;
+  g_free(s->date);
+  g_free(s->goal);
+  g_free(s->vehicle);
+  g_free(s->technician);
+  g_free(s->workshop);
+  g_free(s->notes);
   s->date = g_strdup(gtk_entry_get_text(self->date_entry));
   s->goal = text_or_null(self->goal_entry);
   s->vehicle = text_or_null(self->vehicle_entry);
   s->technician = text_or_null(self->technician_entry);
   s->workshop = text_or_null(self->workshop_entry);
+  GtkTextBuffer *buf = gtk_text_view_get_buffer(self->notes_view);
+  GtkTextIter a, b;
+  gtk_text_buffer_get_bounds(buf, &a, &b);
+  s->notes = gtk_text_buffer_get_text(buf, &a, &b, FALSE);
+  if (!*s->notes)
+    g_clear_pointer(&s->notes, g_free);
   return s;
 }
 
@@ -74,6 +90,12 @@ static void on_field_changed(AdSessionDialog *self, GtkEntry *entry)
   validate(self);
 }
 
+static void ad_session_dialog_finalize(GObject *object)
+{
+  ad_session_free(AD_SESSION_DIALOG(object)->original);
+  G_OBJECT_CLASS(ad_session_dialog_parent_class)->finalize(object);
+}
+
 static void ad_session_dialog_class_init(AdSessionDialogClass *klass)
 {
   GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
@@ -89,8 +111,10 @@ static void ad_session_dialog_class_init(AdSessionDialogClass *klass)
   BIND(vehicle_error);
   BIND(technician_error);
   BIND(workshop_error);
+  BIND(notes_view);
   BIND(save_button);
 #undef BIND
+  G_OBJECT_CLASS(klass)->finalize = ad_session_dialog_finalize;
   gtk_widget_class_bind_template_callback(wc, on_field_changed);
 }
 
@@ -113,6 +137,31 @@ AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
     gtk_entry_set_text(self->technician_entry, real);
   if (workshop)
     gtk_entry_set_text(self->workshop_entry, workshop);
+  validate(self);
+  gtk_widget_grab_focus(GTK_WIDGET(self->goal_entry));
+  return self;
+}
+
+static void set_text(GtkEntry *e, const char *text)
+{
+  gtk_entry_set_text(e, text ? text : "");
+}
+
+AdSessionDialog *ad_session_dialog_new_edit(GtkWindow *parent, const AdSession *session)
+{
+  g_return_val_if_fail(session != NULL && session->id > 0, NULL);
+  AdSessionDialog *self = g_object_new(AD_TYPE_SESSION_DIALOG, "use-header-bar", TRUE,
+                                       "transient-for", parent, "title", _("Edit Session"), NULL);
+  self->original = ad_session_copy(session);
+  self->patient_id = session->patient_id;
+  set_text(self->date_entry, session->date);
+  set_text(self->goal_entry, session->goal);
+  set_text(self->vehicle_entry, session->vehicle);
+  set_text(self->technician_entry, session->technician);
+  set_text(self->workshop_entry, session->workshop);
+  gtk_text_buffer_set_text(gtk_text_view_get_buffer(self->notes_view),
+                           session->notes ? session->notes : "", -1);
+  gtk_button_set_label(GTK_BUTTON(self->save_button), _("_Save"));
   validate(self);
   gtk_widget_grab_focus(GTK_WIDGET(self->goal_entry));
   return self;

@@ -1,4 +1,4 @@
-/* ad-session-dialog.h — the New Session dialog.
+/* ad-session-dialog.h — the New Session and Edit Session dialog.
  *
  * Validates as it is typed with the store's rules (ad_session_validate_field)
  * and does not write: on GTK_RESPONSE_ACCEPT the caller takes
@@ -21,6 +21,11 @@ G_DECLARE_FINAL_TYPE(AdSessionDialog, ad_session_dialog, AD, SESSION_DIALOG, Gtk
  * the login's real name. */
 AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
                                        const char *workshop);
+
+/* A form holding `session` (copied) to edit; the patient cannot change.
+ * get_session() then returns the edited copy with the same id and every
+ * field the form does not show (recommendations) as it was. */
+AdSessionDialog *ad_session_dialog_new_edit(GtkWindow *parent, const AdSession *session);
 
 /* The form as a session (transfer full). */
 AdSession *ad_session_dialog_get_session(AdSessionDialog *self);

@@ -326,6 +326,7 @@ static void update_header(AdWindow *self)
   enable(self, "edit-patient", patient);
   enable(self, "delete-patient", patient);
   enable(self, "new-session", patient);
+  enable(self, "edit-session", session);
 
   if (patients) {
     g_autofree char *base = g_path_get_basename(ad_db_get_path(self->db));
@@ -643,6 +644,59 @@ static void on_new_session(GSimpleAction *a, GVariant *v, gpointer user_data)
   gtk_window_present(GTK_WINDOW(dialog));
 }
 
+static void on_edit_session_response(GtkDialog *dialog, int response, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(user_data);
+  if (response != GTK_RESPONSE_ACCEPT) {
+    gtk_widget_destroy(GTK_WIDGET(dialog));
+    return;
+  }
+  AdSessionDialog *sd = AD_SESSION_DIALOG(dialog);
+  if (!ad_session_dialog_is_valid(sd) || !self->db)
+    return;
+  g_autoptr(AdSession) form = ad_session_dialog_get_session(sd);
+  g_autoptr(GError) error = NULL;
+  /* Only the form's fields change: what another screen saved meanwhile
+   * (the report's recommendations) is read again, not overwritten. */
+  g_autoptr(AdSession) s = ad_session_get(self->db, form->id, &error);
+  if (s) {
+#define TAKE(field) g_free(s->field), s->field = g_steal_pointer(&form->field)
+    TAKE(date);
+    TAKE(goal);
+    TAKE(vehicle);
+    TAKE(technician);
+    TAKE(workshop);
+    TAKE(notes);
+#undef TAKE
+  }
+  if (!s || !ad_session_update(self->db, s, &error)) {
+    ad_show_error(GTK_WINDOW(dialog), _("Cannot Save the Session"), error);
+    return;
+  }
+  gtk_widget_destroy(GTK_WIDGET(dialog));
+  /* The titles, the steps and the screens show the session as saved. */
+  AdSessionStep step = ad_session_page_get_current_step(self->session_page);
+  if (ad_window_show_session(self, s->id))
+    ad_session_page_show_step(self->session_page, step);
+}
+
+static void on_edit_session(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  const AdSession *s = ad_session_page_get_session(self->session_page);
+  if (!s || g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "session") != 0)
+    return;
+  g_autoptr(GError) error = NULL;
+  g_autoptr(AdSession) now = ad_session_get(self->db, s->id, &error);
+  if (!now) {
+    ad_show_error(GTK_WINDOW(self), _("Cannot Show the Session"), error);
+    return;
+  }
+  AdSessionDialog *dialog = ad_session_dialog_new_edit(GTK_WINDOW(self), now);
+  g_signal_connect(dialog, "response", G_CALLBACK(on_edit_session_response), self);
+  gtk_window_present(GTK_WINDOW(dialog));
+}
+
 /* ---- database actions --------------------------------------------------- */
 
 static void add_db_filters(GtkFileChooser *chooser)
@@ -792,6 +846,7 @@ static const GActionEntry win_entries[] = {
     {.name = "delete-patient", .activate = on_delete_patient},
     {.name = "search", .activate = on_search},
     {.name = "new-session", .activate = on_new_session},
+    {.name = "edit-session", .activate = on_edit_session},
     {.name = "analyse", .activate = on_analyse},
     {.name = "close", .activate = on_close},
     {.name = "show-menu", .activate = on_show_menu},
