@@ -25,6 +25,7 @@
 #include "armdyn-db.h"
 
 #include <glib/gstdio.h>
+#include <sqlite3.h>
 #include <gtk/gtk.h>
 
 static char *tmp_dir;
@@ -798,6 +799,45 @@ static void test_window(void)
     AD_CHECK_MSG(n_dialogs == 1, "%d message dialogs", n_dialogs);
     if (dialog)
       gtk_widget_destroy(dialog);
+  }
+
+  /* A file that opens (the quick check passes) but whose full check,
+   * run in the background once the list is shown, finds a dangling
+   * reference: the window says so and closes the file. */
+  g_autofree char *dangling = g_build_filename(tmp_dir, "dangling.db", NULL);
+  {
+    g_autoptr(AdDb) db = ad_db_open(dangling, AD_DB_OPEN_CREATE, NULL);
+    g_autoptr(AdPatient) p = make_patient("Dino Dangling", "1960-01-01", 70.0, 1.70);
+    AD_CHECK(db && ad_patient_add(db, p, NULL) > 0);
+  }
+  {
+    sqlite3 *c = NULL;
+    AD_CHECK(sqlite3_open(dangling, &c) == SQLITE_OK);
+    AD_CHECK(sqlite3_exec(c,
+        "PRAGMA foreign_keys = OFF;"
+        "INSERT INTO sessions (patient_id, session_date, created_at, updated_at)"
+        " VALUES (999, '2024-01-01', '2024-01-01T00:00:00Z', '2024-01-01T00:00:00Z');",
+        NULL, NULL, NULL) == SQLITE_OK);
+    sqlite3_close(c);
+  }
+  {
+    g_autoptr(GFile) dfile = g_file_new_for_path(dangling);
+    ad_window_open_file(win, dfile);
+    spin_for(0.1);
+    spin_until(worker_idle, win, 10.0);
+    spin_for(0.1);
+    spin_until(worker_idle, win, 10.0);
+    int n_dialogs = 0;
+    GtkWidget *dialog = visible_message_dialog(&n_dialogs);
+    AD_CHECK_MSG(n_dialogs == 1, "%d message dialogs after the background check", n_dialogs);
+    AD_CHECK_MSG(ad_window_get_db(win) == NULL, "a file with problems stays open");
+    if (dialog) {
+      g_autofree char *secondary = NULL;
+      g_object_get(dialog, "secondary-text", &secondary, NULL);
+      AD_CHECK_MSG(secondary && strstr(secondary, dangling) && strstr(secondary, "closed"),
+                   "%s", secondary ? secondary : "(none)");
+      gtk_widget_destroy(dialog);
+    }
   }
 
   /* A store with one patient and a session, opened as a file. */

@@ -132,7 +132,12 @@ static gpointer open_job(AdJob *job, gpointer data, GError **error)
   if (ad_job_is_cancelled(job))
     return ad_job_return_cancelled(error);
   ad_job_set_progress(job, -1.0, _("Checking the file…"));
-  AdDb *db = ad_db_open(r->path, r->create ? AD_DB_OPEN_CREATE : AD_DB_OPEN_DEFAULT, error);
+  /* The quick check refuses a damaged file before anything is written;
+   * the full check (indexes against tables, foreign keys) follows in the
+   * background once the patients are listed (open_done). */
+  AdDb *db = ad_db_open(r->path,
+                        (r->create ? AD_DB_OPEN_CREATE : AD_DB_OPEN_DEFAULT) | AD_DB_OPEN_QUICK_CHECK,
+                        error);
   if (db && ad_job_is_cancelled(job)) {
     ad_db_close(db);
     return ad_job_return_cancelled(error);
@@ -193,6 +198,8 @@ static void set_db(AdWindow *self, AdDb *db)
   update_header(self);
 }
 
+static void start_check(AdWindow *self, gboolean quiet);
+
 static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
 {
   AdWindow *self = user_data;
@@ -210,6 +217,8 @@ static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
   set_db(self, db);
   if (self->exit_when_ready)
     self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_ready_draw), NULL);
+  else
+    start_check(self, TRUE);
   g_object_unref(self);
 }
 
@@ -766,7 +775,8 @@ static gpointer check_job(AdJob *job, gpointer data, GError **error)
 {
   const char *path = data;
   ad_job_set_progress(job, -1.0, _("Integrity and foreign key checks…"));
-  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, error);
+  /* ad_db_check below is the full check: opening needs only the quick one. */
+  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_QUICK_CHECK, error);
   if (!db)
     return NULL;
   if (ad_job_is_cancelled(job))
@@ -779,37 +789,72 @@ static gpointer check_job(AdJob *job, gpointer data, GError **error)
   return problems;
 }
 
-static void check_done(GObject *source, GAsyncResult *result, gpointer user_data)
+static void check_finished(AdWindow *self, GAsyncResult *result, gboolean quiet,
+                           GObject *source)
 {
-  AdWindow *self = user_data;
   g_autoptr(GError) error = NULL;
   g_autoptr(GPtrArray) problems = ad_worker_bar_finish(AD_WORKER_BAR(source), result, &error);
   if (!problems) {
     if (!g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
       ad_show_error(GTK_WINDOW(self), _("Cannot Check the Database"), error);
   } else if (problems->len == 0) {
-    ad_window_notify(self, _("Database checked: no problem found"));
+    if (!quiet)
+      ad_window_notify(self, _("Database checked: no problem found"));
   } else {
     g_autoptr(GString) text = g_string_new(NULL);
     for (guint i = 0; i < problems->len && i < 10; i++)
       g_string_append_printf(text, "%s\n", (const char *)problems->pdata[i]);
+    if (quiet && self->db) {
+      /* Found by the check after opening: close the file before anything
+       * more is written to it, and say what to do. */
+      g_autofree char *path = g_strdup(ad_db_get_path(self->db));
+      set_db(self, NULL);
+      g_string_prepend(text, "\n");
+      g_string_prepend(text, _("It was closed so that nothing more is written to it. Restore a "
+                               "backup (armdyn-cli restore) or ask for help before using it again."));
+      g_string_prepend(text, "\n");
+      g_string_prepend(text, path);
+    }
     g_autoptr(GError) e = g_error_new_literal(AD_DB_ERROR, AD_DB_ERROR_CORRUPT, text->str);
     ad_show_error(GTK_WINDOW(self), _("The Database Has Problems"), e);
   }
+}
+
+static void check_done(GObject *source, GAsyncResult *result, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  check_finished(self, result, FALSE, source);
   g_object_unref(self);
+}
+
+static void check_quiet_done(GObject *source, GAsyncResult *result, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  check_finished(self, result, TRUE, source);
+  g_object_unref(self);
+}
+
+/* The full check in the worker. `quiet`: the one after opening, which
+ * says nothing when the file is sound. */
+static void start_check(AdWindow *self, gboolean quiet)
+{
+  if (!self->db)
+    return;
+  if (!ad_worker_bar_run(self->worker_bar,
+                         quiet ? _("Checking the database in the background")
+                               : _("Checking the database"),
+                         check_job, g_strdup(ad_db_get_path(self->db)), g_free,
+                         (GDestroyNotify)g_ptr_array_unref, quiet ? check_quiet_done : check_done,
+                         g_object_ref(self))) {
+    g_object_unref(self);
+    if (!quiet)
+      ad_window_notify(self, _("Wait for the work under way to finish, or cancel it."));
+  }
 }
 
 static void on_check_database(GSimpleAction *a, GVariant *v, gpointer user_data)
 {
-  AdWindow *self = user_data;
-  if (!self->db)
-    return;
-  if (!ad_worker_bar_run(self->worker_bar, _("Checking the database"), check_job,
-                         g_strdup(ad_db_get_path(self->db)), g_free,
-                         (GDestroyNotify)g_ptr_array_unref, check_done, g_object_ref(self))) {
-    g_object_unref(self);
-    ad_window_notify(self, _("Wait for the work under way to finish, or cancel it."));
-  }
+  start_check(AD_WINDOW(user_data), FALSE);
 }
 
 static void on_go_back(GSimpleAction *a, GVariant *v, gpointer user_data)
