@@ -1,6 +1,6 @@
 /* kinematics.h — from the dynamic markers of a trial to the generalised
- * coordinates q, q̇, q̈ of eq. 30, by the paper's direct path ("raw") or
- * the constraint-consistent path (joint angles fitted to the markers).
+ * coordinates q, q̇, q̈ of eq. 30: the paper's direct path ("raw"), the
+ * constraint-consistent default, or the older angle-smoothing path.
  *
  * Pipeline position: after the static trial (protocol.h) and the model
  * (model.h), before inverse dynamics. The marker trial is the dynamic TRC
@@ -16,23 +16,38 @@
  * e kept on one sign from frame to frame, ė = ½ Gᵀ ω', ë = ½ Gᵀ ω̇' −
  * ¼ |ω'|² e (euler.h). Nothing forces Ψ(q) = 0.
  *
- * Consistent path (beyond the paper, DESIGN §3a): per frame the 7 joint
- * angles of forward_kinematics.h are fitted to the measured markers by
- * damped Newton iterations (Levenberg–Marquardt on JᵀJ plus the
- * residual-weighted second derivatives; 7 unknowns, 3 residuals per
- * present marker): the
- * markers sit at fixed body-frame positions measured in the static trial
- * (protocol.h: p' = marker_anat + (a, 0, 0)) and move with the model's
- * bodies. The Jacobian columns are analytic: a marker distal to joint j
- * turns about that joint's ground axis a_j through its centre P_j, so
- * ∂marker/∂θ_j = a_j × (marker − P_j). The
- * first frame (and the first after an unfitted one) starts from the angles
- * of the SVD poses (ad_fk_angles_from_rotations), later frames from the
- * previous solution. Frames where a segment has fewer than 3 markers, or
- * the fit fails, are gaps of the angle signals; the angles are then
- * smoothed and differentiated (smooth.h, short gaps filled, long ones
- * excluded) and forward kinematics gives q, q̇, q̈, which satisfy Ψ = 0,
- * Ψq q̇ = 0 and Ψq q̈ = γ to rounding.
+ * Consistent path (the default; beyond the paper, DESIGN §3a): the marker
+ * coordinates are smoothed and differentiated exactly as for the raw path;
+ * then per frame the model is fitted to the smoothed markers (Gauss–Newton
+ * on the 9 marker distances; the markers sit at fixed body-frame positions
+ * measured in the static trial, p' = marker_anat + (a, 0, 0), and move with
+ * the model's bodies), and the marker velocities and accelerations are
+ * projected into joint space: with v = (ω1, θ̇3..θ̇6) — the arm's angular
+ * velocity in ground (the shoulder is parametrised by the arm's Euler
+ * parameters, so 90° of abduction is no singularity) and the elbow and
+ * wrist angle rates — and J the 27 × 7 marker Jacobian (a marker distal to
+ * coordinate j turns about its ground axis a_j through its joint centre
+ * P_j: ∂m/∂v_j = a_j × (m − P_j)), J v = ṁ and J v̇ = m̈ − J̇ v in the least-
+ * squares sense. q, q̇, q̈ along the chain then satisfy Ψ = 0, Ψq q̇ = 0 and
+ * Ψq q̈ = γ to rounding. The first frame (and the first after an excluded
+ * one) starts from the SVD poses, later ones from the previous pose
+ * advanced by its velocity and acceleration. theta holds the joint angles
+ * of forward_kinematics.h (the shoulder's Cardan angles from the arm's
+ * orientation, kept on one branch); theta_d and theta_dd their rates
+ * (the shoulder's are NaN within 1e-6 of its gimbal lock).
+ *
+ * Angle-smoothing path (the default before issue 9, kept for comparison):
+ * per frame the 7 joint angles of forward_kinematics.h are fitted to the
+ * measured markers by damped Newton iterations (Levenberg–Marquardt on JᵀJ
+ * plus the residual-weighted second derivatives); the first frame (and the
+ * first after an unfitted one) starts from the angles of the SVD poses
+ * (ad_fk_angles_from_rotations), later frames from the previous solution.
+ * Frames where a segment has fewer than 3 markers, or the fit fails, are
+ * gaps of the angle signals; the angles are then smoothed and
+ * differentiated (smooth.h, each angle its own GCV choice) and forward
+ * kinematics gives q, q̇, q̈. Measured (issue 9): where a motion's Cardan
+ * angles are less smooth than its markers this loses signal the markers
+ * keep (shoulder flexion torque up to 1.6× the raw path's error).
  *
  * Every array is caller-visible, row-major, with the sizes stated.
  */
@@ -74,8 +89,10 @@ AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const A
                                   const AdStaticTrial *st, AdError *err);
 
 typedef enum {
-  AD_KIN_CONSISTENT = 0, /* joint angles fitted per frame, then smoothed (default) */
-  AD_KIN_RAW             /* the paper's path: smoothed markers → poses */
+  AD_KIN_CONSISTENT = 0,  /* smoothed markers → model fit and joint-space projection (default) */
+  AD_KIN_RAW,             /* the paper's path: smoothed markers → segment poses */
+  AD_KIN_ANGLE_SMOOTHING  /* joint angles fitted to the raw markers, then smoothed (before
+                             issue 9; for comparison) */
 } AdKinPath;
 
 /* Kinematics of a trial. Owned by the caller (ad_trial_kinematics_new → _free). */
@@ -85,12 +102,15 @@ typedef struct {
   double *q;             /* n_frames × 21 (model.h layout): m, Euler parameters */
   double *qd;            /* n_frames × 21: m/s, 1/s */
   double *qdd;           /* n_frames × 21: m/s², 1/s² */
-  double *theta;         /* n_frames × 7 joint angles, rad (consistent path; raw: NaN) */
+  double *theta;         /* n_frames × 7 joint angles, rad (consistent and angle smoothing;
+                            raw: NaN) */
   double *theta_d;       /* n_frames × 7, rad/s */
   double *theta_dd;      /* n_frames × 7, rad/s² */
   double *residual_m;    /* n_frames × 3: per segment, RMS distance of its markers from
                             the fitted pose (raw: rigid fit of the smoothed markers;
-                            consistent: model fit of the measured markers), m */
+                            consistent: measured markers against the model fitted to the
+                            smoothed ones, NaN where one was missing; angle smoothing: model
+                            fit of the measured markers), m */
   unsigned char *valid;  /* n_frames: 1 when q, q̇, q̈ are estimates; 0 = excluded frame
                             (long gap, collinear or missing markers, failed fit) —
                             its arrays hold NaN */
@@ -113,11 +133,18 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
 
 /* The consistent path (see above): fills out, including theta, theta_d,
  * theta_dd. The model must be the one of this subject (segment lengths and
- * α of st). Statuses as ad_kinematics_raw; AD_ERR_DEGENERATE when no frame
- * could be fitted. */
+ * α of st). Frames where a smoothed marker is missing (long gap) or the fit
+ * fails are excluded. Statuses as ad_kinematics_raw; AD_ERR_DEGENERATE when
+ * no frame could be fitted. */
 AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
                                   const AdStaticTrial *st, const AdMarkerTrial *mt,
                                   const AdSmoothOptions *smooth, AdError *err);
+
+/* The angle-smoothing path (see above), same contract as
+ * ad_kinematics_consistent. */
+AdStatus ad_kinematics_angle_smoothing(AdTrialKinematics *out, const AdModel *m,
+                                       const AdStaticTrial *st, const AdMarkerTrial *mt,
+                                       const AdSmoothOptions *smooth, AdError *err);
 
 /* Largest per-segment RMS marker residual (m) a joint-angle fit may
  * leave: beyond it the fit found a wrong local minimum (or the markers do
@@ -125,7 +152,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
 #define AD_KIN_MAX_RESIDUAL_M 0.03
 
 /* Fits the 7 joint angles to one frame's markers (the damped Newton of the
- * consistent path). pos, present: the frame's 9 markers (analysis frame,
+ * angle-smoothing path). pos, present: the frame's 9 markers (analysis frame,
  * m) and flags; angle: in = starting guess, out = fit (rad);
  * residual_m: 3 per-segment RMS marker distances (m), may be NULL.
  * AD_ERR_BAD_INPUT when a segment has fewer than 3 markers,

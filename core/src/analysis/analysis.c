@@ -120,8 +120,9 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
   for (size_t f = 0; f < n; f++)
     a->time_s[f] = dynamic_trc->time_s[f];
   a->n_rejected = mt->n_rejected;
-  status = opt->path == AD_KIN_RAW
-               ? ad_kinematics_raw(a->kin, &model, &st, mt, &opt->smooth, err)
+  status = opt->path == AD_KIN_RAW ? ad_kinematics_raw(a->kin, &model, &st, mt, &opt->smooth, err)
+           : opt->path == AD_KIN_ANGLE_SMOOTHING
+               ? ad_kinematics_angle_smoothing(a->kin, &model, &st, mt, &opt->smooth, err)
                : ad_kinematics_consistent(a->kin, &model, &st, mt, &opt->smooth, err);
   ad_marker_trial_free(mt);
   if (status != AD_OK) {

@@ -1,263 +1,228 @@
-/* consistent.c — constraint-consistent kinematics: joint angles fitted to
- * the markers per frame, smoothed and differentiated, then forward
- * kinematics (kinematics.h; DESIGN §3 "beyond the paper" a).
+/* consistent.c — the default kinematics (kinematics.h): the markers are
+ * smoothed first (marker_smoothing.c, GCV), then in every frame the model
+ * is fitted to the smoothed markers and their velocities and accelerations
+ * are projected into joint space, so q, q̇, q̈ satisfy the 14 constraints
+ * (DESIGN §3, beyond the paper a) and carry what the markers carry.
  *
- * Pipeline position: the default path between the marker trial and
- * inverse dynamics (eq. 30). Because q comes from forward kinematics of
- * the model, Ψ(q) = 0 holds exactly; the paper notes ≈ 10 % torque
- * differences without this refinement (its §6.5).
+ * Pipeline position: between the marker trial and inverse dynamics (eq.
+ * 30), the default of ad_analysis_run().
+ *
+ * Per frame, in the coordinates of chain.c (the arm's orientation, no
+ * gimbal lock, and the 4 elbow and wrist angles):
+ *  1. pose: Gauss–Newton on Σ |p_i(pose) − m_i|² over the 9 smoothed
+ *     markers, started from the previous frame's pose advanced by its
+ *     velocity and acceleration (the first frame after a gap from the
+ *     segments' SVD poses);
+ *  2. velocity: J v = ṁ in the least-squares sense, J the 27 × 7 marker
+ *     Jacobian (v: the arm's angular velocity and the 4 angle rates);
+ *  3. acceleration: J v̇ = m̈ − J̇ v (J̇ v is the markers' acceleration at
+ *     v̇ = 0), least squares with the same factor of JᵀJ;
+ *  4. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
+ *     angles) from the arm's orientation.
+ * Why (issue 9): smoothing the fitted joint angles instead, GCV per angle
+ * chose cut-offs from each angle's own noise; where the Cardan angles of a
+ * motion are not as smooth as its markers (a shoulder moving in a plane
+ * that mixes flexion and rotation) that lost signal the markers keep.
  */
-#include "armdyn/euler.h"
+#include "kin_internal.h"
+
 #include "armdyn/forward_kinematics.h"
-#include "armdyn/kinematics.h"
-#include "armdyn/linalg.h"
 #include "armdyn/pose.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-enum { NJ = AD_N_JOINT_ANGLES };
-
-/* Marker k of segment s in its body frame (origin at the CoM). */
-static AdVec3 marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
+/* Cholesky of the 7×7 symmetric a (lower triangle used) in place; 0 if
+ * not positive definite. */
+static int chol7(double a[KIN_NV * KIN_NV])
 {
-  return ad_v3_add(st->marker_anat[s][k], ad_v3(m->body[s].a, 0, 0));
+  for (int j = 0; j < KIN_NV; j++) {
+    double d = a[j * KIN_NV + j];
+    for (int k = 0; k < j; k++)
+      d -= a[j * KIN_NV + k] * a[j * KIN_NV + k];
+    if (!(d > 0.0))
+      return 0;
+    d = sqrt(d);
+    a[j * KIN_NV + j] = d;
+    for (int i = j + 1; i < KIN_NV; i++) {
+      double s = a[i * KIN_NV + j];
+      for (int k = 0; k < j; k++)
+        s -= a[i * KIN_NV + k] * a[j * KIN_NV + k];
+      a[i * KIN_NV + j] = s / d;
+    }
+  }
+  return 1;
 }
 
-/* Model marker positions for angles th: pred[9]. */
-static AdStatus predict(AdVec3 pred[AD_N_DYN_MARKERS], AdFkResult *fk, const AdModel *m,
-                        const AdStaticTrial *st, const double th[NJ])
+static void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV])
 {
-  AdJointState js;
-  memset(&js, 0, sizeof js);
-  memcpy(js.angle, th, sizeof js.angle);
-  AdStatus status = ad_fk_solve(m, &js, fk, NULL);
-  if (status != AD_OK)
-    return status;
-  for (int s = 0; s < 3; s++)
-    for (int k = 0; k < 3; k++)
-      pred[3 * s + k] = ad_v3_add(ad_q_pos(fk->q, s), ad_m3_mul_v(fk->R[s], marker_body(m, st, s, k)));
-  return AD_OK;
+  for (int i = 0; i < KIN_NV; i++) {
+    double s = b[i];
+    for (int k = 0; k < i; k++)
+      s -= l[i * KIN_NV + k] * b[k];
+    b[i] = s / l[i * KIN_NV + i];
+  }
+  for (int i = KIN_NV; i-- > 0;) {
+    double s = b[i];
+    for (int k = i + 1; k < KIN_NV; k++)
+      s -= l[k * KIN_NV + i] * b[k];
+    b[i] = s / l[i * KIN_NV + i];
+  }
 }
 
-/* ∂marker/∂θ_j for all markers: a marker on body s moves with every joint
- * j proximal to it as a point on a body turning about the ground axis a_j
- * through the joint centre P_j, ∂m/∂θ_j = a_j × (m − P_j). The axes are
- * those of the elementary rotations of forward_kinematics.h, in ground,
- * at the pose fk: shoulder −Y, then Rot_Y(−π/2 − θ0) ẑ, then the arm's x;
- * elbow −(arm y), then the forearm's x; wrist −(forearm y), then the
- * hand's z. (The tests check these columns against finite differences of
- * the forward kinematics.) jac: 27 × 7 row-major. */
-static const int body_of[NJ] = {0, 0, 0, 1, 1, 2, 2};
-
-static void joint_axes(AdVec3 axis[NJ], AdVec3 centre[NJ], const AdFkResult *fk,
-                       const double th[NJ])
+/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x. */
+static void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DYN_MARKERS])
 {
-  double phi = -AD_PI / 2 - th[0];
-  axis[0] = ad_v3(0, -1, 0);
-  axis[1] = ad_v3(sin(phi), 0, cos(phi));
-  axis[2] = ad_m3_col(fk->R[0], 0);
-  axis[3] = ad_v3_scale(ad_m3_col(fk->R[0], 1), -1.0);
-  axis[4] = ad_m3_col(fk->R[1], 0);
-  axis[5] = ad_v3_scale(ad_m3_col(fk->R[1], 1), -1.0);
-  axis[6] = ad_m3_col(fk->R[2], 2);
-  static const int centre_of[NJ] = {AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_SHOULDER, AD_FK_ELBOW,
-                                    AD_FK_ELBOW, AD_FK_WRIST, AD_FK_WRIST};
-  for (int j = 0; j < NJ; j++)
-    centre[j] = fk->point[centre_of[j]];
-}
-
-static void jacobian(double jac[27 * NJ], const AdFkResult *fk, const double th[NJ],
-                     const AdVec3 pred[AD_N_DYN_MARKERS])
-{
-  AdVec3 axis[NJ], centre[NJ];
-  joint_axes(axis, centre, fk, th);
+  for (int j = 0; j < KIN_NV; j++)
+    out[j] = 0.0;
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    int s = i / 3;
-    for (int j = 0; j < NJ; j++) {
-      AdVec3 v = body_of[j] <= s ? ad_v3_cross(axis[j], ad_v3_sub(pred[i], centre[j]))
-                                 : ad_v3(0, 0, 0);
-      jac[(3 * i + 0) * NJ + j] = v.x;
-      jac[(3 * i + 1) * NJ + j] = v.y;
-      jac[(3 * i + 2) * NJ + j] = v.z;
+    double xv[3] = {x[i].x, x[i].y, x[i].z};
+    int ncol = i < 3 ? 3 : i < 6 ? 5 : KIN_NV;
+    for (int r = 0; r < 3; r++)
+      for (int j = 0; j < ncol; j++)
+        out[j] += jac[(3 * i + r) * KIN_NV + j] * xv[r];
+  }
+}
+
+/* JᵀJ (lower triangle). */
+static void jtj(double a[KIN_NV * KIN_NV], const double *jac)
+{
+  memset(a, 0, sizeof(double) * KIN_NV * KIN_NV);
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    int ncol = i < 3 ? 3 : i < 6 ? 5 : KIN_NV;
+    for (int r = 0; r < 3; r++) {
+      const double *row = jac + (3 * i + r) * KIN_NV;
+      for (int j = 0; j < ncol; j++)
+        for (int k = 0; k <= j; k++)
+          a[j * KIN_NV + k] += row[j] * row[k];
     }
   }
 }
 
-/* The second-order part of the Hessian of ½ Σ |m_i − p_i|²:
- * S_jk = Σ_i (m_i − p_i) · ∂²m_i/∂θ_j∂θ_k. Turning joint k (proximal to or
- * equal to j) turns a_j, P_j and m_i rigidly about a_k, so for k ≤ j
- *   ∂²m/∂θ_k∂θ_j = (a_k × a_j) × (m − P_j) + a_j × (a_k × (m − P_j)).
- * Adding S to JᵀJ makes the step Newton's: quadratic convergence even
- * where the noisy markers leave a direction (the humeral rotation) weakly
- * determined, where Gauss–Newton alone converges only linearly.
- * s_low: lower triangle (j ≥ k), NJ × NJ row-major, added to. */
-static void second_order(double s_low[NJ * NJ], const AdFkResult *fk, const double th[NJ],
-                         const AdVec3 pred[AD_N_DYN_MARKERS], const AdVec3 pos[AD_N_DYN_MARKERS],
-                         const unsigned char present[AD_N_DYN_MARKERS])
+static AdQuat quat_from_rotvec(AdVec3 d)
 {
-  AdVec3 axis[NJ], centre[NJ];
-  joint_axes(axis, centre, fk, th);
-  /* With r = m − P_j and e = m − p: e·((a_k × a_j) × r) = (a_k × a_j)·(r × e)
-   * and e·(a_j × (a_k × r)) = a_k·(r × (e × a_j)); the marker sums
-   * W_j = Σ r × e and V_j = Σ r × (e × a_j) are taken once per joint. */
-  for (int j = 0; j < NJ; j++) {
-    AdVec3 wsum = ad_v3(0, 0, 0), vsum = ad_v3(0, 0, 0);
-    for (int i = 3 * body_of[j]; i < AD_N_DYN_MARKERS; i++) {
-      if (!present[i])
-        continue;
-      AdVec3 r = ad_v3_sub(pred[i], centre[j]), e = ad_v3_sub(pred[i], pos[i]);
-      wsum = ad_v3_add(wsum, ad_v3_cross(r, e));
-      vsum = ad_v3_add(vsum, ad_v3_cross(r, ad_v3_cross(e, axis[j])));
-    }
-    for (int k = 0; k <= j; k++)
-      s_low[j * NJ + k] +=
-          ad_v3_dot(ad_v3_cross(axis[k], axis[j]), wsum) + ad_v3_dot(axis[k], vsum);
-  }
+  double th = ad_v3_norm(d);
+  if (th < 1e-300)
+    return ad_quat_identity();
+  AdVec3 u = ad_v3_scale(d, sin(0.5 * th) / th);
+  return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
 }
 
-AdStatus ad_kinematics_marker_jacobian(double jac[27 * 7], AdVec3 pred[AD_N_DYN_MARKERS],
-                                       const AdModel *m, const AdStaticTrial *st,
-                                       const double angle[7])
-{
-  AdFkResult fk;
-  AdStatus status = predict(pred, &fk, m, st, angle);
-  if (status == AD_OK)
-    jacobian(jac, &fk, angle, pred);
-  return status;
-}
-
-static double cost(const AdVec3 pred[AD_N_DYN_MARKERS], const AdVec3 pos[AD_N_DYN_MARKERS],
-                   const unsigned char present[AD_N_DYN_MARKERS])
-{
-  double c = 0.0;
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++)
-    if (present[i]) {
-      AdVec3 e = ad_v3_sub(pred[i], pos[i]);
-      c += ad_v3_dot(e, e);
-    }
-  return c;
-}
-
-AdStatus ad_kinematics_fit_frame(double angle[7], double residual_m[3], const AdModel *m,
-                                 const AdStaticTrial *st, const AdVec3 pos[AD_N_DYN_MARKERS],
-                                 const unsigned char present[AD_N_DYN_MARKERS])
-{
-  for (int s = 0; s < 3; s++) {
-    int k = present[3 * s] + present[3 * s + 1] + present[3 * s + 2];
-    if (k < 3)
-      return AD_ERR_BAD_INPUT;
-    for (int i = 0; i < 3; i++)
-      if (!ad_v3_isfinite(pos[3 * s + i]))
-        return AD_ERR_BAD_INPUT;
-  }
-  double th[NJ], jac[27 * NJ];
-  memcpy(th, angle, sizeof th);
+/* Fitted state of one frame. */
+typedef struct {
+  AdQuat e1;
+  double th[4];
+  KinPose pose;
+  double jac[3 * AD_N_DYN_MARKERS * KIN_NV];
+  double fac[KIN_NV * KIN_NV]; /* Cholesky factor of JᵀJ at the pose */
   AdVec3 pred[AD_N_DYN_MARKERS];
-  AdFkResult fk;
-  AdStatus status = predict(pred, &fk, m, st, th);
-  if (status != AD_OK)
-    return status;
-  double c = cost(pred, pos, present), mu = 1e-6;
-  int converged = 0;
-  for (int it = 0; it < 50 && !converged; it++) {
-    jacobian(jac, &fk, th, pred);
-    double jtj[NJ * NJ] = {0}, jtr[NJ] = {0};
-    second_order(jtj, &fk, th, pred, pos, present);
-    for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-      if (!present[i])
-        continue;
-      AdVec3 e = ad_v3_sub(pos[i], pred[i]);
-      double ev[3] = {e.x, e.y, e.z};
-      /* A marker moves with the joints proximal to its segment only. */
-      int ncol = i < 3 ? 3 : i < 6 ? 5 : NJ;
-      for (int r = 0; r < 3; r++) {
-        const double *row = jac + (3 * i + r) * NJ;
-        for (int a = 0; a < ncol; a++) {
-          jtr[a] += row[a] * ev[r];
-          for (int b = 0; b <= a; b++)
-            jtj[a * NJ + b] += row[a] * row[b];
-        }
+} Fit;
+
+/* Gauss–Newton from the state in fit; 1 when it settles within the
+ * residual bound. Steps are limited to 0.3 rad (a trust region for starts
+ * far from the minimum). */
+static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
+                    const AdVec3 mk[AD_N_DYN_MARKERS])
+{
+  for (int it = 0; it < 40; it++) {
+    kin_pose(&fit->pose, m, fit->e1, fit->th);
+    kin_markers(fit->pred, fit->jac, &fit->pose, m, st);
+    AdVec3 res[AD_N_DYN_MARKERS];
+    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
+      res[i] = ad_v3_sub(mk[i], fit->pred[i]);
+    double step[KIN_NV];
+    jtj(fit->fac, fit->jac);
+    if (!chol7(fit->fac))
+      return 0;
+    jt_mul(step, fit->jac, res);
+    chol7_solve(fit->fac, step);
+    double norm = 0.0;
+    for (int j = 0; j < KIN_NV; j++)
+      norm = fmax(norm, fabs(step[j]));
+    if (!(norm < 1e3))
+      return 0;
+    if (norm < 1e-10) {
+      for (int s = 0; s < 3; s++) {
+        double ss = 0.0;
+        for (int k = 0; k < 3; k++)
+          ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
+        if (sqrt(ss / 3.0) > AD_KIN_MAX_RESIDUAL_M)
+          return 0;
       }
+      return 1;
     }
-    /* Levenberg–Marquardt on the Newton matrix: damp until the step lowers
-     * the cost (and while the matrix is not positive definite). */
-    for (int tries = 0; tries < 12; tries++) {
-      double a[NJ * NJ], step[NJ];
-      for (int r = 0; r < NJ; r++) {
-        for (int q = 0; q <= r; q++)
-          a[r * NJ + q] = jtj[r * NJ + q];
-        a[r * NJ + r] += mu * (1.0 + jtj[r * NJ + r]);
-        step[r] = jtr[r];
-      }
-      if (ad_la_spd_solve(a, NJ, step, 1) != AD_OK) {
-        mu *= 10.0;
-        continue;
-      }
-      double trial[NJ], norm = 0.0;
-      for (int r = 0; r < NJ; r++) {
-        trial[r] = th[r] + step[r];
-        norm = fmax(norm, fabs(step[r]));
-      }
-      AdVec3 pt[AD_N_DYN_MARKERS];
-      AdFkResult fkt;
-      if (predict(pt, &fkt, m, st, trial) != AD_OK) {
-        mu *= 10.0;
-        continue;
-      }
-      double ct = cost(pt, pos, present);
-      if (ct <= c || norm < 1e-12) {
-        memcpy(th, trial, sizeof th);
-        memcpy(pred, pt, sizeof pred);
-        fk = fkt;
-        /* Newton converges quadratically: after a step of 1e-5 rad the
-         * remaining error is of order 1e-10 rad. */
-        converged = norm < 1e-5 || c - ct <= 1e-15 + 1e-12 * c;
-        c = ct;
-        mu = fmax(mu * 0.1, 1e-9);
-        break;
-      }
-      mu *= 10.0;
-      if (tries == 11)
-        converged = 1; /* no descent left: at the minimum to rounding */
-    }
+    double scale = norm > 0.3 ? 0.3 / norm : 1.0;
+    fit->e1 = ad_quat_mul(quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
+                          fit->e1);
+    ad_quat_normalize(&fit->e1);
+    for (int j = 0; j < 4; j++)
+      fit->th[j] += scale * step[3 + j];
   }
-  if (!converged)
-    return AD_ERR_NO_CONVERGE;
-  double res[3];
-  for (int s = 0; s < 3; s++) {
-    double ss = 0.0;
-    for (int k = 0; k < 3; k++) {
-      AdVec3 e = ad_v3_sub(pred[3 * s + k], pos[3 * s + k]);
-      ss += ad_v3_dot(e, e);
-    }
-    res[s] = sqrt(ss / 3.0);
-  }
-  if (residual_m)
-    memcpy(residual_m, res, sizeof res);
-  /* A local minimum far from the markers is a failed fit, not a pose. */
-  if (res[0] > AD_KIN_MAX_RESIDUAL_M || res[1] > AD_KIN_MAX_RESIDUAL_M ||
-      res[2] > AD_KIN_MAX_RESIDUAL_M)
-    return AD_ERR_NO_CONVERGE;
-  memcpy(angle, th, sizeof th);
-  return AD_OK;
+  return 0;
 }
 
-/* Starting angles from the segments' SVD poses. */
-static int initial_guess(double th[NJ], const AdModel *m, const AdStaticTrial *st,
-                         const AdVec3 pos[AD_N_DYN_MARKERS])
+/* Starting pose from the segments' SVD poses (angles on the branch of
+ * `near` when given). */
+static int svd_start(Fit *fit, const AdModel *m, const AdStaticTrial *st,
+                     const AdVec3 mk[AD_N_DYN_MARKERS], const double *near, const AdQuat *e_near)
 {
   AdMat3 R[3];
   for (int s = 0; s < 3; s++) {
-    AdRigidFit fit;
-    if (ad_pose_rigid_fit(&fit, st->marker[s], pos + 3 * s, NULL, 3, AD_POSE_MIN_SPREAD_M,
-                          NULL) != AD_OK)
+    AdRigidFit rf;
+    if (ad_pose_rigid_fit(&rf, st->marker[s], mk + 3 * s, NULL, 3, AD_POSE_MIN_SPREAD_M, NULL) !=
+        AD_OK)
       return 0;
-    R[s] = ad_m3_mul(fit.R, st->R_ground_anat[s]);
+    R[s] = ad_m3_mul(rf.R, st->R_ground_anat[s]);
   }
-  return ad_fk_angles_from_rotations(R, m->alpha, th, NULL, NULL) == AD_OK;
+  double ang[AD_N_JOINT_ANGLES];
+  AdQuat e1 = ad_quat_from_rot(R[0]);
+  /* The arm's own orientation does not need the Cardan angles; the elbow
+   * and wrist angles do (the shoulder's gimbal lock only spoils 0–2). */
+  if (ad_fk_angles_from_rotations(R, m->alpha, ang, NULL, NULL) != AD_OK)
+    for (int j = 3; j < AD_N_JOINT_ANGLES; j++)
+      ang[j] = 0.0;
+  fit->e1 = e_near ? ad_quat_continuous(*e_near, e1) : e1;
+  for (int j = 0; j < 4; j++)
+    fit->th[j] = near ? near[j] + remainder(ang[3 + j] - near[j], 2.0 * AD_PI) : ang[3 + j];
+  return 1;
+}
+
+/* Cardan shoulder rates and accelerations from the arm's ω, ω̇ (ground):
+ * ω = Σ θ̇_j â_j with â0 = −Y, â1 = Rot_Y(−π/2 − θ0) Z, â2 = x1, and
+ * ω̇ = Σ θ̈_j â_j + θ̇0 θ̇1 â0 × â1 + θ̇2 ω × â2. NaN at the gimbal lock. */
+static void shoulder_rates(double rate[3], double acc[3], const double ang[3], AdMat3 R1,
+                           AdVec3 w, AdVec3 wd)
+{
+  double phi = -AD_PI / 2 - ang[0];
+  AdVec3 a0 = ad_v3(0, -1, 0), a1 = ad_v3(sin(phi), 0, cos(phi)), a2 = ad_m3_col(R1, 0);
+  double det = ad_v3_dot(a0, ad_v3_cross(a1, a2));
+  if (!(fabs(det) > 1e-6)) {
+    rate[0] = rate[1] = rate[2] = acc[0] = acc[1] = acc[2] = NAN;
+    return;
+  }
+  AdVec3 c12 = ad_v3_cross(a1, a2), c20 = ad_v3_cross(a2, a0), c01 = ad_v3_cross(a0, a1);
+  rate[0] = ad_v3_dot(w, c12) / det;
+  rate[1] = ad_v3_dot(w, c20) / det;
+  rate[2] = ad_v3_dot(w, c01) / det;
+  AdVec3 b = ad_v3_sub(wd, ad_v3_scale(c01, rate[0] * rate[1]));
+  b = ad_v3_sub(b, ad_v3_scale(ad_v3_cross(w, a2), rate[2]));
+  acc[0] = ad_v3_dot(b, c12) / det;
+  acc[1] = ad_v3_dot(b, c20) / det;
+  acc[2] = ad_v3_dot(b, c01) / det;
+}
+
+static void clear_frame(AdTrialKinematics *out, size_t f)
+{
+  for (int j = 0; j < AD_NQ; j++)
+    out->q[f * AD_NQ + (size_t)j] = out->qd[f * AD_NQ + (size_t)j] =
+        out->qdd[f * AD_NQ + (size_t)j] = NAN;
+  for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
+    out->theta[f * 7 + (size_t)j] = out->theta_d[f * 7 + (size_t)j] =
+        out->theta_dd[f * 7 + (size_t)j] = NAN;
+  for (int s = 0; s < 3; s++)
+    out->residual_m[f * 3 + (size_t)s] = NAN;
+  out->valid[f] = 0;
 }
 
 AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
@@ -266,117 +231,99 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
   size_t n = mt->n_frames;
-  double *ang = malloc(sizeof(double) * n * NJ * 4 + 1);
-  unsigned char *fitted = malloc(n * (NJ + 1) + 1);
-  AdSmoother *w = ad_smoother_new(n);
-  if (!ang || !fitted || !w) {
-    free(ang);
-    free(fitted);
-    ad_smoother_free(w);
-    return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
-  }
-  double *sig = ang + n * NJ, *sd = sig + n * NJ, *sdd = sd + n * NJ;
-  unsigned char *valid_sig = fitted + n;
-  /* 1. Per-frame fit. */
-  double th[NJ] = {0}, th_prev[NJ] = {0};
-  int have = 0; /* consecutive fitted frames just before this one (capped at 2) */
+  KinMarkers km;
+  AdStatus status = kin_smooth_markers(&km, out, mt, smooth, err);
+  if (status != AD_OK)
+    return status;
+  double dt = 1.0 / mt->rate_hz;
+  Fit fit;
+  memset(&fit, 0, sizeof fit);
+  fit.e1 = ad_quat_identity();
+  double v[KIN_NV] = {0}, vd[KIN_NV] = {0}, prev_ang[3] = {0};
+  int have = 0, have_ang = 0;
   size_t n_fitted = 0;
   for (size_t f = 0; f < n; f++) {
+    clear_frame(out, f);
+    AdVec3 mk[AD_N_DYN_MARKERS], mv[AD_N_DYN_MARKERS], ma[AD_N_DYN_MARKERS];
+    int ok = 1;
+    for (int i = 0; i < AD_N_DYN_MARKERS && ok; i++) {
+      size_t r = (size_t)(3 * i) * n + f;
+      ok = km.valid[r] && km.valid[r + n] && km.valid[r + 2 * n];
+      mk[i] = ad_v3(km.pos[r], km.pos[r + n], km.pos[r + 2 * n]);
+      mv[i] = ad_v3(km.vel[r], km.vel[r + n], km.vel[r + 2 * n]);
+      ma[i] = ad_v3(km.acc[r], km.acc[r + n], km.acc[r + 2 * n]);
+    }
+    int fitted = 0;
+    if (ok) {
+      Fit start = fit;
+      if (have) {
+        /* Advance the last pose by its velocity and acceleration. */
+        AdVec3 d = ad_v3_add(ad_v3_scale(ad_v3(v[0], v[1], v[2]), dt),
+                             ad_v3_scale(ad_v3(vd[0], vd[1], vd[2]), 0.5 * dt * dt));
+        fit.e1 = ad_quat_mul(quat_from_rotvec(d), fit.e1);
+        ad_quat_normalize(&fit.e1);
+        for (int j = 0; j < 4; j++)
+          fit.th[j] += v[3 + j] * dt + 0.5 * vd[3 + j] * dt * dt;
+        fitted = fit_pose(&fit, m, st, mk);
+      }
+      if (!fitted && svd_start(&fit, m, st, mk, n_fitted ? start.th : NULL,
+                               n_fitted ? &start.e1 : NULL))
+        fitted = fit_pose(&fit, m, st, mk);
+      if (!fitted && n_fitted)
+        fit = start;
+    }
+    have = fitted;
+    if (!fitted)
+      continue;
+    n_fitted++;
+    /* Velocity and acceleration: least squares with the factor of JᵀJ. */
+    jt_mul(v, fit.jac, mv);
+    chol7_solve(fit.fac, v);
+    KinMotion mo;
+    AdVec3 bias_v[AD_N_DYN_MARKERS], bias_a[AD_N_DYN_MARKERS];
+    double zero[KIN_NV] = {0};
+    kin_motion(&mo, bias_v, bias_a, NULL, NULL, NULL, &fit.pose, m, st, v, zero);
+    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
+      bias_a[i] = ad_v3_sub(ma[i], bias_a[i]);
+    jt_mul(vd, fit.jac, bias_a);
+    chol7_solve(fit.fac, vd);
+    double *q = out->q + f * AD_NQ, *qd = out->qd + f * AD_NQ, *qdd = out->qdd + f * AD_NQ;
+    kin_motion(&mo, NULL, NULL, q, qd, qdd, &fit.pose, m, st, v, vd);
+    /* Reported angles: the Cardan shoulder from the arm's orientation, kept
+     * on one branch from frame to frame. */
+    double ang[AD_N_JOINT_ANGLES], *th = out->theta + f * 7;
+    if (ad_fk_angles_from_rotations(fit.pose.R, m->alpha, ang, NULL, NULL) != AD_OK)
+      memcpy(ang, prev_ang, sizeof prev_ang); /* exactly at the gimbal lock */
+    for (int j = 0; j < 3; j++)
+      th[j] = have_ang ? prev_ang[j] + remainder(ang[j] - prev_ang[j], 2.0 * AD_PI) : ang[j];
+    memcpy(prev_ang, th, sizeof prev_ang);
+    have_ang = 1;
+    shoulder_rates(out->theta_d + f * 7, out->theta_dd + f * 7, th, fit.pose.R[0], mo.w[0],
+                   mo.wd[0]);
+    for (int j = 0; j < 4; j++) {
+      th[3 + j] = fit.th[j];
+      out->theta_d[f * 7 + 3 + (size_t)j] = v[3 + j];
+      out->theta_dd[f * 7 + 3 + (size_t)j] = vd[3 + j];
+    }
+    /* Residuals: the measured markers against the fitted model. */
     const AdVec3 *pos = mt->pos + f * AD_N_DYN_MARKERS;
     const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
-    fitted[f] = 0;
-    double res[3] = {NAN, NAN, NAN};
-    int all = 1;
-    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
-      all &= pr[i] != 0;
-    if (all) {
-      /* From the previous frame's angles, or (first frame, after a gap, or
-       * when that fails) from the SVD poses of the segments. */
-      for (int attempt = have ? 0 : 1; attempt < 2 && !fitted[f]; attempt++) {
-        double guess[NJ];
-        /* Extrapolate the last two fitted frames (fewer iterations). */
-        for (int j = 0; j < NJ; j++)
-          guess[j] = have >= 2 ? 2.0 * th[j] - th_prev[j] : th[j];
-        if (attempt == 1 && !initial_guess(guess, m, st, pos))
-          break;
-        /* The SVD start's angles lie in (−π, π]: put each on the branch of
-         * the last fitted frame, or a joint passing ±180° across a short
-         * gap would jump by 2π inside one smoothed run. */
-        if (attempt == 1 && n_fitted > 0)
-          for (int j = 0; j < NJ; j++)
-            guess[j] = th[j] + remainder(guess[j] - th[j], 2.0 * AD_PI);
-        if (ad_kinematics_fit_frame(guess, res, m, st, pos, pr) == AD_OK) {
-          memcpy(th_prev, th, sizeof th);
-          memcpy(th, guess, sizeof th);
-          fitted[f] = 1;
-          n_fitted++;
-        }
+    for (int s = 0; s < 3; s++) {
+      double ss = 0.0;
+      int all = 1;
+      for (int k = 0; k < 3; k++) {
+        int i = 3 * s + k;
+        all &= pr[i] != 0;
+        AdVec3 e = ad_v3_sub(pos[i], fit.pred[i]);
+        ss += ad_v3_dot(e, e);
       }
-      have = fitted[f] ? (have < 2 ? have + 1 : 2) : 0;
-    } else {
-      have = 0;
+      out->residual_m[f * 3 + (size_t)s] = all ? sqrt(ss / 3.0) : (double)NAN;
     }
-    for (int j = 0; j < NJ; j++)
-      ang[(size_t)j * n + f] = fitted[f] ? th[j] : 0.0;
-    for (int s = 0; s < 3; s++)
-      out->residual_m[f * 3 + (size_t)s] = fitted[f] ? res[s] : (double)NAN;
-  }
-  if (n_fitted == 0) {
-    free(ang);
-    free(fitted);
-    ad_smoother_free(w);
-    return ad_error_set(err, AD_ERR_DEGENERATE,
-                        "no frame has the 9 dynamic markers in a pose the model can fit");
-  }
-  /* 2. Smooth and differentiate each angle. */
-  out->cutoff_min_hz = HUGE_VAL;
-  out->cutoff_max_hz = 0.0;
-  out->n_filled = 0;
-  AdStatus status = AD_OK;
-  AdSmoothReport rep[NJ];
-  status = ad_smooth_many(w, smooth, mt->rate_hz, n, NJ, ang, fitted, sig, sd, sdd, valid_sig,
-                          rep, err);
-  if (status != AD_OK) {
-    char why[AD_ERROR_MESSAGE_SIZE];
-    snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
-    ad_error_set(err, status, "joint angles: %s", why);
-  } else {
-    for (int j = 0; j < NJ; j++) {
-      out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep[j].cutoff_hz);
-      out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep[j].cutoff_hz);
-      out->n_filled += rep[j].n_filled;
-    }
-  }
-  /* 3. Forward kinematics of the smoothed angles. */
-  for (size_t f = 0; f < n && status == AD_OK; f++) {
-    out->valid[f] = 0;
-    for (int j = 0; j < AD_NQ; j++)
-      out->q[f * AD_NQ + (size_t)j] = out->qd[f * AD_NQ + (size_t)j] =
-          out->qdd[f * AD_NQ + (size_t)j] = NAN;
-    for (int j = 0; j < NJ; j++)
-      out->theta[f * NJ + (size_t)j] = out->theta_d[f * NJ + (size_t)j] =
-          out->theta_dd[f * NJ + (size_t)j] = NAN;
-    if (!valid_sig[f])
-      continue;
-    AdJointState js;
-    for (int j = 0; j < NJ; j++) {
-      js.angle[j] = sig[(size_t)j * n + f];
-      js.rate[j] = sd[(size_t)j * n + f];
-      js.accel[j] = sdd[(size_t)j * n + f];
-    }
-    AdFkResult fk;
-    if (ad_fk_solve(m, &js, &fk, NULL) != AD_OK)
-      continue;
-    memcpy(out->q + f * AD_NQ, fk.q, sizeof fk.q);
-    memcpy(out->qd + f * AD_NQ, fk.qd, sizeof fk.qd);
-    memcpy(out->qdd + f * AD_NQ, fk.qdd, sizeof fk.qdd);
-    memcpy(out->theta + f * NJ, js.angle, sizeof js.angle);
-    memcpy(out->theta_d + f * NJ, js.rate, sizeof js.rate);
-    memcpy(out->theta_dd + f * NJ, js.accel, sizeof js.accel);
     out->valid[f] = 1;
   }
-  free(ang);
-  free(fitted);
-  ad_smoother_free(w);
-  return status;
+  kin_markers_free(&km);
+  if (n_fitted == 0)
+    return ad_error_set(err, AD_ERR_DEGENERATE,
+                        "no frame has the 9 dynamic markers in a pose the model can fit");
+  return AD_OK;
 }

@@ -1,5 +1,8 @@
 core_sources += files(
   'trial_data.c',
+  'marker_smoothing.c',
   'raw.c',
+  'chain.c',
   'consistent.c',
+  'fit_angles.c',
 )

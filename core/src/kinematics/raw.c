@@ -2,7 +2,7 @@
  * poses, angular velocities and accelerations → q, q̇, q̈ (kinematics.h).
  *
  * Pipeline position: the "raw" alternative between the marker trial and
- * inverse dynamics (eq. 30). It does not enforce Ψ(q) = 0: the shoulder,
+ * inverse dynamics (eq. 30); the markers are smoothed by marker_smoothing.c. It does not enforce Ψ(q) = 0: the shoulder,
  * elbow and wrist points of adjacent segments only coincide as well as the
  * markers say.
  */
@@ -10,6 +10,7 @@
 #include "armdyn/kinematics.h"
 #include "armdyn/linalg.h"
 #include "armdyn/pose.h"
+#include "kin_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -48,69 +49,12 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
   size_t n = mt->n_frames;
-  enum { NS = 3 * AD_N_DYN_MARKERS };
-  /* Smoothed coordinates, velocities and accelerations: NS signals × n. */
-  double *buf = malloc(sizeof(double) * (size_t)NS * n * 4 + 1);
-  unsigned char *flags = malloc((size_t)NS * n * 2 + 1);
-  AdSmoother *w = ad_smoother_new(n);
-  if (!buf || !flags || !w) {
-    free(buf);
-    free(flags);
-    ad_smoother_free(w);
-    return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
-  }
-  double *ys = buf, *ss = buf + (size_t)NS * n, *sv = ss + (size_t)NS * n,
-         *sa = sv + (size_t)NS * n;
-  unsigned char *pres = flags, *val = flags + (size_t)NS * n;
-  AdStatus status = AD_OK;
-  out->cutoff_min_hz = HUGE_VAL;
-  out->cutoff_max_hz = 0.0;
-  out->n_filled = 0;
-  for (int sgl = 0; sgl < NS; sgl++) {
-    int mk = sgl / 3, c = sgl % 3;
-    double *y = ys + (size_t)sgl * n;
-    unsigned char *pr = pres + (size_t)sgl * n;
-    for (size_t f = 0; f < n; f++) {
-      AdVec3 p = mt->pos[f * AD_N_DYN_MARKERS + (size_t)mk];
-      pr[f] = mt->present[f * AD_N_DYN_MARKERS + (size_t)mk];
-      y[f] = pr[f] ? (c == 0 ? p.x : c == 1 ? p.y : p.z) : 0.0;
-    }
-  }
-  /* Markers with the same gaps are smoothed together (shared band
-   * factorisations); without gaps that is all 27 coordinates at once. */
-  int same = 1;
-  for (int mk = 1; mk < AD_N_DYN_MARKERS && same; mk++)
-    same = memcmp(pres, pres + (size_t)(3 * mk) * n, n) == 0;
-  int groups = same ? 1 : AD_N_DYN_MARKERS, per = NS / groups;
-  AdSmoothReport rep[NS];
-  for (int gi = 0; gi < groups && status == AD_OK; gi++) {
-    size_t off = (size_t)(gi * per) * n;
-    status = ad_smooth_many(w, smooth, mt->rate_hz, n, (size_t)per, ys + off, pres + off,
-                            ss + off, sv + off, sa + off, val + off, rep + gi * per, err);
-    if (status != AD_OK) {
-      char why[AD_ERROR_MESSAGE_SIZE];
-      snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));
-      if (groups > 1)
-        ad_error_set(err, status, "%s marker %d: %s", ad_protocol_segment_name(gi / 3), gi % 3 + 1, why);
-      else
-        ad_error_set(err, status, "markers: %s", why);
-      break;
-    }
-    /* valid is shared by the group: copy it to each signal's slot. */
-    for (int k = 1; k < per; k++)
-      memcpy(val + off + (size_t)k * n, val + off, n);
-    for (int k = 0; k < per; k++) {
-      out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep[gi * per + k].cutoff_hz);
-      out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep[gi * per + k].cutoff_hz);
-      out->n_filled += rep[gi * per + k].n_filled;
-    }
-  }
-  ad_smoother_free(w);
-  if (status != AD_OK) {
-    free(buf);
-    free(flags);
+  KinMarkers km;
+  AdStatus status = kin_smooth_markers(&km, out, mt, smooth, err);
+  if (status != AD_OK)
     return status;
-  }
+  const double *ss = km.pos, *sv = km.vel, *sa = km.acc;
+  const unsigned char *val = km.valid;
   AdQuat prev[3] = {ad_quat_identity(), ad_quat_identity(), ad_quat_identity()};
   int have_prev[3] = {0, 0, 0};
   for (size_t f = 0; f < n; f++) {
@@ -192,7 +136,6 @@ AdStatus ad_kinematics_raw(AdTrialKinematics *out, const AdModel *m, const AdSta
         out->residual_m[f * 3 + (size_t)s] = NAN;
     }
   }
-  free(buf);
-  free(flags);
+  kin_markers_free(&km);
   return AD_OK;
 }

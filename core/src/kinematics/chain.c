@@ -1,0 +1,134 @@
+/* chain.c — the arm as a kinematic chain whose shoulder is a free
+ * orientation (Euler parameters) instead of three Cardan angles: pose,
+ * marker Jacobian, velocities and accelerations (kin_internal.h).
+ *
+ * Pipeline position: the parametrisation in which the consistent path
+ * (consistent.c) fits the model to the smoothed markers and projects their
+ * velocities and accelerations. The elbow and wrist follow
+ * forward_kinematics.h exactly (R_arm_forearm = Rot_y(−flexion) ·
+ * Rot_z(π/2 − α) · Rot_x(pronation), R_forearm_hand = Rot_y(−flexion) ·
+ * Rot_z(deviation)), so g12 · f22 = cos α and g23 · h33 = 0 hold by
+ * construction; the shoulder has no Cardan sequence, hence no gimbal lock
+ * at 90° of abduction (the tests compare everything with ad_fk_solve).
+ *
+ * Velocities (ground): Ω1 = ω1, Ω2 = Ω1 + θ̇3 a3 + θ̇4 a4,
+ * Ω3 = Ω2 + θ̇5 a5 + θ̇6 a6, with a3 = −y1, a4 = x2, a5 = −y2, a6 = z3
+ * (each fixed in the body named, so ȧ = Ω_body × a); accelerations
+ * Ω̇2 = ω̇1 + θ̈3 a3 + θ̇3 Ω1 × a3 + θ̈4 a4 + θ̇4 Ω2 × a4 and likewise for
+ * the hand; a point p of body s with proximal joint P:
+ * ṗ = Ṗ + Ω × (p − P), p̈ = P̈ + Ω̇ × (p − P) + Ω × (Ω × (p − P)).
+ */
+#include "kin_internal.h"
+
+#include <math.h>
+
+static AdQuat elementary(int k, double th)
+{
+  AdQuat r = ad_quat(cos(0.5 * th), 0.0, 0.0, 0.0);
+  r.e[1 + k] = sin(0.5 * th);
+  return r;
+}
+
+AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
+{
+  return ad_v3_add(st->marker_anat[s][k], ad_v3(m->body[s].a, 0, 0));
+}
+
+void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
+{
+  p->e[0] = e1;
+  AdQuat e2 = ad_quat_mul(e1, elementary(1, -th[0]));
+  e2 = ad_quat_mul(e2, elementary(2, AD_PI / 2 - m->alpha));
+  p->e[1] = ad_quat_mul(e2, elementary(0, th[1]));
+  AdQuat e3 = ad_quat_mul(p->e[1], elementary(1, -th[2]));
+  p->e[2] = ad_quat_mul(e3, elementary(2, th[3]));
+  const AdVec3 prox[3] = {m->shoulder_arm, m->elbow_forearm, m->wrist_hand};
+  const AdVec3 dist[3] = {m->elbow_arm, m->wrist_forearm, ad_v3(-m->body[2].b, 0, 0)};
+  p->joint[0] = m->shoulder_centre;
+  for (int s = 0; s < 3; s++) {
+    p->R[s] = ad_quat_to_rot(p->e[s]);
+    p->com[s] = ad_v3_sub(p->joint[s], ad_m3_mul_v(p->R[s], prox[s]));
+    p->joint[s + 1] = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], dist[s]));
+  }
+  p->axis[0] = ad_v3(1, 0, 0);
+  p->axis[1] = ad_v3(0, 1, 0);
+  p->axis[2] = ad_v3(0, 0, 1);
+  p->axis[3] = ad_v3_scale(ad_m3_col(p->R[0], 1), -1.0);
+  p->axis[4] = ad_m3_col(p->R[1], 0);
+  p->axis[5] = ad_v3_scale(ad_m3_col(p->R[1], 1), -1.0);
+  p->axis[6] = ad_m3_col(p->R[2], 2);
+  static const int centre_of[KIN_NV] = {0, 0, 0, 1, 1, 2, 2};
+  for (int j = 0; j < KIN_NV; j++)
+    p->centre[j] = p->joint[centre_of[j]];
+}
+
+void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
+                 const AdStaticTrial *st)
+{
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    int s = i / 3;
+    pred[i] = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], kin_marker_body(m, st, s, i % 3)));
+    if (!jac)
+      continue;
+    /* A marker moves with the coordinates of its segment and the proximal ones. */
+    int ncol = s == 0 ? 3 : s == 1 ? 5 : KIN_NV;
+    for (int j = 0; j < KIN_NV; j++) {
+      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(pred[i], p->centre[j]))
+                          : ad_v3(0, 0, 0);
+      jac[(3 * i + 0) * KIN_NV + j] = c.x;
+      jac[(3 * i + 1) * KIN_NV + j] = c.y;
+      jac[(3 * i + 2) * KIN_NV + j] = c.z;
+    }
+  }
+}
+
+/* Velocity and acceleration of point x of body s whose proximal joint P
+ * moves with pv, pa. */
+static void point_motion(AdVec3 *xv, AdVec3 *xa, AdVec3 x, AdVec3 P, AdVec3 pv, AdVec3 pa,
+                         AdVec3 w, AdVec3 wd)
+{
+  AdVec3 r = ad_v3_sub(x, P), wr = ad_v3_cross(w, r);
+  *xv = ad_v3_add(pv, wr);
+  *xa = ad_v3_add(pa, ad_v3_add(ad_v3_cross(wd, r), ad_v3_cross(w, wr)));
+}
+
+void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd, double *qdd,
+                const KinPose *p, const AdModel *m, const AdStaticTrial *st, const double v[KIN_NV],
+                const double vd[KIN_NV])
+{
+  const AdVec3 *a = p->axis;
+  mo->w[0] = ad_v3(v[0], v[1], v[2]);
+  mo->wd[0] = ad_v3(vd[0], vd[1], vd[2]);
+  for (int s = 1; s < 3; s++) {
+    int j = 2 * s + 1; /* the two coordinates of the joint proximal to body s */
+    AdVec3 w_mid = ad_v3_add(mo->w[s - 1], ad_v3_scale(a[j], v[j]));
+    mo->w[s] = ad_v3_add(w_mid, ad_v3_scale(a[j + 1], v[j + 1]));
+    /* a_j is fixed in body s − 1, a_{j+1} in body s. */
+    AdVec3 wd = ad_v3_add(mo->wd[s - 1], ad_v3_scale(a[j], vd[j]));
+    wd = ad_v3_add(wd, ad_v3_scale(ad_v3_cross(mo->w[s - 1], a[j]), v[j]));
+    wd = ad_v3_add(wd, ad_v3_scale(a[j + 1], vd[j + 1]));
+    mo->wd[s] = ad_v3_add(wd, ad_v3_scale(ad_v3_cross(mo->w[s], a[j + 1]), v[j + 1]));
+  }
+  mo->jv[0] = mo->ja[0] = ad_v3(0, 0, 0);
+  for (int s = 0; s < 3; s++)
+    point_motion(&mo->jv[s + 1], &mo->ja[s + 1], p->joint[s + 1], p->joint[s], mo->jv[s],
+                 mo->ja[s], mo->w[s], mo->wd[s]);
+  if (mvel && macc)
+    for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+      int s = i / 3;
+      AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], kin_marker_body(m, st, s, i % 3)));
+      point_motion(&mvel[i], &macc[i], x, p->joint[s], mo->jv[s], mo->ja[s], mo->w[s], mo->wd[s]);
+    }
+  if (q && qd && qdd)
+    for (int s = 0; s < 3; s++) {
+      AdVec3 cv, ca;
+      point_motion(&cv, &ca, p->com[s], p->joint[s], mo->jv[s], mo->ja[s], mo->w[s], mo->wd[s]);
+      AdVec3 wb = ad_m3_tmul_v(p->R[s], mo->w[s]), wdb = ad_m3_tmul_v(p->R[s], mo->wd[s]);
+      ad_q_set_pos(q, s, p->com[s]);
+      ad_q_set_pos(qd, s, cv);
+      ad_q_set_pos(qdd, s, ca);
+      ad_q_set_eul(q, s, p->e[s]);
+      ad_q_set_eul(qd, s, ad_quat_rate_from_omega_body(p->e[s], wb));
+      ad_q_set_eul(qdd, s, ad_quat_accel_from_body(p->e[s], wb, wdb));
+    }
+}

@@ -1,0 +1,75 @@
+/* kin_internal.h — private: what the kinematics files share. Not installed.
+ *
+ *  - marker_smoothing.c: the 27 dynamic-marker coordinates smoothed and
+ *    differentiated (the first stage of the raw and the consistent path);
+ *  - chain.c: the arm as a chain with a free shoulder orientation (the
+ *    parametrisation of the consistent path's fit and projections).
+ */
+#ifndef ARMDYN_KIN_INTERNAL_H
+#define ARMDYN_KIN_INTERNAL_H
+
+#include "armdyn/euler.h"
+#include "armdyn/kinematics.h"
+
+enum { KIN_NS = 3 * AD_N_DYN_MARKERS, KIN_NV = 7 };
+
+/* Smoothed markers: signal c of marker i is row 3 i + c, n frames each. */
+typedef struct {
+  size_t n;
+  double *pos;          /* KIN_NS × n, m */
+  double *vel;          /* KIN_NS × n, m/s */
+  double *acc;          /* KIN_NS × n, m/s² */
+  unsigned char *valid; /* KIN_NS × n: 1 where the smoother gave an estimate */
+} KinMarkers;
+
+/* Smooths every coordinate of the trial's dynamic markers (smooth.h; the
+ * markers with the same gaps share one call) and writes the cut-off range
+ * and filled-frame count into kin. On error err names the marker.
+ * kin_markers_free releases (NULL-safe members). */
+AdStatus kin_smooth_markers(KinMarkers *out, AdTrialKinematics *kin, const AdMarkerTrial *mt,
+                            const AdSmoothOptions *smooth, AdError *err);
+void kin_markers_free(KinMarkers *km);
+
+/* The arm's pose in the consistent path's coordinates: the arm's Euler
+ * parameters (the spherical shoulder, no gimbal lock) and the 4 elbow and
+ * wrist angles of forward_kinematics.h (elbow flexion, pronation, wrist
+ * flexion, radial deviation), and what follows from them. */
+typedef struct {
+  AdQuat e[3];      /* Euler parameters of arm, forearm, hand */
+  AdMat3 R[3];      /* R_ground_body */
+  AdVec3 joint[4];  /* m, ground: shoulder, elbow, wrist centres, hand end */
+  AdVec3 com[3];    /* m, ground: centres of mass */
+  AdVec3 axis[KIN_NV];   /* ground unit axes of the 7 velocity coordinates (below) */
+  AdVec3 centre[KIN_NV]; /* m, ground: the joint centre each turns about */
+} KinPose;
+
+/* Velocity coordinates v (7): the arm's angular velocity in ground
+ * (rad/s, 3), then the rates of the 4 angles (rad/s). The angular velocity
+ * of body s in ground is Ω_s = Σ over the coordinates j proximal to it of
+ * v_j axis_j; a point p of body s moves at Σ v_j axis_j × (p − centre_j). */
+
+/* The pose for arm Euler parameters e1 (unit) and angles th (4, rad). */
+void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4]);
+
+/* Marker k of segment s in its body frame (origin at the CoM), m. */
+AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k);
+
+/* The 9 model markers at pose p (ground, m) and, if jac is not NULL, their
+ * Jacobian with respect to v (27 × 7 row-major, m/rad). */
+void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
+                 const AdStaticTrial *st);
+
+/* Velocities and accelerations of the chain at pose p for velocity
+ * coordinates v and their rates vd (7 each; vd = 0 gives the velocity-
+ * dependent part of the accelerations): body angular velocities and
+ * accelerations (ground) and, if not NULL, the 9 markers' velocities and
+ * accelerations (ground) and q, q̇, q̈ (21 each, model.h layout). */
+typedef struct {
+  AdVec3 w[3], wd[3];          /* rad/s, rad/s², ground */
+  AdVec3 jv[4], ja[4];         /* m/s, m/s²: joint centres as in KinPose */
+} KinMotion;
+void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd, double *qdd,
+                const KinPose *p, const AdModel *m, const AdStaticTrial *st, const double v[KIN_NV],
+                const double vd[KIN_NV]);
+
+#endif
