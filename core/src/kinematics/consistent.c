@@ -142,7 +142,7 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
       norm = fmax(norm, fabs(step[j]));
     if (!(norm < 1e3))
       return 0;
-    if (norm < 1e-10) {
+    if (norm < 1e-9) {
       for (int s = 0; s < 3; s++) {
         double ss = 0.0;
         for (int k = 0; k < 3; k++)

@@ -1,4 +1,5 @@
 core_sources += files(
+  'band.c',
   'spline.c',
   'spline_bspline.c',
   'butterworth.c',

@@ -57,6 +57,12 @@ struct AdSmoother {
   double *pad_b; /* 3·n_max */
 };
 
+/* Band Cholesky of the n×n matrix in ab (layout of linalg.h's band
+ * routines, bandwidth kd) in place, and the solve with it (band.c).
+ * AD_ERR_SINGULAR when a pivot is not positive. */
+AdStatus sm_band_chol_factor(double *ab, size_t n, int kd);
+void sm_band_chol_solve(const double *ab, size_t n, int kd, double *b);
+
 /* Band of S = B⁻¹ (|i − j| ≤ kd, same layout as the factor) from the band
  * Cholesky factor lb of the m×m matrix B (spline.c). */
 void sm_band_inverse(double *sb, const double *lb, size_t m, int kd);

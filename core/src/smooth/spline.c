@@ -95,7 +95,7 @@ static AdStatus reinsch_factor(AdSmoother *w, double alpha, double *trace)
     ab[3 * j + 1] = (j + 1 < m ? h[i] / 6.0 : 0.0) + alpha * qq[3 * j + 1];
     ab[3 * j + 2] = alpha * qq[3 * j + 2];
   }
-  AdStatus st = ad_la_band_chol_factor(ab, (int)m, 2);
+  AdStatus st = sm_band_chol_factor(ab, m, 2);
   if (st != AD_OK)
     return st;
   if (trace) {
@@ -118,9 +118,7 @@ static AdStatus reinsch_solve(AdSmoother *w, const double *y, double *g)
     size_t i = j + 1;
     r[j] = (y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1];
   }
-  AdStatus st = ad_la_band_chol_solve(w->ab, (int)m, 2, r);
-  if (st != AD_OK)
-    return st;
+  sm_band_chol_solve(w->ab, m, 2, r);
   gam[0] = 0.0;
   gam[n - 1] = 0.0;
   for (size_t j = 0; j < m; j++)

@@ -152,7 +152,7 @@ AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
   for (size_t j = 0; j < nb; j++)
     for (size_t o = 0; o < bw; o++)
       fac[j * bw + o] = j + o < nb ? w->bs_btb[j * SM_BW + o] + au * w->bs_om[j * SM_BW + o] : 0.0;
-  AdStatus st = ad_la_band_chol_factor(fac, (int)nb, k);
+  AdStatus st = sm_band_chol_factor(fac, nb, k);
   if (st != AD_OK || !trace)
     return st;
   double *inv = w->bs_inv;
@@ -184,9 +184,7 @@ AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g)
     for (int r = 0; r <= k; r++)
       c[j0 + (size_t)r] += bv[r] * y[i];
   }
-  AdStatus st = ad_la_band_chol_solve(w->bs_fac, (int)nb, k, c);
-  if (st != AD_OK)
-    return st;
+  sm_band_chol_solve(w->bs_fac, nb, k, c);
   for (size_t i = 0; i < n; i++) {
     const double *bv = w->bs_val + i * SM_BW;
     size_t j0 = w->bs_span[i] - (size_t)k;

@@ -6,3 +6,10 @@ foreach name : ['smooth', 'smooth_conformance', 'pose', 'static_trial', 'kinemat
       include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
     suite: 'core', env: test_env)
 endforeach
+
+# issue 9: the default against raw on independent trials (about a second;
+# also in suite `slow` so that a valgrind run can leave it out).
+test('core-motion-default_vs_raw',
+  executable('test-core-motion-default_vs_raw', 'test_default_vs_raw.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
+  suite: ['core', 'slow'], env: test_env)

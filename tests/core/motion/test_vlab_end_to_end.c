@@ -131,7 +131,9 @@ static void test_noise_free(void)
 static void test_half_pixel(void)
 {
   static const double design[7] = {HUGE_VAL, 2.0, HUGE_VAL, 2.0, 5.0, 5.0, HUGE_VAL};
-  run_case("lift, consistent", AD_MOTION_LIFT, 0.5, AD_KIN_CONSISTENT, 15.0, design);
+  /* 20 %: the out-of-plane T32z2 of the lift is ~0 in truth; the marker-
+   * smoothing default (issue 9) leaves it at ~15 % of its tiny range. */
+  run_case("lift, consistent", AD_MOTION_LIFT, 0.5, AD_KIN_CONSISTENT, 20.0, design);
   run_case("lift, raw", AD_MOTION_LIFT, 0.5, AD_KIN_RAW, 60.0, NULL);
 }
 
