@@ -8,7 +8,8 @@
  *     mean over noise seeds, frames 0.5 s from either end;
  *  2. the time of a whole analysis of a 10 s, 60 Hz trial: reconstruction
  *     of 9 markers, then static trial → smoothing → poses → eq. 30 →
- *     derived kinematics (goal ≤ 10 ms).
+ *     derived kinematics (goal ≤ 2 ms, DESIGN §6).
+ * The matrix of conditions (issue 9) is bench_kinematics_matrix.c.
  * Not a test: it prints figures. Run: build/tests/bench/bench-motion
  * [--quick | --timing]. */
 #include "armdyn/analysis.h"
@@ -94,6 +95,8 @@ static void accuracy_table(const char *motion_name, const AdVlabTrial *t, int se
   static const double noises[] = {0.0, 0.5, 1.0, 2.0};
   static const Variant variants[] = {
       {"consistent, GCV quintic (default)", AD_KIN_CONSISTENT, AD_SMOOTH_SPLINE_GCV, 3, 0},
+      {"angle smoothing, GCV quintic (default before issue 9)", AD_KIN_ANGLE_SMOOTHING,
+       AD_SMOOTH_SPLINE_GCV, 3, 0},
       {"consistent, GCV cubic", AD_KIN_CONSISTENT, AD_SMOOTH_SPLINE_GCV, 2, 0},
       {"consistent, fixed 15 Hz spline", AD_KIN_CONSISTENT, AD_SMOOTH_SPLINE_CUTOFF, 3, 15},
       {"consistent, fixed 6 Hz spline", AD_KIN_CONSISTENT, AD_SMOOTH_SPLINE_CUTOFF, 3, 6},
@@ -167,9 +170,10 @@ static void timing(const AdVlabTrial *t)
   o.mass_kg = 65.0;
   o.height_m = 1.74;
   o.anthropometry = AD_ANTHRO_PAPER;
-  const char *label[2] = {"consistent (default)", "raw"};
-  for (int p = 0; p < 2; p++) {
-    o.path = p == 0 ? AD_KIN_CONSISTENT : AD_KIN_RAW;
+  const char *label[3] = {"consistent (default)", "raw", "angle smoothing (before issue 9)"};
+  const AdKinPath pth[3] = {AD_KIN_CONSISTENT, AD_KIN_RAW, AD_KIN_ANGLE_SMOOTHING};
+  for (int p = 0; p < 3; p++) {
+    o.path = pth[p];
     double best = HUGE_VAL, best_rec = HUGE_VAL;
     for (int rep = 0; rep < 15; rep++) {
       AdTrc *tr = ad_trc_new(t->n_frames, 9, 60.0);
@@ -191,7 +195,7 @@ static void timing(const AdVlabTrial *t)
       best = fmin(best, t2 - t0);
     }
     printf("whole analysis of a %.0f s, 60 Hz trial, %s: %.2f ms (reconstruction %.2f ms; "
-           "CPU time, best of 15; goal <= 10 ms)\n",
+           "CPU time, best of 15; goal <= 2 ms)\n",
            (double)t->n_frames / 60.0, label[p], best * 1e3, best_rec * 1e3);
   }
   free_lab(&lab);

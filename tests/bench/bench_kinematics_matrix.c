@@ -1,0 +1,209 @@
+/* bench_kinematics_matrix.c — the accuracy matrix of the motion analysis
+ * (issue 9; DESIGN §6): torque RMS error in % of each component's true
+ * range (frames 0.5 s or more from either end) of three kinematics paths —
+ * the default (consistent: smoothed markers, joint-space fit and
+ * projection), raw (the paper's) and angle smoothing (the default before
+ * issue 9) — over
+ *   motions: 10 of ArmDyn's random motions (sines on its Cardan angles),
+ *            10 random motions with a rotation-vector shoulder (sines on
+ *            the arm's rotation vector: an independent parametrisation),
+ *            the paper's lift, a forward reach, a sideways reach to 90°
+ *            of abduction (the shoulder's Cardan gimbal lock);
+ *   noise:   pixel noise through the two 640×480 cameras (0.5, 1, 2 px;
+ *            cube calibration with the same noise), isotropic 3D noise on
+ *            the dynamic markers (1, 3 mm; static trial exact);
+ *   clusters: radius 2, 3, 5 cm, markers at 25/55/80 % of each segment;
+ *   lengths: 2 s and 10 s at 60 Hz.
+ * Printed per noise model: worst and median per component and path, how
+ * often and by how much the default loses to raw and to the better of the
+ * other two, and the DESIGN §6 check at 0.5 px on the worst motion.
+ * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]. */
+#include "armdyn/analysis.h"
+#include "motion_lab.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                      "T21x2", "T32y2", "T32z2"};
+enum { NPATH = 3, NMOT = 23 };
+static const AdKinPath paths[NPATH] = {AD_KIN_CONSISTENT, AD_KIN_RAW, AD_KIN_ANGLE_SMOOTHING};
+static const char *const pname[NPATH] = {"default", "raw", "angle smoothing"};
+
+static int cmp(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Motion k of the matrix for a trial of dur seconds (NULL on failure). */
+static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur, const char **name)
+{
+  size_t n = (size_t)(dur * 60.0 + 0.5);
+  AdMotion mo;
+  AdVlabTrial *t = NULL;
+  if (k < 10) {
+    *name = "random (Cardan)";
+    ad_motion_random(&mo, (uint64_t)(k + 1), dur, NULL);
+  } else if (k < 20) {
+    *name = "random (rotation vector)";
+    MlForeign g;
+    ml_foreign_make(&g, s, (uint64_t)(k + 1), dur);
+    return ml_foreign_trial(s, &g, 60.0, n);
+  } else if (k == 20) {
+    *name = "lift";
+    ad_motion_lift(&mo, s->model.alpha, dur, NULL);
+  } else if (k == 21) {
+    *name = "reach";
+    if (ad_motion_reach(&mo, &s->model, ad_v3_add(s->model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)),
+                        dur, NULL) != AD_OK)
+      return NULL;
+  } else {
+    *name = "sideways reach to 90 deg";
+    memset(&mo, 0, sizeof mo);
+    mo.kind = AD_MOTION_REACH;
+    mo.duration = dur;
+    mo.t_start = 0.1 * dur;
+    mo.t_move = 0.35 * dur;
+    mo.t_hold = 0.1 * dur;
+    mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
+    mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
+    mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+  }
+  if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
+    return NULL;
+  return t;
+}
+
+int main(int argc, char **argv)
+{
+  int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+  static const double noise[5] = {0.5, 1.0, 2.0, 1.0, 3.0}; /* px ×3, mm ×2 */
+  static const double radii[3] = {0.02, 0.03, 0.05};
+  static const double lengths[2] = {2.0, 10.0};
+  int nmot = quick ? 4 : NMOT;
+  static const int quick_mot[4] = {0, 12, 20, 22};
+  size_t cap = (size_t)NMOT * 3 * 2;
+  double *err = malloc(sizeof(double) * 5 * cap * NPATH * 7);
+  double worst_design[7] = {0};
+  /* Worst error of the default per motion class (5) and length (2). */
+  static const char *const cname[5] = {"random (Cardan)", "random (rotation vector)", "lift",
+                                       "reach", "sideways reach to 90 deg"};
+  double cls[5][5][2][7];
+  memset(cls, 0, sizeof cls);
+  const char *worst_design_motion[7] = {0};
+  printf("# kinematics accuracy matrix: torque RMS error, %% of the true range\n");
+  for (int ni = 0; ni < 5; ni++) {
+    size_t nc = 0;
+    int lose_raw = 0, lose_best = 0, comps = 0;
+    double worst_ratio_raw = 0.0, worst_ratio_best = 0.0;
+    for (int mi = 0; mi < nmot; mi++) {
+      int k = quick ? quick_mot[mi] : mi;
+      for (int ri = 0; ri < 3; ri++)
+        for (int li = 0; li < 2; li++) {
+          AdVlabSubject s;
+          ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+          double r3[3] = {radii[ri], radii[ri], radii[ri]};
+          ml_cluster_layout(&s, r3);
+          const char *name = "";
+          AdVlabTrial *t = make_trial(&s, k, lengths[li], &name);
+          if (!t) {
+            fprintf(stderr, "motion %d: no trial\n", k);
+            continue;
+          }
+          AdRng rng;
+          ad_rng_seed(&rng, 1000u + (uint64_t)(100 * ni + 10 * ri + li) + (uint64_t)k * 7919u);
+          AdTrc *st, *dy;
+          if (ni < 3) {
+            AdVlabCamera cams[2];
+            AdDltCamera dlt[2];
+            ml_cameras(cams);
+            ml_calibrate(dlt, cams, noise[ni], &rng);
+            st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams,
+                                noise[ni], &rng, 60.0, NULL);
+            dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, noise[ni],
+                                &rng, 60.0, NULL);
+          } else {
+            st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+            dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, noise[ni] * 1e-3, &rng,
+                           60.0);
+          }
+          double pct[NPATH][7];
+          for (int p = 0; p < NPATH; p++)
+            if (!ml_analyse(pct[p], t, st, dy, paths[p]))
+              for (int j = 0; j < 7; j++)
+                pct[p][j] = HUGE_VAL;
+          for (int p = 0; p < NPATH; p++)
+            for (int j = 0; j < 7; j++)
+              err[((size_t)(ni * NPATH + p) * cap + nc) * 7 + (size_t)j] = pct[p][j];
+          for (int j = 0; j < 7; j++) {
+            double best = fmin(pct[1][j], pct[2][j]);
+            double rr = pct[0][j] / pct[1][j], rb = pct[0][j] / best;
+            comps++;
+            lose_raw += rr > 1.1;
+            lose_best += rb > 1.1;
+            worst_ratio_raw = fmax(worst_ratio_raw, rr);
+            worst_ratio_best = fmax(worst_ratio_best, rb);
+            int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
+            cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
+            if (ni == 0 && pct[0][j] > worst_design[j]) {
+              worst_design[j] = pct[0][j];
+              worst_design_motion[j] = name;
+            }
+          }
+          nc++;
+          ad_trc_free(st);
+          ad_trc_free(dy);
+          ad_vlab_trial_free(t);
+        }
+    }
+    printf("\n## %s %.1f %s: %zu conditions (motions x cluster radii x lengths)\n\n",
+           ni < 3 ? "pixel noise" : "3D marker noise", noise[ni], ni < 3 ? "px, 640x480" : "mm",
+           nc);
+    printf("| path | stat |");
+    for (int j = 0; j < 7; j++)
+      printf(" %s |", tnames[j]);
+    printf("\n|---|---|");
+    for (int j = 0; j < 7; j++)
+      printf("---|");
+    printf("\n");
+    for (int p = 0; p < NPATH; p++)
+      for (int stat = 0; stat < 2; stat++) {
+        printf("| %s | %s |", pname[p], stat ? "median" : "worst");
+        for (int j = 0; j < 7; j++) {
+          double col[NMOT * 6];
+          for (size_t c = 0; c < nc; c++)
+            col[c] = err[((size_t)(ni * NPATH + p) * cap + c) * 7 + (size_t)j];
+          qsort(col, nc, sizeof col[0], cmp);
+          printf(" %.2f |", stat ? col[nc / 2] : col[nc - 1]);
+        }
+        printf("\n");
+      }
+    printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
+           "of raw and angle smoothing on %d (worst ratio %.2f)\n",
+           lose_raw, comps, worst_ratio_raw, lose_best, worst_ratio_best);
+    printf("\nworst of the default per motion and length:\n\n| motion | length |");
+    for (int j = 0; j < 7; j++)
+      printf(" %s |", tnames[j]);
+    printf("\n|---|---|");
+    for (int j = 0; j < 7; j++)
+      printf("---|");
+    printf("\n");
+    for (int ci = 0; ci < 5; ci++)
+      for (int li = 0; li < 2; li++) {
+        printf("| %s | %.0f s |", cname[ci], lengths[li]);
+        for (int j = 0; j < 7; j++)
+          printf(" %.2f |", cls[ni][ci][li][j]);
+        printf("\n");
+      }
+    fflush(stdout);
+  }
+  printf("\nDESIGN §6 at 0.5 px, worst condition of the default (limit 2 %% for T10y1, T12y1; "
+         "5 %% for T21x2, T32y2, T32z2):");
+  for (int j = 0; j < 7; j++)
+    printf(" %s %.2f (%s)", tnames[j], worst_design[j], worst_design_motion[j] ? worst_design_motion[j] : "-");
+  printf("\n");
+  free(err);
+  return 0;
+}
