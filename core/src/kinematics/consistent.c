@@ -17,7 +17,15 @@
  *     Jacobian (v: the arm's angular velocity and the 4 angle rates);
  *  3. acceleration: J v̇ = m̈ − J̇ v (J̇ v is the markers' acceleration at
  *     v̇ = 0), least squares with the same factor of JᵀJ;
- *  4. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
+ *  4. pronation once more, in joint space: fitted alone to the measured
+ *     forearm and hand markers (the rest of the pose held), smoothed and
+ *     differentiated as a signal of its own (GCV). The forearm's turn about
+ *     its own axis is what the markers determine worst (clusters of a few
+ *     cm around the axis), and smoothing the markers leaves it the cut-off
+ *     the large motions need; alone it gets its own (measured, issue 9:
+ *     T21x2 error 1.6 → 0.8 %, the other components unchanged; doing the
+ *     same for the wrist or elbow angles made the shoulder torques worse);
+ *  5. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
  *     angles) from the arm's orientation.
  * Why (issue 9): smoothing the fitted joint angles instead, GCV per angle
  * chose cut-offs from each angle's own noise; where the Cardan angles of a
@@ -225,36 +233,162 @@ static void clear_frame(AdTrialKinematics *out, size_t f)
   out->valid[f] = 0;
 }
 
+/* The joint-space state of one frame: pose and velocity coordinates. */
+typedef struct {
+  AdQuat e1;
+  double th[4];       /* elbow flexion, pronation, wrist flexion, deviation (rad) */
+  double v[KIN_NV];   /* ω1 (ground), angle rates */
+  double vd[KIN_NV];  /* ω̇1 (ground), angle accelerations */
+} State;
+
+/* Pronation again, in joint space (step 4 of the file comment): fitted
+ * alone to each frame's measured forearm and hand markers with the rest of
+ * the pose held, then smoothed and differentiated as a signal of its own.
+ * Frames where that is not possible keep the projected values. */
+static void pronation_pass(State *x, const unsigned char *ok, AdTrialKinematics *out,
+                           const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
+                           const AdSmoothOptions *smooth)
+{
+  size_t n = mt->n_frames;
+  double *sig = malloc(sizeof(double) * 4 * n + 1);
+  unsigned char *flags = calloc(2 * n + 1, 1);
+  AdSmoother *w = ad_smoother_new(n);
+  if (!sig || !flags || !w)
+    goto done;
+  double *ss = sig + n, *sd = ss + n, *sdd = sd + n;
+  unsigned char *pres = flags, *val = flags + n;
+  for (size_t f = 0; f < n; f++) {
+    sig[f] = 0.0;
+    const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
+    int all = ok[f];
+    for (int i = 3; i < AD_N_DYN_MARKERS; i++)
+      all &= pr[i] != 0;
+    if (!all)
+      continue;
+    const AdVec3 *mk = mt->pos + f * AD_N_DYN_MARKERS;
+    double th[4];
+    memcpy(th, x[f].th, sizeof th);
+    for (int it = 0; it < 20 && !pres[f]; it++) {
+      KinPose pose;
+      AdVec3 pred[AD_N_DYN_MARKERS];
+      kin_pose(&pose, m, x[f].e1, th);
+      kin_markers(pred, NULL, &pose, m, st);
+      double a = 0.0, b = 0.0;
+      for (int i = 3; i < AD_N_DYN_MARKERS; i++) {
+        AdVec3 c = ad_v3_cross(pose.axis[4], ad_v3_sub(pred[i], pose.centre[4]));
+        a += ad_v3_dot(c, c);
+        b += ad_v3_dot(c, ad_v3_sub(mk[i], pred[i]));
+      }
+      if (!(a > 0.0))
+        break;
+      double step = fmax(-0.3, fmin(0.3, b / a));
+      th[1] += step;
+      pres[f] = fabs(step) < 1e-10;
+    }
+    sig[f] = th[1];
+  }
+  AdSmoothReport rep;
+  if (ad_smooth(w, smooth, mt->rate_hz, n, sig, pres, ss, sd, sdd, val, &rep, NULL) != AD_OK)
+    goto done;
+  out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
+  out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
+  for (size_t f = 0; f < n; f++)
+    if (ok[f] && val[f]) {
+      x[f].th[1] = ss[f];
+      x[f].v[4] = sd[f];
+      x[f].vd[4] = sdd[f];
+    }
+done:
+  free(sig);
+  free(flags);
+  ad_smoother_free(w);
+}
+
+/* q, q̇, q̈, reported angles and residuals of frame f from its state. */
+static void emit_frame(AdTrialKinematics *out, size_t f, const State *x, double prev_ang[3],
+                       int *have_ang, const AdModel *m, const AdStaticTrial *st,
+                       const AdMarkerTrial *mt)
+{
+  KinPose pose;
+  KinMotion mo;
+  AdVec3 pred[AD_N_DYN_MARKERS];
+  kin_pose(&pose, m, x->e1, x->th);
+  kin_markers(pred, NULL, &pose, m, st);
+  kin_motion(&mo, NULL, NULL, out->q + f * AD_NQ, out->qd + f * AD_NQ, out->qdd + f * AD_NQ,
+             &pose, m, st, x->v, x->vd);
+  /* Reported angles: the Cardan shoulder from the arm's orientation, kept
+   * on one branch from frame to frame. */
+  double ang[AD_N_JOINT_ANGLES], *th = out->theta + f * 7;
+  if (ad_fk_angles_from_rotations(pose.R, m->alpha, ang, NULL, NULL) != AD_OK)
+    memcpy(ang, prev_ang, sizeof(double) * 3); /* exactly at the gimbal lock */
+  for (int j = 0; j < 3; j++)
+    th[j] = *have_ang ? prev_ang[j] + remainder(ang[j] - prev_ang[j], 2.0 * AD_PI) : ang[j];
+  memcpy(prev_ang, th, sizeof(double) * 3);
+  *have_ang = 1;
+  shoulder_rates(out->theta_d + f * 7, out->theta_dd + f * 7, th, pose.R[0], mo.w[0], mo.wd[0]);
+  for (int j = 0; j < 4; j++) {
+    th[3 + j] = x->th[j];
+    out->theta_d[f * 7 + 3 + (size_t)j] = x->v[3 + j];
+    out->theta_dd[f * 7 + 3 + (size_t)j] = x->vd[3 + j];
+  }
+  /* Residuals: the measured markers against the model. */
+  const AdVec3 *pos = mt->pos + f * AD_N_DYN_MARKERS;
+  const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
+  for (int s = 0; s < 3; s++) {
+    double ss = 0.0;
+    int all = 1;
+    for (int k = 0; k < 3; k++) {
+      int i = 3 * s + k;
+      all &= pr[i] != 0;
+      AdVec3 e = ad_v3_sub(pos[i], pred[i]);
+      ss += ad_v3_dot(e, e);
+    }
+    out->residual_m[f * 3 + (size_t)s] = all ? sqrt(ss / 3.0) : (double)NAN;
+  }
+  out->valid[f] = 1;
+}
+
 AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
                                   const AdStaticTrial *st, const AdMarkerTrial *mt,
                                   const AdSmoothOptions *smooth, AdError *err)
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
   size_t n = mt->n_frames;
+  State *x = malloc(sizeof *x * (n + 1));
+  unsigned char *ok = calloc(n + 1, 1);
+  if (!x || !ok) {
+    free(x);
+    free(ok);
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+  }
   KinMarkers km;
   AdStatus status = kin_smooth_markers(&km, out, mt, smooth, err);
-  if (status != AD_OK)
+  if (status != AD_OK) {
+    free(x);
+    free(ok);
     return status;
+  }
   double dt = 1.0 / mt->rate_hz;
   Fit fit;
   memset(&fit, 0, sizeof fit);
   fit.e1 = ad_quat_identity();
-  double v[KIN_NV] = {0}, vd[KIN_NV] = {0}, prev_ang[3] = {0};
-  int have = 0, have_ang = 0;
+  double v[KIN_NV] = {0}, vd[KIN_NV] = {0};
+  int have = 0;
   size_t n_fitted = 0;
+  /* Steps 1–3 on the smoothed markers. */
   for (size_t f = 0; f < n; f++) {
     clear_frame(out, f);
     AdVec3 mk[AD_N_DYN_MARKERS], mv[AD_N_DYN_MARKERS], ma[AD_N_DYN_MARKERS];
-    int ok = 1;
-    for (int i = 0; i < AD_N_DYN_MARKERS && ok; i++) {
+    int valid = 1;
+    for (int i = 0; i < AD_N_DYN_MARKERS && valid; i++) {
       size_t r = (size_t)(3 * i) * n + f;
-      ok = km.valid[r] && km.valid[r + n] && km.valid[r + 2 * n];
+      valid = km.valid[r] && km.valid[r + n] && km.valid[r + 2 * n];
       mk[i] = ad_v3(km.pos[r], km.pos[r + n], km.pos[r + 2 * n]);
       mv[i] = ad_v3(km.vel[r], km.vel[r + n], km.vel[r + 2 * n]);
       ma[i] = ad_v3(km.acc[r], km.acc[r + n], km.acc[r + 2 * n]);
     }
     int fitted = 0;
-    if (ok) {
+    if (valid) {
       Fit start = fit;
       if (have) {
         /* Advance the last pose by its velocity and acceleration. */
@@ -287,43 +421,26 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
       bias_a[i] = ad_v3_sub(ma[i], bias_a[i]);
     jt_mul(vd, fit.jac, bias_a);
     chol7_solve(fit.fac, vd);
-    double *q = out->q + f * AD_NQ, *qd = out->qd + f * AD_NQ, *qdd = out->qdd + f * AD_NQ;
-    kin_motion(&mo, NULL, NULL, q, qd, qdd, &fit.pose, m, st, v, vd);
-    /* Reported angles: the Cardan shoulder from the arm's orientation, kept
-     * on one branch from frame to frame. */
-    double ang[AD_N_JOINT_ANGLES], *th = out->theta + f * 7;
-    if (ad_fk_angles_from_rotations(fit.pose.R, m->alpha, ang, NULL, NULL) != AD_OK)
-      memcpy(ang, prev_ang, sizeof prev_ang); /* exactly at the gimbal lock */
-    for (int j = 0; j < 3; j++)
-      th[j] = have_ang ? prev_ang[j] + remainder(ang[j] - prev_ang[j], 2.0 * AD_PI) : ang[j];
-    memcpy(prev_ang, th, sizeof prev_ang);
-    have_ang = 1;
-    shoulder_rates(out->theta_d + f * 7, out->theta_dd + f * 7, th, fit.pose.R[0], mo.w[0],
-                   mo.wd[0]);
-    for (int j = 0; j < 4; j++) {
-      th[3 + j] = fit.th[j];
-      out->theta_d[f * 7 + 3 + (size_t)j] = v[3 + j];
-      out->theta_dd[f * 7 + 3 + (size_t)j] = vd[3 + j];
-    }
-    /* Residuals: the measured markers against the fitted model. */
-    const AdVec3 *pos = mt->pos + f * AD_N_DYN_MARKERS;
-    const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
-    for (int s = 0; s < 3; s++) {
-      double ss = 0.0;
-      int all = 1;
-      for (int k = 0; k < 3; k++) {
-        int i = 3 * s + k;
-        all &= pr[i] != 0;
-        AdVec3 e = ad_v3_sub(pos[i], fit.pred[i]);
-        ss += ad_v3_dot(e, e);
-      }
-      out->residual_m[f * 3 + (size_t)s] = all ? sqrt(ss / 3.0) : (double)NAN;
-    }
-    out->valid[f] = 1;
+    x[f].e1 = fit.e1;
+    memcpy(x[f].th, fit.th, sizeof fit.th);
+    memcpy(x[f].v, v, sizeof v);
+    memcpy(x[f].vd, vd, sizeof vd);
+    ok[f] = 1;
   }
   kin_markers_free(&km);
-  if (n_fitted == 0)
+  if (n_fitted == 0) {
+    free(x);
+    free(ok);
     return ad_error_set(err, AD_ERR_DEGENERATE,
                         "no frame has the 9 dynamic markers in a pose the model can fit");
+  }
+  pronation_pass(x, ok, out, m, st, mt, smooth);
+  double prev_ang[3] = {0};
+  int have_ang = 0;
+  for (size_t f = 0; f < n; f++)
+    if (ok[f])
+      emit_frame(out, f, &x[f], prev_ang, &have_ang, m, st, mt);
+  free(x);
+  free(ok);
   return AD_OK;
 }
