@@ -190,7 +190,35 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
   double u_lo = log(ad_spline_alpha_from_cutoff(m, 0.4 * job->rate_hz, dt));
   double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min, dt));
   double step = (u_hi - u_lo) / (GCV_GRID - 1);
-  for (int k = 0; k < GCV_GRID; k++) {
+  /* The B-spline form: Bᵀy once, then every grid point's solves for all
+   * signals in one sweep, the signals in the inner loop (one signal takes
+   * the same path, so ad_smooth and ad_smooth_many agree to the bit). */
+  double *batch = NULL;
+  size_t ns = job->n_sig;
+  int batched = 0;
+  if (w->cur_form == 1)
+    batch = malloc(sizeof(double) * ns * (np + 2 * (w->bs_nb + 1) + 1));
+  if (batch) {
+    double *yi = batch, *bty = yi + np * ns, *work = bty + w->bs_nb * ns,
+           *rss = work + (w->bs_nb + 1) * ns;
+    for (size_t f = first; f <= last; f++)
+      if (job->knot_of[f] >= 0)
+        for (size_t sig = 0; sig < ns; sig++)
+          yi[(size_t)job->knot_of[f] * ns + sig] = job->y[sig * job->n + f];
+    sm_bspline_bty_many(w, ns, yi, bty);
+    for (int k = 0; k < GCV_GRID; k++) {
+      AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
+      int good = st == AD_OK && trace > 0.0;
+      if (good)
+        sm_bspline_rss_many(w, ns, yi, bty, work, rss);
+      for (size_t sig = 0; sig < ns; sig++)
+        job->score[sig * GCV_GRID + (size_t)k] =
+            good ? (double)np * rss[sig] / (trace * trace) : HUGE_VAL;
+    }
+    free(batch);
+    batched = 1;
+  }
+  for (int k = 0; !batched && k < GCV_GRID; k++) {
     AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
     for (size_t sig = 0; sig < job->n_sig; sig++) {
       double *sc = job->score + sig * GCV_GRID;

@@ -43,23 +43,27 @@ void sm_band_inverse(double *sb, const double *lb, size_t m, int kd)
 {
   size_t w = (size_t)kd + 1;
   for (size_t ii = m; ii-- > 0;) {
-    double lii = lb[w * ii];
+    const double *l = lb + w * ii; /* l[o] = L(ii + o, ii) */
+    double inv = 1.0 / l[0];
+    double *si = sb + w * ii;
     size_t last = ii + (size_t)kd < m ? ii + (size_t)kd : m - 1;
-    /* Off-diagonal entries first (j = last … ii+1), then the diagonal. */
+    /* Off-diagonal entries first (j = last … ii+1), then the diagonal;
+     * S(k, j) is stored in the row of min(k, j). */
     for (size_t j = last; j > ii; j--) {
       double sum = 0.0;
-      for (size_t k = ii + 1; k <= last; k++) {
-        size_t a = k < j ? k : j, b = k < j ? j : k;
-        sum += lb[w * ii + (k - ii)] * sb[w * a + (b - a)];
-      }
-      sb[w * ii + (j - ii)] = -sum / lii;
+      for (size_t k = ii + 1; k < j; k++)
+        sum += l[k - ii] * sb[w * k + (j - k)];
+      const double *sj = sb + w * j;
+      for (size_t k = j; k <= last; k++)
+        sum += l[k - ii] * sj[k - j];
+      si[j - ii] = -sum * inv;
     }
     double sum = 0.0;
-    for (size_t k = ii + 1; k <= last; k++)
-      sum += lb[w * ii + (k - ii)] * sb[w * ii + (k - ii)];
-    sb[w * ii] = (1.0 / lii - sum) / lii;
-    for (size_t k = last + 1; k <= ii + (size_t)kd; k++)
-      sb[w * ii + (k - ii)] = 0.0;
+    for (size_t o = 1; o <= last - ii; o++)
+      sum += l[o] * si[o];
+    si[0] = (inv - sum) * inv;
+    for (size_t o = last - ii + 1; o <= (size_t)kd; o++)
+      si[o] = 0.0;
   }
 }
 

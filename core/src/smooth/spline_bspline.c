@@ -235,3 +235,77 @@ void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d,
   if (dd)
     *dd = s2 / (w->bs_T * w->bs_T);
 }
+
+/* ---- several signals on the same knots at once (GCV grid) ---------------- */
+
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_sig, const double *yi, double *bty)
+{
+  int k = 2 * w->bs_m - 1;
+  size_t nb = w->bs_nb, n = w->cur_n;
+  for (size_t j = 0; j < nb * n_sig; j++)
+    bty[j] = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * n_sig;
+    size_t j0 = w->bs_span[i] - (size_t)k;
+    for (int r = 0; r <= k; r++) {
+      double b = bv[r], *row = bty + (j0 + (size_t)r) * n_sig;
+      for (size_t sg = 0; sg < n_sig; sg++)
+        row[sg] += b * y[sg];
+    }
+  }
+}
+
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_sig, const double *yi, const double *bty,
+                         double *work, double *rss)
+{
+  int k = 2 * w->bs_m - 1;
+  size_t nb = w->bs_nb, n = w->cur_n, bw = (size_t)k + 1;
+  double *c = work, *g = work + nb * n_sig;
+  const double *fac = w->bs_fac;
+  for (size_t j = 0; j < nb * n_sig; j++)
+    c[j] = bty[j];
+  /* L y = b, then Lᵀ c = y, all signals in the inner loop. */
+  for (size_t j = 0; j < nb; j++) {
+    const double *col = fac + j * bw;
+    double inv = 1.0 / col[0], *cj = c + j * n_sig;
+    for (size_t sg = 0; sg < n_sig; sg++)
+      cj[sg] *= inv;
+    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+    for (size_t o = 1; o <= last; o++) {
+      double l = col[o], *co = c + (j + o) * n_sig;
+      for (size_t sg = 0; sg < n_sig; sg++)
+        co[sg] -= l * cj[sg];
+    }
+  }
+  for (size_t j = nb; j-- > 0;) {
+    const double *col = fac + j * bw;
+    double inv = 1.0 / col[0], *cj = c + j * n_sig;
+    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+    for (size_t o = 1; o <= last; o++) {
+      double l = col[o];
+      const double *co = c + (j + o) * n_sig;
+      for (size_t sg = 0; sg < n_sig; sg++)
+        cj[sg] -= l * co[sg];
+    }
+    for (size_t sg = 0; sg < n_sig; sg++)
+      cj[sg] *= inv;
+  }
+  for (size_t sg = 0; sg < n_sig; sg++)
+    rss[sg] = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * n_sig;
+    size_t j0 = w->bs_span[i] - (size_t)k;
+    for (size_t sg = 0; sg < n_sig; sg++)
+      g[sg] = 0.0;
+    for (int r = 0; r <= k; r++) {
+      double b = bv[r];
+      const double *cr = c + (j0 + (size_t)r) * n_sig;
+      for (size_t sg = 0; sg < n_sig; sg++)
+        g[sg] += b * cr[sg];
+    }
+    for (size_t sg = 0; sg < n_sig; sg++) {
+      double d = y[sg] - g[sg];
+      rss[sg] += d * d;
+    }
+  }
+}
