@@ -150,7 +150,12 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
       norm = fmax(norm, fabs(step[j]));
     if (!(norm < 1e3))
       return 0;
-    if (norm < 1e-9) {
+    /* Gauss–Newton converges linearly at about the ratio of the residuals
+     * to the lever arms (≤ 1e-2 here): after a step below 1e-6 rad the
+     * pose is within ~1e-8 rad, and the Jacobian of the pose before that
+     * last step (kept for the projections) within 1e-6 of its value. */
+    int last = norm < 1e-6;
+    if (last)
       for (int s = 0; s < 3; s++) {
         double ss = 0.0;
         for (int k = 0; k < 3; k++)
@@ -158,14 +163,14 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
         if (sqrt(ss / 3.0) > AD_KIN_MAX_RESIDUAL_M)
           return 0;
       }
-      return 1;
-    }
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
     fit->e1 = ad_quat_mul(quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
                           fit->e1);
     ad_quat_normalize(&fit->e1);
     for (int j = 0; j < 4; j++)
       fit->th[j] += scale * step[3 + j];
+    if (last)
+      return 1;
   }
   return 0;
 }

@@ -194,23 +194,26 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
    * signals in one sweep, the signals in the inner loop (one signal takes
    * the same path, so ad_smooth and ad_smooth_many agree to the bit). */
   double *batch = NULL;
-  size_t ns = job->n_sig;
+  size_t ns = job->n_sig, nblk = (ns + SM_LANES - 1) / SM_LANES, nl = nblk * SM_LANES;
   int batched = 0;
   if (w->cur_form == 1)
-    batch = malloc(sizeof(double) * ns * (np + 2 * (w->bs_nb + 1) + 1));
+    batch = malloc(sizeof(double) * nl * (np + 2 * w->bs_nb + 1) + 1);
   if (batch) {
-    double *yi = batch, *bty = yi + np * ns, *work = bty + w->bs_nb * ns,
-           *rss = work + (w->bs_nb + 1) * ns;
+    double *yi = batch, *bty = yi + np * nl, *work = bty + w->bs_nb * nl,
+           *rss = work + w->bs_nb * SM_LANES;
+    for (size_t j = 0; j < np * nl; j++)
+      yi[j] = 0.0;
     for (size_t f = first; f <= last; f++)
       if (job->knot_of[f] >= 0)
         for (size_t sig = 0; sig < ns; sig++)
-          yi[(size_t)job->knot_of[f] * ns + sig] = job->y[sig * job->n + f];
-    sm_bspline_bty_many(w, ns, yi, bty);
+          yi[((sig / SM_LANES) * np + (size_t)job->knot_of[f]) * SM_LANES + sig % SM_LANES] =
+              job->y[sig * job->n + f];
+    sm_bspline_bty_many(w, nblk, yi, bty);
     for (int k = 0; k < GCV_GRID; k++) {
       AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
       int good = st == AD_OK && trace > 0.0;
       if (good)
-        sm_bspline_rss_many(w, ns, yi, bty, work, rss);
+        sm_bspline_rss_many(w, nblk, yi, bty, work, rss);
       for (size_t sig = 0; sig < ns; sig++)
         job->score[sig * GCV_GRID + (size_t)k] =
             good ? (double)np * rss[sig] / (trace * trace) : HUGE_VAL;

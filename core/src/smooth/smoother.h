@@ -86,14 +86,17 @@ void sm_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *d
 void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t);
 AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace);
 AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
-/* The GCV grid for n_sig signals on the prepared B-spline problem at once:
- * yi the data interleaved (knot i, signal s at i·n_sig + s), bty (nb ×
- * n_sig, interleaved) receives Bᵀy once; with the current factor,
- * sm_bspline_rss_many gives each signal's residual sum of squares (rss,
- * n_sig) using work ((nb + 1) × n_sig doubles). */
-void sm_bspline_bty_many(const AdSmoother *w, size_t n_sig, const double *yi, double *bty);
-void sm_bspline_rss_many(const AdSmoother *w, size_t n_sig, const double *yi, const double *bty,
-                         double *work, double *rss);
+/* The GCV grid for several signals on the prepared B-spline problem at
+ * once, in n_blk blocks of SM_LANES signals (block b, row i, lane l at
+ * (b·rows + i)·SM_LANES + l): yi the data (rows = knots), bty (rows = nb)
+ * receives Bᵀy once; with the current factor, sm_bspline_rss_many gives
+ * each signal's residual sum of squares (rss, n_blk·SM_LANES) using work
+ * (nb·SM_LANES doubles). */
+#define SM_LANES 4
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         double *restrict bty);
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         const double *restrict bty, double *restrict work, double *restrict rss);
 void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 
 #endif

@@ -23,6 +23,7 @@
 #include "smoother.h"
 
 #include <math.h>
+#include <string.h>
 
 typedef struct {
   double v[SM_MAX_DEGREE + 1][SM_MAX_DEGREE + 1]; /* v[p][r] = B_{μ−p+r, p}(x) */
@@ -238,74 +239,84 @@ void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d,
 
 /* ---- several signals on the same knots at once (GCV grid) ---------------- */
 
-void sm_bspline_bty_many(const AdSmoother *w, size_t n_sig, const double *yi, double *bty)
+/* Signals are handled in blocks of SM_LANES, laid out block by block
+ * (block b, row i, lane l at (b·rows + i)·SM_LANES + l), so that every
+ * inner loop has a fixed trip count the compiler can vectorise. */
+
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         double *restrict bty)
 {
   int k = 2 * w->bs_m - 1;
   size_t nb = w->bs_nb, n = w->cur_n;
-  for (size_t j = 0; j < nb * n_sig; j++)
+  for (size_t j = 0; j < nb * n_blk * SM_LANES; j++)
     bty[j] = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * n_sig;
-    size_t j0 = w->bs_span[i] - (size_t)k;
-    for (int r = 0; r <= k; r++) {
-      double b = bv[r], *row = bty + (j0 + (size_t)r) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        row[sg] += b * y[sg];
+  for (size_t b = 0; b < n_blk; b++)
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
+      size_t j0 = w->bs_span[i] - (size_t)k;
+      for (int r = 0; r <= k; r++) {
+        double bb = bv[r], *row = bty + (b * nb + j0 + (size_t)r) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          row[l] += bb * y[l];
+      }
     }
-  }
 }
 
-void sm_bspline_rss_many(const AdSmoother *w, size_t n_sig, const double *yi, const double *bty,
-                         double *work, double *rss)
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         const double *restrict bty, double *restrict work, double *restrict rss)
 {
   int k = 2 * w->bs_m - 1;
   size_t nb = w->bs_nb, n = w->cur_n, bw = (size_t)k + 1;
-  double *c = work, *g = work + nb * n_sig;
   const double *fac = w->bs_fac;
-  for (size_t j = 0; j < nb * n_sig; j++)
-    c[j] = bty[j];
-  /* L y = b, then Lᵀ c = y, all signals in the inner loop. */
-  for (size_t j = 0; j < nb; j++) {
-    const double *col = fac + j * bw;
-    double inv = 1.0 / col[0], *cj = c + j * n_sig;
-    for (size_t sg = 0; sg < n_sig; sg++)
-      cj[sg] *= inv;
-    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-    for (size_t o = 1; o <= last; o++) {
-      double l = col[o], *co = c + (j + o) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        co[sg] -= l * cj[sg];
+  for (size_t b = 0; b < n_blk; b++) {
+    double *restrict c = work;
+    memcpy(c, bty + b * nb * SM_LANES, sizeof(double) * nb * SM_LANES);
+    /* L y = b, then Lᵀ c = y. */
+    for (size_t j = 0; j < nb; j++) {
+      const double *col = fac + j * bw;
+      double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
+      for (int l = 0; l < SM_LANES; l++)
+        cj[l] *= inv;
+      size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+      for (size_t o = 1; o <= last; o++) {
+        double lo = col[o], *co = c + (j + o) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          co[l] -= lo * cj[l];
+      }
     }
-  }
-  for (size_t j = nb; j-- > 0;) {
-    const double *col = fac + j * bw;
-    double inv = 1.0 / col[0], *cj = c + j * n_sig;
-    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-    for (size_t o = 1; o <= last; o++) {
-      double l = col[o];
-      const double *co = c + (j + o) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        cj[sg] -= l * co[sg];
+    for (size_t j = nb; j-- > 0;) {
+      const double *col = fac + j * bw;
+      double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
+      size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+      double acc[SM_LANES];
+      for (int l = 0; l < SM_LANES; l++)
+        acc[l] = cj[l];
+      for (size_t o = 1; o <= last; o++) {
+        double lo = col[o];
+        const double *co = c + (j + o) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          acc[l] -= lo * co[l];
+      }
+      for (int l = 0; l < SM_LANES; l++)
+        cj[l] = acc[l] * inv;
     }
-    for (size_t sg = 0; sg < n_sig; sg++)
-      cj[sg] *= inv;
-  }
-  for (size_t sg = 0; sg < n_sig; sg++)
-    rss[sg] = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * n_sig;
-    size_t j0 = w->bs_span[i] - (size_t)k;
-    for (size_t sg = 0; sg < n_sig; sg++)
-      g[sg] = 0.0;
-    for (int r = 0; r <= k; r++) {
-      double b = bv[r];
-      const double *cr = c + (j0 + (size_t)r) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        g[sg] += b * cr[sg];
+    double sum[SM_LANES] = {0};
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
+      size_t j0 = w->bs_span[i] - (size_t)k;
+      double g[SM_LANES] = {0};
+      for (int r = 0; r <= k; r++) {
+        double bb = bv[r];
+        const double *cr = c + (j0 + (size_t)r) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          g[l] += bb * cr[l];
+      }
+      for (int l = 0; l < SM_LANES; l++) {
+        double d = y[l] - g[l];
+        sum[l] += d * d;
+      }
     }
-    for (size_t sg = 0; sg < n_sig; sg++) {
-      double d = y[sg] - g[sg];
-      rss[sg] += d * d;
-    }
+    for (int l = 0; l < SM_LANES; l++)
+      rss[b * SM_LANES + (size_t)l] = sum[l];
   }
 }
