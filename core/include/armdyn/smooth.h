@@ -9,8 +9,9 @@
  *  - cubic smoothing spline in Reinsch's form (Green & Silverman 1994), or
  *    the quintic one (Woltring 1986) in a B-spline basis, the smoothing
  *    parameter chosen by generalised cross-validation (Craven & Wahba 1979)
- *    with the O(n) band-inverse trace of Hutchinson & de Hoog (1985), or
- *    derived from a cut-off frequency;
+ *    with the O(n) band-inverse trace of Hutchinson & de Hoog (1985) — the
+ *    local minimum of the GCV score on a grid of 20 α reached downhill
+ *    from a 4 Hz cut-off (smooth.c) —, or derived from a cut-off frequency;
  *  - 4th-order zero-lag Butterworth low-pass (2nd order, forward and
  *    backward, Winter 2009), cut-off corrected by 0.802, ends padded.
  *

@@ -15,11 +15,18 @@
  * are excluded: NaN and valid = 0.
  *
  * GCV: on a grid of α (GCV_GRID = 20 values, log-spaced between the cut-offs
- * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) the
- * band system is factored and its trace computed once for all signals;
- * each signal is solved (two band triangular solves) for its GCV score;
- * its minimum is refined by a parabola through the three grid points
- * around it (in log α, log V); the signal is then fitted at that α.
+ * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) each
+ * signal's score V(α) = n·RSS / tr(I − A)² is minimised by a walk: from the
+ * grid point nearest 4 Hz (GCV_START_HZ) downhill to the neighbouring point
+ * as long as that lowers the score, so only the points the walks pass are
+ * evaluated (usually 6–9 of the 20; where V is unimodal on the grid, as for
+ * every trial of the tests and the conformance data, this is the grid's
+ * minimum). A grid point's band system is factored and its trace computed
+ * once for all signals, whose solves run in one sweep (B-spline form: Bᵀy
+ * once, signals in blocks of 4). The minimum is refined by a parabola
+ * through the three grid points around it (in log α, log V); the signal is
+ * then fitted at that α. If no score near the start is finite (the band
+ * systems failed to factor there) the whole grid is evaluated.
  */
 #include "armdyn/smooth.h"
 #include "smoother.h"
@@ -29,6 +36,8 @@
 #include <string.h>
 
 enum { GCV_GRID = 20 };
+/* Hz: where the search for the GCV minimum starts (file comment). */
+#define GCV_START_HZ 4.0
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
@@ -90,7 +99,8 @@ typedef struct {
   const double *y;
   double *s, *sd, *sdd;
   AdSmoothReport *rep; /* n_sig entries, never NULL here */
-  double *score;       /* n_sig × GCV_GRID */
+  double *score;       /* n_sig × GCV_GRID (NaN: not evaluated) */
+  int *cur;            /* n_sig: the GCV walk's position */
   long *knot_of;       /* n entries */
 } Job;
 
@@ -163,6 +173,49 @@ static AdStatus run_butterworth(AdSmoother *w, const Job *job, size_t first, siz
   return AD_OK;
 }
 
+/* One GCV grid evaluation for all signals of a run: the band system at
+ * α_k factored once, every signal's score V = n·RSS / tr(I − A)². */
+typedef struct {
+  AdSmoother *w;
+  const Job *job;
+  size_t first, last, np;
+  double u_lo, step;
+  double *batch, *yi, *bty, *work; /* B-spline form: interleaved data (smoother.h) */
+  double *rss;
+  size_t nblk;
+} Grid;
+
+static void grid_point(Grid *g, int k, double *trace)
+{
+  const Job *job = g->job;
+  AdStatus st = sm_factor(g->w, exp(g->u_lo + g->step * k), trace);
+  int good = st == AD_OK && *trace > 0.0;
+  if (good && g->batch)
+    sm_bspline_rss_many(g->w, g->nblk, g->yi, g->bty, g->work, g->rss);
+  for (size_t sig = 0; sig < job->n_sig; sig++) {
+    double *sc = job->score + sig * GCV_GRID;
+    if (!good) {
+      /* At extreme α the band matrix is too ill-conditioned to factor:
+       * that α is simply not a candidate. */
+      sc[k] = HUGE_VAL;
+      continue;
+    }
+    double rss = 0.0;
+    if (g->batch) {
+      rss = g->rss[sig];
+    } else {
+      gather(g->w, job, sig, g->first, g->last);
+      if (sm_solve(g->w, g->w->y, g->w->g) != AD_OK) {
+        sc[k] = HUGE_VAL;
+        continue;
+      }
+      for (size_t i = 0; i < g->np; i++)
+        rss += (g->w->y[i] - g->w->g[i]) * (g->w->y[i] - g->w->g[i]);
+    }
+    sc[k] = (double)g->np * rss / (*trace * *trace);
+  }
+}
+
 static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t last, size_t np,
                            int longest)
 {
@@ -190,66 +243,91 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
   double u_lo = log(ad_spline_alpha_from_cutoff(m, 0.4 * job->rate_hz, dt));
   double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min, dt));
   double step = (u_hi - u_lo) / (GCV_GRID - 1);
-  /* The B-spline form: Bᵀy once, then every grid point's solves for all
+  /* The B-spline form: Bᵀy once, then a grid point's solves for all
    * signals in one sweep, the signals in the inner loop (one signal takes
    * the same path, so ad_smooth and ad_smooth_many agree to the bit). */
-  double *batch = NULL;
-  size_t ns = job->n_sig, nblk = (ns + SM_LANES - 1) / SM_LANES, nl = nblk * SM_LANES;
-  int batched = 0;
-  if (w->cur_form == 1)
-    batch = malloc(sizeof(double) * nl * (np + 2 * w->bs_nb + 1) + 1);
-  if (batch) {
-    double *yi = batch, *bty = yi + np * nl, *work = bty + w->bs_nb * nl,
-           *rss = work + w->bs_nb * SM_LANES;
-    for (size_t j = 0; j < np * nl; j++)
-      yi[j] = 0.0;
-    for (size_t f = first; f <= last; f++)
-      if (job->knot_of[f] >= 0)
-        for (size_t sig = 0; sig < ns; sig++)
-          yi[((sig / SM_LANES) * np + (size_t)job->knot_of[f]) * SM_LANES + sig % SM_LANES] =
-              job->y[sig * job->n + f];
-    sm_bspline_bty_many(w, nblk, yi, bty);
-    for (int k = 0; k < GCV_GRID; k++) {
-      AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
-      int good = st == AD_OK && trace > 0.0;
-      if (good)
-        sm_bspline_rss_many(w, nblk, yi, bty, work, rss);
-      for (size_t sig = 0; sig < ns; sig++)
-        job->score[sig * GCV_GRID + (size_t)k] =
-            good ? (double)np * rss[sig] / (trace * trace) : HUGE_VAL;
-    }
-    free(batch);
-    batched = 1;
-  }
-  for (int k = 0; !batched && k < GCV_GRID; k++) {
-    AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
-    for (size_t sig = 0; sig < job->n_sig; sig++) {
-      double *sc = job->score + sig * GCV_GRID;
-      if (st != AD_OK || !(trace > 0.0)) {
-        /* At extreme α the band matrix is too ill-conditioned to factor:
-         * that α is simply not a candidate. */
-        sc[k] = HUGE_VAL;
-        continue;
-      }
-      gather(w, job, sig, first, last);
-      if (sm_solve(w, w->y, w->g) != AD_OK) {
-        sc[k] = HUGE_VAL;
-        continue;
-      }
-      double rss = 0.0;
-      for (size_t i = 0; i < np; i++)
-        rss += (w->y[i] - w->g[i]) * (w->y[i] - w->g[i]);
-      sc[k] = (double)np * rss / (trace * trace);
+  Grid g = {w, job, first, last, np, u_lo, step, NULL, NULL, NULL, NULL, NULL, 0};
+  size_t ns = job->n_sig;
+  if (w->cur_form == 1) {
+    g.nblk = (ns + SM_LANES - 1) / SM_LANES;
+    size_t nl = g.nblk * SM_LANES;
+    g.batch = malloc(sizeof(double) * nl * (np + 2 * w->bs_nb + 1) + 1);
+    if (g.batch) {
+      g.yi = g.batch;
+      g.bty = g.yi + np * nl;
+      g.work = g.bty + w->bs_nb * nl;
+      g.rss = g.work + w->bs_nb * SM_LANES;
+      for (size_t j = 0; j < np * nl; j++)
+        g.yi[j] = 0.0;
+      for (size_t f = first; f <= last; f++)
+        if (job->knot_of[f] >= 0)
+          for (size_t sig = 0; sig < ns; sig++)
+            g.yi[((sig / SM_LANES) * np + (size_t)job->knot_of[f]) * SM_LANES + sig % SM_LANES] =
+                job->y[sig * job->n + f];
+      sm_bspline_bty_many(w, g.nblk, g.yi, g.bty);
     }
   }
+  /* The walk (file comment): every signal from the grid point nearest
+   * GCV_START_HZ downhill to a local minimum of its score; a grid point is
+   * evaluated (for all signals at once) when some signal needs it. */
+  for (size_t i = 0; i < ns * GCV_GRID; i++)
+    job->score[i] = NAN;
+  double u0 = log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt));
+  int k0 = (int)lround((u0 - u_lo) / step);
+  k0 = k0 < 0 ? 0 : k0 > GCV_GRID - 1 ? GCV_GRID - 1 : k0;
+  int *cur = job->cur;
+  for (size_t sig = 0; sig < ns; sig++)
+    cur[sig] = k0;
+  for (;;) {
+    int need[GCV_GRID] = {0}, any = 0, moved = 0;
+    for (size_t sig = 0; sig < ns; sig++) {
+      if (cur[sig] < 0)
+        continue;
+      const double *sc = job->score + sig * GCV_GRID;
+      for (int k = cur[sig] - 1; k <= cur[sig] + 1; k++)
+        if (k >= 0 && k < GCV_GRID && isnan(sc[k]))
+          any = need[k] = 1;
+    }
+    for (int k = 0; k < GCV_GRID; k++)
+      if (need[k])
+        grid_point(&g, k, &trace);
+    if (any)
+      continue;
+    for (size_t sig = 0; sig < ns; sig++) {
+      int c = cur[sig];
+      if (c < 0)
+        continue;
+      const double *sc = job->score + sig * GCV_GRID;
+      double lo = c > 0 ? sc[c - 1] : HUGE_VAL, hi = c < GCV_GRID - 1 ? sc[c + 1] : HUGE_VAL;
+      if (lo < sc[c] && lo <= hi)
+        cur[sig] = c - 1;
+      else if (hi < sc[c])
+        cur[sig] = c + 1;
+      else
+        cur[sig] = -1 - c; /* settled at c */
+      moved |= cur[sig] >= 0;
+    }
+    if (!moved)
+      break;
+  }
+  free(g.batch);
   for (size_t sig = 0; sig < job->n_sig; sig++) {
     const double *sc = job->score + sig * GCV_GRID;
-    int best = -1;
-    for (int k = 0; k < GCV_GRID; k++)
-      if (sc[k] < HUGE_VAL && (best < 0 || sc[k] < sc[best]))
-        best = k;
-    if (best < 0)
-      return AD_ERR_SINGULAR;
+    int best = -1 - cur[sig];
+    if (!(sc[best] < HUGE_VAL)) {
+      /* No finite score near the start (the band systems failed there):
+       * look at the whole grid. */
+      g.batch = NULL;
+      for (int k = 0; k < GCV_GRID; k++)
+        if (isnan(sc[k]))
+          grid_point(&g, k, &trace);
+      best = -1;
+      for (int k = 0; k < GCV_GRID; k++)
+        if (sc[k] < HUGE_VAL && (best < 0 || sc[k] < sc[best]))
+          best = k;
+      if (best < 0)
+        return AD_ERR_SINGULAR;
+    }
     double u = u_lo + step * best;
     if (best > 0 && best < GCV_GRID - 1 && sc[best - 1] < HUGE_VAL && sc[best + 1] < HUGE_VAL &&
         sc[best] > 0.0) {
@@ -312,7 +390,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
                             f);
       }
   AdSmoothReport local, zero = {0};
-  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL};
+  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL, NULL};
   if (!rep && n_sig > 1) {
     job.rep = malloc(sizeof *job.rep * n_sig);
     if (!job.rep)
@@ -322,9 +400,11 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
     job.rep[sig] = zero;
   job.score = malloc(sizeof(double) * n_sig * GCV_GRID);
   job.knot_of = malloc(sizeof(long) * (n + 1));
-  if (!job.score || !job.knot_of) {
+  job.cur = malloc(sizeof(int) * n_sig);
+  if (!job.score || !job.knot_of || !job.cur) {
     free(job.score);
     free(job.knot_of);
+    free(job.cur);
     if (job.rep != rep && job.rep != &local)
       free(job.rep);
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
@@ -410,6 +490,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
   }
   free(job.score);
   free(job.knot_of);
+  free(job.cur);
   if (job.rep != rep && job.rep != &local)
     free(job.rep);
   return status;

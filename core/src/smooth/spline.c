@@ -34,39 +34,6 @@ double ad_spline_cutoff_from_alpha(int m, double alpha, double dt_s)
   return pow((SM_SQRT2 - 1.0) / (alpha * dt_s), 1.0 / (2.0 * m)) / (2.0 * SM_PI);
 }
 
-/* Band of S = B⁻¹ from the band Cholesky factor L of B (B = L Lᵀ),
- * Hutchinson & de Hoog (1985). From Lᵀ S = L⁻¹, upper triangular part:
- *   S_ij = (δ_ij / L_ii − Σ_{k=i+1}^{i+kd} L_ki S_kj) / L_ii,  j = i..i+kd,
- * for i from the last row up; the S_kj needed (k, j > i, |k − j| ≤ kd) are
- * already known. O(m kd²). */
-void sm_band_inverse(double *sb, const double *lb, size_t m, int kd)
-{
-  size_t w = (size_t)kd + 1;
-  for (size_t ii = m; ii-- > 0;) {
-    const double *l = lb + w * ii; /* l[o] = L(ii + o, ii) */
-    double inv = 1.0 / l[0];
-    double *si = sb + w * ii;
-    size_t last = ii + (size_t)kd < m ? ii + (size_t)kd : m - 1;
-    /* Off-diagonal entries first (j = last … ii+1), then the diagonal;
-     * S(k, j) is stored in the row of min(k, j). */
-    for (size_t j = last; j > ii; j--) {
-      double sum = 0.0;
-      for (size_t k = ii + 1; k < j; k++)
-        sum += l[k - ii] * sb[w * k + (j - k)];
-      const double *sj = sb + w * j;
-      for (size_t k = j; k <= last; k++)
-        sum += l[k - ii] * sj[k - j];
-      si[j - ii] = -sum * inv;
-    }
-    double sum = 0.0;
-    for (size_t o = 1; o <= last - ii; o++)
-      sum += l[o] * si[o];
-    si[0] = (inv - sum) * inv;
-    for (size_t o = last - ii + 1; o <= (size_t)kd; o++)
-      si[o] = 0.0;
-  }
-}
-
 /* ---- Reinsch form ------------------------------------------------------ */
 
 static void reinsch_prepare(AdSmoother *w, size_t n)

@@ -158,15 +158,16 @@ AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
     return st;
   double *inv = w->bs_inv;
   sm_band_inverse(inv, fac, nb, k);
+  /* tr A = tr(S BᵀB), S = (BᵀB + αΩ)⁻¹: both bands, so only S's band is
+   * needed (Hutchinson & de Hoog). */
   double tr = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW;
-    size_t j0 = w->bs_span[i] - (size_t)k;
-    for (int r = 0; r <= k; r++) {
-      tr += bv[r] * bv[r] * inv[(j0 + (size_t)r) * bw];
-      for (int s = 0; s < r; s++)
-        tr += 2.0 * bv[r] * bv[s] * inv[(j0 + (size_t)s) * bw + (size_t)(r - s)];
-    }
+  for (size_t j = 0; j < nb; j++) {
+    const double *s = inv + j * bw, *g = w->bs_btb + j * SM_BW;
+    double row = s[0] * g[0];
+    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+    for (size_t o = 1; o <= last; o++)
+      row += 2.0 * s[o] * g[o];
+    tr += row;
   }
   *trace = (double)n - tr;
   return AD_OK;
