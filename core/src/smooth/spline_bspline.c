@@ -102,19 +102,44 @@ void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
     tau[(size_t)k + i] = (t[i] - t[0]) / w->bs_T;
   for (size_t j = 0; j < nb * SM_BW; j++)
     w->bs_btb[j] = w->bs_om[j] = 0.0;
+  /* Equally spaced samples (no gap: the usual case) make every span whose
+   * 2k + 2 surrounding knots are simple, i.e. span μ in [2k, n − 2], the
+   * same up to a shift: its basis values and Gram contributions are
+   * computed once (the recursions below are most of this function's
+   * time). */
+  int uniform = 1;
+  for (size_t i = 1; i < n && uniform; i++)
+    uniform = fabs(tau[(size_t)k + i] - (double)i) < 1e-9;
+  size_t lo = 2 * (size_t)k, hi = n >= 2 ? n - 2 : 0; /* uniform spans lo..hi */
+  if (!uniform || hi < lo)
+    lo = 1, hi = 0;
   /* Collocation: BᵀB, and the basis (with 2 derivatives) at the data. */
   Triangle tr;
+  const double *tv = NULL, *t1 = NULL, *t2 = NULL; /* template of the uniform spans */
   for (size_t i = 0; i < n; i++) {
     double x = i + 1 < n ? tau[(size_t)k + i] : tau[(size_t)k + n - 1];
     size_t mu = i + 1 < n ? (size_t)k + i : (size_t)k + n - 2;
     w->bs_span[i] = mu;
-    triangle(&tr, tau, mu, k, x);
     double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW, *b2 = w->bs_d2 + i * SM_BW;
     size_t j0 = mu - (size_t)k;
-    for (int r = 0; r <= k; r++) {
-      bv[r] = tr.v[k][r];
-      b1[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 1);
-      b2[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 2);
+    if (tv && mu >= lo && mu <= hi) {
+      for (int r = 0; r <= k; r++) {
+        bv[r] = tv[r];
+        b1[r] = t1[r];
+        b2[r] = t2[r];
+      }
+    } else {
+      triangle(&tr, tau, mu, k, x);
+      for (int r = 0; r <= k; r++) {
+        bv[r] = tr.v[k][r];
+        b1[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 1);
+        b2[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 2);
+      }
+      if (mu >= lo && mu <= hi) {
+        tv = bv;
+        t1 = b1;
+        t2 = b2;
+      }
     }
     for (int r = 0; r <= k; r++)
       for (int s = 0; s <= r; s++)
@@ -125,21 +150,33 @@ void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
    * exactly. */
   static const double gx[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
   static const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double loc[SM_BW][SM_BW];
+  int have_loc = 0;
   for (size_t mu = (size_t)k; mu + 1 < (size_t)k + n; mu++) {
     double a = tau[mu], h = tau[mu + 1] - a;
     if (!(h > 0.0))
       continue;
-    for (int q = 0; q < 3; q++) {
-      double x = a + 0.5 * h * (1.0 + gx[q]), wq = 0.5 * h * gw[q];
-      triangle(&tr, tau, mu, k, x);
-      double dm[SM_MAX_DEGREE + 1];
-      size_t j0 = mu - (size_t)k;
-      for (int r = 0; r <= k; r++)
-        dm[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, m);
+    size_t j0 = mu - (size_t)k;
+    int reuse = have_loc && mu >= lo && mu <= hi;
+    if (!reuse) {
       for (int r = 0; r <= k; r++)
         for (int s = 0; s <= r; s++)
-          w->bs_om[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += wq * dm[r] * dm[s];
+          loc[r][s] = 0.0;
+      for (int q = 0; q < 3; q++) {
+        double x = a + 0.5 * h * (1.0 + gx[q]), wq = 0.5 * h * gw[q];
+        triangle(&tr, tau, mu, k, x);
+        double dm[SM_MAX_DEGREE + 1];
+        for (int r = 0; r <= k; r++)
+          dm[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, m);
+        for (int r = 0; r <= k; r++)
+          for (int s = 0; s <= r; s++)
+            loc[r][s] += wq * dm[r] * dm[s];
+      }
+      have_loc = mu >= lo && mu <= hi;
     }
+    for (int r = 0; r <= k; r++)
+      for (int s = 0; s <= r; s++)
+        w->bs_om[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += loc[r][s];
   }
 }
 
