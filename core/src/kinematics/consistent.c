@@ -270,26 +270,30 @@ static void pronation_pass(State *x, const unsigned char *ok, AdTrialKinematics 
       all &= pr[i] != 0;
     if (!all)
       continue;
+    /* Turning the forearm and hand by δ about the pronation axis a through
+     * the elbow E moves marker p to E + Rot(a, δ)(p − E): the δ closest to
+     * the measured m is atan2(Σ a · (r⊥ × q⊥), Σ r⊥ · q⊥) with r = p − E,
+     * q = m − E and ⊥ the parts across a (a rotation about one axis). */
     const AdVec3 *mk = mt->pos + f * AD_N_DYN_MARKERS;
     double th[4];
     memcpy(th, x[f].th, sizeof th);
-    for (int it = 0; it < 20 && !pres[f]; it++) {
-      KinPose pose;
-      AdVec3 pred[AD_N_DYN_MARKERS];
-      kin_pose(&pose, m, x[f].e1, th);
-      kin_markers(pred, NULL, &pose, m, st);
-      double a = 0.0, b = 0.0;
-      for (int i = 3; i < AD_N_DYN_MARKERS; i++) {
-        AdVec3 c = ad_v3_cross(pose.axis[4], ad_v3_sub(pred[i], pose.centre[4]));
-        a += ad_v3_dot(c, c);
-        b += ad_v3_dot(c, ad_v3_sub(mk[i], pred[i]));
-      }
-      if (!(a > 0.0))
-        break;
-      double step = fmax(-0.3, fmin(0.3, b / a));
-      th[1] += step;
-      pres[f] = fabs(step) < 1e-10;
+    KinPose pose;
+    AdVec3 pred[AD_N_DYN_MARKERS];
+    kin_pose(&pose, m, x[f].e1, th);
+    kin_markers(pred, NULL, &pose, m, st);
+    AdVec3 a = pose.axis[4], e = pose.centre[4];
+    double sn = 0.0, cs = 0.0;
+    for (int i = 3; i < AD_N_DYN_MARKERS; i++) {
+      AdVec3 r = ad_v3_sub(pred[i], e), q = ad_v3_sub(mk[i], e);
+      r = ad_v3_sub(r, ad_v3_scale(a, ad_v3_dot(a, r)));
+      q = ad_v3_sub(q, ad_v3_scale(a, ad_v3_dot(a, q)));
+      sn += ad_v3_dot(a, ad_v3_cross(r, q));
+      cs += ad_v3_dot(r, q);
     }
+    if (!(cs * cs + sn * sn > 0.0))
+      continue;
+    th[1] += atan2(sn, cs);
+    pres[f] = 1;
     sig[f] = th[1];
   }
   AdSmoothReport rep;
@@ -377,8 +381,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   Fit fit;
   memset(&fit, 0, sizeof fit);
   fit.e1 = ad_quat_identity();
-  double v[KIN_NV] = {0}, vd[KIN_NV] = {0};
-  int have = 0;
+  double v[KIN_NV] = {0}, vd[KIN_NV] = {0}, vd_prev[KIN_NV] = {0};
+  int have = 0, have2 = 0;
   size_t n_fitted = 0;
   /* Steps 1–3 on the smoothed markers. */
   for (size_t f = 0; f < n; f++) {
@@ -396,13 +400,18 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     if (valid) {
       Fit start = fit;
       if (have) {
-        /* Advance the last pose by its velocity and acceleration. */
-        AdVec3 d = ad_v3_add(ad_v3_scale(ad_v3(v[0], v[1], v[2]), dt),
-                             ad_v3_scale(ad_v3(vd[0], vd[1], vd[2]), 0.5 * dt * dt));
-        fit.e1 = ad_quat_mul(quat_from_rotvec(d), fit.e1);
+        /* Advance the last pose by its velocity, acceleration and (from
+         * the last two accelerations) jerk; the start is then within
+         * ~1e-3 rad (the projected velocities of markers that are not
+         * exactly rigid are not exactly the rate of the fitted pose), and
+         * three Gauss–Newton steps settle. */
+        double adv[KIN_NV];
+        for (int j = 0; j < KIN_NV; j++)
+          adv[j] = v[j] * dt + (0.5 * vd[j] + (have2 ? (vd[j] - vd_prev[j]) / 6.0 : 0.0)) * dt * dt;
+        fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3(adv[0], adv[1], adv[2])), fit.e1);
         ad_quat_normalize(&fit.e1);
         for (int j = 0; j < 4; j++)
-          fit.th[j] += v[3 + j] * dt + 0.5 * vd[3 + j] * dt * dt;
+          fit.th[j] += adv[3 + j];
         fitted = fit_pose(&fit, m, st, mk);
       }
       if (!fitted && svd_start(&fit, m, st, mk, n_fitted ? start.th : NULL,
@@ -411,10 +420,12 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
       if (!fitted && n_fitted)
         fit = start;
     }
+    have2 = have && fitted;
     have = fitted;
     if (!fitted)
       continue;
     n_fitted++;
+    memcpy(vd_prev, vd, sizeof vd);
     /* Velocity and acceleration: least squares with the factor of JᵀJ. */
     jt_mul(v, fit.jac, mv);
     chol7_solve(fit.fac, v);
