@@ -13,3 +13,10 @@ test('core-motion-default_vs_raw',
   executable('test-core-motion-default_vs_raw', 'test_default_vs_raw.c',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
   suite: ['core', 'slow'], env: test_env)
+
+# The consistent path's chain (private header of core/src/kinematics).
+test('core-motion-kinematics_chain',
+  executable('test-core-motion-kinematics_chain', 'test_kinematics_chain.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
