@@ -17,7 +17,9 @@
  * Printed per noise model: worst and median per component and path, how
  * often and by how much the default loses to raw and to the better of the
  * other two, and the DESIGN §6 check at 0.5 px on the worst motion.
- * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]. */
+ * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]; with
+ * MATRIX_LIST=1 it lists on stderr every condition-component where the
+ * default is more than 1.5 × raw. */
 #include "armdyn/analysis.h"
 #include "motion_lab.h"
 
@@ -147,6 +149,10 @@ int main(int argc, char **argv)
             worst_ratio_best = fmax(worst_ratio_best, rb);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
             cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
+            if (rr > 1.5 && getenv("MATRIX_LIST"))
+              fprintf(stderr, "%s %.1f: %s r=%.0f mm %.0f s %s default %.2f raw %.2f (x%.2f)\n",
+                      ni < 3 ? "px" : "mm", noise[ni], name, radii[ri] * 1e3, lengths[li],
+                      tnames[j], pct[0][j], pct[1][j], rr);
             if (ni == 0 && pct[0][j] > worst_design[j]) {
               worst_design[j] = pct[0][j];
               worst_design_motion[j] = name;
