@@ -117,6 +117,16 @@ static AdQuat quat_from_rotvec(AdVec3 d)
   return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
 }
 
+/* Rotation vector of the unit quaternion q (the shorter way round). */
+static AdVec3 quat_log(AdQuat q)
+{
+  if (q.e[0] < 0.0)
+    q = ad_quat_scale(q, -1.0);
+  AdVec3 u = ad_quat_vec(q);
+  double sn = ad_v3_norm(u);
+  return sn > 0.0 ? ad_v3_scale(u, 2.0 * atan2(sn, q.e[0]) / sn) : ad_v3(0, 0, 0);
+}
+
 /* Fitted state of one frame. */
 typedef struct {
   AdQuat e1;
@@ -151,10 +161,11 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
     if (!(norm < 1e3))
       return 0;
     /* Gauss–Newton converges linearly at about the ratio of the residuals
-     * to the lever arms (≤ 1e-2 here): after a step below 1e-6 rad the
-     * pose is within ~1e-8 rad, and the Jacobian of the pose before that
-     * last step (kept for the projections) within 1e-6 of its value. */
-    int last = norm < 1e-6;
+     * to the lever arms (≤ 1e-2 here): after a step below 1e-5 rad the
+     * pose is within ~1e-7 rad, and the Jacobian of the pose before that
+     * last step (kept for the projections) within 1e-5 of its value — a
+     * relative error of 1e-5 in the projected velocities. */
+    int last = norm < 1e-5;
     if (last)
       for (int s = 0; s < 3; s++) {
         double ss = 0.0;
@@ -381,8 +392,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   Fit fit;
   memset(&fit, 0, sizeof fit);
   fit.e1 = ad_quat_identity();
-  double v[KIN_NV] = {0}, vd[KIN_NV] = {0}, vd_prev[KIN_NV] = {0};
-  int have = 0, have2 = 0;
+  double v[KIN_NV] = {0}, vd[KIN_NV] = {0};
+  int have = 0; /* consecutive fitted frames just before this one (capped at 3) */
   size_t n_fitted = 0;
   /* Steps 1–3 on the smoothed markers. */
   for (size_t f = 0; f < n; f++) {
@@ -399,19 +410,28 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     int fitted = 0;
     if (valid) {
       Fit start = fit;
-      if (have) {
-        /* Advance the last pose by its velocity, acceleration and (from
-         * the last two accelerations) jerk; the start is then within
-         * ~1e-3 rad (the projected velocities of markers that are not
-         * exactly rigid are not exactly the rate of the fitted pose), and
-         * three Gauss–Newton steps settle. */
+      if (have >= 3) {
+        /* Extrapolate the last three fitted poses (second differences,
+         * the arm's orientation by its increments). Within ~1e-3 rad: the
+         * smoothed noise left in the markers has a large jerk. */
+        const State *a = &x[f - 1], *b = &x[f - 2], *c = &x[f - 3];
+        AdVec3 d1 = quat_log(ad_quat_mul(a->e1, ad_quat_conj(b->e1)));
+        AdVec3 d2 = quat_log(ad_quat_mul(b->e1, ad_quat_conj(c->e1)));
+        fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3_sub(ad_v3_scale(d1, 2.0), d2)), a->e1);
+        ad_quat_normalize(&fit.e1);
+        for (int j = 0; j < 4; j++)
+          fit.th[j] = 3.0 * a->th[j] - 3.0 * b->th[j] + c->th[j];
+      } else if (have) {
+        /* Advance the last pose by its velocity and acceleration. */
         double adv[KIN_NV];
         for (int j = 0; j < KIN_NV; j++)
-          adv[j] = v[j] * dt + (0.5 * vd[j] + (have2 ? (vd[j] - vd_prev[j]) / 6.0 : 0.0)) * dt * dt;
+          adv[j] = v[j] * dt + 0.5 * vd[j] * dt * dt;
         fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3(adv[0], adv[1], adv[2])), fit.e1);
         ad_quat_normalize(&fit.e1);
         for (int j = 0; j < 4; j++)
           fit.th[j] += adv[3 + j];
+      }
+      if (have) {
         fitted = fit_pose(&fit, m, st, mk);
       }
       if (!fitted && svd_start(&fit, m, st, mk, n_fitted ? start.th : NULL,
@@ -420,12 +440,10 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
       if (!fitted && n_fitted)
         fit = start;
     }
-    have2 = have && fitted;
-    have = fitted;
+    have = fitted ? (have < 3 ? have + 1 : 3) : 0;
     if (!fitted)
       continue;
     n_fitted++;
-    memcpy(vd_prev, vd, sizeof vd);
     /* Velocity and acceleration: least squares with the factor of JᵀJ. */
     jt_mul(v, fit.jac, mv);
     chol7_solve(fit.fac, v);
