@@ -28,10 +28,14 @@
  * wrist angle rates — and J the 27 × 7 marker Jacobian (a marker distal to
  * coordinate j turns about its ground axis a_j through its joint centre
  * P_j: ∂m/∂v_j = a_j × (m − P_j)), J v = ṁ and J v̇ = m̈ − J̇ v in the least-
- * squares sense. q, q̇, q̈ along the chain then satisfy Ψ = 0, Ψq q̇ = 0 and
- * Ψq q̈ = γ to rounding. The first frame (and the first after an excluded
- * one) starts from the SVD poses, later ones from the previous pose
- * advanced by its velocity and acceleration. theta holds the joint angles
+ * squares sense. Pronation (the forearm's turn about its own axis, which
+ * small marker clusters determine worst) is then fitted alone to the
+ * measured forearm and hand markers, the rest of the pose held, and
+ * smoothed and differentiated as a signal of its own (smooth.h, GCV).
+ * q, q̇, q̈ along the chain then satisfy Ψ = 0, Ψq q̇ = 0 and Ψq q̈ = γ to
+ * rounding. The first frame (and the first after an excluded
+ * one) starts from the SVD poses, later ones from the previous poses
+ * extrapolated. theta holds the joint angles
  * of forward_kinematics.h (the shoulder's Cardan angles from the arm's
  * orientation, kept on one branch); theta_d and theta_dd their rates
  * (the shoulder's are NaN within 1e-6 of its gimbal lock).

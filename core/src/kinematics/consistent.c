@@ -10,9 +10,9 @@
  * Per frame, in the coordinates of chain.c (the arm's orientation, no
  * gimbal lock, and the 4 elbow and wrist angles):
  *  1. pose: Gauss–Newton on Σ |p_i(pose) − m_i|² over the 9 smoothed
- *     markers, started from the previous frame's pose advanced by its
- *     velocity and acceleration (the first frame after a gap from the
- *     segments' SVD poses);
+ *     markers, started from the last three fitted poses extrapolated (or
+ *     the last one advanced by its velocity and acceleration; the first
+ *     frame, and the first after a gap, from the segments' SVD poses);
  *  2. velocity: J v = ṁ in the least-squares sense, J the 27 × 7 marker
  *     Jacobian (v: the arm's angular velocity and the 4 angle rates);
  *  3. acceleration: J v̇ = m̈ − J̇ v (J̇ v is the markers' acceleration at
@@ -27,10 +27,14 @@
  *     same for the wrist or elbow angles made the shoulder torques worse);
  *  5. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
  *     angles) from the arm's orientation.
- * Why (issue 9): smoothing the fitted joint angles instead, GCV per angle
- * chose cut-offs from each angle's own noise; where the Cardan angles of a
- * motion are not as smooth as its markers (a shoulder moving in a plane
- * that mixes flexion and rotation) that lost signal the markers keep.
+ * Steps 1–3 run frame by frame, step 4 over the trial, step 5 frame by
+ * frame again.
+ * Why (issue 9): smoothing the fitted joint angles instead (the path of
+ * fit_angles.c), GCV per angle chose cut-offs from each angle's own noise;
+ * where the Cardan angles of a motion are not as smooth as its markers (a
+ * shoulder moving in a plane that mixes flexion and rotation) that lost
+ * signal the markers keep, and at 90° of abduction the Cardan angles
+ * themselves break down.
  */
 #include "kin_internal.h"
 
