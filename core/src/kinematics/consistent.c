@@ -17,14 +17,9 @@
  *     Jacobian (v: the arm's angular velocity and the 4 angle rates);
  *  3. acceleration: J v̇ = m̈ − J̇ v (J̇ v is the markers' acceleration at
  *     v̇ = 0), least squares with the same factor of JᵀJ;
- *  4. pronation once more, in joint space: fitted alone to the measured
- *     forearm and hand markers (the rest of the pose held), smoothed and
- *     differentiated as a signal of its own (GCV). The forearm's turn about
- *     its own axis is what the markers determine worst (clusters of a few
- *     cm around the axis), and smoothing the markers leaves it the cut-off
- *     the large motions need; alone it gets its own (measured, issue 9:
- *     T21x2 error 1.6 → 0.8 %, the other components unchanged; doing the
- *     same for the wrist or elbow angles made the shoulder torques worse);
+ *  4. pronation once more, in joint space (pronation.c): fitted alone to
+ *     the measured forearm and hand markers and smoothed as a signal of
+ *     its own;
  *  5. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
  *     angles) from the arm's orientation.
  * Steps 1–3 run frame by frame, step 4 over the trial, step 5 frame by
@@ -253,83 +248,9 @@ static void clear_frame(AdTrialKinematics *out, size_t f)
   out->valid[f] = 0;
 }
 
-/* The joint-space state of one frame: pose and velocity coordinates. */
-typedef struct {
-  AdQuat e1;
-  double th[4];       /* elbow flexion, pronation, wrist flexion, deviation (rad) */
-  double v[KIN_NV];   /* ω1 (ground), angle rates */
-  double vd[KIN_NV];  /* ω̇1 (ground), angle accelerations */
-} State;
-
-/* Pronation again, in joint space (step 4 of the file comment): fitted
- * alone to each frame's measured forearm and hand markers with the rest of
- * the pose held, then smoothed and differentiated as a signal of its own.
- * Frames where that is not possible keep the projected values. */
-static void pronation_pass(State *x, const unsigned char *ok, AdTrialKinematics *out,
-                           const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
-                           const AdSmoothOptions *smooth)
-{
-  size_t n = mt->n_frames;
-  double *sig = malloc(sizeof(double) * 4 * n + 1);
-  unsigned char *flags = calloc(2 * n + 1, 1);
-  AdSmoother *w = ad_smoother_new(n);
-  if (!sig || !flags || !w)
-    goto done;
-  double *ss = sig + n, *sd = ss + n, *sdd = sd + n;
-  unsigned char *pres = flags, *val = flags + n;
-  for (size_t f = 0; f < n; f++) {
-    sig[f] = 0.0;
-    const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
-    int all = ok[f];
-    for (int i = 3; i < AD_N_DYN_MARKERS; i++)
-      all &= pr[i] != 0;
-    if (!all)
-      continue;
-    /* Turning the forearm and hand by δ about the pronation axis a through
-     * the elbow E moves marker p to E + Rot(a, δ)(p − E): the δ closest to
-     * the measured m is atan2(Σ a · (r⊥ × q⊥), Σ r⊥ · q⊥) with r = p − E,
-     * q = m − E and ⊥ the parts across a (a rotation about one axis). */
-    const AdVec3 *mk = mt->pos + f * AD_N_DYN_MARKERS;
-    double th[4];
-    memcpy(th, x[f].th, sizeof th);
-    KinPose pose;
-    AdVec3 pred[AD_N_DYN_MARKERS];
-    kin_pose(&pose, m, x[f].e1, th);
-    kin_markers(pred, NULL, &pose, m, st);
-    AdVec3 a = pose.axis[4], e = pose.centre[4];
-    double sn = 0.0, cs = 0.0;
-    for (int i = 3; i < AD_N_DYN_MARKERS; i++) {
-      AdVec3 r = ad_v3_sub(pred[i], e), q = ad_v3_sub(mk[i], e);
-      r = ad_v3_sub(r, ad_v3_scale(a, ad_v3_dot(a, r)));
-      q = ad_v3_sub(q, ad_v3_scale(a, ad_v3_dot(a, q)));
-      sn += ad_v3_dot(a, ad_v3_cross(r, q));
-      cs += ad_v3_dot(r, q);
-    }
-    if (!(cs * cs + sn * sn > 0.0))
-      continue;
-    th[1] += atan2(sn, cs);
-    pres[f] = 1;
-    sig[f] = th[1];
-  }
-  AdSmoothReport rep;
-  if (ad_smooth(w, smooth, mt->rate_hz, n, sig, pres, ss, sd, sdd, val, &rep, NULL) != AD_OK)
-    goto done;
-  out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
-  out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
-  for (size_t f = 0; f < n; f++)
-    if (ok[f] && val[f]) {
-      x[f].th[1] = ss[f];
-      x[f].v[4] = sd[f];
-      x[f].vd[4] = sdd[f];
-    }
-done:
-  free(sig);
-  free(flags);
-  ad_smoother_free(w);
-}
 
 /* q, q̇, q̈, reported angles and residuals of frame f from its state. */
-static void emit_frame(AdTrialKinematics *out, size_t f, const State *x, double prev_ang[3],
+static void emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, double prev_ang[3],
                        int *have_ang, const AdModel *m, const AdStaticTrial *st,
                        const AdMarkerTrial *mt)
 {
@@ -378,7 +299,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
   size_t n = mt->n_frames;
-  State *x = malloc(sizeof *x * (n + 1));
+  KinState *x = malloc(sizeof *x * (n + 1));
   unsigned char *ok = calloc(n + 1, 1);
   if (!x || !ok) {
     free(x);
@@ -418,7 +339,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
         /* Extrapolate the last three fitted poses (second differences,
          * the arm's orientation by its increments). Within ~1e-3 rad: the
          * smoothed noise left in the markers has a large jerk. */
-        const State *a = &x[f - 1], *b = &x[f - 2], *c = &x[f - 3];
+        const KinState *a = &x[f - 1], *b = &x[f - 2], *c = &x[f - 3];
         AdVec3 d1 = quat_log(ad_quat_mul(a->e1, ad_quat_conj(b->e1)));
         AdVec3 d2 = quat_log(ad_quat_mul(b->e1, ad_quat_conj(c->e1)));
         fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3_sub(ad_v3_scale(d1, 2.0), d2)), a->e1);
@@ -472,7 +393,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     return ad_error_set(err, AD_ERR_DEGENERATE,
                         "no frame has the 9 dynamic markers in a pose the model can fit");
   }
-  pronation_pass(x, ok, out, m, st, mt, smooth);
+  kin_pronation_pass(x, ok, out, m, st, mt, smooth);
   double prev_ang[3] = {0};
   int have_ang = 0;
   for (size_t f = 0; f < n; f++)

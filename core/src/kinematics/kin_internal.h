@@ -3,7 +3,8 @@
  *  - marker_smoothing.c: the 27 dynamic-marker coordinates smoothed and
  *    differentiated (the first stage of the raw and the consistent path);
  *  - chain.c: the arm as a chain with a free shoulder orientation (the
- *    parametrisation of the consistent path's fit and projections).
+ *    parametrisation of the consistent path's fit and projections);
+ *  - pronation.c: the consistent path's joint-space pronation step.
  */
 #ifndef ARMDYN_KIN_INTERNAL_H
 #define ARMDYN_KIN_INTERNAL_H
@@ -71,5 +72,20 @@ typedef struct {
 void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd, double *qdd,
                 const KinPose *p, const AdModel *m, const AdStaticTrial *st, const double v[KIN_NV],
                 const double vd[KIN_NV]);
+
+/* The consistent path's joint-space state of one frame. */
+typedef struct {
+  AdQuat e1;          /* the arm's Euler parameters */
+  double th[4];       /* elbow flexion, pronation, wrist flexion, deviation (rad) */
+  double v[KIN_NV];   /* ω1 (ground, rad/s), angle rates (rad/s) */
+  double vd[KIN_NV];  /* ω̇1 (ground, rad/s²), angle accelerations (rad/s²) */
+} KinState;
+
+/* pronation.c: pronation refitted to the measured markers and smoothed
+ * in joint space for the frames with ok[f] (x: n frames of mt, updated in
+ * place; out: its cut-off range widened to the pronation signal's). */
+void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics *out,
+                        const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
+                        const AdSmoothOptions *smooth);
 
 #endif

@@ -4,5 +4,6 @@ core_sources += files(
   'raw.c',
   'chain.c',
   'consistent.c',
+  'pronation.c',
   'fit_angles.c',
 )

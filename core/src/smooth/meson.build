@@ -3,5 +3,6 @@ core_sources += files(
   'spline.c',
   'spline_bspline.c',
   'butterworth.c',
+  'gcv.c',
   'smooth.c',
 )

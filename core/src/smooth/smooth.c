@@ -16,17 +16,9 @@
  *
  * GCV: on a grid of α (GCV_GRID = 20 values, log-spaced between the cut-offs
  * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) each
- * signal's score V(α) = n·RSS / tr(I − A)² is minimised by a walk: from the
- * grid point nearest 4 Hz (GCV_START_HZ) downhill to the neighbouring point
- * as long as that lowers the score, so only the points the walks pass are
- * evaluated (usually 6–9 of the 20; where V is unimodal on the grid, as for
- * every trial of the tests and the conformance data, this is the grid's
- * minimum). A grid point's band system is factored and its trace computed
- * once for all signals, whose solves run in one sweep (B-spline form: Bᵀy
- * once, signals in blocks of 4). The minimum is refined by a parabola
- * through the three grid points around it (in log α, log V); the signal is
- * then fitted at that α. If no score near the start is finite (the band
- * systems failed to factor there) the whole grid is evaluated.
+ * signal's score is minimised by gcv.c, starting at 4 Hz (GCV_START_HZ);
+ * the minimum is refined by a parabola through the three grid points
+ * around it (in log α, log V); the signal is then fitted at that α.
  */
 #include "armdyn/smooth.h"
 #include "smoother.h"
@@ -35,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { GCV_GRID = 20 };
+enum { GCV_GRID = SM_GCV_GRID };
 /* Hz: where the search for the GCV minimum starts (file comment). */
 #define GCV_START_HZ 4.0
 
@@ -100,7 +92,7 @@ typedef struct {
   double *s, *sd, *sdd;
   AdSmoothReport *rep; /* n_sig entries, never NULL here */
   double *score;       /* n_sig × GCV_GRID (NaN: not evaluated) */
-  int *cur;            /* n_sig: the GCV walk's position */
+  int *cur;            /* n_sig: the grid point GCV chose */
   long *knot_of;       /* n entries */
 } Job;
 
@@ -173,49 +165,6 @@ static AdStatus run_butterworth(AdSmoother *w, const Job *job, size_t first, siz
   return AD_OK;
 }
 
-/* One GCV grid evaluation for all signals of a run: the band system at
- * α_k factored once, every signal's score V = n·RSS / tr(I − A)². */
-typedef struct {
-  AdSmoother *w;
-  const Job *job;
-  size_t first, last, np;
-  double u_lo, step;
-  double *batch, *yi, *bty, *work; /* B-spline form: interleaved data (smoother.h) */
-  double *rss;
-  size_t nblk;
-} Grid;
-
-static void grid_point(Grid *g, int k, double *trace)
-{
-  const Job *job = g->job;
-  AdStatus st = sm_factor(g->w, exp(g->u_lo + g->step * k), trace);
-  int good = st == AD_OK && *trace > 0.0;
-  if (good && g->batch)
-    sm_bspline_rss_many(g->w, g->nblk, g->yi, g->bty, g->work, g->rss);
-  for (size_t sig = 0; sig < job->n_sig; sig++) {
-    double *sc = job->score + sig * GCV_GRID;
-    if (!good) {
-      /* At extreme α the band matrix is too ill-conditioned to factor:
-       * that α is simply not a candidate. */
-      sc[k] = HUGE_VAL;
-      continue;
-    }
-    double rss = 0.0;
-    if (g->batch) {
-      rss = g->rss[sig];
-    } else {
-      gather(g->w, job, sig, g->first, g->last);
-      if (sm_solve(g->w, g->w->y, g->w->g) != AD_OK) {
-        sc[k] = HUGE_VAL;
-        continue;
-      }
-      for (size_t i = 0; i < g->np; i++)
-        rss += (g->w->y[i] - g->w->g[i]) * (g->w->y[i] - g->w->g[i]);
-    }
-    sc[k] = (double)g->np * rss / (*trace * *trace);
-  }
-}
-
 static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t last, size_t np,
                            int longest)
 {
@@ -243,91 +192,16 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
   double u_lo = log(ad_spline_alpha_from_cutoff(m, 0.4 * job->rate_hz, dt));
   double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min, dt));
   double step = (u_hi - u_lo) / (GCV_GRID - 1);
-  /* The B-spline form: Bᵀy once, then a grid point's solves for all
-   * signals in one sweep, the signals in the inner loop (one signal takes
-   * the same path, so ad_smooth and ad_smooth_many agree to the bit). */
-  Grid g = {w, job, first, last, np, u_lo, step, NULL, NULL, NULL, NULL, NULL, 0};
-  size_t ns = job->n_sig;
-  if (w->cur_form == 1) {
-    g.nblk = (ns + SM_LANES - 1) / SM_LANES;
-    size_t nl = g.nblk * SM_LANES;
-    g.batch = malloc(sizeof(double) * nl * (np + 2 * w->bs_nb + 1) + 1);
-    if (g.batch) {
-      g.yi = g.batch;
-      g.bty = g.yi + np * nl;
-      g.work = g.bty + w->bs_nb * nl;
-      g.rss = g.work + w->bs_nb * SM_LANES;
-      for (size_t j = 0; j < np * nl; j++)
-        g.yi[j] = 0.0;
-      for (size_t f = first; f <= last; f++)
-        if (job->knot_of[f] >= 0)
-          for (size_t sig = 0; sig < ns; sig++)
-            g.yi[((sig / SM_LANES) * np + (size_t)job->knot_of[f]) * SM_LANES + sig % SM_LANES] =
-                job->y[sig * job->n + f];
-      sm_bspline_bty_many(w, g.nblk, g.yi, g.bty);
-    }
-  }
-  /* The walk (file comment): every signal from the grid point nearest
-   * GCV_START_HZ downhill to a local minimum of its score; a grid point is
-   * evaluated (for all signals at once) when some signal needs it. */
-  for (size_t i = 0; i < ns * GCV_GRID; i++)
-    job->score[i] = NAN;
-  double u0 = log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt));
-  int k0 = (int)lround((u0 - u_lo) / step);
-  k0 = k0 < 0 ? 0 : k0 > GCV_GRID - 1 ? GCV_GRID - 1 : k0;
-  int *cur = job->cur;
-  for (size_t sig = 0; sig < ns; sig++)
-    cur[sig] = k0;
-  for (;;) {
-    int need[GCV_GRID] = {0}, any = 0, moved = 0;
-    for (size_t sig = 0; sig < ns; sig++) {
-      if (cur[sig] < 0)
-        continue;
-      const double *sc = job->score + sig * GCV_GRID;
-      for (int k = cur[sig] - 1; k <= cur[sig] + 1; k++)
-        if (k >= 0 && k < GCV_GRID && isnan(sc[k]))
-          any = need[k] = 1;
-    }
-    for (int k = 0; k < GCV_GRID; k++)
-      if (need[k])
-        grid_point(&g, k, &trace);
-    if (any)
-      continue;
-    for (size_t sig = 0; sig < ns; sig++) {
-      int c = cur[sig];
-      if (c < 0)
-        continue;
-      const double *sc = job->score + sig * GCV_GRID;
-      double lo = c > 0 ? sc[c - 1] : HUGE_VAL, hi = c < GCV_GRID - 1 ? sc[c + 1] : HUGE_VAL;
-      if (lo < sc[c] && lo <= hi)
-        cur[sig] = c - 1;
-      else if (hi < sc[c])
-        cur[sig] = c + 1;
-      else
-        cur[sig] = -1 - c; /* settled at c */
-      moved |= cur[sig] >= 0;
-    }
-    if (!moved)
-      break;
-  }
-  free(g.batch);
+  SmRun run = {job->n, job->n_sig, job->y, job->knot_of, first, last, np};
+  int *bestk = job->cur;
+  AdStatus gst = sm_gcv_choose(w, &run, u_lo, step,
+                               log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt)),
+                               job->score, bestk);
+  if (gst != AD_OK)
+    return gst;
   for (size_t sig = 0; sig < job->n_sig; sig++) {
     const double *sc = job->score + sig * GCV_GRID;
-    int best = -1 - cur[sig];
-    if (!(sc[best] < HUGE_VAL)) {
-      /* No finite score near the start (the band systems failed there):
-       * look at the whole grid. */
-      g.batch = NULL;
-      for (int k = 0; k < GCV_GRID; k++)
-        if (isnan(sc[k]))
-          grid_point(&g, k, &trace);
-      best = -1;
-      for (int k = 0; k < GCV_GRID; k++)
-        if (sc[k] < HUGE_VAL && (best < 0 || sc[k] < sc[best]))
-          best = k;
-      if (best < 0)
-        return AD_ERR_SINGULAR;
-    }
+    int best = bestk[sig];
     double u = u_lo + step * best;
     if (best > 0 && best < GCV_GRID - 1 && sc[best - 1] < HUGE_VAL && sc[best + 1] < HUGE_VAL &&
         sc[best] > 0.0) {

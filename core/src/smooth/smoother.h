@@ -57,6 +57,25 @@ struct AdSmoother {
   double *pad_b; /* 3·n_max */
 };
 
+/* The GCV choice (gcv.c) for the signals of one run of samples: y (n_sig
+ * × n, signal-major), knot_of (n: the knot of a present frame or −1)
+ * between frames first and last, np knots, on the problem prepared in w. */
+#define SM_GCV_GRID 20
+typedef struct {
+  size_t n, n_sig;
+  const double *y;
+  const long *knot_of;
+  size_t first, last, np;
+} SmRun;
+
+/* Grid log α_k = u_lo + k·step (k < SM_GCV_GRID), the walk from the point
+ * nearest u_start; score (n_sig × SM_GCV_GRID) receives the evaluated
+ * scores (NaN where not evaluated, HUGE_VAL where the system failed),
+ * best (n_sig) the chosen grid index. AD_ERR_SINGULAR when a signal has
+ * no finite score, AD_ERR_NOMEM. Leaves w factored at some grid α. */
+AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
+                       double u_start, double *score, int *best);
+
 /* Band Cholesky of the n×n matrix in ab (layout of linalg.h's band
  * routines, bandwidth kd) in place, and the solve with it (band.c).
  * AD_ERR_SINGULAR when a pivot is not positive. */
