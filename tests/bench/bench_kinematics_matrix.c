@@ -98,7 +98,7 @@ int main(int argc, char **argv)
   printf("# kinematics accuracy matrix: torque RMS error, %% of the true range\n");
   for (int ni = 0; ni < 5; ni++) {
     size_t nc = 0;
-    int lose_raw = 0, lose_best = 0, comps = 0;
+    int lose_raw = 0, lose_best = 0, comps = 0, lose_as_j[7] = {0};
     double worst_ratio_raw = 0.0, worst_ratio_best = 0.0;
     for (int mi = 0; mi < nmot; mi++) {
       int k = quick ? quick_mot[mi] : mi;
@@ -145,6 +145,7 @@ int main(int argc, char **argv)
             comps++;
             lose_raw += rr > 1.1;
             lose_best += rb > 1.1;
+            lose_as_j[j] += pct[0][j] > 1.1 * pct[2][j];
             worst_ratio_raw = fmax(worst_ratio_raw, rr);
             worst_ratio_best = fmax(worst_ratio_best, rb);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
@@ -189,6 +190,10 @@ int main(int argc, char **argv)
     printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
            "of raw and angle smoothing on %d (worst ratio %.2f)\n",
            lose_raw, comps, worst_ratio_raw, lose_best, worst_ratio_best);
+    printf("default > 1.1 x angle smoothing, per component:");
+    for (int j = 0; j < 7; j++)
+      printf(" %s %d", tnames[j], lose_as_j[j]);
+    printf(" (of %zu)\n", nc);
     printf("\nworst of the default per motion and length:\n\n| motion | length |");
     for (int j = 0; j < 7; j++)
       printf(" %s |", tnames[j]);
