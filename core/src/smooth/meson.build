@@ -1,6 +1,8 @@
 core_sources += files(
+  'band.c',
   'spline.c',
   'spline_bspline.c',
   'butterworth.c',
+  'gcv.c',
   'smooth.c',
 )

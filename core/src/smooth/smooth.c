@@ -15,10 +15,9 @@
  * are excluded: NaN and valid = 0.
  *
  * GCV: on a grid of α (GCV_GRID = 20 values, log-spaced between the cut-offs
- * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) the
- * band system is factored and its trace computed once for all signals;
- * each signal is solved (two band triangular solves) for its GCV score;
- * its minimum is refined by a parabola through the three grid points
+ * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) each
+ * signal's score is minimised by gcv.c, starting at 4 Hz (GCV_START_HZ);
+ * the minimum is refined by a parabola through the three grid points
  * around it (in log α, log V); the signal is then fitted at that α.
  */
 #include "armdyn/smooth.h"
@@ -28,7 +27,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { GCV_GRID = 20 };
+enum { GCV_GRID = SM_GCV_GRID };
+/* Hz: where the search for the GCV minimum starts (file comment). */
+#define GCV_START_HZ 4.0
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
@@ -90,7 +91,8 @@ typedef struct {
   const double *y;
   double *s, *sd, *sdd;
   AdSmoothReport *rep; /* n_sig entries, never NULL here */
-  double *score;       /* n_sig × GCV_GRID */
+  double *score;       /* n_sig × GCV_GRID (NaN: not evaluated) */
+  int *cur;            /* n_sig: the grid point GCV chose */
   long *knot_of;       /* n entries */
 } Job;
 
@@ -190,35 +192,16 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
   double u_lo = log(ad_spline_alpha_from_cutoff(m, 0.4 * job->rate_hz, dt));
   double u_hi = log(ad_spline_alpha_from_cutoff(m, fc_min, dt));
   double step = (u_hi - u_lo) / (GCV_GRID - 1);
-  for (int k = 0; k < GCV_GRID; k++) {
-    AdStatus st = sm_factor(w, exp(u_lo + step * k), &trace);
-    for (size_t sig = 0; sig < job->n_sig; sig++) {
-      double *sc = job->score + sig * GCV_GRID;
-      if (st != AD_OK || !(trace > 0.0)) {
-        /* At extreme α the band matrix is too ill-conditioned to factor:
-         * that α is simply not a candidate. */
-        sc[k] = HUGE_VAL;
-        continue;
-      }
-      gather(w, job, sig, first, last);
-      if (sm_solve(w, w->y, w->g) != AD_OK) {
-        sc[k] = HUGE_VAL;
-        continue;
-      }
-      double rss = 0.0;
-      for (size_t i = 0; i < np; i++)
-        rss += (w->y[i] - w->g[i]) * (w->y[i] - w->g[i]);
-      sc[k] = (double)np * rss / (trace * trace);
-    }
-  }
+  SmRun run = {job->n, job->n_sig, job->y, job->knot_of, first, last, np};
+  int *bestk = job->cur;
+  AdStatus gst = sm_gcv_choose(w, &run, u_lo, step,
+                               log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt)),
+                               job->score, bestk);
+  if (gst != AD_OK)
+    return gst;
   for (size_t sig = 0; sig < job->n_sig; sig++) {
     const double *sc = job->score + sig * GCV_GRID;
-    int best = -1;
-    for (int k = 0; k < GCV_GRID; k++)
-      if (sc[k] < HUGE_VAL && (best < 0 || sc[k] < sc[best]))
-        best = k;
-    if (best < 0)
-      return AD_ERR_SINGULAR;
+    int best = bestk[sig];
     double u = u_lo + step * best;
     if (best > 0 && best < GCV_GRID - 1 && sc[best - 1] < HUGE_VAL && sc[best + 1] < HUGE_VAL &&
         sc[best] > 0.0) {
@@ -281,7 +264,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
                             f);
       }
   AdSmoothReport local, zero = {0};
-  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL};
+  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL, NULL};
   if (!rep && n_sig > 1) {
     job.rep = malloc(sizeof *job.rep * n_sig);
     if (!job.rep)
@@ -291,9 +274,11 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
     job.rep[sig] = zero;
   job.score = malloc(sizeof(double) * n_sig * GCV_GRID);
   job.knot_of = malloc(sizeof(long) * (n + 1));
-  if (!job.score || !job.knot_of) {
+  job.cur = malloc(sizeof(int) * n_sig);
+  if (!job.score || !job.knot_of || !job.cur) {
     free(job.score);
     free(job.knot_of);
+    free(job.cur);
     if (job.rep != rep && job.rep != &local)
       free(job.rep);
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
@@ -379,6 +364,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
   }
   free(job.score);
   free(job.knot_of);
+  free(job.cur);
   if (job.rep != rep && job.rep != &local)
     free(job.rep);
   return status;

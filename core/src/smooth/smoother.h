@@ -57,6 +57,31 @@ struct AdSmoother {
   double *pad_b; /* 3·n_max */
 };
 
+/* The GCV choice (gcv.c) for the signals of one run of samples: y (n_sig
+ * × n, signal-major), knot_of (n: the knot of a present frame or −1)
+ * between frames first and last, np knots, on the problem prepared in w. */
+#define SM_GCV_GRID 20
+typedef struct {
+  size_t n, n_sig;
+  const double *y;
+  const long *knot_of;
+  size_t first, last, np;
+} SmRun;
+
+/* Grid log α_k = u_lo + k·step (k < SM_GCV_GRID), the walk from the point
+ * nearest u_start; score (n_sig × SM_GCV_GRID) receives the evaluated
+ * scores (NaN where not evaluated, HUGE_VAL where the system failed),
+ * best (n_sig) the chosen grid index. AD_ERR_SINGULAR when a signal has
+ * no finite score, AD_ERR_NOMEM. Leaves w factored at some grid α. */
+AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
+                       double u_start, double *score, int *best);
+
+/* Band Cholesky of the n×n matrix in ab (layout of linalg.h's band
+ * routines, bandwidth kd) in place, and the solve with it (band.c).
+ * AD_ERR_SINGULAR when a pivot is not positive. */
+AdStatus sm_band_chol_factor(double *ab, size_t n, int kd);
+void sm_band_chol_solve(const double *ab, size_t n, int kd, double *b);
+
 /* Band of S = B⁻¹ (|i − j| ≤ kd, same layout as the factor) from the band
  * Cholesky factor lb of the m×m matrix B (spline.c). */
 void sm_band_inverse(double *sb, const double *lb, size_t m, int kd);
@@ -80,6 +105,17 @@ void sm_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *d
 void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t);
 AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace);
 AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
+/* The GCV grid for several signals on the prepared B-spline problem at
+ * once, in n_blk blocks of SM_LANES signals (block b, row i, lane l at
+ * (b·rows + i)·SM_LANES + l): yi the data (rows = knots), bty (rows = nb)
+ * receives Bᵀy once; with the current factor, sm_bspline_rss_many gives
+ * each signal's residual sum of squares (rss, n_blk·SM_LANES) using work
+ * (nb·SM_LANES doubles). */
+#define SM_LANES 4
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         double *restrict bty);
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         const double *restrict bty, double *restrict work, double *restrict rss);
 void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 
 #endif

@@ -34,35 +34,6 @@ double ad_spline_cutoff_from_alpha(int m, double alpha, double dt_s)
   return pow((SM_SQRT2 - 1.0) / (alpha * dt_s), 1.0 / (2.0 * m)) / (2.0 * SM_PI);
 }
 
-/* Band of S = B⁻¹ from the band Cholesky factor L of B (B = L Lᵀ),
- * Hutchinson & de Hoog (1985). From Lᵀ S = L⁻¹, upper triangular part:
- *   S_ij = (δ_ij / L_ii − Σ_{k=i+1}^{i+kd} L_ki S_kj) / L_ii,  j = i..i+kd,
- * for i from the last row up; the S_kj needed (k, j > i, |k − j| ≤ kd) are
- * already known. O(m kd²). */
-void sm_band_inverse(double *sb, const double *lb, size_t m, int kd)
-{
-  size_t w = (size_t)kd + 1;
-  for (size_t ii = m; ii-- > 0;) {
-    double lii = lb[w * ii];
-    size_t last = ii + (size_t)kd < m ? ii + (size_t)kd : m - 1;
-    /* Off-diagonal entries first (j = last … ii+1), then the diagonal. */
-    for (size_t j = last; j > ii; j--) {
-      double sum = 0.0;
-      for (size_t k = ii + 1; k <= last; k++) {
-        size_t a = k < j ? k : j, b = k < j ? j : k;
-        sum += lb[w * ii + (k - ii)] * sb[w * a + (b - a)];
-      }
-      sb[w * ii + (j - ii)] = -sum / lii;
-    }
-    double sum = 0.0;
-    for (size_t k = ii + 1; k <= last; k++)
-      sum += lb[w * ii + (k - ii)] * sb[w * ii + (k - ii)];
-    sb[w * ii] = (1.0 / lii - sum) / lii;
-    for (size_t k = last + 1; k <= ii + (size_t)kd; k++)
-      sb[w * ii + (k - ii)] = 0.0;
-  }
-}
-
 /* ---- Reinsch form ------------------------------------------------------ */
 
 static void reinsch_prepare(AdSmoother *w, size_t n)
@@ -95,7 +66,7 @@ static AdStatus reinsch_factor(AdSmoother *w, double alpha, double *trace)
     ab[3 * j + 1] = (j + 1 < m ? h[i] / 6.0 : 0.0) + alpha * qq[3 * j + 1];
     ab[3 * j + 2] = alpha * qq[3 * j + 2];
   }
-  AdStatus st = ad_la_band_chol_factor(ab, (int)m, 2);
+  AdStatus st = sm_band_chol_factor(ab, m, 2);
   if (st != AD_OK)
     return st;
   if (trace) {
@@ -118,9 +89,7 @@ static AdStatus reinsch_solve(AdSmoother *w, const double *y, double *g)
     size_t i = j + 1;
     r[j] = (y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1];
   }
-  AdStatus st = ad_la_band_chol_solve(w->ab, (int)m, 2, r);
-  if (st != AD_OK)
-    return st;
+  sm_band_chol_solve(w->ab, m, 2, r);
   gam[0] = 0.0;
   gam[n - 1] = 0.0;
   for (size_t j = 0; j < m; j++)
