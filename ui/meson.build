@@ -5,6 +5,9 @@
 gnome = import('gnome')
 gtk_dep = dependency('gtk+-3.0', version: '>= 3.24')
 
+# results: the GTK-free renderer first (the CLI links it too)
+subdir('render')
+
 # app-shell
 ui_resources = gnome.compile_resources('ad-resources',
   '../data/org.armdyn.ArmDyn.gresource.xml',
