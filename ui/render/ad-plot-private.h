@@ -1,0 +1,44 @@
+/* ad-plot-private.h — what the renderer's files share: text through pango,
+ * the frame of an axis box, colours and dashes. Not installed, not for
+ * callers (they use ad-plot.h).
+ */
+#ifndef AD_PLOT_PRIVATE_H
+#define AD_PLOT_PRIVATE_H
+
+#include "ad-plot.h"
+
+#include <pango/pangocairo.h>
+
+#define AD_RENDER_PI 3.14159265358979323846
+
+/* One pango layout reused for every text of a chart. */
+typedef struct {
+  cairo_t *cr;
+  PangoLayout *layout;
+  PangoFontDescription *font;
+  double size; /* user units */
+} AdText;
+
+void ad_text_init(AdText *t, cairo_t *cr, const char *family, double size);
+void ad_text_clear(AdText *t);
+/* Size of `s` at scale × the chart's size (bold when asked). */
+void ad_text_measure(AdText *t, const char *s, double scale, bool bold, double *w, double *h);
+/* Draws `s` with its box's point (ax, ay) ∈ [0,1]² at (x, y); angle in
+ * radians (counter-clockwise, about that point). */
+void ad_text_draw(AdText *t, const char *s, double scale, bool bold, double x, double y,
+                  double ax, double ay, double angle);
+/* Wraps at `width` (≤ 0: no wrap) for the following calls. */
+void ad_text_set_width(AdText *t, double width);
+
+void ad_set_color(cairo_t *cr, AdColor c, double alpha);
+void ad_set_grey(cairo_t *cr, double level, double alpha);
+/* Dash pattern of a line style for line width lw. */
+void ad_set_line_style(cairo_t *cr, AdLineStyle s, double lw);
+
+/* Tick label of v for a step (decimals from the step; a true minus). */
+void ad_format_tick(char *buf, size_t cap, double v, double step);
+
+/* User units per device pixel along x (≥ tiny). */
+double ad_device_scale(cairo_t *cr);
+
+#endif

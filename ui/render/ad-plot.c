@@ -1,0 +1,526 @@
+/* ad-plot.c — time series on a cairo_t (ui/render, no GTK): axes with
+ * 1-2-5 ticks, a legend, uncertainty and normative bands, movement phases
+ * and a time cursor. A NaN sample is a gap: the path is broken there, so
+ * no line is ever drawn across frames that were not analysed. Long series
+ * are reduced per pixel column to their first, lowest, highest and last
+ * value, which draws the same picture at a cost set by the plot's width.
+ */
+#include "ad-plot-private.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+AdPlot ad_plot_default(void)
+{
+  AdPlot p;
+  memset(&p, 0, sizeof p);
+  p.cursor_t_s = NAN;
+  p.t_min_s = p.t_max_s = p.y_min = p.y_max = NAN;
+  p.legend = true;
+  return p;
+}
+
+static double series_t(const AdPlotSeries *s, size_t i)
+{
+  return s->t_s ? s->t_s[i] : s->t0_s + (double)i / (s->rate_hz > 0 ? s->rate_hz : 1.0);
+}
+
+static size_t n_series(const AdPlot *p)
+{
+  return p->n_series < AD_PLOT_MAX_SERIES ? p->n_series : AD_PLOT_MAX_SERIES;
+}
+
+/* Time from every series (so that toggling one does not move the axis),
+ * values from the visible ones, their bands and the ranges. */
+static bool data_limits(const AdPlot *p, double *t0, double *t1, double *y0, double *y1)
+{
+  *t0 = INFINITY, *t1 = -INFINITY, *y0 = INFINITY, *y1 = -INFINITY;
+  for (size_t k = 0; k < n_series(p); k++) {
+    const AdPlotSeries *s = &p->series[k];
+    if (!s->y || s->n == 0)
+      continue;
+    *t0 = fmin(*t0, series_t(s, 0));
+    *t1 = fmax(*t1, series_t(s, s->n - 1));
+    if (s->hidden)
+      continue;
+    for (size_t i = 0; i < s->n; i++) {
+      if (!isfinite(s->y[i]))
+        continue;
+      double lo = s->y[i], hi = s->y[i];
+      if (s->lo && s->hi && isfinite(s->lo[i]) && isfinite(s->hi[i]))
+        lo = fmin(lo, s->lo[i]), hi = fmax(hi, s->hi[i]);
+      *y0 = fmin(*y0, lo), *y1 = fmax(*y1, hi);
+    }
+  }
+  bool any = isfinite(*y0);
+  for (size_t r = 0; r < p->n_ranges; r++)
+    if (isfinite(p->ranges[r].y_lo) && isfinite(p->ranges[r].y_hi) && any) {
+      *y0 = fmin(*y0, p->ranges[r].y_lo);
+      *y1 = fmax(*y1, p->ranges[r].y_hi);
+    }
+  return any;
+}
+
+/* ---- legend ----------------------------------------------------------- */
+
+static double swatch_w(const AdText *t)
+{
+  return 2.6 * t->size;
+}
+
+/* Places the legend entries in rows of width w from (x, y); returns the
+ * height used. With draw false only the layout is filled. */
+static double legend_place(AdText *t, const AdPlot *p, double x, double y, double w,
+                           AdPlotLayout *l)
+{
+  double row_h = 1.35 * t->size, gap = 1.2 * t->size, cx = x, cy = y;
+  l->n_legend = 0;
+  size_t n = n_series(p) + p->n_ranges;
+  for (size_t e = 0; e < n && l->n_legend < AD_PLOT_MAX_SERIES * 2; e++) {
+    bool is_series = e < n_series(p);
+    const char *label = is_series ? p->series[e].label : p->ranges[e - n_series(p)].label;
+    if (!label || !*label)
+      continue;
+    double tw;
+    ad_text_measure(t, label, 0.9, false, &tw, NULL);
+    double ew = swatch_w(t) + 0.4 * t->size + tw;
+    if (cx > x && cx + ew > x + w)
+      cx = x, cy += row_h;
+    l->legend[l->n_legend].series = is_series ? (int)e : -1;
+    l->legend[l->n_legend].x = cx;
+    l->legend[l->n_legend].y = cy;
+    l->legend[l->n_legend].w = ew;
+    l->legend[l->n_legend].h = row_h;
+    l->n_legend++;
+    cx += ew + gap;
+  }
+  return l->n_legend ? cy + row_h - y : 0;
+}
+
+static void legend_draw(AdText *t, const AdPlot *p, const AdPlotLayout *l, double lw)
+{
+  cairo_t *cr = t->cr;
+  size_t range_i = 0;
+  for (size_t k = 0; k < l->n_legend; k++) {
+    double x = l->legend[k].x, y = l->legend[k].y, h = l->legend[k].h, sw = swatch_w(t);
+    const char *label;
+    bool hidden = false;
+    if (l->legend[k].series >= 0) {
+      const AdPlotSeries *s = &p->series[l->legend[k].series];
+      label = s->label;
+      hidden = s->hidden;
+      if (s->lo && s->hi && !hidden) {
+        ad_set_color(cr, s->color, 0.22);
+        cairo_rectangle(cr, x, y + 0.2 * h, sw, 0.6 * h);
+        cairo_fill(cr);
+      }
+      if (hidden)
+        ad_set_grey(cr, 0.72, 1);
+      else
+        ad_set_color(cr, s->color, 1);
+      ad_set_line_style(cr, s->style, s->line_width > 0 ? s->line_width : lw);
+      cairo_move_to(cr, x, y + 0.5 * h);
+      cairo_line_to(cr, x + sw, y + 0.5 * h);
+      cairo_stroke(cr);
+    } else {
+      while (range_i < p->n_ranges && !(p->ranges[range_i].label && *p->ranges[range_i].label))
+        range_i++;
+      const AdPlotRange *r = &p->ranges[range_i++];
+      label = r->label;
+      ad_set_color(cr, r->color, 0.18);
+      cairo_rectangle(cr, x, y + 0.2 * h, sw, 0.6 * h);
+      cairo_fill(cr);
+    }
+    if (hidden)
+      ad_set_grey(cr, 0.6, 1);
+    else
+      ad_set_grey(cr, 0.1, 1);
+    ad_text_draw(t, label, 0.9, false, x + sw + 0.4 * t->size, y + 0.5 * h, 0, 0.5, 0);
+    if (hidden) { /* struck through: off, and not by colour alone */
+      double tw;
+      ad_text_measure(t, label, 0.9, false, &tw, NULL);
+      cairo_set_dash(cr, NULL, 0, 0);
+      cairo_set_line_width(cr, 1);
+      cairo_move_to(cr, x + sw + 0.4 * t->size, y + 0.55 * h);
+      cairo_rel_line_to(cr, tw, 0);
+      cairo_stroke(cr);
+    }
+  }
+}
+
+/* ---- series ----------------------------------------------------------- */
+
+typedef struct {
+  const AdPlotLayout *l;
+  double col_w; /* user units per reduction column */
+  bool reduce;  /* more samples than columns */
+} Mapper;
+
+static double mx(const Mapper *m, double t)
+{
+  return ad_plot_layout_x_of(m->l, t);
+}
+
+static double my(const Mapper *m, double v)
+{
+  return ad_plot_layout_y_of(m->l, v);
+}
+
+/* The line of one series: one sub-path per run of finite samples; a run
+ * of one sample is a dot. Within a reduction column the run goes
+ * through the column's first, lowest, highest and last values. */
+static void series_path(cairo_t *cr, const Mapper *m, const AdPlotSeries *s, double lw)
+{
+  size_t i = 0;
+  while (i < s->n) {
+    while (i < s->n && !isfinite(s->y[i]))
+      i++;
+    if (i >= s->n)
+      break;
+    size_t start = i;
+    while (i < s->n && isfinite(s->y[i]))
+      i++;
+    size_t end = i; /* run [start, end) */
+    if (end - start == 1) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, mx(m, series_t(s, start)), my(m, s->y[start]), 0.9 * lw, 0, 2 * AD_RENDER_PI);
+      continue;
+    }
+    if (!m->reduce) {
+      cairo_move_to(cr, mx(m, series_t(s, start)), my(m, s->y[start]));
+      for (size_t j = start + 1; j < end; j++)
+        cairo_line_to(cr, mx(m, series_t(s, j)), my(m, s->y[j]));
+      continue;
+    }
+    double x0 = mx(m, series_t(s, start));
+    cairo_move_to(cr, x0, my(m, s->y[start]));
+    size_t j = start;
+    while (j < end) {
+      double x = mx(m, series_t(s, j));
+      long col = (long)floor(x / m->col_w);
+      double first = s->y[j], lo = first, hi = first, last = first;
+      size_t k = j + 1;
+      while (k < end && (long)floor(mx(m, series_t(s, k)) / m->col_w) == col) {
+        double v = s->y[k++];
+        lo = fmin(lo, v), hi = fmax(hi, v), last = v;
+      }
+      double cx = x;
+      cairo_line_to(cr, cx, my(m, first));
+      if (k - j > 2) {
+        cairo_line_to(cr, cx, my(m, lo));
+        cairo_line_to(cr, cx, my(m, hi));
+      }
+      cairo_line_to(cr, cx, my(m, last));
+      j = k;
+    }
+  }
+}
+
+/* The uncertainty band: filled between lo and hi over each run where
+ * both are finite (and the series too), reduced per column. */
+static void band_path(cairo_t *cr, const Mapper *m, const AdPlotSeries *s)
+{
+  size_t n = s->n, i = 0;
+  while (i < n) {
+#define OK(j) (isfinite(s->y[j]) && isfinite(s->lo[j]) && isfinite(s->hi[j]))
+    while (i < n && !OK(i))
+      i++;
+    size_t start = i;
+    while (i < n && OK(i))
+      i++;
+#undef OK
+    if (i - start < 2)
+      continue;
+    size_t len = i - start, step = 1;
+    if (m->reduce) {
+      double cols = (mx(m, series_t(s, i - 1)) - mx(m, series_t(s, start))) / m->col_w;
+      if (cols >= 1 && (double)len > cols)
+        step = (size_t)((double)len / cols);
+    }
+    size_t nb = (len + step - 1) / step;
+    /* Upper edge forward, then lower edge back: each block's extreme at
+     * the time of its first sample; the run's last sample closes it. */
+    for (size_t b = 0; b < nb; b++) {
+      size_t j = start + b * step, e = j + step < i ? j + step : i;
+      double hi = -INFINITY;
+      for (size_t k = j; k < e; k++)
+        hi = fmax(hi, s->hi[k]);
+      double x = mx(m, series_t(s, j));
+      if (b == 0)
+        cairo_move_to(cr, x, my(m, hi));
+      else
+        cairo_line_to(cr, x, my(m, hi));
+    }
+    cairo_line_to(cr, mx(m, series_t(s, i - 1)), my(m, s->hi[i - 1]));
+    cairo_line_to(cr, mx(m, series_t(s, i - 1)), my(m, s->lo[i - 1]));
+    for (size_t b = nb; b-- > 0;) {
+      size_t j = start + b * step, e = j + step < i ? j + step : i;
+      double lo = INFINITY;
+      for (size_t k = j; k < e; k++)
+        lo = fmin(lo, s->lo[k]);
+      cairo_line_to(cr, mx(m, series_t(s, j)), my(m, lo));
+    }
+    cairo_close_path(cr);
+  }
+}
+
+/* ---- axes ------------------------------------------------------------- */
+
+#define MAX_TICKS 64
+
+static void draw_axes(AdText *t, const AdPlotLayout *l, const double *xt, size_t nx,
+                      double xstep, const double *yt, size_t ny, double ystep)
+{
+  cairo_t *cr = t->cr;
+  char buf[64];
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_set_line_width(cr, 1);
+  ad_set_grey(cr, 0.88, 1);
+  for (size_t i = 0; i < nx; i++) {
+    double x = round(ad_plot_layout_x_of(l, xt[i])) + 0.5;
+    cairo_move_to(cr, x, l->area_y);
+    cairo_line_to(cr, x, l->area_y + l->area_h);
+  }
+  for (size_t i = 0; i < ny; i++) {
+    double y = round(ad_plot_layout_y_of(l, yt[i])) + 0.5;
+    cairo_move_to(cr, l->area_x, y);
+    cairo_line_to(cr, l->area_x + l->area_w, y);
+  }
+  cairo_stroke(cr);
+  ad_set_grey(cr, 0.25, 1);
+  for (size_t i = 0; i < nx; i++) {
+    ad_format_tick(buf, sizeof buf, xt[i], xstep);
+    ad_text_draw(t, buf, 0.9, false, ad_plot_layout_x_of(l, xt[i]),
+                 l->area_y + l->area_h + 0.3 * t->size, 0.5, 0, 0);
+  }
+  for (size_t i = 0; i < ny; i++) {
+    ad_format_tick(buf, sizeof buf, yt[i], ystep);
+    ad_text_draw(t, buf, 0.9, false, l->area_x - 0.4 * t->size, ad_plot_layout_y_of(l, yt[i]),
+                 1, 0.5, 0);
+  }
+}
+
+static void draw_phases(AdText *t, const AdPlot *p, const AdPlotLayout *l)
+{
+  cairo_t *cr = t->cr;
+  for (size_t k = 0; k < p->n_phases; k++) {
+    const AdPlotPhase *ph = &p->phases[k];
+    if (!isfinite(ph->t_start_s))
+      continue;
+    double x0 = ad_plot_layout_x_of(l, ph->t_start_s);
+    double x1 = isfinite(ph->t_end_s) ? ad_plot_layout_x_of(l, ph->t_end_s) : x0;
+    if (x1 > x0) {
+      ad_set_grey(cr, 0.5, 0.07);
+      cairo_rectangle(cr, x0, l->area_y, x1 - x0, l->area_h);
+      cairo_fill(cr);
+    }
+    ad_set_grey(cr, 0.45, 1);
+    ad_set_line_style(cr, AD_LINE_DASHED, 0.8);
+    cairo_move_to(cr, x0, l->area_y);
+    cairo_line_to(cr, x0, l->area_y + l->area_h);
+    if (x1 > x0) {
+      cairo_move_to(cr, x1, l->area_y);
+      cairo_line_to(cr, x1, l->area_y + l->area_h);
+    }
+    cairo_stroke(cr);
+    ad_set_grey(cr, 0.3, 1);
+    ad_text_draw(t, ph->label, 0.8, false, (x0 + x1) / 2, l->area_y + 0.2 * t->size, 0.5, 0,
+                 0);
+  }
+}
+
+static void draw_cursor(cairo_t *cr, const AdPlot *p, const AdPlotLayout *l)
+{
+  if (!isfinite(p->cursor_t_s) || p->cursor_t_s < l->t_min_s || p->cursor_t_s > l->t_max_s)
+    return;
+  double x = ad_plot_layout_x_of(l, p->cursor_t_s);
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_set_line_width(cr, 1.2);
+  ad_set_grey(cr, 0.15, 1);
+  cairo_move_to(cr, x, l->area_y);
+  cairo_line_to(cr, x, l->area_y + l->area_h);
+  cairo_stroke(cr);
+  double s = 5;
+  cairo_move_to(cr, x - s, l->area_y);
+  cairo_line_to(cr, x + s, l->area_y);
+  cairo_line_to(cr, x, l->area_y + s * 1.3);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+}
+
+/* ---- the plot --------------------------------------------------------- */
+
+void ad_plot_render(cairo_t *cr, const AdPlot *p, double w, double h)
+{
+  ad_plot_render_layout(cr, p, w, h, NULL);
+}
+
+void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
+                           AdPlotLayout *out)
+{
+  AdPlotLayout lay;
+  memset(&lay, 0, sizeof lay);
+  cairo_save(cr);
+  cairo_rectangle(cr, 0, 0, w, h);
+  cairo_clip(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  AdText t;
+  ad_text_init(&t, cr, p->font_family, p->font_size);
+  double fs = t.size, pad = 0.6 * fs, lw = p->line_width > 0 ? p->line_width : 1.5;
+
+  double t0, t1, y0, y1;
+  bool any = data_limits(p, &t0, &t1, &y0, &y1);
+  if (!(t1 > t0))
+    t0 = isfinite(t0) ? t0 : 0, t1 = t0 + 1;
+  if (!any)
+    y0 = 0, y1 = 1;
+  if (isfinite(p->t_min_s))
+    t0 = p->t_min_s;
+  if (isfinite(p->t_max_s))
+    t1 = p->t_max_s;
+  bool y_fixed = isfinite(p->y_min) && isfinite(p->y_max) && p->y_max > p->y_min;
+  if (y_fixed)
+    y0 = p->y_min, y1 = p->y_max;
+
+  /* Vertical layout: title, area, x ticks, x label, legend. */
+  double top = pad, title_h = 0;
+  if (p->title && *p->title)
+    ad_text_measure(&t, p->title, 1.1, true, NULL, &title_h);
+  top += title_h ? title_h + 0.3 * fs : 0.4 * fs;
+  double xl_h = 0;
+  if (p->x_label && *p->x_label)
+    ad_text_measure(&t, p->x_label, 0.9, false, NULL, &xl_h);
+  double yl_w = 0;
+  if (p->y_label && *p->y_label)
+    ad_text_measure(&t, p->y_label, 0.9, false, NULL, &yl_w); /* rotated: its height */
+  double legend_h = p->legend ? legend_place(&t, p, pad, 0, w - 2 * pad, &lay) : 0;
+  double bottom = h - pad - legend_h - (legend_h > 0 ? 0.4 * fs : 0) - xl_h - 1.5 * fs;
+  double area_h = bottom - top;
+  if (area_h < 2 * fs)
+    area_h = 2 * fs;
+
+  /* y ticks depend on the area height; their labels set the left margin. */
+  size_t max_y = (size_t)fmax(2, floor(area_h / (2.2 * fs)));
+  if (!y_fixed)
+    ad_nice_range(&y0, &y1, max_y);
+  double yt[MAX_TICKS], ystep = 1, xt[MAX_TICKS], xstep = 1;
+  size_t ny = ad_nice_ticks(y0, y1, max_y < MAX_TICKS ? max_y : MAX_TICKS, yt, MAX_TICKS, &ystep);
+  double ytw = 0;
+  char buf[64];
+  for (size_t i = 0; i < ny; i++) {
+    double tw;
+    ad_format_tick(buf, sizeof buf, yt[i], ystep);
+    ad_text_measure(&t, buf, 0.9, false, &tw, NULL);
+    ytw = fmax(ytw, tw);
+  }
+  lay.area_x = pad + (yl_w > 0 ? yl_w + 0.4 * fs : 0) + ytw + 0.5 * fs;
+  lay.area_y = top;
+  lay.area_w = fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs);
+  lay.area_h = area_h;
+  lay.t_min_s = t0, lay.t_max_s = t1, lay.y_min = y0, lay.y_max = y1;
+  size_t max_x = (size_t)fmax(2, floor(lay.area_w / (5.0 * fs)));
+  size_t nx = ad_nice_ticks(t0, t1, max_x < MAX_TICKS ? max_x : MAX_TICKS, xt, MAX_TICKS, &xstep);
+  /* The legend rows now get their place under the axis label. */
+  double legend_y = lay.area_y + lay.area_h + 1.5 * fs + xl_h + 0.4 * fs;
+  for (size_t k = 0; k < lay.n_legend; k++)
+    lay.legend[k].y += legend_y;
+
+  if (title_h > 0) {
+    ad_set_grey(cr, 0.1, 1);
+    ad_text_draw(&t, p->title, 1.1, true, lay.area_x, pad, 0, 0, 0);
+  }
+  draw_axes(&t, &lay, xt, nx, xstep, yt, ny, ystep);
+  if (xl_h > 0)
+    ad_text_draw(&t, p->x_label, 0.9, false, lay.area_x + lay.area_w / 2,
+                 lay.area_y + lay.area_h + 1.5 * fs, 0.5, 0, 0);
+  if (yl_w > 0)
+    ad_text_draw(&t, p->y_label, 0.9, false, pad, lay.area_y + lay.area_h / 2, 0.5, 0,
+                 AD_RENDER_PI / 2);
+
+  cairo_save(cr);
+  cairo_rectangle(cr, lay.area_x, lay.area_y, lay.area_w, lay.area_h);
+  cairo_clip(cr);
+  for (size_t r = 0; r < p->n_ranges; r++) {
+    const AdPlotRange *rg = &p->ranges[r];
+    if (!isfinite(rg->y_lo) || !isfinite(rg->y_hi))
+      continue;
+    double ya = ad_plot_layout_y_of(&lay, rg->y_hi), yb = ad_plot_layout_y_of(&lay, rg->y_lo);
+    ad_set_color(cr, rg->color, 0.18);
+    cairo_rectangle(cr, lay.area_x, ya, lay.area_w, yb - ya);
+    cairo_fill(cr);
+  }
+  draw_phases(&t, p, &lay);
+  Mapper m = {.l = &lay, .col_w = 1.0 / ad_device_scale(cr)};
+  for (size_t k = 0; k < n_series(p); k++) {
+    const AdPlotSeries *s = &p->series[k];
+    if (s->hidden || !s->y || s->n == 0)
+      continue;
+    m.reduce = (double)s->n > 2 * lay.area_w / m.col_w;
+    if (s->lo && s->hi) {
+      band_path(cr, &m, s);
+      ad_set_color(cr, s->color, 0.22);
+      cairo_fill(cr);
+    }
+    double slw = s->line_width > 0 ? s->line_width : lw;
+    series_path(cr, &m, s, slw);
+    ad_set_color(cr, s->color, 1);
+    ad_set_line_style(cr, s->style, slw);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_stroke(cr);
+  }
+  draw_cursor(cr, p, &lay);
+  cairo_restore(cr);
+
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_set_line_width(cr, 1);
+  ad_set_grey(cr, 0.35, 1);
+  cairo_rectangle(cr, round(lay.area_x) + 0.5, round(lay.area_y) + 0.5, round(lay.area_w),
+                  round(lay.area_h));
+  cairo_stroke(cr);
+  if (!any) {
+    ad_set_grey(cr, 0.4, 1);
+    ad_text_set_width(&t, lay.area_w * 0.9);
+    ad_text_draw(&t, p->empty_text ? p->empty_text : "", 1.0, false,
+                 lay.area_x + lay.area_w / 2, lay.area_y + lay.area_h / 2, 0.5, 0.5, 0);
+    ad_text_set_width(&t, 0);
+  }
+  if (p->legend)
+    legend_draw(&t, p, &lay, lw);
+  ad_text_clear(&t);
+  cairo_restore(cr);
+  if (out)
+    *out = lay;
+}
+
+/* ---- layout queries -------------------------------------------------- */
+
+double ad_plot_layout_x_of(const AdPlotLayout *l, double t_s)
+{
+  return l->area_x + (t_s - l->t_min_s) / (l->t_max_s - l->t_min_s) * l->area_w;
+}
+
+double ad_plot_layout_y_of(const AdPlotLayout *l, double y)
+{
+  return l->area_y + (l->y_max - y) / (l->y_max - l->y_min) * l->area_h;
+}
+
+double ad_plot_layout_time_at(const AdPlotLayout *l, double x)
+{
+  if (!(l->area_w > 0))
+    return NAN;
+  double u = (x - l->area_x) / l->area_w;
+  u = u < 0 ? 0 : u > 1 ? 1 : u;
+  return l->t_min_s + u * (l->t_max_s - l->t_min_s);
+}
+
+int ad_plot_layout_legend_hit(const AdPlotLayout *l, double x, double y)
+{
+  for (size_t k = 0; k < l->n_legend; k++)
+    if (x >= l->legend[k].x && x <= l->legend[k].x + l->legend[k].w && y >= l->legend[k].y &&
+        y <= l->legend[k].y + l->legend[k].h)
+      return l->legend[k].series;
+  return -1;
+}

@@ -1,0 +1,370 @@
+/* ad-workspace-plot.c — the hand's workspace on the sagittal, frontal and
+ * transverse planes (ui/render, no GTK): the hand paths (gaps where a
+ * coordinate is NaN), the convex outline of the hull's projection, the
+ * shoulder at the origin, and car controls as symbols — ● reachable,
+ * ✕ not reachable — with their names. The three panels share one scale
+ * (cm per unit) so that distances compare from one plane to the next.
+ */
+#include "ad-plot-private.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+AdWorkspace ad_workspace_default(void)
+{
+  AdWorkspace ws;
+  memset(&ws, 0, sizeof ws);
+  ws.cursor_xyz_cm[0] = ws.cursor_xyz_cm[1] = ws.cursor_xyz_cm[2] = NAN;
+  ws.legend = true;
+  return ws;
+}
+
+/* Horizontal and vertical coordinate indices of each plane. */
+static const int plane_axes[AD_N_PLANES][2] = {
+    [AD_PLANE_SAGITTAL] = {0, 2}, [AD_PLANE_FRONTAL] = {1, 2}, [AD_PLANE_TRANSVERSE] = {1, 0}};
+
+typedef struct {
+  double u0, u1, v0, v1; /* data range, cm */
+  double x, y, w, h;     /* panel area, user units */
+  double cu, cv;         /* centre of the view, cm */
+  double scale;          /* units per cm (shared) */
+} Panel;
+
+static bool finite3(const double *p)
+{
+  return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]);
+}
+
+static void extend(Panel *pn, int pl, const double *xyz)
+{
+  if (!finite3(xyz))
+    return;
+  double u = xyz[plane_axes[pl][0]], v = xyz[plane_axes[pl][1]];
+  pn->u0 = fmin(pn->u0, u), pn->u1 = fmax(pn->u1, u);
+  pn->v0 = fmin(pn->v0, v), pn->v1 = fmax(pn->v1, v);
+}
+
+static double px(const Panel *pn, double u)
+{
+  return pn->x + pn->w / 2 + (u - pn->cu) * pn->scale;
+}
+
+static double py(const Panel *pn, double v)
+{
+  return pn->y + pn->h / 2 - (v - pn->cv) * pn->scale;
+}
+
+typedef struct {
+  double u, v;
+} P2;
+
+static int cmp_p2(const void *a, const void *b)
+{
+  const P2 *p = a, *q = b;
+  if (p->u != q->u)
+    return p->u < q->u ? -1 : 1;
+  return p->v < q->v ? -1 : p->v > q->v;
+}
+
+static double cross(P2 o, P2 a, P2 b)
+{
+  return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u);
+}
+
+/* Andrew's monotone chain: the convex hull of pts[0..n) into out (room
+ * for n + 1), counter-clockwise; returns its size. */
+static size_t hull2d(P2 *pts, size_t n, P2 *out)
+{
+  if (n < 3) {
+    memcpy(out, pts, n * sizeof *pts);
+    return n;
+  }
+  qsort(pts, n, sizeof *pts, cmp_p2);
+  size_t k = 0;
+  for (size_t i = 0; i < n; i++) {
+    while (k >= 2 && cross(out[k - 2], out[k - 1], pts[i]) <= 0)
+      k--;
+    out[k++] = pts[i];
+  }
+  for (size_t i = n - 1, lo = k + 1; i-- > 0;) {
+    while (k >= lo && cross(out[k - 2], out[k - 1], pts[i]) <= 0)
+      k--;
+    out[k++] = pts[i];
+  }
+  return k - 1;
+}
+
+static void draw_hull(cairo_t *cr, const AdWorkspace *ws, int pl, const Panel *pn)
+{
+  if (!ws->hull_xyz_cm || ws->n_hull == 0)
+    return;
+  P2 *pts = malloc(ws->n_hull * sizeof *pts), *h = malloc((ws->n_hull + 1) * sizeof *h);
+  if (!pts || !h) {
+    free(pts), free(h);
+    return;
+  }
+  size_t n = 0;
+  for (size_t i = 0; i < ws->n_hull; i++) {
+    const double *p = ws->hull_xyz_cm + 3 * i;
+    if (finite3(p))
+      pts[n++] = (P2){p[plane_axes[pl][0]], p[plane_axes[pl][1]]};
+  }
+  size_t m = hull2d(pts, n, h);
+  if (m >= 3) {
+    cairo_move_to(cr, px(pn, h[0].u), py(pn, h[0].v));
+    for (size_t i = 1; i < m; i++)
+      cairo_line_to(cr, px(pn, h[i].u), py(pn, h[i].v));
+    cairo_close_path(cr);
+    ad_set_grey(cr, 0.5, 0.10);
+    cairo_fill_preserve(cr);
+    ad_set_grey(cr, 0.35, 1);
+    ad_set_line_style(cr, AD_LINE_DASHED, 1.0);
+    cairo_stroke(cr);
+  }
+  free(pts);
+  free(h);
+}
+
+static void draw_path(cairo_t *cr, const AdWorkspacePath *p, int pl, const Panel *pn)
+{
+  bool pen = false;
+  for (size_t i = 0; i < p->n; i++) {
+    const double *q = p->xyz_cm + 3 * i;
+    if (!finite3(q)) {
+      pen = false;
+      continue;
+    }
+    double x = px(pn, q[plane_axes[pl][0]]), y = py(pn, q[plane_axes[pl][1]]);
+    if (pen)
+      cairo_line_to(cr, x, y);
+    else
+      cairo_move_to(cr, x, y);
+    pen = true;
+  }
+  ad_set_color(cr, p->color, 1);
+  ad_set_line_style(cr, p->style, 1.5);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_stroke(cr);
+}
+
+/* ● reachable (bluish green), ✕ not reachable (vermilion): shape and colour. */
+static void control_symbol(cairo_t *cr, double x, double y, double r, bool reachable)
+{
+  cairo_set_dash(cr, NULL, 0, 0);
+  if (reachable) {
+    cairo_arc(cr, x, y, r, 0, 2 * AD_RENDER_PI);
+    ad_set_color(cr, AD_COLOR_BLUISH_GREEN, 1);
+    cairo_fill_preserve(cr);
+    ad_set_grey(cr, 0.1, 1);
+    cairo_set_line_width(cr, 0.8);
+    cairo_stroke(cr);
+  } else {
+    ad_set_color(cr, AD_COLOR_VERMILION, 1);
+    cairo_set_line_width(cr, 0.5 * r);
+    cairo_move_to(cr, x - r, y - r);
+    cairo_line_to(cr, x + r, y + r);
+    cairo_move_to(cr, x - r, y + r);
+    cairo_line_to(cr, x + r, y - r);
+    cairo_stroke(cr);
+  }
+}
+
+static void draw_panel_axes(AdText *t, const Panel *pn, const char *ulabel, const char *vlabel)
+{
+  cairo_t *cr = t->cr;
+  double u0 = pn->cu - pn->w / 2 / pn->scale, u1 = pn->cu + pn->w / 2 / pn->scale;
+  double v0 = pn->cv - pn->h / 2 / pn->scale, v1 = pn->cv + pn->h / 2 / pn->scale;
+  double ut[32], vt[32], us = 1, vs = 1;
+  size_t max_u = (size_t)fmax(2, floor(pn->w / (3.5 * t->size)));
+  size_t max_v = (size_t)fmax(2, floor(pn->h / (2.2 * t->size)));
+  size_t nu = ad_nice_ticks(u0, u1, max_u < 32 ? max_u : 32, ut, 32, &us);
+  size_t nv = ad_nice_ticks(v0, v1, max_v < 32 ? max_v : 32, vt, 32, &vs);
+  /* One step for both axes: a square grid shows the equal scale. */
+  double step = fmax(us, vs);
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_set_line_width(cr, 1);
+  ad_set_grey(cr, 0.9, 1);
+  char buf[64];
+  for (size_t i = 0; i < nu; i++)
+    if (fmod(fabs(ut[i]) + step * 1e-9, step) < step * 1e-6) {
+      cairo_move_to(cr, round(px(pn, ut[i])) + 0.5, pn->y);
+      cairo_line_to(cr, round(px(pn, ut[i])) + 0.5, pn->y + pn->h);
+    }
+  for (size_t i = 0; i < nv; i++)
+    if (fmod(fabs(vt[i]) + step * 1e-9, step) < step * 1e-6) {
+      cairo_move_to(cr, pn->x, round(py(pn, vt[i])) + 0.5);
+      cairo_line_to(cr, pn->x + pn->w, round(py(pn, vt[i])) + 0.5);
+    }
+  cairo_stroke(cr);
+  ad_set_grey(cr, 0.25, 1);
+  for (size_t i = 0; i < nu; i++)
+    if (fmod(fabs(ut[i]) + step * 1e-9, step) < step * 1e-6) {
+      ad_format_tick(buf, sizeof buf, ut[i], step);
+      ad_text_draw(t, buf, 0.85, false, px(pn, ut[i]), pn->y + pn->h + 0.25 * t->size, 0.5, 0,
+                   0);
+    }
+  for (size_t i = 0; i < nv; i++)
+    if (fmod(fabs(vt[i]) + step * 1e-9, step) < step * 1e-6) {
+      ad_format_tick(buf, sizeof buf, vt[i], step);
+      ad_text_draw(t, buf, 0.85, false, pn->x - 0.3 * t->size, py(pn, vt[i]), 1, 0.5, 0);
+    }
+  ad_text_draw(t, ulabel, 0.85, false, pn->x + pn->w / 2, pn->y + pn->h + 1.4 * t->size, 0.5,
+               0, 0);
+  ad_text_draw(t, vlabel, 0.85, false, pn->x - 2.6 * t->size, pn->y + pn->h / 2, 0.5, 1,
+               AD_RENDER_PI / 2);
+  ad_set_grey(cr, 0.35, 1);
+  cairo_rectangle(cr, round(pn->x) + 0.5, round(pn->y) + 0.5, round(pn->w), round(pn->h));
+  cairo_stroke(cr);
+}
+
+/* The legend in one row at y: paths, hull, reachable, not reachable. */
+static void draw_legend(AdText *t, const AdWorkspace *ws, double x, double y)
+{
+  cairo_t *cr = t->cr;
+  double fs = t->size, cx = x, tw;
+  for (size_t k = 0; k < ws->n_paths && k < AD_WORKSPACE_MAX_PATHS; k++) {
+    const AdWorkspacePath *p = &ws->paths[k];
+    if (!p->label)
+      continue;
+    if (p->hidden)
+      ad_set_grey(cr, 0.72, 1);
+    else
+      ad_set_color(cr, p->color, 1);
+    ad_set_line_style(cr, p->style, 1.5);
+    cairo_move_to(cr, cx, y);
+    cairo_rel_line_to(cr, 2.4 * fs, 0);
+    cairo_stroke(cr);
+    ad_set_grey(cr, p->hidden ? 0.6 : 0.1, 1);
+    ad_text_draw(t, p->label, 0.9, false, cx + 2.8 * fs, y, 0, 0.5, 0);
+    ad_text_measure(t, p->label, 0.9, false, &tw, NULL);
+    cx += 2.8 * fs + tw + 1.2 * fs;
+  }
+  if (ws->hull_xyz_cm && ws->n_hull && ws->hull_label) {
+    ad_set_grey(cr, 0.5, 0.10);
+    cairo_rectangle(cr, cx, y - 0.4 * fs, 2.4 * fs, 0.8 * fs);
+    cairo_fill_preserve(cr);
+    ad_set_grey(cr, 0.35, 1);
+    ad_set_line_style(cr, AD_LINE_DASHED, 1.0);
+    cairo_stroke(cr);
+    ad_set_grey(cr, 0.1, 1);
+    ad_text_draw(t, ws->hull_label, 0.9, false, cx + 2.8 * fs, y, 0, 0.5, 0);
+    ad_text_measure(t, ws->hull_label, 0.9, false, &tw, NULL);
+    cx += 2.8 * fs + tw + 1.2 * fs;
+  }
+  if (ws->n_controls == 0)
+    return;
+  const char *labels[2] = {ws->reachable_label, ws->unreachable_label};
+  for (int r = 0; r < 2; r++) {
+    if (!labels[r])
+      continue;
+    control_symbol(cr, cx + 0.5 * fs, y, 0.4 * fs, r == 0);
+    ad_set_grey(cr, 0.1, 1);
+    ad_text_draw(t, labels[r], 0.9, false, cx + 1.3 * fs, y, 0, 0.5, 0);
+    ad_text_measure(t, labels[r], 0.9, false, &tw, NULL);
+    cx += 1.3 * fs + tw + 1.2 * fs;
+  }
+}
+
+void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
+{
+  cairo_save(cr);
+  cairo_rectangle(cr, 0, 0, w, h);
+  cairo_clip(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  AdText t;
+  ad_text_init(&t, cr, ws->font_family, ws->font_size);
+  double fs = t.size, pad = 0.6 * fs;
+  Panel pn[AD_N_PLANES];
+  bool any = false;
+  for (int pl = 0; pl < AD_N_PLANES; pl++) {
+    pn[pl] = (Panel){INFINITY, -INFINITY, INFINITY, -INFINITY, 0, 0, 0, 0, 0, 0, 0};
+    double origin[3] = {0, 0, 0};
+    extend(&pn[pl], pl, origin); /* the shoulder is always in view */
+    for (size_t k = 0; k < ws->n_paths; k++)
+      if (!ws->paths[k].hidden)
+        for (size_t i = 0; i < ws->paths[k].n; i++)
+          extend(&pn[pl], pl, ws->paths[k].xyz_cm + 3 * i);
+    for (size_t i = 0; ws->hull_xyz_cm && i < ws->n_hull; i++)
+      extend(&pn[pl], pl, ws->hull_xyz_cm + 3 * i);
+    for (size_t i = 0; i < ws->n_controls; i++)
+      extend(&pn[pl], pl, ws->controls[i].xyz_cm);
+    any = any || pn[pl].u1 > pn[pl].u0 || pn[pl].v1 > pn[pl].v0;
+  }
+  double title_h = 0;
+  if (ws->title && *ws->title)
+    ad_text_measure(&t, ws->title, 1.1, true, NULL, &title_h);
+  double top = pad + (title_h > 0 ? title_h + 0.3 * fs : 0) + 1.3 * fs; /* plane titles */
+  double legend_h = ws->legend ? 1.6 * fs : 0;
+  double left_m = 4.4 * fs, bottom_m = 2.9 * fs;
+  double panel_w = (w - 2 * pad) / AD_N_PLANES - left_m - pad;
+  double panel_h = h - top - bottom_m - legend_h - pad;
+  double side = fmax(2 * fs, fmin(panel_w, panel_h));
+  /* One scale: the largest span of any plane (plus a margin) fills a side. */
+  double span = 1;
+  for (int pl = 0; pl < AD_N_PLANES; pl++)
+    span = fmax(span, fmax(pn[pl].u1 - pn[pl].u0, pn[pl].v1 - pn[pl].v0));
+  double scale = side / (span * 1.12);
+  double row_w = AD_N_PLANES * (left_m + side) + (AD_N_PLANES - 1) * pad;
+  double x0 = (w - row_w) / 2;
+  if (title_h > 0) {
+    ad_set_grey(cr, 0.1, 1);
+    ad_text_draw(&t, ws->title, 1.1, true, pad, pad, 0, 0, 0);
+  }
+  for (int pl = 0; pl < AD_N_PLANES; pl++) {
+    Panel *p = &pn[pl];
+    p->x = x0 + pl * (left_m + side + pad) + left_m;
+    p->y = top;
+    p->w = p->h = side;
+    p->scale = scale;
+    p->cu = (p->u0 + p->u1) / 2, p->cv = (p->v0 + p->v1) / 2;
+    ad_set_grey(cr, 0.1, 1);
+    ad_text_draw(&t, ws->plane_titles[pl], 0.95, true, p->x + side / 2, top - 0.2 * fs, 0.5, 1,
+                 0);
+    draw_panel_axes(&t, p, ws->axis_labels[plane_axes[pl][0]],
+                    ws->axis_labels[plane_axes[pl][1]]);
+    cairo_save(cr);
+    cairo_rectangle(cr, p->x, p->y, p->w, p->h);
+    cairo_clip(cr);
+    draw_hull(cr, ws, pl, p);
+    for (size_t k = 0; k < ws->n_paths && k < AD_WORKSPACE_MAX_PATHS; k++)
+      if (!ws->paths[k].hidden && ws->paths[k].xyz_cm)
+        draw_path(cr, &ws->paths[k], pl, p);
+    /* The shoulder: a black plus at the origin. */
+    cairo_set_dash(cr, NULL, 0, 0);
+    cairo_set_line_width(cr, 1.5);
+    ad_set_grey(cr, 0, 1);
+    cairo_move_to(cr, px(p, 0) - 5, py(p, 0));
+    cairo_rel_line_to(cr, 10, 0);
+    cairo_move_to(cr, px(p, 0), py(p, 0) - 5);
+    cairo_rel_line_to(cr, 0, 10);
+    cairo_stroke(cr);
+    const double *c = ws->cursor_xyz_cm;
+    if (finite3(c)) {
+      cairo_arc(cr, px(p, c[plane_axes[pl][0]]), py(p, c[plane_axes[pl][1]]), 4, 0,
+                2 * AD_RENDER_PI);
+      ad_set_grey(cr, 0.1, 1);
+      cairo_set_line_width(cr, 1.5);
+      cairo_stroke(cr);
+    }
+    for (size_t i = 0; i < ws->n_controls; i++) {
+      const AdWorkspaceControl *ct = &ws->controls[i];
+      if (!finite3(ct->xyz_cm))
+        continue;
+      double cx = px(p, ct->xyz_cm[plane_axes[pl][0]]), cy = py(p, ct->xyz_cm[plane_axes[pl][1]]);
+      control_symbol(cr, cx, cy, 0.4 * fs, ct->reachable);
+      ad_set_grey(cr, 0.15, 1);
+      ad_text_draw(&t, ct->label, 0.75, false, cx + 0.6 * fs, cy, 0, 0.5, 0);
+    }
+    cairo_restore(cr);
+  }
+  if (!any && ws->empty_text) {
+    ad_set_grey(cr, 0.4, 1);
+    ad_text_draw(&t, ws->empty_text, 1.0, false, w / 2, top + side / 2, 0.5, 0.5, 0);
+  }
+  if (ws->legend)
+    draw_legend(&t, ws, x0 + left_m, top + side + bottom_m + 0.8 * fs);
+  ad_text_clear(&t);
+  cairo_restore(cr);
+}
