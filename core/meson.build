@@ -2,6 +2,8 @@
 # Each pipeline stage is a folder under src/ whose meson.build appends
 # its files to core_sources; the folders follow the technician's workflow.
 core_inc = include_directories('include')
+# Convex hulls of the hand path (metrics/hull.c): Qhull's reentrant library.
+qhull_dep = dependency('qhull_r')
 core_sources = []
 
 subdir('src/common')        # status codes, small vectors, the one LAPACK file
@@ -14,14 +16,15 @@ subdir('src/smooth')        # gap filling, splines, Butterworth
 subdir('src/pose')          # segment poses from markers, anatomical frames
 subdir('src/kinematics')    # q, qd, qdd for eq. 30 (raw and consistent)
 subdir('src/analysis')      # motion-analysis: one whole analysis, static trial to torques
+subdir('src/metrics')       # results: phases, peaks, reach speed, workspace, norms, car controls
 subdir('src/virtual_lab')   # known motions, cameras, rendered frames
 
 core_lib = static_library('armdyn-core', core_sources,
   include_directories: core_inc,
-  dependencies: [m_dep, lapacke_dep, lapack_dep],
+  dependencies: [m_dep, lapacke_dep, lapack_dep, qhull_dep],
   install: false)
 
 core_dep = declare_dependency(
   link_with: core_lib,
   include_directories: core_inc,
-  dependencies: [m_dep, lapacke_dep, lapack_dep])
+  dependencies: [m_dep, lapacke_dep, lapack_dep, qhull_dep])

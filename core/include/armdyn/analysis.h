@@ -33,6 +33,7 @@
 #include <stddef.h>
 
 #include "armdyn/anthropometry.h"
+#include "armdyn/ext_load.h"
 #include "armdyn/invdyn.h"
 #include "armdyn/joint_moments.h"
 #include "armdyn/kinematics.h"
@@ -51,6 +52,8 @@ typedef struct {
   AdSmoothOptions smooth;      /* default ad_smooth_default_options() (GCV quintic) */
   AdInvdynSolver solver;       /* default fast */
   AdProtocol protocol;         /* default ad_protocol_default() */
+  AdExtLoad hand_load;         /* default none: a known load held (ext_load.h), force and
+                                  moment in the lab frame (mirrored here for a left arm) */
 } AdAnalysisOptions;
 
 /* Defaults above; mass_kg and height_m are 0 and must be set. */

@@ -23,6 +23,7 @@ AdAnalysisOptions ad_analysis_default_options(void)
   o.smooth = ad_smooth_default_options();
   o.solver = AD_SOLVER_FAST;
   o.protocol = ad_protocol_default();
+  o.hand_load = ad_ext_load_none();
   return o;
 }
 
@@ -136,6 +137,8 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
     return status;
   }
   AdInvdynWork work;
+  AdExtLoad load = opt->side == AD_SIDE_LEFT ? ad_ext_load_mirrored(&opt->hand_load)
+                                             : opt->hand_load;
   a->n_valid = 0;
   for (size_t f = 0; f < n; f++) {
     double *tq = a->torque + f * AD_NTORQUE, *ang = a->angle + f * AD_N_JOINT_ANGLES;
@@ -150,7 +153,8 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
       continue;
     const double *q = a->kin->q + f * AD_NQ, *qd = a->kin->qd + f * AD_NQ,
                  *qdd = a->kin->qdd + f * AD_NQ;
-    if (ad_invdyn_frame(&a->id[f], &model, &work, opt->solver, q, qd, qdd, NULL) != AD_OK)
+    if (ad_invdyn_load_frame(&a->id[f], &model, &work, opt->solver, q, qd, qdd, &load, NULL) !=
+        AD_OK)
       continue;
     if (opt->path == AD_KIN_RAW) {
       if (ad_fk_angles_from_q(q, model.alpha, ang, NULL, NULL) != AD_OK)

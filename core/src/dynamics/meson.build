@@ -18,3 +18,6 @@ core_sources += files(
   'forward_kinematics.c',
   'simulate.c',
 )
+
+# External loads on the arm (results branch): eq. 30 with a force, moment or mass at the hand.
+core_sources += files('ext_load.c')
