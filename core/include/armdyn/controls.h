@@ -32,7 +32,8 @@
  * (Gauss–Newton with a Levenberg–Marquardt damping, analytic Jacobians of
  * forward_kinematics.h), σ_p = 1 mm, comfortable posture θc and widths σ_j
  * in AdControlOptions (default: shoulder flexion 40°, abduction 20°,
- * internal rotation 0°, elbow flexion 60°, pronation 45°, wrist 0°, 0°;
+ * internal rotation 0°, elbow flexion 60°, pronation 80° (near the thumb-up
+ * neutral; 0 = palm forward), wrist 0°, 0°;
  * σ 60°, 45°, 45°, 60°, 60°, 30°, 20°), angles held within the joint
  * ranges of the options. posture_error_m > 1 mm means the arm of this
  * model cannot put its hand there.

@@ -237,9 +237,9 @@ int ad_metrics_speed_peaks(const double *speed, size_t first, size_t last,
                            double prominence_fraction);
 
 /* SPARC of a speed profile sampled at rate_hz (n samples, all finite).
- * work: caller scratch of at least ad_sparc_work_size(n) doubles. NaN when
+ * work: caller scratch of at least ad_sparc_work_size(n, pad_level) doubles. NaN when
  * n < 8 or the profile is all zero. */
-size_t ad_sparc_work_size(size_t n);
+size_t ad_sparc_work_size(size_t n, int pad_level);
 double ad_sparc(const double *speed, size_t n, double rate_hz, double fmax_hz,
                 double threshold, int pad_level, double *work);
 

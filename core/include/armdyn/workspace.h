@@ -68,7 +68,7 @@ double ad_hull_margin(const AdHull *h, AdVec3 p);
 /* 2D hull of n points xy[2 i], xy[2 i + 1] (Andrew's monotone chain; NaN
  * points skipped): writes up to cap vertices counter-clockwise to poly
  * (2 doubles each), returns their number (a longer outline is cut at cap;
- * *area always the full hull's). scratch: caller's 2 n doubles. */
+ * *area always the full hull's). scratch: caller's 4 n + 4 doubles. */
 size_t ad_hull2d(double *poly, size_t cap, double *area, const double *xy, size_t n,
                  double *scratch);
 
