@@ -220,6 +220,8 @@ typedef struct {
   const char *unreachable_label;   /* legend text of ✕ */
   const char *hull_label;          /* legend text of the outline */
   double cursor_xyz_cm[3];         /* hand at the time cursor; NaN for none */
+  bool show_shoulder;              /* a + at the origin (the coordinates are from the
+                                    * shoulder centre); false for lab coordinates */
   bool legend;
   const char *empty_text;
   const char *font_family;

@@ -17,6 +17,7 @@ AdWorkspace ad_workspace_default(void)
   memset(&ws, 0, sizeof ws);
   ws.cursor_xyz_cm[0] = ws.cursor_xyz_cm[1] = ws.cursor_xyz_cm[2] = NAN;
   ws.legend = true;
+  ws.show_shoulder = true;
   return ws;
 }
 
@@ -281,7 +282,8 @@ void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
   for (int pl = 0; pl < AD_N_PLANES; pl++) {
     pn[pl] = (Panel){INFINITY, -INFINITY, INFINITY, -INFINITY, 0, 0, 0, 0, 0, 0, 0};
     double origin[3] = {0, 0, 0};
-    extend(&pn[pl], pl, origin); /* the shoulder is always in view */
+    if (ws->show_shoulder)
+      extend(&pn[pl], pl, origin); /* the shoulder is always in view */
     for (size_t k = 0; k < ws->n_paths; k++)
       if (!ws->paths[k].hidden)
         for (size_t i = 0; i < ws->paths[k].n; i++)
@@ -306,11 +308,15 @@ void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
   for (int pl = 0; pl < AD_N_PLANES; pl++)
     span = fmax(span, fmax(pn[pl].u1 - pn[pl].u0, pn[pl].v1 - pn[pl].v0));
   double scale = side / (span * 1.12);
+  /* The block (titles, panels, legend) centred vertically. */
+  double block = top + side + bottom_m + legend_h + pad;
+  double shift = h > block ? (h - block) / 2 : 0;
+  top += shift;
   double row_w = AD_N_PLANES * (left_m + side) + (AD_N_PLANES - 1) * pad;
   double x0 = (w - row_w) / 2;
   if (title_h > 0) {
     ad_set_grey(cr, 0.1, 1);
-    ad_text_draw(&t, ws->title, 1.1, true, pad, pad, 0, 0, 0);
+    ad_text_draw(&t, ws->title, 1.1, true, pad, pad + shift, 0, 0, 0);
   }
   for (int pl = 0; pl < AD_N_PLANES; pl++) {
     Panel *p = &pn[pl];
@@ -331,15 +337,16 @@ void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
     for (size_t k = 0; k < ws->n_paths && k < AD_WORKSPACE_MAX_PATHS; k++)
       if (!ws->paths[k].hidden && ws->paths[k].xyz_cm)
         draw_path(cr, &ws->paths[k], pl, p);
-    /* The shoulder: a black plus at the origin. */
-    cairo_set_dash(cr, NULL, 0, 0);
-    cairo_set_line_width(cr, 1.5);
-    ad_set_grey(cr, 0, 1);
-    cairo_move_to(cr, px(p, 0) - 5, py(p, 0));
-    cairo_rel_line_to(cr, 10, 0);
-    cairo_move_to(cr, px(p, 0), py(p, 0) - 5);
-    cairo_rel_line_to(cr, 0, 10);
-    cairo_stroke(cr);
+    if (ws->show_shoulder) { /* the shoulder: a black plus at the origin */
+      cairo_set_dash(cr, NULL, 0, 0);
+      cairo_set_line_width(cr, 1.5);
+      ad_set_grey(cr, 0, 1);
+      cairo_move_to(cr, px(p, 0) - 5, py(p, 0));
+      cairo_rel_line_to(cr, 10, 0);
+      cairo_move_to(cr, px(p, 0), py(p, 0) - 5);
+      cairo_rel_line_to(cr, 0, 10);
+      cairo_stroke(cr);
+    }
     const double *c = ws->cursor_xyz_cm;
     if (finite3(c)) {
       cairo_arc(cr, px(p, c[plane_axes[pl][0]]), py(p, c[plane_axes[pl][1]]), 4, 0,

@@ -13,14 +13,15 @@ render_sources = files(
   'ad-workspace-plot.c', # three planes, hull outline, car controls
   'ad-bar-chart.c',     # demand against capacity
   'ad-render-file.c',   # PNG / PDF / SVG files
+  'ad-arm-plots.c',     # the arm's standard plots: quantities, labels, units
 )
 
 render_lib = static_library('armdyn-render', render_sources,
-  include_directories: include_directories('.'),
+  include_directories: [config_inc, include_directories('.')],
   dependencies: [cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep, pangocairo_dep, m_dep],
   install: false)
 
 render_dep = declare_dependency(
   link_with: render_lib,
-  include_directories: include_directories('.'),
+  include_directories: [config_inc, include_directories('.')],
   dependencies: [cairo_dep, pangocairo_dep, m_dep])
