@@ -25,6 +25,10 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
 cli_deps += [render_dep]
 cli_sources += files('cli/cmd-plot.c')
 
+# report: the printed report (ui/render/ad-report-doc.h)
+cli_deps += [report_render_dep]
+cli_sources += files('cli/cmd-report.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,

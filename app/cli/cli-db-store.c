@@ -200,6 +200,48 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   }
   ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
+  /* report: the clinical moments (joint_moments.h, the series names of
+   * ui/render/ad-arm-plots.c) with their peaks, the frames eq. 30 flagged,
+   * and the subject model, so that the report can give % of norm and
+   * evaluate car controls from the store alone. */
+  static const char *const moments[7] = {
+    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
+    "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
+    "wrist_radial_dev_moment"};
+  double *mom = g_new(double, 7 * (n ? n : 1));
+  for (size_t i = 0; i < n; i++) {
+    const AdJointMoments *jm = &a->moments[i];
+    const double row[7] = {jm->shoulder_flexion, jm->shoulder_abduction, jm->shoulder_int_rotation,
+                           jm->elbow_flexion, jm->elbow_pronation, jm->wrist_flexion,
+                           jm->wrist_radial_dev};
+    for (int k = 0; k < 7; k++)
+      mom[i * 7 + (size_t)k] = a->valid[i] ? row[k] : (double)NAN;
+  }
+  for (int k = 0; k < 7; k++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = mom[i * 7 + (size_t)k];
+    ad_analysis_record_add_series(r, moments[k], "N.m", t0, rate, v, n);
+    gchar *peak = g_strdup_printf("peak %s", moments[k]);
+    add_peak(r, a, mom + k, 7, peak, "N.m");
+    g_free(peak);
+  }
+  g_free(mom);
+  for (size_t i = 0; i < n; i++)
+    v[i] = a->near_singular[i] ? 1.0 : 0.0;
+  ad_analysis_record_add_series(r, "near_singular", "1", t0, rate, v, n);
+  GString *model = g_string_new(r->parameters);
+  g_string_append(model, "model=");
+  for (int b = 0; b < 3; b++) {
+    const AdBodyParams *bp = &a->model.body[b];
+    g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g ", bp->mass, bp->a, bp->b,
+                           bp->Jxx, bp->Jyy, bp->Jzz);
+  }
+  g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", a->model.alpha,
+                         a->model.gravity.x, a->model.gravity.y, a->model.gravity.z,
+                         a->model.shoulder_centre.x, a->model.shoulder_centre.y,
+                         a->model.shoulder_centre.z);
+  g_free(r->parameters);
+  r->parameters = g_string_free(model, FALSE);
   g_free(v);
   gint64 id = ad_analysis_add(db, r, &err);
   int rc = 0;

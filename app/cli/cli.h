@@ -44,6 +44,9 @@ int ad_cli_trial(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_audit(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv);
 
+/* report */
+int ad_cli_report(const AdCliGlobal *g, int argc, char **argv);
+
 /* results */
 int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv);
 

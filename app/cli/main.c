@@ -38,6 +38,9 @@ static const AdCliCommand commands[] = {
   {"trial", ad_cli_trial, N_("add and list the trials of a session")},
   {"audit", ad_cli_audit, N_("who changed what in the database, and when")},
   {"demo-db", ad_cli_demo_db, N_("write the demo database to a new file")},
+
+  /* report */
+  {"report", ad_cli_report, N_("the printed report of a session as a PDF")},
   /* results */
   {"plot", ad_cli_plot, N_("plot angles, moments, hand speed or workspace of an analysis")},
 

@@ -25,3 +25,26 @@ render_dep = declare_dependency(
   link_with: render_lib,
   include_directories: [config_inc, include_directories('.')],
   dependencies: [cairo_dep, pangocairo_dep, m_dep])
+
+# report (issue 14): the printed report — model from the store, page flow,
+# sections, PDF. GTK-free like the plots (armdyn-cli links it); GdkPixbuf
+# (not GTK) reads the workshop's logo.
+gdk_pixbuf_dep = dependency('gdk-pixbuf-2.0', version: '>= 2.42')
+report_render_lib = static_library('armdyn-report-render', files(
+    'ad-report-model.c',    # the session's material, read from the store once
+    'ad-report-format.c',   # numbers, dates and names as printed
+    'ad-report-flow.c',     # blocks, pagination, drawing of the column
+    'ad-report-sections.c', # patient, quality, comparison, recommendations
+    'ad-report-results.c',  # per trial: angles, plots, peaks; car controls
+    'ad-report-norms.c',    # % of norm and car controls through core metrics
+    'ad-report-doc.c',      # pages with header and footer, the PDF
+  ),
+  include_directories: [config_inc, include_directories('.')],
+  c_args: ['-DG_LOG_DOMAIN="armdyn"', '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74'],
+  dependencies: [render_dep, db_dep, gdk_pixbuf_dep, cairo_pdf_dep],
+  install: false)
+
+report_render_dep = declare_dependency(
+  link_with: report_render_lib,
+  include_directories: [config_inc, include_directories('.')],
+  dependencies: [render_dep, db_dep, gdk_pixbuf_dep, cairo_pdf_dep])

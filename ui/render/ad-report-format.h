@@ -1,0 +1,41 @@
+/* ad-report-format.h — numbers, dates and names as the report prints them.
+ *
+ * The report is printed in the application's language whatever the
+ * process' locale (the CLI keeps LC_NUMERIC at "C" for its files), so the
+ * decimal separator and the month names come from the translation
+ * catalogue, not from the C library: the same report on every machine.
+ * Returned strings are newly allocated (g_free).
+ */
+#ifndef AD_REPORT_FORMAT_H
+#define AD_REPORT_FORMAT_H
+
+#include "armdyn-db.h"
+
+G_BEGIN_DECLS
+
+/* `value` with `decimals` digits after the translated decimal separator;
+ * negative numbers with a true minus sign (U+2212); "—" for NAN. */
+gchar *ad_report_number(double value, int decimals);
+
+/* "10 March 2025" (the translation's order and month names) for an ISO
+ * "YYYY-MM-DD" (a longer ISO time is cut to its date); "—" for NULL or "";
+ * the text itself when it is not a date. */
+gchar *ad_report_date(const char *iso_date);
+
+/* Whole years between two ISO dates, -1 when either is not a date. */
+int ad_report_age_years(const char *birth_iso, const char *on_iso);
+
+/* The text escaped for pango markup; "—" for NULL or empty. */
+gchar *ad_report_escape(const char *text);
+
+/* A store unit as printed: "N.m" → "N·m"; others unchanged. Static. */
+const char *ad_report_unit(const char *unit);
+
+/* People's names of the store's series and peaks ("T12y1", "peak T12y1",
+ * "hand_speed", "shoulder_flexion"…), translated; NULL when unknown.
+ * Static strings. */
+const char *ad_report_quantity_label(const char *name);
+
+G_END_DECLS
+
+#endif

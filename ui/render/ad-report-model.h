@@ -1,0 +1,101 @@
+/* ad-report-model.h — everything the printed report says, gathered from
+ * the store in one go (issue 14): the patient, the session, the cameras
+ * with their latest calibration, the trials chosen with their newest
+ * analysis and the counts of how their markers were digitised, the same
+ * kinds of trial in the patient's earlier sessions, and the reports
+ * already written.
+ *
+ * Where it sits: ui/render (no GTK), between the store (db/) and the
+ * report's sections (ad-report-sections.c). The model is plain data read
+ * once; the pages are laid out from it without touching the store again,
+ * so the preview, the print and the PDF are the same pages.
+ */
+#ifndef AD_REPORT_MODEL_H
+#define AD_REPORT_MODEL_H
+
+#include "armdyn-db.h"
+
+G_BEGIN_DECLS
+
+/* 3D RMS error bars of the control points (README, calibration verdicts). */
+#define AD_REPORT_CALIB_GOOD_MM 2.0
+#define AD_REPORT_CALIB_ACCEPTABLE_MM 5.0
+/* Share of marker-frames that may be missing (gaps) before a trial is
+ * flagged, and share of frames excluded or near-singular. */
+#define AD_REPORT_GAP_SHARE_MAX 0.10
+#define AD_REPORT_BAD_FRAME_SHARE_MAX 0.05
+
+typedef enum {
+  AD_REPORT_VERDICT_UNKNOWN = 0, /* no calibration, or no 3D error */
+  AD_REPORT_VERDICT_GOOD,
+  AD_REPORT_VERDICT_ACCEPTABLE,
+  AD_REPORT_VERDICT_RECALIBRATE
+} AdReportVerdict;
+
+/* The verdict of a calibration's 3D RMS error (mm; NAN: unknown). */
+AdReportVerdict ad_report_calibration_verdict(double error_3d_mm);
+
+typedef struct {
+  AdCamera *camera;           /* owned */
+  AdCalibration *calibration; /* newest, owned; NULL when not calibrated */
+} AdReportCamera;
+
+/* How the marker-frames of one trial were obtained, over all cameras. */
+typedef struct {
+  gint64 expected;  /* frames × markers × cameras (0 when unknown) */
+  gint64 manual;    /* clicked */
+  gint64 tracked;   /* found by automatic tracking */
+  gint64 predicted; /* predicted position accepted */
+  gint64 occluded;  /* marked hidden */
+  gint64 missing;   /* neither stored nor marked: gaps the analysis filled or left */
+} AdReportPointCounts;
+
+typedef struct {
+  AdTrial *trial;              /* owned */
+  AdAnalysisRecord *analysis;  /* newest analysis with its series and peaks, owned; NULL if none */
+  AdReportPointCounts points;
+  int n_markers;               /* markers of the trial's protocol (dynamic ones for a dynamic trial) */
+  /* From the analysis (0 when there is none): */
+  int frames;                  /* frames analysed or not (length of the series) */
+  int excluded;                /* frames without a result (gaps, failed fits) */
+  int near_singular;           /* frames flagged by eq. 30 */
+  gchar *smoothing;            /* the smoothing chosen, in words (translated) */
+  gchar *options;              /* the analysis options that change numbers, "key value, …" */
+} AdReportTrial;
+
+/* One earlier session's analysis of a trial of the same kind (label). */
+typedef struct {
+  gchar *session_date;        /* "YYYY-MM-DD" */
+  gint64 session_id;
+  gchar *trial_label;
+  AdAnalysisRecord *analysis; /* owned, with its peaks */
+} AdReportEarlier;
+
+typedef struct {
+  AdPatient *patient;     /* owned */
+  AdSession *session;     /* owned */
+  GPtrArray *cameras;     /* of AdReportCamera*, camera order */
+  GPtrArray *statics;     /* of AdReportTrial*: the session's static trials */
+  GPtrArray *trials;      /* of AdReportTrial*: the dynamic trials reported, each analysed */
+  GPtrArray *earlier;     /* of AdReportEarlier*, oldest session first */
+  GPtrArray *reports;     /* of AdReport*: reports already written, newest first */
+} AdReportModel;
+
+/* Reads the session's report material from `db`. `trial_ids` (n_trial_ids
+ * of them, may be 0) chooses the dynamic trials to report; with none, every
+ * analysed dynamic trial of the session is reported.
+ * Errors (AD_DB_ERROR domain, message for a person): the session or a
+ * trial does not exist (NOT_FOUND), a trial belongs to another session or
+ * is static, a chosen trial has no analysis, the session has no analysed
+ * trial at all (INVALID: "Session 3 has no analysis yet…"). */
+AdReportModel *ad_report_model_load(AdDb *db, gint64 session_id, const gint64 *trial_ids,
+                                    gsize n_trial_ids, GError **error);
+void ad_report_model_free(AdReportModel *m); /* NULL accepted */
+G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdReportModel, ad_report_model_free)
+
+/* The series `name` of an analysis, or NULL. */
+const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name);
+
+G_END_DECLS
+
+#endif

@@ -1,0 +1,230 @@
+/* ad-report-norms.c — % of norm and car controls for the report, through
+ * the core metrics (ad-report-norms.h). The subject model is read back
+ * from the analysis' "model=" parameter line (app/cli/cli-db-store.c
+ * writes it: 3 × (mass, a, b, Jxx, Jyy, Jzz), alpha, gravity xyz,
+ * shoulder centre xyz, analysis frame); the capacity is what the stored
+ * clinical moments show the patient produced.
+ */
+#include "config.h"
+
+#include "ad-report-norms.h"
+
+#include "ad-report-format.h"
+
+#include "armdyn/controls.h"
+#include "armdyn/metrics.h"
+#include "armdyn/norms.h"
+#include "armdyn/workspace.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <string.h>
+
+static const char *const moment_series[AD_N_MOMENTS] = {
+    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
+    "elbow_flexion_moment",    "elbow_pronation_moment",    "wrist_flexion_moment",
+    "wrist_radial_dev_moment"};
+
+const char *ad_report_moment_label(int k)
+{
+  static const char *const labels[AD_N_MOMENTS] = {
+      N_("shoulder flexion"), N_("shoulder abduction"), N_("shoulder internal rotation"),
+      N_("elbow flexion"),    N_("forearm pronation"),  N_("wrist flexion"),
+      N_("wrist radial deviation")};
+  return k >= 0 && k < AD_N_MOMENTS ? _(labels[k]) : "—";
+}
+
+/* The data folder (see the header). */
+static gchar *data_path(const char *relative)
+{
+  const char *env = g_getenv("ARMDYN_DATA_DIR");
+  const char *dirs[] = {env, PKGDATADIR, SOURCE_DATADIR};
+  for (size_t i = 0; i < G_N_ELEMENTS(dirs); i++) {
+    if (!dirs[i] || !*dirs[i])
+      continue;
+    gchar *p = g_build_filename(dirs[i], relative, NULL);
+    if (g_file_test(p, G_FILE_TEST_EXISTS))
+      return p;
+    g_free(p);
+  }
+  return NULL;
+}
+
+/* The norms, read once per process (the files do not change under us). */
+static const AdNormTable *norms(void)
+{
+  static gsize once = 0;
+  static AdNormTable *table = NULL;
+  if (g_once_init_enter(&once)) {
+    g_autofree gchar *dir = data_path("norms");
+    if (dir && ad_norms_read(&table, dir, NULL) != AD_OK)
+      table = NULL;
+    g_once_init_leave(&once, 1);
+  }
+  return table;
+}
+
+void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double value, AdSex sex,
+                             int age_years)
+{
+  memset(out, 0, sizeof *out);
+  out->percent = NAN;
+  out->mean_Nm = NAN;
+  const char *name = g_str_has_prefix(peak_name, "peak ") ? peak_name + 5 : peak_name;
+  int k = -1;
+  for (int i = 0; i < AD_N_MOMENTS; i++)
+    if (strcmp(name, moment_series[i]) == 0)
+      k = i;
+  if (k < 0) {
+    out->reason = g_str_has_prefix(name, "T")
+                      ? _("a torque component: see the moment of the same joint")
+                      : _("not a strength");
+    return;
+  }
+  const AdNormTable *t = norms();
+  if (!t) {
+    out->reason = _("the table of norms is not installed");
+    return;
+  }
+  AdNormValue nv;
+  ad_norms_lookup(&nv, t, k, value >= 0 ? +1 : -1, sex, age_years >= 0 ? age_years : (double)NAN);
+  if (!nv.found) {
+    out->reason = _("no published norm in ArmDyn's table");
+    return;
+  }
+  out->found = TRUE;
+  out->mean_Nm = nv.mean_Nm;
+  out->percent = ad_norms_percent(value, &nv);
+  g_strlcpy(out->source, nv.source, sizeof out->source);
+}
+
+/* ---- car controls --------------------------------------------------- */
+
+static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left)
+{
+  if (!parameters)
+    return FALSE;
+  const char *line = strstr(parameters, "model=");
+  if (!line || (line != parameters && line[-1] != '\n'))
+    return FALSE;
+  *left = strstr(parameters, "--side=left") != NULL;
+  double v[25];
+  const char *p = line + 6;
+  for (int i = 0; i < 25; i++) {
+    char *end;
+    v[i] = g_ascii_strtod(p, &end);
+    if (end == p || !isfinite(v[i]))
+      return FALSE;
+    p = end;
+  }
+  AdBodyParams b[AD_N_BODIES];
+  for (int i = 0; i < AD_N_BODIES; i++)
+    b[i] = (AdBodyParams){v[6 * i], v[6 * i + 1], v[6 * i + 2],
+                          v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]};
+  return ad_model_init(m, b, v[18], ad_v3(v[19], v[20], v[21]), ad_v3(v[22], v[23], v[24]),
+                       NULL) == AD_OK;
+}
+
+static void control_free(gpointer data)
+{
+  AdReportControl *c = data;
+  g_free(c->label);
+  g_free(c);
+}
+
+/* The hand path of one trial relative to its shoulder (lab axes), the
+ * trial's moments added to the capacity. */
+static void add_trial(const AdReportTrial *t, AdVec3 shoulder_lab, GArray *pts, AdCapacity *cap)
+{
+  const AdAnalysisRecord *a = t->analysis;
+  const AdSeries *h[3] = {ad_report_find_series(a, "hand_x"), ad_report_find_series(a, "hand_y"),
+                          ad_report_find_series(a, "hand_z")};
+  const AdSeries *valid = ad_report_find_series(a, "T10x1");
+  if (h[0] && h[1] && h[2]) {
+    gsize n = MIN(h[0]->n_samples, MIN(h[1]->n_samples, h[2]->n_samples));
+    for (gsize i = 0; i < n; i++) {
+      if (valid && i < valid->n_samples && !isfinite(valid->samples[i]))
+        continue;
+      AdVec3 p = ad_v3(h[0]->samples[i] - shoulder_lab.x, h[1]->samples[i] - shoulder_lab.y,
+                       h[2]->samples[i] - shoulder_lab.z);
+      if (isfinite(p.x) && isfinite(p.y) && isfinite(p.z))
+        g_array_append_val(pts, p);
+    }
+  }
+  const AdSeries *ms[AD_N_MOMENTS];
+  gsize n = G_MAXSIZE;
+  for (int k = 0; k < AD_N_MOMENTS; k++) {
+    ms[k] = ad_report_find_series(a, moment_series[k]);
+    n = ms[k] ? MIN(n, ms[k]->n_samples) : 0;
+  }
+  if (n == 0 || n == G_MAXSIZE)
+    return;
+  double *mom = g_new(double, n * AD_N_MOMENTS);
+  unsigned char *ok = g_new(unsigned char, n);
+  for (gsize i = 0; i < n; i++) {
+    ok[i] = 1;
+    for (int k = 0; k < AD_N_MOMENTS; k++) {
+      mom[i * AD_N_MOMENTS + (gsize)k] = ms[k]->samples[i];
+      ok[i] &= isfinite(ms[k]->samples[i]) ? 1 : 0;
+    }
+  }
+  ad_capacity_add(cap, mom, ok, n);
+  g_free(mom);
+  g_free(ok);
+}
+
+GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, const char **why)
+{
+  *library = NULL;
+  AdModel model;
+  gboolean left = FALSE, have_model = FALSE;
+  for (guint i = 0; i < m->trials->len && !have_model; i++)
+    have_model = parse_model(((AdReportTrial *)m->trials->pdata[i])->analysis->parameters, &model,
+                             &left);
+  if (!have_model) {
+    *why = _("the analyses of this session do not hold the subject model that the check needs: "
+             "analyse the trials again with this version of ArmDyn");
+    return NULL;
+  }
+  g_autofree gchar *path = data_path("controls/compact-car.csv");
+  AdControlTable *controls = NULL;
+  if (!path || ad_controls_read(&controls, path, NULL) != AD_OK) {
+    *why = _("the library of car controls is not installed");
+    return NULL;
+  }
+  AdVec3 shoulder = model.shoulder_centre;
+  if (left)
+    shoulder.y = -shoulder.y;
+  g_autoptr(GArray) pts = g_array_new(FALSE, FALSE, sizeof(AdVec3));
+  AdCapacity cap;
+  ad_capacity_clear(&cap);
+  for (guint i = 0; i < m->trials->len; i++)
+    add_trial(m->trials->pdata[i], shoulder, pts, &cap);
+  AdHull *hull = NULL;
+  if (pts->len >= 4 &&
+      ad_hull_build(&hull, (const AdVec3 *)(void *)pts->data, NULL, pts->len, NULL) != AD_OK)
+    hull = NULL;
+  AdControlOptions opt = ad_control_default_options();
+  opt.side = left ? AD_SIDE_LEFT : AD_SIDE_RIGHT;
+  int age = ad_report_age_years(m->patient->birth_date, m->session->date);
+  GPtrArray *out = g_ptr_array_new_with_free_func(control_free);
+  for (size_t i = 0; i < controls->n; i++) {
+    AdControlDemand d;
+    AdStatus st = ad_control_evaluate(&d, &model, &controls->control[i], &opt, hull, &cap,
+                                      norms(), m->patient->sex, age >= 0 ? age : (double)NAN, NULL);
+    AdReportControl *c = g_new0(AdReportControl, 1);
+    c->label = g_strdup(controls->control[i].label);
+    c->reachable = d.reachable;
+    c->margin_mm = d.margin_mm;
+    c->failed = st != AD_OK;
+    c->limiting = st == AD_OK ? d.limiting : -1;
+    c->ratio = c->limiting >= 0 ? d.limiting_ratio : (double)NAN;
+    c->demand_Nm = c->limiting >= 0 ? fabs(d.demand_Nm[c->limiting]) : (double)NAN;
+    c->capacity_Nm = c->limiting >= 0 ? d.capacity_Nm[c->limiting] : (double)NAN;
+    g_ptr_array_add(out, c);
+  }
+  ad_hull_free(hull);
+  ad_controls_free(controls);
+  *library = g_path_get_basename(path);
+  return out;
+}

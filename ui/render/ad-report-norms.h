@@ -1,0 +1,58 @@
+/* ad-report-norms.h — the report's use of the core metrics (norms.h,
+ * workspace.h, controls.h): % of norm of a stored peak, and the car
+ * controls evaluated for the reported trials. Private to the report
+ * renderer. Kept apart from ad-plot.h (whose plane enum has the same
+ * names as workspace.h's).
+ *
+ * Data files: the folder named by ARMDYN_DATA_DIR, else the installed
+ * data folder, else the source tree's data/ (a build that is not
+ * installed): norms/isometric.csv, norms/factors.csv,
+ * controls/compact-car.csv.
+ */
+#ifndef AD_REPORT_NORMS_H
+#define AD_REPORT_NORMS_H
+
+#include "ad-report-model.h"
+
+G_BEGIN_DECLS
+
+typedef struct {
+  gboolean found;      /* a norm applies */
+  double percent;      /* 100 |peak| / norm, % (NAN when not found) */
+  double mean_Nm;      /* the norm, N·m, for the patient's sex and age */
+  gchar source[600];   /* the norm's source (found) */
+  const char *reason;  /* why there is none (not found), translated, static */
+} AdReportNorm;
+
+/* The norm of the stored peak `peak_name` ("peak elbow_flexion_moment",
+ * "peak T10y1"…) of signed value `value` (N·m) for a patient of `sex`
+ * and `age_years` (< 0 unknown). */
+void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double value, AdSex sex,
+                             int age_years);
+
+#define AD_REPORT_N_MOMENTS 7
+
+typedef struct {
+  gchar *label;          /* the control's name for people (as in the library) */
+  gboolean reachable;
+  double margin_mm;      /* > 0 inside the workspace, < 0 outside; NAN without a hull */
+  int limiting;          /* AD_MOM_* of the largest demand/capacity, -1 for none */
+  double ratio;          /* that demand / capacity (INFINITY: never produced), NAN none */
+  double demand_Nm;      /* |demand| of the limiting moment, N·m */
+  double capacity_Nm;    /* what the patient produced in that direction, N·m */
+  gboolean failed;       /* the posture could not be found: no demand */
+} AdReportControl;
+
+/* The car controls of the library evaluated for the model and trials of
+ * m: a new array of AdReportControl* (g_ptr_array_unref), or NULL with
+ * `why` (translated, static) when they cannot be: no analysis holds its
+ * subject model, or the library is missing. `library` receives the file
+ * used (g_free). */
+GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, const char **why);
+
+/* The translated name of clinical moment k (AD_MOM_* order). */
+const char *ad_report_moment_label(int k);
+
+G_END_DECLS
+
+#endif

@@ -1,0 +1,28 @@
+/* ad-report-sections.h — what the report says, section by section
+ * (issue 14 §2–7), as blocks of the page flow (ad-report-flow.h).
+ * Private to the report renderer (ui/render/ad-report-*.c).
+ */
+#ifndef AD_REPORT_SECTIONS_H
+#define AD_REPORT_SECTIONS_H
+
+#include "ad-report-flow.h"
+#include "ad-report-model.h"
+
+G_BEGIN_DECLS
+
+/* Appends every section of the report of m. printed_iso: when it is
+ * printed ("YYYY-MM-DDTHH:MM:SSZ"). */
+void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *printed_iso);
+
+/* §4: results of one trial: angle ranges, plots, peak table
+ * (ad-report-results.c). n: the trial's number in the report. */
+void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n);
+/* §5: the car controls (ad-report-results.c). */
+void ad_report_results_controls(AdFlow *f, const AdReportModel *m);
+
+/* A table row of up to 8 cells given as arguments (NULL-terminated). */
+void ad_report_row(AdFlowTable *t, const char *first, ...) G_GNUC_NULL_TERMINATED;
+
+G_END_DECLS
+
+#endif
