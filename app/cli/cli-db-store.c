@@ -202,7 +202,7 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
   /* report: the clinical moments (joint_moments.h, the series names of
    * ui/render/ad-arm-plots.c) with their peaks, the frames eq. 30 flagged,
-   * and the subject model, so that the report can give % of norm and
+   * and the subject model (then the shoulder centre in the lab frame), so that the report can give % of norm and
    * evaluate car controls from the store alone. */
   static const char *const moments[7] = {
     "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
@@ -236,10 +236,12 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
     g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g ", bp->mass, bp->a, bp->b,
                            bp->Jxx, bp->Jyy, bp->Jzz);
   }
-  g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", a->model.alpha,
-                         a->model.gravity.x, a->model.gravity.y, a->model.gravity.z,
-                         a->model.shoulder_centre.x, a->model.shoulder_centre.y,
-                         a->model.shoulder_centre.z);
+  AdVec3 sho = ad_static_to_lab(&a->static_trial, a->model.shoulder_centre);
+  g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                         a->model.alpha, a->model.gravity.x, a->model.gravity.y,
+                         a->model.gravity.z, a->model.shoulder_centre.x,
+                         a->model.shoulder_centre.y, a->model.shoulder_centre.z, sho.x, sho.y,
+                         sho.z);
   g_free(r->parameters);
   r->parameters = g_string_free(model, FALSE);
   g_free(v);

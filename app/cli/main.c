@@ -59,7 +59,9 @@ int main(int argc, char **argv)
   setlocale(LC_ALL, "");
   /* Numbers in files stay in the C locale whatever the user's language. */
   setlocale(LC_NUMERIC, "C");
-  bindtextdomain(GETTEXT_PACKAGE, LOCALEDIR);
+  /* ARMDYN_LOCALEDIR: the build tree's catalogues before an install (tests). */
+  const char *localedir = getenv("ARMDYN_LOCALEDIR");
+  bindtextdomain(GETTEXT_PACKAGE, localedir && *localedir ? localedir : LOCALEDIR);
   textdomain(GETTEXT_PACKAGE);
   bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
 

@@ -103,7 +103,8 @@ static gchar *analyses_line(const AdReportModel *m)
     const AdReportTrial *t = m->trials->pdata[i];
     gchar *s = t->options && *t->options
                    ? g_strdup_printf("%s (%s)", t->analysis->engine_version, t->options)
-                   : g_strdup(t->analysis->engine_version);
+                   /* Translators: the engine version of an analysis run with default options */
+                   : g_strdup_printf(_("%s (default options)"), t->analysis->engine_version);
     gboolean dup = FALSE;
     for (guint k = 0; k < seen->len && !dup; k++)
       dup = strcmp(seen->pdata[k], s) == 0;

@@ -9,7 +9,7 @@
 
 #include <pango/pangocairo.h>
 
-typedef enum { B_TEXT, B_SPACE, B_BREAK, B_FIGURE, B_TABLE } BlockKind;
+typedef enum { B_TEXT, B_SPACE, B_BREAK, B_NEED, B_FIGURE, B_TABLE } BlockKind;
 
 struct _AdFlowTable {
   int n;
@@ -82,6 +82,25 @@ void ad_flow_set_muted(cairo_t *cr) { cairo_set_source_rgb(cr, 0.42, 0.44, 0.47)
 static gboolean boxed(AdFlowStyle s) { return s == AD_FLOW_WARNING || s == AD_FLOW_NOTE; }
 static gboolean heading(AdFlowStyle s) { return s <= AD_FLOW_H2; }
 
+void ad_flow_table_free(AdFlowTable *t)
+{
+  if (!t)
+    return;
+  guint nc = t->rows->len * (guint)t->n;
+  for (guint i = 0; t->cells && i < nc; i++)
+    g_clear_object(&t->cells[i]);
+  for (int i = 0; t->header_cells && i < t->n; i++)
+    g_clear_object(&t->header_cells[i]);
+  g_free(t->cells);
+  g_free(t->header_cells);
+  g_free(t->row_h);
+  g_free(t->widths);
+  g_free(t->align);
+  g_strfreev(t->header);
+  g_ptr_array_unref(t->rows);
+  g_free(t);
+}
+
 static void block_free(gpointer data)
 {
   Block *b = data;
@@ -92,22 +111,7 @@ static void block_free(gpointer data)
   g_free(b->baseline);
   if (b->free_data)
     b->free_data(b->data);
-  if (b->table) {
-    AdFlowTable *t = b->table;
-    guint nc = t->rows->len * (guint)t->n;
-    for (guint i = 0; t->cells && i < nc; i++)
-      g_clear_object(&t->cells[i]);
-    for (int i = 0; t->header_cells && i < t->n; i++)
-      g_clear_object(&t->header_cells[i]);
-    g_free(t->cells);
-    g_free(t->header_cells);
-    g_free(t->row_h);
-    g_free(t->widths);
-    g_free(t->align);
-    g_strfreev(t->header);
-    g_ptr_array_unref(t->rows);
-    g_free(t);
-  }
+  ad_flow_table_free(b->table);
   g_free(b);
 }
 
@@ -171,6 +175,7 @@ void ad_flow_text(AdFlow *f, AdFlowStyle style, const char *markup)
 
 void ad_flow_space(AdFlow *f, double points) { append(f, B_SPACE)->space = points; }
 void ad_flow_page_break(AdFlow *f) { append(f, B_BREAK); }
+void ad_flow_need(AdFlow *f, double points) { append(f, B_NEED)->space = points; }
 
 void ad_flow_figure(AdFlow *f, double height, AdFlowDrawFn draw, gpointer data,
                     GDestroyNotify free_data)
@@ -347,12 +352,13 @@ static void paginate_text(Cursor *c, guint i, const Block *b, const Block *next)
   double H = c->f->height;
   double before = c->y > 0 ? style_info[b->style].before : 0;
   if (heading(b->style)) {
-    double need = before + lines_height(b, 0, b->n_lines) + (next ? start_height(next) : 0);
+    double after = style_info[b->style].after + (b->style == AD_FLOW_H1 ? RULE_GAP : 0);
+    double need = before + lines_height(b, 0, b->n_lines) + after + (next ? start_height(next) : 0);
     if (c->y > 0 && c->y + need > H)
       new_page(c), before = 0;
     c->y += before;
     place(c, i, 0, b->n_lines, lines_height(b, 0, b->n_lines));
-    c->y += style_info[b->style].after + (b->style == AD_FLOW_H1 ? RULE_GAP : 0);
+    c->y += after;
     return;
   }
   c->y += before;
@@ -425,6 +431,10 @@ guint ad_flow_paginate(AdFlow *f)
       break;
     case B_BREAK:
       if (c.y > 0)
+        new_page(&c);
+      break;
+    case B_NEED:
+      if (c.y > 0 && c.y + b->space > f->height)
         new_page(&c);
       break;
     case B_FIGURE:

@@ -61,6 +61,9 @@ void ad_flow_text(AdFlow *f, AdFlowStyle style, const char *markup);
 void ad_flow_space(AdFlow *f, double points);
 /* The next block starts on a new page. */
 void ad_flow_page_break(AdFlow *f);
+/* The next block starts on a new page unless `points` are left on this
+ * one (keeps a part's heading, first lines and first table together). */
+void ad_flow_need(AdFlow *f, double points);
 /* Appends a figure `height` points high drawn by `draw` with `data`
  * (freed with `free_data`, may be NULL, when the flow is freed). */
 void ad_flow_figure(AdFlow *f, double height, AdFlowDrawFn draw, gpointer data,
@@ -74,6 +77,8 @@ void ad_flow_table_header(AdFlowTable *t, const char *const *cells);
 void ad_flow_table_row(AdFlowTable *t, const char *const *cells);
 /* Appends the table to the flow, which takes it. */
 void ad_flow_table(AdFlow *f, AdFlowTable *t);
+/* Frees a table that was not appended (NULL accepted). */
+void ad_flow_table_free(AdFlowTable *t);
 
 /* Lays out every block and breaks the flow into pages. Returns the number
  * of pages (at least 1). */

@@ -94,6 +94,7 @@ static const Label labels[] = {
     {"T32y2", N_("Wrist flexion–extension torque (T32y2)")},
     {"T32z2", N_("Wrist radial–ulnar deviation torque (T32z2)")},
     {"hand_speed", N_("Hand speed")},
+    {"hand speed", N_("Hand speed")},
     {"shoulder_flexion", N_("Shoulder flexion")},
     {"shoulder_abduction", N_("Shoulder abduction")},
     {"shoulder_rotation", N_("Shoulder internal rotation")},
@@ -101,13 +102,13 @@ static const Label labels[] = {
     {"pronation", N_("Forearm pronation")},
     {"wrist_flexion", N_("Wrist flexion")},
     {"wrist_deviation", N_("Wrist radial deviation")},
-    {"moment shoulder_flexion", N_("Shoulder flexion moment")},
-    {"moment shoulder_abduction", N_("Shoulder abduction moment")},
-    {"moment shoulder_int_rotation", N_("Shoulder internal rotation moment")},
-    {"moment elbow_flexion", N_("Elbow flexion moment")},
-    {"moment elbow_pronation", N_("Forearm pronation moment")},
-    {"moment wrist_flexion", N_("Wrist flexion moment")},
-    {"moment wrist_radial_dev", N_("Wrist radial deviation moment")},
+    {"shoulder_flexion_moment", N_("Shoulder flexion moment")},
+    {"shoulder_abduction_moment", N_("Shoulder abduction moment")},
+    {"shoulder_int_rotation_moment", N_("Shoulder internal rotation moment")},
+    {"elbow_flexion_moment", N_("Elbow flexion moment")},
+    {"elbow_pronation_moment", N_("Forearm pronation moment")},
+    {"wrist_flexion_moment", N_("Wrist flexion moment")},
+    {"wrist_radial_dev_moment", N_("Wrist radial deviation moment")},
 };
 
 const char *ad_report_quantity_label(const char *name)

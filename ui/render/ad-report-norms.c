@@ -2,7 +2,7 @@
  * the core metrics (ad-report-norms.h). The subject model is read back
  * from the analysis' "model=" parameter line (app/cli/cli-db-store.c
  * writes it: 3 × (mass, a, b, Jxx, Jyy, Jzz), alpha, gravity xyz,
- * shoulder centre xyz, analysis frame); the capacity is what the stored
+ * shoulder centre xyz in the analysis frame, the same in the lab frame); the capacity is what the stored
  * clinical moments show the patient produced.
  */
 #include "config.h"
@@ -89,7 +89,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   AdNormValue nv;
   ad_norms_lookup(&nv, t, k, value >= 0 ? +1 : -1, sex, age_years >= 0 ? age_years : (double)NAN);
   if (!nv.found) {
-    out->reason = _("no published norm in ArmDyn's table");
+    out->reason = _("no published norm");
     return;
   }
   out->found = TRUE;
@@ -100,7 +100,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
 
 /* ---- car controls --------------------------------------------------- */
 
-static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left)
+static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left, AdVec3 *lab)
 {
   if (!parameters)
     return FALSE;
@@ -108,9 +108,9 @@ static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left)
   if (!line || (line != parameters && line[-1] != '\n'))
     return FALSE;
   *left = strstr(parameters, "--side=left") != NULL;
-  double v[25];
+  double v[28];
   const char *p = line + 6;
-  for (int i = 0; i < 25; i++) {
+  for (int i = 0; i < 28; i++) {
     char *end;
     v[i] = g_ascii_strtod(p, &end);
     if (end == p || !isfinite(v[i]))
@@ -121,8 +121,22 @@ static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left)
   for (int i = 0; i < AD_N_BODIES; i++)
     b[i] = (AdBodyParams){v[6 * i], v[6 * i + 1], v[6 * i + 2],
                           v[6 * i + 3], v[6 * i + 4], v[6 * i + 5]};
+  *lab = ad_v3(v[25], v[26], v[27]);
   return ad_model_init(m, b, v[18], ad_v3(v[19], v[20], v[21]), ad_v3(v[22], v[23], v[24]),
                        NULL) == AD_OK;
+}
+
+gboolean ad_report_shoulder_lab(const AdAnalysisRecord *a, double xyz[3])
+{
+  AdModel model;
+  gboolean left;
+  AdVec3 lab;
+  if (!parse_model(a->parameters, &model, &left, &lab))
+    return FALSE;
+  xyz[0] = lab.x;
+  xyz[1] = lab.y;
+  xyz[2] = lab.z;
+  return TRUE;
 }
 
 static void control_free(gpointer data)
@@ -177,10 +191,11 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
 {
   *library = NULL;
   AdModel model;
+  AdVec3 shoulder;
   gboolean left = FALSE, have_model = FALSE;
   for (guint i = 0; i < m->trials->len && !have_model; i++)
     have_model = parse_model(((AdReportTrial *)m->trials->pdata[i])->analysis->parameters, &model,
-                             &left);
+                             &left, &shoulder);
   if (!have_model) {
     *why = _("the analyses of this session do not hold the subject model that the check needs: "
              "analyse the trials again with this version of ArmDyn");
@@ -192,9 +207,6 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
     *why = _("the library of car controls is not installed");
     return NULL;
   }
-  AdVec3 shoulder = model.shoulder_centre;
-  if (left)
-    shoulder.y = -shoulder.y;
   g_autoptr(GArray) pts = g_array_new(FALSE, FALSE, sizeof(AdVec3));
   AdCapacity cap;
   ad_capacity_clear(&cap);

@@ -50,6 +50,11 @@ typedef struct {
  * used (g_free). */
 GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, const char **why);
 
+/* The shoulder centre of an analysis' subject model in the lab frame, m
+ * (mirrored back for a left arm); FALSE when the analysis does not hold
+ * its model. */
+gboolean ad_report_shoulder_lab(const AdAnalysisRecord *a, double xyz[3]);
+
 /* The translated name of clinical moment k (AD_MOM_* order). */
 const char *ad_report_moment_label(int k);
 

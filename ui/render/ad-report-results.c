@@ -7,6 +7,7 @@
 
 #include "ad-report-sections.h"
 
+#include "ad-arm-plots.h"
 #include "ad-plot.h"
 #include "ad-report-format.h"
 #include "ad-report-norms.h"
@@ -97,13 +98,9 @@ static void add_series(SeriesFigure *sf, int i, const AdSeries *s, double scale,
 /* A clinical moment's series if the analysis holds it. */
 static const AdSeries *moment_series(const AdAnalysisRecord *a, int k)
 {
-  static const char *const names[] = {"shoulder_flexion", "shoulder_abduction",
-                                      "shoulder_int_rotation", "elbow_flexion",
-                                      "elbow_pronation", "wrist_flexion", "wrist_radial_dev"};
-  g_autofree gchar *n1 = g_strdup_printf("%s_Nm", names[k]);
-  g_autofree gchar *n2 = g_strdup_printf("moment_%s", names[k]);
-  const AdSeries *s = ad_report_find_series(a, n1);
-  return s ? s : ad_report_find_series(a, n2);
+  size_t n;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &n);
+  return (size_t)k < n ? ad_report_find_series(a, q[k].series) : NULL;
 }
 
 static void moments_figure(AdFlow *f, const AdReportTrial *t)
@@ -193,11 +190,13 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
   if (!axis[0] || !axis[1] || !axis[2])
     return;
   gsize n = MIN(axis[0]->n_samples, MIN(axis[1]->n_samples, axis[2]->n_samples));
+  double shoulder[3] = {0, 0, 0};
+  gboolean relative = ad_report_shoulder_lab(t->analysis, shoulder);
   WorkspaceFigure *wf = g_new0(WorkspaceFigure, 1);
   wf->xyz = g_new(double, 3 * n + 1);
   for (gsize i = 0; i < n; i++)
     for (int k = 0; k < 3; k++)
-      wf->xyz[3 * i + (gsize)k] = 100.0 * axis[k]->samples[i];
+      wf->xyz[3 * i + (gsize)k] = 100.0 * (axis[k]->samples[i] - shoulder[k]);
   wf->ws = ad_workspace_default();
   wf->path.label = _("Hand path");
   wf->path.n = n;
@@ -220,8 +219,13 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
   ad_flow_text(f, AD_FLOW_H2, _("Workspace of the hand"));
   ad_flow_figure(f, 168, draw_workspace, wf, workspace_figure_free);
   ad_flow_text(f, AD_FLOW_SMALL,
-               _("The hand's path seen from the side, the front and above, in centimetres in "
-                 "the frame of the calibration cube (X forward, Y to the left, Z up)."));
+               relative ? _("The hand's path seen from the side, the front and above, in "
+                            "centimetres from the centre of the shoulder (+), X forward, Y to "
+                            "the patient's left, Z up; the grey area is the outline of the "
+                            "space the hand reached.")
+                        : _("The hand's path seen from the side, the front and above, in "
+                            "centimetres in the frame of the calibration cube (X forward, Y to "
+                            "the left, Z up)."));
 }
 
 /* ---- tables ------------------------------------------------------------- */
@@ -258,35 +262,85 @@ static void angles_table(AdFlow *f, const AdReportTrial *t)
 
 static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
 {
-  static const double w[] = {2.5, 0.95, 0.7, 0.8, 2.2};
+  static const double w[] = {2.6, 0.95, 0.7, 0.8, 1.6};
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
+  static const double wt[] = {3.3, 1.0, 0.8, 2.05};
   AdFlowTable *tb = ad_flow_table_new(5, w, a);
+  AdFlowTable *tt = ad_flow_table_new(4, wt, a);
   const char *head[] = {_("Peak"), _("Value"), _("At (s)"), _("% of norm"), _("Norm and source")};
+  const char *head_t[] = {_("Torque component"), _("Peak"), _("At (s)"), ""};
   ad_flow_table_header(tb, head);
+  ad_flow_table_header(tt, head_t);
   int age = ad_report_age_years(m->patient->birth_date, m->session->date);
+  guint n_torques = 0;
+  g_autoptr(GPtrArray) sources = g_ptr_array_new_with_free_func(g_free);
+  /* Rows in the order of the arm (moments by joint, then speed), then any
+   * other peak the analysis holds, each once. */
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  GArray *order = g_array_new(FALSE, FALSE, sizeof(guint));
+  for (size_t k = 0; k <= nq; k++) {
+    g_autofree gchar *want = g_strdup_printf("peak %s", k < nq ? q[k].series : "hand speed");
+    for (guint i = 0; i < t->analysis->peaks->len; i++)
+      if (g_strcmp0(g_array_index(t->analysis->peaks, AdPeak, i).name, want) == 0)
+        g_array_append_val(order, i);
+  }
   for (guint i = 0; i < t->analysis->peaks->len; i++) {
-    const AdPeak *p = &g_array_index(t->analysis->peaks, AdPeak, i);
+    gboolean seen = FALSE;
+    for (guint j = 0; j < order->len && !seen; j++)
+      seen = g_array_index(order, guint, j) == i;
+    if (!seen)
+      g_array_append_val(order, i);
+  }
+  for (guint r = 0; r < order->len; r++) {
+    const AdPeak *p = &g_array_index(t->analysis->peaks, AdPeak, g_array_index(order, guint, r));
     const char *label = ad_report_quantity_label(p->name);
     g_autofree gchar *name = g_markup_escape_text(label ? label : p->name, -1);
     int dec = g_strcmp0(p->unit, "m/s") == 0 ? 2 : 1;
     g_autofree gchar *vn = ad_report_number(p->value, dec);
     g_autofree gchar *value = g_strdup_printf("<b>%s</b> %s", vn, ad_report_unit(p->unit));
     g_autofree gchar *at = ad_report_number(p->at_s, 2);
+    if (g_str_has_prefix(p->name, "peak T") && strlen(p->name) == 10) {
+      ad_report_row(tt, name, value, at, "", NULL);
+      n_torques++;
+      continue;
+    }
     AdReportNorm norm;
     ad_report_norm_for_peak(&norm, p->name, p->value, m->patient->sex, age);
     g_autofree gchar *pct_n = ad_report_number(norm.percent, 0);
     g_autofree gchar *pct = norm.found ? g_strdup_printf("<b>%s %%</b>", pct_n) : g_strdup("—");
-    g_autofree gchar *source = norm.found ? g_markup_escape_text(norm.source, -1)
-                                          : g_strdup(norm.reason);
+    g_autofree gchar *mean = ad_report_number(norm.mean_Nm, 1);
+    guint ref = 0;
+    for (guint k = 0; norm.found && k < sources->len && !ref; k++)
+      if (strcmp(sources->pdata[k], norm.source) == 0)
+        ref = k + 1;
+    if (norm.found && !ref) {
+      g_ptr_array_add(sources, g_strdup(norm.source));
+      ref = sources->len;
+    }
+    /* Translators: the norm in N·m, then the number of its source below the table */
+    g_autofree gchar *source = norm.found ? g_strdup_printf(_("%s N·m [%u]"), mean, ref)
+                                          : g_strdup_printf("<i>%s</i>", norm.reason);
     ad_report_row(tb, name, value, at, pct, source, NULL);
   }
+  g_array_unref(order);
   ad_flow_text(f, AD_FLOW_H2, _("Peak values"));
   ad_flow_table(f, tb);
   ad_flow_text(f, AD_FLOW_SMALL,
                _("% of norm: the peak against the mean maximal isometric strength of people of "
                  "the patient's sex and age (the source is named). A peak in a movement is not "
                  "a maximal effort, so it is a lower bound of the patient's strength."));
+  for (guint k = 0; k < sources->len; k++) {
+    g_autofree gchar *src = g_markup_escape_text(sources->pdata[k], -1);
+    g_autofree gchar *note = g_strdup_printf("[%u] %s", k + 1, src);
+    ad_flow_text(f, AD_FLOW_SMALL, note);
+  }
+  if (n_torques > 0) {
+    ad_flow_table(f, tt);
+  } else {
+    ad_flow_table_free(tt);
+  }
 }
 
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n)
@@ -295,6 +349,7 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
                                 ? g_markup_escape_text(t->trial->label, -1)
                                 : g_strdup_printf(_("Trial %lld"), (long long)t->trial->id);
   g_autofree gchar *title = g_strdup_printf("3.%u  %s", n, label);
+  ad_flow_need(f, 200);
   ad_flow_text(f, AD_FLOW_H2, title);
   g_autofree gchar *rate = ad_report_number(t->trial->frame_rate_hz, 0);
   double dur = t->trial->frame_rate_hz > 0 ? t->frames / t->trial->frame_rate_hz : (double)NAN;
@@ -396,7 +451,8 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
     g_autofree gchar *margin = ad_report_number(c->margin_mm, 0);
     g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
     g_autofree gchar *pct_n = ad_report_number(100.0 * c->ratio, 0);
-    g_autofree gchar *ratio = isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
+    g_autofree gchar *ratio = isfinite(c->ratio) && c->ratio > 9.99 ? g_strdup("> 999 %")
+                              : isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
                               : c->limiting >= 0 ? g_strdup("∞")
                                                  : g_strdup("—");
     g_autofree gchar *verdict = g_strdup_printf("<b>%s</b>", control_verdict(c));

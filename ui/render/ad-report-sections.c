@@ -104,7 +104,7 @@ static const char *verdict_text(AdReportVerdict v)
   case AD_REPORT_VERDICT_RECALIBRATE:
     return _("recalibrate");
   default:
-    return _("unknown");
+    return _("not measured");
   }
 }
 
@@ -150,9 +150,11 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
     g_autofree gchar *rms_n = ad_report_number(k ? k->rms_residual_px : (double)NAN, 2);
     g_autofree gchar *err_n = ad_report_number(k ? k->error_3d_mm : (double)NAN, 1);
     /* Translators: pixels */
-    g_autofree gchar *rms = k ? g_strdup_printf(_("%s px"), rms_n) : g_strdup("—");
+    g_autofree gchar *rms = k && isfinite(k->rms_residual_px) ? g_strdup_printf(_("%s px"), rms_n)
+                                                                : g_strdup("—");
     /* Translators: millimetres */
-    g_autofree gchar *err = k ? g_strdup_printf(_("%s mm"), err_n) : g_strdup("—");
+    g_autofree gchar *err = k && isfinite(k->error_3d_mm) ? g_strdup_printf(_("%s mm"), err_n)
+                                                            : g_strdup("—");
     AdReportVerdict v = ad_report_calibration_verdict(k ? k->error_3d_mm : (double)NAN);
     g_autofree gchar *verdict =
         v == AD_REPORT_VERDICT_RECALIBRATE || v == AD_REPORT_VERDICT_UNKNOWN
@@ -163,6 +165,13 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
       g_ptr_array_add(warnings, g_strdup_printf(_("%s is not calibrated: positions measured "
                                                   "with it cannot be trusted."),
                                                 name));
+    else if (v == AD_REPORT_VERDICT_UNKNOWN)
+      g_ptr_array_add(warnings,
+                      /* Translators: camera name */
+                      g_strdup_printf(_("%s: the 3D error of the control points was not "
+                                        "recorded, so the accuracy of the positions cannot be "
+                                        "stated. Calibrate the camera again to measure it."),
+                                      name));
     else if (v == AD_REPORT_VERDICT_RECALIBRATE)
       g_ptr_array_add(warnings,
                       /* Translators: camera name, 3D error in mm */
