@@ -247,7 +247,7 @@ static void draw_header(AdReportDoc *doc, cairo_t *cr, guint page, guint n_pages
   if (doc->workshop)
     y = show(cr, text(doc, "DejaVu Sans Bold 10.5", doc->workshop, right - half - x, 0), x, y);
   else
-    y = show(cr, text(doc, "DejaVu Sans Bold 10.5", _("Arm function report"), right - half - x,
+    y = show(cr, text(doc, "DejaVu Sans Bold 10.5", C_("report", "Arm function report"), right - half - x,
                       0),
              x, y);
   if (doc->address) {
@@ -328,7 +328,7 @@ GBytes *ad_report_doc_pdf_bytes(AdReportDoc *doc, GError **error)
   if (doc->author)
     cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_AUTHOR, doc->author);
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, "ArmDyn " PACKAGE_VERSION);
-  cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, _("Arm function report"));
+  cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, C_("report", "Arm function report"));
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, doc->printed_iso);
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_MOD_DATE, doc->printed_iso);
   cairo_t *cr = cairo_create(s);

@@ -45,8 +45,8 @@ static gboolean parse_date(const char *iso, int *y, int *m, int *d)
 gchar *ad_report_date(const char *iso_date)
 {
   static const char *const months[] = {
-      N_("January"), N_("February"), N_("March"),     N_("April"),   N_("May"),      N_("June"),
-      N_("July"),    N_("August"),   N_("September"), N_("October"), N_("November"), N_("December")};
+      NC_("report", "January"), NC_("report", "February"), NC_("report", "March"),     NC_("report", "April"),   NC_("report", "May"),      NC_("report", "June"),
+      NC_("report", "July"),    NC_("report", "August"),   NC_("report", "September"), NC_("report", "October"), NC_("report", "November"), NC_("report", "December")};
   if (!iso_date || !*iso_date)
     return g_strdup("—");
   int y, m, d;
@@ -54,7 +54,7 @@ gchar *ad_report_date(const char *iso_date)
     return g_strdup(iso_date);
   /* Translators: a date in the report: day, month name, year ("10 March
    * 2025") */
-  return g_strdup_printf(_("%d %s %d"), d, _(months[m - 1]), y);
+  return g_strdup_printf(_("%d %s %d"), d, g_dpgettext2(NULL, "report", months[m - 1]), y);
 }
 
 int ad_report_age_years(const char *birth_iso, const char *on_iso)
@@ -86,29 +86,29 @@ typedef struct {
 } Label;
 
 static const Label labels[] = {
-    {"T10x1", N_("Shoulder rotation torque (T10x1)")},
-    {"T10y1", N_("Shoulder flexion–extension torque (T10y1)")},
-    {"T10z1", N_("Shoulder abduction–adduction torque (T10z1)")},
-    {"T12y1", N_("Elbow flexion–extension torque (T12y1)")},
-    {"T21x2", N_("Forearm pronation–supination torque (T21x2)")},
-    {"T32y2", N_("Wrist flexion–extension torque (T32y2)")},
-    {"T32z2", N_("Wrist radial–ulnar deviation torque (T32z2)")},
-    {"hand_speed", N_("Hand speed")},
-    {"hand speed", N_("Hand speed")},
-    {"shoulder_flexion", N_("Shoulder flexion")},
-    {"shoulder_abduction", N_("Shoulder abduction")},
-    {"shoulder_rotation", N_("Shoulder internal rotation")},
-    {"elbow_flexion", N_("Elbow flexion")},
-    {"pronation", N_("Forearm pronation")},
-    {"wrist_flexion", N_("Wrist flexion")},
-    {"wrist_deviation", N_("Wrist radial deviation")},
-    {"shoulder_flexion_moment", N_("Shoulder flexion moment")},
-    {"shoulder_abduction_moment", N_("Shoulder abduction moment")},
-    {"shoulder_int_rotation_moment", N_("Shoulder internal rotation moment")},
-    {"elbow_flexion_moment", N_("Elbow flexion moment")},
-    {"elbow_pronation_moment", N_("Forearm pronation moment")},
-    {"wrist_flexion_moment", N_("Wrist flexion moment")},
-    {"wrist_radial_dev_moment", N_("Wrist radial deviation moment")},
+    {"T10x1", NC_("report", "Shoulder rotation torque (T10x1)")},
+    {"T10y1", NC_("report", "Shoulder flexion–extension torque (T10y1)")},
+    {"T10z1", NC_("report", "Shoulder abduction–adduction torque (T10z1)")},
+    {"T12y1", NC_("report", "Elbow flexion–extension torque (T12y1)")},
+    {"T21x2", NC_("report", "Forearm pronation–supination torque (T21x2)")},
+    {"T32y2", NC_("report", "Wrist flexion–extension torque (T32y2)")},
+    {"T32z2", NC_("report", "Wrist radial–ulnar deviation torque (T32z2)")},
+    {"hand_speed", NC_("report", "Hand speed")},
+    {"hand speed", NC_("report", "Hand speed")},
+    {"shoulder_flexion", NC_("report", "Shoulder flexion")},
+    {"shoulder_abduction", NC_("report", "Shoulder abduction")},
+    {"shoulder_rotation", NC_("report", "Shoulder internal rotation")},
+    {"elbow_flexion", NC_("report", "Elbow flexion")},
+    {"pronation", NC_("report", "Forearm pronation")},
+    {"wrist_flexion", NC_("report", "Wrist flexion")},
+    {"wrist_deviation", NC_("report", "Wrist radial deviation")},
+    {"shoulder_flexion_moment", NC_("report", "Shoulder flexion moment")},
+    {"shoulder_abduction_moment", NC_("report", "Shoulder abduction moment")},
+    {"shoulder_int_rotation_moment", NC_("report", "Shoulder internal rotation moment")},
+    {"elbow_flexion_moment", NC_("report", "Elbow flexion moment")},
+    {"elbow_pronation_moment", NC_("report", "Forearm pronation moment")},
+    {"wrist_flexion_moment", NC_("report", "Wrist flexion moment")},
+    {"wrist_radial_dev_moment", NC_("report", "Wrist radial deviation moment")},
 };
 
 const char *ad_report_quantity_label(const char *name)
@@ -119,6 +119,6 @@ const char *ad_report_quantity_label(const char *name)
     name += 5;
   for (size_t i = 0; i < G_N_ELEMENTS(labels); i++)
     if (strcmp(labels[i].name, name) == 0)
-      return _(labels[i].label);
+      return g_dpgettext2(NULL, "report", labels[i].label);
   return NULL;
 }

@@ -28,10 +28,10 @@ static const char *const moment_series[AD_N_MOMENTS] = {
 const char *ad_report_moment_label(int k)
 {
   static const char *const labels[AD_N_MOMENTS] = {
-      N_("shoulder flexion"), N_("shoulder abduction"), N_("shoulder internal rotation"),
-      N_("elbow flexion"),    N_("forearm pronation"),  N_("wrist flexion"),
-      N_("wrist radial deviation")};
-  return k >= 0 && k < AD_N_MOMENTS ? _(labels[k]) : "—";
+      NC_("report", "shoulder flexion"), NC_("report", "shoulder abduction"), NC_("report", "shoulder internal rotation"),
+      NC_("report", "elbow flexion"),    NC_("report", "forearm pronation"),  NC_("report", "wrist flexion"),
+      NC_("report", "wrist radial deviation")};
+  return k >= 0 && k < AD_N_MOMENTS ? g_dpgettext2(NULL, "report", labels[k]) : "—";
 }
 
 /* The data folder (see the header). */
@@ -78,7 +78,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   if (k < 0) {
     out->reason = g_str_has_prefix(name, "T")
                       ? _("a torque component: see the moment of the same joint")
-                      : _("not a strength");
+                      : C_("report", "not a strength");
     return;
   }
   const AdNormTable *t = norms();
@@ -89,7 +89,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   AdNormValue nv;
   ad_norms_lookup(&nv, t, k, value >= 0 ? +1 : -1, sex, age_years >= 0 ? age_years : (double)NAN);
   if (!nv.found) {
-    out->reason = _("no published norm");
+    out->reason = C_("report", "no published norm");
     return;
   }
   out->found = TRUE;

@@ -67,8 +67,8 @@ static SeriesFigure *series_figure_new(int n_panels)
     sf->plot[i].font_family = PLOT_FONT;
     sf->plot[i].font_size = PLOT_FONT_SIZE;
     sf->plot[i].line_width = 1.1;
-    sf->plot[i].x_label = _("Time (s)");
-    sf->plot[i].empty_text = _("no data");
+    sf->plot[i].x_label = C_("report", "Time (s)");
+    sf->plot[i].empty_text = C_("report", "no data");
   }
   return sf;
 }
@@ -107,23 +107,23 @@ static void moments_figure(AdFlow *f, const AdReportTrial *t)
 {
   static const char *const torques[] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                         "T21x2", "T32y2", "T32z2"};
-  const char *clinical[] = {_("Flexion"),       _("Abduction"),      _("Internal rotation"),
-                            _("Elbow flexion"), _("Pronation"),      _("Wrist flexion"),
-                            _("Radial deviation")};
+  const char *clinical[] = {C_("report", "Flexion"),       C_("report", "Abduction"),      C_("report", "Internal rotation"),
+                            C_("report", "Elbow flexion"), C_("report", "Pronation"),      C_("report", "Wrist flexion"),
+                            C_("report", "Radial deviation")};
   gboolean have_clinical = FALSE;
   for (int k = 0; k < 7; k++)
     have_clinical |= moment_series(t->analysis, k) != NULL;
   SeriesFigure *sf = series_figure_new(2);
-  sf->plot[0].title = _("Shoulder");
-  sf->plot[1].title = _("Elbow, forearm and wrist");
+  sf->plot[0].title = C_("report", "Shoulder");
+  sf->plot[1].title = C_("report", "Elbow, forearm and wrist");
   for (int i = 0; i < 2; i++)
-    sf->plot[i].y_label = _("Moment (N·m)");
+    sf->plot[i].y_label = C_("report", "Moment (N·m)");
   for (int k = 0; k < 7; k++) {
     const AdSeries *s = have_clinical ? moment_series(t->analysis, k)
                                       : ad_report_find_series(t->analysis, torques[k]);
     add_series(sf, k < 3 ? 0 : 1, s, 1.0, have_clinical ? clinical[k] : torques[k]);
   }
-  ad_flow_text(f, AD_FLOW_H2, have_clinical ? _("Joint moments") : _("Joint torques"));
+  ad_flow_text(f, AD_FLOW_H2, have_clinical ? C_("report", "Joint moments") : C_("report", "Joint torques"));
   ad_flow_figure(f, 178, draw_series_figure, sf, series_figure_free);
   if (!have_clinical)
     ad_flow_text(f, AD_FLOW_SMALL,
@@ -138,9 +138,9 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t)
   if (!s)
     return;
   SeriesFigure *sf = series_figure_new(1);
-  sf->plot[0].y_label = _("Speed (m/s)");
+  sf->plot[0].y_label = C_("report", "Speed (m/s)");
   sf->plot[0].legend = false;
-  add_series(sf, 0, s, 1.0, _("Hand speed"));
+  add_series(sf, 0, s, 1.0, C_("report", "Hand speed"));
   double best = NAN, at = NAN;
   for (gsize i = 0; i < s->n_samples; i++)
     if (isfinite(s->samples[i]) && !(s->samples[i] <= best)) {
@@ -156,7 +156,7 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t)
     sf->plot[0].phases = sf->phase[0].label ? sf->phase : NULL;
     sf->plot[0].n_phases = 1;
   }
-  ad_flow_text(f, AD_FLOW_H2, _("Hand speed"));
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Hand speed"));
   ad_flow_figure(f, 112, draw_series_figure, sf, series_figure_free);
 }
 
@@ -198,7 +198,7 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
     for (int k = 0; k < 3; k++)
       wf->xyz[3 * i + (gsize)k] = 100.0 * (axis[k]->samples[i] - shoulder[k]);
   wf->ws = ad_workspace_default();
-  wf->path.label = _("Hand path");
+  wf->path.label = C_("report", "Hand path");
   wf->path.n = n;
   wf->path.xyz_cm = wf->xyz;
   wf->path.color = AD_COLOR_BLUE;
@@ -206,17 +206,17 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
   wf->ws.n_paths = 1;
   wf->ws.hull_xyz_cm = wf->xyz;
   wf->ws.n_hull = n;
-  wf->ws.hull_label = _("outline of the reach");
-  wf->ws.plane_titles[AD_PLANE_SAGITTAL] = _("Side view (sagittal)");
-  wf->ws.plane_titles[AD_PLANE_FRONTAL] = _("Front view (frontal)");
-  wf->ws.plane_titles[AD_PLANE_TRANSVERSE] = _("Top view (transverse)");
-  wf->ws.axis_labels[0] = _("X forward (cm)");
-  wf->ws.axis_labels[1] = _("Y left (cm)");
-  wf->ws.axis_labels[2] = _("Z up (cm)");
+  wf->ws.hull_label = C_("report", "outline of the reach");
+  wf->ws.plane_titles[AD_PLANE_SAGITTAL] = C_("report", "Side view (sagittal)");
+  wf->ws.plane_titles[AD_PLANE_FRONTAL] = C_("report", "Front view (frontal)");
+  wf->ws.plane_titles[AD_PLANE_TRANSVERSE] = C_("report", "Top view (transverse)");
+  wf->ws.axis_labels[0] = C_("report", "X forward (cm)");
+  wf->ws.axis_labels[1] = C_("report", "Y left (cm)");
+  wf->ws.axis_labels[2] = C_("report", "Z up (cm)");
   wf->ws.font_family = PLOT_FONT;
   wf->ws.font_size = PLOT_FONT_SIZE;
-  wf->ws.empty_text = _("no data");
-  ad_flow_text(f, AD_FLOW_H2, _("Workspace of the hand"));
+  wf->ws.empty_text = C_("report", "no data");
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Workspace of the hand"));
   ad_flow_figure(f, 168, draw_workspace, wf, workspace_figure_free);
   ad_flow_text(f, AD_FLOW_SMALL,
                relative ? _("The hand's path seen from the side, the front and above, in "
@@ -240,7 +240,7 @@ static void angles_table(AdFlow *f, const AdReportTrial *t)
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT};
   AdFlowTable *tb = ad_flow_table_new(4, w, a);
-  const char *head[] = {_("Joint angle"), _("Smallest (°)"), _("Largest (°)"), _("Range (°)")};
+  const char *head[] = {C_("report", "Joint angle"), C_("report", "Smallest (°)"), C_("report", "Largest (°)"), C_("report", "Range (°)")};
   ad_flow_table_header(tb, head);
   for (size_t k = 0; k < G_N_ELEMENTS(names); k++) {
     const AdSeries *s = ad_report_find_series(t->analysis, names[k]);
@@ -256,7 +256,7 @@ static void angles_table(AdFlow *f, const AdReportTrial *t)
     g_autofree gchar *r = ad_report_number(hi - lo, 1);
     ad_report_row(tb, ad_report_quantity_label(names[k]), l, h, r, NULL);
   }
-  ad_flow_text(f, AD_FLOW_H2, _("Joint angles reached"));
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Joint angles reached"));
   ad_flow_table(f, tb);
 }
 
@@ -268,8 +268,10 @@ static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *
   static const double wt[] = {3.3, 1.0, 0.8, 2.05};
   AdFlowTable *tb = ad_flow_table_new(5, w, a);
   AdFlowTable *tt = ad_flow_table_new(4, wt, a);
-  const char *head[] = {_("Peak"), _("Value"), _("At (s)"), _("% of norm"), _("Norm and source")};
-  const char *head_t[] = {_("Torque component"), _("Peak"), _("At (s)"), ""};
+  const char *head[] = {C_("report", "Peak"), C_("report", "Value"), C_("report", "At (s)"),
+                        /* xgettext:no-c-format */
+                        _("% of norm"), C_("report", "Norm and source")};
+  const char *head_t[] = {C_("report", "Torque component"), C_("report", "Peak"), C_("report", "At (s)"), ""};
   ad_flow_table_header(tb, head);
   ad_flow_table_header(tt, head_t);
   int age = ad_report_age_years(m->patient->birth_date, m->session->date);
@@ -325,9 +327,10 @@ static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *
     ad_report_row(tb, name, value, at, pct, source, NULL);
   }
   g_array_unref(order);
-  ad_flow_text(f, AD_FLOW_H2, _("Peak values"));
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Peak values"));
   ad_flow_table(f, tb);
   ad_flow_text(f, AD_FLOW_SMALL,
+               /* xgettext:no-c-format */
                _("% of norm: the peak against the mean maximal isometric strength of people of "
                  "the patient's sex and age (the source is named). A peak in a movement is not "
                  "a maximal effort, so it is a lower bound of the patient's strength."));
@@ -373,10 +376,10 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
 static const char *control_verdict(const AdReportControl *c)
 {
   if (!c->reachable)
-    return _("out of reach");
+    return C_("report", "out of reach");
   if (c->failed || c->limiting < 0)
-    return _("within reach");
-  return c->ratio <= 1.0 ? _("can be used") : _("too heavy");
+    return C_("report", "within reach");
+  return c->ratio <= 1.0 ? C_("report", "can be used") : C_("report", "too heavy");
 }
 
 static gchar *control_sentence(const AdReportControl *c)
@@ -419,7 +422,7 @@ static gchar *control_sentence(const AdReportControl *c)
 
 void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
 {
-  ad_flow_text(f, AD_FLOW_H1, _("4  Car controls"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "4  Car controls"));
   g_autofree gchar *library = NULL;
   const char *why = NULL;
   g_autoptr(GPtrArray) controls = ad_report_controls_evaluate(m, &library, &why);
@@ -442,8 +445,8 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
   AdFlowTable *tb = ad_flow_table_new(6, w, a);
-  const char *head[] = {_("Control"),          _("Margin (mm)"), _("Limiting joint"),
-                        _("Demand (N·m)"),     _("Demand / capacity"), _("Verdict")};
+  const char *head[] = {C_("report", "Control"),          C_("report", "Margin (mm)"), C_("report", "Limiting joint"),
+                        C_("report", "Demand (N·m)"),     C_("report", "Demand / capacity"), C_("report", "Verdict")};
   ad_flow_table_header(tb, head);
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = controls->pdata[i];

@@ -34,22 +34,22 @@ void ad_report_row(AdFlowTable *t, const char *first, ...)
 
 static const char *sex_label(AdSex sex)
 {
-  return sex == AD_SEX_MALE ? _("male") : _("female");
+  return sex == AD_SEX_MALE ? C_("report", "male") : C_("report", "female");
 }
 
 static const char *side_label(AdPatientSide side)
 {
   switch (side) {
   case AD_PATIENT_SIDE_LEFT:
-    return _("left");
+    return C_("report", "left");
   case AD_PATIENT_SIDE_RIGHT:
-    return _("right");
+    return C_("report", "right");
   case AD_PATIENT_SIDE_BOTH:
-    return _("both");
+    return C_("report", "both");
   case AD_PATIENT_SIDE_NONE:
-    return _("none");
+    return C_("report", "none");
   default:
-    return _("not recorded");
+    return C_("report", "not recorded");
   }
 }
 
@@ -57,7 +57,7 @@ static void patient_section(AdFlow *f, const AdReportModel *m)
 {
   const AdPatient *p = m->patient;
   const AdSession *s = m->session;
-  ad_flow_text(f, AD_FLOW_H1, _("1  Patient and session"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "1  Patient and session"));
   static const double w[] = {1.05, 1.95, 1.05, 1.95};
   AdFlowTable *t = ad_flow_table_new(4, w, NULL);
   g_autofree gchar *name = ad_report_escape(p->name);
@@ -98,13 +98,13 @@ static const char *verdict_text(AdReportVerdict v)
 {
   switch (v) {
   case AD_REPORT_VERDICT_GOOD:
-    return _("good");
+    return C_("report", "good");
   case AD_REPORT_VERDICT_ACCEPTABLE:
-    return _("acceptable");
+    return C_("report", "acceptable");
   case AD_REPORT_VERDICT_RECALIBRATE:
-    return _("recalibrate");
+    return C_("report", "recalibrate");
   default:
-    return _("not measured");
+    return C_("report", "not measured");
   }
 }
 
@@ -131,8 +131,8 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
   AdFlowTable *t = ad_flow_table_new(6, w, a);
-  const char *head[] = {_("Camera"), _("Image"), _("Control points"),
-                        _("Reprojection RMS"), _("3D error"), _("Verdict")};
+  const char *head[] = {C_("report", "Camera"), C_("report", "Image"), C_("report", "Control points"),
+                        C_("report", "Reprojection RMS"), C_("report", "3D error"), C_("report", "Verdict")};
   ad_flow_table_header(t, head);
   for (guint i = 0; i < m->cameras->len; i++) {
     const AdReportCamera *c = m->cameras->pdata[i];
@@ -158,7 +158,7 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
     AdReportVerdict v = ad_report_calibration_verdict(k ? k->error_3d_mm : (double)NAN);
     g_autofree gchar *verdict =
         v == AD_REPORT_VERDICT_RECALIBRATE || v == AD_REPORT_VERDICT_UNKNOWN
-            ? g_strdup_printf("<b>%s</b>", k ? verdict_text(v) : _("not calibrated"))
+            ? g_strdup_printf("<b>%s</b>", k ? verdict_text(v) : C_("report", "not calibrated"))
             : g_strdup(verdict_text(v));
     ad_report_row(t, name, size, points, rms, err, verdict, NULL);
     if (!k)
@@ -217,7 +217,7 @@ static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray 
 
 static void quality_section(AdFlow *f, const AdReportModel *m)
 {
-  ad_flow_text(f, AD_FLOW_H1, _("2  Measurement quality"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "2  Measurement quality"));
   ad_flow_text(f, AD_FLOW_BODY,
                _("The cameras were calibrated with a cube of known points. The 3D error says "
                  "how far, on average, a point measured by the cameras lies from where it "
@@ -238,8 +238,8 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT};
   AdFlowTable *t = ad_flow_table_new(6, w, a);
-  const char *head[] = {_("Trial"), _("Clicked"), _("Tracked"), _("Hidden or missing"),
-                        _("Frames not analysed"), _("Near-singular frames")};
+  const char *head[] = {C_("report", "Trial"), C_("report", "Clicked"), C_("report", "Tracked"), C_("report", "Hidden or missing"),
+                        C_("report", "Frames not analysed"), C_("report", "Near-singular frames")};
   ad_flow_table_header(t, head);
   for (guint i = 0; i < m->statics->len; i++)
     trial_quality_row(t, m->statics->pdata[i], warnings);
@@ -305,7 +305,7 @@ static void comparison_section(AdFlow *f, const AdReportModel *m)
     AdFlowAlign a[8];
     const char *head[8];
     g_autoptr(GPtrArray) owned = g_ptr_array_new_with_free_func(g_free);
-    w[0] = 2.6, a[0] = AD_FLOW_ALIGN_LEFT, head[0] = _("Peak");
+    w[0] = 2.6, a[0] = AD_FLOW_ALIGN_LEFT, head[0] = C_("report", "Peak");
     for (guint k = 0; k < nb; k++) {
       const AdReportEarlier *e = before->pdata[skip + k];
       w[k + 1] = 1.0, a[k + 1] = AD_FLOW_ALIGN_RIGHT;
@@ -313,8 +313,8 @@ static void comparison_section(AdFlow *f, const AdReportModel *m)
       g_ptr_array_add(owned, d);
       head[k + 1] = d;
     }
-    w[nb + 1] = 1.0, a[nb + 1] = AD_FLOW_ALIGN_RIGHT, head[nb + 1] = _("This session");
-    w[nb + 2] = 0.9, a[nb + 2] = AD_FLOW_ALIGN_RIGHT, head[nb + 2] = _("Change");
+    w[nb + 1] = 1.0, a[nb + 1] = AD_FLOW_ALIGN_RIGHT, head[nb + 1] = C_("report", "This session");
+    w[nb + 2] = 0.9, a[nb + 2] = AD_FLOW_ALIGN_RIGHT, head[nb + 2] = C_("report", "Change");
     g_autofree gchar *title = trial_name(r->trial);
     ad_flow_text(f, AD_FLOW_H2, title);
     AdFlowTable *t = ad_flow_table_new(nc, w, a);
@@ -391,7 +391,7 @@ static void draw_signature(cairo_t *cr, double x, double y, double w, double h, 
 
 static void recommendations_section(AdFlow *f, const AdReportModel *m)
 {
-  ad_flow_text(f, AD_FLOW_H1, _("6  Recommendations"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "6  Recommendations"));
   const char *rec = m->session->recommendations;
   g_autofree gchar *trimmed = g_strstrip(g_strdup(rec ? rec : ""));
   if (!*trimmed) {
@@ -407,17 +407,17 @@ static void recommendations_section(AdFlow *f, const AdReportModel *m)
   g_autofree gchar *tech = m->session->technician && *m->session->technician
                                ? g_strdup_printf(_("Technician: %s — signature"),
                                                  m->session->technician)
-                               : g_strdup(_("Technician's signature"));
+                               : g_strdup(C_("report", "Technician's signature"));
   gchar **labels = g_new0(gchar *, 3);
   labels[0] = g_steal_pointer(&tech);
-  labels[1] = g_strdup(_("Date"));
+  labels[1] = g_strdup(C_("report", "Date"));
   ad_flow_figure(f, 52, draw_signature, labels, (GDestroyNotify)g_strfreev);
 }
 
 void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *printed_iso)
 {
   (void)printed_iso;
-  ad_flow_text(f, AD_FLOW_TITLE, _("Arm function report"));
+  ad_flow_text(f, AD_FLOW_TITLE, C_("report", "Arm function report"));
   ad_flow_text(f, AD_FLOW_BODY,
                _("What the patient's arm could do in the movements recorded at this session: "
                  "the joint angles it reached, the moments its joints produced, how fast the "
@@ -426,7 +426,7 @@ void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *pri
                  "of the arm (shoulder, elbow, wrist)."));
   patient_section(f, m);
   quality_section(f, m);
-  ad_flow_text(f, AD_FLOW_H1, _("3  Results"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "3  Results"));
   for (guint i = 0; i < m->trials->len; i++)
     ad_report_results_trial(f, m, m->trials->pdata[i], i + 1);
   ad_report_results_controls(f, m);

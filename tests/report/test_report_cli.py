@@ -1,0 +1,261 @@
+#!/usr/bin/env python3
+"""test_report_cli.py — `armdyn-cli report` on the demo database (issue 14).
+
+The independent truths: the store itself (peak values read with Python's
+sqlite3 and formatted by the rules the report states: one decimal for N·m,
+two for m/s, a true minus sign, the decimal comma in Italian), the A4 page
+size in points, poppler's own reading of the PDF (pdfinfo, pdftotext,
+pdffonts, pdfimages, pdftoppm), and the page images' pixels.
+
+usage: test_report_cli.py ARMDYN_CLI SOURCE_ROOT
+"""
+import os
+import re
+import sqlite3
+import struct
+import subprocess
+import sys
+import tempfile
+import zlib
+
+cli, src = sys.argv[1], sys.argv[2]
+failures = 0
+checks = 0
+
+
+def check(what, ok, detail=""):
+    global failures, checks
+    checks += 1
+    if not ok:
+        failures += 1
+        print(f"FAIL: {what} {detail}", file=sys.stderr)
+
+
+def run(*args, env=None):
+    e = dict(os.environ)
+    e.update(env or {})
+    p = subprocess.run(list(args), capture_output=True, text=True, env=e)
+    return p.returncode, p.stdout, p.stderr
+
+
+def tool(*args):
+    return subprocess.run(list(args), capture_output=True, text=True, check=True).stdout
+
+
+for t in ("pdfinfo", "pdftotext", "pdffonts", "pdftoppm", "pdfimages"):
+    if subprocess.run(["sh", "-c", f"command -v {t}"], capture_output=True).returncode:
+        print(f"SKIP: {t} is not installed (poppler-utils)")
+        sys.exit(77)
+
+tmp = tempfile.mkdtemp()
+db = os.path.join(tmp, "demo.db")
+EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}  # 2026-01-01T00:00:00Z
+os.environ["ARMDYN_DATA_DIR"] = os.path.join(src, "data")
+
+
+def cli_run(*args, env=None):
+    return run(cli, "--db", db, *args, env=env)
+
+
+rc, _, err = run(cli, "demo-db", "--to", db)
+assert rc == 0, err
+
+# Before any analysis: a clear error, not an empty report.
+rc, out, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "none.pdf"))
+check("no analysis: exit 1", rc == 1, f"rc={rc}")
+check("no analysis: says so", "has no analysis yet" in err, err)
+check("no analysis: no file", not os.path.exists(os.path.join(tmp, "none.pdf")))
+
+# Analyse the demo's dynamic trial as tests/cli/test_db_engine.sh does.
+rc, out, err = cli_run("trial", "list", "--session", "1", "--csv")
+rows = [l.split(",") for l in out.strip().splitlines()[1:]]
+static_id = next(r[0] for r in rows if r[2] == "static")
+dyn_id = next(r[0] for r in rows if r[2] == "dynamic")
+for tid, name in ((static_id, "s.trc"), (dyn_id, "d.trc")):
+    rc, _, err = cli_run("reconstruct", "--trial", tid, "--out", os.path.join(tmp, name))
+    assert rc == 0, err
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--out", os.path.join(tmp, "t.csv"), "--trial", dyn_id)
+assert rc == 0, err
+
+con = sqlite3.connect(db)
+aid = con.execute("SELECT max(id) FROM analyses WHERE trial_id = ?", (dyn_id,)).fetchone()[0]
+cols = [r[1] for r in con.execute("PRAGMA table_info(analysis_peaks)")]
+unit_col = next(c for c in cols if c.startswith("unit"))
+value_col = next(c for c in cols if c.startswith("value"))
+peaks = con.execute(f"SELECT name, {unit_col}, {value_col} FROM analysis_peaks "
+                    "WHERE analysis_id = ?", (aid,)).fetchall()
+check("the store holds peaks", len(peaks) >= 8, str(peaks))
+patient = con.execute("SELECT name FROM patients WHERE id = 1").fetchone()[0]
+con.close()
+
+
+def fmt(value, decimals, comma):
+    r = round(value, decimals)
+    s = f"{abs(r):.{decimals}f}"
+    if comma:
+        s = s.replace(".", ",")
+    return ("−" + s) if r < 0 and float(s.replace(",", ".")) != 0 else s
+
+
+def unit_of(u):
+    return "N·m" if u == "N.m" else u
+
+
+def text_of(pdf, layout=False):
+    args = ["pdftotext"] + (["-layout"] if layout else []) + [pdf, "-"]
+    return tool(*args)
+
+
+def pdf_pages(pdf):
+    return int(re.search(r"^Pages:\s+(\d+)", tool("pdfinfo", pdf), re.M).group(1))
+
+
+n_controls = 0
+lib = os.path.join(src, "data", "controls", "compact-car.csv")
+if os.path.exists(lib):
+    with open(lib) as fh:
+        lines = [l for l in fh if l.strip() and not l.startswith("#")]
+    n_controls = len(lines) - 1
+
+words = {
+    "en": {"title": "Arm function report", "verdicts": ["out of reach", "can be used",
+                                                         "too heavy", "within reach"],
+           "page": "Page {k} of {n}", "comma": False},
+    "it": {"title": "Relazione sulla funzione del braccio",
+           "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata"],
+           "page": "Pagina {k} di {n}", "comma": True},
+}
+
+for lang in ("en", "it"):
+    w = words[lang]
+    pdf = os.path.join(tmp, f"report-{lang}.pdf")
+    rc, out, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", lang, env=EPOCH)
+    check(f"{lang}: exit 0", rc == 0, err)
+    if rc:
+        continue
+    info = tool("pdfinfo", pdf)
+    check(f"{lang}: A4", re.search(r"Page size:\s+595\.28 x 841\.89 pts \(A4\)", info) is not None,
+          info)
+    n = pdf_pages(pdf)
+    check(f"{lang}: several pages", 3 <= n <= 8, f"{n} pages")
+    check(f"{lang}: says it wrote {n} pages", f"({n} " in out, out)
+    check(f"{lang}: creator", re.search(r"Creator:\s+ArmDyn", info) is not None, info)
+    check(f"{lang}: author is the workshop",
+          re.search(r"Author:\s+Officina Mobilità Torino", info) is not None, info)
+    check(f"{lang}: title names the patient", re.search(rf"Title:\s+.*{patient}", info) is not None,
+          info)
+    text = text_of(pdf)
+    check(f"{lang}: title", w["title"] in text)
+    check(f"{lang}: patient's name", patient in text)
+    pages = text.split("\f")
+    for k in range(1, n + 1):
+        check(f"{lang}: page {k} says '{w['page'].format(k=k, n=n)}'",
+              w["page"].format(k=k, n=n) in pages[k - 1])
+        check(f"{lang}: page {k} has the patient's name in its header", patient in pages[k - 1])
+    for name, unit, value in peaks:
+        dec = 2 if unit == "m/s" else 1
+        want = f"{fmt(value, dec, w['comma'])} {unit_of(unit)}"
+        check(f"{lang}: peak {name} printed as '{want}'", want in text)
+    if n_controls:
+        layout = text_of(pdf, layout=True)
+        found = sum(layout.count(v) for v in w["verdicts"])
+        # The table's verdict column and the sentence of each control.
+        check(f"{lang}: a verdict per control ({n_controls})", found >= n_controls,
+              f"{found} verdicts")
+    fonts = tool("pdffonts", pdf).splitlines()[2:]
+    check(f"{lang}: fonts listed", len(fonts) >= 2, str(fonts))
+    for f in fonts:
+        check(f"{lang}: font embedded: {f.split()[0]}", f.split()[-5] == "yes", f)
+
+# Byte for byte: two runs with the same date printed are the same file.
+a, b = os.path.join(tmp, "a.pdf"), os.path.join(tmp, "b.pdf")
+cli_run("report", "--session", "1", "--out", a, env=EPOCH)
+cli_run("report", "--session", "1", "--out", b, env=EPOCH)
+check("same PDF byte for byte", open(a, "rb").read() == open(b, "rb").read())
+# Without SOURCE_DATE_EPOCH only the creation date differs (same day).
+c, d = os.path.join(tmp, "c.pdf"), os.path.join(tmp, "d.pdf")
+cli_run("report", "--session", "1", "--out", c)
+import time
+time.sleep(1.1)
+cli_run("report", "--session", "1", "--out", d)
+strip = lambda p: re.sub(rb"/(CreationDate|ModDate) \([^)]*\)", b"", open(p, "rb").read())
+check("same PDF apart from the creation date", strip(c) == strip(d))
+
+# Every page rendered: not blank, nothing in the margins.
+prefix = os.path.join(tmp, "page")
+subprocess.run(["pdftoppm", "-r", "60", a, prefix], check=True)
+ppms = sorted(f for f in os.listdir(tmp) if f.startswith("page") and f.endswith(".ppm"))
+check("every page rendered", len(ppms) == pdf_pages(a), str(ppms))
+for f in ppms:
+    data = open(os.path.join(tmp, f), "rb").read()
+    m = re.match(rb"P6\s+(\d+)\s+(\d+)\s+255\s", data)
+    wpx, hpx = int(m.group(1)), int(m.group(2))
+    px = data[m.end():]
+    check(f"{f}: A4 at 60 dpi", wpx in (496, 497) and hpx in (701, 702), f"{wpx}x{hpx}")
+    dark = lambda x, y: sum(px[3 * (y * wpx + x):3 * (y * wpx + x) + 3]) < 720
+    inked = sum(1 for y in range(0, hpx, 3) for x in range(0, wpx, 3) if dark(x, y))
+    check(f"{f}: not blank", inked > 300, f"{inked} inked samples")
+    # 48 pt side margins = 40 px; header from 34 pt (28 px); footer ends ~ 822 pt (685 px)
+    margin = [(x, y) for y in range(hpx) for x in list(range(0, 36)) + list(range(wpx - 36, wpx))
+              if dark(x, y)]
+    margin += [(x, y) for y in list(range(0, 24)) + list(range(hpx - 12, hpx)) for x in range(wpx)
+               if dark(x, y)]
+    check(f"{f}: margins empty", not margin, str(margin[:5]))
+
+# The logo: a PNG is drawn in the header; a missing one is named and left out.
+logo = os.path.join(tmp, "logo.png")
+raw = b"".join(b"\x00" + bytes([(x * 4) % 256, 90, 160]) * 64 for x in range(32))
+chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+with open(logo, "wb") as fh:
+    fh.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 32, 8, 2, 0, 0, 0))
+             + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+e = os.path.join(tmp, "logo.pdf")
+rc, out, err = cli_run("report", "--session", "1", "--out", e, "--logo", logo, "--workshop",
+                       "Guida Libera S.r.l.", "--address", "Via Roma 1\n10100 Torino")
+check("logo: exit 0", rc == 0, err)
+images = tool("pdfimages", "-list", e).splitlines()[2:]
+check("logo: one image per page", len(images) == pdf_pages(e), str(images))
+text = text_of(e)
+check("logo: workshop in the header", text.count("Guida Libera S.r.l.") >= pdf_pages(e))
+check("logo: address in the header", "10100 Torino" in text)
+check("logo: author", "Guida Libera S.r.l." in tool("pdfinfo", e))
+missing = os.path.join(tmp, "no-such-logo.png")
+f2 = os.path.join(tmp, "nologo.pdf")
+rc, out, err = cli_run("report", "--session", "1", "--out", f2, "--logo", missing)
+check("missing logo: still made", rc == 0 and os.path.exists(f2), err)
+check("missing logo: named", missing in err and "warning" in err, err)
+check("missing logo: no image", len(tool("pdfimages", "-list", f2).splitlines()) == 2)
+
+# Recorded in the store with the file's SHA-256.
+import hashlib
+con = sqlite3.connect(db)
+cols = [r[1] for r in con.execute("PRAGMA table_info(reports)")]
+path_col = next(c for c in cols if "path" in c)
+sha_col = next(c for c in cols if "sha" in c)
+row = con.execute(f"SELECT {path_col}, {sha_col} FROM reports WHERE {path_col} = ? "
+                  "ORDER BY id DESC", (f2,)).fetchone()
+con.close()
+check("report recorded", row is not None)
+if row:
+    check("its SHA-256", row[1] == hashlib.sha256(open(f2, "rb").read()).hexdigest())
+
+# Bad requests.
+rc, _, err = cli_run("report", "--session", "2", "--out", os.path.join(tmp, "x.pdf"))
+check("session without analysis: exit 1", rc == 1 and "Session 2 has no analysis yet" in err, err)
+rc, _, err = cli_run("report", "--session", "99", "--out", os.path.join(tmp, "x.pdf"))
+check("unknown session: exit 1", rc == 1 and "99" in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--trial", static_id, "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("static trial: exit 1", rc == 1 and "static" in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--lang", "fr", "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("--lang fr: usage error", rc == 2 and "--lang" in err, err)
+rc, _, err = cli_run("report", "--out", os.path.join(tmp, "x.pdf"))
+check("no --session: usage error", rc == 2, err)
+rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "no", "dir", "x.pdf"))
+check("unwritable --out: exit 1 naming it", rc == 1 and "x.pdf" in err, err)
+
+print(f"{checks} checks, {failures} failed")
+sys.exit(1 if failures else 0)
