@@ -30,6 +30,11 @@ ui_sources = files(
   'shell/ad-worker-bar.c',
 )
 
+# report: the Report step's screen (ui/report), over the report renderer
+ui_sources += files('report/ad-report-screen.c')
+ui_screen_deps = [report_render_dep]
+ui_screen_inc = ['report']
+
 # The generated resource bundle is one long string literal: pedantic C
 # warns about its length, so it builds apart with that one warning off.
 ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
@@ -38,14 +43,14 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell')],
+  include_directories: [config_inc, include_directories('shell', ui_screen_inc)],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep],
+  dependencies: [gtk_dep, db_dep, ui_screen_deps],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell'),
-  dependencies: [gtk_dep, db_dep])
+  include_directories: include_directories('.', 'shell', ui_screen_inc),
+  dependencies: [gtk_dep, db_dep, ui_screen_deps])

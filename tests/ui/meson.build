@@ -86,3 +86,15 @@ if system_python.found()
     is_parallel: false,
     timeout: 120)
 endif
+
+# report: the Report step in the window — preview, recommendations saved as
+# typed, GtkPrintOperation exported to a PDF, Export PDF… recorded.
+test_report_screen = executable('test-report-screen', 'test-report-screen.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('report-screen', test_report_screen,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)

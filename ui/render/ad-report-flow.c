@@ -322,6 +322,8 @@ static double start_height(const Block *b)
     return b->height;
   case B_TABLE:
     return rows_height(b->table, 0, MIN(1, (int)b->table->rows->len));
+  case B_NEED:
+    return b->space;
   default:
     return 0;
   }

@@ -9,6 +9,7 @@
 #include "ad-session-page.h"
 
 #include "ad-format.h"
+#include "ad-report-screen.h"
 #include "ad-session-state.h"
 #include "ad-step-screen.h"
 
@@ -55,7 +56,7 @@ static const StepInfo steps[AD_N_STEPS] = {
                         N_("A preview of the printed report for the patient file and for the "
                            "choice of driving aids, your recommendations, Print… and "
                            "Export PDF…."),
-                        N_("Needs an analysis")},
+                        N_("Needs an analysis"), ad_report_screen_new},
 };
 
 typedef struct {

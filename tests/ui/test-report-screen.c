@@ -1,0 +1,289 @@
+/* test-report-screen.c — the Report step in the real window (issue 14):
+ * the preview, page navigation, the recommendations saved with the session
+ * as they are typed, Print… through GtkPrintOperation exported to a PDF
+ * file (GTK_PRINT_OPERATION_ACTION_EXPORT), Export PDF… recorded in the
+ * reports table, a session without analysis, a missing logo.
+ *
+ * The independent truth: an analysis written straight into the store with
+ * peak values chosen here (so the printed numbers are known without the
+ * report's code), poppler's pdfinfo / pdftotext reading the printed file,
+ * and the store read back through its own API.
+ */
+#include "config.h"
+
+#include "ad-application.h"
+#include "ad-report-screen.h"
+#include "ad-session-page.h"
+#include "ad-settings.h"
+#include "ad-window.h"
+#include "ad_test.h"
+#include "armdyn-db.h"
+
+#include <glib/gstdio.h>
+#include <gtk/gtk.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *tmp_dir;
+
+static void spin_for(double s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(s * G_USEC_PER_SEC);
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
+static gboolean spin_until_level(AdWindow *win, const char *level, double max_s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
+  while (g_strcmp0(ad_window_get_level(win), level) != 0 && g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+  return g_strcmp0(ad_window_get_level(win), level) == 0;
+}
+
+static GtkWidget *find_type(GtkWidget *w, GType type)
+{
+  if (G_TYPE_CHECK_INSTANCE_TYPE(w, type))
+    return w;
+  if (!GTK_IS_CONTAINER(w))
+    return NULL;
+  GList *children = gtk_container_get_children(GTK_CONTAINER(w));
+  GtkWidget *found = NULL;
+  for (GList *l = children; l && !found; l = l->next)
+    found = find_type(l->data, type);
+  g_list_free(children);
+  return found;
+}
+
+static GtkWidget *find_label_with(GtkWidget *w, const char *text)
+{
+  if (GTK_IS_LABEL(w) && strstr(gtk_label_get_text(GTK_LABEL(w)), text))
+    return w;
+  if (!GTK_IS_CONTAINER(w))
+    return NULL;
+  GList *children = gtk_container_get_children(GTK_CONTAINER(w));
+  GtkWidget *found = NULL;
+  for (GList *l = children; l && !found; l = l->next)
+    found = find_label_with(l->data, text);
+  g_list_free(children);
+  return found;
+}
+
+/* stdout of a poppler tool on `pdf`, NULL when it failed. */
+static char *tool(const char *name, const char *pdf)
+{
+  const char *argv[] = {name, pdf, g_str_equal(name, "pdftotext") ? "-" : NULL, NULL};
+  char *out = NULL;
+  int status = 0;
+  if (!g_spawn_sync(NULL, (char **)argv, NULL, G_SPAWN_SEARCH_PATH | G_SPAWN_STDERR_TO_DEV_NULL,
+                    NULL, NULL, &out, NULL, &status, NULL) ||
+      !g_spawn_check_wait_status(status, NULL)) {
+    g_free(out);
+    return NULL;
+  }
+  return out;
+}
+
+static int pdf_pages(const char *info)
+{
+  const char *p = info ? strstr(info, "\nPages:") : NULL;
+  return p ? atoi(p + 7) : -1;
+}
+
+/* Known peaks of the analysis written below, and how the report prints
+ * them (one decimal for N·m, two for m/s, a true minus sign). */
+static const struct {
+  const char *name, *unit;
+  double value, at_s;
+  const char *printed;
+} peaks[] = {
+    {"peak elbow_flexion_moment", "N.m", 12.34, 1.50, "12.3 N·m"},
+    {"peak shoulder_flexion_moment", "N.m", -8.76, 2.00, "−8.8 N·m"},
+    {"peak T10y1", "N.m", 8.76, 2.00, "8.8 N·m"},
+    {"peak hand speed", "m/s", 0.873, 1.25, "0.87 m/s"},
+};
+
+static gint64 add_analysis(AdDb *db, gint64 session_id)
+{
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, session_id, NULL);
+  gint64 trial = 0;
+  for (guint i = 0; trials && i < trials->len; i++)
+    if (((AdTrial *)trials->pdata[i])->kind == AD_TRIAL_DYNAMIC)
+      trial = ((AdTrial *)trials->pdata[i])->id;
+  AD_CHECK(trial > 0);
+  g_autoptr(AdAnalysisRecord) a = ad_analysis_record_new();
+  a->trial_id = trial;
+  a->parameters = g_strdup("--mass=62\n--height=1.66\n");
+  a->engine_version = g_strdup("armdyn test");
+  enum { N = 241 };
+  double v[N];
+  static const char *const names[] = {"T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2",
+                                      "T32z2", "shoulder_flexion", "elbow_flexion", "hand_x",
+                                      "hand_y", "hand_z", "hand_speed",
+                                      "elbow_flexion_moment"};
+  for (size_t k = 0; k < G_N_ELEMENTS(names); k++) {
+    for (int i = 0; i < N; i++)
+      v[i] = (1.0 + (double)k) * sin(2 * G_PI * i / (N - 1.0)) * 0.1;
+    if (k == 0)
+      v[100] = NAN; /* an excluded frame */
+    ad_analysis_record_add_series(a, names[k], k < 7 || k == 13 ? "N.m" : "rad", 0, 60, v, N);
+  }
+  for (size_t i = 0; i < G_N_ELEMENTS(peaks); i++)
+    ad_analysis_record_add_peak(a, peaks[i].name, peaks[i].unit, peaks[i].value, peaks[i].at_s);
+  return ad_analysis_add(db, a, NULL);
+}
+
+static void test_report_screen(void)
+{
+  g_autofree char *path = g_build_filename(tmp_dir, "report.db", NULL);
+  AD_CHECK(ad_db_create_demo(path, NULL));
+  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, NULL);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  AD_CHECK(add_analysis(db, 1) > 0);
+
+  AdApplication *app = ad_application_new();
+  g_application_set_flags(G_APPLICATION(app), G_APPLICATION_NON_UNIQUE);
+  AD_CHECK(g_application_register(G_APPLICATION(app), NULL, NULL));
+  AdWindow *win = ad_window_new(app);
+  gtk_window_set_default_size(GTK_WINDOW(win), 1200, 900);
+  gtk_widget_show(GTK_WIDGET(win));
+  g_autoptr(GFile) file = g_file_new_for_path(path);
+  ad_window_open_file(win, file);
+  AD_CHECK(spin_until_level(win, "patients", 10.0));
+  AD_CHECK(ad_window_show_session(win, 1));
+  AdSessionPage *page = ad_window_get_session_page(win);
+  ad_session_page_show_step(page, AD_STEP_REPORT);
+  AdReportScreen *screen = AD_REPORT_SCREEN(find_type(GTK_WIDGET(win), AD_TYPE_REPORT_SCREEN));
+  AD_CHECK(screen != NULL);
+  if (!screen)
+    return;
+  spin_for(0.3);
+  guint n0 = ad_report_screen_get_n_pages(screen);
+  AD_CHECK_MSG(n0 >= 3, "%u pages", n0);
+  AD_CHECK(ad_report_screen_get_message(screen) == NULL);
+
+  /* The preview draws a page: not just the background. */
+  int w = gtk_widget_get_allocated_width(GTK_WIDGET(win));
+  int h = gtk_widget_get_allocated_height(GTK_WIDGET(win));
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  cairo_t *cr = cairo_create(s);
+  gtk_widget_draw(GTK_WIDGET(win), cr);
+  cairo_destroy(cr);
+  const char *dir = g_getenv("ARTEFACTS");
+  g_autofree char *png = g_build_filename(dir ? dir : ".", "window-report.png", NULL);
+  AD_CHECK(cairo_surface_write_to_png(s, png) == CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(s);
+  const unsigned char *px = cairo_image_surface_get_data(s);
+  int stride = cairo_image_surface_get_stride(s), white = 0, dark = 0;
+  for (int y = 0; y < h; y += 2)
+    for (int x = 0; x < w; x += 2) {
+      guint32 p = *(const guint32 *)(const void *)(px + y * stride + 4 * x);
+      int sum = (int)((p >> 16) & 255) + (int)((p >> 8) & 255) + (int)(p & 255);
+      white += sum == 765;
+      dark += sum < 200;
+    }
+  cairo_surface_destroy(s);
+  AD_CHECK_MSG(white > w * h / 40 && dark > 200, "white %d, dark %d samples", white, dark);
+
+  /* Navigation clamps. */
+  ad_report_screen_set_page(screen, 1);
+  AD_CHECK(ad_report_screen_get_page(screen) == 1);
+  ad_report_screen_set_page(screen, 999);
+  AD_CHECK(ad_report_screen_get_page(screen) == n0 - 1);
+
+  /* Recommendations typed are saved with the session, and a long text
+   * breaks across pages. */
+  GtkWidget *tv = find_type(GTK_WIDGET(screen), GTK_TYPE_TEXT_VIEW);
+  AD_CHECK(GTK_IS_TEXT_VIEW(tv));
+  GString *rec = g_string_new(NULL);
+  for (int i = 1; i <= 60; i++)
+    g_string_append_printf(rec, "Paragraph %d: fit a steering knob on the left side of the "
+                                "wheel and a push-pull hand control for the brake.\n", i);
+  gtk_text_buffer_set_text(gtk_text_view_get_buffer(GTK_TEXT_VIEW(tv)), rec->str, -1);
+  spin_for(1.5);
+  {
+    g_autoptr(AdSession) sess = ad_session_get(db, 1, NULL);
+    AD_CHECK(sess && g_strcmp0(sess->recommendations, rec->str) == 0);
+  }
+  AD_CHECK(find_label_with(GTK_WIDGET(screen), "All changes saved") != NULL);
+  guint n1 = ad_report_screen_get_n_pages(screen);
+  AD_CHECK_MSG(n1 >= n0 + 1, "%u pages with the long text, %u without", n1, n0);
+
+  /* Print… through GtkPrintOperation, exported to a file. */
+  g_autofree char *printed = g_build_filename(tmp_dir, "printed.pdf", NULL);
+  g_autoptr(GError) err = NULL;
+  GtkPrintOperationResult r =
+      ad_report_screen_print(screen, GTK_PRINT_OPERATION_ACTION_EXPORT, printed, &err);
+  AD_CHECK_MSG(r == GTK_PRINT_OPERATION_RESULT_APPLY, "%s", err ? err->message : "");
+  g_autofree char *info = tool("pdfinfo", printed);
+  g_autofree char *keep = g_build_filename(dir ? dir : ".", "report-printed.pdf", NULL);
+  g_autofree char *copy_cmd = g_strdup_printf("cp '%s' '%s'", printed, keep);
+  AD_CHECK(system(copy_cmd) == 0);
+  AD_CHECK(info != NULL);
+  AD_CHECK_MSG(pdf_pages(info) == (int)n1, "%d pages printed, %u shown", pdf_pages(info), n1);
+  AD_CHECK(info && strstr(info, "841.89 pts (A4)"));
+  g_autofree char *text = tool("pdftotext", printed);
+  AD_CHECK(text && strstr(text, "Demo Giulia Ferrari"));
+  AD_CHECK(text && strstr(text, "Paragraph 1:") && strstr(text, "Paragraph 60:"));
+  for (size_t i = 0; i < G_N_ELEMENTS(peaks); i++)
+    AD_CHECK_MSG(text && strstr(text, peaks[i].printed), "'%s' not printed", peaks[i].printed);
+  g_autofree char *last = g_strdup_printf("Page %u of %u", n1, n1);
+  AD_CHECK(text && strstr(text, last));
+
+  /* Export PDF…: the file is recorded with its SHA-256. */
+  g_autofree char *exported = g_build_filename(tmp_dir, "exported.pdf", NULL);
+  g_clear_error(&err);
+  AD_CHECK_MSG(ad_report_screen_export_pdf(screen, exported, &err), "%s",
+               err ? err->message : "");
+  g_autoptr(GPtrArray) reports = ad_report_list(db, 1, NULL);
+  AD_CHECK(reports && reports->len == 1);
+  if (reports && reports->len == 1) {
+    const AdReport *rep = reports->pdata[0];
+    g_autofree char *sha = ad_file_sha256(exported, NULL);
+    AD_CHECK(g_strcmp0(rep->file_path, exported) == 0);
+    AD_CHECK(g_strcmp0(rep->file_sha256, sha) == 0);
+  }
+  g_autofree char *einfo = tool("pdfinfo", exported);
+  AD_CHECK(pdf_pages(einfo) == (int)n1);
+  AD_CHECK(ad_session_page_get_step_state(page, AD_STEP_REPORT) == AD_STEP_STATE_DONE);
+
+  /* A missing logo is named on the screen; the report is still made. */
+  g_autoptr(GSettings) settings = g_settings_new(APP_ID);
+  g_autofree char *logo = g_build_filename(tmp_dir, "missing-logo.png", NULL);
+  g_settings_set_string(settings, AD_SETTINGS_WORKSHOP_LOGO, logo);
+  AD_CHECK(ad_window_show_session(win, 1));
+  spin_for(0.2);
+  AD_CHECK(ad_report_screen_get_n_pages(screen) == n1);
+  AD_CHECK_MSG(find_label_with(GTK_WIDGET(screen), logo) != NULL, "the logo %s is not named",
+               logo);
+  g_settings_set_string(settings, AD_SETTINGS_WORKSHOP_LOGO, "");
+
+  /* A session without analysis: no pages, a message that says why. */
+  AD_CHECK(ad_window_show_session(win, 2));
+  spin_for(0.2);
+  AD_CHECK(ad_report_screen_get_n_pages(screen) == 0);
+  const char *msg = ad_report_screen_get_message(screen);
+  AD_CHECK_MSG(msg && strstr(msg, "has no analysis yet"), "%s", msg ? msg : "(none)");
+  g_clear_error(&err);
+  AD_CHECK(ad_report_screen_print(screen, GTK_PRINT_OPERATION_ACTION_EXPORT, printed, &err) ==
+           GTK_PRINT_OPERATION_RESULT_ERROR);
+  g_string_free(rec, TRUE);
+  gtk_widget_destroy(GTK_WIDGET(win));
+  spin_for(0.1);
+  g_object_unref(app);
+}
+
+int main(int argc, char **argv)
+{
+  gtk_test_init(&argc, &argv, NULL);
+  tmp_dir = g_dir_make_tmp("armdyn-report-XXXXXX", NULL);
+  g_setenv("XDG_DATA_HOME", tmp_dir, TRUE);
+  g_setenv("XDG_CONFIG_HOME", tmp_dir, TRUE);
+  AD_TEST_RUN(test_report_screen);
+  return ad_test_finish();
+}
