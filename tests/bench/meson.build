@@ -31,6 +31,10 @@ bench_app_startup = executable('bench-app-startup', 'bench-app-startup.c',
   install: false)
 bench_targets += bench_app_startup
 
+# report: the PDF report of the demo session (goal <= 1 s)
+bench_targets += executable('bench-report', 'bench_report.c',
+  dependencies: [report_render_dep])
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif
