@@ -397,6 +397,11 @@ static void paginate_table(Cursor *c, guint i, const AdFlowTable *t)
     int last = first;
     while (last < n && c->y + rows_height(t, first, last + 1) <= c->f->height)
       last++;
+    /* No lone row at either end of a break (tables of four rows or more). */
+    if (last < n && n >= 4 && last - first < 2 && c->y > 0)
+      last = first;
+    else if (last < n && n - last == 1 && last - first > 2)
+      last--;
     if (last == first && n > 0 && c->y > 0) {
       new_page(c);
       continue;
