@@ -30,6 +30,14 @@ ui_sources = files(
   'shell/ad-worker-bar.c',
 )
 
+# results: the plot widget and the Results screen
+ui_sources += files(
+  'widgets/ad-plot-view.c',
+  'results/ad-results-data.c',
+  'results/ad-results-screen.c',
+  'results/ad-results-tables.c',
+)
+
 # The generated resource bundle is one long string literal: pedantic C
 # warns about its length, so it builds apart with that one warning off.
 ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
@@ -38,14 +46,14 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell')],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'results')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep],
+  dependencies: [gtk_dep, db_dep, render_dep],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell'),
-  dependencies: [gtk_dep, db_dep])
+  include_directories: include_directories('.', 'shell', 'widgets', 'results'),
+  dependencies: [gtk_dep, db_dep, render_dep])

@@ -187,6 +187,22 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
       v[i] = a->valid[i] ? a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] : (double)NAN;
     ad_analysis_record_add_series(r, angles[j], "rad", t0, rate, v, n);
   }
+  /* The clinical net joint moments (joint_moments.h), as the Results
+   * screen and the report show them (ui/render/ad-arm-plots.c). */
+  static const char *const moments[7] = {
+    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
+    "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
+    "wrist_radial_dev_moment"};
+  for (int j = 0; j < 7; j++) {
+    for (size_t i = 0; i < n; i++) {
+      const AdJointMoments *mo = &a->moments[i];
+      double m[7] = {mo->shoulder_flexion, mo->shoulder_abduction, mo->shoulder_int_rotation,
+                     mo->elbow_flexion, mo->elbow_pronation, mo->wrist_flexion,
+                     mo->wrist_radial_dev};
+      v[i] = a->valid[i] ? m[j] : (double)NAN;
+    }
+    ad_analysis_record_add_series(r, moments[j], "N.m", t0, rate, v, n);
+  }
   for (size_t i = 0; i < n; i++)
     v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
   ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);

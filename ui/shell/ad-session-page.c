@@ -9,6 +9,7 @@
 #include "ad-session-page.h"
 
 #include "ad-format.h"
+#include "ad-results-screen.h"
 #include "ad-session-state.h"
 #include "ad-step-screen.h"
 
@@ -50,7 +51,7 @@ static const StepInfo steps[AD_N_STEPS] = {
                              "of every trial, then the plots of joint angles, torques, hand "
                              "speed and workspace, with the peak values and the percentage "
                              "of normative strength."),
-                          N_("Needs a static and a dynamic trial")},
+                          N_("Needs a static and a dynamic trial"), ad_results_screen_new},
     [AD_STEP_REPORT] = {"report", N_("Report"), "x-office-document-symbolic",
                         N_("A preview of the printed report for the patient file and for the "
                            "choice of driving aids, your recommendations, Print… and "

@@ -1,0 +1,249 @@
+/* ad-results-data.c — the Results screen's data (see ad-results-data.h):
+ * stored analyses → plot views and peak rows. Series names are those of
+ * app/cli/cli-db-store.c, through the table of ui/render/ad-arm-plots.c.
+ */
+#include "config.h"
+
+#include "ad-results-data.h"
+
+#include "ad-format.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <string.h>
+
+void ad_results_trial_free(AdResultsTrial *t)
+{
+  if (!t)
+    return;
+  g_free(t->session_date);
+  g_free(t->label);
+  g_free(t->kind_key);
+  ad_analysis_record_free(t->rec);
+  g_free(t);
+}
+
+/* "Reach forward 2" and "reach forward 1" are the same kind of trial. */
+static char *kind_key(const char *label)
+{
+  g_autofree char *s = g_utf8_casefold(label, -1);
+  g_strchomp(s);
+  gsize n = strlen(s);
+  while (n > 0 && (g_ascii_isdigit(s[n - 1]) || s[n - 1] == ' ' || s[n - 1] == '#'))
+    n--;
+  return g_strndup(s, n ? n : strlen(s));
+}
+
+static gboolean load_session(AdDb *db, const AdSession *s, GPtrArray *out, GError **error)
+{
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, s->id, error);
+  if (!trials)
+    return FALSE;
+  int n_dynamic = 0;
+  for (guint i = 0; i < trials->len; i++) {
+    const AdTrial *t = g_ptr_array_index(trials, i);
+    if (t->kind != AD_TRIAL_DYNAMIC)
+      continue;
+    n_dynamic++;
+    GPtrArray *list = ad_analysis_list(db, t->id, error);
+    if (!list)
+      return FALSE;
+    gint64 id = list->len ? ((AdAnalysisRecord *)g_ptr_array_index(list, 0))->id : 0;
+    g_ptr_array_unref(list);
+    if (!id)
+      continue;
+    AdAnalysisRecord *rec = ad_analysis_get(db, id, error);
+    if (!rec)
+      return FALSE;
+    AdResultsTrial *r = g_new0(AdResultsTrial, 1);
+    r->trial_id = t->id;
+    r->session_id = s->id;
+    r->session_date = g_strdup(s->date);
+    /* TRANSLATORS: a dynamic trial without a label; %d counts them from 1 */
+    r->label = t->label && *t->label ? g_strdup(t->label)
+                                     : g_strdup_printf(_("Trial %d"), n_dynamic);
+    r->kind_key = kind_key(r->label);
+    r->rec = rec;
+    g_ptr_array_add(out, r);
+  }
+  return TRUE;
+}
+
+static gint by_date(gconstpointer a, gconstpointer b)
+{
+  const AdSession *x = *(AdSession *const *)a, *y = *(AdSession *const *)b;
+  int c = g_strcmp0(x->date, y->date);
+  return c ? c : (x->id > y->id) - (x->id < y->id);
+}
+
+GPtrArray *ad_results_load(AdDb *db, gint64 session_id, gboolean whole_patient,
+                           GError **error)
+{
+  g_autoptr(AdSession) s = ad_session_get(db, session_id, error);
+  if (!s)
+    return NULL;
+  GPtrArray *out = g_ptr_array_new_with_free_func((GDestroyNotify)ad_results_trial_free);
+  g_autoptr(GPtrArray) sessions = NULL;
+  if (whole_patient) {
+    sessions = ad_session_list(db, s->patient_id, error);
+    if (!sessions) {
+      g_ptr_array_unref(out);
+      return NULL;
+    }
+    g_ptr_array_sort(sessions, by_date);
+  }
+  gboolean ok = TRUE;
+  if (sessions)
+    for (guint i = 0; ok && i < sessions->len; i++)
+      ok = load_session(db, g_ptr_array_index(sessions, i), out, error);
+  else
+    ok = load_session(db, s, out, error);
+  if (!ok) {
+    g_ptr_array_unref(out);
+    return NULL;
+  }
+  return out;
+}
+
+const AdSeries *ad_results_series(const AdAnalysisRecord *r, const char *name)
+{
+  for (guint i = 0; r && i < r->series->len; i++) {
+    const AdSeries *s = g_ptr_array_index(r->series, i);
+    if (g_strcmp0(s->name, name) == 0)
+      return s;
+  }
+  return NULL;
+}
+
+static double *scaled(const AdSeries *s, double k)
+{
+  double *v = g_new(double, s->n_samples ? s->n_samples : 1);
+  for (gsize i = 0; i < s->n_samples; i++)
+    v[i] = s->samples[i] * k;
+  return v;
+}
+
+static gsize count_found(AdArmPlotKind k, const AdAnalysisRecord *r)
+{
+  gsize nq, found = 0;
+  const AdArmQuantity *q = ad_arm_plot_quantities(k, &nq);
+  for (gsize i = 0; i < nq; i++)
+    found += ad_results_series(r, q[i].series) != NULL;
+  return found;
+}
+
+static void set_labels(AdPlotView *v, AdArmPlotKind k)
+{
+  AdPlot p = ad_arm_plot_new(k);
+  ad_plot_view_set_labels(v, p.title, p.x_label, p.y_label, p.empty_text);
+}
+
+AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnalysisRecord *r)
+{
+  ad_plot_view_clear(v);
+  if (k == AD_ARM_PLOT_MOMENTS && count_found(k, r) == 0 &&
+      count_found(AD_ARM_PLOT_TORQUES, r) > 0)
+    k = AD_ARM_PLOT_TORQUES;
+  gsize nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(k, &nq);
+  if (k == AD_ARM_PLOT_WORKSPACE) {
+    AdWorkspace ws = ad_arm_workspace_new();
+    ws.show_shoulder = FALSE; /* the store keeps lab coordinates */
+    ad_plot_view_set_workspace_mode(v, TRUE);
+    ad_plot_view_set_workspace_words(v, &ws);
+    ad_plot_view_set_labels(v, ws.title, NULL, NULL, ws.empty_text);
+    const AdSeries *c[3];
+    for (int i = 0; i < 3; i++)
+      if (!(c[i] = ad_results_series(r, q[i].series)))
+        return k;
+    gsize n = MIN(c[0]->n_samples, MIN(c[1]->n_samples, c[2]->n_samples));
+    double *xyz = g_new(double, 3 * (n ? n : 1));
+    for (gsize j = 0; j < n; j++)
+      for (int i = 0; i < 3; i++)
+        xyz[3 * j + (gsize)i] = c[i]->samples[j] * q[i].series_scale;
+    ad_plot_view_add_path(v, _("Hand path"), c[0]->t0_s, c[0]->rate_hz, xyz, n, AD_COLOR_BLUE,
+                          AD_LINE_SOLID);
+    ad_plot_view_set_hull(v, xyz, n);
+    g_free(xyz);
+    return k;
+  }
+  ad_plot_view_set_workspace_mode(v, FALSE);
+  set_labels(v, k);
+  for (gsize i = 0; i < nq; i++) {
+    const AdSeries *s = ad_results_series(r, q[i].series);
+    if (!s)
+      continue;
+    g_autofree double *y = scaled(s, q[i].series_scale);
+    AdColor color;
+    AdLineStyle style;
+    ad_arm_plot_style(i, &color, &style);
+    ad_plot_view_add_series(v, ad_arm_label(&q[i]), s->t0_s, s->rate_hz, y, s->n_samples, color,
+                            style);
+  }
+  return k;
+}
+
+void ad_results_fill_compare(AdPlotView *v, AdArmPlotKind k, const AdArmQuantity *q,
+                             GPtrArray *trials)
+{
+  ad_plot_view_clear(v);
+  ad_plot_view_set_workspace_mode(v, FALSE);
+  AdPlot p = ad_arm_plot_new(k);
+  ad_plot_view_set_labels(v, ad_arm_label(q), p.x_label, p.y_label, p.empty_text);
+  for (guint i = 0; trials && i < trials->len; i++) {
+    const AdResultsTrial *t = g_ptr_array_index(trials, i);
+    const AdSeries *s = ad_results_series(t->rec, q->series);
+    if (!s)
+      continue;
+    g_autofree double *y = scaled(s, q->series_scale);
+    g_autofree char *date = ad_format_date(t->session_date);
+    /* TRANSLATORS: legend of a trial in a comparison: session date · trial label */
+    g_autofree char *label = g_strdup_printf(_("%s · %s"), date, t->label);
+    ad_plot_view_add_series(v, label, s->t0_s, s->rate_hz, y, s->n_samples,
+                            ad_color_for_index(i), ad_line_style_for_index(i));
+  }
+}
+
+void ad_results_peak_clear(AdResultsPeak *p)
+{
+  g_free(p->quantity);
+  g_free(p->norm_source);
+}
+
+gboolean ad_results_series_peak(const AdAnalysisRecord *r, const char *name, double scale,
+                                double *value, double *at_s)
+{
+  const AdSeries *s = ad_results_series(r, name);
+  gboolean any = FALSE;
+  for (gsize i = 0; s && i < s->n_samples; i++) {
+    double v = s->samples[i] * scale;
+    if (isfinite(v) && (!any || fabs(v) > fabs(*value))) {
+      *value = v;
+      *at_s = s->t0_s + (double)i / s->rate_hz;
+      any = TRUE;
+    }
+  }
+  return any;
+}
+
+GArray *ad_results_peaks(const AdAnalysisRecord *r)
+{
+  GArray *out = g_array_new(FALSE, TRUE, sizeof(AdResultsPeak));
+  g_array_set_clear_func(out, (GDestroyNotify)ad_results_peak_clear);
+  AdArmPlotKind k = count_found(AD_ARM_PLOT_MOMENTS, r) ? AD_ARM_PLOT_MOMENTS
+                                                          : AD_ARM_PLOT_TORQUES;
+  AdArmPlotKind kinds[2] = {k, AD_ARM_PLOT_SPEED};
+  for (int j = 0; j < 2; j++) {
+    gsize nq;
+    const AdArmQuantity *q = ad_arm_plot_quantities(kinds[j], &nq);
+    for (gsize i = 0; i < nq; i++) {
+      AdResultsPeak p = {.percent_of_norm = NAN};
+      if (!ad_results_series_peak(r, q[i].series, q[i].series_scale, &p.value, &p.at_s))
+        continue;
+      p.quantity = g_strdup(ad_arm_label(&q[i]));
+      p.unit = kinds[j] == AD_ARM_PLOT_SPEED ? "m/s" : "N·m";
+      g_array_append_val(out, p);
+    }
+  }
+  return out;
+}

@@ -1,0 +1,67 @@
+/* ad-results-data.h — what the Results screen shows, read from the store
+ * (ui/results): the trials that have a stored analysis (the newest one of
+ * each), for one session or for every session of the patient, and the
+ * plots and peak values made of their series. No widget here: the screen
+ * (ad-results-screen.c) only lays these out.
+ */
+#ifndef AD_RESULTS_DATA_H
+#define AD_RESULTS_DATA_H
+
+#include "ad-arm-plots.h"
+#include "ad-plot-view.h"
+#include "armdyn-db.h"
+
+G_BEGIN_DECLS
+
+typedef struct {
+  gint64 trial_id;
+  gint64 session_id;
+  char *session_date;     /* ISO "YYYY-MM-DD" */
+  char *label;            /* the trial's label, or "Trial N" (translated) */
+  char *kind_key;         /* the label without trailing digits, folded: same kind */
+  AdAnalysisRecord *rec;  /* the newest analysis, with its series and peaks */
+} AdResultsTrial;
+
+void ad_results_trial_free(AdResultsTrial *t);
+
+/* Dynamic trials of session_id (or of every session of the patient when
+ * whole_patient) with an analysis, in session date then creation order:
+ * new array of AdResultsTrial* (owned). */
+GPtrArray *ad_results_load(AdDb *db, gint64 session_id, gboolean whole_patient,
+                           GError **error);
+
+/* The series called `name`, or NULL. */
+const AdSeries *ad_results_series(const AdAnalysisRecord *r, const char *name);
+
+/* Fills a plot view with plot k of one analysis (display units). For
+ * moments, falls back to the torque components when the store has no
+ * clinical moments. Returns the kind actually drawn. */
+AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnalysisRecord *r);
+
+/* One quantity of several trials, one series per trial, labelled
+ * "date · trial"; `q` from ad_arm_plot_quantities(). */
+void ad_results_fill_compare(AdPlotView *v, AdArmPlotKind k, const AdArmQuantity *q,
+                             GPtrArray *trials);
+
+/* A row of the peak table: the largest |value| of a quantity. */
+typedef struct {
+  char *quantity;   /* translated label */
+  double value;     /* display unit */
+  double at_s;      /* s */
+  const char *unit; /* display unit symbol, static */
+  double percent_of_norm; /* NaN when no norm */
+  char *norm_source;      /* NULL when no norm */
+} AdResultsPeak;
+
+void ad_results_peak_clear(AdResultsPeak *p);
+/* Peaks of the clinical moments (or torques) and of the hand speed:
+ * new GArray of AdResultsPeak (clear func set). */
+GArray *ad_results_peaks(const AdAnalysisRecord *r);
+/* Peak |value| of series `name` scaled by `scale`; FALSE without a
+ * finite sample. */
+gboolean ad_results_series_peak(const AdAnalysisRecord *r, const char *name, double scale,
+                                double *value, double *at_s);
+
+G_END_DECLS
+
+#endif

@@ -1,0 +1,401 @@
+/* ad-results-screen.c — the Results screen (see ad-results-screen.h).
+ * Lays out the plot views and tables that ad-results-data.c and
+ * ad-results-tables.c fill from the store; computes nothing itself.
+ */
+#include "config.h"
+
+#include "ad-results-screen.h"
+
+#include "ad-results-data.h"
+#include "ad-results-tables.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+enum { PLOT_ANGLES, PLOT_MOMENTS, PLOT_SPEED, PLOT_WORKSPACE, N_PLOTS };
+static const AdArmPlotKind plot_kind[N_PLOTS] = {AD_ARM_PLOT_ANGLES, AD_ARM_PLOT_MOMENTS,
+                                                 AD_ARM_PLOT_SPEED, AD_ARM_PLOT_WORKSPACE};
+
+struct _AdResultsScreen {
+  GtkBox parent_instance;
+  GtkStack *stack;          /* "empty" | "results" */
+  GtkStack *views;          /* "trial" | "compare" */
+  GtkComboBoxText *trial_combo;
+  GtkComboBoxText *quantity_combo;
+  GtkComboBoxText *scope_combo;
+  AdPlotView *plot[N_PLOTS];
+  AdPlotView *compare_plot;
+  AdResultsTables tables;
+  AdDb *db;                 /* transfer none, between load and unload */
+  gint64 session_id;
+  GPtrArray *trials;        /* of AdResultsTrial*: this session's */
+  GPtrArray *patient_trials;/* of AdResultsTrial*: every session's, loaded on demand */
+  gint64 trial_id;
+  double cursor_t_s;
+  gboolean filling;         /* the trial list is being refilled */
+};
+
+static void step_screen_iface_init(AdStepScreenInterface *iface);
+
+G_DEFINE_FINAL_TYPE_WITH_CODE(AdResultsScreen, ad_results_screen, GTK_TYPE_BOX,
+                              G_IMPLEMENT_INTERFACE(AD_TYPE_STEP_SCREEN, step_screen_iface_init))
+
+enum { PROP_0, PROP_CURSOR_TIME, PROP_TRIAL_ID, N_PROPS };
+static GParamSpec *props[N_PROPS];
+
+static const AdResultsTrial *find_trial(GPtrArray *a, gint64 id)
+{
+  for (guint i = 0; a && i < a->len; i++)
+    if (((AdResultsTrial *)g_ptr_array_index(a, i))->trial_id == id)
+      return g_ptr_array_index(a, i);
+  return NULL;
+}
+
+/* ---- compare ---------------------------------------------------------- */
+
+static void refresh_compare(AdResultsScreen *self)
+{
+  const char *qid = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->quantity_combo));
+  const char *scope = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->scope_combo));
+  const AdResultsTrial *current = find_trial(self->trials, self->trial_id);
+  if (!qid || !scope || !current)
+    return;
+  int k = 0, i = 0;
+  if (sscanf(qid, "%d:%d", &k, &i) != 2)
+    return;
+  gsize nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities((AdArmPlotKind)k, &nq);
+  if (i < 0 || (gsize)i >= nq)
+    return;
+  g_autoptr(GPtrArray) chosen = g_ptr_array_new();
+  GPtrArray *source = self->trials;
+  gboolean same_kind = g_strcmp0(scope, "patient") == 0;
+  if (same_kind) {
+    if (!self->patient_trials && self->db) {
+      g_autoptr(GError) error = NULL;
+      self->patient_trials = ad_results_load(self->db, self->session_id, TRUE, &error);
+      if (!self->patient_trials)
+        g_warning("results: %s", error->message);
+    }
+    source = self->patient_trials;
+  }
+  for (guint j = 0; source && j < source->len; j++) {
+    AdResultsTrial *t = g_ptr_array_index(source, j);
+    if (!same_kind || g_strcmp0(t->kind_key, current->kind_key) == 0)
+      g_ptr_array_add(chosen, t);
+  }
+  ad_results_fill_compare(self->compare_plot, (AdArmPlotKind)k, &q[i], chosen);
+  ad_results_tables_fill_compare(&self->tables, &q[i], chosen);
+}
+
+/* ---- one trial -------------------------------------------------------- */
+
+gboolean ad_results_screen_show_trial(AdResultsScreen *self, gint64 trial_id)
+{
+  g_return_val_if_fail(AD_IS_RESULTS_SCREEN(self), FALSE);
+  const AdResultsTrial *t = find_trial(self->trials, trial_id);
+  if (!t)
+    return FALSE;
+  if (self->trial_id != trial_id) {
+    self->trial_id = trial_id;
+    g_autofree char *id = g_strdup_printf("%" G_GINT64_FORMAT, trial_id);
+    gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->trial_combo), id);
+    for (int p = 0; p < N_PLOTS; p++)
+      ad_results_fill_plot(self->plot[p], plot_kind[p], t->rec);
+    ad_results_tables_fill(&self->tables, t->rec);
+    refresh_compare(self);
+    g_object_notify_by_pspec(G_OBJECT(self), props[PROP_TRIAL_ID]);
+  }
+  return TRUE;
+}
+
+gint64 ad_results_screen_get_trial_id(AdResultsScreen *self)
+{
+  g_return_val_if_fail(AD_IS_RESULTS_SCREEN(self), 0);
+  return self->trial_id;
+}
+
+static void on_trial_changed(GtkComboBox *combo, AdResultsScreen *self)
+{
+  const char *id = gtk_combo_box_get_active_id(combo);
+  if (id && !self->filling)
+    ad_results_screen_show_trial(self, g_ascii_strtoll(id, NULL, 10));
+}
+
+static void on_compare_changed(GtkComboBox *combo, AdResultsScreen *self)
+{
+  refresh_compare(self);
+}
+
+/* ---- load / unload ---------------------------------------------------- */
+
+static void clear(AdResultsScreen *self)
+{
+  g_clear_pointer(&self->trials, g_ptr_array_unref);
+  g_clear_pointer(&self->patient_trials, g_ptr_array_unref);
+  self->trial_id = 0;
+  self->filling = TRUE;
+  gtk_combo_box_text_remove_all(self->trial_combo);
+  self->filling = FALSE;
+  for (int p = 0; p < N_PLOTS; p++)
+    ad_plot_view_clear(self->plot[p]);
+  ad_plot_view_clear(self->compare_plot);
+  ad_results_tables_clear(&self->tables);
+}
+
+static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError **error)
+{
+  AdResultsScreen *self = AD_RESULTS_SCREEN(screen);
+  clear(self);
+  self->db = db;
+  self->session_id = session_id;
+  self->trials = ad_results_load(db, session_id, FALSE, error);
+  if (!self->trials)
+    return FALSE;
+  self->filling = TRUE;
+  for (guint i = 0; i < self->trials->len; i++) {
+    const AdResultsTrial *t = g_ptr_array_index(self->trials, i);
+    g_autofree char *id = g_strdup_printf("%" G_GINT64_FORMAT, t->trial_id);
+    gtk_combo_box_text_append(self->trial_combo, id, t->label);
+  }
+  self->filling = FALSE;
+  gboolean any = self->trials->len > 0;
+  gtk_stack_set_visible_child_name(self->stack, any ? "results" : "empty");
+  if (any)
+    ad_results_screen_show_trial(
+        self, ((AdResultsTrial *)g_ptr_array_index(self->trials, 0))->trial_id);
+  return TRUE;
+}
+
+static void unload(AdStepScreen *screen)
+{
+  AdResultsScreen *self = AD_RESULTS_SCREEN(screen);
+  clear(self);
+  self->db = NULL;
+  self->session_id = 0;
+  gtk_stack_set_visible_child_name(self->stack, "empty");
+}
+
+static void step_screen_iface_init(AdStepScreenInterface *iface)
+{
+  iface->load = load;
+  iface->unload = unload;
+}
+
+/* ---- cursor ----------------------------------------------------------- */
+
+double ad_results_screen_get_cursor_time(AdResultsScreen *self)
+{
+  g_return_val_if_fail(AD_IS_RESULTS_SCREEN(self), NAN);
+  return self->cursor_t_s;
+}
+
+void ad_results_screen_set_cursor_time(AdResultsScreen *self, double t_s)
+{
+  g_return_if_fail(AD_IS_RESULTS_SCREEN(self));
+  if (self->cursor_t_s == t_s || (isnan(self->cursor_t_s) && isnan(t_s)))
+    return;
+  self->cursor_t_s = t_s;
+  g_object_notify_by_pspec(G_OBJECT(self), props[PROP_CURSOR_TIME]);
+}
+
+void ad_results_screen_show_view(AdResultsScreen *self, const char *view)
+{
+  g_return_if_fail(AD_IS_RESULTS_SCREEN(self));
+  gtk_stack_set_visible_child_name(self->views, view);
+}
+
+static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
+{
+  AdResultsScreen *self = AD_RESULTS_SCREEN(o);
+  switch (id) {
+  case PROP_CURSOR_TIME:
+    g_value_set_double(v, self->cursor_t_s);
+    break;
+  case PROP_TRIAL_ID:
+    g_value_set_int64(v, self->trial_id);
+    break;
+  default:
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
+  }
+}
+
+static void set_property(GObject *o, guint id, const GValue *v, GParamSpec *ps)
+{
+  if (id == PROP_CURSOR_TIME)
+    ad_results_screen_set_cursor_time(AD_RESULTS_SCREEN(o), g_value_get_double(v));
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
+}
+
+static void dispose(GObject *o)
+{
+  AdResultsScreen *self = AD_RESULTS_SCREEN(o);
+  g_clear_pointer(&self->trials, g_ptr_array_unref);
+  g_clear_pointer(&self->patient_trials, g_ptr_array_unref);
+  G_OBJECT_CLASS(ad_results_screen_parent_class)->dispose(o);
+}
+
+static void ad_results_screen_class_init(AdResultsScreenClass *klass)
+{
+  GObjectClass *oc = G_OBJECT_CLASS(klass);
+  oc->dispose = dispose;
+  oc->get_property = get_property;
+  oc->set_property = set_property;
+  props[PROP_CURSOR_TIME] = g_param_spec_double(
+      "cursor-time", "Cursor time", "Time cursor shared by the plots, s; NaN for none",
+      -G_MAXDOUBLE, G_MAXDOUBLE, 0,
+      G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  props[PROP_TRIAL_ID] = g_param_spec_int64("trial-id", "Trial id", "The trial shown, 0 for none",
+                                            0, G_MAXINT64, 0,
+                                            G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  g_object_class_install_properties(oc, N_PROPS, props);
+  gtk_widget_class_set_css_name(GTK_WIDGET_CLASS(klass), "results");
+}
+
+/* ---- building --------------------------------------------------------- */
+
+static GtkWidget *empty_state(void)
+{
+  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 12);
+  gtk_widget_set_valign(box, GTK_ALIGN_CENTER);
+  gtk_widget_set_halign(box, GTK_ALIGN_CENTER);
+  GtkWidget *icon = gtk_image_new_from_icon_name("applications-science-symbolic",
+                                                 GTK_ICON_SIZE_DIALOG);
+  gtk_image_set_pixel_size(GTK_IMAGE(icon), 96);
+  gtk_style_context_add_class(gtk_widget_get_style_context(icon), "dim-label");
+  GtkWidget *title = gtk_label_new(NULL);
+  g_autofree char *markup =
+      g_markup_printf_escaped("<span size='x-large' weight='bold'>%s</span>",
+                              _("No analysis yet"));
+  gtk_label_set_markup(GTK_LABEL(title), markup);
+  GtkWidget *text = gtk_label_new(
+      _("Digitise the static trial and at least one dynamic trial, then analyse them: the "
+        "plots of joint angles, moments, hand speed and workspace, and the peak values, "
+        "appear here."));
+  gtk_label_set_line_wrap(GTK_LABEL(text), TRUE);
+  gtk_label_set_max_width_chars(GTK_LABEL(text), 60);
+  gtk_label_set_justify(GTK_LABEL(text), GTK_JUSTIFY_CENTER);
+  gtk_style_context_add_class(gtk_widget_get_style_context(text), "dim-label");
+  gtk_container_add(GTK_CONTAINER(box), icon);
+  gtk_container_add(GTK_CONTAINER(box), title);
+  gtk_container_add(GTK_CONTAINER(box), text);
+  atk_object_set_name(gtk_widget_get_accessible(box), _("No analysis yet"));
+  return box;
+}
+
+static GtkWidget *labelled(const char *label, GtkWidget *w)
+{
+  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  GtkWidget *l = gtk_label_new_with_mnemonic(label);
+  gtk_label_set_mnemonic_widget(GTK_LABEL(l), w);
+  gtk_container_add(GTK_CONTAINER(box), l);
+  gtk_container_add(GTK_CONTAINER(box), w);
+  atk_object_set_name(gtk_widget_get_accessible(w), gtk_label_get_text(GTK_LABEL(l)));
+  return box;
+}
+
+static AdPlotView *new_plot(AdResultsScreen *self, const char *name, int height)
+{
+  AdPlotView *v = AD_PLOT_VIEW(ad_plot_view_new());
+  gtk_widget_set_size_request(GTK_WIDGET(v), 380, height);
+  gtk_widget_set_hexpand(GTK_WIDGET(v), TRUE);
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(v)), name);
+  g_object_bind_property(self, "cursor-time", v, "cursor-time",
+                         G_BINDING_BIDIRECTIONAL | G_BINDING_SYNC_CREATE);
+  return v;
+}
+
+static GtkWidget *trial_view(AdResultsScreen *self)
+{
+  GtkWidget *grid = gtk_grid_new();
+  gtk_grid_set_row_spacing(GTK_GRID(grid), 12);
+  gtk_grid_set_column_spacing(GTK_GRID(grid), 12);
+  g_object_set(grid, "margin", 12, NULL);
+  self->plot[PLOT_ANGLES] = new_plot(self, _("Joint angles plot"), 300);
+  self->plot[PLOT_MOMENTS] = new_plot(self, _("Net joint moments plot"), 300);
+  self->plot[PLOT_SPEED] = new_plot(self, _("Hand speed plot"), 300);
+  self->plot[PLOT_WORKSPACE] = new_plot(self, _("Workspace plot"), 300);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_ANGLES]), 0, 0, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_MOMENTS]), 1, 0, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_SPEED]), 0, 1, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_peak_widget(&self->tables), 1, 1, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 2, 2, 1);
+  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_control_widget(&self->tables), 0, 3, 2, 1);
+  GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
+  gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_NEVER,
+                                 GTK_POLICY_AUTOMATIC);
+  gtk_container_add(GTK_CONTAINER(scroll), grid);
+  return scroll;
+}
+
+static GtkWidget *compare_view(AdResultsScreen *self)
+{
+  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 12);
+  g_object_set(box, "margin", 12, NULL);
+  GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 18);
+  self->quantity_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
+  AdArmPlotKind kinds[3] = {AD_ARM_PLOT_MOMENTS, AD_ARM_PLOT_ANGLES, AD_ARM_PLOT_SPEED};
+  for (int j = 0; j < 3; j++) {
+    gsize nq;
+    const AdArmQuantity *q = ad_arm_plot_quantities(kinds[j], &nq);
+    AdPlot p = ad_arm_plot_new(kinds[j]);
+    for (gsize i = 0; i < nq; i++) {
+      g_autofree char *id = g_strdup_printf("%d:%d", (int)kinds[j], (int)i);
+      /* TRANSLATORS: a quantity to compare, e.g. "Elbow flexion — Net joint moments" */
+      g_autofree char *text = g_strdup_printf(_("%s — %s"), ad_arm_label(&q[i]), p.title);
+      gtk_combo_box_text_append(self->quantity_combo, id, text);
+    }
+  }
+  gtk_combo_box_set_active(GTK_COMBO_BOX(self->quantity_combo), 3); /* elbow flexion moment */
+  self->scope_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
+  gtk_combo_box_text_append(self->scope_combo, "session", _("Trials of this session"));
+  gtk_combo_box_text_append(self->scope_combo, "patient", _("This trial in every session"));
+  gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->scope_combo), "session");
+  gtk_container_add(GTK_CONTAINER(bar), labelled(_("_Quantity"), GTK_WIDGET(self->quantity_combo)));
+  gtk_container_add(GTK_CONTAINER(bar), labelled(_("_Trials"), GTK_WIDGET(self->scope_combo)));
+  g_signal_connect(self->quantity_combo, "changed", G_CALLBACK(on_compare_changed), self);
+  g_signal_connect(self->scope_combo, "changed", G_CALLBACK(on_compare_changed), self);
+  self->compare_plot = new_plot(self, _("Comparison plot"), 340);
+  gtk_widget_set_vexpand(GTK_WIDGET(self->compare_plot), TRUE);
+  gtk_container_add(GTK_CONTAINER(box), bar);
+  gtk_container_add(GTK_CONTAINER(box), GTK_WIDGET(self->compare_plot));
+  gtk_container_add(GTK_CONTAINER(box), ad_results_tables_compare_widget(&self->tables));
+  return box;
+}
+
+static void ad_results_screen_init(AdResultsScreen *self)
+{
+  self->cursor_t_s = NAN;
+  gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
+  ad_results_tables_init(&self->tables);
+  self->stack = GTK_STACK(gtk_stack_new());
+  gtk_widget_set_vexpand(GTK_WIDGET(self->stack), TRUE);
+  gtk_stack_add_named(self->stack, empty_state(), "empty");
+
+  GtkWidget *results = gtk_box_new(GTK_ORIENTATION_VERTICAL, 0);
+  GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 18);
+  g_object_set(bar, "margin-start", 12, "margin-end", 12, "margin-top", 12, NULL);
+  self->views = GTK_STACK(gtk_stack_new());
+  gtk_stack_set_transition_type(self->views, GTK_STACK_TRANSITION_TYPE_CROSSFADE);
+  gtk_stack_add_titled(self->views, trial_view(self), "trial", _("Trial"));
+  gtk_stack_add_titled(self->views, compare_view(self), "compare", _("Compare"));
+  GtkWidget *switcher = gtk_stack_switcher_new();
+  gtk_stack_switcher_set_stack(GTK_STACK_SWITCHER(switcher), self->views);
+  self->trial_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
+  g_signal_connect(self->trial_combo, "changed", G_CALLBACK(on_trial_changed), self);
+  gtk_container_add(GTK_CONTAINER(bar), labelled(_("T_rial"), GTK_WIDGET(self->trial_combo)));
+  gtk_box_pack_end(GTK_BOX(bar), switcher, FALSE, FALSE, 0);
+  gtk_container_add(GTK_CONTAINER(results), bar);
+  gtk_widget_set_vexpand(GTK_WIDGET(self->views), TRUE);
+  gtk_container_add(GTK_CONTAINER(results), GTK_WIDGET(self->views));
+  gtk_stack_add_named(self->stack, results, "results");
+  gtk_container_add(GTK_CONTAINER(self), GTK_WIDGET(self->stack));
+  gtk_widget_show_all(GTK_WIDGET(self->stack));
+  gtk_stack_set_visible_child_name(self->stack, "empty");
+}
+
+GtkWidget *ad_results_screen_new(void)
+{
+  return g_object_new(AD_TYPE_RESULTS_SCREEN, NULL);
+}

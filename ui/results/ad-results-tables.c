@@ -1,0 +1,172 @@
+/* ad-results-tables.c — the Results screen's tables (see
+ * ad-results-tables.h). Numbers and their units go through one
+ * translatable format each, so Italian gets its decimal comma.
+ */
+#include "config.h"
+
+#include "ad-results-tables.h"
+
+#include "ad-format.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+enum { PEAK_QUANTITY, PEAK_VALUE, PEAK_TIME, PEAK_PERCENT, PEAK_SOURCE, PEAK_N };
+enum { CTL_NAME, CTL_REACH, CTL_MARGIN, CTL_RATIO, CTL_LIMIT, CTL_N };
+enum { CMP_SESSION, CMP_TRIAL, CMP_PEAK, CMP_TIME, CMP_N };
+
+static GtkWidget *table(GtkListStore *store, const char *name, const char *const *titles, int n,
+                        int min_height)
+{
+  GtkWidget *view = gtk_tree_view_new_with_model(GTK_TREE_MODEL(store));
+  for (int c = 0; c < n; c++) {
+    GtkCellRenderer *r = gtk_cell_renderer_text_new();
+    if (c > 0 && c < n - 1)
+      g_object_set(r, "xalign", 1.0, NULL);
+    GtkTreeViewColumn *col =
+        gtk_tree_view_column_new_with_attributes(_(titles[c]), r, "text", c, NULL);
+    gtk_tree_view_column_set_expand(col, c == 0 || c == n - 1);
+    gtk_tree_view_append_column(GTK_TREE_VIEW(view), col);
+  }
+  atk_object_set_name(gtk_widget_get_accessible(view), name);
+  GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
+  gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(scroll), GTK_SHADOW_IN);
+  gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_AUTOMATIC,
+                                 GTK_POLICY_AUTOMATIC);
+  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(scroll), min_height);
+  gtk_scrolled_window_set_propagate_natural_height(GTK_SCROLLED_WINDOW(scroll), TRUE);
+  gtk_container_add(GTK_CONTAINER(scroll), view);
+  return scroll;
+}
+
+static GtkWidget *titled(const char *title, GtkWidget *child)
+{
+  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
+  GtkWidget *l = gtk_label_new(NULL);
+  g_autofree char *markup = g_markup_printf_escaped("<b>%s</b>", title);
+  gtk_label_set_markup(GTK_LABEL(l), markup);
+  gtk_label_set_xalign(GTK_LABEL(l), 0);
+  gtk_container_add(GTK_CONTAINER(box), l);
+  gtk_container_add(GTK_CONTAINER(box), child);
+  gtk_widget_set_vexpand(child, TRUE);
+  return box;
+}
+
+void ad_results_tables_init(AdResultsTables *t)
+{
+  t->peaks = gtk_list_store_new(PEAK_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
+                                G_TYPE_STRING, G_TYPE_STRING);
+  t->controls = gtk_list_store_new(CTL_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
+                                   G_TYPE_STRING, G_TYPE_STRING);
+  t->compare = gtk_list_store_new(CMP_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
+                                  G_TYPE_STRING);
+  static const char *const peak_titles[PEAK_N] = {N_("Quantity"), N_("Peak"), N_("At"),
+                                                  N_("% of norm"), N_("Norm")};
+  t->peak_widget = titled(_("Peak values"),
+                          table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 200));
+  g_object_unref(t->peaks);
+
+  static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
+                                                N_("Demand / capacity"), N_("Limiting joint")};
+  t->control_stack = GTK_STACK(gtk_stack_new());
+  GtkWidget *none = gtk_label_new(
+      _("No car control has been assessed for this trial. Controls are checked against the "
+        "workspace and the strength measured when the analysis is given a vehicle's "
+        "controls."));
+  gtk_label_set_line_wrap(GTK_LABEL(none), TRUE);
+  gtk_label_set_xalign(GTK_LABEL(none), 0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
+  gtk_stack_add_named(t->control_stack, none, "none");
+  gtk_stack_add_named(t->control_stack,
+                      table(t->controls, _("Car controls"), ctl_titles, CTL_N, 120), "table");
+  g_object_unref(t->controls);
+  t->control_widget = titled(_("Car controls"), GTK_WIDGET(t->control_stack));
+
+  static const char *const cmp_titles[CMP_N] = {N_("Session"), N_("Trial"), N_("Peak"),
+                                                N_("At")};
+  t->compare_widget = titled(_("Peak of each trial"),
+                             table(t->compare, _("Peak of each trial"), cmp_titles, CMP_N, 120));
+  g_object_unref(t->compare);
+}
+
+GtkWidget *ad_results_tables_peak_widget(AdResultsTables *t)
+{
+  return t->peak_widget;
+}
+
+GtkWidget *ad_results_tables_control_widget(AdResultsTables *t)
+{
+  return t->control_widget;
+}
+
+GtkWidget *ad_results_tables_compare_widget(AdResultsTables *t)
+{
+  return t->compare_widget;
+}
+
+void ad_results_tables_clear(AdResultsTables *t)
+{
+  gtk_list_store_clear(t->peaks);
+  gtk_list_store_clear(t->controls);
+  gtk_list_store_clear(t->compare);
+  gtk_stack_set_visible_child_name(t->control_stack, "none");
+}
+
+static char *format_value(double v, const char *unit)
+{
+  if (g_strcmp0(unit, "m/s") == 0)
+    /* TRANSLATORS: a speed in metres per second */
+    return g_strdup_printf(_("%.2f m/s"), v);
+  if (g_strcmp0(unit, "°") == 0)
+    /* TRANSLATORS: an angle in degrees */
+    return g_strdup_printf(_("%.1f°"), v);
+  /* TRANSLATORS: a moment in newton metres */
+  return g_strdup_printf(_("%.1f N·m"), v);
+}
+
+static char *format_time(double t_s)
+{
+  /* TRANSLATORS: a time in seconds of the trial */
+  return g_strdup_printf(_("%.2f s"), t_s);
+}
+
+void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r)
+{
+  ad_results_tables_clear(t);
+  g_autoptr(GArray) peaks = ad_results_peaks(r);
+  for (guint i = 0; i < peaks->len; i++) {
+    const AdResultsPeak *p = &g_array_index(peaks, AdResultsPeak, i);
+    g_autofree char *value = format_value(p->value, p->unit);
+    g_autofree char *at = format_time(p->at_s);
+    /* TRANSLATORS: a percentage of the normative strength */
+    g_autofree char *pct = isfinite(p->percent_of_norm)
+                               ? g_strdup_printf(_("%.0f %%"), p->percent_of_norm)
+                               : g_strdup("—");
+    gtk_list_store_insert_with_values(t->peaks, NULL, -1, PEAK_QUANTITY, p->quantity,
+                                      PEAK_VALUE, value, PEAK_TIME, at, PEAK_PERCENT, pct,
+                                      PEAK_SOURCE,
+                                      p->norm_source ? p->norm_source : _("no norm"), -1);
+  }
+}
+
+void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,
+                                    GPtrArray *trials)
+{
+  gtk_list_store_clear(t->compare);
+  const char *unit = "N·m";
+  if (g_str_has_suffix(q->column, "_deg"))
+    unit = "°";
+  else if (g_str_has_suffix(q->column, "_m_s"))
+    unit = "m/s";
+  for (guint i = 0; trials && i < trials->len; i++) {
+    const AdResultsTrial *tr = g_ptr_array_index(trials, i);
+    double v = 0, at = 0;
+    if (!ad_results_series_peak(tr->rec, q->series, q->series_scale, &v, &at))
+      continue;
+    g_autofree char *date = ad_format_date(tr->session_date);
+    g_autofree char *value = format_value(v, unit);
+    g_autofree char *when = format_time(at);
+    gtk_list_store_insert_with_values(t->compare, NULL, -1, CMP_SESSION, date, CMP_TRIAL,
+                                      tr->label, CMP_PEAK, value, CMP_TIME, when, -1);
+  }
+}

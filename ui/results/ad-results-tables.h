@@ -1,0 +1,36 @@
+/* ad-results-tables.h — the Results screen's tables (ui/results): peak
+ * values with % of norm, car controls (reachable, margin, demand against
+ * capacity, limiting joint) and the peaks of a comparison across trials.
+ * Part of the screen, not a widget of its own.
+ */
+#ifndef AD_RESULTS_TABLES_H
+#define AD_RESULTS_TABLES_H
+
+#include "ad-results-data.h"
+
+#include <gtk/gtk.h>
+
+G_BEGIN_DECLS
+
+typedef struct {
+  GtkListStore *peaks;
+  GtkListStore *controls;
+  GtkListStore *compare;
+  GtkWidget *peak_widget, *control_widget, *compare_widget;
+  GtkStack *control_stack; /* "none" | "table" */
+} AdResultsTables;
+
+void ad_results_tables_init(AdResultsTables *t);
+GtkWidget *ad_results_tables_peak_widget(AdResultsTables *t);
+GtkWidget *ad_results_tables_control_widget(AdResultsTables *t);
+GtkWidget *ad_results_tables_compare_widget(AdResultsTables *t);
+void ad_results_tables_clear(AdResultsTables *t);
+/* The peak and car-control tables of one analysis. */
+void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r);
+/* Peak of quantity q in each trial. */
+void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,
+                                    GPtrArray *trials);
+
+G_END_DECLS
+
+#endif

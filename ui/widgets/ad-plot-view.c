@@ -1,0 +1,464 @@
+/* ad-plot-view.c — the plot widget (see ad-plot-view.h). The widget keeps
+ * the data and the toggles; drawing is ad_plot_render() or
+ * ad_workspace_render() on the draw handler's cairo_t, nothing else.
+ */
+#include "config.h"
+
+#include "ad-plot-view.h"
+
+#include <math.h>
+
+typedef struct {
+  char *label;
+  double t0_s, rate_hz;
+  double *y, *lo, *hi; /* n; lo/hi may be NULL */
+  double *xyz;         /* workspace paths: n × 3 */
+  gsize n;
+  AdColor color;
+  AdLineStyle style;
+  gboolean visible;
+} Series;
+
+struct _AdPlotView {
+  GtkDrawingArea parent_instance;
+  gboolean workspace;
+  char *title, *x_label, *y_label, *empty_text;
+  GPtrArray *series;   /* of Series*, time series or paths */
+  GArray *ranges;      /* of AdPlotRange, labels owned */
+  GArray *phases;      /* of AdPlotPhase, labels owned */
+  GArray *controls;    /* of AdWorkspaceControl, labels owned */
+  double *hull;        /* n_hull × 3 */
+  gsize n_hull;
+  AdWorkspace words;
+  double cursor_t_s;
+  gboolean dragging;
+  /* What the last draw used. */
+  AdPlot plot;
+  AdPlotSeries plot_series[AD_PLOT_MAX_SERIES];
+  AdWorkspacePath paths[AD_WORKSPACE_MAX_PATHS];
+  AdPlotLayout layout;
+};
+
+G_DEFINE_FINAL_TYPE(AdPlotView, ad_plot_view, GTK_TYPE_DRAWING_AREA)
+
+enum { PROP_0, PROP_CURSOR_TIME, N_PROPS };
+static GParamSpec *props[N_PROPS];
+enum { SERIES_TOGGLED, N_SIGNALS };
+static guint signals[N_SIGNALS];
+
+static void series_free(gpointer p)
+{
+  Series *s = p;
+  g_free(s->label);
+  g_free(s->y);
+  g_free(s->lo);
+  g_free(s->hi);
+  g_free(s->xyz);
+  g_free(s);
+}
+
+static void free_labels(GArray *a, gsize label_offset)
+{
+  for (guint i = 0; i < a->len; i++)
+    g_free(*(char **)(void *)(a->data + (gsize)i * g_array_get_element_size(a) + label_offset));
+  g_array_set_size(a, 0);
+}
+
+void ad_plot_view_clear(AdPlotView *self)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  g_ptr_array_set_size(self->series, 0);
+  free_labels(self->ranges, G_STRUCT_OFFSET(AdPlotRange, label));
+  free_labels(self->phases, G_STRUCT_OFFSET(AdPlotPhase, label));
+  free_labels(self->controls, G_STRUCT_OFFSET(AdWorkspaceControl, label));
+  g_clear_pointer(&self->hull, g_free);
+  self->n_hull = 0;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+/* Builds the description from what the view holds (borrowed pointers). */
+static void build_plot(AdPlotView *self)
+{
+  AdPlot *p = &self->plot;
+  *p = ad_plot_default();
+  p->title = self->title;
+  p->x_label = self->x_label;
+  p->y_label = self->y_label;
+  p->empty_text = self->empty_text;
+  p->cursor_t_s = self->cursor_t_s;
+  guint n = MIN(self->series->len, AD_PLOT_MAX_SERIES);
+  for (guint i = 0; i < n; i++) {
+    const Series *s = g_ptr_array_index(self->series, i);
+    self->plot_series[i] = (AdPlotSeries){.label = s->label, .n = s->n, .t0_s = s->t0_s,
+                                          .rate_hz = s->rate_hz, .y = s->y, .lo = s->lo,
+                                          .hi = s->hi, .color = s->color, .style = s->style,
+                                          .hidden = !s->visible};
+  }
+  p->series = self->plot_series;
+  p->n_series = n;
+  p->ranges = (const AdPlotRange *)(void *)self->ranges->data;
+  p->n_ranges = self->ranges->len;
+  p->phases = (const AdPlotPhase *)(void *)self->phases->data;
+  p->n_phases = self->phases->len;
+}
+
+static void build_workspace(AdPlotView *self, AdWorkspace *ws)
+{
+  *ws = self->words;
+  if (self->title)
+    ws->title = self->title;
+  if (self->empty_text)
+    ws->empty_text = self->empty_text;
+  guint n = MIN(self->series->len, AD_WORKSPACE_MAX_PATHS);
+  for (guint i = 0; i < n; i++) {
+    const Series *s = g_ptr_array_index(self->series, i);
+    self->paths[i] = (AdWorkspacePath){.label = s->label, .n = s->n, .xyz_cm = s->xyz,
+                                       .color = s->color, .style = s->style,
+                                       .hidden = !s->visible};
+  }
+  ws->paths = self->paths;
+  ws->n_paths = n;
+  ws->hull_xyz_cm = self->hull;
+  ws->n_hull = self->n_hull;
+  ws->controls = (const AdWorkspaceControl *)(void *)self->controls->data;
+  ws->n_controls = self->controls->len;
+  ws->cursor_xyz_cm[0] = ws->cursor_xyz_cm[1] = ws->cursor_xyz_cm[2] = NAN;
+  if (n > 0 && isfinite(self->cursor_t_s)) {
+    const Series *s = g_ptr_array_index(self->series, 0);
+    double k = round((self->cursor_t_s - s->t0_s) * s->rate_hz);
+    if (k >= 0 && k < (double)s->n)
+      for (int c = 0; c < 3; c++)
+        ws->cursor_xyz_cm[c] = s->xyz[3 * (gsize)k + (gsize)c];
+  }
+}
+
+void ad_plot_view_render(AdPlotView *self, cairo_t *cr, double w, double h)
+{
+  if (self->workspace) {
+    AdWorkspace ws;
+    build_workspace(self, &ws);
+    ad_workspace_render(cr, &ws, w, h);
+  } else {
+    build_plot(self);
+    ad_plot_render_layout(cr, &self->plot, w, h, &self->layout);
+  }
+}
+
+static gboolean on_draw(GtkWidget *w, cairo_t *cr)
+{
+  ad_plot_view_render(AD_PLOT_VIEW(w), cr, gtk_widget_get_allocated_width(w),
+                      gtk_widget_get_allocated_height(w));
+  if (gtk_widget_has_visible_focus(w)) {
+    GtkStyleContext *sc = gtk_widget_get_style_context(w);
+    gtk_render_focus(sc, cr, 1, 1, gtk_widget_get_allocated_width(w) - 2,
+                     gtk_widget_get_allocated_height(w) - 2);
+  }
+  return FALSE;
+}
+
+static gboolean in_area(const AdPlotLayout *l, double x, double y)
+{
+  return x >= l->area_x && x <= l->area_x + l->area_w && y >= l->area_y &&
+         y <= l->area_y + l->area_h;
+}
+
+static gboolean on_button_press(GtkWidget *w, GdkEventButton *ev)
+{
+  AdPlotView *self = AD_PLOT_VIEW(w);
+  if (ev->button != GDK_BUTTON_PRIMARY || ev->type != GDK_BUTTON_PRESS)
+    return FALSE;
+  gtk_widget_grab_focus(w);
+  if (self->workspace)
+    return FALSE;
+  int hit = ad_plot_layout_legend_hit(&self->layout, ev->x, ev->y);
+  if (hit >= 0) {
+    ad_plot_view_set_series_visible(self, (guint)hit,
+                                    !ad_plot_view_get_series_visible(self, (guint)hit));
+    return TRUE;
+  }
+  if (in_area(&self->layout, ev->x, ev->y)) {
+    self->dragging = TRUE;
+    ad_plot_view_set_cursor_time(self, ad_plot_layout_time_at(&self->layout, ev->x));
+    return TRUE;
+  }
+  return FALSE;
+}
+
+static gboolean on_motion(GtkWidget *w, GdkEventMotion *ev)
+{
+  AdPlotView *self = AD_PLOT_VIEW(w);
+  if (!self->dragging || !(ev->state & GDK_BUTTON1_MASK))
+    return FALSE;
+  ad_plot_view_set_cursor_time(self, ad_plot_layout_time_at(&self->layout, ev->x));
+  return TRUE;
+}
+
+static gboolean on_button_release(GtkWidget *w, GdkEventButton *ev)
+{
+  AD_PLOT_VIEW(w)->dragging = FALSE;
+  return FALSE;
+}
+
+/* ←/→ move the cursor by one sample of the first series, Shift by ten. */
+static gboolean on_key_press(GtkWidget *w, GdkEventKey *ev)
+{
+  AdPlotView *self = AD_PLOT_VIEW(w);
+  int dir = ev->keyval == GDK_KEY_Left ? -1 : ev->keyval == GDK_KEY_Right ? 1 : 0;
+  if (!dir || self->series->len == 0)
+    return FALSE;
+  const Series *s = g_ptr_array_index(self->series, 0);
+  double dt = (ev->state & GDK_SHIFT_MASK ? 10.0 : 1.0) / (s->rate_hz > 0 ? s->rate_hz : 1);
+  double t = isfinite(self->cursor_t_s) ? self->cursor_t_s + dir * dt : s->t0_s;
+  double t_end = s->t0_s + (double)(s->n ? s->n - 1 : 0) / (s->rate_hz > 0 ? s->rate_hz : 1);
+  ad_plot_view_set_cursor_time(self, CLAMP(t, s->t0_s, t_end));
+  return TRUE;
+}
+
+static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
+{
+  AdPlotView *self = AD_PLOT_VIEW(o);
+  if (id == PROP_CURSOR_TIME)
+    g_value_set_double(v, self->cursor_t_s);
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
+}
+
+static void set_property(GObject *o, guint id, const GValue *v, GParamSpec *ps)
+{
+  if (id == PROP_CURSOR_TIME)
+    ad_plot_view_set_cursor_time(AD_PLOT_VIEW(o), g_value_get_double(v));
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
+}
+
+static void finalize(GObject *o)
+{
+  AdPlotView *self = AD_PLOT_VIEW(o);
+  ad_plot_view_clear(self);
+  g_ptr_array_unref(self->series);
+  g_array_unref(self->ranges);
+  g_array_unref(self->phases);
+  g_array_unref(self->controls);
+  g_free(self->title);
+  g_free(self->x_label);
+  g_free(self->y_label);
+  g_free(self->empty_text);
+  G_OBJECT_CLASS(ad_plot_view_parent_class)->finalize(o);
+}
+
+static void ad_plot_view_class_init(AdPlotViewClass *klass)
+{
+  GObjectClass *oc = G_OBJECT_CLASS(klass);
+  GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
+  oc->finalize = finalize;
+  oc->get_property = get_property;
+  oc->set_property = set_property;
+  wc->draw = on_draw;
+  wc->button_press_event = on_button_press;
+  wc->button_release_event = on_button_release;
+  wc->motion_notify_event = on_motion;
+  wc->key_press_event = on_key_press;
+  props[PROP_CURSOR_TIME] = g_param_spec_double(
+      "cursor-time", "Cursor time", "Time of the cursor in s (trial time), NaN for none",
+      -G_MAXDOUBLE, G_MAXDOUBLE, 0, G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY |
+                                        G_PARAM_STATIC_STRINGS);
+  g_object_class_install_properties(oc, N_PROPS, props);
+  signals[SERIES_TOGGLED] = g_signal_new("series-toggled", G_TYPE_FROM_CLASS(klass),
+                                         G_SIGNAL_RUN_LAST, 0, NULL, NULL, NULL, G_TYPE_NONE,
+                                         1, G_TYPE_UINT);
+}
+
+static void ad_plot_view_init(AdPlotView *self)
+{
+  self->series = g_ptr_array_new_with_free_func(series_free);
+  self->ranges = g_array_new(FALSE, TRUE, sizeof(AdPlotRange));
+  self->phases = g_array_new(FALSE, TRUE, sizeof(AdPlotPhase));
+  self->controls = g_array_new(FALSE, TRUE, sizeof(AdWorkspaceControl));
+  self->words = ad_workspace_default();
+  self->cursor_t_s = NAN;
+  gtk_widget_set_can_focus(GTK_WIDGET(self), TRUE);
+  gtk_widget_add_events(GTK_WIDGET(self), GDK_BUTTON_PRESS_MASK | GDK_BUTTON_RELEASE_MASK |
+                                              GDK_BUTTON1_MOTION_MASK | GDK_KEY_PRESS_MASK);
+  gtk_widget_set_size_request(GTK_WIDGET(self), 320, 240);
+}
+
+GtkWidget *ad_plot_view_new(void)
+{
+  return g_object_new(AD_TYPE_PLOT_VIEW, NULL);
+}
+
+void ad_plot_view_set_workspace_mode(AdPlotView *self, gboolean workspace)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  self->workspace = workspace;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+void ad_plot_view_set_labels(AdPlotView *self, const char *title, const char *x_label,
+                             const char *y_label, const char *empty_text)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  g_free(self->title);
+  g_free(self->x_label);
+  g_free(self->y_label);
+  g_free(self->empty_text);
+  self->title = g_strdup(title);
+  self->x_label = g_strdup(x_label);
+  self->y_label = g_strdup(y_label);
+  self->empty_text = g_strdup(empty_text);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+static Series *series_new(const char *label, double t0_s, double rate_hz, gsize n,
+                          AdColor color, AdLineStyle style)
+{
+  Series *s = g_new0(Series, 1);
+  s->label = g_strdup(label);
+  s->t0_s = t0_s;
+  s->rate_hz = rate_hz > 0 ? rate_hz : 1;
+  s->n = n;
+  s->color = color;
+  s->style = style;
+  s->visible = TRUE;
+  return s;
+}
+
+guint ad_plot_view_add_series(AdPlotView *self, const char *label, double t0_s, double rate_hz,
+                              const double *y, gsize n, AdColor color, AdLineStyle style)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self), 0);
+  Series *s = series_new(label, t0_s, rate_hz, n, color, style);
+  s->y = g_memdup2(y, n * sizeof *y);
+  g_ptr_array_add(self->series, s);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+  return self->series->len - 1;
+}
+
+void ad_plot_view_set_band(AdPlotView *self, guint i, const double *lo, const double *hi)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self) && i < self->series->len);
+  Series *s = g_ptr_array_index(self->series, i);
+  g_free(s->lo);
+  g_free(s->hi);
+  s->lo = g_memdup2(lo, s->n * sizeof *lo);
+  s->hi = g_memdup2(hi, s->n * sizeof *hi);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+void ad_plot_view_add_range(AdPlotView *self, const char *label, double y_lo, double y_hi,
+                            AdColor color)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  AdPlotRange r = {g_strdup(label), y_lo, y_hi, color};
+  g_array_append_val(self->ranges, r);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+void ad_plot_view_add_phase(AdPlotView *self, const char *label, double t_start_s,
+                            double t_end_s)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  AdPlotPhase ph = {g_strdup(label), t_start_s, t_end_s};
+  g_array_append_val(self->phases, ph);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+guint ad_plot_view_get_n_series(AdPlotView *self)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self), 0);
+  return self->series->len;
+}
+
+const char *ad_plot_view_get_series_label(AdPlotView *self, guint i)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self) && i < self->series->len, NULL);
+  return ((Series *)g_ptr_array_index(self->series, i))->label;
+}
+
+gboolean ad_plot_view_get_series_visible(AdPlotView *self, guint i)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self) && i < self->series->len, FALSE);
+  return ((Series *)g_ptr_array_index(self->series, i))->visible;
+}
+
+void ad_plot_view_set_series_visible(AdPlotView *self, guint i, gboolean visible)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self) && i < self->series->len);
+  Series *s = g_ptr_array_index(self->series, i);
+  if (s->visible == !!visible)
+    return;
+  s->visible = !!visible;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+  g_signal_emit(self, signals[SERIES_TOGGLED], 0, i);
+}
+
+void ad_plot_view_set_workspace_words(AdPlotView *self, const AdWorkspace *words)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  self->words = *words;
+  self->words.paths = NULL;
+  self->words.n_paths = 0;
+  self->words.controls = NULL;
+  self->words.n_controls = 0;
+  self->words.hull_xyz_cm = NULL;
+  self->words.n_hull = 0;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+guint ad_plot_view_add_path(AdPlotView *self, const char *label, double t0_s, double rate_hz,
+                            const double *xyz_cm, gsize n, AdColor color, AdLineStyle style)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self), 0);
+  Series *s = series_new(label, t0_s, rate_hz, n, color, style);
+  s->xyz = g_memdup2(xyz_cm, 3 * n * sizeof *xyz_cm);
+  g_ptr_array_add(self->series, s);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+  return self->series->len - 1;
+}
+
+void ad_plot_view_set_hull(AdPlotView *self, const double *xyz_cm, gsize n)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  g_free(self->hull);
+  self->hull = g_memdup2(xyz_cm, 3 * n * sizeof *xyz_cm);
+  self->n_hull = n;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+void ad_plot_view_add_control(AdPlotView *self, const char *label, const double xyz_cm[3],
+                              gboolean reachable)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  AdWorkspaceControl c = {g_strdup(label), {xyz_cm[0], xyz_cm[1], xyz_cm[2]}, reachable};
+  g_array_append_val(self->controls, c);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+double ad_plot_view_get_cursor_time(AdPlotView *self)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self), NAN);
+  return self->cursor_t_s;
+}
+
+void ad_plot_view_set_cursor_time(AdPlotView *self, double t_s)
+{
+  g_return_if_fail(AD_IS_PLOT_VIEW(self));
+  if (self->cursor_t_s == t_s || (isnan(self->cursor_t_s) && isnan(t_s)))
+    return;
+  self->cursor_t_s = t_s;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+  g_object_notify_by_pspec(G_OBJECT(self), props[PROP_CURSOR_TIME]);
+}
+
+const AdPlot *ad_plot_view_get_plot(AdPlotView *self)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self), NULL);
+  build_plot(self);
+  return &self->plot;
+}
+
+const AdPlotLayout *ad_plot_view_get_layout(AdPlotView *self)
+{
+  g_return_val_if_fail(AD_IS_PLOT_VIEW(self), NULL);
+  return &self->layout;
+}
