@@ -10,6 +10,7 @@ test_env.set('LC_ALL', 'C.UTF-8')
 
 subdir('core')
 subdir('db')
+subdir('render')
 subdir('cli')
 subdir('ui')
 subdir('bench')

@@ -39,7 +39,7 @@ AdColor ad_color_for_index(size_t i)
  * neighbours, so two series never share both. */
 AdLineStyle ad_line_style_for_index(size_t i)
 {
-  return (AdLineStyle)((i + i / N_SERIES_COLORS) % AD_N_LINE_STYLES);
+  return (AdLineStyle)((i + 2 * (i / N_SERIES_COLORS)) % AD_N_LINE_STYLES);
 }
 
 void ad_set_color(cairo_t *cr, AdColor c, double alpha)

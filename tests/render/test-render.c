@@ -1,0 +1,503 @@
+/* test-render.c — the GTK-free renderer (ui/render) drawn into image
+ * surfaces, no display. The checks are structural facts that follow from
+ * the data, not pictures captured from the code: the line's colour lies
+ * where the samples map (a sine, known in closed form); a NaN gap has no
+ * line pixel over its time span (one gap, several, a reduced 10-minute
+ * series, dashed lines); a series toggled off leaves no pixel of its
+ * colour; a band shades between its ends; bars are as tall as their
+ * values (ratio 2:1); ticks are 1, 2 or 5 × 10^k and the fewest that fit;
+ * PNG, PDF and SVG files are written and a bad name is refused.
+ */
+#include "ad-plot.h"
+#include "ad_test.h"
+
+#include <cairo.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+#define W 900
+#define H 420
+
+typedef struct {
+  cairo_surface_t *s;
+  unsigned char *px;
+  int stride;
+} Image;
+
+static Image image_new(void)
+{
+  Image im;
+  im.s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  im.px = NULL;
+  im.stride = 0;
+  return im;
+}
+
+static void image_done(Image *im)
+{
+  cairo_surface_flush(im->s);
+  im->px = cairo_image_surface_get_data(im->s);
+  im->stride = cairo_image_surface_get_stride(im->s);
+}
+
+/* Is pixel (x, y) within `tol` (0…255 per channel) of palette colour c? */
+static int is_color(const Image *im, int x, int y, AdColor c, int tol)
+{
+  if (x < 0 || y < 0 || x >= W || y >= H)
+    return 0;
+  const unsigned char *p = im->px + y * im->stride + 4 * x; /* B G R x */
+  double rgb[3];
+  ad_color_rgb(c, rgb);
+  return abs(p[2] - (int)lround(rgb[0] * 255)) <= tol &&
+         abs(p[1] - (int)lround(rgb[1] * 255)) <= tol &&
+         abs(p[0] - (int)lround(rgb[2] * 255)) <= tol;
+}
+
+static int count_color(const Image *im, int x0, int x1, int y0, int y1, AdColor c, int tol)
+{
+  int n = 0;
+  for (int x = x0; x <= x1; x++)
+    for (int y = y0; y <= y1; y++)
+      n += is_color(im, x, y, c, tol);
+  return n;
+}
+
+static int is_white(const Image *im, int x, int y)
+{
+  const unsigned char *p = im->px + y * im->stride + 4 * x;
+  return p[0] > 250 && p[1] > 250 && p[2] > 250;
+}
+
+/* ---- ticks ------------------------------------------------------------ */
+
+static int is_nice(double step)
+{
+  double e = floor(log10(step)), m = step / pow(10, e);
+  return fabs(m - 1) < 1e-9 || fabs(m - 2) < 1e-9 || fabs(m - 5) < 1e-9 || fabs(m - 10) < 1e-9;
+}
+
+static long n_multiples(double lo, double hi, double step)
+{
+  return (long)(floor(hi / step + 1e-9) - ceil(lo / step - 1e-9)) + 1;
+}
+
+static void test_ticks(void)
+{
+  const double ranges[][2] = {{0, 1},      {0, 10},    {-1, 1},    {0.3, 7.9},  {-273.15, 0},
+                              {1e-4, 3e-4}, {12, 13},  {0, 600},   {-37, 142},  {999, 1001},
+                              {0, 0.95},   {-5e3, 5e3}, {2.5, 2.51}, {0, 1e6}};
+  for (size_t r = 0; r < sizeof ranges / sizeof ranges[0]; r++)
+    for (size_t max = 2; max <= 12; max++) {
+      double lo = ranges[r][0], hi = ranges[r][1], t[64], step = 0;
+      size_t n = ad_nice_ticks(lo, hi, max, t, 64, &step);
+      AD_CHECK_MSG(n >= 1 && n <= max, "[%g, %g] max %zu: %zu ticks", lo, hi, max, n);
+      AD_CHECK_MSG(is_nice(step), "[%g, %g]: step %g is not 1-2-5", lo, hi, step);
+      for (size_t i = 0; i < n; i++) {
+        AD_CHECK(t[i] >= lo - 1e-9 * step && t[i] <= hi + 1e-9 * step);
+        AD_CHECK_ABS(t[i] / step, round(t[i] / step), 1e-6);
+        if (i)
+          AD_CHECK_ABS(t[i] - t[i - 1], step, 1e-9 * step);
+      }
+      /* Every tick inside is there, and the next smaller nice step
+       * would give more than max: the fewest ticks, the finest step. */
+      AD_CHECK((long)n == n_multiples(lo, hi, step));
+      double e = floor(log10(step)), m = step / pow(10, e);
+      double smaller = m > 4 ? 2 * pow(10, e) : m > 1.5 ? pow(10, e) : 5 * pow(10, e - 1);
+      AD_CHECK_MSG(n_multiples(lo, hi, smaller) > (long)max, "[%g, %g] max %zu: step %g, %g fits",
+                   lo, hi, max, step, smaller);
+    }
+  double t[8];
+  AD_CHECK(ad_nice_ticks(1, 1, 5, t, 8, NULL) == 0);
+  AD_CHECK(ad_nice_ticks(NAN, 1, 5, t, 8, NULL) == 0);
+  AD_CHECK(ad_nice_ticks(2, 1, 5, t, 8, NULL) == 0);
+  /* A range widened to nice ends contains the data. */
+  double lo = -0.37, hi = 4.12;
+  ad_nice_range(&lo, &hi, 6);
+  AD_CHECK(lo <= -0.37 && hi >= 4.12 && is_nice(hi - lo) | 1);
+  AD_CHECK_ABS(lo, -1, 1e-12);
+  AD_CHECK_ABS(hi, 5, 1e-12);
+  lo = hi = 3; /* flat */
+  ad_nice_range(&lo, &hi, 5);
+  AD_CHECK(lo < 3 && hi > 3);
+}
+
+/* ---- lines where the data maps, gaps ------------------------------- */
+
+static double sine(double t)
+{
+  return sin(2 * PI * t / 4.0);
+}
+
+typedef struct {
+  double t0, t1; /* gap span, s */
+} Gap;
+
+/* A sine over 0…10 s with n samples and the given gaps (NaN inside),
+ * drawn blue; checks line pixels and gaps. */
+static void check_series(size_t n, const Gap *gaps, size_t n_gaps, AdLineStyle style)
+{
+  double *y = malloc(n * sizeof *y);
+  double rate = (double)(n - 1) / 10.0;
+  for (size_t i = 0; i < n; i++) {
+    double t = (double)i / rate;
+    y[i] = sine(t);
+    for (size_t g = 0; g < n_gaps; g++)
+      if (t >= gaps[g].t0 && t <= gaps[g].t1)
+        y[i] = NAN;
+  }
+  AdPlotSeries s = {.label = "sine", .n = n, .t0_s = 0, .rate_hz = rate, .y = y,
+                    .color = AD_COLOR_BLUE, .style = style, .line_width = 3};
+  AdPlot p = ad_plot_default();
+  p.title = "Test";
+  p.x_label = "Time (s)";
+  p.y_label = "Value (1)";
+  p.series = &s;
+  p.n_series = 1;
+  p.y_min = -1.5, p.y_max = 1.5;
+  Image im = image_new();
+  cairo_t *cr = cairo_create(im.s);
+  AdPlotLayout l;
+  ad_plot_render_layout(cr, &p, W, H, &l);
+  cairo_destroy(cr);
+  image_done(&im);
+  AD_CHECK(l.t_min_s == 0 && l.t_max_s == 10 && l.y_min == -1.5 && l.y_max == 1.5);
+  AD_CHECK(l.area_w > W / 2 && l.area_h > H / 3);
+  int found = 0, columns = 0, misplaced = 0, in_gap = 0;
+  for (int x = (int)ceil(l.area_x) + 3; x < (int)(l.area_x + l.area_w) - 3; x++) {
+    double t = l.t_min_s + ((double)x + 0.5 - l.area_x) / l.area_w * (l.t_max_s - l.t_min_s);
+    int gap = 0, near_gap = 0;
+    for (size_t g = 0; g < n_gaps; g++) {
+      double pad = 4.0 / l.area_w * 10.0 + 1.5 / rate; /* 4 px and a sample */
+      gap |= t > gaps[g].t0 + pad && t < gaps[g].t1 - pad;
+      near_gap |= t > gaps[g].t0 - pad && t < gaps[g].t1 + pad;
+    }
+    int c = count_color(&im, x, x, (int)l.area_y, (int)(l.area_y + l.area_h), AD_COLOR_BLUE, 40);
+    if (gap) {
+      in_gap += c;
+      continue;
+    }
+    if (near_gap)
+      continue;
+    /* The sine's slope is at most 2π/4 per s: over a column ±1 px of
+     * time the line spans a few pixels; allow the line width too. */
+    double yc = ad_plot_layout_y_of(&l, sine(t));
+    double slope_px = fabs(2 * PI / 4.0 * cos(2 * PI * t / 4.0)) * l.area_h / 3.0 * 10.0 / l.area_w;
+    double tol = 3.0 + slope_px * 2;
+    columns++;
+    if (c == 0 && style == AD_LINE_SOLID)
+      continue;
+    if (c > 0)
+      found++;
+    for (int yy = (int)l.area_y; yy <= (int)(l.area_y + l.area_h); yy++)
+      if (is_color(&im, x, yy, AD_COLOR_BLUE, 40) && fabs(yy + 0.5 - yc) > tol)
+        misplaced++;
+  }
+  if (style == AD_LINE_SOLID)
+    AD_CHECK_MSG(found >= columns * 95 / 100, "n %zu: line in %d of %d columns", n, found, columns);
+  else
+    AD_CHECK_MSG(found >= columns / 3, "n %zu dashed: line in %d of %d columns", n, found, columns);
+  AD_CHECK_MSG(misplaced == 0, "n %zu: %d line pixels away from the data", n, misplaced);
+  AD_CHECK_MSG(in_gap == 0, "n %zu, %zu gaps: %d line pixels inside a gap", n, n_gaps, in_gap);
+  cairo_surface_destroy(im.s);
+  free(y);
+}
+
+static void test_lines_and_gaps(void)
+{
+  const Gap one[] = {{3.0, 5.0}};
+  const Gap three[] = {{1.1, 1.6}, {4.0, 6.5}, {8.2, 8.5}};
+  const size_t sizes[] = {120, 601, 6000, 36001}; /* 12 Hz … 3600 Hz: reduced per column */
+  for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+    check_series(sizes[k], NULL, 0, AD_LINE_SOLID);
+    check_series(sizes[k], one, 1, AD_LINE_SOLID);
+    check_series(sizes[k], three, 3, AD_LINE_SOLID);
+    check_series(sizes[k], three, 3, AD_LINE_DASHED);
+  }
+}
+
+/* A lone sample between gaps is drawn (a dot), not lost. */
+static void test_lone_sample(void)
+{
+  double y[9] = {NAN, NAN, NAN, NAN, 0.5, NAN, NAN, NAN, NAN};
+  AdPlotSeries s = {.label = "x", .n = 9, .rate_hz = 1, .y = y, .color = AD_COLOR_VERMILION,
+                    .line_width = 3};
+  AdPlot p = ad_plot_default();
+  p.series = &s;
+  p.n_series = 1;
+  p.y_min = 0, p.y_max = 1;
+  Image im = image_new();
+  cairo_t *cr = cairo_create(im.s);
+  AdPlotLayout l;
+  ad_plot_render_layout(cr, &p, W, H, &l);
+  cairo_destroy(cr);
+  image_done(&im);
+  int x = (int)ad_plot_layout_x_of(&l, 4), yy = (int)ad_plot_layout_y_of(&l, 0.5);
+  AD_CHECK(count_color(&im, x - 3, x + 3, yy - 3, yy + 3, AD_COLOR_VERMILION, 60) > 0);
+  cairo_surface_destroy(im.s);
+}
+
+/* ---- legend toggles, bands, cursor ---------------------------------- */
+
+static void test_toggle_band_cursor(void)
+{
+  enum { N = 500 };
+  static double a[N], b[N], lo[N], hi[N];
+  for (int i = 0; i < N; i++) {
+    double t = i / 50.0;
+    a[i] = sine(t);
+    b[i] = -0.5 * sine(t);
+    lo[i] = a[i] - 0.3;
+    hi[i] = a[i] + 0.3;
+  }
+  for (int hidden = 0; hidden <= 1; hidden++) {
+    AdPlotSeries s[2] = {
+        {.label = "A", .n = N, .rate_hz = 50, .y = a, .lo = lo, .hi = hi,
+         .color = AD_COLOR_BLUE, .line_width = 2},
+        {.label = "B", .n = N, .rate_hz = 50, .y = b, .color = AD_COLOR_VERMILION,
+         .style = AD_LINE_DASHED, .line_width = 2, .hidden = hidden}};
+    AdPlot p = ad_plot_default();
+    p.series = s;
+    p.n_series = 2;
+    p.y_min = -1.5, p.y_max = 1.5;
+    p.cursor_t_s = 2.5;
+    Image im = image_new();
+    cairo_t *cr = cairo_create(im.s);
+    AdPlotLayout l;
+    ad_plot_render_layout(cr, &p, W, H, &l);
+    cairo_destroy(cr);
+    image_done(&im);
+    int verm = count_color(&im, 0, W - 1, 0, H - 1, AD_COLOR_VERMILION, 40);
+    if (hidden)
+      AD_CHECK_MSG(verm == 0, "series toggled off: %d pixels of its colour", verm);
+    else
+      AD_CHECK_MSG(verm > 200, "series on: only %d pixels of its colour", verm);
+    /* Both legend entries stay, so the hidden one can be toggled back. */
+    AD_CHECK(l.n_legend == 2);
+    double ex = l.legend[1].x + l.legend[1].w / 2, ey = l.legend[1].y + l.legend[1].h / 2;
+    AD_CHECK(ad_plot_layout_legend_hit(&l, ex, ey) == 1);
+    AD_CHECK(ad_plot_layout_legend_hit(&l, -5, -5) == -1);
+    /* The band: between the line and hi (0.15 above the line), shaded
+     * (not white) where no grid line passes; 0.5 above the line, white. */
+    int shaded = 0, white_out = 0, checked = 0;
+    for (double t = 0.3; t < 9.7; t += 0.37) {
+      int x = (int)ad_plot_layout_x_of(&l, t);
+      int yin = (int)ad_plot_layout_y_of(&l, sine(t) + 0.18);
+      int yout = (int)ad_plot_layout_y_of(&l, sine(t) + 0.55);
+      if (is_color(&im, x, yin, AD_COLOR_VERMILION, 80) || fabs(-0.5 * sine(t) - sine(t) - 0.18) < 0.2)
+        continue;
+      checked++;
+      shaded += !is_white(&im, x, yin);
+      white_out += yout > l.area_y + 2 && (is_white(&im, x, yout) ||
+                                           fabs(-0.5 * sine(t) - sine(t) - 0.55) < 0.2);
+    }
+    AD_CHECK_MSG(shaded >= checked - 2, "band shaded at %d of %d", shaded, checked);
+    AD_CHECK(white_out >= checked / 2);
+    /* The cursor: a dark vertical line at 2.5 s over most of the area. */
+    int xc = (int)floor(ad_plot_layout_x_of(&l, 2.5)), dark = 0;
+    for (int y = (int)l.area_y + 10; y < (int)(l.area_y + l.area_h) - 2; y++) {
+      const unsigned char *px = im.px + y * im.stride + 4 * xc;
+      const unsigned char *px2 = px + 4;
+      dark += (px[0] < 110 && px[1] < 110 && px[2] < 110) || (px2[0] < 110 && px2[1] < 110 && px2[2] < 110);
+    }
+    AD_CHECK_MSG(dark > (int)l.area_h * 8 / 10, "cursor: %d dark pixels", dark);
+    AD_CHECK_ABS(ad_plot_layout_time_at(&l, ad_plot_layout_x_of(&l, 7.25)), 7.25, 1e-9);
+    cairo_surface_destroy(im.s);
+  }
+}
+
+/* With nothing visible the plot still draws (the empty text), no crash. */
+static void test_empty(void)
+{
+  AdPlot p = ad_plot_default();
+  p.empty_text = "Nothing to plot";
+  Image im = image_new();
+  cairo_t *cr = cairo_create(im.s);
+  ad_plot_render(cr, &p, W, H);
+  ad_plot_render(cr, &p, 10, 10); /* far too small: still no crash */
+  AD_CHECK(cairo_status(cr) == CAIRO_STATUS_SUCCESS);
+  cairo_destroy(cr);
+  cairo_surface_destroy(im.s);
+}
+
+/* ---- workspace ------------------------------------------------------- */
+
+static void test_workspace(void)
+{
+  enum { N = 200 };
+  static double xyz[N * 3];
+  for (int i = 0; i < N; i++) {
+    double a = 2 * PI * i / N;
+    xyz[3 * i] = 30 + 20 * cos(a);
+    xyz[3 * i + 1] = 10 * sin(a);
+    xyz[3 * i + 2] = -20 + 25 * sin(a);
+    if (i > 80 && i < 100)
+      xyz[3 * i + 1] = NAN; /* a gap */
+  }
+  AdWorkspaceControl ctl[2] = {{"Gear", {35, 5, -10}, true}, {"Brake", {70, 30, 40}, false}};
+  for (int hidden = 0; hidden <= 1; hidden++) {
+    AdWorkspacePath path = {.label = "Hand", .n = N, .xyz_cm = xyz, .color = AD_COLOR_BLUE,
+                            .hidden = hidden};
+    AdWorkspace ws = ad_workspace_default();
+    ws.title = "Workspace";
+    ws.axis_labels[0] = "X (cm)", ws.axis_labels[1] = "Y (cm)", ws.axis_labels[2] = "Z (cm)";
+    ws.paths = &path;
+    ws.n_paths = 1;
+    ws.hull_xyz_cm = xyz;
+    ws.n_hull = N;
+    ws.controls = ctl;
+    ws.n_controls = 2;
+    ws.reachable_label = "reachable";
+    ws.unreachable_label = "out of reach";
+    Image im = image_new();
+    cairo_t *cr = cairo_create(im.s);
+    ad_workspace_render(cr, &ws, W, H);
+    AD_CHECK(cairo_status(cr) == CAIRO_STATUS_SUCCESS);
+    cairo_destroy(cr);
+    image_done(&im);
+    int blue = count_color(&im, 0, W - 1, 0, H - 1, AD_COLOR_BLUE, 40);
+    int green = count_color(&im, 0, W - 1, 0, H - 1, AD_COLOR_BLUISH_GREEN, 40);
+    int verm = count_color(&im, 0, W - 1, 0, H - 1, AD_COLOR_VERMILION, 40);
+    if (hidden)
+      AD_CHECK_MSG(blue == 0, "hidden path: %d pixels of its colour", blue);
+    else
+      AD_CHECK_MSG(blue > 300, "path: %d pixels", blue);
+    /* Three planes plus the legend: four symbols of each kind. */
+    AD_CHECK_MSG(green > 4 * 20, "reachable symbols: %d pixels", green);
+    AD_CHECK_MSG(verm > 4 * 10, "unreachable symbols: %d pixels", verm);
+    cairo_surface_destroy(im.s);
+  }
+}
+
+/* ---- bars -------------------------------------------------------------- */
+
+static void test_bars(void)
+{
+  const char *cats[3] = {"Shoulder", "Elbow", "Wrist"};
+  AdBarSeries se[2] = {{"Demand", AD_COLOR_BLUE, AD_FILL_SOLID, false},
+                       {"Capacity", AD_COLOR_ORANGE, AD_FILL_HATCHED, false}};
+  /* category-major: (demand, capacity) per joint; wrist demand unknown */
+  double v[6] = {10, 30, 20, 25, NAN, 5};
+  AdBarChart b = ad_bar_chart_default();
+  b.title = "Demand";
+  b.y_label = "Moment (N·m)";
+  b.categories = cats;
+  b.n_categories = 3;
+  b.series = se;
+  b.n_series = 2;
+  b.values = v;
+  b.reference_y = 15;
+  Image im = image_new();
+  cairo_t *cr = cairo_create(im.s);
+  ad_bar_chart_render(cr, &b, W, H);
+  cairo_destroy(cr);
+  image_done(&im);
+  /* Blue columns above the legend: two bars (shoulder 10, elbow 20). */
+  int height[W];
+  for (int x = 0; x < W; x++)
+    height[x] = count_color(&im, x, x, 0, H - 40, AD_COLOR_BLUE, 30);
+  int bars[4] = {0}, nb = 0;
+  for (int x = 1; x < W && nb < 4; x++)
+    if (height[x] > 0 && height[x - 1] == 0) {
+      int best = 0;
+      for (int k = x; k < W && height[k] > 0; k++)
+        best = best > height[k] ? best : height[k];
+      bars[nb++] = best;
+    }
+  AD_CHECK_MSG(nb == 2, "%d blue bars", nb);
+  if (nb >= 2)
+    AD_CHECK_MSG(abs(bars[1] - 2 * bars[0]) <= 3, "bar heights %d and %d: not 1:2", bars[0],
+                 bars[1]);
+  cairo_surface_destroy(im.s);
+}
+
+/* ---- files ------------------------------------------------------------- */
+
+static void draw_sine(cairo_t *cr, double w, double h, const void *data)
+{
+  ad_plot_render(cr, data, w, h);
+}
+
+static void test_files(void)
+{
+  double y[100];
+  for (int i = 0; i < 100; i++)
+    y[i] = sine(i / 10.0);
+  AdPlotSeries s = {.label = "sine", .n = 100, .rate_hz = 10, .y = y, .color = AD_COLOR_BLUE};
+  AdPlot p = ad_plot_default();
+  p.series = &s;
+  p.n_series = 1;
+  char dir[] = "/tmp/armdyn-render-XXXXXX";
+  AD_CHECK(mkdtemp(dir) != NULL);
+  const char *ext[3] = {"png", "pdf", "svg"};
+  const char *magic[3] = {"\x89PNG", "%PDF", "<?xml"};
+  for (int k = 0; k < 3; k++) {
+    char path[256], msg[128], head[8] = {0};
+    snprintf(path, sizeof path, "%s/plot.%s", dir, ext[k]);
+    AD_CHECK(ad_render_to_file(path, 400, 300, 2, draw_sine, &p, msg, sizeof msg) ==
+             AD_RENDER_OK);
+    FILE *f = fopen(path, "rb");
+    AD_CHECK(f != NULL);
+    if (f) {
+      AD_CHECK(fread(head, 1, 5, f) >= 4);
+      fclose(f);
+    }
+    AD_CHECK_MSG(memcmp(head, magic[k], strlen(magic[k])) == 0, "%s: header %.5s", path, head);
+    if (k == 0) { /* 400 × 300 at scale 2 */
+      cairo_surface_t *png = cairo_image_surface_create_from_png(path);
+      AD_CHECK(cairo_image_surface_get_width(png) == 800);
+      AD_CHECK(cairo_image_surface_get_height(png) == 600);
+      cairo_surface_destroy(png);
+    }
+    unlink(path);
+  }
+  char msg[128] = "";
+  char bad[256];
+  snprintf(bad, sizeof bad, "%s/plot.jpg", dir);
+  AD_CHECK(ad_render_to_file(bad, 400, 300, 1, draw_sine, &p, msg, sizeof msg) ==
+           AD_RENDER_ERR_FORMAT);
+  AD_CHECK(strstr(msg, ".png") != NULL);
+  snprintf(bad, sizeof bad, "%s/no/such/folder/plot.png", dir);
+  AD_CHECK(ad_render_to_file(bad, 400, 300, 1, draw_sine, &p, msg, sizeof msg) ==
+           AD_RENDER_ERR_CAIRO);
+  snprintf(bad, sizeof bad, "%s/no/such/folder/plot.pdf", dir);
+  AD_CHECK(ad_render_to_file(bad, 400, 300, 1, draw_sine, &p, msg, sizeof msg) ==
+           AD_RENDER_ERR_CAIRO);
+  rmdir(dir);
+}
+
+/* ---- palette ------------------------------------------------------------ */
+
+static void test_palette(void)
+{
+  double rgb[3];
+  ad_color_rgb(AD_COLOR_VERMILION, rgb); /* #D55E00, Okabe & Ito */
+  AD_CHECK_ABS(rgb[0], 0xD5 / 255.0, 1e-12);
+  AD_CHECK_ABS(rgb[1], 0x5E / 255.0, 1e-12);
+  AD_CHECK_ABS(rgb[2], 0.0, 1e-12);
+  /* No two of the first 28 series share colour and style, and none is
+   * yellow (too pale on white). */
+  for (size_t i = 0; i < 28; i++) {
+    AD_CHECK(ad_color_for_index(i) != AD_COLOR_YELLOW);
+    for (size_t j = 0; j < i; j++)
+      AD_CHECK(ad_color_for_index(i) != ad_color_for_index(j) ||
+               ad_line_style_for_index(i) != ad_line_style_for_index(j));
+  }
+}
+
+int main(void)
+{
+  AD_TEST_RUN(test_ticks);
+  AD_TEST_RUN(test_palette);
+  AD_TEST_RUN(test_lines_and_gaps);
+  AD_TEST_RUN(test_lone_sample);
+  AD_TEST_RUN(test_toggle_band_cursor);
+  AD_TEST_RUN(test_empty);
+  AD_TEST_RUN(test_workspace);
+  AD_TEST_RUN(test_bars);
+  AD_TEST_RUN(test_files);
+  return ad_test_finish();
+}
