@@ -27,3 +27,7 @@ test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
 test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+
+# results: armdyn-cli plot writes valid PNG, PDF and SVG files
+test('cli-plot', python3, args: [files('test_plot.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 120)
