@@ -86,3 +86,14 @@ if system_python.found()
     is_parallel: false,
     timeout: 120)
 endif
+
+# results: the Results screen on a store filled by the test, in English
+# and in Italian (screenshots results.png, results-it.png)
+test_results = executable('test-results', 'test-results.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('results-screen', test_results,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+test('results-screen-italian', test_results, args: ['--italian'],
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)

@@ -210,7 +210,7 @@ static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
   AdResultsScreen *self = AD_RESULTS_SCREEN(o);
   switch (id) {
   case PROP_CURSOR_TIME:
-    g_value_set_double(v, self->cursor_t_s);
+    g_value_set_double(v, isnan(self->cursor_t_s) ? AD_NO_CURSOR : self->cursor_t_s);
     break;
   case PROP_TRIAL_ID:
     g_value_set_int64(v, self->trial_id);
@@ -223,7 +223,7 @@ static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
 static void set_property(GObject *o, guint id, const GValue *v, GParamSpec *ps)
 {
   if (id == PROP_CURSOR_TIME)
-    ad_results_screen_set_cursor_time(AD_RESULTS_SCREEN(o), g_value_get_double(v));
+    ad_results_screen_set_cursor_time(AD_RESULTS_SCREEN(o), g_value_get_double(v) <= AD_NO_CURSOR ? (double)NAN : g_value_get_double(v));
   else
     G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
 }
@@ -243,8 +243,8 @@ static void ad_results_screen_class_init(AdResultsScreenClass *klass)
   oc->get_property = get_property;
   oc->set_property = set_property;
   props[PROP_CURSOR_TIME] = g_param_spec_double(
-      "cursor-time", "Cursor time", "Time cursor shared by the plots, s; NaN for none",
-      -G_MAXDOUBLE, G_MAXDOUBLE, 0,
+      "cursor-time", "Cursor time", "Time cursor shared by the plots, s; -G_MAXDOUBLE for none",
+      -G_MAXDOUBLE, G_MAXDOUBLE, AD_NO_CURSOR,
       G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   props[PROP_TRIAL_ID] = g_param_spec_int64("trial-id", "Trial id", "The trial shown, 0 for none",
                                             0, G_MAXINT64, 0,
@@ -315,7 +315,7 @@ static GtkWidget *trial_view(AdResultsScreen *self)
   self->plot[PLOT_ANGLES] = new_plot(self, _("Joint angles plot"), 300);
   self->plot[PLOT_MOMENTS] = new_plot(self, _("Net joint moments plot"), 300);
   self->plot[PLOT_SPEED] = new_plot(self, _("Hand speed plot"), 300);
-  self->plot[PLOT_WORKSPACE] = new_plot(self, _("Workspace plot"), 300);
+  self->plot[PLOT_WORKSPACE] = new_plot(self, _("Workspace plot"), 360);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_ANGLES]), 0, 0, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_MOMENTS]), 1, 0, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_SPEED]), 0, 1, 1, 1);
@@ -343,7 +343,8 @@ static GtkWidget *compare_view(AdResultsScreen *self)
     for (gsize i = 0; i < nq; i++) {
       g_autofree char *id = g_strdup_printf("%d:%d", (int)kinds[j], (int)i);
       /* TRANSLATORS: a quantity to compare, e.g. "Elbow flexion — Net joint moments" */
-      g_autofree char *text = g_strdup_printf(_("%s — %s"), ad_arm_label(&q[i]), p.title);
+      g_autofree char *text = nq > 1 ? g_strdup_printf(_("%s — %s"), ad_arm_label(&q[i]), p.title)
+                                     : g_strdup(ad_arm_label(&q[i]));
       gtk_combo_box_text_append(self->quantity_combo, id, text);
     }
   }
@@ -393,6 +394,8 @@ static void ad_results_screen_init(AdResultsScreen *self)
   gtk_container_add(GTK_CONTAINER(self), GTK_WIDGET(self->stack));
   gtk_widget_show_all(GTK_WIDGET(self->stack));
   gtk_stack_set_visible_child_name(self->stack, "empty");
+  /* Visible like a template's root: the session page's stack shows it. */
+  gtk_widget_show(GTK_WIDGET(self));
 }
 
 GtkWidget *ad_results_screen_new(void)

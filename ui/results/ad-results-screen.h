@@ -5,7 +5,8 @@
  * view of one quantity across the trials of the session or the same
  * trial across the patient's sessions. An AdStepScreen.
  *
- * "cursor-time" (double, s of trial time, NaN for none): the time cursor
+ * "cursor-time" (double, s of trial time, AD_NO_CURSOR for none; the C
+ * getter and setter use NaN): the time cursor
  * shared by every plot; set by a click or drag on a plot, and settable
  * from outside (the digitiser binds its frame to it both ways:
  * frame = round((t − t0) × rate)). "trial-id" (gint64, read-only): the
@@ -14,6 +15,7 @@
 #ifndef AD_RESULTS_SCREEN_H
 #define AD_RESULTS_SCREEN_H
 
+#include "ad-plot-view.h"
 #include "ad-step-screen.h"
 
 G_BEGIN_DECLS

@@ -15,13 +15,14 @@ enum { PEAK_QUANTITY, PEAK_VALUE, PEAK_TIME, PEAK_PERCENT, PEAK_SOURCE, PEAK_N }
 enum { CTL_NAME, CTL_REACH, CTL_MARGIN, CTL_RATIO, CTL_LIMIT, CTL_N };
 enum { CMP_SESSION, CMP_TRIAL, CMP_PEAK, CMP_TIME, CMP_N };
 
+/* numeric: bit c set when column c holds a number (right-aligned). */
 static GtkWidget *table(GtkListStore *store, const char *name, const char *const *titles, int n,
-                        int min_height)
+                        unsigned numeric, int min_height)
 {
   GtkWidget *view = gtk_tree_view_new_with_model(GTK_TREE_MODEL(store));
   for (int c = 0; c < n; c++) {
     GtkCellRenderer *r = gtk_cell_renderer_text_new();
-    if (c > 0 && c < n - 1)
+    if (numeric & (1u << c))
       g_object_set(r, "xalign", 1.0, NULL);
     GtkTreeViewColumn *col =
         gtk_tree_view_column_new_with_attributes(_(titles[c]), r, "text", c, NULL);
@@ -39,7 +40,7 @@ static GtkWidget *table(GtkListStore *store, const char *name, const char *const
   return scroll;
 }
 
-static GtkWidget *titled(const char *title, GtkWidget *child)
+static GtkWidget *titled(const char *title, GtkWidget *child, gboolean expand)
 {
   GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
   GtkWidget *l = gtk_label_new(NULL);
@@ -48,7 +49,7 @@ static GtkWidget *titled(const char *title, GtkWidget *child)
   gtk_label_set_xalign(GTK_LABEL(l), 0);
   gtk_container_add(GTK_CONTAINER(box), l);
   gtk_container_add(GTK_CONTAINER(box), child);
-  gtk_widget_set_vexpand(child, TRUE);
+  gtk_widget_set_vexpand(child, expand);
   return box;
 }
 
@@ -61,9 +62,10 @@ void ad_results_tables_init(AdResultsTables *t)
   t->compare = gtk_list_store_new(CMP_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
                                   G_TYPE_STRING);
   static const char *const peak_titles[PEAK_N] = {N_("Quantity"), N_("Peak"), N_("At"),
+                                                  /* xgettext:no-c-format */
                                                   N_("% of norm"), N_("Norm")};
   t->peak_widget = titled(_("Peak values"),
-                          table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 200));
+                          table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0xE, 200), TRUE);
   g_object_unref(t->peaks);
 
   static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
@@ -78,14 +80,15 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
   gtk_stack_add_named(t->control_stack, none, "none");
   gtk_stack_add_named(t->control_stack,
-                      table(t->controls, _("Car controls"), ctl_titles, CTL_N, 120), "table");
+                      table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 120), "table");
   g_object_unref(t->controls);
-  t->control_widget = titled(_("Car controls"), GTK_WIDGET(t->control_stack));
+  t->control_widget = titled(_("Car controls"), GTK_WIDGET(t->control_stack), FALSE);
 
   static const char *const cmp_titles[CMP_N] = {N_("Session"), N_("Trial"), N_("Peak"),
                                                 N_("At")};
   t->compare_widget = titled(_("Peak of each trial"),
-                             table(t->compare, _("Peak of each trial"), cmp_titles, CMP_N, 120));
+                             table(t->compare, _("Peak of each trial"), cmp_titles, CMP_N, 0xC, 120),
+                             FALSE);
   g_object_unref(t->compare);
 }
 

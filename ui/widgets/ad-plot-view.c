@@ -23,6 +23,7 @@ struct _AdPlotView {
   GtkDrawingArea parent_instance;
   gboolean workspace;
   char *title, *x_label, *y_label, *empty_text;
+  char *font_family;   /* of the theme, at the last draw */
   GPtrArray *series;   /* of Series*, time series or paths */
   GArray *ranges;      /* of AdPlotRange, labels owned */
   GArray *phases;      /* of AdPlotPhase, labels owned */
@@ -132,14 +133,45 @@ static void build_workspace(AdPlotView *self, AdWorkspace *ws)
   }
 }
 
+/* The theme's font family, and a size a little under its body text, in
+ * pixels (the renderer's user units on screen). */
+static void theme_font(AdPlotView *self, const char **family, double *size)
+{
+  *family = NULL;
+  *size = 0;
+  GtkStyleContext *sc = gtk_widget_get_style_context(GTK_WIDGET(self));
+  PangoFontDescription *fd = NULL;
+  gtk_style_context_get(sc, gtk_style_context_get_state(sc), "font", &fd, NULL);
+  if (!fd)
+    return;
+  double px = pango_font_description_get_size(fd) / (double)PANGO_SCALE;
+  if (!pango_font_description_get_size_is_absolute(fd)) {
+    GdkScreen *screen = gtk_widget_get_screen(GTK_WIDGET(self));
+    double dpi = screen ? gdk_screen_get_resolution(screen) : 96;
+    px *= (dpi > 0 ? dpi : 96) / 72.0;
+  }
+  g_free(self->font_family);
+  self->font_family = g_strdup(pango_font_description_get_family(fd));
+  *family = self->font_family;
+  *size = px > 0 ? 0.88 * px : 0;
+  pango_font_description_free(fd);
+}
+
 void ad_plot_view_render(AdPlotView *self, cairo_t *cr, double w, double h)
 {
+  const char *family;
+  double size;
+  theme_font(self, &family, &size);
   if (self->workspace) {
     AdWorkspace ws;
     build_workspace(self, &ws);
+    ws.font_family = family;
+    ws.font_size = size;
     ad_workspace_render(cr, &ws, w, h);
   } else {
     build_plot(self);
+    self->plot.font_family = family;
+    self->plot.font_size = size;
     ad_plot_render_layout(cr, &self->plot, w, h, &self->layout);
   }
 }
@@ -218,7 +250,7 @@ static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
 {
   AdPlotView *self = AD_PLOT_VIEW(o);
   if (id == PROP_CURSOR_TIME)
-    g_value_set_double(v, self->cursor_t_s);
+    g_value_set_double(v, isnan(self->cursor_t_s) ? AD_NO_CURSOR : self->cursor_t_s);
   else
     G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
 }
@@ -226,7 +258,7 @@ static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
 static void set_property(GObject *o, guint id, const GValue *v, GParamSpec *ps)
 {
   if (id == PROP_CURSOR_TIME)
-    ad_plot_view_set_cursor_time(AD_PLOT_VIEW(o), g_value_get_double(v));
+    ad_plot_view_set_cursor_time(AD_PLOT_VIEW(o), g_value_get_double(v) <= AD_NO_CURSOR ? (double)NAN : g_value_get_double(v));
   else
     G_OBJECT_WARN_INVALID_PROPERTY_ID(o, id, ps);
 }
@@ -243,6 +275,7 @@ static void finalize(GObject *o)
   g_free(self->x_label);
   g_free(self->y_label);
   g_free(self->empty_text);
+  g_free(self->font_family);
   G_OBJECT_CLASS(ad_plot_view_parent_class)->finalize(o);
 }
 
@@ -259,8 +292,8 @@ static void ad_plot_view_class_init(AdPlotViewClass *klass)
   wc->motion_notify_event = on_motion;
   wc->key_press_event = on_key_press;
   props[PROP_CURSOR_TIME] = g_param_spec_double(
-      "cursor-time", "Cursor time", "Time of the cursor in s (trial time), NaN for none",
-      -G_MAXDOUBLE, G_MAXDOUBLE, 0, G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY |
+      "cursor-time", "Cursor time", "Time of the cursor in s (trial time), -G_MAXDOUBLE for none",
+      -G_MAXDOUBLE, G_MAXDOUBLE, AD_NO_CURSOR, G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY |
                                         G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties(oc, N_PROPS, props);
   signals[SERIES_TOGGLED] = g_signal_new("series-toggled", G_TYPE_FROM_CLASS(klass),

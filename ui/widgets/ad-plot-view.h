@@ -2,7 +2,8 @@
  * whose draw handler only calls the GTK-free renderer (ui/render,
  * ad_plot_render / ad_workspace_render). It owns copies of the data it
  * shows; a click on a legend entry toggles that series; a click or a drag
- * in the plot area moves the time cursor ("cursor-time", s; NaN for none),
+ * in the plot area moves the time cursor ("cursor-time", s; AD_NO_CURSOR for
+ * none),
  * which other views and the digitiser can bind to.
  */
 #ifndef AD_PLOT_VIEW_H
@@ -13,6 +14,10 @@
 #include <gtk/gtk.h>
 
 G_BEGIN_DECLS
+
+/* The value of a "cursor-time" property with no cursor (a GParamSpec
+ * cannot carry NaN); the C getters and setters take NaN. */
+#define AD_NO_CURSOR (-G_MAXDOUBLE)
 
 #define AD_TYPE_PLOT_VIEW (ad_plot_view_get_type())
 G_DECLARE_FINAL_TYPE(AdPlotView, ad_plot_view, AD, PLOT_VIEW, GtkDrawingArea)

@@ -1,0 +1,386 @@
+/* test-results.c — the Results screen (ui/results) on a store filled here,
+ * under Xvfb (gtk_test_init): the empty state; the plots of a trial with
+ * the series it stored (names as app/cli/cli-db-store.c writes them); the
+ * peak table against the closed-form peaks of the series written
+ * (12.5 sin(πt/2) N·m peaks at 1.00 s); the torque components when no
+ * clinical moment was stored; a click on a legend entry toggles that
+ * series; a click in a plot moves the shared cursor of every plot; the
+ * comparison across the trials of a session and of the same trial across
+ * sessions. Writes results.png (or results-it.png with --italian, which
+ * checks the Italian words) as artefacts.
+ */
+#include "config.h"
+
+#include "ad-application.h"
+#include "ad-plot-view.h"
+#include "ad-results-screen.h"
+#include "ad_test.h"
+#include "armdyn-db.h"
+
+#include <glib/gi18n.h>
+#include <glib/gstdio.h>
+#include <gtk/gtk.h>
+#include <locale.h>
+
+static char *tmp_dir;
+static gboolean italian;
+
+#define RATE 60.0
+#define N_FRAMES 121 /* 0 … 2 s */
+
+static void spin_for(double s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(s * G_USEC_PER_SEC);
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
+/* The first descendant of `w` of type `type` whose accessible name is `name`. */
+static GtkWidget *find_typed(GtkWidget *w, GType type, const char *name)
+{
+  AtkObject *acc = gtk_widget_get_accessible(w);
+  if (acc && g_type_is_a(G_OBJECT_TYPE(w), type) && g_strcmp0(atk_object_get_name(acc), name) == 0)
+    return w;
+  if (!GTK_IS_CONTAINER(w))
+    return NULL;
+  GList *children = gtk_container_get_children(GTK_CONTAINER(w));
+  GtkWidget *found = NULL;
+  for (GList *l = children; l && !found; l = l->next)
+    found = find_typed(l->data, type, name);
+  g_list_free(children);
+  return found;
+}
+
+static GtkWidget *find_by_name(GtkWidget *w, const char *name)
+{
+  return find_typed(w, GTK_TYPE_WIDGET, name);
+}
+
+/* What the X server shows of the window (tree view headers included,
+ * which an offscreen gtk_widget_draw leaves blank). */
+static void write_png(GtkWidget *w, const char *file)
+{
+  GdkWindow *gw = gtk_widget_get_window(w);
+  gdk_display_sync(gtk_widget_get_display(w));
+  spin_for(0.1);
+  GdkPixbuf *pb = gdk_pixbuf_get_from_window(gw, 0, 0, gdk_window_get_width(gw),
+                                             gdk_window_get_height(gw));
+  AD_CHECK(pb != NULL);
+  if (!pb)
+    return;
+  const char *dir = g_getenv("ARTEFACTS");
+  g_autofree char *path = g_build_filename(dir ? dir : ".", file, NULL);
+  AD_CHECK(gdk_pixbuf_save(pb, path, "png", NULL, NULL));
+  g_object_unref(pb);
+}
+
+/* A stored analysis of trial_id: the series named as the CLI stores them.
+ * amp scales the moments; with_moments FALSE stores torques only. */
+static void add_analysis(AdDb *db, gint64 trial_id, double amp, gboolean with_moments)
+{
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
+  r->trial_id = trial_id;
+  r->parameters = g_strdup("--test\n");
+  r->engine_version = g_strdup("test");
+  double v[N_FRAMES];
+  static const char *const torques[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                         "T21x2", "T32y2", "T32z2"};
+  static const char *const angles[7] = {"shoulder_flexion", "shoulder_abduction",
+                                        "shoulder_rotation", "elbow_flexion", "pronation",
+                                        "wrist_flexion", "wrist_deviation"};
+  static const char *const moments[7] = {
+      "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
+      "elbow_flexion_moment",    "elbow_pronation_moment",    "wrist_flexion_moment",
+      "wrist_radial_dev_moment"};
+  for (int j = 0; j < 7; j++) {
+    for (int i = 0; i < N_FRAMES; i++) {
+      double t = i / RATE;
+      /* frames 20-29 not analysed: a gap */
+      v[i] = i >= 20 && i < 30 ? (double)NAN : amp * (1.0 - 0.1 * j) * sin(G_PI * t / 2);
+    }
+    ad_analysis_record_add_series(r, torques[j], "N.m", 0, RATE, v, N_FRAMES);
+    if (with_moments)
+      ad_analysis_record_add_series(r, moments[j], "N.m", 0, RATE, v, N_FRAMES);
+    for (int i = 0; i < N_FRAMES; i++)
+      v[i] = i >= 20 && i < 30 ? (double)NAN : 0.2 * (j + 1) * sin(G_PI * i / RATE);
+    ad_analysis_record_add_series(r, angles[j], "rad", 0, RATE, v, N_FRAMES);
+  }
+  const char *axes[3] = {"hand_x", "hand_y", "hand_z"};
+  for (int k = 0; k < 3; k++) {
+    for (int i = 0; i < N_FRAMES; i++) {
+      double t = i / RATE;
+      v[i] = k == 0 ? 0.3 + 0.25 * sin(G_PI * t / 2) : k == 1 ? 0.05 * t : 0.1 * cos(G_PI * t);
+    }
+    ad_analysis_record_add_series(r, axes[k], "m", 0, RATE, v, N_FRAMES);
+  }
+  for (int i = 0; i < N_FRAMES; i++)
+    v[i] = 0.8 * sin(G_PI * i / RATE / 2);
+  ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, RATE, v, N_FRAMES);
+  g_autoptr(GError) error = NULL;
+  AD_CHECK_MSG(ad_analysis_add(db, r, &error) > 0, "%s", error ? error->message : "");
+}
+
+static gint64 add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const char *label)
+{
+  g_autoptr(AdTrial) t = ad_trial_new();
+  t->session_id = session_id;
+  t->kind = kind;
+  t->label = g_strdup(label);
+  t->frame_rate_hz = RATE;
+  t->frame_count = N_FRAMES;
+  g_autoptr(GError) error = NULL;
+  gint64 id = ad_trial_add(db, t, &error);
+  AD_CHECK_MSG(id > 0, "%s", error ? error->message : "");
+  return id;
+}
+
+static gint64 add_session(AdDb *db, gint64 patient_id, const char *date)
+{
+  g_autoptr(AdSession) s = ad_session_new();
+  s->patient_id = patient_id;
+  s->date = g_strdup(date);
+  g_autoptr(GError) error = NULL;
+  gint64 id = ad_session_add(db, s, &error);
+  AD_CHECK_MSG(id > 0, "%s", error ? error->message : "");
+  return id;
+}
+
+/* A primary-button press (and release) at (x, y) of a plot view. */
+static void click(GtkWidget *w, double x, double y)
+{
+  GdkEventType types[2] = {GDK_BUTTON_PRESS, GDK_BUTTON_RELEASE};
+  for (int k = 0; k < 2; k++) {
+    GdkEvent *ev = gdk_event_new(types[k]);
+    ev->button.window = g_object_ref(gtk_widget_get_window(w));
+    ev->button.x = x;
+    ev->button.y = y;
+    ev->button.button = GDK_BUTTON_PRIMARY;
+    ev->button.time = GDK_CURRENT_TIME;
+    gdk_event_set_device(ev, gdk_seat_get_pointer(gdk_display_get_default_seat(
+                                 gtk_widget_get_display(w))));
+    gtk_widget_event(w, ev);
+    gdk_event_free(ev);
+  }
+}
+
+static char *cell(GtkWidget *tree_scroll, int row, int col)
+{
+  GtkTreeView *tv = GTK_TREE_VIEW(gtk_bin_get_child(GTK_BIN(tree_scroll)));
+  GtkTreeModel *m = gtk_tree_view_get_model(tv);
+  GtkTreeIter it;
+  char *s = NULL;
+  if (gtk_tree_model_iter_nth_child(m, &it, NULL, row))
+    gtk_tree_model_get(m, &it, col, &s, -1);
+  return s;
+}
+
+static GtkWidget *table_named(GtkWidget *root, const char *name)
+{
+  GtkWidget *tv = find_typed(root, GTK_TYPE_TREE_VIEW, name);
+  AD_CHECK_MSG(GTK_IS_TREE_VIEW(tv), "no table named %s", name);
+  return tv ? gtk_widget_get_parent(tv) : NULL;
+}
+
+static void test_results(void)
+{
+  g_autofree char *path = g_build_filename(tmp_dir, "results.db", NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
+  g_autoptr(AdPatient) p = ad_patient_new();
+  p->name = g_strdup("Anna Bianchi");
+  p->birth_date = g_strdup("1971-05-20");
+  p->sex = AD_SEX_FEMALE;
+  p->mass_kg = 64.5;
+  p->height_m = 1.66;
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0);
+  gint64 s_empty = add_session(db, p->id, "2023-11-10");
+  add_trial(db, s_empty, AD_TRIAL_STATIC, "static");
+  add_trial(db, s_empty, AD_TRIAL_DYNAMIC, "reach forward 1"); /* not analysed */
+  gint64 s1 = add_session(db, p->id, "2024-03-01");
+  add_trial(db, s1, AD_TRIAL_STATIC, "static");
+  gint64 reach1 = add_trial(db, s1, AD_TRIAL_DYNAMIC, "reach forward 1");
+  gint64 lift = add_trial(db, s1, AD_TRIAL_DYNAMIC, "lift");
+  add_analysis(db, reach1, 12.5, TRUE);
+  add_analysis(db, lift, 8.0, FALSE); /* torques only */
+  gint64 s2 = add_session(db, p->id, "2024-09-01");
+  gint64 reach2 = add_trial(db, s2, AD_TRIAL_DYNAMIC, "Reach forward 2");
+  add_analysis(db, reach2, 15.0, TRUE);
+
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(win), 1180, 960);
+  GtkWidget *screen = ad_results_screen_new();
+  gtk_container_add(GTK_CONTAINER(win), screen);
+  gtk_widget_show_all(win);
+  AdResultsScreen *rs = AD_RESULTS_SCREEN(screen);
+
+  /* A session without analysis: the empty state says what to do. */
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s_empty, &error));
+  spin_for(0.2);
+  GtkWidget *empty = find_by_name(screen, _("No analysis yet"));
+  AD_CHECK(empty != NULL && gtk_widget_is_visible(empty) && gtk_widget_get_mapped(empty));
+  AD_CHECK(ad_results_screen_get_trial_id(rs) == 0);
+  if (italian)
+    AD_CHECK_MSG(g_strcmp0(_("No analysis yet"), "Nessuna analisi") == 0, "%s",
+                 _("No analysis yet"));
+  write_png(win, italian ? "results-empty-it.png" : "results-empty.png");
+
+  /* Session 1: its two analysed trials, the first shown. */
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s1, &error));
+  spin_for(0.3);
+  AD_CHECK(!gtk_widget_get_mapped(empty));
+  AD_CHECK(ad_results_screen_get_trial_id(rs) == reach1);
+  AdPlotView *angles = AD_PLOT_VIEW(find_typed(screen, AD_TYPE_PLOT_VIEW, _("Joint angles plot")));
+  AdPlotView *moments = AD_PLOT_VIEW(find_by_name(screen, _("Net joint moments plot")));
+  AdPlotView *speed = AD_PLOT_VIEW(find_by_name(screen, _("Hand speed plot")));
+  AdPlotView *work = AD_PLOT_VIEW(find_by_name(screen, _("Workspace plot")));
+  AD_CHECK(angles && moments && speed && work);
+  if (!angles || !moments || !speed || !work)
+    return;
+  AD_CHECK(ad_plot_view_get_n_series(angles) == 7);
+  AD_CHECK(ad_plot_view_get_n_series(moments) == 7);
+  AD_CHECK(ad_plot_view_get_n_series(speed) == 1);
+  AD_CHECK(ad_plot_view_get_n_series(work) == 1);
+  AD_CHECK(g_strcmp0(ad_plot_view_get_series_label(moments, 3), _("Elbow flexion")) == 0);
+  AD_CHECK(g_strcmp0(ad_plot_view_get_plot(moments)->title, _("Net joint moments")) == 0);
+  /* Angles in degrees: elbow flexion 0.8 rad peak → 45.8°. */
+  const AdPlot *ap = ad_plot_view_get_plot(angles);
+  double mx = 0;
+  for (size_t i = 0; i < ap->series[3].n; i++)
+    if (isfinite(ap->series[3].y[i]))
+      mx = fmax(mx, ap->series[3].y[i]);
+  AD_CHECK_ABS(mx, 0.8 * 180 / G_PI, 1e-9);
+  AD_CHECK(isnan(ap->series[3].y[25])); /* the gap stays a gap */
+
+  /* The peak table: the closed-form peaks of what was stored. */
+  GtkWidget *peaks = table_named(screen, _("Peak values"));
+  if (peaks) {
+    g_autofree char *q = cell(peaks, 0, 0), *v0 = cell(peaks, 0, 1), *q3 = cell(peaks, 3, 0);
+    g_autofree char *v3 = cell(peaks, 3, 1), *t3 = cell(peaks, 3, 2);
+    g_autofree char *want_v0 = g_strdup_printf(_("%.1f N·m"), 12.5);
+    g_autofree char *want_v3 = g_strdup_printf(_("%.1f N·m"), 12.5 * 0.7);
+    g_autofree char *want_t = g_strdup_printf(_("%.2f s"), 1.0);
+    AD_CHECK(g_strcmp0(q, _("Shoulder flexion")) == 0);
+    AD_CHECK_MSG(g_strcmp0(v0, want_v0) == 0, "%s", v0);
+    AD_CHECK(g_strcmp0(q3, _("Elbow flexion")) == 0);
+    AD_CHECK_MSG(g_strcmp0(v3, want_v3) == 0, "%s", v3);
+    AD_CHECK_MSG(g_strcmp0(t3, want_t) == 0, "%s", t3);
+    g_autofree char *qs = cell(peaks, 7, 0), *vs = cell(peaks, 7, 1);
+    g_autofree char *want_s = g_strdup_printf(_("%.2f m/s"), 0.8);
+    AD_CHECK(g_strcmp0(qs, _("Hand speed")) == 0);
+    AD_CHECK_MSG(g_strcmp0(vs, want_s) == 0, "%s", vs);
+  }
+
+  /* A click on the legend entry of elbow flexion toggles it off and on. */
+  const AdPlotLayout *l = ad_plot_view_get_layout(moments);
+  AD_CHECK(l->n_legend == 7);
+  double ex = l->legend[3].x + 4, ey = l->legend[3].y + l->legend[3].h / 2;
+  click(GTK_WIDGET(moments), ex, ey);
+  AD_CHECK(!ad_plot_view_get_series_visible(moments, 3));
+  AD_CHECK(ad_plot_view_get_plot(moments)->series[3].hidden);
+  AD_CHECK(ad_plot_view_get_series_visible(moments, 2));
+  click(GTK_WIDGET(moments), ex, ey);
+  AD_CHECK(ad_plot_view_get_series_visible(moments, 3));
+
+  /* A click in a plot at 1.5 s sets the cursor of the screen and every plot. */
+  double x = ad_plot_layout_x_of(l, 1.5), y = l->area_y + l->area_h / 2;
+  click(GTK_WIDGET(moments), x, y);
+  double px_s = (l->t_max_s - l->t_min_s) / l->area_w;
+  AD_CHECK_ABS(ad_results_screen_get_cursor_time(rs), 1.5, px_s);
+  AD_CHECK_ABS(ad_plot_view_get_cursor_time(angles), 1.5, px_s);
+  AD_CHECK_ABS(ad_plot_view_get_cursor_time(work), 1.5, px_s);
+  /* … and the screen's cursor (the digitiser's side) moves the plots. */
+  g_object_set(rs, "cursor-time", 0.5, NULL);
+  AD_CHECK_ABS(ad_plot_view_get_cursor_time(speed), 0.5, 1e-12);
+  spin_for(0.2);
+  write_png(win, italian ? "results-it.png" : "results.png");
+
+  /* Lift stored no clinical moment: its torque components are shown. */
+  AD_CHECK(ad_results_screen_show_trial(rs, lift));
+  AD_CHECK(g_strcmp0(ad_plot_view_get_plot(moments)->title, _("Joint torques (eq. 27)")) == 0);
+  AD_CHECK(ad_plot_view_get_n_series(moments) == 7);
+  AD_CHECK(g_strcmp0(ad_plot_view_get_series_label(moments, 0), "T10x1") == 0);
+  AD_CHECK(!ad_results_screen_show_trial(rs, reach2)); /* another session's */
+
+  /* Compare: the trials of this session, then reach forward in every session. */
+  AD_CHECK(ad_results_screen_show_trial(rs, reach1));
+  ad_results_screen_show_view(rs, "compare");
+  spin_for(0.2);
+  AdPlotView *cmp = AD_PLOT_VIEW(find_by_name(screen, _("Comparison plot")));
+  /* The combos are named by their mnemonic labels, without the underscore. */
+  g_auto(GStrv) trials_parts = g_strsplit(_("_Trials"), "_", -1);
+  g_auto(GStrv) quantity_parts = g_strsplit(_("_Quantity"), "_", -1);
+  g_autofree char *trials_name = g_strjoinv("", trials_parts);
+  g_autofree char *quantity_name = g_strjoinv("", quantity_parts);
+  GtkWidget *scope = find_typed(screen, GTK_TYPE_COMBO_BOX, trials_name);
+  AD_CHECK(cmp && GTK_IS_COMBO_BOX(scope));
+  if (cmp && scope) {
+    /* elbow flexion moment: lift has none stored, so one series */
+    AD_CHECK(ad_plot_view_get_n_series(cmp) == 1);
+    gtk_combo_box_set_active_id(GTK_COMBO_BOX(scope), "patient");
+    AD_CHECK(ad_plot_view_get_n_series(cmp) == 2); /* reach forward 1 and 2, two sessions */
+    GtkWidget *ct = table_named(screen, _("Peak of each trial"));
+    g_autofree char *v1 = ct ? cell(ct, 1, 2) : NULL;
+    g_autofree char *want = g_strdup_printf(_("%.1f N·m"), 15.0 * 0.7);
+    AD_CHECK_MSG(g_strcmp0(v1, want) == 0, "%s", v1);
+    GtkWidget *qc = find_typed(screen, GTK_TYPE_COMBO_BOX, quantity_name);
+    gtk_combo_box_set_active_id(GTK_COMBO_BOX(qc), "3:0"); /* hand speed */
+    AD_CHECK(ad_plot_view_get_n_series(cmp) == 2);
+    gtk_combo_box_set_active_id(GTK_COMBO_BOX(scope), "session");
+    AD_CHECK(ad_plot_view_get_n_series(cmp) == 2); /* reach forward 1 and lift */
+    spin_for(0.2);
+    write_png(win, italian ? "results-compare-it.png" : "results-compare.png");
+  }
+
+  ad_step_screen_unload(AD_STEP_SCREEN(screen));
+  AD_CHECK(ad_results_screen_get_trial_id(rs) == 0);
+  gtk_widget_destroy(win);
+  ad_db_close(db);
+}
+
+int main(int argc, char **argv)
+{
+  if (!g_getenv("DISPLAY")) {
+    printf("SKIP: no X display (run under xvfb-run)\n");
+    return 77;
+  }
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--italian") == 0)
+      italian = TRUE;
+  if (italian) {
+    const char *dir = g_getenv("ARMDYN_LOCALEDIR");
+    g_autofree char *mo = g_build_filename(dir ? dir : ".", "it", "LC_MESSAGES", "armdyn.mo", NULL);
+    if (!g_file_test(mo, G_FILE_TEST_EXISTS)) {
+      printf("SKIP: the Italian catalogue is not built (%s)\n", mo);
+      return 77;
+    }
+    g_setenv("LANGUAGE", "it", TRUE);
+  }
+  setlocale(LC_ALL, "");
+  const char *localedir = g_getenv("ARMDYN_LOCALEDIR");
+  bindtextdomain(GETTEXT_PACKAGE, localedir && *localedir ? localedir : LOCALEDIR);
+  bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
+  textdomain(GETTEXT_PACKAGE);
+  tmp_dir = g_dir_make_tmp("armdyn-results-XXXXXX", NULL);
+  g_autofree char *data_home = g_build_filename(tmp_dir, "data", NULL);
+  g_setenv("XDG_DATA_HOME", data_home, TRUE);
+  int n = 1;
+  char *args[] = {argv[0], NULL};
+  char **av = args;
+  gtk_test_init(&n, &av, NULL);
+  /* gtk_test_init sets the C locale, where gettext ignores LANGUAGE. */
+  setlocale(LC_ALL, "");
+  ad_application_load_style();
+  AD_TEST_RUN(test_results);
+  g_autofree char *db = g_build_filename(tmp_dir, "results.db", NULL);
+  const char *suffix[] = {"", "-wal", "-shm"};
+  for (int i = 0; i < 3; i++) {
+    g_autofree char *f = g_strconcat(db, suffix[i], NULL);
+    g_unlink(f);
+  }
+  g_rmdir(data_home);
+  g_rmdir(tmp_dir);
+  g_free(tmp_dir);
+  return ad_test_finish();
+}
