@@ -187,6 +187,22 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
       v[i] = a->valid[i] ? a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] : (double)NAN;
     ad_analysis_record_add_series(r, angles[j], "rad", t0, rate, v, n);
   }
+  /* The clinical net joint moments (joint_moments.h), as the Results
+   * screen and the report show them (ui/render/ad-arm-plots.c). */
+  static const char *const moments[7] = {
+    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
+    "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
+    "wrist_radial_dev_moment"};
+  for (int j = 0; j < 7; j++) {
+    for (size_t i = 0; i < n; i++) {
+      const AdJointMoments *mo = &a->moments[i];
+      double m[7] = {mo->shoulder_flexion, mo->shoulder_abduction, mo->shoulder_int_rotation,
+                     mo->elbow_flexion, mo->elbow_pronation, mo->wrist_flexion,
+                     mo->wrist_radial_dev};
+      v[i] = a->valid[i] ? m[j] : (double)NAN;
+    }
+    ad_analysis_record_add_series(r, moments[j], "N.m", t0, rate, v, n);
+  }
   for (size_t i = 0; i < n; i++)
     v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
   ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);
@@ -200,14 +216,10 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   }
   ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
-  /* report: the clinical moments (joint_moments.h, the series names of
-   * ui/render/ad-arm-plots.c) with their peaks, the frames eq. 30 flagged,
-   * and the subject model (then the shoulder centre in the lab frame), so that the report can give % of norm and
-   * evaluate car controls from the store alone. */
-  static const char *const moments[7] = {
-    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
-    "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
-    "wrist_radial_dev_moment"};
+  /* report: the peaks of the clinical moments (their series are stored
+   * above), the frames eq. 30 flagged, and the subject model (then the
+   * shoulder centre in the lab frame), so that the report can give % of
+   * norm and evaluate car controls from the store alone. */
   double *mom = g_new(double, 7 * (n ? n : 1));
   for (size_t i = 0; i < n; i++) {
     const AdJointMoments *jm = &a->moments[i];
@@ -215,12 +227,9 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
                            jm->elbow_flexion, jm->elbow_pronation, jm->wrist_flexion,
                            jm->wrist_radial_dev};
     for (int k = 0; k < 7; k++)
-      mom[i * 7 + (size_t)k] = a->valid[i] ? row[k] : (double)NAN;
+      mom[i * 7 + (size_t)k] = row[k];
   }
   for (int k = 0; k < 7; k++) {
-    for (size_t i = 0; i < n; i++)
-      v[i] = mom[i * 7 + (size_t)k];
-    ad_analysis_record_add_series(r, moments[k], "N.m", t0, rate, v, n);
     gchar *peak = g_strdup_printf("peak %s", moments[k]);
     add_peak(r, a, mom + k, 7, peak, "N.m");
     g_free(peak);
