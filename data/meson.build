@@ -57,4 +57,10 @@ install_data('cubes/cube-1m.csv', install_dir: get_option('datadir') / meson.pro
 
 # motion-analysis (protocols/)
 
+# results (issue 13): normative moments and the car-control library
+install_data('norms/isometric.csv', 'norms/factors.csv',
+  install_dir: get_option('datadir') / meson.project_name() / 'norms')
+install_data('controls/compact-car.csv',
+  install_dir: get_option('datadir') / meson.project_name() / 'controls')
+
 # core-dynamics (tables)
