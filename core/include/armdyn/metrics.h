@@ -209,7 +209,8 @@ AdStatus ad_metrics_trial(AdTrialMetrics *out, const AdMetricsInput *in,
 void ad_metrics_hand_speed(double *speed, const double *time_s, const AdVec3 *hand,
                            const unsigned char *valid, size_t n);
 
-/* Angle rates rate[n × 7] (rad/s) by central differences, as above. */
+/* Angle rates rate[n × 7] (rad/s) by central differences, as above; a
+ * difference is taken modulo 2π (principal-value angles may jump by 2π). */
 void ad_metrics_angle_rates(double *rate, const double *time_s, const double *angle,
                             const unsigned char *valid, size_t n);
 

@@ -17,9 +17,10 @@
 #include <math.h>
 
 /* d/dt of x[i·stride] at frame i from valid neighbours: central where both
- * exist, one-sided at a run's end, NaN for an isolated frame. */
+ * exist, one-sided at a run's end, NaN for an isolated frame; angular:
+ * differences taken modulo 2π. */
 static double rate_at(const double *time_s, const double *x, size_t stride,
-                      const unsigned char *valid, size_t n, size_t i)
+                      const unsigned char *valid, size_t n, size_t i, int angular)
 {
   int ok_i = (!valid || valid[i]) && isfinite(x[i * stride]);
   if (!ok_i)
@@ -29,7 +30,12 @@ static double rate_at(const double *time_s, const double *x, size_t stride,
   size_t a = ok_p ? i - 1 : i, b = ok_n ? i + 1 : i;
   if (a == b)
     return NAN;
-  return (x[b * stride] - x[a * stride]) / (time_s[b] - time_s[a]);
+  double d = x[b * stride] - x[a * stride];
+  /* Angles given as principal values jump by 2π; a joint never turns by
+   * more than π between two frames. */
+  if (angular)
+    d = remainder(d, 2.0 * AD_PI);
+  return d / (time_s[b] - time_s[a]);
 }
 
 void ad_metrics_angle_rates(double *rate, const double *time_s, const double *angle,
@@ -38,7 +44,7 @@ void ad_metrics_angle_rates(double *rate, const double *time_s, const double *an
   for (size_t i = 0; i < n; i++)
     for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
       rate[i * AD_N_JOINT_ANGLES + (size_t)j] =
-          rate_at(time_s, angle + j, AD_N_JOINT_ANGLES, valid, n, i);
+          rate_at(time_s, angle + j, AD_N_JOINT_ANGLES, valid, n, i, 1);
 }
 
 void ad_metrics_hand_speed(double *speed, const double *time_s, const AdVec3 *hand,
