@@ -21,6 +21,10 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
   'cli/cmd-session.c', 'cli/cmd-backup.c', 'cli/cmd-check.c', 'cli/cmd-trial.c',
   'cli/cmd-audit.c')
 
+# results (issue 13): analyse --summary S.json (json-glib; core stays GLib-free)
+cli_deps += [dependency('json-glib-1.0')]
+cli_sources += files('cli/cli-summary.c', 'cli/cli-summary-json.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,

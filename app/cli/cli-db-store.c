@@ -5,6 +5,7 @@
  * peak values. Files are written as before; the store gets the same
  * numbers, in one transaction per command. */
 #include "cli-db.h"
+#include "cli-summary.h"
 
 #include "config.h"
 
@@ -142,7 +143,8 @@ static void add_peak(AdAnalysisRecord *r, const AdAnalysis *a, const double *v, 
 }
 
 int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,
-                             const AdAnalysis *a, int argc, char **argv)
+                             const AdAnalysis *a, const GArray *extra_peaks, int argc,
+                             char **argv)
 {
   static const char *const torques[AD_NTORQUE] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                                   "T21x2", "T32y2", "T32z2"};
@@ -200,6 +202,10 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   }
   ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
+  for (guint i = 0; extra_peaks && i < extra_peaks->len; i++) {
+    const AdCliPeak *p = &g_array_index(extra_peaks, AdCliPeak, i);
+    ad_analysis_record_add_peak(r, p->name, p->unit, p->value, p->at_s);
+  }
   g_free(v);
   gint64 id = ad_analysis_add(db, r, &err);
   int rc = 0;

@@ -79,7 +79,10 @@ int ad_cli_db_load_tracks(const AdCliGlobal *g, const char *command, gint64 tria
                           AdTrack **tracks, size_t max, size_t *n_tracks, double *rate_hz);
 int ad_cli_db_store_tracks(const AdCliGlobal *g, const char *command, gint64 trial_id,
                            AdTrack *const *tracks, size_t n_tracks);
+/* analyse --trial: extra_peaks (may be NULL) is a GArray of AdCliPeak
+ * (cli-summary.h), the metrics' peak rows stored with the analysis. */
 int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,
-                             const AdAnalysis *a, int argc, char **argv);
+                             const AdAnalysis *a, const GArray *extra_peaks, int argc,
+                             char **argv);
 
 #endif

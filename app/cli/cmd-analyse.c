@@ -6,15 +6,22 @@
  *       [--sex male|female] [--side right|left] [--kinematics raw|consistent]
  *       [--cutoff HZ] [--smoother spline|butterworth] [--spline cubic|quintic]
  *       [--max-gap FRAMES] [--protocol FILE] --out torques.csv
+ *       [--summary S.json [--controls FILE.csv] [--age YEARS] [--norms DIR]]
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
  * position (m, lab frame) and speed (m/s), the clinical net joint moments
  * (N·m, joint_moments.h), and each segment's marker residual (mm, empty in
  * a filled gap). Excluded frames have empty cells and valid = 0.
+ *
+ * S.json (issue 13): the metrics of the trial (cli-summary-json.c) — phases,
+ * reach speed, workspace, peak moments as % of the norm for --sex and
+ * --age, and with --controls the car-control check. With --trial the
+ * metrics' peaks are stored with the analysis too.
  */
 #include "cli.h"
 #include "cli-db.h"
+#include "cli-summary.h"
 
 #include "armdyn/analysis.h"
 #include "armdyn/forward_kinematics.h"
@@ -43,7 +50,10 @@ static void usage(FILE *f)
             "         [--side right|left] [--kinematics raw|consistent] [--cutoff HZ]\n"
             "         [--smoother spline|butterworth] [--spline cubic|quintic]\n"
             "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"
-            "         [--trial ID]   also save the results with trial ID of the database\n"));
+            "         [--trial ID]   also save the results with trial ID of the database\n"
+            "         [--summary S.json]  also write the trial's metrics as JSON\n"
+            "         [--controls FILE.csv] [--age YEARS] [--norms DIR]  car controls to check,\n"
+            "                        the patient's age and the normative tables for S.json\n"));
 }
 
 static int parse_double(const char *s, double *v)
@@ -104,6 +114,8 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   double mass = NAN, height = NAN;
   int smoother_bw = 0;
   double cutoff = 0.0;
+  const char *summary = NULL;
+  AdCliSummaryOptions so = {NULL, NULL, AD_SEX_MALE, NAN, AD_SIDE_RIGHT};
   for (int i = 1; i < argc; i++) {
     const char *opt = argv[i];
     if (strcmp(opt, "--help") == 0 || strcmp(opt, "-h") == 0) {
@@ -128,6 +140,14 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       ok = *v && *end == '\0' && trial_id > 0;
     } else if (strcmp(opt, "--protocol") == 0)
       protocol = v;
+    else if (strcmp(opt, "--summary") == 0)
+      summary = v;
+    else if (strcmp(opt, "--controls") == 0)
+      so.controls_path = v;
+    else if (strcmp(opt, "--norms") == 0)
+      so.norms_dir = v;
+    else if (strcmp(opt, "--age") == 0)
+      ok = parse_double(v, &so.age_years) && so.age_years > 0 && so.age_years < 130;
     else if (strcmp(opt, "--mass") == 0)
       ok = parse_double(v, &mass) && mass > 0;
     else if (strcmp(opt, "--height") == 0)
@@ -173,6 +193,10 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   }
   if (smoother_bw && cutoff == 0.0) {
     ad_cli_error(cmd, "%s", _("--smoother butterworth needs --cutoff HZ"));
+    return 2;
+  }
+  if ((so.controls_path || so.norms_dir || !isnan(so.age_years)) && !summary) {
+    ad_cli_error(cmd, "%s", _("--controls, --age and --norms need --summary S.json"));
     return 2;
   }
   o.mass_kg = mass;
@@ -246,7 +270,27 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
     printf(_("%zu segment-frames with collinear markers treated as missing\n"), a->n_rejected);
   printf(_("%d of %zu frames analysed, %zu excluded, %d near-singular; written to %s\n"),
          a->n_valid, a->n_frames, a->n_frames - (size_t)a->n_valid, n_sing, outp);
-  int rc = trial_id ? ad_cli_db_store_analysis(g, cmd, trial_id, a, argc, argv) : 0;
+  AdCliSummary sum;
+  memset(&sum, 0, sizeof sum);
+  GArray *peaks = NULL;
+  if (summary || trial_id) {
+    so.sex = o.sex;
+    so.side = o.side;
+    if (ad_cli_summary_compute(&sum, cmd, a, &so) != 0 ||
+        (summary && ad_cli_summary_write_json(&sum, cmd, summary) != 0)) {
+      ad_cli_summary_clear(&sum);
+      ad_analysis_free(a);
+      return 1;
+    }
+    if (summary)
+      /* TRANSLATORS: the JSON file of the trial's metrics */
+      printf(_("metrics written to %s\n"), summary);
+    peaks = ad_cli_summary_peaks(&sum);
+  }
+  int rc = trial_id ? ad_cli_db_store_analysis(g, cmd, trial_id, a, peaks, argc, argv) : 0;
+  if (peaks)
+    g_array_unref(peaks);
+  ad_cli_summary_clear(&sum);
   ad_analysis_free(a);
   return rc;
 }

@@ -27,3 +27,8 @@ test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
 test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+
+# results (issue 13): analyse --summary S.json
+test('cli-analyse-summary', python3,
+  args: [files('test_summary.py'), armdyn_cli, meson.project_source_root()],
+  suite: 'cli', env: test_env, timeout: 120)

@@ -44,8 +44,9 @@
  * patient's peak moments in the trials (AdCapacity; what they PRODUCED,
  * a lower bound of their strength). capacity_ratio[k] = |demand_k| /
  * capacity in the demand's direction (∞ when the patient never produced a
- * moment in that direction, NaN when the demand is below 0.05 N·m, which
- * is not counted); the limiting joint is the moment of largest ratio.
+ * moment in that direction — less than min_demand_Nm, 0.05 N·m; NaN when
+ * the demand itself is below 0.05 N·m, which is not counted); the limiting
+ * joint is the moment of largest ratio.
  */
 #ifndef ARMDYN_CONTROLS_H
 #define ARMDYN_CONTROLS_H

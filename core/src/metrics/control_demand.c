@@ -76,8 +76,10 @@ AdStatus ad_control_evaluate(AdControlDemand *out, const AdModel *m, const AdCon
     out->capacity_Nm[k] = cap ? (d >= 0 ? cap->pos_Nm[k] : cap->neg_Nm[k]) : (double)NAN;
     out->capacity_ratio[k] = NAN;
     if (cap && fabs(d) >= opt->min_demand_Nm)
-      out->capacity_ratio[k] = out->capacity_Nm[k] > 0 ? fabs(d) / out->capacity_Nm[k]
-                                                         : (double)INFINITY;
+      /* A capacity below the counting floor was never really produced. */
+      out->capacity_ratio[k] = out->capacity_Nm[k] >= opt->min_demand_Nm
+                                   ? fabs(d) / out->capacity_Nm[k]
+                                   : (double)INFINITY;
     AdNormValue nv;
     ad_norms_lookup(&nv, norms, k, d >= 0 ? 1 : -1, sex, age_years);
     out->percent_of_norm[k] = ad_norms_percent(d, &nv);

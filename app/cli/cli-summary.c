@@ -1,0 +1,145 @@
+/* cli-summary.c — the metrics of one analysis for `analyse --summary`
+ * and the store: trial metrics, workspace, % of norm of the peak moments,
+ * the car controls (reachable, demand, capacity). See cli-summary.h.
+ */
+#include "cli-summary.h"
+
+#include "cli.h"
+
+#include "config.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+void ad_cli_summary_clear(AdCliSummary *s)
+{
+  ad_controls_free(s->controls);
+  free(s->demand);
+  memset(s, 0, sizeof *s);
+}
+
+static int is_dir(const char *p)
+{
+  struct stat st;
+  return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* --norms, else $ARMDYN_DATA_DIR/norms, else the source tree's (an
+ * uninstalled build), else the installed one. */
+static void find_norms(char *out, size_t cap, const char *given)
+{
+  const char *env = getenv("ARMDYN_DATA_DIR");
+  if (given)
+    snprintf(out, cap, "%s", given);
+  else if (env && *env)
+    snprintf(out, cap, "%s/norms", env);
+  else if (is_dir(SOURCE_DATADIR "/norms"))
+    snprintf(out, cap, "%s", SOURCE_DATADIR "/norms");
+  else
+    snprintf(out, cap, "%s", PKGDATADIR "/norms");
+}
+
+int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a,
+                           const AdCliSummaryOptions *opt)
+{
+  memset(s, 0, sizeof *s);
+  s->opt = *opt;
+  AdError err;
+  ad_error_clear(&err);
+  size_t n = a->n_frames;
+  double *mom = g_new(double, n * AD_N_MOMENTS + 1);
+  AdMetricsInput in;
+  ad_metrics_input_from_analysis(&in, mom, a);
+  AdMetricsOptions mo = ad_metrics_default_options();
+  if (ad_metrics_trial(&s->metrics, &in, &mo, &err) != AD_OK) {
+    ad_cli_error(cmd, "%s", err.message);
+    g_free(mom);
+    return 1;
+  }
+  AdWorkspaceTrial wt = {a->hand_lab, a->valid, n, in.shoulder};
+  AdHull *hull = NULL;
+  s->have_workspace = ad_workspace_metrics(&s->workspace, &hull, &wt, 1, NULL) == AD_OK;
+
+  find_norms(s->norms_dir, sizeof s->norms_dir, opt->norms_dir);
+  AdNormTable *norms = NULL;
+  if (ad_norms_read(&norms, s->norms_dir, &err) != AD_OK) {
+    ad_cli_error(cmd, "%s", err.message);
+    ad_hull_free(hull);
+    g_free(mom);
+    return 1;
+  }
+  for (int k = 0; k < AD_N_MOMENTS; k++) {
+    const AdSignalStats *p = &s->metrics.trial.moment[k];
+    ad_norms_lookup(&s->norm[k], norms, k, p->peak >= 0 ? 1 : -1, opt->sex, opt->age_years);
+    s->percent_of_norm[k] = ad_norms_percent(p->peak, &s->norm[k]);
+  }
+  int rc = 0;
+  if (opt->controls_path) {
+    if (ad_controls_read(&s->controls, opt->controls_path, &err) != AD_OK) {
+      ad_cli_error(cmd, "%s", err.message);
+      rc = 1;
+    } else {
+      AdCapacity cap;
+      ad_capacity_clear(&cap);
+      ad_capacity_add(&cap, mom, a->valid, n);
+      AdControlOptions co = ad_control_default_options();
+      co.side = opt->side;
+      s->demand = g_new0(AdControlDemand, s->controls->n);
+      for (size_t i = 0; i < s->controls->n; i++) {
+        /* A posture that did not settle is still the best found: its
+         * error is reported, so it is not a failure of the command. */
+        AdStatus st = ad_control_evaluate(&s->demand[i], &a->model, &s->controls->control[i], &co,
+                                          hull, &cap, norms, opt->sex, opt->age_years, &err);
+        if (st != AD_OK && st != AD_ERR_NO_CONVERGE) {
+          ad_cli_error(cmd, "%s:%ld: %s", opt->controls_path, s->controls->control[i].line,
+                       err.message);
+          rc = 1;
+          break;
+        }
+      }
+    }
+  }
+  ad_norms_free(norms);
+  ad_hull_free(hull);
+  g_free(mom);
+  return rc;
+}
+
+GArray *ad_cli_summary_peaks(const AdCliSummary *s)
+{
+  GArray *out = g_array_new(FALSE, TRUE, sizeof(AdCliPeak));
+  for (int k = 0; k < AD_N_MOMENTS; k++) {
+    const AdSignalStats *p = &s->metrics.trial.moment[k];
+    if (!isfinite(p->peak))
+      continue;
+    AdCliPeak row = {{0}, "N.m", p->peak, p->t_peak_s};
+    snprintf(row.name, sizeof row.name, "peak %s moment", ad_moment_name(k));
+    g_array_append_val(out, row);
+    if (isfinite(s->percent_of_norm[k])) {
+      AdCliPeak pc = {{0}, "%", s->percent_of_norm[k], p->t_peak_s};
+      snprintf(pc.name, sizeof pc.name, "peak %s moment, %% of norm", ad_moment_name(k));
+      g_array_append_val(out, pc);
+    }
+  }
+  const AdTrialMetrics *m = &s->metrics;
+  const struct {
+    const char *name, *unit;
+    double v, t;
+  } rows[] = {{"movement time", "s", m->movement_time_s, NAN},
+              {"time to peak hand speed", "s", m->time_to_peak_speed_s, NAN},
+              {"hand speed peaks", "1", (double)m->n_speed_peaks, NAN},
+              {"SPARC smoothness", "1", m->sparc, NAN},
+              {"workspace volume", "m3", s->have_workspace ? s->workspace.volume_m3 : (double)NAN, NAN},
+              {"reach max", "m", s->have_workspace ? s->workspace.reach_max_m : (double)NAN, NAN}};
+  for (size_t i = 0; i < G_N_ELEMENTS(rows); i++) {
+    if (!isfinite(rows[i].v) || (i == 2 && m->primary < 0))
+      continue;
+    AdCliPeak row = {{0}, rows[i].unit, rows[i].v, rows[i].t};
+    snprintf(row.name, sizeof row.name, "%s", rows[i].name);
+    g_array_append_val(out, row);
+  }
+  return out;
+}

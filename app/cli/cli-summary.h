@@ -1,0 +1,60 @@
+/* cli-summary.h — `analyse --summary S.json`: the metrics of an analysis
+ * (core metrics.h, workspace.h, norms.h, controls.h) gathered once and
+ * written as JSON with json-glib (cli-summary-json.c), and handed to the
+ * store as peak rows (cli-db-store.c).
+ */
+#ifndef ARMDYN_CLI_SUMMARY_H
+#define ARMDYN_CLI_SUMMARY_H
+
+#include "armdyn/analysis.h"
+#include "armdyn/controls.h"
+#include "armdyn/metrics.h"
+#include "armdyn/norms.h"
+#include "armdyn/workspace.h"
+
+#include <glib.h>
+
+typedef struct {
+  const char *controls_path; /* --controls FILE.csv, or NULL */
+  const char *norms_dir;     /* --norms DIR, or NULL: the installed/source data/norms */
+  AdSex sex;
+  double age_years;          /* --age, NaN when not given */
+  AdSide side;
+} AdCliSummaryOptions;
+
+typedef struct {
+  AdTrialMetrics metrics;
+  int have_workspace;          /* 0 when no valid hand position */
+  AdWorkspaceMetrics workspace;
+  double percent_of_norm[AD_N_MOMENTS]; /* of each moment's peak, NaN: no norm */
+  AdNormValue norm[AD_N_MOMENTS];       /* the norm in the peak's direction */
+  AdControlTable *controls;    /* NULL without --controls */
+  AdControlDemand *demand;     /* controls->n entries */
+  char norms_dir[4096];
+  AdCliSummaryOptions opt;
+} AdCliSummary;
+
+/* Computes everything for analysis a. Returns the exit status (0, or 1
+ * after printing "armdyn-cli <cmd>: <file>: <reason>"). */
+int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a,
+                           const AdCliSummaryOptions *opt);
+void ad_cli_summary_clear(AdCliSummary *s);
+
+/* Writes S.json. Exit status as above. */
+int ad_cli_summary_write_json(const AdCliSummary *s, const char *cmd, const char *path);
+
+/* Peak rows for the store: name, unit (SI), value, time (NaN when not a
+ * moment). */
+typedef struct {
+  char name[96];
+  const char *unit;
+  double value;
+  double at_s;
+} AdCliPeak;
+
+/* The summary's rows for the store (ad_analysis_record_add_peak): each
+ * clinical moment's peak (and its % of norm when a norm exists), the
+ * reach figures and the workspace. Returns a new GArray of AdCliPeak. */
+GArray *ad_cli_summary_peaks(const AdCliSummary *s);
+
+#endif
