@@ -32,5 +32,8 @@ bench_app_startup = executable('bench-app-startup', 'bench-app-startup.c',
 bench_targets += bench_app_startup
 
 if bench_targets.length() > 0
+# results (issue 13): metrics of a 10 s trial
+bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep)
+
   alias_target('benchmarks', bench_targets)
 endif

@@ -30,8 +30,9 @@ static size_t padded_length(size_t n, int pad_level)
 
 size_t ad_sparc_work_size(size_t n, int pad_level)
 {
-  /* N/2 complex values = N doubles. */
-  return padded_length(n, pad_level < 0 ? 0 : pad_level);
+  /* N/2 complex values = N doubles, then up to N/2 + 1 magnitudes. */
+  size_t N = padded_length(n, pad_level < 0 ? 0 : pad_level);
+  return N + N / 2 + 1;
 }
 
 /* In-place forward FFT of m complex values (interleaved re, im), m a power
@@ -74,21 +75,32 @@ static void fft(double *z, size_t m)
   }
 }
 
-/* |X[k]| of the real N-point signal from its packed half-length FFT. */
-static double magnitude(const double *z, size_t N, size_t k)
+/* |X[k]| for k = 0..kmax of the real N-point signal from its packed
+ * half-length FFT z: X[k] = E[k] − (i/2) W^k D[k], E = (Z[k] + Z*[N/2−k])/2,
+ * D = Z[k] − Z*[N/2−k], W = e^(−2πi/N) (powers by recurrence, reseeded
+ * every 64 lines). */
+static void magnitudes(double *mag, const double *z, size_t N, size_t kmax)
 {
   size_t h = N / 2;
-  size_t a = k % h, b = (h - k % h) % h;
-  double zr = z[2 * a], zi = z[2 * a + 1];
-  double cr = z[2 * b], ci = -z[2 * b + 1]; /* conj Z[N/2 − k] */
-  double er = 0.5 * (zr + cr), ei = 0.5 * (zi + ci);
-  double dr = zr - cr, di = zi - ci;
-  double ang = -2.0 * AD_PI * (double)k / (double)N;
-  double wr = cos(ang), wi = sin(ang);
-  /* −(i/2) w d */
-  double pr = wr * dr - wi * di, pi = wr * di + wi * dr;
-  double xr = er + 0.5 * pi, xi = ei - 0.5 * pr;
-  return sqrt(xr * xr + xi * xi);
+  double wr = 1.0, wi = 0.0, c1 = cos(-2.0 * AD_PI / (double)N), s1 = sin(-2.0 * AD_PI / (double)N);
+  for (size_t k = 0; k <= kmax; k++) {
+    if (k % 64 == 0) {
+      double ang = -2.0 * AD_PI * (double)k / (double)N;
+      wr = cos(ang);
+      wi = sin(ang);
+    }
+    size_t a = k % h, b = (h - k % h) % h;
+    double zr = z[2 * a], zi = z[2 * a + 1];
+    double cr = z[2 * b], ci = -z[2 * b + 1]; /* conj Z[N/2 − k] */
+    double er = 0.5 * (zr + cr), ei = 0.5 * (zi + ci);
+    double dr = zr - cr, di = zi - ci;
+    double pr = wr * dr - wi * di, pi = wr * di + wi * dr; /* W^k D */
+    double xr = er + 0.5 * pi, xi = ei - 0.5 * pr;
+    mag[k] = sqrt(xr * xr + xi * xi);
+    double t = wr;
+    wr = t * c1 - wi * s1;
+    wi = t * s1 + wi * c1;
+  }
 }
 
 double ad_sparc(const double *speed, size_t n, double rate_hz, double fmax_hz,
@@ -96,29 +108,30 @@ double ad_sparc(const double *speed, size_t n, double rate_hz, double fmax_hz,
 {
   if (n < 8 || !(rate_hz > 0))
     return NAN;
-  size_t N = ad_sparc_work_size(n, pad_level);
+  size_t N = padded_length(n, pad_level < 0 ? 0 : pad_level);
   memset(work, 0, sizeof(double) * N);
   for (size_t i = 0; i < n; i++)
     work[i] = speed[i]; /* z[k] = x[2k] + i x[2k+1], zero padded */
   fft(work, N / 2);
-  double m0 = magnitude(work, N, 0);
-  if (!(m0 > 0.0))
-    return NAN;
   double df = rate_hz / (double)N;
   size_t kmax = (size_t)floor(fmax_hz / df + 1e-9);
   if (kmax > N / 2)
     kmax = N / 2;
+  double *mag = work + N;
+  magnitudes(mag, work, N, kmax);
+  double m0 = mag[0];
+  if (!(m0 > 0.0))
+    return NAN;
   /* Adaptive cut-off: the last line up to fmax above the threshold. */
   size_t kc = 0;
   for (size_t k = 1; k <= kmax; k++)
-    if (magnitude(work, N, k) / m0 >= threshold)
+    if (mag[k] / m0 >= threshold)
       kc = k;
   if (kc == 0)
     return NAN;
-  double fc = (double)kc * df, len = 0.0, prev = 1.0;
+  double fc = (double)kc * df, len = 0.0, prev = 1.0, a = df / fc;
   for (size_t k = 1; k <= kc; k++) {
-    double v = magnitude(work, N, k) / m0;
-    double a = df / fc, b = v - prev;
+    double v = mag[k] / m0, b = v - prev;
     len += sqrt(a * a + b * b);
     prev = v;
   }

@@ -144,7 +144,9 @@ static void test_sparc_gaussian(void)
       AD_CHECK(ad_sparc_work_size(n, 4) <= sizeof work / sizeof work[0]);
       double got = ad_sparc(v, n, fs, 10.0, 0.05, 4, work);
       /* The cut-off: the last spectral line ≤ 10 Hz above 0.05. */
-      size_t N = ad_sparc_work_size(n, 4);
+      size_t N = 16; /* 2^(ceil(log2 n) + 4) */
+      while (N < 16 * n)
+        N *= 2;
       double df = fs / (double)N;
       double fc_true = sqrt(log(20.0) / (2 * AD_PI * AD_PI * sig * sig));
       double fc = fc_true > 10.0 ? floor(10.0 / df + 1e-9) * df : floor(fc_true / df) * df;
