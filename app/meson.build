@@ -29,6 +29,10 @@ cli_sources += files('cli/cmd-plot.c')
 cli_deps += [report_render_dep]
 cli_sources += files('cli/cmd-report.c')
 
+# results (issue 13): analyse --summary S.json (json-glib; core stays GLib-free)
+cli_deps += [dependency('json-glib-1.0')]
+cli_sources += files('cli/cli-summary.c', 'cli/cli-summary-json.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,

@@ -5,6 +5,7 @@
  * peak values. Files are written as before; the store gets the same
  * numbers, in one transaction per command. */
 #include "cli-db.h"
+#include "cli-summary.h"
 
 #include "config.h"
 
@@ -142,7 +143,8 @@ static void add_peak(AdAnalysisRecord *r, const AdAnalysis *a, const double *v, 
 }
 
 int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,
-                             const AdAnalysis *a, int argc, char **argv)
+                             const AdAnalysis *a, const GArray *extra_peaks, int argc,
+                             char **argv)
 {
   static const char *const torques[AD_NTORQUE] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                                   "T21x2", "T32y2", "T32z2"};
@@ -216,25 +218,13 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   }
   ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
-  /* report: the peaks of the clinical moments (their series are stored
-   * above), the frames eq. 30 flagged, and the subject model (then the
-   * shoulder centre in the lab frame), so that the report can give % of
-   * norm and evaluate car controls from the store alone. */
-  double *mom = g_new(double, 7 * (n ? n : 1));
-  for (size_t i = 0; i < n; i++) {
-    const AdJointMoments *jm = &a->moments[i];
-    const double row[7] = {jm->shoulder_flexion, jm->shoulder_abduction, jm->shoulder_int_rotation,
-                           jm->elbow_flexion, jm->elbow_pronation, jm->wrist_flexion,
-                           jm->wrist_radial_dev};
-    for (int k = 0; k < 7; k++)
-      mom[i * 7 + (size_t)k] = row[k];
+  for (guint i = 0; extra_peaks && i < extra_peaks->len; i++) {
+    const AdCliPeak *p = &g_array_index(extra_peaks, AdCliPeak, i);
+    ad_analysis_record_add_peak(r, p->name, p->unit, p->value, p->at_s);
   }
-  for (int k = 0; k < 7; k++) {
-    gchar *peak = g_strdup_printf("peak %s", moments[k]);
-    add_peak(r, a, mom + k, 7, peak, "N.m");
-    g_free(peak);
-  }
-  g_free(mom);
+  /* report: the frames eq. 30 flagged, and the subject model (then the
+   * shoulder centre in the lab frame), so that the report can evaluate
+   * the car controls from the store alone (ui/render/ad-report-norms.c). */
   for (size_t i = 0; i < n; i++)
     v[i] = a->near_singular[i] ? 1.0 : 0.0;
   ad_analysis_record_add_series(r, "near_singular", "1", t0, rate, v, n);

@@ -36,5 +36,8 @@ bench_targets += executable('bench-report', 'bench_report.c',
   dependencies: [report_render_dep])
 
 if bench_targets.length() > 0
+# results (issue 13): metrics of a 10 s trial
+bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep)
+
   alias_target('benchmarks', bench_targets)
 endif

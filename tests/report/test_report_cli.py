@@ -99,8 +99,16 @@ def fmt(value, decimals, comma):
     return ("−" + s) if r < 0 and float(s.replace(",", ".")) != 0 else s
 
 
-def unit_of(u):
-    return "N·m" if u == "N.m" else u
+def printed(name, unit, value, comma):
+    """How the report says it prints a stored peak (ad-report-format.h)."""
+    rules = {"N.m": ("N·m", 1, 1), "m/s": ("m/s", 1, 2), "s": ("s", 1, 2), "%": ("%", 1, 0),
+             "m3": ("cm³", 1e6, 0), "m": ("cm", 100, 1)}
+    if unit in rules:
+        shown, scale, dec = rules[unit]
+        return f"{fmt(value * scale, dec, comma)} {shown}"
+    if unit in ("1", ""):
+        return fmt(value, 0 if name.endswith("peaks") else 2, comma)
+    return f"{fmt(value, 2, comma)} {unit}"
 
 
 def text_of(pdf, layout=False):
@@ -155,8 +163,7 @@ for lang in ("en", "it"):
               w["page"].format(k=k, n=n) in pages[k - 1])
         check(f"{lang}: page {k} has the patient's name in its header", patient in pages[k - 1])
     for name, unit, value in peaks:
-        dec = 2 if unit == "m/s" else 1
-        want = f"{fmt(value, dec, w['comma'])} {unit_of(unit)}"
+        want = printed(name, unit, value, w["comma"])
         check(f"{lang}: peak {name} printed as '{want}'", want in text)
     if n_controls:
         layout = text_of(pdf, layout=True)
@@ -241,9 +248,36 @@ check("report recorded", row is not None)
 if row:
     check("its SHA-256", row[1] == hashlib.sha256(open(f2, "rb").read()).hexdigest())
 
+# Comparison with an earlier session: the same trial kind (its name) analysed
+# in the patient's later session 2 lists session 1's peaks beside its own.
+rc, out, err = cli_run("trial", "add", "--session", "2", "--kind", "dynamic", "--rate", "60",
+                       "--frames", "240", "--label", "lift forward to horizontal")
+check("trial in session 2", rc == 0, err)
+later = out.strip()
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--out", os.path.join(tmp, "t2.csv"), "--trial", later)
+check("analysis in session 2", rc == 0, err)
+g = os.path.join(tmp, "later.pdf")
+rc, _, err = cli_run("report", "--session", "2", "--out", g, env=EPOCH)
+check("report of session 2", rc == 0, err)
+if rc == 0:
+    layout = text_of(g, layout=True)
+    comp = layout[layout.find("Comparison with earlier sessions"):]
+    check("comparison names the earlier session", "10 March 2025" in comp[:3000], comp[:600])
+    check("comparison: this session", "This session" in comp[:3000])
+    elbow = next((v for n, u, v in peaks if n == "peak elbow_flexion moment"), None)
+    if elbow is not None:
+        want = printed("peak elbow_flexion moment", "N.m", elbow, False)
+        line = next((l for l in comp.splitlines() if l.strip().startswith("Elbow flexion moment")),
+                    "")
+        # The same data analysed twice: the same peak in both sessions, no change.
+        check("comparison: the elbow's peak in both sessions",
+              line.count(want) == 2 and re.search(r"\s0 ?%", line) is not None, line)
+
 # Bad requests.
-rc, _, err = cli_run("report", "--session", "2", "--out", os.path.join(tmp, "x.pdf"))
-check("session without analysis: exit 1", rc == 1 and "Session 2 has no analysis yet" in err, err)
+rc, _, err = cli_run("report", "--session", "3", "--out", os.path.join(tmp, "x.pdf"))
+check("session without analysis: exit 1", rc == 1 and "Session 3 has no analysis yet" in err, err)
 rc, _, err = cli_run("report", "--session", "99", "--out", os.path.join(tmp, "x.pdf"))
 check("unknown session: exit 1", rc == 1 and "99" in err, err)
 rc, _, err = cli_run("report", "--session", "1", "--trial", static_id, "--out",

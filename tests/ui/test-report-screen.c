@@ -100,8 +100,8 @@ static const struct {
   double value, at_s;
   const char *printed;
 } peaks[] = {
-    {"peak elbow_flexion_moment", "N.m", 12.34, 1.50, "12.3 N·m"},
-    {"peak shoulder_flexion_moment", "N.m", -8.76, 2.00, "−8.8 N·m"},
+    {"peak elbow_flexion moment", "N.m", 12.34, 1.50, "12.3 N·m"},
+    {"peak shoulder_flexion moment", "N.m", -8.76, 2.00, "−8.8 N·m"},
     {"peak T10y1", "N.m", 8.76, 2.00, "8.8 N·m"},
     {"peak hand speed", "m/s", 0.873, 1.25, "0.87 m/s"},
 };

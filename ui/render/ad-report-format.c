@@ -95,6 +95,12 @@ static const Label labels[] = {
     {"T32z2", NC_("report", "Wrist radial–ulnar deviation torque (T32z2)")},
     {"hand_speed", NC_("report", "Hand speed")},
     {"hand speed", NC_("report", "Hand speed")},
+    {"movement time", NC_("report", "Movement time")},
+    {"time to peak hand speed", NC_("report", "Time to peak hand speed")},
+    {"hand speed peaks", NC_("report", "Peaks of hand speed")},
+    {"SPARC smoothness", NC_("report", "Smoothness of the movement (SPARC)")},
+    {"workspace volume", NC_("report", "Volume of the workspace")},
+    {"reach max", NC_("report", "Longest reach from the shoulder")},
     {"shoulder_flexion", NC_("report", "Shoulder flexion")},
     {"shoulder_abduction", NC_("report", "Shoulder abduction")},
     {"shoulder_rotation", NC_("report", "Shoulder internal rotation")},
@@ -111,14 +117,42 @@ static const Label labels[] = {
     {"wrist_radial_dev_moment", NC_("report", "Wrist radial deviation moment")},
 };
 
+gchar *ad_report_peak_key(const char *name)
+{
+  if (g_str_has_prefix(name, "peak "))
+    name += 5;
+  if (g_str_has_suffix(name, " moment"))
+    return g_strdup_printf("%.*s_moment", (int)(strlen(name) - 7), name);
+  return g_strdup(name);
+}
+
 const char *ad_report_quantity_label(const char *name)
 {
   if (!name)
     return NULL;
-  if (g_str_has_prefix(name, "peak "))
-    name += 5;
+  g_autofree gchar *key = ad_report_peak_key(name);
   for (size_t i = 0; i < G_N_ELEMENTS(labels); i++)
-    if (strcmp(labels[i].name, name) == 0)
+    if (strcmp(labels[i].name, key) == 0)
       return g_dpgettext2(NULL, "report", labels[i].label);
   return NULL;
+}
+
+gchar *ad_report_peak_value(const AdPeak *p)
+{
+  const char *u = p->unit ? p->unit : "";
+  struct {
+    const char *unit, *shown;
+    double scale;
+    int decimals;
+  } const rules[] = {{"N.m", "N·m", 1, 1}, {"m/s", "m/s", 1, 2}, {"s", "s", 1, 2},
+                     {"%", "%", 1, 0},     {"m3", "cm³", 1e6, 0}, {"m", "cm", 100, 1}};
+  for (size_t i = 0; i < G_N_ELEMENTS(rules); i++)
+    if (strcmp(u, rules[i].unit) == 0) {
+      g_autofree gchar *n = ad_report_number(p->value * rules[i].scale, rules[i].decimals);
+      return g_strdup_printf("%s %s", n, rules[i].shown);
+    }
+  if (strcmp(u, "1") == 0 || !*u)
+    return ad_report_number(p->value, g_str_has_suffix(p->name, "peaks") ? 0 : 2);
+  g_autofree gchar *n = ad_report_number(p->value, 2);
+  return g_strdup_printf("%s %s", n, u);
 }

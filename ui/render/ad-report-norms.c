@@ -70,7 +70,8 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   memset(out, 0, sizeof *out);
   out->percent = NAN;
   out->mean_Nm = NAN;
-  const char *name = g_str_has_prefix(peak_name, "peak ") ? peak_name + 5 : peak_name;
+  g_autofree gchar *key = ad_report_peak_key(peak_name);
+  const char *name = key;
   int k = -1;
   for (int i = 0; i < AD_N_MOMENTS; i++)
     if (strcmp(name, moment_series[i]) == 0)

@@ -321,12 +321,13 @@ static void comparison_section(AdFlow *f, const AdReportModel *m)
     ad_flow_table_header(t, head);
     for (guint p = 0; p < r->analysis->peaks->len; p++) {
       const AdPeak *pk = &g_array_index(r->analysis->peaks, AdPeak, p);
+      if (!g_str_has_prefix(pk->name, "peak ") || g_strcmp0(pk->unit, "%") == 0)
+        continue; /* strengths and speed only */
       const char *label = ad_report_quantity_label(pk->name);
       g_autofree gchar *name = label ? g_markup_escape_text(label, -1)
                                      : g_markup_escape_text(pk->name, -1);
       const char *cells[8];
       g_autoptr(GPtrArray) vals = g_ptr_array_new_with_free_func(g_free);
-      int dec = g_strcmp0(pk->unit, "m/s") == 0 ? 2 : 1;
       cells[0] = name;
       double first = NAN;
       for (guint k = 0; k < nb; k++) {
@@ -334,12 +335,14 @@ static void comparison_section(AdFlow *f, const AdReportModel *m)
         double v = peak_of(e->analysis, pk->name, NULL);
         if (!isfinite(first))
           first = v;
-        gchar *cell = ad_report_number(v, dec);
+        AdPeak then = *pk;
+        then.value = v;
+        gchar *cell = isfinite(v) ? ad_report_peak_value(&then) : g_strdup("—");
         g_ptr_array_add(vals, cell);
         cells[k + 1] = cell;
       }
-      g_autofree gchar *now_n = ad_report_number(pk->value, dec);
-      g_autofree gchar *now = g_strdup_printf("<b>%s %s</b>", now_n, ad_report_unit(pk->unit));
+      g_autofree gchar *now_n = ad_report_peak_value(pk);
+      g_autofree gchar *now = g_strdup_printf("<b>%s</b>", now_n);
       cells[nb + 1] = now;
       g_autofree gchar *change = NULL;
       if (isfinite(first) && fabs(first) > 1e-9) {
@@ -397,9 +400,12 @@ static void recommendations_section(AdFlow *f, const AdReportModel *m)
   if (!*trimmed) {
     ad_flow_text(f, AD_FLOW_BODY, _("<i>No recommendations were written for this session.</i>"));
   } else {
-    g_auto(GStrv) paras = g_strsplit(rec, "\n", -1);
+    g_auto(GStrv) paras = g_strsplit(g_strchomp(trimmed), "\n", -1);
     for (char **p = paras; *p; p++) {
       g_autofree gchar *e = g_markup_escape_text(*p, -1);
+      /* The last lines go with the signature, never the signature alone. */
+      if (!p[1])
+        ad_flow_need(f, 110);
       ad_flow_text(f, AD_FLOW_BODY, **p ? e : " ");
     }
   }
