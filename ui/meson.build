@@ -39,7 +39,7 @@ ui_sources += files(
 )
 
 # report: the Report step's screen (ui/report), over the report renderer
-ui_sources += files('report/ad-report-screen.c')
+ui_sources += files('report/ad-report-screen.c', 'report/ad-report-output.c')
 ui_screen_deps = [report_render_dep]
 ui_screen_inc = ['report']
 

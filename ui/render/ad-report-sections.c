@@ -117,7 +117,7 @@ static gchar *percent(gint64 part, gint64 whole)
   return g_strdup_printf(_("%s %%"), n);
 }
 
-static gchar *trial_name(const AdTrial *t)
+gchar *ad_report_trial_name(const AdTrial *t)
 {
   g_autofree gchar *label = t->label && *t->label ? g_markup_escape_text(t->label, -1) : NULL;
   return label ? g_strdup_printf(_("Trial %lld: %s"), (long long)t->id, label)
@@ -187,7 +187,7 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
 static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray *warnings)
 {
   const AdReportPointCounts *c = &r->points;
-  g_autofree gchar *name = trial_name(r->trial);
+  g_autofree gchar *name = ad_report_trial_name(r->trial);
   g_autofree gchar *manual = percent(c->manual, c->expected);
   g_autofree gchar *tracked = percent(c->tracked + c->predicted, c->expected);
   g_autofree gchar *gaps = percent(c->occluded + c->missing, c->expected);
@@ -248,7 +248,7 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
   ad_flow_table(f, t);
   for (guint i = 0; i < m->trials->len; i++) {
     const AdReportTrial *r = m->trials->pdata[i];
-    g_autofree gchar *name = trial_name(r->trial);
+    g_autofree gchar *name = ad_report_trial_name(r->trial);
     g_autofree gchar *smoothing = g_markup_escape_text(r->smoothing, -1);
     /* Translators: trial name, the smoothing in words */
     g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);
@@ -267,104 +267,6 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
     g_string_append_printf(s, "\n• %s", (const char *)warnings->pdata[i]);
   ad_flow_text(f, AD_FLOW_WARNING, s->str);
   g_string_free(s, TRUE);
-}
-
-/* The value of peak `name` of an analysis, NAN when absent. */
-static double peak_of(const AdAnalysisRecord *a, const char *name, const char **unit)
-{
-  for (guint i = 0; i < a->peaks->len; i++) {
-    const AdPeak *p = &g_array_index(a->peaks, AdPeak, i);
-    if (g_strcmp0(p->name, name) == 0) {
-      if (unit)
-        *unit = p->unit;
-      return p->value;
-    }
-  }
-  return NAN;
-}
-
-static void comparison_section(AdFlow *f, const AdReportModel *m)
-{
-  ad_flow_text(f, AD_FLOW_H1, _("5  Comparison with earlier sessions"));
-  gboolean any = FALSE;
-  for (guint i = 0; i < m->trials->len; i++) {
-    const AdReportTrial *r = m->trials->pdata[i];
-    g_autoptr(GPtrArray) before = g_ptr_array_new();
-    for (guint k = 0; k < m->earlier->len; k++) {
-      const AdReportEarlier *e = m->earlier->pdata[k];
-      if (r->trial->label && g_utf8_collate(e->trial_label, r->trial->label) == 0)
-        g_ptr_array_add(before, (gpointer)e);
-    }
-    if (before->len == 0)
-      continue;
-    any = TRUE;
-    guint nb = MIN(before->len, 4u); /* the latest four earlier sessions */
-    guint skip = before->len - nb;
-    int nc = (int)nb + 3;
-    double w[8];
-    AdFlowAlign a[8];
-    const char *head[8];
-    g_autoptr(GPtrArray) owned = g_ptr_array_new_with_free_func(g_free);
-    w[0] = 2.6, a[0] = AD_FLOW_ALIGN_LEFT, head[0] = C_("report", "Peak");
-    for (guint k = 0; k < nb; k++) {
-      const AdReportEarlier *e = before->pdata[skip + k];
-      w[k + 1] = 1.0, a[k + 1] = AD_FLOW_ALIGN_RIGHT;
-      gchar *d = ad_report_date(e->session_date);
-      g_ptr_array_add(owned, d);
-      head[k + 1] = d;
-    }
-    w[nb + 1] = 1.0, a[nb + 1] = AD_FLOW_ALIGN_RIGHT, head[nb + 1] = C_("report", "This session");
-    w[nb + 2] = 0.9, a[nb + 2] = AD_FLOW_ALIGN_RIGHT, head[nb + 2] = C_("report", "Change");
-    g_autofree gchar *title = trial_name(r->trial);
-    ad_flow_text(f, AD_FLOW_H2, title);
-    AdFlowTable *t = ad_flow_table_new(nc, w, a);
-    ad_flow_table_header(t, head);
-    for (guint p = 0; p < r->analysis->peaks->len; p++) {
-      const AdPeak *pk = &g_array_index(r->analysis->peaks, AdPeak, p);
-      if (!g_str_has_prefix(pk->name, "peak ") || g_strcmp0(pk->unit, "%") == 0)
-        continue; /* strengths and speed only */
-      const char *label = ad_report_quantity_label(pk->name);
-      g_autofree gchar *name = label ? g_markup_escape_text(label, -1)
-                                     : g_markup_escape_text(pk->name, -1);
-      const char *cells[8];
-      g_autoptr(GPtrArray) vals = g_ptr_array_new_with_free_func(g_free);
-      cells[0] = name;
-      double first = NAN;
-      for (guint k = 0; k < nb; k++) {
-        const AdReportEarlier *e = before->pdata[skip + k];
-        double v = peak_of(e->analysis, pk->name, NULL);
-        if (!isfinite(first))
-          first = v;
-        AdPeak then = *pk;
-        then.value = v;
-        gchar *cell = isfinite(v) ? ad_report_peak_value(&then) : g_strdup("—");
-        g_ptr_array_add(vals, cell);
-        cells[k + 1] = cell;
-      }
-      g_autofree gchar *now_n = ad_report_peak_value(pk);
-      g_autofree gchar *now = g_strdup_printf("<b>%s</b>", now_n);
-      cells[nb + 1] = now;
-      g_autofree gchar *change = NULL;
-      if (isfinite(first) && fabs(first) > 1e-9) {
-        double pct = 100.0 * (fabs(pk->value) - fabs(first)) / fabs(first);
-        g_autofree gchar *n = ad_report_number(pct, 0);
-        change = g_strdup_printf(pct > 0 ? "+%s %%" : "%s %%", n);
-      } else {
-        change = g_strdup("—");
-      }
-      cells[nb + 2] = change;
-      ad_flow_table_row(t, cells);
-    }
-    ad_flow_table(f, t);
-  }
-  if (any)
-    ad_flow_text(f, AD_FLOW_SMALL,
-                 _("Change: the size of this session's peak against the first session listed, "
-                   "in per cent; trials are compared when they carry the same name."));
-  else
-    ad_flow_text(f, AD_FLOW_BODY,
-                 _("There is no earlier session of this patient with a trial of the same kind "
-                   "to compare with."));
 }
 
 static void draw_signature(cairo_t *cr, double x, double y, double w, double h, gpointer data)
@@ -436,6 +338,6 @@ void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *pri
   for (guint i = 0; i < m->trials->len; i++)
     ad_report_results_trial(f, m, m->trials->pdata[i], i + 1);
   ad_report_results_controls(f, m);
-  comparison_section(f, m);
+  ad_report_comparison(f, m);
   recommendations_section(f, m);
 }

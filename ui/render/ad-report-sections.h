@@ -14,11 +14,17 @@ G_BEGIN_DECLS
  * printed ("YYYY-MM-DDTHH:MM:SSZ"). */
 void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *printed_iso);
 
-/* §4: results of one trial: angle ranges, plots, peak table
+/* §3: results of one trial: angle ranges, plots, peak table
  * (ad-report-results.c). n: the trial's number in the report. */
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n);
-/* §5: the car controls (ad-report-results.c). */
+/* §4: the car controls (ad-report-controls.c). */
 void ad_report_results_controls(AdFlow *f, const AdReportModel *m);
+
+/* §5: the comparison with earlier sessions (ad-report-compare.c). */
+void ad_report_comparison(AdFlow *f, const AdReportModel *m);
+
+/* "Trial 2: lift forward" (markup-escaped label), g_free. */
+gchar *ad_report_trial_name(const AdTrial *t);
 
 /* A table row of up to 8 cells given as arguments (NULL-terminated). */
 void ad_report_row(AdFlowTable *t, const char *first, ...) G_GNUC_NULL_TERMINATED;

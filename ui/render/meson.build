@@ -33,9 +33,12 @@ gdk_pixbuf_dep = dependency('gdk-pixbuf-2.0', version: '>= 2.42')
 report_render_lib = static_library('armdyn-report-render', files(
     'ad-report-model.c',    # the session's material, read from the store once
     'ad-report-format.c',   # numbers, dates and names as printed
-    'ad-report-flow.c',     # blocks, pagination, drawing of the column
-    'ad-report-sections.c', # patient, quality, comparison, recommendations
-    'ad-report-results.c',  # per trial: angles, plots, peaks; car controls
+    'ad-report-flow.c',     # blocks of the column and their layout
+    'ad-report-flow-page.c', # pagination and drawing of the pages
+    'ad-report-sections.c', # title, patient, quality, recommendations
+    'ad-report-compare.c',  # earlier sessions of the patient
+    'ad-report-results.c',  # per trial: angles, plots, peaks
+    'ad-report-controls.c', # the car controls and their verdicts
     'ad-report-norms.c',    # % of norm and car controls through core metrics
     'ad-report-doc.c',      # pages with header and footer, the PDF
   ),

@@ -1,0 +1,117 @@
+/* ad-report-controls.c — §4 of the report: the car controls of the
+ * library checked against this arm (ad-report-norms.h does the metrics):
+ * a table with the margin to the workspace, the limiting joint, its
+ * demand against what the patient produced and a verdict, then one
+ * sentence for people per control.
+ */
+#include "config.h"
+
+#include "ad-report-sections.h"
+
+#include "ad-report-format.h"
+#include "ad-report-norms.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+/* The verdict word of a control and a sentence for people. */
+static const char *control_verdict(const AdReportControl *c)
+{
+  if (!c->reachable)
+    return C_("report", "out of reach");
+  if (c->failed || c->limiting < 0)
+    return C_("report", "within reach");
+  return c->ratio <= 1.0 ? C_("report", "can be used") : C_("report", "too heavy");
+}
+
+static gchar *control_sentence(const AdReportControl *c)
+{
+  g_autofree gchar *label = g_markup_escape_text(c->label, -1);
+  g_autofree gchar *margin = ad_report_number(fabs(c->margin_mm), 0);
+  if (!c->reachable)
+    return isfinite(c->margin_mm)
+               /* Translators: control, distance in mm */
+               ? g_strdup_printf(_("<b>%s</b> is out of reach: %s mm beyond the furthest the hand "
+                                   "went. Bring the control closer, move the seat, or choose an "
+                                   "aid that comes to the hand."),
+                                 label, margin)
+               : g_strdup_printf(_("<b>%s</b> could not be checked for reach: the hand path has "
+                                   "too few points."),
+                                 label);
+  if (c->failed || c->limiting < 0)
+    return g_strdup_printf(_("<b>%s</b> is within reach (%s mm inside the workspace); its "
+                             "demand could not be worked out."),
+                           label, margin);
+  g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
+  g_autofree gchar *cap = ad_report_number(c->capacity_Nm, 1);
+  const char *joint = ad_report_moment_label(c->limiting);
+  if (!isfinite(c->ratio))
+    return g_strdup_printf(_("<b>%s</b> is within reach, but it needs %s N·m of %s, a moment "
+                             "the patient did not produce in the trials: test it in the car "
+                             "before deciding."),
+                           label, demand, joint);
+  g_autofree gchar *pct = ad_report_number(100.0 * c->ratio, 0);
+  if (c->ratio <= 1.0)
+    /* Translators: control, moment N·m, joint moment name, percent, capacity N·m */
+    return g_strdup_printf(_("<b>%s</b> can be used: it is within reach and needs %s N·m of %s, "
+                             "%s %% of the %s N·m the patient produced."),
+                           label, demand, joint, pct, cap);
+  return g_strdup_printf(_("<b>%s</b> is within reach but too heavy: it needs %s N·m of %s, "
+                           "%s %% of the %s N·m the patient produced. Consider a lighter control "
+                           "or an aid."),
+                         label, demand, joint, pct, cap);
+}
+
+void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
+{
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "4  Car controls"));
+  g_autofree gchar *library = NULL;
+  const char *why = NULL;
+  g_autoptr(GPtrArray) controls = ad_report_controls_evaluate(m, &library, &why);
+  if (!controls) {
+    /* Translators: %s says why */
+    g_autofree gchar *s = g_strdup_printf(_("The car controls could not be checked: %s."), why);
+    ad_flow_text(f, AD_FLOW_NOTE, s);
+    return;
+  }
+  g_autofree gchar *lib = g_markup_escape_text(library, -1);
+  g_autofree gchar *intro = g_strdup_printf(
+      /* Translators: %s is the file of the control library */
+      _("Each control of the library %s is checked against this arm: is it inside the space the "
+        "hand reached (margin in mm, negative outside), and what joint moment is needed to hold "
+        "the hand there and work it, against the largest moment the patient produced in that "
+        "direction (demand / capacity; above 100 %% the control is too heavy)."),
+      lib);
+  ad_flow_text(f, AD_FLOW_BODY, intro);
+  static const double w[] = {2.3, 0.8, 1.4, 0.9, 0.9, 1.0};
+  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT,
+                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
+  AdFlowTable *tb = ad_flow_table_new(6, w, a);
+  const char *head[] = {C_("report", "Control"),          C_("report", "Margin (mm)"), C_("report", "Limiting joint"),
+                        C_("report", "Demand (N·m)"),     C_("report", "Demand / capacity"), C_("report", "Verdict")};
+  ad_flow_table_header(tb, head);
+  for (guint i = 0; i < controls->len; i++) {
+    const AdReportControl *c = controls->pdata[i];
+    g_autofree gchar *label = g_markup_escape_text(c->label, -1);
+    g_autofree gchar *margin = ad_report_number(c->margin_mm, 0);
+    g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
+    g_autofree gchar *pct_n = ad_report_number(100.0 * c->ratio, 0);
+    g_autofree gchar *ratio = isfinite(c->ratio) && c->ratio > 9.99 ? g_strdup("> 999 %")
+                              : isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
+                              : c->limiting >= 0 ? g_strdup("∞")
+                                                 : g_strdup("—");
+    g_autofree gchar *verdict = g_strdup_printf("<b>%s</b>", control_verdict(c));
+    ad_report_row(tb, label, margin, c->limiting >= 0 ? ad_report_moment_label(c->limiting) : "—",
+                  demand, ratio, verdict, NULL);
+  }
+  ad_flow_table(f, tb);
+  for (guint i = 0; i < controls->len; i++) {
+    g_autofree gchar *line = control_sentence(controls->pdata[i]);
+    g_autofree gchar *bullet = g_strdup_printf("• %s", line);
+    ad_flow_text(f, AD_FLOW_BODY, bullet);
+  }
+  ad_flow_text(f, AD_FLOW_SMALL,
+               _("Positions of the controls are those of the library for a typical car and seat "
+                 "setting; the capacity is what the patient produced in the trials, a lower bound "
+                 "of their strength."));
+}

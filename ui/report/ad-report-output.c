@@ -1,0 +1,121 @@
+/* ad-report-output.c — the Report screen's Print… and Export PDF…
+ * (ad-report-screen.h): GtkPrintOperation whose begin-print sets the
+ * number of pages and whose draw-page draws the page with the report
+ * renderer on the print context's cairo (in points, A4, full page), and
+ * the PDF file of the renderer, recorded in the store's reports table.
+ */
+#include "config.h"
+
+#include "ad-report-screen-private.h"
+
+#include <glib/gi18n.h>
+
+static void on_begin_print(GtkPrintOperation *op, GtkPrintContext *ctx, AdReportScreen *self)
+{
+  gtk_print_operation_set_n_pages(op, (int)ad_report_screen_get_n_pages(self));
+}
+
+static void on_draw_page(GtkPrintOperation *op, GtkPrintContext *ctx, int page,
+                         AdReportScreen *self)
+{
+  if (!self->doc)
+    return;
+  cairo_t *cr = gtk_print_context_get_cairo_context(ctx);
+  /* Points (set_unit); a paper smaller than A4 gets the page scaled down. */
+  double s = MIN(gtk_print_context_get_width(ctx) / AD_REPORT_PAGE_WIDTH,
+                 gtk_print_context_get_height(ctx) / AD_REPORT_PAGE_HEIGHT);
+  if (s < 1.0)
+    cairo_scale(cr, s, s);
+  ad_report_doc_draw_page(self->doc, cr, (guint)page);
+}
+
+GtkPrintOperationResult ad_report_screen_print(AdReportScreen *self, GtkPrintOperationAction action,
+                                               const char *export_path, GError **error)
+{
+  g_return_val_if_fail(AD_IS_REPORT_SCREEN(self), GTK_PRINT_OPERATION_RESULT_ERROR);
+  if (!self->doc) {
+    g_set_error_literal(error, AD_REPORT_ERROR, AD_REPORT_ERROR_WRITE,
+                        self->message ? self->message : _("There is no report to print."));
+    return GTK_PRINT_OPERATION_RESULT_ERROR;
+  }
+  g_autoptr(GtkPrintOperation) op = gtk_print_operation_new();
+  g_autoptr(GtkPageSetup) setup = gtk_page_setup_new();
+  GtkPaperSize *a4 = gtk_paper_size_new(GTK_PAPER_NAME_A4);
+  gtk_page_setup_set_paper_size(setup, a4);
+  gtk_paper_size_free(a4);
+  gtk_page_setup_set_orientation(setup, GTK_PAGE_ORIENTATION_PORTRAIT);
+  gtk_print_operation_set_default_page_setup(op, setup);
+  gtk_print_operation_set_unit(op, GTK_UNIT_POINTS);
+  gtk_print_operation_set_use_full_page(op, TRUE);
+  gtk_print_operation_set_job_name(op, ad_report_doc_title(self->doc));
+  g_signal_connect(op, "begin-print", G_CALLBACK(on_begin_print), self);
+  g_signal_connect(op, "draw-page", G_CALLBACK(on_draw_page), self);
+  if (export_path)
+    gtk_print_operation_set_export_filename(op, export_path);
+  GtkWidget *top = gtk_widget_get_toplevel(GTK_WIDGET(self));
+  return gtk_print_operation_run(op, action, GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL, error);
+}
+
+gboolean ad_report_screen_export_pdf(AdReportScreen *self, const char *path, GError **error)
+{
+  g_return_val_if_fail(AD_IS_REPORT_SCREEN(self), FALSE);
+  if (!self->doc) {
+    g_set_error_literal(error, AD_REPORT_ERROR, AD_REPORT_ERROR_WRITE,
+                        self->message ? self->message : _("There is no report to export."));
+    return FALSE;
+  }
+  if (!ad_report_doc_write_pdf(self->doc, path, error) ||
+      !ad_report_add(self->db, self->session_id, path, error))
+    return FALSE;
+  g_autofree gchar *base = g_path_get_basename(path);
+  /* Translators: %s is the file name of the exported report */
+  g_autofree gchar *done = g_strdup_printf(_("Report exported to %s"), base);
+  gtk_label_set_text(self->saved_label, done);
+  ad_step_screen_store_changed(AD_STEP_SCREEN(self));
+  return TRUE;
+}
+
+static void show_error(AdReportScreen *self, const char *title, const GError *err)
+{
+  GtkWidget *top = gtk_widget_get_toplevel(GTK_WIDGET(self));
+  GtkWidget *d = gtk_message_dialog_new(GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL,
+                                        GTK_DIALOG_MODAL | GTK_DIALOG_DESTROY_WITH_PARENT,
+                                        GTK_MESSAGE_ERROR, GTK_BUTTONS_CLOSE, "%s", title);
+  gtk_message_dialog_format_secondary_text(GTK_MESSAGE_DIALOG(d), "%s", err->message);
+  g_signal_connect(d, "response", G_CALLBACK(gtk_widget_destroy), NULL);
+  gtk_widget_show(d);
+}
+
+void ad_report_screen_on_print(AdReportScreen *self)
+{
+  g_autoptr(GError) err = NULL;
+  if (ad_report_screen_print(self, GTK_PRINT_OPERATION_ACTION_PRINT_DIALOG, NULL, &err) ==
+      GTK_PRINT_OPERATION_RESULT_ERROR)
+    show_error(self, _("Cannot Print the Report"), err);
+}
+
+void ad_report_screen_on_export(AdReportScreen *self)
+{
+  GtkWidget *top = gtk_widget_get_toplevel(GTK_WIDGET(self));
+  g_autoptr(GtkFileChooserNative) fc = gtk_file_chooser_native_new(
+      _("Export the Report"), GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL,
+      GTK_FILE_CHOOSER_ACTION_SAVE, _("_Export"), _("_Cancel"));
+  GtkFileChooser *ch = GTK_FILE_CHOOSER(fc);
+  gtk_file_chooser_set_do_overwrite_confirmation(ch, TRUE);
+  const AdReportModel *m = ad_report_doc_model(self->doc);
+  /* Translators: the suggested file name of an exported report: patient, date */
+  g_autofree gchar *name = g_strdup_printf(_("Report %s %s.pdf"), m->patient->name,
+                                           m->session->date);
+  gtk_file_chooser_set_current_name(ch, name);
+  GtkFileFilter *pdf = gtk_file_filter_new();
+  gtk_file_filter_set_name(pdf, _("PDF documents"));
+  gtk_file_filter_add_pattern(pdf, "*.pdf");
+  gtk_file_chooser_add_filter(ch, pdf);
+  if (gtk_native_dialog_run(GTK_NATIVE_DIALOG(fc)) != GTK_RESPONSE_ACCEPT)
+    return;
+  g_autofree gchar *path = gtk_file_chooser_get_filename(ch);
+  g_autoptr(GError) err = NULL;
+  if (path && !ad_report_screen_export_pdf(self, path, &err))
+    show_error(self, _("Cannot Export the Report"), err);
+}
+

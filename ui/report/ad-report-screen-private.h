@@ -1,0 +1,38 @@
+/* ad-report-screen-private.h — the Report screen's instance, shared by
+ * its widget code (ad-report-screen.c) and its print and export
+ * (ad-report-output.c). Private to ui/report.
+ */
+#ifndef AD_REPORT_SCREEN_PRIVATE_H
+#define AD_REPORT_SCREEN_PRIVATE_H
+
+#include "ad-report-screen.h"
+
+#include "ad-report-doc.h"
+
+G_BEGIN_DECLS
+
+struct _AdReportScreen {
+  GtkBox parent_instance;
+  GtkWidget *preview;     /* GtkDrawingArea */
+  GtkWidget *prev_button, *next_button;
+  GtkLabel *page_label;
+  GtkTextView *text;
+  GtkLabel *saved_label;
+  GtkLabel *notes_label;  /* warnings (logo) and the last export */
+  GtkWidget *print_button, *export_button;
+  AdDb *db;               /* transfer none, between load() and unload() */
+  gint64 session_id;
+  AdReportDoc *doc;       /* NULL when there is no report (message says why) */
+  gchar *message;
+  guint page;
+  guint save_source;
+  gboolean loading;       /* the buffer is being filled from the store */
+};
+
+/* Print… and Export PDF… buttons (dialogs, errors shown). */
+void ad_report_screen_on_print(AdReportScreen *self);
+void ad_report_screen_on_export(AdReportScreen *self);
+
+G_END_DECLS
+
+#endif
