@@ -94,6 +94,7 @@ test_report_screen = executable('test-report-screen', 'test-report-screen.c',
   dependencies: [ui_dep],
   install: false)
 test('report-screen', test_report_screen,
+  args: [armdyn_cli],
   env: ui_test_env,
   suite: 'ui',
   is_parallel: false,

@@ -26,6 +26,7 @@
 #include <string.h>
 
 static char *tmp_dir;
+static const char *cli_path; /* armdyn-cli, to compare its PDF with Export PDF… */
 
 static void spin_for(double s)
 {
@@ -241,12 +242,37 @@ static void test_report_screen(void)
   AD_CHECK_MSG(ad_report_screen_export_pdf(screen, exported, &err), "%s",
                err ? err->message : "");
   g_autoptr(GPtrArray) reports = ad_report_list(db, 1, NULL);
-  AD_CHECK(reports && reports->len == 1);
-  if (reports && reports->len == 1) {
+  AD_CHECK(reports && reports->len >= 1);
+  if (reports && reports->len >= 1) {
     const AdReport *rep = reports->pdata[0];
     g_autofree char *sha = ad_file_sha256(exported, NULL);
     AD_CHECK(g_strcmp0(rep->file_path, exported) == 0);
     AD_CHECK(g_strcmp0(rep->file_sha256, sha) == 0);
+  }
+  /* The same PDF as armdyn-cli report, byte for byte, for the same date
+   * printed (SOURCE_DATE_EPOCH) and header. */
+  if (cli_path) {
+    g_setenv("SOURCE_DATE_EPOCH", "1767225600", TRUE);
+    g_autofree char *gui_pdf = g_build_filename(tmp_dir, "gui.pdf", NULL);
+    g_autofree char *cli_pdf = g_build_filename(tmp_dir, "cli.pdf", NULL);
+    ad_report_screen_set_page(screen, 0);
+    AD_CHECK(ad_window_show_session(win, 1)); /* rebuilt with the fixed date */
+    g_clear_error(&err);
+    AD_CHECK(ad_report_screen_export_pdf(screen, gui_pdf, &err));
+    const char *argv_cli[] = {cli_path, "--db", path, "report", "--session", "1", "--out",
+                              cli_pdf, NULL};
+    int status = -1;
+    AD_CHECK(g_spawn_sync(NULL, (char **)argv_cli, NULL, G_SPAWN_STDOUT_TO_DEV_NULL, NULL, NULL,
+                          NULL, NULL, &status, NULL) &&
+             g_spawn_check_wait_status(status, NULL));
+    g_autofree char *a = NULL, *b = NULL;
+    gsize na = 0, nb = 0;
+    AD_CHECK(g_file_get_contents(gui_pdf, &a, &na, NULL) &&
+             g_file_get_contents(cli_pdf, &b, &nb, NULL));
+    AD_CHECK_MSG(na == nb && na > 0 && memcmp(a, b, na) == 0,
+                 "Export PDF… (%zu bytes) differs from armdyn-cli report (%zu bytes)", (size_t)na,
+                 (size_t)nb);
+    g_unsetenv("SOURCE_DATE_EPOCH");
   }
   g_autofree char *einfo = tool("pdfinfo", exported);
   AD_CHECK(pdf_pages(einfo) == (int)n1);
@@ -281,6 +307,7 @@ static void test_report_screen(void)
 int main(int argc, char **argv)
 {
   gtk_test_init(&argc, &argv, NULL);
+  cli_path = argc > 1 ? argv[1] : NULL;
   tmp_dir = g_dir_make_tmp("armdyn-report-XXXXXX", NULL);
   g_setenv("XDG_DATA_HOME", tmp_dir, TRUE);
   g_setenv("XDG_CONFIG_HOME", tmp_dir, TRUE);

@@ -90,6 +90,12 @@ static void load_logo(AdReportDoc *doc, const char *path)
 
 static gchar *iso_utc(gint64 unix_s)
 {
+  /* Reproducible builds' convention: SOURCE_DATE_EPOCH stands for now. */
+  const char *epoch = g_getenv("SOURCE_DATE_EPOCH");
+  char *end = NULL;
+  gint64 e = epoch && *epoch ? g_ascii_strtoll(epoch, &end, 10) : -1;
+  if (unix_s < 0 && end && !*end && e >= 0)
+    unix_s = e;
   g_autoptr(GDateTime) t = unix_s >= 0 ? g_date_time_new_from_unix_utc(unix_s)
                                        : g_date_time_new_now_utc();
   return g_date_time_format(t, "%Y-%m-%dT%H:%M:%SZ");

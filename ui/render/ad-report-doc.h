@@ -39,7 +39,8 @@ typedef struct {
   const char *workshop_address; /* under it, may hold newlines; NULL or "" */
   const char *logo_path;        /* an image file (PNG, JPEG, SVG…); NULL or "" for none */
   /* When the report is printed: the footer's date and the PDF's creation
-   * date, s since 1970 UTC; < 0 for now. The CLI takes SOURCE_DATE_EPOCH. */
+   * date, s since 1970 UTC; < 0 for now, or SOURCE_DATE_EPOCH when it is
+   * set (the reproducible-builds convention), in the CLI and the GUI alike. */
   gint64 printed_at_unix;
 } AdReportOptions;
 
