@@ -229,6 +229,9 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
     v[i] = a->near_singular[i] ? 1.0 : 0.0;
   ad_analysis_record_add_series(r, "near_singular", "1", t0, rate, v, n);
   GString *model = g_string_new(r->parameters);
+  if (a->kin && isfinite(a->kin->cutoff_min_hz) && isfinite(a->kin->cutoff_max_hz))
+    g_string_append_printf(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
+                           a->kin->cutoff_max_hz);
   g_string_append(model, "model=");
   for (int b = 0; b < 3; b++) {
     const AdBodyParams *bp = &a->model.body[b];

@@ -7,6 +7,8 @@
 
 #include "ad-report-model.h"
 
+#include "ad-report-format.h"
+
 #include "armdyn/invdyn.h"
 
 #include <glib/gi18n.h>
@@ -111,6 +113,18 @@ static void describe_options(AdReportTrial *t)
     t->smoothing = g_strdup(g_strcmp0(spline, "cubic") == 0
                                 ? _("automatic: cubic spline, cut-off chosen from the data")
                                 : _("automatic: quintic spline, cut-off chosen from the data"));
+  }
+  g_autofree gchar *effective = parameter(params, "cutoff-effective-hz");
+  double lo, hi;
+  char *end;
+  if (effective && (lo = g_ascii_strtod(effective, &end), end != effective) &&
+      (hi = g_ascii_strtod(end, NULL), isfinite(lo) && isfinite(hi))) {
+    g_autofree gchar *l = ad_report_number(lo, 1), *h = ad_report_number(hi, 1);
+    /* Translators: the smoothing in words, then the range of the effective
+     * cut-off frequencies, Hz */
+    gchar *s = g_strdup_printf(_("%s (effective cut-off %s–%s Hz)"), t->smoothing, l, h);
+    g_free(t->smoothing);
+    t->smoothing = s;
   }
   static const char *const keys[] = {"--anthropometry", "--kinematics", "--sex", "--side",
                                      "--cutoff", "--smoother", "--spline", "--max-gap"};
