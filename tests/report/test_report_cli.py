@@ -283,6 +283,22 @@ check("unknown session: exit 1", rc == 1 and "99" in err, err)
 rc, _, err = cli_run("report", "--session", "1", "--trial", static_id, "--out",
                      os.path.join(tmp, "x.pdf"))
 check("static trial: exit 1", rc == 1 and "static" in err, err)
+rc, out, _ = cli_run("trial", "add", "--session", "1", "--kind", "dynamic", "--rate", "60",
+                     "--label", "not analysed")
+rc, _, err = cli_run("report", "--session", "1", "--trial", out.strip(), "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("trial without analysis: exit 1", rc == 1 and f"Trial {out.strip()} has no analysis yet"
+      in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--trial", "999", "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("unknown trial: exit 1", rc == 1 and "999" in err, err)
+rc, _, err = cli_run("report", "--session", "2", "--trial", dyn_id, "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("trial of another session: exit 1", rc == 1 and "not a trial of session 2" in err, err)
+# The session's other (unanalysed) trial is left out of the report of all trials.
+rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "y.pdf"))
+check("unanalysed trial left out", rc == 0 and "not analysed" not in text_of(
+    os.path.join(tmp, "y.pdf")), err)
 rc, _, err = cli_run("report", "--session", "1", "--lang", "fr", "--out",
                      os.path.join(tmp, "x.pdf"))
 check("--lang fr: usage error", rc == 2 and "--lang" in err, err)

@@ -250,8 +250,12 @@ static void draw_header(AdReportDoc *doc, cairo_t *cr, guint page, guint n_pages
   double half = (right - MARGIN_X) * 0.5;
   double y = HEADER_TOP;
   ad_flow_set_accent(cr);
-  if (doc->workshop)
-    y = show(cr, text(doc, "DejaVu Sans Bold 10.5", doc->workshop, right - half - x, 0), x, y);
+  if (doc->workshop) {
+    PangoLayout *l = text(doc, "DejaVu Sans Bold 10.5", doc->workshop, right - half - x, 0);
+    pango_layout_set_height(l, -2); /* at most two lines */
+    pango_layout_set_ellipsize(l, PANGO_ELLIPSIZE_END);
+    y = show(cr, l, x, y);
+  }
   else
     y = show(cr, text(doc, "DejaVu Sans Bold 10.5", C_("report", "Arm function report"), right - half - x,
                       0),
@@ -260,7 +264,8 @@ static void draw_header(AdReportDoc *doc, cairo_t *cr, guint page, guint n_pages
     ad_flow_set_muted(cr);
     y += 1.5;
     PangoLayout *l = text(doc, "DejaVu Sans 7.6", doc->address, right - half - x, 0);
-    pango_layout_set_height(l, -4); /* at most 4 lines */
+    /* What fits above the rule; the rest is ellipsized. */
+    pango_layout_set_height(l, (int)((HEADER_RULE - 4 - y) * PANGO_SCALE));
     pango_layout_set_ellipsize(l, PANGO_ELLIPSIZE_END);
     show(cr, l, x, y);
   }
