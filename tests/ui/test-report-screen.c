@@ -73,6 +73,22 @@ static GtkWidget *find_label_with(GtkWidget *w, const char *text)
   return found;
 }
 
+/* A visible button labelled `label` (mnemonic as set) under w. */
+static GtkWidget *find_button(GtkWidget *w, const char *label)
+{
+  if (GTK_IS_BUTTON(w) && gtk_widget_get_visible(w) &&
+      g_strcmp0(gtk_button_get_label(GTK_BUTTON(w)), label) == 0)
+    return w;
+  if (!GTK_IS_CONTAINER(w))
+    return NULL;
+  GList *children = gtk_container_get_children(GTK_CONTAINER(w));
+  GtkWidget *found = NULL;
+  for (GList *l = children; l && !found; l = l->next)
+    found = find_button(l->data, label);
+  g_list_free(children);
+  return found;
+}
+
 /* stdout of a poppler tool on `pdf`, NULL when it failed. */
 static char *tool(const char *name, const char *pdf)
 {
@@ -163,6 +179,15 @@ static void test_report_screen(void)
   AD_CHECK(screen != NULL);
   if (!screen)
     return;
+  spin_for(0.3);
+  /* The header bar's primary action on the Report step is Export PDF…. */
+  AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "export-report"));
+  GtkWidget *bar = gtk_window_get_titlebar(GTK_WINDOW(win));
+  AD_CHECK(bar && find_button(bar, "E_xport PDF…") != NULL);
+  ad_session_page_show_step(page, AD_STEP_CALIBRATION);
+  AD_CHECK(bar && find_button(bar, "E_xport PDF…") == NULL);
+  ad_session_page_show_step(page, AD_STEP_REPORT);
+  AD_CHECK(bar && find_button(bar, "E_xport PDF…") != NULL);
   spin_for(0.3);
   guint n0 = ad_report_screen_get_n_pages(screen);
   AD_CHECK_MSG(n0 >= 3, "%u pages", n0);
@@ -293,6 +318,8 @@ static void test_report_screen(void)
   AD_CHECK(ad_window_show_session(win, 2));
   spin_for(0.2);
   AD_CHECK(ad_report_screen_get_n_pages(screen) == 0);
+  ad_session_page_show_step(page, AD_STEP_REPORT);
+  AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "export-report"));
   const char *msg = ad_report_screen_get_message(screen);
   AD_CHECK_MSG(msg && strstr(msg, "has no analysis yet"), "%s", msg ? msg : "(none)");
   g_clear_error(&err);

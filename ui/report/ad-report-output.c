@@ -94,8 +94,11 @@ void ad_report_screen_on_print(AdReportScreen *self)
     show_error(self, _("Cannot Print the Report"), err);
 }
 
-void ad_report_screen_on_export(AdReportScreen *self)
+void ad_report_screen_export_dialog(AdReportScreen *self)
 {
+  g_return_if_fail(AD_IS_REPORT_SCREEN(self));
+  if (!self->doc)
+    return;
   GtkWidget *top = gtk_widget_get_toplevel(GTK_WIDGET(self));
   g_autoptr(GtkFileChooserNative) fc = gtk_file_chooser_native_new(
       _("Export the Report"), GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL,

@@ -29,9 +29,8 @@ struct _AdReportScreen {
   gboolean loading;       /* the buffer is being filled from the store */
 };
 
-/* Print… and Export PDF… buttons (dialogs, errors shown). */
+/* The Print… button (the print dialog, errors shown). */
 void ad_report_screen_on_print(AdReportScreen *self);
-void ad_report_screen_on_export(AdReportScreen *self);
 
 G_END_DECLS
 

@@ -324,12 +324,11 @@ static GtkWidget *build_side(AdReportScreen *self)
   self->print_button = named(gtk_button_new_with_mnemonic(_("_Print…")), _("Print the report"));
   self->export_button =
       named(gtk_button_new_with_mnemonic(_("E_xport PDF…")), _("Export the report as PDF"));
-  gtk_style_context_add_class(gtk_widget_get_style_context(self->export_button),
-                              "suggested-action");
+  /* Not suggested here: the header bar's primary action is Export PDF… too. */
   g_signal_connect_swapped(self->print_button, "clicked", G_CALLBACK(ad_report_screen_on_print),
                            self);
   g_signal_connect_swapped(self->export_button, "clicked",
-                           G_CALLBACK(ad_report_screen_on_export), self);
+                           G_CALLBACK(ad_report_screen_export_dialog), self);
   gtk_box_pack_end(GTK_BOX(buttons), self->export_button, FALSE, FALSE, 0);
   gtk_box_pack_end(GTK_BOX(buttons), self->print_button, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(side), title, FALSE, FALSE, 0);

@@ -38,6 +38,10 @@ gboolean ad_report_screen_save_now(AdReportScreen *self, GError **error);
  * (what Export PDF… does after its file chooser). */
 gboolean ad_report_screen_export_pdf(AdReportScreen *self, const char *path, GError **error);
 
+/* Export PDF…: a file chooser, then ad_report_screen_export_pdf() (errors
+ * in a dialog). The window's primary action on the Report step. */
+void ad_report_screen_export_dialog(AdReportScreen *self);
+
 /* Runs the print operation with `action` (GTK_PRINT_OPERATION_ACTION_
  * PRINT_DIALOG for Print…; _EXPORT with `export_path` to print to a PDF
  * file without a dialog). */

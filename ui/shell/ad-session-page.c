@@ -222,6 +222,12 @@ AdSessionStep ad_session_page_get_current_step(AdSessionPage *self)
   return AD_STEP_CALIBRATION;
 }
 
+GtkWidget *ad_session_page_get_step_widget(AdSessionPage *self, AdSessionStep step)
+{
+  g_return_val_if_fail(AD_IS_SESSION_PAGE(self) && step < AD_N_STEPS, NULL);
+  return self->step[step].page;
+}
+
 static void on_step_selected(AdSessionPage *self, GtkListBoxRow *row, GtkListBox *box)
 {
   if (!row)
@@ -229,6 +235,7 @@ static void on_step_selected(AdSessionPage *self, GtkListBoxRow *row, GtkListBox
   for (int i = 0; i < AD_N_STEPS; i++)
     if (self->step[i].row == row)
       gtk_stack_set_visible_child(self->step_stack, self->step[i].page);
+  g_signal_emit_by_name(self, "step-shown");
 }
 
 static void unload_screens(AdSessionPage *self)
@@ -335,6 +342,9 @@ static void ad_session_page_class_init(AdSessionPageClass *klass)
   GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
   G_OBJECT_CLASS(klass)->dispose = ad_session_page_dispose;
   G_OBJECT_CLASS(klass)->finalize = ad_session_page_finalize;
+  /* Another step is shown (the header bar's primary action follows it). */
+  g_signal_new("step-shown", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0, NULL, NULL, NULL,
+               G_TYPE_NONE, 0);
   gtk_widget_class_set_template_from_resource(wc, APP_RESOURCE_PATH "/ui/ad-session-page.ui");
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_list);
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_stack);

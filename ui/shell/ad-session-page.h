@@ -61,6 +61,10 @@ void ad_session_page_set_step_widget(AdSessionPage *self, AdSessionStep step, Gt
 
 /* Selects the step in the sidebar and shows its page. */
 void ad_session_page_show_step(AdSessionPage *self, AdSessionStep step);
+/* The widget of a step (its screen, or the placeholder page), owned by the
+ * page. "step-shown" is emitted whenever another step is shown (the window
+ * then sets the step's primary action in the header bar). */
+GtkWidget *ad_session_page_get_step_widget(AdSessionPage *self, AdSessionStep step);
 AdSessionStep ad_session_page_get_current_step(AdSessionPage *self);
 
 /* The translated name of a step ("Calibration"…); static. */

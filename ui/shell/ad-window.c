@@ -13,6 +13,7 @@
 #include "ad-message.h"
 #include "ad-patient-dialog.h"
 #include "ad-patient-page.h"
+#include "ad-report-screen.h"
 #include "ad-session-dialog.h"
 #include "ad-settings.h"
 
@@ -345,8 +346,18 @@ static void update_header(AdWindow *self)
     /* Translators: header bar subtitle of a session; %s is its date. */
     g_autofree char *sub = g_strdup_printf(_("Session of %s"), date);
     set_titles(self, p ? p->name : _("Session"), sub);
-    set_primary(self, _("_Analyse"), "win.analyse",
-                _("Calibrate the cameras and digitise a trial first"));
+    /* report: on the Report step the primary action is Export PDF…. */
+    GtkWidget *report = ad_session_page_get_step_widget(self->session_page, AD_STEP_REPORT);
+    if (ad_session_page_get_current_step(self->session_page) == AD_STEP_REPORT &&
+        AD_IS_REPORT_SCREEN(report)) {
+      set_primary(self, _("E_xport PDF…"), "win.export-report",
+                  _("Write the report as a PDF file"));
+      enable(self, "export-report",
+             ad_report_screen_get_n_pages(AD_REPORT_SCREEN(report)) > 0);
+    } else {
+      set_primary(self, _("_Analyse"), "win.analyse",
+                  _("Calibrate the cameras and digitise a trial first"));
+    }
   } else {
     set_titles(self, "ArmDyn", NULL);
     set_primary(self, NULL, NULL, NULL);
@@ -773,6 +784,14 @@ static void on_analyse(GSimpleAction *a, GVariant *v, gpointer user_data)
   /* Disabled until the analysis screens exist (see update_header). */
 }
 
+static void on_export_report(GSimpleAction *a, GVariant *v, gpointer user_data)
+{
+  AdWindow *self = user_data;
+  GtkWidget *report = ad_session_page_get_step_widget(self->session_page, AD_STEP_REPORT);
+  if (AD_IS_REPORT_SCREEN(report))
+    ad_report_screen_export_dialog(AD_REPORT_SCREEN(report));
+}
+
 static void on_show_menu(GSimpleAction *a, GVariant *v, gpointer user_data)
 {
   AdWindow *self = user_data;
@@ -793,6 +812,7 @@ static const GActionEntry win_entries[] = {
     {.name = "search", .activate = on_search},
     {.name = "new-session", .activate = on_new_session},
     {.name = "analyse", .activate = on_analyse},
+    {.name = "export-report", .activate = on_export_report},
     {.name = "close", .activate = on_close},
     {.name = "show-menu", .activate = on_show_menu},
 };
@@ -908,6 +928,7 @@ static void ad_window_init(AdWindow *self)
   g_action_map_add_action_entries(G_ACTION_MAP(self), win_entries, G_N_ELEMENTS(win_entries),
                                   self);
   enable(self, "analyse", FALSE);
+  g_signal_connect_swapped(self->session_page, "step-shown", G_CALLBACK(update_header), self);
   self->exit_when_ready = g_getenv("ARMDYN_EXIT_WHEN_READY") != NULL;
   if (self->exit_when_ready)
     self->first_frame_handler =
