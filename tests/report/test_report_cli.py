@@ -275,6 +275,33 @@ if rc == 0:
         check("comparison: the elbow's peak in both sessions",
               line.count(want) == 2 and re.search(r"\s0 ?%", line) is not None, line)
 
+# A long text breaks across pages, within a paragraph too.
+n_before = pdf_pages(a)
+words_long = " ".join(f"word{i:04d}" for i in range(1800))
+rc, _, err = cli_run("session", "edit", "1", "--recommendations",
+                     "First paragraph, short.\n" + words_long + " THE-END")
+check("long recommendations stored", rc == 0, err)
+h = os.path.join(tmp, "long.pdf")
+rc, _, err = cli_run("report", "--session", "1", "--out", h, env=EPOCH)
+check("long text: exit 0", rc == 0, err)
+if rc == 0:
+    n_long = pdf_pages(h)
+    check("long text: more pages", n_long >= n_before + 2, f"{n_before} → {n_long}")
+    pages_long = text_of(h).split("\f")
+    joined = " ".join(pages_long)
+    check("long text: first and last words printed",
+          "word0000" in joined and "word1799" in joined and "THE-END" in joined)
+    spread = [k for k, pg in enumerate(pages_long) if re.search(r"word\d{4}", pg)]
+    check("long text: one paragraph over several pages", len(spread) >= 2, str(spread))
+    missing_words = [i for i in range(1800) if f"word{i:04d}" not in joined]
+    check("long text: no word lost at a page break", not missing_words, str(missing_words[:5]))
+    last = pages_long[n_long - 1]
+    check("long text: signature lines on the last page with text", "signature" in last and
+          ("word" in last or "THE-END" in last), last[:300])
+    for k in range(1, n_long + 1):
+        check(f"long text: page {k} of {n_long} numbered", f"Page {k} of {n_long}" in
+              pages_long[k - 1])
+
 # Bad requests.
 rc, _, err = cli_run("report", "--session", "3", "--out", os.path.join(tmp, "x.pdf"))
 check("session without analysis: exit 1", rc == 1 and "Session 3 has no analysis yet" in err, err)
