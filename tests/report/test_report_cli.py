@@ -171,6 +171,12 @@ for lang in ("en", "it"):
         # The table's verdict column and the sentence of each control.
         check(f"{lang}: a verdict per control ({n_controls})", found >= n_controls,
               f"{found} verdicts")
+    if lang == "en":
+        raw = open(pdf, "rb").read()
+        for k, sec in enumerate(["Patient and session", "Measurement quality", "Results",
+                                 "Car controls", "Comparison with earlier sessions",
+                                 "Recommendations"], 1):
+            check(f"outline entry '{sec}'", f"/Title ({k}  {sec})".encode() in raw)
     fonts = tool("pdffonts", pdf).splitlines()[2:]
     check(f"{lang}: fonts listed", len(fonts) >= 2, str(fonts))
     for f in fonts:

@@ -342,6 +342,15 @@ GBytes *ad_report_doc_pdf_bytes(AdReportDoc *doc, GError **error)
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, C_("report", "Arm function report"));
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, doc->printed_iso);
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_MOD_DATE, doc->printed_iso);
+  /* The outline (bookmarks): one entry per section, at its heading. */
+  const char *title;
+  guint page;
+  double y;
+  for (guint i = 0; ad_flow_section(doc->flow, i, &title, &page, &y); i++) {
+    g_autofree gchar *dest = g_strdup_printf("page=%u pos=[%.0f %.0f]", page + 1, MARGIN_X,
+                                             BODY_TOP + y);
+    cairo_pdf_surface_add_outline(s, CAIRO_PDF_OUTLINE_ROOT, title, dest, 0);
+  }
   cairo_t *cr = cairo_create(s);
   guint n = ad_report_doc_n_pages(doc);
   for (guint p = 0; p < n; p++) {

@@ -283,3 +283,22 @@ void ad_flow_draw_page(AdFlow *f, cairo_t *cr, guint page, double x, double y)
     cairo_restore(cr);
   }
 }
+
+gboolean ad_flow_section(AdFlow *f, guint i, const char **title, guint *page, double *y)
+{
+  guint seen = 0;
+  for (guint pg = 0; pg < f->pages->len; pg++) {
+    const GArray *places = f->pages->pdata[pg];
+    for (guint k = 0; k < places->len; k++) {
+      const Place *p = &g_array_index(places, Place, k);
+      const Block *b = f->blocks->pdata[p->block];
+      if (b->kind != B_TEXT || b->style != AD_FLOW_H1 || seen++ != i)
+        continue;
+      *title = pango_layout_get_text(b->layout);
+      *page = pg;
+      *y = p->y;
+      return TRUE;
+    }
+  }
+  return FALSE;
+}

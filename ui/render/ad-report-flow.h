@@ -84,6 +84,11 @@ void ad_flow_table_free(AdFlowTable *t);
  * of pages (at least 1). */
 guint ad_flow_paginate(AdFlow *f);
 guint ad_flow_n_pages(const AdFlow *f);
+/* After paginate(): the sections (AD_FLOW_H1 blocks) in order, with the
+ * page and the y (points from the column's top) where each starts. The
+ * title is plain text (markup removed), owned by the flow. Returns FALSE
+ * past the last one. For the PDF's outline. */
+gboolean ad_flow_section(AdFlow *f, guint i, const char **title, guint *page, double *y);
 /* Draws the blocks of page `page` (0-based) with the top-left corner of
  * the flow's column at (x, y). */
 void ad_flow_draw_page(AdFlow *f, cairo_t *cr, guint page, double x, double y);
