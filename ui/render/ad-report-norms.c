@@ -70,6 +70,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   memset(out, 0, sizeof *out);
   out->percent = NAN;
   out->mean_Nm = NAN;
+  out->sd_Nm = NAN;
   g_autofree gchar *key = ad_report_peak_key(peak_name);
   const char *name = key;
   int k = -1;
@@ -95,6 +96,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   }
   out->found = TRUE;
   out->mean_Nm = nv.mean_Nm;
+  out->sd_Nm = nv.sd_Nm;
   out->percent = ad_norms_percent(value, &nv);
   g_strlcpy(out->source, nv.source, sizeof out->source);
 }

@@ -20,6 +20,7 @@ typedef struct {
   gboolean found;      /* a norm applies */
   double percent;      /* 100 |peak| / norm, % (NAN when not found) */
   double mean_Nm;      /* the norm, N·m, for the patient's sex and age */
+  double sd_Nm;        /* its spread, N·m; NAN when the source gives none */
   gchar source[600];   /* the norm's source (found) */
   const char *reason;  /* why there is none (not found), translated, static */
 } AdReportNorm;

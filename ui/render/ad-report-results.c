@@ -104,7 +104,44 @@ static const AdSeries *moment_series(const AdAnalysisRecord *a, int k)
   return (size_t)k < n ? ad_report_find_series(a, q[k].series) : NULL;
 }
 
-static void moments_figure(AdFlow *f, const AdReportTrial *t)
+/* The normative band (mean ± SD, in the direction of the trial's peak)
+ * of clinical moment k, added to panel i; FALSE when there is no norm. */
+static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
+                              const AdReportTrial *t, int k, const AdSeries *s, const char *label)
+{
+  double peak = 0;
+  for (gsize j = 0; s && j < s->n_samples; j++)
+    if (isfinite(s->samples[j]) && fabs(s->samples[j]) > fabs(peak))
+      peak = s->samples[j];
+  if (peak == 0)
+    return FALSE;
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  g_autofree gchar *name = g_strdup_printf("peak %s", q[k].series);
+  AdReportNorm norm;
+  ad_report_norm_for_peak(&norm, name, peak,  m->patient->sex,
+                          ad_report_age_years(m->patient->birth_date, m->session->date));
+  AdPlot *p = &sf->plot[i];
+  if (!norm.found || p->n_ranges >= 8)
+    return FALSE;
+  /* Without a published SD the mean alone is drawn, as a thin band. */
+  gboolean has_sd = isfinite(norm.sd_Nm) && norm.sd_Nm > 0;
+  double sd = has_sd ? norm.sd_Nm : 0.015 * norm.mean_Nm, sign = peak < 0 ? -1 : 1;
+  AdPlotRange *r = &sf->range[i][p->n_ranges];
+  r->y_lo = sign * norm.mean_Nm - sd;
+  r->y_hi = sign * norm.mean_Nm + sd;
+  r->label = keep(sf, has_sd
+                          /* Translators: the legend of a normative band on a plot: the moment */
+                          ? g_strdup_printf(_("norm: %s"), label)
+                          /* Translators: the legend of a norm's mean (no SD) on a plot */
+                          : g_strdup_printf(_("norm (mean): %s"), label));
+  r->color = sf->series[i][p->n_series - 1].color;
+  p->ranges = sf->range[i];
+  p->n_ranges++;
+  return TRUE;
+}
+
+static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
 {
   static const char *const torques[] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                         "T21x2", "T32y2", "T32z2"};
@@ -119,13 +156,22 @@ static void moments_figure(AdFlow *f, const AdReportTrial *t)
   sf->plot[1].title = C_("report", "Elbow, forearm and wrist");
   for (int i = 0; i < 2; i++)
     sf->plot[i].y_label = C_("report", "Moment (N·m)");
+  gboolean bands = FALSE;
   for (int k = 0; k < 7; k++) {
     const AdSeries *s = have_clinical ? moment_series(t->analysis, k)
                                       : ad_report_find_series(t->analysis, torques[k]);
     add_series(sf, k < 3 ? 0 : 1, s, 1.0, have_clinical ? clinical[k] : torques[k]);
+    if (have_clinical && s)
+      bands |= add_norm_band(sf, k < 3 ? 0 : 1, m, t, k, s, clinical[k]);
   }
   ad_flow_text(f, AD_FLOW_H2, have_clinical ? C_("report", "Joint moments") : C_("report", "Joint torques"));
-  ad_flow_figure(f, 178, draw_series_figure, sf, series_figure_free);
+  ad_flow_figure(f, 190, draw_series_figure, sf, series_figure_free);
+  if (bands)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("Shaded: the normative maximal isometric moment (mean ± SD, or the mean "
+                   "alone where the source gives no SD) of people of the patient's sex and age, "
+                   "in the direction of the trial's peak, where a norm exists (see the peak "
+                   "table for its source)."));
   if (!have_clinical)
     ad_flow_text(f, AD_FLOW_SMALL,
                  _("The seven torque components of the arm model (eq. 27), each about its "
@@ -404,7 +450,7 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
       (long long)t->trial->id, t->frames, rate, secs, when, engine);
   ad_flow_text(f, AD_FLOW_BODY, line);
   angles_table(f, t);
-  moments_figure(f, t);
+  moments_figure(f, m, t);
   speed_figure(f, t);
   workspace_figure(f, t);
   peaks_table(f, m, t);
