@@ -44,6 +44,11 @@ static gboolean set_language(const char *lang)
   g_setenv("LANGUAGE", lang, TRUE);
   /* Re-setting the domain drops gettext's cache of translations. */
   textdomain(textdomain(NULL));
+  /* A probe string of the report: untranslated means no Italian catalogue. */
+  if (strcmp(lang, "it") == 0 && strcmp(gettext("Page %u of %u"), "Page %u of %u") == 0)
+    fprintf(stderr, "%s",
+            _("armdyn-cli report: warning: the Italian catalogue is not installed: the report "
+              "is in English\n"));
   return TRUE;
 }
 
