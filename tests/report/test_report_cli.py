@@ -335,6 +335,10 @@ check("unanalysed trial left out", rc == 0 and "not analysed" not in text_of(
 rc, _, err = cli_run("report", "--session", "1", "--lang", "fr", "--out",
                      os.path.join(tmp, "x.pdf"))
 check("--lang fr: usage error", rc == 2 and "--lang" in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--lang", "it", "--out",
+                     os.path.join(tmp, "noit.pdf"), env={"ARMDYN_LOCALEDIR": "/nonexistent"})
+check("--lang it without the catalogue: made, with a warning",
+      rc == 0 and "Italian catalogue is not installed" in err, err)
 rc, _, err = cli_run("report", "--out", os.path.join(tmp, "x.pdf"))
 check("no --session: usage error", rc == 2, err)
 rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "no", "dir", "x.pdf"))
