@@ -325,6 +325,35 @@ static void test_report_screen(void)
   g_clear_error(&err);
   AD_CHECK(ad_report_screen_print(screen, GTK_PRINT_OPERATION_ACTION_EXPORT, printed, &err) ==
            GTK_PRINT_OPERATION_RESULT_ERROR);
+
+  /* A new analysis made while the session is shown: the Report step shows
+   * it when it is shown again, never the old report. */
+  AD_CHECK(ad_window_show_session(win, 1));
+  ad_session_page_show_step(page, AD_STEP_REPORT);
+  spin_for(0.2);
+  {
+    g_autoptr(AdAnalysisRecord) b = ad_analysis_record_new();
+    g_autoptr(GPtrArray) tl = ad_trial_list(db, 1, NULL);
+    for (guint i = 0; tl && i < tl->len; i++)
+      if (((AdTrial *)tl->pdata[i])->kind == AD_TRIAL_DYNAMIC)
+        b->trial_id = ((AdTrial *)tl->pdata[i])->id;
+    b->parameters = g_strdup("--mass=62\n");
+    b->engine_version = g_strdup("armdyn test 2");
+    double sp[3] = {0.1, 0.9123, 0.2};
+    ad_analysis_record_add_series(b, "hand_speed", "m/s", 0, 60, sp, 3);
+    ad_analysis_record_add_peak(b, "peak hand speed", "m/s", 0.9123, 1.0 / 60);
+    AD_CHECK(ad_analysis_add(db, b, NULL) > 0);
+  }
+  ad_session_page_show_step(page, AD_STEP_CALIBRATION);
+  spin_for(0.2);
+  ad_session_page_show_step(page, AD_STEP_REPORT);
+  spin_for(0.3);
+  g_autofree char *again = g_build_filename(tmp_dir, "again.pdf", NULL);
+  g_clear_error(&err);
+  AD_CHECK(ad_report_screen_export_pdf(screen, again, &err));
+  g_autofree char *again_text = tool("pdftotext", again);
+  AD_CHECK_MSG(again_text && strstr(again_text, "0.91 m/s") && strstr(again_text, "armdyn test 2"),
+               "the report was not read again after the new analysis");
   g_string_free(rec, TRUE);
   gtk_widget_destroy(GTK_WIDGET(win));
   spin_for(0.1);

@@ -340,6 +340,14 @@ static GtkWidget *build_side(AdReportScreen *self)
   return side;
 }
 
+/* Shown again after another step changed the store (a new analysis):
+ * read the report again, so the preview never shows an old one. */
+static void on_map(AdReportScreen *self)
+{
+  if (self->db && !self->save_source)
+    rebuild(self);
+}
+
 static void ad_report_screen_init(AdReportScreen *self)
 {
   gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_HORIZONTAL);
@@ -377,6 +385,7 @@ static void ad_report_screen_init(AdReportScreen *self)
   gtk_box_pack_start(GTK_BOX(self), gtk_separator_new(GTK_ORIENTATION_VERTICAL), FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(self), build_side(self), FALSE, FALSE, 0);
   gtk_widget_show_all(GTK_WIDGET(self));
+  g_signal_connect(self, "map", G_CALLBACK(on_map), NULL);
   update_controls(self);
 }
 
