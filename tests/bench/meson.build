@@ -31,6 +31,9 @@ bench_app_startup = executable('bench-app-startup', 'bench-app-startup.c',
   install: false)
 bench_targets += bench_app_startup
 
+# results: redraw of a 10-minute trial's plot (goal <= 16 ms)
+bench_targets += executable('bench-render', 'bench_render.c', dependencies: render_dep)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

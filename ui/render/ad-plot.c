@@ -1,12 +1,14 @@
 /* ad-plot.c — time series on a cairo_t (ui/render, no GTK): axes with
  * 1-2-5 ticks, a legend, uncertainty and normative bands, movement phases
  * and a time cursor. A NaN sample is a gap: the path is broken there, so
- * no line is ever drawn across frames that were not analysed. Long series
- * are reduced per pixel column to their first, lowest, highest and last
- * value, which draws the same picture at a cost set by the plot's width.
+ * no line is ever drawn across frames that were not analysed. A series
+ * with more samples than pixel columns is reduced per column to the span
+ * (lowest to highest) of its samples there, filled as the line's
+ * envelope: the same picture at a cost set by the plot's width.
  */
 #include "ad-plot-private.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -187,33 +189,146 @@ static void series_path(cairo_t *cr, const Mapper *m, const AdPlotSeries *s, dou
       cairo_arc(cr, mx(m, series_t(s, start)), my(m, s->y[start]), 0.9 * lw, 0, 2 * AD_RENDER_PI);
       continue;
     }
-    if (!m->reduce) {
-      cairo_move_to(cr, mx(m, series_t(s, start)), my(m, s->y[start]));
-      for (size_t j = start + 1; j < end; j++)
-        cairo_line_to(cr, mx(m, series_t(s, j)), my(m, s->y[j]));
+    cairo_move_to(cr, mx(m, series_t(s, start)), my(m, s->y[start]));
+    for (size_t j = start + 1; j < end; j++)
+      cairo_line_to(cr, mx(m, series_t(s, j)), my(m, s->y[j]));
+  }
+}
+
+/* A dense series (more samples than pixel columns): per column the span
+ * of its samples (and of the last sample before, so the line is
+ * continuous), widened by half the line width. On a pixel surface (the
+ * screen, PNG) each column is a pixel-aligned box, which cairo fills
+ * without scan conversion; on a vector surface (PDF, SVG) the columns
+ * make one simple polygon per run, upper edge forward and lower edge
+ * back. Either looks like the line through every sample at a cost set
+ * by the width, where stroking a zigzag of many samples per column makes
+ * the tessellation crawl. A dashed style skips the columns of its gaps,
+ * so the dashes survive (no information by colour alone). */
+typedef struct {
+  double x0, x1, top, bottom; /* user units; top < bottom */
+  bool on;                    /* inside a dash */
+} Column;
+
+static bool dash_on(AdLineStyle st, double lw, double x)
+{
+  double d[4];
+  int n = 0;
+  switch (st) {
+  case AD_LINE_DASHED:
+    d[0] = 5 * lw, d[1] = 3 * lw, n = 2;
+    break;
+  case AD_LINE_DOTTED:
+    d[0] = 1.5 * lw, d[1] = 2 * lw, n = 2;
+    break;
+  case AD_LINE_DASH_DOT:
+    d[0] = 6 * lw, d[1] = 2 * lw, d[2] = 1.5 * lw, d[3] = 2 * lw, n = 4;
+    break;
+  default:
+    return true;
+  }
+  double period = 0;
+  for (int k = 0; k < n; k++)
+    period += d[k];
+  double u = fmod(fmax(x, 0), period);
+  for (int k = 0; k < n; k++) {
+    if (u < d[k])
+      return k % 2 == 0;
+    u -= d[k];
+  }
+  return true;
+}
+
+static void emit_columns(cairo_t *cr, const Column *c, size_t nc, double lw, bool boxes)
+{
+  if (boxes) {
+    cairo_matrix_t user;
+    cairo_get_matrix(cr, &user);
+    for (size_t k = 0; k < nc; k++) {
+      if (!c[k].on)
+        continue;
+      double x0 = c[k].x0, y0 = c[k].top - lw / 2, x1 = c[k].x1, y1 = c[k].bottom + lw / 2;
+      cairo_user_to_device(cr, &x0, &y0);
+      cairo_user_to_device(cr, &x1, &y1);
+      cairo_identity_matrix(cr);
+      double bx = round(x0), by = floor(y0 + 0.25);
+      cairo_rectangle(cr, bx, by, fmax(1, round(x1) - bx), fmax(1, ceil(y1 - 0.25) - by));
+      cairo_set_matrix(cr, &user);
+    }
+    return;
+  }
+  size_t k = 0;
+  while (k < nc) {
+    while (k < nc && !c[k].on)
+      k++;
+    size_t a = k;
+    while (k < nc && c[k].on)
+      k++;
+    if (k == a)
       continue;
+    cairo_move_to(cr, c[a].x0, c[a].top - lw / 2);
+    for (size_t j = a; j < k; j++) {
+      cairo_line_to(cr, c[j].x0, c[j].top - lw / 2);
+      cairo_line_to(cr, c[j].x1, c[j].top - lw / 2);
     }
-    double x0 = mx(m, series_t(s, start));
-    cairo_move_to(cr, x0, my(m, s->y[start]));
-    size_t j = start;
-    while (j < end) {
-      double x = mx(m, series_t(s, j));
-      long col = (long)floor(x / m->col_w);
-      double first = s->y[j], lo = first, hi = first, last = first;
-      size_t k = j + 1;
-      while (k < end && (long)floor(mx(m, series_t(s, k)) / m->col_w) == col) {
-        double v = s->y[k++];
-        lo = fmin(lo, v), hi = fmax(hi, v), last = v;
-      }
-      double cx = x;
-      cairo_line_to(cr, cx, my(m, first));
-      if (k - j > 2) {
-        cairo_line_to(cr, cx, my(m, lo));
-        cairo_line_to(cr, cx, my(m, hi));
-      }
-      cairo_line_to(cr, cx, my(m, last));
-      j = k;
+    for (size_t j = k; j-- > a;) {
+      cairo_line_to(cr, c[j].x1, c[j].bottom + lw / 2);
+      cairo_line_to(cr, c[j].x0, c[j].bottom + lw / 2);
     }
+    cairo_close_path(cr);
+  }
+}
+
+static bool pixel_surface(cairo_t *cr)
+{
+  switch (cairo_surface_get_type(cairo_get_target(cr))) {
+  case CAIRO_SURFACE_TYPE_IMAGE:
+  case CAIRO_SURFACE_TYPE_XLIB:
+  case CAIRO_SURFACE_TYPE_XCB:
+    return true;
+  default:
+    return false;
+  }
+}
+
+static void series_envelope(cairo_t *cr, const Mapper *m, const AdPlotSeries *s, double lw,
+                            Column *cols, size_t cap)
+{
+  bool boxes = pixel_surface(cr);
+  double x_lo = m->l->area_x - 2 * m->col_w, x_hi = m->l->area_x + m->l->area_w + 2 * m->col_w;
+  size_t i = 0;
+  while (i < s->n) {
+    while (i < s->n && !isfinite(s->y[i]))
+      i++;
+    if (i >= s->n)
+      break;
+    size_t nc = 0;
+    double prev_y = NAN;
+    long col = LONG_MIN;
+    for (; i < s->n && isfinite(s->y[i]); i++) {
+      double x = mx(m, series_t(s, i)), y = my(m, s->y[i]);
+      if (x < x_lo || x > x_hi) { /* outside the axis: no column */
+        prev_y = y;
+        continue;
+      }
+      long c = (long)floor(x / m->col_w);
+      if (c != col && nc < cap) {
+        col = c;
+        Column *k = &cols[nc++];
+        k->x0 = (double)c * m->col_w;
+        k->x1 = k->x0 + m->col_w;
+        k->top = k->bottom = y;
+        k->on = dash_on(s->style, lw, k->x0 - m->l->area_x);
+        if (isfinite(prev_y)) /* joins the previous column */
+          k->top = fmin(k->top, prev_y), k->bottom = fmax(k->bottom, prev_y);
+      }
+      if (nc == 0)
+        continue;
+      Column *k = &cols[nc - 1];
+      k->top = fmin(k->top, y), k->bottom = fmax(k->bottom, y);
+      prev_y = y;
+    }
+    emit_columns(cr, cols, nc, lw, boxes);
   }
 }
 
@@ -415,10 +530,12 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
     ad_text_measure(&t, buf, 0.9, false, &tw, NULL);
     ytw = fmax(ytw, tw);
   }
-  lay.area_x = pad + (yl_w > 0 ? yl_w + 0.4 * fs : 0) + ytw + 0.5 * fs;
-  lay.area_y = top;
-  lay.area_w = fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs);
-  lay.area_h = area_h;
+  /* Whole units: on a pixel surface the area's clip is then pixel-aligned
+   * and cheap. */
+  lay.area_x = ceil(pad + (yl_w > 0 ? yl_w + 0.4 * fs : 0) + ytw + 0.5 * fs);
+  lay.area_y = ceil(top);
+  lay.area_w = floor(fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs));
+  lay.area_h = floor(area_h);
   lay.t_min_s = t0, lay.t_max_s = t1, lay.y_min = y0, lay.y_max = y1;
   size_t max_x = (size_t)fmax(2, floor(lay.area_w / (5.0 * fs)));
   size_t nx = ad_nice_ticks(t0, t1, max_x < MAX_TICKS ? max_x : MAX_TICKS, xt, MAX_TICKS, &xstep);
@@ -453,24 +570,34 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
   }
   draw_phases(&t, p, &lay);
   Mapper m = {.l = &lay, .col_w = 1.0 / ad_device_scale(cr)};
+  /* Scratch for the dense series: one entry per pixel column (and one
+   * per run start), allocated once per draw. */
+  size_t n_cols = (size_t)(lay.area_w / m.col_w) + 8;
+  Column *cols = malloc(n_cols * sizeof *cols);
   for (size_t k = 0; k < n_series(p); k++) {
     const AdPlotSeries *s = &p->series[k];
     if (s->hidden || !s->y || s->n == 0)
       continue;
-    m.reduce = (double)s->n > 2 * lay.area_w / m.col_w;
+    m.reduce = (double)s->n > lay.area_w / m.col_w;
     if (s->lo && s->hi) {
       band_path(cr, &m, s);
       ad_set_color(cr, s->color, 0.22);
       cairo_fill(cr);
     }
     double slw = s->line_width > 0 ? s->line_width : lw;
-    series_path(cr, &m, s, slw);
     ad_set_color(cr, s->color, 1);
+    if (m.reduce && cols) {
+      series_envelope(cr, &m, s, slw, cols, n_cols);
+      cairo_fill(cr);
+      continue;
+    }
+    series_path(cr, &m, s, slw);
     ad_set_line_style(cr, s->style, slw);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_stroke(cr);
   }
+  free(cols);
   draw_cursor(cr, p, &lay);
   cairo_restore(cr);
 
