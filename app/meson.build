@@ -21,6 +21,10 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
   'cli/cmd-session.c', 'cli/cmd-backup.c', 'cli/cmd-check.c', 'cli/cmd-trial.c',
   'cli/cmd-audit.c')
 
+# video-tracking (adds media_dep: only the programs link libav*)
+cli_deps += [media_dep]
+cli_sources += files('cli/cmd-video.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,

@@ -25,3 +25,7 @@ core_dep = declare_dependency(
   link_with: core_lib,
   include_directories: core_inc,
   dependencies: [m_dep, lapacke_dep, lapack_dep])
+
+# video-tracking: core/src/media, its own library (media_dep) so that only
+# the programs and tests that read video link libav*.
+subdir('src/media')

@@ -44,6 +44,9 @@ int ad_cli_trial(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_audit(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv);
 
+/* video-tracking */
+int ad_cli_video(const AdCliGlobal *g, int argc, char **argv);
+
 
 /* Shared helpers (cli-util.c). */
 void ad_cli_error(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

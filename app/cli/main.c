@@ -39,6 +39,9 @@ static const AdCliCommand commands[] = {
   {"audit", ad_cli_audit, N_("who changed what in the database, and when")},
   {"demo-db", ad_cli_demo_db, N_("write the demo database to a new file")},
 
+  /* video-tracking */
+  {"video", ad_cli_video, N_("what a video file holds, and one frame of it as an image")},
+
 };
 
 static void usage(FILE *out)

@@ -7,6 +7,7 @@ core_sources += files(
   'points_csv.c',
   'calib_ini.c',
   'pgm.c',
+  'ppm.c',  # video-tracking: RGB frames (image_rgb.h)
 )
 # core-dynamics: the K.csv kinematics file of invdyn
 core_sources += files('kinematics_csv.c')

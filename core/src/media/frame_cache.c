@@ -1,0 +1,331 @@
+/* frame_cache.c — decoded RGB frames kept in memory and a read-ahead
+ * worker (media.h), so that the digitiser steps forward and back at once.
+ * The worker decodes the frames after the last one asked for, then those
+ * before it; every picture decoded on the way (a backward step decodes
+ * from the key frame) is kept when it falls in that window.
+ *
+ * Locks: `dec_lock` owns the decoder (AdVideo and the spare image), `lock`
+ * the slots and the worker's state; always dec_lock before lock, and the
+ * caller never waits for dec_lock while holding lock. */
+#include "media_private.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  long index;           /* frame held, −1 none */
+  AdImageRGB *img;      /* allocated on first use */
+  unsigned long stamp;  /* last use, for least-recently-used eviction */
+} Slot;
+
+struct AdFrameCache {
+  AdFrameCacheOptions opt;
+  AdVideo *v;
+  AdImageRGB *spare;           /* conversion target, swapped into a slot */
+  pthread_mutex_t dec_lock;
+  pthread_mutex_t lock;
+  pthread_cond_t wake, idle;
+  Slot *slots;
+  int n_slots;
+  unsigned long clock;
+  unsigned char *bad;          /* n_frames: 1 when the frame failed to decode */
+  long want;                   /* last frame asked for */
+  long target;                 /* frame being decoded for a caller, −1 */
+  int stop, busy, thread_started;
+  pthread_t thread;
+};
+
+AdFrameCacheOptions ad_frame_cache_default_options(void)
+{
+  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options()};
+  return o;
+}
+
+static int in_window(const AdFrameCache *c, long i)
+{
+  return i >= c->want - c->opt.behind && i <= c->want + c->opt.ahead;
+}
+
+static Slot *find_slot(AdFrameCache *c, long i)
+{
+  for (int s = 0; s < c->n_slots; s++)
+    if (c->slots[s].index == i)
+      return &c->slots[s];
+  return NULL;
+}
+
+/* Next frame the worker should decode, −1 when the window is full. */
+static long pick_next(AdFrameCache *c)
+{
+  long n = c->v->info.n_frames;
+  for (long d = 1; d <= c->opt.ahead; d++) {
+    long i = c->want + d;
+    if (i < n && !c->bad[i] && !find_slot(c, i))
+      return i;
+  }
+  for (long d = 1; d <= c->opt.behind; d++) {
+    long i = c->want - d;
+    if (i >= 0 && !c->bad[i] && !find_slot(c, i))
+      return i;
+  }
+  return -1;
+}
+
+/* A slot to overwrite: empty, else the oldest outside the window. */
+static Slot *victim(AdFrameCache *c)
+{
+  Slot *best = NULL;
+  for (int s = 0; s < c->n_slots; s++) {
+    Slot *sl = &c->slots[s];
+    if (sl->index < 0)
+      return sl;
+    if (sl->index == c->target)
+      continue;
+    int out = !in_window(c, sl->index);
+    int best_out = best ? !in_window(c, best->index) : -1;
+    if (!best || out > best_out || (out == best_out && sl->stamp < best->stamp))
+      best = sl;
+  }
+  return best;
+}
+
+/* Decoder callback (dec_lock held): keep pictures in the window. */
+static void keep_frame(void *user, long index, const AVFrame *f)
+{
+  AdFrameCache *c = user;
+  pthread_mutex_lock(&c->lock);
+  int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
+  pthread_mutex_unlock(&c->lock);
+  if (!wanted || ad_media_convert_rgb(c->v, f, c->spare, NULL) != AD_OK)
+    return;
+  pthread_mutex_lock(&c->lock);
+  Slot *sl = find_slot(c, index) ? NULL : victim(c);
+  if (sl) {
+    if (!sl->img) {
+      sl->img = ad_image_rgb_new(c->v->info.width, c->v->info.height, 0);
+    }
+    if (sl->img) {
+      AdImageRGB *t = sl->img;
+      sl->img = c->spare;
+      c->spare = t;
+      sl->index = index;
+      sl->stamp = ++c->clock;
+    }
+  }
+  pthread_mutex_unlock(&c->lock);
+}
+
+static void *worker(void *arg)
+{
+  AdFrameCache *c = arg;
+  pthread_mutex_lock(&c->lock);
+  while (!c->stop) {
+    long next = pick_next(c);
+    if (next < 0) {
+      c->busy = 0;
+      pthread_cond_broadcast(&c->idle);
+      pthread_cond_wait(&c->wake, &c->lock);
+      continue;
+    }
+    c->busy = 1;
+    pthread_mutex_unlock(&c->lock);
+    pthread_mutex_lock(&c->dec_lock);
+    pthread_mutex_lock(&c->lock);
+    int still = !c->stop && !find_slot(c, next) && in_window(c, next);
+    c->target = next;
+    pthread_mutex_unlock(&c->lock);
+    AdStatus s = still ? ad_media_decode(c->v, next, keep_frame, c, NULL) : AD_OK;
+    pthread_mutex_lock(&c->lock);
+    c->target = -1;
+    if (s != AD_OK)
+      c->bad[next] = 1;
+    pthread_mutex_unlock(&c->lock);
+    pthread_mutex_unlock(&c->dec_lock);
+    pthread_mutex_lock(&c->lock);
+  }
+  c->busy = 0;
+  pthread_cond_broadcast(&c->idle);
+  pthread_mutex_unlock(&c->lock);
+  return NULL;
+}
+
+void ad_frame_cache_free(AdFrameCache *c)
+{
+  if (!c)
+    return;
+  if (c->thread_started) {
+    pthread_mutex_lock(&c->lock);
+    c->stop = 1;
+    pthread_cond_broadcast(&c->wake);
+    pthread_mutex_unlock(&c->lock);
+    pthread_join(c->thread, NULL);
+  }
+  for (int s = 0; c->slots && s < c->n_slots; s++)
+    ad_image_rgb_free(c->slots[s].img);
+  free(c->slots);
+  free(c->bad);
+  ad_image_rgb_free(c->spare);
+  ad_video_free(c->v);
+  pthread_cond_destroy(&c->wake);
+  pthread_cond_destroy(&c->idle);
+  pthread_mutex_destroy(&c->lock);
+  pthread_mutex_destroy(&c->dec_lock);
+  free(c);
+}
+
+AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
+                             AdFrameCache **out, AdError *err)
+{
+  ad_error_clear(err);
+  *out = NULL;
+  AdFrameCacheOptions o = opt ? *opt : ad_frame_cache_default_options();
+  if (o.ahead < 0 || o.behind < 0)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad cache options", path ? path : "(null)");
+  AdFrameCache *c = calloc(1, sizeof *c);
+  if (!c)
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+  pthread_mutex_init(&c->dec_lock, NULL);
+  pthread_mutex_init(&c->lock, NULL);
+  pthread_cond_init(&c->wake, NULL);
+  pthread_cond_init(&c->idle, NULL);
+  c->target = -1;
+  AdStatus s = ad_video_open(path, &o.video, &c->v, err);
+  if (s != AD_OK) {
+    ad_frame_cache_free(c);
+    return s;
+  }
+  const AdVideoInfo *in = &c->v->info;
+  size_t frame_bytes = (size_t)in->width * (size_t)in->height * 3;
+  size_t n = o.max_bytes / frame_bytes;
+  if (n < 4)
+    n = 4;
+  if (n > (size_t)in->n_frames)
+    n = (size_t)in->n_frames;
+  c->n_slots = (int)(n > 100000 ? 100000 : n);
+  /* The window must fit in the slots, or the worker would evict what it
+   * just decoded. */
+  while (o.ahead + o.behind + 2 > c->n_slots && (o.ahead > 0 || o.behind > 0)) {
+    if (o.behind > 0)
+      o.behind--;
+    else
+      o.ahead--;
+  }
+  c->opt = o;
+  c->slots = calloc((size_t)c->n_slots, sizeof *c->slots);
+  c->bad = calloc((size_t)in->n_frames, 1);
+  c->spare = ad_image_rgb_new(in->width, in->height, 0);
+  if (!c->slots || !c->bad || !c->spare) {
+    ad_frame_cache_free(c);
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory for the frame cache", path);
+  }
+  for (int i = 0; i < c->n_slots; i++)
+    c->slots[i].index = -1;
+  c->want = 0;
+  if (pthread_create(&c->thread, NULL, worker, c) != 0) {
+    ad_frame_cache_free(c);
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: cannot start the read-ahead thread", path);
+  }
+  c->thread_started = 1;
+  *out = c;
+  return AD_OK;
+}
+
+const AdVideoInfo *ad_frame_cache_info(const AdFrameCache *c)
+{
+  return &c->v->info;
+}
+
+double ad_frame_cache_frame_time_s(const AdFrameCache *c, long index)
+{
+  return ad_video_frame_time_s(c->v, index);
+}
+
+/* Copies a cached frame out (lock held); 1 when it was there. */
+static int copy_cached(AdFrameCache *c, long index, AdImageRGB *out)
+{
+  Slot *sl = find_slot(c, index);
+  if (!sl)
+    return 0;
+  sl->stamp = ++c->clock;
+  memcpy(out->pixels, sl->img->pixels, (size_t)out->width * (size_t)out->height * 3);
+  return 1;
+}
+
+AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, AdError *err)
+{
+  ad_error_clear(err);
+  const AdVideoInfo *in = &c->v->info;
+  if (!out || !out->pixels || out->width != in->width || out->height != in->height)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d image is needed", c->v->path,
+                        in->width, in->height);
+  if (index < 0 || index >= in->n_frames) {
+    AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", c->v->path,
+                              index, in->n_frames - 1);
+    if (err)
+      err->frame = index;
+    return s;
+  }
+  pthread_mutex_lock(&c->lock);
+  c->want = index;
+  int hit = copy_cached(c, index, out);
+  pthread_cond_broadcast(&c->wake);
+  pthread_mutex_unlock(&c->lock);
+  if (hit)
+    return AD_OK;
+
+  AdStatus s = AD_OK;
+  pthread_mutex_lock(&c->dec_lock);
+  pthread_mutex_lock(&c->lock);
+  hit = copy_cached(c, index, out);
+  c->target = index;
+  pthread_mutex_unlock(&c->lock);
+  if (!hit) {
+    s = ad_media_decode(c->v, index, keep_frame, c, err);
+    pthread_mutex_lock(&c->lock);
+    if (s == AD_OK && !copy_cached(c, index, out))
+      s = ad_media_convert_rgb(c->v, c->v->frame, out, err); /* no slot could be had */
+    pthread_mutex_unlock(&c->lock);
+  }
+  pthread_mutex_lock(&c->lock);
+  c->target = -1;
+  pthread_cond_broadcast(&c->wake);
+  pthread_mutex_unlock(&c->lock);
+  pthread_mutex_unlock(&c->dec_lock);
+  return s;
+}
+
+AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdError *err)
+{
+  ad_error_clear(err);
+  const AdVideoInfo *in = &c->v->info;
+  if (!out || !out->pixels || out->width != in->width || out->height != in->height)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d image is needed", c->v->path,
+                        in->width, in->height);
+  AdImageRGB *rgb = ad_image_rgb_new(in->width, in->height, 0);
+  if (!rgb)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
+  AdStatus s = ad_frame_cache_get_rgb(c, index, rgb, err);
+  if (s == AD_OK)
+    s = ad_image_rgb_to_grey(out, rgb, err);
+  ad_image_rgb_free(rgb);
+  return s;
+}
+
+int ad_frame_cache_has(AdFrameCache *c, long index)
+{
+  pthread_mutex_lock(&c->lock);
+  int h = find_slot(c, index) != NULL;
+  pthread_mutex_unlock(&c->lock);
+  return h;
+}
+
+void ad_frame_cache_wait_idle(AdFrameCache *c)
+{
+  pthread_mutex_lock(&c->lock);
+  while (c->busy || (!c->stop && pick_next(c) >= 0)) {
+    pthread_cond_broadcast(&c->wake);
+    pthread_cond_wait(&c->idle, &c->lock);
+  }
+  pthread_mutex_unlock(&c->lock);
+}

@@ -1,0 +1,77 @@
+/* media_private.h — what the files of core/src/media share: the AdVideo
+ * struct (packet index, decoder state, image-sequence list) and the libav
+ * helpers. Never included outside core/src/media. */
+#ifndef ARMDYN_MEDIA_PRIVATE_H
+#define ARMDYN_MEDIA_PRIVATE_H
+
+#include "armdyn/media.h"
+
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libswscale/swscale.h>
+
+/* One video packet, in decode (file) order. */
+typedef struct {
+  int64_t pos;   /* byte position in the file, −1 unknown */
+  int64_t dts;   /* decode timestamp, stream time base, AV_NOPTS_VALUE unknown */
+  int64_t ts;    /* presentation timestamp (pts, else dts) */
+  int key;       /* 1 for a key frame */
+  long pres;     /* its presentation index, −1 when not numbered (discarded by an edit list) */
+} AdPacketEntry;
+
+/* Called for every numbered picture decoded on the way to a target. */
+typedef void (*AdVideoFrameFn)(void *user, long index, const AVFrame *frame);
+
+struct AdVideo {
+  char *path;
+  AdVideoInfo info;
+  AdVideoOptions opt;
+
+  /* a video file */
+  AVFormatContext *fmt;
+  int stream;                 /* video stream index */
+  double time_base_s;         /* s per timestamp tick */
+  AdPacketEntry *pk;          /* n_pk packets, decode order */
+  long n_pk;
+  int pos_sorted;             /* 1 when pk[].pos rises strictly (lookup by position) */
+  int64_t *pts;               /* n_frames timestamps, presentation order */
+  long *dec_of;               /* n_frames: decode index of each frame's packet */
+  long *key_of;               /* n_frames: decode index of the key packet to start from */
+  long next_pk;               /* decode index of the next packet to send, −1 after EOF */
+  long last_out;              /* presentation index of the last picture returned, −1 */
+  AVPacket *pkt;
+  AVCodecContext *dec;
+  AVFrame *frame;
+
+  /* an image sequence */
+  char **files;               /* n_frames paths */
+
+  /* conversion */
+  struct SwsContext *sws;      /* to RGB24 */
+  struct SwsContext *sws_grey; /* to GRAY8 */
+};
+
+/* Libav silenced once per process: core never prints. */
+void ad_media_quiet(void);
+/* A libav error code as text. */
+const char *ad_media_strerror(int averr, char *buf, size_t size);
+
+/* Lists an image sequence (folder or printf pattern) into v->files and
+ * sets info.n_frames; AD_ERR_IO when `path` is neither. */
+AdStatus ad_media_sequence_list(AdVideo *v, AdError *err);
+/* Decodes image `index` of a sequence into v->frame. */
+AdStatus ad_media_sequence_decode(AdVideo *v, long index, AdError *err);
+
+/* Builds the packet index of a file opened in v->fmt (video_index.c). */
+AdStatus ad_media_index(AdVideo *v, AdError *err);
+
+/* Decodes frame `index` into v->frame (video_decode.c), calling fn (may be
+ * NULL) for every numbered picture on the way, the target included. */
+AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
+                         AdError *err);
+
+/* Converts a decoded picture (video_convert.c). Sizes must match. */
+AdStatus ad_media_convert_rgb(AdVideo *v, const AVFrame *f, AdImageRGB *out, AdError *err);
+AdStatus ad_media_convert_grey(AdVideo *v, const AVFrame *f, AdImage8 *out, AdError *err);
+
+#endif

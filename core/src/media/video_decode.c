@@ -1,0 +1,232 @@
+/* video_decode.c — frame-exact reading (media.h). Frame N: unless the
+ * decoder can simply continue (N after the last frame returned, no key
+ * frame to skip to), seek to the key packet the index names for N, flush
+ * the decoder, send packets from there and take each picture's timestamp
+ * back to its frame number; the picture whose number is N is the answer.
+ * A picture past N before N came out, a damaged picture, or the end of the
+ * stream first are errors naming the frame — never another frame. */
+#include "media_private.h"
+
+#include <stdlib.h>
+
+/* Decode index of a packet just read, -1 when it is not in the index. */
+static long find_packet(const AdVideo *v, const AVPacket *p, long hint)
+{
+  if (v->pos_sorted && p->pos >= 0) {
+    long lo = 0, hi = v->n_pk - 1;
+    while (lo <= hi) {
+      long mid = lo + (hi - lo) / 2;
+      if (v->pk[mid].pos == p->pos)
+        return mid;
+      if (v->pk[mid].pos < p->pos)
+        lo = mid + 1;
+      else
+        hi = mid - 1;
+    }
+    return -1;
+  }
+  int64_t ts = p->pts != AV_NOPTS_VALUE ? p->pts : p->dts;
+  if (hint >= 0 && hint < v->n_pk && v->pk[hint].ts == ts && v->pk[hint].dts == p->dts)
+    return hint;
+  for (long d = 0; d < v->n_pk; d++)
+    if (v->pk[d].ts == ts && v->pk[d].dts == p->dts)
+      return d;
+  return -1;
+}
+
+/* Frame number of a picture's timestamp, -1 when not numbered. */
+static long find_frame(const AdVideo *v, int64_t ts)
+{
+  long lo = 0, hi = v->info.n_frames - 1;
+  while (lo <= hi) {
+    long mid = lo + (hi - lo) / 2;
+    if (v->pts[mid] == ts)
+      return mid;
+    if (v->pts[mid] < ts)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
+  }
+  return -1;
+}
+
+/* Reads the next packet of the video stream into v->pkt; 0, or AVERROR_EOF. */
+static int next_video_packet(AdVideo *v)
+{
+  for (;;) {
+    int rc = av_read_frame(v->fmt, v->pkt);
+    if (rc < 0)
+      return rc;
+    if (v->pkt->stream_index == v->stream)
+      return 0;
+    av_packet_unref(v->pkt);
+  }
+}
+
+/* Positions the demuxer so that v->pkt holds key packet k; next_pk = k. */
+static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
+{
+  avcodec_flush_buffers(v->dec);
+  v->last_out = -1;
+  int64_t target[3];
+  int n_try = 0;
+  target[n_try++] = v->pk[k].dts != AV_NOPTS_VALUE ? v->pk[k].dts : v->pk[k].ts;
+  for (long j = k - 1; j >= 0; j--)
+    if (v->pk[j].key) {
+      target[n_try++] = v->pk[j].dts != AV_NOPTS_VALUE ? v->pk[j].dts : v->pk[j].ts;
+      break;
+    }
+  target[n_try++] = INT64_MIN;
+  for (int t = 0; t < n_try; t++) {
+    int rc = target[t] == INT64_MIN
+                 ? avformat_seek_file(v->fmt, -1, INT64_MIN, INT64_MIN, INT64_MIN, 0)
+                 : av_seek_frame(v->fmt, v->stream, target[t], AVSEEK_FLAG_BACKWARD);
+    if (rc < 0)
+      continue;
+    long d = -1;
+    while ((rc = next_video_packet(v)) == 0) {
+      d = find_packet(v, v->pkt, -1);
+      if (d >= k)
+        break;
+      av_packet_unref(v->pkt);
+    }
+    if (rc == 0 && d == k) {
+      v->next_pk = k;
+      return AD_OK;
+    }
+    if (rc == 0)
+      av_packet_unref(v->pkt);
+  }
+  v->next_pk = -1;
+  return ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld: cannot seek to its key frame",
+                      v->path, frame);
+}
+
+static AdStatus frame_error(AdVideo *v, long index, AdError *err, const char *why)
+{
+  v->next_pk = -1; /* decoder state unknown: the next read seeks */
+  AdStatus s = ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld does not decode (%s)", v->path,
+                            index, why);
+  if (err)
+    err->frame = index;
+  return s;
+}
+
+/* Takes every picture the decoder has ready; 1 when `index` is in v->frame. */
+static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
+                          int *rc_out, const char **why)
+{
+  int rc;
+  while ((rc = avcodec_receive_frame(v->dec, v->frame)) >= 0) {
+    int64_t ts = v->frame->pts != AV_NOPTS_VALUE ? v->frame->pts
+                                                 : v->frame->best_effort_timestamp;
+    long i = find_frame(v, ts);
+    if (i < 0 || i <= v->last_out)
+      continue;
+    v->last_out = i;
+    int damaged = v->frame->decode_error_flags != 0 ||
+                  (v->frame->flags & AV_FRAME_FLAG_CORRUPT) != 0;
+    if (i > index) {
+      *why = "the decoder skipped it";
+      *rc_out = AVERROR_INVALIDDATA;
+      return 0;
+    }
+    if (damaged) {
+      if (i == index) {
+        *why = "damaged data";
+        *rc_out = AVERROR_INVALIDDATA;
+        return 0;
+      }
+      continue;
+    }
+    if (fn)
+      fn(user, i, v->frame);
+    if (i == index)
+      return 1;
+  }
+  *rc_out = rc;
+  return 0;
+}
+
+static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
+                            AdError *err)
+{
+  long k = v->key_of[index];
+  int pending = 0;
+  if (!(v->next_pk >= 0 && v->next_pk <= v->n_pk && index > v->last_out && k <= v->next_pk)) {
+    AdStatus s = seek_to(v, k, index, err);
+    if (s != AD_OK)
+      return s;
+    pending = 1;
+  }
+  char buf[128];
+  for (;;) {
+    int rc = 0;
+    const char *why = NULL;
+    if (drain_pictures(v, index, fn, user, &rc, &why))
+      return AD_OK;
+    if (why)
+      return frame_error(v, index, err, why);
+    if (rc == AVERROR_EOF)
+      return frame_error(v, index, err, "the stream ended first");
+    if (rc != AVERROR(EAGAIN))
+      return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+    if (v->next_pk >= v->n_pk) {
+      rc = avcodec_send_packet(v->dec, NULL);
+      v->next_pk = v->n_pk + 1; /* drained: the next read seeks */
+      if (rc < 0 && rc != AVERROR_EOF)
+        return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+      continue;
+    }
+    if (!pending) {
+      rc = next_video_packet(v);
+      if (rc < 0) {
+        v->next_pk = v->n_pk; /* demuxer ended: drain */
+        continue;
+      }
+    }
+    pending = 0;
+    long d = find_packet(v, v->pkt, v->next_pk);
+    if (d < 0) {
+      av_packet_unref(v->pkt);
+      continue;
+    }
+    v->next_pk = d + 1;
+    rc = avcodec_send_packet(v->dec, v->pkt);
+    av_packet_unref(v->pkt);
+    if (rc < 0 && rc != AVERROR(EAGAIN) && v->pk[d].pres == index)
+      return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+  }
+}
+
+AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user, AdError *err)
+{
+  if (index < 0 || index >= v->info.n_frames) {
+    AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", v->path,
+                              index, v->info.n_frames - 1);
+    if (err)
+      err->frame = index;
+    return s;
+  }
+  if (v->info.is_sequence) {
+    AdStatus s = ad_media_sequence_decode(v, index, err);
+    if (s == AD_OK && fn)
+      fn(user, index, v->frame);
+    return s;
+  }
+  return decode_file(v, index, fn, user, err);
+}
+
+AdStatus ad_video_read_rgb(AdVideo *v, long index, AdImageRGB *out, AdError *err)
+{
+  ad_error_clear(err);
+  AdStatus s = ad_media_decode(v, index, NULL, NULL, err);
+  return s != AD_OK ? s : ad_media_convert_rgb(v, v->frame, out, err);
+}
+
+AdStatus ad_video_read_grey(AdVideo *v, long index, AdImage8 *out, AdError *err)
+{
+  ad_error_clear(err);
+  AdStatus s = ad_media_decode(v, index, NULL, NULL, err);
+  return s != AD_OK ? s : ad_media_convert_grey(v, v->frame, out, err);
+}

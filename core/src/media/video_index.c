@@ -1,0 +1,199 @@
+/* video_index.c — the packet index of a video file (media.h): one pass over
+ * the container reading every video packet (no decoding) gives the exact
+ * frame count, each frame's timestamp in presentation order, its packet in
+ * decode order and the key frame to start decoding from. It also yields the
+ * frame rate, the variable-rate flag, the duration and the start time, and
+ * refuses a file whose packets stop short of what its header declares
+ * (truncated). Used by video_open.c; video_decode.c seeks with it. */
+#include "media_private.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  int64_t ts;
+  long dec;
+} TsDec;
+
+static int cmp_tsdec(const void *a, const void *b)
+{
+  const TsDec *x = a, *y = b;
+  return (x->ts > y->ts) - (x->ts < y->ts);
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+  const int64_t *x = a, *y = b;
+  return (*x > *y) - (*x < *y);
+}
+
+static AdStatus read_packets(AdVideo *v, AdError *err)
+{
+  long cap = 0;
+  char buf[128];
+  for (;;) {
+    int rc = av_read_frame(v->fmt, v->pkt);
+    if (rc == AVERROR_EOF)
+      break;
+    if (rc < 0)
+      return ad_error_set(err, AD_ERR_PARSE, "%s: damaged or truncated after %ld frames: %s",
+                          v->path, v->n_pk, ad_media_strerror(rc, buf, sizeof buf));
+    if (v->pkt->stream_index != v->stream) {
+      av_packet_unref(v->pkt);
+      continue;
+    }
+    if (v->n_pk == cap) {
+      cap = cap ? 2 * cap : 1024;
+      AdPacketEntry *n = realloc(v->pk, (size_t)cap * sizeof *n);
+      if (!n) {
+        av_packet_unref(v->pkt);
+        return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
+      }
+      v->pk = n;
+    }
+    AdPacketEntry *e = &v->pk[v->n_pk];
+    e->pos = v->pkt->pos;
+    e->dts = v->pkt->dts;
+    e->ts = v->pkt->pts != AV_NOPTS_VALUE ? v->pkt->pts : v->pkt->dts;
+    e->key = (v->pkt->flags & AV_PKT_FLAG_KEY) != 0;
+    e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) ? -2 : -1;
+    int corrupt = (v->pkt->flags & AV_PKT_FLAG_CORRUPT) != 0;
+    av_packet_unref(v->pkt);
+    if (corrupt)
+      return ad_error_set(err, AD_ERR_PARSE, "%s: frame packet %ld is damaged or truncated",
+                          v->path, v->n_pk);
+    if (e->ts == AV_NOPTS_VALUE)
+      return ad_error_set(err, AD_ERR_PARSE, "%s: frame packet %ld has no timestamp", v->path,
+                          v->n_pk);
+    v->n_pk++;
+  }
+  if (v->n_pk == 0)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: the video stream has no frames", v->path);
+  return AD_OK;
+}
+
+/* Presentation order, and the key packet each frame's decoding starts at. */
+static AdStatus number_frames(AdVideo *v, AdError *err)
+{
+  long n = 0;
+  TsDec *t = malloc((size_t)v->n_pk * sizeof *t);
+  long *prev_key = malloc((size_t)v->n_pk * sizeof *prev_key);
+  if (!t || !prev_key) {
+    free(t);
+    free(prev_key);
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
+  }
+  long last_key = -1;
+  for (long d = 0; d < v->n_pk; d++) {
+    prev_key[d] = last_key; /* the key packet before d (not d itself) */
+    if (v->pk[d].key)
+      last_key = d;
+    if (v->pk[d].pres != -2)
+      t[n++] = (TsDec){v->pk[d].ts, d};
+  }
+  AdStatus s = AD_OK;
+  if (n == 0) {
+    s = ad_error_set(err, AD_ERR_PARSE, "%s: the video stream has no frames to show", v->path);
+    goto out;
+  }
+  qsort(t, (size_t)n, sizeof *t, cmp_tsdec);
+  for (long i = 1; i < n; i++)
+    if (t[i].ts == t[i - 1].ts) {
+      s = ad_error_set(err, AD_ERR_PARSE,
+                       "%s: frames %ld and %ld have the same timestamp; frames cannot be "
+                       "numbered exactly", v->path, i - 1, i);
+      goto out;
+    }
+  v->pts = malloc((size_t)n * sizeof *v->pts);
+  v->dec_of = malloc((size_t)n * sizeof *v->dec_of);
+  v->key_of = malloc((size_t)n * sizeof *v->key_of);
+  if (!v->pts || !v->dec_of || !v->key_of) {
+    s = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
+    goto out;
+  }
+  for (long i = 0; i < n; i++) {
+    long d = t[i].dec;
+    v->pts[i] = t[i].ts;
+    v->dec_of[i] = d;
+    v->pk[d].pres = i;
+    /* The latest key packet at or before d in decode order whose own time is
+     * not after the frame's (an open GOP's leading B-frames need the key
+     * frame before). */
+    long k = v->pk[d].key ? d : prev_key[d];
+    while (k >= 0 && v->pk[k].ts > t[i].ts)
+      k = prev_key[k];
+    v->key_of[i] = k >= 0 ? k : 0;
+  }
+  v->info.n_frames = n;
+  v->pos_sorted = v->pk[0].pos >= 0;
+  for (long d = 1; d < v->n_pk && v->pos_sorted; d++)
+    v->pos_sorted = v->pk[d].pos > v->pk[d - 1].pos;
+out:
+  free(t);
+  free(prev_key);
+  return s;
+}
+
+/* Rate, variable-rate flag, duration, start time. */
+static AdStatus timing(AdVideo *v, AdError *err)
+{
+  const AVStream *st = v->fmt->streams[v->stream];
+  long n = v->info.n_frames;
+  double tb = v->time_base_s;
+  v->info.start_time_s = (double)v->pts[0] * tb;
+  AVRational avg = st->avg_frame_rate.num > 0 ? st->avg_frame_rate : st->r_frame_rate;
+  double nominal = avg.num > 0 && avg.den > 0 ? av_q2d(avg) : 0.0;
+  if (n == 1) {
+    v->info.rate_hz = nominal > 0.0 ? nominal : 25.0;
+    v->info.duration_s = 1.0 / v->info.rate_hz;
+    return AD_OK;
+  }
+  int64_t *dt = malloc((size_t)(n - 1) * sizeof *dt);
+  if (!dt)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
+  for (long i = 1; i < n; i++)
+    dt[i - 1] = v->pts[i] - v->pts[i - 1];
+  qsort(dt, (size_t)(n - 1), sizeof *dt, cmp_i64);
+  double median = (double)dt[(n - 1) / 2];
+  /* Timestamps are rounded to the time base (MKV: 1 ms, so 30 Hz gives 33
+   * and 34 ms): allow one tick beside 1 %. */
+  double tol = 1.0 + 0.01 * median;
+  v->info.variable_rate = (double)dt[0] < median - tol || (double)dt[n - 2] > median + tol;
+  free(dt);
+  double span_s = (double)(v->pts[n - 1] - v->pts[0]) * tb;
+  double mean_rate = (double)(n - 1) / span_s;
+  /* A constant rate close to the container's rational rate (30000/1001 …)
+   * is that rate exactly. */
+  if (!v->info.variable_rate && nominal > 0.0 && fabs(nominal - mean_rate) < 1e-3 * mean_rate)
+    v->info.rate_hz = nominal;
+  else
+    v->info.rate_hz = mean_rate;
+  v->info.duration_s = span_s + median * tb;
+
+  /* Truncation: fewer packets than the header declares, or a video much
+   * shorter than the container's duration. */
+  if (st->nb_frames > 0 && v->n_pk < st->nb_frames)
+    return ad_error_set(err, AD_ERR_PARSE,
+                        "%s: truncated: the header declares %lld frames, the file holds %ld",
+                        v->path, (long long)st->nb_frames, v->n_pk);
+  if (v->fmt->duration != AV_NOPTS_VALUE && v->fmt->duration > 0) {
+    double declared = (double)v->fmt->duration / AV_TIME_BASE;
+    if (v->info.duration_s < 0.9 * declared - 1.0 / v->info.rate_hz)
+      return ad_error_set(err, AD_ERR_PARSE,
+                          "%s: truncated: the header declares %.3f s, the frames cover %.3f s",
+                          v->path, declared, v->info.duration_s);
+  }
+  return AD_OK;
+}
+
+AdStatus ad_media_index(AdVideo *v, AdError *err)
+{
+  AdStatus s = read_packets(v, err);
+  if (s == AD_OK)
+    s = number_frames(v, err);
+  if (s == AD_OK)
+    s = timing(v, err);
+  v->next_pk = -1; /* the demuxer is at the end: the first read seeks */
+  return s;
+}

@@ -1,0 +1,353 @@
+/* video_writer.c — encoding RGB frames (and an optional mono audio track)
+ * into a video file (media.h): the virtual lab's demo videos and the test
+ * videos of core/media. The container follows the extension; the codec is
+ * H.264 (libx264) when this libav has it, else MPEG-4 part 2, or MJPEG on
+ * request. A start offset in frames makes the first timestamp ≠ 0 (MP4
+ * and MOV then carry an edit list), as phones write. */
+#include "media_private.h"
+
+#include <libavutil/opt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+struct AdVideoWriter {
+  char *path;
+  AdVideoWriterOptions opt;
+  int width, height;
+  AVFormatContext *fmt;
+  AVStream *vst, *ast;
+  AVCodecContext *venc, *aenc;
+  AVFrame *vframe, *aframe;
+  AVPacket *pkt;
+  struct SwsContext *sws;
+  int64_t next_pts;     /* video, encoder time base (frames) */
+  int64_t next_apts;    /* audio, samples */
+  float *abuf;          /* audio samples waiting for a whole encoder frame */
+  long an, acap;
+  int header_written, closed;
+};
+
+AdVideoWriterOptions ad_video_writer_default_options(void)
+{
+  AdVideoWriterOptions o = {25.0, AD_VIDEO_CODEC_AUTO, 0, 12, 0, 0, 0, 0};
+  return o;
+}
+
+static const AVCodec *find_encoder(AdVideoCodec c)
+{
+  switch (c) {
+  case AD_VIDEO_CODEC_AUTO: {
+    const AVCodec *h = find_encoder(AD_VIDEO_CODEC_H264);
+    return h ? h : find_encoder(AD_VIDEO_CODEC_MPEG4);
+  }
+  case AD_VIDEO_CODEC_H264: return avcodec_find_encoder_by_name("libx264");
+  case AD_VIDEO_CODEC_MPEG4: return avcodec_find_encoder_by_name("mpeg4");
+  case AD_VIDEO_CODEC_MJPEG: return avcodec_find_encoder_by_name("mjpeg");
+  }
+  return NULL;
+}
+
+int ad_video_codec_available(AdVideoCodec codec)
+{
+  return find_encoder(codec) != NULL;
+}
+
+void ad_video_writer_free(AdVideoWriter *w)
+{
+  if (!w)
+    return;
+  if (w->fmt && w->fmt->pb && !(w->fmt->oformat->flags & AVFMT_NOFILE))
+    avio_closep(&w->fmt->pb);
+  avformat_free_context(w->fmt);
+  avcodec_free_context(&w->venc);
+  avcodec_free_context(&w->aenc);
+  av_frame_free(&w->vframe);
+  av_frame_free(&w->aframe);
+  av_packet_free(&w->pkt);
+  sws_freeContext(w->sws);
+  free(w->abuf);
+  free(w->path);
+  free(w);
+}
+
+static AdStatus averr(const AdVideoWriter *w, AdStatus s, const char *what, int rc,
+                      AdError *err)
+{
+  char buf[128];
+  return ad_error_set(err, s, "%s: %s: %s", w->path, what, ad_media_strerror(rc, buf, sizeof buf));
+}
+
+static AdStatus open_video(AdVideoWriter *w, AdError *err)
+{
+  const AVCodec *codec = find_encoder(w->opt.codec);
+  if (!codec)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: this FFmpeg has no encoder for the codec "
+                        "asked for", w->path);
+  if (avformat_query_codec(w->fmt->oformat, codec->id, FF_COMPLIANCE_NORMAL) != 1)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: the %s container cannot hold %s video",
+                        w->path, w->fmt->oformat->name, codec->name);
+  int mjpeg = codec->id == AV_CODEC_ID_MJPEG;
+  if (!mjpeg && (w->width % 2 || w->height % 2))
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: %s needs an even width and height, not "
+                        "%d × %d", w->path, codec->name, w->width, w->height);
+  int avi = strcmp(w->fmt->oformat->name, "avi") == 0;
+  if (avi && w->opt.max_b_frames > 0 && !mjpeg)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: AVI cannot store B-frame timestamps; use "
+                        "MP4, MKV or MOV", w->path);
+  w->vst = avformat_new_stream(w->fmt, NULL);
+  w->venc = avcodec_alloc_context3(codec);
+  if (!w->vst || !w->venc)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  AVCodecContext *c = w->venc;
+  c->width = w->width;
+  c->height = w->height;
+  c->time_base = av_d2q(1.0 / w->opt.rate_hz, 1 << 20);
+  c->framerate = av_inv_q(c->time_base);
+  c->pix_fmt = mjpeg ? AV_PIX_FMT_YUVJ420P : AV_PIX_FMT_YUV420P;
+  c->color_range = mjpeg ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
+  c->colorspace = AVCOL_SPC_BT470BG; /* BT.601: what libswscale converts RGB with */
+  c->gop_size = mjpeg ? 1 : w->opt.gop;
+  c->max_b_frames = mjpeg ? 0 : w->opt.max_b_frames;
+  c->thread_count = w->opt.threads;
+  if (codec->id == AV_CODEC_ID_H264) {
+    av_opt_set(c->priv_data, "preset", "veryfast", 0);
+    av_opt_set_double(c->priv_data, "crf", w->opt.quality > 0 ? w->opt.quality : 20, 0);
+    av_opt_set_int(c->priv_data, "keyint_min", c->gop_size, 0); /* a fixed GOP */
+    av_opt_set(c->priv_data, "x264-params", "scenecut=0", 0);
+  } else {
+    c->flags |= AV_CODEC_FLAG_QSCALE;
+    c->global_quality = FF_QP2LAMBDA * (w->opt.quality > 0 ? w->opt.quality : 3);
+  }
+  if (w->fmt->oformat->flags & AVFMT_GLOBALHEADER)
+    c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  int rc = avcodec_open2(c, codec, NULL);
+  if (rc < 0)
+    return averr(w, AD_ERR_PARSE, "cannot open the video encoder", rc, err);
+  rc = avcodec_parameters_from_context(w->vst->codecpar, c);
+  if (rc < 0)
+    return averr(w, AD_ERR_PARSE, "cannot set up the video stream", rc, err);
+  w->vst->time_base = c->time_base;
+  w->vst->avg_frame_rate = c->framerate;
+  w->vframe = av_frame_alloc();
+  if (!w->vframe)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  w->vframe->format = c->pix_fmt;
+  w->vframe->width = c->width;
+  w->vframe->height = c->height;
+  w->vframe->color_range = c->color_range;
+  w->vframe->colorspace = c->colorspace;
+  if (av_frame_get_buffer(w->vframe, 0) < 0)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  w->sws = sws_getContext(w->width, w->height, AV_PIX_FMT_RGB24, w->width, w->height,
+                          c->pix_fmt, SWS_BILINEAR, NULL, NULL, NULL);
+  if (!w->sws)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: cannot set up the RGB conversion", w->path);
+  w->next_pts = w->opt.start_frames;
+  return AD_OK;
+}
+
+static AdStatus open_audio(AdVideoWriter *w, AdError *err)
+{
+  int pcm = strcmp(w->fmt->oformat->name, "avi") == 0;
+  const AVCodec *codec = avcodec_find_encoder(pcm ? AV_CODEC_ID_PCM_S16LE : AV_CODEC_ID_AAC);
+  if (!codec)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no audio encoder", w->path);
+  w->ast = avformat_new_stream(w->fmt, NULL);
+  w->aenc = avcodec_alloc_context3(codec);
+  w->aframe = av_frame_alloc();
+  if (!w->ast || !w->aenc || !w->aframe)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  AVCodecContext *c = w->aenc;
+  c->sample_rate = w->opt.audio_rate_hz;
+  c->sample_fmt = pcm ? AV_SAMPLE_FMT_S16 : AV_SAMPLE_FMT_FLTP;
+  av_channel_layout_default(&c->ch_layout, 1);
+  c->time_base = (AVRational){1, c->sample_rate};
+  c->bit_rate = pcm ? 0 : 128000;
+  if (w->fmt->oformat->flags & AVFMT_GLOBALHEADER)
+    c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  int rc = avcodec_open2(c, codec, NULL);
+  if (rc < 0)
+    return averr(w, AD_ERR_PARSE, "cannot open the audio encoder", rc, err);
+  rc = avcodec_parameters_from_context(w->ast->codecpar, c);
+  if (rc < 0)
+    return averr(w, AD_ERR_PARSE, "cannot set up the audio stream", rc, err);
+  w->ast->time_base = c->time_base;
+  w->next_apts = llround((double)w->opt.start_frames / w->opt.rate_hz * c->sample_rate);
+  return AD_OK;
+}
+
+AdStatus ad_video_writer_open(const char *path, int width, int height,
+                              const AdVideoWriterOptions *opt, AdVideoWriter **out,
+                              AdError *err)
+{
+  ad_error_clear(err);
+  *out = NULL;
+  AdVideoWriterOptions o = opt ? *opt : ad_video_writer_default_options();
+  const char *dot = path ? strrchr(path, '.') : NULL;
+  if (!dot || (strcasecmp(dot, ".mp4") && strcasecmp(dot, ".mkv") && strcasecmp(dot, ".avi") &&
+               strcasecmp(dot, ".mov")))
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: unknown video extension (.mp4, .mkv, .avi "
+                        "or .mov)", path ? path : "(null)");
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384 || !isfinite(o.rate_hz) ||
+      o.rate_hz <= 0.0 || o.rate_hz > 1000.0 || o.max_b_frames < 0 || o.max_b_frames > 16 ||
+      o.gop < 1 || o.quality < 0 || o.quality > 51 || o.start_frames < 0 ||
+      o.audio_rate_hz < 0 || o.audio_rate_hz > 384000 || o.threads < 0)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad writer options or frame size", path);
+  ad_media_quiet();
+  AdVideoWriter *w = calloc(1, sizeof *w);
+  if (!w || !(w->path = strdup(path))) {
+    free(w);
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
+  }
+  w->opt = o;
+  w->width = width;
+  w->height = height;
+  AdStatus s = AD_OK;
+  int rc = avformat_alloc_output_context2(&w->fmt, NULL, NULL, path);
+  if (rc < 0 || !w->fmt)
+    s = averr(w, AD_ERR_BAD_INPUT, "unknown container", rc, err);
+  if (s == AD_OK)
+    s = open_video(w, err);
+  if (s == AD_OK && o.audio_rate_hz > 0)
+    s = open_audio(w, err);
+  if (s == AD_OK && !(w->pkt = av_packet_alloc()))
+    s = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
+  if (s == AD_OK && (rc = avio_open(&w->fmt->pb, path, AVIO_FLAG_WRITE)) < 0)
+    s = averr(w, AD_ERR_IO, "cannot create", rc, err);
+  if (s == AD_OK && (rc = avformat_write_header(w->fmt, NULL)) < 0)
+    s = averr(w, AD_ERR_IO, "cannot write the header", rc, err);
+  if (s != AD_OK) {
+    ad_video_writer_free(w);
+    return s;
+  }
+  w->header_written = 1;
+  *out = w;
+  return AD_OK;
+}
+
+/* Sends `frame` (NULL flushes) and writes every packet that comes out. */
+static AdStatus encode(AdVideoWriter *w, AVCodecContext *c, AVStream *st, AVFrame *frame,
+                       AdError *err)
+{
+  int rc = avcodec_send_frame(c, frame);
+  if (rc < 0)
+    return averr(w, AD_ERR_PARSE, "cannot encode", rc, err);
+  for (;;) {
+    rc = avcodec_receive_packet(c, w->pkt);
+    if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF)
+      return AD_OK;
+    if (rc < 0)
+      return averr(w, AD_ERR_PARSE, "cannot encode", rc, err);
+    av_packet_rescale_ts(w->pkt, c->time_base, st->time_base);
+    w->pkt->stream_index = st->index;
+    rc = av_interleaved_write_frame(w->fmt, w->pkt);
+    if (rc < 0)
+      return averr(w, AD_ERR_IO, "write error", rc, err);
+  }
+}
+
+AdStatus ad_video_writer_add_rgb(AdVideoWriter *w, const AdImageRGB *frame, AdError *err)
+{
+  ad_error_clear(err);
+  if (w->closed || !frame || frame->width != w->width || frame->height != w->height)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d frame expected", w->path,
+                        w->width, w->height);
+  if (av_frame_make_writable(w->vframe) < 0)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  const uint8_t *src[4] = {frame->pixels, NULL, NULL, NULL};
+  int stride[4] = {3 * frame->width, 0, 0, 0};
+  sws_scale(w->sws, src, stride, 0, w->height, w->vframe->data, w->vframe->linesize);
+  w->vframe->pts = w->next_pts++;
+  return encode(w, w->venc, w->vst, w->vframe, err);
+}
+
+/* Encodes `n` buffered samples (n ≤ the encoder's frame size). */
+static AdStatus encode_audio(AdVideoWriter *w, int n, AdError *err)
+{
+  AVFrame *f = w->aframe;
+  av_frame_unref(f);
+  f->format = w->aenc->sample_fmt;
+  f->nb_samples = n;
+  f->sample_rate = w->aenc->sample_rate;
+  if (av_channel_layout_copy(&f->ch_layout, &w->aenc->ch_layout) < 0 ||
+      av_frame_get_buffer(f, 0) < 0)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  for (int i = 0; i < n; i++) {
+    float x = w->abuf[i];
+    x = x > 1.0f ? 1.0f : (x < -1.0f ? -1.0f : x);
+    if (f->format == AV_SAMPLE_FMT_S16)
+      ((int16_t *)(void *)f->data[0])[i] = (int16_t)lrintf(x * 32767.0f);
+    else
+      ((float *)(void *)f->data[0])[i] = x;
+  }
+  f->pts = w->next_apts;
+  w->next_apts += n;
+  w->an -= n;
+  memmove(w->abuf, w->abuf + n, (size_t)w->an * sizeof *w->abuf);
+  return encode(w, w->aenc, w->ast, f, err);
+}
+
+static int audio_frame_size(const AdVideoWriter *w)
+{
+  return w->aenc->frame_size > 0 ? w->aenc->frame_size : 1024;
+}
+
+AdStatus ad_video_writer_add_audio(AdVideoWriter *w, const float *samples, long n, AdError *err)
+{
+  ad_error_clear(err);
+  if (!w->aenc || w->closed || n < 0 || (n > 0 && !samples))
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no audio track to add samples to", w->path);
+  if (w->an + n > w->acap) {
+    long cap = w->acap ? w->acap : 8192;
+    while (cap < w->an + n)
+      cap *= 2;
+    float *nb = realloc(w->abuf, (size_t)cap * sizeof *nb);
+    if (!nb)
+      return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+    w->abuf = nb;
+    w->acap = cap;
+  }
+  memcpy(w->abuf + w->an, samples, (size_t)n * sizeof *samples);
+  w->an += n;
+  int fs = audio_frame_size(w);
+  while (w->an >= fs) {
+    AdStatus s = encode_audio(w, fs, err);
+    if (s != AD_OK)
+      return s;
+  }
+  return AD_OK;
+}
+
+AdStatus ad_video_writer_close(AdVideoWriter *w, AdError *err)
+{
+  ad_error_clear(err);
+  if (w->closed)
+    return AD_OK;
+  AdStatus s = encode(w, w->venc, w->vst, NULL, err);
+  if (s == AD_OK && w->aenc) {
+    int fs = audio_frame_size(w);
+    int small = (w->aenc->codec->capabilities &
+                 (AV_CODEC_CAP_SMALL_LAST_FRAME | AV_CODEC_CAP_VARIABLE_FRAME_SIZE)) != 0;
+    if (w->an > 0 && !small) { /* pad the last frame with silence */
+      float zero = 0.0f;
+      while (s == AD_OK && w->an < fs)
+        s = ad_video_writer_add_audio(w, &zero, 1, err);
+    }
+    if (s == AD_OK && w->an > 0)
+      s = encode_audio(w, (int)w->an, err);
+    if (s == AD_OK)
+      s = encode(w, w->aenc, w->ast, NULL, err);
+  }
+  w->closed = 1;
+  if (s != AD_OK)
+    return s;
+  int rc = av_write_trailer(w->fmt);
+  if (rc < 0)
+    return averr(w, AD_ERR_IO, "cannot finish the file", rc, err);
+  rc = avio_closep(&w->fmt->pb);
+  if (rc < 0)
+    return averr(w, AD_ERR_IO, "cannot close", rc, err);
+  return AD_OK;
+}
