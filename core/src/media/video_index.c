@@ -179,7 +179,10 @@ static AdStatus timing(AdVideo *v, AdError *err)
                         v->path, (long long)st->nb_frames, v->n_pk);
   if (v->fmt->duration != AV_NOPTS_VALUE && v->fmt->duration > 0) {
     double declared = (double)v->fmt->duration / AV_TIME_BASE;
-    if (v->info.duration_s < 0.9 * declared - 1.0 / v->info.rate_hz)
+    /* the container's duration may count from 0 or from the first frame */
+    double end_s = v->info.start_time_s > 0.0 ? v->info.start_time_s + v->info.duration_s
+                                              : v->info.duration_s;
+    if (end_s < 0.9 * declared - 1.0 / v->info.rate_hz)
       return ad_error_set(err, AD_ERR_PARSE,
                           "%s: truncated: the header declares %.3f s, the frames cover %.3f s",
                           v->path, declared, v->info.duration_s);

@@ -1,0 +1,15 @@
+# video-tracking: core/src/media (media.h) — frame-exact decoding, image
+# sequences, the frame cache, audio, the writer. Videos are made in a
+# scratch folder by the writer and by the ffmpeg program (when found).
+ffmpeg_prog = find_program('ffmpeg', required: false)
+media_test_args = ['-DFFMPEG_PROGRAM="@0@"'.format(
+  ffmpeg_prog.found() ? ffmpeg_prog.full_path() : '')]
+media_test_util = static_library('media-test-util', 'media_test_util.c',
+  include_directories: test_inc, dependencies: media_dep, c_args: media_test_args)
+foreach name : ['access']
+  test('core-media-' + name,
+    executable('test-core-media-' + name, 'test_media_' + name + '.c',
+      include_directories: [test_inc, include_directories('../../../core/src/media')],
+      link_with: media_test_util, dependencies: media_dep, c_args: media_test_args),
+    suite: 'core', env: test_env, timeout: 120)
+endforeach
