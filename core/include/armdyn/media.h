@@ -50,8 +50,9 @@ typedef struct AdVideo AdVideo;
 
 typedef struct {
   long n_frames;          /* pictures in presentation order, ≥ 1 */
-  double rate_hz;         /* frames per second: 1 / the median frame interval
-                             (image sequence: the rate given at open) */
+  double rate_hz;         /* frames per second: the mean over the file (the
+                             container's exact rate when they agree; image
+                             sequence: the rate given at open) */
   int width, height;      /* px, as stored (before any rotation) */
   char codec[AD_VIDEO_CODEC_NAME_SIZE]; /* libav codec name: "h264", "mjpeg", "png" … */
   double duration_s;      /* s, first picture's start to last picture's end */
@@ -60,8 +61,12 @@ typedef struct {
                              picture upright (the display-matrix tag); not applied */
   int has_audio;          /* 1 when the file has a decodable audio stream */
   int audio_rate_hz;      /* sample rate of that stream, 0 without audio */
-  int variable_rate;      /* 1 when frame intervals differ by more than 1 % */
+  int variable_rate;      /* 1 when frame intervals differ by more than 1 % (and
+                             are not whole multiples of one interval: gaps) */
   int is_sequence;        /* 1 for an image sequence */
+  long n_missing;         /* frames a constant-rate file's timestamps call for but
+                             that it lacks (dropped when filming, or damaged): they
+                             keep their numbers, reading one is an error */
 } AdVideoInfo;
 
 typedef struct {

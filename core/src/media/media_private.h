@@ -39,6 +39,8 @@ struct AdVideo {
   long *key_of;               /* n_frames: decode index of the key packet to start from */
   long next_pk;               /* decode index of the next packet to send, −1 after EOF */
   long last_out;              /* presentation index of the last picture returned, −1 */
+  long bad_pk;                /* decode index of the last packet that failed or gave a
+                                 damaged picture since the last seek, −1 none */
   AVPacket *pkt;
   AVCodecContext *dec;
   AVFrame *frame;

@@ -68,6 +68,7 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
 {
   avcodec_flush_buffers(v->dec);
   v->last_out = -1;
+  v->bad_pk = -1;
   int64_t target[3];
   int n_try = 0;
   target[n_try++] = v->pk[k].dts != AV_NOPTS_VALUE ? v->pk[k].dts : v->pk[k].ts;
@@ -121,11 +122,16 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     int64_t ts = v->frame->pts != AV_NOPTS_VALUE ? v->frame->pts
                                                  : v->frame->best_effort_timestamp;
     long i = find_frame(v, ts);
-    if (i < 0 || i <= v->last_out)
+    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out)
       continue;
     v->last_out = i;
     int damaged = v->frame->decode_error_flags != 0 ||
                   (v->frame->flags & AV_FRAME_FLAG_CORRUPT) != 0;
+    if (damaged && v->dec_of[i] > v->bad_pk)
+      v->bad_pk = v->dec_of[i];
+    /* A failure since this picture's key frame may be in its references:
+     * refuse it rather than risk a wrong picture. */
+    damaged = damaged || (v->bad_pk >= 0 && v->bad_pk >= v->key_of[i]);
     if (i > index) {
       *why = "the decoder skipped it";
       *rc_out = AVERROR_INVALIDDATA;
@@ -133,7 +139,7 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     }
     if (damaged) {
       if (i == index) {
-        *why = "damaged data";
+        *why = "damaged data, or a frame it depends on is damaged";
         *rc_out = AVERROR_INVALIDDATA;
         return 0;
       }
@@ -194,8 +200,11 @@ static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *use
     v->next_pk = d + 1;
     rc = avcodec_send_packet(v->dec, v->pkt);
     av_packet_unref(v->pkt);
-    if (rc < 0 && rc != AVERROR(EAGAIN) && v->pk[d].pres == index)
-      return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+    if (rc < 0 && rc != AVERROR(EAGAIN)) {
+      v->bad_pk = d;
+      if (v->pk[d].pres == index)
+        return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+    }
   }
 }
 
@@ -212,6 +221,13 @@ AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user, 
     AdStatus s = ad_media_sequence_decode(v, index, err);
     if (s == AD_OK && fn)
       fn(user, index, v->frame);
+    return s;
+  }
+  if (v->dec_of[index] < 0) {
+    AdStatus s = ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld is missing from the file "
+                              "(dropped when filming, or damaged)", v->path, index);
+    if (err)
+      err->frame = index;
     return s;
   }
   return decode_file(v, index, fn, user, err);

@@ -135,6 +135,61 @@ out:
   return s;
 }
 
+/* A constant rate with frames missing: every interval a whole multiple k
+ * of one interval, some k ≥ 2. The frames are then numbered by time
+ * (slot = elapsed / interval), so that frame numbers stay frame times —
+ * what synchronising with the other camera needs — and the missing ones
+ * are known. Returns 0 when the file has no gaps, 1 when renumbered, -1
+ * out of memory. `m` is the median interval (ticks). */
+static int number_by_time(AdVideo *v, double m)
+{
+  long n = v->info.n_frames;
+  double tol = 1.0 + 0.01 * m, sum_dt = 0.0;
+  long sum_k = 0, gaps = 0;
+  for (long i = 1; i < n; i++) {
+    double dt = (double)(v->pts[i] - v->pts[i - 1]);
+    long k = lround(dt / m);
+    if (k < 1 || fabs(dt - (double)k * m) > tol * (double)k)
+      return 0;
+    gaps += k > 1;
+    sum_dt += dt;
+    sum_k += k;
+  }
+  if (gaps == 0 || sum_k > 4 * n)
+    return 0;
+  double step = sum_dt / (double)sum_k; /* the exact interval, ticks */
+  long slots = sum_k + 1;
+  int64_t *pts = malloc((size_t)slots * sizeof *pts);
+  long *dec_of = malloc((size_t)slots * sizeof *dec_of);
+  long *key_of = malloc((size_t)slots * sizeof *key_of);
+  if (!pts || !dec_of || !key_of) {
+    free(pts);
+    free(dec_of);
+    free(key_of);
+    return -1;
+  }
+  for (long j = 0; j < slots; j++) {
+    pts[j] = v->pts[0] + llround((double)j * step);
+    dec_of[j] = key_of[j] = -1;
+  }
+  for (long i = 0; i < n; i++) {
+    long j = lround((double)(v->pts[i] - v->pts[0]) / step);
+    pts[j] = v->pts[i];
+    dec_of[j] = v->dec_of[i];
+    key_of[j] = v->key_of[i];
+    v->pk[dec_of[j]].pres = j;
+  }
+  free(v->pts);
+  free(v->dec_of);
+  free(v->key_of);
+  v->pts = pts;
+  v->dec_of = dec_of;
+  v->key_of = key_of;
+  v->info.n_missing = slots - n;
+  v->info.n_frames = slots;
+  return 1;
+}
+
 /* Rate, variable-rate flag, duration, start time. */
 static AdStatus timing(AdVideo *v, AdError *err)
 {
@@ -161,6 +216,15 @@ static AdStatus timing(AdVideo *v, AdError *err)
   double tol = 1.0 + 0.01 * median;
   v->info.variable_rate = (double)dt[0] < median - tol || (double)dt[n - 2] > median + tol;
   free(dt);
+  if (v->info.variable_rate) {
+    int r = number_by_time(v, median);
+    if (r < 0)
+      return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
+    if (r > 0) {
+      v->info.variable_rate = 0;
+      n = v->info.n_frames;
+    }
+  }
   double span_s = (double)(v->pts[n - 1] - v->pts[0]) * tb;
   double mean_rate = (double)(n - 1) / span_s;
   /* A constant rate close to the container's rational rate (30000/1001 …)

@@ -83,7 +83,7 @@ int ad_video_frame_is_key(const AdVideo *v, long index)
     return 0;
   if (v->info.is_sequence)
     return 1;
-  return v->key_of[index] == v->dec_of[index];
+  return v->dec_of[index] >= 0 && v->key_of[index] == v->dec_of[index];
 }
 
 /* Clockwise display rotation from the stream's display matrix, 0 … 270. */
@@ -116,6 +116,8 @@ static AdStatus open_decoder(AdVideo *v, const AVCodecParameters *par, AdError *
   int rc = avcodec_parameters_to_context(v->dec, par);
   if (rc >= 0) {
     v->dec->thread_count = v->opt.decoder_threads;
+    /* a detected bitstream error fails the picture instead of being hidden */
+    v->dec->err_recognition |= AV_EF_EXPLODE | AV_EF_CRCCHECK | AV_EF_BITSTREAM | AV_EF_BUFFER;
     if (v->fmt)
       v->dec->pkt_timebase = v->fmt->streams[v->stream]->time_base;
     rc = avcodec_open2(v->dec, codec, NULL);
@@ -208,6 +210,7 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
   v->opt = o;
   v->next_pk = 0;
   v->last_out = -1;
+  v->bad_pk = -1;
   v->pkt = av_packet_alloc();
   v->frame = av_frame_alloc();
   AdStatus s = AD_OK;

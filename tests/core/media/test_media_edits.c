@@ -110,6 +110,49 @@ static void test_variable_rate(void)
   }
 }
 
+/* Frames 20-24 dropped from a constant-rate file (a camera dropping
+ * frames): the others keep their numbers (= time × rate), the missing ones
+ * are errors naming the frame; the file is not flagged variable. */
+static void test_dropped_frames(void)
+{
+  const char *names[] = {"drop.mkv", "drop.mp4"};
+  for (int k = 0; k < 2; k++) {
+    char out[600], args[1400];
+    mt_path(out, sizeof out, names[k]);
+    snprintf(args, sizeof args,
+             "-i '%s' -vf \"select='not(between(n,20,24))'\" -fps_mode passthrough "
+             "-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12 '%s'",
+             src_mkv, out);
+    AD_CHECK(mt_run_ffmpeg(args) == 0);
+    AdVideo *v = NULL;
+    AdError err;
+    AD_CHECK_MSG(ad_video_open(out, NULL, &v, &err) == AD_OK, "%s", err.message);
+    if (!v)
+      continue;
+    const AdVideoInfo *in = ad_video_info(v);
+    AD_CHECK_MSG(in->n_frames == N && in->n_missing == 5 && !in->variable_rate,
+                 "%s: %ld frames, %ld missing, variable %d", names[k], in->n_frames,
+                 in->n_missing, in->variable_rate);
+    AD_CHECK_ABS(in->rate_hz, RATE, 1e-6);
+    AdImageRGB *img = ad_image_rgb_new(W, H, 0);
+    long order[N];
+    mt_shuffle(order, N, 5);
+    for (long j = 0; j < N && in->n_frames == N; j++) {
+      long i = order[j];
+      AdStatus s = ad_video_read_rgb(v, i, img, &err);
+      if (i >= 20 && i <= 24)
+        AD_CHECK_MSG(s == AD_ERR_PARSE && err.frame == i && strstr(err.message, "missing"),
+                     "%s: frame %ld: %s", names[k], i, ad_status_str(s));
+      else
+        AD_CHECK_MSG(s == AD_OK && mt_read_rgb(img) == i, "%s: frame %ld read as %ld",
+                     names[k], i, mt_read_rgb(img));
+      AD_CHECK_ABS(ad_video_frame_time_s(v, i), i / RATE, 0.001);
+    }
+    ad_image_rgb_free(img);
+    ad_video_free(v);
+  }
+}
+
 /* Turns a grey image by `deg` clockwise (0, 90, 180, 270). */
 static AdImage8 *turn(const AdImage8 *a, int deg)
 {
@@ -189,6 +232,7 @@ int main(void)
   AD_TEST_RUN(test_edit_list_cut);
   AD_TEST_RUN(test_start_offset);
   AD_TEST_RUN(test_variable_rate);
+  AD_TEST_RUN(test_dropped_frames);
   AD_TEST_RUN(test_rotation);
   mt_cleanup();
   return ad_test_finish();
