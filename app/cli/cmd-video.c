@@ -85,9 +85,13 @@ static int cmd_info(int argc, char **argv)
   } else {
     printf(_("file: %s\n"), file);
     printf(_("frames: %ld\n"), in->n_frames);
-    /* TRANSLATORS: frames per second */
-    printf(_("frame rate: %.3f Hz%s\n"), in->rate_hz,
-           in->variable_rate ? _(" (variable: use the frame times)") : "");
+    if (in->variable_rate)
+      printf(_("frame rate: %.3f Hz on average (variable: use the frame times)\n"),
+             in->rate_hz);
+    else
+      printf(_("frame rate: %.3f Hz\n"), in->rate_hz);
+    if (in->n_missing > 0)
+      printf(_("missing frames: %ld (dropped when filming, or damaged)\n"), in->n_missing);
     printf(_("size: %d × %d px\n"), in->width, in->height);
     printf(_("codec: %s\n"), in->codec);
     printf(_("duration: %.3f s\n"), in->duration_s);

@@ -27,3 +27,7 @@ test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
 test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+
+# video-tracking
+test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 120)

@@ -88,7 +88,7 @@ static void test_variable_rate(void)
     char out[600], args[1400];
     mt_path(out, sizeof out, names[k]);
     snprintf(args, sizeof args,
-             "-i '%s' -vf \"setpts=(N+0.5*floor(N/2))/25/TB\" -fps_mode passthrough -enc_time_base 1:1000 "
+             "-i '%s' -vf \"settb=1/1000,setpts=(N+0.5*floor(N/2))/25/TB\" -fps_mode passthrough -enc_time_base 1:1000 "
              "-c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12 '%s'", src_mkv, out);
     AD_CHECK(mt_run_ffmpeg(args) == 0);
     AdVideo *v = NULL;
