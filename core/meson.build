@@ -10,6 +10,7 @@ subdir('src/dynamics')      # Euler parameters, the arm model, eq. 30
 subdir('src/anthropometry') # segment masses, CoM, inertia
 subdir('src/calibrate')     # DLT camera calibration
 subdir('src/reconstruct')   # 3D points from >= 2 views
+subdir('src/track')         # marker blobs, tracking, camera sync
 subdir('src/smooth')        # gap filling, splines, Butterworth
 subdir('src/pose')          # segment poses from markers, anatomical frames
 subdir('src/kinematics')    # q, qd, qdd for eq. 30 (raw and consistent)

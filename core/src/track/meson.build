@@ -1,0 +1,4 @@
+# core/src/track: marker blobs, the tracker, epipolar help, camera sync
+# (plain C on decoded frames; never links libav).
+core_sources += files(
+)
