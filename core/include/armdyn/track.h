@@ -60,7 +60,7 @@ AdBlobOptions ad_blob_default_options(void);
 typedef struct {
   double u_px, v_px;  /* px, sub-pixel centre: centroid weighted by the
                          intensity above the local background */
-  double radius_px;   /* px, radius of the disc of the same half-level area */
+  double radius_px;   /* px, radius of the flat disc with the same integrated contrast */
   double contrast;    /* grey levels, peak − local background (> 0 for both polarities) */
   double background;  /* grey level around the blob */
   double circularity; /* √(λmin/λmax) of the second moments, 1 for a disc */
@@ -122,6 +122,11 @@ typedef struct {
   double measurement_noise_px; /* px, standard deviation of a blob centre (default 0.3) */
   double gate_sigma;           /* a blob matches when its Mahalanobis distance to the
                                   prediction is below this (default 4) */
+  double ambiguity_margin;     /* another explanation of the blobs (another blob for this
+                                  marker, markers swapped) whose cost — Mahalanobis distance²
+                                  + ln det of the innovation covariance, summed — is within
+                                  this of the best makes the frame UNCERTAIN (default 6,
+                                  a likelihood ratio of e³ ≈ 20) */
   double min_search_px;        /* px, smallest search radius around the prediction (default 6) */
   double max_search_px;        /* px, largest (default 60) */
   double seed_search_px;       /* px, radius in which a seed snaps to a blob (default 8) */

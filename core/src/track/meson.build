@@ -1,4 +1,8 @@
 # core/src/track: marker blobs, the tracker, epipolar help, camera sync
 # (plain C on decoded frames; never links libav).
 core_sources += files(
+  'blob.c',
+  'tracker.c',
+  'tracker_run.c',
+  'epipolar.c',
 )

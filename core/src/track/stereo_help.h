@@ -1,0 +1,15 @@
+/* stereo_help.h — private to core/src/track: what the other camera tells
+ * the tracker (epipolar.c implements it). */
+#ifndef ARMDYN_TRACK_STEREO_HELP_H
+#define ARMDYN_TRACK_STEREO_HELP_H
+
+#include "armdyn/dlt.h"
+#include "armdyn/vec.h"
+
+/* The point of the other camera's ray through its observed pixel (uo, vo)
+ * nearest to X_guess (m, lab), projected into camera self (observed px,
+ * through its lens). Returns 0, or -1 when a projection fails. */
+int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDltCamera *other,
+                      AdVec3 X_guess, double uo, double vo);
+
+#endif
