@@ -5,4 +5,6 @@ core_sources += files(
   'tracker.c',
   'tracker_run.c',
   'epipolar.c',
+  'sync_audio.c',
+  'sync_flash.c',
 )
