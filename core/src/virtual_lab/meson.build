@@ -8,4 +8,12 @@ core_sources += files(
   'cameras.c',
   'render.c',
   'demo_points.c',
+  # video-tracking: colour frames of the workshop, cube and subject; the clap
+  'scene.c',
+  'scene_texture.c',
+  'scene_background.c',
+  'scene_shapes.c',
+  'scene_cube.c',
+  'scene_subject.c',
+  'scene_audio.c',
 )
