@@ -25,6 +25,10 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
 cli_deps += [media_dep]
 cli_sources += files('cli/cmd-video.c')
 
+# results: plots through the GTK-free renderer
+cli_deps += [render_dep]
+cli_sources += files('cli/cmd-plot.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,
