@@ -29,6 +29,10 @@ cli_sources += files('cli/cmd-video.c')
 cli_deps += [render_dep]
 cli_sources += files('cli/cmd-plot.c')
 
+# report: the printed report (ui/render/ad-report-doc.h)
+cli_deps += [report_render_dep]
+cli_sources += files('cli/cmd-report.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,

@@ -47,6 +47,9 @@ int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv);
 /* video-tracking */
 int ad_cli_video(const AdCliGlobal *g, int argc, char **argv);
 
+/* report */
+int ad_cli_report(const AdCliGlobal *g, int argc, char **argv);
+
 /* results */
 int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv);
 
