@@ -25,6 +25,8 @@ ui_sources = files(
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
   'shell/ad-worker-bar.c',
+  'widgets/ad-frame-source.c',  # where a video view's pictures come from
+  'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
 )
 
 # The generated resource bundle is one long string literal: pedantic C
@@ -35,7 +37,7 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell')],
+  include_directories: [config_inc, include_directories('shell', 'widgets')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
@@ -44,5 +46,5 @@ ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell'),
+  include_directories: include_directories('.', 'shell', 'widgets'),
   dependencies: [gtk_dep, db_dep])

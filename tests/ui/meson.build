@@ -86,3 +86,14 @@ if system_python.found()
     is_parallel: false,
     timeout: 120)
 endif
+
+# The video view widget: frames, pixel convention, zoom, pan, clicks, overlays.
+test_video_view = executable('test-video-view', 'test-video-view.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('video-view', test_video_view,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)

@@ -1,0 +1,323 @@
+/* test-video-view.c — the video view widget (ui/widgets/ad-video-view.c)
+ * under Xvfb: frames arrive from the worker and are the source's pixels,
+ * the pixel convention on the screen (image pixel (i, j) covers
+ * u ∈ [i, i + 1), v ∈ [j, j + 1), so at 2× zoom widget pixel (2i + 1, 2j + 1)
+ * shows source pixel (i, j)), clicks reported in full-resolution image
+ * pixels at several zooms and pans, zoom about the cursor keeps the point
+ * under it, fast frame requests end on the last one asked, a frame that
+ * fails is named, dragging a point, and the overlay colours (Okabe–Ito)
+ * drawn where the points are. Truth: the synthetic source's formula and
+ * the geometry of the zoom, never output captured from the widget.
+ * Writes video-view.png. */
+#include "config.h"
+
+#include "ad-video-view.h"
+#include "ad_test.h"
+
+#include <gtk/gtk.h>
+
+#define W 320
+#define H 200
+#define N_FRAMES 60
+
+/* Source pixel (i, j) of frame k: a pattern no transform leaves alone. */
+static guint32 pattern(long k, int i, int j)
+{
+  guint r = (guint)(i * 7 + k * 3) & 0xff, g = (guint)(j * 5 + k) & 0xff,
+        b = (guint)((i ^ j) + 11 * k) & 0xff;
+  return (r << 16) | (g << 8) | b;
+}
+
+static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GError **error)
+{
+  if (k == 13) {
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "synth: frame %ld does not decode", k);
+    return FALSE;
+  }
+  for (int j = 0; j < H; j++) {
+    guint32 *row = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
+    for (int i = 0; i < W; i++)
+      row[i] = 0xff000000u | pattern(k, i, j);
+  }
+  return TRUE;
+}
+
+static const AdFrameSourceFuncs synth_funcs = {synth_read, NULL};
+
+static void spin(double s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(s * G_USEC_PER_SEC);
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
+static gboolean wait_frame(AdVideoView *v, long k, double max_s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
+  while (ad_video_view_get_shown_frame(v) != k && g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(500);
+  return ad_video_view_get_shown_frame(v) == k;
+}
+
+static guint32 surface_pixel(cairo_surface_t *s, int x, int y)
+{
+  cairo_surface_flush(s);
+  const guint8 *d = cairo_image_surface_get_data(s);
+  return ((const guint32 *)(const void *)(d + (gsize)y * (gsize)cairo_image_surface_get_stride(s)))[x] &
+         0xffffff;
+}
+
+static cairo_surface_t *draw_widget(GtkWidget *w)
+{
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24,
+                                                  gtk_widget_get_allocated_width(w),
+                                                  gtk_widget_get_allocated_height(w));
+  cairo_t *cr = cairo_create(s);
+  gtk_widget_draw(w, cr);
+  cairo_destroy(cr);
+  return s;
+}
+
+typedef struct {
+  int clicks, drags, releases;
+  double u, v;
+  guint button;
+  gboolean take;
+} Seen;
+
+static void on_clicked(AdVideoView *v, double u, double vv, guint button, GdkModifierType m,
+                       Seen *seen)
+{
+  seen->clicks++;
+  seen->u = u;
+  seen->v = vv;
+  seen->button = button;
+}
+
+static gboolean on_pressed(AdVideoView *v, double u, double vv, guint b, GdkModifierType m,
+                           Seen *seen)
+{
+  return seen->take;
+}
+
+static void on_dragged(AdVideoView *v, double u, double vv, Seen *seen)
+{
+  seen->drags++;
+  seen->u = u;
+  seen->v = vv;
+}
+
+static void on_released(AdVideoView *v, double u, double vv, Seen *seen)
+{
+  seen->releases++;
+  seen->u = u;
+  seen->v = vv;
+}
+
+static void send_button(GtkWidget *w, GdkEventType type, double x, double y, guint button)
+{
+  GdkEvent *e = gdk_event_new(type);
+  e->button.window = g_object_ref(gtk_widget_get_window(w));
+  e->button.x = x;
+  e->button.y = y;
+  e->button.button = button;
+  e->button.time = GDK_CURRENT_TIME;
+  gdk_event_set_device(e, gdk_seat_get_pointer(gdk_display_get_default_seat(
+                              gtk_widget_get_display(w))));
+  gtk_widget_event(w, e);
+  gdk_event_free(e);
+}
+
+static void send_motion(GtkWidget *w, double x, double y)
+{
+  GdkEvent *e = gdk_event_new(GDK_MOTION_NOTIFY);
+  e->motion.window = g_object_ref(gtk_widget_get_window(w));
+  e->motion.x = x;
+  e->motion.y = y;
+  gdk_event_set_device(e, gdk_seat_get_pointer(gdk_display_get_default_seat(
+                              gtk_widget_get_display(w))));
+  gtk_widget_event(w, e);
+  gdk_event_free(e);
+}
+
+static void send_scroll(GtkWidget *w, double x, double y, GdkScrollDirection dir)
+{
+  GdkEvent *e = gdk_event_new(GDK_SCROLL);
+  e->scroll.window = g_object_ref(gtk_widget_get_window(w));
+  e->scroll.x = x;
+  e->scroll.y = y;
+  e->scroll.direction = dir;
+  gdk_event_set_device(e, gdk_seat_get_pointer(gdk_display_get_default_seat(
+                              gtk_widget_get_display(w))));
+  gtk_widget_event(w, e);
+  gdk_event_free(e);
+}
+
+static void test_video_view(void)
+{
+  g_autoptr(AdFrameSource) src =
+      ad_frame_source_new(W, H, N_FRAMES, 30.0, "synth", &synth_funcs, NULL);
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  GtkWidget *w = ad_video_view_new();
+  AdVideoView *v = AD_VIDEO_VIEW(w);
+  gtk_container_add(GTK_CONTAINER(win), w);
+  gtk_window_set_default_size(GTK_WINDOW(win), 2 * W, 2 * H);
+  gtk_widget_show_all(win);
+  Seen seen = {0};
+  g_signal_connect(w, "image-clicked", G_CALLBACK(on_clicked), &seen);
+  g_signal_connect(w, "image-pressed", G_CALLBACK(on_pressed), &seen);
+  g_signal_connect(w, "image-dragged", G_CALLBACK(on_dragged), &seen);
+  g_signal_connect(w, "image-released", G_CALLBACK(on_released), &seen);
+  spin(0.3);
+  AD_CHECK(gtk_widget_get_allocated_width(w) == 2 * W);
+  AD_CHECK(gtk_widget_get_allocated_height(w) == 2 * H);
+
+  /* Frame 0 arrives from the worker; fitted at exactly 2×. */
+  ad_video_view_set_source(v, src);
+  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK_ABS(ad_video_view_get_scale(v), 2.0, 1e-12);
+  ad_video_view_set_frame(v, 7);
+  AD_CHECK(wait_frame(v, 7, 5.0));
+  cairo_surface_t *frame = ad_video_view_get_frame_surface(v);
+  AD_CHECK(frame && cairo_image_surface_get_width(frame) == W);
+  int bad = 0;
+  for (int j = 0; j < H; j += 7)
+    for (int i = 0; i < W; i += 5)
+      bad += surface_pixel(frame, i, j) != pattern(7, i, j);
+  AD_CHECK_MSG(bad == 0, "%d pixels of frame 7 differ from the source", bad);
+
+  /* On the screen: source pixel (i, j) is widget pixels [2i, 2i + 2). */
+  cairo_surface_t *shot = draw_widget(w);
+  bad = 0;
+  for (int j = 3; j < H; j += 17)
+    for (int i = 3; i < W; i += 13)
+      bad += surface_pixel(shot, 2 * i + 1, 2 * j + 1) != pattern(7, i, j);
+  AD_CHECK_MSG(bad == 0, "%d screen pixels do not show their source pixel", bad);
+  cairo_surface_destroy(shot);
+
+  /* A click at widget (x, y) is image ((x − ox)/s, (y − oy)/s): at 2× with
+   * no offset, widget (1, 1) is the centre of the first pixel (0.5, 0.5). */
+  const double clicks[][2] = {{1.0, 1.0}, {201.0, 99.0}, {639.0, 399.0}, {320.5, 0.25}};
+  for (size_t k = 0; k < G_N_ELEMENTS(clicks); k++) {
+    seen.clicks = 0;
+    send_button(w, GDK_BUTTON_PRESS, clicks[k][0], clicks[k][1], 1);
+    send_button(w, GDK_BUTTON_RELEASE, clicks[k][0], clicks[k][1], 1);
+    AD_CHECK(seen.clicks == 1);
+    AD_CHECK_ABS(seen.u, clicks[k][0] / 2.0, 1e-9);
+    AD_CHECK_ABS(seen.v, clicks[k][1] / 2.0, 1e-9);
+  }
+
+  /* Wheel zoom about the cursor: the image point under it stays there,
+   * then a click elsewhere maps with the new scale and offset. */
+  const double at[][2] = {{100.0, 50.0}, {600.0, 380.0}, {3.0, 390.0}};
+  for (size_t k = 0; k < G_N_ELEMENTS(at); k++) {
+    double u0, v0, x, y;
+    ad_video_view_widget_to_image(v, at[k][0], at[k][1], &u0, &v0);
+    double s0 = ad_video_view_get_scale(v);
+    send_scroll(w, at[k][0], at[k][1], GDK_SCROLL_UP);
+    AD_CHECK_ABS(ad_video_view_get_scale(v), s0 * 1.25, 1e-9);
+    ad_video_view_image_to_widget(v, u0, v0, &x, &y);
+    AD_CHECK_ABS(x, at[k][0], 1e-9);
+    AD_CHECK_ABS(y, at[k][1], 1e-9);
+    /* Independent check: after zooming by f about c, a widget point p
+     * shows the image point u0 + (p − c) / (s0 f). */
+    seen.clicks = 0;
+    send_button(w, GDK_BUTTON_PRESS, at[k][0] + 20, at[k][1] - 10, 1);
+    send_button(w, GDK_BUTTON_RELEASE, at[k][0] + 20, at[k][1] - 10, 1);
+    AD_CHECK(seen.clicks == 1);
+    AD_CHECK_ABS(seen.u, u0 + 20 / (s0 * 1.25), 1e-9);
+    AD_CHECK_ABS(seen.v, v0 - 10 / (s0 * 1.25), 1e-9);
+  }
+
+  /* Middle-button pan moves the picture by the drag, no click. */
+  {
+    double u0, v0, x, y;
+    ad_video_view_widget_to_image(v, 300, 200, &u0, &v0);
+    seen.clicks = 0;
+    send_button(w, GDK_BUTTON_PRESS, 300, 200, 2);
+    send_motion(w, 340, 170);
+    send_button(w, GDK_BUTTON_RELEASE, 340, 170, 2);
+    AD_CHECK(seen.clicks == 0);
+    ad_video_view_image_to_widget(v, u0, v0, &x, &y);
+    AD_CHECK_ABS(x, 340, 1e-9);
+    AD_CHECK_ABS(y, 170, 1e-9);
+  }
+  ad_video_view_fit(v);
+  AD_CHECK_ABS(ad_video_view_get_scale(v), 2.0, 1e-12);
+
+  /* A press the caller takes drags: dragged/released in image px. */
+  seen.take = TRUE;
+  seen.clicks = seen.drags = seen.releases = 0;
+  send_button(w, GDK_BUTTON_PRESS, 100, 100, 1);
+  send_motion(w, 110, 104);
+  send_motion(w, 130, 90);
+  send_button(w, GDK_BUTTON_RELEASE, 130, 90, 1);
+  AD_CHECK(seen.clicks == 0 && seen.drags == 2 && seen.releases == 1);
+  AD_CHECK_ABS(seen.u, 65.0, 1e-9);
+  AD_CHECK_ABS(seen.v, 45.0, 1e-9);
+  seen.take = FALSE;
+
+  /* Frames asked faster than they decode: the last one asked is shown. */
+  for (long k = 20; k < N_FRAMES; k++)
+    ad_video_view_set_frame(v, k);
+  AD_CHECK(wait_frame(v, N_FRAMES - 1, 5.0));
+  spin(0.1);
+  AD_CHECK(ad_video_view_get_shown_frame(v) == N_FRAMES - 1);
+
+  /* A frame that does not decode: no frame shown, the next one comes. */
+  ad_video_view_set_frame(v, 13);
+  spin(0.3);
+  AD_CHECK(ad_video_view_get_shown_frame(v) == -1);
+  ad_video_view_set_frame(v, 14);
+  AD_CHECK(wait_frame(v, 14, 5.0));
+
+  /* Overlays: drawn at their image position in their state's colour;
+   * find_point finds them within the radius, never a predicted one. */
+  ad_video_view_clear_overlays(v);
+  ad_video_view_set_loupe(v, FALSE);
+  guint a = ad_video_view_add_point(v, 50.5, 40.5, AD_MARK_MANUAL, "UA1", TRUE);
+  guint b = ad_video_view_add_point(v, 200.5, 150.5, AD_MARK_TRACKED, NULL, FALSE);
+  ad_video_view_add_point(v, 120.5, 60.5, AD_MARK_PREDICTED, NULL, FALSE);
+  const double line[] = {0, 0, 320, 200};
+  ad_video_view_add_polyline(v, line, 2, AD_LINE_EPIPOLAR);
+  AD_CHECK(a == 0 && b == 1);
+  AD_CHECK(ad_video_view_find_point(v, 52.0, 41.0, 8.0) == 0);
+  AD_CHECK(ad_video_view_find_point(v, 200.0, 152.0, 8.0) == 1);
+  AD_CHECK(ad_video_view_find_point(v, 120.5, 60.5, 8.0) == -1);
+  AD_CHECK(ad_video_view_find_point(v, 80.0, 80.0, 8.0) == -1);
+  shot = draw_widget(w);
+  double blue[3], green[3];
+  ad_mark_state_rgb(AD_MARK_MANUAL, blue);
+  ad_mark_state_rgb(AD_MARK_TRACKED, green);
+  AD_CHECK(fabs(blue[0] - 0.0) < 1e-9 && fabs(blue[1] - 0x72 / 255.0) < 1e-9); /* Okabe–Ito */
+  guint32 pa = surface_pixel(shot, 101, 81), pb = surface_pixel(shot, 401, 301);
+  AD_CHECK_MSG(pa == 0x0072B2, "manual point drawn as %06x", pa);
+  AD_CHECK_MSG(pb == 0x009E73, "tracked point drawn as %06x", pb);
+  const char *dir = g_getenv("ARTEFACTS");
+  if (dir) {
+    g_autofree char *png = g_build_filename(dir, "video-view.png", NULL);
+    cairo_surface_write_to_png(shot, png);
+  }
+  cairo_surface_destroy(shot);
+
+  /* A new source starts again at its frame 0. */
+  ad_video_view_set_source(v, NULL);
+  AD_CHECK(ad_video_view_get_shown_frame(v) == -1);
+  ad_video_view_set_source(v, src);
+  AD_CHECK(wait_frame(v, 0, 5.0));
+  gtk_widget_destroy(win);
+  spin(0.1);
+}
+
+int main(int argc, char **argv)
+{
+  if (!g_getenv("DISPLAY")) {
+    printf("SKIP: no X display (run under xvfb-run)\n");
+    return 77;
+  }
+  gtk_test_init(&argc, &argv, NULL);
+  AD_TEST_RUN(test_video_view);
+  return ad_test_finish();
+}

@@ -1,0 +1,66 @@
+/* ad-frame-source.h — where a video view's pictures come from.
+ *
+ * An AdFrameSource is one camera's sequence of pictures of a fixed size:
+ * a video through core/media's frame cache (ad-frame-source-media.c), a
+ * still image (one frame), or anything a test makes up. The video view
+ * (ad-video-view.h) reads frames from it in a worker thread, so `read`
+ * must be thread-safe; everything else is immutable after creation.
+ *
+ * Pixels: frames are delivered in cairo's CAIRO_FORMAT_RGB24 layout
+ * (32 bits per pixel, native-endian 0xXXRRGGBB) at the full resolution of
+ * the file; pixel column i covers u ∈ [i, i + 1), row j covers
+ * v ∈ [j, j + 1) (origin top-left, u right, v down, u = 0.5 the centre of
+ * the first column), the convention of core/image.h and dlt.h.
+ *
+ * Reference counted, thread-safe ref/unref.
+ */
+#ifndef AD_FRAME_SOURCE_H
+#define AD_FRAME_SOURCE_H
+
+#include <gdk-pixbuf/gdk-pixbuf.h>
+#include <glib.h>
+
+G_BEGIN_DECLS
+
+typedef struct _AdFrameSource AdFrameSource;
+
+typedef struct {
+  /* Decodes frame `index` (0 … n_frames − 1) into `rgb24`, width × height
+   * pixels, `stride` bytes per row. Called from worker threads, possibly
+   * two at a time: must be thread-safe. FALSE with `error` naming the
+   * file, the frame and the reason. */
+  gboolean (*read)(gpointer impl, long index, guint8 *rgb24, int stride, GError **error);
+  /* Frees `impl` when the last reference goes; may be NULL. */
+  void (*free)(gpointer impl);
+} AdFrameSourceFuncs;
+
+/* A source of n_frames (≥ 1) frames of width × height px (> 0) at rate_hz
+ * (> 0; 0 for a still). `funcs` is copied; `impl` is passed to them. */
+AdFrameSource *ad_frame_source_new(int width, int height, long n_frames, double rate_hz,
+                                   const char *name, const AdFrameSourceFuncs *funcs,
+                                   gpointer impl);
+/* A still picture (PNG, JPEG, PGM, … anything gdk-pixbuf reads) as a
+ * one-frame source; NULL with error (the file and the reason). */
+AdFrameSource *ad_frame_source_new_for_image(const char *path, GError **error);
+/* A one-frame source showing `pixbuf` (copied). */
+AdFrameSource *ad_frame_source_new_for_pixbuf(GdkPixbuf *pixbuf, const char *name);
+
+AdFrameSource *ad_frame_source_ref(AdFrameSource *s);
+void ad_frame_source_unref(AdFrameSource *s); /* NULL accepted */
+G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdFrameSource, ad_frame_source_unref)
+
+int ad_frame_source_get_width(const AdFrameSource *s);   /* px */
+int ad_frame_source_get_height(const AdFrameSource *s);  /* px */
+long ad_frame_source_get_n_frames(const AdFrameSource *s);
+double ad_frame_source_get_rate_hz(const AdFrameSource *s); /* Hz, 0 for a still */
+/* What to call it in messages: the file's name. */
+const char *ad_frame_source_get_name(const AdFrameSource *s);
+
+/* Thread-safe: decodes frame `index` (see AdFrameSourceFuncs.read);
+ * AD_UI_ERROR-style G_IO_ERROR_INVALID_ARGUMENT for an index out of range. */
+gboolean ad_frame_source_read(AdFrameSource *s, long index, guint8 *rgb24, int stride,
+                              GError **error);
+
+G_END_DECLS
+
+#endif
