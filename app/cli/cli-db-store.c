@@ -18,51 +18,7 @@
 gint64 ad_cli_db_camera(AdDb *db, gint64 session_id, int index, const char *label,
                          GError **error)
 {
-  GPtrArray *cams = ad_camera_list(db, session_id, error);
-  if (!cams)
-    return 0;
-  gint64 id = 0;
-  for (guint i = 0; i < cams->len; i++)
-    if (((AdCamera *)cams->pdata[i])->camera_index == index)
-      id = ((AdCamera *)cams->pdata[i])->id;
-  g_ptr_array_unref(cams);
-  if (id)
-    return id;
-  g_autoptr(AdCamera) c = ad_camera_new();
-  c->session_id = session_id;
-  c->camera_index = index;
-  c->label = g_path_get_basename(label);
-  return ad_camera_add(db, c, error);
-}
-
-/* The cube definition named after its file, stored on first use. */
-static gint64 cube_for(AdDb *db, const char *cube_path, const AdPointTable *cube, GError **error)
-{
-  GError *local = NULL;
-  AdCubeDefinition *known = ad_cube_definition_get_by_name(db, cube_path, &local);
-  if (known) {
-    gint64 id = known->id;
-    ad_cube_definition_free(known);
-    return id;
-  }
-  if (!g_error_matches(local, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND)) {
-    g_propagate_error(error, local);
-    return 0;
-  }
-  g_clear_error(&local);
-  g_autoptr(AdCubeDefinition) c = ad_cube_definition_new(cube_path);
-  for (size_t i = 0; i < cube->n; i++)
-    ad_cube_definition_add_point(c, (int)i, cube->ids[i], cube->xyz[3 * i], cube->xyz[3 * i + 1],
-                                 cube->xyz[3 * i + 2]);
-  return ad_cube_definition_add(db, c, error);
-}
-
-static gboolean has_distortion(const AdDltCamera *cam)
-{
-  for (int k = 0; k < 5; k++)
-    if (cam->dist[k] != 0.0)
-      return TRUE;
-  return FALSE;
+  return ad_camera_ensure(db, session_id, index, label, 0, 0, error);
 }
 
 int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint64 session_id,
@@ -76,41 +32,12 @@ int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint6
   GError *err = NULL;
   size_t nv = calib->n_cameras;
   gint64 ids[AD_CALIB_MAX_CAMERAS] = {0};
-  AdSession *s = ad_session_get(db, session_id, &err);
-  gboolean ok = s != NULL;
-  ad_session_free(s);
-  if (ok)
-    ok = ad_db_transaction_begin(db, &err);
-  if (ok) {
-    gint64 cube_id = cube_for(db, cube_path, cube, &err);
-    ok = cube_id > 0;
-    for (size_t c = 0; ok && c < nv; c++) {
-      g_autoptr(AdCalibration) k = ad_calibration_new();
-      k->camera_id = ad_cli_db_camera(db, session_id, (int)c, calib->view[c], &err);
-      ok = k->camera_id > 0;
-      if (!ok)
-        break;
-      k->cube_id = cube_id;
-      k->image_path = g_strdup(calib->view[c]);
-      const AdDltCamera *cam = &calib->cameras[c];
-      k->n_params = has_distortion(cam) ? 16 : 11;
-      memcpy(k->dlt, cam->L, sizeof cam->L);
-      memcpy(k->dlt + 11, cam->dist, sizeof cam->dist);
-      k->rms_residual_px = calib->rms_px[c];
-      k->error_3d_mm = isfinite(calib->rms_3d_m) ? 1e3 * calib->rms_3d_m : (double)NAN;
-      k->points = g_array_new(FALSE, FALSE, sizeof(AdCalibrationPoint));
-      for (size_t i = 0; i < cube->n; i++) {
-        const double *uv = &uv_all[(i * nv + c) * 2];
-        if (!isfinite(uv[0]) || !isfinite(uv[1]))
-          continue; /* not clicked in this view, or excluded */
-        AdCalibrationPoint p = {(int)i, uv[0], uv[1], res_all[i * nv + c], FALSE};
-        g_array_append_val(k->points, p);
-      }
-      ids[c] = ad_calibration_add(db, k, &err);
-      ok = ids[c] > 0;
-    }
-    ok = ad_db_transaction_end(db, ok, &err);
-  }
+  AdCalibrationSource src[AD_CALIB_MAX_CAMERAS];
+  for (size_t c = 0; c < nv; c++)
+    src[c] = (AdCalibrationSource){calib->view[c], calib->view[c], -1, 0, 0};
+  gboolean ok = ad_session_save_calibration(db, session_id, calib, cube_path,
+                                            (const char *const *)cube->ids, cube->xyz, cube->n,
+                                            uv_all, res_all, NULL, src, ids, &err);
   int rc = 0;
   if (!ok) {
     rc = ad_cli_db_fail(command, db, NULL, err);

@@ -12,10 +12,10 @@
 #include <string.h>
 
 #include "armdyn/calib_io.h"
+#include "armdyn/calib_solve.h"
 #include "armdyn/control_points.h"
 #include "armdyn/dlt.h"
 #include "armdyn/points_io.h"
-#include "armdyn/reconstruct.h"
 
 #define CMD "calibrate"
 #define MAX_EXCLUDE 256
@@ -47,11 +47,15 @@ typedef struct {
 static const char *verdict(double rms_mm)
 {
   /* Traffic light of UI.md. */
-  if (rms_mm <= 2.0)
+  switch (ad_calib_verdict(rms_mm)) {
+  case AD_CALIB_GOOD:
     return _("good (at most 2 mm)");
-  if (rms_mm <= 5.0)
+  case AD_CALIB_ACCEPTABLE:
     return _("acceptable (at most 5 mm)");
-  return _("recalibrate (more than 5 mm)");
+  case AD_CALIB_RECALIBRATE:
+  default:
+    return _("recalibrate (more than 5 mm)");
+  }
 }
 
 int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
@@ -158,7 +162,7 @@ int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
   AdPointTable *cube = NULL;
   AdPointTable *view[AD_CALIB_MAX_CAMERAS] = {0};
   AdVec3 *X = NULL;
-  double *uv = NULL, *res = NULL, *uv_all = NULL, *res_all = NULL, *err3d = NULL;
+  double *uv = NULL, *uv_all = NULL, *res_all = NULL, *err3d = NULL;
   size_t *idx = NULL;
   AdCalib calib;
   ad_calib_init(&calib);
@@ -169,20 +173,19 @@ int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
   size_t nc = cube->n;
   X = malloc(nc * sizeof *X);
   uv = malloc(nc * 2 * sizeof *uv);
-  res = malloc(nc * sizeof *res);
   idx = malloc(nc * sizeof *idx);
   uv_all = malloc(nc * n_views * 2 * sizeof *uv_all);
   res_all = malloc(nc * n_views * sizeof *res_all);
   err3d = malloc(nc * sizeof *err3d);
-  if (!X || !uv || !res || !idx || !uv_all || !res_all || !err3d) {
+  if (!X || !uv || !idx || !uv_all || !res_all || !err3d) {
     ad_cli_error(CMD, "%s", _("out of memory"));
     goto done;
   }
   for (size_t i = 0; i < nc * n_views * 2; i++)
     uv_all[i] = NAN;
-  for (size_t i = 0; i < nc * n_views; i++)
-    res_all[i] = NAN;
 
+  /* Each view's clicks, paired with the cube by id, into the cube-order
+   * table that the calibration assistant fills too (calib_solve.h). */
   for (size_t c = 0; c < n_views; c++) {
     if (ad_view_read(views[c], &view[c], &err) != AD_OK) {
       ad_cli_error(CMD, "%s", err.message);
@@ -215,57 +218,33 @@ int ad_cli_calibrate(const AdCliGlobal *g, int argc, char **argv)
       ad_cli_error(CMD, "%s", err.message);
       goto done;
     }
-    AdDltReport rep;
-    if (ad_dlt_calibrate(&calib.cameras[c], &rep, res, X, uv, n, &opt, &err) != AD_OK) {
-      ad_cli_error(CMD, "%s: %s", views[c], err.message);
-      goto done;
-    }
-    size_t worst = 0;
     for (size_t i = 0; i < n; i++) {
       uv_all[(idx[i] * n_views + c) * 2] = uv[2 * i];
       uv_all[(idx[i] * n_views + c) * 2 + 1] = uv[2 * i + 1];
-      res_all[idx[i] * n_views + c] = res[i];
-      if (res[i] > res[worst])
-        worst = i;
     }
-    calib.rms_px[c] = rep.rms_px;
-    calib.n_points[c] = n;
     snprintf(calib.view[c], sizeof calib.view[c], "%s", views[c]);
+  }
+  AdCalibSolveReport rep;
+  if (ad_calib_solve(&calib, res_all, err3d, &rep, cube->xyz, nc, uv_all, n_views, &opt, &err) !=
+      AD_OK) {
+    if (rep.failed_camera < n_views)
+      ad_cli_error(CMD, "%s: %s", views[rep.failed_camera], err.message);
+    else
+      ad_cli_error(CMD, "%s", err.message);
+    goto done;
+  }
+  for (size_t c = 0; c < n_views; c++)
     /* TRANSLATORS: camera number, view file, points, RMS and largest residual in pixels, point id */
     printf(_("camera %zu (%s): %zu points, RMS %.2f px, max %.2f px (point %s)\n"), c + 1,
-           views[c], n, rep.rms_px, rep.max_px, cube->ids[idx[worst]]);
-  }
-  calib.n_cameras = n_views;
+           views[c], rep.n_used[c], rep.rms_px[c], rep.max_px[c], cube->ids[rep.worst[c]]);
   snprintf(calib.cube, sizeof calib.cube, "%s", cube_path);
 
-  if (n_views >= 2) {
-    AdControlError ce;
-    AdVec3 *cx = malloc(nc * sizeof *cx);
-    if (!cx) {
-      ad_cli_error(CMD, "%s", _("out of memory"));
-      goto done;
-    }
-    for (size_t i = 0; i < nc; i++)
-      cx[i] = ad_v3(cube->xyz[3 * i], cube->xyz[3 * i + 1], cube->xyz[3 * i + 2]);
-    AdStatus st = ad_recon_control_error(&ce, err3d, calib.cameras, n_views, cx, uv_all, nc, NULL,
-                                         &err);
-    free(cx);
-    if (st != AD_OK) {
-      ad_cli_error(CMD, "%s", err.message);
-      goto done;
-    }
-    size_t worst = 0;
-    for (size_t i = 0; i < nc; i++)
-      if (isfinite(err3d[i]) && (!isfinite(err3d[worst]) || err3d[i] > err3d[worst]))
-        worst = i;
-    calib.rms_3d_m = ce.rms_m;
-    calib.mean_3d_m = ce.mean_m;
-    calib.max_3d_m = ce.max_m;
+  if (rep.has_3d) {
     /* TRANSLATORS: RMS, mean and largest 3D error in millimetres, the worst point's id, the verdict */
     printf(_("3D error of the %zu control points: RMS %.2f mm, mean %.2f mm, max %.2f mm (point %s): "
              "%s\n"),
-           ce.n_points, 1e3 * ce.rms_m, 1e3 * ce.mean_m, 1e3 * ce.max_m, cube->ids[worst],
-           verdict(1e3 * ce.rms_m));
+           rep.n_3d, 1e3 * rep.rms_3d_m, 1e3 * rep.mean_3d_m, 1e3 * rep.max_3d_m,
+           cube->ids[rep.worst_3d], verdict(1e3 * rep.rms_3d_m));
   } else {
     printf("%s", _("3D error of the control points: needs two calibrated cameras\n"));
   }
@@ -306,7 +285,6 @@ done:
   ad_point_table_free(cube);
   free(X);
   free(uv);
-  free(res);
   free(idx);
   free(uv_all);
   free(res_all);

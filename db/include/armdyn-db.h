@@ -7,6 +7,7 @@
 #include "ad-patient.h"
 #include "ad-session.h"
 #include "ad-camera.h"
+#include "ad-calibration-save.h"
 #include "ad-trial.h"
 #include "ad-points.h"
 #include "ad-analysis.h"
