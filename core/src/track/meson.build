@@ -1,0 +1,10 @@
+# core/src/track: marker blobs, the tracker, epipolar help, camera sync
+# (plain C on decoded frames; never links libav).
+core_sources += files(
+  'blob.c',
+  'tracker.c',
+  'tracker_run.c',
+  'epipolar.c',
+  'sync_audio.c',
+  'sync_flash.c',
+)
