@@ -97,3 +97,14 @@ test('results-screen', test_results,
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
 test('results-screen-italian', test_results, args: ['--italian'],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+
+# The video view widget: frames, pixel convention, zoom, pan, clicks, overlays.
+test_video_view = executable('test-video-view', 'test-video-view.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('video-view', test_video_view,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)
