@@ -57,6 +57,12 @@ struct AdSmoother {
   double *pad_b; /* 3·n_max */
 };
 
+/* Band Cholesky of the n×n matrix in ab (layout of linalg.h's band
+ * routines, bandwidth kd) in place, and the solve with it (band.c).
+ * AD_ERR_SINGULAR when a pivot is not positive. */
+AdStatus sm_band_chol_factor(double *ab, size_t n, int kd);
+void sm_band_chol_solve(const double *ab, size_t n, int kd, double *b);
+
 /* Band of S = B⁻¹ (|i − j| ≤ kd, same layout as the factor) from the band
  * Cholesky factor lb of the m×m matrix B (spline.c). */
 void sm_band_inverse(double *sb, const double *lb, size_t m, int kd);
@@ -80,6 +86,14 @@ void sm_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *d
 void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t);
 AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace);
 AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
+/* The GCV grid for n_sig signals on the prepared B-spline problem at once:
+ * yi the data interleaved (knot i, signal s at i·n_sig + s), bty (nb ×
+ * n_sig, interleaved) receives Bᵀy once; with the current factor,
+ * sm_bspline_rss_many gives each signal's residual sum of squares (rss,
+ * n_sig) using work ((nb + 1) × n_sig doubles). */
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_sig, const double *yi, double *bty);
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_sig, const double *yi, const double *bty,
+                         double *work, double *rss);
 void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 
 #endif
