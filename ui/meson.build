@@ -49,8 +49,6 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
   include_directories: [config_inc, include_directories('shell', 'widgets', 'results')],
-
-  include_directories: [config_inc, include_directories('shell', 'widgets')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
@@ -61,6 +59,3 @@ ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
   include_directories: include_directories('.', 'shell', 'widgets', 'results'),
   dependencies: [gtk_dep, db_dep, render_dep])
-
-  include_directories: include_directories('.', 'shell', 'widgets'),
-  dependencies: [gtk_dep, db_dep])
