@@ -5,6 +5,9 @@
 gnome = import('gnome')
 gtk_dep = dependency('gtk+-3.0', version: '>= 3.24')
 
+# results: the GTK-free renderer first (the CLI links it too)
+subdir('render')
+
 # app-shell
 ui_resources = gnome.compile_resources('ad-resources',
   '../data/org.armdyn.ArmDyn.gresource.xml',
@@ -12,18 +15,29 @@ ui_resources = gnome.compile_resources('ad-resources',
   c_name: 'ad_resources')
 
 ui_sources = files(
-  'ad-application.c',
-  'ad-format.c',
-  'ad-message.c',
-  'ad-patient-dialog.c',
-  'ad-patient-list.c',
-  'ad-patient-page.c',
-  'ad-preferences.c',
-  'ad-session-dialog.c',
-  'ad-session-page.c',
-  'ad-session-state.c',
-  'ad-window.c',
-  'ad-worker-bar.c',
+  'shell/ad-application.c',
+  'shell/ad-format.c',
+  'shell/ad-message.c',
+  'shell/ad-patient-dialog.c',
+  'shell/ad-patient-list.c',
+  'shell/ad-patient-page.c',
+  'shell/ad-preferences.c',
+  'shell/ad-session-dialog.c',
+  'shell/ad-session-page.c',
+  'shell/ad-session-state.c',
+  'shell/ad-step-screen.c',
+  'shell/ad-window.c',
+  'shell/ad-worker-bar.c',
+  'widgets/ad-frame-source.c',  # where a video view's pictures come from
+  'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
+)
+
+# results: the plot widget and the Results screen
+ui_sources += files(
+  'widgets/ad-plot-view.c',
+  'results/ad-results-data.c',
+  'results/ad-results-screen.c',
+  'results/ad-results-tables.c',
 )
 
 # The generated resource bundle is one long string literal: pedantic C
@@ -34,14 +48,14 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: config_inc,
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'results')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep],
+  dependencies: [gtk_dep, db_dep, render_dep],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.'),
-  dependencies: [gtk_dep, db_dep])
+  include_directories: include_directories('.', 'shell', 'widgets', 'results'),
+  dependencies: [gtk_dep, db_dep, render_dep])

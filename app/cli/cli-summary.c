@@ -110,20 +110,10 @@ int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a
 
 GArray *ad_cli_summary_peaks(const AdCliSummary *s)
 {
+  /* The clinical moments' peaks are stored by the analysis itself ("peak
+   * <name>_moment", cli-db-store.c), where the report gives their % of
+   * norm; these are the metrics' other figures. */
   GArray *out = g_array_new(FALSE, TRUE, sizeof(AdCliPeak));
-  for (int k = 0; k < AD_N_MOMENTS; k++) {
-    const AdSignalStats *p = &s->metrics.trial.moment[k];
-    if (!isfinite(p->peak))
-      continue;
-    AdCliPeak row = {{0}, "N.m", p->peak, p->t_peak_s};
-    snprintf(row.name, sizeof row.name, "peak %s moment", ad_moment_name(k));
-    g_array_append_val(out, row);
-    if (isfinite(s->percent_of_norm[k])) {
-      AdCliPeak pc = {{0}, "%", s->percent_of_norm[k], p->t_peak_s};
-      snprintf(pc.name, sizeof pc.name, "peak %s moment, %% of norm", ad_moment_name(k));
-      g_array_append_val(out, pc);
-    }
-  }
   const AdTrialMetrics *m = &s->metrics;
   const struct {
     const char *name, *unit;

@@ -52,9 +52,10 @@ typedef struct {
   double at_s;
 } AdCliPeak;
 
-/* The summary's rows for the store (ad_analysis_record_add_peak): each
- * clinical moment's peak (and its % of norm when a norm exists), the
- * reach figures and the workspace. Returns a new GArray of AdCliPeak. */
+/* The summary's rows for the store (ad_analysis_record_add_peak): the
+ * reach figures (movement time, time to peak, speed peaks, SPARC) and the
+ * workspace (volume, reach); the moments' peaks are stored by the
+ * analysis itself. Returns a new GArray of AdCliPeak. */
 GArray *ad_cli_summary_peaks(const AdCliSummary *s);
 
 #endif

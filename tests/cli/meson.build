@@ -28,6 +28,14 @@ test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
 test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
 
+# video-tracking
+test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 120)
+
+# results: armdyn-cli plot writes valid PNG, PDF and SVG files
+test('cli-plot', python3, args: [files('test_plot.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 120)
+
 # results (issue 13): analyse --summary S.json
 test('cli-analyse-summary', python3,
   args: [files('test_summary.py'), armdyn_cli, meson.project_source_root()],

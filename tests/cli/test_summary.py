@@ -189,16 +189,16 @@ def store(tmp, p):
     got = {n: (u, v, a) for n, u, v, a in db.execute("SELECT name, unit, value, at_s FROM analysis_peaks")}
     db.close()
     for m in MOMENTS:
-        row = got.get(f"peak {m} moment")
+        row = got.get(f"peak {m}_moment")
         check(row is not None, f"store has the peak of {m}")
         if row:
-            close(row[1], s["peaks"][m]["value_Nm"], 1e-9, "stored peak " + m)
+            close(abs(row[1]), abs(s["peaks"][m]["value_Nm"]), 1e-9, "stored peak " + m)
             check(row[0] == "N.m", "unit N.m")
-        pc = got.get(f"peak {m} moment, % of norm")
-        check((pc is None) == (s["peaks"][m]["percent_of_norm"] is None), "stored % of norm " + m)
     close(got.get("movement time", (0, None))[1], s["movement_time_s"], 1e-9, "stored movement time")
     close(got.get("workspace volume", (0, None))[1], s["workspace_volume_cm3"] * 1e-6, 1e-15,
           "stored workspace volume (m3)")
+    close(got.get("reach max", (0, None))[1], s["reach_max_m"], 1e-12, "stored reach")
+    close(got.get("SPARC smoothness", (0, None))[1], s["sparc"], 1e-12, "stored SPARC")
 
 
 def errors(tmp, p):

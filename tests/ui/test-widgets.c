@@ -15,6 +15,7 @@
 #include "ad-patient-dialog.h"
 #include "ad-patient-list.h"
 #include "ad-preferences.h"
+#include "ad-session-dialog.h"
 #include "ad-session-page.h"
 #include "ad-session-state.h"
 #include "ad-settings.h"
@@ -24,6 +25,7 @@
 #include "armdyn-db.h"
 
 #include <glib/gstdio.h>
+#include <sqlite3.h>
 #include <gtk/gtk.h>
 
 static char *tmp_dir;
@@ -183,6 +185,19 @@ static void test_dialog_fresh_form(void)
                gtk_window_get_title(GTK_WINDOW(d)));
   GtkWidget *save = gtk_dialog_get_widget_for_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
   AD_CHECK(save && !gtk_widget_get_sensitive(save));
+  /* ...and says why: the blank Sex choice has a quiet hint from the start,
+   * and the insensitive Save button's tooltip names what is missing. */
+  const char *sex = ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_SEX);
+  AD_CHECK_MSG(sex && strstr(sex, "Choose the sex"), "sex hint: %s", sex ? sex : "(none)");
+  g_autofree char *why = save ? gtk_widget_get_tooltip_text(save) : NULL;
+  AD_CHECK_MSG(why && g_str_has_prefix(why, "Not ready to save: "), "save tooltip: %s",
+               why ? why : "(none)");
+  /* Once everything is valid, Save has no such tooltip and Sex no hint. */
+  fill_valid(GTK_WIDGET(d));
+  AD_CHECK(ad_patient_dialog_is_valid(d));
+  AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_SEX) == NULL);
+  g_autofree char *none = gtk_widget_get_tooltip_text(save);
+  AD_CHECK_MSG(none == NULL, "tooltip of a valid form: %s", none);
   gtk_widget_destroy(GTK_WIDGET(d));
 }
 
@@ -670,6 +685,76 @@ static gboolean worker_idle(gpointer p)
   return !ad_worker_bar_is_busy(ad_window_get_worker_bar(p));
 }
 
+static GtkWidget *visible_session_dialog(void)
+{
+  GtkWidget *found = NULL;
+  GList *all = gtk_window_list_toplevels();
+  for (GList *l = all; l; l = l->next)
+    if (AD_IS_SESSION_DIALOG(l->data) && gtk_widget_get_visible(l->data))
+      found = l->data;
+  g_list_free(all);
+  return found;
+}
+
+/* Session editing in the window (issue 12): Edit Session… (Ctrl+E at this
+ * level) opens the form filled in; what is saved is what was typed, and
+ * the recommendations, which the form does not show, stay as they were. */
+static void edit_session_in_window(AdWindow *win, gint64 session_id)
+{
+  AdDb *db = ad_window_get_db(win);
+  g_autoptr(AdSession) before = ad_session_get(db, session_id, NULL);
+  AD_CHECK(before != NULL);
+  if (!before)
+    return;
+  g_free(before->recommendations);
+  before->recommendations = g_strdup("Power steering; spinner knob on the left.");
+  AD_CHECK(ad_session_update(db, before, NULL));
+  AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "edit-session"));
+  AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "edit-patient"));
+  g_auto(GStrv) acts = gtk_application_get_actions_for_accel(
+      gtk_window_get_application(GTK_WINDOW(win)), "<Primary>e");
+  AD_CHECK(acts && g_strv_contains((const char *const *)acts, "win.edit-session"));
+  g_action_group_activate_action(G_ACTION_GROUP(win), "edit-session", NULL);
+  GtkWidget *d = visible_session_dialog();
+  AD_CHECK_MSG(d != NULL, "no Edit Session dialog");
+  if (!d)
+    return;
+  AD_CHECK(g_strcmp0(gtk_window_get_title(GTK_WINDOW(d)), "Edit Session") == 0);
+  GtkWidget *date = find_by_name(d, "Session date");
+  AD_CHECK(GTK_IS_ENTRY(date) && g_strcmp0(gtk_entry_get_text(GTK_ENTRY(date)), before->date) == 0);
+  set_entry(d, "Goal", "steering with the left arm");
+  set_entry(d, "Vehicle", "Fiat Doblò, automatic");
+  set_entry(d, "Session date", "2024-03-02");
+  GtkWidget *notes = find_by_name(d, "Session notes");
+  AD_CHECK(GTK_IS_TEXT_VIEW(notes));
+  if (GTK_IS_TEXT_VIEW(notes))
+    gtk_text_buffer_set_text(gtk_text_view_get_buffer(GTK_TEXT_VIEW(notes)),
+                             "Tired after the second trial.\nRetest in 3 months.", -1);
+  AD_CHECK(ad_session_dialog_is_valid(AD_SESSION_DIALOG(d)));
+  /* A date in the future is refused inline, as in the New Session form. */
+  set_entry(d, "Session date", "2999-01-01");
+  AD_CHECK(!ad_session_dialog_is_valid(AD_SESSION_DIALOG(d)));
+  set_entry(d, "Session date", "2024-03-02");
+  gtk_dialog_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
+  spin_for(0.1);
+  AD_CHECK(visible_session_dialog() == NULL);
+  g_autoptr(AdSession) after = ad_session_get(db, session_id, NULL);
+  AD_CHECK(after && g_strcmp0(after->goal, "steering with the left arm") == 0 &&
+           g_strcmp0(after->vehicle, "Fiat Doblò, automatic") == 0 &&
+           g_strcmp0(after->date, "2024-03-02") == 0 &&
+           g_strcmp0(after->notes, "Tired after the second trial.\nRetest in 3 months.") == 0 &&
+           g_strcmp0(after->recommendations, before->recommendations) == 0 &&
+           after->patient_id == before->patient_id);
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "session") == 0);
+  const char *sub = gtk_header_bar_get_subtitle(GTK_HEADER_BAR(gtk_window_get_titlebar(GTK_WINDOW(win))));
+  g_autofree char *shown = ad_format_date("2024-03-02");
+  AD_CHECK_MSG(sub && strstr(sub, shown), "subtitle after the edit: %s", sub ? sub : "");
+  /* The rest of the test knows the session by its first date. */
+  g_free(after->date);
+  after->date = g_strdup(before->date);
+  AD_CHECK(ad_session_update(db, after, NULL));
+}
+
 static void test_window(void)
 {
   AdApplication *app = ad_application_new();
@@ -714,6 +799,45 @@ static void test_window(void)
     AD_CHECK_MSG(n_dialogs == 1, "%d message dialogs", n_dialogs);
     if (dialog)
       gtk_widget_destroy(dialog);
+  }
+
+  /* A file that opens (the quick check passes) but whose full check,
+   * run in the background once the list is shown, finds a dangling
+   * reference: the window says so and closes the file. */
+  g_autofree char *dangling = g_build_filename(tmp_dir, "dangling.db", NULL);
+  {
+    g_autoptr(AdDb) db = ad_db_open(dangling, AD_DB_OPEN_CREATE, NULL);
+    g_autoptr(AdPatient) p = make_patient("Dino Dangling", "1960-01-01", 70.0, 1.70);
+    AD_CHECK(db && ad_patient_add(db, p, NULL) > 0);
+  }
+  {
+    sqlite3 *c = NULL;
+    AD_CHECK(sqlite3_open(dangling, &c) == SQLITE_OK);
+    AD_CHECK(sqlite3_exec(c,
+        "PRAGMA foreign_keys = OFF;"
+        "INSERT INTO sessions (patient_id, session_date, created_at, updated_at)"
+        " VALUES (999, '2024-01-01', '2024-01-01T00:00:00Z', '2024-01-01T00:00:00Z');",
+        NULL, NULL, NULL) == SQLITE_OK);
+    sqlite3_close(c);
+  }
+  {
+    g_autoptr(GFile) dfile = g_file_new_for_path(dangling);
+    ad_window_open_file(win, dfile);
+    spin_for(0.1);
+    spin_until(worker_idle, win, 10.0);
+    spin_for(0.1);
+    spin_until(worker_idle, win, 10.0);
+    int n_dialogs = 0;
+    GtkWidget *dialog = visible_message_dialog(&n_dialogs);
+    AD_CHECK_MSG(n_dialogs == 1, "%d message dialogs after the background check", n_dialogs);
+    AD_CHECK_MSG(ad_window_get_db(win) == NULL, "a file with problems stays open");
+    if (dialog) {
+      g_autofree char *secondary = NULL;
+      g_object_get(dialog, "secondary-text", &secondary, NULL);
+      AD_CHECK_MSG(secondary && strstr(secondary, dangling) && strstr(secondary, "closed"),
+                   "%s", secondary ? secondary : "(none)");
+      gtk_widget_destroy(dialog);
+    }
   }
 
   /* A store with one patient and a session, opened as a file. */
@@ -777,6 +901,7 @@ static void test_window(void)
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "analyse"));
   spin_for(0.3);
   write_png(GTK_WIDGET(win), "window-session.png");
+  edit_session_in_window(win, ((AdSession *)sessions->pdata[0])->id);
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "patient") == 0);
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
