@@ -103,7 +103,25 @@ AdStatus ad_control_posture(double angle[AD_N_JOINT_ANGLES], double *error_m, co
   double mu = 1e-3;
   int converged = 0;
   double isp2 = 1.0 / (o->sigma_pos_m * o->sigma_pos_m);
-  for (int it = 0; it < 200 && isfinite(c); it++) {
+  /* Out of reach, the arm stretched at a joint limit leaves a valley the
+   * prior alone shapes (e.g. the humerus's rotation with the elbow
+   * straight) where Gauss–Newton crawls: every 50 iterations, a cost
+   * lowered by less than 1e-6 of it, or an out-of-reach hand that moved
+   * less than 1 µm, is convergence. */
+  double c_before = c, e_before = ad_v3_norm(ad_v3_sub(p, target));
+  for (int it = 0; it < 500 && isfinite(c); it++) {
+    if (it > 0 && it % 50 == 0) {
+      double e_now = ad_v3_norm(ad_v3_sub(p, target));
+      /* Out of reach (10 σ_p away), the hand stays put while the prior's
+       * directions drift: its distance is settled. */
+      if (c_before - c <= 1e-6 * c_before ||
+          (e_now > 10.0 * o->sigma_pos_m && fabs(e_before - e_now) < 1e-6)) {
+        converged = 1;
+        break;
+      }
+      c_before = c;
+      e_before = e_now;
+    }
     double jac[21];
     if (hand_and_jacobian(&p, jac, m, th) != AD_OK)
       break;
@@ -121,6 +139,17 @@ AdStatus ad_control_posture(double angle[AD_N_JOINT_ANGLES], double *error_m, co
           s += jac[k * 7 + a] * jac[k * 7 + b];
         h[a * 7 + b] = isp2 * s + (a == b ? wa : 0.0);
       }
+    }
+    /* Joints held at a limit by the gradient are fixed for this step
+     * (projected Newton): a clamped full step would spoil the others. */
+    for (int a = 0; a < 7; a++) {
+      int at_lo = th[a] <= o->lower_rad[a] && g[a] > 0, at_hi = th[a] >= o->upper_rad[a] && g[a] < 0;
+      if (!at_lo && !at_hi)
+        continue;
+      for (int b = 0; b < 7; b++)
+        h[a * 7 + b] = h[b * 7 + a] = 0.0;
+      h[a * 7 + a] = 1.0;
+      g[a] = 0.0;
     }
     int accepted = 0;
     for (int tries = 0; tries < 30 && !accepted; tries++) {
@@ -147,7 +176,7 @@ AdStatus ad_control_posture(double angle[AD_N_JOINT_ANGLES], double *error_m, co
         memcpy(th, tn, sizeof th);
         c = cn;
         mu = fmax(mu / 3.0, 1e-9);
-        if (size < 1e-10 || drop <= 1e-14 * (1.0 + c))
+        if (size < 1e-9 || drop <= 1e-10 * (1.0 + c))
           converged = 1;
       } else {
         mu *= 4.0;

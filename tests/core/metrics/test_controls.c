@@ -85,8 +85,25 @@ static void test_posture(void)
     L += m.body[i].a + m.body[i].b;
   double ang[7], e;
   memcpy(ang, o.comfort_rad, sizeof ang);
-  ad_control_posture(ang, &e, &m, ad_v3(1.5, 0, 0), &o);
+  AD_CHECK(ad_control_posture(ang, &e, &m, ad_v3(1.5, 0, 0), &o) == AD_OK);
   AD_CHECK_MSG(e >= 1.5 - L - 1e-9, "error %g, excess %g", e, 1.5 - L);
+  /* Every control of the library, with either arm: the posture settles
+   * (out of reach too: then the arm stretches towards it). */
+  AdControlTable *t = NULL;
+  AD_CHECK(ad_controls_read(&t, AD_SOURCE_DATADIR "/controls/compact-car.csv", NULL) == AD_OK);
+  for (int side = 0; t && side < 2; side++) {
+    AdControlOptions os = o;
+    os.side = side ? AD_SIDE_LEFT : AD_SIDE_RIGHT;
+    for (size_t i = 0; i < t->n; i++) {
+      AdControlDemand d;
+      AdError err;
+      AD_CHECK_MSG(ad_control_evaluate(&d, &m, &t->control[i], &os, NULL, NULL, NULL,
+                                       AD_SEX_MALE, 40, &err) == AD_OK,
+                   "%s, side %d: %s", t->control[i].name, side, err.message);
+      AD_CHECK(d.posture_error_m < 1e-4 || d.distance_m > 0.6);
+    }
+  }
+  ad_controls_free(t);
 }
 
 static void test_demand_virtual_work(void)
