@@ -220,6 +220,13 @@ int ad_cli_summary_write_json(const AdCliSummary *s, const char *cmd, const char
   text(b, "sex", s->opt.sex == AD_SEX_FEMALE ? "female" : "male");
   num(b, "age_years", s->opt.age_years);
   text(b, "side", s->opt.side == AD_SIDE_LEFT ? "left" : "right");
+  /* The workspace's origin: the static trial's shoulder centre, lab frame. */
+  json_builder_set_member_name(b, "shoulder_lab_m");
+  json_builder_begin_array(b);
+  json_builder_add_double_value(b, s->shoulder_lab.x);
+  json_builder_add_double_value(b, s->shoulder_lab.y);
+  json_builder_add_double_value(b, s->shoulder_lab.z);
+  json_builder_end_array(b);
   num(b, "speed_threshold_m_s", m->speed_threshold_m_s);
   json_builder_set_member_name(b, "phases");
   json_builder_begin_array(b);

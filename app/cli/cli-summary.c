@@ -59,6 +59,7 @@ int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a
     g_free(mom);
     return 1;
   }
+  s->shoulder_lab = in.shoulder;
   AdWorkspaceTrial wt = {a->hand_lab, a->valid, n, in.shoulder};
   AdHull *hull = NULL;
   s->have_workspace = ad_workspace_metrics(&s->workspace, &hull, &wt, 1, NULL) == AD_OK;

@@ -30,6 +30,7 @@ typedef struct {
   AdNormValue norm[AD_N_MOMENTS];       /* the norm in the peak's direction */
   AdControlTable *controls;    /* NULL without --controls */
   AdControlDemand *demand;     /* controls->n entries */
+  AdVec3 shoulder_lab;         /* m, lab frame: the workspace's origin */
   char norms_dir[4096];
   AdCliSummaryOptions opt;
 } AdCliSummary;

@@ -7,6 +7,7 @@
  *       [--cutoff HZ] [--smoother spline|butterworth] [--spline cubic|quintic]
  *       [--max-gap FRAMES] [--protocol FILE] --out torques.csv
  *       [--summary S.json [--controls FILE.csv] [--age YEARS] [--norms DIR]]
+ *       [--hand-load KG]
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
@@ -17,7 +18,8 @@
  * S.json (issue 13): the metrics of the trial (cli-summary-json.c) — phases,
  * reach speed, workspace, peak moments as % of the norm for --sex and
  * --age, and with --controls the car-control check. With --trial the
- * metrics' peaks are stored with the analysis too.
+ * metrics' peaks are stored with the analysis too. --hand-load: an object
+ * of that mass held at the hand end (its weight and inertia, ext_load.h).
  */
 #include "cli.h"
 #include "cli-db.h"
@@ -53,7 +55,8 @@ static void usage(FILE *f)
             "         [--trial ID]   also save the results with trial ID of the database\n"
             "         [--summary S.json]  also write the trial's metrics as JSON\n"
             "         [--controls FILE.csv] [--age YEARS] [--norms DIR]  car controls to check,\n"
-            "                        the patient's age and the normative tables for S.json\n"));
+            "                        the patient's age and the normative tables for S.json\n"
+            "         [--hand-load KG]  an object of that mass held in the hand\n"));
 }
 
 static int parse_double(const char *s, double *v)
@@ -148,6 +151,9 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       so.norms_dir = v;
     else if (strcmp(opt, "--age") == 0)
       ok = parse_double(v, &so.age_years) && so.age_years > 0 && so.age_years < 130;
+    else if (strcmp(opt, "--hand-load") == 0)
+      ok = parse_double(v, &o.hand_load.mass_kg) && o.hand_load.mass_kg >= 0 &&
+           o.hand_load.mass_kg <= 50;
     else if (strcmp(opt, "--mass") == 0)
       ok = parse_double(v, &mass) && mass > 0;
     else if (strcmp(opt, "--height") == 0)

@@ -128,6 +128,7 @@ def summary(tmp):
                                    float(x["hand_z_m"])]) for x in rows)
         close(s["reach_max_m"], reach, 2e-6, "reach max")
         check(s["workspace_volume_cm3"] > 0, "workspace volume")
+        check(all(abs(a - b) < 1e-9 for a, b in zip(s["shoulder_lab_m"], sh)), "shoulder_lab_m")
         # Peaks of the clinical moments and % of norm.
         for m in MOMENTS:
             col = [float(x[m + "_Nm"]) for x in rows]
@@ -201,6 +202,32 @@ def store(tmp, p):
     close(got.get("SPARC smoothness", (0, None))[1], s["sparc"], 1e-12, "stored SPARC")
 
 
+def hand_load(tmp, p):
+    """--hand-load KG reaches eq. 30: 0 kg changes nothing; 1 kg held forward
+    of the shoulder needs more shoulder flexion moment in every frame."""
+    base = ["analyse", "--markers", p("truth_dyn.trc"), "--static", p("truth_static.trc"),
+            "--mass", "65", "--height", "1.74", "--anthropometry", "paper"]
+    outs = {}
+    for kg in ["0", "1"]:
+        r = run(*base, "--out", p(f"load{kg}.csv"), "--hand-load", kg)
+        check(r.returncode == 0, "--hand-load " + kg + ": " + r.stderr)
+        outs[kg] = read_csv(p(f"load{kg}.csv"))
+    r = run(*base, "--out", p("plain.csv"))
+    plain = read_csv(p("plain.csv"))
+    check(all(a["T10y1"] == b["T10y1"] for a, b in zip(plain, outs["0"])), "0 kg = no load")
+    sh = shoulder_of(p("truth_static.trc"))
+    more = 0
+    for a, b in zip(plain, outs["1"]):
+        if a["valid"] != "1":
+            continue
+        d = float(b["shoulder_flexion_Nm"]) - float(a["shoulder_flexion_Nm"])
+        forward = float(a["hand_x_m"]) - sh[0]
+        more += d > 0 if forward > 0.05 else 1
+    check(more == sum(1 for a in plain if a["valid"] == "1"), "1 kg: more shoulder flexion moment")
+    r = run(*base, "--out", p("bad.csv"), "--hand-load", "-1")
+    check(r.returncode == 2 and "--hand-load" in r.stderr, "--hand-load -1: " + r.stderr)
+
+
 def errors(tmp, p):
     base = ["analyse", "--markers", p("truth_dyn.trc"), "--static", p("truth_static.trc"),
             "--mass", "65", "--height", "1.74", "--out", p("e.csv")]
@@ -225,6 +252,7 @@ def errors(tmp, p):
 with tempfile.TemporaryDirectory() as tmp:
     p = summary(tmp)
     store(tmp, p)
+    hand_load(tmp, p)
     errors(tmp, p)
 print(f"{checks} checks, {failures} failed")
 sys.exit(min(failures, 100))
