@@ -175,8 +175,8 @@ static void test_sparc_invariance(void)
       double s = ad_sparc(v, n, fs, 10.0, 0.05, 4, work);
       if (isnan(ref))
         ref = s;
-      AD_CHECK_REL(s, ref, 2e-2, 0);
-      AD_CHECK(s < -1.3 && s > -1.7); /* about −1.4 to −1.6 for minimum jerk */
+      AD_CHECK_REL(s, ref, 5e-3, 0);
+      AD_CHECK_MSG(s < -1.395 && s > -1.41, "%g", s); /* −1.400 to −1.406 for minimum jerk */
     }
   AD_CHECK(isnan(ad_sparc(v, 5, 100, 10, 0.05, 4, work)));
 }
