@@ -68,10 +68,13 @@ void ad_metrics_input_from_analysis(AdMetricsInput *in, double *moment_buf, cons
   in->angle = a->angle;
   /* The consistent path has analytic rates of the fitted angles; the raw
    * path has none (NaN): differences then. */
-  in->angle_rate = a->kin && a->kin->theta_d && n > 0 && isfinite(a->kin->theta_d[0]) &&
-                           a->valid[0]
-                       ? a->kin->theta_d
-                       : NULL;
+  in->angle_rate = NULL;
+  for (size_t f = 0; a->kin && a->kin->theta_d && f < n; f++)
+    if (a->valid[f]) {
+      if (isfinite(a->kin->theta_d[f * AD_N_JOINT_ANGLES]))
+        in->angle_rate = a->kin->theta_d;
+      break;
+    }
   in->moment = moment_buf;
   in->torque = a->torque;
   in->hand = a->hand_lab;
