@@ -202,6 +202,12 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     text(b, "limiting_joint", d->limiting >= 0 ? ad_moment_name(d->limiting) : NULL);
     /* ∞: the limiting moment was never produced in the trial. */
     boolean(b, "limiting_never_produced", d->limiting >= 0 && isinf(d->limiting_ratio));
+    json_builder_set_member_name(b, "never_produced");
+    json_builder_begin_array(b);
+    for (int k = 0; k < AD_N_MOMENTS; k++)
+      if (isinf(d->capacity_ratio[k]))
+        json_builder_add_string_value(b, ad_moment_name(k));
+    json_builder_end_array(b);
     boolean(b, "estimate", c->estimate);
     text(b, "source", c->source);
     json_builder_end_object(b);

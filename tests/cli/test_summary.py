@@ -153,7 +153,7 @@ def summary(tmp):
             for key in ["reachable", "margin_mm", "demand_Nm", "capacity_ratio", "limiting_joint"]:
                 check(key in c, c["name"] + " has " + key)
             check(c["reachable"] == (c["margin_mm"] >= 0), c["name"] + ": reachable ⇔ margin ≥ 0")
-            best, lim = -1.0, None
+            best, lim, never = -1.0, None, []
             for m in MOMENTS:
                 d = c["demand_Nm"][m]
                 if abs(d) < 0.05:
@@ -161,8 +161,12 @@ def summary(tmp):
                 col = [float(x[m + "_Nm"]) for x in rows]
                 cap = max(col) if d >= 0 else -min(col)
                 ratio = abs(d) / cap if cap >= 0.05 else math.inf
-                if ratio > best:
+                if math.isinf(ratio):
+                    never.append(m)
+                if ratio > best or (math.isinf(ratio) and math.isinf(best) and
+                                    abs(d) > abs(c["demand_Nm"][lim])):
                     best, lim = ratio, m
+            check(c["never_produced"] == never, f"{c['name']}: never produced {c['never_produced']}")
             check(c["limiting_joint"] == lim, f"{c['name']}: limiting {c['limiting_joint']} vs {lim}")
             if math.isinf(best):
                 check(c["capacity_ratio"] is None and c["limiting_never_produced"],

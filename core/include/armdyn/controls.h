@@ -46,7 +46,8 @@
  * capacity in the demand's direction (∞ when the patient never produced a
  * moment in that direction — less than min_demand_Nm, 0.05 N·m; NaN when
  * the demand itself is below 0.05 N·m, which is not counted); the limiting
- * joint is the moment of largest ratio.
+ * joint is the moment of largest ratio (among several ∞, the largest
+ * demand).
  */
 #ifndef ARMDYN_CONTROLS_H
 #define ARMDYN_CONTROLS_H

@@ -84,7 +84,11 @@ AdStatus ad_control_evaluate(AdControlDemand *out, const AdModel *m, const AdCon
     ad_norms_lookup(&nv, norms, k, d >= 0 ? 1 : -1, sex, age_years);
     out->percent_of_norm[k] = ad_norms_percent(d, &nv);
     double r = out->capacity_ratio[k];
-    if (!isnan(r) && (out->limiting < 0 || r > out->limiting_ratio)) {
+    /* Among moments never produced (∞), the largest demand limits. */
+    int worse = out->limiting < 0 || r > out->limiting_ratio ||
+                (isinf(r) && isinf(out->limiting_ratio) &&
+                 fabs(d) > fabs(out->demand_Nm[out->limiting]));
+    if (!isnan(r) && worse) {
       out->limiting = k;
       out->limiting_ratio = r;
     }

@@ -239,7 +239,7 @@ static double age_curve(const AdNormTable *t, int joint, double age, const AdNor
   }
   if (!lo && !hi)
     return 1.0;
-  *src = lo ? lo : hi;
+  *src = hi ? hi : lo; /* the point that carries the decline to this age */
   if (!lo)
     return hi->value;
   if (!hi || hi->age_y == lo->age_y)

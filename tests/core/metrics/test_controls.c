@@ -191,6 +191,11 @@ static void test_evaluate(void)
   AD_CHECK_ABS(d.margin_mm, -400.0, 1e-9);
   AD_CHECK(!d.reachable);
   AD_CHECK(d.limiting >= 0 && isinf(d.limiting_ratio));
+  int big = 0; /* all never produced: the largest demand limits */
+  for (int k = 1; k < 7; k++)
+    if (fabs(d.demand_Nm[k]) > fabs(d.demand_Nm[big]))
+      big = k;
+  AD_CHECK(d.limiting == big);
   /* No hull: margin unknown, not reachable. */
   ad_control_evaluate(&d, &m, &c, &o, NULL, NULL, NULL, AD_SEX_MALE, 40, NULL);
   AD_CHECK(isnan(d.margin_mm) && !d.reachable && d.limiting == -1);
