@@ -185,6 +185,19 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     boolean(b, "reachable", d->reachable);
     num(b, "margin_mm", d->margin_mm);
     num(b, "distance_m", d->distance_m);
+    /* The patient's reach in the control's direction (the workspace's
+     * 26 directions), beside the hull's verdict. */
+    int dir = -1;
+    double best = -2.0;
+    for (int k = 0; s->have_workspace && d->distance_m > 0 && k < AD_WS_N_DIRECTIONS; k++) {
+      double cosine = ad_v3_dot(s->workspace.direction[k], d->target_m) / d->distance_m;
+      if (cosine > best) {
+        best = cosine;
+        dir = k;
+      }
+    }
+    text(b, "direction", dir >= 0 ? ad_workspace_direction_name(dir) : NULL);
+    num(b, "reach_in_direction_m", dir >= 0 ? s->workspace.reach_m[dir] : (double)NAN);
     num(b, "posture_error_mm", d->posture_error_m * 1e3);
     double deg[AD_N_JOINT_ANGLES];
     for (int k = 0; k < AD_N_JOINT_ANGLES; k++)

@@ -153,6 +153,9 @@ def summary(tmp):
             for key in ["reachable", "margin_mm", "demand_Nm", "capacity_ratio", "limiting_joint"]:
                 check(key in c, c["name"] + " has " + key)
             check(c["reachable"] == (c["margin_mm"] >= 0), c["name"] + ": reachable ⇔ margin ≥ 0")
+            d = c["direction"]
+            check(d in s["reach_by_direction_m"], c["name"] + ": a direction")
+            check(c["reach_in_direction_m"] == s["reach_by_direction_m"][d], c["name"] + ": its reach")
             best, lim, never = -1.0, None, []
             for m in MOMENTS:
                 d = c["demand_Nm"][m]
