@@ -21,9 +21,21 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
   'cli/cmd-session.c', 'cli/cmd-backup.c', 'cli/cmd-check.c', 'cli/cmd-trial.c',
   'cli/cmd-audit.c')
 
+# video-tracking (adds media_dep: only the programs link libav*)
+cli_deps += [media_dep]
+cli_sources += files('cli/cmd-video.c')
+
 # results: plots through the GTK-free renderer
 cli_deps += [render_dep]
 cli_sources += files('cli/cmd-plot.c')
+
+# report: the printed report (ui/render/ad-report-doc.h)
+cli_deps += [report_render_dep]
+cli_sources += files('cli/cmd-report.c')
+
+# results (issue 13): analyse --summary S.json (json-glib; core stays GLib-free)
+cli_deps += [dependency('json-glib-1.0')]
+cli_sources += files('cli/cli-summary.c', 'cli/cli-summary-json.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -15,6 +15,8 @@ bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 # motion-analysis
 bench_targets += executable('bench-motion', 'bench_motion.c',
   include_directories: test_inc, dependencies: core_dep)
+bench_targets += executable('bench-kinematics-matrix', 'bench_kinematics_matrix.c',
+  include_directories: test_inc, dependencies: core_dep)
 
 # database
 bench_targets += executable('bench-db', 'bench_db.c',
@@ -35,5 +37,8 @@ bench_targets += bench_app_startup
 bench_targets += executable('bench-render', 'bench_render.c', dependencies: render_dep)
 
 if bench_targets.length() > 0
+# results (issue 13): metrics of a 10 s trial
+bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep)
+
   alias_target('benchmarks', bench_targets)
 endif
