@@ -21,6 +21,10 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
   'cli/cmd-session.c', 'cli/cmd-backup.c', 'cli/cmd-check.c', 'cli/cmd-trial.c',
   'cli/cmd-audit.c')
 
+# video-tracking (adds media_dep: only the programs link libav*)
+cli_deps += [media_dep]
+cli_sources += files('cli/cmd-video.c')
+
 # results: plots through the GTK-free renderer
 cli_deps += [render_dep]
 cli_sources += files('cli/cmd-plot.c')

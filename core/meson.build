@@ -12,6 +12,7 @@ subdir('src/dynamics')      # Euler parameters, the arm model, eq. 30
 subdir('src/anthropometry') # segment masses, CoM, inertia
 subdir('src/calibrate')     # DLT camera calibration
 subdir('src/reconstruct')   # 3D points from >= 2 views
+subdir('src/track')         # marker blobs, tracking, camera sync
 subdir('src/smooth')        # gap filling, splines, Butterworth
 subdir('src/pose')          # segment poses from markers, anatomical frames
 subdir('src/kinematics')    # q, qd, qdd for eq. 30 (raw and consistent)
@@ -28,3 +29,7 @@ core_dep = declare_dependency(
   link_with: core_lib,
   include_directories: core_inc,
   dependencies: [m_dep, lapacke_dep, lapack_dep, qhull_dep])
+
+# video-tracking: core/src/media, its own library (media_dep) so that only
+# the programs and tests that read video link libav*.
+subdir('src/media')

@@ -28,6 +28,8 @@ ui_sources = files(
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
   'shell/ad-worker-bar.c',
+  'widgets/ad-frame-source.c',  # where a video view's pictures come from
+  'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
 )
 
 # results: the plot widget and the Results screen

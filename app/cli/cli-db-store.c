@@ -19,51 +19,7 @@
 gint64 ad_cli_db_camera(AdDb *db, gint64 session_id, int index, const char *label,
                          GError **error)
 {
-  GPtrArray *cams = ad_camera_list(db, session_id, error);
-  if (!cams)
-    return 0;
-  gint64 id = 0;
-  for (guint i = 0; i < cams->len; i++)
-    if (((AdCamera *)cams->pdata[i])->camera_index == index)
-      id = ((AdCamera *)cams->pdata[i])->id;
-  g_ptr_array_unref(cams);
-  if (id)
-    return id;
-  g_autoptr(AdCamera) c = ad_camera_new();
-  c->session_id = session_id;
-  c->camera_index = index;
-  c->label = g_path_get_basename(label);
-  return ad_camera_add(db, c, error);
-}
-
-/* The cube definition named after its file, stored on first use. */
-static gint64 cube_for(AdDb *db, const char *cube_path, const AdPointTable *cube, GError **error)
-{
-  GError *local = NULL;
-  AdCubeDefinition *known = ad_cube_definition_get_by_name(db, cube_path, &local);
-  if (known) {
-    gint64 id = known->id;
-    ad_cube_definition_free(known);
-    return id;
-  }
-  if (!g_error_matches(local, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND)) {
-    g_propagate_error(error, local);
-    return 0;
-  }
-  g_clear_error(&local);
-  g_autoptr(AdCubeDefinition) c = ad_cube_definition_new(cube_path);
-  for (size_t i = 0; i < cube->n; i++)
-    ad_cube_definition_add_point(c, (int)i, cube->ids[i], cube->xyz[3 * i], cube->xyz[3 * i + 1],
-                                 cube->xyz[3 * i + 2]);
-  return ad_cube_definition_add(db, c, error);
-}
-
-static gboolean has_distortion(const AdDltCamera *cam)
-{
-  for (int k = 0; k < 5; k++)
-    if (cam->dist[k] != 0.0)
-      return TRUE;
-  return FALSE;
+  return ad_camera_ensure(db, session_id, index, label, 0, 0, error);
 }
 
 int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint64 session_id,
@@ -77,41 +33,12 @@ int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint6
   GError *err = NULL;
   size_t nv = calib->n_cameras;
   gint64 ids[AD_CALIB_MAX_CAMERAS] = {0};
-  AdSession *s = ad_session_get(db, session_id, &err);
-  gboolean ok = s != NULL;
-  ad_session_free(s);
-  if (ok)
-    ok = ad_db_transaction_begin(db, &err);
-  if (ok) {
-    gint64 cube_id = cube_for(db, cube_path, cube, &err);
-    ok = cube_id > 0;
-    for (size_t c = 0; ok && c < nv; c++) {
-      g_autoptr(AdCalibration) k = ad_calibration_new();
-      k->camera_id = ad_cli_db_camera(db, session_id, (int)c, calib->view[c], &err);
-      ok = k->camera_id > 0;
-      if (!ok)
-        break;
-      k->cube_id = cube_id;
-      k->image_path = g_strdup(calib->view[c]);
-      const AdDltCamera *cam = &calib->cameras[c];
-      k->n_params = has_distortion(cam) ? 16 : 11;
-      memcpy(k->dlt, cam->L, sizeof cam->L);
-      memcpy(k->dlt + 11, cam->dist, sizeof cam->dist);
-      k->rms_residual_px = calib->rms_px[c];
-      k->error_3d_mm = isfinite(calib->rms_3d_m) ? 1e3 * calib->rms_3d_m : (double)NAN;
-      k->points = g_array_new(FALSE, FALSE, sizeof(AdCalibrationPoint));
-      for (size_t i = 0; i < cube->n; i++) {
-        const double *uv = &uv_all[(i * nv + c) * 2];
-        if (!isfinite(uv[0]) || !isfinite(uv[1]))
-          continue; /* not clicked in this view, or excluded */
-        AdCalibrationPoint p = {(int)i, uv[0], uv[1], res_all[i * nv + c], FALSE};
-        g_array_append_val(k->points, p);
-      }
-      ids[c] = ad_calibration_add(db, k, &err);
-      ok = ids[c] > 0;
-    }
-    ok = ad_db_transaction_end(db, ok, &err);
-  }
+  AdCalibrationSource src[AD_CALIB_MAX_CAMERAS];
+  for (size_t c = 0; c < nv; c++)
+    src[c] = (AdCalibrationSource){calib->view[c], calib->view[c], -1, 0, 0};
+  gboolean ok = ad_session_save_calibration(db, session_id, calib, cube_path,
+                                            (const char *const *)cube->ids, cube->xyz, cube->n,
+                                            uv_all, res_all, NULL, src, ids, &err);
   int rc = 0;
   if (!ok) {
     rc = ad_cli_db_fail(command, db, NULL, err);
@@ -189,22 +116,6 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
       v[i] = a->valid[i] ? a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] : (double)NAN;
     ad_analysis_record_add_series(r, angles[j], "rad", t0, rate, v, n);
   }
-  /* The clinical net joint moments (joint_moments.h), as the Results
-   * screen and the report show them (ui/render/ad-arm-plots.c). */
-  static const char *const moments[7] = {
-    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
-    "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
-    "wrist_radial_dev_moment"};
-  for (int j = 0; j < 7; j++) {
-    for (size_t i = 0; i < n; i++) {
-      const AdJointMoments *mo = &a->moments[i];
-      double m[7] = {mo->shoulder_flexion, mo->shoulder_abduction, mo->shoulder_int_rotation,
-                     mo->elbow_flexion, mo->elbow_pronation, mo->wrist_flexion,
-                     mo->wrist_radial_dev};
-      v[i] = a->valid[i] ? m[j] : (double)NAN;
-    }
-    ad_analysis_record_add_series(r, moments[j], "N.m", t0, rate, v, n);
-  }
   for (size_t i = 0; i < n; i++)
     v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
   ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);
@@ -218,13 +129,33 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   }
   ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
-  for (guint i = 0; extra_peaks && i < extra_peaks->len; i++) {
-    const AdCliPeak *p = &g_array_index(extra_peaks, AdCliPeak, i);
-    ad_analysis_record_add_peak(r, p->name, p->unit, p->value, p->at_s);
+  /* report: the clinical moments (joint_moments.h, the series names of
+   * ui/render/ad-arm-plots.c) with their peaks, the frames eq. 30 flagged,
+   * the effective smoothing cut-off and the subject model (then the
+   * shoulder centre in the lab frame), so that the report can give % of
+   * norm and evaluate car controls from the store alone. */
+  static const char *const moments[7] = {
+    "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
+    "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
+    "wrist_radial_dev_moment"};
+  double *mom = g_new(double, 7 * (n ? n : 1));
+  for (size_t i = 0; i < n; i++) {
+    const AdJointMoments *jm = &a->moments[i];
+    const double row[7] = {jm->shoulder_flexion, jm->shoulder_abduction, jm->shoulder_int_rotation,
+                           jm->elbow_flexion, jm->elbow_pronation, jm->wrist_flexion,
+                           jm->wrist_radial_dev};
+    for (int k = 0; k < 7; k++)
+      mom[i * 7 + (size_t)k] = a->valid[i] ? row[k] : (double)NAN;
   }
-  /* report: the frames eq. 30 flagged, and the subject model (then the
-   * shoulder centre in the lab frame), so that the report can evaluate
-   * the car controls from the store alone (ui/render/ad-report-norms.c). */
+  for (int k = 0; k < 7; k++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = mom[i * 7 + (size_t)k];
+    ad_analysis_record_add_series(r, moments[k], "N.m", t0, rate, v, n);
+    gchar *peak = g_strdup_printf("peak %s", moments[k]);
+    add_peak(r, a, mom + k, 7, peak, "N.m");
+    g_free(peak);
+  }
+  g_free(mom);
   for (size_t i = 0; i < n; i++)
     v[i] = a->near_singular[i] ? 1.0 : 0.0;
   ad_analysis_record_add_series(r, "near_singular", "1", t0, rate, v, n);
@@ -246,6 +177,12 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
                          sho.z);
   g_free(r->parameters);
   r->parameters = g_string_free(model, FALSE);
+  /* results (issue 13): the metrics' own figures (movement time, SPARC,
+   * workspace…; cli-summary.c), beside the peaks above. */
+  for (guint i = 0; extra_peaks && i < extra_peaks->len; i++) {
+    const AdCliPeak *p = &g_array_index(extra_peaks, AdCliPeak, i);
+    ad_analysis_record_add_peak(r, p->name, p->unit, p->value, p->at_s);
+  }
   g_free(v);
   gint64 id = ad_analysis_add(db, r, &err);
   int rc = 0;

@@ -185,6 +185,19 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     boolean(b, "reachable", d->reachable);
     num(b, "margin_mm", d->margin_mm);
     num(b, "distance_m", d->distance_m);
+    /* The patient's reach in the control's direction (the workspace's
+     * 26 directions), beside the hull's verdict. */
+    int dir = -1;
+    double best = -2.0;
+    for (int k = 0; s->have_workspace && d->distance_m > 0 && k < AD_WS_N_DIRECTIONS; k++) {
+      double cosine = ad_v3_dot(s->workspace.direction[k], d->target_m) / d->distance_m;
+      if (cosine > best) {
+        best = cosine;
+        dir = k;
+      }
+    }
+    text(b, "direction", dir >= 0 ? ad_workspace_direction_name(dir) : NULL);
+    num(b, "reach_in_direction_m", dir >= 0 ? s->workspace.reach_m[dir] : (double)NAN);
     num(b, "posture_error_mm", d->posture_error_m * 1e3);
     double deg[AD_N_JOINT_ANGLES];
     for (int k = 0; k < AD_N_JOINT_ANGLES; k++)
@@ -202,6 +215,12 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     text(b, "limiting_joint", d->limiting >= 0 ? ad_moment_name(d->limiting) : NULL);
     /* ∞: the limiting moment was never produced in the trial. */
     boolean(b, "limiting_never_produced", d->limiting >= 0 && isinf(d->limiting_ratio));
+    json_builder_set_member_name(b, "never_produced");
+    json_builder_begin_array(b);
+    for (int k = 0; k < AD_N_MOMENTS; k++)
+      if (isinf(d->capacity_ratio[k]))
+        json_builder_add_string_value(b, ad_moment_name(k));
+    json_builder_end_array(b);
     boolean(b, "estimate", c->estimate);
     text(b, "source", c->source);
     json_builder_end_object(b);
@@ -220,6 +239,13 @@ int ad_cli_summary_write_json(const AdCliSummary *s, const char *cmd, const char
   text(b, "sex", s->opt.sex == AD_SEX_FEMALE ? "female" : "male");
   num(b, "age_years", s->opt.age_years);
   text(b, "side", s->opt.side == AD_SIDE_LEFT ? "left" : "right");
+  /* The workspace's origin: the static trial's shoulder centre, lab frame. */
+  json_builder_set_member_name(b, "shoulder_lab_m");
+  json_builder_begin_array(b);
+  json_builder_add_double_value(b, s->shoulder_lab.x);
+  json_builder_add_double_value(b, s->shoulder_lab.y);
+  json_builder_add_double_value(b, s->shoulder_lab.z);
+  json_builder_end_array(b);
   num(b, "speed_threshold_m_s", m->speed_threshold_m_s);
   json_builder_set_member_name(b, "phases");
   json_builder_begin_array(b);

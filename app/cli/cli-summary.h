@@ -30,6 +30,7 @@ typedef struct {
   AdNormValue norm[AD_N_MOMENTS];       /* the norm in the peak's direction */
   AdControlTable *controls;    /* NULL without --controls */
   AdControlDemand *demand;     /* controls->n entries */
+  AdVec3 shoulder_lab;         /* m, lab frame: the workspace's origin */
   char norms_dir[4096];
   AdCliSummaryOptions opt;
 } AdCliSummary;
@@ -52,9 +53,10 @@ typedef struct {
   double at_s;
 } AdCliPeak;
 
-/* The summary's rows for the store (ad_analysis_record_add_peak): each
- * clinical moment's peak (and its % of norm when a norm exists), the
- * reach figures and the workspace. Returns a new GArray of AdCliPeak. */
+/* The summary's rows for the store (ad_analysis_record_add_peak): the
+ * reach figures (movement time, time to peak, speed peaks, SPARC) and the
+ * workspace (volume, reach); the moments' peaks are stored by the
+ * analysis itself. Returns a new GArray of AdCliPeak. */
 GArray *ad_cli_summary_peaks(const AdCliSummary *s);
 
 #endif

@@ -44,6 +44,9 @@ static const AdCliCommand commands[] = {
   /* results */
   {"plot", ad_cli_plot, N_("plot angles, moments, hand speed or workspace of an analysis")},
 
+  /* video-tracking */
+  {"video", ad_cli_video, N_("what a video file holds, and one frame of it as an image")},
+
 };
 
 static void usage(FILE *out)

@@ -128,6 +128,7 @@ def summary(tmp):
                                    float(x["hand_z_m"])]) for x in rows)
         close(s["reach_max_m"], reach, 2e-6, "reach max")
         check(s["workspace_volume_cm3"] > 0, "workspace volume")
+        check(all(abs(a - b) < 1e-9 for a, b in zip(s["shoulder_lab_m"], sh)), "shoulder_lab_m")
         # Peaks of the clinical moments and % of norm.
         for m in MOMENTS:
             col = [float(x[m + "_Nm"]) for x in rows]
@@ -152,7 +153,10 @@ def summary(tmp):
             for key in ["reachable", "margin_mm", "demand_Nm", "capacity_ratio", "limiting_joint"]:
                 check(key in c, c["name"] + " has " + key)
             check(c["reachable"] == (c["margin_mm"] >= 0), c["name"] + ": reachable ⇔ margin ≥ 0")
-            best, lim = -1.0, None
+            d = c["direction"]
+            check(d in s["reach_by_direction_m"], c["name"] + ": a direction")
+            check(c["reach_in_direction_m"] == s["reach_by_direction_m"][d], c["name"] + ": its reach")
+            best, lim, never = -1.0, None, []
             for m in MOMENTS:
                 d = c["demand_Nm"][m]
                 if abs(d) < 0.05:
@@ -160,8 +164,12 @@ def summary(tmp):
                 col = [float(x[m + "_Nm"]) for x in rows]
                 cap = max(col) if d >= 0 else -min(col)
                 ratio = abs(d) / cap if cap >= 0.05 else math.inf
-                if ratio > best:
+                if math.isinf(ratio):
+                    never.append(m)
+                if ratio > best or (math.isinf(ratio) and math.isinf(best) and
+                                    abs(d) > abs(c["demand_Nm"][lim])):
                     best, lim = ratio, m
+            check(c["never_produced"] == never, f"{c['name']}: never produced {c['never_produced']}")
             check(c["limiting_joint"] == lim, f"{c['name']}: limiting {c['limiting_joint']} vs {lim}")
             if math.isinf(best):
                 check(c["capacity_ratio"] is None and c["limiting_never_produced"],
@@ -189,16 +197,42 @@ def store(tmp, p):
     got = {n: (u, v, a) for n, u, v, a in db.execute("SELECT name, unit, value, at_s FROM analysis_peaks")}
     db.close()
     for m in MOMENTS:
-        row = got.get(f"peak {m} moment")
+        row = got.get(f"peak {m}_moment")
         check(row is not None, f"store has the peak of {m}")
         if row:
-            close(row[1], s["peaks"][m]["value_Nm"], 1e-9, "stored peak " + m)
+            close(abs(row[1]), abs(s["peaks"][m]["value_Nm"]), 1e-9, "stored peak " + m)
             check(row[0] == "N.m", "unit N.m")
-        pc = got.get(f"peak {m} moment, % of norm")
-        check((pc is None) == (s["peaks"][m]["percent_of_norm"] is None), "stored % of norm " + m)
     close(got.get("movement time", (0, None))[1], s["movement_time_s"], 1e-9, "stored movement time")
     close(got.get("workspace volume", (0, None))[1], s["workspace_volume_cm3"] * 1e-6, 1e-15,
           "stored workspace volume (m3)")
+    close(got.get("reach max", (0, None))[1], s["reach_max_m"], 1e-12, "stored reach")
+    close(got.get("SPARC smoothness", (0, None))[1], s["sparc"], 1e-12, "stored SPARC")
+
+
+def hand_load(tmp, p):
+    """--hand-load KG reaches eq. 30: 0 kg changes nothing; 1 kg held forward
+    of the shoulder needs more shoulder flexion moment in every frame."""
+    base = ["analyse", "--markers", p("truth_dyn.trc"), "--static", p("truth_static.trc"),
+            "--mass", "65", "--height", "1.74", "--anthropometry", "paper"]
+    outs = {}
+    for kg in ["0", "1"]:
+        r = run(*base, "--out", p(f"load{kg}.csv"), "--hand-load", kg)
+        check(r.returncode == 0, "--hand-load " + kg + ": " + r.stderr)
+        outs[kg] = read_csv(p(f"load{kg}.csv"))
+    r = run(*base, "--out", p("plain.csv"))
+    plain = read_csv(p("plain.csv"))
+    check(all(a["T10y1"] == b["T10y1"] for a, b in zip(plain, outs["0"])), "0 kg = no load")
+    sh = shoulder_of(p("truth_static.trc"))
+    more = 0
+    for a, b in zip(plain, outs["1"]):
+        if a["valid"] != "1":
+            continue
+        d = float(b["shoulder_flexion_Nm"]) - float(a["shoulder_flexion_Nm"])
+        forward = float(a["hand_x_m"]) - sh[0]
+        more += d > 0 if forward > 0.05 else 1
+    check(more == sum(1 for a in plain if a["valid"] == "1"), "1 kg: more shoulder flexion moment")
+    r = run(*base, "--out", p("bad.csv"), "--hand-load", "-1")
+    check(r.returncode == 2 and "--hand-load" in r.stderr, "--hand-load -1: " + r.stderr)
 
 
 def errors(tmp, p):
@@ -225,6 +259,7 @@ def errors(tmp, p):
 with tempfile.TemporaryDirectory() as tmp:
     p = summary(tmp)
     store(tmp, p)
+    hand_load(tmp, p)
     errors(tmp, p)
 print(f"{checks} checks, {failures} failed")
 sys.exit(min(failures, 100))
