@@ -52,10 +52,10 @@ ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep, render_dep],
+  dependencies: [gtk_dep, db_dep, render_dep, report_render_dep],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
   include_directories: include_directories('.', 'shell', 'widgets', 'results'),
-  dependencies: [gtk_dep, db_dep, render_dep])
+  dependencies: [gtk_dep, db_dep, render_dep, report_render_dep])

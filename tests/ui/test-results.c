@@ -272,6 +272,20 @@ static void test_results(void)
     AD_CHECK_MSG(g_strcmp0(vs, want_s) == 0, "%s", vs);
   }
 
+  /* The movement phase of 0.8 sin(πt/2) m/s: above 5 % of its peak from
+   * t = (2/π) asin(0.05) to 2 − that (metrics.h's threshold). */
+  const AdPlot *sp = ad_plot_view_get_plot(speed);
+  AD_CHECK(sp->n_phases == 1);
+  if (sp->n_phases == 1) {
+    double t_on = 2 / G_PI * asin(0.05);
+    AD_CHECK_ABS(sp->phases[0].t_start_s, t_on, 2e-3);
+    AD_CHECK_ABS(sp->phases[0].t_end_s, 2 - t_on, 2e-3);
+  }
+  /* No subject model stored with these analyses: no car control, and the
+   * table says why instead. */
+  GtkWidget *ctl = find_typed(screen, GTK_TYPE_TREE_VIEW, _("Car controls"));
+  AD_CHECK(ctl != NULL && !gtk_widget_get_mapped(ctl));
+
   /* A click on the legend entry of elbow flexion toggles it off and on. */
   const AdPlotLayout *l = ad_plot_view_get_layout(moments);
   AD_CHECK(l->n_legend == 7);

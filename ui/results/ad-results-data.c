@@ -7,6 +7,8 @@
 #include "ad-results-data.h"
 
 #include "ad-format.h"
+#include "ad-report-norms.h"
+#include "armdyn/metrics.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -161,6 +163,15 @@ AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnaly
     for (gsize j = 0; j < n; j++)
       for (int i = 0; i < 3; i++)
         xyz[3 * j + (gsize)i] = c[i]->samples[j] * q[i].series_scale;
+    /* From the shoulder when the analysis holds its subject model. */
+    double sh[3];
+    if (ad_report_shoulder_lab(r, sh)) {
+      for (gsize j = 0; j < n; j++)
+        for (int i = 0; i < 3; i++)
+          xyz[3 * j + (gsize)i] -= sh[i] * q[i].series_scale;
+      ws.show_shoulder = TRUE;
+      ad_plot_view_set_workspace_words(v, &ws);
+    }
     ad_plot_view_add_path(v, _("Hand path"), c[0]->t0_s, c[0]->rate_hz, xyz, n, AD_COLOR_BLUE,
                           AD_LINE_SOLID);
     ad_plot_view_set_hull(v, xyz, n);
@@ -169,6 +180,13 @@ AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnaly
   }
   ad_plot_view_set_workspace_mode(v, FALSE);
   set_labels(v, k);
+  double t0[AD_METRICS_MAX_PHASES], t1[AD_METRICS_MAX_PHASES];
+  gsize np = ad_results_phases(r, t0, t1, AD_METRICS_MAX_PHASES);
+  for (gsize i = 0; i < np; i++) {
+    /* TRANSLATORS: a movement phase found from the hand speed; %d counts from 1 */
+    g_autofree char *label = g_strdup_printf(_("Movement %d"), (int)i + 1);
+    ad_plot_view_add_phase(v, label, t0[i], t1[i]);
+  }
   for (gsize i = 0; i < nq; i++) {
     const AdSeries *s = ad_results_series(r, q[i].series);
     if (!s)
@@ -240,10 +258,29 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r)
       AdResultsPeak p = {.percent_of_norm = NAN};
       if (!ad_results_series_peak(r, q[i].series, q[i].series_scale, &p.value, &p.at_s))
         continue;
+      p.series = q[i].series;
       p.quantity = g_strdup(ad_arm_label(&q[i]));
       p.unit = kinds[j] == AD_ARM_PLOT_SPEED ? "m/s" : "N·m";
       g_array_append_val(out, p);
     }
   }
   return out;
+}
+
+gsize ad_results_phases(const AdAnalysisRecord *r, double *start_s, double *end_s, gsize cap)
+{
+  const AdSeries *s = ad_results_series(r, "hand_speed");
+  if (!s || s->n_samples < 2)
+    return 0;
+  double *t = g_new(double, s->n_samples);
+  for (gsize i = 0; i < s->n_samples; i++)
+    t[i] = s->t0_s + (double)i / s->rate_hz;
+  AdPhaseMetrics ph[AD_METRICS_MAX_PHASES];
+  AdMetricsOptions opt = ad_metrics_default_options();
+  gsize n = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, t, s->samples, s->n_samples, &opt);
+  g_free(t);
+  n = MIN(n, cap);
+  for (gsize i = 0; i < n; i++)
+    start_s[i] = ph[i].start_s, end_s[i] = ph[i].end_s;
+  return n;
 }

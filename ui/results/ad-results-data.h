@@ -45,6 +45,7 @@ void ad_results_fill_compare(AdPlotView *v, AdArmPlotKind k, const AdArmQuantity
 
 /* A row of the peak table: the largest |value| of a quantity. */
 typedef struct {
+  const char *series; /* stored series name, static */
   char *quantity;   /* translated label */
   double value;     /* display unit */
   double at_s;      /* s */
@@ -61,6 +62,11 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r);
  * finite sample. */
 gboolean ad_results_series_peak(const AdAnalysisRecord *r, const char *name, double scale,
                                 double *value, double *at_s);
+
+/* Movement phases found in the hand speed (core metrics.h: threshold
+ * 5 % of the peak speed, at least 0.02 m/s): up to cap (start, end)
+ * times, s; returns how many. */
+gsize ad_results_phases(const AdAnalysisRecord *r, double *start_s, double *end_s, gsize cap);
 
 G_END_DECLS
 

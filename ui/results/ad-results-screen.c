@@ -9,6 +9,9 @@
 #include "ad-results-data.h"
 #include "ad-results-tables.h"
 
+#include "ad-report-format.h"
+#include "ad-report-norms.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 
@@ -31,6 +34,8 @@ struct _AdResultsScreen {
   GPtrArray *trials;        /* of AdResultsTrial*: this session's */
   GPtrArray *patient_trials;/* of AdResultsTrial*: every session's, loaded on demand */
   gint64 trial_id;
+  AdSex sex;                /* the patient's, for the norms */
+  int age_years;            /* at the session, < 0 unknown */
   double cursor_t_s;
   gboolean filling;         /* the trial list is being refilled */
 };
@@ -102,7 +107,7 @@ gboolean ad_results_screen_show_trial(AdResultsScreen *self, gint64 trial_id)
     gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->trial_combo), id);
     for (int p = 0; p < N_PLOTS; p++)
       ad_results_fill_plot(self->plot[p], plot_kind[p], t->rec);
-    ad_results_tables_fill(&self->tables, t->rec);
+    ad_results_tables_fill(&self->tables, t->rec, self->sex, self->age_years);
     refresh_compare(self);
     g_object_notify_by_pspec(G_OBJECT(self), props[PROP_TRIAL_ID]);
   }
@@ -161,6 +166,25 @@ static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError *
   self->filling = FALSE;
   gboolean any = self->trials->len > 0;
   gtk_stack_set_visible_child_name(self->stack, any ? "results" : "empty");
+  /* The patient (norms by sex and age) and the session's car controls
+   * (what the arm produced in every analysed trial against what each
+   * control needs: ad-report-norms.c through core controls.h). */
+  g_autoptr(AdSession) session = ad_session_get(db, session_id, NULL);
+  g_autoptr(AdPatient) patient = session ? ad_patient_get(db, session->patient_id, NULL) : NULL;
+  self->sex = patient ? patient->sex : AD_SEX_MALE;
+  self->age_years = patient && session ? ad_report_age_years(patient->birth_date, session->date)
+                                       : -1;
+  if (any) {
+    g_autoptr(GError) model_error = NULL;
+    g_autoptr(AdReportModel) model = ad_report_model_load(db, session_id, NULL, 0, &model_error);
+    const char *why = NULL;
+    g_autofree gchar *library = NULL;
+    GPtrArray *controls = model ? ad_report_controls_evaluate(model, &library, &why) : NULL;
+    ad_results_tables_fill_controls(&self->tables, controls,
+                                    model ? why : model_error->message);
+    if (controls)
+      g_ptr_array_unref(controls);
+  }
   if (any)
     ad_results_screen_show_trial(
         self, ((AdResultsTrial *)g_ptr_array_index(self->trials, 0))->trial_id);

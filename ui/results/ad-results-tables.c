@@ -7,6 +7,7 @@
 #include "ad-results-tables.h"
 
 #include "ad-format.h"
+#include "ad-report-norms.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -27,8 +28,11 @@ static GtkWidget *table(GtkListStore *store, const char *name, const char *const
     GtkTreeViewColumn *col =
         gtk_tree_view_column_new_with_attributes(_(titles[c]), r, "text", c, NULL);
     gtk_tree_view_column_set_expand(col, c == 0 || c == n - 1);
+    if (c == n - 1) /* long sources: cut, whole in the tooltip */
+      g_object_set(r, "ellipsize", PANGO_ELLIPSIZE_END, NULL);
     gtk_tree_view_append_column(GTK_TREE_VIEW(view), col);
   }
+  gtk_tree_view_set_tooltip_column(GTK_TREE_VIEW(view), n - 1);
   atk_object_set_name(gtk_widget_get_accessible(view), name);
   GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(scroll), GTK_SHADOW_IN);
@@ -75,6 +79,7 @@ void ad_results_tables_init(AdResultsTables *t)
       _("No car control has been assessed for this trial. Controls are checked against the "
         "workspace and the strength measured when the analysis is given a vehicle's "
         "controls."));
+  t->control_none = GTK_LABEL(none);
   gtk_label_set_line_wrap(GTK_LABEL(none), TRUE);
   gtk_label_set_xalign(GTK_LABEL(none), 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
@@ -133,22 +138,28 @@ static char *format_time(double t_s)
   return g_strdup_printf(_("%.2f s"), t_s);
 }
 
-void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r)
+void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex sex,
+                            int age_years)
 {
-  ad_results_tables_clear(t);
+  gtk_list_store_clear(t->peaks);
   g_autoptr(GArray) peaks = ad_results_peaks(r);
   for (guint i = 0; i < peaks->len; i++) {
     const AdResultsPeak *p = &g_array_index(peaks, AdResultsPeak, i);
     g_autofree char *value = format_value(p->value, p->unit);
     g_autofree char *at = format_time(p->at_s);
+    AdReportNorm norm = {.found = FALSE, .percent = NAN, .reason = NULL};
+    if (g_strcmp0(p->unit, "N·m") == 0) {
+      g_autofree char *name = g_strdup_printf("peak %s", p->series);
+      ad_report_norm_for_peak(&norm, name, p->value, sex, age_years);
+    }
     /* TRANSLATORS: a percentage of the normative strength */
-    g_autofree char *pct = isfinite(p->percent_of_norm)
-                               ? g_strdup_printf(_("%.0f %%"), p->percent_of_norm)
+    g_autofree char *pct = norm.found && isfinite(norm.percent)
+                               ? g_strdup_printf(_("%.0f %%"), norm.percent)
                                : g_strdup("—");
+    const char *source = norm.found ? norm.source : norm.reason ? norm.reason : _("no norm");
     gtk_list_store_insert_with_values(t->peaks, NULL, -1, PEAK_QUANTITY, p->quantity,
                                       PEAK_VALUE, value, PEAK_TIME, at, PEAK_PERCENT, pct,
-                                      PEAK_SOURCE,
-                                      p->norm_source ? p->norm_source : _("no norm"), -1);
+                                      PEAK_SOURCE, source, -1);
   }
 }
 
@@ -172,4 +183,38 @@ void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,
     gtk_list_store_insert_with_values(t->compare, NULL, -1, CMP_SESSION, date, CMP_TRIAL,
                                       tr->label, CMP_PEAK, value, CMP_TIME, when, -1);
   }
+}
+
+void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, const char *why)
+{
+  gtk_list_store_clear(t->controls);
+  if (!controls || controls->len == 0) {
+    gtk_label_set_text(t->control_none,
+                       why ? why : _("No car control has been assessed for this session."));
+    gtk_stack_set_visible_child_name(t->control_stack, "none");
+    return;
+  }
+  for (guint i = 0; i < controls->len; i++) {
+    const AdReportControl *c = g_ptr_array_index(controls, i);
+    /* Symbol and word: never colour alone. */
+    const char *reach = c->reachable ? _("● reachable") : _("✕ out of reach");
+    /* TRANSLATORS: distance of a control inside (+) or outside (−) the workspace */
+    g_autofree char *margin = isfinite(c->margin_mm) ? g_strdup_printf(_("%+.0f mm"), c->margin_mm)
+                                                     : g_strdup("—");
+    g_autofree char *ratio = NULL;
+    if (c->failed)
+      ratio = g_strdup(_("posture not found"));
+    else if (isinf(c->ratio))
+      ratio = g_strdup(_("never produced"));
+    else if (isfinite(c->ratio))
+      /* TRANSLATORS: demand as a percentage of the capacity the patient showed */
+      ratio = g_strdup_printf(_("%.0f %%"), 100 * c->ratio);
+    else
+      ratio = g_strdup("—");
+    const char *limit = c->limiting >= 0 ? ad_report_moment_label(c->limiting) : "—";
+    gtk_list_store_insert_with_values(t->controls, NULL, -1, CTL_NAME, c->label, CTL_REACH,
+                                      reach, CTL_MARGIN, margin, CTL_RATIO, ratio, CTL_LIMIT,
+                                      limit, -1);
+  }
+  gtk_stack_set_visible_child_name(t->control_stack, "table");
 }

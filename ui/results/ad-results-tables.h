@@ -18,6 +18,7 @@ typedef struct {
   GtkListStore *compare;
   GtkWidget *peak_widget, *control_widget, *compare_widget;
   GtkStack *control_stack; /* "none" | "table" */
+  GtkLabel *control_none;   /* why there is no table */
 } AdResultsTables;
 
 void ad_results_tables_init(AdResultsTables *t);
@@ -25,8 +26,13 @@ GtkWidget *ad_results_tables_peak_widget(AdResultsTables *t);
 GtkWidget *ad_results_tables_control_widget(AdResultsTables *t);
 GtkWidget *ad_results_tables_compare_widget(AdResultsTables *t);
 void ad_results_tables_clear(AdResultsTables *t);
-/* The peak and car-control tables of one analysis. */
-void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r);
+/* The peak table of one analysis, with % of norm for a patient of sex
+ * and age (years, < 0 unknown). */
+void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex sex,
+                            int age_years);
+/* The car-control table: controls (of AdReportControl*, ad-report-norms.h),
+ * or NULL with `why` (translated) shown instead. */
+void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, const char *why);
 /* Peak of quantity q in each trial. */
 void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,
                                     GPtrArray *trials);
