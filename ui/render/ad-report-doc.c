@@ -144,7 +144,7 @@ static void make_texts(AdReportDoc *doc, const AdReportOptions *opt)
     doc->record_line = g_strdup_printf(_("Record number %s"), code);
   }
   /* Translators: %s is the session's date, in the page header */
-  doc->session_line = g_strdup_printf(_("Session of %s"), date);
+  doc->session_line = g_strdup_printf(C_("report", "Session of %s"), date);
   g_autofree gchar *engines = analyses_line(m);
   g_autofree gchar *engines_esc = g_markup_escape_text(engines, -1);
   /* Translators: the page footer: ArmDyn's version, then the engine
