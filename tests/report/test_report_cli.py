@@ -308,6 +308,41 @@ if rc == 0:
         check(f"long text: page {k} of {n_long} numbered", f"Page {k} of {n_long}" in
               pages_long[k - 1])
 
+# Measurement quality in words: the README's bars (<= 2 mm good, <= 5 mm
+# acceptable, more: recalibrate), set straight in the store.
+def set_errors(e1, e2):
+    con = sqlite3.connect(db)
+    for cam, e in ((1, e1), (2, e2)):
+        con.execute("UPDATE calibrations SET error_3d_mm = ? WHERE camera_id = "
+                    "(SELECT id FROM cameras WHERE session_id = 1 AND camera_index = ?)",
+                    (e, cam - 1))
+    con.commit()
+    con.close()
+
+
+q = os.path.join(tmp, "quality.pdf")
+set_errors(1.2, 3.4)
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
+check("quality: camera 1 good", any("1.2 mm" in l and "good" in l for l in cam_lines), cam_lines)
+check("quality: camera 2 acceptable", any("3.4 mm" in l and "acceptable" in l
+                                          for l in cam_lines), cam_lines)
+check("quality: within the bars", "Quality within the bars" in quality and
+      "below the bars" not in quality)
+set_errors(1.2, 6.1)
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
+check("quality: camera 2 recalibrate", any("6.1 mm" in l and "recalibrate" in l
+                                           for l in cam_lines), cam_lines)
+check("quality: warning block", "Warning: the quality is below the bars" in quality and
+      "above the 5 mm bar" in quality and "Quality within the bars" not in quality)
+set_errors(5.0, 2.0)  # the bars themselves are inside
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+check("quality: 5.0 mm acceptable, 2.0 mm good", "Quality within the bars" in quality, quality[:0])
+
 # Bad requests.
 rc, _, err = cli_run("report", "--session", "3", "--out", os.path.join(tmp, "x.pdf"))
 check("session without analysis: exit 1", rc == 1 and "Session 3 has no analysis yet" in err, err)
