@@ -5,6 +5,9 @@
 gnome = import('gnome')
 gtk_dep = dependency('gtk+-3.0', version: '>= 3.24')
 
+# results: the GTK-free renderer first (the CLI links it too)
+subdir('render')
+
 # app-shell
 ui_resources = gnome.compile_resources('ad-resources',
   '../data/org.armdyn.ArmDyn.gresource.xml',
@@ -25,7 +28,22 @@ ui_sources = files(
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
   'shell/ad-worker-bar.c',
+  'widgets/ad-frame-source.c',  # where a video view's pictures come from
+  'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
 )
+
+# results: the plot widget and the Results screen
+ui_sources += files(
+  'widgets/ad-plot-view.c',
+  'results/ad-results-data.c',
+  'results/ad-results-screen.c',
+  'results/ad-results-tables.c',
+)
+
+# report: the Report step's screen (ui/report), over the report renderer
+ui_sources += files('report/ad-report-screen.c', 'report/ad-report-output.c')
+ui_screen_deps = [report_render_dep]
+ui_screen_inc = ['report']
 
 # The generated resource bundle is one long string literal: pedantic C
 # warns about its length, so it builds apart with that one warning off.
@@ -35,14 +53,14 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell')],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'results', ui_screen_inc)],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep],
+  dependencies: [gtk_dep, db_dep, render_dep, ui_screen_deps],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell'),
-  dependencies: [gtk_dep, db_dep])
+  include_directories: include_directories('.', 'shell', 'widgets', 'results', ui_screen_inc),
+  dependencies: [gtk_dep, db_dep, render_dep, ui_screen_deps])

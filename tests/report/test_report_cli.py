@@ -1,0 +1,383 @@
+#!/usr/bin/env python3
+"""test_report_cli.py — `armdyn-cli report` on the demo database (issue 14).
+
+The independent truths: the store itself (peak values read with Python's
+sqlite3 and formatted by the rules the report states: one decimal for N·m,
+two for m/s, a true minus sign, the decimal comma in Italian), the A4 page
+size in points, poppler's own reading of the PDF (pdfinfo, pdftotext,
+pdffonts, pdfimages, pdftoppm), and the page images' pixels.
+
+usage: test_report_cli.py ARMDYN_CLI SOURCE_ROOT
+"""
+import os
+import re
+import sqlite3
+import struct
+import subprocess
+import sys
+import tempfile
+import zlib
+
+cli, src = sys.argv[1], sys.argv[2]
+failures = 0
+checks = 0
+
+
+def check(what, ok, detail=""):
+    global failures, checks
+    checks += 1
+    if not ok:
+        failures += 1
+        print(f"FAIL: {what} {detail}", file=sys.stderr)
+
+
+def run(*args, env=None):
+    e = dict(os.environ)
+    e.update(env or {})
+    p = subprocess.run(list(args), capture_output=True, text=True, env=e)
+    return p.returncode, p.stdout, p.stderr
+
+
+def tool(*args):
+    return subprocess.run(list(args), capture_output=True, text=True, check=True).stdout
+
+
+for t in ("pdfinfo", "pdftotext", "pdffonts", "pdftoppm", "pdfimages"):
+    if subprocess.run(["sh", "-c", f"command -v {t}"], capture_output=True).returncode:
+        print(f"SKIP: {t} is not installed (poppler-utils)")
+        sys.exit(77)
+
+tmp = tempfile.mkdtemp()
+db = os.path.join(tmp, "demo.db")
+EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}  # 2026-01-01T00:00:00Z
+os.environ["ARMDYN_DATA_DIR"] = os.path.join(src, "data")
+
+
+def cli_run(*args, env=None):
+    return run(cli, "--db", db, *args, env=env)
+
+
+rc, _, err = run(cli, "demo-db", "--to", db)
+assert rc == 0, err
+
+# Before any analysis: a clear error, not an empty report.
+rc, out, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "none.pdf"))
+check("no analysis: exit 1", rc == 1, f"rc={rc}")
+check("no analysis: says so", "has no analysis yet" in err, err)
+check("no analysis: no file", not os.path.exists(os.path.join(tmp, "none.pdf")))
+
+# Analyse the demo's dynamic trial as tests/cli/test_db_engine.sh does.
+rc, out, err = cli_run("trial", "list", "--session", "1", "--csv")
+rows = [l.split(",") for l in out.strip().splitlines()[1:]]
+static_id = next(r[0] for r in rows if r[2] == "static")
+dyn_id = next(r[0] for r in rows if r[2] == "dynamic")
+for tid, name in ((static_id, "s.trc"), (dyn_id, "d.trc")):
+    rc, _, err = cli_run("reconstruct", "--trial", tid, "--out", os.path.join(tmp, name))
+    assert rc == 0, err
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--out", os.path.join(tmp, "t.csv"), "--trial", dyn_id)
+assert rc == 0, err
+
+con = sqlite3.connect(db)
+aid = con.execute("SELECT max(id) FROM analyses WHERE trial_id = ?", (dyn_id,)).fetchone()[0]
+cols = [r[1] for r in con.execute("PRAGMA table_info(analysis_peaks)")]
+unit_col = next(c for c in cols if c.startswith("unit"))
+value_col = next(c for c in cols if c.startswith("value"))
+peaks = con.execute(f"SELECT name, {unit_col}, {value_col} FROM analysis_peaks "
+                    "WHERE analysis_id = ?", (aid,)).fetchall()
+check("the store holds peaks", len(peaks) >= 8, str(peaks))
+patient = con.execute("SELECT name FROM patients WHERE id = 1").fetchone()[0]
+con.close()
+
+
+def fmt(value, decimals, comma):
+    r = round(value, decimals)
+    s = f"{abs(r):.{decimals}f}"
+    if comma:
+        s = s.replace(".", ",")
+    return ("−" + s) if r < 0 and float(s.replace(",", ".")) != 0 else s
+
+
+def printed(name, unit, value, comma):
+    """How the report says it prints a stored peak (ad-report-format.h)."""
+    rules = {"N.m": ("N·m", 1, 1), "m/s": ("m/s", 1, 2), "s": ("s", 1, 2), "%": ("%", 1, 0),
+             "m3": ("cm³", 1e6, 0), "m": ("cm", 100, 1)}
+    if unit in rules:
+        shown, scale, dec = rules[unit]
+        return f"{fmt(value * scale, dec, comma)} {shown}"
+    if unit in ("1", ""):
+        return fmt(value, 0 if name.endswith("peaks") else 2, comma)
+    return f"{fmt(value, 2, comma)} {unit}"
+
+
+def text_of(pdf, layout=False):
+    args = ["pdftotext"] + (["-layout"] if layout else []) + [pdf, "-"]
+    return tool(*args)
+
+
+def pdf_pages(pdf):
+    return int(re.search(r"^Pages:\s+(\d+)", tool("pdfinfo", pdf), re.M).group(1))
+
+
+n_controls = 0
+lib = os.path.join(src, "data", "controls", "compact-car.csv")
+if os.path.exists(lib):
+    with open(lib) as fh:
+        lines = [l for l in fh if l.strip() and not l.startswith("#")]
+    n_controls = len(lines) - 1
+
+words = {
+    "en": {"title": "Arm function report", "verdicts": ["out of reach", "can be used",
+                                                         "too heavy", "within reach"],
+           "page": "Page {k} of {n}", "comma": False},
+    "it": {"title": "Relazione sulla funzione del braccio",
+           "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata"],
+           "page": "Pagina {k} di {n}", "comma": True},
+}
+
+for lang in ("en", "it"):
+    w = words[lang]
+    pdf = os.path.join(tmp, f"report-{lang}.pdf")
+    rc, out, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", lang, env=EPOCH)
+    check(f"{lang}: exit 0", rc == 0, err)
+    if rc:
+        continue
+    info = tool("pdfinfo", pdf)
+    check(f"{lang}: A4", re.search(r"Page size:\s+595\.28 x 841\.89 pts \(A4\)", info) is not None,
+          info)
+    n = pdf_pages(pdf)
+    check(f"{lang}: several pages", 3 <= n <= 8, f"{n} pages")
+    check(f"{lang}: says it wrote {n} pages", f"({n} " in out, out)
+    check(f"{lang}: creator", re.search(r"Creator:\s+ArmDyn", info) is not None, info)
+    check(f"{lang}: author is the workshop",
+          re.search(r"Author:\s+Officina Mobilità Torino", info) is not None, info)
+    check(f"{lang}: title names the patient", re.search(rf"Title:\s+.*{patient}", info) is not None,
+          info)
+    text = text_of(pdf)
+    check(f"{lang}: title", w["title"] in text)
+    check(f"{lang}: patient's name", patient in text)
+    pages = text.split("\f")
+    for k in range(1, n + 1):
+        check(f"{lang}: page {k} says '{w['page'].format(k=k, n=n)}'",
+              w["page"].format(k=k, n=n) in pages[k - 1])
+        check(f"{lang}: page {k} has the patient's name in its header", patient in pages[k - 1])
+    for name, unit, value in peaks:
+        want = printed(name, unit, value, w["comma"])
+        check(f"{lang}: peak {name} printed as '{want}'", want in text)
+    if n_controls:
+        layout = text_of(pdf, layout=True)
+        found = sum(layout.count(v) for v in w["verdicts"])
+        # The table's verdict column and the sentence of each control.
+        check(f"{lang}: a verdict per control ({n_controls})", found >= n_controls,
+              f"{found} verdicts")
+    if lang == "en":
+        raw = open(pdf, "rb").read()
+        for k, sec in enumerate(["Patient and session", "Measurement quality", "Results",
+                                 "Car controls", "Comparison with earlier sessions",
+                                 "Recommendations"], 1):
+            check(f"outline entry '{sec}'", f"/Title ({k}  {sec})".encode() in raw)
+    fonts = tool("pdffonts", pdf).splitlines()[2:]
+    check(f"{lang}: fonts listed", len(fonts) >= 2, str(fonts))
+    for f in fonts:
+        check(f"{lang}: font embedded: {f.split()[0]}", f.split()[-5] == "yes", f)
+
+# Byte for byte: two runs with the same date printed are the same file.
+a, b = os.path.join(tmp, "a.pdf"), os.path.join(tmp, "b.pdf")
+cli_run("report", "--session", "1", "--out", a, env=EPOCH)
+cli_run("report", "--session", "1", "--out", b, env=EPOCH)
+check("same PDF byte for byte", open(a, "rb").read() == open(b, "rb").read())
+# Without SOURCE_DATE_EPOCH only the creation date differs (same day).
+c, d = os.path.join(tmp, "c.pdf"), os.path.join(tmp, "d.pdf")
+cli_run("report", "--session", "1", "--out", c)
+import time
+time.sleep(1.1)
+cli_run("report", "--session", "1", "--out", d)
+strip = lambda p: re.sub(rb"/(CreationDate|ModDate) \([^)]*\)", b"", open(p, "rb").read())
+check("same PDF apart from the creation date", strip(c) == strip(d))
+
+# Every page rendered: not blank, nothing in the margins.
+prefix = os.path.join(tmp, "page")
+subprocess.run(["pdftoppm", "-r", "60", a, prefix], check=True)
+ppms = sorted(f for f in os.listdir(tmp) if f.startswith("page") and f.endswith(".ppm"))
+check("every page rendered", len(ppms) == pdf_pages(a), str(ppms))
+for f in ppms:
+    data = open(os.path.join(tmp, f), "rb").read()
+    m = re.match(rb"P6\s+(\d+)\s+(\d+)\s+255\s", data)
+    wpx, hpx = int(m.group(1)), int(m.group(2))
+    px = data[m.end():]
+    check(f"{f}: A4 at 60 dpi", wpx in (496, 497) and hpx in (701, 702), f"{wpx}x{hpx}")
+    dark = lambda x, y: sum(px[3 * (y * wpx + x):3 * (y * wpx + x) + 3]) < 720
+    inked = sum(1 for y in range(0, hpx, 3) for x in range(0, wpx, 3) if dark(x, y))
+    check(f"{f}: not blank", inked > 300, f"{inked} inked samples")
+    # 48 pt side margins = 40 px; header from 34 pt (28 px); footer ends ~ 822 pt (685 px)
+    margin = [(x, y) for y in range(hpx) for x in list(range(0, 36)) + list(range(wpx - 36, wpx))
+              if dark(x, y)]
+    margin += [(x, y) for y in list(range(0, 24)) + list(range(hpx - 12, hpx)) for x in range(wpx)
+               if dark(x, y)]
+    check(f"{f}: margins empty", not margin, str(margin[:5]))
+
+# The logo: a PNG is drawn in the header; a missing one is named and left out.
+logo = os.path.join(tmp, "logo.png")
+raw = b"".join(b"\x00" + bytes([(x * 4) % 256, 90, 160]) * 64 for x in range(32))
+chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+with open(logo, "wb") as fh:
+    fh.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 32, 8, 2, 0, 0, 0))
+             + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+e = os.path.join(tmp, "logo.pdf")
+rc, out, err = cli_run("report", "--session", "1", "--out", e, "--logo", logo, "--workshop",
+                       "Guida Libera S.r.l.", "--address", "Via Roma 1\n10100 Torino")
+check("logo: exit 0", rc == 0, err)
+images = tool("pdfimages", "-list", e).splitlines()[2:]
+check("logo: one image per page", len(images) == pdf_pages(e), str(images))
+text = text_of(e)
+check("logo: workshop in the header", text.count("Guida Libera S.r.l.") >= pdf_pages(e))
+check("logo: address in the header", "10100 Torino" in text)
+check("logo: author", "Guida Libera S.r.l." in tool("pdfinfo", e))
+missing = os.path.join(tmp, "no-such-logo.png")
+f2 = os.path.join(tmp, "nologo.pdf")
+rc, out, err = cli_run("report", "--session", "1", "--out", f2, "--logo", missing)
+check("missing logo: still made", rc == 0 and os.path.exists(f2), err)
+check("missing logo: named", missing in err and "warning" in err, err)
+check("missing logo: no image", len(tool("pdfimages", "-list", f2).splitlines()) == 2)
+
+# Recorded in the store with the file's SHA-256.
+import hashlib
+con = sqlite3.connect(db)
+cols = [r[1] for r in con.execute("PRAGMA table_info(reports)")]
+path_col = next(c for c in cols if "path" in c)
+sha_col = next(c for c in cols if "sha" in c)
+row = con.execute(f"SELECT {path_col}, {sha_col} FROM reports WHERE {path_col} = ? "
+                  "ORDER BY id DESC", (f2,)).fetchone()
+con.close()
+check("report recorded", row is not None)
+if row:
+    check("its SHA-256", row[1] == hashlib.sha256(open(f2, "rb").read()).hexdigest())
+
+# Comparison with an earlier session: the same trial kind (its name) analysed
+# in the patient's later session 2 lists session 1's peaks beside its own.
+rc, out, err = cli_run("trial", "add", "--session", "2", "--kind", "dynamic", "--rate", "60",
+                       "--frames", "240", "--label", "lift forward to horizontal")
+check("trial in session 2", rc == 0, err)
+later = out.strip()
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--out", os.path.join(tmp, "t2.csv"), "--trial", later)
+check("analysis in session 2", rc == 0, err)
+g = os.path.join(tmp, "later.pdf")
+rc, _, err = cli_run("report", "--session", "2", "--out", g, env=EPOCH)
+check("report of session 2", rc == 0, err)
+if rc == 0:
+    layout = text_of(g, layout=True)
+    comp = layout[layout.find("Comparison with earlier sessions"):]
+    check("comparison names the earlier session", "10 March 2025" in comp[:3000], comp[:600])
+    check("comparison: this session", "This session" in comp[:3000])
+    elbow = next((v for n, u, v in peaks if n == "peak elbow_flexion moment"), None)
+    if elbow is not None:
+        want = printed("peak elbow_flexion moment", "N.m", elbow, False)
+        line = next((l for l in comp.splitlines() if l.strip().startswith("Elbow flexion moment")),
+                    "")
+        # The same data analysed twice: the same peak in both sessions, no change.
+        check("comparison: the elbow's peak in both sessions",
+              line.count(want) == 2 and re.search(r"\s0 ?%", line) is not None, line)
+
+# A long text breaks across pages, within a paragraph too.
+n_before = pdf_pages(a)
+words_long = " ".join(f"word{i:04d}" for i in range(1800))
+rc, _, err = cli_run("session", "edit", "1", "--recommendations",
+                     "First paragraph, short.\n" + words_long + " THE-END")
+check("long recommendations stored", rc == 0, err)
+h = os.path.join(tmp, "long.pdf")
+rc, _, err = cli_run("report", "--session", "1", "--out", h, env=EPOCH)
+check("long text: exit 0", rc == 0, err)
+if rc == 0:
+    n_long = pdf_pages(h)
+    check("long text: more pages", n_long >= n_before + 2, f"{n_before} → {n_long}")
+    pages_long = text_of(h).split("\f")
+    joined = " ".join(pages_long)
+    check("long text: first and last words printed",
+          "word0000" in joined and "word1799" in joined and "THE-END" in joined)
+    spread = [k for k, pg in enumerate(pages_long) if re.search(r"word\d{4}", pg)]
+    check("long text: one paragraph over several pages", len(spread) >= 2, str(spread))
+    missing_words = [i for i in range(1800) if f"word{i:04d}" not in joined]
+    check("long text: no word lost at a page break", not missing_words, str(missing_words[:5]))
+    last = pages_long[n_long - 1]
+    check("long text: signature lines on the last page with text", "signature" in last and
+          ("word" in last or "THE-END" in last), last[:300])
+    for k in range(1, n_long + 1):
+        check(f"long text: page {k} of {n_long} numbered", f"Page {k} of {n_long}" in
+              pages_long[k - 1])
+
+# Measurement quality in words: the README's bars (<= 2 mm good, <= 5 mm
+# acceptable, more: recalibrate), set straight in the store.
+def set_errors(e1, e2):
+    con = sqlite3.connect(db)
+    for cam, e in ((1, e1), (2, e2)):
+        con.execute("UPDATE calibrations SET error_3d_mm = ? WHERE camera_id = "
+                    "(SELECT id FROM cameras WHERE session_id = 1 AND camera_index = ?)",
+                    (e, cam - 1))
+    con.commit()
+    con.close()
+
+
+q = os.path.join(tmp, "quality.pdf")
+set_errors(1.2, 3.4)
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
+check("quality: camera 1 good", any("1.2 mm" in l and "good" in l for l in cam_lines), cam_lines)
+check("quality: camera 2 acceptable", any("3.4 mm" in l and "acceptable" in l
+                                          for l in cam_lines), cam_lines)
+check("quality: within the bars", "Quality within the bars" in quality and
+      "below the bars" not in quality)
+set_errors(1.2, 6.1)
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
+check("quality: camera 2 recalibrate", any("6.1 mm" in l and "recalibrate" in l
+                                           for l in cam_lines), cam_lines)
+check("quality: warning block", "Warning: the quality is below the bars" in quality and
+      "above the 5 mm bar" in quality and "Quality within the bars" not in quality)
+set_errors(5.0, 2.0)  # the bars themselves are inside
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+check("quality: 5.0 mm acceptable, 2.0 mm good", "Quality within the bars" in quality, quality[:0])
+
+# Bad requests.
+rc, _, err = cli_run("report", "--session", "3", "--out", os.path.join(tmp, "x.pdf"))
+check("session without analysis: exit 1", rc == 1 and "Session 3 has no analysis yet" in err, err)
+rc, _, err = cli_run("report", "--session", "99", "--out", os.path.join(tmp, "x.pdf"))
+check("unknown session: exit 1", rc == 1 and "99" in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--trial", static_id, "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("static trial: exit 1", rc == 1 and "static" in err, err)
+rc, out, _ = cli_run("trial", "add", "--session", "1", "--kind", "dynamic", "--rate", "60",
+                     "--label", "not analysed")
+rc, _, err = cli_run("report", "--session", "1", "--trial", out.strip(), "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("trial without analysis: exit 1", rc == 1 and f"Trial {out.strip()} has no analysis yet"
+      in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--trial", "999", "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("unknown trial: exit 1", rc == 1 and "999" in err, err)
+rc, _, err = cli_run("report", "--session", "2", "--trial", dyn_id, "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("trial of another session: exit 1", rc == 1 and "not a trial of session 2" in err, err)
+# The session's other (unanalysed) trial is left out of the report of all trials.
+rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "y.pdf"))
+check("unanalysed trial left out", rc == 0 and "not analysed" not in text_of(
+    os.path.join(tmp, "y.pdf")), err)
+rc, _, err = cli_run("report", "--session", "1", "--lang", "fr", "--out",
+                     os.path.join(tmp, "x.pdf"))
+check("--lang fr: usage error", rc == 2 and "--lang" in err, err)
+rc, _, err = cli_run("report", "--session", "1", "--lang", "it", "--out",
+                     os.path.join(tmp, "noit.pdf"), env={"ARMDYN_LOCALEDIR": "/nonexistent"})
+check("--lang it without the catalogue: made, with a warning",
+      rc == 0 and "Italian catalogue is not installed" in err, err)
+rc, _, err = cli_run("report", "--out", os.path.join(tmp, "x.pdf"))
+check("no --session: usage error", rc == 2, err)
+rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "no", "dir", "x.pdf"))
+check("unwritable --out: exit 1 naming it", rc == 1 and "x.pdf" in err, err)
+
+print(f"{checks} checks, {failures} failed")
+sys.exit(1 if failures else 0)

@@ -1,0 +1,457 @@
+/* ad-report-results.c — §3 of the report: per trial the joint angle
+ * ranges, the plots of the joint moments, the hand speed and the
+ * workspace (drawn by the one plot renderer, ad-plot.h, as vectors), the
+ * peak table with % of norm, the reach figures and the torque components.
+ * The car controls (§4) are in ad-report-controls.c.
+ */
+#include "config.h"
+
+#include "ad-report-sections.h"
+
+#include "ad-arm-plots.h"
+#include "ad-plot.h"
+#include "ad-report-format.h"
+#include "ad-report-norms.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <string.h>
+
+#define PLOT_FONT "DejaVu Sans"
+#define PLOT_FONT_SIZE 7.2
+
+/* ---- figures ------------------------------------------------------------ */
+
+/* One or two time-series panels side by side, owning their data. */
+typedef struct {
+  int n_panels;
+  AdPlot plot[2];
+  AdPlotSeries series[2][8];
+  AdPlotPhase phase[2];
+  AdPlotRange range[2][8];
+  GPtrArray *owned; /* strings and sample buffers */
+} SeriesFigure;
+
+static void series_figure_free(gpointer data)
+{
+  SeriesFigure *sf = data;
+  g_ptr_array_unref(sf->owned);
+  g_free(sf);
+}
+
+static const char *keep(SeriesFigure *sf, gchar *s)
+{
+  g_ptr_array_add(sf->owned, s);
+  return s;
+}
+
+static void draw_series_figure(cairo_t *cr, double x, double y, double w, double h, gpointer data)
+{
+  SeriesFigure *sf = data;
+  double gap = 14, pw = (w - gap * (sf->n_panels - 1)) / sf->n_panels;
+  for (int i = 0; i < sf->n_panels; i++) {
+    cairo_save(cr);
+    cairo_translate(cr, x + i * (pw + gap), y);
+    ad_plot_render(cr, &sf->plot[i], pw, h);
+    cairo_restore(cr);
+  }
+}
+
+static SeriesFigure *series_figure_new(int n_panels)
+{
+  SeriesFigure *sf = g_new0(SeriesFigure, 1);
+  sf->n_panels = n_panels;
+  sf->owned = g_ptr_array_new_with_free_func(g_free);
+  for (int i = 0; i < n_panels; i++) {
+    sf->plot[i] = ad_plot_default();
+    sf->plot[i].series = sf->series[i];
+    sf->plot[i].font_family = PLOT_FONT;
+    sf->plot[i].font_size = PLOT_FONT_SIZE;
+    sf->plot[i].line_width = 1.1;
+    sf->plot[i].x_label = C_("report", "Time (s)");
+    sf->plot[i].empty_text = C_("report", "no data");
+  }
+  return sf;
+}
+
+/* Adds series s (scaled by `scale`) to panel i. */
+static void add_series(SeriesFigure *sf, int i, const AdSeries *s, double scale, const char *label)
+{
+  AdPlot *p = &sf->plot[i];
+  size_t k = p->n_series;
+  if (k >= 8 || !s)
+    return;
+  double *y = g_new(double, s->n_samples ? s->n_samples : 1);
+  for (gsize j = 0; j < s->n_samples; j++)
+    y[j] = s->samples[j] * scale;
+  g_ptr_array_add(sf->owned, y);
+  AdPlotSeries *ps = &sf->series[i][k];
+  ps->label = keep(sf, g_strdup(label));
+  ps->n = s->n_samples;
+  ps->t0_s = s->t0_s;
+  ps->rate_hz = s->rate_hz;
+  ps->y = y;
+  ps->color = ad_color_for_index(k);
+  ps->style = ad_line_style_for_index(k);
+  p->n_series = k + 1;
+}
+
+/* A clinical moment's series if the analysis holds it. */
+static const AdSeries *moment_series(const AdAnalysisRecord *a, int k)
+{
+  size_t n;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &n);
+  return (size_t)k < n ? ad_report_find_series(a, q[k].series) : NULL;
+}
+
+/* The normative band (mean ± SD, in the direction of the trial's peak)
+ * of clinical moment k, added to panel i; FALSE when there is no norm. */
+static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
+                              const AdReportTrial *t, int k, const AdSeries *s, const char *label)
+{
+  double peak = 0;
+  for (gsize j = 0; s && j < s->n_samples; j++)
+    if (isfinite(s->samples[j]) && fabs(s->samples[j]) > fabs(peak))
+      peak = s->samples[j];
+  if (peak == 0)
+    return FALSE;
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  g_autofree gchar *name = g_strdup_printf("peak %s", q[k].series);
+  AdReportNorm norm;
+  ad_report_norm_for_peak(&norm, name, peak,  m->patient->sex,
+                          ad_report_age_years(m->patient->birth_date, m->session->date));
+  AdPlot *p = &sf->plot[i];
+  if (!norm.found || p->n_ranges >= 8)
+    return FALSE;
+  /* Without a published SD the mean alone is drawn, as a thin band. */
+  gboolean has_sd = isfinite(norm.sd_Nm) && norm.sd_Nm > 0;
+  double sd = has_sd ? norm.sd_Nm : 0.015 * norm.mean_Nm, sign = peak < 0 ? -1 : 1;
+  AdPlotRange *r = &sf->range[i][p->n_ranges];
+  r->y_lo = sign * norm.mean_Nm - sd;
+  r->y_hi = sign * norm.mean_Nm + sd;
+  r->label = keep(sf, has_sd
+                          /* Translators: the legend of a normative band on a plot: the moment */
+                          ? g_strdup_printf(_("norm: %s"), label)
+                          /* Translators: the legend of a norm's mean (no SD) on a plot */
+                          : g_strdup_printf(_("norm (mean): %s"), label));
+  r->color = sf->series[i][p->n_series - 1].color;
+  p->ranges = sf->range[i];
+  p->n_ranges++;
+  return TRUE;
+}
+
+static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
+{
+  static const char *const torques[] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                        "T21x2", "T32y2", "T32z2"};
+  const char *clinical[] = {C_("report", "Flexion"),       C_("report", "Abduction"),      C_("report", "Internal rotation"),
+                            C_("report", "Elbow flexion"), C_("report", "Pronation"),      C_("report", "Wrist flexion"),
+                            C_("report", "Radial deviation")};
+  gboolean have_clinical = FALSE;
+  for (int k = 0; k < 7; k++)
+    have_clinical |= moment_series(t->analysis, k) != NULL;
+  SeriesFigure *sf = series_figure_new(2);
+  sf->plot[0].title = C_("report", "Shoulder");
+  sf->plot[1].title = C_("report", "Elbow, forearm and wrist");
+  for (int i = 0; i < 2; i++)
+    sf->plot[i].y_label = C_("report", "Moment (N·m)");
+  gboolean bands = FALSE;
+  for (int k = 0; k < 7; k++) {
+    const AdSeries *s = have_clinical ? moment_series(t->analysis, k)
+                                      : ad_report_find_series(t->analysis, torques[k]);
+    add_series(sf, k < 3 ? 0 : 1, s, 1.0, have_clinical ? clinical[k] : torques[k]);
+    if (have_clinical && s)
+      bands |= add_norm_band(sf, k < 3 ? 0 : 1, m, t, k, s, clinical[k]);
+  }
+  ad_flow_text(f, AD_FLOW_H2, have_clinical ? C_("report", "Joint moments") : C_("report", "Joint torques"));
+  ad_flow_figure(f, 190, draw_series_figure, sf, series_figure_free);
+  if (bands)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("Shaded: the normative maximal isometric moment (mean ± SD, or the mean "
+                   "alone where the source gives no SD) of people of the patient's sex and age, "
+                   "in the direction of the trial's peak, where a norm exists (see the peak "
+                   "table for its source)."));
+  if (!have_clinical)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("The seven torque components of the arm model (eq. 27), each about its "
+                   "segment's own axes: T10 at the shoulder (x along the upper arm), T12y1 the "
+                   "elbow flexion axis, T21x2 along the forearm, T32 at the wrist."));
+}
+
+static void speed_figure(AdFlow *f, const AdReportTrial *t)
+{
+  const AdSeries *s = ad_report_find_series(t->analysis, "hand_speed");
+  if (!s)
+    return;
+  SeriesFigure *sf = series_figure_new(1);
+  sf->plot[0].y_label = C_("report", "Speed (m/s)");
+  sf->plot[0].legend = false;
+  add_series(sf, 0, s, 1.0, C_("report", "Hand speed"));
+  double best = NAN, at = NAN;
+  for (gsize i = 0; i < s->n_samples; i++)
+    if (isfinite(s->samples[i]) && !(s->samples[i] <= best)) {
+      best = s->samples[i];
+      at = s->t0_s + (double)i / s->rate_hz;
+    }
+  if (isfinite(best)) {
+    g_autofree gchar *v = ad_report_number(best, 2);
+    /* Translators: the mark of the peak hand speed on the plot */
+    sf->phase[0].label = keep(sf, g_strdup_printf(_("peak %s m/s"), v));
+    sf->phase[0].t_start_s = at;
+    sf->phase[0].t_end_s = NAN;
+    sf->plot[0].phases = sf->phase[0].label ? sf->phase : NULL;
+    sf->plot[0].n_phases = 1;
+  }
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Hand speed"));
+  ad_flow_figure(f, 112, draw_series_figure, sf, series_figure_free);
+}
+
+typedef struct {
+  AdWorkspace ws;
+  AdWorkspacePath path;
+  double *xyz;
+} WorkspaceFigure;
+
+static void workspace_figure_free(gpointer data)
+{
+  WorkspaceFigure *wf = data;
+  g_free(wf->xyz);
+  g_free(wf);
+}
+
+static void draw_workspace(cairo_t *cr, double x, double y, double w, double h, gpointer data)
+{
+  WorkspaceFigure *wf = data;
+  cairo_save(cr);
+  cairo_translate(cr, x, y);
+  ad_workspace_render(cr, &wf->ws, w, h);
+  cairo_restore(cr);
+}
+
+static void workspace_figure(AdFlow *f, const AdReportTrial *t)
+{
+  const AdSeries *axis[3] = {ad_report_find_series(t->analysis, "hand_x"),
+                             ad_report_find_series(t->analysis, "hand_y"),
+                             ad_report_find_series(t->analysis, "hand_z")};
+  if (!axis[0] || !axis[1] || !axis[2])
+    return;
+  gsize n = MIN(axis[0]->n_samples, MIN(axis[1]->n_samples, axis[2]->n_samples));
+  double shoulder[3] = {0, 0, 0};
+  gboolean relative = ad_report_shoulder_lab(t->analysis, shoulder);
+  WorkspaceFigure *wf = g_new0(WorkspaceFigure, 1);
+  wf->xyz = g_new(double, 3 * n + 1);
+  for (gsize i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++)
+      wf->xyz[3 * i + (gsize)k] = 100.0 * (axis[k]->samples[i] - shoulder[k]);
+  wf->ws = ad_workspace_default();
+  wf->path.label = C_("report", "Hand path");
+  wf->path.n = n;
+  wf->path.xyz_cm = wf->xyz;
+  wf->path.color = AD_COLOR_BLUE;
+  wf->ws.paths = &wf->path;
+  wf->ws.n_paths = 1;
+  wf->ws.hull_xyz_cm = wf->xyz;
+  wf->ws.n_hull = n;
+  wf->ws.hull_label = C_("report", "outline of the reach");
+  wf->ws.plane_titles[AD_PLANE_SAGITTAL] = C_("report", "Side view (sagittal)");
+  wf->ws.plane_titles[AD_PLANE_FRONTAL] = C_("report", "Front view (frontal)");
+  wf->ws.plane_titles[AD_PLANE_TRANSVERSE] = C_("report", "Top view (transverse)");
+  wf->ws.axis_labels[0] = C_("report", "X forward (cm)");
+  wf->ws.axis_labels[1] = C_("report", "Y left (cm)");
+  wf->ws.axis_labels[2] = C_("report", "Z up (cm)");
+  wf->ws.font_family = PLOT_FONT;
+  wf->ws.font_size = PLOT_FONT_SIZE;
+  wf->ws.empty_text = C_("report", "no data");
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Workspace of the hand"));
+  ad_flow_figure(f, 168, draw_workspace, wf, workspace_figure_free);
+  ad_flow_text(f, AD_FLOW_SMALL,
+               relative ? _("The hand's path seen from the side, the front and above, in "
+                            "centimetres from the centre of the shoulder (+), X forward, Y to "
+                            "the patient's left, Z up; the grey area is the outline of the "
+                            "space the hand reached.")
+                        : _("The hand's path seen from the side, the front and above, in "
+                            "centimetres in the frame of the calibration cube (X forward, Y to "
+                            "the left, Z up)."));
+}
+
+/* ---- tables ------------------------------------------------------------- */
+
+static void angles_table(AdFlow *f, const AdReportTrial *t)
+{
+  static const char *const names[] = {"shoulder_flexion", "shoulder_abduction",
+                                      "shoulder_rotation", "elbow_flexion",
+                                      "pronation",         "wrist_flexion",
+                                      "wrist_deviation"};
+  static const double w[] = {2.4, 1, 1, 1};
+  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
+                                  AD_FLOW_ALIGN_RIGHT};
+  AdFlowTable *tb = ad_flow_table_new(4, w, a);
+  const char *head[] = {C_("report", "Joint angle"), C_("report", "Smallest (°)"), C_("report", "Largest (°)"), C_("report", "Range (°)")};
+  ad_flow_table_header(tb, head);
+  for (size_t k = 0; k < G_N_ELEMENTS(names); k++) {
+    const AdSeries *s = ad_report_find_series(t->analysis, names[k]);
+    double lo = NAN, hi = NAN;
+    for (gsize i = 0; s && i < s->n_samples; i++) {
+      double v = s->samples[i] * 180.0 / G_PI;
+      if (!isfinite(v))
+        continue;
+      lo = isfinite(lo) ? MIN(lo, v) : v;
+      hi = isfinite(hi) ? MAX(hi, v) : v;
+    }
+    g_autofree gchar *l = ad_report_number(lo, 1), *h = ad_report_number(hi, 1);
+    g_autofree gchar *r = ad_report_number(hi - lo, 1);
+    ad_report_row(tb, ad_report_quantity_label(names[k]), l, h, r, NULL);
+  }
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Joint angles reached"));
+  ad_flow_table(f, tb);
+}
+
+/* The stored "% of norm" row of a moment's peak, NAN when none. */
+static double stored_percent(const AdAnalysisRecord *a, const char *peak_name)
+{
+  g_autofree gchar *want = g_strdup_printf("%s, %% of norm", peak_name);
+  for (guint i = 0; i < a->peaks->len; i++) {
+    const AdPeak *p = &g_array_index(a->peaks, AdPeak, i);
+    if (g_strcmp0(p->name, want) == 0)
+      return p->value;
+  }
+  return NAN;
+}
+
+/* Peaks in the order of the arm: moments by joint, then the hand speed,
+ * then every other peak of the analysis, each once. */
+static GArray *peak_order(const AdAnalysisRecord *a)
+{
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  GArray *order = g_array_new(FALSE, FALSE, sizeof(guint));
+  gboolean *used = g_new0(gboolean, a->peaks->len + 1);
+  for (size_t k = 0; k <= nq; k++) {
+    const char *want = k < nq ? q[k].series : "hand speed";
+    for (guint i = 0; i < a->peaks->len; i++) {
+      g_autofree gchar *key = ad_report_peak_key(g_array_index(a->peaks, AdPeak, i).name);
+      if (!used[i] && strcmp(key, want) == 0)
+        g_array_append_val(order, i), used[i] = TRUE;
+    }
+  }
+  for (guint i = 0; i < a->peaks->len; i++)
+    if (!used[i])
+      g_array_append_val(order, i);
+  g_free(used);
+  return order;
+}
+
+static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
+{
+  static const double w[] = {2.6, 0.95, 0.7, 0.8, 1.6};
+  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
+                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
+  static const double wt[] = {3.3, 1.0, 0.8, 2.05};
+  static const double wr[] = {3.3, 1.0, 2.85};
+  AdFlowTable *tb = ad_flow_table_new(5, w, a);
+  AdFlowTable *tt = ad_flow_table_new(4, wt, a);
+  AdFlowTable *tr = ad_flow_table_new(3, wr, a);
+  const char *head[] = {C_("report", "Peak"), C_("report", "Value"), C_("report", "At (s)"),
+                        /* xgettext:no-c-format */
+                        _("% of norm"), C_("report", "Norm and source")};
+  const char *head_t[] = {C_("report", "Torque component"), C_("report", "Peak"),
+                          C_("report", "At (s)"), ""};
+  const char *head_r[] = {C_("report", "Reach and workspace"), C_("report", "Value"), ""};
+  ad_flow_table_header(tb, head);
+  ad_flow_table_header(tt, head_t);
+  ad_flow_table_header(tr, head_r);
+  int age = ad_report_age_years(m->patient->birth_date, m->session->date);
+  guint n_torques = 0, n_reach = 0;
+  g_autoptr(GPtrArray) sources = g_ptr_array_new_with_free_func(g_free);
+  GArray *order = peak_order(t->analysis);
+  for (guint r = 0; r < order->len; r++) {
+    const AdPeak *p = &g_array_index(t->analysis->peaks, AdPeak, g_array_index(order, guint, r));
+    if (g_str_has_suffix(p->name, "% of norm"))
+      continue; /* shown beside its moment */
+    const char *label = ad_report_quantity_label(p->name);
+    g_autofree gchar *name = g_markup_escape_text(label ? label : p->name, -1);
+    g_autofree gchar *vn = ad_report_peak_value(p);
+    g_autofree gchar *value = g_strdup_printf("<b>%s</b>", vn);
+    g_autofree gchar *at = ad_report_number(p->at_s, 2);
+    g_autofree gchar *key = ad_report_peak_key(p->name);
+    if (key[0] == 'T' && strlen(key) == 5) {
+      ad_report_row(tt, name, value, at, "", NULL);
+      n_torques++;
+      continue;
+    }
+    if (!g_str_has_prefix(p->name, "peak ")) {
+      ad_report_row(tr, name, value, "", NULL);
+      n_reach++;
+      continue;
+    }
+    AdReportNorm norm;
+    ad_report_norm_for_peak(&norm, p->name, p->value, m->patient->sex, age);
+    double pct = stored_percent(t->analysis, p->name);
+    if (!isfinite(pct))
+      pct = norm.percent;
+    g_autofree gchar *pct_n = ad_report_number(pct, 0);
+    g_autofree gchar *pct_s = isfinite(pct) ? g_strdup_printf("<b>%s %%</b>", pct_n)
+                                            : g_strdup("—");
+    g_autofree gchar *mean = ad_report_number(norm.mean_Nm, 1);
+    guint ref = 0;
+    for (guint k = 0; norm.found && k < sources->len && !ref; k++)
+      if (strcmp(sources->pdata[k], norm.source) == 0)
+        ref = k + 1;
+    if (norm.found && !ref) {
+      g_ptr_array_add(sources, g_strdup(norm.source));
+      ref = sources->len;
+    }
+    /* Translators: the norm in N·m, then the number of its source below the table */
+    g_autofree gchar *source = norm.found ? g_strdup_printf(_("%s N·m [%u]"), mean, ref)
+                                          : g_strdup_printf("<i>%s</i>", norm.reason);
+    ad_report_row(tb, name, value, at, pct_s, source, NULL);
+  }
+  g_array_unref(order);
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Peak values"));
+  ad_flow_table(f, tb);
+  ad_flow_text(f, AD_FLOW_SMALL,
+               /* xgettext:no-c-format */
+               _("% of norm: the peak against the mean maximal isometric strength of people of "
+                 "the patient's sex and age (the source is named). A peak in a movement is not "
+                 "a maximal effort, so it is a lower bound of the patient's strength."));
+  for (guint k = 0; k < sources->len; k++) {
+    g_autofree gchar *src = g_markup_escape_text(sources->pdata[k], -1);
+    g_autofree gchar *note = g_strdup_printf("[%u] %s", k + 1, src);
+    ad_flow_text(f, AD_FLOW_SMALL, note);
+  }
+  if (n_reach > 0)
+    ad_flow_table(f, tr);
+  else
+    ad_flow_table_free(tr);
+  if (n_torques > 0)
+    ad_flow_table(f, tt);
+  else
+    ad_flow_table_free(tt);
+}
+
+void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n)
+{
+  g_autofree gchar *label = t->trial->label && *t->trial->label
+                                ? g_markup_escape_text(t->trial->label, -1)
+                                : g_strdup_printf(_("Trial %lld"), (long long)t->trial->id);
+  g_autofree gchar *title = g_strdup_printf("3.%u  %s", n, label);
+  ad_flow_need(f, 200);
+  ad_flow_text(f, AD_FLOW_H2, title);
+  g_autofree gchar *rate = ad_report_number(t->trial->frame_rate_hz, 0);
+  double dur = t->trial->frame_rate_hz > 0 ? t->frames / t->trial->frame_rate_hz : (double)NAN;
+  g_autofree gchar *secs = ad_report_number(dur, 1);
+  g_autofree gchar *when = ad_report_date(t->analysis->created_at);
+  g_autofree gchar *engine = g_markup_escape_text(t->analysis->engine_version, -1);
+  g_autofree gchar *line = g_strdup_printf(
+      /* Translators: trial id, frames, rate in Hz, duration in s, analysis
+       * date, engine version */
+      _("Trial %lld: %d frames at %s Hz (%s s), analysed on %s by %s."),
+      (long long)t->trial->id, t->frames, rate, secs, when, engine);
+  ad_flow_text(f, AD_FLOW_BODY, line);
+  angles_table(f, t);
+  moments_figure(f, m, t);
+  speed_figure(f, t);
+  workspace_figure(f, t);
+  peaks_table(f, m, t);
+}

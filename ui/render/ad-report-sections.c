@@ -1,0 +1,343 @@
+/* ad-report-sections.c — the report's sections in words and tables
+ * (ad-report-sections.h): the title, patient and session, measurement
+ * quality with its warnings, the comparison with earlier sessions and the
+ * recommendations with the signature lines. The results of each trial and
+ * the car controls are in ad-report-results.c.
+ *
+ * Every sentence is translatable and whole (no glued fragments); numbers
+ * come from ad-report-format.c so that they print the same everywhere.
+ */
+#include "config.h"
+
+#include "ad-report-sections.h"
+
+#include "ad-report-format.h"
+
+#include <glib/gi18n.h>
+#include <pango/pangocairo.h>
+#include <math.h>
+#include <stdarg.h>
+
+void ad_report_row(AdFlowTable *t, const char *first, ...)
+{
+  const char *cells[8] = {first};
+  va_list ap;
+  va_start(ap, first);
+  for (int i = 1; i < 8; i++) {
+    cells[i] = va_arg(ap, const char *);
+    if (!cells[i])
+      break;
+  }
+  va_end(ap);
+  ad_flow_table_row(t, cells);
+}
+
+static const char *sex_label(AdSex sex)
+{
+  return sex == AD_SEX_MALE ? C_("report", "male") : C_("report", "female");
+}
+
+static const char *side_label(AdPatientSide side)
+{
+  switch (side) {
+  case AD_PATIENT_SIDE_LEFT:
+    return C_("report", "left");
+  case AD_PATIENT_SIDE_RIGHT:
+    return C_("report", "right");
+  case AD_PATIENT_SIDE_BOTH:
+    return C_("report", "both");
+  case AD_PATIENT_SIDE_NONE:
+    return C_("report", "none");
+  default:
+    return C_("report", "not recorded");
+  }
+}
+
+static void patient_section(AdFlow *f, const AdReportModel *m)
+{
+  const AdPatient *p = m->patient;
+  const AdSession *s = m->session;
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "1  Patient and session"));
+  static const double w[] = {1.05, 1.95, 1.05, 1.95};
+  AdFlowTable *t = ad_flow_table_new(4, w, NULL);
+  g_autofree gchar *name = ad_report_escape(p->name);
+  g_autofree gchar *code = ad_report_escape(p->code);
+  g_autofree gchar *birth = ad_report_date(p->birth_date);
+  int age = ad_report_age_years(p->birth_date, s->date);
+  g_autofree gchar *birth_age =
+      age >= 0 ? g_strdup_printf(
+                     /* Translators: birth date, then the age on the session's date */
+                     ngettext("%s (%d year old at the session)", "%s (%d years old at the session)",
+                              (gulong)age),
+                     birth, age)
+               : g_strdup(birth);
+  g_autofree gchar *mass_n = ad_report_number(p->mass_kg, 1);
+  g_autofree gchar *height_n = ad_report_number(p->height_m, 2);
+  /* Translators: body mass in kg */
+  g_autofree gchar *mass = g_strdup_printf(_("%s kg"), mass_n);
+  /* Translators: height in m */
+  g_autofree gchar *height = g_strdup_printf(_("%s m"), height_n);
+  g_autofree gchar *diagnosis = ad_report_escape(p->diagnosis);
+  g_autofree gchar *date = ad_report_date(s->date);
+  g_autofree gchar *workshop = ad_report_escape(s->workshop);
+  g_autofree gchar *technician = ad_report_escape(s->technician);
+  g_autofree gchar *vehicle = ad_report_escape(s->vehicle);
+  g_autofree gchar *goal = ad_report_escape(s->goal);
+  ad_report_row(t, _("<b>Name</b>"), name, _("<b>Record number</b>"), code, NULL);
+  ad_report_row(t, _("<b>Born</b>"), birth_age, _("<b>Sex</b>"), sex_label(p->sex), NULL);
+  ad_report_row(t, _("<b>Body mass</b>"), mass, _("<b>Height</b>"), height, NULL);
+  ad_report_row(t, _("<b>Dominant side</b>"), side_label(p->dominant_side),
+                _("<b>Affected side</b>"), side_label(p->affected_side), NULL);
+  ad_report_row(t, _("<b>Diagnosis</b>"), diagnosis, _("<b>Session</b>"), date, NULL);
+  ad_report_row(t, _("<b>Goal</b>"), goal, _("<b>Vehicle</b>"), vehicle, NULL);
+  ad_report_row(t, _("<b>Workshop</b>"), workshop, _("<b>Technician</b>"), technician, NULL);
+  ad_flow_table(f, t);
+}
+
+static const char *verdict_text(AdReportVerdict v)
+{
+  switch (v) {
+  case AD_REPORT_VERDICT_GOOD:
+    return C_("report", "good");
+  case AD_REPORT_VERDICT_ACCEPTABLE:
+    return C_("report", "acceptable");
+  case AD_REPORT_VERDICT_RECALIBRATE:
+    return C_("report", "recalibrate");
+  default:
+    return C_("report", "not measured");
+  }
+}
+
+static gchar *percent(gint64 part, gint64 whole)
+{
+  if (whole <= 0)
+    return g_strdup("—");
+  g_autofree gchar *n = ad_report_number(100.0 * (double)part / (double)whole, 1);
+  /* Translators: a percentage */
+  return g_strdup_printf(_("%s %%"), n);
+}
+
+gchar *ad_report_trial_name(const AdTrial *t)
+{
+  g_autofree gchar *label = t->label && *t->label ? g_markup_escape_text(t->label, -1) : NULL;
+  return label ? g_strdup_printf(_("Trial %lld: %s"), (long long)t->id, label)
+               /* Translators: a trial without a label */
+               : g_strdup_printf(_("Trial %lld"), (long long)t->id);
+}
+
+static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings)
+{
+  static const double w[] = {1.1, 1.2, 1.1, 1.3, 1.1, 1.2};
+  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT,
+                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
+  AdFlowTable *t = ad_flow_table_new(6, w, a);
+  const char *head[] = {C_("report", "Camera"), C_("report", "Image"), C_("report", "Control points"),
+                        C_("report", "Reprojection RMS"), C_("report", "3D error"), C_("report", "Verdict")};
+  ad_flow_table_header(t, head);
+  for (guint i = 0; i < m->cameras->len; i++) {
+    const AdReportCamera *c = m->cameras->pdata[i];
+    /* Translators: camera number */
+    g_autofree gchar *name = g_strdup_printf(_("Camera %d"), c->camera->camera_index + 1);
+    g_autofree gchar *size = c->camera->width_px > 0
+                                 ? g_strdup_printf("%d × %d px", c->camera->width_px,
+                                                   c->camera->height_px)
+                                 : g_strdup("—");
+    const AdCalibration *k = c->calibration;
+    guint used = 0;
+    for (guint j = 0; k && k->points && j < k->points->len; j++)
+      used += !g_array_index(k->points, AdCalibrationPoint, j).excluded;
+    g_autofree gchar *points = k ? g_strdup_printf("%u", used) : g_strdup("—");
+    g_autofree gchar *rms_n = ad_report_number(k ? k->rms_residual_px : (double)NAN, 2);
+    g_autofree gchar *err_n = ad_report_number(k ? k->error_3d_mm : (double)NAN, 1);
+    /* Translators: pixels */
+    g_autofree gchar *rms = k && isfinite(k->rms_residual_px) ? g_strdup_printf(_("%s px"), rms_n)
+                                                                : g_strdup("—");
+    /* Translators: millimetres */
+    g_autofree gchar *err = k && isfinite(k->error_3d_mm) ? g_strdup_printf(_("%s mm"), err_n)
+                                                            : g_strdup("—");
+    AdReportVerdict v = ad_report_calibration_verdict(k ? k->error_3d_mm : (double)NAN);
+    g_autofree gchar *verdict =
+        v == AD_REPORT_VERDICT_RECALIBRATE || v == AD_REPORT_VERDICT_UNKNOWN
+            ? g_strdup_printf("<b>%s</b>", k ? verdict_text(v) : C_("report", "not calibrated"))
+            : g_strdup(verdict_text(v));
+    ad_report_row(t, name, size, points, rms, err, verdict, NULL);
+    if (!k)
+      g_ptr_array_add(warnings, g_strdup_printf(_("%s is not calibrated: positions measured "
+                                                  "with it cannot be trusted."),
+                                                name));
+    else if (v == AD_REPORT_VERDICT_UNKNOWN)
+      g_ptr_array_add(warnings,
+                      /* Translators: camera name */
+                      g_strdup_printf(_("%s: the 3D error of the control points was not "
+                                        "recorded, so the accuracy of the positions cannot be "
+                                        "stated. Calibrate the camera again to measure it."),
+                                      name));
+    else if (v == AD_REPORT_VERDICT_RECALIBRATE)
+      g_ptr_array_add(warnings,
+                      /* Translators: camera name, 3D error in mm */
+                      g_strdup_printf(_("%s: the 3D error of the control points is %s mm, above "
+                                        "the 5 mm bar. Every position, angle and moment of this "
+                                        "session is less accurate than stated: calibrate the "
+                                        "camera again and repeat the analysis."),
+                                      name, err_n));
+  }
+  ad_flow_table(f, t);
+}
+
+static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray *warnings)
+{
+  const AdReportPointCounts *c = &r->points;
+  g_autofree gchar *name = ad_report_trial_name(r->trial);
+  g_autofree gchar *manual = percent(c->manual, c->expected);
+  g_autofree gchar *tracked = percent(c->tracked + c->predicted, c->expected);
+  g_autofree gchar *gaps = percent(c->occluded + c->missing, c->expected);
+  g_autofree gchar *frames = r->analysis
+                                 ? g_strdup_printf(_("%d of %d"), r->excluded, r->frames)
+                                 : g_strdup("—");
+  g_autofree gchar *singular = r->analysis
+                                   ? g_strdup_printf(_("%d of %d"), r->near_singular, r->frames)
+                                   : g_strdup("—");
+  ad_report_row(t, name, manual, tracked, gaps, frames, singular, NULL);
+  double gap_share = c->expected > 0 ? (double)(c->occluded + c->missing) / (double)c->expected : 0;
+  if (gap_share > AD_REPORT_GAP_SHARE_MAX)
+    g_ptr_array_add(warnings,
+                    /* Translators: trial name, share of marker-frames in % */
+                    g_strdup_printf(_("%s: %s of the marker positions were hidden or not "
+                                      "digitised (the bar is 10 %%). The gaps were filled or "
+                                      "left out by the analysis: read its results with care."),
+                                    name, gaps));
+  if (r->analysis && r->frames > 0 &&
+      (double)(r->excluded + r->near_singular) > AD_REPORT_BAD_FRAME_SHARE_MAX * r->frames)
+    g_ptr_array_add(warnings,
+                    g_strdup_printf(_("%s: %d of %d frames could not be analysed and %d are "
+                                      "near-singular (the bar is 5 %% together). The plots leave "
+                                      "them out; the peaks may miss the true maximum."),
+                                    name, r->excluded, r->frames, r->near_singular));
+}
+
+static void quality_section(AdFlow *f, const AdReportModel *m)
+{
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "2  Measurement quality"));
+  ad_flow_text(f, AD_FLOW_BODY,
+               _("The cameras were calibrated with a cube of known points. The 3D error says "
+                 "how far, on average, a point measured by the cameras lies from where it "
+                 "really is: up to 2 mm is good, up to 5 mm acceptable; above 5 mm the cameras "
+                 "must be calibrated again."));
+  g_autoptr(GPtrArray) warnings = g_ptr_array_new_with_free_func(g_free);
+  if (m->cameras->len > 0)
+    cameras_table(f, m, warnings);
+  else
+    g_ptr_array_add(warnings, g_strdup(_("The session has no calibrated camera.")));
+  ad_flow_text(f, AD_FLOW_BODY,
+               _("Each marker was clicked by the technician or found by automatic tracking in "
+                 "every frame of both videos; hidden markers leave gaps, which the analysis "
+                 "fills when they are short. Frames that could not be analysed, and frames "
+                 "where the arm's equations are near-singular (wrist bent close to 90°), are "
+                 "left out of the plots and the peaks."));
+  static const double w[] = {2.2, 1.0, 1.0, 1.0, 1.1, 1.1};
+  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
+                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT};
+  AdFlowTable *t = ad_flow_table_new(6, w, a);
+  const char *head[] = {C_("report", "Trial"), C_("report", "Clicked"), C_("report", "Tracked"), C_("report", "Hidden or missing"),
+                        C_("report", "Frames not analysed"), C_("report", "Near-singular frames")};
+  ad_flow_table_header(t, head);
+  for (guint i = 0; i < m->statics->len; i++)
+    trial_quality_row(t, m->statics->pdata[i], warnings);
+  for (guint i = 0; i < m->trials->len; i++)
+    trial_quality_row(t, m->trials->pdata[i], warnings);
+  ad_flow_table(f, t);
+  for (guint i = 0; i < m->trials->len; i++) {
+    const AdReportTrial *r = m->trials->pdata[i];
+    g_autofree gchar *name = ad_report_trial_name(r->trial);
+    g_autofree gchar *smoothing = g_markup_escape_text(r->smoothing, -1);
+    /* Translators: trial name, the smoothing in words */
+    g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);
+    ad_flow_text(f, AD_FLOW_SMALL, line);
+  }
+  if (warnings->len == 0) {
+    ad_flow_text(f, AD_FLOW_NOTE,
+                 _("<b>Quality within the bars.</b> Calibration, digitising and analysis are "
+                   "all within the quality bars: the results below can be used as measured."));
+    return;
+  }
+  GString *s = g_string_new(NULL);
+  g_string_append_printf(s, "<b>%s</b>", _("Warning: the quality is below the bars. Do not "
+                                           "rely on the results concerned without checking."));
+  for (guint i = 0; i < warnings->len; i++)
+    g_string_append_printf(s, "\n• %s", (const char *)warnings->pdata[i]);
+  ad_flow_text(f, AD_FLOW_WARNING, s->str);
+  g_string_free(s, TRUE);
+}
+
+static void draw_signature(cairo_t *cr, double x, double y, double w, double h, gpointer data)
+{
+  const char *const *labels = data;
+  double col = (w - 30) / 2;
+  for (int i = 0; i < 2; i++) {
+    double cx = x + i * (col + 30);
+    ad_flow_set_ink(cr);
+    cairo_set_line_width(cr, 0.7);
+    cairo_move_to(cr, cx, y + h - 14);
+    cairo_line_to(cr, cx + col, y + h - 14);
+    cairo_stroke(cr);
+    PangoLayout *l = pango_cairo_create_layout(cr);
+    pango_cairo_context_set_resolution(pango_layout_get_context(l), 72.0);
+    pango_layout_context_changed(l);
+    PangoFontDescription *fd = pango_font_description_from_string("DejaVu Sans 7.6");
+    pango_layout_set_font_description(l, fd);
+    pango_font_description_free(fd);
+    pango_layout_set_text(l, labels[i], -1);
+    ad_flow_set_muted(cr);
+    cairo_move_to(cr, cx, y + h - 11);
+    pango_cairo_show_layout(cr, l);
+    g_object_unref(l);
+  }
+}
+
+static void recommendations_section(AdFlow *f, const AdReportModel *m)
+{
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "6  Recommendations"));
+  const char *rec = m->session->recommendations;
+  g_autofree gchar *trimmed = g_strstrip(g_strdup(rec ? rec : ""));
+  if (!*trimmed) {
+    ad_flow_text(f, AD_FLOW_BODY, _("<i>No recommendations were written for this session.</i>"));
+  } else {
+    g_auto(GStrv) paras = g_strsplit(g_strchomp(trimmed), "\n", -1);
+    for (char **p = paras; *p; p++) {
+      g_autofree gchar *e = g_markup_escape_text(*p, -1);
+      /* The last lines go with the signature, never the signature alone. */
+      if (!p[1])
+        ad_flow_need(f, 110);
+      ad_flow_text(f, AD_FLOW_BODY, **p ? e : " ");
+    }
+  }
+  ad_flow_space(f, 8);
+  g_autofree gchar *tech = m->session->technician && *m->session->technician
+                               ? g_strdup_printf(_("Technician: %s — signature"),
+                                                 m->session->technician)
+                               : g_strdup(C_("report", "Technician's signature"));
+  gchar **labels = g_new0(gchar *, 3);
+  labels[0] = g_steal_pointer(&tech);
+  labels[1] = g_strdup(C_("report", "Date"));
+  ad_flow_figure(f, 52, draw_signature, labels, (GDestroyNotify)g_strfreev);
+}
+
+void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *printed_iso)
+{
+  (void)printed_iso;
+  ad_flow_text(f, AD_FLOW_TITLE, C_("report", "Arm function report"));
+  ad_flow_text(f, AD_FLOW_BODY,
+               _("What the patient's arm could do in the movements recorded at this session: "
+                 "the joint angles it reached, the moments its joints produced, how fast the "
+                 "hand moved and how far it reached, and whether the car's controls are within "
+                 "its reach and strength. Measured from two video cameras by inverse dynamics "
+                 "of the arm (shoulder, elbow, wrist)."));
+  patient_section(f, m);
+  quality_section(f, m);
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "3  Results"));
+  for (guint i = 0; i < m->trials->len; i++)
+    ad_report_results_trial(f, m, m->trials->pdata[i], i + 1);
+  ad_report_results_controls(f, m);
+  ad_report_comparison(f, m);
+  recommendations_section(f, m);
+}
