@@ -31,6 +31,9 @@ bench_app_startup = executable('bench-app-startup', 'bench-app-startup.c',
   install: false)
 bench_targets += bench_app_startup
 
+# video-tracking: decoding, random access, the frame cache
+bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

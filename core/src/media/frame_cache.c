@@ -134,8 +134,9 @@ static void *worker(void *arg)
     pthread_mutex_lock(&c->lock);
     int still = !c->stop && !find_slot(c, next) && in_window(c, next);
     c->target = next;
+    long keep_from = c->want - c->opt.behind;
     pthread_mutex_unlock(&c->lock);
-    AdStatus s = still ? ad_media_decode(c->v, next, keep_frame, c, NULL) : AD_OK;
+    AdStatus s = still ? ad_media_decode(c->v, next, keep_from, keep_frame, c, NULL) : AD_OK;
     pthread_mutex_lock(&c->lock);
     c->target = -1;
     if (s != AD_OK)
@@ -281,7 +282,7 @@ AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, Ad
   c->target = index;
   pthread_mutex_unlock(&c->lock);
   if (!hit) {
-    s = ad_media_decode(c->v, index, keep_frame, c, err);
+    s = ad_media_decode(c->v, index, index - c->opt.behind, keep_frame, c, err);
     pthread_mutex_lock(&c->lock);
     if (s == AD_OK && !copy_cached(c, index, out))
       s = ad_media_convert_rgb(c->v, c->v->frame, out, err); /* no slot could be had */

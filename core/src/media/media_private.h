@@ -41,6 +41,8 @@ struct AdVideo {
   long last_out;              /* presentation index of the last picture returned, −1 */
   long bad_pk;                /* decode index of the last packet that failed or gave a
                                  damaged picture since the last seek, −1 none */
+  long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
+  long n_seeks;               /* seeks so far */
   AVPacket *pkt;
   AVCodecContext *dec;
   AVFrame *frame;
@@ -68,9 +70,11 @@ AdStatus ad_media_sequence_decode(AdVideo *v, long index, AdError *err);
 AdStatus ad_media_index(AdVideo *v, AdError *err);
 
 /* Decodes frame `index` into v->frame (video_decode.c), calling fn (may be
- * NULL) for every numbered picture on the way, the target included. */
-AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
-                         AdError *err);
+ * NULL) for every numbered picture on the way, the target included.
+ * Pictures before `keep_from` (≤ index) are not wanted: those no other
+ * picture refers to (most B-frames) are skipped, not decoded. */
+AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
+                         void *user, AdError *err);
 
 /* Converts a decoded picture (video_convert.c). Sizes must match. */
 AdStatus ad_media_convert_rgb(AdVideo *v, const AVFrame *f, AdImageRGB *out, AdError *err);

@@ -67,6 +67,7 @@ static int next_video_packet(AdVideo *v)
 static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
 {
   avcodec_flush_buffers(v->dec);
+  v->n_seeks++;
   v->last_out = -1;
   v->bad_pk = -1;
   int64_t target[3];
@@ -154,12 +155,16 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
   return 0;
 }
 
-static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
-                            AdError *err)
+static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
+                            void *user, AdError *err)
 {
   long k = v->key_of[index];
   int pending = 0;
-  if (!(v->next_pk >= 0 && v->next_pk <= v->n_pk && index > v->last_out && k <= v->next_pk)) {
+  /* Decoding on from where the decoder is costs the packets up to the
+   * target; a seek costs those from the key frame: continue unless the key
+   * frame is more than a couple of packets ahead. */
+  if (!(v->next_pk >= 0 && v->next_pk <= v->n_pk + 1 && index > v->last_out &&
+        k <= v->next_pk + 2)) {
     AdStatus s = seek_to(v, k, index, err);
     if (s != AD_OK)
       return s;
@@ -179,7 +184,7 @@ static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *use
       return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
     if (v->next_pk >= v->n_pk) {
       rc = avcodec_send_packet(v->dec, NULL);
-      v->next_pk = v->n_pk + 1; /* drained: the next read seeks */
+      v->next_pk = v->n_pk + 1; /* drained: later pictures may still come out */
       if (rc < 0 && rc != AVERROR_EOF)
         return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
       continue;
@@ -198,7 +203,11 @@ static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *use
       continue;
     }
     v->next_pk = d + 1;
+    /* A picture before the ones wanted that nothing refers to need not be
+     * decoded (the decoder knows which: AVDISCARD_NONREF). */
+    v->dec->skip_frame = v->pk[d].pres < keep_from ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
     rc = avcodec_send_packet(v->dec, v->pkt);
+    v->n_sent++;
     av_packet_unref(v->pkt);
     if (rc < 0 && rc != AVERROR(EAGAIN)) {
       v->bad_pk = d;
@@ -208,7 +217,8 @@ static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *use
   }
 }
 
-AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user, AdError *err)
+AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
+                         void *user, AdError *err)
 {
   if (index < 0 || index >= v->info.n_frames) {
     AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", v->path,
@@ -230,19 +240,19 @@ AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user, 
       err->frame = index;
     return s;
   }
-  return decode_file(v, index, fn, user, err);
+  return decode_file(v, index, keep_from < index ? keep_from : index, fn, user, err);
 }
 
 AdStatus ad_video_read_rgb(AdVideo *v, long index, AdImageRGB *out, AdError *err)
 {
   ad_error_clear(err);
-  AdStatus s = ad_media_decode(v, index, NULL, NULL, err);
+  AdStatus s = ad_media_decode(v, index, index, NULL, NULL, err);
   return s != AD_OK ? s : ad_media_convert_rgb(v, v->frame, out, err);
 }
 
 AdStatus ad_video_read_grey(AdVideo *v, long index, AdImage8 *out, AdError *err)
 {
   ad_error_clear(err);
-  AdStatus s = ad_media_decode(v, index, NULL, NULL, err);
+  AdStatus s = ad_media_decode(v, index, index, NULL, NULL, err);
   return s != AD_OK ? s : ad_media_convert_grey(v, v->frame, out, err);
 }

@@ -228,7 +228,7 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
   } else {
     s = open_file(v, err);
     if (s == AD_OK)
-      s = ad_media_decode(v, 0, NULL, NULL, err);
+      s = ad_media_decode(v, 0, 0, NULL, NULL, err);
   }
   if (s != AD_OK)
     goto fail;

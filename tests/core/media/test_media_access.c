@@ -68,7 +68,9 @@ static void test_matrix(void)
 
     AdVideo *v = NULL;
     AdError err;
-    AD_CHECK_MSG(ad_video_open(path, NULL, &v, &err) == AD_OK, "%s", err.message);
+    AdVideoOptions vo = ad_video_default_options();
+    vo.decoder_threads = 1; /* frame threads add their own delay to the packet counts */
+    AD_CHECK_MSG(ad_video_open(path, &vo, &v, &err) == AD_OK, "%s", err.message);
     if (!v)
       continue;
     const AdVideoInfo *in = ad_video_info(v);
@@ -96,6 +98,39 @@ static void test_matrix(void)
     AD_CHECK_MSG(k->codec == AD_VIDEO_CODEC_MPEG4 ? keys >= expect_keys && keys <= expect_keys + 2
                                                   : keys == expect_keys,
                  "%s: %ld key frames, %ld expected", k->name, keys, expect_keys);
+    /* cost: a random read decodes from its key frame (or from up to 2
+     * packets before it, decoding on), not from the start; the decoder's
+     * reorder delay adds up to 6 packets. Reading on sequentially never
+     * seeks. */
+    long order[N_FRAMES];
+    mt_shuffle(order, N_FRAMES, 17);
+    AdImageRGB *img = ad_image_rgb_new(W, H, 0);
+    AdImage8 *g = ad_image8_new(W, H, 0), *g2 = ad_image8_new(W, H, 0);
+    long too_many = 0;
+    for (long j = 0; j < N_FRAMES; j++) {
+      long i = order[j], sent = v->n_sent;
+      ad_video_read_rgb(v, i, img, &err);
+      too_many += v->n_sent - sent > v->dec_of[i] - v->key_of[i] + 1 + 2 + 6;
+    }
+    AD_CHECK_MSG(too_many == 0, "%s: %ld random reads decoded more than their GOP", k->name,
+                 too_many);
+    long seeks = v->n_seeks;
+    for (long i = 0; i < N_FRAMES; i++)
+      ad_video_read_grey(v, i, g, &err);
+    AD_CHECK_MSG(v->n_seeks - seeks <= 1, "%s: %ld seeks reading in order", k->name,
+                 v->n_seeks - seeks);
+    /* grey (from the luma plane) agrees with the grey of the RGB picture */
+    ad_video_read_rgb(v, 20, img, &err);
+    ad_video_read_grey(v, 20, g, &err);
+    ad_image_rgb_to_grey(g2, img, &err);
+    double mad = 0.0;
+    for (size_t p = 0; p < (size_t)W * H; p++)
+      mad += fabs((double)g->pixels[p] - (double)g2->pixels[p]);
+    AD_CHECK_MSG(mad / (W * H) < 3.0, "%s: grey and RGB differ by %.2f on average", k->name,
+                 mad / (W * H));
+    ad_image_rgb_free(img);
+    ad_image8_free(g);
+    ad_image8_free(g2);
     ad_video_free(v);
 
     long wrong = mt_check_all_frames(path, N_FRAMES, 0);

@@ -1,0 +1,208 @@
+/* bench-media — decoding figures of core/src/media (media.h) against the
+ * goals of DESIGN §6: a cached frame step ≤ 16 ms at 1080p, random access
+ * ≤ 50 ms. Writes H.264 test videos (B-frames, GOP of 1 s — like a phone or
+ * a camcorder) at 640×480 and 1920×1080 into a scratch folder, then times
+ * opening (packet index), sequential decode + RGB conversion, random
+ * access, and stepping through the frame cache. Not a test: it prints.
+ *   usage: bench-media [FRAMES]   (default 120 frames at 60 Hz) */
+#include "armdyn/media.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Some texture and motion so the encoder works as on real footage. */
+static void paint(AdImageRGB *img, long i)
+{
+  int w = img->width, h = img->height;
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
+      p[0] = (unsigned char)((x + 3 * i) ^ y);
+      p[1] = (unsigned char)(x * y / 64 + i);
+      p[2] = (unsigned char)((x - y + 2 * i) * 3);
+    }
+}
+
+static int make_video(const char *path, int w, int h, long n, int gop)
+{
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.rate_hz = 60.0;
+  o.max_b_frames = 2;
+  o.gop = gop;
+  o.quality = 23;
+  AdVideoWriter *wr = NULL;
+  AdError err;
+  if (ad_video_writer_open(path, w, h, &o, &wr, &err) != AD_OK) {
+    fprintf(stderr, "%s\n", err.message);
+    return -1;
+  }
+  AdImageRGB *img = ad_image_rgb_new(w, h, 0);
+  for (long i = 0; i < n; i++) {
+    paint(img, i);
+    ad_video_writer_add_rgb(wr, img, NULL);
+  }
+  int rc = ad_video_writer_close(wr, &err) == AD_OK ? 0 : -1;
+  ad_video_writer_free(wr);
+  ad_image_rgb_free(img);
+  return rc;
+}
+
+static void shuffle(long *order, long n)
+{
+  unsigned long long s = 12345;
+  for (long i = 0; i < n; i++)
+    order[i] = i;
+  for (long i = n - 1; i > 0; i--) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    long j = (long)((s >> 33) % (unsigned long long)(i + 1));
+    long t = order[i];
+    order[i] = order[j];
+    order[j] = t;
+  }
+}
+
+static void bench_reader(const char *path, int threads)
+{
+  AdVideoOptions vo = ad_video_default_options();
+  vo.decoder_threads = threads;
+  AdVideo *v = NULL;
+  AdError err;
+  double t0 = now_s();
+  if (ad_video_open(path, &vo, &v, &err) != AD_OK) {
+    fprintf(stderr, "%s\n", err.message);
+    return;
+  }
+  double t_open = now_s() - t0;
+  const AdVideoInfo *in = ad_video_info(v);
+  long n = in->n_frames;
+  AdImageRGB *img = ad_image_rgb_new(in->width, in->height, 0);
+  AdImage8 *g = ad_image8_new(in->width, in->height, 0);
+  t0 = now_s();
+  for (long i = 0; i < n; i++)
+    ad_video_read_rgb(v, i, img, NULL);
+  double t_seq = (now_s() - t0) / (double)n;
+  t0 = now_s();
+  for (long i = 0; i < n; i++)
+    ad_video_read_grey(v, i, g, NULL);
+  double t_seq_g = (now_s() - t0) / (double)n;
+  long *order = malloc((size_t)n * sizeof *order);
+  shuffle(order, n);
+  double worst = 0.0;
+  t0 = now_s();
+  for (long k = 0; k < n; k++) {
+    double a = now_s();
+    ad_video_read_rgb(v, order[k], img, NULL);
+    double d = now_s() - a;
+    worst = d > worst ? d : worst;
+  }
+  double t_rand = (now_s() - t0) / (double)n;
+  /* backwards one frame at a time, without a cache */
+  t0 = now_s();
+  long nb = n < 30 ? n : 30;
+  for (long i = n - 1; i >= n - nb; i--)
+    ad_video_read_rgb(v, i, img, NULL);
+  double t_back = (now_s() - t0) / (double)nb;
+  printf("  %4d×%-4d %s: open (index %ld frames) %6.1f ms | sequential RGB %5.2f ms, "
+         "grey %5.2f ms | random mean %5.1f ms, worst %5.1f ms | back-step uncached %5.1f ms\n",
+         in->width, in->height, threads ? "1 thread " : "auto thr.", n, 1e3 * t_open, 1e3 * t_seq,
+         1e3 * t_seq_g, 1e3 * t_rand, 1e3 * worst, 1e3 * t_back);
+  free(order);
+  ad_image_rgb_free(img);
+  ad_image8_free(g);
+  ad_video_free(v);
+}
+
+static void bench_cache(const char *path)
+{
+  AdFrameCache *c = NULL;
+  AdError err;
+  if (ad_frame_cache_open(path, NULL, &c, &err) != AD_OK) {
+    fprintf(stderr, "%s\n", err.message);
+    return;
+  }
+  const AdVideoInfo *in = ad_frame_cache_info(c);
+  long n = in->n_frames;
+  AdImageRGB *img = ad_image_rgb_new(in->width, in->height, 0);
+  /* a frame step once the read-ahead has caught up (the digitiser waits
+   * for a click between steps) */
+  long mid = n / 2, steps = 0;
+  double t_hit = 0.0, worst_hit = 0.0;
+  ad_frame_cache_get_rgb(c, mid, img, NULL);
+  for (long i = mid + 1; i < mid + 6 && i < n; i++) {
+    ad_frame_cache_wait_idle(c);
+    double a = now_s();
+    ad_frame_cache_get_rgb(c, i, img, NULL);
+    double d = now_s() - a;
+    t_hit += d;
+    worst_hit = d > worst_hit ? d : worst_hit;
+    steps++;
+  }
+  for (long i = mid + 4; i > mid - 6 && i >= 0; i--) { /* and back */
+    ad_frame_cache_wait_idle(c);
+    double a = now_s();
+    ad_frame_cache_get_rgb(c, i, img, NULL);
+    double d = now_s() - a;
+    t_hit += d;
+    worst_hit = d > worst_hit ? d : worst_hit;
+    steps++;
+  }
+  /* holding the step key: as fast as frames come, forwards then backwards */
+  ad_frame_cache_get_rgb(c, 0, img, NULL);
+  ad_frame_cache_wait_idle(c);
+  double t0 = now_s();
+  for (long i = 1; i < n; i++)
+    ad_frame_cache_get_rgb(c, i, img, NULL);
+  double t_fwd = (now_s() - t0) / (double)(n - 1);
+  t0 = now_s();
+  for (long i = n - 2; i >= 0; i--)
+    ad_frame_cache_get_rgb(c, i, img, NULL);
+  double t_bwd = (now_s() - t0) / (double)(n - 1);
+  printf("  %4d×%-4d cache: step to a read-ahead frame mean %5.2f ms, worst %5.2f ms | "
+         "held key forwards %5.2f ms/frame, backwards %5.2f ms/frame\n",
+         in->width, in->height, 1e3 * t_hit / (double)steps, 1e3 * worst_hit, 1e3 * t_fwd,
+         1e3 * t_bwd);
+  ad_image_rgb_free(img);
+  ad_frame_cache_free(c);
+}
+
+int main(int argc, char **argv)
+{
+  long n = argc > 1 ? atol(argv[1]) : 120;
+  if (n < 10)
+    n = 10;
+  const char *t = getenv("TMPDIR");
+  char dir[512];
+  snprintf(dir, sizeof dir, "%s/armdyn-bench-media-XXXXXX", t && *t ? t : "/tmp");
+  if (!mkdtemp(dir)) {
+    perror("mkdtemp");
+    return 1;
+  }
+  /* a phone/camcorder GOP (1 s) at both sizes, and the virtual lab's (12) */
+  static const int cases[3][3] = {{640, 480, 60}, {1920, 1080, 60}, {1920, 1080, 12}};
+  printf("bench-media: H.264 (libx264 %s), 60 Hz, 2 B-frames, %ld frames; times per frame "
+         "(decode + conversion to RGB24 or grey)\n",
+         ad_video_codec_available(AD_VIDEO_CODEC_H264) ? "yes" : "no: MPEG-4", n);
+  for (int s = 0; s < 3; s++) {
+    char path[600];
+    snprintf(path, sizeof path, "%s/bench-%d-%d.mp4", dir, cases[s][1], cases[s][2]);
+    if (make_video(path, cases[s][0], cases[s][1], n, cases[s][2]) != 0)
+      return 1;
+    printf(" key frame every %d frames:\n", cases[s][2]);
+    bench_reader(path, 0);
+    bench_reader(path, 1);
+    bench_cache(path);
+    remove(path);
+  }
+  printf("goals (DESIGN §6): cached frame step ≤ 16 ms at 1080p; random access ≤ 50 ms\n");
+  remove(dir);
+  return 0;
+}
