@@ -20,6 +20,7 @@ struct AdVideoWriter {
   AVStream *vst, *ast;
   AVCodecContext *venc, *aenc;
   AVFrame *vframe, *aframe;
+  AVFrame *rgb;         /* the caller's frame, copied into padded rows */
   AVPacket *pkt;
   struct SwsContext *sws;
   int64_t next_pts;     /* video, encoder time base (frames) */
@@ -65,6 +66,7 @@ void ad_video_writer_free(AdVideoWriter *w)
   avcodec_free_context(&w->aenc);
   av_frame_free(&w->vframe);
   av_frame_free(&w->aframe);
+  av_frame_free(&w->rgb);
   av_packet_free(&w->pkt);
   sws_freeContext(w->sws);
   free(w->abuf);
@@ -138,7 +140,13 @@ static AdStatus open_video(AdVideoWriter *w, AdError *err)
   w->vframe->height = c->height;
   w->vframe->color_range = c->color_range;
   w->vframe->colorspace = c->colorspace;
-  if (av_frame_get_buffer(w->vframe, 0) < 0)
+  w->rgb = av_frame_alloc();
+  if (!w->rgb || av_frame_get_buffer(w->vframe, 0) < 0)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  w->rgb->format = AV_PIX_FMT_RGB24;
+  w->rgb->width = w->width;
+  w->rgb->height = w->height;
+  if (av_frame_get_buffer(w->rgb, 0) < 0)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
   w->sws = sws_getContext(w->width, w->height, AV_PIX_FMT_RGB24, w->width, w->height,
                           c->pix_fmt, SWS_BILINEAR, NULL, NULL, NULL);
@@ -256,9 +264,15 @@ AdStatus ad_video_writer_add_rgb(AdVideoWriter *w, const AdImageRGB *frame, AdEr
                         w->width, w->height);
   if (av_frame_make_writable(w->vframe) < 0)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
-  const uint8_t *src[4] = {frame->pixels, NULL, NULL, NULL};
-  int stride[4] = {3 * frame->width, 0, 0, 0};
-  sws_scale(w->sws, src, stride, 0, w->height, w->vframe->data, w->vframe->linesize);
+  /* libswscale reads whole SIMD vectors, past the end of an unpadded
+   * buffer: the caller's rows go through a padded libav frame first. */
+  if (av_frame_make_writable(w->rgb) < 0)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  for (int y = 0; y < w->height; y++)
+    memcpy(w->rgb->data[0] + (size_t)y * (size_t)w->rgb->linesize[0],
+           frame->pixels + (size_t)y * 3 * (size_t)w->width, 3 * (size_t)w->width);
+  sws_scale(w->sws, (const uint8_t *const *)w->rgb->data, w->rgb->linesize, 0, w->height,
+            w->vframe->data, w->vframe->linesize);
   w->vframe->pts = w->next_pts++;
   return encode(w, w->venc, w->vst, w->vframe, err);
 }

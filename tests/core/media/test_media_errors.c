@@ -18,7 +18,8 @@ static void write_bytes(const char *path, const unsigned char *data, size_t n)
   FILE *f = fopen(path, "wb");
   if (!f)
     return;
-  fwrite(data, 1, n, f);
+  if (n > 0)
+    fwrite(data, 1, n, f);
   fclose(f);
 }
 
