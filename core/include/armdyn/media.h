@@ -107,7 +107,8 @@ int ad_video_frame_is_key(const AdVideo *v, long index);
 
 /* Decodes frame `index` into `out`, which the caller allocated with the
  * video's width × height (else AD_ERR_BAD_INPUT). Sequential reads
- * (index + 1) continue decoding without a seek. */
+ * (index + 1) continue decoding without a seek. Grey is the luma plane
+ * (limited range stretched to 0 … 255) for YUV video, BT.601 Y for RGB. */
 AdStatus ad_video_read_rgb(AdVideo *v, long index, AdImageRGB *out, AdError *err);
 AdStatus ad_video_read_grey(AdVideo *v, long index, AdImage8 *out, AdError *err);
 
@@ -145,11 +146,13 @@ const AdVideoInfo *ad_frame_cache_info(const AdFrameCache *c);
 double ad_frame_cache_frame_time_s(const AdFrameCache *c, long index);
 
 /* Copies frame `index` into `out` (width × height of the video). A cached
- * frame returns at once; otherwise the caller's thread decodes it (waiting
- * for the worker to finish the frame it is on). Either way the worker then
+ * frame returns at once; otherwise the caller's thread decodes it (the
+ * worker gives the decoder up at its next picture). Either way the worker then
  * reads ahead around `index` (the next `ahead` frames and the `behind`
  * previous ones). Thread-safe. */
 AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, AdError *err);
+/* The same in grey: Y of the cached RGB frame (ad_image_rgb_to_grey), so it
+ * may differ by a level or two from ad_video_read_grey (the luma plane). */
 AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdError *err);
 /* 1 when frame `index` is in the cache now (for tests and benchmarks). */
 int ad_frame_cache_has(AdFrameCache *c, long index);

@@ -31,7 +31,9 @@ struct AdFrameCache {
   unsigned long clock;
   unsigned char *bad;          /* n_frames: 1 when the frame failed to decode */
   long want;                   /* last frame asked for */
-  long target;                 /* frame being decoded for a caller, −1 */
+  long target;                 /* frame being decoded, −1 */
+  int waiting;                 /* callers waiting for the decoder */
+  int in_worker;               /* the worker is decoding */
   int stop, busy, thread_started;
   pthread_t thread;
 };
@@ -90,15 +92,20 @@ static Slot *victim(AdFrameCache *c)
   return best;
 }
 
-/* Decoder callback (dec_lock held): keep pictures in the window. */
-static void keep_frame(void *user, long index, const AVFrame *f)
+/* Decoder callback (dec_lock held): keep pictures in the window. The
+ * worker gives up its read (returns 1) as soon as a caller waits for the
+ * decoder or the frame it reads for has left the window. */
+static int keep_frame(void *user, long index, const AVFrame *f)
 {
   AdFrameCache *c = user;
   pthread_mutex_lock(&c->lock);
-  int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
+  int stop = c->in_worker && (c->waiting > 0 || c->stop || !in_window(c, c->target));
+  int wanted = !stop && (index == c->target || in_window(c, index)) && !find_slot(c, index);
   pthread_mutex_unlock(&c->lock);
+  if (stop)
+    return 1;
   if (!wanted || ad_media_convert_rgb(c->v, f, c->spare, NULL) != AD_OK)
-    return;
+    return 0;
   pthread_mutex_lock(&c->lock);
   Slot *sl = find_slot(c, index) ? NULL : victim(c);
   if (sl) {
@@ -114,6 +121,7 @@ static void keep_frame(void *user, long index, const AVFrame *f)
     }
   }
   pthread_mutex_unlock(&c->lock);
+  return 0;
 }
 
 static void *worker(void *arg)
@@ -121,6 +129,10 @@ static void *worker(void *arg)
   AdFrameCache *c = arg;
   pthread_mutex_lock(&c->lock);
   while (!c->stop) {
+    if (c->waiting > 0) { /* a caller wants the decoder: let it have it */
+      pthread_cond_wait(&c->wake, &c->lock);
+      continue;
+    }
     long next = pick_next(c);
     if (next < 0) {
       c->busy = 0;
@@ -132,13 +144,15 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&c->lock);
     pthread_mutex_lock(&c->dec_lock);
     pthread_mutex_lock(&c->lock);
-    int still = !c->stop && !find_slot(c, next) && in_window(c, next);
+    int still = !c->stop && c->waiting == 0 && !find_slot(c, next) && in_window(c, next);
     c->target = next;
+    c->in_worker = 1;
     long keep_from = c->want - c->opt.behind;
     pthread_mutex_unlock(&c->lock);
     AdStatus s = still ? ad_media_decode(c->v, next, keep_from, keep_frame, c, NULL) : AD_OK;
     pthread_mutex_lock(&c->lock);
     c->target = -1;
+    c->in_worker = 0;
     if (s != AD_OK)
       c->bad[next] = 1;
     pthread_mutex_unlock(&c->lock);
@@ -276,8 +290,12 @@ AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, Ad
     return AD_OK;
 
   AdStatus s = AD_OK;
+  pthread_mutex_lock(&c->lock);
+  c->waiting++; /* the worker stops at its next picture */
+  pthread_mutex_unlock(&c->lock);
   pthread_mutex_lock(&c->dec_lock);
   pthread_mutex_lock(&c->lock);
+  c->waiting--;
   hit = copy_cached(c, index, out);
   c->target = index;
   pthread_mutex_unlock(&c->lock);

@@ -19,8 +19,10 @@ typedef struct {
   long pres;     /* its presentation index, −1 when not numbered (discarded by an edit list) */
 } AdPacketEntry;
 
-/* Called for every numbered picture decoded on the way to a target. */
-typedef void (*AdVideoFrameFn)(void *user, long index, const AVFrame *frame);
+/* Called for every numbered picture decoded on the way to a target; a
+ * nonzero return stops the read there (it returns AD_OK with
+ * AdVideo.cancelled set; the decoder state stays valid). */
+typedef int (*AdVideoFrameFn)(void *user, long index, const AVFrame *frame);
 
 struct AdVideo {
   char *path;
@@ -41,6 +43,7 @@ struct AdVideo {
   long last_out;              /* presentation index of the last picture returned, −1 */
   long bad_pk;                /* decode index of the last packet that failed or gave a
                                  damaged picture since the last seek, −1 none */
+  int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
   long n_seeks;               /* seeks so far */
   AVPacket *pkt;

@@ -146,8 +146,10 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
       }
       continue;
     }
-    if (fn)
-      fn(user, i, v->frame);
+    if (fn && fn(user, i, v->frame) && i != index) {
+      v->cancelled = 1;
+      return 1;
+    }
     if (i == index)
       return 1;
   }
@@ -227,10 +229,11 @@ AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn 
       err->frame = index;
     return s;
   }
+  v->cancelled = 0;
   if (v->info.is_sequence) {
     AdStatus s = ad_media_sequence_decode(v, index, err);
     if (s == AD_OK && fn)
-      fn(user, index, v->frame);
+      (void)fn(user, index, v->frame);
     return s;
   }
   if (v->dec_of[index] < 0) {

@@ -229,6 +229,10 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
     s = open_file(v, err);
     if (s == AD_OK)
       s = ad_media_decode(v, 0, 0, NULL, NULL, err);
+    if (s == AD_OK) { /* the decoded size is the truth (the header may differ) */
+      v->info.width = v->frame->width;
+      v->info.height = v->frame->height;
+    }
   }
   if (s != AD_OK)
     goto fail;
