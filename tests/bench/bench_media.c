@@ -19,17 +19,37 @@ static double now_s(void)
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* Some texture and motion so the encoder works as on real footage. */
+/* Roughly what a camera sees: a smooth background, a few moving round
+ * markers and a little sensor noise (a pure noise pattern would make the
+ * decoder the bottleneck on an unrealistic bit rate). */
 static void paint(AdImageRGB *img, long i)
 {
   int w = img->width, h = img->height;
+  unsigned s = (unsigned)i * 2654435761u + 1u;
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++) {
       unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
-      p[0] = (unsigned char)((x + 3 * i) ^ y);
-      p[1] = (unsigned char)(x * y / 64 + i);
-      p[2] = (unsigned char)((x - y + 2 * i) * 3);
+      s = s * 1103515245u + 12345u;
+      int noise = (int)((s >> 16) % 5) - 2;
+      int base = 60 + 120 * x / w + 40 * y / h + noise;
+      p[0] = (unsigned char)base;
+      p[1] = (unsigned char)(base * 7 / 8);
+      p[2] = (unsigned char)(base * 3 / 4);
     }
+  for (int m = 0; m < 9; m++) {
+    double cx = w * (0.2 + 0.07 * m) + 0.004 * w * (double)i * (m % 3 + 1);
+    double cy = h * (0.3 + 0.04 * m) + 0.002 * h * (double)i;
+    double r = 0.008 * w + 2;
+    for (int y = (int)(cy - r) - 1; y <= (int)(cy + r) + 1; y++)
+      for (int x = (int)(cx - r) - 1; x <= (int)(cx + r) + 1; x++) {
+        if (x < 0 || y < 0 || x >= w || y >= h)
+          continue;
+        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) {
+          unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
+          p[0] = p[1] = p[2] = 250;
+        }
+      }
+  }
 }
 
 static int make_video(const char *path, int w, int h, long n, int gop)
@@ -176,6 +196,7 @@ static void bench_cache(const char *path)
 
 int main(int argc, char **argv)
 {
+  setvbuf(stdout, NULL, _IOLBF, 0);
   long n = argc > 1 ? atol(argv[1]) : 120;
   if (n < 10)
     n = 10;
