@@ -154,6 +154,12 @@ AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, Ad
 /* The same in grey: Y of the cached RGB frame (ad_image_rgb_to_grey), so it
  * may differ by a level or two from ad_video_read_grey (the luma plane). */
 AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdError *err);
+/* Never blocks: copies frame `index` into `out` and returns 1 when it is
+ * cached; otherwise returns 0 and has the worker decode it first (then its
+ * window), so that a GUI can show the frame when it arrives (poll, or try
+ * again on the next tick). A frame that fails to decode is never cached:
+ * ad_frame_cache_get_rgb then gives the error. Thread-safe. */
+int ad_frame_cache_peek_rgb(AdFrameCache *c, long index, AdImageRGB *out);
 /* 1 when frame `index` is in the cache now (for tests and benchmarks). */
 int ad_frame_cache_has(AdFrameCache *c, long index);
 /* Blocks until the worker has nothing left to read ahead (tests, benchmarks). */

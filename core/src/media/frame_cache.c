@@ -61,7 +61,7 @@ static Slot *find_slot(AdFrameCache *c, long i)
 static long pick_next(AdFrameCache *c)
 {
   long n = c->v->info.n_frames;
-  for (long d = 1; d <= c->opt.ahead; d++) {
+  for (long d = 0; d <= c->opt.ahead; d++) {
     long i = c->want + d;
     if (i < n && !c->bad[i] && !find_slot(c, i))
       return i;
@@ -329,6 +329,20 @@ AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdE
     s = ad_image_rgb_to_grey(out, rgb, err);
   ad_image_rgb_free(rgb);
   return s;
+}
+
+int ad_frame_cache_peek_rgb(AdFrameCache *c, long index, AdImageRGB *out)
+{
+  const AdVideoInfo *in = &c->v->info;
+  if (!out || !out->pixels || out->width != in->width || out->height != in->height ||
+      index < 0 || index >= in->n_frames)
+    return 0;
+  pthread_mutex_lock(&c->lock);
+  c->want = index;
+  int hit = copy_cached(c, index, out);
+  pthread_cond_broadcast(&c->wake);
+  pthread_mutex_unlock(&c->lock);
+  return hit;
 }
 
 int ad_frame_cache_has(AdFrameCache *c, long index)

@@ -7,6 +7,7 @@
 #include "media_test_util.h"
 
 #include <pthread.h>
+#include <time.h>
 
 #define W 160
 #define H 120
@@ -57,6 +58,32 @@ static void test_steps(void)
   ad_image8_free(g);
   ad_frame_cache_free(c);
   ad_frame_cache_free(NULL);
+}
+
+/* The GUI's way: peek never blocks; the worker brings the frame. */
+static void test_peek(void)
+{
+  AdFrameCache *c = NULL;
+  AdError err;
+  AD_CHECK(ad_frame_cache_open(path, NULL, &c, &err) == AD_OK);
+  if (!c)
+    return;
+  AdImageRGB *img = ad_image_rgb_new(W, H, 0);
+  const long jumps[] = {41, 7, 59, 23};
+  for (int k = 0; k < 4; k++) {
+    long i = jumps[k];
+    int got = ad_frame_cache_peek_rgb(c, i, img);
+    for (int tries = 0; !got && tries < 2000; tries++) {
+      struct timespec ts = {0, 1000000};
+      nanosleep(&ts, NULL);
+      got = ad_frame_cache_peek_rgb(c, i, img);
+    }
+    AD_CHECK_MSG(got && mt_read_rgb(img) == i, "peek %ld: got %d, code %ld", i, got,
+                 mt_read_rgb(img));
+  }
+  AD_CHECK(!ad_frame_cache_peek_rgb(c, N, img) && !ad_frame_cache_peek_rgb(c, -1, img));
+  ad_image_rgb_free(img);
+  ad_frame_cache_free(c);
 }
 
 typedef struct {
@@ -135,6 +162,7 @@ int main(void)
   if (mt_write_video(path, W, H, N, &o) != 0)
     return 1;
   AD_TEST_RUN(test_steps);
+  AD_TEST_RUN(test_peek);
   AD_TEST_RUN(test_threads);
   AD_TEST_RUN(test_tiny_cache);
   mt_cleanup();
