@@ -237,10 +237,10 @@ static AdStatus timing(AdVideo *v, AdError *err)
 
   /* Truncation: fewer packets than the header declares, or a video much
    * shorter than the container's duration. */
-  if (st->nb_frames > 0 && v->n_pk < st->nb_frames)
+  if (st->nb_frames > 0 && v->n_pk + v->info.n_missing < st->nb_frames)
     return ad_error_set(err, AD_ERR_PARSE,
-                        "%s: truncated: the header declares %lld frames, the file holds %ld",
-                        v->path, (long long)st->nb_frames, v->n_pk);
+                        "%s: truncated or damaged: the header declares %lld frames, the "
+                        "file holds %ld", v->path, (long long)st->nb_frames, v->n_pk);
   if (v->fmt->duration != AV_NOPTS_VALUE && v->fmt->duration > 0) {
     double declared = (double)v->fmt->duration / AV_TIME_BASE;
     /* the container's duration may count from 0 or from the first frame */
