@@ -153,6 +153,42 @@ static void test_dropped_frames(void)
   }
 }
 
+/* Codecs the writer does not make but cameras and phones do: HEVC in MOV
+ * with B-frames (an iPhone's), VP9 in WebM with hidden alt-ref frames
+ * (packets that show nothing on their own). */
+static void test_other_codecs(void)
+{
+  static const struct {
+    const char *name, *args, *codec;
+  } k[] = {
+    {"hevc.mov", "-c:v libx265 -preset ultrafast -x265-params bframes=3:keyint=12:log-level=0 "
+                 "-tag:v hvc1 -pix_fmt yuv420p", "hevc"},
+    {"vp9.webm", "-c:v libvpx-vp9 -deadline good -cpu-used 8 -g 12 -lag-in-frames 12 "
+                 "-auto-alt-ref 1 -b:v 400k", "vp9"},
+  };
+  for (int i = 0; i < 2; i++) {
+    char out[600], args[1400];
+    mt_path(out, sizeof out, k[i].name);
+    snprintf(args, sizeof args, "-i '%s' %s '%s'", src_mkv, k[i].args, out);
+    if (mt_run_ffmpeg(args) != 0) {
+      printf("SKIP %s: this ffmpeg cannot make it\n", k[i].name);
+      continue;
+    }
+    AdVideo *v = NULL;
+    AdError err;
+    AD_CHECK_MSG(ad_video_open(out, NULL, &v, &err) == AD_OK, "%s", err.message);
+    if (!v)
+      continue;
+    AD_CHECK_MSG(strcmp(ad_video_info(v)->codec, k[i].codec) == 0, "%s: %s", k[i].name,
+                 ad_video_info(v)->codec);
+    AD_CHECK_ABS(ad_video_info(v)->rate_hz, RATE, 1e-3);
+    AD_CHECK(!ad_video_info(v)->variable_rate);
+    ad_video_free(v);
+    long wrong = mt_check_all_frames(out, N, 0);
+    AD_CHECK_MSG(wrong == 0, "%s: %ld wrong", k[i].name, wrong);
+  }
+}
+
 /* Turns a grey image by `deg` clockwise (0, 90, 180, 270). */
 static AdImage8 *turn(const AdImage8 *a, int deg)
 {
@@ -234,6 +270,7 @@ int main(void)
   AD_TEST_RUN(test_variable_rate);
   AD_TEST_RUN(test_dropped_frames);
   AD_TEST_RUN(test_rotation);
+  AD_TEST_RUN(test_other_codecs);
   mt_cleanup();
   return ad_test_finish();
 }
