@@ -16,6 +16,8 @@ typedef struct {
   int64_t dts;   /* decode timestamp, stream time base, AV_NOPTS_VALUE unknown */
   int64_t ts;    /* presentation timestamp (pts, else dts) */
   int key;       /* 1 for a key frame */
+  int empty;     /* 1 for a zero-size packet (an AVI "drop frame": no picture, never sent —
+                    libav would take it for the end of the stream) */
   long pres;     /* its presentation index, −1 when not numbered (discarded by an edit list) */
 } AdPacketEntry;
 

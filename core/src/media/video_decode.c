@@ -200,7 +200,9 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     }
     pending = 0;
     long d = find_packet(v, v->pkt, v->next_pk);
-    if (d < 0) {
+    if (d < 0 || v->pk[d].empty) {
+      if (d >= 0)
+        v->next_pk = d + 1;
       av_packet_unref(v->pkt);
       continue;
     }

@@ -57,7 +57,9 @@ static AdStatus read_packets(AdVideo *v, AdError *err)
     e->dts = v->pkt->dts;
     e->ts = v->pkt->pts != AV_NOPTS_VALUE ? v->pkt->pts : v->pkt->dts;
     e->key = (v->pkt->flags & AV_PKT_FLAG_KEY) != 0;
-    e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) ? -2 : -1;
+    e->empty = v->pkt->size == 0;
+    /* discarded by an edit list, or empty: decoded (or skipped) but never numbered */
+    e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) || e->empty ? -2 : -1;
     int corrupt = (v->pkt->flags & AV_PKT_FLAG_CORRUPT) != 0;
     av_packet_unref(v->pkt);
     if (corrupt)

@@ -95,6 +95,9 @@ static AdStatus open_video(AdVideoWriter *w, AdError *err)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: %s needs an even width and height, not "
                         "%d × %d", w->path, codec->name, w->width, w->height);
   int avi = strcmp(w->fmt->oformat->name, "avi") == 0;
+  if (avi && w->opt.start_frames > 0)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: AVI has no start time; use MP4, MKV or "
+                        "MOV for a start offset", w->path);
   if (avi && w->opt.max_b_frames > 0 && !mjpeg)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: AVI cannot store B-frame timestamps; use "
                         "MP4, MKV or MOV", w->path);

@@ -115,14 +115,18 @@ static void test_variable_rate(void)
  * are errors naming the frame; the file is not flagged variable. */
 static void test_dropped_frames(void)
 {
-  const char *names[] = {"drop.mkv", "drop.mp4"};
-  for (int k = 0; k < 2; k++) {
+  /* AVI has no timestamps: the gap is in its chunk count (ffmpeg's AVI
+   * reader turns the empty "drop frame" chunks into a timestamp gap) */
+  const char *names[] = {"drop.mkv", "drop.mp4", "drop.avi"};
+  const char *codec[] = {"-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12",
+                         "-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12",
+                         "-c:v mjpeg -q:v 3"};
+  for (int k = 0; k < 3; k++) {
     char out[600], args[1400];
     mt_path(out, sizeof out, names[k]);
     snprintf(args, sizeof args,
-             "-i '%s' -vf \"select='not(between(n,20,24))'\" -fps_mode passthrough "
-             "-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12 '%s'",
-             src_mkv, out);
+             "-i '%s' -vf \"select='not(between(n,20,24))'\" -fps_mode passthrough %s '%s'",
+             src_mkv, codec[k], out);
     AD_CHECK(mt_run_ffmpeg(args) == 0);
     AdVideo *v = NULL;
     AdError err;
@@ -134,6 +138,7 @@ static void test_dropped_frames(void)
                  "%s: %ld frames, %ld missing, variable %d", names[k], in->n_frames,
                  in->n_missing, in->variable_rate);
     AD_CHECK_ABS(in->rate_hz, RATE, 1e-6);
+    AD_CHECK_MSG(v->n_pk == N - 5, "%s: %ld packets", names[k], v->n_pk);
     AdImageRGB *img = ad_image_rgb_new(W, H, 0);
     long order[N];
     mt_shuffle(order, N, 5);

@@ -223,6 +223,10 @@ static void test_bad_calls(void)
   AD_CHECK(ad_video_writer_open(mt_path(p, sizeof p, "b.avi"), W, H, &b, &w, &err) ==
            AD_ERR_BAD_INPUT);
   b = o;
+  b.start_frames = 3;
+  AD_CHECK(ad_video_writer_open(mt_path(p, sizeof p, "s.avi"), W, H, &b, &w, &err) ==
+           AD_ERR_BAD_INPUT);
+  b = o;
   b.rate_hz = 0.0;
   AD_CHECK(ad_video_writer_open(mt_path(p, sizeof p, "r.mkv"), W, H, &b, &w, &err) ==
            AD_ERR_BAD_INPUT);
