@@ -100,12 +100,12 @@ static int keep_frame(void *user, long index, const AVFrame *f)
   AdFrameCache *c = user;
   pthread_mutex_lock(&c->lock);
   int stop = c->in_worker && (c->waiting > 0 || c->stop || !in_window(c, c->target));
-  int wanted = !stop && (index == c->target || in_window(c, index)) && !find_slot(c, index);
+  int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
   pthread_mutex_unlock(&c->lock);
-  if (stop)
-    return 1;
+  /* Even when stopping, keep this picture: the decoder has gone past it, and
+   * reading it again would cost a seek and a GOP. */
   if (!wanted || ad_media_convert_rgb(c->v, f, c->spare, NULL) != AD_OK)
-    return 0;
+    return stop;
   pthread_mutex_lock(&c->lock);
   Slot *sl = find_slot(c, index) ? NULL : victim(c);
   if (sl) {
@@ -121,7 +121,7 @@ static int keep_frame(void *user, long index, const AVFrame *f)
     }
   }
   pthread_mutex_unlock(&c->lock);
-  return 0;
+  return stop;
 }
 
 static void *worker(void *arg)
