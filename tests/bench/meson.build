@@ -33,21 +33,19 @@ bench_app_startup = executable('bench-app-startup', 'bench-app-startup.c',
   install: false)
 bench_targets += bench_app_startup
 
-<<<<<<< HEAD
 # report: the PDF report of the demo session (goal <= 1 s)
 bench_targets += executable('bench-report', 'bench_report.c',
   dependencies: [report_render_dep])
 
 # results: redraw of a 10-minute trial's plot (goal <= 16 ms)
 bench_targets += executable('bench-render', 'bench_render.c', dependencies: render_dep)
-=======
+
 # video-tracking: decoding, random access, the frame cache
 bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep)
->>>>>>> media
 
-if bench_targets.length() > 0
 # results (issue 13): metrics of a 10 s trial
 bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep)
 
+if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif
