@@ -24,6 +24,8 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
 # video-tracking (adds media_dep: only the programs link libav*)
 cli_deps += [media_dep]
 cli_sources += files('cli/cmd-video.c')
+cli_deps += [vlab_video_dep]
+cli_sources += files('cli/cmd-synth-video.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -29,3 +29,6 @@ core_dep = declare_dependency(
 # video-tracking: core/src/media, its own library (media_dep) so that only
 # the programs and tests that read video link libav*.
 subdir('src/media')
+
+# video-tracking: the virtual lab's takes as video files (over media_dep).
+subdir('src/virtual_lab/video')

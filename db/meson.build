@@ -20,14 +20,15 @@ db_sources = files(
   'src/ad-audit.c',    # reading the audit log
   'src/ad-demo.c',
   'src/ad-demo-lab.c', # the demo's recordings, made by the core's virtual lab
+  'src/ad-demo-video.c', # the demo's videos (links core's media part)
 )
 
 db_lib = static_library('armdyn-db', db_sources,
   include_directories: [db_inc, config_inc],
-  dependencies: [glib_dep, sqlite_dep, m_dep, core_dep],
+  dependencies: [glib_dep, sqlite_dep, m_dep, core_dep, vlab_video_dep],
   install: false)
 
 db_dep = declare_dependency(
   link_with: db_lib,
   include_directories: db_inc,
-  dependencies: [glib_dep, sqlite_dep, core_dep])
+  dependencies: [glib_dep, sqlite_dep, core_dep, vlab_video_dep])

@@ -3,7 +3,7 @@
  *
  *   armdyn-cli synth --motion lift|reach|random --noise PX --out DIR
  *       [--duration S] [--rate HZ] [--seed N] [--resolution 640x480|1920x1080]
- *       [--distortion]
+ *       [--distortion] [--video]
  *
  * DIR receives: cube.csv (id,X,Y,Z, m: the default 1 m cube), cam1.csv and
  * cam2.csv (id,u,v: the cube seen by each camera, px), static_cam1.csv,
@@ -12,10 +12,16 @@
  * truth_static.trc and truth_dyn.trc (exact 3D markers), truth_torques.csv
  * (t and the eq. 27 torques, N·m), truth_angles.csv (t and the 7 joint
  * angles, deg), and README.txt with the commands that analyse the trial.
+ * With --video, DIR also receives the videos that the two cameras film
+ * (cmd-synth-video.c): cube-cam1.mp4, cube-cam2.mp4, static-cam1.mp4,
+ * static-cam2.mp4, dynamic-cam1.mp4, dynamic-cam2.mp4, the truth of each
+ * (<video>-truth.csv: frame,marker,u,v,visible) and videos.csv (frames,
+ * rate, codec, the frame showing trial frame 0, the clap, camera 2's delay).
  * Subject: the paper's arm (Table II, 65 kg, 1.74 m, α = 95°), right side,
  * shoulder at (0.3, 0.5, 0.9) m in the cube's frame.
  */
 #include "cli.h"
+#include "cli-synth.h"
 
 #include "armdyn/protocol.h"
 #include "armdyn/trc.h"
@@ -33,7 +39,7 @@ static void usage(FILE *f)
   fprintf(f, "%s",
           _("usage: armdyn-cli synth --motion lift|reach|random --noise PX --out DIR\n"
             "         [--duration S] [--rate HZ] [--seed N] [--resolution 640x480|1920x1080] "
-            "[--distortion]\n"));
+            "[--distortion] [--video]\n"));
 }
 
 static FILE *open_in(const char *dir, const char *name, char *path, size_t size)
@@ -83,7 +89,7 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
   double noise = NAN, duration = 6.0, rate = 60.0;
   unsigned long long seed = 1;
   AdVlabResolution res = AD_VLAB_VGA;
-  int distorted = 0;
+  int distorted = 0, video = 0;
   for (int i = 1; i < argc; i++) {
     const char *opt = argv[i];
     if (strcmp(opt, "--help") == 0 || strcmp(opt, "-h") == 0) {
@@ -92,6 +98,10 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
     }
     if (strcmp(opt, "--distortion") == 0) {
       distorted = 1;
+      continue;
+    }
+    if (strcmp(opt, "--video") == 0) {
+      video = 1;
       continue;
     }
     const char *v = ad_cli_value(cmd, argc, argv, &i);
@@ -280,13 +290,31 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
             motion_name, duration, rate, noise, seed, res == AD_VLAB_VGA ? "640x480" : "1920x1080",
             distorted ? " with lens distortion" : "", distorted ? " --distortion" : "", rate,
             rate);
+    if (video)
+      fprintf(f,
+              "\nVideos (--video): what the two cameras film, with sound.\n"
+              "  cube-cam1.mp4, cube-cam2.mp4        the calibration cube (26 white balls)\n"
+              "  static-cam1.mp4, static-cam2.mp4    the static trial (16 markers)\n"
+              "  dynamic-cam1.mp4, dynamic-cam2.mp4  the dynamic trial (9 markers)\n"
+              "  <video>-truth.csv   frame,marker,u,v,visible: each marker's projected centre\n"
+              "                      (px, origin at the top-left corner, u = 0.5 the centre of\n"
+              "                      the first column) and whether 95 %% of it is seen\n"
+              "  videos.csv          frames, rate, codec; trial_frame0: the video frame that\n"
+              "                      shows trial frame 0; clap_frame: the frame of the hand\n"
+              "                      clap on the sound track; delay_frames: camera 2 started\n"
+              "                      that many frames after camera 1 (7)\n"
+              "armdyn-cli sync --video static-cam1.mp4 --video static-cam2.mp4   # prints 7\n");
     ok &= fclose(f) == 0;
   }
-  ad_vlab_trial_free(trial);
   if (!ok) {
+    ad_vlab_trial_free(trial);
     ad_cli_error(cmd, _("%s: cannot write the file"), path);
     return 1;
   }
+  int vst = video ? ad_cli_synth_videos(cmd, dir, trial, cams, seed) : 0;
+  ad_vlab_trial_free(trial);
+  if (vst != 0)
+    return vst;
   /* TRANSLATORS: the trial length in seconds, the sample rate in hertz */
   printf(_("virtual trial '%s': %zu frames (%.1f s at %g Hz), noise %g px, written to %s\n"),
          motion_name, n, duration, rate, noise, dir);

@@ -1,10 +1,14 @@
 /* ad-demo-lab.c — the measured part of the demo store, made by the core's
- * virtual lab (DESIGN §5): for the first demo session, two VGA cameras
- * calibrated on the 1 m cube (26 control points clicked with 0.5 px of
- * noise, DLT solved by the core), a static trial and a 4 s "lift" trial at
- * 60 Hz whose markers are digitised in both views (tracked, with the
- * occasional manual click). What the application's digitiser, the
- * reconstruction and the analysis can work on straight away.
+ * virtual lab (DESIGN §5) and filmed into the demo's videos
+ * (ad-demo-video.c): two VGA cameras, a static trial and a 4 s "lift" trial
+ * at 60 Hz with one video per camera (camera 2 started 7 frames late, the
+ * sync offsets say so). For the first demo session, also the calibrations
+ * on the 1 m cube (26 control points clicked on the cube videos with
+ * 0.5 px of noise, DLT solved by the core) and the markers digitised in
+ * both views (tracked, with the occasional manual click; where the arm
+ * hides a marker in a video the point is an accepted prediction), so the
+ * digitiser, the reconstruction and the analysis can work straight away.
+ * The second session has the videos only: the technician's walkthrough.
  */
 #include "ad-db-private.h"
 #include "ad-demo-lab.h"
@@ -18,15 +22,13 @@
 #include "armdyn/protocol.h"
 #include "armdyn/rng.h"
 #include "armdyn/vlab_cameras.h"
+#include "armdyn/vlab_film.h"
 #include "armdyn/vlab_trial.h"
 
 #include <math.h>
 #include <string.h>
 
 #define DEMO_NOISE_PX 0.5
-#define DEMO_RATE_HZ 60.0
-#define DEMO_SECONDS 4.0
-#define DEMO_STATIC_FRAMES 30
 
 static gboolean core_failed(const AdError *e, GError **error)
 {
@@ -44,7 +46,8 @@ static int store_index(const AdMarkerProtocol *stored, const char *label)
 }
 
 static gboolean save_points(AdDb *db, gint64 trial, const gint64 cams[2], const double *uv,
-                            size_t n_frames, size_t n_markers, const int *index, GError **error)
+                            size_t n_frames, size_t n_markers, const int *index,
+                            const AdDemoVideos *v, int take, GError **error)
 {
   AdPoint *pts = g_new(AdPoint, n_frames * n_markers);
   gboolean ok = TRUE;
@@ -54,10 +57,14 @@ static gboolean save_points(AdDb *db, gint64 trial, const gint64 cams[2], const 
       for (size_t k = 0; k < n_markers; k++) {
         const double *o = uv + ((f * n_markers + k) * 2 + c) * 2;
         gboolean seen = isfinite(o[0]) && isfinite(o[1]);
-        /* Every 30th frame clicked by hand, the rest tracked. */
+        const AdVlabBallTruth *tr = ad_demo_videos_truth(v, take, (int)c, (int)f, (int)k);
+        /* Every 30th frame clicked by hand, the rest tracked; where the
+         * video shows less than half of the ball, a predicted position. */
+        AdPointSource src = tr && tr->seen < 0.5 ? AD_POINT_PREDICTED
+                            : f % 30 == 0        ? AD_POINT_MANUAL
+                                                 : AD_POINT_TRACKED;
         pts[n++] = (AdPoint){index[k], (int)f, seen ? o[0] : (double)NAN,
-                             seen ? o[1] : (double)NAN,
-                             f % 30 == 0 ? AD_POINT_MANUAL : AD_POINT_TRACKED, !seen};
+                             seen ? o[1] : (double)NAN, src, !seen};
       }
     ok = ad_points_set_many(db, trial, cams[c], pts, n, error);
   }
@@ -65,28 +72,13 @@ static gboolean save_points(AdDb *db, gint64 trial, const gint64 cams[2], const 
   return ok;
 }
 
-gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
+/* The cube definition and each camera's calibration, clicked on frame
+ * `offset` of its cube video. */
+static gboolean add_calibrations(AdDb *db, const gint64 cams[2], const AdVlabCamera *vcam,
+                                 const AdDemoVideos *v, AdRng *rng, GError **error)
 {
   AdError e;
   ad_error_clear(&e);
-  AdRng rng;
-  ad_rng_seed(&rng, 20261212);
-  AdVlabCamera vcam[2];
-  gint64 cams[2] = {0, 0};
-  for (int c = 0; c < 2; c++) {
-    ad_vlab_camera_default(&vcam[c], c, AD_VLAB_VGA, 0);
-    g_autoptr(AdCamera) cam = ad_camera_new();
-    cam->session_id = session_id;
-    cam->camera_index = c;
-    cam->label = g_strdup(c ? "right" : "left");
-    cam->width_px = 640;
-    cam->height_px = 480;
-    cams[c] = ad_camera_add(db, cam, error);
-    if (!cams[c])
-      return FALSE;
-  }
-
-  /* The cube and the two calibrations. */
   AdVec3 cube[AD_VLAB_CUBE_POINTS];
   int ids[AD_VLAB_CUBE_POINTS];
   ad_vlab_cube_points(cube, ids, 1.0);
@@ -110,7 +102,7 @@ gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
     double res[AD_VLAB_CUBE_POINTS];
     AdVec3 X[AD_VLAB_CUBE_POINTS];
     int which[AD_VLAB_CUBE_POINTS];
-    ad_vlab_observe(&vcam[c], cube, AD_VLAB_CUBE_POINTS, DEMO_NOISE_PX, &rng, uv);
+    ad_vlab_observe(&vcam[c], cube, AD_VLAB_CUBE_POINTS, DEMO_NOISE_PX, rng, uv);
     size_t n = 0;
     for (int k = 0; k < AD_VLAB_CUBE_POINTS; k++)
       if (isfinite(uv[2 * k]) && isfinite(uv[2 * k + 1])) {
@@ -126,7 +118,8 @@ gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
     g_autoptr(AdCalibration) k = ad_calibration_new();
     k->camera_id = cams[c];
     k->cube_id = cube_id;
-    k->image_frame = 0;
+    k->image_path = g_strdup(v->path[AD_VLAB_TAKE_CUBE][c]);
+    k->image_frame = v->offset[AD_VLAB_TAKE_CUBE][c];
     k->n_params = 11;
     memcpy(k->dlt, dlt.L, sizeof dlt.L);
     k->rms_residual_px = rep.rms_px;
@@ -138,16 +131,16 @@ gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
     if (!ad_calibration_add(db, k, error))
       return FALSE;
   }
+  return TRUE;
+}
 
-  /* The static and the dynamic trial, digitised. */
-  AdVlabSubject subj;
-  ad_vlab_subject_default(&subj, ad_v3(0.3, 0.5, 0.9));
-  AdMotion motion;
-  AdVlabTrial *lab = NULL;
-  size_t n = (size_t)(DEMO_SECONDS * DEMO_RATE_HZ);
-  if (ad_motion_lift(&motion, subj.model.alpha, DEMO_SECONDS, &e) != AD_OK ||
-      ad_vlab_trial_new(&lab, &subj, &motion, DEMO_RATE_HZ, n, DEMO_STATIC_FRAMES, &e) != AD_OK)
-    return core_failed(&e, error);
+/* The static and the dynamic trial with their videos (and points). */
+static gboolean add_trials(AdDb *db, gint64 session_id, const gint64 cams[2],
+                           const AdDemoVideos *v, gboolean digitised, AdRng *rng,
+                           GError **error)
+{
+  const AdVlabTrial *lab = v->lab;
+  size_t n = lab->n_frames;
   AdMarkerProtocol *stored = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, error);
   gboolean ok = stored != NULL;
   int index[AD_MK_N_ROLES];
@@ -161,20 +154,23 @@ gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
       ok = FALSE;
     }
   }
-  double *uv_s = g_new(double, DEMO_STATIC_FRAMES * AD_MK_N_ROLES * 4);
+  double *uv_s = g_new(double, AD_DEMO_STATIC_FRAMES * AD_MK_N_ROLES * 4);
   double *uv_d = g_new(double, n * 9 * 4);
-  ad_vlab_observe_trial(uv_s, lab->static_markers, DEMO_STATIC_FRAMES, AD_MK_N_ROLES, vcam, 2,
-                        DEMO_NOISE_PX, &rng);
-  ad_vlab_observe_trial(uv_d, lab->markers, n, 9, vcam, 2, DEMO_NOISE_PX, &rng);
+  ad_vlab_observe_trial(uv_s, lab->static_markers, AD_DEMO_STATIC_FRAMES, AD_MK_N_ROLES, v->cams,
+                        2, DEMO_NOISE_PX, rng);
+  ad_vlab_observe_trial(uv_d, lab->markers, n, 9, v->cams, 2, DEMO_NOISE_PX, rng);
   struct {
     AdTrialKind kind;
+    int take;
     const char *label;
     size_t frames, markers;
     const double *uv;
     const int *index;
   } trials[2] = {
-    {AD_TRIAL_STATIC, "static, arm hanging", DEMO_STATIC_FRAMES, AD_MK_N_ROLES, uv_s, index},
-    {AD_TRIAL_DYNAMIC, "lift forward to horizontal", n, 9, uv_d, index + AD_MK_DYNAMIC},
+    {AD_TRIAL_STATIC, AD_VLAB_TAKE_STATIC, "static, arm hanging", AD_DEMO_STATIC_FRAMES,
+     AD_MK_N_ROLES, uv_s, index},
+    {AD_TRIAL_DYNAMIC, AD_VLAB_TAKE_DYNAMIC, "lift forward to horizontal", n, 9, uv_d,
+     index + AD_MK_DYNAMIC},
   };
   for (int t = 0; ok && t < 2; t++) {
     g_autoptr(AdTrial) tr = ad_trial_new();
@@ -182,16 +178,48 @@ gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, GError **error)
     tr->kind = trials[t].kind;
     tr->label = g_strdup(trials[t].label);
     tr->protocol_id = stored->id;
-    tr->frame_rate_hz = DEMO_RATE_HZ;
+    tr->frame_rate_hz = AD_DEMO_RATE_HZ;
     tr->frame_count = (int)trials[t].frames;
-    tr->notes = g_strdup(_("Virtual-lab recording of the demo database (0.5 px noise)."));
+    tr->notes = g_strdup(digitised ? _("Virtual-lab recording of the demo database (0.5 px "
+                                       "noise).")
+                                   : _("Virtual-lab recording of the demo database: the videos "
+                                       "only, to calibrate, digitise and analyse."));
+    for (int c = 0; c < 2; c++)
+      ad_trial_add_video(tr, cams[c], v->path[trials[t].take][c], v->sha256[trials[t].take][c],
+                         v->offset[trials[t].take][c]);
     gint64 id = ad_trial_add(db, tr, error);
-    ok = id > 0 && save_points(db, id, cams, trials[t].uv, trials[t].frames, trials[t].markers,
-                               trials[t].index, error);
+    ok = id > 0 && (!digitised || save_points(db, id, cams, trials[t].uv, trials[t].frames,
+                                              trials[t].markers, trials[t].index, v,
+                                              trials[t].take, error));
   }
   g_free(uv_s);
   g_free(uv_d);
   ad_marker_protocol_free(stored);
-  ad_vlab_trial_free(lab);
   return ok;
+}
+
+gboolean ad_demo_add_measurements(AdDb *db, gint64 session_id, const AdDemoVideos *v,
+                                  gboolean digitised, GError **error)
+{
+  AdError e;
+  ad_error_clear(&e);
+  AdRng rng;
+  ad_rng_seed(&rng, 20261212);
+  const AdVlabCamera *vcam = v->cams;
+  gint64 cams[2] = {0, 0};
+  for (int c = 0; c < 2; c++) {
+    g_autoptr(AdCamera) cam = ad_camera_new();
+    cam->session_id = session_id;
+    cam->camera_index = c;
+    cam->label = g_strdup(c ? "right" : "left");
+    cam->width_px = vcam[c].width_px;
+    cam->height_px = vcam[c].height_px;
+    cams[c] = ad_camera_add(db, cam, error);
+    if (!cams[c])
+      return FALSE;
+  }
+
+  if (digitised && !add_calibrations(db, cams, vcam, v, &rng, error))
+    return FALSE;
+  return add_trials(db, session_id, cams, v, digitised, &rng, error);
 }

@@ -1,6 +1,10 @@
 /* ad-demo.c — the demo store: a few invented patients with sessions, so
  * the application has something to show on first start ("open the demo
- * database") and the tests and screenshots have fixed content.
+ * database") and the tests and screenshots have fixed content. The first
+ * patient's two sessions have the virtual lab's videos (written to
+ * <database file>-videos/): the first is calibrated, digitised and ready
+ * to analyse, the second has the videos only — the technician's
+ * walkthrough from two videos to a report.
  */
 #include "ad-db-private.h"
 #include "ad-demo-lab.h"
@@ -43,8 +47,20 @@ static const DemoSession demo_sessions[] = {
 int ad_db_add_demo(AdDb *db, GError **error)
 {
   gint64 ids[G_N_ELEMENTS(demo_patients)] = {0};
-  if (!ad_db_begin(db, error))
+  const char *path = ad_db_get_path(db);
+  if (!path || !*path || g_str_has_prefix(path, ":memory:")) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("The demo needs a database file: its videos are written beside it."));
     return -1;
+  }
+  /* The videos first (the slow part), outside the transaction. */
+  AdDemoVideos videos;
+  if (!ad_demo_videos_make(&videos, path, error))
+    return -1;
+  if (!ad_db_begin(db, error)) {
+    ad_demo_videos_clear(&videos);
+    return -1;
+  }
   gboolean ok = TRUE;
   for (gsize i = 0; ok && i < G_N_ELEMENTS(demo_patients); i++) {
     const DemoPatient *d = &demo_patients[i];
@@ -75,10 +91,12 @@ int ad_db_add_demo(AdDb *db, GError **error)
     s->goal = g_strdup(d->goal);
     gint64 sid = ad_session_add(db, s, error);
     ok = sid > 0;
-    /* The first session also has its recordings. */
-    if (ok && i == 0)
-      ok = ad_demo_add_measurements(db, sid, error);
+    /* The first patient's sessions have the recordings: digitised in the
+     * first, the videos only in the second. */
+    if (ok && i < 2)
+      ok = ad_demo_add_measurements(db, sid, &videos, i == 0, error);
   }
+  ad_demo_videos_clear(&videos);
   if (!ad_db_end(db, ok, error))
     return -1;
   return (int)G_N_ELEMENTS(demo_patients);

@@ -23,6 +23,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "armdyn/image_rgb.h"
 #include "armdyn/status.h"
 #include "armdyn/vec.h"
 #include "armdyn/vlab_cameras.h"
@@ -31,20 +32,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* An 8-bit RGB image: width × height pixels of 3 bytes (R, G, B), rows
- * top to bottom, no padding (stride 3 × width). */
-typedef struct {
-  int width, height;    /* px, > 0 */
-  unsigned char *rgb;   /* 3 × width × height bytes, owned */
-} AdImageRGB;
-
-/* A black image; NULL when out of memory or a size is not in 1 … 16384. */
-AdImageRGB *ad_image_rgb_new(int width, int height);
-void ad_image_rgb_free(AdImageRGB *img); /* NULL accepted */
-
-/* Writes a binary PPM (P6, maxval 255). AD_ERR_IO naming the file. */
-AdStatus ad_ppm_write(const char *path, const AdImageRGB *img, AdError *err);
 
 /* What the scene holds besides the workshop. */
 typedef enum {
@@ -58,11 +45,12 @@ typedef struct {
   double cube_side_m;        /* m (1 for the default cube) */
   AdVlabSubject subject;     /* the arm (for AD_VLAB_SCENE_SUBJECT) */
   uint64_t seed;             /* background layout and textures */
-  double noise_sigma;        /* sensor noise, grey levels (standard deviation at mid-grey) */
+  double noise_sigma;        /* sensor noise: standard deviation, grey levels (0 … 50) */
   double shutter;            /* exposure / frame interval, 0 … 1: motion blur of the markers */
+  int plain;                 /* 1: a uniform grey room instead of the workshop (tests) */
 } AdVlabSceneOptions;
 
-/* Cube, seed 1, noise 2 levels, shutter 0.5. */
+/* Cube, seed 1, noise 2 levels, shutter 0.3 (1/200 s at 60 Hz). */
 AdVlabSceneOptions ad_vlab_scene_default_options(void);
 
 /* Radius (m) of the ball of a protocol marker (role AD_MK_*): 10 mm on the

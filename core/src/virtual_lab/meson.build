@@ -16,4 +16,5 @@ core_sources += files(
   'scene_cube.c',
   'scene_subject.c',
   'scene_audio.c',
+  'film.c',
 )

@@ -1,7 +1,7 @@
 /* scene.c — a virtual-lab camera's frames (vlab_scene.h): the scene
  * object (camera, rays, background, depth buffer, noise table), the frame
  * loop — background, cube or subject, markers with their truth, sensor
- * noise — and the RGB image type with its PPM writer. */
+ * noise. */
 #include "scene_private.h"
 
 #include <math.h>
@@ -12,43 +12,6 @@
 #include "armdyn/protocol.h"
 #include "armdyn/rng.h"
 
-AdImageRGB *ad_image_rgb_new(int width, int height)
-{
-  if (width < 1 || height < 1 || width > 16384 || height > 16384)
-    return NULL;
-  AdImageRGB *img = malloc(sizeof *img);
-  if (!img)
-    return NULL;
-  img->width = width;
-  img->height = height;
-  img->rgb = calloc((size_t)width * (size_t)height, 3);
-  if (!img->rgb) {
-    free(img);
-    return NULL;
-  }
-  return img;
-}
-
-void ad_image_rgb_free(AdImageRGB *img)
-{
-  if (!img)
-    return;
-  free(img->rgb);
-  free(img);
-}
-
-AdStatus ad_ppm_write(const char *path, const AdImageRGB *img, AdError *err)
-{
-  FILE *f = fopen(path, "wb");
-  if (!f)
-    return ad_error_set(err, AD_ERR_IO, "%s: cannot create the image file", path);
-  size_t n = (size_t)img->width * (size_t)img->height * 3;
-  int ok = fprintf(f, "P6\n%d %d\n255\n", img->width, img->height) > 0 &&
-           fwrite(img->rgb, 1, n, f) == n;
-  ok &= fclose(f) == 0;
-  return ok ? AD_OK : ad_error_set(err, AD_ERR_IO, "%s: cannot write the image file", path);
-}
-
 AdVlabSceneOptions ad_vlab_scene_default_options(void)
 {
   AdVlabSceneOptions o;
@@ -58,7 +21,7 @@ AdVlabSceneOptions ad_vlab_scene_default_options(void)
   ad_vlab_subject_default(&o.subject, ad_v3(0.3, 0.5, 0.9));
   o.seed = 1;
   o.noise_sigma = 2.0;
-  o.shutter = 0.5;
+  o.shutter = 0.3;
   return o;
 }
 
@@ -87,6 +50,8 @@ void ad_vlab_scene_free(AdVlabScene *sc)
   free(sc->clear);
   free(sc->depth);
   free(sc->noise);
+  free(sc->still);
+  free(sc->still_depth);
   free(sc);
 }
 
@@ -118,7 +83,10 @@ AdStatus ad_vlab_scene_new(AdVlabScene **out, const AdVlabCamera *cam,
   sc->clear = calloc((size_t)sc->cw * (size_t)sc->ch, 1);
   sc->depth = malloc(sizeof(float) * np);
   sc->noise = malloc(AD_SCENE_NOISE_TABLE);
-  if (!sc->ray || !sc->background || !sc->clear || !sc->depth || !sc->noise) {
+  sc->still = malloc(3 * np);
+  sc->still_depth = malloc(sizeof(float) * np);
+  if (!sc->ray || !sc->background || !sc->clear || !sc->depth || !sc->noise || !sc->still ||
+      !sc->still_depth) {
     ad_vlab_scene_free(sc);
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for a %d x %d scene", sc->w, sc->h);
   }
@@ -137,7 +105,7 @@ AdStatus ad_vlab_scene_new(AdVlabScene **out, const AdVlabCamera *cam,
   AdRng rng;
   ad_rng_seed(&rng, opt->seed ^ 0x5EED0F5E11502ull);
   for (int k = 0; k < AD_SCENE_NOISE_TABLE; k++) {
-    double g = 32.0 * ad_rng_gauss(&rng);
+    double g = opt->noise_sigma * ad_rng_gauss(&rng);
     sc->noise[k] = (signed char)(g < -127 ? -127 : g > 127 ? 127 : lround(g));
   }
   for (int k = 0; k < AD_VLAB_CUBE_POINTS; k++)
@@ -158,23 +126,41 @@ void ad_vlab_scene_keep_clear(AdVlabScene *sc, double u, double v, double clear_
       sc->clear[(size_t)j * (size_t)sc->cw + (size_t)i] = 1;
 }
 
-/* Sensor noise: Gaussian, a little stronger in the bright parts (shot
- * noise), from the table at a random offset per row. */
+/* Sensor noise: Gaussian, whole grey levels, from the table at a random
+ * offset per row (a contiguous run, so the loop vectorises). */
 static void add_noise(AdVlabScene *sc, AdImageRGB *img, uint64_t seed)
 {
   if (!(sc->opt.noise_sigma > 0))
     return;
   AdRng rng;
   ad_rng_seed(&rng, seed ^ 0xA0761D6478BD642Full);
-  double scale = sc->opt.noise_sigma / 32.0;
+  size_t row = 3 * (size_t)sc->w, span = AD_SCENE_NOISE_TABLE - row;
   for (int j = 0; j < sc->h; j++) {
-    unsigned k = (unsigned)(ad_rng_next(&rng) >> 40);
-    unsigned char *p = img->rgb + 3 * (size_t)j * (size_t)sc->w;
-    for (int i = 0; i < 3 * sc->w; i++, k++) {
-      double x = p[i] + sc->noise[k & (AD_SCENE_NOISE_TABLE - 1)] * scale * (0.7 + p[i] / 425.0);
-      p[i] = (unsigned char)(x <= 0 ? 0 : x >= 255 ? 255 : (int)(x + 0.5));
+    const signed char *nz = sc->noise + (size_t)(ad_rng_next(&rng) >> 11) % span;
+    unsigned char *p = img->pixels + (size_t)j * row;
+    for (size_t i = 0; i < row; i++) {
+      int x = p[i] + nz[i];
+      p[i] = (unsigned char)(x < 0 ? 0 : x > 255 ? 255 : x);
     }
   }
+}
+
+/* The background with what never moves, and its depth, made once. */
+static void make_still(AdVlabScene *sc, AdImageRGB *img)
+{
+  size_t np = (size_t)sc->w * (size_t)sc->h;
+  ad_scene_make_background(sc);
+  memcpy(img->pixels, sc->background, 3 * np);
+  for (size_t k = 0; k < np; k++)
+    sc->depth[k] = INFINITY;
+  if (sc->opt.content == AD_VLAB_SCENE_CUBE)
+    ad_scene_draw_cube(sc, img);
+  if (sc->opt.content == AD_VLAB_SCENE_SUBJECT)
+    ad_scene_draw_body(sc, img);
+  memcpy(sc->still, img->pixels, 3 * np);
+  memcpy(sc->still_depth, sc->depth, sizeof(float) * np);
+  sc->still_ready = 1;
+  sc->background_ready = 1;
 }
 
 AdStatus ad_vlab_scene_render(AdVlabScene *sc, AdImageRGB *img, const AdVlabSceneFrame *fr,
@@ -187,18 +173,13 @@ AdStatus ad_vlab_scene_render(AdVlabScene *sc, AdImageRGB *img, const AdVlabScen
   if (sc->opt.content == AD_VLAB_SCENE_SUBJECT && !fr->angle)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "virtual scene: the subject's joint angles are "
                                                "missing");
-  if (!sc->background_ready) {
-    ad_scene_make_background(sc);
-    sc->background_ready = 1;
-  }
+  if (!sc->still_ready)
+    make_still(sc, img);
   size_t np = (size_t)sc->w * (size_t)sc->h;
-  memcpy(img->rgb, sc->background, 3 * np);
-  for (size_t k = 0; k < np; k++)
-    sc->depth[k] = INFINITY;
-  if (sc->opt.content == AD_VLAB_SCENE_CUBE)
-    ad_scene_draw_cube(sc, img);
+  memcpy(img->pixels, sc->still, 3 * np);
+  memcpy(sc->depth, sc->still_depth, sizeof(float) * np);
   if (sc->opt.content == AD_VLAB_SCENE_SUBJECT) {
-    AdStatus st = ad_scene_draw_subject(sc, img, fr->angle, err);
+    AdStatus st = ad_scene_draw_arm(sc, img, fr->angle, err);
     if (st != AD_OK)
       return st;
   }
@@ -224,7 +205,7 @@ AdStatus ad_vlab_scene_render(AdVlabScene *sc, AdImageRGB *img, const AdVlabScen
     AdVlabBallTruth t =
         ad_scene_draw_ball(sc, img, fr->markers[m], fr->radius_m[m],
                            fr->markers_prev ? &fr->markers_prev[m] : NULL,
-                           fr->markers_next ? &fr->markers_next[m] : NULL);
+                           fr->markers_next ? &fr->markers_next[m] : NULL, 0.0);
     if (truth)
       truth[m] = t;
   }

@@ -356,6 +356,12 @@ void ad_scene_make_background(AdVlabScene *sc)
     return;
   }
   make_layout(sc, L);
+  if (sc->opt.plain) {
+    memset(sc->background, 96, 3 * (size_t)sc->w * (size_t)sc->h);
+    free(L);
+    free(tmp);
+    return;
+  }
   double half_diag2 = 0.25 * ((double)sc->w * sc->w + (double)sc->h * sc->h);
   for (int j = 0; j < sc->h; j++)
     for (int i = 0; i < sc->w; i++) {

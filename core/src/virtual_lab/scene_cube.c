@@ -22,7 +22,7 @@ void ad_scene_draw_cube(AdVlabScene *sc, AdImageRGB *img)
       for (int k = 0; k < 5; k++) {
         double f = s * k / 4.0;
         pts[k] = ad_v3_add(a, ad_v3(axis == 0 ? f : 0, axis == 1 ? f : 0, axis == 2 ? f : 0));
-        r[k] = 0.006 * s;
+        r[k] = 0.0025 * s;
       }
       ad_scene_draw_tube(sc, img, pts, r, 5, rod, 0.35);
     }
@@ -40,7 +40,7 @@ void ad_scene_draw_cube(AdVlabScene *sc, AdImageRGB *img)
           p[a1] = 0.5 * s;
           p[a2] = s * k / 3.0;
           pts[k] = ad_v3(p[0], p[1], p[2]);
-          r[k] = 0.004 * s;
+          r[k] = 0.0015 * s;
         }
         ad_scene_draw_tube(sc, img, pts, r, 4, cross, 0.25);
       }
@@ -59,6 +59,7 @@ void ad_scene_draw_cube(AdVlabScene *sc, AdImageRGB *img)
   }
   for (int n = 0; n < AD_VLAB_CUBE_POINTS; n++) {
     int k = order[n];
-    sc->cube_truth[k] = ad_scene_draw_ball(sc, img, X[k], AD_VLAB_CUBE_BALL_M * s, NULL, NULL);
+    sc->cube_truth[k] =
+        ad_scene_draw_ball(sc, img, X[k], AD_VLAB_CUBE_BALL_M * s, NULL, NULL, 0.03 * s);
   }
 }

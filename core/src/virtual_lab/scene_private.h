@@ -11,7 +11,7 @@
 #include "armdyn/vlab_scene.h"
 
 #define AD_SCENE_CELL 8          /* px, side of a keep-clear cell */
-#define AD_SCENE_NOISE_TABLE 65536
+#define AD_SCENE_NOISE_TABLE 262144 /* > 3 × the widest row */
 
 struct AdVlabScene {
   AdVlabCamera cam;
@@ -23,7 +23,10 @@ struct AdVlabScene {
   unsigned char *clear;       /* keep-clear cells, (w / CELL + 1) × (h / CELL + 1) */
   int cw, ch;
   float *depth;               /* w × h, m along the optical axis; INFINITY where nothing */
-  signed char *noise;         /* AD_SCENE_NOISE_TABLE unit-variance normals × 32 */
+  unsigned char *still;       /* 3 × w × h: background + what never moves (cube, trunk, legs) */
+  float *still_depth;         /* w × h, its depth */
+  int still_ready;
+  signed char *noise;         /* AD_SCENE_NOISE_TABLE normals of sd noise_sigma, grey levels */
   AdVlabBallTruth cube_truth[AD_VLAB_CUBE_POINTS];
 };
 
@@ -76,13 +79,16 @@ void ad_scene_draw_tube(AdVlabScene *sc, AdImageRGB *img, const AdVec3 *axis, co
 void ad_scene_draw_ellipsoid(AdVlabScene *sc, AdImageRGB *img, AdVec3 centre, AdMat3 R_lab_local,
                              AdVec3 semi_m, AdRgb albedo, double hair, AdRgb top);
 /* A retro-reflective ball of radius r_m at X, blurred along the path
- * prev → X → next (NULL: still) by the shutter; returns its truth. */
+ * prev → X → next (NULL: still) by the shutter; returns its truth. What is
+ * less than mount_m in front of the ball's surface does not hide it (the
+ * rods a cube ball is mounted on, fixed behind it). */
 AdVlabBallTruth ad_scene_draw_ball(AdVlabScene *sc, AdImageRGB *img, AdVec3 X, double r_m,
-                                   const AdVec3 *prev, const AdVec3 *next);
+                                   const AdVec3 *prev, const AdVec3 *next, double mount_m);
 
 /* ---- scene_subject.c / scene_cube.c ---------------------------------- */
-AdStatus ad_scene_draw_subject(AdVlabScene *sc, AdImageRGB *img, const double *angle,
-                               AdError *err);
+/* The subject's trunk, head and legs (still), and its arm at `angle`. */
+void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img);
+AdStatus ad_scene_draw_arm(AdVlabScene *sc, AdImageRGB *img, const double *angle, AdError *err);
 void ad_scene_draw_cube(AdVlabScene *sc, AdImageRGB *img);
 
 #endif

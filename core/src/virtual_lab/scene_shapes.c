@@ -71,7 +71,7 @@ static void tube_piece(AdVlabScene *sc, AdImageRGB *img, AdVec3 A, AdVec3 B, dou
       AdRgb c = ad_rgb_scale(albedo, ad_scene_diffuse(n));
       double sp = shine * ad_scene_specular(n, view, 24.0);
       c = ad_rgb(c.r + sp, c.g + sp, c.b + sp);
-      ad_scene_put(img->rgb + 3 * k, c, alpha);
+      ad_scene_put(img->pixels + 3 * k, c, alpha);
       if (alpha >= 0.5)
         sc->depth[k] = (float)z;
     }
@@ -127,7 +127,7 @@ void ad_scene_draw_ellipsoid(AdVlabScene *sc, AdImageRGB *img, AdVec3 centre, Ad
         base = ad_rgb_mix(albedo, top, fmin(1.0, (n.z - hair + 0.15) / 0.3));
       AdRgb col = ad_rgb_scale(base, ad_scene_diffuse(n));
       double sp = 0.12 * ad_scene_specular(n, D, 20.0);
-      ad_scene_put(img->rgb + 3 * k, ad_rgb(col.r + sp, col.g + sp, col.b + sp), alpha);
+      ad_scene_put(img->pixels + 3 * k, ad_rgb(col.r + sp, col.g + sp, col.b + sp), alpha);
       if (alpha >= 0.5)
         sc->depth[k] = (float)t;
     }
@@ -138,7 +138,7 @@ void ad_scene_draw_ellipsoid(AdVlabScene *sc, AdImageRGB *img, AdVec3 centre, Ad
 #define BALL_EDGE_PX 0.9
 
 AdVlabBallTruth ad_scene_draw_ball(AdVlabScene *sc, AdImageRGB *img, AdVec3 X, double r_m,
-                                   const AdVec3 *prev, const AdVec3 *next)
+                                   const AdVec3 *prev, const AdVec3 *next, double mount_m)
 {
   AdVlabBallTruth tr = {NAN, NAN, 0.0};
   double z0 = ad_vlab_depth(&sc->cam, X);
@@ -173,7 +173,10 @@ AdVlabBallTruth ad_scene_draw_ball(AdVlabScene *sc, AdImageRGB *img, AdVec3 X, d
   double n_disc = 0, n_seen = 0;
   for (double y = floor(tr.v_px - R) - 1; y <= tr.v_px + R + 1; y += 1.0 / BALL_SUB)
     for (double x = floor(tr.u_px - R) - 1; x <= tr.u_px + R + 1; x += 1.0 / BALL_SUB)
-      n_disc += hypot(x + 0.5 / BALL_SUB - tr.u_px, y + 0.5 / BALL_SUB - tr.v_px) < R;
+      {
+        double dx = x + 0.5 / BALL_SUB - tr.u_px, dy = y + 0.5 / BALL_SUB - tr.v_px;
+        n_disc += dx * dx + dy * dy < R * R;
+      }
   int i0, i1, j0, j1;
   if (!(fabs(umin) + fabs(vmax) < 1e6) ||
       !pixel_box(sc, umin - m, umax + m, vmin - m, vmax + m, &i0, &i1, &j0, &j1))
@@ -181,32 +184,43 @@ AdVlabBallTruth ad_scene_draw_ball(AdVlabScene *sc, AdImageRGB *img, AdVec3 X, d
   for (int j = j0; j <= j1; j++)
     for (int i = i0; i <= i1; i++) {
       size_t k = (size_t)j * (size_t)sc->w + (size_t)i;
-      double du0 = i + 0.5 - tr.u_px, dv0 = j + 0.5 - tr.v_px;
-      double s = fmin(sqrt(du0 * du0 + dv0 * dv0) / R, 1.0);
-      double zb = z0 - r_m * sqrt(1.0 - s * s);
-      if (!(zb < (double)sc->depth[k]))
-        continue; /* behind the skin, a rod or another ball */
+      double zpix = sc->depth[k];
       double cov = 0, lum = 0;
+      int n_front = 0, n_in = 0;
       for (int b = 0; b < BALL_SUB; b++)
         for (int a = 0; a < BALL_SUB; a++) {
           double x = i + (a + 0.5) / BALL_SUB, y = j + (b + 0.5) / BALL_SUB;
-          double d0 = hypot(x - tr.u_px, y - tr.v_px);
-          n_seen += d0 < R;
+          /* This sample's point of the ball is in front of what the pixel
+           * shows (skin, a rod, another ball)? */
+          double dx0 = x - tr.u_px, dy0 = y - tr.v_px, s2 = (dx0 * dx0 + dy0 * dy0) / (R * R);
+          /* The ball's front at the nearest of its positions (the arm
+           * moves with it during the exposure, but is drawn at mid-time). */
+          double s2m = s2;
+          for (int q = 1; q < nk; q++) {
+            double ex = x - cu[q], ey = y - cv[q];
+            s2m = fmin(s2m, (ex * ex + ey * ey) / (R * R));
+          }
+          double zb = z0 - r_m * sqrt(s2m < 1 ? 1 - s2m : 0.0);
+          if (!(zb < zpix + mount_m))
+            continue;
+          n_front++;
+          n_in += s2 < 1;
           for (int q = 0; q < nk; q++) {
-            double d = hypot(x - cu[q], y - cv[q]);
+            double dx = x - cu[q], dy = y - cv[q], d = sqrt(dx * dx + dy * dy);
             double fv = (R - d) / BALL_EDGE_PX + 0.5;
             fv = fv < 0 ? 0 : fv > 1 ? 1 : fv;
             double rr = d / R;
             cov += fv;
-            lum += fv * (0.84 + 0.16 * (rr < 1 ? 1 - rr * rr : 0));
+            lum += fv * (0.90 + 0.10 * (rr < 1 ? 1 - rr * rr : 0));
           }
         }
+      n_seen += n_in;
       if (!(cov > 0))
         continue;
       double alpha = cov / (BALL_SUB * BALL_SUB * nk), level = lum / cov;
-      ad_scene_put(img->rgb + 3 * k, ad_rgb(0.97 * level, 0.97 * level, 0.99 * level), alpha);
-      if (alpha >= 0.5)
-        sc->depth[k] = (float)zb;
+      ad_scene_put(img->pixels + 3 * k, ad_rgb(level, level, 1.02 * level), alpha);
+      if (alpha >= 0.5 && n_front == BALL_SUB * BALL_SUB)
+        sc->depth[k] = (float)(z0 - r_m * 0.5);
     }
   tr.seen = n_disc > 0 ? fmin(1.0, n_seen / n_disc) : 0.0;
   return tr;

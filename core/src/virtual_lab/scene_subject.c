@@ -11,7 +11,7 @@
 
 #include "armdyn/forward_kinematics.h"
 
-static const AdRgb skin = {0.86, 0.66, 0.54};
+static const AdRgb skin = {0.76, 0.57, 0.46};
 
 /* n points along body b's x axis from its proximal joint (s = 0) towards
  * the distal one, at distances s[k] (m) and radii r[k]. */
@@ -48,8 +48,9 @@ static void draw_hand(AdVlabScene *sc, AdImageRGB *img, const AdFkResult *fk)
 
 /* The body that does not move: trunk, neck, head, legs, around the
  * shoulder centre S (the subject faces +X, the right arm at −Y). */
-static void draw_body(AdVlabScene *sc, AdImageRGB *img, AdVec3 S)
+void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img)
 {
+  AdVec3 S = sc->opt.subject.model.shoulder_centre;
   const AdRgb shirt = {0.15, 0.34, 0.40}, jeans = {0.17, 0.21, 0.33}, shoe = {0.11, 0.10, 0.09};
   const AdRgb hair = {0.20, 0.13, 0.09};
   AdVec3 T = ad_v3_add(S, ad_v3(-0.07, 0.20, 0.0)); /* top of the trunk's axis */
@@ -78,8 +79,7 @@ static void draw_body(AdVlabScene *sc, AdImageRGB *img, AdVec3 S)
   }
 }
 
-AdStatus ad_scene_draw_subject(AdVlabScene *sc, AdImageRGB *img, const double *angle,
-                               AdError *err)
+AdStatus ad_scene_draw_arm(AdVlabScene *sc, AdImageRGB *img, const double *angle, AdError *err)
 {
   const AdVlabSubject *s = &sc->opt.subject;
   AdJointState js = {{0}, {0}, {0}};
@@ -89,7 +89,6 @@ AdStatus ad_scene_draw_subject(AdVlabScene *sc, AdImageRGB *img, const double *a
   AdStatus st = ad_fk_solve(&s->model, &js, &fk, err);
   if (st != AD_OK)
     return st;
-  draw_body(sc, img, fk.point[AD_FK_SHOULDER]);
   const double L1 = s->model.body[0].a + s->model.body[0].b;
   const double L2 = s->model.body[1].a + s->model.body[1].b;
   /* Upper arm: a sleeve, then skin; radii at the markers UA1–3 (5.8, 11.8,

@@ -1,0 +1,119 @@
+/* ad-demo-video.c — the demo store's videos (issue 11): the virtual lab's
+ * subject and its 4 s "lift" trial filmed by the two default VGA cameras —
+ * the calibration cube, the static and the dynamic trial — encoded into a
+ * folder beside the database file, hashed for the store, with the truth of
+ * every marker (which ones the arm hides) so that the demo's digitised
+ * points agree with what the videos show. See ad-demo-lab.h.
+ */
+#include "ad-db-private.h"
+#include "ad-demo-lab.h"
+#include "ad-trial.h"
+
+#include <errno.h>
+#include <glib/gstdio.h>
+#include <string.h>
+
+#include "armdyn/vlab_video.h"
+
+static const char *const take_file[3] = {"cube", "static", "dynamic"};
+
+void ad_demo_videos_clear(AdDemoVideos *v)
+{
+  for (int t = 0; t < 3; t++) {
+    for (int c = 0; c < 2; c++) {
+      g_free(v->path[t][c]);
+      g_free(v->sha256[t][c]);
+    }
+    g_free(v->truth[t]);
+  }
+  g_free(v->dir);
+  ad_vlab_trial_free(v->lab);
+  memset(v, 0, sizeof *v);
+}
+
+/* The timeline of each take (vlab_film.h): short lead-ins, so that the demo
+ * is quick to make, with the clap and camera 2's late start in them. */
+static AdVlabFilmOptions film_options(int take)
+{
+  AdVlabFilmOptions o = ad_vlab_film_default_options();
+  o.seed = 20261212;
+  o.delay_frames = AD_DEMO_DELAY_FRAMES;
+  o.lead_frames = take == AD_VLAB_TAKE_CUBE ? 16 : 20;
+  o.clap_frame = take == AD_VLAB_TAKE_CUBE ? 8 : 10;
+  o.tail_frames = take == AD_VLAB_TAKE_CUBE ? 0 : 5;
+  o.cube_frames = 4;
+  return o;
+}
+
+gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **error)
+{
+  memset(v, 0, sizeof *v);
+  AdError e;
+  ad_error_clear(&e);
+  for (int c = 0; c < 2; c++)
+    ad_vlab_camera_default(&v->cams[c], c, AD_VLAB_VGA, 0);
+  AdVlabSubject subj;
+  ad_vlab_subject_default(&subj, ad_v3(0.3, 0.5, 0.9));
+  AdMotion motion;
+  size_t n = (size_t)(AD_DEMO_SECONDS * AD_DEMO_RATE_HZ);
+  if (ad_motion_lift(&motion, subj.model.alpha, AD_DEMO_SECONDS, &e) != AD_OK ||
+      ad_vlab_trial_new(&v->lab, &subj, &motion, AD_DEMO_RATE_HZ, n, AD_DEMO_STATIC_FRAMES, &e) !=
+          AD_OK) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("demo material: %s"), e.message);
+    return FALSE;
+  }
+  if (ad_vlab_video_codec() < 0) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("The demo videos cannot be made: this FFmpeg has no H.264, MPEG-4 or MJPEG "
+                  "encoder."));
+    ad_demo_videos_clear(v);
+    return FALSE;
+  }
+  v->dir = g_strconcat(db_path, "-videos", NULL);
+  if (g_mkdir_with_parents(v->dir, 0777) != 0) {
+    int code = errno;
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
+                _("%s: cannot create the folder of the demo videos (%s)."), v->dir,
+                g_strerror(code));
+    ad_demo_videos_clear(v);
+    return FALSE;
+  }
+  AdVlabVideoOptions vo = ad_vlab_video_default_options();
+  for (int t = 0; t < 3; t++) {
+    AdVlabFilmOptions fo = film_options(t);
+    v->frames[t] = ad_vlab_film_frames((AdVlabTake)t, v->lab, &fo);
+    v->markers[t] = ad_vlab_film_markers((AdVlabTake)t);
+    for (int c = 0; c < 2; c++) {
+      gchar *name = g_strdup_printf("%s-cam%d.mp4", take_file[t], c + 1);
+      v->path[t][c] = g_build_filename(v->dir, name, NULL);
+      g_free(name);
+      /* The video frame that shows trial frame 0 (the cube's first frame). */
+      v->offset[t][c] = fo.lead_frames - (c ? fo.delay_frames : 0);
+    }
+    v->truth[t] = g_new(AdVlabBallTruth, 2 * (size_t)v->frames[t] * (size_t)v->markers[t]);
+    const char *const paths[2] = {v->path[t][0], v->path[t][1]};
+    if (ad_vlab_video_write(paths, (AdVlabTake)t, v->lab, v->cams, &fo, &vo, v->truth[t], &e) !=
+        AD_OK) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("The demo videos cannot be made: %s"),
+                  e.message);
+      ad_demo_videos_clear(v);
+      return FALSE;
+    }
+    for (int c = 0; c < 2; c++)
+      if (!(v->sha256[t][c] = ad_file_sha256(v->path[t][c], error))) {
+        ad_demo_videos_clear(v);
+        return FALSE;
+      }
+  }
+  return TRUE;
+}
+
+const AdVlabBallTruth *ad_demo_videos_truth(const AdDemoVideos *v, int take, int camera,
+                                            int trial_frame, int marker)
+{
+  long k = v->offset[take][camera] + trial_frame;
+  if (k < 0 || k >= v->frames[take] || marker < 0 || marker >= v->markers[take])
+    return NULL;
+  return &v->truth[take][((size_t)camera * (size_t)v->frames[take] + (size_t)k) *
+                             (size_t)v->markers[take] + (size_t)marker];
+}
