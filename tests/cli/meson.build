@@ -27,3 +27,7 @@ test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
 test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+
+# video-tracking: the demo store's videos and synth --video
+test('cli-demo-videos', python3, args: [files('test_demo_videos.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 300)
