@@ -45,6 +45,25 @@ static AdVlabFilmOptions film_options(int take)
   return o;
 }
 
+/* One take's two videos, as a thread's work. */
+typedef struct {
+  AdDemoVideos *v;
+  int take;
+  AdVlabFilmOptions film;
+  AdStatus st;
+  AdError err;
+} Job;
+
+static gpointer film_job(gpointer data)
+{
+  Job *j = data;
+  AdVlabVideoOptions vo = ad_vlab_video_default_options();
+  const char *const paths[2] = {j->v->path[j->take][0], j->v->path[j->take][1]};
+  j->st = ad_vlab_video_write(paths, (AdVlabTake)j->take, j->v->lab, j->v->cams, &j->film, &vo,
+                              j->v->truth[j->take], &j->err);
+  return NULL;
+}
+
 gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **error)
 {
   memset(v, 0, sizeof *v);
@@ -78,7 +97,7 @@ gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **erro
     ad_demo_videos_clear(v);
     return FALSE;
   }
-  AdVlabVideoOptions vo = ad_vlab_video_default_options();
+  Job jobs[3];
   for (int t = 0; t < 3; t++) {
     AdVlabFilmOptions fo = film_options(t);
     v->frames[t] = ad_vlab_film_frames((AdVlabTake)t, v->lab, &fo);
@@ -91,20 +110,28 @@ gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **erro
       v->offset[t][c] = fo.lead_frames - (c ? fo.delay_frames : 0);
     }
     v->truth[t] = g_new(AdVlabBallTruth, 2 * (size_t)v->frames[t] * (size_t)v->markers[t]);
-    const char *const paths[2] = {v->path[t][0], v->path[t][1]};
-    if (ad_vlab_video_write(paths, (AdVlabTake)t, v->lab, v->cams, &fo, &vo, v->truth[t], &e) !=
-        AD_OK) {
+    jobs[t] = (Job){v, t, fo, AD_OK, {0}};
+    ad_error_clear(&jobs[t].err);
+  }
+  /* The long dynamic take in a thread of its own, the cube and the static
+   * take meanwhile: the two cores share the work. */
+  GThread *th = g_thread_new("demo-video", film_job, &jobs[AD_VLAB_TAKE_DYNAMIC]);
+  film_job(&jobs[AD_VLAB_TAKE_CUBE]);
+  film_job(&jobs[AD_VLAB_TAKE_STATIC]);
+  g_thread_join(th);
+  for (int t = 0; t < 3; t++)
+    if (jobs[t].st != AD_OK) {
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("The demo videos cannot be made: %s"),
-                  e.message);
+                  jobs[t].err.message);
       ad_demo_videos_clear(v);
       return FALSE;
     }
+  for (int t = 0; t < 3; t++)
     for (int c = 0; c < 2; c++)
       if (!(v->sha256[t][c] = ad_file_sha256(v->path[t][c], error))) {
         ad_demo_videos_clear(v);
         return FALSE;
       }
-  }
   return TRUE;
 }
 
