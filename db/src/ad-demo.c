@@ -11,6 +11,8 @@
 #include "ad-patient.h"
 #include "ad-session.h"
 
+#include <glib/gstdio.h>
+
 typedef struct {
   const char *name, *code, *birth;
   AdSex sex;
@@ -114,5 +116,7 @@ gboolean ad_db_create_demo(const char *path, GError **error)
     return FALSE;
   gboolean ok = ad_db_add_demo(db, error) > 0;
   ad_db_close(db);
+  if (!ok) /* no half-made demo left behind: the next attempt can start afresh */
+    g_unlink(path);
   return ok;
 }
