@@ -256,7 +256,7 @@ static AdRgb floor_colour(const AdVlabScene *sc, const Layout *L, double x, doub
   if (stain > 0.62)
     c = ad_rgb_scale(c, 1.0 - 1.2 * (stain - 0.62));
   if (x > -0.5 && x < 1.3 && y > -0.2 && y < 1.3) /* a ribbed rubber mat */
-    c = ad_rgb_scale(ad_rgb(0.16, 0.16, 0.17), 0.85 + 0.3 * (fmod(x * 40.0, 1.0) < 0.5));
+    c = ad_rgb_scale(ad_rgb(0.16, 0.16, 0.17), 0.85 + 0.3 * (fmod((x + 10.0) * 40.0, 1.0) < 0.5));
   if (fabs(y - 1.6) < 0.04) /* a yellow and black safety line */
     c = fmod(x + y + 10.0, 0.3) < 0.15 ? ad_rgb(0.85, 0.7, 0.1) : ad_rgb(0.1, 0.1, 0.1);
   for (int k = 0; k < L->n_shadow; k++) {
