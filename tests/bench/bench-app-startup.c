@@ -204,6 +204,16 @@ int main(int argc, char **argv)
   g_unlink(wal);
   g_unlink(shm);
   g_unlink(demo);
+  /* The demo's videos, beside it. */
+  g_autofree char *vids = g_strconcat(demo, "-videos", NULL);
+  GDir *vd = g_dir_open(vids, 0, NULL);
+  for (const char *n = vd ? g_dir_read_name(vd) : NULL; n; n = g_dir_read_name(vd)) {
+    g_autofree char *f = g_build_filename(vids, n, NULL);
+    g_unlink(f);
+  }
+  if (vd)
+    g_dir_close(vd);
+  g_rmdir(vids);
   /* What the started processes left there (recent files). */
   g_autofree char *recent = g_build_filename(bench_home, "recently-used.xbel", NULL);
   g_unlink(recent);

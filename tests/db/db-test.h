@@ -26,7 +26,19 @@ static inline void db_test_cleanup(void)
   const char *n;
   while (d && (n = g_dir_read_name(d))) {
     gchar *p = g_build_filename(db_test_dir, n, NULL);
-    g_unlink(p);
+    GDir *sub = g_file_test(p, G_FILE_TEST_IS_DIR) ? g_dir_open(p, 0, NULL) : NULL;
+    const char *m; /* a folder such as the demo's videos, one level deep */
+    while (sub && (m = g_dir_read_name(sub))) {
+      gchar *q = g_build_filename(p, m, NULL);
+      g_unlink(q);
+      g_free(q);
+    }
+    if (sub) {
+      g_dir_close(sub);
+      g_rmdir(p);
+    } else {
+      g_unlink(p);
+    }
     g_free(p);
   }
   if (d)
