@@ -2,8 +2,9 @@
  * subject and its 4 s "lift" trial filmed by the two default VGA cameras —
  * the calibration cube, the static and the dynamic trial — encoded into a
  * folder beside the database file, hashed for the store, with the truth of
- * every marker (which ones the arm hides) so that the demo's digitised
- * points agree with what the videos show. See ad-demo-lab.h.
+ * every marker (which ones the arm hides; written beside each video as
+ * <video>-truth.csv) so that the demo's digitised points agree with what
+ * the videos show. See ad-demo-lab.h.
  */
 #include "ad-db-private.h"
 #include "ad-demo-lab.h"
@@ -13,6 +14,7 @@
 #include <glib/gstdio.h>
 #include <string.h>
 
+#include "armdyn/protocol.h"
 #include "armdyn/vlab_video.h"
 
 static const char *const take_file[3] = {"cube", "static", "dynamic"};
@@ -43,6 +45,34 @@ static AdVlabFilmOptions film_options(int take)
   o.tail_frames = take == AD_VLAB_TAKE_CUBE ? 0 : 5;
   o.cube_frames = 4;
   return o;
+}
+
+/* <video>-truth.csv beside the video (as `synth --video` writes it): where
+ * each marker is in each frame and whether it is seen, to check a
+ * tracking of the demo against. */
+static gboolean write_truth(const AdDemoVideos *v, int t, int c, GError **error)
+{
+  AdProtocol p = ad_protocol_default();
+  char ids[AD_VLAB_CUBE_POINTS][8];
+  const char *names[AD_VLAB_CUBE_POINTS];
+  for (int m = 0; m < v->markers[t]; m++) {
+    g_snprintf(ids[m], sizeof ids[m], "%d", m + 1);
+    names[m] = t == AD_VLAB_TAKE_CUBE     ? ids[m]
+               : t == AD_VLAB_TAKE_STATIC ? p.name[m]
+                                          : p.name[AD_MK_DYNAMIC + m];
+  }
+  gchar *base = g_strndup(v->path[t][c], strlen(v->path[t][c]) - 4); /* without ".mp4" */
+  gchar *path = g_strconcat(base, "-truth.csv", NULL);
+  AdError e;
+  gboolean ok = ad_vlab_truth_write_csv(path, v->truth[t] + (size_t)c * (size_t)v->frames[t] *
+                                                              (size_t)v->markers[t],
+                                        v->frames[t], v->markers[t], names, &e) == AD_OK;
+  if (!ok)
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("The demo videos cannot be made: %s"),
+                e.message);
+  g_free(path);
+  g_free(base);
+  return ok;
 }
 
 /* One take's two videos, as a thread's work. */
@@ -128,7 +158,8 @@ gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **erro
     }
   for (int t = 0; t < 3; t++)
     for (int c = 0; c < 2; c++)
-      if (!(v->sha256[t][c] = ad_file_sha256(v->path[t][c], error))) {
+      if (!(v->sha256[t][c] = ad_file_sha256(v->path[t][c], error)) ||
+          !write_truth(v, t, c, error)) {
         ad_demo_videos_clear(v);
         return FALSE;
       }
