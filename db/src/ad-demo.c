@@ -91,6 +91,12 @@ int ad_db_add_demo(AdDb *db, GError **error)
     s->technician = g_strdup(d->technician);
     s->vehicle = g_strdup(d->vehicle);
     s->goal = g_strdup(d->goal);
+    if (i == 1)
+      /* TRANSLATORS: %s is the folder of the demo's videos */
+      s->notes = g_strdup_printf(_("Filmed, not yet measured: calibrate each camera on its cube "
+                                   "video (cube-cam1.mp4, cube-cam2.mp4 in %s), then digitise "
+                                   "or track the trials' videos."),
+                                 videos.dir);
     gint64 sid = ad_session_add(db, s, error);
     ok = sid > 0;
     /* The first patient's sessions have the recordings: digitised in the
