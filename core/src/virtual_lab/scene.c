@@ -116,7 +116,8 @@ AdStatus ad_vlab_scene_new(AdVlabScene **out, const AdVlabCamera *cam,
 
 void ad_vlab_scene_keep_clear(AdVlabScene *sc, double u, double v, double clear_px)
 {
-  if (sc->background_ready || !isfinite(u) || !isfinite(v) || !(clear_px >= 0))
+  if (sc->background_ready || !(fabs(u) < 1e6) || !(fabs(v) < 1e6) ||
+      !(clear_px >= 0 && clear_px < 1e4))
     return;
   double c = AD_SCENE_CELL;
   int i0 = (int)fmax(0, floor((u - clear_px) / c)), i1 = (int)fmin(sc->cw - 1, floor((u + clear_px) / c));
