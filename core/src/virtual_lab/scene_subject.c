@@ -67,6 +67,17 @@ void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img)
   ad_scene_draw_tube(sc, img, neck, nr, 2, skin, 0.05);
   ad_scene_draw_ellipsoid(sc, img, ad_v3_add(T, ad_v3(0.015, 0, 0.25)), ad_m3_identity(),
                           ad_v3(0.10, 0.085, 0.115), skin, 0.35, hair);
+  /* The left arm, resting on the left thigh (beyond the trunk from both
+   * cameras: it hides none of the right arm's markers). */
+  AdVec3 la[3] = {ad_v3_add(T, ad_v3(0.0, 0.17, -0.03)), ad_v3_add(T, ad_v3(0.03, 0.20, -0.29)),
+                  ad_v3_add(T, ad_v3(0.30, 0.12, -0.38))};
+  const double lar[3] = {0.042, 0.032, 0.024};
+  AdVec3 sleeve[2] = {la[0], ad_v3_add(T, ad_v3(0.01, 0.18, -0.12))};
+  const double slr[2] = {0.046, 0.043};
+  ad_scene_draw_tube(sc, img, la, lar, 3, skin, 0.05);
+  ad_scene_draw_tube(sc, img, sleeve, slr, 2, shirt, 0.05);
+  ad_scene_draw_ellipsoid(sc, img, ad_v3_add(T, ad_v3(0.37, 0.11, -0.385)), ad_m3_identity(),
+                          ad_v3(0.07, 0.035, 0.014), skin, 2.0, skin);
   for (int side = 0; side < 2; side++) {
     double y = T.y + (side ? 0.09 : -0.075);
     double zs = T.z - 0.47; /* thigh axis height */
