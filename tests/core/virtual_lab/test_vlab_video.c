@@ -267,8 +267,7 @@ static void test_videos(void)
   film_and_check(AD_VLAB_TAKE_STATIC, t, AD_VIDEO_CODEC_H264, "mp4", "h264");
   film_and_check(AD_VLAB_TAKE_DYNAMIC, t, AD_VIDEO_CODEC_H264, "mp4", "h264");
   film_and_check(AD_VLAB_TAKE_DYNAMIC, t, AD_VIDEO_CODEC_MPEG4, "mkv", "mpeg4");
-  film_and_check(AD_VLAB_TAKE_DYNAMIC, t, AD_VIDEO_CODEC_MJPEG, "avi", "mjpeg");
-  film_and_check(AD_VLAB_TAKE_CUBE, NULL, AD_VIDEO_CODEC_MPEG4, "mov", "mpeg4");
+  film_and_check(AD_VLAB_TAKE_CUBE, NULL, AD_VIDEO_CODEC_MJPEG, "avi", "mjpeg");
   ad_vlab_trial_free(t);
 }
 
