@@ -86,11 +86,8 @@ AdStatus ad_vlab_film(AdVlabTake take, const AdVlabTrial *trial, const AdVlabCam
   so.noise_sigma = opt->noise_sigma;
   so.shutter = opt->shutter;
   AdVlabScene *sc[2] = {NULL, NULL};
-  /* The frame has a little slack after its last pixel: libswscale's SIMD
-   * reads up to 16 bytes past the end of the picture it converts. */
-  AdImageRGB frame = {cams[0].width_px, cams[0].height_px, NULL}, *img = &frame;
-  frame.pixels = calloc(3 * (size_t)frame.width * (size_t)frame.height + 64, 1);
-  AdStatus st = frame.pixels ? AD_OK : ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+  AdImageRGB *img = ad_image_rgb_new(cams[0].width_px, cams[0].height_px, 0);
+  AdStatus st = img ? AD_OK : ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   for (int c = 0; c < 2 && st == AD_OK; c++)
     st = ad_vlab_scene_new(&sc[c], &cams[c], &so, err);
   double radius[AD_MK_N_ROLES];
@@ -136,7 +133,7 @@ AdStatus ad_vlab_film(AdVlabTake take, const AdVlabTrial *trial, const AdVlabCam
   (void)n;
   ad_vlab_scene_free(sc[0]);
   ad_vlab_scene_free(sc[1]);
-  free(frame.pixels);
+  ad_image_rgb_free(img);
   return st;
 }
 
