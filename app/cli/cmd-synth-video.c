@@ -33,7 +33,7 @@ int ad_cli_synth_videos(const char *cmd, const char *dir, const AdVlabTrial *tri
     return 1;
   }
   AdProtocol p = ad_protocol_default();
-  char cube_names[AD_VLAB_CUBE_POINTS][8];
+  char cube_names[AD_VLAB_CUBE_POINTS][16];
   const char *names[AD_VLAB_CUBE_POINTS];
   char path[2][4096], tpath[4096];
   snprintf(tpath, sizeof tpath, "%s/videos.csv", dir);

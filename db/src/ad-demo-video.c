@@ -53,7 +53,7 @@ static AdVlabFilmOptions film_options(int take)
 static gboolean write_truth(const AdDemoVideos *v, int t, int c, GError **error)
 {
   AdProtocol p = ad_protocol_default();
-  char ids[AD_VLAB_CUBE_POINTS][8];
+  char ids[AD_VLAB_CUBE_POINTS][16];
   const char *names[AD_VLAB_CUBE_POINTS];
   for (int m = 0; m < v->markers[t]; m++) {
     g_snprintf(ids[m], sizeof ids[m], "%d", m + 1);
