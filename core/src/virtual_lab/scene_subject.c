@@ -54,8 +54,10 @@ void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img)
   const AdRgb shirt = {0.15, 0.34, 0.40}, jeans = {0.17, 0.21, 0.33}, shoe = {0.11, 0.10, 0.09};
   const AdRgb hair = {0.20, 0.13, 0.09};
   AdVec3 T = ad_v3_add(S, ad_v3(-0.07, 0.20, 0.0)); /* top of the trunk's axis */
-  AdVec3 trunk[4] = {ad_v3_add(T, ad_v3(0.01, 0, -0.50)), ad_v3_add(T, ad_v3(0.02, 0, -0.30)),
-                     ad_v3_add(T, ad_v3(0.0, 0, -0.12)), T};
+  /* Tubes are straight or end in round caps: a bent polyline would show a
+   * step at each bend. */
+  AdVec3 trunk[4] = {ad_v3_add(T, ad_v3(0, 0, -0.50)), ad_v3_add(T, ad_v3(0, 0, -0.30)),
+                     ad_v3_add(T, ad_v3(0, 0, -0.12)), T};
   const double tr[4] = {0.14, 0.125, 0.14, 0.12};
   ad_scene_draw_tube(sc, img, trunk, tr, 4, shirt, 0.05);
   /* From the trunk towards the right shoulder, short of the SHO marker. */
@@ -74,7 +76,8 @@ void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img)
   const double lar[3] = {0.042, 0.032, 0.024};
   AdVec3 sleeve[2] = {la[0], ad_v3_add(T, ad_v3(0.01, 0.18, -0.12))};
   const double slr[2] = {0.046, 0.043};
-  ad_scene_draw_tube(sc, img, la, lar, 3, skin, 0.05);
+  ad_scene_draw_tube(sc, img, la, lar, 2, skin, 0.05);
+  ad_scene_draw_tube(sc, img, la + 1, lar + 1, 2, skin, 0.05);
   ad_scene_draw_tube(sc, img, sleeve, slr, 2, shirt, 0.05);
   ad_scene_draw_ellipsoid(sc, img, ad_v3_add(T, ad_v3(0.37, 0.11, -0.385)), ad_m3_identity(),
                           ad_v3(0.07, 0.035, 0.014), skin, 2.0, skin);
@@ -84,7 +87,8 @@ void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img)
     AdVec3 leg[3] = {ad_v3(T.x + 0.03, y, zs), ad_v3(T.x + 0.46, y, zs + 0.03),
                      ad_v3(T.x + 0.49, y, 0.10)};
     const double lr[3] = {0.072, 0.052, 0.038};
-    ad_scene_draw_tube(sc, img, leg, lr, 3, jeans, 0.05);
+    ad_scene_draw_tube(sc, img, leg, lr, 2, jeans, 0.05);
+    ad_scene_draw_tube(sc, img, leg + 1, lr + 1, 2, jeans, 0.05);
     ad_scene_draw_ellipsoid(sc, img, ad_v3(T.x + 0.55, y, 0.045), ad_m3_identity(),
                             ad_v3(0.12, 0.045, 0.045), shoe, 2.0, shoe);
   }
