@@ -147,8 +147,12 @@ gchar *ad_db_counts_describe(const AdDbCounts *counts);
 /* Adds the demo material to an open store: a few demo patients (names
  * start with "Demo"), each with sessions; the first session also holds two
  * calibrated cameras and a static and a dynamic trial digitised in both
- * views (made by the core's virtual lab). One transaction. Returns the
- * number of patients added, or -1 with error. */
+ * views (made by the core's virtual lab), the second the same cameras and
+ * trials with their videos only. The videos are rendered first into the
+ * folder <store file>-videos (a few seconds; AD_DB_ERROR_IO when the store
+ * has no file, the folder cannot be made or no video encoder exists), then
+ * everything is added in one transaction. Returns the number of patients
+ * added, or -1 with error. */
 int ad_db_add_demo(AdDb *db, GError **error);
 
 /* Creates a new demo store at `path` (refuses an existing file with

@@ -118,7 +118,10 @@ gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **erro
     ad_demo_videos_clear(v);
     return FALSE;
   }
-  v->dir = g_strconcat(db_path, "-videos", NULL);
+  /* Absolute, so that the store's video paths hold wherever it is opened from. */
+  gchar *abs = g_canonicalize_filename(db_path, NULL);
+  v->dir = g_strconcat(abs, "-videos", NULL);
+  g_free(abs);
   if (g_mkdir_with_parents(v->dir, 0777) != 0) {
     int code = errno;
     g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
