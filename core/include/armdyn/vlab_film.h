@@ -51,7 +51,7 @@ typedef struct {
 } AdVlabFilmOptions;
 
 /* lead 30, clap 15, delay 7, tail 10, cube 30 frames, noise 2, shutter
- * 0.3, seed 1. */
+ * 0.15, seed 1. */
 AdVlabFilmOptions ad_vlab_film_default_options(void);
 
 /* Frames of each camera's video, and balls per frame, of a take (trial may

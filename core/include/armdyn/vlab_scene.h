@@ -50,7 +50,7 @@ typedef struct {
   int plain;                 /* 1: a uniform grey room instead of the workshop (tests) */
 } AdVlabSceneOptions;
 
-/* Cube, seed 1, noise 2 levels, shutter 0.3 (1/200 s at 60 Hz). */
+/* Cube, seed 1, noise 2 levels, shutter 0.15 (1/400 s at 60 Hz). */
 AdVlabSceneOptions ad_vlab_scene_default_options(void);
 
 /* Radius (m) of the ball of a protocol marker (role AD_MK_*): 10 mm on the

@@ -20,7 +20,7 @@ AdVlabFilmOptions ad_vlab_film_default_options(void)
   o.tail_frames = 10;
   o.cube_frames = 30;
   o.noise_sigma = 2.0;
-  o.shutter = 0.3;
+  o.shutter = 0.15;
   o.seed = 1;
   return o;
 }

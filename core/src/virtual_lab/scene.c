@@ -21,7 +21,7 @@ AdVlabSceneOptions ad_vlab_scene_default_options(void)
   ad_vlab_subject_default(&o.subject, ad_v3(0.3, 0.5, 0.9));
   o.seed = 1;
   o.noise_sigma = 2.0;
-  o.shutter = 0.3;
+  o.shutter = 0.15;
   return o;
 }
 

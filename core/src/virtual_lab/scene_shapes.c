@@ -196,7 +196,7 @@ AdVlabBallTruth ad_scene_draw_ball(AdVlabScene *sc, AdImageRGB *img, AdVec3 X, d
           /* The ball's front at the nearest of its positions (the arm
            * moves with it during the exposure, but is drawn at mid-time). */
           double s2m = s2;
-          for (int q = 1; q < nk; q++) {
+          for (int q = 0; q < nk; q++) {
             double ex = x - cu[q], ey = y - cv[q];
             s2m = fmin(s2m, (ex * ex + ey * ey) / (R * R));
           }
@@ -219,7 +219,10 @@ AdVlabBallTruth ad_scene_draw_ball(AdVlabScene *sc, AdImageRGB *img, AdVec3 X, d
         continue;
       double alpha = cov / (BALL_SUB * BALL_SUB * nk), level = lum / cov;
       ad_scene_put(img->pixels + 3 * k, ad_rgb(level, level, 1.02 * level), alpha);
-      if (alpha >= 0.5 && n_front == BALL_SUB * BALL_SUB)
+      /* The ball hides what is behind it where it is at mid-exposure, not
+       * along its smear (two balls passing each other are both exposed). */
+      double pu = i + 0.5 - tr.u_px, pv = j + 0.5 - tr.v_px;
+      if (alpha >= 0.5 && n_front == BALL_SUB * BALL_SUB && pu * pu + pv * pv < R * R)
         sc->depth[k] = (float)(z0 - r_m * 0.5);
     }
   tr.seen = n_disc > 0 ? fmin(1.0, n_seen / n_disc) : 0.0;

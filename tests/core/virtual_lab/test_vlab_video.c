@@ -140,7 +140,7 @@ static void check_video(const char *path, const AdVlabBallTruth *truth, long fra
         sc->n_moving++;
         sc->n_moving_ok += e <= 0.3;
         sc->max_moving = fmax(sc->max_moving, e);
-        AD_CHECK_MSG(e <= 1.5, "%s frame %ld ball %d (%.1f px/frame): centroid (%.3f, %.3f), "
+        AD_CHECK_MSG(e <= 0.8, "%s frame %ld ball %d (%.1f px/frame): centroid (%.3f, %.3f), "
                      "truth (%.3f, %.3f)", path, k, m, speed, cu, cv, t->u_px, t->v_px);
         continue;
       }
@@ -224,7 +224,7 @@ static void film_and_check(AdVlabTake take, const AdVlabTrial *trial, AdVideoCod
     /* Most visible balls are isolated and contrasted enough to measure. */
     AD_CHECK_MSG(sc.n_checked >= 0.6 * sc.n_visible && sc.n_checked > 0,
                  "%ld of %ld visible balls measured", sc.n_checked, sc.n_visible);
-    AD_CHECK_MSG(sc.n_moving_ok >= 0.85 * sc.n_moving, "%ld of %ld moving balls within 0.3 px",
+    AD_CHECK_MSG(sc.n_moving_ok >= 0.95 * sc.n_moving, "%ld of %ld moving balls within 0.3 px",
                  sc.n_moving_ok, sc.n_moving);
     printf("take %d, %s: %ld of %ld visible ball-frames measured, centroid error mean %.3f px; "
            "still or slow (< 1 px/frame) max %.3f px; moving: %ld of %ld within 0.3 px, "
