@@ -34,6 +34,10 @@ bench_targets += bench_app_startup
 # video-tracking: decoding, random access, the frame cache
 bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep)
 
+# video-tracking: rendering and encoding the virtual lab's videos
+bench_targets += executable('bench-vlab-video', 'bench_vlab_video.c',
+  dependencies: vlab_video_dep)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif
