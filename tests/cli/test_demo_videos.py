@@ -159,6 +159,15 @@ else:
 r = run("demo-db", "--to", db)
 check(r.returncode == 1, "demo-db never overwrites")
 
+# A folder where the videos cannot be written: a clear error, no database left.
+ro = os.path.join(tmp, "ro")
+os.mkdir(ro)
+open(os.path.join(ro, "demo.db-videos"), "w").close()  # a file where the folder should be
+r = run("demo-db", "--to", os.path.join(ro, "demo.db"))
+check(r.returncode == 1, "demo-db fails when its videos folder cannot be made (%d)" % r.returncode)
+check("demo.db-videos" in r.stderr, "the message names the folder: %s" % r.stderr.strip())
+check(not os.path.exists(os.path.join(ro, "demo.db")), "no half-made database left")
+
 # ---- synth --video -------------------------------------------------------
 out = os.path.join(tmp, "synth")
 r = run("synth", "--motion", "reach", "--noise", "0.5", "--duration", "1", "--out", out, "--video")

@@ -271,6 +271,27 @@ static void test_videos(void)
   ad_vlab_trial_free(t);
 }
 
+/* A file that cannot be created: an error naming it, no crash. */
+static void test_bad_output(void)
+{
+  AdVlabCamera cams[2];
+  for (int c = 0; c < 2; c++)
+    ad_vlab_camera_default(&cams[c], c, AD_VLAB_VGA, 0);
+  AdVlabFilmOptions fo = small_film();
+  AdVlabVideoOptions vo = ad_vlab_video_default_options();
+  const char *const paths[2] = {"/nonexistent-armdyn-dir/cube-cam1.mp4",
+                                "/nonexistent-armdyn-dir/cube-cam2.mp4"};
+  AdError err;
+  ad_error_clear(&err);
+  AdStatus st = ad_vlab_video_write(paths, AD_VLAB_TAKE_CUBE, NULL, cams, &fo, &vo, NULL, &err);
+  AD_CHECK(st != AD_OK);
+  AD_CHECK_MSG(strstr(err.message, "/nonexistent-armdyn-dir/cube-cam1.mp4") != NULL, "%s",
+               err.message);
+  /* A static take without its trial, a bad timeline: refused before any file. */
+  AD_CHECK(ad_vlab_video_write(paths, AD_VLAB_TAKE_STATIC, NULL, cams, &fo, &vo, NULL, &err) !=
+           AD_OK);
+}
+
 int main(void)
 {
   const char *tmp = getenv("TMPDIR");
@@ -280,6 +301,7 @@ int main(void)
     return 1;
   }
   AD_TEST_RUN(test_videos);
+  AD_TEST_RUN(test_bad_output);
   rmdir(scratch);
   return ad_test_finish();
 }
