@@ -57,7 +57,9 @@ static AdStatus read_packets(AdVideo *v, AdError *err)
     e->dts = v->pkt->dts;
     e->ts = v->pkt->pts != AV_NOPTS_VALUE ? v->pkt->pts : v->pkt->dts;
     e->key = (v->pkt->flags & AV_PKT_FLAG_KEY) != 0;
-    e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) ? -2 : -1;
+    e->empty = v->pkt->size == 0;
+    /* discarded by an edit list, or empty: decoded (or skipped) but never numbered */
+    e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) || e->empty ? -2 : -1;
     int corrupt = (v->pkt->flags & AV_PKT_FLAG_CORRUPT) != 0;
     av_packet_unref(v->pkt);
     if (corrupt)
@@ -237,10 +239,10 @@ static AdStatus timing(AdVideo *v, AdError *err)
 
   /* Truncation: fewer packets than the header declares, or a video much
    * shorter than the container's duration. */
-  if (st->nb_frames > 0 && v->n_pk < st->nb_frames)
+  if (st->nb_frames > 0 && v->n_pk + v->info.n_missing < st->nb_frames)
     return ad_error_set(err, AD_ERR_PARSE,
-                        "%s: truncated: the header declares %lld frames, the file holds %ld",
-                        v->path, (long long)st->nb_frames, v->n_pk);
+                        "%s: truncated or damaged: the header declares %lld frames, the "
+                        "file holds %ld", v->path, (long long)st->nb_frames, v->n_pk);
   if (v->fmt->duration != AV_NOPTS_VALUE && v->fmt->duration > 0) {
     double declared = (double)v->fmt->duration / AV_TIME_BASE;
     /* the container's duration may count from 0 or from the first frame */

@@ -115,14 +115,18 @@ static void test_variable_rate(void)
  * are errors naming the frame; the file is not flagged variable. */
 static void test_dropped_frames(void)
 {
-  const char *names[] = {"drop.mkv", "drop.mp4"};
-  for (int k = 0; k < 2; k++) {
+  /* AVI has no timestamps: the gap is in its chunk count (ffmpeg's AVI
+   * reader turns the empty "drop frame" chunks into a timestamp gap) */
+  const char *names[] = {"drop.mkv", "drop.mp4", "drop.avi"};
+  const char *codec[] = {"-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12",
+                         "-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12",
+                         "-c:v mjpeg -q:v 3"};
+  for (int k = 0; k < 3; k++) {
     char out[600], args[1400];
     mt_path(out, sizeof out, names[k]);
     snprintf(args, sizeof args,
-             "-i '%s' -vf \"select='not(between(n,20,24))'\" -fps_mode passthrough "
-             "-enc_time_base 1:1000 -c:v libx264 -preset veryfast -crf 18 -bf 2 -g 12 '%s'",
-             src_mkv, out);
+             "-i '%s' -vf \"select='not(between(n,20,24))'\" -fps_mode passthrough %s '%s'",
+             src_mkv, codec[k], out);
     AD_CHECK(mt_run_ffmpeg(args) == 0);
     AdVideo *v = NULL;
     AdError err;
@@ -134,6 +138,7 @@ static void test_dropped_frames(void)
                  "%s: %ld frames, %ld missing, variable %d", names[k], in->n_frames,
                  in->n_missing, in->variable_rate);
     AD_CHECK_ABS(in->rate_hz, RATE, 1e-6);
+    AD_CHECK_MSG(v->n_pk == N - 5, "%s: %ld packets", names[k], v->n_pk);
     AdImageRGB *img = ad_image_rgb_new(W, H, 0);
     long order[N];
     mt_shuffle(order, N, 5);
@@ -150,6 +155,42 @@ static void test_dropped_frames(void)
     }
     ad_image_rgb_free(img);
     ad_video_free(v);
+  }
+}
+
+/* Codecs the writer does not make but cameras and phones do: HEVC in MOV
+ * with B-frames (an iPhone's), VP9 in WebM with hidden alt-ref frames
+ * (packets that show nothing on their own). */
+static void test_other_codecs(void)
+{
+  static const struct {
+    const char *name, *args, *codec;
+  } k[] = {
+    {"hevc.mov", "-c:v libx265 -preset ultrafast -x265-params bframes=3:keyint=12:log-level=0 "
+                 "-tag:v hvc1 -pix_fmt yuv420p", "hevc"},
+    {"vp9.webm", "-c:v libvpx-vp9 -deadline good -cpu-used 8 -g 12 -lag-in-frames 12 "
+                 "-auto-alt-ref 1 -b:v 400k", "vp9"},
+  };
+  for (int i = 0; i < 2; i++) {
+    char out[600], args[1400];
+    mt_path(out, sizeof out, k[i].name);
+    snprintf(args, sizeof args, "-i '%s' %s '%s'", src_mkv, k[i].args, out);
+    if (mt_run_ffmpeg(args) != 0) {
+      printf("SKIP %s: this ffmpeg cannot make it\n", k[i].name);
+      continue;
+    }
+    AdVideo *v = NULL;
+    AdError err;
+    AD_CHECK_MSG(ad_video_open(out, NULL, &v, &err) == AD_OK, "%s", err.message);
+    if (!v)
+      continue;
+    AD_CHECK_MSG(strcmp(ad_video_info(v)->codec, k[i].codec) == 0, "%s: %s", k[i].name,
+                 ad_video_info(v)->codec);
+    AD_CHECK_ABS(ad_video_info(v)->rate_hz, RATE, 1e-3);
+    AD_CHECK(!ad_video_info(v)->variable_rate);
+    ad_video_free(v);
+    long wrong = mt_check_all_frames(out, N, 0);
+    AD_CHECK_MSG(wrong == 0, "%s: %ld wrong", k[i].name, wrong);
   }
 }
 
@@ -234,6 +275,7 @@ int main(void)
   AD_TEST_RUN(test_variable_rate);
   AD_TEST_RUN(test_dropped_frames);
   AD_TEST_RUN(test_rotation);
+  AD_TEST_RUN(test_other_codecs);
   mt_cleanup();
   return ad_test_finish();
 }
