@@ -303,7 +303,7 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
               "                      shows trial frame 0; clap_frame: the frame of the hand\n"
               "                      clap on the sound track; delay_frames: camera 2 started\n"
               "                      that many frames after camera 1 (7)\n"
-              "armdyn-cli sync --video static-cam1.mp4 --video static-cam2.mp4   # prints 7\n");
+              "armdyn-cli sync --video static-cam1.mp4 --video static-cam2.mp4   # offset 7\n");
     ok &= fclose(f) == 0;
   }
   if (!ok) {
