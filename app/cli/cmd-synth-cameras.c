@@ -1,8 +1,9 @@
 /* cmd-synth-cameras.c — `armdyn-cli synth-cameras`: a virtual-lab session
  * for the measuring chain: the default cube, what the two default cameras
  * see of it (with pixel noise), tracks of a few moving points, their 3D
- * truth and rendered frames — so that anyone can try `calibrate` and
- * `reconstruct` and compare with the truth (DESIGN §5). */
+ * truth and rendered frames (grey, and in colour as vlab_scene.h renders the
+ * workshop) — so that anyone can try `calibrate` and `reconstruct` and
+ * compare with the truth (DESIGN §5). */
 #include "cli.h"
 
 #include <errno.h>
@@ -18,6 +19,7 @@
 #include "armdyn/trc.h"
 #include "armdyn/vlab_cameras.h"
 #include "armdyn/vlab_render.h"
+#include "armdyn/vlab_scene.h"
 
 #define CMD "synth-cameras"
 
@@ -29,7 +31,8 @@ static void usage(FILE *out)
             "Writes DIR/cube.csv, DIR/cam1.csv, DIR/cam2.csv (the cube's points seen by two\n"
             "virtual cameras), DIR/track1.csv, DIR/track2.csv (3 moving points, P2 hidden from\n"
             "camera 2 in frames 100-119), DIR/truth.trc (their 3D truth), DIR/truth-calib.ini\n"
-            "(the cameras' true linear DLT) and DIR/cam1.pgm, DIR/cam2.pgm (rendered frames).\n"
+            "(the cameras' true linear DLT), DIR/cam1.pgm, DIR/cam2.pgm (rendered frames) and\n"
+            "DIR/cam1.ppm, DIR/cam2.ppm (the same in colour, as the cameras see the workshop).\n"
             "\n"
             "  --resolution R  640x480 (default) or 1920x1080\n"
             "  --noise PX      Gaussian pixel noise, standard deviation (default 0.5)\n"
@@ -219,6 +222,31 @@ int ad_cli_synth_cameras(const AdCliGlobal *g, int argc, char **argv)
     }
     ad_image8_free(img);
     img = NULL;
+    /* The same frame in colour: the cube in the workshop, the points as balls. */
+    AdVlabSceneOptions so = ad_vlab_scene_default_options();
+    so.seed = (uint64_t)seed_d;
+    AdVlabScene *sc = NULL;
+    AdImageRGB *rgb = ad_image_rgb_new(cams[c].width_px, cams[c].height_px, 0);
+    double r[3] = {0.008, 0.008, 0.008};
+    AdVlabSceneFrame fr = {NULL, m0, r, nm, NULL, NULL, (uint64_t)seed_d};
+    snprintf(path, sizeof path, "%s/cam%d.ppm", dir, c + 1);
+    AdStatus st = rgb ? ad_vlab_scene_new(&sc, &cams[c], &so, &err) : AD_ERR_NOMEM;
+    for (int k = 0; st == AD_OK && k < AD_VLAB_CUBE_POINTS + (int)nm; k++) {
+      double u, v; /* no distractor near a ball */
+      if (ad_vlab_project(&cams[c], k < AD_VLAB_CUBE_POINTS ? X[k] : m0[k - AD_VLAB_CUBE_POINTS],
+                          &u, &v) == 0)
+        ad_vlab_scene_keep_clear(sc, u, v, 20.0);
+    }
+    if (st == AD_OK)
+      st = ad_vlab_scene_render(sc, rgb, &fr, NULL, &err);
+    if (st == AD_OK)
+      st = ad_ppm_write(path, rgb, &err);
+    ad_vlab_scene_free(sc);
+    ad_image_rgb_free(rgb);
+    if (st != AD_OK) {
+      ad_cli_error(CMD, "%s", st == AD_ERR_NOMEM && !rgb ? _("out of memory") : err.message);
+      goto done;
+    }
   }
   AdError err;
   snprintf(path, sizeof path, "%s/truth.trc", dir);

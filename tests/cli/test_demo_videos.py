@@ -192,6 +192,20 @@ with open(os.path.join(out, "README.txt")) as f:
     readme = f.read()
 check("dynamic-cam1.mp4" in readme and "videos.csv" in readme, "README.txt names the videos")
 
+# synth-cameras: the cube's frame also in colour.
+lab = os.path.join(tmp, "lab")
+r = run("synth-cameras", "--out", lab)
+check(r.returncode == 0, "synth-cameras exits 0 (%s)" % r.stderr)
+for c in (1, 2):
+    with open(os.path.join(lab, "cam%d.ppm" % c), "rb") as f:
+        data = f.read()
+    check(data.startswith(b"P6\n640 480\n255\n") and len(data) == 15 + 640 * 480 * 3,
+          "cam%d.ppm is a 640x480 colour frame" % c)
+    px = data[15:]
+    coloured = sum(1 for k in range(0, len(px), 3 * 97)
+                   if max(px[k:k + 3]) - min(px[k:k + 3]) > 30)
+    check(coloured > 100, "cam%d.ppm is in colour (%d sampled pixels)" % (c, coloured))
+
 con.close()
 shutil.rmtree(tmp)
 print("demo-db with videos: %.1f s" % elapsed)
