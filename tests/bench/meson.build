@@ -46,6 +46,10 @@ bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_
 # results (issue 13): metrics of a 10 s trial
 bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep)
 
+# video-tracking: rendering and encoding the virtual lab's videos
+bench_targets += executable('bench-vlab-video', 'bench_vlab_video.c',
+  dependencies: vlab_video_dep)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

@@ -40,3 +40,7 @@ test('cli-plot', python3, args: [files('test_plot.py'), armdyn_cli],
 test('cli-analyse-summary', python3,
   args: [files('test_summary.py'), armdyn_cli, meson.project_source_root()],
   suite: 'cli', env: test_env, timeout: 120)
+
+# video-tracking: the demo store's videos and synth --video
+test('cli-demo-videos', python3, args: [files('test_demo_videos.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 300)

@@ -6,3 +6,5 @@ subdir('motion')
 subdir('anthropometry')
 subdir('media')          # video-tracking: video decoding (links media_dep)
 subdir('metrics')
+
+subdir('virtual_lab')    # video-tracking: rendered scenes and videos (links vlab_video_dep)

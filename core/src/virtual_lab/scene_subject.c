@@ -11,7 +11,7 @@
 
 #include "armdyn/forward_kinematics.h"
 
-static const AdRgb skin = {0.86, 0.66, 0.54};
+static const AdRgb skin = {0.76, 0.57, 0.46};
 
 /* n points along body b's x axis from its proximal joint (s = 0) towards
  * the distal one, at distances s[k] (m) and radii r[k]. */
@@ -48,13 +48,16 @@ static void draw_hand(AdVlabScene *sc, AdImageRGB *img, const AdFkResult *fk)
 
 /* The body that does not move: trunk, neck, head, legs, around the
  * shoulder centre S (the subject faces +X, the right arm at −Y). */
-static void draw_body(AdVlabScene *sc, AdImageRGB *img, AdVec3 S)
+void ad_scene_draw_body(AdVlabScene *sc, AdImageRGB *img)
 {
+  AdVec3 S = sc->opt.subject.model.shoulder_centre;
   const AdRgb shirt = {0.15, 0.34, 0.40}, jeans = {0.17, 0.21, 0.33}, shoe = {0.11, 0.10, 0.09};
   const AdRgb hair = {0.20, 0.13, 0.09};
   AdVec3 T = ad_v3_add(S, ad_v3(-0.07, 0.20, 0.0)); /* top of the trunk's axis */
-  AdVec3 trunk[4] = {ad_v3_add(T, ad_v3(0.01, 0, -0.50)), ad_v3_add(T, ad_v3(0.02, 0, -0.30)),
-                     ad_v3_add(T, ad_v3(0.0, 0, -0.12)), T};
+  /* Tubes are straight or end in round caps: a bent polyline would show a
+   * step at each bend. */
+  AdVec3 trunk[4] = {ad_v3_add(T, ad_v3(0, 0, -0.50)), ad_v3_add(T, ad_v3(0, 0, -0.30)),
+                     ad_v3_add(T, ad_v3(0, 0, -0.12)), T};
   const double tr[4] = {0.14, 0.125, 0.14, 0.12};
   ad_scene_draw_tube(sc, img, trunk, tr, 4, shirt, 0.05);
   /* From the trunk towards the right shoulder, short of the SHO marker. */
@@ -66,20 +69,32 @@ static void draw_body(AdVlabScene *sc, AdImageRGB *img, AdVec3 S)
   ad_scene_draw_tube(sc, img, neck, nr, 2, skin, 0.05);
   ad_scene_draw_ellipsoid(sc, img, ad_v3_add(T, ad_v3(0.015, 0, 0.25)), ad_m3_identity(),
                           ad_v3(0.10, 0.085, 0.115), skin, 0.35, hair);
+  /* The left arm, resting on the left thigh (beyond the trunk from both
+   * cameras: it hides none of the right arm's markers). */
+  AdVec3 la[3] = {ad_v3_add(T, ad_v3(0.0, 0.17, -0.03)), ad_v3_add(T, ad_v3(0.03, 0.20, -0.29)),
+                  ad_v3_add(T, ad_v3(0.30, 0.12, -0.38))};
+  const double lar[3] = {0.042, 0.032, 0.024};
+  AdVec3 sleeve[2] = {la[0], ad_v3_add(T, ad_v3(0.01, 0.18, -0.12))};
+  const double slr[2] = {0.046, 0.043};
+  ad_scene_draw_tube(sc, img, la, lar, 2, skin, 0.05);
+  ad_scene_draw_tube(sc, img, la + 1, lar + 1, 2, skin, 0.05);
+  ad_scene_draw_tube(sc, img, sleeve, slr, 2, shirt, 0.05);
+  ad_scene_draw_ellipsoid(sc, img, ad_v3_add(T, ad_v3(0.37, 0.11, -0.385)), ad_m3_identity(),
+                          ad_v3(0.07, 0.035, 0.014), skin, 2.0, skin);
   for (int side = 0; side < 2; side++) {
     double y = T.y + (side ? 0.09 : -0.075);
     double zs = T.z - 0.47; /* thigh axis height */
     AdVec3 leg[3] = {ad_v3(T.x + 0.03, y, zs), ad_v3(T.x + 0.46, y, zs + 0.03),
                      ad_v3(T.x + 0.49, y, 0.10)};
     const double lr[3] = {0.072, 0.052, 0.038};
-    ad_scene_draw_tube(sc, img, leg, lr, 3, jeans, 0.05);
+    ad_scene_draw_tube(sc, img, leg, lr, 2, jeans, 0.05);
+    ad_scene_draw_tube(sc, img, leg + 1, lr + 1, 2, jeans, 0.05);
     ad_scene_draw_ellipsoid(sc, img, ad_v3(T.x + 0.55, y, 0.045), ad_m3_identity(),
                             ad_v3(0.12, 0.045, 0.045), shoe, 2.0, shoe);
   }
 }
 
-AdStatus ad_scene_draw_subject(AdVlabScene *sc, AdImageRGB *img, const double *angle,
-                               AdError *err)
+AdStatus ad_scene_draw_arm(AdVlabScene *sc, AdImageRGB *img, const double *angle, AdError *err)
 {
   const AdVlabSubject *s = &sc->opt.subject;
   AdJointState js = {{0}, {0}, {0}};
@@ -89,7 +104,6 @@ AdStatus ad_scene_draw_subject(AdVlabScene *sc, AdImageRGB *img, const double *a
   AdStatus st = ad_fk_solve(&s->model, &js, &fk, err);
   if (st != AD_OK)
     return st;
-  draw_body(sc, img, fk.point[AD_FK_SHOULDER]);
   const double L1 = s->model.body[0].a + s->model.body[0].b;
   const double L2 = s->model.body[1].a + s->model.body[1].b;
   /* Upper arm: a sleeve, then skin; radii at the markers UA1–3 (5.8, 11.8,
