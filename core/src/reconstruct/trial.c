@@ -22,7 +22,8 @@ AdStatus ad_recon_trial(AdTrc *out, double *residual_px, size_t *n_gaps, const A
       double res = NAN;
       int views = 0;
       const double *obs = uv + (f * nm + k) * n_cams * 2;
-      AdStatus st = ad_recon_point(&p, &res, &views, cams, n_cams, obs, options);
+      AdStatus st =
+          ad_recon_point(&p, residual_px ? &res : NULL, &views, cams, n_cams, obs, options);
       if (st != AD_OK || views < 2) {
         ad_trc_set_missing(out, f, k);
         res = NAN;

@@ -52,10 +52,13 @@ static inline int chol_row5(double *ab, size_t j)
     return 0;
   double l = sqrt(d), inv = 1.0 / l;
   col[0] = l;
+  SM_UNROLL
   for (int o = 1; o <= K5; o++)
     col[o] *= inv;
+  SM_UNROLL
   for (int o1 = 1; o1 <= K5; o1++) {
     double *ci = ab + (j + (size_t)o1) * W5, lij = col[o1];
+    SM_UNROLL
     for (int o2 = o1; o2 <= K5; o2++)
       ci[o2 - o1] -= col[o2] * lij;
   }
@@ -130,14 +133,44 @@ static inline void inverse_row(double *sb, const double *lb, size_t ii, size_t w
     si[o] = 0.0;
 }
 
+/* An interior row of the quintic's inverse (kd = 5, last = 5) with
+ * constant trip counts; same arithmetic as inverse_row. */
+static inline void inverse_row5(double *sb, const double *lb, size_t ii)
+{
+  const double *l = lb + W5 * ii;
+  double inv = 1.0 / l[0];
+  double *si = sb + W5 * ii;
+  SM_UNROLL
+  for (int o = K5; o >= 1; o--) {
+    double sum = 0.0;
+    SM_UNROLL
+    for (int p = 1; p < o; p++)
+      sum += l[p] * sb[W5 * (ii + (size_t)p) + (size_t)(o - p)];
+    const double *sj = sb + W5 * (ii + (size_t)o);
+    SM_UNROLL
+    for (int p = o; p <= K5; p++)
+      sum += l[p] * sj[p - o];
+    si[o] = -sum * inv;
+  }
+  double sum = 0.0;
+  SM_UNROLL
+  for (int o = 1; o <= K5; o++)
+    sum += l[o] * si[o];
+  si[0] = (inv - sum) * inv;
+}
+
 static inline void band_inverse(double *sb, const double *lb, size_t m, int kd)
 {
   size_t w = (size_t)kd + 1, k = (size_t)kd;
   for (size_t ii = m; ii-- > 0;)
-    if (ii + k < m)
-      inverse_row(sb, lb, ii, w, k, k);
-    else
+    if (ii + k < m) {
+      if (kd == K5)
+        inverse_row5(sb, lb, ii);
+      else
+        inverse_row(sb, lb, ii, w, k, k);
+    } else {
       inverse_row(sb, lb, ii, w, k, m - 1 - ii);
+    }
 }
 
 AdStatus sm_band_chol_factor(double *ab, size_t n, int kd)

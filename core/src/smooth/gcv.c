@@ -33,6 +33,7 @@ typedef struct {
   double *batch, *yi, *bty, *work; /* B-spline form: interleaved data (smoother.h) */
   double *rss;
   size_t nblk;
+  double *trace; /* SM_GCV_GRID: tr(I − A) at each evaluated grid point */
 } Grid;
 
 static void gather(AdSmoother *w, const SmRun *run, size_t sig)
@@ -48,6 +49,7 @@ static void grid_point(Grid *g, int k, double *trace)
   const SmRun *job = g->run;
   AdStatus st = sm_factor(g->w, exp(g->u_lo + g->step * k), trace);
   int good = st == AD_OK && *trace > 0.0;
+  g->trace[k] = good ? *trace : (double)NAN;
   if (good && g->batch)
     sm_bspline_rss_many(g->w, g->nblk, g->yi, g->bty, g->work, g->rss);
   for (size_t sig = 0; sig < job->n_sig; sig++) {
@@ -75,14 +77,17 @@ static void grid_point(Grid *g, int k, double *trace)
 }
 
 AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
-                       double u_start, double *score, int *best)
+                       double u_start, double *score, int *best, double *trace_k)
 {
   size_t ns = run->n_sig, np = run->np;
   double trace = 0.0;
   int *cur = malloc(sizeof(int) * ns + 1);
   if (!cur)
     return AD_ERR_NOMEM;
-  Grid g = {w, run, score, run->first, run->last, np, u_lo, step, NULL, NULL, NULL, NULL, NULL, 0};
+  Grid g = {w,    run,  score, run->first, run->last, np, u_lo, step, NULL, NULL, NULL, NULL,
+            NULL, 0,    trace_k};
+  for (int k = 0; k < SM_GCV_GRID; k++)
+    trace_k[k] = NAN;
   if (w->cur_form == 1) {
     g.nblk = (ns + SM_LANES - 1) / SM_LANES;
     size_t nl = g.nblk * SM_LANES;

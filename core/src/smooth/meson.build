@@ -2,6 +2,7 @@ core_sources += files(
   'band.c',
   'spline.c',
   'spline_bspline.c',
+  'spline_lanes.c',
   'butterworth.c',
   'gcv.c',
   'smooth.c',

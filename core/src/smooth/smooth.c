@@ -60,6 +60,9 @@ AdSmoother *ad_smoother_new(size_t n_max)
   ok &= (w->bs_tau = malloc(sizeof(double) * (nb + SM_BW))) != NULL;
   ok &= (w->bs_coef = malloc(sizeof(double) * nb)) != NULL;
   ok &= (w->bs_span = malloc(sizeof(size_t) * n_max)) != NULL;
+  ok &= (w->bs_fac4 = malloc(sizeof(double) * SM_BW * SM_LANES * nb)) != NULL;
+  ok &= (w->bs_coef4 = malloc(sizeof(double) * SM_LANES * nb)) != NULL;
+  ok &= (w->bs_y4 = malloc(sizeof(double) * SM_LANES * n_max)) != NULL;
   if (!ok) {
     ad_smoother_free(w);
     return NULL;
@@ -74,7 +77,8 @@ void ad_smoother_free(AdSmoother *w)
   double *all[] = {w->h,      w->rhs,    w->t,      w->y,     w->g,      w->gam,
                    w->fill,   w->ab,     w->qq,     w->sb,    w->pad_a,  w->pad_b,
                    w->bs_val, w->bs_d1,  w->bs_d2,  w->bs_btb, w->bs_om, w->bs_fac,
-                   w->bs_inv, w->bs_tau, w->bs_coef};
+                   w->bs_inv, w->bs_tau, w->bs_coef, w->bs_fac4, w->bs_coef4,
+                   w->bs_y4};
   for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
     free(all[i]);
   free(w->bs_span);
@@ -93,6 +97,7 @@ typedef struct {
   AdSmoothReport *rep; /* n_sig entries, never NULL here */
   double *score;       /* n_sig × GCV_GRID (NaN: not evaluated) */
   int *cur;            /* n_sig: the grid point GCV chose */
+  double *alpha;       /* 2 n_sig: the α GCV chose, then tr(I − A) there */
   long *knot_of;       /* n entries */
 } Job;
 
@@ -165,6 +170,67 @@ static AdStatus run_butterworth(AdSmoother *w, const Job *job, size_t first, siz
   return AD_OK;
 }
 
+/* Signal sig of a run at weight alpha (the GCV choice, with tr(I − A) ≈
+ * trace), or at alpha_grid (its grid point, trace_grid) when the system at
+ * alpha does not factor. */
+static AdStatus final_fit(AdSmoother *w, const Job *job, size_t sig, double alpha, double trace,
+                          double alpha_grid, double trace_grid, size_t first, size_t last,
+                          size_t np, int longest)
+{
+  AdStatus st = sm_factor(w, alpha, NULL);
+  if (st != AD_OK) { /* fall back on the grid point itself */
+    alpha = alpha_grid;
+    trace = trace_grid;
+    st = sm_factor(w, alpha, NULL);
+  }
+  gather(w, job, sig, first, last);
+  if (st == AD_OK)
+    st = sm_solve(w, w->y, w->g);
+  if (st != AD_OK)
+    return st;
+  emit(w, job, sig, first, last);
+  if (longest)
+    report(job, sig, job->opt->spline_m, alpha, trace, np);
+  return AD_OK;
+}
+
+/* emit() for the nl signals from sig0 of the last sm_bspline_fit_lanes. */
+static void emit_lanes(AdSmoother *w, const Job *job, size_t sig0, int nl, size_t first,
+                       size_t last)
+{
+  int gaps = 0;
+  for (size_t f = first; f <= last; f++) {
+    if (job->knot_of[f] < 0) {
+      gaps = 1;
+      continue;
+    }
+    double v[SM_LANES], d[SM_LANES], dd[SM_LANES];
+    sm_bspline_eval_knot_lanes(w, (size_t)job->knot_of[f], v, d, dd);
+    for (int l = 0; l < nl; l++) {
+      size_t at = (sig0 + (size_t)l) * job->n + f;
+      job->s[at] = v[l];
+      if (job->sd)
+        job->sd[at] = d[l];
+      if (job->sdd)
+        job->sdd[at] = dd[l];
+    }
+  }
+  for (int l = 0; l < nl && gaps; l++) {
+    sm_bspline_take_lane(w, l);
+    for (size_t f = first; f <= last; f++)
+      if (job->knot_of[f] < 0) {
+        double v, d, dd;
+        size_t at = (sig0 + (size_t)l) * job->n + f;
+        sm_eval(w, (double)f / job->rate_hz, &v, &d, &dd);
+        job->s[at] = v;
+        if (job->sd)
+          job->sd[at] = d;
+        if (job->sdd)
+          job->sdd[at] = dd;
+      }
+  }
+}
+
 static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t last, size_t np,
                            int longest)
 {
@@ -194,39 +260,71 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
   double step = (u_hi - u_lo) / (GCV_GRID - 1);
   SmRun run = {job->n, job->n_sig, job->y, job->knot_of, first, last, np};
   int *bestk = job->cur;
+  double trace_k[GCV_GRID];
   AdStatus gst = sm_gcv_choose(w, &run, u_lo, step,
                                log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt)),
-                               job->score, bestk);
+                               job->score, bestk, trace_k);
   if (gst != AD_OK)
     return gst;
+  double *al = job->alpha, *tr = job->alpha + job->n_sig;
   for (size_t sig = 0; sig < job->n_sig; sig++) {
     const double *sc = job->score + sig * GCV_GRID;
     int best = bestk[sig];
     double u = u_lo + step * best;
+    tr[sig] = trace_k[best];
     if (best > 0 && best < GCV_GRID - 1 && sc[best - 1] < HUGE_VAL && sc[best + 1] < HUGE_VAL &&
         sc[best] > 0.0) {
-      /* Vertex of the parabola through the three log V values. */
+      /* Vertex of the parabola through the three log V values; the trace
+       * (for the report) by the parabola through the three traces. */
       double a = log(sc[best - 1]), b = log(sc[best]), c = log(sc[best + 1]);
       double den = a - 2.0 * b + c;
-      if (den > 0.0)
-        u += 0.5 * step * (a - c) / den;
+      if (den > 0.0) {
+        double d = 0.5 * (a - c) / den; /* |d| ≤ 1/2: b is the smallest */
+        const double *t3 = trace_k + best - 1;
+        u += step * d;
+        tr[sig] = t3[1] + 0.5 * d * (t3[2] - t3[0]) + 0.5 * d * d * (t3[2] - 2.0 * t3[1] + t3[0]);
+      }
     }
-    double alpha = exp(u);
-    /* The trace only feeds the report (degrees of freedom). */
-    double *tr = longest ? &trace : NULL;
-    AdStatus st = sm_factor(w, alpha, tr);
-    if (st != AD_OK) { /* fall back on the grid point itself */
-      alpha = exp(u_lo + step * best);
-      st = sm_factor(w, alpha, tr);
+    al[sig] = exp(u);
+  }
+  size_t sig = 0;
+  if (w->cur_form == 1 && w->bs_m == 3) {
+    /* The quintic: SM_LANES signals at a time, each at its own α
+     * (spline_lanes.c); a block whose systems do not all factor falls back
+     * on the signals one by one. */
+    for (; sig < job->n_sig; sig += SM_LANES) {
+      int nl = job->n_sig - sig < SM_LANES ? (int)(job->n_sig - sig) : SM_LANES;
+      double a4[SM_LANES];
+      const double *ys[SM_LANES];
+      for (int l = 0; l < SM_LANES; l++) {
+        size_t sl = sig + (size_t)(l < nl ? l : nl - 1); /* spare lanes repeat the last */
+        a4[l] = al[sl];
+        ys[l] = job->y + sl * job->n;
+      }
+      for (size_t f = first; f <= last; f++)
+        if (job->knot_of[f] >= 0)
+          for (int l = 0; l < SM_LANES; l++)
+            w->bs_y4[(size_t)job->knot_of[f] * SM_LANES + (size_t)l] = ys[l][f];
+      if (sm_bspline_fit_lanes(w, a4, w->bs_y4) == AD_OK) {
+        emit_lanes(w, job, sig, nl, first, last);
+        for (int l = 0; l < nl && longest; l++)
+          report(job, sig + (size_t)l, m, a4[l], tr[sig + (size_t)l], np);
+        continue;
+      }
+      for (int l = 0; l < nl; l++) {
+        size_t sl = sig + (size_t)l;
+        AdStatus st = final_fit(w, job, sl, al[sl], tr[sl], exp(u_lo + step * bestk[sl]),
+                                trace_k[bestk[sl]], first, last, np, longest);
+        if (st != AD_OK)
+          return st;
+      }
     }
-    gather(w, job, sig, first, last);
-    if (st == AD_OK)
-      st = sm_solve(w, w->y, w->g);
+  }
+  for (; sig < job->n_sig; sig++) {
+    AdStatus st = final_fit(w, job, sig, al[sig], tr[sig], exp(u_lo + step * bestk[sig]),
+                            trace_k[bestk[sig]], first, last, np, longest);
     if (st != AD_OK)
       return st;
-    emit(w, job, sig, first, last);
-    if (longest)
-      report(job, sig, m, alpha, trace, np);
   }
   return AD_OK;
 }
@@ -264,7 +362,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
                             f);
       }
   AdSmoothReport local, zero = {0};
-  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL, NULL};
+  Job job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL, NULL, NULL};
   if (!rep && n_sig > 1) {
     job.rep = malloc(sizeof *job.rep * n_sig);
     if (!job.rep)
@@ -275,7 +373,9 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
   job.score = malloc(sizeof(double) * n_sig * GCV_GRID);
   job.knot_of = malloc(sizeof(long) * (n + 1));
   job.cur = malloc(sizeof(int) * n_sig);
-  if (!job.score || !job.knot_of || !job.cur) {
+  job.alpha = malloc(sizeof(double) * 2 * n_sig);
+  if (!job.score || !job.knot_of || !job.cur || !job.alpha) {
+    free(job.alpha);
     free(job.score);
     free(job.knot_of);
     free(job.cur);
@@ -365,6 +465,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
   free(job.score);
   free(job.knot_of);
   free(job.cur);
+  free(job.alpha);
   if (job.rep != rep && job.rep != &local)
     free(job.rep);
   return status;

@@ -12,6 +12,14 @@
 #define SM_PI 3.14159265358979323846
 #define SM_SQRT2 1.41421356237309504880
 
+/* Fully unrolls the loop that follows (constant trip counts of the band
+ * kernels); GCC and Clang read it, other compilers may ignore it. */
+#if defined(__GNUC__)
+#define SM_UNROLL _Pragma("GCC unroll 16")
+#else
+#define SM_UNROLL
+#endif
+
 /* Largest B-spline degree held (2M − 1 for M = 3) and band width + 1. */
 #define SM_MAX_DEGREE 5
 #define SM_BW (SM_MAX_DEGREE + 1)
@@ -46,6 +54,11 @@ struct AdSmoother {
   double *bs_fac;    /* (n_max + 4) × SM_BW band of BᵀB + αΩ, then its factor */
   double *bs_inv;    /* (n_max + 4) × SM_BW band of the inverse */
   double *bs_coef;   /* n_max + 4: coefficients of the last solve */
+  /* spline_lanes.c: SM_LANES problems side by side (entry (j, o), lane l
+   * at (j·SM_BW + o)·SM_LANES + l). */
+  double *bs_fac4;   /* (n_max + 10) × SM_BW × SM_LANES: the factors */
+  double *bs_coef4;  /* (n_max + 10) × SM_LANES: the coefficients */
+  double *bs_y4;     /* n_max × SM_LANES: the data */
   /* The last solve: knots, data, fitted values, second derivatives. */
   double *t;   /* n_max, s: knots of the prepared problem */
   double *y;   /* n_max: data at the knots */
@@ -71,10 +84,11 @@ typedef struct {
 /* Grid log α_k = u_lo + k·step (k < SM_GCV_GRID), the walk from the point
  * nearest u_start; score (n_sig × SM_GCV_GRID) receives the evaluated
  * scores (NaN where not evaluated, HUGE_VAL where the system failed),
- * best (n_sig) the chosen grid index. AD_ERR_SINGULAR when a signal has
- * no finite score, AD_ERR_NOMEM. Leaves w factored at some grid α. */
+ * best (n_sig) the chosen grid index, trace_k (SM_GCV_GRID) tr(I − A) at
+ * the evaluated grid points (NaN elsewhere). AD_ERR_SINGULAR when a signal
+ * has no finite score, AD_ERR_NOMEM. Leaves w factored at some grid α. */
 AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
-                       double u_start, double *score, int *best);
+                       double u_start, double *score, int *best, double *trace_k);
 
 /* Band Cholesky of the n×n matrix in ab (layout of linalg.h's band
  * routines, bandwidth kd) in place, and the solve with it (band.c).
@@ -117,5 +131,17 @@ void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restri
 void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
                          const double *restrict bty, double *restrict work, double *restrict rss);
 void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
+
+/* spline_lanes.c, on the prepared quintic (M = 3) problem: SM_LANES fits
+ * at once, lane l with weight alpha[l] and data yi[i·SM_LANES + l] (knot
+ * i), coefficients kept in w->bs_coef4. AD_ERR_SINGULAR when a lane's
+ * system does not factor (then no lane is solved). The same arithmetic per lane as
+ * sm_bspline_factor + sm_bspline_solve. sm_bspline_eval_knot_lanes: value
+ * and derivatives at knot i, every lane; sm_bspline_take_lane copies one
+ * lane's coefficients to w->bs_coef, for sm_eval between the knots. */
+AdStatus sm_bspline_fit_lanes(AdSmoother *w, const double alpha[SM_LANES], const double *yi);
+void sm_bspline_eval_knot_lanes(const AdSmoother *w, size_t i, double v[SM_LANES],
+                                double d[SM_LANES], double dd[SM_LANES]);
+void sm_bspline_take_lane(AdSmoother *w, int lane);
 
 #endif

@@ -300,54 +300,69 @@ void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restri
     }
 }
 
+/* Row j of the forward (L z = b) and backward (Lᵀ c = z) solves for the
+ * SM_LANES signals of a block with `last` entries below the diagonal. */
+static inline void lanes_fwd(const double *restrict col, double *restrict c, size_t j,
+                             size_t last)
+{
+  double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
+  for (int l = 0; l < SM_LANES; l++)
+    cj[l] *= inv;
+  SM_UNROLL
+  for (size_t o = 1; o <= last; o++) {
+    double lo = col[o], *co = cj + o * SM_LANES;
+    for (int l = 0; l < SM_LANES; l++)
+      co[l] -= lo * cj[l];
+  }
+}
+
+static inline void lanes_back(const double *restrict col, double *restrict c, size_t j,
+                              size_t last)
+{
+  double inv = 1.0 / col[0], *cj = c + j * SM_LANES, acc[SM_LANES];
+  for (int l = 0; l < SM_LANES; l++)
+    acc[l] = cj[l];
+  SM_UNROLL
+  for (size_t o = 1; o <= last; o++) {
+    double lo = col[o];
+    const double *co = cj + o * SM_LANES;
+    for (int l = 0; l < SM_LANES; l++)
+      acc[l] -= lo * co[l];
+  }
+  for (int l = 0; l < SM_LANES; l++)
+    cj[l] = acc[l] * inv;
+}
+
 void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
                          const double *restrict bty, double *restrict work, double *restrict rss)
 {
-  int k = 2 * w->bs_m - 1;
-  size_t nb = w->bs_nb, n = w->cur_n, bw = (size_t)k + 1;
+  AD_ASSERT(w->bs_m == 3);
+  enum { K = 5 };
+  size_t nb = w->bs_nb, n = w->cur_n, bw = K + 1;
   const double *fac = w->bs_fac;
   for (size_t b = 0; b < n_blk; b++) {
     double *restrict c = work;
     memcpy(c, bty + b * nb * SM_LANES, sizeof(double) * nb * SM_LANES);
-    /* L y = b, then Lᵀ c = y. */
-    for (size_t j = 0; j < nb; j++) {
-      const double *col = fac + j * bw;
-      double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
-      for (int l = 0; l < SM_LANES; l++)
-        cj[l] *= inv;
-      size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-      for (size_t o = 1; o <= last; o++) {
-        double lo = col[o], *co = c + (j + o) * SM_LANES;
-        for (int l = 0; l < SM_LANES; l++)
-          co[l] -= lo * cj[l];
-      }
-    }
-    for (size_t j = nb; j-- > 0;) {
-      const double *col = fac + j * bw;
-      double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
-      size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-      double acc[SM_LANES];
-      for (int l = 0; l < SM_LANES; l++)
-        acc[l] = cj[l];
-      for (size_t o = 1; o <= last; o++) {
-        double lo = col[o];
-        const double *co = c + (j + o) * SM_LANES;
-        for (int l = 0; l < SM_LANES; l++)
-          acc[l] -= lo * co[l];
-      }
-      for (int l = 0; l < SM_LANES; l++)
-        cj[l] = acc[l] * inv;
-    }
+    /* L y = b, then Lᵀ c = y; the interior rows with the full band. */
+    size_t j = 0;
+    for (; j + K < nb; j++)
+      lanes_fwd(fac + j * bw, c, j, K);
+    for (; j < nb; j++)
+      lanes_fwd(fac + j * bw, c, j, nb - 1 - j);
+    for (j = nb; j-- > 0 && j + K >= nb;)
+      lanes_back(fac + j * bw, c, j, nb - 1 - j);
+    for (j++; j-- > 0;)
+      lanes_back(fac + j * bw, c, j, K);
     double sum[SM_LANES] = {0};
     for (size_t i = 0; i < n; i++) {
       const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
-      size_t j0 = w->bs_span[i] - (size_t)k;
+      const double *cr = c + (w->bs_span[i] - K) * SM_LANES;
       double g[SM_LANES] = {0};
-      for (int r = 0; r <= k; r++) {
+      SM_UNROLL
+      for (int r = 0; r <= K; r++) {
         double bb = bv[r];
-        const double *cr = c + (j0 + (size_t)r) * SM_LANES;
         for (int l = 0; l < SM_LANES; l++)
-          g[l] += bb * cr[l];
+          g[l] += bb * cr[(size_t)r * SM_LANES + (size_t)l];
       }
       for (int l = 0; l < SM_LANES; l++) {
         double d = y[l] - g[l];
