@@ -67,7 +67,8 @@ typedef struct {
   double alpha;      /* spline smoothing weight α, s^(2M−1) (so that α∫(g⁽ᴹ⁾)²
                         has the unit² of the residuals), 0 for the Butterworth */
   double dof;        /* spline: equivalent degrees of freedom tr(A) of the
-                        longest run; Butterworth: 0 */
+                        longest run (GCV: interpolated from the grid points
+                        around the chosen α, within 1 %); Butterworth: 0 */
   int n_runs;        /* runs of present samples that were smoothed */
   int n_filled;      /* missing frames filled across short gaps */
   int n_excluded;    /* frames left invalid (long gaps, ends, short runs) */
