@@ -78,33 +78,43 @@ static void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV])
   }
 }
 
-/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x. */
+/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x. The Jacobian's
+ * zeros (a marker does not move with the coordinates distal to its
+ * segment) are stored, so the loops have fixed bounds. */
 static void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DYN_MARKERS])
 {
-  for (int j = 0; j < KIN_NV; j++)
-    out[j] = 0.0;
+  double acc[KIN_NV] = {0};
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    const double *row = jac + 3 * i * KIN_NV;
     double xv[3] = {x[i].x, x[i].y, x[i].z};
-    int ncol = i < 3 ? 3 : i < 6 ? 5 : KIN_NV;
     for (int r = 0; r < 3; r++)
-      for (int j = 0; j < ncol; j++)
-        out[j] += jac[(3 * i + r) * KIN_NV + j] * xv[r];
+      for (int j = 0; j < KIN_NV; j++)
+        acc[j] += row[r * KIN_NV + j] * xv[r];
+  }
+  for (int j = 0; j < KIN_NV; j++)
+    out[j] = acc[j];
+}
+
+/* The rows of the ns markers from jac: (JᵀJ)_jk += Σ J_rj J_rk, j, k < nc
+ * (lower triangle). */
+static inline void jtj_block(double *restrict a, const double *restrict jac, int nrow, int nc)
+{
+  for (int r = 0; r < nrow; r++) {
+    const double *row = jac + r * KIN_NV;
+    for (int j = 0; j < nc; j++)
+      for (int k = 0; k <= j; k++)
+        a[j * KIN_NV + k] += row[j] * row[k];
   }
 }
 
-/* JᵀJ (lower triangle). */
+/* JᵀJ (lower triangle), segment by segment: the arm's 9 rows touch the
+ * first 3 columns, the forearm's the first 5. */
 static void jtj(double a[KIN_NV * KIN_NV], const double *jac)
 {
   memset(a, 0, sizeof(double) * KIN_NV * KIN_NV);
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    int ncol = i < 3 ? 3 : i < 6 ? 5 : KIN_NV;
-    for (int r = 0; r < 3; r++) {
-      const double *row = jac + (3 * i + r) * KIN_NV;
-      for (int j = 0; j < ncol; j++)
-        for (int k = 0; k <= j; k++)
-          a[j * KIN_NV + k] += row[j] * row[k];
-    }
-  }
+  jtj_block(a, jac, 9, 3);
+  jtj_block(a, jac + 9 * KIN_NV, 9, 5);
+  jtj_block(a, jac + 18 * KIN_NV, 9, KIN_NV);
 }
 
 static AdQuat quat_from_rotvec(AdVec3 d)
@@ -136,43 +146,62 @@ typedef struct {
   AdVec3 pred[AD_N_DYN_MARKERS];
 } Fit;
 
+/* The model markers at the pose in fit and, with_jac, their Jacobian and
+ * the Cholesky factor of JᵀJ there (0 when it is not positive definite);
+ * step = (JᵀJ)⁻¹ Jᵀ (mk − pred) with the Jacobian and factor held in fit;
+ * seg: each segment's RMS residual. */
+static int eval_pose(Fit *fit, double step[KIN_NV], double seg[3], int with_jac,
+                     const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS])
+{
+  kin_pose(&fit->pose, m, fit->e1, fit->th);
+  kin_markers(fit->pred, with_jac ? fit->jac : NULL, &fit->pose, m, st);
+  AdVec3 res[AD_N_DYN_MARKERS];
+  for (int s = 0; s < 3; s++) {
+    double ss = 0.0;
+    for (int k = 0; k < 3; k++) {
+      res[3 * s + k] = ad_v3_sub(mk[3 * s + k], fit->pred[3 * s + k]);
+      ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
+    }
+    seg[s] = sqrt(ss / 3.0);
+  }
+  if (with_jac) {
+    jtj(fit->fac, fit->jac);
+    if (!chol7(fit->fac))
+      return 0;
+  }
+  jt_mul(step, fit->jac, res);
+  chol7_solve(fit->fac, step);
+  return 1;
+}
+
 /* Gauss–Newton from the state in fit; 1 when it settles within the
  * residual bound. Steps are limited to 0.3 rad (a trust region for starts
- * far from the minimum). */
+ * far from the minimum). (Tried for issue 9: a first step with the
+ * previous frame's Jacobian, without a new one, made the fit slower.) */
 static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
                     const AdVec3 mk[AD_N_DYN_MARKERS])
 {
   for (int it = 0; it < 40; it++) {
-    kin_pose(&fit->pose, m, fit->e1, fit->th);
-    kin_markers(fit->pred, fit->jac, &fit->pose, m, st);
-    AdVec3 res[AD_N_DYN_MARKERS];
-    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
-      res[i] = ad_v3_sub(mk[i], fit->pred[i]);
-    double step[KIN_NV];
-    jtj(fit->fac, fit->jac);
-    if (!chol7(fit->fac))
+    double step[KIN_NV], seg[3];
+    if (!eval_pose(fit, step, seg, 1, m, st, mk))
       return 0;
-    jt_mul(step, fit->jac, res);
-    chol7_solve(fit->fac, step);
     double norm = 0.0;
     for (int j = 0; j < KIN_NV; j++)
       norm = fmax(norm, fabs(step[j]));
     if (!(norm < 1e3))
       return 0;
     /* Gauss–Newton converges linearly at about the ratio of the residuals
-     * to the lever arms (≤ 1e-2 here): after a step below 1e-5 rad the
-     * pose is within ~1e-7 rad, and the Jacobian of the pose before that
-     * last step (kept for the projections) within 1e-5 of its value — a
-     * relative error of 1e-5 in the projected velocities. */
-    int last = norm < 1e-5;
+     * to the lever arms (≤ 1e-2 here): after a step below 1e-4 rad the
+     * pose is within ~1e-6 rad, and the Jacobian of the pose before that
+     * last step (kept for the projections) within 1e-4 of its value — a
+     * relative error below 1e-4 in the projected velocities (typically
+     * 1e-5). Issue 9: 1e-5 took a third iteration per frame; the matrix's
+     * errors change by at most 0.01 % of range. */
+    int last = norm < 1e-4;
     if (last)
-      for (int s = 0; s < 3; s++) {
-        double ss = 0.0;
-        for (int k = 0; k < 3; k++)
-          ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
-        if (sqrt(ss / 3.0) > AD_KIN_MAX_RESIDUAL_M)
+      for (int s = 0; s < 3; s++)
+        if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
-      }
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
     fit->e1 = ad_quat_mul(quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
                           fit->e1);
@@ -356,9 +385,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
         for (int j = 0; j < 4; j++)
           fit.th[j] += adv[3 + j];
       }
-      if (have) {
+      if (have)
         fitted = fit_pose(&fit, m, st, mk);
-      }
       if (!fitted && svd_start(&fit, m, st, mk, n_fitted ? start.th : NULL,
                                n_fitted ? &start.e1 : NULL))
         fitted = fit_pose(&fit, m, st, mk);
