@@ -40,23 +40,34 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Cholesky of the 7×7 symmetric a (lower triangle used) in place; 0 if
- * not positive definite. */
+/* Fully unrolls the loop that follows (fixed small trip counts). */
+#if defined(__GNUC__)
+#define KIN_UNROLL _Pragma("GCC unroll 32")
+#else
+#define KIN_UNROLL
+#endif
+
+/* Cholesky of the 7×7 symmetric a (lower triangle used) in place, the
+ * diagonal holding the reciprocals of L's; 0 if not positive definite. */
 static int chol7(double a[KIN_NV * KIN_NV])
 {
+  KIN_UNROLL
   for (int j = 0; j < KIN_NV; j++) {
     double d = a[j * KIN_NV + j];
+    KIN_UNROLL
     for (int k = 0; k < j; k++)
       d -= a[j * KIN_NV + k] * a[j * KIN_NV + k];
     if (!(d > 0.0))
       return 0;
-    d = sqrt(d);
-    a[j * KIN_NV + j] = d;
+    double inv = 1.0 / sqrt(d);
+    a[j * KIN_NV + j] = inv;
+    KIN_UNROLL
     for (int i = j + 1; i < KIN_NV; i++) {
       double s = a[i * KIN_NV + j];
+      KIN_UNROLL
       for (int k = 0; k < j; k++)
         s -= a[i * KIN_NV + k] * a[j * KIN_NV + k];
-      a[i * KIN_NV + j] = s / d;
+      a[i * KIN_NV + j] = s * inv;
     }
   }
   return 1;
@@ -64,17 +75,21 @@ static int chol7(double a[KIN_NV * KIN_NV])
 
 static void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV])
 {
+  KIN_UNROLL
   for (int i = 0; i < KIN_NV; i++) {
     double s = b[i];
+    KIN_UNROLL
     for (int k = 0; k < i; k++)
       s -= l[i * KIN_NV + k] * b[k];
-    b[i] = s / l[i * KIN_NV + i];
+    b[i] = s * l[i * KIN_NV + i];
   }
-  for (int i = KIN_NV; i-- > 0;) {
+  KIN_UNROLL
+  for (int i = KIN_NV - 1; i >= 0; i--) {
     double s = b[i];
+    KIN_UNROLL
     for (int k = i + 1; k < KIN_NV; k++)
       s -= l[k * KIN_NV + i] * b[k];
-    b[i] = s / l[i * KIN_NV + i];
+    b[i] = s * l[i * KIN_NV + i];
   }
 }
 
@@ -87,7 +102,9 @@ static void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DY
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
     const double *row = jac + 3 * i * KIN_NV;
     double xv[3] = {x[i].x, x[i].y, x[i].z};
+    KIN_UNROLL
     for (int r = 0; r < 3; r++)
+      KIN_UNROLL
       for (int j = 0; j < KIN_NV; j++)
         acc[j] += row[r * KIN_NV + j] * xv[r];
   }
@@ -101,7 +118,9 @@ static inline void jtj_block(double *restrict a, const double *restrict jac, int
 {
   for (int r = 0; r < nrow; r++) {
     const double *row = jac + r * KIN_NV;
+    KIN_UNROLL
     for (int j = 0; j < nc; j++)
+      KIN_UNROLL
       for (int k = 0; k <= j; k++)
         a[j * KIN_NV + k] += row[j] * row[k];
   }
