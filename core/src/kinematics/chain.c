@@ -22,11 +22,24 @@
 
 #include <math.h>
 
-static AdQuat elementary(int k, double th)
+/* p ⊗ (c, s e_k): p turned by the angle 2 atan2(s, c) about its own axis
+ * k (the product with an elementary quaternion, written out). */
+static AdQuat mul_elem(AdQuat p, int k, double c, double s)
 {
-  AdQuat r = ad_quat(cos(0.5 * th), 0.0, 0.0, 0.0);
-  r.e[1 + k] = sin(0.5 * th);
-  return r;
+  double p0 = p.e[0], x = p.e[1], y = p.e[2], z = p.e[3];
+  switch (k) {
+  case 0:
+    return ad_quat(c * p0 - s * x, c * x + s * p0, c * y + s * z, c * z - s * y);
+  case 1:
+    return ad_quat(c * p0 - s * y, c * x - s * z, c * y + s * p0, c * z + s * x);
+  default:
+    return ad_quat(c * p0 - s * z, c * x + s * y, c * y - s * x, c * z + s * p0);
+  }
+}
+
+static AdQuat turn(AdQuat p, int k, double th)
+{
+  return mul_elem(p, k, cos(0.5 * th), sin(0.5 * th));
 }
 
 AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
@@ -37,11 +50,10 @@ AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
 void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
 {
   p->e[0] = e1;
-  AdQuat e2 = ad_quat_mul(e1, elementary(1, -th[0]));
-  e2 = ad_quat_mul(e2, elementary(2, AD_PI / 2 - m->alpha));
-  p->e[1] = ad_quat_mul(e2, elementary(0, th[1]));
-  AdQuat e3 = ad_quat_mul(p->e[1], elementary(1, -th[2]));
-  p->e[2] = ad_quat_mul(e3, elementary(2, th[3]));
+  AdQuat e2 = turn(e1, 1, -th[0]);
+  e2 = turn(e2, 2, AD_PI / 2 - m->alpha);
+  p->e[1] = turn(e2, 0, th[1]);
+  p->e[2] = turn(turn(p->e[1], 1, -th[2]), 2, th[3]);
   const AdVec3 prox[3] = {m->shoulder_arm, m->elbow_forearm, m->wrist_hand};
   const AdVec3 dist[3] = {m->elbow_arm, m->wrist_forearm, ad_v3(-m->body[2].b, 0, 0)};
   p->joint[0] = m->shoulder_centre;
@@ -67,17 +79,23 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
 {
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
     int s = i / 3;
-    pred[i] = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], kin_marker_body(m, st, s, i % 3)));
+    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], kin_marker_body(m, st, s, i % 3)));
+    pred[i] = x;
     if (!jac)
       continue;
-    /* A marker moves with the coordinates of its segment and the proximal ones. */
+    /* A marker moves with the coordinates of its segment and the proximal
+     * ones; the shoulder's 3 axes are the ground axes (e_j × r written out). */
+    double *r0 = jac + 3 * i * KIN_NV, *r1 = r0 + KIN_NV, *r2 = r1 + KIN_NV;
+    AdVec3 r = ad_v3_sub(x, p->centre[0]);
+    r0[0] = 0.0, r1[0] = -r.z, r2[0] = r.y;
+    r0[1] = r.z, r1[1] = 0.0, r2[1] = -r.x;
+    r0[2] = -r.y, r1[2] = r.x, r2[2] = 0.0;
     int ncol = s == 0 ? 3 : s == 1 ? 5 : KIN_NV;
-    for (int j = 0; j < KIN_NV; j++) {
-      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(pred[i], p->centre[j]))
-                          : ad_v3(0, 0, 0);
-      jac[(3 * i + 0) * KIN_NV + j] = c.x;
-      jac[(3 * i + 1) * KIN_NV + j] = c.y;
-      jac[(3 * i + 2) * KIN_NV + j] = c.z;
+    for (int j = 3; j < KIN_NV; j++) {
+      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->centre[j])) : ad_v3(0, 0, 0);
+      r0[j] = c.x;
+      r1[j] = c.y;
+      r2[j] = c.z;
     }
   }
 }
