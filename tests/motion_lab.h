@@ -97,6 +97,20 @@ static inline double ml_torque_error(double pct[7], const AdAnalysis *a, const A
   return worst;
 }
 
+/* The true range (max − min over the whole trial) of each torque
+ * component, N·m: what ml_torque_error divides by. */
+static inline void ml_torque_range(double range[7], const AdVlabTrial *t)
+{
+  for (int j = 0; j < 7; j++) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t f = 0; f < t->n_frames; f++) {
+      lo = fmin(lo, t->torque[f * 7 + (size_t)j]);
+      hi = fmax(hi, t->torque[f * 7 + (size_t)j]);
+    }
+    range[j] = hi - lo;
+  }
+}
+
 /* ---- independent trial conditions (issue 9) ----------------------------- */
 
 /* Dynamic marker clusters as an outside reviewer lays them out: on each

@@ -19,7 +19,7 @@
  * other two, and the DESIGN §6 check at 0.5 px on the worst motion.
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]; with
  * MATRIX_LIST=1 it lists on stderr every condition-component where the
- * default is more than 1.5 × raw. */
+ * default is more than 1.5 × raw (MATRIX_LIST=1.1: more than 1.1 ×). */
 #include "armdyn/analysis.h"
 #include "motion_lab.h"
 
@@ -100,6 +100,10 @@ int main(int argc, char **argv)
     size_t nc = 0;
     int lose_raw = 0, lose_best = 0, comps = 0, lose_as_j[7] = {0};
     double worst_ratio_raw = 0.0, worst_ratio_best = 0.0;
+    /* Against raw, only components whose true range is at least floor_nm. */
+    static const double floor_nm[3] = {0.5, 1.0, 2.0};
+    int lose_floor[2][3] = {{0}}, comps_floor[2][3] = {{0}};
+    double worst_floor[2][3] = {{0}};
     for (int mi = 0; mi < nmot; mi++) {
       int k = quick ? quick_mot[mi] : mi;
       for (int ri = 0; ri < 3; ri++)
@@ -139,6 +143,16 @@ int main(int argc, char **argv)
           for (int p = 0; p < NPATH; p++)
             for (int j = 0; j < 7; j++)
               err[((size_t)(ni * NPATH + p) * cap + nc) * 7 + (size_t)j] = pct[p][j];
+          double range[7];
+          ml_torque_range(range, t);
+          for (int j = 0; j < 7; j++)
+            for (int fl = 0; fl < 3; fl++)
+              if (range[j] >= floor_nm[fl]) {
+                double rr = pct[0][j] / pct[1][j];
+                comps_floor[li][fl]++;
+                lose_floor[li][fl] += rr > 1.1;
+                worst_floor[li][fl] = fmax(worst_floor[li][fl], rr);
+              }
           for (int j = 0; j < 7; j++) {
             double best = fmin(pct[1][j], pct[2][j]);
             double rr = pct[0][j] / pct[1][j], rb = pct[0][j] / best;
@@ -150,10 +164,13 @@ int main(int argc, char **argv)
             worst_ratio_best = fmax(worst_ratio_best, rb);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
             cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
-            if (rr > 1.5 && getenv("MATRIX_LIST"))
-              fprintf(stderr, "%s %.1f: %s r=%.0f mm %.0f s %s default %.2f raw %.2f (x%.2f)\n",
+            if (rr > (getenv("MATRIX_LIST") && atof(getenv("MATRIX_LIST")) > 1.0
+                          ? atof(getenv("MATRIX_LIST")) : 1.5) && getenv("MATRIX_LIST"))
+              fprintf(stderr,
+                      "%s %.1f: %s r=%.0f mm %.0f s %s default %.2f raw %.2f (x%.2f), range "
+                      "%.2f N m\n",
                       ni < 3 ? "px" : "mm", noise[ni], name, radii[ri] * 1e3, lengths[li],
-                      tnames[j], pct[0][j], pct[1][j], rr);
+                      tnames[j], pct[0][j], pct[1][j], rr, range[j]);
             if (ni == 0 && pct[0][j] > worst_design[j]) {
               worst_design[j] = pct[0][j];
               worst_design_motion[j] = name;
@@ -190,6 +207,12 @@ int main(int argc, char **argv)
     printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
            "of raw and angle smoothing on %d (worst ratio %.2f)\n",
            lose_raw, comps, worst_ratio_raw, lose_best, worst_ratio_best);
+    for (int li = 0; li < 2; li++)
+      for (int fl = 0; fl < 3; fl++)
+        printf("%.0f s trials, components with a true range >= %.1f N m: default > 1.1 x raw on "
+               "%d of %d (worst ratio %.2f)\n",
+               lengths[li], floor_nm[fl], lose_floor[li][fl], comps_floor[li][fl],
+               worst_floor[li][fl]);
     printf("default > 1.1 x angle smoothing, per component:");
     for (int j = 0; j < 7; j++)
       printf(" %s %d", tnames[j], lose_as_j[j]);
