@@ -8,32 +8,69 @@
  * Conditions: a sum-of-sines motion whose shoulder is not parametrised by
  * ArmDyn's Cardan angles (like the reviewer's motion A, at 1 and 3 mm),
  * one of ArmDyn's own random motions and the paper's lift (1 mm).
- * Suite `slow` too (about a second; the valgrind run may skip it). */
+ * Then what the matrix (bench-kinematics-matrix) shows to hold on 10 s
+ * trials: with 0.5 px of pixel noise through the two cameras and with 3 mm
+ * of 3D noise, the default is within 1.1 × raw on every component whose
+ * true range is at least 2 N·m (0 exceptions in 255 such components per
+ * noise model); smaller components — the wrist's 0.1–0.5 N·m, the
+ * sideways reach's 1.2 N·m T10x1 (1.08 % against raw's 0.63 % here) —
+ * and the 2 s trials are not guaranteed (README, motion analysis). Checked
+ * on a motion like A and on the sideways reach to 90°.
+ * Suite `slow` too (a few seconds; the valgrind run may skip it). */
 #include "ad_test.h"
 #include "motion_lab.h"
 
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
 
-static void check(const char *label, const AdVlabTrial *t, double sigma_m, uint64_t noise_seed)
+/* Default against raw on the trial t with noise: pixel noise px through
+ * the cameras when px > 0, else 3D noise sigma_m; components whose true
+ * range is below floor_nm are printed, not checked. */
+static void check_noise(const char *label, const AdVlabTrial *t, double px, double sigma_m,
+                        uint64_t noise_seed, double floor_nm)
 {
   AdRng rng;
   ad_rng_seed(&rng, noise_seed);
-  AdTrc *st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-  AdTrc *dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
-  double def[7], raw[7];
+  AdTrc *st, *dy;
+  if (px > 0.0) {
+    AdVlabCamera cams[2];
+    AdDltCamera dlt[2];
+    ml_cameras(cams);
+    ml_calibrate(dlt, cams, px, &rng);
+    st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, px, &rng,
+                        60.0, NULL);
+    dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, px, &rng, 60.0,
+                        NULL);
+  } else {
+    st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+    dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
+  }
+  double def[7], raw[7], range[7];
   AD_CHECK(st && dy);
   AD_CHECK(ml_analyse(def, t, st, dy, AD_KIN_CONSISTENT));
   AD_CHECK(ml_analyse(raw, t, st, dy, AD_KIN_RAW));
-  printf("%-28s %.0f mm  default/raw:", label, sigma_m * 1e3);
+  ml_torque_range(range, t);
+  char noise[32];
+  if (px > 0.0)
+    snprintf(noise, sizeof noise, "%.1f px", px);
+  else
+    snprintf(noise, sizeof noise, "%.0f mm", sigma_m * 1e3);
+  printf("%-28s %4.0f s %s  default/raw:", label, (double)t->n_frames / 60.0, noise);
   for (int j = 0; j < 7; j++)
     printf(" %s %.2f/%.2f", tnames[j], def[j], raw[j]);
   printf("\n");
   for (int j = 0; j < 7; j++)
-    AD_CHECK_MSG(def[j] <= 1.1 * raw[j], "%s, %.0f mm: %s default %.3f %% > 1.1 x raw %.3f %%",
-                 label, sigma_m * 1e3, tnames[j], def[j], raw[j]);
+    if (range[j] >= floor_nm)
+      AD_CHECK_MSG(def[j] <= 1.1 * raw[j],
+                   "%s, %s: %s (range %.2f N m) default %.3f %% > 1.1 x raw %.3f %%", label,
+                   noise, tnames[j], range[j], def[j], raw[j]);
   ad_trc_free(st);
   ad_trc_free(dy);
+}
+
+static void check(const char *label, const AdVlabTrial *t, double sigma_m, uint64_t noise_seed)
+{
+  check_noise(label, t, 0.0, sigma_m, noise_seed, 0.0);
 }
 
 static void subject(AdVlabSubject *s)
@@ -78,9 +115,46 @@ static void test_own_motions(void)
   ad_vlab_trial_free(t);
 }
 
+/* 10 s trials, clusters of 3 cm, components of at least 2 N·m. */
+static void test_guaranteed(void)
+{
+  AdVlabSubject s;
+  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+  static const double r3[3] = {0.03, 0.03, 0.03};
+  ml_cluster_layout(&s, r3);
+  MlForeign g;
+  ml_foreign_make(&g, &s, 13, 10.0);
+  AdVlabTrial *t = ml_foreign_trial(&s, &g, 60.0, 600);
+  AD_CHECK(t != NULL);
+  if (t) {
+    check_noise("rotation-vector shoulder", t, 0.5, 0.0, 201, 2.0);
+    check_noise("rotation-vector shoulder", t, 0.0, 0.003, 202, 2.0);
+  }
+  ad_vlab_trial_free(t);
+  /* The sideways reach to 90° of abduction (the Cardan gimbal lock). */
+  AdMotion mo;
+  memset(&mo, 0, sizeof mo);
+  mo.kind = AD_MOTION_REACH;
+  mo.duration = 10.0;
+  mo.t_start = 1.0;
+  mo.t_move = 3.5;
+  mo.t_hold = 1.0;
+  mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
+  mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
+  mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+  t = NULL;
+  AD_CHECK(ad_vlab_trial_new(&t, &s, &mo, 60.0, 600, 30, NULL) == AD_OK);
+  if (t) {
+    check_noise("sideways reach to 90 deg", t, 0.5, 0.0, 203, 2.0);
+    check_noise("sideways reach to 90 deg", t, 0.0, 0.003, 204, 2.0);
+  }
+  ad_vlab_trial_free(t);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_reviewer_motion);
   AD_TEST_RUN(test_own_motions);
+  AD_TEST_RUN(test_guaranteed);
   return ad_test_finish();
 }
