@@ -283,6 +283,23 @@ static void shoulder_rates(double rate[3], double acc[3], const double ang[3], A
   acc[2] = ad_v3_dot(b, c01) / det;
 }
 
+/* The Cardan shoulder angles of forward_kinematics.h (flexion, abduction,
+ * rotation) of the arm's orientation R1, as ad_fk_angles_from_rotations
+ * computes them (Rot_Y(−π/2)ᵀ R1 = Rot_y(−flexion) Rot_z(abduction)
+ * Rot_x(rotation)), without the elbow and wrist, which the chain gives
+ * directly; 0 at the gimbal lock. */
+static int shoulder_cardan(double ang[3], AdMat3 R1)
+{
+  double(*r)[3] = R1.m;
+  double cb = sqrt(r[1][1] * r[1][1] + r[1][2] * r[1][2]);
+  if (cb < 1e-9)
+    return 0;
+  ang[0] = -atan2(r[0][0], r[2][0]);
+  ang[1] = atan2(r[1][0], cb);
+  ang[2] = atan2(-r[1][2], r[1][1]);
+  return 1;
+}
+
 static void clear_frame(AdTrialKinematics *out, size_t f)
 {
   for (int j = 0; j < AD_NQ; j++)
@@ -311,8 +328,8 @@ static void emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, doub
              &pose, m, st, x->v, x->vd);
   /* Reported angles: the Cardan shoulder from the arm's orientation, kept
    * on one branch from frame to frame. */
-  double ang[AD_N_JOINT_ANGLES], *th = out->theta + f * 7;
-  if (ad_fk_angles_from_rotations(pose.R, m->alpha, ang, NULL, NULL) != AD_OK)
+  double ang[3], *th = out->theta + f * 7;
+  if (!shoulder_cardan(ang, pose.R[0]))
     memcpy(ang, prev_ang, sizeof(double) * 3); /* exactly at the gimbal lock */
   for (int j = 0; j < 3; j++)
     th[j] = *have_ang ? prev_ang[j] + remainder(ang[j] - prev_ang[j], 2.0 * AD_PI) : ang[j];
