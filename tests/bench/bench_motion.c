@@ -175,7 +175,7 @@ static void timing(const AdVlabTrial *t)
   for (int p = 0; p < 3; p++) {
     o.path = pth[p];
     double best = HUGE_VAL, best_rec = HUGE_VAL;
-    for (int rep = 0; rep < 15; rep++) {
+    for (int rep = 0; rep < 40; rep++) {
       AdTrc *tr = ad_trc_new(t->n_frames, 9, 60.0);
       AdProtocol pr = ad_protocol_default();
       for (size_t k = 0; k < 9; k++)
@@ -195,7 +195,7 @@ static void timing(const AdVlabTrial *t)
       best = fmin(best, t2 - t0);
     }
     printf("whole analysis of a %.0f s, 60 Hz trial, %s: %.2f ms (reconstruction %.2f ms; "
-           "CPU time, best of 15; goal <= 2 ms)\n",
+           "CPU time, best of 40; goal <= 2 ms)\n",
            (double)t->n_frames / 60.0, label[p], best * 1e3, best_rec * 1e3);
   }
   free_lab(&lab);
