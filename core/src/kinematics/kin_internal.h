@@ -4,7 +4,8 @@
  *    differentiated (the first stage of the raw and the consistent path);
  *  - chain.c: the arm as a chain with a free shoulder orientation (the
  *    parametrisation of the consistent path's fit and projections);
- *  - pronation.c: the consistent path's joint-space pronation step.
+ *  - pronation.c: the consistent path's joint-space pronation step;
+ *  - chain_output.c: its output per frame.
  */
 #ifndef ARMDYN_KIN_INTERNAL_H
 #define ARMDYN_KIN_INTERNAL_H
@@ -87,5 +88,14 @@ typedef struct {
 void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics *out,
                         const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
                         const AdSmoothOptions *smooth);
+
+/* chain_output.c: frame f of out from its state x (q, q̇, q̈, the reported
+ * angles — the shoulder's kept on the branch of prev_ang, updated, when
+ * *have_ang — and the residuals of mt's markers), valid = 1;
+ * kin_clear_frame: frame f excluded (NaN, valid = 0). */
+void kin_emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, double prev_ang[3],
+                    int *have_ang, const AdModel *m, const AdStaticTrial *st,
+                    const AdMarkerTrial *mt);
+void kin_clear_frame(AdTrialKinematics *out, size_t f);
 
 #endif

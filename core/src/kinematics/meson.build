@@ -5,5 +5,6 @@ core_sources += files(
   'chain.c',
   'consistent.c',
   'pronation.c',
+  'chain_output.c',
   'fit_angles.c',
 )

@@ -167,3 +167,28 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
   free(cur);
   return status;
 }
+
+void sm_gcv_refine(const double *score, const int *best, const double *trace_k, size_t n_sig,
+                   double u_lo, double step, double *alpha, double *trace)
+{
+  for (size_t sig = 0; sig < n_sig; sig++) {
+    const double *sc = score + sig * SM_GCV_GRID;
+    int b = best[sig];
+    double u = u_lo + step * b;
+    trace[sig] = trace_k[b];
+    if (b > 0 && b < SM_GCV_GRID - 1 && sc[b - 1] < HUGE_VAL && sc[b + 1] < HUGE_VAL &&
+        sc[b] > 0.0) {
+      /* Vertex of the parabola through the three log V values; the trace
+       * (for the report) by the parabola through the three traces. */
+      double lm = log(sc[b - 1]), l0 = log(sc[b]), lp = log(sc[b + 1]);
+      double den = lm - 2.0 * l0 + lp;
+      if (den > 0.0) {
+        double d = 0.5 * (lm - lp) / den; /* |d| ≤ 1/2: the middle score is the smallest */
+        const double *t3 = trace_k + b - 1;
+        u += step * d;
+        trace[sig] = t3[1] + 0.5 * d * (t3[2] - t3[0]) + 0.5 * d * d * (t3[2] - 2.0 * t3[1] + t3[0]);
+      }
+    }
+    alpha[sig] = exp(u);
+  }
+}

@@ -1,4 +1,5 @@
 core_sources += files(
+  'workspace.c',
   'band.c',
   'spline.c',
   'spline_bspline.c',

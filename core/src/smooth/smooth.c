@@ -18,7 +18,8 @@
  * fc_max = 0.4 × rate and fc_min = max(0.05 Hz, one cycle per run)) each
  * signal's score is minimised by gcv.c, starting at 4 Hz (GCV_START_HZ);
  * the minimum is refined by a parabola through the three grid points
- * around it (in log α, log V); the signal is then fitted at that α.
+ * around it (in log α, log V; gcv.c); the signal is then fitted at that α
+ * (the quintic's signals four at a time, spline_lanes.c).
  */
 #include "armdyn/smooth.h"
 #include "smoother.h"
@@ -35,54 +36,6 @@ AdSmoothOptions ad_smooth_default_options(void)
 {
   AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8};
   return o;
-}
-
-AdSmoother *ad_smoother_new(size_t n_max)
-{
-  if (n_max < 4)
-    n_max = 4;
-  AdSmoother *w = calloc(1, sizeof *w);
-  if (!w)
-    return NULL;
-  w->n_max = n_max;
-  double **one[] = {&w->h, &w->rhs, &w->t, &w->y, &w->g, &w->gam, &w->fill};
-  double **three[] = {&w->ab, &w->qq, &w->sb, &w->pad_a, &w->pad_b};
-  double **band[] = {&w->bs_val, &w->bs_d1, &w->bs_d2, &w->bs_btb,
-                     &w->bs_om,  &w->bs_fac, &w->bs_inv};
-  size_t nb = n_max + 2 * SM_MAX_DEGREE;
-  int ok = 1;
-  for (size_t i = 0; i < sizeof one / sizeof one[0]; i++)
-    ok &= (*one[i] = malloc(sizeof(double) * n_max)) != NULL;
-  for (size_t i = 0; i < sizeof three / sizeof three[0]; i++)
-    ok &= (*three[i] = malloc(sizeof(double) * 3 * n_max)) != NULL;
-  for (size_t i = 0; i < sizeof band / sizeof band[0]; i++)
-    ok &= (*band[i] = malloc(sizeof(double) * SM_BW * nb)) != NULL;
-  ok &= (w->bs_tau = malloc(sizeof(double) * (nb + SM_BW))) != NULL;
-  ok &= (w->bs_coef = malloc(sizeof(double) * nb)) != NULL;
-  ok &= (w->bs_span = malloc(sizeof(size_t) * n_max)) != NULL;
-  ok &= (w->bs_fac4 = malloc(sizeof(double) * SM_BW * SM_LANES * nb)) != NULL;
-  ok &= (w->bs_coef4 = malloc(sizeof(double) * SM_LANES * nb)) != NULL;
-  ok &= (w->bs_y4 = malloc(sizeof(double) * SM_LANES * n_max)) != NULL;
-  if (!ok) {
-    ad_smoother_free(w);
-    return NULL;
-  }
-  return w;
-}
-
-void ad_smoother_free(AdSmoother *w)
-{
-  if (!w)
-    return;
-  double *all[] = {w->h,      w->rhs,    w->t,      w->y,     w->g,      w->gam,
-                   w->fill,   w->ab,     w->qq,     w->sb,    w->pad_a,  w->pad_b,
-                   w->bs_val, w->bs_d1,  w->bs_d2,  w->bs_btb, w->bs_om, w->bs_fac,
-                   w->bs_inv, w->bs_tau, w->bs_coef, w->bs_fac4, w->bs_coef4,
-                   w->bs_y4};
-  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-    free(all[i]);
-  free(w->bs_span);
-  free(w);
 }
 
 /* One run (frames first..last) of n_sig signals; the knots are in w->t
@@ -267,26 +220,7 @@ static AdStatus run_spline(AdSmoother *w, const Job *job, size_t first, size_t l
   if (gst != AD_OK)
     return gst;
   double *al = job->alpha, *tr = job->alpha + job->n_sig;
-  for (size_t sig = 0; sig < job->n_sig; sig++) {
-    const double *sc = job->score + sig * GCV_GRID;
-    int best = bestk[sig];
-    double u = u_lo + step * best;
-    tr[sig] = trace_k[best];
-    if (best > 0 && best < GCV_GRID - 1 && sc[best - 1] < HUGE_VAL && sc[best + 1] < HUGE_VAL &&
-        sc[best] > 0.0) {
-      /* Vertex of the parabola through the three log V values; the trace
-       * (for the report) by the parabola through the three traces. */
-      double a = log(sc[best - 1]), b = log(sc[best]), c = log(sc[best + 1]);
-      double den = a - 2.0 * b + c;
-      if (den > 0.0) {
-        double d = 0.5 * (a - c) / den; /* |d| ≤ 1/2: b is the smallest */
-        const double *t3 = trace_k + best - 1;
-        u += step * d;
-        tr[sig] = t3[1] + 0.5 * d * (t3[2] - t3[0]) + 0.5 * d * d * (t3[2] - 2.0 * t3[1] + t3[0]);
-      }
-    }
-    al[sig] = exp(u);
-  }
+  sm_gcv_refine(job->score, bestk, trace_k, job->n_sig, u_lo, step, al, tr);
   size_t sig = 0;
   if (w->cur_form == 1 && w->bs_m == 3) {
     /* The quintic: SM_LANES signals at a time, each at its own α

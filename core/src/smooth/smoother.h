@@ -89,6 +89,12 @@ typedef struct {
  * has no finite score, AD_ERR_NOMEM. Leaves w factored at some grid α. */
 AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
                        double u_start, double *score, int *best, double *trace_k);
+/* The α of each signal from its GCV choice: the vertex of the parabola
+ * through log V at the chosen grid point and its neighbours (log α), and
+ * tr(I − A) there interpolated from trace_k the same way (the report's
+ * degrees of freedom); at the grid's ends the grid point itself. */
+void sm_gcv_refine(const double *score, const int *best, const double *trace_k, size_t n_sig,
+                   double u_lo, double step, double *alpha, double *trace);
 
 /* Band Cholesky of the n×n matrix in ab (layout of linalg.h's band
  * routines, bandwidth kd) in place, and the solve with it (band.c).
