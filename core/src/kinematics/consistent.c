@@ -21,7 +21,7 @@
  *     the measured forearm and hand markers and smoothed as a signal of
  *     its own;
  *  5. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
- *     angles) from the arm's orientation.
+ *     angles) from the arm's orientation (chain_output.c).
  * Steps 1–3 run frame by frame, step 4 over the trial, step 5 frame by
  * frame again.
  * Why (issue 9): smoothing the fitted joint angles instead (the path of
@@ -40,23 +40,34 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Cholesky of the 7×7 symmetric a (lower triangle used) in place; 0 if
- * not positive definite. */
+/* Fully unrolls the loop that follows (fixed small trip counts). */
+#if defined(__GNUC__)
+#define KIN_UNROLL _Pragma("GCC unroll 32")
+#else
+#define KIN_UNROLL
+#endif
+
+/* Cholesky of the 7×7 symmetric a (lower triangle used) in place, the
+ * diagonal holding the reciprocals of L's; 0 if not positive definite. */
 static int chol7(double a[KIN_NV * KIN_NV])
 {
+  KIN_UNROLL
   for (int j = 0; j < KIN_NV; j++) {
     double d = a[j * KIN_NV + j];
+    KIN_UNROLL
     for (int k = 0; k < j; k++)
       d -= a[j * KIN_NV + k] * a[j * KIN_NV + k];
     if (!(d > 0.0))
       return 0;
-    d = sqrt(d);
-    a[j * KIN_NV + j] = d;
+    double inv = 1.0 / sqrt(d);
+    a[j * KIN_NV + j] = inv;
+    KIN_UNROLL
     for (int i = j + 1; i < KIN_NV; i++) {
       double s = a[i * KIN_NV + j];
+      KIN_UNROLL
       for (int k = 0; k < j; k++)
         s -= a[i * KIN_NV + k] * a[j * KIN_NV + k];
-      a[i * KIN_NV + j] = s / d;
+      a[i * KIN_NV + j] = s * inv;
     }
   }
   return 1;
@@ -64,47 +75,65 @@ static int chol7(double a[KIN_NV * KIN_NV])
 
 static void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV])
 {
+  KIN_UNROLL
   for (int i = 0; i < KIN_NV; i++) {
     double s = b[i];
+    KIN_UNROLL
     for (int k = 0; k < i; k++)
       s -= l[i * KIN_NV + k] * b[k];
-    b[i] = s / l[i * KIN_NV + i];
+    b[i] = s * l[i * KIN_NV + i];
   }
-  for (int i = KIN_NV; i-- > 0;) {
+  KIN_UNROLL
+  for (int i = KIN_NV - 1; i >= 0; i--) {
     double s = b[i];
+    KIN_UNROLL
     for (int k = i + 1; k < KIN_NV; k++)
       s -= l[k * KIN_NV + i] * b[k];
-    b[i] = s / l[i * KIN_NV + i];
+    b[i] = s * l[i * KIN_NV + i];
   }
 }
 
-/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x. */
+/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x. The Jacobian's
+ * zeros (a marker does not move with the coordinates distal to its
+ * segment) are stored, so the loops have fixed bounds. */
 static void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DYN_MARKERS])
 {
-  for (int j = 0; j < KIN_NV; j++)
-    out[j] = 0.0;
+  double acc[KIN_NV] = {0};
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    const double *row = jac + 3 * i * KIN_NV;
     double xv[3] = {x[i].x, x[i].y, x[i].z};
-    int ncol = i < 3 ? 3 : i < 6 ? 5 : KIN_NV;
+    KIN_UNROLL
     for (int r = 0; r < 3; r++)
-      for (int j = 0; j < ncol; j++)
-        out[j] += jac[(3 * i + r) * KIN_NV + j] * xv[r];
+      KIN_UNROLL
+      for (int j = 0; j < KIN_NV; j++)
+        acc[j] += row[r * KIN_NV + j] * xv[r];
+  }
+  for (int j = 0; j < KIN_NV; j++)
+    out[j] = acc[j];
+}
+
+/* The rows of the ns markers from jac: (JᵀJ)_jk += Σ J_rj J_rk, j, k < nc
+ * (lower triangle). */
+static inline void jtj_block(double *restrict a, const double *restrict jac, int nrow, int nc)
+{
+  for (int r = 0; r < nrow; r++) {
+    const double *row = jac + r * KIN_NV;
+    KIN_UNROLL
+    for (int j = 0; j < nc; j++)
+      KIN_UNROLL
+      for (int k = 0; k <= j; k++)
+        a[j * KIN_NV + k] += row[j] * row[k];
   }
 }
 
-/* JᵀJ (lower triangle). */
+/* JᵀJ (lower triangle), segment by segment: the arm's 9 rows touch the
+ * first 3 columns, the forearm's the first 5. */
 static void jtj(double a[KIN_NV * KIN_NV], const double *jac)
 {
   memset(a, 0, sizeof(double) * KIN_NV * KIN_NV);
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    int ncol = i < 3 ? 3 : i < 6 ? 5 : KIN_NV;
-    for (int r = 0; r < 3; r++) {
-      const double *row = jac + (3 * i + r) * KIN_NV;
-      for (int j = 0; j < ncol; j++)
-        for (int k = 0; k <= j; k++)
-          a[j * KIN_NV + k] += row[j] * row[k];
-    }
-  }
+  jtj_block(a, jac, 9, 3);
+  jtj_block(a, jac + 9 * KIN_NV, 9, 5);
+  jtj_block(a, jac + 18 * KIN_NV, 9, KIN_NV);
 }
 
 static AdQuat quat_from_rotvec(AdVec3 d)
@@ -136,43 +165,62 @@ typedef struct {
   AdVec3 pred[AD_N_DYN_MARKERS];
 } Fit;
 
+/* The model markers at the pose in fit and, with_jac, their Jacobian and
+ * the Cholesky factor of JᵀJ there (0 when it is not positive definite);
+ * step = (JᵀJ)⁻¹ Jᵀ (mk − pred) with the Jacobian and factor held in fit;
+ * seg: each segment's RMS residual. */
+static int eval_pose(Fit *fit, double step[KIN_NV], double seg[3], int with_jac,
+                     const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS])
+{
+  kin_pose(&fit->pose, m, fit->e1, fit->th);
+  kin_markers(fit->pred, with_jac ? fit->jac : NULL, &fit->pose, m, st);
+  AdVec3 res[AD_N_DYN_MARKERS];
+  for (int s = 0; s < 3; s++) {
+    double ss = 0.0;
+    for (int k = 0; k < 3; k++) {
+      res[3 * s + k] = ad_v3_sub(mk[3 * s + k], fit->pred[3 * s + k]);
+      ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
+    }
+    seg[s] = sqrt(ss / 3.0);
+  }
+  if (with_jac) {
+    jtj(fit->fac, fit->jac);
+    if (!chol7(fit->fac))
+      return 0;
+  }
+  jt_mul(step, fit->jac, res);
+  chol7_solve(fit->fac, step);
+  return 1;
+}
+
 /* Gauss–Newton from the state in fit; 1 when it settles within the
  * residual bound. Steps are limited to 0.3 rad (a trust region for starts
- * far from the minimum). */
+ * far from the minimum). (Tried for issue 9: a first step with the
+ * previous frame's Jacobian, without a new one, made the fit slower.) */
 static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
                     const AdVec3 mk[AD_N_DYN_MARKERS])
 {
   for (int it = 0; it < 40; it++) {
-    kin_pose(&fit->pose, m, fit->e1, fit->th);
-    kin_markers(fit->pred, fit->jac, &fit->pose, m, st);
-    AdVec3 res[AD_N_DYN_MARKERS];
-    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
-      res[i] = ad_v3_sub(mk[i], fit->pred[i]);
-    double step[KIN_NV];
-    jtj(fit->fac, fit->jac);
-    if (!chol7(fit->fac))
+    double step[KIN_NV], seg[3];
+    if (!eval_pose(fit, step, seg, 1, m, st, mk))
       return 0;
-    jt_mul(step, fit->jac, res);
-    chol7_solve(fit->fac, step);
     double norm = 0.0;
     for (int j = 0; j < KIN_NV; j++)
       norm = fmax(norm, fabs(step[j]));
     if (!(norm < 1e3))
       return 0;
     /* Gauss–Newton converges linearly at about the ratio of the residuals
-     * to the lever arms (≤ 1e-2 here): after a step below 1e-5 rad the
-     * pose is within ~1e-7 rad, and the Jacobian of the pose before that
-     * last step (kept for the projections) within 1e-5 of its value — a
-     * relative error of 1e-5 in the projected velocities. */
-    int last = norm < 1e-5;
+     * to the lever arms (≤ 1e-2 here): after a step below 1e-4 rad the
+     * pose is within ~1e-6 rad, and the Jacobian of the pose before that
+     * last step (kept for the projections) within 1e-4 of its value — a
+     * relative error below 1e-4 in the projected velocities (typically
+     * 1e-5). Issue 9: 1e-5 took a third iteration per frame; the matrix's
+     * errors change by at most 0.01 % of range. */
+    int last = norm < 1e-4;
     if (last)
-      for (int s = 0; s < 3; s++) {
-        double ss = 0.0;
-        for (int k = 0; k < 3; k++)
-          ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
-        if (sqrt(ss / 3.0) > AD_KIN_MAX_RESIDUAL_M)
+      for (int s = 0; s < 3; s++)
+        if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
-      }
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
     fit->e1 = ad_quat_mul(quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
                           fit->e1);
@@ -211,88 +259,6 @@ static int svd_start(Fit *fit, const AdModel *m, const AdStaticTrial *st,
   return 1;
 }
 
-/* Cardan shoulder rates and accelerations from the arm's ω, ω̇ (ground):
- * ω = Σ θ̇_j â_j with â0 = −Y, â1 = Rot_Y(−π/2 − θ0) Z, â2 = x1, and
- * ω̇ = Σ θ̈_j â_j + θ̇0 θ̇1 â0 × â1 + θ̇2 ω × â2. NaN at the gimbal lock. */
-static void shoulder_rates(double rate[3], double acc[3], const double ang[3], AdMat3 R1,
-                           AdVec3 w, AdVec3 wd)
-{
-  double phi = -AD_PI / 2 - ang[0];
-  AdVec3 a0 = ad_v3(0, -1, 0), a1 = ad_v3(sin(phi), 0, cos(phi)), a2 = ad_m3_col(R1, 0);
-  double det = ad_v3_dot(a0, ad_v3_cross(a1, a2));
-  if (!(fabs(det) > 1e-6)) {
-    rate[0] = rate[1] = rate[2] = acc[0] = acc[1] = acc[2] = NAN;
-    return;
-  }
-  AdVec3 c12 = ad_v3_cross(a1, a2), c20 = ad_v3_cross(a2, a0), c01 = ad_v3_cross(a0, a1);
-  rate[0] = ad_v3_dot(w, c12) / det;
-  rate[1] = ad_v3_dot(w, c20) / det;
-  rate[2] = ad_v3_dot(w, c01) / det;
-  AdVec3 b = ad_v3_sub(wd, ad_v3_scale(c01, rate[0] * rate[1]));
-  b = ad_v3_sub(b, ad_v3_scale(ad_v3_cross(w, a2), rate[2]));
-  acc[0] = ad_v3_dot(b, c12) / det;
-  acc[1] = ad_v3_dot(b, c20) / det;
-  acc[2] = ad_v3_dot(b, c01) / det;
-}
-
-static void clear_frame(AdTrialKinematics *out, size_t f)
-{
-  for (int j = 0; j < AD_NQ; j++)
-    out->q[f * AD_NQ + (size_t)j] = out->qd[f * AD_NQ + (size_t)j] =
-        out->qdd[f * AD_NQ + (size_t)j] = NAN;
-  for (int j = 0; j < AD_N_JOINT_ANGLES; j++)
-    out->theta[f * 7 + (size_t)j] = out->theta_d[f * 7 + (size_t)j] =
-        out->theta_dd[f * 7 + (size_t)j] = NAN;
-  for (int s = 0; s < 3; s++)
-    out->residual_m[f * 3 + (size_t)s] = NAN;
-  out->valid[f] = 0;
-}
-
-
-/* q, q̇, q̈, reported angles and residuals of frame f from its state. */
-static void emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, double prev_ang[3],
-                       int *have_ang, const AdModel *m, const AdStaticTrial *st,
-                       const AdMarkerTrial *mt)
-{
-  KinPose pose;
-  KinMotion mo;
-  AdVec3 pred[AD_N_DYN_MARKERS];
-  kin_pose(&pose, m, x->e1, x->th);
-  kin_markers(pred, NULL, &pose, m, st);
-  kin_motion(&mo, NULL, NULL, out->q + f * AD_NQ, out->qd + f * AD_NQ, out->qdd + f * AD_NQ,
-             &pose, m, st, x->v, x->vd);
-  /* Reported angles: the Cardan shoulder from the arm's orientation, kept
-   * on one branch from frame to frame. */
-  double ang[AD_N_JOINT_ANGLES], *th = out->theta + f * 7;
-  if (ad_fk_angles_from_rotations(pose.R, m->alpha, ang, NULL, NULL) != AD_OK)
-    memcpy(ang, prev_ang, sizeof(double) * 3); /* exactly at the gimbal lock */
-  for (int j = 0; j < 3; j++)
-    th[j] = *have_ang ? prev_ang[j] + remainder(ang[j] - prev_ang[j], 2.0 * AD_PI) : ang[j];
-  memcpy(prev_ang, th, sizeof(double) * 3);
-  *have_ang = 1;
-  shoulder_rates(out->theta_d + f * 7, out->theta_dd + f * 7, th, pose.R[0], mo.w[0], mo.wd[0]);
-  for (int j = 0; j < 4; j++) {
-    th[3 + j] = x->th[j];
-    out->theta_d[f * 7 + 3 + (size_t)j] = x->v[3 + j];
-    out->theta_dd[f * 7 + 3 + (size_t)j] = x->vd[3 + j];
-  }
-  /* Residuals: the measured markers against the model. */
-  const AdVec3 *pos = mt->pos + f * AD_N_DYN_MARKERS;
-  const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
-  for (int s = 0; s < 3; s++) {
-    double ss = 0.0;
-    int all = 1;
-    for (int k = 0; k < 3; k++) {
-      int i = 3 * s + k;
-      all &= pr[i] != 0;
-      AdVec3 e = ad_v3_sub(pos[i], pred[i]);
-      ss += ad_v3_dot(e, e);
-    }
-    out->residual_m[f * 3 + (size_t)s] = all ? sqrt(ss / 3.0) : (double)NAN;
-  }
-  out->valid[f] = 1;
-}
-
 AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
                                   const AdStaticTrial *st, const AdMarkerTrial *mt,
                                   const AdSmoothOptions *smooth, AdError *err)
@@ -322,7 +288,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   size_t n_fitted = 0;
   /* Steps 1–3 on the smoothed markers. */
   for (size_t f = 0; f < n; f++) {
-    clear_frame(out, f);
+    kin_clear_frame(out, f);
     AdVec3 mk[AD_N_DYN_MARKERS], mv[AD_N_DYN_MARKERS], ma[AD_N_DYN_MARKERS];
     int valid = 1;
     for (int i = 0; i < AD_N_DYN_MARKERS && valid; i++) {
@@ -356,9 +322,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
         for (int j = 0; j < 4; j++)
           fit.th[j] += adv[3 + j];
       }
-      if (have) {
+      if (have)
         fitted = fit_pose(&fit, m, st, mk);
-      }
       if (!fitted && svd_start(&fit, m, st, mk, n_fitted ? start.th : NULL,
                                n_fitted ? &start.e1 : NULL))
         fitted = fit_pose(&fit, m, st, mk);
@@ -398,7 +363,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   int have_ang = 0;
   for (size_t f = 0; f < n; f++)
     if (ok[f])
-      emit_frame(out, f, &x[f], prev_ang, &have_ang, m, st, mt);
+      kin_emit_frame(out, f, &x[f], prev_ang, &have_ang, m, st, mt);
   free(x);
   free(ok);
   return AD_OK;

@@ -33,6 +33,7 @@ typedef struct {
   double *batch, *yi, *bty, *work; /* B-spline form: interleaved data (smoother.h) */
   double *rss;
   size_t nblk;
+  double *trace; /* SM_GCV_GRID: tr(I − A) at each evaluated grid point */
 } Grid;
 
 static void gather(AdSmoother *w, const SmRun *run, size_t sig)
@@ -48,6 +49,7 @@ static void grid_point(Grid *g, int k, double *trace)
   const SmRun *job = g->run;
   AdStatus st = sm_factor(g->w, exp(g->u_lo + g->step * k), trace);
   int good = st == AD_OK && *trace > 0.0;
+  g->trace[k] = good ? *trace : (double)NAN;
   if (good && g->batch)
     sm_bspline_rss_many(g->w, g->nblk, g->yi, g->bty, g->work, g->rss);
   for (size_t sig = 0; sig < job->n_sig; sig++) {
@@ -75,14 +77,17 @@ static void grid_point(Grid *g, int k, double *trace)
 }
 
 AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
-                       double u_start, double *score, int *best)
+                       double u_start, double *score, int *best, double *trace_k)
 {
   size_t ns = run->n_sig, np = run->np;
   double trace = 0.0;
   int *cur = malloc(sizeof(int) * ns + 1);
   if (!cur)
     return AD_ERR_NOMEM;
-  Grid g = {w, run, score, run->first, run->last, np, u_lo, step, NULL, NULL, NULL, NULL, NULL, 0};
+  Grid g = {w,    run,  score, run->first, run->last, np, u_lo, step, NULL, NULL, NULL, NULL,
+            NULL, 0,    trace_k};
+  for (int k = 0; k < SM_GCV_GRID; k++)
+    trace_k[k] = NAN;
   if (w->cur_form == 1) {
     g.nblk = (ns + SM_LANES - 1) / SM_LANES;
     size_t nl = g.nblk * SM_LANES;
@@ -161,4 +166,29 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
   }
   free(cur);
   return status;
+}
+
+void sm_gcv_refine(const double *score, const int *best, const double *trace_k, size_t n_sig,
+                   double u_lo, double step, double *alpha, double *trace)
+{
+  for (size_t sig = 0; sig < n_sig; sig++) {
+    const double *sc = score + sig * SM_GCV_GRID;
+    int b = best[sig];
+    double u = u_lo + step * b;
+    trace[sig] = trace_k[b];
+    if (b > 0 && b < SM_GCV_GRID - 1 && sc[b - 1] < HUGE_VAL && sc[b + 1] < HUGE_VAL &&
+        sc[b] > 0.0) {
+      /* Vertex of the parabola through the three log V values; the trace
+       * (for the report) by the parabola through the three traces. */
+      double lm = log(sc[b - 1]), l0 = log(sc[b]), lp = log(sc[b + 1]);
+      double den = lm - 2.0 * l0 + lp;
+      if (den > 0.0) {
+        double d = 0.5 * (lm - lp) / den; /* |d| ≤ 1/2: the middle score is the smallest */
+        const double *t3 = trace_k + b - 1;
+        u += step * d;
+        trace[sig] = t3[1] + 0.5 * d * (t3[2] - t3[0]) + 0.5 * d * d * (t3[2] - 2.0 * t3[1] + t3[0]);
+      }
+    }
+    alpha[sig] = exp(u);
+  }
 }

@@ -1,7 +1,9 @@
 core_sources += files(
+  'workspace.c',
   'band.c',
   'spline.c',
   'spline_bspline.c',
+  'spline_lanes.c',
   'butterworth.c',
   'gcv.c',
   'smooth.c',
