@@ -242,12 +242,15 @@ static void test_lone_sample(void)
 
 /* ---- legend toggles, bands, cursor ---------------------------------- */
 
-static void test_toggle_band_cursor(void)
+/* n samples over 10 s: 500 draws the band as a polygon, 20 000 as
+ * per-column boxes (more samples than pixel columns). */
+static void check_toggle_band_cursor(int n)
 {
-  enum { N = 500 };
+  enum { N = 20000 };
   static double a[N], b[N], lo[N], hi[N];
-  for (int i = 0; i < N; i++) {
-    double t = i / 50.0;
+  double rate = n / 10.0;
+  for (int i = 0; i < n; i++) {
+    double t = i / rate;
     a[i] = sine(t);
     b[i] = -0.5 * sine(t);
     lo[i] = a[i] - 0.3;
@@ -255,9 +258,9 @@ static void test_toggle_band_cursor(void)
   }
   for (int hidden = 0; hidden <= 1; hidden++) {
     AdPlotSeries s[2] = {
-        {.label = "A", .n = N, .rate_hz = 50, .y = a, .lo = lo, .hi = hi,
+        {.label = "A", .n = (size_t)n, .rate_hz = rate, .y = a, .lo = lo, .hi = hi,
          .color = AD_COLOR_BLUE, .line_width = 2},
-        {.label = "B", .n = N, .rate_hz = 50, .y = b, .color = AD_COLOR_VERMILION,
+        {.label = "B", .n = (size_t)n, .rate_hz = rate, .y = b, .color = AD_COLOR_VERMILION,
          .style = AD_LINE_DASHED, .line_width = 2, .hidden = hidden}};
     AdPlot p = ad_plot_default();
     p.series = s;
@@ -307,6 +310,12 @@ static void test_toggle_band_cursor(void)
     AD_CHECK_ABS(ad_plot_layout_time_at(&l, ad_plot_layout_x_of(&l, 7.25)), 7.25, 1e-9);
     cairo_surface_destroy(im.s);
   }
+}
+
+static void test_toggle_band_cursor(void)
+{
+  check_toggle_band_cursor(500);
+  check_toggle_band_cursor(20000);
 }
 
 /* With nothing visible the plot still draws (the empty text), no crash. */

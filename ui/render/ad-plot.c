@@ -157,16 +157,40 @@ typedef struct {
   const AdPlotLayout *l;
   double col_w; /* user units per reduction column */
   bool reduce;  /* more samples than columns */
+  /* The axes as x = x0 + kx t, y = y0 − ky v: no division per sample. */
+  double x0, kx, y0, ky;
 } Mapper;
+
+static void mapper_init(Mapper *m, const AdPlotLayout *l, double col_w)
+{
+  m->l = l;
+  m->col_w = col_w;
+  m->reduce = false;
+  m->kx = l->area_w / (l->t_max_s - l->t_min_s);
+  m->x0 = l->area_x - l->t_min_s * m->kx;
+  m->ky = l->area_h / (l->y_max - l->y_min);
+  m->y0 = l->area_y + l->y_max * m->ky;
+}
 
 static double mx(const Mapper *m, double t)
 {
-  return ad_plot_layout_x_of(m->l, t);
+  return m->x0 + m->kx * t;
 }
 
 static double my(const Mapper *m, double v)
 {
-  return ad_plot_layout_y_of(m->l, v);
+  return m->y0 - m->ky * v;
+}
+
+/* x of sample i of s (uniform sampling without a division). */
+static double sx(const Mapper *m, const AdPlotSeries *s, size_t i, double dx)
+{
+  return s->t_s ? mx(m, s->t_s[i]) : mx(m, s->t0_s) + dx * (double)i;
+}
+
+static double sample_dx(const Mapper *m, const AdPlotSeries *s)
+{
+  return m->kx / (s->rate_hz > 0 ? s->rate_hz : 1.0);
 }
 
 /* The line of one series: one sub-path per run of finite samples; a run
@@ -296,6 +320,7 @@ static void series_envelope(cairo_t *cr, const Mapper *m, const AdPlotSeries *s,
 {
   bool boxes = pixel_surface(cr);
   double x_lo = m->l->area_x - 2 * m->col_w, x_hi = m->l->area_x + m->l->area_w + 2 * m->col_w;
+  double dx = sample_dx(m, s), inv_col = 1.0 / m->col_w;
   size_t i = 0;
   while (i < s->n) {
     while (i < s->n && !isfinite(s->y[i]))
@@ -306,12 +331,12 @@ static void series_envelope(cairo_t *cr, const Mapper *m, const AdPlotSeries *s,
     double prev_y = NAN;
     long col = LONG_MIN;
     for (; i < s->n && isfinite(s->y[i]); i++) {
-      double x = mx(m, series_t(s, i)), y = my(m, s->y[i]);
+      double x = sx(m, s, i, dx), y = my(m, s->y[i]);
       if (x < x_lo || x > x_hi) { /* outside the axis: no column */
         prev_y = y;
         continue;
       }
-      long c = (long)floor(x / m->col_w);
+      long c = (long)floor(x * inv_col);
       if (c != col && nc < cap) {
         col = c;
         Column *k = &cols[nc++];
@@ -330,6 +355,41 @@ static void series_envelope(cairo_t *cr, const Mapper *m, const AdPlotSeries *s,
     }
     emit_columns(cr, cols, nc, lw, boxes);
   }
+}
+
+/* A dense band: per pixel column from its lowest lo to its highest hi,
+ * as series_envelope() draws a dense line (boxes side by side do not
+ * overlap, so the shade is even). */
+static void band_envelope(cairo_t *cr, const Mapper *m, const AdPlotSeries *s, Column *cols,
+                          size_t cap)
+{
+  bool boxes = pixel_surface(cr);
+  double x_lo = m->l->area_x - 2 * m->col_w, x_hi = m->l->area_x + m->l->area_w + 2 * m->col_w;
+  double dx = sample_dx(m, s), inv_col = 1.0 / m->col_w;
+  size_t i = 0;
+#define OK(j) (isfinite(s->y[j]) && isfinite(s->lo[j]) && isfinite(s->hi[j]))
+  while (i < s->n) {
+    while (i < s->n && !OK(i))
+      i++;
+    size_t nc = 0;
+    long col = LONG_MIN;
+    for (; i < s->n && OK(i); i++) {
+      double x = sx(m, s, i, dx);
+      if (x < x_lo || x > x_hi)
+        continue;
+      double top = my(m, s->hi[i]), bottom = my(m, s->lo[i]);
+      long c = (long)floor(x * inv_col);
+      if (c != col && nc < cap) {
+        col = c;
+        cols[nc++] = (Column){(double)c * m->col_w, (double)(c + 1) * m->col_w, top, bottom, true};
+      }
+      Column *k = &cols[nc - 1];
+      k->top = fmin(k->top, fmin(top, bottom));
+      k->bottom = fmax(k->bottom, fmax(top, bottom));
+    }
+    emit_columns(cr, cols, nc, 0, boxes);
+  }
+#undef OK
 }
 
 /* The uncertainty band: filled between lo and hi over each run where
@@ -569,7 +629,8 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
     cairo_fill(cr);
   }
   draw_phases(&t, p, &lay);
-  Mapper m = {.l = &lay, .col_w = 1.0 / ad_device_scale(cr)};
+  Mapper m;
+  mapper_init(&m, &lay, 1.0 / ad_device_scale(cr));
   /* Scratch for the dense series: one entry per pixel column (and one
    * per run start), allocated once per draw. */
   size_t n_cols = (size_t)(lay.area_w / m.col_w) + 8;
@@ -580,7 +641,10 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
       continue;
     m.reduce = (double)s->n > lay.area_w / m.col_w;
     if (s->lo && s->hi) {
-      band_path(cr, &m, s);
+      if (m.reduce && cols)
+        band_envelope(cr, &m, s, cols, n_cols);
+      else
+        band_path(cr, &m, s);
       ad_set_color(cr, s->color, 0.22);
       cairo_fill(cr);
     }

@@ -127,9 +127,20 @@ static void draw_hull(cairo_t *cr, const AdWorkspace *ws, int pl, const Panel *p
   free(h);
 }
 
+/* The path in one plane. Points closer than a pixel to the last one
+ * drawn add nothing and are skipped; the path is stroked in pieces of a
+ * few hundred points, because a long path that crosses itself (ten
+ * minutes of reaching) makes one stroke's tessellation crawl, while
+ * opaque pieces look the same. */
 static void draw_path(cairo_t *cr, const AdWorkspacePath *p, int pl, const Panel *pn)
 {
+  ad_set_color(cr, p->color, 1);
+  ad_set_line_style(cr, p->style, 1.5);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  double min_d = 1.0 / ad_device_scale(cr), lx = 0, ly = 0;
   bool pen = false;
+  int in_piece = 0;
   for (size_t i = 0; i < p->n; i++) {
     const double *q = p->xyz_cm + 3 * i;
     if (!finite3(q)) {
@@ -137,15 +148,20 @@ static void draw_path(cairo_t *cr, const AdWorkspacePath *p, int pl, const Panel
       continue;
     }
     double x = px(pn, q[plane_axes[pl][0]]), y = py(pn, q[plane_axes[pl][1]]);
+    if (pen && fabs(x - lx) < min_d && fabs(y - ly) < min_d && i + 1 < p->n)
+      continue;
     if (pen)
       cairo_line_to(cr, x, y);
     else
       cairo_move_to(cr, x, y);
     pen = true;
+    lx = x, ly = y;
+    if (++in_piece >= 256 && p->style == AD_LINE_SOLID) {
+      cairo_stroke(cr);
+      cairo_move_to(cr, x, y);
+      in_piece = 0;
+    }
   }
-  ad_set_color(cr, p->color, 1);
-  ad_set_line_style(cr, p->style, 1.5);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_stroke(cr);
 }
 
