@@ -12,6 +12,8 @@
 #include "ad_test.h"
 
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
+#include <pango/pangocairo.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -508,5 +510,10 @@ int main(void)
   AD_TEST_RUN(test_workspace);
   AD_TEST_RUN(test_bars);
   AD_TEST_RUN(test_files);
+  /* Drop pango's and cairo's font caches, so that valgrind sees only
+   * what the renderer itself might leak. */
+  pango_cairo_font_map_set_default(NULL);
+  cairo_debug_reset_static_data();
+  FcFini();
   return ad_test_finish();
 }

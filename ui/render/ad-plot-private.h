@@ -38,7 +38,11 @@ void ad_set_line_style(cairo_t *cr, AdLineStyle s, double lw);
 /* Tick label of v for a step (decimals from the step; a true minus). */
 void ad_format_tick(char *buf, size_t cap, double v, double step);
 
-/* User units per device pixel along x (≥ tiny). */
+/* Series s (its band, then its line) in the area of layout l, line
+ * width lw (ad-plot-series.c). */
+void ad_plot_draw_series(cairo_t *cr, const AdPlotLayout *l, const AdPlotSeries *s, double lw);
+
+/* Device pixels per user unit along x (≥ tiny). */
 double ad_device_scale(cairo_t *cr);
 
 #endif

@@ -9,7 +9,8 @@ pangocairo_dep = dependency('pangocairo', version: '>= 1.50')
 
 render_sources = files(
   'ad-plot-common.c',   # palette, line styles, nice ticks, text
-  'ad-plot.c',          # time series
+  'ad-plot.c',          # time series: layout, axes, legend, phases, cursor
+  'ad-plot-series.c',   # one series: band and line, gaps, dense envelopes
   'ad-workspace-plot.c', # three planes, hull outline, car controls
   'ad-bar-chart.c',     # demand against capacity
   'ad-render-file.c',   # PNG / PDF / SVG files
