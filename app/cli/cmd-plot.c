@@ -13,6 +13,7 @@
 
 #include "ad-arm-plots.h"
 #include "armdyn/csv.h"
+#include "armdyn/metrics.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,6 +33,8 @@ typedef struct {
   AdArmPlotKind kind;
   AdPlot plot;
   AdPlotSeries series[8];
+  AdPlotPhase phases[AD_METRICS_MAX_PHASES];
+  char phase_labels[AD_METRICS_MAX_PHASES][64];
   AdWorkspace ws;
   AdWorkspacePath path;
 } PlotData;
@@ -70,6 +73,36 @@ static int read_column(const char *cmd, const AdCsv *csv, const char *name, int 
     v[r] *= scale;
   }
   return 1;
+}
+
+/* The movement phases of the hand speed (metrics.h's threshold), when
+ * the file has it, marked on the plot. */
+static void add_phases(PlotData *d, const AdCsv *csv, int valid_col, const double *t, size_t n)
+{
+  int col = ad_csv_find(csv, "hand_speed_m_s");
+  if (col < 0 || n < 2)
+    return;
+  double *speed = malloc(n * sizeof *speed);
+  if (!speed)
+    return;
+  AdError err;
+  for (size_t r = 0; r < n; r++) {
+    const char *cell = ad_csv_text(csv, r, (size_t)col);
+    bool invalid = valid_col >= 0 && strcmp(ad_csv_text(csv, r, (size_t)valid_col), "0") == 0;
+    if (invalid || !cell[0] || ad_csv_double(csv, r, (size_t)col, &speed[r], &err) != AD_OK)
+      speed[r] = NAN;
+  }
+  AdPhaseMetrics ph[AD_METRICS_MAX_PHASES];
+  AdMetricsOptions opt = ad_metrics_default_options();
+  size_t np = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, t, speed, n, &opt);
+  for (size_t i = 0; i < np; i++) {
+    /* TRANSLATORS: a movement phase found from the hand speed; %d counts from 1 */
+    snprintf(d->phase_labels[i], sizeof d->phase_labels[i], _("Movement %d"), (int)i + 1);
+    d->phases[i] = (AdPlotPhase){d->phase_labels[i], ph[i].start_s, ph[i].end_s};
+  }
+  d->plot.phases = d->phases;
+  d->plot.n_phases = np;
+  free(speed);
 }
 
 int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv)
@@ -157,6 +190,7 @@ int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv)
       }
       d->plot.series = d->series;
       d->plot.n_series = nq;
+      add_phases(d, csv, valid_col, t, n);
     }
     char msg[256];
     AdRenderStatus st = ad_render_to_file(out, w, h, 1.5, draw, d, msg, sizeof msg);
