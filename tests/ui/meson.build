@@ -93,10 +93,10 @@ test_results = executable('test-results', 'test-results.c',
   include_directories: [config_inc, test_inc],
   dependencies: [ui_dep],
   install: false)
-test('results-screen', test_results,
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
-test('results-screen-italian', test_results, args: ['--italian'],
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+test('results-screen', test_results, args: ['--cli', armdyn_cli],
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
+test('results-screen-italian', test_results, args: ['--italian', '--cli', armdyn_cli],
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
 
 # The video view widget: frames, pixel convention, zoom, pan, clicks, overlays.
 test_video_view = executable('test-video-view', 'test-video-view.c',

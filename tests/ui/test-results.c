@@ -24,9 +24,26 @@
 
 static char *tmp_dir;
 static gboolean italian;
+static const char *cli_path; /* armdyn-cli, for the end-to-end case */
 
 #define RATE 60.0
 #define N_FRAMES 121 /* 0 … 2 s */
+
+static void remove_tree(const char *dir)
+{
+  GDir *d = g_dir_open(dir, 0, NULL);
+  const char *name;
+  while (d && (name = g_dir_read_name(d))) {
+    g_autofree char *path = g_build_filename(dir, name, NULL);
+    if (g_file_test(path, G_FILE_TEST_IS_DIR))
+      remove_tree(path);
+    else
+      g_unlink(path);
+  }
+  if (d)
+    g_dir_close(d);
+  g_rmdir(dir);
+}
 
 static void spin_for(double s)
 {
@@ -353,6 +370,102 @@ static void test_results(void)
   ad_db_close(db);
 }
 
+/* ---- end to end: a virtual-lab trial analysed by armdyn-cli ----------- */
+
+static gboolean run_cli(char **argv)
+{
+  g_autoptr(GError) error = NULL;
+  g_autofree char *out = NULL, *err = NULL;
+  int status = 0;
+  gboolean ok = g_spawn_sync(NULL, argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &out, &err, &status,
+                             &error) &&
+                g_spawn_check_wait_status(status, NULL);
+  AD_CHECK_MSG(ok, "%s %s: %s", argv[1], argv[2], error ? error->message : err);
+  return ok;
+}
+
+static void scroll_to_bottom(GtkWidget *w)
+{
+  if (GTK_IS_SCROLLED_WINDOW(w) && gtk_widget_get_mapped(w)) {
+    GtkAdjustment *a = gtk_scrolled_window_get_vadjustment(GTK_SCROLLED_WINDOW(w));
+    gtk_adjustment_set_value(a, gtk_adjustment_get_upper(a));
+  }
+  if (GTK_IS_CONTAINER(w))
+    gtk_container_foreach(GTK_CONTAINER(w), (GtkCallback)(void (*)(void))scroll_to_bottom, NULL);
+}
+
+/* The CLI stores a real analysis (its subject model in the parameters):
+ * the screen then shows the car controls with their demand, the % of
+ * norm of the moments that have a norm, and the workspace from the
+ * shoulder. */
+static void test_results_from_cli(void)
+{
+  g_autofree char *path = g_build_filename(tmp_dir, "lab.db", NULL);
+  g_autofree char *lab = g_build_filename(tmp_dir, "lab", NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
+  if (!db)
+    return;
+  g_autoptr(AdPatient) p = ad_patient_new();
+  p->name = g_strdup("Marco Rossi");
+  p->birth_date = g_strdup("1980-02-11");
+  p->sex = AD_SEX_MALE;
+  p->mass_kg = 65;
+  p->height_m = 1.74;
+  AD_CHECK(ad_patient_add(db, p, NULL) > 0);
+  gint64 s = add_session(db, p->id, "2024-05-02");
+  add_trial(db, s, AD_TRIAL_STATIC, "static");
+  gint64 reach = add_trial(db, s, AD_TRIAL_DYNAMIC, "reach forward 1");
+  ad_db_close(db);
+  g_autofree char *dyn = g_build_filename(lab, "truth_dyn.trc", NULL);
+  g_autofree char *st = g_build_filename(lab, "truth_static.trc", NULL);
+  g_autofree char *csv = g_build_filename(lab, "T.csv", NULL);
+  g_autofree char *tid = g_strdup_printf("%" G_GINT64_FORMAT, reach);
+  char *synth[] = {(char *)cli_path, "synth", "--motion", "reach", "--noise", "0",
+                   "--out", lab, NULL};
+  char *analyse[] = {(char *)cli_path, "--db", path, "analyse", "--markers", dyn, "--static", st,
+                     "--mass", "65", "--height", "1.74", "--out", csv, "--trial", tid, NULL};
+  if (!run_cli(synth) || !run_cli(analyse))
+    return;
+  db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
+  AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
+  if (!db)
+    return;
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(win), 1180, 960);
+  GtkWidget *screen = ad_results_screen_new();
+  gtk_container_add(GTK_CONTAINER(win), screen);
+  gtk_widget_show_all(win);
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s, &error));
+  spin_for(0.3);
+  AD_CHECK(ad_results_screen_get_trial_id(AD_RESULTS_SCREEN(screen)) == reach);
+  GtkWidget *ctl_tv = find_typed(screen, GTK_TYPE_TREE_VIEW, _("Car controls"));
+  AD_CHECK(ctl_tv != NULL);
+  if (ctl_tv) {
+    GtkTreeModel *m = gtk_tree_view_get_model(GTK_TREE_VIEW(ctl_tv));
+    int rows = gtk_tree_model_iter_n_children(m, NULL);
+    AD_CHECK_MSG(rows >= 3, "%d car controls", rows);
+    AD_CHECK(gtk_widget_get_mapped(ctl_tv));
+  }
+  /* Some moments have a published norm (REFERENCE §6: wrist, forearm). */
+  GtkWidget *peaks = table_named(screen, _("Peak values"));
+  int with_norm = 0;
+  for (int r = 0; peaks && r < 7; r++) {
+    g_autofree char *pct = cell(peaks, r, 3);
+    with_norm += pct && g_str_has_suffix(pct, "%");
+  }
+  AD_CHECK_MSG(with_norm >= 2, "%d moments with a %% of norm", with_norm);
+  AdPlotView *work = AD_PLOT_VIEW(find_typed(screen, AD_TYPE_PLOT_VIEW, _("Workspace plot")));
+  AD_CHECK(work != NULL);
+  scroll_to_bottom(screen);
+  spin_for(0.3);
+  write_png(win, italian ? "results-controls-it.png" : "results-controls.png");
+  ad_step_screen_unload(AD_STEP_SCREEN(screen));
+  gtk_widget_destroy(win);
+  ad_db_close(db);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -362,6 +475,8 @@ int main(int argc, char **argv)
   for (int i = 1; i < argc; i++)
     if (strcmp(argv[i], "--italian") == 0)
       italian = TRUE;
+    else if (strcmp(argv[i], "--cli") == 0 && i + 1 < argc)
+      cli_path = argv[++i];
   if (italian) {
     const char *dir = g_getenv("ARMDYN_LOCALEDIR");
     g_autofree char *mo = g_build_filename(dir ? dir : ".", "it", "LC_MESSAGES", "armdyn.mo", NULL);
@@ -387,14 +502,9 @@ int main(int argc, char **argv)
   setlocale(LC_ALL, "");
   ad_application_load_style();
   AD_TEST_RUN(test_results);
-  g_autofree char *db = g_build_filename(tmp_dir, "results.db", NULL);
-  const char *suffix[] = {"", "-wal", "-shm"};
-  for (int i = 0; i < 3; i++) {
-    g_autofree char *f = g_strconcat(db, suffix[i], NULL);
-    g_unlink(f);
-  }
-  g_rmdir(data_home);
-  g_rmdir(tmp_dir);
+  if (cli_path)
+    AD_TEST_RUN(test_results_from_cli);
+  remove_tree(tmp_dir);
   g_free(tmp_dir);
   return ad_test_finish();
 }

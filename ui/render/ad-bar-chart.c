@@ -100,7 +100,17 @@ void ad_bar_chart_render(cairo_t *cr, const AdBarChart *b, double w, double h)
     ad_text_measure(&t, b->title, 1.1, true, NULL, &title_h);
   double top = pad + (title_h > 0 ? title_h + 0.5 * fs : 0.5 * fs);
   double legend_h = b->legend && ns ? 1.8 * fs : 0;
-  double cat_h = 2.6 * fs; /* two lines of category label */
+  /* Room for the tallest category label, wrapped to its group's width
+   * (at most three lines); the group width estimated before the y labels
+   * fix the left margin. */
+  double cat_h = 1.4 * fs, gw_est = (w - 6 * fs) / (double)(b->n_categories ? b->n_categories : 1);
+  ad_text_set_width(&t, gw_est - 0.2 * fs);
+  for (size_t c = 0; c < b->n_categories; c++) {
+    double ch;
+    ad_text_measure(&t, b->categories[c], 0.85, false, NULL, &ch);
+    cat_h = fmax(cat_h, ch + 0.6 * fs);
+  }
+  ad_text_set_width(&t, 0);
   double area_h = fmax(2 * fs, h - top - pad - legend_h - cat_h);
   size_t max_y = (size_t)fmax(2, floor(area_h / (2.2 * fs)));
   ad_nice_range(&y0, &y1, max_y);

@@ -178,6 +178,9 @@ void ad_text_set_width(AdText *t, double width)
   pango_layout_set_width(t->layout, width > 0 ? (int)(width * PANGO_SCALE) : -1);
   pango_layout_set_wrap(t->layout, PANGO_WRAP_WORD_CHAR);
   pango_layout_set_alignment(t->layout, PANGO_ALIGN_CENTER);
+  /* At most three lines, the last one cut with an ellipsis. */
+  pango_layout_set_height(t->layout, width > 0 ? -3 : -1);
+  pango_layout_set_ellipsize(t->layout, width > 0 ? PANGO_ELLIPSIZE_END : PANGO_ELLIPSIZE_NONE);
 }
 
 static void text_prepare(AdText *t, const char *s, double scale, bool bold)

@@ -27,7 +27,8 @@ void ad_text_measure(AdText *t, const char *s, double scale, bool bold, double *
  * radians (counter-clockwise, about that point). */
 void ad_text_draw(AdText *t, const char *s, double scale, bool bold, double x, double y,
                   double ax, double ay, double angle);
-/* Wraps at `width` (≤ 0: no wrap) for the following calls. */
+/* Wraps at `width` (≤ 0: no wrap), centred, at most three lines, for the
+ * following calls. */
 void ad_text_set_width(AdText *t, double width);
 
 void ad_set_color(cairo_t *cr, AdColor c, double alpha);

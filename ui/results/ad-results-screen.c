@@ -260,10 +260,17 @@ static void dispose(GObject *o)
   G_OBJECT_CLASS(ad_results_screen_parent_class)->dispose(o);
 }
 
+static void finalize(GObject *o)
+{
+  ad_results_tables_free(&AD_RESULTS_SCREEN(o)->tables);
+  G_OBJECT_CLASS(ad_results_screen_parent_class)->finalize(o);
+}
+
 static void ad_results_screen_class_init(AdResultsScreenClass *klass)
 {
   GObjectClass *oc = G_OBJECT_CLASS(klass);
   oc->dispose = dispose;
+  oc->finalize = finalize;
   oc->get_property = get_property;
   oc->set_property = set_property;
   props[PROP_CURSOR_TIME] = g_param_spec_double(

@@ -57,8 +57,38 @@ static GtkWidget *titled(const char *title, GtkWidget *child, gboolean expand)
   return box;
 }
 
+/* The draw handler only hands the chart's data to the renderer. */
+static gboolean draw_demand(GtkWidget *w, cairo_t *cr, AdResultsTables *t)
+{
+  static const AdBarSeries series[2] = {{N_("Demand"), AD_COLOR_VERMILION, AD_FILL_SOLID, false},
+                                        {N_("Produced"), AD_COLOR_BLUE, AD_FILL_HATCHED, false}};
+  AdBarSeries s[2] = {series[0], series[1]};
+  s[0].label = _(series[0].label);
+  s[1].label = _(series[1].label);
+  AdBarChart b = ad_bar_chart_default();
+  b.title = _("Demand of each control on its limiting joint, against what the arm produced");
+  b.y_label = _("Moment (N·m)");
+  b.categories = (const char *const *)t->demand_names->pdata;
+  b.n_categories = t->demand_names->len;
+  b.series = s;
+  b.n_series = 2;
+  b.values = (const double *)(void *)t->demand_values->data;
+  b.na_text = _("never produced");
+  ad_bar_chart_render(cr, &b, gtk_widget_get_allocated_width(w),
+                      gtk_widget_get_allocated_height(w));
+  return FALSE;
+}
+
+void ad_results_tables_free(AdResultsTables *t)
+{
+  g_clear_pointer(&t->demand_names, g_ptr_array_unref);
+  g_clear_pointer(&t->demand_values, g_array_unref);
+}
+
 void ad_results_tables_init(AdResultsTables *t)
 {
+  t->demand_names = g_ptr_array_new_with_free_func(g_free);
+  t->demand_values = g_array_new(FALSE, FALSE, sizeof(double));
   t->peaks = gtk_list_store_new(PEAK_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
                                 G_TYPE_STRING, G_TYPE_STRING);
   t->controls = gtk_list_store_new(CTL_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
@@ -84,8 +114,15 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_label_set_xalign(GTK_LABEL(none), 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
   gtk_stack_add_named(t->control_stack, none, "none");
-  gtk_stack_add_named(t->control_stack,
-                      table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 120), "table");
+  GtkWidget *with_chart = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
+  gtk_container_add(GTK_CONTAINER(with_chart),
+                    table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 200));
+  t->demand_chart = gtk_drawing_area_new();
+  gtk_widget_set_size_request(t->demand_chart, 380, 260);
+  atk_object_set_name(gtk_widget_get_accessible(t->demand_chart), _("Demand against capacity"));
+  g_signal_connect(t->demand_chart, "draw", G_CALLBACK(draw_demand), t);
+  gtk_container_add(GTK_CONTAINER(with_chart), t->demand_chart);
+  gtk_stack_add_named(t->control_stack, with_chart, "table");
   g_object_unref(t->controls);
   t->control_widget = titled(_("Car controls"), GTK_WIDGET(t->control_stack), FALSE);
 
@@ -117,6 +154,8 @@ void ad_results_tables_clear(AdResultsTables *t)
   gtk_list_store_clear(t->peaks);
   gtk_list_store_clear(t->controls);
   gtk_list_store_clear(t->compare);
+  g_ptr_array_set_size(t->demand_names, 0);
+  g_array_set_size(t->demand_values, 0);
   gtk_stack_set_visible_child_name(t->control_stack, "none");
 }
 
@@ -188,6 +227,9 @@ void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,
 void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, const char *why)
 {
   gtk_list_store_clear(t->controls);
+  g_ptr_array_set_size(t->demand_names, 0);
+  g_array_set_size(t->demand_values, 0);
+  gtk_widget_queue_draw(t->demand_chart);
   if (!controls || controls->len == 0) {
     gtk_label_set_text(t->control_none,
                        why ? why : _("No car control has been assessed for this session."));
@@ -215,6 +257,14 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
     gtk_list_store_insert_with_values(t->controls, NULL, -1, CTL_NAME, c->label, CTL_REACH,
                                       reach, CTL_MARGIN, margin, CTL_RATIO, ratio, CTL_LIMIT,
                                       limit, -1);
+    if (!c->failed && c->limiting >= 0 && isfinite(c->demand_Nm)) {
+      double v[2] = {c->demand_Nm, c->capacity_Nm > 0 && isfinite(c->capacity_Nm)
+                                       ? c->capacity_Nm
+                                       : (double)NAN};
+      g_ptr_array_add(t->demand_names, g_strdup(c->label));
+      g_array_append_vals(t->demand_values, v, 2);
+    }
   }
+  gtk_widget_set_visible(t->demand_chart, t->demand_names->len > 0);
   gtk_stack_set_visible_child_name(t->control_stack, "table");
 }

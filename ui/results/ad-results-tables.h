@@ -19,9 +19,13 @@ typedef struct {
   GtkWidget *peak_widget, *control_widget, *compare_widget;
   GtkStack *control_stack; /* "none" | "table" */
   GtkLabel *control_none;   /* why there is no table */
+  GtkWidget *demand_chart;  /* drawing area: demand against capacity (ad_bar_chart_render) */
+  GPtrArray *demand_names;  /* of char*: the controls charted */
+  GArray *demand_values;    /* of double: (demand, produced) per control, N·m */
 } AdResultsTables;
 
 void ad_results_tables_init(AdResultsTables *t);
+void ad_results_tables_free(AdResultsTables *t); /* the chart's data */
 GtkWidget *ad_results_tables_peak_widget(AdResultsTables *t);
 GtkWidget *ad_results_tables_control_widget(AdResultsTables *t);
 GtkWidget *ad_results_tables_compare_widget(AdResultsTables *t);
