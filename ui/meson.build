@@ -35,6 +35,7 @@ ui_sources = files(
 # results: the plot widget and the Results screen
 ui_sources += files(
   'widgets/ad-plot-view.c',
+  'results/ad-results-compare.c',
   'results/ad-results-data.c',
   'results/ad-results-screen.c',
   'results/ad-results-tables.c',

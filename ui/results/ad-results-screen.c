@@ -6,6 +6,7 @@
 
 #include "ad-results-screen.h"
 
+#include "ad-results-compare.h"
 #include "ad-results-data.h"
 #include "ad-results-tables.h"
 
@@ -24,10 +25,8 @@ struct _AdResultsScreen {
   GtkStack *stack;          /* "empty" | "results" */
   GtkStack *views;          /* "trial" | "compare" */
   GtkComboBoxText *trial_combo;
-  GtkComboBoxText *quantity_combo;
-  GtkComboBoxText *scope_combo;
   AdPlotView *plot[N_PLOTS];
-  AdPlotView *compare_plot;
+  AdResultsCompare compare;
   AdResultsTables tables;
   AdDb *db;                 /* transfer none, between load and unload */
   gint64 session_id;
@@ -60,37 +59,17 @@ static const AdResultsTrial *find_trial(GPtrArray *a, gint64 id)
 
 static void refresh_compare(AdResultsScreen *self)
 {
-  const char *qid = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->quantity_combo));
-  const char *scope = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->scope_combo));
   const AdResultsTrial *current = find_trial(self->trials, self->trial_id);
-  if (!qid || !scope || !current)
+  if (!current)
     return;
-  int k = 0, i = 0;
-  if (sscanf(qid, "%d:%d", &k, &i) != 2)
-    return;
-  gsize nq;
-  const AdArmQuantity *q = ad_arm_plot_quantities((AdArmPlotKind)k, &nq);
-  if (i < 0 || (gsize)i >= nq)
-    return;
-  g_autoptr(GPtrArray) chosen = g_ptr_array_new();
-  GPtrArray *source = self->trials;
-  gboolean same_kind = g_strcmp0(scope, "patient") == 0;
-  if (same_kind) {
-    if (!self->patient_trials && self->db) {
-      g_autoptr(GError) error = NULL;
-      self->patient_trials = ad_results_load(self->db, self->session_id, TRUE, &error);
-      if (!self->patient_trials)
-        g_warning("results: %s", error->message);
-    }
-    source = self->patient_trials;
+  if (ad_results_compare_wants_patient(&self->compare) && !self->patient_trials && self->db) {
+    g_autoptr(GError) error = NULL;
+    self->patient_trials = ad_results_load(self->db, self->session_id, TRUE, &error);
+    if (!self->patient_trials)
+      g_warning("results: %s", error->message);
   }
-  for (guint j = 0; source && j < source->len; j++) {
-    AdResultsTrial *t = g_ptr_array_index(source, j);
-    if (!same_kind || g_strcmp0(t->kind_key, current->kind_key) == 0)
-      g_ptr_array_add(chosen, t);
-  }
-  ad_results_fill_compare(self->compare_plot, (AdArmPlotKind)k, &q[i], chosen);
-  ad_results_tables_fill_compare(&self->tables, &q[i], chosen);
+  ad_results_compare_refresh(&self->compare, &self->tables, current, self->trials,
+                             self->patient_trials);
 }
 
 /* ---- one trial -------------------------------------------------------- */
@@ -144,7 +123,7 @@ static void clear(AdResultsScreen *self)
   self->filling = FALSE;
   for (int p = 0; p < N_PLOTS; p++)
     ad_plot_view_clear(self->plot[p]);
-  ad_plot_view_clear(self->compare_plot);
+  ad_plot_view_clear(self->compare.plot);
   ad_results_tables_clear(&self->tables);
 }
 
@@ -315,17 +294,6 @@ static GtkWidget *empty_state(void)
   return box;
 }
 
-static GtkWidget *labelled(const char *label, GtkWidget *w)
-{
-  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
-  GtkWidget *l = gtk_label_new_with_mnemonic(label);
-  gtk_label_set_mnemonic_widget(GTK_LABEL(l), w);
-  gtk_container_add(GTK_CONTAINER(box), l);
-  gtk_container_add(GTK_CONTAINER(box), w);
-  atk_object_set_name(gtk_widget_get_accessible(w), gtk_label_get_text(GTK_LABEL(l)));
-  return box;
-}
-
 static AdPlotView *new_plot(AdResultsScreen *self, const char *name, int height)
 {
   AdPlotView *v = AD_PLOT_VIEW(ad_plot_view_new());
@@ -362,38 +330,11 @@ static GtkWidget *trial_view(AdResultsScreen *self)
 
 static GtkWidget *compare_view(AdResultsScreen *self)
 {
-  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 12);
-  g_object_set(box, "margin", 12, NULL);
-  GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 18);
-  self->quantity_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
-  AdArmPlotKind kinds[3] = {AD_ARM_PLOT_MOMENTS, AD_ARM_PLOT_ANGLES, AD_ARM_PLOT_SPEED};
-  for (int j = 0; j < 3; j++) {
-    gsize nq;
-    const AdArmQuantity *q = ad_arm_plot_quantities(kinds[j], &nq);
-    AdPlot p = ad_arm_plot_new(kinds[j]);
-    for (gsize i = 0; i < nq; i++) {
-      g_autofree char *id = g_strdup_printf("%d:%d", (int)kinds[j], (int)i);
-      /* TRANSLATORS: a quantity to compare, e.g. "Elbow flexion — Net joint moments" */
-      g_autofree char *text = nq > 1 ? g_strdup_printf(_("%s — %s"), ad_arm_label(&q[i]), p.title)
-                                     : g_strdup(ad_arm_label(&q[i]));
-      gtk_combo_box_text_append(self->quantity_combo, id, text);
-    }
-  }
-  gtk_combo_box_set_active(GTK_COMBO_BOX(self->quantity_combo), 3); /* elbow flexion moment */
-  self->scope_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
-  gtk_combo_box_text_append(self->scope_combo, "session", _("Trials of this session"));
-  gtk_combo_box_text_append(self->scope_combo, "patient", _("This trial in every session"));
-  gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->scope_combo), "session");
-  gtk_container_add(GTK_CONTAINER(bar), labelled(_("_Quantity"), GTK_WIDGET(self->quantity_combo)));
-  gtk_container_add(GTK_CONTAINER(bar), labelled(_("_Trials"), GTK_WIDGET(self->scope_combo)));
-  g_signal_connect(self->quantity_combo, "changed", G_CALLBACK(on_compare_changed), self);
-  g_signal_connect(self->scope_combo, "changed", G_CALLBACK(on_compare_changed), self);
-  self->compare_plot = new_plot(self, _("Comparison plot"), 340);
-  gtk_widget_set_vexpand(GTK_WIDGET(self->compare_plot), TRUE);
-  gtk_container_add(GTK_CONTAINER(box), bar);
-  gtk_container_add(GTK_CONTAINER(box), GTK_WIDGET(self->compare_plot));
-  gtk_container_add(GTK_CONTAINER(box), ad_results_tables_compare_widget(&self->tables));
-  return box;
+  AdPlotView *plot = new_plot(self, _("Comparison plot"), 340);
+  GtkWidget *view = ad_results_compare_build(&self->compare, plot, &self->tables);
+  g_signal_connect(self->compare.quantity, "changed", G_CALLBACK(on_compare_changed), self);
+  g_signal_connect(self->compare.scope, "changed", G_CALLBACK(on_compare_changed), self);
+  return view;
 }
 
 static void ad_results_screen_init(AdResultsScreen *self)
@@ -416,7 +357,8 @@ static void ad_results_screen_init(AdResultsScreen *self)
   gtk_stack_switcher_set_stack(GTK_STACK_SWITCHER(switcher), self->views);
   self->trial_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
   g_signal_connect(self->trial_combo, "changed", G_CALLBACK(on_trial_changed), self);
-  gtk_container_add(GTK_CONTAINER(bar), labelled(_("T_rial"), GTK_WIDGET(self->trial_combo)));
+  gtk_container_add(GTK_CONTAINER(bar),
+                    ad_results_labelled(_("T_rial"), GTK_WIDGET(self->trial_combo)));
   gtk_box_pack_end(GTK_BOX(bar), switcher, FALSE, FALSE, 0);
   gtk_container_add(GTK_CONTAINER(results), bar);
   gtk_widget_set_vexpand(GTK_WIDGET(self->views), TRUE);
