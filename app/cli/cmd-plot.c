@@ -7,7 +7,8 @@
  *
  * (`--what torques` also draws the eq. 27 components.) Columns are found
  * by name (ad-arm-plots.c); a frame with valid = 0 or an empty cell is a
- * gap in the plot, never a line across it.
+ * gap in the plot, never a line across it, and so is a near-singular
+ * frame in the moment and torque plots.
  */
 #include "cli.h"
 
@@ -155,6 +156,14 @@ int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv)
   int ok = t && v && read_column(cmd, csv, "t", -1, 1.0, t);
   for (size_t k = 0; ok && k < nq; k++)
     ok = read_column(cmd, csv, q[k].column, valid_col, q[k].column_scale, v + k * n);
+  /* Frames that eq. 30 flagged near-singular are gaps in the moment and
+   * torque plots, never silently plotted (DESIGN §3). */
+  int ns_col = ad_csv_find(csv, "near_singular");
+  if (ok && ns_col >= 0 && (d->kind == AD_ARM_PLOT_MOMENTS || d->kind == AD_ARM_PLOT_TORQUES))
+    for (size_t r = 0; r < n; r++)
+      if (strcmp(ad_csv_text(csv, r, (size_t)ns_col), "1") == 0)
+        for (size_t k = 0; k < nq; k++)
+          v[k * n + r] = NAN;
   for (size_t r = 0; ok && r < n; r++)
     if (!isfinite(t[r]) || (r > 0 && !(t[r] > t[r - 1]))) {
       ad_cli_error(cmd, _("%s:%ld: the times must increase"), in, ad_csv_line(csv, r));

@@ -97,6 +97,30 @@ with tempfile.TemporaryDirectory() as tmp:
     if not pdfinfo:
         print("note: pdfinfo (poppler-utils) not found; PDFs checked by header only")
 
+    # Every frame flagged near-singular by eq. 30: the moment plot has no
+    # line to draw (it says so), the angle plot still has its lines.
+    pdftotext = shutil.which("pdftotext")
+    if pdftotext:
+        header = lines[0].split(",")
+        ns = header.index("near_singular")
+        flagged = [lines[0]]
+        for line in lines[1:]:
+            f = line.split(",")
+            if f[header.index("valid")] == "1":
+                f[ns] = "1"
+            flagged.append(",".join(f))
+        flagged_csv = os.path.join(tmp, "Tns.csv")
+        open(flagged_csv, "w").write("\n".join(flagged) + "\n")
+        for what, empty in [("moments", True), ("torques", True), ("angles", False)]:
+            out = os.path.join(tmp, f"ns-{what}.pdf")
+            r = run("plot", "--torques", flagged_csv, "--what", what, "--out", out)
+            check(r.returncode == 0, f"plot near-singular {what}: {r.stderr}")
+            text = subprocess.run([pdftotext, out, "-"], capture_output=True, text=True).stdout
+            said = "No analysed frame to plot" in text
+            check(said == empty, f"near-singular {what}: empty text shown {said}, expected {empty}")
+    else:
+        print("note: pdftotext (poppler-utils) not found; near-singular frames not checked")
+
     # Errors.
     r = run("plot", "--torques", t_csv, "--what", "volume", "--out", os.path.join(tmp, "x.png"))
     check(r.returncode == 2 and "volume" in r.stderr, f"unknown --what: {r.returncode} {r.stderr}")

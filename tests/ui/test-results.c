@@ -134,6 +134,9 @@ static void add_analysis(AdDb *db, gint64 trial_id, double amp, gboolean with_mo
   for (int i = 0; i < N_FRAMES; i++)
     v[i] = 0.8 * sin(G_PI * i / RATE / 2);
   ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, RATE, v, N_FRAMES);
+  for (int i = 0; i < N_FRAMES; i++)
+    v[i] = i >= 80 && i < 85 ? 1.0 : 0.0; /* eq. 30 flagged frames 80-84 */
+  ad_analysis_record_add_series(r, "near_singular", "1", 0, RATE, v, N_FRAMES);
   g_autoptr(GError) error = NULL;
   AD_CHECK_MSG(ad_analysis_add(db, r, &error) > 0, "%s", error ? error->message : "");
 }
@@ -269,6 +272,11 @@ static void test_results(void)
       mx = fmax(mx, ap->series[3].y[i]);
   AD_CHECK_ABS(mx, 0.8 * 180 / G_PI, 1e-9);
   AD_CHECK(isnan(ap->series[3].y[25])); /* the gap stays a gap */
+  /* Near-singular frames are gaps in the moments, not in the angles. */
+  AD_CHECK(isfinite(ap->series[3].y[82]));
+  const AdPlot *mp = ad_plot_view_get_plot(moments);
+  AD_CHECK(isnan(mp->series[3].y[82]) && isnan(mp->series[0].y[80]));
+  AD_CHECK(isfinite(mp->series[3].y[79]) && isfinite(mp->series[3].y[85]));
 
   /* The peak table: the closed-form peaks of what was stored. */
   GtkWidget *peaks = table_named(screen, _("Peak values"));

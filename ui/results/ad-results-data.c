@@ -192,6 +192,13 @@ AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnaly
     if (!s)
       continue;
     g_autofree double *y = scaled(s, q[i].series_scale);
+    /* Frames that eq. 30 flagged near-singular are not plotted as torques
+     * (DESIGN §3): they are gaps, like excluded frames. */
+    const AdSeries *ns = ad_results_series(r, "near_singular");
+    if (ns && (k == AD_ARM_PLOT_MOMENTS || k == AD_ARM_PLOT_TORQUES))
+      for (gsize j = 0; j < s->n_samples && j < ns->n_samples; j++)
+        if (ns->samples[j] >= 0.5)
+          y[j] = NAN;
     AdColor color;
     AdLineStyle style;
     ad_arm_plot_style(i, &color, &style);
