@@ -2,6 +2,6 @@
 # (suite 'render').
 test_render = executable('test-render', 'test-render.c',
   include_directories: test_inc,
-  dependencies: [render_dep, dependency('fontconfig')],
+  dependencies: [render_dep],
   install: false)
 test('render', test_render, env: test_env, suite: 'render', timeout: 60)

@@ -12,8 +12,6 @@
 #include "ad_test.h"
 
 #include <cairo.h>
-#include <fontconfig/fontconfig.h>
-#include <pango/pangocairo.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -499,7 +497,7 @@ static void test_palette(void)
   }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_ticks);
   AD_TEST_RUN(test_palette);
@@ -510,10 +508,11 @@ int main(void)
   AD_TEST_RUN(test_workspace);
   AD_TEST_RUN(test_bars);
   AD_TEST_RUN(test_files);
-  /* Drop pango's and cairo's font caches, so that valgrind sees only
-   * what the renderer itself might leak. */
-  pango_cairo_font_map_set_default(NULL);
-  cairo_debug_reset_static_data();
-  FcFini();
+  /* With --release-fonts (for valgrind) pango's, cairo's and fontconfig's
+   * font caches are dropped, so that only what the renderer itself might
+   * leak is left; not by default, as cairo asserts when it still holds a
+   * font at that point. */
+  if (argc > 1 && strcmp(argv[1], "--release-fonts") == 0)
+    ad_render_release_fonts();
   return ad_test_finish();
 }

@@ -321,6 +321,22 @@ static void test_results(void)
   AD_CHECK(ad_plot_view_get_series_visible(moments, 2));
   click(GTK_WIDGET(moments), ex, ey);
   AD_CHECK(ad_plot_view_get_series_visible(moments, 3));
+  /* By keyboard: 4 toggles the fourth series; → moves the cursor a frame. */
+  gtk_widget_grab_focus(GTK_WIDGET(moments));
+  GdkEvent *key = gdk_event_new(GDK_KEY_PRESS);
+  key->key.window = g_object_ref(gtk_widget_get_window(GTK_WIDGET(moments)));
+  key->key.keyval = GDK_KEY_4;
+  gdk_event_set_device(key, gdk_seat_get_keyboard(gdk_display_get_default_seat(
+                                gtk_widget_get_display(GTK_WIDGET(moments)))));
+  gtk_widget_event(GTK_WIDGET(moments), key);
+  AD_CHECK(!ad_plot_view_get_series_visible(moments, 3));
+  gtk_widget_event(GTK_WIDGET(moments), key);
+  AD_CHECK(ad_plot_view_get_series_visible(moments, 3));
+  ad_plot_view_set_cursor_time(moments, 1.0);
+  key->key.keyval = GDK_KEY_Right;
+  gtk_widget_event(GTK_WIDGET(moments), key);
+  AD_CHECK_ABS(ad_plot_view_get_cursor_time(moments), 1.0 + 1 / RATE, 1e-9);
+  gdk_event_free(key);
 
   /* A click in a plot at 1.5 s sets the cursor of the screen and every plot. */
   double x = ad_plot_layout_x_of(l, 1.5), y = l->area_y + l->area_h / 2;

@@ -284,7 +284,8 @@ typedef void (*AdRenderFunc)(cairo_t *cr, double w, double h, const void *data);
 typedef enum {
   AD_RENDER_OK = 0,
   AD_RENDER_ERR_FORMAT, /* the file name ends in none of .png .pdf .svg */
-  AD_RENDER_ERR_CAIRO,  /* cairo could not create or write the file */
+  AD_RENDER_ERR_CAIRO,  /* the file cannot be created (msg: the system's reason) or
+                         * cairo could not draw or write it */
 } AdRenderStatus;
 
 /* Draws `draw` into a w × h (points for PDF/SVG, pixels for PNG, then
@@ -292,6 +293,14 @@ typedef enum {
  * msg (may be NULL, cap bytes) gets the reason. */
 AdRenderStatus ad_render_to_file(const char *path, double w, double h, double png_scale,
                                  AdRenderFunc draw, const void *data, char *msg, size_t cap);
+
+/* Frees pango's default font map, cairo's static caches and fontconfig's,
+ * so that a leak checker sees only what the program itself leaks. Call
+ * it once, at the very end of a test program run under valgrind —
+ * never while anything (GTK) may still use fonts; cairo asserts (debug
+ * builds of Debian's cairo) when a surface still holds a font, which
+ * PDF/SVG surfaces sometimes do after they are finished. */
+void ad_render_release_fonts(void);
 
 #ifdef __cplusplus
 }

@@ -6,6 +6,7 @@ cairo_pdf_dep = dependency('cairo-pdf')
 cairo_svg_dep = dependency('cairo-svg')
 cairo_png_dep = dependency('cairo-png')
 pangocairo_dep = dependency('pangocairo', version: '>= 1.50')
+fontconfig_dep = dependency('fontconfig')
 
 render_sources = files(
   'ad-plot-common.c',   # palette, line styles, nice ticks, text
@@ -19,7 +20,8 @@ render_sources = files(
 
 render_lib = static_library('armdyn-render', render_sources,
   include_directories: [config_inc, include_directories('.')],
-  dependencies: [cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep, pangocairo_dep, m_dep],
+  dependencies: [cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep, pangocairo_dep,
+                 fontconfig_dep, m_dep],
   install: false)
 
 render_dep = declare_dependency(

@@ -231,10 +231,17 @@ static gboolean on_button_release(GtkWidget *w, GdkEventButton *ev)
   return FALSE;
 }
 
-/* ←/→ move the cursor by one sample of the first series, Shift by ten. */
+/* ←/→ move the cursor by one sample of the first series, Shift by ten;
+ * 1…9 toggle the first nine series (the legend's clicks, by keyboard). */
 static gboolean on_key_press(GtkWidget *w, GdkEventKey *ev)
 {
   AdPlotView *self = AD_PLOT_VIEW(w);
+  if (ev->keyval >= GDK_KEY_1 && ev->keyval <= GDK_KEY_9 && !self->workspace) {
+    guint i = ev->keyval - GDK_KEY_1;
+    if (i < self->series->len)
+      ad_plot_view_set_series_visible(self, i, !ad_plot_view_get_series_visible(self, i));
+    return i < self->series->len;
+  }
   int dir = ev->keyval == GDK_KEY_Left ? -1 : ev->keyval == GDK_KEY_Right ? 1 : 0;
   if (!dir || self->series->len == 0)
     return FALSE;

@@ -2,7 +2,8 @@
  * whose draw handler only calls the GTK-free renderer (ui/render,
  * ad_plot_render / ad_workspace_render). It owns copies of the data it
  * shows; a click on a legend entry toggles that series; a click or a drag
- * in the plot area moves the time cursor ("cursor-time", s; AD_NO_CURSOR for
+ * in the plot area moves the time cursor (←/→ by keyboard; keys 1…9 toggle
+ * the series) ("cursor-time", s; AD_NO_CURSOR for
  * none),
  * which other views and the digitiser can bind to.
  */
