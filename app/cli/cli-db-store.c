@@ -131,8 +131,9 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
   /* report: the clinical moments (joint_moments.h, the series names of
    * ui/render/ad-arm-plots.c) with their peaks, the frames eq. 30 flagged,
-   * and the subject model (then the shoulder centre in the lab frame), so that the report can give % of norm and
-   * evaluate car controls from the store alone. */
+   * the effective smoothing cut-off and the subject model (then the
+   * shoulder centre in the lab frame), so that the report can give % of
+   * norm and evaluate car controls from the store alone. */
   static const char *const moments[7] = {
     "shoulder_flexion_moment", "shoulder_abduction_moment", "shoulder_int_rotation_moment",
     "elbow_flexion_moment", "elbow_pronation_moment", "wrist_flexion_moment",
@@ -159,6 +160,9 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
     v[i] = a->near_singular[i] ? 1.0 : 0.0;
   ad_analysis_record_add_series(r, "near_singular", "1", t0, rate, v, n);
   GString *model = g_string_new(r->parameters);
+  if (a->kin && isfinite(a->kin->cutoff_min_hz) && isfinite(a->kin->cutoff_max_hz))
+    g_string_append_printf(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
+                           a->kin->cutoff_max_hz);
   g_string_append(model, "model=");
   for (int b = 0; b < 3; b++) {
     const AdBodyParams *bp = &a->model.body[b];

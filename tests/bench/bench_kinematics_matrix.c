@@ -17,7 +17,9 @@
  * Printed per noise model: worst and median per component and path, how
  * often and by how much the default loses to raw and to the better of the
  * other two, and the DESIGN §6 check at 0.5 px on the worst motion.
- * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]. */
+ * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]; with
+ * MATRIX_LIST=1 it lists on stderr every condition-component where the
+ * default is more than 1.5 × raw. */
 #include "armdyn/analysis.h"
 #include "motion_lab.h"
 
@@ -96,7 +98,7 @@ int main(int argc, char **argv)
   printf("# kinematics accuracy matrix: torque RMS error, %% of the true range\n");
   for (int ni = 0; ni < 5; ni++) {
     size_t nc = 0;
-    int lose_raw = 0, lose_best = 0, comps = 0;
+    int lose_raw = 0, lose_best = 0, comps = 0, lose_as_j[7] = {0};
     double worst_ratio_raw = 0.0, worst_ratio_best = 0.0;
     for (int mi = 0; mi < nmot; mi++) {
       int k = quick ? quick_mot[mi] : mi;
@@ -143,10 +145,15 @@ int main(int argc, char **argv)
             comps++;
             lose_raw += rr > 1.1;
             lose_best += rb > 1.1;
+            lose_as_j[j] += pct[0][j] > 1.1 * pct[2][j];
             worst_ratio_raw = fmax(worst_ratio_raw, rr);
             worst_ratio_best = fmax(worst_ratio_best, rb);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
             cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
+            if (rr > 1.5 && getenv("MATRIX_LIST"))
+              fprintf(stderr, "%s %.1f: %s r=%.0f mm %.0f s %s default %.2f raw %.2f (x%.2f)\n",
+                      ni < 3 ? "px" : "mm", noise[ni], name, radii[ri] * 1e3, lengths[li],
+                      tnames[j], pct[0][j], pct[1][j], rr);
             if (ni == 0 && pct[0][j] > worst_design[j]) {
               worst_design[j] = pct[0][j];
               worst_design_motion[j] = name;
@@ -183,6 +190,10 @@ int main(int argc, char **argv)
     printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
            "of raw and angle smoothing on %d (worst ratio %.2f)\n",
            lose_raw, comps, worst_ratio_raw, lose_best, worst_ratio_best);
+    printf("default > 1.1 x angle smoothing, per component:");
+    for (int j = 0; j < 7; j++)
+      printf(" %s %d", tnames[j], lose_as_j[j]);
+    printf(" (of %zu)\n", nc);
     printf("\nworst of the default per motion and length:\n\n| motion | length |");
     for (int j = 0; j < 7; j++)
       printf(" %s |", tnames[j]);

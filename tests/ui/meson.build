@@ -87,6 +87,19 @@ if system_python.found()
     timeout: 120)
 endif
 
+# report: the Report step in the window — preview, recommendations saved as
+# typed, GtkPrintOperation exported to a PDF, Export PDF… recorded.
+test_report_screen = executable('test-report-screen', 'test-report-screen.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('report-screen', test_report_screen,
+  args: [armdyn_cli],
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)
+
 # results: the Results screen on a store filled by the test, in English
 # and in Italian (screenshots results.png, results-it.png)
 test_results = executable('test-results', 'test-results.c',

@@ -90,6 +90,12 @@ static void load_logo(AdReportDoc *doc, const char *path)
 
 static gchar *iso_utc(gint64 unix_s)
 {
+  /* Reproducible builds' convention: SOURCE_DATE_EPOCH stands for now. */
+  const char *epoch = g_getenv("SOURCE_DATE_EPOCH");
+  char *end = NULL;
+  gint64 e = epoch && *epoch ? g_ascii_strtoll(epoch, &end, 10) : -1;
+  if (unix_s < 0 && end && !*end && e >= 0)
+    unix_s = e;
   g_autoptr(GDateTime) t = unix_s >= 0 ? g_date_time_new_from_unix_utc(unix_s)
                                        : g_date_time_new_now_utc();
   return g_date_time_format(t, "%Y-%m-%dT%H:%M:%SZ");
@@ -138,7 +144,7 @@ static void make_texts(AdReportDoc *doc, const AdReportOptions *opt)
     doc->record_line = g_strdup_printf(_("Record number %s"), code);
   }
   /* Translators: %s is the session's date, in the page header */
-  doc->session_line = g_strdup_printf(_("Session of %s"), date);
+  doc->session_line = g_strdup_printf(C_("report", "Session of %s"), date);
   g_autofree gchar *engines = analyses_line(m);
   g_autofree gchar *engines_esc = g_markup_escape_text(engines, -1);
   /* Translators: the page footer: ArmDyn's version, then the engine
@@ -244,17 +250,22 @@ static void draw_header(AdReportDoc *doc, cairo_t *cr, guint page, guint n_pages
   double half = (right - MARGIN_X) * 0.5;
   double y = HEADER_TOP;
   ad_flow_set_accent(cr);
-  if (doc->workshop)
-    y = show(cr, text(doc, "DejaVu Sans Bold 10.5", doc->workshop, right - half - x, 0), x, y);
+  if (doc->workshop) {
+    PangoLayout *l = text(doc, "DejaVu Sans Bold 10.5", doc->workshop, right - half - x, 0);
+    pango_layout_set_height(l, -2); /* at most two lines */
+    pango_layout_set_ellipsize(l, PANGO_ELLIPSIZE_END);
+    y = show(cr, l, x, y);
+  }
   else
-    y = show(cr, text(doc, "DejaVu Sans Bold 10.5", _("Arm function report"), right - half - x,
+    y = show(cr, text(doc, "DejaVu Sans Bold 10.5", C_("report", "Arm function report"), right - half - x,
                       0),
              x, y);
   if (doc->address) {
     ad_flow_set_muted(cr);
     y += 1.5;
     PangoLayout *l = text(doc, "DejaVu Sans 7.6", doc->address, right - half - x, 0);
-    pango_layout_set_height(l, -4); /* at most 4 lines */
+    /* What fits above the rule; the rest is ellipsized. */
+    pango_layout_set_height(l, (int)((HEADER_RULE - 4 - y) * PANGO_SCALE));
     pango_layout_set_ellipsize(l, PANGO_ELLIPSIZE_END);
     show(cr, l, x, y);
   }
@@ -328,9 +339,18 @@ GBytes *ad_report_doc_pdf_bytes(AdReportDoc *doc, GError **error)
   if (doc->author)
     cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_AUTHOR, doc->author);
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, "ArmDyn " PACKAGE_VERSION);
-  cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, _("Arm function report"));
+  cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, C_("report", "Arm function report"));
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, doc->printed_iso);
   cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_MOD_DATE, doc->printed_iso);
+  /* The outline (bookmarks): one entry per section, at its heading. */
+  const char *title;
+  guint page;
+  double y;
+  for (guint i = 0; ad_flow_section(doc->flow, i, &title, &page, &y); i++) {
+    g_autofree gchar *dest = g_strdup_printf("page=%u pos=[%.0f %.0f]", page + 1, MARGIN_X,
+                                             BODY_TOP + y);
+    cairo_pdf_surface_add_outline(s, CAIRO_PDF_OUTLINE_ROOT, title, dest, 0);
+  }
   cairo_t *cr = cairo_create(s);
   guint n = ad_report_doc_n_pages(doc);
   for (guint p = 0; p < n; p++) {

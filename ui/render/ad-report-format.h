@@ -31,6 +31,16 @@ gchar *ad_report_escape(const char *text);
 /* A store unit as printed: "N.m" → "N·m"; others unchanged. Static. */
 const char *ad_report_unit(const char *unit);
 
+/* A stored peak's value as the report prints it, with its unit: N·m with
+ * one decimal, m/s with two, s with two, % whole, m³ as whole cm³, m as
+ * cm with one decimal, counts ("… peaks", unit "1") whole, other
+ * dimensionless values with two decimals. */
+gchar *ad_report_peak_value(const AdPeak *p);
+
+/* The store's name of a peak without "peak " and with a metrics' "X
+ * moment" as "X_moment" (the series' name). g_free. */
+gchar *ad_report_peak_key(const char *name);
+
 /* People's names of the store's series and peaks ("T12y1", "peak T12y1",
  * "hand_speed", "shoulder_flexion"…), translated; NULL when unknown.
  * Static strings. */

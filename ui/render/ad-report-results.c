@@ -1,7 +1,8 @@
-/* ad-report-results.c — §3 and §4 of the report: per trial the joint angle
+/* ad-report-results.c — §3 of the report: per trial the joint angle
  * ranges, the plots of the joint moments, the hand speed and the
  * workspace (drawn by the one plot renderer, ad-plot.h, as vectors), the
- * peak table with % of norm; then the car controls.
+ * peak table with % of norm, the reach figures and the torque components.
+ * The car controls (§4) are in ad-report-controls.c.
  */
 #include "config.h"
 
@@ -67,8 +68,8 @@ static SeriesFigure *series_figure_new(int n_panels)
     sf->plot[i].font_family = PLOT_FONT;
     sf->plot[i].font_size = PLOT_FONT_SIZE;
     sf->plot[i].line_width = 1.1;
-    sf->plot[i].x_label = _("Time (s)");
-    sf->plot[i].empty_text = _("no data");
+    sf->plot[i].x_label = C_("report", "Time (s)");
+    sf->plot[i].empty_text = C_("report", "no data");
   }
   return sf;
 }
@@ -103,28 +104,74 @@ static const AdSeries *moment_series(const AdAnalysisRecord *a, int k)
   return (size_t)k < n ? ad_report_find_series(a, q[k].series) : NULL;
 }
 
-static void moments_figure(AdFlow *f, const AdReportTrial *t)
+/* The normative band (mean ± SD, in the direction of the trial's peak)
+ * of clinical moment k, added to panel i; FALSE when there is no norm. */
+static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
+                              const AdReportTrial *t, int k, const AdSeries *s, const char *label)
+{
+  double peak = 0;
+  for (gsize j = 0; s && j < s->n_samples; j++)
+    if (isfinite(s->samples[j]) && fabs(s->samples[j]) > fabs(peak))
+      peak = s->samples[j];
+  if (peak == 0)
+    return FALSE;
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  g_autofree gchar *name = g_strdup_printf("peak %s", q[k].series);
+  AdReportNorm norm;
+  ad_report_norm_for_peak(&norm, name, peak,  m->patient->sex,
+                          ad_report_age_years(m->patient->birth_date, m->session->date));
+  AdPlot *p = &sf->plot[i];
+  if (!norm.found || p->n_ranges >= 8)
+    return FALSE;
+  /* Without a published SD the mean alone is drawn, as a thin band. */
+  gboolean has_sd = isfinite(norm.sd_Nm) && norm.sd_Nm > 0;
+  double sd = has_sd ? norm.sd_Nm : 0.015 * norm.mean_Nm, sign = peak < 0 ? -1 : 1;
+  AdPlotRange *r = &sf->range[i][p->n_ranges];
+  r->y_lo = sign * norm.mean_Nm - sd;
+  r->y_hi = sign * norm.mean_Nm + sd;
+  r->label = keep(sf, has_sd
+                          /* Translators: the legend of a normative band on a plot: the moment */
+                          ? g_strdup_printf(_("norm: %s"), label)
+                          /* Translators: the legend of a norm's mean (no SD) on a plot */
+                          : g_strdup_printf(_("norm (mean): %s"), label));
+  r->color = sf->series[i][p->n_series - 1].color;
+  p->ranges = sf->range[i];
+  p->n_ranges++;
+  return TRUE;
+}
+
+static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
 {
   static const char *const torques[] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                         "T21x2", "T32y2", "T32z2"};
-  const char *clinical[] = {_("Flexion"),       _("Abduction"),      _("Internal rotation"),
-                            _("Elbow flexion"), _("Pronation"),      _("Wrist flexion"),
-                            _("Radial deviation")};
+  const char *clinical[] = {C_("report", "Flexion"),       C_("report", "Abduction"),      C_("report", "Internal rotation"),
+                            C_("report", "Elbow flexion"), C_("report", "Pronation"),      C_("report", "Wrist flexion"),
+                            C_("report", "Radial deviation")};
   gboolean have_clinical = FALSE;
   for (int k = 0; k < 7; k++)
     have_clinical |= moment_series(t->analysis, k) != NULL;
   SeriesFigure *sf = series_figure_new(2);
-  sf->plot[0].title = _("Shoulder");
-  sf->plot[1].title = _("Elbow, forearm and wrist");
+  sf->plot[0].title = C_("report", "Shoulder");
+  sf->plot[1].title = C_("report", "Elbow, forearm and wrist");
   for (int i = 0; i < 2; i++)
-    sf->plot[i].y_label = _("Moment (N·m)");
+    sf->plot[i].y_label = C_("report", "Moment (N·m)");
+  gboolean bands = FALSE;
   for (int k = 0; k < 7; k++) {
     const AdSeries *s = have_clinical ? moment_series(t->analysis, k)
                                       : ad_report_find_series(t->analysis, torques[k]);
     add_series(sf, k < 3 ? 0 : 1, s, 1.0, have_clinical ? clinical[k] : torques[k]);
+    if (have_clinical && s)
+      bands |= add_norm_band(sf, k < 3 ? 0 : 1, m, t, k, s, clinical[k]);
   }
-  ad_flow_text(f, AD_FLOW_H2, have_clinical ? _("Joint moments") : _("Joint torques"));
-  ad_flow_figure(f, 178, draw_series_figure, sf, series_figure_free);
+  ad_flow_text(f, AD_FLOW_H2, have_clinical ? C_("report", "Joint moments") : C_("report", "Joint torques"));
+  ad_flow_figure(f, 190, draw_series_figure, sf, series_figure_free);
+  if (bands)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("Shaded: the normative maximal isometric moment (mean ± SD, or the mean "
+                   "alone where the source gives no SD) of people of the patient's sex and age, "
+                   "in the direction of the trial's peak, where a norm exists (see the peak "
+                   "table for its source)."));
   if (!have_clinical)
     ad_flow_text(f, AD_FLOW_SMALL,
                  _("The seven torque components of the arm model (eq. 27), each about its "
@@ -138,9 +185,9 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t)
   if (!s)
     return;
   SeriesFigure *sf = series_figure_new(1);
-  sf->plot[0].y_label = _("Speed (m/s)");
+  sf->plot[0].y_label = C_("report", "Speed (m/s)");
   sf->plot[0].legend = false;
-  add_series(sf, 0, s, 1.0, _("Hand speed"));
+  add_series(sf, 0, s, 1.0, C_("report", "Hand speed"));
   double best = NAN, at = NAN;
   for (gsize i = 0; i < s->n_samples; i++)
     if (isfinite(s->samples[i]) && !(s->samples[i] <= best)) {
@@ -156,7 +203,7 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t)
     sf->plot[0].phases = sf->phase[0].label ? sf->phase : NULL;
     sf->plot[0].n_phases = 1;
   }
-  ad_flow_text(f, AD_FLOW_H2, _("Hand speed"));
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Hand speed"));
   ad_flow_figure(f, 112, draw_series_figure, sf, series_figure_free);
 }
 
@@ -198,7 +245,7 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
     for (int k = 0; k < 3; k++)
       wf->xyz[3 * i + (gsize)k] = 100.0 * (axis[k]->samples[i] - shoulder[k]);
   wf->ws = ad_workspace_default();
-  wf->path.label = _("Hand path");
+  wf->path.label = C_("report", "Hand path");
   wf->path.n = n;
   wf->path.xyz_cm = wf->xyz;
   wf->path.color = AD_COLOR_BLUE;
@@ -206,17 +253,17 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
   wf->ws.n_paths = 1;
   wf->ws.hull_xyz_cm = wf->xyz;
   wf->ws.n_hull = n;
-  wf->ws.hull_label = _("outline of the reach");
-  wf->ws.plane_titles[AD_PLANE_SAGITTAL] = _("Side view (sagittal)");
-  wf->ws.plane_titles[AD_PLANE_FRONTAL] = _("Front view (frontal)");
-  wf->ws.plane_titles[AD_PLANE_TRANSVERSE] = _("Top view (transverse)");
-  wf->ws.axis_labels[0] = _("X forward (cm)");
-  wf->ws.axis_labels[1] = _("Y left (cm)");
-  wf->ws.axis_labels[2] = _("Z up (cm)");
+  wf->ws.hull_label = C_("report", "outline of the reach");
+  wf->ws.plane_titles[AD_PLANE_SAGITTAL] = C_("report", "Side view (sagittal)");
+  wf->ws.plane_titles[AD_PLANE_FRONTAL] = C_("report", "Front view (frontal)");
+  wf->ws.plane_titles[AD_PLANE_TRANSVERSE] = C_("report", "Top view (transverse)");
+  wf->ws.axis_labels[0] = C_("report", "X forward (cm)");
+  wf->ws.axis_labels[1] = C_("report", "Y left (cm)");
+  wf->ws.axis_labels[2] = C_("report", "Z up (cm)");
   wf->ws.font_family = PLOT_FONT;
   wf->ws.font_size = PLOT_FONT_SIZE;
-  wf->ws.empty_text = _("no data");
-  ad_flow_text(f, AD_FLOW_H2, _("Workspace of the hand"));
+  wf->ws.empty_text = C_("report", "no data");
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Workspace of the hand"));
   ad_flow_figure(f, 168, draw_workspace, wf, workspace_figure_free);
   ad_flow_text(f, AD_FLOW_SMALL,
                relative ? _("The hand's path seen from the side, the front and above, in "
@@ -240,7 +287,7 @@ static void angles_table(AdFlow *f, const AdReportTrial *t)
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT};
   AdFlowTable *tb = ad_flow_table_new(4, w, a);
-  const char *head[] = {_("Joint angle"), _("Smallest (°)"), _("Largest (°)"), _("Range (°)")};
+  const char *head[] = {C_("report", "Joint angle"), C_("report", "Smallest (°)"), C_("report", "Largest (°)"), C_("report", "Range (°)")};
   ad_flow_table_header(tb, head);
   for (size_t k = 0; k < G_N_ELEMENTS(names); k++) {
     const AdSeries *s = ad_report_find_series(t->analysis, names[k]);
@@ -256,8 +303,43 @@ static void angles_table(AdFlow *f, const AdReportTrial *t)
     g_autofree gchar *r = ad_report_number(hi - lo, 1);
     ad_report_row(tb, ad_report_quantity_label(names[k]), l, h, r, NULL);
   }
-  ad_flow_text(f, AD_FLOW_H2, _("Joint angles reached"));
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Joint angles reached"));
   ad_flow_table(f, tb);
+}
+
+/* The stored "% of norm" row of a moment's peak, NAN when none. */
+static double stored_percent(const AdAnalysisRecord *a, const char *peak_name)
+{
+  g_autofree gchar *want = g_strdup_printf("%s, %% of norm", peak_name);
+  for (guint i = 0; i < a->peaks->len; i++) {
+    const AdPeak *p = &g_array_index(a->peaks, AdPeak, i);
+    if (g_strcmp0(p->name, want) == 0)
+      return p->value;
+  }
+  return NAN;
+}
+
+/* Peaks in the order of the arm: moments by joint, then the hand speed,
+ * then every other peak of the analysis, each once. */
+static GArray *peak_order(const AdAnalysisRecord *a)
+{
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  GArray *order = g_array_new(FALSE, FALSE, sizeof(guint));
+  gboolean *used = g_new0(gboolean, a->peaks->len + 1);
+  for (size_t k = 0; k <= nq; k++) {
+    const char *want = k < nq ? q[k].series : "hand speed";
+    for (guint i = 0; i < a->peaks->len; i++) {
+      g_autofree gchar *key = ad_report_peak_key(g_array_index(a->peaks, AdPeak, i).name);
+      if (!used[i] && strcmp(key, want) == 0)
+        g_array_append_val(order, i), used[i] = TRUE;
+    }
+  }
+  for (guint i = 0; i < a->peaks->len; i++)
+    if (!used[i])
+      g_array_append_val(order, i);
+  g_free(used);
+  return order;
 }
 
 static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
@@ -266,50 +348,51 @@ static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
   static const double wt[] = {3.3, 1.0, 0.8, 2.05};
+  static const double wr[] = {3.3, 1.0, 2.85};
   AdFlowTable *tb = ad_flow_table_new(5, w, a);
   AdFlowTable *tt = ad_flow_table_new(4, wt, a);
-  const char *head[] = {_("Peak"), _("Value"), _("At (s)"), _("% of norm"), _("Norm and source")};
-  const char *head_t[] = {_("Torque component"), _("Peak"), _("At (s)"), ""};
+  AdFlowTable *tr = ad_flow_table_new(3, wr, a);
+  const char *head[] = {C_("report", "Peak"), C_("report", "Value"), C_("report", "At (s)"),
+                        /* xgettext:no-c-format */
+                        _("% of norm"), C_("report", "Norm and source")};
+  const char *head_t[] = {C_("report", "Torque component"), C_("report", "Peak"),
+                          C_("report", "At (s)"), ""};
+  const char *head_r[] = {C_("report", "Reach and workspace"), C_("report", "Value"), ""};
   ad_flow_table_header(tb, head);
   ad_flow_table_header(tt, head_t);
+  ad_flow_table_header(tr, head_r);
   int age = ad_report_age_years(m->patient->birth_date, m->session->date);
-  guint n_torques = 0;
+  guint n_torques = 0, n_reach = 0;
   g_autoptr(GPtrArray) sources = g_ptr_array_new_with_free_func(g_free);
-  /* Rows in the order of the arm (moments by joint, then speed), then any
-   * other peak the analysis holds, each once. */
-  size_t nq;
-  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
-  GArray *order = g_array_new(FALSE, FALSE, sizeof(guint));
-  for (size_t k = 0; k <= nq; k++) {
-    g_autofree gchar *want = g_strdup_printf("peak %s", k < nq ? q[k].series : "hand speed");
-    for (guint i = 0; i < t->analysis->peaks->len; i++)
-      if (g_strcmp0(g_array_index(t->analysis->peaks, AdPeak, i).name, want) == 0)
-        g_array_append_val(order, i);
-  }
-  for (guint i = 0; i < t->analysis->peaks->len; i++) {
-    gboolean seen = FALSE;
-    for (guint j = 0; j < order->len && !seen; j++)
-      seen = g_array_index(order, guint, j) == i;
-    if (!seen)
-      g_array_append_val(order, i);
-  }
+  GArray *order = peak_order(t->analysis);
   for (guint r = 0; r < order->len; r++) {
     const AdPeak *p = &g_array_index(t->analysis->peaks, AdPeak, g_array_index(order, guint, r));
+    if (g_str_has_suffix(p->name, "% of norm"))
+      continue; /* shown beside its moment */
     const char *label = ad_report_quantity_label(p->name);
     g_autofree gchar *name = g_markup_escape_text(label ? label : p->name, -1);
-    int dec = g_strcmp0(p->unit, "m/s") == 0 ? 2 : 1;
-    g_autofree gchar *vn = ad_report_number(p->value, dec);
-    g_autofree gchar *value = g_strdup_printf("<b>%s</b> %s", vn, ad_report_unit(p->unit));
+    g_autofree gchar *vn = ad_report_peak_value(p);
+    g_autofree gchar *value = g_strdup_printf("<b>%s</b>", vn);
     g_autofree gchar *at = ad_report_number(p->at_s, 2);
-    if (g_str_has_prefix(p->name, "peak T") && strlen(p->name) == 10) {
+    g_autofree gchar *key = ad_report_peak_key(p->name);
+    if (key[0] == 'T' && strlen(key) == 5) {
       ad_report_row(tt, name, value, at, "", NULL);
       n_torques++;
       continue;
     }
+    if (!g_str_has_prefix(p->name, "peak ")) {
+      ad_report_row(tr, name, value, "", NULL);
+      n_reach++;
+      continue;
+    }
     AdReportNorm norm;
     ad_report_norm_for_peak(&norm, p->name, p->value, m->patient->sex, age);
-    g_autofree gchar *pct_n = ad_report_number(norm.percent, 0);
-    g_autofree gchar *pct = norm.found ? g_strdup_printf("<b>%s %%</b>", pct_n) : g_strdup("—");
+    double pct = stored_percent(t->analysis, p->name);
+    if (!isfinite(pct))
+      pct = norm.percent;
+    g_autofree gchar *pct_n = ad_report_number(pct, 0);
+    g_autofree gchar *pct_s = isfinite(pct) ? g_strdup_printf("<b>%s %%</b>", pct_n)
+                                            : g_strdup("—");
     g_autofree gchar *mean = ad_report_number(norm.mean_Nm, 1);
     guint ref = 0;
     for (guint k = 0; norm.found && k < sources->len && !ref; k++)
@@ -322,12 +405,13 @@ static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *
     /* Translators: the norm in N·m, then the number of its source below the table */
     g_autofree gchar *source = norm.found ? g_strdup_printf(_("%s N·m [%u]"), mean, ref)
                                           : g_strdup_printf("<i>%s</i>", norm.reason);
-    ad_report_row(tb, name, value, at, pct, source, NULL);
+    ad_report_row(tb, name, value, at, pct_s, source, NULL);
   }
   g_array_unref(order);
-  ad_flow_text(f, AD_FLOW_H2, _("Peak values"));
+  ad_flow_text(f, AD_FLOW_H2, C_("report", "Peak values"));
   ad_flow_table(f, tb);
   ad_flow_text(f, AD_FLOW_SMALL,
+               /* xgettext:no-c-format */
                _("% of norm: the peak against the mean maximal isometric strength of people of "
                  "the patient's sex and age (the source is named). A peak in a movement is not "
                  "a maximal effort, so it is a lower bound of the patient's strength."));
@@ -336,11 +420,14 @@ static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *
     g_autofree gchar *note = g_strdup_printf("[%u] %s", k + 1, src);
     ad_flow_text(f, AD_FLOW_SMALL, note);
   }
-  if (n_torques > 0) {
+  if (n_reach > 0)
+    ad_flow_table(f, tr);
+  else
+    ad_flow_table_free(tr);
+  if (n_torques > 0)
     ad_flow_table(f, tt);
-  } else {
+  else
     ad_flow_table_free(tt);
-  }
 }
 
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n)
@@ -363,110 +450,8 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
       (long long)t->trial->id, t->frames, rate, secs, when, engine);
   ad_flow_text(f, AD_FLOW_BODY, line);
   angles_table(f, t);
-  moments_figure(f, t);
+  moments_figure(f, m, t);
   speed_figure(f, t);
   workspace_figure(f, t);
   peaks_table(f, m, t);
-}
-
-/* The verdict word of a control and a sentence for people. */
-static const char *control_verdict(const AdReportControl *c)
-{
-  if (!c->reachable)
-    return _("out of reach");
-  if (c->failed || c->limiting < 0)
-    return _("within reach");
-  return c->ratio <= 1.0 ? _("can be used") : _("too heavy");
-}
-
-static gchar *control_sentence(const AdReportControl *c)
-{
-  g_autofree gchar *label = g_markup_escape_text(c->label, -1);
-  g_autofree gchar *margin = ad_report_number(fabs(c->margin_mm), 0);
-  if (!c->reachable)
-    return isfinite(c->margin_mm)
-               /* Translators: control, distance in mm */
-               ? g_strdup_printf(_("<b>%s</b> is out of reach: %s mm beyond the furthest the hand "
-                                   "went. Bring the control closer, move the seat, or choose an "
-                                   "aid that comes to the hand."),
-                                 label, margin)
-               : g_strdup_printf(_("<b>%s</b> could not be checked for reach: the hand path has "
-                                   "too few points."),
-                                 label);
-  if (c->failed || c->limiting < 0)
-    return g_strdup_printf(_("<b>%s</b> is within reach (%s mm inside the workspace); its "
-                             "demand could not be worked out."),
-                           label, margin);
-  g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
-  g_autofree gchar *cap = ad_report_number(c->capacity_Nm, 1);
-  const char *joint = ad_report_moment_label(c->limiting);
-  if (!isfinite(c->ratio))
-    return g_strdup_printf(_("<b>%s</b> is within reach, but it needs %s N·m of %s, a moment "
-                             "the patient did not produce in the trials: test it in the car "
-                             "before deciding."),
-                           label, demand, joint);
-  g_autofree gchar *pct = ad_report_number(100.0 * c->ratio, 0);
-  if (c->ratio <= 1.0)
-    /* Translators: control, moment N·m, joint moment name, percent, capacity N·m */
-    return g_strdup_printf(_("<b>%s</b> can be used: it is within reach and needs %s N·m of %s, "
-                             "%s %% of the %s N·m the patient produced."),
-                           label, demand, joint, pct, cap);
-  return g_strdup_printf(_("<b>%s</b> is within reach but too heavy: it needs %s N·m of %s, "
-                           "%s %% of the %s N·m the patient produced. Consider a lighter control "
-                           "or an aid."),
-                         label, demand, joint, pct, cap);
-}
-
-void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
-{
-  ad_flow_text(f, AD_FLOW_H1, _("4  Car controls"));
-  g_autofree gchar *library = NULL;
-  const char *why = NULL;
-  g_autoptr(GPtrArray) controls = ad_report_controls_evaluate(m, &library, &why);
-  if (!controls) {
-    /* Translators: %s says why */
-    g_autofree gchar *s = g_strdup_printf(_("The car controls could not be checked: %s."), why);
-    ad_flow_text(f, AD_FLOW_NOTE, s);
-    return;
-  }
-  g_autofree gchar *lib = g_markup_escape_text(library, -1);
-  g_autofree gchar *intro = g_strdup_printf(
-      /* Translators: %s is the file of the control library */
-      _("Each control of the library %s is checked against this arm: is it inside the space the "
-        "hand reached (margin in mm, negative outside), and what joint moment is needed to hold "
-        "the hand there and work it, against the largest moment the patient produced in that "
-        "direction (demand / capacity; above 100 %% the control is too heavy)."),
-      lib);
-  ad_flow_text(f, AD_FLOW_BODY, intro);
-  static const double w[] = {2.3, 0.8, 1.4, 0.9, 0.9, 1.0};
-  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT,
-                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
-  AdFlowTable *tb = ad_flow_table_new(6, w, a);
-  const char *head[] = {_("Control"),          _("Margin (mm)"), _("Limiting joint"),
-                        _("Demand (N·m)"),     _("Demand / capacity"), _("Verdict")};
-  ad_flow_table_header(tb, head);
-  for (guint i = 0; i < controls->len; i++) {
-    const AdReportControl *c = controls->pdata[i];
-    g_autofree gchar *label = g_markup_escape_text(c->label, -1);
-    g_autofree gchar *margin = ad_report_number(c->margin_mm, 0);
-    g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
-    g_autofree gchar *pct_n = ad_report_number(100.0 * c->ratio, 0);
-    g_autofree gchar *ratio = isfinite(c->ratio) && c->ratio > 9.99 ? g_strdup("> 999 %")
-                              : isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
-                              : c->limiting >= 0 ? g_strdup("∞")
-                                                 : g_strdup("—");
-    g_autofree gchar *verdict = g_strdup_printf("<b>%s</b>", control_verdict(c));
-    ad_report_row(tb, label, margin, c->limiting >= 0 ? ad_report_moment_label(c->limiting) : "—",
-                  demand, ratio, verdict, NULL);
-  }
-  ad_flow_table(f, tb);
-  for (guint i = 0; i < controls->len; i++) {
-    g_autofree gchar *line = control_sentence(controls->pdata[i]);
-    g_autofree gchar *bullet = g_strdup_printf("• %s", line);
-    ad_flow_text(f, AD_FLOW_BODY, bullet);
-  }
-  ad_flow_text(f, AD_FLOW_SMALL,
-               _("Positions of the controls are those of the library for a typical car and seat "
-                 "setting; the capacity is what the patient produced in the trials, a lower bound "
-                 "of their strength."));
 }

@@ -34,22 +34,22 @@ void ad_report_row(AdFlowTable *t, const char *first, ...)
 
 static const char *sex_label(AdSex sex)
 {
-  return sex == AD_SEX_MALE ? _("male") : _("female");
+  return sex == AD_SEX_MALE ? C_("report", "male") : C_("report", "female");
 }
 
 static const char *side_label(AdPatientSide side)
 {
   switch (side) {
   case AD_PATIENT_SIDE_LEFT:
-    return _("left");
+    return C_("report", "left");
   case AD_PATIENT_SIDE_RIGHT:
-    return _("right");
+    return C_("report", "right");
   case AD_PATIENT_SIDE_BOTH:
-    return _("both");
+    return C_("report", "both");
   case AD_PATIENT_SIDE_NONE:
-    return _("none");
+    return C_("report", "none");
   default:
-    return _("not recorded");
+    return C_("report", "not recorded");
   }
 }
 
@@ -57,7 +57,7 @@ static void patient_section(AdFlow *f, const AdReportModel *m)
 {
   const AdPatient *p = m->patient;
   const AdSession *s = m->session;
-  ad_flow_text(f, AD_FLOW_H1, _("1  Patient and session"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "1  Patient and session"));
   static const double w[] = {1.05, 1.95, 1.05, 1.95};
   AdFlowTable *t = ad_flow_table_new(4, w, NULL);
   g_autofree gchar *name = ad_report_escape(p->name);
@@ -98,13 +98,13 @@ static const char *verdict_text(AdReportVerdict v)
 {
   switch (v) {
   case AD_REPORT_VERDICT_GOOD:
-    return _("good");
+    return C_("report", "good");
   case AD_REPORT_VERDICT_ACCEPTABLE:
-    return _("acceptable");
+    return C_("report", "acceptable");
   case AD_REPORT_VERDICT_RECALIBRATE:
-    return _("recalibrate");
+    return C_("report", "recalibrate");
   default:
-    return _("not measured");
+    return C_("report", "not measured");
   }
 }
 
@@ -117,7 +117,7 @@ static gchar *percent(gint64 part, gint64 whole)
   return g_strdup_printf(_("%s %%"), n);
 }
 
-static gchar *trial_name(const AdTrial *t)
+gchar *ad_report_trial_name(const AdTrial *t)
 {
   g_autofree gchar *label = t->label && *t->label ? g_markup_escape_text(t->label, -1) : NULL;
   return label ? g_strdup_printf(_("Trial %lld: %s"), (long long)t->id, label)
@@ -131,8 +131,8 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
   AdFlowTable *t = ad_flow_table_new(6, w, a);
-  const char *head[] = {_("Camera"), _("Image"), _("Control points"),
-                        _("Reprojection RMS"), _("3D error"), _("Verdict")};
+  const char *head[] = {C_("report", "Camera"), C_("report", "Image"), C_("report", "Control points"),
+                        C_("report", "Reprojection RMS"), C_("report", "3D error"), C_("report", "Verdict")};
   ad_flow_table_header(t, head);
   for (guint i = 0; i < m->cameras->len; i++) {
     const AdReportCamera *c = m->cameras->pdata[i];
@@ -158,7 +158,7 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
     AdReportVerdict v = ad_report_calibration_verdict(k ? k->error_3d_mm : (double)NAN);
     g_autofree gchar *verdict =
         v == AD_REPORT_VERDICT_RECALIBRATE || v == AD_REPORT_VERDICT_UNKNOWN
-            ? g_strdup_printf("<b>%s</b>", k ? verdict_text(v) : _("not calibrated"))
+            ? g_strdup_printf("<b>%s</b>", k ? verdict_text(v) : C_("report", "not calibrated"))
             : g_strdup(verdict_text(v));
     ad_report_row(t, name, size, points, rms, err, verdict, NULL);
     if (!k)
@@ -187,7 +187,7 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
 static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray *warnings)
 {
   const AdReportPointCounts *c = &r->points;
-  g_autofree gchar *name = trial_name(r->trial);
+  g_autofree gchar *name = ad_report_trial_name(r->trial);
   g_autofree gchar *manual = percent(c->manual, c->expected);
   g_autofree gchar *tracked = percent(c->tracked + c->predicted, c->expected);
   g_autofree gchar *gaps = percent(c->occluded + c->missing, c->expected);
@@ -217,7 +217,7 @@ static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray 
 
 static void quality_section(AdFlow *f, const AdReportModel *m)
 {
-  ad_flow_text(f, AD_FLOW_H1, _("2  Measurement quality"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "2  Measurement quality"));
   ad_flow_text(f, AD_FLOW_BODY,
                _("The cameras were calibrated with a cube of known points. The 3D error says "
                  "how far, on average, a point measured by the cameras lies from where it "
@@ -238,8 +238,8 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT};
   AdFlowTable *t = ad_flow_table_new(6, w, a);
-  const char *head[] = {_("Trial"), _("Clicked"), _("Tracked"), _("Hidden or missing"),
-                        _("Frames not analysed"), _("Near-singular frames")};
+  const char *head[] = {C_("report", "Trial"), C_("report", "Clicked"), C_("report", "Tracked"), C_("report", "Hidden or missing"),
+                        C_("report", "Frames not analysed"), C_("report", "Near-singular frames")};
   ad_flow_table_header(t, head);
   for (guint i = 0; i < m->statics->len; i++)
     trial_quality_row(t, m->statics->pdata[i], warnings);
@@ -248,7 +248,7 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
   ad_flow_table(f, t);
   for (guint i = 0; i < m->trials->len; i++) {
     const AdReportTrial *r = m->trials->pdata[i];
-    g_autofree gchar *name = trial_name(r->trial);
+    g_autofree gchar *name = ad_report_trial_name(r->trial);
     g_autofree gchar *smoothing = g_markup_escape_text(r->smoothing, -1);
     /* Translators: trial name, the smoothing in words */
     g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);
@@ -267,101 +267,6 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
     g_string_append_printf(s, "\n• %s", (const char *)warnings->pdata[i]);
   ad_flow_text(f, AD_FLOW_WARNING, s->str);
   g_string_free(s, TRUE);
-}
-
-/* The value of peak `name` of an analysis, NAN when absent. */
-static double peak_of(const AdAnalysisRecord *a, const char *name, const char **unit)
-{
-  for (guint i = 0; i < a->peaks->len; i++) {
-    const AdPeak *p = &g_array_index(a->peaks, AdPeak, i);
-    if (g_strcmp0(p->name, name) == 0) {
-      if (unit)
-        *unit = p->unit;
-      return p->value;
-    }
-  }
-  return NAN;
-}
-
-static void comparison_section(AdFlow *f, const AdReportModel *m)
-{
-  ad_flow_text(f, AD_FLOW_H1, _("5  Comparison with earlier sessions"));
-  gboolean any = FALSE;
-  for (guint i = 0; i < m->trials->len; i++) {
-    const AdReportTrial *r = m->trials->pdata[i];
-    g_autoptr(GPtrArray) before = g_ptr_array_new();
-    for (guint k = 0; k < m->earlier->len; k++) {
-      const AdReportEarlier *e = m->earlier->pdata[k];
-      if (r->trial->label && g_utf8_collate(e->trial_label, r->trial->label) == 0)
-        g_ptr_array_add(before, (gpointer)e);
-    }
-    if (before->len == 0)
-      continue;
-    any = TRUE;
-    guint nb = MIN(before->len, 4u); /* the latest four earlier sessions */
-    guint skip = before->len - nb;
-    int nc = (int)nb + 3;
-    double w[8];
-    AdFlowAlign a[8];
-    const char *head[8];
-    g_autoptr(GPtrArray) owned = g_ptr_array_new_with_free_func(g_free);
-    w[0] = 2.6, a[0] = AD_FLOW_ALIGN_LEFT, head[0] = _("Peak");
-    for (guint k = 0; k < nb; k++) {
-      const AdReportEarlier *e = before->pdata[skip + k];
-      w[k + 1] = 1.0, a[k + 1] = AD_FLOW_ALIGN_RIGHT;
-      gchar *d = ad_report_date(e->session_date);
-      g_ptr_array_add(owned, d);
-      head[k + 1] = d;
-    }
-    w[nb + 1] = 1.0, a[nb + 1] = AD_FLOW_ALIGN_RIGHT, head[nb + 1] = _("This session");
-    w[nb + 2] = 0.9, a[nb + 2] = AD_FLOW_ALIGN_RIGHT, head[nb + 2] = _("Change");
-    g_autofree gchar *title = trial_name(r->trial);
-    ad_flow_text(f, AD_FLOW_H2, title);
-    AdFlowTable *t = ad_flow_table_new(nc, w, a);
-    ad_flow_table_header(t, head);
-    for (guint p = 0; p < r->analysis->peaks->len; p++) {
-      const AdPeak *pk = &g_array_index(r->analysis->peaks, AdPeak, p);
-      const char *label = ad_report_quantity_label(pk->name);
-      g_autofree gchar *name = label ? g_markup_escape_text(label, -1)
-                                     : g_markup_escape_text(pk->name, -1);
-      const char *cells[8];
-      g_autoptr(GPtrArray) vals = g_ptr_array_new_with_free_func(g_free);
-      int dec = g_strcmp0(pk->unit, "m/s") == 0 ? 2 : 1;
-      cells[0] = name;
-      double first = NAN;
-      for (guint k = 0; k < nb; k++) {
-        const AdReportEarlier *e = before->pdata[skip + k];
-        double v = peak_of(e->analysis, pk->name, NULL);
-        if (!isfinite(first))
-          first = v;
-        gchar *cell = ad_report_number(v, dec);
-        g_ptr_array_add(vals, cell);
-        cells[k + 1] = cell;
-      }
-      g_autofree gchar *now_n = ad_report_number(pk->value, dec);
-      g_autofree gchar *now = g_strdup_printf("<b>%s %s</b>", now_n, ad_report_unit(pk->unit));
-      cells[nb + 1] = now;
-      g_autofree gchar *change = NULL;
-      if (isfinite(first) && fabs(first) > 1e-9) {
-        double pct = 100.0 * (fabs(pk->value) - fabs(first)) / fabs(first);
-        g_autofree gchar *n = ad_report_number(pct, 0);
-        change = g_strdup_printf(pct > 0 ? "+%s %%" : "%s %%", n);
-      } else {
-        change = g_strdup("—");
-      }
-      cells[nb + 2] = change;
-      ad_flow_table_row(t, cells);
-    }
-    ad_flow_table(f, t);
-  }
-  if (any)
-    ad_flow_text(f, AD_FLOW_SMALL,
-                 _("Change: the size of this session's peak against the first session listed, "
-                   "in per cent; trials are compared when they carry the same name."));
-  else
-    ad_flow_text(f, AD_FLOW_BODY,
-                 _("There is no earlier session of this patient with a trial of the same kind "
-                   "to compare with."));
 }
 
 static void draw_signature(cairo_t *cr, double x, double y, double w, double h, gpointer data)
@@ -391,15 +296,18 @@ static void draw_signature(cairo_t *cr, double x, double y, double w, double h, 
 
 static void recommendations_section(AdFlow *f, const AdReportModel *m)
 {
-  ad_flow_text(f, AD_FLOW_H1, _("6  Recommendations"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "6  Recommendations"));
   const char *rec = m->session->recommendations;
   g_autofree gchar *trimmed = g_strstrip(g_strdup(rec ? rec : ""));
   if (!*trimmed) {
     ad_flow_text(f, AD_FLOW_BODY, _("<i>No recommendations were written for this session.</i>"));
   } else {
-    g_auto(GStrv) paras = g_strsplit(rec, "\n", -1);
+    g_auto(GStrv) paras = g_strsplit(g_strchomp(trimmed), "\n", -1);
     for (char **p = paras; *p; p++) {
       g_autofree gchar *e = g_markup_escape_text(*p, -1);
+      /* The last lines go with the signature, never the signature alone. */
+      if (!p[1])
+        ad_flow_need(f, 110);
       ad_flow_text(f, AD_FLOW_BODY, **p ? e : " ");
     }
   }
@@ -407,17 +315,17 @@ static void recommendations_section(AdFlow *f, const AdReportModel *m)
   g_autofree gchar *tech = m->session->technician && *m->session->technician
                                ? g_strdup_printf(_("Technician: %s — signature"),
                                                  m->session->technician)
-                               : g_strdup(_("Technician's signature"));
+                               : g_strdup(C_("report", "Technician's signature"));
   gchar **labels = g_new0(gchar *, 3);
   labels[0] = g_steal_pointer(&tech);
-  labels[1] = g_strdup(_("Date"));
+  labels[1] = g_strdup(C_("report", "Date"));
   ad_flow_figure(f, 52, draw_signature, labels, (GDestroyNotify)g_strfreev);
 }
 
 void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *printed_iso)
 {
   (void)printed_iso;
-  ad_flow_text(f, AD_FLOW_TITLE, _("Arm function report"));
+  ad_flow_text(f, AD_FLOW_TITLE, C_("report", "Arm function report"));
   ad_flow_text(f, AD_FLOW_BODY,
                _("What the patient's arm could do in the movements recorded at this session: "
                  "the joint angles it reached, the moments its joints produced, how fast the "
@@ -426,10 +334,10 @@ void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *pri
                  "of the arm (shoulder, elbow, wrist)."));
   patient_section(f, m);
   quality_section(f, m);
-  ad_flow_text(f, AD_FLOW_H1, _("3  Results"));
+  ad_flow_text(f, AD_FLOW_H1, C_("report", "3  Results"));
   for (guint i = 0; i < m->trials->len; i++)
     ad_report_results_trial(f, m, m->trials->pdata[i], i + 1);
   ad_report_results_controls(f, m);
-  comparison_section(f, m);
+  ad_report_comparison(f, m);
   recommendations_section(f, m);
 }

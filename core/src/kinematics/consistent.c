@@ -10,27 +10,26 @@
  * Per frame, in the coordinates of chain.c (the arm's orientation, no
  * gimbal lock, and the 4 elbow and wrist angles):
  *  1. pose: Gauss–Newton on Σ |p_i(pose) − m_i|² over the 9 smoothed
- *     markers, started from the previous frame's pose advanced by its
- *     velocity and acceleration (the first frame after a gap from the
- *     segments' SVD poses);
+ *     markers, started from the last three fitted poses extrapolated (or
+ *     the last one advanced by its velocity and acceleration; the first
+ *     frame, and the first after a gap, from the segments' SVD poses);
  *  2. velocity: J v = ṁ in the least-squares sense, J the 27 × 7 marker
  *     Jacobian (v: the arm's angular velocity and the 4 angle rates);
  *  3. acceleration: J v̇ = m̈ − J̇ v (J̇ v is the markers' acceleration at
  *     v̇ = 0), least squares with the same factor of JᵀJ;
- *  4. pronation once more, in joint space: fitted alone to the measured
- *     forearm and hand markers (the rest of the pose held), smoothed and
- *     differentiated as a signal of its own (GCV). The forearm's turn about
- *     its own axis is what the markers determine worst (clusters of a few
- *     cm around the axis), and smoothing the markers leaves it the cut-off
- *     the large motions need; alone it gets its own (measured, issue 9:
- *     T21x2 error 1.6 → 0.8 %, the other components unchanged; doing the
- *     same for the wrist or elbow angles made the shoulder torques worse);
+ *  4. pronation once more, in joint space (pronation.c): fitted alone to
+ *     the measured forearm and hand markers and smoothed as a signal of
+ *     its own;
  *  5. q, q̇, q̈ along the chain; the Cardan shoulder angles (reported
  *     angles) from the arm's orientation.
- * Why (issue 9): smoothing the fitted joint angles instead, GCV per angle
- * chose cut-offs from each angle's own noise; where the Cardan angles of a
- * motion are not as smooth as its markers (a shoulder moving in a plane
- * that mixes flexion and rotation) that lost signal the markers keep.
+ * Steps 1–3 run frame by frame, step 4 over the trial, step 5 frame by
+ * frame again.
+ * Why (issue 9): smoothing the fitted joint angles instead (the path of
+ * fit_angles.c), GCV per angle chose cut-offs from each angle's own noise;
+ * where the Cardan angles of a motion are not as smooth as its markers (a
+ * shoulder moving in a plane that mixes flexion and rotation) that lost
+ * signal the markers keep, and at 90° of abduction the Cardan angles
+ * themselves break down.
  */
 #include "kin_internal.h"
 
@@ -117,6 +116,16 @@ static AdQuat quat_from_rotvec(AdVec3 d)
   return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
 }
 
+/* Rotation vector of the unit quaternion q (the shorter way round). */
+static AdVec3 quat_log(AdQuat q)
+{
+  if (q.e[0] < 0.0)
+    q = ad_quat_scale(q, -1.0);
+  AdVec3 u = ad_quat_vec(q);
+  double sn = ad_v3_norm(u);
+  return sn > 0.0 ? ad_v3_scale(u, 2.0 * atan2(sn, q.e[0]) / sn) : ad_v3(0, 0, 0);
+}
+
 /* Fitted state of one frame. */
 typedef struct {
   AdQuat e1;
@@ -150,7 +159,13 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
       norm = fmax(norm, fabs(step[j]));
     if (!(norm < 1e3))
       return 0;
-    if (norm < 1e-9) {
+    /* Gauss–Newton converges linearly at about the ratio of the residuals
+     * to the lever arms (≤ 1e-2 here): after a step below 1e-5 rad the
+     * pose is within ~1e-7 rad, and the Jacobian of the pose before that
+     * last step (kept for the projections) within 1e-5 of its value — a
+     * relative error of 1e-5 in the projected velocities. */
+    int last = norm < 1e-5;
+    if (last)
       for (int s = 0; s < 3; s++) {
         double ss = 0.0;
         for (int k = 0; k < 3; k++)
@@ -158,14 +173,14 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
         if (sqrt(ss / 3.0) > AD_KIN_MAX_RESIDUAL_M)
           return 0;
       }
-      return 1;
-    }
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
     fit->e1 = ad_quat_mul(quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
                           fit->e1);
     ad_quat_normalize(&fit->e1);
     for (int j = 0; j < 4; j++)
       fit->th[j] += scale * step[3 + j];
+    if (last)
+      return 1;
   }
   return 0;
 }
@@ -233,79 +248,9 @@ static void clear_frame(AdTrialKinematics *out, size_t f)
   out->valid[f] = 0;
 }
 
-/* The joint-space state of one frame: pose and velocity coordinates. */
-typedef struct {
-  AdQuat e1;
-  double th[4];       /* elbow flexion, pronation, wrist flexion, deviation (rad) */
-  double v[KIN_NV];   /* ω1 (ground), angle rates */
-  double vd[KIN_NV];  /* ω̇1 (ground), angle accelerations */
-} State;
-
-/* Pronation again, in joint space (step 4 of the file comment): fitted
- * alone to each frame's measured forearm and hand markers with the rest of
- * the pose held, then smoothed and differentiated as a signal of its own.
- * Frames where that is not possible keep the projected values. */
-static void pronation_pass(State *x, const unsigned char *ok, AdTrialKinematics *out,
-                           const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
-                           const AdSmoothOptions *smooth)
-{
-  size_t n = mt->n_frames;
-  double *sig = malloc(sizeof(double) * 4 * n + 1);
-  unsigned char *flags = calloc(2 * n + 1, 1);
-  AdSmoother *w = ad_smoother_new(n);
-  if (!sig || !flags || !w)
-    goto done;
-  double *ss = sig + n, *sd = ss + n, *sdd = sd + n;
-  unsigned char *pres = flags, *val = flags + n;
-  for (size_t f = 0; f < n; f++) {
-    sig[f] = 0.0;
-    const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
-    int all = ok[f];
-    for (int i = 3; i < AD_N_DYN_MARKERS; i++)
-      all &= pr[i] != 0;
-    if (!all)
-      continue;
-    const AdVec3 *mk = mt->pos + f * AD_N_DYN_MARKERS;
-    double th[4];
-    memcpy(th, x[f].th, sizeof th);
-    for (int it = 0; it < 20 && !pres[f]; it++) {
-      KinPose pose;
-      AdVec3 pred[AD_N_DYN_MARKERS];
-      kin_pose(&pose, m, x[f].e1, th);
-      kin_markers(pred, NULL, &pose, m, st);
-      double a = 0.0, b = 0.0;
-      for (int i = 3; i < AD_N_DYN_MARKERS; i++) {
-        AdVec3 c = ad_v3_cross(pose.axis[4], ad_v3_sub(pred[i], pose.centre[4]));
-        a += ad_v3_dot(c, c);
-        b += ad_v3_dot(c, ad_v3_sub(mk[i], pred[i]));
-      }
-      if (!(a > 0.0))
-        break;
-      double step = fmax(-0.3, fmin(0.3, b / a));
-      th[1] += step;
-      pres[f] = fabs(step) < 1e-10;
-    }
-    sig[f] = th[1];
-  }
-  AdSmoothReport rep;
-  if (ad_smooth(w, smooth, mt->rate_hz, n, sig, pres, ss, sd, sdd, val, &rep, NULL) != AD_OK)
-    goto done;
-  out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
-  out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
-  for (size_t f = 0; f < n; f++)
-    if (ok[f] && val[f]) {
-      x[f].th[1] = ss[f];
-      x[f].v[4] = sd[f];
-      x[f].vd[4] = sdd[f];
-    }
-done:
-  free(sig);
-  free(flags);
-  ad_smoother_free(w);
-}
 
 /* q, q̇, q̈, reported angles and residuals of frame f from its state. */
-static void emit_frame(AdTrialKinematics *out, size_t f, const State *x, double prev_ang[3],
+static void emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, double prev_ang[3],
                        int *have_ang, const AdModel *m, const AdStaticTrial *st,
                        const AdMarkerTrial *mt)
 {
@@ -354,7 +299,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
   size_t n = mt->n_frames;
-  State *x = malloc(sizeof *x * (n + 1));
+  KinState *x = malloc(sizeof *x * (n + 1));
   unsigned char *ok = calloc(n + 1, 1);
   if (!x || !ok) {
     free(x);
@@ -373,7 +318,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   memset(&fit, 0, sizeof fit);
   fit.e1 = ad_quat_identity();
   double v[KIN_NV] = {0}, vd[KIN_NV] = {0};
-  int have = 0;
+  int have = 0; /* consecutive fitted frames just before this one (capped at 3) */
   size_t n_fitted = 0;
   /* Steps 1–3 on the smoothed markers. */
   for (size_t f = 0; f < n; f++) {
@@ -390,14 +335,28 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     int fitted = 0;
     if (valid) {
       Fit start = fit;
-      if (have) {
-        /* Advance the last pose by its velocity and acceleration. */
-        AdVec3 d = ad_v3_add(ad_v3_scale(ad_v3(v[0], v[1], v[2]), dt),
-                             ad_v3_scale(ad_v3(vd[0], vd[1], vd[2]), 0.5 * dt * dt));
-        fit.e1 = ad_quat_mul(quat_from_rotvec(d), fit.e1);
+      if (have >= 3) {
+        /* Extrapolate the last three fitted poses (second differences,
+         * the arm's orientation by its increments). Within ~1e-3 rad: the
+         * smoothed noise left in the markers has a large jerk. */
+        const KinState *a = &x[f - 1], *b = &x[f - 2], *c = &x[f - 3];
+        AdVec3 d1 = quat_log(ad_quat_mul(a->e1, ad_quat_conj(b->e1)));
+        AdVec3 d2 = quat_log(ad_quat_mul(b->e1, ad_quat_conj(c->e1)));
+        fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3_sub(ad_v3_scale(d1, 2.0), d2)), a->e1);
         ad_quat_normalize(&fit.e1);
         for (int j = 0; j < 4; j++)
-          fit.th[j] += v[3 + j] * dt + 0.5 * vd[3 + j] * dt * dt;
+          fit.th[j] = 3.0 * a->th[j] - 3.0 * b->th[j] + c->th[j];
+      } else if (have) {
+        /* Advance the last pose by its velocity and acceleration. */
+        double adv[KIN_NV];
+        for (int j = 0; j < KIN_NV; j++)
+          adv[j] = v[j] * dt + 0.5 * vd[j] * dt * dt;
+        fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3(adv[0], adv[1], adv[2])), fit.e1);
+        ad_quat_normalize(&fit.e1);
+        for (int j = 0; j < 4; j++)
+          fit.th[j] += adv[3 + j];
+      }
+      if (have) {
         fitted = fit_pose(&fit, m, st, mk);
       }
       if (!fitted && svd_start(&fit, m, st, mk, n_fitted ? start.th : NULL,
@@ -406,7 +365,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
       if (!fitted && n_fitted)
         fit = start;
     }
-    have = fitted;
+    have = fitted ? (have < 3 ? have + 1 : 3) : 0;
     if (!fitted)
       continue;
     n_fitted++;
@@ -434,7 +393,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     return ad_error_set(err, AD_ERR_DEGENERATE,
                         "no frame has the 9 dynamic markers in a pose the model can fit");
   }
-  pronation_pass(x, ok, out, m, st, mt, smooth);
+  kin_pronation_pass(x, ok, out, m, st, mt, smooth);
   double prev_ang[3] = {0};
   int have_ang = 0;
   for (size_t f = 0; f < n; f++)

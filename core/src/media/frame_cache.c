@@ -31,7 +31,9 @@ struct AdFrameCache {
   unsigned long clock;
   unsigned char *bad;          /* n_frames: 1 when the frame failed to decode */
   long want;                   /* last frame asked for */
-  long target;                 /* frame being decoded for a caller, −1 */
+  long target;                 /* frame being decoded, −1 */
+  int waiting;                 /* callers waiting for the decoder */
+  int in_worker;               /* the worker is decoding */
   int stop, busy, thread_started;
   pthread_t thread;
 };
@@ -59,7 +61,7 @@ static Slot *find_slot(AdFrameCache *c, long i)
 static long pick_next(AdFrameCache *c)
 {
   long n = c->v->info.n_frames;
-  for (long d = 1; d <= c->opt.ahead; d++) {
+  for (long d = 0; d <= c->opt.ahead; d++) {
     long i = c->want + d;
     if (i < n && !c->bad[i] && !find_slot(c, i))
       return i;
@@ -90,15 +92,20 @@ static Slot *victim(AdFrameCache *c)
   return best;
 }
 
-/* Decoder callback (dec_lock held): keep pictures in the window. */
-static void keep_frame(void *user, long index, const AVFrame *f)
+/* Decoder callback (dec_lock held): keep pictures in the window. The
+ * worker gives up its read (returns 1) as soon as a caller waits for the
+ * decoder or the frame it reads for has left the window. */
+static int keep_frame(void *user, long index, const AVFrame *f)
 {
   AdFrameCache *c = user;
   pthread_mutex_lock(&c->lock);
+  int stop = c->in_worker && (c->waiting > 0 || c->stop || !in_window(c, c->target));
   int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
   pthread_mutex_unlock(&c->lock);
+  /* Even when stopping, keep this picture: the decoder has gone past it, and
+   * reading it again would cost a seek and a GOP. */
   if (!wanted || ad_media_convert_rgb(c->v, f, c->spare, NULL) != AD_OK)
-    return;
+    return stop;
   pthread_mutex_lock(&c->lock);
   Slot *sl = find_slot(c, index) ? NULL : victim(c);
   if (sl) {
@@ -114,6 +121,7 @@ static void keep_frame(void *user, long index, const AVFrame *f)
     }
   }
   pthread_mutex_unlock(&c->lock);
+  return stop;
 }
 
 static void *worker(void *arg)
@@ -121,6 +129,10 @@ static void *worker(void *arg)
   AdFrameCache *c = arg;
   pthread_mutex_lock(&c->lock);
   while (!c->stop) {
+    if (c->waiting > 0) { /* a caller wants the decoder: let it have it */
+      pthread_cond_wait(&c->wake, &c->lock);
+      continue;
+    }
     long next = pick_next(c);
     if (next < 0) {
       c->busy = 0;
@@ -132,12 +144,15 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&c->lock);
     pthread_mutex_lock(&c->dec_lock);
     pthread_mutex_lock(&c->lock);
-    int still = !c->stop && !find_slot(c, next) && in_window(c, next);
+    int still = !c->stop && c->waiting == 0 && !find_slot(c, next) && in_window(c, next);
     c->target = next;
+    c->in_worker = 1;
+    long keep_from = c->want - c->opt.behind;
     pthread_mutex_unlock(&c->lock);
-    AdStatus s = still ? ad_media_decode(c->v, next, keep_frame, c, NULL) : AD_OK;
+    AdStatus s = still ? ad_media_decode(c->v, next, keep_from, keep_frame, c, NULL) : AD_OK;
     pthread_mutex_lock(&c->lock);
     c->target = -1;
+    c->in_worker = 0;
     if (s != AD_OK)
       c->bad[next] = 1;
     pthread_mutex_unlock(&c->lock);
@@ -275,13 +290,17 @@ AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, Ad
     return AD_OK;
 
   AdStatus s = AD_OK;
+  pthread_mutex_lock(&c->lock);
+  c->waiting++; /* the worker stops at its next picture */
+  pthread_mutex_unlock(&c->lock);
   pthread_mutex_lock(&c->dec_lock);
   pthread_mutex_lock(&c->lock);
+  c->waiting--;
   hit = copy_cached(c, index, out);
   c->target = index;
   pthread_mutex_unlock(&c->lock);
   if (!hit) {
-    s = ad_media_decode(c->v, index, keep_frame, c, err);
+    s = ad_media_decode(c->v, index, index - c->opt.behind, keep_frame, c, err);
     pthread_mutex_lock(&c->lock);
     if (s == AD_OK && !copy_cached(c, index, out))
       s = ad_media_convert_rgb(c->v, c->v->frame, out, err); /* no slot could be had */
@@ -310,6 +329,20 @@ AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdE
     s = ad_image_rgb_to_grey(out, rgb, err);
   ad_image_rgb_free(rgb);
   return s;
+}
+
+int ad_frame_cache_peek_rgb(AdFrameCache *c, long index, AdImageRGB *out)
+{
+  const AdVideoInfo *in = &c->v->info;
+  if (!out || !out->pixels || out->width != in->width || out->height != in->height ||
+      index < 0 || index >= in->n_frames)
+    return 0;
+  pthread_mutex_lock(&c->lock);
+  c->want = index;
+  int hit = copy_cached(c, index, out);
+  pthread_cond_broadcast(&c->wake);
+  pthread_mutex_unlock(&c->lock);
+  return hit;
 }
 
 int ad_frame_cache_has(AdFrameCache *c, long index)

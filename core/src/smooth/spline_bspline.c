@@ -23,6 +23,7 @@
 #include "smoother.h"
 
 #include <math.h>
+#include <string.h>
 
 typedef struct {
   double v[SM_MAX_DEGREE + 1][SM_MAX_DEGREE + 1]; /* v[p][r] = B_{μ−p+r, p}(x) */
@@ -101,19 +102,44 @@ void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
     tau[(size_t)k + i] = (t[i] - t[0]) / w->bs_T;
   for (size_t j = 0; j < nb * SM_BW; j++)
     w->bs_btb[j] = w->bs_om[j] = 0.0;
+  /* Equally spaced samples (no gap: the usual case) make every span whose
+   * 2k + 2 surrounding knots are simple, i.e. span μ in [2k, n − 2], the
+   * same up to a shift: its basis values and Gram contributions are
+   * computed once (the recursions below are most of this function's
+   * time). */
+  int uniform = 1;
+  for (size_t i = 1; i < n && uniform; i++)
+    uniform = fabs(tau[(size_t)k + i] - (double)i) < 1e-9;
+  size_t lo = 2 * (size_t)k, hi = n >= 2 ? n - 2 : 0; /* uniform spans lo..hi */
+  if (!uniform || hi < lo)
+    lo = 1, hi = 0;
   /* Collocation: BᵀB, and the basis (with 2 derivatives) at the data. */
   Triangle tr;
+  const double *tv = NULL, *t1 = NULL, *t2 = NULL; /* template of the uniform spans */
   for (size_t i = 0; i < n; i++) {
     double x = i + 1 < n ? tau[(size_t)k + i] : tau[(size_t)k + n - 1];
     size_t mu = i + 1 < n ? (size_t)k + i : (size_t)k + n - 2;
     w->bs_span[i] = mu;
-    triangle(&tr, tau, mu, k, x);
     double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW, *b2 = w->bs_d2 + i * SM_BW;
     size_t j0 = mu - (size_t)k;
-    for (int r = 0; r <= k; r++) {
-      bv[r] = tr.v[k][r];
-      b1[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 1);
-      b2[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 2);
+    if (tv && mu >= lo && mu <= hi) {
+      for (int r = 0; r <= k; r++) {
+        bv[r] = tv[r];
+        b1[r] = t1[r];
+        b2[r] = t2[r];
+      }
+    } else {
+      triangle(&tr, tau, mu, k, x);
+      for (int r = 0; r <= k; r++) {
+        bv[r] = tr.v[k][r];
+        b1[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 1);
+        b2[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, 2);
+      }
+      if (mu >= lo && mu <= hi) {
+        tv = bv;
+        t1 = b1;
+        t2 = b2;
+      }
     }
     for (int r = 0; r <= k; r++)
       for (int s = 0; s <= r; s++)
@@ -124,21 +150,33 @@ void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
    * exactly. */
   static const double gx[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
   static const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double loc[SM_BW][SM_BW];
+  int have_loc = 0;
   for (size_t mu = (size_t)k; mu + 1 < (size_t)k + n; mu++) {
     double a = tau[mu], h = tau[mu + 1] - a;
     if (!(h > 0.0))
       continue;
-    for (int q = 0; q < 3; q++) {
-      double x = a + 0.5 * h * (1.0 + gx[q]), wq = 0.5 * h * gw[q];
-      triangle(&tr, tau, mu, k, x);
-      double dm[SM_MAX_DEGREE + 1];
-      size_t j0 = mu - (size_t)k;
-      for (int r = 0; r <= k; r++)
-        dm[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, m);
+    size_t j0 = mu - (size_t)k;
+    int reuse = have_loc && mu >= lo && mu <= hi;
+    if (!reuse) {
       for (int r = 0; r <= k; r++)
         for (int s = 0; s <= r; s++)
-          w->bs_om[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += wq * dm[r] * dm[s];
+          loc[r][s] = 0.0;
+      for (int q = 0; q < 3; q++) {
+        double x = a + 0.5 * h * (1.0 + gx[q]), wq = 0.5 * h * gw[q];
+        triangle(&tr, tau, mu, k, x);
+        double dm[SM_MAX_DEGREE + 1];
+        for (int r = 0; r <= k; r++)
+          dm[r] = deriv(&tr, tau, mu, j0 + (size_t)r, k, m);
+        for (int r = 0; r <= k; r++)
+          for (int s = 0; s <= r; s++)
+            loc[r][s] += wq * dm[r] * dm[s];
+      }
+      have_loc = mu >= lo && mu <= hi;
     }
+    for (int r = 0; r <= k; r++)
+      for (int s = 0; s <= r; s++)
+        w->bs_om[(j0 + (size_t)s) * SM_BW + (size_t)(r - s)] += loc[r][s];
   }
 }
 
@@ -157,15 +195,16 @@ AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
     return st;
   double *inv = w->bs_inv;
   sm_band_inverse(inv, fac, nb, k);
+  /* tr A = tr(S BᵀB), S = (BᵀB + αΩ)⁻¹: both bands, so only S's band is
+   * needed (Hutchinson & de Hoog). */
   double tr = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW;
-    size_t j0 = w->bs_span[i] - (size_t)k;
-    for (int r = 0; r <= k; r++) {
-      tr += bv[r] * bv[r] * inv[(j0 + (size_t)r) * bw];
-      for (int s = 0; s < r; s++)
-        tr += 2.0 * bv[r] * bv[s] * inv[(j0 + (size_t)s) * bw + (size_t)(r - s)];
-    }
+  for (size_t j = 0; j < nb; j++) {
+    const double *s = inv + j * bw, *g = w->bs_btb + j * SM_BW;
+    double row = s[0] * g[0];
+    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+    for (size_t o = 1; o <= last; o++)
+      row += 2.0 * s[o] * g[o];
+    tr += row;
   }
   *trace = (double)n - tr;
   return AD_OK;
@@ -238,74 +277,84 @@ void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d,
 
 /* ---- several signals on the same knots at once (GCV grid) ---------------- */
 
-void sm_bspline_bty_many(const AdSmoother *w, size_t n_sig, const double *yi, double *bty)
+/* Signals are handled in blocks of SM_LANES, laid out block by block
+ * (block b, row i, lane l at (b·rows + i)·SM_LANES + l), so that every
+ * inner loop has a fixed trip count the compiler can vectorise. */
+
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         double *restrict bty)
 {
   int k = 2 * w->bs_m - 1;
   size_t nb = w->bs_nb, n = w->cur_n;
-  for (size_t j = 0; j < nb * n_sig; j++)
+  for (size_t j = 0; j < nb * n_blk * SM_LANES; j++)
     bty[j] = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * n_sig;
-    size_t j0 = w->bs_span[i] - (size_t)k;
-    for (int r = 0; r <= k; r++) {
-      double b = bv[r], *row = bty + (j0 + (size_t)r) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        row[sg] += b * y[sg];
+  for (size_t b = 0; b < n_blk; b++)
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
+      size_t j0 = w->bs_span[i] - (size_t)k;
+      for (int r = 0; r <= k; r++) {
+        double bb = bv[r], *row = bty + (b * nb + j0 + (size_t)r) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          row[l] += bb * y[l];
+      }
     }
-  }
 }
 
-void sm_bspline_rss_many(const AdSmoother *w, size_t n_sig, const double *yi, const double *bty,
-                         double *work, double *rss)
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         const double *restrict bty, double *restrict work, double *restrict rss)
 {
   int k = 2 * w->bs_m - 1;
   size_t nb = w->bs_nb, n = w->cur_n, bw = (size_t)k + 1;
-  double *c = work, *g = work + nb * n_sig;
   const double *fac = w->bs_fac;
-  for (size_t j = 0; j < nb * n_sig; j++)
-    c[j] = bty[j];
-  /* L y = b, then Lᵀ c = y, all signals in the inner loop. */
-  for (size_t j = 0; j < nb; j++) {
-    const double *col = fac + j * bw;
-    double inv = 1.0 / col[0], *cj = c + j * n_sig;
-    for (size_t sg = 0; sg < n_sig; sg++)
-      cj[sg] *= inv;
-    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-    for (size_t o = 1; o <= last; o++) {
-      double l = col[o], *co = c + (j + o) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        co[sg] -= l * cj[sg];
+  for (size_t b = 0; b < n_blk; b++) {
+    double *restrict c = work;
+    memcpy(c, bty + b * nb * SM_LANES, sizeof(double) * nb * SM_LANES);
+    /* L y = b, then Lᵀ c = y. */
+    for (size_t j = 0; j < nb; j++) {
+      const double *col = fac + j * bw;
+      double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
+      for (int l = 0; l < SM_LANES; l++)
+        cj[l] *= inv;
+      size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+      for (size_t o = 1; o <= last; o++) {
+        double lo = col[o], *co = c + (j + o) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          co[l] -= lo * cj[l];
+      }
     }
-  }
-  for (size_t j = nb; j-- > 0;) {
-    const double *col = fac + j * bw;
-    double inv = 1.0 / col[0], *cj = c + j * n_sig;
-    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-    for (size_t o = 1; o <= last; o++) {
-      double l = col[o];
-      const double *co = c + (j + o) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        cj[sg] -= l * co[sg];
+    for (size_t j = nb; j-- > 0;) {
+      const double *col = fac + j * bw;
+      double inv = 1.0 / col[0], *cj = c + j * SM_LANES;
+      size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
+      double acc[SM_LANES];
+      for (int l = 0; l < SM_LANES; l++)
+        acc[l] = cj[l];
+      for (size_t o = 1; o <= last; o++) {
+        double lo = col[o];
+        const double *co = c + (j + o) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          acc[l] -= lo * co[l];
+      }
+      for (int l = 0; l < SM_LANES; l++)
+        cj[l] = acc[l] * inv;
     }
-    for (size_t sg = 0; sg < n_sig; sg++)
-      cj[sg] *= inv;
-  }
-  for (size_t sg = 0; sg < n_sig; sg++)
-    rss[sg] = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * n_sig;
-    size_t j0 = w->bs_span[i] - (size_t)k;
-    for (size_t sg = 0; sg < n_sig; sg++)
-      g[sg] = 0.0;
-    for (int r = 0; r <= k; r++) {
-      double b = bv[r];
-      const double *cr = c + (j0 + (size_t)r) * n_sig;
-      for (size_t sg = 0; sg < n_sig; sg++)
-        g[sg] += b * cr[sg];
+    double sum[SM_LANES] = {0};
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
+      size_t j0 = w->bs_span[i] - (size_t)k;
+      double g[SM_LANES] = {0};
+      for (int r = 0; r <= k; r++) {
+        double bb = bv[r];
+        const double *cr = c + (j0 + (size_t)r) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          g[l] += bb * cr[l];
+      }
+      for (int l = 0; l < SM_LANES; l++) {
+        double d = y[l] - g[l];
+        sum[l] += d * d;
+      }
     }
-    for (size_t sg = 0; sg < n_sig; sg++) {
-      double d = y[sg] - g[sg];
-      rss[sg] += d * d;
-    }
+    for (int l = 0; l < SM_LANES; l++)
+      rss[b * SM_LANES + (size_t)l] = sum[l];
   }
 }
