@@ -27,7 +27,7 @@ static GtkWidget *table(GtkListStore *store, const char *name, const char *const
       g_object_set(r, "xalign", 1.0, NULL);
     GtkTreeViewColumn *col =
         gtk_tree_view_column_new_with_attributes(_(titles[c]), r, "text", c, NULL);
-    gtk_tree_view_column_set_expand(col, c == 0 || c == n - 1);
+    gtk_tree_view_column_set_expand(col, !(numeric & (1u << c))); /* text takes the room */
     if (c == n - 1) /* long sources: cut, whole in the tooltip */
       g_object_set(r, "ellipsize", PANGO_ELLIPSIZE_END, NULL);
     gtk_tree_view_append_column(GTK_TREE_VIEW(view), col);
