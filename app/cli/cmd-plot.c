@@ -7,12 +7,14 @@
  *
  * (`--what torques` also draws the eq. 27 components.) Columns are found
  * by name (ad-arm-plots.c); a frame with valid = 0 or an empty cell is a
- * gap in the plot, never a line across it.
+ * gap in the plot, never a line across it, and so is a near-singular
+ * frame in the moment and torque plots.
  */
 #include "cli.h"
 
 #include "ad-arm-plots.h"
 #include "armdyn/csv.h"
+#include "armdyn/metrics.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,6 +34,8 @@ typedef struct {
   AdArmPlotKind kind;
   AdPlot plot;
   AdPlotSeries series[8];
+  AdPlotPhase phases[AD_METRICS_MAX_PHASES];
+  char phase_labels[AD_METRICS_MAX_PHASES][64];
   AdWorkspace ws;
   AdWorkspacePath path;
 } PlotData;
@@ -70,6 +74,36 @@ static int read_column(const char *cmd, const AdCsv *csv, const char *name, int 
     v[r] *= scale;
   }
   return 1;
+}
+
+/* The movement phases of the hand speed (metrics.h's threshold), when
+ * the file has it, marked on the plot. */
+static void add_phases(PlotData *d, const AdCsv *csv, int valid_col, const double *t, size_t n)
+{
+  int col = ad_csv_find(csv, "hand_speed_m_s");
+  if (col < 0 || n < 2)
+    return;
+  double *speed = malloc(n * sizeof *speed);
+  if (!speed)
+    return;
+  AdError err;
+  for (size_t r = 0; r < n; r++) {
+    const char *cell = ad_csv_text(csv, r, (size_t)col);
+    bool invalid = valid_col >= 0 && strcmp(ad_csv_text(csv, r, (size_t)valid_col), "0") == 0;
+    if (invalid || !cell[0] || ad_csv_double(csv, r, (size_t)col, &speed[r], &err) != AD_OK)
+      speed[r] = NAN;
+  }
+  AdPhaseMetrics ph[AD_METRICS_MAX_PHASES];
+  AdMetricsOptions opt = ad_metrics_default_options();
+  size_t np = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, t, speed, n, &opt);
+  for (size_t i = 0; i < np; i++) {
+    /* TRANSLATORS: a movement phase found from the hand speed; %d counts from 1 */
+    snprintf(d->phase_labels[i], sizeof d->phase_labels[i], _("Movement %d"), (int)i + 1);
+    d->phases[i] = (AdPlotPhase){d->phase_labels[i], ph[i].start_s, ph[i].end_s};
+  }
+  d->plot.phases = d->phases;
+  d->plot.n_phases = np;
+  free(speed);
 }
 
 int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv)
@@ -122,6 +156,14 @@ int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv)
   int ok = t && v && read_column(cmd, csv, "t", -1, 1.0, t);
   for (size_t k = 0; ok && k < nq; k++)
     ok = read_column(cmd, csv, q[k].column, valid_col, q[k].column_scale, v + k * n);
+  /* Frames that eq. 30 flagged near-singular are gaps in the moment and
+   * torque plots, never silently plotted (DESIGN §3). */
+  int ns_col = ad_csv_find(csv, "near_singular");
+  if (ok && ns_col >= 0 && (d->kind == AD_ARM_PLOT_MOMENTS || d->kind == AD_ARM_PLOT_TORQUES))
+    for (size_t r = 0; r < n; r++)
+      if (strcmp(ad_csv_text(csv, r, (size_t)ns_col), "1") == 0)
+        for (size_t k = 0; k < nq; k++)
+          v[k * n + r] = NAN;
   for (size_t r = 0; ok && r < n; r++)
     if (!isfinite(t[r]) || (r > 0 && !(t[r] > t[r - 1]))) {
       ad_cli_error(cmd, _("%s:%ld: the times must increase"), in, ad_csv_line(csv, r));
@@ -157,6 +199,7 @@ int ad_cli_plot(const AdCliGlobal *g, int argc, char **argv)
       }
       d->plot.series = d->series;
       d->plot.n_series = nq;
+      add_phases(d, csv, valid_col, t, n);
     }
     char msg[256];
     AdRenderStatus st = ad_render_to_file(out, w, h, 1.5, draw, d, msg, sizeof msg);

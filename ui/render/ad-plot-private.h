@@ -27,7 +27,8 @@ void ad_text_measure(AdText *t, const char *s, double scale, bool bold, double *
  * radians (counter-clockwise, about that point). */
 void ad_text_draw(AdText *t, const char *s, double scale, bool bold, double x, double y,
                   double ax, double ay, double angle);
-/* Wraps at `width` (≤ 0: no wrap) for the following calls. */
+/* Wraps at `width` (≤ 0: no wrap), centred, at most three lines, for the
+ * following calls. */
 void ad_text_set_width(AdText *t, double width);
 
 void ad_set_color(cairo_t *cr, AdColor c, double alpha);
@@ -38,7 +39,11 @@ void ad_set_line_style(cairo_t *cr, AdLineStyle s, double lw);
 /* Tick label of v for a step (decimals from the step; a true minus). */
 void ad_format_tick(char *buf, size_t cap, double v, double step);
 
-/* User units per device pixel along x (≥ tiny). */
+/* Series s (its band, then its line) in the area of layout l, line
+ * width lw (ad-plot-series.c). */
+void ad_plot_draw_series(cairo_t *cr, const AdPlotLayout *l, const AdPlotSeries *s, double lw);
+
+/* Device pixels per user unit along x (≥ tiny). */
 double ad_device_scale(cairo_t *cr);
 
 #endif

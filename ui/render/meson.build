@@ -6,10 +6,12 @@ cairo_pdf_dep = dependency('cairo-pdf')
 cairo_svg_dep = dependency('cairo-svg')
 cairo_png_dep = dependency('cairo-png')
 pangocairo_dep = dependency('pangocairo', version: '>= 1.50')
+fontconfig_dep = dependency('fontconfig')
 
 render_sources = files(
   'ad-plot-common.c',   # palette, line styles, nice ticks, text
-  'ad-plot.c',          # time series
+  'ad-plot.c',          # time series: layout, axes, legend, phases, cursor
+  'ad-plot-series.c',   # one series: band and line, gaps, dense envelopes
   'ad-workspace-plot.c', # three planes, hull outline, car controls
   'ad-bar-chart.c',     # demand against capacity
   'ad-render-file.c',   # PNG / PDF / SVG files
@@ -18,7 +20,8 @@ render_sources = files(
 
 render_lib = static_library('armdyn-render', render_sources,
   include_directories: [config_inc, include_directories('.')],
-  dependencies: [cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep, pangocairo_dep, m_dep],
+  dependencies: [cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep, pangocairo_dep,
+                 fontconfig_dep, m_dep],
   install: false)
 
 render_dep = declare_dependency(
