@@ -183,6 +183,7 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     text(b, "name", c->name);
     text(b, "label", c->label);
     boolean(b, "reachable", d->reachable);
+    boolean(b, "in_arm_range", d->in_arm_range);
     num(b, "margin_mm", d->margin_mm);
     num(b, "distance_m", d->distance_m);
     /* The patient's reach in the control's direction (the workspace's

@@ -153,6 +153,11 @@ def summary(tmp):
             for key in ["reachable", "margin_mm", "demand_Nm", "capacity_ratio", "limiting_joint"]:
                 check(key in c, c["name"] + " has " + key)
             check(c["reachable"] == (c["margin_mm"] >= 0), c["name"] + ": reachable ⇔ margin ≥ 0")
+            # In the arm's range: no farther than the arm is long (0.9 m bounds
+            # any adult arm from the shoulder centre to the hand end).
+            check(isinstance(c["in_arm_range"], bool), c["name"] + ": in_arm_range")
+            if c["distance_m"] > 0.9:
+                check(not c["in_arm_range"], c["name"] + ": beyond any arm, not in range")
             d = c["direction"]
             check(d in s["reach_by_direction_m"], c["name"] + ": a direction")
             check(c["reach_in_direction_m"] == s["reach_by_direction_m"][d], c["name"] + ": its reach")

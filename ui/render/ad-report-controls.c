@@ -17,6 +17,8 @@
 /* The verdict word of a control and a sentence for people. */
 static const char *control_verdict(const AdReportControl *c)
 {
+  if (!c->reachable && c->in_arm_range && isfinite(c->margin_mm))
+    return C_("report", "not reached in the trials");
   if (!c->reachable)
     return C_("report", "out of reach");
   if (c->failed || c->limiting < 0)
@@ -28,6 +30,13 @@ static gchar *control_sentence(const AdReportControl *c)
 {
   g_autofree gchar *label = g_markup_escape_text(c->label, -1);
   g_autofree gchar *margin = ad_report_number(fabs(c->margin_mm), 0);
+  if (!c->reachable && c->in_arm_range && isfinite(c->margin_mm))
+    /* Translators: control, distance in mm */
+    return g_strdup_printf(_("<b>%s</b> was not reached in the recorded movements (%s mm "
+                             "beyond the furthest the hand went), although it lies within the "
+                             "range of the arm's joints: record a reach towards it before "
+                             "deciding."),
+                           label, margin);
   if (!c->reachable)
     return isfinite(c->margin_mm)
                /* Translators: control, distance in mm */

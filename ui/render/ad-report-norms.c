@@ -230,6 +230,7 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
     AdReportControl *c = g_new0(AdReportControl, 1);
     c->label = g_strdup(controls->control[i].label);
     c->reachable = d.reachable;
+    c->in_arm_range = d.in_arm_range;
     c->margin_mm = d.margin_mm;
     c->failed = st != AD_OK;
     c->limiting = st == AD_OK ? d.limiting : -1;

@@ -36,6 +36,7 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
 typedef struct {
   gchar *label;          /* the control's name for people (as in the library) */
   gboolean reachable;
+  gboolean in_arm_range; /* the arm's joint ranges could reach it (controls.h) */
   double margin_mm;      /* > 0 inside the workspace, < 0 outside; NAN without a hull */
   int limiting;          /* AD_MOM_* of the largest demand/capacity, -1 for none */
   double ratio;          /* that demand / capacity (INFINITY: never produced), NAN none */

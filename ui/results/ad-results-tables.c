@@ -239,7 +239,9 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = g_ptr_array_index(controls, i);
     /* Symbol and word: never colour alone. */
-    const char *reach = c->reachable ? _("● reachable") : _("✕ out of reach");
+    const char *reach = c->reachable                                      ? _("● reachable")
+                        : c->in_arm_range && isfinite(c->margin_mm) ? _("○ not reached yet")
+                                                                    : _("✕ out of reach");
     /* TRANSLATORS: distance of a control inside (+) or outside (−) the workspace */
     g_autofree char *margin = isfinite(c->margin_mm) ? g_strdup_printf(_("%+.0f mm"), c->margin_mm)
                                                      : g_strdup("—");

@@ -96,6 +96,8 @@ typedef struct {
   double upper_rad[AD_N_JOINT_ANGLES];
   double sigma_pos_m;          /* σ_p, m (0.001) */
   double min_demand_Nm;        /* demands below are not counted (0.05) */
+  double arm_reach_tol_m;      /* m: a posture within the joint ranges that puts the hand end
+                                  this close to the control counts as in the arm's range (0.01) */
 } AdControlOptions;
 
 AdControlOptions ad_control_default_options(void);
@@ -117,6 +119,12 @@ typedef struct {
   AdVec3 target_m;             /* m, shoulder-relative, lab axes (the workspace frame) */
   double distance_m;           /* m, |target_m| */
   int reachable;               /* 1 when margin_mm ≥ 0 (inside the workspace hull) */
+  int in_arm_range;            /* 1 when a posture within the joint ranges puts the hand end
+                                  within opt->arm_reach_tol_m of it: the arm could reach it
+                                  (shoulder fixed), whether or not the trials went there. A
+                                  control outside the hull but in the arm's range was not
+                                  shown reached — record a reach towards it — rather than
+                                  out of reach */
   double margin_mm;            /* mm, ad_hull_margin × 1000: > 0 inside; NaN without a hull */
   double angle_rad[AD_N_JOINT_ANGLES]; /* the posture at the control */
   double posture_error_m;      /* m, |p(θ) − target| */

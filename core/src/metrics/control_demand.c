@@ -1,5 +1,6 @@
 /* control_demand.c — one car control for one arm: reachable or not
- * (margin from the workspace hull), the posture and static demand there,
+ * (margin from the workspace hull; and whether the arm's joint ranges
+ * could reach it at all), the posture and static demand there,
  * demand / capacity per joint (capacity = the patient's peak moments in
  * the trials) with the limiting joint, and demand as % of norm.
  *
@@ -67,6 +68,7 @@ AdStatus ad_control_evaluate(AdControlDemand *out, const AdModel *m, const AdCon
   AdVec3 target = ad_v3_add(m->shoulder_centre, rel);
   memcpy(out->angle_rad, opt->comfort_rad, sizeof out->angle_rad);
   AdStatus pst = ad_control_posture(out->angle_rad, &out->posture_error_m, m, target, opt);
+  out->in_arm_range = pst == AD_OK && out->posture_error_m <= opt->arm_reach_tol_m;
   AdStatus st = ad_control_static_demand(out->torque_Nm, out->demand_Nm, m, out->angle_rad, f, n,
                                          err);
   if (st != AD_OK)

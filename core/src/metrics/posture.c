@@ -36,6 +36,7 @@ AdControlOptions ad_control_default_options(void)
   }
   o.sigma_pos_m = 1e-3;
   o.min_demand_Nm = 0.05;
+  o.arm_reach_tol_m = 0.01;
   return o;
 }
 

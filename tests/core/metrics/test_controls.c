@@ -165,6 +165,7 @@ static void test_evaluate(void)
   AD_CHECK_ABS(d.margin_mm, 1e3 * (0.8 - 0.35), 1e-9);
   AD_CHECK(d.reachable);
   AD_CHECK(d.posture_error_m < 1e-4);
+  AD_CHECK(d.in_arm_range);
   double worst = -1;
   int lim = -1;
   for (int k = 0; k < 7; k++) {
@@ -190,12 +191,32 @@ static void test_evaluate(void)
   ad_control_evaluate(&d, &m, &c, &o, hull, &cap, NULL, AD_SEX_MALE, 40, NULL);
   AD_CHECK_ABS(d.margin_mm, -400.0, 1e-9);
   AD_CHECK(!d.reachable);
+  /* 1.2 m from the shoulder is beyond the paper arm's length (Table II:
+   * Σ a + b of the three segments), whatever the posture. */
+  double arm = 0;
+  for (int b = 0; b < 3; b++)
+    arm += m.body[b].a + m.body[b].b;
+  AD_CHECK_MSG(arm < 1.0 && !d.in_arm_range, "arm %.3f m, in range %d", arm, d.in_arm_range);
   AD_CHECK(d.limiting >= 0 && isinf(d.limiting_ratio));
   int big = 0; /* all never produced: the largest demand limits */
   for (int k = 1; k < 7; k++)
     if (fabs(d.demand_Nm[k]) > fabs(d.demand_Nm[big]))
       big = k;
   AD_CHECK(d.limiting == big);
+  /* Outside a small workspace (half side 0.2 m) but 0.45 m from the
+   * shoulder: not shown reached, yet in the arm's range. */
+  {
+    AdVec3 small[8];
+    for (int i = 0; i < 8; i++)
+      small[i] = ad_v3(i & 1 ? 0.2 : -0.2, i & 2 ? 0.2 : -0.2, i & 4 ? 0.2 : -0.2);
+    AdHull *h2 = NULL;
+    AD_CHECK(ad_hull_build(&h2, small, NULL, 8, NULL) == AD_OK);
+    c.pos_m = ad_v3(0.35, -0.05, -0.25);
+    ad_control_evaluate(&d, &m, &c, &o, h2, NULL, NULL, AD_SEX_MALE, 40, NULL);
+    AD_CHECK(!d.reachable && d.margin_mm < 0 && d.in_arm_range);
+    ad_hull_free(h2);
+    c.pos_m = ad_v3(1.2, -0.18, 0.0);
+  }
   /* No hull: margin unknown, not reachable. */
   ad_control_evaluate(&d, &m, &c, &o, NULL, NULL, NULL, AD_SEX_MALE, 40, NULL);
   AD_CHECK(isnan(d.margin_mm) && !d.reachable && d.limiting == -1);
