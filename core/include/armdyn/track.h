@@ -100,9 +100,10 @@ enum {
   AD_TRACK_FLAG_AMBIGUOUS = 1 << 2,  /* another blob also fits the prediction */
   AD_TRACK_FLAG_SHARED = 1 << 3,     /* the blob is also the best one of another marker
                                         (markers crossing or merged) */
-  AD_TRACK_FLAG_QUALITY = 1 << 4,    /* quality below min_quality, or the blob's size changed
-                                        (partly hidden) */
-  AD_TRACK_FLAG_JUMP = 1 << 5,       /* the only blob is outside the prediction's gate */
+  AD_TRACK_FLAG_QUALITY = 1 << 4,    /* quality below min_quality, the blob's size or contrast
+                                        changed (partly hidden), or another blob touches it */
+  AD_TRACK_FLAG_JUMP = 1 << 5,       /* the blob is at the edge of the prediction's gate (after
+                                        a gap: beyond half of it), or outside it */
   AD_TRACK_FLAG_EPIPOLAR = 1 << 6,   /* the blob is off the other camera's epipolar line */
   AD_TRACK_FLAG_REACQUIRED = 1 << 7, /* found again after lost frames: not yet trusted */
   AD_TRACK_FLAG_STOPPED = 1 << 8     /* lost too long: needs a new seed */
@@ -118,7 +119,8 @@ typedef struct {
   AdBlobOptions blob;
   AdTrackPredictor predictor;
   double process_noise_px;     /* px per frame³ (jerk) or per frame² (acceleration):
-                                  how fast the motion may change (default 1.0) */
+                                  how fast the motion may change (default 0.3, arm
+                                  motions at 60 Hz filmed at 640 × 480) */
   double measurement_noise_px; /* px, standard deviation of a blob centre (default 0.3) */
   double gate_sigma;           /* a blob matches when its Mahalanobis distance to the
                                   prediction is below this (default 4) */
@@ -131,18 +133,26 @@ typedef struct {
   double max_search_px;        /* px, largest (default 60) */
   double seed_search_px;       /* px, radius in which a seed snaps to a blob (default 8) */
   double seed_velocity_px;     /* px per frame, prior standard deviation of a seed's
-                                  velocity (default 8) */
-  double min_quality;          /* blob quality below which a match is UNCERTAIN (default 0.5) */
+                                  velocity (default 3) */
+  double min_quality;          /* blob quality below which a match is UNCERTAIN (default 0.7) */
   double max_size_change;      /* ratio of a blob's radius to the marker's running radius
-                                  outside [1/x, x] is UNCERTAIN (default 1.35) */
+                                  outside [1/x, x] is UNCERTAIN (default 1.2), as is a blob
+                                  touched by another (its centroid pulled) */
   int max_lost_frames;         /* frames coasted on the prediction before the marker stops
                                   (default 8) */
-  int reacquire_frames;        /* frames UNCERTAIN after a re-acquisition (default 2) */
+  int reacquire_frames;        /* frames UNCERTAIN after a re-acquisition, i.e. a match
+                                  after frames without one (default 2) */
   double epipolar_tolerance_px;/* px, largest distance of a match from the other camera's
                                   epipolar line (stereo only, default 3) */
 } AdTrackerOptions;
 
+/* Defaults, in pixels of a 640 × 480 frame. */
 AdTrackerOptions ad_tracker_default_options(void);
+
+/* The defaults scaled to a frame of width × height px (motion, search
+ * radii and the largest marker grow with max(width / 640, height / 480);
+ * smaller frames keep the VGA values). */
+AdTrackerOptions ad_tracker_options_for_frame(int width_px, int height_px);
 
 /* One marker in one frame. */
 typedef struct {

@@ -133,8 +133,8 @@ static int cmp_uchar(const void *a, const void *b)
   return (int)*(const unsigned char *)a - (int)*(const unsigned char *)b;
 }
 
-/* Measures the component list[0 … n) (stamped `st`) and appends it as a
- * blob when it is one; returns 1 when appended. */
+/* Measures the component list[0 … n) (stamped `st`); returns 1 when it is
+ * a blob (appended when its centre is in the search circle), else 0. */
 static int measure(Ctx *c, const int *list, int n, int st)
 {
   int bx0 = c->w, by0 = c->h, bx1 = -1, by1 = -1, peak = 0;
@@ -197,12 +197,12 @@ static int measure(Ctx *c, const int *list, int n, int st)
   if (!(sw > 0))
     return 0;
   double u = su / sw, v = sv / sw;
-  double du = u - c->cu, dv = v - c->cv;
-  if (du * du + dv * dv > c->r2)
-    return 0;
   double radius = sqrt(sw / (contrast * PI));
   if (radius < c->o->min_radius_px || radius > c->o->max_radius_px)
     return 0;
+  double du = u - c->cu, dv = v - c->cv;
+  if (du * du + dv * dv > c->r2)
+    return 1; /* a blob, outside the circle */
   double m20 = suu / sw - u * u, m02 = svv / sw - v * v, m11 = suv / sw - u * v;
   double tr = 0.5 * (m20 + m02), det = sqrt(0.25 * (m20 - m02) * (m20 - m02) + m11 * m11);
   double lmax = tr + det, lmin = tr - det;

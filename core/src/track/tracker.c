@@ -37,6 +37,7 @@ typedef struct {
   AdBlob blob;
   double cost; /* d² + ln(S_u S_v) */
   int id;      /* frame-wide blob id */
+  int crowded; /* another blob touches it: its centroid may be pulled */
 } Cand;
 
 typedef struct {
@@ -45,6 +46,7 @@ typedef struct {
   double x[2][3], P[2][3][3]; /* per axis (u, v): state and covariance, px, px/frame … */
   double radius_avg;          /* px, running radius of the matched blobs (0: not known) */
   int lost_run;               /* frames since the last confident update */
+  int blind_run;              /* frames since the last position used at all */
   int reacquire_left;
   AdVec3 X[2];                /* m, lab: last triangulated points (stereo) */
   long X_step[2];
@@ -55,6 +57,8 @@ typedef struct {
   int n_cand, assigned; /* index in cand, -1: none */
   unsigned flags;
   int seeded_now;
+  int stereo_now;             /* the prediction came from the other camera */
+  double contrast_avg;        /* grey levels, running contrast of the matched blobs */
 } Marker;
 
 struct AdTracker {
@@ -63,6 +67,7 @@ struct AdTracker {
   Marker *m;
   int k;                  /* filter states per axis: 3 or 2 */
   double F[3][3], Q[3][3];
+  double Fcv[3][3], Qcv[3][3]; /* the constant-velocity model, for coasting */
   AdBlobScratch scratch;
   AdBlob det[MAX_DET];
   double *uniq_uv;        /* n × MAX_CAND × 2: the frame's distinct blobs */
@@ -79,19 +84,34 @@ AdTrackerOptions ad_tracker_default_options(void)
   AdTrackerOptions o;
   o.blob = ad_blob_default_options();
   o.predictor = AD_TRACK_PREDICT_ACCELERATION;
-  o.process_noise_px = 1.0;
+  o.process_noise_px = 0.3;
   o.measurement_noise_px = 0.3;
   o.gate_sigma = 4.0;
   o.ambiguity_margin = 6.0;
   o.min_search_px = 6.0;
   o.max_search_px = 60.0;
   o.seed_search_px = 8.0;
-  o.seed_velocity_px = 8.0;
-  o.min_quality = 0.5;
-  o.max_size_change = 1.35;
+  o.seed_velocity_px = 3.0;
+  o.min_quality = 0.7;
+  o.max_size_change = 1.2;
   o.max_lost_frames = 8;
   o.reacquire_frames = 2;
   o.epipolar_tolerance_px = 3.0;
+  return o;
+}
+
+AdTrackerOptions ad_tracker_options_for_frame(int width_px, int height_px)
+{
+  AdTrackerOptions o = ad_tracker_default_options();
+  double s = fmax(width_px / 640.0, height_px / 480.0);
+  if (!(s > 1))
+    return o;
+  o.process_noise_px *= s;
+  o.min_search_px *= s;
+  o.max_search_px = fmin(o.max_search_px * s, 500.0);
+  o.seed_search_px *= s;
+  o.seed_velocity_px *= s;
+  o.blob.max_radius_px = fmin(o.blob.max_radius_px * s, 100.0);
   return o;
 }
 
@@ -152,13 +172,15 @@ AdTracker *ad_tracker_new(size_t n_markers, const AdTrackerOptions *options)
         t->Q[i][j] = q2 * Q[i][j];
   } else {
     t->k = 2;
-    double F[3][3] = {{1, 1, 0}, {0, 1, 0}, {0, 0, 0}};
-    double Q[3][3] = {{1.0 / 3, 0.5, 0}, {0.5, 1, 0}, {0, 0, 0}};
-    memcpy(t->F, F, sizeof F);
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++)
-        t->Q[i][j] = q2 * Q[i][j];
   }
+  double Fcv[3][3] = {{1, 1, 0}, {0, 1, 0}, {0, 0, 0}};
+  double Qcv[3][3] = {{1.0 / 3, 0.5, 0}, {0.5, 1, 0}, {0, 0, 0}};
+  memcpy(t->Fcv, Fcv, sizeof Fcv);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      t->Qcv[i][j] = q2 * Qcv[i][j];
+  if (t->k == 2)
+    memcpy(t->F, t->Fcv, sizeof t->F), memcpy(t->Q, t->Qcv, sizeof t->Q);
   return t;
 }
 
@@ -215,23 +237,42 @@ static void kf_init(const AdTracker *t, Marker *m, double u, double v)
   }
 }
 
+/* One frame ahead. A marker not seen last frame coasts at constant
+ * velocity: an acceleration extrapolated blind grows the gate as t⁵ and
+ * soon takes in every blob around. */
 static void kf_predict(const AdTracker *t, Marker *m)
 {
   int k = t->k;
+  const double(*F)[3] = t->F, (*Q)[3] = t->Q;
+  if (m->blind_run > 0) {
+    F = t->Fcv, Q = t->Qcv;
+    /* The velocity of a marker followed frame by frame is known better
+     * than the filter, tuned to follow sudden changes, says: trusted to
+     * 1.5 × process_noise_px per frame while coasting. */
+    double vmax = 1.5 * t->o.process_noise_px;
+    for (int a = 0; a < 2; a++) {
+      for (int i = 0; i < 3; i++)
+        m->x[a][2] = 0.0, m->P[a][2][i] = m->P[a][i][2] = 0.0;
+      if (m->blind_run == 1 && m->P[a][1][1] > vmax * vmax) {
+        double s = vmax / sqrt(m->P[a][1][1]);
+        m->P[a][0][1] *= s, m->P[a][1][0] *= s, m->P[a][1][1] = vmax * vmax;
+      }
+    }
+  }
   for (int a = 0; a < 2; a++) {
     double x[3] = {0}, FP[3][3] = {{0}};
     for (int i = 0; i < k; i++)
       for (int j = 0; j < k; j++) {
-        x[i] += t->F[i][j] * m->x[a][j];
+        x[i] += F[i][j] * m->x[a][j];
         for (int l = 0; l < k; l++)
-          FP[i][j] += t->F[i][l] * m->P[a][l][j];
+          FP[i][j] += F[i][l] * m->P[a][l][j];
       }
     for (int i = 0; i < k; i++) {
       m->x[a][i] = x[i];
       for (int j = 0; j < k; j++) {
-        double s = t->Q[i][j];
+        double s = Q[i][j];
         for (int l = 0; l < k; l++)
-          s += FP[i][l] * t->F[j][l];
+          s += FP[i][l] * F[j][l];
         m->P[a][i][j] = s;
       }
     }
@@ -301,6 +342,10 @@ static void seed_frame(AdTracker *t, Marker *m, int index, const AdImage8 *img, 
   m->pending = 0;
   m->seeded_now = 1;
   m->radius_avg = isfinite(r) ? r : 0.0;
+  m->contrast_avg = 0.0;
+  for (size_t i = 0; i < nd && i < MAX_DET; i++)
+    if (t->det[i].u_px == u && t->det[i].v_px == v)
+      m->contrast_avg = t->det[i].contrast;
   if (isfinite(r))
     t->owner[blob_id(t, u, v)] = index;
   p->state = AD_TRACK_TRACKED;
@@ -318,18 +363,18 @@ static void search(AdTracker *t, Marker *m, const AdImage8 *img, const double *o
   int has_line = 0;
   if (t->stereo && ouv && isfinite(ouv[0]) && isfinite(ouv[1])) {
     has_line = ad_dlt_epipolar_line(line, &t->other, &t->self, ouv[0], ouv[1]) == AD_OK;
-    if (m->n_X > 0 && t->step - m->X_step[0] > t->o.max_lost_frames + 1)
-      m->n_X = 0;
     if (m->n_X > 0) {
+      /* Extrapolated at constant 3D velocity over short gaps; after long
+       * ones only the last point's depth helps. */
       AdVec3 X = m->X[0];
-      if (m->n_X == 2)
+      if (m->n_X == 2 && t->step - m->X_step[0] <= t->o.max_lost_frames + 1)
         X = ad_v3_add(X, ad_v3_scale(ad_v3_sub(m->X[0], m->X[1]),
                                      (double)(t->step - m->X_step[0]) /
                                          (double)(m->X_step[0] - m->X_step[1])));
       double u, v;
       if (ad_stereo_predict(&u, &v, &t->self, &t->other, X, ouv[0], ouv[1]) == 0 &&
           isfinite(u) && isfinite(v))
-        m->cu = u, m->cv = v;
+        m->cu = u, m->cv = v, m->stereo_now = 1;
     }
   }
   double r2 = t->o.measurement_noise_px * t->o.measurement_noise_px;
@@ -368,6 +413,11 @@ static void search(AdTracker *t, Marker *m, const AdImage8 *img, const double *o
     c->blob = *b;
     c->cost = d2 + m->lndet;
     c->id = blob_id(t, b->u_px, b->v_px);
+    c->crowded = 0;
+    for (size_t j = 0; j < nd && j < MAX_DET; j++)
+      if (j != i && hypot(t->det[j].u_px - b->u_px, t->det[j].v_px - b->v_px) <
+                        b->radius_px + t->det[j].radius_px + 3.0)
+        c->crowded = 1;
   }
   if (m->n_cand == 0)
     m->flags |= AD_TRACK_FLAG_NO_BLOB | (outside ? AD_TRACK_FLAG_JUMP : 0u) |
@@ -444,15 +494,25 @@ static void judge(AdTracker *t)
       } else if (o != (int)i && !t->m[o].seeded_now && t->m[o].assigned >= 0) {
         Marker *mo = &t->m[o];
         double now = a->cost + mo->cand[mo->assigned].cost;
-        double alt = m->cand[c].cost + cost_of(mo, a->id);
+        double alt = m->cand[c].cost + fmin(cost_of(mo, a->id), miss + mo->lndet);
         if (alt - now < margin) {
           m->flags |= AD_TRACK_FLAG_SHARED;
           mo->flags |= AD_TRACK_FLAG_SHARED;
         }
       }
     }
-    if (a->blob.quality < t->o.min_quality)
+    /* Near the gate's edge a miss (the marker hidden, this blob something
+     * else) explains the frame almost as well. */
+    double d2 = a->cost - m->lndet;
+    if (d2 > miss - margin || (m->blind_run > 0 && d2 > 0.25 * miss))
+      m->flags |= AD_TRACK_FLAG_JUMP; /* after a gap: beyond half the gate */
+    if (a->blob.quality < t->o.min_quality || a->crowded)
       m->flags |= AD_TRACK_FLAG_QUALITY;
+    if (m->contrast_avg > 0) {
+      double ratio = a->blob.contrast / m->contrast_avg;
+      if (ratio > 1.5 || ratio < 1 / 1.5)
+        m->flags |= AD_TRACK_FLAG_QUALITY;
+    }
     if (m->radius_avg > 0) {
       double ratio = a->blob.radius_px / m->radius_avg;
       if (ratio > t->o.max_size_change || ratio * t->o.max_size_change < 1)
@@ -477,23 +537,29 @@ static void remember_3d(AdTracker *t, Marker *m, double u, double v, const doubl
   m->n_X = m->n_X < 2 ? m->n_X + 1 : 2;
 }
 
-/* Writes the outcome of marker i and updates its filter. */
+/* Writes the outcome of marker i and updates its filter from a confident
+ * match only. An UNCERTAIN blob is not used even weakly: a marker that
+ * another blob passes over would be dragged along by the merged centroid
+ * (tried: the passing blob was then followed with confidence). */
 static void conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
 {
   Marker *m = &t->m[i];
-  const unsigned bad = AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_QUALITY;
+  const unsigned bad = AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_SHARED |
+                       AD_TRACK_FLAG_JUMP;
+  double r2 = t->o.measurement_noise_px * t->o.measurement_noise_px;
   p->predicted_u_px = m->cu, p->predicted_v_px = m->cv;
   p->flags = m->flags;
   if (m->assigned >= 0) {
     const AdBlob *b = &m->cand[m->assigned].blob;
     p->u_px = b->u_px, p->v_px = b->v_px, p->radius_px = b->radius_px, p->quality = b->quality;
     if (!(m->flags & bad)) {
-      double r2 = t->o.measurement_noise_px * t->o.measurement_noise_px;
       kf_update(t, m, b->u_px, b->v_px, r2);
       m->radius_avg = m->radius_avg > 0 ? 0.8 * m->radius_avg + 0.2 * b->radius_px : b->radius_px;
-      if (m->lost_run >= 2)
+      m->contrast_avg = m->contrast_avg > 0 ? 0.8 * m->contrast_avg + 0.2 * b->contrast
+                                            : b->contrast;
+      if (m->blind_run >= 1)
         m->reacquire_left = t->o.reacquire_frames;
-      m->lost_run = 0;
+      m->lost_run = m->blind_run = 0;
       if (m->reacquire_left > 0) {
         m->reacquire_left--;
         p->flags |= AD_TRACK_FLAG_REACQUIRED;
@@ -510,10 +576,11 @@ static void conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
     p->u_px = p->v_px = p->radius_px = NAN;
     p->quality = 0.0;
   }
-  /* No confident update: coast (on the stereo prediction when there is one). */
   if (isfinite(m->cu) && (m->cu != m->x[0][0] || m->cv != m->x[1][0]))
-    kf_update(t, m, m->cu, m->cv, 4.0);
-  if (++m->lost_run > t->o.max_lost_frames) {
+    kf_update(t, m, m->cu, m->cv, 4.0); /* coast on the stereo prediction */
+  m->blind_run++;
+  /* With the other camera's prediction the marker keeps going along it. */
+  if (++m->lost_run > t->o.max_lost_frames && !m->stereo_now) {
     m->active = 0;
     p->flags |= AD_TRACK_FLAG_STOPPED;
   }
@@ -535,6 +602,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   for (size_t i = 0; i < t->n; i++) {
     t->m[i].flags = 0;
     t->m[i].seeded_now = 0;
+    t->m[i].stereo_now = 0;
     t->m[i].n_cand = 0;
     t->m[i].assigned = -1;
   }

@@ -1,0 +1,7 @@
+# core track tests: blobs, the tracker on rendered scenes, sync (suite core)
+foreach name : ['blob', 'tracker', 'tracker_stereo', 'sync']
+  test('core-track-' + name,
+    executable('test-core-track-' + name, 'test_' + name + '.c',
+      include_directories: test_inc, dependencies: core_dep),
+    suite: 'core', env: test_env, timeout: 120)
+endforeach

@@ -1,0 +1,118 @@
+/* track_eval.h — runs the tracker over a rendered scene (track_scene.h)
+ * and scores it against the truth: the share of fully visible
+ * marker-frames tracked within 1 px with no click after the seeds
+ * (DESIGN §6), and the confident positions more than 3 px off (none
+ * allowed), counted apart for frames where a marker is hidden or touches
+ * another blob. Header-only test support. */
+#ifndef ARMDYN_TESTS_TRACK_EVAL_H
+#define ARMDYN_TESTS_TRACK_EVAL_H
+
+#include <stdio.h>
+#include <time.h>
+
+#include "armdyn/track.h"
+#include "track_scene.h"
+
+typedef struct {
+  size_t visible;       /* fully visible marker-frames (seed frames excluded) */
+  size_t good;          /* of those, TRACKED within 1 px */
+  size_t uncertain, lost; /* of those */
+  size_t confident_off; /* TRACKED more than 3 px off, any frame */
+  size_t confident_off_hidden; /* of those, while hidden or touching another blob */
+  size_t hidden_tracked;/* TRACKED while fully hidden */
+  double worst_px;      /* largest error of a TRACKED visible marker-frame */
+  double seconds;       /* time in ad_tracker_step */
+} TeScore;
+
+/* Tracks camera k of the scene from its first (backward: last) frame;
+ * other_truth: 1 to give the tracker the other camera's true pixels
+ * (stereo, with dlt[2] the true cameras). Seeds: each marker at its first
+ * fully visible frame, 0.6 px off the truth like a click. */
+static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o,
+                      const AdDltCamera *dlt, AdImage8 *img)
+{
+  TeScore sc = {0};
+  size_t n = s->n_markers, nf = s->c.n_frames;
+  AdTracker *t = ad_tracker_new(n, o);
+  if (!t)
+    return sc;
+  if (dlt)
+    ad_tracker_set_stereo(t, &dlt[k], &dlt[1 - k], NULL);
+  int seeded[TS_MAX_MARKERS] = {0}, st[TS_MAX_MARKERS], st_o[TS_MAX_MARKERS];
+  double truth[2 * TS_MAX_MARKERS], other[2 * TS_MAX_MARKERS];
+  AdTrackPoint p[TS_MAX_MARKERS];
+  AdImage8 *img_o = ad_image8_new(img->width, img->height, 0);
+  for (size_t i = 0; i < nf; i++) {
+    long f = backward ? (long)(nf - 1 - i) : (long)i;
+    ts_render(s, k, f, img, truth, st);
+    if (dlt) {
+      ts_render(s, 1 - k, f, img_o, other, st_o);
+      for (size_t m = 0; m < n; m++)
+        if (st_o[m] == TS_HIDDEN)
+          other[2 * m] = other[2 * m + 1] = NAN;
+    }
+    int seed_now[TS_MAX_MARKERS] = {0};
+    for (size_t m = 0; m < n; m++)
+      if (!seeded[m] && st[m] == TS_VISIBLE) {
+        ad_tracker_seed(t, m, truth[2 * m] + 0.6, truth[2 * m + 1] - 0.3, NULL);
+        seeded[m] = seed_now[m] = 1;
+      }
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    ad_tracker_step(t, img, f, dlt ? other : NULL, p, NULL);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    sc.seconds += (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    for (size_t m = 0; m < n; m++) {
+      if (seed_now[m] || !seeded[m])
+        continue;
+      double e = hypot(p[m].u_px - truth[2 * m], p[m].v_px - truth[2 * m + 1]);
+      int tracked = p[m].state == AD_TRACK_TRACKED;
+      if (tracked && !(e <= 3.0)) {
+        sc.confident_off++;
+        if (st[m] != TS_VISIBLE)
+          sc.confident_off_hidden++;
+        if (getenv("TRACK_TEST_VERBOSE"))
+          printf("    frame %ld marker %zu: tracked %.2f px off (status %d)\n", f, m, e, st[m]);
+      }
+      if (getenv("TRACK_TEST_MARKER") && (int)m == atoi(getenv("TRACK_TEST_MARKER")))
+        printf("    frame %ld marker %zu: status %d state %d flags %#x at %.2f %.2f truth %.2f %.2f "
+               "pred %.2f %.2f r %.2f q %.2f\n", f, m, st[m], p[m].state, p[m].flags, p[m].u_px,
+               p[m].v_px, truth[2 * m], truth[2 * m + 1], p[m].predicted_u_px,
+               p[m].predicted_v_px, p[m].radius_px, p[m].quality);
+      if (tracked && st[m] == TS_HIDDEN)
+        sc.hidden_tracked++;
+      if (st[m] != TS_VISIBLE)
+        continue;
+      sc.visible++;
+      if (tracked && e <= 1.0)
+        sc.good++;
+      if (tracked)
+        sc.worst_px = fmax(sc.worst_px, e);
+      if (p[m].state == AD_TRACK_UNCERTAIN)
+        sc.uncertain++;
+      if (p[m].state == AD_TRACK_LOST)
+        sc.lost++;
+      if (getenv("TRACK_TEST_VERBOSE") && !(tracked && e <= 1.0))
+        printf("    frame %ld marker %zu: state %d flags %#x err %.2f\n", f, m, p[m].state,
+               p[m].flags, e);
+    }
+  }
+  ad_image8_free(img_o);
+  ad_tracker_free(t);
+  return sc;
+}
+
+static double te_share(const TeScore *s)
+{
+  return s->visible ? (double)s->good / (double)s->visible : 0.0;
+}
+
+static void te_print(const char *label, const TeScore *s)
+{
+  printf("  %-34s %5zu visible marker-frames: %6.2f %% within 1 px, %zu uncertain, %zu lost, "
+         "%zu confident > 3 px (%zu hidden/near), worst tracked %.2f px\n",
+         label, s->visible, 100.0 * te_share(s), s->uncertain, s->lost, s->confident_off,
+         s->confident_off_hidden, s->worst_px);
+}
+
+#endif
