@@ -138,8 +138,11 @@ typedef struct {
   double max_size_change;      /* ratio of a blob's radius to the marker's running radius
                                   outside [1/x, x] is UNCERTAIN (default 1.2), as is a blob
                                   touched by another (its centroid pulled) */
-  int max_lost_frames;         /* frames coasted on the prediction before the marker stops
-                                  (default 8) */
+  int max_lost_frames;         /* frames without a confident match (coasting on the
+                                  prediction) before the marker stops (default 8) */
+  int max_blind_frames;        /* of those, frames with no blob at all (hidden) before it
+                                  stops (default 3); with the other camera's prediction
+                                  (stereo) neither limit applies */
   int reacquire_frames;        /* frames UNCERTAIN after a re-acquisition, i.e. a match
                                   after frames without one (default 2) */
   double epipolar_tolerance_px;/* px, largest distance of a match from the other camera's

@@ -9,8 +9,8 @@
  *  2. a component too large for a marker — a marker on skin, two markers
  *     touching, a lit patch — is split by thresholding it again halfway
  *     between its level and its peak (up to 4 levels, like a small MSER
- *     tree); a non-round one is split too, kept whole unless it falls
- *     into ≥ 2 blobs;
+ *     tree); a non-round one is split too, and kept whole only when no
+ *     blob comes out of it;
  *  3. each kept component is measured against its own local background,
  *     the median of the ring 2 px outside it: centre = centroid of the
  *     levels above that background over the component dilated by 1 px
@@ -263,9 +263,11 @@ static int component(Ctx *c, int *list, int n, int st, int t, int depth)
       int m = grow(c, p, st, t2, stc, sub);
       found += component(c, sub, m, stc, t2, depth + 1);
     }
-    if (too_big || found >= 2)
+    /* A non-round component with a blob inside (a marker on a skin patch,
+     * a half-hidden marker's core) is that blob, not itself. */
+    if (too_big || found >= 1)
       return found;
-    c->n = n_before; /* a single round-ish part: measure the whole instead */
+    c->n = n_before;
   }
   if (too_big)
     return 0;

@@ -74,3 +74,12 @@ int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDlt
   AdVec3 X = ad_v3_add(C, ad_v3_scale(d, ad_v3_dot(ad_v3_sub(X_guess, C), d) / dd));
   return ad_dlt_project(self, X, u, v);
 }
+
+int ad_epipolar_foot(double *u, double *v, const double line[3], const AdDltCamera *b, double u0,
+                     double v0)
+{
+  double uc, vc;
+  ad_dlt_correct(b, u0, v0, &uc, &vc);
+  double d = line[0] * uc + line[1] * vc + line[2];
+  return ad_dlt_uncorrect(b, uc - d * line[0], vc - d * line[1], u, v);
+}

@@ -12,4 +12,10 @@
 int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDltCamera *other,
                       AdVec3 X_guess, double uo, double vo);
 
+/* The point of line (corrected pixels of camera b, ad_dlt_epipolar_line)
+ * nearest to b's observed pixel (u0, v0), as an observed pixel. Returns 0,
+ * or -1 when the lens cannot be inverted there. */
+int ad_epipolar_foot(double *u, double *v, const double line[3], const AdDltCamera *b, double u0,
+                     double v0);
+
 #endif

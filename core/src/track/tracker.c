@@ -47,6 +47,7 @@ typedef struct {
   double radius_avg;          /* px, running radius of the matched blobs (0: not known) */
   int lost_run;               /* frames since the last confident update */
   int blind_run;              /* frames since the last position used at all */
+  int hidden_run;             /* of those, frames with no blob at all */
   int reacquire_left;
   AdVec3 X[2];                /* m, lab: last triangulated points (stereo) */
   long X_step[2];
@@ -57,7 +58,7 @@ typedef struct {
   int n_cand, assigned; /* index in cand, -1: none */
   unsigned flags;
   int seeded_now;
-  int stereo_now;             /* the prediction came from the other camera */
+  int stereo_now;             /* the prediction is the other camera's (3D) this frame */
   double contrast_avg;        /* grey levels, running contrast of the matched blobs */
 } Marker;
 
@@ -95,6 +96,7 @@ AdTrackerOptions ad_tracker_default_options(void)
   o.min_quality = 0.7;
   o.max_size_change = 1.2;
   o.max_lost_frames = 8;
+  o.max_blind_frames = 3;
   o.reacquire_frames = 2;
   o.epipolar_tolerance_px = 3.0;
   return o;
@@ -136,7 +138,7 @@ AdStatus ad_tracker_check_options(const AdTrackerOptions *o, AdError *err)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "Tracker search radii out of range (0 < min ≤ max ≤ 500 px).");
   if (!(o->min_quality >= 0 && o->min_quality <= 1 && o->max_size_change >= 1 &&
-        o->max_lost_frames >= 0 && o->reacquire_frames >= 0 && o->epipolar_tolerance_px > 0))
+        o->max_lost_frames >= 0 && o->max_blind_frames >= 0 && o->reacquire_frames >= 0 && o->epipolar_tolerance_px > 0))
     return ad_error_set(err, AD_ERR_BAD_INPUT, "Tracker quality, size or lost-frame limits "
                                                "out of range.");
   return AD_OK;
@@ -363,18 +365,25 @@ static void search(AdTracker *t, Marker *m, const AdImage8 *img, const double *o
   int has_line = 0;
   if (t->stereo && ouv && isfinite(ouv[0]) && isfinite(ouv[1])) {
     has_line = ad_dlt_epipolar_line(line, &t->other, &t->self, ouv[0], ouv[1]) == AD_OK;
-    if (m->n_X > 0) {
-      /* Extrapolated at constant 3D velocity over short gaps; after long
-       * ones only the last point's depth helps. */
-      AdVec3 X = m->X[0];
-      if (m->n_X == 2 && t->step - m->X_step[0] <= t->o.max_lost_frames + 1)
-        X = ad_v3_add(X, ad_v3_scale(ad_v3_sub(m->X[0], m->X[1]),
-                                     (double)(t->step - m->X_step[0]) /
-                                         (double)(m->X_step[0] - m->X_step[1])));
+    if (has_line && m->blind_run > 0 && m->n_X == 2 &&
+        t->step - m->X_step[0] <= t->o.max_lost_frames + 1) {
+      /* Not seen here lately: the 3D point, extrapolated at constant 3D
+       * velocity, on the other camera's current ray. (After a long gap
+       * an old depth along that ray would mislead: see below.) */
+      AdVec3 X = ad_v3_add(m->X[0], ad_v3_scale(ad_v3_sub(m->X[0], m->X[1]),
+                                                (double)(t->step - m->X_step[0]) /
+                                                    (double)(m->X_step[0] - m->X_step[1])));
       double u, v;
       if (ad_stereo_predict(&u, &v, &t->self, &t->other, X, ouv[0], ouv[1]) == 0 &&
           isfinite(u) && isfinite(v))
         m->cu = u, m->cv = v, m->stereo_now = 1;
+    } else if (has_line) {
+      /* Followed here: this camera's own prediction, moved onto the line
+       * (the other camera fixes the direction across it, not the depth). */
+      double u, v;
+      if (ad_epipolar_foot(&u, &v, line, &t->self, m->cu, m->cv) == 0 &&
+          hypot(u - m->cu, v - m->cv) < t->o.max_search_px)
+        m->cu = u, m->cv = v;
     }
   }
   double r2 = t->o.measurement_noise_px * t->o.measurement_noise_px;
@@ -416,7 +425,7 @@ static void search(AdTracker *t, Marker *m, const AdImage8 *img, const double *o
     c->crowded = 0;
     for (size_t j = 0; j < nd && j < MAX_DET; j++)
       if (j != i && hypot(t->det[j].u_px - b->u_px, t->det[j].v_px - b->v_px) <
-                        b->radius_px + t->det[j].radius_px + 3.0)
+                        b->radius_px + t->det[j].radius_px + 1.0)
         c->crowded = 1;
   }
   if (m->n_cand == 0)
@@ -559,7 +568,7 @@ static void conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
                                             : b->contrast;
       if (m->blind_run >= 1)
         m->reacquire_left = t->o.reacquire_frames;
-      m->lost_run = m->blind_run = 0;
+      m->lost_run = m->blind_run = m->hidden_run = 0;
       if (m->reacquire_left > 0) {
         m->reacquire_left--;
         p->flags |= AD_TRACK_FLAG_REACQUIRED;
@@ -579,8 +588,14 @@ static void conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
   if (isfinite(m->cu) && (m->cu != m->x[0][0] || m->cv != m->x[1][0]))
     kf_update(t, m, m->cu, m->cv, 4.0); /* coast on the stereo prediction */
   m->blind_run++;
-  /* With the other camera's prediction the marker keeps going along it. */
-  if (++m->lost_run > t->o.max_lost_frames && !m->stereo_now) {
+  if (m->assigned < 0)
+    m->hidden_run++;
+  /* With the other camera's fresh 3D prediction the marker keeps going along it;
+   * alone, a marker unseen for more than a few frames could come back on
+   * any marker-like blob that has drifted into its widening gate. */
+  ++m->lost_run;
+  if (!m->stereo_now &&
+      (m->lost_run > t->o.max_lost_frames || m->hidden_run > t->o.max_blind_frames)) {
     m->active = 0;
     p->flags |= AD_TRACK_FLAG_STOPPED;
   }

@@ -22,14 +22,20 @@ typedef struct {
   size_t hidden_tracked;/* TRACKED while fully hidden */
   double worst_px;      /* largest error of a TRACKED visible marker-frame */
   double seconds;       /* time in ad_tracker_step */
+  size_t clicks;        /* re-seeds of stopped markers (reseed runs) */
+  size_t frames;        /* frames stepped */
 } TeScore;
 
-/* Tracks camera k of the scene from its first (backward: last) frame;
- * other_truth: 1 to give the tracker the other camera's true pixels
- * (stereo, with dlt[2] the true cameras). Seeds: each marker at its first
- * fully visible frame, 0.6 px off the truth like a click. */
+/* Tracks camera k of the scene from its first (backward: last) frame.
+ * dlt: NULL, or the two cameras' DLT for stereo help: the tracker is then
+ * given the other camera's marker positions (its truth with 0.2 px noise,
+ * as a good track of that camera would be: none where the marker is
+ * hidden there). Seeds: each marker at its first
+ * fully visible frame, 0.6 px off the truth like a click; with reseed,
+ * also a marker the tracker stopped, at its next fully visible frame (a
+ * click, counted). */
 static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o,
-                      const AdDltCamera *dlt, AdImage8 *img)
+                      const AdDltCamera *dlt, int reseed, AdImage8 *img)
 {
   TeScore sc = {0};
   size_t n = s->n_markers, nf = s->c.n_frames;
@@ -47,13 +53,17 @@ static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o
     ts_render(s, k, f, img, truth, st);
     if (dlt) {
       ts_render(s, 1 - k, f, img_o, other, st_o);
-      for (size_t m = 0; m < n; m++)
+      for (size_t m = 0; m < n; m++) {
         if (st_o[m] == TS_HIDDEN)
           other[2 * m] = other[2 * m + 1] = NAN;
+        other[2 * m] += 0.2 * ad_rng_gauss(&s->rng);
+        other[2 * m + 1] += 0.2 * ad_rng_gauss(&s->rng);
+      }
     }
     int seed_now[TS_MAX_MARKERS] = {0};
     for (size_t m = 0; m < n; m++)
-      if (!seeded[m] && st[m] == TS_VISIBLE) {
+      if (st[m] == TS_VISIBLE && (!seeded[m] || (reseed && !ad_tracker_active(t, m)))) {
+        sc.clicks += seeded[m];
         ad_tracker_seed(t, m, truth[2 * m] + 0.6, truth[2 * m + 1] - 0.3, NULL);
         seeded[m] = seed_now[m] = 1;
       }
@@ -62,6 +72,7 @@ static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o
     ad_tracker_step(t, img, f, dlt ? other : NULL, p, NULL);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     sc.seconds += (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    sc.frames++;
     for (size_t m = 0; m < n; m++) {
       if (seed_now[m] || !seeded[m])
         continue;
@@ -109,10 +120,10 @@ static double te_share(const TeScore *s)
 
 static void te_print(const char *label, const TeScore *s)
 {
-  printf("  %-34s %5zu visible marker-frames: %6.2f %% within 1 px, %zu uncertain, %zu lost, "
-         "%zu confident > 3 px (%zu hidden/near), worst tracked %.2f px\n",
+  printf("  %-36s %5zu visible marker-frames: %6.2f %% within 1 px, %zu uncertain, %zu lost, "
+         "%zu confident > 3 px (%zu hidden/near), worst tracked %.2f px, %zu clicks\n",
          label, s->visible, 100.0 * te_share(s), s->uncertain, s->lost, s->confident_off,
-         s->confident_off_hidden, s->worst_px);
+         s->confident_off_hidden, s->worst_px, s->clicks);
 }
 
 #endif

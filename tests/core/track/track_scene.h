@@ -3,13 +3,15 @@
  * the product).
  *
  * A virtual-lab trial (vlab_trial.h) gives the 9 dynamic markers' true 3D
- * paths; two extra markers cross each other in camera 0's view. Each
+ * paths (all, or a subset: arm_mask); two extra markers cross each other
+ * in camera 0's view. The occluded marker is an index of the scene's
+ * markers (arm markers kept, in protocol order, then the pair). Each
  * frame of a camera (vlab_cameras.h) is drawn here, independently of the
  * product's renderer: a background gradient, static clutter blobs (some
  * as bright and round as markers), skin-grey limb segments under the
  * markers, the markers as spheres of finite size with a soft (blurred)
  * edge and motion blur over half a frame's exposure, an occluder that
- * slides across one marker, Gaussian sensor noise, 8-bit quantisation.
+ * slides across one marker in camera 0's view, Gaussian sensor noise, 8-bit quantisation.
  * The truth of each marker-frame is its projected centre (px, u = 0.5 at
  * the centre of the first column) and whether it is fully visible and
  * apart from everything else (the frames the ≥ 98 % goal counts), partly
@@ -47,6 +49,7 @@ typedef struct {
   int occluded;           /* marker slid over by the occluder (-1: none) */
   long occ_from, occ_frames;
   int crossing;           /* 1: add the crossing pair */
+  unsigned arm_mask;      /* which of the 9 arm markers are drawn (bit i: protocol marker i) */
   unsigned long long seed;
 } TsConfig;
 
@@ -67,7 +70,8 @@ static TsConfig ts_default_config(void)
 {
   TsConfig c = {.res = AD_VLAB_VGA, .distorted = 0, .motion = AD_MOTION_REACH, .n_frames = 240,
                 .marker_radius_m = 0.0125, .noise_sigma = 3.0, .edge_px = 1.5, .n_clutter = 30,
-                .occluded = 4, .occ_from = 60, .occ_frames = 16, .crossing = 1, .seed = 11};
+                .occluded = 4, .occ_from = 60, .occ_frames = 16, .crossing = 1, .arm_mask = 0x1ff,
+                .seed = 11};
   return c;
 }
 
@@ -107,7 +111,10 @@ static TsScene *ts_new(const TsConfig *c)
     ts_free(s);
     return NULL;
   }
-  s->n_markers = 9 + (c->crossing ? 2 : 0);
+  size_t n_arm = 0;
+  for (int m = 0; m < 9; m++)
+    n_arm += (c->arm_mask >> m) & 1u;
+  s->n_markers = n_arm + (c->crossing ? 2 : 0);
   s->X = malloc(c->n_frames * s->n_markers * sizeof *s->X);
   s->noise = malloc(TS_NOISE_TABLE * sizeof *s->noise);
   s->buf = malloc((size_t)s->cam[0].width_px * (size_t)s->cam[0].height_px * sizeof *s->buf);
@@ -125,15 +132,17 @@ static TsScene *ts_new(const TsConfig *c)
   AdVec3 x0 = ad_v3(s->cam[0].R_cam_ground.m[0][0], s->cam[0].R_cam_ground.m[0][1],
                     s->cam[0].R_cam_ground.m[0][2]);
   for (size_t f = 0; f < c->n_frames; f++) {
+    size_t j = 0;
     for (int m = 0; m < 9; m++)
-      s->X[f * s->n_markers + m] = s->trial->markers[f * 9 + m];
+      if ((c->arm_mask >> m) & 1u)
+        s->X[f * s->n_markers + j++] = s->trial->markers[f * 9 + m];
     if (c->crossing) {
       double t = (double)f / 60.0, sw = 0.3 * cos(2.0 * 3.14159265358979 * 0.4 * t);
       AdVec3 centre = ad_v3(0.55, 0.35, 0.55);
-      s->X[f * s->n_markers + 9] = ad_v3_add(centre, ad_v3_add(ad_v3_scale(x0, sw),
+      s->X[f * s->n_markers + j] = ad_v3_add(centre, ad_v3_add(ad_v3_scale(x0, sw),
                                                                ad_v3_scale(z0, 0.05)));
-      s->X[f * s->n_markers + 10] = ad_v3_add(centre, ad_v3_sub(ad_v3_scale(x0, -sw),
-                                                                ad_v3_scale(z0, 0.05)));
+      s->X[f * s->n_markers + j + 1] = ad_v3_add(centre, ad_v3_sub(ad_v3_scale(x0, -sw),
+                                                                   ad_v3_scale(z0, 0.05)));
     }
   }
   for (int k = 0; k < 2; k++)
@@ -201,14 +210,14 @@ static double ts_seg_dist(double u, double v, const double a[2], const double b[
 static int ts_occluder(const TsScene *s, int k, long f, double box[4])
 {
   const TsConfig *c = &s->c;
-  if (c->occluded < 0 || f < c->occ_from || f >= c->occ_from + c->occ_frames)
-    return 0;
+  if (k != 0 || c->occluded < 0 || f < c->occ_from || f >= c->occ_from + c->occ_frames)
+    return 0; /* camera 0 only, like an arm passing in front of it */
   AdVec3 X = s->X[(size_t)f * s->n_markers + (size_t)c->occluded];
   double u, v;
   if (ad_vlab_project(&s->cam[k], X, &u, &v) != 0)
     return 0;
   double r = ts_image_radius(&s->cam[k], X, c->marker_radius_m) + c->edge_px;
-  double W = 4 * r + 4, H = 6 * r;
+  double W = 3 * r + 4, H = 3 * r + 2;
   double prog = -1.0 + 2.0 * (double)(f - c->occ_from) / (double)(c->occ_frames - 1);
   double uo = u + prog * (0.5 * W + r + 1);
   box[0] = uo - 0.5 * W, box[1] = v - 0.5 * H, box[2] = uo + 0.5 * W, box[3] = v + 0.5 * H;
@@ -236,7 +245,7 @@ static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, i
   for (int seg = 0; seg < 3; seg++) {
     AdVec3 g = ad_v3(0, 0, 0);
     for (int q = 0; q < 3; q++)
-      g = ad_v3_add(g, ad_v3_scale(s->X[(size_t)f * n + (size_t)(3 * seg + q)], 1.0 / 3));
+      g = ad_v3_add(g, ad_v3_scale(s->trial->markers[(size_t)f * 9 + (size_t)(3 * seg + q)], 1.0 / 3));
     joint_ok &= ad_vlab_project(cam, g, &joint[seg + 1][0], &joint[seg + 1][1]) == 0;
   }
   if (joint_ok) {
