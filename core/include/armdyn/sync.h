@@ -11,7 +11,8 @@
  * each recording; d = d_s × frame rate.
  *
  * Audio: each track is reduced to an onset envelope (the rise of the log
- * energy in 1 ms hops, half-wave rectified), the two envelopes are
+ * energy in 1 ms hops, half-wave rectified, above the track's median rise
+ * + 3 robust deviations), the two envelopes are
  * cross-correlated by FFT over the allowed lags, and the peak is refined
  * to a fraction of a hop by a parabola. Confidence, as Argus reports one
  * for its audio sync: how much the peak stands out, 1 − (second highest

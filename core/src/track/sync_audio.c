@@ -6,7 +6,7 @@
  * sync step feed it the decoded mono tracks (media.h).
  *
  * The envelope is the rise of the log energy from one hop to the next,
- * half-wave rectified: a clap is a rise of tens of dB within a hop in
+ * half-wave rectified, less the track's own flicker: a clap is a rise of tens of dB within a hop in
  * both tracks whatever the two microphones' gains, and steady noise or
  * speech rises little. Hops are placed by time, so tracks at different
  * sample rates give envelopes on the same grid.
@@ -20,6 +20,12 @@ AdSyncOptions ad_sync_default_options(void)
 {
   AdSyncOptions o = {.max_offset_s = 10.0, .hop_s = 0.001};
   return o;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y ? 1 : 0;
 }
 
 /* The onset envelope of x (n samples at rate) on hops of hop_s: env gets
@@ -44,6 +50,27 @@ static int envelope(double **env, size_t *n_env, const float *x, size_t n, doubl
     e[h] = h > 0 && level > prev ? level - prev : 0.0;
     prev = level;
   }
+  /* Keep only rises that stand out of the track's own noise (median + 3
+   * robust deviations of the rises): a steady noise's hop-to-hop flicker
+   * of ~1 dB would otherwise give every lag the same large correlation. */
+  double *tmp = malloc((m > 0 ? m : 1) * sizeof *tmp);
+  if (!tmp) {
+    free(e);
+    return -1;
+  }
+  size_t np = 0;
+  for (size_t h = 0; h < m; h++)
+    if (e[h] > 0)
+      tmp[np++] = e[h];
+  qsort(tmp, np, sizeof *tmp, cmp_double);
+  double med = np ? tmp[np / 2] : 0.0;
+  for (size_t h = 0; h < np; h++)
+    tmp[h] = fabs(tmp[h] - med);
+  qsort(tmp, np, sizeof *tmp, cmp_double);
+  double cut = med + 3.0 * 1.4826 * (np ? tmp[np / 2] : 0.0);
+  free(tmp);
+  for (size_t h = 0; h < m; h++)
+    e[h] = e[h] > cut ? e[h] - cut : 0.0;
   *env = e;
   *n_env = m;
   return 0;
