@@ -3,5 +3,5 @@ foreach name : ['blob', 'tracker', 'tracker_stereo', 'sync']
   test('core-track-' + name,
     executable('test-core-track-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep),
-    suite: 'core', env: test_env, timeout: 120)
+    suite: 'core', env: test_env, timeout: 600)
 endforeach

@@ -14,10 +14,10 @@
  * On these crowded VGA views of the arm (one segment's markers pass within
  * a marker's width of each other for tens of frames) a single camera does
  * not reach it: the tracker stops rather than guess, so the no-click share
- * is only guarded here against regressions (≥ 60 %, measured 68–100 %), and
+ * is only guarded here against regressions (≥ 70 %, measured 79–100 %), and
  * the share is asserted with the clicks a technician would give: each
  * stopped marker re-seeded at its next clean frame (clicks counted and
- * printed; ≥ 96 %, measured 96.9–100 % with 0–10 clicks per 240 frames). What is asserted everywhere: no confident position > 3 px off,
+ * printed; ≥ 96 %, measured 97.7–100 % with 0–5 clicks per 180 frames). What is asserted everywhere: no confident position > 3 px off,
  * none while hidden. */
 static void run_case(const char *label, TsConfig c, int cam, int backward,
                      AdTrackerOptions o)
@@ -31,8 +31,8 @@ static void run_case(const char *label, TsConfig c, int cam, int backward,
   TeScore rc = te_run(s, cam, backward, &o, NULL, 1, img);
   te_print(label, &sc);
   te_print("  … re-seeding stopped markers", &rc);
-  AD_CHECK_MSG(sc.visible > 500, "%s: %zu visible marker-frames", label, sc.visible);
-  AD_CHECK_MSG(te_share(&sc) >= 0.60, "%s: %.2f %% within 1 px", label, 100 * te_share(&sc));
+  AD_CHECK_MSG(sc.visible > 400, "%s: %zu visible marker-frames", label, sc.visible);
+  AD_CHECK_MSG(te_share(&sc) >= 0.70, "%s: %.2f %% within 1 px", label, 100 * te_share(&sc));
   AD_CHECK_MSG(te_share(&rc) >= 0.96, "%s: %.2f %% within 1 px with %zu clicks", label,
                100 * te_share(&rc), rc.clicks);
   AD_CHECK_MSG(sc.confident_off == 0 && rc.confident_off == 0,

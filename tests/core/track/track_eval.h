@@ -47,12 +47,11 @@ static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o
   int seeded[TS_MAX_MARKERS] = {0}, st[TS_MAX_MARKERS], st_o[TS_MAX_MARKERS];
   double truth[2 * TS_MAX_MARKERS], other[2 * TS_MAX_MARKERS];
   AdTrackPoint p[TS_MAX_MARKERS];
-  AdImage8 *img_o = ad_image8_new(img->width, img->height, 0);
   for (size_t i = 0; i < nf; i++) {
     long f = backward ? (long)(nf - 1 - i) : (long)i;
     ts_render(s, k, f, img, truth, st);
     if (dlt) {
-      ts_render(s, 1 - k, f, img_o, other, st_o);
+      ts_render(s, 1 - k, f, NULL, other, st_o);
       for (size_t m = 0; m < n; m++) {
         if (st_o[m] == TS_HIDDEN)
           other[2 * m] = other[2 * m + 1] = NAN;
@@ -108,7 +107,6 @@ static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o
                p[m].flags, e);
     }
   }
-  ad_image8_free(img_o);
   ad_tracker_free(t);
   return sc;
 }

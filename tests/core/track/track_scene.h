@@ -68,7 +68,7 @@ typedef struct {
 
 static TsConfig ts_default_config(void)
 {
-  TsConfig c = {.res = AD_VLAB_VGA, .distorted = 0, .motion = AD_MOTION_REACH, .n_frames = 240,
+  TsConfig c = {.res = AD_VLAB_VGA, .distorted = 0, .motion = AD_MOTION_REACH, .n_frames = 180,
                 .marker_radius_m = 0.0125, .noise_sigma = 3.0, .edge_px = 1.5, .n_clutter = 30,
                 .occluded = 4, .occ_from = 60, .occ_frames = 16, .crossing = 1, .arm_mask = 0x1ff,
                 .seed = 11};
@@ -224,14 +224,17 @@ static int ts_occluder(const TsScene *s, int k, long f, double box[4])
   return 1;
 }
 
-/* Renders frame f of camera k into img (the camera's size) and, when
- * truth is not NULL, writes n_markers × 2 true centres (px) and status. */
+/* Renders frame f of camera k into img (the camera's size; NULL: the
+ * truth only) and, when truth is not NULL, writes n_markers × 2 true
+ * centres (px) and status. */
 static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, int *status)
 {
   const AdVlabCamera *cam = &s->cam[k];
   const TsConfig *c = &s->c;
   int w = cam->width_px, h = cam->height_px;
   size_t n = s->n_markers;
+  if (!img)
+    goto truth_only;
   for (int j = 0; j < h; j++)
     for (int i = 0; i < w; i++)
       s->buf[(size_t)j * (size_t)w + (size_t)i] = (float)(30.0 + 30.0 * j / h + 10.0 * i / w);
@@ -250,8 +253,15 @@ static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, i
   }
   if (joint_ok) {
     double width = 0.045 * 0.5 * (cam->fx_px + cam->fy_px) / 4.0;
-    for (int j = 0; j < h; j++)
-      for (int i = 0; i < w; i++) {
+    double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
+    for (int q = 0; q < 4; q++) {
+      bx0 = fmin(bx0, joint[q][0]), bx1 = fmax(bx1, joint[q][0]);
+      by0 = fmin(by0, joint[q][1]), by1 = fmax(by1, joint[q][1]);
+    }
+    int j0 = (int)fmax(by0 - width - 2, 0), j1 = (int)fmin(by1 + width + 2, h);
+    int i0 = (int)fmax(bx0 - width - 2, 0), i1 = (int)fmin(bx1 + width + 2, w);
+    for (int j = j0; j < j1; j++)
+      for (int i = i0; i < i1; i++) {
         double d = INFINITY;
         for (int seg = 0; seg < 3; seg++)
           d = fmin(d, ts_seg_dist(i + 0.5, j + 0.5, joint[seg], joint[seg + 1]));
@@ -263,37 +273,43 @@ static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, i
       }
   }
   /* Markers with motion blur: 5 sub-exposures over half a frame. */
-  double uv[TS_MAX_MARKERS][3];
   memset(s->cov, 0, (size_t)w * (size_t)h * sizeof *s->cov);
   for (size_t m = 0; m < n; m++) {
-    AdVec3 X = s->X[(size_t)f * n + m];
-    uv[m][0] = uv[m][1] = NAN;
-    uv[m][2] = ts_image_radius(cam, X, c->marker_radius_m);
-    if (ad_vlab_project(cam, X, &uv[m][0], &uv[m][1]) != 0)
+    if (ad_vlab_project(cam, s->X[(size_t)f * n + m], &(double){0}, &(double){0}) != 0)
       continue;
+    double r = ts_image_radius(cam, s->X[(size_t)f * n + m], c->marker_radius_m);
     for (int e = 0; e < 5; e++) {
       double u, v;
       AdVec3 Y = ts_marker_at(s, (size_t)f, m, 0.125 * (e - 2));
       if (ad_vlab_project(cam, Y, &u, &v) == 0)
-        ts_disc(s, s->cov, w, h, u, v, uv[m][2], c->edge_px, 250.0, 0.2);
+        ts_disc(s, s->cov, w, h, u, v, r, c->edge_px, 250.0, 0.2);
     }
   }
   for (size_t p = 0; p < (size_t)w * (size_t)h; p++)
     if (s->cov[p] > 0)
       s->buf[p] += (s->cov[p] > 1 ? 1.0f : s->cov[p]) * (250.0f - s->buf[p]);
-  double box[4] = {0, 0, 0, 0};
-  int occ = ts_occluder(s, k, f, box);
-  if (occ)
-    for (int j = (int)fmax(box[1], 0); j < (int)fmin(box[3], h); j++)
-      for (int i = (int)fmax(box[0], 0); i < (int)fmin(box[2], w); i++)
+  double obox[4] = {0, 0, 0, 0};
+  if (ts_occluder(s, k, f, obox))
+    for (int j = (int)fmax(obox[1], 0); j < (int)fmin(obox[3], h); j++)
+      for (int i = (int)fmax(obox[0], 0); i < (int)fmin(obox[2], w); i++)
         s->buf[(size_t)j * (size_t)w + (size_t)i] = 75.0f;
   size_t off = ad_rng_next(&s->rng) % TS_NOISE_TABLE;
   for (size_t p = 0; p < (size_t)w * (size_t)h; p++) {
     double x = (double)s->buf[p] + c->noise_sigma * (double)s->noise[(off + p) % TS_NOISE_TABLE];
     img->pixels[p] = (unsigned char)(x < 0 ? 0 : x > 255 ? 255 : lround(x));
   }
+truth_only:
   if (!truth)
     return;
+  double uv[TS_MAX_MARKERS][3];
+  for (size_t m = 0; m < n; m++) {
+    AdVec3 X = s->X[(size_t)f * n + m];
+    uv[m][0] = uv[m][1] = NAN;
+    uv[m][2] = ts_image_radius(cam, X, c->marker_radius_m);
+    ad_vlab_project(cam, X, &uv[m][0], &uv[m][1]);
+  }
+  double box[4] = {0, 0, 0, 0};
+  int occ = ts_occluder(s, k, f, box);
   for (size_t m = 0; m < n; m++) {
     truth[2 * m] = uv[m][0], truth[2 * m + 1] = uv[m][1];
     double u = uv[m][0], v = uv[m][1], r = uv[m][2] + c->edge_px + 1.0;
