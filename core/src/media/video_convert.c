@@ -1,0 +1,97 @@
+/* video_convert.c — decoded pictures (any libav pixel format) to the
+ * caller's RGB24 (AdImageRGB) or 8-bit grey (AdImage8) frame through
+ * libswscale, with the colour matrix and range the picture declares
+ * (BT.601 when it declares none). Same size, no scaling. */
+#include "media_private.h"
+
+#include <libavutil/pixdesc.h>
+#include <stddef.h>
+
+static int sws_space(enum AVColorSpace cs)
+{
+  switch (cs) {
+  case AVCOL_SPC_BT709: return SWS_CS_ITU709;
+  case AVCOL_SPC_FCC: return SWS_CS_FCC;
+  case AVCOL_SPC_SMPTE240M: return SWS_CS_SMPTE240M;
+  case AVCOL_SPC_BT2020_NCL:
+  case AVCOL_SPC_BT2020_CL: return SWS_CS_BT2020;
+  default: return SWS_CS_ITU601;
+  }
+}
+
+static AdStatus convert(AdVideo *v, struct SwsContext **ctx, const AVFrame *f,
+                        enum AVPixelFormat dst_fmt, unsigned char *dst, int dst_w, int dst_h,
+                        int bytes_per_px, AdError *err)
+{
+  if (dst_w != f->width || dst_h != f->height)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "%s: the frame is %d × %d px, the image given %d × %d", v->path,
+                        f->width, f->height, dst_w, dst_h);
+  *ctx = sws_getCachedContext(*ctx, f->width, f->height, (enum AVPixelFormat)f->format,
+                              dst_w, dst_h, dst_fmt, SWS_BILINEAR, NULL, NULL, NULL);
+  if (!*ctx)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: cannot convert pixel format %s", v->path,
+                        av_get_pix_fmt_name((enum AVPixelFormat)f->format));
+  const AVPixFmtDescriptor *d = av_pix_fmt_desc_get((enum AVPixelFormat)f->format);
+  if (d && !(d->flags & AV_PIX_FMT_FLAG_RGB)) {
+    int full = f->color_range == AVCOL_RANGE_JPEG || f->format == AV_PIX_FMT_YUVJ420P ||
+               f->format == AV_PIX_FMT_YUVJ422P || f->format == AV_PIX_FMT_YUVJ444P;
+    sws_setColorspaceDetails(*ctx, sws_getCoefficients(sws_space(f->colorspace)), full,
+                             sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
+  }
+  uint8_t *planes[4] = {dst, NULL, NULL, NULL};
+  int strides[4] = {dst_w * bytes_per_px, 0, 0, 0};
+  int h = sws_scale(*ctx, (const uint8_t *const *)f->data, f->linesize, 0, f->height, planes,
+                    strides);
+  if (h != dst_h)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: pixel conversion failed", v->path);
+  return AD_OK;
+}
+
+AdStatus ad_media_convert_rgb(AdVideo *v, const AVFrame *f, AdImageRGB *out, AdError *err)
+{
+  if (!out || !out->pixels)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no image to decode into", v->path);
+  return convert(v, &v->sws, f, AV_PIX_FMT_RGB24, out->pixels, out->width, out->height, 3,
+                 err);
+}
+
+/* Grey straight from an 8-bit luma plane through a table (limited range
+ * 16 … 235 stretched to 0 … 255): 3× faster than libswscale's GRAY8 path,
+ * which matters at 1080p. 0 when the format has no such plane. */
+static int luma_plane(const AVFrame *f, AdImage8 *out)
+{
+  const AVPixFmtDescriptor *d = av_pix_fmt_desc_get((enum AVPixelFormat)f->format);
+  if (!d || (d->flags & (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_PAL | AV_PIX_FMT_FLAG_BE |
+                         AV_PIX_FMT_FLAG_HWACCEL | AV_PIX_FMT_FLAG_BITSTREAM)) ||
+      d->nb_components < 1 || d->comp[0].plane != 0 || d->comp[0].step != 1 ||
+      d->comp[0].depth != 8 || d->comp[0].shift != 0 || d->comp[0].offset != 0)
+    return 0;
+  if (out->width != f->width || out->height != f->height)
+    return 0;
+  int full = f->color_range == AVCOL_RANGE_JPEG || f->format == AV_PIX_FMT_YUVJ420P ||
+             f->format == AV_PIX_FMT_YUVJ422P || f->format == AV_PIX_FMT_YUVJ444P ||
+             f->format == AV_PIX_FMT_GRAY8;
+  unsigned char lut[256];
+  for (int y = 0; y < 256; y++) {
+    int g = full ? y : ((y - 16) * 255 + 109) / 219;
+    lut[y] = (unsigned char)(g < 0 ? 0 : g > 255 ? 255 : g);
+  }
+  for (int r = 0; r < f->height; r++) {
+    const uint8_t *src = f->data[0] + (ptrdiff_t)r * f->linesize[0];
+    unsigned char *dst = out->pixels + (size_t)r * (size_t)out->width;
+    for (int x = 0; x < f->width; x++)
+      dst[x] = lut[src[x]];
+  }
+  return 1;
+}
+
+AdStatus ad_media_convert_grey(AdVideo *v, const AVFrame *f, AdImage8 *out, AdError *err)
+{
+  if (!out || !out->pixels)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no image to decode into", v->path);
+  if (luma_plane(f, out))
+    return AD_OK;
+  return convert(v, &v->sws_grey, f, AV_PIX_FMT_GRAY8, out->pixels, out->width, out->height,
+                 1, err);
+}
