@@ -24,6 +24,7 @@ cli_sources += files('cli/cli-db.c', 'cli/cli-db-store.c', 'cli/cmd-patient.c',
 # video-tracking (adds media_dep: only the programs link libav*)
 cli_deps += [media_dep]
 cli_sources += files('cli/cmd-video.c')
+cli_sources += files('cli/cmd-track.c', 'cli/cmd-sync.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -46,6 +46,8 @@ int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv);
 
 /* video-tracking */
 int ad_cli_video(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_track(const AdCliGlobal *g, int argc, char **argv);
+int ad_cli_sync(const AdCliGlobal *g, int argc, char **argv);
 
 
 /* Shared helpers (cli-util.c). */

@@ -41,6 +41,8 @@ static const AdCliCommand commands[] = {
 
   /* video-tracking */
   {"video", ad_cli_video, N_("what a video file holds, and one frame of it as an image")},
+  {"track", ad_cli_track, N_("track markers in a video from seeded positions")},
+  {"sync", ad_cli_sync, N_("the frame offset between two cameras' videos (clap or flash)")},
 
 };
 

@@ -31,3 +31,5 @@ test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli
 # video-tracking
 test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+test('cli-track', python3, args: [files('test_track.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 300)
