@@ -68,7 +68,7 @@ int ad_cli_sync(const AdCliGlobal *g, int argc, char **argv)
       if (!(v = ad_cli_value(CMD, argc, argv, &i)))
         return 2;
       if (n_paths == 2) {
-        ad_cli_error(CMD, _("--video is given twice: A, then B"));
+        ad_cli_error(CMD, _("--video is given more than twice (A, then B)"));
         return 2;
       }
       paths[n_paths++] = v;
