@@ -16,6 +16,10 @@ bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
 bench_targets += executable('bench-motion', 'bench_motion.c',
   include_directories: test_inc, dependencies: core_dep)
 
+# video-tracking: tracking frames per second, clicks needed
+bench_targets += executable('bench-track', 'bench_track.c',
+  include_directories: test_inc, dependencies: core_dep)
+
 # database
 bench_targets += executable('bench-db', 'bench_db.c',
   include_directories: [db_private_inc, config_inc],
