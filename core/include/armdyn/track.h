@@ -206,7 +206,7 @@ int ad_tracker_active(const AdTracker *t, size_t marker);
  * frames in the order it wants; the motion model is time-symmetric).
  * frame_index is only for messages. other_uv: NULL, or n_markers × 2 px of
  * the other camera in the same frame (NaN where it has none), used when
- * stereo is set. out: n_markers points. Takes a few microseconds per marker
+ * stereo is set. out: n_markers points. Takes ≈ 30 µs per marker at VGA
  * (bounded windows, no allocation): a GUI worker steps frame by frame and
  * checks its cancel flag between steps.
  * AD_ERR_BAD_INPUT when the image is empty or its size changed since the

@@ -173,11 +173,37 @@ static void test_bad_input(void)
   ad_tracker_free(NULL);
 }
 
+/* A short scene for memory checkers (ARMDYN_TRACK_QUICK=1 under valgrind). */
+static void test_quick_scene(void)
+{
+  TsConfig c = ts_default_config();
+  c.n_frames = 60;
+  c.occ_from = 20;
+  c.occ_frames = 8;
+  TsScene *s = ts_new(&c);
+  AD_CHECK(s != NULL);
+  if (!s)
+    return;
+  AdImage8 *img = ad_image8_new(s->cam[0].width_px, s->cam[0].height_px, 0);
+  AdDltCamera dlt[2];
+  for (int k = 0; k < 2; k++)
+    AD_CHECK(ad_vlab_camera_dlt(&s->cam[k], &dlt[k]) == AD_OK);
+  AdTrackerOptions o = ad_tracker_default_options();
+  TeScore a = te_run(s, 0, 0, &o, NULL, 1, img), b = te_run(s, 0, 1, &o, dlt, 0, img);
+  AD_CHECK(a.visible > 0 && a.confident_off == 0 && b.confident_off == 0);
+  AD_CHECK(a.hidden_tracked == 0 && b.hidden_tracked == 0);
+  ad_image8_free(img);
+  ts_free(s);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_stop_when_lost);
   AD_TEST_RUN(test_ambiguous_blobs);
   AD_TEST_RUN(test_bad_input);
+  AD_TEST_RUN(test_quick_scene);
+  if (getenv("ARMDYN_TRACK_QUICK"))
+    return ad_test_finish();
   AD_TEST_RUN(test_matrix_vga);
   AD_TEST_RUN(test_backward_and_predictors);
   AD_TEST_RUN(test_hd);

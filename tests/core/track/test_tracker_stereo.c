@@ -129,6 +129,7 @@ static void test_epipolar_curve_through_lens(void)
 int main(void)
 {
   AD_TEST_RUN(test_epipolar_curve_through_lens);
-  AD_TEST_RUN(test_stereo_matrix);
+  if (!getenv("ARMDYN_TRACK_QUICK")) /* memory checkers: the matrix takes minutes */
+    AD_TEST_RUN(test_stereo_matrix);
   return ad_test_finish();
 }
