@@ -173,6 +173,68 @@ static void test_bad_input(void)
   ad_tracker_free(NULL);
 }
 
+/* ad_tracker_run: frames asked in order (backwards here), seeds given at
+ * their frame, every result delivered, and a cancel honoured. */
+typedef struct {
+  AdImage8 *img;
+  long asked[32];
+  int n_asked, n_results, cancel_at;
+  double last_u;
+} RunCtx;
+
+static AdStatus run_frame(void *user, long f, const AdImage8 **img, AdError *err)
+{
+  (void)err;
+  RunCtx *c = user;
+  memset(c->img->pixels, 40, (size_t)c->img->width * (size_t)c->img->height);
+  ad_vlab_draw_disc(c->img, 20.0 + f, 30.0, 3.0, 250);
+  c->asked[c->n_asked++] = f;
+  *img = c->img;
+  return AD_OK;
+}
+
+static AdStatus run_seeds(void *user, AdTracker *t, long f, AdError *err)
+{
+  (void)user;
+  return f == 20 ? ad_tracker_seed(t, 0, 40.3, 29.8, err) : AD_OK;
+}
+
+static AdStatus run_result(void *user, long f, const AdTrackPoint *p, AdError *err)
+{
+  (void)err;
+  RunCtx *c = user;
+  c->n_results++;
+  if (p[0].state == AD_TRACK_TRACKED && fabs(p[0].u_px - (20.0 + f)) > 0.05)
+    return AD_ERR_BAD_INPUT;
+  c->last_u = p[0].u_px;
+  return AD_OK;
+}
+
+static int run_cancelled(void *user)
+{
+  RunCtx *c = user;
+  return c->cancel_at >= 0 && c->n_asked >= c->cancel_at;
+}
+
+static void test_run_callbacks(void)
+{
+  AdTrackerOptions o = ad_tracker_default_options();
+  AdTracker *t = ad_tracker_new(1, &o);
+  RunCtx c = {.img = ad_image8_new(80, 60, 40), .cancel_at = -1};
+  AdTrackerRun run = {run_frame, run_seeds, NULL, run_result, run_cancelled, &c};
+  AD_CHECK(ad_tracker_run(t, 20, 5, &run, NULL) == AD_OK);
+  AD_CHECK(c.n_asked == 16 && c.asked[0] == 20 && c.asked[15] == 5 && c.n_results == 16);
+  AD_CHECK_ABS(c.last_u, 25.0, 0.05); /* the disc drawn at frame 5 */
+  ad_tracker_seed(t, 0, 20.0, 30.0, NULL);
+  c.n_asked = c.n_results = 0;
+  c.cancel_at = 3;
+  AdError err;
+  AD_CHECK(ad_tracker_run(t, 0, 10, &run, &err) == AD_ERR_RANGE);
+  AD_CHECK(c.n_asked == 3 && strstr(err.message, "cancelled") != NULL);
+  ad_image8_free(c.img);
+  ad_tracker_free(t);
+}
+
 /* A short scene for memory checkers (ARMDYN_TRACK_QUICK=1 under valgrind). */
 static void test_quick_scene(void)
 {
@@ -201,6 +263,7 @@ int main(void)
   AD_TEST_RUN(test_stop_when_lost);
   AD_TEST_RUN(test_ambiguous_blobs);
   AD_TEST_RUN(test_bad_input);
+  AD_TEST_RUN(test_run_callbacks);
   AD_TEST_RUN(test_quick_scene);
   if (getenv("ARMDYN_TRACK_QUICK"))
     return ad_test_finish();
