@@ -1,0 +1,73 @@
+/* tracker_internal.h — private to core/src/track: the tracker's state
+ * (tracker.c: life cycle, filter, outcome of a frame) shared with its
+ * matching stage (tracker_match.c: search windows, blob candidates, the
+ * joint assignment and the UNCERTAIN rules). */
+#ifndef ARMDYN_TRACK_TRACKER_INTERNAL_H
+#define ARMDYN_TRACK_TRACKER_INTERNAL_H
+
+#include "armdyn/track.h"
+#include "armdyn/vec.h"
+#include "blob_detect.h"
+
+#define MAX_CAND 12 /* candidates kept per marker */
+#define MAX_DET 64  /* blobs detected per window */
+
+typedef struct {
+  AdBlob blob;
+  double cost; /* d² + ln(S_u S_v) */
+  int id;      /* frame-wide blob id */
+  int crowded; /* another blob touches it: its centroid may be pulled */
+} Cand;
+
+typedef struct {
+  int active, pending;
+  double seed_u, seed_v;
+  double x[2][3], P[2][3][3]; /* per axis (u, v): state and covariance, px, px/frame … */
+  double radius_avg;          /* px, running radius of the matched blobs (0: not known) */
+  int lost_run;               /* frames since the last confident update */
+  int blind_run;              /* frames since the last position used at all */
+  int hidden_run;             /* of those, frames with no blob at all */
+  int reacquire_left;
+  AdVec3 X[2];                /* m, lab: last triangulated points (stereo) */
+  long X_step[2];
+  int n_X;
+  /* this frame */
+  double cu, cv, su, sv, lndet;
+  Cand cand[MAX_CAND];
+  int n_cand, assigned; /* index in cand, -1: none */
+  unsigned flags;
+  int seeded_now;
+  int stereo_now;             /* the prediction is the other camera's (3D) this frame */
+  double contrast_avg;        /* grey levels, running contrast of the matched blobs */
+} Marker;
+
+struct AdTracker {
+  AdTrackerOptions o;
+  size_t n;
+  Marker *m;
+  int k;                  /* filter states per axis: 3 or 2 */
+  double F[3][3], Q[3][3];
+  double Fcv[3][3], Qcv[3][3]; /* the constant-velocity model, for coasting */
+  AdBlobScratch scratch;
+  AdBlob det[MAX_DET];
+  double *uniq_uv;        /* n × MAX_CAND × 2: the frame's distinct blobs */
+  int *owner;             /* n × MAX_CAND: marker a blob is assigned to, -1 */
+  int n_uniq;
+  int width, height;
+  long step;
+  int stereo;
+  AdDltCamera self, other;
+};
+
+/* Kalman filter per axis (tracker.c). */
+void ad_trk_kf_init(const AdTracker *t, Marker *m, double u, double v);
+void ad_trk_kf_predict(const AdTracker *t, Marker *m);
+void ad_trk_kf_update(const AdTracker *t, Marker *m, double u, double v, double r2);
+
+/* Matching (tracker_match.c), in the order ad_tracker_step calls them. */
+void ad_trk_seed_frame(AdTracker *t, Marker *m, int index, const AdImage8 *img, AdTrackPoint *p);
+void ad_trk_search(AdTracker *t, Marker *m, const AdImage8 *img, const double *ouv);
+void ad_trk_assign(AdTracker *t);
+void ad_trk_judge(AdTracker *t);
+
+#endif
