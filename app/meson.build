@@ -39,6 +39,8 @@ cli_sources += files('cli/cmd-report.c')
 cli_deps += [dependency('json-glib-1.0')]
 cli_sources += files('cli/cli-summary.c', 'cli/cli-summary-json.c')
 
+cli_sources += files('cli/cmd-track.c', 'cli/cmd-sync.c')
+
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,
   dependencies: cli_deps,

@@ -44,3 +44,6 @@ test('cli-analyse-summary', python3,
 # video-tracking: the demo store's videos and synth --video
 test('cli-demo-videos', python3, args: [files('test_demo_videos.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 300)
+
+test('cli-track', python3, args: [files('test_track.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 300)

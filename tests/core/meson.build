@@ -4,6 +4,7 @@ subdir('dynamics')
 subdir('calibrate')
 subdir('motion')
 subdir('anthropometry')
+subdir('track')
 subdir('media')          # video-tracking: video decoding (links media_dep)
 subdir('metrics')
 
