@@ -46,7 +46,10 @@ if "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=
 else
   echo "sanitizer build failed"; status=1
 fi
-run_suite valgrind build --suite core --no-rebuild \
+# The tracker's full matrix and the accuracy comparison (suite slow) take
+# many minutes under valgrind: they run in the two builds above; here the
+# tracker runs its short scene.
+ARMDYN_TRACK_QUICK=1 run_suite valgrind build --suite core --no-suite slow --no-rebuild \
   --wrap "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
   --timeout-multiplier 20
 
