@@ -12,6 +12,9 @@ ui_resources = gnome.compile_resources('ad-resources',
   c_name: 'ad_resources')
 
 ui_sources = files(
+  'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
+  'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
+  'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
   'shell/ad-application.c',
   'shell/ad-format.c',
   'shell/ad-message.c',
@@ -26,6 +29,7 @@ ui_sources = files(
   'shell/ad-window.c',
   'shell/ad-worker-bar.c',
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
+  'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
 )
 
@@ -37,14 +41,14 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell', 'widgets')],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep],
+  dependencies: [gtk_dep, db_dep, media_dep],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
   include_directories: include_directories('.', 'shell', 'widgets'),
-  dependencies: [gtk_dep, db_dep])
+  dependencies: [gtk_dep, db_dep, media_dep])

@@ -5,6 +5,10 @@
  *   db-probe demo PATH          make a demo store at PATH
  *   db-probe find PATH TEXT     one line per patient matching TEXT:
  *                               name|birth|sex|mass_kg|height_m|sessions
+ *   db-probe calib PATH SESSION the latest calibration of each camera:
+ *                               camera|index|w|h|image|frame|n_params|rms_px|error_3d_mm|L1..L16
+ *                               then one line per point:
+ *                               point|index|u|v|residual|excluded   (%.17g)
  */
 #include "armdyn-db.h"
 
@@ -45,6 +49,32 @@ int main(int argc, char **argv)
     }
     return 0;
   }
-  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT\n");
+  if (argc == 4 && strcmp(argv[1], "calib") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) cams = ad_camera_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!cams)
+      return fail("cameras", error);
+    for (guint c = 0; c < cams->len; c++) {
+      const AdCamera *cam = cams->pdata[c];
+      g_autoptr(AdCalibration) k = ad_calibration_latest(db, cam->id, &error);
+      if (!k)
+        return fail("calibration", error);
+      printf("camera|%d|%d|%d|%s|%d|%d|%.17g|%.17g", cam->camera_index, cam->width_px,
+             cam->height_px, k->image_path ? k->image_path : "", k->image_frame, k->n_params,
+             k->rms_residual_px, k->error_3d_mm);
+      for (int j = 0; j < AD_DLT_MAX_PARAMS; j++)
+        printf("|%.17g", j < k->n_params ? k->dlt[j] : 0.0);
+      printf("\n");
+      for (guint i = 0; k->points && i < k->points->len; i++) {
+        const AdCalibrationPoint *p = &g_array_index(k->points, AdCalibrationPoint, i);
+        printf("point|%d|%.17g|%.17g|%.17g|%d\n", p->point_index, p->u_px, p->v_px,
+               p->residual_px, p->excluded ? 1 : 0);
+      }
+    }
+    return 0;
+  }
+  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION\n");
   return 2;
 }

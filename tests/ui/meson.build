@@ -97,3 +97,14 @@ test('video-view', test_video_view,
   suite: 'ui',
   is_parallel: false,
   timeout: 60)
+
+# The calibration assistant by real clicks; the stored result equals the CLI's.
+if system_python.found()
+  test('e2e-calibration', system_python,
+    args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
+           meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv'],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 240)
+endif

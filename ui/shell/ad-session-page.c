@@ -8,6 +8,7 @@
 
 #include "ad-session-page.h"
 
+#include "ad-calibration-screen.h"
 #include "ad-format.h"
 #include "ad-session-state.h"
 #include "ad-step-screen.h"
@@ -32,7 +33,7 @@ static const StepInfo steps[AD_N_STEPS] = {
                                 "residual of every point in pixels and the 3D error of the "
                                 "control points in millimetres, with a verdict: good up to "
                                 "2 mm, acceptable up to 5 mm, otherwise recalibrate."),
-                             N_("No camera calibrated yet")},
+                             N_("No camera calibrated yet"), ad_calibration_screen_new},
     [AD_STEP_STATIC_TRIAL] = {"static", N_("Static trial"), "find-location-symbolic",
                               N_("The patient at rest with every marker on: the joint centres, "
                                  "the joint axes and the valgus angle of this patient, and the "

@@ -42,6 +42,11 @@ AdFrameSource *ad_frame_source_new(int width, int height, long n_frames, double 
 /* A still picture (PNG, JPEG, PGM, … anything gdk-pixbuf reads) as a
  * one-frame source; NULL with error (the file and the reason). */
 AdFrameSource *ad_frame_source_new_for_image(const char *path, GError **error);
+/* A video file or image sequence (media.h's ad_video_open paths) through
+ * a frame cache with read-ahead. Reads the file's whole packet index: call
+ * it from a worker for a long video. NULL with error naming the file and
+ * the reason. */
+AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error);
 /* A one-frame source showing `pixbuf` (copied). */
 AdFrameSource *ad_frame_source_new_for_pixbuf(GdkPixbuf *pixbuf, const char *name);
 

@@ -1,0 +1,370 @@
+/* ad-calibration-screen.c — the Calibration step's screen (see the
+ * header): loads the session's cameras and their latest calibrations into
+ * the cards, solves and saves after each edit, and says what the 3D error
+ * means. */
+#include "config.h"
+
+#include "ad-calibration-screen.h"
+
+#include "ad-calibration-card.h"
+#include "ad-step-screen.h"
+#include "armdyn-db.h"
+
+#include "armdyn/calib_solve.h"
+#include "armdyn/points_io.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+#define N_CARDS 2 /* the two cameras of DESIGN §1 */
+#define CUBE_NAME "cube-1m"
+
+struct _AdCalibrationScreen {
+  GtkBox parent_instance;
+  AdDb *db; /* transfer none, between load and unload */
+  gint64 session_id;
+  gsize n;  /* cube points */
+  char **ids;
+  double *xyz;
+  AdCalibrationCard *card[N_CARDS];
+  GtkImage *verdict_icon;
+  GtkLabel *verdict_label, *reason_label, *saved_label;
+  gboolean loading;
+};
+
+static void step_screen_iface_init(AdStepScreenInterface *iface);
+
+G_DEFINE_FINAL_TYPE_WITH_CODE(AdCalibrationScreen, ad_calibration_screen, GTK_TYPE_BOX,
+                              G_IMPLEMENT_INTERFACE(AD_TYPE_STEP_SCREEN, step_screen_iface_init))
+
+/* The cube: the store's definition, else the data file (then stored with
+ * the first calibration). */
+static gboolean load_cube(AdCalibrationScreen *self, GError **error)
+{
+  g_strfreev(self->ids);
+  g_clear_pointer(&self->xyz, g_free);
+  self->ids = NULL;
+  self->n = 0;
+  GError *local = NULL;
+  g_autoptr(AdCubeDefinition) c = ad_cube_definition_get_by_name(self->db, CUBE_NAME, &local);
+  if (c) {
+    self->n = c->points->len;
+    self->ids = g_new0(char *, self->n + 1);
+    self->xyz = g_new(double, 3 * self->n);
+    for (guint i = 0; i < c->points->len; i++) {
+      const AdCubePoint *p = &g_array_index(c->points, AdCubePoint, i);
+      self->ids[i] = g_strdup(p->label);
+      self->xyz[3 * i] = p->x_m;
+      self->xyz[3 * i + 1] = p->y_m;
+      self->xyz[3 * i + 2] = p->z_m;
+    }
+    return TRUE;
+  }
+  g_clear_error(&local);
+  const char *dirs[] = {PKGDATADIR, SOURCE_DATADIR};
+  AdPointTable *t = NULL;
+  AdError err;
+  g_autofree char *path = NULL;
+  for (gsize k = 0; k < G_N_ELEMENTS(dirs) && !t; k++) {
+    g_free(path);
+    path = g_build_filename(dirs[k], "cubes", CUBE_NAME ".csv", NULL);
+    if (g_file_test(path, G_FILE_TEST_EXISTS) && ad_cube_read(path, &t, &err) != AD_OK) {
+      g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
+      return FALSE;
+    }
+  }
+  if (!t) {
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_NOT_FOUND,
+                _("The calibration cube definition %s.csv is not installed."), CUBE_NAME);
+    return FALSE;
+  }
+  self->n = t->n;
+  self->ids = g_new0(char *, self->n + 1);
+  for (gsize i = 0; i < t->n; i++)
+    self->ids[i] = g_strdup(t->ids[i]);
+  self->xyz = g_memdup2(t->xyz, t->n * 3 * sizeof *t->xyz);
+  ad_point_table_free(t);
+  return TRUE;
+}
+
+static void set_verdict(AdCalibrationScreen *self, const char *icon, const char *css,
+                        const char *text, const char *reason)
+{
+  gtk_image_set_from_icon_name(self->verdict_icon, icon, GTK_ICON_SIZE_DIALOG);
+  GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(self->verdict_icon));
+  const char *all[] = {"ad-good", "ad-acceptable", "ad-bad", "dim-label"};
+  for (gsize k = 0; k < G_N_ELEMENTS(all); k++)
+    gtk_style_context_remove_class(ctx, all[k]);
+  gtk_style_context_add_class(ctx, css);
+  gtk_label_set_text(self->verdict_label, text);
+  gtk_label_set_text(self->reason_label, reason);
+}
+
+/* Solves every camera from the cards' clicks; saves when `save`. */
+static void solve(AdCalibrationScreen *self, gboolean save)
+{
+  gsize n = self->n;
+  g_autofree char *text = NULL, *reason = NULL;
+  for (int c = 0; c < N_CARDS; c++) {
+    gsize used = ad_calibration_card_get_n_used(self->card[c]);
+    if (used < 6) {
+      for (int k = 0; k < N_CARDS; k++)
+        ad_calibration_card_set_result(self->card[k], NAN, NAN, -1);
+      /* Translators: camera number, points placed */
+      reason = g_strdup_printf(
+          _("Camera %d has %zu of the 6 points the calibration needs at least."), c + 1,
+          (size_t)used);
+      set_verdict(self, "radio-symbolic", "dim-label", _("Not calibrated yet"), reason);
+      return;
+    }
+  }
+  double *uv = g_new(double, n * N_CARDS * 2), *clicked = g_new(double, n * N_CARDS * 2);
+  double *res = g_new(double, n * N_CARDS), *e3d = g_new(double, n);
+  for (gsize i = 0; i < n; i++)
+    for (int c = 0; c < N_CARDS; c++) {
+      const double *q = ad_calibration_card_get_clicks(self->card[c]) + 2 * i;
+      gboolean ex = ad_calibration_card_get_excluded(self->card[c])[i];
+      double *o = &uv[(i * N_CARDS + (gsize)c) * 2], *k = &clicked[(i * N_CARDS + (gsize)c) * 2];
+      k[0] = q[0];
+      k[1] = q[1];
+      o[0] = ex ? (double)NAN : q[0];
+      o[1] = ex ? (double)NAN : q[1];
+    }
+  AdCalib calib;
+  ad_calib_init(&calib);
+  AdCalibSolveReport rep;
+  AdError err;
+  AdStatus st = ad_calib_solve(&calib, res, e3d, &rep, self->xyz, n, uv, N_CARDS, NULL, &err);
+  if (st != AD_OK) {
+    for (int k = 0; k < N_CARDS; k++)
+      ad_calibration_card_set_result(self->card[k], NAN, NAN, -1);
+    /* Translators: camera number, the reason the calibration failed */
+    reason = g_strdup_printf(_("Camera %d: %s"), (int)rep.failed_camera + 1,
+                                              err.message);
+    set_verdict(self, "dialog-warning-symbolic", "ad-acceptable",
+                _("These points do not calibrate the cameras yet"), reason);
+    goto done;
+  }
+  for (int c = 0; c < N_CARDS; c++)
+    ad_calibration_card_set_result(self->card[c], rep.rms_px[c], rep.max_px[c],
+                                   (int)rep.worst[c]);
+  double mm = 1e3 * rep.rms_3d_m, worst_mm = 1e3 * rep.max_3d_m;
+  int wc = rep.max_px[1] > rep.max_px[0] ? 1 : 0;
+  switch (ad_calib_verdict(mm)) {
+  case AD_CALIB_GOOD:
+    /* Translators: 3D error of the control points in millimetres */
+    text = g_strdup_printf(_("3D error %.2f mm — good"), mm);
+    /* Translators: points reconstructed, the worst point's id and its error in mm */
+    reason = g_strdup_printf(_("The %zu control points are reconstructed within 2 mm (RMS): the "
+                               "cameras can be used. Largest error: point %s, %.2f mm."),
+                             (size_t)rep.n_3d, self->ids[rep.worst_3d], worst_mm);
+    set_verdict(self, "emblem-ok-symbolic", "ad-good", text, reason);
+    break;
+  case AD_CALIB_ACCEPTABLE:
+    text = g_strdup_printf(_("3D error %.2f mm — acceptable"), mm);
+    /* Translators: the worst point's id, its error in mm */
+    reason = g_strdup_printf(_("Between 2 and 5 mm: usable, but point %s (%.2f mm) is worth "
+                               "re-clicking or excluding."),
+                             self->ids[rep.worst_3d], worst_mm);
+    set_verdict(self, "dialog-warning-symbolic", "ad-acceptable", text, reason);
+    break;
+  case AD_CALIB_RECALIBRATE:
+  default:
+    text = g_strdup_printf(_("3D error %.2f mm — recalibrate"), mm);
+    /* Translators: camera number, point id, residual in px */
+    reason = g_strdup_printf(_("More than 5 mm: the markers would be placed too far off. Check "
+                               "camera %d, point %s (%.2f px): re-click or exclude it, or film "
+                               "the cube again."),
+                             wc + 1, self->ids[rep.worst[wc]], rep.max_px[wc]);
+    set_verdict(self, "dialog-error-symbolic", "ad-bad", text, reason);
+    break;
+  }
+  if (save && self->db) {
+    AdCalibrationSource src[N_CARDS];
+    for (int c = 0; c < N_CARDS; c++) {
+      int w, h;
+      ad_calibration_card_get_size(self->card[c], &w, &h);
+      src[c] = (AdCalibrationSource){ad_calibration_card_get_video(self->card[c]),
+                                     ad_calibration_card_get_video(self->card[c]),
+                                     ad_calibration_card_get_frame(self->card[c]), w, h};
+    }
+    GError *error = NULL;
+    if (ad_session_save_calibration(self->db, self->session_id, &calib, CUBE_NAME,
+                                    (const char *const *)self->ids, self->xyz, n, uv, res,
+                                    clicked, src, NULL, &error)) {
+      gtk_label_set_text(self->saved_label, ""); /* the header bar says it */
+      ad_step_screen_store_changed(AD_STEP_SCREEN(self));
+    } else {
+      /* Translators: the reason the calibration could not be saved */
+      g_autofree char *msg = g_strdup_printf(_("Not saved: %s"), error->message);
+      gtk_label_set_text(self->saved_label, msg);
+      g_clear_error(&error);
+    }
+  }
+done:
+  g_free(uv);
+  g_free(clicked);
+  g_free(res);
+  g_free(e3d);
+}
+
+static void on_card_changed(AdCalibrationScreen *self)
+{
+  for (int c = 0; c < N_CARDS; c++) {
+    const char *v = ad_calibration_card_get_video(self->card[c]);
+    if (v) {
+      g_autofree char *dir = g_path_get_dirname(v);
+      for (int k = 0; k < N_CARDS; k++)
+        ad_calibration_card_set_folder(self->card[k], dir);
+    }
+  }
+  if (!self->loading)
+    solve(self, TRUE);
+}
+
+static gboolean screen_load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError **error)
+{
+  AdCalibrationScreen *self = AD_CALIBRATION_SCREEN(screen);
+  self->db = db;
+  self->session_id = session_id;
+  if (!load_cube(self, error))
+    return FALSE;
+  g_autoptr(GPtrArray) cams = ad_camera_list(db, session_id, error);
+  if (!cams)
+    return FALSE;
+  self->loading = TRUE;
+  double *uv = g_new(double, 2 * self->n + 1);
+  gboolean *ex = g_new(gboolean, self->n + 1);
+  for (int c = 0; c < N_CARDS; c++) {
+    AdCalibrationCard *card = self->card[c];
+    ad_calibration_card_set_cube(card, self->n, (const char *const *)self->ids, self->xyz);
+    for (gsize i = 0; i < 2 * self->n; i++)
+      uv[i] = NAN;
+    memset(ex, 0, self->n * sizeof *ex);
+    const char *video = NULL;
+    int frame = 0;
+    g_autoptr(AdCalibration) k = NULL;
+    for (guint j = 0; j < cams->len; j++) {
+      const AdCamera *cam = cams->pdata[j];
+      if (cam->camera_index == c)
+        k = ad_calibration_latest(db, cam->id, NULL);
+    }
+    if (k && k->points) {
+      for (guint j = 0; j < k->points->len; j++) {
+        const AdCalibrationPoint *p = &g_array_index(k->points, AdCalibrationPoint, j);
+        if (p->point_index < 0 || (gsize)p->point_index >= self->n)
+          continue;
+        uv[2 * p->point_index] = p->u_px;
+        uv[2 * p->point_index + 1] = p->v_px;
+        ex[p->point_index] = p->excluded;
+      }
+      video = k->image_path;
+      frame = MAX(k->image_frame, 0);
+    }
+    /* A calibration from point files (the CLI) has no picture to show. */
+    gboolean picture = video && g_file_test(video, G_FILE_TEST_IS_REGULAR) &&
+                       !g_str_has_suffix(video, ".csv");
+    ad_calibration_card_set_video(card, picture ? video : NULL, frame);
+    ad_calibration_card_set_clicks(card, uv, ex);
+  }
+  g_free(uv);
+  g_free(ex);
+  gtk_label_set_text(self->saved_label, "");
+  solve(self, FALSE);
+  self->loading = FALSE;
+  return TRUE;
+}
+
+static void screen_unload(AdStepScreen *screen)
+{
+  AD_CALIBRATION_SCREEN(screen)->db = NULL;
+}
+
+static void step_screen_iface_init(AdStepScreenInterface *iface)
+{
+  iface->load = screen_load;
+  iface->unload = screen_unload;
+}
+
+GtkWidget *ad_calibration_screen_get_card(AdCalibrationScreen *self, int camera_index)
+{
+  g_return_val_if_fail(AD_IS_CALIBRATION_SCREEN(self), NULL);
+  return camera_index >= 0 && camera_index < N_CARDS ? GTK_WIDGET(self->card[camera_index])
+                                                     : NULL;
+}
+
+static void ad_calibration_screen_finalize(GObject *object)
+{
+  AdCalibrationScreen *self = AD_CALIBRATION_SCREEN(object);
+  g_strfreev(self->ids);
+  g_free(self->xyz);
+  G_OBJECT_CLASS(ad_calibration_screen_parent_class)->finalize(object);
+}
+
+static void ad_calibration_screen_class_init(AdCalibrationScreenClass *klass)
+{
+  G_OBJECT_CLASS(klass)->finalize = ad_calibration_screen_finalize;
+}
+
+static void ad_calibration_screen_init(AdCalibrationScreen *self)
+{
+  GtkBox *box = GTK_BOX(self);
+  gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
+  gtk_box_set_spacing(box, 12);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self)), "ad-screen");
+  GtkWidget *head = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 12);
+  GtkWidget *text = gtk_box_new(GTK_ORIENTATION_VERTICAL, 2);
+  GtkWidget *title = gtk_label_new(_("Calibration"));
+  gtk_style_context_add_class(gtk_widget_get_style_context(title), "ad-subtitle");
+  GtkWidget *help = gtk_label_new(_("In each camera's frame of the cube, click the control "
+                                    "points in the order the sketch shows; from 6 points on the "
+                                    "rest are predicted (rings): click them or press Enter."));
+  gtk_label_set_line_wrap(GTK_LABEL(help), TRUE);
+  gtk_label_set_xalign(GTK_LABEL(title), 0.0);
+  gtk_label_set_xalign(GTK_LABEL(help), 0.0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(help), "dim-label");
+  gtk_box_pack_start(GTK_BOX(text), title, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(text), help, FALSE, FALSE, 0);
+  self->saved_label = GTK_LABEL(gtk_label_new(NULL));
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->saved_label)),
+                              "dim-label");
+  gtk_widget_set_valign(GTK_WIDGET(self->saved_label), GTK_ALIGN_START);
+  gtk_box_pack_start(GTK_BOX(head), text, TRUE, TRUE, 0);
+  gtk_box_pack_end(GTK_BOX(head), GTK_WIDGET(self->saved_label), FALSE, FALSE, 0);
+  gtk_box_pack_start(box, head, FALSE, FALSE, 0);
+
+  GtkWidget *cards = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 12);
+  gtk_box_set_homogeneous(GTK_BOX(cards), TRUE);
+  for (int c = 0; c < N_CARDS; c++) {
+    self->card[c] = AD_CALIBRATION_CARD(ad_calibration_card_new(c));
+    g_signal_connect_swapped(self->card[c], "changed", G_CALLBACK(on_card_changed), self);
+    gtk_box_pack_start(GTK_BOX(cards), GTK_WIDGET(self->card[c]), TRUE, TRUE, 0);
+  }
+  gtk_box_pack_start(box, cards, TRUE, TRUE, 0);
+
+  GtkWidget *verdict = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 12);
+  gtk_style_context_add_class(gtk_widget_get_style_context(verdict), "ad-verdict");
+  self->verdict_icon = GTK_IMAGE(gtk_image_new());
+  gtk_image_set_pixel_size(self->verdict_icon, 32);
+  GtkWidget *vt = gtk_box_new(GTK_ORIENTATION_VERTICAL, 2);
+  self->verdict_label = GTK_LABEL(gtk_label_new(NULL));
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->verdict_label)),
+                      _("Calibration verdict"));
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->verdict_label)),
+                              "ad-heading");
+  self->reason_label = GTK_LABEL(gtk_label_new(NULL));
+  gtk_label_set_line_wrap(self->reason_label, TRUE);
+  gtk_label_set_xalign(self->verdict_label, 0.0);
+  gtk_label_set_xalign(self->reason_label, 0.0);
+  gtk_box_pack_start(GTK_BOX(vt), GTK_WIDGET(self->verdict_label), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(vt), GTK_WIDGET(self->reason_label), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(verdict), GTK_WIDGET(self->verdict_icon), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(verdict), vt, TRUE, TRUE, 0);
+  gtk_box_pack_start(box, verdict, FALSE, FALSE, 0);
+  gtk_widget_show_all(GTK_WIDGET(self));
+}
+
+GtkWidget *ad_calibration_screen_new(void)
+{
+  return g_object_new(AD_TYPE_CALIBRATION_SCREEN, NULL);
+}

@@ -1,0 +1,91 @@
+/* ad-frame-source-media.c — a video file (or image sequence) as a frame
+ * source, through core/media's frame cache: frame-exact reads, decoded
+ * ahead in the cache's own thread while the technician steps. Converts the
+ * cache's packed RGB into cairo's RGB24 for the video view. */
+#include "config.h"
+
+#include "ad-frame-source.h"
+
+#include "armdyn/media.h"
+
+#include <gio/gio.h>
+#include <glib/gi18n.h>
+#include <stdlib.h>
+
+typedef struct {
+  AdFrameCache *cache;
+  GMutex lock;        /* guards scratch */
+  AdImageRGB *scratch; /* one frame of packed RGB, reused */
+} VideoImpl;
+
+static void video_free(gpointer p)
+{
+  VideoImpl *v = p;
+  ad_frame_cache_free(v->cache);
+  ad_image_rgb_free(v->scratch);
+  g_mutex_clear(&v->lock);
+  g_free(v);
+}
+
+static void to_rgb24(const AdImageRGB *img, guint8 *rgb24, int stride)
+{
+  for (int j = 0; j < img->height; j++) {
+    const unsigned char *p = img->pixels + (gsize)j * (gsize)img->width * 3;
+    guint32 *q = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
+    for (int i = 0; i < img->width; i++, p += 3)
+      q[i] = 0xff000000u | ((guint32)p[0] << 16) | ((guint32)p[1] << 8) | p[2];
+  }
+}
+
+static gboolean video_read(gpointer impl, long index, guint8 *rgb24, int stride, GError **error)
+{
+  VideoImpl *v = impl;
+  const AdVideoInfo *info = ad_frame_cache_info(v->cache);
+  /* The scratch frame when free, else one of its own (two readers). */
+  gboolean mine = g_mutex_trylock(&v->lock);
+  AdImageRGB *img = mine ? v->scratch : ad_image_rgb_new(info->width, info->height, 0);
+  if (!img) {
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", _("out of memory for the frame"));
+    return FALSE;
+  }
+  AdError err;
+  AdStatus st = ad_frame_cache_get_rgb(v->cache, index, img, &err);
+  if (st == AD_OK)
+    to_rgb24(img, rgb24, stride);
+  if (mine)
+    g_mutex_unlock(&v->lock);
+  else
+    ad_image_rgb_free(img);
+  if (st != AD_OK) {
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
+    return FALSE;
+  }
+  return TRUE;
+}
+
+static const AdFrameSourceFuncs video_funcs = {video_read, video_free};
+
+AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error)
+{
+  AdFrameCacheOptions opt = ad_frame_cache_default_options();
+  AdFrameCache *cache = NULL;
+  AdError err;
+  if (ad_frame_cache_open(path, &opt, &cache, &err) != AD_OK) {
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
+    return NULL;
+  }
+  const AdVideoInfo *info = ad_frame_cache_info(cache);
+  VideoImpl *v = g_new0(VideoImpl, 1);
+  v->cache = cache;
+  g_mutex_init(&v->lock);
+  v->scratch = ad_image_rgb_new(info->width, info->height, 0);
+  if (!v->scratch) {
+    video_free(v);
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s: %s", path,
+                _("out of memory for the frame"));
+    return NULL;
+  }
+  g_autofree char *base = g_path_get_basename(path);
+  return ad_frame_source_new(info->width, info->height, info->n_frames, info->rate_hz, base,
+                             &video_funcs, v);
+}
