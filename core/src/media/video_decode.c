@@ -67,7 +67,9 @@ static int next_video_packet(AdVideo *v)
 static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
 {
   avcodec_flush_buffers(v->dec);
+  v->n_seeks++;
   v->last_out = -1;
+  v->bad_pk = -1;
   int64_t target[3];
   int n_try = 0;
   target[n_try++] = v->pk[k].dts != AV_NOPTS_VALUE ? v->pk[k].dts : v->pk[k].ts;
@@ -121,11 +123,16 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     int64_t ts = v->frame->pts != AV_NOPTS_VALUE ? v->frame->pts
                                                  : v->frame->best_effort_timestamp;
     long i = find_frame(v, ts);
-    if (i < 0 || i <= v->last_out)
+    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out)
       continue;
     v->last_out = i;
     int damaged = v->frame->decode_error_flags != 0 ||
                   (v->frame->flags & AV_FRAME_FLAG_CORRUPT) != 0;
+    if (damaged && v->dec_of[i] > v->bad_pk)
+      v->bad_pk = v->dec_of[i];
+    /* A failure since this picture's key frame may be in its references:
+     * refuse it rather than risk a wrong picture. */
+    damaged = damaged || (v->bad_pk >= 0 && v->bad_pk >= v->key_of[i]);
     if (i > index) {
       *why = "the decoder skipped it";
       *rc_out = AVERROR_INVALIDDATA;
@@ -133,7 +140,7 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     }
     if (damaged) {
       if (i == index) {
-        *why = "damaged data";
+        *why = "damaged data, or a frame it depends on is damaged";
         *rc_out = AVERROR_INVALIDDATA;
         return 0;
       }
@@ -148,12 +155,16 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
   return 0;
 }
 
-static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
-                            AdError *err)
+static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
+                            void *user, AdError *err)
 {
   long k = v->key_of[index];
   int pending = 0;
-  if (!(v->next_pk >= 0 && v->next_pk <= v->n_pk && index > v->last_out && k <= v->next_pk)) {
+  /* Decoding on from where the decoder is costs the packets up to the
+   * target; a seek costs those from the key frame: continue unless the key
+   * frame is more than a couple of packets ahead. */
+  if (!(v->next_pk >= 0 && v->next_pk <= v->n_pk + 1 && index > v->last_out &&
+        k <= v->next_pk + 2)) {
     AdStatus s = seek_to(v, k, index, err);
     if (s != AD_OK)
       return s;
@@ -173,7 +184,7 @@ static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *use
       return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
     if (v->next_pk >= v->n_pk) {
       rc = avcodec_send_packet(v->dec, NULL);
-      v->next_pk = v->n_pk + 1; /* drained: the next read seeks */
+      v->next_pk = v->n_pk + 1; /* drained: later pictures may still come out */
       if (rc < 0 && rc != AVERROR_EOF)
         return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
       continue;
@@ -192,14 +203,22 @@ static AdStatus decode_file(AdVideo *v, long index, AdVideoFrameFn fn, void *use
       continue;
     }
     v->next_pk = d + 1;
+    /* A picture before the ones wanted that nothing refers to need not be
+     * decoded (the decoder knows which: AVDISCARD_NONREF). */
+    v->dec->skip_frame = v->pk[d].pres < keep_from ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
     rc = avcodec_send_packet(v->dec, v->pkt);
+    v->n_sent++;
     av_packet_unref(v->pkt);
-    if (rc < 0 && rc != AVERROR(EAGAIN) && v->pk[d].pres == index)
-      return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+    if (rc < 0 && rc != AVERROR(EAGAIN)) {
+      v->bad_pk = d;
+      if (v->pk[d].pres == index)
+        return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+    }
   }
 }
 
-AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user, AdError *err)
+AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
+                         void *user, AdError *err)
 {
   if (index < 0 || index >= v->info.n_frames) {
     AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", v->path,
@@ -214,19 +233,26 @@ AdStatus ad_media_decode(AdVideo *v, long index, AdVideoFrameFn fn, void *user, 
       fn(user, index, v->frame);
     return s;
   }
-  return decode_file(v, index, fn, user, err);
+  if (v->dec_of[index] < 0) {
+    AdStatus s = ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld is missing from the file "
+                              "(dropped when filming, or damaged)", v->path, index);
+    if (err)
+      err->frame = index;
+    return s;
+  }
+  return decode_file(v, index, keep_from < index ? keep_from : index, fn, user, err);
 }
 
 AdStatus ad_video_read_rgb(AdVideo *v, long index, AdImageRGB *out, AdError *err)
 {
   ad_error_clear(err);
-  AdStatus s = ad_media_decode(v, index, NULL, NULL, err);
+  AdStatus s = ad_media_decode(v, index, index, NULL, NULL, err);
   return s != AD_OK ? s : ad_media_convert_rgb(v, v->frame, out, err);
 }
 
 AdStatus ad_video_read_grey(AdVideo *v, long index, AdImage8 *out, AdError *err)
 {
   ad_error_clear(err);
-  AdStatus s = ad_media_decode(v, index, NULL, NULL, err);
+  AdStatus s = ad_media_decode(v, index, index, NULL, NULL, err);
   return s != AD_OK ? s : ad_media_convert_grey(v, v->frame, out, err);
 }
