@@ -11,7 +11,7 @@ error must be good (< 2 mm: the true points were clicked), and the stored
 clicks must lie within 0.1 px of the true blob centres (snap to blob).
 Screenshots: calibration.png (and calibration-it.png with LANGUAGE=it).
 
-usage: e2e-calibration.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV   (exit 77 = skipped)
+usage: e2e-calibration.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = skipped)
 """
 import math
 import os
@@ -41,7 +41,7 @@ except ImportError:
     skip("python3-dogtail is not installed")
 
 app_path, cli, probe, cube_csv = sys.argv[1:5]
-italian = os.environ.get("E2E_LANGUAGE") == "it"
+italian = len(sys.argv) > 5 and sys.argv[5] == "it"
 config.config.searchShowingOnly = True
 config.config.defaultDelay = 0.05
 config.config.searchCutoffCount = 50
@@ -75,7 +75,6 @@ with open(os.path.join(os.environ["XDG_CONFIG_HOME"], "user-dirs.dirs"), "w") as
 env = dict(os.environ)
 if italian:
     env["LANGUAGE"] = "it"
-    env["LC_ALL"] = "it_IT.UTF-8" if os.path.exists("/usr/lib/locale/it_IT.utf8") else "C.UTF-8"
 proc = subprocess.Popen(([os.environ["E2E_WRAP"]] if os.environ.get("E2E_WRAP") else []) + [app_path, "--db", db], env=env)
 
 
@@ -118,7 +117,7 @@ row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "lis
                         if "2026" in (r.name or "")][-1], "the session rows")
 row.grabFocus()
 xdo("key", "Return")
-wait_for(lambda: win.child(name="Camera 1 cube frame" if not italian else "Camera 1 fotogramma del cubo",
+wait_for(lambda: win.child(name="Camera 1 cube frame" if not italian else "Telecamera 1 fotogramma del cubo",
                            retry=False), "the calibration cards")
 
 for c in (1, 2):
@@ -148,7 +147,7 @@ for c in (1, 2):
 
 clicks = 0
 for c in (1, 2):
-    view = win.child(name=("Camera %d cube frame" if not italian else "Camera %d fotogramma del cubo") % c)
+    view = win.child(name=("Camera %d cube frame" if not italian else "Telecamera %d fotogramma del cubo") % c)
     label = win.child(name=("Camera %d next point" if not italian else "Telecamera %d punto successivo") % c)
     time.sleep(0.8)
     for k in range(40):

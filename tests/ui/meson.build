@@ -108,3 +108,13 @@ if system_python.found()
     is_parallel: false,
     timeout: 240)
 endif
+# The same in Italian (screenshot calibration-it.png).
+if system_python.found()
+  test('e2e-calibration-it', system_python,
+    args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
+           meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv', 'it'],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 240)
+endif
