@@ -15,6 +15,12 @@ ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
+  'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo, tracking on the digitiser
+  'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
+  'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
+  'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: layout, drawing
+  'digitiser/ad-digitiser-track.c',    # track forward/backward in a worker
+  'digitiser/ad-digitiser-trial.c',    # the session's trials, opening one
   'shell/ad-application.c',
   'shell/ad-format.c',
   'shell/ad-message.c',
@@ -30,6 +36,7 @@ ui_sources = files(
   'shell/ad-worker-bar.c',
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
   'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
+  'widgets/ad-timeline.c',      # per-marker state strips along the frames
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
 )
 
@@ -41,7 +48,7 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration')],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration', 'digitiser')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
@@ -50,5 +57,5 @@ ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell', 'widgets'),
+  include_directories: include_directories('.', 'shell', 'widgets', 'digitiser'),
   dependencies: [gtk_dep, db_dep, media_dep])

@@ -45,6 +45,14 @@ gboolean ad_points_set_many(AdDb *db, gint64 trial_id, gint64 camera_id, const A
 gboolean ad_points_remove(AdDb *db, gint64 trial_id, gint64 camera_id, int marker_index,
                           int frame, GError **error);
 
+/* Removes the points at the (marker_index, frame) of each of the n_remove
+ * entries of `remove` (other fields ignored), then saves the n_set points
+ * of `set`, all in one transaction (all or none): an undo or redo of a
+ * whole tracking run is one write. Either array may be NULL when its n is
+ * 0. Errors as ad_points_set_many. */
+gboolean ad_points_replace(AdDb *db, gint64 trial_id, gint64 camera_id, const AdPoint *set,
+                           gsize n_set, const AdPoint *remove, gsize n_remove, GError **error);
+
 /* Every point of (trial, camera), ordered by marker then frame: a new
  * GArray of AdPoint (g_array_unref), or NULL with error. */
 GArray *ad_points_get(AdDb *db, gint64 trial_id, gint64 camera_id, GError **error);

@@ -128,20 +128,47 @@ gboolean ad_points_set_many(AdDb *db, gint64 trial_id, gint64 camera_id, const A
   return ad_db_end(db, ok, error);
 }
 
+static gboolean delete_point(AdDb *db, gint64 trial_id, gint64 camera_id, int marker_index,
+                             int frame, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, "DELETE FROM points WHERE trial_id = ?1 AND camera_id = ?2"
+                                    " AND marker_index = ?3 AND frame = ?4", error);
+  if (!st)
+    return FALSE;
+  sqlite3_bind_int64(st, 1, trial_id);
+  sqlite3_bind_int64(st, 2, camera_id);
+  sqlite3_bind_int(st, 3, marker_index);
+  sqlite3_bind_int(st, 4, frame);
+  return ad_db_step_done(db, st, error, _("removing the point"));
+}
+
 gboolean ad_points_remove(AdDb *db, gint64 trial_id, gint64 camera_id, int marker_index,
                           int frame, GError **error)
 {
   if (!ad_db_begin(db, error))
     return FALSE;
-  sqlite3_stmt *st = ad_db_stmt(db, "DELETE FROM points WHERE trial_id = ?1 AND camera_id = ?2"
-                                    " AND marker_index = ?3 AND frame = ?4", error);
-  gboolean ok = st != NULL;
-  if (ok) {
-    sqlite3_bind_int64(st, 1, trial_id);
-    sqlite3_bind_int64(st, 2, camera_id);
-    sqlite3_bind_int(st, 3, marker_index);
-    sqlite3_bind_int(st, 4, frame);
-    ok = ad_db_step_done(db, st, error, _("removing the point"));
+  gboolean ok = delete_point(db, trial_id, camera_id, marker_index, frame, error);
+  return ad_db_end(db, ok, error);
+}
+
+gboolean ad_points_replace(AdDb *db, gint64 trial_id, gint64 camera_id, const AdPoint *set,
+                           gsize n_set, const AdPoint *remove, gsize n_remove, GError **error)
+{
+  for (gsize i = 0; i < n_set; i++)
+    if (!validate_point(&set[i], error))
+      return FALSE;
+  if (!ad_db_begin(db, error))
+    return FALSE;
+  gboolean ok = check_pair(db, trial_id, camera_id, error);
+  for (gsize i = 0; ok && i < n_remove; i++)
+    ok = delete_point(db, trial_id, camera_id, remove[i].marker_index, remove[i].frame, error);
+  for (gsize i = 0; ok && i < n_set; i++)
+    ok = upsert(db, trial_id, camera_id, &set[i], error);
+  if (ok && n_set + n_remove > 1) {
+    gchar *detail = g_strdup_printf("%zu points saved, %zu removed, camera %lld", n_set,
+                                    n_remove, (long long)camera_id);
+    ok = ad_db_audit(db, "update", "trial_points", trial_id, detail, error);
+    g_free(detail);
   }
   return ad_db_end(db, ok, error);
 }

@@ -1,0 +1,418 @@
+/* ad-digitiser-actions.c — what the technician does on the Digitiser
+ * screen: a click places the current marker (snapped to the blob under it)
+ * and moves on; Enter accepts the predicted ring or the tracker's position
+ * to review; O marks the marker occluded; T / Shift+T track forward /
+ * backward in a worker, saving chunk by chunk; Ctrl+Z / Ctrl+Shift+Z undo
+ * and redo any of these, a whole tracking run at once; the frame and
+ * marker keys of UI.md. Every edit is stored before it is shown
+ * (ad_dig_apply → ad_digitiser_model_apply). */
+#include "config.h"
+
+#include "ad-digitiser-private.h"
+#include "ad-digitiser-track.h"
+
+#include "ad-step-screen.h"
+#include "armdyn/track.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+#define SNAP_SCREEN_PX 12.0  /* screen px around a click searched for the blob */
+#define SNAP_MIN_QUALITY 0.5 /* a blob worse than this leaves the click as it is */
+
+gboolean ad_dig_apply(AdDigitiserScreen *self, const AdDigEdit *edits, gsize n)
+{
+  GError *error = NULL;
+  if (!ad_digitiser_model_apply(self->model, edits, n, &error)) {
+    /* Translators: the store refused a point; the reason follows. */
+    g_autofree char *t = g_strdup_printf(_("The point was not saved: %s"), error->message);
+    ad_dig_message(self, GTK_MESSAGE_ERROR, t);
+    g_error_free(error);
+    return FALSE;
+  }
+  ad_dig_refresh_timeline(self);
+  ad_step_screen_store_changed(AD_STEP_SCREEN(self));
+  return TRUE;
+}
+
+/* (u, v) moved onto the centre of a clean marker blob under it, if any. */
+static void snap(AdDigitiserScreen *self, int c, double *u, double *v)
+{
+  cairo_surface_t *s = ad_video_view_get_frame_surface(self->view[c]);
+  long f = ad_video_view_get_shown_frame(self->view[c]);
+  if (!s)
+    return;
+  int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  AdImage8 *g = self->grey[c];
+  if (!g || self->grey_frame[c] != f || g->width != w || g->height != h) {
+    ad_image8_free(g);
+    g = self->grey[c] = ad_image8_new(w, h, 0);
+    if (!g)
+      return;
+    cairo_surface_flush(s);
+    const guint8 *d = cairo_image_surface_get_data(s);
+    int stride = cairo_image_surface_get_stride(s);
+    for (int j = 0; j < h; j++) {
+      const guint32 *row = (const guint32 *)(const void *)(d + (gsize)j * (gsize)stride);
+      for (int i = 0; i < w; i++) {
+        guint32 p = row[i];
+        g->pixels[(gsize)j * (gsize)w + (gsize)i] = (unsigned char)(
+            (77 * ((p >> 16) & 0xff) + 150 * ((p >> 8) & 0xff) + 29 * (p & 0xff) + 128) >> 8);
+      }
+    }
+    self->grey_frame[c] = f;
+  }
+  double radius = CLAMP(SNAP_SCREEN_PX / ad_video_view_get_scale(self->view[c]), 4.0, 40.0);
+  AdBlobOptions opt = ad_blob_default_options();
+  AdBlob blob;
+  int found = 0;
+  if (ad_blob_snap(&blob, &found, g, *u, *v, radius, &opt, NULL) == AD_OK && found &&
+      blob.quality >= SNAP_MIN_QUALITY) {
+    *u = blob.u_px;
+    *v = blob.v_px;
+  }
+}
+
+/* After the current marker was placed in camera c: the next marker once
+ * both views have it, else the same marker (to click in the other view,
+ * along its epipolar line). */
+static void advance(AdDigitiserScreen *self, int c)
+{
+  const AdDigCell *o = ad_digitiser_model_get(self->model, 1 - c, self->marker, self->frame);
+  if (ad_dig_cell_has_position(o) || o->state == AD_DIG_OCCLUDED)
+    ad_dig_set_marker(self, self->marker + 1);
+  else
+    ad_dig_refresh(self);
+}
+
+static void on_clicked(AdVideoView *v, double u, double vv, guint button, GdkModifierType state,
+                       AdDigitiserScreen *self)
+{
+  (void)state;
+  if (!self->model || self->track_cancel)
+    return;
+  int c = v == self->view[0] ? 0 : 1;
+  self->active_camera = c;
+  if (ad_video_view_get_shown_frame(v) != (long)self->frame + self->sync_offset[c])
+    return; /* the frame asked for is not on the screen yet */
+  if (button == GDK_BUTTON_SECONDARY) { /* removes the point clicked on */
+    int i = ad_video_view_find_point(v, u, vv, 10.0);
+    int k = i >= 0 && (guint)i < self->point_marker[c]->len
+                ? g_array_index(self->point_marker[c], int, i)
+                : -1;
+    if (k >= 0) {
+      AdDigEdit e = {c, k, self->frame, {AD_DIG_EMPTY, NAN, NAN}};
+      self->marker = k;
+      if (ad_dig_apply(self, &e, 1))
+        ad_dig_refresh(self);
+    }
+    return;
+  }
+  if (button != GDK_BUTTON_PRIMARY)
+    return;
+  snap(self, c, &u, &vv);
+  AdDigEdit e = {c, self->marker, self->frame, {AD_DIG_MANUAL, u, vv}};
+  if (ad_dig_apply(self, &e, 1))
+    advance(self, c);
+}
+
+static gboolean on_enter_view(GtkWidget *w, GdkEvent *ev, AdDigitiserScreen *self)
+{
+  (void)ev;
+  self->active_camera = w == GTK_WIDGET(self->view[0]) ? 0 : 1;
+  return FALSE;
+}
+
+static void on_frame_shown(AdVideoView *v, AdDigitiserScreen *self)
+{
+  (void)v;
+  (void)self;
+}
+
+/* Enter: the current marker's ring (prediction) or position to review
+ * becomes a point, in each camera where it has one. */
+static void accept(AdDigitiserScreen *self)
+{
+  AdDigEdit e[AD_DIG_N_CAMS];
+  gsize n = 0;
+  for (int c = 0; c < AD_DIG_N_CAMS; c++) {
+    const AdDigCell *cell = ad_digitiser_model_get(self->model, c, self->marker, self->frame);
+    double u, v;
+    if (cell->state == AD_DIG_UNCERTAIN)
+      e[n++] = (AdDigEdit){c, self->marker, self->frame, {AD_DIG_TRACKED, cell->u_px, cell->v_px}};
+    else if (cell->state == AD_DIG_EMPTY &&
+             (ad_dig_predict(self->model, c, self->marker, self->frame, self->direction, &u, &v) ||
+              ad_dig_predict(self->model, c, self->marker, self->frame, -self->direction, &u, &v)))
+      e[n++] = (AdDigEdit){c, self->marker, self->frame, {AD_DIG_PREDICTED, u, v}};
+  }
+  if (n > 0 && ad_dig_apply(self, e, n))
+    ad_dig_set_marker(self, self->marker + 1);
+}
+
+void ad_dig_mark_occluded(AdDigitiserScreen *self)
+{
+  if (!self->model || self->track_cancel)
+    return;
+  AdDigEdit e = {self->active_camera, self->marker, self->frame, {AD_DIG_OCCLUDED, NAN, NAN}};
+  if (ad_dig_apply(self, &e, 1))
+    ad_dig_set_marker(self, self->marker + 1);
+}
+
+void ad_dig_undo(AdDigitiserScreen *self, gboolean redo)
+{
+  if (!self->model || self->track_cancel)
+    return;
+  GError *error = NULL;
+  int frame = self->frame;
+  gboolean ok = redo ? ad_digitiser_model_redo(self->model, &frame, &error)
+                     : ad_digitiser_model_undo(self->model, &frame, &error);
+  if (error) {
+    ad_dig_message(self, GTK_MESSAGE_ERROR, error->message);
+    g_error_free(error);
+    return;
+  }
+  if (!ok)
+    return;
+  ad_dig_refresh_timeline(self);
+  ad_step_screen_store_changed(AD_STEP_SCREEN(self));
+  ad_dig_show_frame(self, frame);
+}
+
+void ad_dig_next_review(AdDigitiserScreen *self, int direction)
+{
+  if (!self->model)
+    return;
+  g_autoptr(GArray) r = ad_digitiser_model_review_frames(self->model);
+  if (r->len == 0)
+    return;
+  int target = -1;
+  for (guint i = 0; i < r->len; i++) {
+    int f = g_array_index(r, int, direction > 0 ? i : r->len - 1 - i);
+    if ((direction > 0 && f > self->frame) || (direction < 0 && f < self->frame)) {
+      target = f;
+      break;
+    }
+  }
+  if (target < 0) /* round again */
+    target = g_array_index(r, int, direction > 0 ? 0 : r->len - 1);
+  /* The first marker to review in that frame becomes the current one. */
+  for (int k = 0; k < self->n_markers; k++)
+    for (int c = 0; c < AD_DIG_N_CAMS; c++)
+      if (ad_digitiser_model_get(self->model, c, k, target)->state == AD_DIG_UNCERTAIN) {
+        self->marker = k;
+        k = self->n_markers;
+        break;
+      }
+  ad_dig_show_frame(self, target);
+}
+
+/* --------------------------------------------------------------- tracking */
+
+static gboolean on_chunk(const AdDigEdit *edits, gsize n, int reached, gpointer user)
+{
+  AdDigitiserScreen *self = user;
+  if (!self->model)
+    return FALSE;
+  if (!ad_dig_apply(self, edits, n))
+    return FALSE;
+  self->tracked_points += (int)n;
+  int done = abs(reached - self->track_from) + 1;
+  int total = self->track_direction > 0 ? self->n_frames - self->track_from : self->track_from + 1;
+  gtk_progress_bar_set_fraction(self->progress, CLAMP((double)done / MAX(1, total), 0.0, 1.0));
+  /* Translators: progress of a tracking run; the frame is counted from 1. */
+  g_autofree char *t = g_strdup_printf(_("Tracking: saved up to frame %d"), reached + 1);
+  gtk_progress_bar_set_text(self->progress, t);
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->progress)), t);
+  ad_dig_show_frame(self, reached);
+  return TRUE;
+}
+
+static void on_track_done(GObject *source, GAsyncResult *res, gpointer user)
+{
+  (void)source;
+  AdDigitiserScreen *self = user;
+  GError *error = NULL;
+  int reached = (int)g_task_propagate_int(G_TASK(res), &error);
+  g_clear_object(&self->track_cancel);
+  if (self->model)
+    ad_digitiser_model_end_step(self->model);
+  gtk_revealer_set_reveal_child(self->progress_revealer, FALSE);
+  if (error && !g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
+    ad_dig_message(self, GTK_MESSAGE_ERROR, error->message);
+  else if (self->model) {
+    g_autoptr(GArray) r = ad_digitiser_model_review_frames(self->model);
+    /* Translators: the end of a tracking run: points saved, frames to review. */
+    g_autofree char *t = g_strdup_printf(
+        _("Tracking %s: %d points saved; %u frames to review."),
+        error ? _("cancelled") : _("finished"), self->tracked_points, r->len);
+    ad_dig_message(self, GTK_MESSAGE_INFO, t);
+    if (reached >= 0)
+      ad_dig_show_frame(self, reached);
+  }
+  g_clear_error(&error);
+  ad_dig_refresh(self);
+  g_object_unref(self);
+}
+
+void ad_dig_track(AdDigitiserScreen *self, int direction)
+{
+  if (!self->model || self->track_cancel)
+    return;
+  const char *paths[AD_DIG_N_CAMS] = {self->video_path[0], self->video_path[1]};
+  AdDigTrackJob *job = ad_dig_track_job_new(self->model, paths, self->sync_offset, self->frame,
+                                            direction, NULL);
+  if (ad_dig_track_job_n_seeded(job) == 0) {
+    ad_dig_track_job_free(job);
+    ad_dig_message(self, GTK_MESSAGE_INFO,
+                   _("No marker has a position in this frame: place them first, then track."));
+    return;
+  }
+  ad_dig_message(self, GTK_MESSAGE_INFO, NULL);
+  self->track_cancel = g_cancellable_new();
+  self->track_from = self->frame;
+  self->track_direction = direction;
+  self->tracked_points = 0;
+  ad_digitiser_model_begin_step(self->model);
+  gtk_progress_bar_set_fraction(self->progress, 0);
+  gtk_progress_bar_set_text(self->progress, direction > 0 ? _("Tracking forward…")
+                                                          : _("Tracking backward…"));
+  gtk_revealer_set_reveal_child(self->progress_revealer, TRUE);
+  ad_dig_refresh(self);
+  ad_dig_track_run_async(job, on_chunk, self, self->track_cancel, on_track_done,
+                         g_object_ref(self));
+}
+
+void ad_dig_cancel_tracking(AdDigitiserScreen *self, gboolean wait)
+{
+  if (!self->track_cancel)
+    return;
+  g_cancellable_cancel(self->track_cancel);
+  /* The worker hands its last chunk to this thread: iterate until done. */
+  while (wait && self->track_cancel)
+    g_main_context_iteration(NULL, TRUE);
+}
+
+static void on_cancel_clicked(AdDigitiserScreen *self)
+{
+  ad_dig_cancel_tracking(self, FALSE);
+}
+
+/* ------------------------------------------------------------------- keys */
+
+static void maximise(AdDigitiserScreen *self, int c)
+{
+  self->maximised = self->maximised == c ? -1 : c;
+  for (int k = 0; k < AD_DIG_N_CAMS; k++)
+    gtk_widget_set_visible(self->view_box[k], self->maximised < 0 || self->maximised == k);
+}
+
+gboolean ad_dig_on_key(GtkWidget *w, GdkEventKey *ev, AdDigitiserScreen *self)
+{
+  (void)w;
+  if (!self->model || !gtk_widget_is_drawable(GTK_WIDGET(self)))
+    return FALSE;
+  GtkWidget *focus = gtk_window_get_focus(GTK_WINDOW(self->toplevel));
+  if (focus && (GTK_IS_ENTRY(focus) || GTK_IS_TEXT_VIEW(focus) || GTK_IS_COMBO_BOX(focus)))
+    return FALSE;
+  GdkModifierType mods = ev->state & gtk_accelerator_get_default_mod_mask();
+  gboolean shift = (mods & GDK_SHIFT_MASK) != 0, ctrl = (mods & GDK_CONTROL_MASK) != 0;
+  if (mods & GDK_MOD1_MASK)
+    return FALSE; /* Alt+← is Back */
+  guint key = gdk_keyval_to_lower(ev->keyval);
+  if (ctrl) {
+    if (key == GDK_KEY_z) {
+      ad_dig_undo(self, shift);
+      return TRUE;
+    }
+    if (key == GDK_KEY_1 || key == GDK_KEY_2) {
+      maximise(self, key == GDK_KEY_1 ? 0 : 1);
+      return TRUE;
+    }
+    return FALSE;
+  }
+  switch (key) {
+  case GDK_KEY_Left:
+  case GDK_KEY_Right: {
+    int step = (shift ? 10 : 1) * (key == GDK_KEY_Left ? -1 : 1);
+    ad_dig_show_frame(self, self->frame + step);
+    return TRUE;
+  }
+  case GDK_KEY_Home:
+    ad_dig_show_frame(self, 0);
+    return TRUE;
+  case GDK_KEY_End:
+    ad_dig_show_frame(self, self->n_frames - 1);
+    return TRUE;
+  case GDK_KEY_Tab:
+  case GDK_KEY_ISO_Left_Tab:
+    ad_dig_set_marker(self, self->marker + (shift || key == GDK_KEY_ISO_Left_Tab ? -1 : 1));
+    return TRUE;
+  case GDK_KEY_Return:
+  case GDK_KEY_KP_Enter:
+    if (!self->track_cancel)
+      accept(self);
+    return TRUE;
+  case GDK_KEY_t:
+    ad_dig_track(self, shift ? -1 : 1);
+    return TRUE;
+  case GDK_KEY_o:
+    ad_dig_mark_occluded(self);
+    return TRUE;
+  case GDK_KEY_u:
+    ad_dig_next_review(self, shift ? -1 : 1);
+    return TRUE;
+  case GDK_KEY_p:
+    gtk_toggle_button_set_active(self->play, !gtk_toggle_button_get_active(self->play));
+    return TRUE;
+  case GDK_KEY_Escape:
+    if (self->track_cancel) {
+      ad_dig_cancel_tracking(self, FALSE);
+      return TRUE;
+    }
+    return FALSE;
+  default:
+    return FALSE;
+  }
+}
+
+static void on_track_fwd(AdDigitiserScreen *self)
+{
+  ad_dig_track(self, 1);
+}
+
+static void on_track_back(AdDigitiserScreen *self)
+{
+  ad_dig_track(self, -1);
+}
+
+static void on_undo(AdDigitiserScreen *self)
+{
+  ad_dig_undo(self, FALSE);
+}
+
+static void on_redo(AdDigitiserScreen *self)
+{
+  ad_dig_undo(self, TRUE);
+}
+
+static void on_review(AdDigitiserScreen *self)
+{
+  ad_dig_next_review(self, 1);
+}
+
+void ad_dig_actions_connect(AdDigitiserScreen *self)
+{
+  for (int c = 0; c < AD_DIG_N_CAMS; c++) {
+    g_signal_connect(self->view[c], "image-clicked", G_CALLBACK(on_clicked), self);
+    g_signal_connect(self->view[c], "enter-notify-event", G_CALLBACK(on_enter_view), self);
+    g_signal_connect(self->view[c], "frame-shown", G_CALLBACK(on_frame_shown), self);
+  }
+  g_signal_connect_swapped(self->track_fwd_button, "clicked", G_CALLBACK(on_track_fwd), self);
+  g_signal_connect_swapped(self->track_back_button, "clicked", G_CALLBACK(on_track_back), self);
+  g_signal_connect_swapped(self->undo_button, "clicked", G_CALLBACK(on_undo), self);
+  g_signal_connect_swapped(self->redo_button, "clicked", G_CALLBACK(on_redo), self);
+  g_signal_connect_swapped(self->occluded_button, "clicked", G_CALLBACK(ad_dig_mark_occluded),
+                           self);
+  g_signal_connect_swapped(self->review_button, "clicked", G_CALLBACK(on_review), self);
+  g_signal_connect_swapped(self->cancel_button, "clicked", G_CALLBACK(on_cancel_clicked), self);
+}

@@ -1,0 +1,101 @@
+/* ad-digitiser-geometry.c — cameras, ray gap and prediction for the
+ * digitiser (see the header). */
+#include "config.h"
+
+#include "ad-digitiser-geometry.h"
+
+#include "armdyn/vec.h"
+
+#include <math.h>
+#include <string.h>
+
+gboolean ad_dig_load_cameras(AdDb *db, const gint64 camera_id[2], AdDltCamera cams[2],
+                             GError **error)
+{
+  for (int c = 0; c < 2; c++) {
+    GError *local = NULL;
+    AdCalibration *k = ad_calibration_latest(db, camera_id[c], &local);
+    if (!k) {
+      if (!g_error_matches(local, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND))
+        g_propagate_error(error, local);
+      else
+        g_clear_error(&local);
+      return FALSE;
+    }
+    memset(&cams[c], 0, sizeof cams[c]);
+    memcpy(cams[c].L, k->dlt, sizeof cams[c].L);
+    for (int j = 0; j < 5; j++)
+      cams[c].dist[j] = k->n_params == 16 ? k->dlt[11 + j] : 0.0;
+    ad_calibration_free(k);
+  }
+  return TRUE;
+}
+
+static AdVec3 cross(AdVec3 a, AdVec3 b)
+{
+  return ad_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+
+static double dot(AdVec3 a, AdVec3 b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+/* Direction of the ray of camera `cam` through corrected pixel (u, v):
+ * the intersection of the planes (L1 − u L9) X + (L2 − u L10) Y +
+ * (L3 − u L11) Z = u − L4 and its v counterpart. */
+static AdVec3 ray_direction(const AdDltCamera *cam, double u, double v)
+{
+  const double *L = cam->L;
+  AdVec3 n1 = ad_v3(L[0] - u * L[8], L[1] - u * L[9], L[2] - u * L[10]);
+  AdVec3 n2 = ad_v3(L[4] - v * L[8], L[5] - v * L[9], L[6] - v * L[10]);
+  return cross(n1, n2);
+}
+
+double ad_dig_ray_gap_mm(const AdDltCamera cams[2], const double uv[4])
+{
+  for (int i = 0; i < 4; i++)
+    if (!isfinite(uv[i]))
+      return NAN;
+  AdVec3 c[2], d[2];
+  for (int k = 0; k < 2; k++) {
+    double uc, vc;
+    ad_dlt_correct(&cams[k], uv[2 * k], uv[2 * k + 1], &uc, &vc);
+    if (ad_dlt_camera_centre(&cams[k], &c[k]) != AD_OK)
+      return NAN;
+    d[k] = ray_direction(&cams[k], uc, vc);
+  }
+  AdVec3 n = cross(d[0], d[1]);
+  double nn = sqrt(dot(n, n)), la = sqrt(dot(d[0], d[0])), lb = sqrt(dot(d[1], d[1]));
+  if (!(nn > 1e-9 * la * lb))
+    return NAN;
+  AdVec3 b = ad_v3(c[1].x - c[0].x, c[1].y - c[0].y, c[1].z - c[0].z);
+  return fabs(dot(b, n)) / nn * 1000.0;
+}
+
+static gboolean position(const AdDigitiserModel *m, int c, int k, int f, double *u, double *v)
+{
+  const AdDigCell *cell = ad_digitiser_model_get(m, c, k, f);
+  if (cell->state == AD_DIG_UNCERTAIN || !ad_dig_cell_has_position(cell))
+    return FALSE;
+  *u = cell->u_px;
+  *v = cell->v_px;
+  return TRUE;
+}
+
+gboolean ad_dig_predict(const AdDigitiserModel *m, int camera, int marker, int frame,
+                        int direction, double *u_px, double *v_px)
+{
+  int d = direction >= 0 ? 1 : -1;
+  double u1, v1, u2, v2;
+  if (!position(m, camera, marker, frame - d, &u1, &v1))
+    return FALSE;
+  if (position(m, camera, marker, frame - 2 * d, &u2, &v2)) {
+    *u_px = 2 * u1 - u2;
+    *v_px = 2 * v1 - v2;
+  } else {
+    *u_px = u1;
+    *v_px = v1;
+  }
+  return TRUE;
+}

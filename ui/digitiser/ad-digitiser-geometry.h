@@ -1,0 +1,41 @@
+/* ad-digitiser-geometry.h — the digitiser's helpers from the two
+ * calibrated cameras and the neighbouring frames: the session's cameras as
+ * DLT cameras, the live 3D residual of a marker (the gap between the two
+ * cameras' rays, mm), and the predicted position of a marker in a frame.
+ *
+ * Where it sits: called by the Digitiser screen for every frame shown;
+ * pure functions on plain data (no state), any thread.
+ */
+#ifndef AD_DIGITISER_GEOMETRY_H
+#define AD_DIGITISER_GEOMETRY_H
+
+#include "ad-digitiser-model.h"
+
+#include "armdyn/dlt.h"
+
+G_BEGIN_DECLS
+
+/* The latest calibration of the two cameras (camera_id[2]) into cams[2]
+ * (L1..L11 and L12..L16). FALSE when either is not calibrated (error set
+ * when the store failed otherwise; NOT_FOUND is no error then). */
+gboolean ad_dig_load_cameras(AdDb *db, const gint64 camera_id[2], AdDltCamera cams[2],
+                             GError **error);
+
+/* The 3D residual of one marker seen at uv[0..1] by camera 0 and uv[2..3]
+ * by camera 1 (observed px): the shortest distance between the two rays
+ * through the lens-corrected pixels, mm (REFERENCE §1's DLT equations:
+ * each pixel gives two planes, their intersection is the ray). A click on
+ * the wrong marker in one view gives centimetres. NaN for a non-finite
+ * pixel, parallel rays or a camera without a centre. */
+double ad_dig_ray_gap_mm(const AdDltCamera cams[2], const double uv[4]);
+
+/* Where marker k is expected in frame f of camera c, from the frames
+ * before it (direction +1) or after it (−1): constant velocity from the
+ * two previous positions, or the previous position alone. FALSE when
+ * frame f − direction has no position. */
+gboolean ad_dig_predict(const AdDigitiserModel *m, int camera, int marker, int frame,
+                        int direction, double *u_px, double *v_px);
+
+G_END_DECLS
+
+#endif

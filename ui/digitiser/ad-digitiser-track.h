@@ -1,0 +1,71 @@
+/* ad-digitiser-track.h — track forward / backward for the digitiser: the
+ * core tracker (track.h) stepped frame by frame over both cameras' videos
+ * in a worker thread (GTask), cancellable between frames.
+ *
+ * Where it sits: started by the Digitiser screen with the positions the
+ * markers have in the current frame (the seeds) and a snapshot of which
+ * cells already hold a point. Results come back to the MAIN thread in
+ * chunks (every AD_DIG_TRACK_CHUNK frames, and at the end): the screen
+ * saves each chunk in one transaction (ad_digitiser_model_apply) before it
+ * shows it, so a chunk shown is a chunk stored.
+ *
+ * Trust before coverage: a marker stops at the first frame the tracker is
+ * not sure of (UNCERTAIN or LOST); there the run leaves an UNCERTAIN cell
+ * (where the tracker or its prediction put it) for the technician to
+ * review; it also stops before a frame that already holds a manual point,
+ * an accepted prediction or an occlusion. The run ends when every marker
+ * has stopped, at the end of the trial, or on Cancel.
+ */
+#ifndef AD_DIGITISER_TRACK_H
+#define AD_DIGITISER_TRACK_H
+
+#include "ad-digitiser-model.h"
+
+#include <gio/gio.h>
+
+G_BEGIN_DECLS
+
+#define AD_DIG_TRACK_CHUNK 30 /* frames per saved chunk */
+
+typedef struct {
+  char *video_path[2];    /* the trial's video of each camera */
+  int sync_offset[2];     /* video frame showing trial frame 0 */
+  int n_frames;           /* trial frames */
+  int n_markers;
+  int from;               /* trial frame of the seeds */
+  int direction;          /* +1 forward, −1 backward */
+  double *seed_uv;        /* 2 cameras × n_markers × 2 px; NaN: not tracked */
+  guint8 *state;          /* 2 × n_markers × n_frames AdDigState snapshot */
+} AdDigTrackJob;
+
+/* Called on the main thread with one chunk (edits owned by the caller of
+ * the callback, valid during the call) and the last trial frame the run
+ * has reached. Returns FALSE to stop the run (the store refused). */
+typedef gboolean (*AdDigTrackChunkFunc)(const AdDigEdit *edits, gsize n, int reached,
+                                        gpointer user);
+
+/* A job from the model's current contents: seeds are the positions (any
+ * state with a position) of the markers in frame `from`, for the markers
+ * in `which` (n_markers booleans, NULL: all). */
+AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const video_path[2],
+                                    const int sync_offset[2], int from, int direction,
+                                    const gboolean *which);
+void ad_dig_track_job_free(AdDigTrackJob *job); /* NULL accepted */
+/* Markers seeded in at least one camera. */
+int ad_dig_track_job_n_seeded(const AdDigTrackJob *job);
+
+/* Runs `job` (ownership taken) in a worker; chunk() on the main thread;
+ * `done` when it ended (g_task_propagate_int gives the last frame reached,
+ * or −1 with error: G_IO_ERROR_CANCELLED on Cancel). */
+void ad_dig_track_run_async(AdDigTrackJob *job, AdDigTrackChunkFunc chunk, gpointer user,
+                            GCancellable *cancellable, GAsyncReadyCallback done,
+                            gpointer done_user);
+
+/* The same in the caller's thread (tests, benchmarks): chunk() is called
+ * directly. Returns the last frame reached, or −1 with error. */
+int ad_dig_track_run_sync(AdDigTrackJob *job, AdDigTrackChunkFunc chunk, gpointer user,
+                          GCancellable *cancellable, GError **error);
+
+G_END_DECLS
+
+#endif
