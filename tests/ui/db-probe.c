@@ -9,6 +9,11 @@
  *                               camera|index|w|h|image|frame|n_params|rms_px|error_3d_mm|L1..L16
  *                               then one line per point:
  *                               point|index|u|v|residual|excluded   (%.17g)
+ *   db-probe trials PATH SESSION one line per trial of the session:
+ *                               trial|id|kind|frames|label|protocol markers
+ *                               (index:label:dynamic,…)
+ *   db-probe points PATH TRIAL  every digitised point of the trial:
+ *                               point|camera index|marker|frame|u|v|source|occluded
  */
 #include "armdyn-db.h"
 
@@ -75,6 +80,54 @@ int main(int argc, char **argv)
     }
     return 0;
   }
-  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION\n");
+  if (argc == 4 && strcmp(argv[1], "trials") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) trials = ad_trial_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!trials)
+      return fail("trials", error);
+    for (guint i = 0; i < trials->len; i++) {
+      const AdTrial *t = trials->pdata[i];
+      g_autoptr(AdMarkerProtocol) p = ad_marker_protocol_get(db, t->protocol_id, &error);
+      if (!p)
+        return fail("protocol", error);
+      printf("trial|%" G_GINT64_FORMAT "|%s|%d|%s|", t->id,
+             t->kind == AD_TRIAL_STATIC ? "static" : "dynamic", t->frame_count,
+             t->label ? t->label : "");
+      for (guint k = 0; k < p->markers->len; k++) {
+        const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, k);
+        printf("%s%d:%s:%d", k ? "," : "", m->index, m->label, m->dynamic ? 1 : 0);
+      }
+      printf("\n");
+    }
+    return 0;
+  }
+  if (argc == 4 && strcmp(argv[1], "points") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(AdTrial) t = ad_trial_get(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!t)
+      return fail("trial", error);
+    g_autoptr(GPtrArray) cams = ad_camera_list(db, t->session_id, &error);
+    if (!cams)
+      return fail("cameras", error);
+    for (guint c = 0; c < cams->len; c++) {
+      const AdCamera *cam = cams->pdata[c];
+      GArray *pts = ad_points_get(db, t->id, cam->id, &error);
+      if (!pts)
+        return fail("points", error);
+      for (guint i = 0; i < pts->len; i++) {
+        const AdPoint *p = &g_array_index(pts, AdPoint, i);
+        printf("point|%d|%d|%d|%.17g|%.17g|%s|%d\n", cam->camera_index, p->marker_index, p->frame,
+               p->u_px, p->v_px, ad_point_source_to_string(p->source), p->occluded ? 1 : 0);
+      }
+      g_array_unref(pts);
+    }
+    return 0;
+  }
+  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION | "
+                  "trials PATH SESSION | points PATH TRIAL\n");
   return 2;
 }

@@ -118,3 +118,16 @@ if system_python.found()
     is_parallel: false,
     timeout: 240)
 endif
+
+# The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
+if system_python.found()
+  foreach lang : ['en', 'it']
+    test(lang == 'en' ? 'e2e-digitiser' : 'e2e-digitiser-it', system_python,
+      args: [files('e2e-digitiser.py'), armdyn_gui, armdyn_cli, db_probe,
+             meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv'] + (lang == 'it' ? ['it'] : []),
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 300)
+  endforeach
+endif

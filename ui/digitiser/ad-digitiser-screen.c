@@ -88,7 +88,8 @@ static void refresh_list(AdDigitiserScreen *self)
     const AdDigCell *b = ad_digitiser_model_get(self->model, 1, k, self->frame);
     /* Translators: a marker's state in the two cameras, e.g. "tracked · manual". */
     g_autofree char *st = g_strdup_printf(_("%s · %s"), state_text(a->state), state_text(b->state));
-    gtk_label_set_text(r->state_label, st);
+    g_autofree char *shown = a->state == b->state ? g_strdup(state_text(a->state)) : g_strdup(st);
+    gtk_label_set_text(r->state_label, shown);
     double uv[4] = {a->u_px, a->v_px, b->u_px, b->v_px};
     double gap = NAN;
     if (self->calibrated && ad_dig_cell_has_position(a) && ad_dig_cell_has_position(b))
@@ -406,7 +407,7 @@ static gboolean draw_legend_symbol(GtkWidget *w, cairo_t *cr, gpointer data)
 static GtkWidget *make_sidebar(AdDigitiserScreen *self)
 {
   GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 4);
-  gtk_widget_set_size_request(box, 250, -1);
+  gtk_widget_set_size_request(box, 310, -1);
   GtkWidget *head = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
   GtkWidget *title = gtk_label_new(_("Markers"));
   gtk_style_context_add_class(gtk_widget_get_style_context(title), "ad-heading");
@@ -564,6 +565,7 @@ static void ad_digitiser_screen_init(AdDigitiserScreen *self)
   gtk_label_set_xalign(self->info_label, 0);
   gtk_container_add(GTK_CONTAINER(gtk_info_bar_get_content_area(self->info)),
                     GTK_WIDGET(self->info_label));
+  gtk_widget_show(GTK_WIDGET(self->info_label));
   gtk_widget_set_no_show_all(GTK_WIDGET(self->info), TRUE);
   gtk_box_pack_start(GTK_BOX(self), GTK_WIDGET(self->info), FALSE, FALSE, 0);
 

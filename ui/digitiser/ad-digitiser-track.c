@@ -162,6 +162,9 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
       }
     }
   }
+  /* Tests slow a run down to stop the process in the middle of it. */
+  const char *delay_env = g_getenv("ARMDYN_DIGITISER_STEP_DELAY_MS");
+  gulong delay_us = delay_env ? (gulong)g_ascii_strtoull(delay_env, NULL, 10) * 1000u : 0;
   int since = 0;
   for (int f = j->from; ok && n_active > 0 && f >= 0 && f < j->n_frames; f += j->direction) {
     if (g_cancellable_set_error_if_cancelled(cancellable, error)) {
@@ -221,6 +224,8 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
     }
     if (!ok)
       break;
+    if (delay_us)
+      g_usleep(delay_us);
     reached = f;
     if (++since >= AD_DIG_TRACK_CHUNK) {
       since = 0;

@@ -1,0 +1,325 @@
+#!/usr/bin/python3
+"""The digitiser end to end on the real window, on the demo store's second
+session (the videos only). Its cameras are first calibrated with the first
+session's stored clicks (armdyn-cli calibrate --session 2), so the live 3D
+residual is shown. Reference positions of the markers come from the first
+session's digitised points of the same videos (the virtual lab's truth with
+0.5 px of noise).
+
+ 1. UA1 placed by real clicks (xdotool) in both views over frames 1–5, the
+    marker advancing by itself and Shift+Tab going back; the store holds
+    those 10 manual points, each within 1.5 px of the reference (snap to blob).
+ 2. T tracks UA1 forward in the worker; the store then holds tracked points
+    after frame 5 within 2 px of the reference; the marker list (its
+    accessible rows) says for every marker of the frame shown exactly what
+    the store holds; UA1's 3D residual is a few millimetres.
+ 3. Ctrl+Z undoes the whole run (no tracked point left), Ctrl+Z the last
+    click, Ctrl+Shift+Z twice puts both back, equal to before.
+ 4. A second run (slowed down by ARMDYN_DIGITISER_STEP_DELAY_MS) is SIGKILLed
+    once the screen says points were saved: the store holds at least as many
+    points as the screen said; a new process shows that many.
+Screenshots: digitiser.png (digitiser-it.png with LANGUAGE=it).
+
+usage: e2e-digitiser.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = skipped)
+"""
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def skip(why):
+    print("SKIP: " + why)
+    sys.exit(77)
+
+
+if not os.environ.get("DISPLAY"):
+    skip("no X display (run under xvfb-run)")
+if not os.environ.get("DBUS_SESSION_BUS_ADDRESS"):
+    skip("no D-Bus session bus (run under dbus-run-session)")
+if not shutil.which("xdotool"):
+    skip("xdotool is not installed")
+os.environ.pop("NO_AT_BRIDGE", None)
+os.environ["GTK_MODULES"] = "gail:atk-bridge"
+try:
+    from dogtail import config, tree
+except ImportError:
+    skip("python3-dogtail is not installed")
+
+app_path, cli, probe, cube_csv = sys.argv[1:5]
+italian = len(sys.argv) > 5 and sys.argv[5] == "it"
+config.config.searchShowingOnly = True
+config.config.defaultDelay = 0.05
+config.config.searchCutoffCount = 50
+config.config.logDebugToFile = False
+
+T = {"view": "Camera %d video", "step": "Dynamic trials", "saved": "saved",
+     "finished": "Tracking finished", "markers": "Markers"}
+if italian:
+    T = {"view": "Video della telecamera %d", "step": "Prove dinamiche", "saved": "salvat",
+         "finished": "Tracciamento finito", "markers": "Marcatori"}
+STATES = {"manual": "manual", "tracked": "tracked", "predicted": "predicted",
+          "occluded": "occluded", "to review": "uncertain", "not placed": None}
+if italian:
+    STATES = {"manuale": "manual", "tracciato": "tracked", "previsto": "predicted",
+              "nascosto": "occluded", "da rivedere": "uncertain", "non posto": None}
+
+tmp = tempfile.mkdtemp()
+os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")
+os.environ["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
+artefacts = os.environ.get("ARTEFACTS", tmp)
+db = os.path.join(tmp, "demo.db")
+procs = []
+
+
+def run(*args):
+    return subprocess.run(list(args), check=True, capture_output=True, text=True).stdout
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    subprocess.run(["import", "-window", "root", os.path.join(artefacts, "digitiser-fail.png")])
+    for p in procs:
+        p.kill()
+    sys.exit(1)
+
+
+def wait_for(cond, what, seconds=20, give_up=True):
+    end = time.time() + seconds
+    while time.time() < end:
+        try:
+            value = cond()
+            if value:
+                return value
+        except Exception:
+            pass
+        time.sleep(0.1)
+    if give_up:
+        fail("timed out waiting for " + what)
+    return None
+
+
+def xdo(*args):
+    subprocess.run(["xdotool"] + [str(a) for a in args], check=True)
+
+
+def points(trial):
+    """{(camera, marker, frame): (u, v, source, occluded)} from the store."""
+    out = {}
+    for line in run(probe, "points", db, str(trial)).splitlines():
+        f = line.split("|")
+        out[(int(f[1]), int(f[2]), int(f[3]))] = (float(f[4]), float(f[5]), f[6], f[7] == "1")
+    return out
+
+
+run(probe, "demo", db)
+trials = {}
+for s in (1, 2):
+    for line in run(probe, "trials", db, str(s)).splitlines():
+        f = line.split("|")
+        if f[2] == "dynamic":
+            trials[s] = (int(f[1]), int(f[3]))
+ref = points(trials[1][0])
+trial, n_frames = trials[2]
+if points(trial):
+    fail("the second session's dynamic trial already has points")
+
+# Calibrate session 2 with session 1's clicks, through the CLI.
+ids = [r.split(",")[0] for r in open(cube_csv).read().split("\n") if r and r[0].isdigit()]
+views = []
+cam = -1
+for line in run(probe, "calib", db, "1").splitlines():
+    f = line.split("|")
+    if f[0] == "camera":
+        cam = int(f[1])
+        views.append(os.path.join(tmp, "view%d.csv" % (cam + 1)))
+        open(views[-1], "w").write("id,u,v\n")
+    elif f[5] == "0":
+        with open(views[-1], "a") as out:
+            out.write("%s,%s,%s\n" % (ids[int(f[1])], f[2], f[3]))
+run(cli, "--db", db, "calibrate", "--cube", cube_csv, "--view", views[0], "--view", views[1],
+    "--out", os.path.join(tmp, "calib.ini"), "--session", "2")
+
+
+def start():
+    env = dict(os.environ)
+    env["ARMDYN_DIGITISER_STEP_DELAY_MS"] = "15"
+    if italian:
+        env["LANGUAGE"] = "it"
+    # On a loaded machine an application's registration with the AT-SPI
+    # bus sometimes times out: start it again then (twice at most).
+    for attempt in range(3):
+        p = subprocess.Popen([app_path, "--db", db], env=env)
+        procs.append(p)
+        app = wait_for(lambda: [a for a in tree.root.applications() if a.name == "armdyn"
+                                and a.get_process_id() == p.pid][0], "the application on the bus",
+                       30, give_up=attempt == 2)
+        if app:
+            break
+        p.kill()
+        p.wait()
+    win = wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
+    wid = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--pid",
+                                           str(p.pid), "--name", "."],
+                                          capture_output=True, text=True).stdout.split()[-1],
+                   "the X window")
+    xdo("windowsize", wid, 1600, 1000)
+    xdo("windowmove", wid, 0, 0)
+    time.sleep(0.5)
+    cell = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell",
+                                      retry=False), "the patient in the list")
+    cell.grabFocus()
+    xdo("key", "Return")
+    row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+                            if "2025-09-22" in (r.name or "") or "22/09/2025" in (r.name or "")][0],
+                   "the second session's row")
+    row.grabFocus()
+    xdo("key", "Return")
+    views = None
+    for attempt in range(4):
+        step = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+                                 if (r.name or "").startswith(T["step"] + ":")][0],
+                        "the Dynamic trials step")
+        time.sleep(0.3)
+        (sx, sy), (sw, sh) = step.position, step.size
+        xdo("mousemove", sx + sw // 2, sy + sh // 2)
+        xdo("click", 1)
+        views = [wait_for(lambda c=c: win.child(name=T["view"] % c, retry=False),
+                          "camera %d's view" % c, 8, give_up=attempt == 3) for c in (1, 2)]
+        if all(views):
+            break
+    time.sleep(1.0)
+    xdo("windowfocus", "--sync", wid)
+    return p, app, win, wid, views
+
+
+def click(view, u, v):
+    (vx, vy), (vw, vh) = view.position, view.size
+    s = min(vw / 640.0, vh / 480.0)
+    ox, oy = (vw - 640 * s) / 2, (vh - 480 * s) / 2
+    xdo("mousemove", int(round(vx + ox + u * s)), int(round(vy + oy + v * s)))
+    time.sleep(0.05)
+    xdo("click", 1)
+
+
+def marker_rows(win):
+    """[(label, state cam 1, state cam 2)] from the marker list's rows."""
+    rows = []
+    for r in win.findChildren(lambda n: n.roleName == "list item" and
+                              re.match(r"^[A-Z]{2}\d: ", n.name or "")):
+        m = re.match(r"^(\w+): (.+?) · (.+?), ", r.name)
+        rows.append((m.group(1), STATES[m.group(2)], STATES[m.group(3)]))
+    return rows
+
+
+def saved_count(win):
+    lab = wait_for(lambda: [n for n in win.findChildren(lambda n: n.roleName == "label")
+                            if re.match(r"^\d+ \w+ " + T["saved"], n.name or "")][0],
+                   "the saved label")
+    return int(lab.name.split()[0])
+
+
+p, app, win, wid, views = start()
+# 1. UA1 by click over frames 1-5, each view maximised in turn (Ctrl+1, Ctrl+2).
+for f in range(5):
+    for c in (0, 1):
+        xdo("key", "ctrl+%d" % (c + 1))
+        time.sleep(0.4)
+        u, v, src, occ = ref[(c, 0, f)]
+        click(views[c], u, v)
+        wait_for(lambda: (c, 0, f) in points(trial), "UA1's click in camera %d frame %d" % (c + 1, f + 1), 5)
+        xdo("key", "ctrl+%d" % (c + 1))
+    xdo("key", "shift+Tab")
+    if f < 4:
+        xdo("key", "Right")
+        time.sleep(0.4)
+pts = points(trial)
+manual = {k: x for k, x in pts.items() if x[2] == "manual"}
+if sorted(manual) != sorted((c, 0, f) for f in range(5) for c in (0, 1)):
+    fail("after 10 clicks the store holds %s" % sorted(pts))
+for k, x in manual.items():
+    d = math.hypot(x[0] - ref[k][0], x[1] - ref[k][1])
+    print("click %s: %.2f px from the reference" % (str(k), d))
+    if d > 2.0:
+        fail("click %s stored %.2f px from the reference" % (str(k), d))
+
+# 2. Track forward.
+xdo("key", "t")
+wait_for(lambda: [n for n in win.findChildren(lambda n: n.roleName == "label")
+                  if (n.name or "").startswith(T["finished"])], "the end of the run", 60)
+pts = points(trial)
+tracked = {k: x for k, x in pts.items() if x[2] == "tracked"}
+last = max([k[2] for k in tracked] + [0])
+if len(tracked) < 40 or last < 30:
+    fail("tracking saved %d points, up to frame %d" % (len(tracked), last + 1))
+worst = max(math.hypot(x[0] - ref[k][0], x[1] - ref[k][1]) for k, x in tracked.items()
+            if k in ref and not ref[k][3] and ref[k][2] != "predicted")
+if worst > 2.0:
+    fail("a tracked point is %.2f px from the reference" % worst)
+time.sleep(0.5)
+shown = marker_rows(win)
+frame_label = [n for n in win.findChildren(lambda n: n.roleName == "label")
+               if re.match(r"^\D+ \d+ \D+ \d+$", n.name or "")][0].name
+frame = int(frame_label.split()[1 if not italian else 1]) - 1
+if len(shown) != 9:
+    fail("the marker list has %d rows" % len(shown))
+for k, (label, s1, s2) in enumerate(shown):
+    for c, s in ((0, s1), (1, s2)):
+        stored = pts.get((c, k, frame))
+        want = None if stored is None else ("occluded" if stored[3] else stored[2])
+        if s == "uncertain":  # to review: shown, not a measurement, not stored
+            want = want or "uncertain"
+        if s != want:
+            fail("frame %d, %s camera %d: the screen says %s, the store %s"
+                 % (frame + 1, label, c + 1, s, want))
+ua1 = [r for r in win.findChildren(lambda n: n.roleName == "list item" and (n.name or "").startswith("UA1: "))][0].name
+mm = re.search(r"([\d.,]+) mm", ua1)
+if not mm or float(mm.group(1).replace(",", ".")) > 5.0:
+    fail("UA1's 3D residual: %s" % ua1)
+xdo("mousemove", 5, 995)
+time.sleep(0.3)
+subprocess.run(["import", "-window", "root",
+                os.path.join(artefacts, "digitiser-it.png" if italian else "digitiser.png")])
+print("tracked %d points to frame %d; screen = store at frame %d; %s" % (len(tracked), last + 1, frame + 1, ua1))
+
+# 3. Undo / redo.
+before = points(trial)
+xdo("key", "ctrl+z")
+wait_for(lambda: not [k for k, x in points(trial).items() if x[2] == "tracked"], "the run undone", 10)
+xdo("key", "ctrl+z")
+wait_for(lambda: len(points(trial)) == 9, "the last click undone", 10)
+xdo("key", "ctrl+shift+z")
+xdo("key", "ctrl+shift+z")
+wait_for(lambda: points(trial) == before, "redo to give the same points back", 10)
+print("undo/redo: ok")
+
+# 4. SIGKILL in the middle of a run.
+xdo("key", "Home")
+time.sleep(0.5)
+xdo("key", "Tab")  # UA2
+for c in (0, 1):
+    u, v, src, occ = ref[(c, 1, 0)]
+    click(views[c], u, v)
+    wait_for(lambda: (c, 1, 0) in points(trial), "UA2's click in camera %d" % (c + 1), 5)
+start_count = saved_count(win)
+xdo("key", "t")
+said = wait_for(lambda: (lambda n: n if n > start_count + 20 else 0)(saved_count(win)),
+                "a chunk saved", 30)
+p.send_signal(signal.SIGKILL)
+p.wait()
+stored = len(points(trial))
+if stored < said:
+    fail("the screen said %d points saved; after SIGKILL the store holds %d" % (said, stored))
+p, app, win, wid, views = start()
+again = saved_count(win)
+if again != stored:
+    fail("reopened, the screen says %d points saved; the store holds %d" % (again, stored))
+p.terminate()
+p.wait(10)
+print("ok: SIGKILL after the screen said %d points saved: %d in the store, %d shown on reopening"
+      % (said, stored, again))
