@@ -67,7 +67,7 @@ STATES = {"manual": "manual", "tracked": "tracked", "predicted": "predicted",
           "occluded": "occluded", "to review": "uncertain", "not placed": None}
 if italian:
     STATES = {"manuale": "manual", "tracciato": "tracked", "previsto": "predicted",
-              "nascosto": "occluded", "da rivedere": "uncertain", "non posto": None}
+              "nascosto": "occluded", "da rivedere": "uncertain", "non posizionato": None}
 
 tmp = tempfile.mkdtemp()
 os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")

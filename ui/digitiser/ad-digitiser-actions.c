@@ -241,10 +241,20 @@ static void on_track_done(GObject *source, GAsyncResult *res, gpointer user)
     ad_dig_message(self, GTK_MESSAGE_ERROR, error->message);
   else if (self->model) {
     g_autoptr(GArray) r = ad_digitiser_model_review_frames(self->model);
-    /* Translators: the end of a tracking run: points saved, frames to review. */
-    g_autofree char *t = g_strdup_printf(
-        _("Tracking %s: %d points saved; %u frames to review."),
-        error ? _("cancelled") : _("finished"), self->tracked_points, r->len);
+    g_autofree char *t = NULL;
+    /* Translators: the end of a tracking run: points saved, then frames to review. */
+    if (error)
+      t = g_strdup_printf(g_dngettext(GETTEXT_PACKAGE,
+                                      "Tracking cancelled: %d point saved; frames to review: %u.",
+                                      "Tracking cancelled: %d points saved; frames to review: %u.",
+                                      (gulong)self->tracked_points),
+                          self->tracked_points, r->len);
+    else
+      t = g_strdup_printf(g_dngettext(GETTEXT_PACKAGE,
+                                      "Tracking finished: %d point saved; frames to review: %u.",
+                                      "Tracking finished: %d points saved; frames to review: %u.",
+                                      (gulong)self->tracked_points),
+                          self->tracked_points, r->len);
     ad_dig_message(self, GTK_MESSAGE_INFO, t);
     if (reached >= 0)
       ad_dig_show_frame(self, reached);
