@@ -34,6 +34,14 @@ bench_targets += bench_app_startup
 # video-tracking: decoding, random access, the frame cache
 bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep)
 
+# calibration-digitiser: clicks per marker-frame on the demo trial, 1080p frame
+# step latency (run under xvfb-run: build/tests/bench/bench-digitiser).
+bench_targets += executable('bench-digitiser', 'bench-digitiser.c',
+  include_directories: [config_inc, include_directories('../../ui/digitiser')],
+  dependencies: [ui_dep],
+  build_by_default: false,
+  install: false)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

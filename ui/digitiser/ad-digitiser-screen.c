@@ -613,6 +613,12 @@ static void ad_digitiser_screen_dispose(GObject *o)
     g_signal_handler_disconnect(self->toplevel, self->key_handler);
   self->key_handler = 0;
   self->toplevel = NULL;
+  /* The children go with the parent's dispose: a second dispose must not
+   * touch them. */
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    self->view[c] = NULL;
+  self->marker_list = NULL;
+  self->play = NULL;
   G_OBJECT_CLASS(ad_digitiser_screen_parent_class)->dispose(o);
 }
 

@@ -13,6 +13,10 @@
 #include <string.h>
 
 #define N_CAMS 2
+/* Uncertain frames that stop a marker: it may have taken the wrong blob. */
+#define STOP_FLAGS                                                                             \
+  ((unsigned)(AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_JUMP |            \
+              AD_TRACK_FLAG_EPIPOLAR))
 
 static gsize cell_i(const AdDigTrackJob *j, int c, int k, int f)
 {
@@ -117,9 +121,11 @@ static gboolean deliver(GArray *edits, int reached, AdDigTrackChunkFunc func, gp
   return ch.ok;
 }
 
-static gboolean user_cell(guint8 s)
+/* A stored point: a run never replaces one (it fills forward or backward
+ * up to the points already there; a click after a stop is kept). */
+static gboolean stored_cell(guint8 s)
 {
-  return s == AD_DIG_MANUAL || s == AD_DIG_PREDICTED || s == AD_DIG_OCCLUDED;
+  return s != AD_DIG_EMPTY && s != AD_DIG_UNCERTAIN;
 }
 
 static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboolean on_main,
@@ -202,14 +208,23 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         guint8 have = j->state[cell_i(j, c, k, f)];
         AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
         gboolean stop = FALSE;
-        if (user_cell(have)) {
-          stop = TRUE; /* the technician's point is kept: the run ends before it */
-        } else if (p->state != AD_TRACK_TRACKED) {
-          stop = TRUE;
-          double u = isfinite(p->u_px) ? p->u_px : p->predicted_u_px;
-          double v = isfinite(p->v_px) ? p->v_px : p->predicted_v_px;
-          if (isfinite(u) && isfinite(v)) {
-            e.cell = (AdDigCell){AD_DIG_UNCERTAIN, u, v};
+        if (stored_cell(have)) {
+          stop = TRUE; /* what is stored is kept: the marker's run ends before it */
+        } else if (p->state == AD_TRACK_UNCERTAIN) {
+          /* Shown for review, not stored. Found again after a gap, or a
+           * blob of changed size or contrast (partly hidden): the marker
+           * goes on (the filter is not updated from it); two blobs, a
+           * blob shared with another marker, a jump or a blob off the
+           * epipolar line may be the wrong blob: the marker stops there. */
+          e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+          g_array_append_val(edits, e);
+          stop = (p->flags & STOP_FLAGS) != 0;
+        } else if (p->state == AD_TRACK_LOST) {
+          /* A gap (hidden, or no clean blob): nothing stored; the tracker
+           * coasts on its prediction until it stops. */
+          stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
+          if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
+            e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
             g_array_append_val(edits, e);
           }
         } else {

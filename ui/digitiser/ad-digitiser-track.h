@@ -4,17 +4,23 @@
  *
  * Where it sits: started by the Digitiser screen with the positions the
  * markers have in the current frame (the seeds) and a snapshot of which
- * cells already hold a point. Results come back to the MAIN thread in
+ * cells already hold a point (taken on the main thread: the run never
+ * reads the model). Results come back to the MAIN thread in
  * chunks (every AD_DIG_TRACK_CHUNK frames, and at the end): the screen
  * saves each chunk in one transaction (ad_digitiser_model_apply) before it
  * shows it, so a chunk shown is a chunk stored.
  *
- * Trust before coverage: a marker stops at the first frame the tracker is
- * not sure of (UNCERTAIN or LOST); there the run leaves an UNCERTAIN cell
- * (where the tracker or its prediction put it) for the technician to
- * review; it also stops before a frame that already holds a manual point,
- * an accepted prediction or an occlusion. The run ends when every marker
- * has stopped, at the end of the trial, or on Cancel.
+ * Trust before coverage: frames the tracker is sure of are saved as
+ * tracked; a frame it is not sure of (UNCERTAIN) gets a cell to review
+ * (shown, not stored). Where the marker may have taken the wrong blob (two
+ * blobs in the gate, a blob shared with another marker, a jump) it stops
+ * there; found again after a gap, or partly hidden, it goes on. Frames
+ * with no clean blob (LOST) stay gaps while the tracker coasts; when it
+ * gives up (STOPPED) the marker stops with its predicted position to
+ * review. A marker also stops before a frame that already holds a stored
+ * point (manual, tracked, accepted, occluded): a run fills up to what is
+ * there and never replaces it. The run ends when every
+ * marker has stopped, at the end of the trial, or on Cancel.
  */
 #ifndef AD_DIGITISER_TRACK_H
 #define AD_DIGITISER_TRACK_H
