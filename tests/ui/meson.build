@@ -131,3 +131,13 @@ if system_python.found()
       timeout: 300)
   endforeach
 endif
+
+# The digitiser's model written through to the store, undo/redo, 3D residual, prediction.
+test_digitiser_model = executable('test-digitiser-model', 'test-digitiser-model.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-model', test_digitiser_model,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 120)

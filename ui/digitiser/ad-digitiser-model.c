@@ -161,11 +161,31 @@ static AdPoint to_point(const AdDigitiserModel *m, const AdDigEdit *e)
   return p;
 }
 
-/* Writes edits (as given) to the store, one transaction per camera, then
- * to the cells. */
-static gboolean write_through(AdDigitiserModel *m, const AdDigEdit *edits, gsize n,
+/* The edits with only the last one of each cell kept, in order. */
+static GArray *last_per_cell(const AdDigitiserModel *m, const AdDigEdit *edits, gsize n)
+{
+  GArray *uniq = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GHashTable *seen = g_hash_table_new(g_direct_hash, g_direct_equal);
+  for (gsize i = n; i-- > 0;) {
+    const AdDigEdit *e = &edits[i];
+    gsize key = ((gsize)e->camera * (gsize)m->n_markers + (gsize)e->marker) * (gsize)m->n_frames +
+                (gsize)e->frame + 1;
+    if (g_hash_table_add(seen, GSIZE_TO_POINTER(key)))
+      g_array_prepend_val(uniq, *e);
+  }
+  g_hash_table_unref(seen);
+  return uniq;
+}
+
+/* Writes edits to the store, one transaction per camera (a cell edited
+ * twice gets its last value: the store removes before it saves), then to
+ * the cells. */
+static gboolean write_through(AdDigitiserModel *m, const AdDigEdit *all, gsize n_all,
                               GError **error)
 {
+  g_autoptr(GArray) uniq = last_per_cell(m, all, n_all);
+  const AdDigEdit *edits = (const AdDigEdit *)(void *)uniq->data;
+  gsize n = uniq->len;
   for (int c = 0; c < N_CAMS; c++) {
     g_autoptr(GArray) set = g_array_new(FALSE, FALSE, sizeof(AdPoint));
     g_autoptr(GArray) rm = g_array_new(FALSE, FALSE, sizeof(AdPoint));
@@ -259,18 +279,7 @@ static gboolean move_step(AdDigitiserModel *m, GPtrArray *from, GPtrArray *to, g
   g_autoptr(GArray) ordered = g_array_sized_new(FALSE, FALSE, sizeof(AdDigEdit), vals->len);
   for (guint i = 0; i < vals->len; i++)
     g_array_append_val(ordered, g_array_index(vals, AdDigEdit, undo ? vals->len - 1 - i : i));
-  /* The same cell twice: keep only the last value (one row per cell in a
-   * transaction is what the store expects of a replace). */
-  g_autoptr(GArray) uniq = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
-  g_autoptr(GHashTable) seen = g_hash_table_new(g_direct_hash, g_direct_equal);
-  for (guint i = ordered->len; i-- > 0;) {
-    const AdDigEdit *e = &g_array_index(ordered, AdDigEdit, i);
-    gsize key = ((gsize)e->camera * (gsize)m->n_markers + (gsize)e->marker) * (gsize)m->n_frames +
-                (gsize)e->frame + 1;
-    if (g_hash_table_add(seen, GSIZE_TO_POINTER(key)))
-      g_array_prepend_val(uniq, *e);
-  }
-  if (!write_through(m, (const AdDigEdit *)(void *)uniq->data, uniq->len, error))
+  if (!write_through(m, (const AdDigEdit *)(void *)ordered->data, ordered->len, error))
     return FALSE;
   if (frame && vals->len > 0)
     *frame = g_array_index(vals, AdDigEdit, 0).frame;
