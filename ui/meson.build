@@ -15,6 +15,7 @@ ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
+  'shell/ad-analyse-job.c',   # the Analyse action's worker
   'shell/ad-application.c',
   'shell/ad-format.c',
   'shell/ad-message.c',

@@ -52,30 +52,9 @@ int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint6
   return rc;
 }
 
-/* Largest |value| of a series and when. */
-static void add_peak(AdAnalysisRecord *r, const AdAnalysis *a, const double *v, size_t stride,
-                     const char *name, const char *unit)
-{
-  double best = 0.0, at = NAN;
-  gboolean any = FALSE;
-  for (size_t i = 0; i < a->n_frames; i++)
-    if (a->valid[i] && isfinite(v[i * stride]) && (!any || fabs(v[i * stride]) > fabs(best))) {
-      best = v[i * stride];
-      at = a->time_s[i];
-      any = TRUE;
-    }
-  if (any)
-    ad_analysis_record_add_peak(r, name, unit, best, at);
-}
-
 int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 trial_id,
                              const AdAnalysis *a, int argc, char **argv)
 {
-  static const char *const torques[AD_NTORQUE] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                                  "T21x2", "T32y2", "T32z2"};
-  static const char *const angles[AD_N_JOINT_ANGLES] = {
-    "shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion",
-    "pronation", "wrist_flexion", "wrist_deviation"};
   AdDb *db = ad_cli_db_open(command, g, AD_DB_OPEN_DEFAULT);
   if (!db)
     return 1;
@@ -88,46 +67,13 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
     return rc;
   }
   ad_trial_free(trial);
-  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
-  r->trial_id = trial_id;
   /* The options as given, one per line, so the run can be repeated. */
   GString *params = g_string_new(NULL);
   for (int i = 1; i < argc; i++)
     g_string_append_printf(params, "%s%s", argv[i],
                            i + 1 < argc && argv[i + 1][0] != '-' ? "=" : "\n");
-  r->parameters = g_string_free(params, FALSE);
-  r->engine_version = g_strdup("armdyn " PACKAGE_VERSION);
-  size_t n = a->n_frames;
-  double t0 = n ? a->time_s[0] : 0.0;
-  double rate = a->rate_hz > 0 ? a->rate_hz : 1.0;
-  double *v = g_new(double, n ? n : 1);
-  for (int j = 0; j < AD_NTORQUE; j++) {
-    for (size_t i = 0; i < n; i++)
-      v[i] = a->valid[i] ? a->torque[i * AD_NTORQUE + (size_t)j] : (double)NAN;
-    ad_analysis_record_add_series(r, torques[j], "N.m", t0, rate, v, n);
-    gchar *peak = g_strdup_printf("peak %s", torques[j]);
-    add_peak(r, a, a->torque + j, AD_NTORQUE, peak, "N.m");
-    g_free(peak);
-  }
-  for (int j = 0; j < AD_N_JOINT_ANGLES; j++) {
-    for (size_t i = 0; i < n; i++)
-      v[i] = a->valid[i] ? a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] : (double)NAN;
-    ad_analysis_record_add_series(r, angles[j], "rad", t0, rate, v, n);
-  }
-  for (size_t i = 0; i < n; i++)
-    v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
-  ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);
-  const char *axes[3] = {"hand_x", "hand_y", "hand_z"};
-  for (int k = 0; k < 3; k++) {
-    for (size_t i = 0; i < n; i++) {
-      const AdVec3 *h = &a->hand_lab[i];
-      v[i] = k == 0 ? h->x : k == 1 ? h->y : h->z;
-    }
-    ad_analysis_record_add_series(r, axes[k], "m", t0, rate, v, n);
-  }
-  ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
-  add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
-  g_free(v);
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_from_run(a, trial_id, params->str);
+  g_string_free(params, TRUE);
   gint64 id = ad_analysis_add(db, r, &err);
   int rc = 0;
   if (!id)
@@ -179,33 +125,10 @@ int ad_cli_db_load_calibration(const AdCliGlobal *g, const char *command, gint64
   if (!db)
     return 1;
   GError *err = NULL;
-  TrialContext t;
-  gboolean ok = context_load(db, trial_id, &t, &err);
-  ad_calib_init(calib);
-  for (guint c = 0; ok && c < t.cameras->len && c < AD_CALIB_MAX_CAMERAS; c++) {
-    const AdCamera *cam = t.cameras->pdata[c];
-    AdCalibration *k = ad_calibration_latest(db, cam->id, &err);
-    if (!k) {
-      g_prefix_error(&err, _("camera %u of session %lld is not calibrated: "), c + 1,
-                     (long long)t.trial->session_id);
-      ok = FALSE;
-      break;
-    }
-    memcpy(calib->cameras[c].L, k->dlt, sizeof calib->cameras[c].L);
-    for (int j = 0; j < 5; j++)
-      calib->cameras[c].dist[j] = k->n_params == 16 ? k->dlt[11 + j] : 0.0;
-    calib->rms_px[c] = k->rms_residual_px;
-    calib->n_cameras = c + 1;
-    ad_calibration_free(k);
-  }
-  if (ok && calib->n_cameras < 2) {
-    g_set_error(&err, AD_DB_ERROR, AD_DB_ERROR_INVALID,
-                _("session %lld has %zu calibrated cameras; reconstruction needs two."),
-                (long long)t.trial->session_id, calib->n_cameras);
-    ok = FALSE;
-  }
+  AdTrial *t = ad_trial_get(db, trial_id, &err);
+  gboolean ok = t && ad_session_load_calib(db, t->session_id, calib, &err);
   int rc = ok ? 0 : ad_cli_db_fail(command, db, NULL, err);
-  context_clear(&t);
+  ad_trial_free(t);
   g_clear_error(&err);
   ad_db_close(db);
   return rc;

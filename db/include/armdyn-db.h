@@ -11,6 +11,7 @@
 #include "ad-trial.h"
 #include "ad-points.h"
 #include "ad-analysis.h"
+#include "ad-trial-analyse.h"
 #include "ad-report.h"
 #include "ad-protocol.h"
 #include "ad-audit.h"

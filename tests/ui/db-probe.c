@@ -9,6 +9,9 @@
  *                               camera|index|w|h|image|frame|n_params|rms_px|error_3d_mm|L1..L16
  *                               then one line per point:
  *                               point|index|u|v|residual|excluded   (%.17g)
+ *   db-probe trials PATH SESSION one line per trial: id|kind|label|analyses
+ *   db-probe series PATH TRIAL NAME  the newest analysis's series NAME, one
+ *                               sample a line (%.17g, "nan" for a gap)
  */
 #include "armdyn-db.h"
 
@@ -75,6 +78,46 @@ int main(int argc, char **argv)
     }
     return 0;
   }
-  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION\n");
+  if (argc == 4 && strcmp(argv[1], "trials") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) trials = ad_trial_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!trials)
+      return fail("trials", error);
+    for (guint i = 0; i < trials->len; i++) {
+      const AdTrial *t = trials->pdata[i];
+      g_autoptr(GPtrArray) an = ad_analysis_list(db, t->id, &error);
+      if (!an)
+        return fail("analyses", error);
+      printf("%lld|%s|%s|%u\n", (long long)t->id, t->kind == AD_TRIAL_STATIC ? "static" : "dynamic",
+             t->label ? t->label : "", an->len);
+    }
+    return 0;
+  }
+  if (argc == 5 && strcmp(argv[1], "series") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) an = ad_analysis_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!an || an->len == 0)
+      return fail("analyses", error);
+    g_autoptr(AdAnalysisRecord) r =
+        ad_analysis_get(db, ((AdAnalysisRecord *)an->pdata[0])->id, &error);
+    if (!r)
+      return fail("analysis", error);
+    for (guint i = 0; i < r->series->len; i++) {
+      const AdSeries *s = r->series->pdata[i];
+      if (strcmp(s->name, argv[4]) != 0)
+        continue;
+      for (gsize k = 0; k < s->n_samples; k++)
+        printf("%.17g\n", s->samples[k]);
+      return 0;
+    }
+    fprintf(stderr, "db-probe: no series %s\n", argv[4]);
+    return 1;
+  }
+  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION | "
+                  "trials PATH SESSION | series PATH TRIAL NAME\n");
   return 2;
 }

@@ -118,3 +118,15 @@ if system_python.found()
     is_parallel: false,
     timeout: 240)
 endif
+
+# The Analyse button: the demo session to a stored analysis equal to the CLI chain's.
+if system_python.found()
+  foreach lang : ['', 'it']
+    test(lang == '' ? 'e2e-analyse' : 'e2e-analyse-' + lang, system_python,
+      args: [files('e2e-analyse.py'), armdyn_gui, armdyn_cli, db_probe] + (lang == '' ? [] : [lang]),
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 240)
+  endforeach
+endif

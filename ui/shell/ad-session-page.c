@@ -79,6 +79,9 @@ struct _AdSessionPage {
 
 G_DEFINE_FINAL_TYPE(AdSessionPage, ad_session_page, GTK_TYPE_BOX)
 
+enum { SIG_STATES_CHANGED, N_SIGNALS };
+static guint signals[N_SIGNALS];
+
 const char *ad_session_step_name(AdSessionStep step)
 {
   g_return_val_if_fail(step < AD_N_STEPS, "");
@@ -255,6 +258,7 @@ gboolean ad_session_page_refresh_states(AdSessionPage *self, GError **error)
   for (int i = 0; i < AD_N_STEPS; i++)
     ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
   ad_step_status_clear(status);
+  g_signal_emit(self, signals[SIG_STATES_CHANGED], 0);
   return TRUE;
 }
 
@@ -300,6 +304,7 @@ gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError *
   while (first < AD_N_STEPS - 1 && self->step[first].state == AD_STEP_STATE_DONE)
     first++;
   ad_session_page_show_step(self, (AdSessionStep)first);
+  g_signal_emit(self, signals[SIG_STATES_CHANGED], 0);
   return TRUE;
 }
 
@@ -338,6 +343,10 @@ static void ad_session_page_class_init(AdSessionPageClass *klass)
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_list);
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_stack);
   gtk_widget_class_bind_template_callback(wc, on_step_selected);
+  /* The steps' states were read again (a screen wrote to the store). */
+  signals[SIG_STATES_CHANGED] =
+      g_signal_new("states-changed", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0, NULL, NULL,
+                   NULL, G_TYPE_NONE, 0);
 }
 
 static void ad_session_page_init(AdSessionPage *self)

@@ -9,6 +9,7 @@
 
 #include "ad-window.h"
 
+#include "ad-analyse-job.h"
 #include "ad-format.h"
 #include "ad-message.h"
 #include "ad-patient-dialog.h"
@@ -53,6 +54,7 @@ struct _AdWindow {
 G_DEFINE_FINAL_TYPE(AdWindow, ad_window, GTK_TYPE_APPLICATION_WINDOW)
 
 static void update_header(AdWindow *self);
+static void update_analyse(AdWindow *self);
 
 /* ---- notifications ------------------------------------------------------ */
 
@@ -357,6 +359,7 @@ static void update_header(AdWindow *self)
     set_titles(self, p ? p->name : _("Session"), sub);
     set_primary(self, _("_Analyse"), "win.analyse",
                 _("Calibrate the cameras and digitise a trial first"));
+    update_analyse(self);
   } else {
     set_titles(self, "ArmDyn", NULL);
     set_primary(self, NULL, NULL, NULL);
@@ -867,9 +870,56 @@ static void on_close(GSimpleAction *a, GVariant *v, gpointer user_data)
   gtk_window_close(GTK_WINDOW(user_data));
 }
 
+/* Analyse is possible once the cameras are calibrated and a static and a
+ * dynamic trial are recorded, and no job runs. */
+static void update_analyse(AdWindow *self)
+{
+  gboolean session = g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "session") == 0;
+  AdSessionPage *sp = self->session_page;
+  gboolean ready = session && self->db && !ad_worker_bar_is_busy(self->worker_bar) &&
+                   ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE &&
+                   ad_session_page_get_step_state(sp, AD_STEP_STATIC_TRIAL) == AD_STEP_STATE_DONE &&
+                   ad_session_page_get_step_state(sp, AD_STEP_DYNAMIC_TRIALS) == AD_STEP_STATE_DONE;
+  enable(self, "analyse", ready);
+  if (session)
+    gtk_widget_set_tooltip_text(GTK_WIDGET(self->primary_button),
+                                ready ? _("Reconstruct and analyse every trial of the session")
+                                      : _("Calibrate the cameras and digitise a trial first"));
+}
+
+static void on_analysed(GObject *source, GAsyncResult *result, gpointer user_data)
+{
+  AdWindow *self = AD_WINDOW(user_data);
+  g_autoptr(GError) error = NULL;
+  guint n = ad_analyse_job_finish(AD_WORKER_BAR(source), result, &error);
+  if (!n && !g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
+    ad_show_error(GTK_WINDOW(self), _("The session could not be analysed"), error);
+  g_autoptr(GError) refresh = NULL;
+  if (self->db && !ad_session_page_refresh_states(self->session_page, &refresh))
+    g_warning("cannot read the session's steps again: %s", refresh->message);
+  if (n) {
+    ad_session_page_show_step(self->session_page, AD_STEP_ANALYSIS);
+    /* Translators: in-app notification after the Analyse action */
+    g_autofree char *text = g_strdup_printf(
+        ngettext("Analysis done — %u trial", "Analysis done — %u trials", n), n);
+    ad_window_notify(self, text);
+  }
+  update_analyse(self);
+  g_object_unref(self);
+}
+
 static void on_analyse(GSimpleAction *a, GVariant *v, gpointer user_data)
 {
-  /* Disabled until the analysis screens exist (see update_header). */
+  AdWindow *self = AD_WINDOW(user_data);
+  const AdSession *s = ad_session_page_get_session(self->session_page);
+  const AdPatient *p = ad_session_page_get_patient(self->session_page);
+  if (!self->db || !s || !p)
+    return;
+  if (ad_analyse_job_start(self->worker_bar, ad_db_get_path(self->db), s->id, p, on_analysed,
+                           g_object_ref(self)))
+    update_analyse(self);
+  else
+    g_object_unref(self);
 }
 
 static void on_show_menu(GSimpleAction *a, GVariant *v, gpointer user_data)
@@ -1008,6 +1058,7 @@ static void ad_window_init(AdWindow *self)
   g_action_map_add_action_entries(G_ACTION_MAP(self), win_entries, G_N_ELEMENTS(win_entries),
                                   self);
   enable(self, "analyse", FALSE);
+  g_signal_connect_swapped(self->session_page, "states-changed", G_CALLBACK(update_analyse), self);
   self->exit_when_ready = g_getenv("ARMDYN_EXIT_WHEN_READY") != NULL;
   if (self->exit_when_ready)
     self->first_frame_handler =

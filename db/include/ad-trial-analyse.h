@@ -1,0 +1,57 @@
+/* ad-trial-analyse.h — from what the store holds to a stored analysis
+ * (DESIGN §1 step 6): the session's calibrated cameras, the digitised 2D
+ * points of a trial → 3D markers (core reconstruct), a static and a
+ * dynamic trial → ad_analysis_run → the analysis record with its time
+ * series and peaks. One implementation for `armdyn-cli analyse --trial`
+ * (which stores what it computed from files through
+ * ad_analysis_record_from_run) and the application's Analyse action (which
+ * runs the whole chain from the store with ad_trial_analyse).
+ *
+ * Threads: each function works on the AdDb it is given; give a worker
+ * thread its own connection (ad_db_open of the same path).
+ */
+#ifndef AD_TRIAL_ANALYSE_H
+#define AD_TRIAL_ANALYSE_H
+
+#include "ad-analysis.h"
+#include "ad-db.h"
+
+#include "armdyn/analysis.h"
+#include "armdyn/calib_io.h"
+#include "armdyn/trc.h"
+
+G_BEGIN_DECLS
+
+/* The latest calibration of each camera of session `session_id`, in
+ * camera order, into *calib (n_cameras, cameras, rms_px). FALSE with
+ * error naming the camera that is not calibrated, or when fewer than two
+ * are. */
+gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GError **error);
+
+/* The trial's markers in 3D: every camera's points (occluded ones are
+ * gaps) reconstructed with `calib` (ad_recon_trial); markers in protocol
+ * order and named by their protocol labels, frames 0 … the last frame with
+ * a point, at the trial's frame rate. Free with ad_trc_free. NULL with
+ * error for a trial without points or a marker not in its protocol. */
+AdTrc *ad_trial_reconstruct(AdDb *db, gint64 trial_id, const AdCalib *calib, GError **error);
+
+/* The record `armdyn-cli analyse --trial` stores for an analysis: the 7
+ * torques (N.m) with their peaks, the 7 joint angles (rad), rcond, the
+ * hand's path (m) and speed (m/s) with its peak; invalid frames NaN.
+ * `parameters` (copied, may be NULL) says how it was run. */
+AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_id,
+                                              const char *parameters);
+
+/* The whole chain for dynamic trial `trial_id` with static trial
+ * `static_trial_id` of the same session: calibration and points from the
+ * store, ad_analysis_run with `options` (mass, height, sex, side… set by
+ * the caller), the record stored. `cancelled` (may be NULL) is asked
+ * between the stages: TRUE stops, returning 0 with no error set and
+ * nothing stored. Returns the analysis id, or 0 with error. */
+gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
+                        const AdAnalysisOptions *options, const char *parameters,
+                        gboolean (*cancelled)(gpointer), gpointer cancel_data, GError **error);
+
+G_END_DECLS
+
+#endif

@@ -1,0 +1,238 @@
+/* ad-trial-analyse.c — the store's points of a trial to 3D markers and a
+ * stored analysis (see the header). Stages: the session's calibration,
+ * reconstruction of both trials (reconstruct.c, least squares over the
+ * cameras), ad_analysis_run (smoothing, poses, eq. 30), and the record
+ * with the series and peaks that `armdyn-cli analyse --trial` stores. */
+#include "ad-trial-analyse.h"
+
+#include "ad-camera.h"
+#include "ad-points.h"
+#include "ad-protocol.h"
+#include "ad-trial.h"
+
+#include "config.h"
+
+#include "armdyn/forward_kinematics.h"
+#include "armdyn/reconstruct.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GError **error)
+{
+  ad_calib_init(calib);
+  g_autoptr(GPtrArray) cams = ad_camera_list(db, session_id, error);
+  if (!cams)
+    return FALSE;
+  for (guint c = 0; c < cams->len && c < AD_CALIB_MAX_CAMERAS; c++) {
+    const AdCamera *cam = cams->pdata[c];
+    g_autoptr(AdCalibration) k = ad_calibration_latest(db, cam->id, error);
+    if (!k) {
+      g_prefix_error(error, _("camera %u of session %lld is not calibrated: "), c + 1,
+                     (long long)session_id);
+      return FALSE;
+    }
+    memcpy(calib->cameras[c].L, k->dlt, sizeof calib->cameras[c].L);
+    for (int j = 0; j < 5; j++)
+      calib->cameras[c].dist[j] = k->n_params == 16 ? k->dlt[11 + j] : 0.0;
+    calib->rms_px[c] = k->rms_residual_px;
+    calib->n_cameras = c + 1;
+  }
+  if (calib->n_cameras < 2) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                _("session %lld has %zu calibrated cameras; reconstruction needs two."),
+                (long long)session_id, calib->n_cameras);
+    return FALSE;
+  }
+  return TRUE;
+}
+
+AdTrc *ad_trial_reconstruct(AdDb *db, gint64 trial_id, const AdCalib *calib, GError **error)
+{
+  g_autoptr(AdTrial) t = ad_trial_get(db, trial_id, error);
+  if (!t)
+    return NULL;
+  g_autoptr(AdMarkerProtocol) p =
+      t->protocol_id ? ad_marker_protocol_get(db, t->protocol_id, error)
+                     : ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, error);
+  if (!p)
+    return NULL;
+  g_autoptr(GPtrArray) cams = ad_camera_list(db, t->session_id, error);
+  if (!cams)
+    return NULL;
+  size_t nc = MIN(calib->n_cameras, cams->len), nm = p->markers->len;
+  GArray *pts[AD_CALIB_MAX_CAMERAS] = {0};
+  int max_frame = -1;
+  gboolean ok = TRUE;
+  for (size_t c = 0; ok && c < nc; c++) {
+    pts[c] = ad_points_get(db, trial_id, ((AdCamera *)cams->pdata[c])->id, error);
+    ok = pts[c] != NULL;
+    for (guint i = 0; ok && i < pts[c]->len; i++)
+      max_frame = MAX(max_frame, g_array_index(pts[c], AdPoint, i).frame);
+  }
+  AdTrc *trc = NULL;
+  double *uv = NULL;
+  if (ok && max_frame < 0) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld has no digitised points."),
+                (long long)trial_id);
+    ok = FALSE;
+  }
+  size_t nf = (size_t)max_frame + 1;
+  if (ok) {
+    trc = ad_trc_new(nf, nm, t->frame_rate_hz);
+    uv = g_try_new(double, nf * nm * nc * 2);
+    if (!trc || !uv) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld: out of memory."),
+                  (long long)trial_id);
+      ok = FALSE;
+    }
+  }
+  for (size_t m = 0; ok && m < nm; m++)
+    ad_trc_set_name(trc, m, g_array_index(p->markers, AdProtocolMarker, m).label);
+  for (size_t i = 0; ok && i < nf * nm * nc * 2; i++)
+    uv[i] = NAN;
+  for (size_t c = 0; ok && c < nc; c++)
+    for (guint i = 0; ok && i < pts[c]->len; i++) {
+      const AdPoint *q = &g_array_index(pts[c], AdPoint, i);
+      size_t m = 0;
+      while (m < nm && g_array_index(p->markers, AdProtocolMarker, m).index != q->marker_index)
+        m++;
+      if (m == nm) {
+        g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                    _("trial %lld: marker %d is not in protocol %s."), (long long)trial_id,
+                    q->marker_index, p->name);
+        ok = FALSE;
+      } else if (!q->occluded) {
+        double *o = uv + (((size_t)q->frame * nm + m) * nc + c) * 2;
+        o[0] = q->u_px;
+        o[1] = q->v_px;
+      }
+    }
+  AdError err;
+  if (ok && ad_recon_trial(trc, NULL, NULL, calib->cameras, nc, uv, NULL, &err) != AD_OK) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld: %s"),
+                (long long)trial_id, err.message);
+    ok = FALSE;
+  }
+  for (size_t c = 0; c < nc; c++)
+    if (pts[c])
+      g_array_unref(pts[c]);
+  g_free(uv);
+  if (!ok) {
+    ad_trc_free(trc);
+    return NULL;
+  }
+  return trc;
+}
+
+/* Largest |value| of a series and when. */
+static void add_peak(AdAnalysisRecord *r, const AdAnalysis *a, const double *v, size_t stride,
+                     const char *name, const char *unit)
+{
+  double best = 0.0, at = NAN;
+  gboolean any = FALSE;
+  for (size_t i = 0; i < a->n_frames; i++)
+    if (a->valid[i] && isfinite(v[i * stride]) && (!any || fabs(v[i * stride]) > fabs(best))) {
+      best = v[i * stride];
+      at = a->time_s[i];
+      any = TRUE;
+    }
+  if (any)
+    ad_analysis_record_add_peak(r, name, unit, best, at);
+}
+
+AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_id,
+                                              const char *parameters)
+{
+  static const char *const torques[AD_NTORQUE] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                                  "T21x2", "T32y2", "T32z2"};
+  static const char *const angles[AD_N_JOINT_ANGLES] = {
+      "shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion",
+      "pronation",        "wrist_flexion",      "wrist_deviation"};
+  AdAnalysisRecord *r = ad_analysis_record_new();
+  r->trial_id = trial_id;
+  r->parameters = g_strdup(parameters);
+  r->engine_version = g_strdup("armdyn " PACKAGE_VERSION);
+  size_t n = a->n_frames;
+  double t0 = n ? a->time_s[0] : 0.0;
+  double rate = a->rate_hz > 0 ? a->rate_hz : 1.0;
+  double *v = g_new(double, n ? n : 1);
+  for (int j = 0; j < AD_NTORQUE; j++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = a->valid[i] ? a->torque[i * AD_NTORQUE + (size_t)j] : (double)NAN;
+    ad_analysis_record_add_series(r, torques[j], "N.m", t0, rate, v, n);
+    gchar *peak = g_strdup_printf("peak %s", torques[j]);
+    add_peak(r, a, a->torque + j, AD_NTORQUE, peak, "N.m");
+    g_free(peak);
+  }
+  for (int j = 0; j < AD_N_JOINT_ANGLES; j++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = a->valid[i] ? a->angle[i * AD_N_JOINT_ANGLES + (size_t)j] : (double)NAN;
+    ad_analysis_record_add_series(r, angles[j], "rad", t0, rate, v, n);
+  }
+  for (size_t i = 0; i < n; i++)
+    v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
+  ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);
+  const char *axes[3] = {"hand_x", "hand_y", "hand_z"};
+  for (int k = 0; k < 3; k++) {
+    for (size_t i = 0; i < n; i++) {
+      const AdVec3 *h = &a->hand_lab[i];
+      v[i] = k == 0 ? h->x : k == 1 ? h->y : h->z;
+    }
+    ad_analysis_record_add_series(r, axes[k], "m", t0, rate, v, n);
+  }
+  ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
+  add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
+  g_free(v);
+  return r;
+}
+
+static gboolean stop(gboolean (*cancelled)(gpointer), gpointer data, GError **error)
+
+{
+  return cancelled && cancelled(data); /* no error: the caller knows it cancelled */
+}
+
+gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
+                        const AdAnalysisOptions *options, const char *parameters,
+                        gboolean (*cancelled)(gpointer), gpointer cancel_data, GError **error)
+{
+  g_autoptr(AdTrial) t = ad_trial_get(db, trial_id, error);
+  if (!t)
+    return 0;
+  AdCalib calib;
+  if (!ad_session_load_calib(db, t->session_id, &calib, error) ||
+      stop(cancelled, cancel_data, error))
+    return 0;
+  AdTrc *st = ad_trial_reconstruct(db, static_trial_id, &calib, error);
+  if (!st)
+    return 0;
+  AdTrc *dy = stop(cancelled, cancel_data, error) ? NULL
+                                                  : ad_trial_reconstruct(db, trial_id, &calib,
+                                                                         error);
+  if (!dy || stop(cancelled, cancel_data, error)) {
+    ad_trc_free(st);
+    ad_trc_free(dy);
+    return 0;
+  }
+  AdAnalysis *a = NULL;
+  AdError err;
+  AdStatus status = ad_analysis_run(&a, st, dy, options, &err);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  if (status != AD_OK) {
+    /* Translators: trial id, the reason the analysis failed */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld: %s"),
+                (long long)trial_id, err.message);
+    return 0;
+  }
+  gint64 id = 0;
+  if (!stop(cancelled, cancel_data, error)) {
+    g_autoptr(AdAnalysisRecord) r = ad_analysis_record_from_run(a, trial_id, parameters);
+    id = ad_analysis_add(db, r, error);
+  }
+  ad_analysis_free(a);
+  return id;
+}

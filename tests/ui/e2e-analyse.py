@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""The Analyse button end to end on the real window: the demo session
+(cameras calibrated, static and dynamic trials digitised in the store) is
+analysed by a real click on Analyse in the header bar; the analysis is then
+in the store, and its torques equal those of the command-line chain on the
+same stored points (`armdyn-cli reconstruct --trial` for both trials, then
+`armdyn-cli analyse`) — an independent path: the CLI reconstructs through
+its own code and a TRC file. Screenshot analyse.png (analyse-it.png).
+
+usage: e2e-analyse.py ARMDYN ARMDYN_CLI DB_PROBE [it]   (exit 77 = skipped)
+"""
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def skip(why):
+    print("SKIP: " + why)
+    sys.exit(77)
+
+
+if not os.environ.get("DISPLAY"):
+    skip("no X display (run under xvfb-run)")
+if not os.environ.get("DBUS_SESSION_BUS_ADDRESS"):
+    skip("no D-Bus session bus (run under dbus-run-session)")
+if not shutil.which("xdotool"):
+    skip("xdotool is not installed")
+os.environ.pop("NO_AT_BRIDGE", None)
+os.environ["GTK_MODULES"] = "gail:atk-bridge"
+try:
+    from dogtail import config, tree
+except ImportError:
+    skip("python3-dogtail is not installed")
+
+app_path, cli, probe = sys.argv[1:4]
+italian = len(sys.argv) > 4 and sys.argv[4] == "it"
+config.config.searchShowingOnly = True
+config.config.defaultDelay = 0.05
+config.config.searchCutoffCount = 50
+config.config.logDebugToFile = False
+
+tmp = tempfile.mkdtemp()
+os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")
+os.environ["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
+artefacts = os.environ.get("ARTEFACTS", tmp)
+db = os.path.join(tmp, "demo.db")
+
+
+def run(*args):
+    return subprocess.run(list(args), check=True, capture_output=True, text=True).stdout
+
+
+run(probe, "demo", db)
+trials = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
+static_id = [t[0] for t in trials if t[1] == "static"][0]
+dynamic_id = [t[0] for t in trials if t[1] == "dynamic"][0]
+if any(t[3] != "0" for t in trials):
+    skip("the demo session already holds an analysis")
+
+env = dict(os.environ)
+if italian:
+    env["LANGUAGE"] = "it"
+proc = subprocess.Popen([app_path, "--db", db], env=env)
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    subprocess.run(["import", "-window", "root", os.path.join(artefacts, "analyse-failed.png")])
+    proc.kill()
+    sys.exit(1)
+
+
+def wait_for(cond, what, seconds=30):
+    end = time.time() + seconds
+    while time.time() < end:
+        try:
+            value = cond()
+            if value:
+                return value
+        except Exception:
+            pass
+        time.sleep(0.1)
+    fail("timed out waiting for " + what)
+
+
+def xdo(*args):
+    subprocess.run(["xdotool"] + [str(a) for a in args], check=True)
+
+
+app = wait_for(lambda: tree.root.application("armdyn"), "the application on the AT-SPI bus")
+win = wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
+wid = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "."],
+                                      capture_output=True, text=True).stdout.split()[-1],
+               "the X window")
+xdo("windowsize", wid, 1600, 1000)
+xdo("windowmove", wid, 0, 0)
+time.sleep(0.5)
+cell = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell", retry=False),
+                "the demo patient")
+cell.grabFocus()
+xdo("key", "Return")
+# The first session (10 March 2025) is the oldest: the last row.
+row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+                        if "2025" in (r.name or "")][-1], "the session rows")
+row.grabFocus()
+xdo("key", "Return")
+button = wait_for(lambda: win.child(name="Analyse" if not italian else "Analizza",
+                                    roleName="push button", retry=False), "the Analyse button")
+wait_for(lambda: button.sensitive, "Analyse to become sensitive")
+(bx, by), (bw, bh) = button.position, button.size
+xdo("mousemove", bx + bw // 2, by + bh // 2)
+xdo("click", 1)
+t0 = time.time()
+
+def analysed():
+    rows = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
+    return [t[3] for t in rows if t[0] == dynamic_id] == ["1"]
+
+
+wait_for(analysed, "the analysis in the store", 60)
+step = "Analysis" if not italian else "Analisi"
+wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+                  if (r.name or "").startswith(step + ":") and r.selected],
+         "the Analysis step shown", 10)
+elapsed = time.time() - t0
+time.sleep(0.5)
+subprocess.run(["import", "-window", "root",
+                os.path.join(artefacts, "analyse-it.png" if italian else "analyse.png")])
+proc.terminate()
+proc.wait(10)
+
+trials = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
+if [t[3] for t in trials if t[0] == dynamic_id] != ["1"]:
+    fail("expected one analysis of the dynamic trial in the store, got %s" % trials)
+
+# The CLI chain on the same stored points.
+s_trc, d_trc, out = (os.path.join(tmp, n) for n in ("static.trc", "dynamic.trc", "torques.csv"))
+run(cli, "--db", db, "reconstruct", "--trial", static_id, "--out", s_trc)
+run(cli, "--db", db, "reconstruct", "--trial", dynamic_id, "--out", d_trc)
+run(cli, "analyse", "--markers", d_trc, "--static", s_trc, "--mass", "62", "--height", "1.66",
+    "--sex", "female", "--side", "right", "--out", out)
+rows = list(csv.DictReader(open(out)))
+worst = 0.0
+for name in ("T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"):
+    stored = [float(x) for x in run(probe, "series", db, dynamic_id, name).split()]
+    ref = [float(r[name]) if r[name] else float("nan") for r in rows]
+    if len(stored) != len(ref):
+        fail("%s: %d stored samples, %d from the CLI" % (name, len(stored), len(ref)))
+    finite = [(a, b) for a, b in zip(stored, ref) if not (math.isnan(a) and math.isnan(b))]
+    if any(math.isnan(a) != math.isnan(b) for a, b in finite):
+        fail("%s: the valid frames differ" % name)
+    span = max(b for a, b in finite) - min(b for a, b in finite)
+    # The CLI's markers go through a TRC file (mm with a few decimals): the
+    # two paths differ by that rounding only, far below 0.1 % of the range.
+    for k, (a, b) in enumerate(finite):
+        worst = max(worst, abs(a - b) / max(span, 1e-9))
+        if abs(a - b) > 1e-3 * max(span, 1.0):
+            fail("%s frame %d: stored %.9g N·m, CLI %.9g N·m (range %.3g)" % (name, k, a, b, span))
+print("ok: analysed through the Analyse button in %.1f s; 7 torques equal to the CLI chain's "
+      "(largest difference %.2g of the range)" % (elapsed, worst))
