@@ -80,6 +80,7 @@ proc = subprocess.Popen(([os.environ["E2E_WRAP"]] if os.environ.get("E2E_WRAP") 
 
 def fail(msg):
     print("FAIL: " + msg)
+    subprocess.run(["import", "-window", "root", os.path.join(artefacts, "calibration-failed.png")])
     proc.kill()
     sys.exit(1)
 

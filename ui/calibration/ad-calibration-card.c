@@ -15,7 +15,7 @@
 #include <glib/gi18n.h>
 #include <math.h>
 
-#define PICK_RADIUS_PX 10.0 /* screen px: a press this near a placed point takes it */
+#define PICK_RADIUS_PX 8.0 /* screen px: a press this near a placed point takes it */
 #define SNAP_MIN_QUALITY 0.8 /* a clean round marker (track.h) */
 #define SNAP_MAX_PX 3.0      /* image px: farther blobs are another feature */
 
@@ -214,6 +214,8 @@ static void refresh(AdCalibrationCard *self)
     if (i == self->selected)
       gtk_tree_selection_select_iter(gtk_tree_view_get_selection(self->table), &it);
   }
+  if (self->selected < 0)
+    gtk_tree_selection_unselect_all(gtk_tree_view_get_selection(self->table));
   g_signal_handler_unblock(gtk_tree_view_get_selection(self->table), self->table_changed_id);
 }
 
@@ -297,6 +299,13 @@ static gboolean on_pressed(AdVideoView *view, double u, double v, guint button,
     return FALSE;
   int i = g_array_index(self->overlay_point, int, k);
   if (i < 0)
+    return FALSE;
+  /* Nearer to the ring of the point to place than to the placed one: it
+   * is the click that places it (control points can be close together). */
+  int cur = current_point(self);
+  if (cur >= 0 && isfinite(self->predicted[2 * cur]) &&
+      hypot(self->predicted[2 * cur] - u, self->predicted[2 * cur + 1] - v) <
+          hypot(self->uv[2 * i] - u, self->uv[2 * i + 1] - v))
     return FALSE;
   push_undo(self, i);
   self->selected = i;
@@ -405,7 +414,10 @@ static void on_table_selection(GtkTreeSelection *sel, AdCalibrationCard *self)
 {
   GtkTreeModel *model;
   GtkTreeIter it;
-  if (!gtk_tree_selection_get_selected(sel, &model, &it))
+  /* Only the technician's choice in the table: the tree view also moves
+   * its selection by itself (its cursor row) when the rows change. */
+  if (!gtk_widget_has_focus(GTK_WIDGET(self->table)) ||
+      !gtk_tree_selection_get_selected(sel, &model, &it))
     return;
   int i;
   gtk_tree_model_get(model, &it, COL_POINT, &i, -1);

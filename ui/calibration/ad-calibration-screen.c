@@ -269,6 +269,18 @@ static gboolean screen_load(AdStepScreen *screen, AdDb *db, gint64 session_id, G
   }
   g_free(uv);
   g_free(ex);
+  /* The file chooser opens where the session's videos are. */
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, session_id, NULL);
+  for (guint i = 0; trials && i < trials->len; i++) {
+    const AdTrial *t = trials->pdata[i];
+    if (t->videos && t->videos->len > 0) {
+      g_autofree char *dir =
+          g_path_get_dirname(g_array_index(t->videos, AdTrialVideo, 0).video_path);
+      for (int c = 0; c < N_CARDS; c++)
+        ad_calibration_card_set_folder(self->card[c], dir);
+      break;
+    }
+  }
   gtk_label_set_text(self->saved_label, "");
   solve(self, FALSE);
   self->loading = FALSE;
