@@ -34,6 +34,14 @@ bench_targets += bench_app_startup
 # video-tracking: decoding, random access, the frame cache
 bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep)
 
+# calibration-digitiser: frame step of the video view widget at 1080p
+# (run under xvfb-run: build/tests/bench/bench-video-view).
+bench_targets += executable('bench-video-view', 'bench-video-view.c',
+  include_directories: config_inc,
+  dependencies: [ui_dep],
+  build_by_default: false,
+  install: false)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

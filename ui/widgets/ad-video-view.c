@@ -35,6 +35,8 @@ struct _AdVideoView {
   GtkDrawingArea parent_instance;
   AdFrameSource *source;
   cairo_surface_t *frame; /* the picture shown, RGB24 full resolution */
+  cairo_surface_t *scaled;/* the same at scaled_scale (< 1), made by the worker, or NULL */
+  double scaled_scale;
   long shown, wanted;     /* frame indices; -1 none */
   gboolean loading;
   guint generation;       /* bumped when the source changes: late frames are dropped */
@@ -197,13 +199,38 @@ typedef struct {
   AdFrameSource *source;
   long index;
   guint generation;
+  double scale;            /* the view's scale when asked: < 1 also makes a scaled copy */
+  cairo_surface_t *scaled; /* out: that copy, or NULL */
 } LoadJob;
 
 static void load_job_free(gpointer p)
 {
   LoadJob *j = p;
   ad_frame_source_unref(j->source);
+  if (j->scaled)
+    cairo_surface_destroy(j->scaled);
   g_free(j);
+}
+
+/* The frame reduced to the view's scale, so that the first draw of a new
+ * frame copies the pixels on the screen without scaling 2 million of them
+ * on the main thread (DESIGN §6: a frame step ≤ 16 ms at 1080p). */
+static cairo_surface_t *scale_down(cairo_surface_t *full, double scale)
+{
+  int w = (int)ceil(cairo_image_surface_get_width(full) * scale);
+  int h = (int)ceil(cairo_image_surface_get_height(full) * scale);
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, MAX(w, 1), MAX(h, 1));
+  cairo_t *cr = cairo_create(s);
+  cairo_scale(cr, scale, scale);
+  cairo_set_source_surface(cr, full, 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_BILINEAR);
+  cairo_paint(cr);
+  cairo_destroy(cr);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    return NULL;
+  }
+  return s;
 }
 
 static void load_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
@@ -226,6 +253,8 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
     return;
   }
   cairo_surface_mark_dirty(s);
+  if (j->scale < 1.0)
+    j->scaled = scale_down(s, j->scale);
   g_task_return_pointer(task, s, (GDestroyNotify)cairo_surface_destroy);
 }
 
@@ -249,6 +278,9 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     if (self->frame)
       cairo_surface_destroy(self->frame);
     self->frame = s;
+    g_clear_pointer(&self->scaled, cairo_surface_destroy);
+    self->scaled = g_steal_pointer(&j->scaled);
+    self->scaled_scale = j->scale;
     self->shown = j->index;
     g_clear_pointer(&self->error, g_free);
     gtk_widget_queue_draw(GTK_WIDGET(self));
@@ -272,6 +304,7 @@ static void start_load(AdVideoView *self)
   j->source = ad_frame_source_ref(self->source);
   j->index = self->wanted;
   j->generation = self->generation;
+  j->scale = self->scale;
   GTask *task = g_task_new(self, NULL, on_loaded, NULL);
   g_task_set_task_data(task, j, load_job_free);
   self->loading = TRUE;
@@ -289,6 +322,7 @@ void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)
   self->generation++;
   self->loading = FALSE; /* a running load belongs to the old generation */
   g_clear_pointer(&self->frame, cairo_surface_destroy);
+  g_clear_pointer(&self->scaled, cairo_surface_destroy);
   g_clear_pointer(&self->error, g_free);
   self->shown = -1;
   self->wanted = source ? 0 : -1;
@@ -418,7 +452,13 @@ static void draw_label(AdVideoView *self, cairo_t *cr, double x, double y, const
 static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, double oy,
                        gboolean labels)
 {
-  if (self->frame) {
+  if (self->scaled && scale == self->scale && scale == self->scaled_scale) {
+    /* The worker's copy at this very scale: a plain copy. */
+    cairo_save(cr);
+    cairo_set_source_surface(cr, self->scaled, round(ox), round(oy));
+    cairo_paint(cr);
+    cairo_restore(cr);
+  } else if (self->frame) {
     cairo_save(cr);
     cairo_translate(cr, ox, oy);
     cairo_scale(cr, scale, scale);
@@ -686,6 +726,7 @@ static void ad_video_view_dispose(GObject *object)
   self->generation++;
   g_clear_pointer(&self->source, ad_frame_source_unref);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
+  g_clear_pointer(&self->scaled, cairo_surface_destroy);
   G_OBJECT_CLASS(ad_video_view_parent_class)->dispose(object);
 }
 
