@@ -28,6 +28,9 @@ ui_sources = files(
   'shell/ad-session-state.c',
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
+  'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
+  'trials/ad-trial-videos.c',   # video facts, sound sync, SHA-256 checks (workers)
+  'trials/ad-trials-screen.c',  # the trials of a step and their videos' state
   'shell/ad-worker-bar.c',
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
   'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
@@ -42,7 +45,7 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration')],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration', 'trials')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
@@ -51,5 +54,5 @@ ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell', 'widgets'),
+  include_directories: include_directories('.', 'shell', 'widgets', 'calibration', 'trials'),
   dependencies: [gtk_dep, db_dep, media_dep])

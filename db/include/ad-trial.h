@@ -50,6 +50,11 @@ GPtrArray *ad_trial_list(AdDb *db, gint64 session_id, GError **error);
 /* Deletes the trial with its points and analyses in one transaction. */
 gboolean ad_trial_delete(AdDb *db, gint64 id, GError **error);
 
+/* Points the video of camera `camera_id` of trial `trial_id` at `path`
+ * with content hash `sha256` (a moved video found again; NULL sha256 when
+ * not hashed). AD_DB_ERROR_NOT_FOUND when the trial has no such video. */
+gboolean ad_trial_relink_video(AdDb *db, gint64 trial_id, gint64 camera_id, const char *path,
+                               const char *sha256, GError **error);
 /* SHA-256 of a file's content as 64 hex digits (g_free), or NULL with
  * AD_DB_ERROR_IO. Reads the file in blocks: fine for large videos. */
 gchar *ad_file_sha256(const char *path, GError **error);

@@ -247,6 +247,37 @@ gboolean ad_trial_delete(AdDb *db, gint64 id, GError **error)
   return ad_db_end(db, ok, error);
 }
 
+gboolean ad_trial_relink_video(AdDb *db, gint64 trial_id, gint64 camera_id, const char *path,
+                               const char *sha256, GError **error)
+{
+  if (!path || !*path) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, "%s", _("The video path is empty."));
+    return FALSE;
+  }
+  if (!ad_db_begin(db, error))
+    return FALSE;
+  sqlite3_stmt *st = ad_db_stmt(db,
+      "UPDATE trial_videos SET video_path = ?3, video_sha256 = ?4"
+      " WHERE trial_id = ?1 AND camera_id = ?2", error);
+  gboolean ok = st != NULL;
+  if (ok) {
+    sqlite3_bind_int64(st, 1, trial_id);
+    sqlite3_bind_int64(st, 2, camera_id);
+    ad_db_bind_text(st, 3, path);
+    ad_db_bind_text(st, 4, sha256);
+    ok = ad_db_step_done(db, st, error, _("relinking the video"));
+  }
+  if (ok && sqlite3_changes(db->conn) != 1) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND,
+                _("Trial %lld has no video of camera %lld."), (long long)trial_id,
+                (long long)camera_id);
+    ok = FALSE;
+  }
+  if (ok)
+    ok = ad_db_audit(db, "update", "trial", trial_id, NULL, error);
+  return ad_db_end(db, ok, error);
+}
+
 gchar *ad_file_sha256(const char *path, GError **error)
 {
   FILE *f = fopen(path, "rb");

@@ -130,3 +130,14 @@ if system_python.found()
       timeout: 240)
   endforeach
 endif
+
+# The trials screen and the Add Trial dialog on the demo's real videos.
+test_trials = executable('test-trials', 'test-trials.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('trials', test_trials,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 180)

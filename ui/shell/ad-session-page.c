@@ -12,6 +12,7 @@
 #include "ad-format.h"
 #include "ad-session-state.h"
 #include "ad-step-screen.h"
+#include "ad-trials-screen.h"
 
 #include <glib/gi18n.h>
 
@@ -39,13 +40,13 @@ static const StepInfo steps[AD_N_STEPS] = {
                                  "the joint axes and the valgus angle of this patient, and the "
                                  "segment masses and inertias scaled to the measured segment "
                                  "lengths from body mass, height and sex."),
-                              N_("Waits for the calibration")},
+                              N_("Waits for the calibration"), ad_static_trials_screen_new},
     [AD_STEP_DYNAMIC_TRIALS] = {"dynamic", N_("Dynamic trials"), "camera-video-symbolic",
                                 N_("The two videos of each movement, synchronised by a frame "
                                    "offset, and the nine dynamic markers digitised in both "
                                    "views: by hand with the predicted position and the "
                                    "epipolar line, or tracked automatically and corrected."),
-                                N_("No trial recorded yet")},
+                                N_("No trial recorded yet"), ad_dynamic_trials_screen_new},
     [AD_STEP_ANALYSIS] = {"analysis", N_("Analysis"), "applications-science-symbolic",
                           N_("3D reconstruction, smoothing, segment poses and inverse dynamics "
                              "of every trial, then the plots of joint angles, torques, hand "

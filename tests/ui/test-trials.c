@@ -1,0 +1,230 @@
+/* test-trials.c — the trials screen and the Add Trial dialog (ui/trials/)
+ * on the demo store's real videos, under Xvfb: every video unchanged
+ * after opening; a moved video and a changed one named as such; a trial
+ * added from two clips written here with a clap 7 frames apart — SHA-256
+ * equal to GLib's checksum of the file read here, the offset found from
+ * the sound equal to those 7 frames, the frame range it allows, the
+ * stored offsets, the session's cameras made with the clips' size. Writes trials.png (and trial-dialog.png). */
+#include "config.h"
+
+#include "ad-step-screen.h"
+#include "ad-trial-dialog.h"
+#include "ad-trials-screen.h"
+#include "ad_test.h"
+#include "armdyn-db.h"
+
+#include "armdyn/media.h"
+
+#include <glib/gstdio.h>
+#include <gtk/gtk.h>
+#include <math.h>
+
+#define CLIP_FRAMES 120
+#define CLIP_DELAY 7 /* camera 2 starts 7 frames after camera 1 */
+
+/* A 64 × 48 clip at 60 Hz with a mono 48 kHz sound: silence with a little
+ * hiss and one hand clap (a 5 ms decaying burst) at `clap_s`. Returns TRUE
+ * when written. */
+static gboolean write_clip(const char *path, double clap_s, guint32 seed)
+{
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.rate_hz = 60.0;
+  o.codec = AD_VIDEO_CODEC_MPEG4;
+  o.audio_rate_hz = 48000;
+  AdVideoWriter *w = NULL;
+  AdError err;
+  if (ad_video_writer_open(path, 64, 48, &o, &w, &err) != AD_OK) {
+    fprintf(stderr, "%s\n", err.message);
+    return FALSE;
+  }
+  AdImageRGB *img = ad_image_rgb_new(64, 48, 40);
+  long n = CLIP_FRAMES * 800; /* 48000 / 60 samples a frame */
+  float *snd = g_new0(float, n);
+  GRand *rng = g_rand_new_with_seed(seed);
+  for (long i = 0; i < n; i++) {
+    double t = (double)i / 48000.0, dt = t - clap_s;
+    snd[i] = (float)(0.002 * g_rand_double_range(rng, -1, 1));
+    if (dt >= 0 && dt < 0.03)
+      snd[i] += (float)(0.8 * exp(-dt / 0.005) * g_rand_double_range(rng, -1, 1));
+  }
+  g_rand_free(rng);
+  gboolean ok = TRUE;
+  for (int f = 0; ok && f < CLIP_FRAMES; f++) {
+    img->pixels[3 * (f % (64 * 48))] = 255; /* frames differ */
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK &&
+         ad_video_writer_add_audio(w, snd + f * 800, 800, &err) == AD_OK;
+  }
+  ok = ok && ad_video_writer_close(w, &err) == AD_OK;
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  g_free(snd);
+  return ok;
+}
+
+static void spin_until(gboolean (*done)(gpointer), gpointer data, double max_s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
+  while (!done(data) && g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
+static gboolean not_checking(gpointer s)
+{
+  return !ad_trials_screen_is_checking(s);
+}
+
+static gboolean can_add(gpointer d)
+{
+  return ad_trial_dialog_can_add(d);
+}
+
+static gboolean gone(gpointer p)
+{
+  return *(gpointer *)p == NULL;
+}
+
+static char *sha_of(const char *path)
+{
+  gchar *data = NULL;
+  gsize n = 0;
+  if (!g_file_get_contents(path, &data, &n, NULL))
+    return NULL;
+  char *s = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)data, n);
+  g_free(data);
+  return s;
+}
+
+static void shot(GtkWidget *w, const char *name)
+{
+  const char *dir = g_getenv("ARTEFACTS");
+  if (!dir)
+    return;
+  gint64 end = g_get_monotonic_time() + G_USEC_PER_SEC / 3;
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+  int ww = gtk_widget_get_allocated_width(w), hh = gtk_widget_get_allocated_height(w);
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, ww, hh);
+  cairo_t *cr = cairo_create(s);
+  gtk_widget_draw(w, cr);
+  cairo_destroy(cr);
+  g_autofree char *png = g_build_filename(dir, name, NULL);
+  cairo_surface_write_to_png(s, png);
+  cairo_surface_destroy(s);
+}
+
+static void test_trials(void)
+{
+  g_autofree char *tmp = g_dir_make_tmp("armdyn-trials-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(tmp, "demo.db", NULL);
+  GError *error = NULL;
+  AD_CHECK(ad_db_create_demo(path, &error));
+  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  /* Session 2 (the walkthrough): trials with videos only. */
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, 2, &error);
+  AD_CHECK(trials && trials->len == 2);
+  const AdTrial *dyn = NULL;
+  for (guint i = 0; trials && i < trials->len; i++)
+    if (((AdTrial *)trials->pdata[i])->kind == AD_TRIAL_DYNAMIC)
+      dyn = trials->pdata[i];
+  AD_CHECK(dyn && dyn->videos && dyn->videos->len == 2);
+  if (!dyn)
+    return;
+  g_autofree char *v1 = g_strdup(g_array_index(dyn->videos, AdTrialVideo, 0).video_path);
+  g_autofree char *v2 = g_strdup(g_array_index(dyn->videos, AdTrialVideo, 1).video_path);
+
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(win), 900, 600);
+  GtkWidget *w = ad_trials_screen_new(AD_TRIAL_DYNAMIC);
+  AdTrialsScreen *screen = AD_TRIALS_SCREEN(w);
+  gtk_container_add(GTK_CONTAINER(win), w);
+  gtk_widget_show_all(win);
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(w), db, 2, &error));
+  spin_until(not_checking, screen, 60);
+  g_autofree char *none = ad_trials_screen_get_problems(screen);
+  AD_CHECK_MSG(g_strcmp0(none, "") == 0, "problems on a fresh demo: %s", none);
+  shot(win, "trials.png");
+
+  /* Two clips for a new trial: the clap at camera 1's frame 40 is at
+   * camera 2's frame 40 − 7 (camera 2 started 7 frames later). */
+  g_autofree char *c1 = g_build_filename(tmp, "new-cam1.mp4", NULL);
+  g_autofree char *c2 = g_build_filename(tmp, "new-cam2.mp4", NULL);
+  AD_CHECK(write_clip(c1, 40.0 / 60.0, 1));
+  AD_CHECK(write_clip(c2, (40.0 - CLIP_DELAY) / 60.0, 2));
+  g_autofree char *moved = g_strconcat(v1, ".moved", NULL);
+  AD_CHECK(g_rename(v1, moved) == 0);
+  FILE *f = fopen(v2, "ab");
+  AD_CHECK(f && fputc(0, f) == 0 && fclose(f) == 0);
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(w), db, 2, &error));
+  spin_until(not_checking, screen, 60);
+  g_autofree char *found = ad_trials_screen_get_problems(screen);
+  g_autofree char *expect = g_strdup_printf("%s|camera 1|missing\n%s|camera 2|changed\n",
+                                            dyn->label ? dyn->label : "",
+                                            dyn->label ? dyn->label : "");
+  AD_CHECK_MSG(g_strcmp0(found, expect) == 0, "found '%s', expected '%s'", found, expect);
+  shot(win, "trials-problems.png");
+
+  /* Add a trial from the two clips to session 3 (no cameras yet); the
+   * offset from the sound. */
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(w), db, 3, &error));
+  spin_until(not_checking, screen, 60);
+  g_autoptr(GPtrArray) before = ad_trial_list(db, 3, &error);
+  g_autoptr(GPtrArray) cams_before = ad_camera_list(db, 3, &error);
+  AD_CHECK(before && cams_before && cams_before->len == 0);
+  GtkWidget *dlg = ad_trials_screen_add_trial(screen);
+  gpointer alive = dlg;
+  g_object_add_weak_pointer(G_OBJECT(dlg), &alive);
+  ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dlg), 0, c1);
+  ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dlg), 1, c2);
+  spin_until(can_add, dlg, 60);
+  AD_CHECK(ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dlg)));
+  ad_trial_dialog_sync_from_sound(AD_TRIAL_DIALOG(dlg));
+  spin_until(can_add, dlg, 60);
+  int d, first, last;
+  ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dlg), &d, &first, &last);
+  AD_CHECK_MSG(d == CLIP_DELAY, "offset from the sound %d, the clips were made %d apart", d,
+               CLIP_DELAY);
+  shot(dlg, "trial-dialog.png");
+  ad_trial_dialog_add(AD_TRIAL_DIALOG(dlg));
+  spin_until(gone, &alive, 60);
+  AD_CHECK(alive == NULL);
+  g_autoptr(GPtrArray) after = ad_trial_list(db, 3, &error);
+  AD_CHECK(after && before && after->len == before->len + 1);
+  if (after && before && after->len == before->len + 1) {
+    const AdTrial *t = after->pdata[after->len - 1];
+    AD_CHECK(t->kind == AD_TRIAL_DYNAMIC && t->videos && t->videos->len == 2);
+    AD_CHECK(t->frame_count == last - first + 1 && t->frame_count > 0);
+    g_autofree char *s1 = sha_of(c1), *s2 = sha_of(c2);
+    const AdTrialVideo *a = &g_array_index(t->videos, AdTrialVideo, 0);
+    const AdTrialVideo *b = &g_array_index(t->videos, AdTrialVideo, 1);
+    AD_CHECK(g_strcmp0(a->video_sha256, s1) == 0 && g_strcmp0(b->video_sha256, s2) == 0);
+    AD_CHECK(a->sync_offset_frames == first && b->sync_offset_frames == first - CLIP_DELAY);
+    /* Camera 2 has CLIP_FRAMES − 7 frames after camera 1's frame 7: the
+     * range offered is camera 1's frames 7 … 119. */
+    AD_CHECK_MSG(first == CLIP_DELAY && last == CLIP_FRAMES - 1, "frames %d to %d", first, last);
+    g_autoptr(GPtrArray) cams = ad_camera_list(db, 3, &error);
+    AD_CHECK(cams && cams->len == 2);
+    for (guint i = 0; cams && i < cams->len; i++) {
+      const AdCamera *cam = cams->pdata[i];
+      AD_CHECK(cam->width_px == 64 && cam->height_px == 48);
+      AD_CHECK(cam->id == a->camera_id || cam->id == b->camera_id);
+    }
+  }
+  gtk_widget_destroy(win);
+  g_rename(moved, v1);
+}
+
+int main(int argc, char **argv)
+{
+  if (!g_getenv("DISPLAY")) {
+    printf("SKIP: no X display (run under xvfb-run)\n");
+    return 77;
+  }
+  gtk_test_init(&argc, &argv, NULL);
+  AD_TEST_RUN(test_trials);
+  return ad_test_finish();
+}

@@ -1,0 +1,453 @@
+/* ad-trial-dialog.c — the Add Trial dialog (see the header). The slow
+ * parts (reading a video's index, the sound, the SHA-256) run in GTasks
+ * through ad-trial-videos.c; the dialog only shows their results. */
+#include "config.h"
+
+#include "ad-trial-dialog.h"
+
+#include "ad-trial-videos.h"
+
+#include <glib/gi18n.h>
+
+#define N_CAMS 2
+
+struct _AdTrialDialog {
+  GtkDialog parent_instance;
+  AdDb *db;
+  gint64 session_id;
+  AdTrialKind kind;
+  char *path[N_CAMS];
+  AdVideoFacts facts[N_CAMS];
+  gboolean have[N_CAMS];
+  GtkEntry *label_entry;
+  GtkFileChooserButton *chooser[N_CAMS];
+  GtkLabel *facts_label[N_CAMS];
+  GtkSpinButton *offset_spin, *first_spin, *last_spin;
+  GtkLabel *sync_label, *status_label;
+  GtkWidget *sync_button, *add_button;
+  GCancellable *cancel;
+  gboolean busy;
+  int range_lo, range_hi; /* the frames offered last (-1: none yet) */
+};
+
+G_DEFINE_FINAL_TYPE(AdTrialDialog, ad_trial_dialog, GTK_TYPE_DIALOG)
+
+enum { SIG_ADDED, N_SIGNALS };
+static guint signals[N_SIGNALS];
+
+static void update(AdTrialDialog *self)
+{
+  gboolean ready = self->have[0] && self->have[1] && !self->busy;
+  gtk_widget_set_sensitive(self->add_button, ready);
+  gtk_widget_set_sensitive(self->sync_button, ready && self->facts[0].has_audio &&
+                                                  self->facts[1].has_audio);
+  if (self->have[0] && self->have[1]) {
+    /* The frames camera 1 can use given the offset of camera 2 (trial
+     * frame 0 is camera 1's `first`, camera 2's `first − offset`). */
+    int d = gtk_spin_button_get_value_as_int(self->offset_spin);
+    int lo = MAX(0, d), hi = (int)MIN(self->facts[0].n_frames, self->facts[1].n_frames + d) - 1;
+    hi = MAX(lo, hi);
+    /* All the frames both cameras have, unless narrowed by hand. */
+    gboolean whole = self->range_hi < 0 ||
+                     gtk_spin_button_get_value_as_int(self->last_spin) == self->range_hi;
+    gboolean from_start = self->range_hi < 0 ||
+                          gtk_spin_button_get_value_as_int(self->first_spin) == self->range_lo;
+    gtk_spin_button_set_range(self->first_spin, lo, hi);
+    gtk_spin_button_set_range(self->last_spin, lo, hi);
+    if (from_start)
+      gtk_spin_button_set_value(self->first_spin, lo);
+    if (whole)
+      gtk_spin_button_set_value(self->last_spin, hi);
+    self->range_lo = lo;
+    self->range_hi = hi;
+  }
+}
+
+typedef struct {
+  char *path;
+  AdVideoFacts facts;
+  int camera;
+} FactsJob;
+
+static void facts_job_free(gpointer p)
+{
+  FactsJob *j = p;
+  g_free(j->path);
+  g_free(j);
+}
+
+static void facts_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
+{
+  FactsJob *j = data;
+  GError *error = NULL;
+  if (ad_video_facts_read(j->path, &j->facts, &error))
+    g_task_return_boolean(task, TRUE);
+  else
+    g_task_return_error(task, error);
+}
+
+static void on_facts(GObject *obj, GAsyncResult *res, gpointer user)
+{
+  if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
+    return;
+  AdTrialDialog *self = AD_TRIAL_DIALOG(obj);
+  FactsJob *j = g_task_get_task_data(G_TASK(res));
+  GError *error = NULL;
+  int c = j->camera;
+  if (g_strcmp0(j->path, self->path[c]) != 0)
+    return; /* another file was chosen meanwhile */
+  if (!g_task_propagate_boolean(G_TASK(res), &error)) {
+    gtk_label_set_text(self->facts_label[c], error->message);
+    gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->facts_label[c])),
+                                "ad-field-error");
+    self->have[c] = FALSE;
+    g_clear_error(&error);
+    update(self);
+    return;
+  }
+  gtk_style_context_remove_class(gtk_widget_get_style_context(GTK_WIDGET(self->facts_label[c])),
+                                 "ad-field-error");
+  self->facts[c] = j->facts;
+  self->have[c] = TRUE;
+  /* Translators: a video's frames, rate, size, and whether it has sound */
+  g_autofree char *text = g_strdup_printf(
+      j->facts.has_audio ? _("%ld frames at %.2f Hz, %d × %d px, with sound")
+                         : _("%ld frames at %.2f Hz, %d × %d px, no sound"),
+      j->facts.n_frames, j->facts.rate_hz, j->facts.width_px, j->facts.height_px);
+  gtk_label_set_text(self->facts_label[c], text);
+  update(self);
+}
+
+void ad_trial_dialog_set_video(AdTrialDialog *self, int camera, const char *path)
+{
+  g_return_if_fail(AD_IS_TRIAL_DIALOG(self) && camera >= 0 && camera < N_CAMS);
+  g_free(self->path[camera]);
+  self->path[camera] = g_strdup(path);
+  self->have[camera] = FALSE;
+  gtk_label_set_text(self->facts_label[camera], _("Reading the video…"));
+  if (path && g_strcmp0(gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(self->chooser[camera])),
+                        path) != 0)
+    gtk_file_chooser_set_filename(GTK_FILE_CHOOSER(self->chooser[camera]), path);
+  FactsJob *j = g_new0(FactsJob, 1);
+  j->path = g_strdup(path);
+  j->camera = camera;
+  GTask *task = g_task_new(self, self->cancel, on_facts, NULL);
+  g_task_set_task_data(task, j, facts_job_free);
+  g_task_run_in_thread(task, facts_thread);
+  g_object_unref(task);
+  update(self);
+}
+
+static void on_file_set(GtkFileChooserButton *b, AdTrialDialog *self)
+{
+  g_autofree char *path = gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(b));
+  ad_trial_dialog_set_video(self, b == self->chooser[0] ? 0 : 1, path);
+}
+
+/* ---- sync from the sound ------------------------------------------------ */
+
+typedef struct {
+  char *a, *b;
+  double rate;
+  long offset;
+  double confidence;
+} SyncJob;
+
+static void sync_job_free(gpointer p)
+{
+  SyncJob *j = p;
+  g_free(j->a);
+  g_free(j->b);
+  g_free(j);
+}
+
+static void sync_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
+{
+  SyncJob *j = data;
+  GError *error = NULL;
+  if (ad_video_sync_from_audio(j->a, j->b, j->rate, &j->offset, &j->confidence, &error))
+    g_task_return_boolean(task, TRUE);
+  else
+    g_task_return_error(task, error);
+}
+
+static void on_synced(GObject *obj, GAsyncResult *res, gpointer user)
+{
+  if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
+    return;
+  AdTrialDialog *self = AD_TRIAL_DIALOG(obj);
+  SyncJob *j = g_task_get_task_data(G_TASK(res));
+  GError *error = NULL;
+  self->busy = FALSE;
+  if (!g_task_propagate_boolean(G_TASK(res), &error)) {
+    gtk_label_set_text(self->sync_label, error->message);
+    g_clear_error(&error);
+  } else {
+    gtk_spin_button_set_value(self->offset_spin, (double)j->offset);
+    /* Translators: the offset found in frames and how sure it is, 0 to 100 % */
+    g_autofree char *text = g_strdup_printf(
+        j->confidence >= 0.3 ? _("Found from the sound: %ld frames (confidence %.0f %%)")
+                             : _("Found from the sound: %ld frames, but the confidence is low "
+                                 "(%.0f %%): check it on a clear event in both videos"),
+        j->offset, 100.0 * j->confidence);
+    gtk_label_set_text(self->sync_label, text);
+  }
+  update(self);
+}
+
+void ad_trial_dialog_sync_from_sound(AdTrialDialog *self)
+{
+  g_return_if_fail(AD_IS_TRIAL_DIALOG(self));
+  if (!self->have[0] || !self->have[1] || self->busy)
+    return;
+  SyncJob *j = g_new0(SyncJob, 1);
+  j->a = g_strdup(self->path[0]);
+  j->b = g_strdup(self->path[1]);
+  j->rate = self->facts[0].rate_hz;
+  self->busy = TRUE;
+  gtk_label_set_text(self->sync_label, _("Listening to both sound tracks…"));
+  GTask *task = g_task_new(self, self->cancel, on_synced, NULL);
+  g_task_set_task_data(task, j, sync_job_free);
+  g_task_run_in_thread(task, sync_thread);
+  g_object_unref(task);
+  update(self);
+}
+
+/* ---- adding ------------------------------------------------------------- */
+
+typedef struct {
+  char *path[N_CAMS];
+  char *sha[N_CAMS];
+} HashJob;
+
+static void hash_job_free(gpointer p)
+{
+  HashJob *j = p;
+  for (int c = 0; c < N_CAMS; c++) {
+    g_free(j->path[c]);
+    g_free(j->sha[c]);
+  }
+  g_free(j);
+}
+
+static void hash_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
+{
+  HashJob *j = data;
+  GError *error = NULL;
+  for (int k = 0; k < N_CAMS; k++)
+    if (!(j->sha[k] = ad_file_sha256(j->path[k], &error))) {
+      g_task_return_error(task, error);
+      return;
+    }
+  g_task_return_boolean(task, TRUE);
+}
+
+static void on_hashed(GObject *obj, GAsyncResult *res, gpointer user)
+{
+  if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
+    return;
+  AdTrialDialog *self = AD_TRIAL_DIALOG(obj);
+  HashJob *j = g_task_get_task_data(G_TASK(res));
+  GError *error = NULL;
+  self->busy = FALSE;
+  gboolean ok = g_task_propagate_boolean(G_TASK(res), &error);
+  int d = gtk_spin_button_get_value_as_int(self->offset_spin);
+  int first = gtk_spin_button_get_value_as_int(self->first_spin);
+  int last = gtk_spin_button_get_value_as_int(self->last_spin);
+  g_autoptr(AdTrial) t = ad_trial_new();
+  t->session_id = self->session_id;
+  t->kind = self->kind;
+  const char *label = gtk_entry_get_text(self->label_entry);
+  t->label = g_strdup(*label ? label : NULL);
+  t->frame_rate_hz = self->facts[0].rate_hz;
+  t->frame_count = MAX(0, last - first + 1);
+  for (int c = 0; ok && c < N_CAMS; c++) {
+    gint64 cam = ad_camera_ensure(self->db, self->session_id, c, j->path[c],
+                                  self->facts[c].width_px, self->facts[c].height_px, &error);
+    ok = cam > 0;
+    /* Trial frame 0 is camera 1's `first`, camera 2's `first − d`. */
+    if (ok)
+      ad_trial_add_video(t, cam, j->path[c], j->sha[c], c == 0 ? first : first - d);
+  }
+  gint64 id = ok ? ad_trial_add(self->db, t, &error) : 0;
+  if (!id) {
+    gtk_label_set_text(self->status_label, error ? error->message : "");
+    g_clear_error(&error);
+    update(self);
+    return;
+  }
+  g_signal_emit(self, signals[SIG_ADDED], 0, id);
+  gtk_widget_destroy(GTK_WIDGET(self));
+}
+
+void ad_trial_dialog_add(AdTrialDialog *self)
+{
+  g_return_if_fail(AD_IS_TRIAL_DIALOG(self));
+  if (!ad_trial_dialog_can_add(self))
+    return;
+  HashJob *j = g_new0(HashJob, 1);
+  for (int c = 0; c < N_CAMS; c++)
+    j->path[c] = g_strdup(self->path[c]);
+  self->busy = TRUE;
+  gtk_label_set_text(self->status_label, _("Computing the videos' SHA-256…"));
+  GTask *task = g_task_new(self, self->cancel, on_hashed, NULL);
+  g_task_set_task_data(task, j, hash_job_free);
+  g_task_run_in_thread(task, hash_thread);
+  g_object_unref(task);
+  update(self);
+}
+
+gboolean ad_trial_dialog_can_add(AdTrialDialog *self)
+{
+  return self->have[0] && self->have[1] && !self->busy;
+}
+
+void ad_trial_dialog_get_values(AdTrialDialog *self, int *offset, int *first, int *last)
+{
+  *offset = gtk_spin_button_get_value_as_int(self->offset_spin);
+  *first = gtk_spin_button_get_value_as_int(self->first_spin);
+  *last = gtk_spin_button_get_value_as_int(self->last_spin);
+}
+
+static void on_response(AdTrialDialog *self, int response)
+{
+  if (response == GTK_RESPONSE_ACCEPT)
+    ad_trial_dialog_add(self);
+  else
+    gtk_widget_destroy(GTK_WIDGET(self));
+}
+
+static void on_offset_changed(AdTrialDialog *self)
+{
+  update(self);
+}
+
+/* ---- construction ------------------------------------------------------- */
+
+static GtkWidget *caption(const char *text)
+{
+  GtkWidget *l = gtk_label_new(text);
+  gtk_label_set_xalign(GTK_LABEL(l), 1.0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(l), "dim-label");
+  return l;
+}
+
+static void ad_trial_dialog_dispose(GObject *object)
+{
+  AdTrialDialog *self = AD_TRIAL_DIALOG(object);
+  if (self->cancel)
+    g_cancellable_cancel(self->cancel);
+  g_clear_object(&self->cancel);
+  G_OBJECT_CLASS(ad_trial_dialog_parent_class)->dispose(object);
+}
+
+static void ad_trial_dialog_finalize(GObject *object)
+{
+  AdTrialDialog *self = AD_TRIAL_DIALOG(object);
+  for (int c = 0; c < N_CAMS; c++)
+    g_free(self->path[c]);
+  G_OBJECT_CLASS(ad_trial_dialog_parent_class)->finalize(object);
+}
+
+static void ad_trial_dialog_class_init(AdTrialDialogClass *klass)
+{
+  G_OBJECT_CLASS(klass)->dispose = ad_trial_dialog_dispose;
+  G_OBJECT_CLASS(klass)->finalize = ad_trial_dialog_finalize;
+  signals[SIG_ADDED] = g_signal_new("trial-added", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST,
+                                    0, NULL, NULL, NULL, G_TYPE_NONE, 1, G_TYPE_INT64);
+}
+
+static void ad_trial_dialog_init(AdTrialDialog *self)
+{
+  self->cancel = g_cancellable_new();
+  self->range_lo = self->range_hi = -1;
+}
+
+static void build(AdTrialDialog *self)
+{
+  GtkDialog *dlg = GTK_DIALOG(self);
+  gtk_window_set_title(GTK_WINDOW(self), self->kind == AD_TRIAL_STATIC ? _("Add Static Trial")
+                                                                       : _("Add Dynamic Trial"));
+  gtk_dialog_add_button(dlg, _("_Cancel"), GTK_RESPONSE_CANCEL);
+  self->add_button = gtk_dialog_add_button(dlg, _("_Add"), GTK_RESPONSE_ACCEPT);
+  gtk_style_context_add_class(gtk_widget_get_style_context(self->add_button), "suggested-action");
+  g_signal_connect(self, "response", G_CALLBACK(on_response), NULL);
+  GtkWidget *grid = gtk_grid_new();
+  g_object_set(grid, "margin", 18, "row-spacing", 8, "column-spacing", 12, NULL);
+  int row = 0;
+  self->label_entry = GTK_ENTRY(gtk_entry_new());
+  gtk_entry_set_placeholder_text(self->label_entry, self->kind == AD_TRIAL_STATIC
+                                                        ? _("e.g. static, arm hanging")
+                                                        : _("e.g. reach forward 1"));
+  gtk_widget_set_hexpand(GTK_WIDGET(self->label_entry), TRUE);
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->label_entry)), _("Label"));
+  gtk_grid_attach(GTK_GRID(grid), caption(_("Label")), 0, row, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->label_entry), 1, row++, 2, 1);
+  for (int c = 0; c < N_CAMS; c++) {
+    /* Translators: camera number from 1 */
+    g_autofree char *title = g_strdup_printf(_("Video of camera %d"), c + 1);
+    GtkWidget *b = gtk_file_chooser_button_new(title, GTK_FILE_CHOOSER_ACTION_OPEN);
+    GtkFileFilter *f = gtk_file_filter_new();
+    gtk_file_filter_set_name(f, _("Videos"));
+    gtk_file_filter_add_mime_type(f, "video/*");
+    gtk_file_chooser_add_filter(GTK_FILE_CHOOSER(b), f);
+    atk_object_set_name(gtk_widget_get_accessible(b), title);
+    g_signal_connect(b, "file-set", G_CALLBACK(on_file_set), self);
+    self->chooser[c] = GTK_FILE_CHOOSER_BUTTON(b);
+    self->facts_label[c] = GTK_LABEL(gtk_label_new(_("No video chosen")));
+    gtk_label_set_xalign(self->facts_label[c], 0.0);
+    gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->facts_label[c])),
+                                "dim-label");
+    /* Translators: camera number from 1 */
+    g_autofree char *cap = g_strdup_printf(_("Camera %d"), c + 1);
+    gtk_grid_attach(GTK_GRID(grid), caption(cap), 0, row, 1, 1);
+    gtk_grid_attach(GTK_GRID(grid), b, 1, row++, 2, 1);
+    gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->facts_label[c]), 1, row++, 2, 1);
+  }
+  self->offset_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(-100000, 100000, 1));
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->offset_spin)),
+                      _("Camera 2 offset in frames"));
+  g_signal_connect_swapped(self->offset_spin, "value-changed", G_CALLBACK(on_offset_changed),
+                           self);
+  self->sync_button = gtk_button_new_with_mnemonic(_("Find from the _Sound"));
+  g_signal_connect_swapped(self->sync_button, "clicked",
+                           G_CALLBACK(ad_trial_dialog_sync_from_sound), self);
+  gtk_grid_attach(GTK_GRID(grid), caption(_("Camera 2 starts later by (frames)")), 0, row, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->offset_spin), 1, row, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), self->sync_button, 2, row++, 1, 1);
+  self->sync_label = GTK_LABEL(gtk_label_new(
+      _("An event at frame n of camera 1 is at frame n − offset of camera 2.")));
+  gtk_label_set_xalign(self->sync_label, 0.0);
+  gtk_label_set_line_wrap(self->sync_label, TRUE);
+  gtk_label_set_max_width_chars(self->sync_label, 50);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->sync_label)),
+                              "dim-label");
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->sync_label), 1, row++, 2, 1);
+  self->first_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0, 0, 1));
+  self->last_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0, 0, 1));
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->first_spin)), _("First frame"));
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->last_spin)), _("Last frame"));
+  GtkWidget *range = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  gtk_box_pack_start(GTK_BOX(range), GTK_WIDGET(self->first_spin), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(range), gtk_label_new(_("to")), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(range), GTK_WIDGET(self->last_spin), FALSE, FALSE, 0);
+  gtk_grid_attach(GTK_GRID(grid), caption(_("Frames of camera 1")), 0, row, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), range, 1, row++, 2, 1);
+  self->status_label = GTK_LABEL(gtk_label_new(NULL));
+  gtk_label_set_xalign(self->status_label, 0.0);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->status_label), 0, row++, 3, 1);
+  gtk_container_add(GTK_CONTAINER(gtk_dialog_get_content_area(dlg)), grid);
+  gtk_widget_show_all(grid);
+  update(self);
+}
+
+GtkWidget *ad_trial_dialog_new(GtkWindow *parent, AdDb *db, gint64 session_id, AdTrialKind kind)
+{
+  AdTrialDialog *self = g_object_new(AD_TYPE_TRIAL_DIALOG, "use-header-bar", TRUE,
+                                     "transient-for", parent, "modal", TRUE, NULL);
+  self->db = db;
+  self->session_id = session_id;
+  self->kind = kind;
+  build(self);
+  return GTK_WIDGET(self);
+}
