@@ -109,6 +109,24 @@ row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "lis
                         if "2025" in (r.name or "")][-1], "the session rows")
 row.grabFocus()
 xdo("key", "Return")
+
+
+def show_step(prefix, png):
+    """Selects the step's row in the sidebar (keyboard) and takes a screenshot."""
+    step_row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+                                 if (r.name or "").startswith(prefix + ":")][0], prefix)
+    step_row.grabFocus()
+    xdo("key", "space")
+    time.sleep(2.0)  # the cube video opens, the videos are checked
+    xdo("mousemove", 1590, 990)
+    time.sleep(0.3)
+    subprocess.run(["import", "-window", "root", os.path.join(artefacts, png)])
+
+
+suffix = "-it" if italian else ""
+show_step("Calibration" if not italian else "Calibrazione", "window-calibration%s.png" % suffix)
+show_step("Static trial" if not italian else "Prova statica", "window-static%s.png" % suffix)
+show_step("Dynamic trials" if not italian else "Prove dinamiche", "window-dynamic%s.png" % suffix)
 button = wait_for(lambda: win.child(name="Analyse" if not italian else "Analizza",
                                     roleName="push button", retry=False), "the Analyse button")
 wait_for(lambda: button.sensitive, "Analyse to become sensitive")

@@ -131,8 +131,10 @@ static GtkWidget *trial_row(AdTrialsScreen *self, const AdTrial *t, guint *check
                                                      : "dialog-warning-symbolic",
         GTK_ICON_SIZE_MENU);
     g_autofree char *base = g_path_get_basename(v->video_path);
-    /* Translators: camera number, video file name, what the check found */
-    g_autofree char *text = g_strdup_printf(_("Camera %d: %s — %s"), (int)k + 1, base,
+    /* Translators: camera number, video file name, the video frame that is the
+     * trial's frame 0, what the check found */
+    g_autofree char *text = g_strdup_printf(_("Camera %d: %s from frame %d — %s"), (int)k + 1,
+                                            base, v->sync_offset_frames,
                                             self->checks ? check_text(c) : _("checking…"));
     GtkWidget *l = gtk_label_new(text);
     gtk_label_set_xalign(GTK_LABEL(l), 0.0);
