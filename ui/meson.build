@@ -21,6 +21,8 @@ ui_sources = files(
   'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: layout, drawing
   'digitiser/ad-digitiser-track.c',    # track forward/backward in a worker
   'digitiser/ad-digitiser-trial.c',    # the session's trials, opening one
+  'digitiser/ad-trial-step.c',         # a trials step: the trial list, then the digitiser
+  'shell/ad-analyse-job.c',   # the Analyse action's worker
   'shell/ad-application.c',
   'shell/ad-format.c',
   'shell/ad-message.c',
@@ -33,6 +35,9 @@ ui_sources = files(
   'shell/ad-session-state.c',
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
+  'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
+  'trials/ad-trial-videos.c',   # video facts, sound sync, SHA-256 checks (workers)
+  'trials/ad-trials-screen.c',  # the trials of a step and their videos' state
   'shell/ad-worker-bar.c',
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
   'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
@@ -48,7 +53,7 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration', 'digitiser')],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'calibration', 'trials', 'digitiser')],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
@@ -57,5 +62,5 @@ ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell', 'widgets', 'digitiser'),
+  include_directories: include_directories('.', 'shell', 'widgets', 'calibration', 'trials', 'digitiser'),
   dependencies: [gtk_dep, db_dep, media_dep])

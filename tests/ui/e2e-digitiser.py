@@ -58,10 +58,12 @@ config.config.defaultDelay = 0.05
 config.config.searchCutoffCount = 50
 config.config.logDebugToFile = False
 
-T = {"view": "Camera %d video", "step": "Dynamic trials", "saved": "saved",
+T = {"view": "Camera %d video", "step": "Dynamic trials",
+     "digitise": "Digitise lift forward to horizontal", "saved": "saved",
      "finished": "Tracking finished", "markers": "Markers"}
 if italian:
-    T = {"view": "Video della telecamera %d", "step": "Prove dinamiche", "saved": "salvat",
+    T = {"view": "Video della telecamera %d", "step": "Prove dinamiche",
+         "digitise": "Digitalizza lift forward to horizontal", "saved": "salvat",
          "finished": "Tracciamento finito", "markers": "Marcatori"}
 STATES = {"manual": "manual", "tracked": "tracked", "predicted": "predicted",
           "occluded": "occluded", "to review": "uncertain", "not placed": None}
@@ -120,7 +122,7 @@ def points(trial):
 run(probe, "demo", db)
 trials = {}
 for s in (1, 2):
-    for line in run(probe, "trials", db, str(s)).splitlines():
+    for line in run(probe, "trial-markers", db, str(s)).splitlines():
         f = line.split("|")
         if f[2] == "dynamic":
             trials[s] = (int(f[1]), int(f[3]))
@@ -189,6 +191,11 @@ def start():
         (sx, sy), (sw, sh) = step.position, step.size
         xdo("mousemove", sx + sw // 2, sy + sh // 2)
         xdo("click", 1)
+        dig = wait_for(lambda: win.child(name=T["digitise"], roleName="push button", retry=False),
+                       "the trial's Digitise button", 8, give_up=attempt == 3)
+        if not dig:
+            continue
+        dig.doActionNamed("click")
         views = [wait_for(lambda c=c: win.child(name=T["view"] % c, retry=False),
                           "camera %d's view" % c, 8, give_up=attempt == 3) for c in (1, 2)]
         if all(views):

@@ -119,6 +119,29 @@ if system_python.found()
     timeout: 240)
 endif
 
+# The Analyse button: the demo session to a stored analysis equal to the CLI chain's.
+if system_python.found()
+  foreach lang : ['', 'it']
+    test(lang == '' ? 'e2e-analyse' : 'e2e-analyse-' + lang, system_python,
+      args: [files('e2e-analyse.py'), armdyn_gui, armdyn_cli, db_probe] + (lang == '' ? [] : [lang]),
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 240)
+  endforeach
+endif
+
+# The trials screen and the Add Trial dialog on the demo's real videos.
+test_trials = executable('test-trials', 'test-trials.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('trials', test_trials,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 180)
+
 # The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
 if system_python.found()
   foreach lang : ['en', 'it']
