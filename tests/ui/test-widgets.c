@@ -980,7 +980,7 @@ static void test_window(void)
   /* The demo database: made on first use under the data folder, its
    * patients are the documented "Demo …" ones. */
   g_action_group_activate_action(G_ACTION_GROUP(app), "open-demo", NULL);
-  spin_until(level_reached, &lw, 15.0);
+  spin_until(level_reached, &lw, 90.0); /* the demo films its videos: seconds on a busy machine */
   g_autofree char *demo = ad_window_demo_path();
   AD_CHECK(g_str_has_prefix(demo, tmp_dir));
   AD_CHECK(g_file_test(demo, G_FILE_TEST_IS_REGULAR));
