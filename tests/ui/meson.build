@@ -164,3 +164,14 @@ test('digitiser-model', test_digitiser_model,
   env: ui_test_env,
   suite: 'ui',
   timeout: 120)
+
+# The digitiser's timeline widget: states, frame ↔ x, clicks, colours drawn.
+test_timeline = executable('test-timeline', 'test-timeline.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('timeline', test_timeline,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)
