@@ -33,7 +33,9 @@
 #include <gtk/gtk.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define N_MK 9
 
@@ -332,6 +334,8 @@ static int step_latency(const char *dir)
     g_main_context_iteration(NULL, FALSE);
   double *ms = g_new(double, (gsize)n);
   int m = 0;
+  struct timespec cpu0, cpu1;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
   for (int f = 1; f < n; f++) {
     shown_count = 0;
     gint64 a = g_get_monotonic_time();
@@ -344,10 +348,18 @@ static int step_latency(const char *dir)
     ms[m++] = (double)(g_get_monotonic_time() - a) / 1000.0;
     g_usleep(16000); /* a technician's key repeat: 60 per second at most */
   }
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
+  double cpu_ms = ((double)(cpu1.tv_sec - cpu0.tv_sec) * 1e3 +
+                   (double)(cpu1.tv_nsec - cpu0.tv_nsec) / 1e6) / m;
   qsort(ms, (size_t)m, sizeof *ms, cmp_double);
   printf("frame step latency, 1920x1080, both views (%d steps): median %.1f ms, 90th %.1f ms, "
          "max %.1f ms (goal <= 16 ms)\n",
          m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1]);
+  printf("CPU time of the process per step (all threads: decoding, read-ahead, drawing): %.1f ms\n",
+         cpu_ms);
+  g_autofree char *load = NULL;
+  if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
+    printf("load average (1, 5, 15 min) after the run: %.14s\n", load);
   g_free(ms);
   gtk_widget_destroy(win);
   ad_trial_free(t);
