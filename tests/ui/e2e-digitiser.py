@@ -148,6 +148,11 @@ run(cli, "--db", db, "calibrate", "--cube", cube_csv, "--view", views[0], "--vie
     "--out", os.path.join(tmp, "calib.ini"), "--session", "2")
 
 
+shot_list = "digitiser-trials-it.png" if italian else "digitiser-trials.png"
+if os.path.exists(os.path.join(artefacts, shot_list)):
+    os.remove(os.path.join(artefacts, shot_list))
+
+
 def start():
     env = dict(os.environ)
     env["ARMDYN_DIGITISER_STEP_DELAY_MS"] = "15"
@@ -195,6 +200,10 @@ def start():
                        "the trial's Digitise button", 8, give_up=attempt == 3)
         if not dig:
             continue
+        if not os.path.exists(os.path.join(artefacts, shot_list)):
+            xdo("mousemove", 1590, 990)
+            time.sleep(0.5)
+            subprocess.run(["import", "-window", "root", os.path.join(artefacts, shot_list)])
         dig.doActionNamed("click")
         views = [wait_for(lambda c=c: win.child(name=T["view"] % c, retry=False),
                           "camera %d's view" % c, 8, give_up=attempt == 3) for c in (1, 2)]

@@ -27,6 +27,7 @@ struct _AdDigitiserScreen {
   gint64 session_id;
 
   /* widgets */
+  GtkWidget *header;          /* the bar over the views */
   GtkComboBoxText *trial_combo;
   GtkLabel *saved_label;
   GtkStack *stack;            /* "empty" or "work" */

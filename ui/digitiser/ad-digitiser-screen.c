@@ -556,7 +556,8 @@ static void ad_digitiser_screen_init(AdDigitiserScreen *self)
     self->grey_frame[c] = -1;
   }
   self->labels = g_new0(char *, 1);
-  gtk_box_pack_start(GTK_BOX(self), make_header(self), FALSE, FALSE, 0);
+  self->header = make_header(self);
+  gtk_box_pack_start(GTK_BOX(self), self->header, FALSE, FALSE, 0);
   self->info = GTK_INFO_BAR(gtk_info_bar_new());
   gtk_info_bar_set_show_close_button(self->info, TRUE);
   g_signal_connect(self->info, "response", G_CALLBACK(gtk_widget_hide), NULL);
@@ -740,6 +741,15 @@ int ad_digitiser_screen_get_frame(AdDigitiserScreen *self)
 int ad_digitiser_screen_get_marker(AdDigitiserScreen *self)
 {
   return self->marker;
+}
+
+void ad_digitiser_screen_add_to_header(AdDigitiserScreen *self, GtkWidget *widget)
+{
+  g_return_if_fail(AD_IS_DIGITISER_SCREEN(self) && GTK_IS_WIDGET(widget));
+  gtk_box_pack_start(GTK_BOX(self->header), widget, FALSE, FALSE, 0);
+  gtk_box_reorder_child(GTK_BOX(self->header), widget, 0);
+  gtk_widget_set_margin_end(widget, 12);
+  gtk_widget_show_all(widget);
 }
 
 GtkWidget *ad_digitiser_screen_get_view(AdDigitiserScreen *self, int camera)

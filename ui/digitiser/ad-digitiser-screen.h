@@ -31,6 +31,10 @@ GtkWidget *ad_digitiser_screen_new_dynamic(void);
 gboolean ad_digitiser_screen_open_trial(AdDigitiserScreen *self, gint64 trial_id,
                                         GError **error);
 
+/* Puts `widget` first in the bar over the views (the trial step's way
+ * back to its trial list). */
+void ad_digitiser_screen_add_to_header(AdDigitiserScreen *self, GtkWidget *widget);
+
 /* For tests and benchmarks: shows trial frame `frame`; the frame now shown
  * (-1 before a trial is open); the current marker (list position); the
  * number of frames of the open trial. */

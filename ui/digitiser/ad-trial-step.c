@@ -77,10 +77,6 @@ GtkWidget *ad_trial_step_new(AdTrialKind kind)
   AdTrialStep *self = g_object_new(AD_TYPE_TRIAL_STEP, NULL);
   self->trials = ad_trials_screen_new(kind);
   self->digitiser = ad_digitiser_screen_new(kind);
-  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 0);
-  GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
-  gtk_widget_set_margin_start(bar, 12);
-  gtk_widget_set_margin_top(bar, 8);
   GtkWidget *back = gtk_button_new_with_mnemonic(_("A_ll Trials"));
   gtk_button_set_image(GTK_BUTTON(back),
                        gtk_image_new_from_icon_name("go-previous-symbolic", GTK_ICON_SIZE_BUTTON));
@@ -88,10 +84,8 @@ GtkWidget *ad_trial_step_new(AdTrialKind kind)
   gtk_widget_set_tooltip_text(back, _("Back to the trial list: videos, relinking, Add Trial…"));
   gtk_widget_set_can_focus(back, FALSE);
   g_signal_connect_swapped(back, "clicked", G_CALLBACK(on_back), self);
-  gtk_box_pack_start(GTK_BOX(bar), back, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(box), bar, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(box), self->digitiser, TRUE, TRUE, 0);
-  gtk_widget_show_all(box);
+  ad_digitiser_screen_add_to_header(AD_DIGITISER_SCREEN(self->digitiser), back);
+  GtkWidget *box = self->digitiser;
   gtk_stack_add_named(GTK_STACK(self), self->trials, "trials");
   gtk_stack_add_named(GTK_STACK(self), box, "digitiser");
   g_signal_connect_swapped(self->trials, "store-changed", G_CALLBACK(on_child_changed), self);
