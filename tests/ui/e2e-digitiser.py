@@ -46,6 +46,15 @@ if not shutil.which("xdotool"):
     skip("xdotool is not installed")
 os.environ.pop("NO_AT_BRIDGE", None)
 os.environ["GTK_MODULES"] = "gail:atk-bridge"
+# The accessibility bus's socket lives under XDG_RUNTIME_DIR, else in the
+# shared ~/.cache/at-spi: a private runtime folder, given to the session
+# bus's activation environment too (the bus launcher is started from it),
+# keeps other tests' buses from taking ours over.
+runtime = tempfile.mkdtemp(prefix="e2e-digitiser-run-")
+os.chmod(runtime, 0o700)
+os.environ["XDG_RUNTIME_DIR"] = runtime
+subprocess.run(["dbus-update-activation-environment", "XDG_RUNTIME_DIR=" + runtime],
+               check=False)
 try:
     from dogtail import config, tree
 except ImportError:
