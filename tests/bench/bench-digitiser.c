@@ -20,6 +20,7 @@
  */
 #include "config.h"
 
+#include "ad-digitiser-geometry.h"
 #include "ad-digitiser-model.h"
 #include "ad-digitiser-screen.h"
 #include "ad-digitiser-track.h"
@@ -158,6 +159,10 @@ static int clicks_per_marker_frame(const char *dir, gboolean run)
     paths[c] = v->video_path;
     offs[c] = v->sync_offset_frames;
   }
+  /* The cameras as calibrated in session 1 (same cameras, same videos). */
+  AdDltCamera dlt[2];
+  gboolean stereo = g_getenv("BENCH_MONO") == NULL && ad_dig_load_cameras(db, c1, dlt, NULL);
+  printf("tracking with %s\n", stereo ? "stereo (both cameras calibrated)" : "each camera alone");
   int clicks = 0, enters = 0, deletes = 0, runs = 0;
   double err2 = 0;
   int n_err = 0;
@@ -170,6 +175,8 @@ static int clicks_per_marker_frame(const char *dir, gboolean run)
     gint64 a = g_get_monotonic_time();
     ad_digitiser_model_begin_step(m);
     AdDigTrackJob *job = ad_dig_track_job_new(m, paths, offs, frame, 1, NULL);
+    if (stereo)
+      ad_dig_track_job_set_cameras(job, dlt);
     runs++;
     if (ad_dig_track_run_sync(job, on_chunk, &x, NULL, &error) < 0) {
       fprintf(stderr, "bench-digitiser: tracking: %s\n", error->message);

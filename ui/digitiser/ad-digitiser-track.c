@@ -50,6 +50,13 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
   return j;
 }
 
+void ad_dig_track_job_set_cameras(AdDigTrackJob *job, const AdDltCamera cams[2])
+{
+  job->stereo = cams != NULL;
+  if (cams)
+    memcpy(job->cams, cams, sizeof job->cams);
+}
+
 void ad_dig_track_job_free(AdDigTrackJob *job)
 {
   if (!job)
@@ -135,6 +142,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   AdTracker *tr[N_CAMS] = {NULL, NULL};
   AdImage8 *img[N_CAMS] = {NULL, NULL};
   AdTrackPoint *out = g_new(AdTrackPoint, (gsize)j->n_markers);
+  double *first_uv = g_new(double, (gsize)j->n_markers * 2); /* n_markers × 2 px */
   gboolean *active = g_new0(gboolean, (gsize)N_CAMS * (gsize)j->n_markers);
   GArray *edits = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   AdError err;
@@ -168,6 +176,15 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
       }
     }
   }
+  if (j->stereo && tr[0] && tr[1] &&
+      (ad_tracker_set_stereo(tr[0], &j->cams[0], &j->cams[1], NULL) != AD_OK ||
+       ad_tracker_set_stereo(tr[1], &j->cams[1], &j->cams[0], NULL) != AD_OK)) {
+    ad_tracker_set_stereo(tr[0], NULL, NULL, NULL);
+    ad_tracker_set_stereo(tr[1], NULL, NULL, NULL);
+    j->stereo = FALSE;
+  }
+  if (!(tr[0] && tr[1]))
+    j->stereo = FALSE;
   /* Tests slow a run down to stop the process in the middle of it. */
   const char *delay_env = g_getenv("ARMDYN_DIGITISER_STEP_DELAY_MS");
   gulong delay_us = delay_env ? (gulong)g_ascii_strtoull(delay_env, NULL, 10) * 1000u : 0;
@@ -177,7 +194,11 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
       ok = FALSE;
       break;
     }
-    for (int c = 0; ok && c < N_CAMS; c++) {
+    /* With stereo, the camera stepped second gets the first one's
+     * positions of this frame; which one goes first alternates. */
+    gboolean have_first = FALSE;
+    for (int cc = 0; ok && cc < N_CAMS; cc++) {
+      int c = j->stereo ? (cc + f) % N_CAMS : cc;
       if (!tr[c])
         continue;
       gboolean any = FALSE;
@@ -196,7 +217,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         continue;
       }
       if (ad_frame_cache_get_grey(cache[c], vf, img[c], &err) != AD_OK ||
-          ad_tracker_step(tr[c], img[c], vf, NULL, out, &err) != AD_OK) {
+          ad_tracker_step(tr[c], img[c], vf, have_first ? first_uv : NULL, out, &err) != AD_OK) {
         g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
         ok = FALSE;
         break;
@@ -236,6 +257,13 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
           n_active--;
         }
       }
+      /* This camera's confident positions for the other one. */
+      for (int k = 0; k < j->n_markers; k++) {
+        gboolean sure = out[k].state == AD_TRACK_TRACKED;
+        first_uv[2 * k] = sure ? out[k].u_px : (double)NAN;
+        first_uv[2 * k + 1] = sure ? out[k].v_px : (double)NAN;
+      }
+      have_first = j->stereo;
     }
     if (!ok)
       break;
@@ -266,6 +294,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   }
   g_array_unref(edits);
   g_free(out);
+  g_free(first_uv);
   g_free(active);
   return result;
 }

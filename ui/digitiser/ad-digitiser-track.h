@@ -27,6 +27,8 @@
 
 #include "ad-digitiser-model.h"
 
+#include "armdyn/dlt.h"
+
 #include <gio/gio.h>
 
 G_BEGIN_DECLS
@@ -42,6 +44,8 @@ typedef struct {
   int direction;          /* +1 forward, −1 backward */
   double *seed_uv;        /* 2 cameras × n_markers × 2 px; NaN: not tracked */
   guint8 *state;          /* 2 × n_markers × n_frames AdDigState snapshot */
+  gboolean stereo;        /* both cameras calibrated: cams holds them */
+  AdDltCamera cams[2];
 } AdDigTrackJob;
 
 /* Called on the main thread with one chunk (edits owned by the caller of
@@ -57,6 +61,11 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
                                     const int sync_offset[2], int from, int direction,
                                     const gboolean *which);
 void ad_dig_track_job_free(AdDigTrackJob *job); /* NULL accepted */
+/* The two calibrated cameras (NULL: none): the trackers then use the
+ * stereo prediction and the epipolar check (track.h), the camera stepped
+ * second in a frame getting the first one's confident positions (which one
+ * goes first alternates frame by frame). */
+void ad_dig_track_job_set_cameras(AdDigTrackJob *job, const AdDltCamera cams[2]);
 /* Markers seeded in at least one camera. */
 int ad_dig_track_job_n_seeded(const AdDigTrackJob *job);
 
