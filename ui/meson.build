@@ -17,6 +17,7 @@ ui_sources = files(
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
   'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo, tracking on the digitiser
   'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
+  'digitiser/ad-digitiser-layout.c',   # the screen's widgets
   'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
   'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: layout, drawing
   'digitiser/ad-digitiser-track.c',    # track forward/backward in a worker

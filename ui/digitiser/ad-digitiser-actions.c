@@ -123,12 +123,6 @@ static gboolean on_enter_view(GtkWidget *w, GdkEvent *ev, AdDigitiserScreen *sel
   return FALSE;
 }
 
-static void on_frame_shown(AdVideoView *v, AdDigitiserScreen *self)
-{
-  (void)v;
-  (void)self;
-}
-
 /* Enter: the current marker's ring (prediction) or position to review
  * becomes a point, in each camera where it has one. */
 static void accept(AdDigitiserScreen *self)
@@ -417,7 +411,6 @@ void ad_dig_actions_connect(AdDigitiserScreen *self)
   for (int c = 0; c < AD_DIG_N_CAMS; c++) {
     g_signal_connect(self->view[c], "image-clicked", G_CALLBACK(on_clicked), self);
     g_signal_connect(self->view[c], "enter-notify-event", G_CALLBACK(on_enter_view), self);
-    g_signal_connect(self->view[c], "frame-shown", G_CALLBACK(on_frame_shown), self);
   }
   g_signal_connect_swapped(self->track_fwd_button, "clicked", G_CALLBACK(on_track_fwd), self);
   g_signal_connect_swapped(self->track_back_button, "clicked", G_CALLBACK(on_track_back), self);

@@ -1,5 +1,6 @@
 /* ad-digitiser-private.h — the Digitiser screen's state, shared by its
- * files: ad-digitiser-screen.c (layout, trial, drawing what is shown),
+ * files: ad-digitiser-screen.c (type, drawing what is shown),
+ * ad-digitiser-layout.c (widgets), ad-digitiser-trial.c (opening a trial),
  * ad-digitiser-actions.c (clicks, keys, undo, tracking). Not an API. */
 #ifndef AD_DIGITISER_PRIVATE_H
 #define AD_DIGITISER_PRIVATE_H
@@ -90,6 +91,10 @@ void ad_dig_set_marker(AdDigitiserScreen *self, int marker);
 void ad_dig_message(AdDigitiserScreen *self, GtkMessageType type, const char *text);
 void ad_dig_update_saved(AdDigitiserScreen *self);
 AdMarkState ad_dig_mark_state(guint8 state);
+const char *ad_dig_state_text(guint8 state); /* "manual", "tracked"… (translated) */
+
+/* ad-digitiser-layout.c */
+void ad_dig_build(AdDigitiserScreen *self);
 
 void ad_dig_show_empty(AdDigitiserScreen *self, const char *title, const char *text);
 
