@@ -148,7 +148,18 @@ int main(int argc, char **argv)
   for (int i = 1; i <= m; i++)
     ms[i - 1] = step(w, &p, i);
   printf("video view, 1920x1080 H.264 in a 1280x720 view, %ld frames\n", n);
-  report("step to the next frame", ms, m);
+  report("step, back to back", ms, m);
+  /* At the pace of a key held or pressed (every 100 ms): the next frame
+   * was read ahead meanwhile. */
+  step(w, &p, 0);
+  for (int i = 1; i <= 60; i++) {
+    gint64 until = g_get_monotonic_time() + G_USEC_PER_SEC / 10;
+    while (g_get_monotonic_time() < until)
+      if (!g_main_context_iteration(NULL, FALSE))
+        g_usleep(500);
+    ms[i - 1] = step(w, &p, i);
+  }
+  report("step, one every 100 ms", ms, 60);
   for (int i = 0; i < 40; i++)
     ms[i] = step(w, &p, (long)g_random_int_range(0, (gint32)n));
   report("random frame", ms, 40);

@@ -15,6 +15,7 @@
 #define POINT_RADIUS_PX 5.0 /* overlay symbols, screen px (any zoom) */
 #define LOUPE_RADIUS_PX 72.0
 #define LOUPE_OFFSET_PX 96.0
+#define AHEAD_SLOTS 4       /* converted frames kept for stepping */
 
 typedef struct {
   double u, v; /* image px */
@@ -37,6 +38,14 @@ struct _AdVideoView {
   cairo_surface_t *frame; /* the picture shown, RGB24 full resolution */
   cairo_surface_t *scaled;/* the same at scaled_scale (< 1), made by the worker, or NULL */
   double scaled_scale;
+  /* The frames read ahead (the next one after each frame shown), so that
+   * stepping forward only draws: index -1 for an empty slot. */
+  struct {
+    long index;
+    cairo_surface_t *full, *scaled;
+    double scale;
+  } ahead[AHEAD_SLOTS];
+  guint ahead_next;       /* slot the next read-ahead fills */
   long shown, wanted;     /* frame indices; -1 none */
   gboolean loading;
   guint generation;       /* bumped when the source changes: late frames are dropped */
@@ -200,6 +209,7 @@ typedef struct {
   long index;
   guint generation;
   double scale;            /* the view's scale when asked: < 1 also makes a scaled copy */
+  gboolean ahead;          /* read ahead: kept, not shown */
   cairo_surface_t *scaled; /* out: that copy, or NULL */
 } LoadJob;
 
@@ -259,6 +269,61 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
 }
 
 static void start_load(AdVideoView *self);
+static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data);
+
+static void clear_ahead(AdVideoView *self)
+{
+  for (int k = 0; k < AHEAD_SLOTS; k++) {
+    self->ahead[k].index = -1;
+    g_clear_pointer(&self->ahead[k].full, cairo_surface_destroy);
+    g_clear_pointer(&self->ahead[k].scaled, cairo_surface_destroy);
+  }
+}
+
+/* Shows `full` (and its copy at `scale`) as frame `index`; takes both. */
+static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
+                       cairo_surface_t *scaled, double scale)
+{
+  if (self->frame)
+    cairo_surface_destroy(self->frame);
+  self->frame = full;
+  g_clear_pointer(&self->scaled, cairo_surface_destroy);
+  self->scaled = scaled;
+  self->scaled_scale = scale;
+  self->shown = index;
+  g_clear_pointer(&self->error, g_free);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+  g_signal_emit(self, signals[SIG_FRAME_SHOWN], 0, (gint64)index);
+}
+
+
+static void run_load(AdVideoView *self, long index, gboolean ahead)
+{
+  LoadJob *j = g_new0(LoadJob, 1);
+  j->source = ad_frame_source_ref(self->source);
+  j->index = index;
+  j->generation = self->generation;
+  j->scale = self->scale;
+  j->ahead = ahead;
+  GTask *task = g_task_new(self, NULL, on_loaded, NULL);
+  g_task_set_task_data(task, j, load_job_free);
+  self->loading = TRUE;
+  g_task_run_in_thread(task, load_thread);
+  g_object_unref(task);
+}
+
+/* After a frame is shown: read the next one ahead if it is not kept. */
+static void read_ahead(AdVideoView *self)
+{
+  long next = self->shown + 1;
+  if (self->loading || !self->source || self->shown < 0 ||
+      next >= ad_frame_source_get_n_frames(self->source))
+    return;
+  for (int k = 0; k < AHEAD_SLOTS; k++)
+    if (self->ahead[k].index == next)
+      return;
+  run_load(self, next, TRUE);
+}
 
 static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
 {
@@ -274,17 +339,25 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     return;
   }
   self->loading = FALSE;
+  if (j->ahead) {
+    if (s) {
+      guint k = self->ahead_next++ % AHEAD_SLOTS;
+      g_clear_pointer(&self->ahead[k].full, cairo_surface_destroy);
+      g_clear_pointer(&self->ahead[k].scaled, cairo_surface_destroy);
+      self->ahead[k].index = j->index;
+      self->ahead[k].full = s;
+      self->ahead[k].scaled = g_steal_pointer(&j->scaled);
+      self->ahead[k].scale = j->scale;
+    }
+    g_clear_error(&error);
+    if (self->wanted != self->shown)
+      start_load(self);
+    else
+      read_ahead(self);
+    return;
+  }
   if (s) {
-    if (self->frame)
-      cairo_surface_destroy(self->frame);
-    self->frame = s;
-    g_clear_pointer(&self->scaled, cairo_surface_destroy);
-    self->scaled = g_steal_pointer(&j->scaled);
-    self->scaled_scale = j->scale;
-    self->shown = j->index;
-    g_clear_pointer(&self->error, g_free);
-    gtk_widget_queue_draw(GTK_WIDGET(self));
-    g_signal_emit(self, signals[SIG_FRAME_SHOWN], 0, (gint64)j->index);
+    show_frame(self, j->index, s, g_steal_pointer(&j->scaled), j->scale);
   } else {
     g_free(self->error);
     self->error = g_strdup(error->message);
@@ -294,22 +367,25 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   }
   if (self->source && self->wanted != self->shown && self->wanted != j->index)
     start_load(self);
+  else
+    read_ahead(self);
 }
 
 static void start_load(AdVideoView *self)
 {
   if (self->loading || !self->source || self->wanted < 0)
     return;
-  LoadJob *j = g_new0(LoadJob, 1);
-  j->source = ad_frame_source_ref(self->source);
-  j->index = self->wanted;
-  j->generation = self->generation;
-  j->scale = self->scale;
-  GTask *task = g_task_new(self, NULL, on_loaded, NULL);
-  g_task_set_task_data(task, j, load_job_free);
-  self->loading = TRUE;
-  g_task_run_in_thread(task, load_thread);
-  g_object_unref(task);
+  for (int k = 0; k < AHEAD_SLOTS; k++)
+    if (self->ahead[k].index == self->wanted && self->ahead[k].full) {
+      /* Read ahead: shown at once. */
+      gboolean same = self->ahead[k].scaled && self->ahead[k].scale == self->scale;
+      show_frame(self, self->wanted, cairo_surface_reference(self->ahead[k].full),
+                 same ? cairo_surface_reference(self->ahead[k].scaled) : NULL,
+                 same ? self->ahead[k].scale : 0.0);
+      read_ahead(self);
+      return;
+    }
+  run_load(self, self->wanted, FALSE);
 }
 
 void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)
@@ -321,6 +397,7 @@ void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)
   self->source = source;
   self->generation++;
   self->loading = FALSE; /* a running load belongs to the old generation */
+  clear_ahead(self);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
   g_clear_pointer(&self->scaled, cairo_surface_destroy);
   g_clear_pointer(&self->error, g_free);
@@ -727,6 +804,7 @@ static void ad_video_view_dispose(GObject *object)
   g_clear_pointer(&self->source, ad_frame_source_unref);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
   g_clear_pointer(&self->scaled, cairo_surface_destroy);
+  clear_ahead(self);
   G_OBJECT_CLASS(ad_video_view_parent_class)->dispose(object);
 }
 
@@ -781,6 +859,8 @@ static void ad_video_view_class_init(AdVideoViewClass *klass)
 static void ad_video_view_init(AdVideoView *self)
 {
   self->shown = self->wanted = -1;
+  for (int k = 0; k < AHEAD_SLOTS; k++)
+    self->ahead[k].index = -1;
   self->scale = 1.0;
   self->fitted = TRUE;
   self->loupe_on = TRUE;
