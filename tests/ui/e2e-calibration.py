@@ -147,6 +147,7 @@ for c in (1, 2):
              "the chooser to close")
 
 clicks = 0
+predicted = {1: 0, 2: 0}  # points offered with a predicted ring
 for c in (1, 2):
     view = win.child(name=("Camera %d cube frame" if not italian else "Telecamera %d fotogramma del cubo") % c)
     label = win.child(name=("Camera %d next point" if not italian else "Telecamera %d punto successivo") % c)
@@ -158,6 +159,8 @@ for c in (1, 2):
         if len(words) < 3 or words[1] not in ("point", "punto"):
             break
         pid = words[2]
+        if ("ring" if not italian else "anello") in text:
+            predicted[c] += 1
         (vx, vy), (vw, vh) = view.position, view.size
         s = min(vw / 640.0, vh / 480.0)
         ox, oy = (vw - 640 * s) / 2, (vh - 480 * s) / 2
@@ -170,6 +173,11 @@ for c in (1, 2):
         wait_for(lambda: label.queryText().getText(0, -1) != text, "the next point after %s" % pid, 5)
     xdo("mousemove", 5, 995)
 time.sleep(0.5)
+# From the 6th point on (the first six are the corners that span the cube)
+# the rest are predicted: 20 of the 26.
+for c in (1, 2):
+    if predicted[c] != 20:
+        fail("camera %d: %d points were offered with a predicted ring, 20 expected" % (c, predicted[c]))
 verdict = win.child(name="Calibration verdict" if not italian else "Esito della calibrazione")
 vtext = verdict.queryText().getText(0, -1)
 subprocess.run(["import", "-window", "root",

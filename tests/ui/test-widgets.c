@@ -980,7 +980,8 @@ static void test_window(void)
   /* The demo database: made on first use under the data folder, its
    * patients are the documented "Demo …" ones. */
   g_action_group_activate_action(G_ACTION_GROUP(app), "open-demo", NULL);
-  spin_until(level_reached, &lw, 15.0);
+  /* The demo renders its videos on first use: seconds, more on a busy machine. */
+  spin_until(level_reached, &lw, 120.0);
   g_autofree char *demo = ad_window_demo_path();
   AD_CHECK(g_str_has_prefix(demo, tmp_dir));
   AD_CHECK(g_file_test(demo, G_FILE_TEST_IS_REGULAR));

@@ -122,7 +122,7 @@ static void solve_live(AdCalibrationCard *self)
     for (gsize i = 0; i < self->n; i++) {
       double u, v;
       AdVec3 Xi = ad_v3(self->xyz[3 * i], self->xyz[3 * i + 1], self->xyz[3 * i + 2]);
-      if (!placed(self, (int)i) && ad_dlt_project(&cam, Xi, &u, &v)) {
+      if (!placed(self, (int)i) && ad_dlt_project(&cam, Xi, &u, &v) == 0) {
         self->predicted[2 * i] = u;
         self->predicted[2 * i + 1] = v;
       }

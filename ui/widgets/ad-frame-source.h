@@ -62,7 +62,7 @@ double ad_frame_source_get_rate_hz(const AdFrameSource *s); /* Hz, 0 for a still
 const char *ad_frame_source_get_name(const AdFrameSource *s);
 
 /* Thread-safe: decodes frame `index` (see AdFrameSourceFuncs.read);
- * AD_UI_ERROR-style G_IO_ERROR_INVALID_ARGUMENT for an index out of range. */
+ * G_IO_ERROR_INVALID_ARGUMENT (naming the file) for an index out of range. */
 gboolean ad_frame_source_read(AdFrameSource *s, long index, guint8 *rgb24, int stride,
                               GError **error);
 
