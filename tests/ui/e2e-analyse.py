@@ -32,6 +32,17 @@ if not shutil.which("xdotool"):
     skip("xdotool is not installed")
 os.environ.pop("NO_AT_BRIDGE", None)
 os.environ["GTK_MODULES"] = "gail:atk-bridge"
+# The accessibility bus is started on demand and may still be going away
+# after the previous test (importing dogtail then aborts the process): try
+# it in a child process until it connects.
+for attempt in range(40):
+    # A stale address left on the root window by a bus that went away.
+    if attempt and shutil.which("xprop"):
+        subprocess.run(["xprop", "-root", "-remove", "AT_SPI_BUS"], capture_output=True)
+    if subprocess.run([sys.executable, "-c", "import pyatspi; pyatspi.Registry.getDesktop(0)"],
+                      capture_output=True, env=os.environ, timeout=30).returncode == 0:
+        break
+    time.sleep(0.5)
 try:
     from dogtail import config, tree
 except ImportError:

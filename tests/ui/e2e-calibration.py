@@ -35,6 +35,17 @@ if not shutil.which("xdotool"):
     skip("xdotool is not installed")
 os.environ.pop("NO_AT_BRIDGE", None)
 os.environ["GTK_MODULES"] = "gail:atk-bridge"
+# The accessibility bus is started on demand and may still be going away
+# after the previous test (importing dogtail then aborts the process): try
+# it in a child process until it connects.
+for attempt in range(40):
+    # A stale address left on the root window by a bus that went away.
+    if attempt and shutil.which("xprop"):
+        subprocess.run(["xprop", "-root", "-remove", "AT_SPI_BUS"], capture_output=True)
+    if subprocess.run([sys.executable, "-c", "import pyatspi; pyatspi.Registry.getDesktop(0)"],
+                      capture_output=True, env=os.environ, timeout=30).returncode == 0:
+        break
+    time.sleep(0.5)
 try:
     from dogtail import config, tree
 except ImportError:
@@ -159,6 +170,12 @@ for c in (1, 2):
         if len(words) < 3 or words[1] not in ("point", "punto"):
             break
         pid = words[2]
+        if c == 1 and k == 10:  # half-way: the predicted rings and the loupe
+            x0, y0 = view.position
+            xdo("mousemove", int(x0 + view.size[0] * 0.3), int(y0 + view.size[1] * 0.4))
+            time.sleep(0.4)
+            subprocess.run(["import", "-window", "root", os.path.join(
+                artefacts, "calibration-predicted%s.png" % ("-it" if italian else ""))])
         if ("ring" if not italian else "anello") in text:
             predicted[c] += 1
         (vx, vy), (vw, vh) = view.position, view.size
