@@ -297,6 +297,15 @@ static int cmp_double(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* Runs the main loop for `seconds` (frames read ahead meanwhile). */
+static void spin_for(double seconds)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(seconds * 1e6);
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
 static int step_latency(const char *dir)
 {
   if (!gtk_init_check(NULL, NULL)) {
@@ -339,31 +348,38 @@ static int step_latency(const char *dir)
   gint64 end = g_get_monotonic_time() + 3 * G_USEC_PER_SEC;
   while (g_get_monotonic_time() < end)
     g_main_context_iteration(NULL, FALSE);
+  static const int pace_ms[] = {100, 16}; /* a key press at a time; a held key's repeat */
   double *ms = g_new(double, (gsize)n);
-  int m = 0;
-  struct timespec cpu0, cpu1;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
-  for (int f = 1; f < n; f++) {
-    shown_count = 0;
-    gint64 a = g_get_monotonic_time();
-    ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), f);
-    while (shown_count < 2 && g_get_monotonic_time() - a < 2 * G_USEC_PER_SEC)
-      g_main_context_iteration(NULL, TRUE);
-    /* and the redraw of the window with the new frame */
-    while (gtk_events_pending())
-      gtk_main_iteration_do(FALSE);
-    ms[m++] = (double)(g_get_monotonic_time() - a) / 1000.0;
-    g_usleep(16000); /* a technician's key repeat: 60 per second at most */
+  for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++) {
+    ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), 0);
+    spin_for(1.0);
+    int m = 0;
+    double sync_ms = 0;
+    struct timespec cpu0, cpu1;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
+    for (int f = 1; f < n; f++) {
+      shown_count = 0;
+      gint64 a = g_get_monotonic_time();
+      ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), f);
+      sync_ms += (double)(g_get_monotonic_time() - a) / 1000.0;
+      while (shown_count < 2 && g_get_monotonic_time() - a < 2 * G_USEC_PER_SEC)
+        g_main_context_iteration(NULL, TRUE);
+      /* and the redraw of the window with the new frame */
+      while (gtk_events_pending())
+        gtk_main_iteration_do(FALSE);
+      ms[m++] = (double)(g_get_monotonic_time() - a) / 1000.0;
+      spin_for(pace_ms[pi] / 1000.0);
+    }
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
+    double cpu_ms = ((double)(cpu1.tv_sec - cpu0.tv_sec) * 1e3 +
+                     (double)(cpu1.tv_nsec - cpu0.tv_nsec) / 1e6) / m;
+    qsort(ms, (size_t)m, sizeof *ms, cmp_double);
+    printf("frame step latency, 1920x1080, both views, a step every %d ms (%d steps): median "
+           "%.1f ms, 90th %.1f ms, max %.1f ms (goal <= 16 ms); CPU %.1f ms per step\n",
+           pace_ms[pi], m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1], cpu_ms);
+    printf("  of which the screen's own work on the main thread (overlays, list, timeline): "
+           "%.1f ms per step\n", sync_ms / m);
   }
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
-  double cpu_ms = ((double)(cpu1.tv_sec - cpu0.tv_sec) * 1e3 +
-                   (double)(cpu1.tv_nsec - cpu0.tv_nsec) / 1e6) / m;
-  qsort(ms, (size_t)m, sizeof *ms, cmp_double);
-  printf("frame step latency, 1920x1080, both views (%d steps): median %.1f ms, 90th %.1f ms, "
-         "max %.1f ms (goal <= 16 ms)\n",
-         m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1]);
-  printf("CPU time of the process per step (all threads: decoding, read-ahead, drawing): %.1f ms\n",
-         cpu_ms);
   g_autofree char *load = NULL;
   if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
     printf("load average (1, 5, 15 min) after the run: %.14s\n", load);
