@@ -15,6 +15,18 @@ ui_resources = gnome.compile_resources('ad-resources',
   c_name: 'ad_resources')
 
 ui_sources = files(
+  'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
+  'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
+  'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
+  'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo, tracking on the digitiser
+  'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
+  'digitiser/ad-digitiser-layout.c',   # the screen's widgets
+  'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
+  'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: layout, drawing
+  'digitiser/ad-digitiser-track.c',    # track forward/backward in a worker
+  'digitiser/ad-digitiser-trial.c',    # the session's trials, opening one
+  'digitiser/ad-trial-step.c',         # a trials step: the trial list, then the digitiser
+  'shell/ad-analyse-job.c',   # the Analyse action's worker
   'shell/ad-application.c',
   'shell/ad-format.c',
   'shell/ad-message.c',
@@ -27,8 +39,13 @@ ui_sources = files(
   'shell/ad-session-state.c',
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
+  'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
+  'trials/ad-trial-videos.c',   # video facts, sound sync, SHA-256 checks (workers)
+  'trials/ad-trials-screen.c',  # the trials of a step and their videos' state
   'shell/ad-worker-bar.c',
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
+  'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
+  'widgets/ad-timeline.c',      # per-marker state strips along the frames
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
 )
 
@@ -54,14 +71,14 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
-  include_directories: [config_inc, include_directories('shell', 'widgets', 'results', ui_screen_inc)],
+  include_directories: [config_inc, include_directories('shell', 'widgets', 'results', 'calibration', 'trials', 'digitiser', ui_screen_inc)],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
            '-DGDK_VERSION_MIN_REQUIRED=GDK_VERSION_3_24'],
-  dependencies: [gtk_dep, db_dep, render_dep, ui_screen_deps],
+  dependencies: [gtk_dep, db_dep, render_dep, ui_screen_deps, media_dep],
   install: false)
 
 ui_dep = declare_dependency(
   link_whole: [ui_lib, ui_resources_lib],
-  include_directories: include_directories('.', 'shell', 'widgets', 'results', ui_screen_inc),
-  dependencies: [gtk_dep, db_dep, render_dep, ui_screen_deps])
+  include_directories: include_directories('.', 'shell', 'widgets', 'results', 'calibration', 'trials', 'digitiser', ui_screen_inc),
+  dependencies: [gtk_dep, db_dep, render_dep, ui_screen_deps, media_dep])

@@ -54,6 +54,22 @@ bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: co
 bench_targets += executable('bench-vlab-video', 'bench_vlab_video.c',
   dependencies: vlab_video_dep)
 
+# calibration-digitiser: clicks per marker-frame on the demo trial, 1080p frame
+# step latency (run under xvfb-run: build/tests/bench/bench-digitiser).
+bench_targets += executable('bench-digitiser', 'bench-digitiser.c',
+  include_directories: [config_inc, include_directories('../../ui/digitiser')],
+  dependencies: [ui_dep],
+  build_by_default: false,
+  install: false)
+
+# calibration-digitiser: frame step of the video view widget at 1080p
+# (run under xvfb-run: build/tests/bench/bench-video-view).
+bench_targets += executable('bench-video-view', 'bench-video-view.c',
+  include_directories: config_inc,
+  dependencies: [ui_dep],
+  build_by_default: false,
+  install: false)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

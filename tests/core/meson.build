@@ -7,5 +7,4 @@ subdir('anthropometry')
 subdir('track')
 subdir('media')          # video-tracking: video decoding (links media_dep)
 subdir('metrics')
-
 subdir('virtual_lab')    # video-tracking: rendered scenes and videos (links vlab_video_dep)

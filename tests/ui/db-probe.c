@@ -5,6 +5,18 @@
  *   db-probe demo PATH          make a demo store at PATH
  *   db-probe find PATH TEXT     one line per patient matching TEXT:
  *                               name|birth|sex|mass_kg|height_m|sessions
+ *   db-probe calib PATH SESSION the latest calibration of each camera:
+ *                               camera|index|w|h|image|frame|n_params|rms_px|error_3d_mm|L1..L16
+ *                               then one line per point:
+ *                               point|index|u|v|residual|excluded   (%.17g)
+ *   db-probe trials PATH SESSION one line per trial: id|kind|label|analyses
+ *   db-probe series PATH TRIAL NAME  the newest analysis's series NAME, one
+ *                               sample a line (%.17g, "nan" for a gap)
+ *   db-probe trial-markers PATH SESSION one line per trial:
+ *                               trial|id|kind|frames|label|protocol markers
+ *                               (index:label:dynamic,…)
+ *   db-probe points PATH TRIAL  every digitised point of the trial:
+ *                               point|camera index|marker|frame|u|v|source|occluded
  */
 #include "armdyn-db.h"
 
@@ -45,6 +57,120 @@ int main(int argc, char **argv)
     }
     return 0;
   }
-  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT\n");
+  if (argc == 4 && strcmp(argv[1], "calib") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) cams = ad_camera_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!cams)
+      return fail("cameras", error);
+    for (guint c = 0; c < cams->len; c++) {
+      const AdCamera *cam = cams->pdata[c];
+      g_autoptr(AdCalibration) k = ad_calibration_latest(db, cam->id, &error);
+      if (!k)
+        return fail("calibration", error);
+      printf("camera|%d|%d|%d|%s|%d|%d|%.17g|%.17g", cam->camera_index, cam->width_px,
+             cam->height_px, k->image_path ? k->image_path : "", k->image_frame, k->n_params,
+             k->rms_residual_px, k->error_3d_mm);
+      for (int j = 0; j < AD_DLT_MAX_PARAMS; j++)
+        printf("|%.17g", j < k->n_params ? k->dlt[j] : 0.0);
+      printf("\n");
+      for (guint i = 0; k->points && i < k->points->len; i++) {
+        const AdCalibrationPoint *p = &g_array_index(k->points, AdCalibrationPoint, i);
+        printf("point|%d|%.17g|%.17g|%.17g|%d\n", p->point_index, p->u_px, p->v_px,
+               p->residual_px, p->excluded ? 1 : 0);
+      }
+    }
+    return 0;
+  }
+  if (argc == 4 && strcmp(argv[1], "trials") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) trials = ad_trial_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!trials)
+      return fail("trials", error);
+    for (guint i = 0; i < trials->len; i++) {
+      const AdTrial *t = trials->pdata[i];
+      g_autoptr(GPtrArray) an = ad_analysis_list(db, t->id, &error);
+      if (!an)
+        return fail("analyses", error);
+      printf("%lld|%s|%s|%u\n", (long long)t->id, t->kind == AD_TRIAL_STATIC ? "static" : "dynamic",
+             t->label ? t->label : "", an->len);
+    }
+    return 0;
+  }
+  if (argc == 5 && strcmp(argv[1], "series") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) an = ad_analysis_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!an || an->len == 0)
+      return fail("analyses", error);
+    g_autoptr(AdAnalysisRecord) r =
+        ad_analysis_get(db, ((AdAnalysisRecord *)an->pdata[0])->id, &error);
+    if (!r)
+      return fail("analysis", error);
+    for (guint i = 0; i < r->series->len; i++) {
+      const AdSeries *s = r->series->pdata[i];
+      if (strcmp(s->name, argv[4]) != 0)
+        continue;
+      for (gsize k = 0; k < s->n_samples; k++)
+        printf("%.17g\n", s->samples[k]);
+      return 0;
+    }
+    fprintf(stderr, "db-probe: no series %s\n", argv[4]);
+    return 1;
+  }
+  if (argc == 4 && strcmp(argv[1], "trial-markers") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(GPtrArray) trials = ad_trial_list(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!trials)
+      return fail("trials", error);
+    for (guint i = 0; i < trials->len; i++) {
+      const AdTrial *t = trials->pdata[i];
+      g_autoptr(AdMarkerProtocol) p = ad_marker_protocol_get(db, t->protocol_id, &error);
+      if (!p)
+        return fail("protocol", error);
+      printf("trial|%" G_GINT64_FORMAT "|%s|%d|%s|", t->id,
+             t->kind == AD_TRIAL_STATIC ? "static" : "dynamic", t->frame_count,
+             t->label ? t->label : "");
+      for (guint k = 0; k < p->markers->len; k++) {
+        const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, k);
+        printf("%s%d:%s:%d", k ? "," : "", m->index, m->label, m->dynamic ? 1 : 0);
+      }
+      printf("\n");
+    }
+    return 0;
+  }
+  if (argc == 4 && strcmp(argv[1], "points") == 0) {
+    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
+    if (!db)
+      return fail("open", error);
+    g_autoptr(AdTrial) t = ad_trial_get(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+    if (!t)
+      return fail("trial", error);
+    g_autoptr(GPtrArray) cams = ad_camera_list(db, t->session_id, &error);
+    if (!cams)
+      return fail("cameras", error);
+    for (guint c = 0; c < cams->len; c++) {
+      const AdCamera *cam = cams->pdata[c];
+      GArray *pts = ad_points_get(db, t->id, cam->id, &error);
+      if (!pts)
+        return fail("points", error);
+      for (guint i = 0; i < pts->len; i++) {
+        const AdPoint *p = &g_array_index(pts, AdPoint, i);
+        printf("point|%d|%d|%d|%.17g|%.17g|%s|%d\n", cam->camera_index, p->marker_index, p->frame,
+               p->u_px, p->v_px, ad_point_source_to_string(p->source), p->occluded ? 1 : 0);
+      }
+      g_array_unref(pts);
+    }
+    return 0;
+  }
+  fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION | "
+                  "trials PATH SESSION | series PATH TRIAL NAME | trial-markers PATH SESSION | "
+                  "points PATH TRIAL\n");
   return 2;
 }

@@ -121,3 +121,81 @@ test('video-view', test_video_view,
   suite: 'ui',
   is_parallel: false,
   timeout: 60)
+
+# The calibration assistant by real clicks; the stored result equals the CLI's.
+if system_python.found()
+  test('e2e-calibration', system_python,
+    args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
+           meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv'],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 240)
+endif
+# The same in Italian (screenshot calibration-it.png).
+if system_python.found()
+  test('e2e-calibration-it', system_python,
+    args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
+           meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv', 'it'],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 240)
+endif
+
+# The Analyse button: the demo session to a stored analysis equal to the CLI chain's.
+if system_python.found()
+  foreach lang : ['', 'it']
+    test(lang == '' ? 'e2e-analyse' : 'e2e-analyse-' + lang, system_python,
+      args: [files('e2e-analyse.py'), armdyn_gui, armdyn_cli, db_probe] + (lang == '' ? [] : [lang]),
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 240)
+  endforeach
+endif
+
+# The trials screen and the Add Trial dialog on the demo's real videos.
+test_trials = executable('test-trials', 'test-trials.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('trials', test_trials,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 180)
+
+# The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
+if system_python.found()
+  foreach lang : ['en', 'it']
+    test(lang == 'en' ? 'e2e-digitiser' : 'e2e-digitiser-it', system_python,
+      args: [files('e2e-digitiser.py'), armdyn_gui, armdyn_cli, db_probe,
+             meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv'] + (lang == 'it' ? ['it'] : []),
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 300)
+  endforeach
+endif
+
+# The digitiser's model written through to the store, undo/redo, 3D residual, prediction.
+test_digitiser_model = executable('test-digitiser-model', 'test-digitiser-model.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-model', test_digitiser_model,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 120)
+
+# The digitiser's timeline widget: states, frame ↔ x, clicks, colours drawn.
+test_timeline = executable('test-timeline', 'test-timeline.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('timeline', test_timeline,
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 60)

@@ -8,11 +8,15 @@
 
 #include "ad-session-page.h"
 
+#include "ad-calibration-screen.h"
+#include "ad-digitiser-screen.h"
 #include "ad-format.h"
 #include "ad-results-screen.h"
 #include "ad-report-screen.h"
 #include "ad-session-state.h"
 #include "ad-step-screen.h"
+#include "ad-trial-step.h"
+#include "ad-trials-screen.h"
 
 #include <glib/gi18n.h>
 
@@ -34,19 +38,19 @@ static const StepInfo steps[AD_N_STEPS] = {
                                 "residual of every point in pixels and the 3D error of the "
                                 "control points in millimetres, with a verdict: good up to "
                                 "2 mm, acceptable up to 5 mm, otherwise recalibrate."),
-                             N_("No camera calibrated yet")},
+                             N_("No camera calibrated yet"), ad_calibration_screen_new},
     [AD_STEP_STATIC_TRIAL] = {"static", N_("Static trial"), "find-location-symbolic",
                               N_("The patient at rest with every marker on: the joint centres, "
                                  "the joint axes and the valgus angle of this patient, and the "
                                  "segment masses and inertias scaled to the measured segment "
                                  "lengths from body mass, height and sex."),
-                              N_("Waits for the calibration")},
+                              N_("Waits for the calibration"), ad_trial_step_new_static},
     [AD_STEP_DYNAMIC_TRIALS] = {"dynamic", N_("Dynamic trials"), "camera-video-symbolic",
                                 N_("The two videos of each movement, synchronised by a frame "
                                    "offset, and the nine dynamic markers digitised in both "
                                    "views: by hand with the predicted position and the "
                                    "epipolar line, or tracked automatically and corrected."),
-                                N_("No trial recorded yet")},
+                                N_("No trial recorded yet"), ad_trial_step_new_dynamic},
     [AD_STEP_ANALYSIS] = {"analysis", N_("Analysis"), "applications-science-symbolic",
                           N_("3D reconstruction, smoothing, segment poses and inverse dynamics "
                              "of every trial, then the plots of joint angles, torques, hand "
@@ -79,6 +83,9 @@ struct _AdSessionPage {
 };
 
 G_DEFINE_FINAL_TYPE(AdSessionPage, ad_session_page, GTK_TYPE_BOX)
+
+enum { SIG_STATES_CHANGED, N_SIGNALS };
+static guint signals[N_SIGNALS];
 
 const char *ad_session_step_name(AdSessionStep step)
 {
@@ -263,6 +270,7 @@ gboolean ad_session_page_refresh_states(AdSessionPage *self, GError **error)
   for (int i = 0; i < AD_N_STEPS; i++)
     ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
   ad_step_status_clear(status);
+  g_signal_emit(self, signals[SIG_STATES_CHANGED], 0);
   return TRUE;
 }
 
@@ -308,6 +316,7 @@ gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError *
   while (first < AD_N_STEPS - 1 && self->step[first].state == AD_STEP_STATE_DONE)
     first++;
   ad_session_page_show_step(self, (AdSessionStep)first);
+  g_signal_emit(self, signals[SIG_STATES_CHANGED], 0);
   return TRUE;
 }
 
@@ -349,6 +358,10 @@ static void ad_session_page_class_init(AdSessionPageClass *klass)
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_list);
   gtk_widget_class_bind_template_child(wc, AdSessionPage, step_stack);
   gtk_widget_class_bind_template_callback(wc, on_step_selected);
+  /* The steps' states were read again (a screen wrote to the store). */
+  signals[SIG_STATES_CHANGED] =
+      g_signal_new("states-changed", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0, NULL, NULL,
+                   NULL, G_TYPE_NONE, 0);
 }
 
 static void ad_session_page_init(AdSessionPage *self)

@@ -42,6 +42,11 @@ AdFrameSource *ad_frame_source_new(int width, int height, long n_frames, double 
 /* A still picture (PNG, JPEG, PGM, … anything gdk-pixbuf reads) as a
  * one-frame source; NULL with error (the file and the reason). */
 AdFrameSource *ad_frame_source_new_for_image(const char *path, GError **error);
+/* A video file or image sequence (media.h's ad_video_open paths) through
+ * a frame cache with read-ahead. Reads the file's whole packet index: call
+ * it from a worker for a long video. NULL with error naming the file and
+ * the reason. */
+AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error);
 /* A one-frame source showing `pixbuf` (copied). */
 AdFrameSource *ad_frame_source_new_for_pixbuf(GdkPixbuf *pixbuf, const char *name);
 
@@ -57,7 +62,7 @@ double ad_frame_source_get_rate_hz(const AdFrameSource *s); /* Hz, 0 for a still
 const char *ad_frame_source_get_name(const AdFrameSource *s);
 
 /* Thread-safe: decodes frame `index` (see AdFrameSourceFuncs.read);
- * AD_UI_ERROR-style G_IO_ERROR_INVALID_ARGUMENT for an index out of range. */
+ * G_IO_ERROR_INVALID_ARGUMENT (naming the file) for an index out of range. */
 gboolean ad_frame_source_read(AdFrameSource *s, long index, guint8 *rgb24, int stride,
                               GError **error);
 

@@ -1,0 +1,425 @@
+/* ad-digitiser-screen.c — the Digitiser screen (see the header): the
+ * type, the step-screen interface, and drawing what the model holds for
+ * the frame shown (overlays, marker list, timeline, review line). Its
+ * widgets are built in ad-digitiser-layout.c, trials opened in
+ * ad-digitiser-trial.c; clicks, keys, undo and tracking are in
+ * ad-digitiser-actions.c. */
+#include "config.h"
+
+#include "ad-digitiser-private.h"
+
+#include "ad-step-screen.h"
+#include "armdyn/track.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+#define TRAIL_FRAMES 12
+#define RESIDUAL_WARN_MM 10.0 /* a 3D residual above this is a mismatched click */
+
+static void step_screen_iface_init(AdStepScreenInterface *iface);
+
+G_DEFINE_FINAL_TYPE_WITH_CODE(AdDigitiserScreen, ad_digitiser_screen, GTK_TYPE_BOX,
+                              G_IMPLEMENT_INTERFACE(AD_TYPE_STEP_SCREEN, step_screen_iface_init))
+
+AdMarkState ad_dig_mark_state(guint8 state)
+{
+  switch (state) {
+  case AD_DIG_TRACKED:
+    return AD_MARK_TRACKED;
+  case AD_DIG_PREDICTED:
+    return AD_MARK_PREDICTED;
+  case AD_DIG_OCCLUDED:
+    return AD_MARK_OCCLUDED;
+  case AD_DIG_UNCERTAIN:
+    return AD_MARK_UNCERTAIN;
+  default:
+    return AD_MARK_MANUAL;
+  }
+}
+
+const char *ad_dig_state_text(guint8 state)
+{
+  switch (state) {
+  case AD_DIG_MANUAL:
+    return _("manual");
+  case AD_DIG_TRACKED:
+    return _("tracked");
+  case AD_DIG_PREDICTED:
+    return _("predicted");
+  case AD_DIG_OCCLUDED:
+    return _("occluded");
+  case AD_DIG_UNCERTAIN:
+    return _("to review");
+  default:
+    return _("not placed");
+  }
+}
+
+void ad_dig_message(AdDigitiserScreen *self, GtkMessageType type, const char *text)
+{
+  if (!text) {
+    gtk_widget_hide(GTK_WIDGET(self->info));
+    return;
+  }
+  gtk_info_bar_set_message_type(self->info, type);
+  gtk_label_set_text(self->info_label, text);
+  gtk_widget_show(GTK_WIDGET(self->info));
+}
+
+void ad_dig_update_saved(AdDigitiserScreen *self)
+{
+  if (!self->model) {
+    gtk_label_set_text(self->saved_label, "");
+    return;
+  }
+  gsize n = ad_digitiser_model_n_stored(self->model);
+  /* Translators: how many digitised points the store holds for the trial. */
+  g_autofree char *t = g_strdup_printf(
+      g_dngettext(GETTEXT_PACKAGE, "%zu point saved", "%zu points saved", n), (size_t)n);
+  gtk_label_set_text(self->saved_label, t);
+}
+
+/* ------------------------------------------------------------ drawing */
+
+static void refresh_list(AdDigitiserScreen *self)
+{
+  for (int k = 0; k < self->n_markers; k++) {
+    AdDigMarkerRow *r = &self->rows[k];
+    const AdDigCell *a = ad_digitiser_model_get(self->model, 0, k, self->frame);
+    const AdDigCell *b = ad_digitiser_model_get(self->model, 1, k, self->frame);
+    /* Translators: a marker's state in the two cameras, e.g. "tracked · manual". */
+    g_autofree char *st = g_strdup_printf(_("%s · %s"), ad_dig_state_text(a->state), ad_dig_state_text(b->state));
+    g_autofree char *shown = a->state == b->state ? g_strdup(ad_dig_state_text(a->state)) : g_strdup(st);
+    gtk_label_set_text(r->state_label, shown);
+    double uv[4] = {a->u_px, a->v_px, b->u_px, b->v_px};
+    double gap = NAN;
+    if (self->calibrated && ad_dig_cell_has_position(a) && ad_dig_cell_has_position(b))
+      gap = ad_dig_ray_gap_mm(self->cams, uv);
+    GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(r->residual_label));
+    gtk_style_context_remove_class(ctx, "ad-bad");
+    g_autofree char *res = NULL;
+    if (isfinite(gap)) {
+      /* Translators: the 3D residual of a marker in this frame, millimetres. */
+      res = g_strdup_printf(_("%.1f mm"), gap);
+      if (gap > RESIDUAL_WARN_MM)
+        gtk_style_context_add_class(ctx, "ad-bad");
+    } else {
+      res = g_strdup("—");
+    }
+    gtk_label_set_text(r->residual_label, res);
+    /* Translators: accessible name of a marker row: label, states, 3D residual. */
+    g_autofree char *acc = g_strdup_printf(_("%s: %s, 3D residual %s"), self->labels[k], st, res);
+    atk_object_set_name(gtk_widget_get_accessible(r->row), acc);
+    for (int c = 0; c < AD_DIG_N_CAMS; c++)
+      gtk_widget_queue_draw(r->symbol[c]);
+  }
+  GtkListBoxRow *row = gtk_list_box_get_row_at_index(self->marker_list, self->marker);
+  if (row && gtk_list_box_get_selected_row(self->marker_list) != row) {
+    self->updating = TRUE;
+    gtk_list_box_select_row(self->marker_list, row);
+    self->updating = FALSE;
+  }
+}
+
+static void refresh_overlays(AdDigitiserScreen *self, int c)
+{
+  AdVideoView *v = self->view[c];
+  int o = 1 - c, f = self->frame, k0 = self->marker;
+  ad_video_view_clear_overlays(v);
+  g_array_set_size(self->point_marker[c], 0);
+  /* The trail of the current marker: its positions in the frames before. */
+  double trail[2 * TRAIL_FRAMES];
+  gsize nt = 0;
+  for (int g = f - self->direction * (TRAIL_FRAMES - 1); nt < TRAIL_FRAMES; g += self->direction) {
+    const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k0, g);
+    if (ad_dig_cell_has_position(cell)) {
+      trail[2 * nt] = cell->u_px;
+      trail[2 * nt + 1] = cell->v_px;
+      nt++;
+    } else if (nt > 0 && g != f) {
+      break;
+    }
+    if (g == f)
+      break;
+  }
+  if (nt >= 2)
+    ad_video_view_add_polyline(v, trail, nt, AD_LINE_TRAIL);
+  /* The epipolar line of the current marker from the other view. */
+  const AdDigCell *other = ad_digitiser_model_get(self->model, o, k0, f);
+  AdFrameSource *src = ad_video_view_get_source(v);
+  if (self->calibrated && src && ad_dig_cell_has_position(other)) {
+    double uv[2 * 64];
+    size_t n = 0;
+    if (ad_epipolar_curve(uv, 64, &n, &self->cams[o], &self->cams[c], other->u_px, other->v_px,
+                          ad_frame_source_get_width(src), ad_frame_source_get_height(src),
+                          NULL) == AD_OK &&
+        n >= 2)
+      ad_video_view_add_polyline(v, uv, n, AD_LINE_EPIPOLAR);
+  }
+  for (int k = 0; k < self->n_markers; k++) {
+    const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k, f);
+    if (!ad_dig_cell_has_position(cell))
+      continue;
+    ad_video_view_add_point(v, cell->u_px, cell->v_px, ad_dig_mark_state(cell->state),
+                            self->labels[k], k == k0);
+    g_array_append_val(self->point_marker[c], k);
+  }
+  /* Where the current marker is expected, when it has no position yet. */
+  const AdDigCell *cur = ad_digitiser_model_get(self->model, c, k0, f);
+  double pu, pv;
+  if (cur->state == AD_DIG_EMPTY &&
+      (ad_dig_predict(self->model, c, k0, f, self->direction, &pu, &pv) ||
+       ad_dig_predict(self->model, c, k0, f, -self->direction, &pu, &pv))) {
+    ad_video_view_add_point(v, pu, pv, AD_MARK_PREDICTED, self->labels[k0], TRUE);
+    int none = -1;
+    g_array_append_val(self->point_marker[c], none);
+  }
+}
+
+void ad_dig_refresh_timeline(AdDigitiserScreen *self)
+{
+  /* A marker's strip: the worse of its two cameras' states in each frame
+   * (to review, then occluded, then the lesser source). */
+  static const int rank[] = {[AD_DIG_EMPTY] = 0,    [AD_DIG_MANUAL] = 1,
+                             [AD_DIG_TRACKED] = 2,  [AD_DIG_PREDICTED] = 3,
+                             [AD_DIG_OCCLUDED] = 4, [AD_DIG_UNCERTAIN] = 5};
+  for (int k = 0; k < self->n_markers; k++)
+    for (int f = 0; f < self->n_frames; f++) {
+      guint8 a = ad_digitiser_model_get(self->model, 0, k, f)->state;
+      guint8 b = ad_digitiser_model_get(self->model, 1, k, f)->state;
+      guint8 s = a == AD_DIG_EMPTY ? b : b == AD_DIG_EMPTY ? a : rank[a] >= rank[b] ? a : b;
+      ad_timeline_set_state(self->timeline, k, f,
+                            s == AD_DIG_EMPTY ? -1 : (int)ad_dig_mark_state(s));
+    }
+}
+
+static void refresh_review(AdDigitiserScreen *self)
+{
+  g_autoptr(GArray) r = ad_digitiser_model_review_frames(self->model);
+  gtk_widget_set_sensitive(self->review_button, r->len > 0);
+  if (r->len == 0) {
+    gtk_label_set_text(self->review_label, _("Nothing to review"));
+    return;
+  }
+  GString *s = g_string_new(NULL);
+  for (guint i = 0; i < r->len && i < 12; i++)
+    g_string_append_printf(s, i ? ", %d" : "%d", g_array_index(r, int, i) + 1);
+  if (r->len > 12)
+    g_string_append(s, ", …");
+  /* Translators: the frames where the tracker stopped, e.g. "To review: frames 34, 87". */
+  g_autofree char *t = g_strdup_printf(
+      g_dngettext(GETTEXT_PACKAGE, "To review: frame %s", "To review: frames %s", r->len),
+      s->str);
+  g_string_free(s, TRUE);
+  gtk_label_set_text(self->review_label, t);
+}
+
+void ad_dig_refresh(AdDigitiserScreen *self)
+{
+  if (!self->model)
+    return;
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    refresh_overlays(self, c);
+  refresh_list(self);
+  refresh_review(self);
+  ad_timeline_set_frame(self->timeline, self->frame);
+  ad_timeline_set_current_marker(self->timeline, self->marker);
+  gboolean idle = self->track_cancel == NULL;
+  gtk_widget_set_sensitive(self->undo_button, idle && ad_digitiser_model_can_undo(self->model));
+  gtk_widget_set_sensitive(self->redo_button, idle && ad_digitiser_model_can_redo(self->model));
+  gtk_widget_set_sensitive(self->track_fwd_button, idle);
+  gtk_widget_set_sensitive(self->track_back_button, idle);
+  gtk_widget_set_sensitive(self->occluded_button, idle);
+  ad_dig_update_saved(self);
+}
+
+void ad_dig_show_frame(AdDigitiserScreen *self, int frame)
+{
+  if (!self->model)
+    return;
+  frame = CLAMP(frame, 0, self->n_frames - 1);
+  if (frame != self->frame)
+    self->direction = frame > self->frame ? 1 : -1;
+  self->frame = frame;
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    if (ad_video_view_get_source(self->view[c]))
+      ad_video_view_set_frame(self->view[c], (long)frame + self->sync_offset[c]);
+  self->updating = TRUE;
+  gtk_adjustment_set_value(self->frame_adj, frame);
+  self->updating = FALSE;
+  /* Translators: the frame shown, counted from 1, of the trial's frames. */
+  g_autofree char *t = g_strdup_printf(_("Frame %d of %d"), frame + 1, self->n_frames);
+  gtk_label_set_text(self->frame_label, t);
+  ad_dig_refresh(self);
+}
+
+void ad_dig_set_marker(AdDigitiserScreen *self, int marker)
+{
+  if (!self->model || self->n_markers == 0)
+    return;
+  self->marker = ((marker % self->n_markers) + self->n_markers) % self->n_markers;
+  ad_dig_refresh(self);
+}
+
+static void ad_digitiser_screen_init(AdDigitiserScreen *self)
+{
+  ad_dig_build(self);
+}
+
+static void ad_digitiser_screen_dispose(GObject *o)
+{
+  AdDigitiserScreen *self = AD_DIGITISER_SCREEN(o);
+  ad_dig_cancel_tracking(self, TRUE);
+  ad_dig_close_trial(self);
+  if (self->play_source) {
+    g_source_remove(self->play_source);
+    self->play_source = 0;
+  }
+  if (self->toplevel && self->key_handler)
+    g_signal_handler_disconnect(self->toplevel, self->key_handler);
+  self->key_handler = 0;
+  self->toplevel = NULL;
+  /* The children go with the parent's dispose: a second dispose must not
+   * touch them. */
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    self->view[c] = NULL;
+  self->marker_list = NULL;
+  self->play = NULL;
+  G_OBJECT_CLASS(ad_digitiser_screen_parent_class)->dispose(o);
+}
+
+static void ad_digitiser_screen_finalize(GObject *o)
+{
+  AdDigitiserScreen *self = AD_DIGITISER_SCREEN(o);
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    g_array_unref(self->point_marker[c]);
+  g_strfreev(self->labels);
+  G_OBJECT_CLASS(ad_digitiser_screen_parent_class)->finalize(o);
+}
+
+/* The digitiser's keys reach it before the focused widget's: connected
+ * to the window while the screen is in one. */
+static void on_hierarchy(GtkWidget *w, GtkWidget *previous, gpointer data)
+{
+  (void)previous;
+  (void)data;
+  AdDigitiserScreen *self = AD_DIGITISER_SCREEN(w);
+  GtkWidget *top = gtk_widget_get_toplevel(w);
+  if (!gtk_widget_is_toplevel(top))
+    top = NULL;
+  if (top == self->toplevel)
+    return;
+  if (self->toplevel && self->key_handler)
+    g_signal_handler_disconnect(self->toplevel, self->key_handler);
+  self->key_handler = 0;
+  self->toplevel = top;
+  if (top)
+    self->key_handler = g_signal_connect(top, "key-press-event", G_CALLBACK(ad_dig_on_key), self);
+}
+
+static void on_map(GtkWidget *w, gpointer data)
+{
+  (void)data;
+  AdDigitiserScreen *self = AD_DIGITISER_SCREEN(w);
+  if (self->db && !self->model && self->wanted_trial > 0) {
+    GError *error = NULL;
+    if (!ad_dig_open_trial(self, self->wanted_trial, &error)) {
+      ad_dig_message(self, GTK_MESSAGE_ERROR, error->message);
+      g_error_free(error);
+    }
+  }
+}
+
+static void ad_digitiser_screen_class_init(AdDigitiserScreenClass *klass)
+{
+  G_OBJECT_CLASS(klass)->dispose = ad_digitiser_screen_dispose;
+  G_OBJECT_CLASS(klass)->finalize = ad_digitiser_screen_finalize;
+}
+
+GtkWidget *ad_digitiser_screen_new(AdTrialKind kind)
+{
+  AdDigitiserScreen *self = g_object_new(AD_TYPE_DIGITISER_SCREEN, NULL);
+  self->kind = kind;
+  g_signal_connect(self, "hierarchy-changed", G_CALLBACK(on_hierarchy), NULL);
+  g_signal_connect(self, "map", G_CALLBACK(on_map), NULL);
+  return GTK_WIDGET(self);
+}
+
+GtkWidget *ad_digitiser_screen_new_static(void)
+{
+  return ad_digitiser_screen_new(AD_TRIAL_STATIC);
+}
+
+GtkWidget *ad_digitiser_screen_new_dynamic(void)
+{
+  return ad_digitiser_screen_new(AD_TRIAL_DYNAMIC);
+}
+
+/* ------------------------------------------------------------ step screen */
+
+static gboolean screen_load(AdStepScreen *s, AdDb *db, gint64 session_id, GError **error)
+{
+  AdDigitiserScreen *self = AD_DIGITISER_SCREEN(s);
+  ad_dig_cancel_tracking(self, TRUE);
+  ad_dig_close_trial(self);
+  self->db = db;
+  self->session_id = session_id;
+  if (!ad_dig_fill_trials(self, error))
+    return FALSE;
+  if (gtk_widget_get_mapped(GTK_WIDGET(self)))
+    on_map(GTK_WIDGET(self), NULL);
+  return TRUE;
+}
+
+static void screen_unload(AdStepScreen *s)
+{
+  AdDigitiserScreen *self = AD_DIGITISER_SCREEN(s);
+  ad_dig_cancel_tracking(self, TRUE);
+  ad_dig_close_trial(self);
+  self->db = NULL;
+  self->wanted_trial = 0;
+}
+
+static void step_screen_iface_init(AdStepScreenInterface *iface)
+{
+  iface->load = screen_load;
+  iface->unload = screen_unload;
+}
+
+gboolean ad_digitiser_screen_open_trial(AdDigitiserScreen *self, gint64 trial_id, GError **error)
+{
+  g_return_val_if_fail(AD_IS_DIGITISER_SCREEN(self) && self->db, FALSE);
+  ad_dig_cancel_tracking(self, TRUE);
+  return ad_dig_open_trial(self, trial_id, error);
+}
+
+void ad_digitiser_screen_set_frame(AdDigitiserScreen *self, int frame)
+{
+  ad_dig_show_frame(self, frame);
+}
+
+int ad_digitiser_screen_get_frame(AdDigitiserScreen *self)
+{
+  return self->model ? self->frame : -1;
+}
+
+int ad_digitiser_screen_get_marker(AdDigitiserScreen *self)
+{
+  return self->marker;
+}
+
+void ad_digitiser_screen_add_to_header(AdDigitiserScreen *self, GtkWidget *widget)
+{
+  g_return_if_fail(AD_IS_DIGITISER_SCREEN(self) && GTK_IS_WIDGET(widget));
+  gtk_box_pack_start(GTK_BOX(self->header), widget, FALSE, FALSE, 0);
+  gtk_box_reorder_child(GTK_BOX(self->header), widget, 0);
+  gtk_widget_set_margin_end(widget, 12);
+  gtk_widget_show_all(widget);
+}
+
+GtkWidget *ad_digitiser_screen_get_view(AdDigitiserScreen *self, int camera)
+{
+  g_return_val_if_fail(camera >= 0 && camera < AD_DIG_N_CAMS, NULL);
+  return GTK_WIDGET(self->view[camera]);
+}
