@@ -129,10 +129,12 @@ if os.path.exists(lib):
 
 words = {
     "en": {"title": "Arm function report", "verdicts": ["out of reach", "can be used",
-                                                         "too heavy", "within reach"],
+                                                         "too heavy", "within reach",
+                                                         "not reached"],
            "page": "Page {k} of {n}", "comma": False},
     "it": {"title": "Relazione sulla funzione del braccio",
-           "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata"],
+           "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata",
+                        "non raggiunto"],
            "page": "Pagina {k} di {n}", "comma": True},
 }
 
@@ -166,8 +168,10 @@ for lang in ("en", "it"):
         want = printed(name, unit, value, w["comma"])
         check(f"{lang}: peak {name} printed as '{want}'", want in text)
     if n_controls:
-        layout = text_of(pdf, layout=True)
-        found = sum(layout.count(v) for v in w["verdicts"])
+        # A verdict of two words may wrap inside its narrow cell: the text in
+        # reading order with every run of white space made one space.
+        flat = " ".join(text.split())
+        found = sum(flat.count(v) for v in w["verdicts"])
         # The table's verdict column and the sentence of each control.
         check(f"{lang}: a verdict per control ({n_controls})", found >= n_controls,
               f"{found} verdicts")

@@ -18,7 +18,7 @@
 static const char *control_verdict(const AdReportControl *c)
 {
   if (!c->reachable && c->in_arm_range && isfinite(c->margin_mm))
-    return C_("report", "not reached in the trials");
+    return C_("report", "not reached");
   if (!c->reachable)
     return C_("report", "out of reach");
   if (c->failed || c->limiting < 0)
