@@ -39,8 +39,9 @@ os.environ["GTK_MODULES"] = "gail:atk-bridge"
 # after the previous test (importing dogtail then aborts the process): try
 # it in a child process until it connects.
 for attempt in range(40):
-    # A stale address left on the root window by a bus that went away.
-    if attempt and shutil.which("xprop"):
+    # A stale address left on the root window by a bus that went away:
+    # without it, clients ask the session bus for the live one.
+    if shutil.which("xprop"):
         subprocess.run(["xprop", "-root", "-remove", "AT_SPI_BUS"], capture_output=True)
     if subprocess.run([sys.executable, "-c", "import pyatspi; pyatspi.Registry.getDesktop(0)"],
                       capture_output=True, env=os.environ, timeout=30).returncode == 0:
@@ -86,6 +87,8 @@ with open(os.path.join(os.environ["XDG_CONFIG_HOME"], "user-dirs.dirs"), "w") as
 env = dict(os.environ)
 if italian:
     env["LANGUAGE"] = "it"
+if shutil.which("xprop"):  # as above: the application finds the live bus
+    subprocess.run(["xprop", "-root", "-remove", "AT_SPI_BUS"], capture_output=True)
 proc = subprocess.Popen(([os.environ["E2E_WRAP"]] if os.environ.get("E2E_WRAP") else []) + [app_path, "--db", db], env=env)
 
 
