@@ -673,12 +673,30 @@ void ad_calibration_card_set_result(AdCalibrationCard *self, double rms_px, doub
 {
   g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
   if (!isfinite(rms_px) || worst < 0 || (gsize)worst >= self->n) {
-    gsize m = ad_calibration_card_get_n_used(self);
-    gtk_label_set_text(self->summary_label,
-                       m >= 6 ? _("These points do not determine the camera yet: click points "
-                                  "off the floor plane too.")
-                              : _("The residuals appear from 6 points on."));
-    return;
+    /* No joint solution (the other camera lacks points): this camera's
+     * own DLT of the points so far, if there is one. */
+    double s2 = 0.0;
+    gsize m = 0;
+    max_px = 0.0;
+    worst = -1;
+    for (gsize i = 0; i < self->n; i++)
+      if (isfinite(self->residual[i])) {
+        s2 += self->residual[i] * self->residual[i];
+        m++;
+        if (self->residual[i] >= max_px) {
+          max_px = self->residual[i];
+          worst = (int)i;
+        }
+      }
+    if (m == 0) {
+      gtk_label_set_text(self->summary_label,
+                         ad_calibration_card_get_n_used(self) >= 6
+                             ? _("These points do not determine the camera yet: click points "
+                                 "off the floor plane too.")
+                             : _("The residuals appear from 6 points on."));
+      return;
+    }
+    rms_px = sqrt(s2 / (double)m);
   }
   /* Translators: RMS and largest reprojection residual in pixels, the id of that point */
   g_autofree char *s = g_strdup_printf(_("Residual RMS %.2f px, largest %.2f px (point %s)"),
