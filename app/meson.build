@@ -26,6 +26,7 @@ cli_deps += [media_dep]
 cli_sources += files('cli/cmd-video.c')
 cli_deps += [vlab_video_dep]
 cli_sources += files('cli/cmd-synth-video.c')
+cli_sources += files('cli/cmd-track.c', 'cli/cmd-sync.c')
 
 armdyn_cli = executable('armdyn-cli', cli_sources,
   include_directories: config_inc,

@@ -138,8 +138,11 @@ typedef struct {
   double max_size_change;      /* ratio of a blob's radius to the marker's running radius
                                   outside [1/x, x] is UNCERTAIN (default 1.2), as is a blob
                                   touched by another (its centroid pulled) */
-  int max_lost_frames;         /* frames coasted on the prediction before the marker stops
-                                  (default 8) */
+  int max_lost_frames;         /* frames without a confident match (coasting on the
+                                  prediction) before the marker stops (default 8) */
+  int max_blind_frames;        /* of those, frames with no blob at all (hidden) before it
+                                  stops (default 3); with the other camera's prediction
+                                  (stereo) neither limit applies */
   int reacquire_frames;        /* frames UNCERTAIN after a re-acquisition, i.e. a match
                                   after frames without one (default 2) */
   double epipolar_tolerance_px;/* px, largest distance of a match from the other camera's
@@ -203,7 +206,7 @@ int ad_tracker_active(const AdTracker *t, size_t marker);
  * frames in the order it wants; the motion model is time-symmetric).
  * frame_index is only for messages. other_uv: NULL, or n_markers × 2 px of
  * the other camera in the same frame (NaN where it has none), used when
- * stereo is set. out: n_markers points. Takes a few microseconds per marker
+ * stereo is set. out: n_markers points. Takes ≈ 30 µs per marker at VGA
  * (bounded windows, no allocation): a GUI worker steps frame by frame and
  * checks its cancel flag between steps.
  * AD_ERR_BAD_INPUT when the image is empty or its size changed since the

@@ -18,7 +18,8 @@ static void write_bytes(const char *path, const unsigned char *data, size_t n)
   FILE *f = fopen(path, "wb");
   if (!f)
     return;
-  fwrite(data, 1, n, f);
+  if (n > 0)
+    fwrite(data, 1, n, f);
   fclose(f);
 }
 
@@ -220,6 +221,10 @@ static void test_bad_calls(void)
   AdVideoWriterOptions b = o;
   b.max_b_frames = 2;
   AD_CHECK(ad_video_writer_open(mt_path(p, sizeof p, "b.avi"), W, H, &b, &w, &err) ==
+           AD_ERR_BAD_INPUT);
+  b = o;
+  b.start_frames = 3;
+  AD_CHECK(ad_video_writer_open(mt_path(p, sizeof p, "s.avi"), W, H, &b, &w, &err) ==
            AD_ERR_BAD_INPUT);
   b = o;
   b.rate_hz = 0.0;

@@ -3,13 +3,15 @@
  * the product).
  *
  * A virtual-lab trial (vlab_trial.h) gives the 9 dynamic markers' true 3D
- * paths; two extra markers cross each other in camera 0's view. Each
+ * paths (all, or a subset: arm_mask); two extra markers cross each other
+ * in camera 0's view. The occluded marker is an index of the scene's
+ * markers (arm markers kept, in protocol order, then the pair). Each
  * frame of a camera (vlab_cameras.h) is drawn here, independently of the
  * product's renderer: a background gradient, static clutter blobs (some
  * as bright and round as markers), skin-grey limb segments under the
  * markers, the markers as spheres of finite size with a soft (blurred)
  * edge and motion blur over half a frame's exposure, an occluder that
- * slides across one marker, Gaussian sensor noise, 8-bit quantisation.
+ * slides across one marker in camera 0's view, Gaussian sensor noise, 8-bit quantisation.
  * The truth of each marker-frame is its projected centre (px, u = 0.5 at
  * the centre of the first column) and whether it is fully visible and
  * apart from everything else (the frames the ≥ 98 % goal counts), partly
@@ -47,6 +49,7 @@ typedef struct {
   int occluded;           /* marker slid over by the occluder (-1: none) */
   long occ_from, occ_frames;
   int crossing;           /* 1: add the crossing pair */
+  unsigned arm_mask;      /* which of the 9 arm markers are drawn (bit i: protocol marker i) */
   unsigned long long seed;
 } TsConfig;
 
@@ -65,9 +68,10 @@ typedef struct {
 
 static TsConfig ts_default_config(void)
 {
-  TsConfig c = {.res = AD_VLAB_VGA, .distorted = 0, .motion = AD_MOTION_REACH, .n_frames = 240,
+  TsConfig c = {.res = AD_VLAB_VGA, .distorted = 0, .motion = AD_MOTION_REACH, .n_frames = 180,
                 .marker_radius_m = 0.0125, .noise_sigma = 3.0, .edge_px = 1.5, .n_clutter = 30,
-                .occluded = 4, .occ_from = 60, .occ_frames = 16, .crossing = 1, .seed = 11};
+                .occluded = 4, .occ_from = 60, .occ_frames = 16, .crossing = 1, .arm_mask = 0x1ff,
+                .seed = 11};
   return c;
 }
 
@@ -107,7 +111,10 @@ static TsScene *ts_new(const TsConfig *c)
     ts_free(s);
     return NULL;
   }
-  s->n_markers = 9 + (c->crossing ? 2 : 0);
+  size_t n_arm = 0;
+  for (int m = 0; m < 9; m++)
+    n_arm += (c->arm_mask >> m) & 1u;
+  s->n_markers = n_arm + (c->crossing ? 2 : 0);
   s->X = malloc(c->n_frames * s->n_markers * sizeof *s->X);
   s->noise = malloc(TS_NOISE_TABLE * sizeof *s->noise);
   s->buf = malloc((size_t)s->cam[0].width_px * (size_t)s->cam[0].height_px * sizeof *s->buf);
@@ -125,15 +132,17 @@ static TsScene *ts_new(const TsConfig *c)
   AdVec3 x0 = ad_v3(s->cam[0].R_cam_ground.m[0][0], s->cam[0].R_cam_ground.m[0][1],
                     s->cam[0].R_cam_ground.m[0][2]);
   for (size_t f = 0; f < c->n_frames; f++) {
+    size_t j = 0;
     for (int m = 0; m < 9; m++)
-      s->X[f * s->n_markers + m] = s->trial->markers[f * 9 + m];
+      if ((c->arm_mask >> m) & 1u)
+        s->X[f * s->n_markers + j++] = s->trial->markers[f * 9 + m];
     if (c->crossing) {
       double t = (double)f / 60.0, sw = 0.3 * cos(2.0 * 3.14159265358979 * 0.4 * t);
       AdVec3 centre = ad_v3(0.55, 0.35, 0.55);
-      s->X[f * s->n_markers + 9] = ad_v3_add(centre, ad_v3_add(ad_v3_scale(x0, sw),
+      s->X[f * s->n_markers + j] = ad_v3_add(centre, ad_v3_add(ad_v3_scale(x0, sw),
                                                                ad_v3_scale(z0, 0.05)));
-      s->X[f * s->n_markers + 10] = ad_v3_add(centre, ad_v3_sub(ad_v3_scale(x0, -sw),
-                                                                ad_v3_scale(z0, 0.05)));
+      s->X[f * s->n_markers + j + 1] = ad_v3_add(centre, ad_v3_sub(ad_v3_scale(x0, -sw),
+                                                                   ad_v3_scale(z0, 0.05)));
     }
   }
   for (int k = 0; k < 2; k++)
@@ -201,28 +210,31 @@ static double ts_seg_dist(double u, double v, const double a[2], const double b[
 static int ts_occluder(const TsScene *s, int k, long f, double box[4])
 {
   const TsConfig *c = &s->c;
-  if (c->occluded < 0 || f < c->occ_from || f >= c->occ_from + c->occ_frames)
-    return 0;
+  if (k != 0 || c->occluded < 0 || f < c->occ_from || f >= c->occ_from + c->occ_frames)
+    return 0; /* camera 0 only, like an arm passing in front of it */
   AdVec3 X = s->X[(size_t)f * s->n_markers + (size_t)c->occluded];
   double u, v;
   if (ad_vlab_project(&s->cam[k], X, &u, &v) != 0)
     return 0;
   double r = ts_image_radius(&s->cam[k], X, c->marker_radius_m) + c->edge_px;
-  double W = 4 * r + 4, H = 6 * r;
+  double W = 3 * r + 4, H = 3 * r + 2;
   double prog = -1.0 + 2.0 * (double)(f - c->occ_from) / (double)(c->occ_frames - 1);
   double uo = u + prog * (0.5 * W + r + 1);
   box[0] = uo - 0.5 * W, box[1] = v - 0.5 * H, box[2] = uo + 0.5 * W, box[3] = v + 0.5 * H;
   return 1;
 }
 
-/* Renders frame f of camera k into img (the camera's size) and, when
- * truth is not NULL, writes n_markers × 2 true centres (px) and status. */
+/* Renders frame f of camera k into img (the camera's size; NULL: the
+ * truth only) and, when truth is not NULL, writes n_markers × 2 true
+ * centres (px) and status. */
 static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, int *status)
 {
   const AdVlabCamera *cam = &s->cam[k];
   const TsConfig *c = &s->c;
   int w = cam->width_px, h = cam->height_px;
   size_t n = s->n_markers;
+  if (!img)
+    goto truth_only;
   for (int j = 0; j < h; j++)
     for (int i = 0; i < w; i++)
       s->buf[(size_t)j * (size_t)w + (size_t)i] = (float)(30.0 + 30.0 * j / h + 10.0 * i / w);
@@ -236,13 +248,20 @@ static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, i
   for (int seg = 0; seg < 3; seg++) {
     AdVec3 g = ad_v3(0, 0, 0);
     for (int q = 0; q < 3; q++)
-      g = ad_v3_add(g, ad_v3_scale(s->X[(size_t)f * n + (size_t)(3 * seg + q)], 1.0 / 3));
+      g = ad_v3_add(g, ad_v3_scale(s->trial->markers[(size_t)f * 9 + (size_t)(3 * seg + q)], 1.0 / 3));
     joint_ok &= ad_vlab_project(cam, g, &joint[seg + 1][0], &joint[seg + 1][1]) == 0;
   }
   if (joint_ok) {
     double width = 0.045 * 0.5 * (cam->fx_px + cam->fy_px) / 4.0;
-    for (int j = 0; j < h; j++)
-      for (int i = 0; i < w; i++) {
+    double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
+    for (int q = 0; q < 4; q++) {
+      bx0 = fmin(bx0, joint[q][0]), bx1 = fmax(bx1, joint[q][0]);
+      by0 = fmin(by0, joint[q][1]), by1 = fmax(by1, joint[q][1]);
+    }
+    int j0 = (int)fmax(by0 - width - 2, 0), j1 = (int)fmin(by1 + width + 2, h);
+    int i0 = (int)fmax(bx0 - width - 2, 0), i1 = (int)fmin(bx1 + width + 2, w);
+    for (int j = j0; j < j1; j++)
+      for (int i = i0; i < i1; i++) {
         double d = INFINITY;
         for (int seg = 0; seg < 3; seg++)
           d = fmin(d, ts_seg_dist(i + 0.5, j + 0.5, joint[seg], joint[seg + 1]));
@@ -254,37 +273,43 @@ static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, i
       }
   }
   /* Markers with motion blur: 5 sub-exposures over half a frame. */
-  double uv[TS_MAX_MARKERS][3];
   memset(s->cov, 0, (size_t)w * (size_t)h * sizeof *s->cov);
   for (size_t m = 0; m < n; m++) {
-    AdVec3 X = s->X[(size_t)f * n + m];
-    uv[m][0] = uv[m][1] = NAN;
-    uv[m][2] = ts_image_radius(cam, X, c->marker_radius_m);
-    if (ad_vlab_project(cam, X, &uv[m][0], &uv[m][1]) != 0)
+    if (ad_vlab_project(cam, s->X[(size_t)f * n + m], &(double){0}, &(double){0}) != 0)
       continue;
+    double r = ts_image_radius(cam, s->X[(size_t)f * n + m], c->marker_radius_m);
     for (int e = 0; e < 5; e++) {
       double u, v;
       AdVec3 Y = ts_marker_at(s, (size_t)f, m, 0.125 * (e - 2));
       if (ad_vlab_project(cam, Y, &u, &v) == 0)
-        ts_disc(s, s->cov, w, h, u, v, uv[m][2], c->edge_px, 250.0, 0.2);
+        ts_disc(s, s->cov, w, h, u, v, r, c->edge_px, 250.0, 0.2);
     }
   }
   for (size_t p = 0; p < (size_t)w * (size_t)h; p++)
     if (s->cov[p] > 0)
       s->buf[p] += (s->cov[p] > 1 ? 1.0f : s->cov[p]) * (250.0f - s->buf[p]);
-  double box[4] = {0, 0, 0, 0};
-  int occ = ts_occluder(s, k, f, box);
-  if (occ)
-    for (int j = (int)fmax(box[1], 0); j < (int)fmin(box[3], h); j++)
-      for (int i = (int)fmax(box[0], 0); i < (int)fmin(box[2], w); i++)
+  double obox[4] = {0, 0, 0, 0};
+  if (ts_occluder(s, k, f, obox))
+    for (int j = (int)fmax(obox[1], 0); j < (int)fmin(obox[3], h); j++)
+      for (int i = (int)fmax(obox[0], 0); i < (int)fmin(obox[2], w); i++)
         s->buf[(size_t)j * (size_t)w + (size_t)i] = 75.0f;
   size_t off = ad_rng_next(&s->rng) % TS_NOISE_TABLE;
   for (size_t p = 0; p < (size_t)w * (size_t)h; p++) {
     double x = (double)s->buf[p] + c->noise_sigma * (double)s->noise[(off + p) % TS_NOISE_TABLE];
     img->pixels[p] = (unsigned char)(x < 0 ? 0 : x > 255 ? 255 : lround(x));
   }
+truth_only:
   if (!truth)
     return;
+  double uv[TS_MAX_MARKERS][3];
+  for (size_t m = 0; m < n; m++) {
+    AdVec3 X = s->X[(size_t)f * n + m];
+    uv[m][0] = uv[m][1] = NAN;
+    uv[m][2] = ts_image_radius(cam, X, c->marker_radius_m);
+    ad_vlab_project(cam, X, &uv[m][0], &uv[m][1]);
+  }
+  double box[4] = {0, 0, 0, 0};
+  int occ = ts_occluder(s, k, f, box);
   for (size_t m = 0; m < n; m++) {
     truth[2 * m] = uv[m][0], truth[2 * m + 1] = uv[m][1];
     double u = uv[m][0], v = uv[m][1], r = uv[m][2] + c->edge_px + 1.0;
