@@ -4,7 +4,9 @@
  * added from two clips written here with a clap 7 frames apart — SHA-256
  * equal to GLib's checksum of the file read here, the offset found from
  * the sound equal to those 7 frames, the frame range it allows, the
- * stored offsets, the session's cameras made with the clips' size. Writes trials.png (and trial-dialog.png). */
+ * stored offsets, the session's cameras made with the clips' size; and
+ * the demo's own static videos give, from their sound, the offset the
+ * demo filmed them with. Writes trials.png (and trial-dialog.png). */
 #include "config.h"
 
 #include "ad-step-screen.h"
@@ -213,6 +215,28 @@ static void test_trials(void)
       AD_CHECK(cam->width_px == 64 && cam->height_px == 48);
       AD_CHECK(cam->id == a->camera_id || cam->id == b->camera_id);
     }
+  }
+  /* The demo's own static videos: the offset from their sound is the one
+   * the demo filmed (the difference of the stored sync offsets). */
+  const AdTrial *st = NULL;
+  for (guint i = 0; trials && i < trials->len; i++)
+    if (((AdTrial *)trials->pdata[i])->kind == AD_TRIAL_STATIC)
+      st = trials->pdata[i];
+  AD_CHECK(st && st->videos && st->videos->len == 2);
+  if (st && st->videos && st->videos->len == 2) {
+    const AdTrialVideo *s1 = &g_array_index(st->videos, AdTrialVideo, 0);
+    const AdTrialVideo *s2 = &g_array_index(st->videos, AdTrialVideo, 1);
+    GtkWidget *d2 = ad_trials_screen_add_trial(screen);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(d2), 0, s1->video_path);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(d2), 1, s2->video_path);
+    spin_until(can_add, d2, 60);
+    ad_trial_dialog_sync_from_sound(AD_TRIAL_DIALOG(d2));
+    spin_until(can_add, d2, 60);
+    int dd, f2, l2;
+    ad_trial_dialog_get_values(AD_TRIAL_DIALOG(d2), &dd, &f2, &l2);
+    int demo_d = s1->sync_offset_frames - s2->sync_offset_frames;
+    AD_CHECK_MSG(dd == demo_d, "demo static videos: %d from the sound, filmed %d", dd, demo_d);
+    gtk_widget_destroy(d2);
   }
   gtk_widget_destroy(win);
   g_rename(moved, v1);
