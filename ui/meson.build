@@ -35,6 +35,8 @@ ui_sources = files(
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
   'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
+  'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
+  'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
 )
 
 # The generated resource bundle is one long string literal: pedantic C

@@ -1,0 +1,257 @@
+/* ad-video-view-frames.c — the video view's frames (ad-video-view.h): each
+ * frame read from the AdFrameSource in a GTask worker, converted and
+ * reduced to the view's scale there; the newest request wins; the frame
+ * after the one shown is read ahead and kept, so a step is only a draw. */
+#include "config.h"
+
+#include "ad-video-view-private.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+/* ---- frames ------------------------------------------------------------- */
+
+typedef struct {
+  AdFrameSource *source;
+  long index;
+  guint generation;
+  double scale;            /* the view's scale when asked: < 1 also makes a scaled copy */
+  gboolean ahead;          /* read ahead: kept, not shown */
+  cairo_surface_t *scaled; /* out: that copy, or NULL */
+} LoadJob;
+
+static void load_job_free(gpointer p)
+{
+  LoadJob *j = p;
+  ad_frame_source_unref(j->source);
+  if (j->scaled)
+    cairo_surface_destroy(j->scaled);
+  g_free(j);
+}
+
+/* The frame reduced to the view's scale, so that the first draw of a new
+ * frame copies the pixels on the screen without scaling 2 million of them
+ * on the main thread (DESIGN §6: a frame step ≤ 16 ms at 1080p). */
+static cairo_surface_t *scale_down(cairo_surface_t *full, double scale)
+{
+  int w = (int)ceil(cairo_image_surface_get_width(full) * scale);
+  int h = (int)ceil(cairo_image_surface_get_height(full) * scale);
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, MAX(w, 1), MAX(h, 1));
+  cairo_t *cr = cairo_create(s);
+  cairo_scale(cr, scale, scale);
+  cairo_set_source_surface(cr, full, 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_BILINEAR);
+  cairo_paint(cr);
+  cairo_destroy(cr);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    return NULL;
+  }
+  return s;
+}
+
+static void load_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
+{
+  LoadJob *j = data;
+  int w = ad_frame_source_get_width(j->source), h = ad_frame_source_get_height(j->source);
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    g_task_return_new_error(task, G_IO_ERROR, G_IO_ERROR_FAILED, "%s",
+                            _("out of memory for the frame"));
+    return;
+  }
+  cairo_surface_flush(s);
+  GError *error = NULL;
+  if (!ad_frame_source_read(j->source, j->index, cairo_image_surface_get_data(s),
+                            cairo_image_surface_get_stride(s), &error)) {
+    cairo_surface_destroy(s);
+    g_task_return_error(task, error);
+    return;
+  }
+  cairo_surface_mark_dirty(s);
+  if (j->scale < 1.0)
+    j->scaled = scale_down(s, j->scale);
+  g_task_return_pointer(task, s, (GDestroyNotify)cairo_surface_destroy);
+}
+
+static void start_load(AdVideoView *self);
+static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data);
+
+void ad_video_view_clear_ahead(AdVideoView *self)
+{
+  for (int k = 0; k < AHEAD_SLOTS; k++) {
+    self->ahead[k].index = -1;
+    g_clear_pointer(&self->ahead[k].full, cairo_surface_destroy);
+    g_clear_pointer(&self->ahead[k].scaled, cairo_surface_destroy);
+  }
+}
+
+/* Shows `full` (and its copy at `scale`) as frame `index`; takes both. */
+static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
+                       cairo_surface_t *scaled, double scale)
+{
+  if (self->frame)
+    cairo_surface_destroy(self->frame);
+  self->frame = full;
+  g_clear_pointer(&self->scaled, cairo_surface_destroy);
+  self->scaled = scaled;
+  self->scaled_scale = scale;
+  self->shown = index;
+  g_clear_pointer(&self->error, g_free);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+  g_signal_emit(self, ad_video_view_signals[SIG_FRAME_SHOWN], 0, (gint64)index);
+}
+
+
+static void run_load(AdVideoView *self, long index, gboolean ahead)
+{
+  LoadJob *j = g_new0(LoadJob, 1);
+  j->source = ad_frame_source_ref(self->source);
+  j->index = index;
+  j->generation = self->generation;
+  j->scale = self->scale;
+  j->ahead = ahead;
+  GTask *task = g_task_new(self, NULL, on_loaded, NULL);
+  g_task_set_task_data(task, j, load_job_free);
+  self->loading = TRUE;
+  g_task_run_in_thread(task, load_thread);
+  g_object_unref(task);
+}
+
+/* After a frame is shown: read the next one ahead if it is not kept. */
+static void read_ahead(AdVideoView *self)
+{
+  long next = self->shown + 1;
+  if (self->loading || !self->source || self->shown < 0 ||
+      next >= ad_frame_source_get_n_frames(self->source))
+    return;
+  for (int k = 0; k < AHEAD_SLOTS; k++)
+    if (self->ahead[k].index == next)
+      return;
+  run_load(self, next, TRUE);
+}
+
+static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
+{
+  AdVideoView *self = AD_VIDEO_VIEW(object);
+  LoadJob *j = g_task_get_task_data(G_TASK(result));
+  GError *error = NULL;
+  cairo_surface_t *s = g_task_propagate_pointer(G_TASK(result), &error);
+  if (j->generation != self->generation) {
+    /* A frame of the previous source: the current one's load runs on. */
+    if (s)
+      cairo_surface_destroy(s);
+    g_clear_error(&error);
+    return;
+  }
+  self->loading = FALSE;
+  if (j->ahead) {
+    if (s) {
+      guint k = self->ahead_next++ % AHEAD_SLOTS;
+      g_clear_pointer(&self->ahead[k].full, cairo_surface_destroy);
+      g_clear_pointer(&self->ahead[k].scaled, cairo_surface_destroy);
+      self->ahead[k].index = j->index;
+      self->ahead[k].full = s;
+      self->ahead[k].scaled = g_steal_pointer(&j->scaled);
+      self->ahead[k].scale = j->scale;
+    }
+    g_clear_error(&error);
+    if (self->wanted != self->shown)
+      start_load(self);
+    else
+      read_ahead(self);
+    return;
+  }
+  if (s) {
+    show_frame(self, j->index, s, g_steal_pointer(&j->scaled), j->scale);
+  } else {
+    g_free(self->error);
+    self->error = g_strdup(error->message);
+    self->shown = -1;
+    g_clear_error(&error);
+    gtk_widget_queue_draw(GTK_WIDGET(self));
+  }
+  if (self->source && self->wanted != self->shown && self->wanted != j->index)
+    start_load(self);
+  else
+    read_ahead(self);
+}
+
+static void start_load(AdVideoView *self)
+{
+  if (self->loading || !self->source || self->wanted < 0)
+    return;
+  for (int k = 0; k < AHEAD_SLOTS; k++)
+    if (self->ahead[k].index == self->wanted && self->ahead[k].full) {
+      /* Read ahead: shown at once. */
+      gboolean same = self->ahead[k].scaled && self->ahead[k].scale == self->scale;
+      show_frame(self, self->wanted, cairo_surface_reference(self->ahead[k].full),
+                 same ? cairo_surface_reference(self->ahead[k].scaled) : NULL,
+                 same ? self->ahead[k].scale : 0.0);
+      read_ahead(self);
+      return;
+    }
+  run_load(self, self->wanted, FALSE);
+}
+
+void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)
+{
+  g_return_if_fail(AD_IS_VIDEO_VIEW(self));
+  if (source)
+    ad_frame_source_ref(source);
+  ad_frame_source_unref(self->source);
+  self->source = source;
+  self->generation++;
+  self->loading = FALSE; /* a running load belongs to the old generation */
+  ad_video_view_clear_ahead(self);
+  g_clear_pointer(&self->frame, cairo_surface_destroy);
+  g_clear_pointer(&self->scaled, cairo_surface_destroy);
+  g_clear_pointer(&self->error, g_free);
+  self->shown = -1;
+  self->wanted = source ? 0 : -1;
+  ad_video_view_fit(self);
+  start_load(self);
+}
+
+AdFrameSource *ad_video_view_get_source(AdVideoView *self)
+{
+  g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), NULL);
+  return self->source;
+}
+
+void ad_video_view_set_frame(AdVideoView *self, long index)
+{
+  g_return_if_fail(AD_IS_VIDEO_VIEW(self));
+  if (!self->source)
+    return;
+  self->wanted = CLAMP(index, 0, ad_frame_source_get_n_frames(self->source) - 1);
+  if (self->wanted != self->shown)
+    start_load(self);
+}
+
+long ad_video_view_get_frame(AdVideoView *self)
+{
+  g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), -1);
+  return self->wanted;
+}
+
+long ad_video_view_get_shown_frame(AdVideoView *self)
+{
+  g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), -1);
+  return self->shown;
+}
+
+cairo_surface_t *ad_video_view_get_frame_surface(AdVideoView *self)
+{
+  g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), NULL);
+  return self->frame;
+}
+
+void ad_video_view_set_loupe(AdVideoView *self, gboolean on)
+{
+  g_return_if_fail(AD_IS_VIDEO_VIEW(self));
+  self->loupe_on = on;
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+

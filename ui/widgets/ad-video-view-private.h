@@ -1,0 +1,78 @@
+/* ad-video-view-private.h — the video view's state, shared by its three
+ * files: ad-video-view.c (coordinates, overlays, input, the type),
+ * ad-video-view-frames.c (reading frames in a worker, read-ahead) and
+ * ad-video-view-draw.c (painting the frame, the overlays and the loupe).
+ * Not for other code: use ad-video-view.h. */
+#ifndef AD_VIDEO_VIEW_PRIVATE_H
+#define AD_VIDEO_VIEW_PRIVATE_H
+
+#include "ad-video-view.h"
+
+G_BEGIN_DECLS
+
+#define ZOOM_STEP 1.25      /* one wheel notch */
+#define MAX_SCALE 40.0      /* screen px per image px */
+#define CLICK_SLOP_PX 4.0   /* a press that moves more is a pan, not a click */
+#define POINT_RADIUS_PX 5.0 /* overlay symbols, screen px (any zoom) */
+#define LOUPE_RADIUS_PX 72.0
+#define LOUPE_OFFSET_PX 96.0
+#define AHEAD_SLOTS 4       /* converted frames kept for stepping */
+
+typedef struct {
+  double u, v; /* image px */
+  AdMarkState state;
+  char *label;
+  gboolean highlight;
+} ViewPoint;
+
+typedef struct {
+  double *uv; /* n × 2 image px */
+  gsize n;
+  AdLineStyle style;
+} ViewLine;
+
+typedef enum { DRAG_NONE, DRAG_PAN, DRAG_POINT, DRAG_CLICK } DragMode;
+
+struct _AdVideoView {
+  GtkDrawingArea parent_instance;
+  AdFrameSource *source;
+  cairo_surface_t *frame; /* the picture shown, RGB24 full resolution */
+  cairo_surface_t *scaled;/* the same at scaled_scale (< 1), made by the worker, or NULL */
+  double scaled_scale;
+  /* The frames read ahead (the next one after each frame shown), so that
+   * stepping forward only draws: index -1 for an empty slot. */
+  struct {
+    long index;
+    cairo_surface_t *full, *scaled;
+    double scale;
+  } ahead[AHEAD_SLOTS];
+  guint ahead_next;       /* slot the next read-ahead fills */
+  long shown, wanted;     /* frame indices; -1 none */
+  gboolean loading;
+  guint generation;       /* bumped when the source changes: late frames are dropped */
+  char *error;            /* why the last frame did not come, or NULL */
+  double scale, ox, oy;   /* widget = image · scale + o */
+  gboolean fitted;        /* follow the widget's size */
+  gboolean loupe_on, pointer_in, space_down;
+  double px, py;          /* pointer, widget px */
+  DragMode drag;
+  guint press_button;
+  GdkModifierType press_state;
+  double press_x, press_y, pan_ox, pan_oy;
+  GArray *points; /* ViewPoint */
+  GArray *lines;  /* ViewLine */
+};
+
+enum { SIG_CLICKED, SIG_PRESSED, SIG_DRAGGED, SIG_RELEASED, SIG_FRAME_SHOWN, N_SIGNALS };
+extern guint ad_video_view_signals[N_SIGNALS];
+
+/* ad-video-view-frames.c: drops the frames read ahead. */
+void ad_video_view_clear_ahead(AdVideoView *self);
+/* ad-video-view-draw.c: the draw handler. */
+gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr);
+/* ad-video-view.c: screen px per image px that shows the whole frame. */
+double ad_video_view_fit_scale(AdVideoView *self);
+
+G_END_DECLS
+
+#endif
