@@ -13,6 +13,8 @@ ui_resources = gnome.compile_resources('ad-resources',
 
 ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
+  'calibration/ad-calibration-card-build.c', # … its data in and out, widgets, type
+  'calibration/ad-calibration-card-video.c', # … its cube video
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
   'shell/ad-analyse-job.c',   # the Analyse action's worker

@@ -1,71 +1,18 @@
 /* ad-calibration-card.c — one camera's card of the calibration assistant
- * (see the header). The live DLT of the points placed so far (dlt.h) gives
+ * (see the header): the clicks, the live DLT, the overlays and the input.
+ * The live DLT of the points placed so far (dlt.h) gives
  * each point's residual and the predicted position of the points still to
  * click; a click snaps to the marker blob under it (track.h). */
 #include "config.h"
 
-#include "ad-calibration-card.h"
-
-#include "ad-cube-sketch.h"
-#include "ad-video-view.h"
+#include "ad-calibration-card-private.h"
 
 #include "armdyn/dlt.h"
 #include "armdyn/track.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
-
-#define PICK_RADIUS_PX 8.0 /* screen px: a press this near a placed point takes it */
-#define SNAP_MIN_QUALITY 0.8 /* a clean round marker (track.h) */
-#define SNAP_MAX_PX 3.0      /* image px: farther blobs are another feature */
-
-typedef struct {
-  int point;
-  double u, v;
-  gboolean excluded;
-} UndoStep;
-
-struct _AdCalibrationCard {
-  GtkBox parent_instance;
-  int camera_index;
-  /* the cube */
-  gsize n;
-  char **ids;
-  double *xyz;   /* n × 3 m */
-  int *order;    /* n: the clicking order (corners first) */
-  /* the clicks */
-  double *uv;    /* n × 2 px, NaN: not clicked */
-  gboolean *excluded;
-  double *residual; /* n px, live (NaN: none) */
-  double *predicted;/* n × 2 px, NaN: none */
-  int selected;  /* point chosen to re-click or drag, -1 */
-  int dragging;  /* point being dragged, -1 */
-  GArray *undo;  /* UndoStep */
-  GArray *overlay_point; /* overlay index → point */
-  /* the video */
-  char *video;
-  char *folder; /* where to look for a video first, or NULL */
-  int width, height;
-  AdImage8 *grey; /* of grey_frame, for snapping */
-  long grey_frame;
-  GCancellable *opening;
-  /* widgets */
-  GtkLabel *file_label, *progress_label, *next_label, *summary_label;
-  AdVideoView *view;
-  GtkAdjustment *frame_adj;
-  GtkWidget *frame_row, *undo_button, *exclude_button, *remove_button;
-  AdCubeSketch *sketch;
-  GtkListStore *store;
-  GtkTreeView *table;
-  gulong table_changed_id;
-};
-
-G_DEFINE_FINAL_TYPE(AdCalibrationCard, ad_calibration_card, GTK_TYPE_BOX)
-
-enum { SIG_CHANGED, N_SIGNALS };
-static guint signals[N_SIGNALS];
-
-enum { COL_POINT, COL_ID, COL_U, COL_V, COL_RESIDUAL, COL_STATE, N_COLS };
+#include <string.h>
 
 static gboolean placed(AdCalibrationCard *self, int i)
 {
@@ -134,7 +81,7 @@ static void solve_live(AdCalibrationCard *self)
   g_free(idx);
 }
 
-static void refresh(AdCalibrationCard *self)
+void ad_calibration_card_refresh(AdCalibrationCard *self)
 {
   solve_live(self);
   int cur = current_point(self);
@@ -227,8 +174,8 @@ static void push_undo(AdCalibrationCard *self, int i)
 
 static void changed(AdCalibrationCard *self)
 {
-  refresh(self);
-  g_signal_emit(self, signals[SIG_CHANGED], 0);
+  ad_calibration_card_refresh(self);
+  g_signal_emit(self, ad_calibration_card_signals[SIG_CHANGED], 0);
 }
 
 /* (u, v) moved onto the centre of the marker blob under it, if any. */
@@ -282,7 +229,7 @@ static void place(AdCalibrationCard *self, int i, double u, double v)
   changed(self);
 }
 
-static void on_clicked(AdVideoView *view, double u, double v, guint button, GdkModifierType mods,
+void ad_calibration_card_on_clicked(AdVideoView *view, double u, double v, guint button, GdkModifierType mods,
                        AdCalibrationCard *self)
 {
   int cur = current_point(self);
@@ -291,7 +238,7 @@ static void on_clicked(AdVideoView *view, double u, double v, guint button, GdkM
   place(self, cur, u, v);
 }
 
-static gboolean on_pressed(AdVideoView *view, double u, double v, guint button,
+gboolean ad_calibration_card_on_pressed(AdVideoView *view, double u, double v, guint button,
                            GdkModifierType mods, AdCalibrationCard *self)
 {
   int k = ad_video_view_find_point(view, u, v, PICK_RADIUS_PX);
@@ -310,20 +257,20 @@ static gboolean on_pressed(AdVideoView *view, double u, double v, guint button,
   push_undo(self, i);
   self->selected = i;
   self->dragging = i;
-  refresh(self);
+  ad_calibration_card_refresh(self);
   return TRUE;
 }
 
-static void on_dragged(AdVideoView *view, double u, double v, AdCalibrationCard *self)
+void ad_calibration_card_on_dragged(AdVideoView *view, double u, double v, AdCalibrationCard *self)
 {
   if (self->dragging < 0)
     return;
   self->uv[2 * self->dragging] = u;
   self->uv[2 * self->dragging + 1] = v;
-  refresh(self);
+  ad_calibration_card_refresh(self);
 }
 
-static void on_released(AdVideoView *view, double u, double v, AdCalibrationCard *self)
+void ad_calibration_card_on_released(AdVideoView *view, double u, double v, AdCalibrationCard *self)
 {
   int i = self->dragging;
   if (i < 0)
@@ -333,7 +280,7 @@ static void on_released(AdVideoView *view, double u, double v, AdCalibrationCard
   if (last->u == self->uv[2 * i] && last->v == self->uv[2 * i + 1]) {
     /* Pressed without moving: the point is selected, nothing changed. */
     g_array_set_size(self->undo, self->undo->len - 1);
-    refresh(self);
+    ad_calibration_card_refresh(self);
     return;
   }
   snap(self, &u, &v);
@@ -355,12 +302,12 @@ static void undo(AdCalibrationCard *self)
   changed(self);
 }
 
-static void on_undo(AdCalibrationCard *self)
+void ad_calibration_card_on_undo(AdCalibrationCard *self)
 {
   undo(self);
 }
 
-static void on_exclude(AdCalibrationCard *self)
+void ad_calibration_card_on_exclude(AdCalibrationCard *self)
 {
   int i = self->selected;
   if (i < 0)
@@ -371,7 +318,7 @@ static void on_exclude(AdCalibrationCard *self)
   changed(self);
 }
 
-static void on_remove(AdCalibrationCard *self)
+void ad_calibration_card_on_remove(AdCalibrationCard *self)
 {
   int i = self->selected;
   if (i < 0 || !placed(self, i))
@@ -383,7 +330,7 @@ static void on_remove(AdCalibrationCard *self)
   changed(self);
 }
 
-static gboolean on_key(GtkWidget *w, GdkEventKey *e, AdCalibrationCard *self)
+gboolean ad_calibration_card_on_key(GtkWidget *w, GdkEventKey *e, AdCalibrationCard *self)
 {
   GdkModifierType mods = e->state & gtk_accelerator_get_default_mod_mask();
   if (mods == GDK_CONTROL_MASK && (e->keyval == GDK_KEY_z || e->keyval == GDK_KEY_Z)) {
@@ -399,18 +346,18 @@ static gboolean on_key(GtkWidget *w, GdkEventKey *e, AdCalibrationCard *self)
     return TRUE;
   }
   if (e->keyval == GDK_KEY_Delete || e->keyval == GDK_KEY_BackSpace) {
-    on_remove(self);
+    ad_calibration_card_on_remove(self);
     return TRUE;
   }
   if (e->keyval == GDK_KEY_Escape && self->selected >= 0) {
     self->selected = -1;
-    refresh(self);
+    ad_calibration_card_refresh(self);
     return TRUE;
   }
   return FALSE;
 }
 
-static void on_table_selection(GtkTreeSelection *sel, AdCalibrationCard *self)
+void ad_calibration_card_on_table_selection(GtkTreeSelection *sel, AdCalibrationCard *self)
 {
   GtkTreeModel *model;
   GtkTreeIter it;
@@ -422,484 +369,6 @@ static void on_table_selection(GtkTreeSelection *sel, AdCalibrationCard *self)
   int i;
   gtk_tree_model_get(model, &it, COL_POINT, &i, -1);
   self->selected = i;
-  refresh(self);
+  ad_calibration_card_refresh(self);
 }
 
-/* ---- the video ---------------------------------------------------------- */
-
-static gboolean is_still(const char *path)
-{
-  static const char *const ext[] = {".png", ".jpg", ".jpeg", ".pgm", ".ppm", ".bmp", ".tif",
-                                    ".tiff"};
-  g_autofree char *lower = g_ascii_strdown(path, -1);
-  for (gsize k = 0; k < G_N_ELEMENTS(ext); k++)
-    if (g_str_has_suffix(lower, ext[k]))
-      return TRUE;
-  return FALSE;
-}
-
-static void open_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
-{
-  const char *path = data;
-  GError *error = NULL;
-  AdFrameSource *s = is_still(path) ? ad_frame_source_new_for_image(path, &error)
-                                    : ad_frame_source_new_for_video(path, &error);
-  if (s)
-    g_task_return_pointer(task, s, (GDestroyNotify)ad_frame_source_unref);
-  else
-    g_task_return_error(task, error);
-}
-
-static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
-{
-  GError *error = NULL;
-  AdFrameSource *s = g_task_propagate_pointer(G_TASK(result), &error);
-  if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(result)))) {
-    /* Superseded by another video (or the card went away). */
-    g_clear_error(&error);
-    ad_frame_source_unref(s);
-    return;
-  }
-  AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
-  g_clear_object(&self->opening);
-  GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(self->file_label));
-  if (!s) {
-    gtk_label_set_text(self->file_label, error->message);
-    gtk_style_context_add_class(ctx, "ad-field-error");
-    g_clear_error(&error);
-    ad_video_view_set_source(self->view, NULL);
-    return;
-  }
-  gtk_style_context_remove_class(ctx, "ad-field-error");
-  g_autofree char *base = g_path_get_basename(self->video);
-  gtk_label_set_text(self->file_label, base);
-  gtk_widget_set_tooltip_text(GTK_WIDGET(self->file_label), self->video);
-  self->width = ad_frame_source_get_width(s);
-  self->height = ad_frame_source_get_height(s);
-  long n = ad_frame_source_get_n_frames(s);
-  int frame = CLAMP(GPOINTER_TO_INT(frame_p), 0, (int)n - 1);
-  ad_video_view_set_source(self->view, s);
-  gtk_adjustment_configure(self->frame_adj, frame, 0, (double)(n - 1), 1, 10, 0);
-  gtk_widget_set_visible(self->frame_row, n > 1);
-  ad_video_view_set_frame(self->view, frame);
-  ad_frame_source_unref(s);
-  refresh(self);
-}
-
-void ad_calibration_card_set_video(AdCalibrationCard *self, const char *path, int frame)
-{
-  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
-  if (self->opening)
-    g_cancellable_cancel(self->opening);
-  g_clear_object(&self->opening);
-  g_free(self->video);
-  self->video = g_strdup(path);
-  ad_video_view_set_source(self->view, NULL);
-  gtk_widget_set_visible(self->frame_row, FALSE);
-  if (!path) {
-    gtk_label_set_text(self->file_label, _("No cube video"));
-    refresh(self);
-    return;
-  }
-  gtk_label_set_text(self->file_label, _("Opening…"));
-  self->opening = g_cancellable_new();
-  GTask *task = g_task_new(self, self->opening, on_opened, GINT_TO_POINTER(MAX(frame, 0)));
-  g_task_set_task_data(task, g_strdup(path), g_free);
-  g_task_run_in_thread(task, open_thread);
-  g_object_unref(task);
-  refresh(self);
-}
-
-static void on_chooser_response(GtkFileChooserNative *fc, int response, AdCalibrationCard *self)
-{
-  g_autofree char *path = response == GTK_RESPONSE_ACCEPT
-                              ? gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(fc))
-                              : NULL;
-  g_object_unref(fc);
-  if (path) {
-    ad_calibration_card_set_video(self, path, 0);
-    g_signal_emit(self, signals[SIG_CHANGED], 0);
-  }
-}
-
-static void on_choose(GtkWidget *button, AdCalibrationCard *self)
-{
-  /* Activated from the accessibility tree the button has no focus, and the
-   * window's focus may be on a page that is no longer shown. */
-  gtk_widget_grab_focus(button);
-  GtkWidget *top = gtk_widget_get_toplevel(GTK_WIDGET(self));
-  GtkFileChooserNative *fc = gtk_file_chooser_native_new(
-      _("Choose the Cube Video"), GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL,
-      GTK_FILE_CHOOSER_ACTION_OPEN, _("_Open"), _("_Cancel"));
-  GtkFileFilter *f = gtk_file_filter_new();
-  gtk_file_filter_set_name(f, _("Videos and images"));
-  gtk_file_filter_add_mime_type(f, "video/*");
-  gtk_file_filter_add_mime_type(f, "image/*");
-  static const char *const pat[] = {"*.mp4", "*.mov", "*.avi", "*.mkv", "*.MP4", "*.MOV",
-                                    "*.pgm", "*.ppm", "*.png", "*.jpg"};
-  for (gsize k = 0; k < G_N_ELEMENTS(pat); k++)
-    gtk_file_filter_add_pattern(f, pat[k]);
-  gtk_file_chooser_add_filter(GTK_FILE_CHOOSER(fc), f);
-  /* Where the cube videos are: this camera's, else the folder the screen
-   * suggests (the other camera's), else the user's Videos folder. */
-  g_autofree char *dir = self->video ? g_path_get_dirname(self->video) : g_strdup(self->folder);
-  if (!dir && g_get_user_special_dir(G_USER_DIRECTORY_VIDEOS))
-    dir = g_strdup(g_get_user_special_dir(G_USER_DIRECTORY_VIDEOS));
-  if (dir && g_file_test(dir, G_FILE_TEST_IS_DIR))
-    gtk_file_chooser_set_current_folder(GTK_FILE_CHOOSER(fc), dir);
-  g_signal_connect(fc, "response", G_CALLBACK(on_chooser_response), self);
-  gtk_native_dialog_set_modal(GTK_NATIVE_DIALOG(fc), TRUE);
-  gtk_native_dialog_show(GTK_NATIVE_DIALOG(fc));
-}
-
-static void on_drop(GtkWidget *w, GdkDragContext *ctx, int x, int y, GtkSelectionData *data,
-                    guint info, guint time, AdCalibrationCard *self)
-{
-  g_auto(GStrv) uris = gtk_selection_data_get_uris(data);
-  g_autofree char *path = uris && uris[0] ? g_filename_from_uri(uris[0], NULL, NULL) : NULL;
-  gtk_drag_finish(ctx, path != NULL, FALSE, time);
-  if (path) {
-    ad_calibration_card_set_video(self, path, 0);
-    g_signal_emit(self, signals[SIG_CHANGED], 0);
-  }
-}
-
-static void on_frame_changed(GtkAdjustment *adj, AdCalibrationCard *self)
-{
-  ad_video_view_set_frame(self->view, (long)gtk_adjustment_get_value(adj));
-  if (ad_calibration_card_get_n_used(self) > 0)
-    g_signal_emit(self, signals[SIG_CHANGED], 0);
-}
-
-/* ---- data in and out ---------------------------------------------------- */
-
-static void free_cube(AdCalibrationCard *self)
-{
-  g_strfreev(self->ids);
-  g_free(self->xyz);
-  g_free(self->order);
-  g_free(self->uv);
-  g_free(self->excluded);
-  g_free(self->residual);
-  g_free(self->predicted);
-}
-
-void ad_calibration_card_set_cube(AdCalibrationCard *self, gsize n, const char *const *ids,
-                                  const double *xyz)
-{
-  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
-  free_cube(self);
-  self->n = n;
-  self->ids = g_new0(char *, n + 1);
-  for (gsize i = 0; i < n; i++)
-    self->ids[i] = g_strdup(ids[i]);
-  self->xyz = g_memdup2(xyz, n * 3 * sizeof *xyz);
-  self->uv = g_new(double, 2 * n + 1);
-  self->predicted = g_new(double, 2 * n + 1);
-  self->residual = g_new(double, n + 1);
-  self->excluded = g_new0(gboolean, n + 1);
-  for (gsize i = 0; i < 2 * n; i++)
-    self->uv[i] = NAN;
-  /* The order: the corners of the bounding box first (the first six span
-   * the volume, so the DLT predicts the rest), then the others. */
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (gsize i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      lo[k] = MIN(lo[k], xyz[3 * i + k]);
-      hi[k] = MAX(hi[k], xyz[3 * i + k]);
-    }
-  self->order = g_new(int, n + 1);
-  gsize m = 0;
-  for (int pass = 0; pass < 2; pass++)
-    for (gsize i = 0; i < n; i++) {
-      gboolean corner = TRUE;
-      for (int k = 0; k < 3; k++)
-        corner = corner && (fabs(xyz[3 * i + k] - lo[k]) < 1e-9 || fabs(xyz[3 * i + k] - hi[k]) < 1e-9);
-      if (corner == (pass == 0))
-        self->order[m++] = (int)i;
-    }
-  self->selected = self->dragging = -1;
-  g_array_set_size(self->undo, 0);
-  ad_cube_sketch_set_cube(self->sketch, n, ids, xyz);
-  refresh(self);
-}
-
-void ad_calibration_card_set_clicks(AdCalibrationCard *self, const double *uv,
-                                    const gboolean *excluded)
-{
-  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
-  memcpy(self->uv, uv, self->n * 2 * sizeof *uv);
-  memcpy(self->excluded, excluded, self->n * sizeof *excluded);
-  self->selected = -1;
-  g_array_set_size(self->undo, 0);
-  refresh(self);
-}
-
-void ad_calibration_card_set_folder(AdCalibrationCard *self, const char *folder)
-{
-  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
-  g_free(self->folder);
-  self->folder = g_strdup(folder);
-}
-
-const char *ad_calibration_card_get_video(AdCalibrationCard *self)
-{
-  return self->video;
-}
-
-int ad_calibration_card_get_frame(AdCalibrationCard *self)
-{
-  return (int)gtk_adjustment_get_value(self->frame_adj);
-}
-
-void ad_calibration_card_get_size(AdCalibrationCard *self, int *width_px, int *height_px)
-{
-  *width_px = self->width;
-  *height_px = self->height;
-}
-
-const double *ad_calibration_card_get_clicks(AdCalibrationCard *self)
-{
-  return self->uv;
-}
-
-const gboolean *ad_calibration_card_get_excluded(AdCalibrationCard *self)
-{
-  return self->excluded;
-}
-
-void ad_calibration_card_set_result(AdCalibrationCard *self, double rms_px, double max_px,
-                                    int worst)
-{
-  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
-  if (!isfinite(rms_px) || worst < 0 || (gsize)worst >= self->n) {
-    /* No joint solution (the other camera lacks points): this camera's
-     * own DLT of the points so far, if there is one. */
-    double s2 = 0.0;
-    gsize m = 0;
-    max_px = 0.0;
-    worst = -1;
-    for (gsize i = 0; i < self->n; i++)
-      if (isfinite(self->residual[i])) {
-        s2 += self->residual[i] * self->residual[i];
-        m++;
-        if (self->residual[i] >= max_px) {
-          max_px = self->residual[i];
-          worst = (int)i;
-        }
-      }
-    if (m == 0) {
-      gtk_label_set_text(self->summary_label,
-                         ad_calibration_card_get_n_used(self) >= 6
-                             ? _("These points do not determine the camera yet: click points "
-                                 "off the floor plane too.")
-                             : _("The residuals appear from 6 points on."));
-      return;
-    }
-    rms_px = sqrt(s2 / (double)m);
-  }
-  /* Translators: RMS and largest reprojection residual in pixels, the id of that point */
-  g_autofree char *s = g_strdup_printf(_("Residual RMS %.2f px, largest %.2f px (point %s)"),
-                                       rms_px, max_px, self->ids[worst]);
-  gtk_label_set_text(self->summary_label, s);
-}
-
-/* ---- construction ------------------------------------------------------- */
-
-static GtkWidget *icon_button(const char *icon, const char *tooltip)
-{
-  GtkWidget *b = gtk_button_new_from_icon_name(icon, GTK_ICON_SIZE_BUTTON);
-  gtk_widget_set_tooltip_text(b, tooltip);
-  atk_object_set_name(gtk_widget_get_accessible(b), tooltip);
-  return b;
-}
-
-static GtkWidget *add_column(AdCalibrationCard *self, const char *title, int col, double xalign)
-{
-  GtkCellRenderer *r = gtk_cell_renderer_text_new();
-  g_object_set(r, "xalign", xalign, "ypad", 0, NULL);
-  GtkTreeViewColumn *c = gtk_tree_view_column_new_with_attributes(title, r, "text", col, NULL);
-  gtk_tree_view_column_set_expand(c, TRUE);
-  gtk_tree_view_append_column(self->table, c);
-  return GTK_WIDGET(self->table);
-}
-
-static void build(AdCalibrationCard *self)
-{
-  GtkBox *box = GTK_BOX(self);
-  gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
-  gtk_box_set_spacing(box, 6);
-  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self)), "ad-card");
-
-  /* Title, file, Choose. */
-  GtkWidget *head = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 8);
-  /* Translators: title of a camera's calibration card, camera number from 1 */
-  g_autofree char *title = g_strdup_printf(_("Camera %d"), self->camera_index + 1);
-  GtkWidget *tl = gtk_label_new(title);
-  gtk_style_context_add_class(gtk_widget_get_style_context(tl), "ad-subtitle");
-  self->file_label = GTK_LABEL(gtk_label_new(_("No cube video")));
-  gtk_label_set_ellipsize(self->file_label, PANGO_ELLIPSIZE_MIDDLE);
-  gtk_label_set_xalign(self->file_label, 0.0);
-  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_label)),
-                              "dim-label");
-  GtkWidget *choose = gtk_button_new_with_mnemonic(_("C_hoose Cube Video…"));
-  /* Translators: accessible name of a camera's Choose Cube Video button */
-  g_autofree char *choose_acc = g_strdup_printf(_("Choose the cube video of camera %d"),
-                                                self->camera_index + 1);
-  atk_object_set_name(gtk_widget_get_accessible(choose), choose_acc);
-  g_signal_connect(choose, "clicked", G_CALLBACK(on_choose), self);
-  gtk_box_pack_start(GTK_BOX(head), tl, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(head), GTK_WIDGET(self->file_label), TRUE, TRUE, 0);
-  gtk_box_pack_end(GTK_BOX(head), choose, FALSE, FALSE, 0);
-  gtk_box_pack_start(box, head, FALSE, FALSE, 0);
-
-  /* The frame. */
-  GtkWidget *frame = gtk_frame_new(NULL);
-  self->view = AD_VIDEO_VIEW(ad_video_view_new());
-  gtk_widget_set_size_request(GTK_WIDGET(self->view), 320, 240);
-  /* Translators: accessible name of a camera's cube frame, camera number from 1 */
-  g_autofree char *view_acc = g_strdup_printf(_("Camera %d cube frame"), self->camera_index + 1);
-  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->view)), view_acc);
-  g_signal_connect(self->view, "image-clicked", G_CALLBACK(on_clicked), self);
-  g_signal_connect(self->view, "image-pressed", G_CALLBACK(on_pressed), self);
-  g_signal_connect(self->view, "image-dragged", G_CALLBACK(on_dragged), self);
-  g_signal_connect(self->view, "image-released", G_CALLBACK(on_released), self);
-  g_signal_connect(self->view, "key-press-event", G_CALLBACK(on_key), self);
-  gtk_container_add(GTK_CONTAINER(frame), GTK_WIDGET(self->view));
-  gtk_box_pack_start(box, frame, TRUE, TRUE, 0);
-  static const GtkTargetEntry uri = {(char *)"text/uri-list", 0, 0};
-  gtk_drag_dest_set(GTK_WIDGET(self), GTK_DEST_DEFAULT_ALL, &uri, 1, GDK_ACTION_COPY);
-  g_signal_connect(self, "drag-data-received", G_CALLBACK(on_drop), self);
-
-  /* Frame slider and number. */
-  self->frame_row = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
-  self->frame_adj = gtk_adjustment_new(0, 0, 0, 1, 10, 0);
-  GtkWidget *fl = gtk_label_new(_("Cube frame"));
-  gtk_style_context_add_class(gtk_widget_get_style_context(fl), "dim-label");
-  GtkWidget *scale = gtk_scale_new(GTK_ORIENTATION_HORIZONTAL, self->frame_adj);
-  gtk_scale_set_draw_value(GTK_SCALE(scale), FALSE);
-  atk_object_set_name(gtk_widget_get_accessible(scale), _("Cube frame"));
-  GtkWidget *spin = gtk_spin_button_new(self->frame_adj, 1, 0);
-  atk_object_set_name(gtk_widget_get_accessible(spin), _("Cube frame number"));
-  g_signal_connect(self->frame_adj, "value-changed", G_CALLBACK(on_frame_changed), self);
-  gtk_box_pack_start(GTK_BOX(self->frame_row), fl, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(self->frame_row), scale, TRUE, TRUE, 0);
-  gtk_box_pack_start(GTK_BOX(self->frame_row), spin, FALSE, FALSE, 0);
-  gtk_box_pack_start(box, self->frame_row, FALSE, FALSE, 0);
-  gtk_widget_set_no_show_all(self->frame_row, TRUE);
-
-  /* Sketch beside progress, next point, actions, summary. */
-  GtkWidget *row = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 12);
-  self->sketch = AD_CUBE_SKETCH(ad_cube_sketch_new());
-  gtk_widget_set_size_request(GTK_WIDGET(self->sketch), 170, 140);
-  GtkWidget *info = gtk_box_new(GTK_ORIENTATION_VERTICAL, 4);
-  self->progress_label = GTK_LABEL(gtk_label_new(NULL));
-  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->progress_label)),
-                              "ad-heading");
-  self->next_label = GTK_LABEL(gtk_label_new(NULL));
-  /* Translators: accessible name of the line saying which point to click next */
-  g_autofree char *next_acc = g_strdup_printf(_("Camera %d next point"), self->camera_index + 1);
-  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->next_label)), next_acc);
-  self->summary_label = GTK_LABEL(gtk_label_new(_("The residuals appear from 6 points on.")));
-  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->summary_label)),
-                              "dim-label");
-  GtkLabel *labels[] = {self->progress_label, self->next_label, self->summary_label};
-  for (gsize k = 0; k < G_N_ELEMENTS(labels); k++) {
-    gtk_label_set_xalign(labels[k], 0.0);
-    gtk_label_set_line_wrap(labels[k], TRUE);
-    gtk_label_set_max_width_chars(labels[k], 30);
-    gtk_label_set_width_chars(labels[k], 20);
-  }
-  GtkWidget *actions = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
-  self->undo_button = icon_button("edit-undo-symbolic", _("Undo the last change (Ctrl+Z)"));
-  self->exclude_button = gtk_button_new_with_label(_("Exclude"));
-  gtk_widget_set_tooltip_text(self->exclude_button,
-                              _("Leave the selected point out of the calibration"));
-  self->remove_button = icon_button("edit-delete-symbolic", _("Remove the selected point (Delete)"));
-  g_signal_connect_swapped(self->undo_button, "clicked", G_CALLBACK(on_undo), self);
-  g_signal_connect_swapped(self->exclude_button, "clicked", G_CALLBACK(on_exclude), self);
-  g_signal_connect_swapped(self->remove_button, "clicked", G_CALLBACK(on_remove), self);
-  gtk_box_pack_start(GTK_BOX(actions), self->undo_button, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(actions), self->exclude_button, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(actions), self->remove_button, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(info), GTK_WIDGET(self->progress_label), FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(info), GTK_WIDGET(self->next_label), FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(info), actions, FALSE, FALSE, 6);
-  gtk_box_pack_start(GTK_BOX(info), GTK_WIDGET(self->summary_label), FALSE, FALSE, 0);
-
-  /* The points, in clicking order. */
-  self->store = gtk_list_store_new(N_COLS, G_TYPE_INT, G_TYPE_STRING, G_TYPE_STRING,
-                                   G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING);
-  self->table = GTK_TREE_VIEW(gtk_tree_view_new_with_model(GTK_TREE_MODEL(self->store)));
-  g_object_unref(self->store);
-  /* Translators: accessible name of a camera's table of control points */
-  g_autofree char *table_acc = g_strdup_printf(_("Camera %d control points"),
-                                               self->camera_index + 1);
-  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->table)), table_acc);
-  add_column(self, _("Point"), COL_ID, 0.0);
-  add_column(self, _("u (px)"), COL_U, 1.0);
-  add_column(self, _("v (px)"), COL_V, 1.0);
-  add_column(self, _("Residual (px)"), COL_RESIDUAL, 1.0);
-  add_column(self, _("State"), COL_STATE, 0.0);
-  self->table_changed_id = g_signal_connect(gtk_tree_view_get_selection(self->table), "changed",
-                                            G_CALLBACK(on_table_selection), self);
-  g_signal_connect(self->table, "key-press-event", G_CALLBACK(on_key), self);
-  GtkWidget *sw = gtk_scrolled_window_new(NULL, NULL);
-  gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(sw), GTK_POLICY_NEVER,
-                                 GTK_POLICY_AUTOMATIC);
-  gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(sw), GTK_SHADOW_IN);
-  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 120);
-  gtk_container_add(GTK_CONTAINER(sw), GTK_WIDGET(self->table));
-
-  gtk_box_pack_start(GTK_BOX(row), GTK_WIDGET(self->sketch), FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(row), info, TRUE, TRUE, 0);
-  gtk_box_pack_start(box, row, FALSE, FALSE, 0);
-  gtk_box_pack_start(box, sw, FALSE, FALSE, 0);
-  gtk_widget_show_all(GTK_WIDGET(self));
-}
-
-static void ad_calibration_card_dispose(GObject *object)
-{
-  AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
-  if (self->opening)
-    g_cancellable_cancel(self->opening);
-  g_clear_object(&self->opening);
-  G_OBJECT_CLASS(ad_calibration_card_parent_class)->dispose(object);
-}
-
-static void ad_calibration_card_finalize(GObject *object)
-{
-  AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
-  free_cube(self);
-  g_free(self->video);
-  g_free(self->folder);
-  ad_image8_free(self->grey);
-  g_array_unref(self->undo);
-  g_array_unref(self->overlay_point);
-  G_OBJECT_CLASS(ad_calibration_card_parent_class)->finalize(object);
-}
-
-static void ad_calibration_card_class_init(AdCalibrationCardClass *klass)
-{
-  G_OBJECT_CLASS(klass)->dispose = ad_calibration_card_dispose;
-  G_OBJECT_CLASS(klass)->finalize = ad_calibration_card_finalize;
-  signals[SIG_CHANGED] = g_signal_new("changed", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0,
-                                      NULL, NULL, NULL, G_TYPE_NONE, 0);
-}
-
-static void ad_calibration_card_init(AdCalibrationCard *self)
-{
-  self->selected = self->dragging = -1;
-  self->grey_frame = -1;
-  self->undo = g_array_new(FALSE, FALSE, sizeof(UndoStep));
-  self->overlay_point = g_array_new(FALSE, FALSE, sizeof(int));
-}
-
-GtkWidget *ad_calibration_card_new(int camera_index)
-{
-  AdCalibrationCard *self = g_object_new(AD_TYPE_CALIBRATION_CARD, NULL);
-  self->camera_index = camera_index;
-  build(self);
-  refresh(self);
-  return GTK_WIDGET(self);
-}

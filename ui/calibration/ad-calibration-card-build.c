@@ -1,0 +1,351 @@
+/* ad-calibration-card-build.c — the calibration card's data in and out
+ * (ad-calibration-card.h: the cube and its clicking order, the stored
+ * clicks, the results) and its widgets and type. */
+#include "config.h"
+
+#include "ad-calibration-card-private.h"
+
+#include "armdyn/dlt.h"
+#include "armdyn/track.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <string.h>
+
+G_DEFINE_FINAL_TYPE(AdCalibrationCard, ad_calibration_card, GTK_TYPE_BOX)
+
+guint ad_calibration_card_signals[N_SIGNALS];
+
+/* ---- data in and out ---------------------------------------------------- */
+
+void ad_calibration_card_free_cube(AdCalibrationCard *self)
+{
+  g_strfreev(self->ids);
+  g_free(self->xyz);
+  g_free(self->order);
+  g_free(self->uv);
+  g_free(self->excluded);
+  g_free(self->residual);
+  g_free(self->predicted);
+}
+
+void ad_calibration_card_set_cube(AdCalibrationCard *self, gsize n, const char *const *ids,
+                                  const double *xyz)
+{
+  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
+  ad_calibration_card_free_cube(self);
+  self->n = n;
+  self->ids = g_new0(char *, n + 1);
+  for (gsize i = 0; i < n; i++)
+    self->ids[i] = g_strdup(ids[i]);
+  self->xyz = g_memdup2(xyz, n * 3 * sizeof *xyz);
+  self->uv = g_new(double, 2 * n + 1);
+  self->predicted = g_new(double, 2 * n + 1);
+  self->residual = g_new(double, n + 1);
+  self->excluded = g_new0(gboolean, n + 1);
+  for (gsize i = 0; i < 2 * n; i++)
+    self->uv[i] = NAN;
+  /* The order: the corners of the bounding box first (the first six span
+   * the volume, so the DLT predicts the rest), then the others. */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (gsize i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      lo[k] = MIN(lo[k], xyz[3 * i + k]);
+      hi[k] = MAX(hi[k], xyz[3 * i + k]);
+    }
+  self->order = g_new(int, n + 1);
+  gsize m = 0;
+  for (int pass = 0; pass < 2; pass++)
+    for (gsize i = 0; i < n; i++) {
+      gboolean corner = TRUE;
+      for (int k = 0; k < 3; k++)
+        corner = corner && (fabs(xyz[3 * i + k] - lo[k]) < 1e-9 || fabs(xyz[3 * i + k] - hi[k]) < 1e-9);
+      if (corner == (pass == 0))
+        self->order[m++] = (int)i;
+    }
+  self->selected = self->dragging = -1;
+  g_array_set_size(self->undo, 0);
+  ad_cube_sketch_set_cube(self->sketch, n, ids, xyz);
+  ad_calibration_card_refresh(self);
+}
+
+void ad_calibration_card_set_clicks(AdCalibrationCard *self, const double *uv,
+                                    const gboolean *excluded)
+{
+  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
+  memcpy(self->uv, uv, self->n * 2 * sizeof *uv);
+  memcpy(self->excluded, excluded, self->n * sizeof *excluded);
+  self->selected = -1;
+  g_array_set_size(self->undo, 0);
+  ad_calibration_card_refresh(self);
+}
+
+void ad_calibration_card_set_folder(AdCalibrationCard *self, const char *folder)
+{
+  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
+  g_free(self->folder);
+  self->folder = g_strdup(folder);
+}
+
+const char *ad_calibration_card_get_video(AdCalibrationCard *self)
+{
+  return self->video;
+}
+
+int ad_calibration_card_get_frame(AdCalibrationCard *self)
+{
+  return (int)gtk_adjustment_get_value(self->frame_adj);
+}
+
+void ad_calibration_card_get_size(AdCalibrationCard *self, int *width_px, int *height_px)
+{
+  *width_px = self->width;
+  *height_px = self->height;
+}
+
+const double *ad_calibration_card_get_clicks(AdCalibrationCard *self)
+{
+  return self->uv;
+}
+
+const gboolean *ad_calibration_card_get_excluded(AdCalibrationCard *self)
+{
+  return self->excluded;
+}
+
+void ad_calibration_card_set_result(AdCalibrationCard *self, double rms_px, double max_px,
+                                    int worst)
+{
+  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
+  if (!isfinite(rms_px) || worst < 0 || (gsize)worst >= self->n) {
+    /* No joint solution (the other camera lacks points): this camera's
+     * own DLT of the points so far, if there is one. */
+    double s2 = 0.0;
+    gsize m = 0;
+    max_px = 0.0;
+    worst = -1;
+    for (gsize i = 0; i < self->n; i++)
+      if (isfinite(self->residual[i])) {
+        s2 += self->residual[i] * self->residual[i];
+        m++;
+        if (self->residual[i] >= max_px) {
+          max_px = self->residual[i];
+          worst = (int)i;
+        }
+      }
+    if (m == 0) {
+      gtk_label_set_text(self->summary_label,
+                         ad_calibration_card_get_n_used(self) >= 6
+                             ? _("These points do not determine the camera yet: click points "
+                                 "off the floor plane too.")
+                             : _("The residuals appear from 6 points on."));
+      return;
+    }
+    rms_px = sqrt(s2 / (double)m);
+  }
+  /* Translators: RMS and largest reprojection residual in pixels, the id of that point */
+  g_autofree char *s = g_strdup_printf(_("Residual RMS %.2f px, largest %.2f px (point %s)"),
+                                       rms_px, max_px, self->ids[worst]);
+  gtk_label_set_text(self->summary_label, s);
+}
+
+/* ---- construction ------------------------------------------------------- */
+
+static GtkWidget *icon_button(const char *icon, const char *tooltip)
+{
+  GtkWidget *b = gtk_button_new_from_icon_name(icon, GTK_ICON_SIZE_BUTTON);
+  gtk_widget_set_tooltip_text(b, tooltip);
+  atk_object_set_name(gtk_widget_get_accessible(b), tooltip);
+  return b;
+}
+
+static GtkWidget *add_column(AdCalibrationCard *self, const char *title, int col, double xalign)
+{
+  GtkCellRenderer *r = gtk_cell_renderer_text_new();
+  g_object_set(r, "xalign", xalign, "ypad", 0, NULL);
+  GtkTreeViewColumn *c = gtk_tree_view_column_new_with_attributes(title, r, "text", col, NULL);
+  gtk_tree_view_column_set_expand(c, TRUE);
+  gtk_tree_view_append_column(self->table, c);
+  return GTK_WIDGET(self->table);
+}
+
+static void build(AdCalibrationCard *self)
+{
+  GtkBox *box = GTK_BOX(self);
+  gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
+  gtk_box_set_spacing(box, 6);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self)), "ad-card");
+
+  /* Title, file, Choose. */
+  GtkWidget *head = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 8);
+  /* Translators: title of a camera's calibration card, camera number from 1 */
+  g_autofree char *title = g_strdup_printf(_("Camera %d"), self->camera_index + 1);
+  GtkWidget *tl = gtk_label_new(title);
+  gtk_style_context_add_class(gtk_widget_get_style_context(tl), "ad-subtitle");
+  self->file_label = GTK_LABEL(gtk_label_new(_("No cube video")));
+  gtk_label_set_ellipsize(self->file_label, PANGO_ELLIPSIZE_MIDDLE);
+  gtk_label_set_xalign(self->file_label, 0.0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_label)),
+                              "dim-label");
+  GtkWidget *choose = gtk_button_new_with_mnemonic(_("C_hoose Cube Video…"));
+  /* Translators: accessible name of a camera's Choose Cube Video button */
+  g_autofree char *choose_acc = g_strdup_printf(_("Choose the cube video of camera %d"),
+                                                self->camera_index + 1);
+  atk_object_set_name(gtk_widget_get_accessible(choose), choose_acc);
+  g_signal_connect(choose, "clicked", G_CALLBACK(ad_calibration_card_on_choose), self);
+  gtk_box_pack_start(GTK_BOX(head), tl, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(head), GTK_WIDGET(self->file_label), TRUE, TRUE, 0);
+  gtk_box_pack_end(GTK_BOX(head), choose, FALSE, FALSE, 0);
+  gtk_box_pack_start(box, head, FALSE, FALSE, 0);
+
+  /* The frame. */
+  GtkWidget *frame = gtk_frame_new(NULL);
+  self->view = AD_VIDEO_VIEW(ad_video_view_new());
+  gtk_widget_set_size_request(GTK_WIDGET(self->view), 320, 240);
+  /* Translators: accessible name of a camera's cube frame, camera number from 1 */
+  g_autofree char *view_acc = g_strdup_printf(_("Camera %d cube frame"), self->camera_index + 1);
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->view)), view_acc);
+  g_signal_connect(self->view, "image-clicked", G_CALLBACK(ad_calibration_card_on_clicked), self);
+  g_signal_connect(self->view, "image-pressed", G_CALLBACK(ad_calibration_card_on_pressed), self);
+  g_signal_connect(self->view, "image-dragged", G_CALLBACK(ad_calibration_card_on_dragged), self);
+  g_signal_connect(self->view, "image-released", G_CALLBACK(ad_calibration_card_on_released), self);
+  g_signal_connect(self->view, "key-press-event", G_CALLBACK(ad_calibration_card_on_key), self);
+  gtk_container_add(GTK_CONTAINER(frame), GTK_WIDGET(self->view));
+  gtk_box_pack_start(box, frame, TRUE, TRUE, 0);
+  static const GtkTargetEntry uri = {(char *)"text/uri-list", 0, 0};
+  gtk_drag_dest_set(GTK_WIDGET(self), GTK_DEST_DEFAULT_ALL, &uri, 1, GDK_ACTION_COPY);
+  g_signal_connect(self, "drag-data-received", G_CALLBACK(ad_calibration_card_on_drop), self);
+
+  /* Frame slider and number. */
+  self->frame_row = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  self->frame_adj = gtk_adjustment_new(0, 0, 0, 1, 10, 0);
+  GtkWidget *fl = gtk_label_new(_("Cube frame"));
+  gtk_style_context_add_class(gtk_widget_get_style_context(fl), "dim-label");
+  GtkWidget *scale = gtk_scale_new(GTK_ORIENTATION_HORIZONTAL, self->frame_adj);
+  gtk_scale_set_draw_value(GTK_SCALE(scale), FALSE);
+  atk_object_set_name(gtk_widget_get_accessible(scale), _("Cube frame"));
+  GtkWidget *spin = gtk_spin_button_new(self->frame_adj, 1, 0);
+  atk_object_set_name(gtk_widget_get_accessible(spin), _("Cube frame number"));
+  g_signal_connect(self->frame_adj, "value-changed", G_CALLBACK(ad_calibration_card_on_frame_changed), self);
+  gtk_box_pack_start(GTK_BOX(self->frame_row), fl, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(self->frame_row), scale, TRUE, TRUE, 0);
+  gtk_box_pack_start(GTK_BOX(self->frame_row), spin, FALSE, FALSE, 0);
+  gtk_box_pack_start(box, self->frame_row, FALSE, FALSE, 0);
+  gtk_widget_set_no_show_all(self->frame_row, TRUE);
+
+  /* Sketch beside progress, next point, actions, summary. */
+  GtkWidget *row = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 12);
+  self->sketch = AD_CUBE_SKETCH(ad_cube_sketch_new());
+  gtk_widget_set_size_request(GTK_WIDGET(self->sketch), 170, 140);
+  GtkWidget *info = gtk_box_new(GTK_ORIENTATION_VERTICAL, 4);
+  self->progress_label = GTK_LABEL(gtk_label_new(NULL));
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->progress_label)),
+                              "ad-heading");
+  self->next_label = GTK_LABEL(gtk_label_new(NULL));
+  /* Translators: accessible name of the line saying which point to click next */
+  g_autofree char *next_acc = g_strdup_printf(_("Camera %d next point"), self->camera_index + 1);
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->next_label)), next_acc);
+  self->summary_label = GTK_LABEL(gtk_label_new(_("The residuals appear from 6 points on.")));
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->summary_label)),
+                              "dim-label");
+  GtkLabel *labels[] = {self->progress_label, self->next_label, self->summary_label};
+  for (gsize k = 0; k < G_N_ELEMENTS(labels); k++) {
+    gtk_label_set_xalign(labels[k], 0.0);
+    gtk_label_set_line_wrap(labels[k], TRUE);
+    gtk_label_set_max_width_chars(labels[k], 30);
+    gtk_label_set_width_chars(labels[k], 20);
+  }
+  GtkWidget *actions = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  self->undo_button = icon_button("edit-undo-symbolic", _("Undo the last change (Ctrl+Z)"));
+  self->exclude_button = gtk_button_new_with_label(_("Exclude"));
+  gtk_widget_set_tooltip_text(self->exclude_button,
+                              _("Leave the selected point out of the calibration"));
+  self->remove_button = icon_button("edit-delete-symbolic", _("Remove the selected point (Delete)"));
+  g_signal_connect_swapped(self->undo_button, "clicked", G_CALLBACK(ad_calibration_card_on_undo), self);
+  g_signal_connect_swapped(self->exclude_button, "clicked", G_CALLBACK(ad_calibration_card_on_exclude), self);
+  g_signal_connect_swapped(self->remove_button, "clicked", G_CALLBACK(ad_calibration_card_on_remove), self);
+  gtk_box_pack_start(GTK_BOX(actions), self->undo_button, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(actions), self->exclude_button, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(actions), self->remove_button, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(info), GTK_WIDGET(self->progress_label), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(info), GTK_WIDGET(self->next_label), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(info), actions, FALSE, FALSE, 6);
+  gtk_box_pack_start(GTK_BOX(info), GTK_WIDGET(self->summary_label), FALSE, FALSE, 0);
+
+  /* The points, in clicking order. */
+  self->store = gtk_list_store_new(N_COLS, G_TYPE_INT, G_TYPE_STRING, G_TYPE_STRING,
+                                   G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING);
+  self->table = GTK_TREE_VIEW(gtk_tree_view_new_with_model(GTK_TREE_MODEL(self->store)));
+  g_object_unref(self->store);
+  /* Translators: accessible name of a camera's table of control points */
+  g_autofree char *table_acc = g_strdup_printf(_("Camera %d control points"),
+                                               self->camera_index + 1);
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->table)), table_acc);
+  add_column(self, _("Point"), COL_ID, 0.0);
+  add_column(self, _("u (px)"), COL_U, 1.0);
+  add_column(self, _("v (px)"), COL_V, 1.0);
+  add_column(self, _("Residual (px)"), COL_RESIDUAL, 1.0);
+  add_column(self, _("State"), COL_STATE, 0.0);
+  self->table_changed_id = g_signal_connect(gtk_tree_view_get_selection(self->table), "changed",
+                                            G_CALLBACK(ad_calibration_card_on_table_selection), self);
+  g_signal_connect(self->table, "key-press-event", G_CALLBACK(ad_calibration_card_on_key), self);
+  GtkWidget *sw = gtk_scrolled_window_new(NULL, NULL);
+  gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(sw), GTK_POLICY_NEVER,
+                                 GTK_POLICY_AUTOMATIC);
+  gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(sw), GTK_SHADOW_IN);
+  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 120);
+  gtk_container_add(GTK_CONTAINER(sw), GTK_WIDGET(self->table));
+
+  gtk_box_pack_start(GTK_BOX(row), GTK_WIDGET(self->sketch), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(row), info, TRUE, TRUE, 0);
+  gtk_box_pack_start(box, row, FALSE, FALSE, 0);
+  gtk_box_pack_start(box, sw, FALSE, FALSE, 0);
+  gtk_widget_show_all(GTK_WIDGET(self));
+}
+
+static void ad_calibration_card_dispose(GObject *object)
+{
+  AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
+  if (self->opening)
+    g_cancellable_cancel(self->opening);
+  g_clear_object(&self->opening);
+  G_OBJECT_CLASS(ad_calibration_card_parent_class)->dispose(object);
+}
+
+static void ad_calibration_card_finalize(GObject *object)
+{
+  AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
+  ad_calibration_card_free_cube(self);
+  g_free(self->video);
+  g_free(self->folder);
+  ad_image8_free(self->grey);
+  g_array_unref(self->undo);
+  g_array_unref(self->overlay_point);
+  G_OBJECT_CLASS(ad_calibration_card_parent_class)->finalize(object);
+}
+
+static void ad_calibration_card_class_init(AdCalibrationCardClass *klass)
+{
+  G_OBJECT_CLASS(klass)->dispose = ad_calibration_card_dispose;
+  G_OBJECT_CLASS(klass)->finalize = ad_calibration_card_finalize;
+  ad_calibration_card_signals[SIG_CHANGED] = g_signal_new("changed", G_TYPE_FROM_CLASS(klass), G_SIGNAL_RUN_LAST, 0,
+                                      NULL, NULL, NULL, G_TYPE_NONE, 0);
+}
+
+static void ad_calibration_card_init(AdCalibrationCard *self)
+{
+  self->selected = self->dragging = -1;
+  self->grey_frame = -1;
+  self->undo = g_array_new(FALSE, FALSE, sizeof(UndoStep));
+  self->overlay_point = g_array_new(FALSE, FALSE, sizeof(int));
+}
+
+GtkWidget *ad_calibration_card_new(int camera_index)
+{
+  AdCalibrationCard *self = g_object_new(AD_TYPE_CALIBRATION_CARD, NULL);
+  self->camera_index = camera_index;
+  build(self);
+  ad_calibration_card_refresh(self);
+  return GTK_WIDGET(self);
+}
+

@@ -1,0 +1,161 @@
+/* ad-calibration-card-video.c — the calibration card's cube video
+ * (ad-calibration-card.h): a video or a still opened in a worker (media's
+ * frame cache, or gdk-pixbuf), chosen in a file chooser or dropped, and the
+ * cube frame chosen with the slider. */
+#include "config.h"
+
+#include "ad-calibration-card-private.h"
+
+#include "armdyn/dlt.h"
+#include "armdyn/track.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+#include <string.h>
+
+/* ---- the video ---------------------------------------------------------- */
+
+static gboolean is_still(const char *path)
+{
+  static const char *const ext[] = {".png", ".jpg", ".jpeg", ".pgm", ".ppm", ".bmp", ".tif",
+                                    ".tiff"};
+  g_autofree char *lower = g_ascii_strdown(path, -1);
+  for (gsize k = 0; k < G_N_ELEMENTS(ext); k++)
+    if (g_str_has_suffix(lower, ext[k]))
+      return TRUE;
+  return FALSE;
+}
+
+static void open_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
+{
+  const char *path = data;
+  GError *error = NULL;
+  AdFrameSource *s = is_still(path) ? ad_frame_source_new_for_image(path, &error)
+                                    : ad_frame_source_new_for_video(path, &error);
+  if (s)
+    g_task_return_pointer(task, s, (GDestroyNotify)ad_frame_source_unref);
+  else
+    g_task_return_error(task, error);
+}
+
+static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
+{
+  GError *error = NULL;
+  AdFrameSource *s = g_task_propagate_pointer(G_TASK(result), &error);
+  if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(result)))) {
+    /* Superseded by another video (or the card went away). */
+    g_clear_error(&error);
+    ad_frame_source_unref(s);
+    return;
+  }
+  AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
+  g_clear_object(&self->opening);
+  GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(self->file_label));
+  if (!s) {
+    gtk_label_set_text(self->file_label, error->message);
+    gtk_style_context_add_class(ctx, "ad-field-error");
+    g_clear_error(&error);
+    ad_video_view_set_source(self->view, NULL);
+    return;
+  }
+  gtk_style_context_remove_class(ctx, "ad-field-error");
+  g_autofree char *base = g_path_get_basename(self->video);
+  gtk_label_set_text(self->file_label, base);
+  gtk_widget_set_tooltip_text(GTK_WIDGET(self->file_label), self->video);
+  self->width = ad_frame_source_get_width(s);
+  self->height = ad_frame_source_get_height(s);
+  long n = ad_frame_source_get_n_frames(s);
+  int frame = CLAMP(GPOINTER_TO_INT(frame_p), 0, (int)n - 1);
+  ad_video_view_set_source(self->view, s);
+  gtk_adjustment_configure(self->frame_adj, frame, 0, (double)(n - 1), 1, 10, 0);
+  gtk_widget_set_visible(self->frame_row, n > 1);
+  ad_video_view_set_frame(self->view, frame);
+  ad_frame_source_unref(s);
+  ad_calibration_card_refresh(self);
+}
+
+void ad_calibration_card_set_video(AdCalibrationCard *self, const char *path, int frame)
+{
+  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
+  if (self->opening)
+    g_cancellable_cancel(self->opening);
+  g_clear_object(&self->opening);
+  g_free(self->video);
+  self->video = g_strdup(path);
+  ad_video_view_set_source(self->view, NULL);
+  gtk_widget_set_visible(self->frame_row, FALSE);
+  if (!path) {
+    gtk_label_set_text(self->file_label, _("No cube video"));
+    ad_calibration_card_refresh(self);
+    return;
+  }
+  gtk_label_set_text(self->file_label, _("Opening…"));
+  self->opening = g_cancellable_new();
+  GTask *task = g_task_new(self, self->opening, on_opened, GINT_TO_POINTER(MAX(frame, 0)));
+  g_task_set_task_data(task, g_strdup(path), g_free);
+  g_task_run_in_thread(task, open_thread);
+  g_object_unref(task);
+  ad_calibration_card_refresh(self);
+}
+
+static void on_chooser_response(GtkFileChooserNative *fc, int response, AdCalibrationCard *self)
+{
+  g_autofree char *path = response == GTK_RESPONSE_ACCEPT
+                              ? gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(fc))
+                              : NULL;
+  g_object_unref(fc);
+  if (path) {
+    ad_calibration_card_set_video(self, path, 0);
+    g_signal_emit(self, ad_calibration_card_signals[SIG_CHANGED], 0);
+  }
+}
+
+void ad_calibration_card_on_choose(GtkWidget *button, AdCalibrationCard *self)
+{
+  /* Activated from the accessibility tree the button has no focus, and the
+   * window's focus may be on a page that is no longer shown. */
+  gtk_widget_grab_focus(button);
+  GtkWidget *top = gtk_widget_get_toplevel(GTK_WIDGET(self));
+  GtkFileChooserNative *fc = gtk_file_chooser_native_new(
+      _("Choose the Cube Video"), GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL,
+      GTK_FILE_CHOOSER_ACTION_OPEN, _("_Open"), _("_Cancel"));
+  GtkFileFilter *f = gtk_file_filter_new();
+  gtk_file_filter_set_name(f, _("Videos and images"));
+  gtk_file_filter_add_mime_type(f, "video/*");
+  gtk_file_filter_add_mime_type(f, "image/*");
+  static const char *const pat[] = {"*.mp4", "*.mov", "*.avi", "*.mkv", "*.MP4", "*.MOV",
+                                    "*.pgm", "*.ppm", "*.png", "*.jpg"};
+  for (gsize k = 0; k < G_N_ELEMENTS(pat); k++)
+    gtk_file_filter_add_pattern(f, pat[k]);
+  gtk_file_chooser_add_filter(GTK_FILE_CHOOSER(fc), f);
+  /* Where the cube videos are: this camera's, else the folder the screen
+   * suggests (the other camera's), else the user's Videos folder. */
+  g_autofree char *dir = self->video ? g_path_get_dirname(self->video) : g_strdup(self->folder);
+  if (!dir && g_get_user_special_dir(G_USER_DIRECTORY_VIDEOS))
+    dir = g_strdup(g_get_user_special_dir(G_USER_DIRECTORY_VIDEOS));
+  if (dir && g_file_test(dir, G_FILE_TEST_IS_DIR))
+    gtk_file_chooser_set_current_folder(GTK_FILE_CHOOSER(fc), dir);
+  g_signal_connect(fc, "response", G_CALLBACK(on_chooser_response), self);
+  gtk_native_dialog_set_modal(GTK_NATIVE_DIALOG(fc), TRUE);
+  gtk_native_dialog_show(GTK_NATIVE_DIALOG(fc));
+}
+
+void ad_calibration_card_on_drop(GtkWidget *w, GdkDragContext *ctx, int x, int y, GtkSelectionData *data,
+                    guint info, guint time, AdCalibrationCard *self)
+{
+  g_auto(GStrv) uris = gtk_selection_data_get_uris(data);
+  g_autofree char *path = uris && uris[0] ? g_filename_from_uri(uris[0], NULL, NULL) : NULL;
+  gtk_drag_finish(ctx, path != NULL, FALSE, time);
+  if (path) {
+    ad_calibration_card_set_video(self, path, 0);
+    g_signal_emit(self, ad_calibration_card_signals[SIG_CHANGED], 0);
+  }
+}
+
+void ad_calibration_card_on_frame_changed(GtkAdjustment *adj, AdCalibrationCard *self)
+{
+  ad_video_view_set_frame(self->view, (long)gtk_adjustment_get_value(adj));
+  if (ad_calibration_card_get_n_used(self) > 0)
+    g_signal_emit(self, ad_calibration_card_signals[SIG_CHANGED], 0);
+}
+
