@@ -16,6 +16,8 @@ ui_resources = gnome.compile_resources('ad-resources',
 
 ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
+  'calibration/ad-calibration-card-build.c', # … its data in and out, widgets, type
+  'calibration/ad-calibration-card-video.c', # … its cube video
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
   'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo, tracking on the digitiser
@@ -47,6 +49,8 @@ ui_sources = files(
   'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
   'widgets/ad-timeline.c',      # per-marker state strips along the frames
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
+  'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
+  'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
 )
 
 # results: the plot widget and the Results screen
