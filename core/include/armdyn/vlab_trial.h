@@ -15,8 +15,9 @@
  *   the arm's y; WRR/WRU at the wrist ∓ 26 mm along the forearm's y;
  *   MC2/MC5 at the hand end ∓ 35 mm along the hand's y — so the static
  *   trial's anatomical frames are exactly the body frames and its valgus
- *   angle is the model's; three dynamic markers per segment on its lateral
- *   and anterior faces, 4–6 cm off the axis.
+ *   angle is the model's; three dynamic markers per segment, 4–6 cm off
+ *   the axis: on the lateral and anterior faces of the upper arm and
+ *   forearm, on stems over the radial half of the back of the hand.
  */
 #ifndef ARMDYN_VLAB_TRIAL_H
 #define ARMDYN_VLAB_TRIAL_H

@@ -38,7 +38,7 @@ static void draw_hand(AdVlabScene *sc, AdImageRGB *img, const AdFkResult *fk)
                           ad_v3(0.050, 0.036, 0.012), skin, 2.0, skin);
   ad_scene_draw_ellipsoid(sc, img, body_point(fk, AD_BODY_HAND, ad_v3(-0.080, 0.002, 0.003)), R,
                           ad_v3(0.048, 0.034, 0.010), ad_rgb_scale(skin, 0.97), 2.0, skin);
-  /* The thumb along the palm's front, clear of MC2 and HA1. */
+  /* The thumb along the palm's front, clear of MC2, HA1 and HA2. */
   AdVec3 thumb[3] = {body_point(fk, AD_BODY_HAND, ad_v3(0.000, -0.024, -0.014)),
                      body_point(fk, AD_BODY_HAND, ad_v3(-0.025, -0.028, -0.026)),
                      body_point(fk, AD_BODY_HAND, ad_v3(-0.047, -0.020, -0.032))};

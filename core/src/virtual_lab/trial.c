@@ -29,11 +29,16 @@ void ad_vlab_subject_default(AdVlabSubject *s, AdVec3 shoulder_lab)
   s->segment[AD_MK_HAND_RAD] = s->segment[AD_MK_HAND_ULN] = AD_BODY_HAND;
   s->marker_body[AD_MK_HAND_RAD] = ad_v3(-b[2].b, -0.035, 0);
   s->marker_body[AD_MK_HAND_ULN] = ad_v3(-b[2].b, 0.035, 0);
-  /* Dynamic clusters, lateral (−y) and anterior (−z at rest) faces. */
+  /* Dynamic clusters, lateral (−y) and anterior (−z at rest) faces; the
+   * hand's on a plate over the radial half of its back (+z), the balls on
+   * 8–36 mm stems, 4–5 cm apart and clear of MC2 and WRR: there both
+   * cameras on the subject's right see them through the lift and the
+   * reach (a ball on the ulnar side or on the palm is hidden by the hand
+   * from one of them most of the time). */
   static const double dyn[9][3] = {
       {0.060, -0.045, -0.020}, {0.000, -0.050, 0.020}, {-0.070, -0.045, -0.015},
       {0.060, -0.035, -0.020}, {-0.010, -0.040, 0.015}, {-0.080, -0.030, -0.020},
-      {0.020, -0.030, -0.015}, {-0.005, 0.020, -0.025}, {-0.020, -0.010, 0.020}};
+      {0.030, -0.050, 0.015}, {-0.025, -0.042, 0.030}, {0.005, -0.015, 0.055}};
   for (int k = 0; k < 9; k++) {
     s->segment[AD_MK_DYNAMIC + k] = k / 3;
     s->marker_body[AD_MK_DYNAMIC + k] = ad_v3(dyn[k][0], dyn[k][1], dyn[k][2]);

@@ -8,3 +8,7 @@ test('core-vlab-video',
   executable('test-core-vlab-video', 'test_vlab_video.c',
     include_directories: test_inc, dependencies: vlab_video_dep),
   suite: 'core', env: test_env, timeout: 300)
+test('core-vlab-visibility',
+  executable('test-core-vlab-visibility', 'test_vlab_visibility.c',
+    include_directories: test_inc, dependencies: core_dep),
+  suite: 'core', env: test_env, timeout: 120)

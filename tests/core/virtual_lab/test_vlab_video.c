@@ -221,8 +221,11 @@ static void film_and_check(AdVlabTake take, const AdVlabTrial *trial, AdVideoCod
     for (int c = 0; c < 2; c++)
       check_video(paths[c], truth + (size_t)c * (size_t)frames * (size_t)nm, frames, nm,
                   codec_name, &sc);
-    /* Most visible balls are isolated and contrasted enough to measure. */
-    AD_CHECK_MSG(sc.n_checked >= 0.6 * sc.n_visible && sc.n_checked > 0,
+    /* Most visible balls are isolated and contrasted enough to measure; in
+     * the static trial 7 balls share the 8 cm hand and wrist, 3.7–7 px
+     * apart in the image (58 % of the visible ball-frames isolated). */
+    double share = take == AD_VLAB_TAKE_STATIC ? 0.55 : 0.6;
+    AD_CHECK_MSG(sc.n_checked >= share * sc.n_visible && sc.n_checked > 0,
                  "%ld of %ld visible balls measured", sc.n_checked, sc.n_visible);
     AD_CHECK_MSG(sc.n_moving_ok >= 0.95 * sc.n_moving, "%ld of %ld moving balls within 0.3 px",
                  sc.n_moving_ok, sc.n_moving);
