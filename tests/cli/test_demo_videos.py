@@ -192,6 +192,32 @@ with open(os.path.join(out, "README.txt")) as f:
     readme = f.read()
 check("dynamic-cam1.mp4" in readme and "videos.csv" in readme, "README.txt names the videos")
 
+# Visibility in both cameras from the truth files (camera 2's frame g shows
+# trial frame g - trial_frame0, as camera 1's frame f does f - trial_frame0):
+# every dynamic marker in >= 60 % of the trial's frames (measured 0.93-1.00
+# in the reach; HA2 and HA3 were 5 % before the hand cluster moved to the
+# back of the hand); in the static trial all but the medial ELM, WRU, MC5
+# (hidden from camera 2 with the arm hanging) in every frame.
+def truth_visible(path):
+    with open(path) as f:
+        return {(int(r_[0]), r_[1]): r_[4] == "1" for r_ in list(csv.reader(f))[1:]}
+
+
+by_file = {v["file"]: v for v in vids}
+for take in ("dynamic", "static"):
+    t1 = truth_visible(os.path.join(out, "%s-cam1-truth.csv" % take))
+    t2 = truth_visible(os.path.join(out, "%s-cam2-truth.csv" % take))
+    f1 = int(by_file["%s-cam1.mp4" % take]["trial_frame0"])
+    f2 = int(by_file["%s-cam2.mp4" % take]["trial_frame0"])
+    for name in sorted({k[1] for k in t1}):
+        pairs = [(t1[(f, name)], t2[(f - f1 + f2, name)]) for (f, m) in t1
+                 if m == name and f >= f1 and (f - f1 + f2, name) in t2]
+        share = sum(a and b for a, b in pairs) / max(len(pairs), 1)
+        floor = 0.6 if take == "dynamic" else (0.0 if name in ("ELM", "WRU", "MC5") else 1.0)
+        check(len(pairs) > 0 and share >= floor,
+              "%s %s seen by both cameras in %.2f of %d frames (floor %.2f)"
+              % (take, name, share, len(pairs), floor))
+
 # synth-cameras: the cube's frame also in colour.
 lab = os.path.join(tmp, "lab")
 r = run("synth-cameras", "--out", lab)
