@@ -6,6 +6,7 @@ core_sources += files(
   'trc_write.c',
   'points_csv.c',
   'calib_ini.c',
+  'pnm.c',  # the P5/P6 reader and writer that pgm.c and ppm.c share
   'pgm.c',
   'ppm.c',  # video-tracking: RGB frames (image_rgb.h)
 )
