@@ -17,6 +17,11 @@ if [ -z "${ARMDYN_CONFORMANCE_DATA:-}" ] && [ -d "$top/../shared/data" ]; then
 fi
 echo "conformance data: ${ARMDYN_CONFORMANCE_DATA:-none (no $(cd "$top/.." && pwd)/shared/data): the conformance tests skip}"
 export LC_ALL=C.UTF-8
+# A runtime folder of this run's own: the accessibility bus (AT-SPI) of
+# the UI tests lives there, so two runs on one machine never share it.
+XDG_RUNTIME_DIR=$(mktemp -d "${TMPDIR:-/tmp}/armdyn-ci-runtime.XXXXXX")
+export XDG_RUNTIME_DIR
+trap 'rm -rf "$XDG_RUNTIME_DIR"' EXIT
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
 run_suite() { # name builddir [meson test args]

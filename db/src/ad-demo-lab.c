@@ -20,6 +20,7 @@
 #include "armdyn/dlt.h"
 #include "armdyn/motions.h"
 #include "armdyn/protocol.h"
+#include "armdyn/reconstruct.h"
 #include "armdyn/rng.h"
 #include "armdyn/vlab_cameras.h"
 #include "armdyn/vlab_film.h"
@@ -97,7 +98,13 @@ static gboolean add_calibrations(AdDb *db, const gint64 cams[2], const AdVlabCam
   if (!cube_id)
     return FALSE;
   AdDltOptions opt = ad_dlt_default_options();
-  for (int c = 0; c < 2; c++) {
+  /* Both calibrations first, then their 3D error of the control points
+   * (as `armdyn-cli calibrate` reports it), then stored. */
+  AdCalibration *k2[2] = {NULL, NULL};
+  AdDltCamera dlts[2];
+  double uv_all[AD_VLAB_CUBE_POINTS * 2 * 2];
+  gboolean ok = TRUE;
+  for (int c = 0; c < 2 && ok; c++) {
     double uv[2 * AD_VLAB_CUBE_POINTS], uv_seen[2 * AD_VLAB_CUBE_POINTS];
     double res[AD_VLAB_CUBE_POINTS];
     AdVec3 X[AD_VLAB_CUBE_POINTS];
@@ -111,11 +118,18 @@ static gboolean add_calibrations(AdDb *db, const gint64 cams[2], const AdVlabCam
         uv_seen[2 * n + 1] = uv[2 * k + 1];
         which[n++] = k;
       }
+    for (int k = 0; k < AD_VLAB_CUBE_POINTS; k++) {
+      uv_all[(k * 2 + c) * 2] = uv[2 * k];
+      uv_all[(k * 2 + c) * 2 + 1] = uv[2 * k + 1];
+    }
     AdDltCamera dlt;
     AdDltReport rep;
-    if (ad_dlt_calibrate(&dlt, &rep, res, X, uv_seen, n, &opt, &e) != AD_OK)
-      return core_failed(&e, error);
-    g_autoptr(AdCalibration) k = ad_calibration_new();
+    if (ad_dlt_calibrate(&dlt, &rep, res, X, uv_seen, n, &opt, &e) != AD_OK) {
+      ok = core_failed(&e, error);
+      break;
+    }
+    dlts[c] = dlt;
+    AdCalibration *k = k2[c] = ad_calibration_new();
     k->camera_id = cams[c];
     k->cube_id = cube_id;
     k->image_path = g_strdup(v->path[AD_VLAB_TAKE_CUBE][c]);
@@ -128,10 +142,20 @@ static gboolean add_calibrations(AdDb *db, const gint64 cams[2], const AdVlabCam
       AdCalibrationPoint p = {which[i], uv_seen[2 * i], uv_seen[2 * i + 1], res[i], FALSE};
       g_array_append_val(k->points, p);
     }
-    if (!ad_calibration_add(db, k, error))
-      return FALSE;
   }
-  return TRUE;
+  AdControlError ce;
+  AdReconOptions ro = ad_recon_default_options();
+  if (ok && ad_recon_control_error(&ce, NULL, dlts, 2, cube, uv_all, AD_VLAB_CUBE_POINTS, &ro,
+                                   &e) != AD_OK)
+    ok = core_failed(&e, error);
+  for (int c = 0; c < 2; c++) {
+    if (ok) {
+      k2[c]->error_3d_mm = 1e3 * ce.rms_m;
+      ok = ad_calibration_add(db, k2[c], error) > 0;
+    }
+    ad_calibration_free(k2[c]);
+  }
+  return ok;
 }
 
 /* The static and the dynamic trial with their videos (and points). */
