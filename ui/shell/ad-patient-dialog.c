@@ -162,24 +162,21 @@ static void validate(AdPatientDialog *self)
   gboolean mass_ok, height_ok, sex_ok;
   g_autoptr(AdPatient) p = form_to_patient(self, &mass_ok, &height_ok, &sex_ok);
   gboolean all_valid = TRUE;
+  g_autofree char *why = NULL; /* why Save is insensitive: the first problem */
   for (int i = 0; i < N_FIELDS; i++) {
     Field *f = &self->fields[i];
     const char *message = first_problem(self, p, i, mass_ok, height_ok, sex_ok);
+    if (message && all_valid)
+      /* Translators: tooltip of the insensitive Save button; %s is the
+       * sentence that says what is missing or wrong. */
+      why = g_strdup_printf(_("Not ready to save: %s"), message);
     if (message)
       all_valid = FALSE;
     show_field_error(f, message);
   }
   self->valid = all_valid;
   gtk_widget_set_sensitive(self->save_button, all_valid);
-  /* Why Save is insensitive, on the button itself (shown on hover). */
-  g_autofree char *why = NULL;
-  for (int i = 0; i < N_FIELDS && !all_valid && !why; i++) {
-    const char *m = first_problem(self, p, i, mass_ok, height_ok, sex_ok);
-    if (m)
-      /* Translators: tooltip of the insensitive Save button; %s is the
-       * sentence that says what is missing or wrong. */
-      why = g_strdup_printf(_("Not ready to save: %s"), m);
-  }
+  /* Shown on hover of the insensitive button. */
   gtk_widget_set_tooltip_text(self->save_button, why);
 }
 

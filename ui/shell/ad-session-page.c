@@ -259,6 +259,14 @@ void ad_session_page_unload(AdSessionPage *self)
   unload_screens(self);
 }
 
+/* Shows each step's state and reason read from the store, and frees them. */
+static void show_states(AdSessionPage *self, AdStepStatus status[AD_N_STEPS])
+{
+  for (int i = 0; i < AD_N_STEPS; i++)
+    ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
+  ad_step_status_clear(status);
+}
+
 gboolean ad_session_page_refresh_states(AdSessionPage *self, GError **error)
 {
   g_return_val_if_fail(AD_IS_SESSION_PAGE(self), FALSE);
@@ -267,9 +275,7 @@ gboolean ad_session_page_refresh_states(AdSessionPage *self, GError **error)
   AdStepStatus status[AD_N_STEPS] = {{AD_STEP_STATE_TODO, NULL}};
   if (!ad_session_state_compute(self->db, self->session->id, status, error))
     return FALSE;
-  for (int i = 0; i < AD_N_STEPS; i++)
-    ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
-  ad_step_status_clear(status);
+  show_states(self, status);
   g_signal_emit(self, signals[SIG_STATES_CHANGED], 0);
   return TRUE;
 }
@@ -302,9 +308,7 @@ gboolean ad_session_page_load(AdSessionPage *self, AdDb *db, gint64 id, GError *
   ad_patient_free(self->patient);
   self->session = s;
   self->patient = p;
-  for (int i = 0; i < AD_N_STEPS; i++)
-    ad_session_page_set_step_state(self, (AdSessionStep)i, status[i].state, status[i].reason);
-  ad_step_status_clear(status);
+  show_states(self, status);
   unload_screens(self);
   self->db = db;
   for (int i = 0; i < AD_N_STEPS; i++)
