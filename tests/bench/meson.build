@@ -88,6 +88,9 @@ bench_targets += executable('bench-frame-source', 'bench-frame-source.c',
   install: false)
 
 # uncertainty (issue 16): 1000 Monte Carlo samples of a 10 s trial
+# issues 9 and 16: every number of two analyses and a Monte Carlo, to compare builds
+bench_targets += executable('bench-speed-check', 'bench_speed_check.c',
+  include_directories: test_inc, dependencies: core_dep)
 bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false,
