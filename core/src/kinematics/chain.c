@@ -42,16 +42,39 @@ static AdQuat turn(AdQuat p, int k, double th)
   return mul_elem(p, k, cos(0.5 * th), sin(0.5 * th));
 }
 
-AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
+static inline AdVec3 marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
 {
   return ad_v3_add(st->marker_anat[s][k], ad_v3(m->body[s].a, 0, 0));
+}
+
+AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k)
+{
+  return marker_body(m, st, s, k);
+}
+
+/* cos and sin of (π/2 − α)/2, the fixed turn of the forearm's frame, for
+ * the last α asked on this thread (the values turn() would compute: the
+ * per-frame pose is evaluated about 4 times per frame with one α). */
+static void carrying_turn(double alpha, double *c, double *s)
+{
+  static _Thread_local double last_alpha = NAN, last_c, last_s;
+  if (!(alpha == last_alpha)) {
+    double th = AD_PI / 2 - alpha;
+    last_c = cos(0.5 * th);
+    last_s = sin(0.5 * th);
+    last_alpha = alpha;
+  }
+  *c = last_c;
+  *s = last_s;
 }
 
 void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
 {
   p->e[0] = e1;
   AdQuat e2 = turn(e1, 1, -th[0]);
-  e2 = turn(e2, 2, AD_PI / 2 - m->alpha);
+  double ca, sa;
+  carrying_turn(m->alpha, &ca, &sa);
+  e2 = mul_elem(e2, 2, ca, sa);
   p->e[1] = turn(e2, 0, th[1]);
   p->e[2] = turn(turn(p->e[1], 1, -th[2]), 2, th[3]);
   const AdVec3 prox[3] = {m->shoulder_arm, m->elbow_forearm, m->wrist_hand};
@@ -79,7 +102,7 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
 {
   for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
     int s = i / 3;
-    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], kin_marker_body(m, st, s, i % 3)));
+    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, i % 3)));
     pred[i] = x;
     if (!jac)
       continue;
@@ -134,7 +157,7 @@ void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd
   if (mvel && macc)
     for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
       int s = i / 3;
-      AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], kin_marker_body(m, st, s, i % 3)));
+      AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, i % 3)));
       point_motion(&mvel[i], &macc[i], x, p->joint[s], mo->jv[s], mo->ja[s], mo->w[s], mo->wd[s]);
     }
   if (q && qd && qdd)

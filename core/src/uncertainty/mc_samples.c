@@ -60,6 +60,26 @@ void ad_unc_sums_free(AdUncSums *s)
   free(s->n);
 }
 
+/* The NS series of valid frame f of a, as ad_unc_series_value gives them
+ * one by one (the same doubles; one pass per frame instead of 2 NS calls). */
+static void series_row(double v[NS], const AdAnalysis *a, size_t f)
+{
+  const double *tq = a->torque + f * AD_NTORQUE, *ang = a->angle + f * AD_N_JOINT_ANGLES;
+  const AdJointMoments *m = &a->moments[f];
+  for (int k = 0; k < 7; k++)
+    v[AD_UNC_SERIES_TORQUE + k] = tq[k];
+  v[AD_UNC_SERIES_MOMENT + 0] = m->shoulder_flexion;
+  v[AD_UNC_SERIES_MOMENT + 1] = m->shoulder_abduction;
+  v[AD_UNC_SERIES_MOMENT + 2] = m->shoulder_int_rotation;
+  v[AD_UNC_SERIES_MOMENT + 3] = m->elbow_flexion;
+  v[AD_UNC_SERIES_MOMENT + 4] = m->elbow_pronation;
+  v[AD_UNC_SERIES_MOMENT + 5] = m->wrist_flexion;
+  v[AD_UNC_SERIES_MOMENT + 6] = m->wrist_radial_dev;
+  for (int k = 0; k < 7; k++)
+    v[AD_UNC_SERIES_ANGLE + k] = ang[k];
+  v[AD_UNC_SERIES_HAND_SPEED] = a->hand_speed[f];
+}
+
 /* One sample's deviations into b's sums, its peaks and workspace volume
  * into peak (AD_UNC_STRIDE values). */
 static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak)
@@ -73,17 +93,20 @@ static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak)
   for (size_t f = 0; f < nom->n_frames && f < a->n_frames; f++) {
     if (!a->valid[f])
       continue;
+    double v[NS], vn[NS];
+    series_row(v, a, f);
     for (int k = 0; k < NS; k++) {
-      double v = ad_unc_series_value(a, f, k);
-      peak[2 * k] = fmax(peak[2 * k], v);
-      peak[2 * k + 1] = fmin(peak[2 * k + 1], v);
+      peak[2 * k] = fmax(peak[2 * k], v[k]);
+      peak[2 * k + 1] = fmin(peak[2 * k + 1], v[k]);
     }
     if (!nom->valid[f])
       continue;
+    series_row(vn, nom, f);
+    double *s1 = b->sums.s1 + f * NS, *s2 = b->sums.s2 + f * NS;
     for (int k = 0; k < NS; k++) {
-      double d = ad_unc_series_value(a, f, k) - ad_unc_series_value(nom, f, k);
-      b->sums.s1[f * NS + (size_t)k] += d;
-      b->sums.s2[f * NS + (size_t)k] += d * d;
+      double d = v[k] - vn[k];
+      s1[k] += d;
+      s2[k] += d * d;
     }
     b->sums.n[f]++;
   }
