@@ -46,6 +46,8 @@ typedef enum {
   AD_SMOOTH_BUTTERWORTH     /* 4th-order zero-lag Butterworth at cutoff_hz */
 } AdSmoothMethod;
 
+typedef struct AdSmoother AdSmoother;
+
 typedef struct {
   AdSmoothMethod method;
   int spline_m;       /* spline half-order: 2 cubic (Reinsch form), 3 quintic
@@ -54,6 +56,15 @@ typedef struct {
                          must be > 0 and below 0.4 × the sample rate */
   int max_gap_frames; /* longest run of missing samples that is filled, frames (≥ 0) */
   int min_run_frames; /* runs of present samples shorter than this are excluded (≥ 4) */
+  AdSmoother *workspace; /* NULL (the default), or a workspace of the caller's
+                            (not owned) that the kinematics (kinematics.h)
+                            smooth the markers in instead of one of their own,
+                            when it holds the trial: a caller analysing many
+                            trials of one length (the Monte Carlo's samples)
+                            then re-uses what does not depend on the data (the
+                            knots' basis, the GCV grid's band factors and
+                            traces). The results are the same to the bit. One
+                            thread at a time. */
 } AdSmoothOptions;
 
 /* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's
@@ -74,12 +85,12 @@ typedef struct {
   int n_excluded;    /* frames left invalid (long gaps, ends, short runs) */
 } AdSmoothReport;
 
-typedef struct AdSmoother AdSmoother;
-
 /* A workspace for signals of up to n_max samples (n_max ≥ 4). NULL when
- * out of memory. Free with ad_smoother_free (NULL accepted). */
+ * out of memory. Free with ad_smoother_free (NULL accepted).
+ * ad_smoother_capacity: its n_max. */
 AdSmoother *ad_smoother_new(size_t n_max);
 void ad_smoother_free(AdSmoother *w);
+size_t ad_smoother_capacity(const AdSmoother *w);
 
 /* Smooths the signal y (n samples at rate_hz, any unit u) and
  * differentiates it.

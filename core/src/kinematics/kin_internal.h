@@ -24,7 +24,10 @@ typedef struct {
   unsigned char *valid; /* KIN_NS × n: 1 where the smoother gave an estimate */
   double fc[KIN_NS];    /* Hz: each signal's cut-off (GCV's choice) */
   AdSmoother *w;        /* the workspace, kept for the pronation signal (same knots:
-                           the spline's band matrices are re-used) */
+                           the spline's band matrices are re-used): the
+                           options' workspace when it holds the trial, else
+                           one of its own (own_w) */
+  int own_w;
 } KinMarkers;
 
 /* Smooths every coordinate of the trial's dynamic markers (smooth.h; the

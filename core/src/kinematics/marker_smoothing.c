@@ -20,8 +20,10 @@ void kin_markers_free(KinMarkers *km)
     return;
   free(km->pos);
   free(km->valid);
-  ad_smoother_free(km->w);
+  if (km->own_w)
+    ad_smoother_free(km->w);
   km->w = NULL;
+  km->own_w = 0;
   km->pos = km->vel = km->acc = NULL;
   km->valid = NULL;
 }
@@ -36,11 +38,13 @@ AdStatus kin_smooth_markers(KinMarkers *out, AdTrialKinematics *kin, const AdMar
   unsigned char *pres = malloc((size_t)KIN_NS * n + 1);
   out->pos = malloc(sizeof(double) * KIN_NS * n * 3 + 1);
   out->valid = malloc((size_t)KIN_NS * n + 1);
-  AdSmoother *w = ad_smoother_new(n);
+  int own = !(smooth->workspace && ad_smoother_capacity(smooth->workspace) >= n);
+  AdSmoother *w = own ? ad_smoother_new(n) : smooth->workspace;
   if (!ys || !pres || !out->pos || !out->valid || !w) {
     free(ys);
     free(pres);
-    ad_smoother_free(w);
+    if (own)
+      ad_smoother_free(w);
     kin_markers_free(out);
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
   }
@@ -93,6 +97,7 @@ AdStatus kin_smooth_markers(KinMarkers *out, AdTrialKinematics *kin, const AdMar
     }
   }
   out->w = w;
+  out->own_w = own;
   free(ys);
   free(pres);
   if (status != AD_OK)

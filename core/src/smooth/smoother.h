@@ -24,6 +24,12 @@
 #define SM_MAX_DEGREE 5
 #define SM_BW (SM_MAX_DEGREE + 1)
 #define SM_TRACE_CACHE 24
+/* Factors of BᵀB + αΩ kept per workspace (at most SM_FAC_CACHE, and at
+ * most SM_FAC_CACHE_BYTES in all): the GCV grid's, which depend on the
+ * knots and α only (issues 9 and 16: the pronation signal after the
+ * markers, and the Monte Carlo's samples, visit the same grid points). */
+#define SM_FAC_CACHE 20
+#define SM_FAC_CACHE_BYTES ((size_t)8 << 20)
 
 struct AdSmoother {
   size_t n_max; /* largest signal length the buffers hold */
@@ -65,6 +71,13 @@ struct AdSmoother {
    * (the GCV grid of the markers serves the pronation signal again). */
   double bs_tr_alpha[SM_TRACE_CACHE], bs_tr_val[SM_TRACE_CACHE];
   int bs_tr_n;
+  /* The band factors of that problem at the weights α (in u) of the
+   * factorisations that asked for the trace (the grid points; final fits
+   * at a signal's own α are not kept): bs_fc[i] holds SM_BW·(n_max + 10)
+   * doubles, allocated on first use, bs_fc_n of them valid. */
+  double bs_fc_alpha[SM_FAC_CACHE];
+  double *bs_fc[SM_FAC_CACHE];
+  int bs_fc_n;
   /* spline_lanes.c: SM_LANES problems side by side (entry (j, o), lane l
    * at (j·SM_BW + o)·SM_LANES + l). */
   double *bs_fac4;   /* (n_max + 10) × SM_BW × SM_LANES: the factors */

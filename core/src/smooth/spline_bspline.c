@@ -23,6 +23,7 @@
 #include "smoother.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct {
@@ -91,6 +92,7 @@ void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
     return; /* prepared already (smoother.h) */
   w->bs_key_m = 0;
   w->bs_tr_n = 0;
+  w->bs_fc_n = 0;
   int k = 2 * m - 1;
   size_t nb = n + (size_t)k - 1;
   w->bs_m = m;
@@ -187,19 +189,49 @@ void sm_bspline_prepare(AdSmoother *w, int m, size_t n, const double *t)
   w->bs_key_n = n;
 }
 
+/* The factor in w->bs_fac (len doubles) kept for weight au when there is
+ * room (smoother.h). */
+static void keep_factor(AdSmoother *w, double au, size_t len)
+{
+  size_t cap = SM_BW * (w->n_max + 2 * SM_MAX_DEGREE);
+  if (w->bs_fc_n >= SM_FAC_CACHE ||
+      (size_t)(w->bs_fc_n + 1) * cap * sizeof(double) > SM_FAC_CACHE_BYTES)
+    return;
+  double **slot = &w->bs_fc[w->bs_fc_n];
+  if (!*slot)
+    *slot = malloc(sizeof(double) * cap);
+  if (!*slot)
+    return;
+  memcpy(*slot, w->bs_fac, sizeof(double) * len);
+  w->bs_fc_alpha[w->bs_fc_n++] = au;
+}
+
 AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
 {
   int m = w->bs_m, k = 2 * m - 1;
   size_t nb = w->bs_nb, n = w->cur_n, bw = (size_t)k + 1;
   double au = alpha * pow(w->bs_T, 1.0 - 2.0 * m);
-  /* Repack from the SM_BW-wide arrays into the k+1-wide band LAPACK gets. */
   double *fac = w->bs_fac;
-  for (size_t j = 0; j < nb; j++)
-    for (size_t o = 0; o < bw; o++)
-      fac[j * bw + o] = j + o < nb ? w->bs_btb[j * SM_BW + o] + au * w->bs_om[j * SM_BW + o] : 0.0;
-  AdStatus st = sm_band_chol_factor(fac, nb, k);
-  if (st != AD_OK || !trace)
-    return st;
+  /* A factor of this problem at this α computed before (a grid point: the
+   * same arithmetic on the same numbers, so the same bits) is copied. */
+  int keep = trace && w->bs_key_m == m, hit = 0;
+  for (int i = 0; keep && !hit && i < w->bs_fc_n; i++)
+    if (w->bs_fc_alpha[i] == au) {
+      memcpy(fac, w->bs_fc[i], sizeof(double) * nb * bw);
+      hit = 1;
+    }
+  if (!hit) {
+    /* Repack from the SM_BW-wide arrays into the k+1-wide band LAPACK gets. */
+    for (size_t j = 0; j < nb; j++)
+      for (size_t o = 0; o < bw; o++)
+        fac[j * bw + o] =
+            j + o < nb ? w->bs_btb[j * SM_BW + o] + au * w->bs_om[j * SM_BW + o] : 0.0;
+    AdStatus st = sm_band_chol_factor(fac, nb, k);
+    if (st != AD_OK || !trace)
+      return st;
+    if (keep)
+      keep_factor(w, au, nb * bw);
+  }
   int cached = w->bs_key_m == m ? w->bs_tr_n : 0;
   for (int i = 0; i < cached; i++)
     if (w->bs_tr_alpha[i] == au) {

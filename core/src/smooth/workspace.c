@@ -41,6 +41,11 @@ AdSmoother *ad_smoother_new(size_t n_max)
   return w;
 }
 
+size_t ad_smoother_capacity(const AdSmoother *w)
+{
+  return w ? w->n_max : 0;
+}
+
 void ad_smoother_free(AdSmoother *w)
 {
   if (!w)
@@ -54,5 +59,7 @@ void ad_smoother_free(AdSmoother *w)
     free(all[i]);
   free(w->bs_span);
   free(w->gcv_buf);
+  for (int i = 0; i < SM_FAC_CACHE; i++)
+    free(w->bs_fc[i]);
   free(w);
 }
