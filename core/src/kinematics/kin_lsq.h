@@ -85,39 +85,50 @@ static inline void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[
     out[j] = acc[j];
 }
 
-/* The rows of the ns markers from jac: (JᵀJ)_jk += Σ J_rj J_rk, j, k < nc
- * (lower triangle). */
-static inline void jtj_block(double *restrict a, const double *restrict jac, int nrow, int nc)
+/* The rows of the 3 markers of one segment from jac: (JᵀJ)_jk += Σ J_rj
+ * J_rk, j, k < nc (lower triangle). Row c of a marker's three is 0 in
+ * column c (the shoulder's e_c × r, kin_markers): those products, exact
+ * zeros, are left out (the other terms are added in the same order, so the
+ * sums are the same to the bit). */
+static inline void jtj_block(double *restrict a, const double *restrict jac, int nc)
 {
-  for (int r = 0; r < nrow; r++) {
-    const double *row = jac + r * KIN_NV;
+  for (int i = 0; i < 3; i++)
     KIN_UNROLL
-    for (int j = 0; j < nc; j++)
+    for (int c = 0; c < 3; c++) {
+      const double *row = jac + (3 * i + c) * KIN_NV;
       KIN_UNROLL
-      for (int k = 0; k <= j; k++)
-        a[j * KIN_NV + k] += row[j] * row[k];
-  }
+      for (int j = 0; j < nc; j++)
+        KIN_UNROLL
+        for (int k = 0; k <= j; k++)
+          if (j != c && k != c)
+            a[j * KIN_NV + k] += row[j] * row[k];
+    }
 }
 
 /* The 9 rows of one segment into JᵀWJ (lower triangle, columns < nc) and
- * JᵀW x: rows r of jac with weights wt[r] and right sides y[r]. */
+ * JᵀW x: rows r of jac with weights wt[r] and right sides y[r] (the exact
+ * zeros of jtj_block left out likewise). */
 static inline void jtwj_block(double *restrict a, double *restrict b, const double *restrict jac,
                               const double *restrict wt, const double *restrict y, int nc)
 {
-  for (int r = 0; r < 9; r++) {
-    const double *row = jac + r * KIN_NV;
-    double wr[KIN_NV];
+  for (int i = 0; i < 3; i++)
     KIN_UNROLL
-    for (int j = 0; j < nc; j++) {
-      wr[j] = wt[r] * row[j];
-      b[j] += wr[j] * y[r];
-    }
-    KIN_UNROLL
-    for (int j = 0; j < nc; j++)
+    for (int c = 0; c < 3; c++) {
+      int r = 3 * i + c;
+      const double *row = jac + r * KIN_NV;
+      double wr[KIN_NV];
       KIN_UNROLL
-      for (int k = 0; k <= j; k++)
-        a[j * KIN_NV + k] += wr[j] * row[k];
-  }
+      for (int j = 0; j < nc; j++) {
+        wr[j] = wt[r] * row[j];
+        b[j] += wr[j] * y[r];
+      }
+      KIN_UNROLL
+      for (int j = 0; j < nc; j++)
+        KIN_UNROLL
+        for (int k = 0; k <= j; k++)
+          if (j != c && k != c)
+            a[j * KIN_NV + k] += wr[j] * row[k];
+    }
 }
 
 /* JᵀWJ (lower triangle) with row weights wt (27) and JᵀW x, segment by
@@ -144,9 +155,9 @@ static inline void jtwj(double a[KIN_NV * KIN_NV], double b[KIN_NV], const doubl
 static inline void jtj(double a[KIN_NV * KIN_NV], const double *jac)
 {
   memset(a, 0, sizeof(double) * KIN_NV * KIN_NV);
-  jtj_block(a, jac, 9, 3);
-  jtj_block(a, jac + 9 * KIN_NV, 9, 5);
-  jtj_block(a, jac + 18 * KIN_NV, 9, KIN_NV);
+  jtj_block(a, jac, 3);
+  jtj_block(a, jac + 9 * KIN_NV, 5);
+  jtj_block(a, jac + 18 * KIN_NV, KIN_NV);
 }
 
 #endif
