@@ -134,10 +134,9 @@ static int run_block(void *arg)
   /* One smoothing workspace for the block's samples (all of the trial's
    * length): the knots' basis and the GCV grid's band factors are worked
    * out once, not per sample (smooth.h; the same results). Without it each
-   * analysis makes its own. */
-  AdSmoother *sw = o.smooth.workspace ? NULL : ad_smoother_new(b->dy->n_frames);
-  if (sw)
-    o.smooth.workspace = sw;
+   * analysis makes its own (never the caller's: the threads run at once). */
+  AdSmoother *sw = ad_smoother_new(b->dy->n_frames);
+  o.smooth.workspace = sw;
   for (int i = b->i0; i < b->i1; i++) {
     AdRng rng;
     ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));
