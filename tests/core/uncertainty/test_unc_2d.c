@@ -13,27 +13,19 @@
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
+#include "unc_test.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                      "T21x2", "T32y2", "T32z2"};
 static double all_cov[64 * 7];
 static int n_cov;
 
 static void run_case(const char *label, int motion, double noise_px, int n_rep, int n_samples)
 {
   AdVlabSubject s;
-  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-  AdMotion mo;
   AdError err;
-  if (motion == 0)
-    AD_CHECK(ad_motion_lift(&mo, s.model.alpha, 6.0, &err) == AD_OK);
-  else
-    AD_CHECK(ad_motion_random(&mo, (unsigned)motion, 6.0, &err) == AD_OK);
-  AdVlabTrial *t = NULL;
-  AD_CHECK_MSG(ad_vlab_trial_new(&t, &s, &mo, 60.0, 360, 30, &err) == AD_OK, "%s", err.message);
+  AdVlabTrial *t = unc_trial_new(&s, motion);
   if (!t)
     return;
   AdVlabCamera cams[2];
@@ -70,10 +62,7 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
                                60.0, &duv);
     u2.static_uv = suv;
     u2.dynamic_uv = duv;
-    AdAnalysisOptions o = ad_analysis_default_options();
-    o.mass_kg = 65.0;
-    o.height_m = 1.74;
-    o.anthropometry = AD_ANTHRO_PAPER;
+    AdAnalysisOptions o = unc_analysis_options();
     AdAnalysis *a = NULL;
     AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
     AdUncOptions u = ad_unc_default_options();
@@ -85,15 +74,7 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
       AD_CHECK_MSG(ad_unc_run_2d(&r, a, st, dy, &u2, &o, &u, &err) == AD_OK, "%s", err.message);
     if (r) {
       spx = fmax(spx, fabs(r->sigma_px[0] - noise_px) / noise_px);
-      for (int j = 0; j < 7; j++)
-        for (size_t f = 0; f < a->n_frames; f++) {
-          if (!a->valid[f])
-            continue;
-          size_t i = f * AD_UNC_N_SERIES + (size_t)j;
-          double v = t->torque[f * 7 + (size_t)j];
-          in[j] += r->lo[i] <= v && v <= r->hi[i];
-          n[j]++;
-        }
+      unc_coverage(in, n, r, a, t->torque, AD_UNC_SERIES_TORQUE);
       ad_unc_free(r);
     }
     ad_analysis_free(a);
@@ -106,10 +87,10 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
          noise_px, 100.0 * spx);
   for (int j = 0; j < 7; j++) {
     double cov = n[j] > 0 ? 100.0 * in[j] / n[j] : 0.0;
-    printf(" %s %.1f", tnames[j], cov);
+    printf(" %s %.1f", unc_tnames[j], cov);
     all_cov[n_cov++] = cov;
     AD_CHECK_MSG(cov >= 90.0 && cov <= 99.0, "%s %.1f px: %s coverage %.1f %%", label, noise_px,
-                 tnames[j], cov);
+                 unc_tnames[j], cov);
   }
   printf("\n");
   /* σ_cal from 26 clicks (41 degrees of freedom): measured up to 41 %
@@ -119,19 +100,13 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
   ad_vlab_trial_free(t);
 }
 
-static int cmp(const void *x, const void *y)
-{
-  double a = *(const double *)x, b = *(const double *)y;
-  return (a > b) - (a < b);
-}
-
 static void test_coverage_2d(void)
 {
   run_case("lift", 0, 0.5, 12, 50);
   run_case("lift", 0, 1.0, 12, 50);
   run_case("random 7", 7, 0.5, 12, 50);
   run_case("random 7", 7, 1.0, 12, 50);
-  qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], cmp);
+  qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
   for (int i = 0; i < n_cov; i++)
     within += all_cov[i] >= 90.0 && all_cov[i] <= 98.0;

@@ -16,48 +16,20 @@
 #include "armdyn/vlab_trial.h"
 #include "armdyn/workspace.h"
 #include "motion_lab.h"
+#include "unc_test.h"
 
 #include <math.h>
 #include <stdlib.h>
-
-static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                      "T21x2", "T32y2", "T32z2"};
 
 static double all_cov[64 * 7];
 static int peak_in, peak_n, vol_in, vol_n;
 static int n_cov;
 
-/* Counts frames where the truth lies in the bands of series base … base + 6. */
-static void coverage(int in[7], int n[7], const AdUncResult *u, const AdAnalysis *a,
-                     const double *truth, int base)
-{
-  for (int j = 0; j < 7; j++)
-    for (size_t f = 0; f < a->n_frames; f++) {
-      if (!a->valid[f])
-        continue;
-      size_t i = f * AD_UNC_N_SERIES + (size_t)(base + j);
-      double v = truth[f * 7 + (size_t)j];
-      in[j] += u->lo[i] <= v && v <= u->hi[i];
-      n[j]++;
-    }
-}
-
 static void run_case(const char *label, int motion, double sigma_m, int n_rep, int n_samples)
 {
   AdVlabSubject s;
-  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-  AdMotion mo;
   AdError err;
-  if (motion == 0)
-    AD_CHECK(ad_motion_lift(&mo, s.model.alpha, 6.0, &err) == AD_OK);
-  else if (motion == 1)
-    AD_CHECK(ad_motion_reach(&mo, &s.model,
-                             ad_v3_add(s.model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), 6.0,
-                             &err) == AD_OK);
-  else
-    AD_CHECK(ad_motion_random(&mo, (unsigned)motion, 6.0, &err) == AD_OK);
-  AdVlabTrial *t = NULL;
-  AD_CHECK_MSG(ad_vlab_trial_new(&t, &s, &mo, 60.0, 360, 30, &err) == AD_OK, "%s", err.message);
+  AdVlabTrial *t = unc_trial_new(&s, motion);
   if (!t)
     return;
   /* Coverage is a property over repeated measurements: the static
@@ -84,10 +56,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
                           (unsigned)rep);
     AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
     AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
-    AdAnalysisOptions o = ad_analysis_default_options();
-    o.mass_kg = 65.0;
-    o.height_m = 1.74;
-    o.anthropometry = AD_ANTHRO_PAPER;
+    AdAnalysisOptions o = unc_analysis_options();
     AdAnalysis *a = NULL;
     AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
     AdUncOptions u = ad_unc_default_options();
@@ -98,8 +67,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
     if (a)
       AD_CHECK_MSG(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
     if (r) {
-      coverage(in, n, r, a, t->torque, AD_UNC_SERIES_TORQUE);
-      coverage(ina, na, r, a, t->angle, AD_UNC_SERIES_ANGLE);
+      unc_coverage(in, n, r, a, t->torque, AD_UNC_SERIES_TORQUE);
+      unc_coverage(ina, na, r, a, t->angle, AD_UNC_SERIES_ANGLE);
       /* The true peaks (largest and smallest torque over the trial). */
       for (int j = 0; j < 7; j++) {
         double tmax = -HUGE_VAL, tmin = HUGE_VAL;
@@ -128,7 +97,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
          sigma_m * 1e3, est_min * 1e3, est_max * 1e3);
   for (int j = 0; j < 7; j++) {
     cov[j] = n[j] > 0 ? 100.0 * in[j] / n[j] : 0.0;
-    printf(" %s %.1f", tnames[j], cov[j]);
+    printf(" %s %.1f", unc_tnames[j], cov[j]);
   }
   printf(" | angles");
   for (int j = 0; j < 7; j++)
@@ -148,18 +117,12 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
      * (43 of 56 today; before the λ correction 6 components were below
      * 90 %, with no bias term 78.7 %: both fail here). */
     AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= 99.7, "%s %.1f mm: %s coverage %.1f %%", label,
-                 sigma_m * 1e3, tnames[j], cov[j]);
+                 sigma_m * 1e3, unc_tnames[j], cov[j]);
   }
   /* The noise estimate from the smoothing residuals: within 15 %. */
   AD_CHECK_REL(est_max, sigma_m, 0.15, 0.0);
   AD_CHECK_REL(est_min, sigma_m, 0.15, 0.0);
   ad_vlab_trial_free(t);
-}
-
-static int cmp(const void *x, const void *y)
-{
-  double a = *(const double *)x, b = *(const double *)y;
-  return (a > b) - (a < b);
 }
 
 static void test_coverage_matrix(void)
@@ -170,7 +133,7 @@ static void test_coverage_matrix(void)
   for (int m = 0; m < 4; m++)
     for (int k = 0; k < 2; k++)
       run_case(names[m], motions[m], sig[k], 16, 60);
-  qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], cmp);
+  qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
   for (int i = 0; i < n_cov; i++)
     within += all_cov[i] >= 90.0 && all_cov[i] <= 98.0;

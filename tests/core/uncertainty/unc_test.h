@@ -1,0 +1,76 @@
+/* unc_test.h — the trial set-up the uncertainty coverage tests share
+ * (test_unc_coverage.c: 3D markers; test_unc_2d.c: two calibrated
+ * cameras): the virtual-lab subject and its motion, the simulated trial,
+ * the analysis options of the paper's subject, and the count of frames
+ * where a true series lies inside its band. Header-only test support
+ * (static functions), not part of the product. */
+#ifndef ARMDYN_TESTS_UNC_TEST_H
+#define ARMDYN_TESTS_UNC_TEST_H
+
+#include "ad_test.h"
+#include "armdyn/analysis.h"
+#include "armdyn/uncertainty.h"
+#include "armdyn/vlab_trial.h"
+
+#include <stddef.h>
+
+/* The torque components' names, in the order of the analysis' series. */
+static const char *const unc_tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                          "T21x2", "T32y2", "T32z2"};
+
+/* The default subject and a 6 s motion: 0 lift, 1 reach, else random with
+ * that seed; simulated at 60 Hz (360 frames, 30 static frames). Returns
+ * NULL (the failure checked) when the motion or the simulation fails. */
+static inline AdVlabTrial *unc_trial_new(AdVlabSubject *s, int motion)
+{
+  ad_vlab_subject_default(s, ad_v3(0.3, 0.5, 0.9));
+  AdMotion mo;
+  AdError err;
+  if (motion == 0)
+    AD_CHECK(ad_motion_lift(&mo, s->model.alpha, 6.0, &err) == AD_OK);
+  else if (motion == 1)
+    AD_CHECK(ad_motion_reach(&mo, &s->model,
+                             ad_v3_add(s->model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), 6.0,
+                             &err) == AD_OK);
+  else
+    AD_CHECK(ad_motion_random(&mo, (unsigned)motion, 6.0, &err) == AD_OK);
+  AdVlabTrial *t = NULL;
+  AD_CHECK_MSG(ad_vlab_trial_new(&t, s, &mo, 60.0, 360, 30, &err) == AD_OK, "%s", err.message);
+  return t;
+}
+
+/* The analysis options of the virtual-lab subject (65 kg, 1.74 m, the
+ * paper's anthropometry). */
+static inline AdAnalysisOptions unc_analysis_options(void)
+{
+  AdAnalysisOptions o = ad_analysis_default_options();
+  o.mass_kg = 65.0;
+  o.height_m = 1.74;
+  o.anthropometry = AD_ANTHRO_PAPER;
+  return o;
+}
+
+/* Counts the valid frames where the truth (7 per frame) lies in the bands
+ * of series base … base + 6. */
+static inline void unc_coverage(int in[7], int n[7], const AdUncResult *u, const AdAnalysis *a,
+                                const double *truth, int base)
+{
+  for (int j = 0; j < 7; j++)
+    for (size_t f = 0; f < a->n_frames; f++) {
+      if (!a->valid[f])
+        continue;
+      size_t i = f * AD_UNC_N_SERIES + (size_t)(base + j);
+      double v = truth[f * 7 + (size_t)j];
+      in[j] += u->lo[i] <= v && v <= u->hi[i];
+      n[j]++;
+    }
+}
+
+/* qsort's order of doubles, ascending. */
+static inline int unc_cmp_double(const void *x, const void *y)
+{
+  double a = *(const double *)x, b = *(const double *)y;
+  return (a > b) - (a < b);
+}
+
+#endif
