@@ -2,7 +2,10 @@
 # Quick start, command 2: install what is missing, build, and run every test:
 #   1. a normal build with warnings as errors, all suites (UI ones under Xvfb);
 #   2. a build with AddressSanitizer + UndefinedBehaviorSanitizer, all suites;
-#   3. the core suite under valgrind (memcheck, errors fatal).
+#   3. the core suite under valgrind (memcheck, errors fatal);
+#   4. the file readers' fuzzers, 8 s each.
+# The UI suites run in one lane, the rest beside them in another (see below);
+# each lane's output is in build-logs/lane-*.log and is printed at the end.
 # The last line printed is "N passed, N failed".
 set -uo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -25,44 +28,86 @@ trap 'rm -rf "$XDG_RUNTIME_DIR"' EXIT
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
 run_suite() { # name builddir [meson test args]
-  local name=$1 dir=$2; shift 2
+  local name=$1 dir=$2 rc=0; shift 2
   echo "=== $name"
   rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
-  dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" \
-    meson test -C "$dir" --print-errorlogs --num-processes 2 --logbase "ci-$name" "$@" || status=1
+  meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" "$@" || rc=1
   # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json).
   local f
   for f in "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json; do
     if [ -f "$f" ]; then cp "$f" "$top/build-logs/$name.json"; fi
   done
+  return $rc
 }
 mkdir -p "$top/build-logs"
-rm -f "$top/build-logs/"*.json
+rm -f "$top/build-logs/"*.json "$top/build-logs/"lane-*.log
 
-if "$top/scripts/build.sh" build -Dwerror=true; then
-  run_suite normal build
-else
-  echo "build failed"; status=1
+# Both trees are built first (the benchmarks too, in the normal tree only,
+# so that they keep compiling with -Werror).
+built=1
+if ! "$top/scripts/build.sh" build -Dwerror=true || ! ninja -C build ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"} benchmarks; then
+  echo "build failed"; status=1; built=0
 fi
-if "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true; then
-  # GTK and fontconfig keep caches for the life of the process: leaks are
-  # checked by valgrind on the core instead.
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 run_suite sanitizers build-asan
-else
-  echo "sanitizer build failed"; status=1
+asan_built=1
+if ! "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true; then
+  echo "sanitizer build failed"; status=1; asan_built=0
 fi
-# The tracker's full matrix and the accuracy comparison (suite slow) take
-# many minutes under valgrind: they run in the two builds above; here the
-# tracker runs its short scene.
-ARMDYN_TRACK_QUICK=1 run_suite valgrind build --suite core --no-suite slow --no-rebuild \
-  --wrap "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
-  --timeout-multiplier 20
+# GTK and fontconfig keep caches for the life of the process: leaks are
+# checked by valgrind on the core instead.
+asan_options=detect_leaks=0:abort_on_error=1
+export top
+export -f run_suite
 
-# formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
-# (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
-# `scripts/fuzz.sh long`.
-echo "=== fuzz"
-"$top/scripts/fuzz.sh" ci 8 || status=1
+# The tests run in two lanes at once, each with its own log. The UI tests
+# are is_parallel: false (one X display and accessibility bus), so a single
+# `meson test` runs each of them alone and leaves the second core idle for
+# half of the run; here the other lane (core, db, cli, render of both
+# trees, then the core under valgrind) fills it.
+# Lane 1: the ui suite of both trees (under Xvfb, a D-Bus session of its
+# own), then the fuzzers.
+lane_ui() {
+  local rc=0 x=(dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" bash -c)
+  if [ $built = 1 ]; then
+    "${x[@]}" 'run_suite normal-ui build --suite ui --num-processes 2' || rc=1
+  fi
+  if [ $asan_built = 1 ]; then
+    ASAN_OPTIONS=$asan_options \
+      "${x[@]}" 'run_suite sanitizers-ui build-asan --suite ui --num-processes 2' || rc=1
+  fi
+  # formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
+  # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
+  # `scripts/fuzz.sh long`.
+  echo "=== fuzz"
+  "$top/scripts/fuzz.sh" ci 8 || rc=1
+  return $rc
+}
+# Lane 2: every other suite, two tests at a time (no display: they need none).
+lane_other() {
+  local rc=0
+  unset DISPLAY WAYLAND_DISPLAY
+  if [ $built = 1 ]; then
+    run_suite normal build --no-suite ui --num-processes 2 || rc=1
+  fi
+  if [ $asan_built = 1 ]; then
+    ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan --no-suite ui --num-processes 2 || rc=1
+  fi
+  # The tracker's full matrix and the accuracy comparison (suite slow) take
+  # many minutes under valgrind: they run in the two builds above; here the
+  # tracker runs its short scene.
+  if [ $built = 1 ]; then
+    ARMDYN_TRACK_QUICK=1 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
+      --wrap "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
+      --timeout-multiplier 20 || rc=1
+  fi
+  return $rc
+}
+lane_ui >"$top/build-logs/lane-ui.log" 2>&1 &
+ui_pid=$!
+lane_other >"$top/build-logs/lane-other.log" 2>&1 &
+other_pid=$!
+wait $ui_pid || status=1
+wait $other_pid || status=1
+cat "$top/build-logs/lane-other.log" "$top/build-logs/lane-ui.log"
 
 python3 - "$top/build-logs" "$status" <<'PY'
 import json, sys, pathlib

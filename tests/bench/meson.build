@@ -1,41 +1,53 @@
 # Benchmarks: separate executables that print figures; they are not tests.
 # Build them with `ninja -C build benchmarks` and run e.g. build/tests/bench/bench-invdyn.
+# None is built by default: CI (normal and ASan trees) does not compile them.
 # Each area appends its executables to bench_targets.
 bench_targets = []
 
 # core-dynamics
 bench_targets += executable('bench-invdyn', 'bench_invdyn.c',
   include_directories: [test_inc, include_directories('../core/dynamics')],
-  dependencies: core_dep)
-bench_targets += executable('bench-simulate', 'bench_simulate.c', dependencies: core_dep)
+  dependencies: core_dep,
+  build_by_default: false)
+bench_targets += executable('bench-simulate', 'bench_simulate.c', dependencies: core_dep,
+  build_by_default: false)
 
 # calibrate-reconstruct
-bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep)
+bench_targets += executable('bench-dlt', 'bench_dlt.c', dependencies: core_dep,
+  build_by_default: false)
 
 # motion-analysis
 bench_targets += executable('bench-motion', 'bench_motion.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 bench_targets += executable('bench-kinematics', 'bench_kinematics.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 bench_targets += executable('bench-kinematics-seeds', 'bench_kinematics_seeds.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 bench_targets += executable('bench-kinematics-matrix', 'bench_kinematics_matrix.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 # issue 10: the pose stage with 3 and 4 markers per segment
 bench_targets += executable('bench-markers', 'bench_markers.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 
 # formats (issue 15): reading a 10-minute, 60-marker, 200 Hz C3D, MB/s vs the disk
-bench_targets += executable('bench-c3d', 'bench_c3d.c', dependencies: core_dep)
+bench_targets += executable('bench-c3d', 'bench_c3d.c', dependencies: core_dep,
+  build_by_default: false)
 
 # video-tracking: tracking frames per second, clicks needed
 bench_targets += executable('bench-track', 'bench_track.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 
 # database
 bench_targets += executable('bench-db', 'bench_db.c',
   include_directories: [db_private_inc, config_inc],
-  dependencies: [db_dep, m_dep])
+  dependencies: [db_dep, m_dep],
+  build_by_default: false)
 
 # app-shell: start to usable window, and patient search among 100 000
 # (run under xvfb-run: build/tests/bench/bench-app-startup).
@@ -49,20 +61,25 @@ bench_targets += bench_app_startup
 
 # report: the PDF report of the demo session (goal <= 1 s)
 bench_targets += executable('bench-report', 'bench_report.c',
-  dependencies: [report_render_dep])
+  dependencies: [report_render_dep],
+  build_by_default: false)
 
 # results: redraw of a 10-minute trial's plot (goal <= 16 ms)
-bench_targets += executable('bench-render', 'bench_render.c', dependencies: render_dep)
+bench_targets += executable('bench-render', 'bench_render.c', dependencies: render_dep,
+  build_by_default: false)
 
 # video-tracking: decoding, random access, the frame cache
-bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep)
+bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep,
+  build_by_default: false)
 
 # results (issue 13): metrics of a 10 s trial
-bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep)
+bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep,
+  build_by_default: false)
 
 # video-tracking: rendering and encoding the virtual lab's videos
 bench_targets += executable('bench-vlab-video', 'bench_vlab_video.c',
-  dependencies: vlab_video_dep)
+  dependencies: vlab_video_dep,
+  build_by_default: false)
 
 # calibration-digitiser: clicks per marker-frame on the demo trial, 1080p frame
 # step latency (run under xvfb-run: build/tests/bench/bench-digitiser).
