@@ -7,36 +7,18 @@ the CLI (skipped without ARMDYN_CONFORMANCE_DATA); bad input: exit 1 with
 
 usage: test_analyse.py ARMDYN_CLI MODE   (MODE: chain | conformance | errors)
 """
-import csv
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
+from cli_util import TORQUES, Checks, cli_runner, read_csv
+
 CLI = sys.argv[1]
+check = Checks()
+run = cli_runner(CLI)
 MODE = sys.argv[2]
-TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
-failures = 0
-checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def torque_errors(got_path, truth_path):
@@ -318,5 +300,4 @@ try:
     {"chain": chain, "conformance": conformance, "errors": errors}[MODE](tmp)
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
-print(f"{checks} checks, {failures} failed")
-sys.exit(1 if failures or not checks else 0)
+check.finish()

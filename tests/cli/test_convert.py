@@ -22,37 +22,19 @@
 
 usage: test_convert.py ARMDYN_CLI
 """
-import csv
 import math
 import os
 import shutil
 import sqlite3
 import struct
-import subprocess
 import sys
 import tempfile
 
+from cli_util import TORQUES, Checks, cli_runner, read_csv
+
 CLI = sys.argv[1]
-TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
-failures = 0
-checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+check = Checks()
+run = cli_runner(CLI)
 
 
 def num(s):
@@ -372,8 +354,7 @@ def main():
               "semicolon TRC: " + r.stderr)
     finally:
         shutil.rmtree(tmp)
-    print(f"{checks} checks, {failures} failed")
-    return 1 if failures or checks == 0 else 0
+    return check.summary()
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import time
 
-from dyn_checks import Checks
+from cli_util import Checks
 
 cli = sys.argv[1]
 check = Checks()

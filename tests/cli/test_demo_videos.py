@@ -27,16 +27,13 @@ import sys
 import tempfile
 import time
 
-from dyn_checks import Checks
+from cli_util import Checks, cli_runner
 
 cli = sys.argv[1]
+run = cli_runner(cli)
 check = Checks()
 tmp = tempfile.mkdtemp(prefix="armdyn-demo-videos-")
 ffmpeg = shutil.which("ffmpeg")
-
-
-def run(*args):
-    return subprocess.run([cli, *args], capture_output=True, text=True)
 
 
 def sha256(path):

@@ -16,10 +16,9 @@ import subprocess
 import sys
 import tempfile
 
-from dyn_checks import Checks
+from cli_util import TORQUES, Checks
 
 NAMES = ["x", "y", "z", "e0", "e1", "e2", "e3"]
-TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
 check = Checks()
 
 

@@ -14,26 +14,15 @@ usage: test_markers.py ARMDYN_CLI DEFAULT_PROTOCOL.csv
 import csv
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
+from cli_util import Checks, cli_runner
+
 CLI, PROTOCOL = sys.argv[1], sys.argv[2]
-failures = 0
-checks = 0
+check = Checks()
+run = cli_runner(CLI)
 GAP = range(100, 130)  # 0-based frames where HA2 is blanked
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True)
 
 
 def read_trc(path):
@@ -229,8 +218,7 @@ def main():
         check(r.returncode == 1 and "hole.csv:" in r.stderr and "'hand_5' given without 'hand_4'"
               in r.stderr, "hole: " + r.stderr)
         score(tmp, p, proto)
-    print(f"{checks} checks, {failures} failed")
-    return 1 if failures else 0
+    return check.summary()
 
 
 sys.exit(main())

@@ -17,19 +17,11 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
+from cli_util import Checks, cli_runner
+
 cli = sys.argv[1]
-failures = 0
-
-
-def check(cond, msg):
-    global failures
-    if not cond:
-        failures += 1
-        print("FAIL:", msg)
-
-
-def run(*args):
-    return subprocess.run([cli, *args], capture_output=True, text=True)
+check = Checks()
+run = cli_runner(cli)
 
 
 def png_size(path):
@@ -49,7 +41,7 @@ with tempfile.TemporaryDirectory() as tmp:
             os.path.join(lab, "truth_static.trc"), "--mass", "65", "--height", "1.74",
             "--out", t_csv)
     check(r.returncode == 0, "analyse: " + r.stderr)
-    if failures:
+    if check.failures:
         sys.exit(1)
     # The same file with frames 40-79 excluded, as analyse writes them.
     lines = open(t_csv).read().splitlines()
@@ -164,5 +156,4 @@ with tempfile.TemporaryDirectory() as tmp:
             os.path.join(tmp, "no", "such", "x.pdf"))
     check(r.returncode == 1 and "x.pdf" in r.stderr, f"unwritable: {r.returncode} {r.stderr}")
 
-print("plot: %d failure(s)" % failures)
-sys.exit(1 if failures else 0)
+check.finish()

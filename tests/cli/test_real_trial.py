@@ -20,34 +20,17 @@ computed here from the files themselves:
 
 usage: test_real_trial.py ARMDYN_CLI
 """
-import csv
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
+from cli_util import TORQUES, Checks, cli_runner, read_csv
+
 CLI = sys.argv[1]
-failures = checks = 0
-TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(l for l in f if not l.startswith("#")))
+check = Checks()
+run = cli_runner(CLI)
 
 
 def read_trc(path):
@@ -246,5 +229,4 @@ def main(tmp):
 
 with tempfile.TemporaryDirectory() as tmp:
     main(tmp)
-print(f"{checks} checks, {failures} failed")
-sys.exit(min(failures, 100))
+check.finish()

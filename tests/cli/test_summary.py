@@ -10,41 +10,25 @@ trial's moments; the store keeps the metrics' peaks (--trial); option errors.
 
 usage: test_summary.py ARMDYN_CLI SOURCE_ROOT
 """
-import csv
 import json
 import math
 import os
 import sqlite3
-import subprocess
 import sys
 import tempfile
 
+from cli_util import Checks, cli_runner, read_csv
+
 CLI, ROOT = sys.argv[1], sys.argv[2]
+check = Checks()
+run = cli_runner(CLI)
 CONTROLS = os.path.join(ROOT, "data", "controls", "compact-car.csv")
 MOMENTS = ["shoulder_flexion", "shoulder_abduction", "shoulder_int_rotation", "elbow_flexion",
            "elbow_pronation", "wrist_flexion", "wrist_radial_dev"]
-failures = checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
 
 
 def close(a, b, tol, what):
     check(a is not None and b is not None and abs(a - b) <= tol, f"{what}: {a} vs {b} (tol {tol})")
-
-
-def run(*args, env=None):
-    return subprocess.run([CLI, *args], capture_output=True, text=True, env=env)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(l for l in f if not l.startswith("#")))
 
 
 def shoulder_of(trc):
@@ -266,5 +250,4 @@ with tempfile.TemporaryDirectory() as tmp:
     store(tmp, p)
     hand_load(tmp, p)
     errors(tmp, p)
-print(f"{checks} checks, {failures} failed")
-sys.exit(min(failures, 100))
+check.finish()

@@ -23,16 +23,11 @@ import subprocess
 import sys
 import tempfile
 
+from cli_util import Checks
+
 CLI = sys.argv[1]
+check = Checks()
 FFMPEG = shutil.which("ffmpeg")
-failures = 0
-
-
-def check(cond, msg):
-    global failures
-    if not cond:
-        failures += 1
-        print("FAIL:", msg)
 
 
 def run(*args, ok=True):
@@ -275,8 +270,7 @@ def main():
         test_sync(tmp)
     finally:
         shutil.rmtree(tmp)
-    print("failures:", failures)
-    return 1 if failures else 0
+    return check.summary()
 
 
 sys.exit(main())

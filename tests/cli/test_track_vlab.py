@@ -21,17 +21,10 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import track_vlab_score  # noqa: E402
+from cli_util import Checks  # noqa: E402
 
 CLI = sys.argv[1]
-failures = 0
-
-
-def check(cond, msg):
-    global failures
-    if not cond:
-        failures += 1
-        print("FAIL:", msg)
-
+check = Checks()
 
 with tempfile.TemporaryDirectory() as d:
     out = os.path.join(d, "lab")
@@ -51,5 +44,4 @@ with tempfile.TemporaryDirectory() as d:
             check(off3 == 0, "camera %d: %d tracked rows > 3 px off" % (cam, off3))
             check(share >= 0.65, "camera %d: %.2f %% within 1 px" % (cam, 100 * share))
 
-print("%d failures" % failures)
-sys.exit(1 if failures else 0)
+check.finish()

@@ -13,7 +13,6 @@ shades and explains them; option errors.
 
 usage: test_uncertainty.py ARMDYN_CLI
 """
-import csv
 import json
 import os
 import random
@@ -22,31 +21,16 @@ import subprocess
 import sys
 import tempfile
 
+from cli_util import TORQUES, Checks, cli_runner, read_csv
+
 CLI = sys.argv[1]
-TORQUES = ["T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"]
+check = Checks()
+run = cli_runner(CLI)
 MOMENTS = ["shoulder_flexion_Nm", "shoulder_abduction_Nm", "shoulder_int_rotation_Nm",
            "elbow_flexion_Nm", "elbow_pronation_Nm", "wrist_flexion_Nm", "wrist_radial_dev_Nm"]
 ANGLES = ["shoulder_flexion_deg", "shoulder_abduction_deg", "shoulder_rotation_deg",
           "elbow_flexion_deg", "pronation_deg", "wrist_flexion_deg", "wrist_radial_deviation_deg"]
 SERIES = TORQUES + MOMENTS + ANGLES + ["hand_speed_m_s"]
-failures = checks = 0
-
-
-def check(cond, what):
-    global failures, checks
-    checks += 1
-    if not cond:
-        failures += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(l for l in f if not l.startswith("#")))
 
 
 def add_noise(src, dst, sigma_mm, seed):
@@ -220,5 +204,4 @@ with tempfile.TemporaryDirectory() as d:
         p = analyse(d, "e.csv", *args)
         check(p.returncode == 2 and what in p.stderr, f"{args}: rc {p.returncode}, {p.stderr!r}")
 
-print(f"{checks} checks, {failures} failed")
-sys.exit(1 if failures else 0)
+check.finish()

@@ -19,17 +19,13 @@ import sys
 import tempfile
 import zlib
 
+from cli_util import Checks, cli_runner
+
 CLI = sys.argv[1]
+check = Checks()
+run = cli_runner(CLI)
 FFMPEG = shutil.which("ffmpeg")
 W, H, N, RATE = 160, 120, 48, 25
-failures = 0
-
-
-def check(cond, msg):
-    global failures
-    if not cond:
-        failures += 1
-        print("FAIL:", msg)
 
 
 def code_of(i):
@@ -120,10 +116,6 @@ def read_png_rgb(path):
         out += line
         prev = line
     return w, h, bytes(out)
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True)
 
 
 def ffmpeg(*args):
@@ -240,8 +232,7 @@ def main():
         check(r.returncode == 0 and "video info FILE [--csv]" in r.stdout, "help")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    print("%d failures" % failures)
-    return 1 if failures else 0
+    return check.summary()
 
 
 if __name__ == "__main__":
