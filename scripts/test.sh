@@ -56,7 +56,6 @@ fi
 # checked by valgrind on the core instead.
 asan_options=detect_leaks=0:abort_on_error=1
 export top
-export -f run_suite
 
 # The tests run in two lanes at once, each with its own log. The UI tests
 # are is_parallel: false (one X display and accessibility bus), so a single
@@ -64,15 +63,16 @@ export -f run_suite
 # half of the run; here the other lane (core, db, cli, render of both
 # trees, then the core under valgrind) fills it.
 # Lane 1: the ui suite of both trees (under Xvfb, a D-Bus session of its
-# own), then the fuzzers.
+# own), then the fuzzers. (xvfb-run is a dash script: dash drops exported
+# bash functions, so run_suite goes in the command itself.)
 lane_ui() {
   local rc=0 x=(dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" bash -c)
   if [ $built = 1 ]; then
-    "${x[@]}" 'run_suite normal-ui build --suite ui --num-processes 2' || rc=1
+    "${x[@]}" "$(declare -f run_suite); run_suite normal-ui build --suite ui --num-processes 2" || rc=1
   fi
   if [ $asan_built = 1 ]; then
     ASAN_OPTIONS=$asan_options \
-      "${x[@]}" 'run_suite sanitizers-ui build-asan --suite ui --num-processes 2' || rc=1
+      "${x[@]}" "$(declare -f run_suite); run_suite sanitizers-ui build-asan --suite ui --num-processes 2" || rc=1
   fi
   # formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
   # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is

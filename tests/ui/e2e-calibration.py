@@ -15,61 +15,25 @@ usage: e2e-calibration.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = 
 """
 import math
 import os
-import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_util import fail, run, wait_for, xdo  # noqa: E402
+import e2e_util as e2e  # noqa: E402
 
-def skip(why):
-    print("SKIP: " + why)
-    sys.exit(77)
-
-
-if not os.environ.get("DISPLAY"):
-    skip("no X display (run under xvfb-run)")
-if not os.environ.get("DBUS_SESSION_BUS_ADDRESS"):
-    skip("no D-Bus session bus (run under dbus-run-session)")
-if not shutil.which("xdotool"):
-    skip("xdotool is not installed")
-os.environ.pop("NO_AT_BRIDGE", None)
-os.environ["GTK_MODULES"] = "gail:atk-bridge"
-# The accessibility bus is started on demand and may still be going away
-# after the previous test (importing dogtail then aborts the process): try
-# it in a child process until it connects.
-for attempt in range(40):
-    # A stale address left on the root window by a bus that went away:
-    # without it, clients ask the session bus for the live one.
-    if shutil.which("xprop"):
-        subprocess.run(["xprop", "-root", "-remove", "AT_SPI_BUS"], capture_output=True)
-    if subprocess.run([sys.executable, "-c", "import pyatspi; pyatspi.Registry.getDesktop(0)"],
-                      capture_output=True, env=os.environ, timeout=30).returncode == 0:
-        break
-    time.sleep(0.5)
-try:
-    from dogtail import config, tree
-except ImportError:
-    skip("python3-dogtail is not installed")
+e2e.require_desktop()
+e2e.wait_for_bus()
+tree = e2e.dogtail()
 
 app_path, cli, probe, cube_csv = sys.argv[1:5]
 italian = len(sys.argv) > 5 and sys.argv[5] == "it"
-config.config.searchShowingOnly = True
-config.config.defaultDelay = 0.05
-config.config.searchCutoffCount = 50
-config.config.logDebugToFile = False
-
-tmp = tempfile.mkdtemp()
-os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")
-os.environ["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
+tmp = e2e.private_dirs()
 artefacts = os.environ.get("ARTEFACTS", tmp)
+e2e.screenshot = os.path.join(artefacts, "calibration-failed.png")
 db = os.path.join(tmp, "cal.db")
-
-
-def run(*args):
-    return subprocess.run(list(args), check=True, capture_output=True, text=True).stdout
-
 
 run(cli, "--db", db, "patient", "add", "--name", "Anna Bianchi", "--birth", "1980-03-04",
     "--sex", "F", "--mass", "62", "--height", "1.66")
@@ -89,61 +53,26 @@ with open(os.path.join(os.environ["XDG_CONFIG_HOME"], "user-dirs.dirs"), "w") as
 env = dict(os.environ)
 if italian:
     env["LANGUAGE"] = "it"
-if shutil.which("xprop"):  # as above: the application finds the live bus
-    subprocess.run(["xprop", "-root", "-remove", "AT_SPI_BUS"], capture_output=True)
+e2e.forget_stale_bus()  # the application finds the live bus
 
 
 def launch():
-    return subprocess.Popen(([os.environ["E2E_WRAP"]] if os.environ.get("E2E_WRAP") else [])
-                            + [app_path, "--db", db], env=env)
+    """Starts the application (under $E2E_WRAP when set); fail() kills it."""
+    p = subprocess.Popen(([os.environ["E2E_WRAP"]] if os.environ.get("E2E_WRAP") else [])
+                         + [app_path, "--db", db], env=env)
+    e2e.procs.append(p)
+    return p
 
 
 proc = launch()
 
 
-def fail(msg):
-    print("FAIL: " + msg)
-    subprocess.run(["import", "-window", "root", os.path.join(artefacts, "calibration-failed.png")])
-    proc.kill()
-    sys.exit(1)
-
-
-def wait_for(cond, what, seconds=20):
-    end = time.time() + seconds
-    while time.time() < end:
-        try:
-            value = cond()
-            if value:
-                return value
-        except Exception:
-            pass
-        time.sleep(0.1)
-    fail("timed out waiting for " + what)
-
-
-def xdo(*args):
-    subprocess.run(["xdotool"] + [str(a) for a in args], check=True)
-
-
 def open_calibration():
     """The running application's window, on session 1's calibration step."""
-    app = wait_for(lambda: [a for a in tree.root.applications() if a.name == "armdyn"][-1],
-                   "the application on the AT-SPI bus")
-    win = wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
-    wid = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "."],
-                                          capture_output=True, text=True).stdout.split()[-1],
-                   "the X window")
-    xdo("windowsize", wid, 1600, 1000)
-    xdo("windowmove", wid, 0, 0)
-    time.sleep(0.5)
-    cell = wait_for(lambda: win.child(name="Anna Bianchi", roleName="table cell", retry=False),
-                    "the patient in the list")
-    cell.grabFocus()
-    xdo("key", "Return")
-    row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
-                            if "2026" in (r.name or "")][-1], "the session rows")
-    row.grabFocus()
-    xdo("key", "Return")
+    app = e2e.find_app()
+    win = e2e.main_window(app)
+    e2e.place_window()
+    e2e.open_session(win, "Anna Bianchi", ["2026"])
     wait_for(lambda: win.child(name="Camera 1 cube frame" if not italian
                                else "Telecamera 1 fotogramma del cubo", retry=False),
              "the calibration cards")
@@ -157,9 +86,7 @@ for c in (1, 2):
                 else "Scegli il video del cubo della telecamera %d") % c
     win.child(name=btn_name, roleName="push button").doActionNamed("click")
     title = "Choose the Cube Video" if not italian else "Scegli il video del cubo"
-    dlg = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--name", title],
-                                          capture_output=True, text=True).stdout.split()[0],
-                   "the file chooser")
+    dlg = wait_for(lambda: e2e.x_windows("--name", title)[0], "the file chooser")
     time.sleep(0.5)
     xdo("windowfocus", "--sync", dlg)
     time.sleep(0.3)
@@ -173,9 +100,7 @@ for c in (1, 2):
     cell.grabFocus()
     time.sleep(0.3)
     chooser.child(name="Open" if not italian else "Apri", roleName="push button").doActionNamed("click")
-    wait_for(lambda: not subprocess.run(["xdotool", "search", "--onlyvisible", "--name", title],
-                                        capture_output=True, text=True).stdout.split(),
-             "the chooser to close")
+    wait_for(lambda: not e2e.x_windows("--name", title), "the chooser to close")
 
 def card_widgets(c):
     view = win.child(name=("Camera %d cube frame" if not italian else "Telecamera %d fotogramma del cubo") % c)
@@ -238,8 +163,8 @@ for c in (1, 2):
             x0, y0 = view.position
             xdo("mousemove", int(x0 + view.size[0] * 0.3), int(y0 + view.size[1] * 0.4))
             time.sleep(0.4)
-            subprocess.run(["import", "-window", "root", os.path.join(
-                artefacts, "calibration-predicted%s.png" % ("-it" if italian else ""))])
+            e2e.shoot(os.path.join(
+                artefacts, "calibration-predicted%s.png" % ("-it" if italian else "")))
         if ("ring" if not italian else "anello") in text:
             predicted[c] += 1
         (vx, vy), (vw, vh) = view.position, view.size
@@ -261,8 +186,7 @@ for c in (1, 2):
         fail("camera %d: %d points were offered with a predicted ring, 20 expected" % (c, predicted[c]))
 verdict = win.child(name="Calibration verdict" if not italian else "Esito della calibrazione")
 vtext = verdict.queryText().getText(0, -1)
-subprocess.run(["import", "-window", "root",
-                os.path.join(artefacts, "calibration-it.png" if italian else "calibration.png")])
+e2e.shoot(os.path.join(artefacts, "calibration-it.png" if italian else "calibration.png"))
 print("verdict:", vtext, "after", clicks, "clicks")
 proc.terminate()
 proc.wait(10)

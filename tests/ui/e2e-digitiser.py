@@ -25,47 +25,21 @@ usage: e2e-digitiser.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = sk
 import math
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_util import fail, run, wait_for, xdo  # noqa: E402
+import e2e_util as e2e  # noqa: E402
 
-def skip(why):
-    print("SKIP: " + why)
-    sys.exit(77)
-
-
-if not os.environ.get("DISPLAY"):
-    skip("no X display (run under xvfb-run)")
-if not os.environ.get("DBUS_SESSION_BUS_ADDRESS"):
-    skip("no D-Bus session bus (run under dbus-run-session)")
-if not shutil.which("xdotool"):
-    skip("xdotool is not installed")
-os.environ.pop("NO_AT_BRIDGE", None)
-os.environ["GTK_MODULES"] = "gail:atk-bridge"
-# The accessibility bus's socket lives under XDG_RUNTIME_DIR, else in the
-# shared ~/.cache/at-spi: a private runtime folder, given to the session
-# bus's activation environment too (the bus launcher is started from it),
-# keeps other tests' buses from taking ours over.
-runtime = tempfile.mkdtemp(prefix="e2e-digitiser-run-")
-os.chmod(runtime, 0o700)
-os.environ["XDG_RUNTIME_DIR"] = runtime
-subprocess.run(["dbus-update-activation-environment", "XDG_RUNTIME_DIR=" + runtime],
-               check=False)
-try:
-    from dogtail import config, tree
-except ImportError:
-    skip("python3-dogtail is not installed")
+e2e.require_desktop()
+e2e.private_runtime("e2e-digitiser-run-")
+tree = e2e.dogtail()
 
 app_path, cli, probe, cube_csv = sys.argv[1:5]
 italian = len(sys.argv) > 5 and sys.argv[5] == "it"
-config.config.searchShowingOnly = True
-config.config.defaultDelay = 0.05
-config.config.searchCutoffCount = 50
-config.config.logDebugToFile = False
 
 T = {"view": "Camera %d video", "step": "Dynamic trials",
      "digitise": "Digitise lift forward to horizontal", "saved": "saved",
@@ -80,44 +54,12 @@ if italian:
     STATES = {"manuale": "manual", "tracciato": "tracked", "previsto": "predicted",
               "nascosto": "occluded", "da rivedere": "uncertain", "non posizionato": None}
 
-tmp = tempfile.mkdtemp()
-os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")
-os.environ["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
+tmp = e2e.private_dirs()
 os.environ["XDG_CACHE_HOME"] = os.path.join(tmp, "cache")  # the videos' intra proxies
 artefacts = os.environ.get("ARTEFACTS", tmp)
+e2e.screenshot = os.path.join(artefacts, "digitiser-fail.png")
 db = os.path.join(tmp, "demo.db")
-procs = []
-
-
-def run(*args):
-    return subprocess.run(list(args), check=True, capture_output=True, text=True).stdout
-
-
-def fail(msg):
-    print("FAIL: " + msg)
-    subprocess.run(["import", "-window", "root", os.path.join(artefacts, "digitiser-fail.png")])
-    for p in procs:
-        p.kill()
-    sys.exit(1)
-
-
-def wait_for(cond, what, seconds=20, give_up=True):
-    end = time.time() + seconds
-    while time.time() < end:
-        try:
-            value = cond()
-            if value:
-                return value
-        except Exception:
-            pass
-        time.sleep(0.1)
-    if give_up:
-        fail("timed out waiting for " + what)
-    return None
-
-
-def xdo(*args):
-    subprocess.run(["xdotool"] + [str(a) for a in args], check=True)
+procs = e2e.procs
 
 
 def points(trial):
@@ -173,39 +115,21 @@ def start():
     for attempt in range(3):
         p = subprocess.Popen([app_path, "--db", db], env=env)
         procs.append(p)
-        app = wait_for(lambda: [a for a in tree.root.applications() if a.name == "armdyn"
-                                and a.get_process_id() == p.pid][0], "the application on the bus",
-                       30, give_up=attempt == 2)
+        app = e2e.find_app(p.pid, 30, give_up=attempt == 2)
         if app:
             break
         p.kill()
         p.wait()
-    win = wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
-    wid = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--pid",
-                                           str(p.pid), "--name", "."],
-                                          capture_output=True, text=True).stdout.split()[-1],
-                   "the X window")
-    xdo("windowsize", wid, 1600, 1000)
-    xdo("windowmove", wid, 0, 0)
-    time.sleep(0.5)
-    cell = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell",
-                                      retry=False), "the patient in the list")
-    cell.grabFocus()
-    xdo("key", "Return")
-    row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
-                            if "2025-09-22" in (r.name or "") or "22/09/2025" in (r.name or "")][0],
-                   "the second session's row")
-    row.grabFocus()
-    xdo("key", "Return")
+    win = e2e.main_window(app)
+    wid = e2e.place_window("--pid", str(p.pid))
+    e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22", "22/09/2025"], last=False)
     views = None
     for attempt in range(4):
-        step = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+        step = wait_for(lambda: [r for r in e2e.list_items(win)
                                  if (r.name or "").startswith(T["step"] + ":")][0],
                         "the Dynamic trials step")
         time.sleep(0.3)
-        (sx, sy), (sw, sh) = step.position, step.size
-        xdo("mousemove", sx + sw // 2, sy + sh // 2)
-        xdo("click", 1)
+        e2e.click_centre(step)
         dig = wait_for(lambda: win.child(name=T["digitise"], roleName="push button", retry=False),
                        "the trial's Digitise button", 8, give_up=attempt == 3)
         if not dig:
@@ -213,7 +137,7 @@ def start():
         if not os.path.exists(os.path.join(artefacts, shot_list)):
             xdo("mousemove", 1590, 990)
             time.sleep(0.5)
-            subprocess.run(["import", "-window", "root", os.path.join(artefacts, shot_list)])
+            e2e.shoot(os.path.join(artefacts, shot_list))
         dig.doActionNamed("click")
         views = [wait_for(lambda c=c: win.child(name=T["view"] % c, retry=False),
                           "camera %d's view" % c, 8, give_up=attempt == 3) for c in (1, 2)]
@@ -224,13 +148,7 @@ def start():
     return p, app, win, wid, views
 
 
-def click(view, u, v):
-    (vx, vy), (vw, vh) = view.position, view.size
-    s = min(vw / 640.0, vh / 480.0)
-    ox, oy = (vw - 640 * s) / 2, (vh - 480 * s) / 2
-    xdo("mousemove", int(round(vx + ox + u * s)), int(round(vy + oy + v * s)))
-    time.sleep(0.05)
-    xdo("click", 1)
+click = e2e.click_image  # a click on pixel (u, v) of a 640×480 view
 
 
 def marker_rows(win):
@@ -322,8 +240,7 @@ if not mm or float(mm.group(1).replace(",", ".")) > 5.0:
     fail("UA1's 3D residual: %s" % ua1)
 xdo("mousemove", 5, 995)
 time.sleep(0.3)
-subprocess.run(["import", "-window", "root",
-                os.path.join(artefacts, "digitiser-it.png" if italian else "digitiser.png")])
+e2e.shoot(os.path.join(artefacts, "digitiser-it.png" if italian else "digitiser.png"))
 print("tracked %d points to frame %d; screen = store at frame %d; %s" % (len(tracked), last + 1, frame + 1, ua1))
 
 # 3. Undo / redo.

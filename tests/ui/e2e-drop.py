@@ -15,74 +15,23 @@ usage: e2e-drop.py ARMDYN DB_PROBE   (exit 77 = skipped)
 """
 import glob
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_util import fail, wait_for, xdo  # noqa: E402
+import e2e_util as e2e  # noqa: E402
 
-def skip(why):
-    print("SKIP: " + why)
-    sys.exit(77)
-
-
-if not os.environ.get("DISPLAY"):
-    skip("no X display (run under xvfb-run)")
-if not os.environ.get("DBUS_SESSION_BUS_ADDRESS"):
-    skip("no D-Bus session bus (run under dbus-run-session)")
-if not shutil.which("xdotool"):
-    skip("xdotool is not installed")
-os.environ.pop("NO_AT_BRIDGE", None)
-os.environ["GTK_MODULES"] = "gail:atk-bridge"
-runtime = tempfile.mkdtemp(prefix="e2e-drop-run-")
-os.chmod(runtime, 0o700)
-os.environ["XDG_RUNTIME_DIR"] = runtime
-subprocess.run(["dbus-update-activation-environment", "XDG_RUNTIME_DIR=" + runtime],
-               check=False)
-try:
-    from dogtail import config, tree
-except ImportError:
-    skip("python3-dogtail is not installed")
+e2e.require_desktop()
+e2e.private_runtime("e2e-drop-run-")
+tree = e2e.dogtail()
 
 app_path, probe = sys.argv[1:3]
-config.config.searchShowingOnly = True
-config.config.defaultDelay = 0.05
-config.config.searchCutoffCount = 50
-config.config.logDebugToFile = False
-
-tmp = tempfile.mkdtemp()
-os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")
-os.environ["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
+tmp = e2e.private_dirs()
 artefacts = os.environ.get("ARTEFACTS", tmp)
+e2e.screenshot = os.path.join(artefacts, "drop-failed.png")
 db = os.path.join(tmp, "demo.db")
-procs = []
-
-
-def fail(msg):
-    print("FAIL: " + msg)
-    subprocess.run(["import", "-window", "root", os.path.join(artefacts, "drop-failed.png")])
-    for p in procs:
-        p.kill()
-    sys.exit(1)
-
-
-def wait_for(cond, what, seconds=20):
-    end = time.time() + seconds
-    while time.time() < end:
-        try:
-            value = cond()
-            if value:
-                return value
-        except Exception:
-            pass
-        time.sleep(0.1)
-    fail("timed out waiting for " + what)
-
-
-def xdo(*args):
-    subprocess.run(["xdotool"] + [str(a) for a in args], check=True)
-
 
 subprocess.run([probe, "demo", db], check=True)
 videos = sorted(glob.glob(os.path.join(tmp, "**", "dynamic-cam*.mp4"), recursive=True))
@@ -116,10 +65,8 @@ def drag(files, x, y):
     env = dict(os.environ)
     env.pop("GTK_MODULES", None)
     src = subprocess.Popen([sys.executable, "-c", SOURCE] + files, env=env)
-    procs.append(src)
-    wid = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--name",
-                                           "^drag-source$"], capture_output=True,
-                                          text=True).stdout.split()[0], "the drag source")
+    e2e.procs.append(src)
+    wid = wait_for(lambda: e2e.x_windows("--name", "^drag-source$")[0], "the drag source")
     xdo("windowmove", wid, 1400, 880)
     time.sleep(0.5)
     xdo("mousemove", 1490, 925)
@@ -140,31 +87,16 @@ def drag(files, x, y):
 
 
 p = subprocess.Popen([app_path, "--db", db])
-procs.append(p)
-app = wait_for(lambda: [a for a in tree.root.applications() if a.name == "armdyn"
-                        and a.get_process_id() == p.pid][0], "the application on the bus", 30)
-win = wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
-wid = wait_for(lambda: subprocess.run(["xdotool", "search", "--onlyvisible", "--pid", str(p.pid),
-                                       "--name", "."], capture_output=True,
-                                      text=True).stdout.split()[-1], "the X window")
-xdo("windowsize", wid, 1600, 1000)
-xdo("windowmove", wid, 0, 0)
-time.sleep(0.5)
-cell = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell", retry=False),
-                "the patient in the list")
-cell.grabFocus()
-xdo("key", "Return")
-row = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
-                        if "2025-09-22" in (r.name or "")][0], "the second session's row")
-row.grabFocus()
-xdo("key", "Return")
-step = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item")
+e2e.procs.append(p)
+app = e2e.find_app(p.pid, 30)
+win = e2e.main_window(app)
+e2e.place_window("--pid", str(p.pid))
+e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22"], last=False)
+step = wait_for(lambda: [r for r in e2e.list_items(win)
                          if (r.name or "").startswith("Dynamic trials:")][0],
                 "the Dynamic trials step")
 time.sleep(0.5)
-(sx, sy), (sw, sh) = step.position, step.size
-xdo("mousemove", sx + sw // 2, sy + sh // 2)
-xdo("click", 1)
+e2e.click_centre(step)
 wait_for(lambda: win.child(name="Trials", retry=False), "the trials list")
 time.sleep(0.8)
 
@@ -200,7 +132,7 @@ dlg, names, facts = wait_for(lambda: (lambda r: r if b2 in r[1][0] and len(r[2])
     cards()), "camera 1's card to take the dropped video", 30)
 if b2 not in names[1]:
     fail("camera 2's card lost its video: %s" % names)
-subprocess.run(["import", "-window", "root", os.path.join(artefacts, "drop.png")])
+e2e.shoot(os.path.join(artefacts, "drop.png"))
 print("ok: one file dropped on camera 1's card: camera 1 %s, camera 2 %s" % (b2, b2))
-for q in procs:
+for q in e2e.procs:
     q.terminate()

@@ -1,9 +1,10 @@
 """e2e_util.py — what the Python end-to-end tests of the real window
-(e2e-a11y.py, e2e-analyse.py, e2e-calibration.py, e2e-digitiser.py) share:
-skipping (exit 77) without an X display, a session bus, xdotool or dogtail;
-the AT-SPI bus and dogtail set up; private XDG folders; waiting for a
-condition; failing with a screenshot and the application killed; xdotool
-and the few moves every test makes on the window.
+(e2e-a11y.py, e2e-analyse.py, e2e-calibration.py, e2e-digitiser.py,
+e2e-drop.py) share: skipping (exit 77) without an X display, a session bus,
+xdotool or dogtail; the AT-SPI bus and dogtail set up; private XDG folders
+and a private runtime folder; waiting for a condition; failing with a
+screenshot and the application killed; finding the application on the bus;
+xdotool and the few moves every test makes on the window.
 
 Each script imports it from its own folder (see the sys.path line at its
 top), so it runs the same from meson, from the source tree or by hand.
@@ -16,6 +17,7 @@ import tempfile
 import time
 
 procs = []         # the application processes fail() kills
+tree = None        # dogtail's tree module, once dogtail() imported it
 screenshot = None  # where fail() saves the screen (None: no screenshot)
 timeout = 20       # wait_for's default, seconds
 poll = 0.1         # seconds between two tries of wait_for
@@ -70,6 +72,7 @@ def dogtail(delay=0.05):
     config.config.defaultDelay = delay
     config.config.searchCutoffCount = 50
     config.config.logDebugToFile = False
+    globals()["tree"] = tree
     return tree
 
 
@@ -80,6 +83,19 @@ def private_dirs():
     os.environ["XDG_DATA_HOME"] = os.path.join(tmp, "data")
     os.environ["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
     return tmp
+
+
+def private_runtime(prefix):
+    """A private XDG_RUNTIME_DIR, given to the session bus's activation
+    environment too: the accessibility bus's socket lives there (else in
+    the shared ~/.cache/at-spi), and the bus launcher is started from the
+    session bus, so other tests' buses cannot take ours over. Returns it."""
+    runtime = tempfile.mkdtemp(prefix=prefix)
+    os.chmod(runtime, 0o700)
+    os.environ["XDG_RUNTIME_DIR"] = runtime
+    subprocess.run(["dbus-update-activation-environment", "XDG_RUNTIME_DIR=" + runtime],
+                   check=False)
+    return runtime
 
 
 def run(*args):
@@ -116,6 +132,19 @@ def wait_for(cond, what, seconds=None, give_up=True):
     if give_up:
         fail("timed out waiting for " + what)
     return None
+
+
+def find_app(pid=None, seconds=None, give_up=True):
+    """The application "armdyn" on the AT-SPI bus: the one of process `pid`,
+    else the last one registered; waits as wait_for does."""
+    return wait_for(lambda: [a for a in tree.root.applications() if a.name == "armdyn" and
+                             (pid is None or a.get_process_id() == pid)][-1],
+                    "the application on the AT-SPI bus", seconds, give_up)
+
+
+def main_window(app):
+    """The application's window (its frame) in the accessibility tree."""
+    return wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
 
 
 def xdo(*args):
