@@ -142,7 +142,10 @@ static int probe_trial_markers(AdDb *db, char **argv)
   return 0;
 }
 
-static int probe_points(AdDb *db, char **argv)
+/* The digitised points of the trial, camera by camera: every point
+ * (ad_points_get), or only those stored for review (ad_points_get_all,
+ * uncertain). */
+static int print_points(AdDb *db, char **argv, gboolean uncertain)
 {
   GError *error = NULL;
   g_autoptr(AdTrial) t = ad_trial_get(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
@@ -153,15 +156,51 @@ static int probe_points(AdDb *db, char **argv)
     return fail("cameras", error);
   for (guint c = 0; c < cams->len; c++) {
     const AdCamera *cam = cams->pdata[c];
-    GArray *pts = ad_points_get(db, t->id, cam->id, &error);
+    g_autoptr(GArray) pts = uncertain ? ad_points_get_all(db, t->id, cam->id, &error)
+                                      : ad_points_get(db, t->id, cam->id, &error);
     if (!pts)
       return fail("points", error);
     for (guint i = 0; i < pts->len; i++) {
       const AdPoint *p = &g_array_index(pts, AdPoint, i);
-      printf("point|%d|%d|%d|%.17g|%.17g|%s|%d\n", cam->camera_index, p->marker_index, p->frame,
-             p->u_px, p->v_px, ad_point_source_to_string(p->source), p->occluded ? 1 : 0);
+      if (!uncertain)
+        printf("point|%d|%d|%d|%.17g|%.17g|%s|%d\n", cam->camera_index, p->marker_index,
+               p->frame, p->u_px, p->v_px, ad_point_source_to_string(p->source),
+               p->occluded ? 1 : 0);
+      else if (p->uncertain)
+        printf("uncertain|%d|%d|%d|%.17g|%.17g\n", cam->camera_index, p->marker_index,
+               p->frame, p->u_px, p->v_px);
     }
-    g_array_unref(pts);
+  }
+  return 0;
+}
+
+static int probe_points(AdDb *db, char **argv)
+{
+  return print_points(db, argv, FALSE);
+}
+
+static int probe_uncertain(AdDb *db, char **argv)
+{
+  return print_points(db, argv, TRUE);
+}
+
+static int probe_drafts(AdDb *db, char **argv)
+{
+  GError *error = NULL;
+  for (int c = 0; c < 2; c++) {
+    g_autoptr(AdCalibrationDraft) d =
+        ad_calibration_draft_get(db, g_ascii_strtoll(argv[3], NULL, 10), c, &error);
+    if (!d && error)
+      return fail("drafts", error);
+    if (!d)
+      continue;
+    printf("draft|%d|%s|%d|%u\n", c, d->image_path ? d->image_path : "", d->image_frame,
+           d->points->len);
+    for (guint i = 0; i < d->points->len; i++) {
+      const AdCalibrationPoint *p = &g_array_index(d->points, AdCalibrationPoint, i);
+      printf("draft-point|%d|%.17g|%.17g|%d\n", p->point_index, p->u_px, p->v_px,
+             p->excluded ? 1 : 0);
+    }
   }
   return 0;
 }
@@ -178,6 +217,8 @@ static const struct {
   {"series", 5, probe_series},
   {"trial-markers", 4, probe_trial_markers},
   {"points", 4, probe_points},
+  {"uncertain", 4, probe_uncertain},
+  {"drafts", 4, probe_drafts},
 };
 
 int main(int argc, char **argv)
@@ -195,51 +236,6 @@ int main(int argc, char **argv)
     if (!db)
       return fail("open", error);
     return probes[i].run(db, argv);
-  }
-  if (argc == 4 && strcmp(argv[1], "uncertain") == 0) {
-    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
-    if (!db)
-      return fail("open", error);
-    g_autoptr(AdTrial) t = ad_trial_get(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
-    if (!t)
-      return fail("trial", error);
-    g_autoptr(GPtrArray) cams = ad_camera_list(db, t->session_id, &error);
-    if (!cams)
-      return fail("cameras", error);
-    for (guint c = 0; c < cams->len; c++) {
-      const AdCamera *cam = cams->pdata[c];
-      g_autoptr(GArray) pts = ad_points_get_all(db, t->id, cam->id, &error);
-      if (!pts)
-        return fail("points", error);
-      for (guint i = 0; i < pts->len; i++) {
-        const AdPoint *p = &g_array_index(pts, AdPoint, i);
-        if (p->uncertain)
-          printf("uncertain|%d|%d|%d|%.17g|%.17g\n", cam->camera_index, p->marker_index,
-                 p->frame, p->u_px, p->v_px);
-      }
-    }
-    return 0;
-  }
-  if (argc == 4 && strcmp(argv[1], "drafts") == 0) {
-    g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
-    if (!db)
-      return fail("open", error);
-    for (int c = 0; c < 2; c++) {
-      g_autoptr(AdCalibrationDraft) d =
-          ad_calibration_draft_get(db, g_ascii_strtoll(argv[3], NULL, 10), c, &error);
-      if (!d && error)
-        return fail("drafts", error);
-      if (!d)
-        continue;
-      printf("draft|%d|%s|%d|%u\n", c, d->image_path ? d->image_path : "", d->image_frame,
-             d->points->len);
-      for (guint i = 0; i < d->points->len; i++) {
-        const AdCalibrationPoint *p = &g_array_index(d->points, AdCalibrationPoint, i);
-        printf("draft-point|%d|%.17g|%.17g|%d\n", p->point_index, p->u_px, p->v_px,
-               p->excluded ? 1 : 0);
-      }
-    }
-    return 0;
   }
   fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION | "
                   "trials PATH SESSION | series PATH TRIAL NAME | trial-markers PATH SESSION | "
