@@ -48,6 +48,7 @@ ui_sources = files(
   'trials/ad-sync-event-dialog.c', # sync by marking one event in both views
   'trials/ad-trial-videos.c',   # video facts, sound sync, SHA-256 checks (workers)
   'trials/ad-trials-screen.c',  # the trials of a step and their videos' state
+  'trials/ad-trials-row.c',     # one trial's row: buttons, videos, Relink…
   'trials/ad-trial-import-dialog.c', # formats: Import Markers (C3D/TRC) with the mapping
   'shell/ad-worker-bar.c',
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
@@ -62,6 +63,7 @@ ui_sources = files(
 ui_sources += files(
   'widgets/ad-plot-view.c',
   'widgets/ad-plot-view-workspace.c',
+  'widgets/ad-plot-view-input.c',
   'results/ad-results-compare.c',
   'results/ad-results-data.c',
   'results/ad-results-screen.c',

@@ -1,6 +1,7 @@
-/* ad-plot-view-private.h — what the plot widget's two files share
- * (ad-plot-view.c: the widget, time series, input; ad-plot-view-workspace.c:
- * the workspace mode's paths, hull and car controls). Not an API. */
+/* ad-plot-view-private.h — what the plot widget's three files share
+ * (ad-plot-view.c: the widget, time series; ad-plot-view-input.c: mouse and
+ * keyboard; ad-plot-view-workspace.c: the workspace mode's paths, hull and
+ * car controls). Not an API. */
 #ifndef AD_PLOT_VIEW_PRIVATE_H
 #define AD_PLOT_VIEW_PRIVATE_H
 
@@ -44,5 +45,7 @@ Series *ad_plot_view_series_new(const char *label, double t0_s, double rate_hz, 
                                 AdColor color, AdLineStyle style);
 /* The workspace description from what the view holds (borrowed pointers). */
 void ad_plot_view_build_workspace(AdPlotView *self, AdWorkspace *ws);
+/* Sets the widget class's button, motion and key handlers. */
+void ad_plot_view_input_class_init(GtkWidgetClass *wc);
 
 #endif

@@ -1,7 +1,8 @@
 /* ad-plot-view.c — the plot widget (see ad-plot-view.h). The widget keeps
  * the data and the toggles; drawing is ad_plot_render() or
  * ad_workspace_render() on the draw handler's cairo_t, nothing else. The
- * workspace mode's data is in ad-plot-view-workspace.c.
+ * workspace mode's data is in ad-plot-view-workspace.c, the mouse and
+ * keyboard in ad-plot-view-input.c.
  */
 #include "config.h"
 
@@ -143,71 +144,6 @@ static gboolean on_draw(GtkWidget *w, cairo_t *cr)
   return FALSE;
 }
 
-static gboolean in_area(const AdPlotLayout *l, double x, double y)
-{
-  return x >= l->area_x && x <= l->area_x + l->area_w && y >= l->area_y &&
-         y <= l->area_y + l->area_h;
-}
-
-static gboolean on_button_press(GtkWidget *w, GdkEventButton *ev)
-{
-  AdPlotView *self = AD_PLOT_VIEW(w);
-  if (ev->button != GDK_BUTTON_PRIMARY || ev->type != GDK_BUTTON_PRESS)
-    return FALSE;
-  gtk_widget_grab_focus(w);
-  if (self->workspace)
-    return FALSE;
-  int hit = ad_plot_layout_legend_hit(&self->layout, ev->x, ev->y);
-  if (hit >= 0) {
-    ad_plot_view_set_series_visible(self, (guint)hit,
-                                    !ad_plot_view_get_series_visible(self, (guint)hit));
-    return TRUE;
-  }
-  if (in_area(&self->layout, ev->x, ev->y)) {
-    self->dragging = TRUE;
-    ad_plot_view_set_cursor_time(self, ad_plot_layout_time_at(&self->layout, ev->x));
-    return TRUE;
-  }
-  return FALSE;
-}
-
-static gboolean on_motion(GtkWidget *w, GdkEventMotion *ev)
-{
-  AdPlotView *self = AD_PLOT_VIEW(w);
-  if (!self->dragging || !(ev->state & GDK_BUTTON1_MASK))
-    return FALSE;
-  ad_plot_view_set_cursor_time(self, ad_plot_layout_time_at(&self->layout, ev->x));
-  return TRUE;
-}
-
-static gboolean on_button_release(GtkWidget *w, GdkEventButton *ev)
-{
-  AD_PLOT_VIEW(w)->dragging = FALSE;
-  return FALSE;
-}
-
-/* ←/→ move the cursor by one sample of the first series, Shift by ten;
- * 1…9 toggle the first nine series (the legend's clicks, by keyboard). */
-static gboolean on_key_press(GtkWidget *w, GdkEventKey *ev)
-{
-  AdPlotView *self = AD_PLOT_VIEW(w);
-  if (ev->keyval >= GDK_KEY_1 && ev->keyval <= GDK_KEY_9 && !self->workspace) {
-    guint i = ev->keyval - GDK_KEY_1;
-    if (i < self->series->len)
-      ad_plot_view_set_series_visible(self, i, !ad_plot_view_get_series_visible(self, i));
-    return i < self->series->len;
-  }
-  int dir = ev->keyval == GDK_KEY_Left ? -1 : ev->keyval == GDK_KEY_Right ? 1 : 0;
-  if (!dir || self->series->len == 0)
-    return FALSE;
-  const Series *s = g_ptr_array_index(self->series, 0);
-  double dt = (ev->state & GDK_SHIFT_MASK ? 10.0 : 1.0) / (s->rate_hz > 0 ? s->rate_hz : 1);
-  double t = isfinite(self->cursor_t_s) ? self->cursor_t_s + dir * dt : s->t0_s;
-  double t_end = s->t0_s + (double)(s->n ? s->n - 1 : 0) / (s->rate_hz > 0 ? s->rate_hz : 1);
-  ad_plot_view_set_cursor_time(self, CLAMP(t, s->t0_s, t_end));
-  return TRUE;
-}
-
 static void get_property(GObject *o, guint id, GValue *v, GParamSpec *ps)
 {
   AdPlotView *self = AD_PLOT_VIEW(o);
@@ -249,10 +185,7 @@ static void ad_plot_view_class_init(AdPlotViewClass *klass)
   oc->get_property = get_property;
   oc->set_property = set_property;
   wc->draw = on_draw;
-  wc->button_press_event = on_button_press;
-  wc->button_release_event = on_button_release;
-  wc->motion_notify_event = on_motion;
-  wc->key_press_event = on_key_press;
+  ad_plot_view_input_class_init(wc);
   props[PROP_CURSOR_TIME] = g_param_spec_double(
       "cursor-time", "Cursor time", "Time of the cursor in s (trial time), -G_MAXDOUBLE for none",
       -G_MAXDOUBLE, G_MAXDOUBLE, AD_NO_CURSOR, G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY |
