@@ -103,7 +103,9 @@ lane_other() {
 }
 lane_ui >"$top/build-logs/lane-ui.log" 2>&1 &
 ui_pid=$!
-lane_other >"$top/build-logs/lane-other.log" 2>&1 &
+# The other lane runs at a lower priority (nice 10): the UI tests mostly
+# wait for the window, and each wait ends as soon as they get the CPU back.
+(renice -n 10 -p $BASHPID >/dev/null; lane_other) >"$top/build-logs/lane-other.log" 2>&1 &
 other_pid=$!
 wait $ui_pid || status=1
 wait $other_pid || status=1

@@ -6,17 +6,7 @@
 set -uo pipefail
 . "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
-out=${ARTEFACTS:-$(dirname "$0")}
-if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
-command -v xdotool >/dev/null || { echo "SKIP: xdotool is not installed"; exit 77; }
-
-tmp=$(mktemp -d)
-pid=
-cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
-trap cleanup EXIT
-export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config XDG_CACHE_HOME=$tmp/cache
-mkdir -p "$XDG_DATA_HOME"
-fail() { echo "FAIL: $*"; import -window root "$out/e2e-corrupt-failure.png" 2>/dev/null; exit 1; }
+e2e_begin e2e-corrupt-failure.png
 
 # 1. a real store with pages overwritten in the middle (integrity check);
 "$probe" demo "$tmp/damaged.db" || fail "cannot make the demo store"

@@ -6,18 +6,9 @@
 set -uo pipefail
 . "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
-out=${ARTEFACTS:-$(dirname "$0")}
-if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
-command -v xdotool >/dev/null || { echo "SKIP: xdotool is not installed"; exit 77; }
+e2e_begin e2e-italian-failure.png
 [ -f "${ARMDYN_LOCALEDIR:-}/it/LC_MESSAGES/armdyn.mo" ] ||
   { echo "SKIP: the Italian catalogue is not built (ARMDYN_LOCALEDIR)"; exit 77; }
-tmp=$(mktemp -d)
-pid=
-cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
-trap cleanup EXIT
-export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config
-mkdir -p "$XDG_DATA_HOME"
-fail() { echo "FAIL: $*"; import -window root "$out/e2e-italian-failure.png" 2>/dev/null; exit 1; }
 "$probe" demo "$tmp/demo.db" || fail "cannot make the demo store"
 LANGUAGE=it "$app" --db "$tmp/demo.db" &
 pid=$!

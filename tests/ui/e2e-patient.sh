@@ -10,19 +10,10 @@
 set -uo pipefail
 . "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
-out=${ARTEFACTS:-$(dirname "$0")}
-if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
-command -v xdotool >/dev/null || { echo "SKIP: xdotool is not installed"; exit 77; }
+e2e_begin e2e-failure.png
 command -v import >/dev/null || { echo "SKIP: imagemagick (import) is not installed"; exit 77; }
 
-tmp=$(mktemp -d)
-pid=
-cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
-trap cleanup EXIT
-export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config XDG_CACHE_HOME=$tmp/cache
-mkdir -p "$XDG_DATA_HOME"
 db=$tmp/e2e.db
-fail() { echo "FAIL: $*"; import -window root "$out/e2e-failure.png" 2>/dev/null; exit 1; }
 # Waits for a visible window whose title matches the regex $1; prints its id.
 wait_window() {
   local id

@@ -5,16 +5,8 @@
 set -uo pipefail
 . "$(dirname "$0")/xdo.sh"
 app=$1 probe=$2
-if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
+e2e_begin
 if [ -z "${DBUS_SESSION_BUS_ADDRESS:-}" ]; then echo "SKIP: no D-Bus session bus (run under dbus-run-session)"; exit 77; fi
-command -v xdotool >/dev/null || { echo "SKIP: xdotool is not installed"; exit 77; }
-tmp=$(mktemp -d)
-pid=
-cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
-trap cleanup EXIT
-export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config
-mkdir -p "$XDG_DATA_HOME"
-fail() { echo "FAIL: $*"; exit 1; }
 
 "$app" --db "$tmp/first.db" &
 pid=$!

@@ -1,4 +1,28 @@
-# xdo.sh — sourced by the GUI end-to-end scripts.
+# xdo.sh — sourced by the GUI end-to-end scripts (e2e-*.sh).
+# e2e_begin SHOT: what each script does first. Skips (exit 77) without an
+# X display or xdotool; $out is $ARTEFACTS (default: this folder); $tmp a
+# private folder holding XDG_DATA_HOME, XDG_CONFIG_HOME and XDG_CACHE_HOME,
+# removed at exit, when the application started as $pid is killed too;
+# fail MESSAGE prints it, saves the screen to $out/SHOT (no SHOT: none) and
+# exits 1.
+e2e_begin() {
+  e2e_shot=${1:-}
+  out=${ARTEFACTS:-$(dirname "$0")}
+  if [ -z "${DISPLAY:-}" ]; then echo "SKIP: no X display (run under xvfb-run)"; exit 77; fi
+  command -v xdotool >/dev/null || { echo "SKIP: xdotool is not installed"; exit 77; }
+  tmp=$(mktemp -d)
+  pid=
+  trap e2e_cleanup EXIT
+  export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config XDG_CACHE_HOME=$tmp/cache
+  mkdir -p "$XDG_DATA_HOME"
+}
+e2e_cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
+fail() {
+  echo "FAIL: $*"
+  [ -z "$e2e_shot" ] || import -window root "$out/$e2e_shot" 2>/dev/null
+  exit 1
+}
+
 # find_window REGEX [SECONDS]: prints the id of a visible window whose title
 # matches REGEX, waiting up to SECONDS (default 30). Polls instead of
 # `xdotool search --sync`, which gives up on an X error when another window
