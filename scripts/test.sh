@@ -32,7 +32,8 @@ run_suite() { # name builddir [meson test args]
   echo "=== $name"
   rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
   meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" "$@" || rc=1
-  # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json).
+  # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json);
+  # so no stage's name may start with another's and a dash (hence ui-normal).
   local f
   for f in "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json; do
     if [ -f "$f" ]; then cp "$f" "$top/build-logs/$name.json"; fi
@@ -68,11 +69,11 @@ export top
 lane_ui() {
   local rc=0 x=(dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" bash -c)
   if [ $built = 1 ]; then
-    "${x[@]}" "$(declare -f run_suite); run_suite normal-ui build --suite ui --num-processes 2" || rc=1
+    "${x[@]}" "$(declare -f run_suite); run_suite ui-normal build --suite ui --num-processes 2" || rc=1
   fi
   if [ $asan_built = 1 ]; then
     ASAN_OPTIONS=$asan_options \
-      "${x[@]}" "$(declare -f run_suite); run_suite sanitizers-ui build-asan --suite ui --num-processes 2" || rc=1
+      "${x[@]}" "$(declare -f run_suite); run_suite ui-sanitizers build-asan --suite ui --num-processes 2" || rc=1
   fi
   # formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
   # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
