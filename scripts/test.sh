@@ -31,7 +31,8 @@ run_suite() { # name builddir [meson test args]
   local name=$1 dir=$2 rc=0; shift 2
   echo "=== $name"
   rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
-  meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" "$@" || rc=1
+  meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" \
+    --timeout-multiplier "${timeout_multiplier:-3}" "$@" || rc=1
   # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json);
   # so no stage's name may start with another's and a dash (hence ui-normal).
   local f
@@ -58,7 +59,9 @@ fi
 asan_options=detect_leaks=0:abort_on_error=1
 export top
 
-# The tests run in two lanes at once, each with its own log. The UI tests
+# The tests run in two lanes at once, each with its own log. The timeouts
+# are tripled (valgrind: ×20): they catch a hang, and the lanes share the
+# two cores. The UI tests
 # are is_parallel: false (one X display and accessibility bus), so a single
 # `meson test` runs each of them alone and leaves the second core idle for
 # half of the run; here the other lane (core, db, cli, render of both
@@ -96,9 +99,9 @@ lane_other() {
   # many minutes under valgrind: they run in the two builds above; here the
   # tracker runs its short scene.
   if [ $built = 1 ]; then
-    ARMDYN_TRACK_QUICK=1 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
+    ARMDYN_TRACK_QUICK=1 timeout_multiplier=20 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
       --wrap "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
-      --timeout-multiplier 20 || rc=1
+      || rc=1
   fi
   return $rc
 }
