@@ -3,7 +3,7 @@
  *
  *   armdyn-cli analyse --markers dyn.trc --static static.trc --mass KG
  *       --height M [--anthropometry dempster|clauser|deleva|paper]
- *       [--sex male|female] [--side right|left] [--kinematics raw|consistent]
+ *       [--sex male|female] [--side right|left] [--kinematics raw|consistent|rts]
  *       [--cutoff HZ] [--smoother spline|butterworth] [--spline cubic|quintic]
  *       [--max-gap FRAMES] [--protocol FILE] --out torques.csv
  *       [--summary S.json [--controls FILE.csv] [--age YEARS] [--norms DIR]]
@@ -210,7 +210,8 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
            : strcmp(v, "left") == 0 ? (o.side = AD_SIDE_LEFT, 1) : 0;
     else if (strcmp(opt, "--kinematics") == 0)
       ok = strcmp(v, "consistent") == 0 ? (o.path = AD_KIN_CONSISTENT, 1)
-           : strcmp(v, "raw") == 0 ? (o.path = AD_KIN_RAW, 1) : 0;
+           : strcmp(v, "raw") == 0 ? (o.path = AD_KIN_RAW, 1)
+           : strcmp(v, "rts") == 0 ? (o.path = AD_KIN_RTS, 1) : 0;
     else if (strcmp(opt, "--smoother") == 0)
       ok = strcmp(v, "spline") == 0 ? (smoother_bw = 0, 1)
            : strcmp(v, "butterworth") == 0 ? (smoother_bw = 1, 1) : 0;

@@ -29,9 +29,10 @@
 
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
-enum { NPATH = 3, NMOT = 23 };
-static const AdKinPath paths[NPATH] = {AD_KIN_CONSISTENT, AD_KIN_RAW, AD_KIN_ANGLE_SMOOTHING};
-static const char *const pname[NPATH] = {"default", "raw", "angle smoothing"};
+enum { NPATH = 4, NMOT = 23 };
+static const AdKinPath paths[NPATH] = {AD_KIN_CONSISTENT, AD_KIN_RAW, AD_KIN_ANGLE_SMOOTHING,
+                                       AD_KIN_RTS};
+static const char *const pname[NPATH] = {"default", "raw", "angle smoothing", "rts"};
 
 static int cmp(const void *a, const void *b)
 {
@@ -100,6 +101,10 @@ int main(int argc, char **argv)
     size_t nc = 0;
     int lose_raw = 0, lose_best = 0, comps = 0, lose_as_j[7] = {0};
     double worst_ratio_raw = 0.0, worst_ratio_best = 0.0;
+    /* The RTS path (index 3) against the better of raw and angle smoothing,
+     * and against the default. */
+    int rts_lose_best = 0, rts_lose_def = 0, rts_win_def = 0;
+    double rts_worst_best = 0.0, rts_worst_def = 0.0;
     /* Against raw, only components whose true range is at least floor_nm. */
     static const double floor_nm[3] = {0.5, 1.0, 2.0};
     int lose_floor[2][3] = {{0}}, comps_floor[2][3] = {{0}};
@@ -162,6 +167,11 @@ int main(int argc, char **argv)
             lose_as_j[j] += pct[0][j] > 1.1 * pct[2][j];
             worst_ratio_raw = fmax(worst_ratio_raw, rr);
             worst_ratio_best = fmax(worst_ratio_best, rb);
+            rts_lose_best += pct[3][j] > 1.1 * best;
+            rts_worst_best = fmax(rts_worst_best, pct[3][j] / best);
+            rts_lose_def += pct[3][j] > 1.1 * pct[0][j];
+            rts_win_def += pct[3][j] < pct[0][j];
+            rts_worst_def = fmax(rts_worst_def, pct[3][j] / pct[0][j]);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
             cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
             if (rr > (getenv("MATRIX_LIST") && atof(getenv("MATRIX_LIST")) > 1.0
@@ -207,6 +217,10 @@ int main(int argc, char **argv)
     printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
            "of raw and angle smoothing on %d (worst ratio %.2f)\n",
            lose_raw, comps, worst_ratio_raw, lose_best, worst_ratio_best);
+    printf("rts > 1.1 x the better of raw and angle smoothing on %d of %d components (worst ratio "
+           "%.2f); rts > 1.1 x default on %d, below the default on %d (worst ratio rts/default "
+           "%.2f)\n",
+           rts_lose_best, comps, rts_worst_best, rts_lose_def, rts_win_def, rts_worst_def);
     for (int li = 0; li < 2; li++)
       for (int fl = 0; fl < 3; fl++)
         printf("%.0f s trials, components with a true range >= %.1f N m: default > 1.1 x raw on "

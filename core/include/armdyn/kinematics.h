@@ -99,8 +99,10 @@ AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const A
 typedef enum {
   AD_KIN_CONSISTENT = 0,  /* smoothed markers → model fit and joint-space projection (default) */
   AD_KIN_RAW,             /* the paper's path: smoothed markers → segment poses */
-  AD_KIN_ANGLE_SMOOTHING  /* joint angles fitted to the raw markers, then smoothed (before
+  AD_KIN_ANGLE_SMOOTHING, /* joint angles fitted to the raw markers, then smoothed (before
                              issue 9; for comparison) */
+  AD_KIN_RTS              /* Kalman filter and RTS smoother in joint space, the markers as
+                             measurements (rts_smoother.c) */
 } AdKinPath;
 
 /* Kinematics of a trial. Owned by the caller (ad_trial_kinematics_new → _free). */
@@ -153,6 +155,18 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
 AdStatus ad_kinematics_angle_smoothing(AdTrialKinematics *out, const AdModel *m,
                                        const AdStaticTrial *st, const AdMarkerTrial *mt,
                                        const AdSmoothOptions *smooth, AdError *err);
+
+/* The joint-space Kalman / Rauch–Tung–Striebel path (De Groote et al.
+ * 2008; core/src/kinematics/rts_smoother.c): per frame the model is fitted
+ * to the measured markers, then the 7 joint coordinates (the arm's rotation
+ * vector about its mean orientation, the elbow and wrist angles) are
+ * filtered and smoothed with a white-jerk process model whose noise each
+ * coordinate takes by maximum likelihood (with a fixed smoothing method,
+ * from its cut-off instead). Same contract as ad_kinematics_consistent;
+ * cutoff_min_hz / cutoff_max_hz report the coordinates' equivalent
+ * cut-offs. */
+AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
+                           const AdMarkerTrial *mt, const AdSmoothOptions *smooth, AdError *err);
 
 /* Largest per-segment RMS marker residual (m) a joint-angle fit may
  * leave: beyond it the fit found a wrong local minimum (or the markers do

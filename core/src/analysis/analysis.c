@@ -193,6 +193,7 @@ static AdStatus run_prepared(AdAnalysis **out, const AdTrc *static_trc, const Ad
   status = opt->path == AD_KIN_RAW ? ad_kinematics_raw(a->kin, &model, &st, mt, &opt->smooth, err)
            : opt->path == AD_KIN_ANGLE_SMOOTHING
                ? ad_kinematics_angle_smoothing(a->kin, &model, &st, mt, &opt->smooth, err)
+           : opt->path == AD_KIN_RTS ? ad_kinematics_rts(a->kin, &model, &st, mt, &opt->smooth, err)
                : ad_kinematics_consistent(a->kin, &model, &st, mt, &opt->smooth, err);
   if (status != AD_OK) {
     ad_marker_trial_free(mt);

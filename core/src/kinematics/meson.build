@@ -7,4 +7,7 @@ core_sources += files(
   'pronation.c',
   'chain_output.c',
   'fit_angles.c',
+  'rts_measure.c',
+  'rts_noise.c',
+  'rts_smoother.c',
 )

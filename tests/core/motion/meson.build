@@ -20,3 +20,10 @@ test('core-motion-kinematics_chain',
     include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
+
+# issue 9: the joint-space Kalman / RTS kinematics against the virtual
+# lab's truth (well under 2 s).
+test('core-motion-kinematics_rts',
+  executable('test-core-motion-kinematics_rts', 'test_kinematics_rts.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)

@@ -1,0 +1,254 @@
+/* rts_measure.c — the measurement stage of the joint-space Kalman / RTS
+ * kinematics (rts_smoother.c): in every frame whose 9 markers are all
+ * measured, the model of chain.c is fitted to the measured (unsmoothed)
+ * markers, and the fit is expressed in the smoother's coordinates z with
+ * its covariance per unit marker variance.
+ *
+ * Pipeline position: between the marker trial and the filter
+ * (rts_internal.h).
+ *
+ * Why a pseudo-measurement: with the markers m = p(z) + ε, ε ~ N(0, σ² I)
+ * (27 coordinates), linearised at the per-frame least-squares fit ẑ
+ * (p(z) ≈ p(ẑ) + J T (z − ẑ)), the Kalman update with the 27 markers and
+ * the update with the 7-vector ẑ of covariance σ² (Tᵀ JᵀJ T)⁻¹ give the
+ * same posterior (the information form of the update: Särkkä 2013,
+ * Bayesian Filtering and Smoothing, §5.2, eq. 5.36 with the measurement
+ * stacked); relinearising at the smoothed state changes only J, by a
+ * relative 1e-3 at these noise levels. J: the 27 × 7 marker Jacobian of
+ * chain.c (columns 0–2: small rotations of the arm about the ground axes).
+ * T: ∂(ground rotation vector)/∂φ = J_l(φ), the left Jacobian of SO(3)
+ * (Barfoot 2017, State Estimation for Robotics, eq. 7.86), the angles as
+ * they are.
+ */
+#include "kin_lsq.h"
+#include "rts_internal.h"
+
+#include "armdyn/forward_kinematics.h"
+#include "armdyn/pose.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static AdQuat quat_exp(AdVec3 d)
+{
+  double th = ad_v3_norm(d);
+  if (th < 1e-300)
+    return ad_quat_identity();
+  AdVec3 u = ad_v3_scale(d, sin(0.5 * th) / th);
+  return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
+}
+
+static AdVec3 quat_log(AdQuat q)
+{
+  if (q.e[0] < 0.0)
+    q = ad_quat_scale(q, -1.0);
+  AdVec3 u = ad_quat_vec(q);
+  double sn = ad_v3_norm(u);
+  return sn > 0.0 ? ad_v3_scale(u, 2.0 * atan2(sn, q.e[0]) / sn) : ad_v3(0, 0, 0);
+}
+
+void rts_left_jacobian(double jl[9], const double phi[3])
+{
+  double t2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2], t = sqrt(t2);
+  double a, b; /* (1 − cos θ)/θ², (θ − sin θ)/θ³ */
+  if (t < 1e-4) {
+    a = 0.5 - t2 / 24.0;
+    b = 1.0 / 6.0 - t2 / 120.0;
+  } else {
+    a = (1.0 - cos(t)) / t2;
+    b = (t - sin(t)) / (t2 * t);
+  }
+  const double x = phi[0], y = phi[1], z = phi[2];
+  const double k[9] = {0, -z, y, z, 0, -x, -y, x, 0}; /* [φ]× */
+  for (int i = 0; i < 3; i++)
+    for (int c = 0; c < 3; c++) {
+      double kk = 0.0;
+      for (int l = 0; l < 3; l++)
+        kk += k[3 * i + l] * k[3 * l + c];
+      jl[3 * i + c] = (i == c ? 1.0 : 0.0) + a * k[3 * i + c] + b * kk;
+    }
+}
+
+/* Gauss–Newton on the 9 markers mk from (e1, th); 1 when it settles with
+ * every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
+ * (full, symmetric), rss: Σ |residual|² there (m²). */
+static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
+                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS])
+{
+  for (int it = 0; it < 40; it++) {
+    KinPose p;
+    AdVec3 pred[AD_N_DYN_MARKERS], res[AD_N_DYN_MARKERS];
+    double jac[3 * AD_N_DYN_MARKERS * KIN_NV], fac[KIN_NV * KIN_NV], step[KIN_NV], seg[3];
+    kin_pose(&p, m, *e1, th);
+    kin_markers(pred, jac, &p, m, st);
+    *rss = 0.0;
+    for (int s = 0; s < 3; s++) {
+      double ss = 0.0;
+      for (int k = 0; k < 3; k++) {
+        res[3 * s + k] = ad_v3_sub(mk[3 * s + k], pred[3 * s + k]);
+        ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
+      }
+      seg[s] = sqrt(ss / 3.0);
+      *rss += ss;
+    }
+    jtj(fac, jac);
+    for (int i = 0; i < KIN_NV; i++)
+      for (int j = 0; j <= i; j++)
+        a[i * KIN_NV + j] = a[j * KIN_NV + i] = fac[i * KIN_NV + j];
+    if (!chol7(fac))
+      return 0;
+    jt_mul(step, jac, res);
+    chol7_solve(fac, step);
+    double norm = 0.0;
+    for (int j = 0; j < KIN_NV; j++)
+      norm = fmax(norm, fabs(step[j]));
+    if (!(norm < 1e3))
+      return 0;
+    double scale = norm > 0.3 ? 0.3 / norm : 1.0;
+    *e1 = ad_quat_mul(quat_exp(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)), *e1);
+    ad_quat_normalize(e1);
+    for (int j = 0; j < 4; j++)
+      th[j] += scale * step[3 + j];
+    if (norm < 1e-6) {
+      for (int s = 0; s < 3; s++)
+        if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
+          return 0;
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* Start from the segments' SVD poses, the angles on the branch of near. */
+static int svd_start(AdQuat *e1, double th[4], const AdModel *m, const AdStaticTrial *st,
+                     const AdVec3 mk[AD_N_DYN_MARKERS], const double *near, const AdQuat *e_near)
+{
+  AdMat3 R[3];
+  for (int s = 0; s < 3; s++) {
+    AdRigidFit rf;
+    if (ad_pose_rigid_fit(&rf, st->marker[s], mk + 3 * s, NULL, 3, AD_POSE_MIN_SPREAD_M, NULL) !=
+        AD_OK)
+      return 0;
+    R[s] = ad_m3_mul(rf.R, st->R_ground_anat[s]);
+  }
+  double ang[AD_N_JOINT_ANGLES];
+  if (ad_fk_angles_from_rotations(R, m->alpha, ang, NULL, NULL) != AD_OK)
+    for (int j = 3; j < AD_N_JOINT_ANGLES; j++)
+      ang[j] = 0.0;
+  AdQuat e = ad_quat_from_rot(R[0]);
+  *e1 = e_near ? ad_quat_continuous(*e_near, e) : e;
+  for (int j = 0; j < 4; j++)
+    th[j] = near ? near[j] + remainder(ang[3 + j] - near[j], 2.0 * AD_PI) : ang[3 + j];
+  return 1;
+}
+
+long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
+                 const AdStaticTrial *st, const AdMarkerTrial *mt)
+{
+  size_t n = mt->n_frames;
+  AdQuat *e = malloc(sizeof *e * (n + 1));
+  double(*jtj_f)[KIN_NV * KIN_NV] = malloc(sizeof *jtj_f * (n + 1));
+  if (!e || !jtj_f) {
+    free(e);
+    free(jtj_f);
+    return -1;
+  }
+  AdQuat e1 = ad_quat_identity(), e_last = e1, sum = ad_quat(0, 0, 0, 0);
+  double th[4] = {0}, th_last[4] = {0}, th_prev[4] = {0}, rss_sum = 0.0;
+  long n_fit = 0;
+  int run = 0; /* consecutive fitted frames before this one */
+  for (size_t f = 0; f < n; f++) {
+    z[f].have = 0;
+    const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
+    const AdVec3 *mk = mt->pos + f * AD_N_DYN_MARKERS;
+    int all = 1;
+    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
+      all &= pr[i] != 0;
+    if (!all) {
+      run = 0;
+      continue;
+    }
+    double rss = 0.0;
+    int ok = 0;
+    if (run) {
+      e1 = e_last;
+      for (int j = 0; j < 4; j++) /* the angles extrapolated linearly */
+        th[j] = run > 1 ? 2.0 * th_last[j] - th_prev[j] : th_last[j];
+      ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk);
+    }
+    if (!ok && svd_start(&e1, th, m, st, mk, n_fit ? th_last : NULL, n_fit ? &e_last : NULL))
+      ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk);
+    if (!ok) {
+      run = 0;
+      continue;
+    }
+    if (n_fit)
+      e1 = ad_quat_continuous(e_last, e1);
+    memcpy(th_prev, th_last, sizeof th);
+    memcpy(th_last, th, sizeof th);
+    e_last = e1;
+    run++;
+    n_fit++;
+    e[f] = e1;
+    z[f].have = 1;
+    memcpy(z[f].z + 3, th, sizeof th);
+    rss_sum += rss;
+    AdQuat a = ad_quat_continuous(sum.e[0] != 0.0 || sum.e[1] != 0.0 || sum.e[2] != 0.0 ||
+                                          sum.e[3] != 0.0 ? sum : e1, e1);
+    for (int k = 0; k < 4; k++)
+      sum.e[k] += a.e[k];
+  }
+  *sigma2 = n_fit ? rss_sum / (20.0 * (double)n_fit) : 0.0;
+  if (n_fit) {
+    ad_quat_normalize(&sum); /* the chordal mean of the arm's orientations */
+    *e_ref = sum;
+  } else {
+    *e_ref = ad_quat_identity();
+  }
+  AdQuat ref_c = ad_quat_conj(*e_ref);
+  for (size_t f = 0; f < n; f++) {
+    if (!z[f].have)
+      continue;
+    AdVec3 phi = quat_log(ad_quat_mul(e[f], ref_c));
+    z[f].z[0] = phi.x, z[f].z[1] = phi.y, z[f].z[2] = phi.z;
+    /* Information per unit variance in z: Tᵀ (JᵀJ) T, T = diag(J_l, I). */
+    double jl[9], t[KIN_NV * KIN_NV] = {0}, at[KIN_NV * KIN_NV], info[KIN_NV * KIN_NV];
+    rts_left_jacobian(jl, z[f].z);
+    for (int i = 0; i < 3; i++)
+      for (int c = 0; c < 3; c++)
+        t[i * KIN_NV + c] = jl[3 * i + c];
+    for (int i = 3; i < KIN_NV; i++)
+      t[i * KIN_NV + i] = 1.0;
+    const double *a = jtj_f[f];
+    for (int i = 0; i < KIN_NV; i++)
+      for (int c = 0; c < KIN_NV; c++) {
+        double s = 0.0;
+        for (int l = 0; l < KIN_NV; l++)
+          s += a[i * KIN_NV + l] * t[l * KIN_NV + c];
+        at[i * KIN_NV + c] = s;
+      }
+    for (int i = 0; i < KIN_NV; i++)
+      for (int c = 0; c < KIN_NV; c++) {
+        double s = 0.0;
+        for (int l = 0; l < KIN_NV; l++)
+          s += t[l * KIN_NV + i] * at[l * KIN_NV + c];
+        info[i * KIN_NV + c] = s;
+      }
+    /* r = info⁻¹, column by column through the Cholesky factor. */
+    if (!chol7(info)) {
+      z[f].have = 0;
+      continue;
+    }
+    for (int c = 0; c < KIN_NV; c++) {
+      double col[KIN_NV] = {0};
+      col[c] = 1.0;
+      chol7_solve(info, col);
+      for (int i = 0; i < KIN_NV; i++)
+        z[f].r[i * KIN_NV + c] = col[i];
+    }
+  }
+  free(e);
+  free(jtj_f);
+  return n_fit;
+}

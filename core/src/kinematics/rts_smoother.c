@@ -1,0 +1,311 @@
+/* rts_smoother.c — kinematics by a Kalman filter and Rauch–Tung–Striebel
+ * smoother in joint space with the markers as measurements (kinematics.h,
+ * AD_KIN_RTS; `armdyn-cli analyse --kinematics rts`), after De Groote et
+ * al. 2008 (J Biomech 41:3390).
+ *
+ * Pipeline position: between the marker trial and inverse dynamics (eq.
+ * 30), an alternative to the consistent default (consistent.c).
+ *
+ *  1. per frame the model is fitted to the measured markers (rts_measure.c):
+ *     the pseudo-measurement z of the 7 coordinates (the arm's rotation
+ *     vector φ about the trial's mean orientation and the 4 elbow and wrist
+ *     angles) with covariance σ² r_k;
+ *  2. each coordinate's process noise (white jerk) and measurement scale by
+ *     maximum likelihood (rts_noise.c);
+ *  3. the coupled 21-state Kalman filter (state (z, ż dt, z̈ dt²); Särkkä
+ *     2013, Bayesian Filtering and Smoothing, Theorem 4.2):
+ *       prediction  x⁻ = F x,  P⁻ = F P Fᵀ + Q,
+ *       update      S = H P⁻ Hᵀ + R,  K = P⁻ Hᵀ S⁻¹,
+ *                   x = x⁻ + K (z − H x⁻),  P = P⁻ − K S Kᵀ,
+ *     H picking the 7 coordinates, R = D r_k D with D = diag(√ŝ_j) (the
+ *     fit's correlations between coordinates kept, each coordinate's scale
+ *     its own), Q block-diagonal per coordinate (rts_noise.c);
+ *  4. the RTS backward pass (Rauch, Tung & Striebel 1965, AIAA J 3:1445;
+ *     Särkkä 2013, Theorem 8.2): x̂_k = x_k + P_k Fᵀ (P⁻_{k+1})⁻¹
+ *     (x̂_{k+1} − x⁻_{k+1}) (the smoothed covariance is not needed);
+ *  5. per frame: the arm's orientation e1 = Exp(φ) e_ref, its angular
+ *     velocity ω = J_l(φ) φ̇ and acceleration ω̇ = J_l φ̈ + J̇_l φ̇ (J̇_l by
+ *     a central difference along φ̇), the angles with their rates; then q,
+ *     q̇, q̈ along the chain (chain_output.c), so Ψ = 0, Ψq q̇ = 0, Ψq q̈ = γ.
+ * Frames without a measurement inside the trial are predicted by the
+ * model (filled) when the gap is at most max_gap_frames, else excluded;
+ * so are frames before the first and after the last measurement. With a
+ * fixed smoothing method (`--cutoff`) every coordinate takes that
+ * equivalent cut-off instead of the likelihood's choice.
+ */
+#include "rts_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Cholesky of the symmetric positive definite n × n a in place (lower
+ * triangle); 0 when it is not. */
+static int chol_n(double *a, int n)
+{
+  for (int j = 0; j < n; j++) {
+    double d = a[j * n + j];
+    for (int k = 0; k < j; k++)
+      d -= a[j * n + k] * a[j * n + k];
+    if (!(d > 0.0))
+      return 0;
+    d = sqrt(d);
+    a[j * n + j] = d;
+    for (int i = j + 1; i < n; i++) {
+      double s = a[i * n + j];
+      for (int k = 0; k < j; k++)
+        s -= a[i * n + k] * a[j * n + k];
+      a[i * n + j] = s / d;
+    }
+  }
+  return 1;
+}
+
+static void chol_solve_n(const double *l, int n, double *b)
+{
+  for (int i = 0; i < n; i++) {
+    double s = b[i];
+    for (int k = 0; k < i; k++)
+      s -= l[i * n + k] * b[k];
+    b[i] = s / l[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double s = b[i];
+    for (int k = i + 1; k < n; k++)
+      s -= l[k * n + i] * b[k];
+    b[i] = s / l[i * n + i];
+  }
+}
+
+/* x⁻ = F x and P⁻ = F P Fᵀ + Q (blocks of 7: F = [I I ½I; 0 I I; 0 0 I]). */
+static void predict(double xp[RTS_NX], double Pp[RTS_NX * RTS_NX], const double x[RTS_NX],
+                    const double P[RTS_NX * RTS_NX], const double q[RTS_NZ])
+{
+  enum { N = RTS_NX, Z = RTS_NZ };
+  static const double q1[3][3] = {{1.0 / 20, 1.0 / 8, 1.0 / 6},
+                                  {1.0 / 8, 1.0 / 3, 1.0 / 2},
+                                  {1.0 / 6, 1.0 / 2, 1.0}};
+  for (int j = 0; j < Z; j++) {
+    xp[j] = x[j] + x[Z + j] + 0.5 * x[2 * Z + j];
+    xp[Z + j] = x[Z + j] + x[2 * Z + j];
+    xp[2 * Z + j] = x[2 * Z + j];
+  }
+  double A[N * N];
+  for (int j = 0; j < Z; j++)
+    for (int c = 0; c < N; c++) {
+      A[j * N + c] = P[j * N + c] + P[(Z + j) * N + c] + 0.5 * P[(2 * Z + j) * N + c];
+      A[(Z + j) * N + c] = P[(Z + j) * N + c] + P[(2 * Z + j) * N + c];
+      A[(2 * Z + j) * N + c] = P[(2 * Z + j) * N + c];
+    }
+  for (int r = 0; r < N; r++)
+    for (int j = 0; j < Z; j++) {
+      const double *a = A + r * N;
+      Pp[r * N + j] = a[j] + a[Z + j] + 0.5 * a[2 * Z + j];
+      Pp[r * N + Z + j] = a[Z + j] + a[2 * Z + j];
+      Pp[r * N + 2 * Z + j] = a[2 * Z + j];
+    }
+  for (int j = 0; j < Z; j++)
+    for (int b1 = 0; b1 < 3; b1++)
+      for (int b2 = 0; b2 < 3; b2++)
+        Pp[(b1 * Z + j) * N + b2 * Z + j] += q[j] * q1[b1][b2];
+}
+
+/* Measurement update of (x, P) with z of covariance R (7 × 7). */
+static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RTS_NZ],
+                  const double R[RTS_NZ * RTS_NZ])
+{
+  enum { N = RTS_NX, Z = RTS_NZ };
+  double S[Z * Z], K[N * Z], nu[Z];
+  for (int i = 0; i < Z; i++) {
+    nu[i] = z[i] - x[i];
+    for (int c = 0; c < Z; c++)
+      S[i * Z + c] = P[i * N + c] + R[i * Z + c];
+  }
+  if (!chol_n(S, Z))
+    return 0;
+  for (int i = 0; i < N; i++) { /* row i of K = (S⁻¹ P_{p,i})ᵀ */
+    double b[Z];
+    for (int l = 0; l < Z; l++)
+      b[l] = P[l * N + i];
+    chol_solve_n(S, Z, b);
+    memcpy(K + i * Z, b, sizeof b);
+  }
+  double Pz[Z * N]; /* the rows of P that K multiplies (P_{p,:}), before the update */
+  memcpy(Pz, P, sizeof Pz);
+  for (int i = 0; i < N; i++) {
+    double dx = 0.0;
+    for (int l = 0; l < Z; l++)
+      dx += K[i * Z + l] * nu[l];
+    x[i] += dx;
+    for (int c = 0; c <= i; c++) {
+      double s = 0.0;
+      for (int l = 0; l < Z; l++)
+        s += K[i * Z + l] * Pz[l * N + c];
+      P[i * N + c] -= s;
+      P[c * N + i] = P[i * N + c];
+    }
+  }
+  return 1;
+}
+
+/* Step 5: the state of frame f from the smoothed x (scaled units). */
+static void to_state(KinState *s, const double x[RTS_NX], AdQuat e_ref, double dt)
+{
+  const double *z = x, *zd = x + RTS_NZ, *zdd = x + 2 * RTS_NZ;
+  double phi[3] = {z[0], z[1], z[2]}, pd[3], pdd[3], jl[9], jp[9], jm[9], h = 1e-3;
+  for (int i = 0; i < 3; i++)
+    pd[i] = zd[i] / dt, pdd[i] = zdd[i] / (dt * dt);
+  double a[3], b[3];
+  for (int i = 0; i < 3; i++)
+    a[i] = phi[i] + h * pd[i], b[i] = phi[i] - h * pd[i];
+  rts_left_jacobian(jl, phi);
+  rts_left_jacobian(jp, a);
+  rts_left_jacobian(jm, b);
+  for (int i = 0; i < 3; i++) {
+    double w = 0.0, wd = 0.0;
+    for (int c = 0; c < 3; c++) {
+      w += jl[3 * i + c] * pd[c];
+      wd += jl[3 * i + c] * pdd[c] + (jp[3 * i + c] - jm[3 * i + c]) / (2.0 * h) * pd[c];
+    }
+    s->v[i] = w, s->vd[i] = wd;
+  }
+  double th = sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2]);
+  AdQuat ex = ad_quat_identity();
+  if (th > 1e-300) {
+    double k = sin(0.5 * th) / th;
+    ex = ad_quat(cos(0.5 * th), k * phi[0], k * phi[1], k * phi[2]);
+  }
+  s->e1 = ad_quat_mul(ex, e_ref);
+  ad_quat_normalize(&s->e1);
+  for (int j = 0; j < 4; j++) {
+    s->th[j] = z[3 + j];
+    s->v[3 + j] = zd[3 + j] / dt;
+    s->vd[3 + j] = zdd[3 + j] / (dt * dt);
+  }
+}
+
+AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
+                           const AdMarkerTrial *mt, const AdSmoothOptions *smooth, AdError *err)
+{
+  AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
+  enum { N = RTS_NX, Z = RTS_NZ };
+  size_t n = mt->n_frames;
+  double dt = 1.0 / mt->rate_hz;
+  RtsMeas *z = malloc(sizeof *z * (n + 1));
+  double *xs = malloc(sizeof(double) * N * (n + 1));
+  double *Ps = malloc(sizeof(double) * N * N * (n + 1));
+  if (!z || !xs || !Ps) {
+    free(z);
+    free(xs);
+    free(Ps);
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+  }
+  AdQuat e_ref;
+  double sigma2;
+  long n_fit = rts_measure(z, &e_ref, &sigma2, m, st, mt);
+  AdStatus status = AD_OK;
+  if (n_fit < 0) {
+    status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+    goto done;
+  }
+  if (n_fit < (long)fmax(8.0, (double)smooth->min_run_frames)) {
+    status = ad_error_set(err, AD_ERR_DEGENERATE,
+                          "only %ld frames have the 9 dynamic markers in a pose the model can fit",
+                          n_fit);
+    goto done;
+  }
+  /* Step 2. */
+  double q[Z], sc[Z];
+  double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
+  out->cutoff_min_hz = HUGE_VAL;
+  out->cutoff_max_hz = 0.0;
+  for (int j = 0; j < Z; j++) {
+    double fc = rts_ml_noise(&q[j], &sc[j], z, n, j, sigma2, mt->rate_hz, fixed);
+    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fc);
+    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fc);
+  }
+  /* Step 3: forward filter; xs, Ps hold the filtered estimates. */
+  size_t first = n, last = 0;
+  for (size_t f = 0; f < n; f++) {
+    double *x = xs + f * N, *P = Ps + f * N * N;
+    if (first < n)
+      predict(x, P, xs + (f - 1) * N, Ps + (f - 1) * N * N, q);
+    if (!z[f].have)
+      continue;
+    double R[Z * Z];
+    for (int i = 0; i < Z; i++)
+      for (int c = 0; c < Z; c++)
+        R[i * Z + c] = sqrt(sc[i] * sc[c]) * z[f].r[i * Z + c];
+    if (first == n) {
+      memset(x, 0, sizeof(double) * N);
+      memset(P, 0, sizeof(double) * N * N);
+      for (int i = 0; i < Z; i++) {
+        x[i] = z[f].z[i];
+        for (int c = 0; c < Z; c++)
+          P[i * N + c] = R[i * Z + c];
+        P[(Z + i) * N + Z + i] = P[(2 * Z + i) * N + 2 * Z + i] = RTS_P0_RATE;
+      }
+      first = f;
+    } else if (!update(x, P, z[f].z, R)) {
+      continue;
+    }
+    last = f;
+  }
+  /* Step 4: backward pass, xs becomes the smoothed estimates. */
+  for (size_t f = last; f-- > first;) {
+    double xp[N], Pp[N * N], d[N], g[N];
+    predict(xp, Pp, xs + f * N, Ps + f * N * N, q);
+    for (int i = 0; i < N; i++)
+      d[i] = xs[(f + 1) * N + i] - xp[i];
+    if (!chol_n(Pp, N))
+      continue; /* keep the filtered estimate */
+    chol_solve_n(Pp, N, d);
+    for (int j = 0; j < Z; j++) { /* g = Fᵀ d */
+      g[j] = d[j];
+      g[Z + j] = d[j] + d[Z + j];
+      g[2 * Z + j] = 0.5 * d[j] + d[Z + j] + d[2 * Z + j];
+    }
+    const double *P = Ps + f * N * N;
+    for (int i = 0; i < N; i++) {
+      double s = 0.0;
+      for (int c = 0; c < N; c++)
+        s += P[i * N + c] * g[c];
+      xs[f * N + i] += s;
+    }
+  }
+  /* Step 5. Gaps longer than max_gap_frames are excluded. */
+  double prev_ang[3] = {0};
+  int have_ang = 0;
+  out->n_filled = 0;
+  size_t f = 0;
+  while (f < n) {
+    if (f < first || f > last) {
+      kin_clear_frame(out, f++);
+      continue;
+    }
+    size_t g = f;
+    while (g <= last && !z[g].have)
+      g++;
+    int fill = g - f <= (size_t)smooth->max_gap_frames;
+    for (; f < g; f++) {
+      kin_clear_frame(out, f);
+      if (fill) {
+        KinState s;
+        to_state(&s, xs + f * N, e_ref, dt);
+        kin_emit_frame(out, f, &s, prev_ang, &have_ang, m, st, mt);
+        out->n_filled++;
+      }
+    }
+    if (f <= last) {
+      KinState s;
+      to_state(&s, xs + f * N, e_ref, dt);
+      kin_emit_frame(out, f, &s, prev_ang, &have_ang, m, st, mt);
+      f++;
+    }
+  }
+done:
+  free(z);
+  free(xs);
+  free(Ps);
+  return status;
+}

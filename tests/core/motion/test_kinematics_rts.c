@@ -1,0 +1,163 @@
+/* The joint-space Kalman / RTS kinematics (`--kinematics rts`, issue 9)
+ * against the virtual lab's truth: a 6 s sum-of-sines motion whose
+ * shoulder is not parametrised by ArmDyn's Cardan angles (like the issue's
+ * motion A; clusters of 5, 4, 2 cm at 25/55/80 % of each segment) with
+ * 1 mm of isotropic 3D noise, and one of ArmDyn's random motions with
+ * 0.5 px of pixel noise through the two cameras. Checked, frames 0.5 s or
+ * more from either end: the elbow flexion and pronation accelerations θ̈
+ * (RMS error in % of the RMS of the truth's, the truth's by central second
+ * differences of its exact angles — O(h²) ≈ 0.1 % at these frequencies)
+ * and the 7 torques (RMS error in % of each component's true range).
+ * Then that it can fail: with the process noise set far too low (an
+ * equivalent cut-off of 0.3 Hz through `--cutoff`, instead of the maximum
+ * likelihood's choice) the same bounds must not hold. Under 2 s. */
+#include "ad_test.h"
+#include "motion_lab.h"
+
+/* Bounds with noise: torques (% of range), elbow and pronation
+ * accelerations (% of RMS). */
+#define TQ_PCT 3.0
+#define ACC_PCT 25.0
+
+static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                      "T21x2", "T32y2", "T32z2"};
+
+/* Torque errors pct and the elbow flexion and pronation acceleration
+ * errors acc (% of the truth's RMS) of one rts analysis. */
+static int analyse(double pct[7], double acc[2], const AdVlabTrial *t, const AdTrc *st,
+                   const AdTrc *dy, double fixed_fc_hz)
+{
+  AdAnalysisOptions o = ad_analysis_default_options();
+  o.mass_kg = 65.0;
+  o.height_m = 1.74;
+  o.anthropometry = AD_ANTHRO_PAPER;
+  o.path = AD_KIN_RTS;
+  if (fixed_fc_hz > 0.0) {
+    o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
+    o.smooth.cutoff_hz = fixed_fc_hz;
+  }
+  AdAnalysis *a = NULL;
+  AdError err;
+  if (ad_analysis_run(&a, st, dy, &o, &err) != AD_OK) {
+    fprintf(stderr, "analysis: %s\n", err.message);
+    return 0;
+  }
+  ml_torque_error(pct, a, t);
+  double h = 1.0 / t->rate_hz, t_end = (double)(t->n_frames - 1) * h;
+  for (int c = 0; c < 2; c++) {
+    int j = c == 0 ? AD_JA_ELBOW_FLEXION : AD_JA_PRONATION;
+    double se = 0.0, st2 = 0.0;
+    for (size_t f = 1; f + 1 < t->n_frames; f++) {
+      double tt = (double)f * h;
+      if (tt < 0.5 || tt > t_end - 0.5)
+        continue;
+      const double *ang = t->angle;
+      double truth = (ang[(f + 1) * 7 + (size_t)j] - 2.0 * ang[f * 7 + (size_t)j] +
+                      ang[(f - 1) * 7 + (size_t)j]) / (h * h);
+      double e = a->kin->valid[f] ? a->kin->theta_dd[f * 7 + (size_t)j] - truth : HUGE_VAL;
+      se += e * e;
+      st2 += truth * truth;
+    }
+    acc[c] = 100.0 * sqrt(se / st2);
+  }
+  ad_analysis_free(a);
+  return 1;
+}
+
+/* One condition: pixel noise px through the cameras when px > 0, else 3D
+ * noise sigma_m. Bounds: torques tq_pct (% of range), accelerations
+ * acc_pct (% of RMS). Returns 1 when every bound holds. */
+static int condition(const char *label, const AdVlabTrial *t, double px, double sigma_m,
+                     uint64_t seed, double fixed_fc_hz, double tq_pct, double acc_pct, int expect)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, seed);
+  AdTrc *st, *dy;
+  if (px > 0.0) {
+    AdVlabCamera cams[2];
+    AdDltCamera dlt[2];
+    ml_cameras(cams);
+    ml_calibrate(dlt, cams, px, &rng);
+    st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, px, &rng,
+                        60.0, NULL);
+    dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, px, &rng, 60.0,
+                        NULL);
+  } else {
+    st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+    dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
+  }
+  AD_CHECK(st && dy);
+  double pct[7] = {0}, acc[2] = {0};
+  int ran = st && dy && analyse(pct, acc, t, st, dy, fixed_fc_hz);
+  AD_CHECK(ran);
+  int ok = ran;
+  printf("%-26s %s%s:", label, fixed_fc_hz > 0.0 ? "fixed 0.3 Hz, " : "",
+         px > 0.0 ? "0.5 px" : "1 mm");
+  for (int j = 0; j < 7; j++) {
+    printf(" %s %.2f", tnames[j], pct[j]);
+    ok &= pct[j] <= tq_pct;
+    if (expect)
+      AD_CHECK_MSG(pct[j] <= tq_pct, "%s: %s %.2f %% of range > %.1f %%", label, tnames[j],
+                   pct[j], tq_pct);
+  }
+  printf("; elbow, pronation accel %.1f %.1f %% of RMS\n", acc[0], acc[1]);
+  double ref[7];
+  for (int p = 0; p < 2 && st && dy && fixed_fc_hz == 0.0; p++)
+    if (ml_analyse(ref, t, st, dy, p ? AD_KIN_RAW : AD_KIN_CONSISTENT)) {
+      printf("%-26s (%s):", "", p ? "raw" : "consistent");
+      for (int j = 0; j < 7; j++)
+        printf(" %s %.2f", tnames[j], ref[j]);
+      printf("\n");
+    }
+  for (int c = 0; c < 2; c++) {
+    ok &= acc[c] <= acc_pct;
+    if (expect)
+      AD_CHECK_MSG(acc[c] <= acc_pct, "%s: %s acceleration %.2f %% of RMS > %.1f %%", label,
+                   c ? "pronation" : "elbow flexion", acc[c], acc_pct);
+  }
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  return ok;
+}
+
+int main(void)
+{
+  AdVlabSubject s;
+  static const double radius[3] = {0.05, 0.04, 0.02};
+  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+  ml_cluster_layout(&s, radius);
+  MlForeign g;
+  ml_foreign_make(&g, &s, 3, 6.0);
+  AdVlabTrial *a = ml_foreign_trial(&s, &g, 60.0, 360);
+  AdMotion mo;
+  AdVlabTrial *b = NULL;
+  AD_CHECK(a != NULL);
+  AD_CHECK(ad_motion_random(&mo, 1, 6.0, NULL) == AD_OK);
+  AD_CHECK(ad_vlab_trial_new(&b, &s, &mo, 60.0, 360, 30, NULL) == AD_OK);
+  if (a && b && getenv("RTS_SWEEP")) {
+    static const double fcs[] = {1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
+    for (int i = 0; i < 6; i++) {
+      double pct[7], acc[2];
+      AdRng rng;
+      ad_rng_seed(&rng, 103);
+      AdTrc *st = ml_trc_3d(a->static_markers, a->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+      AdTrc *dy = ml_trc_3d(a->markers, a->n_frames, 9, AD_MK_DYNAMIC, 0.001, &rng, 60.0);
+      analyse(pct, acc, a, st, dy, fcs[i]);
+      printf("fc %.1f:", fcs[i]);
+      for (int j = 0; j < 7; j++)
+        printf(" %.2f", pct[j]);
+      printf(" acc %.1f %.1f\n", acc[0], acc[1]);
+      ad_trc_free(st);
+      ad_trc_free(dy);
+    }
+  }
+  if (a && b) {
+    condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 0.0, TQ_PCT, ACC_PCT, 1);
+    condition("Cardan random motion", b, 0.5, 0.0, 101, 0.0, TQ_PCT, ACC_PCT, 1);
+    AD_CHECK(!condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 0.3, TQ_PCT, ACC_PCT, 0));
+    condition("noise-free", a, 0.0, 0.0, 103, 0.0, 0.05, 0.5, 1);
+  }
+  ad_vlab_trial_free(a);
+  ad_vlab_trial_free(b);
+  return ad_test_finish();
+}
