@@ -93,8 +93,9 @@ int main(int argc, char **argv)
   /* Worst error of the default per motion class (5) and length (2). */
   static const char *const cname[5] = {"random (Cardan)", "random (rotation vector)", "lift",
                                        "reach", "sideways reach to 90 deg"};
-  double cls[5][5][2][7];
+  double cls[5][5][2][7], cls_rts[5][5][2][7];
   memset(cls, 0, sizeof cls);
+  memset(cls_rts, 0, sizeof cls_rts);
   const char *worst_design_motion[7] = {0};
   printf("# kinematics accuracy matrix: torque RMS error, %% of the true range\n");
   for (int ni = 0; ni < 5; ni++) {
@@ -174,6 +175,7 @@ int main(int argc, char **argv)
             rts_worst_def = fmax(rts_worst_def, pct[3][j] / pct[0][j]);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
             cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
+            cls_rts[ni][ci][li][j] = fmax(cls_rts[ni][ci][li][j], pct[3][j]);
             if (rr > (getenv("MATRIX_LIST") && atof(getenv("MATRIX_LIST")) > 1.0
                           ? atof(getenv("MATRIX_LIST")) : 1.5) && getenv("MATRIX_LIST"))
               fprintf(stderr,
@@ -243,6 +245,14 @@ int main(int argc, char **argv)
         printf("| %s | %.0f s |", cname[ci], lengths[li]);
         for (int j = 0; j < 7; j++)
           printf(" %.2f |", cls[ni][ci][li][j]);
+        printf("\n");
+      }
+    printf("\nworst of rts per motion and length:\n\n");
+    for (int ci = 0; ci < 5; ci++)
+      for (int li = 0; li < 2; li++) {
+        printf("| %s | %.0f s |", cname[ci], lengths[li]);
+        for (int j = 0; j < 7; j++)
+          printf(" %.2f |", cls_rts[ni][ci][li][j]);
         printf("\n");
       }
     fflush(stdout);

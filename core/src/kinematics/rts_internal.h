@@ -19,7 +19,28 @@
 
 #include "kin_internal.h"
 
-enum { RTS_NZ = KIN_NV, RTS_NX = 3 * KIN_NV };
+/* States per coordinate: z and its first b − 1 derivatives; the process
+ * noise drives derivative b (b = 3: white jerk, the quintic spline's
+ * model). b is chosen per trial from RTS_BMIN..RTS_BMAX by the likelihood
+ * (rts_noise.c). */
+enum { RTS_NZ = KIN_NV, RTS_BMIN = 5, RTS_BMAX = 5, RTS_NXMAX = RTS_BMAX * KIN_NV };
+
+/* The process model of order b in units of the frame interval: F
+ * (transition, F_ij = 1/(j − i)! for j ≥ i) and Q1 (noise covariance per
+ * unit spectral density, Q1_ij = 1/((b−1−i)! (b−1−j)! (2b−1−i−j)): the
+ * integral over one interval of the products of the transition's last
+ * column). */
+static inline void rts_model(double F[RTS_BMAX][RTS_BMAX], double Q1[RTS_BMAX][RTS_BMAX], int b)
+{
+  double fact[2 * RTS_BMAX] = {1.0};
+  for (int i = 1; i < 2 * RTS_BMAX; i++)
+    fact[i] = fact[i - 1] * i;
+  for (int i = 0; i < b; i++)
+    for (int j = 0; j < b; j++) {
+      F[i][j] = j >= i ? 1.0 / fact[j - i] : 0.0;
+      Q1[i][j] = 1.0 / (fact[b - 1 - i] * fact[b - 1 - j] * (2 * b - 1 - i - j));
+    }
+}
 
 /* One frame's pseudo-measurement. */
 typedef struct {
@@ -42,21 +63,21 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
  * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. */
 void rts_left_jacobian(double jl[9], const double phi[3]);
 
-/* Process noise of coordinate j (white jerk of spectral density q, scaled
- * units) by maximum likelihood over the measured frames, the measurement
- * variance s r_jj with s profiled out (rts_noise.c). Returns the chosen
- * equivalent cut-off (Hz) and writes q and s. fixed_fc_hz > 0 skips the
- * search and takes that cut-off. */
-double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
-                    double rate_hz, double fixed_fc_hz);
-
-/* Log-likelihood (profiled, up to a constant) of coordinate j's
- * measurements for the equivalent cut-off fc_hz; writes the profiled s. */
-double rts_loglik(double *s, const RtsMeas *z, size_t n, int j, double sigma2, double fc_hz,
-                  double rate_hz);
+/* Process noise of coordinate j for the model of order b (white noise of
+ * spectral density q on derivative b, scaled units) by maximum likelihood
+ * over the measured frames, the measurement variance s r_jj with s
+ * profiled out (rts_noise.c). Returns the chosen equivalent cut-off (Hz)
+ * and writes q, s and the maximum log-likelihood ll (comparable across
+ * orders: the same measurements enter). fixed_fc_hz > 0 skips the search
+ * and takes that cut-off. */
+double rts_ml_noise(double *q, double *s, double *ll, const RtsMeas *z, size_t n, int j, int b,
+                    double sigma2, double rate_hz, double fixed_fc_hz);
 
 /* Diffuse start: variance of the scaled rate and acceleration (ż dt, z̈ dt²)
  * at the first measured frame, rad². */
 #define RTS_P0_RATE 1.0
+
+/* Smallest marker noise variance the filter assumes, m² ((10 µm)²). */
+#define RTS_MIN_VAR 1e-10
 
 #endif

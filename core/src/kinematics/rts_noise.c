@@ -60,61 +60,72 @@ static double median_r(const RtsMeas *z, size_t n, int j)
   return med;
 }
 
-static double lambda_of(double fc_hz, double r_med, double rate_hz)
+static double lambda_of(double fc_hz, double r_med, double rate_hz, int b)
 {
-  return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 6.0) / (sqrt(2.0) - 1.0);
+  return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * b) / (sqrt(2.0) - 1.0);
 }
 
 /* The scalar filter; returns the profiled log-likelihood and writes ŝ. */
-static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, double lambda, double p0)
+static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, int B, double lambda,
+                            double p0)
 {
-  static const double q1[3][3] = {{1.0 / 20, 1.0 / 8, 1.0 / 6},
-                                  {1.0 / 8, 1.0 / 3, 1.0 / 2},
-                                  {1.0 / 6, 1.0 / 2, 1.0}};
-  double x[3] = {0}, P[3][3] = {{0}}, sum_log = 0.0, sum_q = 0.0;
+  double F[RTS_BMAX][RTS_BMAX], q1[RTS_BMAX][RTS_BMAX];
+  rts_model(F, q1, B);
+  double x[RTS_BMAX] = {0}, P[RTS_BMAX][RTS_BMAX] = {{0}}, sum_log = 0.0, sum_q = 0.0;
   long n_meas = 0, n_used = 0;
   for (size_t f = 0; f < n; f++) {
     if (n_meas) {
       /* x = F x, P = F P Fᵀ + λ Q1 */
-      x[0] += x[1] + 0.5 * x[2];
-      x[1] += x[2];
-      double A[3][3];
-      for (int c = 0; c < 3; c++) {
-        A[0][c] = P[0][c] + P[1][c] + 0.5 * P[2][c];
-        A[1][c] = P[1][c] + P[2][c];
-        A[2][c] = P[2][c];
+      double xn[RTS_BMAX], A[RTS_BMAX][RTS_BMAX];
+      for (int a = 0; a < B; a++) {
+        xn[a] = 0.0;
+        for (int k = a; k < B; k++)
+          xn[a] += F[a][k] * x[k];
+        for (int c = 0; c < B; c++) {
+          A[a][c] = 0.0;
+          for (int k = a; k < B; k++)
+            A[a][c] += F[a][k] * P[k][c];
+        }
       }
-      for (int r = 0; r < 3; r++) {
-        P[r][0] = A[r][0] + A[r][1] + 0.5 * A[r][2] + lambda * q1[r][0];
-        P[r][1] = A[r][1] + A[r][2] + lambda * q1[r][1];
-        P[r][2] = A[r][2] + lambda * q1[r][2];
+      for (int a = 0; a < B; a++) {
+        x[a] = xn[a];
+        for (int c = 0; c < B; c++) {
+          double v = lambda * q1[a][c];
+          for (int k = c; k < B; k++)
+            v += A[a][k] * F[c][k];
+          P[a][c] = v;
+        }
       }
     }
     if (!z[f].have)
       continue;
     double r = z[f].r[j * RTS_NZ + j], zz = z[f].z[j];
     if (!n_meas) {
-      x[0] = zz, x[1] = x[2] = 0.0;
-      for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++)
-          P[a][b] = 0.0;
-      P[0][0] = r, P[1][1] = P[2][2] = p0;
+      for (int a = 0; a < B; a++) {
+        x[a] = 0.0;
+        for (int c = 0; c < B; c++)
+          P[a][c] = 0.0;
+        P[a][a] = p0;
+      }
+      x[0] = zz, P[0][0] = r;
       n_meas = 1;
       continue;
     }
     double S = P[0][0] + r, nu = zz - x[0];
     if (!(S > 0.0))
       return -HUGE_VAL;
-    if (n_meas >= 3) {
+    if (n_meas >= RTS_BMAX) {
       sum_log += log(S);
       sum_q += nu * nu / S;
       n_used++;
     }
-    double k[3] = {P[0][0] / S, P[1][0] / S, P[2][0] / S}, p0r[3] = {P[0][0], P[0][1], P[0][2]};
-    for (int a = 0; a < 3; a++) {
+    double k[RTS_BMAX], p0r[RTS_BMAX];
+    for (int a = 0; a < B; a++)
+      k[a] = P[a][0] / S, p0r[a] = P[0][a];
+    for (int a = 0; a < B; a++) {
       x[a] += k[a] * nu;
-      for (int b = 0; b < 3; b++)
-        P[a][b] -= k[a] * p0r[b];
+      for (int c = 0; c < B; c++)
+        P[a][c] -= k[a] * p0r[c];
     }
     n_meas++;
   }
@@ -126,25 +137,17 @@ static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, double
   return -0.5 * ((double)n_used * log(*s) + sum_log);
 }
 
-double rts_loglik(double *s, const RtsMeas *z, size_t n, int j, double sigma2, double fc_hz,
-                  double rate_hz)
+double rts_ml_noise(double *q, double *s, double *ll, const RtsMeas *z, size_t n, int j, int order,
+                    double sigma2, double rate_hz, double fixed_fc_hz)
 {
-  double r_med = median_r(z, n, j);
-  return filter_loglik(s, z, n, j, lambda_of(fc_hz, r_med, rate_hz),
-                       RTS_P0_RATE / fmax(sigma2, 1e-10));
-}
-
-double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
-                    double rate_hz, double fixed_fc_hz)
-{
-  double r_med = median_r(z, n, j), p0 = RTS_P0_RATE / fmax(sigma2, 1e-10);
+  double r_med = median_r(z, n, j), p0 = RTS_P0_RATE / fmax(sigma2, RTS_MIN_VAR);
   double fc = fixed_fc_hz;
   if (!(fixed_fc_hz > 0.0)) {
     enum { NG = 24 };
     double lo = log(0.2), hi = log(0.4 * rate_hz), best = -HUGE_VAL, step = (hi - lo) / (NG - 1);
     int ib = 0;
     for (int i = 0; i < NG; i++) {
-      double si, l = filter_loglik(&si, z, n, j, lambda_of(exp(lo + step * i), r_med, rate_hz), p0);
+      double si, l = filter_loglik(&si, z, n, j, order, lambda_of(exp(lo + step * i), r_med, rate_hz, order), p0);
       if (l > best) {
         best = l;
         ib = i;
@@ -154,24 +157,25 @@ double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, dou
     double a = lo + step * (ib > 0 ? ib - 1 : 0), b = lo + step * (ib < NG - 1 ? ib + 1 : NG - 1);
     const double g = 0.5 * (sqrt(5.0) - 1.0);
     double c = b - g * (b - a), d = a + g * (b - a), sc, sd;
-    double lc = filter_loglik(&sc, z, n, j, lambda_of(exp(c), r_med, rate_hz), p0);
-    double ld = filter_loglik(&sd, z, n, j, lambda_of(exp(d), r_med, rate_hz), p0);
+    double lc = filter_loglik(&sc, z, n, j, order, lambda_of(exp(c), r_med, rate_hz, order), p0);
+    double ld = filter_loglik(&sd, z, n, j, order, lambda_of(exp(d), r_med, rate_hz, order), p0);
     for (int it = 0; it < 14; it++) {
       if (lc > ld) {
         b = d, d = c, ld = lc;
         c = b - g * (b - a);
-        lc = filter_loglik(&sc, z, n, j, lambda_of(exp(c), r_med, rate_hz), p0);
+        lc = filter_loglik(&sc, z, n, j, order, lambda_of(exp(c), r_med, rate_hz, order), p0);
       } else {
         a = c, c = d, lc = ld;
         d = a + g * (b - a);
-        ld = filter_loglik(&sd, z, n, j, lambda_of(exp(d), r_med, rate_hz), p0);
+        ld = filter_loglik(&sd, z, n, j, order, lambda_of(exp(d), r_med, rate_hz, order), p0);
       }
     }
     fc = exp(0.5 * (a + b));
   }
-  double lam = lambda_of(fc, r_med, rate_hz);
-  if (filter_loglik(s, z, n, j, lam, p0) == -HUGE_VAL || !(*s > 0.0))
-    *s = fmax(sigma2, 1e-10);
+  double lam = lambda_of(fc, r_med, rate_hz, order);
+  *ll = filter_loglik(s, z, n, j, order, lam, p0);
+  if (*ll == -HUGE_VAL || !(*s > 0.0))
+    *s = fmax(sigma2, RTS_MIN_VAR);
   *q = lam * *s;
   return fc;
 }

@@ -77,45 +77,51 @@ static void chol_solve_n(const double *l, int n, double *b)
   }
 }
 
-/* x⁻ = F x and P⁻ = F P Fᵀ + Q (blocks of 7: F = [I I ½I; 0 I I; 0 0 I]). */
-static void predict(double xp[RTS_NX], double Pp[RTS_NX * RTS_NX], const double x[RTS_NX],
-                    const double P[RTS_NX * RTS_NX], const double q[RTS_NZ])
+/* x⁻ = F x and P⁻ = F P Fᵀ + Q (F acts on the blocks of 7, one per
+ * derivative, rts_model). */
+static void predict(double *xp, double *Pp, const double *x, const double *P,
+                    const double q[RTS_NZ], int B)
 {
-  enum { N = RTS_NX, Z = RTS_NZ };
-  static const double q1[3][3] = {{1.0 / 20, 1.0 / 8, 1.0 / 6},
-                                  {1.0 / 8, 1.0 / 3, 1.0 / 2},
-                                  {1.0 / 6, 1.0 / 2, 1.0}};
-  for (int j = 0; j < Z; j++) {
-    xp[j] = x[j] + x[Z + j] + 0.5 * x[2 * Z + j];
-    xp[Z + j] = x[Z + j] + x[2 * Z + j];
-    xp[2 * Z + j] = x[2 * Z + j];
-  }
-  double A[N * N];
+  enum { Z = RTS_NZ };
+  const int N = B * Z;
+  double F[RTS_BMAX][RTS_BMAX], q1[RTS_BMAX][RTS_BMAX];
+  rts_model(F, q1, B);
   for (int j = 0; j < Z; j++)
-    for (int c = 0; c < N; c++) {
-      A[j * N + c] = P[j * N + c] + P[(Z + j) * N + c] + 0.5 * P[(2 * Z + j) * N + c];
-      A[(Z + j) * N + c] = P[(Z + j) * N + c] + P[(2 * Z + j) * N + c];
-      A[(2 * Z + j) * N + c] = P[(2 * Z + j) * N + c];
+    for (int bi = 0; bi < B; bi++) {
+      double v = 0.0;
+      for (int bk = bi; bk < B; bk++)
+        v += F[bi][bk] * x[bk * Z + j];
+      xp[bi * Z + j] = v;
     }
+  double A[RTS_NXMAX * RTS_NXMAX];
+  for (int bi = 0; bi < B; bi++)
+    for (int j = 0; j < Z; j++)
+      for (int c = 0; c < N; c++) {
+        double v = 0.0;
+        for (int bk = bi; bk < B; bk++)
+          v += F[bi][bk] * P[(bk * Z + j) * N + c];
+        A[(bi * Z + j) * N + c] = v;
+      }
   for (int r = 0; r < N; r++)
-    for (int j = 0; j < Z; j++) {
-      const double *a = A + r * N;
-      Pp[r * N + j] = a[j] + a[Z + j] + 0.5 * a[2 * Z + j];
-      Pp[r * N + Z + j] = a[Z + j] + a[2 * Z + j];
-      Pp[r * N + 2 * Z + j] = a[2 * Z + j];
-    }
+    for (int bi = 0; bi < B; bi++)
+      for (int j = 0; j < Z; j++) {
+        double v = 0.0;
+        for (int bk = bi; bk < B; bk++)
+          v += F[bi][bk] * A[r * N + bk * Z + j];
+        Pp[r * N + bi * Z + j] = v;
+      }
   for (int j = 0; j < Z; j++)
-    for (int b1 = 0; b1 < 3; b1++)
-      for (int b2 = 0; b2 < 3; b2++)
+    for (int b1 = 0; b1 < B; b1++)
+      for (int b2 = 0; b2 < B; b2++)
         Pp[(b1 * Z + j) * N + b2 * Z + j] += q[j] * q1[b1][b2];
 }
 
 /* Measurement update of (x, P) with z of covariance R (7 × 7). */
-static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RTS_NZ],
-                  const double R[RTS_NZ * RTS_NZ])
+static int update(double *x, double *P, const double z[RTS_NZ], const double R[RTS_NZ * RTS_NZ],
+                  int N)
 {
-  enum { N = RTS_NX, Z = RTS_NZ };
-  double S[Z * Z], K[N * Z], nu[Z];
+  enum { Z = RTS_NZ };
+  double S[Z * Z], K[RTS_NXMAX * Z], nu[Z];
   for (int i = 0; i < Z; i++) {
     nu[i] = z[i] - x[i];
     for (int c = 0; c < Z; c++)
@@ -130,8 +136,8 @@ static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RT
     chol_solve_n(S, Z, b);
     memcpy(K + i * Z, b, sizeof b);
   }
-  double Pz[Z * N]; /* the rows of P that K multiplies (P_{p,:}), before the update */
-  memcpy(Pz, P, sizeof Pz);
+  double Pz[Z * RTS_NXMAX]; /* the rows of P that K multiplies (P_{p,:}), before the update */
+  memcpy(Pz, P, sizeof(double) * Z * (size_t)N);
   for (int i = 0; i < N; i++) {
     double dx = 0.0;
     for (int l = 0; l < Z; l++)
@@ -149,7 +155,7 @@ static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RT
 }
 
 /* Step 5: the state of frame f from the smoothed x (scaled units). */
-static void to_state(KinState *s, const double x[RTS_NX], AdQuat e_ref, double dt)
+static void to_state(KinState *s, const double *x, AdQuat e_ref, double dt)
 {
   const double *z = x, *zd = x + RTS_NZ, *zdd = x + 2 * RTS_NZ;
   double phi[3] = {z[0], z[1], z[2]}, pd[3], pdd[3], jl[9], jp[9], jm[9], h = 1e-3;
@@ -188,18 +194,13 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth, AdError *err)
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
-  enum { N = RTS_NX, Z = RTS_NZ };
+  enum { Z = RTS_NZ };
   size_t n = mt->n_frames;
   double dt = 1.0 / mt->rate_hz;
   RtsMeas *z = malloc(sizeof *z * (n + 1));
-  double *xs = malloc(sizeof(double) * N * (n + 1));
-  double *Ps = malloc(sizeof(double) * N * N * (n + 1));
-  if (!z || !xs || !Ps) {
-    free(z);
-    free(xs);
-    free(Ps);
+  double *xs = NULL, *Ps = NULL;
+  if (!z)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
-  }
   AdQuat e_ref;
   double sigma2;
   long n_fit = rts_measure(z, &e_ref, &sigma2, m, st, mt);
@@ -208,28 +209,57 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
   }
-  if (n_fit < (long)fmax(8.0, (double)smooth->min_run_frames)) {
+  if (n_fit < (long)fmax(2.0 * RTS_BMAX, (double)smooth->min_run_frames)) {
     status = ad_error_set(err, AD_ERR_DEGENERATE,
                           "only %ld frames have the 9 dynamic markers in a pose the model can fit",
                           n_fit);
     goto done;
   }
-  /* Step 2. */
-  double q[Z], sc[Z];
+  /* Step 2: per order, each coordinate's noise; the order of the largest
+   * likelihood summed over the coordinates. */
+  double q[Z], sc[Z], fcs[Z], best_ll = -HUGE_VAL;
+  int B = RTS_BMIN;
   double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
+  for (int b = RTS_BMIN; b <= RTS_BMAX; b++) {
+    double qb[Z], sb[Z], fb[Z], ll = 0.0;
+    for (int j = 0; j < Z; j++) {
+      double lj;
+      fb[j] = rts_ml_noise(&qb[j], &sb[j], &lj, z, n, j, b, sigma2, mt->rate_hz, fixed);
+      ll += lj;
+    }
+    if (ll > best_ll || b == RTS_BMIN) {
+      best_ll = ll;
+      B = b;
+      memcpy(q, qb, sizeof q);
+      memcpy(sc, sb, sizeof sc);
+      memcpy(fcs, fb, sizeof fcs);
+    }
+  }
   out->cutoff_min_hz = HUGE_VAL;
   out->cutoff_max_hz = 0.0;
   for (int j = 0; j < Z; j++) {
-    double fc = rts_ml_noise(&q[j], &sc[j], z, n, j, sigma2, mt->rate_hz, fixed);
-    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fc);
-    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fc);
+    /* At least (10 µm)² of marker noise: exact data would otherwise make
+     * the filter's covariances lose their positive definiteness. */
+    if (sc[j] < RTS_MIN_VAR) {
+      q[j] *= RTS_MIN_VAR / sc[j];
+      sc[j] = RTS_MIN_VAR;
+    }
+    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fcs[j]);
+    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fcs[j]);
+  }
+  const int N = B * Z;
+  xs = malloc(sizeof(double) * (size_t)N * (n + 1));
+  Ps = malloc(sizeof(double) * (size_t)(N * N) * (n + 1));
+  if (!xs || !Ps) {
+    status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+    goto done;
   }
   /* Step 3: forward filter; xs, Ps hold the filtered estimates. */
   size_t first = n, last = 0;
   for (size_t f = 0; f < n; f++) {
     double *x = xs + f * N, *P = Ps + f * N * N;
     if (first < n)
-      predict(x, P, xs + (f - 1) * N, Ps + (f - 1) * N * N, q);
+      predict(x, P, xs + (f - 1) * N, Ps + (f - 1) * N * N, q, B);
     if (!z[f].have)
       continue;
     double R[Z * Z];
@@ -243,28 +273,33 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
         x[i] = z[f].z[i];
         for (int c = 0; c < Z; c++)
           P[i * N + c] = R[i * Z + c];
-        P[(Z + i) * N + Z + i] = P[(2 * Z + i) * N + 2 * Z + i] = RTS_P0_RATE;
+        for (int bi = 1; bi < B; bi++)
+          P[(bi * Z + i) * N + bi * Z + i] = RTS_P0_RATE;
       }
       first = f;
-    } else if (!update(x, P, z[f].z, R)) {
+    } else if (!update(x, P, z[f].z, R, N)) {
       continue;
     }
     last = f;
   }
   /* Step 4: backward pass, xs becomes the smoothed estimates. */
   for (size_t f = last; f-- > first;) {
-    double xp[N], Pp[N * N], d[N], g[N];
-    predict(xp, Pp, xs + f * N, Ps + f * N * N, q);
+    double xp[RTS_NXMAX], Pp[RTS_NXMAX * RTS_NXMAX], d[RTS_NXMAX], g[RTS_NXMAX];
+    predict(xp, Pp, xs + f * N, Ps + f * N * N, q, B);
     for (int i = 0; i < N; i++)
       d[i] = xs[(f + 1) * N + i] - xp[i];
     if (!chol_n(Pp, N))
       continue; /* keep the filtered estimate */
     chol_solve_n(Pp, N, d);
-    for (int j = 0; j < Z; j++) { /* g = Fᵀ d */
-      g[j] = d[j];
-      g[Z + j] = d[j] + d[Z + j];
-      g[2 * Z + j] = 0.5 * d[j] + d[Z + j] + d[2 * Z + j];
-    }
+    double F[RTS_BMAX][RTS_BMAX], q1[RTS_BMAX][RTS_BMAX];
+    rts_model(F, q1, B);
+    for (int j = 0; j < Z; j++) /* g = Fᵀ d */
+      for (int bi = 0; bi < B; bi++) {
+        double v = 0.0;
+        for (int bk = 0; bk <= bi; bk++)
+          v += F[bk][bi] * d[bk * Z + j];
+        g[bi * Z + j] = v;
+      }
     const double *P = Ps + f * N * N;
     for (int i = 0; i < N; i++) {
       double s = 0.0;
