@@ -9,9 +9,10 @@
  * contents (static and dynamic), as `armdyn-cli analyse` does after
  * reading them. CPU time of the process, best of 60 (the machine is
  * shared). `--profile` runs only the default analysis 20 times, for
- * valgrind --tool=callgrind (instruction counts are repeatable).
+ * valgrind --tool=callgrind (instruction counts are repeatable); `--profile rts`
+ * the same for the joint-space Kalman / RTS path.
  * Not a test: it prints figures. Run: build/tests/bench/bench-kinematics
- * [--profile]. */
+ * [--profile [rts]]. */
 #include "armdyn/analysis.h"
 #include "armdyn/smooth.h"
 #include "armdyn/vlab_trial.h"
@@ -112,7 +113,8 @@ int main(int argc, char **argv)
     return 1;
   }
   if (profile) {
-    time_analysis(st, dy, AD_KIN_CONSISTENT, 20);
+    time_analysis(st, dy, argc > 2 && strcmp(argv[2], "rts") == 0 ? AD_KIN_RTS : AD_KIN_CONSISTENT,
+                  20);
   } else {
     printf("# kinematics timing, 10 s at 60 Hz from 3D markers, CPU ms, best of 60\n");
     printf("default analysis (consistent): %.3f ms (goal <= 2 ms)\n",
@@ -120,6 +122,7 @@ int main(int argc, char **argv)
     printf("  of which GCV smoothing of the 27 marker coordinates: %.3f ms\n",
            1e3 * time_marker_smoothing(dy, 60));
     printf("raw path analysis: %.3f ms\n", 1e3 * time_analysis(st, dy, AD_KIN_RAW, 60));
+    printf("rts path analysis: %.3f ms\n", 1e3 * time_analysis(st, dy, AD_KIN_RTS, 60));
   }
   ad_trc_free(st);
   ad_trc_free(dy);

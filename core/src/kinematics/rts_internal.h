@@ -19,26 +19,64 @@
 
 #include "kin_internal.h"
 
-/* States per coordinate: z and its first b − 1 derivatives; the process
- * noise drives derivative b (b = 3: white jerk, the quintic spline's
- * model). b is chosen per trial from RTS_BMIN..RTS_BMAX by the likelihood
- * (rts_noise.c). */
-enum { RTS_NZ = KIN_NV, RTS_BMIN = 5, RTS_BMAX = 5, RTS_NXMAX = RTS_BMAX * KIN_NV };
+/* States per coordinate: z and its first RTS_B − 1 derivatives; the
+ * process noise drives derivative RTS_B. Measured (issue 9, bench-
+ * kinematics-matrix): 3 (white jerk, the quintic spline's model) left the
+ * accelerations twice as noisy as the consistent default; 4, 5 and 6 each
+ * better; 5 had the fewest losses. The likelihood itself, asked to choose
+ * among 3..6, preferred 3 or 4 (it judges the fit of the angles, not of
+ * their second derivatives), so the order is fixed. */
+#define RTS_B 5
+enum { RTS_NZ = KIN_NV, RTS_NX = RTS_B * KIN_NV };
 
-/* The process model of order b in units of the frame interval: F
- * (transition, F_ij = 1/(j − i)! for j ≥ i) and Q1 (noise covariance per
- * unit spectral density, Q1_ij = 1/((b−1−i)! (b−1−j)! (2b−1−i−j)): the
- * integral over one interval of the products of the transition's last
- * column). */
-static inline void rts_model(double F[RTS_BMAX][RTS_BMAX], double Q1[RTS_BMAX][RTS_BMAX], int b)
+/* The process model in units of the frame interval: F (transition,
+ * F_ij = 1/(j − i)! for j ≥ i) and Q1 (noise covariance per unit spectral
+ * density, Q1_ij = 1/((B−1−i)! (B−1−j)! (2B−1−i−j)): the integral over one
+ * interval of the products of the transition's last column). */
+static inline void rts_model(double F[RTS_B][RTS_B], double Q1[RTS_B][RTS_B])
 {
-  double fact[2 * RTS_BMAX] = {1.0};
-  for (int i = 1; i < 2 * RTS_BMAX; i++)
+  double fact[2 * RTS_B] = {1.0};
+  for (int i = 1; i < 2 * RTS_B; i++)
     fact[i] = fact[i - 1] * i;
-  for (int i = 0; i < b; i++)
-    for (int j = 0; j < b; j++) {
+  for (int i = 0; i < RTS_B; i++)
+    for (int j = 0; j < RTS_B; j++) {
       F[i][j] = j >= i ? 1.0 / fact[j - i] : 0.0;
-      Q1[i][j] = 1.0 / (fact[b - 1 - i] * fact[b - 1 - j] * (2 * b - 1 - i - j));
+      Q1[i][j] = 1.0 / (fact[RTS_B - 1 - i] * fact[RTS_B - 1 - j] * (2 * RTS_B - 1 - i - j));
+    }
+}
+
+#if defined(__GNUC__)
+#define RTS_UNROLL _Pragma("GCC unroll 8")
+#else
+#define RTS_UNROLL
+#endif
+
+/* M ← F M Fᵀ for one RTS_B × RTS_B block (F upper triangular); sym: M is
+ * symmetric (only its upper triangle is computed, then mirrored). */
+static inline void rts_fmf(double M[RTS_B][RTS_B], double F[RTS_B][RTS_B], int sym)
+{
+  double A[RTS_B][RTS_B];
+  RTS_UNROLL
+  for (int a = 0; a < RTS_B; a++)
+    RTS_UNROLL
+    for (int c = 0; c < RTS_B; c++) {
+      double v = M[a][c];
+      RTS_UNROLL
+      for (int k = a + 1; k < RTS_B; k++)
+        v += F[a][k] * M[k][c];
+      A[a][c] = v;
+    }
+  RTS_UNROLL
+  for (int a = 0; a < RTS_B; a++)
+    RTS_UNROLL
+    for (int c = sym ? a : 0; c < RTS_B; c++) {
+      double v = A[a][c];
+      RTS_UNROLL
+      for (int k = c + 1; k < RTS_B; k++)
+        v += A[a][k] * F[c][k];
+      M[a][c] = v;
+      if (sym)
+        M[c][a] = v;
     }
 }
 
@@ -63,15 +101,13 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
  * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. */
 void rts_left_jacobian(double jl[9], const double phi[3]);
 
-/* Process noise of coordinate j for the model of order b (white noise of
- * spectral density q on derivative b, scaled units) by maximum likelihood
- * over the measured frames, the measurement variance s r_jj with s
- * profiled out (rts_noise.c). Returns the chosen equivalent cut-off (Hz)
- * and writes q, s and the maximum log-likelihood ll (comparable across
- * orders: the same measurements enter). fixed_fc_hz > 0 skips the search
- * and takes that cut-off. */
-double rts_ml_noise(double *q, double *s, double *ll, const RtsMeas *z, size_t n, int j, int b,
-                    double sigma2, double rate_hz, double fixed_fc_hz);
+/* Process noise of coordinate j (white noise of spectral density q on
+ * derivative RTS_B, scaled units) by maximum likelihood over the measured
+ * frames, the measurement variance s r_jj with s profiled out
+ * (rts_noise.c). Returns the chosen equivalent cut-off (Hz) and writes q
+ * and s. fixed_fc_hz > 0 skips the search and takes that cut-off. */
+double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
+                    double rate_hz, double fixed_fc_hz);
 
 /* Diffuse start: variance of the scaled rate and acceleration (ż dt, z̈ dt²)
  * at the first measured frame, rad². */

@@ -60,42 +60,32 @@ static double median_r(const RtsMeas *z, size_t n, int j)
   return med;
 }
 
-static double lambda_of(double fc_hz, double r_med, double rate_hz, int b)
+static double lambda_of(double fc_hz, double r_med, double rate_hz)
 {
-  return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * b) / (sqrt(2.0) - 1.0);
+  return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * RTS_B) / (sqrt(2.0) - 1.0);
 }
 
 /* The scalar filter; returns the profiled log-likelihood and writes ŝ. */
-static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, int B, double lambda,
+static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, double lambda,
                             double p0)
 {
-  double F[RTS_BMAX][RTS_BMAX], q1[RTS_BMAX][RTS_BMAX];
-  rts_model(F, q1, B);
-  double x[RTS_BMAX] = {0}, P[RTS_BMAX][RTS_BMAX] = {{0}}, sum_log = 0.0, sum_q = 0.0;
+  enum { B = RTS_B };
+  double F[B][B], q1[B][B];
+  rts_model(F, q1);
+  double x[B] = {0}, P[B][B] = {{0}}, sum_log = 0.0, sum_q = 0.0, prod = 1.0;
   long n_meas = 0, n_used = 0;
   for (size_t f = 0; f < n; f++) {
-    if (n_meas) {
-      /* x = F x, P = F P Fᵀ + λ Q1 */
-      double xn[RTS_BMAX], A[RTS_BMAX][RTS_BMAX];
+    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 */
       for (int a = 0; a < B; a++) {
-        xn[a] = 0.0;
+        double v = 0.0;
         for (int k = a; k < B; k++)
-          xn[a] += F[a][k] * x[k];
-        for (int c = 0; c < B; c++) {
-          A[a][c] = 0.0;
-          for (int k = a; k < B; k++)
-            A[a][c] += F[a][k] * P[k][c];
-        }
+          v += F[a][k] * x[k];
+        x[a] = v;
       }
-      for (int a = 0; a < B; a++) {
-        x[a] = xn[a];
-        for (int c = 0; c < B; c++) {
-          double v = lambda * q1[a][c];
-          for (int k = c; k < B; k++)
-            v += A[a][k] * F[c][k];
-          P[a][c] = v;
-        }
-      }
+      rts_fmf(P, F, 1);
+      for (int a = 0; a < B; a++)
+        for (int c = 0; c < B; c++)
+          P[a][c] += lambda * q1[a][c];
     }
     if (!z[f].have)
       continue;
@@ -114,21 +104,29 @@ static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, int B,
     double S = P[0][0] + r, nu = zz - x[0];
     if (!(S > 0.0))
       return -HUGE_VAL;
-    if (n_meas >= RTS_BMAX) {
-      sum_log += log(S);
+    if (n_meas >= B) {
+      /* Σ log S as the log of products, 8 at a time (S stays within
+       * 1e-30..1e30 of 1 here). */
+      prod *= S;
+      if (++n_used % 8 == 0) {
+        sum_log += log(prod);
+        prod = 1.0;
+      }
       sum_q += nu * nu / S;
-      n_used++;
     }
-    double k[RTS_BMAX], p0r[RTS_BMAX];
+    double k[B], p0r[B], inv = 1.0 / S;
     for (int a = 0; a < B; a++)
-      k[a] = P[a][0] / S, p0r[a] = P[0][a];
+      k[a] = P[a][0] * inv, p0r[a] = P[0][a];
+    RTS_UNROLL
     for (int a = 0; a < B; a++) {
       x[a] += k[a] * nu;
-      for (int c = 0; c < B; c++)
-        P[a][c] -= k[a] * p0r[c];
+      RTS_UNROLL
+      for (int c = a; c < B; c++)
+        P[a][c] = P[c][a] = P[a][c] - k[a] * p0r[c];
     }
     n_meas++;
   }
+  sum_log += log(prod);
   if (n_used < 1 || !(sum_q > 0.0)) {
     *s = 0.0;
     return -HUGE_VAL;
@@ -137,45 +135,64 @@ static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, int B,
   return -0.5 * ((double)n_used * log(*s) + sum_log);
 }
 
-double rts_ml_noise(double *q, double *s, double *ll, const RtsMeas *z, size_t n, int j, int order,
-                    double sigma2, double rate_hz, double fixed_fc_hz)
+double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
+                    double rate_hz, double fixed_fc_hz)
 {
   double r_med = median_r(z, n, j), p0 = RTS_P0_RATE / fmax(sigma2, RTS_MIN_VAR);
-  double fc = fixed_fc_hz;
-  if (!(fixed_fc_hz > 0.0)) {
-    enum { NG = 24 };
-    double lo = log(0.2), hi = log(0.4 * rate_hz), best = -HUGE_VAL, step = (hi - lo) / (NG - 1);
+  double best_fc = fixed_fc_hz, best_s = 0.0, best = -HUGE_VAL;
+  if (fixed_fc_hz > 0.0) {
+    best = filter_loglik(&best_s, z, n, j, lambda_of(best_fc, r_med, rate_hz), p0);
+  } else {
+    /* A grid of 12 cut-offs, then golden sections on log fc between the
+     * best one's neighbours (to 0.3 % in fc). */
+    enum { NG = 12 };
+    double lo = log(0.2), hi = log(0.4 * rate_hz), step = (hi - lo) / (NG - 1);
     int ib = 0;
+    double lg[NG], sg[NG];
     for (int i = 0; i < NG; i++) {
-      double si, l = filter_loglik(&si, z, n, j, order, lambda_of(exp(lo + step * i), r_med, rate_hz, order), p0);
-      if (l > best) {
-        best = l;
-        ib = i;
-      }
+      double fc = exp(lo + step * i);
+      lg[i] = filter_loglik(&sg[i], z, n, j, lambda_of(fc, r_med, rate_hz), p0);
+      if (lg[i] > best)
+        best = lg[i], ib = i, best_fc = fc, best_s = sg[i];
     }
-    /* Golden sections on log fc within the grid neighbours of the best. */
-    double a = lo + step * (ib > 0 ? ib - 1 : 0), b = lo + step * (ib < NG - 1 ? ib + 1 : NG - 1);
-    const double g = 0.5 * (sqrt(5.0) - 1.0);
-    double c = b - g * (b - a), d = a + g * (b - a), sc, sd;
-    double lc = filter_loglik(&sc, z, n, j, order, lambda_of(exp(c), r_med, rate_hz, order), p0);
-    double ld = filter_loglik(&sd, z, n, j, order, lambda_of(exp(d), r_med, rate_hz, order), p0);
-    for (int it = 0; it < 14; it++) {
-      if (lc > ld) {
-        b = d, d = c, ld = lc;
-        c = b - g * (b - a);
-        lc = filter_loglik(&sc, z, n, j, order, lambda_of(exp(c), r_med, rate_hz, order), p0);
-      } else {
-        a = c, c = d, lc = ld;
-        d = a + g * (b - a);
-        ld = filter_loglik(&sd, z, n, j, order, lambda_of(exp(d), r_med, rate_hz, order), p0);
-      }
+    /* Then successive parabolic interpolation on log fc through the best
+     * three points (the log-likelihood is smooth there), 4 steps. */
+    double t[3], l3[3], s3[3];
+    int i0 = ib < 1 ? 0 : ib > NG - 2 ? NG - 3 : ib - 1;
+    for (int k = 0; k < 3; k++) {
+      t[k] = lo + step * (i0 + k);
+      l3[k] = lg[i0 + k];
+      s3[k] = sg[i0 + k];
     }
-    fc = exp(0.5 * (a + b));
+    for (int it = 0; it < 4; it++) {
+      double d1 = (t[1] - t[0]) * (l3[1] - l3[2]), d2 = (t[1] - t[2]) * (l3[1] - l3[0]);
+      double den = 2.0 * (d1 - d2);
+      if (!(fabs(den) > 0.0))
+        break;
+      double tv = t[1] - ((t[1] - t[0]) * d1 - (t[1] - t[2]) * d2) / den;
+      tv = fmin(fmax(tv, lo), hi);
+      double sv, lv = filter_loglik(&sv, z, n, j, lambda_of(exp(tv), r_med, rate_hz), p0);
+      if (lv > best)
+        best = lv, best_fc = exp(tv), best_s = sv;
+      /* Keep the three best points, ordered by t. */
+      int worst = 0;
+      for (int k = 1; k < 3; k++)
+        if (l3[k] < l3[worst])
+          worst = k;
+      if (lv <= l3[worst])
+        break;
+      t[worst] = tv, l3[worst] = lv, s3[worst] = sv;
+      for (int a2 = 0; a2 < 2; a2++)
+        for (int b2 = 0; b2 < 2 - a2; b2++)
+          if (t[b2] > t[b2 + 1]) {
+            double tt = t[b2];
+            t[b2] = t[b2 + 1], t[b2 + 1] = tt;
+            tt = l3[b2], l3[b2] = l3[b2 + 1], l3[b2 + 1] = tt;
+            tt = s3[b2], s3[b2] = s3[b2 + 1], s3[b2 + 1] = tt;
+          }
+    }
   }
-  double lam = lambda_of(fc, r_med, rate_hz, order);
-  *ll = filter_loglik(s, z, n, j, order, lam, p0);
-  if (*ll == -HUGE_VAL || !(*s > 0.0))
-    *s = fmax(sigma2, RTS_MIN_VAR);
-  *q = lam * *s;
-  return fc;
+  *s = best > -HUGE_VAL && best_s > 0.0 ? best_s : fmax(sigma2, RTS_MIN_VAR);
+  *q = lambda_of(best_fc, r_med, rate_hz) * *s;
+  return best_fc;
 }

@@ -77,15 +77,15 @@ static void chol_solve_n(const double *l, int n, double *b)
   }
 }
 
-/* x⁻ = F x and P⁻ = F P Fᵀ + Q (F acts on the blocks of 7, one per
- * derivative, rts_model). */
-static void predict(double *xp, double *Pp, const double *x, const double *P,
-                    const double q[RTS_NZ], int B)
+/* x⁻ = F x and P⁻ = F P Fᵀ + Q: F acts on each coordinate's RTS_B
+ * states, so each 5 × 5 block of P (coordinates j, l) becomes F P_jl Fᵀ;
+ * the blocks with l ≥ j are computed, the others mirrored. */
+static void predict(double xp[RTS_NX], double Pp[RTS_NX * RTS_NX], const double x[RTS_NX],
+                    const double P[RTS_NX * RTS_NX], const double q[RTS_NZ])
 {
-  enum { Z = RTS_NZ };
-  const int N = B * Z;
-  double F[RTS_BMAX][RTS_BMAX], q1[RTS_BMAX][RTS_BMAX];
-  rts_model(F, q1, B);
+  enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B };
+  double F[B][B], q1[B][B];
+  rts_model(F, q1);
   for (int j = 0; j < Z; j++)
     for (int bi = 0; bi < B; bi++) {
       double v = 0.0;
@@ -93,35 +93,29 @@ static void predict(double *xp, double *Pp, const double *x, const double *P,
         v += F[bi][bk] * x[bk * Z + j];
       xp[bi * Z + j] = v;
     }
-  double A[RTS_NXMAX * RTS_NXMAX];
-  for (int bi = 0; bi < B; bi++)
-    for (int j = 0; j < Z; j++)
-      for (int c = 0; c < N; c++) {
-        double v = 0.0;
-        for (int bk = bi; bk < B; bk++)
-          v += F[bi][bk] * P[(bk * Z + j) * N + c];
-        A[(bi * Z + j) * N + c] = v;
-      }
-  for (int r = 0; r < N; r++)
-    for (int bi = 0; bi < B; bi++)
-      for (int j = 0; j < Z; j++) {
-        double v = 0.0;
-        for (int bk = bi; bk < B; bk++)
-          v += F[bi][bk] * A[r * N + bk * Z + j];
-        Pp[r * N + bi * Z + j] = v;
-      }
   for (int j = 0; j < Z; j++)
-    for (int b1 = 0; b1 < B; b1++)
-      for (int b2 = 0; b2 < B; b2++)
-        Pp[(b1 * Z + j) * N + b2 * Z + j] += q[j] * q1[b1][b2];
+    for (int l = j; l < Z; l++) {
+      double M[B][B];
+      for (int a = 0; a < B; a++)
+        for (int c = 0; c < B; c++)
+          M[a][c] = P[(a * Z + j) * N + c * Z + l];
+      rts_fmf(M, F, l == j);
+      if (l == j)
+        for (int a = 0; a < B; a++)
+          for (int c = 0; c < B; c++)
+            M[a][c] += q[j] * q1[a][c];
+      for (int a = 0; a < B; a++)
+        for (int c = 0; c < B; c++)
+          Pp[(a * Z + j) * N + c * Z + l] = Pp[(c * Z + l) * N + a * Z + j] = M[a][c];
+    }
 }
 
 /* Measurement update of (x, P) with z of covariance R (7 × 7). */
-static int update(double *x, double *P, const double z[RTS_NZ], const double R[RTS_NZ * RTS_NZ],
-                  int N)
+static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RTS_NZ],
+                  const double R[RTS_NZ * RTS_NZ])
 {
-  enum { Z = RTS_NZ };
-  double S[Z * Z], K[RTS_NXMAX * Z], nu[Z];
+  enum { N = RTS_NX, Z = RTS_NZ };
+  double S[Z * Z], K[N * Z], nu[Z];
   for (int i = 0; i < Z; i++) {
     nu[i] = z[i] - x[i];
     for (int c = 0; c < Z; c++)
@@ -136,8 +130,8 @@ static int update(double *x, double *P, const double z[RTS_NZ], const double R[R
     chol_solve_n(S, Z, b);
     memcpy(K + i * Z, b, sizeof b);
   }
-  double Pz[Z * RTS_NXMAX]; /* the rows of P that K multiplies (P_{p,:}), before the update */
-  memcpy(Pz, P, sizeof(double) * Z * (size_t)N);
+  double Pz[Z * N]; /* the rows of P that K multiplies (P_{p,:}), before the update */
+  memcpy(Pz, P, sizeof Pz);
   for (int i = 0; i < N; i++) {
     double dx = 0.0;
     for (int l = 0; l < Z; l++)
@@ -194,7 +188,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth, AdError *err)
 {
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
-  enum { Z = RTS_NZ };
+  enum { N = RTS_NX, Z = RTS_NZ };
   size_t n = mt->n_frames;
   double dt = 1.0 / mt->rate_hz;
   RtsMeas *z = malloc(sizeof *z * (n + 1));
@@ -209,47 +203,30 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
   }
-  if (n_fit < (long)fmax(2.0 * RTS_BMAX, (double)smooth->min_run_frames)) {
+  if (n_fit < (long)fmax(2.0 * RTS_B, (double)smooth->min_run_frames)) {
     status = ad_error_set(err, AD_ERR_DEGENERATE,
                           "only %ld frames have the 9 dynamic markers in a pose the model can fit",
                           n_fit);
     goto done;
   }
-  /* Step 2: per order, each coordinate's noise; the order of the largest
-   * likelihood summed over the coordinates. */
-  double q[Z], sc[Z], fcs[Z], best_ll = -HUGE_VAL;
-  int B = RTS_BMIN;
+  /* Step 2. */
+  double q[Z], sc[Z];
   double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
-  for (int b = RTS_BMIN; b <= RTS_BMAX; b++) {
-    double qb[Z], sb[Z], fb[Z], ll = 0.0;
-    for (int j = 0; j < Z; j++) {
-      double lj;
-      fb[j] = rts_ml_noise(&qb[j], &sb[j], &lj, z, n, j, b, sigma2, mt->rate_hz, fixed);
-      ll += lj;
-    }
-    if (ll > best_ll || b == RTS_BMIN) {
-      best_ll = ll;
-      B = b;
-      memcpy(q, qb, sizeof q);
-      memcpy(sc, sb, sizeof sc);
-      memcpy(fcs, fb, sizeof fcs);
-    }
-  }
   out->cutoff_min_hz = HUGE_VAL;
   out->cutoff_max_hz = 0.0;
   for (int j = 0; j < Z; j++) {
+    double fc = rts_ml_noise(&q[j], &sc[j], z, n, j, sigma2, mt->rate_hz, fixed);
     /* At least (10 µm)² of marker noise: exact data would otherwise make
      * the filter's covariances lose their positive definiteness. */
     if (sc[j] < RTS_MIN_VAR) {
       q[j] *= RTS_MIN_VAR / sc[j];
       sc[j] = RTS_MIN_VAR;
     }
-    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fcs[j]);
-    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fcs[j]);
+    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fc);
+    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fc);
   }
-  const int N = B * Z;
-  xs = malloc(sizeof(double) * (size_t)N * (n + 1));
-  Ps = malloc(sizeof(double) * (size_t)(N * N) * (n + 1));
+  xs = malloc(sizeof(double) * N * (n + 1));
+  Ps = malloc(sizeof(double) * N * N * (n + 1));
   if (!xs || !Ps) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
@@ -259,7 +236,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   for (size_t f = 0; f < n; f++) {
     double *x = xs + f * N, *P = Ps + f * N * N;
     if (first < n)
-      predict(x, P, xs + (f - 1) * N, Ps + (f - 1) * N * N, q, B);
+      predict(x, P, xs + (f - 1) * N, Ps + (f - 1) * N * N, q);
     if (!z[f].have)
       continue;
     double R[Z * Z];
@@ -273,28 +250,28 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
         x[i] = z[f].z[i];
         for (int c = 0; c < Z; c++)
           P[i * N + c] = R[i * Z + c];
-        for (int bi = 1; bi < B; bi++)
+        for (int bi = 1; bi < RTS_B; bi++)
           P[(bi * Z + i) * N + bi * Z + i] = RTS_P0_RATE;
       }
       first = f;
-    } else if (!update(x, P, z[f].z, R, N)) {
+    } else if (!update(x, P, z[f].z, R)) {
       continue;
     }
     last = f;
   }
   /* Step 4: backward pass, xs becomes the smoothed estimates. */
   for (size_t f = last; f-- > first;) {
-    double xp[RTS_NXMAX], Pp[RTS_NXMAX * RTS_NXMAX], d[RTS_NXMAX], g[RTS_NXMAX];
-    predict(xp, Pp, xs + f * N, Ps + f * N * N, q, B);
+    double xp[N], Pp[N * N], d[N], g[N];
+    predict(xp, Pp, xs + f * N, Ps + f * N * N, q);
     for (int i = 0; i < N; i++)
       d[i] = xs[(f + 1) * N + i] - xp[i];
     if (!chol_n(Pp, N))
       continue; /* keep the filtered estimate */
     chol_solve_n(Pp, N, d);
-    double F[RTS_BMAX][RTS_BMAX], q1[RTS_BMAX][RTS_BMAX];
-    rts_model(F, q1, B);
+    double F[RTS_B][RTS_B], q1[RTS_B][RTS_B];
+    rts_model(F, q1);
     for (int j = 0; j < Z; j++) /* g = Fᵀ d */
-      for (int bi = 0; bi < B; bi++) {
+      for (int bi = 0; bi < RTS_B; bi++) {
         double v = 0.0;
         for (int bk = 0; bk <= bi; bk++)
           v += F[bk][bi] * d[bk * Z + j];
