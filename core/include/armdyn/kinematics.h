@@ -160,9 +160,9 @@ AdStatus ad_kinematics_angle_smoothing(AdTrialKinematics *out, const AdModel *m,
  * 2008; core/src/kinematics/rts_smoother.c): per frame the model is fitted
  * to the measured markers, then the 7 joint coordinates (the arm's rotation
  * vector about its mean orientation, the elbow and wrist angles) are
- * filtered and smoothed with a white-jerk process model whose noise each
- * coordinate takes by maximum likelihood (with a fixed smoothing method,
- * from its cut-off instead). Same contract as ad_kinematics_consistent;
+ * filtered and smoothed with a process model of white noise on their 5th
+ * derivatives whose level each coordinate takes by maximum likelihood
+ * (with a fixed smoothing method, from its cut-off instead). Same contract as ad_kinematics_consistent;
  * cutoff_min_hz / cutoff_max_hz report the coordinates' equivalent
  * cut-offs. */
 AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,

@@ -12,7 +12,7 @@
  * Coordinates z (7): the arm's orientation as the rotation vector φ of
  * R_arm R_ref⁻¹ (ground; R_ref the trial's mean arm orientation), then the
  * 4 elbow and wrist angles of chain.c (rad). State per coordinate, in
- * units of the frame interval dt: (z, ż dt, z̈ dt²).
+ * units of the frame interval dt: (z, ż dt, z̈ dt², …), RTS_B values.
  */
 #ifndef ARMDYN_RTS_INTERNAL_H
 #define ARMDYN_RTS_INTERNAL_H

@@ -11,14 +11,14 @@
  * (27 coordinates), linearised at the per-frame least-squares fit ẑ
  * (p(z) ≈ p(ẑ) + J T (z − ẑ)), the Kalman update with the 27 markers and
  * the update with the 7-vector ẑ of covariance σ² (Tᵀ JᵀJ T)⁻¹ give the
- * same posterior (the information form of the update: Särkkä 2013,
- * Bayesian Filtering and Smoothing, §5.2, eq. 5.36 with the measurement
- * stacked); relinearising at the smoothed state changes only J, by a
- * relative 1e-3 at these noise levels. J: the 27 × 7 marker Jacobian of
- * chain.c (columns 0–2: small rotations of the arm about the ground axes).
- * T: ∂(ground rotation vector)/∂φ = J_l(φ), the left Jacobian of SO(3)
- * (Barfoot 2017, State Estimation for Robotics, eq. 7.86), the angles as
- * they are.
+ * same posterior to first order (in information form both add
+ * Tᵀ JᵀJ T / σ² to the prior's information; the Gauss–Newton fit is the
+ * iterated update's measurement part); relinearising at the smoothed state
+ * would change only J, by about the noise over the lever arms (1e-2 at
+ * 1 mm over 5 cm). J: the 27 × 7 marker Jacobian of chain.c (columns 0–2:
+ * small rotations of the arm about the ground axes). T: ∂(ground rotation
+ * vector)/∂φ = J_l(φ), the left Jacobian of SO(3) (Barfoot 2017, State
+ * Estimation for Robotics, ch. 7), the angles as they are.
  */
 #include "kin_lsq.h"
 #include "rts_internal.h"

@@ -5,30 +5,33 @@
  * Pipeline position: between the per-frame pseudo-measurements
  * (rts_measure.c) and the coupled filter.
  *
- * Model of coordinate j (state y = (z, ż dt, z̈ dt²), time in frames):
- * white jerk of spectral density λ s, discretised exactly (Bar-Shalom, Li
- * & Kirubarajan 2001, Estimation with Applications to Tracking and
- * Navigation, §6.2.3):
- *   y_{k+1} = F y_k + w,  F = [1 1 ½; 0 1 1; 0 0 1],
- *   Q = λ s [1/20 1/8 1/6; 1/8 1/3 1/2; 1/6 1/2 1],
- * measured as z_k = y_k,0 + v, v ~ N(0, s r_k) with r_k the fit's
- * covariance per unit marker variance (its diagonal element j). The
- * marginal of the measurements of one coordinate is exactly this scalar
- * model (the coordinates' processes are independent), so its likelihood
- * is a consistent criterion for λ; the coupled filter then uses all 7.
- * The log-likelihood is the prediction-error decomposition of the Kalman
- * filter (Harvey 1989, Forecasting, Structural Time Series Models and the
- * Kalman Filter, eq. 3.4.7): −½ Σ (log S_k + ν_k² / S_k) over the
- * innovations ν_k of variance S_k, the first 3 measured frames left out
- * (they only determine the diffuse start), with s profiled out (ŝ = mean of
- * ν_k²/S_k, eq. 3.4.9 there). With this model the smoother is a quintic
- * smoothing spline (Wecker & Ansley 1983, JASA 78:81) and the maximum-
- * likelihood λ is Wahba's GML choice (Wahba 1985, Ann. Stat. 13:1378).
+ * Model of coordinate j (state y: z and its first B − 1 derivatives, each
+ * times dt^k; time in frames; B = RTS_B): white noise of spectral density
+ * λ s on derivative B, discretised exactly (the B = 3 case is the "white
+ * noise jerk" model of Bar-Shalom, Li & Kirubarajan 2001, Estimation with
+ * Applications to Tracking and Navigation, ch. 6):
+ *   y_{k+1} = F y_k + w,  F_ab = 1/(b − a)! (b ≥ a),
+ *   Q = λ s Q1,  Q1_ab = 1/((B−1−a)! (B−1−b)! (2B−1−a−b)),
+ * measured as z_k = y_k,0 + v, v ~ N(0, s r_k) with r_k the fit's variance
+ * per unit marker variance (diagonal element j). The measurements of one
+ * coordinate alone follow exactly this scalar model (the coordinates'
+ * processes are independent), so its likelihood is a consistent criterion
+ * for λ; the coupled filter then uses all 7 with their correlations. The
+ * log-likelihood is the Kalman filter's prediction-error decomposition
+ * (Schweppe 1965, IEEE Trans. Inf. Theory 11:61; Harvey 1989, Forecasting,
+ * Structural Time Series Models and the Kalman Filter, §3.4):
+ * −½ Σ (log S_k + ν_k² / S_k) over the innovations ν_k of variance S_k, the
+ * first B measured frames left out (they only settle the diffuse start),
+ * with s profiled out (ŝ = mean of ν_k²/S_k). With this model the smoother
+ * is a natural smoothing spline of order 2B (Wecker & Ansley 1983, JASA
+ * 78:81) and the maximum-likelihood λ is Wahba's GML choice (Wahba 1985,
+ * Ann. Stat. 13:1378).
  *
  * λ is searched as the equivalent −3 dB cut-off fc of the steady-state
- * smoother, gain 1/(1 + r (2π fc dt)⁶ ... ) written as
- * λ = r̃ (2π fc dt)⁶ / (√2 − 1) with r̃ the median r_k: a grid of fc from
- * 0.2 Hz to 0.4 × the frame rate, then golden sections around the best.
+ * smoother, whose gain is 1/(1 + r (ω dt)^(2B) / λ) (the spline's, as
+ * smooth.h defines its cut-off): λ = r̃ (2π fc dt)^(2B) / (√2 − 1) with r̃
+ * the median r_k; a grid of 12 cut-offs from 0.2 Hz to 0.4 × the frame
+ * rate, then parabolic steps on log fc around the best.
  */
 #include "rts_internal.h"
 

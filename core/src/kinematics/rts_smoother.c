@@ -10,10 +10,11 @@
  *     the pseudo-measurement z of the 7 coordinates (the arm's rotation
  *     vector φ about the trial's mean orientation and the 4 elbow and wrist
  *     angles) with covariance σ² r_k;
- *  2. each coordinate's process noise (white jerk) and measurement scale by
- *     maximum likelihood (rts_noise.c);
- *  3. the coupled 21-state Kalman filter (state (z, ż dt, z̈ dt²); Särkkä
- *     2013, Bayesian Filtering and Smoothing, Theorem 4.2):
+ *  2. each coordinate's process noise (white noise on its 5th derivative)
+ *     and measurement scale by maximum likelihood (rts_noise.c);
+ *  3. the coupled 35-state Kalman filter (per coordinate z and its first 4
+ *     derivatives, times dt^k; Särkkä 2013, Bayesian Filtering and
+ *     Smoothing, Theorem 4.2):
  *       prediction  x⁻ = F x,  P⁻ = F P Fᵀ + Q,
  *       update      S = H P⁻ Hᵀ + R,  K = P⁻ Hᵀ S⁻¹,
  *                   x = x⁻ + K (z − H x⁻),  P = P⁻ − K S Kᵀ,
@@ -32,6 +33,8 @@
  * so are frames before the first and after the last measurement. With a
  * fixed smoothing method (`--cutoff`) every coordinate takes that
  * equivalent cut-off instead of the likelihood's choice.
+ * Memory: the filtered covariances, 35 × 35 doubles per frame (9.8 kB:
+ * 5.9 MB for 10 s at 60 Hz).
  */
 #include "rts_internal.h"
 

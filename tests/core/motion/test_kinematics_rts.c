@@ -8,24 +8,28 @@
  * (RMS error in % of the RMS of the truth's, the truth's by central second
  * differences of its exact angles — O(h²) ≈ 0.1 % at these frequencies)
  * and the 7 torques (RMS error in % of each component's true range).
- * Then that it can fail: with the process noise set far too low (an
- * equivalent cut-off of 0.3 Hz through `--cutoff`, instead of the maximum
- * likelihood's choice) the same bounds must not hold. Under 2 s. */
+ * Bounds: torques within 1.5 % of range, accelerations within 12 % of RMS
+ * (measured: at most 0.87 % and 7.6 %; the consistent default has 0.31–
+ * 1.19 % on the same trials). Exact markers: within 0.05 % and 0.5 %.
+ * Then that it can fail: with the process noise set far too low or far too
+ * high (an equivalent cut-off of 0.3 Hz or 20 Hz through `--cutoff`,
+ * instead of the maximum likelihood's 1.3–3.4 Hz) the same bounds must not
+ * hold. About 0.3 s. */
 #include "ad_test.h"
 #include "motion_lab.h"
 
 /* Bounds with noise: torques (% of range), elbow and pronation
  * accelerations (% of RMS). */
-#define TQ_PCT 3.0
-#define ACC_PCT 25.0
+#define TQ_PCT 1.5
+#define ACC_PCT 12.0
 
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
 
 /* Torque errors pct and the elbow flexion and pronation acceleration
  * errors acc (% of the truth's RMS) of one rts analysis. */
-static int analyse(double pct[7], double acc[2], const AdVlabTrial *t, const AdTrc *st,
-                   const AdTrc *dy, double fixed_fc_hz)
+static int analyse(double pct[7], double acc[2], double fc[2], const AdVlabTrial *t,
+                   const AdTrc *st, const AdTrc *dy, double fixed_fc_hz)
 {
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
@@ -43,6 +47,8 @@ static int analyse(double pct[7], double acc[2], const AdVlabTrial *t, const AdT
     return 0;
   }
   ml_torque_error(pct, a, t);
+  fc[0] = a->kin->cutoff_min_hz;
+  fc[1] = a->kin->cutoff_max_hz;
   double h = 1.0 / t->rate_hz, t_end = (double)(t->n_frames - 1) * h;
   for (int c = 0; c < 2; c++) {
     int j = c == 0 ? AD_JA_ELBOW_FLEXION : AD_JA_PRONATION;
@@ -87,12 +93,14 @@ static int condition(const char *label, const AdVlabTrial *t, double px, double 
     dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
   }
   AD_CHECK(st && dy);
-  double pct[7] = {0}, acc[2] = {0};
-  int ran = st && dy && analyse(pct, acc, t, st, dy, fixed_fc_hz);
+  double pct[7] = {0}, acc[2] = {0}, fc[2] = {0};
+  int ran = st && dy && analyse(pct, acc, fc, t, st, dy, fixed_fc_hz);
   AD_CHECK(ran);
   int ok = ran;
-  printf("%-26s %s%s:", label, fixed_fc_hz > 0.0 ? "fixed 0.3 Hz, " : "",
-         px > 0.0 ? "0.5 px" : "1 mm");
+  char fixed[32] = "";
+  if (fixed_fc_hz > 0.0)
+    snprintf(fixed, sizeof fixed, "fixed %.1f Hz, ", fixed_fc_hz);
+  printf("%-26s %s%s:", label, fixed, px > 0.0 ? "0.5 px" : sigma_m > 0.0 ? "1 mm" : "exact");
   for (int j = 0; j < 7; j++) {
     printf(" %s %.2f", tnames[j], pct[j]);
     ok &= pct[j] <= tq_pct;
@@ -100,7 +108,8 @@ static int condition(const char *label, const AdVlabTrial *t, double px, double 
       AD_CHECK_MSG(pct[j] <= tq_pct, "%s: %s %.2f %% of range > %.1f %%", label, tnames[j],
                    pct[j], tq_pct);
   }
-  printf("; elbow, pronation accel %.1f %.1f %% of RMS\n", acc[0], acc[1]);
+  printf("; elbow, pronation accel %.1f %.1f %% of RMS; cut-offs %.1f-%.1f Hz\n", acc[0],
+         acc[1], fc[0], fc[1]);
   double ref[7];
   for (int p = 0; p < 2 && st && dy && fixed_fc_hz == 0.0; p++)
     if (ml_analyse(ref, t, st, dy, p ? AD_KIN_RAW : AD_KIN_CONSISTENT)) {
@@ -134,27 +143,11 @@ int main(void)
   AD_CHECK(a != NULL);
   AD_CHECK(ad_motion_random(&mo, 1, 6.0, NULL) == AD_OK);
   AD_CHECK(ad_vlab_trial_new(&b, &s, &mo, 60.0, 360, 30, NULL) == AD_OK);
-  if (a && b && getenv("RTS_SWEEP")) {
-    static const double fcs[] = {1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
-    for (int i = 0; i < 6; i++) {
-      double pct[7], acc[2];
-      AdRng rng;
-      ad_rng_seed(&rng, 103);
-      AdTrc *st = ml_trc_3d(a->static_markers, a->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-      AdTrc *dy = ml_trc_3d(a->markers, a->n_frames, 9, AD_MK_DYNAMIC, 0.001, &rng, 60.0);
-      analyse(pct, acc, a, st, dy, fcs[i]);
-      printf("fc %.1f:", fcs[i]);
-      for (int j = 0; j < 7; j++)
-        printf(" %.2f", pct[j]);
-      printf(" acc %.1f %.1f\n", acc[0], acc[1]);
-      ad_trc_free(st);
-      ad_trc_free(dy);
-    }
-  }
   if (a && b) {
     condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 0.0, TQ_PCT, ACC_PCT, 1);
     condition("Cardan random motion", b, 0.5, 0.0, 101, 0.0, TQ_PCT, ACC_PCT, 1);
     AD_CHECK(!condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 0.3, TQ_PCT, ACC_PCT, 0));
+    AD_CHECK(!condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 20.0, TQ_PCT, ACC_PCT, 0));
     condition("noise-free", a, 0.0, 0.0, 103, 0.0, 0.05, 0.5, 1);
   }
   ad_vlab_trial_free(a);
