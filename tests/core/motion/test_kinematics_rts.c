@@ -14,7 +14,8 @@
  * Then that it can fail: with the process noise set far too low or far too
  * high (an equivalent cut-off of 0.3 Hz or 20 Hz through `--cutoff`,
  * instead of the maximum likelihood's 1.3–3.4 Hz) the same bounds must not
- * hold. About 0.3 s. */
+ * hold. Last, gaps: short ones bridged within the bounds, a long one
+ * excluded. About 0.3 s. */
 #include "ad_test.h"
 #include "motion_lab.h"
 
@@ -68,6 +69,70 @@ static int analyse(double pct[7], double acc[2], double fc[2], const AdVlabTrial
   }
   ad_analysis_free(a);
   return 1;
+}
+
+/* Removes marker k (all markers when k < 0) of frames [f0, f1) of dy. */
+static void make_gap(AdTrc *dy, long k, size_t f0, size_t f1)
+{
+  for (size_t f = f0; f < f1 && f < dy->n_frames; f++)
+    for (size_t i = 0; i < dy->n_markers; i++)
+      if (k < 0 || (size_t)k == i) {
+        dy->valid[f * dy->n_markers + i] = 0;
+        for (int c = 0; c < 3; c++)
+          dy->xyz_m[(f * dy->n_markers + i) * 3 + (size_t)c] = NAN;
+      }
+}
+
+/* Gaps: one marker missing for 6 frames and every marker for 4 (both
+ * bridged by the model: the frames stay valid and within the bounds), and
+ * every marker for 30 frames (longer than --max-gap's 10: excluded). */
+static void test_gaps(const AdVlabTrial *t)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, 104);
+  AdTrc *st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+  AdTrc *dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, 0.001, &rng, 60.0);
+  AD_CHECK(st && dy);
+  if (!st || !dy)
+    return;
+  make_gap(dy, 4, 100, 106);
+  make_gap(dy, -1, 150, 154);
+  make_gap(dy, -1, 250, 280);
+  AdAnalysisOptions o = ad_analysis_default_options();
+  o.mass_kg = 65.0;
+  o.height_m = 1.74;
+  o.anthropometry = AD_ANTHRO_PAPER;
+  o.path = AD_KIN_RTS;
+  AdAnalysis *a = NULL;
+  AD_CHECK(ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK);
+  if (a) {
+    int bridged = 1, excluded = 1;
+    double worst = 0.0;
+    for (size_t f = 100; f < 154; f++)
+      bridged &= a->valid[f] != 0;
+    for (size_t f = 250; f < 280; f++)
+      excluded &= a->valid[f] == 0;
+    AD_CHECK_MSG(bridged, "a short gap was not bridged");
+    AD_CHECK_MSG(excluded, "a 30-frame gap was not excluded");
+    for (int j = 0; j < 7; j++) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL, ss = 0.0;
+      for (size_t f = 0; f < t->n_frames; f++) {
+        lo = fmin(lo, t->torque[f * 7 + (size_t)j]);
+        hi = fmax(hi, t->torque[f * 7 + (size_t)j]);
+      }
+      for (size_t f = 100; f < 154; f++) {
+        double e = a->torque[f * 7 + (size_t)j] - t->torque[f * 7 + (size_t)j];
+        ss += e * e;
+      }
+      worst = fmax(worst, 100.0 * sqrt(ss / 54.0) / (hi - lo));
+    }
+    printf("gaps: frames 100-153 (two short gaps) worst torque error %.2f %% of range\n", worst);
+    AD_CHECK_MSG(worst <= TQ_PCT, "around the short gaps: %.2f %% of range > %.1f %%", worst,
+                 TQ_PCT);
+  }
+  ad_analysis_free(a);
+  ad_trc_free(st);
+  ad_trc_free(dy);
 }
 
 /* One condition: pixel noise px through the cameras when px > 0, else 3D
@@ -149,6 +214,7 @@ int main(void)
     AD_CHECK(!condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 0.3, TQ_PCT, ACC_PCT, 0));
     AD_CHECK(!condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 20.0, TQ_PCT, ACC_PCT, 0));
     condition("noise-free", a, 0.0, 0.0, 103, 0.0, 0.05, 0.5, 1);
+    test_gaps(a);
   }
   ad_vlab_trial_free(a);
   ad_vlab_trial_free(b);
