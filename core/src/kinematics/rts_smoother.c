@@ -113,12 +113,13 @@ static void predict(double xp[RTS_NX], double Pp[RTS_NX * RTS_NX], const double 
     }
 }
 
-/* Measurement update of (x, P) with z of covariance R (7 × 7). */
-static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RTS_NZ],
-                  const double R[RTS_NZ * RTS_NZ])
+/* Measurement update of (x, P) with z of covariance R (7 × 7); K: the
+ * gain (N × 7), w = S⁻¹ ν. */
+static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], double K[RTS_NX * RTS_NZ],
+                  double w[RTS_NZ], const double z[RTS_NZ], const double R[RTS_NZ * RTS_NZ])
 {
   enum { N = RTS_NX, Z = RTS_NZ };
-  double S[Z * Z], K[N * Z], nu[Z];
+  double S[Z * Z], nu[Z];
   for (int i = 0; i < Z; i++) {
     nu[i] = z[i] - x[i];
     for (int c = 0; c < Z; c++)
@@ -133,6 +134,8 @@ static int update(double x[RTS_NX], double P[RTS_NX * RTS_NX], const double z[RT
     chol_solve_n(S, Z, b);
     memcpy(K + i * Z, b, sizeof b);
   }
+  memcpy(w, nu, sizeof nu); /* w = S⁻¹ ν, for the backward pass */
+  chol_solve_n(S, Z, w);
   double Pz[Z * N]; /* the rows of P that K multiplies (P_{p,:}), before the update */
   memcpy(Pz, P, sizeof Pz);
   for (int i = 0; i < N; i++) {
@@ -195,7 +198,8 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   size_t n = mt->n_frames;
   double dt = 1.0 / mt->rate_hz;
   RtsMeas *z = malloc(sizeof *z * (n + 1));
-  double *xs = NULL, *Ps = NULL;
+  double *xs = NULL, *Ps = NULL, *Ks = NULL, *ws = NULL;
+  unsigned char *upd = NULL;
   if (!z)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
   AdQuat e_ref;
@@ -230,16 +234,25 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   }
   xs = malloc(sizeof(double) * N * (n + 1));
   Ps = malloc(sizeof(double) * N * N * (n + 1));
-  if (!xs || !Ps) {
+  Ks = malloc(sizeof(double) * N * Z * (n + 1));
+  ws = malloc(sizeof(double) * Z * (n + 1));
+  upd = malloc(n + 1);
+  if (!xs || !Ps || !Ks || !ws || !upd) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
   }
-  /* Step 3: forward filter; xs, Ps hold the filtered estimates. */
+  /* Step 3: forward filter. xs, Ps keep each frame's predicted state and
+   * covariance (at the first measured frame: the start), Ks and ws the
+   * gain and S⁻¹ν of the frames with an update (upd). */
   size_t first = n, last = 0;
+  double x[N], P[N * N];
   for (size_t f = 0; f < n; f++) {
-    double *x = xs + f * N, *P = Ps + f * N * N;
-    if (first < n)
-      predict(x, P, xs + (f - 1) * N, Ps + (f - 1) * N * N, q);
+    upd[f] = 0;
+    if (first < n) {
+      predict(xs + f * N, Ps + f * N * N, x, P, q);
+      memcpy(x, xs + f * N, sizeof x);
+      memcpy(P, Ps + f * N * N, sizeof P);
+    }
     if (!z[f].have)
       continue;
     double R[Z * Z];
@@ -247,8 +260,8 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
       for (int c = 0; c < Z; c++)
         R[i * Z + c] = sqrt(sc[i] * sc[c]) * z[f].r[i * Z + c];
     if (first == n) {
-      memset(x, 0, sizeof(double) * N);
-      memset(P, 0, sizeof(double) * N * N);
+      memset(x, 0, sizeof x);
+      memset(P, 0, sizeof P);
       for (int i = 0; i < Z; i++) {
         x[i] = z[f].z[i];
         for (int c = 0; c < Z; c++)
@@ -256,37 +269,50 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
         for (int bi = 1; bi < RTS_B; bi++)
           P[(bi * Z + i) * N + bi * Z + i] = RTS_P0_RATE;
       }
+      memcpy(xs + f * N, x, sizeof x);
+      memcpy(Ps + f * N * N, P, sizeof P);
       first = f;
-    } else if (!update(x, P, z[f].z, R)) {
+    } else if (!update(x, P, Ks + f * N * Z, ws + f * Z, z[f].z, R)) {
       continue;
+    } else {
+      upd[f] = 1;
     }
     last = f;
   }
-  /* Step 4: backward pass, xs becomes the smoothed estimates. */
-  for (size_t f = last; f-- > first;) {
-    double xp[N], Pp[N * N], d[N], g[N];
-    predict(xp, Pp, xs + f * N, Ps + f * N * N, q);
-    for (int i = 0; i < N; i++)
-      d[i] = xs[(f + 1) * N + i] - xp[i];
-    if (!chol_n(Pp, N))
-      continue; /* keep the filtered estimate */
-    chol_solve_n(Pp, N, d);
-    double F[RTS_B][RTS_B], q1[RTS_B][RTS_B];
-    rts_model(F, q1);
-    for (int j = 0; j < Z; j++) /* g = Fᵀ d */
+  /* Step 4: the backward pass in the Bryson–Frazier form (Bierman 1973,
+   * Int. J. Control 17:65; the same smoothed means as the RTS recursion,
+   * without its solve with P⁻): with the adjoint λ (0 after the last frame),
+   *   λ̃_k = λ_k − Hᵀ (K_kᵀ λ_k − S_k⁻¹ ν_k)   (at an update; else λ̃_k = λ_k),
+   *   x̂_k = x⁻_k + P⁻_k λ̃_k,   λ_{k−1} = Fᵀ λ̃_k. */
+  double F[RTS_B][RTS_B], q1[RTS_B][RTS_B], lam[N];
+  rts_model(F, q1);
+  memset(lam, 0, sizeof lam);
+  for (size_t f = last + 1; f-- > first;) {
+    if (upd[f]) {
+      const double *K = Ks + f * N * Z;
+      double u[Z] = {0}; /* Kᵀ λ, before λ changes */
+      for (int i = 0; i < N; i++)
+        for (int l = 0; l < Z; l++)
+          u[l] += K[i * Z + l] * lam[i];
+      for (int l = 0; l < Z; l++)
+        lam[l] -= u[l] - ws[f * Z + l];
+    }
+    const double *Pf = Ps + f * N * N;
+    for (int i = 0; i < N; i++) {
+      double v = 0.0;
+      for (int c = 0; c < N; c++)
+        v += Pf[i * N + c] * lam[c];
+      xs[f * N + i] += v;
+    }
+    double g[N];
+    for (int j = 0; j < Z; j++) /* λ ← Fᵀ λ̃ */
       for (int bi = 0; bi < RTS_B; bi++) {
         double v = 0.0;
         for (int bk = 0; bk <= bi; bk++)
-          v += F[bk][bi] * d[bk * Z + j];
+          v += F[bk][bi] * lam[bk * Z + j];
         g[bi * Z + j] = v;
       }
-    const double *P = Ps + f * N * N;
-    for (int i = 0; i < N; i++) {
-      double s = 0.0;
-      for (int c = 0; c < N; c++)
-        s += P[i * N + c] * g[c];
-      xs[f * N + i] += s;
-    }
+    memcpy(lam, g, sizeof lam);
   }
   /* Step 5. Gaps longer than max_gap_frames are excluded. */
   double prev_ang[3] = {0};
@@ -322,5 +348,8 @@ done:
   free(z);
   free(xs);
   free(Ps);
+  free(Ks);
+  free(ws);
+  free(upd);
   return status;
 }
