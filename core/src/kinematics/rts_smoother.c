@@ -23,7 +23,8 @@
  *     its own), Q block-diagonal per coordinate (rts_noise.c);
  *  4. the RTS backward pass (Rauch, Tung & Striebel 1965, AIAA J 3:1445;
  *     Särkkä 2013, Theorem 8.2): x̂_k = x_k + P_k Fᵀ (P⁻_{k+1})⁻¹
- *     (x̂_{k+1} − x⁻_{k+1}) (the smoothed covariance is not needed);
+ *     (x̂_{k+1} − x⁻_{k+1}), computed in the equivalent Bryson–Frazier
+ *     form (step 4 below; the smoothed covariance is not needed);
  *  5. per frame: the arm's orientation e1 = Exp(φ) e_ref, its angular
  *     velocity ω = J_l(φ) φ̇ and acceleration ω̇ = J_l φ̈ + J̇_l φ̇ (J̇_l by
  *     a central difference along φ̇), the angles with their rates; then q,
@@ -33,8 +34,8 @@
  * so are frames before the first and after the last measurement. With a
  * fixed smoothing method (`--cutoff`) every coordinate takes that
  * equivalent cut-off instead of the likelihood's choice.
- * Memory: the filtered covariances, 35 × 35 doubles per frame (9.8 kB:
- * 5.9 MB for 10 s at 60 Hz).
+ * Memory: the predicted covariances and the gains, 35 × 42 doubles per
+ * frame (12 kB: 7 MB for 10 s at 60 Hz).
  */
 #include "rts_internal.h"
 
