@@ -281,7 +281,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
     last = f;
   }
   /* Step 4: the backward pass in the Bryson–Frazier form (Bierman 1973,
-   * Int. J. Control 17:65; the same smoothed means as the RTS recursion,
+   * Int. J. Control 18:65; the same smoothed means as the RTS recursion,
    * without its solve with P⁻): with the adjoint λ (0 after the last frame),
    *   λ̃_k = λ_k − Hᵀ (K_kᵀ λ_k − S_k⁻¹ ν_k)   (at an update; else λ̃_k = λ_k),
    *   x̂_k = x⁻_k + P⁻_k λ̃_k,   λ_{k−1} = Fᵀ λ̃_k. */
