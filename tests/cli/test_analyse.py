@@ -115,6 +115,15 @@ def chain(tmp):
         r = run("analyse", "--markers", p("dyn.trc"), "--static", p("static.trc"), "--mass",
                 "65", "--height", "1.74", *anthro, *extra, "--out", p("t2.csv"))
         check(r.returncode == 0, f"analyse {extra}: {r.stderr}")
+    # The joint-space Kalman / RTS path (issue 9): selected by name, as accurate noise-free.
+    r = run("analyse", "--markers", p("dyn.trc"), "--static", p("static.trc"), "--mass", "65",
+            "--height", "1.74", "--anthropometry", "paper", "--kinematics", "rts",
+            "--out", p("rts.csv"))
+    check(r.returncode == 0, "analyse --kinematics rts: " + r.stderr)
+    if r.returncode == 0:
+        errs = torque_errors(p("rts.csv"), p("truth_torques.csv"))
+        print("--kinematics rts:", " ".join(f"{k} {v:.3f}" for k, v in errs.items()))
+        check(max(errs.values()) < 2.0, f"noise-free chain, rts: {errs}")
 
 
 def mirror_trc(src, dst):
