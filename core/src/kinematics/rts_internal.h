@@ -1,0 +1,119 @@
+/* rts_internal.h — private: what the files of the joint-space Kalman /
+ * Rauch–Tung–Striebel kinematics (kinematics.h, AD_KIN_RTS) share. Not
+ * installed.
+ *
+ *  - rts_measure.c: per frame, the model fitted to the measured markers
+ *    (the pseudo-measurement of the 7 joint coordinates) and its
+ *    covariance per unit marker variance;
+ *  - rts_noise.c: each coordinate's process noise by maximum likelihood;
+ *  - rts_smoother.c: the coupled forward filter, the backward pass and the
+ *    output.
+ *
+ * Coordinates z (7): the arm's orientation as the rotation vector φ of
+ * R_arm R_ref⁻¹ (ground; R_ref the trial's mean arm orientation), then the
+ * 4 elbow and wrist angles of chain.c (rad). State per coordinate, in
+ * units of the frame interval dt: (z, ż dt, z̈ dt², …), RTS_B values.
+ */
+#ifndef ARMDYN_RTS_INTERNAL_H
+#define ARMDYN_RTS_INTERNAL_H
+
+#include "kin_internal.h"
+
+/* States per coordinate: z and its first RTS_B − 1 derivatives; the
+ * process noise drives derivative RTS_B. Measured (issue 9, bench-
+ * kinematics-matrix): 3 (white jerk, the quintic spline's model) left the
+ * accelerations twice as noisy as the consistent default; 4, 5 and 6 each
+ * better; 5 had the fewest losses. The likelihood itself, asked to choose
+ * among 3..6, preferred 3 or 4 (it judges the fit of the angles, not of
+ * their second derivatives), so the order is fixed. */
+#define RTS_B 5
+enum { RTS_NZ = KIN_NV, RTS_NX = RTS_B * KIN_NV };
+
+/* The process model in units of the frame interval: F (transition,
+ * F_ij = 1/(j − i)! for j ≥ i) and Q1 (noise covariance per unit spectral
+ * density, Q1_ij = 1/((B−1−i)! (B−1−j)! (2B−1−i−j)): the integral over one
+ * interval of the products of the transition's last column). */
+static inline void rts_model(double F[RTS_B][RTS_B], double Q1[RTS_B][RTS_B])
+{
+  double fact[2 * RTS_B] = {1.0};
+  for (int i = 1; i < 2 * RTS_B; i++)
+    fact[i] = fact[i - 1] * i;
+  for (int i = 0; i < RTS_B; i++)
+    for (int j = 0; j < RTS_B; j++) {
+      F[i][j] = j >= i ? 1.0 / fact[j - i] : 0.0;
+      Q1[i][j] = 1.0 / (fact[RTS_B - 1 - i] * fact[RTS_B - 1 - j] * (2 * RTS_B - 1 - i - j));
+    }
+}
+
+#if defined(__GNUC__)
+#define RTS_UNROLL _Pragma("GCC unroll 8")
+#else
+#define RTS_UNROLL
+#endif
+
+/* M ← F M Fᵀ for one RTS_B × RTS_B block (F upper triangular); sym: M is
+ * symmetric (only its upper triangle is computed, then mirrored). */
+static inline void rts_fmf(double M[RTS_B][RTS_B], double F[RTS_B][RTS_B], int sym)
+{
+  double A[RTS_B][RTS_B];
+  RTS_UNROLL
+  for (int a = 0; a < RTS_B; a++)
+    RTS_UNROLL
+    for (int c = 0; c < RTS_B; c++) {
+      double v = M[a][c];
+      RTS_UNROLL
+      for (int k = a + 1; k < RTS_B; k++)
+        v += F[a][k] * M[k][c];
+      A[a][c] = v;
+    }
+  RTS_UNROLL
+  for (int a = 0; a < RTS_B; a++)
+    RTS_UNROLL
+    for (int c = sym ? a : 0; c < RTS_B; c++) {
+      double v = A[a][c];
+      RTS_UNROLL
+      for (int k = c + 1; k < RTS_B; k++)
+        v += A[a][k] * F[c][k];
+      M[a][c] = v;
+      if (sym)
+        M[c][a] = v;
+    }
+}
+
+/* One frame's pseudo-measurement. */
+typedef struct {
+  int have;                  /* 1: all 9 markers measured and the model fitted */
+  double z[RTS_NZ];          /* φ (rad, ground), elbow and wrist angles (rad) */
+  double r[RTS_NZ * RTS_NZ]; /* covariance of z per unit marker variance, rad²/m²:
+                                (Tᵀ JᵀJ T)⁻¹, T = ∂(rotation vector of the step in
+                                ground, angles)/∂z */
+} RtsMeas;
+
+/* Fits the model to every frame's measured markers (Gauss–Newton, from the
+ * previous frame's fit, else the segments' SVD poses); fills z[0..n) and
+ * *e_ref, *sigma2 (marker noise variance from the fit residuals, m², 20
+ * degrees of freedom per frame). Returns the number of fitted frames, −1
+ * when out of memory. */
+long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
+                 const AdStaticTrial *st, const AdMarkerTrial *mt);
+
+/* Left Jacobian of SO(3) at φ (3 × 3 row-major): Exp(φ + δ) ≈
+ * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. */
+void rts_left_jacobian(double jl[9], const double phi[3]);
+
+/* Process noise of coordinate j (white noise of spectral density q on
+ * derivative RTS_B, scaled units) by maximum likelihood over the measured
+ * frames, the measurement variance s r_jj with s profiled out
+ * (rts_noise.c). Returns the chosen equivalent cut-off (Hz) and writes q
+ * and s. fixed_fc_hz > 0 skips the search and takes that cut-off. */
+double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
+                    double rate_hz, double fixed_fc_hz);
+
+/* Diffuse start: variance of the scaled rate and acceleration (ż dt, z̈ dt²)
+ * at the first measured frame, rad². */
+#define RTS_P0_RATE 1.0
+
+/* Smallest marker noise variance the filter assumes, m² ((10 µm)²). */
+#define RTS_MIN_VAR 1e-10
+
+#endif

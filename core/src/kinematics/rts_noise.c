@@ -1,0 +1,201 @@
+/* rts_noise.c — the process noise of the joint-space Kalman / RTS
+ * kinematics (rts_smoother.c), chosen per coordinate from the data by
+ * maximum likelihood.
+ *
+ * Pipeline position: between the per-frame pseudo-measurements
+ * (rts_measure.c) and the coupled filter.
+ *
+ * Model of coordinate j (state y: z and its first B − 1 derivatives, each
+ * times dt^k; time in frames; B = RTS_B): white noise of spectral density
+ * λ s on derivative B, discretised exactly (the B = 3 case is the "white
+ * noise jerk" model of Bar-Shalom, Li & Kirubarajan 2001, Estimation with
+ * Applications to Tracking and Navigation, ch. 6):
+ *   y_{k+1} = F y_k + w,  F_ab = 1/(b − a)! (b ≥ a),
+ *   Q = λ s Q1,  Q1_ab = 1/((B−1−a)! (B−1−b)! (2B−1−a−b)),
+ * measured as z_k = y_k,0 + v, v ~ N(0, s r_k) with r_k the fit's variance
+ * per unit marker variance (diagonal element j). The measurements of one
+ * coordinate alone follow exactly this scalar model (the coordinates'
+ * processes are independent), so its likelihood is a consistent criterion
+ * for λ; the coupled filter then uses all 7 with their correlations. The
+ * log-likelihood is the Kalman filter's prediction-error decomposition
+ * (Schweppe 1965, IEEE Trans. Inf. Theory 11:61; Harvey 1989, Forecasting,
+ * Structural Time Series Models and the Kalman Filter, §3.4):
+ * −½ Σ (log S_k + ν_k² / S_k) over the innovations ν_k of variance S_k, the
+ * first B measured frames left out (they only settle the diffuse start),
+ * with s profiled out (ŝ = mean of ν_k²/S_k). With this model the smoother
+ * is a natural smoothing spline of order 2B (Wecker & Ansley 1983, JASA
+ * 78:81) and the maximum-likelihood λ is Wahba's GML choice (Wahba 1985,
+ * Ann. Stat. 13:1378).
+ *
+ * λ is searched as the equivalent −3 dB cut-off fc of the steady-state
+ * smoother, whose gain is 1/(1 + r (ω dt)^(2B) / λ) (the spline's, as
+ * smooth.h defines its cut-off): λ = r̃ (2π fc dt)^(2B) / (√2 − 1) with r̃
+ * the median r_k; a grid of 12 cut-offs from 0.2 Hz to 0.4 × the frame
+ * rate, then parabolic steps on log fc around the best.
+ */
+#include "rts_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Median of coordinate j's measurement variances (per unit variance). */
+static double median_r(const RtsMeas *z, size_t n, int j)
+{
+  double *v = malloc(sizeof(double) * (n + 1));
+  size_t k = 0;
+  if (!v)
+    return 1.0;
+  for (size_t f = 0; f < n; f++)
+    if (z[f].have)
+      v[k++] = z[f].r[j * RTS_NZ + j];
+  double med = 1.0;
+  if (k) {
+    qsort(v, k, sizeof(double), cmp_double);
+    med = v[k / 2];
+  }
+  free(v);
+  return med;
+}
+
+static double lambda_of(double fc_hz, double r_med, double rate_hz)
+{
+  return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * RTS_B) / (sqrt(2.0) - 1.0);
+}
+
+/* The scalar filter; returns the profiled log-likelihood and writes ŝ. */
+static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, double lambda,
+                            double p0)
+{
+  enum { B = RTS_B };
+  double F[B][B], q1[B][B];
+  rts_model(F, q1);
+  double x[B] = {0}, P[B][B] = {{0}}, sum_log = 0.0, sum_q = 0.0, prod = 1.0;
+  long n_meas = 0, n_used = 0;
+  for (size_t f = 0; f < n; f++) {
+    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 */
+      for (int a = 0; a < B; a++) {
+        double v = 0.0;
+        for (int k = a; k < B; k++)
+          v += F[a][k] * x[k];
+        x[a] = v;
+      }
+      rts_fmf(P, F, 1);
+      for (int a = 0; a < B; a++)
+        for (int c = 0; c < B; c++)
+          P[a][c] += lambda * q1[a][c];
+    }
+    if (!z[f].have)
+      continue;
+    double r = z[f].r[j * RTS_NZ + j], zz = z[f].z[j];
+    if (!n_meas) {
+      for (int a = 0; a < B; a++) {
+        x[a] = 0.0;
+        for (int c = 0; c < B; c++)
+          P[a][c] = 0.0;
+        P[a][a] = p0;
+      }
+      x[0] = zz, P[0][0] = r;
+      n_meas = 1;
+      continue;
+    }
+    double S = P[0][0] + r, nu = zz - x[0];
+    if (!(S > 0.0))
+      return -HUGE_VAL;
+    if (n_meas >= B) {
+      /* Σ log S as the log of products, 8 at a time (S stays within
+       * 1e-30..1e30 of 1 here). */
+      prod *= S;
+      if (++n_used % 8 == 0) {
+        sum_log += log(prod);
+        prod = 1.0;
+      }
+      sum_q += nu * nu / S;
+    }
+    double k[B], p0r[B], inv = 1.0 / S;
+    for (int a = 0; a < B; a++)
+      k[a] = P[a][0] * inv, p0r[a] = P[0][a];
+    RTS_UNROLL
+    for (int a = 0; a < B; a++) {
+      x[a] += k[a] * nu;
+      RTS_UNROLL
+      for (int c = a; c < B; c++)
+        P[a][c] = P[c][a] = P[a][c] - k[a] * p0r[c];
+    }
+    n_meas++;
+  }
+  sum_log += log(prod);
+  if (n_used < 1 || !(sum_q > 0.0)) {
+    *s = 0.0;
+    return -HUGE_VAL;
+  }
+  *s = sum_q / (double)n_used;
+  return -0.5 * ((double)n_used * log(*s) + sum_log);
+}
+
+double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
+                    double rate_hz, double fixed_fc_hz)
+{
+  double r_med = median_r(z, n, j), p0 = RTS_P0_RATE / fmax(sigma2, RTS_MIN_VAR);
+  double best_fc = fixed_fc_hz, best_s = 0.0, best = -HUGE_VAL;
+  if (fixed_fc_hz > 0.0) {
+    best = filter_loglik(&best_s, z, n, j, lambda_of(best_fc, r_med, rate_hz), p0);
+  } else {
+    /* A grid of 12 cut-offs, then golden sections on log fc between the
+     * best one's neighbours (to 0.3 % in fc). */
+    enum { NG = 12 };
+    double lo = log(0.2), hi = log(0.4 * rate_hz), step = (hi - lo) / (NG - 1);
+    int ib = 0;
+    double lg[NG], sg[NG];
+    for (int i = 0; i < NG; i++) {
+      double fc = exp(lo + step * i);
+      lg[i] = filter_loglik(&sg[i], z, n, j, lambda_of(fc, r_med, rate_hz), p0);
+      if (lg[i] > best)
+        best = lg[i], ib = i, best_fc = fc, best_s = sg[i];
+    }
+    /* Then successive parabolic interpolation on log fc through the best
+     * three points (the log-likelihood is smooth there), 4 steps. */
+    double t[3], l3[3], s3[3];
+    int i0 = ib < 1 ? 0 : ib > NG - 2 ? NG - 3 : ib - 1;
+    for (int k = 0; k < 3; k++) {
+      t[k] = lo + step * (i0 + k);
+      l3[k] = lg[i0 + k];
+      s3[k] = sg[i0 + k];
+    }
+    for (int it = 0; it < 4; it++) {
+      double d1 = (t[1] - t[0]) * (l3[1] - l3[2]), d2 = (t[1] - t[2]) * (l3[1] - l3[0]);
+      double den = 2.0 * (d1 - d2);
+      if (!(fabs(den) > 0.0))
+        break;
+      double tv = t[1] - ((t[1] - t[0]) * d1 - (t[1] - t[2]) * d2) / den;
+      tv = fmin(fmax(tv, lo), hi);
+      double sv, lv = filter_loglik(&sv, z, n, j, lambda_of(exp(tv), r_med, rate_hz), p0);
+      if (lv > best)
+        best = lv, best_fc = exp(tv), best_s = sv;
+      /* Keep the three best points, ordered by t. */
+      int worst = 0;
+      for (int k = 1; k < 3; k++)
+        if (l3[k] < l3[worst])
+          worst = k;
+      if (lv <= l3[worst])
+        break;
+      t[worst] = tv, l3[worst] = lv, s3[worst] = sv;
+      for (int a2 = 0; a2 < 2; a2++)
+        for (int b2 = 0; b2 < 2 - a2; b2++)
+          if (t[b2] > t[b2 + 1]) {
+            double tt = t[b2];
+            t[b2] = t[b2 + 1], t[b2 + 1] = tt;
+            tt = l3[b2], l3[b2] = l3[b2 + 1], l3[b2 + 1] = tt;
+            tt = s3[b2], s3[b2] = s3[b2 + 1], s3[b2 + 1] = tt;
+          }
+    }
+  }
+  *s = best > -HUGE_VAL && best_s > 0.0 ? best_s : fmax(sigma2, RTS_MIN_VAR);
+  *q = lambda_of(best_fc, r_med, rate_hz) * *s;
+  return best_fc;
+}
