@@ -20,6 +20,7 @@ db_sources = files(
   'src/ad-analysis.c', # analyses, result series and peaks
   'src/ad-trial-analyse.c', # store → 3D markers → stored analysis (CLI and GUI)
   'src/ad-analysis-bands.c', # uncertainty bands as series of the record (issue 16)
+  'src/ad-trial-unc.c', # the window's bands from every source the store allows (issue 16)
   'src/ad-trial-markers.c', # formats: imported 3D markers (C3D/TRC) of a trial
   'src/ad-report.c',   # reports issued for a session
   'src/ad-protocol.c', # marker protocols and cube definitions as data

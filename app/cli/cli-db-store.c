@@ -75,8 +75,10 @@ int ad_cli_db_store_analysis(const AdCliGlobal *g, const char *command, gint64 t
                            i + 1 < argc && argv[i + 1][0] != '-' ? "=" : "\n");
   g_autoptr(AdAnalysisRecord) r = ad_analysis_record_from_run(a, trial_id, params->str);
   g_string_free(params, TRUE);
-  if (bands)
+  if (bands) {
     ad_analysis_record_add_bands(r, a, bands);
+    ad_analysis_record_describe_bands(r, bands);
+  }
   gint64 id = ad_analysis_add(db, r, &err);
   int rc = 0;
   if (!id)

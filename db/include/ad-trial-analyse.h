@@ -35,6 +35,11 @@ gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GErr
  * a point, at the trial's frame rate. Free with ad_trc_free. NULL with
  * error for a trial without points or a marker not in its protocol. */
 AdTrc *ad_trial_reconstruct(AdDb *db, gint64 trial_id, const AdCalib *calib, GError **error);
+/* As ad_trial_reconstruct; *uv_out (may be NULL) gets the observations it
+ * reconstructed from: frames × markers × calib->n_cameras × 2 px, NaN
+ * where a camera does not see a marker (g_free). */
+AdTrc *ad_trial_reconstruct_uv(AdDb *db, gint64 trial_id, const AdCalib *calib, double **uv_out,
+                               GError **error);
 
 /* The record `armdyn-cli analyse --trial` and the window's Analyse store
  * for an analysis: the 7 torques (N.m) with their peaks, the 7 joint
@@ -55,10 +60,21 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
  * shade. */
 void ad_analysis_record_add_bands(AdAnalysisRecord *r, const AdAnalysis *a,
                                   const AdUncResult *u);
+/* Appends to r's parameters how the bands were made, as key=value lines:
+ * uncertainty-samples, uncertainty-sources (names of uncertainty.h, comma
+ * separated), for 3D input uncertainty-marker-noise-mm, for video input
+ * uncertainty-pixel-noise-px and uncertainty-calibration-residual-px (one
+ * figure per camera), and the sensitivity table: one line
+ * "uncertainty-share-<name>=m c s a" per banded series, the variance
+ * shares of the markers, calibration, static and anthropometry sources
+ * ("nan" for a source not run). */
+void ad_analysis_record_describe_bands(AdAnalysisRecord *r, const AdUncResult *u);
 
-/* Monte Carlo samples of the bands that ad_trial_analyse stores (markers,
- * static trial and anthropometry, seed 1; uncertainty.h). */
+/* Monte Carlo samples of the bands that ad_trial_analyse stores (every
+ * source the store allows, seed 1; uncertainty.h, ad-trial-unc.h), and of
+ * each source alone for the sensitivity table. */
 #define AD_TRIAL_ANALYSE_UNC_SAMPLES 200
+#define AD_TRIAL_ANALYSE_SENS_SAMPLES 50
 
 /* The whole chain for dynamic trial `trial_id` with static trial
  * `static_trial_id` of the same session: calibration and points from the

@@ -48,3 +48,39 @@ void ad_analysis_record_add_bands(AdAnalysisRecord *r, const AdAnalysis *a,
   g_free(lo);
   g_free(hi);
 }
+
+void ad_analysis_record_describe_bands(AdAnalysisRecord *r, const AdUncResult *u)
+{
+  GString *p = g_string_new(r->parameters ? r->parameters : "");
+  if (p->len && p->str[p->len - 1] != '\n')
+    g_string_append_c(p, '\n');
+  g_string_append_printf(p, "uncertainty-samples=%d\nuncertainty-sources=", u->n_samples);
+  gboolean first = TRUE;
+  for (int s = 0; s < AD_UNC_N_SOURCES; s++)
+    if (u->sources & (1u << s)) {
+      g_string_append_printf(p, "%s%s", first ? "" : ",", ad_unc_source_name(s));
+      first = FALSE;
+    }
+  g_string_append_c(p, '\n');
+  if (u->n_cams == 0) /* 3D input; video input's marker noise is in pixels */
+    g_string_append_printf(p, "uncertainty-marker-noise-mm=%.3g\n", u->marker_noise_m * 1e3);
+  if (u->n_cams > 0) {
+    g_string_append(p, "uncertainty-pixel-noise-px=");
+    for (size_t c = 0; c < u->n_cams; c++)
+      g_string_append_printf(p, "%s%.3g", c ? " " : "", u->sigma_px[c]);
+    g_string_append(p, "\nuncertainty-calibration-residual-px=");
+    for (size_t c = 0; c < u->n_cams; c++)
+      g_string_append_printf(p, "%s%.3g", c ? " " : "", u->calib_sigma_px[c]);
+    g_string_append_c(p, '\n');
+  }
+  /* The sensitivity table: each source's share of the series' variance
+   * (in source order, "nan" when that source was not run). */
+  for (int k = 0; k < AD_UNC_N_SERIES; k++) {
+    g_string_append_printf(p, "uncertainty-share-%s=", names[k]);
+    for (int s = 0; s < AD_UNC_N_SOURCES; s++)
+      g_string_append_printf(p, "%s%.3f", s ? " " : "", u->share[s][k]);
+    g_string_append_c(p, '\n');
+  }
+  g_free(r->parameters);
+  r->parameters = g_string_free(p, FALSE);
+}

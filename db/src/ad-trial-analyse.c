@@ -11,6 +11,7 @@
 #include "ad-protocol.h"
 #include "ad-trial.h"
 #include "ad-trial-settings.h"
+#include "ad-trial-unc.h"
 
 #include "config.h"
 
@@ -55,6 +56,14 @@ gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GErr
 
 AdTrc *ad_trial_reconstruct(AdDb *db, gint64 trial_id, const AdCalib *calib, GError **error)
 {
+  return ad_trial_reconstruct_uv(db, trial_id, calib, NULL, error);
+}
+
+AdTrc *ad_trial_reconstruct_uv(AdDb *db, gint64 trial_id, const AdCalib *calib, double **uv_out,
+                               GError **error)
+{
+  if (uv_out)
+    *uv_out = NULL;
   g_autoptr(AdTrial) t = ad_trial_get(db, trial_id, error);
   if (!t)
     return NULL;
@@ -123,6 +132,8 @@ AdTrc *ad_trial_reconstruct(AdDb *db, gint64 trial_id, const AdCalib *calib, GEr
   for (size_t c = 0; c < nc; c++)
     if (pts[c])
       g_array_unref(pts[c]);
+  if (ok && uv_out)
+    *uv_out = g_steal_pointer(&uv);
   g_free(uv);
   if (!ok) {
     ad_trc_free(trc);
@@ -342,14 +353,15 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
   AdAnalysis *a = NULL;
   AdError err;
   AdStatus status = ad_analysis_run(&a, st, dy, &opt, &err);
-  /* Uncertainty bands (issue 16) from the reconstructed markers: optional,
-   * a failure leaves them out. */
+  /* Uncertainty bands (issue 16) from every source the store allows
+   * (ad-trial-unc.c): optional, a failure leaves them out. */
   AdUncResult *unc = NULL;
   if (status == AD_OK && !stop(cancelled, cancel_data, NULL)) {
     AdUncOptions uo = ad_unc_default_options();
     uo.n_samples = AD_TRIAL_ANALYSE_UNC_SAMPLES;
-    if (ad_unc_run(&unc, a, st, dy, &opt, &uo, NULL) != AD_OK)
-      unc = NULL;
+    uo.sensitivity_samples = AD_TRIAL_ANALYSE_SENS_SAMPLES;
+    unc = ad_trial_uncertainty(db, t->session_id, static_trial_id, trial_id,
+                               have_calib ? &calib : NULL, a, st, dy, &opt, &uo);
   }
   ad_hand_load_free(load);
   ad_trc_free(st);
@@ -365,6 +377,8 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
     g_autoptr(AdAnalysisRecord) r = ad_analysis_record_from_run(a, trial_id, params);
     if (unc)
       ad_analysis_record_add_bands(r, a, unc);
+    if (unc)
+      ad_analysis_record_describe_bands(r, unc);
     id = ad_analysis_add(db, r, error);
   }
   ad_unc_free(unc);

@@ -211,6 +211,22 @@ with tempfile.TemporaryDirectory() as d:
         txt = subprocess.run(["pdftotext", os.path.join(d, "r.pdf"), "-"], capture_output=True,
                              text=True).stdout.replace("\n", " ")
         check("uncertainty band" in txt, "the report explains its uncertainty bands")
+        check("What the uncertainty comes from" in txt and "Anthropometry" in txt,
+              "the report has the sensitivity table")
+    # The sensitivity table is stored with the analysis: for every banded
+    # series the shares of markers, calibration (not run: 3D input), static
+    # trial and anthropometry, summing to 1.
+    db = sqlite3.connect(env["ARMDYN_DB"])
+    (params,) = db.execute("SELECT parameters FROM analyses ORDER BY id DESC LIMIT 1").fetchone()
+    db.close()
+    shares = {l.split("=")[0][len("uncertainty-share-"):]: l.split("=")[1].split()
+              for l in params.splitlines() if l.startswith("uncertainty-share-")}
+    check(len(shares) == 22, f"{len(shares)} sensitivity rows stored")
+    for name, v in shares.items():
+        x = [float(t) for t in v]
+        check(len(x) == 4 and x[1] != x[1] and abs(x[0] + x[2] + x[3] - 1) < 0.01,
+              f"shares of {name}: {v}")
+    check("uncertainty-sources=markers,static,anthropometry" in params, "sources stored")
 
     for args, what in [(["--uncertainty", "20", "--sources", "calibration"], "calibration"),
                        (["--uncertainty", "20", "--sources", "wind"], "wind"),

@@ -12,6 +12,7 @@
 #include "ad-plot.h"
 #include "ad-report-format.h"
 #include "ad-report-norms.h"
+#include "ad-report-sensitivity.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -167,8 +168,14 @@ static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
   return TRUE;
 }
 
-static const char *uncertainty_note(void)
+/* The sources are those stored with the bands (ad-analysis-bands.c):
+ * a digitised session's also hold the videos' pixel noise and calibration. */
+static const char *uncertainty_note(const AdAnalysisRecord *a)
 {
+  if (a && a->parameters && strstr(a->parameters, "uncertainty-sources=markers,calibration"))
+    return _("Shaded around a line: its uncertainty band (95 %), from the digitisation noise of "
+             "the videos, the cameras' calibration, the static trial and the spread of "
+             "published body-segment tables (Monte Carlo).");
   return _("Shaded around a line: its uncertainty band (95 %), from the marker noise, the static "
            "trial and the spread of published body-segment tables (Monte Carlo).");
 }
@@ -206,7 +213,7 @@ static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTria
                    "in the direction of the trial's peak, where a norm exists (see the peak "
                    "table for its source)."));
   if (unc)
-    ad_flow_text(f, AD_FLOW_SMALL, uncertainty_note());
+    ad_flow_text(f, AD_FLOW_SMALL, uncertainty_note(t->analysis));
   if (!have_clinical)
     ad_flow_text(f, AD_FLOW_SMALL,
                  _("The seven torque components of the arm model (eq. 27), each about its "
@@ -242,7 +249,7 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t)
   ad_flow_text(f, AD_FLOW_H2, C_("report", "Hand speed"));
   ad_flow_figure(f, 112, draw_series_figure, sf, series_figure_free);
   if (unc)
-    ad_flow_text(f, AD_FLOW_SMALL, uncertainty_note());
+    ad_flow_text(f, AD_FLOW_SMALL, uncertainty_note(t->analysis));
 }
 
 typedef struct {
@@ -492,4 +499,5 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
   speed_figure(f, t);
   workspace_figure(f, t);
   peaks_table(f, m, t);
+  ad_report_sensitivity_table(f, t->analysis);
 }

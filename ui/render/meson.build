@@ -44,6 +44,7 @@ report_render_lib = static_library('armdyn-report-render', files(
     'ad-report-sections.c', # title, patient, quality, recommendations
     'ad-report-compare.c',  # earlier sessions of the patient
     'ad-report-results.c',  # per trial: angles, plots, peaks
+    'ad-report-sensitivity.c', # per trial: which input dominates the uncertainty (issue 16)
     'ad-report-controls.c', # the car controls and their verdicts
     'ad-report-norms.c',    # % of norm and car controls through core metrics
     'ad-report-doc.c',      # pages with header and footer, the PDF

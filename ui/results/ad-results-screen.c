@@ -8,6 +8,7 @@
 
 #include "ad-results-compare.h"
 #include "ad-results-data.h"
+#include "ad-results-sensitivity.h"
 #include "ad-results-tables.h"
 
 #include "ad-report-format.h"
@@ -30,6 +31,7 @@ struct _AdResultsScreen {
   AdPlotView *plot[N_PLOTS];
   AdResultsCompare compare;
   AdResultsTables tables;
+  AdResultsSensitivity sensitivity;
   AdDb *db;                 /* transfer none, between load and unload */
   gint64 session_id;
   GPtrArray *trials;        /* of AdResultsTrial*: this session's */
@@ -94,6 +96,7 @@ gboolean ad_results_screen_show_trial(AdResultsScreen *self, gint64 trial_id)
         ad_results_add_norm_bands(self->plot[p], t->rec, self->sex, self->age_years);
     ad_results_add_controls(self->plot[PLOT_WORKSPACE], t->rec, self->controls);
     ad_results_tables_fill(&self->tables, t->rec, self->sex, self->age_years);
+    ad_results_sensitivity_fill(&self->sensitivity, t->rec);
     refresh_compare(self);
     g_object_notify_by_pspec(G_OBJECT(self), props[PROP_TRIAL_ID]);
   }
@@ -391,6 +394,7 @@ static GtkWidget *trial_view(AdResultsScreen *self)
   gtk_grid_attach(GTK_GRID(grid), ad_results_tables_peak_widget(&self->tables), 0, 2, 2, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 3, 2, 1);
   gtk_grid_attach(GTK_GRID(grid), ad_results_tables_control_widget(&self->tables), 0, 4, 2, 1);
+  gtk_grid_attach(GTK_GRID(grid), self->sensitivity.widget, 0, 5, 2, 1);
   GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_NEVER,
                                  GTK_POLICY_AUTOMATIC);
@@ -412,6 +416,7 @@ static void ad_results_screen_init(AdResultsScreen *self)
   self->cursor_t_s = NAN;
   gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
   ad_results_tables_init(&self->tables);
+  ad_results_sensitivity_init(&self->sensitivity);
   self->stack = GTK_STACK(gtk_stack_new());
   gtk_widget_set_vexpand(GTK_WIDGET(self->stack), TRUE);
   gtk_stack_add_named(self->stack, empty_state(self), "empty");

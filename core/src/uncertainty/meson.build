@@ -1,5 +1,6 @@
 core_sources += files(
   'anthro_spread.c',
+  'bias_noise.c',
   'mc_2d.c',
   'mc_samples.c',
   'monte_carlo.c',

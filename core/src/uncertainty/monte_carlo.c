@@ -142,7 +142,8 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   AdUncSums total = {NULL, NULL, NULL};
   AdTrc *base = NULL, *base2 = NULL;
   unsigned char *hull_frames = NULL;
-  if (!r->lo || !r->hi || !r->sd || !peaks) {
+  double *cut = malloc(sizeof(double) * (dynamic_trc->n_markers * 3 + 1));
+  if (!cut || !r->lo || !r->hi || !r->sd || !peaks) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
     goto fail;
   }
@@ -164,7 +165,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   }
   memcpy(base2->xyz_m, dynamic_trc->xyz_m,
          sizeof(double) * 3 * dynamic_trc->n_frames * dynamic_trc->n_markers);
-  status = ad_unc_smooth_markers(&sigma_est, base, base2, dynamic_trc, &aopt->protocol,
+  status = ad_unc_smooth_markers(&sigma_est, base, base2, cut, dynamic_trc, &aopt->protocol,
                                  &aopt->smooth, err);
   if (status != AD_OK)
     goto fail;
@@ -236,19 +237,25 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * from the analysis of that noise-free base (the bootstrap world's
    * truth) is the bias of smoothing a signal as curved as the base,
    * divided by the smoother's gain λ (smoothing_bias.c) for the curvature
-   * the base has already lost. It is added to the spread in quadrature,
-   * less its own Monte Carlo variance (so the band's half-width is z times
-   * the root mean square error). Measured on the virtual lab
+   * the base has already lost. Its square, less its own Monte Carlo
+   * variance and less the variance that the data's noise puts into it
+   * (bias_noise.c: without that the bands were ≈ 1.3× too wide where the
+   * true bias is small), is added to the spread's (so the band's
+   * half-width is z times the root mean square error). Measured on the virtual lab
    * (tests/core/uncertainty): see README "Uncertainty". */
   double z = band_z(uopt->level), lam[NS];
   for (int k = 0; k < NS; k++)
     lam[k] = 1.0;
-  double *d1 = NULL;
+  double *d1 = NULL, *nv = NULL;
   if (uopt->sources & AD_UNC_MARKERS) {
     d1 = malloc(sizeof(double) * (nf * NS + 1));
-    status = d1 ? ad_unc_base_shift(d1, &proto, base, nf) : AD_ERR_NOMEM;
+    nv = malloc(sizeof(double) * (nf * NS + 1));
+    status = d1 && nv ? ad_unc_base_shift(d1, &proto, base, nf) : AD_ERR_NOMEM;
+    if (status == AD_OK)
+      status = ad_unc_bias_noise(nv, &proto, cut, AD_UNC_NOISE_DRAWS, nf);
     if (status != AD_OK) {
       free(d1);
+      free(nv);
       ad_error_set(err, status, "out of memory for the Monte Carlo samples");
       goto fail;
     }
@@ -256,6 +263,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     status = ad_unc_bias_gain(lam, &total, d1, proto, base2, n2, uopt->n_threads, nf);
     if (status != AD_OK) {
       free(d1);
+      free(nv);
       ad_error_set(err, status, "out of memory for the Monte Carlo samples");
       goto fail;
     }
@@ -265,9 +273,11 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       size_t i = f * NS + (size_t)k;
       double s2 = ad_unc_sums_var(&total, f, k), v = ad_unc_series_value(nominal, f, k);
       if ((uopt->sources & AD_UNC_MARKERS) && isfinite(s2)) {
+        /* b1² less its Monte Carlo variance and the data's own noise in it
+         * (bias_noise.c), then divided by λ². */
         double d = d1 && isfinite(d1[i]) ? d1[i] : 0.0;
-        double bias = (total.s1[i] / total.n[f] - d) / lam[k];
-        s2 += fmax(bias * bias - s2 / (total.n[f] * lam[k] * lam[k]), 0.0);
+        double b1 = total.s1[i] / total.n[f] - d;
+        s2 += fmax(b1 * b1 - s2 / total.n[f] - nv[i], 0.0) / (lam[k] * lam[k]);
       }
       double s = sqrt(s2);
       r->sd[i] = isfinite(v) ? s : (double)NAN;
@@ -275,6 +285,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       r->hi[i] = v + z * r->sd[i];
     }
   free(d1);
+  free(nv);
   for (int k = 0; k < NS; k++) {
     double vmax = -HUGE_VAL, vmin = HUGE_VAL;
     for (size_t f = 0; f < nf; f++)
@@ -337,6 +348,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     }
   }
   free(peaks);
+  free(cut);
   ad_trc_free(base);
   ad_trc_free(base2);
   free(hull_frames);
@@ -345,6 +357,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
 fail:
   ad_unc_sums_free(&total);
   free(peaks);
+  free(cut);
   ad_trc_free(base);
   ad_trc_free(base2);
   free(hull_frames);

@@ -10,9 +10,12 @@
  * smoothed values: the base the Monte Carlo adds its noise to; when twice
  * is not NULL (another copy) they are smoothed once more with the same
  * smoothing (GCV's cut-off per coordinate kept): the base of the bias
- * correction's second level (monte_carlo.c). */
-AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, const AdTrc *trc,
-                               const AdProtocol *p, const AdSmoothOptions *smooth, AdError *err);
+ * correction's second level (monte_carlo.c); when cutoff_hz is not NULL
+ * (n_markers × 3) it gets each smoothed coordinate's cut-off (NaN for the
+ * others). */
+AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, double *cutoff_hz,
+                               const AdTrc *trc, const AdProtocol *p, const AdSmoothOptions *smooth,
+                               AdError *err);
 
 #define NS AD_UNC_N_SERIES
 /* Doubles kept per sample: each series' largest and smallest value, then
@@ -99,6 +102,18 @@ AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base
  * twice). AD_ERR_NOMEM only. */
 AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d1,
                           AdUncBlock proto, AdTrc *base2, int n2, int n_threads, size_t nf);
+
+/* Draws of the marker noise that measure the data's own noise in the bias
+ * estimate (bias_noise.c; pooled over 31 frames, so 8 suffice: 16 gave the
+ * same coverage to 0.1 %). */
+#define AD_UNC_NOISE_DRAWS 8
+
+/* nv (nf × NS): the variance that the data's own noise puts into the
+ * bootstrap's bias estimate b1, per frame and series, from m draws of the
+ * marker noise about proto->dy_base smoothed at the fixed cut-offs cut
+ * (n_markers × 3, ad_unc_smooth_markers) (bias_noise.c). AD_ERR_NOMEM only. */
+AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cut, int m,
+                           size_t nf);
 
 /* ad_unc_run, and ad_unc_run_2d with ctx (ad_unc_run_2d fills it). */
 AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdTrc *static_trc,

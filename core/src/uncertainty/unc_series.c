@@ -135,10 +135,13 @@ static void smooth_again(AdTrc *twice, size_t m, int c, AdSmoother *w, const AdS
       twice->xyz_m[(f * twice->n_markers + m) * 3 + (size_t)c] = s2[f];
 }
 
-AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, const AdTrc *trc,
-                               const AdProtocol *p, const AdSmoothOptions *smooth, AdError *err)
+AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, double *cutoff_hz,
+                               const AdTrc *trc, const AdProtocol *p, const AdSmoothOptions *smooth,
+                               AdError *err)
 {
   size_t n = trc->n_frames;
+  for (size_t i = 0; cutoff_hz && i < trc->n_markers * 3; i++)
+    cutoff_hz[i] = NAN;
   AdSmoother *w = ad_smoother_new(n < 4 ? 4 : n);
   double *y = malloc(sizeof(double) * (n + 1)), *s = malloc(sizeof(double) * (n + 1));
   double *s2 = malloc(sizeof(double) * (n + 1));
@@ -182,6 +185,8 @@ AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, c
           if (smoothed)
             smoothed->xyz_m[(f * trc->n_markers + (size_t)m) * 3 + (size_t)c] = s[f];
         }
+      if (cutoff_hz)
+        cutoff_hz[(size_t)m * 3 + (size_t)c] = rep.cutoff_hz;
       if (twice)
         smooth_again(twice, (size_t)m, c, w, smooth, &rep, trc->rate_hz, n, s, valid, s2, valid2);
       /* tr(I − A) of the runs: the longest run's dof scaled to all of them. */
@@ -211,5 +216,5 @@ done:
 AdStatus ad_unc_estimate_marker_noise(double *sigma_m, const AdTrc *trc, const AdProtocol *p,
                                       const AdSmoothOptions *smooth, AdError *err)
 {
-  return ad_unc_smooth_markers(sigma_m, NULL, NULL, trc, p, smooth, err);
+  return ad_unc_smooth_markers(sigma_m, NULL, NULL, NULL, trc, p, smooth, err);
 }

@@ -1,0 +1,33 @@
+/* ad-trial-unc.h — the 95 % bands that the window's Analyse stores with a
+ * trial's analysis (issue 16): from every source the store allows. A
+ * digitised session gets the video sources too (pixel noise measured on
+ * its points, the calibration re-drawn from its clicks: core
+ * ad_unc_run_2d); imported 3D markers get markers, static trial and
+ * anthropometry (ad_unc_run). Implemented in db/src/ad-trial-unc.c.
+ */
+#ifndef AD_TRIAL_UNC_H
+#define AD_TRIAL_UNC_H
+
+#include "ad-db.h"
+
+#include "armdyn/analysis.h"
+#include "armdyn/calib_io.h"
+#include "armdyn/trc.h"
+#include "armdyn/uncertainty.h"
+
+G_BEGIN_DECLS
+
+/* The bands of analysis a (ad_analysis_run of st, dy with opt) of dynamic
+ * trial trial_id and static trial static_trial_id of session session_id.
+ * calib: the calibration the trials were reconstructed with, NULL when
+ * they are imported markers. uo: samples, seed and sources (the
+ * calibration source is added for a digitised session, removed
+ * otherwise). NULL when the Monte Carlo fails (the bands are optional). */
+AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, gint64 static_trial_id,
+                                  gint64 trial_id, const AdCalib *calib, const AdAnalysis *a,
+                                  const AdTrc *st, const AdTrc *dy,
+                                  const AdAnalysisOptions *opt, const AdUncOptions *uo);
+
+G_END_DECLS
+
+#endif
