@@ -57,7 +57,13 @@ static void add_analysis(AdDb *db, gint64 trial_id, double amp, gboolean with_mo
 {
   g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
   r->trial_id = trial_id;
-  r->parameters = g_strdup("--test\n");
+  /* With the moments, the sensitivity table of two results as the store
+   * keeps it (ad_analysis_record_describe_bands): shares of markers,
+   * calibration (not run), static trial, anthropometry. */
+  r->parameters = g_strdup(with_moments ? "--test\n"
+                                          "uncertainty-share-shoulder_flexion_moment=0.250 nan 0.125 0.625\n"
+                                          "uncertainty-share-hand_speed=0.900 nan 0.100 0.000\n"
+                                        : "--test\n");
   r->engine_version = g_strdup("test");
   double v[N_FRAMES];
   static const char *const torques[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
@@ -321,6 +327,26 @@ static void test_results(void)
     g_autofree char *want_s = g_strdup_printf(_("%.2f m/s"), 0.8);
     AD_CHECK(g_strcmp0(qs, _("Hand speed")) == 0);
     AD_CHECK_MSG(g_strcmp0(vs, want_s) == 0, "%s", vs);
+  }
+
+  /* The sensitivity table: the stored shares in per cent, a dash for the
+   * source not run, the largest share's source named as dominant. */
+  GtkWidget *sens = table_named(screen, _("Sources of uncertainty"));
+  if (sens) {
+    g_autofree char *r0 = cell(sens, 0, 0), *m0 = cell(sens, 0, 1), *c0 = cell(sens, 0, 2);
+    g_autofree char *s0 = cell(sens, 0, 3), *a0 = cell(sens, 0, 4), *d0 = cell(sens, 0, 5);
+    g_autofree char *r1 = cell(sens, 1, 0), *m1 = cell(sens, 1, 1), *d1 = cell(sens, 1, 5);
+    g_autofree char *extra = cell(sens, 2, 0);
+    AD_CHECK_MSG(g_strcmp0(r0, g_dpgettext2(NULL, "report", "Shoulder flexion moment")) == 0,
+                 "%s", r0);
+    AD_CHECK_MSG(g_strcmp0(m0, "25 %") == 0 && g_strcmp0(c0, "—") == 0 &&
+                     g_strcmp0(s0, "13 %") == 0 && g_strcmp0(a0, "63 %") == 0,
+                 "%s %s %s %s", m0, c0, s0, a0);
+    AD_CHECK_MSG(g_strcmp0(d0, _("Anthropometry")) == 0, "%s", d0);
+    AD_CHECK_MSG(g_strcmp0(r1, g_dpgettext2(NULL, "report", "Hand speed")) == 0 &&
+                     g_strcmp0(m1, "90 %") == 0 && g_strcmp0(d1, _("Markers")) == 0,
+                 "%s %s %s", r1, m1, d1);
+    AD_CHECK(extra == NULL); /* only the results stored */
   }
 
   /* The movement phase of 0.8 sin(πt/2) m/s: above 5 % of its peak from

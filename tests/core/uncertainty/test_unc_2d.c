@@ -6,8 +6,9 @@
  * sources (ad_unc_run_2d, σ_px and σ_cal from the calibration residuals);
  * the fraction of frames where the TRUE torque lies inside the 95 % band,
  * each condition pooled over noise-and-calibration realisations. Printed
- * per component; the bar as for 3D input (every component 90–99 %, ≥ 90 %
- * of them 90–98 %). */
+ * per component; the bar as for 3D input (every component 90–99 %, ≥ 95 %
+ * of them 90–98 %). Measured 90.9–98.1 % (median 95.7 %), 27 of 28 within
+ * 90–98 % (lift 1 px T21x2 at 98.1 %). */
 #include "ad_test.h"
 #include "armdyn/reconstruct.h"
 #include "armdyn/uncertainty.h"
@@ -138,7 +139,7 @@ static void test_coverage_2d(void)
   printf("2D torque coverage over %d condition-components: worst low %.1f %%, median %.1f %%, "
          "worst high %.1f %%; %d within 90-98 %%\n",
          n_cov, all_cov[0], all_cov[n_cov / 2], all_cov[n_cov - 1], within);
-  AD_CHECK_MSG(within >= 0.9 * n_cov, "only %d of %d within 90-98 %%", within, n_cov);
+  AD_CHECK_MSG(within >= 0.95 * n_cov, "only %d of %d within 90-98 %%", within, n_cov);
 }
 
 int main(void)

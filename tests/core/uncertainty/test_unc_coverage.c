@@ -6,10 +6,12 @@
  * matrix of motions and noise levels (each condition pools 16 noise
  * realisations: the static trial's error is one constant per trial, so one
  * trial's frames are not independent repetitions). The issue's bar is
- * 90–98 % for every component; measured 91.6–99.4 % (median 97.2 %; 43 of
- * 56 within 90–98 %, the rest over-covered random motions): the test holds every component in 90–99 % (DESIGN §6 allows 80–99 %) and
- * ≥ 90 % of them in 90–98 %. Also the true joint angles (reported, and bounded as loosely
- * as the torques). The noise is estimated from the data as the CLI does
+ * 90–98 % for every component; measured 90.2–98.7 % (median 96.2 %; 54 of
+ * 56 within 90–98 %, the two others T21x2 of random 11 at 98.7 and 98.2 %):
+ * the test holds every component in 90–99 % and ≥ 95 % of them in 90–98 %.
+ * Also printed: the true joint-angle coverage, and per component the
+ * nominal's true bias (mean error over the realisations), its RMS error and
+ * the band's RMS SD. The noise is estimated from the data as the CLI does
  * (uncertainty.h), so the estimator is part of what is tested. */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
@@ -182,15 +184,12 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   for (int j = 0; j < 7; j++) {
     all_cov[n_cov++] = cov[j];
     /* Never below the issue's 90 % (a band too narrow would let a report
-     * show a difference that is noise). ABOVE its 98 % the bar is NOT met
-     * today: since the kinematics' cut-off-weighted acceleration projection
-     * the random motions reach 99.4 % (bands about 1.3× too wide there,
-     * the λ-corrected bias term; see README "Uncertainty"), so issue 16 is
-     * open and this test bounds what holds, to catch a regression: at most
-     * 99.7 % per component, and ≥ 75 % of the components within 90–98 %
-     * (43 of 56 today; before the λ correction 6 components were below
-     * 90 %, with no bias term 78.7 %: both fail here). */
-    AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= 99.7, "%s %.1f mm: %s coverage %.1f %%", label,
+     * show a difference that is noise), and at most 99 %: ABOVE the
+     * issue's 98 % two components remain (T21x2 of random 11, 98.7 and
+     * 98.2 %; see README "Uncertainty"). Before the data's own noise was
+     * taken out of the bias term (bias_noise.c) random 11 reached 99.4 %
+     * and only 43 of 56 components were within 90–98 %: both fail here. */
+    AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= 99.0, "%s %.1f mm: %s coverage %.1f %%", label,
                  sigma_m * 1e3, tnames[j], cov[j]);
   }
   /* The noise estimate from the smoothing residuals: within 15 %. */
@@ -218,7 +217,7 @@ static void test_coverage_matrix(void)
   for (int i = 0; i < n_cov; i++)
     within += all_cov[i] >= 90.0 && all_cov[i] <= 98.0;
   printf("%d of %d condition-components within 90-98 %%\n", within, n_cov);
-  AD_CHECK_MSG(within >= 0.75 * n_cov, "only %d of %d within 90-98 %%", within, n_cov);
+  AD_CHECK_MSG(within >= 0.95 * n_cov, "only %d of %d within 90-98 %%", within, n_cov);
   printf("true torque peaks (largest and smallest) inside their bands: %.1f %% of %d\n",
          peak_n > 0 ? 100.0 * peak_in / peak_n : 0.0, peak_n);
   printf("true workspace volume inside its band: %d of %d\n", vol_in, vol_n);
