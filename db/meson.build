@@ -23,6 +23,8 @@ db_sources = files(
   'src/ad-trial-markers.c', # formats: imported 3D markers (C3D/TRC) of a trial
   'src/ad-report.c',   # reports issued for a session
   'src/ad-protocol.c', # marker protocols and cube definitions as data
+  'src/ad-protocol-analysis.c', # a stored protocol as the analysis's (v9 roles)
+  'src/ad-analysis-exclusions.c', # excluded stretches and thorax angles (v9)
   'src/ad-audit.c',    # reading the audit log
   'src/ad-demo.c',
   'src/ad-demo-lab.c', # the demo's recordings, made by the core's virtual lab

@@ -9,6 +9,8 @@
 
 #include "ad-db.h"
 
+#include "armdyn/protocol.h"
+
 G_BEGIN_DECLS
 
 typedef enum {
@@ -23,6 +25,9 @@ typedef struct {
   gchar *label;       /* "UA1", "ELL"… unique within the protocol */
   AdSegment segment;
   gboolean dynamic;   /* FALSE: static trial only; TRUE: also in dynamic trials */
+  gchar *analysis_role; /* schema 9: the analysis role(s) (core protocol.h names, two
+                           separated by a space: one static, one dynamic), or NULL =
+                           from its segment and order (ad_marker_protocol_to_analysis) */
 } AdProtocolMarker;
 
 typedef struct {
@@ -30,6 +35,7 @@ typedef struct {
   gchar *name;         /* unique */
   gchar *description;  /* may be NULL */
   GArray *markers;     /* of AdProtocolMarker, by index */
+  int shoulder_method; /* schema 9: core AdShoulderMethod (acromion, score) */
 } AdMarkerProtocol;
 
 AdMarkerProtocol *ad_marker_protocol_new(const char *name);
@@ -37,6 +43,9 @@ void ad_marker_protocol_free(AdMarkerProtocol *p); /* NULL accepted */
 G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdMarkerProtocol, ad_marker_protocol_free)
 void ad_marker_protocol_add_marker(AdMarkerProtocol *p, int index, const char *label,
                                    AdSegment segment, gboolean dynamic);
+
+/* Sets the analysis role(s) of the marker added last (copied; NULL = none). */
+void ad_marker_protocol_set_role(AdMarkerProtocol *p, const char *analysis_role);
 
 /* Saves a protocol with its markers in one transaction (name, index and
  * label unique). Returns the id or 0. */
@@ -47,6 +56,22 @@ AdMarkerProtocol *ad_marker_protocol_get(AdDb *db, gint64 id, GError **error);
 AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GError **error);
 
 #define AD_DEFAULT_PROTOCOL_NAME "armdyn-default"
+
+/* ad-protocol-analysis.c: the analysis protocol (core protocol.h: which
+ * marker label plays which role, 3 to 8 dynamic markers per segment, the
+ * thorax, the shoulder-centre method) of a stored protocol. A marker
+ * without analysis_role gets one from its segment and order among the
+ * markers of its segment and kind: dynamic arm_1, arm_2… (forearm_…,
+ * hand_…); static shoulder_centre (trunk), elbow_lateral then
+ * elbow_medial (arm), wrist_radial, wrist_ulnar (forearm), hand_radial,
+ * hand_ulnar (hand); further ones none. FALSE with INVALID naming the
+ * protocol and the reason (a role missing, given twice, unknown). */
+gboolean ad_marker_protocol_to_analysis(const AdMarkerProtocol *p, AdProtocol *out,
+                                        GError **error);
+/* The same for a stored protocol by id (0 = the default protocol, as a
+ * trial without one). */
+gboolean ad_marker_protocol_analysis_by_id(AdDb *db, gint64 protocol_id, AdProtocol *out,
+                                           GError **error);
 
 typedef struct {
   int index;

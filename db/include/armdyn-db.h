@@ -12,6 +12,7 @@
 #include "ad-trial.h"
 #include "ad-points.h"
 #include "ad-analysis.h"
+#include "ad-analysis-exclusions.h"
 #include "ad-trial-analyse.h"
 #include "ad-trial-settings.h"
 #include "ad-trial-markers.h"

@@ -9,6 +9,7 @@ static const char *segment_names[] = {"arm", "forearm", "hand", "trunk"};
 static void marker_clear(gpointer data)
 {
   g_free(((AdProtocolMarker *)data)->label);
+  g_free(((AdProtocolMarker *)data)->analysis_role);
 }
 
 AdMarkerProtocol *ad_marker_protocol_new(const char *name)
@@ -33,8 +34,16 @@ void ad_marker_protocol_free(AdMarkerProtocol *p)
 void ad_marker_protocol_add_marker(AdMarkerProtocol *p, int index, const char *label,
                                    AdSegment segment, gboolean dynamic)
 {
-  AdProtocolMarker m = {index, g_strdup(label), segment, dynamic};
+  AdProtocolMarker m = {index, g_strdup(label), segment, dynamic, NULL};
   g_array_append_val(p->markers, m);
+}
+
+void ad_marker_protocol_set_role(AdMarkerProtocol *p, const char *analysis_role)
+{
+  g_return_if_fail(p->markers->len > 0);
+  AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, p->markers->len - 1);
+  g_free(m->analysis_role);
+  m->analysis_role = g_strdup(analysis_role);
 }
 
 /* Maps SQLite's UNIQUE / CHECK failures to a message about the data. */
@@ -84,10 +93,19 @@ gint64 ad_marker_protocol_add(AdDb *db, AdMarkerProtocol *p, GError **error)
   gint64 id = insert_named(db, "INSERT INTO marker_protocols (name, description) VALUES (?1, ?2)",
                            p->name, p->description, _("saving the protocol"), error);
   gboolean ok = id > 0;
+  if (ok && p->shoulder_method == AD_SHOULDER_CENTRE_SCORE) {
+    sqlite3_stmt *st = ad_db_stmt(db, "UPDATE marker_protocols SET shoulder_method = 'score'"
+                                      " WHERE id = ?1", error);
+    ok = st != NULL;
+    if (ok) {
+      sqlite3_bind_int64(st, 1, id);
+      ok = ad_db_step_done(db, st, error, _("saving the protocol"));
+    }
+  }
   for (guint i = 0; ok && i < p->markers->len; i++) {
     const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, i);
     sqlite3_stmt *st = ad_db_stmt(db, "INSERT INTO protocol_markers (protocol_id, marker_index, label, segment,"
-                        " role) VALUES (?1, ?2, ?3, ?4, ?5)", error);
+                        " role, analysis_role) VALUES (?1, ?2, ?3, ?4, ?5, ?6)", error);
     ok = st != NULL;
     if (ok) {
       sqlite3_bind_int64(st, 1, id);
@@ -95,6 +113,7 @@ gint64 ad_marker_protocol_add(AdDb *db, AdMarkerProtocol *p, GError **error)
       ad_db_bind_text(st, 3, m->label);
       ad_db_bind_text(st, 4, segment_names[m->segment]);
       ad_db_bind_text(st, 5, m->dynamic ? "dynamic" : "static");
+      ad_db_bind_text(st, 6, m->analysis_role);
       ok = ad_db_step_done(db, st, error, _("saving the protocol's markers"));
     }
   }
@@ -129,7 +148,8 @@ AdMarkerProtocol *ad_marker_protocol_get(AdDb *db, gint64 id, GError **error)
 
 AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GError **error)
 {
-  sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, description FROM marker_protocols WHERE name = ?1",
+  sqlite3_stmt *st = ad_db_stmt(db, "SELECT id, description, shoulder_method FROM marker_protocols"
+                                " WHERE name = ?1",
                                 error);
   if (!st)
     return NULL;
@@ -147,8 +167,11 @@ AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GEr
   AdMarkerProtocol *p = ad_marker_protocol_new(name);
   p->id = sqlite3_column_int64(st, 0);
   p->description = ad_db_column_text(st, 1);
+  p->shoulder_method = g_strcmp0((const char *)sqlite3_column_text(st, 2), "score") == 0
+                           ? AD_SHOULDER_CENTRE_SCORE
+                           : AD_SHOULDER_CENTRE_ACROMION;
   sqlite3_reset(st);
-  st = ad_db_stmt(db, "SELECT marker_index, label, segment, role FROM protocol_markers"
+  st = ad_db_stmt(db, "SELECT marker_index, label, segment, role, analysis_role FROM protocol_markers"
                       " WHERE protocol_id = ?1 ORDER BY marker_index", error);
   if (!st) {
     ad_marker_protocol_free(p);
@@ -164,6 +187,7 @@ AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GEr
     ad_marker_protocol_add_marker(p, sqlite3_column_int(st, 0),
                                   (const char *)sqlite3_column_text(st, 1), s,
                                   g_strcmp0((const char *)sqlite3_column_text(st, 3), "dynamic") == 0);
+    ad_marker_protocol_set_role(p, (const char *)sqlite3_column_text(st, 4));
   }
   sqlite3_reset(st);
   if (rc != SQLITE_DONE) {

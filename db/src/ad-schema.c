@@ -331,6 +331,65 @@ static const char schema_v8[] =
   "  UNIQUE (trial_id, label)"
   ") STRICT, WITHOUT ROWID;";
 
+/* Version 9 (real trials in the application, issue 10):
+ * - trial_settings.neutral: what angle 0 means (`--neutral`: the model's
+ *   anatomical zero or the static posture); trial_settings.shoulder_centre:
+ *   the shoulder centre's method (`protocol` = as the trial's protocol
+ *   says, or `acromion`, or `score` = SCoRE from the dynamic trial).
+ * - marker_protocols.shoulder_method: the protocol's own method.
+ * - protocol_markers.analysis_role: the role(s) the marker plays in the
+ *   analysis (core protocol.h names: "shoulder_centre", "arm_4",
+ *   "thorax_c7"…; two separated by a space for one static and one dynamic
+ *   role, e.g. "hand_radial hand_4"), so that a protocol may have 3 to 8
+ *   markers per segment. Existing markers get theirs from their segment and
+ *   order: dynamic ones arm_1, arm_2…; static ones the landmarks
+ *   (shoulder_centre; elbow_lateral, elbow_medial; wrist_radial,
+ *   wrist_ulnar; hand_radial, hand_ulnar) — the default protocol's. Extra
+ *   static markers of a segment keep NULL (not used by the analysis).
+ * - analysis_exclusions: per stretch of frames an analysis left out, why
+ *   (core exclusions.h: cause, segment, the markers missing, the fewest
+ *   seen, the fit residual or shoulder distance). */
+static const char schema_v9[] =
+  "ALTER TABLE trial_settings ADD COLUMN neutral TEXT NOT NULL DEFAULT 'anatomical'"
+  "  CHECK (neutral IN ('anatomical', 'static'));"
+  "ALTER TABLE trial_settings ADD COLUMN shoulder_centre TEXT NOT NULL DEFAULT 'protocol'"
+  "  CHECK (shoulder_centre IN ('protocol', 'acromion', 'score'));"
+  "ALTER TABLE marker_protocols ADD COLUMN shoulder_method TEXT NOT NULL DEFAULT 'acromion'"
+  "  CHECK (shoulder_method IN ('acromion', 'score'));"
+  "ALTER TABLE protocol_markers ADD COLUMN analysis_role TEXT"
+  "  CHECK (analysis_role IS NULL OR length(analysis_role) > 0);"
+  "UPDATE protocol_markers SET analysis_role = ("
+  "  SELECT CASE WHEN o.role = 'dynamic' AND o.segment IN ('arm', 'forearm', 'hand')"
+  "                   AND o.k <= 8 THEN o.segment || '_' || o.k"
+  "    WHEN o.role = 'static' AND o.segment = 'trunk' AND o.k = 1 THEN 'shoulder_centre'"
+  "    WHEN o.role = 'static' AND o.segment = 'arm' AND o.k <= 2"
+  "      THEN CASE o.k WHEN 1 THEN 'elbow_lateral' ELSE 'elbow_medial' END"
+  "    WHEN o.role = 'static' AND o.segment = 'forearm' AND o.k <= 2"
+  "      THEN CASE o.k WHEN 1 THEN 'wrist_radial' ELSE 'wrist_ulnar' END"
+  "    WHEN o.role = 'static' AND o.segment = 'hand' AND o.k <= 2"
+  "      THEN CASE o.k WHEN 1 THEN 'hand_radial' ELSE 'hand_ulnar' END"
+  "    ELSE NULL END"
+  "  FROM (SELECT protocol_id, marker_index, segment, role, row_number() OVER"
+  "        (PARTITION BY protocol_id, segment, role ORDER BY marker_index) AS k"
+  "        FROM protocol_markers) AS o"
+  "  WHERE o.protocol_id = protocol_markers.protocol_id"
+  "    AND o.marker_index = protocol_markers.marker_index);"
+  "CREATE TABLE analysis_exclusions ("
+  "  analysis_id INTEGER NOT NULL REFERENCES analyses (id) ON DELETE CASCADE,"
+  "  stretch INTEGER NOT NULL CHECK (stretch >= 0),"       /* 0, 1… in frame order */
+  "  first_frame INTEGER NOT NULL CHECK (first_frame >= 0)," /* frames of the analysis */
+  "  last_frame INTEGER NOT NULL CHECK (last_frame >= first_frame),"
+  "  t_first_s REAL NOT NULL, t_last_s REAL NOT NULL,"      /* trial time, s */
+  "  cause TEXT NOT NULL CHECK (cause IN ('gap', 'collinear', 'fit_residual', 'short_run',"
+  "    'model_fit', 'dynamics')),"
+  "  segment TEXT CHECK (segment IS NULL OR segment IN ('arm', 'forearm', 'hand')),"
+  "  missing_markers TEXT,"          /* gap: the names, space-separated */
+  "  min_seen INTEGER,"              /* gap: fewest of the segment's markers seen */
+  "  n_markers INTEGER,"             /* the segment's markers */
+  "  value_m REAL,"                  /* fit_residual: RMS; model_fit: shoulder distance */
+  "  PRIMARY KEY (analysis_id, stretch)"
+  ") STRICT, WITHOUT ROWID;";
+
 /* ISO C limits string literals to 4095 characters: a step is a list. */
 static const char *const step_v1[] = {schema_v1, NULL};
 static const char *const step_v2[] = {schema_v2_measuring, schema_v2_points, schema_v2_data, NULL};
@@ -340,6 +399,7 @@ static const char *const step_v5[] = {schema_v5, NULL};
 static const char *const step_v6[] = {schema_v6, NULL};
 static const char *const step_v7[] = {schema_v7, NULL};
 static const char *const step_v8[] = {schema_v8, NULL};
+static const char *const step_v9[] = {schema_v9, NULL};
 
 const char *const *ad_db_schema_step(int version)
 {
@@ -352,6 +412,7 @@ const char *const *ad_db_schema_step(int version)
   case 6: return step_v6;
   case 7: return step_v7;
   case 8: return step_v8;
+  case 9: return step_v9;
   default: return NULL;
   }
 }

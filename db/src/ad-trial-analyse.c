@@ -4,6 +4,7 @@
  * cameras), ad_analysis_run (smoothing, poses, eq. 30), and the record
  * with the series and peaks that `armdyn-cli analyse --trial` stores. */
 #include "ad-trial-analyse.h"
+#include "ad-analysis-exclusions.h"
 #include "ad-trial-markers.h"
 
 #include "ad-camera.h"
@@ -321,12 +322,15 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
     ad_trc_free(dy);
     return 0;
   }
-  /* The trial's own settings (held mass, load file, shoulder, lab axes,
-   * window; ad-trial-settings.h) on top of the caller's options. */
+  /* The trial's protocol (3–8 markers per segment, thorax, shoulder-centre
+   * method; ad-protocol-analysis.c) and own settings (held mass, load
+   * file, shoulder, lab axes, window, neutral, shoulder centre;
+   * ad-trial-settings.h) on top of the caller's options. */
   AdTrialSettings set;
   AdAnalysisOptions opt = *options;
   AdHandLoad *load = NULL;
-  if (!ad_trial_settings_get(db, trial_id, &set, error) ||
+  if (!ad_marker_protocol_analysis_by_id(db, t->protocol_id, &opt.protocol, error) ||
+      !ad_trial_settings_get(db, trial_id, &set, error) ||
       !ad_trial_settings_apply(&set, &opt, &load, error)) {
     ad_trial_settings_clear(&set);
     ad_trc_free(st);
@@ -365,7 +369,14 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
     g_autoptr(AdAnalysisRecord) r = ad_analysis_record_from_run(a, trial_id, params);
     if (unc)
       ad_analysis_record_add_bands(r, a, unc);
-    id = ad_analysis_add(db, r, error);
+    ad_analysis_record_add_thorax(r, a);
+    /* the analysis and its excluded stretches in one transaction */
+    g_autoptr(GArray) ex = ad_analysis_exclusions_from_run(a);
+    gboolean ok = ad_db_transaction_begin(db, error);
+    id = ok ? ad_analysis_add(db, r, error) : 0;
+    ok = ok && id > 0 && ad_analysis_exclusions_add(db, id, ex, error);
+    if (!ad_db_transaction_end(db, ok, ok ? error : NULL) || !ok)
+      id = 0;
   }
   ad_unc_free(unc);
   ad_analysis_free(a);

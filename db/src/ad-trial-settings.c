@@ -1,6 +1,7 @@
 /* ad-trial-settings.c — a trial's real-trial settings (see the header):
- * the trial_settings row of schema v7, read with defaults, validated and
- * written in one audited transaction, and applied to the analysis options.
+ * the trial_settings row of schema v7 (v9: neutral, shoulder centre), read
+ * with defaults, validated and written in one audited transaction, and
+ * applied to the analysis options.
  *
  * Pipeline position: store side of the GUI's trial dialog and Analyse
  * (ad-trial-analyse.c applies them before ad_analysis_run). */
@@ -8,6 +9,22 @@
 #include "ad-trial-settings.h"
 
 #include <math.h>
+
+const char *ad_trial_centre_name(AdTrialShoulderCentre c)
+{
+  return c == AD_TRIAL_CENTRE_ACROMION ? "acromion" : c == AD_TRIAL_CENTRE_SCORE ? "score"
+                                                                                 : "protocol";
+}
+
+gboolean ad_trial_centre_parse(const char *s, AdTrialShoulderCentre *out)
+{
+  for (int c = AD_TRIAL_CENTRE_PROTOCOL; c <= AD_TRIAL_CENTRE_SCORE; c++)
+    if (g_strcmp0(s, ad_trial_centre_name((AdTrialShoulderCentre)c)) == 0) {
+      *out = (AdTrialShoulderCentre)c;
+      return TRUE;
+    }
+  return FALSE;
+}
 
 void ad_trial_settings_init(AdTrialSettings *s)
 {
@@ -27,7 +44,8 @@ void ad_trial_settings_clear(AdTrialSettings *s)
 gboolean ad_trial_settings_is_default(const AdTrialSettings *s)
 {
   return s->hand_mass_kg == 0.0 && !s->hand_load_path && s->shoulder == AD_SHOULDER_MOVING &&
-         ad_lab_axes_is_default(&s->axes) && isnan(s->from_s) && isnan(s->to_s);
+         ad_lab_axes_is_default(&s->axes) && isnan(s->from_s) && isnan(s->to_s) &&
+         s->neutral == AD_NEUTRAL_ANATOMICAL && s->shoulder_centre == AD_TRIAL_CENTRE_PROTOCOL;
 }
 
 static gboolean trial_exists(AdDb *db, gint64 trial_id, GError **error)
@@ -54,7 +72,7 @@ gboolean ad_trial_settings_get(AdDb *db, gint64 trial_id, AdTrialSettings *out, 
     return FALSE;
   sqlite3_stmt *st = ad_db_stmt(db,
       "SELECT hand_mass_kg, hand_load_path, hand_load_sha256, shoulder, lab_up, lab_forward,"
-      " from_s, to_s FROM trial_settings WHERE trial_id = ?1", error);
+      " from_s, to_s, neutral, shoulder_centre FROM trial_settings WHERE trial_id = ?1", error);
   if (!st)
     return FALSE;
   sqlite3_bind_int64(st, 1, trial_id);
@@ -70,6 +88,10 @@ gboolean ad_trial_settings_get(AdDb *db, gint64 trial_id, AdTrialSettings *out, 
     (void)ad_axis_dir_parse((const char *)sqlite3_column_text(st, 5), &out->axes.forward);
     out->from_s = column_or_nan(st, 6);
     out->to_s = column_or_nan(st, 7);
+    out->neutral = g_strcmp0((const char *)sqlite3_column_text(st, 8), "static") == 0
+                       ? AD_NEUTRAL_STATIC
+                       : AD_NEUTRAL_ANATOMICAL;
+    (void)ad_trial_centre_parse((const char *)sqlite3_column_text(st, 9), &out->shoulder_centre);
   } else if (!ok) {
     ad_db_fail(db, error, _("reading the trial's settings"));
   }
@@ -87,6 +109,10 @@ static gboolean validate(const AdTrialSettings *s, GError **error)
   else if (isinf(s->from_s) || isinf(s->to_s) ||
            (!isnan(s->from_s) && !isnan(s->to_s) && !(s->from_s < s->to_s)))
     why = _("The time window must end after it starts.");
+  else if ((s->neutral != AD_NEUTRAL_ANATOMICAL && s->neutral != AD_NEUTRAL_STATIC) ||
+           s->shoulder_centre < AD_TRIAL_CENTRE_PROTOCOL ||
+           s->shoulder_centre > AD_TRIAL_CENTRE_SCORE)
+    why = _("The angles' zero or the shoulder centre's method is unknown.");
   else if (s->hand_load_path && !*s->hand_load_path)
     why = _("The hand-load file name is empty.");
   if (why)
@@ -112,8 +138,8 @@ gboolean ad_trial_settings_set(AdDb *db, gint64 trial_id, const AdTrialSettings 
   gboolean ok = trial_exists(db, trial_id, error);
   sqlite3_stmt *st = ok ? ad_db_stmt(db,
       "INSERT OR REPLACE INTO trial_settings (trial_id, hand_mass_kg, hand_load_path,"
-      " hand_load_sha256, shoulder, lab_up, lab_forward, from_s, to_s)"
-      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)", error) : NULL;
+      " hand_load_sha256, shoulder, lab_up, lab_forward, from_s, to_s, neutral,"
+      " shoulder_centre) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)", error) : NULL;
   ok = st != NULL;
   if (ok) {
     sqlite3_bind_int64(st, 1, trial_id);
@@ -125,6 +151,8 @@ gboolean ad_trial_settings_set(AdDb *db, gint64 trial_id, const AdTrialSettings 
     ad_db_bind_text(st, 7, ad_axis_dir_name(s->axes.forward));
     bind_or_null(st, 8, s->from_s);
     bind_or_null(st, 9, s->to_s);
+    ad_db_bind_text(st, 10, s->neutral == AD_NEUTRAL_STATIC ? "static" : "anatomical");
+    ad_db_bind_text(st, 11, ad_trial_centre_name(s->shoulder_centre));
     ok = ad_db_step_done(db, st, error, _("saving the trial's settings"));
   }
   if (ok)
@@ -142,6 +170,11 @@ gboolean ad_trial_settings_apply(const AdTrialSettings *s, AdAnalysisOptions *o,
   o->from_s = isnan(s->from_s) ? -(double)INFINITY : s->from_s;
   o->to_s = isnan(s->to_s) ? (double)INFINITY : s->to_s;
   o->hand_series = NULL;
+  o->neutral = s->neutral;
+  if (s->shoulder_centre == AD_TRIAL_CENTRE_ACROMION)
+    o->protocol.shoulder_method = AD_SHOULDER_CENTRE_ACROMION;
+  else if (s->shoulder_centre == AD_TRIAL_CENTRE_SCORE)
+    o->protocol.shoulder_method = AD_SHOULDER_CENTRE_SCORE;
   if (!s->hand_load_path)
     return TRUE;
   AdError err;
@@ -168,5 +201,9 @@ gchar *ad_trial_settings_describe(const AdTrialSettings *s)
     g_string_append_printf(g, "--from=%.17g\n", s->from_s);
   if (!isnan(s->to_s))
     g_string_append_printf(g, "--to=%.17g\n", s->to_s);
+  if (s->neutral == AD_NEUTRAL_STATIC)
+    g_string_append(g, "--neutral=static\n");
+  if (s->shoulder_centre != AD_TRIAL_CENTRE_PROTOCOL)
+    g_string_append_printf(g, "shoulder-centre=%s\n", ad_trial_centre_name(s->shoulder_centre));
   return g_string_free(g, FALSE);
 }

@@ -91,6 +91,18 @@ const char *ad_protocol_role_name(AdMarkerRole role);
  * Errors name the file and line: AD_ERR_IO, AD_ERR_PARSE. */
 AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err);
 
+/* One (role, marker) row of a protocol, from a file or a store; line is
+ * what errors name (the file's line, or the row's number). */
+typedef struct {
+  const char *role, *marker;
+  long line;
+} AdProtocolRow;
+
+/* The protocol of n_rows rows, by the rules of ad_protocol_read (which
+ * calls it); path names the source in errors ("path:line: …"). */
+AdStatus ad_protocol_from_rows(AdProtocol *out, const AdProtocolRow *rows, size_t n_rows,
+                               const char *path, AdError *err);
+
 typedef enum { AD_SIDE_RIGHT = 0, AD_SIDE_LEFT } AdSide;
 
 /* Everything the static trial measures. Positions in the analysis frame. */

@@ -7,6 +7,7 @@
 #include "armdyn/protocol.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const role_names[AD_MK_N_ROLES] = {
@@ -110,14 +111,6 @@ static void slot_role(char *buf, size_t size, int q)
     snprintf(buf, size, "%s", thorax_roles[q - SLOT_THORAX]);
 }
 
-static AdStatus fail(AdError *err, AdCsv *csv, long line, AdStatus st)
-{
-  if (err && line > 0)
-    err->line = line;
-  ad_csv_free(csv);
-  return st;
-}
-
 AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err)
 {
   AdCsv *csv = NULL;
@@ -130,14 +123,42 @@ AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err)
     ad_csv_free(csv);
     return st;
   }
+  size_t n = ad_csv_n_rows(csv);
+  AdProtocolRow *rows = malloc((n ? n : 1) * sizeof *rows);
+  if (!rows) {
+    ad_csv_free(csv);
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
+  }
+  for (size_t row = 0; row < n; row++) {
+    rows[row].role = ad_csv_text(csv, row, (size_t)c_role);
+    rows[row].marker = ad_csv_text(csv, row, (size_t)c_marker);
+    rows[row].line = ad_csv_line(csv, row);
+  }
+  st = ad_protocol_from_rows(out, rows, n, path, err);
+  free(rows);
+  ad_csv_free(csv);
+  return st;
+}
+
+static AdStatus fail_at(AdError *err, long line, AdStatus st)
+{
+  if (err && line > 0)
+    err->line = line;
+  return st;
+}
+
+AdStatus ad_protocol_from_rows(AdProtocol *out, const AdProtocolRow *rows, size_t n_rows,
+                               const char *path, AdError *err)
+{
+  AdStatus st = AD_OK;
   AdProtocol p;
   memset(&p, 0, sizeof p);
   int seen[SLOT_N] = {0};
   long seen_line[SLOT_N] = {0};
-  for (size_t row = 0; row < ad_csv_n_rows(csv); row++) {
-    const char *role = ad_csv_text(csv, row, (size_t)c_role);
-    const char *marker = ad_csv_text(csv, row, (size_t)c_marker);
-    long line = ad_csv_line(csv, row);
+  for (size_t row = 0; row < n_rows; row++) {
+    const char *role = rows[row].role;
+    const char *marker = rows[row].marker;
+    long line = rows[row].line;
     if (strcmp(role, "shoulder_method") == 0) {
       if (strcmp(marker, "acromion") == 0 || strcmp(marker, "score") == 0) {
         p.shoulder_method =
@@ -147,7 +168,7 @@ AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err)
       st = ad_error_set(err, AD_ERR_PARSE,
                         "%s:%ld: shoulder_method '%s' is not 'acromion' or 'score'", path, line,
                         marker);
-      return fail(err, csv, line, st);
+      return fail_at(err, line, st);
     }
     int r = role_slot(role);
     if (r < 0)
@@ -158,24 +179,22 @@ AdStatus ad_protocol_read(AdProtocol *out, const char *path, AdError *err)
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: marker name of '%s' is empty or too long",
                         path, line, role);
     if (st != AD_OK)
-      return fail(err, csv, line, st);
+      return fail_at(err, line, st);
     /* One static and one dynamic role may share a marker, no more. */
     for (int q = 0; q < SLOT_N; q++)
       if (seen[q] && slot_static(q) == slot_static(r) && strcmp(slot_name(&p, q), marker) == 0) {
-        /* The message first: marker points into the table freed next. */
         char other[32];
         slot_role(other, sizeof other, q);
         st = ad_error_set(err, AD_ERR_PARSE,
                           "%s:%ld: marker '%s' already plays role '%s' (line %ld; a marker "
                           "may play one static and one dynamic role)",
                           path, line, marker, other, seen_line[q]);
-        return fail(err, csv, line, st);
+        return fail_at(err, line, st);
       }
     snprintf(slot_name(&p, r), AD_MARKER_NAME_MAX, "%s", marker);
     seen[r] = 1;
     seen_line[r] = line;
   }
-  ad_csv_free(csv);
   for (int r = 0; r < AD_MK_N_ROLES; r++)
     if (!seen[r])
       return ad_error_set(err, AD_ERR_PARSE, "%s: role '%s' has no marker", path, role_names[r]);
