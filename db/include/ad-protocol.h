@@ -61,7 +61,7 @@ AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GEr
  * marker label plays which role, 3 to 8 dynamic markers per segment, the
  * thorax, the shoulder-centre method) of a stored protocol. A marker
  * without analysis_role gets one from its segment and order among the
- * markers of its segment and kind: dynamic arm_1, arm_2… (forearm_…,
+ * markers of its segment and kind that have none: dynamic arm_1, arm_2… (forearm_…,
  * hand_…); static shoulder_centre (trunk), elbow_lateral then
  * elbow_medial (arm), wrist_radial, wrist_ulnar (forearm), hand_radial,
  * hand_ulnar (hand); further ones none. FALSE with INVALID naming the

@@ -13,7 +13,8 @@
 #include <string.h>
 
 /* The role a marker without analysis_role plays: k-th (1, 2…) marker of
- * its segment and kind (ad-protocol.h; the default protocol's order). */
+ * its segment and kind among those without one (ad-protocol.h; the
+ * default protocol's order). */
 static const char *derived_role(const AdProtocolMarker *m, int k, char *buf, size_t size)
 {
   static const char *const dyn_seg[3] = {"arm", "forearm", "hand"};
@@ -43,7 +44,6 @@ gboolean ad_marker_protocol_to_analysis(const AdMarkerProtocol *p, AdProtocol *o
   size_t nr = 0;
   for (guint i = 0; i < n; i++) {
     const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, i);
-    int k = ++count[m->segment][m->dynamic ? 1 : 0];
     if (m->analysis_role) {
       /* one role, or a static and a dynamic one separated by a space */
       owned[i] = g_strdup(m->analysis_role);
@@ -54,6 +54,7 @@ gboolean ad_marker_protocol_to_analysis(const AdMarkerProtocol *p, AdProtocol *o
       if (second && *second)
         rows[nr++] = (AdProtocolRow){second, m->label, (long)i + 1};
     } else {
+      int k = ++count[m->segment][m->dynamic ? 1 : 0];
       const char *r = derived_role(m, k, buf[i], sizeof buf[i]);
       if (r)
         rows[nr++] = (AdProtocolRow){r, m->label, (long)i + 1};

@@ -17,3 +17,13 @@ foreach name, src : db_tests
       dependencies: [db_dep, thread_dep]),
     suite: 'db', env: test_env, timeout: 60)
 endforeach
+
+# issue 10 (schema v9): the window's Analyse against armdyn-cli analyse, run as a program
+real_env = environment()
+real_env.set('LC_ALL', 'C.UTF-8')
+real_env.set('ARMDYN_CLI', armdyn_cli.full_path())
+test('db-real-trials',
+  executable('test-db-real-trials', files('test_real_trials.c'),
+    include_directories: [test_inc, db_private_inc, config_inc],
+    dependencies: [db_dep, thread_dep]),
+  suite: 'db', env: real_env, depends: armdyn_cli, timeout: 60)
