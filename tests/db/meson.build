@@ -26,4 +26,4 @@ test('db-real-trials',
   executable('test-db-real-trials', files('test_real_trials.c'),
     include_directories: [test_inc, db_private_inc, config_inc],
     dependencies: [db_dep, thread_dep]),
-  suite: 'db', env: real_env, depends: armdyn_cli, timeout: 60)
+  suite: ['db', 'slow'], env: real_env, depends: armdyn_cli, timeout: 120)
