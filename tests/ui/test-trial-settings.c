@@ -4,7 +4,8 @@
  * naming the file and line; parallel axes and an empty window keep Save
  * insensitive, saying why; Save stores exactly what was shown (read back
  * through ad_trial_settings_get), and a new dialog shows the stored
- * settings. */
+ * settings, the angles' zero and the shoulder centre's method (v9)
+ * included. */
 #include "config.h"
 
 #include "ad-trial-settings-dialog.h"
@@ -35,6 +36,7 @@ static gboolean same(const AdTrialSettings *a, const AdTrialSettings *b)
 {
   return a->hand_mass_kg == b->hand_mass_kg && g_strcmp0(a->hand_load_path, b->hand_load_path) == 0 &&
          a->shoulder == b->shoulder && a->axes.up == b->axes.up &&
+         a->neutral == b->neutral && a->shoulder_centre == b->shoulder_centre &&
          a->axes.forward == b->axes.forward &&
          ((isnan(a->from_s) && isnan(b->from_s)) || fabs(a->from_s - b->from_s) < 1e-9) &&
          ((isnan(a->to_s) && isnan(b->to_s)) || fabs(a->to_s - b->to_s) < 1e-9);
@@ -87,6 +89,8 @@ static void test_dialog(void)
   want.hand_mass_kg = 1.5;
   want.hand_load_path = g_strdup(good);
   want.shoulder = AD_SHOULDER_FIXED;
+  want.neutral = AD_NEUTRAL_STATIC;
+  want.shoulder_centre = AD_TRIAL_CENTRE_SCORE;
   want.axes.up = AD_AXIS_PY;
   want.axes.forward = AD_AXIS_NZ;
   want.from_s = 0.5;

@@ -15,6 +15,7 @@ struct _AdTrialSettingsDialog {
   gint64 trial_id;
   gchar *load_path, *load_sha256;
   GtkComboBoxText *shoulder_combo, *up_combo, *forward_combo;
+  GtkComboBoxText *centre_combo, *neutral_combo; /* schema v9 */
   GtkSpinButton *mass_spin, *from_spin, *to_spin;
   GtkFileChooserButton *load_chooser;
   GtkLabel *load_label, *message_label;
@@ -137,6 +138,10 @@ void ad_trial_settings_dialog_get(AdTrialSettingsDialog *self, AdTrialSettings *
                           &out->axes.up);
   (void)ad_axis_dir_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->forward_combo)),
                           &out->axes.forward);
+  (void)ad_trial_centre_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->centre_combo)),
+                              &out->shoulder_centre);
+  out->neutral = g_strcmp0(gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->neutral_combo)),
+                           "static") == 0 ? AD_NEUTRAL_STATIC : AD_NEUTRAL_ANATOMICAL;
   out->hand_mass_kg = gtk_spin_button_get_value(self->mass_spin);
   out->hand_load_path = g_strdup(self->load_path);
   out->hand_load_sha256 = g_strdup(self->load_sha256);
@@ -212,6 +217,53 @@ static GtkWidget *dim_label(const char *text)
   return l;
 }
 
+/* The shoulder centre's method and the angles' zero (issue 10, v9); the
+ * first entry names the protocol's own method (set_protocol_method). */
+static int build_centre_neutral(AdTrialSettingsDialog *self, GtkGrid *g, int row)
+{
+  self->centre_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
+  gtk_combo_box_text_append(self->centre_combo, "protocol", _("As the marker protocol says"));
+  gtk_combo_box_text_append(self->centre_combo, "acromion", _("The acromion marker"));
+  gtk_combo_box_text_append(self->centre_combo, "score",
+                            _("SCoRE: the centre of rotation found from the trial"));
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->centre_combo)),
+                      _("Shoulder centre method"));
+  gtk_grid_attach(g, caption(_("Centre _from"), GTK_WIDGET(self->centre_combo)), 0, row, 1, 1);
+  gtk_grid_attach(g, GTK_WIDGET(self->centre_combo), 1, row++, 2, 1);
+  gtk_grid_attach(g, dim_label(_("SCoRE (Ehrig et al. 2006) needs the arm to move about the "
+                                 "shoulder in more than one direction.")), 1, row++, 2, 1);
+  self->neutral_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
+  gtk_combo_box_text_append(self->neutral_combo, "anatomical",
+                            _("The model's zero (arm hanging, palm forward)"));
+  gtk_combo_box_text_append(self->neutral_combo, "static", _("The static trial's posture"));
+  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->neutral_combo)),
+                      _("Angles measured from"));
+  gtk_grid_attach(g, caption(_("_Angles from"), GTK_WIDGET(self->neutral_combo)), 0, row, 1, 1);
+  gtk_grid_attach(g, GTK_WIDGET(self->neutral_combo), 1, row++, 2, 1);
+  return row;
+}
+
+/* The first entry of the centre's methods with the protocol's own. */
+static void set_protocol_method(AdTrialSettingsDialog *self)
+{
+  g_autoptr(AdTrial) t = ad_trial_get(self->db, self->trial_id, NULL);
+  g_autoptr(AdMarkerProtocol) p =
+      !t ? NULL
+         : t->protocol_id > 0 ? ad_marker_protocol_get(self->db, t->protocol_id, NULL)
+                              : ad_marker_protocol_get_by_name(self->db, AD_DEFAULT_PROTOCOL_NAME,
+                                                               NULL);
+  if (!p)
+    return;
+  const char *id = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->centre_combo));
+  g_autofree gchar *keep = g_strdup(id);
+  gtk_combo_box_text_remove(self->centre_combo, 0);
+  gtk_combo_box_text_insert(self->centre_combo, 0, "protocol",
+                            p->shoulder_method == AD_SHOULDER_CENTRE_SCORE
+                                ? _("As the marker protocol says (SCoRE)")
+                                : _("As the marker protocol says (the acromion marker)"));
+  gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->centre_combo), keep ? keep : "protocol");
+}
+
 static void build(AdTrialSettingsDialog *self)
 {
   GtkDialog *dlg = GTK_DIALOG(self);
@@ -235,6 +287,7 @@ static void build(AdTrialSettingsDialog *self)
   gtk_grid_attach(g, GTK_WIDGET(self->shoulder_combo), 1, row++, 2, 1);
   gtk_grid_attach(g, dim_label(_("Without its marker in the dynamic trial the shoulder stays "
                                  "fixed.")), 1, row++, 2, 1);
+  row = build_centre_neutral(self, g, row);
   self->mass_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0.0, 50.0, 0.1));
   gtk_spin_button_set_digits(self->mass_spin, 2);
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->mass_spin)),
@@ -300,6 +353,10 @@ void ad_trial_settings_dialog_set(AdTrialSettingsDialog *self, const AdTrialSett
   g_return_if_fail(AD_IS_TRIAL_SETTINGS_DIALOG(self) && s);
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->shoulder_combo),
                               ad_shoulder_mode_name(s->shoulder));
+  gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->centre_combo),
+                              ad_trial_centre_name(s->shoulder_centre));
+  gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->neutral_combo),
+                              s->neutral == AD_NEUTRAL_STATIC ? "static" : "anatomical");
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->up_combo), ad_axis_dir_name(s->axes.up));
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->forward_combo),
                               ad_axis_dir_name(s->axes.forward));
@@ -328,6 +385,7 @@ static void load(AdTrialSettingsDialog *self)
   GError *error = NULL;
   gboolean ok = ad_trial_settings_get(self->db, self->trial_id, &s, &error);
   ad_trial_settings_dialog_set(self, &s);
+  set_protocol_method(self);
   if (!ok) {
     set_message(self, error->message, TRUE);
     g_clear_error(&error);
