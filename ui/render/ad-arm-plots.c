@@ -50,6 +50,17 @@ static const AdArmQuantity workspace[] = {
     {"hand_z_m", "hand_z", N_("Hand Z"), 100, 100},
 };
 
+/* Issue 10: with ISB thorax markers (app/cli/cli-exclusions.c's columns,
+ * db ad_analysis_record_add_thorax's series). */
+static const AdArmQuantity thorax[] = {
+    {"shoulder_flexion_thorax_deg", "shoulder_flexion_thorax",
+     N_("Shoulder flexion (thorax)"), 1, DEG},
+    {"shoulder_abduction_thorax_deg", "shoulder_abduction_thorax",
+     N_("Shoulder abduction (thorax)"), 1, DEG},
+    {"shoulder_rotation_thorax_deg", "shoulder_rotation_thorax",
+     N_("Shoulder internal rotation (thorax)"), 1, DEG},
+};
+
 #define N(a) (sizeof a / sizeof a[0])
 
 static const struct {
@@ -62,6 +73,7 @@ static const struct {
     [AD_ARM_PLOT_TORQUES] = {"torques", torques, N(torques)},
     [AD_ARM_PLOT_SPEED] = {"speed", speed, N(speed)},
     [AD_ARM_PLOT_WORKSPACE] = {"workspace", workspace, N(workspace)},
+    [AD_ARM_PLOT_THORAX] = {"thorax", thorax, N(thorax)},
 };
 
 const AdArmQuantity *ad_arm_plot_quantities(AdArmPlotKind k, size_t *n)
@@ -118,6 +130,10 @@ AdPlot ad_arm_plot_new(AdArmPlotKind k)
   case AD_ARM_PLOT_TORQUES:
     p.title = _("Joint torques (eq. 27)");
     p.y_label = _("Torque (N·m)");
+    break;
+  case AD_ARM_PLOT_THORAX:
+    p.title = _("Shoulder angles relative to the thorax");
+    p.y_label = _("Angle (°)");
     break;
   case AD_ARM_PLOT_SPEED:
     p.title = _("Hand speed");

@@ -21,6 +21,8 @@ typedef enum {
   AD_ARM_PLOT_TORQUES,   /* the 7 torque components of eq. 27, N·m */
   AD_ARM_PLOT_SPEED,     /* hand speed, m/s */
   AD_ARM_PLOT_WORKSPACE, /* hand path x, y, z, cm */
+  AD_ARM_PLOT_THORAX,    /* issue 10: shoulder angles relative to the thorax, ° (when the
+                            protocol has thorax markers) */
   AD_ARM_N_PLOTS
 } AdArmPlotKind;
 

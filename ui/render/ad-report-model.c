@@ -51,6 +51,8 @@ static void trial_free(gpointer data)
   AdReportTrial *t = data;
   ad_trial_free(t->trial);
   ad_analysis_record_free(t->analysis);
+  if (t->exclusions)
+    g_array_unref(t->exclusions);
   g_free(t->smoothing);
   g_free(t->options);
   g_free(t);
@@ -127,7 +129,8 @@ static void describe_options(AdReportTrial *t)
     t->smoothing = s;
   }
   static const char *const keys[] = {"--anthropometry", "--kinematics", "--sex", "--side",
-                                     "--cutoff", "--smoother", "--spline", "--max-gap"};
+                                     "--cutoff", "--smoother", "--spline", "--max-gap",
+                                     "--neutral", "shoulder-centre"};
   GString *s = g_string_new(NULL);
   for (size_t k = 0; k < G_N_ELEMENTS(keys); k++) {
     g_autofree gchar *v = parameter(params, keys[k]);
@@ -229,6 +232,11 @@ static AdReportTrial *load_trial(AdDb *db, AdTrial *trial, const GPtrArray *came
   if (t->analysis) {
     describe_options(t);
     count_frames(t);
+    t->exclusions = ad_analysis_exclusions_get(db, t->analysis->id, error);
+    if (!t->exclusions) {
+      trial_free(t);
+      return NULL;
+    }
   }
   return t;
 }

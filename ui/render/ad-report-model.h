@@ -61,6 +61,8 @@ typedef struct {
   int near_singular;           /* frames flagged by eq. 30 */
   gchar *smoothing;            /* the smoothing chosen, in words (translated) */
   gchar *options;              /* the analysis options that change numbers, "key value, …" */
+  GArray *exclusions;          /* of AdStoredExclusion: the analysis's excluded stretches and
+                                  why (issue 10, schema v9); NULL without an analysis */
 } AdReportTrial;
 
 /* One earlier session's analysis of a trial of the same kind (label). */

@@ -215,6 +215,36 @@ static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray 
                                     name, r->excluded, r->frames, r->near_singular));
 }
 
+/* Issue 10: each stretch of frames the analysis left out, with its
+ * times and its cause in words (at most 8 lines, then how many more). */
+static void exclusion_lines(AdFlow *f, const AdReportTrial *r, const char *name)
+{
+  enum { SHOWN = 8 };
+  guint n = r->exclusions ? r->exclusions->len : 0;
+  if (n == 0)
+    return;
+  GString *s = g_string_new(NULL);
+  /* Translators: trial name (already escaped), then a list of excluded stretches */
+  g_string_append_printf(s, _("%s — frames not analysed:"), name);
+  for (guint i = 0; i < n && i < SHOWN; i++) {
+    const AdStoredExclusion *e = &g_array_index(r->exclusions, AdStoredExclusion, i);
+    g_autofree gchar *why = ad_stored_exclusion_describe(e);
+    g_autofree gchar *esc = g_markup_escape_text(why, -1);
+    g_autofree gchar *t0 = ad_report_number(e->t_first_s, 2), *t1 = ad_report_number(e->t_last_s, 2);
+    /* Translators: first and last time of an excluded stretch in seconds, its cause */
+    g_autofree gchar *item = g_strdup_printf(_("%s–%s s: %s"), t0, t1, esc);
+    g_string_append_printf(s, "\n• %s", item);
+  }
+  if (n > SHOWN) {
+    /* Translators: excluded stretches not listed */
+    g_autofree gchar *more = g_strdup_printf(
+        ngettext("and %u more stretch", "and %u more stretches", n - SHOWN), n - SHOWN);
+    g_string_append_printf(s, "\n• %s", more);
+  }
+  ad_flow_text(f, AD_FLOW_SMALL, s->str);
+  g_string_free(s, TRUE);
+}
+
 static void quality_section(AdFlow *f, const AdReportModel *m)
 {
   ad_flow_text(f, AD_FLOW_H1, C_("report", "2  Measurement quality"));
@@ -253,6 +283,7 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
     /* Translators: trial name, the smoothing in words */
     g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);
     ad_flow_text(f, AD_FLOW_SMALL, line);
+    exclusion_lines(f, r, name);
   }
   if (warnings->len == 0) {
     ad_flow_text(f, AD_FLOW_NOTE,

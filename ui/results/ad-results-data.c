@@ -364,6 +364,18 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r)
       g_array_append_val(out, p);
     }
   }
+  /* issue 10: the thorax-relative shoulder angles' peaks, when stored */
+  gsize nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_THORAX, &nq);
+  for (gsize i = 0; i < nq; i++) {
+    AdResultsPeak p = {.percent_of_norm = NAN};
+    if (!ad_results_series_peak(r, q[i].series, q[i].series_scale, &p.value, &p.at_s))
+      continue;
+    p.series = q[i].series;
+    p.quantity = g_strdup(ad_arm_label(&q[i]));
+    p.unit = "°";
+    g_array_append_val(out, p);
+  }
   return out;
 }
 

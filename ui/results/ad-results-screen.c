@@ -17,9 +17,10 @@
 #include <glib/gi18n.h>
 #include <math.h>
 
-enum { PLOT_ANGLES, PLOT_MOMENTS, PLOT_SPEED, PLOT_WORKSPACE, N_PLOTS };
+enum { PLOT_ANGLES, PLOT_MOMENTS, PLOT_SPEED, PLOT_WORKSPACE, PLOT_THORAX, N_PLOTS };
 static const AdArmPlotKind plot_kind[N_PLOTS] = {AD_ARM_PLOT_ANGLES, AD_ARM_PLOT_MOMENTS,
-                                                 AD_ARM_PLOT_SPEED, AD_ARM_PLOT_WORKSPACE};
+                                                 AD_ARM_PLOT_SPEED, AD_ARM_PLOT_WORKSPACE,
+                                                 AD_ARM_PLOT_THORAX};
 
 struct _AdResultsScreen {
   GtkBox parent_instance;
@@ -93,7 +94,13 @@ gboolean ad_results_screen_show_trial(AdResultsScreen *self, gint64 trial_id)
       if (ad_results_fill_plot(self->plot[p], plot_kind[p], t->rec) == AD_ARM_PLOT_MOMENTS)
         ad_results_add_norm_bands(self->plot[p], t->rec, self->sex, self->age_years);
     ad_results_add_controls(self->plot[PLOT_WORKSPACE], t->rec, self->controls);
+    /* the thorax plot only when the protocol had thorax markers (issue 10) */
+    gboolean thorax = ad_results_series(t->rec, "shoulder_flexion_thorax") != NULL;
+    gtk_widget_set_visible(GTK_WIDGET(self->plot[PLOT_THORAX]), thorax);
+    gtk_container_child_set(GTK_CONTAINER(gtk_widget_get_parent(GTK_WIDGET(self->plot[PLOT_SPEED]))),
+                            GTK_WIDGET(self->plot[PLOT_SPEED]), "width", thorax ? 1 : 2, NULL);
     ad_results_tables_fill(&self->tables, t->rec, self->sex, self->age_years);
+    ad_results_tables_fill_exclusions(&self->tables, self->db, t->rec);
     refresh_compare(self);
     g_object_notify_by_pspec(G_OBJECT(self), props[PROP_TRIAL_ID]);
   }
@@ -383,14 +390,18 @@ static GtkWidget *trial_view(AdResultsScreen *self)
   self->plot[PLOT_MOMENTS] = new_plot(self, _("Net joint moments plot"), 300);
   self->plot[PLOT_SPEED] = new_plot(self, _("Hand speed plot"), 300);
   self->plot[PLOT_WORKSPACE] = new_plot(self, _("Workspace plot"), 360);
+  self->plot[PLOT_THORAX] = new_plot(self, _("Shoulder angles relative to the thorax plot"), 300);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_ANGLES]), 0, 0, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_MOMENTS]), 1, 0, 1, 1);
   /* The peak table on its own row, the whole width: beside the speed plot
    * its last columns (norm, source) were cut off at 1580 px (acceptance L5). */
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_SPEED]), 0, 1, 2, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_SPEED]), 0, 1, 1, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_THORAX]), 1, 1, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), ad_results_tables_peak_widget(&self->tables), 0, 2, 2, 1);
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 3, 2, 1);
-  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_control_widget(&self->tables), 0, 4, 2, 1);
+  /* issue 10: the frames left out and why, under the peaks they bear on */
+  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_exclusion_widget(&self->tables), 0, 3, 2, 1);
+  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 4, 2, 1);
+  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_control_widget(&self->tables), 0, 5, 2, 1);
   GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_NEVER,
                                  GTK_POLICY_AUTOMATIC);

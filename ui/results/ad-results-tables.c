@@ -15,6 +15,7 @@
 enum { PEAK_QUANTITY, PEAK_VALUE, PEAK_TIME, PEAK_PERCENT, PEAK_NORM, PEAK_SOURCE, PEAK_N };
 enum { CTL_NAME, CTL_REACH, CTL_MARGIN, CTL_RATIO, CTL_LIMIT, CTL_N };
 enum { CMP_SESSION, CMP_TRIAL, CMP_PEAK, CMP_TIME, CMP_N };
+enum { EXC_FROM, EXC_TO, EXC_FRAMES, EXC_SEGMENT, EXC_CAUSE, EXC_N };
 
 /* numeric: bit c set when column c holds a number (right-aligned). */
 static GtkWidget *table(GtkListStore *store, const char *name, const char *const *titles, int n,
@@ -133,6 +134,26 @@ void ad_results_tables_init(AdResultsTables *t)
                              table(t->compare, _("Peak of each trial"), cmp_titles, CMP_N, 0xC, 120),
                              FALSE);
   g_object_unref(t->compare);
+
+  t->exclusions = gtk_list_store_new(EXC_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
+                                     G_TYPE_STRING, G_TYPE_STRING);
+  static const char *const exc_titles[EXC_N] = {N_("From"), N_("To"), N_("Frames"),
+                                                N_("Segment"), N_("Why they were left out")};
+  t->exclusion_stack = GTK_STACK(gtk_stack_new());
+  GtkWidget *all = gtk_label_new(_("Every frame of the trial was analysed."));
+  gtk_label_set_xalign(GTK_LABEL(all), 0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(all), "dim-label");
+  gtk_stack_add_named(t->exclusion_stack, all, "none");
+  gtk_stack_add_named(t->exclusion_stack,
+                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 80),
+                      "table");
+  g_object_unref(t->exclusions);
+  t->exclusion_widget = titled(_("Frames not analysed"), GTK_WIDGET(t->exclusion_stack), FALSE);
+}
+
+GtkWidget *ad_results_tables_exclusion_widget(AdResultsTables *t)
+{
+  return t->exclusion_widget;
 }
 
 GtkWidget *ad_results_tables_peak_widget(AdResultsTables *t)
@@ -155,6 +176,8 @@ void ad_results_tables_clear(AdResultsTables *t)
   gtk_list_store_clear(t->peaks);
   gtk_list_store_clear(t->controls);
   gtk_list_store_clear(t->compare);
+  gtk_list_store_clear(t->exclusions);
+  gtk_stack_set_visible_child_name(t->exclusion_stack, "none");
   g_ptr_array_set_size(t->demand_names, 0);
   g_array_set_size(t->demand_values, 0);
   gtk_stack_set_visible_child_name(t->control_stack, "none");
@@ -217,6 +240,25 @@ void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex
                                       PEAK_VALUE, value, PEAK_TIME, at, PEAK_PERCENT, pct,
                                       PEAK_NORM, spread, PEAK_SOURCE, source, -1);
   }
+}
+
+void ad_results_tables_fill_exclusions(AdResultsTables *t, AdDb *db, const AdAnalysisRecord *r)
+{
+  gtk_list_store_clear(t->exclusions);
+  g_autoptr(GError) error = NULL;
+  g_autoptr(GArray) ex = db ? ad_analysis_exclusions_get(db, r->id, &error) : NULL;
+  if (!ex && error)
+    g_warning("results: %s", error->message);
+  for (guint i = 0; ex && i < ex->len; i++) {
+    const AdStoredExclusion *e = &g_array_index(ex, AdStoredExclusion, i);
+    g_autofree char *from = format_time(e->t_first_s), *to = format_time(e->t_last_s);
+    g_autofree char *frames = g_strdup_printf("%lld", (long long)(e->last_frame - e->first_frame + 1));
+    g_autofree char *why = ad_stored_exclusion_describe(e);
+    gtk_list_store_insert_with_values(t->exclusions, NULL, -1, EXC_FROM, from, EXC_TO, to,
+                                      EXC_FRAMES, frames, EXC_SEGMENT,
+                                      ad_stored_exclusion_segment_label(e), EXC_CAUSE, why, -1);
+  }
+  gtk_stack_set_visible_child_name(t->exclusion_stack, ex && ex->len ? "table" : "none");
 }
 
 void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,

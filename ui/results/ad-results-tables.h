@@ -16,7 +16,10 @@ typedef struct {
   GtkListStore *peaks;
   GtkListStore *controls;
   GtkListStore *compare;
+  GtkListStore *exclusions; /* issue 10: per excluded stretch, from/to, segment, cause */
   GtkWidget *peak_widget, *control_widget, *compare_widget;
+  GtkStack *exclusion_stack; /* "none" | "table" */
+  GtkWidget *exclusion_widget;
   GtkStack *control_stack; /* "none" | "table" */
   GtkLabel *control_none;   /* why there is no table */
   GtkWidget *demand_chart;  /* drawing area: demand against capacity (ad_bar_chart_render) */
@@ -29,6 +32,11 @@ void ad_results_tables_free(AdResultsTables *t); /* the chart's data */
 GtkWidget *ad_results_tables_peak_widget(AdResultsTables *t);
 GtkWidget *ad_results_tables_control_widget(AdResultsTables *t);
 GtkWidget *ad_results_tables_compare_widget(AdResultsTables *t);
+GtkWidget *ad_results_tables_exclusion_widget(AdResultsTables *t);
+/* The frames analysis r left out, per stretch (store, schema v9): from,
+ * to, segment, the cause in words (db ad_stored_exclusion_describe); "every
+ * frame analysed" when none. db NULL: cleared. */
+void ad_results_tables_fill_exclusions(AdResultsTables *t, AdDb *db, const AdAnalysisRecord *r);
 void ad_results_tables_clear(AdResultsTables *t);
 /* The peak table of one analysis, with % of norm for a patient of sex
  * and age (years, < 0 unknown). */
