@@ -173,6 +173,17 @@ if system_python.found()
   endforeach
 endif
 
+# Issue 10: the Analysis Settings dialog driven through AT-SPI (angles' zero,
+# shoulder centre), saved, then Analyse with them; screenshots *-real.png.
+if system_python.found()
+  test('e2e-real', system_python,
+    args: [files('e2e-real.py'), armdyn_gui, db_probe],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 240)
+endif
+
 # The trials screen and the Add Trial dialog on the demo's real videos.
 test_trials = executable('test-trials', 'test-trials.c', 'ui-test-util.c',
   include_directories: [config_inc, test_inc],
