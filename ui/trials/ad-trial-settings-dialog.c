@@ -228,7 +228,7 @@ static int build_centre_neutral(AdTrialSettingsDialog *self, GtkGrid *g, int row
                             _("SCoRE: the centre of rotation found from the trial"));
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->centre_combo)),
                       _("Shoulder centre method"));
-  gtk_grid_attach(g, caption(_("Centre _from"), GTK_WIDGET(self->centre_combo)), 0, row, 1, 1);
+  gtk_grid_attach(g, caption(_("Centre _method"), GTK_WIDGET(self->centre_combo)), 0, row, 1, 1);
   gtk_grid_attach(g, GTK_WIDGET(self->centre_combo), 1, row++, 2, 1);
   gtk_grid_attach(g, dim_label(_("SCoRE (Ehrig et al. 2006) needs the arm to move about the "
                                  "shoulder in more than one direction.")), 1, row++, 2, 1);
