@@ -13,11 +13,25 @@
 
 #define CMD "trial"
 
+gint64 ad_cli_protocol_store(AdDb *db, const char *path, GError **error)
+{
+  AdProtocol p;
+  AdError err;
+  if (ad_protocol_read(&p, path, &err) != AD_OK) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, "%s", err.message);
+    return 0;
+  }
+  g_autofree gchar *base = g_path_get_basename(path);
+  if (g_str_has_suffix(base, ".csv") && strlen(base) > 4)
+    base[strlen(base) - 4] = '\0';
+  return ad_marker_protocol_store(db, base, &p, error);
+}
+
 int ad_cli_trial_import(const AdCliGlobal *g, int argc, char **argv)
 {
   AdCliOpt o[] = {{"--session", NULL, FALSE}, {"--kind", NULL, FALSE},
                   {"--markers", NULL, FALSE}, {"--map", NULL, FALSE},
-                  {"--label", NULL, FALSE}};
+                  {"--label", NULL, FALSE},   {"--protocol", NULL, FALSE}};
   int rc = ad_cli_parse(CMD, argc, argv, 2, o, G_N_ELEMENTS(o), NULL, 0, NULL, 0, NULL);
   if (rc)
     return rc;
@@ -65,9 +79,17 @@ int ad_cli_trial_import(const AdCliGlobal *g, int argc, char **argv)
   if (db) {
     GError *e = NULL;
     gchar *abs = g_canonicalize_filename(path, NULL);
-    gint64 id = ad_trial_import_markers(db, session_id, kind, o[4].seen ? o[4].value : NULL, trc,
-                                        (const char *const *)in_file->pdata, abs,
-                                        fmt == AD_MARKERS_C3D ? "c3d" : "trc", &e);
+    /* the trial and its protocol (--protocol) in one transaction */
+    gboolean ok = ad_db_transaction_begin(db, &e);
+    gint64 pid = ok && o[5].seen ? ad_cli_protocol_store(db, o[5].value, &e) : 0;
+    ok = ok && (!o[5].seen || pid > 0);
+    gint64 id = ok ? ad_trial_import_markers(db, session_id, kind, o[4].seen ? o[4].value : NULL,
+                                             trc, (const char *const *)in_file->pdata, abs,
+                                             fmt == AD_MARKERS_C3D ? "c3d" : "trc", &e)
+                   : 0;
+    ok = id > 0 && (!o[5].seen || ad_trial_set_protocol(db, id, pid, &e));
+    if (!ad_db_transaction_end(db, ok, ok ? &e : NULL) || !ok)
+      id = 0;
     g_free(abs);
     if (id <= 0) {
       rc = ad_cli_db_fail(CMD, db, NULL, e);

@@ -21,17 +21,22 @@ static void usage(FILE *out)
           "missing. OFFSET is the video frame showing trial frame 0 (default 0).\n"),
         out);
   fputs(_("       armdyn-cli trial import --session ID --kind static|dynamic --markers FILE\n"
-          "                 [--map map.csv] [--label TEXT]\n"
+          "                 [--map map.csv] [--label TEXT] [--protocol FILE]\n"
           "'import' stores the 3D markers of a C3D or TRC file (read by content) as a new\n"
           "trial and prints its id; the map renames the file's markers\n"
           "(name_in_file,protocol_marker). Such a trial is analysed without digitising.\n"),
+        out);
+  fputs(_("--protocol FILE (add, import): the trial's marker protocol (role,marker as for\n"
+          "'analyse --protocol': 3–8 markers per segment, thorax, shoulder_method), stored\n"
+          "under the file's name; default the store's armdyn-default.\n"),
         out);
 }
 
 static int cmd_add(const AdCliGlobal *g, int argc, char **argv)
 {
   AdCliOpt o[] = {{"--session", NULL, FALSE}, {"--kind", NULL, FALSE}, {"--rate", NULL, FALSE},
-                  {"--frames", NULL, FALSE},  {"--label", NULL, FALSE}, {"--notes", NULL, FALSE}};
+                  {"--frames", NULL, FALSE},  {"--label", NULL, FALSE}, {"--notes", NULL, FALSE},
+                  {"--protocol", NULL, FALSE}};
   const char *videos[MAX_VIDEOS];
   int n_videos = 0;
   /* --video repeats: take those out first, parse the rest. */
@@ -92,6 +97,8 @@ static int cmd_add(const AdCliGlobal *g, int argc, char **argv)
   t->protocol_id = proto ? proto->id : 0;
   ad_marker_protocol_free(proto);
   gboolean ok = ad_db_transaction_begin(db, &err);
+  if (ok && o[6].seen)
+    ok = (t->protocol_id = ad_cli_protocol_store(db, o[6].value, &err)) > 0;
   for (int c = 0; ok && c < n_videos; c++) {
     gchar *path = g_strdup(videos[c]);
     int offset = 0;

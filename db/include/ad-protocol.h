@@ -68,6 +68,18 @@ AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GEr
  * protocol and the reason (a role missing, given twice, unknown). */
 gboolean ad_marker_protocol_to_analysis(const AdMarkerProtocol *p, AdProtocol *out,
                                         GError **error);
+/* Stores an analysis protocol (e.g. a protocol file of the CLI, core
+ * ad_protocol_read) as `name`: one marker per name with its role(s) as
+ * analysis_role (a name with a static and a dynamic role: both, and
+ * dynamic), segments from the roles (shoulder centre and thorax: trunk),
+ * and its shoulder method. When a protocol of that name is stored
+ * already, it must hold the same roles (then its id is returned), else
+ * INVALID. Returns the id or 0. */
+gint64 ad_marker_protocol_store(AdDb *db, const char *name, const AdProtocol *p, GError **error);
+/* Sets trial_id's protocol (audited as an update of the trial, detail
+ * "protocol"); NOT_FOUND for an unknown trial or protocol. */
+gboolean ad_trial_set_protocol(AdDb *db, gint64 trial_id, gint64 protocol_id, GError **error);
+
 /* The same for a stored protocol by id (0 = the default protocol, as a
  * trial without one). */
 gboolean ad_marker_protocol_analysis_by_id(AdDb *db, gint64 protocol_id, AdProtocol *out,

@@ -177,6 +177,84 @@ static void test_protocol_roles(void)
   ad_marker_protocol_free(p);
 }
 
+/* A protocol file's protocol (the rows of data/protocols/clusters-thorax.csv)
+ * stored and read back: the same roles, markers with two roles once. */
+static void test_protocol_store(void)
+{
+  static const char *const rows[][2] = {
+      {"shoulder_centre", "SHO"}, {"elbow_lateral", "ELL"}, {"elbow_medial", "ELM"},
+      {"wrist_radial", "WRR"},    {"wrist_ulnar", "WRU"},   {"hand_radial", "MC2"},
+      {"hand_ulnar", "MC5"},      {"arm_1", "UA1"},         {"arm_2", "UA2"},
+      {"arm_3", "UA3"},           {"arm_4", "UA4"},         {"forearm_1", "FA1"},
+      {"forearm_2", "FA2"},       {"forearm_3", "FA3"},     {"forearm_4", "FA4"},
+      {"hand_1", "HA1"},          {"hand_2", "HA2"},        {"hand_3", "HA3"},
+      {"hand_4", "MC2"},          {"hand_5", "MC5"},        {"thorax_c7", "C7"},
+      {"thorax_t8", "T8"},        {"thorax_ij", "IJ"},      {"thorax_px", "PX"}};
+  AdProtocolRow r[G_N_ELEMENTS(rows)];
+  for (size_t i = 0; i < G_N_ELEMENTS(rows); i++)
+    r[i] = (AdProtocolRow){rows[i][0], rows[i][1], (long)i + 2};
+  AdProtocol p, q;
+  AdError e;
+  AD_CHECK(ad_protocol_from_rows(&p, r, G_N_ELEMENTS(rows), "clusters-thorax.csv", &e) == AD_OK);
+  p.shoulder_method = AD_SHOULDER_CENTRE_SCORE;
+  gchar *path = db_test_path("store-protocol.db");
+  GError *err = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &err);
+  g_free(path);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  gint64 id = ad_marker_protocol_store(db, "clusters-thorax", &p, &err);
+  AD_CHECK_MSG(id > 0, "%s", err ? err->message : "");
+  g_clear_error(&err);
+  AD_CHECK(ad_marker_protocol_store(db, "clusters-thorax", &p, NULL) == id); /* the same: reused */
+  AdMarkerProtocol *mp = ad_marker_protocol_get(db, id, NULL);
+  AD_CHECK(mp && mp->markers->len == 22); /* 24 roles, MC2 and MC5 twice */
+  for (guint i = 0; mp && i < mp->markers->len; i++) {
+    const AdProtocolMarker *m = &g_array_index(mp->markers, AdProtocolMarker, i);
+    if (strcmp(m->label, "MC2") == 0)
+      AD_CHECK(m->dynamic && g_strcmp0(m->analysis_role, "hand_radial hand_4") == 0 &&
+               m->segment == AD_SEGMENT_HAND);
+    if (strcmp(m->label, "C7") == 0 || strcmp(m->label, "UA4") == 0)
+      AD_CHECK(m->dynamic);
+    if (strcmp(m->label, "ELL") == 0)
+      AD_CHECK(!m->dynamic && m->segment == AD_SEGMENT_ARM);
+  }
+  memset(&q, 0x5a, sizeof q);
+  AD_CHECK(mp && ad_marker_protocol_to_analysis(mp, &q, NULL));
+  AD_CHECK_MSG(memcmp(&p, &q, sizeof p) == 0, "the stored protocol differs from the file's");
+  ad_marker_protocol_free(mp);
+  /* another protocol under that name is refused */
+  AdProtocol other = p;
+  other.shoulder_method = AD_SHOULDER_CENTRE_ACROMION;
+  AD_CHECK(ad_marker_protocol_store(db, "clusters-thorax", &other, &err) == 0);
+  AD_CHECK(g_error_matches(err, AD_DB_ERROR, AD_DB_ERROR_INVALID));
+  g_clear_error(&err);
+  /* a trial on it */
+  AdPatient *pt = db_test_patient("Protocol Person");
+  gint64 pid = ad_patient_add(db, pt, NULL);
+  ad_patient_free(pt);
+  AdSession *se = ad_session_new();
+  se->patient_id = pid;
+  se->date = g_strdup("2026-12-16");
+  gint64 sid = ad_session_add(db, se, NULL);
+  ad_session_free(se);
+  AdTrial *t = ad_trial_new();
+  t->session_id = sid;
+  t->kind = AD_TRIAL_DYNAMIC;
+  t->frame_rate_hz = 100.0;
+  gint64 tid = ad_trial_add(db, t, NULL);
+  ad_trial_free(t);
+  AD_CHECK(ad_trial_set_protocol(db, tid, id, NULL));
+  t = ad_trial_get(db, tid, NULL);
+  AD_CHECK(t && t->protocol_id == id);
+  ad_trial_free(t);
+  AD_CHECK(!ad_trial_set_protocol(db, tid, id + 50, &err));
+  AD_CHECK(g_error_matches(err, AD_DB_ERROR, AD_DB_ERROR_NOT_FOUND));
+  g_clear_error(&err);
+  ad_db_close(db);
+}
+
 /* ---- the window against the CLI ---------------------------------------- */
 
 static const AdSeries *series(const AdAnalysisRecord *r, const char *name)
@@ -599,6 +677,7 @@ int main(void)
 {
   AD_TEST_RUN(test_migration_from_v8);
   AD_TEST_RUN(test_protocol_roles);
+  AD_TEST_RUN(test_protocol_store);
   AD_TEST_RUN(test_window_against_cli);
   db_test_cleanup();
   return ad_test_finish();
