@@ -21,7 +21,7 @@ static void usage(FILE *out)
           "missing. OFFSET is the video frame showing trial frame 0 (default 0).\n"),
         out);
   fputs(_("       armdyn-cli trial import --session ID --kind static|dynamic --markers FILE\n"
-          "                 [--map map.csv] [--label TEXT] [--protocol FILE]\n"
+          "                 [--map map.csv] [--label TEXT]\n"
           "'import' stores the 3D markers of a C3D or TRC file (read by content) as a new\n"
           "trial and prints its id; the map renames the file's markers\n"
           "(name_in_file,protocol_marker). Such a trial is analysed without digitising.\n"),
