@@ -111,6 +111,14 @@ test('results-screen', test_results, args: ['--cli', armdyn_cli],
 test('results-screen-italian', test_results, args: ['--italian', '--cli', armdyn_cli],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
 
+# Issue 10: the thorax plot and peaks, and the frames not analysed with their causes.
+test_results_real = executable('test-results-real', 'test-results-real.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('results-real', test_results_real,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+
 # The Results cursor and the digitiser's frame bound both ways in the session page.
 test_cursor_link = executable('test-cursor-link', 'test-cursor-link.c', 'ui-test-util.c',
   include_directories: [config_inc, test_inc],
