@@ -495,10 +495,18 @@ static void test_window_equals_cli_neutral(AdDb *db, gint64 st_id, gint64 dy_id,
     check_equal(r, &c, "neutral static");
     csv_clear(&c);
   }
-  /* relative to the static posture: small at the start of the demo's lift
-   * (the arm near its static pose) */
-  const AdSeries *ef = r ? series(r, "elbow_flexion") : NULL;
-  AD_CHECK(ef && ef->n_samples > 10);
+  ad_analysis_record_free(r);
+  /* SCoRE (the glenohumeral centre from the dynamic trial) instead of the
+   * protocol's acromion: the CLI with shoulder_method score in its file */
+  s.shoulder_centre = AD_TRIAL_CENTRE_SCORE;
+  AD_CHECK(ad_trial_settings_set(db, dy_id, &s, NULL));
+  r = analyse(db, st_id, dy_id, o, NULL);
+  AD_CHECK(r && strstr(r->parameters, "shoulder-centre=score\n"));
+  g_autofree gchar *score = write_protocol(db, 0, AD_SHOULDER_CENTRE_SCORE, "score.csv");
+  if (r && run_cli(db, st_id, dy_id, o, score, extra, &c)) {
+    check_equal(r, &c, "neutral static, SCoRE");
+    csv_clear(&c);
+  }
   ad_analysis_record_free(r);
   ad_trial_settings_clear(&s);
   AD_CHECK(ad_trial_settings_set(db, dy_id, &s, NULL)); /* defaults again */

@@ -148,6 +148,13 @@ AdStatus ad_score_trial(AdScoreResult *out, const AdTrc *static_trc, const AdTrc
    * translates); without it either, the lab is the parent. */
   int i_sho = n_thx ? -1 : ad_trc_find(dynamic_trc, sho);
   size_t n = dynamic_trc->n_frames, used = 0;
+  /* A column never seen (the application's reconstruction of a dynamic
+   * trial where SHO was digitised only in the static trial) is no marker. */
+  size_t n_sho = 0;
+  for (size_t f = 0; i_sho >= 0 && f < n; f++)
+    n_sho += (size_t)ad_trc_is_valid(dynamic_trc, f, (size_t)i_sho);
+  if (n_sho == 0)
+    i_sho = -1;
   AdMat3 *rc = malloc(sizeof *rc * (n + 1)), *rp = malloc(sizeof *rp * (n + 1));
   AdVec3 *dc = malloc(sizeof *dc * (n + 1)), *dp = malloc(sizeof *dp * (n + 1));
   AdStatus status = AD_OK;
