@@ -111,6 +111,14 @@ test('results-screen', test_results, args: ['--cli', armdyn_cli],
 test('results-screen-italian', test_results, args: ['--italian', '--cli', armdyn_cli],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
 
+# Issue 10: the thorax plot and peaks, and the frames not analysed with their causes.
+test_results_real = executable('test-results-real', 'test-results-real.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('results-real', test_results_real,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+
 # The Results cursor and the digitiser's frame bound both ways in the session page.
 test_cursor_link = executable('test-cursor-link', 'test-cursor-link.c', 'ui-test-util.c',
   include_directories: [config_inc, test_inc],
@@ -171,6 +179,17 @@ if system_python.found()
       is_parallel: false,
       timeout: 240)
   endforeach
+endif
+
+# Issue 10: the Analysis Settings dialog driven through AT-SPI (angles' zero,
+# shoulder centre), saved, then Analyse with them; screenshots *-real.png.
+if system_python.found()
+  test('e2e-real', system_python,
+    args: [files('e2e-real.py'), armdyn_gui, db_probe],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 240)
 endif
 
 # The trials screen and the Add Trial dialog on the demo's real videos.
