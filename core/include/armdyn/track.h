@@ -86,6 +86,23 @@ AdStatus ad_blob_find(AdBlob *out, size_t max_out, size_t *n_found, const AdImag
 AdStatus ad_blob_snap(AdBlob *out, int *found, const AdImage8 *img, double u_px, double v_px,
                       double radius_px, const AdBlobOptions *options, AdError *err);
 
+/* One marker of a merged blob (ad_blob_fit_parts). */
+typedef struct {
+  double u_px, v_px; /* px, in: a guess of its centre (its prediction); out: fitted */
+  double radius_px;  /* px, in: its known radius (the running radius of its blobs) */
+  double amplitude;  /* grey levels, out: its fitted contrast */
+} AdBlobPart;
+
+/* Fits n_parts (1 … 3) blurred discs of the given radii, one per marker,
+ * with a shared edge width on a sloping background, to the pixels around
+ * them (the box of their guesses grown by the largest radius + 2.5 px),
+ * so that markers merged into one blob get each its sub-pixel centre.
+ * *quality (may be NULL): 1 − rms residual / smallest fitted amplitude, in
+ * [0, 1] (a good fit of noisy markers ≥ 0.85). AD_ERR_BAD_INPUT for bad
+ * parts or a box outside the image, AD_ERR_SINGULAR when the fit fails. */
+AdStatus ad_blob_fit_parts(AdBlobPart *parts, size_t n_parts, double *quality,
+                           const AdImage8 *img, AdBlobPolarity polarity, AdError *err);
+
 /* ---- the tracker --------------------------------------------------------- */
 
 typedef enum {

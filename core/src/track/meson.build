@@ -2,8 +2,10 @@
 # (plain C on decoded frames; never links libav).
 core_sources += files(
   'blob.c',
+  'blob_fit.c',
   'tracker.c',
   'tracker_match.c',
+  'tracker_outcome.c',
   'tracker_rigid.c',
   'tracker_run.c',
   'track_clusters.c',

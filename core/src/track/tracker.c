@@ -26,12 +26,16 @@
  * shrink and the call be made; a seed's wide velocity prior would keep two
  * still markers 7 px apart ambiguous for ever), and a marker of a rigid
  * cluster coasts on its mates' prediction (tracker_rigid.c) and does not
- * stop while they are seen.
- */#include <math.h>
+ * stop while they are seen. A blob that holds two or three predicted
+ * markers is fitted with as many discs of their known radius
+ * (tracker_merge.c, blob_fit.c); each marker takes its disc's centre
+ * when the fit is good and cannot be read the other way round.
+ * The outcome of each frame is tracker_outcome.c's.
+ */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "armdyn/reconstruct.h"
 #include "tracker_internal.h"
 
 AdTrackerOptions ad_tracker_default_options(void)
@@ -282,116 +286,6 @@ AdStatus ad_tracker_set_stereo(AdTracker *t, const AdDltCamera *self, const AdDl
   return AD_OK;
 }
 
-/* Frame-wide id of a blob seen at (u, v): the same blob found in two
- * markers' windows is one blob. */
-static void remember_3d(AdTracker *t, Marker *m, double u, double v, const double *ouv)
-{
-  if (!t->stereo || !ouv || !isfinite(ouv[0]) || !isfinite(ouv[1]))
-    return;
-  AdDltCamera cams[2] = {t->self, t->other};
-  double uv[4] = {u, v, ouv[0], ouv[1]};
-  AdReconOptions ro = ad_recon_default_options();
-  AdVec3 X;
-  int nv = 0;
-  if (ad_recon_point(&X, NULL, &nv, cams, 2, uv, &ro) != AD_OK || nv < 2 || !ad_v3_isfinite(X))
-    return;
-  m->X[1] = m->X[0], m->X_step[1] = m->X_step[0];
-  m->X[0] = X, m->X_step[0] = t->step;
-  m->n_X = m->n_X < 2 ? m->n_X + 1 : 2;
-}
-
-/* The first frame after a seed, a close call (ad_trk_close_call) whose
- * blob is still where the marker was seeded, within the likelihood's floor
- * (0.75 px at 640 × 480): only the seed's wide velocity prior made the
- * neighbour's blob a rival (a swap would need both markers to jump by
- * their spacing in one frame while this one's blob stayed put), so the
- * still marker is TRACKED. Without this, a still marker with a neighbour
- * a few pixels away was UNCERTAIN (SHARED) right after every seed, and the
- * digitiser stops a marker there. */
-static int still_after_seed(const AdTracker *t, const Marker *m, int index)
-{
-  if (!ad_trk_close_call(t, m, index) || m->rigid_settled || m->pair_now)
-    return 0;
-  const AdBlob *b = &m->cand[m->assigned].blob;
-  double still = 0.5 * t->o.min_search_px / t->o.gate_sigma;
-  return hypot(b->u_px - m->cu, b->v_px - m->cv) <= still;
-}
-
-/* Writes the outcome of marker i and updates its filter from a confident
- * match only. An UNCERTAIN blob is not used even weakly: a marker that
- * another blob passes over would be dragged along by the merged centroid
- * (tried: the passing blob was then followed with confidence). */
-static void conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
-{
-  Marker *m = &t->m[i];
-  const unsigned bad = AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_SHARED |
-                       AD_TRACK_FLAG_JUMP;
-  double r2 = t->o.measurement_noise_px * t->o.measurement_noise_px;
-  int fresh = m->fresh;
-  m->fresh = 0;
-  if (fresh && still_after_seed(t, m, (int)i))
-    m->flags &= ~(unsigned)(AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED);
-  p->predicted_u_px = m->cu, p->predicted_v_px = m->cv;
-  p->flags = m->flags | (m->rigid_settled || m->rigid_now ? AD_TRACK_FLAG_RIGID : 0u);
-  if (m->assigned >= 0) {
-    const AdBlob *b = &m->cand[m->assigned].blob;
-    p->u_px = b->u_px, p->v_px = b->v_px, p->radius_px = b->radius_px, p->quality = b->quality;
-    if (!(m->flags & bad)) {
-      ad_trk_kf_update(t, m, b->u_px, b->v_px, r2);
-      m->radius_avg = m->radius_avg > 0 ? 0.8 * m->radius_avg + 0.2 * b->radius_px : b->radius_px;
-      m->contrast_avg = m->contrast_avg > 0 ? 0.8 * m->contrast_avg + 0.2 * b->contrast
-                                            : b->contrast;
-      if (m->blind_run >= 1)
-        m->reacquire_left = m->rigid_settled ? 0 : t->o.reacquire_frames;
-      m->lost_run = m->blind_run = m->hidden_run = 0;
-      if (m->reacquire_left > 0) {
-        m->reacquire_left--;
-        p->flags |= AD_TRACK_FLAG_REACQUIRED;
-        p->state = AD_TRACK_UNCERTAIN;
-      } else {
-        p->state = AD_TRACK_TRACKED;
-        remember_3d(t, m, b->u_px, b->v_px, ouv);
-      }
-      return;
-    }
-    p->state = AD_TRACK_UNCERTAIN;
-  } else {
-    p->state = AD_TRACK_LOST;
-    p->u_px = p->v_px = p->radius_px = NAN;
-    p->quality = 0.0;
-  }
-  if (ad_trk_close_call(t, m, (int)i)) {
-    /* Only another marker's or blob's nearness: its own clean blob is
-     * followed (loosely: r × 2) so that the gate shrinks and the call can
-     * be made; the frame stays UNCERTAIN and it still stops in time. */
-    const AdBlob *b = &m->cand[m->assigned].blob;
-    ad_trk_kf_update(t, m, b->u_px, b->v_px, 4.0 * r2);
-    if (++m->lost_run > t->o.max_lost_frames && !m->stereo_now && !m->rigid_now) {
-      m->active = 0;
-      p->flags |= AD_TRACK_FLAG_STOPPED;
-    }
-    return;
-  }
-  if (m->pair_now)
-    ad_trk_kf_update(t, m, m->pu, m->pv, m->ps * m->ps); /* its share of a merged blob */
-  else if (m->rigid_now && !(m->stereo_now && m->rs * m->rs > 4.0))
-    ad_trk_kf_update(t, m, m->ru, m->rv, m->rs * m->rs); /* coast on the cluster's */
-  else if (isfinite(m->cu) && (m->cu != m->x[0][0] || m->cv != m->x[1][0]))
-    ad_trk_kf_update(t, m, m->cu, m->cv, 4.0); /* coast on the stereo prediction */
-  m->blind_run++;
-  if (m->assigned < 0)
-    m->hidden_run++;
-  /* With the other camera's fresh 3D prediction the marker keeps going along it;
-   * alone, a marker unseen for more than a few frames could come back on
-   * any marker-like blob that has drifted into its widening gate. */
-  ++m->lost_run;
-  if (!m->stereo_now && !m->rigid_now && !m->pair_now &&
-      (m->lost_run > t->o.max_lost_frames || m->hidden_run > t->o.max_blind_frames)) {
-    m->active = 0;
-    p->flags |= AD_TRACK_FLAG_STOPPED;
-  }
-}
-
 AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
                          const double *other_uv, AdTrackPoint *out, AdError *err)
 {
@@ -426,7 +320,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
     AdTrackPoint *p = &out[i];
     if (m->seeded_now) {
       if (isfinite(p->radius_px))
-        remember_3d(t, m, p->u_px, p->v_px, other_uv ? other_uv + 2 * i : NULL);
+        ad_trk_remember_3d(t, m, p->u_px, p->v_px, other_uv ? other_uv + 2 * i : NULL);
       continue;
     }
     if (!m->active) {
@@ -436,7 +330,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
       p->predicted_u_px = p->predicted_v_px = NAN;
       continue;
     }
-    conclude(t, i, other_uv ? other_uv + 2 * i : NULL, p);
+    ad_trk_conclude(t, i, other_uv ? other_uv + 2 * i : NULL, p);
   }
   ad_trk_rigid_record(t, out);
   return AD_OK;

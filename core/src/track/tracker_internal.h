@@ -96,5 +96,9 @@ int ad_trk_blob_id(AdTracker *t, double u, double v);
 void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out);
 void ad_trk_rigid_record(AdTracker *t, const AdTrackPoint *out);
 
+/* Outcome (tracker_outcome.c): marker i's point of the frame, its filter
+ * updated from a confident match only; stereo memory of a match. */
+void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p);
+void ad_trk_remember_3d(AdTracker *t, Marker *m, double u, double v, const double *ouv);
 
 #endif
