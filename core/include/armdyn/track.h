@@ -125,9 +125,11 @@ enum {
   AD_TRACK_FLAG_EPIPOLAR = 1 << 6,   /* the blob is off the other camera's epipolar line */
   AD_TRACK_FLAG_REACQUIRED = 1 << 7, /* found again after lost frames: not yet trusted */
   AD_TRACK_FLAG_STOPPED = 1 << 8,    /* lost too long: needs a new seed */
-  AD_TRACK_FLAG_RIGID = 1 << 9       /* its cluster mates' prediction settled this frame's
+  AD_TRACK_FLAG_RIGID = 1 << 9,      /* its cluster mates' prediction settled this frame's
                                         match (one unmistakable blob there), or carries the
                                         marker while it is unresolved (not stopped) */
+  AD_TRACK_FLAG_SPLIT = 1 << 10      /* the blob held several markers: this one's centre is
+                                        its disc of a fit (ad_blob_fit_parts) */
 };
 
 typedef enum {

@@ -5,6 +5,7 @@ core_sources += files(
   'blob_fit.c',
   'tracker.c',
   'tracker_match.c',
+  'tracker_merge.c',
   'tracker_outcome.c',
   'tracker_rigid.c',
   'tracker_run.c',

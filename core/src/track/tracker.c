@@ -314,6 +314,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
       ad_trk_search(t, &t->m[i], frame, other_uv ? other_uv + 2 * i : NULL);
   ad_trk_assign(t);
   ad_trk_judge(t);
+  ad_trk_merge(t, frame);
   ad_trk_rigid(t, frame, out);
   for (size_t i = 0; i < t->n; i++) {
     Marker *m = &t->m[i];

@@ -90,11 +90,16 @@ int ad_trk_close_call(const AdTracker *t, const Marker *m, int index);
 /* Frame-wide id of a blob seen at (u, v). */
 int ad_trk_blob_id(AdTracker *t, double u, double v);
 
+/* Merged blobs (tracker_merge.c): after ad_trk_judge, a blob shared by 2–3
+ * markers split by a fit of one disc each; a good split makes them clean. */
+void ad_trk_merge(AdTracker *t, const AdImage8 *img);
+
 /* Rigid clusters (tracker_rigid.c): after ad_trk_judge, the cluster's
  * prediction of every unresolved marker, settling it when the blob there
  * is unmistakable; after the outcome, the clean positions recorded. */
 void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out);
 void ad_trk_rigid_record(AdTracker *t, const AdTrackPoint *out);
+
 
 /* Outcome (tracker_outcome.c): marker i's point of the frame, its filter
  * updated from a confident match only; stereo memory of a match. */

@@ -88,28 +88,91 @@ static int offset_at(const AdTracker *t, size_t i, const int *anchor, int n_anch
   return 1;
 }
 
-/* The prediction p̂ and its σ for marker i from its clean anchors now. */
+/* The anchors at step r mapped onto them at step `to` (now_uv: their
+ * positions then, NULL: the history's) by the 2D similarity (rotation,
+ * scale, shift) that fits best in least squares — as complex numbers,
+ * z' = a (z − z̄) + z̄', a = Σ conj(z − z̄)(z' − z̄') / Σ |z − z̄|² —
+ * applied to marker i's position at r. 0 with one anchor, anchors less
+ * than 2 px × scale apart, or a map turning by more than 60° or scaling
+ * outside [0.7, 1.4] (not a rigid body's image). */
+static int similarity_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long r,
+                         long to, const double *now_uv, double *pu, double *pv)
+{
+  if (n_anchor < 2)
+    return 0;
+  double mu0, mv0, mu1, mv1;
+  if (!anchor_mean(t, anchor, n_anchor, r, NULL, &mu0, &mv0) ||
+      !anchor_mean(t, anchor, n_anchor, to, now_uv, &mu1, &mv1))
+    return 0;
+  double re = 0, im = 0, nn = 0;
+  for (int a = 0; a < n_anchor; a++) {
+    const double *z = hist_at(t, (size_t)anchor[a], r);
+    const double *z1 = now_uv ? now_uv + 2 * a : hist_at(t, (size_t)anchor[a], to);
+    double x = z[0] - mu0, y = z[1] - mv0;
+    double x1 = z1[0] - mu1, y1 = z1[1] - mv1;
+    re += x * x1 + y * y1, im += x * y1 - y * x1, nn += x * x + y * y;
+  }
+  double s = t->scale;
+  if (nn < 4.0 * s * s * n_anchor)
+    return 0;
+  double ar = re / nn, ai = im / nn, mag = hypot(ar, ai);
+  if (mag < 0.7 || mag > 1.4 || ar < 0.5 * mag)
+    return 0;
+  const double *p = hist_at(t, i, r);
+  double x = p[0] - mu0, y = p[1] - mv0;
+  *pu = mu1 + ar * x - ai * y, *pv = mv1 + ai * x + ar * y;
+  return 1;
+}
+
+/* Marker i at step `to` from its offset at r (all clean there) and the
+ * anchors' mean at `to`, the offset extrapolated at its velocity over the
+ * frames before r (at most AD_TRK_RIGID_VEL_FRAMES). */
+static int shift_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long r,
+                    long to, const double *now_uv, double *pu, double *pv)
+{
+  double ou, ov, ou2, ov2, mu, mv;
+  if (!offset_at(t, i, anchor, n_anchor, r, &ou, &ov) ||
+      !anchor_mean(t, anchor, n_anchor, to, now_uv, &mu, &mv))
+    return 0;
+  double vu = 0, vv = 0;
+  for (long r2 = r - 4; r2 <= r - 2; r2++)
+    if (offset_at(t, i, anchor, n_anchor, r2, &ou2, &ov2)) {
+      vu = (ou - ou2) / (double)(r - r2), vv = (ov - ov2) / (double)(r - r2);
+      break;
+    }
+  double av = fmin((double)(to - r), AD_TRK_RIGID_VEL_FRAMES);
+  *pu = mu + ou + av * vu, *pv = mv + ov + av * vv;
+  return 1;
+}
+
+/* The prediction p̂ and its σ for marker i from its clean anchors now,
+ * from the last frame r where all were clean: the mean shift with the
+ * offset's velocity, or — with two or more anchors — the similarity of
+ * their images between r and now (the segment's turn and scale in the
+ * image, which the shift misses in a fast swing), whichever of the two
+ * would have predicted the marker better at r from a clean frame 3–6
+ * frames before it (the shift when that cannot be told). */
 static int predict(const AdTracker *t, size_t i, const int *anchor, int n_anchor,
                    const double *now_uv, double *pu, double *pv, double *sigma)
 {
   long s = t->step;
   for (long r = s - 1; r > s - AD_TRK_HIST + 6 && r >= 1; r--) {
-    double ou, ov, ou2, ov2;
+    double ou, ov;
     if (!offset_at(t, i, anchor, n_anchor, r, &ou, &ov))
       continue;
-    double vu = 0, vv = 0;
-    for (long r2 = r - 4; r2 <= r - 2; r2++)
-      if (offset_at(t, i, anchor, n_anchor, r2, &ou2, &ov2)) {
-        vu = (ou - ou2) / (double)(r - r2), vv = (ov - ov2) / (double)(r - r2);
-        break;
-      }
-    double mu = NAN, mv = NAN, a = (double)(s - r);
-    if (!anchor_mean(t, anchor, n_anchor, s, now_uv, &mu, &mv))
-      return 0;
-    double av = fmin(a, AD_TRK_RIGID_VEL_FRAMES);
-    *pu = mu + ou + av * vu, *pv = mv + ov + av * vv;
-    *sigma = t->scale * (0.15 + 0.12 * pow(a, 1.5));
-    return 1;
+    *sigma = t->scale * (0.15 + 0.12 * pow((double)(s - r), 1.5));
+    const double *pr = hist_at(t, i, r);
+    for (long r0 = r - 3; n_anchor >= 2 && r0 >= r - 6 && r0 >= 1; r0--) {
+      double su, sv, hu, hv;
+      if (!similarity_at(t, i, anchor, n_anchor, r0, r, NULL, &su, &sv) ||
+          !shift_at(t, i, anchor, n_anchor, r0, r, NULL, &hu, &hv))
+        continue;
+      if (hypot(su - pr[0], sv - pr[1]) < hypot(hu - pr[0], hv - pr[1]) &&
+          similarity_at(t, i, anchor, n_anchor, r, s, now_uv, pu, pv))
+        return 1;
+      break;
+    }
+    return shift_at(t, i, anchor, n_anchor, r, s, now_uv, pu, pv);
   }
   return 0;
 }

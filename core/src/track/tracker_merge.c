@@ -1,0 +1,151 @@
+/* tracker_merge.c — the tracker's merge stage (track.h, tracker.c): two
+ * or three markers a few pixels apart (the hand's balls at 640 × 480)
+ * merge into one blob; the matching stage gives it to one of them and
+ * makes both UNCERTAIN (SHARED), and the merged centroid lies between
+ * them. Here such a blob is fitted with one disc per marker of its known
+ * radius (ad_blob_fit_parts, blob_fit.c), started at the markers'
+ * predictions, and each marker takes its disc's centre as its match.
+ *
+ * Where it sits: ad_tracker_step calls it after the UNCERTAIN rules
+ * (tracker_match.c) and before the rigid clusters (tracker_rigid.c), which
+ * can then lean on the split markers as on any clean match.
+ *
+ * A split is confident (the SHARED and QUALITY flags of the merge
+ * cleared, AD_TRACK_FLAG_SPLIT set) only when all of these hold; else the
+ * markers stay UNCERTAIN as judged (and coast as before):
+ *  - every marker of the blob was followed up to the frame before, with a
+ *    known radius and contrast, and is not a seed of this frame;
+ *  - the fit's quality ≥ 0.85 and each disc's amplitude within
+ *    [0.5, 2] × its marker's running contrast;
+ *  - each fitted centre within half the gate of its own prediction
+ *    (Mahalanobis d² ≤ gate² / 4) and within the merged blob (its radius
+ *    + 1 px × scale of its centroid);
+ *  - the discs ≥ 0.6 px × scale apart, their spacing within 1.5 px × scale
+ *    of the predictions' spacing;
+ *  - no two markers read the other way round: for every pair, swapping
+ *    their fitted centres costs at least ambiguity_margin more (the cost of
+ *    the matching stage, d² with the likelihood's floor). */
+#include <math.h>
+#include <string.h>
+
+#include "tracker_internal.h"
+
+#define MERGE_MAX 3
+
+/* Cost of a centre (u, v) for marker m: d² with the likelihood's floor. */
+static double cost_at(const AdTracker *t, const Marker *m, double u, double v)
+{
+  double r2 = t->o.measurement_noise_px * t->o.measurement_noise_px;
+  double fc = 0.5 * t->o.min_search_px / t->o.gate_sigma;
+  double su = fmax(m->P[0][0][0] + r2, fc * fc), sv = fmax(m->P[1][0][0] + r2, fc * fc);
+  return (u - m->cu) * (u - m->cu) / su + (v - m->cv) * (v - m->cv) / sv;
+}
+
+/* Gives marker i its part (u, v) of the merged blob as its match (the
+ * caller checked there is room for one more blob id). */
+static void take_part(AdTracker *t, size_t i, double u, double v, double quality)
+{
+  Marker *m = &t->m[i];
+  AdBlob b = m->cand[m->assigned].blob;
+  b.u_px = u, b.v_px = v;
+  b.radius_px = m->radius_avg, b.contrast = m->contrast_avg;
+  b.circularity = 1.0, b.quality = quality;
+  int c = m->n_cand < MAX_CAND ? m->n_cand++ : MAX_CAND - 1;
+  Cand *nc = &m->cand[c];
+  nc->blob = b;
+  nc->d2 = (u - m->cu) * (u - m->cu) / m->su + (v - m->cv) * (v - m->cv) / m->sv;
+  nc->cost = cost_at(t, m, u, v) + m->lndet;
+  nc->crowded = 0;
+  nc->id = t->n_uniq++;
+  t->uniq_uv[2 * nc->id] = u, t->uniq_uv[2 * nc->id + 1] = v;
+  t->owner[nc->id] = (int)i;
+  m->assigned = c;
+  m->flags |= AD_TRACK_FLAG_SPLIT;
+  m->flags &= ~(unsigned)(AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_QUALITY);
+  double miss = t->o.gate_sigma * t->o.gate_sigma;
+  if (!(nc->d2 > miss - t->o.ambiguity_margin))
+    m->flags &= ~(unsigned)AD_TRACK_FLAG_JUMP;
+}
+
+/* The group of markers sharing blob `id` (its owner first); their count. */
+static int group_of(const AdTracker *t, int id, size_t *group)
+{
+  int n = 0;
+  int o = t->owner[id];
+  if (o < 0)
+    return 0;
+  group[n++] = (size_t)o;
+  for (size_t i = 0; i < t->n; i++) {
+    const Marker *m = &t->m[i];
+    if ((int)i == o || !m->active || m->seeded_now || m->assigned < 0 ||
+        !(m->flags & AD_TRACK_FLAG_SHARED) || m->cand[m->assigned].id != id)
+      continue;
+    if (n == MERGE_MAX)
+      return MERGE_MAX + 1;
+    group[n++] = i;
+  }
+  return n;
+}
+
+static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, int n)
+{
+  AdBlobPart part[MERGE_MAX];
+  const Marker *m0 = &t->m[group[0]];
+  const AdBlob *merged = &m0->cand[m0->assigned].blob;
+  int usable = 1;
+  for (int k = 0; k < n; k++) {
+    const Marker *m = &t->m[group[k]];
+    usable &= m->radius_avg > 0 && m->contrast_avg > 0 && m->blind_run == 0 &&
+              !m->seeded_now && isfinite(m->cu) && isfinite(m->cv);
+    part[k].u_px = m->cu, part[k].v_px = m->cv;
+    part[k].radius_px = m->radius_avg > 0.35 ? fmin(m->radius_avg, 20.0) : merged->radius_px;
+  }
+  if (!(part[0].radius_px > 0.3))
+    return;
+  double q = 0;
+  if (ad_blob_fit_parts(part, (size_t)n, &q, img, t->o.blob.polarity, NULL) != AD_OK)
+    return;
+  int ok = usable && q >= 0.85;
+  double s = t->scale, g2 = t->o.gate_sigma * t->o.gate_sigma;
+  for (int k = 0; k < n && ok; k++) {
+    const Marker *m = &t->m[group[k]];
+    double ratio = part[k].amplitude / m->contrast_avg;
+    double d2 = (part[k].u_px - m->cu) * (part[k].u_px - m->cu) / m->su +
+                (part[k].v_px - m->cv) * (part[k].v_px - m->cv) / m->sv;
+    ok = ratio >= 0.5 && ratio <= 2.0 && d2 <= 0.25 * g2 &&
+         hypot(part[k].u_px - merged->u_px, part[k].v_px - merged->v_px) <=
+             merged->radius_px + s;
+  }
+  for (int a = 0; a < n && ok; a++)
+    for (int b = a + 1; b < n && ok; b++) {
+      const Marker *ma = &t->m[group[a]], *mb = &t->m[group[b]];
+      double sep = hypot(part[a].u_px - part[b].u_px, part[a].v_px - part[b].v_px);
+      double sep_pred = hypot(ma->cu - mb->cu, ma->cv - mb->cv);
+      double now = cost_at(t, ma, part[a].u_px, part[a].v_px) +
+                   cost_at(t, mb, part[b].u_px, part[b].v_px);
+      double swap = cost_at(t, ma, part[b].u_px, part[b].v_px) +
+                    cost_at(t, mb, part[a].u_px, part[a].v_px);
+      ok = sep >= 0.6 * s && fabs(sep - sep_pred) <= 1.5 * s &&
+           swap - now >= t->o.ambiguity_margin;
+    }
+  if (!ok || t->n_uniq + n > (int)(t->n * MAX_CAND))
+    return;
+  for (int k = 0; k < n; k++)
+    take_part(t, group[k], part[k].u_px, part[k].v_px, q);
+}
+
+void ad_trk_merge(AdTracker *t, const AdImage8 *img)
+{
+  int n_ids = t->n_uniq;
+  size_t group[MERGE_MAX + 1];
+  for (int id = 0; id < n_ids; id++) {
+    int n = group_of(t, id, group);
+    if (n < 2 || n > MERGE_MAX)
+      continue;
+    const Marker *mo = &t->m[group[0]];
+    if (mo->seeded_now || mo->assigned < 0 || mo->cand[mo->assigned].id != id ||
+        !(mo->flags & AD_TRACK_FLAG_SHARED))
+      continue;
+    split_blob(t, img, group, n);
+  }
+}

@@ -1,0 +1,160 @@
+/* test_tracker_merge.c — the tracker's merge stage (tracker_merge.c):
+ * two markers passing each other a few pixels apart merge into one blob
+ * for several frames. Drawn here (8 × 8 supersampled discs, Gaussian edge
+ * blur, a sloping background, Gaussian noise, 8-bit): marker A moving
+ * right, marker B left, their closest approach d_min = 2.5–4 px, speeds
+ * 0.8–1.6 px per frame, noise 0–4 grey levels. Truth: the drawn centres.
+ * Asserted: over the matrix (72 passes, 7 824 marker-frames) ≥ 97 % of the
+ * marker-frames TRACKED within 0.5 px, through the merges too (measured
+ * 97.5 %, 46 passes perfect; before the merge stage 93.6 %, 11 passes:
+ * both markers UNCERTAIN, SHARED, at the merged centroid up to d/2 off,
+ * where the digitiser stops them); no TRACKED position more than 3 px off
+ * in any pass, nor in true crossings (d_min 0–1 px, one marker in front of
+ * the other). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "armdyn/rng.h"
+#include "armdyn/track.h"
+
+#define W 96
+#define H 48
+#define SS 8
+
+static int failures;
+
+static void draw(unsigned char *px, const double *uv, double r, double blur, double noise,
+                 AdRng *rng)
+{
+  static double cov[W * H], tmp[W * H];
+  memset(cov, 0, sizeof cov);
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++)
+      for (int k = 0; k < 2; k++) {
+        if (hypot(x + 0.5 - uv[2 * k], y + 0.5 - uv[2 * k + 1]) > r + 1.0)
+          continue;
+        int in = 0;
+        for (int sy = 0; sy < SS; sy++)
+          for (int sx = 0; sx < SS; sx++)
+            in += hypot(x + (sx + 0.5) / SS - uv[2 * k], y + (sy + 0.5) / SS - uv[2 * k + 1]) <= r;
+        /* Where both cover a pixel it is lit once (one in front). */
+        cov[y * W + x] = fmax(cov[y * W + x], (double)in / (SS * SS));
+      }
+  int hw = (int)ceil(3 * blur);
+  double ker[16], ks = 0;
+  for (int i = -hw; i <= hw; i++)
+    ks += ker[i + hw] = exp(-0.5 * i * i / (blur * blur));
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      double s = 0;
+      for (int i = -hw; i <= hw; i++)
+        if (x + i >= 0 && x + i < W)
+          s += ker[i + hw] * cov[y * W + x + i];
+      tmp[y * W + x] = s / ks;
+    }
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      double s = 0;
+      for (int i = -hw; i <= hw; i++)
+        if (y + i >= 0 && y + i < H)
+          s += ker[i + hw] * tmp[(y + i) * W + x];
+      double l = 40 + 0.3 * x + 0.2 * y + 160 * s / ks + noise * ad_rng_gauss(rng);
+      px[y * W + x] = (unsigned char)(l < 0 ? 0 : l > 255 ? 255 : lround(l));
+    }
+}
+
+/* One pass; returns the number of TRACKED positions more than 3 px off
+ * and sets *all_ok when every frame of both was TRACKED within 0.5 px. */
+static int run(double d_min, double speed, double noise, double tilt, int *all_ok,
+               int *n_merged, double *worst, int *n_bad)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, (uint64_t)(1000 * d_min + 100 * speed + 10 * noise + tilt * 7));
+  AdTrackerOptions o = ad_tracker_default_options();
+  AdTracker *t = ad_tracker_new(2, &o);
+  unsigned char px[W * H];
+  AdImage8 img = {W, H, px};
+  int frames = (int)ceil(60.0 / speed), off = 0;
+  double half = 0.5 * frames * speed;
+  *all_ok = 1, *n_merged = 0, *worst = 0, *n_bad = 0;
+  for (int f = 0; f < frames; f++) {
+    double x = f * speed - half; /* A's offset from the meeting point */
+    double uv[4] = {48 + x, 24 - 0.5 * d_min + tilt * x, 48 - x, 24 + 0.5 * d_min - tilt * x};
+    draw(px, uv, 1.6, 0.6, noise, &rng);
+    if (f == 0) {
+      ad_tracker_seed(t, 0, uv[0] + 0.3, uv[1] - 0.2, NULL);
+      ad_tracker_seed(t, 1, uv[2] - 0.2, uv[3] + 0.3, NULL);
+    }
+    AdTrackPoint p[2];
+    if (ad_tracker_step(t, &img, f, NULL, p, NULL) != AD_OK) {
+      *all_ok = 0;
+      break;
+    }
+    *n_merged += hypot(uv[0] - uv[2], uv[1] - uv[3]) < 2 * 1.6 + 1.5;
+    for (int k = 0; k < 2; k++) {
+      double e = hypot(p[k].u_px - uv[2 * k], p[k].v_px - uv[2 * k + 1]);
+      if (p[k].state == AD_TRACK_TRACKED && e > 3.0)
+        off++;
+      if (p[k].state != AD_TRACK_TRACKED || !(e <= 0.5))
+        *all_ok = 0, (*n_bad)++;
+      if (p[k].state == AD_TRACK_TRACKED && e > *worst)
+        *worst = e;
+    }
+  }
+  ad_tracker_free(t);
+  return off;
+}
+
+int main(void)
+{
+  const double dmins[] = {2.5, 3.0, 3.5, 4.0};
+  const double speeds[] = {0.8, 1.2, 1.6};
+  const double noises[] = {0.0, 2.0, 4.0};
+  const double tilts[] = {0.0, 0.05};
+  int cases = 0, good = 0, n_bad_total = 0, n_total = 0;
+  for (size_t a = 0; a < 4; a++)
+    for (size_t b = 0; b < 3; b++)
+      for (size_t c = 0; c < 3; c++)
+        for (size_t d = 0; d < 2; d++) {
+          int ok, merged, bad;
+          double worst;
+          int off = run(dmins[a], speeds[b], noises[c], tilts[d], &ok, &merged, &worst, &bad);
+          n_bad_total += bad;
+          cases++;
+          good += ok && off == 0;
+          n_total += 2 * (int)ceil(60.0 / speeds[b]);
+          if (off) {
+            failures++;
+            printf("FAIL: pass %.1f px apart at %.1f px/frame, noise %.0f, tilt %.2f: "
+                   "%d frames merged, %d tracked > 3 px off, worst tracked %.2f px, "
+                   "%d marker-frames not tracked within 0.5 px\n",
+                   dmins[a], speeds[b], noises[c], tilts[d], merged, off, worst, bad);
+          }
+        }
+  double share = 1.0 - (double)n_bad_total / n_total;
+  printf("close passes: %d of %d cases tracked within 0.5 px in every frame; %d of %d "
+         "marker-frames (%.2f %%) tracked within 0.5 px\n",
+         good, cases, n_total - n_bad_total, n_total, 100 * share);
+  if (!(share >= 0.97)) {
+    failures++;
+    printf("FAIL: %.2f %% of the marker-frames tracked within 0.5 px (bar 97 %%)\n", 100 * share);
+  }
+  /* True crossings: no confident wrong position. */
+  int off_total = 0;
+  for (int k = 0; k < 2; k++)
+    for (size_t b = 0; b < 3; b++) {
+      int ok, merged, bad;
+      double worst;
+      int off = run(k * 1.0, speeds[b], 2.0, 0.0, &ok, &merged, &worst, &bad);
+      off_total += off;
+      if (off) {
+        failures++;
+        printf("FAIL: crossing %.1f px apart at %.1f px/frame: %d tracked > 3 px off\n",
+               k * 1.0, speeds[b], off);
+      }
+    }
+  printf("crossings: %d tracked positions > 3 px off\n", off_total);
+  printf("%d failures\n", failures);
+  return failures ? 1 : 0;
+}
