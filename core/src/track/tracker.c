@@ -309,6 +309,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   for (size_t i = 0; i < t->n; i++)
     if (t->m[i].active && t->m[i].pending)
       ad_trk_seed_frame(t, &t->m[i], (int)i, frame, &out[i]);
+  ad_trk_seed_merged(t, out);
   for (size_t i = 0; i < t->n; i++)
     if (t->m[i].active && !t->m[i].seeded_now)
       ad_trk_search(t, &t->m[i], frame, other_uv ? other_uv + 2 * i : NULL);

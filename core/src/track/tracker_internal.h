@@ -93,6 +93,9 @@ int ad_trk_blob_id(AdTracker *t, double u, double v);
 /* Merged blobs (tracker_merge.c): after ad_trk_judge, a blob shared by 2–3
  * markers split by a fit of one disc each; a good split makes them clean. */
 void ad_trk_merge(AdTracker *t, const AdImage8 *img);
+/* After the seeds of a frame: two seeds snapped to one blob (two markers
+ * merged) keep their clicks instead. */
+void ad_trk_seed_merged(AdTracker *t, AdTrackPoint *out);
 
 /* Rigid clusters (tracker_rigid.c): after ad_trk_judge, the cluster's
  * prediction of every unresolved marker, settling it when the blob there

@@ -4,7 +4,9 @@
  * makes both UNCERTAIN (SHARED), and the merged centroid lies between
  * them. Here such a blob is fitted with one disc per marker of its known
  * radius (ad_blob_fit_parts, blob_fit.c), started at the markers'
- * predictions, and each marker takes its disc's centre as its match.
+ * predictions, and each marker takes its disc's centre as its match. So
+ * are two markers on two blobs that touch (each centroid pulled towards
+ * the other, QUALITY).
  *
  * Where it sits: ad_tracker_step calls it after the UNCERTAIN rules
  * (tracker_match.c) and before the rigid clusters (tracker_rigid.c), which
@@ -18,7 +20,7 @@
  *  - the fit's quality ≥ 0.85 and each disc's amplitude within
  *    [0.5, 2] × its marker's running contrast;
  *  - each fitted centre within half the gate of its own prediction
- *    (Mahalanobis d² ≤ gate² / 4) and within the merged blob (its radius
+ *    (Mahalanobis d² ≤ gate² / 4) and within its blob (its radius
  *    + 1 px × scale of its centroid);
  *  - the discs ≥ 0.6 px × scale apart, their spacing within 1.5 px × scale
  *    of the predictions' spacing;
@@ -26,6 +28,8 @@
  *    their fitted centres costs at least ambiguity_margin more (the cost of
  *    the matching stage, d² with the likelihood's floor). */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "tracker_internal.h"
@@ -100,6 +104,14 @@ static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, i
     part[k].u_px = m->cu, part[k].v_px = m->cv;
     part[k].radius_px = m->radius_avg > 0.35 ? fmin(m->radius_avg, 20.0) : merged->radius_px;
   }
+  /* A marker seeded on the merged blob measured the blob's radius: n equal
+   * discs of radius r make one of about r √n. */
+  for (int k = 0; k < n; k++) {
+    const Marker *m = &t->m[group[k]];
+    if (m->cand[m->assigned].id == m0->cand[m0->assigned].id &&
+        part[k].radius_px > 0.85 * merged->radius_px)
+      part[k].radius_px = merged->radius_px / sqrt((double)n);
+  }
   if (!(part[0].radius_px > 0.3))
     return;
   double q = 0;
@@ -112,9 +124,9 @@ static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, i
     double ratio = part[k].amplitude / m->contrast_avg;
     double d2 = (part[k].u_px - m->cu) * (part[k].u_px - m->cu) / m->su +
                 (part[k].v_px - m->cv) * (part[k].v_px - m->cv) / m->sv;
+    const AdBlob *own = &m->cand[m->assigned].blob; /* the merged blob, or its touching one */
     ok = ratio >= 0.5 && ratio <= 2.0 && d2 <= 0.25 * g2 &&
-         hypot(part[k].u_px - merged->u_px, part[k].v_px - merged->v_px) <=
-             merged->radius_px + s;
+         hypot(part[k].u_px - own->u_px, part[k].v_px - own->v_px) <= own->radius_px + s;
   }
   for (int a = 0; a < n && ok; a++)
     for (int b = a + 1; b < n && ok; b++) {
@@ -128,10 +140,63 @@ static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, i
       ok = sep >= 0.6 * s && fabs(sep - sep_pred) <= 1.5 * s &&
            swap - now >= t->o.ambiguity_margin;
     }
+  FILE *dbg = getenv("TRK_DEBUG") ? fopen(getenv("TRK_DEBUG"), "a") : NULL; /* DEBUG */
+  if (dbg) {
+    fprintf(dbg, "step %ld n %d usable %d q %.2f ok %d:", t->step, n, usable, q, ok);
+    for (int k = 0; k < n; k++) {
+      const Marker *m = &t->m[group[k]];
+      fprintf(dbg, " [m%zu fit %.2f,%.2f pred %.2f,%.2f su %.2f amp %.0f/%.0f r %.2f/%.2f blind %d]", group[k], part[k].u_px, part[k].v_px, m->cu, m->cv, sqrt(m->su), part[k].amplitude, m->contrast_avg, part[k].radius_px, merged->radius_px, m->blind_run);
+    }
+    fprintf(dbg, "\n");
+    fclose(dbg);
+  }
   if (!ok || t->n_uniq + n > (int)(t->n * MAX_CAND))
     return;
   for (int k = 0; k < n; k++)
     take_part(t, group[k], part[k].u_px, part[k].v_px, q);
+}
+
+/* Marker i's match is a blob another blob touches (crowded, QUALITY) and
+ * that blob is marker j's match: j, else -1. */
+static int touching_mate(const AdTracker *t, size_t i)
+{
+  const Marker *m = &t->m[i];
+  if (!m->active || m->seeded_now || m->assigned < 0 || !m->cand[m->assigned].crowded ||
+      (m->flags & AD_TRACK_FLAG_SPLIT))
+    return -1;
+  const AdBlob *a = &m->cand[m->assigned].blob;
+  for (size_t j = 0; j < t->n; j++) {
+    const Marker *mj = &t->m[j];
+    if (j == i || !mj->active || mj->seeded_now || mj->assigned < 0 ||
+        !mj->cand[mj->assigned].crowded || (mj->flags & AD_TRACK_FLAG_SPLIT) ||
+        mj->cand[mj->assigned].id == m->cand[m->assigned].id)
+      continue;
+    const AdBlob *b = &mj->cand[mj->assigned].blob;
+    if (hypot(a->u_px - b->u_px, a->v_px - b->v_px) < a->radius_px + b->radius_px + 0.5)
+      return (int)j;
+  }
+  return -1;
+}
+
+void ad_trk_seed_merged(AdTracker *t, AdTrackPoint *out)
+{
+  for (size_t i = 0; i < t->n; i++) {
+    Marker *m = &t->m[i];
+    if (!m->seeded_now || !isfinite(out[i].radius_px))
+      continue;
+    int shared = 0;
+    for (size_t j = 0; j < t->n; j++)
+      shared |= j != i && t->m[j].seeded_now && isfinite(out[j].radius_px) &&
+                out[j].u_px == out[i].u_px && out[j].v_px == out[i].v_px;
+    if (!shared || (out[i].u_px == m->seed_u && out[i].v_px == m->seed_v))
+      continue;
+    /* Two seeds on one blob: two markers merged; each keeps its click, with
+     * a disc of the merged blob's radius / √2 (two equal discs). */
+    ad_trk_kf_init(t, m, m->seed_u, m->seed_v);
+    m->radius_avg = out[i].radius_px / sqrt(2.0);
+    out[i].u_px = m->seed_u, out[i].v_px = m->seed_v;
+    out[i].radius_px = m->radius_avg;
+  }
 }
 
 void ad_trk_merge(AdTracker *t, const AdImage8 *img)
@@ -147,5 +212,14 @@ void ad_trk_merge(AdTracker *t, const AdImage8 *img)
         !(mo->flags & AD_TRACK_FLAG_SHARED))
       continue;
     split_blob(t, img, group, n);
+  }
+  /* Two markers on two blobs that touch (each centroid pulled towards the
+   * other): fitted together the same way. */
+  for (size_t i = 0; i < t->n; i++) {
+    int j = touching_mate(t, i);
+    if (j < 0)
+      continue;
+    group[0] = i, group[1] = (size_t)j;
+    split_blob(t, img, group, 2);
   }
 }
