@@ -28,8 +28,6 @@
  *    their fitted centres costs at least ambiguity_margin more (the cost of
  *    the matching stage, d² with the likelihood's floor). */
 #include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "tracker_internal.h"
@@ -140,16 +138,6 @@ static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, i
       ok = sep >= 0.6 * s && fabs(sep - sep_pred) <= 1.5 * s &&
            swap - now >= t->o.ambiguity_margin;
     }
-  FILE *dbg = getenv("TRK_DEBUG") ? fopen(getenv("TRK_DEBUG"), "a") : NULL; /* DEBUG */
-  if (dbg) {
-    fprintf(dbg, "step %ld n %d usable %d q %.2f ok %d:", t->step, n, usable, q, ok);
-    for (int k = 0; k < n; k++) {
-      const Marker *m = &t->m[group[k]];
-      fprintf(dbg, " [m%zu fit %.2f,%.2f pred %.2f,%.2f su %.2f amp %.0f/%.0f r %.2f/%.2f blind %d]", group[k], part[k].u_px, part[k].v_px, m->cu, m->cv, sqrt(m->su), part[k].amplitude, m->contrast_avg, part[k].radius_px, merged->radius_px, m->blind_run);
-    }
-    fprintf(dbg, "\n");
-    fclose(dbg);
-  }
   if (!ok || t->n_uniq + n > (int)(t->n * MAX_CAND))
     return;
   for (int k = 0; k < n; k++)
