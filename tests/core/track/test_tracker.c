@@ -90,8 +90,10 @@ static void test_hd(void)
  * where a marker merges with the next segment's (the upper arm's UA3 and
  * the forearm's FA1 at the elbow in camera 2's view of the reach) and
  * reaches the DESIGN goal on them: ≥ 98 % within 1 px with no click, no
- * confident position > 3 px off; without the clusters the same scene
- * loses those markers for good (measured 100 % against 88 %). */
+ * confident position > 3 px off, and never less than without them
+ * (before the merge stage's disc fit, tracker_merge.c, the reach lost
+ * those markers for good without the clusters: 100 % against 88 %; the
+ * fit now splits the merged blob at the elbow by itself: 100 % both). */
 static void test_clusters(void)
 {
   const struct {
@@ -101,7 +103,7 @@ static void test_clusters(void)
     unsigned long long seed;
     double min_gain;
   } cases[] = {
-    {"VGA reach cam 2", AD_MOTION_REACH, 1, 12, 0.05},
+    {"VGA reach cam 2", AD_MOTION_REACH, 1, 12, 0.0},
     {"VGA lift cam 1", AD_MOTION_LIFT, 0, 14, 0.0},
     {"VGA lift cam 2", AD_MOTION_LIFT, 1, 15, 0.0},
   };

@@ -4,9 +4,9 @@
  * blur, a sloping background, Gaussian noise, 8-bit): marker A moving
  * right, marker B left, their closest approach d_min = 2.5–4 px, speeds
  * 0.8–1.6 px per frame, noise 0–4 grey levels. Truth: the drawn centres.
- * Asserted: over the matrix (72 passes, 7 824 marker-frames) ≥ 97 % of the
+ * Asserted: over the matrix (72 passes, 7 824 marker-frames) ≥ 99 % of the
  * marker-frames TRACKED within 0.5 px, through the merges too (measured
- * 97.5 %, 46 passes perfect; before the merge stage 93.6 %, 11 passes:
+ * 99.9 %, 71 passes perfect; before the merge stage 93.6 %, 11 passes:
  * both markers UNCERTAIN, SHARED, at the merged centroid up to d/2 off,
  * where the digitiser stops them); no TRACKED position more than 3 px off
  * in any pass, nor in true crossings (d_min 0–1 px, one marker in front of
@@ -136,9 +136,9 @@ int main(void)
   printf("close passes: %d of %d cases tracked within 0.5 px in every frame; %d of %d "
          "marker-frames (%.2f %%) tracked within 0.5 px\n",
          good, cases, n_total - n_bad_total, n_total, 100 * share);
-  if (!(share >= 0.97)) {
+  if (!(share >= 0.99)) {
     failures++;
-    printf("FAIL: %.2f %% of the marker-frames tracked within 0.5 px (bar 97 %%)\n", 100 * share);
+    printf("FAIL: %.2f %% of the marker-frames tracked within 0.5 px (bar 99 %%)\n", 100 * share);
   }
   /* True crossings: no confident wrong position. */
   int off_total = 0;
