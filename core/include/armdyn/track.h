@@ -86,6 +86,23 @@ AdStatus ad_blob_find(AdBlob *out, size_t max_out, size_t *n_found, const AdImag
 AdStatus ad_blob_snap(AdBlob *out, int *found, const AdImage8 *img, double u_px, double v_px,
                       double radius_px, const AdBlobOptions *options, AdError *err);
 
+/* One marker of a merged blob (ad_blob_fit_parts). */
+typedef struct {
+  double u_px, v_px; /* px, in: a guess of its centre (its prediction); out: fitted */
+  double radius_px;  /* px, in: its known radius (the running radius of its blobs) */
+  double amplitude;  /* grey levels, out: its fitted contrast */
+} AdBlobPart;
+
+/* Fits n_parts (1 … 3) blurred discs of the given radii, one per marker,
+ * with a shared edge width on a sloping background, to the pixels around
+ * them (the box of their guesses grown by the largest radius + 2.5 px),
+ * so that markers merged into one blob get each its sub-pixel centre.
+ * *quality (may be NULL): 1 − rms residual / smallest fitted amplitude, in
+ * [0, 1] (a good fit of noisy markers ≥ 0.85). AD_ERR_BAD_INPUT for bad
+ * parts or a box outside the image, AD_ERR_SINGULAR when the fit fails. */
+AdStatus ad_blob_fit_parts(AdBlobPart *parts, size_t n_parts, double *quality,
+                           const AdImage8 *img, AdBlobPolarity polarity, AdError *err);
+
 /* ---- the tracker --------------------------------------------------------- */
 
 typedef enum {
@@ -108,9 +125,11 @@ enum {
   AD_TRACK_FLAG_EPIPOLAR = 1 << 6,   /* the blob is off the other camera's epipolar line */
   AD_TRACK_FLAG_REACQUIRED = 1 << 7, /* found again after lost frames: not yet trusted */
   AD_TRACK_FLAG_STOPPED = 1 << 8,    /* lost too long: needs a new seed */
-  AD_TRACK_FLAG_RIGID = 1 << 9       /* its cluster mates' prediction settled this frame's
+  AD_TRACK_FLAG_RIGID = 1 << 9,      /* its cluster mates' prediction settled this frame's
                                         match (one unmistakable blob there), or carries the
                                         marker while it is unresolved (not stopped) */
+  AD_TRACK_FLAG_SPLIT = 1 << 10      /* the blob held several markers: this one's centre is
+                                        its disc of a fit (ad_blob_fit_parts) */
 };
 
 typedef enum {
