@@ -62,7 +62,7 @@ static void usage(FILE *f)
           _("usage: armdyn-cli analyse --markers dyn.trc --static static.trc --mass KG "
             "--height M\n"
             "         [--anthropometry dempster|clauser|deleva|paper] [--sex male|female]\n"
-            "         [--side right|left] [--kinematics raw|consistent] [--cutoff HZ]\n"
+            "         [--side right|left] [--kinematics raw|consistent|rts] [--cutoff HZ]\n"
             "         [--smoother spline|butterworth] [--spline cubic|quintic]\n"
             "         [--max-gap FRAMES] [--protocol FILE] --out torques.csv\n"
             "         [--trial ID]   also save the results with trial ID of the database\n"
