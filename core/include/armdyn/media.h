@@ -164,9 +164,13 @@ AdStatus ad_video_proxy_write(AdVideo *src, const char *path, AdError *err);
 typedef struct AdFrameCache AdFrameCache;
 
 typedef struct {
-  size_t max_bytes;  /* memory for cached RGB frames; default 512 MiB (≥ 4 frames kept) */
-  int ahead;         /* frames read ahead after the last one asked for; default 8 */
-  int behind;        /* frames kept decoded before it (stepping back); default 8 */
+  size_t max_bytes;  /* memory for cached frames, counted as 3 bytes per pixel (they are
+                        kept decoded, 1.5 bytes per pixel for 4:2:0 video); default 512 MiB
+                        (≥ 4 frames kept) */
+  int ahead;         /* frames read ahead of the last one asked for, in the direction
+                        of the last move (after it, or before it when stepping back);
+                        default 8 */
+  int behind;        /* frames kept decoded on the other side; default 8 */
   AdVideoOptions video;
   const char *proxy_dir; /* NULL (default): no proxy; else a folder where the worker,
                             when it has nothing to read ahead, makes an intra proxy
@@ -195,6 +199,15 @@ double ad_frame_cache_frame_time_s(const AdFrameCache *c, long index);
  * reads ahead around `index` (the next `ahead` frames and the `behind`
  * previous ones). Thread-safe. */
 AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, AdError *err);
+/* Frame `index` converted straight into `dst`: width × height pixels of
+ * 32 bits, native-endian 0xffRRGGBB (cairo's CAIRO_FORMAT_RGB24 layout),
+ * `stride` bytes per row (≥ 4 × width). At the video's own size these are
+ * the pixels of ad_frame_cache_get_rgb; at another size the frame is
+ * scaled (bilinear) in the same pass — what a view shows at its zoom —
+ * without making the full-size picture. Cached as get_rgb (the cache keeps
+ * decoded pictures; only the frames asked for are converted). */
+AdStatus ad_frame_cache_get_xrgb(AdFrameCache *c, long index, unsigned char *dst, int stride,
+                                 int width, int height, AdError *err);
 /* The same in grey: Y of the cached RGB frame (ad_image_rgb_to_grey), so it
  * may differ by a level or two from ad_video_read_grey (the luma plane). */
 AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdError *err);

@@ -1,12 +1,18 @@
-/* frame_cache.c — decoded RGB frames kept in memory and a read-ahead
- * worker (media.h), so that the digitiser steps forward and back at once.
- * The worker decodes the frames after the last one asked for, then those
- * before it; every picture decoded on the way (a backward step decodes
- * from the key frame) is kept when it falls in that window.
+/* frame_cache.c — decoded frames kept in memory and a read-ahead worker
+ * (media.h), so that the digitiser steps forward and back at once. The
+ * worker decodes the frames after the last one asked for in the direction
+ * of the last move (after it when stepping forwards, before it when
+ * stepping back), then those on the other side; every picture decoded on
+ * the way (a backward step decodes from the key frame) is kept when it
+ * falls in that window. Pictures are kept as the decoder gave them (a
+ * reference, no copy) and converted only when asked for, to the format
+ * and size asked for (RGB24 at full size, or cairo's 32-bit layout at the
+ * size a view shows), outside the decoder's lock.
  *
- * Locks: `dec_lock` owns the decoder (AdVideo and the spare image), `lock`
- * the slots and the worker's state; always dec_lock before lock, and the
- * caller never waits for dec_lock while holding lock. */
+ * Locks: `dec_lock` owns the decoder (AdVideo), `lock` the slots and the
+ * worker's state, `conv_lock` the callers' conversion contexts; always
+ * dec_lock before lock, and the caller never waits for dec_lock while
+ * holding lock; conversions hold no other lock. */
 #include "frame_cache_private.h"
 
 #include <pthread.h>
@@ -20,9 +26,24 @@ AdFrameCacheOptions ad_frame_cache_default_options(void)
   return o;
 }
 
+/* The window: `ahead` frames in the direction of the last move, `behind`
+ * on the other side. */
+static long window_lo(const AdFrameCache *c)
+{
+  return c->want - (c->dir >= 0 ? c->opt.behind : c->opt.ahead);
+}
+
 static int in_window(const AdFrameCache *c, long i)
 {
-  return i >= c->want - c->opt.behind && i <= c->want + c->opt.ahead;
+  return i >= window_lo(c) && i <= c->want + (c->dir >= 0 ? c->opt.ahead : c->opt.behind);
+}
+
+/* A request for frame `index` moves the window (lock held). */
+static void set_want(AdFrameCache *c, long index)
+{
+  if (index != c->want)
+    c->dir = index > c->want ? 1 : -1;
+  c->want = index;
 }
 
 static Slot *find_slot(AdFrameCache *c, long i)
@@ -37,14 +58,15 @@ static Slot *find_slot(AdFrameCache *c, long i)
 static long pick_next(AdFrameCache *c)
 {
   long n = c->v->info.n_frames;
+  long dir = c->dir >= 0 ? 1 : -1;
   for (long d = 0; d <= c->opt.ahead; d++) {
-    long i = c->want + d;
-    if (i < n && !c->bad[i] && !find_slot(c, i))
+    long i = c->want + dir * d;
+    if (i >= 0 && i < n && !c->bad[i] && !find_slot(c, i))
       return i;
   }
   for (long d = 1; d <= c->opt.behind; d++) {
-    long i = c->want - d;
-    if (i >= 0 && !c->bad[i] && !find_slot(c, i))
+    long i = c->want - dir * d;
+    if (i >= 0 && i < n && !c->bad[i] && !find_slot(c, i))
       return i;
   }
   return -1;
@@ -68,30 +90,26 @@ static Slot *victim(AdFrameCache *c)
   return best;
 }
 
-/* Decoder callback (dec_lock held): keep pictures in the window. The
- * worker gives up its read (returns 1) as soon as a caller waits for the
- * decoder or the frame it reads for has left the window. */
+/* Decoder callback (dec_lock held): keep pictures in the window (a
+ * reference to the decoder's picture: no conversion, no copy). The worker
+ * gives up its read (returns 1) as soon as a caller waits for the decoder
+ * or the frame it reads for has left the window. */
 int ad_fc_keep_frame(void *user, long index, const AVFrame *f)
 {
   AdFrameCache *c = user;
   pthread_mutex_lock(&c->lock);
   int stop = c->in_worker && (c->waiting > 0 || c->stop || !in_window(c, c->target));
-  int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
-  pthread_mutex_unlock(&c->lock);
   /* Even when stopping, keep this picture: the decoder has gone past it, and
    * reading it again would cost a seek and a GOP. */
-  if (!wanted || ad_media_convert_rgb(c->v, f, c->spare, NULL) != AD_OK)
-    return stop;
-  pthread_mutex_lock(&c->lock);
-  Slot *sl = find_slot(c, index) ? NULL : victim(c);
+  int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
+  Slot *sl = wanted ? victim(c) : NULL;
   if (sl) {
-    if (!sl->img) {
-      sl->img = ad_image_rgb_new(c->v->info.width, c->v->info.height, 0);
-    }
-    if (sl->img) {
-      AdImageRGB *t = sl->img;
-      sl->img = c->spare;
-      c->spare = t;
+    if (!sl->pic)
+      sl->pic = av_frame_alloc();
+    else
+      av_frame_unref(sl->pic);
+    sl->index = -1;
+    if (sl->pic && av_frame_ref(sl->pic, f) >= 0) {
       sl->index = index;
       sl->stamp = ++c->clock;
     }
@@ -130,7 +148,7 @@ static void *worker(void *arg)
     int still = !c->stop && c->waiting == 0 && !find_slot(c, next) && in_window(c, next);
     c->target = next;
     c->in_worker = 1;
-    long keep_from = c->want - c->opt.behind;
+    long keep_from = window_lo(c);
     pthread_mutex_unlock(&c->lock);
     AdStatus s = still ? ad_fc_decode(c, next, keep_from, NULL, NULL) : AD_OK;
     pthread_mutex_lock(&c->lock);
@@ -160,10 +178,11 @@ void ad_frame_cache_free(AdFrameCache *c)
     pthread_join(c->thread, NULL);
   }
   for (int s = 0; c->slots && s < c->n_slots; s++)
-    ad_image_rgb_free(c->slots[s].img);
+    av_frame_free(&c->slots[s].pic);
   free(c->slots);
   free(c->bad);
-  ad_image_rgb_free(c->spare);
+  sws_freeContext(c->conv_rgb);
+  sws_freeContext(c->conv_xrgb);
   ad_video_free(c->v);
   ad_video_proxy_free(c->pw);
   ad_video_free(c->psrc);
@@ -175,6 +194,7 @@ void ad_frame_cache_free(AdFrameCache *c)
   pthread_cond_destroy(&c->idle);
   pthread_mutex_destroy(&c->lock);
   pthread_mutex_destroy(&c->dec_lock);
+  pthread_mutex_destroy(&c->conv_lock);
   free(c);
 }
 
@@ -192,6 +212,7 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   pthread_mutex_init(&c->dec_lock, NULL);
   pthread_mutex_init(&c->lock, NULL);
+  pthread_mutex_init(&c->conv_lock, NULL);
   pthread_cond_init(&c->wake, NULL);
   pthread_cond_init(&c->idle, NULL);
   c->target = -1;
@@ -219,14 +240,14 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   c->opt = o;
   c->slots = calloc((size_t)c->n_slots, sizeof *c->slots);
   c->bad = calloc((size_t)in->n_frames, 1);
-  c->spare = ad_image_rgb_new(in->width, in->height, 0);
-  if (!c->slots || !c->bad || !c->spare) {
+  if (!c->slots || !c->bad) {
     ad_frame_cache_free(c);
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory for the frame cache", path);
   }
   for (int i = 0; i < c->n_slots; i++)
     c->slots[i].index = -1;
   c->want = 0;
+  c->dir = 1;
   if (o.proxy_dir)
     ad_fc_start_proxy(c, path, o.proxy_dir);
   if (pthread_create(&c->thread, NULL, worker, c) != 0) {
@@ -248,15 +269,64 @@ double ad_frame_cache_frame_time_s(const AdFrameCache *c, long index)
   return ad_video_frame_time_s(c->v, index);
 }
 
-/* Copies a cached frame out (lock held); 1 when it was there. */
-static int copy_cached(AdFrameCache *c, long index, AdImageRGB *out)
+/* A reference to a cached picture in `ref` (lock held); 1 when it was there. */
+static int take_cached(AdFrameCache *c, long index, AVFrame *ref)
 {
   Slot *sl = find_slot(c, index);
-  if (!sl)
+  if (!sl || av_frame_ref(ref, sl->pic) < 0)
     return 0;
   sl->stamp = ++c->clock;
-  memcpy(out->pixels, sl->img->pixels, (size_t)out->width * (size_t)out->height * 3);
   return 1;
+}
+
+static AdStatus out_of_range(AdFrameCache *c, long index, AdError *err)
+{
+  AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", c->v->path,
+                            index, c->v->info.n_frames - 1);
+  if (err)
+    err->frame = index;
+  return s;
+}
+
+/* Frame `index` as a reference to its decoded picture in `ref`: from the
+ * cache, else decoded in the caller's thread (the worker gives the decoder
+ * up at its next picture). Either way the window moves to `index`. */
+static AdStatus get_picture(AdFrameCache *c, long index, AVFrame *ref, AdError *err)
+{
+  if (index < 0 || index >= c->v->info.n_frames)
+    return out_of_range(c, index, err);
+  pthread_mutex_lock(&c->lock);
+  set_want(c, index);
+  int hit = take_cached(c, index, ref);
+  pthread_cond_broadcast(&c->wake);
+  if (hit) {
+    pthread_mutex_unlock(&c->lock);
+    return AD_OK;
+  }
+  c->waiting++; /* the worker stops at its next picture */
+  pthread_mutex_unlock(&c->lock);
+  pthread_mutex_lock(&c->dec_lock);
+  pthread_mutex_lock(&c->lock);
+  c->waiting--;
+  hit = take_cached(c, index, ref);
+  c->target = index;
+  pthread_mutex_unlock(&c->lock);
+  AdStatus s = AD_OK;
+  if (!hit) {
+    AdVideo *from = c->v;
+    s = ad_fc_decode(c, index, index - c->opt.behind, &from, err);
+    pthread_mutex_lock(&c->lock);
+    /* no slot could be had: the decoder's picture itself */
+    if (s == AD_OK && !take_cached(c, index, ref) && av_frame_ref(ref, from->frame) < 0)
+      s = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
+    pthread_mutex_unlock(&c->lock);
+  }
+  pthread_mutex_lock(&c->lock);
+  c->target = -1;
+  pthread_cond_broadcast(&c->wake);
+  pthread_mutex_unlock(&c->lock);
+  pthread_mutex_unlock(&c->dec_lock);
+  return s;
 }
 
 AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, AdError *err)
@@ -266,44 +336,36 @@ AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, Ad
   if (!out || !out->pixels || out->width != in->width || out->height != in->height)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d image is needed", c->v->path,
                         in->width, in->height);
-  if (index < 0 || index >= in->n_frames) {
-    AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", c->v->path,
-                              index, in->n_frames - 1);
-    if (err)
-      err->frame = index;
-    return s;
+  AVFrame *pic = av_frame_alloc();
+  if (!pic)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
+  AdStatus s = get_picture(c, index, pic, err);
+  if (s == AD_OK) {
+    pthread_mutex_lock(&c->conv_lock);
+    s = ad_media_convert_rgb_with(c->v->path, &c->conv_rgb, pic, out, err);
+    pthread_mutex_unlock(&c->conv_lock);
   }
-  pthread_mutex_lock(&c->lock);
-  c->want = index;
-  int hit = copy_cached(c, index, out);
-  pthread_cond_broadcast(&c->wake);
-  pthread_mutex_unlock(&c->lock);
-  if (hit)
-    return AD_OK;
+  av_frame_free(&pic);
+  return s;
+}
 
-  AdStatus s = AD_OK;
-  pthread_mutex_lock(&c->lock);
-  c->waiting++; /* the worker stops at its next picture */
-  pthread_mutex_unlock(&c->lock);
-  pthread_mutex_lock(&c->dec_lock);
-  pthread_mutex_lock(&c->lock);
-  c->waiting--;
-  hit = copy_cached(c, index, out);
-  c->target = index;
-  pthread_mutex_unlock(&c->lock);
-  if (!hit) {
-    AdVideo *from = c->v;
-    s = ad_fc_decode(c, index, index - c->opt.behind, &from, err);
-    pthread_mutex_lock(&c->lock);
-    if (s == AD_OK && !copy_cached(c, index, out))
-      s = ad_media_convert_rgb(from, from->frame, out, err); /* no slot could be had */
-    pthread_mutex_unlock(&c->lock);
+AdStatus ad_frame_cache_get_xrgb(AdFrameCache *c, long index, unsigned char *dst, int stride,
+                                 int width, int height, AdError *err)
+{
+  ad_error_clear(err);
+  if (!dst || width < 1 || height < 1 || stride < 4 * width)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad image for frame %ld", c->v->path,
+                        index);
+  AVFrame *pic = av_frame_alloc();
+  if (!pic)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
+  AdStatus s = get_picture(c, index, pic, err);
+  if (s == AD_OK) {
+    pthread_mutex_lock(&c->conv_lock);
+    s = ad_media_convert_xrgb(c->v->path, &c->conv_xrgb, pic, dst, stride, width, height, err);
+    pthread_mutex_unlock(&c->conv_lock);
   }
-  pthread_mutex_lock(&c->lock);
-  c->target = -1;
-  pthread_cond_broadcast(&c->wake);
-  pthread_mutex_unlock(&c->lock);
-  pthread_mutex_unlock(&c->dec_lock);
+  av_frame_free(&pic);
   return s;
 }
 
@@ -330,11 +392,20 @@ int ad_frame_cache_peek_rgb(AdFrameCache *c, long index, AdImageRGB *out)
   if (!out || !out->pixels || out->width != in->width || out->height != in->height ||
       index < 0 || index >= in->n_frames)
     return 0;
+  AVFrame *pic = av_frame_alloc();
+  if (!pic)
+    return 0;
   pthread_mutex_lock(&c->lock);
-  c->want = index;
-  int hit = copy_cached(c, index, out);
+  set_want(c, index);
+  int hit = take_cached(c, index, pic);
   pthread_cond_broadcast(&c->wake);
   pthread_mutex_unlock(&c->lock);
+  if (hit) {
+    pthread_mutex_lock(&c->conv_lock);
+    hit = ad_media_convert_rgb_with(c->v->path, &c->conv_rgb, pic, out, NULL) == AD_OK;
+    pthread_mutex_unlock(&c->conv_lock);
+  }
+  av_frame_free(&pic);
   return hit;
 }
 

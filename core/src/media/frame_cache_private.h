@@ -11,14 +11,18 @@
 
 typedef struct {
   long index;           /* frame held, −1 none */
-  AdImageRGB *img;      /* allocated on first use */
+  AVFrame *pic;         /* the decoded picture (a reference to the decoder's
+                           buffers, not converted: conversion is done for the
+                           frames asked for, at the size asked for); allocated
+                           on first use */
   unsigned long stamp;  /* last use, for least-recently-used eviction */
 } Slot;
 
 struct AdFrameCache {
   AdFrameCacheOptions opt;
   AdVideo *v;
-  AdImageRGB *spare;           /* conversion target, swapped into a slot */
+  pthread_mutex_t conv_lock;   /* guards the callers' conversion contexts */
+  struct SwsContext *conv_rgb, *conv_xrgb; /* apart from the decoder's (v->sws) */
   pthread_mutex_t dec_lock;
   pthread_mutex_t lock;
   pthread_cond_t wake, idle;
@@ -27,6 +31,8 @@ struct AdFrameCache {
   unsigned long clock;
   unsigned char *bad;          /* n_frames: 1 when the frame failed to decode */
   long want;                   /* last frame asked for */
+  int dir;                     /* +1 or −1: the direction of the last move of want,
+                                  where the read-ahead goes first */
   long target;                 /* frame being decoded, −1 */
   int waiting;                 /* callers waiting for the decoder */
   int in_worker;               /* the worker is decoding */

@@ -84,5 +84,13 @@ AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn 
 /* Converts a decoded picture (video_convert.c). Sizes must match. */
 AdStatus ad_media_convert_rgb(AdVideo *v, const AVFrame *f, AdImageRGB *out, AdError *err);
 AdStatus ad_media_convert_grey(AdVideo *v, const AVFrame *f, AdImage8 *out, AdError *err);
+/* The same RGB with a conversion context of the caller's (*ctx, may be NULL
+ * at first; free with sws_freeContext); `path` names the file in errors. */
+AdStatus ad_media_convert_rgb_with(const char *path, struct SwsContext **ctx, const AVFrame *f,
+                                   AdImageRGB *out, AdError *err);
+/* To w × h pixels of 32-bit native-endian 0xffRRGGBB (cairo RGB24), `stride`
+ * bytes per row, scaled (bilinear) when the size differs from the picture's. */
+AdStatus ad_media_convert_xrgb(const char *path, struct SwsContext **ctx, const AVFrame *f,
+                               unsigned char *dst, int stride, int w, int h, AdError *err);
 
 #endif

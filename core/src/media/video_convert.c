@@ -1,7 +1,10 @@
 /* video_convert.c — decoded pictures (any libav pixel format) to the
  * caller's RGB24 (AdImageRGB) or 8-bit grey (AdImage8) frame through
  * libswscale, with the colour matrix and range the picture declares
- * (BT.601 when it declares none). Same size, no scaling. */
+ * (BT.601 when it declares none); same size, no scaling. And to 32-bit
+ * native-endian 0xffRRGGBB (cairo's RGB24 layout, for the video view) at
+ * any size: libswscale converts and scales in one pass, so a view that
+ * shows a 1080p frame at half size never makes the full-size picture. */
 #include "media_private.h"
 
 #include <libavutil/pixdesc.h>
@@ -19,18 +22,14 @@ static int sws_space(enum AVColorSpace cs)
   }
 }
 
-static AdStatus convert(AdVideo *v, struct SwsContext **ctx, const AVFrame *f,
+static AdStatus convert(const char *path, struct SwsContext **ctx, const AVFrame *f,
                         enum AVPixelFormat dst_fmt, unsigned char *dst, int dst_w, int dst_h,
-                        int bytes_per_px, AdError *err)
+                        int stride, AdError *err)
 {
-  if (dst_w != f->width || dst_h != f->height)
-    return ad_error_set(err, AD_ERR_BAD_INPUT,
-                        "%s: the frame is %d × %d px, the image given %d × %d", v->path,
-                        f->width, f->height, dst_w, dst_h);
   *ctx = sws_getCachedContext(*ctx, f->width, f->height, (enum AVPixelFormat)f->format,
                               dst_w, dst_h, dst_fmt, SWS_BILINEAR, NULL, NULL, NULL);
   if (!*ctx)
-    return ad_error_set(err, AD_ERR_PARSE, "%s: cannot convert pixel format %s", v->path,
+    return ad_error_set(err, AD_ERR_PARSE, "%s: cannot convert pixel format %s", path,
                         av_get_pix_fmt_name((enum AVPixelFormat)f->format));
   const AVPixFmtDescriptor *d = av_pix_fmt_desc_get((enum AVPixelFormat)f->format);
   if (d && !(d->flags & AV_PIX_FMT_FLAG_RGB)) {
@@ -40,20 +39,45 @@ static AdStatus convert(AdVideo *v, struct SwsContext **ctx, const AVFrame *f,
                              sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
   }
   uint8_t *planes[4] = {dst, NULL, NULL, NULL};
-  int strides[4] = {dst_w * bytes_per_px, 0, 0, 0};
+  int strides[4] = {stride, 0, 0, 0};
   int h = sws_scale(*ctx, (const uint8_t *const *)f->data, f->linesize, 0, f->height, planes,
                     strides);
   if (h != dst_h)
-    return ad_error_set(err, AD_ERR_PARSE, "%s: pixel conversion failed", v->path);
+    return ad_error_set(err, AD_ERR_PARSE, "%s: pixel conversion failed", path);
   return AD_OK;
+}
+
+static AdStatus same_size(const char *path, const AVFrame *f, int w, int h, AdError *err)
+{
+  if (w != f->width || h != f->height)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "%s: the frame is %d × %d px, the image given %d × %d", path,
+                        f->width, f->height, w, h);
+  return AD_OK;
+}
+
+AdStatus ad_media_convert_rgb_with(const char *path, struct SwsContext **ctx, const AVFrame *f,
+                                   AdImageRGB *out, AdError *err)
+{
+  if (!out || !out->pixels)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no image to decode into", path);
+  AdStatus s = same_size(path, f, out->width, out->height, err);
+  return s != AD_OK ? s : convert(path, ctx, f, AV_PIX_FMT_RGB24, out->pixels, out->width,
+                                  out->height, out->width * 3, err);
 }
 
 AdStatus ad_media_convert_rgb(AdVideo *v, const AVFrame *f, AdImageRGB *out, AdError *err)
 {
-  if (!out || !out->pixels)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no image to decode into", v->path);
-  return convert(v, &v->sws, f, AV_PIX_FMT_RGB24, out->pixels, out->width, out->height, 3,
-                 err);
+  return ad_media_convert_rgb_with(v->path, &v->sws, f, out, err);
+}
+
+AdStatus ad_media_convert_xrgb(const char *path, struct SwsContext **ctx, const AVFrame *f,
+                               unsigned char *dst, int stride, int w, int h, AdError *err)
+{
+  if (!dst || w < 1 || h < 1 || stride < 4 * w)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad image to convert into", path);
+  /* AV_PIX_FMT_RGB32 is 0xAARRGGBB in native endianness: cairo's layout. */
+  return convert(path, ctx, f, AV_PIX_FMT_RGB32, dst, w, h, stride, err);
 }
 
 /* Grey straight from an 8-bit luma plane through a table (limited range
@@ -92,6 +116,7 @@ AdStatus ad_media_convert_grey(AdVideo *v, const AVFrame *f, AdImage8 *out, AdEr
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no image to decode into", v->path);
   if (luma_plane(f, out))
     return AD_OK;
-  return convert(v, &v->sws_grey, f, AV_PIX_FMT_GRAY8, out->pixels, out->width, out->height,
-                 1, err);
+  AdStatus s = same_size(v->path, f, out->width, out->height, err);
+  return s != AD_OK ? s : convert(v->path, &v->sws_grey, f, AV_PIX_FMT_GRAY8, out->pixels,
+                                  out->width, out->height, out->width, err);
 }
