@@ -1,7 +1,9 @@
 /* bench-frame-source — where a 1080p frame step's time goes in the video
  * view's worker (ui/widgets): reading a frame the media cache holds
- * (copy + conversion to cairo RGB24) and reducing it to the view's scale
- * (two views side by side: about 0.56) with cairo, as the worker does.
+ * (conversion to cairo RGB24) and reducing it to the view's scale (two
+ * views side by side: about 0.56) with cairo, as the worker did, against
+ * the source's own conversion straight to the view's size (what it does
+ * now).
  * CPU time of the reading thread (the machine may be shared). Not a test:
  * it prints. No display needed.
  *   usage: bench-frame-source [FRAMES]   (default 60) */
@@ -90,7 +92,9 @@ int main(int argc, char **argv)
   cairo_surface_t *full = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1920, 1080);
   int m = (int)n - 1;
   double *a = g_new(double, (gsize)n), *b = g_new(double, (gsize)n), *c = g_new(double, (gsize)n);
-  double *d = g_new(double, (gsize)n);
+  double *d = g_new(double, (gsize)n), *x = g_new(double, (gsize)n), *y = g_new(double, (gsize)n);
+  cairo_surface_t *half = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1080, 608);
+  cairo_surface_t *third = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 576, 324);
   /* Decoded by the cache's read-ahead first: what the view's worker costs
    * on a step when the cache kept up. */
   for (long i = 0; i < m; i++) {
@@ -108,6 +112,15 @@ int main(int argc, char **argv)
     s = cairo_reduce(full, 0.3);
     double t3 = now_ms();
     cairo_surface_destroy(s);
+    /* what the view's worker does now: the source converts and scales in one pass */
+    ad_frame_source_read_scaled(src, i + 1, cairo_image_surface_get_data(half),
+                                cairo_image_surface_get_stride(half), 1080, 608, NULL);
+    double t4 = now_ms();
+    ad_frame_source_read_scaled(src, i + 1, cairo_image_surface_get_data(third),
+                                cairo_image_surface_get_stride(third), 576, 324, NULL);
+    double t5 = now_ms();
+    x[i] = t4 - t3;
+    y[i] = t5 - t4;
     a[i] = t1 - t0;
     b[i] = t2 - t1;
     c[i] = t3 - t2;
@@ -156,9 +169,11 @@ int main(int argc, char **argv)
   }
   printf("frame source, 1920x1080 H.264, %d frames read ahead by the media cache "
          "(CPU time of the reading thread)\n", m);
-  report("read, full resolution RGB24 (copy + convert)", a, m);
-  report("reduce to 0.5625 with cairo (bilinear)", b, m);
-  report("reduce to 0.3 with cairo (bilinear)", c, m);
+  report("read, full resolution RGB24 (convert)", a, m);
+  report("reduce that to 0.5625 with cairo (bilinear)", b, m);
+  report("reduce that to 0.3 with cairo (bilinear)", c, m);
+  report("read at 0.5625 (convert + scale in one pass)", x, m);
+  report("read at 0.3 (convert + scale in one pass)", y, m);
   report("random frame (decoded from its key frame here)", d, r);
   report("random frame, media cache, wall time", e, r);
   report("random frame, media cache with its intra proxy, wall", g, r);
@@ -170,6 +185,10 @@ int main(int argc, char **argv)
   g_free(b);
   g_free(c);
   g_free(d);
+  g_free(x);
+  g_free(y);
+  cairo_surface_destroy(half);
+  cairo_surface_destroy(third);
   g_autofree char *p = g_build_filename(dir, "1080p.mp4", NULL);
   g_unlink(p);
   g_rmdir(dir);

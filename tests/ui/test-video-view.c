@@ -46,7 +46,7 @@ static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GEr
   return TRUE;
 }
 
-static const AdFrameSourceFuncs synth_funcs = {synth_read, NULL};
+static const AdFrameSourceFuncs synth_funcs = {synth_read, NULL, NULL};
 
 static gboolean wait_frame(AdVideoView *v, long k, double max_s)
 {
@@ -317,7 +317,7 @@ static gboolean counting_read(gpointer impl, long k, guint8 *rgb24, int stride, 
   return synth_read(impl, k == 13 ? 12 : k, rgb24, stride, error);
 }
 
-static const AdFrameSourceFuncs counting_funcs = {counting_read, NULL};
+static const AdFrameSourceFuncs counting_funcs = {counting_read, NULL, NULL};
 
 static int total_reads(void)
 {

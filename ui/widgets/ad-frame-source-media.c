@@ -1,7 +1,7 @@
 /* ad-frame-source-media.c — a video file (or image sequence) as a frame
  * source, through core/media's frame cache: frame-exact reads, decoded
- * ahead in the cache's own thread while the technician steps. Converts the
- * cache's packed RGB into cairo's RGB24 for the video view. */
+ * ahead in the cache's own thread while the technician steps. The cache
+ * converts straight into cairo's RGB24 at the size the view asks for. */
 #include "config.h"
 
 #include "ad-frame-source.h"
@@ -20,8 +20,6 @@
 
 typedef struct {
   AdFrameCache *cache;
-  GMutex lock;        /* guards scratch */
-  AdImageRGB *scratch; /* one frame of packed RGB, reused */
   char *proxy_dir;    /* the intra proxy's own folder, or NULL */
 } VideoImpl;
 
@@ -32,48 +30,32 @@ static void video_free(gpointer p)
   if (v->proxy_dir)
     g_rmdir(v->proxy_dir);
   g_free(v->proxy_dir);
-  ad_image_rgb_free(v->scratch);
-  g_mutex_clear(&v->lock);
   g_free(v);
 }
 
-static void to_rgb24(const AdImageRGB *img, guint8 *rgb24, int stride)
-{
-  for (int j = 0; j < img->height; j++) {
-    const unsigned char *p = img->pixels + (gsize)j * (gsize)img->width * 3;
-    guint32 *q = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
-    for (int i = 0; i < img->width; i++, p += 3)
-      q[i] = 0xff000000u | ((guint32)p[0] << 16) | ((guint32)p[1] << 8) | p[2];
-  }
-}
-
-static gboolean video_read(gpointer impl, long index, guint8 *rgb24, int stride, GError **error)
+/* The cache converts the decoded picture straight into the cairo buffer,
+ * scaled to the size asked for in the same pass: no intermediate RGB
+ * frame, no copy. */
+static gboolean video_read_scaled(gpointer impl, long index, guint8 *rgb24, int stride,
+                                  int width, int height, GError **error)
 {
   VideoImpl *v = impl;
-  const AdVideoInfo *info = ad_frame_cache_info(v->cache);
-  /* The scratch frame when free, else one of its own (two readers). */
-  gboolean mine = g_mutex_trylock(&v->lock);
-  AdImageRGB *img = mine ? v->scratch : ad_image_rgb_new(info->width, info->height, 0);
-  if (!img) {
-    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", _("out of memory for the frame"));
-    return FALSE;
-  }
   AdError err;
-  AdStatus st = ad_frame_cache_get_rgb(v->cache, index, img, &err);
-  if (st == AD_OK)
-    to_rgb24(img, rgb24, stride);
-  if (mine)
-    g_mutex_unlock(&v->lock);
-  else
-    ad_image_rgb_free(img);
-  if (st != AD_OK) {
+  if (ad_frame_cache_get_xrgb(v->cache, index, rgb24, stride, width, height, &err) != AD_OK) {
     g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
     return FALSE;
   }
   return TRUE;
 }
 
-static const AdFrameSourceFuncs video_funcs = {video_read, video_free};
+static gboolean video_read(gpointer impl, long index, guint8 *rgb24, int stride, GError **error)
+{
+  VideoImpl *v = impl;
+  const AdVideoInfo *info = ad_frame_cache_info(v->cache);
+  return video_read_scaled(impl, index, rgb24, stride, info->width, info->height, error);
+}
+
+static const AdFrameSourceFuncs video_funcs = {video_read, video_free, video_read_scaled};
 
 /* Proxy folders are named proxy-PID-XXXXXX: those of processes that are
  * gone (killed, crashed: they could not remove theirs) are removed. */
@@ -129,14 +111,6 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
   VideoImpl *v = g_new0(VideoImpl, 1);
   v->cache = cache;
   v->proxy_dir = g_steal_pointer(&proxy_dir);
-  g_mutex_init(&v->lock);
-  v->scratch = ad_image_rgb_new(info->width, info->height, 0);
-  if (!v->scratch) {
-    video_free(v);
-    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s: %s", path,
-                _("out of memory for the frame"));
-    return NULL;
-  }
   g_autofree char *base = g_path_get_basename(path);
   return ad_frame_source_new(info->width, info->height, info->n_frames, info->rate_hz, base,
                              &video_funcs, v);

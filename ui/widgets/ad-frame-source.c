@@ -93,6 +93,26 @@ gboolean ad_frame_source_read(AdFrameSource *s, long index, guint8 *rgb24, int s
   return s->funcs.read(s->impl, index, rgb24, stride, error);
 }
 
+gboolean ad_frame_source_can_scale(const AdFrameSource *s)
+{
+  return s && s->funcs.read_scaled != NULL;
+}
+
+gboolean ad_frame_source_read_scaled(AdFrameSource *s, long index, guint8 *rgb24, int stride,
+                                     int width, int height, GError **error)
+{
+  g_return_val_if_fail(s && s->funcs.read_scaled && rgb24 && width > 0 && height > 0 &&
+                           stride >= 4 * width,
+                       FALSE);
+  if (index < 0 || index >= s->n_frames) {
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_INVALID_ARGUMENT,
+                _("%s: frame %ld is outside the video (%ld frames)"), s->name, index,
+                s->n_frames);
+    return FALSE;
+  }
+  return s->funcs.read_scaled(s->impl, index, rgb24, stride, width, height, error);
+}
+
 /* ---- a still picture ---------------------------------------------------- */
 
 static gboolean pixbuf_read(gpointer impl, long index, guint8 *rgb24, int stride, GError **error)
@@ -110,7 +130,7 @@ static gboolean pixbuf_read(gpointer impl, long index, guint8 *rgb24, int stride
   return TRUE;
 }
 
-static const AdFrameSourceFuncs pixbuf_funcs = {pixbuf_read, g_object_unref};
+static const AdFrameSourceFuncs pixbuf_funcs = {pixbuf_read, g_object_unref, NULL};
 
 AdFrameSource *ad_frame_source_new_for_pixbuf(GdkPixbuf *pixbuf, const char *name)
 {

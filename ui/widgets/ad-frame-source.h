@@ -32,6 +32,11 @@ typedef struct {
   gboolean (*read)(gpointer impl, long index, guint8 *rgb24, int stride, GError **error);
   /* Frees `impl` when the last reference goes; may be NULL. */
   void (*free)(gpointer impl);
+  /* Optional (NULL: the view reads full frames and reduces them itself):
+   * frame `index` at width × height px, scaled while it is converted (the
+   * size a view shows it at), same layout as `read`; thread-safe. */
+  gboolean (*read_scaled)(gpointer impl, long index, guint8 *rgb24, int stride, int width,
+                          int height, GError **error);
 } AdFrameSourceFuncs;
 
 /* A source of n_frames (≥ 1) frames of width × height px (> 0) at rate_hz
@@ -75,6 +80,14 @@ const char *ad_frame_source_get_name(const AdFrameSource *s);
  * G_IO_ERROR_INVALID_ARGUMENT (naming the file) for an index out of range. */
 gboolean ad_frame_source_read(AdFrameSource *s, long index, guint8 *rgb24, int stride,
                               GError **error);
+
+/* TRUE when the source reads frames at another size itself (read_scaled). */
+gboolean ad_frame_source_can_scale(const AdFrameSource *s);
+/* Thread-safe: frame `index` at width × height px (see
+ * AdFrameSourceFuncs.read_scaled), for a source that can
+ * (ad_frame_source_can_scale: a programming error otherwise). */
+gboolean ad_frame_source_read_scaled(AdFrameSource *s, long index, guint8 *rgb24, int stride,
+                                     int width, int height, GError **error);
 
 G_END_DECLS
 

@@ -111,17 +111,22 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
     cairo_set_source_surface(cr, self->scaled, round(ox), round(oy));
     cairo_paint(cr);
     cairo_restore(cr);
-  } else if (self->frame) {
-    cairo_save(cr);
-    cairo_translate(cr, ox, oy);
-    cairo_scale(cr, scale, scale);
-    cairo_set_source_surface(cr, self->frame, 0, 0);
-    cairo_pattern_set_filter(cairo_get_source(cr),
-                             scale >= 2.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
-    cairo_rectangle(cr, 0, 0, cairo_image_surface_get_width(self->frame),
-                    cairo_image_surface_get_height(self->frame));
-    cairo_fill(cr);
-    cairo_restore(cr);
+  } else {
+    /* Another scale (a zoom, the loupe): the full frame, read now if only
+     * its reduced copy was. */
+    ad_video_view_ensure_full(self);
+    if (self->frame) {
+      cairo_save(cr);
+      cairo_translate(cr, ox, oy);
+      cairo_scale(cr, scale, scale);
+      cairo_set_source_surface(cr, self->frame, 0, 0);
+      cairo_pattern_set_filter(cairo_get_source(cr),
+                               scale >= 2.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
+      cairo_rectangle(cr, 0, 0, cairo_image_surface_get_width(self->frame),
+                      cairo_image_surface_get_height(self->frame));
+      cairo_fill(cr);
+      cairo_restore(cr);
+    }
   }
   for (guint i = 0; i < self->lines->len; i++) {
     const ViewLine *l = &g_array_index(self->lines, ViewLine, i);
@@ -214,7 +219,7 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
   draw_scene(self, cr, self->scale, self->ox, self->oy, TRUE);
   const char *msg = self->error ? self->error
                     : !self->source ? _("No video")
-                    : !self->frame  ? _("Reading the frame…")
+                    : !self->frame && !self->scaled ? _("Reading the frame…")
                                     : NULL;
   if (msg) {
     PangoLayout *layout = gtk_widget_create_pango_layout(widget, msg);
@@ -227,6 +232,8 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
     pango_cairo_show_layout(cr, layout);
     g_object_unref(layout);
   }
+  if (self->loupe_on && self->pointer_in && self->drag != DRAG_PAN)
+    ad_video_view_ensure_full(self); /* the loupe shows image pixels */
   if (self->loupe_on && self->pointer_in && self->frame && self->drag != DRAG_PAN)
     draw_loupe(self, cr, w, h);
   return FALSE;

@@ -3,7 +3,11 @@
  * reduced to the view's scale there; the newest request wins; the frames
  * after the one shown in the direction of the last step are read ahead,
  * and the frames shown recently are kept, so that a step either way (and
- * back and forth) is only a draw. */
+ * back and forth) is only a draw. A source that scales itself (a video:
+ * the decoded picture is converted straight to the displayed size) gives
+ * only the reduced frame when the view is zoomed out; the full-resolution
+ * frame is read when zoomed in, for the loupe, or when asked for
+ * (ad_video_view_ensure_full). */
 #include "config.h"
 
 #include "ad-video-view-private.h"
@@ -19,6 +23,8 @@ typedef struct {
   guint generation;
   double scale;            /* the view's scale when asked: < 1 also makes a scaled copy */
   gboolean ahead;          /* read ahead: kept, not shown */
+  gboolean need_full;      /* the full-resolution frame even when the source scales */
+  cairo_surface_t *full;   /* out: the frame, or NULL (reduced by the source only) */
   cairo_surface_t *scaled; /* out: that copy, or NULL */
 } LoadJob;
 
@@ -26,9 +32,52 @@ static void load_job_free(gpointer p)
 {
   LoadJob *j = p;
   ad_frame_source_unref(j->source);
-  if (j->scaled)
-    cairo_surface_destroy(j->scaled);
+  g_clear_pointer(&j->full, cairo_surface_destroy);
+  g_clear_pointer(&j->scaled, cairo_surface_destroy);
   g_free(j);
+}
+
+/* A fresh RGB24 surface, NULL with `error` when there is no memory. */
+static cairo_surface_t *new_surface(int w, int h, GError **error)
+{
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, MAX(w, 1), MAX(h, 1));
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", _("out of memory for the frame"));
+    return NULL;
+  }
+  cairo_surface_flush(s);
+  return s;
+}
+
+/* Frame `index` of `source` at scale (< 1) read by the source itself. */
+static cairo_surface_t *read_reduced(AdFrameSource *source, long index, double scale,
+                                     GError **error)
+{
+  int w = (int)ceil(ad_frame_source_get_width(source) * scale);
+  int h = (int)ceil(ad_frame_source_get_height(source) * scale);
+  cairo_surface_t *s = new_surface(w, h, error);
+  if (s && !ad_frame_source_read_scaled(source, index, cairo_image_surface_get_data(s),
+                                        cairo_image_surface_get_stride(s),
+                                        cairo_image_surface_get_width(s),
+                                        cairo_image_surface_get_height(s), error))
+    g_clear_pointer(&s, cairo_surface_destroy);
+  if (s)
+    cairo_surface_mark_dirty(s);
+  return s;
+}
+
+/* Frame `index` at full resolution. */
+static cairo_surface_t *read_full(AdFrameSource *source, long index, GError **error)
+{
+  cairo_surface_t *s = new_surface(ad_frame_source_get_width(source),
+                                   ad_frame_source_get_height(source), error);
+  if (s && !ad_frame_source_read(source, index, cairo_image_surface_get_data(s),
+                                 cairo_image_surface_get_stride(s), error))
+    g_clear_pointer(&s, cairo_surface_destroy);
+  if (s)
+    cairo_surface_mark_dirty(s);
+  return s;
 }
 
 /* The frame reduced to the view's scale, so that the first draw of a new
@@ -55,26 +104,21 @@ static cairo_surface_t *scale_down(cairo_surface_t *full, double scale)
 static void load_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
 {
   LoadJob *j = data;
-  int w = ad_frame_source_get_width(j->source), h = ad_frame_source_get_height(j->source);
-  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
-  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(s);
-    g_task_return_new_error(task, G_IO_ERROR, G_IO_ERROR_FAILED, "%s",
-                            _("out of memory for the frame"));
-    return;
-  }
-  cairo_surface_flush(s);
   GError *error = NULL;
-  if (!ad_frame_source_read(j->source, j->index, cairo_image_surface_get_data(s),
-                            cairo_image_surface_get_stride(s), &error)) {
-    cairo_surface_destroy(s);
+  gboolean direct = j->scale < 1.0 && ad_frame_source_can_scale(j->source);
+  if (direct && !(j->scaled = read_reduced(j->source, j->index, j->scale, &error))) {
     g_task_return_error(task, error);
     return;
   }
-  cairo_surface_mark_dirty(s);
-  if (j->scale < 1.0)
-    j->scaled = scale_down(s, j->scale);
-  g_task_return_pointer(task, s, (GDestroyNotify)cairo_surface_destroy);
+  if (!direct || j->need_full) {
+    if (!(j->full = read_full(j->source, j->index, &error))) {
+      g_task_return_error(task, error);
+      return;
+    }
+    if (!direct && j->scale < 1.0)
+      j->scaled = scale_down(j->full, j->scale);
+  }
+  g_task_return_boolean(task, TRUE);
 }
 
 static void start_load(AdVideoView *self);
@@ -92,13 +136,28 @@ void ad_video_view_clear_ahead(AdVideoView *self)
 static int find_kept(AdVideoView *self, long index)
 {
   for (int k = 0; k < KEPT_SLOTS; k++)
-    if (self->kept[k].index == index && self->kept[k].full)
+    if (self->kept[k].index == index && (self->kept[k].full || self->kept[k].scaled))
       return k;
   return -1;
 }
 
-/* Keeps frame `index` (takes references to the surfaces), in its own slot
- * or the least recently used one. */
+/* The full-resolution frame is read too: zoomed in, or the loupe is up. */
+static gboolean wants_full(AdVideoView *self)
+{
+  return self->scale >= 1.0 || (self->loupe_on && self->pointer_in);
+}
+
+/* Kept slot k can be shown as it is at the view's scale. */
+static gboolean kept_fits(AdVideoView *self, int k)
+{
+  gboolean same = self->kept[k].scaled && self->kept[k].scale == self->scale;
+  if (self->kept[k].full)
+    return self->scale >= 1.0 || same || !ad_frame_source_can_scale(self->source);
+  return same && !wants_full(self);
+}
+
+/* Keeps frame `index` (takes references to the surfaces; full may be NULL),
+ * in its own slot or the least recently used one. */
 static void keep(AdVideoView *self, long index, cairo_surface_t *full, cairo_surface_t *scaled,
                  double scale)
 {
@@ -113,14 +172,14 @@ static void keep(AdVideoView *self, long index, cairo_surface_t *full, cairo_sur
   g_clear_pointer(&self->kept[k].full, cairo_surface_destroy);
   g_clear_pointer(&self->kept[k].scaled, cairo_surface_destroy);
   self->kept[k].index = index;
-  self->kept[k].full = cairo_surface_reference(full);
+  self->kept[k].full = full ? cairo_surface_reference(full) : NULL;
   self->kept[k].scaled = scaled ? cairo_surface_reference(scaled) : NULL;
   self->kept[k].scale = scale;
   self->kept[k].used = ++self->tick;
 }
 
-/* Shows `full` (and its copy at `scale`) as frame `index`; takes both and
- * keeps them for stepping back. */
+/* Shows `full` (may be NULL: then `scaled` alone) and its copy at `scale`
+ * as frame `index`; takes both and keeps them for stepping back. */
 static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
                        cairo_surface_t *scaled, double scale)
 {
@@ -145,6 +204,7 @@ static void run_load(AdVideoView *self, long index, gboolean ahead)
   j->generation = self->generation;
   j->scale = self->scale;
   j->ahead = ahead;
+  j->need_full = wants_full(self);
   GTask *task = g_task_new(self, NULL, on_loaded, NULL);
   g_task_set_task_data(task, j, load_job_free);
   self->loading = TRUE;
@@ -164,7 +224,7 @@ static void read_ahead(AdVideoView *self)
     if (next < 0 || next >= n)
       return;
     int k = find_kept(self, next);
-    if (k >= 0 && (self->scale >= 1.0 || self->kept[k].scale == self->scale))
+    if (k >= 0 && kept_fits(self, k))
       continue;
     run_load(self, next, TRUE);
     return;
@@ -176,20 +236,16 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   AdVideoView *self = AD_VIDEO_VIEW(object);
   LoadJob *j = g_task_get_task_data(G_TASK(result));
   GError *error = NULL;
-  cairo_surface_t *s = g_task_propagate_pointer(G_TASK(result), &error);
+  gboolean ok = g_task_propagate_boolean(G_TASK(result), &error);
   if (j->generation != self->generation) {
     /* A frame of the previous source: the current one's load runs on. */
-    if (s)
-      cairo_surface_destroy(s);
     g_clear_error(&error);
     return;
   }
   self->loading = FALSE;
   if (j->ahead) {
-    if (s) {
-      keep(self, j->index, s, j->scaled, j->scale);
-      cairo_surface_destroy(s);
-    }
+    if (ok)
+      keep(self, j->index, j->full, j->scaled, j->scale);
     g_clear_error(&error);
     if (self->wanted != self->shown)
       start_load(self);
@@ -197,8 +253,9 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
       read_ahead(self);
     return;
   }
-  if (s) {
-    show_frame(self, j->index, s, g_steal_pointer(&j->scaled), j->scale);
+  if (ok) {
+    show_frame(self, j->index, g_steal_pointer(&j->full), g_steal_pointer(&j->scaled),
+               j->scale);
   } else {
     g_free(self->error);
     self->error = g_strdup(error->message);
@@ -217,10 +274,11 @@ static void start_load(AdVideoView *self)
   if (self->loading || !self->source || self->wanted < 0)
     return;
   int k = find_kept(self, self->wanted);
-  if (k >= 0) {
+  if (k >= 0 && (kept_fits(self, k) || self->kept[k].full)) {
     /* Kept: shown at once (its copy at the view's scale when it has one). */
     gboolean same = self->kept[k].scaled && self->kept[k].scale == self->scale;
-    show_frame(self, self->wanted, cairo_surface_reference(self->kept[k].full),
+    cairo_surface_t *full = self->kept[k].full;
+    show_frame(self, self->wanted, full ? cairo_surface_reference(full) : NULL,
                same ? cairo_surface_reference(self->kept[k].scaled) : NULL,
                same ? self->kept[k].scale : 0.0);
     read_ahead(self);
@@ -232,7 +290,8 @@ static void start_load(AdVideoView *self)
 /* ---- the frame shown, reduced again after a zoom ------------------------ */
 
 typedef struct {
-  cairo_surface_t *full, *out;
+  cairo_surface_t *full, *out; /* full NULL: read reduced from the source */
+  AdFrameSource *source;
   long index;
   double scale;
   guint generation;
@@ -241,7 +300,9 @@ typedef struct {
 static void rescale_job_free(gpointer p)
 {
   RescaleJob *j = p;
-  cairo_surface_destroy(j->full);
+  if (j->full)
+    cairo_surface_destroy(j->full);
+  ad_frame_source_unref(j->source);
   if (j->out)
     cairo_surface_destroy(j->out);
   g_free(j);
@@ -250,7 +311,8 @@ static void rescale_job_free(gpointer p)
 static void rescale_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
 {
   RescaleJob *j = data;
-  j->out = scale_down(j->full, j->scale);
+  j->out = j->full ? scale_down(j->full, j->scale)
+                   : read_reduced(j->source, j->index, j->scale, NULL);
   g_task_return_boolean(task, TRUE);
 }
 
@@ -274,10 +336,13 @@ static gboolean rescale_now(gpointer data)
 {
   AdVideoView *self = data;
   self->rescale_id = 0;
-  if (!self->frame || self->scale >= 1.0 || (self->scaled && self->scaled_scale == self->scale))
+  if (self->shown < 0 || !self->source || self->scale >= 1.0 ||
+      (self->scaled && self->scaled_scale == self->scale) ||
+      (!self->frame && !ad_frame_source_can_scale(self->source)))
     return G_SOURCE_REMOVE;
   RescaleJob *j = g_new0(RescaleJob, 1);
-  j->full = cairo_surface_reference(self->frame);
+  j->full = self->frame ? cairo_surface_reference(self->frame) : NULL;
+  j->source = ad_frame_source_ref(self->source);
   j->index = self->shown;
   j->scale = self->scale;
   j->generation = self->generation;
@@ -345,9 +410,23 @@ long ad_video_view_get_shown_frame(AdVideoView *self)
   return self->shown;
 }
 
+void ad_video_view_ensure_full(AdVideoView *self)
+{
+  if (self->frame || self->shown < 0 || !self->source)
+    return;
+  cairo_surface_t *s = read_full(self->source, self->shown, NULL);
+  if (!s)
+    return;
+  self->frame = s;
+  int k = find_kept(self, self->shown);
+  if (k >= 0 && !self->kept[k].full)
+    self->kept[k].full = cairo_surface_reference(s);
+}
+
 cairo_surface_t *ad_video_view_get_frame_surface(AdVideoView *self)
 {
   g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), NULL);
+  ad_video_view_ensure_full(self);
   return self->frame;
 }
 

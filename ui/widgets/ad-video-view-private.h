@@ -38,7 +38,8 @@ typedef enum { DRAG_NONE, DRAG_PAN, DRAG_POINT, DRAG_CLICK } DragMode;
 struct _AdVideoView {
   GtkDrawingArea parent_instance;
   AdFrameSource *source;
-  cairo_surface_t *frame; /* the picture shown, RGB24 full resolution */
+  cairo_surface_t *frame; /* the picture shown, RGB24 full resolution; NULL while only
+                             `scaled` was read (ad_video_view_ensure_full reads it) */
   cairo_surface_t *scaled;/* the same at scaled_scale (< 1), made by the worker, or NULL */
   double scaled_scale;
   /* Converted frames kept: the READ_AHEAD frames after the one shown in
@@ -79,6 +80,9 @@ void ad_video_view_clear_ahead(AdVideoView *self);
  * reduces the frame shown to the new scale in a worker, so that drawing it
  * zoomed out copies a small surface instead of scaling the full frame. */
 void ad_video_view_rescale_later(AdVideoView *self);
+/* ad-video-view-frames.c: reads the full-resolution frame shown when only
+ * its reduced copy was read (a source that scales itself), on this thread. */
+void ad_video_view_ensure_full(AdVideoView *self);
 /* ad-video-view-draw.c: the draw handler. */
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr);
 /* ad-video-view.c: screen px per image px that shows the whole frame. */
