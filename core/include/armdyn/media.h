@@ -172,13 +172,14 @@ typedef struct {
                         default 8 */
   int behind;        /* frames kept decoded on the other side; default 8 */
   AdVideoOptions video;
-  const char *proxy_dir; /* NULL (default): no proxy; else a folder where the worker,
-                            when it has nothing to read ahead, makes an intra proxy
-                            (AdVideoProxy) of a file with groups of pictures — frame
-                            by frame, giving way to reads — and, once it is complete,
-                            decodes a frame it would have to seek to from the proxy
-                            (one frame instead of a group). Removed when the cache
-                            is freed. Same pixels either way. */
+  const char *proxy_dir; /* NULL (default): no proxy; else a folder where a thread of
+                            the cache's, at the lowest priority (nice 19: it takes
+                            only the CPU that reads leave), makes an intra proxy
+                            (AdVideoProxy) of a file with groups of pictures, and,
+                            once it is complete, the cache decodes a frame it would
+                            have to seek to from the proxy (one frame instead of a
+                            group). Removed when the cache is freed. Same pixels
+                            either way. */
 } AdFrameCacheOptions;
 
 AdFrameCacheOptions ad_frame_cache_default_options(void);

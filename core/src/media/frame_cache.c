@@ -130,11 +130,6 @@ static void *worker(void *arg)
       continue;
     }
     long next = pick_next(c);
-    if (next < 0 && c->pw) {
-      c->busy = 1;
-      ad_fc_proxy_step(c);
-      continue;
-    }
     if (next < 0) {
       c->busy = 0;
       pthread_cond_broadcast(&c->idle);
@@ -176,6 +171,12 @@ void ad_frame_cache_free(AdFrameCache *c)
     pthread_cond_broadcast(&c->wake);
     pthread_mutex_unlock(&c->lock);
     pthread_join(c->thread, NULL);
+  }
+  if (c->proxy_started) {
+    pthread_mutex_lock(&c->lock);
+    c->stop = 1;
+    pthread_mutex_unlock(&c->lock);
+    ad_fc_join_proxy(c);
   }
   for (int s = 0; c->slots && s < c->n_slots; s++)
     av_frame_free(&c->slots[s].pic);
@@ -420,7 +421,7 @@ int ad_frame_cache_has(AdFrameCache *c, long index)
 void ad_frame_cache_wait_idle(AdFrameCache *c)
 {
   pthread_mutex_lock(&c->lock);
-  while (c->busy || (!c->stop && pick_next(c) >= 0)) {
+  while (c->busy || (!c->stop && (pick_next(c) >= 0 || c->pw))) {
     pthread_cond_broadcast(&c->wake);
     pthread_cond_wait(&c->idle, &c->lock);
   }

@@ -45,16 +45,19 @@ struct AdFrameCache {
   AdVideoProxy *pw;
   AdVideo *proxy;
   char *proxy_path;
+  pthread_t proxy_thread;       /* makes the proxy, at the lowest priority */
+  int proxy_started;
 };
 
 /* Decoder callback (dec_lock held): keeps pictures in the window (frame_cache.c). */
 int ad_fc_keep_frame(void *user, long index, const AVFrame *f);
 
-/* frame_cache_proxy.c: starts making a proxy in dir (when worth it);
- * one more frame of it (lock held); frame `index` decoded, dec_lock held,
- * from the source or the proxy (*from: which). */
+/* frame_cache_proxy.c: starts making a proxy in dir (when worth it) in a
+ * thread of its own; stops that thread (c->stop set, lock not held);
+ * frame `index` decoded, dec_lock held, from the source or the proxy
+ * (*from: which). */
 void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir);
-void ad_fc_proxy_step(AdFrameCache *c);
+void ad_fc_join_proxy(AdFrameCache *c);
 AdStatus ad_fc_decode(AdFrameCache *c, long index, long keep_from, AdVideo **from, AdError *err);
 
 #endif

@@ -1,14 +1,18 @@
 /* frame_cache_proxy.c — the frame cache's intra proxy (media.h,
- * AdFrameCacheOptions.proxy_dir): the worker makes it from a reader of its
- * own, frame by frame, whenever it has nothing to read ahead; once it is
- * complete, a frame the source's decoder would have to seek to is decoded
- * from the proxy instead (one frame rather than a group of pictures, same
- * pixels). Where it sits: under frame_cache.c, over video_proxy.c. */
+ * AdFrameCacheOptions.proxy_dir): a thread of its own makes it from a
+ * reader of its own, frame by frame, at the lowest scheduling priority
+ * (nice 19), so that it takes only the CPU that the reads and the
+ * read-ahead leave (stepping while the proxy was made by the read-ahead
+ * worker itself cost 100 ms a step at 1080p); once it is complete, a frame
+ * the source's decoder would have to seek to is decoded from the proxy
+ * instead (one frame rather than a group of pictures, same pixels). Where
+ * it sits: under frame_cache.c, over video_proxy.c. */
 #include "frame_cache_private.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 /* Frame `index` decoded (dec_lock held) from the source when its decoder
@@ -30,7 +34,7 @@ AdStatus ad_fc_decode(AdFrameCache *c, long index, long keep_from, AdVideo **fro
 
 /* One more frame of the proxy (lock held on entry and exit); when it is
  * complete, open it for reading. Any failure just leaves no proxy. */
-void ad_fc_proxy_step(AdFrameCache *c)
+static void proxy_step(AdFrameCache *c)
 {
   AdVideoProxy *pw = c->pw;
   pthread_mutex_unlock(&c->lock);
@@ -56,6 +60,27 @@ void ad_fc_proxy_step(AdFrameCache *c)
   pthread_mutex_lock(&c->lock);
   if (s != AD_OK || done)
     c->pw = NULL, c->psrc = NULL;
+}
+
+static void *proxy_thread(void *arg)
+{
+  AdFrameCache *c = arg;
+  /* Linux: the calling thread only (not the process); elsewhere it may
+   * lower the whole process, which is harmless. */
+  (void)setpriority(PRIO_PROCESS, 0, 19);
+  pthread_mutex_lock(&c->lock);
+  while (!c->stop && c->pw)
+    proxy_step(c);
+  pthread_cond_broadcast(&c->idle);
+  pthread_mutex_unlock(&c->lock);
+  return NULL;
+}
+
+void ad_fc_join_proxy(AdFrameCache *c)
+{
+  if (c->proxy_started)
+    pthread_join(c->proxy_thread, NULL);
+  c->proxy_started = 0;
 }
 
 /* A proxy is worth it for a file with groups of pictures; it is made in
@@ -85,6 +110,14 @@ void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir)
       ad_video_proxy_begin(c->psrc, c->proxy_path, &c->pw, NULL) != AD_OK) {
     ad_video_free(c->psrc);
     c->psrc = NULL;
+    return;
+  }
+  if (pthread_create(&c->proxy_thread, NULL, proxy_thread, c) == 0)
+    c->proxy_started = 1;
+  else { /* no thread: no proxy */
+    ad_video_proxy_free(c->pw);
+    ad_video_free(c->psrc);
+    c->pw = NULL, c->psrc = NULL;
   }
 }
 
