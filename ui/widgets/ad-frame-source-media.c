@@ -98,6 +98,7 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
       proxy_dir = g_mkdtemp(tmpl) ? g_steal_pointer(&tmpl) : NULL;
     }
     opt.proxy_dir = proxy_dir; /* none when the folder cannot be made: slower, same pixels */
+    opt.proxy_nice = 19; /* stepping first: the proxy takes what CPU is left */
   }
   AdFrameCache *cache = NULL;
   AdError err;

@@ -54,7 +54,7 @@ AdFrameSource *ad_frame_source_new_for_image(const char *path, GError **error);
 AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error);
 /* As ad_frame_source_new_for_video, and the cache also makes an intra
  * proxy of the video in the background (media.h, AdFrameCacheOptions
- * .proxy_dir: when it has nothing to read ahead, giving way to reads), so
+ * .proxy_dir, in a thread at nice 19: it takes only the CPU stepping leaves), so
  * that once it is complete a random frame decodes on its own instead of
  * from its key frame — for the digitiser, which jumps around a trial. The
  * proxy (about 1.5 MB per 1080p frame) lives in a folder of its own under

@@ -173,13 +173,17 @@ typedef struct {
   int behind;        /* frames kept decoded on the other side; default 8 */
   AdVideoOptions video;
   const char *proxy_dir; /* NULL (default): no proxy; else a folder where a thread of
-                            the cache's, at the lowest priority (nice 19: it takes
-                            only the CPU that reads leave), makes an intra proxy
+                            the cache's (at proxy_nice) makes an intra proxy
                             (AdVideoProxy) of a file with groups of pictures, and,
                             once it is complete, the cache decodes a frame it would
                             have to seek to from the proxy (one frame instead of a
                             group). Removed when the cache is freed. Same pixels
                             either way. */
+  int proxy_nice;        /* 0 … 19: how much lower the proxy thread's scheduling
+                            priority is (Linux: that thread only); default 0. The
+                            digitiser uses 19, so that making the proxy takes only the
+                            CPU that stepping leaves (on a busy machine it may then
+                            take long to finish). */
 } AdFrameCacheOptions;
 
 AdFrameCacheOptions ad_frame_cache_default_options(void);

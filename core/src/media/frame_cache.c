@@ -22,7 +22,7 @@
 
 AdFrameCacheOptions ad_frame_cache_default_options(void)
 {
-  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options(), NULL};
+  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options(), NULL, 0};
   return o;
 }
 
@@ -206,7 +206,7 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   ad_error_clear(err);
   *out = NULL;
   AdFrameCacheOptions o = opt ? *opt : ad_frame_cache_default_options();
-  if (o.ahead < 0 || o.behind < 0)
+  if (o.ahead < 0 || o.behind < 0 || o.proxy_nice < 0 || o.proxy_nice > 19)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad cache options", path ? path : "(null)");
   AdFrameCache *c = calloc(1, sizeof *c);
   if (!c)

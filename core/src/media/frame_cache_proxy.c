@@ -1,9 +1,9 @@
 /* frame_cache_proxy.c — the frame cache's intra proxy (media.h,
  * AdFrameCacheOptions.proxy_dir): a thread of its own makes it from a
- * reader of its own, frame by frame, at the lowest scheduling priority
- * (nice 19), so that it takes only the CPU that the reads and the
- * read-ahead leave (stepping while the proxy was made by the read-ahead
- * worker itself cost 100 ms a step at 1080p); once it is complete, a frame
+ * reader of its own, frame by frame, at a lower scheduling priority when
+ * asked (proxy_nice; the digitiser's 19 leaves it only the CPU that the
+ * reads and the read-ahead leave: stepping while the read-ahead worker
+ * itself made the proxy cost 100 ms a step at 1080p); once it is complete, a frame
  * the source's decoder would have to seek to is decoded from the proxy
  * instead (one frame rather than a group of pictures, same pixels). Where
  * it sits: under frame_cache.c, over video_proxy.c. */
@@ -67,7 +67,8 @@ static void *proxy_thread(void *arg)
   AdFrameCache *c = arg;
   /* Linux: the calling thread only (not the process); elsewhere it may
    * lower the whole process, which is harmless. */
-  (void)setpriority(PRIO_PROCESS, 0, 19);
+  if (c->opt.proxy_nice > 0)
+    (void)setpriority(PRIO_PROCESS, 0, getpriority(PRIO_PROCESS, 0) + c->opt.proxy_nice);
   pthread_mutex_lock(&c->lock);
   while (!c->stop && c->pw)
     proxy_step(c);

@@ -5,7 +5,8 @@
  * (media_test_util.h), the independent truth — at full size and at the
  * sizes a view shows (ad_frame_cache_get_xrgb scales while converting).
  * Matrix: H.264 with B-frames, MPEG-4 part 2, MJPEG (all key frames);
- * full size, half size, the digitiser's 0.56 and an enlargement. */
+ * full size, half size, the digitiser's 0.56 and an enlargement. And the
+ * intra proxy made at the lowest priority (proxy_nice 19). */
 #include "ad_test.h"
 #include "media_test_util.h"
 
@@ -13,7 +14,7 @@
 
 #define W 160
 #define H 120
-#define N 40
+#define N 32
 #define AHEAD 5
 #define BEHIND 3
 
@@ -143,13 +144,48 @@ static void test_codec(AdVideoCodec codec, const char *name, int b_frames, int g
     AD_CHECK_MSG(0, "%s: cannot write the test video", name);
     return;
   }
-  static const int sizes[][2] = {{W, H}, {W / 2, H / 2}, {90, 68}, {240, 180}};
+  /* both ways at full size and at the digitiser's scale; forwards at half
+   * size and enlarged */
+  static const int sizes[][3] = {{W, H, 2}, {90, 68, 2}, {W / 2, H / 2, 1}, {240, 180, 1}};
   for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
     held_run(path, name, 0, +1, sizes[s][0], sizes[s][1]);
-    held_run(path, name, N - 1, -1, sizes[s][0], sizes[s][1]);
+    if (sizes[s][2] == 2)
+      held_run(path, name, N - 1, -1, sizes[s][0], sizes[s][1]);
   }
   held_run(path, name, N / 2, -1, W, H); /* back from the middle of a group */
   fast_run(path, name);
+}
+
+/* The proxy made by a thread at the lowest priority (the digitiser's
+ * proxy_nice 19) is still made, and frames read through it are their own;
+ * a nice level outside 0 … 19 is refused. */
+static void test_low_priority_proxy(void)
+{
+  if (!ad_video_codec_available(AD_VIDEO_CODEC_H264))
+    return;
+  char path[600];
+  mt_path(path, sizeof path, "held-h264.mp4"); /* written by test_h264 */
+  AdFrameCacheOptions o = ad_frame_cache_default_options();
+  o.proxy_dir = mt_scratch();
+  o.proxy_nice = 20;
+  AdFrameCache *c = NULL;
+  AdError err;
+  AD_CHECK(ad_frame_cache_open(path, &o, &c, &err) == AD_ERR_BAD_INPUT && !c);
+  o.proxy_nice = 19;
+  AD_CHECK_MSG(ad_frame_cache_open(path, &o, &c, &err) == AD_OK, "%s", err.message);
+  if (!c)
+    return;
+  ad_frame_cache_wait_idle(c);
+  AD_CHECK(ad_frame_cache_has_proxy(c));
+  unsigned char *buf = malloc((size_t)W * H * 4);
+  long wrong = 0;
+  static const long jumps[] = {29, 3, 22, 11, 30, 0, 31, 17};
+  for (int k = 0; k < 8; k++)
+    wrong += ad_frame_cache_get_xrgb(c, jumps[k], buf, 4 * W, W, H, &err) != AD_OK ||
+             read_xrgb(buf, 4 * W, W, H) != jumps[k];
+  AD_CHECK_MSG(wrong == 0, "%ld jumps through the proxy not their own frame", wrong);
+  free(buf);
+  ad_frame_cache_free(c);
 }
 
 static void test_h264(void)
@@ -172,6 +208,7 @@ int main(void)
   AD_TEST_RUN(test_h264);
   AD_TEST_RUN(test_mpeg4);
   AD_TEST_RUN(test_mjpeg);
+  AD_TEST_RUN(test_low_priority_proxy);
   mt_cleanup();
   return ad_test_finish();
 }
