@@ -7,7 +7,10 @@
  * under it, fast frame requests end on the last one asked, a frame that
  * fails is named, dragging a point, and the overlay colours (Okabe–Ito)
  * drawn where the points are; frames read ahead in the direction of the
- * step and kept (stepping back and forth reads nothing again). Truth: the synthetic source's formula and
+ * step and kept (stepping back and forth reads nothing again); a source
+ * that scales itself (as the video source does) is read at the view's
+ * size when zoomed out, held steps come from its read-ahead, and the full
+ * frame is read only when asked for or zoomed in. Truth: the synthetic source's formula and
  * the geometry of the zoom, never output captured from the widget.
  * Writes video-view.png. */
 #include "config.h"
@@ -426,6 +429,107 @@ static void test_kept_frames(void)
   ui_test_spin_for(0.1);
 }
 
+/* ---- a source that scales itself (the video source's way) ------------- */
+
+static gint full_reads[N_FRAMES], scaled_reads[N_FRAMES];
+
+static gboolean scaling_full(gpointer impl, long k, guint8 *rgb24, int stride, GError **error)
+{
+  g_atomic_int_inc(&full_reads[k]);
+  return synth_read(impl, k, rgb24, stride, error);
+}
+
+/* Pixel (x, y) of a w × h reading is the source pixel it covers the
+ * centre of: the formula, so the truth needs no scaler. */
+static gboolean scaling_read(gpointer impl, long k, guint8 *rgb24, int stride, int w, int h,
+                             GError **error)
+{
+  g_atomic_int_inc(&scaled_reads[k]);
+  for (int y = 0; y < h; y++) {
+    guint32 *row = (guint32 *)(void *)(rgb24 + (gsize)y * (gsize)stride);
+    for (int x = 0; x < w; x++)
+      row[x] = 0xff000000u | pattern(k, (int)((x + 0.5) * W / w), (int)((y + 0.5) * H / h));
+  }
+  return TRUE;
+}
+
+static const AdFrameSourceFuncs scaling_funcs = {scaling_full, NULL, scaling_read};
+
+/* The reduced frame shown is frame k's, read at the view's size. */
+static gboolean reduced_is(AdVideoView *v, long k)
+{
+  if (!v->scaled || v->scaled_scale != ad_video_view_get_scale(v))
+    return FALSE;
+  int w = cairo_image_surface_get_width(v->scaled), h = cairo_image_surface_get_height(v->scaled);
+  int x = w / 3, y = h / 2;
+  return w == (int)ceil(W * v->scaled_scale) &&
+         surface_pixel(v->scaled, x, y) ==
+             pattern(k, (int)((x + 0.5) * W / w), (int)((y + 0.5) * H / h));
+}
+
+/* Zoomed out, a held step is served from the frames the view read ahead
+ * at its own size (each read once, before it was asked for), and the
+ * full-resolution frame is never read — until it is asked for (snapping),
+ * or the view is zoomed in. */
+static void test_scaling_source(void)
+{
+  g_autoptr(AdFrameSource) src =
+      ad_frame_source_new(W, H, N_FRAMES, 30.0, "scaling", &scaling_funcs, NULL);
+  AD_CHECK(ad_frame_source_can_scale(src));
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  GtkWidget *w = ad_video_view_new();
+  AdVideoView *v = AD_VIDEO_VIEW(w);
+  gtk_container_add(GTK_CONTAINER(win), w);
+  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
+  gtk_widget_show_all(win);
+  ui_test_spin_for(0.2);
+  ad_video_view_set_source(v, src);
+  AD_CHECK(ad_video_view_get_scale(v) < 1.0);
+  AD_CHECK(wait_frame(v, 0, 5.0));
+  int not_ahead = 0, wrong = 0;
+  for (long k = 1; k <= 12; k++) {
+    ui_test_spin_for(0.12); /* a key repeat */
+    not_ahead += g_atomic_int_get(&scaled_reads[k]) != 1;
+    ad_video_view_set_frame(v, k);
+    wrong += !wait_frame(v, k, 5.0) || !reduced_is(v, k);
+  }
+  AD_CHECK_MSG(wrong == 0, "%d held steps did not show their own frame reduced", wrong);
+  AD_CHECK_MSG(not_ahead == 0, "%d held steps were not read ahead exactly once", not_ahead);
+  int full = 0;
+  for (int k = 0; k < N_FRAMES; k++)
+    full += g_atomic_int_get(&full_reads[k]);
+  AD_CHECK_MSG(full == 0 && v->frame == NULL, "zoomed out, %d full frames were read", full);
+  /* Asked for (a click's snap): the full frame shown, read then, once. */
+  cairo_surface_t *f = ad_video_view_get_frame_surface(v);
+  AD_CHECK(f && cairo_image_surface_get_width(f) == W &&
+           surface_pixel(f, 17, 9) == pattern(12, 17, 9));
+  AD_CHECK(g_atomic_int_get(&full_reads[12]) == 1);
+  AD_CHECK(ad_video_view_get_frame_surface(v) == f && g_atomic_int_get(&full_reads[12]) == 1);
+  /* Stepping back and forth over the kept frames reads nothing. */
+  ui_test_spin_for(0.3);
+  int before = 0;
+  for (int k = 0; k < N_FRAMES; k++)
+    before += g_atomic_int_get(&scaled_reads[k]) + g_atomic_int_get(&full_reads[k]);
+  ad_video_view_set_frame(v, 11);
+  AD_CHECK(wait_frame(v, 11, 5.0) && reduced_is(v, 11));
+  ad_video_view_set_frame(v, 12);
+  AD_CHECK(wait_frame(v, 12, 5.0) && reduced_is(v, 12));
+  int after = 0;
+  for (int k = 0; k < N_FRAMES; k++)
+    after += g_atomic_int_get(&scaled_reads[k]) + g_atomic_int_get(&full_reads[k]);
+  AD_CHECK_MSG(after == before, "back and forth over kept frames read %d frames", after - before);
+  /* Zoomed in: the steps read full frames, the source's pixels. */
+  ad_video_view_zoom_at(v, 4.0, W / 2.0, H / 2.0);
+  AD_CHECK(ad_video_view_get_scale(v) >= 1.0);
+  ad_video_view_set_frame(v, 30);
+  AD_CHECK(wait_frame(v, 30, 5.0));
+  f = ad_video_view_get_frame_surface(v);
+  AD_CHECK(g_atomic_int_get(&full_reads[30]) == 1 && f &&
+           surface_pixel(f, W - 3, H - 2) == pattern(30, W - 3, H - 2));
+  gtk_widget_destroy(win);
+  ui_test_spin_for(0.1);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -435,5 +539,6 @@ int main(int argc, char **argv)
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_video_view);
   AD_TEST_RUN(test_kept_frames);
+  AD_TEST_RUN(test_scaling_source);
   return ad_test_finish();
 }
