@@ -384,7 +384,7 @@ static int step_latency(const char *dir)
   for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++) {
     ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), 0);
     spin_for(1.0);
-    int m = 0;
+    int m = 0, served = 0;
     double sync_ms = 0;
     struct timespec cpu0, cpu1;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
@@ -393,6 +393,7 @@ static int step_latency(const char *dir)
       gint64 a = g_get_monotonic_time();
       ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), f);
       sync_ms += (double)(g_get_monotonic_time() - a) / 1000.0;
+      served += shown_count == 2; /* both views had it read ahead: shown at once */
       while (shown_count < 2 && g_get_monotonic_time() - a < 2 * G_USEC_PER_SEC)
         g_main_context_iteration(NULL, TRUE);
       /* and the redraw of the window with the new frame */
@@ -409,7 +410,8 @@ static int step_latency(const char *dir)
            "%.1f ms, 90th %.1f ms, max %.1f ms (goal <= 16 ms); CPU %.1f ms per step\n",
            pace_ms[pi], m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1], cpu_ms);
     printf("  of which the screen's own work on the main thread (overlays, list, timeline): "
-           "%.1f ms per step\n", sync_ms / m);
+           "%.1f ms per step; steps both views showed from their read-ahead at once: %d of %d\n",
+           sync_ms / m, served, m);
   }
   g_autofree char *load = NULL;
   if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
