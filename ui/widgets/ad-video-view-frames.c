@@ -321,7 +321,7 @@ static void on_rescaled(GObject *object, GAsyncResult *result, gpointer user_dat
   AdVideoView *self = AD_VIDEO_VIEW(object);
   RescaleJob *j = g_task_get_task_data(G_TASK(result));
   /* Only if nothing changed meanwhile: same source, frame and zoom. */
-  if (j->generation != self->generation || !j->out || self->frame != j->full ||
+  if (j->generation != self->generation || !j->out || (j->full && self->frame != j->full) ||
       self->shown != j->index || self->scale != j->scale ||
       (self->scaled && self->scaled_scale == self->scale))
     return;
