@@ -10,7 +10,6 @@
 
 #include <gio/gio.h>
 #include <glib/gstdio.h>
-#include <glib/gi18n.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
