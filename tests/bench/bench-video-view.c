@@ -75,6 +75,8 @@ static gboolean on_draw_after(GtkWidget *w, cairo_t *cr, Probe *p)
   return FALSE;
 }
 
+static int served; /* steps shown at once from the frames the view had read ahead */
+
 /* ms from asking for `index` to its first draw. */
 static double step(GtkWidget *w, Probe *p, long index)
 {
@@ -84,6 +86,7 @@ static double step(GtkWidget *w, Probe *p, long index)
   gint64 t0 = g_get_monotonic_time();
   ad_video_view_set_frame(AD_VIDEO_VIEW(w), index);
   if (ad_video_view_get_shown_frame(AD_VIDEO_VIEW(w)) == index) {
+    served++;
     p->shown = TRUE; /* already there: the next draw shows it */
     gtk_widget_queue_draw(w);
   }
@@ -102,8 +105,9 @@ static int cmp(const void *a, const void *b)
 static void report(const char *what, double *ms, int n)
 {
   qsort(ms, (size_t)n, sizeof *ms, cmp);
-  printf("%-34s median %6.2f ms   p90 %6.2f ms   worst %6.2f ms   (%d)\n", what, ms[n / 2],
-         ms[(9 * n) / 10], ms[n - 1], n);
+  printf("%-34s median %6.2f ms   p90 %6.2f ms   worst %6.2f ms   (%d; %d from the "
+         "read-ahead)\n", what, ms[n / 2], ms[(9 * n) / 10], ms[n - 1], n, served);
+  served = 0;
 }
 
 int main(int argc, char **argv)
@@ -150,6 +154,7 @@ int main(int argc, char **argv)
   while (ad_video_view_get_shown_frame(AD_VIDEO_VIEW(w)) != 0)
     g_main_context_iteration(NULL, TRUE);
   step(w, &p, 0);
+  served = 0;
   int m = (int)n - 2;
   double *ms = g_new(double, (gsize)n);
   for (int i = 1; i <= m; i++)
@@ -159,6 +164,7 @@ int main(int argc, char **argv)
   /* At the pace of a key held or pressed (every 100 ms): the next frame
    * was read ahead meanwhile. */
   step(w, &p, 0);
+  served = 0;
   for (int i = 1; i <= 60; i++) {
     gint64 until = g_get_monotonic_time() + G_USEC_PER_SEC / 10;
     while (g_get_monotonic_time() < until)
@@ -169,6 +175,7 @@ int main(int argc, char **argv)
   report("step, one every 100 ms", ms, 60);
   /* Backward at the same pace: read ahead in the step's direction. */
   step(w, &p, 120);
+  served = 0;
   for (int i = 1; i <= 60; i++) {
     gint64 until = g_get_monotonic_time() + G_USEC_PER_SEC / 10;
     while (g_get_monotonic_time() < until)
@@ -201,6 +208,7 @@ int main(int argc, char **argv)
     ad_frame_source_unref(proxy_src);
   }
   ad_video_view_zoom_at(AD_VIDEO_VIEW(w), 4.0, 960, 540);
+  served = 0;
   for (int i = 0; i < 60; i++)
     ms[i] = step(w, &p, i % 2 ? 10 : 11);
   report("step, zoomed 4x (cached frames)", ms, 60);
