@@ -8,6 +8,7 @@
 
 #include <glib/gi18n.h>
 #include <math.h>
+#include <string.h>
 
 /* ---- marks -------------------------------------------------------------- */
 
@@ -101,6 +102,56 @@ static void draw_label(AdVideoView *self, cairo_t *cr, double x, double y, const
   g_object_unref(layout);
 }
 
+/* The full-resolution frame scaled by cairo. When only a part of it shows
+ * (zoomed in, the loupe), that part is copied to a small surface first:
+ * painting the whole 1080p surface made the X backend send all of it to
+ * the server on every draw (5 ms a view for the loupe), the part is a few
+ * kilobytes. Two pixels of margin keep the bilinear samples the same. */
+static void draw_full(AdVideoView *self, cairo_t *cr, double scale, double ox, double oy)
+{
+  int fw = cairo_image_surface_get_width(self->frame);
+  int fh = cairo_image_surface_get_height(self->frame);
+  double x1, y1, x2, y2;
+  cairo_clip_extents(cr, &x1, &y1, &x2, &y2);
+  int i0 = MAX(0, (int)floor((x1 - ox) / scale) - 2);
+  int j0 = MAX(0, (int)floor((y1 - oy) / scale) - 2);
+  int i1 = MIN(fw, (int)ceil((x2 - ox) / scale) + 2);
+  int j1 = MIN(fh, (int)ceil((y2 - oy) / scale) + 2);
+  if (i1 <= i0 || j1 <= j0)
+    return;
+  cairo_surface_t *src = self->frame;
+  int sx = 0, sy = 0, sw = fw, sh = fh;
+  if ((gint64)(i1 - i0) * (j1 - j0) * 4 < (gint64)fw * fh) {
+    cairo_surface_t *part = cairo_image_surface_create(CAIRO_FORMAT_RGB24, i1 - i0, j1 - j0);
+    if (cairo_surface_status(part) == CAIRO_STATUS_SUCCESS) {
+      cairo_surface_flush(part);
+      cairo_surface_flush(self->frame);
+      int ps = cairo_image_surface_get_stride(part);
+      int fs = cairo_image_surface_get_stride(self->frame);
+      const guint8 *from = cairo_image_surface_get_data(self->frame);
+      guint8 *to = cairo_image_surface_get_data(part);
+      for (int j = j0; j < j1; j++)
+        memcpy(to + (gsize)(j - j0) * (gsize)ps, from + (gsize)j * (gsize)fs + (gsize)i0 * 4,
+               (gsize)(i1 - i0) * 4);
+      cairo_surface_mark_dirty(part);
+      src = part, sx = i0, sy = j0, sw = i1 - i0, sh = j1 - j0;
+    } else {
+      cairo_surface_destroy(part);
+    }
+  }
+  cairo_save(cr);
+  cairo_translate(cr, ox, oy);
+  cairo_scale(cr, scale, scale);
+  cairo_set_source_surface(cr, src, sx, sy);
+  cairo_pattern_set_filter(cairo_get_source(cr),
+                           scale >= 2.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
+  cairo_rectangle(cr, sx, sy, sw, sh);
+  cairo_fill(cr);
+  cairo_restore(cr);
+  if (src != self->frame)
+    cairo_surface_destroy(src);
+}
+
 /* The frame and the overlays with the transform (scale, ox, oy). */
 static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, double oy,
                        gboolean labels)
@@ -115,18 +166,8 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
     /* Another scale (a zoom, the loupe): the full frame, read now if only
      * its reduced copy was. */
     ad_video_view_ensure_full(self);
-    if (self->frame) {
-      cairo_save(cr);
-      cairo_translate(cr, ox, oy);
-      cairo_scale(cr, scale, scale);
-      cairo_set_source_surface(cr, self->frame, 0, 0);
-      cairo_pattern_set_filter(cairo_get_source(cr),
-                               scale >= 2.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
-      cairo_rectangle(cr, 0, 0, cairo_image_surface_get_width(self->frame),
-                      cairo_image_surface_get_height(self->frame));
-      cairo_fill(cr);
-      cairo_restore(cr);
-    }
+    if (self->frame)
+      draw_full(self, cr, scale, ox, oy);
   }
   for (guint i = 0; i < self->lines->len; i++) {
     const ViewLine *l = &g_array_index(self->lines, ViewLine, i);
