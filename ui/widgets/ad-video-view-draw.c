@@ -212,7 +212,10 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
   }
 }
 
-static void draw_loupe(AdVideoView *self, cairo_t *cr, double w, double h)
+/* The loupe is drawn into a small image of its own and then painted in
+ * one operation: drawn straight on the window, its round clip made the X
+ * backend read the pixels under it back from the server on every draw. */
+static void draw_loupe(AdVideoView *self, cairo_t *wcr, double w, double h)
 {
   double u, v;
   ad_video_view_widget_to_image(self, self->px, self->py, &u, &v);
@@ -222,6 +225,15 @@ static void draw_loupe(AdVideoView *self, cairo_t *cr, double w, double h)
   if (cy - LOUPE_RADIUS_PX < 0)
     cy = self->py + LOUPE_OFFSET_PX;
   double s = CLAMP(4.0 * self->scale, 4.0, MAX_SCALE);
+  int side = (int)(2 * LOUPE_RADIUS_PX) + 8;
+  double x0 = floor(cx - LOUPE_RADIUS_PX) - 4, y0 = floor(cy - LOUPE_RADIUS_PX) - 4;
+  cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, side, side);
+  if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(img);
+    return;
+  }
+  cairo_t *cr = cairo_create(img);
+  cairo_translate(cr, -x0, -y0);
   cairo_save(cr);
   cairo_arc(cr, cx, cy, LOUPE_RADIUS_PX, 0, 2 * G_PI);
   cairo_set_source_rgba(cr, 0, 0, 0, 0.35);
@@ -249,6 +261,10 @@ static void draw_loupe(AdVideoView *self, cairo_t *cr, double w, double h)
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_stroke(cr);
   cairo_restore(cr);
+  cairo_destroy(cr);
+  cairo_set_source_surface(wcr, img, x0, y0);
+  cairo_paint(wcr);
+  cairo_surface_destroy(img);
 }
 
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
