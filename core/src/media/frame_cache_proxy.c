@@ -23,8 +23,7 @@ AdStatus ad_fc_decode(AdFrameCache *c, long index, long keep_from, AdVideo **fro
 {
   AdVideo *v = c->v, *r = v;
   if (c->proxy && v->dec_of[index] >= 0) {
-    int go_on = v->next_pk >= 0 && index > v->last_out && v->key_of[index] <= v->next_pk + 2;
-    if (!go_on && v->key_of[index] != v->dec_of[index])
+    if (!ad_media_can_go_on(v, index) && v->key_of[index] != v->dec_of[index])
       r = c->proxy;
   }
   if (from)

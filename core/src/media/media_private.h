@@ -45,6 +45,10 @@ struct AdVideo {
   long last_out;              /* presentation index of the last picture returned, −1 */
   long bad_pk;                /* decode index of the last packet that failed or gave a
                                  damaged picture since the last seek, −1 none */
+  long skip_hi;               /* highest presentation index of a packet sent with
+                                 AVDISCARD_NONREF since the last seek, −1 none: a
+                                 frame at or below it may have been dropped, so
+                                 reading it again needs a seek */
   int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
   long n_seeks;               /* seeks so far */
@@ -80,6 +84,10 @@ AdStatus ad_media_index(AdVideo *v, AdError *err);
  * picture refers to (most B-frames) are skipped, not decoded. */
 AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
                          void *user, AdError *err);
+
+/* 1 when frame `index` is read by decoding on from the decoder's position,
+ * without a seek (video_decode.c). */
+int ad_media_can_go_on(const AdVideo *v, long index);
 
 /* Converts a decoded picture (video_convert.c). Sizes must match. */
 AdStatus ad_media_convert_rgb(AdVideo *v, const AVFrame *f, AdImageRGB *out, AdError *err);

@@ -70,6 +70,7 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
   v->n_seeks++;
   v->last_out = -1;
   v->bad_pk = -1;
+  v->skip_hi = -1;
   int64_t target[3];
   int n_try = 0;
   target[n_try++] = v->pk[k].dts != AV_NOPTS_VALUE ? v->pk[k].dts : v->pk[k].ts;
@@ -157,16 +158,22 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
   return 0;
 }
 
+int ad_media_can_go_on(const AdVideo *v, long index)
+{
+  /* Decoding on from where the decoder is costs the packets up to the
+   * target; a seek costs those from the key frame: continue unless the key
+   * frame is more than a couple of packets ahead, or the target may have
+   * been dropped as a picture nothing refers to (skip_hi). */
+  return v->next_pk >= 0 && v->next_pk <= v->n_pk + 1 && index > v->last_out &&
+         index > v->skip_hi && v->key_of[index] <= v->next_pk + 2;
+}
+
 static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
                             void *user, AdError *err)
 {
   long k = v->key_of[index];
   int pending = 0;
-  /* Decoding on from where the decoder is costs the packets up to the
-   * target; a seek costs those from the key frame: continue unless the key
-   * frame is more than a couple of packets ahead. */
-  if (!(v->next_pk >= 0 && v->next_pk <= v->n_pk + 1 && index > v->last_out &&
-        k <= v->next_pk + 2)) {
+  if (!ad_media_can_go_on(v, index)) {
     AdStatus s = seek_to(v, k, index, err);
     if (s != AD_OK)
       return s;
@@ -210,6 +217,8 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     /* A picture before the ones wanted that nothing refers to need not be
      * decoded (the decoder knows which: AVDISCARD_NONREF). */
     v->dec->skip_frame = v->pk[d].pres < keep_from ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
+    if (v->pk[d].pres < keep_from && v->pk[d].pres > v->skip_hi)
+      v->skip_hi = v->pk[d].pres;
     rc = avcodec_send_packet(v->dec, v->pkt);
     v->n_sent++;
     av_packet_unref(v->pkt);

@@ -210,6 +210,7 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
   v->opt = o;
   v->next_pk = 0;
   v->last_out = -1;
+  v->skip_hi = -1;
   v->bad_pk = -1;
   v->pkt = av_packet_alloc();
   v->frame = av_frame_alloc();
