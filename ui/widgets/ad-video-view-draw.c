@@ -8,6 +8,7 @@
 
 #include <glib/gi18n.h>
 #include <math.h>
+#include <string.h>
 
 /* ---- marks -------------------------------------------------------------- */
 
@@ -101,6 +102,56 @@ static void draw_label(AdVideoView *self, cairo_t *cr, double x, double y, const
   g_object_unref(layout);
 }
 
+/* The full-resolution frame scaled by cairo. When only a part of it shows
+ * (zoomed in, the loupe), that part is copied to a small surface first:
+ * painting the whole 1080p surface made the X backend send all of it to
+ * the server on every draw (5 ms a view for the loupe), the part is a few
+ * kilobytes. Two pixels of margin keep the bilinear samples the same. */
+static void draw_full(AdVideoView *self, cairo_t *cr, double scale, double ox, double oy)
+{
+  int fw = cairo_image_surface_get_width(self->frame);
+  int fh = cairo_image_surface_get_height(self->frame);
+  double x1, y1, x2, y2;
+  cairo_clip_extents(cr, &x1, &y1, &x2, &y2);
+  int i0 = MAX(0, (int)floor((x1 - ox) / scale) - 2);
+  int j0 = MAX(0, (int)floor((y1 - oy) / scale) - 2);
+  int i1 = MIN(fw, (int)ceil((x2 - ox) / scale) + 2);
+  int j1 = MIN(fh, (int)ceil((y2 - oy) / scale) + 2);
+  if (i1 <= i0 || j1 <= j0)
+    return;
+  cairo_surface_t *src = self->frame;
+  int sx = 0, sy = 0, sw = fw, sh = fh;
+  if ((gint64)(i1 - i0) * (j1 - j0) * 4 < (gint64)fw * fh) {
+    cairo_surface_t *part = cairo_image_surface_create(CAIRO_FORMAT_RGB24, i1 - i0, j1 - j0);
+    if (cairo_surface_status(part) == CAIRO_STATUS_SUCCESS) {
+      cairo_surface_flush(part);
+      cairo_surface_flush(self->frame);
+      int ps = cairo_image_surface_get_stride(part);
+      int fs = cairo_image_surface_get_stride(self->frame);
+      const guint8 *from = cairo_image_surface_get_data(self->frame);
+      guint8 *to = cairo_image_surface_get_data(part);
+      for (int j = j0; j < j1; j++)
+        memcpy(to + (gsize)(j - j0) * (gsize)ps, from + (gsize)j * (gsize)fs + (gsize)i0 * 4,
+               (gsize)(i1 - i0) * 4);
+      cairo_surface_mark_dirty(part);
+      src = part, sx = i0, sy = j0, sw = i1 - i0, sh = j1 - j0;
+    } else {
+      cairo_surface_destroy(part);
+    }
+  }
+  cairo_save(cr);
+  cairo_translate(cr, ox, oy);
+  cairo_scale(cr, scale, scale);
+  cairo_set_source_surface(cr, src, sx, sy);
+  cairo_pattern_set_filter(cairo_get_source(cr),
+                           scale >= 2.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
+  cairo_rectangle(cr, sx, sy, sw, sh);
+  cairo_fill(cr);
+  cairo_restore(cr);
+  if (src != self->frame)
+    cairo_surface_destroy(src);
+}
+
 /* The frame and the overlays with the transform (scale, ox, oy). */
 static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, double oy,
                        gboolean labels)
@@ -111,17 +162,12 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
     cairo_set_source_surface(cr, self->scaled, round(ox), round(oy));
     cairo_paint(cr);
     cairo_restore(cr);
-  } else if (self->frame) {
-    cairo_save(cr);
-    cairo_translate(cr, ox, oy);
-    cairo_scale(cr, scale, scale);
-    cairo_set_source_surface(cr, self->frame, 0, 0);
-    cairo_pattern_set_filter(cairo_get_source(cr),
-                             scale >= 2.0 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
-    cairo_rectangle(cr, 0, 0, cairo_image_surface_get_width(self->frame),
-                    cairo_image_surface_get_height(self->frame));
-    cairo_fill(cr);
-    cairo_restore(cr);
+  } else {
+    /* Another scale (a zoom, the loupe): the full frame, read now if only
+     * its reduced copy was. */
+    ad_video_view_ensure_full(self);
+    if (self->frame)
+      draw_full(self, cr, scale, ox, oy);
   }
   for (guint i = 0; i < self->lines->len; i++) {
     const ViewLine *l = &g_array_index(self->lines, ViewLine, i);
@@ -166,7 +212,10 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
   }
 }
 
-static void draw_loupe(AdVideoView *self, cairo_t *cr, double w, double h)
+/* The loupe is drawn into a small image of its own and then painted in
+ * one operation: drawn straight on the window, its round clip made the X
+ * backend read the pixels under it back from the server on every draw. */
+static void draw_loupe(AdVideoView *self, cairo_t *wcr, double w, double h)
 {
   double u, v;
   ad_video_view_widget_to_image(self, self->px, self->py, &u, &v);
@@ -176,6 +225,15 @@ static void draw_loupe(AdVideoView *self, cairo_t *cr, double w, double h)
   if (cy - LOUPE_RADIUS_PX < 0)
     cy = self->py + LOUPE_OFFSET_PX;
   double s = CLAMP(4.0 * self->scale, 4.0, MAX_SCALE);
+  int side = (int)(2 * LOUPE_RADIUS_PX) + 8;
+  double x0 = floor(cx - LOUPE_RADIUS_PX) - 4, y0 = floor(cy - LOUPE_RADIUS_PX) - 4;
+  cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, side, side);
+  if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(img);
+    return;
+  }
+  cairo_t *cr = cairo_create(img);
+  cairo_translate(cr, -x0, -y0);
   cairo_save(cr);
   cairo_arc(cr, cx, cy, LOUPE_RADIUS_PX, 0, 2 * G_PI);
   cairo_set_source_rgba(cr, 0, 0, 0, 0.35);
@@ -203,6 +261,10 @@ static void draw_loupe(AdVideoView *self, cairo_t *cr, double w, double h)
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_stroke(cr);
   cairo_restore(cr);
+  cairo_destroy(cr);
+  cairo_set_source_surface(wcr, img, x0, y0);
+  cairo_paint(wcr);
+  cairo_surface_destroy(img);
 }
 
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
@@ -214,7 +276,7 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
   draw_scene(self, cr, self->scale, self->ox, self->oy, TRUE);
   const char *msg = self->error ? self->error
                     : !self->source ? _("No video")
-                    : !self->frame  ? _("Reading the frame…")
+                    : !self->frame && !self->scaled ? _("Reading the frame…")
                                     : NULL;
   if (msg) {
     PangoLayout *layout = gtk_widget_create_pango_layout(widget, msg);
@@ -227,6 +289,8 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
     pango_cairo_show_layout(cr, layout);
     g_object_unref(layout);
   }
+  if (self->loupe_on && self->pointer_in && self->drag != DRAG_PAN)
+    ad_video_view_ensure_full(self); /* the loupe shows image pixels */
   if (self->loupe_on && self->pointer_in && self->frame && self->drag != DRAG_PAN)
     draw_loupe(self, cr, w, h);
   return FALSE;
