@@ -58,6 +58,24 @@ static inline int ad_quat_isfinite(AdQuat a)
 }
 /* The vector part ê. */
 static inline AdVec3 ad_quat_vec(AdQuat a) { return ad_v3(a.e[1], a.e[2], a.e[3]); }
+/* The unit quaternion of the rotation vector d (angle |d| about d/|d|). */
+static inline AdQuat ad_quat_from_rotvec(AdVec3 d)
+{
+  double th = ad_v3_norm(d);
+  if (th < 1e-300)
+    return ad_quat_identity();
+  AdVec3 u = ad_v3_scale(d, sin(0.5 * th) / th);
+  return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
+}
+/* The rotation vector of the unit quaternion q (the shorter way round). */
+static inline AdVec3 ad_quat_log(AdQuat q)
+{
+  if (q.e[0] < 0.0)
+    q = ad_quat_scale(q, -1.0);
+  AdVec3 u = ad_quat_vec(q);
+  double sn = ad_v3_norm(u);
+  return sn > 0.0 ? ad_v3_scale(u, 2.0 * atan2(sn, q.e[0]) / sn) : ad_v3(0, 0, 0);
+}
 
 /* Scales *e to unit length. AD_ERR_BAD_INPUT (e unchanged) when e is not
  * finite or its norm is below 1e-12. */

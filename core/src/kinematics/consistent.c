@@ -42,25 +42,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static AdQuat quat_from_rotvec(AdVec3 d)
-{
-  double th = ad_v3_norm(d);
-  if (th < 1e-300)
-    return ad_quat_identity();
-  AdVec3 u = ad_v3_scale(d, sin(0.5 * th) / th);
-  return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
-}
-
-/* Rotation vector of the unit quaternion q (the shorter way round). */
-static AdVec3 quat_log(AdQuat q)
-{
-  if (q.e[0] < 0.0)
-    q = ad_quat_scale(q, -1.0);
-  AdVec3 u = ad_quat_vec(q);
-  double sn = ad_v3_norm(u);
-  return sn > 0.0 ? ad_v3_scale(u, 2.0 * atan2(sn, q.e[0]) / sn) : ad_v3(0, 0, 0);
-}
-
 /* Fitted state of one frame. */
 typedef struct {
   AdQuat e1;
@@ -133,7 +114,7 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
         if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
-    fit->e1 = ad_quat_mul(quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
+    fit->e1 = ad_quat_mul(ad_quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)),
                           fit->e1);
     ad_quat_normalize(&fit->e1);
     for (int j = 0; j < 4; j++)
@@ -224,9 +205,9 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
          * the arm's orientation by its increments). Within ~1e-3 rad: the
          * smoothed noise left in the markers has a large jerk. */
         const KinState *a = &x[f - 1], *b = &x[f - 2], *c = &x[f - 3];
-        AdVec3 d1 = quat_log(ad_quat_mul(a->e1, ad_quat_conj(b->e1)));
-        AdVec3 d2 = quat_log(ad_quat_mul(b->e1, ad_quat_conj(c->e1)));
-        fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3_sub(ad_v3_scale(d1, 2.0), d2)), a->e1);
+        AdVec3 d1 = ad_quat_log(ad_quat_mul(a->e1, ad_quat_conj(b->e1)));
+        AdVec3 d2 = ad_quat_log(ad_quat_mul(b->e1, ad_quat_conj(c->e1)));
+        fit.e1 = ad_quat_mul(ad_quat_from_rotvec(ad_v3_sub(ad_v3_scale(d1, 2.0), d2)), a->e1);
         ad_quat_normalize(&fit.e1);
         for (int j = 0; j < 4; j++)
           fit.th[j] = 3.0 * a->th[j] - 3.0 * b->th[j] + c->th[j];
@@ -235,7 +216,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
         double adv[KIN_NV];
         for (int j = 0; j < KIN_NV; j++)
           adv[j] = v[j] * dt + 0.5 * vd[j] * dt * dt;
-        fit.e1 = ad_quat_mul(quat_from_rotvec(ad_v3(adv[0], adv[1], adv[2])), fit.e1);
+        fit.e1 = ad_quat_mul(ad_quat_from_rotvec(ad_v3(adv[0], adv[1], adv[2])), fit.e1);
         ad_quat_normalize(&fit.e1);
         for (int j = 0; j < 4; j++)
           fit.th[j] += adv[3 + j];

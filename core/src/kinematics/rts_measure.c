@@ -30,24 +30,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static AdQuat quat_exp(AdVec3 d)
-{
-  double th = ad_v3_norm(d);
-  if (th < 1e-300)
-    return ad_quat_identity();
-  AdVec3 u = ad_v3_scale(d, sin(0.5 * th) / th);
-  return ad_quat(cos(0.5 * th), u.x, u.y, u.z);
-}
-
-static AdVec3 quat_log(AdQuat q)
-{
-  if (q.e[0] < 0.0)
-    q = ad_quat_scale(q, -1.0);
-  AdVec3 u = ad_quat_vec(q);
-  double sn = ad_v3_norm(u);
-  return sn > 0.0 ? ad_v3_scale(u, 2.0 * atan2(sn, q.e[0]) / sn) : ad_v3(0, 0, 0);
-}
-
 void rts_left_jacobian(double jl[9], const double phi[3])
 {
   double t2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2], t = sqrt(t2);
@@ -106,7 +88,7 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     if (!(norm < 1e3))
       return 0;
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
-    *e1 = ad_quat_mul(quat_exp(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)), *e1);
+    *e1 = ad_quat_mul(ad_quat_from_rotvec(ad_v3_scale(ad_v3(step[0], step[1], step[2]), scale)), *e1);
     ad_quat_normalize(e1);
     for (int j = 0; j < 4; j++)
       th[j] += scale * step[3 + j];
@@ -210,7 +192,7 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
   for (size_t f = 0; f < n; f++) {
     if (!z[f].have)
       continue;
-    AdVec3 phi = quat_log(ad_quat_mul(e[f], ref_c));
+    AdVec3 phi = ad_quat_log(ad_quat_mul(e[f], ref_c));
     z[f].z[0] = phi.x, z[f].z[1] = phi.y, z[f].z[2] = phi.z;
     /* Information per unit variance in z: Tᵀ (JᵀJ) T, T = diag(J_l, I). */
     double jl[9], t[KIN_NV * KIN_NV] = {0}, at[KIN_NV * KIN_NV], info[KIN_NV * KIN_NV];

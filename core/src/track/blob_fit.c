@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "armdyn/linalg.h"
 #include "armdyn/track.h"
 
 #define SQRT2 1.41421356237309504880
@@ -86,38 +87,6 @@ static double sum_sq(const Fit *f, const double *p)
   return ss;
 }
 
-/* Solves A x = b (n × n symmetric positive definite) by Cholesky, in place;
- * returns 0, or -1 when A is not positive definite. */
-static int cholesky_solve(double *A, double *b, int n)
-{
-  for (int j = 0; j < n; j++) {
-    double d = A[j * n + j];
-    for (int k = 0; k < j; k++)
-      d -= A[j * n + k] * A[j * n + k];
-    if (!(d > 0))
-      return -1;
-    d = sqrt(d);
-    A[j * n + j] = d;
-    for (int i = j + 1; i < n; i++) {
-      double s = A[i * n + j];
-      for (int k = 0; k < j; k++)
-        s -= A[i * n + k] * A[j * n + k];
-      A[i * n + j] = s / d;
-    }
-  }
-  for (int i = 0; i < n; i++) {
-    for (int k = 0; k < i; k++)
-      b[i] -= A[i * n + k] * b[k];
-    b[i] /= A[i * n + i];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    for (int k = i + 1; k < n; k++)
-      b[i] -= A[k * n + i] * b[k];
-    b[i] /= A[i * n + i];
-  }
-  return 0;
-}
-
 /* The normal equations JᵀJ, Jᵀe at p. */
 static void normal_eq(const Fit *f, const double *p, int np, double *H, double *g)
 {
@@ -155,7 +124,7 @@ static double fit_from(const Fit *f, double *p, int np, const double *g0, double
       memcpy(step, g, (size_t)np * sizeof *step);
       for (int i = 0; i < np; i++)
         A[i * np + i] = H[i * np + i] * (1.0 + lambda) + 1e-9;
-      if (cholesky_solve(A, step, np) != 0) {
+      if (ad_la_spd_solve(A, np, step, 1) != AD_OK) {
         lambda *= 10;
         continue;
       }
