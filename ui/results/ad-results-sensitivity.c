@@ -47,8 +47,11 @@ void ad_results_sensitivity_init(AdResultsSensitivity *s)
         "uncertainty."));
   gtk_label_set_line_wrap(GTK_LABEL(none), TRUE);
   gtk_label_set_xalign(GTK_LABEL(none), 0);
+  gtk_widget_set_valign(none, GTK_ALIGN_START);
   gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
   s->stack = GTK_STACK(gtk_stack_new());
+  /* The note alone takes its own height, not the table's 200 px. */
+  gtk_stack_set_vhomogeneous(s->stack, FALSE);
   gtk_stack_add_named(s->stack, none, "none");
   gtk_stack_add_named(s->stack, scroll, "table");
 
