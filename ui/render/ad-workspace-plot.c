@@ -167,6 +167,56 @@ static void draw_path(cairo_t *cr, const AdWorkspacePath *p, int pl, const Panel
   cairo_stroke(cr);
 }
 
+/* A rectangle on the page, user units. */
+typedef struct {
+  double x0, y0, x1, y1;
+} Box;
+
+static bool box_free(const Box *b, const Box *taken, int n)
+{
+  for (int i = 0; i < n; i++)
+    if (b->x0 < taken[i].x1 && taken[i].x0 < b->x1 && b->y0 < taken[i].y1 && taken[i].y0 < b->y1)
+      return false;
+  return true;
+}
+
+/* A control's label next to its symbol (at (cx, cy)), where it covers no
+ * other label or symbol and stays inside the panel: to the right, to the
+ * left, or above or below on either side, in that order, cut with an
+ * ellipsis to the room there (the widest free place wins). With no free
+ * place of three characters or more the label is left out: the car-controls
+ * table beside the view names every control. The box used joins `taken`. */
+static void place_label(AdText *t, const Panel *p, const char *label, double cx, double cy,
+                        double fs, Box *taken, int *n_taken)
+{
+  double w, h;
+  ad_text_measure(t, label, 0.75, false, &w, &h);
+  /* side (+1 right, −1 left) and the label's vertical anchor */
+  static const double cand[6][2] = {{1, 0.5}, {-1, 0.5}, {1, 1}, {1, 0}, {-1, 1}, {-1, 0}};
+  Box best = {0, 0, 0, 0};
+  double best_w = 0;
+  for (int k = 0; k < 6 && best_w < w; k++) {
+    double side = cand[k][0], ay = cand[k][1];
+    double x = cx + side * (ay == 0.5 ? 0.6 * fs : 0.3 * fs);
+    double y = ay == 0.5 ? cy : cy + (ay == 1 ? -0.5 * fs : 0.5 * fs);
+    double lw = fmin(w, side > 0 ? p->x + p->w - x : x - p->x);
+    Box b = {side > 0 ? x : x - lw, y - ay * h, side > 0 ? x + lw : x, y - ay * h + h};
+    if (lw > best_w + 0.5 && b.y0 >= p->y && b.y1 <= p->y + p->h && box_free(&b, taken, *n_taken)) {
+      best = b;
+      best_w = lw;
+    }
+  }
+  if (best_w < 1.5 * fs)
+    return;
+  pango_layout_set_width(t->layout, best_w < w ? (int)(best_w * PANGO_SCALE) : -1);
+  pango_layout_set_height(t->layout, -1);
+  pango_layout_set_ellipsize(t->layout, PANGO_ELLIPSIZE_END);
+  ad_text_draw(t, label, 0.75, false, best.x0, best.y0, 0, 0, 0);
+  pango_layout_set_width(t->layout, -1);
+  pango_layout_set_ellipsize(t->layout, PANGO_ELLIPSIZE_NONE);
+  taken[(*n_taken)++] = best;
+}
+
 static void draw_panel_axes(AdText *t, const Panel *pn, const char *ulabel, const char *vlabel)
 {
   cairo_t *cr = t->cr;
@@ -303,12 +353,23 @@ void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
       cairo_set_line_width(cr, 1.5);
       cairo_stroke(cr);
     }
+    /* The symbols first, so that no label covers one. */
+    Box *taken = malloc(sizeof(Box) * (2 * ws->n_controls + 1));
+    int n_taken = 0;
     for (size_t i = 0; i < ws->n_controls; i++) {
       const AdWorkspaceControl *ct = &ws->controls[i];
       if (!finite3(ct->xyz_cm))
         continue;
       double cx = px(p, ct->xyz_cm[plane_axes[pl][0]]), cy = py(p, ct->xyz_cm[plane_axes[pl][1]]);
       ad_ws_control_symbol(cr, cx, cy, 0.4 * fs, ad_ws_control_sym(ct));
+      if (taken)
+        taken[n_taken++] = (Box){cx - 0.4 * fs, cy - 0.4 * fs, cx + 0.4 * fs, cy + 0.4 * fs};
+    }
+    for (size_t i = 0; taken && i < ws->n_controls; i++) {
+      const AdWorkspaceControl *ct = &ws->controls[i];
+      if (!finite3(ct->xyz_cm))
+        continue;
+      double cx = px(p, ct->xyz_cm[plane_axes[pl][0]]), cy = py(p, ct->xyz_cm[plane_axes[pl][1]]);
       /* Controls at one place in this view (the grips of a steering rim
        * turned either way…) share the first one's label, "(+N)" after it:
        * labels written over each other say nothing. */
@@ -331,8 +392,9 @@ void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
       char label[512];
       snprintf(label, sizeof label, "%s%s", ct->label ? ct->label : "", more);
       ad_set_grey(cr, 0.15, 1);
-      ad_text_draw(&t, label, 0.75, false, cx + 0.6 * fs, cy, 0, 0.5, 0);
+      place_label(&t, p, label, cx, cy, fs, taken, &n_taken);
     }
+    free(taken);
     cairo_restore(cr);
   }
   if (!any && ws->empty_text) {
