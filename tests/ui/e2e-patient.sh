@@ -32,6 +32,11 @@ title_is() { # window, expected title, what
 }
 keys() { xdotool key --delay 40 "$@"; }
 type_text() { xdotool type --delay 25 "$1"; }
+# A character outside the keyboard's map by GTK's own Unicode entry
+# (Ctrl+Shift+U, the hex code, space): `xdotool type` would remap a spare
+# key for it, and under load GTK may read the keymap after it was restored
+# and drop the character (seen in CI: 'Niccol Rossi').
+type_unicode() { keys ctrl+shift+u; xdotool type --delay 40 "$1"; keys space; }
 
 "$probe" demo "$db" || fail "cannot make the demo store"
 "$app" --db "$db" &
@@ -44,7 +49,7 @@ title_is "$win" "Patients" "start"
 keys ctrl+n
 dlg=$(wait_window '^New Patient$')
 xdotool windowfocus --sync "$dlg"
-type_text 'Niccolò Rossi'
+type_text 'Niccol'; type_unicode f2; type_text ' Rossi'   # Niccolò Rossi
 keys alt+b; type_text '1958-03-12'
 keys alt+s Down Down            # Female, then Male
 keys alt+h; type_text '1.68'
