@@ -3,6 +3,7 @@ core_sources += files(
   'band.c',
   'spline.c',
   'spline_bspline.c',
+  'spline_bspline_grid.c',
   'spline_lanes.c',
   'butterworth.c',
   'gcv.c',

@@ -1,0 +1,132 @@
+/* spline_bspline_grid.c — the GCV grid of the quintic smoothing spline
+ * (B-spline form, spline_bspline.c) for many signals on the same knots:
+ * Bᵀy for every signal once, then, for each trial weight α of the grid,
+ * every signal's residual sum of squares with the one factor of
+ * BᵀB + α Ω that sm_bspline_factor left in w->bs_fac.
+ *
+ * Pipeline position: inside the GCV choice of gcv.c (called from
+ * ad_smooth_many, smooth.c); sm_bspline_bty_many also gives the right
+ * sides of the final per-signal fits of spline_lanes.c (smooth.c).
+ *
+ * Why a file of its own: these are the hot loops of the marker smoothing,
+ * written over SM_LANES signals with fixed trip counts so that the
+ * compiler vectorises them; each lane performs the arithmetic of the
+ * one-signal solve (sm_bspline_solve), so the residuals are the same to
+ * the bit, one signal or many.
+ */
+#include "armdyn/linalg.h"
+#include "smoother.h"
+
+#include <stddef.h>
+
+/* Signals are handled in blocks of SM_LANES, laid out block by block
+ * (block b, row i, lane l at (b·rows + i)·SM_LANES + l), so that every
+ * inner loop has a fixed trip count the compiler can vectorise. */
+
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         double *restrict bty)
+{
+  int k = 2 * w->bs_m - 1;
+  size_t nb = w->bs_nb, n = w->cur_n;
+  for (size_t j = 0; j < nb * n_blk * SM_LANES; j++)
+    bty[j] = 0.0;
+  for (size_t b = 0; b < n_blk; b++)
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
+      size_t j0 = w->bs_span[i] - (size_t)k;
+      for (int r = 0; r <= k; r++) {
+        double bb = bv[r], *row = bty + (b * nb + j0 + (size_t)r) * SM_LANES;
+        for (int l = 0; l < SM_LANES; l++)
+          row[l] += bb * y[l];
+      }
+    }
+}
+
+/* Row j of the forward solve L z = b for the SM_LANES signals of a block
+ * (quintic, band width 6), with `first` = min(5, j) earlier rows:
+ * z_j = (b_j − Σ L(j, j − o) z_{j−o}) / L(j, j), the sum from o = first
+ * down to 1, then the product with the reciprocal of the pivot. */
+static inline void lanes_fwd_row(const double *restrict fac, const double *restrict rhs,
+                                 double *restrict c, size_t j, size_t first)
+{
+  double acc[SM_LANES];
+  for (int l = 0; l < SM_LANES; l++)
+    acc[l] = rhs[j * SM_LANES + (size_t)l];
+  SM_UNROLL
+  for (size_t o = first; o >= 1; o--) {
+    double lo = fac[(j - o) * 6 + o];
+    const double *co = c + (j - o) * SM_LANES;
+    for (int l = 0; l < SM_LANES; l++)
+      acc[l] -= lo * co[l];
+  }
+  double inv = 1.0 / fac[j * 6];
+  for (int l = 0; l < SM_LANES; l++)
+    c[j * SM_LANES + (size_t)l] = acc[l] * inv;
+}
+
+/* Row j of the backward solve (Lᵀ c = z) for the SM_LANES signals of a
+ * block with `last` entries below the diagonal. */
+
+static inline void lanes_back(const double *restrict col, double *restrict c, size_t j,
+                              size_t last)
+{
+  double inv = 1.0 / col[0], *cj = c + j * SM_LANES, acc[SM_LANES];
+  for (int l = 0; l < SM_LANES; l++)
+    acc[l] = cj[l];
+  SM_UNROLL
+  for (size_t o = 1; o <= last; o++) {
+    double lo = col[o];
+    const double *co = cj + o * SM_LANES;
+    for (int l = 0; l < SM_LANES; l++)
+      acc[l] -= lo * co[l];
+  }
+  for (int l = 0; l < SM_LANES; l++)
+    cj[l] = acc[l] * inv;
+}
+
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         const double *restrict bty, double *restrict work, double *restrict rss,
+                         const unsigned char *want)
+{
+  AD_ASSERT(w->bs_m == 3);
+  enum { K = 5 };
+  size_t nb = w->bs_nb, n = w->cur_n, bw = K + 1;
+  const double *fac = w->bs_fac;
+  for (size_t b = 0; b < n_blk; b++) {
+    if (want && !want[b])
+      continue;
+    double *restrict c = work;
+    const double *restrict rhs = bty + b * nb * SM_LANES;
+    /* L y = b, then Lᵀ c = y; the interior rows with the full band. The
+     * forward sweep by rows (each row's earlier terms subtracted in
+     * ascending order: the same arithmetic as by columns), reading b in
+     * place of a copy. */
+    size_t j = 0;
+    for (; j < K && j < nb; j++)
+      lanes_fwd_row(fac, rhs, c, j, j);
+    for (; j < nb; j++)
+      lanes_fwd_row(fac, rhs, c, j, K);
+    for (j = nb; j-- > 0 && j + K >= nb;)
+      lanes_back(fac + j * bw, c, j, nb - 1 - j);
+    for (j++; j-- > 0;)
+      lanes_back(fac + j * bw, c, j, K);
+    double sum[SM_LANES] = {0};
+    for (size_t i = 0; i < n; i++) {
+      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
+      const double *cr = c + (w->bs_span[i] - K) * SM_LANES;
+      double g[SM_LANES] = {0};
+      SM_UNROLL
+      for (int r = 0; r <= K; r++) {
+        double bb = bv[r];
+        for (int l = 0; l < SM_LANES; l++)
+          g[l] += bb * cr[(size_t)r * SM_LANES + (size_t)l];
+      }
+      for (int l = 0; l < SM_LANES; l++) {
+        double d = y[l] - g[l];
+        sum[l] += d * d;
+      }
+    }
+    for (int l = 0; l < SM_LANES; l++)
+      rss[b * SM_LANES + (size_t)l] = sum[l];
+  }
+}
