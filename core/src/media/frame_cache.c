@@ -7,7 +7,9 @@
  * falls in that window. Pictures are kept as the decoder gave them (a
  * reference, no copy) and converted only when asked for, to the format
  * and size asked for (RGB24 at full size, or cairo's 32-bit layout at the
- * size a view shows), outside the decoder's lock.
+ * size a view shows), outside the decoder's lock. The reads and those
+ * conversions are in frame_cache_read.c; this file holds the window, the
+ * slots, the worker and the cache's life.
  *
  * Locks: `dec_lock` owns the decoder (AdVideo), `lock` the slots and the
  * worker's state, `conv_lock` the callers' conversion contexts; always
@@ -39,14 +41,14 @@ static int in_window(const AdFrameCache *c, long i)
 }
 
 /* A request for frame `index` moves the window (lock held). */
-static void set_want(AdFrameCache *c, long index)
+void ad_fc_set_want(AdFrameCache *c, long index)
 {
   if (index != c->want)
     c->dir = index > c->want ? 1 : -1;
   c->want = index;
 }
 
-static Slot *find_slot(AdFrameCache *c, long i)
+Slot *ad_fc_find_slot(AdFrameCache *c, long i)
 {
   for (int s = 0; s < c->n_slots; s++)
     if (c->slots[s].index == i)
@@ -61,12 +63,12 @@ static long pick_next(AdFrameCache *c)
   long dir = c->dir >= 0 ? 1 : -1;
   for (long d = 0; d <= c->opt.ahead; d++) {
     long i = c->want + dir * d;
-    if (i >= 0 && i < n && !c->bad[i] && !find_slot(c, i))
+    if (i >= 0 && i < n && !c->bad[i] && !ad_fc_find_slot(c, i))
       return i;
   }
   for (long d = 1; d <= c->opt.behind; d++) {
     long i = c->want - dir * d;
-    if (i >= 0 && i < n && !c->bad[i] && !find_slot(c, i))
+    if (i >= 0 && i < n && !c->bad[i] && !ad_fc_find_slot(c, i))
       return i;
   }
   return -1;
@@ -101,7 +103,7 @@ int ad_fc_keep_frame(void *user, long index, const AVFrame *f)
   int stop = c->in_worker && (c->waiting > 0 || c->stop || !in_window(c, c->target));
   /* Even when stopping, keep this picture: the decoder has gone past it, and
    * reading it again would cost a seek and a GOP. */
-  int wanted = (index == c->target || in_window(c, index)) && !find_slot(c, index);
+  int wanted = (index == c->target || in_window(c, index)) && !ad_fc_find_slot(c, index);
   Slot *sl = wanted ? victim(c) : NULL;
   if (sl) {
     if (!sl->pic)
@@ -140,7 +142,7 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&c->lock);
     pthread_mutex_lock(&c->dec_lock);
     pthread_mutex_lock(&c->lock);
-    int still = !c->stop && c->waiting == 0 && !find_slot(c, next) && in_window(c, next);
+    int still = !c->stop && c->waiting == 0 && !ad_fc_find_slot(c, next) && in_window(c, next);
     c->target = next;
     c->in_worker = 1;
     long keep_from = window_lo(c);
@@ -268,154 +270,6 @@ const AdVideoInfo *ad_frame_cache_info(const AdFrameCache *c)
 double ad_frame_cache_frame_time_s(const AdFrameCache *c, long index)
 {
   return ad_video_frame_time_s(c->v, index);
-}
-
-/* A reference to a cached picture in `ref` (lock held); 1 when it was there. */
-static int take_cached(AdFrameCache *c, long index, AVFrame *ref)
-{
-  Slot *sl = find_slot(c, index);
-  if (!sl || av_frame_ref(ref, sl->pic) < 0)
-    return 0;
-  sl->stamp = ++c->clock;
-  return 1;
-}
-
-static AdStatus out_of_range(AdFrameCache *c, long index, AdError *err)
-{
-  AdStatus s = ad_error_set(err, AD_ERR_RANGE, "%s: frame %ld outside 0 … %ld", c->v->path,
-                            index, c->v->info.n_frames - 1);
-  if (err)
-    err->frame = index;
-  return s;
-}
-
-/* Frame `index` as a reference to its decoded picture in `ref`: from the
- * cache, else decoded in the caller's thread (the worker gives the decoder
- * up at its next picture). Either way the window moves to `index`. */
-static AdStatus get_picture(AdFrameCache *c, long index, AVFrame *ref, AdError *err)
-{
-  if (index < 0 || index >= c->v->info.n_frames)
-    return out_of_range(c, index, err);
-  pthread_mutex_lock(&c->lock);
-  set_want(c, index);
-  int hit = take_cached(c, index, ref);
-  pthread_cond_broadcast(&c->wake);
-  if (hit) {
-    pthread_mutex_unlock(&c->lock);
-    return AD_OK;
-  }
-  c->waiting++; /* the worker stops at its next picture */
-  pthread_mutex_unlock(&c->lock);
-  pthread_mutex_lock(&c->dec_lock);
-  pthread_mutex_lock(&c->lock);
-  c->waiting--;
-  hit = take_cached(c, index, ref);
-  c->target = index;
-  pthread_mutex_unlock(&c->lock);
-  AdStatus s = AD_OK;
-  if (!hit) {
-    AdVideo *from = c->v;
-    s = ad_fc_decode(c, index, index - c->opt.behind, &from, err);
-    pthread_mutex_lock(&c->lock);
-    /* no slot could be had: the decoder's picture itself */
-    if (s == AD_OK && !take_cached(c, index, ref) && av_frame_ref(ref, from->frame) < 0)
-      s = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
-    pthread_mutex_unlock(&c->lock);
-  }
-  pthread_mutex_lock(&c->lock);
-  c->target = -1;
-  pthread_cond_broadcast(&c->wake);
-  pthread_mutex_unlock(&c->lock);
-  pthread_mutex_unlock(&c->dec_lock);
-  return s;
-}
-
-AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, AdError *err)
-{
-  ad_error_clear(err);
-  const AdVideoInfo *in = &c->v->info;
-  if (!out || !out->pixels || out->width != in->width || out->height != in->height)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d image is needed", c->v->path,
-                        in->width, in->height);
-  AVFrame *pic = av_frame_alloc();
-  if (!pic)
-    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
-  AdStatus s = get_picture(c, index, pic, err);
-  if (s == AD_OK) {
-    pthread_mutex_lock(&c->conv_lock);
-    s = ad_media_convert_rgb_with(c->v->path, &c->conv_rgb, pic, out, err);
-    pthread_mutex_unlock(&c->conv_lock);
-  }
-  av_frame_free(&pic);
-  return s;
-}
-
-AdStatus ad_frame_cache_get_xrgb(AdFrameCache *c, long index, unsigned char *dst, int stride,
-                                 int width, int height, AdError *err)
-{
-  ad_error_clear(err);
-  if (!dst || width < 1 || height < 1 || stride < 4 * width)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad image for frame %ld", c->v->path,
-                        index);
-  AVFrame *pic = av_frame_alloc();
-  if (!pic)
-    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
-  AdStatus s = get_picture(c, index, pic, err);
-  if (s == AD_OK) {
-    pthread_mutex_lock(&c->conv_lock);
-    s = ad_media_convert_xrgb(c->v->path, &c->conv_xrgb, pic, dst, stride, width, height, err);
-    pthread_mutex_unlock(&c->conv_lock);
-  }
-  av_frame_free(&pic);
-  return s;
-}
-
-AdStatus ad_frame_cache_get_grey(AdFrameCache *c, long index, AdImage8 *out, AdError *err)
-{
-  ad_error_clear(err);
-  const AdVideoInfo *in = &c->v->info;
-  if (!out || !out->pixels || out->width != in->width || out->height != in->height)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d image is needed", c->v->path,
-                        in->width, in->height);
-  AdImageRGB *rgb = ad_image_rgb_new(in->width, in->height, 0);
-  if (!rgb)
-    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
-  AdStatus s = ad_frame_cache_get_rgb(c, index, rgb, err);
-  if (s == AD_OK)
-    s = ad_image_rgb_to_grey(out, rgb, err);
-  ad_image_rgb_free(rgb);
-  return s;
-}
-
-int ad_frame_cache_peek_rgb(AdFrameCache *c, long index, AdImageRGB *out)
-{
-  const AdVideoInfo *in = &c->v->info;
-  if (!out || !out->pixels || out->width != in->width || out->height != in->height ||
-      index < 0 || index >= in->n_frames)
-    return 0;
-  AVFrame *pic = av_frame_alloc();
-  if (!pic)
-    return 0;
-  pthread_mutex_lock(&c->lock);
-  set_want(c, index);
-  int hit = take_cached(c, index, pic);
-  pthread_cond_broadcast(&c->wake);
-  pthread_mutex_unlock(&c->lock);
-  if (hit) {
-    pthread_mutex_lock(&c->conv_lock);
-    hit = ad_media_convert_rgb_with(c->v->path, &c->conv_rgb, pic, out, NULL) == AD_OK;
-    pthread_mutex_unlock(&c->conv_lock);
-  }
-  av_frame_free(&pic);
-  return hit;
-}
-
-int ad_frame_cache_has(AdFrameCache *c, long index)
-{
-  pthread_mutex_lock(&c->lock);
-  int h = find_slot(c, index) != NULL;
-  pthread_mutex_unlock(&c->lock);
-  return h;
 }
 
 void ad_frame_cache_wait_idle(AdFrameCache *c)

@@ -1,7 +1,7 @@
 /* frame_cache_private.h — private to core/src/media: the frame cache's
- * state (frame_cache.c: slots, worker, reads) shared with its intra-proxy
- * part (frame_cache_proxy.c: making the proxy in the worker, choosing the
- * reader of a frame). */
+ * state (frame_cache.c: slots, worker) shared with its reads
+ * (frame_cache_read.c) and its intra-proxy part (frame_cache_proxy.c:
+ * making the proxy in the worker, choosing the reader of a frame). */
 #ifndef ARMDYN_MEDIA_FRAME_CACHE_PRIVATE_H
 #define ARMDYN_MEDIA_FRAME_CACHE_PRIVATE_H
 
@@ -51,6 +51,12 @@ struct AdFrameCache {
 
 /* Decoder callback (dec_lock held): keeps pictures in the window (frame_cache.c). */
 int ad_fc_keep_frame(void *user, long index, const AVFrame *f);
+
+/* frame_cache.c, lock held: a request for frame `index` moves the window;
+ * the slot holding frame i, NULL when none does (used by the reads of
+ * frame_cache_read.c). */
+void ad_fc_set_want(AdFrameCache *c, long index);
+Slot *ad_fc_find_slot(AdFrameCache *c, long i);
 
 /* frame_cache_proxy.c: starts making a proxy in dir (when worth it) in a
  * thread of its own; stops that thread (c->stop set, lock not held);
