@@ -1,7 +1,7 @@
 /* blob_detect.h — private to core/src/track: blob detection into a
  * caller-owned scratch, so that the tracker finds blobs every frame
- * without allocating. blob.c implements it; the public ad_blob_find is a
- * wrapper that allocates a scratch per call. */
+ * without allocating. blob.c implements it; the public ad_blob_find and
+ * ad_blob_snap (blob_find.c) are wrappers that allocate a scratch per call. */
 #ifndef ARMDYN_TRACK_BLOB_DETECT_H
 #define ARMDYN_TRACK_BLOB_DETECT_H
 
@@ -31,6 +31,7 @@ void ad_blob_scratch_release(AdBlobScratch *s);
 size_t ad_blob_detect(AdBlob *out, size_t max_out, const AdImage8 *img, double u, double v,
                       double radius_px, const AdBlobOptions *o, AdBlobScratch *s);
 
+/* blob_find.c: the options checked, with a message naming the bad value. */
 AdStatus ad_blob_check_options(const AdBlobOptions *o, AdError *err);
 
 #endif

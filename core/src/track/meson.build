@@ -2,6 +2,7 @@
 # (plain C on decoded frames; never links libav).
 core_sources += files(
   'blob.c',
+  'blob_find.c',
   'blob_fit.c',
   'tracker.c',
   'tracker_match.c',
