@@ -8,4 +8,5 @@ core_sources += files(
   'butterworth.c',
   'gcv.c',
   'smooth.c',
+  'smooth_run.c',
 )
