@@ -55,7 +55,7 @@ int ad_c3d_param_num(const C3dParams *ps, const C3dParam *p, size_t i, int as_un
  * success, -1 when out of range or not a char parameter. */
 int ad_c3d_param_str(const C3dParam *p, size_t i, char *buf, size_t size);
 
-/* The reader's state, shared by c3d_read.c and c3d_labels.c. */
+/* The reader's state, shared by c3d_read.c, c3d_data.c and c3d_labels.c. */
 typedef struct {
   const unsigned char *b;
   size_t len;
@@ -67,6 +67,11 @@ typedef struct {
 
 /* AD_ERR_NOMEM naming the file. */
 AdStatus ad_c3d_nomem(Reader *r);
+/* AD_ERR_PARSE naming the file and the section: "<fmt><why>". */
+AdStatus ad_c3d_fail(Reader *r, const char *section, const char *fmt, const char *why);
+/* c3d_data.c: the points and analog samples from block data_block into
+ * r->c (its counts set from the header), analog_total samples a frame. */
+AdStatus ad_c3d_read_data(Reader *r, size_t data_block, size_t analog_total);
 /* Value i of GROUP:NAME as a finite double, else dflt. */
 double ad_c3d_num_or(Reader *r, const char *group, const char *name, size_t i, int uns,
                      double dflt);

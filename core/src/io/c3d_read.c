@@ -4,7 +4,8 @@
  * the size of the buffer before anything is allocated or read, so a broken
  * file is an error that names the section, never a read outside the buffer.
  *
- * The labels, descriptions and events are read by c3d_labels.c.
+ * The labels, descriptions and events are read by c3d_labels.c, the
+ * points and analog samples of the data section by c3d_data.c.
  *
  * Header (block 1, 16-bit words, c3d.org user guide ch. 2): word 1 = the
  * parameter block and 0x50, 2 = points, 3 = analog samples per frame (all
@@ -25,7 +26,7 @@
 #include "c3d_priv.h"
 
 
-static AdStatus fail(Reader *r, const char *section, const char *fmt, const char *why)
+AdStatus ad_c3d_fail(Reader *r, const char *section, const char *fmt, const char *why)
 {
   return ad_error_set(r->err, AD_ERR_PARSE, "%s: C3D %s: %s%s", r->name, section, fmt,
                       why ? why : "");
@@ -99,164 +100,26 @@ static int trial_field(Reader *r, const char *name, double *v)
   return 0;
 }
 
-static int host_is_little_endian(void)
-{
-  const uint32_t one = 1;
-  unsigned char b;
-  memcpy(&b, &one, 1);
-  return b == 1;
-}
-
-/* The points of frame f from Intel float data at d; returns the end. */
-static const unsigned char *intel_float_points(AdC3d *c, size_t f, const unsigned char *d)
-{
-  double um = c->units_to_m, ps = fabs(c->point_scale);
-  double *p = c->xyz_m + f * c->n_points * 3;
-  double *res = c->residual + f * c->n_points;
-  for (size_t m = 0; m < c->n_points; m++, d += 16, p += 3) {
-    float v[4];
-    memcpy(v, d, 16);
-    float w = v[3];
-    if (!(w >= 0.0f && w < 32768.0f) || !isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2])) {
-      p[0] = p[1] = p[2] = NAN;
-      res[m] = -1.0;
-    } else {
-      p[0] = (double)v[0] * um, p[1] = (double)v[1] * um, p[2] = (double)v[2] * um;
-      res[m] = (double)((int)w & 0xff) * ps;
-    }
-  }
-  return d;
-}
-
-static AdStatus read_data(Reader *r, size_t data_block, size_t analog_total)
-{
-  AdC3d *c = r->c;
-  size_t word = c->is_float ? 4 : 2;
-  size_t frame_words = c->n_points * 4 + analog_total;
-  size_t off = (data_block - 1) * C3D_BLOCK;
-  char why[160];
-  if (off >= r->len && c->n_frames > 0) {
-    snprintf(why, sizeof why, "DATA_START block %zu is beyond the end of the file (%zu bytes)",
-             data_block, r->len);
-    return fail(r, "data section", "", why);
-  }
-  size_t avail = r->len > off ? r->len - off : 0;
-  if (frame_words > 0 && c->n_frames > avail / (frame_words * word)) {
-    snprintf(why, sizeof why,
-             "%zu frames of %zu points and %zu analog samples need %zu bytes from block %zu, "
-             "the file has %zu",
-             c->n_frames, c->n_points, analog_total, c->n_frames * frame_words * word, data_block,
-             avail);
-    return fail(r, "data section", "", why);
-  }
-  size_t np = c->n_frames * c->n_points;
-  size_t na = c->n_frames * analog_total;
-  c->xyz_m = malloc((np ? np : 1) * 3 * sizeof *c->xyz_m);
-  c->residual = malloc((np ? np : 1) * sizeof *c->residual);
-  c->analog = malloc((na ? na : 1) * sizeof *c->analog);
-  if (!c->xyz_m || !c->residual || !c->analog)
-    return ad_c3d_nomem(r);
-  double *scale = malloc((c->n_analog ? c->n_analog : 1) * sizeof *scale);
-  double *offset = malloc((c->n_analog ? c->n_analog : 1) * sizeof *offset);
-  if (!scale || !offset) {
-    free(scale);
-    free(offset);
-    return ad_c3d_nomem(r);
-  }
-  double gen = ad_c3d_num_or(r, "ANALOG", "GEN_SCALE", 0, 0, 1.0);
-  char fmt[16] = "";
-  const C3dParam *pf = ad_c3d_param(&r->ps, "ANALOG", "FORMAT");
-  if (pf)
-    ad_c3d_param_str(pf, 0, fmt, sizeof fmt);
-  int uns = strcasecmp(fmt, "UNSIGNED") == 0;
-  /* Looked up once: a header may claim 65535 channels. */
-  const C3dParam *psc = ad_c3d_param(&r->ps, "ANALOG", "SCALE");
-  const C3dParam *pof = ad_c3d_param(&r->ps, "ANALOG", "OFFSET");
-  for (size_t ch = 0; ch < c->n_analog; ch++) {
-    double v;
-    scale[ch] = (psc && ad_c3d_param_num(&r->ps, psc, ch, 0, &v) == 0 && isfinite(v) ? v : 1.0) *
-                gen;
-    offset[ch] = pof && ad_c3d_param_num(&r->ps, pof, ch, uns, &v) == 0 && isfinite(v) ? v : 0.0;
-  }
-  if (frame_words == 0) { /* nothing stored per frame: nothing to read */
-    free(scale);
-    free(offset);
-    return AD_OK;
-  }
-  double ps = fabs(c->point_scale);
-  double um = c->units_to_m;
-  AdC3dProcessor pr = c->processor;
-  const unsigned char *d = r->b + off;
-  int fast = pr == AD_C3D_INTEL && c->is_float && host_is_little_endian();
-  for (size_t f = 0; f < c->n_frames; f++) {
-    if (fast) {
-      /* The common case (and the writer's): little-endian IEEE floats,
-       * copied in one go per point (the host is little-endian IEEE: the
-       * general path below assembles the bytes for any host). */
-      d = intel_float_points(c, f, d);
-    }
-    for (size_t m = fast ? c->n_points : 0; m < c->n_points;
-         m++, d += 4 * word) {
-      double x, y, z, w;
-      if (c->is_float) {
-        x = (double)ad_c3d_f32(pr, d);
-        y = (double)ad_c3d_f32(pr, d + 4);
-        z = (double)ad_c3d_f32(pr, d + 8);
-        float fw = ad_c3d_f32(pr, d + 12);
-        w = isfinite(fw) && fabsf(fw) < 32768.0f ? (double)(int16_t)(int)fw : -1.0;
-      } else {
-        x = (double)(int16_t)ad_c3d_u16(pr, d) * ps;
-        y = (double)(int16_t)ad_c3d_u16(pr, d + 2) * ps;
-        z = (double)(int16_t)ad_c3d_u16(pr, d + 4) * ps;
-        w = (double)(int16_t)ad_c3d_u16(pr, d + 6);
-      }
-      double *p = c->xyz_m + (f * c->n_points + m) * 3;
-      if (w < 0.0 || !isfinite(x) || !isfinite(y) || !isfinite(z)) {
-        p[0] = p[1] = p[2] = NAN;
-        c->residual[f * c->n_points + m] = -1.0;
-      } else {
-        p[0] = x * um, p[1] = y * um, p[2] = z * um;
-        c->residual[f * c->n_points + m] = (double)((int)w & 0xff) * ps;
-      }
-    }
-    double *a = c->analog + f * analog_total;
-    for (size_t k = 0; k < analog_total; k++, d += word) {
-      double raw;
-      if (c->is_float)
-        raw = (double)ad_c3d_f32(pr, d);
-      else if (uns)
-        raw = (double)ad_c3d_u16(pr, d);
-      else
-        raw = (double)(int16_t)ad_c3d_u16(pr, d);
-      size_t ch = c->n_analog ? k % c->n_analog : 0;
-      a[k] = c->n_analog ? (raw - offset[ch]) * scale[ch] : raw;
-    }
-  }
-  free(scale);
-  free(offset);
-  return AD_OK;
-}
-
 static AdStatus parse(Reader *r)
 {
   char why[200];
   if (r->len < C3D_BLOCK)
-    return fail(r, "header", "the file is shorter than one 512-byte block: not a C3D file",
+    return ad_c3d_fail(r, "header", "the file is shorter than one 512-byte block: not a C3D file",
                 NULL);
   if (!ad_c3d_sniff(r->b, r->len))
-    return fail(r, "header", "byte 2 is not 0x50 or the parameter pointer is below block 2: "
+    return ad_c3d_fail(r, "header", "byte 2 is not 0x50 or the parameter pointer is below block 2: "
                 "not a C3D file", NULL);
   size_t pblock = r->b[0];
   size_t pstart = (pblock - 1) * C3D_BLOCK;
   if (pstart + 4 > r->len) {
     snprintf(why, sizeof why, "the parameter section (block %zu) is beyond the end of the file",
              pblock);
-    return fail(r, "header", "", why);
+    return ad_c3d_fail(r, "header", "", why);
   }
   int proc = r->b[pstart + 3];
   if (proc != AD_C3D_INTEL && proc != AD_C3D_DEC && proc != AD_C3D_MIPS) {
     snprintf(why, sizeof why, "unknown processor type %d (84 Intel, 85 DEC, 86 MIPS)", proc);
-    return fail(r, "parameter section", "", why);
+    return ad_c3d_fail(r, "parameter section", "", why);
   }
   AdC3d *c = calloc(1, sizeof *c);
   if (!c)
@@ -274,7 +137,7 @@ static AdStatus parse(Reader *r)
   if (rc == -2)
     return ad_c3d_nomem(r);
   if (rc != 0)
-    return fail(r, "parameter section", "", why);
+    return ad_c3d_fail(r, "parameter section", "", why);
 
   const unsigned char *h = r->b;
   size_t hdr_points = ad_c3d_u16(proc, h + 2);
@@ -290,12 +153,12 @@ static AdStatus parse(Reader *r)
   if (!(fabs(c->point_scale) > 0.0) || !isfinite(c->point_scale))
     c->point_scale = hscale;
   if (!isfinite(c->point_scale) || c->point_scale == 0.0)
-    return fail(r, "header", "POINT:SCALE is zero or not a number", NULL);
+    return ad_c3d_fail(r, "header", "POINT:SCALE is zero or not a number", NULL);
   c->is_float = c->point_scale < 0.0;
   if (!(rate > 0.0) || !isfinite(rate))
     rate = ad_c3d_num_or(r, "POINT", "RATE", 0, 0, 0.0);
   if (!(rate > 0.0) || !isfinite(rate))
-    return fail(r, "header", "the frame rate is not a positive number", NULL);
+    return ad_c3d_fail(r, "header", "the frame rate is not a positive number", NULL);
   c->point_rate_hz = rate;
   const C3dParam *pu = ad_c3d_param(&r->ps, "POINT", "UNITS");
   if (!pu || ad_c3d_param_str(pu, 0, c->units, sizeof c->units) != 0)
@@ -303,12 +166,12 @@ static AdStatus parse(Reader *r)
   c->units_to_m = units_scale(c->units);
   if (c->units_to_m == 0.0) {
     snprintf(why, sizeof why, "POINT:UNITS '%s' is not one of mm, cm, m", c->units);
-    return fail(r, "parameter section", "", why);
+    return ad_c3d_fail(r, "parameter section", "", why);
   }
   if (data_block == 0)
     data_block = (size_t)ad_c3d_count_or(r, "POINT", "DATA_START", 0, 0.0);
   if (data_block == 0)
-    return fail(r, "header", "DATA_START is 0", NULL);
+    return ad_c3d_fail(r, "header", "DATA_START is 0", NULL);
 
   /* Frames: the header's 16-bit numbers, extended by TRIAL:ACTUAL_* for
    * longer recordings (POINT:FRAMES, an unsigned word, says the same). */
@@ -331,21 +194,21 @@ static AdStatus parse(Reader *r)
   size_t apf = hdr_apf;
   if (used > 65535.0) {
     snprintf(why, sizeof why, "ANALOG:USED = %.0f channels is more than a file holds", used);
-    return fail(r, "parameter section", "", why);
+    return ad_c3d_fail(r, "parameter section", "", why);
   }
   if (used >= 1.0) {
     c->n_analog = (size_t)used;
     if (analog_total % c->n_analog != 0) {
       snprintf(why, sizeof why, "%zu analog samples per frame do not divide among ANALOG:USED = %zu "
                "channels", analog_total, c->n_analog);
-      return fail(r, "header", "", why);
+      return ad_c3d_fail(r, "header", "", why);
     }
     apf = analog_total / c->n_analog;
   } else if (analog_total > 0) {
     if (apf == 0 || analog_total % apf != 0) {
       snprintf(why, sizeof why, "%zu analog samples per frame and %zu per channel do not fit",
                analog_total, apf);
-      return fail(r, "header", "", why);
+      return ad_c3d_fail(r, "header", "", why);
     }
     c->n_analog = analog_total / apf;
   } else {
@@ -355,7 +218,7 @@ static AdStatus parse(Reader *r)
   c->analog_rate_hz = rate * (double)c->analog_per_frame;
 
   /* The data first: it checks the counts against the file's size. */
-  AdStatus st = read_data(r, data_block, analog_total);
+  AdStatus st = ad_c3d_read_data(r, data_block, analog_total);
   if (st != AD_OK)
     return st;
   if (ad_c3d_read_strings(r, "POINT", "LABELS", c->n_points, &c->labels) != 0 ||

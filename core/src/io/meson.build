@@ -6,6 +6,7 @@ core_sources += files(
   'trc_write.c',
   'c3d_param.c',  # formats: C3D parameter section and byte orders
   'c3d_read.c',
+  'c3d_data.c',
   'c3d_labels.c',
   'c3d_write.c',
   'markers_read.c',  # formats: C3D or TRC by content
@@ -22,5 +23,6 @@ core_sources += files('kinematics_csv.c')
 # formats (#15): the readers the fuzz harnesses drive (tests/fuzz), compiled
 # again there with coverage instrumentation; no LAPACK, no other stage.
 core_io_fuzz_sources = files(
-  '../common/status.c', 'csv.c', 'textfile.c', 'trc.c', 'trc_read.c', 'points_csv.c',
-  'calib_ini.c', 'c3d_param.c', 'c3d_read.c', 'c3d_labels.c', 'markers_read.c', 'marker_map.c')
+  '../common/status.c', 'csv.c', 'textfile.c', 'trc.c', 'trc_read.c',
+  'points_csv.c', 'calib_ini.c', 'c3d_param.c', 'c3d_read.c', 'c3d_data.c', 'c3d_labels.c',
+  'markers_read.c', 'marker_map.c')
