@@ -11,6 +11,9 @@
  * silent guess could corrupt a trial (row count against NumFrames, units,
  * non-numbers, a marker name used twice, a last row cut short without its
  * end of line): those are errors naming the line.
+ *
+ * The lines are cut into fields, and the header's keys, units and marker
+ * names looked up, by trc_fields.c.
  */
 #include "armdyn/trc.h"
 
@@ -20,105 +23,13 @@
 #include <strings.h>
 
 #include "textfile.h"
-
-/* Tab-separated fields of one line, trimmed of spaces, cut in place. */
-typedef struct {
-  char **f;
-  size_t n, cap;
-} Fields;
-
-static char *trim(char *s)
-{
-  while (*s == ' ')
-    s++;
-  size_t n = strlen(s);
-  while (n > 0 && s[n - 1] == ' ')
-    s[--n] = '\0';
-  return s;
-}
-
-/* Fields separated by sep: a tab, or a comma in files some spreadsheets and
- * scripts write (the separator after PathFileType decides). */
-static int split_tabs(Fields *fl, char *line, char sep)
-{
-  fl->n = 0;
-  for (char *p = line;;) {
-    char *tab = strchr(p, sep);
-    if (tab)
-      *tab = '\0';
-    if (fl->n == fl->cap) {
-      size_t cap = fl->cap ? fl->cap * 2 : 64;
-      char **nf = realloc(fl->f, cap * sizeof *nf);
-      if (!nf)
-        return -1;
-      fl->f = nf;
-      fl->cap = cap;
-    }
-    fl->f[fl->n++] = trim(p);
-    if (!tab)
-      break;
-    p = tab + 1;
-  }
-  /* Trailing empty fields (a tab at the end of the line) carry nothing. */
-  while (fl->n > 0 && fl->f[fl->n - 1][0] == '\0')
-    fl->n--;
-  return 0;
-}
-
-static long find_key(const Fields *keys, const char *key)
-{
-  for (size_t i = 0; i < keys->n; i++)
-    if (strcasecmp(keys->f[i], key) == 0)
-      return (long)i;
-  return -1;
-}
-
-/* Metres per file unit, or 0 for a unit we do not know. */
-static double unit_scale(const char *u)
-{
-  if (strcasecmp(u, "mm") == 0)
-    return 1e-3;
-  if (strcasecmp(u, "cm") == 0)
-    return 1e-2;
-  if (strcasecmp(u, "m") == 0)
-    return 1.0;
-  return 0.0;
-}
+#include "trc_fields.h"
 
 typedef struct {
   const char *name; /* file name for messages */
   AdError *err;
   char sep;         /* field separator: '\t' or ',' */
 } Ctx;
-
-/* Marker names of the Frame# line: normally at fields 2, 5, 8 … with two
- * empty fields after each; some writers put them one per field. */
-static int collect_names(const Fields *fl, size_t n_markers, char **names)
-{
-  int positional = fl->n >= 2 + 3 * (n_markers - 1) + 1;
-  for (size_t m = 0; positional && m < n_markers; m++)
-    if (fl->f[2 + 3 * m][0] == '\0')
-      positional = 0;
-  if (positional) {
-    for (size_t k = 2; k < fl->n; k++)
-      if (fl->f[k][0] != '\0' && ((k - 2) % 3 != 0 || (k - 2) / 3 >= n_markers))
-        positional = 0;
-  }
-  if (positional) {
-    for (size_t m = 0; m < n_markers; m++)
-      names[m] = fl->f[2 + 3 * m];
-    return 0;
-  }
-  size_t m = 0;
-  for (size_t k = 2; k < fl->n; k++) {
-    if (fl->f[k][0] == '\0')
-      continue;
-    if (m == n_markers)
-      return -1;
-    names[m++] = fl->f[k];
-  }
-  return m == n_markers ? 0 : -1;
-}
 
 static AdStatus parse_lines(char *text, Ctx *c, AdTrc **out)
 {
@@ -175,14 +86,14 @@ static AdStatus parse_lines(char *text, Ctx *c, AdTrc **out)
     goto done;
   }
   Fields keys = {0};
-  if (split_tabs(&keys, keys_line, c->sep) != 0 || split_tabs(&fl, vals_line, c->sep) != 0) {
+  if (ad_trc_split_tabs(&keys, keys_line, c->sep) != 0 || ad_trc_split_tabs(&fl, vals_line, c->sep) != 0) {
     free(keys.f);
     st = ad_error_set(c->err, AD_ERR_NOMEM, "%s: out of memory", c->name);
     goto done;
   }
-  long k_rate = find_key(&keys, "DataRate"), k_cam = find_key(&keys, "CameraRate");
-  long k_frames = find_key(&keys, "NumFrames"), k_markers = find_key(&keys, "NumMarkers");
-  long k_units = find_key(&keys, "Units");
+  long k_rate = ad_trc_find_key(&keys, "DataRate"), k_cam = ad_trc_find_key(&keys, "CameraRate");
+  long k_frames = ad_trc_find_key(&keys, "NumFrames"), k_markers = ad_trc_find_key(&keys, "NumMarkers");
+  long k_units = ad_trc_find_key(&keys, "Units");
   const char *missing = k_rate < 0 ? "DataRate" : k_frames < 0 ? "NumFrames"
                       : k_markers < 0 ? "NumMarkers" : k_units < 0 ? "Units" : NULL;
   free(keys.f);
@@ -221,7 +132,7 @@ static AdStatus parse_lines(char *text, Ctx *c, AdTrc **out)
                            fl.f[k_markers]);
     goto done;
   }
-  double scale = unit_scale(fl.f[k_units]);
+  double scale = ad_trc_unit_scale(fl.f[k_units]);
   if (scale == 0.0) {
     st = ad_io_parse_error(c->err, c->name, 3, "Units '%s' is not one of mm, cm, m", fl.f[k_units]);
     goto done;
@@ -244,7 +155,7 @@ static AdStatus parse_lines(char *text, Ctx *c, AdTrc **out)
                            "names, is missing)");
     goto done;
   }
-  if (split_tabs(&fl, line, c->sep) != 0) {
+  if (ad_trc_split_tabs(&fl, line, c->sep) != 0) {
     st = ad_error_set(c->err, AD_ERR_NOMEM, "%s: out of memory", c->name);
     goto done;
   }
@@ -259,7 +170,7 @@ static AdStatus parse_lines(char *text, Ctx *c, AdTrc **out)
     goto done;
   }
   t->camera_rate_hz = cam_rate;
-  if (collect_names(&fl, (size_t)n_markers, names) != 0) {
+  if (ad_trc_collect_names(&fl, (size_t)n_markers, names) != 0) {
     st = ad_io_parse_error(c->err, c->name, 4, "the marker names do not match NumMarkers = %ld",
                            n_markers);
     goto done;
@@ -298,7 +209,7 @@ static AdStatus parse_lines(char *text, Ctx *c, AdTrc **out)
     lineno++;
     if (ad_io_is_blank(line))
       continue;
-    if (split_tabs(&fl, line, c->sep) != 0) {
+    if (ad_trc_split_tabs(&fl, line, c->sep) != 0) {
       st = ad_error_set(c->err, AD_ERR_NOMEM, "%s: out of memory", c->name);
       goto done;
     }
