@@ -3,8 +3,10 @@ core_sources += files(
   'band.c',
   'spline.c',
   'spline_bspline.c',
+  'spline_bspline_grid.c',
   'spline_lanes.c',
   'butterworth.c',
   'gcv.c',
   'smooth.c',
+  'smooth_run.c',
 )
