@@ -27,6 +27,9 @@ struct _AdDb {
  * cleared. NULL with error on failure. */
 sqlite3_stmt *ad_db_stmt(AdDb *db, const char *sql, GError **error);
 
+/* The AdDbErrorCode for an SQLite result code (primary code of `rc`). */
+AdDbErrorCode ad_db_code_for_sqlite(int rc);
+
 /* Sets *error from the connection's current extended code and message,
  * read at once; `what` says what was being done ("adding the patient").
  * Maps BUSY/LOCKED to AD_DB_ERROR_BUSY, CONSTRAINT to ..._CONSTRAINT,
