@@ -11,6 +11,7 @@ db_sources = files(
   'src/ad-schema.c',   # the schema of every version
   'src/ad-text.c',     # search key folding, validation helpers
   'src/ad-patient.c',
+  'src/ad-patient-value.c', # the patient value: new, copy, free, validation
   'src/ad-session.c',
   'src/ad-camera.c',   # cameras and DLT calibrations
   'src/ad-calibration-save.c', # a session's calibration from clicks (CLI and GUI)
