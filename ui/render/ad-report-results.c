@@ -2,7 +2,8 @@
  * ranges, the plots of the joint moments, the hand speed and the
  * workspace (drawn by the one plot renderer, ad-plot.h, as vectors), the
  * peak table with % of norm, the reach figures and the torque components.
- * The car controls (§4) are in ad-report-controls.c.
+ * Its tables are in ad-report-results-tables.c; the car controls (§4)
+ * are in ad-report-controls.c.
  */
 #include "config.h"
 
@@ -320,161 +321,6 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
                             "the left, Z up)."));
 }
 
-/* ---- tables ------------------------------------------------------------- */
-
-static void angles_table(AdFlow *f, const AdReportTrial *t)
-{
-  static const char *const names[] = {"shoulder_flexion", "shoulder_abduction",
-                                      "shoulder_rotation", "elbow_flexion",
-                                      "pronation",         "wrist_flexion",
-                                      "wrist_deviation"};
-  static const double w[] = {2.4, 1, 1, 1};
-  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
-                                  AD_FLOW_ALIGN_RIGHT};
-  AdFlowTable *tb = ad_flow_table_new(4, w, a);
-  const char *head[] = {C_("report", "Joint angle"), C_("report", "Smallest (°)"), C_("report", "Largest (°)"), C_("report", "Range (°)")};
-  ad_flow_table_header(tb, head);
-  for (size_t k = 0; k < G_N_ELEMENTS(names); k++) {
-    const AdSeries *s = ad_report_find_series(t->analysis, names[k]);
-    double lo = NAN, hi = NAN;
-    for (gsize i = 0; s && i < s->n_samples; i++) {
-      double v = s->samples[i] * 180.0 / G_PI;
-      if (!isfinite(v))
-        continue;
-      lo = isfinite(lo) ? MIN(lo, v) : v;
-      hi = isfinite(hi) ? MAX(hi, v) : v;
-    }
-    g_autofree gchar *l = ad_report_number(lo, 1), *h = ad_report_number(hi, 1);
-    g_autofree gchar *r = ad_report_number(hi - lo, 1);
-    ad_report_row(tb, ad_report_quantity_label(names[k]), l, h, r, NULL);
-  }
-  ad_flow_text(f, AD_FLOW_H2, C_("report", "Joint angles reached"));
-  ad_flow_table(f, tb);
-}
-
-/* The stored "% of norm" row of a moment's peak, NAN when none. */
-static double stored_percent(const AdAnalysisRecord *a, const char *peak_name)
-{
-  g_autofree gchar *want = g_strdup_printf("%s, %% of norm", peak_name);
-  for (guint i = 0; i < a->peaks->len; i++) {
-    const AdPeak *p = &g_array_index(a->peaks, AdPeak, i);
-    if (g_strcmp0(p->name, want) == 0)
-      return p->value;
-  }
-  return NAN;
-}
-
-/* Peaks in the order of the arm: moments by joint, then the hand speed,
- * then every other peak of the analysis, each once. */
-static GArray *peak_order(const AdAnalysisRecord *a)
-{
-  size_t nq;
-  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
-  GArray *order = g_array_new(FALSE, FALSE, sizeof(guint));
-  gboolean *used = g_new0(gboolean, a->peaks->len + 1);
-  for (size_t k = 0; k <= nq; k++) {
-    const char *want = k < nq ? q[k].series : "hand speed";
-    for (guint i = 0; i < a->peaks->len; i++) {
-      g_autofree gchar *key = ad_report_peak_key(g_array_index(a->peaks, AdPeak, i).name);
-      if (!used[i] && strcmp(key, want) == 0)
-        g_array_append_val(order, i), used[i] = TRUE;
-    }
-  }
-  for (guint i = 0; i < a->peaks->len; i++)
-    if (!used[i])
-      g_array_append_val(order, i);
-  g_free(used);
-  return order;
-}
-
-static void peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
-{
-  static const double w[] = {2.6, 0.95, 0.7, 0.8, 1.6};
-  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
-                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
-  static const double wt[] = {3.3, 1.0, 0.8, 2.05};
-  static const double wr[] = {3.3, 1.0, 2.85};
-  AdFlowTable *tb = ad_flow_table_new(5, w, a);
-  AdFlowTable *tt = ad_flow_table_new(4, wt, a);
-  AdFlowTable *tr = ad_flow_table_new(3, wr, a);
-  const char *head[] = {C_("report", "Peak"), C_("report", "Value"), C_("report", "At (s)"),
-                        /* xgettext:no-c-format */
-                        _("% of norm"), C_("report", "Norm and source")};
-  const char *head_t[] = {C_("report", "Torque component"), C_("report", "Peak"),
-                          C_("report", "At (s)"), ""};
-  const char *head_r[] = {C_("report", "Reach and workspace"), C_("report", "Value"), ""};
-  ad_flow_table_header(tb, head);
-  ad_flow_table_header(tt, head_t);
-  ad_flow_table_header(tr, head_r);
-  int age = ad_report_age_years(m->patient->birth_date, m->session->date);
-  guint n_torques = 0, n_reach = 0;
-  g_autoptr(GPtrArray) sources = g_ptr_array_new_with_free_func(g_free);
-  GArray *order = peak_order(t->analysis);
-  for (guint r = 0; r < order->len; r++) {
-    const AdPeak *p = &g_array_index(t->analysis->peaks, AdPeak, g_array_index(order, guint, r));
-    if (g_str_has_suffix(p->name, "% of norm"))
-      continue; /* shown beside its moment */
-    const char *label = ad_report_quantity_label(p->name);
-    g_autofree gchar *name = g_markup_escape_text(label ? label : p->name, -1);
-    g_autofree gchar *vn = ad_report_peak_value(p);
-    g_autofree gchar *value = g_strdup_printf("<b>%s</b>", vn);
-    g_autofree gchar *at = ad_report_number(p->at_s, 2);
-    g_autofree gchar *key = ad_report_peak_key(p->name);
-    if (key[0] == 'T' && strlen(key) == 5) {
-      ad_report_row(tt, name, value, at, "", NULL);
-      n_torques++;
-      continue;
-    }
-    if (!g_str_has_prefix(p->name, "peak ")) {
-      ad_report_row(tr, name, value, "", NULL);
-      n_reach++;
-      continue;
-    }
-    AdReportNorm norm;
-    ad_report_norm_for_peak(&norm, p->name, p->value, m->patient->sex, age);
-    double pct = stored_percent(t->analysis, p->name);
-    if (!isfinite(pct))
-      pct = norm.percent;
-    g_autofree gchar *pct_n = ad_report_number(pct, 0);
-    g_autofree gchar *pct_s = isfinite(pct) ? g_strdup_printf("<b>%s %%</b>", pct_n)
-                                            : g_strdup("—");
-    g_autofree gchar *mean = ad_report_number(norm.mean_Nm, 1);
-    guint ref = 0;
-    for (guint k = 0; norm.found && k < sources->len && !ref; k++)
-      if (strcmp(sources->pdata[k], norm.source) == 0)
-        ref = k + 1;
-    if (norm.found && !ref) {
-      g_ptr_array_add(sources, g_strdup(norm.source));
-      ref = sources->len;
-    }
-    /* Translators: the norm in N·m, then the number of its source below the table */
-    g_autofree gchar *source = norm.found ? g_strdup_printf(_("%s N·m [%u]"), mean, ref)
-                                          : g_strdup_printf("<i>%s</i>", norm.reason);
-    ad_report_row(tb, name, value, at, pct_s, source, NULL);
-  }
-  g_array_unref(order);
-  ad_flow_text(f, AD_FLOW_H2, C_("report", "Peak values"));
-  ad_flow_table(f, tb);
-  ad_flow_text(f, AD_FLOW_SMALL,
-               /* xgettext:no-c-format */
-               _("% of norm: the peak against the mean maximal isometric strength of people of "
-                 "the patient's sex and age (the source is named). A peak in a movement is not "
-                 "a maximal effort, so it is a lower bound of the patient's strength."));
-  for (guint k = 0; k < sources->len; k++) {
-    g_autofree gchar *src = g_markup_escape_text(sources->pdata[k], -1);
-    g_autofree gchar *note = g_strdup_printf("[%u] %s", k + 1, src);
-    ad_flow_text(f, AD_FLOW_SMALL, note);
-  }
-  if (n_reach > 0)
-    ad_flow_table(f, tr);
-  else
-    ad_flow_table_free(tr);
-  if (n_torques > 0)
-    ad_flow_table(f, tt);
-  else
-    ad_flow_table_free(tt);
-}
-
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n)
 {
   g_autofree gchar *label = t->trial->label && *t->trial->label
@@ -494,10 +340,10 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
       _("Trial %lld: %d frames at %s Hz (%s s), analysed on %s by %s."),
       (long long)t->trial->id, t->frames, rate, secs, when, engine);
   ad_flow_text(f, AD_FLOW_BODY, line);
-  angles_table(f, t);
+  ad_report_angles_table(f, t);
   moments_figure(f, m, t);
   speed_figure(f, t);
   workspace_figure(f, t);
-  peaks_table(f, m, t);
+  ad_report_peaks_table(f, m, t);
   ad_report_sensitivity_table(f, t->analysis);
 }

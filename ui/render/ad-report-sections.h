@@ -17,6 +17,10 @@ void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *pri
 /* §3: results of one trial: angle ranges, plots, peak table
  * (ad-report-results.c). n: the trial's number in the report. */
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n);
+/* §3's tables (ad-report-results-tables.c): the joint angle ranges; the
+ * peaks with % of norm, the reach figures and the torque components. */
+void ad_report_angles_table(AdFlow *f, const AdReportTrial *t);
+void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t);
 /* §4: the car controls (ad-report-controls.c). */
 void ad_report_results_controls(AdFlow *f, const AdReportModel *m);
 

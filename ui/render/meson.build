@@ -43,7 +43,8 @@ report_render_lib = static_library('armdyn-report-render', files(
     'ad-report-flow-page.c', # pagination and drawing of the pages
     'ad-report-sections.c', # title, patient, quality, recommendations
     'ad-report-compare.c',  # earlier sessions of the patient
-    'ad-report-results.c',  # per trial: angles, plots, peaks
+    'ad-report-results.c',  # per trial: the order of §3, the plots
+    'ad-report-results-tables.c', # per trial: angle ranges, peaks, reach, torques
     'ad-report-sensitivity.c', # per trial: which input dominates the uncertainty (issue 16)
     'ad-report-controls.c', # the car controls and their verdicts
     'ad-report-norms.c',    # % of norm and car controls through core metrics
