@@ -20,7 +20,8 @@ ui_sources = files(
   'calibration/ad-calibration-card-video.c', # … its cube video
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
-  'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo, tracking on the digitiser
+  'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo on the digitiser
+  'digitiser/ad-digitiser-tracking.c', # … a tracking run: chunks stored, progress, end
   'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
   'digitiser/ad-digitiser-layout.c',   # the screen's widgets
   'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
