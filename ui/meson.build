@@ -44,6 +44,7 @@ ui_sources = files(
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
   'shell/ad-window-records.c', # … its patient and session actions
+  'shell/ad-window-database.c', # … its database actions: open, new, recent, check
   'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
   'trials/ad-trial-settings-dialog.c', # a dynamic trial's analysis settings (issue 10)
   'trials/ad-trial-dialog-sync.c', # its offset from the sound or one event; dropped files

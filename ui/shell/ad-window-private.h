@@ -1,8 +1,9 @@
 /* ad-window-private.h — what the files of AdWindow share (not installed).
  *
  * AdWindow is split by what its parts do: ad-window.c (header bar, levels,
- * opening the store, the other win.* actions) and ad-window-records.c (the
- * patient and session actions). Both see the instance struct here.
+ * opening the store, the other win.* actions), ad-window-records.c (the
+ * patient and session actions) and ad-window-database.c (the database
+ * actions). All see the instance struct here.
  */
 #ifndef AD_WINDOW_PRIVATE_H
 #define AD_WINDOW_PRIVATE_H
@@ -41,5 +42,18 @@ void ad_window_update_header(AdWindow *self);
 
 /* Adds the win.* patient and session actions (ad-window-records.c). */
 void ad_window_add_record_actions(AdWindow *self);
+
+/* Makes db (owned; NULL: none, the welcome page) the window's store. */
+void ad_window_set_db(AdWindow *self, AdDb *db);
+
+/* Opens (create: or creates; demo: the demonstration copy) path in a worker. */
+void ad_window_open_path(AdWindow *self, const char *path, gboolean create, gboolean demo);
+
+/* Runs the full check of the open store in a worker; quiet: only problems
+ * are shown, and the file is then closed (ad-window-database.c). */
+void ad_window_start_check(AdWindow *self, gboolean quiet);
+
+/* Adds the win.* database actions (ad-window-database.c). */
+void ad_window_add_database_actions(AdWindow *self);
 
 #endif /* AD_WINDOW_PRIVATE_H */
