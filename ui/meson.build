@@ -18,7 +18,8 @@ ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
   'calibration/ad-calibration-card-build.c', # … its data in and out, widgets, type
   'calibration/ad-calibration-card-video.c', # … its cube video
-  'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
+  'calibration/ad-calibration-screen.c', # the Calibration step: cards, drafts
+  'calibration/ad-calibration-solve.c', # … solving, the verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
   'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo on the digitiser
   'digitiser/ad-digitiser-tracking.c', # … a tracking run: chunks stored, progress, end
