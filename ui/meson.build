@@ -18,9 +18,11 @@ ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
   'calibration/ad-calibration-card-build.c', # … its data in and out, widgets, type
   'calibration/ad-calibration-card-video.c', # … its cube video
-  'calibration/ad-calibration-screen.c', # the Calibration step: cards, verdict, saving
+  'calibration/ad-calibration-screen.c', # the Calibration step: cards, drafts
+  'calibration/ad-calibration-solve.c', # … solving, the verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
-  'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo, tracking on the digitiser
+  'digitiser/ad-digitiser-actions.c',  # clicks, keys, undo on the digitiser
+  'digitiser/ad-digitiser-tracking.c', # … a tracking run: chunks stored, progress, end
   'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
   'digitiser/ad-digitiser-layout.c',   # the screen's widgets
   'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
@@ -42,6 +44,8 @@ ui_sources = files(
   'shell/ad-session-state.c',
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
+  'shell/ad-window-records.c', # … its patient and session actions
+  'shell/ad-window-database.c', # … its database actions: open, new, recent, check
   'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
   'trials/ad-trial-settings-dialog.c', # a dynamic trial's analysis settings (issue 10)
   'trials/ad-trial-dialog-sync.c', # its offset from the sound or one event; dropped files

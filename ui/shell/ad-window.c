@@ -4,18 +4,18 @@
  * used on the main thread only) and moves between the levels of UI.md.
  * The win.* actions are what the header bar, the menus, the accelerators
  * and the tests use; each level sets the one primary (suggested) action.
+ * The patient and session actions are in ad-window-records.c, the
+ * database actions (open, new, recent, check) in ad-window-database.c.
  */
 #include "config.h"
 
-#include "ad-window.h"
+#include "ad-window-private.h"
 
 #include "ad-analyse-job.h"
 #include "ad-format.h"
 #include "ad-message.h"
-#include "ad-patient-dialog.h"
 #include "ad-patient-page.h"
 #include "ad-report-screen.h"
-#include "ad-session-dialog.h"
 #include "ad-settings.h"
 
 #include <glib/gi18n.h>
@@ -25,36 +25,8 @@
 /* How long an in-app notification stays (s). */
 #define AD_NOTIFICATION_SECONDS 6
 
-struct _AdWindow {
-  GtkApplicationWindow parent_instance;
-
-  GtkHeaderBar *header_bar;
-  GtkWidget *back_button;
-  GtkMenuButton *menu_button;
-  GtkButton *primary_button;
-  GtkWidget *saved_label;
-  AdWorkerBar *worker_bar;
-  GtkStack *stack;
-  AdPatientList *patient_list;
-  AdPatientPage *patient_page;
-  AdSessionPage *session_page;
-  GtkRevealer *notification_revealer;
-  GtkLabel *notification_label;
-  GtkLabel *welcome_title;
-  GtkLabel *welcome_text;
-  GMenu *recent_section;
-
-  GSettings *settings; /* the application's, referenced */
-  AdDb *db;            /* owned; NULL on the welcome page */
-  guint notification_timeout;
-  gboolean exit_when_ready; /* ARMDYN_EXIT_WHEN_READY: benchmark of the start-up */
-  gulong ready_handler;     /* "draw" handler that reports the first usable frame */
-  gulong first_frame_handler; /* "draw" handler that reports the first frame at all */
-};
-
 G_DEFINE_FINAL_TYPE(AdWindow, ad_window, GTK_TYPE_APPLICATION_WINDOW)
 
-static void update_header(AdWindow *self);
 static void update_analyse(AdWindow *self);
 
 /* ---- notifications ------------------------------------------------------ */
@@ -184,7 +156,7 @@ static gboolean on_first_frame(GtkWidget *widget, cairo_t *cr, gpointer user_dat
   return FALSE;
 }
 
-static void set_db(AdWindow *self, AdDb *db)
+void ad_window_set_db(AdWindow *self, AdDb *db)
 {
   ad_patient_list_set_db(self->patient_list, NULL);
   ad_session_page_unload(self->session_page);
@@ -198,10 +170,9 @@ static void set_db(AdWindow *self, AdDb *db)
   } else {
     gtk_stack_set_visible_child_name(self->stack, "welcome");
   }
-  update_header(self);
+  ad_window_update_header(self);
 }
 
-static void start_check(AdWindow *self, gboolean quiet);
 
 static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
 {
@@ -213,19 +184,19 @@ static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
       ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
     if (!self->db)
       gtk_stack_set_visible_child_name(self->stack, "welcome");
-    update_header(self);
+    ad_window_update_header(self);
     g_object_unref(self);
     return;
   }
-  set_db(self, db);
+  ad_window_set_db(self, db);
   if (self->exit_when_ready)
     self->ready_handler = g_signal_connect_after(self, "draw", G_CALLBACK(on_ready_draw), NULL);
   else
-    start_check(self, TRUE);
+    ad_window_start_check(self, TRUE);
   g_object_unref(self);
 }
 
-static void open_path(AdWindow *self, const char *path, gboolean create, gboolean demo)
+void ad_window_open_path(AdWindow *self, const char *path, gboolean create, gboolean demo)
 {
   OpenRequest *r = g_new0(OpenRequest, 1);
   r->path = g_strdup(path);
@@ -253,14 +224,14 @@ void ad_window_open_file(AdWindow *self, GFile *file)
     ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
     return;
   }
-  open_path(self, path, TRUE, FALSE);
+  ad_window_open_path(self, path, TRUE, FALSE);
 }
 
 void ad_window_open_demo(AdWindow *self)
 {
   g_return_if_fail(AD_IS_WINDOW(self));
   g_autofree char *path = ad_window_demo_path();
-  open_path(self, path, FALSE, TRUE);
+  ad_window_open_path(self, path, FALSE, TRUE);
 }
 
 void ad_window_open_default(AdWindow *self)
@@ -269,12 +240,12 @@ void ad_window_open_default(AdWindow *self)
   g_auto(GStrv) recent = g_settings_get_strv(self->settings, AD_SETTINGS_RECENT_DATABASES);
   for (int i = 0; recent[i]; i++)
     if (g_file_test(recent[i], G_FILE_TEST_IS_REGULAR)) {
-      open_path(self, recent[i], FALSE, FALSE);
+      ad_window_open_path(self, recent[i], FALSE, FALSE);
       return;
     }
   g_autofree char *path = ad_db_resolve_path(NULL);
   if (g_file_test(path, G_FILE_TEST_IS_REGULAR)) {
-    open_path(self, path, FALSE, FALSE);
+    ad_window_open_path(self, path, FALSE, FALSE);
     return;
   }
   if (!g_settings_get_boolean(self->settings, AD_SETTINGS_FIRST_RUN)) {
@@ -284,7 +255,7 @@ void ad_window_open_default(AdWindow *self)
                          "an empty one, or look around in the demo database."));
   }
   gtk_stack_set_visible_child_name(self->stack, "welcome");
-  update_header(self);
+  ad_window_update_header(self);
 }
 
 AdDb *ad_window_get_db(AdWindow *self)
@@ -321,7 +292,7 @@ static void set_titles(AdWindow *self, const char *title, const char *subtitle)
   gtk_header_bar_set_subtitle(self->header_bar, subtitle);
 }
 
-static void update_header(AdWindow *self)
+void ad_window_update_header(AdWindow *self)
 {
   const char *level = gtk_stack_get_visible_child_name(self->stack);
   gboolean have_db = self->db != NULL;
@@ -394,7 +365,7 @@ static gboolean show_loaded(AdWindow *self, gboolean loaded, const GError *error
     return FALSE;
   }
   gtk_stack_set_visible_child_name(self->stack, level);
-  update_header(self);
+  ad_window_update_header(self);
   return TRUE;
 }
 
@@ -436,7 +407,7 @@ void ad_window_go_back(AdWindow *self)
     if (id > 0)
       ad_patient_list_focus_patient(self->patient_list, id);
   }
-  update_header(self);
+  ad_window_update_header(self);
 }
 
 static void on_patient_activated(AdPatientList *list, gint64 id, AdWindow *self)
@@ -515,368 +486,6 @@ AdWorkerBar *ad_window_get_worker_bar(AdWindow *self)
 {
   g_return_val_if_fail(AD_IS_WINDOW(self), NULL);
   return self->worker_bar;
-}
-
-/* ---- patient actions ---------------------------------------------------- */
-
-/* TRUE when the form dialog was accepted (Save); otherwise closes it. */
-static gboolean dialog_accepted(GtkDialog *dialog, int response)
-{
-  if (response == GTK_RESPONSE_ACCEPT)
-    return TRUE;
-  gtk_widget_destroy(GTK_WIDGET(dialog));
-  return FALSE;
-}
-
-static void on_patient_dialog_response(GtkDialog *dialog, int response, gpointer user_data)
-{
-  AdWindow *self = AD_WINDOW(user_data);
-  if (!dialog_accepted(dialog, response))
-    return;
-  AdPatientDialog *pd = AD_PATIENT_DIALOG(dialog);
-  if (!ad_patient_dialog_is_valid(pd) || !self->db)
-    return; /* Enter on an invalid form: the messages already say why */
-  g_autoptr(AdPatient) p = ad_patient_dialog_get_patient(pd);
-  g_autoptr(GError) error = NULL;
-  gboolean is_new = p->id == 0;
-  gboolean ok = is_new ? ad_patient_add(self->db, p, &error) > 0
-                       : ad_patient_update(self->db, p, &error);
-  if (!ok) {
-    AdPatientField bad = AD_PATIENT_FIELD_NONE;
-    if (g_error_matches(error, AD_DB_ERROR, AD_DB_ERROR_INVALID) &&
-        !ad_patient_validate(p, &bad, NULL) && bad != AD_PATIENT_FIELD_NONE)
-      ad_patient_dialog_set_field_error(pd, bad, error->message);
-    else
-      ad_show_error(GTK_WINDOW(dialog), _("Cannot Save the Patient"), error);
-    return; /* the form stays open with what was typed */
-  }
-  gtk_widget_destroy(GTK_WIDGET(dialog));
-  ad_patient_list_refresh(self->patient_list, NULL);
-  /* Translators: in-app notification; %s is the patient's name. */
-  g_autofree char *msg = g_strdup_printf(is_new ? _("Patient “%s” added") : _("Patient “%s” saved"),
-                                         p->name);
-  ad_window_notify(self, msg);
-  ad_window_show_patient(self, p->id);
-}
-
-static void on_new_patient(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  AdPatientDialog *dialog = ad_patient_dialog_new(GTK_WINDOW(self), NULL);
-  g_signal_connect(dialog, "response", G_CALLBACK(on_patient_dialog_response), self);
-  gtk_window_present(GTK_WINDOW(dialog));
-}
-
-static void on_edit_patient(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
-  if (!p)
-    return;
-  AdPatientDialog *dialog = ad_patient_dialog_new(GTK_WINDOW(self), p);
-  g_signal_connect(dialog, "response", G_CALLBACK(on_patient_dialog_response), self);
-  gtk_window_present(GTK_WINDOW(dialog));
-}
-
-typedef struct {
-  AdWindow *window;
-  gint64 id;
-  char *name;
-} DeleteRequest;
-
-static void on_delete_confirmed(gboolean confirmed, gpointer user_data)
-{
-  DeleteRequest *r = user_data;
-  if (confirmed && r->window->db) {
-    g_autoptr(GError) error = NULL;
-    if (ad_patient_delete(r->window->db, r->id, &error)) {
-      gtk_stack_set_visible_child_name(r->window->stack, "patients");
-      ad_patient_list_refresh(r->window->patient_list, NULL);
-      update_header(r->window);
-      /* Translators: in-app notification; %s is the patient's name. */
-      g_autofree char *msg = g_strdup_printf(_("Patient “%s” deleted"), r->name);
-      ad_window_notify(r->window, msg);
-    } else {
-      ad_show_error(GTK_WINDOW(r->window), _("Cannot Delete the Patient"), error);
-    }
-  }
-  g_object_unref(r->window);
-  g_free(r->name);
-  g_free(r);
-}
-
-static void on_delete_patient(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
-  if (!p || !self->db)
-    return;
-  AdDbCounts counts = {0};
-  g_autoptr(GError) error = NULL;
-  if (!ad_patient_count_contents(self->db, p->id, &counts, &error)) {
-    ad_show_error(GTK_WINDOW(self), _("Cannot Delete the Patient"), error);
-    return;
-  }
-  g_autofree char *what = ad_db_counts_describe(&counts);
-  /* Translators: %s is the patient's name. */
-  g_autofree char *question = g_strdup_printf(_("Delete “%s”?"), p->name);
-  /* Translators: %s lists what goes with the patient, e.g. "2 sessions, 7 trials". */
-  g_autofree char *detail =
-      what && *what ? g_strdup_printf(_("Deleted with the patient: %s. This cannot be undone."),
-                                      what)
-                    : g_strdup(_("The patient has no sessions. This cannot be undone."));
-  DeleteRequest *r = g_new0(DeleteRequest, 1);
-  r->window = g_object_ref(self);
-  r->id = p->id;
-  r->name = g_strdup(p->name);
-  ad_confirm_destructive(GTK_WINDOW(self), question, detail, _("_Delete"), on_delete_confirmed, r);
-}
-
-static void on_search(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  if (!self->db)
-    return;
-  if (g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "patients") != 0) {
-    gtk_stack_set_visible_child_name(self->stack, "patients");
-    update_header(self);
-  }
-  ad_patient_list_focus_search(self->patient_list);
-}
-
-/* ---- session actions ---------------------------------------------------- */
-
-static void on_session_dialog_response(GtkDialog *dialog, int response, gpointer user_data)
-{
-  AdWindow *self = AD_WINDOW(user_data);
-  if (!dialog_accepted(dialog, response))
-    return;
-  AdSessionDialog *sd = AD_SESSION_DIALOG(dialog);
-  if (!ad_session_dialog_is_valid(sd) || !self->db)
-    return;
-  g_autoptr(AdSession) s = ad_session_dialog_get_session(sd);
-  g_autoptr(GError) error = NULL;
-  if (ad_session_add(self->db, s, &error) <= 0) {
-    ad_show_error(GTK_WINDOW(dialog), _("Cannot Create the Session"), error);
-    return;
-  }
-  gtk_widget_destroy(GTK_WIDGET(dialog));
-  ad_window_show_session(self, s->id);
-}
-
-static void on_new_session(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  const AdPatient *p = ad_patient_page_get_patient(self->patient_page);
-  if (!p)
-    return;
-  g_autofree char *workshop = g_settings_get_string(self->settings, AD_SETTINGS_WORKSHOP_NAME);
-  AdSessionDialog *dialog =
-      ad_session_dialog_new(GTK_WINDOW(self), p->id, workshop && *workshop ? workshop : NULL);
-  g_signal_connect(dialog, "response", G_CALLBACK(on_session_dialog_response), self);
-  gtk_window_present(GTK_WINDOW(dialog));
-}
-
-static void on_edit_session_response(GtkDialog *dialog, int response, gpointer user_data)
-{
-  AdWindow *self = AD_WINDOW(user_data);
-  if (!dialog_accepted(dialog, response))
-    return;
-  AdSessionDialog *sd = AD_SESSION_DIALOG(dialog);
-  if (!ad_session_dialog_is_valid(sd) || !self->db)
-    return;
-  g_autoptr(AdSession) form = ad_session_dialog_get_session(sd);
-  g_autoptr(GError) error = NULL;
-  /* Only the form's fields change: what another screen saved meanwhile
-   * (the report's recommendations) is read again, not overwritten. */
-  g_autoptr(AdSession) s = ad_session_get(self->db, form->id, &error);
-  if (s) {
-#define TAKE(field) g_free(s->field), s->field = g_steal_pointer(&form->field)
-    TAKE(date);
-    TAKE(goal);
-    TAKE(vehicle);
-    TAKE(technician);
-    TAKE(workshop);
-    TAKE(notes);
-#undef TAKE
-  }
-  if (!s || !ad_session_update(self->db, s, &error)) {
-    ad_show_error(GTK_WINDOW(dialog), _("Cannot Save the Session"), error);
-    return;
-  }
-  gtk_widget_destroy(GTK_WIDGET(dialog));
-  /* The titles, the steps and the screens show the session as saved. */
-  AdSessionStep step = ad_session_page_get_current_step(self->session_page);
-  if (ad_window_show_session(self, s->id))
-    ad_session_page_show_step(self->session_page, step);
-}
-
-static void on_edit_session(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  const AdSession *s = ad_session_page_get_session(self->session_page);
-  if (!s || g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "session") != 0)
-    return;
-  g_autoptr(GError) error = NULL;
-  g_autoptr(AdSession) now = ad_session_get(self->db, s->id, &error);
-  if (!now) {
-    ad_show_error(GTK_WINDOW(self), _("Cannot Show the Session"), error);
-    return;
-  }
-  AdSessionDialog *dialog = ad_session_dialog_new_edit(GTK_WINDOW(self), now);
-  g_signal_connect(dialog, "response", G_CALLBACK(on_edit_session_response), self);
-  gtk_window_present(GTK_WINDOW(dialog));
-}
-
-/* ---- database actions --------------------------------------------------- */
-
-static void add_db_filters(GtkFileChooser *chooser)
-{
-  GtkFileFilter *f = gtk_file_filter_new();
-  gtk_file_filter_set_name(f, _("ArmDyn databases"));
-  gtk_file_filter_add_pattern(f, "*.db");
-  gtk_file_filter_add_pattern(f, "*.armdyn");
-  gtk_file_filter_add_pattern(f, "*.sqlite");
-  gtk_file_chooser_add_filter(chooser, f);
-  f = gtk_file_filter_new();
-  gtk_file_filter_set_name(f, _("All files"));
-  gtk_file_filter_add_pattern(f, "*");
-  gtk_file_chooser_add_filter(chooser, f);
-}
-
-static void on_chooser_response(GtkNativeDialog *chooser, int response, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  if (response == GTK_RESPONSE_ACCEPT) {
-    g_autoptr(GFile) file = gtk_file_chooser_get_file(GTK_FILE_CHOOSER(chooser));
-    if (file)
-      ad_window_open_file(self, file);
-  }
-  g_object_unref(chooser);
-}
-
-static void choose_database(AdWindow *self, gboolean create)
-{
-  GtkFileChooserNative *chooser = gtk_file_chooser_native_new(
-      create ? _("New Database") : _("Open Database"), GTK_WINDOW(self),
-      create ? GTK_FILE_CHOOSER_ACTION_SAVE : GTK_FILE_CHOOSER_ACTION_OPEN,
-      create ? _("_Create") : _("_Open"), _("_Cancel"));
-  add_db_filters(GTK_FILE_CHOOSER(chooser));
-  if (create)
-    gtk_file_chooser_set_current_name(GTK_FILE_CHOOSER(chooser), _("workshop.db"));
-  g_signal_connect(chooser, "response", G_CALLBACK(on_chooser_response), self);
-  gtk_native_dialog_set_modal(GTK_NATIVE_DIALOG(chooser), TRUE);
-  gtk_native_dialog_show(GTK_NATIVE_DIALOG(chooser));
-}
-
-static void on_open_database(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  choose_database(AD_WINDOW(user_data), FALSE);
-}
-
-static void on_new_database(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  choose_database(AD_WINDOW(user_data), TRUE);
-}
-
-static void on_open_default(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  g_autofree char *path = ad_db_resolve_path(NULL);
-  open_path(self, path, TRUE, FALSE);
-}
-
-static void on_open_recent(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  open_path(self, g_variant_get_string(v, NULL), FALSE, FALSE);
-}
-
-/* Worker thread: a connection of its own on the same file (ad-db.h). */
-static gpointer check_job(AdJob *job, gpointer data, GError **error)
-{
-  const char *path = data;
-  ad_job_set_progress(job, -1.0, _("Integrity and foreign key checks…"));
-  /* ad_db_check below is the full check: opening needs only the quick one. */
-  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_QUICK_CHECK, error);
-  if (!db)
-    return NULL;
-  if (ad_job_is_cancelled(job))
-    return ad_job_return_cancelled(error);
-  GPtrArray *problems = NULL;
-  if (!ad_db_check(db, &problems, error) && !problems)
-    return NULL;
-  g_clear_error(error);
-  ad_job_set_progress(job, 1.0, NULL);
-  return problems;
-}
-
-static void check_finished(AdWindow *self, GAsyncResult *result, gboolean quiet,
-                           GObject *source)
-{
-  g_autoptr(GError) error = NULL;
-  g_autoptr(GPtrArray) problems = ad_worker_bar_finish(AD_WORKER_BAR(source), result, &error);
-  if (!problems) {
-    if (!g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
-      ad_show_error(GTK_WINDOW(self), _("Cannot Check the Database"), error);
-  } else if (problems->len == 0) {
-    if (!quiet)
-      ad_window_notify(self, _("Database checked: no problem found"));
-  } else {
-    g_autoptr(GString) text = g_string_new(NULL);
-    for (guint i = 0; i < problems->len && i < 10; i++)
-      g_string_append_printf(text, "%s\n", (const char *)problems->pdata[i]);
-    if (quiet && self->db) {
-      /* Found by the check after opening: close the file before anything
-       * more is written to it, and say what to do. */
-      g_autofree char *path = g_strdup(ad_db_get_path(self->db));
-      set_db(self, NULL);
-      g_string_prepend(text, "\n");
-      g_string_prepend(text, _("It was closed so that nothing more is written to it. Restore a "
-                               "backup (armdyn-cli restore) or ask for help before using it again."));
-      g_string_prepend(text, "\n");
-      g_string_prepend(text, path);
-    }
-    g_autoptr(GError) e = g_error_new_literal(AD_DB_ERROR, AD_DB_ERROR_CORRUPT, text->str);
-    ad_show_error(GTK_WINDOW(self), _("The Database Has Problems"), e);
-  }
-}
-
-static void check_done(GObject *source, GAsyncResult *result, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  check_finished(self, result, FALSE, source);
-  g_object_unref(self);
-}
-
-static void check_quiet_done(GObject *source, GAsyncResult *result, gpointer user_data)
-{
-  AdWindow *self = user_data;
-  check_finished(self, result, TRUE, source);
-  g_object_unref(self);
-}
-
-/* The full check in the worker. `quiet`: the one after opening, which
- * says nothing when the file is sound. */
-static void start_check(AdWindow *self, gboolean quiet)
-{
-  if (!self->db)
-    return;
-  if (!ad_worker_bar_run(self->worker_bar,
-                         quiet ? _("Checking the database in the background")
-                               : _("Checking the database"),
-                         check_job, g_strdup(ad_db_get_path(self->db)), g_free,
-                         (GDestroyNotify)g_ptr_array_unref, quiet ? check_quiet_done : check_done,
-                         g_object_ref(self))) {
-    g_object_unref(self);
-    if (!quiet)
-      ad_window_notify(self, _("Wait for the work under way to finish, or cancel it."));
-  }
-}
-
-static void on_check_database(GSimpleAction *a, GVariant *v, gpointer user_data)
-{
-  start_check(AD_WINDOW(user_data), FALSE);
 }
 
 static void on_go_back(GSimpleAction *a, GVariant *v, gpointer user_data)
@@ -958,17 +567,6 @@ static void on_show_menu(GSimpleAction *a, GVariant *v, gpointer user_data)
 
 static const GActionEntry win_entries[] = {
     {.name = "go-back", .activate = on_go_back},
-    {.name = "open-database", .activate = on_open_database},
-    {.name = "new-database", .activate = on_new_database},
-    {.name = "open-default", .activate = on_open_default},
-    {.name = "open-recent", .activate = on_open_recent, .parameter_type = "s"},
-    {.name = "check-database", .activate = on_check_database},
-    {.name = "new-patient", .activate = on_new_patient},
-    {.name = "edit-patient", .activate = on_edit_patient},
-    {.name = "delete-patient", .activate = on_delete_patient},
-    {.name = "search", .activate = on_search},
-    {.name = "new-session", .activate = on_new_session},
-    {.name = "edit-session", .activate = on_edit_session},
     {.name = "analyse", .activate = on_analyse},
     {.name = "export-report", .activate = on_export_report},
     {.name = "close", .activate = on_close},
@@ -1085,8 +683,11 @@ static void ad_window_init(AdWindow *self)
   gtk_widget_init_template(GTK_WIDGET(self));
   g_action_map_add_action_entries(G_ACTION_MAP(self), win_entries, G_N_ELEMENTS(win_entries),
                                   self);
+  ad_window_add_record_actions(self);
+  ad_window_add_database_actions(self);
   enable(self, "analyse", FALSE);
-  g_signal_connect_swapped(self->session_page, "step-shown", G_CALLBACK(update_header), self);
+  g_signal_connect_swapped(self->session_page, "step-shown", G_CALLBACK(ad_window_update_header),
+                           self);
   g_signal_connect_swapped(self->session_page, "states-changed", G_CALLBACK(update_analyse), self);
   self->exit_when_ready = g_getenv("ARMDYN_EXIT_WHEN_READY") != NULL;
   if (self->exit_when_ready)
@@ -1106,6 +707,6 @@ AdWindow *ad_window_new(AdApplication *app)
                               g_settings_get_int(self->settings, AD_SETTINGS_WINDOW_HEIGHT));
   if (g_settings_get_boolean(self->settings, AD_SETTINGS_WINDOW_MAXIMIZED))
     gtk_window_maximize(GTK_WINDOW(self));
-  update_header(self);
+  ad_window_update_header(self);
   return self;
 }
