@@ -77,6 +77,10 @@ import -window "$win" "$out/e2e-session.png"
 
 keys alt+Left
 title_is "$win" "Niccolò Rossi" "back to the patient"
+# The session and the patient pages have the same title, so the check above
+# passes at once: give the first step back its page change before the next
+# (a second alt+Left sent during it was lost once in 4 runs at load 9).
+sleep 1
 keys alt+Left
 title_is "$win" "Patients" "back to the patients"
 
