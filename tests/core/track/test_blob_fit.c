@@ -17,10 +17,10 @@
 
 #include "armdyn/rng.h"
 #include "armdyn/track.h"
+#include "track_discs.h"
 
 #define W 48
 #define H 48
-#define SS 8
 
 static int failures;
 
@@ -37,42 +37,8 @@ static void check(int ok, const char *what)
 static void draw(unsigned char *px, size_t n, const double *uv, const double *r, double amp,
                  double blur, double noise, AdRng *rng)
 {
-  static double cov[W * H], tmp[W * H];
-  memset(cov, 0, sizeof cov);
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++)
-      for (size_t k = 0; k < n; k++) {
-        if (hypot(x + 0.5 - uv[2 * k], y + 0.5 - uv[2 * k + 1]) > r[k] + 1.0)
-          continue;
-        int in = 0;
-        for (int sy = 0; sy < SS; sy++)
-          for (int sx = 0; sx < SS; sx++) {
-            double u = x + (sx + 0.5) / SS, v = y + (sy + 0.5) / SS;
-            in += hypot(u - uv[2 * k], v - uv[2 * k + 1]) <= r[k];
-          }
-        cov[y * W + x] += (double)in / (SS * SS);
-      }
-  int hw = (int)ceil(3 * blur);
-  double ker[16], ks = 0;
-  for (int i = -hw; i <= hw; i++)
-    ks += ker[i + hw] = exp(-0.5 * i * i / (blur * blur));
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++) {
-      double s = 0;
-      for (int i = -hw; i <= hw; i++)
-        if (x + i >= 0 && x + i < W)
-          s += ker[i + hw] * cov[y * W + x + i];
-      tmp[y * W + x] = s / ks;
-    }
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++) {
-      double s = 0;
-      for (int i = -hw; i <= hw; i++)
-        if (y + i >= 0 && y + i < H)
-          s += ker[i + hw] * tmp[(y + i) * W + x];
-      double l = 50 + 0.8 * x - 0.5 * y + amp * s / ks + noise * ad_rng_gauss(rng);
-      px[y * W + x] = (unsigned char)(l < 0 ? 0 : l > 255 ? 255 : lround(l));
-    }
+  TdScene sc = {W, H, 50, 0.8, -0.5, amp, blur, noise, 0};
+  td_draw(px, &sc, n, uv, r, rng);
 }
 
 /* The radius ad_blob_find gives marker k drawn alone. */

@@ -17,51 +17,19 @@
 
 #include "armdyn/rng.h"
 #include "armdyn/track.h"
+#include "track_discs.h"
 
 #define W 96
 #define H 48
-#define SS 8
 
 static int failures;
 
 static void draw(unsigned char *px, const double *uv, double r, double blur, double noise,
                  AdRng *rng)
 {
-  static double cov[W * H], tmp[W * H];
-  memset(cov, 0, sizeof cov);
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++)
-      for (int k = 0; k < 2; k++) {
-        if (hypot(x + 0.5 - uv[2 * k], y + 0.5 - uv[2 * k + 1]) > r + 1.0)
-          continue;
-        int in = 0;
-        for (int sy = 0; sy < SS; sy++)
-          for (int sx = 0; sx < SS; sx++)
-            in += hypot(x + (sx + 0.5) / SS - uv[2 * k], y + (sy + 0.5) / SS - uv[2 * k + 1]) <= r;
-        /* Where both cover a pixel it is lit once (one in front). */
-        cov[y * W + x] = fmax(cov[y * W + x], (double)in / (SS * SS));
-      }
-  int hw = (int)ceil(3 * blur);
-  double ker[16], ks = 0;
-  for (int i = -hw; i <= hw; i++)
-    ks += ker[i + hw] = exp(-0.5 * i * i / (blur * blur));
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++) {
-      double s = 0;
-      for (int i = -hw; i <= hw; i++)
-        if (x + i >= 0 && x + i < W)
-          s += ker[i + hw] * cov[y * W + x + i];
-      tmp[y * W + x] = s / ks;
-    }
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++) {
-      double s = 0;
-      for (int i = -hw; i <= hw; i++)
-        if (y + i >= 0 && y + i < H)
-          s += ker[i + hw] * tmp[(y + i) * W + x];
-      double l = 40 + 0.3 * x + 0.2 * y + 160 * s / ks + noise * ad_rng_gauss(rng);
-      px[y * W + x] = (unsigned char)(l < 0 ? 0 : l > 255 ? 255 : lround(l));
-    }
+  /* Where both cover a pixel it is lit once (one in front). */
+  TdScene sc = {W, H, 40, 0.3, 0.2, 160, blur, noise, 1};
+  td_draw(px, &sc, 2, uv, (const double[]){r, r}, rng);
 }
 
 /* One pass; returns the number of TRACKED positions more than 3 px off
