@@ -33,7 +33,7 @@ run_suite() { # name builddir [meson test args]
   rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
   meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" \
     --timeout-multiplier "${timeout_multiplier:-3}" "$@" || rc=1
-  # With --wrap, meson names the log after the wrapper too (ci-valgrind-valgrind.json);
+  # With --wrap, meson names the log after the wrapper too (ci-normal-ci-background.sh.json);
   # so no stage's name may start with another's and a dash (hence ui-normal).
   local f
   for f in "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json; do
@@ -85,31 +85,35 @@ lane_ui() {
   "$top/scripts/fuzz.sh" ci 8 || rc=1
   return $rc
 }
-# Lane 2: every other suite, two tests at a time (no display: they need none).
+# Lane 2: every other suite, two tests at a time (no display: they need
+# none), each at a low priority (scripts/ci-background.sh) so that the UI
+# tests, which mostly wait for the window, get the CPU as soon as they ask:
+# measured on the machine at load 7, six UI tests took 101 s alone, 112 s
+# beside this lane, 161 s beside it with plain nice.
+low=$top/scripts/ci-background.sh
 lane_other() {
   local rc=0
   unset DISPLAY WAYLAND_DISPLAY
   if [ $built = 1 ]; then
-    run_suite normal build --no-suite ui --num-processes 2 || rc=1
+    run_suite normal build --no-suite ui --num-processes 2 --wrap "$low" || rc=1
   fi
   if [ $asan_built = 1 ]; then
-    ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan --no-suite ui --num-processes 2 || rc=1
+    ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan --no-suite ui --num-processes 2 \
+      --wrap "$low" || rc=1
   fi
   # The tracker's full matrix and the accuracy comparison (suite slow) take
   # many minutes under valgrind: they run in the two builds above; here the
   # tracker runs its short scene.
   if [ $built = 1 ]; then
     ARMDYN_TRACK_QUICK=1 timeout_multiplier=20 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
-      --wrap "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
+      --wrap "$low valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
       || rc=1
   fi
   return $rc
 }
 lane_ui >"$top/build-logs/lane-ui.log" 2>&1 &
 ui_pid=$!
-# The other lane runs at a lower priority (nice 10): the UI tests mostly
-# wait for the window, and each wait ends as soon as they get the CPU back.
-(renice -n 10 -p $BASHPID >/dev/null; lane_other) >"$top/build-logs/lane-other.log" 2>&1 &
+lane_other >"$top/build-logs/lane-other.log" 2>&1 &
 other_pid=$!
 wait $ui_pid || status=1
 wait $other_pid || status=1
