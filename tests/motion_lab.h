@@ -152,6 +152,29 @@ static inline AdTrc *ml_trc_3d(const AdVec3 *pts, size_t n_frames, size_t n_mark
   return t;
 }
 
+/* The static and dynamic trials of t as measured: through the two
+ * cameras with px pixel noise (a calibration with that noise, then
+ * reconstruction) when px > 0, else as 3D markers with sigma_m of noise on
+ * the dynamic ones (the static trial exact). Both NULL-checked by the
+ * caller; freed with ad_trc_free. */
+static inline void ml_measure(AdTrc **st, AdTrc **dy, const AdVlabTrial *t, double px,
+                              double sigma_m, AdRng *rng)
+{
+  if (px > 0.0) {
+    AdVlabCamera cams[2];
+    AdDltCamera dlt[2];
+    ml_cameras(cams);
+    ml_calibrate(dlt, cams, px, rng);
+    *st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, px, rng,
+                         60.0, NULL);
+    *dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, px, rng, 60.0,
+                         NULL);
+  } else {
+    *st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, rng, 60.0);
+    *dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, rng, 60.0);
+  }
+}
+
 /* A sum-of-sines motion whose shoulder is NOT parametrised by ArmDyn's
  * Cardan angles (as an independent simulator would make it): the arm's
  * orientation is R_mid · exp([r(t)]×) with each component of the rotation

@@ -42,19 +42,7 @@ static void check_noise(const char *label, const AdVlabTrial *t, double px, doub
   AdRng rng;
   ad_rng_seed(&rng, noise_seed);
   AdTrc *st, *dy;
-  if (px > 0.0) {
-    AdVlabCamera cams[2];
-    AdDltCamera dlt[2];
-    ml_cameras(cams);
-    ml_calibrate(dlt, cams, px, &rng);
-    st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, px, &rng,
-                        60.0, NULL);
-    dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, px, &rng, 60.0,
-                        NULL);
-  } else {
-    st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-    dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
-  }
+  ml_measure(&st, &dy, t, px, sigma_m, &rng);
   double def[7], raw[7], range[7];
   AD_CHECK(st && dy);
   AD_CHECK(ml_analyse(def, t, st, dy, AD_KIN_CONSISTENT));
@@ -172,19 +160,7 @@ static void mean_errors(double def[7], double raw[7], const AdVlabTrial *t, doub
     AdRng rng;
     ad_rng_seed(&rng, seed0 + (uint64_t)d);
     AdTrc *st, *dy;
-    if (px > 0.0) {
-      AdVlabCamera cams[2];
-      AdDltCamera dlt[2];
-      ml_cameras(cams);
-      ml_calibrate(dlt, cams, px, &rng);
-      st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, px, &rng,
-                          60.0, NULL);
-      dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, px, &rng, 60.0,
-                          NULL);
-    } else {
-      st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-      dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
-    }
+    ml_measure(&st, &dy, t, px, sigma_m, &rng);
     double a[7], b[7];
     AD_CHECK(st && dy);
     AD_CHECK(ml_analyse(a, t, st, dy, path));

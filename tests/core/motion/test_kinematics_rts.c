@@ -144,19 +144,7 @@ static int condition(const char *label, const AdVlabTrial *t, double px, double 
   AdRng rng;
   ad_rng_seed(&rng, seed);
   AdTrc *st, *dy;
-  if (px > 0.0) {
-    AdVlabCamera cams[2];
-    AdDltCamera dlt[2];
-    ml_cameras(cams);
-    ml_calibrate(dlt, cams, px, &rng);
-    st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, px, &rng,
-                        60.0, NULL);
-    dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, px, &rng, 60.0,
-                        NULL);
-  } else {
-    st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-    dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
-  }
+  ml_measure(&st, &dy, t, px, sigma_m, &rng);
   AD_CHECK(st && dy);
   double pct[7] = {0}, acc[2] = {0}, fc[2] = {0};
   int ran = st && dy && analyse(pct, acc, fc, t, st, dy, fixed_fc_hz);
