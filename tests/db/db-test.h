@@ -59,6 +59,29 @@ static inline AdPatient *db_test_patient(const char *name)
   return p;
 }
 
+/* A dynamic trial at 100 Hz of frame_count frames (0: unknown) in a new
+ * session (2026-12-16) of a new patient named `name`; its id, 0 when any
+ * of the three could not be stored. */
+static inline gint64 db_test_dynamic_trial(AdDb *db, const char *name, int frame_count)
+{
+  AdPatient *p = db_test_patient(name);
+  gint64 pid = ad_patient_add(db, p, NULL);
+  ad_patient_free(p);
+  AdSession *s = ad_session_new();
+  s->patient_id = pid;
+  s->date = g_strdup("2026-12-16");
+  gint64 sid = pid > 0 ? ad_session_add(db, s, NULL) : 0;
+  ad_session_free(s);
+  AdTrial *t = ad_trial_new();
+  t->session_id = sid;
+  t->kind = AD_TRIAL_DYNAMIC;
+  t->frame_rate_hz = 100.0;
+  t->frame_count = frame_count;
+  gint64 tid = sid > 0 ? ad_trial_add(db, t, NULL) : 0;
+  ad_trial_free(t);
+  return tid;
+}
+
 static inline gboolean db_test_files_equal(const char *a, const char *b)
 {
   gchar *ca = NULL, *cb = NULL;

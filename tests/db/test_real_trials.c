@@ -231,22 +231,10 @@ static void test_protocol_store(void)
   AD_CHECK(g_error_matches(err, AD_DB_ERROR, AD_DB_ERROR_INVALID));
   g_clear_error(&err);
   /* a trial on it */
-  AdPatient *pt = db_test_patient("Protocol Person");
-  gint64 pid = ad_patient_add(db, pt, NULL);
-  ad_patient_free(pt);
-  AdSession *se = ad_session_new();
-  se->patient_id = pid;
-  se->date = g_strdup("2026-12-16");
-  gint64 sid = ad_session_add(db, se, NULL);
-  ad_session_free(se);
-  AdTrial *t = ad_trial_new();
-  t->session_id = sid;
-  t->kind = AD_TRIAL_DYNAMIC;
-  t->frame_rate_hz = 100.0;
-  gint64 tid = ad_trial_add(db, t, NULL);
-  ad_trial_free(t);
+  gint64 tid = db_test_dynamic_trial(db, "Protocol Person", 0);
+  AD_CHECK(tid > 0);
   AD_CHECK(ad_trial_set_protocol(db, tid, id, NULL));
-  t = ad_trial_get(db, tid, NULL);
+  AdTrial *t = ad_trial_get(db, tid, NULL);
   AD_CHECK(t && t->protocol_id == id);
   ad_trial_free(t);
   AD_CHECK(!ad_trial_set_protocol(db, tid, id + 50, &err));

@@ -27,22 +27,8 @@ static AdDb *fresh_db(const char *name)
 
 static gint64 a_trial(AdDb *db)
 {
-  AdPatient *p = db_test_patient("Settings Person");
-  gint64 pid = ad_patient_add(db, p, NULL);
-  ad_patient_free(p);
-  AdSession *s = ad_session_new();
-  s->patient_id = pid;
-  s->date = g_strdup("2026-12-16");
-  gint64 sid = ad_session_add(db, s, NULL);
-  ad_session_free(s);
-  AdTrial *t = ad_trial_new();
-  t->session_id = sid;
-  t->kind = AD_TRIAL_DYNAMIC;
-  t->frame_rate_hz = 100.0;
-  t->frame_count = 10;
-  gint64 tid = ad_trial_add(db, t, NULL);
-  ad_trial_free(t);
-  AD_CHECK(pid > 0 && sid > 0 && tid > 0);
+  gint64 tid = db_test_dynamic_trial(db, "Settings Person", 10);
+  AD_CHECK(tid > 0);
   return tid;
 }
 
