@@ -88,10 +88,7 @@ gboolean ad_analysis_exclusions_add(AdDb *db, gint64 analysis_id, const GArray *
     ad_db_bind_text(st, 9, e->missing_markers);
     bind_int_or_null(st, 10, e->min_seen);
     bind_int_or_null(st, 11, e->n_markers);
-    if (isfinite(e->value_m))
-      sqlite3_bind_double(st, 12, e->value_m);
-    else
-      sqlite3_bind_null(st, 12);
+    ad_db_bind_double_or_null(st, 12, e->value_m);
     ok = ad_db_step_done(db, st, error, _("saving the analysis's excluded frames"));
   }
   return ad_db_end(db, ok, error);

@@ -158,6 +158,11 @@ int ad_db_bind_text(sqlite3_stmt *st, int index, const char *text)
   return sqlite3_bind_text(st, index, text, (int)strlen(text), SQLITE_TRANSIENT);
 }
 
+int ad_db_bind_double_or_null(sqlite3_stmt *st, int index, double v)
+{
+  return isfinite(v) ? sqlite3_bind_double(st, index, v) : sqlite3_bind_null(st, index);
+}
+
 gchar *ad_db_column_text(sqlite3_stmt *st, int col)
 {
   if (sqlite3_column_type(st, col) == SQLITE_NULL)

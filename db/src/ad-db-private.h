@@ -69,6 +69,8 @@ gchar *ad_db_now_utc(void);
 
 /* Text binding that keeps the bytes exactly (NULL binds SQL NULL). */
 int ad_db_bind_text(sqlite3_stmt *st, int index, const char *text);
+/* A number, or SQL NULL when it is not finite (NaN: "not given"). */
+int ad_db_bind_double_or_null(sqlite3_stmt *st, int index, double v);
 /* Column as a new string, NULL for SQL NULL; exact bytes. */
 gchar *ad_db_column_text(sqlite3_stmt *st, int col);
 

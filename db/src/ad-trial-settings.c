@@ -120,14 +120,6 @@ static gboolean validate(const AdTrialSettings *s, GError **error)
   return why == NULL;
 }
 
-static void bind_or_null(sqlite3_stmt *st, int i, double v)
-{
-  if (isnan(v))
-    sqlite3_bind_null(st, i);
-  else
-    sqlite3_bind_double(st, i, v);
-}
-
 gboolean ad_trial_settings_set(AdDb *db, gint64 trial_id, const AdTrialSettings *s,
                                GError **error)
 {
@@ -149,8 +141,8 @@ gboolean ad_trial_settings_set(AdDb *db, gint64 trial_id, const AdTrialSettings 
     ad_db_bind_text(st, 5, ad_shoulder_mode_name(s->shoulder));
     ad_db_bind_text(st, 6, ad_axis_dir_name(s->axes.up));
     ad_db_bind_text(st, 7, ad_axis_dir_name(s->axes.forward));
-    bind_or_null(st, 8, s->from_s);
-    bind_or_null(st, 9, s->to_s);
+    ad_db_bind_double_or_null(st, 8, s->from_s);
+    ad_db_bind_double_or_null(st, 9, s->to_s);
     ad_db_bind_text(st, 10, s->neutral == AD_NEUTRAL_STATIC ? "static" : "anatomical");
     ad_db_bind_text(st, 11, ad_trial_centre_name(s->shoulder_centre));
     ok = ad_db_step_done(db, st, error, _("saving the trial's settings"));
