@@ -47,9 +47,11 @@ gboolean ad_session_markers_imported(AdDb *db, gint64 session_id, gboolean *out,
 /* The 3D markers ad_trial_analyse works on: the imported markers of trial
  * t when it has them, else its digitised points reconstructed with the
  * session's calibration, loaded into *calib on first need (*calib_loaded
- * says whether it was). NULL with error. */
+ * says whether it was). uv_out (may be NULL): the 2D observations the
+ * reconstruction used (ad_trial_reconstruct_uv; g_free), NULL for imported
+ * markers. NULL with error. */
 AdTrc *ad_trial_markers_3d(AdDb *db, const AdTrial *t, AdCalib *calib, gboolean *calib_loaded,
-                           GError **error);
+                           double **uv_out, GError **error);
 
 G_END_DECLS
 

@@ -17,15 +17,16 @@
 
 G_BEGIN_DECLS
 
-/* The bands of analysis a (ad_analysis_run of st, dy with opt) of dynamic
- * trial trial_id and static trial static_trial_id of session session_id.
- * calib: the calibration the trials were reconstructed with, NULL when
- * they are imported markers. uo: samples, seed and sources (the
+/* The bands of analysis a (ad_analysis_run of st, dy with opt) of the
+ * trials of session session_id. calib: the calibration the trials were
+ * reconstructed with, NULL when they are imported markers; uv_s, uv_d: the
+ * 2D observations st and dy were reconstructed from (ad_trial_markers_3d),
+ * NULL for imported markers. uo: samples, seed and sources (the
  * calibration source is added for a digitised session, removed
  * otherwise). NULL when the Monte Carlo fails (the bands are optional). */
-AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, gint64 static_trial_id,
-                                  gint64 trial_id, const AdCalib *calib, const AdAnalysis *a,
-                                  const AdTrc *st, const AdTrc *dy,
+AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                  const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
+                                  const double *uv_s, const double *uv_d,
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo);
 
 G_END_DECLS

@@ -322,12 +322,15 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
   AdCalib calib;
   gboolean have_calib = FALSE;
   g_autoptr(AdTrial) s = ad_trial_get(db, static_trial_id, error);
-  AdTrc *st = s ? ad_trial_markers_3d(db, s, &calib, &have_calib, error) : NULL;
+  /* the 2D observations of digitised trials, for the bands */
+  g_autofree double *uv_s = NULL;
+  g_autofree double *uv_d = NULL;
+  AdTrc *st = s ? ad_trial_markers_3d(db, s, &calib, &have_calib, &uv_s, error) : NULL;
   if (!st)
     return 0;
   AdTrc *dy = stop(cancelled, cancel_data, error)
                   ? NULL
-                  : ad_trial_markers_3d(db, t, &calib, &have_calib, error);
+                  : ad_trial_markers_3d(db, t, &calib, &have_calib, &uv_d, error);
   if (!dy || stop(cancelled, cancel_data, error)) {
     ad_trc_free(st);
     ad_trc_free(dy);
@@ -364,8 +367,8 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
     AdUncOptions uo = ad_unc_default_options();
     uo.n_samples = AD_TRIAL_ANALYSE_UNC_SAMPLES;
     uo.sensitivity_samples = AD_TRIAL_ANALYSE_SENS_SAMPLES;
-    unc = ad_trial_uncertainty(db, t->session_id, static_trial_id, trial_id,
-                               have_calib ? &calib : NULL, a, st, dy, &opt, &uo);
+    unc = ad_trial_uncertainty(db, t->session_id, have_calib ? &calib : NULL, a, st, dy, uv_s,
+                               uv_d, &opt, &uo);
   }
   ad_hand_load_free(load);
   ad_trc_free(st);

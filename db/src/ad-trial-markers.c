@@ -212,8 +212,10 @@ gboolean ad_session_markers_imported(AdDb *db, gint64 session_id, gboolean *out,
 }
 
 AdTrc *ad_trial_markers_3d(AdDb *db, const AdTrial *t, AdCalib *calib, gboolean *calib_loaded,
-                           GError **error)
+                           double **uv_out, GError **error)
 {
+  if (uv_out)
+    *uv_out = NULL;
   gboolean found = FALSE;
   GError *e = NULL;
   AdTrc *trc = ad_trial_markers_get(db, t->id, &found, &e);
@@ -227,5 +229,5 @@ AdTrc *ad_trial_markers_3d(AdDb *db, const AdTrial *t, AdCalib *calib, gboolean 
       return NULL;
     *calib_loaded = TRUE;
   }
-  return ad_trial_reconstruct(db, t->id, calib, error);
+  return ad_trial_reconstruct_uv(db, t->id, calib, uv_out, error);
 }

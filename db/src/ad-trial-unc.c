@@ -47,7 +47,6 @@ typedef struct {
   AdUnc2D in;
   AdVec3 *X[AD_UNC_MAX_CAMS];
   double *ctrl[AD_UNC_MAX_CAMS];
-  double *uv_s, *uv_d;
 } Obs;
 
 static void obs_clear(Obs *o)
@@ -56,8 +55,6 @@ static void obs_clear(Obs *o)
     g_free(o->X[c]);
     g_free(o->ctrl[c]);
   }
-  g_free(o->uv_s);
-  g_free(o->uv_d);
 }
 
 /* Each camera's latest calibration's clicks with their cube points, and
@@ -132,23 +129,9 @@ static void reprojection(double *rss, double *dof, const AdTrc *t, const double 
   }
 }
 
-/* The trial's observations when it was digitised and reconstructs to the
- * trial the analysis used (same frames and markers); NULL otherwise. */
-static double *observations(AdDb *db, gint64 trial_id, const AdCalib *calib, const AdTrc *used)
-{
-  double *uv = NULL;
-  AdTrc *t = ad_trial_reconstruct_uv(db, trial_id, calib, &uv, NULL);
-  gboolean same = t && t->n_frames == used->n_frames && t->n_markers == used->n_markers &&
-                  memcmp(t->valid, used->valid, t->n_frames * t->n_markers) == 0;
-  ad_trc_free(t);
-  if (!same)
-    g_clear_pointer(&uv, g_free);
-  return uv;
-}
-
-AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, gint64 static_trial_id,
-                                  gint64 trial_id, const AdCalib *calib, const AdAnalysis *a,
-                                  const AdTrc *st, const AdTrc *dy,
+AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                  const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
+                                  const double *uv_s, const double *uv_d,
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo_in)
 {
   AdUncOptions uo = *uo_in;
@@ -156,17 +139,15 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, gint64 static_tri
   Obs o;
   memset(&o, 0, sizeof o);
   gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
-                   load_clicks(&o, db, session_id, calib) &&
-                   (o.uv_s = observations(db, static_trial_id, calib, st)) != NULL &&
-                   (o.uv_d = observations(db, trial_id, calib, dy)) != NULL;
+                   uv_s && uv_d && load_clicks(&o, db, session_id, calib);
   if (video) {
     double rss = 0.0, dof = 0.0;
-    reprojection(&rss, &dof, st, o.uv_s, calib);
-    reprojection(&rss, &dof, dy, o.uv_d, calib);
+    reprojection(&rss, &dof, st, uv_s, calib);
+    reprojection(&rss, &dof, dy, uv_d, calib);
     for (size_t c = 0; c < o.in.n_cams; c++)
       o.in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
-    o.in.static_uv = o.uv_s;
-    o.in.dynamic_uv = o.uv_d;
+    o.in.static_uv = uv_s;
+    o.in.dynamic_uv = uv_d;
     uo.sources |= AD_UNC_CALIBRATION;
     if (ad_unc_run_2d(&u, a, st, dy, &o.in, opt, &uo, NULL) != AD_OK)
       u = NULL;

@@ -362,7 +362,7 @@ static gchar *write_trc(AdDb *db, gint64 trial_id, const char *name)
   AdTrial *t = ad_trial_get(db, trial_id, NULL);
   AdCalib calib;
   gboolean have = FALSE;
-  AdTrc *trc = t ? ad_trial_markers_3d(db, t, &calib, &have, NULL) : NULL;
+  AdTrc *trc = t ? ad_trial_markers_3d(db, t, &calib, &have, NULL, NULL) : NULL;
   AD_CHECK(trc != NULL);
   gchar *path = db_test_path(name);
   AdError err;
@@ -534,7 +534,7 @@ static void ua4_points(AdDb *db, gint64 trial_id, const AdCalib *calib, GArray *
   AdTrial *t = ad_trial_get(db, trial_id, NULL);
   AdCalib k;
   gboolean have = FALSE;
-  AdTrc *trc = t ? ad_trial_markers_3d(db, t, &k, &have, NULL) : NULL;
+  AdTrc *trc = t ? ad_trial_markers_3d(db, t, &k, &have, NULL, NULL) : NULL;
   AD_CHECK(trc != NULL);
   if (!trc) {
     ad_trial_free(t);
