@@ -63,12 +63,12 @@ step_row = wait_for(lambda: [r for r in e2e.list_items(win)
                     "the Dynamic trials step")
 step_row.grabFocus()
 xdo("key", "space")
-button = wait_for(lambda: [b for b in win.findChildren(
-    lambda n: n.roleName == "push button" and (n.name or "").startswith("Analysis settings of"))
-    if b.showing][0], "the trial's Analysis Settings… button")
-e2e.click_centre(button)
-dialog = wait_for(lambda: app.child(name="Analysis Settings", roleName="dialog", retry=False),
-                  "the Analysis Settings dialog")
+dialog = e2e.click_until(
+    lambda: [b for b in win.findChildren(
+        lambda n: n.roleName == "push button" and (n.name or "").startswith("Analysis settings of"))
+        if b.showing][0], "the trial's Analysis Settings… button",
+    lambda: app.child(name="Analysis Settings", roleName="dialog", retry=False),
+    "the Analysis Settings dialog", seconds=60)
 
 
 def choose(combo_name, item_name):

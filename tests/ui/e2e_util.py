@@ -180,6 +180,35 @@ def click_centre(node):
     xdo("click", 1)
 
 
+def steady(node, seconds=5):
+    """Waits until `node` stops moving (a screen sliding in, a dialog
+    growing to its size): its position and size twice the same 0.2 s apart."""
+    end = time.time() + seconds
+    last = None
+    while time.time() < end:
+        now = (tuple(node.position), tuple(node.size))
+        if now == last:
+            return
+        last = now
+        time.sleep(0.2)
+
+
+def click_until(find, node_what, cond, what, tries=4, seconds=None):
+    """A real click on the node find() returns, repeated (the node found
+    again, once it stands still) until cond() is true: a click that a busy
+    machine let fall on a screen still moving into place is not the test's
+    failure. Returns cond()'s value; fails after `tries` clicks."""
+    each = (timeout if seconds is None else seconds) / float(tries)
+    for _ in range(tries):
+        node = wait_for(find, node_what)
+        steady(node)
+        click_centre(node)
+        value = wait_for(cond, what, each, give_up=False)
+        if value:
+            return value
+    fail("timed out waiting for %s (%s clicked %d times)" % (what, node_what, tries))
+
+
 def click_image(view, u, v, width=640, height=480):
     """A real click on pixel (u, v) of the width × height image a view shows
     scaled to fit, centred."""
