@@ -73,12 +73,13 @@ dialog = e2e.click_until(
 
 def choose(combo_name, item_name):
     """A real click on the combo box, then on its item."""
-    combo = wait_for(lambda: dialog.child(name=combo_name, roleName="combo box", retry=False),
-                     "the combo box " + combo_name)
-    e2e.click_centre(combo)
-    item = wait_for(lambda: [m for m in combo.findChildren(
-        lambda n: n.roleName == "menu item" and n.name == item_name) if m.showing][0],
-        "the item " + item_name)
+    def combo():
+        return dialog.child(name=combo_name, roleName="combo box", retry=False)
+    item = e2e.click_until(combo, "the combo box " + combo_name,
+                           lambda: [m for m in combo().findChildren(
+                               lambda n: n.roleName == "menu item" and n.name == item_name)
+                               if m.showing][0], "the item " + item_name)
+    e2e.steady(item)
     e2e.click_centre(item)
     time.sleep(0.3)  # what was chosen is checked in the store after Save
 
