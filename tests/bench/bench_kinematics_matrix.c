@@ -16,11 +16,17 @@
  *   lengths: 2 s and 10 s at 60 Hz.
  * Printed per noise model: worst and median per component and path, how
  * often and by how much the default loses to raw and to the better of the
- * other two, and the DESIGN §6 check at 0.5 px on the worst motion.
+ * other two, and the DESIGN §6 check at 0.5 px on the worst motion — each
+ * with two measures: the RMS error in % of the component's own true range
+ * (issue 9's) and in % of the range of its joint's net moment vector
+ * (joint_metric.h, the one DESIGN §6's limits apply to: see README); then
+ * a summary of the default path (worst with its condition, median) under
+ * both. bench_kinematics_matrix_cells.c takes the worst cells apart.
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]; with
  * MATRIX_LIST=1 it lists on stderr every condition-component where the
  * default is more than 1.5 × raw (MATRIX_LIST=1.1: more than 1.1 ×). */
 #include "armdyn/analysis.h"
+#include "joint_metric.h"
 #include "motion_lab.h"
 
 #include <stdio.h>
@@ -38,6 +44,25 @@ static int cmp(const void *a, const void *b)
 {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;
+}
+
+/* ml_analyse with both metrics: pct in % of each component's own range,
+ * jpct in % of its joint's net-moment range (joint_metric.h). */
+static int analyse2(double pct[7], double jpct[7], const AdVlabTrial *t, const AdTrc *st,
+                    const AdTrc *dy, AdKinPath path)
+{
+  AdAnalysisOptions o = ad_analysis_default_options();
+  o.mass_kg = 65.0;
+  o.height_m = 1.74;
+  o.anthropometry = AD_ANTHRO_PAPER;
+  o.path = path;
+  AdAnalysis *a = NULL;
+  if (ad_analysis_run(&a, st, dy, &o, NULL) != AD_OK)
+    return 0;
+  ml_torque_error(pct, a, t);
+  int ok = jm_torque_error(jpct, a, t);
+  ad_analysis_free(a);
+  return ok;
 }
 
 /* Motion k of the matrix for a trial of dur seconds (NULL on failure). */
@@ -89,11 +114,22 @@ int main(int argc, char **argv)
   static const int quick_mot[4] = {0, 12, 20, 22};
   size_t cap = (size_t)NMOT * 3 * 2;
   double *err = malloc(sizeof(double) * 5 * cap * NPATH * 7);
+  double *jerr = malloc(sizeof(double) * 5 * cap * NPATH * 7);
+  /* the condition of each (noise, path, component) worst case, both metrics */
+  static char worst_own[5][NPATH][7][80], worst_joint[5][NPATH][7][80];
+  double wv_own[5][NPATH][7], wv_joint[5][NPATH][7];
+  /* the same conditions, short: motion class, radius cm, length s */
+  static char wshort[2][5][7][32];
+  memset(wv_own, 0, sizeof wv_own);
+  memset(wv_joint, 0, sizeof wv_joint);
   double worst_design[7] = {0};
   /* Worst error of the default per motion class (5) and length (2). */
   static const char *const cname[5] = {"random (Cardan)", "random (rotation vector)", "lift",
                                        "reach", "sideways reach to 90 deg"};
-  double cls[5][5][2][7], cls_rts[5][5][2][7];
+  double cls[5][5][2][7], cls_rts[5][5][2][7], cls_joint[5][5][2][7];
+  memset(cls_joint, 0, sizeof cls_joint);
+  /* default path, per noise model: median of each metric */
+  double med[2][5][7];
   memset(cls, 0, sizeof cls);
   memset(cls_rts, 0, sizeof cls_rts);
   const char *worst_design_motion[7] = {0};
@@ -141,14 +177,36 @@ int main(int argc, char **argv)
             dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, noise[ni] * 1e-3, &rng,
                            60.0);
           }
-          double pct[NPATH][7];
+          double pct[NPATH][7], jpct[NPATH][7];
           for (int p = 0; p < NPATH; p++)
-            if (!ml_analyse(pct[p], t, st, dy, paths[p]))
+            if (!analyse2(pct[p], jpct[p], t, st, dy, paths[p]))
               for (int j = 0; j < 7; j++)
-                pct[p][j] = HUGE_VAL;
+                pct[p][j] = jpct[p][j] = HUGE_VAL;
           for (int p = 0; p < NPATH; p++)
-            for (int j = 0; j < 7; j++)
-              err[((size_t)(ni * NPATH + p) * cap + nc) * 7 + (size_t)j] = pct[p][j];
+            for (int j = 0; j < 7; j++) {
+              size_t at = ((size_t)(ni * NPATH + p) * cap + nc) * 7 + (size_t)j;
+              err[at] = pct[p][j];
+              jerr[at] = jpct[p][j];
+              static const char *const sname[5] = {"Cardan", "rot-vec", "lift", "reach",
+                                                   "sideways"};
+              int cj = k < 10 ? 0 : k < 20 ? 1 : k - 18;
+              if (p == 0 && !(pct[p][j] <= wv_own[ni][p][j]))
+                snprintf(wshort[0][ni][j], sizeof wshort[0][0][0], "%s %.0f/%.0f", sname[cj],
+                         radii[ri] * 100.0, lengths[li]);
+              if (p == 0 && !(jpct[p][j] <= wv_joint[ni][p][j]))
+                snprintf(wshort[1][ni][j], sizeof wshort[0][0][0], "%s %.0f/%.0f", sname[cj],
+                         radii[ri] * 100.0, lengths[li]);
+              if (!(pct[p][j] <= wv_own[ni][p][j])) {
+                wv_own[ni][p][j] = pct[p][j];
+                snprintf(worst_own[ni][p][j], sizeof worst_own[0][0][0], "%s, %.0f cm, %.0f s",
+                         name, radii[ri] * 100.0, lengths[li]);
+              }
+              if (!(jpct[p][j] <= wv_joint[ni][p][j])) {
+                wv_joint[ni][p][j] = jpct[p][j];
+                snprintf(worst_joint[ni][p][j], sizeof worst_joint[0][0][0],
+                         "%s, %.0f cm, %.0f s", name, radii[ri] * 100.0, lengths[li]);
+              }
+            }
           double range[7];
           ml_torque_range(range, t);
           for (int j = 0; j < 7; j++)
@@ -175,6 +233,7 @@ int main(int argc, char **argv)
             rts_worst_def = fmax(rts_worst_def, pct[3][j] / pct[0][j]);
             int ci = k < 10 ? 0 : k < 20 ? 1 : k - 18;
             cls[ni][ci][li][j] = fmax(cls[ni][ci][li][j], pct[0][j]);
+            cls_joint[ni][ci][li][j] = fmax(cls_joint[ni][ci][li][j], jpct[0][j]);
             cls_rts[ni][ci][li][j] = fmax(cls_rts[ni][ci][li][j], pct[3][j]);
             if (rr > (getenv("MATRIX_LIST") && atof(getenv("MATRIX_LIST")) > 1.0
                           ? atof(getenv("MATRIX_LIST")) : 1.5) && getenv("MATRIX_LIST"))
@@ -216,6 +275,39 @@ int main(int argc, char **argv)
         }
         printf("\n");
       }
+    for (int mt = 0; mt < 2; mt++)
+      for (int j = 0; j < 7; j++) {
+        double col[NMOT * 6];
+        for (size_t c = 0; c < nc; c++)
+          col[c] = (mt ? jerr : err)[((size_t)(ni * NPATH) * cap + c) * 7 + (size_t)j];
+        qsort(col, nc, sizeof col[0], cmp);
+        med[mt][ni][j] = col[nc / 2];
+      }
+    printf("\nthe same, RMS error in %% of the range of the joint's net moment vector "
+           "(joint_metric.h; shoulder T10*, elbow T12y1 and T21x2, wrist T32*):\n\n| path | "
+           "stat |");
+    for (int j = 0; j < 7; j++)
+      printf(" %s |", tnames[j]);
+    printf("\n|---|---|");
+    for (int j = 0; j < 7; j++)
+      printf("---|");
+    printf("\n");
+    for (int p = 0; p < NPATH; p++)
+      for (int stat = 0; stat < 2; stat++) {
+        printf("| %s | %s |", pname[p], stat ? "median" : "worst");
+        for (int j = 0; j < 7; j++) {
+          double col[NMOT * 6];
+          for (size_t c = 0; c < nc; c++)
+            col[c] = jerr[((size_t)(ni * NPATH + p) * cap + c) * 7 + (size_t)j];
+          qsort(col, nc, sizeof col[0], cmp);
+          printf(" %.2f |", stat ? col[nc / 2] : col[nc - 1]);
+        }
+        printf("\n");
+      }
+    printf("\nworst condition of the default per component (own range | joint):\n");
+    for (int j = 0; j < 7; j++)
+      printf("  %s: %.2f %% (%s) | %.2f %% (%s)\n", tnames[j], wv_own[ni][0][j],
+             worst_own[ni][0][j], wv_joint[ni][0][j], worst_joint[ni][0][j]);
     printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
            "of raw and angle smoothing on %d (worst ratio %.2f)\n",
            lose_raw, comps, worst_ratio_raw, lose_best, worst_ratio_best);
@@ -261,7 +353,52 @@ int main(int argc, char **argv)
          "5 %% for T21x2, T32y2, T32z2):");
   for (int j = 0; j < 7; j++)
     printf(" %s %.2f (%s)", tnames[j], worst_design[j], worst_design_motion[j] ? worst_design_motion[j] : "-");
+  /* The summary the README quotes: default path, both metrics. */
+  static const char *const noise_name[5] = {"0.5 px", "1 px", "2 px", "1 mm", "3 mm"};
+  printf("\n## summary, default path: worst (its condition) and median over the matrix\n\n"
+         "| noise | metric | stat |");
+  for (int j = 0; j < 7; j++)
+    printf(" %s |", tnames[j]);
+  printf("\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int ni = 0; ni < 5; ni++)
+    for (int mt = 0; mt < 2; mt++) {
+      printf("| %s | %s | worst |", noise_name[ni], mt ? "joint" : "own range");
+      for (int j = 0; j < 7; j++)
+        printf(" %.2f |", mt ? wv_joint[ni][0][j] : wv_own[ni][0][j]);
+      printf("\n| %s | %s | median |", noise_name[ni], mt ? "joint" : "own range");
+      for (int j = 0; j < 7; j++)
+        printf(" %.2f |", med[mt][ni][j]);
+      printf("\n");
+    }
+  printf("\nworst conditions (motion, cluster radius cm / length s):\n\n| noise | metric |");
+  for (int j = 0; j < 7; j++)
+    printf(" %s |", tnames[j]);
+  printf("\n|---|---|---|---|---|---|---|---|---|\n");
+  for (int ni = 0; ni < 5; ni++)
+    for (int mt = 0; mt < 2; mt++) {
+      printf("| %s | %s |", noise_name[ni], mt ? "joint" : "own range");
+      for (int j = 0; j < 7; j++)
+        printf(" %s |", wshort[mt][ni][j]);
+      printf("\n");
+    }
+  printf("\nworst of the default over the 10 s trials only (own range | joint):\n");
+  for (int ni = 0; ni < 5; ni++) {
+    printf("  %s:", noise_name[ni]);
+    for (int j = 0; j < 7; j++) {
+      double wo = 0.0, wj = 0.0;
+      for (int ci = 0; ci < 5; ci++) {
+        wo = fmax(wo, cls[ni][ci][1][j]);
+        wj = fmax(wj, cls_joint[ni][ci][1][j]);
+      }
+      printf(" %s %.2f | %.2f;", tnames[j], wo, wj);
+    }
+    printf("\n");
+  }
+  printf("\nDESIGN §6 at 0.5 px, per joint (joint_metric.h), worst condition of the default:");
+  for (int j = 0; j < 7; j++)
+    printf(" %s %.2f (%s)", tnames[j], wv_joint[0][0][j], worst_joint[0][0][j]);
   printf("\n");
   free(err);
+  free(jerr);
   return 0;
 }

@@ -113,6 +113,11 @@ bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
   build_by_default: false,
   install: false)
 
+# issue 9: the matrix's worst cells taken apart (metric, measurement, truth)
+bench_targets += executable('bench-kinematics-matrix-cells', 'bench_kinematics_matrix_cells.c',
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

@@ -27,3 +27,9 @@ test('core-motion-kinematics_rts',
   executable('test-core-motion-kinematics_rts', 'test_kinematics_rts.c',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
+
+# issue 9: the accuracy matrix's per-joint error measure (tests/joint_metric.h).
+test('core-motion-joint_metric',
+  executable('test-core-motion-joint_metric', 'test_joint_metric.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)

@@ -1,0 +1,412 @@
+/* bench_kinematics_matrix_cells.c — why the accuracy matrix's worst cells
+ * (bench_kinematics_matrix.c, issue 9) miss DESIGN §6: for the lift and
+ * the sideways reach to 90° of abduction, every cluster radius and length,
+ * it prints per torque component the true range (N·m), the RMS error
+ * (N·m), the error in % of the component's own range (the matrix's
+ * metric), of the joint's largest component range and of the joint's peak
+ * resultant torque, where in the trial the error is, and how the measured
+ * markers compare with the truth (3D error per segment, frames outside the
+ * calibrated cube, gaps). The same trial is analysed with the measurement
+ * taken apart: noise-free markers, 0.5 px through exact cameras, exact
+ * pixels through the noisy calibration, 0.5 px through both, 1 mm of 3D
+ * noise. It also checks the virtual lab's truth: central differences of its
+ * q and q̇ against its q̇ and q̈.
+ * With --ends [draws] it compares instead the 2 s point-to-point trials
+ * with the same motions recorded with 1 s of rest added at each end; with
+ * --cutoffs [draws] it analyses those trials with fixed smoothing cut-offs
+ * (3–12 Hz) instead of GCV, to show what the best bandwidth could reach.
+ * Not a test. Run: build/tests/bench/bench-kinematics-matrix-cells [motion]
+ * (motion 20 lift, 21 reach, 22 sideways reach; default 20 and 22), or
+ * build/tests/bench/bench-kinematics-matrix-cells --ends|--cutoffs [draws]. */
+#include "armdyn/analysis.h"
+#include "joint_metric.h"
+#include "motion_lab.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                      "T21x2", "T32y2", "T32z2"};
+
+/* Motion k of the matrix for a trial of dur seconds, with pad seconds of
+ * rest added before and after it (point-to-point motions only). */
+static AdVlabTrial *make_trial_padded(const AdVlabSubject *s, int k, double dur, double pad)
+{
+  size_t n = (size_t)((dur + 2.0 * pad) * 60.0 + 0.5);
+  AdMotion mo;
+  AdVlabTrial *t = NULL;
+  if (k == 20)
+    ad_motion_lift(&mo, s->model.alpha, dur, NULL);
+  else if (k == 21) {
+    if (ad_motion_reach(&mo, &s->model,
+                        ad_v3_add(s->model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), dur,
+                        NULL) != AD_OK)
+      return NULL;
+  } else {
+    memset(&mo, 0, sizeof mo);
+    mo.kind = AD_MOTION_REACH;
+    mo.duration = dur;
+    mo.t_start = 0.1 * dur;
+    mo.t_move = 0.35 * dur;
+    mo.t_hold = 0.1 * dur;
+    mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
+    mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
+    mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+  }
+  mo.duration += 2.0 * pad;
+  mo.t_start += pad;
+  if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
+    return NULL;
+  return t;
+}
+
+static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur)
+{
+  return make_trial_padded(s, k, dur, 0.0);
+}
+
+/* (d) the ends: the matrix's 2 s point-to-point trials against the same
+ * motion recorded with 1 s of rest before and after it, 0.5 px, 3 cm
+ * clusters, the error (N·m, RMS over the motion's frames 0.5–1.5 s) as the
+ * mean over `draws` noise draws. */
+static void ends_experiment(int draws)
+{
+  printf("# the ends: 2 s trials vs the same motion with 1 s of rest added at each end "
+         "(0.5 px, 3 cm, mean RMS error over %d draws, N m, frames 0.5-1.5 s of the motion)\n",
+         draws);
+  static const int mk[3] = {20, 21, 22};
+  for (int mi = 0; mi < 3; mi++) {
+    double sum[2][7] = {{0}};
+    for (int pi = 0; pi < 2; pi++) {
+      AdVlabSubject s;
+      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+      double r3[3] = {0.03, 0.03, 0.03};
+      ml_cluster_layout(&s, r3);
+      double pad = pi ? 1.0 : 0.0;
+      AdVlabTrial *t = make_trial_padded(&s, mk[mi], 2.0, pad);
+      if (!t)
+        continue;
+      size_t f0 = (size_t)((0.5 + pad) * 60.0 + 0.5), f1 = (size_t)((1.5 + pad) * 60.0 + 0.5);
+      for (int d = 0; d < draws; d++) {
+        AdRng rng;
+        ad_rng_seed(&rng, 77u + (uint64_t)(d * 31 + mi * 7));
+        AdTrc *st, *dy;
+        ml_measure(&st, &dy, t, 0.5, 0.0, &rng);
+        AdAnalysisOptions o = ad_analysis_default_options();
+        o.mass_kg = 65.0;
+        o.height_m = 1.74;
+        o.anthropometry = AD_ANTHRO_PAPER;
+        AdAnalysis *a = NULL;
+        if (st && dy && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
+          for (int j = 0; j < 7; j++) {
+            double ss = 0.0;
+            for (size_t f = f0; f <= f1; f++) {
+              double e = a->valid[f] ? a->torque[f * 7 + (size_t)j] - t->torque[f * 7 + (size_t)j]
+                                     : HUGE_VAL;
+              ss += e * e;
+            }
+            sum[pi][j] += sqrt(ss / (double)(f1 - f0 + 1)) / draws;
+          }
+          ad_analysis_free(a);
+        }
+        ad_trc_free(st);
+        ad_trc_free(dy);
+      }
+      ad_vlab_trial_free(t);
+    }
+    printf("  motion %d:", mk[mi]);
+    for (int j = 0; j < 7; j++)
+      printf(" %s %.4f -> %.4f (x%.2f)", tnames[j], sum[0][j], sum[1][j], sum[1][j] / sum[0][j]);
+    printf("\n");
+  }
+}
+
+/* The 2 s point-to-point trials (0.5 px, 3 cm) analysed with fixed
+ * smoothing cut-offs instead of GCV, default and raw paths: mean over
+ * `draws` draws of the error in % of each component's own range. The best
+ * row per component is what an oracle that knew the truth could reach by
+ * choosing the bandwidth. */
+static void cutoff_experiment(int draws)
+{
+  static const double fc[9] = {0.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0};
+  static const int mk[3] = {20, 21, 22};
+  static const AdKinPath pth[2] = {AD_KIN_CONSISTENT, AD_KIN_RAW};
+  printf("# fixed cut-offs on the 2 s point-to-point trials (0.5 px, 3 cm clusters, mean of "
+         "%d draws, %% of own range; cut-off 0 = GCV)\n",
+         draws);
+  for (int mi = 0; mi < 3; mi++) {
+    AdVlabSubject s;
+    ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+    double r3[3] = {0.03, 0.03, 0.03};
+    ml_cluster_layout(&s, r3);
+    AdVlabTrial *t = make_trial(&s, mk[mi], 2.0);
+    if (!t)
+      continue;
+    double best[7];
+    for (int j = 0; j < 7; j++)
+      best[j] = HUGE_VAL;
+    printf("\n## motion %d\n\n| path | cut-off Hz |", mk[mi]);
+    for (int j = 0; j < 7; j++)
+      printf(" %s |", tnames[j]);
+    printf("\n|---|---|---|---|---|---|---|---|---|\n");
+    for (int p = 0; p < 2; p++)
+      for (int c = 0; c < 9; c++) {
+        double sum[7] = {0};
+        for (int d = 0; d < draws; d++) {
+          AdRng rng;
+          ad_rng_seed(&rng, 91u + (uint64_t)(d * 29 + mi * 5));
+          AdTrc *st, *dy;
+          ml_measure(&st, &dy, t, 0.5, 0.0, &rng);
+          AdAnalysisOptions o = ad_analysis_default_options();
+          o.mass_kg = 65.0;
+          o.height_m = 1.74;
+          o.anthropometry = AD_ANTHRO_PAPER;
+          o.path = pth[p];
+          if (fc[c] > 0.0) {
+            o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
+            o.smooth.cutoff_hz = fc[c];
+          }
+          AdAnalysis *a = NULL;
+          double pct[7];
+          if (st && dy && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
+            ml_torque_error(pct, a, t);
+            ad_analysis_free(a);
+          } else
+            for (int j = 0; j < 7; j++)
+              pct[j] = HUGE_VAL;
+          for (int j = 0; j < 7; j++)
+            sum[j] += pct[j] / draws;
+          ad_trc_free(st);
+          ad_trc_free(dy);
+        }
+        printf("| %s | %.0f |", p ? "raw" : "default", fc[c]);
+        for (int j = 0; j < 7; j++) {
+          printf(" %.2f |", sum[j]);
+          best[j] = fmin(best[j], sum[j]);
+        }
+        printf("\n");
+      }
+    printf("| best of the rows | |");
+    for (int j = 0; j < 7; j++)
+      printf(" %.2f |", best[j]);
+    printf("\n");
+    ad_vlab_trial_free(t);
+  }
+}
+
+/* Largest |central difference of x − dx| over the interior frames, relative
+ * to the RMS of dx (x, dx: n × AD_NQ). */
+static double fd_check(const double *x, const double *dx, size_t n, double rate)
+{
+  double worst = 0.0, ss = 0.0;
+  for (size_t f = 0; f < n * AD_NQ; f++)
+    ss += dx[f] * dx[f];
+  double rms = sqrt(ss / (double)(n * AD_NQ));
+  for (size_t f = 2; f + 2 < n; f++)
+    for (int i = 0; i < AD_NQ; i++) {
+      /* 5-point derivative */
+      double d = (x[(f - 2) * AD_NQ + i] - 8.0 * x[(f - 1) * AD_NQ + i] +
+                  8.0 * x[(f + 1) * AD_NQ + i] - x[(f + 2) * AD_NQ + i]) * rate / 12.0;
+      worst = fmax(worst, fabs(d - dx[f * AD_NQ + (size_t)i]));
+    }
+  return worst / rms;
+}
+
+/* RMS 3D error (mm) of segment g's 3 dynamic markers of dy against the
+ * truth, and the number of missing marker-frames. */
+static double marker_err(const AdTrc *dy, const AdVlabTrial *t, int g, size_t *gaps,
+                         double axis[3])
+{
+  double ss = 0.0, sa[3] = {0, 0, 0};
+  size_t k = 0;
+  for (size_t f = 0; f < t->n_frames; f++)
+    for (int m = 3 * g; m < 3 * g + 3; m++) {
+      if (!ad_trc_is_valid(dy, f, (size_t)m)) {
+        (*gaps)++;
+        continue;
+      }
+      AdVec3 p = ad_trc_point(dy, f, (size_t)m);
+      AdVec3 d = ad_v3_sub(p, t->markers[f * 9 + (size_t)m]);
+      ss += ad_v3_dot(d, d);
+      sa[0] += d.x * d.x;
+      sa[1] += d.y * d.y;
+      sa[2] += d.z * d.z;
+      k++;
+    }
+  for (int c = 0; c < 3; c++)
+    axis[c] = k ? 1e3 * sqrt(sa[c] / (double)k) : (double)NAN;
+  return k ? 1e3 * sqrt(ss / (double)k) : (double)NAN;
+}
+
+static void report(const char *what, const AdVlabTrial *t, const AdTrc *st, const AdTrc *dy)
+{
+  AdAnalysisOptions o = ad_analysis_default_options();
+  o.mass_kg = 65.0;
+  o.height_m = 1.74;
+  o.anthropometry = AD_ANTHRO_PAPER;
+  AdAnalysis *a = NULL;
+  size_t gaps = 0;
+  double me[3], ax[3][3];
+  for (int g = 0; g < 3; g++)
+    me[g] = marker_err(dy, t, g, &gaps, ax[g]);
+  printf("  %-34s markers %.2f/%.2f/%.2f mm (upper arm X %.2f Y %.2f Z %.2f), %zu gaps", what,
+         me[0], me[1], me[2], ax[0][0], ax[0][1], ax[0][2], gaps);
+  if (ad_analysis_run(&a, st, dy, &o, NULL) != AD_OK) {
+    printf(": analysis failed\n");
+    return;
+  }
+  double rmse[7], ends[7], range[7], leak[7], rest[7], jpct[7], dt;
+  ml_torque_range(range, t);
+  jm_torque_error(jpct, a, t);
+  AdVec3 *net = jm_truth_moments(t, &dt);
+  const AdModel *m = &t->subject.model;
+  double t_end = (double)(t->n_frames - 1) / t->rate_hz;
+  for (int j = 0; j < 7; j++) {
+    double ss = 0.0, se = 0.0, sl = 0.0, sr = 0.0;
+    int k = 0, ke = 0;
+    for (size_t f = 0; f < t->n_frames; f++) {
+      double tt = (double)f / t->rate_hz;
+      if (tt < 0.5 || tt > t_end - 0.5)
+        continue;
+      double e = a->valid[f] ? a->torque[f * 7 + (size_t)j] - t->torque[f * 7 + (size_t)j]
+                             : HUGE_VAL;
+      /* the true net moment split along the ESTIMATED axes: what a perfect
+       * moment with a mis-estimated frame would report */
+      const double *q = a->kin->q + f * AD_NQ, *qt = t->q + f * AD_NQ;
+      AdVec3 ng[3];
+      for (int i = 0; i < 3; i++)
+        ng[i] = ne_rot(ne_at(qt, i), net[3 * f + (size_t)i]);
+      NeQuat e0 = ne_at(q, 0), e1 = ne_at(q, 1), e2 = ne_at(q, 2);
+      double T[7], x[3];
+      AdVec3 t10 = ne_rot_t(e0, ng[0]);
+      T[0] = t10.x;
+      T[1] = t10.y;
+      T[2] = t10.z;
+      AdVec3 g12 = ne_rot(e0, m->g12), f22 = ne_rot(e1, m->f22);
+      ne_solve3(x, ad_v3_scale(g12, -1), f22, ne_cross(g12, f22), ng[1]);
+      T[3] = x[0];
+      T[4] = x[1];
+      AdVec3 g23 = ne_rot(e1, m->g23), h23 = ne_rot(e1, m->h23), h33 = ne_rot(e2, m->h33);
+      ne_solve3(x, ad_v3_scale(g23, -1), ad_v3_scale(h23, -1), ne_cross(g23, h33), ng[2]);
+      T[5] = x[0];
+      T[6] = x[1];
+      double l = T[j] - t->torque[f * 7 + (size_t)j];
+      ss += e * e;
+      sl += l * l;
+      sr += (e - l) * (e - l);
+      k++;
+      if (tt < 1.0 || tt > t_end - 1.0) {
+        se += e * e;
+        ke++;
+      }
+    }
+    rmse[j] = sqrt(ss / k);
+    leak[j] = sqrt(sl / k);
+    rest[j] = sqrt(sr / k);
+    ends[j] = ke ? sqrt(se / ke) : (double)NAN;
+  }
+  free(net);
+  printf(" (Newton-Euler vs truth %.1e N m)\n    %-6s %8s %8s %7s %7s %8s %8s %8s\n", dt, "",
+         "range", "rms", "%own", "%joint", "leak", "rest", "ends");
+  for (int j = 0; j < 7; j++)
+    printf("    %-6s %8.4f %8.5f %7.2f %7.3f %8.5f %8.5f %8.5f\n", tnames[j], range[j], rmse[j],
+           100.0 * rmse[j] / range[j], jpct[j], leak[j], rest[j], ends[j]);
+  ad_analysis_free(a);
+}
+
+int main(int argc, char **argv)
+{
+  int mots[3] = {20, 22, 0}, nm = 2;
+  if (argc > 1 && strcmp(argv[1], "--cutoffs") == 0) {
+    cutoff_experiment(argc > 2 ? atoi(argv[2]) : 8);
+    return 0;
+  }
+  if (argc > 1 && strcmp(argv[1], "--ends") == 0) {
+    ends_experiment(argc > 2 ? atoi(argv[2]) : 8);
+    return 0;
+  }
+  if (argc > 1) {
+    mots[0] = atoi(argv[1]);
+    nm = 1;
+  }
+  static const double radii[3] = {0.02, 0.03, 0.05};
+  for (int mi = 0; mi < nm; mi++)
+    for (int ri = 0; ri < 3; ri++)
+      for (int li = 0; li < 2; li++) {
+        int k = mots[mi];
+        double dur = li ? 10.0 : 2.0;
+        AdVlabSubject s;
+        ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+        double r3[3] = {radii[ri], radii[ri], radii[ri]};
+        ml_cluster_layout(&s, r3);
+        AdVlabTrial *t = make_trial(&s, k, dur);
+        if (!t)
+          continue;
+        size_t out = 0;
+        AdVec3 lo = ad_v3(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi = ad_v3(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+        for (size_t f = 0; f < t->n_frames * 9; f++) {
+          AdVec3 p = t->markers[f];
+          out += p.x < 0 || p.x > 1 || p.y < 0 || p.y > 1 || p.z < 0 || p.z > 1;
+          lo = ad_v3(fmin(lo.x, p.x), fmin(lo.y, p.y), fmin(lo.z, p.z));
+          hi = ad_v3(fmax(hi.x, p.x), fmax(hi.y, p.y), fmax(hi.z, p.z));
+        }
+        printf("\n# motion %d, clusters %.0f mm, %.0f s: truth FD check q' %.1e q'' %.1e; "
+               "markers outside the cube %zu of %zu; box x %.2f..%.2f y %.2f..%.2f z "
+               "%.2f..%.2f\n",
+               k, radii[ri] * 1e3, dur, fd_check(t->q, t->qd, t->n_frames, 60.0),
+               fd_check(t->qd, t->qdd, t->n_frames, 60.0), out, t->n_frames * 9, lo.x, hi.x,
+               lo.y, hi.y, lo.z, hi.z);
+        /* the same seeds as the matrix's 0.5 px (ni = 0) and 1 mm (ni = 3) */
+        for (int variant = 0; variant < 7; variant++) {
+          int ni = variant == 4 || variant == 5 ? 3 : 0;
+          AdRng rng;
+          ad_rng_seed(&rng, 1000u + (uint64_t)(100 * ni + 10 * ri + li) + (uint64_t)k * 7919u);
+          AdTrc *st, *dy;
+          AdVlabCamera cams[2];
+          AdDltCamera dlt[2];
+          ml_cameras(cams);
+          const char *what = "";
+          if (variant == 6) {
+            /* the matrix's 0.5 px trial with an exact static trial */
+            ml_calibrate(dlt, cams, 0.5, &rng);
+            st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+            dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, 0.5, &rng,
+                                60.0, NULL);
+            what = "0.5 px, exact static trial";
+          } else if (variant >= 4) {
+            /* 2.3 mm: the RMS per coordinate of the 0.5 px reconstruction */
+            st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+            dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC,
+                           variant == 4 ? 1e-3 : 2.3e-3, &rng, 60.0);
+            what = variant == 4 ? "1 mm 3D (matrix seed)" : "2.3 mm 3D";
+          } else {
+            double cal_px = variant == 1 ? 0.0 : 0.5, obs_px = variant >= 2 ? 0.5 : 0.0;
+            if (variant == 0)
+              cal_px = obs_px = 0.0;
+            if (variant == 2)
+              cal_px = 0.0;
+            if (variant == 1) {
+              cal_px = 0.5;
+              obs_px = 0.0;
+            }
+            if (variant == 3)
+              cal_px = obs_px = 0.5;
+            ml_calibrate(dlt, cams, cal_px, &rng);
+            st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams,
+                                obs_px, &rng, 60.0, NULL);
+            dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, obs_px,
+                                &rng, 60.0, NULL);
+            static const char *const names[4] = {
+                "exact cameras, 0 px", "0.5 px calibration, 0 px trials",
+                "exact calibration, 0.5 px trials", "0.5 px both (matrix seed)"};
+            what = names[variant];
+          }
+          report(what, t, st, dy);
+          ad_trc_free(st);
+          ad_trc_free(dy);
+        }
+        ad_vlab_trial_free(t);
+      }
+  return 0;
+}
