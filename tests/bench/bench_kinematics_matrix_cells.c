@@ -307,6 +307,36 @@ static void report(const char *what, const AdVlabTrial *t, const AdTrc *st, cons
     ends[j] = ke ? sqrt(se / ke) : (double)NAN;
   }
   free(net);
+  /* the arm's frame error (estimated against true, small-angle rotation
+   * vector in arm axes, degrees): the static trial's anatomical frame, and
+   * the RMS over the frames evaluated */
+  AdJointState js;
+  memset(&js, 0, sizeof js);
+  memcpy(js.angle, t->subject.static_angle, sizeof js.angle);
+  AdFkResult fk;
+  ad_fk_solve(m, &js, &fk, NULL);
+  AdMat3 Rr = ad_m3_mul(ad_m3_transpose(fk.R[0]), a->static_trial.R_ground_anat[0]);
+  const double deg = 180.0 / AD_PI;
+  double sx = 0.0, sy = 0.0, sz = 0.0, mx = 0.0;
+  int kf = 0;
+  for (size_t f = 0; f < t->n_frames; f++) {
+    double tt = (double)f / t->rate_hz;
+    if (tt < 0.5 || tt > t_end - 0.5 || !a->valid[f])
+      continue;
+    NeQuat r = ne_mul(ne_conj(ne_at(t->q + f * AD_NQ, 0)), ne_at(a->kin->q + f * AD_NQ, 0));
+    double sg = r.w < 0 ? -2.0 : 2.0;
+    sx += sg * r.x * sg * r.x;
+    mx += sg * r.x;
+    sy += sg * r.y * sg * r.y;
+    sz += sg * r.z * sg * r.z;
+    kf++;
+  }
+  mx /= kf;
+  printf("\n    arm frame off (x y z, deg): static trial %.2f %.2f %.2f, dynamic RMS %.2f %.2f "
+         "%.2f (x: mean %.2f, sd %.2f)",
+         deg * 0.5 * (Rr.m[2][1] - Rr.m[1][2]), deg * 0.5 * (Rr.m[0][2] - Rr.m[2][0]),
+         deg * 0.5 * (Rr.m[1][0] - Rr.m[0][1]), deg * sqrt(sx / kf), deg * sqrt(sy / kf),
+         deg * sqrt(sz / kf), deg * mx, deg * sqrt(fmax(sx / kf - mx * mx, 0.0)));
   printf(" (Newton-Euler vs truth %.1e N m)\n    %-6s %8s %8s %7s %7s %8s %8s %8s\n", dt, "",
          "range", "rms", "%own", "%joint", "leak", "rest", "ends");
   for (int j = 0; j < 7; j++)
@@ -358,7 +388,7 @@ int main(int argc, char **argv)
                fd_check(t->qd, t->qdd, t->n_frames, 60.0), out, t->n_frames * 9, lo.x, hi.x,
                lo.y, hi.y, lo.z, hi.z);
         /* the same seeds as the matrix's 0.5 px (ni = 0) and 1 mm (ni = 3) */
-        for (int variant = 0; variant < 7; variant++) {
+        for (int variant = 0; variant < 8; variant++) {
           int ni = variant == 4 || variant == 5 ? 3 : 0;
           AdRng rng;
           ad_rng_seed(&rng, 1000u + (uint64_t)(100 * ni + 10 * ri + li) + (uint64_t)k * 7919u);
@@ -367,7 +397,26 @@ int main(int argc, char **argv)
           AdDltCamera dlt[2];
           ml_cameras(cams);
           const char *what = "";
-          if (variant == 6) {
+          if (variant == 7) {
+            /* the matrix's 0.5 px trial with a static trial 10 times as long (5 s) */
+            size_t ns = 10 * t->n_static;
+            AdVec3 *sm = malloc(sizeof(AdVec3) * ns * AD_MK_N_ROLES);
+            for (size_t i = 0; sm && i < 10; i++)
+              memcpy(sm + i * t->n_static * AD_MK_N_ROLES, t->static_markers,
+                     sizeof(AdVec3) * t->n_static * AD_MK_N_ROLES);
+            ml_calibrate(dlt, cams, 0.5, &rng);
+            st = sm ? ml_reconstruct(sm, ns, AD_MK_N_ROLES, 0, dlt, cams, 0.5, &rng, 60.0, NULL)
+                    : NULL;
+            dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, 0.5, &rng,
+                                60.0, NULL);
+            free(sm);
+            what = "0.5 px, static trial 300 frames";
+            if (!st || !dy) {
+              ad_trc_free(st);
+              ad_trc_free(dy);
+              continue;
+            }
+          } else if (variant == 6) {
             /* the matrix's 0.5 px trial with an exact static trial */
             ml_calibrate(dlt, cams, 0.5, &rng);
             st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
