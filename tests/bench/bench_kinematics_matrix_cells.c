@@ -14,10 +14,12 @@
  * With --ends [draws] it compares instead the 2 s point-to-point trials
  * with the same motions recorded with 1 s of rest added at each end; with
  * --cutoffs [draws] it analyses those trials with fixed smoothing cut-offs
- * (3–12 Hz) instead of GCV, to show what the best bandwidth could reach.
+ * (3–12 Hz) instead of GCV, to show what the best bandwidth could reach;
+ * with --spread [draws] it gives the median and largest error over many
+ * noise draws of those trials (how typical one draw of the matrix is).
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix-cells [motion]
  * (motion 20 lift, 21 reach, 22 sideways reach; default 20 and 22), or
- * build/tests/bench/bench-kinematics-matrix-cells --ends|--cutoffs [draws]. */
+ * build/tests/bench/bench-kinematics-matrix-cells --ends|--cutoffs|--spread [draws]. */
 #include "armdyn/analysis.h"
 #include "joint_metric.h"
 #include "motion_lab.h"
@@ -195,6 +197,75 @@ static void cutoff_experiment(int draws)
   }
 }
 
+static int cmpd(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* How typical a single draw of the matrix is: the lift and the two
+ * reaches, 3 cm clusters, both lengths, 0.5 px, `draws` independent draws;
+ * per component the median and the largest error over the draws, both
+ * measures. */
+static void spread_experiment(int draws)
+{
+  printf("# spread over %d draws (0.5 px, 3 cm clusters): median / max, own range | joint\n",
+         draws);
+  static const int mk[3] = {20, 21, 22};
+  double *own = malloc(sizeof(double) * (size_t)draws * 7);
+  double *jnt = malloc(sizeof(double) * (size_t)draws * 7);
+  for (int mi = 0; own && jnt && mi < 3; mi++)
+    for (int li = 0; li < 2; li++) {
+      AdVlabSubject s;
+      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+      double r3[3] = {0.03, 0.03, 0.03};
+      ml_cluster_layout(&s, r3);
+      AdVlabTrial *t = make_trial(&s, mk[mi], li ? 10.0 : 2.0);
+      if (!t)
+        continue;
+      for (int d = 0; d < draws; d++) {
+        AdRng rng;
+        ad_rng_seed(&rng, 4242u + (uint64_t)(d * 37 + mi * 11 + li * 5));
+        AdTrc *st, *dy;
+        ml_measure(&st, &dy, t, 0.5, 0.0, &rng);
+        AdAnalysisOptions o = ad_analysis_default_options();
+        o.mass_kg = 65.0;
+        o.height_m = 1.74;
+        o.anthropometry = AD_ANTHRO_PAPER;
+        AdAnalysis *a = NULL;
+        double p1[7], p2[7];
+        if (st && dy && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
+          ml_torque_error(p1, a, t);
+          if (!jm_torque_error(p2, a, t))
+            for (int j = 0; j < 7; j++)
+              p2[j] = HUGE_VAL;
+          ad_analysis_free(a);
+        } else
+          for (int j = 0; j < 7; j++)
+            p1[j] = p2[j] = HUGE_VAL;
+        for (int j = 0; j < 7; j++) {
+          own[(size_t)j * (size_t)draws + (size_t)d] = p1[j];
+          jnt[(size_t)j * (size_t)draws + (size_t)d] = p2[j];
+        }
+        ad_trc_free(st);
+        ad_trc_free(dy);
+      }
+      printf("  motion %d, %2.0f s:", mk[mi], li ? 10.0 : 2.0);
+      for (int j = 0; j < 7; j++) {
+        qsort(own + (size_t)j * (size_t)draws, (size_t)draws, sizeof(double), cmpd);
+        qsort(jnt + (size_t)j * (size_t)draws, (size_t)draws, sizeof(double), cmpd);
+        printf(" %s %.2f/%.2f | %.2f/%.2f;", tnames[j], own[(size_t)j * (size_t)draws + (size_t)draws / 2],
+               own[(size_t)j * (size_t)draws + (size_t)draws - 1],
+               jnt[(size_t)j * (size_t)draws + (size_t)draws / 2],
+               jnt[(size_t)j * (size_t)draws + (size_t)draws - 1]);
+      }
+      printf("\n");
+      ad_vlab_trial_free(t);
+    }
+  free(own);
+  free(jnt);
+}
+
 /* Largest |central difference of x − dx| over the interior frames, relative
  * to the RMS of dx (x, dx: n × AD_NQ). */
 static double fd_check(const double *x, const double *dx, size_t n, double rate)
@@ -350,6 +421,10 @@ int main(int argc, char **argv)
   int mots[3] = {20, 22, 0}, nm = 2;
   if (argc > 1 && strcmp(argv[1], "--cutoffs") == 0) {
     cutoff_experiment(argc > 2 ? atoi(argv[2]) : 8);
+    return 0;
+  }
+  if (argc > 1 && strcmp(argv[1], "--spread") == 0) {
+    spread_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 16);
     return 0;
   }
   if (argc > 1 && strcmp(argv[1], "--ends") == 0) {
