@@ -1,25 +1,26 @@
 /* bench_kinematics_matrix_cells.c — why the accuracy matrix's worst cells
- * (bench_kinematics_matrix.c, issue 9) miss DESIGN §6: for the lift and
- * the sideways reach to 90° of abduction, every cluster radius and length,
- * it prints per torque component the true range (N·m), the RMS error
- * (N·m), the error in % of the component's own range (the matrix's
- * metric), of the joint's largest component range and of the joint's peak
- * resultant torque, where in the trial the error is, and how the measured
- * markers compare with the truth (3D error per segment, frames outside the
- * calibrated cube, gaps). The same trial is analysed with the measurement
- * taken apart: noise-free markers, 0.5 px through exact cameras, exact
- * pixels through the noisy calibration, 0.5 px through both, 1 mm of 3D
- * noise. It also checks the virtual lab's truth: central differences of its
- * q and q̇ against its q̇ and q̈.
- * With --ends [draws] it compares instead the 2 s point-to-point trials
- * with the same motions recorded with 1 s of rest added at each end; with
- * --cutoffs [draws] it analyses those trials with fixed smoothing cut-offs
- * (3–12 Hz) instead of GCV, to show what the best bandwidth could reach;
- * with --spread [draws] it gives the median and largest error over many
- * noise draws of those trials (how typical one draw of the matrix is).
+ * (bench_kinematics_matrix.c, issue 9) miss DESIGN §6. For the lift, the
+ * forward reach or the sideways reach to 90° of abduction, every cluster
+ * radius and length, it prints per torque component the true range (N·m),
+ * the RMS error (N·m), the error in % of the component's own range (the
+ * matrix's first measure) and of its joint's net-moment range
+ * (joint_metric.h), the "leak" — the true net joint moment split along the
+ * ESTIMATED axes, minus the truth: what a frame error alone gives — and
+ * what is left, and the error in the frames 0.5–1 s from either end; with
+ * the markers' 3D error per segment (and per axis for the upper arm), gaps,
+ * markers outside the calibrated cube, and the arm frame's error (static
+ * trial; mean and SD over the frames). The same trial is analysed with the
+ * measurement taken apart: exact cameras, a noisy calibration alone, noisy
+ * pixels alone, both (the matrix's draw), 1 mm and 2.3 mm of isotropic 3D
+ * noise, 0.5 px with an exact static trial, and with a static trial of 300
+ * frames. It also checks the virtual lab's truth: its q̇, q̈ against central
+ * differences, its torques against the Newton–Euler oracle.
+ * bench_kinematics_matrix_experiments.c adds --ends, --cutoffs, --spread.
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix-cells [motion]
  * (motion 20 lift, 21 reach, 22 sideways reach; default 20 and 22), or
  * build/tests/bench/bench-kinematics-matrix-cells --ends|--cutoffs|--spread [draws]. */
+#include "bench_kinematics_matrix_cells.h"
+
 #include "armdyn/analysis.h"
 #include "joint_metric.h"
 #include "motion_lab.h"
@@ -28,12 +29,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                      "T21x2", "T32y2", "T32z2"};
+const char *const mc_tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                  "T21x2", "T32y2", "T32z2"};
 
 /* Motion k of the matrix for a trial of dur seconds, with pad seconds of
  * rest added before and after it (point-to-point motions only). */
-static AdVlabTrial *make_trial_padded(const AdVlabSubject *s, int k, double dur, double pad)
+AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad)
 {
   size_t n = (size_t)((dur + 2.0 * pad) * 60.0 + 0.5);
   AdMotion mo;
@@ -65,205 +66,7 @@ static AdVlabTrial *make_trial_padded(const AdVlabSubject *s, int k, double dur,
 
 static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur)
 {
-  return make_trial_padded(s, k, dur, 0.0);
-}
-
-/* (d) the ends: the matrix's 2 s point-to-point trials against the same
- * motion recorded with 1 s of rest before and after it, 0.5 px, 3 cm
- * clusters, the error (N·m, RMS over the motion's frames 0.5–1.5 s) as the
- * mean over `draws` noise draws. */
-static void ends_experiment(int draws)
-{
-  printf("# the ends: 2 s trials vs the same motion with 1 s of rest added at each end "
-         "(0.5 px, 3 cm, mean RMS error over %d draws, N m, frames 0.5-1.5 s of the motion)\n",
-         draws);
-  static const int mk[3] = {20, 21, 22};
-  for (int mi = 0; mi < 3; mi++) {
-    double sum[2][7] = {{0}};
-    for (int pi = 0; pi < 2; pi++) {
-      AdVlabSubject s;
-      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-      double r3[3] = {0.03, 0.03, 0.03};
-      ml_cluster_layout(&s, r3);
-      double pad = pi ? 1.0 : 0.0;
-      AdVlabTrial *t = make_trial_padded(&s, mk[mi], 2.0, pad);
-      if (!t)
-        continue;
-      size_t f0 = (size_t)((0.5 + pad) * 60.0 + 0.5), f1 = (size_t)((1.5 + pad) * 60.0 + 0.5);
-      for (int d = 0; d < draws; d++) {
-        AdRng rng;
-        ad_rng_seed(&rng, 77u + (uint64_t)(d * 31 + mi * 7));
-        AdTrc *st, *dy;
-        ml_measure(&st, &dy, t, 0.5, 0.0, &rng);
-        AdAnalysisOptions o = ad_analysis_default_options();
-        o.mass_kg = 65.0;
-        o.height_m = 1.74;
-        o.anthropometry = AD_ANTHRO_PAPER;
-        AdAnalysis *a = NULL;
-        if (st && dy && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
-          for (int j = 0; j < 7; j++) {
-            double ss = 0.0;
-            for (size_t f = f0; f <= f1; f++) {
-              double e = a->valid[f] ? a->torque[f * 7 + (size_t)j] - t->torque[f * 7 + (size_t)j]
-                                     : HUGE_VAL;
-              ss += e * e;
-            }
-            sum[pi][j] += sqrt(ss / (double)(f1 - f0 + 1)) / draws;
-          }
-          ad_analysis_free(a);
-        }
-        ad_trc_free(st);
-        ad_trc_free(dy);
-      }
-      ad_vlab_trial_free(t);
-    }
-    printf("  motion %d:", mk[mi]);
-    for (int j = 0; j < 7; j++)
-      printf(" %s %.4f -> %.4f (x%.2f)", tnames[j], sum[0][j], sum[1][j], sum[1][j] / sum[0][j]);
-    printf("\n");
-  }
-}
-
-/* The 2 s point-to-point trials (0.5 px, 3 cm) analysed with fixed
- * smoothing cut-offs instead of GCV, default and raw paths: mean over
- * `draws` draws of the error in % of each component's own range. The best
- * row per component is what an oracle that knew the truth could reach by
- * choosing the bandwidth. */
-static void cutoff_experiment(int draws)
-{
-  static const double fc[9] = {0.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0};
-  static const int mk[3] = {20, 21, 22};
-  static const AdKinPath pth[2] = {AD_KIN_CONSISTENT, AD_KIN_RAW};
-  printf("# fixed cut-offs on the 2 s point-to-point trials (0.5 px, 3 cm clusters, mean of "
-         "%d draws, %% of own range; cut-off 0 = GCV)\n",
-         draws);
-  for (int mi = 0; mi < 3; mi++) {
-    AdVlabSubject s;
-    ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-    double r3[3] = {0.03, 0.03, 0.03};
-    ml_cluster_layout(&s, r3);
-    AdVlabTrial *t = make_trial(&s, mk[mi], 2.0);
-    if (!t)
-      continue;
-    double best[7];
-    for (int j = 0; j < 7; j++)
-      best[j] = HUGE_VAL;
-    printf("\n## motion %d\n\n| path | cut-off Hz |", mk[mi]);
-    for (int j = 0; j < 7; j++)
-      printf(" %s |", tnames[j]);
-    printf("\n|---|---|---|---|---|---|---|---|---|\n");
-    for (int p = 0; p < 2; p++)
-      for (int c = 0; c < 9; c++) {
-        double sum[7] = {0};
-        for (int d = 0; d < draws; d++) {
-          AdRng rng;
-          ad_rng_seed(&rng, 91u + (uint64_t)(d * 29 + mi * 5));
-          AdTrc *st, *dy;
-          ml_measure(&st, &dy, t, 0.5, 0.0, &rng);
-          AdAnalysisOptions o = ad_analysis_default_options();
-          o.mass_kg = 65.0;
-          o.height_m = 1.74;
-          o.anthropometry = AD_ANTHRO_PAPER;
-          o.path = pth[p];
-          if (fc[c] > 0.0) {
-            o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
-            o.smooth.cutoff_hz = fc[c];
-          }
-          AdAnalysis *a = NULL;
-          double pct[7];
-          if (st && dy && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
-            ml_torque_error(pct, a, t);
-            ad_analysis_free(a);
-          } else
-            for (int j = 0; j < 7; j++)
-              pct[j] = HUGE_VAL;
-          for (int j = 0; j < 7; j++)
-            sum[j] += pct[j] / draws;
-          ad_trc_free(st);
-          ad_trc_free(dy);
-        }
-        printf("| %s | %.0f |", p ? "raw" : "default", fc[c]);
-        for (int j = 0; j < 7; j++) {
-          printf(" %.2f |", sum[j]);
-          best[j] = fmin(best[j], sum[j]);
-        }
-        printf("\n");
-      }
-    printf("| best of the rows | |");
-    for (int j = 0; j < 7; j++)
-      printf(" %.2f |", best[j]);
-    printf("\n");
-    ad_vlab_trial_free(t);
-  }
-}
-
-static int cmpd(const void *a, const void *b)
-{
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
-/* How typical a single draw of the matrix is: the lift and the two
- * reaches, 3 cm clusters, both lengths, 0.5 px, `draws` independent draws;
- * per component the median and the largest error over the draws, both
- * measures. */
-static void spread_experiment(int draws)
-{
-  printf("# spread over %d draws (0.5 px, 3 cm clusters): median / max, own range | joint\n",
-         draws);
-  static const int mk[3] = {20, 21, 22};
-  double *own = malloc(sizeof(double) * (size_t)draws * 7);
-  double *jnt = malloc(sizeof(double) * (size_t)draws * 7);
-  for (int mi = 0; own && jnt && mi < 3; mi++)
-    for (int li = 0; li < 2; li++) {
-      AdVlabSubject s;
-      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-      double r3[3] = {0.03, 0.03, 0.03};
-      ml_cluster_layout(&s, r3);
-      AdVlabTrial *t = make_trial(&s, mk[mi], li ? 10.0 : 2.0);
-      if (!t)
-        continue;
-      for (int d = 0; d < draws; d++) {
-        AdRng rng;
-        ad_rng_seed(&rng, 4242u + (uint64_t)(d * 37 + mi * 11 + li * 5));
-        AdTrc *st, *dy;
-        ml_measure(&st, &dy, t, 0.5, 0.0, &rng);
-        AdAnalysisOptions o = ad_analysis_default_options();
-        o.mass_kg = 65.0;
-        o.height_m = 1.74;
-        o.anthropometry = AD_ANTHRO_PAPER;
-        AdAnalysis *a = NULL;
-        double p1[7], p2[7];
-        if (st && dy && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
-          ml_torque_error(p1, a, t);
-          if (!jm_torque_error(p2, a, t))
-            for (int j = 0; j < 7; j++)
-              p2[j] = HUGE_VAL;
-          ad_analysis_free(a);
-        } else
-          for (int j = 0; j < 7; j++)
-            p1[j] = p2[j] = HUGE_VAL;
-        for (int j = 0; j < 7; j++) {
-          own[(size_t)j * (size_t)draws + (size_t)d] = p1[j];
-          jnt[(size_t)j * (size_t)draws + (size_t)d] = p2[j];
-        }
-        ad_trc_free(st);
-        ad_trc_free(dy);
-      }
-      printf("  motion %d, %2.0f s:", mk[mi], li ? 10.0 : 2.0);
-      for (int j = 0; j < 7; j++) {
-        qsort(own + (size_t)j * (size_t)draws, (size_t)draws, sizeof(double), cmpd);
-        qsort(jnt + (size_t)j * (size_t)draws, (size_t)draws, sizeof(double), cmpd);
-        printf(" %s %.2f/%.2f | %.2f/%.2f;", tnames[j], own[(size_t)j * (size_t)draws + (size_t)draws / 2],
-               own[(size_t)j * (size_t)draws + (size_t)draws - 1],
-               jnt[(size_t)j * (size_t)draws + (size_t)draws / 2],
-               jnt[(size_t)j * (size_t)draws + (size_t)draws - 1]);
-      }
-      printf("\n");
-      ad_vlab_trial_free(t);
-    }
-  free(own);
-  free(jnt);
+  return mc_trial(s, k, dur, 0.0);
 }
 
 /* Largest |central difference of x − dx| over the interior frames, relative
@@ -411,7 +214,7 @@ static void report(const char *what, const AdVlabTrial *t, const AdTrc *st, cons
   printf(" (Newton-Euler vs truth %.1e N m)\n    %-6s %8s %8s %7s %7s %8s %8s %8s\n", dt, "",
          "range", "rms", "%own", "%joint", "leak", "rest", "ends");
   for (int j = 0; j < 7; j++)
-    printf("    %-6s %8.4f %8.5f %7.2f %7.3f %8.5f %8.5f %8.5f\n", tnames[j], range[j], rmse[j],
+    printf("    %-6s %8.4f %8.5f %7.2f %7.3f %8.5f %8.5f %8.5f\n", mc_tnames[j], range[j], rmse[j],
            100.0 * rmse[j] / range[j], jpct[j], leak[j], rest[j], ends[j]);
   ad_analysis_free(a);
 }
@@ -420,15 +223,15 @@ int main(int argc, char **argv)
 {
   int mots[3] = {20, 22, 0}, nm = 2;
   if (argc > 1 && strcmp(argv[1], "--cutoffs") == 0) {
-    cutoff_experiment(argc > 2 ? atoi(argv[2]) : 8);
+    mc_cutoff_experiment(argc > 2 ? atoi(argv[2]) : 8);
     return 0;
   }
   if (argc > 1 && strcmp(argv[1], "--spread") == 0) {
-    spread_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 16);
+    mc_spread_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 16);
     return 0;
   }
   if (argc > 1 && strcmp(argv[1], "--ends") == 0) {
-    ends_experiment(argc > 2 ? atoi(argv[2]) : 8);
+    mc_ends_experiment(argc > 2 ? atoi(argv[2]) : 8);
     return 0;
   }
   if (argc > 1) {

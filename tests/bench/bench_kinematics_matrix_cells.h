@@ -1,0 +1,23 @@
+/* bench_kinematics_matrix_cells.h — what the two files of the benchmark
+ * bench-kinematics-matrix-cells share (bench_kinematics_matrix_cells.c:
+ * the cells taken apart; bench_kinematics_matrix_experiments.c: --ends,
+ * --cutoffs, --spread). Benchmark support, not part of the product. */
+#ifndef BENCH_KINEMATICS_MATRIX_CELLS_H
+#define BENCH_KINEMATICS_MATRIX_CELLS_H
+
+#include "armdyn/vlab_trial.h"
+
+/* Torque component names, eq. 27 order. */
+extern const char *const mc_tnames[7];
+
+/* Motion k of the matrix (20 lift, 21 reach, 22 sideways reach to 90°)
+ * for dur seconds, with pad seconds of rest added before and after it.
+ * NULL on failure; freed with ad_vlab_trial_free. */
+AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad);
+
+/* The experiments (each prints its table). */
+void mc_ends_experiment(int draws);
+void mc_cutoff_experiment(int draws);
+void mc_spread_experiment(int draws);
+
+#endif
