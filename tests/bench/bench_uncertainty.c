@@ -1,7 +1,18 @@
 /* bench-uncertainty — DESIGN §6 / issue 16: 1000 Monte Carlo samples of a
  * 10 s, 60 Hz trial in ≤ 1 s on 2 cores. Prints the time of one analysis,
- * of the Monte Carlo on 1 and 2 threads (wall clock), and of the same with
- * the smoothing fixed at a cut-off (no GCV per sample) for comparison.
+ * and of the whole ad_unc_run (the band's samples, the bias correction's
+ * extra analyses; no sensitivity) on 2 threads, wall and CPU, as it runs
+ * (a GCV search in every sample) and with the samples smoothed at the
+ * nominal's cut-offs (AdUncOptions.fixed_smoothing: faster, not
+ * calibrated), then on 1 thread, and the machine's load.
+ *   bench-uncertainty [N]            N samples (1000)
+ *   bench-uncertainty --mc-only N [fixed]  only the nominal and one run of
+ *                                    N samples on 1 thread (fixed: with
+ *                                    fixed_smoothing): for callgrind,
+ *                                    whose instruction counts at two N give
+ *                                    the instructions per sample:
+ *     valgrind --tool=callgrind bench-uncertainty --mc-only 20   (and 60;
+ *     per sample = (Ir(60) − Ir(20)) / 40)
  * Not a test: it prints figures. */
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
@@ -9,6 +20,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 static double wall_s(void)
@@ -28,11 +40,12 @@ static double cpu_s(void)
 static double last_cpu;
 
 static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
-                      const AdAnalysisOptions *o, int n, int threads)
+                      const AdAnalysisOptions *o, int n, int threads, int fixed)
 {
   AdUncOptions u = ad_unc_default_options();
   u.n_samples = n;
   u.n_threads = threads;
+  u.fixed_smoothing = fixed;
   AdUncResult *r = NULL;
   AdError err;
   double t0 = wall_s(), c0 = cpu_s();
@@ -46,9 +59,27 @@ static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
   return t;
 }
 
+static void print_load(void)
+{
+  printf("machine load (1, 5, 15 min): ");
+  FILE *la = fopen("/proc/loadavg", "r");
+  char buf[64] = "";
+  if (la && fgets(buf, sizeof buf, la))
+    printf("%s", buf);
+  else
+    printf("unknown\n");
+  if (la)
+    fclose(la);
+}
+
 int main(int argc, char **argv)
 {
-  int n = argc > 1 ? atoi(argv[1]) : 1000;
+  int mc_only = argc > 2 && strcmp(argv[1], "--mc-only") == 0;
+  int n = argc > 1 ? atoi(argv[mc_only ? 2 : 1]) : 1000;
+  if (n < 2) {
+    fprintf(stderr, "bench-uncertainty: [--mc-only] N (samples, at least 2)\n");
+    return 2;
+  }
   AdVlabSubject s;
   ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
   AdMotion mo;
@@ -67,45 +98,40 @@ int main(int argc, char **argv)
   o.mass_kg = 65.0;
   o.height_m = 1.74;
   AdAnalysis *a = NULL;
-  double best = 1e9, best_cpu = 1e9;
-  for (int i = 0; i < 7; i++) {
-    ad_analysis_free(a);
-    double t0 = wall_s(), c0 = cpu_s();
+  if (mc_only) {
     if (ad_analysis_run(&a, st, dy, &o, &err) != AD_OK) {
       fprintf(stderr, "bench-uncertainty: %s\n", err.message);
       return 1;
     }
-    best = fmin(best, wall_s() - t0);
-    best_cpu = fmin(best_cpu, cpu_s() - c0);
+    double tm = time_mc(a, st, dy, &o, n, 1, argc > 3 && strcmp(argv[3], "fixed") == 0);
+    printf("%d samples on 1 thread: %.3f s wall, %.3f s CPU\n", n, tm, last_cpu);
+  } else {
+    double best = 1e9, best_cpu = 1e9;
+    for (int i = 0; i < 7; i++) {
+      ad_analysis_free(a);
+      double t0 = wall_s(), c0 = cpu_s();
+      if (ad_analysis_run(&a, st, dy, &o, &err) != AD_OK) {
+        fprintf(stderr, "bench-uncertainty: %s\n", err.message);
+        return 1;
+      }
+      best = fmin(best, wall_s() - t0);
+      best_cpu = fmin(best_cpu, cpu_s() - c0);
+    }
+    printf("one analysis of a 10 s, 60 Hz trial: %.2f ms wall, %.2f ms CPU (best of 7)\n",
+           best * 1e3, best_cpu * 1e3);
+    print_load();
+    double t2 = time_mc(a, st, dy, &o, n, 2, 0), c2 = last_cpu;
+    printf("Monte Carlo, %d samples (markers, static, anthropometry), 2 threads: %.3f s wall, "
+           "%.3f s CPU (%.2f ms CPU per sample; goal <= 1 s wall on 2 cores)\n",
+           n, t2, c2, 1e3 * c2 / n);
+    double tf = time_mc(a, st, dy, &o, n, 2, 1), cf = last_cpu;
+    printf("same with the samples smoothed at the nominal's cut-offs (fixed_smoothing, not "
+           "calibrated): %.3f s wall, %.3f s CPU (%.2f ms CPU per sample)\n",
+           tf, cf, 1e3 * cf / n);
+    double t1 = time_mc(a, st, dy, &o, n, 1, 0), c1 = last_cpu;
+    printf("1 thread: %.3f s wall, %.3f s CPU\n", t1, c1);
+    print_load();
   }
-  printf("one analysis of a 10 s, 60 Hz trial: %.2f ms wall, %.2f ms CPU (best of 7)\n",
-         best * 1e3, best_cpu * 1e3);
-  double t1 = time_mc(a, st, dy, &o, n, 1), c1 = last_cpu;
-  double t2 = time_mc(a, st, dy, &o, n, 2), c2 = last_cpu;
-  printf("Monte Carlo, %d samples (markers, static, anthropometry): 1 thread %.3f s "
-         "(CPU %.3f s), 2 threads %.3f s (CPU %.3f s, %.2f ms per sample; "
-         "goal <= 1 s on 2 cores)\n",
-         n, t1, c1, t2, c2, 1e3 * c2 / n);
-  printf("machine load while measuring: ");
-  FILE *la = fopen("/proc/loadavg", "r");
-  char buf[64] = "";
-  if (la && fgets(buf, sizeof buf, la))
-    printf("%s", buf);
-  else
-    printf("unknown\n");
-  if (la)
-    fclose(la);
-  /* The smoothing fixed at the nominal's middle cut-off: no GCV per sample. */
-  AdAnalysisOptions of = o;
-  of.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
-  of.smooth.cutoff_hz = 0.5 * (a->kin->cutoff_min_hz + a->kin->cutoff_max_hz);
-  AdAnalysis *af = NULL;
-  if (ad_analysis_run(&af, st, dy, &of, &err) == AD_OK) {
-    double t3 = time_mc(af, st, dy, &of, n, 2);
-    printf("same with the smoothing fixed at %.1f Hz (no GCV per sample): 2 threads %.3f s\n",
-           of.smooth.cutoff_hz, t3);
-  }
-  ad_analysis_free(af);
   ad_analysis_free(a);
   ad_trc_free(st);
   ad_trc_free(dy);

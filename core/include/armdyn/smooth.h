@@ -65,6 +65,14 @@ typedef struct {
                             knots' basis, the GCV grid's band factors and
                             traces). The results are the same to the bit. One
                             thread at a time. */
+  const double *marker_cutoff_hz; /* NULL (the default), or the 27 cut-offs
+                            (Hz, −3 dB) of the 9 dynamic markers' coordinates
+                            (marker k, coordinate c at 3k + c) at which the
+                            kinematics (kinematics.h) smooth them instead of
+                            choosing each by GCV: the Monte Carlo's samples
+                            keep the nominal analysis's choice (uncertainty.h).
+                            Read by the kinematics only; ad_smooth and
+                            ad_smooth_many ignore it. */
 } AdSmoothOptions;
 
 /* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's
@@ -119,6 +127,17 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
                         size_t n_sig, const double *y, const unsigned char *present, double *s,
                         double *sd, double *sdd, unsigned char *valid, AdSmoothReport *rep,
                         AdError *err);
+
+/* ad_smooth_many with the spline's weight of each signal fixed by its own
+ * cut-off, cutoff_hz[sig] (n_sig values, Hz, −3 dB; each above 0 and below
+ * 0.4 × the rate), instead of GCV's choice or opt->cutoff_hz: the method
+ * must be a spline (SPLINE_GCV or SPLINE_CUTOFF). No GCV search, so the
+ * cost is one band factorisation and solve per signal; the reports' dof
+ * is NaN (no trace is computed). Same statuses. */
+AdStatus ad_smooth_many_at(AdSmoother *w, const AdSmoothOptions *opt, const double *cutoff_hz,
+                           double rate_hz, size_t n, size_t n_sig, const double *y,
+                           const unsigned char *present, double *s, double *sd, double *sdd,
+                           unsigned char *valid, AdSmoothReport *rep, AdError *err);
 
 /* The α of the spline of order 2m (m = 2 cubic, 3 quintic) for a −3 dB
  * cut-off fc_hz at sample interval dt_s, and back: the gain is

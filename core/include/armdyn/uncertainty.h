@@ -99,6 +99,13 @@ typedef struct {
   int n_threads;           /* ≥ 1; default 2 */
   int sensitivity_samples; /* samples per source for the sensitivity table; 0 = none */
   double level;            /* band's coverage, default 0.95 */
+  int fixed_smoothing;     /* 0 (default): each sample chooses its marker smoothing by GCV,
+                              as the analysis does; 1: the samples smooth each marker
+                              coordinate at the nominal's GCV cut-off (no search: 9 % fewer
+                              instructions per sample), which leaves out the spread of the
+                              GCV choice: measured, the bands then cover the true torque in
+                              only 88–90 % of the frames for 4 of 56 virtual-lab components
+                              (README "Uncertainty"), so it is not calibrated */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);

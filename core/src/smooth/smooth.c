@@ -36,16 +36,24 @@ enum { GCV_GRID = SM_GCV_GRID };
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
-  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8, NULL};
+  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8, NULL, NULL};
   return o;
 }
 
-AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
-                        size_t n_sig, const double *y, const unsigned char *present, double *s,
-                        double *sd, double *sdd, unsigned char *valid, AdSmoothReport *rep,
-                        AdError *err)
+static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const double *fixed_hz,
+                            double rate_hz, size_t n, size_t n_sig, const double *y,
+                            const unsigned char *present, double *s, double *sd, double *sdd,
+                            unsigned char *valid, AdSmoothReport *rep, AdError *err)
 {
   AD_ASSERT(w && opt && y && s && n_sig >= 1);
+  if (fixed_hz && opt->method == AD_SMOOTH_BUTTERWORTH)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "a cut-off per signal needs a spline smoother");
+  for (size_t sig = 0; fixed_hz && sig < n_sig; sig++)
+    if (!(fixed_hz[sig] > 0.0) || !(fixed_hz[sig] < 0.4 * rate_hz))
+      return ad_error_set(err, AD_ERR_BAD_INPUT,
+                          "signal %zu: cut-off %g Hz must be above 0 and below %g Hz (0.4 x "
+                          "the rate)",
+                          sig + 1, fixed_hz[sig], 0.4 * rate_hz);
   if (!(rate_hz > 0.0) || !isfinite(rate_hz))
     return ad_error_set(err, AD_ERR_BAD_INPUT, "sample rate %g Hz is not positive", rate_hz);
   if (n > w->n_max)
@@ -73,7 +81,8 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
                             f);
       }
   AdSmoothReport local, zero = {0};
-  SmJob job = {opt, rate_hz, n, n_sig, y, s, sd, sdd, rep ? rep : &local, NULL, NULL, NULL, NULL};
+  SmJob job = {opt,  rate_hz, n,    n_sig, y,   s,   sd,      sdd, rep ? rep : &local,
+               NULL, NULL,    NULL, NULL,  fixed_hz};
   if (!rep && n_sig > 1) {
     job.rep = malloc(sizeof *job.rep * n_sig);
     if (!job.rep)
@@ -181,6 +190,24 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
   if (job.rep != rep && job.rep != &local)
     free(job.rep);
   return status;
+}
+
+AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
+                        size_t n_sig, const double *y, const unsigned char *present, double *s,
+                        double *sd, double *sdd, unsigned char *valid, AdSmoothReport *rep,
+                        AdError *err)
+{
+  return smooth_many(w, opt, NULL, rate_hz, n, n_sig, y, present, s, sd, sdd, valid, rep, err);
+}
+
+AdStatus ad_smooth_many_at(AdSmoother *w, const AdSmoothOptions *opt, const double *cutoff_hz,
+                           double rate_hz, size_t n, size_t n_sig, const double *y,
+                           const unsigned char *present, double *s, double *sd, double *sdd,
+                           unsigned char *valid, AdSmoothReport *rep, AdError *err)
+{
+  AD_ASSERT(cutoff_hz);
+  return smooth_many(w, opt, cutoff_hz, rate_hz, n, n_sig, y, present, s, sd, sdd, valid, rep,
+                     err);
 }
 
 AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,

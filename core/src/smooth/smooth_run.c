@@ -148,6 +148,12 @@ static void emit_lanes(AdSmoother *w, const SmJob *job, size_t sig0, int nl, siz
   }
 }
 
+/* The grid point GCV chose for signal sig, or its given α (no grid). */
+static double grid_alpha(double u_lo, double step, const int *bestk, size_t sig, const double *al)
+{
+  return bestk[sig] >= 0 ? exp(u_lo + step * bestk[sig]) : al[sig];
+}
+
 AdStatus sm_run_spline(AdSmoother *w, const SmJob *job, size_t first, size_t last, size_t np,
                        int longest)
 {
@@ -178,13 +184,26 @@ AdStatus sm_run_spline(AdSmoother *w, const SmJob *job, size_t first, size_t las
   SmRun run = {job->n, job->n_sig, job->y, job->knot_of, first, last, np};
   int *bestk = job->cur;
   double trace_k[GCV_GRID];
-  AdStatus gst = sm_gcv_choose(w, &run, u_lo, step,
-                               log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt)),
-                               job->score, bestk, trace_k);
-  if (gst != AD_OK)
-    return gst;
   double *al = job->alpha, *tr = job->alpha + job->n_sig;
-  sm_gcv_refine(job->score, bestk, trace_k, job->n_sig, u_lo, step, al, tr);
+  if (job->fixed_hz) {
+    /* Each signal at its given cut-off (ad_smooth_many_at): no search, no
+     * trace (the report's dof is NaN); the fit below as for GCV's α, with
+     * no grid point to fall back on. */
+    w->gcv_bty = NULL;
+    w->gcv_blocks = 0;
+    for (size_t sig = 0; sig < job->n_sig; sig++) {
+      al[sig] = ad_spline_alpha_from_cutoff(m, job->fixed_hz[sig], dt);
+      tr[sig] = (double)NAN;
+      bestk[sig] = -1;
+    }
+  } else {
+    AdStatus gst = sm_gcv_choose(w, &run, u_lo, step,
+                                 log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt)),
+                                 job->score, bestk, trace_k);
+    if (gst != AD_OK)
+      return gst;
+    sm_gcv_refine(job->score, bestk, trace_k, job->n_sig, u_lo, step, al, tr);
+  }
   size_t sig = 0;
   if (w->cur_form == 1 && w->bs_m == 3) {
     /* The quintic: SM_LANES signals at a time, each at its own α
@@ -221,16 +240,18 @@ AdStatus sm_run_spline(AdSmoother *w, const SmJob *job, size_t first, size_t las
       }
       for (int l = 0; l < nl; l++) {
         size_t sl = sig + (size_t)l;
-        AdStatus st = final_fit(w, job, sl, al[sl], tr[sl], exp(u_lo + step * bestk[sl]),
-                                trace_k[bestk[sl]], first, last, np, longest);
+        AdStatus st = final_fit(w, job, sl, al[sl], tr[sl], grid_alpha(u_lo, step, bestk, sl, al),
+                                bestk[sl] >= 0 ? trace_k[bestk[sl]] : tr[sl], first, last, np,
+                                longest);
         if (st != AD_OK)
           return st;
       }
     }
   }
   for (; sig < job->n_sig; sig++) {
-    AdStatus st = final_fit(w, job, sig, al[sig], tr[sig], exp(u_lo + step * bestk[sig]),
-                            trace_k[bestk[sig]], first, last, np, longest);
+    AdStatus st = final_fit(w, job, sig, al[sig], tr[sig], grid_alpha(u_lo, step, bestk, sig, al),
+                            bestk[sig] >= 0 ? trace_k[bestk[sig]] : tr[sig], first, last, np,
+                            longest);
     if (st != AD_OK)
       return st;
   }

@@ -21,6 +21,7 @@ typedef struct {
   int *cur;            /* n_sig: the grid point GCV chose */
   double *alpha;       /* 2 n_sig: the α GCV chose, then tr(I − A) there */
   long *knot_of;       /* n entries */
+  const double *fixed_hz; /* NULL, or each signal's cut-off (ad_smooth_many_at) */
 } SmJob;
 
 /* Smooth every signal of the run first..last (np knots in w->t) into

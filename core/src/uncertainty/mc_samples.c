@@ -33,16 +33,55 @@ AdTrc *ad_unc_trc_clone(const AdTrc *t)
   return c;
 }
 
+/* A standard normal draw by Marsaglia's polar method, two at a time (the
+ * second kept in *spare): no sine or cosine, so about a third of
+ * ad_rng_gauss's Box–Muller instructions (the draws were 8 % of a sample). */
+static double gauss(AdRng *rng, double *spare, int *has_spare)
+{
+  if (*has_spare) {
+    *has_spare = 0;
+    return *spare;
+  }
+  double u, v, r2;
+  do {
+    u = 2.0 * ad_rng_uniform(rng) - 1.0;
+    v = 2.0 * ad_rng_uniform(rng) - 1.0;
+    r2 = u * u + v * v;
+  } while (r2 >= 1.0 || r2 == 0.0);
+  double f = sqrt(-2.0 * log(r2) / r2);
+  *spare = v * f;
+  *has_spare = 1;
+  return u * f;
+}
+
 /* work = orig + N(0, sigma²) on every present coordinate (sigma 0: copy). */
 static void perturb(AdTrc *work, const AdTrc *orig, double sigma, AdRng *rng)
 {
   size_t n = orig->n_frames * orig->n_markers;
+  double spare = 0.0;
+  int has_spare = 0;
   for (size_t i = 0; i < n; i++)
     for (int c = 0; c < 3; c++) {
       double v = orig->xyz_m[i * 3 + (size_t)c];
-      work->xyz_m[i * 3 + (size_t)c] =
-          sigma > 0.0 && orig->valid[i] && isfinite(v) ? v + sigma * ad_rng_gauss(rng) : v;
+      work->xyz_m[i * 3 + (size_t)c] = sigma > 0.0 && orig->valid[i] && isfinite(v)
+                                           ? v + sigma * gauss(rng, &spare, &has_spare)
+                                           : v;
     }
+}
+
+int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
+                          const AdProtocol *p)
+{
+  for (int k = 0; k < 9; k++) {
+    int m = ad_trc_find(trc, p->name[AD_MK_DYNAMIC + k]);
+    for (int c = 0; c < 3; c++) {
+      double fc = m >= 0 ? cut[(size_t)m * 3 + (size_t)c] : (double)NAN;
+      if (!(fc > 0.0 && fc < 0.4 * trc->rate_hz))
+        return 0;
+      out[3 * k + c] = fc;
+    }
+  }
+  return 1;
 }
 
 int ad_unc_sums_alloc(AdUncSums *s, size_t n)
@@ -82,9 +121,9 @@ static void series_row(double v[NS], const AdAnalysis *a, size_t f)
 
 /* One sample's deviations into b's sums, its peaks and workspace volume
  * into peak (AD_UNC_STRIDE values). */
-static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak)
+static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak, int i)
 {
-  peak[2 * NS] = ad_unc_workspace_volume(a, b->hull_frames);
+  peak[2 * NS] = i < AD_UNC_HULL_SAMPLES ? ad_unc_workspace_volume(a, b->hull_frames) : (double)NAN;
   const AdAnalysis *nom = b->nominal;
   for (int k = 0; k < NS; k++) {
     peak[2 * k] = -HUGE_VAL;
@@ -137,6 +176,10 @@ static int run_block(void *arg)
    * analysis makes its own (never the caller's: the threads run at once). */
   AdSmoother *sw = ad_smoother_new(b->dy->n_frames);
   o.smooth.workspace = sw;
+  /* With fixed_smoothing: the nominal's smoothing per marker coordinate,
+   * not a GCV search per sample (uncertainty.h: faster, not calibrated). */
+  if (o.smooth.method == AD_SMOOTH_SPLINE_GCV)
+    o.smooth.marker_cutoff_hz = b->marker_cut;
   for (int i = b->i0; i < b->i1; i++) {
     AdRng rng;
     ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));
@@ -168,7 +211,7 @@ static int run_block(void *arg)
         peak[k] = NAN;
       continue;
     }
-    add_sample(b, a, peak);
+    add_sample(b, a, peak, i);
     ad_analysis_free(a);
     b->n_done++;
   }

@@ -213,6 +213,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * marker noise (the whole path is used when that fails). */
   hull_frames = ad_unc_hull_frames(nominal, 0.03);
   proto.hull_frames = hull_frames;
+  double marker_cut[27];
+  if (uopt->fixed_smoothing && ad_unc_marker_cutoffs(marker_cut, cut, dynamic_trc, &aopt->protocol))
+    proto.marker_cut = marker_cut;
   proto.aopt = aopt;
   proto.uopt = uopt;
   proto.sigma = r->marker_noise_m;

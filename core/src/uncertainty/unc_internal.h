@@ -54,6 +54,9 @@ typedef struct {
   const AdUnc2DCtx *two_d; /* NULL for 3D input */
   const double *base_uv;  /* 2D: the markers source's pixel base; NULL = two_d->base_dyn_uv */
   const unsigned char *hull_frames; /* frames for the workspace hull, NULL = all */
+  const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
+                               the samples are smoothed (AdSmoothOptions.marker_cutoff_hz),
+                               NULL = GCV in every sample */
   const AdAnalysisOptions *aopt;
   const AdUncOptions *uopt;
   unsigned sources;
@@ -65,6 +68,17 @@ typedef struct {
   int n_done, n_failed;
   AdStatus status;       /* AD_ERR_NOMEM only */
 } AdUncBlock;
+
+/* Samples whose workspace volume is computed (the first ones of a run;
+ * the others' is NaN): the hull was 9 % of a sample's instructions, and
+ * 200 samples give the volume's spread to ≈ 5 %. */
+#define AD_UNC_HULL_SAMPLES 200
+
+/* The 27 cut-offs of cut (n_markers × 3 of trc, ad_unc_smooth_markers) in
+ * the kinematics' order (dynamic marker k, coordinate c at 3k + c); 0 when
+ * a marker is missing or has no valid cut-off. */
+int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
+                          const AdProtocol *p);
 
 /* A copy of t's names, frames, times and flags (coordinates unset). */
 AdTrc *ad_unc_trc_clone(const AdTrc *t);
