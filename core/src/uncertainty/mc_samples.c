@@ -33,39 +33,18 @@ AdTrc *ad_unc_trc_clone(const AdTrc *t)
   return c;
 }
 
-/* A standard normal draw by Marsaglia's polar method, two at a time (the
- * second kept in *spare): no sine or cosine, so about a third of
- * ad_rng_gauss's Box–Muller instructions (the draws were 8 % of a sample). */
-static double gauss(AdRng *rng, double *spare, int *has_spare)
-{
-  if (*has_spare) {
-    *has_spare = 0;
-    return *spare;
-  }
-  double u, v, r2;
-  do {
-    u = 2.0 * ad_rng_uniform(rng) - 1.0;
-    v = 2.0 * ad_rng_uniform(rng) - 1.0;
-    r2 = u * u + v * v;
-  } while (r2 >= 1.0 || r2 == 0.0);
-  double f = sqrt(-2.0 * log(r2) / r2);
-  *spare = v * f;
-  *has_spare = 1;
-  return u * f;
-}
-
-/* work = orig + N(0, sigma²) on every present coordinate (sigma 0: copy). */
+/* work = orig + N(0, sigma²) on every present coordinate (sigma 0: copy).
+ * (Marsaglia's polar method instead of ad_rng_gauss's Box–Muller saved 3 %
+ * of a sample's instructions, but a new random stream moved the coverage
+ * tests' figures by up to 2.8 points, README "Uncertainty": kept as is.) */
 static void perturb(AdTrc *work, const AdTrc *orig, double sigma, AdRng *rng)
 {
   size_t n = orig->n_frames * orig->n_markers;
-  double spare = 0.0;
-  int has_spare = 0;
   for (size_t i = 0; i < n; i++)
     for (int c = 0; c < 3; c++) {
       double v = orig->xyz_m[i * 3 + (size_t)c];
-      work->xyz_m[i * 3 + (size_t)c] = sigma > 0.0 && orig->valid[i] && isfinite(v)
-                                           ? v + sigma * gauss(rng, &spare, &has_spare)
-                                           : v;
+      work->xyz_m[i * 3 + (size_t)c] =
+          sigma > 0.0 && orig->valid[i] && isfinite(v) ? v + sigma * ad_rng_gauss(rng) : v;
     }
 }
 
@@ -178,8 +157,13 @@ static int run_block(void *arg)
   o.smooth.workspace = sw;
   /* With fixed_smoothing: the nominal's smoothing per marker coordinate,
    * not a GCV search per sample (uncertainty.h: faster, not calibrated). */
-  if (o.smooth.method == AD_SMOOTH_SPLINE_GCV)
+  if (o.smooth.method == AD_SMOOTH_SPLINE_GCV && b->uopt->fixed_smoothing)
     o.smooth.marker_cutoff_hz = b->marker_cut;
+  /* Otherwise each sample's GCV walks start at the nominal's choice: where
+   * the score is unimodal (smooth.h) the same numbers through fewer grid
+   * points. */
+  else if (o.smooth.method == AD_SMOOTH_SPLINE_GCV)
+    o.smooth.marker_gcv_start_hz = b->marker_cut;
   for (int i = b->i0; i < b->i1; i++) {
     AdRng rng;
     ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));

@@ -54,9 +54,10 @@ typedef struct {
   const AdUnc2DCtx *two_d; /* NULL for 3D input */
   const double *base_uv;  /* 2D: the markers source's pixel base; NULL = two_d->base_dyn_uv */
   const unsigned char *hull_frames; /* frames for the workspace hull, NULL = all */
-  const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
-                               the samples are smoothed (AdSmoothOptions.marker_cutoff_hz),
-                               NULL = GCV in every sample */
+  const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order): where
+                               the samples' GCV walks start (marker_gcv_start_hz) or, with
+                               fixed_smoothing, their cut-offs (marker_cutoff_hz); NULL =
+                               GCV from 4 Hz */
   const AdAnalysisOptions *aopt;
   const AdUncOptions *uopt;
   unsigned sources;
@@ -110,11 +111,17 @@ double *ad_unc_project_base(const AdUnc2DCtx *ctx, const AdTrc *t);
 /* d = A(base) − nominal per frame and series (n_frames × NS; NaN where
  * either has no value). AD_ERR_NOMEM only. */
 AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base, size_t nf);
-/* lam (NS values in [1/2, 1]): the gain with which the bootstrap shows the
- * smoothing's bias, from lvl1 (the band's samples) with d1 its base shift,
- * and a second level of n2 marker samples of base2 (the markers smoothed
- * twice). AD_ERR_NOMEM only. */
-AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d1,
+/* Frames either side over which the bias gain λ is fitted (0: one λ per
+ * series for the whole trial). */
+#ifndef AD_UNC_GAIN_HALF
+#define AD_UNC_GAIN_HALF 0
+#endif
+
+/* lam (nf × NS values in [1/2, 1]): the gain with which the bootstrap
+ * shows the smoothing's bias, per frame and series, from lvl1 (the band's
+ * samples) with d1 its base shift, and a second level of n2 marker samples
+ * of base2 (the markers smoothed twice). AD_ERR_NOMEM only. */
+AdStatus ad_unc_bias_gain(double *lam, const AdUncSums *lvl1, const double *d1,
                           AdUncBlock proto, AdTrc *base2, int n2, int n_threads, size_t nf);
 
 /* Draws of the marker noise that measure the data's own noise in the bias
