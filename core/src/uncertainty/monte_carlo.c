@@ -246,19 +246,19 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * true bias is small), is added to the spread's (so the band's
    * half-width is z times the root mean square error). Measured on the virtual lab
    * (tests/core/uncertainty): see README "Uncertainty". */
-  double z = band_z(uopt->level);
-  double *d1 = NULL, *nv = NULL, *lam = NULL;
+  double z = band_z(uopt->level), lam[NS];
+  for (int k = 0; k < NS; k++)
+    lam[k] = 1.0;
+  double *d1 = NULL, *nv = NULL;
   if (uopt->sources & AD_UNC_MARKERS) {
     d1 = malloc(sizeof(double) * (nf * NS + 1));
     nv = malloc(sizeof(double) * (nf * NS + 1));
-    lam = malloc(sizeof(double) * (nf * NS + 1));
-    status = d1 && nv && lam ? ad_unc_base_shift(d1, &proto, base, nf) : AD_ERR_NOMEM;
+    status = d1 && nv ? ad_unc_base_shift(d1, &proto, base, nf) : AD_ERR_NOMEM;
     if (status == AD_OK)
       status = ad_unc_bias_noise(nv, &proto, cut, AD_UNC_NOISE_DRAWS, nf);
     if (status != AD_OK) {
       free(d1);
       free(nv);
-      free(lam);
       ad_error_set(err, status, "out of memory for the Monte Carlo samples");
       goto fail;
     }
@@ -267,7 +267,6 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     if (status != AD_OK) {
       free(d1);
       free(nv);
-      free(lam);
       ad_error_set(err, status, "out of memory for the Monte Carlo samples");
       goto fail;
     }
@@ -281,7 +280,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
          * (bias_noise.c), then divided by λ². */
         double d = d1 && isfinite(d1[i]) ? d1[i] : 0.0;
         double b1 = total.s1[i] / total.n[f] - d;
-        s2 += fmax(b1 * b1 - s2 / total.n[f] - nv[i], 0.0) / (lam[i] * lam[i]);
+        s2 += fmax(b1 * b1 - s2 / total.n[f] - nv[i], 0.0) / (lam[k] * lam[k]);
       }
       double s = sqrt(s2);
       r->sd[i] = isfinite(v) ? s : (double)NAN;
@@ -290,7 +289,6 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     }
   free(d1);
   free(nv);
-  free(lam);
   for (int k = 0; k < NS; k++) {
     double vmax = -HUGE_VAL, vmin = HUGE_VAL;
     for (size_t f = 0; f < nf; f++)

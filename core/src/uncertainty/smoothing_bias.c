@@ -60,11 +60,11 @@ AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base
  * most a twofold correction, none when the levels disagree in sign. The
  * second level runs n/4 samples (8 to 50) of the marker noise only (a
  * mean, not a spread, is needed; λ is one number per series). */
-AdStatus ad_unc_bias_gain(double *lam, const AdUncSums *lvl1, const double *d1, AdUncBlock proto,
+AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d1, AdUncBlock proto,
                           AdTrc *base2, int n2, int n_threads, size_t nf)
 {
-  for (size_t i = 0; i < nf * NS; i++)
-    lam[i] = 1.0;
+  for (int k = 0; k < NS; k++)
+    lam[k] = 1.0;
   /* The second level's pixel base: base2 through the nominal cameras. The
    * context itself is shared (it is the head of mc_2d.c's larger private
    * struct, so it must never be copied by value). */
@@ -77,54 +77,34 @@ AdStatus ad_unc_bias_gain(double *lam, const AdUncSums *lvl1, const double *d1, 
   }
   double *peaks2 = malloc(sizeof(double) * ((size_t)n2 * AD_UNC_STRIDE + 1));
   double *d2 = malloc(sizeof(double) * (nf * NS + 1));
-  /* Per frame: b1·b2 and b1² − mc, then their running sums (nf + 1). */
-  double *num = malloc(sizeof(double) * (nf + 1)), *den = malloc(sizeof(double) * (nf + 1));
   AdUncSums lvl2 = {NULL, NULL, NULL};
   int done = 0, failed = 0;
   proto.dy_base = base2;
   proto.sources = AD_UNC_MARKERS;
   proto.stream = 0x2545f4914f6cdd1dull;
-  AdStatus st = peaks2 && d2 && num && den ? ad_unc_base_shift(d2, &proto, base2, nf)
-                                           : AD_ERR_NOMEM;
+  AdStatus st = peaks2 && d2 ? ad_unc_base_shift(d2, &proto, base2, nf) : AD_ERR_NOMEM;
   if (st == AD_OK)
     st = ad_unc_run_mc(&lvl2, peaks2, &done, &failed, proto, n2, n_threads);
   for (int k = 0; st == AD_OK && done >= 2 && k < NS; k++) {
-    num[0] = den[0] = 0.0;
+    double num = 0.0, den = 0.0;
     for (size_t f = 0; f < nf; f++) {
       size_t i = f * NS + (size_t)k;
-      double pn = 0.0, pd = 0.0;
-      if (lvl1->n[f] >= 2 && lvl2.n[f] >= 2) {
-        /* Each level's mean shift from its own base's analysis; b1's Monte
-         * Carlo variance v/n is in b1² (b2's noise is independent of b1). */
-        double b1 = lvl1->s1[i] / lvl1->n[f] - d1[i], b2 = lvl2.s1[i] / lvl2.n[f] - d2[i];
-        double mc = ad_unc_sums_var(lvl1, f, k) / lvl1->n[f];
-        if (isfinite(b1) && isfinite(b2) && isfinite(mc)) {
-          pn = b1 * b2;
-          pd = b1 * b1 - mc;
-        }
-      }
-      num[f + 1] = num[f] + pn;
-      den[f + 1] = den[f] + pd;
+      if (lvl1->n[f] < 2 || lvl2.n[f] < 2)
+        continue;
+      /* Each level's mean shift from its own base's analysis; b1's Monte
+       * Carlo variance v/n is in b1² (b2's noise is independent of b1). */
+      double b1 = lvl1->s1[i] / lvl1->n[f] - d1[i], b2 = lvl2.s1[i] / lvl2.n[f] - d2[i];
+      double mc = ad_unc_sums_var(lvl1, f, k) / lvl1->n[f];
+      if (!isfinite(b1) || !isfinite(b2) || !isfinite(mc))
+        continue;
+      num += b1 * b2;
+      den += b1 * b1 - mc;
     }
-    /* The whole trial's λ, then each frame's over the frames within
-     * AD_UNC_GAIN_HALF of it (the gain follows the motion's frequency
-     * content along the trial), the whole trial's where that window's
-     * levels disagree. At most a twofold correction (λ ≥ 1/2); none when
-     * the levels disagree in sign (noise). */
-    double all = 1.0;
-    if (den[nf] > 0.0 && num[nf] > 0.0)
-      all = fmin(fmax(num[nf] / den[nf], 0.5), 1.0);
-    for (size_t f = 0; f < nf; f++) {
-      size_t a = AD_UNC_GAIN_HALF > 0 && f > AD_UNC_GAIN_HALF ? f - AD_UNC_GAIN_HALF : 0;
-      size_t b = AD_UNC_GAIN_HALF > 0 && f + AD_UNC_GAIN_HALF + 1 < nf ? f + AD_UNC_GAIN_HALF + 1
-                                                                        : nf;
-      double wn = num[b] - num[a], wd = den[b] - den[a];
-      lam[f * NS + (size_t)k] =
-          AD_UNC_GAIN_HALF > 0 && wd > 0.0 && wn > 0.0 ? fmin(fmax(wn / wd, 0.5), 1.0) : all;
-    }
+    /* At most a twofold correction (λ ≥ 1/2); none when the levels
+     * disagree in sign (noise). */
+    if (den > 0.0 && num > 0.0)
+      lam[k] = fmin(fmax(num / den, 0.5), 1.0);
   }
-  free(num);
-  free(den);
   free(base2_uv);
   ad_unc_sums_free(&lvl2);
   free(peaks2);

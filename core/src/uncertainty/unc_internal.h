@@ -111,17 +111,11 @@ double *ad_unc_project_base(const AdUnc2DCtx *ctx, const AdTrc *t);
 /* d = A(base) − nominal per frame and series (n_frames × NS; NaN where
  * either has no value). AD_ERR_NOMEM only. */
 AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base, size_t nf);
-/* Frames either side over which the bias gain λ is fitted (0: one λ per
- * series for the whole trial). */
-#ifndef AD_UNC_GAIN_HALF
-#define AD_UNC_GAIN_HALF 0
-#endif
-
-/* lam (nf × NS values in [1/2, 1]): the gain with which the bootstrap
- * shows the smoothing's bias, per frame and series, from lvl1 (the band's
- * samples) with d1 its base shift, and a second level of n2 marker samples
- * of base2 (the markers smoothed twice). AD_ERR_NOMEM only. */
-AdStatus ad_unc_bias_gain(double *lam, const AdUncSums *lvl1, const double *d1,
+/* lam (NS values in [1/2, 1]): the gain with which the bootstrap shows the
+ * smoothing's bias, from lvl1 (the band's samples) with d1 its base shift,
+ * and a second level of n2 marker samples of base2 (the markers smoothed
+ * twice). AD_ERR_NOMEM only. */
+AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d1,
                           AdUncBlock proto, AdTrc *base2, int n2, int n_threads, size_t nf);
 
 /* Draws of the marker noise that measure the data's own noise in the bias
