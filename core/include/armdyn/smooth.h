@@ -73,12 +73,6 @@ typedef struct {
                             keep the nominal analysis's choice (uncertainty.h).
                             Read by the kinematics only; ad_smooth and
                             ad_smooth_many ignore it. */
-  const double *marker_gcv_start_hz; /* NULL (the default), or 27 cut-offs as
-                            above from which the kinematics' GCV walks start
-                            (ad_smooth_many_from; ignored when
-                            marker_cutoff_hz is set): the Monte Carlo's samples
-                            start at the nominal's choice, the same minimum
-                            through fewer grid points. Kinematics only. */
 } AdSmoothOptions;
 
 /* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's
@@ -144,18 +138,6 @@ AdStatus ad_smooth_many_at(AdSmoother *w, const AdSmoothOptions *opt, const doub
                            double rate_hz, size_t n, size_t n_sig, const double *y,
                            const unsigned char *present, double *s, double *sd, double *sdd,
                            unsigned char *valid, AdSmoothReport *rep, AdError *err);
-
-/* ad_smooth_many with each signal's GCV walk (smooth.c) starting from the
- * grid point nearest start_hz[sig] (n_sig values, Hz; not above 0: the
- * usual 4 Hz) instead of 4 Hz: where the GCV score falls all the way
- * from the start to the minimum the walk from 4 Hz reaches (so not from
- * the flat score of the lowest cut-offs), the same choice and the same
- * numbers, through fewer grid points when the start is near the minimum.
- * For the other methods the same as ad_smooth_many. Same statuses. */
-AdStatus ad_smooth_many_from(AdSmoother *w, const AdSmoothOptions *opt, const double *start_hz,
-                             double rate_hz, size_t n, size_t n_sig, const double *y,
-                             const unsigned char *present, double *s, double *sd, double *sdd,
-                             unsigned char *valid, AdSmoothReport *rep, AdError *err);
 
 /* The α of the spline of order 2m (m = 2 cubic, 3 quintic) for a −3 dB
  * cut-off fc_hz at sample interval dt_s, and back: the gain is

@@ -73,22 +73,15 @@ AdStatus kin_smooth_markers(KinMarkers *out, AdTrialKinematics *kin, const AdMar
   kin->n_filled = 0;
   for (int gi = 0; gi < groups && status == AD_OK; gi++) {
     size_t off = (size_t)(gi * per) * n;
-    /* The caller's fixed cut-offs or GCV starts (the Monte Carlo's
-     * samples, smooth.h), else GCV from 4 Hz. */
-    if (smooth->marker_cutoff_hz)
-      status = ad_smooth_many_at(w, smooth, smooth->marker_cutoff_hz + gi * per, mt->rate_hz, n,
-                                 (size_t)per, ys + off, pres + off, out->pos + off,
-                                 out->vel + off, out->acc + off, out->valid + off, rep + gi * per,
-                                 err);
-    else if (smooth->marker_gcv_start_hz)
-      status = ad_smooth_many_from(w, smooth, smooth->marker_gcv_start_hz + gi * per,
-                                   mt->rate_hz, n, (size_t)per, ys + off, pres + off,
-                                   out->pos + off, out->vel + off, out->acc + off,
-                                   out->valid + off, rep + gi * per, err);
-    else
-      status = ad_smooth_many(w, smooth, mt->rate_hz, n, (size_t)per, ys + off, pres + off,
-                              out->pos + off, out->vel + off, out->acc + off, out->valid + off,
-                              rep + gi * per, err);
+    /* The caller's fixed cut-offs (the Monte Carlo's samples), else GCV. */
+    status = smooth->marker_cutoff_hz
+                 ? ad_smooth_many_at(w, smooth, smooth->marker_cutoff_hz + gi * per, mt->rate_hz,
+                                     n, (size_t)per, ys + off, pres + off, out->pos + off,
+                                     out->vel + off, out->acc + off, out->valid + off,
+                                     rep + gi * per, err)
+                 : ad_smooth_many(w, smooth, mt->rate_hz, n, (size_t)per, ys + off, pres + off,
+                                  out->pos + off, out->vel + off, out->acc + off,
+                                  out->valid + off, rep + gi * per, err);
     if (status != AD_OK) {
       char why[AD_ERROR_MESSAGE_SIZE];
       snprintf(why, sizeof why, "%s", err ? err->message : ad_status_str(status));

@@ -7,10 +7,7 @@
  * On the grid of SM_GCV_GRID values of log α that smooth.c sets, each
  * signal's score V(α) = n·RSS / tr(I − A)² is minimised by a walk: from the
  * grid point nearest the start downhill to the neighbouring point as long
- * as that lowers the score (or from each signal's own start, u_sig: the
- * Monte Carlo's samples start at the nominal's choice, so where V is
- * unimodal they reach the same minimum through fewer points). Only the
- * points the walks pass are evaluated
+ * as that lowers the score. Only the points the walks pass are evaluated
  * (usually 4–9 of 20); where V is unimodal on the grid — every trial of the
  * tests and the conformance data — that is the grid's minimum. A grid
  * point's band system is factored and its trace computed once for all
@@ -89,8 +86,7 @@ static void grid_point(Grid *g, int k, double *trace, const unsigned char *want)
 }
 
 AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
-                       double u_start, const double *u_sig, double *score, int *best,
-                       double *trace_k)
+                       double u_start, double *score, int *best, double *trace_k)
 {
   size_t ns = run->n_sig, np = run->np;
   double trace = 0.0;
@@ -139,13 +135,8 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
     score[i] = NAN;
   int k0 = (int)lround((u_start - u_lo) / step);
   k0 = k0 < 0 ? 0 : k0 > SM_GCV_GRID - 1 ? SM_GCV_GRID - 1 : k0;
-  for (size_t sig = 0; sig < ns; sig++) {
+  for (size_t sig = 0; sig < ns; sig++)
     cur[sig] = k0;
-    if (u_sig && isfinite(u_sig[sig])) {
-      long ks = lround((u_sig[sig] - u_lo) / step);
-      cur[sig] = ks < 0 ? 0 : ks > SM_GCV_GRID - 1 ? SM_GCV_GRID - 1 : (int)ks;
-    }
-  }
   for (;;) {
     int need[SM_GCV_GRID] = {0}, any = 0, moved = 0;
     for (size_t sig = 0; sig < ns; sig++) {

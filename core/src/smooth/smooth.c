@@ -36,12 +36,12 @@ enum { GCV_GRID = SM_GCV_GRID };
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
-  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8, NULL, NULL, NULL};
+  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8, NULL, NULL};
   return o;
 }
 
 static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const double *fixed_hz,
-                            const double *start_hz, double rate_hz, size_t n, size_t n_sig, const double *y,
+                            double rate_hz, size_t n, size_t n_sig, const double *y,
                             const unsigned char *present, double *s, double *sd, double *sdd,
                             unsigned char *valid, AdSmoothReport *rep, AdError *err)
 {
@@ -82,7 +82,7 @@ static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const dou
       }
   AdSmoothReport local, zero = {0};
   SmJob job = {opt,  rate_hz, n,    n_sig, y,   s,   sd,      sdd, rep ? rep : &local,
-               NULL, NULL,    NULL, NULL,  fixed_hz, start_hz};
+               NULL, NULL,    NULL, NULL,  fixed_hz};
   if (!rep && n_sig > 1) {
     job.rep = malloc(sizeof *job.rep * n_sig);
     if (!job.rep)
@@ -197,18 +197,7 @@ AdStatus ad_smooth_many(AdSmoother *w, const AdSmoothOptions *opt, double rate_h
                         double *sd, double *sdd, unsigned char *valid, AdSmoothReport *rep,
                         AdError *err)
 {
-  return smooth_many(w, opt, NULL, NULL, rate_hz, n, n_sig, y, present, s, sd, sdd, valid, rep,
-                     err);
-}
-
-AdStatus ad_smooth_many_from(AdSmoother *w, const AdSmoothOptions *opt, const double *start_hz,
-                             double rate_hz, size_t n, size_t n_sig, const double *y,
-                             const unsigned char *present, double *s, double *sd, double *sdd,
-                             unsigned char *valid, AdSmoothReport *rep, AdError *err)
-{
-  AD_ASSERT(start_hz);
-  return smooth_many(w, opt, NULL, start_hz, rate_hz, n, n_sig, y, present, s, sd, sdd, valid,
-                     rep, err);
+  return smooth_many(w, opt, NULL, rate_hz, n, n_sig, y, present, s, sd, sdd, valid, rep, err);
 }
 
 AdStatus ad_smooth_many_at(AdSmoother *w, const AdSmoothOptions *opt, const double *cutoff_hz,
@@ -217,8 +206,8 @@ AdStatus ad_smooth_many_at(AdSmoother *w, const AdSmoothOptions *opt, const doub
                            unsigned char *valid, AdSmoothReport *rep, AdError *err)
 {
   AD_ASSERT(cutoff_hz);
-  return smooth_many(w, opt, cutoff_hz, NULL, rate_hz, n, n_sig, y, present, s, sd, sdd, valid,
-                     rep, err);
+  return smooth_many(w, opt, cutoff_hz, rate_hz, n, n_sig, y, present, s, sd, sdd, valid, rep,
+                     err);
 }
 
 AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,

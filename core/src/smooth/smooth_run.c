@@ -197,13 +197,9 @@ AdStatus sm_run_spline(AdSmoother *w, const SmJob *job, size_t first, size_t las
       bestk[sig] = -1;
     }
   } else {
-    /* Each signal's own start, if given: al is free until the refine. */
-    for (size_t sig = 0; job->start_hz && sig < job->n_sig; sig++)
-      al[sig] = job->start_hz[sig] > 0.0 ? log(ad_spline_alpha_from_cutoff(m, job->start_hz[sig], dt))
-                                         : (double)NAN;
     AdStatus gst = sm_gcv_choose(w, &run, u_lo, step,
                                  log(ad_spline_alpha_from_cutoff(m, GCV_START_HZ, dt)),
-                                 job->start_hz ? al : NULL, job->score, bestk, trace_k);
+                                 job->score, bestk, trace_k);
     if (gst != AD_OK)
       return gst;
     sm_gcv_refine(job->score, bestk, trace_k, job->n_sig, u_lo, step, al, tr);

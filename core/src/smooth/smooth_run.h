@@ -22,7 +22,6 @@ typedef struct {
   double *alpha;       /* 2 n_sig: the α GCV chose, then tr(I − A) there */
   long *knot_of;       /* n entries */
   const double *fixed_hz; /* NULL, or each signal's cut-off (ad_smooth_many_at) */
-  const double *start_hz; /* NULL, or where each signal's GCV walk starts (ad_smooth_many_from) */
 } SmJob;
 
 /* Smooth every signal of the run first..last (np knots in w->t) into

@@ -119,8 +119,7 @@ typedef struct {
  * the evaluated grid points (NaN elsewhere). AD_ERR_SINGULAR when a signal
  * has no finite score, AD_ERR_NOMEM. Leaves w factored at some grid α. */
 AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step,
-                       double u_start, const double *u_sig, double *score, int *best,
-                       double *trace_k);
+                       double u_start, double *score, int *best, double *trace_k);
 /* The α of each signal from its GCV choice: the vertex of the parabola
  * through log V at the chosen grid point and its neighbours (log α), and
  * tr(I − A) there interpolated from trace_k the same way (the report's

@@ -159,11 +159,6 @@ static int run_block(void *arg)
    * not a GCV search per sample (uncertainty.h: faster, not calibrated). */
   if (o.smooth.method == AD_SMOOTH_SPLINE_GCV && b->uopt->fixed_smoothing)
     o.smooth.marker_cutoff_hz = b->marker_cut;
-  /* Otherwise each sample's GCV walks start at the nominal's choice: where
-   * the score is unimodal (smooth.h) the same numbers through fewer grid
-   * points. */
-  else if (o.smooth.method == AD_SMOOTH_SPLINE_GCV)
-    o.smooth.marker_gcv_start_hz = b->marker_cut;
   for (int i = b->i0; i < b->i1; i++) {
     AdRng rng;
     ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));

@@ -214,7 +214,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   hull_frames = ad_unc_hull_frames(nominal, 0.03);
   proto.hull_frames = hull_frames;
   double marker_cut[27];
-  if (ad_unc_marker_cutoffs(marker_cut, cut, dynamic_trc, &aopt->protocol))
+  if (uopt->fixed_smoothing && ad_unc_marker_cutoffs(marker_cut, cut, dynamic_trc, &aopt->protocol))
     proto.marker_cut = marker_cut;
   proto.aopt = aopt;
   proto.uopt = uopt;

@@ -54,10 +54,9 @@ typedef struct {
   const AdUnc2DCtx *two_d; /* NULL for 3D input */
   const double *base_uv;  /* 2D: the markers source's pixel base; NULL = two_d->base_dyn_uv */
   const unsigned char *hull_frames; /* frames for the workspace hull, NULL = all */
-  const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order): where
-                               the samples' GCV walks start (marker_gcv_start_hz) or, with
-                               fixed_smoothing, their cut-offs (marker_cutoff_hz); NULL =
-                               GCV from 4 Hz */
+  const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
+                               the samples are smoothed with fixed_smoothing
+                               (AdSmoothOptions.marker_cutoff_hz); NULL = GCV per sample */
   const AdAnalysisOptions *aopt;
   const AdUncOptions *uopt;
   unsigned sources;

@@ -5,9 +5,7 @@
  * cut-off (smooth.h's convention), and one ad_smooth call per signal at
  * SPLINE_CUTOFF (the one-signal routines, not the lanes), for the cubic and
  * the quintic, 1 to 6 signals (the lanes of 4 and a signal left alone),
- * with and without gaps; bad cut-offs refused naming the signal. And
- * ad_smooth_many_from (the samples' GCV walks started at the nominal's
- * choice): the same numbers as from 4 Hz, from any start. */
+ * with and without gaps; bad cut-offs refused naming the signal. */
 #include "ad_test.h"
 #include "armdyn/smooth.h"
 
@@ -91,68 +89,6 @@ static void test_equals_one_signal_at_a_time(void)
   }
 }
 
-/* ad_smooth_many_from: GCV's walk from other starts reaches the same
- * minimum where the score falls all the way from the start, so the same
- * numbers to the bit as ad_smooth_many (from 4 Hz): at the choice itself,
- * two grid points below it, at the grid's top, or not given (0). (From
- * the grid's bottom, 0.05 Hz, it is not: the score is flat there and the
- * walk settles at once.) */
-static void test_gcv_from_other_starts(void)
-{
-  static double y[S * N], s1[S * N], d1[S * N], a1[S * N], s2[S * N], d2[S * N], a2[S * N];
-  unsigned char present[N], v1[N], v2[N];
-  for (int gaps = 0; gaps < 2; gaps++) {
-    unsigned long long x = 99;
-    for (int i = 0; i < N; i++) {
-      present[i] = !gaps || !(i >= 200 && i < 207);
-      for (int k = 0; k < S; k++) {
-        x = x * 6364136223846793005ull + 1442695040888963407ull;
-        double noise = ((double)(x >> 11) * 0x1.0p-53 - 0.5) * 0.02 * (k + 1);
-        y[k * N + i] = sin(2.0 * PI * (0.3 + 0.4 * k) * i / RATE) + noise;
-      }
-    }
-    AdSmoother *w = ad_smoother_new(N);
-    for (int m = 2; m <= 3; m++) {
-      AdSmoothOptions o = ad_smooth_default_options();
-      o.spline_m = m;
-      AdSmoothReport r1[S], r2[S];
-      AD_CHECK(ad_smooth_many(w, &o, RATE, N, S, y, present, s1, d1, a1, v1, r1, NULL) == AD_OK);
-      double starts[4][S];
-      for (int k = 0; k < S; k++) {
-        starts[0][k] = r1[k].cutoff_hz;
-        starts[1][k] = r1[k].cutoff_hz / 1.8; /* about two grid points below */
-        starts[2][k] = 23.9;
-        starts[3][k] = k % 2 ? 0.0 : 11.0;
-      }
-      for (int v = 0; v < 4; v++) {
-        AD_CHECK(ad_smooth_many_from(w, &o, starts[v], RATE, N, S, y, present, s2, d2, a2, v2,
-                                     r2, NULL) == AD_OK);
-        int same = memcmp(v1, v2, N) == 0;
-        for (int k = 0; k < S; k++)
-          same = same && r1[k].alpha == r2[k].alpha;
-        for (int i = 0; i < S * N; i++)
-          same = same && (s1[i] == s2[i] || (isnan(s1[i]) && isnan(s2[i]))) &&
-                 (a1[i] == a2[i] || (isnan(a1[i]) && isnan(a2[i])));
-        AD_CHECK_MSG(same, "gaps %d M = %d starts %d: not the same numbers", gaps, m, v);
-      }
-      /* The choices differ between signals (the test is not trivial), and
-       * the start is honoured: from the flat bottom of the grid the walk
-       * settles elsewhere. */
-      AD_CHECK(r1[0].cutoff_hz < r1[S - 1].cutoff_hz);
-      double bottom[S];
-      for (int k = 0; k < S; k++)
-        bottom[k] = 0.05;
-      AD_CHECK(ad_smooth_many_from(w, &o, bottom, RATE, N, S, y, present, s2, d2, a2, v2, r2,
-                                   NULL) == AD_OK);
-      int moved = 0;
-      for (int k = 0; k < S; k++)
-        moved += r2[k].alpha != r1[k].alpha;
-      AD_CHECK_MSG(moved > 0, "gaps %d M = %d: the start made no difference", gaps, m);
-    }
-    ad_smoother_free(w);
-  }
-}
-
 static void test_bad_cutoffs(void)
 {
   static double y[2 * N], s[2 * N];
@@ -179,7 +115,6 @@ int main(void)
 {
   AD_TEST_RUN(test_gain_at_each_cutoff);
   AD_TEST_RUN(test_equals_one_signal_at_a_time);
-  AD_TEST_RUN(test_gcv_from_other_starts);
   AD_TEST_RUN(test_bad_cutoffs);
   return ad_test_finish();
 }
