@@ -160,7 +160,7 @@ AdStatus sm_run_spline(AdSmoother *w, const SmJob *job, size_t first, size_t las
   int m = job->opt->spline_m;
   double dt = 1.0 / job->rate_hz, trace = 0.0;
   sm_prepare(w, m, np, w->t);
-  if (job->opt->method == AD_SMOOTH_SPLINE_CUTOFF) {
+  if (job->opt->method == AD_SMOOTH_SPLINE_CUTOFF && !job->fixed_hz) {
     double alpha = ad_spline_alpha_from_cutoff(m, job->opt->cutoff_hz, dt);
     AdStatus st = sm_factor(w, alpha, &trace);
     for (size_t sig = 0; st == AD_OK && sig < job->n_sig; sig++) {

@@ -27,9 +27,15 @@ static void test_gain_at_each_cutoff(void)
     for (int i = 0; i < N; i++)
       y[k * N + i] = sin(2.0 * PI * fc[k] * i / RATE);
   AdSmoother *w = ad_smoother_new(N);
-  for (int m = 2; m <= 3; m++) {
+  for (int v = 0; v < 4; v++) {
+    /* Both spline methods: the given cut-offs override opt->cutoff_hz. */
+    int m = 2 + v % 2;
     AdSmoothOptions o = ad_smooth_default_options();
     o.spline_m = m;
+    if (v >= 2) {
+      o.method = AD_SMOOTH_SPLINE_CUTOFF;
+      o.cutoff_hz = 12.0;
+    }
     AdSmoothReport rep[S];
     AD_CHECK(ad_smooth_many_at(w, &o, fc, RATE, N, S, y, NULL, s, NULL, NULL, NULL, rep, NULL) ==
              AD_OK);

@@ -7,11 +7,13 @@
  *  - the Monte Carlo of the anthropometric source on a held posture
  *    (elbow at 90°, no marker noise) against the linear propagation of the
  *    spreads through the static moment about the elbow, g Σ m_i d_i;
- *  - reproducibility from the seed, thread count, source lists. */
+ *  - reproducibility from the seed, thread count, source lists;
+ *  - the samples' fixed smoothing (the kinematics' marker_cutoff_hz). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
+#include "unc_test.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -226,6 +228,96 @@ static void test_reproducible_and_sensitivity(void)
   ad_trc_free(dy);
 }
 
+/* The samples' fixed smoothing (AdUncOptions.fixed_smoothing, off by
+ * default: not calibrated, README): the kinematics honour
+ * AdSmoothOptions.marker_cutoff_hz — 27 cut-offs of 6 Hz give the analysis
+ * at the single 6 Hz cut-off (another code path: one factorisation for
+ * every coordinate) to rounding, one coordinate at 3 Hz changes it — and
+ * bands with it come out no wider than with GCV in every sample (they
+ * leave out the spread of the GCV choice) and not far narrower. */
+static int median_cmp(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static void test_fixed_smoothing(void)
+{
+  AdVlabSubject s;
+  AdVlabTrial *t = unc_trial_new(&s, 0);
+  if (!t)
+    return;
+  AdRng rng;
+  ad_rng_seed(&rng, 21);
+  AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
+  AdTrc *dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  AdAnalysisOptions o = unc_analysis_options();
+  o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
+  o.smooth.cutoff_hz = 6.0;
+  double fc[27];
+  for (int i = 0; i < 27; i++)
+    fc[i] = 6.0;
+  AdAnalysisOptions o2 = o;
+  o2.smooth.marker_cutoff_hz = fc;
+  AdAnalysis *a1 = NULL, *a2 = NULL, *a3 = NULL;
+  AdError err;
+  AD_CHECK_MSG(ad_analysis_run(&a1, st, dy, &o, &err) == AD_OK, "%s", err.message);
+  AD_CHECK_MSG(ad_analysis_run(&a2, st, dy, &o2, &err) == AD_OK, "%s", err.message);
+  fc[4] = 3.0; /* the second marker's y */
+  AD_CHECK_MSG(ad_analysis_run(&a3, st, dy, &o2, &err) == AD_OK, "%s", err.message);
+  if (a1 && a2 && a3) {
+    double d12 = 0.0, d13 = 0.0, scale = 0.0;
+    for (size_t i = 0; i < a1->n_frames * AD_NTORQUE; i++)
+      if (a1->valid[i / AD_NTORQUE]) {
+        d12 = fmax(d12, fabs(a1->torque[i] - a2->torque[i]));
+        d13 = fmax(d13, fabs(a1->torque[i] - a3->torque[i]));
+        scale = fmax(scale, fabs(a1->torque[i]));
+      }
+    AD_CHECK_MSG(d12 <= 1e-9 * scale, "27 x 6 Hz against 6 Hz: %g N m", d12);
+    AD_CHECK_MSG(d13 > 1e-4 * scale, "one coordinate at 3 Hz changed nothing (%g N m)", d13);
+  }
+  ad_analysis_free(a1);
+  ad_analysis_free(a2);
+  ad_analysis_free(a3);
+  /* The bands (GCV, the default smoothing), markers source only. */
+  o = unc_analysis_options();
+  AdAnalysis *a = NULL;
+  AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
+  AdUncOptions u = ad_unc_default_options();
+  u.n_samples = 30;
+  u.sources = AD_UNC_MARKERS;
+  AdUncResult *rg = NULL, *rf = NULL;
+  if (a) {
+    AD_CHECK(ad_unc_run(&rg, a, st, dy, &o, &u, &err) == AD_OK);
+    u.fixed_smoothing = 1;
+    AD_CHECK(ad_unc_run(&rf, a, st, dy, &o, &u, &err) == AD_OK);
+  }
+  if (rg && rf) {
+    for (int k = 0; k < AD_NTORQUE; k++) {
+      double ratio[400];
+      size_t m = 0;
+      for (size_t f = 0; f < a->n_frames && m < 400; f++) {
+        size_t i = f * AD_UNC_N_SERIES + (size_t)k;
+        if (isfinite(rg->sd[i]) && isfinite(rf->sd[i]) && rg->sd[i] > 0.0)
+          ratio[m++] = rf->sd[i] / rg->sd[i];
+      }
+      AD_CHECK(m > 100);
+      if (m == 0)
+        continue;
+      qsort(ratio, m, sizeof *ratio, median_cmp);
+      double med = ratio[m / 2];
+      AD_CHECK_MSG(med > 0.5 && med < 1.05, "%s: median band SD fixed / GCV %.3f", unc_tnames[k],
+                   med);
+    }
+  }
+  ad_unc_free(rg);
+  ad_unc_free(rf);
+  ad_analysis_free(a);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_vlab_trial_free(t);
+}
+
 /* ad_unc_run_2d refuses what it cannot use, naming it. */
 static void test_2d_input_errors(void)
 {
@@ -271,5 +363,6 @@ int main(void)
   AD_TEST_RUN(test_sources_parse);
   AD_TEST_RUN(test_anthropometry_against_linear);
   AD_TEST_RUN(test_reproducible_and_sensitivity);
+  AD_TEST_RUN(test_fixed_smoothing);
   return ad_test_finish();
 }
