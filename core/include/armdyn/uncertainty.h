@@ -105,7 +105,8 @@ typedef struct {
                               instructions per sample), which leaves out the spread of the
                               GCV choice: measured, the bands then cover the true torque in
                               only 88–90 % of the frames for 4 of 56 virtual-lab components
-                              (README "Uncertainty"), so it is not calibrated */
+                              (README "Uncertainty"), so it is not calibrated; where a
+                              dynamic marker has no cut-off the samples use GCV */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);
