@@ -102,7 +102,9 @@ static void series_row(double v[NS], const AdAnalysis *a, size_t f)
  * into peak (AD_UNC_STRIDE values). */
 static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak, int i)
 {
-  peak[2 * NS] = i < AD_UNC_HULL_SAMPLES ? ad_unc_workspace_volume(a, b->hull_frames) : (double)NAN;
+  peak[2 * NS] = b->want_volume && i < AD_UNC_HULL_SAMPLES
+                     ? ad_unc_workspace_volume(a, b->hull_frames)
+                     : (double)NAN;
   const AdAnalysis *nom = b->nominal;
   for (int k = 0; k < NS; k++) {
     peak[2 * k] = -HUGE_VAL;

@@ -221,8 +221,10 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   proto.sigma = r->marker_noise_m;
   proto.sigma_s = r->static_noise_m;
 
-  /* The band: all sources together. */
+  /* The band: all sources together (the only run whose workspace volumes
+   * are used). */
   proto.sources = uopt->sources;
+  proto.want_volume = 1;
   status = ad_unc_run_mc(&total, peaks, &r->n_samples, &r->n_failed, proto, uopt->n_samples,
                   uopt->n_threads);
   if (status != AD_OK) {
@@ -246,6 +248,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * true bias is small), is added to the spread's (so the band's
    * half-width is z times the root mean square error). Measured on the virtual lab
    * (tests/core/uncertainty): see README "Uncertainty". */
+  proto.want_volume = 0;
   double z = band_z(uopt->level), lam[NS];
   for (int k = 0; k < NS; k++)
     lam[k] = 1.0;

@@ -54,6 +54,7 @@ typedef struct {
   const AdUnc2DCtx *two_d; /* NULL for 3D input */
   const double *base_uv;  /* 2D: the markers source's pixel base; NULL = two_d->base_dyn_uv */
   const unsigned char *hull_frames; /* frames for the workspace hull, NULL = all */
+  int want_volume;        /* the band's run: its first AD_UNC_HULL_SAMPLES build the hull */
   const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
                                the samples are smoothed with fixed_smoothing
                                (AdSmoothOptions.marker_cutoff_hz); NULL = GCV per sample */
