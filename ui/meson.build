@@ -44,6 +44,8 @@ ui_sources = files(
   'shell/ad-session-state.c',
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
+  'shell/ad-window-levels.c', # … its levels and header bar
+  'shell/ad-window-open.c', # … opening the store
   'shell/ad-window-records.c', # … its patient and session actions
   'shell/ad-window-database.c', # … its database actions: open, new, recent, check
   'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames

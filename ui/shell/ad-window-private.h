@@ -1,9 +1,11 @@
 /* ad-window-private.h — what the files of AdWindow share (not installed).
  *
- * AdWindow is split by what its parts do: ad-window.c (header bar, levels,
- * opening the store, the other win.* actions), ad-window-records.c (the
- * patient and session actions) and ad-window-database.c (the database
- * actions). All see the instance struct here.
+ * AdWindow is split by what its parts do: ad-window.c (notifications,
+ * Analyse, the other win.* actions, the instance), ad-window-levels.c (the
+ * levels and the header bar), ad-window-open.c (opening the store),
+ * ad-window-records.c (the patient and session actions) and
+ * ad-window-database.c (the database actions). All see the instance
+ * struct here.
  */
 #ifndef AD_WINDOW_PRIVATE_H
 #define AD_WINDOW_PRIVATE_H
@@ -37,16 +39,30 @@ struct _AdWindow {
   gulong ready_handler;     /* "draw" handler that reports the first usable frame */
   gulong first_frame_handler; /* "draw" handler that reports the first frame at all */
 };
-/* Sets the titles, the back button and the primary action for the level shown. */
+/* Sets the titles, the back button and the primary action for the level
+ * shown (ad-window-levels.c). */
 void ad_window_update_header(AdWindow *self);
+
+/* Enables or disables the win.* action `name` (ad-window-levels.c). */
+void ad_window_enable(AdWindow *self, const char *name, gboolean on);
+
+/* Enables Analyse when the session shown can be analysed and no job runs
+ * (ad-window.c). */
+void ad_window_update_analyse(AdWindow *self);
+
+/* ARMDYN_EXIT_WHEN_READY: hooks the start-up benchmark's reports to the
+ * window's first frames (ad-window-open.c). */
+void ad_window_watch_start_up(AdWindow *self);
 
 /* Adds the win.* patient and session actions (ad-window-records.c). */
 void ad_window_add_record_actions(AdWindow *self);
 
-/* Makes db (owned; NULL: none, the welcome page) the window's store. */
+/* Makes db (owned; NULL: none, the welcome page) the window's store
+ * (ad-window-open.c). */
 void ad_window_set_db(AdWindow *self, AdDb *db);
 
-/* Opens (create: or creates; demo: the demonstration copy) path in a worker. */
+/* Opens (create: or creates; demo: the demonstration copy) path in a
+ * worker (ad-window-open.c). */
 void ad_window_open_path(AdWindow *self, const char *path, gboolean create, gboolean demo);
 
 /* Runs the full check of the open store in a worker; quiet: only problems
