@@ -6,7 +6,8 @@ glib_dep = dependency('glib-2.0', version: '>= 2.74')
 sqlite_dep = dependency('sqlite3', version: '>= 3.40')
 
 db_sources = files(
-  'src/ad-db.c',       # open, checks, migrations driver, backup
+  'src/ad-db.c',       # open, migrations driver, close
+  'src/ad-db-check.c', # integrity checks, backup, verify, restore
   'src/ad-db-helpers.c', # shared helpers: errors, statements, transactions, audit
   'src/ad-schema.c',   # the schema of every version
   'src/ad-text.c',     # search key folding, validation helpers

@@ -86,6 +86,29 @@ gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_futu
 gboolean ad_db_check_finite_range(double v, double lo, double hi, const char *field,
                                   const char *unit, GError **error);
 
+/* Opening (ad-db.c), shared with ad-db-check.c. */
+/* A new, empty file at `path` readable by its owner only (0600); fails
+ * when it exists. */
+gboolean ad_db_create_private_file(const char *path, GError **error);
+/* A closed AdDb for `path` (no connection yet; ad_db_close frees it). */
+AdDb *ad_db_alloc(const char *path);
+/* Recognises the open file before anything is written to it: ours
+ * (*is_new FALSE), new and empty (*is_new TRUE), or refused with error. */
+gboolean ad_db_identify(AdDb *db, gboolean *is_new, GError **error);
+/* A path beside `path` that does not exist yet: path + infix + a time
+ * stamp (+ a counter) + suffix (g_free). */
+gchar *ad_db_fresh_copy_path(const char *path, const char *infix, const char *suffix);
+
+/* Checks (ad-db-check.c), shared with ad_db_open. */
+/* The problems integrity_check (quick_check when `quick`) and, when
+ * foreign_keys, foreign_key_check report: an empty array when clean (free
+ * with g_ptr_array_unref), NULL with error when the check cannot run. */
+GPtrArray *ad_db_integrity_problems(AdDb *db, gboolean quick, gboolean foreign_keys,
+                                    GError **error);
+/* Sets AD_DB_ERROR_CORRUPT naming db's file and its first problems;
+ * returns FALSE. */
+gboolean ad_db_set_corrupt_error(AdDb *db, GPtrArray *problems, GError **error);
+
 /* Schema (ad-schema.c). */
 /* SQL scripts (NULL-terminated list, run in order) that make version
  * `version` from version - 1 (1 ≤ version ≤ AD_DB_SCHEMA_VERSION). Used by

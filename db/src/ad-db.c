@@ -1,7 +1,7 @@
-/* ad-db.c — opening, checking, migrating, backing up and closing the
- * store. The helpers every module shares (statement cache, errors,
- * transactions, audit log) are in ad-db-helpers.c. See ad-db.h for the
- * rules it enforces.
+/* ad-db.c — opening, migrating and closing the store. Checking, backing
+ * up, verifying and restoring it are in ad-db-check.c; the helpers every
+ * module shares (statement cache, errors, transactions, audit log) in
+ * ad-db-helpers.c. See ad-db.h for the rules it enforces.
  *
  * Order on open matters: nothing is written to a file before it has been
  * recognised as ours (application_id, or a brand-new empty file) and has
@@ -41,7 +41,7 @@ gchar *ad_db_resolve_path(const char *override)
 /* Creates an empty file readable by its owner only (SQLite gives the -wal
  * and -shm files the same mode). FALSE with error when it exists or
  * cannot be made. */
-static gboolean create_private_file(const char *path, GError **error)
+gboolean ad_db_create_private_file(const char *path, GError **error)
 {
   gchar *dir = g_path_get_dirname(path);
   int made = g_mkdir_with_parents(dir, 0700);
@@ -67,7 +67,7 @@ static gboolean create_private_file(const char *path, GError **error)
 
 /* ---- open -------------------------------------------------------------- */
 
-static AdDb *db_alloc(const char *path)
+AdDb *ad_db_alloc(const char *path)
 {
   AdDb *db = g_new0(AdDb, 1);
   db->path = g_strdup(path);
@@ -111,70 +111,9 @@ static gboolean query_int(AdDb *db, const char *sql, gint64 *out, GError **error
   return TRUE;
 }
 
-/* Problems reported by integrity_check/quick_check or foreign_key_check;
- * an empty array when clean. */
-static GPtrArray *integrity_problems(AdDb *db, gboolean quick, gboolean foreign_keys,
-                                     GError **error)
-{
-  GPtrArray *problems = g_ptr_array_new_with_free_func(g_free);
-  sqlite3_stmt *st = ad_db_stmt(db, quick ? "PRAGMA quick_check" : "PRAGMA integrity_check",
-                                error);
-  if (!st)
-    goto fail;
-  int rc;
-  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-    const char *line = (const char *)sqlite3_column_text(st, 0);
-    if (line && strcmp(line, "ok") != 0)
-      g_ptr_array_add(problems, g_strdup(line));
-  }
-  sqlite3_reset(st);
-  if (rc != SQLITE_DONE) {
-    /* A file so damaged that the check cannot run is corrupt too. */
-    int xrc = sqlite3_extended_errcode(db->conn);
-    if ((xrc & 0xff) == SQLITE_CORRUPT || (xrc & 0xff) == SQLITE_NOTADB) {
-      g_ptr_array_add(problems, g_strdup(sqlite3_errmsg(db->conn)));
-      return problems;
-    }
-    ad_db_fail(db, error, _("checking the integrity"));
-    goto fail;
-  }
-  if (foreign_keys) {
-    st = ad_db_stmt(db, "PRAGMA foreign_key_check", error);
-    if (!st)
-      goto fail;
-    while ((rc = sqlite3_step(st)) == SQLITE_ROW)
-      g_ptr_array_add(problems,
-                      g_strdup_printf(_("row %lld of table %s refers to a missing row of %s"),
-                                      (long long)sqlite3_column_int64(st, 1),
-                                      (const char *)sqlite3_column_text(st, 0),
-                                      (const char *)sqlite3_column_text(st, 2)));
-    sqlite3_reset(st);
-    if (rc != SQLITE_DONE) {
-      ad_db_fail(db, error, _("checking foreign keys"));
-      goto fail;
-    }
-  }
-  return problems;
-fail:
-  g_ptr_array_unref(problems);
-  return NULL;
-}
-
-static gboolean set_corrupt_error(AdDb *db, GPtrArray *problems, GError **error)
-{
-  GString *all = g_string_new(NULL);
-  for (guint i = 0; i < problems->len && i < 5; i++)
-    g_string_append_printf(all, "%s%s", i ? "; " : "", (const char *)problems->pdata[i]);
-  g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_CORRUPT,
-              _("%s is damaged and was not changed (%u problems: %s). Restore it from a backup."),
-              db->path, problems->len, all->str);
-  g_string_free(all, TRUE);
-  return FALSE;
-}
-
 /* Recognises the file before anything is written: ours, new and empty,
  * or refused. */
-static gboolean identify(AdDb *db, gboolean *is_new, GError **error)
+gboolean ad_db_identify(AdDb *db, gboolean *is_new, GError **error)
 {
   /* One statement, so one read transaction: another process creating the
    * store at the same moment is seen either before or after, never half. */
@@ -281,7 +220,7 @@ static gboolean configure(AdDb *db, GError **error)
 
 /* "<path><infix><UTC time><suffix>" that does not exist yet; a counter
  * is added when two copies fall in the same second. */
-static gchar *fresh_copy_path(const char *path, const char *infix, const char *suffix)
+gchar *ad_db_fresh_copy_path(const char *path, const char *infix, const char *suffix)
 {
   GDateTime *now = g_date_time_new_now_utc();
   gchar *stamp = g_date_time_format(now, "%Y%m%dT%H%M%SZ");
@@ -299,7 +238,7 @@ static gchar *fresh_copy_path(const char *path, const char *infix, const char *s
 static gboolean backup_before_migration(AdDb *db, GError **error)
 {
   gchar *infix = g_strdup_printf(".v%d.", db->schema_version);
-  gchar *dest = fresh_copy_path(db->path, infix, ".bak");
+  gchar *dest = ad_db_fresh_copy_path(db->path, infix, ".bak");
   gboolean ok = ad_db_backup(db, dest, error);
   g_free(dest);
   g_free(infix);
@@ -310,7 +249,7 @@ static gboolean backup_before_migration(AdDb *db, GError **error)
  * empty), not newer, integrity. On a read-only connection. */
 static gboolean probe(const char *path, AdDbOpenFlags flags, GError **error)
 {
-  AdDb *ro = db_alloc(path);
+  AdDb *ro = ad_db_alloc(path);
   int rc = sqlite3_open_v2(path, &ro->conn, SQLITE_OPEN_READONLY | SQLITE_OPEN_EXRESCODE, NULL);
   gboolean ok = rc == SQLITE_OK;
   if (!ok) {
@@ -324,13 +263,13 @@ static gboolean probe(const char *path, AdDbOpenFlags flags, GError **error)
     sqlite3_busy_timeout(ro->conn, AD_DB_BUSY_TIMEOUT_MS);
   gboolean is_new = FALSE;
   if (ok)
-    ok = identify(ro, &is_new, error);
+    ok = ad_db_identify(ro, &is_new, error);
   if (ok && !is_new) {
-    GPtrArray *problems = integrity_problems(ro, (flags & AD_DB_OPEN_QUICK_CHECK) != 0, FALSE,
-                                             error);
+    GPtrArray *problems =
+        ad_db_integrity_problems(ro, (flags & AD_DB_OPEN_QUICK_CHECK) != 0, FALSE, error);
     ok = problems != NULL;
     if (ok && problems->len > 0)
-      ok = set_corrupt_error(ro, problems, error);
+      ok = ad_db_set_corrupt_error(ro, problems, error);
     if (problems)
       g_ptr_array_unref(problems);
   }
@@ -354,7 +293,7 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
     }
     GError *local = NULL;
     /* Losing a creation race to another process is fine: open theirs. */
-    if (!create_private_file(path, &local) && !g_file_test(path, G_FILE_TEST_EXISTS)) {
+    if (!ad_db_create_private_file(path, &local) && !g_file_test(path, G_FILE_TEST_EXISTS)) {
       g_propagate_error(error, local);
       return NULL;
     }
@@ -365,7 +304,7 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
    * the file, and a refused file must stay byte-identical. */
   if (!probe(path, flags, error))
     return NULL;
-  AdDb *db = db_alloc(path);
+  AdDb *db = ad_db_alloc(path);
   int rc = sqlite3_open_v2(path, &db->conn, SQLITE_OPEN_READWRITE | SQLITE_OPEN_EXRESCODE, NULL);
   if (rc != SQLITE_OK) {
     if (db->conn)
@@ -388,7 +327,7 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
   /* Again on this connection: another process may have created the store
    * since the probe. */
   gboolean is_new = FALSE;
-  if (!identify(db, &is_new, error))
+  if (!ad_db_identify(db, &is_new, error))
     goto fail;
   if (!configure(db, error))
     goto fail;
@@ -421,138 +360,4 @@ void ad_db_set_actor(AdDb *db, const char *actor)
 const char *ad_db_get_actor(const AdDb *db)
 {
   return db->actor;
-}
-
-/* ---- check and backup -------------------------------------------------- */
-
-gboolean ad_db_check(AdDb *db, GPtrArray **problems, GError **error)
-{
-  GPtrArray *found = integrity_problems(db, FALSE, TRUE, error);
-  if (!found)
-    return FALSE;
-  gboolean clean = found->len == 0;
-  if (!clean)
-    set_corrupt_error(db, found, error);
-  if (problems)
-    *problems = found;
-  else
-    g_ptr_array_unref(found);
-  return clean;
-}
-
-gboolean ad_db_backup(AdDb *db, const char *dest_path, GError **error)
-{
-  g_return_val_if_fail(dest_path && *dest_path, FALSE);
-  if (g_file_test(dest_path, G_FILE_TEST_EXISTS)) {
-    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO,
-                _("%s already exists; a backup never overwrites a file."), dest_path);
-    return FALSE;
-  }
-  if (!create_private_file(dest_path, error))
-    return FALSE;
-  sqlite3 *dest = NULL;
-  int rc = sqlite3_open_v2(dest_path, &dest, SQLITE_OPEN_READWRITE | SQLITE_OPEN_EXRESCODE, NULL);
-  if (rc == SQLITE_OK) {
-    sqlite3_backup *b = sqlite3_backup_init(dest, "main", db->conn, "main");
-    if (b) {
-      /* Copy in one go; if another connection holds a lock, wait and retry
-       * (a step restarts when the source changes under it). */
-      while ((rc = sqlite3_backup_step(b, -1)) == SQLITE_BUSY || rc == SQLITE_LOCKED)
-        sqlite3_sleep(20);
-      sqlite3_backup_finish(b);
-    }
-    rc = sqlite3_extended_errcode(dest);
-    /* The copy carries the source's WAL flag; a backup is one self-contained
-     * file, so it goes back to a rollback journal. */
-    if (rc == SQLITE_OK &&
-        sqlite3_exec(dest, "PRAGMA journal_mode = DELETE", NULL, NULL, NULL) != SQLITE_OK)
-      rc = sqlite3_extended_errcode(dest);
-  }
-  if (rc != SQLITE_OK && rc != SQLITE_DONE) {
-    g_set_error(error, AD_DB_ERROR, ad_db_code_for_sqlite(rc),
-                _("%s: the backup failed: %s (SQLite error %d)."), dest_path,
-                dest ? sqlite3_errmsg(dest) : sqlite3_errstr(rc), rc);
-    sqlite3_close_v2(dest);
-    g_unlink(dest_path);
-    return FALSE;
-  }
-  sqlite3_close_v2(dest);
-  return TRUE;
-}
-
-/* Opens `path` read-only and checks it as ad_db_open() would (ours, not
- * empty, not newer, integrity and foreign keys clean). Returns the
- * connection for reading, or NULL with error. */
-static AdDb *open_verified(const char *path, GError **error)
-{
-  if (!g_file_test(path, G_FILE_TEST_IS_REGULAR)) {
-    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("%s: no such file."), path);
-    return NULL;
-  }
-  AdDb *src = db_alloc(path);
-  int rc = sqlite3_open_v2(path, &src->conn, SQLITE_OPEN_READONLY | SQLITE_OPEN_EXRESCODE, NULL);
-  gboolean ok = rc == SQLITE_OK;
-  if (!ok)
-    ad_db_fail(src, error, _("opening"));
-  gboolean is_new = FALSE;
-  if (ok)
-    ok = identify(src, &is_new, error);
-  if (ok && is_new) {
-    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_FOREIGN, _("%s is empty, not an ArmDyn database."),
-                path);
-    ok = FALSE;
-  }
-  if (ok) {
-    GPtrArray *problems = integrity_problems(src, FALSE, TRUE, error);
-    ok = problems != NULL;
-    if (ok && problems->len > 0)
-      ok = set_corrupt_error(src, problems, error);
-    if (problems)
-      g_ptr_array_unref(problems);
-  }
-  if (!ok) {
-    ad_db_close(src);
-    return NULL;
-  }
-  return src;
-}
-
-gboolean ad_db_verify_file(const char *path, int *schema_version, GError **error)
-{
-  AdDb *src = open_verified(path, error);
-  if (!src)
-    return FALSE;
-  if (schema_version)
-    *schema_version = src->schema_version;
-  ad_db_close(src);
-  return TRUE;
-}
-
-gboolean ad_db_restore(AdDb *db, const char *backup_path, GError **error)
-{
-  g_return_val_if_fail(db->tx_depth == 0, FALSE);
-  AdDb *src = open_verified(backup_path, error);
-  if (!src)
-    return FALSE;
-  gchar *keep = fresh_copy_path(db->path, ".before-restore.", "");
-  gboolean ok = ad_db_backup(db, keep, error);
-  g_free(keep);
-  if (ok) {
-    sqlite3_backup *b = sqlite3_backup_init(db->conn, "main", src->conn, "main");
-    if (!b) {
-      ok = ad_db_fail(db, error, _("restoring the backup"));
-    } else {
-      int rc;
-      while ((rc = sqlite3_backup_step(b, -1)) == SQLITE_BUSY || rc == SQLITE_LOCKED)
-        sqlite3_sleep(20);
-      sqlite3_backup_finish(b);
-      if (rc != SQLITE_DONE)
-        ok = ad_db_fail(db, error, _("restoring the backup"));
-    }
-  }
-  ad_db_close(src);
-  /* A backup of an older version is brought up to date in place. */
-  if (ok)
-    ok = ad_db_migrate(db, error);
-  return ok;
 }
