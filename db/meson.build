@@ -10,6 +10,7 @@ db_sources = files(
   'src/ad-db-check.c', # integrity checks, backup, verify, restore
   'src/ad-db-helpers.c', # shared helpers: errors, statements, transactions, audit
   'src/ad-schema.c',   # the schema of every version
+  'src/ad-migrate.c',  # the migrations that run its steps
   'src/ad-text.c',     # search key folding, validation helpers
   'src/ad-patient.c',
   'src/ad-patient-value.c', # the patient value: new, copy, free, validation

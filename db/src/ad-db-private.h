@@ -109,7 +109,7 @@ GPtrArray *ad_db_integrity_problems(AdDb *db, gboolean quick, gboolean foreign_k
  * returns FALSE. */
 gboolean ad_db_set_corrupt_error(AdDb *db, GPtrArray *problems, GError **error);
 
-/* Schema (ad-schema.c). */
+/* Schema (ad-schema.c) and migrations (ad-migrate.c). */
 /* SQL scripts (NULL-terminated list, run in order) that make version
  * `version` from version - 1 (1 ≤ version ≤ AD_DB_SCHEMA_VERSION). Used by
  * the migrations and by the tests that make files of every old version. */
