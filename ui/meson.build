@@ -73,6 +73,7 @@ ui_sources += files(
   'results/ad-results-compare.c',
   'results/ad-results-data.c',
   'results/ad-results-screen.c',
+  'results/ad-results-screen-build.c', # … its widgets
   'results/ad-results-sensitivity.c',
   'results/ad-results-tables.c',
 )

@@ -1,53 +1,24 @@
-/* ad-results-screen.c — the Results screen (see ad-results-screen.h).
- * Lays out the plot views and tables that ad-results-data.c and
- * ad-results-tables.c fill from the store; computes nothing itself.
+/* ad-results-screen.c — the Results screen (see ad-results-screen.h):
+ * loading a session, showing a trial or the comparison, the cursor.
+ * ad-results-screen-build.c lays out the plot views and tables that
+ * ad-results-data.c and ad-results-tables.c fill from the store; the
+ * screen computes nothing itself.
  */
 #include "config.h"
 
-#include "ad-results-screen.h"
-
-#include "ad-results-compare.h"
-#include "ad-results-data.h"
-#include "ad-results-sensitivity.h"
-#include "ad-results-tables.h"
+#include "ad-results-screen-private.h"
 
 #include "ad-report-format.h"
 #include "ad-report-norms.h"
-#include "ad-session-state.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
 
-enum { PLOT_ANGLES, PLOT_MOMENTS, PLOT_SPEED, PLOT_WORKSPACE, PLOT_THORAX, N_PLOTS };
 static const AdArmPlotKind plot_kind[N_PLOTS] = {AD_ARM_PLOT_ANGLES, AD_ARM_PLOT_MOMENTS,
                                                  AD_ARM_PLOT_SPEED, AD_ARM_PLOT_WORKSPACE,
                                                  AD_ARM_PLOT_THORAX};
 
-struct _AdResultsScreen {
-  GtkBox parent_instance;
-  GtkStack *stack;          /* "empty" | "results" */
-  GtkLabel *empty_text;     /* what to do next: digitise, or press Analyse */
-  GtkStack *views;          /* "trial" | "compare" */
-  GtkComboBoxText *trial_combo;
-  AdPlotView *plot[N_PLOTS];
-  AdResultsCompare compare;
-  AdResultsTables tables;
-  AdResultsSensitivity sensitivity;
-  AdDb *db;                 /* transfer none, between load and unload */
-  gint64 session_id;
-  GPtrArray *trials;        /* of AdResultsTrial*: this session's */
-  GPtrArray *patient_trials;/* of AdResultsTrial*: every session's, loaded on demand */
-  GPtrArray *controls;      /* of AdReportControl*: the session's car controls, or NULL */
-  gint64 trial_id;
-  AdSex sex;                /* the patient's, for the norms */
-  int age_years;            /* at the session, < 0 unknown */
-  double cursor_t_s;
-  gboolean filling;         /* the trial list is being refilled */
-  char *signature;          /* ad_results_signature() at the last load */
-};
-
 static void step_screen_iface_init(AdStepScreenInterface *iface);
-static void update_empty_text(AdResultsScreen *self);
 
 G_DEFINE_FINAL_TYPE_WITH_CODE(AdResultsScreen, ad_results_screen, GTK_TYPE_BOX,
                               G_IMPLEMENT_INTERFACE(AD_TYPE_STEP_SCREEN, step_screen_iface_init))
@@ -126,14 +97,14 @@ double ad_results_screen_get_frame_rate(AdResultsScreen *self)
   return s && s->rate_hz > 0 ? s->rate_hz : 0;
 }
 
-static void on_trial_changed(GtkComboBox *combo, AdResultsScreen *self)
+void ad_results_screen_on_trial_changed(GtkComboBox *combo, AdResultsScreen *self)
 {
   const char *id = gtk_combo_box_get_active_id(combo);
   if (id && !self->filling)
     ad_results_screen_show_trial(self, g_ascii_strtoll(id, NULL, 10));
 }
 
-static void on_compare_changed(GtkComboBox *combo, AdResultsScreen *self)
+void ad_results_screen_on_compare_changed(GtkComboBox *combo, AdResultsScreen *self)
 {
   refresh_compare(self);
 }
@@ -176,7 +147,7 @@ static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError *
   gboolean any = self->trials->len > 0;
   gtk_stack_set_visible_child_name(self->stack, any ? "results" : "empty");
   if (!any)
-    update_empty_text(self);
+    ad_results_screen_update_empty_text(self);
   /* The patient (norms by sex and age) and the session's car controls
    * (what the arm produced in every analysed trial against what each
    * control needs: ad-report-norms.c through core controls.h). */
@@ -208,7 +179,7 @@ static void unload(AdStepScreen *screen)
   self->session_id = 0;
   g_clear_pointer(&self->signature, g_free);
   gtk_stack_set_visible_child_name(self->stack, "empty");
-  update_empty_text(self);
+  ad_results_screen_update_empty_text(self);
 }
 
 /* After something was analysed (the window's Analyse, or the CLI on the
@@ -238,7 +209,7 @@ static void on_map(GtkWidget *w, gpointer data)
   ad_results_screen_refresh(self);
   /* Points digitised since: the empty state may now say "press Analyse". */
   if (self->db && !g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "empty"))
-    update_empty_text(self);
+    ad_results_screen_update_empty_text(self);
 }
 
 static void step_screen_iface_init(AdStepScreenInterface *iface)
@@ -327,134 +298,10 @@ static void ad_results_screen_class_init(AdResultsScreenClass *klass)
   gtk_widget_class_set_css_name(GTK_WIDGET_CLASS(klass), "results");
 }
 
-/* ---- building --------------------------------------------------------- */
-
-#define EMPTY_TODO                                                                        \
-  N_("Digitise the static trial and at least one dynamic trial, then analyse them: the "  \
-     "plots of joint angles, moments, hand speed and workspace, and the peak values, "   \
-     "appear here.")
-#define EMPTY_READY                                                                       \
-  N_("Everything is calibrated and digitised: press Analyse. The plots of joint angles, " \
-     "moments, hand speed and workspace, and the peak values, then appear here.")
-
-/* The empty state says what is left: digitising, or only Analyse. */
-static void update_empty_text(AdResultsScreen *self)
-{
-  gboolean ready = self->db && self->session_id &&
-                   ad_session_state_ready_to_analyse(self->db, self->session_id);
-  gtk_label_set_text(self->empty_text, _(ready ? EMPTY_READY : EMPTY_TODO));
-}
-
-static GtkWidget *empty_state(AdResultsScreen *self)
-{
-  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 12);
-  gtk_widget_set_valign(box, GTK_ALIGN_CENTER);
-  gtk_widget_set_halign(box, GTK_ALIGN_CENTER);
-  GtkWidget *icon = gtk_image_new_from_icon_name("applications-science-symbolic",
-                                                 GTK_ICON_SIZE_DIALOG);
-  gtk_image_set_pixel_size(GTK_IMAGE(icon), 96);
-  gtk_style_context_add_class(gtk_widget_get_style_context(icon), "dim-label");
-  GtkWidget *title = gtk_label_new(NULL);
-  g_autofree char *markup =
-      g_markup_printf_escaped("<span size='x-large' weight='bold'>%s</span>",
-                              _("No analysis yet"));
-  gtk_label_set_markup(GTK_LABEL(title), markup);
-  GtkWidget *text = gtk_label_new(_(EMPTY_TODO));
-  self->empty_text = GTK_LABEL(text);
-  gtk_label_set_line_wrap(GTK_LABEL(text), TRUE);
-  gtk_label_set_max_width_chars(GTK_LABEL(text), 60);
-  gtk_label_set_justify(GTK_LABEL(text), GTK_JUSTIFY_CENTER);
-  gtk_style_context_add_class(gtk_widget_get_style_context(text), "dim-label");
-  gtk_container_add(GTK_CONTAINER(box), icon);
-  gtk_container_add(GTK_CONTAINER(box), title);
-  gtk_container_add(GTK_CONTAINER(box), text);
-  atk_object_set_name(gtk_widget_get_accessible(box), _("No analysis yet"));
-  return box;
-}
-
-static AdPlotView *new_plot(AdResultsScreen *self, const char *name, int height)
-{
-  AdPlotView *v = AD_PLOT_VIEW(ad_plot_view_new());
-  gtk_widget_set_size_request(GTK_WIDGET(v), 380, height);
-  gtk_widget_set_hexpand(GTK_WIDGET(v), TRUE);
-  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(v)), name);
-  g_object_bind_property(self, "cursor-time", v, "cursor-time",
-                         G_BINDING_BIDIRECTIONAL | G_BINDING_SYNC_CREATE);
-  return v;
-}
-
-static GtkWidget *trial_view(AdResultsScreen *self)
-{
-  GtkWidget *grid = gtk_grid_new();
-  gtk_grid_set_row_spacing(GTK_GRID(grid), 12);
-  gtk_grid_set_column_spacing(GTK_GRID(grid), 12);
-  g_object_set(grid, "margin", 12, NULL);
-  self->plot[PLOT_ANGLES] = new_plot(self, _("Joint angles plot"), 300);
-  self->plot[PLOT_MOMENTS] = new_plot(self, _("Net joint moments plot"), 300);
-  self->plot[PLOT_SPEED] = new_plot(self, _("Hand speed plot"), 300);
-  self->plot[PLOT_WORKSPACE] = new_plot(self, _("Workspace plot"), 360);
-  self->plot[PLOT_THORAX] = new_plot(self, _("Shoulder angles relative to the thorax plot"), 300);
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_ANGLES]), 0, 0, 1, 1);
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_MOMENTS]), 1, 0, 1, 1);
-  /* The peak table on its own row, the whole width: beside the speed plot
-   * its last columns (norm, source) were cut off at 1580 px (acceptance L5). */
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_SPEED]), 0, 1, 1, 1);
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_THORAX]), 1, 1, 1, 1);
-  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_peak_widget(&self->tables), 0, 2, 2, 1);
-  /* issue 10: the frames left out and why, under the peaks they bear on */
-  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_exclusion_widget(&self->tables), 0, 3, 2, 1);
-  gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 4, 2, 1);
-  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_control_widget(&self->tables), 0, 5, 2, 1);
-  gtk_grid_attach(GTK_GRID(grid), self->sensitivity.widget, 0, 6, 2, 1);
-  GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
-  gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_NEVER,
-                                 GTK_POLICY_AUTOMATIC);
-  gtk_container_add(GTK_CONTAINER(scroll), grid);
-  return scroll;
-}
-
-static GtkWidget *compare_view(AdResultsScreen *self)
-{
-  AdPlotView *plot = new_plot(self, _("Comparison plot"), 340);
-  GtkWidget *view = ad_results_compare_build(&self->compare, plot, &self->tables);
-  g_signal_connect(self->compare.quantity, "changed", G_CALLBACK(on_compare_changed), self);
-  g_signal_connect(self->compare.scope, "changed", G_CALLBACK(on_compare_changed), self);
-  return view;
-}
-
 static void ad_results_screen_init(AdResultsScreen *self)
 {
   self->cursor_t_s = NAN;
-  gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
-  ad_results_tables_init(&self->tables);
-  ad_results_sensitivity_init(&self->sensitivity);
-  self->stack = GTK_STACK(gtk_stack_new());
-  gtk_widget_set_vexpand(GTK_WIDGET(self->stack), TRUE);
-  gtk_stack_add_named(self->stack, empty_state(self), "empty");
-
-  GtkWidget *results = gtk_box_new(GTK_ORIENTATION_VERTICAL, 0);
-  GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 18);
-  g_object_set(bar, "margin-start", 12, "margin-end", 12, "margin-top", 12, NULL);
-  self->views = GTK_STACK(gtk_stack_new());
-  gtk_stack_set_transition_type(self->views, GTK_STACK_TRANSITION_TYPE_CROSSFADE);
-  gtk_stack_add_titled(self->views, trial_view(self), "trial", _("Trial"));
-  gtk_stack_add_titled(self->views, compare_view(self), "compare", _("Compare"));
-  GtkWidget *switcher = gtk_stack_switcher_new();
-  gtk_stack_switcher_set_stack(GTK_STACK_SWITCHER(switcher), self->views);
-  self->trial_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
-  g_signal_connect(self->trial_combo, "changed", G_CALLBACK(on_trial_changed), self);
-  gtk_container_add(GTK_CONTAINER(bar),
-                    ad_results_labelled(_("T_rial"), GTK_WIDGET(self->trial_combo)));
-  gtk_box_pack_end(GTK_BOX(bar), switcher, FALSE, FALSE, 0);
-  gtk_container_add(GTK_CONTAINER(results), bar);
-  gtk_widget_set_vexpand(GTK_WIDGET(self->views), TRUE);
-  gtk_container_add(GTK_CONTAINER(results), GTK_WIDGET(self->views));
-  gtk_stack_add_named(self->stack, results, "results");
-  gtk_container_add(GTK_CONTAINER(self), GTK_WIDGET(self->stack));
-  gtk_widget_show_all(GTK_WIDGET(self->stack));
-  gtk_stack_set_visible_child_name(self->stack, "empty");
-  /* Visible like a template's root: the session page's stack shows it. */
-  gtk_widget_show(GTK_WIDGET(self));
+  ad_results_screen_build(self);
   g_signal_connect(self, "map", G_CALLBACK(on_map), NULL);
 }
 
