@@ -50,6 +50,7 @@ ui_sources = files(
   'shell/ad-window-database.c', # … its database actions: open, new, recent, check
   'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
   'trials/ad-trial-settings-dialog.c', # a dynamic trial's analysis settings (issue 10)
+  'trials/ad-trial-settings-build.c', # … its widgets
   'trials/ad-trial-dialog-sync.c', # its offset from the sound or one event; dropped files
   'trials/ad-sync-event-dialog.c', # sync by marking one event in both views
   'trials/ad-trial-videos.c',   # video facts, sound sync, SHA-256 checks (workers)
