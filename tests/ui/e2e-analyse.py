@@ -63,14 +63,11 @@ e2e.open_session(win, "Demo Giulia Ferrari", ["2025"])
 
 
 def show_step(prefix, png):
-    """Selects the step's row in the sidebar (keyboard) and takes a screenshot."""
-    step_row = wait_for(lambda: [r for r in e2e.list_items(win)
-                                 if (r.name or "").startswith(prefix + ":")][0], prefix)
-    step_row.grabFocus()
-    xdo("key", "space")
-    time.sleep(2.0)  # the cube video opens, the videos are checked
+    """Selects the step's row in the sidebar (keyboard), waits until it is
+    shown, and takes a screenshot."""
+    e2e.show_step(win, prefix)
     xdo("mousemove", 1590, 990)
-    time.sleep(0.3)
+    time.sleep(1.0)  # for the screenshot only: the cube video opens, the videos are checked
     e2e.shoot(os.path.join(artefacts, png))
 
 
@@ -81,13 +78,18 @@ show_step("Dynamic trials" if not italian else "Prove dinamiche", "window-dynami
 button = wait_for(lambda: win.child(name="Analyse" if not italian else "Analizza",
                                     roleName="push button", retry=False), "the Analyse button")
 wait_for(lambda: button.sensitive, "Analyse to become sensitive")
-e2e.click_centre(button)
-t0 = time.time()
+
 
 def analysed():
     rows = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
     return [t[3] for t in rows if t[0] == dynamic_id] == ["1"]
 
+
+# Analyse is insensitive while its job runs: a click that started nothing
+# (fallen on a screen still moving) is repeated, one that did is not.
+t0 = time.time()
+e2e.click_until(lambda: button, "the Analyse button",
+                lambda: not button.sensitive or analysed(), "the analysis to start")
 
 wait_for(analysed, "the analysis in the store", 60)
 step = "Analysis" if not italian else "Analisi"
@@ -137,10 +139,8 @@ plot = wait_for(lambda: win.child(name="Net joint moments plot" if not italian
 if plot_cursor(plot) != 0.0:
     fail("opening the trial in the digitiser (frame 1) did not put the cursor at 0 s: %r"
          % plot.description)
-(px, py), (pw, ph) = plot.position, plot.size
-xdo("mousemove", px + int(pw * 0.55), py + int(ph * 0.35))
-xdo("click", 1)
-t_click = wait_for(lambda: plot_cursor(plot) or None, "the cursor moved by the click", 5)
+t_click = e2e.click_until(lambda: plot, "the moments plot", lambda: plot_cursor(plot) or None,
+                          "the cursor moved by the click", seconds=20, at=(0.55, 0.35))
 want = round(t_click * rate)
 show_step("Dynamic trials" if not italian else "Prove dinamiche", "window-digitiser-linked%s.png" % suffix)
 got = wait_for(lambda: frame_shown(), "the digitiser's frame label", 10)

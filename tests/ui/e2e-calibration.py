@@ -121,13 +121,28 @@ def drafts():
     return out
 
 
+# The store, read back through the db API.
+def read_calib(session):
+    cams = {}
+    for line in run(probe, "calib", db, str(session)).splitlines():
+        f = line.split("|")
+        if f[0] == "camera":
+            cur = {"index": int(f[1]), "size": (int(f[2]), int(f[3])), "image": f[4],
+                   "frame": int(f[5]), "rms": float(f[7]), "e3d": float(f[8]),
+                   "dlt": [float(x) for x in f[9:]], "points": []}
+            cams[cur["index"]] = cur
+        else:
+            cur["points"].append((int(f[1]), float(f[2]), float(f[3]), float(f[4]), int(f[5])))
+    return cams
+
+
 images = {}
 clicks = 0
 killed = False
 predicted = {1: 0, 2: 0}  # points offered with a predicted ring
 for c in (1, 2):
     view, label = card_widgets(c)
-    time.sleep(0.8)
+    e2e.steady(view)  # the clicks go where the frame is once it stands still
     for k in range(40):
         if c == 1 and k == 3 and not killed:
             # Every click is stored at once, before the camera has the 6
@@ -148,7 +163,7 @@ for c in (1, 2):
             proc = launch()
             app, win = open_calibration()
             view, label = card_widgets(c)
-            time.sleep(0.8)
+            e2e.steady(view)
             again = wait_for(lambda: label.queryText().getText(0, -1), "the next point after reopening")
             if again.split()[:3] != shown.split()[:3]:
                 fail("reopened after SIGKILL, the card asks for '%s', before it asked for '%s'"
@@ -176,35 +191,30 @@ for c in (1, 2):
         time.sleep(0.05)
         xdo("click", 1)
         clicks += 1
-        wait_for(lambda: label.queryText().getText(0, -1) != text, "the next point after %s" % pid, 5)
+        wait_for(lambda: label.queryText().getText(0, -1) != text, "the next point after %s" % pid, 10)
     xdo("mousemove", 5, 995)
-time.sleep(0.5)
 # From the 6th point on (the first six are the corners that span the cube)
 # the rest are predicted: 20 of the 26.
 for c in (1, 2):
     if predicted[c] != 20:
         fail("camera %d: %d points were offered with a predicted ring, 20 expected" % (c, predicted[c]))
 verdict = win.child(name="Calibration verdict" if not italian else "Esito della calibrazione")
-vtext = verdict.queryText().getText(0, -1)
+
+
+def final_verdict():
+    """The verdict once it gives the 3D error the store holds (the last
+    click's solve shown), else None."""
+    text = verdict.queryText().getText(0, -1)
+    stored = read_calib(1)
+    return text if 0 in stored and "%.2f" % stored[0]["e3d"] in text.replace(",", ".") else None
+
+
+vtext = wait_for(final_verdict, "the verdict to give the stored 3D error", 10, give_up=False) \
+    or verdict.queryText().getText(0, -1)
 e2e.shoot(os.path.join(artefacts, "calibration-it.png" if italian else "calibration.png"))
 print("verdict:", vtext, "after", clicks, "clicks")
 proc.terminate()
 proc.wait(10)
-
-# The store, read back through the db API.
-def read_calib(session):
-    cams = {}
-    for line in run(probe, "calib", db, str(session)).splitlines():
-        f = line.split("|")
-        if f[0] == "camera":
-            cur = {"index": int(f[1]), "size": (int(f[2]), int(f[3])), "image": f[4],
-                   "frame": int(f[5]), "rms": float(f[7]), "e3d": float(f[8]),
-                   "dlt": [float(x) for x in f[9:]], "points": []}
-            cams[cur["index"]] = cur
-        else:
-            cur["points"].append((int(f[1]), float(f[2]), float(f[3]), float(f[4]), int(f[5])))
-    return cams
-
 
 gui = read_calib(1)
 if sorted(gui) != [0, 1]:

@@ -123,27 +123,27 @@ def start():
     win = e2e.main_window(app)
     wid = e2e.place_window("--pid", str(p.pid))
     e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22", "22/09/2025"], last=False)
+    dig = e2e.click_until(lambda: [r for r in e2e.list_items(win)
+                                   if (r.name or "").startswith(T["step"] + ":")][0],
+                          "the Dynamic trials step",
+                          lambda: win.child(name=T["digitise"], roleName="push button", retry=False),
+                          "the trial's Digitise button", seconds=40)
+    if not os.path.exists(os.path.join(artefacts, shot_list)):
+        xdo("mousemove", 1590, 990)
+        e2e.steady(dig)
+        e2e.shoot(os.path.join(artefacts, shot_list))
     views = None
     for attempt in range(4):
-        step = wait_for(lambda: [r for r in e2e.list_items(win)
-                                 if (r.name or "").startswith(T["step"] + ":")][0],
-                        "the Dynamic trials step")
-        time.sleep(0.3)
-        e2e.click_centre(step)
         dig = wait_for(lambda: win.child(name=T["digitise"], roleName="push button", retry=False),
-                       "the trial's Digitise button", 8, give_up=attempt == 3)
-        if not dig:
-            continue
-        if not os.path.exists(os.path.join(artefacts, shot_list)):
-            xdo("mousemove", 1590, 990)
-            time.sleep(0.5)
-            e2e.shoot(os.path.join(artefacts, shot_list))
-        dig.doActionNamed("click")
+                       "the trial's Digitise button", give_up=attempt == 0) if attempt else dig
+        if dig:
+            dig.doActionNamed("click")
         views = [wait_for(lambda c=c: win.child(name=T["view"] % c, retry=False),
                           "camera %d's view" % c, 8, give_up=attempt == 3) for c in (1, 2)]
         if all(views):
             break
-    time.sleep(1.0)
+    for v in views:
+        e2e.steady(v)
     xdo("windowfocus", "--sync", wid)
     return p, app, win, wid, views
 
@@ -172,12 +172,15 @@ p, app, win, wid, views = start()
 # 1. UA1 by click over frames 1-5, each view maximised in turn (Ctrl+1, Ctrl+2).
 for f in range(5):
     for c in (0, 1):
+        before = e2e.geometry(views[c])
         xdo("key", "ctrl+%d" % (c + 1))
-        time.sleep(0.4)
+        e2e.changed(views[c], before)  # maximised: the click goes where the view is now
         u, v, src, occ = ref[(c, 0, f)]
         click(views[c], u, v)
-        wait_for(lambda: (c, 0, f) in points(trial), "UA1's click in camera %d frame %d" % (c + 1, f + 1), 5)
+        wait_for(lambda: (c, 0, f) in points(trial), "UA1's click in camera %d frame %d" % (c + 1, f + 1), 10)
+        before = e2e.geometry(views[c])
         xdo("key", "ctrl+%d" % (c + 1))
+        e2e.changed(views[c], before)
     xdo("key", "shift+Tab")
     if f < 4:
         xdo("key", "Right")
@@ -281,13 +284,14 @@ if again != stored:
 # SIGKILL; the reopened review line lists the frames the store holds.
 xdo("key", "Home")
 time.sleep(0.5)
-ha3 = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item" and
-                                                    (n.name or "").startswith("HA3: "))][0],
-               "HA3's row")
-(rx, ry), (rw, rh) = ha3.position, ha3.size
-xdo("mousemove", rx + rw // 2, ry + rh // 2)
-xdo("click", 1)
-time.sleep(0.5)
+
+
+def ha3_row():
+    return [r for r in win.findChildren(lambda n: n.roleName == "list item" and
+                                        (n.name or "").startswith("HA3: "))][0]
+
+
+e2e.click_until(ha3_row, "HA3's row", lambda: ha3_row().selected, "HA3's row selected", seconds=20)
 for c in (0, 1):
     u, v, src, occ = ref[(c, 8, 0)]
     click(views[c], u, v)

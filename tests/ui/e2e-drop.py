@@ -92,13 +92,12 @@ app = e2e.find_app(p.pid, 30)
 win = e2e.main_window(app)
 e2e.place_window("--pid", str(p.pid))
 e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22"], last=False)
-step = wait_for(lambda: [r for r in e2e.list_items(win)
-                         if (r.name or "").startswith("Dynamic trials:")][0],
-                "the Dynamic trials step")
-time.sleep(0.5)
-e2e.click_centre(step)
-wait_for(lambda: win.child(name="Trials", retry=False), "the trials list")
-time.sleep(0.8)
+trials_list = e2e.click_until(lambda: [r for r in e2e.list_items(win)
+                                       if (r.name or "").startswith("Dynamic trials:")][0],
+                              "the Dynamic trials step",
+                              lambda: win.child(name="Trials", retry=False), "the trials list",
+                              seconds=40)
+e2e.steady(trials_list)  # the screen slides in: the drop goes where it is now
 
 
 def cards():
@@ -126,6 +125,7 @@ print("ok: two files dropped on the trials screen: camera 1 %s, camera 2 %s; %s"
 
 # 2. One file onto camera 1's card: camera 2's video there.
 card_btn = dlg.child(name="Video of camera 1")
+e2e.steady(card_btn)
 (cx, cy), (cw, ch) = card_btn.position, card_btn.size
 drag([cam2], cx + cw // 2, cy + ch + 12)
 dlg, names, facts = wait_for(lambda: (lambda r: r if b2 in r[1][0] and len(r[2]) == 2 else None)(

@@ -58,11 +58,7 @@ win = wait_for(lambda: app.child(roleName="frame", retry=False), "the window")
 e2e.place_window()
 e2e.open_session(win, "Demo Giulia Ferrari", ["2025"])
 
-step_row = wait_for(lambda: [r for r in e2e.list_items(win)
-                             if (r.name or "").startswith("Dynamic trials:")][0],
-                    "the Dynamic trials step")
-step_row.grabFocus()
-xdo("key", "space")
+e2e.show_step(win, "Dynamic trials")
 dialog = e2e.click_until(
     lambda: [b for b in win.findChildren(
         lambda n: n.roleName == "push button" and (n.name or "").startswith("Analysis settings of"))
@@ -75,13 +71,14 @@ def choose(combo_name, item_name):
     """A real click on the combo box, then on its item."""
     def combo():
         return dialog.child(name=combo_name, roleName="combo box", retry=False)
-    item = e2e.click_until(combo, "the combo box " + combo_name,
-                           lambda: [m for m in combo().findChildren(
-                               lambda n: n.roleName == "menu item" and n.name == item_name)
-                               if m.showing][0], "the item " + item_name)
-    e2e.steady(item)
-    e2e.click_centre(item)
-    time.sleep(0.3)  # what was chosen is checked in the store after Save
+    def item():
+        return [m for m in combo().findChildren(
+            lambda n: n.roleName == "menu item" and n.name == item_name) if m.showing][0]
+    e2e.click_until(combo, "the combo box " + combo_name, item, "the item " + item_name)
+    # The list closes on the item's click (what was chosen is checked in
+    # the store after Save); a click lost on the list still opening is repeated.
+    e2e.click_until(item, "the item " + item_name, lambda: not e2e.try_value(item),
+                    "the list of %s to close" % combo_name)
 
 
 choose("Angles measured from", "The static trial's posture")
@@ -89,9 +86,8 @@ choose("Shoulder centre method", "The acromion marker")
 time.sleep(0.5)
 xdo("mousemove", 1590, 990)
 e2e.shoot(os.path.join(artefacts, "trial-settings-real.png"))
-save = wait_for(lambda: dialog.child(name="Save", roleName="push button", retry=False),
-                "the Save button")
-e2e.click_centre(save)
+e2e.click_until(lambda: dialog.child(name="Save", roleName="push button", retry=False),
+                "the Save button", lambda: e2e.gone(dialog), "the dialog to close after Save")
 
 
 def stored():
@@ -106,11 +102,6 @@ row = wait_for(stored, "the settings in the store", 10)
 if row != ("static", "acromion"):
     fail("the store holds %r, not ('static', 'acromion')" % (row,))
 
-analyse = wait_for(lambda: win.child(name="Analyse", roleName="push button", retry=False),
-                   "the Analyse button")
-wait_for(lambda: analyse.sensitive, "Analyse to become sensitive")
-e2e.click_centre(analyse)
-
 
 def parameters():
     con = sqlite3.connect(db)
@@ -119,6 +110,14 @@ def parameters():
     con.close()
     return row[0] if row else None
 
+
+analyse = wait_for(lambda: win.child(name="Analyse", roleName="push button", retry=False),
+                   "the Analyse button")
+wait_for(lambda: analyse.sensitive, "Analyse to become sensitive")
+# Analyse is insensitive while its job runs: a click that started nothing
+# (fallen on a screen still moving) is repeated, one that did is not.
+e2e.click_until(lambda: analyse, "the Analyse button",
+                lambda: not analyse.sensitive or parameters(), "the analysis to start")
 
 params = wait_for(parameters, "the analysis in the store", 90)
 if "--neutral=static\n" not in params or "shoulder-centre=acromion\n" not in params:

@@ -173,11 +173,17 @@ def activate(node):
     xdo("key", "Return")
 
 
-def click_centre(node):
-    """A real click in the middle of `node`."""
+def click_centre(node, at=(0.5, 0.5)):
+    """A real click in the middle of `node` (or at the fractions `at` of
+    its width and height)."""
     (x, y), (w, h) = node.position, node.size
-    xdo("mousemove", x + w // 2, y + h // 2)
+    xdo("mousemove", x + int(w * at[0]), y + int(h * at[1]))
     xdo("click", 1)
+
+
+def geometry(node):
+    """`node`'s position and size on the screen, as one comparable value."""
+    return (tuple(node.position), tuple(node.size))
 
 
 def steady(node, seconds=5):
@@ -186,23 +192,57 @@ def steady(node, seconds=5):
     end = time.time() + seconds
     last = None
     while time.time() < end:
-        now = (tuple(node.position), tuple(node.size))
+        now = geometry(node)
         if now == last:
             return
         last = now
         time.sleep(0.2)
 
 
-def click_until(find, node_what, cond, what, tries=4, seconds=None):
-    """A real click on the node find() returns, repeated (the node found
-    again, once it stands still) until cond() is true: a click that a busy
-    machine let fall on a screen still moving into place is not the test's
-    failure. Returns cond()'s value; fails after `tries` clicks."""
+def changed(node, before, seconds=5):
+    """Waits until `node`'s geometry differs from `before` (a view made
+    larger by a key, its screen slid in), then until it stands still: a
+    position read between the key and the change would be the old one."""
+    wait_for(lambda: geometry(node) != before, "a change of size", seconds, give_up=False)
+    steady(node)
+
+
+def gone(node):
+    """True once `node` (a dialog) is no longer showing, or no longer on the bus."""
+    try:
+        return not node.showing
+    except Exception:
+        return True
+
+
+def try_value(f):
+    try:
+        return f()
+    except Exception:
+        return None
+
+
+def click_until(find, node_what, cond, what, tries=4, seconds=None, at=(0.5, 0.5)):
+    """A real click on the node find() returns (at the fractions `at` of
+    it), repeated (the node found again, once it stands still) until
+    cond() is true: a click that a busy machine let fall on a screen still
+    moving into place is not the test's failure. When the node is gone
+    before a repeat, cond() is waited for instead (the last click did its
+    work, late: a dialog closed). Returns cond()'s value; fails after
+    `tries` clicks."""
     each = (timeout if seconds is None else seconds) / float(tries)
-    for _ in range(tries):
-        node = wait_for(find, node_what)
-        steady(node)
-        click_centre(node)
+    for k in range(tries):
+        def either():
+            value = try_value(cond) if k else None
+            if value:
+                return ("done", value)
+            node = try_value(find)
+            return ("node", node) if node else None
+        kind, value = wait_for(either, node_what)
+        if kind == "done":
+            return value
+        steady(value)
+        click_centre(value, at)
         value = wait_for(cond, what, each, give_up=False)
         if value:
             return value
@@ -233,3 +273,19 @@ def open_session(win, patient, dates, last=True):
     activate(wait_for(lambda: [r for r in list_items(win)
                                if any(d in (r.name or "") for d in dates)][-1 if last else 0],
                       "the session row (%s)" % " or ".join(dates)))
+
+
+def show_step(win, prefix, tries=3):
+    """Shows the session's step whose sidebar row's name starts with
+    `prefix` + ":" (the row given the keyboard, Space), and waits until the
+    row is selected; returns the row. Space again when it was not."""
+    for k in range(tries):
+        row = wait_for(lambda: [r for r in list_items(win)
+                                if (r.name or "").startswith(prefix + ":")][0],
+                       "the step " + prefix)
+        if k == 0 or not row.selected:
+            row.grabFocus()
+            xdo("key", "space")
+        if wait_for(lambda: row.selected, "the step %s shown" % prefix, 10, give_up=k == tries - 1):
+            return row
+
