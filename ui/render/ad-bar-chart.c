@@ -65,13 +65,8 @@ static void bar_fill(cairo_t *cr, const AdBarSeries *s, double x, double y, doub
 
 void ad_bar_chart_render(cairo_t *cr, const AdBarChart *b, double w, double h)
 {
-  cairo_save(cr);
-  cairo_rectangle(cr, 0, 0, w, h);
-  cairo_clip(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   AdText t;
-  ad_text_init(&t, cr, b->font_family, b->font_size);
+  ad_chart_begin(cr, &t, w, h, b->font_family, b->font_size);
   double fs = t.size, pad = 0.6 * fs;
   size_t ns = b->n_series < AD_BAR_MAX_SERIES ? b->n_series : AD_BAR_MAX_SERIES;
   size_t nvis = 0;

@@ -163,6 +163,16 @@ void ad_text_init(AdText *t, cairo_t *cr, const char *family, double size)
   pango_font_description_set_absolute_size(t->font, t->size * PANGO_SCALE);
 }
 
+void ad_chart_begin(cairo_t *cr, AdText *t, double w, double h, const char *family, double size)
+{
+  cairo_save(cr);
+  cairo_rectangle(cr, 0, 0, w, h);
+  cairo_clip(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  ad_text_init(t, cr, family, size);
+}
+
 void ad_text_clear(AdText *t)
 {
   if (t->layout)

@@ -21,6 +21,10 @@ typedef struct {
 
 void ad_text_init(AdText *t, cairo_t *cr, const char *family, double size);
 void ad_text_clear(AdText *t);
+/* Starts a chart of w × h user units on cr: saves cr's state, clips to
+ * the area and paints it white, and readies t for the chart's texts (the
+ * caller ends with ad_text_clear(t) and cairo_restore(cr)). */
+void ad_chart_begin(cairo_t *cr, AdText *t, double w, double h, const char *family, double size);
 /* Size of `s` at scale × the chart's size (bold when asked). */
 void ad_text_measure(AdText *t, const char *s, double scale, bool bold, double *w, double *h);
 /* Draws `s` with its box's point (ax, ay) ∈ [0,1]² at (x, y); angle in

@@ -169,13 +169,8 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
 {
   AdPlotLayout lay;
   memset(&lay, 0, sizeof lay);
-  cairo_save(cr);
-  cairo_rectangle(cr, 0, 0, w, h);
-  cairo_clip(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   AdText t;
-  ad_text_init(&t, cr, p->font_family, p->font_size);
+  ad_chart_begin(cr, &t, w, h, p->font_family, p->font_size);
   double fs = t.size, pad = 0.6 * fs, lw = p->line_width > 0 ? p->line_width : 1.5;
 
   double t0, t1, y0, y1;

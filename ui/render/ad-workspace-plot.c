@@ -1,12 +1,16 @@
 /* ad-workspace-plot.c — the hand's workspace on the sagittal, frontal and
  * transverse planes (ui/render, no GTK): the hand paths (gaps where a
- * coordinate is NaN), the convex outline of the hull's projection, the
+ * coordinate is NaN), the convex outline of the hull's projection (the
+ * core's ad_hull2d, the one that gives the projections' areas), the
  * shoulder at the origin, and car controls as symbols — ● reachable,
  * ○ not reached in the trials, ✕ out of reach — with their names (the
- * symbols and the legend: ad-workspace-legend.c). The three panels share one scale
- * (cm per unit) so that distances compare from one plane to the next.
+ * symbols and the legend: ad-workspace-legend.c). The three panels share
+ * one scale (cm per unit) so that distances compare from one plane to the
+ * next.
  */
 #include "ad-plot-private.h"
+
+#include "armdyn/workspace.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -58,66 +62,30 @@ static double py(const Panel *pn, double v)
   return pn->y + pn->h / 2 - (v - pn->cv) * pn->scale;
 }
 
-typedef struct {
-  double u, v;
-} P2;
-
-static int cmp_p2(const void *a, const void *b)
-{
-  const P2 *p = a, *q = b;
-  if (p->u != q->u)
-    return p->u < q->u ? -1 : 1;
-  return p->v < q->v ? -1 : p->v > q->v;
-}
-
-static double cross(P2 o, P2 a, P2 b)
-{
-  return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u);
-}
-
-/* Andrew's monotone chain: the convex hull of pts[0..n) into out (room
- * for n + 1), counter-clockwise; returns its size. */
-static size_t hull2d(P2 *pts, size_t n, P2 *out)
-{
-  if (n < 3) {
-    memcpy(out, pts, n * sizeof *pts);
-    return n;
-  }
-  qsort(pts, n, sizeof *pts, cmp_p2);
-  size_t k = 0;
-  for (size_t i = 0; i < n; i++) {
-    while (k >= 2 && cross(out[k - 2], out[k - 1], pts[i]) <= 0)
-      k--;
-    out[k++] = pts[i];
-  }
-  for (size_t i = n - 1, lo = k + 1; i-- > 0;) {
-    while (k >= lo && cross(out[k - 2], out[k - 1], pts[i]) <= 0)
-      k--;
-    out[k++] = pts[i];
-  }
-  return k - 1;
-}
-
 static void draw_hull(cairo_t *cr, const AdWorkspace *ws, int pl, const Panel *pn)
 {
   if (!ws->hull_xyz_cm || ws->n_hull == 0)
     return;
-  P2 *pts = malloc(ws->n_hull * sizeof *pts), *h = malloc((ws->n_hull + 1) * sizeof *h);
-  if (!pts || !h) {
-    free(pts), free(h);
+  /* the hull's points on the plane (u, v), its outline, the hull's scratch */
+  size_t n = ws->n_hull;
+  double *uv = malloc(2 * n * sizeof *uv), *h = malloc(2 * (n + 1) * sizeof *h),
+         *scratch = malloc((4 * n + 4) * sizeof *scratch);
+  if (!uv || !h || !scratch) {
+    free(uv), free(h), free(scratch);
     return;
   }
-  size_t n = 0;
-  for (size_t i = 0; i < ws->n_hull; i++) {
+  for (size_t i = 0; i < n; i++) {
     const double *p = ws->hull_xyz_cm + 3 * i;
-    if (finite3(p))
-      pts[n++] = (P2){p[plane_axes[pl][0]], p[plane_axes[pl][1]]};
+    bool ok = finite3(p);
+    uv[2 * i] = ok ? p[plane_axes[pl][0]] : (double)NAN;
+    uv[2 * i + 1] = ok ? p[plane_axes[pl][1]] : (double)NAN;
   }
-  size_t m = hull2d(pts, n, h);
+  double area;
+  size_t m = ad_hull2d(h, n + 1, &area, uv, n, scratch);
   if (m >= 3) {
-    cairo_move_to(cr, px(pn, h[0].u), py(pn, h[0].v));
+    cairo_move_to(cr, px(pn, h[0]), py(pn, h[1]));
     for (size_t i = 1; i < m; i++)
-      cairo_line_to(cr, px(pn, h[i].u), py(pn, h[i].v));
+      cairo_line_to(cr, px(pn, h[2 * i]), py(pn, h[2 * i + 1]));
     cairo_close_path(cr);
     ad_set_grey(cr, 0.5, 0.10);
     cairo_fill_preserve(cr);
@@ -125,8 +93,9 @@ static void draw_hull(cairo_t *cr, const AdWorkspace *ws, int pl, const Panel *p
     ad_set_line_style(cr, AD_LINE_DASHED, 1.0);
     cairo_stroke(cr);
   }
-  free(pts);
+  free(uv);
   free(h);
+  free(scratch);
 }
 
 /* The path in one plane. Points closer than a pixel to the last one
@@ -267,13 +236,8 @@ static void draw_panel_axes(AdText *t, const Panel *pn, const char *ulabel, cons
 
 void ad_workspace_render(cairo_t *cr, const AdWorkspace *ws, double w, double h)
 {
-  cairo_save(cr);
-  cairo_rectangle(cr, 0, 0, w, h);
-  cairo_clip(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   AdText t;
-  ad_text_init(&t, cr, ws->font_family, ws->font_size);
+  ad_chart_begin(cr, &t, w, h, ws->font_family, ws->font_size);
   double fs = t.size, pad = 0.6 * fs;
   Panel pn[AD_WS_N_PLANES];
   bool any = false;

@@ -1,6 +1,7 @@
 # ui/render/: the GTK-free renderer (DESIGN §2): plots, workspace views and
 # bar charts on any cairo_t — the screen, PNG, SVG and the PDF report.
-# cairo + pango only, so armdyn-cli links it without GTK.
+# cairo + pango (and the core's 2D hull) only, so armdyn-cli links it
+# without GTK.
 cairo_dep = dependency('cairo', version: '>= 1.16')
 cairo_pdf_dep = dependency('cairo-pdf')
 cairo_svg_dep = dependency('cairo-svg')
@@ -23,14 +24,14 @@ render_sources = files(
 
 render_lib = static_library('armdyn-render', render_sources,
   include_directories: [config_inc, include_directories('.')],
-  dependencies: [cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep, pangocairo_dep,
-                 fontconfig_dep, m_dep],
+  dependencies: [core_dep, cairo_dep, cairo_pdf_dep, cairo_svg_dep, cairo_png_dep,
+                 pangocairo_dep, fontconfig_dep, m_dep],
   install: false)
 
 render_dep = declare_dependency(
   link_with: render_lib,
   include_directories: [config_inc, include_directories('.')],
-  dependencies: [cairo_dep, pangocairo_dep, m_dep])
+  dependencies: [core_dep, cairo_dep, pangocairo_dep, m_dep])
 
 # report (issue 14): the printed report — model from the store, page flow,
 # sections, PDF. GTK-free like the plots (armdyn-cli links it); GdkPixbuf
