@@ -43,5 +43,10 @@ const char *ad_csv_text(const AdCsv *csv, size_t row, size_t col);
 AdStatus ad_csv_double(const AdCsv *csv, size_t row, size_t col, double *value, AdError *err);
 /* The cell as an integer (base 10, no fraction). */
 AdStatus ad_csv_long(const AdCsv *csv, size_t row, size_t col, long *value, AdError *err);
+/* AD_ERR_PARSE for a cell the caller refuses: "<file>:<line>: column <n>
+ * (<header>): '<text>' <what>" (what: "is not 0 or 1"), with err->line
+ * and err->column set too. */
+AdStatus ad_csv_cell_error(const AdCsv *csv, size_t row, size_t col, AdError *err,
+                           const char *what);
 
 #endif

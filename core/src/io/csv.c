@@ -247,7 +247,7 @@ const char *ad_csv_text(const AdCsv *csv, size_t row, size_t col)
   return csv->cells[row * csv->n_cols + col];
 }
 
-static AdStatus cell_error(const AdCsv *csv, size_t row, size_t col, AdError *err,
+AdStatus ad_csv_cell_error(const AdCsv *csv, size_t row, size_t col, AdError *err,
                            const char *what)
 {
   AdStatus st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: column %zu (%s): '%s' %s", csv->name,
@@ -264,16 +264,16 @@ AdStatus ad_csv_double(const AdCsv *csv, size_t row, size_t col, double *value, 
 {
   const char *s = ad_csv_text(csv, row, col);
   if (*s == '\0')
-    return cell_error(csv, row, col, err, "is empty where a number is expected");
+    return ad_csv_cell_error(csv, row, col, err, "is empty where a number is expected");
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
   if (end == s || *end != '\0')
-    return cell_error(csv, row, col, err, "is not a number");
+    return ad_csv_cell_error(csv, row, col, err, "is not a number");
   /* ERANGE with a finite result is an underflow to a tiny or subnormal
    * value, which is a valid number; only overflow (±HUGE_VAL) is refused. */
   if (!isfinite(v) || (errno == ERANGE && fabs(v) == HUGE_VAL))
-    return cell_error(csv, row, col, err, "is not a finite number");
+    return ad_csv_cell_error(csv, row, col, err, "is not a finite number");
   *value = v;
   return AD_OK;
 }
@@ -285,7 +285,7 @@ AdStatus ad_csv_long(const AdCsv *csv, size_t row, size_t col, long *value, AdEr
   errno = 0;
   long v = strtol(s, &end, 10);
   if (*s == '\0' || end == s || *end != '\0' || errno == ERANGE)
-    return cell_error(csv, row, col, err, "is not an integer");
+    return ad_csv_cell_error(csv, row, col, err, "is not an integer");
   *value = v;
   return AD_OK;
 }

@@ -20,18 +20,6 @@ void ad_controls_free(AdControlTable *t)
   free(t);
 }
 
-static AdStatus fail(const AdCsv *csv, size_t row, int col, AdError *err, const char *why)
-{
-  AdStatus s = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: column %d (%s): '%s' %s", ad_csv_name(csv),
-                            ad_csv_line(csv, row), col + 1, ad_csv_header(csv, (size_t)col),
-                            ad_csv_text(csv, row, (size_t)col), why);
-  if (err) {
-    err->line = ad_csv_line(csv, row);
-    err->column = col + 1;
-  }
-  return s;
-}
-
 static int good_name(const char *s)
 {
   if (!*s || strlen(s) >= AD_CONTROL_NAME)
@@ -51,12 +39,14 @@ static AdStatus read_row(AdControl *c, const AdCsv *csv, size_t r, const int col
   memset(c, 0, sizeof *c);
   const char *name = ad_csv_text(csv, r, (size_t)col[C_NAME]);
   if (!good_name(name))
-    return fail(csv, r, col[C_NAME], err, "is not a name of lower-case letters, digits and _");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_NAME], err,
+                             "is not a name of lower-case letters, digits and _");
   snprintf(c->name, sizeof c->name, "%s", name);
   snprintf(c->label, sizeof c->label, "%s", ad_csv_text(csv, r, (size_t)col[C_LABEL]));
   snprintf(c->source, sizeof c->source, "%s", ad_csv_text(csv, r, (size_t)col[C_SRC]));
   if (!c->source[0])
-    return fail(csv, r, col[C_SRC], err, "is empty: every control must name its source");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_SRC], err,
+                             "is empty: every control must name its source");
   double v[C_N];
   for (int k = C_X; k <= C_AZ; k++) {
     AdStatus st = ad_csv_double(csv, r, (size_t)col[k], &v[k], err);
@@ -65,17 +55,21 @@ static AdStatus read_row(AdControl *c, const AdCsv *csv, size_t r, const int col
   }
   const char *est = ad_csv_text(csv, r, (size_t)col[C_EST]);
   if (strcmp(est, "0") != 0 && strcmp(est, "1") != 0)
-    return fail(csv, r, col[C_EST], err, "is not 0 or 1");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_EST], err, "is not 0 or 1");
   c->estimate = est[0] == '1';
   if (v[C_F] < 0)
-    return fail(csv, r, col[C_F], err, "is negative (give the magnitude; the direction says where)");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_F], err,
+                             "is negative (give the magnitude; the direction says where)");
   if (v[C_M] < 0)
-    return fail(csv, r, col[C_M], err, "is negative (give the magnitude; the axis says where)");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_M], err,
+                             "is negative (give the magnitude; the axis says where)");
   AdVec3 dir = ad_v3(v[C_DX], v[C_DY], v[C_DZ]), axis = ad_v3(v[C_AX], v[C_AY], v[C_AZ]);
   if (v[C_F] > 0 && !(ad_v3_norm(dir) > 1e-9))
-    return fail(csv, r, col[C_DX], err, "starts a zero direction for a non-zero force");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_DX], err,
+                             "starts a zero direction for a non-zero force");
   if (v[C_M] > 0 && !(ad_v3_norm(axis) > 1e-9))
-    return fail(csv, r, col[C_AX], err, "starts a zero axis for a non-zero moment");
+    return ad_csv_cell_error(csv, r, (size_t)col[C_AX], err,
+                             "starts a zero axis for a non-zero moment");
   c->pos_m = ad_v3(v[C_X] * 1e-3, v[C_Y] * 1e-3, v[C_Z] * 1e-3);
   c->force_N = v[C_F] > 0 ? ad_v3_scale(ad_v3_unit(dir), v[C_F]) : ad_v3(0, 0, 0);
   c->moment_Nm = v[C_M] > 0 ? ad_v3_scale(ad_v3_unit(axis), v[C_M]) : ad_v3(0, 0, 0);
@@ -106,7 +100,7 @@ AdStatus ad_controls_read(AdControlTable **out, const char *path, AdError *err)
     st = read_row(&t->control[r], csv, r, col, err);
     for (size_t q = 0; st == AD_OK && q < r; q++)
       if (strcmp(t->control[q].name, t->control[r].name) == 0)
-        st = fail(csv, r, col[C_NAME], err, "is a duplicate name");
+        st = ad_csv_cell_error(csv, r, (size_t)col[C_NAME], err, "is a duplicate name");
     if (st == AD_OK)
       t->n++;
   }

@@ -23,18 +23,6 @@ void ad_norms_free(AdNormTable *t)
   free(t);
 }
 
-static AdStatus cell_fail(const AdCsv *csv, size_t row, int col, AdError *err, const char *why)
-{
-  AdStatus s = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: column %d (%s): '%s' %s", ad_csv_name(csv),
-                            ad_csv_line(csv, row), col + 1, ad_csv_header(csv, (size_t)col),
-                            ad_csv_text(csv, row, (size_t)col), why);
-  if (err) {
-    err->line = ad_csv_line(csv, row);
-    err->column = col + 1;
-  }
-  return s;
-}
-
 /* A number, or NaN for an empty cell. */
 static AdStatus opt_double(const AdCsv *csv, size_t row, int col, double *v, AdError *err)
 {
@@ -55,7 +43,7 @@ static AdStatus parse_sex(const AdCsv *csv, size_t row, int col, AdNormSex *sex,
   else if (strcmp(s, "any") == 0)
     *sex = AD_NORM_SEX_ANY;
   else
-    return cell_fail(csv, row, col, err, "is not male, female or any");
+    return ad_csv_cell_error(csv, row, (size_t)col, err, "is not male, female or any");
   return AD_OK;
 }
 
@@ -63,7 +51,7 @@ static AdStatus parse_flag(const AdCsv *csv, size_t row, int col, int *flag, AdE
 {
   const char *s = ad_csv_text(csv, row, (size_t)col);
   if (strcmp(s, "0") != 0 && strcmp(s, "1") != 0)
-    return cell_fail(csv, row, col, err, "is not 0 or 1");
+    return ad_csv_cell_error(csv, row, (size_t)col, err, "is not 0 or 1");
   *flag = s[0] == '1';
   return AD_OK;
 }
@@ -91,12 +79,12 @@ static AdStatus read_rows(AdNormTable *t, const char *path, AdError *err)
     AdNormRow *row = &t->row[r];
     row->moment = ad_moment_index(ad_csv_text(csv, r, (size_t)c[0]));
     if (row->moment < 0) {
-      st = cell_fail(csv, r, c[0], err, "is not a clinical moment name");
+      st = ad_csv_cell_error(csv, r, (size_t)c[0], err, "is not a clinical moment name");
       break;
     }
     const char *d = ad_csv_text(csv, r, (size_t)c[1]);
     if (strcmp(d, "+") != 0 && strcmp(d, "-") != 0) {
-      st = cell_fail(csv, r, c[1], err, "is not + or -");
+      st = ad_csv_cell_error(csv, r, (size_t)c[1], err, "is not + or -");
       break;
     }
     row->direction = d[0] == '+' ? 1 : -1;
@@ -110,11 +98,12 @@ static AdStatus read_rows(AdNormTable *t, const char *path, AdError *err)
         (st = parse_flag(csv, r, c[7], &row->estimate, err)) != AD_OK)
       break;
     if (!(row->mean_Nm > 0)) {
-      st = cell_fail(csv, r, c[4], err, "must be a positive magnitude");
+      st = ad_csv_cell_error(csv, r, (size_t)c[4], err, "must be a positive magnitude");
       break;
     }
     if (ad_csv_text(csv, r, (size_t)c[8])[0] == '\0') {
-      st = cell_fail(csv, r, c[8], err, "is empty: every norm must name its source");
+      st = ad_csv_cell_error(csv, r, (size_t)c[8], err,
+                             "is empty: every norm must name its source");
       break;
     }
     row->n_subjects = (int)ns;
@@ -153,12 +142,13 @@ static AdStatus read_factors(AdNormTable *t, const char *path, AdError *err)
     const char *kind = ad_csv_text(csv, r, (size_t)c[0]);
     f->kind = strcmp(kind, "sex") == 0 ? 0 : strcmp(kind, "age") == 0 ? 1 : -1;
     if (f->kind < 0) {
-      st = cell_fail(csv, r, c[0], err, "is not sex or age");
+      st = ad_csv_cell_error(csv, r, (size_t)c[0], err, "is not sex or age");
       break;
     }
     f->joint = joint_of_name(ad_csv_text(csv, r, (size_t)c[1]));
     if (f->joint < 0) {
-      st = cell_fail(csv, r, c[1], err, "is not shoulder, elbow, forearm, wrist or all");
+      st = ad_csv_cell_error(csv, r, (size_t)c[1], err,
+                             "is not shoulder, elbow, forearm, wrist or all");
       break;
     }
     if ((st = opt_double(csv, r, c[3], &f->age_y, err)) != AD_OK ||
@@ -166,11 +156,11 @@ static AdStatus read_factors(AdNormTable *t, const char *path, AdError *err)
         (st = parse_flag(csv, r, c[5], &f->estimate, err)) != AD_OK)
       break;
     if (f->kind == 1 && !isfinite(f->age_y)) {
-      st = cell_fail(csv, r, c[3], err, "is empty: an age factor needs its age");
+      st = ad_csv_cell_error(csv, r, (size_t)c[3], err, "is empty: an age factor needs its age");
       break;
     }
     if (!(f->value > 0)) {
-      st = cell_fail(csv, r, c[4], err, "must be positive");
+      st = ad_csv_cell_error(csv, r, (size_t)c[4], err, "must be positive");
       break;
     }
     copy_text(f->source, sizeof f->source, ad_csv_text(csv, r, (size_t)c[6]));
