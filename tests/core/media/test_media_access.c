@@ -17,21 +17,22 @@ typedef struct {
   int b_frames, gop;
   long start_frames;
   double rate_hz;
+  int memcheck; /* also read under the memory checker (see test_matrix) */
 } Case;
 
 static const Case cases[] = {
-  {"h264-bf3.mp4", AD_VIDEO_CODEC_H264, "h264", 3, 12, 0, 25.0},
-  {"h264-bf2.mkv", AD_VIDEO_CODEC_H264, "h264", 2, 10, 0, 30.0},
-  {"h264-bf3.mov", AD_VIDEO_CODEC_H264, "h264", 3, 15, 0, 25.0},
-  {"h264-nob.mp4", AD_VIDEO_CODEC_H264, "h264", 0, 30, 0, 60.0},
-  {"mpeg4-bf2.mov", AD_VIDEO_CODEC_MPEG4, "mpeg4", 2, 12, 0, 25.0},
-  {"mpeg4-bf1.mkv", AD_VIDEO_CODEC_MPEG4, "mpeg4", 1, 8, 0, 50.0},
-  {"mjpeg.avi", AD_VIDEO_CODEC_MJPEG, "mjpeg", 0, 1, 0, 25.0},
-  {"mpeg4.avi", AD_VIDEO_CODEC_MPEG4, "mpeg4", 0, 12, 0, 30.0},
-  {"mjpeg.mkv", AD_VIDEO_CODEC_MJPEG, "mjpeg", 0, 1, 0, 24.0},
-  {"h264-start.mp4", AD_VIDEO_CODEC_H264, "h264", 2, 12, 7, 25.0},
-  {"h264-start.mov", AD_VIDEO_CODEC_H264, "h264", 3, 12, 12, 30.0},
-  {"h264-start.mkv", AD_VIDEO_CODEC_H264, "h264", 3, 12, 5, 25.0},
+  {"h264-bf3.mp4", AD_VIDEO_CODEC_H264, "h264", 3, 12, 0, 25.0, 1},
+  {"h264-bf2.mkv", AD_VIDEO_CODEC_H264, "h264", 2, 10, 0, 30.0, 0},
+  {"h264-bf3.mov", AD_VIDEO_CODEC_H264, "h264", 3, 15, 0, 25.0, 0},
+  {"h264-nob.mp4", AD_VIDEO_CODEC_H264, "h264", 0, 30, 0, 60.0, 0},
+  {"mpeg4-bf2.mov", AD_VIDEO_CODEC_MPEG4, "mpeg4", 2, 12, 0, 25.0, 0},
+  {"mpeg4-bf1.mkv", AD_VIDEO_CODEC_MPEG4, "mpeg4", 1, 8, 0, 50.0, 1},
+  {"mjpeg.avi", AD_VIDEO_CODEC_MJPEG, "mjpeg", 0, 1, 0, 25.0, 1},
+  {"mpeg4.avi", AD_VIDEO_CODEC_MPEG4, "mpeg4", 0, 12, 0, 30.0, 0},
+  {"mjpeg.mkv", AD_VIDEO_CODEC_MJPEG, "mjpeg", 0, 1, 0, 24.0, 0},
+  {"h264-start.mp4", AD_VIDEO_CODEC_H264, "h264", 2, 12, 7, 25.0, 0},
+  {"h264-start.mov", AD_VIDEO_CODEC_H264, "h264", 3, 12, 12, 30.0, 1},
+  {"h264-start.mkv", AD_VIDEO_CODEC_H264, "h264", 3, 12, 5, 25.0, 1},
 };
 
 #define N_FRAMES 60
@@ -49,8 +50,15 @@ static int reorders(const AdVideo *v)
 
 static void test_matrix(void)
 {
+  /* Under the memory checker (ARMDYN_TRACK_QUICK=1, scripts/test.sh) the
+   * files marked memcheck: each container (MP4, MKV, MOV, AVI), codec,
+   * B-frames or none and a start offset with and without an edit list,
+   * once; the normal and sanitizer builds read all of them. */
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     const Case *k = &cases[c];
+    if (quick && !k->memcheck)
+      continue;
     if (!ad_video_codec_available(k->codec)) {
       printf("SKIP %s: no encoder\n", k->name);
       continue;

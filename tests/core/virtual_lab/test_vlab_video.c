@@ -266,9 +266,15 @@ static void test_videos(void)
   AdVlabTrial *t = short_trial();
   if (!t)
     return;
-  film_and_check(AD_VLAB_TAKE_CUBE, NULL, AD_VIDEO_CODEC_H264, "mp4", "h264");
+  /* Under the memory checker (ARMDYN_TRACK_QUICK=1, scripts/test.sh) each
+   * take and each codec once: the same code paths, in 3 of the 5 films
+   * (60 % of the CPU time); the normal and sanitizer builds check all five. */
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  if (!quick)
+    film_and_check(AD_VLAB_TAKE_CUBE, NULL, AD_VIDEO_CODEC_H264, "mp4", "h264");
   film_and_check(AD_VLAB_TAKE_STATIC, t, AD_VIDEO_CODEC_H264, "mp4", "h264");
-  film_and_check(AD_VLAB_TAKE_DYNAMIC, t, AD_VIDEO_CODEC_H264, "mp4", "h264");
+  if (!quick)
+    film_and_check(AD_VLAB_TAKE_DYNAMIC, t, AD_VIDEO_CODEC_H264, "mp4", "h264");
   film_and_check(AD_VLAB_TAKE_DYNAMIC, t, AD_VIDEO_CODEC_MPEG4, "mkv", "mpeg4");
   film_and_check(AD_VLAB_TAKE_CUBE, NULL, AD_VIDEO_CODEC_MJPEG, "avi", "mjpeg");
   ad_vlab_trial_free(t);
