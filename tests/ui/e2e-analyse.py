@@ -164,6 +164,11 @@ proc.wait(10)
 trials = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
 if [t[3] for t in trials if t[0] == dynamic_id] != ["1"]:
     fail("expected one analysis of the dynamic trial in the store, got %s" % trials)
+if italian:
+    # The analysis does not depend on the language of the window: the
+    # English run compares its numbers with the CLI chain's.
+    print("ok: analysed through the Analyse button in %.1f s (Italian window)" % elapsed)
+    sys.exit(0)
 
 # The CLI chain on the same stored points.
 s_trc, d_trc, out, summary = (os.path.join(tmp, n)

@@ -18,6 +18,10 @@ session's digitised points of the same videos (the virtual lab's truth with
  4. A second run (slowed down by ARMDYN_DIGITISER_STEP_DELAY_MS) is SIGKILLed
     once the screen says points were saved: the store holds at least as many
     points as the screen said; a new process shows that many.
+ 5. HA3 clicked and tracked, SIGKILL: reopened, the review line lists the
+    frames the store holds positions to review for.
+With LANGUAGE=it (e2e-digitiser-it) 1, 2 and 5: 3 and 4 go by keys and the
+store's counts, the same in any language.
 Screenshots: digitiser.png (digitiser-it.png with LANGUAGE=it).
 
 usage: e2e-digitiser.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = skipped)
@@ -246,38 +250,43 @@ time.sleep(0.3)
 e2e.shoot(os.path.join(artefacts, "digitiser-it.png" if italian else "digitiser.png"))
 print("tracked %d points to frame %d; screen = store at frame %d; %s" % (len(tracked), last + 1, frame + 1, ua1))
 
-# 3. Undo / redo.
-before = points(trial)
-xdo("key", "ctrl+z")
-wait_for(lambda: not [k for k, x in points(trial).items() if x[2] == "tracked"], "the run undone", 10)
-xdo("key", "ctrl+z")
-wait_for(lambda: len(points(trial)) == 9, "the last click undone", 10)
-xdo("key", "ctrl+shift+z")
-xdo("key", "ctrl+shift+z")
-wait_for(lambda: points(trial) == before, "redo to give the same points back", 10)
-print("undo/redo: ok")
+# 3. Undo / redo and 4. SIGKILL in the middle of a run go by keys and the
+# store's counts, whatever the language: the Italian run leaves them to the
+# English one (the saved count's Italian label is checked in 2. and 5.).
+said = stored = again = None
+if not italian:
+    # 3. Undo / redo.
+    before = points(trial)
+    xdo("key", "ctrl+z")
+    wait_for(lambda: not [k for k, x in points(trial).items() if x[2] == "tracked"], "the run undone", 10)
+    xdo("key", "ctrl+z")
+    wait_for(lambda: len(points(trial)) == 9, "the last click undone", 10)
+    xdo("key", "ctrl+shift+z")
+    xdo("key", "ctrl+shift+z")
+    wait_for(lambda: points(trial) == before, "redo to give the same points back", 10)
+    print("undo/redo: ok")
 
-# 4. SIGKILL in the middle of a run.
-xdo("key", "Home")
-time.sleep(0.5)
-xdo("key", "Tab")  # UA2
-for c in (0, 1):
-    u, v, src, occ = ref[(c, 1, 0)]
-    click(views[c], u, v)
-    wait_for(lambda: (c, 1, 0) in points(trial), "UA2's click in camera %d" % (c + 1), 5)
-start_count = saved_count(win)
-xdo("key", "t")
-said = wait_for(lambda: (lambda n: n if n > start_count + 20 else 0)(saved_count(win)),
-                "a chunk saved", 30)
-p.send_signal(signal.SIGKILL)
-p.wait()
-stored = len(points(trial))
-if stored < said:
-    fail("the screen said %d points saved; after SIGKILL the store holds %d" % (said, stored))
-p, app, win, wid, views = start()
-again = saved_count(win)
-if again != stored:
-    fail("reopened, the screen says %d points saved; the store holds %d" % (again, stored))
+    # 4. SIGKILL in the middle of a run.
+    xdo("key", "Home")
+    time.sleep(0.5)
+    xdo("key", "Tab")  # UA2
+    for c in (0, 1):
+        u, v, src, occ = ref[(c, 1, 0)]
+        click(views[c], u, v)
+        wait_for(lambda: (c, 1, 0) in points(trial), "UA2's click in camera %d" % (c + 1), 5)
+    start_count = saved_count(win)
+    xdo("key", "t")
+    said = wait_for(lambda: (lambda n: n if n > start_count + 20 else 0)(saved_count(win)),
+                    "a chunk saved", 30)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    stored = len(points(trial))
+    if stored < said:
+        fail("the screen said %d points saved; after SIGKILL the store holds %d" % (said, stored))
+    p, app, win, wid, views = start()
+    again = saved_count(win)
+    if again != stored:
+        fail("reopened, the screen says %d points saved; the store holds %d" % (again, stored))
 
 # 5. Positions left for review survive a restart (schema 6): HA3 (the
 # marker the tracker stops most on) clicked on frame 1 and tracked, then
@@ -332,5 +341,6 @@ if stale:
     fail("proxy folders of killed processes left: %s" % stale)
 p.terminate()
 p.wait(10)
-print("ok: SIGKILL after the screen said %d points saved: %d in the store, %d shown on reopening"
-      % (said, stored, again))
+if not italian:
+    print("ok: SIGKILL after the screen said %d points saved: %d in the store, %d shown on reopening"
+          % (said, stored, again))

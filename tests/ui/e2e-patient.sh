@@ -31,6 +31,20 @@ title_is() { # window, expected title, what
   fail "$3: the window title is '$t', expected '$2'"
 }
 keys() { xdotool key --delay 40 "$@"; }
+# Return on the patient the search left selected, then the window's title
+# must be the patient's: a Return that a busy machine dropped while the
+# list was refiltered (seen at load 15: the row selected, nothing opened)
+# is pressed again, once, when the window still shows the list after 5 s.
+open_match() { # expected title, what
+  local i
+  keys Return
+  for i in $(seq 50); do
+    [ "$(xdotool getwindowname "$win" 2>/dev/null)" = "Patients" ] || break
+    sleep 0.1
+  done
+  [ "$(xdotool getwindowname "$win" 2>/dev/null)" = "Patients" ] && keys Return
+  title_is "$win" "$1" "$2"
+}
 type_text() { xdotool type --delay 25 "$1"; }
 # A character outside the keyboard's map by GTK's own Unicode entry
 # (Ctrl+Shift+U, the hex code, space): `xdotool type` would remap a spare
@@ -88,17 +102,17 @@ title_is "$win" "Patients" "back to the patients"
 # Enter opens the first match, so a search that does not filter would
 # open "Demo Giulia Ferrari" instead.
 keys ctrl+f; type_text 'NICCOLO'
-sleep 0.5
+sleep 1  # the search filters the list a moment after the last key
 import -window "$win" "$out/e2e-search.png"
-keys Return
-title_is "$win" "Niccolò Rossi" "the search for NICCOLO"
+open_match "Niccolò Rossi" "the search for NICCOLO"
 keys alt+Left
 title_is "$win" "Patients" "back after the search"
 # Down from the search entry goes into the list, Enter opens the row.
 keys ctrl+f; type_text 'zoe'
-sleep 0.5
-keys Down Return
-title_is "$win" "Demo Zoë Lindqvist-Ødegård" "Down and Enter on the search for zoe"
+sleep 1
+keys Down
+sleep 0.3
+open_match "Demo Zoë Lindqvist-Ødegård" "Down and Enter on the search for zoe"
 keys alt+Left
 title_is "$win" "Patients" "back after the second search"
 keys ctrl+f; keys Escape
