@@ -44,10 +44,13 @@ ui_sources = files(
   'shell/ad-session-state.c',
   'shell/ad-step-screen.c',
   'shell/ad-window.c',
+  'shell/ad-window-levels.c', # … its levels and header bar
+  'shell/ad-window-open.c', # … opening the store
   'shell/ad-window-records.c', # … its patient and session actions
   'shell/ad-window-database.c', # … its database actions: open, new, recent, check
   'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
   'trials/ad-trial-settings-dialog.c', # a dynamic trial's analysis settings (issue 10)
+  'trials/ad-trial-settings-build.c', # … its widgets
   'trials/ad-trial-dialog-sync.c', # its offset from the sound or one event; dropped files
   'trials/ad-sync-event-dialog.c', # sync by marking one event in both views
   'trials/ad-trial-videos.c',   # video facts, sound sync, SHA-256 checks (workers)
@@ -71,6 +74,7 @@ ui_sources += files(
   'results/ad-results-compare.c',
   'results/ad-results-data.c',
   'results/ad-results-screen.c',
+  'results/ad-results-screen-build.c', # … its widgets
   'results/ad-results-sensitivity.c',
   'results/ad-results-tables.c',
 )

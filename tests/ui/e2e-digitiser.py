@@ -18,6 +18,10 @@ session's digitised points of the same videos (the virtual lab's truth with
  4. A second run (slowed down by ARMDYN_DIGITISER_STEP_DELAY_MS) is SIGKILLed
     once the screen says points were saved: the store holds at least as many
     points as the screen said; a new process shows that many.
+ 5. HA3 clicked and tracked, SIGKILL: reopened, the review line lists the
+    frames the store holds positions to review for.
+With LANGUAGE=it (e2e-digitiser-it) 1, 2 and 5: 3 and 4 go by keys and the
+store's counts, the same in any language.
 Screenshots: digitiser.png (digitiser-it.png with LANGUAGE=it).
 
 usage: e2e-digitiser.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = skipped)
@@ -123,27 +127,27 @@ def start():
     win = e2e.main_window(app)
     wid = e2e.place_window("--pid", str(p.pid))
     e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22", "22/09/2025"], last=False)
+    dig = e2e.click_until(lambda: [r for r in e2e.list_items(win)
+                                   if (r.name or "").startswith(T["step"] + ":")][0],
+                          "the Dynamic trials step",
+                          lambda: win.child(name=T["digitise"], roleName="push button", retry=False),
+                          "the trial's Digitise button", seconds=40)
+    if not os.path.exists(os.path.join(artefacts, shot_list)):
+        xdo("mousemove", 1590, 990)
+        e2e.steady(dig)
+        e2e.shoot(os.path.join(artefacts, shot_list))
     views = None
     for attempt in range(4):
-        step = wait_for(lambda: [r for r in e2e.list_items(win)
-                                 if (r.name or "").startswith(T["step"] + ":")][0],
-                        "the Dynamic trials step")
-        time.sleep(0.3)
-        e2e.click_centre(step)
         dig = wait_for(lambda: win.child(name=T["digitise"], roleName="push button", retry=False),
-                       "the trial's Digitise button", 8, give_up=attempt == 3)
-        if not dig:
-            continue
-        if not os.path.exists(os.path.join(artefacts, shot_list)):
-            xdo("mousemove", 1590, 990)
-            time.sleep(0.5)
-            e2e.shoot(os.path.join(artefacts, shot_list))
-        dig.doActionNamed("click")
+                       "the trial's Digitise button", give_up=attempt == 0) if attempt else dig
+        if dig:
+            dig.doActionNamed("click")
         views = [wait_for(lambda c=c: win.child(name=T["view"] % c, retry=False),
                           "camera %d's view" % c, 8, give_up=attempt == 3) for c in (1, 2)]
         if all(views):
             break
-    time.sleep(1.0)
+    for v in views:
+        e2e.steady(v)
     xdo("windowfocus", "--sync", wid)
     return p, app, win, wid, views
 
@@ -172,12 +176,15 @@ p, app, win, wid, views = start()
 # 1. UA1 by click over frames 1-5, each view maximised in turn (Ctrl+1, Ctrl+2).
 for f in range(5):
     for c in (0, 1):
+        before = e2e.geometry(views[c])
         xdo("key", "ctrl+%d" % (c + 1))
-        time.sleep(0.4)
+        e2e.changed(views[c], before)  # maximised: the click goes where the view is now
         u, v, src, occ = ref[(c, 0, f)]
         click(views[c], u, v)
-        wait_for(lambda: (c, 0, f) in points(trial), "UA1's click in camera %d frame %d" % (c + 1, f + 1), 5)
+        wait_for(lambda: (c, 0, f) in points(trial), "UA1's click in camera %d frame %d" % (c + 1, f + 1), 10)
+        before = e2e.geometry(views[c])
         xdo("key", "ctrl+%d" % (c + 1))
+        e2e.changed(views[c], before)
     xdo("key", "shift+Tab")
     if f < 4:
         xdo("key", "Right")
@@ -243,51 +250,57 @@ time.sleep(0.3)
 e2e.shoot(os.path.join(artefacts, "digitiser-it.png" if italian else "digitiser.png"))
 print("tracked %d points to frame %d; screen = store at frame %d; %s" % (len(tracked), last + 1, frame + 1, ua1))
 
-# 3. Undo / redo.
-before = points(trial)
-xdo("key", "ctrl+z")
-wait_for(lambda: not [k for k, x in points(trial).items() if x[2] == "tracked"], "the run undone", 10)
-xdo("key", "ctrl+z")
-wait_for(lambda: len(points(trial)) == 9, "the last click undone", 10)
-xdo("key", "ctrl+shift+z")
-xdo("key", "ctrl+shift+z")
-wait_for(lambda: points(trial) == before, "redo to give the same points back", 10)
-print("undo/redo: ok")
+# 3. Undo / redo and 4. SIGKILL in the middle of a run go by keys and the
+# store's counts, whatever the language: the Italian run leaves them to the
+# English one (the saved count's Italian label is checked in 2. and 5.).
+said = stored = again = None
+if not italian:
+    # 3. Undo / redo.
+    before = points(trial)
+    xdo("key", "ctrl+z")
+    wait_for(lambda: not [k for k, x in points(trial).items() if x[2] == "tracked"], "the run undone", 10)
+    xdo("key", "ctrl+z")
+    wait_for(lambda: len(points(trial)) == 9, "the last click undone", 10)
+    xdo("key", "ctrl+shift+z")
+    xdo("key", "ctrl+shift+z")
+    wait_for(lambda: points(trial) == before, "redo to give the same points back", 10)
+    print("undo/redo: ok")
 
-# 4. SIGKILL in the middle of a run.
-xdo("key", "Home")
-time.sleep(0.5)
-xdo("key", "Tab")  # UA2
-for c in (0, 1):
-    u, v, src, occ = ref[(c, 1, 0)]
-    click(views[c], u, v)
-    wait_for(lambda: (c, 1, 0) in points(trial), "UA2's click in camera %d" % (c + 1), 5)
-start_count = saved_count(win)
-xdo("key", "t")
-said = wait_for(lambda: (lambda n: n if n > start_count + 20 else 0)(saved_count(win)),
-                "a chunk saved", 30)
-p.send_signal(signal.SIGKILL)
-p.wait()
-stored = len(points(trial))
-if stored < said:
-    fail("the screen said %d points saved; after SIGKILL the store holds %d" % (said, stored))
-p, app, win, wid, views = start()
-again = saved_count(win)
-if again != stored:
-    fail("reopened, the screen says %d points saved; the store holds %d" % (again, stored))
+    # 4. SIGKILL in the middle of a run.
+    xdo("key", "Home")
+    time.sleep(0.5)
+    xdo("key", "Tab")  # UA2
+    for c in (0, 1):
+        u, v, src, occ = ref[(c, 1, 0)]
+        click(views[c], u, v)
+        wait_for(lambda: (c, 1, 0) in points(trial), "UA2's click in camera %d" % (c + 1), 5)
+    start_count = saved_count(win)
+    xdo("key", "t")
+    said = wait_for(lambda: (lambda n: n if n > start_count + 20 else 0)(saved_count(win)),
+                    "a chunk saved", 30)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    stored = len(points(trial))
+    if stored < said:
+        fail("the screen said %d points saved; after SIGKILL the store holds %d" % (said, stored))
+    p, app, win, wid, views = start()
+    again = saved_count(win)
+    if again != stored:
+        fail("reopened, the screen says %d points saved; the store holds %d" % (again, stored))
 
 # 5. Positions left for review survive a restart (schema 6): HA3 (the
 # marker the tracker stops most on) clicked on frame 1 and tracked, then
 # SIGKILL; the reopened review line lists the frames the store holds.
 xdo("key", "Home")
 time.sleep(0.5)
-ha3 = wait_for(lambda: [r for r in win.findChildren(lambda n: n.roleName == "list item" and
-                                                    (n.name or "").startswith("HA3: "))][0],
-               "HA3's row")
-(rx, ry), (rw, rh) = ha3.position, ha3.size
-xdo("mousemove", rx + rw // 2, ry + rh // 2)
-xdo("click", 1)
-time.sleep(0.5)
+
+
+def ha3_row():
+    return [r for r in win.findChildren(lambda n: n.roleName == "list item" and
+                                        (n.name or "").startswith("HA3: "))][0]
+
+
+e2e.click_until(ha3_row, "HA3's row", lambda: ha3_row().selected, "HA3's row selected", seconds=20)
 for c in (0, 1):
     u, v, src, occ = ref[(c, 8, 0)]
     click(views[c], u, v)
@@ -328,5 +341,6 @@ if stale:
     fail("proxy folders of killed processes left: %s" % stale)
 p.terminate()
 p.wait(10)
-print("ok: SIGKILL after the screen said %d points saved: %d in the store, %d shown on reopening"
-      % (said, stored, again))
+if not italian:
+    print("ok: SIGKILL after the screen said %d points saved: %d in the store, %d shown on reopening"
+          % (said, stored, again))
