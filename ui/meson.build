@@ -61,6 +61,7 @@ ui_sources = files(
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
   'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
   'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
+  'widgets/ad-video-view-rescale.c', # … the frame shown reduced again after a zoom
 )
 
 # results: the plot widget and the Results screen

@@ -12,11 +12,9 @@
  *    marker-frame is settled. Reference: the first session's digitised
  *    points of the same videos (the virtual lab's truth + 0.5 px noise).
  *    Goal ≤ 0.02 clicks per marker-frame.
- * 2. Frame step latency with both views at 1080p (needs a display, e.g.
- *    xvfb-run): two 1920 × 1080 H.264 videos are written, added as a trial,
- *    opened in the Digitiser screen; → is pressed frame by frame and the
- *    time until both views have drawn the new frame is measured. Goal
- *    ≤ 16 ms.
+ * 2. Frame step latency with both views at 1080p and the CPU time of
+ *    each stage of a step (bench-digitiser-step.c; needs a display, e.g.
+ *    xvfb-run). Goal ≤ 16 ms.
  *
  * usage: bench-digitiser [clicks|latency|all]   (under xvfb-run for part 2)
  */
@@ -27,6 +25,7 @@
 #include "ad-digitiser-screen.h"
 #include "ad-digitiser-track.h"
 #include "ad-step-screen.h"
+#include "bench-digitiser.h"
 #include "ad-video-view.h"
 #include "armdyn-db.h"
 
@@ -285,153 +284,14 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   return 0;
 }
 
-/* ---------------------------------------------------- 1080p step latency */
-
-static gboolean write_video(const char *path, int n, int phase)
-{
-  AdVideoWriterOptions o = ad_video_writer_default_options();
-  o.rate_hz = 60;
-  AdVideoWriter *w = NULL;
-  AdError err;
-  if (ad_video_writer_open(path, 1920, 1080, &o, &w, &err) != AD_OK) {
-    fprintf(stderr, "bench-digitiser: %s\n", err.message);
-    return FALSE;
-  }
-  AdImageRGB *img = ad_image_rgb_new(1920, 1080, 0);
-  for (int f = 0; f < n; f++) {
-    for (int j = 0; j < 1080; j++)
-      for (int i = 0; i < 1920; i++) {
-        unsigned char *p = &img->pixels[((size_t)j * 1920 + (size_t)i) * 3];
-        p[0] = (unsigned char)((i + 3 * f + phase) & 0xff);
-        p[1] = (unsigned char)((j * 2 + f) & 0xff);
-        p[2] = (unsigned char)(((i ^ j) + phase) & 0xff);
-      }
-    ad_video_writer_add_rgb(w, img, &err);
-  }
-  ad_video_writer_close(w, &err);
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return TRUE;
-}
-
-static int shown_count;
-static void on_shown(AdVideoView *v, gpointer data)
-{
-  (void)v;
-  (void)data;
-  shown_count++;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-/* Runs the main loop for `seconds` (frames read ahead meanwhile). */
-static void spin_for(double seconds)
-{
-  gint64 end = g_get_monotonic_time() + (gint64)(seconds * 1e6);
-  while (g_get_monotonic_time() < end)
-    if (!g_main_context_iteration(NULL, FALSE))
-      g_usleep(1000);
-}
-
-static int step_latency(const char *dir)
-{
-  if (!gtk_init_check(NULL, NULL)) {
-    printf("frame step latency: skipped (no display; run under xvfb-run)\n");
-    return 0;
-  }
-  const int n = 90;
-  g_autofree char *v1 = g_build_filename(dir, "hd1.mp4", NULL);
-  g_autofree char *v2 = g_build_filename(dir, "hd2.mp4", NULL);
-  if (!write_video(v1, n, 0) || !write_video(v2, n, 77))
-    return 1;
-  g_autofree char *path = g_build_filename(dir, "demo.db", NULL);
-  GError *error = NULL;
-  AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
-  GPtrArray *cams = ad_camera_list(db, 2, NULL);
-  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
-  AdTrial *t = ad_trial_new();
-  t->session_id = 2;
-  t->kind = AD_TRIAL_STATIC;
-  t->label = g_strdup("1080p");
-  t->protocol_id = p->id;
-  t->frame_rate_hz = 60;
-  t->frame_count = n;
-  ad_trial_add_video(t, ((AdCamera *)cams->pdata[0])->id, v1, NULL, 0);
-  ad_trial_add_video(t, ((AdCamera *)cams->pdata[1])->id, v2, NULL, 0);
-  gint64 id = ad_trial_add(db, t, &error);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  gtk_window_set_default_size(GTK_WINDOW(win), 1600, 1000);
-  GtkWidget *screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
-  gtk_container_add(GTK_CONTAINER(win), screen);
-  gtk_widget_show_all(win);
-  if (!ad_step_screen_load(AD_STEP_SCREEN(screen), db, 2, &error) ||
-      !ad_digitiser_screen_open_trial(AD_DIGITISER_SCREEN(screen), id, &error)) {
-    fprintf(stderr, "bench-digitiser: %s\n", error->message);
-    return 1;
-  }
-  for (int c = 0; c < 2; c++)
-    g_signal_connect(ad_digitiser_screen_get_view(AD_DIGITISER_SCREEN(screen), c), "frame-shown",
-                     G_CALLBACK(on_shown), NULL);
-  gint64 end = g_get_monotonic_time() + 3 * G_USEC_PER_SEC;
-  while (g_get_monotonic_time() < end)
-    g_main_context_iteration(NULL, FALSE);
-  static const int pace_ms[] = {100, 16}; /* a key press at a time; a held key's repeat */
-  double *ms = g_new(double, (gsize)n);
-  for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++) {
-    ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), 0);
-    spin_for(1.0);
-    int m = 0, served = 0;
-    double sync_ms = 0;
-    struct timespec cpu0, cpu1;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
-    for (int f = 1; f < n; f++) {
-      shown_count = 0;
-      gint64 a = g_get_monotonic_time();
-      ad_digitiser_screen_set_frame(AD_DIGITISER_SCREEN(screen), f);
-      sync_ms += (double)(g_get_monotonic_time() - a) / 1000.0;
-      served += shown_count == 2; /* both views had it read ahead: shown at once */
-      while (shown_count < 2 && g_get_monotonic_time() - a < 2 * G_USEC_PER_SEC)
-        g_main_context_iteration(NULL, TRUE);
-      /* and the redraw of the window with the new frame */
-      while (gtk_events_pending())
-        gtk_main_iteration_do(FALSE);
-      ms[m++] = (double)(g_get_monotonic_time() - a) / 1000.0;
-      spin_for(pace_ms[pi] / 1000.0);
-    }
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
-    double cpu_ms = ((double)(cpu1.tv_sec - cpu0.tv_sec) * 1e3 +
-                     (double)(cpu1.tv_nsec - cpu0.tv_nsec) / 1e6) / m;
-    qsort(ms, (size_t)m, sizeof *ms, cmp_double);
-    printf("frame step latency, 1920x1080, both views, a step every %d ms (%d steps): median "
-           "%.1f ms, 90th %.1f ms, max %.1f ms (goal <= 16 ms); CPU %.1f ms per step\n",
-           pace_ms[pi], m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1], cpu_ms);
-    printf("  of which the screen's own work on the main thread (overlays, list, timeline): "
-           "%.1f ms per step; steps both views showed from their read-ahead at once: %d of %d\n",
-           sync_ms / m, served, m);
-  }
-  g_autofree char *load = NULL;
-  if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
-    printf("load average (1, 5, 15 min) after the run: %.14s\n", load);
-  g_free(ms);
-  gtk_widget_destroy(win);
-  ad_trial_free(t);
-  ad_marker_protocol_free(p);
-  g_ptr_array_unref(cams);
-  ad_db_close(db);
-  return 0;
-}
-
 int main(int argc, char **argv)
 {
   const char *what = argc > 1 ? argv[1] : "all";
   g_autofree char *dir = g_dir_make_tmp("bench-digitiser-XXXXXX", NULL);
-  int rc = clicks_per_marker_frame(dir, strcmp(what, "latency") != 0);
+  /* latency alone: the step part makes the demo store it needs */
+  int rc = strcmp(what, "latency") == 0 ? 0 : clicks_per_marker_frame(dir, TRUE);
   if (rc == 0 && strcmp(what, "clicks") != 0)
-    rc = step_latency(dir);
+    rc = bench_digitiser_step(dir);
   printf("(files in %s)\n", dir);
   return rc;
 }

@@ -7,7 +7,8 @@
  * the decoded picture is converted straight to the displayed size) gives
  * only the reduced frame when the view is zoomed out; the full-resolution
  * frame is read when zoomed in, for the loupe, or when asked for
- * (ad_video_view_ensure_full). */
+ * (ad_video_view_ensure_full). After a zoom, the frame shown is reduced
+ * again in ad-video-view-rescale.c. */
 #include "config.h"
 
 #include "ad-video-view-private.h"
@@ -51,8 +52,8 @@ static cairo_surface_t *new_surface(int w, int h, GError **error)
 }
 
 /* Frame `index` of `source` at scale (< 1) read by the source itself. */
-static cairo_surface_t *read_reduced(AdFrameSource *source, long index, double scale,
-                                     GError **error)
+cairo_surface_t *ad_video_view_read_reduced(AdFrameSource *source, long index, double scale,
+                                           GError **error)
 {
   int w = (int)ceil(ad_frame_source_get_width(source) * scale);
   int h = (int)ceil(ad_frame_source_get_height(source) * scale);
@@ -83,7 +84,7 @@ static cairo_surface_t *read_full(AdFrameSource *source, long index, GError **er
 /* The frame reduced to the view's scale, so that the first draw of a new
  * frame copies the pixels on the screen without scaling 2 million of them
  * on the main thread (DESIGN §6: a frame step ≤ 16 ms at 1080p). */
-static cairo_surface_t *scale_down(cairo_surface_t *full, double scale)
+cairo_surface_t *ad_video_view_scale_down(cairo_surface_t *full, double scale)
 {
   int w = (int)ceil(cairo_image_surface_get_width(full) * scale);
   int h = (int)ceil(cairo_image_surface_get_height(full) * scale);
@@ -106,7 +107,7 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
   LoadJob *j = data;
   GError *error = NULL;
   gboolean direct = j->scale < 1.0 && ad_frame_source_can_scale(j->source);
-  if (direct && !(j->scaled = read_reduced(j->source, j->index, j->scale, &error))) {
+  if (direct && !(j->scaled = ad_video_view_read_reduced(j->source, j->index, j->scale, &error))) {
     g_task_return_error(task, error);
     return;
   }
@@ -116,7 +117,7 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
       return;
     }
     if (!direct && j->scale < 1.0)
-      j->scaled = scale_down(j->full, j->scale);
+      j->scaled = ad_video_view_scale_down(j->full, j->scale);
   }
   g_task_return_boolean(task, TRUE);
 }
@@ -158,8 +159,8 @@ static gboolean kept_fits(AdVideoView *self, int k)
 
 /* Keeps frame `index` (takes references to the surfaces; full may be NULL),
  * in its own slot or the least recently used one. */
-static void keep(AdVideoView *self, long index, cairo_surface_t *full, cairo_surface_t *scaled,
-                 double scale)
+void ad_video_view_keep(AdVideoView *self, long index, cairo_surface_t *full,
+                        cairo_surface_t *scaled, double scale)
 {
   int k = find_kept(self, index);
   if (k < 0) {
@@ -183,7 +184,7 @@ static void keep(AdVideoView *self, long index, cairo_surface_t *full, cairo_sur
 static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
                        cairo_surface_t *scaled, double scale)
 {
-  keep(self, index, full, scaled, scale);
+  ad_video_view_keep(self, index, full, scaled, scale);
   if (self->frame)
     cairo_surface_destroy(self->frame);
   self->frame = full;
@@ -245,7 +246,7 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   self->loading = FALSE;
   if (j->ahead) {
     if (ok)
-      keep(self, j->index, j->full, j->scaled, j->scale);
+      ad_video_view_keep(self, j->index, j->full, j->scaled, j->scale);
     g_clear_error(&error);
     if (self->wanted != self->shown)
       start_load(self);
@@ -285,79 +286,6 @@ static void start_load(AdVideoView *self)
     return;
   }
   run_load(self, self->wanted, FALSE);
-}
-
-/* ---- the frame shown, reduced again after a zoom ------------------------ */
-
-typedef struct {
-  cairo_surface_t *full, *out; /* full NULL: read reduced from the source */
-  AdFrameSource *source;
-  long index;
-  double scale;
-  guint generation;
-} RescaleJob;
-
-static void rescale_job_free(gpointer p)
-{
-  RescaleJob *j = p;
-  if (j->full)
-    cairo_surface_destroy(j->full);
-  ad_frame_source_unref(j->source);
-  if (j->out)
-    cairo_surface_destroy(j->out);
-  g_free(j);
-}
-
-static void rescale_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
-{
-  RescaleJob *j = data;
-  j->out = j->full ? scale_down(j->full, j->scale)
-                   : read_reduced(j->source, j->index, j->scale, NULL);
-  g_task_return_boolean(task, TRUE);
-}
-
-static void on_rescaled(GObject *object, GAsyncResult *result, gpointer user_data)
-{
-  AdVideoView *self = AD_VIDEO_VIEW(object);
-  RescaleJob *j = g_task_get_task_data(G_TASK(result));
-  /* Only if nothing changed meanwhile: same source, frame and zoom. */
-  if (j->generation != self->generation || !j->out || (j->full && self->frame != j->full) ||
-      self->shown != j->index || self->scale != j->scale ||
-      (self->scaled && self->scaled_scale == self->scale))
-    return;
-  g_clear_pointer(&self->scaled, cairo_surface_destroy);
-  self->scaled = cairo_surface_reference(j->out);
-  self->scaled_scale = j->scale;
-  keep(self, j->index, self->frame, self->scaled, j->scale);
-  gtk_widget_queue_draw(GTK_WIDGET(self));
-}
-
-static gboolean rescale_now(gpointer data)
-{
-  AdVideoView *self = data;
-  self->rescale_id = 0;
-  if (self->shown < 0 || !self->source || self->scale >= 1.0 ||
-      (self->scaled && self->scaled_scale == self->scale) ||
-      (!self->frame && !ad_frame_source_can_scale(self->source)))
-    return G_SOURCE_REMOVE;
-  RescaleJob *j = g_new0(RescaleJob, 1);
-  j->full = self->frame ? cairo_surface_reference(self->frame) : NULL;
-  j->source = ad_frame_source_ref(self->source);
-  j->index = self->shown;
-  j->scale = self->scale;
-  j->generation = self->generation;
-  GTask *task = g_task_new(self, NULL, on_rescaled, NULL);
-  g_task_set_task_data(task, j, rescale_job_free);
-  g_task_run_in_thread(task, rescale_thread);
-  g_object_unref(task);
-  return G_SOURCE_REMOVE;
-}
-
-void ad_video_view_rescale_later(AdVideoView *self)
-{
-  if (self->rescale_id)
-    g_source_remove(self->rescale_id);
-  self->rescale_id = g_timeout_add(RESCALE_DELAY_MS, rescale_now, self);
 }
 
 void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)

@@ -1,6 +1,7 @@
 /* ad-video-view-private.h — the video view's state, shared by its three
  * files: ad-video-view.c (coordinates, overlays, input, the type),
- * ad-video-view-frames.c (reading frames in a worker, read-ahead) and
+ * ad-video-view-frames.c (reading frames in a worker, read-ahead),
+ * ad-video-view-rescale.c (the frame shown reduced again after a zoom) and
  * ad-video-view-draw.c (painting the frame, the overlays and the loupe).
  * Not for other code: use ad-video-view.h. */
 #ifndef AD_VIDEO_VIEW_PRIVATE_H
@@ -76,10 +77,20 @@ extern guint ad_video_view_signals[N_SIGNALS];
 
 /* ad-video-view-frames.c: drops the frames kept. */
 void ad_video_view_clear_ahead(AdVideoView *self);
-/* ad-video-view-frames.c: once the zoom has settled (RESCALE_DELAY_MS),
+/* ad-video-view-rescale.c: once the zoom has settled (RESCALE_DELAY_MS),
  * reduces the frame shown to the new scale in a worker, so that drawing it
  * zoomed out copies a small surface instead of scaling the full frame. */
 void ad_video_view_rescale_later(AdVideoView *self);
+/* ad-video-view-frames.c: frame `index` of `source` at `scale` (< 1) read
+ * by the source itself (NULL with `error` on failure); */
+cairo_surface_t *ad_video_view_read_reduced(AdFrameSource *source, long index, double scale,
+                                           GError **error);
+/* `full` reduced to `scale` by cairo (NULL when out of memory); */
+cairo_surface_t *ad_video_view_scale_down(cairo_surface_t *full, double scale);
+/* keeps frame `index` (takes references; full or scaled may be NULL) in its
+ * own slot or the least recently used one. */
+void ad_video_view_keep(AdVideoView *self, long index, cairo_surface_t *full,
+                        cairo_surface_t *scaled, double scale);
 /* ad-video-view-frames.c: reads the full-resolution frame shown when only
  * its reduced copy was read (a source that scales itself), on this thread. */
 void ad_video_view_ensure_full(AdVideoView *self);

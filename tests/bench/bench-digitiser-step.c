@@ -1,0 +1,386 @@
+/* bench-digitiser-step.c — part 2 of bench-digitiser (issue 12): the frame
+ * step with both views at 1080p, and where its time goes. Not a test.
+ *
+ * Two 1920 × 1080 H.264 videos are written (GOP 60, B-frames), added as a
+ * trial of the demo store, opened in the Digitiser screen of a 1600 × 1000
+ * window; the screen is stepped frame by frame at two paces (a key press
+ * every 100 ms, a held key's repeat every 16 ms). A step's latency runs
+ * from ad_digitiser_screen_set_frame() until the window has painted both
+ * new frames and the X server has processed the painting (an XSync round
+ * trip after the frame clock's after-paint). Beside the wall time, CPU
+ * time is given per stage, so that the figures do not just follow the
+ * machine's load:
+ *   screen   the screen's own work in set_frame (overlays, marker list,
+ *            timeline strips, review line), main thread
+ *   layout   the frame clock's layout phase (size negotiation)
+ *   views    both video views' draw handlers (cairo paint of the frames)
+ *   timeline the timeline's draw, list the marker list's draw
+ *   paint    the rest of the paint phase (other widgets, the flush to X)
+ *            (frame clock phases: "update" → "layout" → "paint", whose
+ *            handlers here run after GTK's own)
+ *   main     all of the main thread's CPU in the step
+ *   workers  the process's other threads (decode, convert, read-ahead)
+ *   X        the X server's CPU (Xvfb), read from /proc
+ * BENCH_STEP_DIR=DIR: keep the videos (and the demo store) there and
+ * reuse them on the next run. */
+#include "config.h"
+
+#include "ad-digitiser-private.h"
+#include "ad-step-screen.h"
+#include "bench-digitiser.h"
+#include "armdyn-db.h"
+
+#include "armdyn/media.h"
+
+#include <dirent.h>
+#include <glib/gstdio.h>
+#include <gtk/gtk.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+enum { ST_SCREEN, ST_LAYOUT, ST_VIEWS, ST_TIMELINE, ST_LIST, ST_PAINT, ST_MAIN, ST_WORKERS, ST_X,
+       N_ST };
+static const char *const st_name[N_ST] = {"screen", "layout", "views", "timeline", "list",
+                                          "paint",  "main",   "workers", "X"};
+
+static double thread_ms(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return (double)t.tv_sec * 1e3 + (double)t.tv_nsec / 1e6;
+}
+
+static double process_ms(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return (double)t.tv_sec * 1e3 + (double)t.tv_nsec / 1e6;
+}
+
+/* The X server: the Xvfb process serving $DISPLAY, or 0. */
+static long xvfb_pid(void)
+{
+  const char *disp = g_getenv("DISPLAY");
+  DIR *d = opendir("/proc");
+  long found = 0;
+  for (struct dirent *e; d && !found && (e = readdir(d));) {
+    long pid = strtol(e->d_name, NULL, 10);
+    if (pid <= 0)
+      continue;
+    g_autofree char *cf = g_strdup_printf("/proc/%ld/cmdline", pid);
+    g_autofree char *cmd = NULL;
+    gsize n = 0;
+    if (!g_file_get_contents(cf, &cmd, &n, NULL) || !strstr(cmd, "Xvfb"))
+      continue;
+    /* arguments are NUL-separated: look for the display among them */
+    for (gsize i = 0; disp && i < n; i += strlen(cmd + i) + 1)
+      if (strcmp(cmd + i, disp) == 0)
+        found = pid;
+  }
+  if (d)
+    closedir(d);
+  return found;
+}
+
+static double pid_cpu_ms(long pid)
+{
+  if (pid <= 0)
+    return 0;
+  g_autofree char *sf = g_strdup_printf("/proc/%ld/stat", pid);
+  g_autofree char *s = NULL;
+  if (!g_file_get_contents(sf, &s, NULL, NULL))
+    return 0;
+  const char *p = strrchr(s, ')');
+  unsigned long ut = 0, stt = 0;
+  if (!p || sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut, &stt) != 2)
+    return 0;
+  return (double)(ut + stt) * 1e3 / (double)sysconf(_SC_CLK_TCK);
+}
+
+typedef struct {
+  double v[N_ST];
+} StepCpu;
+
+static double acc[N_ST];    /* this step's CPU per stage, ms */
+static double mark_draw[3]; /* a draw handler's start */
+static double mark_layout, mark_paint;
+static int shown_count, painted_after_shown;
+static gint64 wall_cycle; /* the frame clock's first cycle after both frames came */
+
+static gboolean on_draw_before(GtkWidget *w, cairo_t *cr, gpointer which)
+{
+  (void)w;
+  (void)cr;
+  mark_draw[GPOINTER_TO_INT(which)] = thread_ms();
+  return FALSE;
+}
+
+static gboolean on_draw_after(GtkWidget *w, cairo_t *cr, gpointer which)
+{
+  (void)w;
+  (void)cr;
+  int i = GPOINTER_TO_INT(which);
+  acc[i == 0 ? ST_VIEWS : i == 1 ? ST_TIMELINE : ST_LIST] += thread_ms() - mark_draw[i];
+  return FALSE;
+}
+
+/* The frame clock's handlers run after GTK's own (connected when the window
+ * was realised): "before-paint" (emitted on every cycle) marks the start of
+ * the update and layout phases, "layout" (when asked for) their end and the
+ * paint's start, "paint" the paint's end. */
+static void on_before_paint(GdkFrameClock *c, gpointer d)
+{
+  (void)c;
+  (void)d;
+  mark_layout = thread_ms();
+  if (shown_count >= 2 && wall_cycle == 0)
+    wall_cycle = g_get_monotonic_time();
+}
+
+static void on_layout(GdkFrameClock *c, gpointer d)
+{
+  (void)c;
+  (void)d;
+  mark_paint = thread_ms();
+  if (mark_layout > 0)
+    acc[ST_LAYOUT] += mark_paint - mark_layout;
+  mark_layout = 0;
+}
+
+static void on_paint(GdkFrameClock *c, gpointer d)
+{
+  (void)c;
+  (void)d;
+  if (mark_paint > 0)
+    acc[ST_PAINT] += thread_ms() - mark_paint;
+  else if (mark_layout > 0)
+    acc[ST_PAINT] += thread_ms() - mark_layout;
+  mark_paint = mark_layout = 0;
+  if (shown_count >= 2 && wall_cycle > 0)
+    painted_after_shown = 1;
+}
+
+static void on_shown(AdVideoView *v, gint64 index, gpointer data)
+{
+  (void)v;
+  (void)index;
+  (void)data;
+  shown_count++;
+}
+
+static gboolean wake(gpointer data)
+{
+  (void)data;
+  return G_SOURCE_CONTINUE;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Runs the main loop for `seconds` (frames read ahead meanwhile). */
+static void spin_for(double seconds)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(seconds * 1e6);
+  while (g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(1000);
+}
+
+static gboolean write_video(const char *path, int n, int phase)
+{
+  if (g_file_test(path, G_FILE_TEST_EXISTS))
+    return TRUE;
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.rate_hz = 60;
+  AdVideoWriter *w = NULL;
+  AdError err;
+  if (ad_video_writer_open(path, 1920, 1080, &o, &w, &err) != AD_OK) {
+    fprintf(stderr, "bench-digitiser: %s\n", err.message);
+    return FALSE;
+  }
+  AdImageRGB *img = ad_image_rgb_new(1920, 1080, 0);
+  for (int f = 0; f < n; f++) {
+    for (int j = 0; j < 1080; j++)
+      for (int i = 0; i < 1920; i++) {
+        unsigned char *p = &img->pixels[((size_t)j * 1920 + (size_t)i) * 3];
+        p[0] = (unsigned char)((i + 3 * f + phase) & 0xff);
+        p[1] = (unsigned char)((j * 2 + f) & 0xff);
+        p[2] = (unsigned char)(((i ^ j) + phase) & 0xff);
+      }
+    ad_video_writer_add_rgb(w, img, &err);
+  }
+  ad_video_writer_close(w, &err);
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return TRUE;
+}
+
+/* The median and the worst of column s of per[m][N_ST]. */
+static void median_max(const StepCpu *per, int m, int s, double *med, double *max)
+{
+  double *v = g_new(double, (gsize)m);
+  for (int i = 0; i < m; i++)
+    v[i] = per[i].v[s];
+  qsort(v, (size_t)m, sizeof *v, cmp_double);
+  *med = v[m / 2];
+  *max = v[m - 1];
+  g_free(v);
+}
+
+static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int pace_ms,
+                     long xpid)
+{
+  ad_digitiser_screen_set_frame(screen, 0);
+  spin_for(1.0);
+  double *ms = g_new(double, (gsize)n), *wait_ms = g_new(double, (gsize)n);
+  StepCpu *per = g_new0(StepCpu, (gsize)n);
+  int m = 0, served = 0;
+  for (int f = 1; f < n; f++) {
+    memset(acc, 0, sizeof acc);
+    shown_count = 0;
+    painted_after_shown = 0;
+    wall_cycle = 0;
+    double main0 = thread_ms(), proc0 = process_ms(), x0 = pid_cpu_ms(xpid);
+    gint64 a = g_get_monotonic_time();
+    ad_digitiser_screen_set_frame(screen, f);
+    acc[ST_SCREEN] = thread_ms() - main0;
+    served += shown_count == 2; /* both views had it read ahead: shown at once */
+    guint guard = g_timeout_add(2000, wake, NULL); /* the loop wakes up even if nothing comes */
+    while (!painted_after_shown && g_get_monotonic_time() - a < 2 * G_USEC_PER_SEC)
+      g_main_context_iteration(NULL, TRUE);
+    g_source_remove(guard);
+    gdk_display_sync(display);
+    ms[m] = (double)(g_get_monotonic_time() - a) / 1000.0;
+    acc[ST_MAIN] = thread_ms() - main0;
+    acc[ST_WORKERS] = process_ms() - proc0 - acc[ST_MAIN];
+    acc[ST_X] = pid_cpu_ms(xpid) - x0;
+    acc[ST_PAINT] -= acc[ST_VIEWS] + acc[ST_TIMELINE] + acc[ST_LIST];
+    wait_ms[m] = wall_cycle > 0 ? (double)(wall_cycle - a) / 1000.0 : 0;
+    memcpy(per[m].v, acc, sizeof acc);
+    m++;
+    spin_for(pace_ms / 1000.0);
+  }
+  qsort(ms, (size_t)m, sizeof *ms, cmp_double);
+  qsort(wait_ms, (size_t)m, sizeof *wait_ms, cmp_double);
+  printf("frame step latency, 1920x1080, both views, a step every %d ms (%d steps): median "
+         "%.1f ms, 90th %.1f ms, max %.1f ms (goal <= 16 ms); shown at once from the "
+         "read-ahead: %d of %d\n",
+         pace_ms, m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1], served, m);
+  printf("  CPU per step, ms, median / worst:");
+  for (int s = 0; s < N_ST; s++) {
+    double med, max;
+    median_max(per, m, s, &med, &max);
+    printf("%s %s %.2f / %.2f", s ? "," : "", st_name[s], med, max);
+  }
+  printf("\n");
+  double me, mx, we, wx;
+  median_max(per, m, ST_MAIN, &me, &mx);
+  median_max(per, m, ST_WORKERS, &we, &wx);
+  double xsum = 0;
+  for (int i = 0; i < m; i++)
+    xsum += per[i].v[ST_X];
+  printf("  main thread CPU per step: median %.2f ms, worst %.2f ms (goal <= 16 ms); X server "
+         "%.2f ms per step on average%s; workers median %.1f ms\n",
+         me, mx, xsum / m, xpid ? "" : " (not found: not counted)", we);
+  printf("  wall time from the step to the frame clock's first cycle with both frames: median "
+         "%.1f ms, 90th %.1f ms, max %.1f ms\n",
+         wait_ms[m / 2], wait_ms[(m * 9) / 10], wait_ms[m - 1]);
+  g_free(per);
+  g_free(ms);
+  g_free(wait_ms);
+}
+
+int bench_digitiser_step(const char *dir)
+{
+  if (!gtk_init_check(NULL, NULL)) {
+    printf("frame step latency: skipped (no display; run under xvfb-run)\n");
+    return 0;
+  }
+  const int n = 90;
+  const char *keep = g_getenv("BENCH_STEP_DIR");
+  if (keep && *keep) {
+    g_mkdir_with_parents(keep, 0700);
+    dir = keep;
+  }
+  g_autofree char *v1 = g_build_filename(dir, "hd1.mp4", NULL);
+  g_autofree char *v2 = g_build_filename(dir, "hd2.mp4", NULL);
+  g_autofree char *pristine = g_build_filename(dir, "demo.db", NULL);
+  g_autofree char *path = g_build_filename(dir, "step.db", NULL);
+  GError *error = NULL;
+  if (!write_video(v1, n, 0) || !write_video(v2, n, 77))
+    return 1;
+  if (!g_file_test(pristine, G_FILE_TEST_EXISTS) && !ad_db_create_demo(pristine, &error)) {
+    fprintf(stderr, "bench-digitiser: demo: %s\n", error->message);
+    return 1;
+  }
+  /* a fresh copy of the demo store each run: the trial is added to it */
+  g_autofree char *bytes = NULL;
+  gsize len = 0;
+  if (!g_file_get_contents(pristine, &bytes, &len, &error) ||
+      !g_file_set_contents(path, bytes, (gssize)len, &error)) {
+    fprintf(stderr, "bench-digitiser: %s\n", error->message);
+    return 1;
+  }
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
+  if (!db) {
+    fprintf(stderr, "bench-digitiser: %s\n", error->message);
+    return 1;
+  }
+  GPtrArray *cams = ad_camera_list(db, 2, NULL);
+  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+  AdTrial *t = ad_trial_new();
+  t->session_id = 2;
+  t->kind = AD_TRIAL_STATIC;
+  t->label = g_strdup("1080p");
+  t->protocol_id = p->id;
+  t->frame_rate_hz = 60;
+  t->frame_count = n;
+  ad_trial_add_video(t, ((AdCamera *)cams->pdata[0])->id, v1, NULL, 0);
+  ad_trial_add_video(t, ((AdCamera *)cams->pdata[1])->id, v2, NULL, 0);
+  gint64 id = ad_trial_add(db, t, &error);
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(win), 1600, 1000);
+  GtkWidget *screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
+  gtk_container_add(GTK_CONTAINER(win), screen);
+  gtk_widget_show_all(win);
+  AdDigitiserScreen *ds = AD_DIGITISER_SCREEN(screen);
+  if (id <= 0 || !ad_step_screen_load(AD_STEP_SCREEN(screen), db, 2, &error) ||
+      !ad_digitiser_screen_open_trial(ds, id, &error)) {
+    fprintf(stderr, "bench-digitiser: %s\n", error ? error->message : "no trial");
+    return 1;
+  }
+  for (int c = 0; c < 2; c++) {
+    GtkWidget *v = ad_digitiser_screen_get_view(ds, c);
+    g_signal_connect(v, "frame-shown", G_CALLBACK(on_shown), NULL);
+    g_signal_connect(v, "draw", G_CALLBACK(on_draw_before), GINT_TO_POINTER(0));
+    g_signal_connect_after(v, "draw", G_CALLBACK(on_draw_after), GINT_TO_POINTER(0));
+  }
+  g_signal_connect(ds->timeline, "draw", G_CALLBACK(on_draw_before), GINT_TO_POINTER(1));
+  g_signal_connect_after(ds->timeline, "draw", G_CALLBACK(on_draw_after), GINT_TO_POINTER(1));
+  g_signal_connect(ds->marker_list, "draw", G_CALLBACK(on_draw_before), GINT_TO_POINTER(2));
+  g_signal_connect_after(ds->marker_list, "draw", G_CALLBACK(on_draw_after), GINT_TO_POINTER(2));
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(win);
+  g_signal_connect(clock, "before-paint", G_CALLBACK(on_before_paint), NULL);
+  g_signal_connect(clock, "layout", G_CALLBACK(on_layout), NULL);
+  g_signal_connect(clock, "paint", G_CALLBACK(on_paint), NULL);
+  spin_for(3.0);
+  long xpid = xvfb_pid();
+  static const int pace_ms[] = {100, 16}; /* a key press at a time; a held key's repeat */
+  for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++)
+    run_pace(ds, gtk_widget_get_display(win), n, pace_ms[pi], xpid);
+  g_autofree char *load = NULL;
+  if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
+    printf("load average (1, 5, 15 min) after the run: %.14s\n", load);
+  gtk_widget_destroy(win);
+  ad_trial_free(t);
+  ad_marker_protocol_free(p);
+  g_ptr_array_unref(cams);
+  ad_db_close(db);
+  return 0;
+}
