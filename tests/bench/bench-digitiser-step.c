@@ -1,10 +1,12 @@
 /* bench-digitiser-step.c — part 2 of bench-digitiser (issue 12): the frame
  * step with both views at 1080p, and where its time goes. Not a test.
  *
- * Two 1920 × 1080 H.264 videos are written (GOP 60, B-frames), added as a
- * trial of the demo store, opened in the Digitiser screen of a 1600 × 1000
- * window; the screen is stepped frame by frame at two paces (a key press
- * every 100 ms, a held key's repeat every 16 ms). A step's latency runs
+ * Two 1920 × 1080 H.264 videos are written (GOP 60, 2 B-frames), added as
+ * a trial of the demo store, opened in the Digitiser screen of a 1600 ×
+ * 1000 window; the screen is stepped frame by frame at two paces (a key
+ * press every 100 ms, a held key's repeat every 16 ms), then jumps to
+ * every frame in a scattered order (random access), once the intra
+ * proxies are made (ARMDYN_VIDEO_PROXY=0: without them). A step's latency runs
  * from ad_digitiser_screen_set_frame() until the window has painted both
  * new frames and the X server has processed the painting (an XSync round
  * trip after the frame clock's after-paint). Beside the wall time, CPU
@@ -99,6 +101,8 @@ static double pid_cpu_ms(long pid)
     return 0;
   return (double)(ut + stt) * 1e3 / (double)sysconf(_SC_CLK_TCK);
 }
+
+#define GOP 60 /* frames from one key frame to the next in the videos written */
 
 typedef struct {
   double v[N_ST];
@@ -198,6 +202,8 @@ static gboolean write_video(const char *path, int n, int phase)
     return TRUE;
   AdVideoWriterOptions o = ad_video_writer_default_options();
   o.rate_hz = 60;
+  o.gop = GOP;
+  o.max_b_frames = 2; /* as phones and camcorders write them */
   AdVideoWriter *w = NULL;
   AdError err;
   if (ad_video_writer_open(path, 1920, 1080, &o, &w, &err) != AD_OK) {
@@ -233,45 +239,57 @@ static void median_max(const StepCpu *per, int m, int s, double *med, double *ma
   g_free(v);
 }
 
-static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int pace_ms,
-                     long xpid)
+typedef struct {
+  double wall_ms, wait_ms; /* until painted and processed; until the clock's first cycle */
+  int served;              /* both views had the frame: shown at once */
+  StepCpu cpu;
+} Step;
+
+/* Shows frame f and measures it (see the top of the file). */
+static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, long xpid)
 {
-  ad_digitiser_screen_set_frame(screen, 0);
-  spin_for(1.0);
-  double *ms = g_new(double, (gsize)n), *wait_ms = g_new(double, (gsize)n);
-  StepCpu *per = g_new0(StepCpu, (gsize)n);
-  int m = 0, served = 0;
-  for (int f = 1; f < n; f++) {
-    memset(acc, 0, sizeof acc);
-    shown_count = 0;
-    painted_after_shown = 0;
-    wall_cycle = 0;
-    double main0 = thread_ms(), proc0 = process_ms(), x0 = pid_cpu_ms(xpid);
-    gint64 a = g_get_monotonic_time();
-    ad_digitiser_screen_set_frame(screen, f);
-    acc[ST_SCREEN] = thread_ms() - main0;
-    served += shown_count == 2; /* both views had it read ahead: shown at once */
-    guint guard = g_timeout_add(2000, wake, NULL); /* the loop wakes up even if nothing comes */
-    while (!painted_after_shown && g_get_monotonic_time() - a < 2 * G_USEC_PER_SEC)
-      g_main_context_iteration(NULL, TRUE);
-    g_source_remove(guard);
-    gdk_display_sync(display);
-    ms[m] = (double)(g_get_monotonic_time() - a) / 1000.0;
-    acc[ST_MAIN] = thread_ms() - main0;
-    acc[ST_WORKERS] = process_ms() - proc0 - acc[ST_MAIN];
-    acc[ST_X] = pid_cpu_ms(xpid) - x0;
-    acc[ST_PAINT] -= acc[ST_VIEWS] + acc[ST_TIMELINE] + acc[ST_LIST];
-    wait_ms[m] = wall_cycle > 0 ? (double)(wall_cycle - a) / 1000.0 : 0;
-    memcpy(per[m].v, acc, sizeof acc);
-    m++;
-    spin_for(pace_ms / 1000.0);
+  Step st = {0};
+  memset(acc, 0, sizeof acc);
+  shown_count = 0;
+  painted_after_shown = 0;
+  wall_cycle = 0;
+  double main0 = thread_ms(), proc0 = process_ms(), x0 = pid_cpu_ms(xpid);
+  gint64 a = g_get_monotonic_time();
+  ad_digitiser_screen_set_frame(screen, f);
+  acc[ST_SCREEN] = thread_ms() - main0;
+  st.served = shown_count == 2;
+  guint guard = g_timeout_add(2000, wake, NULL); /* the loop wakes up even if nothing comes */
+  while (!painted_after_shown && g_get_monotonic_time() - a < 5 * G_USEC_PER_SEC)
+    g_main_context_iteration(NULL, TRUE);
+  g_source_remove(guard);
+  gdk_display_sync(display);
+  st.wall_ms = (double)(g_get_monotonic_time() - a) / 1000.0;
+  acc[ST_MAIN] = thread_ms() - main0;
+  acc[ST_WORKERS] = process_ms() - proc0 - acc[ST_MAIN];
+  acc[ST_X] = pid_cpu_ms(xpid) - x0;
+  acc[ST_PAINT] -= acc[ST_VIEWS] + acc[ST_TIMELINE] + acc[ST_LIST];
+  st.wait_ms = wall_cycle > 0 ? (double)(wall_cycle - a) / 1000.0 : 0;
+  memcpy(st.cpu.v, acc, sizeof acc);
+  return st;
+}
+
+/* Median, 90th and worst of the m steps' wall time; CPU per stage. */
+static void report(const Step *steps, int m, gboolean xfound)
+{
+  double *ms = g_new(double, (gsize)m), *wait = g_new(double, (gsize)m);
+  StepCpu *per = g_new(StepCpu, (gsize)m);
+  double xsum = 0;
+  for (int i = 0; i < m; i++) {
+    ms[i] = steps[i].wall_ms;
+    wait[i] = steps[i].wait_ms;
+    per[i] = steps[i].cpu;
+    xsum += per[i].v[ST_X];
   }
   qsort(ms, (size_t)m, sizeof *ms, cmp_double);
-  qsort(wait_ms, (size_t)m, sizeof *wait_ms, cmp_double);
-  printf("frame step latency, 1920x1080, both views, a step every %d ms (%d steps): median "
-         "%.1f ms, 90th %.1f ms, max %.1f ms (goal <= 16 ms); shown at once from the "
-         "read-ahead: %d of %d\n",
-         pace_ms, m, ms[m / 2], ms[(m * 9) / 10], ms[m - 1], served, m);
+  qsort(wait, (size_t)m, sizeof *wait, cmp_double);
+  printf("  wall: median %.1f ms, 90th %.1f ms, max %.1f ms; of which the wait for the frame "
+         "clock's first cycle with both frames: median %.1f, 90th %.1f, max %.1f ms\n",
+         ms[m / 2], ms[(m * 9) / 10], ms[m - 1], wait[m / 2], wait[(m * 9) / 10], wait[m - 1]);
   printf("  CPU per step, ms, median / worst:");
   for (int s = 0; s < N_ST; s++) {
     double med, max;
@@ -282,18 +300,62 @@ static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int 
   double me, mx, we, wx;
   median_max(per, m, ST_MAIN, &me, &mx);
   median_max(per, m, ST_WORKERS, &we, &wx);
-  double xsum = 0;
-  for (int i = 0; i < m; i++)
-    xsum += per[i].v[ST_X];
-  printf("  main thread CPU per step: median %.2f ms, worst %.2f ms (goal <= 16 ms); X server "
-         "%.2f ms per step on average%s; workers median %.1f ms\n",
-         me, mx, xsum / m, xpid ? "" : " (not found: not counted)", we);
-  printf("  wall time from the step to the frame clock's first cycle with both frames: median "
-         "%.1f ms, 90th %.1f ms, max %.1f ms\n",
-         wait_ms[m / 2], wait_ms[(m * 9) / 10], wait_ms[m - 1]);
+  printf("  main thread CPU: median %.2f ms, worst %.2f ms; X server %.2f ms per step on "
+         "average%s; workers median %.1f ms, worst %.1f ms\n",
+         me, mx, xsum / m, xfound ? "" : " (not found: not counted)", we, wx);
   g_free(per);
   g_free(ms);
-  g_free(wait_ms);
+  g_free(wait);
+}
+
+static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int pace_ms,
+                     long xpid)
+{
+  ad_digitiser_screen_set_frame(screen, 0);
+  spin_for(1.0);
+  Step *steps = g_new0(Step, (gsize)n);
+  int m = 0, served = 0;
+  for (int f = 1; f < n; f++) {
+    steps[m] = measure_step(screen, display, f, xpid);
+    served += steps[m++].served;
+    spin_for(pace_ms / 1000.0);
+  }
+  printf("frame step, 1920x1080, both views, a step every %d ms (%d steps; goal <= 16 ms); "
+         "shown at once from the read-ahead: %d of %d\n",
+         pace_ms, m, served, m);
+  report(steps, m, xpid > 0);
+  g_free(steps);
+}
+
+/* Random access: every frame once, in an order where each is far from the
+ * one before (so not read ahead), a jump every 300 ms; by the frame's
+ * position in its group of pictures (GOP frames from the key frame). */
+static void run_random(AdDigitiserScreen *screen, GdkDisplay *display, int n, int gop,
+                       long xpid, const char *what)
+{
+  Step *steps = g_new0(Step, (gsize)n);
+  int m = 0, served = 0;
+  enum { N_BUCKETS = 4 };
+  double worst[N_BUCKETS] = {0}, worst_cpu = 0;
+  for (int i = 0; i < n; i++) {
+    int f = (int)(((long)i * 37 + 11) % n); /* 37 is prime to n = 90: a permutation */
+    Step st = measure_step(screen, display, f, xpid);
+    served += st.served;
+    int b = (f % gop) * N_BUCKETS / gop;
+    worst[b] = MAX(worst[b], st.wall_ms);
+    worst_cpu = MAX(worst_cpu, st.cpu.v[ST_MAIN] + st.cpu.v[ST_WORKERS]);
+    steps[m++] = st;
+    spin_for(0.3);
+  }
+  printf("random access, 1920x1080, both views, %s (%d jumps, GOP %d; goal <= 50 ms); shown "
+         "at once: %d of %d\n",
+         what, m, gop, served, m);
+  report(steps, m, xpid > 0);
+  printf("  worst wall by position in the GOP:");
+  for (int b = 0; b < N_BUCKETS; b++)
+    printf(" %d-%d: %.1f ms", b * gop / N_BUCKETS, (b + 1) * gop / N_BUCKETS - 1, worst[b]);
+  printf("; worst CPU of the process (main + workers) %.1f ms\n", worst_cpu);
+  g_free(steps);
 }
 
 int bench_digitiser_step(const char *dir)
@@ -372,8 +434,23 @@ int bench_digitiser_step(const char *dir)
   spin_for(3.0);
   long xpid = xvfb_pid();
   static const int pace_ms[] = {100, 16}; /* a key press at a time; a held key's repeat */
+  GdkDisplay *display = gtk_widget_get_display(win);
   for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++)
-    run_pace(ds, gtk_widget_get_display(win), n, pace_ms[pi], xpid);
+    run_pace(ds, display, n, pace_ms[pi], xpid);
+  /* Random jumps, once the intra proxies are made (nice 19; at most 3 min). */
+  gint64 t0 = g_get_monotonic_time();
+  AdFrameSource *src[2];
+  for (int c = 0; c < 2; c++)
+    src[c] = ad_video_view_get_source(AD_VIDEO_VIEW(ad_digitiser_screen_get_view(ds, c)));
+  while (!(ad_frame_source_has_proxy(src[0]) && ad_frame_source_has_proxy(src[1])) &&
+         g_get_monotonic_time() - t0 < 180 * G_USEC_PER_SEC)
+    spin_for(0.1);
+  gboolean proxied = ad_frame_source_has_proxy(src[0]) && ad_frame_source_has_proxy(src[1]);
+  g_autofree char *what = proxied ? g_strdup_printf("through the intra proxies (made %.0f s "
+                                                    "after the paces)",
+                                                    (double)(g_get_monotonic_time() - t0) / 1e6)
+                                  : g_strdup("without a proxy");
+  run_random(ds, display, n, GOP, xpid, what);
   g_autofree char *load = NULL;
   if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
     printf("load average (1, 5, 15 min) after the run: %.14s\n", load);

@@ -19,6 +19,7 @@ typedef struct {
   GtkWidget *row;
   GtkWidget *symbol[AD_DIG_N_CAMS]; /* drawing areas: the state in each camera */
   GtkLabel *state_label, *residual_label;
+  guint8 drawn_state[AD_DIG_N_CAMS]; /* the state its symbols show (AdDigState) */
 } AdDigMarkerRow;
 
 struct _AdDigitiserScreen {

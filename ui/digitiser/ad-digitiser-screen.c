@@ -88,6 +88,14 @@ void ad_dig_update_saved(AdDigitiserScreen *self)
 
 /* ------------------------------------------------------------ drawing */
 
+/* A label's text, only when it changes: setting even the same text makes
+ * GTK lay the label out and draw it again (the list on every step). */
+static void set_text(GtkLabel *l, const char *text)
+{
+  if (g_strcmp0(gtk_label_get_text(l), text) != 0)
+    gtk_label_set_text(l, text);
+}
+
 static void refresh_list(AdDigitiserScreen *self)
 {
   for (int k = 0; k < self->n_markers; k++) {
@@ -96,29 +104,34 @@ static void refresh_list(AdDigitiserScreen *self)
     const AdDigCell *b = ad_digitiser_model_get(self->model, 1, k, self->frame);
     /* Translators: a marker's state in the two cameras, e.g. "tracked · manual". */
     g_autofree char *st = g_strdup_printf(_("%s · %s"), ad_dig_state_text(a->state), ad_dig_state_text(b->state));
-    g_autofree char *shown = a->state == b->state ? g_strdup(ad_dig_state_text(a->state)) : g_strdup(st);
-    gtk_label_set_text(r->state_label, shown);
+    set_text(r->state_label, a->state == b->state ? ad_dig_state_text(a->state) : st);
     double uv[4] = {a->u_px, a->v_px, b->u_px, b->v_px};
     double gap = NAN;
     if (self->calibrated && ad_dig_cell_has_position(a) && ad_dig_cell_has_position(b))
       gap = ad_dig_ray_gap_mm(self->cams, uv);
     GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(r->residual_label));
-    gtk_style_context_remove_class(ctx, "ad-bad");
-    g_autofree char *res = NULL;
-    if (isfinite(gap)) {
-      /* Translators: the 3D residual of a marker in this frame, millimetres. */
-      res = g_strdup_printf(_("%.1f mm"), gap);
-      if (gap > RESIDUAL_WARN_MM)
+    gboolean bad = isfinite(gap) && gap > RESIDUAL_WARN_MM;
+    if (bad != gtk_style_context_has_class(ctx, "ad-bad")) {
+      if (bad)
         gtk_style_context_add_class(ctx, "ad-bad");
-    } else {
-      res = g_strdup("—");
+      else
+        gtk_style_context_remove_class(ctx, "ad-bad");
     }
-    gtk_label_set_text(r->residual_label, res);
+    /* Translators: the 3D residual of a marker in this frame, millimetres. */
+    g_autofree char *res = isfinite(gap) ? g_strdup_printf(_("%.1f mm"), gap) : g_strdup("—");
+    set_text(r->residual_label, res);
     /* Translators: accessible name of a marker row: label, states, 3D residual. */
     g_autofree char *acc = g_strdup_printf(_("%s: %s, 3D residual %s"), self->labels[k], st, res);
-    atk_object_set_name(gtk_widget_get_accessible(r->row), acc);
-    for (int c = 0; c < AD_DIG_N_CAMS; c++)
-      gtk_widget_queue_draw(r->symbol[c]);
+    AtkObject *atk = gtk_widget_get_accessible(r->row);
+    if (g_strcmp0(atk_object_get_name(atk), acc) != 0)
+      atk_object_set_name(atk, acc);
+    for (int c = 0; c < AD_DIG_N_CAMS; c++) {
+      guint8 now = (c ? b : a)->state;
+      if (r->drawn_state[c] != now) { /* the symbol drawn was another state's */
+        r->drawn_state[c] = now;
+        gtk_widget_queue_draw(r->symbol[c]);
+      }
+    }
   }
   GtkListBoxRow *row = gtk_list_box_get_row_at_index(self->marker_list, self->marker);
   if (row && gtk_list_box_get_selected_row(self->marker_list) != row) {
@@ -257,7 +270,7 @@ void ad_dig_show_frame(AdDigitiserScreen *self, int frame)
   self->updating = FALSE;
   /* Translators: the frame shown, counted from 1, of the trial's frames. */
   g_autofree char *t = g_strdup_printf(_("Frame %d of %d"), frame + 1, self->n_frames);
-  gtk_label_set_text(self->frame_label, t);
+  set_text(self->frame_label, t);
   ad_dig_refresh(self);
   if (changed) /* also when a trial opens (its frame was −1) */
     g_signal_emit(self, frame_changed_signal, 0, frame);

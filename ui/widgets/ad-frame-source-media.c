@@ -116,6 +116,12 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
                              &video_funcs, v);
 }
 
+gboolean ad_frame_source_has_proxy(const AdFrameSource *s)
+{
+  VideoImpl *v = ad_frame_source_get_impl(s, video_read);
+  return v && ad_frame_cache_has_proxy(v->cache);
+}
+
 AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error)
 {
   return open_video(path, FALSE, error);

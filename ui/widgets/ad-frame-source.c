@@ -115,6 +115,12 @@ gboolean ad_frame_source_read_scaled(AdFrameSource *s, long index, guint8 *rgb24
 
 /* ---- a still picture ---------------------------------------------------- */
 
+gpointer ad_frame_source_get_impl(const AdFrameSource *s,
+                                  gboolean (*read)(gpointer, long, guint8 *, int, GError **))
+{
+  return s && s->funcs.read == read ? s->impl : NULL;
+}
+
 static gboolean pixbuf_read(gpointer impl, long index, guint8 *rgb24, int stride, GError **error)
 {
   GdkPixbuf *pb = impl;

@@ -89,6 +89,14 @@ gboolean ad_frame_source_can_scale(const AdFrameSource *s);
 gboolean ad_frame_source_read_scaled(AdFrameSource *s, long index, guint8 *rgb24, int stride,
                                      int width, int height, GError **error);
 
+/* The `impl` a source was made with when its read function is `read`, else
+ * NULL (for the file that made it: which kind of source it is). */
+gpointer ad_frame_source_get_impl(const AdFrameSource *s,
+                                  gboolean (*read)(gpointer, long, guint8 *, int, GError **));
+/* TRUE when `s` is a video opened with a proxy and the proxy is complete:
+ * frames that need a seek are then decoded from it (ad-frame-source-media.c). */
+gboolean ad_frame_source_has_proxy(const AdFrameSource *s);
+
 G_END_DECLS
 
 #endif

@@ -86,11 +86,23 @@ int ad_timeline_get_state(AdTimeline *self, int marker, int frame)
   return self->state[marker * self->n_frames + frame];
 }
 
+/* The cursor's column at the current frame: a step draws again only the
+ * old and the new cursor's columns, not every strip. */
+static void queue_cursor(AdTimeline *self)
+{
+  if (self->n_frames <= 0)
+    return;
+  int x = (int)floor(ad_timeline_frame_to_x(self, self->frame));
+  gtk_widget_queue_draw_area(GTK_WIDGET(self), x - 3, 0, 7,
+                             gtk_widget_get_allocated_height(GTK_WIDGET(self)));
+}
+
 void ad_timeline_set_frame(AdTimeline *self, int frame)
 {
   if (self->frame != frame) {
+    queue_cursor(self);
     self->frame = frame;
-    gtk_widget_queue_draw(GTK_WIDGET(self));
+    queue_cursor(self);
   }
 }
 
