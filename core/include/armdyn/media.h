@@ -154,6 +154,14 @@ AdStatus ad_video_proxy_begin(AdVideo *src, const char *path, AdVideoProxy **out
 AdStatus ad_video_proxy_step(AdVideoProxy *p, int *done, AdError *err);
 /* Frames written so far. */
 long ad_video_proxy_progress(const AdVideoProxy *p);
+/* Before the first step: also writes, at `path`, a companion proxy at
+ * width × height (even, within the video's size; 2 ≤ each), scaled
+ * (bilinear) from the same decoded pictures: not the source's pixels, but
+ * frame i is frame i, for showing a frame at a view's size from a quarter
+ * of the pixels (ffvhuff decodes in time proportional to them). Finished
+ * and freed with p. */
+AdStatus ad_video_proxy_add_reduced(AdVideoProxy *p, const char *path, int width, int height,
+                                    AdError *err);
 /* Frees it; an unfinished proxy file is removed. NULL accepted. */
 void ad_video_proxy_free(AdVideoProxy *p);
 /* The whole proxy in one call. */

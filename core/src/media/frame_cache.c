@@ -193,6 +193,12 @@ void ad_frame_cache_free(AdFrameCache *c)
   if (c->proxy_path)
     remove(c->proxy_path);
   free(c->proxy_path);
+  ad_video_free(c->reduced);
+  if (c->reduced_path)
+    remove(c->reduced_path);
+  free(c->reduced_path);
+  sws_freeContext(c->conv_red);
+  pthread_mutex_destroy(&c->red_lock);
   pthread_cond_destroy(&c->wake);
   pthread_cond_destroy(&c->idle);
   pthread_mutex_destroy(&c->lock);
@@ -216,6 +222,7 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   pthread_mutex_init(&c->dec_lock, NULL);
   pthread_mutex_init(&c->lock, NULL);
   pthread_mutex_init(&c->conv_lock, NULL);
+  pthread_mutex_init(&c->red_lock, NULL);
   pthread_cond_init(&c->wake, NULL);
   pthread_cond_init(&c->idle, NULL);
   c->target = -1;

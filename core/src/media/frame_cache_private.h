@@ -47,7 +47,17 @@ struct AdFrameCache {
   char *proxy_path;
   pthread_t proxy_thread;       /* makes the proxy, at the lowest priority */
   int proxy_started;
+  /* the reduced proxy (half size, for videos ≥ AD_FC_REDUCED_MIN_W wide),
+   * made with the proxy; a frame asked for at a size it covers and not
+   * cached is read from it, under red_lock alone (its own decoder and
+   * conversion) */
+  char *reduced_path;
+  AdVideo *reduced;
+  pthread_mutex_t red_lock;
+  struct SwsContext *conv_red;
 };
+
+#define AD_FC_REDUCED_MIN_W 1280 /* px: smaller videos get no reduced proxy */
 
 /* Decoder callback (dec_lock held): keeps pictures in the window (frame_cache.c). */
 int ad_fc_keep_frame(void *user, long index, const AVFrame *f);
@@ -65,5 +75,10 @@ Slot *ad_fc_find_slot(AdFrameCache *c, long i);
 void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir);
 void ad_fc_join_proxy(AdFrameCache *c);
 AdStatus ad_fc_decode(AdFrameCache *c, long index, long keep_from, AdVideo **from, AdError *err);
+/* frame_cache_proxy.c: frame `index` at width × height from the reduced
+ * proxy, when there is one and it is at least that size; AD_ERR_RANGE
+ * (nothing set in err) when there is none to use, any error otherwise. */
+AdStatus ad_fc_read_reduced(AdFrameCache *c, long index, unsigned char *dst, int stride,
+                            int width, int height, AdError *err);
 
 #endif

@@ -5,8 +5,11 @@
  * reads and the read-ahead leave: stepping while the read-ahead worker
  * itself made the proxy cost 100 ms a step at 1080p); once it is complete, a frame
  * the source's decoder would have to seek to is decoded from the proxy
- * instead (one frame rather than a group of pictures, same pixels). Where
- * it sits: under frame_cache.c, over video_proxy.c. */
+ * instead (one frame rather than a group of pictures, same pixels). A
+ * large video's proxy has a reduced companion at half size, from which a
+ * frame not cached is read when it is asked for at a size it covers (a
+ * view's: a quarter of the pixels to decode; not the same pixels, but the
+ * same frame). Where it sits: under frame_cache.c, over video_proxy.c. */
 #include "frame_cache_private.h"
 
 #include <stdio.h>
@@ -47,10 +50,19 @@ static void proxy_step(AdFrameCache *c)
     ad_video_free(px);
     px = NULL, s = AD_ERR_PARSE;
   }
+  AdVideo *red = NULL;
+  if (px && c->reduced_path && (ad_video_open(c->reduced_path, &vo, &red, NULL) != AD_OK ||
+                                red->info.n_frames != c->v->info.n_frames)) {
+    ad_video_free(red);
+    red = NULL;
+  }
   if (s != AD_OK || done) {
     pthread_mutex_lock(&c->dec_lock);
     c->proxy = px;
     pthread_mutex_unlock(&c->dec_lock);
+    pthread_mutex_lock(&c->red_lock);
+    c->reduced = red;
+    pthread_mutex_unlock(&c->red_lock);
     ad_video_proxy_free(pw);
     ad_video_free(c->psrc);
     if (!px)
@@ -112,6 +124,21 @@ void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir)
     c->psrc = NULL;
     return;
   }
+  /* A large video also gets a reduced proxy at half size (none if it cannot
+   * be made: frames are then scaled from the full-size pictures). */
+  if (in->width >= AD_FC_REDUCED_MIN_W && (c->reduced_path = malloc(n))) {
+    snprintf(c->reduced_path, n, "%s/armdyn-proxy-XXXXXX", dir);
+    fd = mkstemp(c->reduced_path);
+    if (fd >= 0)
+      close(fd);
+    if (fd < 0 || ad_video_proxy_add_reduced(c->pw, c->reduced_path, (in->width + 1) / 2,
+                                             (in->height + 1) / 2, NULL) != AD_OK) {
+      if (fd >= 0)
+        remove(c->reduced_path);
+      free(c->reduced_path);
+      c->reduced_path = NULL;
+    }
+  }
   if (pthread_create(&c->proxy_thread, NULL, proxy_thread, c) == 0)
     c->proxy_started = 1;
   else { /* no thread: no proxy */
@@ -119,6 +146,22 @@ void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir)
     ad_video_free(c->psrc);
     c->pw = NULL, c->psrc = NULL;
   }
+}
+
+AdStatus ad_fc_read_reduced(AdFrameCache *c, long index, unsigned char *dst, int stride,
+                            int width, int height, AdError *err)
+{
+  pthread_mutex_lock(&c->red_lock);
+  AdVideo *r = c->reduced;
+  AdStatus s = AD_ERR_RANGE;
+  if (r && width <= r->info.width && height <= r->info.height) {
+    s = ad_media_decode(r, index, index, NULL, NULL, err);
+    if (s == AD_OK)
+      s = ad_media_convert_xrgb(c->v->path, &c->conv_red, r->frame, dst, stride, width,
+                                height, err);
+  }
+  pthread_mutex_unlock(&c->red_lock);
+  return s;
 }
 
 int ad_frame_cache_has_proxy(AdFrameCache *c)

@@ -100,6 +100,18 @@ AdStatus ad_frame_cache_get_xrgb(AdFrameCache *c, long index, unsigned char *dst
   if (!dst || width < 1 || height < 1 || stride < 4 * width)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad image for frame %ld", c->v->path,
                         index);
+  if (index >= 0 && index < c->v->info.n_frames && width < c->v->info.width) {
+    /* Not cached: from the reduced proxy when it covers this size (the
+     * window moves to `index` all the same). */
+    pthread_mutex_lock(&c->lock);
+    ad_fc_set_want(c, index);
+    int hit = ad_fc_find_slot(c, index) != NULL;
+    pthread_cond_broadcast(&c->wake);
+    pthread_mutex_unlock(&c->lock);
+    if (!hit && ad_fc_read_reduced(c, index, dst, stride, width, height, err) == AD_OK)
+      return AD_OK;
+    ad_error_clear(err); /* none to use, or it failed: the full-size picture */
+  }
   AVFrame *pic = av_frame_alloc();
   if (!pic)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);

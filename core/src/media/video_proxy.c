@@ -7,6 +7,10 @@
  * the colour matrix and range tagged alike, so the conversion gives the
  * same RGB and grey.
  *
+ * A reduced companion (ad_video_proxy_add_reduced) is the same at a smaller
+ * size, scaled (bilinear) from the same decoded pictures: a view shows a
+ * frame at its size from a quarter of the pixels to decode.
+ *
  * Where it sits: the frame cache (frame_cache.c) builds one in its worker
  * when asked (AdFrameCacheOptions.proxy_dir) and serves frames from it once
  * it is complete; a caller may also build one itself frame by frame
@@ -27,12 +31,19 @@ struct AdVideoProxy {
   AVPacket *pkt;
   long next;         /* next source frame to write */
   int header_written, finished;
+  int rw, rh;        /* a reduced companion's size (0: the source's) */
+  struct SwsContext *sws; /* a reduced companion's scaling, and its picture */
+  AVFrame *scaled;
+  AdVideoProxy *reduced; /* the companion at reduced size, or NULL */
 };
 
 void ad_video_proxy_free(AdVideoProxy *p)
 {
   if (!p)
     return;
+  ad_video_proxy_free(p->reduced);
+  sws_freeContext(p->sws);
+  av_frame_free(&p->scaled);
   if (p->fmt) {
     if (p->fmt->pb)
       avio_closep(&p->fmt->pb);
@@ -98,7 +109,7 @@ static AdStatus open_output(AdVideoProxy *p, const AVFrame *f, AdError *err)
   if (!p->enc || !p->st)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   AVCodecContext *c = p->enc;
-  c->width = f->width, c->height = f->height;
+  c->width = p->rw ? p->rw : f->width, c->height = p->rh ? p->rh : f->height;
   c->pix_fmt = stored_format(f, &c->color_range);
   c->colorspace = f->colorspace;
   c->color_primaries = f->color_primaries;
@@ -143,38 +154,48 @@ static AdStatus drain(AdVideoProxy *p, AdError *err)
   return AD_OK;
 }
 
-AdStatus ad_video_proxy_step(AdVideoProxy *p, int *done, AdError *err)
+/* Picture f (frame `index` of the source, format fmt) into p's file, scaled
+ * first for a reduced companion. */
+static AdStatus encode(AdVideoProxy *p, AVFrame *f, long index, enum AVPixelFormat fmt,
+                       AdError *err)
 {
-  ad_error_clear(err);
-  *done = p->finished;
-  if (p->finished)
-    return AD_OK;
   char buf[128];
-  AdVideo *v = p->src;
-  if (p->next < v->info.n_frames) {
-    AdStatus s = ad_media_decode(v, p->next, p->next, NULL, NULL, err);
-    if (s == AD_OK && !p->header_written)
-      s = open_output(p, v->frame, err);
-    if (s != AD_OK)
-      return s;
-    enum AVColorRange range;
-    enum AVPixelFormat fmt = stored_format(v->frame, &range);
-    if (v->frame->width != p->enc->width || v->frame->height != p->enc->height ||
-        fmt != p->enc->pix_fmt)
-      return ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld changes size or format", v->path,
-                          p->next);
-    /* Timestamps: the frame number in ms at 1 kHz, i.e. just increasing:
-     * only the order matters (frame i of the proxy is frame i here). */
-    v->frame->pts = p->next;
-    v->frame->format = fmt, v->frame->color_range = range;
-    v->frame->pict_type = AV_PICTURE_TYPE_NONE;
-    int rc = avcodec_send_frame(p->enc, v->frame);
-    if (rc < 0)
-      return ad_error_set(err, AD_ERR_PARSE, "%s: proxy encoder failed at frame %ld (%s)",
-                          p->path, p->next, ad_media_strerror(rc, buf, sizeof buf));
-    p->next++;
-    return drain(p, err);
+  AdStatus s = p->header_written ? AD_OK : open_output(p, f, err);
+  if (s != AD_OK)
+    return s;
+  if (p->rw) {
+    if (!p->scaled) {
+      p->scaled = av_frame_alloc();
+      if (!p->scaled)
+        return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+      p->scaled->format = fmt, p->scaled->width = p->rw, p->scaled->height = p->rh;
+      if (av_frame_get_buffer(p->scaled, 0) < 0)
+        return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+    }
+    p->sws = sws_getCachedContext(p->sws, f->width, f->height, fmt, p->rw, p->rh, fmt,
+                                  SWS_BILINEAR, NULL, NULL, NULL);
+    if (!p->sws || av_frame_make_writable(p->scaled) < 0)
+      return ad_error_set(err, AD_ERR_NOMEM, "%s: cannot scale the proxy", p->path);
+    sws_scale(p->sws, (const uint8_t *const *)f->data, f->linesize, 0, f->height,
+              p->scaled->data, p->scaled->linesize);
+    av_frame_copy_props(p->scaled, f);
+    f = p->scaled;
   }
+  /* Timestamps: the frame number in ms at 1 kHz, i.e. just increasing:
+   * only the order matters (frame i of the proxy is frame i here). */
+  f->pts = index;
+  f->pict_type = AV_PICTURE_TYPE_NONE;
+  int rc = avcodec_send_frame(p->enc, f);
+  if (rc < 0)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: proxy encoder failed at frame %ld (%s)",
+                        p->path, index, ad_media_strerror(rc, buf, sizeof buf));
+  return drain(p, err);
+}
+
+/* The encoder flushed, the trailer written, the file closed. */
+static AdStatus finish(AdVideoProxy *p, AdError *err)
+{
+  char buf[128];
   int rc = avcodec_send_frame(p->enc, NULL);
   AdStatus s = rc < 0 && rc != AVERROR_EOF
                    ? ad_error_set(err, AD_ERR_PARSE, "%s: proxy encoder failed (%s)", p->path,
@@ -187,8 +208,59 @@ AdStatus ad_video_proxy_step(AdVideoProxy *p, int *done, AdError *err)
     s = ad_error_set(err, AD_ERR_IO, "%s: cannot be written (%s)", p->path,
                      ad_media_strerror(rc, buf, sizeof buf));
   if (s == AD_OK)
-    p->finished = 1, *done = 1;
+    p->finished = 1;
   return s;
+}
+
+AdStatus ad_video_proxy_step(AdVideoProxy *p, int *done, AdError *err)
+{
+  ad_error_clear(err);
+  *done = p->finished;
+  if (p->finished)
+    return AD_OK;
+  AdVideo *v = p->src;
+  if (p->next < v->info.n_frames) {
+    AdStatus s = ad_media_decode(v, p->next, p->next, NULL, NULL, err);
+    if (s != AD_OK)
+      return s;
+    enum AVColorRange range;
+    enum AVPixelFormat fmt = stored_format(v->frame, &range);
+    if (p->header_written && (v->frame->width != p->enc->width ||
+                              v->frame->height != p->enc->height || fmt != p->enc->pix_fmt))
+      return ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld changes size or format", v->path,
+                          p->next);
+    v->frame->format = fmt, v->frame->color_range = range;
+    if ((s = encode(p, v->frame, p->next, fmt, err)) != AD_OK ||
+        (p->reduced && (s = encode(p->reduced, v->frame, p->next, fmt, err)) != AD_OK))
+      return s;
+    p->next++;
+    return AD_OK;
+  }
+  AdStatus s = finish(p, err);
+  if (s == AD_OK && p->reduced)
+    s = finish(p->reduced, err);
+  *done = s == AD_OK;
+  return s;
+}
+
+AdStatus ad_video_proxy_add_reduced(AdVideoProxy *p, const char *path, int width, int height,
+                                    AdError *err)
+{
+  ad_error_clear(err);
+  if (!p || !path || p->reduced || p->next > 0 || width < 2 || height < 2 ||
+      width > p->src->info.width || height > p->src->info.height)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "A reduced proxy needs a size within the "
+                                               "video's, given before the first frame.");
+  AdVideoProxy *r = calloc(1, sizeof *r);
+  if (!r || !(r->path = malloc(strlen(path) + 1)) || !(r->pkt = av_packet_alloc())) {
+    ad_video_proxy_free(r);
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+  }
+  strcpy(r->path, path);
+  r->src = p->src;
+  r->rw = width & ~1, r->rh = height & ~1; /* even: 4:2:0 chroma */
+  p->reduced = r;
+  return AD_OK;
 }
 
 long ad_video_proxy_progress(const AdVideoProxy *p)
