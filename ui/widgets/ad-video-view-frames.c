@@ -25,6 +25,7 @@ typedef struct {
   double scale;            /* the view's scale when asked: < 1 also makes a scaled copy */
   gboolean ahead;          /* read ahead: kept, not shown */
   gboolean need_full;      /* the full-resolution frame even when the source scales */
+  gboolean full_only;      /* the full frame of the frame shown, after its reduced copy */
   cairo_surface_t *full;   /* out: the frame, or NULL (reduced by the source only) */
   cairo_surface_t *scaled; /* out: that copy, or NULL */
 } LoadJob;
@@ -106,6 +107,13 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
 {
   LoadJob *j = data;
   GError *error = NULL;
+  if (j->full_only) {
+    if (!(j->full = read_full(j->source, j->index, &error)))
+      g_task_return_error(task, error);
+    else
+      g_task_return_boolean(task, TRUE);
+    return;
+  }
   gboolean direct = j->scale < 1.0 && ad_frame_source_can_scale(j->source);
   if (direct && !(j->scaled = ad_video_view_read_reduced(j->source, j->index, j->scale, &error))) {
     g_task_return_error(task, error);
@@ -197,6 +205,9 @@ static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
   g_signal_emit(self, ad_video_view_signals[SIG_FRAME_SHOWN], 0, (gint64)index);
 }
 
+/* A frame not kept, to show (not ahead), at a reduced scale from a source
+ * that scales itself: only its reduced copy is read first, and the full
+ * frame the loupe needs comes after it (a random jump shows at once). */
 static void run_load(AdVideoView *self, long index, gboolean ahead)
 {
   LoadJob *j = g_new0(LoadJob, 1);
@@ -205,7 +216,9 @@ static void run_load(AdVideoView *self, long index, gboolean ahead)
   j->generation = self->generation;
   j->scale = self->scale;
   j->ahead = ahead;
-  j->need_full = wants_full(self);
+  j->need_full = wants_full(self) &&
+                 (ahead || self->scale >= 1.0 || !ad_frame_source_can_scale(self->source));
+  self->full_pending = !ahead && wants_full(self) && !j->need_full;
   GTask *task = g_task_new(self, NULL, on_loaded, NULL);
   g_task_set_task_data(task, j, load_job_free);
   self->loading = TRUE;
@@ -232,6 +245,22 @@ static void read_ahead(AdVideoView *self)
   }
 }
 
+/* The full frame of the frame shown (its reduced copy is up). */
+static void run_full(AdVideoView *self)
+{
+  LoadJob *j = g_new0(LoadJob, 1);
+  j->source = ad_frame_source_ref(self->source);
+  j->index = self->shown;
+  j->generation = self->generation;
+  j->scale = self->scale;
+  j->full_only = TRUE;
+  GTask *task = g_task_new(self, NULL, on_loaded, NULL);
+  g_task_set_task_data(task, j, load_job_free);
+  self->loading = TRUE;
+  g_task_run_in_thread(task, load_thread);
+  g_object_unref(task);
+}
+
 static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
 {
   AdVideoView *self = AD_VIDEO_VIEW(object);
@@ -244,6 +273,22 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     return;
   }
   self->loading = FALSE;
+  if (j->full_only) {
+    self->full_pending = FALSE;
+    if (ok && j->index == self->shown && !self->frame) {
+      self->frame = g_steal_pointer(&j->full);
+      int k = find_kept(self, j->index);
+      if (k >= 0 && !self->kept[k].full)
+        self->kept[k].full = cairo_surface_reference(self->frame);
+      gtk_widget_queue_draw(GTK_WIDGET(self));
+    }
+    g_clear_error(&error);
+    if (self->wanted != self->shown)
+      start_load(self);
+    else
+      read_ahead(self);
+    return;
+  }
   if (j->ahead) {
     if (ok)
       ad_video_view_keep(self, j->index, j->full, j->scaled, j->scale);
@@ -266,6 +311,8 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   }
   if (self->source && self->wanted != self->shown && self->wanted != j->index)
     start_load(self);
+  else if (ok && self->full_pending && !self->frame)
+    run_full(self);
   else
     read_ahead(self);
 }
@@ -297,6 +344,7 @@ void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)
   self->source = source;
   self->generation++;
   self->loading = FALSE; /* a running load belongs to the old generation */
+  self->full_pending = FALSE;
   ad_video_view_clear_ahead(self);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
   g_clear_pointer(&self->scaled, cairo_surface_destroy);

@@ -58,6 +58,7 @@ struct _AdVideoView {
   int direction;          /* +1 or −1: the last step's */
   long shown, wanted;     /* frame indices; -1 none */
   gboolean loading;
+  gboolean full_pending;  /* the frame shown's full frame is read next (the loupe) */
   guint generation;       /* bumped when the source changes: late frames are dropped */
   char *error;            /* why the last frame did not come, or NULL */
   double scale, ox, oy;   /* widget = image · scale + o */
