@@ -26,7 +26,8 @@ ui_sources = files(
   'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
   'digitiser/ad-digitiser-layout.c',   # the screen's widgets
   'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
-  'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: layout, drawing
+  'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: the type, frames
+  'digitiser/ad-digitiser-refresh.c',  # … what the model holds for the frame shown
   'digitiser/ad-digitiser-track.c',    # track forward/backward in a worker
   'digitiser/ad-digitiser-trial.c',    # the session's trials, opening one
   'digitiser/ad-trial-step.c',         # a trials step: the trial list, then the digitiser

@@ -62,46 +62,6 @@ static double process_ms(void)
   return (double)t.tv_sec * 1e3 + (double)t.tv_nsec / 1e6;
 }
 
-/* The X server: the Xvfb process serving $DISPLAY, or 0. */
-static long xvfb_pid(void)
-{
-  const char *disp = g_getenv("DISPLAY");
-  DIR *d = opendir("/proc");
-  long found = 0;
-  for (struct dirent *e; d && !found && (e = readdir(d));) {
-    long pid = strtol(e->d_name, NULL, 10);
-    if (pid <= 0)
-      continue;
-    g_autofree char *cf = g_strdup_printf("/proc/%ld/cmdline", pid);
-    g_autofree char *cmd = NULL;
-    gsize n = 0;
-    if (!g_file_get_contents(cf, &cmd, &n, NULL) || !strstr(cmd, "Xvfb"))
-      continue;
-    /* arguments are NUL-separated: look for the display among them */
-    for (gsize i = 0; disp && i < n; i += strlen(cmd + i) + 1)
-      if (strcmp(cmd + i, disp) == 0)
-        found = pid;
-  }
-  if (d)
-    closedir(d);
-  return found;
-}
-
-static double pid_cpu_ms(long pid)
-{
-  if (pid <= 0)
-    return 0;
-  g_autofree char *sf = g_strdup_printf("/proc/%ld/stat", pid);
-  g_autofree char *s = NULL;
-  if (!g_file_get_contents(sf, &s, NULL, NULL))
-    return 0;
-  const char *p = strrchr(s, ')');
-  unsigned long ut = 0, stt = 0;
-  if (!p || sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut, &stt) != 2)
-    return 0;
-  return (double)(ut + stt) * 1e3 / (double)sysconf(_SC_CLK_TCK);
-}
-
 #define GOP 60 /* frames from one key frame to the next in the videos written */
 
 typedef struct {
@@ -196,37 +156,6 @@ static void spin_for(double seconds)
       g_usleep(1000);
 }
 
-static gboolean write_video(const char *path, int n, int phase)
-{
-  if (g_file_test(path, G_FILE_TEST_EXISTS))
-    return TRUE;
-  AdVideoWriterOptions o = ad_video_writer_default_options();
-  o.rate_hz = 60;
-  o.gop = GOP;
-  o.max_b_frames = 2; /* as phones and camcorders write them */
-  AdVideoWriter *w = NULL;
-  AdError err;
-  if (ad_video_writer_open(path, 1920, 1080, &o, &w, &err) != AD_OK) {
-    fprintf(stderr, "bench-digitiser: %s\n", err.message);
-    return FALSE;
-  }
-  AdImageRGB *img = ad_image_rgb_new(1920, 1080, 0);
-  for (int f = 0; f < n; f++) {
-    for (int j = 0; j < 1080; j++)
-      for (int i = 0; i < 1920; i++) {
-        unsigned char *p = &img->pixels[((size_t)j * 1920 + (size_t)i) * 3];
-        p[0] = (unsigned char)((i + 3 * f + phase) & 0xff);
-        p[1] = (unsigned char)((j * 2 + f) & 0xff);
-        p[2] = (unsigned char)(((i ^ j) + phase) & 0xff);
-      }
-    ad_video_writer_add_rgb(w, img, &err);
-  }
-  ad_video_writer_close(w, &err);
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return TRUE;
-}
-
 /* The median and the worst of column s of per[m][N_ST]. */
 static void median_max(const StepCpu *per, int m, int s, double *med, double *max)
 {
@@ -253,7 +182,7 @@ static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, 
   shown_count = 0;
   painted_after_shown = 0;
   wall_cycle = 0;
-  double main0 = thread_ms(), proc0 = process_ms(), x0 = pid_cpu_ms(xpid);
+  double main0 = thread_ms(), proc0 = process_ms(), x0 = bench_pid_cpu_ms(xpid);
   gint64 a = g_get_monotonic_time();
   ad_digitiser_screen_set_frame(screen, f);
   acc[ST_SCREEN] = thread_ms() - main0;
@@ -266,7 +195,7 @@ static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, 
   st.wall_ms = (double)(g_get_monotonic_time() - a) / 1000.0;
   acc[ST_MAIN] = thread_ms() - main0;
   acc[ST_WORKERS] = process_ms() - proc0 - acc[ST_MAIN];
-  acc[ST_X] = pid_cpu_ms(xpid) - x0;
+  acc[ST_X] = bench_pid_cpu_ms(xpid) - x0;
   acc[ST_PAINT] -= acc[ST_VIEWS] + acc[ST_TIMELINE] + acc[ST_LIST];
   st.wait_ms = wall_cycle > 0 ? (double)(wall_cycle - a) / 1000.0 : 0;
   memcpy(st.cpu.v, acc, sizeof acc);
@@ -375,7 +304,7 @@ int bench_digitiser_step(const char *dir)
   g_autofree char *pristine = g_build_filename(dir, "demo.db", NULL);
   g_autofree char *path = g_build_filename(dir, "step.db", NULL);
   GError *error = NULL;
-  if (!write_video(v1, n, 0) || !write_video(v2, n, 77))
+  if (!bench_write_hd_video(v1, n, 0, GOP) || !bench_write_hd_video(v2, n, 77, GOP))
     return 1;
   if (!g_file_test(pristine, G_FILE_TEST_EXISTS) && !ad_db_create_demo(pristine, &error)) {
     fprintf(stderr, "bench-digitiser: demo: %s\n", error->message);
@@ -432,7 +361,7 @@ int bench_digitiser_step(const char *dir)
   g_signal_connect(clock, "layout", G_CALLBACK(on_layout), NULL);
   g_signal_connect(clock, "paint", G_CALLBACK(on_paint), NULL);
   spin_for(3.0);
-  long xpid = xvfb_pid();
+  long xpid = bench_xvfb_pid();
   static const int pace_ms[] = {100, 16}; /* a key press at a time; a held key's repeat */
   GdkDisplay *display = gtk_widget_get_display(win);
   for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++)

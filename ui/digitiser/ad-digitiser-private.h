@@ -1,5 +1,6 @@
 /* ad-digitiser-private.h — the Digitiser screen's state, shared by its
- * files: ad-digitiser-screen.c (type, drawing what is shown),
+ * files: ad-digitiser-screen.c (type, moving to a frame),
+ * ad-digitiser-refresh.c (drawing what is shown),
  * ad-digitiser-layout.c (widgets), ad-digitiser-trial.c (opening a trial),
  * ad-digitiser-actions.c (clicks, keys, undo, tracking). Not an API. */
 #ifndef AD_DIGITISER_PRIVATE_H
@@ -85,10 +86,13 @@ struct _AdDigitiserScreen {
   gulong key_handler;
 };
 
-/* ad-digitiser-screen.c */
-void ad_dig_show_frame(AdDigitiserScreen *self, int frame);
+/* ad-digitiser-refresh.c */
 void ad_dig_refresh(AdDigitiserScreen *self); /* overlays, list, timeline column, buttons */
 void ad_dig_refresh_timeline(AdDigitiserScreen *self);
+void ad_dig_set_text(GtkLabel *l, const char *text); /* only when it changes */
+
+/* ad-digitiser-screen.c */
+void ad_dig_show_frame(AdDigitiserScreen *self, int frame);
 void ad_dig_set_marker(AdDigitiserScreen *self, int marker);
 void ad_dig_message(AdDigitiserScreen *self, GtkMessageType type, const char *text);
 void ad_dig_update_saved(AdDigitiserScreen *self);

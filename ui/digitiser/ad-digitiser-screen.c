@@ -1,6 +1,7 @@
 /* ad-digitiser-screen.c — the Digitiser screen (see the header): the
- * type, the step-screen interface, and drawing what the model holds for
- * the frame shown (overlays, marker list, timeline, review line). Its
+ * type, the step-screen interface, moving to a frame or a marker. What the
+ * model holds for the frame shown (overlays, marker list, timeline, review
+ * line) is drawn by ad-digitiser-refresh.c. Its
  * widgets are built in ad-digitiser-layout.c, trials opened in
  * ad-digitiser-trial.c; clicks, keys, undo and tracking are in
  * ad-digitiser-actions.c. */
@@ -9,13 +10,10 @@
 #include "ad-digitiser-private.h"
 
 #include "ad-step-screen.h"
-#include "armdyn/track.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
 
-#define TRAIL_FRAMES 12
-#define RESIDUAL_WARN_MM 10.0 /* a 3D residual above this is a mismatched click */
 
 static void step_screen_iface_init(AdStepScreenInterface *iface);
 
@@ -86,173 +84,6 @@ void ad_dig_update_saved(AdDigitiserScreen *self)
                                 "left for review are not counted."));
 }
 
-/* ------------------------------------------------------------ drawing */
-
-/* A label's text, only when it changes: setting even the same text makes
- * GTK lay the label out and draw it again (the list on every step). */
-static void set_text(GtkLabel *l, const char *text)
-{
-  if (g_strcmp0(gtk_label_get_text(l), text) != 0)
-    gtk_label_set_text(l, text);
-}
-
-static void refresh_list(AdDigitiserScreen *self)
-{
-  for (int k = 0; k < self->n_markers; k++) {
-    AdDigMarkerRow *r = &self->rows[k];
-    const AdDigCell *a = ad_digitiser_model_get(self->model, 0, k, self->frame);
-    const AdDigCell *b = ad_digitiser_model_get(self->model, 1, k, self->frame);
-    /* Translators: a marker's state in the two cameras, e.g. "tracked · manual". */
-    g_autofree char *st = g_strdup_printf(_("%s · %s"), ad_dig_state_text(a->state), ad_dig_state_text(b->state));
-    set_text(r->state_label, a->state == b->state ? ad_dig_state_text(a->state) : st);
-    double uv[4] = {a->u_px, a->v_px, b->u_px, b->v_px};
-    double gap = NAN;
-    if (self->calibrated && ad_dig_cell_has_position(a) && ad_dig_cell_has_position(b))
-      gap = ad_dig_ray_gap_mm(self->cams, uv);
-    GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(r->residual_label));
-    gboolean bad = isfinite(gap) && gap > RESIDUAL_WARN_MM;
-    if (bad != gtk_style_context_has_class(ctx, "ad-bad")) {
-      if (bad)
-        gtk_style_context_add_class(ctx, "ad-bad");
-      else
-        gtk_style_context_remove_class(ctx, "ad-bad");
-    }
-    /* Translators: the 3D residual of a marker in this frame, millimetres. */
-    g_autofree char *res = isfinite(gap) ? g_strdup_printf(_("%.1f mm"), gap) : g_strdup("—");
-    set_text(r->residual_label, res);
-    /* Translators: accessible name of a marker row: label, states, 3D residual. */
-    g_autofree char *acc = g_strdup_printf(_("%s: %s, 3D residual %s"), self->labels[k], st, res);
-    AtkObject *atk = gtk_widget_get_accessible(r->row);
-    if (g_strcmp0(atk_object_get_name(atk), acc) != 0)
-      atk_object_set_name(atk, acc);
-    for (int c = 0; c < AD_DIG_N_CAMS; c++) {
-      guint8 now = (c ? b : a)->state;
-      if (r->drawn_state[c] != now) { /* the symbol drawn was another state's */
-        r->drawn_state[c] = now;
-        gtk_widget_queue_draw(r->symbol[c]);
-      }
-    }
-  }
-  GtkListBoxRow *row = gtk_list_box_get_row_at_index(self->marker_list, self->marker);
-  if (row && gtk_list_box_get_selected_row(self->marker_list) != row) {
-    self->updating = TRUE;
-    gtk_list_box_select_row(self->marker_list, row);
-    self->updating = FALSE;
-  }
-}
-
-static void refresh_overlays(AdDigitiserScreen *self, int c)
-{
-  AdVideoView *v = self->view[c];
-  int o = 1 - c, f = self->frame, k0 = self->marker;
-  ad_video_view_clear_overlays(v);
-  g_array_set_size(self->point_marker[c], 0);
-  /* The trail of the current marker: its positions in the frames before. */
-  double trail[2 * TRAIL_FRAMES];
-  gsize nt = 0;
-  for (int g = f - self->direction * (TRAIL_FRAMES - 1); nt < TRAIL_FRAMES; g += self->direction) {
-    const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k0, g);
-    if (ad_dig_cell_has_position(cell)) {
-      trail[2 * nt] = cell->u_px;
-      trail[2 * nt + 1] = cell->v_px;
-      nt++;
-    } else if (nt > 0 && g != f) {
-      break;
-    }
-    if (g == f)
-      break;
-  }
-  if (nt >= 2)
-    ad_video_view_add_polyline(v, trail, nt, AD_LINE_TRAIL);
-  /* The epipolar line of the current marker from the other view. */
-  const AdDigCell *other = ad_digitiser_model_get(self->model, o, k0, f);
-  AdFrameSource *src = ad_video_view_get_source(v);
-  if (self->calibrated && src && ad_dig_cell_has_position(other)) {
-    double uv[2 * 64];
-    size_t n = 0;
-    if (ad_epipolar_curve(uv, 64, &n, &self->cams[o], &self->cams[c], other->u_px, other->v_px,
-                          ad_frame_source_get_width(src), ad_frame_source_get_height(src),
-                          NULL) == AD_OK &&
-        n >= 2)
-      ad_video_view_add_polyline(v, uv, n, AD_LINE_EPIPOLAR);
-  }
-  for (int k = 0; k < self->n_markers; k++) {
-    const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k, f);
-    if (!ad_dig_cell_has_position(cell))
-      continue;
-    ad_video_view_add_point(v, cell->u_px, cell->v_px, ad_dig_mark_state(cell->state),
-                            self->labels[k], k == k0);
-    g_array_append_val(self->point_marker[c], k);
-  }
-  /* Where the current marker is expected, when it has no position yet. */
-  const AdDigCell *cur = ad_digitiser_model_get(self->model, c, k0, f);
-  double pu, pv;
-  if (cur->state == AD_DIG_EMPTY &&
-      (ad_dig_predict(self->model, c, k0, f, self->direction, &pu, &pv) ||
-       ad_dig_predict(self->model, c, k0, f, -self->direction, &pu, &pv))) {
-    ad_video_view_add_point(v, pu, pv, AD_MARK_PREDICTED, self->labels[k0], TRUE);
-    int none = -1;
-    g_array_append_val(self->point_marker[c], none);
-  }
-}
-
-void ad_dig_refresh_timeline(AdDigitiserScreen *self)
-{
-  /* A marker's strip: the worse of its two cameras' states in each frame
-   * (to review, then occluded, then the lesser source). */
-  static const int rank[] = {[AD_DIG_EMPTY] = 0,    [AD_DIG_MANUAL] = 1,
-                             [AD_DIG_TRACKED] = 2,  [AD_DIG_PREDICTED] = 3,
-                             [AD_DIG_OCCLUDED] = 4, [AD_DIG_UNCERTAIN] = 5};
-  for (int k = 0; k < self->n_markers; k++)
-    for (int f = 0; f < self->n_frames; f++) {
-      guint8 a = ad_digitiser_model_get(self->model, 0, k, f)->state;
-      guint8 b = ad_digitiser_model_get(self->model, 1, k, f)->state;
-      guint8 s = a == AD_DIG_EMPTY ? b : b == AD_DIG_EMPTY ? a : rank[a] >= rank[b] ? a : b;
-      ad_timeline_set_state(self->timeline, k, f,
-                            s == AD_DIG_EMPTY ? -1 : (int)ad_dig_mark_state(s));
-    }
-}
-
-static void refresh_review(AdDigitiserScreen *self)
-{
-  g_autoptr(GArray) r = ad_digitiser_model_review_frames(self->model);
-  gtk_widget_set_sensitive(self->review_button, r->len > 0);
-  if (r->len == 0) {
-    gtk_label_set_text(self->review_label, _("Nothing to review"));
-    return;
-  }
-  GString *s = g_string_new(NULL);
-  for (guint i = 0; i < r->len && i < 12; i++)
-    g_string_append_printf(s, i ? ", %d" : "%d", g_array_index(r, int, i) + 1);
-  if (r->len > 12)
-    g_string_append(s, ", …");
-  /* Translators: the frames where the tracker stopped, e.g. "To review: frames 34, 87". */
-  g_autofree char *t = g_strdup_printf(
-      g_dngettext(GETTEXT_PACKAGE, "To review: frame %s", "To review: frames %s", r->len),
-      s->str);
-  g_string_free(s, TRUE);
-  gtk_label_set_text(self->review_label, t);
-}
-
-void ad_dig_refresh(AdDigitiserScreen *self)
-{
-  if (!self->model)
-    return;
-  for (int c = 0; c < AD_DIG_N_CAMS; c++)
-    refresh_overlays(self, c);
-  refresh_list(self);
-  refresh_review(self);
-  ad_timeline_set_frame(self->timeline, self->frame);
-  ad_timeline_set_current_marker(self->timeline, self->marker);
-  gboolean idle = self->track_cancel == NULL;
-  gtk_widget_set_sensitive(self->undo_button, idle && ad_digitiser_model_can_undo(self->model));
-  gtk_widget_set_sensitive(self->redo_button, idle && ad_digitiser_model_can_redo(self->model));
-  gtk_widget_set_sensitive(self->track_fwd_button, idle);
-  gtk_widget_set_sensitive(self->track_back_button, idle);
-  gtk_widget_set_sensitive(self->occluded_button, idle);
-  ad_dig_update_saved(self);
-}
-
 void ad_dig_show_frame(AdDigitiserScreen *self, int frame)
 {
   if (!self->model)
@@ -270,7 +101,7 @@ void ad_dig_show_frame(AdDigitiserScreen *self, int frame)
   self->updating = FALSE;
   /* Translators: the frame shown, counted from 1, of the trial's frames. */
   g_autofree char *t = g_strdup_printf(_("Frame %d of %d"), frame + 1, self->n_frames);
-  set_text(self->frame_label, t);
+  ad_dig_set_text(self->frame_label, t);
   ad_dig_refresh(self);
   if (changed) /* also when a trial opens (its frame was −1) */
     g_signal_emit(self, frame_changed_signal, 0, frame);
