@@ -98,6 +98,7 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
     }
     opt.proxy_dir = proxy_dir; /* none when the folder cannot be made: slower, same pixels */
     opt.proxy_nice = 19; /* stepping first: the proxy takes what CPU is left */
+    opt.ahead_nice = 5;  /* the frame asked for and the drawing before the read-ahead */
   }
   AdFrameCache *cache = NULL;
   AdError err;

@@ -192,6 +192,10 @@ typedef struct {
                             digitiser uses 19, so that making the proxy takes only the
                             CPU that stepping leaves (on a busy machine it may then
                             take long to finish). */
+  int ahead_nice;        /* 0 … 19: the same for the read-ahead worker; default 0. The
+                            digitiser uses 5: a frame asked for (decoded in the
+                            caller's thread) and the window's drawing come before
+                            the frames around it. */
 } AdFrameCacheOptions;
 
 AdFrameCacheOptions ad_frame_cache_default_options(void);

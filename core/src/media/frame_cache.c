@@ -17,6 +17,8 @@
  * holding lock; conversions hold no other lock. */
 #include "frame_cache_private.h"
 
+#include <sys/resource.h>
+
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,7 +26,7 @@
 
 AdFrameCacheOptions ad_frame_cache_default_options(void)
 {
-  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options(), NULL, 0};
+  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options(), NULL, 0, 0};
   return o;
 }
 
@@ -125,6 +127,9 @@ int ad_fc_keep_frame(void *user, long index, const AVFrame *f)
 static void *worker(void *arg)
 {
   AdFrameCache *c = arg;
+  /* Linux: this thread only (see frame_cache_proxy.c) */
+  if (c->opt.ahead_nice > 0)
+    (void)setpriority(PRIO_PROCESS, 0, getpriority(PRIO_PROCESS, 0) + c->opt.ahead_nice);
   pthread_mutex_lock(&c->lock);
   while (!c->stop) {
     if (c->waiting > 0) { /* a caller wants the decoder: let it have it */
@@ -214,7 +219,8 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   ad_error_clear(err);
   *out = NULL;
   AdFrameCacheOptions o = opt ? *opt : ad_frame_cache_default_options();
-  if (o.ahead < 0 || o.behind < 0 || o.proxy_nice < 0 || o.proxy_nice > 19)
+  if (o.ahead < 0 || o.behind < 0 || o.proxy_nice < 0 || o.proxy_nice > 19 ||
+      o.ahead_nice < 0 || o.ahead_nice > 19)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad cache options", path ? path : "(null)");
   AdFrameCache *c = calloc(1, sizeof *c);
   if (!c)

@@ -8,7 +8,8 @@
  * frame, close to the same frame scaled from the full-size picture (mean
  * difference of a few levels, against 50+ between neighbouring frames'
  * codes); at full size and above half size the pixels are still those of
- * ad_frame_cache_get_rgb (through the full-size path). */
+ * ad_frame_cache_get_rgb (through the full-size path). The cache runs with
+ * the digitiser's read-ahead priority (ahead_nice 5; 20 is refused). */
 #include "ad_test.h"
 #include "frame_cache_private.h"
 #include "media_test_util.h"
@@ -124,6 +125,9 @@ static void test_cache_reduced(void)
   co.ahead = co.behind = 1;
   AdFrameCache *c = NULL;
   AdError err;
+  co.ahead_nice = 20; /* 0 … 19 */
+  AD_CHECK(ad_frame_cache_open(path, &co, &c, &err) == AD_ERR_BAD_INPUT && !c);
+  co.ahead_nice = 5; /* the digitiser's: the read-ahead worker at a lower priority */
   AD_CHECK_MSG(ad_frame_cache_open(path, &co, &c, &err) == AD_OK, "%s", err.message);
   if (!c)
     return;
