@@ -98,6 +98,7 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
     }
     opt.proxy_dir = proxy_dir; /* none when the folder cannot be made: slower, same pixels */
     opt.proxy_nice = 19; /* stepping first: the proxy takes what CPU is left */
+    opt.ahead_nice = 5;  /* the frame asked for and the drawing before the read-ahead */
   }
   AdFrameCache *cache = NULL;
   AdError err;
@@ -114,6 +115,12 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
   g_autofree char *base = g_path_get_basename(path);
   return ad_frame_source_new(info->width, info->height, info->n_frames, info->rate_hz, base,
                              &video_funcs, v);
+}
+
+gboolean ad_frame_source_has_proxy(const AdFrameSource *s)
+{
+  VideoImpl *v = ad_frame_source_get_impl(s, video_read);
+  return v && ad_frame_cache_has_proxy(v->cache);
 }
 
 AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error)
