@@ -128,8 +128,15 @@ enum {
   AD_TRACK_FLAG_RIGID = 1 << 9,      /* its cluster mates' prediction settled this frame's
                                         match (one unmistakable blob there), or carries the
                                         marker while it is unresolved (not stopped) */
-  AD_TRACK_FLAG_SPLIT = 1 << 10      /* the blob held several markers: this one's centre is
+  AD_TRACK_FLAG_SPLIT = 1 << 10,     /* the blob held several markers: this one's centre is
                                         its disc of a fit (ad_blob_fit_parts) */
+  AD_TRACK_FLAG_SEARCHING = 1 << 11, /* lost too long, but its cluster mates are seen: it is
+                                        no longer followed (LOST) and its predicted place is
+                                        watched for it (see relock_frames) */
+  AD_TRACK_FLAG_RELOCKED = 1 << 12   /* TRACKED again after SEARCHING: one blob, no other
+                                        marker's, of its size and contrast, stayed at its
+                                        cluster's prediction with a steady offset for
+                                        relock_frames frames (the frames before are gaps) */
 };
 
 typedef enum {
@@ -172,6 +179,10 @@ typedef struct {
                                   after frames without one (default 2) */
   double epipolar_tolerance_px;/* px, largest distance of a match from the other camera's
                                   epipolar line (stereo only, default 3) */
+  int relock_frames;           /* a marker of a rigid cluster that stops is SEARCHING, not
+                                  STOPPED, and is TRACKED again once one blob has stayed at
+                                  its cluster's prediction for this many frames (default 4;
+                                  0: it stops for good, as a marker without a cluster does) */
 } AdTrackerOptions;
 
 /* Defaults, in pixels of a 640 × 480 frame. */
@@ -245,8 +256,13 @@ AdStatus ad_tracker_seed(AdTracker *t, size_t marker, double u_px, double v_px, 
 /* Forgets marker (LOST, unseeded). */
 void ad_tracker_drop(AdTracker *t, size_t marker);
 
-/* 1 when the marker is being tracked (seeded and not stopped). */
+/* 1 when the marker is being followed: seeded, neither STOPPED nor SEARCHING
+ * (a SEARCHING marker may come back by itself: ad_tracker_searching). */
 int ad_tracker_active(const AdTracker *t, size_t marker);
+
+/* 1 when the marker is SEARCHING: stopped, its cluster's prediction watched
+ * for it (relock_frames). */
+int ad_tracker_searching(const AdTracker *t, size_t marker);
 
 /* Processes the next frame (forwards or backwards alike: the caller feeds
  * frames in the order it wants; the motion model is time-symmetric).

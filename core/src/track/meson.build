@@ -8,6 +8,7 @@ core_sources += files(
   'tracker_match.c',
   'tracker_merge.c',
   'tracker_outcome.c',
+  'tracker_reacquire.c',
   'tracker_rigid.c',
   'tracker_run.c',
   'track_clusters.c',

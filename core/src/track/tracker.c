@@ -57,6 +57,7 @@ AdTrackerOptions ad_tracker_default_options(void)
   o.max_blind_frames = 3;
   o.reacquire_frames = 2;
   o.epipolar_tolerance_px = 3.0;
+  o.relock_frames = 4;
   return o;
 }
 
@@ -96,7 +97,8 @@ AdStatus ad_tracker_check_options(const AdTrackerOptions *o, AdError *err)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "Tracker search radii out of range (0 < min ≤ max ≤ 500 px).");
   if (!(o->min_quality >= 0 && o->min_quality <= 1 && o->max_size_change >= 1 &&
-        o->max_lost_frames >= 0 && o->max_blind_frames >= 0 && o->reacquire_frames >= 0 && o->epipolar_tolerance_px > 0))
+        o->max_lost_frames >= 0 && o->max_blind_frames >= 0 && o->reacquire_frames >= 0 && o->epipolar_tolerance_px > 0 &&
+        o->relock_frames >= 0 && o->relock_frames <= 1000))
     return ad_error_set(err, AD_ERR_BAD_INPUT, "Tracker quality, size or lost-frame limits "
                                                "out of range.");
   return AD_OK;
@@ -114,7 +116,7 @@ AdTracker *ad_tracker_new(size_t n_markers, const AdTrackerOptions *options)
   t->m = calloc(n_markers, sizeof *t->m);
   t->uniq_uv = malloc(n_markers * MAX_CAND * 2 * sizeof *t->uniq_uv);
   t->owner = malloc(n_markers * MAX_CAND * sizeof *t->owner);
-  t->rigid_clean = malloc(n_markers * sizeof *t->rigid_clean);
+  t->rigid_clean = malloc(2 * n_markers * sizeof *t->rigid_clean);
   t->scale = options->min_search_px / 6.0;
   for (size_t i = 0; t->m && i < n_markers; i++)
     t->m[i].cluster = -1;
@@ -334,6 +336,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
     }
     ad_trk_conclude(t, i, other_uv ? other_uv + 2 * i : NULL, p);
   }
+  ad_trk_reacquire(t, frame, other_uv, out);
   ad_trk_rigid_record(t, out);
   return AD_OK;
 }

@@ -50,6 +50,17 @@ typedef struct {
   int pair_now;               /* (pu, pv) ± ps: its share of a blob merged with another
                                  segment's marker this frame */
   double pu, pv, ps;          /* px */
+  /* Stopped but searched for (tracker_reacquire.c): not active, its
+   * cluster's prediction watched for relock_frames frames of one blob. */
+  int dormant;
+  int relock_run;             /* consecutive frames of a blob at the prediction */
+  long relock_step;           /* step of the last of them */
+  double relock_u, relock_v;  /* px, that blob */
+  double relock_du, relock_dv;/* px, its offset from the prediction */
+  double qu, qv, qs;          /* px, this frame's prediction (NaN: none) */
+  int q_next;                 /* it came from the next segment's markers */
+  int pick_ok;                /* pick: the blob at it this frame */
+  AdBlob pick;
 } Marker;
 
 struct AdTracker {
@@ -71,7 +82,7 @@ struct AdTracker {
   double scale;           /* the frame's size against 640 × 480 (min_search_px / 6) */
   int clusters;           /* 1 when a marker has a cluster */
   double *hist;           /* n × AD_TRK_HIST × 2: clean positions by step (NaN: none) */
-  int *rigid_clean;       /* n: scratch of tracker_rigid.c */
+  int *rigid_clean;       /* 2 n: scratch of tracker_rigid.c */
 };
 
 /* Kalman filter per axis (tracker.c). */
@@ -108,5 +119,19 @@ void ad_trk_rigid_record(AdTracker *t, const AdTrackPoint *out);
  * updated from a confident match only; stereo memory of a match. */
 void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p);
 void ad_trk_remember_3d(AdTracker *t, Marker *m, double u, double v, const double *ouv);
+
+/* The cluster's prediction (u, v) ± s of marker i from its mates TRACKED
+ * in out this frame (tracker_rigid.c); 0 when there is none, 2 when none
+ * of its mates is and the next segment's markers predicted it. */
+int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, double *u,
+                         double *v, double *s);
+
+/* Re-acquisition (tracker_reacquire.c): a marker that must stop stops
+ * (STOPPED), or — with a cluster to predict it — goes dormant (SEARCHING);
+ * after the outcome, each dormant marker's prediction is watched and the
+ * marker re-locked on one blob that stays there. */
+void ad_trk_stop(AdTracker *t, Marker *m, AdTrackPoint *p);
+void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
+                      AdTrackPoint *out);
 
 #endif

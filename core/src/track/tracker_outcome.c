@@ -95,10 +95,8 @@ void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
      * be made; the frame stays UNCERTAIN and it still stops in time. */
     const AdBlob *b = &m->cand[m->assigned].blob;
     ad_trk_kf_update(t, m, b->u_px, b->v_px, 4.0 * r2);
-    if (++m->lost_run > t->o.max_lost_frames && !m->stereo_now && !m->rigid_now) {
-      m->active = 0;
-      p->flags |= AD_TRACK_FLAG_STOPPED;
-    }
+    if (++m->lost_run > t->o.max_lost_frames && !m->stereo_now && !m->rigid_now)
+      ad_trk_stop(t, m, p);
     return;
   }
   if (m->pair_now)
@@ -115,9 +113,7 @@ void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
    * any marker-like blob that has drifted into its widening gate. */
   ++m->lost_run;
   if (!m->stereo_now && !m->rigid_now && !m->pair_now &&
-      (m->lost_run > t->o.max_lost_frames || m->hidden_run > t->o.max_blind_frames)) {
-    m->active = 0;
-    p->flags |= AD_TRACK_FLAG_STOPPED;
-  }
+      (m->lost_run > t->o.max_lost_frames || m->hidden_run > t->o.max_blind_frames))
+    ad_trk_stop(t, m, p);
 }
 

@@ -288,9 +288,9 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
     t->m[i].rigid_now = t->m[i].rigid_settled = t->m[i].pair_now = 0;
   if (!t->clusters)
     return;
-  int *clean = t->rigid_clean;
+  int *clean = t->rigid_clean, *has_pred = t->rigid_clean + t->n;
   for (size_t i = 0; i < t->n; i++)
-    clean[i] = clean_now(t, &t->m[i], &out[i]);
+    clean[i] = clean_now(t, &t->m[i], &out[i]), has_pred[i] = 0;
   int anchor[AD_TRK_MAX_ANCHORS];
   double now_uv[2 * AD_TRK_MAX_ANCHORS];
   const unsigned bad = AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_SHARED |
@@ -315,6 +315,8 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
     double ru, rv, rs;
     if (n_anchor == 0 || !predict(t, i, anchor, n_anchor, now_uv, &ru, &rv, &rs))
       continue;
+    m->ru = ru, m->rv = rv, m->rs = rs;
+    has_pred[i] = 1;
     if (m->assigned >= 0 && !(m->flags & bad)) {
       /* A match the blobs call clean (or a re-acquisition) far from where
        * its mates put it: another marker's blob, most likely. */
@@ -327,6 +329,20 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
     m->ru = ru, m->rv = rv, m->rs = rs;
     m->rigid_now = 1;
     settle(t, m, (int)i, img);
+  }
+  /* A clean match nearer to where an unresolved marker is predicted than
+   * to its own prediction: that marker's blob, most likely (two markers
+   * merged, the other lost). */
+  for (size_t i = 0; i < t->n; i++) {
+    Marker *m = &t->m[i];
+    if (!has_pred[i] || m->assigned < 0 || (m->flags & bad))
+      continue;
+    const AdBlob *b = &m->cand[m->assigned].blob;
+    double d = hypot(b->u_px - m->ru, b->v_px - m->rv);
+    for (size_t j = 0; j < t->n; j++)
+      if (j != i && t->m[j].rigid_now && !clean[j] &&
+          hypot(b->u_px - t->m[j].ru, b->v_px - t->m[j].rv) < d)
+        m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
   }
   for (size_t i = 0; i < t->n; i++)
     if (t->m[i].cluster >= 0 && t->m[i].active && !t->m[i].seeded_now && !clean[i])
@@ -343,4 +359,44 @@ void ad_trk_rigid_record(AdTracker *t, const AdTrackPoint *out)
     h[0] = ok ? out[i].u_px : (double)NAN;
     h[1] = ok ? out[i].v_px : (double)NAN;
   }
+}
+
+int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, double *u,
+                         double *v, double *s)
+{
+  if (!t->clusters || t->m[i].cluster < 0)
+    return 0;
+  int anchor[AD_TRK_MAX_ANCHORS], n_anchor = 0;
+  double now_uv[2 * AD_TRK_MAX_ANCHORS];
+  for (size_t j = 0; j < t->n && n_anchor < AD_TRK_MAX_ANCHORS; j++)
+    if (j != i && t->m[j].cluster == t->m[i].cluster && t->m[j].active &&
+        out[j].state == AD_TRACK_TRACKED && isfinite(out[j].u_px) && isfinite(out[j].v_px)) {
+      anchor[n_anchor] = (int)j;
+      now_uv[2 * n_anchor] = out[j].u_px, now_uv[2 * n_anchor + 1] = out[j].v_px;
+      n_anchor++;
+    }
+  /* None of its own segment's markers seen: the next segment's (the
+   * joint between them moves little against the segment's size). */
+  int next = n_anchor == 0;
+  for (int dc = -1; n_anchor == 0 && dc <= 1; dc += 2)
+    for (size_t j = 0; j < t->n && n_anchor < AD_TRK_MAX_ANCHORS; j++)
+      if (t->m[j].cluster == t->m[i].cluster + dc && t->m[j].active &&
+          out[j].state == AD_TRACK_TRACKED && isfinite(out[j].u_px) && isfinite(out[j].v_px)) {
+        anchor[n_anchor] = (int)j;
+        now_uv[2 * n_anchor] = out[j].u_px, now_uv[2 * n_anchor + 1] = out[j].v_px;
+        n_anchor++;
+      }
+  if (n_anchor == 0 || !predict(t, i, anchor, n_anchor, now_uv, u, v, s))
+    return 0;
+  /* Long after the marker was last seen, the segment's turn and scale in
+   * the image since then matter more than the offset's old velocity. */
+  for (long r = t->step - 1; n_anchor >= 2 && r > t->step - AD_TRK_HIST + 6 && r >= 1; r--) {
+    double ou, ov;
+    if (!offset_at(t, i, anchor, n_anchor, r, &ou, &ov))
+      continue;
+    if (t->step - r > (long)AD_TRK_RIGID_VEL_FRAMES)
+      similarity_at(t, i, anchor, n_anchor, r, t->step, now_uv, u, v);
+    break;
+  }
+  return next ? 2 : 1;
 }
