@@ -313,8 +313,16 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
       n_anchor++;
     }
     double ru, rv, rs;
-    if (n_anchor == 0 || !predict(t, i, anchor, n_anchor, now_uv, &ru, &rv, &rs))
+    if (n_anchor == 0 || !predict(t, i, anchor, n_anchor, now_uv, &ru, &rv, &rs)) {
+      /* Found again after a gap longer than a marker coasts alone (the
+       * other camera's prediction carried it) with none of its mates to
+       * vouch for the blob: it may be a mate's (one never seeded, or lost
+       * too), which lies on the same epipolar line. */
+      if (t->stereo && m->blind_run > t->o.max_blind_frames && m->assigned >= 0 &&
+          !(m->flags & bad))
+        m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
       continue;
+    }
     m->ru = ru, m->rv = rv, m->rs = rs;
     has_pred[i] = 1;
     if (m->assigned >= 0 && !(m->flags & bad)) {
