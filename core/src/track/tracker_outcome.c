@@ -115,5 +115,11 @@ void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
   if (!m->stereo_now && !m->rigid_now && !m->pair_now &&
       (m->lost_run > t->o.max_lost_frames || m->hidden_run > t->o.max_blind_frames))
     ad_trk_stop(t, m, p);
+  else if (m->rigid_now && !m->stereo_now && t->o.relock_frames > 0 &&
+           m->rs > 3.0 * t->scale && m->lost_run > t->o.max_lost_frames)
+    /* Carried by its mates on an offset gone stale while no blob was
+     * clean enough to settle it: searched for instead (tracker_reacquire.c),
+     * re-locked once its blob is clean and steady again. */
+    ad_trk_stop(t, m, p);
 }
 
