@@ -332,11 +332,11 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
       double d = hypot(b->u_px - ru, b->v_px - rv), s = t->scale;
       if (rs <= 3.0 * s && d > 3.0 * rs + 1.5 * s)
         m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
-      /* Found again after a gap or being carried, long after it was last
-       * clean: its mates' prediction, though stale, is still closer than
-       * its σ says (about half of it); a blob beyond 2.5 px × scale of it
-       * is a neighbour's as likely as its own. */
-      if (rs > 3.0 * s && (m->blind_run > 0 || m->reacquire_left > 0) && d > 2.5 * s)
+      /* Found again after a gap: its mates' prediction is closer than
+       * its σ says (about half of it, and a stale one too); a blob beyond
+       * min(2 σ + 1, 2.5) px × scale of it is a neighbour's (a mate never
+       * seeded, one lost) as likely as its own. */
+      if ((m->blind_run > 0 || m->reacquire_left > 0) && d > (rs <= 3.0 * s ? 2.0 * rs + s : 2.5 * s))
         m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
     }
     if (clean[i])
