@@ -20,7 +20,9 @@
  * quality or size drop, a jump — the GUI shows it for review and the
  * filter is not updated from it), LOST (no position: occluded, outside the
  * image, or stopped; the tracker coasts on its prediction for a few frames
- * and re-acquires only a clean blob, the first frames after it UNCERTAIN).
+ * and re-acquires only a clean blob, the first frames after it UNCERTAIN;
+ * a marker of a rigid cluster that stops is SEARCHING, and comes back by
+ * itself once one blob has stayed at its cluster's prediction).
  *
  * Thread-safety: an AdTracker is one thread's state; blob detection and the
  * epipolar helpers keep no state and are thread-safe.

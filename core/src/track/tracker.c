@@ -30,7 +30,9 @@
  * markers is fitted with as many discs of their known radius
  * (tracker_merge.c, blob_fit.c); each marker takes its disc's centre
  * when the fit is good and cannot be read the other way round.
- * The outcome of each frame is tracker_outcome.c's.
+ * The outcome of each frame is tracker_outcome.c's. A marker of a
+ * cluster that must stop is SEARCHING instead, and re-locked by
+ * tracker_reacquire.c when one blob stays at its cluster's prediction.
  */
 #include <math.h>
 #include <stdlib.h>

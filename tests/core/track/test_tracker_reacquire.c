@@ -151,7 +151,7 @@ static void test_matrix(void)
 {
   const int hidden[] = {6, 15, 40};
   const double turn[] = {0.0, 0.012}, noise[] = {0.0, 4.0};
-  int passes = 0, back_all = 0, after = 0, good = 0;
+  int passes = 0, back_all = 0, after = 0, good = 0, worst_delay = 0;
   for (int h = 0; h < 3; h++)
     for (int a = 0; a < 2; a++)
       for (int z = 0; z < 2; z++)
@@ -177,11 +177,14 @@ static void test_matrix(void)
                   c.hidden, c.turn, c.noise, dir, r.gap_ok, r.relocked_first);
           }
           back_all += r.back_at >= 0;
+          if (r.back_at >= 0 && r.back_at - back > worst_delay)
+            worst_delay = r.back_at - back;
           after += r.after;
           good += r.good;
         }
-  printf("re-acquisition: C back in %d of %d passes; %d of %d frames after TRACKED within "
-         "0.5 px\n", back_all, passes, good, after);
+  printf("re-acquisition: C back in %d of %d passes, at most %d frames after it shows again; "
+         "%d of %d frames after TRACKED within 0.5 px\n", back_all, passes, worst_delay, good,
+         after);
 }
 
 static void test_not_c(void)
