@@ -283,7 +283,10 @@ static void test_report_screen(void)
   ad_session_page_show_step(page, AD_STEP_REPORT);
   AD_CHECK(!g_action_group_get_action_enabled(G_ACTION_GROUP(win), "export-report"));
   const char *msg = ad_report_screen_get_message(screen);
-  AD_CHECK_MSG(msg && strstr(msg, "has no analysis yet"), "%s", msg ? msg : "(none)");
+  /* What to do in the window, not the command line's "Session 2 has…". */
+  AD_CHECK_MSG(msg && g_str_has_prefix(msg, "No analysis yet: press Analyse") &&
+                   !strstr(msg, "Session 2"),
+               "%s", msg ? msg : "(none)");
   g_clear_error(&err);
   AD_CHECK(ad_report_screen_print(screen, GTK_PRINT_OPERATION_ACTION_EXPORT, printed, &err) ==
            GTK_PRINT_OPERATION_RESULT_ERROR);

@@ -1,5 +1,6 @@
 /* ad-report-output.c — the Report screen's Print… and Export PDF…
- * (ad-report-screen.h): GtkPrintOperation whose begin-print sets the
+ * (ad-report-screen.h), and what the preview says when there is no report
+ * to show: GtkPrintOperation whose begin-print sets the
  * number of pages and whose draw-page draws the page with the report
  * renderer on the print context's cairo (in points, A4, full page), and
  * the PDF file of the renderer, recorded in the store's reports table.
@@ -9,6 +10,25 @@
 #include "ad-report-screen-private.h"
 
 #include <glib/gi18n.h>
+
+/* Why the preview is empty: for a session not analysed yet, what to do in
+ * the window (the renderer's own message names the session's id, which is
+ * for the command line); any other failure as the renderer said it. */
+gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *err)
+{
+  gboolean analysed = FALSE;
+  g_autoptr(GPtrArray) trials = ad_trial_list(self->db, self->session_id, NULL);
+  for (guint i = 0; trials && i < trials->len && !analysed; i++) {
+    const AdTrial *t = trials->pdata[i];
+    g_autoptr(GPtrArray) a = t->kind == AD_TRIAL_DYNAMIC ? ad_analysis_list(self->db, t->id, NULL)
+                                                         : NULL;
+    analysed = a && a->len > 0;
+  }
+  if (trials && !analysed)
+    return g_strdup(_("No analysis yet: press Analyse (in the header bar of the other steps). "
+                      "The pages of the report then appear here."));
+  return g_strdup(err->message);
+}
 
 static void on_begin_print(GtkPrintOperation *op, GtkPrintContext *ctx, AdReportScreen *self)
 {

@@ -32,6 +32,9 @@ struct _AdReportScreen {
 /* The Print… button (the print dialog, errors shown). */
 void ad_report_screen_on_print(AdReportScreen *self);
 
+/* What the preview says when the report could not be made (err: why). */
+gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *err);
+
 G_END_DECLS
 
 #endif

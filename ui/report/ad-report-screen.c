@@ -74,7 +74,7 @@ static void rebuild(AdReportScreen *self)
     GError *err = NULL;
     self->doc = ad_report_doc_load(self->db, self->session_id, NULL, 0, &opt, &err);
     if (!self->doc) {
-      self->message = g_strdup(err->message);
+      self->message = ad_report_screen_no_report_message(self, err);
       g_error_free(err);
     }
   }
