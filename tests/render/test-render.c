@@ -6,7 +6,9 @@
  * series, dashed lines); a series toggled off leaves no pixel of its
  * colour; a band shades between its ends; bars are as tall as their
  * values (ratio 2:1); ticks are 1, 2 or 5 × 10^k and the fewest that fit;
- * PNG, PDF and SVG files are written and a bad name is refused.
+ * PNG, PDF and SVG files are written and a bad name is refused; the
+ * label of an instant (the peak hand speed) lies beside its line, never
+ * across it, in the middle and at either end of the time axis.
  */
 #include "ad-plot.h"
 #include "ad_test.h"
@@ -664,6 +666,58 @@ static void test_palette(void)
   }
 }
 
+/* ---- the label of an instant ------------------------------------------ */
+
+/* The plot with a phase that is an instant at time `at` (label or none). */
+static Image draw_instant(double at, const char *label, AdPlotLayout *l)
+{
+  static double y[11] = {0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0};
+  AdPlotSeries s = {.label = "x", .n = 11, .rate_hz = 1, .y = y, .color = AD_COLOR_BLUE,
+                    .line_width = 1.5};
+  AdPlotPhase ph = {.label = label, .t_start_s = at, .t_end_s = NAN};
+  AdPlot p = ad_plot_default();
+  p.series = &s;
+  p.n_series = 1;
+  p.phases = &ph;
+  p.n_phases = 1;
+  p.legend = false;
+  Image im = image_new();
+  cairo_t *cr = cairo_create(im.s);
+  ad_plot_render_layout(cr, &p, W, H, l);
+  cairo_destroy(cr);
+  image_done(&im);
+  return im;
+}
+
+static void test_instant_label(void)
+{
+  const double at[] = {0.2, 5.0, 9.8}; /* near the left end, middle, near the right end */
+  for (size_t k = 0; k < 3; k++) {
+    AdPlotLayout l;
+    Image with = draw_instant(at[k], "peak 2.21 m/s", &l);
+    Image without = draw_instant(at[k], NULL, &l);
+    int x = (int)lround(ad_plot_layout_x_of(&l, at[k]));
+    int changed = 0, across = 0, outside = 0;
+    for (int yy = 0; yy < H; yy++)
+      for (int xx = 0; xx < W; xx++) {
+        const unsigned char *a = with.px + yy * with.stride + 4 * xx;
+        const unsigned char *b = without.px + yy * without.stride + 4 * xx;
+        if (memcmp(a, b, 3) == 0)
+          continue;
+        changed++;
+        across += abs(xx - x) <= 1;
+        outside += xx < l.area_x - 1 || xx > l.area_x + l.area_w + 1;
+      }
+    AD_CHECK_MSG(changed > 50, "t %g s: the label drew only %d pixels", at[k], changed);
+    AD_CHECK_MSG(across == 0, "t %g s: %d pixels of the label on its line (x %d)", at[k], across,
+                 x);
+    AD_CHECK_MSG(outside == 0, "t %g s: %d pixels of the label outside the plot area", at[k],
+                 outside);
+    cairo_surface_destroy(with.s);
+    cairo_surface_destroy(without.s);
+  }
+}
+
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_ticks);
@@ -671,6 +725,7 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_lines_and_gaps);
   AD_TEST_RUN(test_pyramid);
   AD_TEST_RUN(test_lone_sample);
+  AD_TEST_RUN(test_instant_label);
   AD_TEST_RUN(test_toggle_band_cursor);
   AD_TEST_RUN(test_owned_range);
   AD_TEST_RUN(test_empty);

@@ -133,8 +133,18 @@ static void draw_phases(AdText *t, const AdPlot *p, const AdPlotLayout *l)
     }
     cairo_stroke(cr);
     ad_set_grey(cr, 0.3, 1);
-    ad_text_draw(t, ph->label, 0.8, false, (x0 + x1) / 2, l->area_y + 0.2 * t->size, 0.5, 0,
-                 0);
+    if (x1 > x0) {
+      ad_text_draw(t, ph->label, 0.8, false, (x0 + x1) / 2, l->area_y + 0.2 * t->size, 0.5, 0,
+                   0);
+      continue;
+    }
+    /* An instant (a peak): the label beside its line, never across it; on
+     * the right unless it would leave the plot area. */
+    double w, h, gap = 0.3 * t->size;
+    ad_text_measure(t, ph->label, 0.8, false, &w, &h);
+    bool right = x0 + gap + w <= l->area_x + l->area_w;
+    ad_text_draw(t, ph->label, 0.8, false, right ? x0 + gap : x0 - gap,
+                 l->area_y + 0.2 * t->size, right ? 0 : 1, 0, 0);
   }
 }
 
