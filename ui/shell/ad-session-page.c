@@ -135,6 +135,8 @@ static GtkWidget *make_row(AdSessionPage *self, AdSessionStep i)
   GtkWidget *reason = gtk_label_new(NULL);
   gtk_label_set_xalign(GTK_LABEL(reason), 0.0);
   gtk_label_set_ellipsize(GTK_LABEL(reason), PANGO_ELLIPSIZE_END);
+  /* Room for the usual reasons in Italian too; longer ones: tooltip. */
+  gtk_label_set_width_chars(GTK_LABEL(reason), 34);
   GtkStyleContext *ctx = gtk_widget_get_style_context(reason);
   gtk_style_context_add_class(ctx, "dim-label");
   gtk_style_context_add_class(ctx, "ad-caption");
