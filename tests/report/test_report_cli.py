@@ -329,8 +329,8 @@ set_errors(1.2, 3.4)
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
 cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
-check("quality: camera 1 good", any("1.2 mm" in l and "good" in l for l in cam_lines), cam_lines)
-check("quality: camera 2 acceptable", any("3.4 mm" in l and "acceptable" in l
+check("quality: camera 1 good", any("1.20 mm" in l and "good" in l for l in cam_lines), cam_lines)
+check("quality: camera 2 acceptable", any("3.40 mm" in l and "acceptable" in l
                                           for l in cam_lines), cam_lines)
 check("quality: within the bars", "Quality within the bars" in quality and
       "below the bars" not in quality)
@@ -338,10 +338,18 @@ set_errors(1.2, 6.1)
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
 cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
-check("quality: camera 2 recalibrate", any("6.1 mm" in l and "recalibrate" in l
+check("quality: camera 2 recalibrate", any("6.10 mm" in l and "recalibrate" in l
                                            for l in cam_lines), cam_lines)
 check("quality: warning block", "Warning: the quality is below the bars" in quality and
       "above the 5 mm bar" in quality and "Quality within the bars" not in quality)
+# Just past the bar: printed with the Calibration step's two decimals, so the
+# number and its verdict agree (one decimal printed "5.0 mm  recalibrate").
+set_errors(1.5, 5.04)
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
+check("quality: 5.04 mm recalibrate", any("5.04 mm" in l and "recalibrate" in l
+                                          for l in cam_lines), cam_lines)
 set_errors(5.0, 2.0)  # the bars themselves are inside
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)

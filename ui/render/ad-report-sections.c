@@ -148,7 +148,9 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
       used += !g_array_index(k->points, AdCalibrationPoint, j).excluded;
     g_autofree gchar *points = k ? g_strdup_printf("%u", used) : g_strdup("—");
     g_autofree gchar *rms_n = ad_report_number(k ? k->rms_residual_px : (double)NAN, 2);
-    g_autofree gchar *err_n = ad_report_number(k ? k->error_3d_mm : (double)NAN, 1);
+    /* Two decimals, as the Calibration step shows it: one would print 5.04 mm,
+     * past the 5 mm bar, as "5.0 mm — recalibrate". */
+    g_autofree gchar *err_n = ad_report_number(k ? k->error_3d_mm : (double)NAN, 2);
     /* Translators: pixels */
     g_autofree gchar *rms = k && isfinite(k->rms_residual_px) ? g_strdup_printf(_("%s px"), rms_n)
                                                                 : g_strdup("—");
