@@ -8,8 +8,10 @@
  * values (ratio 2:1); ticks are 1, 2 or 5 × 10^k and the fewest that fit;
  * PNG, PDF and SVG files are written and a bad name is refused; the
  * label of an instant (the peak hand speed) lies beside its line, never
- * across it, in the middle and at either end of the time axis.
+ * across it, in the middle and at either end of the time axis; each joint
+ * has the same name in the angles' and the moments' legends.
  */
+#include "ad-arm-plots.h"
 #include "ad-plot.h"
 #include "ad_test.h"
 
@@ -718,6 +720,20 @@ static void test_instant_label(void)
   }
 }
 
+/* The angle and the moment of one joint are named alike in the legends
+ * (the angles' plot said "Wrist deviation", the moments' "Wrist radial
+ * deviation"; the report's tables say the latter for both). */
+static void test_joint_names(void)
+{
+  size_t na, nm;
+  const AdArmQuantity *a = ad_arm_plot_quantities(AD_ARM_PLOT_ANGLES, &na);
+  const AdArmQuantity *m = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nm);
+  AD_CHECK(na == 7 && nm == 7);
+  for (size_t i = 0; i < na && i < nm; i++)
+    AD_CHECK_MSG(strcmp(a[i].label, m[i].label) == 0, "joint %zu: angle '%s', moment '%s'", i,
+                 a[i].label, m[i].label);
+}
+
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_ticks);
@@ -726,6 +742,7 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_pyramid);
   AD_TEST_RUN(test_lone_sample);
   AD_TEST_RUN(test_instant_label);
+  AD_TEST_RUN(test_joint_names);
   AD_TEST_RUN(test_toggle_band_cursor);
   AD_TEST_RUN(test_owned_range);
   AD_TEST_RUN(test_empty);

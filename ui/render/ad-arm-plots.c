@@ -18,7 +18,7 @@ static const AdArmQuantity angles[] = {
     {"elbow_flexion_deg", "elbow_flexion", N_("Elbow flexion"), 1, DEG},
     {"pronation_deg", "pronation", N_("Pronation"), 1, DEG},
     {"wrist_flexion_deg", "wrist_flexion", N_("Wrist flexion"), 1, DEG},
-    {"wrist_radial_deviation_deg", "wrist_deviation", N_("Wrist deviation"), 1, DEG},
+    {"wrist_radial_deviation_deg", "wrist_deviation", N_("Wrist radial deviation"), 1, DEG},
 };
 
 static const AdArmQuantity moments[] = {
