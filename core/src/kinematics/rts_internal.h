@@ -6,8 +6,8 @@
  *    (the pseudo-measurement of the 7 joint coordinates) and its
  *    covariance per unit marker variance;
  *  - rts_noise.c: each coordinate's process noise by maximum likelihood;
- *  - rts_smoother.c: the coupled forward filter, the backward pass and the
- *    output.
+ *  - rts_filter.c: the coupled forward filter and the backward pass;
+ *  - rts_smoother.c: the whole path and its output.
  *
  * Coordinates z (7): the arm's orientation as the rotation vector φ of
  * R_arm R_ref⁻¹ (ground; R_ref the trial's mean arm orientation), then the
@@ -108,6 +108,15 @@ void rts_left_jacobian(double jl[9], const double phi[3]);
  * and s. fixed_fc_hz > 0 skips the search and takes that cut-off. */
 double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
                     double rate_hz, double fixed_fc_hz);
+
+/* The coupled filter and backward pass over the n frames (rts_filter.c):
+ * writes the smoothed state of frames *first..*last (the first and last
+ * measured ones; *first = n when none) to xs (RTS_NX per frame, derivative
+ * by derivative: xs[f·RTS_NX + a·RTS_NZ + j], scaled units); q: each
+ * coordinate's process noise, sc its measurement scale (R = D r D,
+ * D = diag(√sc)). Returns 0 when out of memory. */
+int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
+                      const double q[RTS_NZ], const double sc[RTS_NZ]);
 
 /* Diffuse start: variance of the scaled rate and acceleration (ż dt, z̈ dt²)
  * at the first measured frame, rad². */

@@ -52,6 +52,12 @@ void rts_left_jacobian(double jl[9], const double phi[3])
     }
 }
 
+/* The fit stops when its step is below this (rad): 1e-4 of the joint
+ * coordinates' noise at 0.5 px (≈ 1e-3 rad) and, as Gauss–Newton converges
+ * quadratically near these small residuals, the pose is then within about
+ * 1e-8 rad of the least-squares optimum. */
+#define RTS_FIT_TOL 1e-5
+
 /* Gauss–Newton on the 9 markers mk from (e1, th); 1 when it settles with
  * every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
  * (full, symmetric), rss: Σ |residual|² there (m²). */
@@ -92,7 +98,7 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     ad_quat_normalize(e1);
     for (int j = 0; j < 4; j++)
       th[j] += scale * step[3 + j];
-    if (norm < 1e-6) {
+    if (norm < RTS_FIT_TOL) {
       for (int s = 0; s < 3; s++)
         if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
@@ -136,7 +142,7 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     free(jtj_f);
     return -1;
   }
-  AdQuat e1 = ad_quat_identity(), e_last = e1, sum = ad_quat(0, 0, 0, 0);
+  AdQuat e1 = ad_quat_identity(), e_last = e1, e_prev = e1, sum = ad_quat(0, 0, 0, 0);
   double th[4] = {0}, th_last[4] = {0}, th_prev[4] = {0}, rss_sum = 0.0;
   long n_fit = 0;
   int run = 0; /* consecutive fitted frames before this one */
@@ -154,8 +160,11 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     double rss = 0.0;
     int ok = 0;
     if (run) {
-      e1 = e_last;
-      for (int j = 0; j < 4; j++) /* the angles extrapolated linearly */
+      /* The pose extrapolated linearly: the arm turned again by its last
+       * step (ground), the angles by theirs. */
+      e1 = run > 1 ? ad_quat_mul(ad_quat_mul(e_last, ad_quat_conj(e_prev)), e_last) : e_last;
+      ad_quat_normalize(&e1);
+      for (int j = 0; j < 4; j++)
         th[j] = run > 1 ? 2.0 * th_last[j] - th_prev[j] : th_last[j];
       ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk);
     }
@@ -169,6 +178,7 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
       e1 = ad_quat_continuous(e_last, e1);
     memcpy(th_prev, th_last, sizeof th);
     memcpy(th_last, th, sizeof th);
+    e_prev = e_last;
     e_last = e1;
     run++;
     n_fit++;

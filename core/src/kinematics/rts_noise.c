@@ -31,7 +31,8 @@
  * smoother, whose gain is 1/(1 + r (ω dt)^(2B) / λ) (the spline's, as
  * smooth.h defines its cut-off): λ = r̃ (2π fc dt)^(2B) / (√2 − 1) with r̃
  * the median r_k; a grid of 12 cut-offs from 0.2 Hz to 0.4 × the frame
- * rate, then parabolic steps on log fc around the best.
+ * rate (6 at a time in one pass over the frames), then parabolic steps on
+ * log fc around the best.
  */
 #include "rts_internal.h"
 
@@ -68,98 +69,157 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
   return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * RTS_B) / (sqrt(2.0) - 1.0);
 }
 
-/* The scalar filter; returns the profiled log-likelihood and writes ŝ. */
-static double filter_loglik(double *s, const RtsMeas *z, size_t n, int j, double lambda,
-                            double p0)
+/* The scalar filter for G values of λ at once (one pass over the frames;
+ * the innermost loops run over the λ values); writes each one's
+ * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g]. */
+enum { RTS_NG = 8 };
+
+#if defined(__GNUC__)
+#define RTS_INLINE __attribute__((always_inline)) inline
+#else
+#define RTS_INLINE inline
+#endif
+
+/* G ≤ RTS_NG values; always inlined, so that each caller's constant G
+ * gives loops of known length. */
+static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n, int j,
+                                     const double *lambda, double p0, const int G)
 {
   enum { B = RTS_B };
   double F[B][B], q1[B][B];
   rts_model(F, q1);
-  double x[B] = {0}, P[B][B] = {{0}}, sum_log = 0.0, sum_q = 0.0, prod = 1.0;
+  double x[B][RTS_NG] = {{0}}, P[B][B][RTS_NG] = {{{0}}}, sum_log[RTS_NG] = {0},
+         sum_q[RTS_NG] = {0}, prod[RTS_NG];
+  int bad[RTS_NG] = {0};
   long n_meas = 0, n_used = 0;
+  for (int g = 0; g < G; g++)
+    prod[g] = 1.0;
   for (size_t f = 0; f < n; f++) {
-    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 */
-      for (int a = 0; a < B; a++) {
-        double v = 0.0;
-        for (int k = a; k < B; k++)
-          v += F[a][k] * x[k];
-        x[a] = v;
-      }
-      rts_fmf(P, F, 1);
+    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 (upper triangle) */
+      RTS_UNROLL
       for (int a = 0; a < B; a++)
-        for (int c = 0; c < B; c++)
-          P[a][c] += lambda * q1[a][c];
+        RTS_UNROLL
+        for (int k = a + 1; k < B; k++)
+          for (int g = 0; g < G; g++)
+            x[a][g] += F[a][k] * x[k][g];
+      double A[B][B][RTS_NG];
+      RTS_UNROLL
+      for (int a = 0; a < B; a++)
+        RTS_UNROLL
+        for (int c = 0; c < B; c++) {
+          double v[RTS_NG];
+          for (int g = 0; g < G; g++)
+            v[g] = P[a][c][g];
+          RTS_UNROLL
+          for (int k = a + 1; k < B; k++)
+            for (int g = 0; g < G; g++)
+              v[g] += F[a][k] * P[k][c][g];
+          for (int g = 0; g < G; g++)
+            A[a][c][g] = v[g];
+        }
+      RTS_UNROLL
+      for (int a = 0; a < B; a++)
+        RTS_UNROLL
+        for (int c = a; c < B; c++) {
+          double v[RTS_NG];
+          for (int g = 0; g < G; g++)
+            v[g] = A[a][c][g] + lambda[g] * q1[a][c];
+          RTS_UNROLL
+          for (int k = c + 1; k < B; k++)
+            for (int g = 0; g < G; g++)
+              v[g] += A[a][k][g] * F[c][k];
+          for (int g = 0; g < G; g++)
+            P[a][c][g] = P[c][a][g] = v[g];
+        }
     }
     if (!z[f].have)
       continue;
     double r = z[f].r[j * RTS_NZ + j], zz = z[f].z[j];
     if (!n_meas) {
-      for (int a = 0; a < B; a++) {
-        x[a] = 0.0;
-        for (int c = 0; c < B; c++)
-          P[a][c] = 0.0;
-        P[a][a] = p0;
-      }
-      x[0] = zz, P[0][0] = r;
+      for (int a = 0; a < B; a++)
+        for (int g = 0; g < G; g++) {
+          x[a][g] = a ? 0.0 : zz;
+          for (int c = 0; c < B; c++)
+            P[a][c][g] = a != c ? 0.0 : a ? p0 : r;
+        }
       n_meas = 1;
       continue;
     }
-    double S = P[0][0] + r, nu = zz - x[0];
-    if (!(S > 0.0))
-      return -HUGE_VAL;
-    if (n_meas >= B) {
-      /* Σ log S as the log of products, 8 at a time (S stays within
-       * 1e-30..1e30 of 1 here). */
-      prod *= S;
-      if (++n_used % 8 == 0) {
-        sum_log += log(prod);
-        prod = 1.0;
+    double nu[RTS_NG], inv[RTS_NG];
+    for (int g = 0; g < G; g++) {
+      double S = P[0][0][g] + r;
+      bad[g] |= !(S > 0.0);
+      S = S > 0.0 ? S : 1.0;
+      nu[g] = zz - x[0][g];
+      inv[g] = 1.0 / S;
+      if (n_meas >= B) {
+        /* Σ log S as the log of products, 8 at a time (S stays within
+         * 1e-30..1e30 of 1 here). */
+        prod[g] *= S;
+        sum_q[g] += nu[g] * nu[g] * inv[g];
       }
-      sum_q += nu * nu / S;
     }
-    double k[B], p0r[B], inv = 1.0 / S;
+    if (n_meas >= B && ++n_used % 8 == 0)
+      for (int g = 0; g < G; g++) {
+        sum_log[g] += log(prod[g]);
+        prod[g] = 1.0;
+      }
+    double k[B][RTS_NG], p0r[B][RTS_NG];
     for (int a = 0; a < B; a++)
-      k[a] = P[a][0] * inv, p0r[a] = P[0][a];
+      for (int g = 0; g < G; g++)
+        k[a][g] = P[a][0][g] * inv[g], p0r[a][g] = P[0][a][g];
     RTS_UNROLL
     for (int a = 0; a < B; a++) {
-      x[a] += k[a] * nu;
+      for (int g = 0; g < G; g++)
+        x[a][g] += k[a][g] * nu[g];
       RTS_UNROLL
       for (int c = a; c < B; c++)
-        P[a][c] = P[c][a] = P[a][c] - k[a] * p0r[c];
+        for (int g = 0; g < G; g++)
+          P[a][c][g] = P[c][a][g] = P[a][c][g] - k[a][g] * p0r[c][g];
     }
     n_meas++;
   }
-  sum_log += log(prod);
-  if (n_used < 1 || !(sum_q > 0.0)) {
-    *s = 0.0;
-    return -HUGE_VAL;
+  for (int g = 0; g < G; g++) {
+    sum_log[g] += log(prod[g]);
+    if (bad[g] || n_used < 1 || !(sum_q[g] > 0.0)) {
+      s[g] = 0.0;
+      ll[g] = -HUGE_VAL;
+      continue;
+    }
+    s[g] = sum_q[g] / (double)n_used;
+    ll[g] = -0.5 * ((double)n_used * log(s[g]) + sum_log[g]);
   }
-  *s = sum_q / (double)n_used;
-  return -0.5 * ((double)n_used * log(*s) + sum_log);
+}
+
+static double loglik1(double *s, const RtsMeas *z, size_t n, int j, double lambda, double p0)
+{
+  double ll;
+  filter_loglik(&ll, s, z, n, j, &lambda, p0, 1);
+  return ll;
 }
 
 double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
                     double rate_hz, double fixed_fc_hz)
 {
+  enum { NG = 12 };
   double r_med = median_r(z, n, j), p0 = RTS_P0_RATE / fmax(sigma2, RTS_MIN_VAR);
   double best_fc = fixed_fc_hz, best_s = 0.0, best = -HUGE_VAL;
   if (fixed_fc_hz > 0.0) {
-    best = filter_loglik(&best_s, z, n, j, lambda_of(best_fc, r_med, rate_hz), p0);
+    best = loglik1(&best_s, z, n, j, lambda_of(best_fc, r_med, rate_hz), p0);
   } else {
-    /* A grid of 12 cut-offs, then golden sections on log fc between the
-     * best one's neighbours (to 0.3 % in fc). */
-    enum { NG = 12 };
+    /* A grid of 12 cut-offs, then
+     * successive parabolic interpolation on log fc through the best three
+     * points (the log-likelihood is smooth there), 4 steps. */
     double lo = log(0.2), hi = log(0.4 * rate_hz), step = (hi - lo) / (NG - 1);
     int ib = 0;
-    double lg[NG], sg[NG];
-    for (int i = 0; i < NG; i++) {
-      double fc = exp(lo + step * i);
-      lg[i] = filter_loglik(&sg[i], z, n, j, lambda_of(fc, r_med, rate_hz), p0);
+    double lg[NG], sg[NG], lam[NG];
+    for (int i = 0; i < NG; i++)
+      lam[i] = lambda_of(exp(lo + step * i), r_med, rate_hz);
+    for (int i = 0; i < NG; i++)
+      lg[i] = loglik1(&sg[i], z, n, j, lam[i], p0);
+    for (int i = 0; i < NG; i++)
       if (lg[i] > best)
-        best = lg[i], ib = i, best_fc = fc, best_s = sg[i];
-    }
-    /* Then successive parabolic interpolation on log fc through the best
-     * three points (the log-likelihood is smooth there), 4 steps. */
+        best = lg[i], ib = i, best_fc = exp(lo + step * i), best_s = sg[i];
     double t[3], l3[3], s3[3];
     int i0 = ib < 1 ? 0 : ib > NG - 2 ? NG - 3 : ib - 1;
     for (int k = 0; k < 3; k++) {
@@ -174,7 +234,7 @@ double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, dou
         break;
       double tv = t[1] - ((t[1] - t[0]) * d1 - (t[1] - t[2]) * d2) / den;
       tv = fmin(fmax(tv, lo), hi);
-      double sv, lv = filter_loglik(&sv, z, n, j, lambda_of(exp(tv), r_med, rate_hz), p0);
+      double sv, lv = loglik1(&sv, z, n, j, lambda_of(exp(tv), r_med, rate_hz), p0);
       if (lv > best)
         best = lv, best_fc = exp(tv), best_s = sv;
       /* Keep the three best points, ordered by t. */

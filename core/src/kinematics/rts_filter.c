@@ -1,0 +1,264 @@
+/* rts_filter.c — the coupled forward Kalman filter and the backward
+ * (Bryson–Frazier) pass of the joint-space RTS kinematics (rts_smoother.c
+ * steps 3 and 4), in bounded memory.
+ *
+ * Pipeline position: after the per-frame pseudo-measurements
+ * (rts_measure.c) and the process noise (rts_noise.c); its smoothed
+ * states go to the output stage (rts_smoother.c step 5).
+ *
+ * State (35): per coordinate j its RTS_B scaled derivatives, stored
+ * coordinate by coordinate (index j·RTS_B + a), so that F acts on 5 × 5
+ * blocks of P and the measurement rows of P are rows j·RTS_B.
+ *   prediction  x⁻ = F x,  P⁻ = F P Fᵀ + Q  (Särkkä 2013, Th. 4.2)
+ *   update      S = H P⁻ Hᵀ + R = L Lᵀ (Cholesky),  W = L⁻¹ H P⁻,
+ *               e = L⁻¹ (z − H x⁻),  x = x⁻ + Wᵀ e,  P = P⁻ − Wᵀ W
+ * (the same as K = P⁻ Hᵀ S⁻¹, x = x⁻ + K ν, P = P⁻ − K S Kᵀ, with half the
+ * work: W is 7 × 35 and P − WᵀW is a symmetric rank-7 update).
+ * Backward pass (Bierman 1973, Int. J. Control 18:65; the RTS means of
+ * Rauch, Tung & Striebel 1965 without a solve with P⁻): the adjoint λ (0
+ * after the last frame),
+ *   λ̃_k = λ_k − Hᵀ L⁻ᵀ (W λ_k − e)   (at an update; K_kᵀλ − S⁻¹ν = L⁻ᵀ(Wλ − e)),
+ *   x̂_k = x⁻_k + P⁻_k λ̃_k,   λ_{k−1} = Fᵀ λ̃_k.
+ * Memory: the backward pass needs each frame's x⁻, P⁻ (packed), W, L and
+ * e (7.6 kB). Trials longer than RTS_SEG frames are done in segments: the
+ * forward pass keeps only the filter's state at each segment's start
+ * (10 kB), and the backward pass runs the filter again over one segment at
+ * a time from there — the same operations on the same numbers, so the same
+ * results to the bit, for a second forward pass's time; memory stays
+ * below 8 MB + 10 kB per RTS_SEG frames (a 10 min trial at 60 Hz: 8.3 MB).
+ */
+#include "kin_lsq.h"
+#include "rts_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2, RTS_SEG = 1024 };
+
+/* What the backward pass needs of one frame. */
+typedef struct {
+  double xp[N];     /* x⁻ (at the first measured frame: the start) */
+  double pp[NP];    /* P⁻, lower triangle packed by rows */
+  double w[Z * N];  /* W = L⁻¹ H P⁻ */
+  double l[Z * Z];  /* L (chol7: reciprocal diagonal) */
+  double e[Z];      /* L⁻¹ ν */
+  int upd;          /* 1: updated with a measurement */
+} FrameStore;
+
+/* The filter between frames. */
+typedef struct {
+  double x[N], P[N * N];
+  int started;
+} FilterState;
+
+static inline size_t pk(int i, int c) /* packed index, c ≤ i */
+{
+  return (size_t)i * (size_t)(i + 1) / 2 + (size_t)c;
+}
+
+static void predict(FilterState *fs, double F[B][B], double q1[B][B],
+                    const double q[Z])
+{
+  double *x = fs->x, *P = fs->P;
+  for (int j = 0; j < Z; j++)
+    for (int a = 0; a < B; a++) {
+      double v = x[j * B + a];
+      for (int k = a + 1; k < B; k++)
+        v += F[a][k] * x[j * B + k];
+      x[j * B + a] = v;
+    }
+  for (int j = 0; j < Z; j++)
+    for (int l = j; l < Z; l++) {
+      double M[B][B];
+      for (int a = 0; a < B; a++)
+        memcpy(M[a], P + (j * B + a) * N + l * B, sizeof M[a]);
+      rts_fmf(M, F, l == j);
+      if (l == j)
+        for (int a = 0; a < B; a++)
+          for (int c = 0; c < B; c++)
+            M[a][c] += q[j] * q1[a][c];
+      for (int a = 0; a < B; a++) {
+        memcpy(P + (j * B + a) * N + l * B, M[a], sizeof M[a]);
+        if (l != j)
+          for (int c = 0; c < B; c++)
+            P[(l * B + c) * N + j * B + a] = M[a][c];
+      }
+    }
+}
+
+/* The update of fs with z (covariance R); writes st's w, l, e. 0 when S
+ * is not positive definite (no update). */
+static int update(FilterState *fs, FrameStore *st, const double z[Z], const double R[Z * Z])
+{
+  double *x = fs->x, *P = fs->P, *w = st->w, *l = st->l, *e = st->e;
+  for (int i = 0; i < Z; i++)
+    for (int c = 0; c <= i; c++)
+      l[i * Z + c] = P[i * B * N + c * B] + R[i * Z + c];
+  if (!chol7(l))
+    return 0;
+  for (int i = 0; i < Z; i++) { /* W = L⁻¹ H P⁻, e = L⁻¹ ν */
+    const double *pr = P + i * B * N;
+    double s = z[i] - x[i * B];
+    for (int k = 0; k < i; k++)
+      s -= l[i * Z + k] * e[k];
+    e[i] = s * l[i * Z + i];
+    for (int c = 0; c < N; c++) {
+      double v = pr[c];
+      for (int k = 0; k < i; k++)
+        v -= l[i * Z + k] * w[k * N + c];
+      w[i * N + c] = v * l[i * Z + i];
+    }
+  }
+  for (int r = 0; r < N; r++) {
+    double dx = 0.0;
+    for (int k = 0; k < Z; k++)
+      dx += w[k * N + r] * e[k];
+    x[r] += dx;
+  }
+  for (int r = 0; r < N; r++) { /* P −= WᵀW */
+    double wr[Z];
+    for (int k = 0; k < Z; k++)
+      wr[k] = w[k * N + r];
+    for (int c = 0; c <= r; c++) {
+      double s = 0.0;
+      RTS_UNROLL
+      for (int k = 0; k < Z; k++)
+        s += wr[k] * w[k * N + c];
+      P[r * N + c] -= s;
+      P[c * N + r] = P[r * N + c];
+    }
+  }
+  return 1;
+}
+
+/* Frame f of the filter: the prediction (once started), the store of x⁻
+ * and P⁻, then the update (or the start). Returns 1 when the frame is
+ * measured (the start or an update). */
+static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, const double q[Z],
+                        const double sc[Z], double F[B][B], double q1[B][B])
+{
+  double R[Z * Z];
+  int start = 0;
+  st->upd = 0;
+  if (fs->started)
+    predict(fs, F, q1, q);
+  if (zf->have) {
+    for (int i = 0; i < Z; i++)
+      for (int c = 0; c < Z; c++)
+        R[i * Z + c] = sqrt(sc[i] * sc[c]) * zf->r[i * Z + c];
+    if (!fs->started) {
+      memset(fs->x, 0, sizeof fs->x);
+      memset(fs->P, 0, sizeof fs->P);
+      for (int i = 0; i < Z; i++) {
+        fs->x[i * B] = zf->z[i];
+        for (int c = 0; c < Z; c++)
+          fs->P[i * B * N + c * B] = R[i * Z + c];
+        for (int a = 1; a < B; a++)
+          fs->P[(i * B + a) * N + i * B + a] = RTS_P0_RATE;
+      }
+      fs->started = start = 1;
+    }
+  }
+  if (!fs->started)
+    return 0;
+  memcpy(st->xp, fs->x, sizeof st->xp);
+  for (int i = 0; i < N; i++)
+    memcpy(st->pp + pk(i, 0), fs->P + i * N, sizeof(double) * (size_t)(i + 1));
+  if (start)
+    return 1;
+  if (zf->have && update(fs, st, zf->z, R))
+    return st->upd = 1;
+  return 0;
+}
+
+/* One backward step at frame f (step 4 above): λ becomes λ̃, x̂ is written
+ * to out (derivative by derivative: out[a·RTS_NZ + j]), then λ ← Fᵀ λ̃. */
+static void backward_frame(double *out, double lam[N], const FrameStore *st,
+                           double F[B][B])
+{
+  if (st->upd) {
+    double u[Z];
+    for (int k = 0; k < Z; k++) {
+      double v = -st->e[k];
+      for (int c = 0; c < N; c++)
+        v += st->w[k * N + c] * lam[c];
+      u[k] = v;
+    }
+    for (int i = Z - 1; i >= 0; i--) { /* Lᵀ y = u */
+      double v = u[i];
+      for (int k = i + 1; k < Z; k++)
+        v -= st->l[k * Z + i] * u[k];
+      u[i] = v * st->l[i * Z + i];
+      lam[i * B] -= u[i];
+    }
+  }
+  double v[N];
+  memcpy(v, st->xp, sizeof v);
+  const double *p = st->pp;
+  for (int i = 0; i < N; i++) {
+    double s = 0.0;
+    for (int c = 0; c < i; c++) {
+      s += p[c] * lam[c];
+      v[c] += p[c] * lam[i];
+    }
+    v[i] += s + p[i] * lam[i];
+    p += i + 1;
+  }
+  for (int j = 0; j < Z; j++)
+    for (int a = 0; a < B; a++)
+      out[a * Z + j] = v[j * B + a];
+  double g[N];
+  for (int j = 0; j < Z; j++)
+    for (int a = 0; a < B; a++) {
+      double s = 0.0;
+      for (int k = 0; k <= a; k++)
+        s += F[k][a] * lam[j * B + k];
+      g[j * B + a] = s;
+    }
+  memcpy(lam, g, sizeof g);
+}
+
+int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
+                      const double q[RTS_NZ], const double sc[RTS_NZ])
+{
+  double F[B][B], q1[B][B];
+  rts_model(F, q1);
+  size_t seg = n < RTS_SEG ? n : RTS_SEG, nseg = n ? (n + seg - 1) / seg : 0;
+  FrameStore *fst = malloc(sizeof *fst * (seg + 1));
+  FilterState *cp = malloc(sizeof *cp * (nseg > 1 ? nseg : 1)), fs;
+  if (!fst || !cp) {
+    free(fst);
+    free(cp);
+    return 0;
+  }
+  /* Forward pass; with several segments, the filter's state at each
+   * segment's start is kept (the last segment's stores stay in fst). */
+  fs.started = 0;
+  *first = n, *last = 0;
+  for (size_t f = 0; f < n; f++) {
+    if (f % seg == 0)
+      cp[nseg > 1 ? f / seg : 0] = fs;
+    if (filter_frame(&fs, fst + f % seg, z + f, q, sc, F, q1)) {
+      *first = *first < n ? *first : f;
+      *last = f;
+    }
+  }
+  /* Backward pass, segment by segment from the last. Frames after the last
+   * measured one leave λ at 0 and are excluded from the output. */
+  double lam[N] = {0};
+  for (size_t k = nseg; *first < n && k-- > 0;) {
+    size_t a = k * seg, b = a + seg < n ? a + seg : n;
+    if (k + 1 < nseg) {
+      fs = cp[k];
+      for (size_t f = a; f < b; f++)
+        filter_frame(&fs, fst + (f - a), z + f, q, sc, F, q1);
+    }
+    for (size_t f = b; f-- > a;)
+      if (f >= *first && f <= *last)
+        backward_frame(xs + f * N, lam, fst + (f - a), F);
+  }
+  free(fst);
+  free(cp);
+  return 1;
+}
