@@ -20,12 +20,13 @@
  *   λ̃_k = λ_k − Hᵀ L⁻ᵀ (W λ_k − e)   (at an update; K_kᵀλ − S⁻¹ν = L⁻ᵀ(Wλ − e)),
  *   x̂_k = x⁻_k + P⁻_k λ̃_k,   λ_{k−1} = Fᵀ λ̃_k.
  * Memory: the backward pass needs each frame's x⁻, P⁻ (packed), W, L and
- * e (7.6 kB). Trials longer than RTS_SEG frames are done in segments: the
- * forward pass keeps only the filter's state at each segment's start
- * (10 kB), and the backward pass runs the filter again over one segment at
- * a time from there — the same operations on the same numbers, so the same
- * results to the bit, for a second forward pass's time; memory stays
- * below 8 MB + 10 kB per RTS_SEG frames (a 10 min trial at 60 Hz: 8.3 MB).
+ * e (7.6 kB). Trials longer than RTS_SEG frames (rts_internal.h) are done
+ * in segments: the forward pass keeps only the filter's state at each
+ * segment's start (10 kB), and the backward pass runs the filter again
+ * over one segment at a time from there — the same operations on the same
+ * numbers, so the same results to the bit, for a second forward pass's
+ * time; memory stays below 8 MB + 10 kB per RTS_SEG frames (a 10 min trial
+ * at 60 Hz: 8.3 MB).
  */
 #include "kin_lsq.h"
 #include "rts_internal.h"
@@ -34,7 +35,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2, RTS_SEG = 1024 };
+enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2 };
 
 /* What the backward pass needs of one frame. */
 typedef struct {
@@ -220,11 +221,11 @@ static void backward_frame(double *out, double lam[N], const FrameStore *st,
 }
 
 int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
-                      const double q[RTS_NZ], const double sc[RTS_NZ])
+                      const double q[RTS_NZ], const double sc[RTS_NZ], size_t seg_frames)
 {
   double F[B][B], q1[B][B];
   rts_model(F, q1);
-  size_t seg = n < RTS_SEG ? n : RTS_SEG, nseg = n ? (n + seg - 1) / seg : 0;
+  size_t seg = n < seg_frames ? n : seg_frames ? seg_frames : 1, nseg = n ? (n + seg - 1) / seg : 0;
   FrameStore *fst = malloc(sizeof *fst * (seg + 1));
   FilterState *cp = malloc(sizeof *cp * (nseg > 1 ? nseg : 1)), fs;
   if (!fst || !cp) {

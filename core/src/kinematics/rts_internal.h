@@ -82,7 +82,7 @@ static inline void rts_fmf(double M[RTS_B][RTS_B], double F[RTS_B][RTS_B], int s
 
 /* One frame's pseudo-measurement. */
 typedef struct {
-  int have;                  /* 1: all 9 markers measured and the model fitted */
+  int have;                  /* 1: the model fitted (rts_measure: which frames) */
   double z[RTS_NZ];          /* φ (rad, ground), elbow and wrist angles (rad) */
   double r[RTS_NZ * RTS_NZ]; /* covariance of z per unit marker variance, rad²/m²:
                                 (Tᵀ JᵀJ T)⁻¹, T = ∂(rotation vector of the step in
@@ -91,8 +91,8 @@ typedef struct {
 
 /* Fits the model to every frame's measured markers (Gauss–Newton, from the
  * previous frame's fit, else the segments' SVD poses); fills z[0..n) and
- * *e_ref, *sigma2 (marker noise variance from the fit residuals, m², 20
- * degrees of freedom per frame). Returns the number of fitted frames, −1
+ * *e_ref, *sigma2 (marker noise variance from the fit residuals, m², 3 per
+ * marker present − 7 degrees of freedom per frame). Returns the number of fitted frames, −1
  * when out of memory. */
 long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
                  const AdStaticTrial *st, const AdMarkerTrial *mt);
@@ -114,9 +114,14 @@ double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, dou
  * measured ones; *first = n when none) to xs (RTS_NX per frame, derivative
  * by derivative: xs[f·RTS_NX + a·RTS_NZ + j], scaled units); q: each
  * coordinate's process noise, sc its measurement scale (R = D r D,
- * D = diag(√sc)). Returns 0 when out of memory. */
+ * D = diag(√sc)). Trials longer than seg_frames are done in segments of
+ * that many frames (RTS_SEG; the results are the same to the bit, the
+ * memory bounded). Returns 0 when out of memory. */
 int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
-                      const double q[RTS_NZ], const double sc[RTS_NZ]);
+                      const double q[RTS_NZ], const double sc[RTS_NZ], size_t seg_frames);
+
+/* Segment length of rts_filter_smooth (frames; 7.6 kB each). */
+#define RTS_SEG 1024
 
 /* Diffuse start: variance of the scaled rate and acceleration (ż dt, z̈ dt²)
  * at the first measured frame, rad². */

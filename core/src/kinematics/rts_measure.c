@@ -1,8 +1,10 @@
 /* rts_measure.c — the measurement stage of the joint-space Kalman / RTS
  * kinematics (rts_smoother.c): in every frame whose 9 markers are all
- * measured, the model of chain.c is fitted to the measured (unsmoothed)
- * markers, and the fit is expressed in the smoother's coordinates z with
- * its covariance per unit marker variance.
+ * measured, or at least 2 of each segment's 3 (then from the previous
+ * frame's fit), the model of chain.c is fitted to the measured
+ * (unsmoothed) markers, and the fit is expressed in the smoother's
+ * coordinates z with its covariance per unit marker variance (a missing
+ * marker's rows left out of J).
  *
  * Pipeline position: between the marker trial and the filter
  * (rts_internal.h).
@@ -58,11 +60,17 @@ void rts_left_jacobian(double jl[9], const double phi[3])
  * 1e-8 rad of the least-squares optimum. */
 #define RTS_FIT_TOL 1e-5
 
-/* Gauss–Newton on the 9 markers mk from (e1, th); 1 when it settles with
- * every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
+/* The largest turn of the arm from the trial's mean orientation that has a
+ * measurement (rad, 330°): J_l(φ), and with it the information of φ, is
+ * singular at 360°. */
+#define RTS_MAX_TURN (330.0 * AD_PI / 180.0)
+
+/* Gauss–Newton on the markers mk that are present (pr) from (e1, th); 1
+ * when it settles with every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
  * (full, symmetric), rss: Σ |residual|² there (m²). */
 static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
-                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS])
+                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
+                  const unsigned char pr[AD_N_DYN_MARKERS])
 {
   for (int it = 0; it < 40; it++) {
     KinPose p;
@@ -73,11 +81,19 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     *rss = 0.0;
     for (int s = 0; s < 3; s++) {
       double ss = 0.0;
+      int np = 0;
       for (int k = 0; k < 3; k++) {
-        res[3 * s + k] = ad_v3_sub(mk[3 * s + k], pred[3 * s + k]);
-        ss += ad_v3_dot(res[3 * s + k], res[3 * s + k]);
+        int i = 3 * s + k;
+        if (!pr[i]) { /* a missing marker: no residual, no rows in J */
+          res[i] = ad_v3(0, 0, 0);
+          memset(jac + 3 * i * KIN_NV, 0, sizeof(double) * 3 * KIN_NV);
+          continue;
+        }
+        res[i] = ad_v3_sub(mk[i], pred[i]);
+        ss += ad_v3_dot(res[i], res[i]);
+        np++;
       }
-      seg[s] = sqrt(ss / 3.0);
+      seg[s] = sqrt(ss / np);
       *rss += ss;
     }
     jtj(fac, jac);
@@ -144,16 +160,25 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
   }
   AdQuat e1 = ad_quat_identity(), e_last = e1, e_prev = e1, sum = ad_quat(0, 0, 0, 0);
   double th[4] = {0}, th_last[4] = {0}, th_prev[4] = {0}, rss_sum = 0.0;
+  long dof = 0; /* of the residuals: 3 per marker present − 7 per frame */
   long n_fit = 0;
   int run = 0; /* consecutive fitted frames before this one */
   for (size_t f = 0; f < n; f++) {
     z[f].have = 0;
     const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
     const AdVec3 *mk = mt->pos + f * AD_N_DYN_MARKERS;
-    int all = 1;
-    for (int i = 0; i < AD_N_DYN_MARKERS; i++)
-      all &= pr[i] != 0;
-    if (!all) {
+    /* A frame with markers missing is fitted to those present when every
+     * segment still has 2 of its 3 (its rotation about their line is then
+     * held by the joint centre), from the previous frame's fit only (the
+     * SVD start needs all 3). */
+    int all = 1, enough = 1, n_present = 0;
+    for (int s = 0; s < 3; s++) {
+      int np = (pr[3 * s] != 0) + (pr[3 * s + 1] != 0) + (pr[3 * s + 2] != 0);
+      all &= np == 3;
+      enough &= np >= 2;
+      n_present += np;
+    }
+    if (!enough || (!all && !run)) {
       run = 0;
       continue;
     }
@@ -166,10 +191,10 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
       ad_quat_normalize(&e1);
       for (int j = 0; j < 4; j++)
         th[j] = run > 1 ? 2.0 * th_last[j] - th_prev[j] : th_last[j];
-      ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk);
+      ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk, pr);
     }
-    if (!ok && svd_start(&e1, th, m, st, mk, n_fit ? th_last : NULL, n_fit ? &e_last : NULL))
-      ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk);
+    if (!ok && all && svd_start(&e1, th, m, st, mk, n_fit ? th_last : NULL, n_fit ? &e_last : NULL))
+      ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk, pr);
     if (!ok) {
       run = 0;
       continue;
@@ -186,12 +211,13 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     z[f].have = 1;
     memcpy(z[f].z + 3, th, sizeof th);
     rss_sum += rss;
+    dof += 3 * n_present - KIN_NV;
     AdQuat a = ad_quat_continuous(sum.e[0] != 0.0 || sum.e[1] != 0.0 || sum.e[2] != 0.0 ||
                                           sum.e[3] != 0.0 ? sum : e1, e1);
     for (int k = 0; k < 4; k++)
       sum.e[k] += a.e[k];
   }
-  *sigma2 = n_fit ? rss_sum / (20.0 * (double)n_fit) : 0.0;
+  *sigma2 = dof > 0 ? rss_sum / (double)dof : 0.0;
   if (n_fit) {
     ad_quat_normalize(&sum); /* the chordal mean of the arm's orientations */
     *e_ref = sum;
@@ -202,8 +228,21 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
   for (size_t f = 0; f < n; f++) {
     if (!z[f].have)
       continue;
-    AdVec3 phi = ad_quat_log(ad_quat_mul(e[f], ref_c));
-    z[f].z[0] = phi.x, z[f].z[1] = phi.y, z[f].z[2] = phi.z;
+    /* The rotation vector of the step from the reference, unwrapped: the
+     * e[f] are on one sign from frame to frame, so the step's quaternion
+     * is too, and its angle 2 atan2(|ê|, e0) runs on continuously past
+     * 180° (where the shorter-way logarithm would jump by 2π) up to 360°,
+     * where J_l is singular; frames more than RTS_MAX_TURN from the
+     * reference have no measurement. */
+    AdQuat d = ad_quat_mul(e[f], ref_c);
+    double sn = sqrt(d.e[1] * d.e[1] + d.e[2] * d.e[2] + d.e[3] * d.e[3]);
+    double ang = 2.0 * atan2(sn, d.e[0]), k = sn > 0.0 ? ang / sn : 2.0;
+    if (ang > RTS_MAX_TURN) {
+      z[f].have = 0;
+      n_fit--;
+      continue;
+    }
+    z[f].z[0] = k * d.e[1], z[f].z[1] = k * d.e[2], z[f].z[2] = k * d.e[3];
     /* Information per unit variance in z: Tᵀ (JᵀJ) T, T = diag(J_l, I). */
     double jl[9], t[KIN_NV * KIN_NV] = {0}, at[KIN_NV * KIN_NV], info[KIN_NV * KIN_NV];
     rts_left_jacobian(jl, z[f].z);

@@ -124,7 +124,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   /* Steps 3 and 4 (rts_filter.c). */
   xs = malloc(sizeof(double) * N * (n + 1));
   size_t first = n, last = 0;
-  if (!xs || !rts_filter_smooth(xs, &first, &last, z, n, q, sc)) {
+  if (!xs || !rts_filter_smooth(xs, &first, &last, z, n, q, sc, RTS_SEG)) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
   }

@@ -27,3 +27,11 @@ test('core-motion-kinematics_rts',
   executable('test-core-motion-kinematics_rts', 'test_kinematics_rts.c',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
+
+# issue 9: the RTS kinematics' filter and backward pass (private header)
+# against a textbook dense RTS smoother, and its segmented long-trial run.
+test('core-motion-rts_filter',
+  executable('test-core-motion-rts_filter', 'test_rts_filter.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)

@@ -65,7 +65,7 @@ static int analyse(double pct[7], double acc[2], double fc[2], const AdVlabTrial
       se += e * e;
       st2 += truth * truth;
     }
-    acc[c] = 100.0 * sqrt(se / st2);
+    acc[c] = st2 > 0.0 ? 100.0 * sqrt(se / st2) : (double)NAN; /* NaN: the joint does not move */
   }
   ad_analysis_free(a);
   return 1;
@@ -84,8 +84,11 @@ static void make_gap(AdTrc *dy, long k, size_t f0, size_t f1)
 }
 
 /* Gaps: one marker missing for 6 frames and every marker for 4 (both
- * bridged by the model: the frames stay valid and within the bounds), and
- * every marker for 30 frames (longer than --max-gap's 10: excluded). */
+ * bridged by the model: the frames stay valid and within the bounds),
+ * every marker for 30 frames (longer than --max-gap's 10: excluded), and
+ * one hand marker for 60 frames (the other 8 are fitted: the frames stay
+ * valid and within the bounds; before, they had no measurement and were
+ * excluded as a gap). */
 static void test_gaps(const AdVlabTrial *t)
 {
   AdRng rng;
@@ -98,6 +101,7 @@ static void test_gaps(const AdVlabTrial *t)
   make_gap(dy, 4, 100, 106);
   make_gap(dy, -1, 150, 154);
   make_gap(dy, -1, 250, 280);
+  make_gap(dy, 7, 180, 240); /* one hand marker for 60 frames */
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
@@ -112,6 +116,10 @@ static void test_gaps(const AdVlabTrial *t)
       bridged &= a->valid[f] != 0;
     for (size_t f = 250; f < 280; f++)
       excluded &= a->valid[f] == 0;
+    int seen = 1;
+    for (size_t f = 180; f < 240; f++)
+      seen &= a->valid[f] != 0;
+    AD_CHECK_MSG(seen, "frames with one marker missing for 60 frames were not analysed");
     AD_CHECK_MSG(bridged, "a short gap was not bridged");
     AD_CHECK_MSG(excluded, "a 30-frame gap was not excluded");
     for (int j = 0; j < 7; j++) {
@@ -128,6 +136,25 @@ static void test_gaps(const AdVlabTrial *t)
     }
     printf("gaps: frames 100-153 (two short gaps) worst torque error %.2f %% of range\n", worst);
     AD_CHECK_MSG(worst <= TQ_PCT, "around the short gaps: %.2f %% of range > %.1f %%", worst,
+                 TQ_PCT);
+    double worst1 = 0.0;
+    for (int j = 0; j < 7; j++) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL, ss = 0.0;
+      for (size_t f = 0; f < t->n_frames; f++) {
+        lo = fmin(lo, t->torque[f * 7 + (size_t)j]);
+        hi = fmax(hi, t->torque[f * 7 + (size_t)j]);
+      }
+      for (size_t f = 180; f < 240; f++) {
+        double e = a->torque[f * 7 + (size_t)j] - t->torque[f * 7 + (size_t)j];
+        ss += e * e;
+      }
+      double v = 100.0 * sqrt(ss / 60.0) / (hi - lo);
+      if (!(v <= worst1)) /* NaN (a frame left out) included */
+        worst1 = v;
+    }
+    printf("gaps: frames 180-239 (hand marker 2 missing) worst torque error %.2f %% of range\n",
+           worst1);
+    AD_CHECK_MSG(worst1 <= TQ_PCT, "one marker missing: %.2f %% of range > %.1f %%", worst1,
                  TQ_PCT);
   }
   ad_analysis_free(a);
@@ -161,7 +188,7 @@ static int condition(const char *label, const AdVlabTrial *t, double px, double 
       AD_CHECK_MSG(pct[j] <= tq_pct, "%s: %s %.2f %% of range > %.1f %%", label, tnames[j],
                    pct[j], tq_pct);
   }
-  printf("; elbow, pronation accel %.1f %.1f %% of RMS; cut-offs %.1f-%.1f Hz\n", acc[0],
+  printf("; elbow, pronation accel %.1f %.1f %% of RMS (nan: no motion); cut-offs %.1f-%.1f Hz\n", acc[0],
          acc[1], fc[0], fc[1]);
   double ref[7];
   for (int p = 0; p < 2 && st && dy && fixed_fc_hz == 0.0; p++)
@@ -172,6 +199,8 @@ static int condition(const char *label, const AdVlabTrial *t, double px, double 
       printf("\n");
     }
   for (int c = 0; c < 2; c++) {
+    if (isnan(acc[c]))
+      continue;
     ok &= acc[c] <= acc_pct;
     if (expect)
       AD_CHECK_MSG(acc[c] <= acc_pct, "%s: %s acceleration %.2f %% of RMS > %.1f %%", label,
@@ -180,6 +209,29 @@ static int condition(const char *label, const AdVlabTrial *t, double px, double 
   ad_trc_free(st);
   ad_trc_free(dy);
   return ok;
+}
+
+/* The arm turning 240° about its long axis (shoulder rotation −120° →
+ * +120° in 1.2 s after 0.6 s at rest, then held to the end of the 6 s
+ * trial; the other joints as in the lift): the trial's mean orientation is
+ * near the end of the turn, so the first frames are more than 180° from it
+ * and a rotation vector taken the shorter way round would jump by 2π
+ * there. 1 mm of 3D noise; the same bounds as the other motions (checked
+ * before the unwrapped rotation vector: 27–155 % of range). */
+static void test_wide_turn(const AdVlabSubject *s)
+{
+  AdMotion mo;
+  AdVlabTrial *t = NULL;
+  AD_CHECK(ad_motion_lift(&mo, s->model.alpha, 6.0, NULL) == AD_OK);
+  mo.t_start = 0.6;
+  mo.t_move = 1.2;
+  mo.t_hold = 10.0;
+  mo.rest[AD_JA_SHOULDER_ROTATION] = -120.0 * AD_PI / 180.0;
+  mo.target[AD_JA_SHOULDER_ROTATION] = 120.0 * AD_PI / 180.0;
+  AD_CHECK(ad_vlab_trial_new(&t, s, &mo, 60.0, 360, 30, NULL) == AD_OK);
+  if (t)
+    condition("240 deg arm rotation", t, 0.0, 0.001, 105, 0.0, TQ_PCT, ACC_PCT, 1);
+  ad_vlab_trial_free(t);
 }
 
 int main(void)
@@ -204,6 +256,7 @@ int main(void)
     condition("noise-free", a, 0.0, 0.0, 103, 0.0, 0.05, 0.5, 1);
     test_gaps(a);
   }
+  test_wide_turn(&s);
   ad_vlab_trial_free(a);
   ad_vlab_trial_free(b);
   return ad_test_finish();
