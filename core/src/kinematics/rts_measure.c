@@ -54,11 +54,11 @@ void rts_left_jacobian(double jl[9], const double phi[3])
     }
 }
 
-/* The fit stops when its step is below this (rad): 1e-4 of the joint
- * coordinates' noise at 0.5 px (≈ 1e-3 rad) and, as Gauss–Newton converges
- * quadratically near these small residuals, the pose is then within about
- * 1e-8 rad of the least-squares optimum. */
-#define RTS_FIT_TOL 1e-5
+/* The fit stops when its step is below this (rad): a tenth of the joint
+ * coordinates' noise at 0.5 px (≥ 1e-3 rad). Gauss–Newton converges here
+ * by a factor of 10–20 per step (measured), so the pose is then within
+ * about 1e-5 rad of the least-squares optimum. */
+#define RTS_FIT_TOL 1e-4
 
 /* The largest turn of the arm from the trial's mean orientation that has a
  * measurement (rad, 330°): J_l(φ), and with it the information of φ, is
@@ -244,28 +244,32 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     }
     z[f].z[0] = k * d.e[1], z[f].z[1] = k * d.e[2], z[f].z[2] = k * d.e[3];
     /* Information per unit variance in z: Tᵀ (JᵀJ) T, T = diag(J_l, I). */
-    double jl[9], t[KIN_NV * KIN_NV] = {0}, at[KIN_NV * KIN_NV], info[KIN_NV * KIN_NV];
+    double jl[9], info[KIN_NV * KIN_NV];
     rts_left_jacobian(jl, z[f].z);
-    for (int i = 0; i < 3; i++)
-      for (int c = 0; c < 3; c++)
-        t[i * KIN_NV + c] = jl[3 * i + c];
-    for (int i = 3; i < KIN_NV; i++)
-      t[i * KIN_NV + i] = 1.0;
     const double *a = jtj_f[f];
-    for (int i = 0; i < KIN_NV; i++)
+    for (int i = 0; i < KIN_NV; i++) /* the angles' block as it is */
+      for (int c = 0; c < KIN_NV; c++)
+        info[i * KIN_NV + c] = a[i * KIN_NV + c];
+    for (int i = 0; i < 3; i++) /* J_lᵀ A (rows 0–2) */
       for (int c = 0; c < KIN_NV; c++) {
-        double s = 0.0;
-        for (int l = 0; l < KIN_NV; l++)
-          s += a[i * KIN_NV + l] * t[l * KIN_NV + c];
-        at[i * KIN_NV + c] = s;
+        double v = 0.0;
+        for (int l = 0; l < 3; l++)
+          v += jl[3 * l + i] * a[l * KIN_NV + c];
+        info[i * KIN_NV + c] = v;
       }
-    for (int i = 0; i < KIN_NV; i++)
-      for (int c = 0; c < KIN_NV; c++) {
-        double s = 0.0;
-        for (int l = 0; l < KIN_NV; l++)
-          s += t[l * KIN_NV + i] * at[l * KIN_NV + c];
-        info[i * KIN_NV + c] = s;
+    for (int i = 0; i < KIN_NV; i++) { /* (J_lᵀ A) J_l (columns 0–2), mirrored */
+      double v[3];
+      for (int c = 0; c < 3; c++) {
+        v[c] = 0.0;
+        for (int l = 0; l < 3; l++)
+          v[c] += info[i * KIN_NV + l] * jl[3 * l + c];
       }
+      for (int c = 0; c < 3; c++)
+        info[i * KIN_NV + c] = v[c];
+    }
+    for (int i = 0; i < 3; i++)
+      for (int c = 3; c < KIN_NV; c++)
+        info[c * KIN_NV + i] = info[i * KIN_NV + c];
     /* r = info⁻¹, column by column through the Cholesky factor. */
     if (!chol7(info)) {
       z[f].have = 0;
