@@ -69,9 +69,12 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
   return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * RTS_B) / (sqrt(2.0) - 1.0);
 }
 
-/* The scalar filter for G values of λ at once (one pass over the frames;
- * the innermost loops run over the λ values); writes each one's
- * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g]. */
+/* The scalar filter for G ≤ RTS_NG values of λ at once (one pass over the
+ * frames; the innermost loops run over the λ values); writes each one's
+ * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g].
+ * The search calls it with G = 1 (0.31 M instructions per run on a 10 s
+ * trial; measured: G = 6 and 8 took 0.37 M per value, the 5 × 5 blocks of
+ * all G no longer fitting the registers). */
 enum { RTS_NG = 8 };
 
 #if defined(__GNUC__)
