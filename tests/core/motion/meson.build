@@ -28,6 +28,14 @@ test('core-motion-kinematics_rts',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
 
+# issue 9: the RTS kinematics' filter and backward pass (private header)
+# against a textbook dense RTS smoother, and its segmented long-trial run.
+test('core-motion-rts_filter',
+  executable('test-core-motion-rts_filter', 'test_rts_filter.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
+
 # issue 9: the accuracy matrix's per-joint error measure (tests/joint_metric.h).
 test('core-motion-joint_metric',
   executable('test-core-motion-joint_metric', 'test_joint_metric.c',
