@@ -128,6 +128,11 @@ static void fill_valid(GtkWidget *d)
   set_entry(d, "Height", "1.66");
 }
 
+static gboolean label_is(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_LABEL(w) && g_strcmp0(gtk_label_get_text(GTK_LABEL(w)), text) == 0;
+}
+
 static void test_dialog_fresh_form(void)
 {
   AdPatientDialog *d = ad_patient_dialog_new(NULL, NULL);
@@ -143,6 +148,14 @@ static void test_dialog_fresh_form(void)
    * and the insensitive Save button's tooltip names what is missing. */
   const char *sex = ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_SEX);
   AD_CHECK_MSG(sex && strstr(sex, "Choose the sex"), "sex hint: %s", sex ? sex : "(none)");
+  /* Quiet: dimmed, not in the error colour (it showed in faded red). */
+  GtkWidget *hint = sex ? ui_test_find(GTK_WIDGET(d), label_is, sex) : NULL;
+  AD_CHECK(hint != NULL);
+  if (hint) {
+    GtkStyleContext *hc = gtk_widget_get_style_context(hint);
+    AD_CHECK(gtk_style_context_has_class(hc, "dim-label"));
+    AD_CHECK(!gtk_style_context_has_class(hc, "ad-field-error"));
+  }
   g_autofree char *why = save ? gtk_widget_get_tooltip_text(save) : NULL;
   AD_CHECK_MSG(why && g_str_has_prefix(why, "Not ready to save: "), "save tooltip: %s",
                why ? why : "(none)");
@@ -174,6 +187,9 @@ static void test_dialog_refuses_invalid_mass(void)
                msg ? msg : "(none)");
   GtkWidget *mass = ui_test_find_by_name(w, "Body mass");
   AD_CHECK(mass && gtk_style_context_has_class(gtk_widget_get_style_context(mass), "error"));
+  GtkWidget *line = msg ? ui_test_find(GTK_WIDGET(d), label_is, msg) : NULL;
+  AD_CHECK(line && gtk_style_context_has_class(gtk_widget_get_style_context(line),
+                                               "ad-field-error"));
   /* The other fields stay clean. */
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_NAME) == NULL);
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_HEIGHT) == NULL);

@@ -115,14 +115,16 @@ static void show_field_error(Field *f, const char *message)
    * is touched its reason shows as a quiet hint, not as an error. */
   gboolean hint = message && !f->touched && GTK_IS_COMBO_BOX(f->input) &&
                   f->field == AD_PATIENT_FIELD_SEX;
-  if (hint) {
+  if (hint) { /* not in the error colour: dimmed red still reads as an error */
     gtk_label_set_text(f->error, message);
     gtk_widget_show(GTK_WIDGET(f->error));
+    gtk_style_context_remove_class(label_ctx, "ad-field-error");
     gtk_style_context_add_class(label_ctx, "dim-label");
     gtk_style_context_remove_class(ctx, "error");
     return;
   }
   gtk_style_context_remove_class(label_ctx, "dim-label");
+  gtk_style_context_add_class(label_ctx, "ad-field-error");
   if (message && f->touched) {
     gtk_label_set_text(f->error, message);
     gtk_widget_show(GTK_WIDGET(f->error));
