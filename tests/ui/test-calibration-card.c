@@ -12,6 +12,7 @@
 #include "config.h"
 
 #include "ad-calibration-card.h"
+#include "ad-cube-sketch.h"
 #include "ad-video-view.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
@@ -172,6 +173,14 @@ static void test_card(const char *tmp)
   char state[8][16];
   AD_CHECK(table_rows(w, order, state, 8) == 8);
   AD_CHECK_MSG(next_point(w) == order[0], "next %d, first in order %d", next_point(w), order[0]);
+  /* The cube sketch has a name for a screen reader, and names the next point. */
+  GtkWidget *sketch = ui_test_find_typed(w, AD_TYPE_CUBE_SKETCH, NULL);
+  AtkObject *sk = sketch ? gtk_widget_get_accessible(sketch) : NULL;
+  g_autofree char *want_next = g_strdup_printf("Next: point %s", ids[order[0]]);
+  AD_CHECK_MSG(sk && g_strcmp0(atk_object_get_name(sk), "Sketch of the calibration cube") == 0,
+               "sketch name: %s", sk ? atk_object_get_name(sk) : "(no sketch)");
+  AD_CHECK_MSG(sk && g_strcmp0(atk_object_get_description(sk), want_next) == 0,
+               "sketch description: %s", sk ? atk_object_get_description(sk) : "(no sketch)");
 
   /* Skip the first with the button (the "next" point is hidden). */
   GtkWidget *skip = ui_test_find(w, button_labelled, "Skip");

@@ -1,10 +1,12 @@
 /* ad-cube-sketch.c — the cube drawing of the calibration card (see the
  * header): an oblique projection of the cube's points, the edges of its
- * bounding box, each point's symbol in its state and its id. */
+ * bounding box, each point's symbol in its state and its id; for a screen
+ * reader, a name and the next point as its description. */
 #include "config.h"
 
 #include "ad-cube-sketch.h"
 
+#include <glib/gi18n.h>
 #include <math.h>
 
 struct _AdCubeSketch {
@@ -115,6 +117,14 @@ void ad_cube_sketch_set_states(AdCubeSketch *self, const AdMarkState *state, int
   g_free(self->state);
   self->state = self->n ? g_memdup2(state, self->n * sizeof *state) : NULL;
   self->current = current;
+  AtkObject *acc = gtk_widget_get_accessible(GTK_WIDGET(self));
+  if (acc) {
+    /* Translators: accessible description of the cube sketch; %s is a point's id */
+    g_autofree char *next = current >= 0 && (gsize)current < self->n
+                                ? g_strdup_printf(_("Next: point %s"), self->ids[current])
+                                : NULL;
+    atk_object_set_description(acc, next ? next : "");
+  }
   gtk_widget_queue_draw(GTK_WIDGET(self));
 }
 
@@ -137,6 +147,9 @@ static void ad_cube_sketch_init(AdCubeSketch *self)
 {
   self->current = -1;
   gtk_widget_set_size_request(GTK_WIDGET(self), 200, 150);
+  AtkObject *acc = gtk_widget_get_accessible(GTK_WIDGET(self));
+  if (acc)
+    atk_object_set_name(acc, _("Sketch of the calibration cube"));
 }
 
 GtkWidget *ad_cube_sketch_new(void)
