@@ -183,6 +183,31 @@ static void test_report_screen(void)
   AD_CHECK(ad_report_screen_get_page(screen) == 1);
   ad_report_screen_set_page(screen, 999);
   AD_CHECK(ad_report_screen_get_page(screen) == n0 - 1);
+  /* The scroll wheel on the preview turns the pages (up at the first and
+   * down at the last page stay). */
+  {
+    GtkWidget *pv = ui_test_find_by_name(GTK_WIDGET(screen), "Report preview");
+    AD_CHECK(pv != NULL);
+    const GdkScrollDirection dirs[] = {GDK_SCROLL_DOWN, GDK_SCROLL_UP, GDK_SCROLL_UP,
+                                       GDK_SCROLL_DOWN, GDK_SCROLL_DOWN};
+    const guint want[] = {n0 - 1, n0 - 2, n0 - 3, n0 - 2, n0 - 1};
+    for (gsize k = 0; pv && k < G_N_ELEMENTS(dirs); k++) {
+      GdkEvent *ev = gdk_event_new(GDK_SCROLL);
+      ev->scroll.window = g_object_ref(gtk_widget_get_window(pv));
+      ev->scroll.direction = dirs[k];
+      gboolean handled = gtk_widget_event(pv, ev);
+      gdk_event_free(ev);
+      AD_CHECK_MSG(handled && ad_report_screen_get_page(screen) == want[k],
+                   "scroll %zu: page %u, want %u", k, ad_report_screen_get_page(screen), want[k]);
+    }
+    ad_report_screen_set_page(screen, 0);
+    GdkEvent *ev = gdk_event_new(GDK_SCROLL);
+    ev->scroll.window = g_object_ref(gtk_widget_get_window(pv));
+    ev->scroll.direction = GDK_SCROLL_UP;
+    gtk_widget_event(pv, ev);
+    gdk_event_free(ev);
+    AD_CHECK(ad_report_screen_get_page(screen) == 0);
+  }
 
   /* Recommendations typed are saved with the session, and a long text
    * breaks across pages. */

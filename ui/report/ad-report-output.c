@@ -1,6 +1,6 @@
 /* ad-report-output.c — the Report screen's Print… and Export PDF…
- * (ad-report-screen.h), and what the preview says when there is no report
- * to show: GtkPrintOperation whose begin-print sets the
+ * (ad-report-screen.h), the scroll wheel on the preview, and what the
+ * preview says when there is no report to show: GtkPrintOperation whose begin-print sets the
  * number of pages and whose draw-page draws the page with the report
  * renderer on the print context's cairo (in points, A4, full page), and
  * the PDF file of the renderer, recorded in the store's reports table.
@@ -28,6 +28,20 @@ gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *er
     return g_strdup(_("No analysis yet: press Analyse (in the header bar of the other steps). "
                       "The pages of the report then appear here."));
   return g_strdup(err->message);
+}
+
+gboolean ad_report_screen_on_scroll(GtkWidget *w, GdkEventScroll *ev, AdReportScreen *self)
+{
+  double dx, dy;
+  int step = ev->direction == GDK_SCROLL_DOWN ? 1 : ev->direction == GDK_SCROLL_UP ? -1 : 0;
+  /* Smooth scrolling: a page per wheel notch, not per pixel of a touchpad. */
+  if (ev->direction == GDK_SCROLL_SMOOTH && gdk_event_get_scroll_deltas((GdkEvent *)ev, &dx, &dy))
+    step = dy >= 1.0 ? 1 : dy <= -1.0 ? -1 : 0;
+  if (step > 0)
+    ad_report_screen_set_page(self, self->page + 1);
+  else if (step < 0 && self->page > 0)
+    ad_report_screen_set_page(self, self->page - 1);
+  return TRUE;
 }
 
 static void on_begin_print(GtkPrintOperation *op, GtkPrintContext *ctx, AdReportScreen *self)

@@ -32,6 +32,9 @@ struct _AdReportScreen {
 /* The Print… button (the print dialog, errors shown). */
 void ad_report_screen_on_print(AdReportScreen *self);
 
+/* The scroll wheel on the preview turns the pages (down: next). */
+gboolean ad_report_screen_on_scroll(GtkWidget *w, GdkEventScroll *ev, AdReportScreen *self);
+
 /* What the preview says when the report could not be made (err: why). */
 gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *err);
 

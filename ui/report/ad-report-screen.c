@@ -355,12 +355,14 @@ static void ad_report_screen_init(AdReportScreen *self)
   gtk_widget_set_hexpand(left, TRUE);
   self->preview = named(gtk_drawing_area_new(), _("Report preview"));
   gtk_widget_set_can_focus(self->preview, TRUE);
-  gtk_widget_add_events(self->preview, GDK_KEY_PRESS_MASK | GDK_BUTTON_PRESS_MASK);
+  gtk_widget_add_events(self->preview,
+                        GDK_KEY_PRESS_MASK | GDK_BUTTON_PRESS_MASK | GDK_SCROLL_MASK);
   gtk_widget_set_vexpand(self->preview, TRUE);
   gtk_widget_set_size_request(self->preview, 300, 400);
   g_signal_connect(self->preview, "draw", G_CALLBACK(draw_preview), self);
   g_signal_connect(self->preview, "key-press-event", G_CALLBACK(on_preview_key), self);
   g_signal_connect(self->preview, "button-press-event", G_CALLBACK(on_preview_click), self);
+  g_signal_connect(self->preview, "scroll-event", G_CALLBACK(ad_report_screen_on_scroll), self);
   GtkWidget *nav = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
   gtk_widget_set_halign(nav, GTK_ALIGN_CENTER);
   g_object_set(nav, "margin-bottom", 8, NULL);
