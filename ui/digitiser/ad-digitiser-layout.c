@@ -192,6 +192,7 @@ static GtkWidget *make_sidebar(AdDigitiserScreen *self)
     gtk_widget_set_size_request(sym, 14, 14);
     g_object_set_data(G_OBJECT(sym), "state", GINT_TO_POINTER((int)st[i]));
     g_signal_connect(sym, "draw", G_CALLBACK(draw_legend_symbol), NULL);
+    atk_object_set_name(gtk_widget_get_accessible(sym), ad_dig_state_text(st[i]));
     GtkWidget *l = gtk_label_new(ad_dig_state_text(st[i]));
     gtk_style_context_add_class(gtk_widget_get_style_context(l), "dim-label");
     gtk_box_pack_start(GTK_BOX(item), sym, FALSE, FALSE, 0);

@@ -135,6 +135,7 @@ static void make_rows(AdDigitiserScreen *self)
       /* Translators: tooltip of a marker's state symbol, camera number. */
       g_autofree char *tip = g_strdup_printf(_("State in camera %d"), c + 1);
       gtk_widget_set_tooltip_text(r->symbol[c], tip);
+      atk_object_set_name(gtk_widget_get_accessible(r->symbol[c]), tip);
       gtk_box_pack_start(GTK_BOX(box), r->symbol[c], FALSE, FALSE, 0);
     }
     GtkWidget *name = gtk_label_new(self->labels[k]);
