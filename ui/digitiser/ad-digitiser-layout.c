@@ -182,6 +182,7 @@ static GtkWidget *make_sidebar(AdDigitiserScreen *self)
   /* The legend: each state's symbol and name. */
   GtkWidget *legend = gtk_flow_box_new();
   gtk_flow_box_set_selection_mode(GTK_FLOW_BOX(legend), GTK_SELECTION_NONE);
+  atk_object_set_name(gtk_widget_get_accessible(legend), _("Legend of the marker states"));
   gtk_flow_box_set_max_children_per_line(GTK_FLOW_BOX(legend), 3);
   gtk_flow_box_set_column_spacing(GTK_FLOW_BOX(legend), 6);
   static const guint8 st[] = {AD_DIG_MANUAL, AD_DIG_TRACKED, AD_DIG_PREDICTED, AD_DIG_UNCERTAIN,
