@@ -15,6 +15,7 @@
 #include "ad-arm-plots.h"
 #include "ad-plot-view.h"
 #include "ad-results-screen.h"
+#include "ad-results-tables.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
 #include "armdyn-db.h"
@@ -720,6 +721,43 @@ static void test_results_from_cli(void)
   ad_db_close(db);
 }
 
+/* A negative peak in the peak table is written with a true minus, as the
+ * plots' ticks and the report write it (it showed "-0.5 N·m"). */
+static void test_negative_peak(void)
+{
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
+  double v[N_FRAMES];
+  for (int i = 0; i < N_FRAMES; i++)
+    v[i] = -4.0 * sin(G_PI * i / RATE / 2); /* peak −4.0 N·m at 1 s */
+  ad_analysis_record_add_series(r, "shoulder_flexion_moment", "N.m", 0, RATE, v, N_FRAMES);
+  AdResultsTables t;
+  ad_results_tables_init(&t);
+  ad_results_tables_fill(&t, r, AD_SEX_FEMALE, 50);
+  GtkTreeModel *m = GTK_TREE_MODEL(t.peaks);
+  GtkTreeIter it;
+  gboolean found = FALSE;
+  for (gboolean ok = gtk_tree_model_get_iter_first(m, &it); ok;
+       ok = gtk_tree_model_iter_next(m, &it)) {
+    g_autofree char *q = NULL, *val = NULL;
+    gtk_tree_model_get(m, &it, 0, &q, 1, &val, -1);
+    if (g_strcmp0(q, _("Shoulder flexion")) != 0)
+      continue;
+    found = TRUE;
+    g_autofree char *want = g_strdup_printf(_("%.1f N·m"), 4.0);
+    g_autofree char *want_neg = g_strconcat("−", want, NULL);
+    AD_CHECK_MSG(g_strcmp0(val, want_neg) == 0, "negative peak shown as '%s', want '%s'", val,
+                 want_neg);
+  }
+  AD_CHECK_MSG(found, "no Shoulder flexion row");
+  GtkWidget *ws[] = {t.peak_widget, t.control_widget, t.compare_widget, t.exclusion_widget};
+  for (gsize k = 0; k < G_N_ELEMENTS(ws); k++) {
+    g_object_ref_sink(ws[k]);
+    gtk_widget_destroy(ws[k]);
+    g_object_unref(ws[k]);
+  }
+  ad_results_tables_free(&t);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -756,6 +794,7 @@ int main(int argc, char **argv)
   setlocale(LC_ALL, "");
   ad_application_load_style();
   AD_TEST_RUN(test_results);
+  AD_TEST_RUN(test_negative_peak);
   if (cli_path)
     AD_TEST_RUN(test_results_from_cli);
   ui_test_remove_tree(tmp_dir);

@@ -189,17 +189,28 @@ static double unsigned_zero(double v, int decimals)
   return fabs(v) < 0.5 * pow(10.0, -decimals) ? 0.0 : v;
 }
 
+/* s with its leading hyphen-minus made a true minus (as the plots' ticks
+ * and the report print it); takes s. */
+static char *true_minus(char *s)
+{
+  if (!s || s[0] != '-')
+    return s;
+  char *t = g_strconcat("−", s + 1, NULL);
+  g_free(s);
+  return t;
+}
+
 static char *format_value(double v, const char *unit)
 {
   v = unsigned_zero(v, g_strcmp0(unit, "m/s") == 0 ? 2 : 1);
   if (g_strcmp0(unit, "m/s") == 0)
     /* TRANSLATORS: a speed in metres per second */
-    return g_strdup_printf(_("%.2f m/s"), v);
+    return true_minus(g_strdup_printf(_("%.2f m/s"), v));
   if (g_strcmp0(unit, "°") == 0)
     /* TRANSLATORS: an angle in degrees */
-    return g_strdup_printf(_("%.1f°"), v);
+    return true_minus(g_strdup_printf(_("%.1f°"), v));
   /* TRANSLATORS: a moment in newton metres */
-  return g_strdup_printf(_("%.1f N·m"), v);
+  return true_minus(g_strdup_printf(_("%.1f N·m"), v));
 }
 
 static char *format_time(double t_s)
