@@ -749,6 +749,21 @@ static void test_negative_peak(void)
                  want_neg);
   }
   AD_CHECK_MSG(found, "no Shoulder flexion row");
+  /* The stacks with their one-line "none" page shown are as tall as that
+   * line, not as the table they hold otherwise. */
+  GtkStack *stacks[] = {t.exclusion_stack, t.control_stack};
+  for (gsize k = 0; k < G_N_ELEMENTS(stacks); k++)
+    gtk_widget_show_all(GTK_WIDGET(stacks[k]));
+  ad_results_tables_fill_exclusions(&t, NULL, r);
+  ad_results_tables_fill_controls(&t, NULL, "none");
+  for (gsize k = 0; k < G_N_ELEMENTS(stacks); k++) {
+    GtkWidget *shown = gtk_stack_get_visible_child(stacks[k]);
+    int h_stack, h_line;
+    gtk_widget_get_preferred_height(GTK_WIDGET(stacks[k]), NULL, &h_stack);
+    gtk_widget_get_preferred_height(shown, NULL, &h_line);
+    AD_CHECK_MSG(shown && GTK_IS_LABEL(shown) && h_stack <= h_line + 2,
+                 "stack %zu: %d px tall, its shown line %d px", k, h_stack, h_line);
+  }
   GtkWidget *ws[] = {t.peak_widget, t.control_widget, t.compare_widget, t.exclusion_widget};
   for (gsize k = 0; k < G_N_ELEMENTS(ws); k++) {
     g_object_ref_sink(ws[k]);

@@ -107,6 +107,7 @@ void ad_results_tables_init(AdResultsTables *t)
   static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
                                                 N_("Demand / capacity"), N_("Limiting joint")};
   t->control_stack = GTK_STACK(gtk_stack_new());
+  gtk_stack_set_vhomogeneous(t->control_stack, FALSE);
   GtkWidget *none = gtk_label_new(
       _("No car control has been assessed for this trial. Controls are checked against the "
         "workspace and the strength measured when the analysis is given a vehicle's "
@@ -140,6 +141,9 @@ void ad_results_tables_init(AdResultsTables *t)
   static const char *const exc_titles[EXC_N] = {N_("From"), N_("To"), N_("Frames"),
                                                 N_("Segment"), N_("Why they were left out")};
   t->exclusion_stack = GTK_STACK(gtk_stack_new());
+  /* As tall as the page shown: the one-line "every frame…" left a gap the
+   * height of the table under the heading. */
+  gtk_stack_set_vhomogeneous(t->exclusion_stack, FALSE);
   GtkWidget *all = gtk_label_new(_("Every frame of the trial was analysed."));
   gtk_label_set_xalign(GTK_LABEL(all), 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(all), "dim-label");
