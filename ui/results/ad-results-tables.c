@@ -107,6 +107,7 @@ void ad_results_tables_init(AdResultsTables *t)
   static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
                                                 N_("Demand / capacity"), N_("Limiting joint")};
   t->control_stack = GTK_STACK(gtk_stack_new());
+  gtk_stack_set_vhomogeneous(t->control_stack, FALSE);
   GtkWidget *none = gtk_label_new(
       _("No car control has been assessed for this trial. Controls are checked against the "
         "workspace and the strength measured when the analysis is given a vehicle's "
@@ -140,6 +141,9 @@ void ad_results_tables_init(AdResultsTables *t)
   static const char *const exc_titles[EXC_N] = {N_("From"), N_("To"), N_("Frames"),
                                                 N_("Segment"), N_("Why they were left out")};
   t->exclusion_stack = GTK_STACK(gtk_stack_new());
+  /* As tall as the page shown: the one-line "every frame…" left a gap the
+   * height of the table under the heading. */
+  gtk_stack_set_vhomogeneous(t->exclusion_stack, FALSE);
   GtkWidget *all = gtk_label_new(_("Every frame of the trial was analysed."));
   gtk_label_set_xalign(GTK_LABEL(all), 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(all), "dim-label");
@@ -189,17 +193,28 @@ static double unsigned_zero(double v, int decimals)
   return fabs(v) < 0.5 * pow(10.0, -decimals) ? 0.0 : v;
 }
 
+/* s with its leading hyphen-minus made a true minus (as the plots' ticks
+ * and the report print it); takes s. */
+static char *true_minus(char *s)
+{
+  if (!s || s[0] != '-')
+    return s;
+  char *t = g_strconcat("−", s + 1, NULL);
+  g_free(s);
+  return t;
+}
+
 static char *format_value(double v, const char *unit)
 {
   v = unsigned_zero(v, g_strcmp0(unit, "m/s") == 0 ? 2 : 1);
   if (g_strcmp0(unit, "m/s") == 0)
     /* TRANSLATORS: a speed in metres per second */
-    return g_strdup_printf(_("%.2f m/s"), v);
+    return true_minus(g_strdup_printf(_("%.2f m/s"), v));
   if (g_strcmp0(unit, "°") == 0)
     /* TRANSLATORS: an angle in degrees */
-    return g_strdup_printf(_("%.1f°"), v);
+    return true_minus(g_strdup_printf(_("%.1f°"), v));
   /* TRANSLATORS: a moment in newton metres */
-  return g_strdup_printf(_("%.1f N·m"), v);
+  return true_minus(g_strdup_printf(_("%.1f N·m"), v));
 }
 
 static char *format_time(double t_s)
