@@ -59,7 +59,9 @@ def analyse(d, out, *extra):
 
 
 def half_width(rows, name):
-    w = sorted(float(r[name + "_hi"]) - float(r[name + "_lo"]) for r in rows if r["valid"] == "1")
+    """The median over the frames of the band's upper half (hi − value): the
+    lower one of a magnitude such as the hand speed stops at 0."""
+    w = sorted(float(r[name + "_hi"]) - float(r[name]) for r in rows if r["valid"] == "1")
     return w[len(w) // 2]
 
 

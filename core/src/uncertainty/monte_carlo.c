@@ -289,6 +289,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       r->sd[i] = isfinite(v) ? s : (double)NAN;
       r->lo[i] = v - z * r->sd[i];
       r->hi[i] = v + z * r->sd[i];
+      /* The hand speed is a magnitude: its band stops at 0 m/s. */
+      if (k == AD_UNC_SERIES_HAND_SPEED && r->lo[i] < 0.0)
+        r->lo[i] = 0.0;
     }
   free(d1);
   free(nv);

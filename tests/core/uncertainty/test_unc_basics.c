@@ -215,6 +215,18 @@ static void test_reproducible_and_sensitivity(void)
       AD_CHECK(r1->peak_max[k].lo <= r1->peak_max[k].value &&
                r1->peak_max[k].value <= r1->peak_max[k].hi);
     }
+    /* The arm is held still, so the hand's speed is noise about 0 m/s: its
+     * band, a magnitude's, never goes below 0 (a symmetric band would). */
+    int speed_nonneg = 1, speed_at_zero = 0;
+    for (size_t f = 0; f < a->n_frames; f++) {
+      double lo = r1->lo[f * AD_UNC_N_SERIES + AD_UNC_SERIES_HAND_SPEED];
+      if (isfinite(lo)) {
+        speed_nonneg &= lo >= 0.0;
+        speed_at_zero += lo == 0.0;
+      }
+    }
+    AD_CHECK_MSG(speed_nonneg, "a hand speed band goes below 0 m/s");
+    AD_CHECK_MSG(speed_at_zero > 0, "no hand speed band reaches 0 m/s on a held arm");
     /* Joint angles do not depend on the segments' masses. */
     for (int k = AD_UNC_SERIES_ANGLE; k < AD_UNC_SERIES_HAND_SPEED; k++)
       AD_CHECK_ABS(r1->share[3][k], 0.0, 1e-12);
