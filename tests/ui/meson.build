@@ -14,6 +14,8 @@ ui_test_env.set('LANGUAGE', 'en')
 ui_test_env.set('GTK_THEME', 'Adwaita')
 ui_test_env.set('ARMDYN_LOCALEDIR', meson.project_build_root() / 'po')
 ui_test_env.set('ARTEFACTS', meson.current_build_dir())
+# db-probe demo makes the demo store once per build here and copies it (a dozen tests).
+ui_test_env.set('ARMDYN_DEMO_TEMPLATE_DIR', meson.current_build_dir() / 'demo-templates')
 
 db_probe = executable('db-probe', 'db-probe.c',
   dependencies: [db_dep],
