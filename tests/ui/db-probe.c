@@ -286,8 +286,10 @@ static gboolean rewrite_paths(const char *path, const char *old, const char *new
  * seconds of CPU (the videos); a dozen UI tests each want a fresh one. */
 static gboolean demo_copy(const char *dir, const char *path, GError **error)
 {
+  /* the link's target (what valgrind, too, says is running), not the link */
+  g_autofree char *exe = g_file_read_link("/proc/self/exe", NULL);
   struct stat self;
-  if (stat("/proc/self/exe", &self) != 0)
+  if (!exe || stat(exe, &self) != 0)
     return ad_db_create_demo(path, error);
   g_autofree char *name = g_strdup_printf("demo-%lld-%lld", (long long)self.st_size,
                                           (long long)self.st_mtime);
