@@ -10,20 +10,31 @@ db_tests = {
   'analysis-bands': files('test_analysis_bands.c'), # issue 16: the window's Analyse stores bands
   'trial-markers': files('test_trial_markers.c'),  # formats (issue 15)
 }
+# The tests that want a fresh demo store copy one made once per build of
+# the db library (tests/demo_store.h).
+demo_env = {'ARMDYN_DEMO_TEMPLATE_DIR': meson.current_build_dir() / 'demo-templates',
+            'ARMDYN_DEMO_KEY': db_lib.full_path()}
+db_env = environment(demo_env)
+db_env.set('LC_ALL', 'C.UTF-8')
+if conformance_dir != ''
+  db_env.set('ARMDYN_CONFORMANCE_DATA', conformance_dir)
+endif
 foreach name, src : db_tests
   test('db-' + name,
-    executable('test-db-' + name, src,
+    executable('test-db-' + name, src, '../demo_store.c',
       include_directories: [test_inc, db_private_inc, config_inc],
       dependencies: [db_dep, thread_dep]),
-    suite: 'db', env: test_env, timeout: 60)
+    suite: 'db', env: db_env, timeout: 60)
 endforeach
 
 # issue 10 (schema v9): the window's Analyse against armdyn-cli analyse, run as a program
 real_env = environment()
 real_env.set('LC_ALL', 'C.UTF-8')
 real_env.set('ARMDYN_CLI', armdyn_cli.full_path())
+real_env.set('ARMDYN_DEMO_TEMPLATE_DIR', demo_env['ARMDYN_DEMO_TEMPLATE_DIR'])
+real_env.set('ARMDYN_DEMO_KEY', demo_env['ARMDYN_DEMO_KEY'])
 test('db-real-trials',
-  executable('test-db-real-trials', files('test_real_trials.c'),
+  executable('test-db-real-trials', files('test_real_trials.c', '../demo_store.c'),
     include_directories: [test_inc, db_private_inc, config_inc],
     dependencies: [db_dep, thread_dep]),
   suite: ['db', 'slow'], env: real_env, depends: armdyn_cli, timeout: 120)

@@ -5,6 +5,7 @@
  * sampling, each band holding its value and of positive width where the
  * frame is analysed (the results screen and the report shade them). */
 #include "db-test.h"
+#include "demo_store.h"
 
 #include "ad-camera.h"
 #include "ad-points.h"
@@ -240,7 +241,7 @@ int main(void)
   GError *err = NULL;
   demo_path = db_test_path("bands.db");
   gint64 t0 = g_get_monotonic_time();
-  AD_CHECK_MSG(ad_db_create_demo(demo_path, &err), "%s", err ? err->message : "");
+  AD_CHECK_MSG(ad_test_demo_store(demo_path, &err), "%s", err ? err->message : "");
   printf("demo store made in %.2f s\n", (double)(g_get_monotonic_time() - t0) / 1e6);
   g_clear_error(&err);
   AD_TEST_RUN(test_analyse_stores_bands);

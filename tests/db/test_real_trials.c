@@ -11,6 +11,7 @@
  * gap: 3 markers lose the frames (stored as a gap of UA1), 4 keep them.
  */
 #include "db-test.h"
+#include "demo_store.h"
 #include "ad-db-private.h"
 
 #include "armdyn/dlt.h"
@@ -440,7 +441,7 @@ static AdDb *demo(gint64 *st_id, gint64 *dy_id, AdAnalysisOptions *o)
 {
   gchar *path = db_test_path("demo.db");
   GError *err = NULL;
-  AD_CHECK_MSG(ad_db_create_demo(path, &err), "%s", err ? err->message : "");
+  AD_CHECK_MSG(ad_test_demo_store(path, &err), "%s", err ? err->message : "");
   g_clear_error(&err);
   AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
   g_free(path);

@@ -8,6 +8,7 @@
  * about the stored shoulder centre, and the window keeps its frames.
  */
 #include "db-test.h"
+#include "demo_store.h"
 #include "ad-db-private.h"
 
 #include <math.h>
@@ -222,7 +223,7 @@ static void test_analyse_applies_them(void)
 {
   gchar *path = db_test_path("demo.db");
   GError *err = NULL;
-  AD_CHECK_MSG(ad_db_create_demo(path, &err), "%s", err ? err->message : "");
+  AD_CHECK_MSG(ad_test_demo_store(path, &err), "%s", err ? err->message : "");
   g_clear_error(&err);
   AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &err);
   g_free(path);

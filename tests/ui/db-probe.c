@@ -5,8 +5,7 @@
  *   db-probe demo PATH          make a demo store at PATH (with its videos in
  *                               PATH-videos). With $ARMDYN_DEMO_TEMPLATE_DIR
  *                               set (the UI tests), the store is made once per
- *                               build of db-probe there and copied, its file
- *                               paths rewritten to PATH's (demo_copy)
+ *                               build there and copied (tests/demo_store.c)
  *   db-probe find PATH TEXT     one line per patient matching TEXT:
  *                               name|birth|sex|mass_kg|height_m|sessions
  *   db-probe calib PATH SESSION the latest calibration of each camera:
@@ -28,14 +27,11 @@
  *                               then draft-point|index|u|v|excluded   (%.17g)
  */
 #include "armdyn-db.h"
+#include "demo_store.h"
 
-#include <glib/gstdio.h>
-#include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 static int fail(const char *what, GError *error)
 {
@@ -213,112 +209,6 @@ static int probe_drafts(AdDb *db, char **argv)
   return 0;
 }
 
-/* ---- the demo store, made once ------------------------------------------ */
-
-/* Copies file `from` to a new file `to` (0600). */
-static gboolean copy_file(const char *from, const char *to, GError **error)
-{
-  g_autofree char *data = NULL;
-  gsize n = 0;
-  return g_file_get_contents(from, &data, &n, error) &&
-         g_file_set_contents_full(to, data, (gssize)n, G_FILE_SET_CONTENTS_NONE, 0600, error);
-}
-
-/* Copies the files of folder `from` (flat) into the new folder `to`. */
-static gboolean copy_folder(const char *from, const char *to, GError **error)
-{
-  g_autoptr(GDir) dir = g_dir_open(from, 0, error);
-  if (!dir || g_mkdir(to, 0700) != 0) {
-    if (dir)
-      g_set_error(error, G_FILE_ERROR, G_FILE_ERROR_FAILED, "cannot make %s", to);
-    return FALSE;
-  }
-  for (const char *n; (n = g_dir_read_name(dir));) {
-    g_autofree char *a = g_build_filename(from, n, NULL), *b = g_build_filename(to, n, NULL);
-    if (!copy_file(a, b, error))
-      return FALSE;
-  }
-  return TRUE;
-}
-
-/* `old` replaced by `new` in every text cell of the store at `path` (the
- * demo's absolute paths of its videos folder: the videos, the cube
- * pictures, a session's notes). Plain SQL on a copy the test owns. */
-static gboolean rewrite_paths(const char *path, const char *old, const char *new,
-                              GError **error)
-{
-  sqlite3 *db = NULL;
-  int rc = sqlite3_open_v2(path, &db, SQLITE_OPEN_READWRITE, NULL);
-  sqlite3_stmt *tables = NULL;
-  if (rc == SQLITE_OK)
-    rc = sqlite3_prepare_v2(db, "SELECT t.name, c.name FROM sqlite_schema t, "
-                                "pragma_table_info(t.name) c WHERE t.type = 'table' "
-                                "AND c.type = 'TEXT'", -1, &tables, NULL);
-  if (rc == SQLITE_OK)
-    rc = sqlite3_exec(db, "BEGIN IMMEDIATE", NULL, NULL, NULL);
-  while (rc == SQLITE_OK && sqlite3_step(tables) == SQLITE_ROW) {
-    const unsigned char *col = sqlite3_column_text(tables, 1);
-    char *sql = sqlite3_mprintf("UPDATE \"%w\" SET \"%w\" = replace(\"%w\", ?1, ?2) "
-                                "WHERE instr(\"%w\", ?1) > 0",
-                                sqlite3_column_text(tables, 0), col, col, col);
-    sqlite3_stmt *st = NULL;
-    rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
-    sqlite3_free(sql);
-    if (rc == SQLITE_OK) {
-      sqlite3_bind_text(st, 1, old, -1, SQLITE_TRANSIENT);
-      sqlite3_bind_text(st, 2, new, -1, SQLITE_TRANSIENT);
-      rc = sqlite3_step(st) == SQLITE_DONE ? SQLITE_OK : sqlite3_errcode(db);
-    }
-    sqlite3_finalize(st);
-  }
-  if (rc == SQLITE_OK)
-    rc = sqlite3_exec(db, "COMMIT", NULL, NULL, NULL);
-  if (rc != SQLITE_OK)
-    g_set_error(error, G_FILE_ERROR, G_FILE_ERROR_FAILED, "%s: %s", path, sqlite3_errmsg(db));
-  sqlite3_finalize(tables);
-  sqlite3_close_v2(db);
-  return rc == SQLITE_OK;
-}
-
-/* The demo store at `path` as a copy of one made once in `dir` for this
- * build of db-probe (the folder is named after its size and time: a
- * rebuilt db-probe, so a changed demo, makes a new one). Making it takes
- * seconds of CPU (the videos); a dozen UI tests each want a fresh one. */
-static gboolean demo_copy(const char *dir, const char *path, GError **error)
-{
-  /* the link's target (what valgrind, too, says is running), not the link */
-  g_autofree char *exe = g_file_read_link("/proc/self/exe", NULL);
-  struct stat self;
-  if (!exe || stat(exe, &self) != 0)
-    return ad_db_create_demo(path, error);
-  g_autofree char *name = g_strdup_printf("demo-%lld-%lld", (long long)self.st_size,
-                                          (long long)self.st_mtime);
-  g_autofree char *tdir = g_build_filename(dir, name, NULL);
-  g_autofree char *tdb = g_build_filename(tdir, "demo.db", NULL);
-  if (!g_file_test(tdb, G_FILE_TEST_IS_REGULAR)) {
-    /* made beside, then renamed: another process sees all of it or none */
-    g_autofree char *tmp = g_strdup_printf("%s.%d", tdir, (int)getpid());
-    g_autofree char *tmp_db = g_build_filename(tmp, "demo.db", NULL);
-    if (g_mkdir_with_parents(tmp, 0700) != 0 || !ad_db_create_demo(tmp_db, error))
-      return FALSE;
-    if (!rewrite_paths(tmp_db, tmp, tdir, error))
-      return FALSE;
-    if (g_rename(tmp, tdir) != 0 && !g_file_test(tdb, G_FILE_TEST_IS_REGULAR)) {
-      g_set_error(error, G_FILE_ERROR, G_FILE_ERROR_FAILED, "cannot make %s", tdir);
-      return FALSE;
-    }
-  }
-  g_autofree char *videos = g_strconcat(path, "-videos", NULL);
-  g_autofree char *tvideos = g_strconcat(tdb, "-videos", NULL);
-  if (g_file_test(path, G_FILE_TEST_EXISTS)) { /* as ad_db_create_demo: never overwrite */
-    g_set_error(error, G_FILE_ERROR, G_FILE_ERROR_EXIST, "%s already exists", path);
-    return FALSE;
-  }
-  if (!copy_file(tdb, path, error) || !copy_folder(tvideos, videos, error))
-    return FALSE;
-  return rewrite_paths(path, tvideos, videos, error);
-}
-
 /* The subcommands that read an existing store: name, argc, what runs. */
 static const struct {
   const char *name;
@@ -339,9 +229,7 @@ int main(int argc, char **argv)
 {
   GError *error = NULL;
   if (argc == 3 && strcmp(argv[1], "demo") == 0) {
-    const char *templates = g_getenv("ARMDYN_DEMO_TEMPLATE_DIR");
-    if (!(templates && *templates ? demo_copy(templates, argv[2], &error)
-                                  : ad_db_create_demo(argv[2], &error)))
+    if (!ad_test_demo_store(argv[2], &error))
       return fail("demo", error);
     return 0;
   }

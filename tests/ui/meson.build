@@ -17,7 +17,8 @@ ui_test_env.set('ARTEFACTS', meson.current_build_dir())
 # db-probe demo makes the demo store once per build here and copies it (a dozen tests).
 ui_test_env.set('ARMDYN_DEMO_TEMPLATE_DIR', meson.current_build_dir() / 'demo-templates')
 
-db_probe = executable('db-probe', 'db-probe.c',
+db_probe = executable('db-probe', 'db-probe.c', '../demo_store.c',
+  include_directories: [test_inc],
   dependencies: [db_dep],
   install: false)
 
