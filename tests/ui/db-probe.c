@@ -2,7 +2,10 @@
  * db API only (never the GUI's code), so a test can tell what the
  * application really wrote.
  *
- *   db-probe demo PATH          make a demo store at PATH
+ *   db-probe demo PATH          make a demo store at PATH (with its videos in
+ *                               PATH-videos). With $ARMDYN_DEMO_TEMPLATE_DIR
+ *                               set (the UI tests), the store is made once per
+ *                               build there and copied (tests/demo_store.c)
  *   db-probe find PATH TEXT     one line per patient matching TEXT:
  *                               name|birth|sex|mass_kg|height_m|sessions
  *   db-probe calib PATH SESSION the latest calibration of each camera:
@@ -24,6 +27,7 @@
  *                               then draft-point|index|u|v|excluded   (%.17g)
  */
 #include "armdyn-db.h"
+#include "demo_store.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -225,7 +229,7 @@ int main(int argc, char **argv)
 {
   GError *error = NULL;
   if (argc == 3 && strcmp(argv[1], "demo") == 0) {
-    if (!ad_db_create_demo(argv[2], &error))
+    if (!ad_test_demo_store(argv[2], &error))
       return fail("demo", error);
     return 0;
   }
