@@ -253,9 +253,14 @@ static void check_together(AdTracker *t, int c)
       ok = hypot(m->pick.u_px - m->qu - su / (double)n, m->pick.v_px - m->qv - sv / (double)n) <=
            t->scale;
   }
-  for (size_t i = 0; !ok && i < t->n; i++)
-    if (t->m[i].dormant && t->m[i].cluster == c && t->m[i].q_next)
-      t->m[i].pick_ok = 0;
+  /* Not together: only a marker whose blob lies right at its prediction
+   * (within 1 px × scale) may be taken up alone. */
+  for (size_t i = 0; !ok && i < t->n; i++) {
+    Marker *m = &t->m[i];
+    if (m->dormant && m->cluster == c && m->q_next &&
+        !(m->pick_ok && hypot(m->pick.u_px - m->qu, m->pick.v_px - m->qv) <= t->scale))
+      m->pick_ok = 0;
+  }
 }
 
 void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
