@@ -99,8 +99,8 @@ AdStatus ad_tracker_check_options(const AdTrackerOptions *o, AdError *err)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "Tracker search radii out of range (0 < min ≤ max ≤ 500 px).");
   if (!(o->min_quality >= 0 && o->min_quality <= 1 && o->max_size_change >= 1 &&
-        o->max_lost_frames >= 0 && o->max_blind_frames >= 0 && o->reacquire_frames >= 0 && o->epipolar_tolerance_px > 0 &&
-        o->relock_frames >= 0 && o->relock_frames <= 1000))
+        o->max_lost_frames >= 0 && o->max_blind_frames >= 0 && o->reacquire_frames >= 0 &&
+        o->epipolar_tolerance_px > 0 && o->relock_frames >= 0 && o->relock_frames <= 1000))
     return ad_error_set(err, AD_ERR_BAD_INPUT, "Tracker quality, size or lost-frame limits "
                                                "out of range.");
   return AD_OK;

@@ -13,6 +13,7 @@
 #define MAX_DET 64  /* blobs detected per window */
 #define AD_TRK_HIST 256      /* frames of clean positions kept per marker (clusters) */
 #define AD_TRK_MAX_ANCHORS 8 /* cluster mates a prediction leans on */
+#define AD_TRK_RIGID_VEL_FRAMES 6.0 /* frames the offset's velocity is extrapolated, then held */
 
 typedef struct {
   AdBlob blob;
@@ -113,6 +114,16 @@ void ad_trk_seed_merged(AdTracker *t, AdTrackPoint *out);
  * is unmistakable; after the outcome, the clean positions recorded. */
 void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out);
 void ad_trk_rigid_record(AdTracker *t, const AdTrackPoint *out);
+/* Its helpers (tracker_rigid.c's top comment): marker i's offset from the
+ * anchors' mean at step; their similarity map from r to `to` applied to
+ * i (now_uv: the anchors' positions at `to`, NULL: the history's); the
+ * prediction p̂ ± σ of i from anchors matched now. 0 when unknown. */
+int ad_trk_offset_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long step,
+                     double *ou, double *ov);
+int ad_trk_similarity_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long r,
+                         long to, const double *now_uv, double *pu, double *pv);
+int ad_trk_predict(const AdTracker *t, size_t i, const int *anchor, int n_anchor,
+                   const double *now_uv, double *pu, double *pv, double *sigma);
 
 
 /* Outcome (tracker_outcome.c): marker i's point of the frame, its filter

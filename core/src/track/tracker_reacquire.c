@@ -38,6 +38,46 @@
 #include "stereo_help.h"
 #include "tracker_internal.h"
 
+int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, double *u,
+                         double *v, double *s)
+{
+  if (!t->clusters || t->m[i].cluster < 0)
+    return 0;
+  int anchor[AD_TRK_MAX_ANCHORS], n_anchor = 0;
+  double now_uv[2 * AD_TRK_MAX_ANCHORS];
+  for (size_t j = 0; j < t->n && n_anchor < AD_TRK_MAX_ANCHORS; j++)
+    if (j != i && t->m[j].cluster == t->m[i].cluster && t->m[j].active &&
+        out[j].state == AD_TRACK_TRACKED && isfinite(out[j].u_px) && isfinite(out[j].v_px)) {
+      anchor[n_anchor] = (int)j;
+      now_uv[2 * n_anchor] = out[j].u_px, now_uv[2 * n_anchor + 1] = out[j].v_px;
+      n_anchor++;
+    }
+  /* None of its own segment's markers seen: the next segment's (the
+   * joint between them moves little against the segment's size). */
+  int next = n_anchor == 0;
+  for (int dc = -1; n_anchor == 0 && dc <= 1; dc += 2)
+    for (size_t j = 0; j < t->n && n_anchor < AD_TRK_MAX_ANCHORS; j++)
+      if (t->m[j].cluster == t->m[i].cluster + dc && t->m[j].active &&
+          out[j].state == AD_TRACK_TRACKED && isfinite(out[j].u_px) && isfinite(out[j].v_px)) {
+        anchor[n_anchor] = (int)j;
+        now_uv[2 * n_anchor] = out[j].u_px, now_uv[2 * n_anchor + 1] = out[j].v_px;
+        n_anchor++;
+      }
+  if (n_anchor == 0 || !ad_trk_predict(t, i, anchor, n_anchor, now_uv, u, v, s))
+    return 0;
+  /* Long after the marker was last seen, the segment's turn and scale in
+   * the image since then matter more than the offset's old velocity. */
+  for (long r = t->step - 1; n_anchor >= 2 && r > t->step - AD_TRK_HIST + 6 && r >= 1; r--) {
+    double ou, ov;
+    if (!ad_trk_offset_at(t, i, anchor, n_anchor, r, &ou, &ov))
+      continue;
+    if (t->step - r > (long)AD_TRK_RIGID_VEL_FRAMES)
+      ad_trk_similarity_at(t, i, anchor, n_anchor, r, t->step, now_uv, u, v);
+    break;
+  }
+  return next ? 2 : 1;
+}
+
 void ad_trk_stop(AdTracker *t, Marker *m, AdTrackPoint *p)
 {
   m->active = 0;

@@ -25,15 +25,21 @@
  * max(2 σ, 0.8 k) of it, round, of the marker's size and contrast, not
  * touching another blob, no other blob within three times that, and not
  * the clean match of another marker. Anything less leaves the frame as
- * the matching stage judged it. */
+ * the matching stage judged it.
+ *
+ * The prediction also vetoes (JUMP) a clean match: one far from it
+ * (beyond 3 σ + 1.5 px × scale while σ ≤ 3 px × scale); one found again
+ * after a gap beyond 2 σ + 1 px × scale (2.5 px × scale once σ is
+ * larger); one nearer to an unresolved mate's prediction than to its own;
+ * and, with the partner camera, one found again after a longer gap than a
+ * marker coasts alone with no mate seen to predict it. tracker_reacquire.c
+ * uses the same prediction for stopped (SEARCHING) markers. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "tracker_internal.h"
 
-/* Frames over which the offset's velocity is extrapolated, then held. */
-#define AD_TRK_RIGID_VEL_FRAMES 6.0
 
 AdStatus ad_tracker_set_clusters(AdTracker *t, const int *cluster, AdError *err)
 {
@@ -77,7 +83,7 @@ static int anchor_mean(const AdTracker *t, const int *anchor, int n_anchor, long
 }
 
 /* Offset of marker i from the anchors' mean at `step`; 0 when unknown. */
-static int offset_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long step,
+int ad_trk_offset_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long step,
                      double *ou, double *ov)
 {
   const double *p = hist_at(t, i, step);
@@ -95,7 +101,7 @@ static int offset_at(const AdTracker *t, size_t i, const int *anchor, int n_anch
  * applied to marker i's position at r. 0 with one anchor, anchors less
  * than 2 px × scale apart, or a map turning by more than 60° or scaling
  * outside [0.7, 1.4] (not a rigid body's image). */
-static int similarity_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long r,
+int ad_trk_similarity_at(const AdTracker *t, size_t i, const int *anchor, int n_anchor, long r,
                          long to, const double *now_uv, double *pu, double *pv)
 {
   if (n_anchor < 2)
@@ -131,12 +137,12 @@ static int shift_at(const AdTracker *t, size_t i, const int *anchor, int n_ancho
                     long to, const double *now_uv, double *pu, double *pv)
 {
   double ou, ov, ou2, ov2, mu, mv;
-  if (!offset_at(t, i, anchor, n_anchor, r, &ou, &ov) ||
+  if (!ad_trk_offset_at(t, i, anchor, n_anchor, r, &ou, &ov) ||
       !anchor_mean(t, anchor, n_anchor, to, now_uv, &mu, &mv))
     return 0;
   double vu = 0, vv = 0;
   for (long r2 = r - 4; r2 <= r - 2; r2++)
-    if (offset_at(t, i, anchor, n_anchor, r2, &ou2, &ov2)) {
+    if (ad_trk_offset_at(t, i, anchor, n_anchor, r2, &ou2, &ov2)) {
       vu = (ou - ou2) / (double)(r - r2), vv = (ov - ov2) / (double)(r - r2);
       break;
     }
@@ -152,23 +158,23 @@ static int shift_at(const AdTracker *t, size_t i, const int *anchor, int n_ancho
  * image, which the shift misses in a fast swing), whichever of the two
  * would have predicted the marker better at r from a clean frame 3–6
  * frames before it (the shift when that cannot be told). */
-static int predict(const AdTracker *t, size_t i, const int *anchor, int n_anchor,
+int ad_trk_predict(const AdTracker *t, size_t i, const int *anchor, int n_anchor,
                    const double *now_uv, double *pu, double *pv, double *sigma)
 {
   long s = t->step;
   for (long r = s - 1; r > s - AD_TRK_HIST + 6 && r >= 1; r--) {
     double ou, ov;
-    if (!offset_at(t, i, anchor, n_anchor, r, &ou, &ov))
+    if (!ad_trk_offset_at(t, i, anchor, n_anchor, r, &ou, &ov))
       continue;
     *sigma = t->scale * (0.15 + 0.12 * pow((double)(s - r), 1.5));
     const double *pr = hist_at(t, i, r);
     for (long r0 = r - 3; n_anchor >= 2 && r0 >= r - 6 && r0 >= 1; r0--) {
       double su, sv, hu, hv;
-      if (!similarity_at(t, i, anchor, n_anchor, r0, r, NULL, &su, &sv) ||
+      if (!ad_trk_similarity_at(t, i, anchor, n_anchor, r0, r, NULL, &su, &sv) ||
           !shift_at(t, i, anchor, n_anchor, r0, r, NULL, &hu, &hv))
         continue;
       if (hypot(su - pr[0], sv - pr[1]) < hypot(hu - pr[0], hv - pr[1]) &&
-          similarity_at(t, i, anchor, n_anchor, r, s, now_uv, pu, pv))
+          ad_trk_similarity_at(t, i, anchor, n_anchor, r, s, now_uv, pu, pv))
         return 1;
       break;
     }
@@ -313,7 +319,7 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
       n_anchor++;
     }
     double ru, rv, rs;
-    if (n_anchor == 0 || !predict(t, i, anchor, n_anchor, now_uv, &ru, &rv, &rs)) {
+    if (n_anchor == 0 || !ad_trk_predict(t, i, anchor, n_anchor, now_uv, &ru, &rv, &rs)) {
       /* Found again after a gap longer than a marker coasts alone (the
        * other camera's prediction carried it) with none of its mates to
        * vouch for the blob: it may be a mate's (one never seeded, or lost
@@ -334,9 +340,10 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
         m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
       /* Found again after a gap: its mates' prediction is closer than
        * its σ says (about half of it, and a stale one too); a blob beyond
-       * min(2 σ + 1, 2.5) px × scale of it is a neighbour's (a mate never
-       * seeded, one lost) as likely as its own. */
-      if ((m->blind_run > 0 || m->reacquire_left > 0) && d > (rs <= 3.0 * s ? 2.0 * rs + s : 2.5 * s))
+       * 2 σ + 1 px × scale of it (2.5 px × scale once σ > 3 px × scale) is
+       * a neighbour's (a mate never seeded, one lost) as likely as its own. */
+      double far = rs <= 3.0 * s ? 2.0 * rs + s : 2.5 * s;
+      if ((m->blind_run > 0 || m->reacquire_left > 0) && d > far)
         m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
     }
     if (clean[i])
@@ -374,44 +381,4 @@ void ad_trk_rigid_record(AdTracker *t, const AdTrackPoint *out)
     h[0] = ok ? out[i].u_px : (double)NAN;
     h[1] = ok ? out[i].v_px : (double)NAN;
   }
-}
-
-int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, double *u,
-                         double *v, double *s)
-{
-  if (!t->clusters || t->m[i].cluster < 0)
-    return 0;
-  int anchor[AD_TRK_MAX_ANCHORS], n_anchor = 0;
-  double now_uv[2 * AD_TRK_MAX_ANCHORS];
-  for (size_t j = 0; j < t->n && n_anchor < AD_TRK_MAX_ANCHORS; j++)
-    if (j != i && t->m[j].cluster == t->m[i].cluster && t->m[j].active &&
-        out[j].state == AD_TRACK_TRACKED && isfinite(out[j].u_px) && isfinite(out[j].v_px)) {
-      anchor[n_anchor] = (int)j;
-      now_uv[2 * n_anchor] = out[j].u_px, now_uv[2 * n_anchor + 1] = out[j].v_px;
-      n_anchor++;
-    }
-  /* None of its own segment's markers seen: the next segment's (the
-   * joint between them moves little against the segment's size). */
-  int next = n_anchor == 0;
-  for (int dc = -1; n_anchor == 0 && dc <= 1; dc += 2)
-    for (size_t j = 0; j < t->n && n_anchor < AD_TRK_MAX_ANCHORS; j++)
-      if (t->m[j].cluster == t->m[i].cluster + dc && t->m[j].active &&
-          out[j].state == AD_TRACK_TRACKED && isfinite(out[j].u_px) && isfinite(out[j].v_px)) {
-        anchor[n_anchor] = (int)j;
-        now_uv[2 * n_anchor] = out[j].u_px, now_uv[2 * n_anchor + 1] = out[j].v_px;
-        n_anchor++;
-      }
-  if (n_anchor == 0 || !predict(t, i, anchor, n_anchor, now_uv, u, v, s))
-    return 0;
-  /* Long after the marker was last seen, the segment's turn and scale in
-   * the image since then matter more than the offset's old velocity. */
-  for (long r = t->step - 1; n_anchor >= 2 && r > t->step - AD_TRK_HIST + 6 && r >= 1; r--) {
-    double ou, ov;
-    if (!offset_at(t, i, anchor, n_anchor, r, &ou, &ov))
-      continue;
-    if (t->step - r > (long)AD_TRK_RIGID_VEL_FRAMES)
-      similarity_at(t, i, anchor, n_anchor, r, t->step, now_uv, u, v);
-    break;
-  }
-  return next ? 2 : 1;
 }
