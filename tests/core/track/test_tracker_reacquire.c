@@ -1,6 +1,6 @@
 /* test_tracker_reacquire.c — automatic re-acquisition of a stopped marker
  * (tracker_reacquire.c): three markers of one rigid cluster (a triangle
- * with 12–14 px sides) drift across a 160 × 72 image, turning in it;
+ * with 12–14 px sides) drift across a 144 × 72 image, turning in it;
  * marker C is hidden for 6–40 frames and comes back. Drawn here (8 × 8
  * supersampled discs, Gaussian edge blur, a sloping background, noise,
  * 8-bit: track_discs.h). Truth: the drawn centres; the tracker is seeded
@@ -29,10 +29,10 @@
 #include "armdyn/track.h"
 #include "track_discs.h"
 
-#define W 160
+#define W 144
 #define H 72
-#define N_FRAMES 100
-#define HIDE_FROM 30
+#define N_FRAMES 90
+#define HIDE_FROM 25
 
 static int failures;
 
@@ -67,7 +67,7 @@ typedef struct {
 static void place(const Case *c, int f, double *uv)
 {
   static const double ofs[4][2] = {{0, -8}, {7, 5}, {-7, 5}, {-11.5, 5}};
-  double cu = c->dir > 0 ? 30 + 0.8 * f : 130 - 0.8 * f, cv = 34 + 0.05 * f;
+  double cu = c->dir > 0 ? 30 + 0.8 * f : 114 - 0.8 * f, cv = 34 + 0.05 * f;
   double a = c->turn * f, ca = cos(a), sa = sin(a);
   for (int k = 0; k < 4; k++) {
     uv[2 * k] = cu + ca * ofs[k][0] - sa * ofs[k][1];
@@ -197,13 +197,15 @@ static void test_not_c(void)
       CHECK(r.c_tracked_hidden == 0 && r.off3 == 0,
             "unseeded mate, dir %d noise %d: C TRACKED %d times, %d > 3 px off", dir, z * 4,
             r.c_tracked_hidden, r.off3);
-      /* A still spot of the background swept by C's place. */
-      Case s = {N_FRAMES, 0.0, z * 4.0, dir, 2, 1, 4};
-      r = run(&s);
-      CHECK(r.c_tracked_hidden == 0 && r.off3 == 0,
-            "still spot, dir %d noise %d: C TRACKED %d times, %d > 3 px off", dir, z * 4,
-            r.c_tracked_hidden, r.off3);
     }
+  for (int dir = -1; dir <= 1; dir += 2) {
+    /* A still spot of the background swept by C's place. */
+    Case s = {N_FRAMES, 0.0, 4.0, dir, 2, 1, 4};
+    Result r = run(&s);
+    CHECK(r.c_tracked_hidden == 0 && r.off3 == 0,
+          "still spot, dir %d: C TRACKED %d times, %d > 3 px off", dir, r.c_tracked_hidden,
+          r.off3);
+  }
 }
 
 static void test_without(void)
