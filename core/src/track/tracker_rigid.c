@@ -323,9 +323,12 @@ void ad_trk_rigid(AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
       /* Found again after a gap longer than a marker coasts alone (the
        * other camera's prediction carried it) with none of its mates to
        * vouch for the blob: it may be a mate's (one never seeded, or lost
-       * too), which lies on the same epipolar line. */
+       * too), which lies on the same epipolar line, unless it sits at the
+       * prediction (within 1.5 px × scale). */
       if (t->stereo && m->blind_run > t->o.max_blind_frames && m->assigned >= 0 &&
-          !(m->flags & bad))
+          !(m->flags & bad) &&
+          hypot(m->cand[m->assigned].blob.u_px - m->cu, m->cand[m->assigned].blob.v_px - m->cv) >
+              1.5 * t->scale)
         m->flags |= AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
       continue;
     }
