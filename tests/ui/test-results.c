@@ -206,6 +206,30 @@ static void check_peak_columns_fit(GtkWidget *peaks)
                gtk_widget_get_allocated_width(GTK_WIDGET(tv)));
 }
 
+/* The peak table is as tall as its rows and leaves the wheel to the page
+ * (it showed 7½ of 8 rows and scrolled itself under the pointer). */
+static void check_peak_rows_fit(GtkWidget *peaks)
+{
+  GtkAdjustment *v = gtk_scrolled_window_get_vadjustment(GTK_SCROLLED_WINDOW(peaks));
+  AD_CHECK_MSG(gtk_adjustment_get_upper(v) <= gtk_adjustment_get_page_size(v) + 1.0,
+               "the peak table scrolls by itself: %.0f px of rows in %.0f px",
+               gtk_adjustment_get_upper(v), gtk_adjustment_get_page_size(v));
+  GdkWindow *win = gtk_widget_get_window(peaks);
+  AD_CHECK(win != NULL);
+  if (!win)
+    return;
+  GdkEvent *ev = gdk_event_new(GDK_SCROLL);
+  ev->scroll.window = g_object_ref(win);
+  ev->scroll.direction = GDK_SCROLL_DOWN;
+  ev->scroll.time = GDK_CURRENT_TIME;
+  GdkSeat *seat = gdk_display_get_default_seat(gdk_window_get_display(win));
+  gdk_event_set_device(ev, gdk_seat_get_pointer(seat));
+  gdk_event_set_source_device(ev, gdk_seat_get_pointer(seat));
+  gboolean kept = gtk_widget_event(peaks, ev);
+  gdk_event_free(ev);
+  AD_CHECK_MSG(!kept, "the peak table keeps the mouse wheel from the page");
+}
+
 static void test_results(void)
 {
   g_autofree char *path = g_build_filename(tmp_dir, "results.db", NULL);
@@ -311,8 +335,10 @@ static void test_results(void)
 
   /* The peak table: the closed-form peaks of what was stored. */
   GtkWidget *peaks = table_named(screen, _("Peak values"));
-  if (peaks)
+  if (peaks) {
     check_peak_columns_fit(peaks);
+    check_peak_rows_fit(peaks);
+  }
   if (peaks) {
     g_autofree char *q = cell(peaks, 0, 0), *v0 = cell(peaks, 0, 1), *q3 = cell(peaks, 3, 0);
     g_autofree char *v3 = cell(peaks, 3, 1), *t3 = cell(peaks, 3, 2);

@@ -17,7 +17,10 @@ enum { CTL_NAME, CTL_REACH, CTL_MARGIN, CTL_RATIO, CTL_LIMIT, CTL_N };
 enum { CMP_SESSION, CMP_TRIAL, CMP_PEAK, CMP_TIME, CMP_N };
 enum { EXC_FROM, EXC_TO, EXC_FRAMES, EXC_SEGMENT, EXC_CAUSE, EXC_N };
 
-/* numeric: bit c set when column c holds a number (right-aligned). */
+/* numeric: bit c set when column c holds a number (right-aligned).
+ * min_height 0: as tall as all its rows, never scrolled on its own, so
+ * the mouse wheel over it scrolls the page (the peak table showed 7½ of
+ * its 8 rows and kept the wheel). */
 static GtkWidget *table(GtkListStore *store, const char *name, const char *const *titles, int n,
                         unsigned numeric, int min_height)
 {
@@ -38,8 +41,9 @@ static GtkWidget *table(GtkListStore *store, const char *name, const char *const
   GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(scroll), GTK_SHADOW_IN);
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_AUTOMATIC,
-                                 GTK_POLICY_AUTOMATIC);
-  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(scroll), min_height);
+                                 min_height > 0 ? GTK_POLICY_AUTOMATIC : GTK_POLICY_NEVER);
+  if (min_height > 0)
+    gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(scroll), min_height);
   gtk_scrolled_window_set_propagate_natural_height(GTK_SCROLLED_WINDOW(scroll), TRUE);
   gtk_container_add(GTK_CONTAINER(scroll), view);
   return scroll;
@@ -101,7 +105,7 @@ void ad_results_tables_init(AdResultsTables *t)
                                                   N_("% of norm"), N_("Norm (mean ± SD)"),
                                                   N_("Source of the norm")};
   t->peak_widget = titled(_("Peak values"),
-                          table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0x1E, 200), TRUE);
+                          table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0x1E, 0), FALSE);
   g_object_unref(t->peaks);
 
   static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
