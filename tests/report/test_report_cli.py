@@ -176,6 +176,15 @@ for lang in ("en", "it"):
         check(f"{lang}: a verdict per control ({n_controls})", found >= n_controls,
               f"{found} verdicts")
     if lang == "en":
+        flat = " ".join(text.split())
+        # A moment never produced is "—" with one note, not an "∞" per row;
+        # the controls not reached share one sentence.
+        check("en: no '∞' in the controls table", "∞" not in flat)
+        check("en: the 'never produced' note at most once",
+              flat.count("there is no capacity to compare the demand with") <= 1)
+        unreached = flat.count("was not reached in the recorded movements")
+        check(f"en: one sentence for the controls not reached ({unreached} single ones)",
+              unreached <= 1)
         raw = open(pdf, "rb").read()
         for k, sec in enumerate(["Patient and session", "Measurement quality", "Results",
                                  "Car controls", "Comparison with earlier sessions",

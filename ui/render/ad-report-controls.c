@@ -99,23 +99,59 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
   const char *head[] = {C_("report", "Control"),          C_("report", "Margin (mm)"), C_("report", "Limiting joint"),
                         C_("report", "Demand (N·m)"),     C_("report", "Demand / capacity"), C_("report", "Verdict")};
   ad_flow_table_header(tb, head);
+  guint never_produced = 0;
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = controls->pdata[i];
     g_autofree gchar *label = g_markup_escape_text(c->label, -1);
     g_autofree gchar *margin = ad_report_number(c->margin_mm, 0);
     g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
     g_autofree gchar *pct_n = ad_report_number(100.0 * c->ratio, 0);
+    /* Never produced: "—", said once under the table (an "∞" beside every
+     * "not reached" alarmed more than it told). */
+    if (!isfinite(c->ratio) && c->limiting >= 0 && !c->failed)
+      never_produced++;
     g_autofree gchar *ratio = isfinite(c->ratio) && c->ratio > 9.99 ? g_strdup("> 999 %")
                               : isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
-                              : c->limiting >= 0 ? g_strdup("∞")
-                                                 : g_strdup("—");
+                                                   : g_strdup("—");
     g_autofree gchar *verdict = g_strdup_printf("<b>%s</b>", control_verdict(c));
     ad_report_row(tb, label, margin, c->limiting >= 0 ? ad_report_moment_label(c->limiting) : "—",
                   demand, ratio, verdict, NULL);
   }
   ad_flow_table(f, tb);
+  if (never_produced > 0)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("Demand / capacity “—”: the patient did not produce a moment in that "
+                   "direction in the trials, so there is no capacity to compare the demand "
+                   "with."));
+  /* The controls not reached get one sentence together, the others one each. */
+  g_autoptr(GString) unreached = g_string_new(NULL);
+  guint n_unreached = 0;
   for (guint i = 0; i < controls->len; i++) {
-    g_autofree gchar *line = control_sentence(controls->pdata[i]);
+    const AdReportControl *c = controls->pdata[i];
+    if (!c->reachable && c->in_arm_range && isfinite(c->margin_mm)) {
+      g_autofree gchar *label = g_markup_escape_text(c->label, -1);
+      g_autofree gchar *margin = ad_report_number(fabs(c->margin_mm), 0);
+      /* Translators: a control and how far (mm) beyond the hand's reach it lies */
+      g_autofree gchar *item = g_strdup_printf(_("<b>%s</b> (%s mm)"), label, margin);
+      g_string_append(unreached, n_unreached++ ? "; " : "");
+      g_string_append(unreached, item);
+    }
+  }
+  if (n_unreached > 1) {
+    g_autofree gchar *line = g_strdup_printf(
+        /* Translators: %s lists the controls, each with its distance in mm */
+        _("Not reached in the recorded movements, although within the range of the arm's "
+          "joints (distance beyond the furthest the hand went): %s. Record a reach towards "
+          "them before deciding."),
+        unreached->str);
+    g_autofree gchar *bullet = g_strdup_printf("• %s", line);
+    ad_flow_text(f, AD_FLOW_BODY, bullet);
+  }
+  for (guint i = 0; i < controls->len; i++) {
+    const AdReportControl *c = controls->pdata[i];
+    if (n_unreached > 1 && !c->reachable && c->in_arm_range && isfinite(c->margin_mm))
+      continue;
+    g_autofree gchar *line = control_sentence(c);
     g_autofree gchar *bullet = g_strdup_printf("• %s", line);
     ad_flow_text(f, AD_FLOW_BODY, bullet);
   }
