@@ -76,8 +76,15 @@ for tid, name in ((static_id, "s.trc"), (dyn_id, "d.trc")):
     assert rc == 0, err
 rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
                      os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
-                     "--out", os.path.join(tmp, "t.csv"), "--trial", dyn_id)
+                     "--out", os.path.join(tmp, "t.csv"), "--trial", dyn_id,
+                     "--summary", os.path.join(tmp, "summary.json"))
 assert rc == 0, err
+# The movements the metrics found (analyse --summary): the reach figures are
+# of the fastest one, and the report says which.
+import json
+with open(os.path.join(tmp, "summary.json")) as fh:
+    phases = json.load(fh).get("phases", [])
+fastest = 1 + max(range(len(phases)), key=lambda k: phases[k]["peak_speed_m_s"]) if phases else 0
 
 con = sqlite3.connect(db)
 aid = con.execute("SELECT max(id) FROM analyses WHERE trial_id = ?", (dyn_id,)).fetchone()[0]
@@ -182,6 +189,11 @@ for lang in ("en", "it"):
         check("en: no '∞' in the controls table", "∞" not in flat)
         check("en: the 'never produced' note at most once",
               flat.count("there is no capacity to compare the demand with") <= 1)
+        if len(phases) > 1:
+            which = f"movement {fastest} of {len(phases)} (the fastest)"
+            # movement time, time to peak, speed peaks, SPARC
+            check(f"en: the reach figures say '{which}'", flat.count(which) == 4,
+                  f"{flat.count(which)} times")
         unreached = flat.count("was not reached in the recorded movements")
         check(f"en: one sentence for the controls not reached ({unreached} single ones)",
               unreached <= 1)

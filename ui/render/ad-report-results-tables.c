@@ -11,9 +11,52 @@
 #include "ad-report-format.h"
 #include "ad-report-norms.h"
 
+#include "armdyn/metrics.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 #include <string.h>
+
+/* Which movement the reach figures (movement time, time to peak, speed
+ * peaks, SPARC) describe: the phase holding the peak hand speed (metrics.h,
+ * "PRIMARY"), found again in the stored hand speed with the same phase
+ * rule. *n gets the number of movements; returns the 1-based number of the
+ * one described, 0 when unknown. */
+static int described_movement(const AdReportTrial *t, size_t *n)
+{
+  *n = 0;
+  const AdSeries *s = ad_report_find_series(t->analysis, "hand_speed");
+  if (!s || s->n_samples < 2 || !(s->rate_hz > 0))
+    return 0;
+  double *time = g_new(double, s->n_samples);
+  size_t best = 0;
+  for (gsize i = 0; i < s->n_samples; i++) {
+    time[i] = s->t0_s + (double)i / s->rate_hz;
+    if (isfinite(s->samples[i]) && !(s->samples[i] <= s->samples[best]))
+      best = i;
+  }
+  AdPhaseMetrics *ph = g_new0(AdPhaseMetrics, AD_METRICS_MAX_PHASES);
+  AdMetricsOptions mo = ad_metrics_default_options();
+  *n = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, time, s->samples, s->n_samples, &mo);
+  int which = 0;
+  for (size_t k = 0; k < *n && !which; k++)
+    if (ph[k].first <= best && best <= ph[k].last)
+      which = (int)k + 1;
+  g_free(ph);
+  g_free(time);
+  return which;
+}
+
+/* The reach figures that are of one movement only. */
+static gboolean of_one_movement(const char *key)
+{
+  static const char *const keys[] = {"movement time", "time to peak hand speed",
+                                     "hand speed peaks", "SPARC smoothness"};
+  for (size_t i = 0; i < G_N_ELEMENTS(keys); i++)
+    if (strcmp(key, keys[i]) == 0)
+      return TRUE;
+  return FALSE;
+}
 
 void ad_report_angles_table(AdFlow *f, const AdReportTrial *t)
 {
@@ -101,6 +144,8 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
   ad_flow_table_header(tr, head_r);
   int age = ad_report_age_years(m->patient->birth_date, m->session->date);
   guint n_torques = 0, n_reach = 0;
+  size_t n_moves = 0;
+  int moved = described_movement(t, &n_moves);
   g_autoptr(GPtrArray) sources = g_ptr_array_new_with_free_func(g_free);
   GArray *order = peak_order(t->analysis);
   for (guint r = 0; r < order->len; r++) {
@@ -119,7 +164,14 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
       continue;
     }
     if (!g_str_has_prefix(p->name, "peak ")) {
-      ad_report_row(tr, name, value, "", NULL);
+      /* Say which movement a figure of one movement is of, when there are
+       * several (it read as if of the whole trial). */
+      g_autofree gchar *which = n_moves > 1 && moved > 0 && of_one_movement(key)
+                                    /* Translators: movement k of n, the fastest */
+                                    ? g_strdup_printf(_("movement %d of %zu (the fastest)"),
+                                                      moved, n_moves)
+                                    : g_strdup("");
+      ad_report_row(tr, name, value, which, NULL);
       n_reach++;
       continue;
     }
