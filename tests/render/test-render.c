@@ -452,8 +452,8 @@ static void test_owned_range(void)
                           .hidden = hidden},
                          {.label = "B", .n = N, .rate_hz = 20, .y = b,
                           .color = AD_COLOR_VERMILION}};
-    AdPlotRange r[2] = {{"norm A", 2.0, 3.0, AD_COLOR_BLUE, 1},
-                        {"alone", -0.6, -0.5, AD_COLOR_BLUISH_GREEN, 0}};
+    AdPlotRange r[2] = {{"norm A", 0.15, 0.25, AD_COLOR_BLUE, 1},
+                        {"alone", -0.22, -0.2, AD_COLOR_BLUISH_GREEN, 0}};
     AdPlot p = ad_plot_default();
     p.series = s;
     p.n_series = 2;
@@ -467,22 +467,76 @@ static void test_owned_range(void)
     image_done(&im);
     int x = (int)ad_plot_layout_x_of(&l, 3.3);
     if (!hidden) {
-      AD_CHECK_MSG(l.y_max >= 3.0, "axis %.2f … %.2f leaves the band out", l.y_min, l.y_max);
-      int y = (int)ad_plot_layout_y_of(&l, 2.5);
+      AD_CHECK_MSG(l.y_max >= 0.25, "axis %.2f … %.2f leaves the band out", l.y_min, l.y_max);
+      int y = (int)ad_plot_layout_y_of(&l, 0.2);
       AD_CHECK_MSG(!is_white(&im, x, y), "band of a shown series not shaded");
     } else {
-      AD_CHECK_MSG(l.y_max < 2.0, "a hidden series' band still stretches the axis to %.2f",
+      AD_CHECK_MSG(l.y_max < 0.15, "a hidden series' band still stretches the axis to %.2f",
                    l.y_max);
       int blue = count_color(&im, (int)l.area_x, (int)(l.area_x + l.area_w), (int)l.area_y,
                              (int)(l.area_y + l.area_h), AD_COLOR_BLUE, 40);
       AD_CHECK_MSG(blue == 0, "hidden series: %d pixels of its colour in the plot", blue);
     }
-    int y_alone = (int)ad_plot_layout_y_of(&l, -0.55);
+    int y_alone = (int)ad_plot_layout_y_of(&l, -0.21);
     AD_CHECK_MSG(!is_white(&im, x, y_alone), "the standalone range is not shaded (hidden %d)",
                  hidden);
     AD_CHECK(l.n_legend == 4);
     cairo_surface_destroy(im.s);
   }
+}
+
+/* A range far beyond the data (a 25 N·m norm beside a 0.5 N·m peak) stays
+ * out of the automatic axis, the data keeping at least half the height,
+ * and is marked by an arrow of its colour at the edge it lies beyond; a
+ * range near the data is inside the axis as before. Both signs, above
+ * and below. */
+static void test_far_range(void)
+{
+  enum { N = 200 };
+  static double y[N];
+  for (int sign = -1; sign <= 1; sign += 2)
+    for (int side = -1; side <= 1; side += 2)
+      for (int near = 0; near <= 1; near++) {
+        /* data from 0 to 0.5·sign; the range at side·(near ? 0.35 : 25) */
+        for (int i = 0; i < N; i++)
+          y[i] = 0.5 * sign * sine(i / 20.0) * sine(i / 20.0);
+        double c = side * (near ? 0.35 : 25.0);
+        AdPlotSeries s = {.label = "M", .n = N, .rate_hz = 20, .y = y, .color = AD_COLOR_BLUE};
+        AdPlotRange r = {"norm", c - 0.1, c + 0.1, AD_COLOR_VERMILION, 1};
+        AdPlot p = ad_plot_default();
+        p.series = &s;
+        p.n_series = 1;
+        p.ranges = &r;
+        p.n_ranges = 1;
+        Image im = image_new();
+        cairo_t *cr = cairo_create(im.s);
+        AdPlotLayout l;
+        ad_plot_render_layout(cr, &p, W, H, &l);
+        cairo_destroy(cr);
+        image_done(&im);
+        double lo = fmin(0, 0.5 * sign), hi = fmax(0, 0.5 * sign);
+        AD_CHECK_MSG(l.y_min <= lo && l.y_max >= hi, "data cut: axis %.2f … %.2f", l.y_min,
+                     l.y_max);
+        int x0 = (int)l.area_x, x1 = (int)(l.area_x + l.area_w);
+        int top = count_color(&im, x0, x1, (int)l.area_y, (int)(l.area_y + l.area_h / 4),
+                              AD_COLOR_VERMILION, 40);
+        int bottom = count_color(&im, x0, x1, (int)(l.area_y + 3 * l.area_h / 4),
+                                 (int)(l.area_y + l.area_h), AD_COLOR_VERMILION, 40);
+        if (near) {
+          AD_CHECK_MSG(l.y_min <= c - 0.1 && l.y_max >= c + 0.1,
+                       "a near range left out: axis %.2f … %.2f, range at %.1f", l.y_min,
+                       l.y_max, c);
+        } else {
+          AD_CHECK_MSG((hi - lo) >= 0.5 * (l.y_max - l.y_min) * 0.8,
+                       "data squashed: %.2f of an axis %.2f … %.2f (sign %d, side %d)", hi - lo,
+                       l.y_min, l.y_max, sign, side);
+          AD_CHECK_MSG(l.y_min > c + 0.1 || l.y_max < c - 0.1, "far range in the axis");
+          AD_CHECK_MSG(side > 0 ? top > 10 && bottom == 0 : bottom > 10 && top == 0,
+                       "edge mark: %d px of its colour at the top, %d at the bottom (side %d)",
+                       top, bottom, side);
+        }
+        cairo_surface_destroy(im.s);
+      }
 }
 
 static void test_empty(void)
@@ -745,6 +799,7 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_joint_names);
   AD_TEST_RUN(test_toggle_band_cursor);
   AD_TEST_RUN(test_owned_range);
+  AD_TEST_RUN(test_far_range);
   AD_TEST_RUN(test_empty);
   AD_TEST_RUN(test_workspace);
   AD_TEST_RUN(test_bars);

@@ -10,6 +10,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,10 +34,26 @@ static size_t n_series(const AdPlot *p)
   return p->n_series < AD_PLOT_MAX_SERIES ? p->n_series : AD_PLOT_MAX_SERIES;
 }
 
-/* Time from every series (so that toggling one does not move the axis),
- * values from the visible ones, their bands and the ranges. */
-static bool data_limits(const AdPlot *p, double *t0, double *t1, double *y0, double *y1)
+/* A range is counted in the automatic axis only while the data keep at
+ * least this share of the height; one further out is marked at the edge
+ * (draw_far_ranges). A norm of 25.4 N·m beside a −0.5 N·m peak squashed
+ * the curves into a third of the plot. One rule for the window and the
+ * report: both draw with ad_plot_render. */
+#define AD_PLOT_DATA_SHARE 0.5
+
+static bool range_near(const AdPlotRange *r, double d0, double d1, double y0, double y1)
 {
+  double lo = fmin(y0, r->y_lo), hi = fmax(y1, r->y_hi);
+  return !(d1 > d0) || d1 - d0 >= AD_PLOT_DATA_SHARE * (hi - lo) - 1e-12 * fabs(hi - lo);
+}
+
+/* Time from every series (so that toggling one does not move the axis),
+ * values from the visible ones, their bands and the ranges near them
+ * (range_near; bit r of *far set for a shown range r < 64 left out). */
+static bool data_limits(const AdPlot *p, double *t0, double *t1, double *y0, double *y1,
+                        uint64_t *far)
+{
+  *far = 0;
   *t0 = INFINITY, *t1 = -INFINITY, *y0 = INFINITY, *y1 = -INFINITY;
   for (size_t k = 0; k < n_series(p); k++) {
     const AdPlotSeries *s = &p->series[k];
@@ -64,13 +81,46 @@ static bool data_limits(const AdPlot *p, double *t0, double *t1, double *y0, dou
     }
   }
   bool any = isfinite(*y0);
+  double d0 = *y0, d1 = *y1;
   for (size_t r = 0; r < p->n_ranges; r++)
     if (isfinite(p->ranges[r].y_lo) && isfinite(p->ranges[r].y_hi) && any &&
         ad_plot_range_shown(p, &p->ranges[r])) {
+      if (r < 64 && !range_near(&p->ranges[r], d0, d1, *y0, *y1)) {
+        *far |= UINT64_C(1) << r;
+        continue;
+      }
       *y0 = fmin(*y0, p->ranges[r].y_lo);
       *y1 = fmax(*y1, p->ranges[r].y_hi);
     }
   return any;
+}
+
+/* A range beyond the axis: an arrow at the top or bottom edge, in its
+ * colour, pointing to where it lies, with its middle value (the legend
+ * names it). */
+static void draw_far_ranges(AdText *t, const AdPlot *p, const AdPlotLayout *l, uint64_t far)
+{
+  cairo_t *cr = t->cr;
+  double fs = t->size, x = l->area_x + l->area_w - 0.6 * fs;
+  for (size_t r = 0; r < p->n_ranges && r < 64; r++) {
+    const AdPlotRange *rg = &p->ranges[r];
+    double mid = 0.5 * (rg->y_lo + rg->y_hi);
+    bool above = mid > l->y_max;
+    if (!(far & (UINT64_C(1) << r)) || (!above && !(mid < l->y_min)))
+      continue;
+    double tip = above ? l->area_y + 0.2 * fs : l->area_y + l->area_h - 0.2 * fs;
+    double base = above ? tip + 0.7 * fs : tip - 0.7 * fs;
+    ad_set_color(cr, rg->color, 1);
+    cairo_move_to(cr, x, tip);
+    cairo_line_to(cr, x - 0.4 * fs, base);
+    cairo_line_to(cr, x + 0.4 * fs, base);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+    char buf[64];
+    ad_format_tick(buf, sizeof buf, mid, 0.1);
+    ad_text_draw(t, buf, 0.85, false, x - 0.7 * fs, 0.5 * (tip + base), 1, 0.5, 0);
+    x -= 5 * fs; /* the next one beside it */
+  }
 }
 
 /* ---- axes ------------------------------------------------------------- */
@@ -184,7 +234,8 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
   double fs = t.size, pad = 0.6 * fs, lw = p->line_width > 0 ? p->line_width : 1.5;
 
   double t0, t1, y0, y1;
-  bool any = data_limits(p, &t0, &t1, &y0, &y1);
+  uint64_t far;
+  bool any = data_limits(p, &t0, &t1, &y0, &y1, &far);
   if (!(t1 > t0))
     t0 = isfinite(t0) ? t0 : 0, t1 = t0 + 1;
   if (!any)
@@ -273,6 +324,8 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
       ad_plot_draw_series(cr, &lay, s, s->line_width > 0 ? s->line_width : lw);
   }
   draw_cursor(cr, p, &lay);
+  if (!y_fixed)
+    draw_far_ranges(&t, p, &lay, far);
   cairo_restore(cr);
 
   cairo_set_dash(cr, NULL, 0, 0);
