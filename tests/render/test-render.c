@@ -608,6 +608,80 @@ static void test_workspace(void)
 
 /* ---- bars -------------------------------------------------------------- */
 
+static bool boxes_meet(const double a[4], const double b[4])
+{
+  return a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+}
+
+/* Crowded controls (the demo's 15 in a 50 cm patch, a row at one height,
+ * a column, the labels long as the library's): no label box meets another
+ * label or a symbol; labels are drawn (not all left out); and a label
+ * with room off the hand path keeps off it (no blue pixel in its box).
+ * Two font sizes. */
+static void test_workspace_labels(void)
+{
+  enum { N = 240, NC = 15, CAP = 64 };
+  static double xyz[N * 3];
+  for (int i = 0; i < N; i++) { /* a reach forward, a little to the left */
+    double a = (double)i / (N - 1);
+    xyz[3 * i] = 60 * a, xyz[3 * i + 1] = 4 + 3 * a, xyz[3 * i + 2] = -60 + 60 * a;
+  }
+  static const char *const names[3] = {"Steering rim with power assistance, right hand at 2 o'clock",
+                                        "Push/pull hand control (right of the column): push",
+                                        "Automatic gear selector on the console: pull back"};
+  for (int layout = 0; layout < 4; layout++)
+    for (int big = 0; big <= 1; big++) {
+      AdWorkspaceControl ctl[NC];
+      int nc = layout == 3 ? 1 : NC;
+      /* layout 3: one control just left of the path in every plane */
+      ctl[0] = (AdWorkspaceControl){names[0], {30, 2, -10}, false, true};
+      for (int i = 0; i < nc && layout < 3; i++) {
+        double u = layout == 0 ? -15 + 3.5 * (i % 5) + (i % 2) : layout == 1 ? -20 + 4 * i : 8;
+        double v = layout == 0 ? 30 + 6 * (i / 5) + 2 * (i % 3) : layout == 1 ? 40 : 10 + 3 * i;
+        ctl[i] = (AdWorkspaceControl){names[i % 3], {v, u, -20 + i}, false, true};
+      }
+      double label_box[CAP][4], sym_box[CAP][4];
+      size_t n_label = 0, n_sym = 0;
+      AdWorkspacePath path = {.label = "Hand", .n = N, .xyz_cm = xyz, .color = AD_COLOR_BLUE};
+      AdWorkspace ws = ad_workspace_default();
+      ws.axis_labels[0] = "X (cm)", ws.axis_labels[1] = "Y (cm)", ws.axis_labels[2] = "Z (cm)";
+      ws.paths = &path;
+      ws.n_paths = 1;
+      ws.controls = ctl;
+      ws.n_controls = (size_t)nc;
+      ws.font_size = big ? 14 : 10;
+      ws.legend = false;
+      ws.label_boxes = label_box, ws.symbol_boxes = sym_box, ws.label_boxes_cap = CAP;
+      ws.n_label_boxes = &n_label, ws.n_symbol_boxes = &n_sym;
+      Image im = image_new();
+      cairo_t *cr = cairo_create(im.s);
+      ad_workspace_render(cr, &ws, W, H);
+      cairo_destroy(cr);
+      image_done(&im);
+      AD_CHECK_MSG(n_sym == 3 * (size_t)nc, "layout %d: %zu symbols, want %d", layout, n_sym,
+                   3 * nc);
+      AD_CHECK_MSG(n_label >= (layout == 3 ? 3 : 6), "layout %d big %d: only %zu labels drawn",
+                   layout, big, n_label);
+      int meets = 0, on_sym = 0, on_path = 0;
+      for (size_t a = 0; a < n_label; a++) {
+        for (size_t b = a + 1; b < n_label; b++)
+          meets += boxes_meet(label_box[a], label_box[b]);
+        for (size_t b = 0; b < n_sym; b++)
+          on_sym += boxes_meet(label_box[a], sym_box[b]);
+        on_path += count_color(&im, (int)ceil(label_box[a][0]), (int)floor(label_box[a][2]),
+                               (int)ceil(label_box[a][1]), (int)floor(label_box[a][3]),
+                               AD_COLOR_BLUE, 60) > 0;
+      }
+      AD_CHECK_MSG(meets == 0, "layout %d big %d: %d pairs of labels overlap", layout, big, meets);
+      AD_CHECK_MSG(on_sym == 0, "layout %d big %d: %d labels over a symbol", layout, big, on_sym);
+      printf("# workspace labels, layout %d, font %d: %zu of %d drawn, %d across the path\n",
+             layout, big ? 14 : 10, n_label, 3 * nc, on_path);
+      if (layout == 3)
+        AD_CHECK_MSG(on_path == 0, "room beside: %d labels across the path", on_path);
+      cairo_surface_destroy(im.s);
+    }
+}
+
 static void test_bars(void)
 {
   const char *cats[3] = {"Shoulder", "Elbow", "Wrist"};
@@ -802,6 +876,7 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_far_range);
   AD_TEST_RUN(test_empty);
   AD_TEST_RUN(test_workspace);
+  AD_TEST_RUN(test_workspace_labels);
   AD_TEST_RUN(test_bars);
   AD_TEST_RUN(test_files);
   /* With --release-fonts (for valgrind) pango's, cairo's and fontconfig's

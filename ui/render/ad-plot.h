@@ -255,6 +255,14 @@ typedef struct {
   const char *empty_text;
   const char *font_family;
   double font_size;
+  /* Optional outputs (tests): when not NULL, the boxes (x0, y0, x1, y1,
+   * user units) of the control labels drawn and of the control symbols,
+   * at most label_boxes_cap of each, their numbers in *n_label_boxes and
+   * *n_symbol_boxes. */
+  double (*label_boxes)[4];
+  double (*symbol_boxes)[4];
+  size_t label_boxes_cap;
+  size_t *n_label_boxes, *n_symbol_boxes;
 } AdWorkspace;
 
 AdWorkspace ad_workspace_default(void);
