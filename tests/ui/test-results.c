@@ -206,8 +206,9 @@ static void check_peak_columns_fit(GtkWidget *peaks)
                gtk_widget_get_allocated_width(GTK_WIDGET(tv)));
 }
 
-/* The peak table is as tall as its rows and leaves the wheel to the page
- * (it showed 7½ of 8 rows and scrolled itself under the pointer). */
+/* The peak table (and the car controls' one) is as tall as its rows and
+ * leaves the wheel to the page (it showed 7½ of 8 rows and scrolled
+ * itself under the pointer). */
 static void check_peak_rows_fit(GtkWidget *peaks)
 {
   GtkAdjustment *v = gtk_scrolled_window_get_vadjustment(GTK_SCROLLED_WINDOW(peaks));
@@ -718,6 +719,7 @@ static void test_results_from_cli(void)
     int rows = gtk_tree_model_iter_n_children(m, NULL);
     AD_CHECK_MSG(rows >= 3, "%d car controls", rows);
     AD_CHECK(gtk_widget_get_mapped(ctl_tv));
+    check_peak_rows_fit(gtk_widget_get_parent(ctl_tv)); /* the controls' table too */
   }
   /* Some moments have a published norm (REFERENCE §6: wrist, forearm). */
   GtkWidget *peaks = table_named(screen, _("Peak values"));

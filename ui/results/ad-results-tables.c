@@ -123,7 +123,7 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_stack_add_named(t->control_stack, none, "none");
   GtkWidget *with_chart = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
   gtk_container_add(GTK_CONTAINER(with_chart),
-                    table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 200));
+                    table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 0));
   t->demand_chart = gtk_drawing_area_new();
   gtk_widget_set_size_request(t->demand_chart, 380, 260);
   atk_object_set_name(gtk_widget_get_accessible(t->demand_chart), _("Demand against capacity"));
