@@ -530,6 +530,74 @@ static void test_scaling_source(void)
   ui_test_spin_for(0.1);
 }
 
+/* ---- a random jump with the loupe up: the reduced frame first ---------- */
+
+static gint slow_full_reads[N_FRAMES], slow_full_on_main;
+
+/* A full read that takes 0.3 s (a 1080p decode on a busy machine). */
+static gboolean slow_full(gpointer impl, long k, guint8 *rgb24, int stride, GError **error)
+{
+  if (g_main_context_is_owner(g_main_context_default()))
+    g_atomic_int_inc(&slow_full_on_main);
+  g_usleep(300000);
+  g_atomic_int_inc(&slow_full_reads[k]);
+  return synth_read(impl, k, rgb24, stride, error);
+}
+
+static const AdFrameSourceFuncs slow_funcs = {slow_full, NULL, scaling_read};
+
+/* Zoomed out with the loupe up and the pointer over the view, a jump to a
+ * frame not kept shows its reduced frame at once (no wait for the slow
+ * full frame), and the full frame the loupe shows arrives after it, read
+ * in the worker, never on the main thread while the view draws. */
+static void test_loupe_after_jump(void)
+{
+  g_autoptr(AdFrameSource) src =
+      ad_frame_source_new(W, H, N_FRAMES, 30.0, "slow", &slow_funcs, NULL);
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  GtkWidget *w = ad_video_view_new();
+  AdVideoView *v = AD_VIDEO_VIEW(w);
+  gtk_container_add(GTK_CONTAINER(win), w);
+  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
+  gtk_widget_show_all(win);
+  ui_test_spin_for(0.2);
+  ad_video_view_set_source(v, src);
+  ad_video_view_set_loupe(v, TRUE);
+  v->pointer_in = TRUE; /* as after an enter-notify over the view */
+  v->px = W / 4.0, v->py = H / 4.0;
+  AD_CHECK(ad_video_view_get_scale(v) < 1.0);
+  AD_CHECK(wait_frame(v, 0, 5.0));
+  ui_test_spin_for(1.5); /* frame 0's full frame and the read-ahead settle */
+  int early = 0, wrong = 0, late = 0;
+  const long jumps[] = {40, 9, 25};
+  for (gsize i = 0; i < G_N_ELEMENTS(jumps); i++) {
+    long k = jumps[i];
+    gint64 t0 = g_get_monotonic_time();
+    ad_video_view_set_frame(v, k);
+    wrong += !wait_frame(v, k, 5.0) || !reduced_is(v, k);
+    /* shown before the 0.3 s full read could have ended, without it */
+    early += (g_get_monotonic_time() - t0) < 250000 && v->frame == NULL;
+    gtk_widget_queue_draw(w); /* drawn meanwhile: must not read it here */
+    gint64 end = g_get_monotonic_time() + 5 * G_USEC_PER_SEC;
+    while (!v->frame && g_get_monotonic_time() < end)
+      if (!g_main_context_iteration(NULL, FALSE))
+        g_usleep(1000);
+    late += v->frame && ad_video_view_get_shown_frame(v) == k &&
+            surface_pixel(v->frame, 17, 9) == pattern(k, 17, 9) &&
+            g_atomic_int_get(&slow_full_reads[k]) == 1;
+    ui_test_spin_for(0.8); /* the read-ahead around it */
+  }
+  printf("  loupe up, 3 jumps: %d shown reduced before the full frame, %d with the full frame "
+         "after, %d wrong; full reads on the main thread %d\n",
+         early, late, wrong, g_atomic_int_get(&slow_full_on_main));
+  AD_CHECK_MSG(wrong == 0 && early == 3 && late == 3, "early %d late %d wrong %d", early, late,
+               wrong);
+  AD_CHECK_MSG(g_atomic_int_get(&slow_full_on_main) == 0, "%d full reads on the main thread",
+               g_atomic_int_get(&slow_full_on_main));
+  gtk_widget_destroy(win);
+  ui_test_spin_for(0.1);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -540,5 +608,6 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_video_view);
   AD_TEST_RUN(test_kept_frames);
   AD_TEST_RUN(test_scaling_source);
+  AD_TEST_RUN(test_loupe_after_jump);
   return ad_test_finish();
 }

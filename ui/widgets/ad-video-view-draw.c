@@ -289,8 +289,8 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
     pango_cairo_show_layout(cr, layout);
     g_object_unref(layout);
   }
-  if (self->loupe_on && self->pointer_in && self->drag != DRAG_PAN && !self->full_pending)
-    ad_video_view_ensure_full(self); /* the loupe shows image pixels (unless on its way) */
+  if (self->loupe_on && self->pointer_in && self->drag != DRAG_PAN)
+    ad_video_view_request_full(self); /* the loupe shows image pixels: read in the worker */
   if (self->loupe_on && self->pointer_in && self->frame && self->drag != DRAG_PAN)
     draw_loupe(self, cr, w, h);
   return FALSE;

@@ -245,6 +245,20 @@ static void read_ahead(AdVideoView *self)
   }
 }
 
+static void run_full(AdVideoView *self);
+
+/* After a load: the frame wanted, else the full frame the loupe waits
+ * for, else the read-ahead. */
+static void next_job(AdVideoView *self)
+{
+  if (self->source && self->wanted != self->shown)
+    start_load(self);
+  else if (self->full_pending && !self->frame && self->shown >= 0)
+    run_full(self);
+  else
+    read_ahead(self);
+}
+
 /* The full frame of the frame shown (its reduced copy is up). */
 static void run_full(AdVideoView *self)
 {
@@ -283,10 +297,7 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
       gtk_widget_queue_draw(GTK_WIDGET(self));
     }
     g_clear_error(&error);
-    if (self->wanted != self->shown)
-      start_load(self);
-    else
-      read_ahead(self);
+    next_job(self);
     return;
   }
   if (j->ahead) {
@@ -311,8 +322,8 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   }
   if (self->source && self->wanted != self->shown && self->wanted != j->index)
     start_load(self);
-  else if (ok && self->full_pending && !self->frame)
-    run_full(self);
+  else if (ok)
+    next_job(self);
   else
     read_ahead(self);
 }
@@ -384,6 +395,15 @@ long ad_video_view_get_shown_frame(AdVideoView *self)
 {
   g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), -1);
   return self->shown;
+}
+
+void ad_video_view_request_full(AdVideoView *self)
+{
+  if (self->frame || self->shown < 0 || !self->source || self->full_pending)
+    return;
+  self->full_pending = TRUE;
+  if (!self->loading)
+    run_full(self);
 }
 
 void ad_video_view_ensure_full(AdVideoView *self)

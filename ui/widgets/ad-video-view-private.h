@@ -95,6 +95,9 @@ void ad_video_view_keep(AdVideoView *self, long index, cairo_surface_t *full,
 /* ad-video-view-frames.c: reads the full-resolution frame shown when only
  * its reduced copy was read (a source that scales itself), on this thread. */
 void ad_video_view_ensure_full(AdVideoView *self);
+/* ad-video-view-frames.c: the same in the worker (the loupe: the pointer
+ * came over the view or the loupe was turned on); drawn when it comes. */
+void ad_video_view_request_full(AdVideoView *self);
 /* ad-video-view-draw.c: the draw handler. */
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr);
 /* ad-video-view.c: screen px per image px that shows the whole frame. */
