@@ -63,6 +63,7 @@ ui_sources = files(
   'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
   'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
   'widgets/ad-video-view-rescale.c', # … the frame shown reduced again after a zoom
+  'widgets/ad-video-view-kept.c',    # … the frames kept
 )
 
 # results: the plot widget and the Results screen

@@ -33,7 +33,8 @@ static void refresh_list(AdDigitiserScreen *self)
     const AdDigCell *a = ad_digitiser_model_get(self->model, 0, k, self->frame);
     const AdDigCell *b = ad_digitiser_model_get(self->model, 1, k, self->frame);
     /* Translators: a marker's state in the two cameras, e.g. "tracked · manual". */
-    g_autofree char *st = g_strdup_printf(_("%s · %s"), ad_dig_state_text(a->state), ad_dig_state_text(b->state));
+    g_autofree char *st =
+        g_strdup_printf(_("%s · %s"), ad_dig_state_text(a->state), ad_dig_state_text(b->state));
     ad_dig_set_text(r->state_label, a->state == b->state ? ad_dig_state_text(a->state) : st);
     double uv[4] = {a->u_px, a->v_px, b->u_px, b->v_px};
     double gap = NAN;

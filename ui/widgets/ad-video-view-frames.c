@@ -7,8 +7,10 @@
  * the decoded picture is converted straight to the displayed size) gives
  * only the reduced frame when the view is zoomed out; the full-resolution
  * frame is read when zoomed in, for the loupe, or when asked for
- * (ad_video_view_ensure_full). After a zoom, the frame shown is reduced
- * again in ad-video-view-rescale.c. */
+ * (ad_video_view_ensure_full), or in the worker after the frame is shown
+ * (the loupe: ad_video_view_request_full). The frames kept are managed in
+ * ad-video-view-kept.c; after a zoom, the frame shown is reduced again in
+ * ad-video-view-rescale.c. */
 #include "config.h"
 
 #include "ad-video-view-private.h"
@@ -133,60 +135,6 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
 static void start_load(AdVideoView *self);
 static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data);
 
-void ad_video_view_clear_ahead(AdVideoView *self)
-{
-  for (int k = 0; k < KEPT_SLOTS; k++) {
-    self->kept[k].index = -1;
-    g_clear_pointer(&self->kept[k].full, cairo_surface_destroy);
-    g_clear_pointer(&self->kept[k].scaled, cairo_surface_destroy);
-  }
-}
-
-static int find_kept(AdVideoView *self, long index)
-{
-  for (int k = 0; k < KEPT_SLOTS; k++)
-    if (self->kept[k].index == index && (self->kept[k].full || self->kept[k].scaled))
-      return k;
-  return -1;
-}
-
-/* The full-resolution frame is read too: zoomed in, or the loupe is up. */
-static gboolean wants_full(AdVideoView *self)
-{
-  return self->scale >= 1.0 || (self->loupe_on && self->pointer_in);
-}
-
-/* Kept slot k can be shown as it is at the view's scale. */
-static gboolean kept_fits(AdVideoView *self, int k)
-{
-  gboolean same = self->kept[k].scaled && self->kept[k].scale == self->scale;
-  if (self->kept[k].full)
-    return self->scale >= 1.0 || same || !ad_frame_source_can_scale(self->source);
-  return same && !wants_full(self);
-}
-
-/* Keeps frame `index` (takes references to the surfaces; full may be NULL),
- * in its own slot or the least recently used one. */
-void ad_video_view_keep(AdVideoView *self, long index, cairo_surface_t *full,
-                        cairo_surface_t *scaled, double scale)
-{
-  int k = find_kept(self, index);
-  if (k < 0) {
-    k = 0;
-    for (int i = 1; i < KEPT_SLOTS; i++)
-      if (self->kept[i].index < 0 ||
-          (self->kept[k].index >= 0 && self->kept[i].used < self->kept[k].used))
-        k = i;
-  }
-  g_clear_pointer(&self->kept[k].full, cairo_surface_destroy);
-  g_clear_pointer(&self->kept[k].scaled, cairo_surface_destroy);
-  self->kept[k].index = index;
-  self->kept[k].full = full ? cairo_surface_reference(full) : NULL;
-  self->kept[k].scaled = scaled ? cairo_surface_reference(scaled) : NULL;
-  self->kept[k].scale = scale;
-  self->kept[k].used = ++self->tick;
-}
-
 /* Shows `full` (may be NULL: then `scaled` alone) and its copy at `scale`
  * as frame `index`; takes both and keeps them for stepping back. */
 static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
@@ -216,9 +164,9 @@ static void run_load(AdVideoView *self, long index, gboolean ahead)
   j->generation = self->generation;
   j->scale = self->scale;
   j->ahead = ahead;
-  j->need_full = wants_full(self) &&
+  j->need_full = ad_video_view_wants_full(self) &&
                  (ahead || self->scale >= 1.0 || !ad_frame_source_can_scale(self->source));
-  self->full_pending = !ahead && wants_full(self) && !j->need_full;
+  self->full_pending = !ahead && ad_video_view_wants_full(self) && !j->need_full;
   GTask *task = g_task_new(self, NULL, on_loaded, NULL);
   g_task_set_task_data(task, j, load_job_free);
   self->loading = TRUE;
@@ -237,8 +185,8 @@ static void read_ahead(AdVideoView *self)
     long next = self->shown + (long)self->direction * d;
     if (next < 0 || next >= n)
       return;
-    int k = find_kept(self, next);
-    if (k >= 0 && kept_fits(self, k))
+    int k = ad_video_view_find_kept(self, next);
+    if (k >= 0 && ad_video_view_kept_fits(self, k))
       continue;
     run_load(self, next, TRUE);
     return;
@@ -291,7 +239,7 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     self->full_pending = FALSE;
     if (ok && j->index == self->shown && !self->frame) {
       self->frame = g_steal_pointer(&j->full);
-      int k = find_kept(self, j->index);
+      int k = ad_video_view_find_kept(self, j->index);
       if (k >= 0 && !self->kept[k].full)
         self->kept[k].full = cairo_surface_reference(self->frame);
       gtk_widget_queue_draw(GTK_WIDGET(self));
@@ -332,8 +280,8 @@ static void start_load(AdVideoView *self)
 {
   if (self->loading || !self->source || self->wanted < 0)
     return;
-  int k = find_kept(self, self->wanted);
-  if (k >= 0 && (kept_fits(self, k) || self->kept[k].full)) {
+  int k = ad_video_view_find_kept(self, self->wanted);
+  if (k >= 0 && (ad_video_view_kept_fits(self, k) || self->kept[k].full)) {
     /* Kept: shown at once (its copy at the view's scale when it has one). */
     gboolean same = self->kept[k].scaled && self->kept[k].scale == self->scale;
     cairo_surface_t *full = self->kept[k].full;
@@ -414,7 +362,7 @@ void ad_video_view_ensure_full(AdVideoView *self)
   if (!s)
     return;
   self->frame = s;
-  int k = find_kept(self, self->shown);
+  int k = ad_video_view_find_kept(self, self->shown);
   if (k >= 0 && !self->kept[k].full)
     self->kept[k].full = cairo_surface_reference(s);
 }

@@ -1,6 +1,7 @@
 /* ad-video-view-private.h — the video view's state, shared by its three
  * files: ad-video-view.c (coordinates, overlays, input, the type),
  * ad-video-view-frames.c (reading frames in a worker, read-ahead),
+ * ad-video-view-kept.c (the frames kept),
  * ad-video-view-rescale.c (the frame shown reduced again after a zoom) and
  * ad-video-view-draw.c (painting the frame, the overlays and the loupe).
  * Not for other code: use ad-video-view.h. */
@@ -76,8 +77,14 @@ struct _AdVideoView {
 enum { SIG_CLICKED, SIG_PRESSED, SIG_DRAGGED, SIG_RELEASED, SIG_FRAME_SHOWN, N_SIGNALS };
 extern guint ad_video_view_signals[N_SIGNALS];
 
-/* ad-video-view-frames.c: drops the frames kept. */
+/* ad-video-view-kept.c: drops the frames kept; the slot keeping frame
+ * `index` (−1: none); TRUE when the full-resolution frame is wanted
+ * (zoomed in, or the loupe up with the pointer over the view); TRUE when
+ * kept slot k can be shown as it is at the view's scale. */
 void ad_video_view_clear_ahead(AdVideoView *self);
+int ad_video_view_find_kept(AdVideoView *self, long index);
+gboolean ad_video_view_wants_full(AdVideoView *self);
+gboolean ad_video_view_kept_fits(AdVideoView *self, int k);
 /* ad-video-view-rescale.c: once the zoom has settled (RESCALE_DELAY_MS),
  * reduces the frame shown to the new scale in a worker, so that drawing it
  * zoomed out copies a small surface instead of scaling the full frame. */
@@ -88,8 +95,8 @@ cairo_surface_t *ad_video_view_read_reduced(AdFrameSource *source, long index, d
                                            GError **error);
 /* `full` reduced to `scale` by cairo (NULL when out of memory); */
 cairo_surface_t *ad_video_view_scale_down(cairo_surface_t *full, double scale);
-/* keeps frame `index` (takes references; full or scaled may be NULL) in its
- * own slot or the least recently used one. */
+/* ad-video-view-kept.c: keeps frame `index` (takes references; full or
+ * scaled may be NULL) in its own slot or the least recently used one. */
 void ad_video_view_keep(AdVideoView *self, long index, cairo_surface_t *full,
                         cairo_surface_t *scaled, double scale);
 /* ad-video-view-frames.c: reads the full-resolution frame shown when only
