@@ -169,7 +169,10 @@ static void run_load(AdVideoView *self, long index, gboolean ahead)
   self->full_pending = !ahead && ad_video_view_wants_full(self) && !j->need_full;
   GTask *task = g_task_new(self, NULL, on_loaded, NULL);
   g_task_set_task_data(task, j, load_job_free);
-  self->loading = TRUE;
+  if (ahead)
+    self->bg_loading = TRUE, self->bg_index = index;
+  else
+    self->loading = TRUE;
   g_task_run_in_thread(task, load_thread);
   g_object_unref(task);
 }
@@ -178,7 +181,7 @@ static void run_load(AdVideoView *self, long index, gboolean ahead)
  * of the last step, one at a time, those not kept at this scale. */
 static void read_ahead(AdVideoView *self)
 {
-  if (self->loading || !self->source || self->shown < 0)
+  if (self->loading || self->bg_loading || !self->source || self->shown < 0)
     return;
   long n = ad_frame_source_get_n_frames(self->source);
   for (int d = 1; d <= READ_AHEAD; d++) {
@@ -201,8 +204,10 @@ static void next_job(AdVideoView *self)
 {
   if (self->source && self->wanted != self->shown)
     start_load(self);
-  else if (self->full_pending && !self->frame && self->shown >= 0)
-    run_full(self);
+  else if (self->full_pending && !self->frame && self->shown >= 0) {
+    if (!self->bg_loading) /* else when the read-ahead running now is done */
+      run_full(self);
+  }
   else
     read_ahead(self);
 }
@@ -218,7 +223,7 @@ static void run_full(AdVideoView *self)
   j->full_only = TRUE;
   GTask *task = g_task_new(self, NULL, on_loaded, NULL);
   g_task_set_task_data(task, j, load_job_free);
-  self->loading = TRUE;
+  self->bg_loading = TRUE, self->bg_index = -1;
   g_task_run_in_thread(task, load_thread);
   g_object_unref(task);
 }
@@ -234,7 +239,10 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     g_clear_error(&error);
     return;
   }
-  self->loading = FALSE;
+  if (j->ahead || j->full_only)
+    self->bg_loading = FALSE;
+  else
+    self->loading = FALSE;
   if (j->full_only) {
     self->full_pending = FALSE;
     if (ok && j->index == self->shown && !self->frame) {
@@ -252,10 +260,7 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     if (ok)
       ad_video_view_keep(self, j->index, j->full, j->scaled, j->scale);
     g_clear_error(&error);
-    if (self->wanted != self->shown)
-      start_load(self);
-    else
-      read_ahead(self);
+    next_job(self);
     return;
   }
   if (ok) {
@@ -291,6 +296,11 @@ static void start_load(AdVideoView *self)
     read_ahead(self);
     return;
   }
+  /* Being read ahead: shown when it comes. Else read now, beside a
+   * read-ahead or a loupe's full frame still running (a jump does not
+   * wait for them). */
+  if (self->bg_loading && self->bg_index == self->wanted)
+    return;
   run_load(self, self->wanted, FALSE);
 }
 
@@ -302,7 +312,7 @@ void ad_video_view_set_source(AdVideoView *self, AdFrameSource *source)
   ad_frame_source_unref(self->source);
   self->source = source;
   self->generation++;
-  self->loading = FALSE; /* a running load belongs to the old generation */
+  self->loading = self->bg_loading = FALSE; /* running loads belong to the old generation */
   self->full_pending = FALSE;
   ad_video_view_clear_ahead(self);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
@@ -350,7 +360,7 @@ void ad_video_view_request_full(AdVideoView *self)
   if (self->frame || self->shown < 0 || !self->source || self->full_pending)
     return;
   self->full_pending = TRUE;
-  if (!self->loading)
+  if (!self->loading && !self->bg_loading)
     run_full(self);
 }
 

@@ -58,7 +58,9 @@ struct _AdVideoView {
   guint rescale_id;       /* pending ad_video_view_rescale_later, or 0 */
   int direction;          /* +1 or −1: the last step's */
   long shown, wanted;     /* frame indices; -1 none */
-  gboolean loading;
+  gboolean loading;       /* the frame wanted is being read */
+  gboolean bg_loading;    /* a read-ahead (frame bg_index) or a loupe's full frame (−1) */
+  long bg_index;
   gboolean full_pending;  /* the frame shown's full frame is read next (the loupe) */
   guint generation;       /* bumped when the source changes: late frames are dropped */
   char *error;            /* why the last frame did not come, or NULL */
