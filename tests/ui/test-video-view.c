@@ -301,6 +301,42 @@ static void test_video_view(void)
   }
   cairo_surface_destroy(shot);
 
+  /* Labelled markers a few pixels apart (UA1–UA3, FA1–FA3 on an arm): each
+   * label where it covers no other label and no marker (they were all
+   * drawn up and to the right, stacked unreadably). Clusters of 2, 3 and
+   * 4, tight and looser. */
+  for (int n_pts = 2; n_pts <= 4; n_pts++)
+    for (int gap = 3; gap <= 9; gap += 6) {
+      ad_video_view_clear_overlays(v);
+      static const char *const names[4] = {"UA1", "UA2", "UA3", "FA1"};
+      double xy[4][2];
+      for (int k = 0; k < n_pts; k++) {
+        xy[k][0] = 150.5 + gap * 0.5 * k, xy[k][1] = 100.5 + gap * 0.5 * (k % 2) + gap * 0.3 * k;
+        ad_video_view_add_point(v, xy[k][0], xy[k][1], AD_MARK_MANUAL, names[k], FALSE);
+      }
+      cairo_surface_t *crowd = draw_widget(w);
+      cairo_surface_destroy(crowd);
+      double box[4][4], mx[4], my[4];
+      int drawn = 0, meets = 0, covers = 0;
+      for (int k = 0; k < n_pts; k++) {
+        drawn += ad_video_view_get_label_box(v, (guint)k, box[k]);
+        ad_video_view_image_to_widget(v, xy[k][0], xy[k][1], &mx[k], &my[k]);
+      }
+      for (int a1 = 0; a1 < n_pts; a1++) {
+        for (int b1 = a1 + 1; b1 < n_pts; b1++)
+          meets += box[a1][0] < box[b1][2] && box[b1][0] < box[a1][2] &&
+                   box[a1][1] < box[b1][3] && box[b1][1] < box[a1][3];
+        for (int b1 = 0; b1 < n_pts; b1++) /* the marker's disc, radius 5 px */
+          covers += mx[b1] + 5 > box[a1][0] && mx[b1] - 5 < box[a1][2] &&
+                    my[b1] + 5 > box[a1][1] && my[b1] - 5 < box[a1][3];
+      }
+      AD_CHECK_MSG(drawn == n_pts, "%d of %d labels drawn", drawn, n_pts);
+      AD_CHECK_MSG(meets == 0 && covers == 0,
+                   "%d markers %d image px apart: %d labels overlap, %d cover a marker", n_pts,
+                   gap, meets, covers);
+    }
+  ad_video_view_clear_overlays(v);
+
   /* A new source starts again at its frame 0. */
   ad_video_view_set_source(v, NULL);
   AD_CHECK(ad_video_view_get_shown_frame(v) == -1);

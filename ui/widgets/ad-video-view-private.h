@@ -27,6 +27,7 @@ typedef struct {
   AdMarkState state;
   char *label;
   gboolean highlight;
+  double box[4]; /* its label as last drawn: x0, y0, x1, y1 widget px (0 0 0 0: none) */
 } ViewPoint;
 
 typedef struct {

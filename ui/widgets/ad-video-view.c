@@ -97,11 +97,21 @@ void ad_video_view_clear_overlays(AdVideoView *self)
   gtk_widget_queue_draw(GTK_WIDGET(self));
 }
 
+gboolean ad_video_view_get_label_box(AdVideoView *self, guint i, double box[4])
+{
+  g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), FALSE);
+  if (i >= self->points->len)
+    return FALSE;
+  const ViewPoint *p = &g_array_index(self->points, ViewPoint, i);
+  memcpy(box, p->box, sizeof p->box);
+  return p->label && p->box[2] > p->box[0];
+}
+
 guint ad_video_view_add_point(AdVideoView *self, double u_px, double v_px, AdMarkState state,
                               const char *label, gboolean highlight)
 {
   g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), 0);
-  ViewPoint p = {u_px, v_px, state, g_strdup(label), highlight};
+  ViewPoint p = {u_px, v_px, state, g_strdup(label), highlight, {0, 0, 0, 0}};
   g_array_append_val(self->points, p);
   gtk_widget_queue_draw(GTK_WIDGET(self));
   return self->points->len - 1;

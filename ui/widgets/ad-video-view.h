@@ -107,6 +107,9 @@ void ad_video_view_clear_overlays(AdVideoView *self);
  * control point). */
 guint ad_video_view_add_point(AdVideoView *self, double u_px, double v_px, AdMarkState state,
                               const char *label, gboolean highlight);
+/* The box of point i's label as last drawn, widget px (x0, y0, x1, y1);
+ * FALSE when it has none or it was not drawn yet. */
+gboolean ad_video_view_get_label_box(AdVideoView *self, guint i, double box[4]);
 /* n points uv[2 n] (image px). */
 void ad_video_view_add_polyline(AdVideoView *self, const double *uv, gsize n, AdLineStyle style);
 /* The overlay point within `radius` screen px of image point (u, v), the
