@@ -356,6 +356,17 @@ static void test_ray_gap(void)
   }
   double nan_uv[4] = {NAN, 1, 2, 3};
   AD_CHECK(isnan(ad_dig_ray_gap_mm(cams, nan_uv)));
+  /* How a residual is shown: 8–9 mm (FA1, UA1 on the demo's frame 1) are
+   * marked ⚠; over 10 mm ✕; up to 5 mm (the calibration's acceptable
+   * limit) and unknown plain. */
+  static const struct {
+    double mm;
+    int level;
+  } shown[] = {{0, 0}, {3.65, 0}, {5.0, 0}, {5.01, 1}, {8.6, 1}, {9.1, 1}, {10.0, 1},
+               {10.01, 2}, {40, 2}, {NAN, 0}, {INFINITY, 0}};
+  for (gsize i = 0; i < G_N_ELEMENTS(shown); i++)
+    AD_CHECK_MSG(ad_dig_residual_level(shown[i].mm) == shown[i].level, "%.2f mm: level %d, want %d",
+                 shown[i].mm, ad_dig_residual_level(shown[i].mm), shown[i].level);
 }
 
 static void test_predict(const char *dir)

@@ -52,6 +52,11 @@ static AdVec3 ray_direction(const AdDltCamera *cam, double u, double v)
   return cross(n1, n2);
 }
 
+int ad_dig_residual_level(double gap_mm)
+{
+  return !isfinite(gap_mm) || gap_mm <= 5.0 ? 0 : gap_mm <= 10.0 ? 1 : 2;
+}
+
 double ad_dig_ray_gap_mm(const AdDltCamera cams[2], const double uv[4])
 {
   for (int i = 0; i < 4; i++)

@@ -29,6 +29,11 @@ gboolean ad_dig_load_cameras(AdDb *db, const gint64 camera_id[2], AdDltCamera ca
  * pixel, parallel rays or a camera without a centre. */
 double ad_dig_ray_gap_mm(const AdDltCamera cams[2], const double uv[4]);
 
+/* How a 3D residual is shown: 0 plain (≤ 5 mm, the calibration's
+ * "acceptable" limit, or unknown), 1 worth a look (⚠, ≤ 10 mm), 2 a
+ * mismatched click (✕, over 10 mm). */
+int ad_dig_residual_level(double gap_mm);
+
 /* Where marker k is expected in frame f of camera c, from the frames
  * before it (direction +1) or after it (−1): constant velocity from the
  * two previous positions, or the previous position alone. FALSE when

@@ -16,7 +16,18 @@
 #include <math.h>
 
 #define TRAIL_FRAMES 12
-#define RESIDUAL_WARN_MM 10.0 /* a 3D residual above this is a mismatched click */
+/* A marker's 3D residual (the gap between its two rays) at level 1
+ * (ad_dig_residual_level) ⚠ orange, at level 2 ✕ vermilion: symbol and
+ * colour, never colour alone (8–9 mm showed nothing). */
+static void set_class(GtkStyleContext *ctx, const char *cls, gboolean on)
+{
+  if (on != gtk_style_context_has_class(ctx, cls)) {
+    if (on)
+      gtk_style_context_add_class(ctx, cls);
+    else
+      gtk_style_context_remove_class(ctx, cls);
+  }
+}
 
 /* A label's text, only when it changes: setting even the same text makes
  * GTK lay the label out and draw it again (the list on every step). */
@@ -41,16 +52,23 @@ static void refresh_list(AdDigitiserScreen *self)
     if (self->calibrated && ad_dig_cell_has_position(a) && ad_dig_cell_has_position(b))
       gap = ad_dig_ray_gap_mm(self->cams, uv);
     GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(r->residual_label));
-    gboolean bad = isfinite(gap) && gap > RESIDUAL_WARN_MM;
-    if (bad != gtk_style_context_has_class(ctx, "ad-bad")) {
-      if (bad)
-        gtk_style_context_add_class(ctx, "ad-bad");
-      else
-        gtk_style_context_remove_class(ctx, "ad-bad");
-    }
+    int level = ad_dig_residual_level(gap);
+    gboolean bad = level == 2, check = level == 1;
+    set_class(ctx, "ad-bad", bad);
+    set_class(ctx, "ad-acceptable", check);
     /* Translators: the 3D residual of a marker in this frame, millimetres. */
-    g_autofree char *res = isfinite(gap) ? g_strdup_printf(_("%.1f mm"), gap) : g_strdup("—");
+    g_autofree char *mm = isfinite(gap) ? g_strdup_printf(_("%.1f mm"), gap) : g_strdup("—");
+    g_autofree char *res = bad ? g_strconcat("✕ ", mm, NULL)
+                           : check ? g_strconcat("⚠ ", mm, NULL)
+                                   : g_strdup(mm);
     ad_dig_set_text(r->residual_label, res);
+    const char *tip = bad ? _("Over 10 mm: the two clicks are not the same point; check this "
+                              "marker in both cameras.")
+                      : check ? _("Over 5 mm: check this marker's position in both cameras.")
+                              : NULL;
+    g_autofree char *old_tip = gtk_widget_get_tooltip_text(GTK_WIDGET(r->residual_label));
+    if (g_strcmp0(old_tip, tip) != 0)
+      gtk_widget_set_tooltip_text(GTK_WIDGET(r->residual_label), tip);
     /* Translators: accessible name of a marker row: label, states, 3D residual. */
     g_autofree char *acc = g_strdup_printf(_("%s: %s, 3D residual %s"), self->labels[k], st, res);
     AtkObject *atk = gtk_widget_get_accessible(r->row);
