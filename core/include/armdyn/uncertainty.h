@@ -89,6 +89,17 @@ AdStatus ad_unc_sources_parse(const char *list, unsigned *bits, AdError *err);
 /* Series k (0 … 21) of analysis a at frame f; NaN where invalid. */
 double ad_unc_series_value(const AdAnalysis *a, size_t f, int k);
 
+/* AdUncOptions.method: how the markers source's spread is found. */
+typedef enum {
+  AD_UNC_METHOD_MC = 0,   /* Monte Carlo (the default) */
+  AD_UNC_METHOD_LINEAR    /* first order (linear_bands.c): 162 analyses with a small step
+                             on each marker coordinate, and the smoothed noise's covariance;
+                             the smoothing's bias and the other sources from a Monte Carlo
+                             run of min(n_samples, AD_UNC_LINEAR_MC) samples. 3D input and
+                             spline smoothing only (AD_ERR_BAD_INPUT otherwise) */
+} AdUncMethod;
+#define AD_UNC_LINEAR_MC 50
+
 typedef struct {
   int n_samples;           /* Monte Carlo samples, ≥ 2 */
   uint64_t seed;
@@ -107,6 +118,7 @@ typedef struct {
                               only 88–90 % of the frames for 4 of 56 virtual-lab components
                               (README "Uncertainty"), so it is not calibrated; where a
                               dynamic marker has no cut-off the samples use GCV */
+  AdUncMethod method;      /* AD_UNC_METHOD_MC (default) or AD_UNC_METHOD_LINEAR */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);

@@ -1,6 +1,7 @@
 core_sources += files(
   'anthro_spread.c',
   'bias_noise.c',
+  'linear_bands.c',
   'mc_2d.c',
   'mc_samples.c',
   'monte_carlo.c',

@@ -108,6 +108,11 @@ static AdStatus check_options(const AdUncOptions *u, int two_d, AdError *err)
   if ((u->sources & (AD_UNC_MARKERS | AD_UNC_STATIC | AD_UNC_ANTHROPOMETRY |
                      AD_UNC_CALIBRATION)) == 0)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: no source to propagate");
+  if (u->method != AD_UNC_METHOD_MC && u->method != AD_UNC_METHOD_LINEAR)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: unknown method %d", (int)u->method);
+  if (u->method == AD_UNC_METHOD_LINEAR && two_d)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "uncertainty: the linear method is for 3D marker input only");
   return AD_OK;
 }
 
@@ -127,6 +132,13 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   AdStatus status = check_options(uopt, ctx != NULL, err);
   if (status != AD_OK)
     return status;
+  /* The linear method (linear_bands.c): its Monte Carlo run, for the
+   * smoothing's bias, the peaks and the other sources, is a small one. */
+  AdUncOptions uo_linear = *uopt;
+  int linear = uopt->method == AD_UNC_METHOD_LINEAR;
+  if (linear && uo_linear.n_samples > AD_UNC_LINEAR_MC)
+    uo_linear.n_samples = AD_UNC_LINEAR_MC;
+  uopt = &uo_linear;
   size_t nf = nominal->n_frames;
   AdUncResult *r = calloc(1, sizeof *r);
   if (!r)
@@ -139,7 +151,8 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   int n_sens = uopt->sensitivity_samples;
   int n_peaks = uopt->n_samples > n_sens ? uopt->n_samples : n_sens;
   double *peaks = malloc(sizeof(double) * ((size_t)n_peaks * AD_UNC_STRIDE + 1));
-  AdUncSums total = {NULL, NULL, NULL};
+  AdUncSums total = {NULL, NULL, NULL}, other = {NULL, NULL, NULL};
+  double *linvar = NULL;
   AdTrc *base = NULL, *base2 = NULL;
   unsigned char *hull_frames = NULL;
   double *cut = malloc(sizeof(double) * (dynamic_trc->n_markers * 3 + 1));
@@ -249,6 +262,33 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * half-width is z times the root mean square error). Measured on the virtual lab
    * (tests/core/uncertainty): see README "Uncertainty". */
   proto.want_volume = 0;
+  if (linear && (uopt->sources & AD_UNC_MARKERS)) {
+    /* First order for the markers; the other sources alone by Monte Carlo. */
+    linvar = malloc(sizeof(double) * (nf * NS + 1));
+    status = linvar ? ad_unc_linear_marker_var(linvar, &proto, cut, AD_UNC_LINEAR_DRAWS, nf, err)
+                    : ad_error_set(err, AD_ERR_NOMEM, "out of memory for the linear bands");
+    if (status != AD_OK)
+      goto fail;
+    if (uopt->sources & ~(unsigned)AD_UNC_MARKERS) {
+      int done = 0, failed = 0;
+      double *opeaks = malloc(sizeof(double) * ((size_t)uopt->n_samples * AD_UNC_STRIDE + 1));
+      if (!opeaks) {
+        status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for the Monte Carlo samples");
+        goto fail;
+      }
+      proto.sources = uopt->sources & ~(unsigned)AD_UNC_MARKERS;
+      proto.stream = 0x6f746865ull << 24;
+      status = ad_unc_run_mc(&other, opeaks, &done, &failed, proto, uopt->n_samples,
+                             uopt->n_threads);
+      free(opeaks);
+      proto.sources = uopt->sources;
+      proto.stream = 0;
+      if (status != AD_OK) {
+        ad_error_set(err, status, "out of memory for the Monte Carlo samples");
+        goto fail;
+      }
+    }
+  }
   double z = band_z(uopt->level), lam[NS];
   for (int k = 0; k < NS; k++)
     lam[k] = 1.0;
@@ -278,12 +318,15 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     for (int k = 0; k < NS; k++) {
       size_t i = f * NS + (size_t)k;
       double s2 = ad_unc_sums_var(&total, f, k), v = ad_unc_series_value(nominal, f, k);
+      double s2mc = s2;
+      if (linvar && isfinite(linvar[i]) && isfinite(s2))
+        s2 = linvar[i] + (other.n ? ad_unc_sums_var(&other, f, k) : 0.0);
       if ((uopt->sources & AD_UNC_MARKERS) && isfinite(s2)) {
         /* b1² less its Monte Carlo variance and the data's own noise in it
          * (bias_noise.c), then divided by λ². */
         double d = d1 && isfinite(d1[i]) ? d1[i] : 0.0;
         double b1 = total.s1[i] / total.n[f] - d;
-        s2 += fmax(b1 * b1 - s2 / total.n[f] - nv[i], 0.0) / (lam[k] * lam[k]);
+        s2 += fmax(b1 * b1 - s2mc / total.n[f] - nv[i], 0.0) / (lam[k] * lam[k]);
       }
       double s = sqrt(s2);
       r->sd[i] = isfinite(v) ? s : (double)NAN;
@@ -295,6 +338,11 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     }
   free(d1);
   free(nv);
+  free(linvar);
+  linvar = NULL;
+  ad_unc_sums_free(&other);
+  other.s1 = other.s2 = NULL;
+  other.n = NULL;
   for (int k = 0; k < NS; k++) {
     double vmax = -HUGE_VAL, vmin = HUGE_VAL;
     for (size_t f = 0; f < nf; f++)
@@ -365,6 +413,8 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   return AD_OK;
 fail:
   ad_unc_sums_free(&total);
+  ad_unc_sums_free(&other);
+  free(linvar);
   free(peaks);
   free(cut);
   ad_trc_free(base);

@@ -130,6 +130,18 @@ AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d
 AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cut, int m,
                            size_t nf);
 
+/* Smoothed-noise draws per marker for the linear method's covariance. */
+#define AD_UNC_LINEAR_DRAWS 400
+
+/* var (nf × NS): the first-order variance of every series under the
+ * markers source of σ = proto->sigma about the data proto->dy, the
+ * markers smoothed at the nominal's cut-offs cut (n_markers × 3,
+ * ad_unc_smooth_markers) (linear_bands.c); NaN where a step's analysis
+ * has no value. AD_ERR_BAD_INPUT for Butterworth smoothing,
+ * AD_ERR_DEGENERATE when a step's analysis fails, AD_ERR_NOMEM. */
+AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const double *cut,
+                                  int n_draws, size_t nf, AdError *err);
+
 /* ad_unc_run, and ad_unc_run_2d with ctx (ad_unc_run_2d fills it). */
 AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdTrc *static_trc,
                          const AdTrc *dynamic_trc, const AdAnalysisOptions *aopt,

@@ -14,3 +14,8 @@ test('core-unc-coverage-2d',
   executable('test-core-unc-coverage-2d', 'test_unc_2d.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
   suite: ['core', 'slow'], env: test_env, timeout: 300)
+# The first-order method against Monte Carlo (linear_bands.c): slow.
+test('core-unc-linear-vs-mc',
+  executable('test-core-unc-linear-vs-mc', 'test_unc_linear.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
+  suite: ['core', 'slow'], env: test_env, timeout: 600)
