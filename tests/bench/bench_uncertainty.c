@@ -6,9 +6,10 @@
  * nominal's cut-offs (AdUncOptions.fixed_smoothing: faster, not
  * calibrated), then on 1 thread, and the machine's load.
  *   bench-uncertainty [N]            N samples (1000)
- *   bench-uncertainty --mc-only N [fixed]  only the nominal and one run of
- *                                    N samples on 1 thread (fixed: with
- *                                    fixed_smoothing): for callgrind,
+ *   bench-uncertainty --mc-only N [fixed|linear]  only the nominal and one
+ *                                    run of N samples on 1 thread (fixed: with
+ *                                    fixed_smoothing; linear: the first-order
+ *                                    method, linear_bands.c): for callgrind,
  *                                    whose instruction counts at two N give
  *                                    the instructions per sample:
  *     valgrind --tool=callgrind bench-uncertainty --mc-only 20   (and 60;
@@ -45,7 +46,9 @@ static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
   AdUncOptions u = ad_unc_default_options();
   u.n_samples = n;
   u.n_threads = threads;
-  u.fixed_smoothing = fixed;
+  u.fixed_smoothing = fixed == 1;
+  if (fixed == 2)
+    u.method = AD_UNC_METHOD_LINEAR;
   AdUncResult *r = NULL;
   AdError err;
   double t0 = wall_s(), c0 = cpu_s();
@@ -103,7 +106,10 @@ int main(int argc, char **argv)
       fprintf(stderr, "bench-uncertainty: %s\n", err.message);
       return 1;
     }
-    double tm = time_mc(a, st, dy, &o, n, 1, argc > 3 && strcmp(argv[3], "fixed") == 0);
+    int mode = argc > 3 && strcmp(argv[3], "fixed") == 0    ? 1
+               : argc > 3 && strcmp(argv[3], "linear") == 0 ? 2
+                                                            : 0;
+    double tm = time_mc(a, st, dy, &o, n, 1, mode);
     printf("%d samples on 1 thread: %.3f s wall, %.3f s CPU\n", n, tm, last_cpu);
   } else {
     double best = 1e9, best_cpu = 1e9;
@@ -128,6 +134,10 @@ int main(int argc, char **argv)
     printf("same with the samples smoothed at the nominal's cut-offs (fixed_smoothing, not "
            "calibrated): %.3f s wall, %.3f s CPU (%.2f ms CPU per sample)\n",
            tf, cf, 1e3 * cf / n);
+    double tl = time_mc(a, st, dy, &o, n, 2, 2), cl = last_cpu;
+    printf("the first-order method (AD_UNC_METHOD_LINEAR, not calibrated): %.3f s wall, "
+           "%.3f s CPU\n",
+           tl, cl);
     double t1 = time_mc(a, st, dy, &o, n, 1, 0), c1 = last_cpu;
     printf("1 thread: %.3f s wall, %.3f s CPU\n", t1, c1);
     print_load();
