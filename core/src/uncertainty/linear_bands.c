@@ -32,6 +32,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <threads.h>
 
 /* Half-amplitude of the difference steps, m (0.2 mm: far below the noise,
  * far above the pose fit's tolerance). */
@@ -98,31 +99,39 @@ static void all_series(double *out, const AdAnalysis *a, size_t nf)
           f < a->n_frames && a->valid[f] ? ad_unc_series_value(a, f, k) : (double)NAN;
 }
 
-AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const double *cut,
-                                  int n_draws, size_t nf, AdError *err)
+/* One thread's share of the markers (k ≡ t mod n_threads), its own
+ * buffers and its own sum of the variance (added in thread order, so the
+ * result does not depend on the timing). */
+typedef struct {
+  const AdUncBlock *proto;
+  const double *cut;
+  int n_draws, t, n_threads;
+  size_t nf;
+  double *var;           /* nf × NS, this thread's sum */
+  int failed_marker;     /* −1, or the trc marker whose step failed */
+  AdStatus status;
+} LinJob;
+
+static int lin_run(void *arg)
 {
+  LinJob *jb = arg;
+  const AdUncBlock *proto = jb->proto;
   const AdTrc *dy = proto->dy;
   const AdAnalysisOptions *aopt = proto->aopt;
-  if (aopt->smooth.method == AD_SMOOTH_BUTTERWORTH)
-    return ad_error_set(err, AD_ERR_BAD_INPUT,
-                        "uncertainty: the linear method needs spline smoothing of the markers");
-  for (size_t i = 0; i < nf * NS; i++)
-    var[i] = 0.0;
-  size_t n = dy->n_frames;
+  size_t nf = jb->nf, n = dy->n_frames;
   double t0 = dy->time_s[0], t1 = dy->time_s[n - 1];
   double tm = 0.5 * (t0 + t1), h = 0.5 * (t1 - t0);
+  double *var = jb->var;
   AdTrc *work = ad_unc_trc_clone(dy);
   double *cov = malloc(sizeof(double) * (n * 18 + 1));
   double *dp = malloc(sizeof(double) * (nf * NS * 3 + 1));
   double *sp = malloc(sizeof(double) * (nf * NS + 1));
   AdSmoother *w = ad_smoother_new(n);
   AdStatus status = work && cov && dp && sp && w ? AD_OK : AD_ERR_NOMEM;
-  AdRng rng;
-  ad_rng_seed(&rng, proto->uopt->seed ^ 0x6c696e6561720000ull);
   AdAnalysisOptions o = *aopt;
   o.smooth.workspace = w;
   o.anthro_perturb = NULL;
-  for (int k = 0; status == AD_OK && k < 9; k++) {
+  for (int k = jb->t; status == AD_OK && k < 9; k += jb->n_threads) {
     int mi = ad_trc_find(dy, aopt->protocol.name[AD_MK_DYNAMIC + k]);
     if (mi < 0)
       continue;
@@ -130,12 +139,17 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
     double fc[3];
     int have = 1;
     for (int c = 0; c < 3; c++) {
-      fc[c] = cut[m * 3 + (size_t)c];
+      fc[c] = jb->cut[m * 3 + (size_t)c];
       have &= fc[c] > 0.0 && fc[c] < 0.4 * dy->rate_hz;
     }
     if (!have)
       continue;
-    status = smoothed_noise_cov(cov, dy, m, fc, &aopt->smooth, proto->sigma, n_draws, &rng, w);
+    /* Each marker its own noise stream: the same draws on any thread. */
+    AdRng rng;
+    ad_rng_seed(&rng, proto->uopt->seed ^
+                          (0x6c696e6561720000ull + 0x9e3779b97f4a7c15ull * (uint64_t)(k + 1)));
+    status =
+        smoothed_noise_cov(cov, dy, m, fc, &aopt->smooth, proto->sigma, jb->n_draws, &rng, w);
     for (int c = 0; status == AD_OK && c < 3; c++) {
       /* D_j, j = offset, ramp, parabola: central differences. */
       for (int j = 0; status == AD_OK && j < 3; j++) {
@@ -147,9 +161,8 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
           }
           AdAnalysis *a = NULL;
           if (ad_analysis_run(&a, proto->st, work, &o, NULL) != AD_OK) {
-            status = ad_error_set(err, AD_ERR_DEGENERATE,
-                                  "uncertainty: a linearisation step of marker %s failed",
-                                  dy->names[m]);
+            status = AD_ERR_DEGENERATE;
+            jb->failed_marker = (int)m;
             break;
           }
           all_series(sp, a, nf);
@@ -182,12 +195,60 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
       }
     }
   }
-  if (status == AD_ERR_NOMEM)
-    ad_error_set(err, status, "out of memory for the linear bands");
   ad_trc_free(work);
   free(cov);
   free(dp);
   free(sp);
   ad_smoother_free(w);
+  jb->status = status;
+  return 0;
+}
+
+AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const double *cut,
+                                  int n_draws, size_t nf, AdError *err)
+{
+  const AdAnalysisOptions *aopt = proto->aopt;
+  if (aopt->smooth.method == AD_SMOOTH_BUTTERWORTH)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "uncertainty: the linear method needs spline smoothing of the markers");
+  int nt = proto->uopt->n_threads;
+  nt = nt < 1 ? 1 : nt > 9 ? 9 : nt;
+  LinJob jobs[9];
+  thrd_t th[9];
+  int started[9] = {0};
+  AdStatus status = AD_OK;
+  for (int t = 0; t < nt; t++) {
+    jobs[t] = (LinJob){proto, cut, n_draws, t, nt, nf, NULL, -1, AD_OK};
+    jobs[t].var = t == 0 ? var : calloc(nf * NS + 1, sizeof(double));
+    if (!jobs[t].var)
+      status = AD_ERR_NOMEM;
+  }
+  for (size_t i = 0; i < nf * NS; i++)
+    var[i] = 0.0;
+  for (int t = 1; status == AD_OK && t < nt; t++)
+    started[t] = thrd_create(&th[t], lin_run, &jobs[t]) == thrd_success;
+  if (status == AD_OK)
+    lin_run(&jobs[0]);
+  for (int t = 1; status == AD_OK && t < nt; t++) {
+    if (started[t])
+      thrd_join(th[t], NULL);
+    else
+      lin_run(&jobs[t]);
+  }
+  for (int t = 0; status == AD_OK && t < nt; t++)
+    if (jobs[t].status != AD_OK) {
+      status = jobs[t].status;
+      if (status == AD_ERR_DEGENERATE)
+        ad_error_set(err, status, "uncertainty: a linearisation step of marker %s failed",
+                     proto->dy->names[jobs[t].failed_marker]);
+      break;
+    }
+  for (int t = 1; t < nt; t++) {
+    for (size_t i = 0; status == AD_OK && i < nf * NS; i++)
+      var[i] += jobs[t].var[i];
+    free(jobs[t].var);
+  }
+  if (status == AD_ERR_NOMEM)
+    ad_error_set(err, status, "out of memory for the linear bands");
   return status;
 }
