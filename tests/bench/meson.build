@@ -119,6 +119,12 @@ bench_targets += executable('bench-kinematics-matrix-cells', 'bench_kinematics_m
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false)
 
+# uncertainty (issue 16): the first-order method against Monte Carlo
+bench_targets += executable('bench-unc-linear', 'bench_unc_linear.c',
+  include_directories: [test_inc, include_directories('../core/uncertainty')],
+  dependencies: core_dep,
+  build_by_default: false)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif

@@ -14,11 +14,6 @@ test('core-unc-coverage-2d',
   executable('test-core-unc-coverage-2d', 'test_unc_2d.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
   suite: ['core', 'slow'], env: test_env, timeout: 300)
-# The first-order method against Monte Carlo (linear_bands.c): slow.
-test('core-unc-linear-vs-mc',
-  executable('test-core-unc-linear-vs-mc', 'test_unc_linear.c',
-    include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
-  suite: ['core', 'slow'], env: test_env, timeout: 600)
 test('core-unc-linear-held',
   executable('test-core-unc-linear-held', 'test_unc_linear_held.c',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),

@@ -8,8 +8,9 @@
  * order SD (ad_unc_linear_marker_var, one realisation, σ given; without
  * the band's bias term, which is Monte Carlo) must agree with it within
  * 45 % (pose 3) or 25 % per component, T21x2 excepted (below). No
- * motion: the linearisation is exact to first order, so this checks the Jacobian steps and the smoothed noise's
- * covariance against an independent measurement. */
+ * motion: the linearisation is exact to first order, so this checks the
+ * Jacobian steps and the smoothed noise's covariance against an
+ * independent measurement. */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
