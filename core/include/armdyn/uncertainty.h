@@ -96,7 +96,10 @@ typedef enum {
                              on each marker coordinate, and the smoothed noise's covariance;
                              the smoothing's bias and the other sources from a Monte Carlo
                              run of min(n_samples, AD_UNC_LINEAR_MC) samples. 3D input and
-                             spline smoothing only (AD_ERR_BAD_INPUT otherwise) */
+                             spline smoothing only (AD_ERR_BAD_INPUT otherwise). About 3×
+                             faster than 1000 samples, but measured NOT calibrated (bands
+                             up to 12× too wide on the random motions, T21x2 off even on
+                             held poses: README "Uncertainty"), so not the default */
 } AdUncMethod;
 #define AD_UNC_LINEAR_MC 50
 
