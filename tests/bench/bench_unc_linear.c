@@ -9,7 +9,7 @@
  * frames. Also the bands' CPU time. A benchmark, not a test: the linear
  * method is measured as not calibrated (README "Uncertainty"), so it
  * prints figures (`ninja -C build benchmarks`; ARMDYN_UNC_LINEAR_REPS
- * realisations per condition, default 8; about 6 min of CPU at 8). */
+ * realisations per condition, default 8; about 70 s of CPU at 8). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
