@@ -9,7 +9,8 @@
  * frames. Also the bands' CPU time. A benchmark, not a test: the linear
  * method is measured as not calibrated (README "Uncertainty"), so it
  * prints figures (`ninja -C build benchmarks`; ARMDYN_UNC_LINEAR_REPS
- * realisations per condition, default 8; about 70 s of CPU at 8). */
+ * realisations per condition, default 8; about 70 s of CPU at 8;
+ * ARMDYN_UNC_LINEAR_RAW=1: with the raw kinematics instead). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
@@ -47,6 +48,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep)
     AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
     AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
     AdAnalysisOptions o = unc_analysis_options();
+    if (getenv("ARMDYN_UNC_LINEAR_RAW")) /* the raw kinematics (no pronation refit) */
+      o.path = AD_KIN_RAW;
     AdAnalysis *a = NULL;
     AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
     AdUncOptions u = ad_unc_default_options();
