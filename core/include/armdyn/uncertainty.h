@@ -97,9 +97,11 @@ typedef enum {
                              the smoothing's bias and the other sources from a Monte Carlo
                              run of min(n_samples, AD_UNC_LINEAR_MC) samples. 3D input and
                              spline smoothing only (AD_ERR_BAD_INPUT otherwise). About 3×
-                             faster than 1000 samples, but measured NOT calibrated (bands
-                             up to 12× too wide on the random motions, T21x2 off even on
-                             held poses: README "Uncertainty"), so not the default */
+                             faster than 1000 samples. Measured calibrated with the raw
+                             kinematics (AD_KIN_RAW: 45 of 56 virtual-lab components within
+                             90–98 %, Monte Carlo 41) but NOT with the default consistent
+                             one, whose pronation refit is not local (bands up to 12× too
+                             wide: README "Uncertainty"), so not the default */
 } AdUncMethod;
 #define AD_UNC_LINEAR_MC 50
 

@@ -24,6 +24,9 @@
  * Left out by construction: the spread of GCV's choice between samples
  * and the pronation's own smoothing over the trial (consistent.c step 4),
  * which are not local; the bias term stays Monte Carlo (monte_carlo.c).
+ * Measured (bench-unc-linear, README "Uncertainty"): as calibrated as
+ * Monte Carlo with the raw kinematics; not with the consistent one (the
+ * pronation refit): up to 12× too wide there.
  *
  * Pipeline position: the uncertainty stage (monte_carlo.c calls it).
  */
