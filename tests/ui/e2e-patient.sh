@@ -31,6 +31,14 @@ title_is() { # window, expected title, what
   fail "$3: the window title is '$t', expected '$2'"
 }
 keys() { xdotool key --delay 40 "$@"; }
+# A closed dialog leaves X's input focus on the root window: Xvfb has no
+# window manager to give it back to the main window. The keys then go to
+# whatever window the pointer is over — the main window if the previous
+# test left the pointer there — and GTK drops some of them (seen: Return on
+# the list after a search did nothing, 3 runs out of 3, when e2e-patient
+# ran after e2e-digitiser-it). Focus the main window as a window manager
+# would.
+refocus() { xdotool windowfocus --sync "$win"; }
 # Return on the patient the search left selected, then the window's title
 # must be the patient's: a Return that a busy machine dropped while the
 # list was refiltered (seen at load 15: the row selected, nothing opened)
@@ -78,6 +86,7 @@ keys alt+m ctrl+a; type_text '72.5'
 keys Return
 # Saved: the dialog closes and the window shows the new patient.
 title_is "$win" "Niccolò Rossi" "after saving"
+refocus
 
 keys ctrl+shift+n
 sdlg=$(wait_window '^New Session$')
@@ -86,6 +95,7 @@ type_text 'steering with the left arm'
 keys alt+v; type_text 'Fiat Panda'
 keys Return
 title_is "$win" "Niccolò Rossi" "after creating the session"
+refocus
 sleep 0.5
 import -window "$win" "$out/e2e-session.png"
 
@@ -93,9 +103,18 @@ keys alt+Left
 title_is "$win" "Niccolò Rossi" "back to the patient"
 # The session and the patient pages have the same title, so the check above
 # passes at once: give the first step back its page change before the next
-# (a second alt+Left sent during it was lost once in 4 runs at load 9).
+# (a second alt+Left sent during it was lost once in 4 runs at load 9, and
+# once at load 12 after the wait below). alt+Left again while the title is
+# not the list's after 5 s: on the list it does nothing, so a late step
+# back cannot take the window past it.
 sleep 1
-keys alt+Left
+for i in 1 2 3; do
+  keys alt+Left
+  for j in $(seq 50); do
+    [ "$(xdotool getwindowname "$win" 2>/dev/null)" = "Patients" ] && break 2
+    sleep 0.1
+  done
+done
 title_is "$win" "Patients" "back to the patients"
 
 # Search without accent and in another case: the list holds 4 patients,

@@ -2,7 +2,8 @@
 # e2e_begin SHOT: what each script does first. Skips (exit 77) without an
 # X display or xdotool; $out is $ARTEFACTS (default: this folder); $tmp a
 # private folder holding XDG_DATA_HOME, XDG_CONFIG_HOME and XDG_CACHE_HOME,
-# removed at exit, when the application started as $pid is killed too;
+# removed at exit, when the application started as $pid is killed too; the
+# pointer parked in the screen's bottom right corner (e2e_park_pointer);
 # fail MESSAGE prints it, saves the screen to $out/SHOT (no SHOT: none) and
 # exits 1.
 e2e_begin() {
@@ -15,6 +16,16 @@ e2e_begin() {
   trap e2e_cleanup EXIT
   export XDG_DATA_HOME=$tmp/data XDG_CONFIG_HOME=$tmp/config XDG_CACHE_HOME=$tmp/cache
   mkdir -p "$XDG_DATA_HOME"
+  e2e_park_pointer
+}
+# The pointer to the screen's bottom right corner, away from where windows
+# open: without a window manager the keyboard goes to the window under the
+# pointer whenever X's focus is on the root window, so where the previous
+# test left the pointer must not matter.
+e2e_park_pointer() {
+  local geo
+  geo=$(xdotool getdisplaygeometry 2>/dev/null) || return 0
+  xdotool mousemove $((${geo% *} - 1)) $((${geo#* } - 1)) 2>/dev/null || :
 }
 e2e_cleanup() { [ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$tmp"; }
 fail() {
