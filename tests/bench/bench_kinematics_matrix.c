@@ -104,6 +104,31 @@ static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur, const 
   return t;
 }
 
+/* One noise level's table: worst and median over the conditions of each
+ * path and component, e[((ni·NPATH + path)·cap + condition)·7 + component]. */
+static void print_table(const double *e, int ni, size_t cap, size_t nc)
+{
+  printf("| path | stat |");
+  for (int j = 0; j < 7; j++)
+    printf(" %s |", tnames[j]);
+  printf("\n|---|---|");
+  for (int j = 0; j < 7; j++)
+    printf("---|");
+  printf("\n");
+  for (int p = 0; p < NPATH; p++)
+    for (int stat = 0; stat < 2; stat++) {
+      printf("| %s | %s |", pname[p], stat ? "median" : "worst");
+      for (int j = 0; j < 7; j++) {
+        double col[NMOT * 6];
+        for (size_t c = 0; c < nc; c++)
+          col[c] = e[((size_t)(ni * NPATH + p) * cap + c) * 7 + (size_t)j];
+        qsort(col, nc, sizeof col[0], cmp);
+        printf(" %.2f |", stat ? col[nc / 2] : col[nc - 1]);
+      }
+      printf("\n");
+    }
+}
+
 int main(int argc, char **argv)
 {
   int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
@@ -256,25 +281,7 @@ int main(int argc, char **argv)
     printf("\n## %s %.1f %s: %zu conditions (motions x cluster radii x lengths)\n\n",
            ni < 3 ? "pixel noise" : "3D marker noise", noise[ni], ni < 3 ? "px, 640x480" : "mm",
            nc);
-    printf("| path | stat |");
-    for (int j = 0; j < 7; j++)
-      printf(" %s |", tnames[j]);
-    printf("\n|---|---|");
-    for (int j = 0; j < 7; j++)
-      printf("---|");
-    printf("\n");
-    for (int p = 0; p < NPATH; p++)
-      for (int stat = 0; stat < 2; stat++) {
-        printf("| %s | %s |", pname[p], stat ? "median" : "worst");
-        for (int j = 0; j < 7; j++) {
-          double col[NMOT * 6];
-          for (size_t c = 0; c < nc; c++)
-            col[c] = err[((size_t)(ni * NPATH + p) * cap + c) * 7 + (size_t)j];
-          qsort(col, nc, sizeof col[0], cmp);
-          printf(" %.2f |", stat ? col[nc / 2] : col[nc - 1]);
-        }
-        printf("\n");
-      }
+    print_table(err, ni, cap, nc);
     for (int mt = 0; mt < 2; mt++)
       for (int j = 0; j < 7; j++) {
         double col[NMOT * 6];
@@ -284,26 +291,8 @@ int main(int argc, char **argv)
         med[mt][ni][j] = col[nc / 2];
       }
     printf("\nthe same, RMS error in %% of the range of the joint's net moment vector "
-           "(joint_metric.h; shoulder T10*, elbow T12y1 and T21x2, wrist T32*):\n\n| path | "
-           "stat |");
-    for (int j = 0; j < 7; j++)
-      printf(" %s |", tnames[j]);
-    printf("\n|---|---|");
-    for (int j = 0; j < 7; j++)
-      printf("---|");
-    printf("\n");
-    for (int p = 0; p < NPATH; p++)
-      for (int stat = 0; stat < 2; stat++) {
-        printf("| %s | %s |", pname[p], stat ? "median" : "worst");
-        for (int j = 0; j < 7; j++) {
-          double col[NMOT * 6];
-          for (size_t c = 0; c < nc; c++)
-            col[c] = jerr[((size_t)(ni * NPATH + p) * cap + c) * 7 + (size_t)j];
-          qsort(col, nc, sizeof col[0], cmp);
-          printf(" %.2f |", stat ? col[nc / 2] : col[nc - 1]);
-        }
-        printf("\n");
-      }
+           "(joint_metric.h; shoulder T10*, elbow T12y1 and T21x2, wrist T32*):\n\n");
+    print_table(jerr, ni, cap, nc);
     printf("\nworst condition of the default per component (own range | joint):\n");
     for (int j = 0; j < 7; j++)
       printf("  %s: %.2f %% (%s) | %.2f %% (%s)\n", tnames[j], wv_own[ni][0][j],
