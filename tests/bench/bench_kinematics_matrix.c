@@ -26,6 +26,7 @@
  * MATRIX_LIST=1 it lists on stderr every condition-component where the
  * default is more than 1.5 × raw (MATRIX_LIST=1.1: more than 1.1 ×). */
 #include "armdyn/analysis.h"
+#include "bench_kinematics_matrix_cells.h"
 #include "joint_metric.h"
 #include "motion_lab.h"
 
@@ -65,40 +66,27 @@ static int analyse2(double pct[7], double jpct[7], const AdVlabTrial *t, const A
   return ok;
 }
 
-/* Motion k of the matrix for a trial of dur seconds (NULL on failure). */
+/* Motion k of the matrix for a trial of dur seconds (NULL on failure):
+ * 0–9 random sines on the Cardan angles, 10–19 on the arm's rotation
+ * vector, 20–22 the point-to-point motions (bench_kinematics_motions.c). */
 static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur, const char **name)
 {
+  static const char *const ptp[3] = {"lift", "reach", "sideways reach to 90 deg"};
   size_t n = (size_t)(dur * 60.0 + 0.5);
-  AdMotion mo;
-  AdVlabTrial *t = NULL;
-  if (k < 10) {
-    *name = "random (Cardan)";
-    ad_motion_random(&mo, (uint64_t)(k + 1), dur, NULL);
-  } else if (k < 20) {
+  if (k >= 20) {
+    *name = ptp[k - 20];
+    return mc_trial(s, k, dur, 0.0);
+  }
+  if (k >= 10) {
     *name = "random (rotation vector)";
     MlForeign g;
     ml_foreign_make(&g, s, (uint64_t)(k + 1), dur);
     return ml_foreign_trial(s, &g, 60.0, n);
-  } else if (k == 20) {
-    *name = "lift";
-    ad_motion_lift(&mo, s->model.alpha, dur, NULL);
-  } else if (k == 21) {
-    *name = "reach";
-    if (ad_motion_reach(&mo, &s->model, ad_v3_add(s->model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)),
-                        dur, NULL) != AD_OK)
-      return NULL;
-  } else {
-    *name = "sideways reach to 90 deg";
-    memset(&mo, 0, sizeof mo);
-    mo.kind = AD_MOTION_REACH;
-    mo.duration = dur;
-    mo.t_start = 0.1 * dur;
-    mo.t_move = 0.35 * dur;
-    mo.t_hold = 0.1 * dur;
-    mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
-    mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
-    mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
   }
+  *name = "random (Cardan)";
+  AdMotion mo;
+  AdVlabTrial *t = NULL;
+  ad_motion_random(&mo, (uint64_t)(k + 1), dur, NULL);
   if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
     return NULL;
   return t;

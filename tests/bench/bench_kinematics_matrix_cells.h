@@ -11,7 +11,8 @@
 extern const char *const mc_tnames[7];
 
 /* Motion k of the matrix (20 lift, 21 reach, 22 sideways reach to 90°)
- * for dur seconds, with pad seconds of rest added before and after it.
+ * for dur seconds (bench_kinematics_motions.c, also used by
+ * bench-kinematics-matrix), with pad seconds of rest added before and after it.
  * NULL on failure; freed with ad_vlab_trial_free. */
 AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad);
 

@@ -1,0 +1,42 @@
+/* bench_kinematics_motions.c — the accuracy matrix's point-to-point motions
+ * (the paper's lift, a forward reach, a sideways reach to 90° of abduction)
+ * as virtual-lab trials, shared by bench-kinematics-matrix and
+ * bench-kinematics-matrix-cells (declared in bench_kinematics_matrix_cells.h).
+ * Benchmark support, not part of the product. */
+#include "bench_kinematics_matrix_cells.h"
+
+#include "armdyn/motions.h"
+
+#include <string.h>
+
+/* Motion k of the matrix for a trial of dur seconds, with pad seconds of
+ * rest added before and after it (point-to-point motions only). */
+AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad)
+{
+  size_t n = (size_t)((dur + 2.0 * pad) * 60.0 + 0.5);
+  AdMotion mo;
+  AdVlabTrial *t = NULL;
+  if (k == 20)
+    ad_motion_lift(&mo, s->model.alpha, dur, NULL);
+  else if (k == 21) {
+    if (ad_motion_reach(&mo, &s->model,
+                        ad_v3_add(s->model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), dur,
+                        NULL) != AD_OK)
+      return NULL;
+  } else {
+    memset(&mo, 0, sizeof mo);
+    mo.kind = AD_MOTION_REACH;
+    mo.duration = dur;
+    mo.t_start = 0.1 * dur;
+    mo.t_move = 0.35 * dur;
+    mo.t_hold = 0.1 * dur;
+    mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
+    mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
+    mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+  }
+  mo.duration += 2.0 * pad;
+  mo.t_start += pad;
+  if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
+    return NULL;
+  return t;
+}
