@@ -43,7 +43,7 @@ static void missing_names(char *buf, size_t size, const AdExclusion *e, const Ad
 
 static void sentence(char *buf, size_t size, const AdExclusion *e, const AdProtocol *p)
 {
-  char names[AD_SEG_MARKERS_MAX * (AD_MARKER_NAME_MAX + 1)];
+  char names[AD_SEG_MARKERS_MAX * AD_MARKER_NAME_MAX];
   switch (e->code) {
   case AD_EXCL_GAP:
     missing_names(names, sizeof names, e, p);
@@ -103,7 +103,7 @@ void ad_cli_exclusions_print(FILE *f, const AdAnalysis *a)
   enum { SHOWN = 12 };
   for (size_t i = 0; i < a->n_exclusions && i < SHOWN; i++) {
     const AdExclusion *e = &a->exclusions[i];
-    char why[1024];
+    char why[AD_EXCLUSION_TEXT_MAX];
     sentence(why, sizeof why, e, &a->protocol);
     /* TRANSLATORS: first and last frame (1-based), their times in seconds, the reason */
     fprintf(f, _("  excluded frames %zu–%zu (%.3f–%.3f s): %s\n"), e->first + 1, e->last + 1,
@@ -199,7 +199,7 @@ void ad_cli_exclusions_json(JsonBuilder *b, const AdAnalysis *a)
   json_builder_begin_array(b);
   for (size_t i = 0; i < a->n_exclusions; i++) {
     const AdExclusion *e = &a->exclusions[i];
-    char text[1024];
+    char text[AD_EXCLUSION_TEXT_MAX];
     json_builder_begin_object(b);
     json_builder_set_member_name(b, "first_frame");
     json_builder_add_int_value(b, (gint64)e->first + 1);
@@ -270,7 +270,7 @@ void ad_cli_exclusions_cell(char *buf, size_t size, const AdAnalysis *a, size_t 
     (*cursor)++;
   if (!(*cursor < a->n_exclusions && a->exclusions[*cursor].first <= f))
     return;
-  char text[1024];
+  char text[AD_EXCLUSION_TEXT_MAX];
   ad_exclusion_format(text, sizeof text, &a->exclusions[*cursor], &a->protocol);
   if (!strpbrk(text, ",\"\r\n")) {
     snprintf(buf, size, "%s", text);

@@ -7,7 +7,7 @@
 int ad_cli_trial_import(const AdCliGlobal *g, int argc, char **argv);
 
 /* `--protocol FILE` of `trial add` and `trial import` (issue 10): the
- * protocol file (role,marker; 3–8 markers per segment, thorax,
+ * protocol file (role,marker; 3–32 markers per segment, thorax,
  * shoulder_method) stored under its file name without ".csv"
  * (ad_marker_protocol_store); its id, or 0 with error naming the file
  * and line. */

@@ -131,7 +131,7 @@ static int write_csv(const char *path, const AdAnalysis *a, const AdUncResult *u
       fprintf(f, ",");
       ad_cli_thorax_cells(f, a, i);
     } else {
-      char why[1024];
+      char why[2 * AD_EXCLUSION_TEXT_MAX]; /* quoted: every quote doubled */
       ad_cli_exclusions_cell(why, sizeof why, a, i, &cursor);
       fprintf(f, ",,,,,,,,,0,0,,,,,,,,,,,,,,,,,,,,,,,,,,%s", why);
       ad_cli_thorax_cells(f, a, i);

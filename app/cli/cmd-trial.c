@@ -27,7 +27,7 @@ static void usage(FILE *out)
           "(name_in_file,protocol_marker). Such a trial is analysed without digitising.\n"),
         out);
   fputs(_("--protocol FILE (add, import): the trial's marker protocol (role,marker as for\n"
-          "'analyse --protocol': 3–8 markers per segment, thorax, shoulder_method), stored\n"
+          "'analyse --protocol': 3–32 markers per segment, thorax, shoulder_method), stored\n"
           "under the file's name; default the store's armdyn-default.\n"),
         out);
 }

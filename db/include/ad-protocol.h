@@ -58,7 +58,7 @@ AdMarkerProtocol *ad_marker_protocol_get_by_name(AdDb *db, const char *name, GEr
 #define AD_DEFAULT_PROTOCOL_NAME "armdyn-default"
 
 /* ad-protocol-analysis.c: the analysis protocol (core protocol.h: which
- * marker label plays which role, 3 to 8 dynamic markers per segment, the
+ * marker label plays which role, 3 to 32 dynamic markers per segment, the
  * thorax, the shoulder-centre method) of a stored protocol. A marker
  * without analysis_role gets one from its segment and order among the
  * markers of its segment and kind that have none: dynamic arm_1, arm_2… (forearm_…,

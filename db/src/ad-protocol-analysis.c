@@ -1,7 +1,7 @@
 /* ad-protocol-analysis.c — a stored marker protocol as the analysis's
  * protocol (core protocol.h): each marker label with the role(s) it plays,
- * 3 to 8 dynamic markers per segment, optional thorax markers and the
- * shoulder-centre method (see ad-protocol.h).
+ * 3 to 32 (AD_SEG_MARKERS_MAX) dynamic markers per segment, optional
+ * thorax markers and the shoulder-centre method (see ad-protocol.h).
  *
  * Pipeline position: between the store's protocol tables and
  * ad_analysis_run (ad-trial-analyse.c sets the options' protocol from the

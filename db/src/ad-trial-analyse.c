@@ -336,7 +336,7 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
     ad_trc_free(dy);
     return 0;
   }
-  /* The trial's protocol (3–8 markers per segment, thorax, shoulder-centre
+  /* The trial's protocol (3–32 markers per segment, thorax, shoulder-centre
    * method; ad-protocol-analysis.c) and own settings (held mass, load
    * file, shoulder, lab axes, window, neutral, shoulder centre;
    * ad-trial-settings.h) on top of the caller's options. */

@@ -38,7 +38,7 @@ typedef struct {
   size_t first, last; /* frames, inclusive */
   int code;           /* AdExclCode */
   int segment;        /* 0 arm, 1 forearm, 2 hand; −1 for MODEL_FIT and DYNAMICS */
-  unsigned missing;   /* GAP: the segment's markers missing in some frame of the stretch
+  uint32_t missing;   /* GAP: the segment's markers missing in some frame of the stretch
                          (bit k = marker k, protocol order) */
   int min_seen;       /* GAP: fewest of its markers seen in a frame of the stretch */
   int n_markers;      /* the segment's markers (protocol), 0 for −1 */
@@ -69,5 +69,10 @@ const char *ad_exclusion_segment_token(int segment);
  * "fit_residual arm: 14.2 mm", "short_run hand", "model_fit: shoulder
  * point 131 mm from its static place", "dynamics". */
 void ad_exclusion_format(char *buf, size_t size, const AdExclusion *e, const AdProtocol *p);
+
+/* A buffer that holds any stretch's text (every marker of a segment
+ * missing, each name of the longest length), ad_exclusion_format's or a
+ * sentence of the CLI. */
+#define AD_EXCLUSION_TEXT_MAX (AD_SEG_MARKERS_MAX * AD_MARKER_NAME_MAX + 256)
 
 #endif

@@ -21,8 +21,9 @@
  * forearm pointing laterally along the elbow's axis (a 90° varus).
  *
  * Markers per segment (issue 10): each segment has 3 to AD_SEG_MARKERS_MAX
- * dynamic markers (roles arm_1 … arm_8, forearm_…, hand_…; arm_4 and up
- * optional, without holes). A marker may play one static role and one
+ * (32, more than any cluster a lab puts on one segment) dynamic markers
+ * (roles arm_1 … arm_32, forearm_…, hand_…; arm_4 and up optional, without
+ * holes; arm_33 and up are refused naming the limit). A marker may play one static role and one
  * dynamic role at once (e.g. MC2 as hand_radial and hand_1); two static or
  * two dynamic roles may not share a marker. Old protocol files (the 16
  * roles) read unchanged.
@@ -48,7 +49,7 @@ typedef enum {
 } AdMarkerRole;
 
 #define AD_MARKER_NAME_MAX 64
-#define AD_SEG_MARKERS_MAX 8 /* dynamic markers per segment, at most */
+#define AD_SEG_MARKERS_MAX 32 /* dynamic markers per segment, at most (bit masks of 32) */
 
 /* Optional thorax markers (ISB, Wu et al. 2005): roles thorax_c7, thorax_t8,
  * thorax_ij, thorax_px. */

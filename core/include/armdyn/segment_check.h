@@ -1,5 +1,5 @@
 /* segment_check.h — a dynamic trial's markers, segment by segment: any
- * number (3 … AD_SEG_MARKERS_MAX) per segment reduced to the 3 the
+ * number (3 … AD_SEG_MARKERS_MAX, 32) per segment reduced to the 3 the
  * kinematics follows, and per frame and segment whether (and why not) the
  * segment's pose is known (issue 10).
  *
@@ -29,6 +29,8 @@
 #ifndef ARMDYN_SEGMENT_CHECK_H
 #define ARMDYN_SEGMENT_CHECK_H
 
+#include <stdint.h>
+
 #include "armdyn/kinematics.h"
 
 /* Largest RMS rigid-fit residual (m) of a segment with more than 3
@@ -49,8 +51,8 @@ typedef enum {
 typedef struct {
   unsigned char code;   /* AdSegCode */
   unsigned char n_seen; /* markers present */
-  unsigned short missing; /* bit k set: the segment's marker k (protocol order) missing */
-  unsigned short outlier; /* bit k set: marker k seen but left out as an outlier */
+  uint32_t missing;     /* bit k set: the segment's marker k (protocol order) missing */
+  uint32_t outlier;     /* bit k set: marker k seen but left out as an outlier */
   double residual_m;    /* m, RMS rigid-fit residual (more than 3 markers), else NaN */
 } AdSegCheck;
 

@@ -9,6 +9,10 @@
 
 #include <math.h>
 
+/* A segment's markers are bits of AdSegCheck's masks. */
+_Static_assert(AD_SEG_MARKERS_MAX <= 32, "AdSegCheck masks hold 32 markers");
+_Static_assert(AD_SEG_MARKERS_MAX <= AD_POSE_MAX_WEIGHTED, "the weighted fit takes them all");
+
 AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const AdProtocol *p,
                                   const AdStaticTrial *st, AdError *err)
 {
@@ -87,7 +91,7 @@ static void fit_many(AdMarkerTrial *mt, AdSegCheck *c, size_t j, const AdStaticT
     if (best >= 0 && bf.rms_m <= AD_POSE_OUTLIER_TRIGGER_M &&
         marker_error(&bf, ref[best], obs[best]) > AD_POSE_MAX_RESIDUAL_M) {
       fit = bf;
-      c->outlier = (unsigned short)(1u << best);
+      c->outlier = UINT32_C(1) << best;
     }
   }
   c->residual_m = fit.rms_m;
@@ -137,7 +141,7 @@ AdStatus ad_marker_trial_checked(AdMarkerTrial **out, AdSegCheck *check, const A
         w[k] = seen ? 1.0 : 0.0;
         c.n_seen = (unsigned char)(c.n_seen + seen);
         if (!seen)
-          c.missing = (unsigned short)(c.missing | (1u << k));
+          c.missing |= UINT32_C(1) << k;
         if (n == 3) {
           mt->present[j + (size_t)k] = (unsigned char)seen;
           mt->pos[j + (size_t)k] = obs[k];

@@ -63,7 +63,32 @@ enum {
 static const char *const thorax_roles[AD_THX_N] = {"thorax_c7", "thorax_t8", "thorax_ij",
                                                    "thorax_px"};
 
-/* The slot of role name r, or −1. */
+enum { ROLE_UNKNOWN = -1, ROLE_BEYOND = -2 };
+
+/* The k of a dynamic role "arm_k", "forearm_k", "hand_k" (k written in
+ * decimal without a leading zero, k ≥ 4) of segment *seg, or 0. */
+static long extra_number(const char *r, int *seg)
+{
+  static const char *const prefix[3] = {"arm_", "forearm_", "hand_"};
+  for (int s = 0; s < 3; s++) {
+    size_t l = strlen(prefix[s]);
+    if (strncmp(r, prefix[s], l) != 0 || r[l] < '1' || r[l] > '9')
+      continue;
+    long k = 0;
+    const char *c = r + l;
+    for (; *c >= '0' && *c <= '9'; c++)
+      if (k < 1000000) /* any longer number is beyond the limit too */
+        k = 10 * k + (*c - '0');
+    if (*c != '\0' || k < 4)
+      return 0;
+    *seg = s;
+    return k;
+  }
+  return 0;
+}
+
+/* The slot of role name r; ROLE_UNKNOWN, or ROLE_BEYOND for a dynamic
+ * marker numbered beyond AD_SEG_MARKERS_MAX. */
 static int role_slot(const char *r)
 {
   for (int q = 0; q < AD_MK_N_ROLES; q++)
@@ -72,14 +97,13 @@ static int role_slot(const char *r)
   for (int q = 0; q < AD_THX_N; q++)
     if (strcmp(r, thorax_roles[q]) == 0)
       return SLOT_THORAX + q;
-  static const char *const seg[3] = {"arm_", "forearm_", "hand_"};
-  for (int s = 0; s < 3; s++) {
-    size_t l = strlen(seg[s]);
-    if (strncmp(r, seg[s], l) == 0 && r[l] >= '4' && r[l] < '1' + AD_SEG_MARKERS_MAX &&
-        r[l + 1] == '\0')
-      return SLOT_EXTRA + s * (AD_SEG_MARKERS_MAX - 3) + (r[l] - '4');
-  }
-  return -1;
+  int s = 0;
+  long k = extra_number(r, &s);
+  if (k == 0)
+    return ROLE_UNKNOWN;
+  if (k > AD_SEG_MARKERS_MAX)
+    return ROLE_BEYOND;
+  return SLOT_EXTRA + s * (AD_SEG_MARKERS_MAX - 3) + (int)(k - 4);
 }
 
 /* 1 for a static role (the 7 landmarks and the thorax), 0 for a dynamic one. */
@@ -171,7 +195,11 @@ AdStatus ad_protocol_from_rows(AdProtocol *out, const AdProtocolRow *rows, size_
       return fail_at(err, line, st);
     }
     int r = role_slot(role);
-    if (r < 0)
+    if (r == ROLE_BEYOND)
+      st = ad_error_set(err, AD_ERR_PARSE,
+                        "%s:%ld: role '%s' is beyond the limit of %d markers per segment", path,
+                        line, role, AD_SEG_MARKERS_MAX);
+    else if (r < 0)
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: unknown marker role '%s'", path, line, role);
     else if (seen[r])
       st = ad_error_set(err, AD_ERR_PARSE, "%s:%ld: role '%s' given twice", path, line, role);
@@ -206,8 +234,10 @@ AdStatus ad_protocol_from_rows(AdProtocol *out, const AdProtocolRow *rows, size_
     p.n_extra[s] = k;
     for (int j = k; j < AD_SEG_MARKERS_MAX - 3; j++)
       if (seen[base + j])
-        return ad_error_set(err, AD_ERR_PARSE, "%s:%ld: role '%s_%d' given without '%s_%d'",
-                            path, seen_line[base + j], seg[s], j + 4, seg[s], k + 4);
+        return fail_at(err, seen_line[base + j],
+                       ad_error_set(err, AD_ERR_PARSE,
+                                    "%s:%ld: role '%s_%d' given without '%s_%d'", path,
+                                    seen_line[base + j], seg[s], j + 4, seg[s], k + 4));
   }
   int n_thx = 0;
   for (int q = 0; q < AD_THX_N; q++)

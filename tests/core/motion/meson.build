@@ -1,6 +1,6 @@
 # core motion tests: test(..., suite: 'core')
 motion_test_args = ['-DAD_DATA_DIR="' + meson.project_source_root() / 'data' + '"']
-foreach name : ['smooth', 'smooth_conformance', 'pose', 'static_trial', 'kinematics_raw', 'arm_trial', 'vlab_end_to_end', 'kinematics_fit', 'linalg_motion', 'smooth_gaps', 'analysis_flags', 'markers', 'score', 'thorax', 'shared_workspace', 'smooth_at']
+foreach name : ['smooth', 'smooth_conformance', 'pose', 'static_trial', 'kinematics_raw', 'arm_trial', 'vlab_end_to_end', 'kinematics_fit', 'linalg_motion', 'smooth_gaps', 'analysis_flags', 'markers', 'many_markers', 'score', 'thorax', 'shared_workspace', 'smooth_at']
   test('core-motion-' + name,
     executable('test-core-motion-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),

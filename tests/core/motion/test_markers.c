@@ -420,7 +420,7 @@ static void test_protocol_files(void)
       {"hand_3,ELL\nhand_4,ELL\n", ":18: marker 'ELL' already plays role 'hand_3'"},
       {"hand_3,HA3\nhand_4,HA4\nhand_4,HA5\n", ":19: role 'hand_4' given twice"},
       {"hand_3,HA3\nthorax_c7,C7\n", "thorax needs all four roles"},
-      {"hand_3,HA3\nhand_9,HA9\n", ":18: unknown marker role 'hand_9'"},
+      {"hand_3,HA3\nhand_9,HA9\n", ":18: role 'hand_9' given without 'hand_4'"},
   };
   for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++) {
     snprintf(text, sizeof text, "%s%s", base, bad[b].tail);

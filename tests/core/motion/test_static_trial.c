@@ -158,7 +158,7 @@ static void test_protocol_file(void)
   static const struct {
     const char *from, *to, *needle;
   } bad[] = {
-      {"hand_3,HA3", "hand_9,HA3", ":22: unknown marker role 'hand_9'"},
+      {"hand_3,HA3", "hand_x,HA3", ":22: unknown marker role 'hand_x'"},
       {"hand_3,HA3", "hand_2,HA3", ":22: role 'hand_2' given twice"},
       {"hand_3,HA3", "hand_3,HA1", ":22: marker 'HA1' already plays role 'hand_1'"},
       {"hand_3,HA3\n", "", "role 'hand_3' has no marker"},
