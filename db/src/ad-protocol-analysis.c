@@ -24,8 +24,7 @@ static const char *derived_role(const AdProtocolMarker *m, int k, char *buf, siz
   if (m->segment == AD_SEGMENT_TRUNK)
     return !m->dynamic && k == 1 ? "shoulder_centre" : NULL;
   if (m->dynamic) {
-    if (k > AD_SEG_MARKERS_MAX)
-      return NULL;
+    /* beyond AD_SEG_MARKERS_MAX too: refused by ad_protocol_from_rows */
     g_snprintf(buf, size, "%s_%d", dyn_seg[m->segment], k);
     return buf;
   }

@@ -53,6 +53,11 @@ test('cli-analyse-markers', python3,
   args: [files('test_markers.py'), armdyn_cli, meson.project_source_root() / 'data/protocols/default.csv'],
   suite: 'cli', env: test_env, timeout: 120)
 
+# issue 10: trial add|import --protocol FILE with a 12-marker cluster
+test('cli-trial-protocol', python3,
+  args: [files('test_trial_protocol.py'), armdyn_cli, meson.project_source_root() / 'data/protocols/default.csv'],
+  suite: 'cli', env: test_env, timeout: 120)
+
 # issue 10: moving shoulder, hand load, lab axes, time window
 test('cli-analyse-real-trial', python3, args: [files('test_real_trial.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)

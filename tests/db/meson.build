@@ -9,6 +9,7 @@ db_tests = {
   'trial-settings': files('test_trial_settings.c'),
   'analysis-bands': files('test_analysis_bands.c'), # issue 16: the window's Analyse stores bands
   'trial-markers': files('test_trial_markers.c'),  # formats (issue 15)
+  'protocol-many': files('test_protocol_many.c'),  # issue 10: more than 8 markers per segment
 }
 # The tests that want a fresh demo store copy one made once per build of
 # the db library (tests/demo_store.h).
