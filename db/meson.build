@@ -9,7 +9,8 @@ db_sources = files(
   'src/ad-db.c',       # open, migrations driver, close
   'src/ad-db-check.c', # integrity checks, backup, verify, restore
   'src/ad-db-helpers.c', # shared helpers: errors, statements, transactions, audit
-  'src/ad-schema.c',   # the schema of every version
+  'src/ad-schema.c',   # the schema of every version: steps 1-5, the list of all
+  'src/ad-schema-v6-v9.c', # schema steps 6-9 (SQL kept verbatim)
   'src/ad-migrate.c',  # the migrations that run its steps
   'src/ad-text.c',     # search key folding, validation helpers
   'src/ad-patient.c',
