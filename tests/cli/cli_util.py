@@ -46,3 +46,40 @@ def read_csv(path):
     with '#' (analyse's comments) are passed over."""
     with open(path, newline="") as f:
         return list(csv.DictReader(l for l in f if not l.startswith("#")))
+
+
+# ---- TRC files edited by the tests (tab-separated, as armdyn-cli writes) ----
+
+def read_trc(path):
+    """(lines, marker names, data rows split at tabs) of a TRC file."""
+    with open(path) as f:
+        lines = [l.rstrip("\r\n") for l in f]
+    names = [n for n in lines[3].split("\t")[2:] if n]
+    rows = [l.split("\t") for l in lines[6:] if l.strip()]
+    return lines, names, rows
+
+
+def write_trc(path, lines, names, rows):
+    """Writes what read_trc gave, with the marker names and rows changed."""
+    keys = lines[1].split("\t")
+    vals = lines[2].split("\t")
+    vals[keys.index("NumMarkers")] = str(len(names))
+    out = [lines[0], lines[1], "\t".join(vals),
+           "Frame#\tTime\t" + "\t".join(n + "\t\t" for n in names),
+           "\t\t" + "\t".join(f"X{k + 1}\tY{k + 1}\tZ{k + 1}" for k in range(len(names))), ""]
+    out += ["\t".join(r) for r in rows]
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
+def sub(a, b):
+    return [a[i] - b[i] for i in range(3)]
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def unit(a):
+    n = sum(x * x for x in a) ** 0.5
+    return [x / n for x in a]
