@@ -24,6 +24,8 @@ db_sources = files(
   'src/ad-points.c',   # digitised 2D points (the digitiser's hot path)
   'src/ad-analysis.c', # analyses, result series and peaks
   'src/ad-trial-analyse.c', # store → 3D markers → stored analysis (CLI and GUI)
+  'src/ad-trial-reconstruct.c', # a trial's digitised points → 3D markers
+  'src/ad-analysis-record.c', # an analysis run → the stored record (series, peaks)
   'src/ad-analysis-bands.c', # uncertainty bands as series of the record (issue 16)
   'src/ad-trial-unc.c', # the window's bands from every source the store allows (issue 16)
   'src/ad-trial-markers.c', # formats: imported 3D markers (C3D/TRC) of a trial

@@ -83,3 +83,15 @@ def cross(a, b):
 def unit(a):
     n = sum(x * x for x in a) ** 0.5
     return [x / n for x in a]
+
+
+def rigid_point(rows_point, names, offset_mm):
+    """A point fixed to three markers (names[0..2], their coordinates by
+    rows_point(name)): names[0] + offset along e1 (to names[1]), e2 and n
+    (normal to the three), in the file's units."""
+    p = [rows_point(n) for n in names]
+    e1 = unit(sub(p[1], p[0]))
+    n = unit(cross(e1, sub(p[2], p[0])))
+    e2 = cross(n, e1)
+    return [p[0][i] + offset_mm[0] * e1[i] + offset_mm[1] * e2[i] + offset_mm[2] * n[i]
+            for i in range(3)]

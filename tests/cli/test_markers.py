@@ -17,7 +17,7 @@ import os
 import sys
 import tempfile
 
-from cli_util import Checks, cli_runner, cross, read_trc, sub, unit, write_trc
+from cli_util import Checks, cli_runner, read_trc, rigid_point, write_trc
 
 CLI, PROTOCOL = sys.argv[1], sys.argv[2]
 check = Checks()
@@ -30,11 +30,8 @@ def add_ha4(path_in, path_out, blank_ha2):
     lines, names, rows = read_trc(path_in)
     col = {n: 2 + 3 * k for k, n in enumerate(names)}
     for f, r in enumerate(rows):
-        p = {n: [float(x) for x in r[col[n]:col[n] + 3]] for n in ("HA1", "HA2", "HA3")}
-        e1 = unit(sub(p["HA2"], p["HA1"]))
-        n = unit(cross(e1, sub(p["HA3"], p["HA1"])))
-        e2 = cross(n, e1)
-        q = [p["HA1"][i] + 20 * e1[i] + 30 * e2[i] + 25 * n[i] for i in range(3)]
+        at = lambda n: [float(x) for x in r[col[n]:col[n] + 3]]
+        q = rigid_point(at, ("HA1", "HA2", "HA3"), (20, 30, 25))
         r += [f"{x:.6f}" for x in q]
         if blank_ha2 and f in GAP:
             r[col["HA2"]:col["HA2"] + 3] = ["", "", ""]

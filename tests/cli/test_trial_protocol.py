@@ -22,8 +22,7 @@ import sqlite3
 import sys
 import tempfile
 
-from cli_util import (TORQUES, Checks, cli_runner, cross, read_csv, read_trc, sub, unit,
-                      write_trc)
+from cli_util import TORQUES, Checks, cli_runner, read_csv, read_trc, rigid_point, write_trc
 
 CLI, PROTOCOL = sys.argv[1], sys.argv[2]
 check = Checks()
@@ -45,14 +44,9 @@ def add_cluster(path_in, path_out, blank):
     lines, names, rows = read_trc(path_in)
     col = {n: 2 + 3 * k for k, n in enumerate(names)}
     for f, r in enumerate(rows):
-        p = {n: [float(x) for x in r[col[n]:col[n] + 3]] for n in ("UA1", "UA2", "UA3")}
-        e1 = unit(sub(p["UA2"], p["UA1"]))
-        n = unit(cross(e1, sub(p["UA3"], p["UA1"])))
-        e2 = cross(n, e1)
+        at = lambda n: [float(x) for x in r[col[n]:col[n] + 3]]
         for k in range(3, N):
-            o = offset(k)
-            r += [f"{p['UA1'][i] + o[0] * e1[i] + o[1] * e2[i] + o[2] * n[i]:.6f}"
-                  for i in range(3)]
+            r += [f"{x:.6f}" for x in rigid_point(at, ("UA1", "UA2", "UA3"), offset(k))]
         if blank:
             for k in range(N):
                 if missing(f, k):
