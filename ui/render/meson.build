@@ -17,6 +17,7 @@ render_sources = files(
   'ad-plot-pyramid.c',  # min/max pyramid of a series, built once, for long trials
   'ad-workspace-plot.c', # three planes, hull outline, car controls
   'ad-workspace-legend.c', # its control symbols and legend
+  'ad-workspace-controls.c', # its controls' symbols and labels on one panel
   'ad-bar-chart.c',     # demand against capacity
   'ad-render-file.c',   # PNG / PDF / SVG files
   'ad-arm-plots.c',     # the arm's standard plots: quantities, labels, units
