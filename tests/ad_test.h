@@ -72,6 +72,17 @@ static int ad_test_checks;
 
 #define AD_TEST_SKIP 77
 
+/* Writes text to the file at path (a test's input file); 1 when it was
+ * written whole. */
+static inline int ad_test_write_file(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "w");
+  if (!f)
+    return 0;
+  int ok = fputs(text, f) >= 0;
+  return fclose(f) == 0 && ok;
+}
+
 static inline int ad_test_finish(void)
 {
   printf("%d checks, %d failed\n", ad_test_checks, ad_test_failed_checks);

@@ -70,6 +70,18 @@ static void add_metric_peaks(AdAnalysisRecord *r, const AdAnalysis *a)
   g_free(w);
 }
 
+/* A path of n points (m) as the series names[0..2] of its x, y, z; v
+ * holds n values. */
+static void add_path(AdAnalysisRecord *r, const char *const names[3], const AdVec3 *p, size_t n,
+                     double t0, double rate, double *v)
+{
+  for (int k = 0; k < 3; k++) {
+    for (size_t i = 0; i < n; i++)
+      v[i] = k == 0 ? p[i].x : k == 1 ? p[i].y : p[i].z;
+    ad_analysis_record_add_series(r, names[k], "m", t0, rate, v, n);
+  }
+}
+
 AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_id,
                                               const char *parameters)
 {
@@ -103,23 +115,11 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
     v[i] = a->valid[i] ? a->id[i].rcond : (double)NAN;
   ad_analysis_record_add_series(r, "rcond", "1", t0, rate, v, n);
   const char *axes[3] = {"hand_x", "hand_y", "hand_z"};
-  for (int k = 0; k < 3; k++) {
-    for (size_t i = 0; i < n; i++) {
-      const AdVec3 *h = &a->hand_lab[i];
-      v[i] = k == 0 ? h->x : k == 1 ? h->y : h->z;
-    }
-    ad_analysis_record_add_series(r, axes[k], "m", t0, rate, v, n);
-  }
+  add_path(r, axes, a->hand_lab, n, t0, rate, v);
   ad_analysis_record_add_series(r, "hand_speed", "m/s", t0, rate, a->hand_speed, n);
   /* The shoulder centre's path (issue 10: moving with its marker, or fixed). */
   const char *sh_axes[3] = {"shoulder_x", "shoulder_y", "shoulder_z"};
-  for (int k = 0; k < 3; k++) {
-    for (size_t i = 0; i < n; i++) {
-      const AdVec3 *h = &a->shoulder_lab[i];
-      v[i] = k == 0 ? h->x : k == 1 ? h->y : h->z;
-    }
-    ad_analysis_record_add_series(r, sh_axes[k], "m", t0, rate, v, n);
-  }
+  add_path(r, sh_axes, a->shoulder_lab, n, t0, rate, v);
   ad_analysis_record_add_series(r, "shoulder_speed", "m/s", t0, rate, a->shoulder_speed, n);
   add_peak(r, a, a->hand_speed, 1, "peak hand speed", "m/s");
   /* The clinical moments (joint_moments.h, the series names of

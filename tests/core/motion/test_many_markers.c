@@ -148,15 +148,6 @@ static size_t column(const Lab *lab, int k)
   return k < 3 ? (size_t)(3 * lab->g + k) : (size_t)(9 + k - 3);
 }
 
-static int write_file(const char *file, const char *text)
-{
-  FILE *f = fopen(file, "w");
-  if (!f)
-    return 0;
-  fputs(text, f);
-  return fclose(f) == 0;
-}
-
 /* The default protocol's 16 rows (lines 2–17). */
 static const char *const base_rows =
     "role,marker\nshoulder_centre,SHO\nelbow_lateral,ELL\nelbow_medial,ELM\n"
@@ -174,7 +165,7 @@ static int read_protocol(AdProtocol *p, int g, int n)
     marker_name(name, sizeof name, g, k);
     len += (size_t)snprintf(text + len, sizeof text - len, "%s_%d,%s\n", seg_role[g], k + 1, name);
   }
-  AD_CHECK(write_file(path, text));
+  AD_CHECK(ad_test_write_file(path, text));
   AdError err;
   ad_error_clear(&err);
   AdStatus st = ad_protocol_read(p, path, &err);
@@ -341,7 +332,7 @@ static void test_bad_files(void)
   char text[2048];
   for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++) {
     snprintf(text, sizeof text, "%s%s", base_rows, bad[b].tail);
-    AD_CHECK(write_file(path, text));
+    AD_CHECK(ad_test_write_file(path, text));
     AdProtocol p;
     AdError err;
     ad_error_clear(&err);
@@ -354,7 +345,7 @@ static void test_bad_files(void)
   size_t len = (size_t)snprintf(text, sizeof text, "%s", base_rows);
   for (int k = 4; k <= N_MAX; k++)
     len += (size_t)snprintf(text + len, sizeof text - len, "arm_%d,UA%d\n", k, k);
-  AD_CHECK(write_file(path, text));
+  AD_CHECK(ad_test_write_file(path, text));
   AdProtocol p;
   AD_CHECK(ad_protocol_read(&p, path, NULL) == AD_OK && ad_protocol_n_markers(&p, 0) == N_MAX &&
            strcmp(ad_protocol_marker(&p, 0, N_MAX - 1), "UA32") == 0);

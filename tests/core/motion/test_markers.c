@@ -369,15 +369,6 @@ static void test_weighted_fit(void)
                                       AD_POSE_MIN_SPREAD_M, NULL) == AD_ERR_RANGE);
 }
 
-static int write_file(const char *path, const char *text)
-{
-  FILE *f = fopen(path, "w");
-  if (!f)
-    return 0;
-  fputs(text, f);
-  return fclose(f) == 0;
-}
-
 static void test_protocol_files(void)
 {
   static const char *const base =
@@ -394,7 +385,7 @@ static void test_protocol_files(void)
            "%shand_3,MC5\narm_4,UA4\narm_5,UA5\nhand_4,HA3\nthorax_c7,C7\nthorax_t8,T8\n"
            "thorax_ij,IJ\nthorax_px,PX\n",
            base);
-  AD_CHECK(write_file(path, text));
+  AD_CHECK(ad_test_write_file(path, text));
   ad_error_clear(&err);
   AD_CHECK_MSG(ad_protocol_read(&p, path, &err) == AD_OK, "%s", err.message);
   AD_CHECK(ad_protocol_n_markers(&p, 0) == 5 && ad_protocol_n_markers(&p, 1) == 3 &&
@@ -424,7 +415,7 @@ static void test_protocol_files(void)
   };
   for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++) {
     snprintf(text, sizeof text, "%s%s", base, bad[b].tail);
-    AD_CHECK(write_file(path, text));
+    AD_CHECK(ad_test_write_file(path, text));
     ad_error_clear(&err);
     AD_CHECK(ad_protocol_read(&p, path, &err) == AD_ERR_PARSE);
     AD_CHECK_MSG(strstr(err.message, bad[b].needle) != NULL && strstr(err.message, path),
