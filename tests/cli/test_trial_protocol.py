@@ -7,6 +7,8 @@
   are blanked at any time (each for 60 frames, UA1..UA3 included).
   `analyse --protocol p12.csv` analyses every frame, with torques at
   synth's truth; the default protocol on the same files loses frames.
+  With only UA2 and UA4 seen for 12 frames, those frames are one gap
+  stretch naming the 10 missing markers (CSV, --summary JSON, stdout).
 - `trial import --protocol p12.csv` (static and dynamic) and `trial add
   --protocol p12.csv` store the file once as protocol "p12"; its
   protocol_markers rows (label, analysis_role, read with sqlite3) hold
@@ -17,6 +19,7 @@
 
 usage: test_trial_protocol.py ARMDYN_CLI DEFAULT_PROTOCOL.csv
 """
+import json
 import os
 import sqlite3
 import sys
@@ -28,6 +31,7 @@ CLI, PROTOCOL = sys.argv[1], sys.argv[2]
 check = Checks()
 run = cli_runner(CLI)
 N = 12
+FEW = range(300, 312)  # 0-based frames with only 2 of the 12 seen (add_cluster's few)
 
 
 def offset(k):
@@ -40,7 +44,9 @@ def missing(f, k):
     return (f // 10 + k) % N < 6
 
 
-def add_cluster(path_in, path_out, blank):
+def add_cluster(path_in, path_out, blank, few=False):
+    """UA4 … UA12 added; blank: the pattern of missing(); few: also only
+    UA2 and UA4 seen in frames FEW (both seen there by the pattern)."""
     lines, names, rows = read_trc(path_in)
     col = {n: 2 + 3 * k for k, n in enumerate(names)}
     for f, r in enumerate(rows):
@@ -49,7 +55,7 @@ def add_cluster(path_in, path_out, blank):
             r += [f"{x:.6f}" for x in rigid_point(at, ("UA1", "UA2", "UA3"), offset(k))]
         if blank:
             for k in range(N):
-                if missing(f, k):
+                if missing(f, k) or (few and f in FEW and k not in (1, 3)):
                     c = col["UA%d" % (k + 1)] if k < 3 else len(r) - 3 * (N - k)
                     r[c:c + 3] = ["", "", ""]
     write_trc(path_out, lines, names + ["UA%d" % (k + 1) for k in range(3, N)], rows)
@@ -110,6 +116,24 @@ def analyse_files(p):
     check(n_valid == len(got), f"12 markers: {n_valid} of {len(got)} frames analysed")
     check(worst < 0.005, f"12 markers: worst torque error {100 * worst:.4f} % of range")
     check(n_valid3 < len(got) // 2, f"3 markers: {n_valid3} frames analysed")
+    # 2 of 12 seen: one stretch, the 10 missing markers named (CSV, JSON, stdout).
+    r = run("analyse", "--static", p("static12.trc"), "--markers", p("dyn12few.trc"),
+            "--mass", "65", "--height", "1.74", "--protocol", p("p12.csv"),
+            "--out", p("t12few.csv"), "--summary", p("s12few.json"))
+    check(r.returncode == 0, "analyse, 2 of 12 seen: " + r.stderr)
+    if r.returncode:
+        return
+    gone = [f"UA{k + 1}" for k in range(N) if k not in (1, 3)]
+    rows = read_csv(p("t12few.csv"))
+    bad = [i for i, row in enumerate(rows) if row["valid"] == "0"]
+    want = "gap arm: " + " ".join(gone) + " missing (2 of 12 seen)"
+    check(bad == list(FEW) and all(rows[i]["excluded_reason"] == want for i in FEW),
+          f"2 of 12 seen: excluded {bad}, reason {rows[FEW[0]]['excluded_reason']!r}")
+    with open(p("s12few.json")) as f:
+        ex = json.load(f)["exclusions"]
+    check(len(ex) == 1 and ex[0]["markers_missing"] == gone and ex[0]["n_markers"] == 12 and
+          ex[0]["min_seen"] == 2 and ex[0]["first_frame"] == FEW[0] + 1, f"JSON {ex}")
+    check(" ".join(gone) + " missing (2 of 12 markers seen)" in r.stdout, "stdout: " + r.stdout)
 
 
 def store(p, db):
@@ -172,6 +196,7 @@ def main():
             check.finish()
         add_cluster(p("lab/truth_static.trc"), p("static12.trc"), False)
         add_cluster(p("lab/truth_dyn.trc"), p("dyn12.trc"), True)
+        add_cluster(p("lab/truth_dyn.trc"), p("dyn12few.trc"), True, few=True)
         with open(PROTOCOL) as f:
             proto = f.read()
         with open(p("p12.csv"), "w") as f:
