@@ -130,6 +130,16 @@ void ad_cli_real_trial_report(FILE *out, const char *cmd, const AdAnalysis *a,
              o->side == AD_SIDE_LEFT ? "left" : "right");
     warn(out, cmd, msg);
   }
+  if (a->static_short) {
+    /* TRANSLATORS: the static trial's length in seconds and frames, then the shortest length
+       advised in seconds (twice) */
+    snprintf(msg, sizeof msg, _("the static trial is %.2f s long (%d frames), under the %.0f s "
+                                "advised: its noise turns the arm's axes, which moves some of "
+                                "the abduction moment into shoulder flexion; record the static "
+                                "posture for at least %.0f s"),
+             a->static_s, a->static_trial.n_frames, AD_STATIC_MIN_S, AD_STATIC_MIN_S);
+    warn(out, cmd, msg);
+  }
 }
 
 void ad_cli_real_trial_info(AdCliRealTrialInfo *out, const AdAnalysis *a)
@@ -145,6 +155,8 @@ void ad_cli_real_trial_info(AdCliRealTrialInfo *out, const AdAnalysis *a)
   out->arm_not_hanging = a->arm_not_hanging;
   out->medial_wrong = a->medial_wrong;
   out->n_load_outside = a->n_load_outside;
+  out->static_s = a->static_s;
+  out->static_short = a->static_short;
 }
 
 void ad_cli_real_trial_json(JsonBuilder *b, const AdCliRealTrialInfo *r)
@@ -166,6 +178,8 @@ void ad_cli_real_trial_json(JsonBuilder *b, const AdCliRealTrialInfo *r)
   json_builder_add_double_value(b, r->arm_from_up_deg);
   json_builder_set_member_name(b, "n_load_outside_frames");
   json_builder_add_int_value(b, (gint64)r->n_load_outside);
+  json_builder_set_member_name(b, "static_s");
+  json_builder_add_double_value(b, r->static_s);
   json_builder_end_object(b);
   json_builder_set_member_name(b, "warnings");
   json_builder_begin_array(b);
@@ -175,6 +189,8 @@ void ad_cli_real_trial_json(JsonBuilder *b, const AdCliRealTrialInfo *r)
     json_builder_add_string_value(b, "medial_contradicts_side");
   if (r->n_load_outside > 0)
     json_builder_add_string_value(b, "load_outside_span");
+  if (r->static_short)
+    json_builder_add_string_value(b, "static_trial_short");
   json_builder_end_array(b);
 }
 

@@ -40,11 +40,14 @@ typedef struct {
   double arm_from_up_deg;   /* the static arm's axis from up */
   int arm_not_hanging, medial_wrong;
   size_t n_load_outside;    /* frames outside the hand-load file's span */
+  double static_s;          /* the static trial's frames averaged, s */
+  int static_short;         /* static_s < AD_STATIC_MIN_S */
 } AdCliRealTrialInfo;
 
 void ad_cli_real_trial_info(AdCliRealTrialInfo *out, const AdAnalysis *a);
 /* Members "shoulder", "lab_checks" and "warnings" (codes: "arm_not_hanging",
- * "medial_contradicts_side", "load_outside_span") of the open JSON object. */
+ * "medial_contradicts_side", "load_outside_span", "static_trial_short") of the open JSON
+ * object. */
 void ad_cli_real_trial_json(JsonBuilder *b, const AdCliRealTrialInfo *r);
 
 /* The usage lines of these options. */

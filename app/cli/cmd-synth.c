@@ -165,7 +165,9 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
                          duration, &err);
   else
     st = ad_motion_random(&motion, seed, duration, &err);
-  size_t n = (size_t)floor(duration * rate + 0.5), n_static = 30;
+  /* 2.5 s of the static posture, over AD_STATIC_MIN_S (issue 9: a shorter static trial turns
+   * the arm's axes by its noise, and the analysis warns) */
+  size_t n = (size_t)floor(duration * rate + 0.5), n_static = (size_t)ceil(2.5 * rate);
   AdVlabTrial *trial = NULL;
   if (st == AD_OK)
     st = ad_vlab_trial_new(&trial, &subj, &motion, rate, n, n_static, &err);

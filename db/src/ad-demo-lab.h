@@ -10,7 +10,7 @@
 
 #define AD_DEMO_RATE_HZ 60.0
 #define AD_DEMO_SECONDS 4.0
-#define AD_DEMO_STATIC_FRAMES 30
+#define AD_DEMO_STATIC_FRAMES 150 /* 2.5 s: over AD_STATIC_MIN_S (analysis.h), no warning */
 #define AD_DEMO_DELAY_FRAMES 7 /* camera 2 started this many frames after camera 1 */
 
 /* The demo's recordings (ad-demo-video.c): takes 0 cube, 1 static,

@@ -20,5 +20,7 @@ AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad);
 void mc_ends_experiment(int draws);
 void mc_cutoff_experiment(int draws);
 void mc_spread_experiment(int draws);
+/* bench_kinematics_static_length.c: --static [draws]. */
+void mc_static_experiment(int draws);
 
 #endif

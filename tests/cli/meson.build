@@ -57,6 +57,10 @@ test('cli-analyse-markers', python3,
 test('cli-analyse-real-trial', python3, args: [files('test_real_trial.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
 
+# issue 9: analyse warns on a static trial under 2 s
+test('cli-analyse-static-warning', python3, args: [files('test_static_warning.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 60)
+
 # video-tracking: track on synth --video's own videos against the renderer's truth
 test('cli-track-vlab', python3, args: [files('test_track_vlab.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 600)

@@ -376,6 +376,31 @@ rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
 check("quality: 5.0 mm acceptable, 2.0 mm good", "Quality within the bars" in quality, quality[:0])
 
+# Issue 9: a static trial under 2 s is a quality warning (its noise turns the
+# arm's axes). The demo's is 150 frames at 60 Hz (2.5 s: within the bars
+# above); cut to 30 frames in the store it is 0.50 s, in English and Italian.
+con = sqlite3.connect(db)
+st_frames, st_rate = con.execute("SELECT frame_count, frame_rate_hz FROM trials "
+                                 "WHERE session_id = 1 AND kind = 'static'").fetchone()
+check("demo static trial: 2.5 s", st_frames == 150 and st_rate == 60, (st_frames, st_rate))
+con.execute("UPDATE trials SET frame_count = 30 WHERE session_id = 1 AND kind = 'static'")
+con.commit()
+con.close()
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = " ".join(text_of(q).split())
+check("quality: short static trial warned", rc == 0 and "Warning: the quality is below the bars"
+      in quality and "the static trial is 0.50 s long (30 frames), under the 2 s advised"
+      in quality, quality[:3000])
+rc, _, err = cli_run("report", "--session", "1", "--out", q, "--lang", "it")
+quality = " ".join(text_of(q).split())
+check("quality: short static trial warned in Italian", rc == 0 and
+      "la prova statica dura 0,50 s (30 fotogrammi)" in quality, quality[:3000])
+con = sqlite3.connect(db)
+con.execute("UPDATE trials SET frame_count = ? WHERE session_id = 1 AND kind = 'static'",
+            (st_frames,))
+con.commit()
+con.close()
+
 # Bad requests.
 rc, _, err = cli_run("report", "--session", "3", "--out", os.path.join(tmp, "x.pdf"))
 check("session without analysis: exit 1", rc == 1 and "Session 3 has no analysis yet" in err, err)

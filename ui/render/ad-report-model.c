@@ -9,6 +9,7 @@
 
 #include "ad-report-format.h"
 
+#include "armdyn/analysis.h"
 #include "armdyn/invdyn.h"
 
 #include <glib/gi18n.h>
@@ -24,6 +25,21 @@ AdReportVerdict ad_report_calibration_verdict(double error_3d_mm)
   if (error_3d_mm <= AD_REPORT_CALIB_ACCEPTABLE_MM)
     return AD_REPORT_VERDICT_ACCEPTABLE;
   return AD_REPORT_VERDICT_RECALIBRATE;
+}
+
+gchar *ad_report_static_warning(const AdTrial *t, const char *name)
+{
+  if (!t || t->kind != AD_TRIAL_STATIC || !(t->frame_rate_hz > 0.0) ||
+      t->frame_count / t->frame_rate_hz >= AD_STATIC_MIN_S)
+    return NULL;
+  g_autofree gchar *len = ad_report_number(t->frame_count / t->frame_rate_hz, 2);
+  /* Translators: trial name, its length in s (a number already formatted) and frames, then
+     the shortest length advised in s (twice) */
+  return g_strdup_printf(_("%s: the static trial is %s s long (%d frames), under the %.0f s "
+                           "advised: its noise turns the arm's axes, which moves some of the "
+                           "abduction moment into shoulder flexion. Record the static posture "
+                           "for at least %.0f s."),
+                         name, len, t->frame_count, AD_STATIC_MIN_S, AD_STATIC_MIN_S);
 }
 
 const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name)

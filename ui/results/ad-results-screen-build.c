@@ -84,8 +84,18 @@ static GtkWidget *trial_view(AdResultsScreen *self)
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_SPEED]), 0, 1, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_THORAX]), 1, 1, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), ad_results_tables_peak_widget(&self->tables), 0, 2, 2, 1);
-  /* issue 10: the frames left out and why, under the peaks they bear on */
-  gtk_grid_attach(GTK_GRID(grid), ad_results_tables_exclusion_widget(&self->tables), 0, 3, 2, 1);
+  /* issue 10: the frames left out and why, under the peaks they bear on; issue 9: above
+   * them the warning on a short static trial (the report's measurement quality says it too) */
+  GtkWidget *quality = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
+  self->static_warning = GTK_LABEL(gtk_label_new(NULL));
+  gtk_label_set_xalign(self->static_warning, 0);
+  gtk_label_set_line_wrap(self->static_warning, TRUE);
+  gtk_widget_set_no_show_all(GTK_WIDGET(self->static_warning), TRUE);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->static_warning)),
+                              "warning");
+  gtk_container_add(GTK_CONTAINER(quality), GTK_WIDGET(self->static_warning));
+  gtk_container_add(GTK_CONTAINER(quality), ad_results_tables_exclusion_widget(&self->tables));
+  gtk_grid_attach(GTK_GRID(grid), quality, 0, 3, 2, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 4, 2, 1);
   gtk_grid_attach(GTK_GRID(grid), ad_results_tables_control_widget(&self->tables), 0, 5, 2, 1);
   gtk_grid_attach(GTK_GRID(grid), self->sensitivity.widget, 0, 6, 2, 1);

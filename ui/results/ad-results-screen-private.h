@@ -24,6 +24,7 @@ struct _AdResultsScreen {
   AdResultsCompare compare;
   AdResultsTables tables;
   AdResultsSensitivity sensitivity;
+  GtkLabel *static_warning;  /* issue 9: the session's static trial is short (hidden if not) */
   AdDb *db;                 /* transfer none, between load and unload */
   gint64 session_id;
   GPtrArray *trials;        /* of AdResultsTrial*: this session's */

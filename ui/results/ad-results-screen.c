@@ -10,6 +10,7 @@
 
 #include "ad-report-format.h"
 #include "ad-report-norms.h"
+#include "ad-report-sections.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -124,6 +125,7 @@ static void clear(AdResultsScreen *self)
     ad_plot_view_clear(self->plot[p]);
   ad_plot_view_clear(self->compare.plot);
   ad_results_tables_clear(&self->tables);
+  gtk_widget_set_visible(GTK_WIDGET(self->static_warning), FALSE);
 }
 
 static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError **error)
@@ -164,6 +166,13 @@ static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError *
     self->controls = model ? ad_report_controls_evaluate(model, &library, &why) : NULL;
     ad_results_tables_fill_controls(&self->tables, self->controls,
                                     model ? why : model_error->message);
+    /* the static trial the analysis used: the session's latest (ad-analyse-job.c) */
+    const AdReportTrial *st =
+        model && model->statics->len ? model->statics->pdata[model->statics->len - 1] : NULL;
+    g_autofree gchar *name = st ? ad_report_trial_name(st->trial) : NULL;
+    g_autofree gchar *warning = st ? ad_report_static_warning(st->trial, name) : NULL;
+    gtk_label_set_markup(self->static_warning, warning ? warning : ""); /* name is escaped */
+    gtk_widget_set_visible(GTK_WIDGET(self->static_warning), warning != NULL);
   }
   if (any)
     ad_results_screen_show_trial(

@@ -87,6 +87,13 @@ typedef struct {
                                   segment parameters (uncertainty.h) */
 } AdAnalysisOptions;
 
+/* Issue 9: the shortest static trial, s, below which the analysis warns
+ * (AdAnalysis.static_short). The static trial's noise turns the arm's
+ * anatomical frame about its long axis, and that error leaks the large
+ * abduction moment into flexion; bench-kinematics-matrix-cells --static
+ * measured it against the static trial's length (README, accuracy). */
+#define AD_STATIC_MIN_S 2.0
+
 /* Defaults above; mass_kg and height_m are 0 and must be set. */
 AdAnalysisOptions ad_analysis_default_options(void);
 
@@ -136,6 +143,8 @@ typedef struct {
   int arm_not_hanging;       /* arm_from_up_deg > AD_LAB_HANG_MAX_DEG: warn */
   int medial_wrong;          /* the medial directions contradict the side: warn */
   size_t n_load_outside;     /* valid frames outside the hand-load file's time span (no load) */
+  double static_s;           /* s: the static trial's frames averaged ÷ its frame rate */
+  int static_short;          /* static_s < AD_STATIC_MIN_S: warn (the arm frame is less sure) */
 } AdAnalysis;
 
 /* thorax_angles.c: fills a->thorax_angle when the protocol has the thorax

@@ -183,6 +183,8 @@ static AdStatus run_prepared(AdAnalysis **out, const AdTrc *static_trc, const Ad
   a->first_frame = first;
   ad_lab_axes_check(&st, &a->arm_from_up_deg, &a->medial_wrong);
   a->arm_not_hanging = a->arm_from_up_deg > AD_LAB_HANG_MAX_DEG;
+  a->static_s = static_trc->rate_hz > 0.0 ? (double)st.n_frames / static_trc->rate_hz : 0.0;
+  a->static_short = a->static_s < AD_STATIC_MIN_S;
   AdShoulderPath *sp = NULL;
   status = shoulder_path(&sp, a, mt, static_trc, dynamic_trc, &st, opt, err);
   if (status != AD_OK) {

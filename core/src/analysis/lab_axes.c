@@ -107,5 +107,8 @@ void ad_lab_axes_check(const AdStaticTrial *st, double *arm_from_up_deg, int *me
   AdVec3 x = ad_m3_col(st->R_ground_anat[0], 0), y = ad_m3_col(st->R_ground_anat[0], 1);
   double c = x.z / fmax(ad_v3_norm(x), 1e-300);
   *arm_from_up_deg = acos(fmax(-1.0, fmin(1.0, c))) * 180.0 / AD_PI;
-  *medial_wrong = y.y < 0.0;
+  /* Wrong only when clearly on the wrong side (over 3°): a medial direction across the
+   * analysis y (arms rotated out of the lab's axes, which the arm's angle already warns of)
+   * has y.y ≈ 0, whose sign is rounding (issue 9: it flipped with the static trial's length). */
+  *medial_wrong = y.y < -0.05;
 }
