@@ -122,6 +122,14 @@ test_results_real = executable('test-results-real', 'test-results-real.c', 'ui-t
 test('results-real', test_results_real,
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
 
+# Issue 9: the Results screen warns when the session's static trial is under 2 s.
+test_results_static = executable('test-results-static', 'test-results-static.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('results-static-warning', test_results_static,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+
 # The Results cursor and the digitiser's frame bound both ways in the session page.
 test_cursor_link = executable('test-cursor-link', 'test-cursor-link.c', 'ui-test-util.c',
   include_directories: [config_inc, test_inc],
