@@ -94,14 +94,15 @@ static double arm_turn_rms(const AdVlabTrial *t, size_t n_static, int draws)
     AdRng rng;
     ad_rng_seed(&rng, 900u + (uint64_t)d);
     AdTrc *st = static_trc(t, n_static, 60.0, 2e-3, &rng, -1, 0);
-    AdAnalysis *a = analyse(t, st);
+    AdProtocol p = ad_protocol_default();
+    AdStaticTrial sr;
+    AdStatus ok = st ? ad_static_trial_build(&sr, st, &p, AD_SIDE_RIGHT, NULL) : AD_ERR_NOMEM;
     ad_trc_free(st);
-    if (!a)
+    if (ok != AD_OK)
       return NAN;
-    AdMat3 r = ad_m3_mul(ad_m3_transpose(fk.R[0]), a->static_trial.R_ground_anat[0]);
+    AdMat3 r = ad_m3_mul(ad_m3_transpose(fk.R[0]), sr.R_ground_anat[0]);
     double x = 180.0 / AD_PI * 0.5 * (r.m[2][1] - r.m[1][2]);
     ss += x * x;
-    ad_analysis_free(a);
   }
   return sqrt(ss / draws);
 }
@@ -112,8 +113,8 @@ int main(void)
   ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
   AdMotion mo;
   AdVlabTrial *t = NULL;
-  if (ad_motion_lift(&mo, s.model.alpha, 1.0, NULL) != AD_OK ||
-      ad_vlab_trial_new(&t, &s, &mo, 60.0, 60, 1, NULL) != AD_OK) {
+  if (ad_motion_lift(&mo, s.model.alpha, 0.5, NULL) != AD_OK ||
+      ad_vlab_trial_new(&t, &s, &mo, 60.0, 30, 1, NULL) != AD_OK) {
     fprintf(stderr, "FAIL: no virtual-lab trial\n");
     return 1;
   }
