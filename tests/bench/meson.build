@@ -117,7 +117,7 @@ bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
 # issue 9: the matrix's worst cells taken apart (metric, measurement, truth)
 bench_targets += executable('bench-kinematics-matrix-cells', 'bench_kinematics_matrix_cells.c',
   'bench_kinematics_matrix_experiments.c', 'bench_kinematics_motions.c',
-  'bench_kinematics_static_length.c',
+  'bench_kinematics_static_length.c', 'bench_kinematics_rts_oracle.c',
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false)
 
