@@ -400,6 +400,33 @@ con.execute("UPDATE trials SET frame_count = ? WHERE session_id = 1 AND kind = '
             (st_frames,))
 con.commit()
 con.close()
+# The frames averaged are those where every marker is seen by both cameras:
+# one marker hidden from camera 1 after frame 59 leaves 60 (1.00 s), as the
+# analysis of the reconstructed static trial counts them too (S.json).
+import shutil
+db2 = os.path.join(tmp, "demo-hidden.db")
+shutil.copy(db, db2)
+con = sqlite3.connect(db2)
+cam1 = con.execute("SELECT id FROM cameras WHERE session_id = 1 ORDER BY camera_index").fetchone()[0]
+con.execute("UPDATE points SET occluded = 1, u_px = NULL, v_px = NULL, uncertain = 0 "
+            "WHERE trial_id = ? AND camera_id = ? AND marker_index = 2 AND frame >= 60",
+            (static_id, cam1))
+con.commit()
+con.close()
+rc, _, err = run(cli, "--db", db2, "report", "--session", "1", "--out", q)
+quality = " ".join(text_of(q).split())
+check("quality: static trial with 60 frames seen by both cameras warned", rc == 0 and
+      "the static trial is 1.00 s long (60 frames)" in quality, quality[:3000])
+s2 = os.path.join(tmp, "s2.trc")
+rc, _, err = run(cli, "--db", db2, "reconstruct", "--trial", static_id, "--out", s2)
+rc2, _, err2 = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static", s2,
+                       "--mass", "62", "--height", "1.66", "--out", os.path.join(tmp, "t2.csv"),
+                       "--summary", os.path.join(tmp, "s2.json"))
+with open(os.path.join(tmp, "s2.json")) as f:
+    s2j = json.load(f)
+check("the analysis counts the same 60 frames", rc == 0 and rc2 == 0 and
+      abs(s2j["lab_checks"]["static_s"] - 1.0) < 1e-12 and "static_trial_short" in s2j["warnings"],
+      f"{err} {err2} {s2j.get('lab_checks')}")
 
 # Bad requests.
 rc, _, err = cli_run("report", "--session", "3", "--out", os.path.join(tmp, "x.pdf"))

@@ -27,19 +27,23 @@ AdReportVerdict ad_report_calibration_verdict(double error_3d_mm)
   return AD_REPORT_VERDICT_RECALIBRATE;
 }
 
-gchar *ad_report_static_warning(const AdTrial *t, const char *name)
+gchar *ad_report_static_warning(const AdReportTrial *r, const char *name)
 {
-  if (!t || t->kind != AD_TRIAL_STATIC || !(t->frame_rate_hz > 0.0) ||
-      t->frame_count / t->frame_rate_hz >= AD_STATIC_MIN_S)
+  const AdTrial *t = r ? r->trial : NULL;
+  if (!t || t->kind != AD_TRIAL_STATIC || !(t->frame_rate_hz > 0.0))
     return NULL;
-  g_autofree gchar *len = ad_report_number(t->frame_count / t->frame_rate_hz, 2);
+  int frames = r->static_frames > 0 ? r->static_frames : t->frame_count;
+  double len_s = frames / t->frame_rate_hz;
+  if (len_s >= AD_STATIC_MIN_S)
+    return NULL;
+  g_autofree gchar *len = ad_report_number(len_s, 2);
   /* Translators: trial name, its length in s (a number already formatted) and frames, then
      the shortest length advised in s (twice) */
   return g_strdup_printf(_("%s: the static trial is %s s long (%d frames), under the %.0f s "
                            "advised: its noise turns the arm's axes, which moves some of the "
                            "abduction moment into shoulder flexion. Record the static posture "
                            "for at least %.0f s."),
-                         name, len, t->frame_count, AD_STATIC_MIN_S, AD_STATIC_MIN_S);
+                         name, len, frames, AD_STATIC_MIN_S, AD_STATIC_MIN_S);
 }
 
 const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name)
@@ -195,6 +199,10 @@ static gboolean count_points(AdDb *db, AdReportTrial *t, const GPtrArray *camera
       t->n_markers++;
   }
   AdReportPointCounts *c = &t->points;
+  /* static trial: cameras seeing each marker in each frame (issue 9) */
+  gsize n_mk = protocol->markers->len, n_fr = (gsize)MAX(t->trial->frame_count, 0);
+  gboolean is_static = t->trial->kind == AD_TRIAL_STATIC;
+  g_autofree guint8 *seen = is_static ? g_new0(guint8, n_mk * n_fr + 1) : NULL;
   for (guint k = 0; k < cameras->len; k++) {
     const AdReportCamera *cam = cameras->pdata[k];
     g_autoptr(GArray) pts = ad_points_get(db, t->trial->id, cam->camera->id, error);
@@ -202,6 +210,9 @@ static gboolean count_points(AdDb *db, AdReportTrial *t, const GPtrArray *camera
       return FALSE;
     for (guint i = 0; i < pts->len; i++) {
       const AdPoint *p = &g_array_index(pts, AdPoint, i);
+      if (seen && !p->occluded && !p->uncertain && p->marker_index >= 0 &&
+          (gsize)p->marker_index < n_mk && p->frame >= 0 && (gsize)p->frame < n_fr)
+        seen[(gsize)p->marker_index * n_fr + (gsize)p->frame]++;
       if (p->occluded)
         c->occluded++;
       else if (p->source == AD_POINT_MANUAL)
@@ -211,6 +222,17 @@ static gboolean count_points(AdDb *db, AdReportTrial *t, const GPtrArray *camera
       else
         c->predicted++;
     }
+  }
+  /* the fewest frames of two views over the markers digitised at all (as the static trial's
+   * average counts them, static_trial.c) */
+  for (gsize m = 0; seen && m < n_mk; m++) {
+    int two = 0, any = 0;
+    for (gsize f = 0; f < n_fr; f++) {
+      two += seen[m * n_fr + f] >= 2;
+      any |= seen[m * n_fr + f] > 0;
+    }
+    if (any && (t->static_frames == 0 || two < t->static_frames))
+      t->static_frames = two;
   }
   c->expected = (gint64)t->trial->frame_count * t->n_markers * (gint64)cameras->len;
   gint64 have = c->manual + c->tracked + c->predicted + c->occluded;

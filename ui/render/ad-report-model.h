@@ -63,6 +63,8 @@ typedef struct {
   gchar *options;              /* the analysis options that change numbers, "key value, …" */
   GArray *exclusions;          /* of AdStoredExclusion: the analysis's excluded stretches and
                                   why (issue 10, schema v9); NULL without an analysis */
+  int static_frames;           /* static trial: the fewest frames any marker is seen in by two
+                                  cameras or more (what the analysis averages); 0 when none is */
 } AdReportTrial;
 
 /* One earlier session's analysis of a trial of the same kind (label). */
@@ -95,11 +97,12 @@ AdReportModel *ad_report_model_load(AdDb *db, gint64 session_id, const gint64 *t
 void ad_report_model_free(AdReportModel *m); /* NULL accepted */
 G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdReportModel, ad_report_model_free)
 
-/* Issue 9: the warning, in words (new string), when t is a static trial
- * shorter than AD_STATIC_MIN_S (analysis.h; its noise then turns the arm's
- * axes); NULL otherwise. name: the trial's name for the message. Used by the
- * report's measurement quality and the Results screen. */
-gchar *ad_report_static_warning(const AdTrial *t, const char *name);
+/* Issue 9: the warning, in words (new string), when r is a static trial
+ * whose frames averaged (static_frames; the trial's frame count when none is
+ * digitised) last less than AD_STATIC_MIN_S (analysis.h; its noise then turns
+ * the arm's axes); NULL otherwise. name: the trial's name for the message.
+ * Used by the report's measurement quality and the Results screen. */
+gchar *ad_report_static_warning(const AdReportTrial *r, const char *name);
 
 /* The series `name` of an analysis, or NULL. */
 const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name);

@@ -208,7 +208,7 @@ static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray 
                                       "digitised (the bar is 10 %%). The gaps were filled or "
                                       "left out by the analysis: read its results with care."),
                                     name, gaps));
-  gchar *short_static = ad_report_static_warning(r->trial, name);
+  gchar *short_static = ad_report_static_warning(r, name);
   if (short_static)
     g_ptr_array_add(warnings, short_static);
   if (r->analysis && r->frames > 0 &&

@@ -170,7 +170,7 @@ static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError *
     const AdReportTrial *st =
         model && model->statics->len ? model->statics->pdata[model->statics->len - 1] : NULL;
     g_autofree gchar *name = st ? ad_report_trial_name(st->trial) : NULL;
-    g_autofree gchar *warning = st ? ad_report_static_warning(st->trial, name) : NULL;
+    g_autofree gchar *warning = st ? ad_report_static_warning(st, name) : NULL;
     gtk_label_set_markup(self->static_warning, warning ? warning : ""); /* name is escaped */
     gtk_widget_set_visible(GTK_WIDGET(self->static_warning), warning != NULL);
   }
