@@ -19,7 +19,7 @@
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix-cells [motion]
  * (motion 20 lift, 21 reach, 22 sideways reach; default 20 and 22), or
  * build/tests/bench/bench-kinematics-matrix-cells --ends|--cutoffs|--spread|--static [draws]
- * (--static: bench_kinematics_static_length.c), or --rts-oracle
+ * (--static: bench_kinematics_static_length.c), or --rts-oracle | --rts-spread [draws]
  * (bench_kinematics_rts_oracle.c). */
 #include "bench_kinematics_matrix_cells.h"
 
@@ -198,6 +198,10 @@ int main(int argc, char **argv)
   }
   if (argc > 1 && strcmp(argv[1], "--spread") == 0) {
     mc_spread_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 16);
+    return 0;
+  }
+  if (argc > 1 && strcmp(argv[1], "--rts-spread") == 0) {
+    mc_rts_spread_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 16);
     return 0;
   }
   if (argc > 1 && strcmp(argv[1], "--rts-oracle") == 0) {

@@ -22,7 +22,8 @@ void mc_cutoff_experiment(int draws);
 void mc_spread_experiment(int draws);
 /* bench_kinematics_static_length.c: --static [draws]. */
 void mc_static_experiment(int draws);
-/* bench_kinematics_rts_oracle.c: --rts-oracle. */
+/* bench_kinematics_rts_oracle.c: --rts-oracle, --rts-spread [draws]. */
 void mc_rts_oracle_experiment(void);
+void mc_rts_spread_experiment(int draws);
 
 #endif

@@ -8,7 +8,12 @@
  * coordinate (2–16 Hz). The oracle row takes, per condition and component,
  * the best fixed cut-off (it knows the truth). Printed per noise: the worst
  * over the conditions of each, in % of the joint's net moment range
- * (joint_metric.h) and of the component's own range. */
+ * (joint_metric.h) and of the component's own range. --rts-spread [draws]:
+ * the same conditions over many noise draws (own seeds), default against
+ * rts: per component, the largest over conditions of the median over draws
+ * and of the largest draw, and in how many condition-components rts's
+ * median is above the default's — whether the matrix's single draw per
+ * condition decides its worst cells. */
 #include "bench_kinematics_matrix_cells.h"
 
 #include "armdyn/analysis.h"
@@ -106,4 +111,85 @@ void mc_rts_oracle_experiment(void)
     }
     fflush(stdout);
   }
+}
+
+static int cmpd(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+void mc_rts_spread_experiment(int draws)
+{
+  static const double px[2] = {0.5, 2.0};
+  static const double radii[3] = {0.02, 0.03, 0.05};
+  static const int mk[3] = {20, 21, 22};
+  printf("# default vs rts over %d draws: lift and reaches (2 s, 10 s; 2/3/5 cm), joint "
+         "measure %%\n",
+         draws);
+  double *e = malloc(sizeof(double) * (size_t)draws * 2 * 7);
+  for (int ni = 0; e && ni < 2; ni++) {
+    double wmed[2][7] = {{0}}, wmax[2][7] = {{0}};
+    int above = 0, cells = 0;
+    for (int mi = 0; mi < 3; mi++)
+      for (int ri = 0; ri < 3; ri++)
+        for (int li = 0; li < 2; li++) {
+          AdVlabSubject s;
+          ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+          double r3[3] = {radii[ri], radii[ri], radii[ri]};
+          ml_cluster_layout(&s, r3);
+          AdVlabTrial *t = mc_trial(&s, mk[mi], li ? 10.0 : 2.0, 0.0);
+          if (!t)
+            continue;
+          for (int d = 0; d < draws; d++) {
+            AdRng rng;
+            ad_rng_seed(&rng, 8000u + (uint64_t)(d * 97 + ni * 31 + mi * 11 + ri * 5 + li));
+            AdTrc *st, *dy;
+            ml_measure(&st, &dy, t, px[ni], 0.0, &rng);
+            for (int p = 0; p < 2; p++) {
+              double o[7], jn[7];
+              run(o, jn, t, st, dy, p ? AD_KIN_RTS : AD_KIN_CONSISTENT, 0.0);
+              for (int j = 0; j < 7; j++)
+                e[((size_t)p * 7 + (size_t)j) * (size_t)draws + (size_t)d] = jn[j];
+              /* a draw 3 × the noise level's bar or more: name it */
+              double big = 0.0;
+              for (int j = 0; j < 7; j++)
+                big = fmax(big, jn[j]);
+              if (big > 30.0 * px[ni])
+                fprintf(stderr, "%s %.1f px: motion %d, %.0f cm, %.0f s, draw %d: worst %.1f %%\n",
+                        p ? "rts" : "default", px[ni], mk[mi], radii[ri] * 100, li ? 10.0 : 2.0,
+                        d, big);
+            }
+            ad_trc_free(st);
+            ad_trc_free(dy);
+          }
+          for (int j = 0; j < 7; j++) {
+            double med[2];
+            for (int p = 0; p < 2; p++) {
+              double *col = e + ((size_t)p * 7 + (size_t)j) * (size_t)draws;
+              qsort(col, (size_t)draws, sizeof *col, cmpd);
+              med[p] = col[draws / 2];
+              wmed[p][j] = fmax(wmed[p][j], med[p]);
+              wmax[p][j] = fmax(wmax[p][j], col[draws - 1]);
+            }
+            above += med[1] > med[0];
+            cells++;
+          }
+          ad_vlab_trial_free(t);
+        }
+    printf("\n## %.1f px: rts's median above the default's in %d of %d condition-components\n\n"
+           "| path | stat | T10x1 | T10y1 | T10z1 | T12y1 | T21x2 | T32y2 | T32z2 |\n"
+           "|---|---|---|---|---|---|---|---|---|\n",
+           px[ni], above, cells);
+    for (int p = 0; p < 2; p++)
+      for (int k = 0; k < 2; k++) {
+        printf("| %s | %s |", p ? "rts" : "default",
+               k ? "worst largest draw" : "worst median over draws");
+        for (int j = 0; j < 7; j++)
+          printf(" %.2f |", k ? wmax[p][j] : wmed[p][j]);
+        printf("\n");
+      }
+    fflush(stdout);
+  }
+  free(e);
 }

@@ -199,8 +199,15 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
       run = 0;
       continue;
     }
-    if (n_fit)
+    if (n_fit) {
       e1 = ad_quat_continuous(e_last, e1);
+      /* The angles unwrapped to the last fit's: each is a revolute joint's, so θ and θ ± 2π
+       * are the same pose, and a fit that lands a turn away (a restart from the SVD pose, or
+       * a poorly held forearm at 2 px with 2 cm clusters: 3 of 288 such 10 s trials) would
+       * be a 2π step to the filter (errors of 340–680 % of range, issue 9). */
+      for (int j = 0; j < 4; j++)
+        th[j] += 2.0 * AD_PI * nearbyint((th_last[j] - th[j]) / (2.0 * AD_PI));
+    }
     memcpy(th_prev, th_last, sizeof th);
     memcpy(th_last, th, sizeof th);
     e_prev = e_last;

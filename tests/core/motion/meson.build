@@ -36,6 +36,12 @@ test('core-motion-rts_filter',
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
 
+# issue 9: the rts kinematics' per-frame angles unwrapped (2 px, 2 cm clusters).
+test('core-motion-rts_unwrap',
+  executable('test-core-motion-rts_unwrap', 'test_rts_unwrap.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
+
 # issue 9: the warning on a short static trial (AdAnalysis.static_short).
 test('core-motion-static_length',
   executable('test-core-motion-static_length', 'test_static_length.c',
