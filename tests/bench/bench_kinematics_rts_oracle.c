@@ -10,7 +10,8 @@
  * over the conditions of each, in % of the joint's net moment range
  * (joint_metric.h) and of the component's own range. --rts-spread [draws]:
  * the same conditions over many noise draws (own seeds), default against
- * rts: per component, the largest over conditions of the median over draws
+ * rts at the matrix's 5 noise models: per component, the largest over
+ * conditions of the median over draws
  * and of the largest draw, and in how many condition-components rts's
  * median is above the default's — whether the matrix's single draw per
  * condition decides its worst cells. */
@@ -121,14 +122,17 @@ static int cmpd(const void *a, const void *b)
 
 void mc_rts_spread_experiment(int draws)
 {
-  static const double px[2] = {0.5, 2.0};
+  /* the matrix's noise models: pixel noise through the cameras, or 3D noise on the dynamic
+   * markers (static exact) */
+  static const double px[5] = {0.5, 1.0, 2.0, 0.0, 0.0}, mm[5] = {0, 0, 0, 1.0, 3.0};
+  static const char *const nname[5] = {"0.5 px", "1 px", "2 px", "1 mm", "3 mm"};
   static const double radii[3] = {0.02, 0.03, 0.05};
   static const int mk[3] = {20, 21, 22};
   printf("# default vs rts over %d draws: lift and reaches (2 s, 10 s; 2/3/5 cm), joint "
          "measure %%\n",
          draws);
   double *e = malloc(sizeof(double) * (size_t)draws * 2 * 7);
-  for (int ni = 0; e && ni < 2; ni++) {
+  for (int ni = 0; e && ni < 5; ni++) {
     double wmed[2][7] = {{0}}, wmax[2][7] = {{0}};
     int above = 0, cells = 0;
     for (int mi = 0; mi < 3; mi++)
@@ -145,7 +149,7 @@ void mc_rts_spread_experiment(int draws)
             AdRng rng;
             ad_rng_seed(&rng, 8000u + (uint64_t)(d * 97 + ni * 31 + mi * 11 + ri * 5 + li));
             AdTrc *st, *dy;
-            ml_measure(&st, &dy, t, px[ni], 0.0, &rng);
+            ml_measure(&st, &dy, t, px[ni], mm[ni] * 1e-3, &rng);
             for (int p = 0; p < 2; p++) {
               double o[7], jn[7];
               run(o, jn, t, st, dy, p ? AD_KIN_RTS : AD_KIN_CONSISTENT, 0.0);
@@ -155,10 +159,10 @@ void mc_rts_spread_experiment(int draws)
               double big = 0.0;
               for (int j = 0; j < 7; j++)
                 big = fmax(big, jn[j]);
-              if (big > 30.0 * px[ni])
-                fprintf(stderr, "%s %.1f px: motion %d, %.0f cm, %.0f s, draw %d: worst %.1f %%\n",
-                        p ? "rts" : "default", px[ni], mk[mi], radii[ri] * 100, li ? 10.0 : 2.0,
-                        d, big);
+              if (big > (px[ni] > 0.0 ? 30.0 * px[ni] : 10.0 * mm[ni]))
+                fprintf(stderr, "%s %s: motion %d, %.0f cm, %.0f s, draw %d: worst %.1f %%\n",
+                        p ? "rts" : "default", nname[ni], mk[mi], radii[ri] * 100,
+                        li ? 10.0 : 2.0, d, big);
             }
             ad_trc_free(st);
             ad_trc_free(dy);
@@ -177,10 +181,10 @@ void mc_rts_spread_experiment(int draws)
           }
           ad_vlab_trial_free(t);
         }
-    printf("\n## %.1f px: rts's median above the default's in %d of %d condition-components\n\n"
+    printf("\n## %s: rts's median above the default's in %d of %d condition-components\n\n"
            "| path | stat | T10x1 | T10y1 | T10z1 | T12y1 | T21x2 | T32y2 | T32z2 |\n"
            "|---|---|---|---|---|---|---|---|---|\n",
-           px[ni], above, cells);
+           nname[ni], above, cells);
     for (int p = 0; p < 2; p++)
       for (int k = 0; k < 2; k++) {
         printf("| %s | %s |", p ? "rts" : "default",

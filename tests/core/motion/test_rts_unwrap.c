@@ -3,9 +3,10 @@
  * cameras and clusters of only 2 cm radius the forearm's fit is poorly
  * held, and a fit now and then lands a whole turn (2π) away on an angle:
  * the same pose, but a 2π step to the filter. Found by
- * bench-kinematics-matrix-cells --rts-spread (3 of 288 trials: the lift's
- * draw 14 and the forward reach's draw 1 are the two used here, 10 s at
- * 60 Hz, their seeds as that benchmark's); before the unwrapping the
+ * bench-kinematics-matrix-cells --rts-spread in its first version (0.5 and
+ * 2 px only; 3 of 288 trials at 2 px: the lift's draw 14 and the forward
+ * reach's draw 1 are the two used here, 10 s at 60 Hz, seeds 9390 and
+ * 8140 with ml_measure at 2 px); before the unwrapping the
  * torque errors were 346 % and 340 % of the joint's net-moment range
  * (joint_metric.h), the default's worst over those trials' 288 draws 12 %.
  * Checked against the virtual lab's truth: every torque within 15 % of its
@@ -73,8 +74,8 @@ static void one(const char *what, int reach, uint64_t seed)
 
 int main(void)
 {
-  /* bench-kinematics-matrix-cells --rts-spread's seeds: 8000 + 97 d + 31 (2 px) + 11 m +
-   * 5 (2 cm: 0) + 1 (10 s) */
+  /* the seeds of --rts-spread's first version: 8000 + 97 d + 31 (2 px) + 11 m + 5 r (2 cm:
+   * 0) + 1 (10 s) */
   one("lift, 2 px, 2 cm, 10 s, draw 14", 0, 8000u + 97u * 14u + 31u + 0u + 1u);
   one("forward reach, 2 px, 2 cm, 10 s, draw 1", 1, 8000u + 97u * 1u + 31u + 11u + 1u);
   return ad_test_finish();
