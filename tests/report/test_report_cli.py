@@ -139,7 +139,7 @@ words = {
                                                          "too heavy", "within reach",
                                                          "not reached"],
            "page": "Page {k} of {n}", "comma": False},
-    "it": {"title": "Relazione sulla funzione del braccio",
+    "it": {"title": "Referto sulla funzione del braccio",
            "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata",
                         "non raggiunto"],
            "page": "Pagina {k} di {n}", "comma": True},

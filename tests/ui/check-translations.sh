@@ -39,4 +39,29 @@ if [ "$untranslated" -ne 0 ] || [ "$fuzzy" -ne 0 ]; then
   msgattrib --untranslated --no-obsolete "$tmp/it.po" | grep -A1 '^msgid ' | head -40
   exit 1
 fi
+# One Italian word for each clinical term, everywhere (the window, the CLI,
+# the report): a session is a "seduta", a report a "referto". Checked where
+# the English says "session" or "report", so that "in relazione a" stays free.
+python3 - "$tmp/it.po" <<'PY' || exit 1
+import re, sys
+terms = [(r"\bsessions?\b", r"\bsession[ei]\b", "seduta/sedute"),
+         (r"\breports?\b", r"\brelazion[ei]\b", "referto/referti")]
+bad = 0
+for entry in open(sys.argv[1], encoding="utf-8").read().split("\n\n"):
+    if entry.lstrip().startswith("#~"):
+        continue
+    ids, strs, cur = [], [], None
+    for line in entry.splitlines():
+        if line.startswith("msgid"): cur = ids
+        elif line.startswith("msgstr"): cur = strs
+        elif line.startswith(("#", "msgctxt")): cur = None
+        if cur is not None and '"' in line:
+            cur.append(line[line.index('"') + 1:line.rindex('"')])
+    msgid, msgstr = "".join(ids), "".join(strs)
+    for en, it, want in terms:
+        if re.search(en, msgid, re.I) and re.search(it, msgstr, re.I):
+            print(f"FAIL: po/it.po says {re.search(it, msgstr, re.I).group(0)!r} for {msgid[:60]!r}: use {want}")
+            bad += 1
+sys.exit(1 if bad else 0)
+PY
 echo "ok: po/it.po translates all $((total - 1)) strings"
