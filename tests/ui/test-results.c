@@ -14,6 +14,7 @@
 #include "ad-application.h"
 #include "ad-arm-plots.h"
 #include "ad-plot-view.h"
+#include "ad-report-norms.h"
 #include "ad-results-screen.h"
 #include "ad-results-tables.h"
 #include "ad_test.h"
@@ -777,6 +778,32 @@ static void test_negative_peak(void)
                  want_neg);
   }
   AD_CHECK_MSG(found, "no Shoulder flexion row");
+  /* The controls' margins too, and a margin that rounds to 0 has no sign
+   * to lose (it showed "-47 mm"). */
+  const double margins[] = {-47.2, 12.4, -0.3, 0.2}, rounded[] = {-47, 12, 0, 0};
+  g_autoptr(GPtrArray) controls = g_ptr_array_new();
+  AdReportControl cs[G_N_ELEMENTS(margins)];
+  for (gsize k = 0; k < G_N_ELEMENTS(margins); k++) {
+    cs[k] = (AdReportControl){.label = (gchar *)"Control", .in_arm_range = TRUE,
+                              .margin_mm = margins[k], .limiting = -1, .ratio = NAN};
+    g_ptr_array_add(controls, &cs[k]);
+  }
+  ad_results_tables_fill_controls(&t, controls, NULL);
+  m = GTK_TREE_MODEL(t.controls);
+  gsize row = 0;
+  for (gboolean ok = gtk_tree_model_get_iter_first(m, &it); ok && row < G_N_ELEMENTS(margins);
+       ok = gtk_tree_model_iter_next(m, &it), row++) {
+    g_autofree char *margin = NULL;
+    gtk_tree_model_get(m, &it, 2, &margin, -1);
+    /* "+47 mm" by the catalogue's format, its sign then a true minus */
+    g_autofree char *plus = g_strdup_printf(_("%+.0f mm"), fabs(rounded[row]));
+    g_autofree char *want_m =
+        rounded[row] < 0 ? g_strconcat("−", plus + 1, NULL) : g_strdup(plus);
+    AD_CHECK_MSG(g_strcmp0(margin, want_m) == 0, "margin %.1f mm shown as '%s', want '%s'",
+                 margins[row], margin, want_m);
+  }
+  AD_CHECK_MSG(row == G_N_ELEMENTS(margins), "%zu control rows for %zu controls", row,
+               G_N_ELEMENTS(margins));
   /* The stacks with their one-line "none" page shown are as tall as that
    * line, not as the table they hold otherwise. */
   GtkStack *stacks[] = {t.exclusion_stack, t.control_stack};

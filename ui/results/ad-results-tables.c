@@ -321,8 +321,10 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
                         : c->in_arm_range && isfinite(c->margin_mm) ? _("○ not reached yet")
                                                                     : _("✕ out of reach");
     /* TRANSLATORS: distance of a control inside (+) or outside (−) the workspace */
-    g_autofree char *margin = isfinite(c->margin_mm) ? g_strdup_printf(_("%+.0f mm"), c->margin_mm)
-                                                     : g_strdup("—");
+    g_autofree char *margin =
+        isfinite(c->margin_mm)
+            ? true_minus(g_strdup_printf(_("%+.0f mm"), unsigned_zero(c->margin_mm, 0)))
+            : g_strdup("—");
     g_autofree char *ratio = NULL;
     if (c->failed)
       ratio = g_strdup(_("posture not found"));
