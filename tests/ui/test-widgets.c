@@ -28,6 +28,7 @@
 #include <glib/gstdio.h>
 #include <sqlite3.h>
 #include <gtk/gtk.h>
+#include <math.h>
 
 static char *tmp_dir;
 
@@ -85,6 +86,73 @@ static AdDb *new_store(const char *file)
 }
 
 /* ---- formatting ----------------------------------------------------------- */
+
+/* WCAG 2 relative luminance and contrast ratio of two colours. */
+static double luminance(const GdkRGBA *c)
+{
+  double v[3] = {c->red, c->green, c->blue};
+  for (int i = 0; i < 3; i++)
+    v[i] = v[i] <= 0.04045 ? v[i] / 12.92 : pow((v[i] + 0.055) / 1.055, 2.4);
+  return 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
+}
+
+static double contrast(const GdkRGBA *a, const GdkRGBA *b)
+{
+  double la = luminance(a), lb = luminance(b);
+  return (fmax(la, lb) + 0.05) / (fmin(la, lb) + 0.05);
+}
+
+/* A verdict-coloured label (the digitiser's "⚠ 8.6 mm") on a selected list
+ * row is as legible as the row's own text: the orange on the selection's
+ * blue was 1.8:1. Checked for the three verdict classes. */
+static void test_verdict_on_selection(void)
+{
+  /* No 150 ms transition to the selection's colours: read the end state. */
+  GtkSettings *settings = gtk_settings_get_default();
+  gboolean animations = FALSE;
+  g_object_get(settings, "gtk-enable-animations", &animations, NULL);
+  g_object_set(settings, "gtk-enable-animations", FALSE, NULL);
+  GtkWidget *win = gtk_offscreen_window_new();
+  GtkWidget *list = gtk_list_box_new();
+  gtk_list_box_set_selection_mode(GTK_LIST_BOX(list), GTK_SELECTION_BROWSE);
+  const char *cls[] = {"ad-good", "ad-acceptable", "ad-bad"};
+  GtkWidget *labels[G_N_ELEMENTS(cls)], *plain = gtk_label_new("UA1");
+  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  gtk_container_add(GTK_CONTAINER(box), plain);
+  for (gsize k = 0; k < G_N_ELEMENTS(cls); k++) {
+    labels[k] = gtk_label_new("⚠ 8.6 mm");
+    gtk_style_context_add_class(gtk_widget_get_style_context(labels[k]), cls[k]);
+    gtk_container_add(GTK_CONTAINER(box), labels[k]);
+  }
+  GtkWidget *row = gtk_list_box_row_new();
+  gtk_container_add(GTK_CONTAINER(row), box);
+  gtk_container_add(GTK_CONTAINER(list), row);
+  gtk_container_add(GTK_CONTAINER(list), gtk_label_new("UA2"));
+  gtk_container_add(GTK_CONTAINER(win), list);
+  gtk_widget_show_all(win);
+  gtk_list_box_select_row(GTK_LIST_BOX(list), GTK_LIST_BOX_ROW(row));
+  ui_test_spin_for(0.1);
+  GtkStyleContext *rc = gtk_widget_get_style_context(row);
+  AD_CHECK(gtk_widget_get_state_flags(row) & GTK_STATE_FLAG_SELECTED);
+  GdkRGBA *bg = NULL, fg;
+  gtk_style_context_get(rc, gtk_style_context_get_state(rc), "background-color", &bg, NULL);
+  gtk_style_context_get_color(gtk_widget_get_style_context(plain),
+                              gtk_style_context_get_state(gtk_widget_get_style_context(plain)),
+                              &fg);
+  double want = fmin(4.5, contrast(&fg, bg));
+  AD_CHECK_MSG(want >= 3, "the theme's selected text is %.2f:1 on its selection", want);
+  for (gsize k = 0; k < G_N_ELEMENTS(cls); k++) {
+    GtkStyleContext *c = gtk_widget_get_style_context(labels[k]);
+    GdkRGBA col;
+    gtk_style_context_get_color(c, gtk_style_context_get_state(c), &col);
+    double got = contrast(&col, bg);
+    AD_CHECK_MSG(got >= want - 0.01, ".%s on a selected row: %.2f:1, the row's text %.2f:1",
+                 cls[k], got, want);
+  }
+  gdk_rgba_free(bg);
+  gtk_widget_destroy(win);
+  g_object_set(settings, "gtk-enable-animations", animations, NULL);
+}
 
 static void test_format(void)
 {
@@ -1041,6 +1109,7 @@ int main(int argc, char **argv)
   gtk_test_init(&argc, &argv, NULL);
   ad_application_load_style();
   AD_TEST_RUN(test_format);
+  AD_TEST_RUN(test_verdict_on_selection);
   AD_TEST_RUN(test_dialog_fresh_form);
   AD_TEST_RUN(test_dialog_refuses_invalid_mass);
   AD_TEST_RUN(test_dialog_other_fields);
