@@ -202,6 +202,17 @@ for lang in ("en", "it"):
                                  "Car controls", "Comparison with earlier sessions",
                                  "Recommendations"], 1):
             check(f"outline entry '{sec}'", f"/Title ({k}  {sec})".encode() in raw)
+    if lang == "it":
+        flat = " ".join(text.split())
+        # The data files' texts (control labels, norm sources) in Italian
+        # too, and one word per term: "seduta", "referto".
+        for en_word in ("Steering rim", "Push/pull", "Parking brake", "spread not given",
+                        "age of the sample", "linear from 25 y"):
+            check(f"it: no '{en_word}' from the data files", en_word not in flat)
+        if n_controls:
+            check("it: control labels in Italian", "Volante" in flat)
+        for wrong in ("sessione", "Sessione", "relazione", "Relazione"):
+            check(f"it: no '{wrong}'", wrong not in flat)
     fonts = tool("pdffonts", pdf).splitlines()[2:]
     check(f"{lang}: fonts listed", len(fonts) >= 2, str(fonts))
     for f in fonts:

@@ -64,4 +64,26 @@ for entry in open(sys.argv[1], encoding="utf-8").read().split("\n\n"):
             bad += 1
 sys.exit(1 if bad else 0)
 PY
+# The shipped data files' texts for people (car controls' labels, norms'
+# sources) are in the catalogue: ui/render/ad-report-data-texts.c lists them.
+python3 - "$tmp/armdyn.pot" <<'PY' || exit 1
+import csv, glob, re, sys
+ids, cur = set(), None
+for line in open(sys.argv[1], encoding="utf-8"):
+    if line.startswith("msgid "): cur = [line[6:].strip()[1:-1]]
+    elif line.startswith('"') and cur is not None: cur.append(line.strip()[1:-1])
+    else:
+        if cur is not None: ids.add(re.sub(r'\\(.)', r'\1', "".join(cur)))
+        cur = None
+want = [(f, "label") for f in sorted(glob.glob("data/controls/*.csv"))]
+want += [(f, "source") for f in ("data/norms/isometric.csv", "data/norms/factors.csv")]
+bad = 0
+for f, col in want:
+    rows = [l for l in open(f, encoding="utf-8") if not l.startswith("#")]
+    for r in csv.DictReader(rows):
+        if r[col] not in ids:
+            print(f"FAIL: {f}: {col} {r[col][:60]!r} is not in ui/render/ad-report-data-texts.c")
+            bad += 1
+sys.exit(1 if bad else 0)
+PY
 echo "ok: po/it.po translates all $((total - 1)) strings"

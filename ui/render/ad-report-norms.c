@@ -228,7 +228,7 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
     AdStatus st = ad_control_evaluate(&d, &model, &controls->control[i], &opt, hull, &cap,
                                       norms(), m->patient->sex, age >= 0 ? age : (double)NAN, NULL);
     AdReportControl *c = g_new0(AdReportControl, 1);
-    c->label = g_strdup(controls->control[i].label);
+    c->label = ad_report_data_text(controls->control[i].label);
     c->reachable = d.reachable;
     c->in_arm_range = d.in_arm_range;
     c->target_cm[0] = 100.0 * d.target_m.x;

@@ -206,7 +206,8 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
                  "the patient's sex and age (the source is named). A peak in a movement is not "
                  "a maximal effort, so it is a lower bound of the patient's strength."));
   for (guint k = 0; k < sources->len; k++) {
-    g_autofree gchar *src = g_markup_escape_text(sources->pdata[k], -1);
+    g_autofree gchar *said = ad_report_data_text(sources->pdata[k]);
+    g_autofree gchar *src = g_markup_escape_text(said, -1);
     g_autofree gchar *note = g_strdup_printf("[%u] %s", k + 1, src);
     ad_flow_text(f, AD_FLOW_SMALL, note);
   }
