@@ -40,6 +40,14 @@ if appstream_util.found()
     args: ['validate-relax', '--nonet', metainfo_file],
     suite: 'ui')
 endif
+# AppStream's own validator too (what software centres run); --no-net: no
+# screenshot or URL is fetched.
+appstreamcli = find_program('appstreamcli', required: false)
+if appstreamcli.found()
+  test('appstreamcli-validate', appstreamcli,
+    args: ['validate', '--no-net', metainfo_file],
+    suite: 'ui')
+endif
 glib_compile_schemas = find_program('glib-compile-schemas', required: false)
 if glib_compile_schemas.found()
   test('gschema-strict', glib_compile_schemas,
