@@ -683,7 +683,12 @@ static void test_session_page(void)
                  error ? error->message : "");
   }
   AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
-  AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_DONE);
+  /* One click of 16 markers × 600 frames × 2 cameras is not a digitised
+   * static trial: it needs attention and says how little is done (it said
+   * "✓ Recorded"); the analysis can start all the same. */
+  AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_ATTENTION);
+  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, "Under 1 % of the positions digitised") == 0,
+               "%s", st[AD_STEP_STATIC_TRIAL].reason);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, "1 of 2 trials digitised") == 0, "%s",
                st[AD_STEP_DYNAMIC_TRIALS].reason);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_ANALYSIS].reason, "Ready to analyse") == 0, "%s",
@@ -693,6 +698,39 @@ static void test_session_page(void)
                   .source = AD_POINT_MANUAL};
     AD_CHECK_MSG(ad_points_set(db, trial_ids[2], cam[0], &pt, &error), "%s",
                  error ? error->message : "");
+  }
+  /* Frames 0…k−1 of markers 0…n−1 in both cameras: the static trial (16
+   * markers) at 50 % and 100 %, dynamic 1 (9 markers) in full, dynamic 2
+   * at 89 % (under the 90 % bar) and then 90.2 %. */
+  struct { int trial, markers, frames; const char *static_reason, *dyn_reason; } fills[] = {
+      {0, 16, 300, "50 % of the positions digitised", "0 of 2 trials fully digitised"},
+      {0, 16, 600, "Recorded", "0 of 2 trials fully digitised"},
+      {1, 9, 600, "Recorded", "1 of 2 trials fully digitised"},
+      {2, 9, 534, "Recorded", "1 of 2 trials fully digitised"},
+      {2, 9, 541, "Recorded", "2 trials recorded"},
+  };
+  for (gsize k = 0; k < G_N_ELEMENTS(fills); k++) {
+    g_autoptr(GArray) pts = g_array_new(FALSE, FALSE, sizeof(AdPoint));
+    for (int m = 0; m < fills[k].markers; m++)
+      for (int f = 0; f < fills[k].frames; f++) {
+        AdPoint pt = {.marker_index = m, .frame = f, .u_px = 100.0 + m, .v_px = 100.0 + f % 300,
+                      .source = AD_POINT_TRACKED};
+        g_array_append_val(pts, pt);
+      }
+    for (int c = 0; c < 2; c++)
+      AD_CHECK_MSG(ad_points_set_many(db, trial_ids[fills[k].trial], cam[c],
+                                      (const AdPoint *)(void *)pts->data, pts->len, &error),
+                   "%s", error ? error->message : "");
+    AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
+    gboolean full = g_str_has_prefix(fills[k].static_reason, "Recorded");
+    AD_CHECK_MSG(st[AD_STEP_STATIC_TRIAL].state ==
+                         (full ? AD_STEP_STATE_DONE : AD_STEP_STATE_ATTENTION) &&
+                     g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, fills[k].static_reason) == 0,
+                 "fill %zu: static trial '%s', want '%s'", k, st[AD_STEP_STATIC_TRIAL].reason,
+                 fills[k].static_reason);
+    AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, fills[k].dyn_reason) == 0,
+                 "fill %zu: dynamic trials '%s', want '%s'", k, st[AD_STEP_DYNAMIC_TRIALS].reason,
+                 fills[k].dyn_reason);
   }
   {
     g_autoptr(AdAnalysisRecord) a = ad_analysis_record_new();

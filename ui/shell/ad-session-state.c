@@ -6,8 +6,10 @@
  * static trial, at least one dynamic trial, an analysis of every dynamic
  * trial and a report. A trial with videos counts as done once it has
  * digitised points (with its videos only it still needs the digitiser), and the
- * analysis is ready only then. A later step that waits for an earlier one
- * says so.
+ * analysis is ready only then; while less than AD_DIGITISED_ENOUGH of its
+ * markers' positions (markers × frames × cameras) hold a point, the step
+ * needs attention and says how much is done (one click made it "done").
+ * A later step that waits for an earlier one says so.
  */
 #include "config.h"
 
@@ -81,6 +83,40 @@ static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, 
   return TRUE;
 }
 
+/* Share of the positions to digitise held by a trial with videos. */
+#define AD_DIGITISED_ENOUGH 0.9
+
+/* The share (0…1) of video trial t's marker positions — the markers its
+ * kind digitises (all for a static trial, the dynamic ones otherwise, as
+ * the digitiser lists them) × frames × videos — that hold one of its
+ * n_points points; 1 when there is nothing to count (no videos, frames or
+ * protocol). */
+static double digitised_share(AdDb *db, const AdTrial *t, gint64 n_points)
+{
+  if (!t->videos || t->videos->len == 0 || t->frame_count <= 0)
+    return 1.0;
+  g_autoptr(AdMarkerProtocol) p =
+      t->protocol_id > 0 ? ad_marker_protocol_get(db, t->protocol_id, NULL)
+                         : ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+  if (!p)
+    return 1.0;
+  guint n_markers = 0;
+  for (guint i = 0; i < p->markers->len; i++)
+    n_markers += t->kind == AD_TRIAL_STATIC || g_array_index(p->markers, AdProtocolMarker, i).dynamic;
+  double all = (double)n_markers * t->frame_count * t->videos->len;
+  return all > 0 ? MIN(1.0, (double)n_points / all) : 1.0;
+}
+
+/* "63 % of the positions digitised" (never "0 %" for a started trial). */
+static char *share_text(double share)
+{
+  if (share < 0.01)
+    /* xgettext:no-c-format */
+    return g_strdup(_("Under 1 % of the positions digitised"));
+  /* Translators: how much of a trial's markers' positions hold a point. */
+  return g_strdup_printf(_("%.0f %% of the positions digitised"), floor(100.0 * share));
+}
+
 static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS],
                         gboolean *ready, GError **error)
 {
@@ -104,6 +140,8 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
   }
   guint n_static = 0, n_dynamic = 0, n_analysed = 0;
   guint static_digitised = 0, dynamic_digitised = 0; /* trials with points */
+  double static_share = 1.0, dynamic_share = 1.0;     /* the least digitised one's */
+  guint dynamic_partial = 0;                          /* started, under the bar */
   for (guint i = 0; i < trials->len; i++) {
     const AdTrial *t = trials->pdata[i];
     gint64 n_points = ad_points_count(db, t->id, error);
@@ -114,13 +152,20 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
     /* A trial without videos (markers from a file) has nothing to digitise. */
     if (!t->videos || t->videos->len == 0)
       n_points = MAX(n_points, 1);
+    double share = n_points > 0 ? digitised_share(db, t, n_points) : 0.0;
     if (t->kind == AD_TRIAL_STATIC) {
       n_static++;
       static_digitised += n_points > 0;
+      if (n_points > 0)
+        static_share = MIN(static_share, share);
       continue;
     }
     n_dynamic++;
     dynamic_digitised += n_points > 0;
+    if (n_points > 0 && share < AD_DIGITISED_ENOUGH) {
+      dynamic_partial++;
+      dynamic_share = MIN(dynamic_share, share);
+    }
     g_autoptr(GPtrArray) analyses = ad_analysis_list(db, t->id, error);
     if (!analyses) {
       ad_step_status_clear(st);
@@ -135,7 +180,9 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
     return FALSE;
   }
 
-  if (static_digitised > 0)
+  if (static_digitised > 0 && static_share < AD_DIGITISED_ENOUGH)
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_ATTENTION, share_text(static_share));
+  else if (static_digitised > 0)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("Recorded")));
   else if (n_static > 0)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_TODO, g_strdup(_("Videos only: digitise it")));
@@ -147,6 +194,14 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
     set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_TODO,
         /* Translators: dynamic trials with digitised points, of all of them. */
         g_strdup_printf(_("%u of %u trials digitised"), dynamic_digitised, n_dynamic));
+  else if (n_dynamic == 1 && dynamic_partial == 1)
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_ATTENTION, share_text(dynamic_share));
+  else if (dynamic_partial > 0)
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_ATTENTION,
+        /* Translators: dynamic trials digitised in full (90 % of their
+         * markers' positions or more), of all of them. */
+        g_strdup_printf(_("%u of %u trials fully digitised"), n_dynamic - dynamic_partial,
+                        n_dynamic));
   else if (n_dynamic > 0)
     set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_DONE,
         g_strdup_printf(ngettext("%u trial recorded", "%u trials recorded", n_dynamic),
