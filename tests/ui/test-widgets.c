@@ -19,6 +19,7 @@
 #include "ad-session-page.h"
 #include "ad-session-state.h"
 #include "ad-settings.h"
+#include "ad-video-view.h"
 #include "ad-window.h"
 #include "ad-worker-bar.h"
 #include "ad_test.h"
@@ -152,6 +153,46 @@ static void test_verdict_on_selection(void)
   gdk_rgba_free(bg);
   gtk_widget_destroy(win);
   g_object_set(settings, "gtk-enable-animations", animations, NULL);
+}
+
+/* The video view's message ("No video") sits in the middle of the view
+ * (it was drawn right of the middle by half the spare width of its
+ * layout: 169 px right of the middle in a 494 px view). Three widths. */
+static void test_video_message_centred(void)
+{
+  const int widths[] = {300, 494, 900}, height = 380;
+  for (gsize k = 0; k < G_N_ELEMENTS(widths); k++) {
+    GtkWidget *win = gtk_offscreen_window_new();
+    GtkWidget *view = ad_video_view_new();
+    gtk_widget_set_size_request(view, widths[k], height);
+    gtk_container_add(GTK_CONTAINER(win), view);
+    gtk_widget_show_all(win);
+    ui_test_spin_for(0.05);
+    int w = gtk_widget_get_allocated_width(view), h = gtk_widget_get_allocated_height(view);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+    cairo_t *cr = cairo_create(s);
+    gtk_widget_draw(view, cr);
+    cairo_destroy(cr);
+    cairo_surface_flush(s);
+    const guint8 *d = cairo_image_surface_get_data(s);
+    int stride = cairo_image_surface_get_stride(s), x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (int y = 0; y < h; y++)
+      for (int x = 0; x < w; x++) {
+        guint32 p = ((const guint32 *)(const void *)(d + (gsize)y * (gsize)stride))[x];
+        if (((p >> 8) & 0xff) > 0x80) { /* the light grey text on the dark view */
+          x0 = MIN(x0, x);
+          x1 = MAX(x1, x);
+          y0 = MIN(y0, y);
+          y1 = MAX(y1, y);
+        }
+      }
+    cairo_surface_destroy(s);
+    AD_CHECK_MSG(x1 > x0, "%d px wide view: no message drawn", w);
+    double cx = 0.5 * (x0 + x1 + 1), cy = 0.5 * (y0 + y1 + 1);
+    AD_CHECK_MSG(fabs(cx - 0.5 * w) <= 3 && fabs(cy - 0.5 * h) <= 3,
+                 "%d×%d view: the message's middle at (%.1f, %.1f)", w, h, cx, cy);
+    gtk_widget_destroy(win);
+  }
 }
 
 static void test_format(void)
@@ -1148,6 +1189,7 @@ int main(int argc, char **argv)
   ad_application_load_style();
   AD_TEST_RUN(test_format);
   AD_TEST_RUN(test_verdict_on_selection);
+  AD_TEST_RUN(test_video_message_centred);
   AD_TEST_RUN(test_dialog_fresh_form);
   AD_TEST_RUN(test_dialog_refuses_invalid_mass);
   AD_TEST_RUN(test_dialog_other_fields);

@@ -344,11 +344,12 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
                                     : NULL;
   if (msg) {
     PangoLayout *layout = gtk_widget_create_pango_layout(widget, msg);
-    pango_layout_set_width(layout, (int)(w * 0.8) * PANGO_SCALE);
+    int box_w = (int)(w * 0.8); /* the lines are centred within this width */
+    pango_layout_set_width(layout, box_w * PANGO_SCALE);
     pango_layout_set_alignment(layout, PANGO_ALIGN_CENTER);
     int lw, lh;
     pango_layout_get_pixel_size(layout, &lw, &lh);
-    cairo_move_to(cr, (w - lw) / 2.0, (h - lh) / 2.0);
+    cairo_move_to(cr, (w - box_w) / 2.0, (h - lh) / 2.0);
     cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
     pango_cairo_show_layout(cr, layout);
     g_object_unref(layout);
