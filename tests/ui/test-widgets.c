@@ -772,7 +772,19 @@ static void test_session_page(void)
     AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, fills[k].dyn_reason) == 0,
                  "fill %zu: dynamic trials '%s', want '%s'", k, st[AD_STEP_DYNAMIC_TRIALS].reason,
                  fills[k].dyn_reason);
+    /* Partly digitised trials need attention but do not stop Analyse (the
+     * header bar's button stayed insensitive beside "Ready to analyse"). */
+    AD_CHECK_MSG(ad_session_state_can_analyse(st[AD_STEP_CALIBRATION].state,
+                                              st[AD_STEP_STATIC_TRIAL].state,
+                                              st[AD_STEP_DYNAMIC_TRIALS].state),
+                 "fill %zu: Analyse not possible", k);
   }
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_ATTENTION, AD_STEP_STATE_DONE,
+                                         AD_STEP_STATE_DONE));
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_DONE, AD_STEP_STATE_TODO,
+                                         AD_STEP_STATE_ATTENTION));
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_DONE, AD_STEP_STATE_ATTENTION,
+                                         AD_STEP_STATE_TODO));
   {
     g_autoptr(AdAnalysisRecord) a = ad_analysis_record_new();
     a->trial_id = dyn[0];

@@ -117,6 +117,13 @@ static char *share_text(double share)
   return g_strdup_printf(_("%.0f %% of the positions digitised"), floor(100.0 * share));
 }
 
+gboolean ad_session_state_can_analyse(AdStepState calibration, AdStepState static_trial,
+                                      AdStepState dynamic_trials)
+{
+  return calibration == AD_STEP_STATE_DONE && static_trial != AD_STEP_STATE_TODO &&
+         dynamic_trials != AD_STEP_STATE_TODO;
+}
+
 static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS],
                         gboolean *ready, GError **error)
 {

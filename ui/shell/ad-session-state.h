@@ -22,6 +22,12 @@ typedef struct {
   char *reason; /* translated sentence, g_free */
 } AdStepStatus;
 
+/* Whether Analyse can run with the steps in these states: the cameras
+ * calibrated (done) and a static and a dynamic trial started in the
+ * digitiser (done, or needing attention because only part is digitised). */
+gboolean ad_session_state_can_analyse(AdStepState calibration, AdStepState static_trial,
+                                      AdStepState dynamic_trials);
+
 /* Fills `out[AD_N_STEPS]` for session `session_id`. On FALSE (the store
  * could not be read) `out` is untouched. Free with ad_step_status_clear. */
 gboolean ad_session_state_compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS],

@@ -18,6 +18,7 @@
 #include "ad-message.h"
 #include "ad-patient-page.h"
 #include "ad-report-screen.h"
+#include "ad-session-state.h"
 #include "ad-settings.h"
 
 #include <glib/gi18n.h>
@@ -150,15 +151,17 @@ static void on_close(GSimpleAction *a, GVariant *v, gpointer user_data)
 }
 
 /* Analyse is possible once the cameras are calibrated and a static and a
- * dynamic trial are recorded, and no job runs. */
+ * dynamic trial are digitised, even in part (ad_session_state_can_analyse),
+ * and no job runs. */
 void ad_window_update_analyse(AdWindow *self)
 {
   gboolean session = g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "session") == 0;
   AdSessionPage *sp = self->session_page;
   gboolean ready = session && self->db && !ad_worker_bar_is_busy(self->worker_bar) &&
-                   ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE &&
-                   ad_session_page_get_step_state(sp, AD_STEP_STATIC_TRIAL) == AD_STEP_STATE_DONE &&
-                   ad_session_page_get_step_state(sp, AD_STEP_DYNAMIC_TRIALS) == AD_STEP_STATE_DONE;
+                   ad_session_state_can_analyse(
+                       ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION),
+                       ad_session_page_get_step_state(sp, AD_STEP_STATIC_TRIAL),
+                       ad_session_page_get_step_state(sp, AD_STEP_DYNAMIC_TRIALS));
   ad_window_enable(self, "analyse", ready);
   if (session)
     gtk_widget_set_tooltip_text(GTK_WIDGET(self->primary_button),
