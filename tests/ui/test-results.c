@@ -819,6 +819,18 @@ static void test_negative_peak(void)
     AD_CHECK_MSG(shown && GTK_IS_LABEL(shown) && h_stack <= h_line + 2,
                  "stack %zu: %d px tall, its shown line %d px", k, h_stack, h_line);
   }
+  /* The excluded stretches' table is as tall as its rows (it scrolled in
+   * 80 px and kept the mouse wheel from the page, 6 stretches on the demo
+   * walkthrough): no vertical scrolling of its own. */
+  {
+    GtkWidget *tbl = gtk_stack_get_child_by_name(t.exclusion_stack, "table");
+    GtkPolicyType hp, vp;
+    AD_CHECK(GTK_IS_SCROLLED_WINDOW(tbl));
+    if (GTK_IS_SCROLLED_WINDOW(tbl)) {
+      gtk_scrolled_window_get_policy(GTK_SCROLLED_WINDOW(tbl), &hp, &vp);
+      AD_CHECK_MSG(vp == GTK_POLICY_NEVER, "the excluded frames' table scrolls by itself");
+    }
+  }
   GtkWidget *ws[] = {t.peak_widget, t.control_widget, t.compare_widget, t.exclusion_widget};
   for (gsize k = 0; k < G_N_ELEMENTS(ws); k++) {
     g_object_ref_sink(ws[k]);

@@ -153,7 +153,8 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_style_context_add_class(gtk_widget_get_style_context(all), "dim-label");
   gtk_stack_add_named(t->exclusion_stack, all, "none");
   gtk_stack_add_named(t->exclusion_stack,
-                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 80),
+                      /* As tall as its rows: 80 px showed 3 of 6 and kept the wheel. */
+                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 0),
                       "table");
   g_object_unref(t->exclusions);
   t->exclusion_widget = titled(_("Frames not analysed"), GTK_WIDGET(t->exclusion_stack), FALSE);
