@@ -40,7 +40,8 @@ if [ "$untranslated" -ne 0 ] || [ "$fuzzy" -ne 0 ]; then
   exit 1
 fi
 # One Italian word for each clinical term, everywhere (the window, the CLI,
-# the report): a session is a "seduta", a report a "referto". Checked where
+# the report): a session is a "seduta", a report a "referto"; in the window
+# and the report a marker is a "marcatore". Checked where
 # the English says "session" or "report", so that "in relazione a" stays free.
 python3 - "$tmp/it.po" <<'PY' || exit 1
 import re, sys
@@ -50,6 +51,7 @@ bad = 0
 for entry in open(sys.argv[1], encoding="utf-8").read().split("\n\n"):
     if entry.lstrip().startswith("#~"):
         continue
+    refs = " ".join(l for l in entry.splitlines() if l.startswith("#:"))
     ids, strs, cur = [], [], None
     for line in entry.splitlines():
         if line.startswith("msgid"): cur = ids
@@ -58,7 +60,11 @@ for entry in open(sys.argv[1], encoding="utf-8").read().split("\n\n"):
         if cur is not None and '"' in line:
             cur.append(line[line.index('"') + 1:line.rindex('"')])
     msgid, msgstr = "".join(ids), "".join(strs)
-    for en, it, want in terms:
+    # The window and the report say "marcatore", as the digitiser's list
+    # does (the command-line help may keep the technical "marker").
+    window = "ui/" in refs or "data/" in refs
+    for en, it, want in terms + ([(r"\bmarkers?\b", r"\bmarker\b", "marcatore/marcatori")]
+                                 if window else []):
         if re.search(en, msgid, re.I) and re.search(it, msgstr, re.I):
             print(f"FAIL: po/it.po says {re.search(it, msgstr, re.I).group(0)!r} for {msgid[:60]!r}: use {want}")
             bad += 1
