@@ -545,7 +545,8 @@ static void check_workspace_controls(AdPlotView *work, GtkWidget *ctl_tv)
       if (**l == '#' || !**l)
         continue;
       g_autoptr(GPtrArray) f = csv_fields(*l);
-      if (f->len < 5 || g_strcmp0(f->pdata[1], c->label) != 0)
+      /* the library's label in the window's language (the catalogue has it) */
+      if (f->len < 5 || g_strcmp0(_(f->pdata[1]), c->label) != 0)
         continue;
       found = TRUE;
       double want[3] = {g_ascii_strtod(f->pdata[2], NULL) / 10,
@@ -759,6 +760,10 @@ static void test_negative_peak(void)
   for (int i = 0; i < N_FRAMES; i++)
     v[i] = -4.0 * sin(G_PI * i / RATE / 2); /* peak −4.0 N·m at 1 s */
   ad_analysis_record_add_series(r, "shoulder_flexion_moment", "N.m", 0, RATE, v, N_FRAMES);
+  double wf[N_FRAMES];
+  for (int i = 0; i < N_FRAMES; i++)
+    wf[i] = 3.0 * sin(G_PI * i / RATE / 2); /* a wrist flexion peak: its norm has a source */
+  ad_analysis_record_add_series(r, "wrist_flexion_moment", "N.m", 0, RATE, wf, N_FRAMES);
   AdResultsTables t;
   ad_results_tables_init(&t);
   ad_results_tables_fill(&t, r, AD_SEX_FEMALE, 50);
@@ -778,6 +783,21 @@ static void test_negative_peak(void)
                  want_neg);
   }
   AD_CHECK_MSG(found, "no Shoulder flexion row");
+  /* The norm's source (data/norms, English) in the window's language. */
+  found = FALSE;
+  for (gboolean ok = gtk_tree_model_get_iter_first(m, &it); ok;
+       ok = gtk_tree_model_iter_next(m, &it)) {
+    g_autofree char *q = NULL, *src = NULL;
+    gtk_tree_model_get(m, &it, 0, &q, 5, &src, -1);
+    if (g_strcmp0(q, _("Wrist flexion")) != 0)
+      continue;
+    found = TRUE;
+    const char *want = italian ? "età del campione presa come riferimento"
+                               : "age of the sample taken as the reference";
+    AD_CHECK_MSG(src && strstr(src, want) && (!italian || !strstr(src, "age of the sample")),
+                 "wrist flexion's norm source '%s'", src);
+  }
+  AD_CHECK_MSG(found, "no Wrist flexion row");
   /* The controls' margins too, and a margin that rounds to 0 has no sign
    * to lose (it showed "-47 mm"). */
   const double margins[] = {-47.2, 12.4, -0.3, 0.2}, rounded[] = {-47, 12, 0, 0};

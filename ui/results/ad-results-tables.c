@@ -246,7 +246,10 @@ void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex
     g_autofree char *pct = norm.found && isfinite(norm.percent)
                                ? g_strdup_printf(_("%.0f %%"), norm.percent)
                                : g_strdup("—");
-    const char *source = norm.found ? norm.source : norm.reason ? norm.reason : _("no norm");
+    /* the data file's source in the window's language (ad-report-norms.h) */
+    g_autofree char *source = norm.found    ? ad_report_data_text(norm.source)
+                              : norm.reason ? g_strdup(norm.reason)
+                                            : g_strdup(_("no norm"));
     /* The norm's spread as its source gives it (data/norms), or that it
      * gives none: never a made-up one. */
     g_autofree char *spread =
