@@ -265,9 +265,16 @@ gboolean ad_dig_open_trial(AdDigitiserScreen *self, gint64 trial_id, GError **er
   ad_timeline_set_markers(self->timeline, self->n_markers, (const char *const *)self->labels,
                           self->n_frames);
   ad_dig_refresh_timeline(self);
+  g_autofree char *id = g_strdup_printf("%" G_GINT64_FORMAT, trial_id);
+  /* A trial added since the screen was loaded is not in the list yet: the
+   * Trial box stayed empty. */
+  self->updating = TRUE;
+  gboolean listed = gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->trial_combo), id);
+  self->updating = FALSE;
+  if (!listed)
+    ad_dig_fill_trials(self, NULL);
   self->updating = TRUE;
   gtk_adjustment_configure(self->frame_adj, 0, 0, self->n_frames - 1, 1, 10, 0);
-  g_autofree char *id = g_strdup_printf("%" G_GINT64_FORMAT, trial_id);
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->trial_combo), id);
   self->updating = FALSE;
   self->frame = -1;

@@ -122,7 +122,8 @@ GtkWidget *ad_trials_screen_row(AdTrialsScreen *self, const AdTrial *t, guint *c
   gtk_style_context_add_class(gtk_widget_get_style_context(digitise), "suggested-action");
   gtk_widget_set_valign(digitise, GTK_ALIGN_CENTER);
   /* Translators: accessible name of a trial's Digitise button, the trial's name */
-  g_autofree char *dname = g_strdup_printf(_("Digitise %s"), t->label ? t->label : "");
+  g_autofree char *dname =
+      g_strdup_printf(_("Digitise %s"), t->label ? t->label : _("Untitled trial"));
   atk_object_set_name(gtk_widget_get_accessible(digitise), dname);
   g_object_set_data(G_OBJECT(digitise), "trial", GSIZE_TO_POINTER((gsize)t->id));
   g_signal_connect(digitise, "clicked", G_CALLBACK(on_digitise), self);
