@@ -202,6 +202,17 @@ static int mark_flash(AdTrialDialog *dlg, const char *png)
   return d;
 }
 
+static gboolean is_button_labelled(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_BUTTON(w) && g_strcmp0(gtk_button_get_label(GTK_BUTTON(w)), text) == 0;
+}
+
+static gboolean label_starts(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_LABEL(w) && gtk_widget_get_visible(w) &&
+         g_str_has_prefix(gtk_label_get_text(GTK_LABEL(w)), text);
+}
+
 static void test_trials(void)
 {
   g_autofree char *tmp = g_dir_make_tmp("armdyn-trials-XXXXXX", NULL);
@@ -275,6 +286,13 @@ static void test_trials(void)
   int d0 = -1, f0, l0;
   ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dlg), &d0, &f0, &l0);
   AD_CHECK_MSG(d0 == 0, "offset before any sync %d", d0);
+  /* Nothing set the offset yet: the dialog says so and Find from the Sound
+   * is the button to press (a technician left the 0 and added the trial). */
+  GtkWidget *sync_b = ui_test_find(dlg, is_button_labelled, _("Find from the _Sound"));
+  GtkWidget *hint = ui_test_find(dlg, label_starts, _("Not synchronised yet"));
+  AD_CHECK_MSG(hint != NULL, "no 'Not synchronised yet' line before any sync");
+  AD_CHECK(sync_b && gtk_style_context_has_class(gtk_widget_get_style_context(sync_b),
+                                                  "suggested-action"));
   int by_event = mark_flash(AD_TRIAL_DIALOG(dlg), "sync-event.png");
   AD_CHECK_MSG(by_event == CLIP_DELAY, "offset from the flash marked in both views %d, the "
                "clips were made %d apart", by_event, CLIP_DELAY);
@@ -284,6 +302,10 @@ static void test_trials(void)
   ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dlg), &d, &first, &last);
   AD_CHECK_MSG(d == CLIP_DELAY, "offset from the sound %d, the clips were made %d apart", d,
                CLIP_DELAY);
+  AD_CHECK_MSG(!ui_test_find(dlg, label_starts, _("Not synchronised yet")),
+               "still 'Not synchronised yet' after the sync");
+  AD_CHECK(sync_b && !gtk_style_context_has_class(gtk_widget_get_style_context(sync_b),
+                                                   "suggested-action"));
   shot(dlg, "trial-dialog.png");
   ad_trial_dialog_add(AD_TRIAL_DIALOG(dlg));
   ui_test_spin_until(gone, &alive, 60);

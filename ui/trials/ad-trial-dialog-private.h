@@ -29,11 +29,15 @@ struct _AdTrialDialog {
   GtkWidget *sync_button, *event_button, *add_button;
   GCancellable *cancel;
   gboolean busy;
+  gboolean offset_set;    /* the offset was found, marked or typed (0 is only the start) */
   int range_lo, range_hi; /* the frames offered last (-1: none yet) */
 };
 
 /* ad-trial-dialog.c: sensitivity of the buttons and the frame range. */
 void ad_trial_dialog_update(AdTrialDialog *self);
+/* ad-trial-dialog-sync.c: with both videos read (`ready`) and no offset
+ * set yet, says so and makes Find from the Sound the suggested action. */
+void ad_trial_dialog_show_sync_state(AdTrialDialog *self, gboolean ready);
 /* ad-trial-dialog-sync.c: "drag-data-received" of a camera's card (its
  * index in the "ad-camera" data). */
 void ad_trial_dialog_on_drag_data(GtkWidget *w, GdkDragContext *ctx, int x, int y,

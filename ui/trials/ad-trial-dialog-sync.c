@@ -47,9 +47,12 @@ static void on_synced(GObject *obj, GAsyncResult *res, gpointer user)
   GError *error = NULL;
   self->busy = FALSE;
   if (!g_task_propagate_boolean(G_TASK(res), &error)) {
-    gtk_label_set_text(self->sync_label, error->message);
+    ad_trial_dialog_update(self);
+    gtk_label_set_text(self->sync_label, error->message); /* after the "not yet" line */
     g_clear_error(&error);
+    return;
   } else {
+    self->offset_set = TRUE; /* also when the offset found is the 0 shown */
     gtk_spin_button_set_value(self->offset_spin, (double)j->offset);
     /* Translators: the offset found in frames and how sure it is, 0 to 100 % */
     g_autofree char *text = g_strdup_printf(
@@ -60,6 +63,26 @@ static void on_synced(GObject *obj, GAsyncResult *res, gpointer user)
     gtk_label_set_text(self->sync_label, text);
   }
   ad_trial_dialog_update(self);
+}
+
+void ad_trial_dialog_show_sync_state(AdTrialDialog *self, gboolean ready)
+{
+  /* Both videos read and nothing has set the offset yet: say so, and make
+   * the way to find it the button to press (an offset left at 0 by
+   * mistake gives wrong 3D points; the demo's camera 2 starts 7 frames late). */
+  gboolean unsynced = ready && !self->offset_set;
+  gboolean by_sound = self->facts[0].has_audio && self->facts[1].has_audio;
+  GtkStyleContext *sync_style = gtk_widget_get_style_context(self->sync_button);
+  if (unsynced && by_sound)
+    gtk_style_context_add_class(sync_style, "suggested-action");
+  else
+    gtk_style_context_remove_class(sync_style, "suggested-action");
+  if (unsynced)
+    gtk_label_set_text(self->sync_label,
+                       by_sound ? _("Not synchronised yet: press Find from the Sound (both "
+                                    "videos have sound), or Mark an Event… in both videos.")
+                                : _("Not synchronised yet: Mark an Event… in both videos, or "
+                                    "type camera 2's offset."));
 }
 
 void ad_trial_dialog_sync_from_sound(AdTrialDialog *self)
@@ -86,7 +109,9 @@ static void on_event_response(GtkDialog *d, int response, AdTrialDialog *self)
 {
   if (response == GTK_RESPONSE_ACCEPT) {
     int off = ad_sync_event_dialog_get_offset(AD_SYNC_EVENT_DIALOG(d));
+    self->offset_set = TRUE; /* also when the event gives the 0 shown */
     gtk_spin_button_set_value(self->offset_spin, off);
+    ad_trial_dialog_update(self);
     /* Translators: the offset in frames taken from the event marked */
     g_autofree char *text = g_strdup_printf(
         _("Offset %d frames, from the event marked in both views."), off);

@@ -24,6 +24,7 @@ void ad_trial_dialog_update(AdTrialDialog *self)
   gtk_widget_set_sensitive(self->sync_button, ready && self->facts[0].has_audio &&
                                                   self->facts[1].has_audio);
   gtk_widget_set_sensitive(self->event_button, ready);
+  ad_trial_dialog_show_sync_state(self, ready);
   if (self->have[0] && self->have[1]) {
     /* The frames camera 1 can use given the offset of camera 2 (trial
      * frame 0 is camera 1's `first`, camera 2's `first − offset`). */
@@ -233,6 +234,11 @@ static void on_response(AdTrialDialog *self, int response)
 
 static void on_offset_changed(AdTrialDialog *self)
 {
+  if (!self->offset_set) {
+    self->offset_set = TRUE;
+    gtk_label_set_text(self->sync_label,
+                       _("An event at frame n of camera 1 is at frame n − offset of camera 2."));
+  }
   ad_trial_dialog_update(self);
 }
 
