@@ -247,6 +247,24 @@ static void test_trials(void)
   g_autofree char *none = ad_trials_screen_get_problems(screen);
   AD_CHECK_MSG(g_strcmp0(none, "") == 0, "problems on a fresh demo: %s", none);
   shot(win, "trials.png");
+  {
+    /* The video choosers open where the session's videos are (they opened
+     * on GTK's Recent list), and camera 2's beside camera 1's choice. */
+    GtkWidget *dv = ad_trial_dialog_new(NULL, db, 2, AD_TRIAL_DYNAMIC);
+    GtkWidget *b1 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, "Video of camera 1");
+    GtkWidget *b2 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, "Video of camera 2");
+    AD_CHECK(b1 && b2);
+    g_autofree char *want = g_path_get_dirname(v1);
+    g_autofree char *got = b1 ? gtk_file_chooser_get_current_folder(GTK_FILE_CHOOSER(b1)) : NULL;
+    AD_CHECK_MSG(g_strcmp0(got, want) == 0, "camera 1's chooser opens in %s, not %s", got, want);
+    g_autofree char *elsewhere = g_build_filename(tmp, "other-cam1.mp4", NULL);
+    AD_CHECK(g_file_set_contents(elsewhere, "", 0, NULL));
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, elsewhere);
+    g_autofree char *got2 = b2 ? gtk_file_chooser_get_current_folder(GTK_FILE_CHOOSER(b2)) : NULL;
+    AD_CHECK_MSG(g_strcmp0(got2, tmp) == 0, "camera 2's chooser opens in %s, not %s", got2, tmp);
+    gtk_widget_destroy(dv);
+    ui_test_spin_for(0.2);
+  }
 
   /* Two clips for a new trial: the clap at camera 1's frame 40 is at
    * camera 2's frame 40 − 7 (camera 2 started 7 frames later). */

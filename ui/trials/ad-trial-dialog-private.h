@@ -35,6 +35,10 @@ struct _AdTrialDialog {
 
 /* ad-trial-dialog.c: sensitivity of the buttons and the frame range. */
 void ad_trial_dialog_update(AdTrialDialog *self);
+/* ad-trial-dialog-sync.c: the folder the video choosers open in — that of
+ * the session's latest trial video, else of a camera's cube video, else
+ * the user's Videos folder — or NULL (g_free). */
+char *ad_trial_dialog_videos_folder(AdDb *db, gint64 session_id);
 /* ad-trial-dialog-sync.c: with both videos read (`ready`) and no offset
  * set yet, says so and makes Find from the Sound the suggested action. */
 void ad_trial_dialog_show_sync_state(AdTrialDialog *self, gboolean ready);

@@ -11,6 +11,37 @@
 
 #include <glib/gi18n.h>
 
+/* ---- where the videos are ---------------------------------------------- */
+
+char *ad_trial_dialog_videos_folder(AdDb *db, gint64 session_id)
+{
+  g_autofree char *file = NULL;
+  g_autoptr(GPtrArray) trials = db ? ad_trial_list(db, session_id, NULL) : NULL;
+  for (guint i = trials ? trials->len : 0; i-- > 0 && !file;) {
+    const AdTrial *t = trials->pdata[i];
+    if (t->videos && t->videos->len > 0)
+      file = g_strdup(g_array_index(t->videos, AdTrialVideo, 0).video_path);
+  }
+  if (trials)
+    g_ptr_array_set_free_func(trials, (GDestroyNotify)ad_trial_free);
+  g_autoptr(GPtrArray) cams = db && !file ? ad_camera_list(db, session_id, NULL) : NULL;
+  for (guint i = 0; cams && i < cams->len && !file; i++) {
+    g_autoptr(AdCalibration) k =
+        ad_calibration_latest(db, ((const AdCamera *)cams->pdata[i])->id, NULL);
+    if (k && k->image_path)
+      file = g_strdup(k->image_path);
+  }
+  if (cams)
+    g_ptr_array_set_free_func(cams, (GDestroyNotify)ad_camera_free);
+  char *dir = file ? g_path_get_dirname(file) : NULL;
+  if (dir && !g_file_test(dir, G_FILE_TEST_IS_DIR))
+    g_clear_pointer(&dir, g_free);
+  const char *videos = g_get_user_special_dir(G_USER_DIRECTORY_VIDEOS);
+  if (!dir && videos && g_file_test(videos, G_FILE_TEST_IS_DIR))
+    dir = g_strdup(videos);
+  return dir;
+}
+
 /* ---- sync from the sound ------------------------------------------------ */
 
 typedef struct {

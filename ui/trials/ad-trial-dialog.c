@@ -112,6 +112,12 @@ void ad_trial_dialog_set_video(AdTrialDialog *self, int camera, const char *path
   if (path && g_strcmp0(gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(self->chooser[camera])),
                         path) != 0)
     gtk_file_chooser_set_filename(GTK_FILE_CHOOSER(self->chooser[camera]), path);
+  /* The other camera's video is most likely beside this one. */
+  GtkFileChooser *other = GTK_FILE_CHOOSER(self->chooser[1 - camera]);
+  g_autofree char *other_file = gtk_file_chooser_get_filename(other);
+  g_autofree char *dir = path ? g_path_get_dirname(path) : NULL;
+  if (dir && !other_file && g_file_test(dir, G_FILE_TEST_IS_DIR))
+    gtk_file_chooser_set_current_folder(other, dir);
   FactsJob *j = g_new0(FactsJob, 1);
   j->path = g_strdup(path);
   j->camera = camera;
@@ -303,6 +309,7 @@ static void build(AdTrialDialog *self)
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->label_entry)), _("Label"));
   gtk_grid_attach(GTK_GRID(grid), caption(_("Label")), 0, row, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->label_entry), 1, row++, 2, 1);
+  g_autofree char *folder = ad_trial_dialog_videos_folder(self->db, self->session_id);
   for (int c = 0; c < N_CAMS; c++) {
     /* Translators: camera number from 1 */
     g_autofree char *title = g_strdup_printf(_("Video of camera %d"), c + 1);
@@ -312,6 +319,8 @@ static void build(AdTrialDialog *self)
     gtk_file_filter_add_mime_type(f, "video/*");
     gtk_file_chooser_add_filter(GTK_FILE_CHOOSER(b), f);
     atk_object_set_name(gtk_widget_get_accessible(b), title);
+    if (folder) /* not GTK's Recent: where the session's videos are */
+      gtk_file_chooser_set_current_folder(GTK_FILE_CHOOSER(b), folder);
     g_signal_connect(b, "file-set", G_CALLBACK(on_file_set), self);
     self->chooser[c] = GTK_FILE_CHOOSER_BUTTON(b);
     self->facts_label[c] = GTK_LABEL(gtk_label_new(_("No video chosen")));
