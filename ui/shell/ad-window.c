@@ -163,10 +163,14 @@ void ad_window_update_analyse(AdWindow *self)
                        ad_session_page_get_step_state(sp, AD_STEP_STATIC_TRIAL),
                        ad_session_page_get_step_state(sp, AD_STEP_DYNAMIC_TRIALS));
   ad_window_enable(self, "analyse", ready);
+  gboolean calibrated =
+      session && ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE;
   if (session)
     gtk_widget_set_tooltip_text(GTK_WIDGET(self->primary_button),
-                                ready ? _("Reconstruct and analyse every trial of the session")
-                                      : _("Calibrate the cameras and digitise a trial first"));
+                                ready || ad_worker_bar_is_busy(self->worker_bar)
+                                    ? _("Reconstruct and analyse every trial of the session")
+                                : calibrated ? _("Digitise a static and a dynamic trial first")
+                                             : _("Calibrate the cameras and digitise a trial first"));
 }
 
 static void on_analysed(GObject *source, GAsyncResult *result, gpointer user_data)
