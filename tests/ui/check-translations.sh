@@ -39,4 +39,57 @@ if [ "$untranslated" -ne 0 ] || [ "$fuzzy" -ne 0 ]; then
   msgattrib --untranslated --no-obsolete "$tmp/it.po" | grep -A1 '^msgid ' | head -40
   exit 1
 fi
+# One Italian word for each clinical term, everywhere (the window, the CLI,
+# the report): a session is a "seduta", a report a "referto"; in the window
+# and the report a marker is a "marcatore". Checked where
+# the English says "session" or "report", so that "in relazione a" stays free.
+python3 - "$tmp/it.po" <<'PY' || exit 1
+import re, sys
+terms = [(r"\bsessions?\b", r"\bsession[ei]\b", "seduta/sedute"),
+         (r"\breports?\b", r"\brelazion[ei]\b", "referto/referti")]
+bad = 0
+for entry in open(sys.argv[1], encoding="utf-8").read().split("\n\n"):
+    if entry.lstrip().startswith("#~"):
+        continue
+    refs = " ".join(l for l in entry.splitlines() if l.startswith("#:"))
+    ids, strs, cur = [], [], None
+    for line in entry.splitlines():
+        if line.startswith("msgid"): cur = ids
+        elif line.startswith("msgstr"): cur = strs
+        elif line.startswith(("#", "msgctxt")): cur = None
+        if cur is not None and '"' in line:
+            cur.append(line[line.index('"') + 1:line.rindex('"')])
+    msgid, msgstr = "".join(ids), "".join(strs)
+    # The window and the report say "marcatore", as the digitiser's list
+    # does (the command-line help may keep the technical "marker").
+    window = "ui/" in refs or "data/" in refs
+    for en, it, want in terms + ([(r"\bmarkers?\b", r"\bmarker\b", "marcatore/marcatori")]
+                                 if window else []):
+        if re.search(en, msgid, re.I) and re.search(it, msgstr, re.I):
+            print(f"FAIL: po/it.po says {re.search(it, msgstr, re.I).group(0)!r} for {msgid[:60]!r}: use {want}")
+            bad += 1
+sys.exit(1 if bad else 0)
+PY
+# The shipped data files' texts for people (car controls' labels, norms'
+# sources) are in the catalogue: ui/render/ad-report-data-texts.c lists them.
+python3 - "$tmp/armdyn.pot" <<'PY' || exit 1
+import csv, glob, re, sys
+ids, cur = set(), None
+for line in open(sys.argv[1], encoding="utf-8"):
+    if line.startswith("msgid "): cur = [line[6:].strip()[1:-1]]
+    elif line.startswith('"') and cur is not None: cur.append(line.strip()[1:-1])
+    else:
+        if cur is not None: ids.add(re.sub(r'\\(.)', r'\1', "".join(cur)))
+        cur = None
+want = [(f, "label") for f in sorted(glob.glob("data/controls/*.csv"))]
+want += [(f, "source") for f in ("data/norms/isometric.csv", "data/norms/factors.csv")]
+bad = 0
+for f, col in want:
+    rows = [l for l in open(f, encoding="utf-8") if not l.startswith("#")]
+    for r in csv.DictReader(rows):
+        if r[col] not in ids:
+            print(f"FAIL: {f}: {col} {r[col][:60]!r} is not in ui/render/ad-report-data-texts.c")
+            bad += 1
+sys.exit(1 if bad else 0)
+PY
 echo "ok: po/it.po translates all $((total - 1)) strings"

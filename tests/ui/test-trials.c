@@ -202,6 +202,17 @@ static int mark_flash(AdTrialDialog *dlg, const char *png)
   return d;
 }
 
+static gboolean is_button_labelled(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_BUTTON(w) && g_strcmp0(gtk_button_get_label(GTK_BUTTON(w)), text) == 0;
+}
+
+static gboolean label_starts(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_LABEL(w) && gtk_widget_get_visible(w) &&
+         g_str_has_prefix(gtk_label_get_text(GTK_LABEL(w)), text);
+}
+
 static void test_trials(void)
 {
   g_autofree char *tmp = g_dir_make_tmp("armdyn-trials-XXXXXX", NULL);
@@ -236,6 +247,24 @@ static void test_trials(void)
   g_autofree char *none = ad_trials_screen_get_problems(screen);
   AD_CHECK_MSG(g_strcmp0(none, "") == 0, "problems on a fresh demo: %s", none);
   shot(win, "trials.png");
+  {
+    /* The video choosers open where the session's videos are (they opened
+     * on GTK's Recent list), and camera 2's beside camera 1's choice. */
+    GtkWidget *dv = ad_trial_dialog_new(NULL, db, 2, AD_TRIAL_DYNAMIC);
+    GtkWidget *b1 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, "Video of camera 1");
+    GtkWidget *b2 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, "Video of camera 2");
+    AD_CHECK(b1 && b2);
+    g_autofree char *want = g_path_get_dirname(v1);
+    g_autofree char *got = b1 ? gtk_file_chooser_get_current_folder(GTK_FILE_CHOOSER(b1)) : NULL;
+    AD_CHECK_MSG(g_strcmp0(got, want) == 0, "camera 1's chooser opens in %s, not %s", got, want);
+    g_autofree char *elsewhere = g_build_filename(tmp, "other-cam1.mp4", NULL);
+    AD_CHECK(g_file_set_contents(elsewhere, "", 0, NULL));
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, elsewhere);
+    g_autofree char *got2 = b2 ? gtk_file_chooser_get_current_folder(GTK_FILE_CHOOSER(b2)) : NULL;
+    AD_CHECK_MSG(g_strcmp0(got2, tmp) == 0, "camera 2's chooser opens in %s, not %s", got2, tmp);
+    gtk_widget_destroy(dv);
+    ui_test_spin_for(0.2);
+  }
 
   /* Two clips for a new trial: the clap at camera 1's frame 40 is at
    * camera 2's frame 40 − 7 (camera 2 started 7 frames later). */
@@ -275,6 +304,13 @@ static void test_trials(void)
   int d0 = -1, f0, l0;
   ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dlg), &d0, &f0, &l0);
   AD_CHECK_MSG(d0 == 0, "offset before any sync %d", d0);
+  /* Nothing set the offset yet: the dialog says so and Find from the Sound
+   * is the button to press (a technician left the 0 and added the trial). */
+  GtkWidget *sync_b = ui_test_find(dlg, is_button_labelled, _("Find from the _Sound"));
+  GtkWidget *hint = ui_test_find(dlg, label_starts, _("Not synchronised yet"));
+  AD_CHECK_MSG(hint != NULL, "no 'Not synchronised yet' line before any sync");
+  AD_CHECK(sync_b && gtk_style_context_has_class(gtk_widget_get_style_context(sync_b),
+                                                  "suggested-action"));
   int by_event = mark_flash(AD_TRIAL_DIALOG(dlg), "sync-event.png");
   AD_CHECK_MSG(by_event == CLIP_DELAY, "offset from the flash marked in both views %d, the "
                "clips were made %d apart", by_event, CLIP_DELAY);
@@ -284,6 +320,10 @@ static void test_trials(void)
   ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dlg), &d, &first, &last);
   AD_CHECK_MSG(d == CLIP_DELAY, "offset from the sound %d, the clips were made %d apart", d,
                CLIP_DELAY);
+  AD_CHECK_MSG(!ui_test_find(dlg, label_starts, _("Not synchronised yet")),
+               "still 'Not synchronised yet' after the sync");
+  AD_CHECK(sync_b && !gtk_style_context_has_class(gtk_widget_get_style_context(sync_b),
+                                                   "suggested-action"));
   shot(dlg, "trial-dialog.png");
   ad_trial_dialog_add(AD_TRIAL_DIALOG(dlg));
   ui_test_spin_until(gone, &alive, 60);

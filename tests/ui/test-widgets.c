@@ -19,6 +19,7 @@
 #include "ad-session-page.h"
 #include "ad-session-state.h"
 #include "ad-settings.h"
+#include "ad-video-view.h"
 #include "ad-window.h"
 #include "ad-worker-bar.h"
 #include "ad_test.h"
@@ -28,6 +29,7 @@
 #include <glib/gstdio.h>
 #include <sqlite3.h>
 #include <gtk/gtk.h>
+#include <math.h>
 
 static char *tmp_dir;
 
@@ -85,6 +87,113 @@ static AdDb *new_store(const char *file)
 }
 
 /* ---- formatting ----------------------------------------------------------- */
+
+/* WCAG 2 relative luminance and contrast ratio of two colours. */
+static double luminance(const GdkRGBA *c)
+{
+  double v[3] = {c->red, c->green, c->blue};
+  for (int i = 0; i < 3; i++)
+    v[i] = v[i] <= 0.04045 ? v[i] / 12.92 : pow((v[i] + 0.055) / 1.055, 2.4);
+  return 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
+}
+
+static double contrast(const GdkRGBA *a, const GdkRGBA *b)
+{
+  double la = luminance(a), lb = luminance(b);
+  return (fmax(la, lb) + 0.05) / (fmin(la, lb) + 0.05);
+}
+
+/* A verdict-coloured label (the digitiser's "⚠ 8.6 mm") on a selected list
+ * row is as legible as the row's own text: the orange on the selection's
+ * blue was 1.8:1. Checked for the three verdict classes. */
+static void test_verdict_on_selection(void)
+{
+  /* No 150 ms transition to the selection's colours: read the end state. */
+  GtkSettings *settings = gtk_settings_get_default();
+  gboolean animations = FALSE;
+  g_object_get(settings, "gtk-enable-animations", &animations, NULL);
+  g_object_set(settings, "gtk-enable-animations", FALSE, NULL);
+  GtkWidget *win = gtk_offscreen_window_new();
+  GtkWidget *list = gtk_list_box_new();
+  gtk_list_box_set_selection_mode(GTK_LIST_BOX(list), GTK_SELECTION_BROWSE);
+  const char *cls[] = {"ad-good", "ad-acceptable", "ad-bad"};
+  GtkWidget *labels[G_N_ELEMENTS(cls)], *plain = gtk_label_new("UA1");
+  GtkWidget *box = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  gtk_container_add(GTK_CONTAINER(box), plain);
+  for (gsize k = 0; k < G_N_ELEMENTS(cls); k++) {
+    labels[k] = gtk_label_new("⚠ 8.6 mm");
+    gtk_style_context_add_class(gtk_widget_get_style_context(labels[k]), cls[k]);
+    gtk_container_add(GTK_CONTAINER(box), labels[k]);
+  }
+  GtkWidget *row = gtk_list_box_row_new();
+  gtk_container_add(GTK_CONTAINER(row), box);
+  gtk_container_add(GTK_CONTAINER(list), row);
+  gtk_container_add(GTK_CONTAINER(list), gtk_label_new("UA2"));
+  gtk_container_add(GTK_CONTAINER(win), list);
+  gtk_widget_show_all(win);
+  gtk_list_box_select_row(GTK_LIST_BOX(list), GTK_LIST_BOX_ROW(row));
+  ui_test_spin_for(0.1);
+  GtkStyleContext *rc = gtk_widget_get_style_context(row);
+  AD_CHECK(gtk_widget_get_state_flags(row) & GTK_STATE_FLAG_SELECTED);
+  GdkRGBA *bg = NULL, fg;
+  gtk_style_context_get(rc, gtk_style_context_get_state(rc), "background-color", &bg, NULL);
+  gtk_style_context_get_color(gtk_widget_get_style_context(plain),
+                              gtk_style_context_get_state(gtk_widget_get_style_context(plain)),
+                              &fg);
+  double want = fmin(4.5, contrast(&fg, bg));
+  AD_CHECK_MSG(want >= 3, "the theme's selected text is %.2f:1 on its selection", want);
+  for (gsize k = 0; k < G_N_ELEMENTS(cls); k++) {
+    GtkStyleContext *c = gtk_widget_get_style_context(labels[k]);
+    GdkRGBA col;
+    gtk_style_context_get_color(c, gtk_style_context_get_state(c), &col);
+    double got = contrast(&col, bg);
+    AD_CHECK_MSG(got >= want - 0.01, ".%s on a selected row: %.2f:1, the row's text %.2f:1",
+                 cls[k], got, want);
+  }
+  gdk_rgba_free(bg);
+  gtk_widget_destroy(win);
+  g_object_set(settings, "gtk-enable-animations", animations, NULL);
+}
+
+/* The video view's message ("No video") sits in the middle of the view
+ * (it was drawn right of the middle by half the spare width of its
+ * layout: 169 px right of the middle in a 494 px view). Three widths. */
+static void test_video_message_centred(void)
+{
+  const int widths[] = {300, 494, 900}, height = 380;
+  for (gsize k = 0; k < G_N_ELEMENTS(widths); k++) {
+    GtkWidget *win = gtk_offscreen_window_new();
+    GtkWidget *view = ad_video_view_new();
+    gtk_widget_set_size_request(view, widths[k], height);
+    gtk_container_add(GTK_CONTAINER(win), view);
+    gtk_widget_show_all(win);
+    ui_test_spin_for(0.05);
+    int w = gtk_widget_get_allocated_width(view), h = gtk_widget_get_allocated_height(view);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+    cairo_t *cr = cairo_create(s);
+    gtk_widget_draw(view, cr);
+    cairo_destroy(cr);
+    cairo_surface_flush(s);
+    const guint8 *d = cairo_image_surface_get_data(s);
+    int stride = cairo_image_surface_get_stride(s), x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (int y = 0; y < h; y++)
+      for (int x = 0; x < w; x++) {
+        guint32 p = ((const guint32 *)(const void *)(d + (gsize)y * (gsize)stride))[x];
+        if (((p >> 8) & 0xff) > 0x80) { /* the light grey text on the dark view */
+          x0 = MIN(x0, x);
+          x1 = MAX(x1, x);
+          y0 = MIN(y0, y);
+          y1 = MAX(y1, y);
+        }
+      }
+    cairo_surface_destroy(s);
+    AD_CHECK_MSG(x1 > x0, "%d px wide view: no message drawn", w);
+    double cx = 0.5 * (x0 + x1 + 1), cy = 0.5 * (y0 + y1 + 1);
+    AD_CHECK_MSG(fabs(cx - 0.5 * w) <= 3 && fabs(cy - 0.5 * h) <= 3,
+                 "%d×%d view: the message's middle at (%.1f, %.1f)", w, h, cx, cy);
+    gtk_widget_destroy(win);
+  }
+}
 
 static void test_format(void)
 {
@@ -615,7 +724,12 @@ static void test_session_page(void)
                  error ? error->message : "");
   }
   AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
-  AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_DONE);
+  /* One click of 16 markers × 600 frames × 2 cameras is not a digitised
+   * static trial: it needs attention and says how little is done (it said
+   * "✓ Recorded"); the analysis can start all the same. */
+  AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_ATTENTION);
+  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, "Under 1 % of the positions digitised") == 0,
+               "%s", st[AD_STEP_STATIC_TRIAL].reason);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, "1 of 2 trials digitised") == 0, "%s",
                st[AD_STEP_DYNAMIC_TRIALS].reason);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_ANALYSIS].reason, "Ready to analyse") == 0, "%s",
@@ -626,6 +740,51 @@ static void test_session_page(void)
     AD_CHECK_MSG(ad_points_set(db, trial_ids[2], cam[0], &pt, &error), "%s",
                  error ? error->message : "");
   }
+  /* Frames 0…k−1 of markers 0…n−1 in both cameras: the static trial (16
+   * markers) at 50 % and 100 %, dynamic 1 (9 markers) in full, dynamic 2
+   * at 89 % (under the 90 % bar) and then 90.2 %. */
+  struct { int trial, markers, frames; const char *static_reason, *dyn_reason; } fills[] = {
+      {0, 16, 300, "50 % of the positions digitised", "0 of 2 trials fully digitised"},
+      {0, 16, 600, "Recorded", "0 of 2 trials fully digitised"},
+      {1, 9, 600, "Recorded", "1 of 2 trials fully digitised"},
+      {2, 9, 534, "Recorded", "1 of 2 trials fully digitised"},
+      {2, 9, 541, "Recorded", "2 trials recorded"},
+  };
+  for (gsize k = 0; k < G_N_ELEMENTS(fills); k++) {
+    g_autoptr(GArray) pts = g_array_new(FALSE, FALSE, sizeof(AdPoint));
+    for (int m = 0; m < fills[k].markers; m++)
+      for (int f = 0; f < fills[k].frames; f++) {
+        AdPoint pt = {.marker_index = m, .frame = f, .u_px = 100.0 + m, .v_px = 100.0 + f % 300,
+                      .source = AD_POINT_TRACKED};
+        g_array_append_val(pts, pt);
+      }
+    for (int c = 0; c < 2; c++)
+      AD_CHECK_MSG(ad_points_set_many(db, trial_ids[fills[k].trial], cam[c],
+                                      (const AdPoint *)(void *)pts->data, pts->len, &error),
+                   "%s", error ? error->message : "");
+    AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
+    gboolean full = g_str_has_prefix(fills[k].static_reason, "Recorded");
+    AD_CHECK_MSG(st[AD_STEP_STATIC_TRIAL].state ==
+                         (full ? AD_STEP_STATE_DONE : AD_STEP_STATE_ATTENTION) &&
+                     g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, fills[k].static_reason) == 0,
+                 "fill %zu: static trial '%s', want '%s'", k, st[AD_STEP_STATIC_TRIAL].reason,
+                 fills[k].static_reason);
+    AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, fills[k].dyn_reason) == 0,
+                 "fill %zu: dynamic trials '%s', want '%s'", k, st[AD_STEP_DYNAMIC_TRIALS].reason,
+                 fills[k].dyn_reason);
+    /* Partly digitised trials need attention but do not stop Analyse (the
+     * header bar's button stayed insensitive beside "Ready to analyse"). */
+    AD_CHECK_MSG(ad_session_state_can_analyse(st[AD_STEP_CALIBRATION].state,
+                                              st[AD_STEP_STATIC_TRIAL].state,
+                                              st[AD_STEP_DYNAMIC_TRIALS].state),
+                 "fill %zu: Analyse not possible", k);
+  }
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_ATTENTION, AD_STEP_STATE_DONE,
+                                         AD_STEP_STATE_DONE));
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_DONE, AD_STEP_STATE_TODO,
+                                         AD_STEP_STATE_ATTENTION));
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_DONE, AD_STEP_STATE_ATTENTION,
+                                         AD_STEP_STATE_TODO));
   {
     g_autoptr(AdAnalysisRecord) a = ad_analysis_record_new();
     a->trial_id = dyn[0];
@@ -1041,6 +1200,8 @@ int main(int argc, char **argv)
   gtk_test_init(&argc, &argv, NULL);
   ad_application_load_style();
   AD_TEST_RUN(test_format);
+  AD_TEST_RUN(test_verdict_on_selection);
+  AD_TEST_RUN(test_video_message_centred);
   AD_TEST_RUN(test_dialog_fresh_form);
   AD_TEST_RUN(test_dialog_refuses_invalid_mass);
   AD_TEST_RUN(test_dialog_other_fields);
