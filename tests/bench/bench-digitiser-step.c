@@ -23,8 +23,11 @@
  *   main     all of the main thread's CPU in the step
  *   workers  the process's other threads (decode, convert, read-ahead)
  *   X        the X server's CPU (Xvfb), read from /proc
+ * A step's wall time is also split: until both views had shown their
+ * frame (read and converted in the workers), until the window painted
+ * them (before the XSync), and the rest (the X server).
  * BENCH_STEP_DIR=DIR: keep the videos (and the demo store) there and
- * reuse them on the next run. */
+ * reuse them on the next run; BENCH_STEP_PACES=0: the random jumps only. */
 #include "config.h"
 
 #include "ad-digitiser-private.h"
@@ -73,6 +76,7 @@ static double mark_draw[3]; /* a draw handler's start */
 static double mark_layout, mark_paint;
 static int shown_count, painted_after_shown;
 static gint64 wall_cycle; /* the frame clock's first cycle after both frames came */
+static gint64 wall_shown; /* both views had their frame (the second frame-shown) */
 
 static gboolean on_draw_before(GtkWidget *w, cairo_t *cr, gpointer which)
 {
@@ -132,7 +136,8 @@ static void on_shown(AdVideoView *v, gint64 index, gpointer data)
   (void)v;
   (void)index;
   (void)data;
-  shown_count++;
+  if (++shown_count == 2)
+    wall_shown = g_get_monotonic_time();
 }
 
 static gboolean wake(gpointer data)
@@ -170,6 +175,7 @@ static void median_max(const StepCpu *per, int m, int s, double *med, double *ma
 
 typedef struct {
   double wall_ms, wait_ms; /* until painted and processed; until the clock's first cycle */
+  double shown_ms, paint_ms; /* until both frames were shown; until painted (before the XSync) */
   int served;              /* both views had the frame: shown at once */
   StepCpu cpu;
 } Step;
@@ -181,7 +187,7 @@ static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, 
   memset(acc, 0, sizeof acc);
   shown_count = 0;
   painted_after_shown = 0;
-  wall_cycle = 0;
+  wall_cycle = wall_shown = 0;
   double main0 = thread_ms(), proc0 = process_ms(), x0 = bench_pid_cpu_ms(xpid);
   gint64 a = g_get_monotonic_time();
   ad_digitiser_screen_set_frame(screen, f);
@@ -191,6 +197,7 @@ static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, 
   while (!painted_after_shown && g_get_monotonic_time() - a < 5 * G_USEC_PER_SEC)
     g_main_context_iteration(NULL, TRUE);
   g_source_remove(guard);
+  st.paint_ms = (double)(g_get_monotonic_time() - a) / 1000.0;
   gdk_display_sync(display);
   st.wall_ms = (double)(g_get_monotonic_time() - a) / 1000.0;
   acc[ST_MAIN] = thread_ms() - main0;
@@ -198,6 +205,7 @@ static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, 
   acc[ST_X] = bench_pid_cpu_ms(xpid) - x0;
   acc[ST_PAINT] -= acc[ST_VIEWS] + acc[ST_TIMELINE] + acc[ST_LIST];
   st.wait_ms = wall_cycle > 0 ? (double)(wall_cycle - a) / 1000.0 : 0;
+  st.shown_ms = wall_shown > 0 ? (double)(wall_shown - a) / 1000.0 : 0;
   memcpy(st.cpu.v, acc, sizeof acc);
   return st;
 }
@@ -206,19 +214,28 @@ static Step measure_step(AdDigitiserScreen *screen, GdkDisplay *display, int f, 
 static void report(const Step *steps, int m, gboolean xfound)
 {
   double *ms = g_new(double, (gsize)m), *wait = g_new(double, (gsize)m);
+  double *shown = g_new(double, (gsize)m), *paint = g_new(double, (gsize)m);
   StepCpu *per = g_new(StepCpu, (gsize)m);
   double xsum = 0;
   for (int i = 0; i < m; i++) {
     ms[i] = steps[i].wall_ms;
     wait[i] = steps[i].wait_ms;
+    shown[i] = steps[i].shown_ms;
+    paint[i] = steps[i].paint_ms;
     per[i] = steps[i].cpu;
     xsum += per[i].v[ST_X];
   }
   qsort(ms, (size_t)m, sizeof *ms, cmp_double);
   qsort(wait, (size_t)m, sizeof *wait, cmp_double);
+  qsort(shown, (size_t)m, sizeof *shown, cmp_double);
+  qsort(paint, (size_t)m, sizeof *paint, cmp_double);
   printf("  wall: median %.1f ms, 90th %.1f ms, max %.1f ms; of which the wait for the frame "
          "clock's first cycle with both frames: median %.1f, 90th %.1f, max %.1f ms\n",
          ms[m / 2], ms[(m * 9) / 10], ms[m - 1], wait[m / 2], wait[(m * 9) / 10], wait[m - 1]);
+  printf("  until both frames were shown (read, converted): median %.1f, 90th %.1f, max %.1f ms; "
+         "until painted (before the XSync): median %.1f, 90th %.1f, max %.1f ms\n",
+         shown[m / 2], shown[(m * 9) / 10], shown[m - 1], paint[m / 2], paint[(m * 9) / 10],
+         paint[m - 1]);
   printf("  CPU per step, ms, median / worst:");
   for (int s = 0; s < N_ST; s++) {
     double med, max;
@@ -235,6 +252,8 @@ static void report(const Step *steps, int m, gboolean xfound)
   g_free(per);
   g_free(ms);
   g_free(wait);
+  g_free(shown);
+  g_free(paint);
 }
 
 static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int pace_ms,
@@ -364,7 +383,9 @@ int bench_digitiser_step(const char *dir)
   long xpid = bench_xvfb_pid();
   static const int pace_ms[] = {100, 16}; /* a key press at a time; a held key's repeat */
   GdkDisplay *display = gtk_widget_get_display(win);
-  for (gsize pi = 0; pi < G_N_ELEMENTS(pace_ms); pi++)
+  /* BENCH_STEP_PACES=0: the random jumps only */
+  gboolean paces = g_strcmp0(g_getenv("BENCH_STEP_PACES"), "0") != 0;
+  for (gsize pi = 0; paces && pi < G_N_ELEMENTS(pace_ms); pi++)
     run_pace(ds, display, n, pace_ms[pi], xpid);
   /* Random jumps, once the intra proxies are made (nice 19; at most 3 min). */
   gint64 t0 = g_get_monotonic_time();
