@@ -27,7 +27,8 @@
  * frame (read and converted in the workers), until the window painted
  * them (before the XSync), and the rest (the X server).
  * BENCH_STEP_DIR=DIR: keep the videos (and the demo store) there and
- * reuse them on the next run; BENCH_STEP_PACES=0: the random jumps only. */
+ * reuse them on the next run; BENCH_STEP_PACES=0: the random jumps only.
+ * After the random jumps, the two paces again through the proxies. */
 #include "config.h"
 
 #include "ad-digitiser-private.h"
@@ -257,7 +258,7 @@ static void report(const Step *steps, int m, gboolean xfound)
 }
 
 static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int pace_ms,
-                     long xpid)
+                     long xpid, gboolean proxied)
 {
   ad_digitiser_screen_set_frame(screen, 0);
   spin_for(1.0);
@@ -268,9 +269,9 @@ static void run_pace(AdDigitiserScreen *screen, GdkDisplay *display, int n, int 
     served += steps[m++].served;
     spin_for(pace_ms / 1000.0);
   }
-  printf("frame step, 1920x1080, both views, a step every %d ms (%d steps; goal <= 16 ms); "
+  printf("frame step, 1920x1080, both views, a step every %d ms%s (%d steps; goal <= 16 ms); "
          "shown at once from the read-ahead: %d of %d\n",
-         pace_ms, m, served, m);
+         pace_ms, proxied ? " through the intra proxies" : "", m, served, m);
   report(steps, m, xpid > 0);
   g_free(steps);
 }
@@ -386,7 +387,7 @@ int bench_digitiser_step(const char *dir)
   /* BENCH_STEP_PACES=0: the random jumps only */
   gboolean paces = g_strcmp0(g_getenv("BENCH_STEP_PACES"), "0") != 0;
   for (gsize pi = 0; paces && pi < G_N_ELEMENTS(pace_ms); pi++)
-    run_pace(ds, display, n, pace_ms[pi], xpid);
+    run_pace(ds, display, n, pace_ms[pi], xpid, FALSE);
   /* Random jumps, once the intra proxies are made (nice 19; at most 3 min). */
   gint64 t0 = g_get_monotonic_time();
   AdFrameSource *src[2];
@@ -401,6 +402,10 @@ int bench_digitiser_step(const char *dir)
                                                     (double)(g_get_monotonic_time() - t0) / 1e6)
                                   : g_strdup("without a proxy");
   run_random(ds, display, n, GOP, xpid, what);
+  /* The paces again, through the proxies (the usual case after the first
+   * minute of a trial); BENCH_STEP_PACES=0 leaves them out too. */
+  for (gsize pi = 0; paces && proxied && pi < G_N_ELEMENTS(pace_ms); pi++)
+    run_pace(ds, display, n, pace_ms[pi], xpid, TRUE);
   g_autofree char *load = NULL;
   if (g_file_get_contents("/proc/loadavg", &load, NULL, NULL))
     printf("load average (1, 5, 15 min) after the run: %.14s\n", load);
