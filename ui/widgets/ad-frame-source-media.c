@@ -99,6 +99,7 @@ static AdFrameSource *open_video(const char *path, gboolean proxy, GError **erro
     opt.proxy_dir = proxy_dir; /* none when the folder cannot be made: slower, same pixels */
     opt.proxy_nice = 19; /* stepping first: the proxy takes what CPU is left */
     opt.ahead_nice = 5;  /* the frame asked for and the drawing before the read-ahead */
+    opt.view_idle_ms = 500; /* a jump: its neighbours from the reduced proxy, full size when idle */
   }
   AdFrameCache *cache = NULL;
   AdError err;

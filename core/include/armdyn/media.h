@@ -196,6 +196,14 @@ typedef struct {
                             digitiser uses 5: a frame asked for (decoded in the
                             caller's thread) and the window's drawing come before
                             the frames around it. */
+  int view_idle_ms;      /* 0 … 60000: after a view's read at a size the reduced proxy
+                            covers (ad_frame_cache_get_xrgb ≤ half size), the worker
+                            reads the window from the reduced proxy first (a quarter
+                            of the pixels), then the full-size pictures once no frame
+                            was asked for during this long; default 0 (at once). The
+                            digitiser uses 500: a jump's neighbours cost a quarter. A
+                            full-size read ends the view mode (full-size window at
+                            once). Full-size pixels are the same either way. */
 } AdFrameCacheOptions;
 
 AdFrameCacheOptions ad_frame_cache_default_options(void);

@@ -14,7 +14,8 @@
  * Locks: `dec_lock` owns the decoder (AdVideo), `lock` the slots and the
  * worker's state, `conv_lock` the callers' conversion contexts; always
  * dec_lock before lock, and the caller never waits for dec_lock while
- * holding lock; conversions hold no other lock. */
+ * holding lock; conversions hold no other lock. A view's reads of a
+ * large video are served from a reduced window first (frame_cache_reduced.c). */
 #include "frame_cache_private.h"
 
 #include <sys/resource.h>
@@ -26,7 +27,7 @@
 
 AdFrameCacheOptions ad_frame_cache_default_options(void)
 {
-  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options(), NULL, 0, 0};
+  AdFrameCacheOptions o = {(size_t)512 << 20, 8, 8, ad_video_default_options(), NULL, 0, 0, 0};
   return o;
 }
 
@@ -37,7 +38,7 @@ static long window_lo(const AdFrameCache *c)
   return c->want - (c->dir >= 0 ? c->opt.behind : c->opt.ahead);
 }
 
-static int in_window(const AdFrameCache *c, long i)
+int ad_fc_in_window(const AdFrameCache *c, long i)
 {
   return i >= window_lo(c) && i <= c->want + (c->dir >= 0 ? c->opt.ahead : c->opt.behind);
 }
@@ -58,22 +59,43 @@ Slot *ad_fc_find_slot(AdFrameCache *c, long i)
   return NULL;
 }
 
-/* Next frame the worker should decode, −1 when the window is full. */
-static long pick_next(AdFrameCache *c)
+/* 1 when frame i needs decoding: not cached at full size, nor (for the
+ * reduced window) in a reduced slot. */
+static int missing(AdFrameCache *c, long i, int reduced)
+{
+  return !c->bad[i] && !ad_fc_find_slot(c, i) && (!reduced || !ad_fc_find_rslot(c, i));
+}
+
+/* Next frame the worker should decode (at full size, or for the reduced
+ * window), −1 when that window is full. */
+static long pick(AdFrameCache *c, int reduced)
 {
   long n = c->v->info.n_frames;
   long dir = c->dir >= 0 ? 1 : -1;
-  for (long d = 0; d <= c->opt.ahead; d++) {
+  /* the reduced window leaves out the frame asked for: its caller reads it */
+  for (long d = reduced ? 1 : 0; d <= c->opt.ahead; d++) {
     long i = c->want + dir * d;
-    if (i >= 0 && i < n && !c->bad[i] && !ad_fc_find_slot(c, i))
+    if (i >= 0 && i < n && missing(c, i, reduced))
       return i;
   }
   for (long d = 1; d <= c->opt.behind; d++) {
     long i = c->want - dir * d;
-    if (i >= 0 && i < n && !c->bad[i] && !ad_fc_find_slot(c, i))
+    if (i >= 0 && i < n && missing(c, i, reduced))
       return i;
   }
   return -1;
+}
+
+static long pick_next(AdFrameCache *c)
+{
+  return pick(c, 0);
+}
+
+/* The reduced window's next frame: in the view mode, with a reader of the
+ * reduced proxy (frame_cache_reduced.c); −1 none. */
+static long pick_reduced(AdFrameCache *c)
+{
+  return c->view_mode && c->red_ahead && !c->red_failed ? pick(c, 1) : -1;
 }
 
 /* A slot to overwrite: empty, else the oldest outside the window. */
@@ -86,8 +108,8 @@ static Slot *victim(AdFrameCache *c)
       return sl;
     if (sl->index == c->target)
       continue;
-    int out = !in_window(c, sl->index);
-    int best_out = best ? !in_window(c, best->index) : -1;
+    int out = !ad_fc_in_window(c, sl->index);
+    int best_out = best ? !ad_fc_in_window(c, best->index) : -1;
     if (!best || out > best_out || (out == best_out && sl->stamp < best->stamp))
       best = sl;
   }
@@ -102,10 +124,10 @@ int ad_fc_keep_frame(void *user, long index, const AVFrame *f)
 {
   AdFrameCache *c = user;
   pthread_mutex_lock(&c->lock);
-  int stop = c->in_worker && (c->waiting > 0 || c->stop || !in_window(c, c->target));
+  int stop = c->in_worker && (c->waiting > 0 || c->stop || !ad_fc_in_window(c, c->target));
   /* Even when stopping, keep this picture: the decoder has gone past it, and
    * reading it again would cost a seek and a GOP. */
-  int wanted = (index == c->target || in_window(c, index)) && !ad_fc_find_slot(c, index);
+  int wanted = (index == c->target || ad_fc_in_window(c, index)) && !ad_fc_find_slot(c, index);
   Slot *sl = wanted ? victim(c) : NULL;
   if (sl) {
     if (!sl->pic)
@@ -136,7 +158,26 @@ static void *worker(void *arg)
       pthread_cond_wait(&c->wake, &c->lock);
       continue;
     }
+    /* In the view mode: the window from the reduced proxy first, then the
+     * full-size pictures once the views have been idle (view_idle_ms). */
+    long rnext = pick_reduced(c);
+    struct timespec until;
+    if (rnext >= 0 && ad_fc_reduced_settling(c, &until)) {
+      c->busy = 1;
+      pthread_cond_timedwait(&c->wake, &c->lock, &until);
+      continue;
+    }
+    if (rnext >= 0) {
+      c->busy = 1;
+      ad_fc_reduced_step(c, rnext);
+      continue;
+    }
     long next = pick_next(c);
+    if (next >= 0 && ad_fc_full_deferred(c, &until)) {
+      c->busy = 1;
+      pthread_cond_timedwait(&c->wake, &c->lock, &until);
+      continue;
+    }
     if (next < 0) {
       c->busy = 0;
       pthread_cond_broadcast(&c->idle);
@@ -147,7 +188,8 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&c->lock);
     pthread_mutex_lock(&c->dec_lock);
     pthread_mutex_lock(&c->lock);
-    int still = !c->stop && c->waiting == 0 && !ad_fc_find_slot(c, next) && in_window(c, next);
+    int still = !c->stop && c->waiting == 0 && !ad_fc_find_slot(c, next) &&
+                ad_fc_in_window(c, next);
     c->target = next;
     c->in_worker = 1;
     long keep_from = window_lo(c);
@@ -187,6 +229,7 @@ void ad_frame_cache_free(AdFrameCache *c)
   }
   for (int s = 0; c->slots && s < c->n_slots; s++)
     av_frame_free(&c->slots[s].pic);
+  ad_fc_reduced_free(c);
   free(c->slots);
   free(c->bad);
   sws_freeContext(c->conv_rgb);
@@ -220,7 +263,7 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   *out = NULL;
   AdFrameCacheOptions o = opt ? *opt : ad_frame_cache_default_options();
   if (o.ahead < 0 || o.behind < 0 || o.proxy_nice < 0 || o.proxy_nice > 19 ||
-      o.ahead_nice < 0 || o.ahead_nice > 19)
+      o.ahead_nice < 0 || o.ahead_nice > 19 || o.view_idle_ms < 0 || o.view_idle_ms > 60000)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad cache options", path ? path : "(null)");
   AdFrameCache *c = calloc(1, sizeof *c);
   if (!c)
@@ -229,7 +272,11 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   pthread_mutex_init(&c->lock, NULL);
   pthread_mutex_init(&c->conv_lock, NULL);
   pthread_mutex_init(&c->red_lock, NULL);
-  pthread_cond_init(&c->wake, NULL);
+  pthread_condattr_t ca; /* the worker's timed waits: on the monotonic clock */
+  pthread_condattr_init(&ca);
+  pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
+  pthread_cond_init(&c->wake, &ca);
+  pthread_condattr_destroy(&ca);
   pthread_cond_init(&c->idle, NULL);
   c->target = -1;
   AdStatus s = ad_video_open(path, &o.video, &c->v, err);
@@ -288,7 +335,7 @@ double ad_frame_cache_frame_time_s(const AdFrameCache *c, long index)
 void ad_frame_cache_wait_idle(AdFrameCache *c)
 {
   pthread_mutex_lock(&c->lock);
-  while (c->busy || (!c->stop && (pick_next(c) >= 0 || c->pw))) {
+  while (c->busy || (!c->stop && (pick_next(c) >= 0 || pick_reduced(c) >= 0 || c->pw))) {
     pthread_cond_broadcast(&c->wake);
     pthread_cond_wait(&c->idle, &c->lock);
   }

@@ -8,6 +8,7 @@
 #include "media_private.h"
 
 #include <pthread.h>
+#include <time.h>
 
 typedef struct {
   long index;           /* frame held, −1 none */
@@ -55,9 +56,24 @@ struct AdFrameCache {
   AdVideo *reduced;
   pthread_mutex_t red_lock;
   struct SwsContext *conv_red;
+  /* the reduced window (frame_cache_reduced.c), under lock: the worker's
+   * own reader of the reduced proxy, once it is made, and the pictures it
+   * decoded for the window; view_mode: the last read was a view's at a size
+   * the reduced proxy covers (then the window is read from it first, and
+   * the full-size pictures once no frame was asked for during view_idle_ms) */
+  AdVideo *red_ahead;
+  Slot *rslots;
+  int n_rslots;
+  int red_failed;              /* a reduced decode failed: the full-size window only */
+  int view_mode;
+  long long last_read_us;      /* ad_fc_now_us() of the last read */
+  long long settle_until_us;   /* after a view's jump: no reduced read-ahead before */
 };
 
 #define AD_FC_REDUCED_MIN_W 1280 /* px: smaller videos get no reduced proxy */
+#define AD_FC_JUMP_SETTLE_MS 80  /* after a view's jump (with view_idle_ms > 0): the
+                                    neighbours wait this long, so that the frame asked
+                                    for is read and drawn first */
 
 /* Decoder callback (dec_lock held): keeps pictures in the window (frame_cache.c). */
 int ad_fc_keep_frame(void *user, long index, const AVFrame *f);
@@ -67,6 +83,28 @@ int ad_fc_keep_frame(void *user, long index, const AVFrame *f);
  * frame_cache_read.c). */
 void ad_fc_set_want(AdFrameCache *c, long index);
 Slot *ad_fc_find_slot(AdFrameCache *c, long i);
+/* frame_cache.c, lock held: 1 when frame i is in the read-ahead window. */
+int ad_fc_in_window(const AdFrameCache *c, long i);
+
+/* frame_cache_reduced.c. The monotonic clock in µs; (lock held, before
+ * the window moves to it) a read of frame `index` at width × height (0 × 0:
+ * full size) sets the view mode, and a view's jump out of the window the
+ * settling time; the reduced slot holding frame i, or NULL; 1 when the
+ * full-size read-ahead must wait (the view mode, the last read less than
+ * view_idle_ms ago), or the reduced one (settling after a jump), until
+ * *until (CLOCK_MONOTONIC); decodes frame `index` into a reduced slot
+ * (lock held on entry and exit, not while decoding). */
+long long ad_fc_now_us(void);
+void ad_fc_note_read(AdFrameCache *c, long index, int width, int height);
+int ad_fc_reduced_settling(AdFrameCache *c, struct timespec *until);
+Slot *ad_fc_find_rslot(AdFrameCache *c, long i);
+int ad_fc_full_deferred(AdFrameCache *c, struct timespec *until);
+void ad_fc_reduced_step(AdFrameCache *c, long index);
+/* frame_cache_reduced.c: gives the worker its reader of the reduced proxy
+ * (taken; NULL: none) and makes the reduced slots (lock not held); frees
+ * them (the worker stopped). */
+void ad_fc_reduced_open(AdFrameCache *c, AdVideo *worker_reader);
+void ad_fc_reduced_free(AdFrameCache *c);
 
 /* frame_cache_proxy.c: starts making a proxy in dir (when worth it) in a
  * thread of its own; stops that thread (c->stop set, lock not held);
@@ -75,9 +113,10 @@ Slot *ad_fc_find_slot(AdFrameCache *c, long i);
 void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir);
 void ad_fc_join_proxy(AdFrameCache *c);
 AdStatus ad_fc_decode(AdFrameCache *c, long index, long keep_from, AdVideo **from, AdError *err);
-/* frame_cache_proxy.c: frame `index` at width × height from the reduced
- * proxy, when there is one and it is at least that size; AD_ERR_RANGE
- * (nothing set in err) when there is none to use, any error otherwise. */
+/* frame_cache_reduced.c: frame `index` at width × height from the reduced
+ * proxy (its window's picture, else decoded in the caller's thread), when
+ * there is one and it is at least that size; AD_ERR_RANGE (nothing set in
+ * err) when there is none to use, any error otherwise. */
 AdStatus ad_fc_read_reduced(AdFrameCache *c, long index, unsigned char *dst, int stride,
                             int width, int height, AdError *err);
 

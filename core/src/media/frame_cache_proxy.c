@@ -9,7 +9,8 @@
  * large video's proxy has a reduced companion at half size, from which a
  * frame not cached is read when it is asked for at a size it covers (a
  * view's: a quarter of the pixels to decode; not the same pixels, but the
- * same frame). Where it sits: under frame_cache.c, over video_proxy.c. */
+ * same frame; frame_cache_reduced.c reads it). Where it sits: under
+ * frame_cache.c, over video_proxy.c. */
 #include "frame_cache_private.h"
 
 #include <stdio.h>
@@ -56,6 +57,9 @@ static void proxy_step(AdFrameCache *c)
     ad_video_free(red);
     red = NULL;
   }
+  AdVideo *red2 = NULL; /* the read-ahead worker's own reader of it */
+  if (red && ad_video_open(c->reduced_path, &vo, &red2, NULL) != AD_OK)
+    red2 = NULL;
   if (s != AD_OK || done) {
     pthread_mutex_lock(&c->dec_lock);
     c->proxy = px;
@@ -63,6 +67,7 @@ static void proxy_step(AdFrameCache *c)
     pthread_mutex_lock(&c->red_lock);
     c->reduced = red;
     pthread_mutex_unlock(&c->red_lock);
+    ad_fc_reduced_open(c, red2);
     ad_video_proxy_free(pw);
     ad_video_free(c->psrc);
     if (!px)
@@ -146,22 +151,6 @@ void ad_fc_start_proxy(AdFrameCache *c, const char *path, const char *dir)
     ad_video_free(c->psrc);
     c->pw = NULL, c->psrc = NULL;
   }
-}
-
-AdStatus ad_fc_read_reduced(AdFrameCache *c, long index, unsigned char *dst, int stride,
-                            int width, int height, AdError *err)
-{
-  pthread_mutex_lock(&c->red_lock);
-  AdVideo *r = c->reduced;
-  AdStatus s = AD_ERR_RANGE;
-  if (r && width <= r->info.width && height <= r->info.height) {
-    s = ad_media_decode(r, index, index, NULL, NULL, err);
-    if (s == AD_OK)
-      s = ad_media_convert_xrgb(c->v->path, &c->conv_red, r->frame, dst, stride, width,
-                                height, err);
-  }
-  pthread_mutex_unlock(&c->red_lock);
-  return s;
 }
 
 int ad_frame_cache_has_proxy(AdFrameCache *c)

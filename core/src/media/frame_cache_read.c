@@ -34,12 +34,15 @@ static AdStatus out_of_range(AdFrameCache *c, long index, AdError *err)
 
 /* Frame `index` as a reference to its decoded picture in `ref`: from the
  * cache, else decoded in the caller's thread (the worker gives the decoder
- * up at its next picture). Either way the window moves to `index`. */
-static AdStatus get_picture(AdFrameCache *c, long index, AVFrame *ref, AdError *err)
+ * up at its next picture). Either way the window moves to `index`; the
+ * read is for width × height (0 × 0: full size; the view mode). */
+static AdStatus get_picture(AdFrameCache *c, long index, int width, int height, AVFrame *ref,
+                            AdError *err)
 {
   if (index < 0 || index >= c->v->info.n_frames)
     return out_of_range(c, index, err);
   pthread_mutex_lock(&c->lock);
+  ad_fc_note_read(c, index, width, height);
   ad_fc_set_want(c, index);
   int hit = take_cached(c, index, ref);
   pthread_cond_broadcast(&c->wake);
@@ -83,7 +86,7 @@ AdStatus ad_frame_cache_get_rgb(AdFrameCache *c, long index, AdImageRGB *out, Ad
   AVFrame *pic = av_frame_alloc();
   if (!pic)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
-  AdStatus s = get_picture(c, index, pic, err);
+  AdStatus s = get_picture(c, index, 0, 0, pic, err);
   if (s == AD_OK) {
     pthread_mutex_lock(&c->conv_lock);
     s = ad_media_convert_rgb_with(c->v->path, &c->conv_rgb, pic, out, err);
@@ -101,9 +104,11 @@ AdStatus ad_frame_cache_get_xrgb(AdFrameCache *c, long index, unsigned char *dst
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: bad image for frame %ld", c->v->path,
                         index);
   if (index >= 0 && index < c->v->info.n_frames && width < c->v->info.width) {
-    /* Not cached: from the reduced proxy when it covers this size (the
-     * window moves to `index` all the same). */
+    /* Not cached at full size: from the reduced proxy when it covers this
+     * size, its window's picture or decoded here (the window moves to
+     * `index` all the same). */
     pthread_mutex_lock(&c->lock);
+    ad_fc_note_read(c, index, width, height); /* the view mode, when it covers the size */
     ad_fc_set_want(c, index);
     int hit = ad_fc_find_slot(c, index) != NULL;
     pthread_cond_broadcast(&c->wake);
@@ -115,7 +120,7 @@ AdStatus ad_frame_cache_get_xrgb(AdFrameCache *c, long index, unsigned char *dst
   AVFrame *pic = av_frame_alloc();
   if (!pic)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", c->v->path);
-  AdStatus s = get_picture(c, index, pic, err);
+  AdStatus s = get_picture(c, index, width, height, pic, err);
   if (s == AD_OK) {
     pthread_mutex_lock(&c->conv_lock);
     s = ad_media_convert_xrgb(c->v->path, &c->conv_xrgb, pic, dst, stride, width, height, err);
@@ -152,6 +157,7 @@ int ad_frame_cache_peek_rgb(AdFrameCache *c, long index, AdImageRGB *out)
   if (!pic)
     return 0;
   pthread_mutex_lock(&c->lock);
+  ad_fc_note_read(c, index, 0, 0);
   ad_fc_set_want(c, index);
   int hit = take_cached(c, index, pic);
   pthread_cond_broadcast(&c->wake);
