@@ -67,6 +67,7 @@ ui_sources = files(
   'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
   'widgets/ad-video-view-rescale.c', # … the frame shown reduced again after a zoom
   'widgets/ad-video-view-kept.c',    # … the frames kept
+  'widgets/ad-video-view-upload.c',  # … the frames sent to the display server ahead
 )
 
 # results: the plot widget and the Results screen

@@ -151,6 +151,16 @@ test('video-view', test_video_view,
   is_parallel: false,
   timeout: 60)
 
+# The video view's frames sent to the X server ahead: same pixels, shown from there.
+test('video-upload', executable('test-video-upload', 'test-video-upload.c', 'ui-test-util.c',
+    include_directories: [config_inc, test_inc],
+    dependencies: [ui_dep],
+    install: false),
+  env: ui_test_env,
+  suite: 'ui',
+  is_parallel: false,
+  timeout: 30)
+
 # The calibration assistant by real clicks; the stored result equals the CLI's.
 if system_python.found()
   test('e2e-calibration', system_python,

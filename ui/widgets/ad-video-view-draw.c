@@ -219,9 +219,11 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
                        gboolean labels)
 {
   if (self->scaled && scale == self->scale && scale == self->scaled_scale) {
-    /* The worker's copy at this very scale: a plain copy. */
+    /* The worker's copy at this very scale: a plain copy (from the
+     * server's copy of it when it was sent ahead: ad-video-view-upload.c). */
+    cairo_surface_t *up = ad_video_view_uploaded(self->scaled);
     cairo_save(cr);
-    cairo_set_source_surface(cr, self->scaled, round(ox), round(oy));
+    cairo_set_source_surface(cr, up ? up : self->scaled, round(ox), round(oy));
     cairo_paint(cr);
     cairo_restore(cr);
   } else {

@@ -10,7 +10,8 @@
  * (ad_video_view_ensure_full), or in the worker after the frame is shown
  * (the loupe: ad_video_view_request_full). The frames kept are managed in
  * ad-video-view-kept.c; after a zoom, the frame shown is reduced again in
- * ad-video-view-rescale.c. */
+ * ad-video-view-rescale.c; the copies at the view's scale are sent to the
+ * display server ahead in ad-video-view-upload.c. */
 #include "config.h"
 
 #include "ad-video-view-private.h"
@@ -150,6 +151,7 @@ static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
   self->shown = index;
   g_clear_pointer(&self->error, g_free);
   gtk_widget_queue_draw(GTK_WIDGET(self));
+  ad_video_view_upload_later(self);
   g_signal_emit(self, ad_video_view_signals[SIG_FRAME_SHOWN], 0, (gint64)index);
 }
 
@@ -257,8 +259,10 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     return;
   }
   if (j->ahead) {
-    if (ok)
+    if (ok) {
       ad_video_view_keep(self, j->index, j->full, j->scaled, j->scale);
+      ad_video_view_upload_later(self);
+    }
     g_clear_error(&error);
     next_job(self);
     return;

@@ -2,7 +2,8 @@
  * files: ad-video-view.c (coordinates, overlays, input, the type),
  * ad-video-view-frames.c (reading frames in a worker, read-ahead),
  * ad-video-view-kept.c (the frames kept),
- * ad-video-view-rescale.c (the frame shown reduced again after a zoom) and
+ * ad-video-view-rescale.c (the frame shown reduced again after a zoom),
+ * ad-video-view-upload.c (frames sent to the display server ahead) and
  * ad-video-view-draw.c (painting the frame, the overlays and the loupe).
  * Not for other code: use ad-video-view.h. */
 #ifndef AD_VIDEO_VIEW_PRIVATE_H
@@ -57,6 +58,9 @@ struct _AdVideoView {
   } kept[KEPT_SLOTS];
   guint64 tick;
   guint rescale_id;       /* pending ad_video_view_rescale_later, or 0 */
+  guint upload_id;        /* pending ad_video_view_upload_later, or 0 */
+  gboolean upload_failed; /* no server surfaces here: the images are painted */
+  guint n_uploads;        /* copies sent to the server so far (tests) */
   int direction;          /* +1 or −1: the last step's */
   long shown, wanted;     /* frame indices; -1 none */
   gboolean loading;       /* the frame wanted is being read */
@@ -108,6 +112,13 @@ void ad_video_view_ensure_full(AdVideoView *self);
 /* ad-video-view-frames.c: the same in the worker (the loupe: the pointer
  * came over the view or the loupe was turned on); drawn when it comes. */
 void ad_video_view_request_full(AdVideoView *self);
+/* ad-video-view-upload.c: when the main loop is idle, copies the frame
+ * shown's and the kept frames' copies at the view's scale into surfaces
+ * of the display server's, drawn from instead (no pixels sent in a step's
+ * paint); stops that; the server's copy of `image`, or NULL. */
+void ad_video_view_upload_later(AdVideoView *self);
+void ad_video_view_upload_stop(AdVideoView *self);
+cairo_surface_t *ad_video_view_uploaded(cairo_surface_t *image);
 /* ad-video-view-draw.c: the draw handler. */
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr);
 /* ad-video-view.c: screen px per image px that shows the whole frame. */

@@ -48,6 +48,7 @@ static void on_rescaled(GObject *object, GAsyncResult *result, gpointer user_dat
   self->scaled_scale = j->scale;
   ad_video_view_keep(self, j->index, self->frame, self->scaled, j->scale);
   gtk_widget_queue_draw(GTK_WIDGET(self));
+  ad_video_view_upload_later(self);
 }
 
 static gboolean rescale_now(gpointer data)

@@ -294,6 +294,7 @@ static void ad_video_view_dispose(GObject *object)
     g_source_remove(self->rescale_id);
     self->rescale_id = 0;
   }
+  ad_video_view_upload_stop(self);
   g_clear_pointer(&self->source, ad_frame_source_unref);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
   g_clear_pointer(&self->scaled, cairo_surface_destroy);

@@ -1,0 +1,177 @@
+/* test-video-upload.c — the video view's frames sent to the X server ahead
+ * (ui/widgets/ad-video-view-upload.c) under Xvfb: the frame read ahead is
+ * copied, while the main loop is idle, into a server surface before it is
+ * shown; that surface holds exactly the pixels of the view's copy (read
+ * back from the server); the window then shows it, and what the server
+ * shows is the source frame reduced to the view's scale: at half size,
+ * each widget pixel is the mean of its 2 × 2 source pixels (the synthetic
+ * source's formula, ±1 level for rounding), a frame that is not the one
+ * shown or its neighbour would be far off. Independent truth: the formula,
+ * and the server's own pixels. */
+#include "config.h"
+
+#include "ad-video-view.h"
+#include "ad-video-view-private.h" /* the kept frames and their uploads */
+#include "ad_test.h"
+#include "ui-test-util.h"
+
+#include <gtk/gtk.h>
+#include <stdlib.h>
+
+#define W 640
+#define H 400
+#define N_FRAMES 20
+
+/* Source pixel (i, j) of frame k: smooth, so that a 2 × 2 mean is exact
+ * to a level, and different from frame to frame. */
+static guint32 pattern(long k, int i, int j)
+{
+  guint r = (guint)(i / 4 + 10 * k) % 200, g = (guint)(j / 3 + 5 * k) % 200,
+        b = (guint)((i + j) / 8 + 40) % 200;
+  return (r << 16) | (g << 8) | b;
+}
+
+static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GError **error)
+{
+  for (int j = 0; j < H; j++) {
+    guint32 *row = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
+    for (int i = 0; i < W; i++)
+      row[i] = 0xff000000u | pattern(k, i, j);
+  }
+  return TRUE;
+}
+
+static const AdFrameSourceFuncs synth_funcs = {synth_read, NULL, NULL};
+
+static gboolean wait_frame(AdVideoView *v, long k, double max_s)
+{
+  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
+  while (ad_video_view_get_shown_frame(v) != k && g_get_monotonic_time() < end)
+    if (!g_main_context_iteration(NULL, FALSE))
+      g_usleep(500);
+  return ad_video_view_get_shown_frame(v) == k;
+}
+
+/* The kept copy at the view's scale of frame k, NULL when none. */
+static cairo_surface_t *kept_scaled(AdVideoView *v, long k)
+{
+  int s = ad_video_view_find_kept(v, k);
+  return s >= 0 && v->kept[s].scale == v->scale ? v->kept[s].scaled : NULL;
+}
+
+/* An image copy of any surface (read back from the server for an X one). */
+static cairo_surface_t *read_back(cairo_surface_t *s, int w, int h)
+{
+  cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  cairo_t *cr = cairo_create(img);
+  cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
+  cairo_set_source_surface(cr, s, 0, 0);
+  cairo_paint(cr);
+  cairo_destroy(cr);
+  cairo_surface_flush(img);
+  return img;
+}
+
+static guint32 pixel(cairo_surface_t *img, int x, int y)
+{
+  const guint8 *d = cairo_image_surface_get_data(img);
+  int st = cairo_image_surface_get_stride(img);
+  return ((const guint32 *)(const void *)(d + (gsize)y * (gsize)st))[x] & 0xffffff;
+}
+
+static gboolean uploaded_1(gpointer data)
+{
+  AdVideoView *v = data;
+  return ad_video_view_uploaded(kept_scaled(v, 1)) != NULL;
+}
+
+static void test_upload(void)
+{
+  g_autoptr(AdFrameSource) src =
+      ad_frame_source_new(W, H, N_FRAMES, 30.0, "upload", &synth_funcs, NULL);
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  GtkWidget *w = ad_video_view_new();
+  AdVideoView *v = AD_VIDEO_VIEW(w);
+  gtk_container_add(GTK_CONTAINER(win), w);
+  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
+  gtk_widget_show_all(win);
+  ui_test_spin_for(0.3);
+  ad_video_view_set_source(v, src);
+  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK_MSG(v->scale == 0.5, "fitted at %.3f, 0.5 expected", v->scale);
+  /* Frame 1 is read ahead, kept at the view's scale, then sent to the
+   * server while nothing else happens, before it is asked for. */
+  ui_test_spin_until(uploaded_1, v, 5.0);
+  cairo_surface_t *img = kept_scaled(v, 1);
+  cairo_surface_t *up = ad_video_view_uploaded(img);
+  AD_CHECK_MSG(up != NULL, "frame 1 read ahead but not sent to the server (%u uploads)",
+               v->n_uploads);
+  if (!up)
+    goto out;
+  AD_CHECK(cairo_surface_get_type(up) == CAIRO_SURFACE_TYPE_XLIB);
+  int iw = cairo_image_surface_get_width(img), ih = cairo_image_surface_get_height(img);
+  cairo_surface_t *back = read_back(up, iw, ih);
+  cairo_surface_flush(img);
+  long differ = 0;
+  for (int y = 0; y < ih; y++)
+    for (int x = 0; x < iw; x++)
+      differ += pixel(back, x, y) != pixel(img, x, y);
+  cairo_surface_destroy(back);
+  printf("  frame 1 sent ahead: %d x %d, %ld pixels differ from the view's copy\n", iw, ih,
+         differ);
+  AD_CHECK(differ == 0);
+  /* The step shows it from the server's copy: the window's pixels are the
+   * frame at half size. */
+  guint before = v->n_uploads;
+  ad_video_view_set_frame(v, 1);
+  AD_CHECK(wait_frame(v, 1, 5.0));
+  AD_CHECK(ad_video_view_uploaded(v->scaled) == up);
+  ui_test_spin_for(0.3);
+  GdkWindow *gw = gtk_widget_get_window(w);
+  int ww = gtk_widget_get_allocated_width(w), wh = gtk_widget_get_allocated_height(w);
+  GdkPixbuf *pb = gdk_pixbuf_get_from_window(gw, 0, 0, ww, wh);
+  AD_CHECK(pb != NULL);
+  long bad = 0, checked = 0, bad_other = 0;
+  for (int y = 2; pb && y < MIN(wh, ih) - 2; y += 3)
+    for (int x = 2; x < MIN(ww, iw) - 2; x += 3) {
+      int X = (int)(v->ox + 0.5) + x, Y = (int)(v->oy + 0.5) + y;
+      if (X < 0 || Y < 0 || X >= ww || Y >= wh)
+        continue;
+      const guint8 *p = gdk_pixbuf_get_pixels(pb) + (gsize)Y * gdk_pixbuf_get_rowstride(pb) +
+                        (gsize)X * (gsize)gdk_pixbuf_get_n_channels(pb);
+      for (int f = 1; f <= 2; f++) {
+        int worst = 0;
+        for (int c = 0; c < 3; c++) {
+          int sh = 16 - 8 * c, sum = 0;
+          for (int dj = 0; dj < 2; dj++)
+            for (int di = 0; di < 2; di++)
+              sum += (int)(pattern(f, 2 * x + di, 2 * y + dj) >> sh) & 0xff;
+          worst = MAX(worst, abs(4 * p[c] - sum));
+        }
+        if (f == 1)
+          bad += worst > 4 + 2; /* ±1 level, and rounding of the mean */
+        else
+          bad_other += worst > 4 + 2;
+      }
+      checked++;
+    }
+  printf("  shown from the server: %ld of %ld pixels off the frame at half size (frame 2's "
+         "formula: %ld off); %u uploads since\n",
+         bad, checked, bad_other, v->n_uploads - before);
+  AD_CHECK(checked > 1000 && bad == 0 && bad_other > checked / 2);
+  g_clear_object(&pb);
+out:
+  gtk_widget_destroy(win);
+  ui_test_spin_for(0.1);
+}
+
+int main(int argc, char **argv)
+{
+  if (!g_getenv("DISPLAY")) {
+    printf("SKIP: no X display (run under xvfb-run)\n");
+    return 77;
+  }
+  gtk_test_init(&argc, &argv, NULL);
+  AD_TEST_RUN(test_upload);
+  return ad_test_finish();
+}
