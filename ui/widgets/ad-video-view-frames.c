@@ -261,6 +261,11 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   if (j->ahead) {
     if (ok) {
       ad_video_view_keep(self, j->index, j->full, j->scaled, j->scale);
+      /* the job's references dropped here: the job may be freed in the
+       * worker's thread, and a surface sent to the X server must die on
+       * this one (ad-video-view-upload.c) */
+      g_clear_pointer(&j->full, cairo_surface_destroy);
+      g_clear_pointer(&j->scaled, cairo_surface_destroy);
       ad_video_view_upload_later(self);
     }
     g_clear_error(&error);

@@ -44,7 +44,10 @@ static void on_rescaled(GObject *object, GAsyncResult *result, gpointer user_dat
       (self->scaled && self->scaled_scale == self->scale))
     return;
   g_clear_pointer(&self->scaled, cairo_surface_destroy);
-  self->scaled = cairo_surface_reference(j->out);
+  /* the job's reference too: the job may be freed in the worker's thread,
+   * and the last reference of a surface sent to the X server must be
+   * dropped on this one (ad-video-view-upload.c) */
+  self->scaled = g_steal_pointer(&j->out);
   self->scaled_scale = j->scale;
   ad_video_view_keep(self, j->index, self->frame, self->scaled, j->scale);
   gtk_widget_queue_draw(GTK_WIDGET(self));
