@@ -313,10 +313,36 @@ long bench_xvfb_pid(void)
   return found;
 }
 
+/* A process's CPU time in ms from its threads' schedstat (nanoseconds on
+ * the CPU); −1 when the kernel has none. /proc/PID/stat counts in clock
+ * ticks (10 ms): too coarse for the X server's few ms a step. */
+static double schedstat_ms(long pid)
+{
+  g_autofree char *dir = g_strdup_printf("/proc/%ld/task", pid);
+  GDir *d = g_dir_open(dir, 0, NULL);
+  if (!d)
+    return -1;
+  double ns = 0;
+  int n = 0;
+  const char *t;
+  while ((t = g_dir_read_name(d))) {
+    g_autofree char *f = g_strdup_printf("%s/%s/schedstat", dir, t);
+    g_autofree char *s = NULL;
+    unsigned long long v = 0;
+    if (g_file_get_contents(f, &s, NULL, NULL) && sscanf(s, "%llu", &v) == 1)
+      ns += (double)v, n++;
+  }
+  g_dir_close(d);
+  return n > 0 ? ns / 1e6 : -1;
+}
+
 double bench_pid_cpu_ms(long pid)
 {
   if (pid <= 0)
     return 0;
+  double ms = schedstat_ms(pid);
+  if (ms >= 0)
+    return ms;
   g_autofree char *sf = g_strdup_printf("/proc/%ld/stat", pid);
   g_autofree char *s = NULL;
   if (!g_file_get_contents(sf, &s, NULL, NULL))

@@ -11,7 +11,8 @@
 int bench_digitiser_step(const char *dir);
 
 /* bench-digitiser.c: the Xvfb process serving $DISPLAY (0: none found); a
- * process's CPU time in ms (user + system, from /proc); a 1920 × 1080 H.264
+ * process's CPU time in ms (its threads' schedstat, else user + system from
+ * /proc/PID/stat, in clock ticks); a 1920 × 1080 H.264
  * video of n frames at 60 Hz, GOP `gop`, 2 B-frames, unless `path` exists. */
 long bench_xvfb_pid(void);
 double bench_pid_cpu_ms(long pid);
