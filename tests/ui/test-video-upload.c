@@ -7,7 +7,9 @@
  * each widget pixel is the mean of its 2 × 2 source pixels (the synthetic
  * source's formula, ±1 level for rounding), a frame that is not the one
  * shown or its neighbour would be far off. Independent truth: the formula,
- * and the server's own pixels. */
+ * and the server's own pixels. After a jump, the frames after it are read
+ * ahead only once the window has painted the frame asked for (the times of
+ * the source's reads against the frame clock's paints). */
 #include "config.h"
 
 #include "ad-video-view.h"
@@ -31,8 +33,17 @@ static guint32 pattern(long k, int i, int j)
   return (r << 16) | (g << 8) | b;
 }
 
+static gint64 read_start[N_FRAMES]; /* monotonic µs of each frame's last read, 0 none */
+static GMutex read_lock;
+
 static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GError **error)
 {
+  if (k >= 0 && k < N_FRAMES)
+  {
+    g_mutex_lock(&read_lock);
+    read_start[k] = g_get_monotonic_time();
+    g_mutex_unlock(&read_lock);
+  }
   for (int j = 0; j < H; j++) {
     guint32 *row = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
     for (int i = 0; i < W; i++)
@@ -95,7 +106,7 @@ static void test_upload(void)
   gtk_container_add(GTK_CONTAINER(win), w);
   gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
   gtk_widget_show_all(win);
-  ui_test_spin_for(0.3);
+  ui_test_spin_for(0.2);
   ad_video_view_set_source(v, src);
   AD_CHECK(wait_frame(v, 0, 5.0));
   AD_CHECK_MSG(v->scale == 0.5, "fitted at %.3f, 0.5 expected", v->scale);
@@ -126,7 +137,7 @@ static void test_upload(void)
   ad_video_view_set_frame(v, 1);
   AD_CHECK(wait_frame(v, 1, 5.0));
   AD_CHECK(ad_video_view_uploaded(v->scaled) == up);
-  ui_test_spin_for(0.3);
+  ui_test_spin_for(0.2);
   GdkWindow *gw = gtk_widget_get_window(w);
   int ww = gtk_widget_get_allocated_width(w), wh = gtk_widget_get_allocated_height(w);
   GdkPixbuf *pb = gdk_pixbuf_get_from_window(gw, 0, 0, ww, wh);
@@ -165,6 +176,69 @@ out:
   ui_test_spin_for(0.1);
 }
 
+static gint64 painted_at; /* the first paint after the frame was shown */
+static long shown_watch = -1;
+
+static void on_after_paint(GdkFrameClock *clock, gpointer data)
+{
+  AdVideoView *v = data;
+  if (painted_at == 0 && ad_video_view_get_shown_frame(v) == shown_watch)
+    painted_at = g_get_monotonic_time();
+}
+
+static gint64 read_time(long k)
+{
+  g_mutex_lock(&read_lock);
+  gint64 t = read_start[k];
+  g_mutex_unlock(&read_lock);
+  return t;
+}
+
+/* A jump: the frames after it are read ahead only once the window has
+ * painted the frame asked for (they would take the CPU from its paint). */
+static void test_ahead_after_paint(void)
+{
+  g_autoptr(AdFrameSource) src =
+      ad_frame_source_new(W, H, N_FRAMES, 30.0, "ahead", &synth_funcs, NULL);
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  GtkWidget *w = ad_video_view_new();
+  AdVideoView *v = AD_VIDEO_VIEW(w);
+  gtk_container_add(GTK_CONTAINER(win), w);
+  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
+  gtk_widget_show_all(win);
+  ui_test_spin_for(0.15);
+  ad_video_view_set_source(v, src);
+  AD_CHECK(wait_frame(v, 0, 5.0));
+  ui_test_spin_for(0.15);
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(w);
+  gulong id = g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), v);
+  int late = 0, checked = 0;
+  for (long k = 10; k <= 16; k += 3) { /* jumps: 10, 13, 16 */
+    painted_at = 0;
+    shown_watch = k;
+    g_mutex_lock(&read_lock);
+    for (long d = 1; d <= READ_AHEAD; d++)
+      read_start[k + d] = 0;
+    g_mutex_unlock(&read_lock);
+    ad_video_view_set_frame(v, k);
+    AD_CHECK(wait_frame(v, k, 5.0));
+    ui_test_spin_for(0.15);
+    for (long d = 1; d <= READ_AHEAD; d++) {
+      gint64 t = read_time(k + d);
+      AD_CHECK_MSG(t > 0, "frame %ld not read ahead after the jump to %ld", k + d, k);
+      late += painted_at > 0 && t > painted_at;
+      checked++;
+    }
+    AD_CHECK_MSG(painted_at > 0, "jump to %ld: no paint seen", k);
+  }
+  printf("  3 jumps: %d of %d frames read ahead after the frame asked for was painted\n", late,
+         checked);
+  AD_CHECK(late == checked);
+  g_signal_handler_disconnect(clock, id);
+  gtk_widget_destroy(win);
+  ui_test_spin_for(0.1);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -173,5 +247,6 @@ int main(int argc, char **argv)
   }
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_upload);
+  AD_TEST_RUN(test_ahead_after_paint);
   return ad_test_finish();
 }

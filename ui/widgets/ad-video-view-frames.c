@@ -230,6 +230,31 @@ static void run_full(AdVideoView *self)
   g_object_unref(task);
 }
 
+static void on_after_paint(GdkFrameClock *clock, gpointer data)
+{
+  AdVideoView *self = data;
+  g_signal_handler_disconnect(clock, self->after_paint_id);
+  self->after_paint_id = 0;
+  next_job(self);
+}
+
+/* A frame read and shown (a jump): what comes next (the read-ahead, the
+ * loupe's full frame) waits for the window to have painted it, so that it
+ * does not take the CPU from the other view's read and the paint; at once
+ * when the view is not on the screen. */
+static void next_job_after_paint(AdVideoView *self)
+{
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
+  if (self->after_paint_id)
+    return;
+  if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self))) {
+    next_job(self);
+    return;
+  }
+  self->after_paint_id =
+      g_signal_connect_object(clock, "after-paint", G_CALLBACK(on_after_paint), self, 0);
+}
+
 static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
 {
   AdVideoView *self = AD_VIDEO_VIEW(object);
@@ -285,7 +310,7 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   if (self->source && self->wanted != self->shown && self->wanted != j->index)
     start_load(self);
   else if (ok)
-    next_job(self);
+    next_job_after_paint(self);
   else
     read_ahead(self);
 }

@@ -59,6 +59,7 @@ struct _AdVideoView {
   guint64 tick;
   guint rescale_id;       /* pending ad_video_view_rescale_later, or 0 */
   guint upload_id;        /* pending ad_video_view_upload_later, or 0 */
+  gulong after_paint_id;  /* the frame clock's after-paint: the next job after a jump */
   gboolean upload_failed; /* no server surfaces here: the images are painted */
   guint n_uploads;        /* copies sent to the server so far (tests) */
   int direction;          /* +1 or −1: the last step's */
