@@ -245,8 +245,9 @@ static void on_after_paint(GdkFrameClock *clock, gpointer data)
 static void next_job_after_paint(AdVideoView *self)
 {
   GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
-  if (self->after_paint_id)
-    return;
+  if (self->after_paint_id && clock && g_signal_handler_is_connected(clock, self->after_paint_id))
+    return; /* waiting already */
+  self->after_paint_id = 0; /* (or on a clock gone with its window) */
   if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self))) {
     next_job(self);
     return;

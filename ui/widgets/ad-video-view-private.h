@@ -58,7 +58,10 @@ struct _AdVideoView {
   } kept[KEPT_SLOTS];
   guint64 tick;
   guint rescale_id;       /* pending ad_video_view_rescale_later, or 0 */
-  guint upload_id;        /* pending ad_video_view_upload_later, or 0 */
+  guint upload_id;        /* pending ad_video_view_upload_later's idle, or 0 */
+  guint upload_wait_id;   /* its start when no paint comes, or 0 */
+  gulong upload_paint_id; /* its start after the next paint (on upload_clock), or 0 */
+  GdkFrameClock *upload_clock;
   gulong after_paint_id;  /* the frame clock's after-paint: the next job after a jump */
   gboolean upload_failed; /* no server surfaces here: the images are painted */
   guint n_uploads;        /* copies sent to the server so far (tests) */

@@ -1,7 +1,8 @@
 /* ad-video-view-upload.c — the video view's frames sent to the display
  * server ahead of time (ad-video-view.h). A kept frame's copy at the
  * view's scale (read ahead, or shown) is copied, when the main loop is
- * idle, into a surface of the server's (gdk_window_create_similar_surface:
+ * idle after the window's next paint, into a surface of the server's
+ * (gdk_window_create_similar_surface:
  * an X pixmap under X11), attached to the image surface as its user data;
  * the draw then paints from that surface, a copy inside the server,
  * instead of sending the image's pixels (1.3 MB a view at 1080p with two
@@ -12,6 +13,8 @@
 #include "config.h"
 
 #include "ad-video-view-private.h"
+
+#define UPLOAD_WAIT_MS 150 /* the uploads' start when no paint comes */
 
 static const cairo_user_data_key_t upload_key;
 
@@ -76,16 +79,58 @@ static gboolean upload_idle(gpointer data)
   return G_SOURCE_CONTINUE;
 }
 
+/* The uploads start when the main loop is idle after the window's next
+ * paint (or UPLOAD_WAIT_MS when none comes), so that they never delay the
+ * paint of a step or a jump, nor take the X server's CPU from it. */
+static void stop_waiting(AdVideoView *self)
+{
+  /* (a disposed clock, the window gone, has dropped its handlers already) */
+  if (self->upload_paint_id &&
+      g_signal_handler_is_connected(self->upload_clock, self->upload_paint_id))
+    g_signal_handler_disconnect(self->upload_clock, self->upload_paint_id);
+  self->upload_paint_id = 0;
+  g_clear_object(&self->upload_clock);
+  if (self->upload_wait_id)
+    g_source_remove(self->upload_wait_id);
+  self->upload_wait_id = 0;
+}
+
+static void start_idle(AdVideoView *self)
+{
+  stop_waiting(self);
+  if (!self->upload_id)
+    self->upload_id = g_idle_add_full(G_PRIORITY_LOW, upload_idle, self, NULL);
+}
+
+static void on_after_paint(GdkFrameClock *clock, gpointer data)
+{
+  start_idle(data);
+}
+
+static gboolean on_wait(gpointer data)
+{
+  AdVideoView *self = data;
+  self->upload_wait_id = 0;
+  start_idle(self);
+  return G_SOURCE_REMOVE;
+}
+
 void ad_video_view_upload_later(AdVideoView *self)
 {
-  if (self->upload_id || self->upload_failed)
+  if (self->upload_id || self->upload_failed || self->upload_wait_id)
     return;
-  /* after the redraw (GDK_PRIORITY_REDRAW) and the frames' replies */
-  self->upload_id = g_idle_add_full(G_PRIORITY_LOW, upload_idle, self, NULL);
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
+  if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self)))
+    return; /* not on the screen: nothing to paint from */
+  self->upload_clock = g_object_ref(clock);
+  self->upload_paint_id =
+      g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), self);
+  self->upload_wait_id = g_timeout_add(UPLOAD_WAIT_MS, on_wait, self);
 }
 
 void ad_video_view_upload_stop(AdVideoView *self)
 {
+  stop_waiting(self);
   if (self->upload_id)
     g_source_remove(self->upload_id);
   self->upload_id = 0;
