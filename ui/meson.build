@@ -65,6 +65,7 @@ ui_sources = files(
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
   'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
   'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
+  'widgets/ad-video-view-read.c',   # … a frame read into a surface
   'widgets/ad-video-view-rescale.c', # … the frame shown reduced again after a zoom
   'widgets/ad-video-view-kept.c',    # … the frames kept
   'widgets/ad-video-view-upload.c',  # … the frames sent to the display server ahead

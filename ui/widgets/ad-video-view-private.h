@@ -1,6 +1,7 @@
 /* ad-video-view-private.h — the video view's state, shared by its three
  * files: ad-video-view.c (coordinates, overlays, input, the type),
  * ad-video-view-frames.c (reading frames in a worker, read-ahead),
+ * ad-video-view-read.c (a frame read into a surface),
  * ad-video-view-kept.c (the frames kept),
  * ad-video-view-rescale.c (the frame shown reduced again after a zoom),
  * ad-video-view-upload.c (frames sent to the display server ahead) and
@@ -100,10 +101,12 @@ gboolean ad_video_view_kept_fits(AdVideoView *self, int k);
  * reduces the frame shown to the new scale in a worker, so that drawing it
  * zoomed out copies a small surface instead of scaling the full frame. */
 void ad_video_view_rescale_later(AdVideoView *self);
-/* ad-video-view-frames.c: frame `index` of `source` at `scale` (< 1) read
- * by the source itself (NULL with `error` on failure); */
+/* ad-video-view-read.c: frame `index` of `source` at `scale` (< 1) read
+ * by the source itself (NULL with `error` on failure); the same at full
+ * resolution; */
 cairo_surface_t *ad_video_view_read_reduced(AdFrameSource *source, long index, double scale,
                                            GError **error);
+cairo_surface_t *ad_video_view_read_full(AdFrameSource *source, long index, GError **error);
 /* `full` reduced to `scale` by cairo (NULL when out of memory); */
 cairo_surface_t *ad_video_view_scale_down(cairo_surface_t *full, double scale);
 /* ad-video-view-kept.c: keeps frame `index` (takes references; full or
