@@ -173,7 +173,8 @@ static void *worker(void *arg)
       continue;
     }
     long next = pick_next(c);
-    if (next >= 0 && ad_fc_full_deferred(c, &until)) {
+    int jump_frame = next >= 0 && next == c->want && next == c->jump_full;
+    if (next >= 0 && !jump_frame && ad_fc_full_deferred(c, &until)) {
       c->busy = 1;
       pthread_cond_timedwait(&c->wake, &c->lock, &until);
       continue;
@@ -279,6 +280,7 @@ AdStatus ad_frame_cache_open(const char *path, const AdFrameCacheOptions *opt,
   pthread_condattr_destroy(&ca);
   pthread_cond_init(&c->idle, NULL);
   c->target = -1;
+  c->jump_full = -1;
   AdStatus s = ad_video_open(path, &o.video, &c->v, err);
   if (s != AD_OK) {
     ad_frame_cache_free(c);

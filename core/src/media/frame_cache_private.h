@@ -68,6 +68,8 @@ struct AdFrameCache {
   int view_mode;
   long long last_read_us;      /* ad_fc_now_us() of the last read */
   long long settle_until_us;   /* after a view's jump: no reduced read-ahead before */
+  long jump_full;              /* a view's jump's frame: decoded at full size right after
+                                  the reduced window (a click's snap needs it), −1 none */
 };
 
 #define AD_FC_REDUCED_MIN_W 1280 /* px: smaller videos get no reduced proxy */

@@ -5,7 +5,8 @@
  * frames of the window from the reduced proxy first, with a reader of its
  * own (a quarter of the pixels, one packet each), into slots of their own
  * (after a jump out of the window, only once AD_FC_JUMP_SETTLE_MS have
- * passed: the frame asked for, its conversion and its drawing first);
+ * passed: the frame asked for, its conversion and its drawing first; then
+ * the jump's own frame at full size, which a click's snap reads);
  * the full-size pictures of the window come after those, and only once no
  * frame has been asked for during view_idle_ms. A random jump then costs
  * its neighbours a quarter of the decoding, and the view's read of a frame
@@ -40,8 +41,10 @@ void ad_fc_note_read(AdFrameCache *c, long index, int width, int height)
   c->view_mode = r && width > 0 && width <= r->info.width && height <= r->info.height;
   c->last_read_us = ad_fc_now_us();
   /* a view's jump (not a step within the window): the window waits */
-  if (c->view_mode && c->opt.view_idle_ms > 0 && !ad_fc_in_window(c, index))
+  if (c->view_mode && c->opt.view_idle_ms > 0 && !ad_fc_in_window(c, index)) {
     c->settle_until_us = c->last_read_us + AD_FC_JUMP_SETTLE_MS * 1000;
+    c->jump_full = index;
+  }
 }
 
 int ad_fc_reduced_settling(AdFrameCache *c, struct timespec *until)

@@ -11,7 +11,8 @@
  * (a click, tracking) ends the view mode: its window comes at full size at
  * once and nothing more from the reduced proxy. After a jump the
  * neighbours wait AD_FC_JUMP_SETTLE_MS (the frame asked for is drawn
- * first). Bad values are refused. */
+ * first), and the jump's own frame comes at full size at once after them
+ * (a click's snap reads it). Bad values are refused. */
 #include "ad_test.h"
 #include "frame_cache_private.h"
 #include "media_test_util.h"
@@ -140,18 +141,26 @@ static void test_view_window(void)
   if (ts < AD_FC_JUMP_SETTLE_MS - 20)
     AD_CHECK_MSG(red == 0 && full == 0, "%d reduced, %d full neighbours read %ld ms after "
                  "the jump", red, full, ts);
-  for (int k = 0; k < 300 && red < 2 * R; k++) {
+  int own = 0; /* the jump's own frame at full size (a click's snap reads it) */
+  for (int k = 0; k < 300 && (red < 2 * R || !own); k++) {
     sleep_10ms();
     count_window(c, 20 - R, 20 + R, 20, &red, &full);
+    own = ad_frame_cache_has(c, 20);
   }
   long t1 = (long)(ad_fc_now_us() / 1000);
-  printf("  jump to 20 at %dx%d: %d of %d neighbours from the reduced proxy after %ld ms, %d "
-         "at full size\n",
-         w, h, red, 2 * R, t1 - t0, full);
+  printf("  jump to 20 at %dx%d: %d of %d neighbours from the reduced proxy and the frame "
+         "itself at full size (%s) after %ld ms, %d neighbours at full size (on the way)\n",
+         w, h, red, 2 * R, own ? "yes" : "no", t1 - t0, full);
   AD_CHECK_MSG(red == 2 * R, "%d of %d neighbours in the reduced window", red, 2 * R);
+  AD_CHECK_MSG(own, "the jump's frame not decoded at full size");
   int timely = t1 - t0 < IDLE_MS - 50; /* else a slow machine: the views were idle already */
+  /* (frames before 20 may be kept on the way to it: the decoder went past
+   * them; those after it only come from the full-size read-ahead) */
+  int red_ahead = 0, full_ahead = 0;
+  count_window(c, 21, 20 + R, -1, &red_ahead, &full_ahead);
   if (timely)
-    AD_CHECK_MSG(full == 0, "%d full-size neighbours read before the views were idle", full);
+    AD_CHECK_MSG(full_ahead == 0, "%d full-size frames ahead read before the views were idle",
+                 full_ahead);
   else
     printf("  (too slow here to check that the full-size window waited)\n");
   /* Stepping to them: no decoding at all, each its own frame, close to the
