@@ -2,8 +2,9 @@
  * (ui/widgets/ad-video-view-upload.c) under Xvfb: the frame read ahead is
  * copied, while the main loop is idle, into a server surface before it is
  * shown; that surface holds exactly the pixels of the view's copy (read
- * back from the server); the window then shows it, and what the server
- * shows is the source frame reduced to the view's scale: at half size,
+ * back from the server); the view then draws from it, and what the server
+ * paints (the view drawn into a server surface, read back) is the source
+ * frame reduced to the view's scale: at half size,
  * each widget pixel is the mean of its 2 × 2 source pixels (the synthetic
  * source's formula, ±1 level for rounding), a frame that is not the one
  * shown or its neighbour would be far off. Independent truth: the formula,
@@ -90,6 +91,49 @@ static guint32 pixel(cairo_surface_t *img, int x, int y)
   return ((const guint32 *)(const void *)(d + (gsize)y * (gsize)st))[x] & 0xffffff;
 }
 
+/* Of the view's pixels as the X server paints them (the view drawn into a
+ * server surface like its window's, read back; every third pixel), how
+ * many are off frame 1 at half size (each the mean of its 2 × 2 source
+ * pixels, ±1 level and the mean's rounding), and how many off frame 2 (a
+ * control). */
+static void count_off(AdVideoView *v, GtkWidget *w, int iw, int ih, long *bad, long *checked,
+                      long *bad_other)
+{
+  *bad = *checked = *bad_other = 0;
+  int ww = gtk_widget_get_allocated_width(w), wh = gtk_widget_get_allocated_height(w);
+  cairo_surface_t *xs =
+      gdk_window_create_similar_surface(gtk_widget_get_window(w), CAIRO_CONTENT_COLOR, ww, wh);
+  cairo_t *cr = cairo_create(xs);
+  gtk_widget_draw(w, cr);
+  cairo_destroy(cr);
+  AD_CHECK(cairo_surface_get_type(xs) == CAIRO_SURFACE_TYPE_XLIB);
+  cairo_surface_t *img = read_back(xs, ww, wh);
+  cairo_surface_destroy(xs);
+  for (int y = 2; y < MIN(wh, ih) - 2; y += 3)
+    for (int x = 2; x < MIN(ww, iw) - 2; x += 3) {
+      int X = (int)(v->ox + 0.5) + x, Y = (int)(v->oy + 0.5) + y;
+      if (X < 0 || Y < 0 || X >= ww || Y >= wh)
+        continue;
+      guint32 px = pixel(img, X, Y);
+      for (int f = 1; f <= 2; f++) {
+        int worst = 0;
+        for (int c = 0; c < 3; c++) {
+          int sh = 16 - 8 * c, sum = 0;
+          for (int dj = 0; dj < 2; dj++)
+            for (int di = 0; di < 2; di++)
+              sum += (int)(pattern(f, 2 * x + di, 2 * y + dj) >> sh) & 0xff;
+          worst = MAX(worst, abs(4 * (int)((px >> sh) & 0xff) - sum));
+        }
+        if (f == 1)
+          *bad += worst > 4 + 2;
+        else
+          *bad_other += worst > 4 + 2;
+      }
+      (*checked)++;
+    }
+  cairo_surface_destroy(img);
+}
+
 static gboolean uploaded_1(gpointer data)
 {
   AdVideoView *v = data;
@@ -137,40 +181,12 @@ static void test_upload(void)
   ad_video_view_set_frame(v, 1);
   AD_CHECK(wait_frame(v, 1, 5.0));
   AD_CHECK(ad_video_view_uploaded(v->scaled) == up);
-  ui_test_spin_for(0.2);
-  GdkWindow *gw = gtk_widget_get_window(w);
-  int ww = gtk_widget_get_allocated_width(w), wh = gtk_widget_get_allocated_height(w);
-  GdkPixbuf *pb = gdk_pixbuf_get_from_window(gw, 0, 0, ww, wh);
-  AD_CHECK(pb != NULL);
   long bad = 0, checked = 0, bad_other = 0;
-  for (int y = 2; pb && y < MIN(wh, ih) - 2; y += 3)
-    for (int x = 2; x < MIN(ww, iw) - 2; x += 3) {
-      int X = (int)(v->ox + 0.5) + x, Y = (int)(v->oy + 0.5) + y;
-      if (X < 0 || Y < 0 || X >= ww || Y >= wh)
-        continue;
-      const guint8 *p = gdk_pixbuf_get_pixels(pb) + (gsize)Y * gdk_pixbuf_get_rowstride(pb) +
-                        (gsize)X * (gsize)gdk_pixbuf_get_n_channels(pb);
-      for (int f = 1; f <= 2; f++) {
-        int worst = 0;
-        for (int c = 0; c < 3; c++) {
-          int sh = 16 - 8 * c, sum = 0;
-          for (int dj = 0; dj < 2; dj++)
-            for (int di = 0; di < 2; di++)
-              sum += (int)(pattern(f, 2 * x + di, 2 * y + dj) >> sh) & 0xff;
-          worst = MAX(worst, abs(4 * p[c] - sum));
-        }
-        if (f == 1)
-          bad += worst > 4 + 2; /* ±1 level, and rounding of the mean */
-        else
-          bad_other += worst > 4 + 2;
-      }
-      checked++;
-    }
+  count_off(v, w, iw, ih, &bad, &checked, &bad_other);
   printf("  shown from the server: %ld of %ld pixels off the frame at half size (frame 2's "
          "formula: %ld off); %u uploads since\n",
          bad, checked, bad_other, v->n_uploads - before);
   AD_CHECK(checked > 1000 && bad == 0 && bad_other > checked / 2);
-  g_clear_object(&pb);
 out:
   gtk_widget_destroy(win);
   ui_test_spin_for(0.1);
