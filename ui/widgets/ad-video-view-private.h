@@ -1,8 +1,10 @@
 /* ad-video-view-private.h — the video view's state, shared by its three
  * files: ad-video-view.c (coordinates, overlays, input, the type),
  * ad-video-view-frames.c (reading frames in a worker, read-ahead),
+ * ad-video-view-read.c (a frame read into a surface),
  * ad-video-view-kept.c (the frames kept),
- * ad-video-view-rescale.c (the frame shown reduced again after a zoom) and
+ * ad-video-view-rescale.c (the frame shown reduced again after a zoom),
+ * ad-video-view-upload.c (frames sent to the display server ahead) and
  * ad-video-view-draw.c (painting the frame, the overlays and the loupe).
  * Not for other code: use ad-video-view.h. */
 #ifndef AD_VIDEO_VIEW_PRIVATE_H
@@ -57,6 +59,13 @@ struct _AdVideoView {
   } kept[KEPT_SLOTS];
   guint64 tick;
   guint rescale_id;       /* pending ad_video_view_rescale_later, or 0 */
+  guint upload_id;        /* pending ad_video_view_upload_later's idle, or 0 */
+  guint upload_wait_id;   /* its start when no paint comes, or 0 */
+  gulong upload_paint_id; /* its start after the next paint (on upload_clock), or 0 */
+  GdkFrameClock *upload_clock;
+  gulong after_paint_id;  /* the frame clock's after-paint: the next job after a jump */
+  gboolean upload_failed; /* no server surfaces here: the images are painted */
+  guint n_uploads;        /* copies sent to the server so far (tests) */
   int direction;          /* +1 or −1: the last step's */
   long shown, wanted;     /* frame indices; -1 none */
   gboolean loading;       /* the frame wanted is being read */
@@ -92,10 +101,12 @@ gboolean ad_video_view_kept_fits(AdVideoView *self, int k);
  * reduces the frame shown to the new scale in a worker, so that drawing it
  * zoomed out copies a small surface instead of scaling the full frame. */
 void ad_video_view_rescale_later(AdVideoView *self);
-/* ad-video-view-frames.c: frame `index` of `source` at `scale` (< 1) read
- * by the source itself (NULL with `error` on failure); */
+/* ad-video-view-read.c: frame `index` of `source` at `scale` (< 1) read
+ * by the source itself (NULL with `error` on failure); the same at full
+ * resolution; */
 cairo_surface_t *ad_video_view_read_reduced(AdFrameSource *source, long index, double scale,
                                            GError **error);
+cairo_surface_t *ad_video_view_read_full(AdFrameSource *source, long index, GError **error);
 /* `full` reduced to `scale` by cairo (NULL when out of memory); */
 cairo_surface_t *ad_video_view_scale_down(cairo_surface_t *full, double scale);
 /* ad-video-view-kept.c: keeps frame `index` (takes references; full or
@@ -108,6 +119,13 @@ void ad_video_view_ensure_full(AdVideoView *self);
 /* ad-video-view-frames.c: the same in the worker (the loupe: the pointer
  * came over the view or the loupe was turned on); drawn when it comes. */
 void ad_video_view_request_full(AdVideoView *self);
+/* ad-video-view-upload.c: when the main loop is idle, copies the frame
+ * shown's and the kept frames' copies at the view's scale into surfaces
+ * of the display server's, drawn from instead (no pixels sent in a step's
+ * paint); stops that; the server's copy of `image`, or NULL. */
+void ad_video_view_upload_later(AdVideoView *self);
+void ad_video_view_upload_stop(AdVideoView *self);
+cairo_surface_t *ad_video_view_uploaded(cairo_surface_t *image);
 /* ad-video-view-draw.c: the draw handler. */
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr);
 /* ad-video-view.c: screen px per image px that shows the whole frame. */
