@@ -129,6 +129,24 @@ typedef struct {
   int n_filled;          /* sample frames filled across short gaps, all signals */
 } AdTrialKinematics;
 
+/* What the consistent path's pronation step (consistent.c step 4) records
+ * and takes, through AdSmoothOptions.pronation_probe: the first-order
+ * bands (core/src/uncertainty/linear_bands.c) carry the marker noise
+ * through that step, which smooths over the whole trial. Each pointer may
+ * be NULL; arrays have the trial's n_frames. */
+struct AdPronationProbe {
+  double *sig_out;        /* out: the per-frame pronation refitted to the measured markers
+                             (rad; NaN where not refitted), before its smoothing */
+  double *gain_out;       /* out: n_frames × 27, ∂sig/∂(measured dynamic marker k,
+                             coordinate c) at 27 f + 3 k + c, rad/m, in the analysis
+                             frame (ad_static_to_analysis), the rest of the pose held;
+                             0 for the arm's markers and where not refitted */
+  const double *sig_in;   /* in: the per-frame pronation smoothed instead of the refit
+                             (finite where refitted): a frozen or shifted signal */
+  double cutoff_hz;       /* out: the cut-off its smoothing chose (Hz; NaN when none) */
+};
+typedef struct AdPronationProbe AdPronationProbe;
+
 AdTrialKinematics *ad_trial_kinematics_new(size_t n_frames, double rate_hz);
 void ad_trial_kinematics_free(AdTrialKinematics *k);
 

@@ -73,6 +73,11 @@ typedef struct {
                             keep the nominal analysis's choice (uncertainty.h).
                             Read by the kinematics only; ad_smooth and
                             ad_smooth_many ignore it. */
+  struct AdPronationProbe *pronation_probe; /* NULL (the default), or what the
+                            consistent kinematics' pronation step records and
+                            takes (kinematics.h): the first-order bands'
+                            (uncertainty.h) view into it. Read by the
+                            consistent kinematics only. */
 } AdSmoothOptions;
 
 /* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's

@@ -4,6 +4,10 @@
  * smoothed and differentiated as a signal of its own (smooth.h, GCV);
  * frames where that is not possible keep the projected values.
  *
+ * AdSmoothOptions.pronation_probe (kinematics.h) records the per-frame
+ * refit, its gains with respect to the measured markers and the chosen
+ * cut-off, and can smooth a given signal instead (the first-order bands).
+ *
  * Pipeline position: after the joint-space fit and projections of the
  * smoothed markers, before q, q̇, q̈ are assembled along the chain.
  *
@@ -31,8 +35,15 @@ void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics 
     goto done;
   double *ss = sig + n, *sd = ss + n, *sdd = sd + n;
   unsigned char *pres = flags, *val = flags + n;
+  AdPronationProbe *pp = smooth->pronation_probe;
+  if (pp)
+    pp->cutoff_hz = NAN;
   for (size_t f = 0; f < n; f++) {
     sig[f] = 0.0;
+    if (pp && pp->sig_out)
+      pp->sig_out[f] = NAN;
+    if (pp && pp->gain_out)
+      memset(pp->gain_out + 27 * f, 0, sizeof(double) * 27);
     const unsigned char *pr = mt->present + f * AD_N_DYN_MARKERS;
     int all = ok[f];
     for (int i = 3; i < AD_N_DYN_MARKERS; i++)
@@ -64,10 +75,30 @@ void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics 
     th[1] += atan2(sn, cs);
     pres[f] = 1;
     sig[f] = th[1];
+    if (pp && pp->sig_out)
+      pp->sig_out[f] = th[1];
+    /* The probe's gains: ∂ atan2(sn, cs)/∂m_i = (cs (a × r⊥) − sn r⊥) / (sn² + cs²). */
+    for (int i = 3; pp && pp->gain_out && i < AD_N_DYN_MARKERS; i++) {
+      AdVec3 r = ad_v3_sub(pred[i], e);
+      r = ad_v3_sub(r, ad_v3_scale(a, ad_v3_dot(a, r)));
+      AdVec3 g = ad_v3_scale(ad_v3_sub(ad_v3_scale(ad_v3_cross(a, r), cs), ad_v3_scale(r, sn)),
+                             1.0 / (sn * sn + cs * cs));
+      double *o = pp->gain_out + 27 * f + 3 * (size_t)i;
+      o[0] = g.x;
+      o[1] = g.y;
+      o[2] = g.z;
+    }
   }
+  if (pp && pp->sig_in)
+    for (size_t f = 0; f < n; f++) {
+      pres[f] = ok[f] && isfinite(pp->sig_in[f]);
+      sig[f] = pres[f] ? pp->sig_in[f] : 0.0;
+    }
   AdSmoothReport rep;
   if (ad_smooth(w, smooth, mt->rate_hz, n, sig, pres, ss, sd, sdd, val, &rep, NULL) != AD_OK)
     goto done;
+  if (pp)
+    pp->cutoff_hz = rep.cutoff_hz;
   out->cutoff_min_hz = fmin(out->cutoff_min_hz, rep.cutoff_hz);
   out->cutoff_max_hz = fmax(out->cutoff_max_hz, rep.cutoff_hz);
   for (size_t f = 0; f < n; f++)
