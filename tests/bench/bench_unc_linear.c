@@ -18,11 +18,12 @@
 #include "unc_test.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
-static double all_cov[64 * 7], all_ratio[64 * 7];
-static int n_cov, n_ratio, n_rep_env = 8;
+static double all_cov[64 * 7], all_cov_mc[64 * 7], all_ratio[64 * 7];
+static int n_cov, n_cov_mc, n_ratio, n_rep_env = 8;
 static double cpu_mc, cpu_lin;
 
 static double cpu_now(void)
@@ -87,6 +88,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep)
     double cov = n[j] > 0 ? 100.0 * in[j] / n[j] : 0.0;
     printf(" %s %.1f (MC %.1f)", unc_tnames[j], cov, nm[j] > 0 ? 100.0 * inm[j] / nm[j] : 0.0);
     all_cov[n_cov++] = cov;
+    all_cov_mc[n_cov_mc++] = nm[j] > 0 ? 100.0 * inm[j] / nm[j] : 0.0;
   }
   printf("\n%-10s %.0f mm: SD linear/MC median [5 %%, 95 %%]", label, sigma_m * 1e3);
   for (int j = 0; ratio && j < 7; j++) {
@@ -116,9 +118,15 @@ static void test_linear_vs_mc(void)
       run_case(names[m], motions[m], sig[k], n_rep_env);
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   qsort(all_ratio, (size_t)n_ratio, sizeof all_ratio[0], unc_cmp_double);
-  int within = 0;
-  for (int i = 0; i < n_cov; i++)
+  qsort(all_cov_mc, (size_t)n_cov_mc, sizeof all_cov_mc[0], unc_cmp_double);
+  int within = 0, within_mc = 0;
+  for (int i = 0; i < n_cov; i++) {
     within += all_cov[i] >= 90.0 && all_cov[i] <= 98.0;
+    within_mc += all_cov_mc[i] >= 90.0 && all_cov_mc[i] <= 98.0;
+  }
+  printf("MC: %d of %d condition-components within 90-98 %% (worst low %.1f, median %.1f, "
+         "worst high %.1f)\n",
+         within_mc, n_cov_mc, all_cov_mc[0], all_cov_mc[n_cov_mc / 2], all_cov_mc[n_cov_mc - 1]);
   printf("linear: %d of %d condition-components within 90-98 %% (worst low %.1f, median %.1f, "
          "worst high %.1f); per-component median SD ratio linear/MC: lowest %.2f, median %.2f, "
          "highest %.2f; CPU %.1f s (MC, 60 samples) vs %.1f s (linear)\n",
@@ -126,8 +134,69 @@ static void test_linear_vs_mc(void)
          all_ratio[n_ratio / 2], all_ratio[n_ratio - 1], cpu_mc, cpu_lin);
 }
 
+/* ARMDYN_UNC_LINEAR_FRAMES=motion[,sigma_mm[,component]]: one realisation
+ * (the first of the coverage test's), every 12th frame: the linear and the
+ * Monte Carlo band's SD (1000 samples) and the true error of one torque
+ * component (default T21x2) — where and by how much the two differ. */
+static void per_frame(const char *spec)
+{
+  int motion = 11, comp = 4;
+  double mm = 1.0;
+  sscanf(spec, "%d,%lf,%d", &motion, &mm, &comp);
+  double sigma_m = mm * 1e-3;
+  AdVlabSubject s;
+  AdError err;
+  AdVlabTrial *t = unc_trial_new(&s, motion);
+  if (!t)
+    return;
+  AdRng rng;
+  ad_rng_seed(&rng, 1000u + (unsigned)motion * 97u + (unsigned)(sigma_m * 1e4) * 13u);
+  AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
+  AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
+  AdAnalysisOptions o = unc_analysis_options();
+  AdAnalysis *a = NULL;
+  AdPronationProbe probe = {NULL, NULL, NULL, NAN};
+  o.smooth.pronation_probe = &probe;
+  AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
+  o.smooth.pronation_probe = NULL;
+  if (a)
+    printf("cut-offs: all signals %.2f-%.2f Hz, the pronation's %.2f Hz\n", a->kin->cutoff_min_hz,
+           a->kin->cutoff_max_hz, probe.cutoff_hz);
+  AdUncOptions u = ad_unc_default_options();
+  u.n_samples = 1000;
+  u.seed = 7;
+  u.sources = AD_UNC_MARKERS;
+  AdUncResult *rm = NULL, *rl = NULL;
+  if (a)
+    AD_CHECK_MSG(ad_unc_run(&rm, a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
+  u.method = AD_UNC_METHOD_LINEAR;
+  if (a)
+    AD_CHECK_MSG(ad_unc_run(&rl, a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
+  printf("random %d, %.1f mm, %s, markers source: frame, time s, SD linear, SD MC (1000), "
+         "ratio, |true error| (N.m)\n",
+         motion, mm, unc_tnames[comp]);
+  for (size_t f = 0; rm && rl && f < a->n_frames; f += 12) {
+    if (!a->valid[f])
+      continue;
+    size_t i = f * AD_UNC_N_SERIES + (size_t)(AD_UNC_SERIES_TORQUE + comp);
+    printf("%4zu %5.2f %.5f %.5f %5.2f %.5f\n", f, a->time_s[f], rl->sd[i], rm->sd[i],
+           rl->sd[i] / rm->sd[i], fabs(a->torque[f * 7 + (size_t)comp] - t->torque[f * 7 + (size_t)comp]));
+  }
+  ad_unc_free(rm);
+  ad_unc_free(rl);
+  ad_analysis_free(a);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_vlab_trial_free(t);
+}
+
 int main(void)
 {
+  const char *pf = getenv("ARMDYN_UNC_LINEAR_FRAMES");
+  if (pf) {
+    per_frame(pf);
+    return ad_test_finish();
+  }
   AD_TEST_RUN(test_linear_vs_mc);
   return ad_test_finish();
 }
