@@ -31,6 +31,8 @@ void ad_cli_unc_options_init(AdCliUncOptions *u)
   u->seed = 1;
   u->sources = NULL;
   u->marker_noise_mm = NAN;
+  u->method = AD_UNC_METHOD_AUTO;
+  u->method_given = 0;
 }
 
 void ad_cli_unc_usage(FILE *f)
@@ -42,6 +44,11 @@ void ad_cli_unc_usage(FILE *f)
             "                        (default all three)\n"
             "         [--marker-noise MM]  marker noise per coordinate (default: estimated\n"
             "                        from the data)\n"));
+  fprintf(f, "%s",
+          _("         [--uncertainty-method mc|linear]  the marker noise's spread by Monte\n"
+            "                        Carlo, or to first order (faster; the other errors\n"
+            "                        and the smoothing's bias from 50 samples); default\n"
+            "                        linear from 500 samples on, else mc\n"));
 }
 
 int ad_cli_unc_parse(const char *opt, const char *v, AdCliUncOptions *u, int *ok)
@@ -57,6 +64,10 @@ int ad_cli_unc_parse(const char *opt, const char *v, AdCliUncOptions *u, int *ok
   } else if (strcmp(opt, "--sources") == 0) {
     u->sources = v;
     *ok = 1;
+  } else if (strcmp(opt, "--uncertainty-method") == 0) {
+    *ok = strcmp(v, "mc") == 0 || strcmp(v, "linear") == 0;
+    u->method = strcmp(v, "linear") == 0 ? AD_UNC_METHOD_LINEAR : AD_UNC_METHOD_MC;
+    u->method_given = 1;
   } else if (strcmp(opt, "--marker-noise") == 0) {
     u->marker_noise_mm = strtod(v, &end);
     *ok = *v && *end == '\0' && isfinite(u->marker_noise_mm) && u->marker_noise_mm > 0.0 &&
@@ -76,6 +87,7 @@ int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
   ad_error_clear(&err);
   uo.n_samples = u->n_samples;
   uo.seed = u->seed;
+  uo.method = u->method;
   uo.sensitivity_samples = u->n_samples / 4 > 20 ? u->n_samples / 4 : 20;
   if (u->sources && ad_unc_sources_parse(u->sources, &uo.sources, &err) != AD_OK) {
     ad_cli_error(cmd, _("invalid value '%s' for --sources: %s"), u->sources, err.message);
@@ -101,10 +113,16 @@ int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
         g_strlcat(list, ", ", sizeof list);
       g_strlcat(list, ad_unc_source_name(s), sizeof list);
     }
-  /* TRANSLATORS: samples, failed samples, the seed, the list of sources */
-  printf(_("uncertainty: %d Monte Carlo samples (%d failed), seed %llu, sources %s; 95 %% "
-           "bands\n"),
-         r->n_samples, r->n_failed, (unsigned long long)u->seed, list);
+  if (r->method == AD_UNC_METHOD_LINEAR)
+    /* TRANSLATORS: samples, failed samples, the seed, the list of sources */
+    printf(_("uncertainty: the marker noise to first order, the rest and the smoothing's bias "
+             "from %d Monte Carlo samples (%d failed), seed %llu, sources %s; 95 %% bands\n"),
+           r->n_samples, r->n_failed, (unsigned long long)u->seed, list);
+  else
+    /* TRANSLATORS: samples, failed samples, the seed, the list of sources */
+    printf(_("uncertainty: %d Monte Carlo samples (%d failed), seed %llu, sources %s; 95 %% "
+             "bands\n"),
+           r->n_samples, r->n_failed, (unsigned long long)u->seed, list);
   if (r->sources & AD_UNC_MARKERS) {
     if (r->marker_noise_estimated)
       /* TRANSLATORS: the marker noise and the fit residual, in millimetres */
@@ -169,6 +187,8 @@ void ad_cli_unc_json(JsonBuilder *b, const AdUncResult *u, const AdCliUncOptions
 {
   json_builder_set_member_name(b, "uncertainty");
   json_builder_begin_object(b);
+  json_builder_set_member_name(b, "method");
+  json_builder_add_string_value(b, u->method == AD_UNC_METHOD_LINEAR ? "linear" : "mc");
   json_builder_set_member_name(b, "samples");
   json_builder_add_int_value(b, u->n_samples);
   json_builder_set_member_name(b, "failed");

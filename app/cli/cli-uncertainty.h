@@ -1,5 +1,5 @@
 /* cli-uncertainty.h — `analyse --uncertainty N [--seed S] [--sources LIST]
- * [--marker-noise MM]` (issue 16): the options, the run with what it
+ * [--marker-noise MM] [--uncertainty-method mc|linear]` (issue 16): the options, the run with what it
  * prints (noise levels, the sensitivity table), the `<name>_lo` and
  * `<name>_hi` columns of torques.csv and the "uncertainty" member of
  * --summary's JSON. The work itself is core's uncertainty.h.
@@ -17,6 +17,8 @@ typedef struct {
   guint64 seed;           /* --seed S, default 1 */
   const char *sources;    /* --sources LIST, NULL = all the input allows */
   double marker_noise_mm; /* --marker-noise MM, NaN = estimate from the data */
+  AdUncMethod method;     /* --uncertainty-method mc|linear; default AD_UNC_METHOD_AUTO */
+  int method_given;       /* 1 when --uncertainty-method was given */
 } AdCliUncOptions;
 
 void ad_cli_unc_options_init(AdCliUncOptions *u);
@@ -24,7 +26,7 @@ void ad_cli_unc_options_init(AdCliUncOptions *u);
 /* The options' lines of `analyse --help`. */
 void ad_cli_unc_usage(FILE *f);
 
-/* Handles option opt with value v when it is one of the four above:
+/* Handles option opt with value v when it is one of the five above:
  * returns 1 (and *ok 0 for a bad value), else 0. */
 int ad_cli_unc_parse(const char *opt, const char *v, AdCliUncOptions *u, int *ok);
 

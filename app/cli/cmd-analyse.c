@@ -9,7 +9,8 @@
  *       [--summary S.json [--controls FILE.csv] [--age YEARS] [--norms DIR]]
  *       [--shoulder moving|fixed] [--hand-load F.csv] [--hand-mass KG]
  *       [--up ±x|±y|±z] [--forward ±x|±y|±z] [--from S] [--to S]
- *       [--uncertainty N [--seed S] [--sources LIST] [--marker-noise MM]]
+ *       [--uncertainty N [--seed S] [--sources LIST] [--marker-noise MM]
+ *        [--uncertainty-method mc|linear]]
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
@@ -247,6 +248,10 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   }
   if ((uo.sources || !isnan(uo.marker_noise_mm)) && uo.n_samples == 0) {
     ad_cli_error(cmd, "%s", _("--sources and --marker-noise need --uncertainty N"));
+    return 2;
+  }
+  if (uo.method_given && uo.n_samples == 0) {
+    ad_cli_error(cmd, "%s", _("--uncertainty-method needs --uncertainty N"));
     return 2;
   }
   if ((so.controls_path || so.norms_dir || !isnan(so.age_years)) && !summary) {

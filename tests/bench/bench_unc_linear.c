@@ -179,8 +179,9 @@ static void per_frame(const char *spec)
     if (!a->valid[f])
       continue;
     size_t i = f * AD_UNC_N_SERIES + (size_t)(AD_UNC_SERIES_TORQUE + comp);
+    size_t j = f * 7 + (size_t)comp;
     printf("%4zu %5.2f %.5f %.5f %5.2f %.5f\n", f, a->time_s[f], rl->sd[i], rm->sd[i],
-           rl->sd[i] / rm->sd[i], fabs(a->torque[f * 7 + (size_t)comp] - t->torque[f * 7 + (size_t)comp]));
+           rl->sd[i] / rm->sd[i], fabs(a->torque[j] - t->torque[j]));
   }
   ad_unc_free(rm);
   ad_unc_free(rl);

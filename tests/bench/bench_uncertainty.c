@@ -47,8 +47,7 @@ static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
   u.n_samples = n;
   u.n_threads = threads;
   u.fixed_smoothing = fixed == 1;
-  if (fixed == 2)
-    u.method = AD_UNC_METHOD_LINEAR;
+  u.method = fixed == 2 ? AD_UNC_METHOD_LINEAR : AD_UNC_METHOD_MC;
   AdUncResult *r = NULL;
   AdError err;
   double t0 = wall_s(), c0 = cpu_s();
@@ -135,8 +134,8 @@ int main(int argc, char **argv)
            "calibrated): %.3f s wall, %.3f s CPU (%.2f ms CPU per sample)\n",
            tf, cf, 1e3 * cf / n);
     double tl = time_mc(a, st, dy, &o, n, 2, 2), cl = last_cpu;
-    printf("the first-order method (AD_UNC_METHOD_LINEAR, not calibrated): %.3f s wall, "
-           "%.3f s CPU\n",
+    printf("the first-order method (AD_UNC_METHOD_LINEAR, the default from 500 samples): "
+           "%.3f s wall, %.3f s CPU\n",
            tl, cl);
     double t1 = time_mc(a, st, dy, &o, n, 1, 0), c1 = last_cpu;
     printf("1 thread: %.3f s wall, %.3f s CPU\n", t1, c1);

@@ -156,6 +156,37 @@ with tempfile.TemporaryDirectory() as d:
             half_width(read_csv(os.path.join(d, "n1.csv")), "hand_speed_m_s")
         check(2.5 < ratio < 6.0, f"band ratio for 4x the noise: {ratio}")
 
+    # --uncertainty-method: the first order against Monte Carlo on the same
+    # trial (markers only, noise given): the marker-dominated bands about
+    # as wide, the truth inside most frames, the method named in the
+    # summary line and S.json; from 500 samples on it is the default.
+    pm = analyse(d, "mc.csv", "--uncertainty", "200", "--sources", "markers", "--marker-noise",
+                 "2", "--uncertainty-method", "mc")
+    pl = analyse(d, "lin.csv", "--uncertainty", "60", "--sources", "markers",
+                 "--marker-noise", "2", "--uncertainty-method", "linear", "--summary",
+                 os.path.join(d, "lin.json"))
+    check(pm.returncode == 0 and pl.returncode == 0, "method runs: " + pm.stderr + pl.stderr)
+    check("200 Monte Carlo samples" in pm.stdout, "mc summary line: " + pm.stdout[:200])
+    check("first order" in pl.stdout and "50 Monte Carlo samples" in pl.stdout,
+          "linear summary line: " + pl.stdout[:200])
+    if pm.returncode == 0 and pl.returncode == 0:
+        rm, rl = read_csv(os.path.join(d, "mc.csv")), read_csv(os.path.join(d, "lin.csv"))
+        for s in ["hand_speed_m_s", "T10y1", "T21x2", "elbow_flexion_deg", "pronation_deg"]:
+            ratio = half_width(rl, s) / half_width(rm, s)
+            check(0.8 < ratio < 1.25, f"{s}: linear / Monte Carlo band {ratio:.2f}")
+        for s in ["T10y1", "T12y1", "T21x2", "T32y2"]:
+            n = inside = 0
+            for r, t in zip(rl, truth):
+                if r["valid"] == "1":
+                    n += 1
+                    inside += float(r[s + "_lo"]) <= float(t[s]) <= float(r[s + "_hi"])
+            check(n > 0 and inside >= 0.7 * n, f"linear {s}: truth inside in {inside} of {n}")
+        with open(os.path.join(d, "lin.json")) as f:
+            check(json.load(f)["uncertainty"]["method"] == "linear", "method in S.json")
+    p = analyse(d, "auto.csv", "--uncertainty", "500", "--sources", "markers", "--marker-noise",
+                "2")
+    check(p.returncode == 0 and "first order" in p.stdout, "linear by default at 500 samples")
+
     # Without --uncertainty, no band columns.
     p = analyse(d, "plain.csv")
     check(p.returncode == 0 and "T10y1_lo" not in read("plain.csv"), "no bands by default")
@@ -218,6 +249,9 @@ with tempfile.TemporaryDirectory() as d:
                        (["--uncertainty", "20", "--sources", "wind"], "wind"),
                        (["--uncertainty", "1"], "--uncertainty"),
                        (["--marker-noise", "2"], "--uncertainty N"),
+                       (["--uncertainty-method", "linear"], "--uncertainty N"),
+                       (["--uncertainty", "20", "--uncertainty-method", "taylor"],
+                        "--uncertainty-method"),
                        (["--uncertainty", "20", "--marker-noise", "-1"], "--marker-noise")]:
         p = analyse(d, "e.csv", *args)
         check(p.returncode == 2 and what in p.stderr, f"{args}: rc {p.returncode}, {p.stderr!r}")

@@ -91,18 +91,22 @@ double ad_unc_series_value(const AdAnalysis *a, size_t f, int k);
 
 /* AdUncOptions.method: how the markers source's spread is found. */
 typedef enum {
-  AD_UNC_METHOD_MC = 0,   /* Monte Carlo (the default) */
-  AD_UNC_METHOD_LINEAR    /* first order (linear_bands.c): 162 analyses with a small step
-                             on each marker coordinate, and the smoothed noise's covariance;
-                             the smoothing's bias and the other sources from a Monte Carlo
-                             run of min(n_samples, AD_UNC_LINEAR_MC) samples. 3D input and
-                             spline smoothing only (AD_ERR_BAD_INPUT otherwise). About 3×
-                             faster than 1000 samples. Measured calibrated with the raw
-                             kinematics (AD_KIN_RAW: 45 of 56 virtual-lab components within
-                             90–98 %, Monte Carlo 41) but NOT with the default consistent
-                             one, whose pronation refit is not local (bands up to 12× too
-                             wide: README "Uncertainty"), so not the default */
+  AD_UNC_METHOD_MC = 0,   /* Monte Carlo: n_samples perturbed analyses */
+  AD_UNC_METHOD_LINEAR,   /* first order (linear_bands.c): 168 analyses with a small step on
+                             each marker coordinate and on the pronation step's per-frame
+                             signal (consistent.c step 4), and draws of the linearised
+                             model's noise (no analysis); the smoothing's bias, the peaks and
+                             the other sources from a Monte Carlo run of min(n_samples,
+                             AD_UNC_LINEAR_MC) samples. 3D input and spline smoothing only
+                             (AD_ERR_BAD_INPUT otherwise). Measured (README "Uncertainty",
+                             bench-unc-linear) as calibrated as Monte Carlo on the default
+                             kinematics and about 2× cheaper than 1000 samples */
+  AD_UNC_METHOD_AUTO      /* the default: LINEAR where it applies (3D input, the markers
+                             source, spline smoothing, the consistent or raw kinematics) and
+                             n_samples ≥ AD_UNC_LINEAR_FROM (below that the samples cost
+                             less than its steps), MC otherwise */
 } AdUncMethod;
+#define AD_UNC_LINEAR_FROM 500
 #define AD_UNC_LINEAR_MC 50
 
 typedef struct {
@@ -123,7 +127,7 @@ typedef struct {
                               only 88–90 % of the frames for 4 of 56 virtual-lab components
                               (README "Uncertainty"), so it is not calibrated; where a
                               dynamic marker has no cut-off the samples use GCV */
-  AdUncMethod method;      /* AD_UNC_METHOD_MC (default) or AD_UNC_METHOD_LINEAR */
+  AdUncMethod method;      /* AD_UNC_METHOD_AUTO (default), _MC or _LINEAR */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);
@@ -136,6 +140,8 @@ typedef struct {
   size_t n_frames;
   int n_samples;               /* samples that ran to the end */
   int n_failed;                /* samples whose analysis failed (left out) */
+  AdUncMethod method;          /* what ran: AD_UNC_METHOD_MC or AD_UNC_METHOD_LINEAR (then
+                                  n_samples counts its Monte Carlo run's samples) */
   unsigned sources;            /* what was propagated */
   double marker_noise_m;       /* σ used, m */
   int marker_noise_estimated;  /* 1 when σ came from the data */

@@ -62,10 +62,11 @@ typedef struct {
   double *ga, *gb;       /* 27 × n: a_c, b_c (rad/m, TRC frame) */
   unsigned char *bad;    /* nf × NS: a step's analysis had no value */
   double *sig0;          /* n: the nominal's per-frame pronation; NULL: none */
+  double *sigb;          /* n: the same refitted to the smoothed markers (the samples' base) */
   unsigned char *ppres;  /* n: its present frames */
   double fp;             /* Hz: its cut-off */
   int n_draws, n_blocks;
-  double *part;          /* n_blocks × nf × NS partial sums of δs² */
+  double *part;          /* n_blocks × nf × NS × 2 partial sums of δs and δs² */
 } LinCtx;
 
 typedef struct {
@@ -237,8 +238,12 @@ static AdStatus lin_draw(LinCtx *cx, int d, double *ds, double *buf, unsigned ch
     }
   }
   if (cx->sig0) {
-    if (ad_smooth_many_at(w, so, &cx->fp, dy->rate_hz, n, 1, r, cx->ppres, s, sd, sdd, valid,
-                          NULL, NULL) != AD_OK)
+    /* As a sample's pronation step: its own GCV choice on the base's
+     * signal plus this draw's (the spread of that choice is large where
+     * the forearm hardly turns: 0.2–1.3 Hz between samples of a lift). */
+    for (size_t f = 0; f < n; f++)
+      r[f] = cx->ppres[f] ? cx->sigb[f] + r[f] : 0.0;
+    if (ad_smooth(w, so, dy->rate_hz, n, r, cx->ppres, s, sd, sdd, valid, NULL, NULL) != AD_OK)
       return AD_ERR_DEGENERATE;
     for (size_t f = 0; f < nf && f < n; f++) {
       if (!valid[f])
@@ -263,12 +268,14 @@ static int lin_draws(void *arg)
   AdStatus status = buf && pres && w ? AD_OK : AD_ERR_NOMEM;
   double *ds = buf + 13 * n;
   for (int b = jb->t; status == AD_OK && b < cx->n_blocks; b += jb->n_threads) {
-    double *part = cx->part + (size_t)b * nf * NS;
+    double *part = cx->part + (size_t)b * nf * NS * 2;
     for (int d = b * LIN_BLOCK; status == AD_OK && d < (b + 1) * LIN_BLOCK && d < cx->n_draws;
          d++) {
       status = lin_draw(cx, d, ds, buf, pres, w);
-      for (size_t i = 0; status == AD_OK && i < nf * NS; i++)
-        part[i] += ds[i] * ds[i];
+      for (size_t i = 0; status == AD_OK && i < nf * NS; i++) {
+        part[2 * i] += ds[i];
+        part[2 * i + 1] += ds[i] * ds[i];
+      }
     }
   }
   free(buf);
@@ -319,6 +326,16 @@ static int nominal_pronation(LinCtx *cx, AdError *err)
     return 0;
   }
   ad_analysis_free(a);
+  /* The base's per-frame signal (the samples add their noise to the
+   * smoothed markers, monte_carlo.c). */
+  AdPronationProbe pb = {cx->sigb, NULL, NULL, NAN};
+  o.smooth.pronation_probe = &pb;
+  if (ad_analysis_run(&a, proto->st, proto->dy_base ? proto->dy_base : proto->dy, &o, err) !=
+      AD_OK) {
+    free(gan);
+    return 0;
+  }
+  ad_analysis_free(a);
   AdMat3 R = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   if (!ad_lab_axes_is_default(&o.axes) && ad_lab_axes_rotation(&R, &o.axes, NULL) != AD_OK) {
     free(gan);
@@ -327,7 +344,7 @@ static int nominal_pronation(LinCtx *cx, AdError *err)
   double my = o.side == AD_SIDE_LEFT ? -1.0 : 1.0;
   int any = 0;
   for (size_t f = 0; f < n; f++) {
-    cx->ppres[f] = isfinite(cx->sig0[f]);
+    cx->ppres[f] = isfinite(cx->sig0[f]) && isfinite(cx->sigb[f]);
     any |= cx->ppres[f];
     for (int k = 0; k < 9; k++) {
       const double *g = gan + 27 * f + 3 * (size_t)k;
@@ -374,10 +391,11 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
   cx.bad = calloc(nf * NS + 1, 1);
   cx.sig0 = malloc(sizeof(double) * (n + 1));
   cx.ppres = calloc(n + 1, 1);
-  cx.part = calloc((size_t)cx.n_blocks * nf * NS + 1, sizeof(double));
-  AdStatus status = cx.g && cx.hp && cx.ga && cx.bad && cx.sig0 && cx.ppres && cx.part
-                        ? AD_OK
-                        : AD_ERR_NOMEM;
+  cx.part = calloc((size_t)cx.n_blocks * nf * NS * 2 + 1, sizeof(double));
+  cx.sigb = malloc(sizeof(double) * (n + 1));
+  AdStatus status =
+      cx.g && cx.hp && cx.ga && cx.bad && cx.sig0 && cx.sigb && cx.ppres && cx.part ? AD_OK
+                                                                                    : AD_ERR_NOMEM;
   if (status == AD_OK && !nominal_pronation(&cx, NULL)) {
     free(cx.sig0);
     cx.sig0 = NULL;
@@ -417,10 +435,14 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
       ad_error_set(err, status, "uncertainty: smoothing the linear method's noise draws failed");
   }
   for (size_t i = 0; status == AD_OK && i < nf * NS; i++) {
-    double v = 0.0;
-    for (int b = 0; b < cx.n_blocks; b++)
-      v += cx.part[(size_t)b * nf * NS + i];
-    var[i] = cx.bad[i] ? (double)NAN : v / cx.n_draws;
+    double s1 = 0.0, s2 = 0.0;
+    for (int b = 0; b < cx.n_blocks; b++) {
+      s1 += cx.part[((size_t)b * nf * NS + i) * 2];
+      s2 += cx.part[((size_t)b * nf * NS + i) * 2 + 1];
+    }
+    double m = s1 / cx.n_draws;
+    var[i] = cx.bad[i] ? (double)NAN : fmax(s2 / cx.n_draws - m * m, 0.0) * cx.n_draws /
+                                           (cx.n_draws - 1);
   }
   if (status == AD_ERR_NOMEM)
     ad_error_set(err, status, "out of memory for the linear bands");
@@ -429,6 +451,7 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
   free(cx.ga);
   free(cx.bad);
   free(cx.sig0);
+  free(cx.sigb);
   free(cx.ppres);
   free(cx.part);
   return status;

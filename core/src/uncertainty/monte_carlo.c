@@ -108,7 +108,8 @@ static AdStatus check_options(const AdUncOptions *u, int two_d, AdError *err)
   if ((u->sources & (AD_UNC_MARKERS | AD_UNC_STATIC | AD_UNC_ANTHROPOMETRY |
                      AD_UNC_CALIBRATION)) == 0)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: no source to propagate");
-  if (u->method != AD_UNC_METHOD_MC && u->method != AD_UNC_METHOD_LINEAR)
+  if (u->method != AD_UNC_METHOD_MC && u->method != AD_UNC_METHOD_LINEAR &&
+      u->method != AD_UNC_METHOD_AUTO)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: unknown method %d", (int)u->method);
   if (u->method == AD_UNC_METHOD_LINEAR && two_d)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
@@ -134,8 +135,18 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     return status;
   /* The linear method (linear_bands.c): its Monte Carlo run, for the
    * smoothing's bias, the peaks and the other sources, is a small one. */
+  if (uopt->method == AD_UNC_METHOD_LINEAR && aopt->path != AD_KIN_CONSISTENT &&
+      aopt->path != AD_KIN_RAW)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "uncertainty: the linear method needs the consistent or the raw "
+                        "kinematics");
   AdUncOptions uo_linear = *uopt;
   int linear = uopt->method == AD_UNC_METHOD_LINEAR;
+  if (uopt->method == AD_UNC_METHOD_AUTO)
+    linear = !ctx && (uopt->sources & AD_UNC_MARKERS) &&
+             aopt->smooth.method != AD_SMOOTH_BUTTERWORTH &&
+             (aopt->path == AD_KIN_CONSISTENT || aopt->path == AD_KIN_RAW) &&
+             uopt->n_samples >= AD_UNC_LINEAR_FROM;
   if (linear && uo_linear.n_samples > AD_UNC_LINEAR_MC)
     uo_linear.n_samples = AD_UNC_LINEAR_MC;
   uopt = &uo_linear;
@@ -145,6 +156,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   r->n_frames = nf;
   r->sources = uopt->sources;
+  r->method = linear && (uopt->sources & AD_UNC_MARKERS) ? AD_UNC_METHOD_LINEAR : AD_UNC_METHOD_MC;
   r->lo = malloc(sizeof(double) * (nf * NS + 1));
   r->hi = malloc(sizeof(double) * (nf * NS + 1));
   r->sd = malloc(sizeof(double) * (nf * NS + 1));

@@ -22,10 +22,13 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 static double all_cov[64 * 7];
 static int peak_in, peak_n, vol_in, vol_n;
 static int n_cov;
+/* argv[1] "linear": the first-order method (linear_bands.c), else Monte Carlo. */
+static AdUncMethod method = AD_UNC_METHOD_MC;
 
 static void run_case(const char *label, int motion, double sigma_m, int n_rep, int n_samples)
 {
@@ -70,6 +73,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
     AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
     AdUncOptions u = ad_unc_default_options();
     u.n_samples = n_samples;
+    u.method = method;
     u.seed = 7 + (uint64_t)rep;
     u.sources = AD_UNC_MARKERS | AD_UNC_STATIC;
     AdUncResult *r = NULL;
@@ -190,8 +194,11 @@ static void test_coverage_matrix(void)
            n_cov, all_cov[0], all_cov[n_cov / 2], all_cov[n_cov - 1]);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+  if (argc > 1 && strcmp(argv[1], "linear") == 0)
+    method = AD_UNC_METHOD_LINEAR;
+  printf("method: %s\n", method == AD_UNC_METHOD_LINEAR ? "first order (linear)" : "Monte Carlo");
   AD_TEST_RUN(test_coverage_matrix);
   return ad_test_finish();
 }
