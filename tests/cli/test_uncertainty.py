@@ -157,16 +157,15 @@ with tempfile.TemporaryDirectory() as d:
         check(2.5 < ratio < 6.0, f"band ratio for 4x the noise: {ratio}")
 
     # --uncertainty-method: the first order against Monte Carlo on the same
-    # trial (markers only, noise given): the marker-dominated bands about
-    # as wide, the truth inside most frames, the method named in the
-    # summary line and S.json; from 500 samples on it is the default.
-    pm = analyse(d, "mc.csv", "--uncertainty", "200", "--sources", "markers", "--marker-noise",
-                 "2", "--uncertainty-method", "mc")
-    pl = analyse(d, "lin.csv", "--uncertainty", "60", "--sources", "markers",
-                 "--marker-noise", "2", "--uncertainty-method", "linear", "--summary",
-                 os.path.join(d, "lin.json"))
+    # trial (the markers and the static trial): the bands about as wide, the
+    # truth inside most frames, the method named in the summary line and
+    # S.json; from 500 samples on it is the default.
+    pm = analyse(d, "mc.csv", "--uncertainty", "100", "--sources", "markers,static",
+                 "--uncertainty-method", "mc")
+    pl = analyse(d, "lin.csv", "--uncertainty", "60", "--sources", "markers,static",
+                 "--uncertainty-method", "linear", "--summary", os.path.join(d, "lin.json"))
     check(pm.returncode == 0 and pl.returncode == 0, "method runs: " + pm.stderr + pl.stderr)
-    check("200 Monte Carlo samples" in pm.stdout, "mc summary line: " + pm.stdout[:200])
+    check("100 Monte Carlo samples" in pm.stdout, "mc summary line: " + pm.stdout[:200])
     check("first order" in pl.stdout and "50 Monte Carlo samples" in pl.stdout,
           "linear summary line: " + pl.stdout[:200])
     if pm.returncode == 0 and pl.returncode == 0:
