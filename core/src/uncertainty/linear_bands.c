@@ -57,8 +57,8 @@ typedef struct {
   size_t n, nf;          /* trial frames, series frames */
   int mk[9];             /* TRC index of dynamic marker k, −1 when not linearised */
   double fc[27];         /* the nominal's cut-offs, kinematics order */
-  double *g;             /* 27 × nf × NS × 3: (gx, gv, ga) per coordinate */
-  double *hp;            /* nf × NS × 3: the same for the smoothed pronation */
+  double *g;             /* 27 × nf × 3 × NS: gx, gv, ga per coordinate (solve_g) */
+  double *hp;            /* nf × 3 × NS: the same for the smoothed pronation */
   double *ga, *gb;       /* 27 × n: a_c, b_c (rad/m, TRC frame) */
   unsigned char *bad;    /* nf × NS: a step's analysis had no value */
   double *sig0;          /* n: the nominal's per-frame pronation; NULL: none */
@@ -90,8 +90,9 @@ static double basis(int j, double u)
   return j == 0 ? 1.0 : j == 1 ? u : u * u;
 }
 
-/* dp (3 × nf × NS, central differences D_j) → out (nf × NS × 3: gx, gv, ga;
- * NaN where a step had no value). */
+/* dp (3 × nf × NS, central differences D_j) → out (nf × 3 × NS: per frame
+ * the NS values of gx, then of gv, then of ga; NaN where a step had no
+ * value). */
 static void solve_g(double *out, const double *dp, const AdTrc *dy, size_t nf)
 {
   size_t n = dy->n_frames;
@@ -100,16 +101,16 @@ static void solve_g(double *out, const double *dp, const AdTrc *dy, size_t nf)
     double u = f < n ? (dy->time_s[f] - tm) / h : 0.0;
     for (int q = 0; q < NS; q++) {
       size_t i = f * NS + (size_t)q;
-      double *o = out + 3 * i;
+      double *o = out + f * 3 * NS + (size_t)q;
       double d0 = dp[i], d1 = dp[nf * NS + i], d2 = dp[2 * nf * NS + i];
       if (!isfinite(d0) || !isfinite(d1) || !isfinite(d2) || f >= n) {
-        o[0] = o[1] = o[2] = NAN;
+        o[0] = o[NS] = o[2 * NS] = NAN;
         continue;
       }
       /* D1 = gx; D2 = gx u + gv / h; D3 = gx u² + 2 u gv / h + 2 ga / h². */
       o[0] = d0;
-      o[1] = h * (d1 - d0 * u);
-      o[2] = 0.5 * h * h * (d2 - d0 * u * u - 2.0 * u * o[1] / h);
+      o[NS] = h * (d1 - d0 * u);
+      o[2 * NS] = 0.5 * h * h * (d2 - d0 * u * u - 2.0 * u * o[NS] / h);
     }
   }
 }
@@ -230,10 +231,10 @@ static AdStatus lin_draw(LinCtx *cx, int d, double *ds, double *buf, unsigned ch
         if (!valid[f])
           continue;
         double x = xs[f], v = vs[f], a = as[f];
-        const double *gf = g + f * NS * 3;
+        const double *gx = g + f * NS * 3, *gv = gx + NS, *gacc = gv + NS;
         double *o = ds + f * NS;
         for (int q = 0; q < NS; q++)
-          o[q] += gf[3 * q] * x + gf[3 * q + 1] * v + gf[3 * q + 2] * a;
+          o[q] += gx[q] * x + gv[q] * v + gacc[q] * a;
       }
     }
   }
@@ -248,10 +249,10 @@ static AdStatus lin_draw(LinCtx *cx, int d, double *ds, double *buf, unsigned ch
     for (size_t f = 0; f < nf && f < n; f++) {
       if (!valid[f])
         continue;
-      const double *hf = cx->hp + f * NS * 3;
+      const double *hx = cx->hp + f * NS * 3, *hv = hx + NS, *ha = hv + NS;
       double *o = ds + f * NS;
       for (int q = 0; q < NS; q++)
-        o[q] += hf[3 * q] * s[f] + hf[3 * q + 1] * sd[f] + hf[3 * q + 2] * sdd[f];
+        o[q] += hx[q] * s[f] + hv[q] * sd[f] + ha[q] * sdd[f];
     }
   }
   return AD_OK;
@@ -423,10 +424,11 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
   /* A series without a value in some step has none here. */
   for (size_t i = 0; status == AD_OK && i < nf * NS; i++)
     for (int c = 0; c < 28; c++) {
-      double *g = (c < 27 ? cx.g + (size_t)c * nf * NS * 3 : cx.hp) + 3 * i;
+      double *g = c < 27 ? cx.g + (size_t)c * nf * NS * 3 : cx.hp;
+      g += (i / NS) * 3 * NS + i % NS;
       if (isnan(g[0])) {
         cx.bad[i] = 1;
-        g[0] = g[1] = g[2] = 0.0;
+        g[0] = g[NS] = g[2 * NS] = 0.0;
       }
     }
   if (status == AD_OK) {
