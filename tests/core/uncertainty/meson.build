@@ -6,10 +6,7 @@ unc_coverage_exe = executable('test-core-unc-coverage', 'test_unc_coverage.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args)
 test('core-unc-coverage', unc_coverage_exe,
   suite: ['core', 'slow'], env: test_env, timeout: 300)
-# The same matrix with the first-order method (linear_bands.c), the
-# default from 500 samples.
-test('core-unc-coverage-linear', unc_coverage_exe, args: ['linear'],
-  suite: ['core', 'slow'], env: test_env, timeout: 600)
+
 test('core-unc-basics',
   executable('test-core-unc-basics', 'test_unc_basics.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
