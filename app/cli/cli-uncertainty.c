@@ -31,7 +31,7 @@ void ad_cli_unc_options_init(AdCliUncOptions *u)
   u->seed = 1;
   u->sources = NULL;
   u->marker_noise_mm = NAN;
-  u->method = AD_UNC_METHOD_AUTO;
+  u->method = AD_UNC_METHOD_MC;
   u->method_given = 0;
 }
 
@@ -46,9 +46,8 @@ void ad_cli_unc_usage(FILE *f)
             "                        from the data)\n"));
   fprintf(f, "%s",
           _("         [--uncertainty-method mc|linear]  the marker noise's spread by Monte\n"
-            "                        Carlo, or to first order (faster; the other errors\n"
-            "                        and the smoothing's bias from 50 samples); default\n"
-            "                        linear from 500 samples on, else mc\n"));
+            "                        Carlo (default), or to first order (faster; the other\n"
+            "                        errors and the smoothing's bias from 50 samples)\n"));
 }
 
 int ad_cli_unc_parse(const char *opt, const char *v, AdCliUncOptions *u, int *ok)

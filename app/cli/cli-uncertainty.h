@@ -17,7 +17,7 @@ typedef struct {
   guint64 seed;           /* --seed S, default 1 */
   const char *sources;    /* --sources LIST, NULL = all the input allows */
   double marker_noise_mm; /* --marker-noise MM, NaN = estimate from the data */
-  AdUncMethod method;     /* --uncertainty-method mc|linear; default AD_UNC_METHOD_AUTO */
+  AdUncMethod method;     /* --uncertainty-method mc|linear; default AD_UNC_METHOD_MC */
   int method_given;       /* 1 when --uncertainty-method was given */
 } AdCliUncOptions;
 

@@ -159,7 +159,7 @@ with tempfile.TemporaryDirectory() as d:
     # --uncertainty-method: the first order against Monte Carlo on the same
     # trial (the markers and the static trial): the bands about as wide, the
     # truth inside most frames, the method named in the summary line and
-    # S.json; from 500 samples on it is the default.
+    # S.json; Monte Carlo by default.
     pm = analyse(d, "mc.csv", "--uncertainty", "100", "--sources", "markers,static",
                  "--uncertainty-method", "mc")
     pl = analyse(d, "lin.csv", "--uncertainty", "60", "--sources", "markers,static",
@@ -182,9 +182,6 @@ with tempfile.TemporaryDirectory() as d:
             check(n > 0 and inside >= 0.7 * n, f"linear {s}: truth inside in {inside} of {n}")
         with open(os.path.join(d, "lin.json")) as f:
             check(json.load(f)["uncertainty"]["method"] == "linear", "method in S.json")
-    p = analyse(d, "auto.csv", "--uncertainty", "500", "--sources", "markers", "--marker-noise",
-                "2")
-    check(p.returncode == 0 and "first order" in p.stdout, "linear by default at 500 samples")
 
     # Without --uncertainty, no band columns.
     p = analyse(d, "plain.csv")

@@ -91,20 +91,21 @@ double ad_unc_series_value(const AdAnalysis *a, size_t f, int k);
 
 /* AdUncOptions.method: how the markers source's spread is found. */
 typedef enum {
-  AD_UNC_METHOD_MC = 0,   /* Monte Carlo: n_samples perturbed analyses */
+  AD_UNC_METHOD_MC = 0,   /* Monte Carlo: n_samples perturbed analyses (the default) */
   AD_UNC_METHOD_LINEAR,   /* first order (linear_bands.c): 168 analyses with a small step on
                              each marker coordinate and on the pronation step's per-frame
                              signal (consistent.c step 4), and draws of the linearised
                              model's noise (no analysis); the smoothing's bias, the peaks and
                              the other sources from a Monte Carlo run of min(n_samples,
                              AD_UNC_LINEAR_MC) samples. 3D input and spline smoothing only
-                             (AD_ERR_BAD_INPUT otherwise). Measured (README "Uncertainty",
-                             bench-unc-linear) as calibrated as Monte Carlo on the default
-                             kinematics and about 2× cheaper than 1000 samples */
-  AD_UNC_METHOD_AUTO      /* the default: LINEAR where it applies (3D input, the markers
-                             source, spline smoothing, the consistent or raw kinematics) and
-                             n_samples ≥ AD_UNC_LINEAR_FROM (below that the samples cost
-                             less than its steps), MC otherwise */
+                             (AD_ERR_BAD_INPUT otherwise). About 2× cheaper than 1000
+                             samples; measured (README "Uncertainty", core-unc-coverage
+                             linear) within 90–98 % on 51 of 56 virtual-lab components
+                             against Monte Carlo's 54, so not the default */
+  AD_UNC_METHOD_AUTO      /* LINEAR where it applies (3D input, the markers source, spline
+                             smoothing, the consistent or raw kinematics) and n_samples ≥
+                             AD_UNC_LINEAR_FROM (below that the samples cost less than its
+                             steps), MC otherwise */
 } AdUncMethod;
 #define AD_UNC_LINEAR_FROM 500
 #define AD_UNC_LINEAR_MC 50
@@ -127,7 +128,7 @@ typedef struct {
                               only 88–90 % of the frames for 4 of 56 virtual-lab components
                               (README "Uncertainty"), so it is not calibrated; where a
                               dynamic marker has no cut-off the samples use GCV */
-  AdUncMethod method;      /* AD_UNC_METHOD_AUTO (default), _MC or _LINEAR */
+  AdUncMethod method;      /* AD_UNC_METHOD_MC (default), _LINEAR or _AUTO */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);

@@ -101,7 +101,7 @@ AdUncOptions ad_unc_default_options(void)
   o.spread = ad_anthro_spread_default();
   o.n_threads = 2;
   o.level = 0.95;
-  o.method = AD_UNC_METHOD_AUTO;
+  o.method = AD_UNC_METHOD_MC;
   return o;
 }
 
