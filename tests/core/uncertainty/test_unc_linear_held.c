@@ -27,8 +27,11 @@
 
 /* tol: the bar on |first order / true − 1| for every torque but T21x2,
  * whose noise also reaches it through the pronation's own smoothing of the
- * unsmoothed markers (consistent.c step 4), which the first order leaves
- * out (measured: 0.2× to 2.4× the true SD); it is printed, not held. */
+ * unsmoothed markers (consistent.c step 4): the first order carries it
+ * through that step (linear_bands.c), with the pronation's GCV choice made
+ * per draw, but on a held arm that choice is erratic (measured: 0.33, 1.18
+ * and 1.49× the true SD on the three poses; before the pronation step was
+ * in the first order 0.2–2.4×); it is printed, not held. */
 static void held_case(uint64_t pose_seed, double sigma, double tol)
 {
   AdVlabSubject s;
