@@ -12,7 +12,11 @@
  * Also printed: the true joint-angle coverage, and per component the
  * nominal's true bias (mean error over the realisations), its RMS error and
  * the band's RMS SD. The noise is estimated from the data as the CLI does
- * (uncertainty.h), so the estimator is part of what is tested. */
+ * (uncertainty.h), so the estimator is part of what is tested.
+ * `test-core-unc-coverage linear` runs the same matrix with the first-order
+ * method (linear_bands.c): measured 88.9–99.1 %, median 96.2 %, 51 of 56
+ * within 90–98 %, so it fails these bars and is not registered as a test
+ * (README "Uncertainty"). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
