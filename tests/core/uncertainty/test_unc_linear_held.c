@@ -126,8 +126,8 @@ static void held_case(uint64_t pose_seed, double sigma, double tol)
 
 static void test_held_pose(void)
 {
-  /* Measured (T21x2 aside): pose 3 0.73–0.84 (low for every
-   * component: not explained), poses 7 and 11 0.89–1.17. */
+  /* Measured (T21x2 aside): pose 3 0.77–0.85 (low for every
+   * component: not explained), poses 7 and 11 0.93–1.19. */
   held_case(3, 1e-3, 0.45);
   held_case(7, 3e-3, 0.25);
   held_case(11, 1e-3, 0.25);
