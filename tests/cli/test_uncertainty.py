@@ -182,6 +182,9 @@ with tempfile.TemporaryDirectory() as d:
             check(n > 0 and inside >= 0.7 * n, f"linear {s}: truth inside in {inside} of {n}")
         with open(os.path.join(d, "lin.json")) as f:
             check(json.load(f)["uncertainty"]["method"] == "linear", "method in S.json")
+    # Its frames are the trial's: a time window is refused with a reason.
+    p = analyse(d, "w.csv", "--uncertainty", "20", "--uncertainty-method", "linear", "--from", "1")
+    check(p.returncode == 1 and "time window" in p.stderr, f"linear with --from: {p.stderr!r}")
 
     # Without --uncertainty, no band columns.
     p = analyse(d, "plain.csv")

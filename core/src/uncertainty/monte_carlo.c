@@ -8,6 +8,8 @@
 #include "armdyn/uncertainty.h"
 #include "unc_internal.h"
 
+#include "armdyn/lab_axes.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -140,10 +142,19 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     return ad_error_set(err, AD_ERR_BAD_INPUT,
                         "uncertainty: the linear method needs the consistent or the raw "
                         "kinematics");
+  /* The first order's steps and draws are indexed by the trial's frames:
+   * not with a time window (the analysis' frames a part of them). */
+  size_t first = 0;
+  int windowed =
+      ad_trc_window(dynamic_trc, aopt->from_s, aopt->to_s, &first) < dynamic_trc->n_frames;
+  if (uopt->method == AD_UNC_METHOD_LINEAR && windowed)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "uncertainty: the linear method does not take a time window; use "
+                        "Monte Carlo");
   AdUncOptions uo_linear = *uopt;
   int linear = uopt->method == AD_UNC_METHOD_LINEAR;
   if (uopt->method == AD_UNC_METHOD_AUTO)
-    linear = !ctx && (uopt->sources & AD_UNC_MARKERS) &&
+    linear = !ctx && !windowed && (uopt->sources & AD_UNC_MARKERS) &&
              aopt->smooth.method != AD_SMOOTH_BUTTERWORTH &&
              (aopt->path == AD_KIN_CONSISTENT || aopt->path == AD_KIN_RAW) &&
              uopt->n_samples >= AD_UNC_LINEAR_FROM;
