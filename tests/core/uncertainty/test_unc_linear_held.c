@@ -10,7 +10,8 @@
  * 45 % (pose 3) or 25 % per component, T21x2 excepted (below). No
  * motion: the linearisation is exact to first order, so this checks the
  * Jacobian steps and the smoothed noise's covariance against an
- * independent measurement. */
+ * independent measurement. Also: the pronation refit's exact gain that
+ * the first order uses (AdPronationProbe) against finite differences. */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
@@ -160,9 +161,108 @@ static void test_bad_method(void)
   ad_vlab_trial_free(t);
 }
 
+/* sig_out at frame f (probe.sig_out = buf) and the coordinate's smoothed
+ * value there, with coordinate c of TRC marker mi moved by dx at frame f
+ * only (whole = 0) or at every frame (whole = 1). */
+static void probe_step(double *sig_f, double *smooth_f, const AdTrc *st, const AdTrc *dy,
+                       AdAnalysisOptions *o, size_t f, int mi, int c, double dx, int whole)
+{
+  size_t n = dy->n_frames;
+  AdTrc *w = ad_unc_trc_clone(dy), *sm = ad_unc_trc_clone(dy);
+  memcpy(w->xyz_m, dy->xyz_m, sizeof(double) * 3 * n * dy->n_markers);
+  memcpy(sm->xyz_m, dy->xyz_m, sizeof(double) * 3 * n * dy->n_markers);
+  for (size_t g = whole ? 0 : f; g < (whole ? n : f + 1); g++)
+    w->xyz_m[(g * dy->n_markers + (size_t)mi) * 3 + (size_t)c] += dx;
+  AdAnalysis *a = NULL;
+  AdError err;
+  AD_CHECK(ad_analysis_run(&a, st, w, o, &err) == AD_OK);
+  ad_analysis_free(a);
+  *sig_f = o->smooth.pronation_probe->sig_out[f];
+  double sg;
+  static double cut[64 * 3];
+  AD_CHECK(ad_unc_smooth_markers(&sg, sm, NULL, cut, w, &o->protocol, &o->smooth, &err) == AD_OK);
+  *smooth_f = sm->xyz_m[(f * dy->n_markers + (size_t)mi) * 3 + (size_t)c];
+  ad_trc_free(w);
+  ad_trc_free(sm);
+}
+
+/* AdPronationProbe.gain_out (pronation.c's exact gain a of the per-frame
+ * refit on a measured marker, the rest of the pose held; analysis frame)
+ * against finite differences of sig_out on a moving virtual-lab trial.
+ * Moving one coordinate by ±0.1 mm at frame f gives d1 = a + b·s, with b
+ * the refit's gain through the pose fitted to the smoothed markers and s
+ * the smoother's own weight at f (measured on the smoothed markers); the
+ * same step at every frame, which the spline keeps, gives d2 = a + b; so
+ * a = d2 − (d2 − d1)/(1 − s). Within 10 % of the larger of |a| and
+ * 1 rad/m (a sign or a coordinate mix-up fails). The default lab axes and
+ * a right arm: the analysis frame is the TRC's moved to the static
+ * origin. */
+static void test_pronation_gain(void)
+{
+  AdVlabSubject s;
+  AdVlabTrial *t = unc_trial_new(&s, 7);
+  if (!t)
+    return;
+  AdRng rng;
+  ad_rng_seed(&rng, 5);
+  AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+  AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  AdAnalysisOptions o = unc_analysis_options();
+  size_t n = dy->n_frames;
+  double *sig = malloc(sizeof(double) * n), *gain = malloc(sizeof(double) * n * 27);
+  AdPronationProbe probe = {sig, gain, NULL, NAN};
+  o.smooth.pronation_probe = &probe;
+  AdAnalysis *a = NULL;
+  AdError err;
+  AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
+  ad_analysis_free(a);
+  AD_CHECK(probe.cutoff_hz > 0.5 && probe.cutoff_hz < 20.0);
+  double *g0 = malloc(sizeof(double) * n * 27);
+  memcpy(g0, gain, sizeof(double) * n * 27);
+  probe.gain_out = NULL;
+  double worst = 0.0;
+  int checked = 0;
+  static const size_t frames[2] = {90, 270};
+  for (int fi = 0; fi < 2; fi++)
+    for (int k = 3; k < 9; k += 2)
+      for (int c = 0; c < 3; c++) {
+        size_t f = frames[fi];
+        int mi = ad_trc_find(dy, o.protocol.name[AD_MK_DYNAMIC + k]);
+        AD_CHECK(mi >= 0);
+        if (mi < 0 || !isfinite(sig[f]))
+          continue;
+        double ga = g0[27 * f + 3 * (size_t)k + (size_t)c];
+        double sp, sm, xp, xm, wp, wm, yp, ym;
+        probe_step(&sp, &xp, st, dy, &o, f, mi, c, 1e-4, 0);
+        probe_step(&sm, &xm, st, dy, &o, f, mi, c, -1e-4, 0);
+        probe_step(&wp, &yp, st, dy, &o, f, mi, c, 1e-4, 1);
+        probe_step(&wm, &ym, st, dy, &o, f, mi, c, -1e-4, 1);
+        double d1 = (sp - sm) / 2e-4, d2 = (wp - wm) / 2e-4, sw = (xp - xm) / 2e-4;
+        double fd = d2 - (d2 - d1) / (1.0 - sw);
+        double e = fabs(fd - ga) / fmax(fabs(ga), 1.0);
+        worst = fmax(worst, e);
+        checked++;
+        if (getenv("ARMDYN_TEST_VERBOSE"))
+          printf("f %zu k %d c %d: a %.4f fd %.4f d1 %.4f d2 %.4f s %.4f\n", f, k, c, ga, fd, d1, d2, sw);
+        AD_CHECK_MSG(e < 0.10, "frame %zu marker %d coordinate %d: gain %.3f, differences %.3f "
+                               "(d1 %.3f, d2 %.3f, s %.3f)",
+                     f, k, c, ga, fd, d1, d2, sw);
+      }
+  printf("pronation refit gain against finite differences: %d checked, worst %.1f %%\n",
+         checked, 100.0 * worst);
+  AD_CHECK(checked >= 15);
+  free(sig);
+  free(gain);
+  free(g0);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_vlab_trial_free(t);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_held_pose);
+  AD_TEST_RUN(test_pronation_gain);
   AD_TEST_RUN(test_bad_method);
   return ad_test_finish();
 }
