@@ -6,11 +6,12 @@
  * TRUE torque by the linear band per component (the issue's bar 90–98 %),
  * and the ratio of the linear band's SD to the Monte Carlo band's SD (60
  * samples, as the coverage test) per component, median and worst over the
- * frames. Also the bands' CPU time. A benchmark, not a test: the linear
- * method is measured as not calibrated (README "Uncertainty"), so it
- * prints figures (`ninja -C build benchmarks`; ARMDYN_UNC_LINEAR_REPS
- * realisations per condition, default 8; about 70 s of CPU at 8;
- * ARMDYN_UNC_LINEAR_RAW=1: with the raw kinematics instead). */
+ * frames, and both methods' counts within 90–98 %. Also the bands' CPU
+ * time. A benchmark, not a test: it prints figures (README "Uncertainty";
+ * `ninja -C build benchmarks`; ARMDYN_UNC_LINEAR_REPS realisations per
+ * condition, default 8; about 90 s of CPU at 8; ARMDYN_UNC_LINEAR_RAW=1:
+ * with the raw kinematics instead; ARMDYN_UNC_LINEAR_FRAMES: one
+ * realisation frame by frame, below). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
