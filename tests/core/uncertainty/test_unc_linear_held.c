@@ -155,6 +155,31 @@ static void test_bad_method(void)
   AdUncResult *r = NULL;
   AD_CHECK(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_ERR_BAD_INPUT);
   AD_CHECK(r == NULL);
+  /* The first order's frames are the trial's: a time window is refused. */
+  AdAnalysisOptions ow = o;
+  ow.from_s = 1.0;
+  AdAnalysis *aw = NULL;
+  AD_CHECK(ad_analysis_run(&aw, st, dy, &ow, &err) == AD_OK);
+  u.method = AD_UNC_METHOD_LINEAR;
+  u.n_samples = 20;
+  if (aw)
+    AD_CHECK(ad_unc_run(&r, aw, st, dy, &ow, &u, &err) == AD_ERR_BAD_INPUT && r == NULL);
+  /* AUTO: Monte Carlo there and below AD_UNC_LINEAR_FROM samples, the
+   * first order from there on (markers only: the result says which ran). */
+  u.method = AD_UNC_METHOD_AUTO;
+  u.sources = AD_UNC_MARKERS;
+  u.sensitivity_samples = 0;
+  if (aw && ad_unc_run(&r, aw, st, dy, &ow, &u, &err) == AD_OK)
+    AD_CHECK(r->method == AD_UNC_METHOD_MC && r->n_samples == 20);
+  ad_unc_free(r);
+  r = NULL;
+  ad_analysis_free(aw);
+  u.n_samples = AD_UNC_LINEAR_FROM;
+  AD_CHECK(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_OK);
+  if (r)
+    AD_CHECK(r->method == AD_UNC_METHOD_LINEAR && r->n_samples == AD_UNC_LINEAR_MC);
+  ad_unc_free(r);
+  r = NULL;
   ad_analysis_free(a);
   ad_trc_free(st);
   ad_trc_free(dy);
