@@ -145,7 +145,7 @@ int ad_unc_lin_nominal_pronation(LinCtx *cx, AdError *err)
   o.anthro_perturb = NULL;
   o.smooth.pronation_probe = &probe;
   for (size_t f = 0; f < n; f++)
-    cx->sig0[f] = NAN;
+    cx->sig0[f] = cx->sigb[f] = NAN;
   AdAnalysis *a = NULL;
   if (!gan || ad_analysis_run(&a, proto->st, proto->dy, &o, err) != AD_OK) {
     free(gan);
