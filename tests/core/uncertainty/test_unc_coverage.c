@@ -12,7 +12,11 @@
  * Also printed: the true joint-angle coverage, and per component the
  * nominal's true bias (mean error over the realisations), its RMS error and
  * the band's RMS SD. The noise is estimated from the data as the CLI does
- * (uncertainty.h), so the estimator is part of what is tested. */
+ * (uncertainty.h), so the estimator is part of what is tested.
+ * `test-core-unc-coverage linear` runs the same matrix with the first-order
+ * method (linear_bands.c): measured 88.9–99.1 %, median 96.2 %, 51 of 56
+ * within 90–98 %, so it fails these bars and is not registered as a test
+ * (README "Uncertainty"). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
@@ -22,10 +26,13 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 static double all_cov[64 * 7];
 static int peak_in, peak_n, vol_in, vol_n;
 static int n_cov;
+/* argv[1] "linear": the first-order method (linear_bands.c), else Monte Carlo. */
+static AdUncMethod method = AD_UNC_METHOD_MC;
 
 static void run_case(const char *label, int motion, double sigma_m, int n_rep, int n_samples)
 {
@@ -70,6 +77,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
     AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
     AdUncOptions u = ad_unc_default_options();
     u.n_samples = n_samples;
+    u.method = method;
     u.seed = 7 + (uint64_t)rep;
     u.sources = AD_UNC_MARKERS | AD_UNC_STATIC;
     AdUncResult *r = NULL;
@@ -190,8 +198,11 @@ static void test_coverage_matrix(void)
            n_cov, all_cov[0], all_cov[n_cov / 2], all_cov[n_cov - 1]);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+  if (argc > 1 && strcmp(argv[1], "linear") == 0)
+    method = AD_UNC_METHOD_LINEAR;
+  printf("method: %s\n", method == AD_UNC_METHOD_LINEAR ? "first order (linear)" : "Monte Carlo");
   AD_TEST_RUN(test_coverage_matrix);
   return ad_test_finish();
 }
