@@ -251,8 +251,10 @@ static void test_trials(void)
     /* The video choosers open where the session's videos are (they opened
      * on GTK's Recent list), and camera 2's beside camera 1's choice. */
     GtkWidget *dv = ad_trial_dialog_new(NULL, db, 2, AD_TRIAL_DYNAMIC);
-    GtkWidget *b1 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, "Video of camera 1");
-    GtkWidget *b2 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, "Video of camera 2");
+    g_autofree char *t1 = g_strdup_printf(_("Video of camera %d"), 1);
+    g_autofree char *t2 = g_strdup_printf(_("Video of camera %d"), 2);
+    GtkWidget *b1 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, t1);
+    GtkWidget *b2 = ui_test_find_typed(dv, GTK_TYPE_FILE_CHOOSER_BUTTON, t2);
     AD_CHECK(b1 && b2);
     g_autofree char *want = g_path_get_dirname(v1);
     g_autofree char *got = b1 ? gtk_file_chooser_get_current_folder(GTK_FILE_CHOOSER(b1)) : NULL;
@@ -307,7 +309,10 @@ static void test_trials(void)
   /* Nothing set the offset yet: the dialog says so and Find from the Sound
    * is the button to press (a technician left the 0 and added the trial). */
   GtkWidget *sync_b = ui_test_find(dlg, is_button_labelled, _("Find from the _Sound"));
-  GtkWidget *hint = ui_test_find(dlg, label_starts, _("Not synchronised yet"));
+  const char *unsynced = _("Not synchronised yet: press Find from the Sound (both "
+                            "videos have sound), or Mark an Event… in both videos.");
+  g_autofree char *unsynced_head = g_strndup(unsynced, strcspn(unsynced, ":"));
+  GtkWidget *hint = ui_test_find(dlg, label_starts, unsynced_head);
   AD_CHECK_MSG(hint != NULL, "no 'Not synchronised yet' line before any sync");
   AD_CHECK(sync_b && gtk_style_context_has_class(gtk_widget_get_style_context(sync_b),
                                                   "suggested-action"));
