@@ -42,7 +42,7 @@ cli_sources += files('cli/cli-real-trial.c')
 # uncertainty (issue 16): analyse --uncertainty N
 cli_sources += files('cli/cli-uncertainty.c')
 
-cli_sources += files('cli/cmd-track.c', 'cli/cmd-sync.c')
+cli_sources += files('cli/cmd-track.c', 'cli/cmd-track-pair.c', 'cli/cmd-sync.c')
 
 # formats (issue 15): C3D/TRC/MOT/STO conversion and the marker loader
 cli_sources += files('cli/cmd-convert.c', 'cli/cli-markers.c', 'cli/cmd-trial-import.c')

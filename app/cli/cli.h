@@ -47,6 +47,10 @@ int ad_cli_demo_db(const AdCliGlobal *g, int argc, char **argv);
 /* video-tracking */
 int ad_cli_video(const AdCliGlobal *g, int argc, char **argv);
 int ad_cli_track(const AdCliGlobal *g, int argc, char **argv);
+/* `track` with two videos (cmd-track-pair.c): both cameras tracked together. */
+int ad_cli_track_pair(const char *const video[2], const char *const seed[2],
+                      const char *const out[2], const char *calib_path, long offset, long from,
+                      long to, int backward);
 int ad_cli_sync(const AdCliGlobal *g, int argc, char **argv);
 
 /* report */

@@ -29,6 +29,8 @@ static void usage(FILE *out)
   fprintf(out, "%s",
           _("usage: armdyn-cli track --video FILE --seed S.csv --out T.csv [--from N] [--to M]\n"
             "                        [--backward] [--calib calib.ini --camera K --other T2.csv]\n"
+            "       armdyn-cli track --video V1 --video V2 --seed S1.csv --seed S2.csv\n"
+            "                        --out T1.csv --out T2.csv --calib calib.ini [--offset D] …\n"
             "\n"
             "  --video FILE   the camera's video (or image sequence)\n"
             "  --seed FILE    marker,frame,u,v: where each marker starts (px, origin top-left)\n"
@@ -38,7 +40,12 @@ static void usage(FILE *out)
             "  --to M         last frame (default the video's last)\n"
             "  --backward     track from M down to N\n"
             "  --calib FILE   the calibration, with --camera K (this video's camera, from 1)\n"
-            "  --other FILE   the partner camera's track: its epipolar lines guide the search\n"));
+            "  --other FILE   the partner camera's track: its epipolar lines guide the search\n"
+            "  two --video, --seed and --out (camera 1, then camera 2) with --calib: both\n"
+            "                 cameras tracked together, each helped by the other in every frame\n"
+            "  --offset D     with two videos: camera 1's frame n is camera 2's frame n − D\n"
+            "                 (the offset `sync` prints; default 0); --from, --to count\n"
+            "                 camera 1's frames\n"));
 }
 
 typedef struct {
@@ -79,9 +86,22 @@ static int parse_frame(const char *opt, const char *v, long *out)
 
 typedef struct {
   const char *video, *seed, *out, *calib, *other;
-  long from, to, camera;
-  int backward;
+  const char *video2, *seed2, *out2; /* the second of two cameras */
+  long from, to, camera, offset;
+  int backward, from_set, to_set;
 } Args;
+
+/* Sets *first, or *second when *first is set; 0 when both are. */
+static int set_once_or_twice(const char **first, const char **second, const char *v)
+{
+  if (!*first)
+    *first = v;
+  else if (!*second)
+    *second = v;
+  else
+    return 0;
+  return 1;
+}
 
 static int parse_args(Args *a, int argc, char **argv)
 {
@@ -96,23 +116,36 @@ static int parse_args(Args *a, int argc, char **argv)
       a->backward = 1;
     } else if (strcmp(o, "--video") == 0 || strcmp(o, "--seed") == 0 || strcmp(o, "--out") == 0 ||
                strcmp(o, "--calib") == 0 || strcmp(o, "--other") == 0 ||
-               strcmp(o, "--from") == 0 || strcmp(o, "--to") == 0 || strcmp(o, "--camera") == 0) {
+               strcmp(o, "--from") == 0 || strcmp(o, "--to") == 0 || strcmp(o, "--camera") == 0 ||
+               strcmp(o, "--offset") == 0) {
       if (!(v = ad_cli_value(CMD, argc, argv, &i)))
         return 2;
+      int ok = 1;
       if (strcmp(o, "--video") == 0)
-        a->video = v;
+        ok = set_once_or_twice(&a->video, &a->video2, v);
       else if (strcmp(o, "--seed") == 0)
-        a->seed = v;
+        ok = set_once_or_twice(&a->seed, &a->seed2, v);
       else if (strcmp(o, "--out") == 0)
-        a->out = v;
-      else if (strcmp(o, "--calib") == 0)
+        ok = set_once_or_twice(&a->out, &a->out2, v);
+      else if (strcmp(o, "--offset") == 0) {
+        char *end = NULL;
+        a->offset = strtol(v, &end, 10);
+        if (!*v || *end) {
+          ad_cli_error(CMD, _("--offset needs a whole number of frames, not '%s'"), v);
+          return 2;
+        }
+      } else if (strcmp(o, "--calib") == 0)
         a->calib = v;
       else if (strcmp(o, "--other") == 0)
         a->other = v;
-      else if (strcmp(o, "--from") == 0 ? !parse_frame(o, v, &a->from)
-               : strcmp(o, "--to") == 0 ? !parse_frame(o, v, &a->to)
+      else if (strcmp(o, "--from") == 0 ? (a->from_set = 1, !parse_frame(o, v, &a->from))
+               : strcmp(o, "--to") == 0 ? (a->to_set = 1, !parse_frame(o, v, &a->to))
                                         : !parse_frame(o, v, &a->camera) || a->camera < 1)
         return 2;
+      if (!ok) {
+        ad_cli_error(CMD, _("%s is given more than twice"), o);
+        return 2;
+      }
     } else {
       ad_cli_error(CMD, _("unknown option %s"), o);
       return 2;
@@ -121,6 +154,14 @@ static int parse_args(Args *a, int argc, char **argv)
   if (!a->video || !a->seed || !a->out) {
     ad_cli_error(CMD, _("--video, --seed and --out are required"));
     return 2;
+  }
+  if (a->video2 || a->seed2 || a->out2) {
+    if (!(a->video2 && a->seed2 && a->out2 && a->calib) || a->other || a->camera) {
+      ad_cli_error(CMD, _("two cameras need --video, --seed and --out twice each and --calib "
+                          "(not --camera or --other)"));
+      return 2;
+    }
+    return 0;
   }
   if ((a->calib || a->other || a->camera) && !(a->calib && a->other && a->camera)) {
     ad_cli_error(CMD, _("--calib, --camera and --other go together"));
@@ -221,6 +262,12 @@ int ad_cli_track(const AdCliGlobal *g, int argc, char **argv)
   int rc = parse_args(&a, argc, argv);
   if (rc != 0)
     return rc < 0 ? 0 : rc;
+  if (a.video2) {
+    const char *video[2] = {a.video, a.video2}, *seed[2] = {a.seed, a.seed2};
+    const char *out[2] = {a.out, a.out2};
+    return ad_cli_track_pair(video, seed, out, a.calib, a.offset, a.from_set ? a.from : -1,
+                             a.to_set ? a.to : -1, a.backward);
+  }
   AdError err;
   ad_error_clear(&err);
   AdTrack *seeds = NULL, *other = NULL;

@@ -297,6 +297,25 @@ typedef struct {
 
 AdStatus ad_tracker_run(AdTracker *t, long from, long to, const AdTrackerRun *run, AdError *err);
 
+/* The two calibrated cameras of a trial tracked together: each camera's
+ * tracker gets the other camera's TRACKED positions of the same frame
+ * (camera 0 and camera 1 each set up with ad_tracker_set_stereo, and
+ * clusters for the 3D re-acquisition of a searching marker). The pair
+ * borrows both trackers (free the pair first); NULL when they are not two
+ * trackers of the same markers, or out of memory. */
+typedef struct AdTrackerPair AdTrackerPair;
+AdTrackerPair *ad_tracker_pair_new(AdTracker *camera0, AdTracker *camera1);
+void ad_tracker_pair_free(AdTrackerPair *p);
+
+/* One frame of both cameras (frame[c]: camera c's frame, NULL when its
+ * video has none: the other is then stepped alone), as ad_tracker_step.
+ * out[c]: n_markers points each. Each frame one camera is stepped twice
+ * (once alone, then again from the same state with the other's positions),
+ * so a pair step costs about three camera steps. */
+AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
+                              const long frame_index[2], AdTrackPoint *const out[2],
+                              AdError *err);
+
 /* "tracked", "uncertain", "lost" (the T.csv state column). */
 const char *ad_track_state_name(AdTrackState state);
 /* Inverse of ad_track_state_name; -1 for an unknown name. */

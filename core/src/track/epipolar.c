@@ -56,22 +56,30 @@ AdStatus ad_epipolar_curve(double *uv, size_t max_points, size_t *n_points,
   return AD_OK;
 }
 
+int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v)
+{
+  if (ad_dlt_camera_centre(cam, C) != AD_OK)
+    return -1;
+  double uc, vc;
+  ad_dlt_correct(cam, u, v, &uc, &vc);
+  const double *L = cam->L;
+  AdVec3 nu = ad_v3(L[0] - uc * L[8], L[1] - uc * L[9], L[2] - uc * L[10]);
+  AdVec3 nv = ad_v3(L[4] - vc * L[8], L[5] - vc * L[9], L[6] - vc * L[10]);
+  AdVec3 n = ad_v3_cross(nu, nv);
+  double nn = sqrt(ad_v3_dot(n, n));
+  if (!(nn > 0))
+    return -1;
+  *d = ad_v3_scale(n, 1.0 / nn);
+  return 0;
+}
+
 int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDltCamera *other,
                       AdVec3 X_guess, double uo, double vo)
 {
-  AdVec3 C;
-  if (ad_dlt_camera_centre(other, &C) != AD_OK)
+  AdVec3 C, d;
+  if (ad_stereo_ray(&C, &d, other, uo, vo) != 0)
     return -1;
-  double uc, vc;
-  ad_dlt_correct(other, uo, vo, &uc, &vc);
-  const double *L = other->L;
-  AdVec3 nu = ad_v3(L[0] - uc * L[8], L[1] - uc * L[9], L[2] - uc * L[10]);
-  AdVec3 nv = ad_v3(L[4] - vc * L[8], L[5] - vc * L[9], L[6] - vc * L[10]);
-  AdVec3 d = ad_v3_cross(nu, nv);
-  double dd = ad_v3_dot(d, d);
-  if (!(dd > 0))
-    return -1;
-  AdVec3 X = ad_v3_add(C, ad_v3_scale(d, ad_v3_dot(ad_v3_sub(X_guess, C), d) / dd));
+  AdVec3 X = ad_v3_add(C, ad_v3_scale(d, ad_v3_dot(ad_v3_sub(X_guess, C), d)));
   return ad_dlt_project(self, X, u, v);
 }
 

@@ -11,6 +11,8 @@ core_sources += files(
   'tracker_reacquire.c',
   'tracker_rigid.c',
   'tracker_run.c',
+  'tracker_stereo_rigid.c',
+  'tracker_pair.c',
   'track_clusters.c',
   'epipolar.c',
   'sync_audio.c',

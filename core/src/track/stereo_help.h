@@ -12,6 +12,10 @@
 int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDltCamera *other,
                       AdVec3 X_guess, double uo, double vo);
 
+/* Camera cam's ray through its observed pixel (u, v): centre C and unit
+ * direction d (m, lab). Returns 0, or -1 when the camera has no centre. */
+int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v);
+
 /* The point of line (corrected pixels of camera b, ad_dlt_epipolar_line)
  * nearest to b's observed pixel (u0, v0), as an observed pixel. Returns 0,
  * or -1 when the lens cannot be inverted there. */

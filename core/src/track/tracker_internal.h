@@ -62,6 +62,10 @@ typedef struct {
   int q_next;                 /* it came from the next segment's markers */
   int pick_ok;                /* pick: the blob at it this frame */
   AdBlob pick;
+  /* Stereo (tracker_stereo_rigid.c): its 3D point this frame (TRACKED
+   * here and seen by the other camera), m, lab. */
+  int X_ok;
+  AdVec3 X_now;
 } Marker;
 
 struct AdTracker {
@@ -84,6 +88,11 @@ struct AdTracker {
   int clusters;           /* 1 when a marker has a cluster */
   double *hist;           /* n × AD_TRK_HIST × 2: clean positions by step (NaN: none) */
   int *rigid_clean;       /* 2 n: scratch of tracker_rigid.c */
+  /* The 3D distances of each marker to its cluster mates (tracker_stereo_rigid.c):
+   * mate: n × AD_TRK_MAX_ANCHORS indices (-1: none); dist: n × AD_TRK_MAX_ANCHORS × 3
+   * (count, sum, sum of squares, m). NULL until clusters are set. */
+  int *mate;
+  double *dist;
 };
 
 /* Kalman filter per axis (tracker.c). */
@@ -136,6 +145,16 @@ void ad_trk_remember_3d(AdTracker *t, Marker *m, double u, double v, const doubl
  * of its mates is and the next segment's markers predicted it. */
 int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, double *u,
                          double *v, double *s);
+
+/* Stereo and rigid clusters (tracker_stereo_rigid.c): the mates' table
+ * (after ad_tracker_set_clusters); after the outcome, each marker's 3D
+ * point of this frame and the distances learnt from them; the prediction
+ * of marker i from the other camera's ray through ouv and its mates'
+ * distances: up to 2 places (uv: 2 × 2 px) ± s, the number returned. */
+int ad_trk_stereo_mates(AdTracker *t);
+void ad_trk_stereo_now(AdTracker *t, const double *other_uv, const AdTrackPoint *out);
+int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, double *uv,
+                          double *s);
 
 /* Re-acquisition (tracker_reacquire.c): a marker that must stop stops
  * (STOPPED), or — with a cluster to predict it — goes dormant (SEARCHING);

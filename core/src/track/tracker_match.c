@@ -4,7 +4,6 @@
  * candidates in it, their joint assignment to markers and the rules that
  * make a match UNCERTAIN (see tracker.c's top comment). */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "stereo_help.h"
@@ -62,10 +61,14 @@ void ad_trk_search(AdTracker *t, Marker *m, const AdImage8 *img, const double *o
   if (t->stereo && ouv && isfinite(ouv[0]) && isfinite(ouv[1])) {
     has_line = ad_dlt_epipolar_line(line, &t->other, &t->self, ouv[0], ouv[1]) == AD_OK;
     if (has_line && m->blind_run > 0 && m->n_X == 2 &&
-        t->step - m->X_step[0] <= t->o.max_lost_frames + 1) {
+        t->step - m->X_step[0] <= t->o.max_blind_frames + 1) {
       /* Not seen here lately: the 3D point, extrapolated at constant 3D
-       * velocity, on the other camera's current ray. (After a long gap
-       * an old depth along that ray would mislead: see below.) */
+       * velocity, on the other camera's current ray — over a few frames
+       * only (max_blind_frames + 1): further, the depth along that ray
+       * drifts, and a mate of the segment lying along the line is taken
+       * (the virtual lab's lift, camera 1 backwards, both cameras tracked
+       * together: HA1 on HA3's blob 7.5 px along the line, 103 frames
+       * > 3 px off with 9 frames allowed, none with 7 or fewer). */
       AdVec3 X = ad_v3_add(m->X[0], ad_v3_scale(ad_v3_sub(m->X[0], m->X[1]),
                                                 (double)(t->step - m->X_step[0]) /
                                                     (double)(m->X_step[0] - m->X_step[1])));

@@ -303,6 +303,30 @@ static void check_together(AdTracker *t, int c)
   }
 }
 
+/* Of two places of the stereo prediction (uv: 2 × 2 px, ± s), the one
+ * with a blob within the gate: 1 (moved to uv[0, 1]), 0 when neither
+ * has one, -1 when both have. */
+static int one_place(AdTracker *t, const AdImage8 *img, double *uv, double s)
+{
+  double g = fmin(fmax(2.0 * s, 1.5 * t->scale), 3.0 * t->scale);
+  int with = -1;
+  for (int k = 0; k < 2; k++) {
+    size_t nd = ad_blob_detect(t->det, MAX_DET, img, uv[2 * k], uv[2 * k + 1], g, &t->o.blob,
+                               &t->scratch);
+    int any = 0;
+    for (size_t j = 0; j < nd && j < MAX_DET; j++)
+      any = any || hypot(t->det[j].u_px - uv[2 * k], t->det[j].v_px - uv[2 * k + 1]) <= g;
+    if (any && with >= 0)
+      return -1;
+    if (any)
+      with = k;
+  }
+  if (with < 0)
+    return 0;
+  uv[0] = uv[2 * with], uv[1] = uv[2 * with + 1];
+  return 1;
+}
+
 void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
                       AdTrackPoint *out)
 {
@@ -318,6 +342,16 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     int how = ad_trk_rigid_predict(t, i, out, &m->qu, &m->qv, &m->qs);
     if (!how)
       m->qu = m->qv = m->qs = NAN;
+    /* The other camera's ray and the mates' 3D distances, where they fix
+     * the place (tracker_stereo_rigid.c), come before the 2D prediction. */
+    double suv[4], ss = NAN;
+    int ns = ad_trk_stereo_predict(t, i, other_uv ? other_uv + 2 * i : NULL, suv, &ss);
+    if (ns == 2)
+      ns = one_place(t, img, suv, ss);
+    if (ns == 1)
+      m->qu = suv[0], m->qv = suv[1], m->qs = ss, how = 1;
+    else if (ns < 0)
+      m->qu = m->qv = m->qs = NAN, how = 0; /* two places with a blob: neither */
     m->q_next = how == 2;
   }
   if (!any)

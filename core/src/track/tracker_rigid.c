@@ -59,6 +59,8 @@ AdStatus ad_tracker_set_clusters(AdTracker *t, const int *cluster, AdError *err)
     t->m[i].cluster = cluster ? cluster[i] : -1;
     t->clusters |= t->m[i].cluster >= 0;
   }
+  if (!ad_trk_stereo_mates(t))
+    return ad_error_set(err, AD_ERR_NOMEM, "Out of memory for the marker clusters.");
   return AD_OK;
 }
 

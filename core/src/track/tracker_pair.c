@@ -1,0 +1,93 @@
+/* tracker_pair.c — the two cameras of a trial tracked together
+ * (track.h: ad_tracker_pair_new, ad_tracker_pair_step).
+ *
+ * Where it sits: above ad_tracker_step (tracker.c), for callers that have
+ * both videos (the digitiser's tracking run, bench-track-vlab). Each
+ * camera's tracker takes the other camera's positions of the same frame
+ * (other_uv: its epipolar line, its 3D prediction of a marker hidden here,
+ * the 3D distances that re-acquire a searching marker —
+ * tracker_stereo_rigid.c). Stepping one camera after the other would give
+ * that help to the second one only; so each frame
+ *   1. camera a (alternately 0 and 1) is stepped alone, its state kept;
+ *   2. camera b is stepped with a's TRACKED positions of this frame;
+ *   3. a is put back as it was and stepped again with b's TRACKED
+ *      positions.
+ * Only TRACKED positions are handed over (an UNCERTAIN one may be another
+ * marker's blob). Costs one and a half camera steps per camera. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tracker_internal.h"
+
+struct AdTrackerPair {
+  AdTracker *t[2];
+  size_t n;
+  Marker *saved;
+  double *uv; /* n × 2 px */
+  long steps;
+};
+
+AdTrackerPair *ad_tracker_pair_new(AdTracker *camera0, AdTracker *camera1)
+{
+  if (!camera0 || !camera1 || camera0 == camera1 || camera0->n != camera1->n)
+    return NULL;
+  AdTrackerPair *p = calloc(1, sizeof *p);
+  if (!p)
+    return NULL;
+  p->t[0] = camera0, p->t[1] = camera1, p->n = camera0->n;
+  p->saved = malloc(p->n * sizeof *p->saved);
+  p->uv = malloc(2 * p->n * sizeof *p->uv);
+  if (!p->saved || !p->uv) {
+    ad_tracker_pair_free(p);
+    return NULL;
+  }
+  return p;
+}
+
+void ad_tracker_pair_free(AdTrackerPair *p)
+{
+  if (!p)
+    return;
+  free(p->saved);
+  free(p->uv);
+  free(p);
+}
+
+/* The TRACKED positions of out, NaN elsewhere. */
+static void sure_positions(const AdTrackerPair *p, const AdTrackPoint *out)
+{
+  for (size_t i = 0; i < p->n; i++) {
+    int sure = out[i].state == AD_TRACK_TRACKED;
+    p->uv[2 * i] = sure ? out[i].u_px : (double)NAN;
+    p->uv[2 * i + 1] = sure ? out[i].v_px : (double)NAN;
+  }
+}
+
+AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
+                              const long frame_index[2], AdTrackPoint *const out[2],
+                              AdError *err)
+{
+  if (!frame[0] || !frame[1]) { /* one camera has no such frame: the other alone */
+    int c = frame[0] ? 0 : 1;
+    return frame[c] ? ad_tracker_step(p->t[c], frame[c], frame_index[c], NULL, out[c], err)
+                    : AD_OK;
+  }
+  int a = (int)(p->steps++ % 2), b = 1 - a;
+  AdTracker *ta = p->t[a];
+  long step = ta->step;
+  int width = ta->width, height = ta->height;
+  memcpy(p->saved, ta->m, p->n * sizeof *p->saved);
+  AdStatus st = ad_tracker_step(ta, frame[a], frame_index[a], NULL, out[a], err);
+  if (st != AD_OK)
+    return st;
+  sure_positions(p, out[a]);
+  if ((st = ad_tracker_step(p->t[b], frame[b], frame_index[b], p->uv, out[b], err)) != AD_OK)
+    return st;
+  /* Back to before step 1 (the clusters' history slot of this step is
+   * written again by the step below). */
+  memcpy(ta->m, p->saved, p->n * sizeof *p->saved);
+  ta->step = step, ta->width = width, ta->height = height;
+  sure_positions(p, out[b]);
+  return ad_tracker_step(ta, frame[a], frame_index[a], p->uv, out[a], err);
+}

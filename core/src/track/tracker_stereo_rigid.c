@@ -1,0 +1,182 @@
+/* tracker_stereo_rigid.c — a searching marker found through the other
+ * camera and the 3D distances of its rigid cluster (track.h:
+ * ad_tracker_set_stereo, ad_tracker_set_clusters, AD_TRACK_FLAG_SEARCHING).
+ *
+ * Where it sits: ad_tracker_step calls ad_trk_stereo_now after every
+ * marker's outcome (tracker_outcome.c) and before the re-acquisition
+ * (tracker_reacquire.c), which asks ad_trk_stereo_predict where a
+ * SEARCHING marker should be and re-locks it there by its usual rules
+ * (one clean blob of its own, relock_frames frames in a row, a steady
+ * offset, on the epipolar line).
+ *
+ * Why: the cluster's 2D prediction (its mates' image offset, or their
+ * turn and scale) fails where a segment turns edge-on to the camera — the
+ * virtual lab's hand in camera 1 of the lift, predicted 16–22 px off —
+ * while the other camera still follows the marker. Its 3D point then lies
+ * on that camera's ray r(s) = C + s d through its position, and the
+ * segment is rigid: at the distance d_j from each mate j triangulated in
+ * this frame. A line meets the sphere |X − X_j| = d_j where
+ *     s = −w·d ± √((w·d)² − (w·w − d_j²)),  w = C − X_j        (|d| = 1),
+ * so one mate leaves at most two places; a place must meet every mate's
+ * sphere within δ_j = max(0.03 d_j, 3 σ_j) (σ_j the spread of the learnt
+ * distance). Each place is projected into this camera; its spread ± is
+ * the image of the ray's stretch over which the best mate's sphere is met
+ * within δ_j (Δs = δ_j |X − X_j| / |(X − X_j)·d|), at least 0.25 px ×
+ * scale. A place with a spread above 1.5 px × scale (the ray grazing the
+ * sphere) is not used: there the 2D prediction stays.
+ *
+ * The distances are learnt, not given: every frame where a marker and a
+ * mate are both TRACKED here and seen by the other camera, both are
+ * triangulated (ad_recon_point, reprojection RMS ≤ epipolar_tolerance_px)
+ * and |X_i − X_j| accumulated (count, mean, spread); 10 such frames are
+ * needed before the distance is used. Units: those of the calibration. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "armdyn/reconstruct.h"
+#include "stereo_help.h"
+#include "tracker_internal.h"
+
+#define MIN_SAMPLES 10.0
+
+int ad_trk_stereo_mates(AdTracker *t)
+{
+  size_t n = t->n * AD_TRK_MAX_ANCHORS;
+  if (!t->mate)
+    t->mate = malloc(n * sizeof *t->mate);
+  if (!t->dist)
+    t->dist = malloc(3 * n * sizeof *t->dist);
+  if (!t->mate || !t->dist)
+    return 0;
+  for (size_t i = 0; i < t->n; i++) {
+    int *mi = &t->mate[i * AD_TRK_MAX_ANCHORS], k = 0;
+    for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++)
+      mi[a] = -1;
+    for (size_t j = 0; t->m[i].cluster >= 0 && j < t->n && k < AD_TRK_MAX_ANCHORS; j++)
+      if (j != i && t->m[j].cluster == t->m[i].cluster)
+        mi[k++] = (int)j;
+  }
+  for (size_t i = 0; i < 3 * n; i++)
+    t->dist[i] = 0.0;
+  return 1;
+}
+
+void ad_trk_stereo_now(AdTracker *t, const double *other_uv, const AdTrackPoint *out)
+{
+  for (size_t i = 0; i < t->n; i++)
+    t->m[i].X_ok = 0;
+  if (!t->stereo || !other_uv)
+    return;
+  AdDltCamera cams[2] = {t->self, t->other};
+  AdReconOptions ro = ad_recon_default_options();
+  for (size_t i = 0; i < t->n; i++) {
+    const double *o = other_uv + 2 * i;
+    if (out[i].state != AD_TRACK_TRACKED || !isfinite(out[i].u_px) || !isfinite(o[0]) ||
+        !isfinite(o[1]))
+      continue;
+    double uv[4] = {out[i].u_px, out[i].v_px, o[0], o[1]}, res = NAN;
+    int nv = 0;
+    AdVec3 X;
+    if (ad_recon_point(&X, &res, &nv, cams, 2, uv, &ro) == AD_OK && nv >= 2 &&
+        ad_v3_isfinite(X) && res <= t->o.epipolar_tolerance_px)
+      t->m[i].X_now = X, t->m[i].X_ok = 1;
+  }
+  if (!t->mate)
+    return;
+  for (size_t i = 0; i < t->n; i++) {
+    if (!t->m[i].X_ok)
+      continue;
+    for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+      int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+      if (j < 0 || !t->m[j].X_ok)
+        continue;
+      double d = ad_v3_norm(ad_v3_sub(t->m[i].X_now, t->m[j].X_now));
+      double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
+      st[0] += 1.0, st[1] += d, st[2] += d * d;
+    }
+  }
+}
+
+typedef struct {
+  AdVec3 X;  /* the mate's point now */
+  double d;  /* learnt distance */
+  double tol;
+} Sphere;
+
+/* The projected spread of the ray's stretch around s where sphere q is met within its tolerance. */
+static double spread_px(const AdTracker *t, AdVec3 C, AdVec3 d, double s, const Sphere *q)
+{
+  AdVec3 X = ad_v3_add(C, ad_v3_scale(d, s)), r = ad_v3_sub(X, q->X);
+  double rn = ad_v3_norm(r), c = fabs(ad_v3_dot(r, d)) / (rn > 0 ? rn : 1.0);
+  if (!(c > 1e-6))
+    return INFINITY;
+  double ds = q->tol / c, u0, v0, u1, v1;
+  if (ad_dlt_project(&t->self, ad_v3_add(C, ad_v3_scale(d, s - ds)), &u0, &v0) != 0 ||
+      ad_dlt_project(&t->self, ad_v3_add(C, ad_v3_scale(d, s + ds)), &u1, &v1) != 0)
+    return INFINITY;
+  return 0.5 * hypot(u1 - u0, v1 - v0);
+}
+
+int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, double *uv,
+                          double *s)
+{
+  if (!t->stereo || !t->mate || !ouv || !isfinite(ouv[0]) || !isfinite(ouv[1]))
+    return 0;
+  Sphere q[AD_TRK_MAX_ANCHORS];
+  int nq = 0;
+  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+    const double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
+    if (j < 0 || !t->m[j].X_ok || st[0] < MIN_SAMPLES)
+      continue;
+    double mean = st[1] / st[0], var = fmax(st[2] / st[0] - mean * mean, 0.0);
+    q[nq++] = (Sphere){t->m[j].X_now, mean, fmax(0.03 * mean, 3.0 * sqrt(var))};
+  }
+  AdVec3 C, d;
+  if (nq == 0 || ad_stereo_ray(&C, &d, &t->other, ouv[0], ouv[1]) != 0)
+    return 0;
+  /* The places on the ray at the first mate's distance (or the nearest
+   * point when the ray passes within its tolerance of that sphere). */
+  AdVec3 w = ad_v3_sub(C, q[0].X);
+  double b = ad_v3_dot(w, d), disc = b * b - (ad_v3_dot(w, w) - q[0].d * q[0].d);
+  double cand[2];
+  int nc = 0;
+  if (disc > 0) {
+    cand[nc++] = -b - sqrt(disc);
+    cand[nc++] = -b + sqrt(disc);
+  } else if (fabs(sqrt(fmax(ad_v3_dot(w, w) - b * b, 0.0)) - q[0].d) <= q[0].tol) {
+    cand[nc++] = -b;
+  }
+  int n = 0;
+  double sig[2];
+  for (int k = 0; k < nc; k++) {
+    if (!(cand[k] > 0))
+      continue; /* behind the other camera */
+    AdVec3 X = ad_v3_add(C, ad_v3_scale(d, cand[k]));
+    int ok = 1;
+    double best = INFINITY;
+    for (int a = 0; a < nq && ok; a++) {
+      ok = fabs(ad_v3_norm(ad_v3_sub(X, q[a].X)) - q[a].d) <= q[a].tol;
+      best = fmin(best, spread_px(t, C, d, cand[k], &q[a]));
+    }
+    double u, v;
+    if (!ok || ad_dlt_project(&t->self, X, &u, &v) != 0 || !isfinite(u) || !isfinite(v))
+      continue;
+    best = fmax(best, 0.25 * t->scale);
+    double apart = n == 1 ? hypot(u - uv[0], v - uv[1]) : (double)INFINITY;
+    if (apart <= fmax(best, sig[0])) {
+      /* The two places image together: one, between them. */
+      uv[0] = 0.5 * (uv[0] + u), uv[1] = 0.5 * (uv[1] + v);
+      sig[0] = fmax(sig[0], best) + 0.5 * apart;
+      continue;
+    }
+    uv[2 * n] = u, uv[2 * n + 1] = v, sig[n] = best;
+    n++;
+  }
+  for (int k = 0; k < n; k++)
+    if (sig[k] > 1.5 * t->scale)
+      return 0; /* the ray grazes the sphere: its depth is not fixed */
+  if (n > 0)
+    *s = n == 2 ? fmax(sig[0], sig[1]) : sig[0];
+  return n;
+}
