@@ -208,7 +208,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
     ad_digitiser_model_begin_step(m);
     AdDigTrackJob *job = ad_dig_track_job_new(m, paths, offs, frame, 1, NULL);
     if (clusters)
-      ad_dig_track_job_set_markers(job, labels);
+      ad_dig_track_job_set_markers(job, labels, NULL);
     if (stereo)
       ad_dig_track_job_set_cameras(job, dlt);
     runs++;

@@ -9,7 +9,9 @@
 #include <stdio.h>
 
 #include "ad_test.h"
-#include "core/track/track_eval.h"
+#include "core/track/track_eval_pair.h"
+
+#include <string.h>
 
 static void bench(const char *label, AdVlabResolution res, size_t n_frames)
 {
@@ -39,6 +41,20 @@ static void bench(const char *label, AdVlabResolution res, size_t n_frames)
          100.0 * (double)rc.clicks / (double)(9 * n_frames), 100 * te_share(&rc));
   te_print("  mono", &mono);
   te_print("  stereo", &st);
+  /* Both cameras tracked together from their own images (no truth of the
+   * other camera): camera 1 and camera 2. */
+  AdImage8 *img2 = ad_image8_new(s->cam[1].width_px, s->cam[1].height_px, 0);
+  AdImage8 *imgs[2] = {img, img2};
+  TeScore pr[2];
+  TeScore mono2 = te_run(s, 1, 0, &o, NULL, 0, img2);
+  te_run_pair(pr, s, 0, &o, dlt, imgs);
+  printf("  both cameras tracked together: %8.0f frame pairs/s; no-click share camera 1 %.1f %% "
+         "(alone %.1f %%), camera 2 %.1f %% (alone %.1f %%)\n",
+         (double)pr[0].frames / pr[0].seconds, 100 * te_share(&pr[0]), 100 * te_share(&mono),
+         100 * te_share(&pr[1]), 100 * te_share(&mono2));
+  te_print("  pair, camera 1", &pr[0]);
+  te_print("  pair, camera 2", &pr[1]);
+  ad_image8_free(img2);
   ad_image8_free(img);
   ts_free(s);
 }

@@ -61,6 +61,11 @@ test('cli-analyse-real-trial', python3, args: [files('test_real_trial.py'), armd
 test('cli-track-vlab', python3, args: [files('test_track_vlab.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 600)
 
+# both cameras tracked together (track with two videos, --calib, --offset) on
+# synth --video's lift: camera 1's hand re-acquired through camera 2
+test('cli-track-vlab-pair', python3, args: [files('test_track_vlab_pair.py'), armdyn_cli],
+  suite: ['cli', 'slow'], env: test_env, timeout: 600)
+
 # uncertainty (issue 16): analyse --uncertainty N
 test('cli-analyse-uncertainty', python3,
   args: [files('test_uncertainty.py'), armdyn_cli],

@@ -255,6 +255,17 @@ test('digitiser-model', test_digitiser_model,
   suite: 'ui',
   timeout: 120)
 
+# The digitiser's tracking job clusters markers by the trial's protocol (UA4 …).
+test_dig_track_clusters = executable('test-digitiser-track-clusters',
+  'test-digitiser-track-clusters.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-track-clusters', test_dig_track_clusters,
+  args: [files('../../data/protocols/clusters-thorax.csv')],
+  suite: 'ui',
+  timeout: 30)
+
 # The digitiser's timeline widget: states, frame ↔ x, clicks, colours drawn.
 test_timeline = executable('test-timeline', 'test-timeline.c',
   include_directories: [config_inc, test_inc],

@@ -57,6 +57,7 @@ struct _AdDigitiserScreen {
   gint64 wanted_trial;    /* to open when first shown */
   int n_frames, n_markers;
   char **labels;          /* n_markers + 1 */
+  AdProtocol protocol;    /* the trial's (its segments' markers: the tracking's clusters) */
   int *marker_index;      /* n_markers store indices */
   gint64 camera_id[AD_DIG_N_CAMS];
   char *video_path[AD_DIG_N_CAMS];

@@ -57,14 +57,16 @@ void ad_dig_track_job_set_cameras(AdDigTrackJob *job, const AdDltCamera cams[2])
     memcpy(job->cams, cams, sizeof job->cams);
 }
 
-void ad_dig_track_job_set_markers(AdDigTrackJob *job, const char *const *labels)
+void ad_dig_track_job_set_markers(AdDigTrackJob *job, const char *const *labels,
+                                  const AdProtocol *protocol)
 {
   g_clear_pointer(&job->cluster, g_free);
   if (!labels)
     return;
-  AdProtocol p = ad_protocol_default();
+  AdProtocol def = ad_protocol_default();
   job->cluster = g_new(int, (gsize)job->n_markers);
-  ad_track_clusters_for_names(&p, labels, (size_t)job->n_markers, job->cluster);
+  ad_track_clusters_for_names(protocol ? protocol : &def, labels, (size_t)job->n_markers,
+                              job->cluster);
 }
 
 void ad_dig_track_job_free(AdDigTrackJob *job)

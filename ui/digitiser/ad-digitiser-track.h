@@ -68,9 +68,11 @@ void ad_dig_track_job_free(AdDigTrackJob *job); /* NULL accepted */
  * goes first alternates frame by frame). */
 void ad_dig_track_job_set_cameras(AdDigTrackJob *job, const AdDltCamera cams[2]);
 /* The markers' names (n_markers labels, "UA1"…): markers of one segment
- * are tracked as a rigid cluster (ad_track_clusters_for_names with the
- * default protocol's names, as `armdyn-cli track`). NULL: no clusters. */
-void ad_dig_track_job_set_markers(AdDigTrackJob *job, const char *const *labels);
+ * of `protocol` (the trial's; NULL: the default protocol, as `armdyn-cli
+ * track`) are tracked as a rigid cluster, its extra markers too (UA4 of a
+ * 4-marker cluster; ad_track_clusters_for_names). NULL labels: no clusters. */
+void ad_dig_track_job_set_markers(AdDigTrackJob *job, const char *const *labels,
+                                  const AdProtocol *protocol);
 /* Markers seeded in at least one camera. */
 int ad_dig_track_job_n_seeded(const AdDigTrackJob *job);
 

@@ -92,7 +92,7 @@ void ad_dig_track(AdDigitiserScreen *self, int direction)
   const char *paths[AD_DIG_N_CAMS] = {self->video_path[0], self->video_path[1]};
   AdDigTrackJob *job = ad_dig_track_job_new(self->model, paths, self->sync_offset, self->frame,
                                             direction, NULL);
-  ad_dig_track_job_set_markers(job, (const char *const *)self->labels);
+  ad_dig_track_job_set_markers(job, (const char *const *)self->labels, &self->protocol);
   if (self->calibrated)
     ad_dig_track_job_set_cameras(job, self->cams);
   if (ad_dig_track_job_n_seeded(job) == 0) {

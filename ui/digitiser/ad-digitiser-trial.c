@@ -172,6 +172,10 @@ static gboolean load_markers(AdDigitiserScreen *self, const AdTrial *t, GError *
                          : ad_marker_protocol_get_by_name(self->db, AD_DEFAULT_PROTOCOL_NAME, error);
   if (!p)
     return FALSE;
+  /* The segments' markers for the tracking's clusters; a protocol the
+   * analysis cannot use still digitises, grouped by the default's names. */
+  if (!ad_marker_protocol_to_analysis(p, &self->protocol, NULL))
+    self->protocol = ad_protocol_default();
   g_auto(GStrv) old = self->labels;
   GPtrArray *labels = g_ptr_array_new();
   GArray *index = g_array_new(FALSE, FALSE, sizeof(int));

@@ -149,10 +149,11 @@ int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, 
 /* Stereo and rigid clusters (tracker_stereo_rigid.c): the mates' table
  * (after ad_tracker_set_clusters); after the outcome, each marker's 3D
  * point of this frame and the distances learnt from them; the prediction
- * of marker i from the other camera's ray through ouv and its mates'
+ * (a TRACKED one whose point breaks its learnt distances made UNCERTAIN,
+ * JUMP); the prediction of marker i from the other camera's ray through ouv and its mates'
  * distances: up to 2 places (uv: 2 × 2 px) ± s, the number returned. */
 int ad_trk_stereo_mates(AdTracker *t);
-void ad_trk_stereo_now(AdTracker *t, const double *other_uv, const AdTrackPoint *out);
+void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out);
 int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, double *uv,
                           double *s);
 

@@ -191,11 +191,12 @@ void ad_trk_merge(AdTracker *t, const AdImage8 *img)
 {
   int n_ids = t->n_uniq;
   size_t group[MERGE_MAX + 1];
-  /* With the partner camera (stereo) merged markers are told apart by
-   * their epipolar lines and 3D predictions; a split of a shared blob was
-   * measured to lose coverage there (the stereo test's random view 70.8 →
-   * 64.6 %), so it is left to the matching. */
-  for (int id = 0; id < n_ids && !t->stereo; id++) {
+  /* Also with the partner camera (stereo): a split of a shared blob once
+   * lost coverage there (the stereo test's random view 70.8 → 64.6 %) and
+   * was left to the matching; with the rules since, it gains (that test
+   * 93.28 → 93.31 % pooled; the virtual lab's reach, both cameras tracked
+   * together, camera 1 backwards 67.7 → 73.2 %). */
+  for (int id = 0; id < n_ids; id++) {
     int n = group_of(t, id, group);
     if (n < 2 || n > MERGE_MAX)
       continue;

@@ -61,7 +61,18 @@ int ad_trk_stereo_mates(AdTracker *t)
   return 1;
 }
 
-void ad_trk_stereo_now(AdTracker *t, const double *other_uv, const AdTrackPoint *out)
+/* Marker i's learnt distance to its a-th mate: mean and tolerance; 0 while unknown. */
+static int learnt(const AdTracker *t, size_t i, int a, double *mean, double *tol)
+{
+  const double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
+  if (st[0] < MIN_SAMPLES)
+    return 0;
+  *mean = st[1] / st[0];
+  *tol = fmax(0.03 * *mean, 3.0 * sqrt(fmax(st[2] / st[0] - *mean * *mean, 0.0)));
+  return 1;
+}
+
+void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out)
 {
   for (size_t i = 0; i < t->n; i++)
     t->m[i].X_ok = 0;
@@ -83,6 +94,37 @@ void ad_trk_stereo_now(AdTracker *t, const double *other_uv, const AdTrackPoint 
   }
   if (!t->mate)
     return;
+  /* The veto: a TRACKED marker whose point breaks more of its learnt
+   * distances (by more than twice the tolerance) than it keeps, or breaks
+   * one and keeps none, is UNCERTAIN (JUMP): one of them took another
+   * blob (the demo's dynamic trial, camera 1: HA3 on the blob it shared
+   * with HA1, 3.1–3.8 px off for 26 frames). */
+  int veto[AD_TRK_MAX_ANCHORS + 1], n_veto = 0;
+  size_t vi[AD_TRK_MAX_ANCHORS + 1];
+  for (size_t i = 0; i < t->n; i++) {
+    if (!t->m[i].X_ok)
+      continue;
+    int bad = 0, good = 0;
+    for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+      int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+      double mean, tol;
+      if (j < 0 || !t->m[j].X_ok || !learnt(t, i, a, &mean, &tol))
+        continue;
+      double d = ad_v3_norm(ad_v3_sub(t->m[i].X_now, t->m[j].X_now));
+      if (fabs(d - mean) > 2.0 * tol)
+        bad++;
+      else
+        good++;
+    }
+    if ((bad > good || (bad > 0 && good == 0)) && n_veto < AD_TRK_MAX_ANCHORS + 1)
+      veto[n_veto] = 1, vi[n_veto++] = i;
+  }
+  for (int k = 0; k < n_veto; k++)
+    if (veto[k]) {
+      out[vi[k]].state = AD_TRACK_UNCERTAIN;
+      out[vi[k]].flags |= AD_TRACK_FLAG_JUMP;
+      t->m[vi[k]].X_ok = 0;
+    }
   for (size_t i = 0; i < t->n; i++) {
     if (!t->m[i].X_ok)
       continue;
@@ -126,11 +168,10 @@ int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, doubl
   int nq = 0;
   for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
     int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
-    const double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
-    if (j < 0 || !t->m[j].X_ok || st[0] < MIN_SAMPLES)
+    double mean, tol;
+    if (j < 0 || !t->m[j].X_ok || !learnt(t, i, a, &mean, &tol))
       continue;
-    double mean = st[1] / st[0], var = fmax(st[2] / st[0] - mean * mean, 0.0);
-    q[nq++] = (Sphere){t->m[j].X_now, mean, fmax(0.03 * mean, 3.0 * sqrt(var))};
+    q[nq++] = (Sphere){t->m[j].X_now, mean, tol};
   }
   AdVec3 C, d;
   if (nq == 0 || ad_stereo_ray(&C, &d, &t->other, ouv[0], ouv[1]) != 0)

@@ -5,3 +5,9 @@ foreach name : ['blob', 'blob_fit', 'tracker', 'tracker_merge', 'tracker_still',
       include_directories: test_inc, dependencies: core_dep),
     suite: 'core', env: test_env, timeout: 600)
 endforeach
+
+# both cameras tracked together from their images (≈ 12 s CPU: slow)
+test('core-track-tracker_pair',
+  executable('test-core-track-tracker_pair', 'test_tracker_pair.c',
+    include_directories: test_inc, dependencies: core_dep),
+  suite: ['core', 'slow'], env: test_env, timeout: 600)

@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""armdyn-cli track with both cameras' videos (two --video, --seed and
+--out, --calib, --offset): the virtual lab's lift (synth --video, H.264,
+640 x 480, camera 2 started 7 frames later), calibrated from the cube's
+clicks as a technician would (calibrate), each marker seeded once in each
+camera at its first (backward: last) visible frame, 0.5 px off like a
+click, and scored against the renderer's truth (track_vlab_score.py).
+
+  - no tracked row more than 3 px off in either camera: asserted;
+  - camera 1, where the hand's balls cross with the hand edge-on and the
+    cluster's 2D prediction is 16-22 px off, gets its searching hand
+    markers back from camera 2's rays and the hand's 3D distances: >= 78 %
+    within 1 px with no click after the seeds, both directions (measured
+    78.9 / 79.3 %; one camera alone, `track` without --calib: 76.3 /
+    73.9 %, which the old code gave with no way to track both together);
+  - neither camera worse than tracked alone (1 point of slack).
+"""
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import track_vlab_score  # noqa: E402
+from cli_util import Checks  # noqa: E402
+
+CLI = sys.argv[1]
+check = Checks()
+
+with tempfile.TemporaryDirectory() as d:
+    out = os.path.join(d, "lab")
+    p = subprocess.run([CLI, "synth", "--motion", "lift", "--noise", "0", "--out", out,
+                        "--video", "--duration", "4"], capture_output=True, text=True)
+    check(p.returncode == 0, "synth --video: " + p.stderr)
+    calib = os.path.join(out, "calib.ini")
+    p = subprocess.run([CLI, "calibrate", "--cube", os.path.join(out, "cube.csv"),
+                        "--view", os.path.join(out, "cam1.csv"),
+                        "--view", os.path.join(out, "cam2.csv"), "--out", calib],
+                       capture_output=True, text=True)
+    check(p.returncode == 0, "calibrate: " + p.stderr)
+    videos = [os.path.join(out, "dynamic-cam%d.mp4" % c) for c in (1, 2)]
+    truths = [os.path.join(out, "dynamic-cam%d-truth.csv" % c) for c in (1, 2)]
+    for backward in (False, True):
+        way = "backward" if backward else "forward"
+        pair = track_vlab_score.score_pair(CLI, videos, truths, calib, 7, backward)
+        for c in range(2):
+            vis, good, off3, per = pair[c]
+            share = good / max(vis, 1)
+            mvis, mgood, moff3, _ = track_vlab_score.score(CLI, videos[c], truths[c], backward)
+            mono = mgood / max(mvis, 1)
+            print("camera %d %s, both together: %d visible marker-frames, %.2f %% within 1 px "
+                  "with no click (alone %.2f %%), %d tracked > 3 px off; misses by marker %s" %
+                  (c + 1, way, vis, 100 * share, 100 * mono, off3, per))
+            check(vis > 2000, "camera %d: %d visible marker-frames" % (c + 1, vis))
+            check(off3 == 0, "camera %d %s: %d tracked rows > 3 px off" % (c + 1, way, off3))
+            check(share >= mono - 0.01, "camera %d %s: %.2f %% together, %.2f %% alone" %
+                  (c + 1, way, 100 * share, 100 * mono))
+            if c == 0:
+                check(share >= 0.78, "camera 1 %s: %.2f %% within 1 px" % (way, 100 * share))
+    # Bad input: two videos need --calib; a third --video is refused.
+    p = subprocess.run([CLI, "track", "--video", videos[0], "--video", videos[1],
+                        "--seed", "a.csv", "--seed", "b.csv", "--out", "x.csv", "--out", "y.csv"],
+                       capture_output=True, text=True)
+    check(p.returncode == 2 and "--calib" in p.stderr, "two videos without --calib: " + p.stderr)
+    p = subprocess.run([CLI, "track", "--video", videos[0], "--video", videos[1],
+                        "--video", videos[1], "--seed", "a.csv", "--out", "x.csv"],
+                       capture_output=True, text=True)
+    check(p.returncode == 2 and "more than twice" in p.stderr, "three videos: " + p.stderr)
+
+check.finish()
