@@ -23,6 +23,28 @@ static gsize cell_i(const AdDigTrackJob *j, int c, int k, int f)
   return ((gsize)c * (gsize)j->n_markers + (gsize)k) * (gsize)j->n_frames + (gsize)f;
 }
 
+/* A stored point: a run never replaces one (it fills forward or backward
+ * up to the points already there; a click after a stop is kept). */
+static gboolean stored_cell(guint8 s)
+{
+  return s != AD_DIG_EMPTY && s != AD_DIG_UNCERTAIN;
+}
+
+/* 1 when (u, v) lies within 2 px of another marker's stored point in
+ * frame f of camera c: a marker outside this run (its cell was stored)
+ * owns that blob, which the tracker does not know (the demo's dynamic
+ * trial, both cameras stepped together: HA3 moved onto HA1's blob, 3.1–3.8
+ * px off for 26 frames). */
+static gboolean on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u, double v)
+{
+  for (int k2 = 0; k2 < j->n_markers; k2++) {
+    const float *p = &j->stored_uv[2 * cell_i(j, c, k2, f)];
+    if (k2 != k && isfinite(p[0]) && hypot(u - (double)p[0], v - (double)p[1]) < 2.0)
+      return TRUE;
+  }
+  return FALSE;
+}
+
 AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const video_path[2],
                                     const int sync_offset[2], int from, int direction,
                                     const gboolean *which)
@@ -34,12 +56,19 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
   j->direction = direction >= 0 ? 1 : -1;
   j->seed_uv = g_new(double, (gsize)N_CAMS * (gsize)j->n_markers * 2);
   j->state = g_new(guint8, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames);
+  j->stored_uv = g_new(float, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames * 2);
   for (int c = 0; c < N_CAMS; c++) {
     j->video_path[c] = g_strdup(video_path[c]);
     j->sync_offset[c] = sync_offset[c];
     for (int k = 0; k < j->n_markers; k++) {
-      for (int f = 0; f < j->n_frames; f++)
-        j->state[cell_i(j, c, k, f)] = ad_digitiser_model_get(m, c, k, f)->state;
+      for (int f = 0; f < j->n_frames; f++) {
+        const AdDigCell *cell = ad_digitiser_model_get(m, c, k, f);
+        gsize i = cell_i(j, c, k, f);
+        j->state[i] = cell->state;
+        gboolean has = stored_cell(cell->state) && ad_dig_cell_has_position(cell);
+        j->stored_uv[2 * i] = has ? (float)cell->u_px : NAN;
+        j->stored_uv[2 * i + 1] = has ? (float)cell->v_px : NAN;
+      }
       const AdDigCell *cell = ad_digitiser_model_get(m, c, k, j->from);
       gboolean use = (!which || which[k]) && ad_dig_cell_has_position(cell);
       double *s = &j->seed_uv[((gsize)c * (gsize)j->n_markers + (gsize)k) * 2];
@@ -78,6 +107,7 @@ void ad_dig_track_job_free(AdDigTrackJob *job)
     g_free(job->video_path[c]);
   g_free(job->seed_uv);
   g_free(job->state);
+  g_free(job->stored_uv);
   g_free(job);
 }
 
@@ -139,13 +169,6 @@ static gboolean deliver(GArray *edits, int reached, AdDigTrackChunkFunc func, gp
   g_cond_clear(&ch.cond);
   g_array_set_size(edits, 0);
   return ch.ok;
-}
-
-/* A stored point: a run never replaces one (it fills forward or backward
- * up to the points already there; a click after a stop is kept). */
-static gboolean stored_cell(guint8 s)
-{
-  return s != AD_DIG_EMPTY && s != AD_DIG_UNCERTAIN;
 }
 
 static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboolean on_main,
@@ -246,6 +269,11 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         gboolean stop = FALSE;
         if (stored_cell(have)) {
           stop = TRUE; /* what is stored is kept: the marker's run ends before it */
+        } else if (p->state != AD_TRACK_LOST && on_stored_mate(j, c, k, f, p->u_px, p->v_px)) {
+          /* Another marker's stored point: shown for review, and it stops. */
+          e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+          g_array_append_val(edits, e);
+          stop = TRUE;
         } else if (p->state == AD_TRACK_UNCERTAIN) {
           /* Shown for review, not stored. Found again after a gap, or a
            * blob of changed size or contrast (partly hidden): the marker

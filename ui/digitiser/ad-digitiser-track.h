@@ -44,6 +44,7 @@ typedef struct {
   int direction;          /* +1 forward, −1 backward */
   double *seed_uv;        /* 2 cameras × n_markers × 2 px; NaN: not tracked */
   guint8 *state;          /* 2 × n_markers × n_frames AdDigState snapshot */
+  float *stored_uv;       /* 2 × n_markers × n_frames × 2 px of the stored cells (NaN: none) */
   gboolean stereo;        /* both cameras calibrated: cams holds them */
   AdDltCamera cams[2];
   int *cluster;           /* n_markers rigid clusters (ad_tracker_set_clusters), NULL: none */
