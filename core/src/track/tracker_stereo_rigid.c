@@ -189,7 +189,7 @@ int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, doubl
     cand[nc++] = -b;
   }
   int n = 0;
-  double sig[2];
+  double sig[2] = {0.0, 0.0};
   for (int k = 0; k < nc; k++) {
     if (!(cand[k] > 0))
       continue; /* behind the other camera */
@@ -205,7 +205,7 @@ int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, doubl
       continue;
     best = fmax(best, 0.25 * t->scale);
     double apart = n == 1 ? hypot(u - uv[0], v - uv[1]) : (double)INFINITY;
-    if (apart <= fmax(best, sig[0])) {
+    if (n == 1 && apart <= fmax(best, sig[0])) {
       /* The two places image together: one, between them. */
       uv[0] = 0.5 * (uv[0] + u), uv[1] = 0.5 * (uv[1] + v);
       sig[0] = fmax(sig[0], best) + 0.5 * apart;
