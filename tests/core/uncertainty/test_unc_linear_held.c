@@ -129,9 +129,14 @@ static void test_held_pose(void)
 {
   /* Measured (T21x2 aside): pose 3 0.77–0.85 (low for every
    * component: not explained), poses 7 and 11 0.93–1.19. */
-  held_case(3, 1e-3, 0.45);
+  /* Under the memory checker (ARMDYN_TRACK_QUICK=1, scripts/test.sh) one
+   * pose runs the same code; the three take minutes there. */
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  if (!quick)
+    held_case(3, 1e-3, 0.45);
   held_case(7, 3e-3, 0.25);
-  held_case(11, 1e-3, 0.25);
+  if (!quick)
+    held_case(11, 1e-3, 0.25);
 }
 
 /* The method's refusals: 2D input is not checked here (mc_2d.c); an
@@ -174,12 +179,16 @@ static void test_bad_method(void)
   ad_unc_free(r);
   r = NULL;
   ad_analysis_free(aw);
-  u.n_samples = AD_UNC_LINEAR_FROM;
-  AD_CHECK(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_OK);
-  if (r)
-    AD_CHECK(r->method == AD_UNC_METHOD_LINEAR && r->n_samples == AD_UNC_LINEAR_MC);
-  ad_unc_free(r);
-  r = NULL;
+  /* The first order's code ran in test_held_pose; under the memory checker
+   * the AUTO switch to it is left to the two normal builds. */
+  if (!getenv("ARMDYN_TRACK_QUICK")) {
+    u.n_samples = AD_UNC_LINEAR_FROM;
+    AD_CHECK(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_OK);
+    if (r)
+      AD_CHECK(r->method == AD_UNC_METHOD_LINEAR && r->n_samples == AD_UNC_LINEAR_MC);
+    ad_unc_free(r);
+    r = NULL;
+  }
   ad_analysis_free(a);
   ad_trc_free(st);
   ad_trc_free(dy);
