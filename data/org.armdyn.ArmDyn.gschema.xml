@@ -43,6 +43,11 @@
       <summary>Workshop logo in the report header</summary>
       <description>Path of a PNG or SVG image printed in the report header; empty for none.</description>
     </key>
+    <key name="last-technician" type="s">
+      <default>''</default>
+      <summary>Technician of the last new session</summary>
+      <description>Name typed in the Technician field of the last session created; the New Session form proposes it.</description>
+    </key>
     <key name="recent-databases" type="as">
       <default>[]</default>
       <summary>Recently opened databases</summary>

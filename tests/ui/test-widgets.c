@@ -918,6 +918,86 @@ static void edit_session_in_window(AdWindow *win, gint64 session_id)
   AD_CHECK(ad_session_update(db, after, NULL));
 }
 
+/* The New Session form proposes the technician of the last session
+ * created, not the login name (look3: "root" + typing = "rootL. Bianchi"),
+ * and selects it when the field takes the focus, so that typing replaces
+ * it. Nothing proposed on a fresh install. */
+static void send_char(GtkWidget *w, guint keyval, const char *text)
+{
+  GdkEvent *key = gdk_event_new(GDK_KEY_PRESS);
+  key->key.window = g_object_ref(gtk_widget_get_window(w));
+  key->key.keyval = keyval;
+  key->key.string = g_strdup(text);
+  key->key.length = (gint)strlen(text);
+  gdk_event_set_device(key, gdk_seat_get_keyboard(gdk_display_get_default_seat(
+                                gtk_widget_get_display(w))));
+  gtk_widget_event(w, key);
+  gdk_event_free(key);
+}
+
+static void focus_in(GtkWidget *w)
+{
+  gtk_widget_grab_focus(w);
+  GdkEvent *fe = gdk_event_new(GDK_FOCUS_CHANGE);
+  fe->focus_change.type = GDK_FOCUS_CHANGE;
+  fe->focus_change.in = TRUE;
+  fe->focus_change.window = g_object_ref(gtk_widget_get_window(w));
+  gtk_widget_send_focus_change(w, fe);
+  gdk_event_free(fe);
+}
+
+static void new_session_in_window(AdWindow *win, gint64 patient_id, GSettings *settings)
+{
+  AdDb *db = ad_window_get_db(win);
+  for (int round = 0; round < 2; round++) {
+    g_action_group_activate_action(G_ACTION_GROUP(win), "new-session", NULL);
+    GtkWidget *d = visible_session_dialog();
+    AD_CHECK_MSG(d != NULL, "no New Session dialog (round %d)", round);
+    if (!d)
+      return;
+    GtkWidget *tech = ui_test_find_by_name(d, "Technician");
+    AD_CHECK(GTK_IS_ENTRY(tech));
+    if (!GTK_IS_ENTRY(tech))
+      return;
+    ui_test_spin_for(0.1);
+    const char *shown = gtk_entry_get_text(GTK_ENTRY(tech));
+    if (round == 0) {
+      /* Fresh settings: nothing proposed, whatever the login's name. */
+      AD_CHECK_MSG(*shown == '\0', "technician prefilled with '%s'", shown);
+      gtk_entry_set_text(GTK_ENTRY(tech), "L. Bianchi");
+      set_entry(d, "Goal", "technician prefill check");
+      AD_CHECK(ad_session_dialog_is_valid(AD_SESSION_DIALOG(d)));
+      gtk_dialog_response(GTK_DIALOG(d), GTK_RESPONSE_ACCEPT);
+      ui_test_spin_for(0.1);
+      AD_CHECK(visible_session_dialog() == NULL);
+      g_autofree char *last = g_settings_get_string(settings, AD_SETTINGS_LAST_TECHNICIAN);
+      AD_CHECK_MSG(g_strcmp0(last, "L. Bianchi") == 0, "last technician '%s'", last);
+      /* The session made for the check goes: the test counts them later. */
+      g_autoptr(GPtrArray) all = ad_session_list(db, patient_id, NULL);
+      for (guint i = 0; all && i < all->len; i++) {
+        AdSession *s = all->pdata[i];
+        if (g_strcmp0(s->goal, "technician prefill check") == 0) {
+          AD_CHECK(g_strcmp0(s->technician, "L. Bianchi") == 0);
+          AD_CHECK(ad_session_delete(db, s->id, NULL));
+        }
+      }
+      AD_CHECK(ad_window_show_patient(win, patient_id));
+    } else {
+      AD_CHECK_MSG(g_strcmp0(shown, "L. Bianchi") == 0, "technician prefilled with '%s'", shown);
+      focus_in(tech);
+      ui_test_spin_for(0.1);
+      int a = -1, b = -1;
+      gboolean sel = gtk_editable_get_selection_bounds(GTK_EDITABLE(tech), &a, &b);
+      AD_CHECK_MSG(sel && a == 0 && b == (int)g_utf8_strlen("L. Bianchi", -1),
+                   "selection %d..%d on focus", a, b);
+      send_char(tech, GDK_KEY_M, "M");
+      AD_CHECK_MSG(g_strcmp0(gtk_entry_get_text(GTK_ENTRY(tech)), "M") == 0,
+                   "typing gave '%s'", gtk_entry_get_text(GTK_ENTRY(tech)));
+      gtk_widget_destroy(d);
+    }
+  }
+}
+
 static void test_window(void)
 {
   AdApplication *app = ad_application_new();
@@ -1066,6 +1146,8 @@ static void test_window(void)
   write_png(GTK_WIDGET(win), "window-session.png");
   edit_session_in_window(win, ((AdSession *)sessions->pdata[0])->id);
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
+  AD_CHECK(g_strcmp0(ad_window_get_level(win), "patient") == 0);
+  new_session_in_window(win, id, ad_application_get_settings(app));
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "patient") == 0);
   g_action_group_activate_action(G_ACTION_GROUP(win), "go-back", NULL);
   AD_CHECK(g_strcmp0(ad_window_get_level(win), "patients") == 0);

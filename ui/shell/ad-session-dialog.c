@@ -15,6 +15,8 @@ struct _AdSessionDialog {
   GtkTextView *notes_view;
   GtkWidget *save_button;
   gint64 patient_id;
+  gboolean technician_prefilled; /* the field still holds the proposed name */
+  guint select_idle;
   AdSession *original; /* the session edited (owned), NULL for a new one */
   gboolean valid;
 };
@@ -90,6 +92,40 @@ static void on_field_changed(AdSessionDialog *self, GtkEntry *entry)
   validate(self);
 }
 
+/* A click that gives the focus places the cursor after focus-in: the
+ * selection is made once the click is handled, and only while the field
+ * still holds the proposed name. */
+static gboolean select_technician(gpointer user_data)
+{
+  AdSessionDialog *self = user_data;
+  self->select_idle = 0;
+  if (self->technician_prefilled && gtk_widget_has_focus(GTK_WIDGET(self->technician_entry)))
+    gtk_editable_select_region(GTK_EDITABLE(self->technician_entry), 0, -1);
+  return G_SOURCE_REMOVE;
+}
+
+static gboolean on_technician_focus_in(GtkWidget *entry, GdkEvent *event, gpointer user_data)
+{
+  AdSessionDialog *self = user_data;
+  if (self->technician_prefilled && !self->select_idle)
+    self->select_idle = g_idle_add(select_technician, self);
+  return GDK_EVENT_PROPAGATE;
+}
+
+static void on_technician_changed(GtkEditable *entry, gpointer user_data)
+{
+  AD_SESSION_DIALOG(user_data)->technician_prefilled = FALSE;
+}
+
+static void ad_session_dialog_dispose(GObject *object)
+{
+  AdSessionDialog *self = AD_SESSION_DIALOG(object);
+  if (self->select_idle)
+    g_source_remove(self->select_idle);
+  self->select_idle = 0;
+  G_OBJECT_CLASS(ad_session_dialog_parent_class)->dispose(object);
+}
+
 static void ad_session_dialog_finalize(GObject *object)
 {
   ad_session_free(AD_SESSION_DIALOG(object)->original);
@@ -114,6 +150,7 @@ static void ad_session_dialog_class_init(AdSessionDialogClass *klass)
   BIND(notes_view);
   BIND(save_button);
 #undef BIND
+  G_OBJECT_CLASS(klass)->dispose = ad_session_dialog_dispose;
   G_OBJECT_CLASS(klass)->finalize = ad_session_dialog_finalize;
   gtk_widget_class_bind_template_callback(wc, on_field_changed);
 }
@@ -122,19 +159,23 @@ static void ad_session_dialog_init(AdSessionDialog *self)
 {
   gtk_widget_init_template(GTK_WIDGET(self));
   gtk_dialog_set_default_response(GTK_DIALOG(self), GTK_RESPONSE_ACCEPT);
+  g_signal_connect(self->technician_entry, "focus-in-event",
+                   G_CALLBACK(on_technician_focus_in), self);
+  g_signal_connect(self->technician_entry, "changed", G_CALLBACK(on_technician_changed), self);
 }
 
 AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
-                                       const char *workshop)
+                                       const char *workshop, const char *technician)
 {
   AdSessionDialog *self = g_object_new(AD_TYPE_SESSION_DIALOG, "use-header-bar", TRUE,
                                        "transient-for", parent, "title", _("New Session"), NULL);
   self->patient_id = patient_id;
   g_autofree char *today = ad_today_iso();
   gtk_entry_set_text(self->date_entry, today);
-  const char *real = g_get_real_name();
-  if (real && g_strcmp0(real, "Unknown") != 0)
-    gtk_entry_set_text(self->technician_entry, real);
+  if (technician && *technician) {
+    gtk_entry_set_text(self->technician_entry, technician);
+    self->technician_prefilled = TRUE;
+  }
   if (workshop)
     gtk_entry_set_text(self->workshop_entry, workshop);
   validate(self);

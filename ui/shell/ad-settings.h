@@ -12,6 +12,7 @@
 #define AD_SETTINGS_WORKSHOP_NAME "workshop-name"       /* string */
 #define AD_SETTINGS_WORKSHOP_ADDRESS "workshop-address" /* string, may hold newlines */
 #define AD_SETTINGS_WORKSHOP_LOGO "workshop-logo"       /* string, file path or "" */
+#define AD_SETTINGS_LAST_TECHNICIAN "last-technician"   /* string, "" for none */
 #define AD_SETTINGS_RECENT_DATABASES "recent-databases" /* as, most recent first */
 #define AD_SETTINGS_FIRST_RUN "first-run"               /* boolean */
 #define AD_SETTINGS_WINDOW_WIDTH "window-width"         /* int, px */

@@ -159,6 +159,8 @@ static void on_session_dialog_response(GtkDialog *dialog, int response, gpointer
     ad_show_error(GTK_WINDOW(dialog), _("Cannot Create the Session"), error);
     return;
   }
+  g_settings_set_string(self->settings, AD_SETTINGS_LAST_TECHNICIAN,
+                        s->technician ? s->technician : "");
   gtk_widget_destroy(GTK_WIDGET(dialog));
   ad_window_show_session(self, s->id);
 }
@@ -170,8 +172,11 @@ static void on_new_session(GSimpleAction *a, GVariant *v, gpointer user_data)
   if (!p)
     return;
   g_autofree char *workshop = g_settings_get_string(self->settings, AD_SETTINGS_WORKSHOP_NAME);
-  AdSessionDialog *dialog =
-      ad_session_dialog_new(GTK_WINDOW(self), p->id, workshop && *workshop ? workshop : NULL);
+  g_autofree char *technician =
+      g_settings_get_string(self->settings, AD_SETTINGS_LAST_TECHNICIAN);
+  AdSessionDialog *dialog = ad_session_dialog_new(GTK_WINDOW(self), p->id,
+                                                  workshop && *workshop ? workshop : NULL,
+                                                  technician && *technician ? technician : NULL);
   g_signal_connect(dialog, "response", G_CALLBACK(on_session_dialog_response), self);
   gtk_window_present(GTK_WINDOW(dialog));
 }
