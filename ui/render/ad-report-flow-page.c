@@ -37,6 +37,54 @@ static double start_height(const Block *b)
   }
 }
 
+/* A short paragraph between a heading and a table or figure introduces
+ * it: the heading keeps the whole of it and the start of what it
+ * introduces (look3: "4  Car controls" and its sentence ended page 4, the
+ * table started page 5). */
+#define INTRO_MAX_LINES 6
+#define KEEP_ROWS 2
+
+static const Block *block_at(const AdFlow *f, guint i)
+{
+  return i < f->blocks->len ? f->blocks->pdata[i] : NULL;
+}
+
+/* What must follow heading `i` on its page: the start of the next block,
+ * through a heading under it and an introducing paragraph. */
+static double keep_height(const AdFlow *f, guint i)
+{
+  double h = 0;
+  guint j = i + 1;
+  for (; block_at(f, j) && block_at(f, j)->kind == B_SPACE; j++)
+    h += block_at(f, j)->space;
+  const Block *b = block_at(f, j);
+  if (!b)
+    return h;
+  if (b->kind == B_TEXT && ad_flow_heading(b->style)) {
+    double after = ad_flow_style_info[b->style].after + (b->style == AD_FLOW_H1 ? RULE_GAP : 0);
+    return h + ad_flow_style_info[b->style].before + lines_height(b, 0, b->n_lines) + after +
+           keep_height(f, j);
+  }
+  if (b->kind == B_TABLE)
+    return h + rows_height(b->table, 0, MIN(KEEP_ROWS, (int)b->table->rows->len));
+  if (b->kind == B_TEXT && b->n_lines <= INTRO_MAX_LINES) {
+    guint k = j + 1;
+    double gap = 0;
+    for (; block_at(f, k) && block_at(f, k)->kind == B_SPACE; k++)
+      gap += block_at(f, k)->space;
+    const Block *n = block_at(f, k);
+    if (n && (n->kind == B_TABLE || n->kind == B_FIGURE)) {
+      double intro = ad_flow_style_info[b->style].before + lines_height(b, 0, b->n_lines) +
+                     ad_flow_style_info[b->style].after + gap;
+      double start = n->kind == B_TABLE
+                         ? rows_height(n->table, 0, MIN(KEEP_ROWS, (int)n->table->rows->len))
+                         : n->height;
+      return h + intro + start;
+    }
+  }
+  return h + start_height(b);
+}
+
 typedef struct {
   AdFlow *f;
   GArray *page;
@@ -57,13 +105,19 @@ static void place(Cursor *c, guint block, int first, int last, double height)
   c->y += height;
 }
 
-static void paginate_text(Cursor *c, guint i, const Block *b, const Block *next)
+static void paginate_text(Cursor *c, guint i, const Block *b)
 {
   double H = c->f->height;
   double before = c->y > 0 ? ad_flow_style_info[b->style].before : 0;
   if (ad_flow_heading(b->style)) {
     double after = ad_flow_style_info[b->style].after + (b->style == AD_FLOW_H1 ? RULE_GAP : 0);
-    double need = before + lines_height(b, 0, b->n_lines) + after + (next ? start_height(next) : 0);
+    double own = before + lines_height(b, 0, b->n_lines) + after;
+    double need = own + keep_height(c->f, i);
+    /* What cannot fit even on an empty page: the start of the next block. */
+    if (need > H) {
+      const Block *next = block_at(c->f, i + 1);
+      need = own + (next ? start_height(next) : 0);
+    }
     if (c->y > 0 && c->y + need > H)
       new_page(c), before = 0;
     c->y += before;
@@ -132,7 +186,6 @@ guint ad_flow_paginate(AdFlow *f)
   ad_flow_layout_blocks(f);
   for (guint i = 0; i < f->blocks->len; i++) {
     const Block *b = f->blocks->pdata[i];
-    const Block *next = i + 1 < f->blocks->len ? f->blocks->pdata[i + 1] : NULL;
     switch (b->kind) {
     case B_SPACE:
       if (c.y > 0)
@@ -153,7 +206,7 @@ guint ad_flow_paginate(AdFlow *f)
       c.y += FIGURE_AFTER;
       break;
     case B_TEXT:
-      paginate_text(&c, i, b, next);
+      paginate_text(&c, i, b);
       break;
     case B_TABLE:
       paginate_table(&c, i, b->table);

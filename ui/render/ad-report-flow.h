@@ -10,7 +10,9 @@
  * Pagination rules: a paragraph breaks between lines (at least two lines
  * stay together at either end of a break), a table between rows with its
  * header row repeated, a figure never; a heading stays with the start of
- * what follows it.
+ * what follows it: the first two rows of a table, a figure, two lines of
+ * a paragraph, and through a short paragraph (≤ 6 lines) that introduces
+ * a table or figure, or a heading under it.
  */
 #ifndef AD_REPORT_FLOW_H
 #define AD_REPORT_FLOW_H
