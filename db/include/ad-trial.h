@@ -43,6 +43,11 @@ void ad_trial_add_video(AdTrial *t, gint64 camera_id, const char *path, const ch
                         int sync_offset_frames);
 
 /* Validates and inserts the trial with its videos in one transaction. */
+/* The trial's name on every screen and in the report: its label, or for a
+ * trial without one "Trial <id>" — the number armdyn-cli trial list shows
+ * (transfer full). */
+gchar *ad_trial_title(const AdTrial *t);
+
 gint64 ad_trial_add(AdDb *db, AdTrial *t, GError **error);
 AdTrial *ad_trial_get(AdDb *db, gint64 id, GError **error);
 /* Trials of a session in creation order: new array of AdTrial*. */

@@ -83,6 +83,19 @@ static gboolean validate_trial(const AdTrial *t, GError **error)
   return TRUE;
 }
 
+gchar *ad_trial_title(const AdTrial *t)
+{
+  g_return_val_if_fail(t != NULL, NULL);
+  if (t->label) {
+    g_autofree gchar *trimmed = g_strstrip(g_strdup(t->label));
+    if (*trimmed)
+      return g_strdup(t->label);
+  }
+  /* Translators: a trial without a name; %lld is its number, as the
+   * command line's trial list shows it */
+  return g_strdup_printf(_("Trial %lld"), (long long)t->id);
+}
+
 gint64 ad_trial_add(AdDb *db, AdTrial *t, GError **error)
 {
   if (!validate_trial(t, error))

@@ -280,8 +280,32 @@ static void test_analyse_applies_them(void)
   ad_db_close(db);
 }
 
+/* One name for a trial everywhere (look3: "Untitled trial" on the trials
+ * screen, "Trial 2" in the digitiser): the label, or "Trial <id>" when the
+ * label is missing, empty or blank; the id is what trial list prints. */
+static void test_title(void)
+{
+  static const struct {
+    gint64 id;
+    const char *label, *want;
+  } cases[] = {
+      {7, NULL, "Trial 7"},       {7, "", "Trial 7"},
+      {12, "   ", "Trial 12"},    {3, "reach forward 1", "reach forward 1"},
+      {3, " lift ", " lift "},    {123456789012, NULL, "Trial 123456789012"},
+  };
+  for (size_t i = 0; i < G_N_ELEMENTS(cases); i++) {
+    g_autoptr(AdTrial) t = ad_trial_new();
+    t->id = cases[i].id;
+    t->label = g_strdup(cases[i].label);
+    g_autofree gchar *got = ad_trial_title(t);
+    AD_CHECK_MSG(g_strcmp0(got, cases[i].want) == 0, "case %zu: '%s', want '%s'", i, got,
+                 cases[i].want);
+  }
+}
+
 int main(void)
 {
+  AD_TEST_RUN(test_title);
   AD_TEST_RUN(test_round_trip);
   AD_TEST_RUN(test_migration_from_v6);
   AD_TEST_RUN(test_apply);

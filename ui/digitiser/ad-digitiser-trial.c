@@ -8,14 +8,6 @@
 
 #include <glib/gi18n.h>
 
-static gchar *trial_title(const AdTrial *t, int n)
-{
-  if (t->label && *t->label)
-    return g_strdup(t->label);
-  /* Translators: a trial without a name, numbered from 1. */
-  return g_strdup_printf(_("Trial %d"), n);
-}
-
 static void on_trial_changed(GtkComboBox *box, AdDigitiserScreen *self)
 {
   if (self->updating || !self->db)
@@ -51,7 +43,7 @@ gboolean ad_dig_fill_trials(AdDigitiserScreen *self, GError **error)
       continue;
     n++;
     g_autofree char *id = g_strdup_printf("%" G_GINT64_FORMAT, t->id);
-    g_autofree char *title = trial_title(t, n);
+    g_autofree char *title = ad_trial_title(t);
     gtk_combo_box_text_append(self->trial_combo, id, title);
     if (!self->wanted_trial)
       self->wanted_trial = t->id;

@@ -323,9 +323,8 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
 
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n)
 {
-  g_autofree gchar *label = t->trial->label && *t->trial->label
-                                ? g_markup_escape_text(t->trial->label, -1)
-                                : g_strdup_printf(_("Trial %lld"), (long long)t->trial->id);
+  g_autofree gchar *name = ad_trial_title(t->trial);
+  g_autofree gchar *label = g_markup_escape_text(name, -1);
   g_autofree gchar *title = g_strdup_printf("3.%u  %s", n, label);
   ad_flow_need(f, 200);
   ad_flow_text(f, AD_FLOW_H2, title);

@@ -119,10 +119,13 @@ static gchar *percent(gint64 part, gint64 whole)
 
 gchar *ad_report_trial_name(const AdTrial *t)
 {
-  g_autofree gchar *label = t->label && *t->label ? g_markup_escape_text(t->label, -1) : NULL;
-  return label ? g_strdup_printf(_("Trial %lld: %s"), (long long)t->id, label)
-               /* Translators: a trial without a label */
-               : g_strdup_printf(_("Trial %lld"), (long long)t->id);
+  g_autofree gchar *title = ad_trial_title(t);
+  g_autofree gchar *escaped = g_markup_escape_text(title, -1);
+  g_autofree gchar *unnamed = ad_trial_title(&(AdTrial){.id = t->id});
+  /* A named trial is cited with its number too. */
+  return g_strcmp0(title, unnamed) != 0
+             ? g_strdup_printf(_("Trial %lld: %s"), (long long)t->id, escaped)
+             : g_steal_pointer(&escaped);
 }
 
 static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings)

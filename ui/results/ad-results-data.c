@@ -51,12 +51,10 @@ static gboolean load_session(AdDb *db, const AdSession *s, GPtrArray *out, GErro
   g_autoptr(GPtrArray) trials = ad_trial_list(db, s->id, error);
   if (!trials)
     return FALSE;
-  int n_dynamic = 0;
   for (guint i = 0; i < trials->len; i++) {
     const AdTrial *t = g_ptr_array_index(trials, i);
     if (t->kind != AD_TRIAL_DYNAMIC)
       continue;
-    n_dynamic++;
     GPtrArray *list = ad_analysis_list(db, t->id, error);
     if (!list)
       return FALSE;
@@ -71,9 +69,7 @@ static gboolean load_session(AdDb *db, const AdSession *s, GPtrArray *out, GErro
     r->trial_id = t->id;
     r->session_id = s->id;
     r->session_date = g_strdup(s->date);
-    /* TRANSLATORS: a dynamic trial without a label; %d counts them from 1 */
-    r->label = t->label && *t->label ? g_strdup(t->label)
-                                     : g_strdup_printf(_("Trial %d"), n_dynamic);
+    r->label = ad_trial_title(t);
     r->kind_key = kind_key(r->label);
     r->rec = rec;
     g_ptr_array_add(out, r);

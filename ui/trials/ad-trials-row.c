@@ -107,7 +107,8 @@ GtkWidget *ad_trials_screen_row(AdTrialsScreen *self, const AdTrial *t, guint *c
 {
   GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 4);
   g_object_set(box, "margin", 12, NULL);
-  GtkWidget *title = gtk_label_new(t->label ? t->label : _("Untitled trial"));
+  g_autofree char *name = ad_trial_title(t);
+  GtkWidget *title = gtk_label_new(name);
   gtk_label_set_xalign(GTK_LABEL(title), 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(title), "ad-heading");
   /* Translators: a trial's frame count and frame rate */
@@ -123,7 +124,7 @@ GtkWidget *ad_trials_screen_row(AdTrialsScreen *self, const AdTrial *t, guint *c
   gtk_widget_set_valign(digitise, GTK_ALIGN_CENTER);
   /* Translators: accessible name of a trial's Digitise button, the trial's name */
   g_autofree char *dname =
-      g_strdup_printf(_("Digitise %s"), t->label ? t->label : _("Untitled trial"));
+      g_strdup_printf(_("Digitise %s"), name);
   atk_object_set_name(gtk_widget_get_accessible(digitise), dname);
   g_object_set_data(G_OBJECT(digitise), "trial", GSIZE_TO_POINTER((gsize)t->id));
   g_signal_connect(digitise, "clicked", G_CALLBACK(on_digitise), self);
