@@ -1,5 +1,6 @@
 /* ad-trial-dialog-private.h — the Add Trial dialog's state, shared by
- * ad-trial-dialog.c (cards, facts, range, Add) and ad-trial-dialog-sync.c
+ * ad-trial-dialog.c (cards, facts, range), ad-trial-dialog-add.c (Add: the
+ * SHA-256 and the trial stored) and ad-trial-dialog-sync.c
  * (the offset from the sound or from one event marked in both views, and
  * files dropped on the cards). Not for other code: use ad-trial-dialog.h. */
 #ifndef AD_TRIAL_DIALOG_PRIVATE_H

@@ -1,8 +1,9 @@
 /* ad-trial-dialog.c — the Add Trial dialog (see the header): its cards,
- * the videos' facts, the frame range, Add. The slow parts (reading a
- * video's index, the SHA-256) run in GTasks through ad-trial-videos.c; the
- * dialog only shows their results. How the offset is found (sound, one
- * event marked) and dropped files are in ad-trial-dialog-sync.c. */
+ * the videos' facts, the frame range. The slow parts (reading a video's
+ * index, the SHA-256) run in GTasks through ad-trial-videos.c; the dialog
+ * only shows their results. Add (hashing, storing) is in
+ * ad-trial-dialog-add.c; how the offset is found (sound, one event marked)
+ * and dropped files are in ad-trial-dialog-sync.c. */
 #include "config.h"
 
 #include "ad-trial-dialog.h"
@@ -132,95 +133,6 @@ static void on_file_set(GtkFileChooserButton *b, AdTrialDialog *self)
 {
   g_autofree char *path = gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(b));
   ad_trial_dialog_set_video(self, b == self->chooser[0] ? 0 : 1, path);
-}
-
-/* ---- adding ------------------------------------------------------------- */
-
-typedef struct {
-  char *path[N_CAMS];
-  char *sha[N_CAMS];
-} HashJob;
-
-static void hash_job_free(gpointer p)
-{
-  HashJob *j = p;
-  for (int c = 0; c < N_CAMS; c++) {
-    g_free(j->path[c]);
-    g_free(j->sha[c]);
-  }
-  g_free(j);
-}
-
-static void hash_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
-{
-  HashJob *j = data;
-  GError *error = NULL;
-  for (int k = 0; k < N_CAMS; k++)
-    if (!(j->sha[k] = ad_file_sha256(j->path[k], &error))) {
-      g_task_return_error(task, error);
-      return;
-    }
-  g_task_return_boolean(task, TRUE);
-}
-
-static void on_hashed(GObject *obj, GAsyncResult *res, gpointer user)
-{
-  if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
-    return;
-  AdTrialDialog *self = AD_TRIAL_DIALOG(obj);
-  HashJob *j = g_task_get_task_data(G_TASK(res));
-  GError *error = NULL;
-  self->busy = FALSE;
-  gboolean ok = g_task_propagate_boolean(G_TASK(res), &error);
-  int d = gtk_spin_button_get_value_as_int(self->offset_spin);
-  int first = gtk_spin_button_get_value_as_int(self->first_spin);
-  int last = gtk_spin_button_get_value_as_int(self->last_spin);
-  g_autoptr(AdTrial) t = ad_trial_new();
-  t->session_id = self->session_id;
-  t->kind = self->kind;
-  const char *label = gtk_entry_get_text(self->label_entry);
-  t->label = g_strdup(*label ? label : NULL);
-  t->frame_rate_hz = self->facts[0].rate_hz;
-  t->frame_count = MAX(0, last - first + 1);
-  for (int c = 0; ok && c < N_CAMS; c++) {
-    gint64 cam = ad_camera_ensure(self->db, self->session_id, c, j->path[c],
-                                  self->facts[c].width_px, self->facts[c].height_px, &error);
-    ok = cam > 0;
-    /* Trial frame 0 is camera 1's `first`, camera 2's `first − d`. */
-    if (ok)
-      ad_trial_add_video(t, cam, j->path[c], j->sha[c], c == 0 ? first : first - d);
-  }
-  gint64 id = ok ? ad_trial_add(self->db, t, &error) : 0;
-  if (!id) {
-    gtk_label_set_text(self->status_label, error ? error->message : "");
-    g_clear_error(&error);
-    ad_trial_dialog_update(self);
-    return;
-  }
-  g_signal_emit(self, signals[SIG_ADDED], 0, id);
-  gtk_widget_destroy(GTK_WIDGET(self));
-}
-
-void ad_trial_dialog_add(AdTrialDialog *self)
-{
-  g_return_if_fail(AD_IS_TRIAL_DIALOG(self));
-  if (!ad_trial_dialog_can_add(self))
-    return;
-  HashJob *j = g_new0(HashJob, 1);
-  for (int c = 0; c < N_CAMS; c++)
-    j->path[c] = g_strdup(self->path[c]);
-  self->busy = TRUE;
-  gtk_label_set_text(self->status_label, _("Computing the videos' SHA-256…"));
-  GTask *task = g_task_new(self, self->cancel, on_hashed, NULL);
-  g_task_set_task_data(task, j, hash_job_free);
-  g_task_run_in_thread(task, hash_thread);
-  g_object_unref(task);
-  ad_trial_dialog_update(self);
-}
-
-gboolean ad_trial_dialog_can_add(AdTrialDialog *self)
-{
-  return self->have[0] && self->have[1] && !self->busy;
 }
 
 void ad_trial_dialog_get_values(AdTrialDialog *self, int *offset, int *first, int *last)
