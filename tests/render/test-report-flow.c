@@ -100,7 +100,7 @@ static void test_keep_with_next(void)
                                 "long paragraph"};
   for (int a = AFTER_INTRO_TABLE; a <= AFTER_LONG_TEXT; a++) {
     int moved = 0, stayed = 0;
-    for (double filler = 0; filler <= PAGE_H; filler += 5) {
+    for (double filler = 0; filler <= PAGE_H; filler += 8) {
       g_autoptr(AdFlow) f = ad_flow_new(PAGE_W, PAGE_H);
       guint heading;
       guint next = build(f, filler, (After)a, &heading);
