@@ -984,6 +984,26 @@ static void new_session_in_window(AdWindow *win, gint64 patient_id, GSettings *s
       AD_CHECK(ad_window_show_patient(win, patient_id));
     } else {
       AD_CHECK_MSG(g_strcmp0(shown, "L. Bianchi") == 0, "technician prefilled with '%s'", shown);
+      /* A mouse click in the field (the review's case): the click places
+       * the cursor after focus-in, the selection must survive it. */
+      gtk_window_present(GTK_WINDOW(d));
+      ui_test_spin_for(0.2);
+      int cx = 0, cy = 0;
+      gtk_widget_translate_coordinates(tech, d, 12, gtk_widget_get_allocated_height(tech) / 2, &cx,
+                                       &cy);
+      GdkWindow *dw = gtk_widget_get_window(d);
+      gboolean clicked = gdk_test_simulate_button(dw, cx, cy, 1, 0, GDK_BUTTON_PRESS) &&
+                         gdk_test_simulate_button(dw, cx, cy, 1, 0, GDK_BUTTON_RELEASE);
+      ui_test_spin_for(0.3);
+      int ca = -1, cb = -1;
+      gboolean csel = gtk_editable_get_selection_bounds(GTK_EDITABLE(tech), &ca, &cb);
+      if (clicked) /* XTest present (Xvfb has it) */
+        AD_CHECK_MSG(gtk_widget_has_focus(tech) && csel && ca == 0 &&
+                         cb == (int)g_utf8_strlen("L. Bianchi", -1),
+                     "after a click: focus %d, selection %d..%d", gtk_widget_has_focus(tech), ca,
+                     cb);
+      else
+        printf("note: no XTest, the click in the Technician field is not checked\n");
       focus_in(tech);
       ui_test_spin_for(0.1);
       int a = -1, b = -1;
