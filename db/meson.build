@@ -7,6 +7,7 @@ sqlite_dep = dependency('sqlite3', version: '>= 3.40')
 
 db_sources = files(
   'src/ad-db.c',       # open, migrations driver, close
+  'src/ad-db-guard.c', # the store's locks safe from the process's own opens (GIO)
   'src/ad-db-check.c', # integrity checks, backup, verify, restore
   'src/ad-db-helpers.c', # shared helpers: errors, statements, transactions, audit
   'src/ad-schema.c',   # the schema of every version: steps 1-5, the list of all

@@ -91,6 +91,8 @@ gboolean ad_db_exec(AdDb *db, const char *sql, GError **error, const char *what)
 gboolean ad_db_begin(AdDb *db, GError **error)
 {
   if (db->tx_depth == 0) {
+    if (!ad_db_guard_check(db, error))
+      return FALSE;
     sqlite3_stmt *st = ad_db_stmt(db, "BEGIN IMMEDIATE", error);
     if (!st || !ad_db_step_done(db, st, error, _("starting a transaction")))
       return FALSE;

@@ -11,6 +11,7 @@
 
 #include <glib/gi18n-lib.h>
 #include <sqlite3.h>
+#include <sys/types.h>
 
 struct _AdDb {
   sqlite3 *conn;          /* the one connection; NULL after close */
@@ -20,7 +21,20 @@ struct _AdDb {
   GHashTable *stmts;      /* SQL text (static string) → prepared sqlite3_stmt* */
   int tx_depth;           /* nesting of ad_db_begin() */
   gboolean tx_failed;     /* an inner level asked for a rollback */
+  /* ad-db-guard.c: the -wal and -shm opened, and the file's guard */
+  gboolean files_known, guarded;
+  dev_t wal_dev, shm_dev, guard_dev;
+  ino_t wal_ino, shm_ino, guard_ino;
 };
+
+/* ad-db-guard.c: protects the store's locks from the process's own opens
+ * of its files outside SQLite (GIO sniffing a content type). take: after
+ * open, in WAL mode; release: before sqlite3_close; check: before each
+ * write transaction, FALSE with error when the -wal or -shm was removed or
+ * replaced since the open. */
+void ad_db_guard_take(AdDb *db);
+void ad_db_guard_release(AdDb *db);
+gboolean ad_db_guard_check(AdDb *db, GError **error);
 
 /* The cached, reset statement for `sql` (a string literal: the cache keys
  * on its text), prepared once with SQLITE_PREPARE_PERSISTENT. Bindings are

@@ -86,6 +86,7 @@ void ad_db_close(AdDb *db)
     g_hash_table_iter_init(&it, db->stmts);
     while (g_hash_table_iter_next(&it, NULL, &st))
       sqlite3_finalize(st);
+    ad_db_guard_release(db);
     sqlite3_close_v2(db->conn);
   }
   g_hash_table_destroy(db->stmts);
@@ -335,6 +336,7 @@ AdDb *ad_db_open(const char *path, AdDbOpenFlags flags, GError **error)
     goto fail;
   if (!ad_db_migrate(db, error))
     goto fail;
+  ad_db_guard_take(db);
   return db;
 fail:
   ad_db_close(db);

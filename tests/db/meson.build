@@ -28,6 +28,13 @@ foreach name, src : db_tests
     suite: 'db', env: db_env, timeout: 60)
 endforeach
 
+# GIO's opens of the store in the process vs a second process (ad-db-guard.c)
+test('db-foreign-open',
+  executable('test-db-foreign-open', files('test_foreign_open.c'),
+    include_directories: [test_inc, db_private_inc, config_inc],
+    dependencies: [db_dep, dependency('gio-2.0')]),
+  suite: 'db', env: db_env, timeout: 60)
+
 # issue 10 (schema v9): the window's Analyse against armdyn-cli analyse, run as a program
 real_env = environment()
 real_env.set('LC_ALL', 'C.UTF-8')
