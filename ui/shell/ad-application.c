@@ -261,5 +261,15 @@ void ad_application_note_recent(AdApplication *app, const char *path)
 
   g_autoptr(GFile) file = g_file_new_for_path(path);
   g_autofree char *uri = g_file_get_uri(file);
-  gtk_recent_manager_add_item(gtk_recent_manager_get_default(), uri);
+  /* The type is given: gtk_recent_manager_add_item() would ask GIO, which
+   * opens and closes the store to sniff it and so drops the process's
+   * SQLite locks (see db/src/ad-db-guard.c). */
+  GtkRecentData data = {
+      .mime_type = (char *)"application/vnd.sqlite3",
+      .app_name = (char *)g_get_application_name(),
+      .app_exec = (char *)"armdyn --db %f",
+  };
+  if (!data.app_name)
+    data.app_name = (char *)"armdyn";
+  gtk_recent_manager_add_full(gtk_recent_manager_get_default(), uri, &data);
 }
