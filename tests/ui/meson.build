@@ -285,3 +285,14 @@ test('trial-import', test_trial_import,
   suite: 'ui',
   is_parallel: false,
   timeout: 120)
+
+# A real file chooser on the open store's folder, then a second process on
+# the store: no write of the application may be lost (db/src/ad-db-guard.c).
+test_chooser_store = executable('test-chooser-store', 'test-chooser-store.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('chooser-store', test_chooser_store,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
