@@ -23,6 +23,7 @@
 #include "ad-digitiser-geometry.h"
 #include "ad-digitiser-model.h"
 #include "ad-digitiser-screen.h"
+#include "ad-digitiser-still.h"
 #include "ad-digitiser-track.h"
 #include "ad-step-screen.h"
 #include "bench-digitiser.h"
@@ -86,6 +87,10 @@ static gboolean hidden(const AdPoint *r)
 }
 
 static int per_marker[2][MAX_MK]; /* clicks on long gaps, by camera and marker */
+/* The review of positions the tracker offered, by camera and marker. */
+static struct {
+  int enters, clicks, deletes, carried;
+} review[2][MAX_MK];
 
 #define MAX_GAP 10 /* frames of a gap the smoothing stage fills */
 
@@ -112,8 +117,23 @@ static int first_long_gap(AdDigitiserModel *m, GHashTable *ref, int nf)
   return -1;
 }
 
-/* Clicks every visible marker without a position in frame f. */
-static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks)
+/* Enter on the point of (c, k) at frame f: its still run carried
+ * (ad-digitiser-still.h). Returns the frames carried. */
+static int carry(AdDigitiserModel *m, AdFrameCache *cache, int off, int c, int k, int f)
+{
+  const AdDigCell *cell = ad_digitiser_model_get(m, c, k, f);
+  GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  int n = ad_dig_still_carry(m, cache, off, c, k, f, 1, cell->u_px, cell->v_px, ed, NULL);
+  ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
+  g_array_unref(ed);
+  return MAX(n, 0);
+}
+
+/* Clicks every visible marker without a position in frame f; with
+ * `cache` (not NULL) each click is followed by Enter, carrying its still
+ * run (counted in *enters). */
+static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks,
+                       AdFrameCache *const *cache, const int *offs, int *enters)
 {
   (void)nf;
   GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
@@ -128,6 +148,12 @@ static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int 
       per_marker[c][k]++;
     }
   ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
+  for (guint i = 0; cache && i < ed->len; i++) {
+    const AdDigEdit *e = &g_array_index(ed, AdDigEdit, i);
+    (*enters)++;
+    review[e->camera][e->marker].carried += carry(m, cache[e->camera], offs[e->camera], e->camera,
+                                                  e->marker, f);
+  }
   g_array_unref(ed);
 }
 
@@ -173,6 +199,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   GError *error = NULL;
   N_MK = n_mk;
   memset(per_marker, 0, sizeof per_marker);
+  memset(review, 0, sizeof review);
   GHashTable *ref = load_ref(db, ref_trial->id, c1);
   /* UA1 … HA3 are store indices 0 … 8 of the default protocol, SHO … MC5 9 … 15. */
   static const char *const labels[MAX_MK] = {"UA1", "UA2", "UA3", "FA1", "FA2", "FA3",
@@ -194,6 +221,17 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   /* The cameras as calibrated in session 1 (same cameras, same videos). */
   AdDltCamera dlt[2];
   gboolean stereo = g_getenv("BENCH_MONO") == NULL && ad_dig_load_cameras(db, c1, dlt, NULL);
+  gboolean still = g_getenv("BENCH_NO_STILL") == NULL;
+  AdFrameCache *cache[2] = {NULL, NULL};
+  for (int c = 0; c < 2; c++) {
+    AdFrameCacheOptions co = ad_frame_cache_default_options();
+    AdError aerr;
+    if (ad_frame_cache_open(paths[c], &co, &cache[c], &aerr) != AD_OK) {
+      fprintf(stderr, "bench-digitiser: %s: %s\n", paths[c], aerr.message);
+      return 1;
+    }
+  }
+  printf("Enter carries a still run: %s\n", still ? "yes" : "no (BENCH_NO_STILL)");
   printf("tracking with %s\n", stereo ? "stereo (both cameras calibrated)" : "each camera alone");
   int clicks = 0, enters = 0, deletes = 0, runs = 0;
   double err2 = 0;
@@ -201,7 +239,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   int frame = 0, gaps = 0;
   gint64 busy = 0;
   /* Frame 1: every visible marker clicked in both views. */
-  click_gaps(m, ref, 0, nf, &clicks);
+  click_gaps(m, ref, 0, nf, &clicks, NULL, offs, &enters);
   for (;;) {
     Ctx x = {m, NULL};
     gint64 a = g_get_monotonic_time();
@@ -219,8 +257,10 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
     ad_digitiser_model_end_step(m);
     busy += g_get_monotonic_time() - a;
     /* Review (U from one to the next): Enter when the position is right,
-     * else a click; Delete where the arm hides the marker. */
-    GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+     * else a click; Delete where the arm hides the marker. Enter also
+     * carries the marker's still run (ad-digitiser-still.h) unless
+     * BENCH_NO_STILL is set; each edit is applied at once, so a frame the
+     * run carried is not reviewed again. */
     for (int f = 0; f < nf; f++)
       for (int c = 0; c < 2; c++)
         for (int k = 0; k < N_MK; k++) {
@@ -228,26 +268,36 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
           if (cell->state != AD_DIG_UNCERTAIN)
             continue;
           const AdPoint *r = ref_at(ref, c, k, f);
+          GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
           AdDigEdit e = {c, k, f, {AD_DIG_EMPTY, NAN, NAN}};
+          double du = cell->u_px - (r ? r->u_px : 0), dv = cell->v_px - (r ? r->v_px : 0);
           if (hidden(r)) {
             deletes++;
-          } else if (hypot(cell->u_px - r->u_px, cell->v_px - r->v_px) < 1.5) {
+            review[c][k].deletes++;
+          } else if (hypot(du, dv) < 1.5) {
             e.cell = (AdDigCell){AD_DIG_TRACKED, cell->u_px, cell->v_px};
             enters++;
+            review[c][k].enters++;
           } else {
             e.cell = (AdDigCell){AD_DIG_MANUAL, r->u_px, r->v_px};
             clicks++;
+            review[c][k].clicks++;
           }
           g_array_append_val(ed, e);
+          ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
+          g_array_unref(ed);
+          /* After a click, Enter on it carries it too (one more key). */
+          if (still && e.cell.state == AD_DIG_MANUAL)
+            enters++;
+          if (still && e.cell.state != AD_DIG_EMPTY)
+            review[c][k].carried += carry(m, cache[c], offs[c], c, k, f);
         }
-    ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
-    g_array_unref(ed);
     /* The first frame that starts a gap longer than the smoothing fills
      * while the marker is visible: clicked there, then tracked on. */
     int next = first_long_gap(m, ref, nf);
     if (next < 0)
       break;
-    click_gaps(m, ref, next, nf, &clicks);
+    click_gaps(m, ref, next, nf, &clicks, still ? cache : NULL, offs, &enters);
     frame = next;
   }
   for (int c = 0; c < 2; c++)
@@ -278,10 +328,18 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   for (int k = 0; k < N_MK; k++)
     printf(" %d/%d", per_marker[0][k], per_marker[1][k]);
   printf("\n");
+  printf("review by marker (camera: Enter/click/Delete/carried frames):\n");
+  for (int k = 0; k < N_MK; k++)
+    printf("  %s  cam 1: %d/%d/%d/%d  cam 2: %d/%d/%d/%d  long-gap clicks %d/%d\n", labels[k],
+           review[0][k].enters, review[0][k].clicks, review[0][k].deletes, review[0][k].carried,
+           review[1][k].enters, review[1][k].clicks, review[1][k].deletes, review[1][k].carried,
+           per_marker[0][k], per_marker[1][k]);
   printf("tracked points %d, RMS distance to the reference %.2f px, %d more than 3 px off; "
          "tracking time %.1f s\n",
          n_err, n_err ? sqrt(err2 / n_err) : 0.0, n_off, (double)busy / 1e6);
   ad_digitiser_model_free(m);
+  for (int c = 0; c < 2; c++)
+    ad_frame_cache_free(cache[c]);
   g_hash_table_unref(ref);
   return 0;
 }

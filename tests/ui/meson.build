@@ -263,6 +263,16 @@ test('digitiser-model', test_digitiser_model,
   suite: 'ui',
   timeout: 120)
 
+# Enter's still run: a still marker carried while its blob stays within 0.5 px (drawn video).
+test_digitiser_still = executable('test-digitiser-still', 'test-digitiser-still.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-still', test_digitiser_still,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
+
 # The digitiser's timeline widget: states, frame ↔ x, clicks, colours drawn.
 test_timeline = executable('test-timeline', 'test-timeline.c',
   include_directories: [config_inc, test_inc],

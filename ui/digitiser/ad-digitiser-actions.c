@@ -1,7 +1,7 @@
 /* ad-digitiser-actions.c — what the technician does on the Digitiser
  * screen: a click places the current marker (snapped to the blob under it)
  * and moves on; Enter accepts the predicted ring or the tracker's position
- * to review; O marks the marker occluded; T / Shift+T track forward /
+ * to review and carries a still marker over the frames it stays put; O marks the marker occluded; T / Shift+T track forward /
  * backward in a worker, saving chunk by chunk; Ctrl+Z / Ctrl+Shift+Z undo
  * and redo any of these, a whole tracking run at once; the frame and
  * marker keys of UI.md. Every edit is stored before it is shown
@@ -10,6 +10,7 @@
 #include "config.h"
 
 #include "ad-digitiser-private.h"
+#include "ad-digitiser-still.h"
 #include "ad-digitiser-track.h"
 
 #include "ad-step-screen.h"
@@ -124,24 +125,56 @@ static gboolean on_enter_view(GtkWidget *w, GdkEvent *ev, AdDigitiserScreen *sel
   return FALSE;
 }
 
+/* The still run after a position to review accepted at (c, marker,
+ * frame): appended to e (ad-digitiser-still.h), read from camera c's video. */
+static void carry_still(AdDigitiserScreen *self, int c, double u, double v, GArray *e)
+{
+  AdFrameCacheOptions co = ad_frame_cache_default_options();
+  AdFrameCache *cache = NULL;
+  AdError err;
+  GError *error = NULL;
+  if (!self->video_path[c] ||
+      ad_frame_cache_open(self->video_path[c], &co, &cache, &err) != AD_OK)
+    return; /* no video: the Enter accepts this frame only */
+  if (ad_dig_still_carry(self->model, cache, self->sync_offset[c], c, self->marker, self->frame,
+                         self->direction, u, v, e, &error) < 0) {
+    ad_dig_message(self, GTK_MESSAGE_WARNING, error->message);
+    g_error_free(error);
+  }
+  ad_frame_cache_free(cache);
+}
+
 /* Enter: the current marker's ring (prediction) or position to review
- * becomes a point, in each camera where it has one. */
+ * becomes a point, in each camera where it has one. A position to review
+ * accepted, or a point already placed (a click), is also carried over the
+ * following frames (the way the technician last moved) while the blob
+ * under it stays within 0.5 px — the still run of a marker at rest,
+ * reviewed once (ad-digitiser-still.h). One undo step. */
 static void accept(AdDigitiserScreen *self)
 {
-  AdDigEdit e[AD_DIG_N_CAMS];
-  gsize n = 0;
+  GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   for (int c = 0; c < AD_DIG_N_CAMS; c++) {
     const AdDigCell *cell = ad_digitiser_model_get(self->model, c, self->marker, self->frame);
     double u, v;
-    if (cell->state == AD_DIG_UNCERTAIN)
-      e[n++] = (AdDigEdit){c, self->marker, self->frame, {AD_DIG_TRACKED, cell->u_px, cell->v_px}};
-    else if (cell->state == AD_DIG_EMPTY &&
-             (ad_dig_predict(self->model, c, self->marker, self->frame, self->direction, &u, &v) ||
-              ad_dig_predict(self->model, c, self->marker, self->frame, -self->direction, &u, &v)))
-      e[n++] = (AdDigEdit){c, self->marker, self->frame, {AD_DIG_PREDICTED, u, v}};
+    AdDigEdit one = {c, self->marker, self->frame, {AD_DIG_EMPTY, NAN, NAN}};
+    if (cell->state == AD_DIG_UNCERTAIN) {
+      one.cell = (AdDigCell){AD_DIG_TRACKED, cell->u_px, cell->v_px};
+      g_array_append_val(e, one);
+      carry_still(self, c, one.cell.u_px, one.cell.v_px, e);
+    } else if (cell->state == AD_DIG_EMPTY &&
+               (ad_dig_predict(self->model, c, self->marker, self->frame, self->direction, &u,
+                               &v) ||
+                ad_dig_predict(self->model, c, self->marker, self->frame, -self->direction, &u,
+                               &v))) {
+      one.cell = (AdDigCell){AD_DIG_PREDICTED, u, v};
+      g_array_append_val(e, one);
+    } else if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED) {
+      carry_still(self, c, cell->u_px, cell->v_px, e);
+    }
   }
-  if (n > 0 && ad_dig_apply(self, e, n))
+  if (e->len > 0 && ad_dig_apply(self, (AdDigEdit *)(void *)e->data, e->len))
     ad_dig_set_marker(self, self->marker + 1);
+  g_array_unref(e);
 }
 
 void ad_dig_mark_occluded(AdDigitiserScreen *self)

@@ -1,0 +1,226 @@
+/* test-digitiser-still.c — the still run that Enter carries
+ * (ad-digitiser-still.h), on a video the test draws, against the centres
+ * it drew (not the code's own output):
+ *  - a still ball with another ball 7 px beside it: carried over every following frame,
+ *    forward and backward, each position within 0.3 px of the drawn
+ *    centre;
+ *  - a ball that moves 1 px at frame 20: carried up to frame 19, not one
+ *    frame more (no position 1 px off is ever made);
+ *  - a ball that another one comes to touch at frame 15 (a merged blob,
+ *    its centre pulled off): up to frame 14;
+ *  - a ball that is hidden from frame 25: up to frame 24;
+ *  - a ball merged with another one (one blob, its centre 3.5 px off the
+ *    marker: what stopped HA1 and WRR), still up to frame 19, when the
+ *    other one moves 1 px off: carried at the marker's place in the blob
+ *    up to frame 19;
+ *  - a frame that already holds a stored point ends the run before it,
+ *    and an uncertain one is carried (replaced by the blob's centre).
+ * On the code before it, Enter accepted the one frame: every one of these
+ * runs was 0 frames (the tracker stopped the first ball every few frames
+ * in the demo's static trial: 312 clicks on three marker-views).
+ */
+#include "config.h"
+
+#include "ad-digitiser-model.h"
+#include "ad-digitiser-still.h"
+#include "ad_test.h"
+#include "ui-test-util.h"
+#include "armdyn-db.h"
+
+#include "armdyn/media.h"
+#include "armdyn/track.h"
+
+#include <glib/gstdio.h>
+#include <math.h>
+
+#define W 160
+#define H 120
+#define NF 40
+#define NM 5
+#define R_PX 3.0
+
+static gint64 trial_id, cam_id[2];
+
+/* Ball centres of marker slot k in frame f (NaN: not drawn), and the
+ * balls that are no marker. */
+static void ball(int k, int f, double *u, double *v)
+{
+  static const double at[NM][2] = {
+      {40.3, 50.7}, {100.2, 30.4}, {40.6, 95.2}, {100.4, 90.3}, {130.3, 60.6}};
+  *u = at[k][0];
+  *v = at[k][1];
+  if (k == 1 && f >= 20)
+    *u += 1.0; /* moves */
+  if (k == 3 && f >= 25)
+    *u = *v = NAN; /* hidden */
+}
+
+static void others(int f, double uv[3][2])
+{
+  uv[2][0] = f >= 20 ? 136.8 : 135.8; /* touches ball 4 (one blob), 1 px away from frame 20 */
+  uv[2][1] = 60.6;
+  uv[0][0] = 47.3; /* 7 px beside ball 0, always */
+  uv[0][1] = 50.7;
+  uv[1][0] = f >= 15 ? 46.1 : 60.0; /* touches ball 2 from frame 15 */
+  uv[1][1] = 95.2;
+}
+
+/* Anti-aliased discs (4 × 4 samples a pixel), bright on grey. */
+static void draw_disc(AdImageRGB *img, double cu, double cv)
+{
+  if (!isfinite(cu))
+    return;
+  for (int j = (int)(cv - R_PX - 2); j <= (int)(cv + R_PX + 2); j++)
+    for (int i = (int)(cu - R_PX - 2); i <= (int)(cu + R_PX + 2); i++) {
+      int in = 0;
+      for (int s = 0; s < 16; s++) {
+        double x = i + (s % 4 + 0.5) / 4.0, y = j + (s / 4 + 0.5) / 4.0;
+        in += hypot(x - cu, y - cv) <= R_PX; /* pixel i spans [i, i + 1] */
+      }
+      unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
+      int g = p[0] + (230 - 40) * in / 16;
+      p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
+    }
+}
+
+static gboolean write_video(const char *path)
+{
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.rate_hz = 60;
+  o.codec = AD_VIDEO_CODEC_MJPEG;
+  o.quality = 1;
+  AdVideoWriter *w = NULL;
+  AdError err;
+  if (ad_video_writer_open(path, W, H, &o, &w, &err) != AD_OK) {
+    fprintf(stderr, "%s\n", err.message);
+    return FALSE;
+  }
+  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
+  gboolean ok = TRUE;
+  for (int f = 0; ok && f < NF; f++) {
+    memset(img->pixels, 40, (size_t)W * H * 3);
+    double u, v, o2[3][2];
+    for (int k = 0; k < NM; k++) {
+      ball(k, f, &u, &v);
+      draw_disc(img, u, v);
+    }
+    others(f, o2);
+    for (int b = 0; b < 3; b++)
+      draw_disc(img, o2[b][0], o2[b][1]);
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
+  }
+  ok = ok && ad_video_writer_close(w, &err) == AD_OK;
+  if (!ok)
+    fprintf(stderr, "%s: %s\n", path, err.message);
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return ok;
+}
+
+static AdDb *make_store(const char *path)
+{
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  gint64 pid = ui_test_add_patient(db, "Still Test", "1980-05-17", AD_SEX_FEMALE, 60, 1.7, NULL);
+  gint64 sid = ui_test_add_session(db, pid, "2026-01-01", NULL);
+  for (int c = 0; c < 2; c++) {
+    AdCamera *cam = ad_camera_new();
+    cam->session_id = sid;
+    cam->camera_index = c;
+    cam_id[c] = ad_camera_add(db, cam, NULL);
+    ad_camera_free(cam);
+  }
+  AdTrial *t = ad_trial_new();
+  t->session_id = sid;
+  t->frame_rate_hz = 60;
+  t->frame_count = NF;
+  trial_id = ad_trial_add(db, t, NULL);
+  ad_trial_free(t);
+  AD_CHECK(pid > 0 && sid > 0 && trial_id > 0);
+  return db;
+}
+
+/* Carries slot k of camera c from `from` (anchored 0.2 px off the drawn
+ * centre, as a click would be) and checks the run's frames and positions. */
+static void check_run(AdDigitiserModel *m, AdFrameCache *cache, int c, int k, int from, int dir,
+                      int want, const char *what)
+{
+  double u, v;
+  ball(k, from, &u, &v);
+  GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GError *error = NULL;
+  int n = ad_dig_still_carry(m, cache, 0, c, k, from, dir, u + 0.2, v - 0.1, e, &error);
+  AD_CHECK_MSG(n == want && e->len == (guint)want, "%s: %d frames carried, want %d", what, n,
+               want);
+  double worst = 0;
+  for (guint i = 0; i < e->len; i++) {
+    const AdDigEdit *x = &g_array_index(e, AdDigEdit, i);
+    double tu, tv;
+    ball(k, x->frame, &tu, &tv);
+    AD_CHECK_MSG(x->camera == c && x->marker == k && x->frame == from + dir * (int)(i + 1) &&
+                     x->cell.state == AD_DIG_TRACKED,
+                 "%s: edit %u is (%d, %d, %d)", what, i, x->camera, x->marker, x->frame);
+    worst = fmax(worst, hypot(x->cell.u_px - tu, x->cell.v_px - tv));
+  }
+  AD_CHECK_MSG(worst <= 0.3, "%s: worst carried position %.3f px from the drawn centre", what,
+               worst);
+  printf("%s: %d frames, worst %.3f px from the drawn centre\n", what, n, worst);
+  g_array_unref(e);
+}
+
+int main(void)
+{
+  g_autofree char *dir = g_dir_make_tmp("test-dig-still-XXXXXX", NULL);
+  g_autofree char *video = g_build_filename(dir, "still.avi", NULL);
+  g_autofree char *store = g_build_filename(dir, "still.db", NULL);
+  AD_CHECK(write_video(video));
+  AdDb *db = make_store(store);
+  static const int marker_index[NM] = {0, 1, 2, 3, 4};
+  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AD_CHECK(m != NULL);
+  AdFrameCacheOptions co = ad_frame_cache_default_options();
+  AdFrameCache *cache = NULL;
+  AdError err;
+  AD_CHECK(ad_frame_cache_open(video, &co, &cache, &err) == AD_OK);
+
+  /* The premise: ball 4 and its neighbour are one blob, centred between
+   * them (a tracker cannot place the marker on it). */
+  AdImage8 *img = ad_image8_new(W, H, 0);
+  AdBlob b;
+  int found = 0;
+  AdBlobOptions bo = ad_blob_default_options();
+  AD_CHECK(ad_frame_cache_get_grey(cache, 0, img, &err) == AD_OK &&
+           ad_blob_snap(&b, &found, img, 130.3, 60.6, 6.0, &bo, NULL) == AD_OK && found);
+  AD_CHECK_MSG(found && b.u_px > 132.3 && b.u_px < 134.8,
+               "merged blob at %.2f, radius %.2f", b.u_px, b.radius_px);
+  ad_image8_free(img);
+
+  check_run(m, cache, 0, 0, 0, 1, NF - 1, "still, a ball 7 px beside it, forward");
+  check_run(m, cache, 0, 0, NF - 1, -1, NF - 1, "still, a ball 7 px beside it, backward");
+  check_run(m, cache, 0, 1, 0, 1, 19, "moves 1 px at frame 20");
+  check_run(m, cache, 0, 1, NF - 1, -1, NF - 21, "moves 1 px at frame 20, backward");
+  check_run(m, cache, 0, 2, 0, 1, 14, "touched by a ball at frame 15");
+  check_run(m, cache, 0, 3, 0, 1, 24, "hidden from frame 25");
+  check_run(m, cache, 0, 4, 0, 1, 19, "one blob with a ball that moves off at frame 20");
+  check_run(m, cache, 0, 4, NF - 1, -1, NF - 21, "one blob with a ball, backward");
+
+  /* A stored point at frame 30 of camera 1's slot 0 ends its run before
+   * it; an uncertain cell at frame 10 is carried. */
+  AdDigEdit pre[2] = {{1, 0, 30, {AD_DIG_MANUAL, 40.3, 50.7}}, {1, 0, 10, {AD_DIG_UNCERTAIN, 47.3, 50.7}}};
+  AD_CHECK(ad_digitiser_model_apply(m, pre, 2, NULL));
+  check_run(m, cache, 1, 0, 0, 1, 29, "stored point at frame 30");
+  check_run(m, cache, 1, 0, 39, -1, 8, "stored point at frame 30, backward");
+
+  /* Bad input: no cache or a non-finite anchor carries nothing. */
+  GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  AD_CHECK(ad_dig_still_carry(m, NULL, 0, 0, 0, 0, 1, 40.3, 50.7, e, NULL) == 0);
+  AD_CHECK(ad_dig_still_carry(m, cache, 0, 0, 0, 0, 1, NAN, 50.7, e, NULL) == 0 && e->len == 0);
+  g_array_unref(e);
+
+  ad_frame_cache_free(cache);
+  ad_digitiser_model_free(m);
+  ad_db_close(db);
+  g_unlink(video);
+  g_unlink(store);
+  g_rmdir(dir);
+  return ad_test_finish();
+}

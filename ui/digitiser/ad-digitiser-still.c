@@ -1,0 +1,96 @@
+/* ad-digitiser-still.c — the still run after an accepted position (see
+ * the header: why, and the rule). */
+#include "config.h"
+
+#include "ad-digitiser-still.h"
+
+#include "armdyn/track.h"
+
+#include <gio/gio.h>
+#include <glib/gi18n.h>
+#include <math.h>
+
+/* The blob under the accepted position: its centre within the blob's
+ * radius + ANCHOR_SLACK_PX of it (a marker of a merged blob lies off the
+ * blob's centre, up to a ball's radius). */
+#define ANCHOR_SEARCH_PX 12.0
+#define ANCHOR_SLACK_PX 1.0
+/* In the following frames the blob is looked for this far around its
+ * first centre (a little more than the tolerance, so that a blob that
+ * moved is found, and ends the run). */
+#define SEARCH_PX 3.0
+/* The blob must also keep its size and shape: a ball coming to touch it,
+ * or one of a merged pair moving inside it, changes them. */
+#define RADIUS_TOL 0.1 /* of its radius */
+#define CIRCULARITY_TOL 0.05
+
+/* A frame that may be carried: nothing stored there yet. */
+static gboolean open_cell(const AdDigCell *cell)
+{
+  return cell->state == AD_DIG_EMPTY || cell->state == AD_DIG_UNCERTAIN;
+}
+
+static gboolean read_frame(AdFrameCache *cache, long vf, AdImage8 *img, GError **error)
+{
+  AdError err;
+  if (ad_frame_cache_get_grey(cache, vf, img, &err) == AD_OK)
+    return TRUE;
+  g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
+  return FALSE;
+}
+
+/* The blob nearest to (u, v) within r px, or FALSE. */
+static gboolean nearest_blob(const AdImage8 *img, double u, double v, double r, AdBlob *b)
+{
+  AdBlobOptions opt = ad_blob_default_options();
+  int found = 0;
+  return ad_blob_snap(b, &found, img, u, v, r, &opt, NULL) == AD_OK && found;
+}
+
+int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
+                       int k, int from, int direction, double u_px, double v_px, GArray *edits,
+                       GError **error)
+{
+  if (!m || !cache || !edits || !isfinite(u_px) || !isfinite(v_px))
+    return 0;
+  const AdVideoInfo *info = ad_frame_cache_info(cache);
+  int nf = ad_digitiser_model_n_frames(m);
+  long vf0 = (long)from + sync_offset;
+  if (from < 0 || from >= nf || vf0 < 0 || vf0 >= info->n_frames)
+    return 0;
+  AdImage8 *img = ad_image8_new(info->width, info->height, 0);
+  if (!img) {
+    g_set_error_literal(error, G_IO_ERROR, G_IO_ERROR_FAILED, _("out of memory for the frame"));
+    return -1;
+  }
+  int n = 0;
+  AdBlob b0, b;
+  if (!read_frame(cache, vf0, img, error)) {
+    n = -1;
+  } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
+             hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
+    direction = direction >= 0 ? 1 : -1;
+    for (int f = from + direction; f >= 0 && f < nf; f += direction) {
+      long vf = (long)f + sync_offset;
+      if (!open_cell(ad_digitiser_model_get(m, c, k, f)) || vf < 0 || vf >= info->n_frames)
+        break;
+      if (!read_frame(cache, vf, img, error)) {
+        n = -1;
+        break;
+      }
+      if (!nearest_blob(img, b0.u_px, b0.v_px, SEARCH_PX, &b))
+        break;
+      double du = b.u_px - b0.u_px, dv = b.v_px - b0.v_px;
+      if (hypot(du, dv) > AD_DIG_STILL_TOL_PX ||
+          fabs(b.radius_px - b0.radius_px) > RADIUS_TOL * b0.radius_px ||
+          fabs(b.circularity - b0.circularity) > CIRCULARITY_TOL)
+        break;
+      /* The marker keeps its place in the blob. */
+      AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, u_px + du, v_px + dv}};
+      g_array_append_val(edits, e);
+      n++;
+    }
+  }
+  ad_image8_free(img);
+  return n;
+}

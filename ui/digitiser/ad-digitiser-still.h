@@ -1,0 +1,50 @@
+/* ad-digitiser-still.h — the still run after an accepted position: in a
+ * trial where the arm is at rest (a static trial), a marker whose blob
+ * stays where the technician has just confirmed it is carried over the
+ * following frames with one Enter, instead of a click every few frames.
+ *
+ * Where it sits: called by the Digitiser's Enter (ad-digitiser-actions.c)
+ * after a position to review was accepted, and by bench-digitiser's
+ * simulated technician. It reads the video itself (core/track's blob
+ * detection on the grey frame) and returns edits; the caller applies them
+ * (ad_digitiser_model_apply), so they are one undo step with the Enter.
+ *
+ * Why: the tracker stops a still marker whose ball touches another one in
+ * a view (in the demo's static trial HA1 in camera 2, WRR in both): the
+ * merged blob is SHARED and of changed size (QUALITY), its centre 1.5 px
+ * or more from either marker, and no rule of motion can split it when
+ * nothing moves. The image can say that nothing moved: a frame is carried
+ * when the blob under the ACCEPTED position (at `from`: the blob whose
+ * centre is within its radius + 1 px of it) is still there — its centre
+ * within AD_DIG_STILL_TOL_PX of where it was at `from`, its radius within
+ * 10 % and its circularity within 0.05 — and the marker keeps its place in
+ * it: the accepted position moved by the blob's shift. The anchor is that
+ * one frame (never the last carried one), so there is no drift. A marker
+ * that moves, a ball coming to touch it or leaving it, a marker hidden
+ * (the blob shrinks or goes) all end the run at once. It also ends at a
+ * frame that already holds a stored point (manual, tracked, accepted,
+ * occluded) and at the end of the trial; T then goes on from there.
+ */
+#ifndef AD_DIGITISER_STILL_H
+#define AD_DIGITISER_STILL_H
+
+#include "ad-digitiser-model.h"
+
+#include "armdyn/media.h"
+
+G_BEGIN_DECLS
+
+#define AD_DIG_STILL_TOL_PX 0.5    /* px: how far the blob may be from the accepted position */
+
+/* Appends to `edits` (AdDigEdit) one TRACKED edit for each frame after `from` (direction +1 / −1) that carries marker slot k
+ * of camera c, anchored at (u_px, v_px) — the position just accepted at
+ * `from`. cache: camera c's video, trial frame f is its frame f +
+ * sync_offset. Returns how many edits were appended; −1 with error when
+ * a frame could not be read (the edits found before it are kept). */
+int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
+                       int k, int from, int direction, double u_px, double v_px, GArray *edits,
+                       GError **error);
+
+G_END_DECLS
+
+#endif
