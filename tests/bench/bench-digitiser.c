@@ -129,11 +129,22 @@ static int carry(AdDigitiserModel *m, AdFrameCache *cache, int off, int c, int k
   return MAX(n, 0);
 }
 
+/* H at frame f: every marker placed there (clicked, tracked, accepted),
+ * in both cameras, carried over its still run. */
+static void hold(AdDigitiserModel *m, AdFrameCache *const *cache, const int *offs, int f)
+{
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < N_MK; k++) {
+      guint8 st = ad_digitiser_model_get(m, c, k, f)->state;
+      if (st == AD_DIG_MANUAL || st == AD_DIG_TRACKED || st == AD_DIG_PREDICTED)
+        review[c][k].carried += carry(m, cache[c], offs[c], c, k, f);
+    }
+}
+
 /* Clicks every visible marker without a position in frame f; with
- * `cache` (not NULL) each click is followed by Enter, carrying its still
- * run (counted in *enters). */
+ * `cache` (not NULL) the clicks are followed by H (counted in *holds). */
 static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks,
-                       AdFrameCache *const *cache, const int *offs, int *enters)
+                       AdFrameCache *const *cache, const int *offs, int *holds)
 {
   (void)nf;
   GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
@@ -148,11 +159,9 @@ static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int 
       per_marker[c][k]++;
     }
   ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
-  for (guint i = 0; cache && i < ed->len; i++) {
-    const AdDigEdit *e = &g_array_index(ed, AdDigEdit, i);
-    (*enters)++;
-    review[e->camera][e->marker].carried += carry(m, cache[e->camera], offs[e->camera], e->camera,
-                                                  e->marker, f);
+  if (cache && ed->len > 0) {
+    (*holds)++;
+    hold(m, cache, offs, f);
   }
   g_array_unref(ed);
 }
@@ -233,13 +242,13 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   }
   printf("Enter carries a still run: %s\n", still ? "yes" : "no (BENCH_NO_STILL)");
   printf("tracking with %s\n", stereo ? "stereo (both cameras calibrated)" : "each camera alone");
-  int clicks = 0, enters = 0, deletes = 0, runs = 0;
+  int clicks = 0, enters = 0, holds = 0, deletes = 0, runs = 0;
   double err2 = 0;
   int n_err = 0, n_off = 0;
   int frame = 0, gaps = 0;
   gint64 busy = 0;
   /* Frame 1: every visible marker clicked in both views. */
-  click_gaps(m, ref, 0, nf, &clicks, NULL, offs, &enters);
+  click_gaps(m, ref, 0, nf, &clicks, still ? cache : NULL, offs, &holds);
   for (;;) {
     Ctx x = {m, NULL};
     gint64 a = g_get_monotonic_time();
@@ -261,6 +270,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
      * carries the marker's still run (ad-digitiser-still.h) unless
      * BENCH_NO_STILL is set; each edit is applied at once, so a frame the
      * run carried is not reviewed again. */
+    int held = -1;
     for (int f = 0; f < nf; f++)
       for (int c = 0; c < 2; c++)
         for (int k = 0; k < N_MK; k++) {
@@ -286,18 +296,22 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
           g_array_append_val(ed, e);
           ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
           g_array_unref(ed);
-          /* After a click, Enter on it carries it too (one more key). */
-          if (still && e.cell.state == AD_DIG_MANUAL)
-            enters++;
-          if (still && e.cell.state != AD_DIG_EMPTY)
+          /* Enter carries what it accepted; after a click, H (once a
+           * frame) carries every marker placed in the frame. */
+          if (still && e.cell.state == AD_DIG_TRACKED)
             review[c][k].carried += carry(m, cache[c], offs[c], c, k, f);
+          if (still && e.cell.state == AD_DIG_MANUAL) {
+            holds += held != f;
+            held = f;
+            hold(m, cache, offs, f);
+          }
         }
     /* The first frame that starts a gap longer than the smoothing fills
      * while the marker is visible: clicked there, then tracked on. */
     int next = first_long_gap(m, ref, nf);
     if (next < 0)
       break;
-    click_gaps(m, ref, next, nf, &clicks, still ? cache : NULL, offs, &enters);
+    click_gaps(m, ref, next, nf, &clicks, still ? cache : NULL, offs, &holds);
     frame = next;
   }
   for (int c = 0; c < 2; c++)
@@ -320,8 +334,9 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   int mf = N_MK * nf;
   printf("demo %s trial (%s): %d markers x %d frames = %d marker-frames (both views)\n", what,
          clusters ? "rigid clusters" : "no clusters", N_MK, nf, mf);
-  printf("clicks %d (%.4f per marker-frame, goal <= 0.02), Enter %d, Delete %d, tracking runs %d\n",
-         clicks, (double)clicks / mf, enters, deletes, runs);
+  printf("clicks %d (%.4f per marker-frame, goal <= 0.02), Enter %d, H %d, Delete %d, "
+         "tracking runs %d\n",
+         clicks, (double)clicks / mf, enters, holds, deletes, runs);
   printf("visible marker-frames left as short gaps (<= %d frames, filled by smoothing): %d\n",
          MAX_GAP, gaps);
   printf("clicks at long gaps by marker (camera 1 / camera 2):");

@@ -205,7 +205,8 @@ int main(void)
 
   /* A stored point at frame 30 of camera 1's slot 0 ends its run before
    * it; an uncertain cell at frame 10 is carried. */
-  AdDigEdit pre[2] = {{1, 0, 30, {AD_DIG_MANUAL, 40.3, 50.7}}, {1, 0, 10, {AD_DIG_UNCERTAIN, 47.3, 50.7}}};
+  AdDigEdit pre[2] = {{1, 0, 30, {AD_DIG_MANUAL, 40.3, 50.7}},
+                      {1, 0, 10, {AD_DIG_UNCERTAIN, 47.3, 50.7}}};
   AD_CHECK(ad_digitiser_model_apply(m, pre, 2, NULL));
   check_run(m, cache, 1, 0, 0, 1, 29, "stored point at frame 30");
   check_run(m, cache, 1, 0, 39, -1, 8, "stored point at frame 30, backward");

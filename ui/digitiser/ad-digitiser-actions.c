@@ -1,7 +1,8 @@
 /* ad-digitiser-actions.c — what the technician does on the Digitiser
  * screen: a click places the current marker (snapped to the blob under it)
  * and moves on; Enter accepts the predicted ring or the tracker's position
- * to review and carries a still marker over the frames it stays put; O marks the marker occluded; T / Shift+T track forward /
+ * to review, and carries a still marker over the frames it stays put
+ * (ad-digitiser-still.c); H carries every marker placed in the frame so; O marks the marker occluded; T / Shift+T track forward /
  * backward in a worker, saving chunk by chunk; Ctrl+Z / Ctrl+Shift+Z undo
  * and redo any of these, a whole tracking run at once; the frame and
  * marker keys of UI.md. Every edit is stored before it is shown
@@ -125,31 +126,38 @@ static gboolean on_enter_view(GtkWidget *w, GdkEvent *ev, AdDigitiserScreen *sel
   return FALSE;
 }
 
-/* The still run after a position to review accepted at (c, marker,
- * frame): appended to e (ad-digitiser-still.h), read from camera c's video. */
-static void carry_still(AdDigitiserScreen *self, int c, double u, double v, GArray *e)
+/* Camera c's video for the still run, or NULL (no video: nothing is
+ * carried). */
+static AdFrameCache *open_video(AdDigitiserScreen *self, int c)
 {
   AdFrameCacheOptions co = ad_frame_cache_default_options();
   AdFrameCache *cache = NULL;
   AdError err;
-  GError *error = NULL;
   if (!self->video_path[c] ||
       ad_frame_cache_open(self->video_path[c], &co, &cache, &err) != AD_OK)
-    return; /* no video: the Enter accepts this frame only */
-  if (ad_dig_still_carry(self->model, cache, self->sync_offset[c], c, self->marker, self->frame,
-                         self->direction, u, v, e, &error) < 0) {
+    return NULL;
+  return cache;
+}
+
+/* The still run of marker k of camera c after its position (u, v) at the
+ * frame shown: appended to e (ad-digitiser-still.h). */
+static void carry_still(AdDigitiserScreen *self, AdFrameCache *cache, int c, int k, double u,
+                        double v, GArray *e)
+{
+  GError *error = NULL;
+  if (cache && ad_dig_still_carry(self->model, cache, self->sync_offset[c], c, k, self->frame,
+                                  self->direction, u, v, e, &error) < 0) {
     ad_dig_message(self, GTK_MESSAGE_WARNING, error->message);
     g_error_free(error);
   }
-  ad_frame_cache_free(cache);
 }
 
 /* Enter: the current marker's ring (prediction) or position to review
  * becomes a point, in each camera where it has one. A position to review
- * accepted, or a point already placed (a click), is also carried over the
- * following frames (the way the technician last moved) while the blob
- * under it stays within 0.5 px — the still run of a marker at rest,
- * reviewed once (ad-digitiser-still.h). One undo step. */
+ * accepted is also carried over the following frames (the way the
+ * technician last moved) while the blob under it stays within 0.5 px —
+ * the still run of a marker at rest, reviewed once (ad-digitiser-still.h).
+ * One undo step. */
 static void accept(AdDigitiserScreen *self)
 {
   GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
@@ -160,7 +168,9 @@ static void accept(AdDigitiserScreen *self)
     if (cell->state == AD_DIG_UNCERTAIN) {
       one.cell = (AdDigCell){AD_DIG_TRACKED, cell->u_px, cell->v_px};
       g_array_append_val(e, one);
-      carry_still(self, c, one.cell.u_px, one.cell.v_px, e);
+      AdFrameCache *cache = open_video(self, c);
+      carry_still(self, cache, c, self->marker, one.cell.u_px, one.cell.v_px, e);
+      ad_frame_cache_free(cache);
     } else if (cell->state == AD_DIG_EMPTY &&
                (ad_dig_predict(self->model, c, self->marker, self->frame, self->direction, &u,
                                &v) ||
@@ -168,12 +178,32 @@ static void accept(AdDigitiserScreen *self)
                                &v))) {
       one.cell = (AdDigCell){AD_DIG_PREDICTED, u, v};
       g_array_append_val(e, one);
-    } else if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED) {
-      carry_still(self, c, cell->u_px, cell->v_px, e);
     }
   }
   if (e->len > 0 && ad_dig_apply(self, (AdDigEdit *)(void *)e->data, e->len))
     ad_dig_set_marker(self, self->marker + 1);
+  g_array_unref(e);
+}
+
+/* H (hold): every marker placed in the frame shown (clicked, tracked or
+ * accepted), in both cameras, carried over its still run — a static
+ * trial's markers clicked once on its first frame and held with one key.
+ * One undo step. */
+static void hold_still(AdDigitiserScreen *self)
+{
+  GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  for (int c = 0; c < AD_DIG_N_CAMS; c++) {
+    AdFrameCache *cache = open_video(self, c);
+    for (int k = 0; cache && k < self->n_markers; k++) {
+      const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k, self->frame);
+      if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED ||
+          cell->state == AD_DIG_PREDICTED)
+        carry_still(self, cache, c, k, cell->u_px, cell->v_px, e);
+    }
+    ad_frame_cache_free(cache);
+  }
+  if (e->len > 0 && ad_dig_apply(self, (AdDigEdit *)(void *)e->data, e->len))
+    ad_dig_refresh(self);
   g_array_unref(e);
 }
 
@@ -293,6 +323,10 @@ gboolean ad_dig_on_key(GtkWidget *w, GdkEventKey *ev, AdDigitiserScreen *self)
   case GDK_KEY_KP_Enter:
     if (!self->track_cancel)
       accept(self);
+    return TRUE;
+  case GDK_KEY_h:
+    if (self->model && !self->track_cancel)
+      hold_still(self);
     return TRUE;
   case GDK_KEY_t:
     ad_dig_track(self, shift ? -1 : 1);

@@ -34,10 +34,11 @@
 
 G_BEGIN_DECLS
 
-#define AD_DIG_STILL_TOL_PX 0.5    /* px: how far the blob may be from the accepted position */
+#define AD_DIG_STILL_TOL_PX 0.5 /* px: how far the blob may move from where it was at `from` */
 
-/* Appends to `edits` (AdDigEdit) one TRACKED edit for each frame after `from` (direction +1 / −1) that carries marker slot k
- * of camera c, anchored at (u_px, v_px) — the position just accepted at
+/* Appends to `edits` (AdDigEdit) one TRACKED edit for each frame after
+ * `from` (direction +1 / −1) that carries marker slot k of camera c,
+ * anchored at (u_px, v_px) — the position just accepted or clicked at
  * `from`. cache: camera c's video, trial frame f is its frame f +
  * sync_offset. Returns how many edits were appended; −1 with error when
  * a frame could not be read (the edits found before it are kept). */
