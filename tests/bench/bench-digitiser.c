@@ -141,6 +141,20 @@ static void hold(AdDigitiserModel *m, AdFrameCache *const *cache, const int *off
     }
 }
 
+/* Some long gap starting at frame f follows a placed point at f − 1. */
+static gboolean placed_before(AdDigitiserModel *m, GHashTable *ref, int f, int nf)
+{
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < N_MK; k++) {
+      guint8 st = ad_digitiser_model_get(m, c, k, f - 1)->state;
+      if ((st == AD_DIG_MANUAL || st == AD_DIG_TRACKED || st == AD_DIG_PREDICTED) &&
+          ad_digitiser_model_get(m, c, k, f)->state == AD_DIG_EMPTY &&
+          gap_length(m, ref, c, k, f, nf) > MAX_GAP)
+        return TRUE;
+    }
+  return FALSE;
+}
+
 /* Clicks every visible marker without a position in frame f; with
  * `cache` (not NULL) the clicks are followed by H (counted in *holds). */
 static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks,
@@ -311,6 +325,12 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
     int next = first_long_gap(m, ref, nf);
     if (next < 0)
       break;
+    /* A gap right after a point (a still run carried up to it, a position
+     * accepted): T from that point first, a click only if that fails. */
+    if (next > 0 && next - 1 != frame && placed_before(m, ref, next, nf)) {
+      frame = next - 1;
+      continue;
+    }
     click_gaps(m, ref, next, nf, &clicks, still ? cache : NULL, offs, &holds);
     frame = next;
   }
@@ -329,6 +349,8 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
           err2 += d2;
           n_err++;
           n_off += d2 > 9.0;
+          if (d2 > 9.0)
+            printf("  %.1f px off: camera %d %s frame %d\n", sqrt(d2), c + 1, labels[k], f + 1);
         }
       }
   int mf = N_MK * nf;

@@ -23,6 +23,9 @@
  * or one of a merged pair moving inside it, changes them. */
 #define RADIUS_TOL 0.1 /* of its radius */
 #define CIRCULARITY_TOL 0.05
+/* A blob at least this good (ad_blob_find's quality) is one clean ball,
+ * as for the snap of a click. */
+#define MIN_QUALITY 0.5
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)
@@ -69,6 +72,7 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
     n = -1;
   } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
              hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
+    gboolean clean = b0.quality >= MIN_QUALITY;
     direction = direction >= 0 ? 1 : -1;
     for (int f = from + direction; f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;
@@ -85,8 +89,11 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
           fabs(b.radius_px - b0.radius_px) > RADIUS_TOL * b0.radius_px ||
           fabs(b.circularity - b0.circularity) > CIRCULARITY_TOL)
         break;
-      /* The marker keeps its place in the blob. */
+      /* A clean blob is the marker: its centre. A merged one: the marker
+       * keeps its place in it. */
       AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, u_px + du, v_px + dv}};
+      if (clean)
+        e.cell = (AdDigCell){AD_DIG_TRACKED, b.u_px, b.v_px};
       g_array_append_val(edits, e);
       n++;
     }
