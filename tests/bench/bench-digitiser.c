@@ -5,11 +5,18 @@
  *    markers × 240 frames) with tracking (BENCH_TRIAL=static|dynamic: one
  *    of them; BENCH_NO_CLUSTERS=1: without the rigid clusters):
  *    a simulated technician clicks every marker in both views of frame 1,
+ *    holds them (H: each marker's still run carried, ad-digitiser-still.h),
  *    tracks forward (T), and at the first frame where a marker stopped
- *    accepts the position to review (Enter) when it is within 1.5 px of
- *    the reference, clicks the reference otherwise, marks it occluded (O)
- *    where the reference says the arm hides it, and tracks on; until every
- *    marker-frame is settled. Reference: the first session's digitised
+ *    accepts the position to review (Enter, which carries its still run)
+ *    when it is within 1.5 px of the reference, clicks the reference
+ *    otherwise (then H once in that frame), marks it occluded (O) where
+ *    the reference says the arm hides it; at a gap that follows a point
+ *    it tracks on from that point (T) and clicks only where that leaves
+ *    the gap; until every marker-frame is settled. H and T from a point
+ *    in the static trial only: in the dynamic trial the technician clicks
+ *    at each gap, and only Enter carries. BENCH_NO_STILL=1: the dynamic
+ *    trial's way without Enter's still run (the digitiser before issue
+ *    12's static fix). Reference: the first session's digitised
  *    points of the same videos (the virtual lab's truth + 0.5 px noise).
  *    Goal ≤ 0.02 clicks per marker-frame.
  * 2. Frame step latency with both views at 1080p and the CPU time of
@@ -245,6 +252,9 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   AdDltCamera dlt[2];
   gboolean stereo = g_getenv("BENCH_MONO") == NULL && ad_dig_load_cameras(db, c1, dlt, NULL);
   gboolean still = g_getenv("BENCH_NO_STILL") == NULL;
+  /* H, and T from a point a gap follows: the static trial's way (README);
+   * in a dynamic trial the technician clicks at the gaps. */
+  gboolean hold_keys = still && strcmp(what, "static") == 0;
   AdFrameCache *cache[2] = {NULL, NULL};
   for (int c = 0; c < 2; c++) {
     AdFrameCacheOptions co = ad_frame_cache_default_options();
@@ -262,7 +272,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   int frame = 0, gaps = 0;
   gint64 busy = 0;
   /* Frame 1: every visible marker clicked in both views. */
-  click_gaps(m, ref, 0, nf, &clicks, still ? cache : NULL, offs, &holds);
+  click_gaps(m, ref, 0, nf, &clicks, hold_keys ? cache : NULL, offs, &holds);
   for (;;) {
     Ctx x = {m, NULL};
     gint64 a = g_get_monotonic_time();
@@ -314,7 +324,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
            * frame) carries every marker placed in the frame. */
           if (still && e.cell.state == AD_DIG_TRACKED)
             review[c][k].carried += carry(m, cache[c], offs[c], c, k, f);
-          if (still && e.cell.state == AD_DIG_MANUAL) {
+          if (hold_keys && e.cell.state == AD_DIG_MANUAL) {
             holds += held != f;
             held = f;
             hold(m, cache, offs, f);
@@ -327,11 +337,11 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
       break;
     /* A gap right after a point (a still run carried up to it, a position
      * accepted): T from that point first, a click only if that fails. */
-    if (next > 0 && next - 1 != frame && placed_before(m, ref, next, nf)) {
+    if (hold_keys && next > 0 && next - 1 != frame && placed_before(m, ref, next, nf)) {
       frame = next - 1;
       continue;
     }
-    click_gaps(m, ref, next, nf, &clicks, still ? cache : NULL, offs, &holds);
+    click_gaps(m, ref, next, nf, &clicks, hold_keys ? cache : NULL, offs, &holds);
     frame = next;
   }
   for (int c = 0; c < 2; c++)

@@ -13,6 +13,9 @@
  *    marker: what stopped HA1 and WRR), still up to frame 19, when the
  *    other one moves 1 px off: carried at the marker's place in the blob
  *    up to frame 19;
+ *  - a marker placed 3.4 px from a clean ball that is not it (hidden
+ *    behind it, or merged): carried at its place beside the ball, never
+ *    on the ball (what put HA3 3.4 px off in the dynamic trial's rest);
  *  - a frame that already holds a stored point ends the run before it,
  *    and an uncertain one is carried (replaced by the blob's centre).
  * On the code before it, Enter accepted the one frame: every one of these
@@ -36,7 +39,7 @@
 #define W 160
 #define H 120
 #define NF 40
-#define NM 5
+#define NM 6
 #define R_PX 3.0
 
 static gint64 trial_id, cam_id[2];
@@ -46,7 +49,7 @@ static gint64 trial_id, cam_id[2];
 static void ball(int k, int f, double *u, double *v)
 {
   static const double at[NM][2] = {
-      {40.3, 50.7}, {100.2, 30.4}, {40.6, 95.2}, {100.4, 90.3}, {130.3, 60.6}};
+      {40.3, 50.7}, {100.2, 30.4}, {40.6, 95.2}, {100.4, 90.3}, {130.3, 60.6}, {70.0, 20.0}};
   *u = at[k][0];
   *v = at[k][1];
   if (k == 1 && f >= 20)
@@ -55,8 +58,10 @@ static void ball(int k, int f, double *u, double *v)
     *u = *v = NAN; /* hidden */
 }
 
-static void others(int f, double uv[3][2])
+static void others(int f, double uv[4][2])
 {
+  uv[3][0] = 73.4; /* a ball 3.4 px from marker 5, which is not drawn (hidden) */
+  uv[3][1] = 20.0;
   uv[2][0] = f >= 20 ? 136.8 : 135.8; /* touches ball 4 (one blob), 1 px away from frame 20 */
   uv[2][1] = 60.6;
   uv[0][0] = 47.3; /* 7 px beside ball 0, always */
@@ -99,13 +104,13 @@ static gboolean write_video(const char *path)
   gboolean ok = TRUE;
   for (int f = 0; ok && f < NF; f++) {
     memset(img->pixels, 40, (size_t)W * H * 3);
-    double u, v, o2[3][2];
-    for (int k = 0; k < NM; k++) {
+    double u, v, o2[4][2];
+    for (int k = 0; k < NM - 1; k++) {
       ball(k, f, &u, &v);
       draw_disc(img, u, v);
     }
     others(f, o2);
-    for (int b = 0; b < 3; b++)
+    for (int b = 0; b < 4; b++)
       draw_disc(img, o2[b][0], o2[b][1]);
     ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
   }
@@ -174,7 +179,7 @@ int main(void)
   g_autofree char *store = g_build_filename(dir, "still.db", NULL);
   AD_CHECK(write_video(video));
   AdDb *db = make_store(store);
-  static const int marker_index[NM] = {0, 1, 2, 3, 4};
+  static const int marker_index[NM] = {0, 1, 2, 3, 4, 5};
   AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
   AD_CHECK(m != NULL);
   AdFrameCacheOptions co = ad_frame_cache_default_options();
@@ -202,6 +207,7 @@ int main(void)
   check_run(m, cache, 0, 3, 0, 1, 24, "hidden from frame 25");
   check_run(m, cache, 0, 4, 0, 1, 19, "one blob with a ball that moves off at frame 20");
   check_run(m, cache, 0, 4, NF - 1, -1, NF - 21, "one blob with a ball, backward");
+  check_run(m, cache, 0, 5, 0, 1, NF - 1, "hidden, placed 3.4 px from another ball");
 
   /* A stored point at frame 30 of camera 1's slot 0 ends its run before
    * it; an uncertain cell at frame 10 is carried. */

@@ -26,6 +26,9 @@
 /* A blob at least this good (ad_blob_find's quality) is one clean ball,
  * as for the snap of a click. */
 #define MIN_QUALITY 0.5
+/* … and the marker itself when the accepted position is this close to its
+ * centre (else it is a neighbour's ball, the marker hidden or merged). */
+#define ON_BALL_PX 1.0
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)
@@ -72,7 +75,8 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
     n = -1;
   } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
              hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
-    gboolean clean = b0.quality >= MIN_QUALITY;
+    gboolean clean =
+        b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX;
     direction = direction >= 0 ? 1 : -1;
     for (int f = from + direction; f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;

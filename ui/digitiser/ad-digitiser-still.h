@@ -19,8 +19,9 @@
  * within AD_DIG_STILL_TOL_PX of where it was at `from`, its radius within
  * 10 % and its circularity within 0.05. The carried position is the
  * blob's centre when it is one clean ball (quality ≥ 0.5, as a click's
- * snap), else (a merged blob) the accepted position moved by the blob's
- * shift: the marker keeps its place in it. The anchor is that
+ * snap) within 1 px of the accepted position, else (a merged blob, or a
+ * neighbour's ball) the accepted position moved by the blob's shift: the
+ * marker keeps its place beside or in it. The anchor is that
  * one frame (never the last carried one), so there is no drift. A marker
  * that moves, a ball coming to touch it or leaving it, a marker hidden
  * (the blob shrinks or goes) all end the run at once. It also ends at a
