@@ -14,6 +14,7 @@
 #include "ad-application.h"
 #include "ad-arm-plots.h"
 #include "ad-plot-view.h"
+#include "ad-report-norms.h"
 #include "ad-results-screen.h"
 #include "ad-results-tables.h"
 #include "ad_test.h"
@@ -544,7 +545,8 @@ static void check_workspace_controls(AdPlotView *work, GtkWidget *ctl_tv)
       if (**l == '#' || !**l)
         continue;
       g_autoptr(GPtrArray) f = csv_fields(*l);
-      if (f->len < 5 || g_strcmp0(f->pdata[1], c->label) != 0)
+      /* the library's label in the window's language (the catalogue has it) */
+      if (f->len < 5 || g_strcmp0(_(f->pdata[1]), c->label) != 0)
         continue;
       found = TRUE;
       double want[3] = {g_ascii_strtod(f->pdata[2], NULL) / 10,
@@ -758,6 +760,10 @@ static void test_negative_peak(void)
   for (int i = 0; i < N_FRAMES; i++)
     v[i] = -4.0 * sin(G_PI * i / RATE / 2); /* peak −4.0 N·m at 1 s */
   ad_analysis_record_add_series(r, "shoulder_flexion_moment", "N.m", 0, RATE, v, N_FRAMES);
+  double wf[N_FRAMES];
+  for (int i = 0; i < N_FRAMES; i++)
+    wf[i] = 3.0 * sin(G_PI * i / RATE / 2); /* a wrist flexion peak: its norm has a source */
+  ad_analysis_record_add_series(r, "wrist_flexion_moment", "N.m", 0, RATE, wf, N_FRAMES);
   AdResultsTables t;
   ad_results_tables_init(&t);
   ad_results_tables_fill(&t, r, AD_SEX_FEMALE, 50);
@@ -777,6 +783,47 @@ static void test_negative_peak(void)
                  want_neg);
   }
   AD_CHECK_MSG(found, "no Shoulder flexion row");
+  /* The norm's source (data/norms, English) in the window's language. */
+  found = FALSE;
+  for (gboolean ok = gtk_tree_model_get_iter_first(m, &it); ok;
+       ok = gtk_tree_model_iter_next(m, &it)) {
+    g_autofree char *q = NULL, *src = NULL;
+    gtk_tree_model_get(m, &it, 0, &q, 5, &src, -1);
+    if (g_strcmp0(q, _("Wrist flexion")) != 0)
+      continue;
+    found = TRUE;
+    const char *want = italian ? "età del campione presa come riferimento"
+                               : "age of the sample taken as the reference";
+    AD_CHECK_MSG(src && strstr(src, want) && (!italian || !strstr(src, "age of the sample")),
+                 "wrist flexion's norm source '%s'", src);
+  }
+  AD_CHECK_MSG(found, "no Wrist flexion row");
+  /* The controls' margins too, and a margin that rounds to 0 has no sign
+   * to lose (it showed "-47 mm"). */
+  const double margins[] = {-47.2, 12.4, -0.3, 0.2}, rounded[] = {-47, 12, 0, 0};
+  g_autoptr(GPtrArray) controls = g_ptr_array_new();
+  AdReportControl cs[G_N_ELEMENTS(margins)];
+  for (gsize k = 0; k < G_N_ELEMENTS(margins); k++) {
+    cs[k] = (AdReportControl){.label = (gchar *)"Control", .in_arm_range = TRUE,
+                              .margin_mm = margins[k], .limiting = -1, .ratio = NAN};
+    g_ptr_array_add(controls, &cs[k]);
+  }
+  ad_results_tables_fill_controls(&t, controls, NULL);
+  m = GTK_TREE_MODEL(t.controls);
+  gsize row = 0;
+  for (gboolean ok = gtk_tree_model_get_iter_first(m, &it); ok && row < G_N_ELEMENTS(margins);
+       ok = gtk_tree_model_iter_next(m, &it), row++) {
+    g_autofree char *margin = NULL;
+    gtk_tree_model_get(m, &it, 2, &margin, -1);
+    /* "+47 mm" by the catalogue's format, its sign then a true minus */
+    g_autofree char *plus = g_strdup_printf(_("%+.0f mm"), fabs(rounded[row]));
+    g_autofree char *want_m =
+        rounded[row] < 0 ? g_strconcat("−", plus + 1, NULL) : g_strdup(plus);
+    AD_CHECK_MSG(g_strcmp0(margin, want_m) == 0, "margin %.1f mm shown as '%s', want '%s'",
+                 margins[row], margin, want_m);
+  }
+  AD_CHECK_MSG(row == G_N_ELEMENTS(margins), "%zu control rows for %zu controls", row,
+               G_N_ELEMENTS(margins));
   /* The stacks with their one-line "none" page shown are as tall as that
    * line, not as the table they hold otherwise. */
   GtkStack *stacks[] = {t.exclusion_stack, t.control_stack};
@@ -791,6 +838,18 @@ static void test_negative_peak(void)
     gtk_widget_get_preferred_height(shown, NULL, &h_line);
     AD_CHECK_MSG(shown && GTK_IS_LABEL(shown) && h_stack <= h_line + 2,
                  "stack %zu: %d px tall, its shown line %d px", k, h_stack, h_line);
+  }
+  /* The excluded stretches' table is as tall as its rows (it scrolled in
+   * 80 px and kept the mouse wheel from the page, 6 stretches on the demo
+   * walkthrough): no vertical scrolling of its own. */
+  {
+    GtkWidget *tbl = gtk_stack_get_child_by_name(t.exclusion_stack, "table");
+    GtkPolicyType hp, vp;
+    AD_CHECK(GTK_IS_SCROLLED_WINDOW(tbl));
+    if (GTK_IS_SCROLLED_WINDOW(tbl)) {
+      gtk_scrolled_window_get_policy(GTK_SCROLLED_WINDOW(tbl), &hp, &vp);
+      AD_CHECK_MSG(vp == GTK_POLICY_NEVER, "the excluded frames' table scrolls by itself");
+    }
   }
   GtkWidget *ws[] = {t.peak_widget, t.control_widget, t.compare_widget, t.exclusion_widget};
   for (gsize k = 0; k < G_N_ELEMENTS(ws); k++) {

@@ -153,7 +153,8 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_style_context_add_class(gtk_widget_get_style_context(all), "dim-label");
   gtk_stack_add_named(t->exclusion_stack, all, "none");
   gtk_stack_add_named(t->exclusion_stack,
-                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 80),
+                      /* As tall as its rows: 80 px showed 3 of 6 and kept the wheel. */
+                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 0),
                       "table");
   g_object_unref(t->exclusions);
   t->exclusion_widget = titled(_("Frames not analysed"), GTK_WIDGET(t->exclusion_stack), FALSE);
@@ -245,7 +246,10 @@ void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex
     g_autofree char *pct = norm.found && isfinite(norm.percent)
                                ? g_strdup_printf(_("%.0f %%"), norm.percent)
                                : g_strdup("—");
-    const char *source = norm.found ? norm.source : norm.reason ? norm.reason : _("no norm");
+    /* the data file's source in the window's language (ad-report-norms.h) */
+    g_autofree char *source = norm.found    ? ad_report_data_text(norm.source)
+                              : norm.reason ? g_strdup(norm.reason)
+                                            : g_strdup(_("no norm"));
     /* The norm's spread as its source gives it (data/norms), or that it
      * gives none: never a made-up one. */
     g_autofree char *spread =
@@ -321,8 +325,10 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
                         : c->in_arm_range && isfinite(c->margin_mm) ? _("○ not reached yet")
                                                                     : _("✕ out of reach");
     /* TRANSLATORS: distance of a control inside (+) or outside (−) the workspace */
-    g_autofree char *margin = isfinite(c->margin_mm) ? g_strdup_printf(_("%+.0f mm"), c->margin_mm)
-                                                     : g_strdup("—");
+    g_autofree char *margin =
+        isfinite(c->margin_mm)
+            ? true_minus(g_strdup_printf(_("%+.0f mm"), unsigned_zero(c->margin_mm, 0)))
+            : g_strdup("—");
     g_autofree char *ratio = NULL;
     if (c->failed)
       ratio = g_strdup(_("posture not found"));

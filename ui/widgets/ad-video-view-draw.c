@@ -219,9 +219,11 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
                        gboolean labels)
 {
   if (self->scaled && scale == self->scale && scale == self->scaled_scale) {
-    /* The worker's copy at this very scale: a plain copy. */
+    /* The worker's copy at this very scale: a plain copy (from the
+     * server's copy of it when it was sent ahead: ad-video-view-upload.c). */
+    cairo_surface_t *up = ad_video_view_uploaded(self->scaled);
     cairo_save(cr);
-    cairo_set_source_surface(cr, self->scaled, round(ox), round(oy));
+    cairo_set_source_surface(cr, up ? up : self->scaled, round(ox), round(oy));
     cairo_paint(cr);
     cairo_restore(cr);
   } else {
@@ -344,11 +346,12 @@ gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr)
                                     : NULL;
   if (msg) {
     PangoLayout *layout = gtk_widget_create_pango_layout(widget, msg);
-    pango_layout_set_width(layout, (int)(w * 0.8) * PANGO_SCALE);
+    int box_w = (int)(w * 0.8); /* the lines are centred within this width */
+    pango_layout_set_width(layout, box_w * PANGO_SCALE);
     pango_layout_set_alignment(layout, PANGO_ALIGN_CENTER);
     int lw, lh;
     pango_layout_get_pixel_size(layout, &lw, &lh);
-    cairo_move_to(cr, (w - lw) / 2.0, (h - lh) / 2.0);
+    cairo_move_to(cr, (w - box_w) / 2.0, (h - lh) / 2.0);
     cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
     pango_cairo_show_layout(cr, layout);
     g_object_unref(layout);

@@ -10,13 +10,12 @@
  * (ad_video_view_ensure_full), or in the worker after the frame is shown
  * (the loupe: ad_video_view_request_full). The frames kept are managed in
  * ad-video-view-kept.c; after a zoom, the frame shown is reduced again in
- * ad-video-view-rescale.c. */
+ * ad-video-view-rescale.c; the copies at the view's scale are sent to the
+ * display server ahead in ad-video-view-upload.c; a frame is read into a
+ * surface by ad-video-view-read.c. */
 #include "config.h"
 
 #include "ad-video-view-private.h"
-
-#include <glib/gi18n.h>
-#include <math.h>
 
 /* ---- frames ------------------------------------------------------------- */
 
@@ -41,76 +40,12 @@ static void load_job_free(gpointer p)
   g_free(j);
 }
 
-/* A fresh RGB24 surface, NULL with `error` when there is no memory. */
-static cairo_surface_t *new_surface(int w, int h, GError **error)
-{
-  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, MAX(w, 1), MAX(h, 1));
-  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(s);
-    g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", _("out of memory for the frame"));
-    return NULL;
-  }
-  cairo_surface_flush(s);
-  return s;
-}
-
-/* Frame `index` of `source` at scale (< 1) read by the source itself. */
-cairo_surface_t *ad_video_view_read_reduced(AdFrameSource *source, long index, double scale,
-                                           GError **error)
-{
-  int w = (int)ceil(ad_frame_source_get_width(source) * scale);
-  int h = (int)ceil(ad_frame_source_get_height(source) * scale);
-  cairo_surface_t *s = new_surface(w, h, error);
-  if (s && !ad_frame_source_read_scaled(source, index, cairo_image_surface_get_data(s),
-                                        cairo_image_surface_get_stride(s),
-                                        cairo_image_surface_get_width(s),
-                                        cairo_image_surface_get_height(s), error))
-    g_clear_pointer(&s, cairo_surface_destroy);
-  if (s)
-    cairo_surface_mark_dirty(s);
-  return s;
-}
-
-/* Frame `index` at full resolution. */
-static cairo_surface_t *read_full(AdFrameSource *source, long index, GError **error)
-{
-  cairo_surface_t *s = new_surface(ad_frame_source_get_width(source),
-                                   ad_frame_source_get_height(source), error);
-  if (s && !ad_frame_source_read(source, index, cairo_image_surface_get_data(s),
-                                 cairo_image_surface_get_stride(s), error))
-    g_clear_pointer(&s, cairo_surface_destroy);
-  if (s)
-    cairo_surface_mark_dirty(s);
-  return s;
-}
-
-/* The frame reduced to the view's scale, so that the first draw of a new
- * frame copies the pixels on the screen without scaling 2 million of them
- * on the main thread (DESIGN §6: a frame step ≤ 16 ms at 1080p). */
-cairo_surface_t *ad_video_view_scale_down(cairo_surface_t *full, double scale)
-{
-  int w = (int)ceil(cairo_image_surface_get_width(full) * scale);
-  int h = (int)ceil(cairo_image_surface_get_height(full) * scale);
-  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, MAX(w, 1), MAX(h, 1));
-  cairo_t *cr = cairo_create(s);
-  cairo_scale(cr, scale, scale);
-  cairo_set_source_surface(cr, full, 0, 0);
-  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_BILINEAR);
-  cairo_paint(cr);
-  cairo_destroy(cr);
-  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(s);
-    return NULL;
-  }
-  return s;
-}
-
 static void load_thread(GTask *task, gpointer object, gpointer data, GCancellable *cancel)
 {
   LoadJob *j = data;
   GError *error = NULL;
   if (j->full_only) {
-    if (!(j->full = read_full(j->source, j->index, &error)))
+    if (!(j->full = ad_video_view_read_full(j->source, j->index, &error)))
       g_task_return_error(task, error);
     else
       g_task_return_boolean(task, TRUE);
@@ -122,7 +57,7 @@ static void load_thread(GTask *task, gpointer object, gpointer data, GCancellabl
     return;
   }
   if (!direct || j->need_full) {
-    if (!(j->full = read_full(j->source, j->index, &error))) {
+    if (!(j->full = ad_video_view_read_full(j->source, j->index, &error))) {
       g_task_return_error(task, error);
       return;
     }
@@ -150,6 +85,7 @@ static void show_frame(AdVideoView *self, long index, cairo_surface_t *full,
   self->shown = index;
   g_clear_pointer(&self->error, g_free);
   gtk_widget_queue_draw(GTK_WIDGET(self));
+  ad_video_view_upload_later(self);
   g_signal_emit(self, ad_video_view_signals[SIG_FRAME_SHOWN], 0, (gint64)index);
 }
 
@@ -228,6 +164,32 @@ static void run_full(AdVideoView *self)
   g_object_unref(task);
 }
 
+static void on_after_paint(GdkFrameClock *clock, gpointer data)
+{
+  AdVideoView *self = data;
+  g_signal_handler_disconnect(clock, self->after_paint_id);
+  self->after_paint_id = 0;
+  next_job(self);
+}
+
+/* A frame read and shown (a jump): what comes next (the read-ahead, the
+ * loupe's full frame) waits for the window to have painted it, so that it
+ * does not take the CPU from the other view's read and the paint; at once
+ * when the view is not on the screen. */
+static void next_job_after_paint(AdVideoView *self)
+{
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
+  if (self->after_paint_id && clock && g_signal_handler_is_connected(clock, self->after_paint_id))
+    return; /* waiting already */
+  self->after_paint_id = 0; /* (or on a clock gone with its window) */
+  if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self))) {
+    next_job(self);
+    return;
+  }
+  self->after_paint_id =
+      g_signal_connect_object(clock, "after-paint", G_CALLBACK(on_after_paint), self, 0);
+}
+
 static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
 {
   AdVideoView *self = AD_VIDEO_VIEW(object);
@@ -257,8 +219,15 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     return;
   }
   if (j->ahead) {
-    if (ok)
+    if (ok) {
       ad_video_view_keep(self, j->index, j->full, j->scaled, j->scale);
+      /* the job's references dropped here: the job may be freed in the
+       * worker's thread, and a surface sent to the X server must die on
+       * this one (ad-video-view-upload.c) */
+      g_clear_pointer(&j->full, cairo_surface_destroy);
+      g_clear_pointer(&j->scaled, cairo_surface_destroy);
+      ad_video_view_upload_later(self);
+    }
     g_clear_error(&error);
     next_job(self);
     return;
@@ -276,7 +245,7 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
   if (self->source && self->wanted != self->shown && self->wanted != j->index)
     start_load(self);
   else if (ok)
-    next_job(self);
+    next_job_after_paint(self);
   else
     read_ahead(self);
 }
@@ -368,7 +337,7 @@ void ad_video_view_ensure_full(AdVideoView *self)
 {
   if (self->frame || self->shown < 0 || !self->source)
     return;
-  cairo_surface_t *s = read_full(self->source, self->shown, NULL);
+  cairo_surface_t *s = ad_video_view_read_full(self->source, self->shown, NULL);
   if (!s)
     return;
   self->frame = s;
