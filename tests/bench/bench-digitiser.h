@@ -10,7 +10,7 @@
  * skipped (no display). */
 int bench_digitiser_step(const char *dir);
 
-/* bench-digitiser.c: the Xvfb process serving $DISPLAY (0: none found); a
+/* bench-digitiser-util.c: the Xvfb process serving $DISPLAY (0: none found); a
  * process's CPU time in ms (its threads' schedstat, else user + system from
  * /proc/PID/stat, in clock ticks); a 1920 × 1080 H.264
  * video of n frames at 60 Hz, GOP `gop`, 2 B-frames, unless `path` exists. */

@@ -27,8 +27,11 @@
  * as for the snap of a click. */
 #define MIN_QUALITY 0.5
 /* … and the marker itself when the accepted position is this close to its
- * centre (else it is a neighbour's ball, the marker hidden or merged). */
-#define ON_BALL_PX 1.0
+ * centre: on the ball (radius 3 px and more in the demo; a click there
+ * snaps to its centre). Farther, it is a neighbour's ball beside a marker
+ * hidden or merged — two balls' centres are two radii apart or the balls
+ * merge. */
+#define ON_BALL_PX 2.0
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)

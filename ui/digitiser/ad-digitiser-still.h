@@ -19,7 +19,7 @@
  * within AD_DIG_STILL_TOL_PX of where it was at `from`, its radius within
  * 10 % and its circularity within 0.05. The carried position is the
  * blob's centre when it is one clean ball (quality ≥ 0.5, as a click's
- * snap) within 1 px of the accepted position, else (a merged blob, or a
+ * snap) within 2 px of the accepted position, else (a merged blob, or a
  * neighbour's ball) the accepted position moved by the blob's shift: the
  * marker keeps its place beside or in it. The anchor is that
  * one frame (never the last carried one), so there is no drift. A marker
