@@ -126,13 +126,19 @@ static int first_long_gap(AdDigitiserModel *m, GHashTable *ref, int nf)
 
 /* Enter on the point of (c, k) at frame f: its still run carried
  * (ad-digitiser-still.h). Returns the frames carried. */
+static double carry_wall_s, carry_cpu_s; /* time spent in the still runs */
+
 static int carry(AdDigitiserModel *m, AdFrameCache *cache, int off, int c, int k, int f)
 {
+  gint64 w0 = g_get_monotonic_time();
+  clock_t c0 = clock();
   const AdDigCell *cell = ad_digitiser_model_get(m, c, k, f);
   GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   int n = ad_dig_still_carry(m, cache, off, c, k, f, 1, cell->u_px, cell->v_px, ed, NULL);
   ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
   g_array_unref(ed);
+  carry_wall_s += (double)(g_get_monotonic_time() - w0) / 1e6;
+  carry_cpu_s += (double)(clock() - c0) / CLOCKS_PER_SEC;
   return MAX(n, 0);
 }
 
@@ -230,6 +236,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   N_MK = n_mk;
   memset(per_marker, 0, sizeof per_marker);
   memset(review, 0, sizeof review);
+  carry_wall_s = carry_cpu_s = 0;
   GHashTable *ref = load_ref(db, ref_trial->id, c1);
   /* UA1 … HA3 are store indices 0 … 8 of the default protocol, SHO … MC5 9 … 15. */
   static const char *const labels[MAX_MK] = {"UA1", "UA2", "UA3", "FA1", "FA2", "FA3",
@@ -381,6 +388,8 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
            review[0][k].enters, review[0][k].clicks, review[0][k].deletes, review[0][k].carried,
            review[1][k].enters, review[1][k].clicks, review[1][k].deletes, review[1][k].carried,
            per_marker[0][k], per_marker[1][k]);
+  printf("still runs (H, Enter): %.2f s wall, %.2f s CPU of this process, stores included\n",
+         carry_wall_s, carry_cpu_s);
   printf("tracked points %d, RMS distance to the reference %.2f px, %d more than 3 px off; "
          "tracking time %.1f s\n",
          n_err, n_err ? sqrt(err2 / n_err) : 0.0, n_off, (double)busy / 1e6);
