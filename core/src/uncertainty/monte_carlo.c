@@ -8,6 +8,8 @@
 #include "armdyn/uncertainty.h"
 #include "unc_internal.h"
 
+#include "armdyn/lab_axes.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -108,7 +110,8 @@ static AdStatus check_options(const AdUncOptions *u, int two_d, AdError *err)
   if ((u->sources & (AD_UNC_MARKERS | AD_UNC_STATIC | AD_UNC_ANTHROPOMETRY |
                      AD_UNC_CALIBRATION)) == 0)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: no source to propagate");
-  if (u->method != AD_UNC_METHOD_MC && u->method != AD_UNC_METHOD_LINEAR)
+  if (u->method != AD_UNC_METHOD_MC && u->method != AD_UNC_METHOD_LINEAR &&
+      u->method != AD_UNC_METHOD_AUTO)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: unknown method %d", (int)u->method);
   if (u->method == AD_UNC_METHOD_LINEAR && two_d)
     return ad_error_set(err, AD_ERR_BAD_INPUT,
@@ -134,8 +137,27 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     return status;
   /* The linear method (linear_bands.c): its Monte Carlo run, for the
    * smoothing's bias, the peaks and the other sources, is a small one. */
+  if (uopt->method == AD_UNC_METHOD_LINEAR && aopt->path != AD_KIN_CONSISTENT &&
+      aopt->path != AD_KIN_RAW)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "uncertainty: the linear method needs the consistent or the raw "
+                        "kinematics");
+  /* The first order's steps and draws are indexed by the trial's frames:
+   * not with a time window (the analysis' frames a part of them). */
+  size_t first = 0;
+  int windowed =
+      ad_trc_window(dynamic_trc, aopt->from_s, aopt->to_s, &first) < dynamic_trc->n_frames;
+  if (uopt->method == AD_UNC_METHOD_LINEAR && windowed)
+    return ad_error_set(err, AD_ERR_BAD_INPUT,
+                        "uncertainty: the linear method does not take a time window; use "
+                        "Monte Carlo");
   AdUncOptions uo_linear = *uopt;
   int linear = uopt->method == AD_UNC_METHOD_LINEAR;
+  if (uopt->method == AD_UNC_METHOD_AUTO)
+    linear = !ctx && !windowed && (uopt->sources & AD_UNC_MARKERS) &&
+             aopt->smooth.method != AD_SMOOTH_BUTTERWORTH &&
+             (aopt->path == AD_KIN_CONSISTENT || aopt->path == AD_KIN_RAW) &&
+             uopt->n_samples >= AD_UNC_LINEAR_FROM;
   if (linear && uo_linear.n_samples > AD_UNC_LINEAR_MC)
     uo_linear.n_samples = AD_UNC_LINEAR_MC;
   uopt = &uo_linear;
@@ -145,6 +167,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   r->n_frames = nf;
   r->sources = uopt->sources;
+  r->method = linear && (uopt->sources & AD_UNC_MARKERS) ? AD_UNC_METHOD_LINEAR : AD_UNC_METHOD_MC;
   r->lo = malloc(sizeof(double) * (nf * NS + 1));
   r->hi = malloc(sizeof(double) * (nf * NS + 1));
   r->sd = malloc(sizeof(double) * (nf * NS + 1));
