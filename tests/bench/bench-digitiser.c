@@ -5,11 +5,18 @@
  *    markers × 240 frames) with tracking (BENCH_TRIAL=static|dynamic: one
  *    of them; BENCH_NO_CLUSTERS=1: without the rigid clusters):
  *    a simulated technician clicks every marker in both views of frame 1,
+ *    holds them (H: each marker's still run carried, ad-digitiser-still.h),
  *    tracks forward (T), and at the first frame where a marker stopped
- *    accepts the position to review (Enter) when it is within 1.5 px of
- *    the reference, clicks the reference otherwise, marks it occluded (O)
- *    where the reference says the arm hides it, and tracks on; until every
- *    marker-frame is settled. Reference: the first session's digitised
+ *    accepts the position to review (Enter, which carries its still run)
+ *    when it is within 1.5 px of the reference, clicks the reference
+ *    otherwise (then H once in that frame), marks it occluded (O) where
+ *    the reference says the arm hides it; at a gap that follows a point
+ *    it tracks on from that point (T) and clicks only where that leaves
+ *    the gap; until every marker-frame is settled. H and T from a point
+ *    in the static trial only: in the dynamic trial the technician clicks
+ *    at each gap, and only Enter carries. BENCH_NO_STILL=1: the dynamic
+ *    trial's way without Enter's still run (the digitiser before issue
+ *    12's static fix). Reference: the first session's digitised
  *    points of the same videos (the virtual lab's truth + 0.5 px noise).
  *    Goal ≤ 0.02 clicks per marker-frame.
  * 2. Frame step latency with both views at 1080p and the CPU time of
@@ -23,6 +30,7 @@
 #include "ad-digitiser-geometry.h"
 #include "ad-digitiser-model.h"
 #include "ad-digitiser-screen.h"
+#include "ad-digitiser-still.h"
 #include "ad-digitiser-track.h"
 #include "ad-step-screen.h"
 #include "bench-digitiser.h"
@@ -86,6 +94,10 @@ static gboolean hidden(const AdPoint *r)
 }
 
 static int per_marker[2][MAX_MK]; /* clicks on long gaps, by camera and marker */
+/* The review of positions the tracker offered, by camera and marker. */
+static struct {
+  int enters, clicks, deletes, carried;
+} review[2][MAX_MK];
 
 #define MAX_GAP 10 /* frames of a gap the smoothing stage fills */
 
@@ -112,8 +124,54 @@ static int first_long_gap(AdDigitiserModel *m, GHashTable *ref, int nf)
   return -1;
 }
 
-/* Clicks every visible marker without a position in frame f. */
-static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks)
+/* Enter on the point of (c, k) at frame f: its still run carried
+ * (ad-digitiser-still.h). Returns the frames carried. */
+static double carry_wall_s, carry_cpu_s; /* time spent in the still runs */
+
+static int carry(AdDigitiserModel *m, AdFrameCache *cache, int off, int c, int k, int f)
+{
+  gint64 w0 = g_get_monotonic_time();
+  clock_t c0 = clock();
+  const AdDigCell *cell = ad_digitiser_model_get(m, c, k, f);
+  GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  int n = ad_dig_still_carry(m, cache, off, c, k, f, 1, cell->u_px, cell->v_px, ed, NULL);
+  ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
+  g_array_unref(ed);
+  carry_wall_s += (double)(g_get_monotonic_time() - w0) / 1e6;
+  carry_cpu_s += (double)(clock() - c0) / CLOCKS_PER_SEC;
+  return MAX(n, 0);
+}
+
+/* H at frame f: every marker placed there (clicked, tracked, accepted),
+ * in both cameras, carried over its still run. */
+static void hold(AdDigitiserModel *m, AdFrameCache *const *cache, const int *offs, int f)
+{
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < N_MK; k++) {
+      guint8 st = ad_digitiser_model_get(m, c, k, f)->state;
+      if (st == AD_DIG_MANUAL || st == AD_DIG_TRACKED || st == AD_DIG_PREDICTED)
+        review[c][k].carried += carry(m, cache[c], offs[c], c, k, f);
+    }
+}
+
+/* Some long gap starting at frame f follows a placed point at f − 1. */
+static gboolean placed_before(AdDigitiserModel *m, GHashTable *ref, int f, int nf)
+{
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < N_MK; k++) {
+      guint8 st = ad_digitiser_model_get(m, c, k, f - 1)->state;
+      if ((st == AD_DIG_MANUAL || st == AD_DIG_TRACKED || st == AD_DIG_PREDICTED) &&
+          ad_digitiser_model_get(m, c, k, f)->state == AD_DIG_EMPTY &&
+          gap_length(m, ref, c, k, f, nf) > MAX_GAP)
+        return TRUE;
+    }
+  return FALSE;
+}
+
+/* Clicks every visible marker without a position in frame f; with
+ * `cache` (not NULL) the clicks are followed by H (counted in *holds). */
+static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks,
+                       AdFrameCache *const *cache, const int *offs, int *holds)
 {
   (void)nf;
   GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
@@ -128,6 +186,10 @@ static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int 
       per_marker[c][k]++;
     }
   ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
+  if (cache && ed->len > 0) {
+    (*holds)++;
+    hold(m, cache, offs, f);
+  }
   g_array_unref(ed);
 }
 
@@ -173,6 +235,8 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   GError *error = NULL;
   N_MK = n_mk;
   memset(per_marker, 0, sizeof per_marker);
+  memset(review, 0, sizeof review);
+  carry_wall_s = carry_cpu_s = 0;
   GHashTable *ref = load_ref(db, ref_trial->id, c1);
   /* UA1 … HA3 are store indices 0 … 8 of the default protocol, SHO … MC5 9 … 15. */
   static const char *const labels[MAX_MK] = {"UA1", "UA2", "UA3", "FA1", "FA2", "FA3",
@@ -194,14 +258,28 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   /* The cameras as calibrated in session 1 (same cameras, same videos). */
   AdDltCamera dlt[2];
   gboolean stereo = g_getenv("BENCH_MONO") == NULL && ad_dig_load_cameras(db, c1, dlt, NULL);
+  gboolean still = g_getenv("BENCH_NO_STILL") == NULL;
+  /* H, and T from a point a gap follows: the static trial's way (README);
+   * in a dynamic trial the technician clicks at the gaps. */
+  gboolean hold_keys = still && strcmp(what, "static") == 0;
+  AdFrameCache *cache[2] = {NULL, NULL};
+  for (int c = 0; c < 2; c++) {
+    AdFrameCacheOptions co = ad_frame_cache_default_options();
+    AdError aerr;
+    if (ad_frame_cache_open(paths[c], &co, &cache[c], &aerr) != AD_OK) {
+      fprintf(stderr, "bench-digitiser: %s: %s\n", paths[c], aerr.message);
+      return 1;
+    }
+  }
+  printf("Enter carries a still run: %s\n", still ? "yes" : "no (BENCH_NO_STILL)");
   printf("tracking with %s\n", stereo ? "stereo (both cameras calibrated)" : "each camera alone");
-  int clicks = 0, enters = 0, deletes = 0, runs = 0;
+  int clicks = 0, enters = 0, holds = 0, deletes = 0, runs = 0;
   double err2 = 0;
   int n_err = 0, n_off = 0;
   int frame = 0, gaps = 0;
   gint64 busy = 0;
   /* Frame 1: every visible marker clicked in both views. */
-  click_gaps(m, ref, 0, nf, &clicks);
+  click_gaps(m, ref, 0, nf, &clicks, hold_keys ? cache : NULL, offs, &holds);
   for (;;) {
     Ctx x = {m, NULL};
     gint64 a = g_get_monotonic_time();
@@ -219,8 +297,11 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
     ad_digitiser_model_end_step(m);
     busy += g_get_monotonic_time() - a;
     /* Review (U from one to the next): Enter when the position is right,
-     * else a click; Delete where the arm hides the marker. */
-    GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+     * else a click; Delete where the arm hides the marker. Enter also
+     * carries the marker's still run (ad-digitiser-still.h) unless
+     * BENCH_NO_STILL is set; each edit is applied at once, so a frame the
+     * run carried is not reviewed again. */
+    int held = -1;
     for (int f = 0; f < nf; f++)
       for (int c = 0; c < 2; c++)
         for (int k = 0; k < N_MK; k++) {
@@ -228,26 +309,46 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
           if (cell->state != AD_DIG_UNCERTAIN)
             continue;
           const AdPoint *r = ref_at(ref, c, k, f);
+          GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
           AdDigEdit e = {c, k, f, {AD_DIG_EMPTY, NAN, NAN}};
+          double du = cell->u_px - (r ? r->u_px : 0), dv = cell->v_px - (r ? r->v_px : 0);
           if (hidden(r)) {
             deletes++;
-          } else if (hypot(cell->u_px - r->u_px, cell->v_px - r->v_px) < 1.5) {
+            review[c][k].deletes++;
+          } else if (hypot(du, dv) < 1.5) {
             e.cell = (AdDigCell){AD_DIG_TRACKED, cell->u_px, cell->v_px};
             enters++;
+            review[c][k].enters++;
           } else {
             e.cell = (AdDigCell){AD_DIG_MANUAL, r->u_px, r->v_px};
             clicks++;
+            review[c][k].clicks++;
           }
           g_array_append_val(ed, e);
+          ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
+          g_array_unref(ed);
+          /* Enter carries what it accepted; after a click, H (once a
+           * frame) carries every marker placed in the frame. */
+          if (still && e.cell.state == AD_DIG_TRACKED)
+            review[c][k].carried += carry(m, cache[c], offs[c], c, k, f);
+          if (hold_keys && e.cell.state == AD_DIG_MANUAL) {
+            holds += held != f;
+            held = f;
+            hold(m, cache, offs, f);
+          }
         }
-    ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
-    g_array_unref(ed);
     /* The first frame that starts a gap longer than the smoothing fills
      * while the marker is visible: clicked there, then tracked on. */
     int next = first_long_gap(m, ref, nf);
     if (next < 0)
       break;
-    click_gaps(m, ref, next, nf, &clicks);
+    /* A gap right after a point (a still run carried up to it, a position
+     * accepted): T from that point first, a click only if that fails. */
+    if (hold_keys && next > 0 && next - 1 != frame && placed_before(m, ref, next, nf)) {
+      frame = next - 1;
+      continue;
+    }
+    click_gaps(m, ref, next, nf, &clicks, hold_keys ? cache : NULL, offs, &holds);
     frame = next;
   }
   for (int c = 0; c < 2; c++)
@@ -265,124 +366,38 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
           err2 += d2;
           n_err++;
           n_off += d2 > 9.0;
+          if (d2 > 9.0)
+            printf("  %.1f px off: camera %d %s frame %d\n", sqrt(d2), c + 1, labels[k], f + 1);
         }
       }
   int mf = N_MK * nf;
   printf("demo %s trial (%s): %d markers x %d frames = %d marker-frames (both views)\n", what,
          clusters ? "rigid clusters" : "no clusters", N_MK, nf, mf);
-  printf("clicks %d (%.4f per marker-frame, goal <= 0.02), Enter %d, Delete %d, tracking runs %d\n",
-         clicks, (double)clicks / mf, enters, deletes, runs);
+  printf("clicks %d (%.4f per marker-frame, goal <= 0.02), Enter %d, H %d, Delete %d, "
+         "tracking runs %d\n",
+         clicks, (double)clicks / mf, enters, holds, deletes, runs);
   printf("visible marker-frames left as short gaps (<= %d frames, filled by smoothing): %d\n",
          MAX_GAP, gaps);
   printf("clicks at long gaps by marker (camera 1 / camera 2):");
   for (int k = 0; k < N_MK; k++)
     printf(" %d/%d", per_marker[0][k], per_marker[1][k]);
   printf("\n");
+  printf("review by marker (camera: Enter/click/Delete/carried frames):\n");
+  for (int k = 0; k < N_MK; k++)
+    printf("  %s  cam 1: %d/%d/%d/%d  cam 2: %d/%d/%d/%d  long-gap clicks %d/%d\n", labels[k],
+           review[0][k].enters, review[0][k].clicks, review[0][k].deletes, review[0][k].carried,
+           review[1][k].enters, review[1][k].clicks, review[1][k].deletes, review[1][k].carried,
+           per_marker[0][k], per_marker[1][k]);
+  printf("still runs (H, Enter): %.2f s wall, %.2f s CPU of this process, stores included\n",
+         carry_wall_s, carry_cpu_s);
   printf("tracked points %d, RMS distance to the reference %.2f px, %d more than 3 px off; "
          "tracking time %.1f s\n",
          n_err, n_err ? sqrt(err2 / n_err) : 0.0, n_off, (double)busy / 1e6);
   ad_digitiser_model_free(m);
+  for (int c = 0; c < 2; c++)
+    ad_frame_cache_free(cache[c]);
   g_hash_table_unref(ref);
   return 0;
-}
-
-/* ---------------------------------------- helpers of bench-digitiser-step.c */
-
-/* The X server: the Xvfb process serving $DISPLAY, or 0. */
-long bench_xvfb_pid(void)
-{
-  const char *disp = g_getenv("DISPLAY");
-  DIR *d = opendir("/proc");
-  long found = 0;
-  for (struct dirent *e; d && !found && (e = readdir(d));) {
-    long pid = strtol(e->d_name, NULL, 10);
-    if (pid <= 0)
-      continue;
-    g_autofree char *cf = g_strdup_printf("/proc/%ld/cmdline", pid);
-    g_autofree char *cmd = NULL;
-    gsize n = 0;
-    if (!g_file_get_contents(cf, &cmd, &n, NULL) || !strstr(cmd, "Xvfb"))
-      continue;
-    /* arguments are NUL-separated: look for the display among them */
-    for (gsize i = 0; disp && i < n; i += strlen(cmd + i) + 1)
-      if (strcmp(cmd + i, disp) == 0)
-        found = pid;
-  }
-  if (d)
-    closedir(d);
-  return found;
-}
-
-/* A process's CPU time in ms from its threads' schedstat (nanoseconds on
- * the CPU); −1 when the kernel has none. /proc/PID/stat counts in clock
- * ticks (10 ms): too coarse for the X server's few ms a step. */
-static double schedstat_ms(long pid)
-{
-  g_autofree char *dir = g_strdup_printf("/proc/%ld/task", pid);
-  GDir *d = g_dir_open(dir, 0, NULL);
-  if (!d)
-    return -1;
-  double ns = 0;
-  int n = 0;
-  const char *t;
-  while ((t = g_dir_read_name(d))) {
-    g_autofree char *f = g_strdup_printf("%s/%s/schedstat", dir, t);
-    g_autofree char *s = NULL;
-    unsigned long long v = 0;
-    if (g_file_get_contents(f, &s, NULL, NULL) && sscanf(s, "%llu", &v) == 1)
-      ns += (double)v, n++;
-  }
-  g_dir_close(d);
-  return n > 0 ? ns / 1e6 : -1;
-}
-
-double bench_pid_cpu_ms(long pid)
-{
-  if (pid <= 0)
-    return 0;
-  double ms = schedstat_ms(pid);
-  if (ms >= 0)
-    return ms;
-  g_autofree char *sf = g_strdup_printf("/proc/%ld/stat", pid);
-  g_autofree char *s = NULL;
-  if (!g_file_get_contents(sf, &s, NULL, NULL))
-    return 0;
-  const char *p = strrchr(s, ')');
-  unsigned long ut = 0, stt = 0;
-  if (!p || sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut, &stt) != 2)
-    return 0;
-  return (double)(ut + stt) * 1e3 / (double)sysconf(_SC_CLK_TCK);
-}
-
-gboolean bench_write_hd_video(const char *path, int n, int phase, int gop)
-{
-  if (g_file_test(path, G_FILE_TEST_EXISTS))
-    return TRUE;
-  AdVideoWriterOptions o = ad_video_writer_default_options();
-  o.rate_hz = 60;
-  o.gop = gop;
-  o.max_b_frames = 2; /* as phones and camcorders write them */
-  AdVideoWriter *w = NULL;
-  AdError err;
-  if (ad_video_writer_open(path, 1920, 1080, &o, &w, &err) != AD_OK) {
-    fprintf(stderr, "bench-digitiser: %s\n", err.message);
-    return FALSE;
-  }
-  AdImageRGB *img = ad_image_rgb_new(1920, 1080, 0);
-  for (int f = 0; f < n; f++) {
-    for (int j = 0; j < 1080; j++)
-      for (int i = 0; i < 1920; i++) {
-        unsigned char *p = &img->pixels[((size_t)j * 1920 + (size_t)i) * 3];
-        p[0] = (unsigned char)((i + 3 * f + phase) & 0xff);
-        p[1] = (unsigned char)((j * 2 + f) & 0xff);
-        p[2] = (unsigned char)(((i ^ j) + phase) & 0xff);
-      }
-    ad_video_writer_add_rgb(w, img, &err);
-  }
-  ad_video_writer_close(w, &err);
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return TRUE;
 }
 
 int main(int argc, char **argv)
