@@ -189,6 +189,15 @@ static void accept(AdDigitiserScreen *self)
  * accepted), in both cameras, carried over its still run — a static
  * trial's markers clicked once on its first frame and held with one key.
  * One undo step. */
+static void hold_still(AdDigitiserScreen *self);
+
+/* H and the Hold Still button: only on a trial, not while tracking. */
+static void on_hold(AdDigitiserScreen *self)
+{
+  if (self->model && !self->track_cancel)
+    hold_still(self);
+}
+
 static void hold_still(AdDigitiserScreen *self)
 {
   GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
@@ -325,8 +334,7 @@ gboolean ad_dig_on_key(GtkWidget *w, GdkEventKey *ev, AdDigitiserScreen *self)
       accept(self);
     return TRUE;
   case GDK_KEY_h:
-    if (self->model && !self->track_cancel)
-      hold_still(self);
+    on_hold(self);
     return TRUE;
   case GDK_KEY_t:
     ad_dig_track(self, shift ? -1 : 1);
@@ -386,6 +394,7 @@ void ad_dig_actions_connect(AdDigitiserScreen *self)
   g_signal_connect_swapped(self->track_back_button, "clicked", G_CALLBACK(on_track_back), self);
   g_signal_connect_swapped(self->undo_button, "clicked", G_CALLBACK(on_undo), self);
   g_signal_connect_swapped(self->redo_button, "clicked", G_CALLBACK(on_redo), self);
+  g_signal_connect_swapped(self->hold_button, "clicked", G_CALLBACK(on_hold), self);
   g_signal_connect_swapped(self->occluded_button, "clicked", G_CALLBACK(ad_dig_mark_occluded),
                            self);
   g_signal_connect_swapped(self->review_button, "clicked", G_CALLBACK(on_review), self);

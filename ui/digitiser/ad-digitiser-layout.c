@@ -115,8 +115,12 @@ static GtkWidget *make_header(AdDigitiserScreen *self)
                               "suggested-action");
   self->occluded_button = icon_button("view-conceal-symbolic", _("_Occluded"),
                                       _("Mark the current marker hidden in this frame (O)"));
+  self->hold_button = icon_button("changes-prevent-symbolic", _("_Hold Still"),
+                                  _("Carry the markers placed in this frame through the frames in "
+                                    "which they stay still (H)"));
   gtk_box_pack_end(GTK_BOX(bar), track, FALSE, FALSE, 0);
-  gtk_box_pack_end(GTK_BOX(bar), self->occluded_button, FALSE, FALSE, 6);
+  gtk_box_pack_end(GTK_BOX(bar), self->hold_button, FALSE, FALSE, 6);
+  gtk_box_pack_end(GTK_BOX(bar), self->occluded_button, FALSE, FALSE, 0);
   gtk_box_pack_end(GTK_BOX(bar), edit, FALSE, FALSE, 6);
   return bar;
 }

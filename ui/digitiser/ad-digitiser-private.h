@@ -50,7 +50,7 @@ struct _AdDigitiserScreen {
   GtkProgressBar *progress;
   GtkLabel *review_label;
   GtkWidget *undo_button, *redo_button, *track_back_button, *track_fwd_button,
-      *occluded_button, *review_button, *cancel_button;
+      *occluded_button, *hold_button, *review_button, *cancel_button;
 
   /* the open trial */
   gint64 trial_id;        /* 0: none */

@@ -199,5 +199,6 @@ void ad_dig_refresh(AdDigitiserScreen *self)
   gtk_widget_set_sensitive(self->track_fwd_button, idle);
   gtk_widget_set_sensitive(self->track_back_button, idle);
   gtk_widget_set_sensitive(self->occluded_button, idle);
+  gtk_widget_set_sensitive(self->hold_button, idle);
   ad_dig_update_saved(self);
 }
