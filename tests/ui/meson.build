@@ -150,6 +150,7 @@ test('calibration-card', test_calibration_card,
 
 # The video view widget: frames, pixel convention, zoom, pan, clicks, overlays.
 test_video_view = executable('test-video-view', 'test-video-view.c', 'ui-test-util.c',
+  'video-view-test-util.c',
   include_directories: [config_inc, test_inc],
   dependencies: [ui_dep],
   install: false)
@@ -161,6 +162,7 @@ test('video-view', test_video_view,
 
 # The video view's frames sent to the X server ahead: same pixels, shown from there.
 test('video-upload', executable('test-video-upload', 'test-video-upload.c', 'ui-test-util.c',
+    'video-view-test-util.c',
     include_directories: [config_inc, test_inc],
     dependencies: [ui_dep],
     install: false),

@@ -17,6 +17,7 @@
 #include "ad-video-view-private.h" /* the kept frames and their uploads */
 #include "ad_test.h"
 #include "ui-test-util.h"
+#include "video-view-test-util.h"
 
 #include <gtk/gtk.h>
 #include <stdlib.h>
@@ -45,24 +46,11 @@ static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GEr
     read_start[k] = g_get_monotonic_time();
     g_mutex_unlock(&read_lock);
   }
-  for (int j = 0; j < H; j++) {
-    guint32 *row = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
-    for (int i = 0; i < W; i++)
-      row[i] = 0xff000000u | pattern(k, i, j);
-  }
+  vv_test_fill(rgb24, stride, W, H, k, pattern);
   return TRUE;
 }
 
 static const AdFrameSourceFuncs synth_funcs = {synth_read, NULL, NULL};
-
-static gboolean wait_frame(AdVideoView *v, long k, double max_s)
-{
-  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
-  while (ad_video_view_get_shown_frame(v) != k && g_get_monotonic_time() < end)
-    if (!g_main_context_iteration(NULL, FALSE))
-      g_usleep(500);
-  return ad_video_view_get_shown_frame(v) == k;
-}
 
 /* The kept copy at the view's scale of frame k, NULL when none. */
 static cairo_surface_t *kept_scaled(AdVideoView *v, long k)
@@ -82,13 +70,6 @@ static cairo_surface_t *read_back(cairo_surface_t *s, int w, int h)
   cairo_destroy(cr);
   cairo_surface_flush(img);
   return img;
-}
-
-static guint32 pixel(cairo_surface_t *img, int x, int y)
-{
-  const guint8 *d = cairo_image_surface_get_data(img);
-  int st = cairo_image_surface_get_stride(img);
-  return ((const guint32 *)(const void *)(d + (gsize)y * (gsize)st))[x] & 0xffffff;
 }
 
 /* Of the view's pixels as the X server paints them (the view drawn into a
@@ -114,7 +95,7 @@ static void count_off(AdVideoView *v, GtkWidget *w, int iw, int ih, long *bad, l
       int X = (int)(v->ox + 0.5) + x, Y = (int)(v->oy + 0.5) + y;
       if (X < 0 || Y < 0 || X >= ww || Y >= wh)
         continue;
-      guint32 px = pixel(img, X, Y);
+      guint32 px = vv_test_pixel(img, X, Y);
       for (int f = 1; f <= 2; f++) {
         int worst = 0;
         for (int c = 0; c < 3; c++) {
@@ -144,15 +125,12 @@ static void test_upload(void)
 {
   g_autoptr(AdFrameSource) src =
       ad_frame_source_new(W, H, N_FRAMES, 30.0, "upload", &synth_funcs, NULL);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  GtkWidget *w = ad_video_view_new();
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
   AdVideoView *v = AD_VIDEO_VIEW(w);
-  gtk_container_add(GTK_CONTAINER(win), w);
-  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
-  gtk_widget_show_all(win);
   ui_test_spin_for(0.2);
   ad_video_view_set_source(v, src);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   AD_CHECK_MSG(v->scale == 0.5, "fitted at %.3f, 0.5 expected", v->scale);
   /* Frame 1 is read ahead, kept at the view's scale, then sent to the
    * server while nothing else happens, before it is asked for. */
@@ -170,7 +148,7 @@ static void test_upload(void)
   long differ = 0;
   for (int y = 0; y < ih; y++)
     for (int x = 0; x < iw; x++)
-      differ += pixel(back, x, y) != pixel(img, x, y);
+      differ += vv_test_pixel(back, x, y) != vv_test_pixel(img, x, y);
   cairo_surface_destroy(back);
   printf("  frame 1 sent ahead: %d x %d, %ld pixels differ from the view's copy\n", iw, ih,
          differ);
@@ -179,7 +157,7 @@ static void test_upload(void)
    * frame at half size. */
   guint before = v->n_uploads;
   ad_video_view_set_frame(v, 1);
-  AD_CHECK(wait_frame(v, 1, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 1, 5.0));
   AD_CHECK(ad_video_view_uploaded(v->scaled) == up);
   long bad = 0, checked = 0, bad_other = 0;
   count_off(v, w, iw, ih, &bad, &checked, &bad_other);
@@ -216,15 +194,12 @@ static void test_ahead_after_paint(void)
 {
   g_autoptr(AdFrameSource) src =
       ad_frame_source_new(W, H, N_FRAMES, 30.0, "ahead", &synth_funcs, NULL);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  GtkWidget *w = ad_video_view_new();
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
   AdVideoView *v = AD_VIDEO_VIEW(w);
-  gtk_container_add(GTK_CONTAINER(win), w);
-  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
-  gtk_widget_show_all(win);
   ui_test_spin_for(0.15);
   ad_video_view_set_source(v, src);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   ui_test_spin_for(0.15);
   GdkFrameClock *clock = gtk_widget_get_frame_clock(w);
   gulong id = g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), v);
@@ -237,7 +212,7 @@ static void test_ahead_after_paint(void)
       read_start[k + d] = 0;
     g_mutex_unlock(&read_lock);
     ad_video_view_set_frame(v, k);
-    AD_CHECK(wait_frame(v, k, 5.0));
+    AD_CHECK(vv_test_wait_frame(v, k, 5.0));
     ui_test_spin_for(0.15);
     for (long d = 1; d <= READ_AHEAD; d++) {
       gint64 t = read_time(k + d);

@@ -19,6 +19,7 @@
 #include "ad-video-view-private.h" /* the reduced copy after a zoom */
 #include "ad_test.h"
 #include "ui-test-util.h"
+#include "video-view-test-util.h"
 
 #include <gtk/gtk.h>
 #include <math.h>
@@ -41,32 +42,11 @@ static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GEr
     g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "synth: frame %ld does not decode", k);
     return FALSE;
   }
-  for (int j = 0; j < H; j++) {
-    guint32 *row = (guint32 *)(void *)(rgb24 + (gsize)j * (gsize)stride);
-    for (int i = 0; i < W; i++)
-      row[i] = 0xff000000u | pattern(k, i, j);
-  }
+  vv_test_fill(rgb24, stride, W, H, k, pattern);
   return TRUE;
 }
 
 static const AdFrameSourceFuncs synth_funcs = {synth_read, NULL, NULL};
-
-static gboolean wait_frame(AdVideoView *v, long k, double max_s)
-{
-  gint64 end = g_get_monotonic_time() + (gint64)(max_s * G_USEC_PER_SEC);
-  while (ad_video_view_get_shown_frame(v) != k && g_get_monotonic_time() < end)
-    if (!g_main_context_iteration(NULL, FALSE))
-      g_usleep(500);
-  return ad_video_view_get_shown_frame(v) == k;
-}
-
-static guint32 surface_pixel(cairo_surface_t *s, int x, int y)
-{
-  cairo_surface_flush(s);
-  const guint8 *d = cairo_image_surface_get_data(s);
-  return ((const guint32 *)(const void *)(d + (gsize)y * (gsize)cairo_image_surface_get_stride(s)))[x] &
-         0xffffff;
-}
 
 static cairo_surface_t *draw_widget(GtkWidget *w)
 {
@@ -158,12 +138,9 @@ static void test_video_view(void)
 {
   g_autoptr(AdFrameSource) src =
       ad_frame_source_new(W, H, N_FRAMES, 30.0, "synth", &synth_funcs, NULL);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  GtkWidget *w = ad_video_view_new();
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(2 * W, 2 * H, &w);
   AdVideoView *v = AD_VIDEO_VIEW(w);
-  gtk_container_add(GTK_CONTAINER(win), w);
-  gtk_window_set_default_size(GTK_WINDOW(win), 2 * W, 2 * H);
-  gtk_widget_show_all(win);
   Seen seen = {0};
   g_signal_connect(w, "image-clicked", G_CALLBACK(on_clicked), &seen);
   g_signal_connect(w, "image-pressed", G_CALLBACK(on_pressed), &seen);
@@ -175,16 +152,16 @@ static void test_video_view(void)
 
   /* Frame 0 arrives from the worker; fitted at exactly 2×. */
   ad_video_view_set_source(v, src);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   AD_CHECK_ABS(ad_video_view_get_scale(v), 2.0, 1e-12);
   ad_video_view_set_frame(v, 7);
-  AD_CHECK(wait_frame(v, 7, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 7, 5.0));
   cairo_surface_t *frame = ad_video_view_get_frame_surface(v);
   AD_CHECK(frame && cairo_image_surface_get_width(frame) == W);
   int bad = 0;
   for (int j = 0; j < H; j += 7)
     for (int i = 0; i < W; i += 5)
-      bad += surface_pixel(frame, i, j) != pattern(7, i, j);
+      bad += vv_test_pixel(frame, i, j) != pattern(7, i, j);
   AD_CHECK_MSG(bad == 0, "%d pixels of frame 7 differ from the source", bad);
 
   /* On the screen: source pixel (i, j) is widget pixels [2i, 2i + 2). */
@@ -192,7 +169,7 @@ static void test_video_view(void)
   bad = 0;
   for (int j = 3; j < H; j += 17)
     for (int i = 3; i < W; i += 13)
-      bad += surface_pixel(shot, 2 * i + 1, 2 * j + 1) != pattern(7, i, j);
+      bad += vv_test_pixel(shot, 2 * i + 1, 2 * j + 1) != pattern(7, i, j);
   AD_CHECK_MSG(bad == 0, "%d screen pixels do not show their source pixel", bad);
   cairo_surface_destroy(shot);
 
@@ -261,7 +238,7 @@ static void test_video_view(void)
   /* Frames asked faster than they decode: the last one asked is shown. */
   for (long k = 20; k < N_FRAMES; k++)
     ad_video_view_set_frame(v, k);
-  AD_CHECK(wait_frame(v, N_FRAMES - 1, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, N_FRAMES - 1, 5.0));
   ui_test_spin_for(0.1);
   AD_CHECK(ad_video_view_get_shown_frame(v) == N_FRAMES - 1);
 
@@ -270,7 +247,7 @@ static void test_video_view(void)
   ui_test_spin_for(0.3);
   AD_CHECK(ad_video_view_get_shown_frame(v) == -1);
   ad_video_view_set_frame(v, 14);
-  AD_CHECK(wait_frame(v, 14, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 14, 5.0));
 
   /* Overlays: drawn at their image position in their state's colour;
    * find_point finds them within the radius, never a predicted one. */
@@ -291,7 +268,7 @@ static void test_video_view(void)
   ad_mark_state_rgb(AD_MARK_MANUAL, blue);
   ad_mark_state_rgb(AD_MARK_TRACKED, green);
   AD_CHECK(fabs(blue[0] - 0.0) < 1e-9 && fabs(blue[1] - 0x72 / 255.0) < 1e-9); /* Okabe–Ito */
-  guint32 pa = surface_pixel(shot, 101, 81), pb = surface_pixel(shot, 401, 301);
+  guint32 pa = vv_test_pixel(shot, 101, 81), pb = vv_test_pixel(shot, 401, 301);
   AD_CHECK_MSG(pa == 0x0072B2, "manual point drawn as %06x", pa);
   AD_CHECK_MSG(pb == 0x009E73, "tracked point drawn as %06x", pb);
   const char *dir = g_getenv("ARTEFACTS");
@@ -341,7 +318,7 @@ static void test_video_view(void)
   ad_video_view_set_source(v, NULL);
   AD_CHECK(ad_video_view_get_shown_frame(v) == -1);
   ad_video_view_set_source(v, src);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   gtk_widget_destroy(win);
   ui_test_spin_for(0.1);
 }
@@ -380,11 +357,11 @@ static void settle(void)
 static gboolean show_checked(AdVideoView *v, long k)
 {
   ad_video_view_set_frame(v, k);
-  if (!wait_frame(v, k, 5.0))
+  if (!vv_test_wait_frame(v, k, 5.0))
     return FALSE;
   cairo_surface_t *f = ad_video_view_get_frame_surface(v);
-  return f && surface_pixel(f, 17, 9) == pattern(k, 17, 9) &&
-         surface_pixel(f, W - 3, H - 2) == pattern(k, W - 3, H - 2);
+  return f && vv_test_pixel(f, 17, 9) == pattern(k, 17, 9) &&
+         vv_test_pixel(f, W - 3, H - 2) == pattern(k, W - 3, H - 2);
 }
 
 /* Stepping either way reads the next two frames in that direction ahead
@@ -395,15 +372,12 @@ static void test_kept_frames(void)
 {
   g_autoptr(AdFrameSource) src =
       ad_frame_source_new(W, H, N_FRAMES, 30.0, "counting", &counting_funcs, NULL);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  GtkWidget *w = ad_video_view_new();
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(W, H, &w);
   AdVideoView *v = AD_VIDEO_VIEW(w);
-  gtk_container_add(GTK_CONTAINER(win), w);
-  gtk_window_set_default_size(GTK_WINDOW(win), W, H);
-  gtk_widget_show_all(win);
   ui_test_spin_for(0.2);
   ad_video_view_set_source(v, src);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   AD_CHECK(show_checked(v, 30));
   settle();
   /* Forward from 30: 31 and 32 read ahead. */
@@ -499,7 +473,7 @@ static gboolean reduced_is(AdVideoView *v, long k)
   int w = cairo_image_surface_get_width(v->scaled), h = cairo_image_surface_get_height(v->scaled);
   int x = w / 3, y = h / 2;
   return w == (int)ceil(W * v->scaled_scale) &&
-         surface_pixel(v->scaled, x, y) ==
+         vv_test_pixel(v->scaled, x, y) ==
              pattern(k, (int)((x + 0.5) * W / w), (int)((y + 0.5) * H / h));
 }
 
@@ -512,22 +486,19 @@ static void test_scaling_source(void)
   g_autoptr(AdFrameSource) src =
       ad_frame_source_new(W, H, N_FRAMES, 30.0, "scaling", &scaling_funcs, NULL);
   AD_CHECK(ad_frame_source_can_scale(src));
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  GtkWidget *w = ad_video_view_new();
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
   AdVideoView *v = AD_VIDEO_VIEW(w);
-  gtk_container_add(GTK_CONTAINER(win), w);
-  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
-  gtk_widget_show_all(win);
   ui_test_spin_for(0.2);
   ad_video_view_set_source(v, src);
   AD_CHECK(ad_video_view_get_scale(v) < 1.0);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   int not_ahead = 0, wrong = 0;
   for (long k = 1; k <= 12; k++) {
     ui_test_spin_for(0.12); /* a key repeat */
     not_ahead += g_atomic_int_get(&scaled_reads[k]) != 1;
     ad_video_view_set_frame(v, k);
-    wrong += !wait_frame(v, k, 5.0) || !reduced_is(v, k);
+    wrong += !vv_test_wait_frame(v, k, 5.0) || !reduced_is(v, k);
   }
   AD_CHECK_MSG(wrong == 0, "%d held steps did not show their own frame reduced", wrong);
   AD_CHECK_MSG(not_ahead == 0, "%d held steps were not read ahead exactly once", not_ahead);
@@ -538,7 +509,7 @@ static void test_scaling_source(void)
   /* Asked for (a click's snap): the full frame shown, read then, once. */
   cairo_surface_t *f = ad_video_view_get_frame_surface(v);
   AD_CHECK(f && cairo_image_surface_get_width(f) == W &&
-           surface_pixel(f, 17, 9) == pattern(12, 17, 9));
+           vv_test_pixel(f, 17, 9) == pattern(12, 17, 9));
   AD_CHECK(g_atomic_int_get(&full_reads[12]) == 1);
   AD_CHECK(ad_video_view_get_frame_surface(v) == f && g_atomic_int_get(&full_reads[12]) == 1);
   /* Stepping back and forth over the kept frames reads nothing. */
@@ -547,9 +518,9 @@ static void test_scaling_source(void)
   for (int k = 0; k < N_FRAMES; k++)
     before += g_atomic_int_get(&scaled_reads[k]) + g_atomic_int_get(&full_reads[k]);
   ad_video_view_set_frame(v, 11);
-  AD_CHECK(wait_frame(v, 11, 5.0) && reduced_is(v, 11));
+  AD_CHECK(vv_test_wait_frame(v, 11, 5.0) && reduced_is(v, 11));
   ad_video_view_set_frame(v, 12);
-  AD_CHECK(wait_frame(v, 12, 5.0) && reduced_is(v, 12));
+  AD_CHECK(vv_test_wait_frame(v, 12, 5.0) && reduced_is(v, 12));
   int after = 0;
   for (int k = 0; k < N_FRAMES; k++)
     after += g_atomic_int_get(&scaled_reads[k]) + g_atomic_int_get(&full_reads[k]);
@@ -558,10 +529,10 @@ static void test_scaling_source(void)
   ad_video_view_zoom_at(v, 4.0, W / 2.0, H / 2.0);
   AD_CHECK(ad_video_view_get_scale(v) >= 1.0);
   ad_video_view_set_frame(v, 30);
-  AD_CHECK(wait_frame(v, 30, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 30, 5.0));
   f = ad_video_view_get_frame_surface(v);
   AD_CHECK(g_atomic_int_get(&full_reads[30]) == 1 && f &&
-           surface_pixel(f, W - 3, H - 2) == pattern(30, W - 3, H - 2));
+           vv_test_pixel(f, W - 3, H - 2) == pattern(30, W - 3, H - 2));
   gtk_widget_destroy(win);
   ui_test_spin_for(0.1);
 }
@@ -590,19 +561,16 @@ static void test_loupe_after_jump(void)
 {
   g_autoptr(AdFrameSource) src =
       ad_frame_source_new(W, H, N_FRAMES, 30.0, "slow", &slow_funcs, NULL);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  GtkWidget *w = ad_video_view_new();
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
   AdVideoView *v = AD_VIDEO_VIEW(w);
-  gtk_container_add(GTK_CONTAINER(win), w);
-  gtk_window_set_default_size(GTK_WINDOW(win), W / 2, H / 2);
-  gtk_widget_show_all(win);
   ui_test_spin_for(0.2);
   ad_video_view_set_source(v, src);
   ad_video_view_set_loupe(v, TRUE);
   v->pointer_in = TRUE; /* as after an enter-notify over the view */
   v->px = W / 4.0, v->py = H / 4.0;
   AD_CHECK(ad_video_view_get_scale(v) < 1.0);
-  AD_CHECK(wait_frame(v, 0, 5.0));
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
   ui_test_spin_for(1.5); /* frame 0's full frame and the read-ahead settle */
   int early = 0, wrong = 0, late = 0;
   const long jumps[] = {40, 9, 25};
@@ -610,7 +578,7 @@ static void test_loupe_after_jump(void)
     long k = jumps[i];
     gint64 t0 = g_get_monotonic_time();
     ad_video_view_set_frame(v, k);
-    wrong += !wait_frame(v, k, 5.0) || !reduced_is(v, k);
+    wrong += !vv_test_wait_frame(v, k, 5.0) || !reduced_is(v, k);
     /* shown before the 0.3 s full read could have ended, without it */
     early += (g_get_monotonic_time() - t0) < 250000 && v->frame == NULL;
     gtk_widget_queue_draw(w); /* drawn meanwhile: must not read it here */
@@ -619,7 +587,7 @@ static void test_loupe_after_jump(void)
       if (!g_main_context_iteration(NULL, FALSE))
         g_usleep(1000);
     late += v->frame && ad_video_view_get_shown_frame(v) == k &&
-            surface_pixel(v->frame, 17, 9) == pattern(k, 17, 9) &&
+            vv_test_pixel(v->frame, 17, 9) == pattern(k, 17, 9) &&
             g_atomic_int_get(&slow_full_reads[k]) == 1;
     ui_test_spin_for(0.8); /* the read-ahead around it */
   }
