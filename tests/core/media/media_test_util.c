@@ -3,6 +3,7 @@
 #include "media_test_util.h"
 
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,6 +65,25 @@ long mt_read_rgb(const AdImageRGB *img)
   ad_image_rgb_to_grey(g, img, NULL);
   long i = mt_read_grey(g);
   ad_image8_free(g);
+  return i;
+}
+
+long mt_read_xrgb(const unsigned char *buf, int stride, int w, int h)
+{
+  AdImageRGB *img = ad_image_rgb_new(w, h, 0);
+  if (!img)
+    return -1;
+  for (int y = 0; y < h; y++) {
+    const uint32_t *row = (const uint32_t *)(const void *)(buf + (size_t)y * (size_t)stride);
+    for (int x = 0; x < w; x++) {
+      unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
+      p[0] = (unsigned char)(row[x] >> 16);
+      p[1] = (unsigned char)(row[x] >> 8);
+      p[2] = (unsigned char)row[x];
+    }
+  }
+  long i = mt_read_rgb(img);
+  ad_image_rgb_free(img);
   return i;
 }
 

@@ -18,6 +18,9 @@ void mt_paint(AdImageRGB *img, long index);
  * readable (a wrong or damaged picture). */
 long mt_read_grey(const AdImage8 *img);
 long mt_read_rgb(const AdImageRGB *img);
+/* The index a 0xffRRGGBB buffer carries (w × h, rows `stride` bytes apart),
+ * through an RGB copy. */
+long mt_read_xrgb(const unsigned char *buf, int stride, int w, int h);
 
 /* A fresh scratch folder under $TMPDIR (or /tmp); mt_cleanup removes it. */
 const char *mt_scratch(void);

@@ -18,26 +18,6 @@
 #define AHEAD 5
 #define BEHIND 3
 
-/* The code of a 0xffRRGGBB buffer (w × h), through an RGB copy. */
-static long read_xrgb(const unsigned char *buf, int stride, int w, int h)
-{
-  AdImageRGB *img = ad_image_rgb_new(w, h, 0);
-  if (!img)
-    return -1;
-  for (int y = 0; y < h; y++) {
-    const uint32_t *row = (const uint32_t *)(const void *)(buf + (size_t)y * (size_t)stride);
-    for (int x = 0; x < w; x++) {
-      unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
-      p[0] = (unsigned char)(row[x] >> 16);
-      p[1] = (unsigned char)(row[x] >> 8);
-      p[2] = (unsigned char)row[x];
-    }
-  }
-  long i = mt_read_rgb(img);
-  ad_image_rgb_free(img);
-  return i;
-}
-
 /* Full size: the same pixels as ad_frame_cache_get_rgb, byte for byte. */
 static long differences(const unsigned char *buf, int stride, const AdImageRGB *img)
 {
@@ -75,7 +55,7 @@ static void held_run(const char *path, const char *what, long from, int dir, int
     if (k > 0)
       missed += !ad_frame_cache_has(c, i);
     if (ad_frame_cache_get_xrgb(c, i, buf, stride, w, h, &err) != AD_OK ||
-        read_xrgb(buf, stride, w, h) != i)
+        mt_read_xrgb(buf, stride, w, h) != i)
       wrong++;
     if (w == W && h == H && ad_frame_cache_get_rgb(c, i, img, &err) == AD_OK)
       diff += differences(buf, stride, img);
@@ -112,10 +92,10 @@ static void fast_run(const char *path, const char *what)
   long wrong = 0;
   for (long i = 0; i < N; i++)
     wrong += ad_frame_cache_get_xrgb(c, i, buf, 4 * w, w, h, &err) != AD_OK ||
-             read_xrgb(buf, 4 * w, w, h) != i;
+             mt_read_xrgb(buf, 4 * w, w, h) != i;
   for (long i = N - 1; i >= 0; i -= 2)
     wrong += ad_frame_cache_get_xrgb(c, i, buf, 4 * w, w, h, &err) != AD_OK ||
-             read_xrgb(buf, 4 * w, w, h) != i;
+             mt_read_xrgb(buf, 4 * w, w, h) != i;
   AD_CHECK_MSG(wrong == 0, "%s: %ld frames not their own without waiting", what, wrong);
   /* bad arguments */
   AD_CHECK(ad_frame_cache_get_xrgb(c, N, buf, 4 * w, w, h, &err) == AD_ERR_RANGE &&
@@ -182,7 +162,7 @@ static void test_low_priority_proxy(void)
   static const long jumps[] = {29, 3, 22, 11, 30, 0, 31, 17};
   for (int k = 0; k < 8; k++)
     wrong += ad_frame_cache_get_xrgb(c, jumps[k], buf, 4 * W, W, H, &err) != AD_OK ||
-             read_xrgb(buf, 4 * W, W, H) != jumps[k];
+             mt_read_xrgb(buf, 4 * W, W, H) != jumps[k];
   AD_CHECK_MSG(wrong == 0, "%ld jumps through the proxy not their own frame", wrong);
   free(buf);
   ad_frame_cache_free(c);

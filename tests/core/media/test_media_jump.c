@@ -29,26 +29,6 @@
 #define IDLE_MS 400
 #define R 3 /* ahead and behind */
 
-/* The code of a 0xffRRGGBB buffer (w × h), through an RGB copy. */
-static long read_xrgb(const unsigned char *buf, int w, int h)
-{
-  AdImageRGB *img = ad_image_rgb_new(w, h, 0);
-  if (!img)
-    return -1;
-  for (int y = 0; y < h; y++) {
-    const uint32_t *row = (const uint32_t *)(const void *)(buf + (size_t)y * 4 * (size_t)w);
-    for (int x = 0; x < w; x++) {
-      unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
-      p[0] = (unsigned char)(row[x] >> 16);
-      p[1] = (unsigned char)(row[x] >> 8);
-      p[2] = (unsigned char)row[x];
-    }
-  }
-  long i = mt_read_rgb(img);
-  ad_image_rgb_free(img);
-  return i;
-}
-
 static void sleep_10ms(void)
 {
   struct timespec t = {0, 10000000};
@@ -133,7 +113,7 @@ static void test_view_window(void)
    * proxy, the full-size window waits for the views to be idle. */
   long t0 = (long)(ad_fc_now_us() / 1000);
   AD_CHECK(ad_frame_cache_get_xrgb(c, 20, buf, 4 * w, w, h, &err) == AD_OK);
-  AD_CHECK(read_xrgb(buf, w, h) == 20);
+  AD_CHECK(mt_read_xrgb(buf, 4 * w, w, h) == 20);
   int red = 0, full = 0;
   /* settling: the frame asked for is drawn before its neighbours are read */
   count_window(c, 20 - R, 20 + R, 20, &red, &full);
@@ -172,7 +152,7 @@ static void test_view_window(void)
     step[d - 1] = malloc((size_t)w * h * 4);
     AD_CHECK(step[d - 1] &&
              ad_frame_cache_get_xrgb(c, 20 + d, step[d - 1], 4 * w, w, h, &err) == AD_OK);
-    AD_CHECK(step[d - 1] && read_xrgb(step[d - 1], w, h) == 20 + d);
+    AD_CHECK(step[d - 1] && mt_read_xrgb(step[d - 1], 4 * w, w, h) == 20 + d);
   }
   long stepped = (long)(ad_fc_now_us() / 1000);
   AD_CHECK_MSG(c->reduced->n_sent == red_sent && (!timely || full_sent(c) == fsent),
@@ -189,7 +169,7 @@ static void test_view_window(void)
   for (int d = 1; d <= R; d++) {
     /* now from the full-size picture: the same frame, a few levels apart */
     AD_CHECK(ad_frame_cache_get_xrgb(c, 20 + d, ref, 4 * w, w, h, &err) == AD_OK);
-    AD_CHECK(read_xrgb(ref, w, h) == 20 + d);
+    AD_CHECK(mt_read_xrgb(ref, 4 * w, w, h) == 20 + d);
     double s = 0;
     for (size_t k = 0; step[d - 1] && k < (size_t)w * h * 4; k++)
       if (k % 4 != 3)

@@ -20,26 +20,6 @@
 
 #define N 40
 
-/* The code of a 0xffRRGGBB buffer (w × h), through an RGB copy. */
-static long read_xrgb(const unsigned char *buf, int w, int h)
-{
-  AdImageRGB *img = ad_image_rgb_new(w, h, 0);
-  if (!img)
-    return -1;
-  for (int y = 0; y < h; y++) {
-    const uint32_t *row = (const uint32_t *)(const void *)(buf + (size_t)y * 4 * (size_t)w);
-    for (int x = 0; x < w; x++) {
-      unsigned char *p = img->pixels + 3 * ((size_t)y * (size_t)w + (size_t)x);
-      p[0] = (unsigned char)(row[x] >> 16);
-      p[1] = (unsigned char)(row[x] >> 8);
-      p[2] = (unsigned char)row[x];
-    }
-  }
-  long i = mt_read_rgb(img);
-  ad_image_rgb_free(img);
-  return i;
-}
-
 /* Mean absolute difference of two 0xffRRGGBB buffers' channels. */
 static double mean_diff(const unsigned char *a, const unsigned char *b, int w, int h)
 {
@@ -153,7 +133,7 @@ static void test_cache_reduced(void)
     long d = c->reduced->n_sent - sent;
     served += d > 0;
     many += d > 1 + 2; /* one packet, plus the decoder's delay */
-    wrong += read_xrgb(buf, w, h) != i;
+    wrong += mt_read_xrgb(buf, 4 * w, w, h) != i;
     if (!cached && d == 0)
       printf("  frame %ld not cached but not read from the reduced proxy\n", i);
     /* the same frame scaled from the full-size picture */
@@ -180,7 +160,7 @@ static void test_cache_reduced(void)
   unsigned char *big = malloc((size_t)700 * 53 * 4);
   for (long i = 0; big && i < N; i += 7) {
     AD_CHECK(ad_frame_cache_get_xrgb(c, i, big, 4 * 700, 700, 53, &err) == AD_OK);
-    AD_CHECK(read_xrgb(big, 700, 53) == i);
+    AD_CHECK(mt_read_xrgb(big, 4 * 700, 700, 53) == i);
   }
   AD_CHECK_MSG(c->reduced->n_sent == sent, "a read above half size used the reduced proxy");
   free(big);
