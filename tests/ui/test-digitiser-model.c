@@ -38,23 +38,9 @@ static const int marker_index[NM] = {0, 3, 5, 8};
 
 static AdDb *make_store(const char *path)
 {
-  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
-  gint64 pid = ui_test_add_patient(db, "Model Test", "1980-05-17", AD_SEX_FEMALE, 60, 1.7, NULL);
-  gint64 sid = ui_test_add_session(db, pid, "2026-01-01", NULL);
-  for (int c = 0; c < 2; c++) {
-    AdCamera *cam = ad_camera_new();
-    cam->session_id = sid;
-    cam->camera_index = c;
-    cam_id[c] = ad_camera_add(db, cam, NULL);
-    ad_camera_free(cam);
-  }
-  AdTrial *t = ad_trial_new();
-  t->session_id = sid;
-  t->frame_rate_hz = 60;
-  t->frame_count = NF;
-  trial_id = ad_trial_add(db, t, NULL);
-  ad_trial_free(t);
-  AD_CHECK(pid > 0 && sid > 0 && trial_id > 0);
+  gboolean ok = FALSE;
+  AdDb *db = ui_test_make_trial_store(path, "Model Test", NF, cam_id, &trial_id, &ok);
+  AD_CHECK(ok);
   return db;
 }
 

@@ -99,6 +99,29 @@ gint64 ui_test_add_session(AdDb *db, gint64 patient_id, const char *date, GError
   return ad_session_add(db, s, error);
 }
 
+AdDb *ui_test_make_trial_store(const char *path, const char *patient, int frame_count,
+                               gint64 cam_id[2], gint64 *trial_id, gboolean *ok)
+{
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, NULL);
+  gint64 pid = ui_test_add_patient(db, patient, "1980-05-17", AD_SEX_FEMALE, 60, 1.7, NULL);
+  gint64 sid = ui_test_add_session(db, pid, "2026-01-01", NULL);
+  for (int c = 0; c < 2; c++) {
+    AdCamera *cam = ad_camera_new();
+    cam->session_id = sid;
+    cam->camera_index = c;
+    cam_id[c] = ad_camera_add(db, cam, NULL);
+    ad_camera_free(cam);
+  }
+  AdTrial *t = ad_trial_new();
+  t->session_id = sid;
+  t->frame_rate_hz = 60;
+  t->frame_count = frame_count;
+  *trial_id = ad_trial_add(db, t, NULL);
+  ad_trial_free(t);
+  *ok = pid > 0 && sid > 0 && *trial_id > 0;
+  return db;
+}
+
 void ui_test_remove_tree(const char *dir)
 {
   GDir *d = g_dir_open(dir, 0, NULL);

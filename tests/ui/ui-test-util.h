@@ -1,9 +1,10 @@
 /* ui-test-util.h — what the C tests of the GUI (tests/ui/test-*.c) share:
  * running the main loop for a while or until something holds, finding a
  * widget in a tree by type, accessible name or any test, a synthetic click,
- * a patient and a session put in a store, and removing a test's temporary
- * folder. Test code only, linked into those tests; it makes no checks of
- * its own (AD_CHECK counts per test file). */
+ * a patient and a session put in a store (or a store with two cameras and
+ * a trial), and removing a test's temporary folder. Test code only, linked
+ * into those tests; it makes no checks of its own (AD_CHECK counts per test
+ * file). */
 #ifndef ARMDYN_UI_TEST_UTIL_H
 #define ARMDYN_UI_TEST_UTIL_H
 
@@ -40,6 +41,14 @@ gint64 ui_test_add_patient(AdDb *db, const char *name, const char *birth_date, A
 
 /* A session of `patient_id` on `date` added to the store; its id, or 0. */
 gint64 ui_test_add_session(AdDb *db, gint64 patient_id, const char *date, GError **error);
+
+/* A new store at `path` holding one patient named `patient` (born
+ * 1980-05-17, female, 60 kg, 1.70 m), a session of 2026-01-01 with cameras
+ * 0 and 1 (their ids in `cam_id`) and a 60 Hz trial of `frame_count` frames
+ * (its id in `trial_id`); `ok` says whether the patient, session and trial
+ * were all added. */
+AdDb *ui_test_make_trial_store(const char *path, const char *patient, int frame_count,
+                               gint64 cam_id[2], gint64 *trial_id, gboolean *ok);
 
 /* Removes `dir` and everything below it. */
 void ui_test_remove_tree(const char *dir);
