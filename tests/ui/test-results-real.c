@@ -24,13 +24,7 @@
 
 static gint64 analysed_trial(AdDb *db, gint64 session, const char *label, gboolean real)
 {
-  g_autoptr(AdTrial) t = ad_trial_new();
-  t->session_id = session;
-  t->kind = AD_TRIAL_DYNAMIC;
-  t->label = g_strdup(label);
-  t->frame_rate_hz = RATE;
-  t->frame_count = N_FRAMES;
-  gint64 tid = ad_trial_add(db, t, NULL);
+  gint64 tid = ui_test_add_trial(db, session, AD_TRIAL_DYNAMIC, label, RATE, N_FRAMES, NULL);
   AD_CHECK(tid > 0);
   g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
   r->trial_id = tid;
@@ -99,11 +93,8 @@ static void test_real_results(void)
   gint64 session = ui_test_add_session(db, patient, "2026-12-16", NULL);
   gint64 real = analysed_trial(db, session, "reach with thorax", TRUE);
   gint64 plain = analysed_trial(db, session, "reach", FALSE);
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  gtk_window_set_default_size(GTK_WINDOW(win), 1180, 960);
   GtkWidget *screen = ad_results_screen_new();
-  gtk_container_add(GTK_CONTAINER(win), screen);
-  gtk_widget_show_all(win);
+  GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
   AD_CHECK(ad_results_screen_show_trial(AD_RESULTS_SCREEN(screen), real));
   ui_test_spin_for(0.3);

@@ -22,13 +22,7 @@
 
 static gint64 add_trial(AdDb *db, gint64 session, AdTrialKind kind, const char *label, int frames)
 {
-  g_autoptr(AdTrial) t = ad_trial_new();
-  t->session_id = session;
-  t->kind = kind;
-  t->label = g_strdup(label);
-  t->frame_rate_hz = RATE;
-  t->frame_count = frames;
-  gint64 tid = ad_trial_add(db, t, NULL);
+  gint64 tid = ui_test_add_trial(db, session, kind, label, RATE, frames, NULL);
   AD_CHECK(tid > 0);
   return tid;
 }
@@ -75,11 +69,8 @@ static void test_static_warning(void)
   gint64 session = ui_test_add_session(db, patient, "2026-12-17", NULL);
   gint64 s1 = add_trial(db, session, AD_TRIAL_STATIC, "short static", 30);
   analysed(db, add_trial(db, session, AD_TRIAL_DYNAMIC, "reach", 60));
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  gtk_window_set_default_size(GTK_WINDOW(win), 1180, 960);
   GtkWidget *screen = ad_results_screen_new();
-  gtk_container_add(GTK_CONTAINER(win), screen);
-  gtk_widget_show_all(win);
+  GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
   ui_test_spin_for(0.3);
   /* the report's "Trial N: label" name */

@@ -121,14 +121,8 @@ static void add_analysis(AdDb *db, gint64 trial_id, double amp, gboolean with_mo
 
 static gint64 add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const char *label)
 {
-  g_autoptr(AdTrial) t = ad_trial_new();
-  t->session_id = session_id;
-  t->kind = kind;
-  t->label = g_strdup(label);
-  t->frame_rate_hz = RATE;
-  t->frame_count = N_FRAMES;
   g_autoptr(GError) error = NULL;
-  gint64 id = ad_trial_add(db, t, &error);
+  gint64 id = ui_test_add_trial(db, session_id, kind, label, RATE, N_FRAMES, &error);
   AD_CHECK_MSG(id > 0, "%s", error ? error->message : "");
   return id;
 }
@@ -254,11 +248,8 @@ static void test_results(void)
   gint64 reach2 = add_trial(db, s2, AD_TRIAL_DYNAMIC, "Reach forward 2");
   add_analysis(db, reach2, 15.0, TRUE);
 
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  gtk_window_set_default_size(GTK_WINDOW(win), 1180, 960);
   GtkWidget *screen = ad_results_screen_new();
-  gtk_container_add(GTK_CONTAINER(win), screen);
-  gtk_widget_show_all(win);
+  GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AdResultsScreen *rs = AD_RESULTS_SCREEN(screen);
 
   /* A session without analysis: the empty state says what to do. */
@@ -706,11 +697,8 @@ static void test_results_from_cli(void)
   AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
   if (!db)
     return;
-  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
-  gtk_window_set_default_size(GTK_WINDOW(win), 1180, 960);
   GtkWidget *screen = ad_results_screen_new();
-  gtk_container_add(GTK_CONTAINER(win), screen);
-  gtk_widget_show_all(win);
+  GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s, &error));
   ui_test_spin_for(0.3);
   AD_CHECK(ad_results_screen_get_trial_id(AD_RESULTS_SCREEN(screen)) == reach);

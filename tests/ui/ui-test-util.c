@@ -99,6 +99,27 @@ gint64 ui_test_add_session(AdDb *db, gint64 patient_id, const char *date, GError
   return ad_session_add(db, s, error);
 }
 
+gint64 ui_test_add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const char *label,
+                         double rate_hz, int frame_count, GError **error)
+{
+  g_autoptr(AdTrial) t = ad_trial_new();
+  t->session_id = session_id;
+  t->kind = kind;
+  t->label = g_strdup(label);
+  t->frame_rate_hz = rate_hz;
+  t->frame_count = frame_count;
+  return ad_trial_add(db, t, error);
+}
+
+GtkWidget *ui_test_window_with(GtkWidget *child, int width, int height)
+{
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(win), width, height);
+  gtk_container_add(GTK_CONTAINER(win), child);
+  gtk_widget_show_all(win);
+  return win;
+}
+
 AdDb *ui_test_make_trial_store(const char *path, const char *patient, int frame_count,
                                gint64 cam_id[2], gint64 *trial_id, gboolean *ok)
 {

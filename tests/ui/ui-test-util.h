@@ -1,10 +1,10 @@
 /* ui-test-util.h — what the C tests of the GUI (tests/ui/test-*.c) share:
  * running the main loop for a while or until something holds, finding a
  * widget in a tree by type, accessible name or any test, a synthetic click,
- * a patient and a session put in a store (or a store with two cameras and
- * a trial), and removing a test's temporary folder. Test code only, linked
- * into those tests; it makes no checks of its own (AD_CHECK counts per test
- * file). */
+ * a shown window holding a widget, a patient, a session and a trial put in
+ * a store (or a store with two cameras and a trial), and removing a test's
+ * temporary folder. Test code only, linked into those tests; it makes no
+ * checks of its own (AD_CHECK counts per test file). */
 #ifndef ARMDYN_UI_TEST_UTIL_H
 #define ARMDYN_UI_TEST_UTIL_H
 
@@ -17,6 +17,10 @@ void ui_test_spin_for(double s);
 
 /* Runs it until done(data) or `max_s` seconds have passed. */
 void ui_test_spin_until(gboolean (*done)(gpointer), gpointer data, double max_s);
+
+/* A shown top-level window of default size `width` × `height` holding
+ * `child`. */
+GtkWidget *ui_test_window_with(GtkWidget *child, int width, int height);
 
 /* The first widget, `w` or a descendant (depth first), for which
  * match(widget, data) holds; NULL when none. */
@@ -41,6 +45,11 @@ gint64 ui_test_add_patient(AdDb *db, const char *name, const char *birth_date, A
 
 /* A session of `patient_id` on `date` added to the store; its id, or 0. */
 gint64 ui_test_add_session(AdDb *db, gint64 patient_id, const char *date, GError **error);
+
+/* A trial of `session` (kind, label, frame rate, frame count) added to the
+ * store; its id, or 0. */
+gint64 ui_test_add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const char *label,
+                         double rate_hz, int frame_count, GError **error);
 
 /* A new store at `path` holding one patient named `patient` (born
  * 1980-05-17, female, 60 kg, 1.70 m), a session of 2026-01-01 with cameras
