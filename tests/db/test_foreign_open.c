@@ -13,6 +13,7 @@
  * again by a fresh process and after reopening. Last: a -wal removed
  * behind the store's back makes the next write fail with a message and
  * write nothing. */
+#include "db-child.h"
 #include "db-test.h"
 
 #include <fcntl.h>
@@ -38,20 +39,9 @@ static int child_main(const char *what, const char *path)
     sqlite3_finalize(st);
     sqlite3_close(c);
   } else {
-    GError *err = NULL;
-    AdDb *db = ad_db_open(path, AD_DB_OPEN_QUICK_CHECK, &err);
-    if (db && g_str_equal(what, "write")) {
-      AdPatient *p = db_test_patient("Other Process");
-      if (ad_patient_add(db, p, &err) <= 0)
-        n = -2;
-      ad_patient_free(p);
-    }
-    if (db && n != -2)
-      n = ad_patient_count(db, &err);
-    if (err)
-      fprintf(stderr, "child: %s\n", err->message);
-    g_clear_error(&err);
-    ad_db_close(db);
+    AdPatient *p = g_str_equal(what, "write") ? db_test_patient("Other Process") : NULL;
+    n = db_child_count(path, p);
+    ad_patient_free(p);
   }
   printf("%" G_GINT64_FORMAT "\n", n);
   return n >= 0 ? 0 : 1;
@@ -59,17 +49,9 @@ static int child_main(const char *what, const char *path)
 
 static gint64 run_child(const char *what, const char *path)
 {
-  const char *argv[] = {self_exe, "--child", what, path, NULL};
-  gchar *out = NULL;
-  int status = 0;
-  GError *err = NULL;
-  gint64 n = -1;
-  if (g_spawn_sync(NULL, (gchar **)argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &out, NULL, &status, &err) &&
-      g_spawn_check_wait_status(status, NULL))
-    n = g_ascii_strtoll(out, NULL, 10);
-  AD_CHECK_MSG(n >= 0, "the other process (%s) failed: %s", what, err ? err->message : out);
-  g_clear_error(&err);
-  g_free(out);
+  g_autofree char *why = NULL;
+  gint64 n = db_child_run(self_exe, what, path, &why);
+  AD_CHECK_MSG(n >= 0, "the other process (%s) failed: %s", what, why);
   return n;
 }
 

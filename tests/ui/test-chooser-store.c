@@ -11,6 +11,7 @@
  * fresh process and after the application closed. */
 #include "ad_test.h"
 #include "armdyn-db.h"
+#include "db/db-child.h"
 
 #include <glib/gstdio.h>
 #include <gtk/gtk.h>
@@ -21,41 +22,24 @@ static const char *self_exe;
 
 static int child_main(const char *what, const char *path)
 {
-  GError *err = NULL;
-  gint64 n = -1;
-  AdDb *db = ad_db_open(path, AD_DB_OPEN_QUICK_CHECK, &err);
-  if (db && g_str_equal(what, "write")) {
-    AdPatient *p = ad_patient_new();
+  AdPatient *p = NULL;
+  if (g_str_equal(what, "write")) {
+    p = ad_patient_new();
     p->name = g_strdup("Other Process");
     p->birth_date = g_strdup("1980-05-17");
     p->sex = AD_SEX_FEMALE;
     p->mass_kg = 61.0;
     p->height_m = 1.66;
-    if (ad_patient_add(db, p, &err) <= 0)
-      g_clear_pointer(&db, ad_db_close);
-    ad_patient_free(p);
   }
-  if (db)
-    n = ad_patient_count(db, &err);
-  if (err)
-    fprintf(stderr, "child: %s\n", err->message);
-  g_clear_error(&err);
-  ad_db_close(db);
+  gint64 n = db_child_count(path, p);
+  ad_patient_free(p);
   printf("%" G_GINT64_FORMAT "\n", n);
   return n >= 0 ? 0 : 1;
 }
 
 static gint64 run_child(const char *what, const char *path)
 {
-  const char *argv[] = {self_exe, "--child", what, path, NULL};
-  gchar *out = NULL;
-  int status = 0;
-  gint64 n = -1;
-  if (g_spawn_sync(NULL, (gchar **)argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &out, NULL, &status, NULL) &&
-      g_spawn_check_wait_status(status, NULL))
-    n = g_ascii_strtoll(out, NULL, 10);
-  g_free(out);
-  return n;
+  return db_child_run(self_exe, what, path, NULL);
 }
 
 static ino_t inode_of(const char *path, const char *suffix)
