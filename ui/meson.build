@@ -26,6 +26,8 @@ ui_sources = files(
   'digitiser/ad-digitiser-geometry.c', # cameras, 3D residual, prediction
   'digitiser/ad-digitiser-layout.c',   # the screen's widgets
   'digitiser/ad-digitiser-model.c',    # the shown points, written through to the store
+  'digitiser/ad-digitiser-hold.c',     # … its still runs read in a worker thread
+  'digitiser/ad-digitiser-holding.c',  # … H / Enter's hold: progress, cancel, one undo step
   'digitiser/ad-digitiser-still.c',    # Enter carries a still marker over the frames it stays put
   'digitiser/ad-digitiser-screen.c',   # the Static/Dynamic trials step: the type, frames
   'digitiser/ad-digitiser-refresh.c',  # … what the model holds for the frame shown

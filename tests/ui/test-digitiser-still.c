@@ -17,13 +17,17 @@
  *    behind it, or merged): carried at its place beside the ball, never
  *    on the ball (what put HA3 3.4 px off in the dynamic trial's rest);
  *  - a frame that already holds a stored point ends the run before it,
- *    and an uncertain one is carried (replaced by the blob's centre).
+ *    and an uncertain one is carried (replaced by the blob's centre);
+ *  - H's worker (ad-digitiser-hold.h): the main loop runs while it reads
+ *    (a timeout fires while it is mid-job), its edits are exactly those of
+ *    the synchronous call marker by marker, and a cancelled one gives none.
  * On the code before it, Enter accepted the one frame: every one of these
  * runs was 0 frames (the tracker stopped the first ball every few frames
  * in the demo's static trial: 312 clicks on three marker-views).
  */
 #include "config.h"
 
+#include "ad-digitiser-hold.h"
 #include "ad-digitiser-model.h"
 #include "ad-digitiser-still.h"
 #include "ad_test.h"
@@ -172,6 +176,97 @@ static void check_run(AdDigitiserModel *m, AdFrameCache *cache, int c, int k, in
   g_array_unref(e);
 }
 
+typedef struct {
+  GMainLoop *loop;
+  GAsyncResult *res;
+  AdDigHoldJob *job; /* the task's: alive until res is dropped */
+  int ticks;         /* timeouts dispatched while the worker was mid-job */
+} Wait;
+
+static gboolean on_tick(gpointer data)
+{
+  Wait *w = data;
+  if (!w->res && ad_dig_hold_job_progress(w->job) < 1.0)
+    w->ticks++;
+  return G_SOURCE_CONTINUE;
+}
+
+static void on_done(GObject *source, GAsyncResult *res, gpointer data)
+{
+  (void)source;
+  Wait *w = data;
+  w->res = g_object_ref(res);
+  g_main_loop_quit(w->loop);
+}
+
+/* The hold of every marker of camera 0 at frame `from` and slot 0 of
+ * camera 1, in a worker, against the synchronous carries. */
+static void check_hold(AdDigitiserModel *m, AdFrameCache *cache, const char *video, int from,
+                       int dir)
+{
+  const char *paths[2] = {video, video};
+  const int sync[2] = {0, 0};
+  AdDigHoldJob *job = ad_dig_hold_job_new(m, paths, sync, from, dir);
+  GArray *want = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < (c == 0 ? NM : 1); k++) {
+      double u, v;
+      ball(k, from, &u, &v);
+      if (!isfinite(u))
+        continue;
+      ad_dig_hold_job_add(job, m, c, k, u + 0.2, v - 0.1);
+      AD_CHECK(ad_dig_still_carry(m, cache, 0, c, k, from, dir, u + 0.2, v - 0.1, want, NULL) >=
+               0);
+    }
+  Wait w = {g_main_loop_new(NULL, FALSE), NULL, job, 0};
+  guint tick = g_timeout_add_full(G_PRIORITY_HIGH, 1, on_tick, &w, NULL);
+  gint64 t0 = g_get_monotonic_time();
+  ad_dig_hold_run_async(job, NULL, on_done, &w);
+  double call_ms = (double)(g_get_monotonic_time() - t0) / 1000.0;
+  g_main_loop_run(w.loop);
+  double run_ms = (double)(g_get_monotonic_time() - t0) / 1000.0;
+  g_source_remove(tick);
+  GError *error = NULL;
+  GArray *got = ad_dig_hold_run_finish(w.res, NULL, &error);
+  AD_CHECK_MSG(got != NULL, "hold from %d: %s", from, error ? error->message : "?");
+  AD_CHECK_MSG(w.ticks >= 1, "hold from %d: the main loop did not run while it read (%d ticks)",
+               from, w.ticks);
+  AD_CHECK_MSG(got && got->len == want->len && want->len > 0,
+               "hold from %d: %u edits, the synchronous carries %u", from, got ? got->len : 0,
+               want->len);
+  guint same = 0;
+  for (guint i = 0; got && i < MIN(got->len, want->len); i++) {
+    const AdDigEdit *a = &g_array_index(got, AdDigEdit, i), *b = &g_array_index(want, AdDigEdit, i);
+    same += a->camera == b->camera && a->marker == b->marker && a->frame == b->frame &&
+            a->cell.state == b->cell.state && a->cell.u_px == b->cell.u_px &&
+            a->cell.v_px == b->cell.v_px;
+  }
+  AD_CHECK_MSG(same == want->len, "hold from %d: %u of %u edits equal the synchronous ones",
+               from, same, want->len);
+  printf("hold from frame %d (%+d): %u edits, equal to the synchronous; call returned in %.2f ms, "
+         "done in %.1f ms, %d timeouts meanwhile\n",
+         from, dir, got ? got->len : 0, call_ms, run_ms, w.ticks);
+  if (got)
+    g_array_unref(got);
+  g_array_unref(want);
+  g_object_unref(w.res);
+  g_main_loop_unref(w.loop);
+
+  /* Cancelled before it starts: no edits, G_IO_ERROR_CANCELLED. */
+  job = ad_dig_hold_job_new(m, paths, sync, from, dir);
+  double u, v;
+  ball(0, from, &u, &v);
+  ad_dig_hold_job_add(job, m, 0, 0, u, v);
+  GCancellable *cancel = g_cancellable_new();
+  g_cancellable_cancel(cancel);
+  got = ad_dig_hold_run_sync(job, cancel, NULL, &error);
+  AD_CHECK_MSG(!got && g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED),
+               "a cancelled hold gave edits");
+  g_clear_error(&error);
+  g_object_unref(cancel);
+  ad_dig_hold_job_free(job);
+}
+
 int main(void)
 {
   g_autofree char *dir = g_dir_make_tmp("test-dig-still-XXXXXX", NULL);
@@ -216,6 +311,9 @@ int main(void)
   AD_CHECK(ad_digitiser_model_apply(m, pre, 2, NULL));
   check_run(m, cache, 1, 0, 0, 1, 29, "stored point at frame 30");
   check_run(m, cache, 1, 0, 39, -1, 8, "stored point at frame 30, backward");
+
+  check_hold(m, cache, video, 0, 1);
+  check_hold(m, cache, video, NF - 1, -1);
 
   /* Bad input: no cache or a non-finite anchor carries nothing. */
   GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));

@@ -2,7 +2,8 @@
  * screen: a click places the current marker (snapped to the blob under it)
  * and moves on; Enter accepts the predicted ring or the tracker's position
  * to review, and carries a still marker over the frames it stays put
- * (ad-digitiser-still.c); H carries every marker placed in the frame so; O marks the marker occluded; T / Shift+T track forward /
+ * (ad-digitiser-still.c, in a worker: ad-digitiser-holding.c); H carries
+ * every marker placed in the frame so; O marks the marker occluded; T / Shift+T track forward /
  * backward in a worker, saving chunk by chunk; Ctrl+Z / Ctrl+Shift+Z undo
  * and redo any of these, a whole tracking run at once; the frame and
  * marker keys of UI.md. Every edit is stored before it is shown
@@ -11,7 +12,7 @@
 #include "config.h"
 
 #include "ad-digitiser-private.h"
-#include "ad-digitiser-still.h"
+#include "ad-digitiser-hold.h"
 #include "ad-digitiser-track.h"
 
 #include "ad-step-screen.h"
@@ -126,41 +127,24 @@ static gboolean on_enter_view(GtkWidget *w, GdkEvent *ev, AdDigitiserScreen *sel
   return FALSE;
 }
 
-/* Camera c's video for the still run, or NULL (no video: nothing is
- * carried). */
-static AdFrameCache *open_video(AdDigitiserScreen *self, int c)
+/* A hold job from the frame shown, the way the technician last moved. */
+static AdDigHoldJob *hold_job(AdDigitiserScreen *self)
 {
-  AdFrameCacheOptions co = ad_frame_cache_default_options();
-  AdFrameCache *cache = NULL;
-  AdError err;
-  if (!self->video_path[c] ||
-      ad_frame_cache_open(self->video_path[c], &co, &cache, &err) != AD_OK)
-    return NULL;
-  return cache;
-}
-
-/* The still run of marker k of camera c after its position (u, v) at the
- * frame shown: appended to e (ad-digitiser-still.h). */
-static void carry_still(AdDigitiserScreen *self, AdFrameCache *cache, int c, int k, double u,
-                        double v, GArray *e)
-{
-  GError *error = NULL;
-  if (cache && ad_dig_still_carry(self->model, cache, self->sync_offset[c], c, k, self->frame,
-                                  self->direction, u, v, e, &error) < 0) {
-    ad_dig_message(self, GTK_MESSAGE_WARNING, error->message);
-    g_error_free(error);
-  }
+  const char *paths[AD_DIG_N_CAMS] = {self->video_path[0], self->video_path[1]};
+  return ad_dig_hold_job_new(self->model, paths, self->sync_offset, self->frame,
+                             self->direction);
 }
 
 /* Enter: the current marker's ring (prediction) or position to review
  * becomes a point, in each camera where it has one. A position to review
  * accepted is also carried over the following frames (the way the
  * technician last moved) while the blob under it stays within 0.5 px —
- * the still run of a marker at rest, reviewed once (ad-digitiser-still.h).
- * One undo step. */
+ * the still run of a marker at rest, reviewed once (ad-digitiser-still.h),
+ * read in a worker (ad-digitiser-holding.c). One undo step. */
 static void accept(AdDigitiserScreen *self)
 {
   GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  AdDigHoldJob *job = hold_job(self);
   for (int c = 0; c < AD_DIG_N_CAMS; c++) {
     const AdDigCell *cell = ad_digitiser_model_get(self->model, c, self->marker, self->frame);
     double u, v;
@@ -168,9 +152,7 @@ static void accept(AdDigitiserScreen *self)
     if (cell->state == AD_DIG_UNCERTAIN) {
       one.cell = (AdDigCell){AD_DIG_TRACKED, cell->u_px, cell->v_px};
       g_array_append_val(e, one);
-      AdFrameCache *cache = open_video(self, c);
-      carry_still(self, cache, c, self->marker, one.cell.u_px, one.cell.v_px, e);
-      ad_frame_cache_free(cache);
+      ad_dig_hold_job_add(job, self->model, c, self->marker, one.cell.u_px, one.cell.v_px);
     } else if (cell->state == AD_DIG_EMPTY &&
                (ad_dig_predict(self->model, c, self->marker, self->frame, self->direction, &u,
                                &v) ||
@@ -180,40 +162,35 @@ static void accept(AdDigitiserScreen *self)
       g_array_append_val(e, one);
     }
   }
-  if (e->len > 0 && ad_dig_apply(self, (AdDigEdit *)(void *)e->data, e->len))
-    ad_dig_set_marker(self, self->marker + 1);
+  if (e->len > 0)
+    ad_dig_hold(self, job, (AdDigEdit *)(void *)e->data, e->len, TRUE);
+  else
+    ad_dig_hold_job_free(job);
   g_array_unref(e);
 }
 
 /* H (hold): every marker placed in the frame shown (clicked, tracked or
  * accepted), in both cameras, carried over its still run — a static
  * trial's markers clicked once on its first frame and held with one key.
- * One undo step. */
-static void hold_still(AdDigitiserScreen *self);
+ * One undo step; read in a worker. */
+static void hold_still(AdDigitiserScreen *self)
+{
+  AdDigHoldJob *job = hold_job(self);
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    for (int k = 0; k < self->n_markers; k++) {
+      const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k, self->frame);
+      if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED ||
+          cell->state == AD_DIG_PREDICTED)
+        ad_dig_hold_job_add(job, self->model, c, k, cell->u_px, cell->v_px);
+    }
+  ad_dig_hold(self, job, NULL, 0, FALSE);
+}
 
 /* H and the Hold Still button: only on a trial, not while tracking. */
 static void on_hold(AdDigitiserScreen *self)
 {
   if (self->model && !self->track_cancel)
     hold_still(self);
-}
-
-static void hold_still(AdDigitiserScreen *self)
-{
-  GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
-  for (int c = 0; c < AD_DIG_N_CAMS; c++) {
-    AdFrameCache *cache = open_video(self, c);
-    for (int k = 0; cache && k < self->n_markers; k++) {
-      const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k, self->frame);
-      if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED ||
-          cell->state == AD_DIG_PREDICTED)
-        carry_still(self, cache, c, k, cell->u_px, cell->v_px, e);
-    }
-    ad_frame_cache_free(cache);
-  }
-  if (e->len > 0 && ad_dig_apply(self, (AdDigEdit *)(void *)e->data, e->len))
-    ad_dig_refresh(self);
-  g_array_unref(e);
 }
 
 void ad_dig_mark_occluded(AdDigitiserScreen *self)

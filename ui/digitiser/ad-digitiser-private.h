@@ -115,6 +115,12 @@ void ad_dig_actions_connect(AdDigitiserScreen *self);
 gboolean ad_dig_apply(AdDigitiserScreen *self, const AdDigEdit *edits, gsize n);
 void ad_dig_track(AdDigitiserScreen *self, int direction);
 void ad_dig_cancel_tracking(AdDigitiserScreen *self, gboolean wait);
+/* ad-digitiser-holding.c: the still runs of job (taken) in a worker, after
+ * `first` (n edits, may be 0) is applied; one undo step; next_marker: the
+ * current marker moves on once `first` is stored (Enter). */
+struct AdDigHoldJob;
+void ad_dig_hold(AdDigitiserScreen *self, struct AdDigHoldJob *job, const AdDigEdit *first,
+                 gsize n, gboolean next_marker);
 void ad_dig_undo(AdDigitiserScreen *self, gboolean redo);
 void ad_dig_mark_occluded(AdDigitiserScreen *self);
 void ad_dig_next_review(AdDigitiserScreen *self, int direction);

@@ -56,14 +56,13 @@ static gboolean nearest_blob(const AdImage8 *img, double u, double v, double r, 
   return ad_blob_snap(b, &found, img, u, v, r, &opt, NULL) == AD_OK && found;
 }
 
-int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
-                       int k, int from, int direction, double u_px, double v_px, GArray *edits,
-                       GError **error)
+int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
+                            int c, int k, int from, int direction, double u_px, double v_px,
+                            GArray *edits, GCancellable *cancel, GError **error)
 {
-  if (!m || !cache || !edits || !isfinite(u_px) || !isfinite(v_px))
+  if (!open || !cache || !edits || !isfinite(u_px) || !isfinite(v_px))
     return 0;
   const AdVideoInfo *info = ad_frame_cache_info(cache);
-  int nf = ad_digitiser_model_n_frames(m);
   long vf0 = (long)from + sync_offset;
   if (from < 0 || from >= nf || vf0 < 0 || vf0 >= info->n_frames)
     return 0;
@@ -83,8 +82,12 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
     direction = direction >= 0 ? 1 : -1;
     for (int f = from + direction; f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;
-      if (!open_cell(ad_digitiser_model_get(m, c, k, f)) || vf < 0 || vf >= info->n_frames)
+      if (!open[f] || vf < 0 || vf >= info->n_frames)
         break;
+      if (g_cancellable_set_error_if_cancelled(cancel, error)) {
+        n = -1;
+        break;
+      }
       if (!read_frame(cache, vf, img, error)) {
         n = -1;
         break;
@@ -107,4 +110,24 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
   }
   ad_image8_free(img);
   return n;
+}
+
+guint8 *ad_dig_still_open_frames(const AdDigitiserModel *m, int c, int k)
+{
+  int nf = ad_digitiser_model_n_frames(m);
+  guint8 *open = g_malloc0((gsize)MAX(1, nf));
+  for (int f = 0; f < nf; f++)
+    open[f] = open_cell(ad_digitiser_model_get(m, c, k, f)) ? 1 : 0;
+  return open;
+}
+
+int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
+                       int k, int from, int direction, double u_px, double v_px, GArray *edits,
+                       GError **error)
+{
+  if (!m)
+    return 0;
+  g_autofree guint8 *open = ad_dig_still_open_frames(m, c, k);
+  return ad_dig_still_carry_open(open, ad_digitiser_model_n_frames(m), cache, sync_offset, c, k,
+                                 from, direction, u_px, v_px, edits, NULL, error);
 }

@@ -35,6 +35,8 @@
 
 #include "armdyn/media.h"
 
+#include <gio/gio.h>
+
 G_BEGIN_DECLS
 
 #define AD_DIG_STILL_TOL_PX 0.5 /* px: how far the blob may move from where it was at `from` */
@@ -48,6 +50,17 @@ G_BEGIN_DECLS
 int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
                        int k, int from, int direction, double u_px, double v_px, GArray *edits,
                        GError **error);
+
+/* The same from a snapshot of the marker's cells: open[f] is 1 where
+ * frame f of slot k, camera c holds nothing stored yet (empty or to
+ * review), for nf frames — what a worker thread reads instead of the
+ * model (ad-digitiser-hold.c). cancel (may be NULL) is looked at before
+ * each frame: −1 with G_IO_ERROR_CANCELLED. */
+int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
+                            int c, int k, int from, int direction, double u_px, double v_px,
+                            GArray *edits, GCancellable *cancel, GError **error);
+/* That snapshot of the model (g_free it). */
+guint8 *ad_dig_still_open_frames(const AdDigitiserModel *m, int c, int k);
 
 G_END_DECLS
 
