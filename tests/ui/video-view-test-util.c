@@ -4,8 +4,28 @@
 
 #include "video-view-test-util.h"
 
+/* The pointer to the screen's far corner: a view under the pointer draws
+ * its loupe there, and an earlier test in the same X server may have left
+ * the pointer where this window opens (video-view and video-upload failed
+ * after e2e-digitiser, whose last click was at 172, 183). */
+static void park_pointer(void)
+{
+  GdkDisplay *d = gdk_display_get_default();
+  GdkSeat *seat = d ? gdk_display_get_default_seat(d) : NULL;
+  GdkDevice *pointer = seat ? gdk_seat_get_pointer(seat) : NULL;
+  GdkMonitor *m = d ? gdk_display_get_monitor(d, 0) : NULL;
+  if (!pointer || !m)
+    return;
+  GdkRectangle r;
+  gdk_monitor_get_geometry(m, &r);
+  gdk_device_warp(pointer, gdk_display_get_default_screen(d), r.x + r.width - 1,
+                  r.y + r.height - 1);
+  gdk_display_sync(d);
+}
+
 GtkWidget *vv_test_window(int width, int height, GtkWidget **view)
 {
+  park_pointer();
   GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
   *view = ad_video_view_new();
   gtk_container_add(GTK_CONTAINER(win), *view);
