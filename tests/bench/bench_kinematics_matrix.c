@@ -164,9 +164,7 @@ int main(int argc, char **argv)
       for (int ri = 0; ri < 3; ri++)
         for (int li = 0; li < 2; li++) {
           AdVlabSubject s;
-          ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-          double r3[3] = {radii[ri], radii[ri], radii[ri]};
-          ml_cluster_layout(&s, r3);
+          mc_subject(&s, radii[ri]);
           const char *name = "";
           AdVlabTrial *t = make_trial(&s, k, lengths[li], &name);
           if (!t) {

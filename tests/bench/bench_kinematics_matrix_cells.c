@@ -227,9 +227,7 @@ int main(int argc, char **argv)
         int k = mots[mi];
         double dur = li ? 10.0 : 2.0;
         AdVlabSubject s;
-        ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-        double r3[3] = {radii[ri], radii[ri], radii[ri]};
-        ml_cluster_layout(&s, r3);
+        mc_subject(&s, radii[ri]);
         AdVlabTrial *t = make_trial(&s, k, dur);
         if (!t)
           continue;

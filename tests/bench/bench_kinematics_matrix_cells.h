@@ -16,6 +16,10 @@ extern const char *const mc_tnames[7];
  * NULL on failure; freed with ad_vlab_trial_free. */
 AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad);
 
+/* The matrix's subject: the reference arm with its shoulder at
+ * (0.3, 0.5, 0.9) m and marker clusters of radius_m on all three segments. */
+void mc_subject(AdVlabSubject *s, double radius_m);
+
 /* The experiments (each prints its table). */
 void mc_ends_experiment(int draws);
 void mc_cutoff_experiment(int draws);

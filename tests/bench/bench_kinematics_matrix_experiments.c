@@ -34,9 +34,7 @@ void mc_ends_experiment(int draws)
     double sum[2][7] = {{0}};
     for (int pi = 0; pi < 2; pi++) {
       AdVlabSubject s;
-      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-      double r3[3] = {0.03, 0.03, 0.03};
-      ml_cluster_layout(&s, r3);
+      mc_subject(&s, 0.03);
       double pad = pi ? 1.0 : 0.0;
       AdVlabTrial *t = mc_trial(&s, mk[mi], 2.0, pad);
       if (!t)
@@ -91,9 +89,7 @@ void mc_cutoff_experiment(int draws)
          draws);
   for (int mi = 0; mi < 3; mi++) {
     AdVlabSubject s;
-    ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-    double r3[3] = {0.03, 0.03, 0.03};
-    ml_cluster_layout(&s, r3);
+    mc_subject(&s, 0.03);
     AdVlabTrial *t = make_trial(&s, mk[mi], 2.0);
     if (!t)
       continue;
@@ -169,9 +165,7 @@ void mc_spread_experiment(int draws)
   for (int mi = 0; own && jnt && mi < 3; mi++)
     for (int li = 0; li < 2; li++) {
       AdVlabSubject s;
-      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-      double r3[3] = {0.03, 0.03, 0.03};
-      ml_cluster_layout(&s, r3);
+      mc_subject(&s, 0.03);
       AdVlabTrial *t = make_trial(&s, mk[mi], li ? 10.0 : 2.0);
       if (!t)
         continue;

@@ -6,6 +6,7 @@
 #include "bench_kinematics_matrix_cells.h"
 
 #include "armdyn/motions.h"
+#include "motion_lab.h"
 
 #include <string.h>
 
@@ -39,4 +40,11 @@ AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad)
   if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
     return NULL;
   return t;
+}
+
+void mc_subject(AdVlabSubject *s, double radius_m)
+{
+  ad_vlab_subject_default(s, ad_v3(0.3, 0.5, 0.9));
+  double r3[3] = {radius_m, radius_m, radius_m};
+  ml_cluster_layout(s, r3);
 }

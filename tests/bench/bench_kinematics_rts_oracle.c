@@ -65,9 +65,7 @@ void mc_rts_oracle_experiment(void)
       for (int ri = 0; ri < 3; ri++)
         for (int li = 0; li < 2; li++) {
           AdVlabSubject s;
-          ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-          double r3[3] = {radii[ri], radii[ri], radii[ri]};
-          ml_cluster_layout(&s, r3);
+          mc_subject(&s, radii[ri]);
           AdVlabTrial *t = mc_trial(&s, mk[mi], li ? 10.0 : 2.0, 0.0);
           if (!t)
             continue;
@@ -139,9 +137,7 @@ void mc_rts_spread_experiment(int draws)
       for (int ri = 0; ri < 3; ri++)
         for (int li = 0; li < 2; li++) {
           AdVlabSubject s;
-          ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-          double r3[3] = {radii[ri], radii[ri], radii[ri]};
-          ml_cluster_layout(&s, r3);
+          mc_subject(&s, radii[ri]);
           AdVlabTrial *t = mc_trial(&s, mk[mi], li ? 10.0 : 2.0, 0.0);
           if (!t)
             continue;

@@ -69,9 +69,7 @@ void mc_static_experiment(int draws)
   for (int mi = 0; mi < 3; mi++)
     for (int ri = 0; ri < 3; ri++) {
       AdVlabSubject s;
-      ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-      double r3[3] = {radii[ri], radii[ri], radii[ri]};
-      ml_cluster_layout(&s, r3);
+      mc_subject(&s, radii[ri]);
       trials[mi][ri] = mc_trial(&s, mk[mi], 10.0, 0.0);
     }
   for (int ni = 0; ax && ni < 5; ni++)
