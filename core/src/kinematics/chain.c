@@ -68,15 +68,30 @@ static void carrying_turn(double alpha, double *c, double *s)
   *s = last_s;
 }
 
-void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
+void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
+                    const KinTurns *use, KinTurns *t)
 {
   p->e[0] = e1;
-  AdQuat e2 = turn(e1, 1, -th[0]);
-  double ca, sa;
-  carrying_turn(m->alpha, &ca, &sa);
-  e2 = mul_elem(e2, 2, ca, sa);
+  AdQuat e2;
+  double c2, s2, c3, s3;
+  if (use) {
+    /* The same e1, th[0], th[2], th[3] as when use was filled: the same bits. */
+    e2 = use->e2;
+    c2 = use->c2, s2 = use->s2, c3 = use->c3, s3 = use->s3;
+  } else {
+    e2 = turn(e1, 1, -th[0]);
+    double ca, sa;
+    carrying_turn(m->alpha, &ca, &sa);
+    e2 = mul_elem(e2, 2, ca, sa);
+    c2 = cos(0.5 * -th[2]), s2 = sin(0.5 * -th[2]);
+    c3 = cos(0.5 * th[3]), s3 = sin(0.5 * th[3]);
+    if (t) {
+      t->e2 = e2;
+      t->c2 = c2, t->s2 = s2, t->c3 = c3, t->s3 = s3;
+    }
+  }
   p->e[1] = turn(e2, 0, th[1]);
-  p->e[2] = turn(turn(p->e[1], 1, -th[2]), 2, th[3]);
+  p->e[2] = mul_elem(mul_elem(p->e[1], 1, c2, s2), 2, c3, s3);
   const AdVec3 prox[3] = {m->shoulder_arm, m->elbow_forearm, m->wrist_hand};
   const AdVec3 dist[3] = {m->elbow_arm, m->wrist_forearm, ad_v3(-m->body[2].b, 0, 0)};
   p->joint[0] = m->shoulder_centre;
@@ -92,10 +107,16 @@ void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
   p->axis[4] = ad_m3_col(p->R[1], 0);
   p->axis[5] = ad_v3_scale(ad_m3_col(p->R[1], 1), -1.0);
   p->axis[6] = ad_m3_col(p->R[2], 2);
-  static const int centre_of[KIN_NV] = {0, 0, 0, 1, 1, 2, 2};
-  for (int j = 0; j < KIN_NV; j++)
-    p->centre[j] = p->joint[centre_of[j]];
 }
+
+void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
+{
+  kin_pose_turns(p, m, e1, th, NULL, NULL);
+}
+
+/* The joint centre (index into KinPose.joint) each velocity coordinate
+ * turns about. */
+static const int centre_of[KIN_NV] = {0, 0, 0, 1, 1, 2, 2};
 
 void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
                  const AdStaticTrial *st)
@@ -109,13 +130,13 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
     /* A marker moves with the coordinates of its segment and the proximal
      * ones; the shoulder's 3 axes are the ground axes (e_j × r written out). */
     double *r0 = jac + 3 * i * KIN_NV, *r1 = r0 + KIN_NV, *r2 = r1 + KIN_NV;
-    AdVec3 r = ad_v3_sub(x, p->centre[0]);
+    AdVec3 r = ad_v3_sub(x, p->joint[0]);
     r0[0] = 0.0, r1[0] = -r.z, r2[0] = r.y;
     r0[1] = r.z, r1[1] = 0.0, r2[1] = -r.x;
     r0[2] = -r.y, r1[2] = r.x, r2[2] = 0.0;
     int ncol = s == 0 ? 3 : s == 1 ? 5 : KIN_NV;
     for (int j = 3; j < KIN_NV; j++) {
-      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->centre[j])) : ad_v3(0, 0, 0);
+      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->joint[centre_of[j]])) : ad_v3(0, 0, 0);
       r0[j] = c.x;
       r1[j] = c.y;
       r2[j] = c.z;
@@ -133,9 +154,9 @@ static void point_motion(AdVec3 *xv, AdVec3 *xa, AdVec3 x, AdVec3 P, AdVec3 pv, 
   *xa = ad_v3_add(pa, ad_v3_add(ad_v3_cross(wd, r), ad_v3_cross(w, wr)));
 }
 
-void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd, double *qdd,
-                const KinPose *p, const AdModel *m, const AdStaticTrial *st, const double v[KIN_NV],
-                const double vd[KIN_NV])
+void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, const AdVec3 *mpos, double *q,
+                double *qd, double *qdd, const KinPose *p, const AdModel *m,
+                const AdStaticTrial *st, const double v[KIN_NV], const double vd[KIN_NV])
 {
   const AdVec3 *a = p->axis;
   mo->w[0] = ad_v3(v[0], v[1], v[2]);
@@ -157,7 +178,8 @@ void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd
   if (mvel && macc)
     for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
       int s = i / 3;
-      AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, i % 3)));
+      AdVec3 x = mpos ? mpos[i]
+                      : ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, i % 3)));
       point_motion(&mvel[i], &macc[i], x, p->joint[s], mo->jv[s], mo->ja[s], mo->w[s], mo->wd[s]);
     }
   if (q && qd && qdd)

@@ -70,15 +70,22 @@ void kin_clear_frame(AdTrialKinematics *out, size_t f)
 
 
 void kin_emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, double prev_ang[3],
-                       int *have_ang, const AdModel *m, const AdStaticTrial *st,
-                       const AdMarkerTrial *mt)
+                    int *have_ang, const AdModel *m, const AdStaticTrial *st,
+                    const AdMarkerTrial *mt)
+{
+  kin_emit_frame_turns(out, f, x, NULL, prev_ang, have_ang, m, st, mt);
+}
+
+void kin_emit_frame_turns(AdTrialKinematics *out, size_t f, const KinState *x,
+                          const KinTurns *t, double prev_ang[3], int *have_ang, const AdModel *m,
+                          const AdStaticTrial *st, const AdMarkerTrial *mt)
 {
   KinPose pose;
   KinMotion mo;
   AdVec3 pred[AD_N_DYN_MARKERS];
-  kin_pose(&pose, m, x->e1, x->th);
+  kin_pose_turns(&pose, m, x->e1, x->th, t, NULL);
   kin_markers(pred, NULL, &pose, m, st);
-  kin_motion(&mo, NULL, NULL, out->q + f * AD_NQ, out->qd + f * AD_NQ, out->qdd + f * AD_NQ,
+  kin_motion(&mo, NULL, NULL, NULL, out->q + f * AD_NQ, out->qd + f * AD_NQ, out->qdd + f * AD_NQ,
              &pose, m, st, x->v, x->vd);
   /* Reported angles: the Cardan shoulder from the arm's orientation, kept
    * on one branch from frame to frame. */

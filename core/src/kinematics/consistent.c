@@ -158,10 +158,12 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   AD_ASSERT(out && m && st && mt && smooth && out->n_frames == mt->n_frames);
   size_t n = mt->n_frames;
   KinState *x = malloc(sizeof *x * (n + 1));
-  unsigned char *ok = calloc(n + 1, 1);
-  if (!x || !ok) {
+  unsigned char *ok = calloc(2 * n + 1, 1), *have_turns = ok + n;
+  KinTurns *turns = malloc(sizeof *turns * (n + 1));
+  if (!x || !ok || !turns) {
     free(x);
     free(ok);
+    free(turns);
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
   }
   KinMarkers km;
@@ -169,6 +171,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   if (status != AD_OK) {
     free(x);
     free(ok);
+    free(turns);
     return status;
   }
   /* Acceleration weights (step 3), scaled to at most 1. */
@@ -239,7 +242,7 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     KinMotion mo;
     AdVec3 bias_v[AD_N_DYN_MARKERS], bias_a[AD_N_DYN_MARKERS];
     double zero[KIN_NV] = {0};
-    kin_motion(&mo, bias_v, bias_a, NULL, NULL, NULL, &fit.pose, m, st, v, zero);
+    kin_motion(&mo, bias_v, bias_a, fit.pred, NULL, NULL, NULL, &fit.pose, m, st, v, zero);
     for (int i = 0; i < AD_N_DYN_MARKERS; i++)
       bias_a[i] = ad_v3_sub(ma[i], bias_a[i]);
     /* Weighted (step 3): coordinate r's smoothed acceleration carries
@@ -265,17 +268,20 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     kin_markers_free(&km);
     free(x);
     free(ok);
+    free(turns);
     return ad_error_set(err, AD_ERR_DEGENERATE,
                         "no frame has the 9 dynamic markers in a pose the model can fit");
   }
-  kin_pronation_pass(x, ok, out, m, st, mt, smooth, km.w);
+  kin_pronation_pass(x, ok, turns, have_turns, out, m, st, mt, smooth, km.w);
   kin_markers_free(&km);
   double prev_ang[3] = {0};
   int have_ang = 0;
   for (size_t f = 0; f < n; f++)
     if (ok[f])
-      kin_emit_frame(out, f, &x[f], prev_ang, &have_ang, m, st, mt);
+      kin_emit_frame_turns(out, f, &x[f], have_turns[f] ? &turns[f] : NULL, prev_ang, &have_ang,
+                           m, st, mt);
   free(x);
   free(ok);
+  free(turns);
   return AD_OK;
 }

@@ -47,8 +47,9 @@ typedef struct {
   AdMat3 R[3];      /* R_ground_body */
   AdVec3 joint[4];  /* m, ground: shoulder, elbow, wrist centres, hand end */
   AdVec3 com[3];    /* m, ground: centres of mass */
-  AdVec3 axis[KIN_NV];   /* ground unit axes of the 7 velocity coordinates (below) */
-  AdVec3 centre[KIN_NV]; /* m, ground: the joint centre each turns about */
+  AdVec3 axis[KIN_NV];   /* ground unit axes of the 7 velocity coordinates (below);
+                            coordinates 0–2 turn about joint[0], 3–4 about
+                            joint[1], 5–6 about joint[2] */
 } KinPose;
 
 /* Velocity coordinates v (7): the arm's angular velocity in ground
@@ -58,6 +59,20 @@ typedef struct {
 
 /* The pose for arm Euler parameters e1 (unit) and angles th (4, rad). */
 void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4]);
+
+/* What kin_pose computes from e1, th[0], th[2] and th[3] alone (the forearm
+ * before its pronation turn; cos and sin of the wrist's half angles):
+ * kin_pose_turns takes it from use (filled for the same e1, th[0], th[2],
+ * th[3]; only th[1] may differ) or, use NULL, computes it and stores it in
+ * t (when not NULL). So a second pose with another pronation costs one
+ * sine and cosine instead of four, with the same bits (the pronation step,
+ * then the output: issue 9's ≤ 2 ms). */
+typedef struct {
+  AdQuat e2;
+  double c2, s2, c3, s3;
+} KinTurns;
+void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
+                    const KinTurns *use, KinTurns *t);
 
 /* Marker k of segment s in its body frame (origin at the CoM), m. */
 AdVec3 kin_marker_body(const AdModel *m, const AdStaticTrial *st, int s, int k);
@@ -71,14 +86,16 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
  * coordinates v and their rates vd (7 each; vd = 0 gives the velocity-
  * dependent part of the accelerations): body angular velocities and
  * accelerations (ground) and, if not NULL, the 9 markers' velocities and
- * accelerations (ground) and q, q̇, q̈ (21 each, model.h layout). */
+ * accelerations (ground; mpos: their positions at p as kin_markers gave
+ * them, or NULL to compute them again) and q, q̇, q̈ (21 each, model.h
+ * layout). */
 typedef struct {
   AdVec3 w[3], wd[3];          /* rad/s, rad/s², ground */
   AdVec3 jv[4], ja[4];         /* m/s, m/s²: joint centres as in KinPose */
 } KinMotion;
-void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, double *q, double *qd, double *qdd,
-                const KinPose *p, const AdModel *m, const AdStaticTrial *st, const double v[KIN_NV],
-                const double vd[KIN_NV]);
+void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, const AdVec3 *mpos, double *q,
+                double *qd, double *qdd, const KinPose *p, const AdModel *m,
+                const AdStaticTrial *st, const double v[KIN_NV], const double vd[KIN_NV]);
 
 /* The consistent path's joint-space state of one frame. */
 typedef struct {
@@ -91,9 +108,12 @@ typedef struct {
 /* pronation.c: pronation refitted to the measured markers and smoothed
  * in joint space for the frames with ok[f] (x: n frames of mt, updated in
  * place; out: its cut-off range widened to the pronation signal's), with
- * the workspace w (≥ n samples; the markers'). */
-void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics *out,
-                        const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
+ * the workspace w (≥ n samples; the markers'). Where it evaluates a
+ * frame's pose, turns[f] receives its KinTurns and have_turns[f] = 1 (n
+ * each, have_turns zeroed by the caller), for kin_emit_frame_turns. */
+void kin_pronation_pass(KinState *x, const unsigned char *ok, KinTurns *turns,
+                        unsigned char *have_turns, AdTrialKinematics *out, const AdModel *m,
+                        const AdStaticTrial *st, const AdMarkerTrial *mt,
                         const AdSmoothOptions *smooth, AdSmoother *w);
 
 /* chain_output.c: frame f of out from its state x (q, q̇, q̈, the reported
@@ -103,6 +123,11 @@ void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics 
 void kin_emit_frame(AdTrialKinematics *out, size_t f, const KinState *x, double prev_ang[3],
                     int *have_ang, const AdModel *m, const AdStaticTrial *st,
                     const AdMarkerTrial *mt);
+/* kin_emit_frame with the frame's KinTurns when t is not NULL (filled for
+ * x's e1, th[0], th[2], th[3]). */
+void kin_emit_frame_turns(AdTrialKinematics *out, size_t f, const KinState *x,
+                          const KinTurns *t, double prev_ang[3], int *have_ang, const AdModel *m,
+                          const AdStaticTrial *st, const AdMarkerTrial *mt);
 void kin_clear_frame(AdTrialKinematics *out, size_t f);
 
 #endif

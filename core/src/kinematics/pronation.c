@@ -24,8 +24,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics *out,
-                        const AdModel *m, const AdStaticTrial *st, const AdMarkerTrial *mt,
+void kin_pronation_pass(KinState *x, const unsigned char *ok, KinTurns *turns,
+                        unsigned char *have_turns, AdTrialKinematics *out, const AdModel *m,
+                        const AdStaticTrial *st, const AdMarkerTrial *mt,
                         const AdSmoothOptions *smooth, AdSmoother *w)
 {
   size_t n = mt->n_frames;
@@ -59,9 +60,10 @@ void kin_pronation_pass(KinState *x, const unsigned char *ok, AdTrialKinematics 
     memcpy(th, x[f].th, sizeof th);
     KinPose pose;
     AdVec3 pred[AD_N_DYN_MARKERS];
-    kin_pose(&pose, m, x[f].e1, th);
+    kin_pose_turns(&pose, m, x[f].e1, th, NULL, &turns[f]);
+    have_turns[f] = 1;
     kin_markers(pred, NULL, &pose, m, st);
-    AdVec3 a = pose.axis[4], e = pose.centre[4];
+    AdVec3 a = pose.axis[4], e = pose.joint[1];
     double sn = 0.0, cs = 0.0;
     for (int i = 3; i < AD_N_DYN_MARKERS; i++) {
       AdVec3 r = ad_v3_sub(pred[i], e), q = ad_v3_sub(mk[i], e);
