@@ -189,8 +189,9 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
   int have = 0; /* consecutive fitted frames just before this one (capped at 3) */
   size_t n_fitted = 0;
   /* Steps 1–3 on the smoothed markers. */
+  /* (A frame's output is written once, by step 5: cleared there when it
+   * was not fitted.) */
   for (size_t f = 0; f < n; f++) {
-    kin_clear_frame(out, f);
     AdVec3 mk[AD_N_DYN_MARKERS], mv[AD_N_DYN_MARKERS], ma[AD_N_DYN_MARKERS];
     int valid = 1;
     for (int i = 0; i < AD_N_DYN_MARKERS && valid; i++) {
@@ -265,6 +266,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     ok[f] = 1;
   }
   if (n_fitted == 0) {
+    for (size_t f = 0; f < n; f++)
+      kin_clear_frame(out, f);
     kin_markers_free(&km);
     free(x);
     free(ok);
@@ -280,6 +283,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     if (ok[f])
       kin_emit_frame_turns(out, f, &x[f], have_turns[f] ? &turns[f] : NULL, prev_ang, &have_ang,
                            m, st, mt);
+    else
+      kin_clear_frame(out, f);
   free(x);
   free(ok);
   free(turns);
