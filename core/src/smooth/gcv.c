@@ -47,8 +47,11 @@ static void gather(AdSmoother *w, const SmRun *run, size_t sig)
       w->y[run->knot_of[f]] = y[f];
 }
 
-/* Grid point k; in the B-spline form only the blocks of signals with
- * want[block] set (want NULL: all), the others' scores left NaN. */
+/* Grid point k; in the B-spline form only the signals whose lanes
+ * want[block] has set (bit l for lane l; want NULL: all), the others'
+ * scores left NaN — except that a block with two lanes set or more is
+ * solved whole (a block costs about two lanes alone; every lane's
+ * arithmetic is the same either way). */
 static void grid_point(Grid *g, int k, double *trace, const unsigned char *want)
 {
   const SmRun *job = g->run;
@@ -61,8 +64,11 @@ static void grid_point(Grid *g, int k, double *trace, const unsigned char *want)
     sm_bspline_rss_many(g->w, g->nblk, g->yi, g->bty, g->work, g->rss, want);
   for (size_t sig = 0; sig < job->n_sig; sig++) {
     double *sc = g->score + sig * SM_GCV_GRID;
-    if (want && !want[sig / SM_LANES])
-      continue;
+    if (want) {
+      unsigned mask = want[sig / SM_LANES];
+      if (!(mask & (mask - 1)) && !(mask >> (sig % SM_LANES) & 1u))
+        continue;
+    }
     if (!good) {
       /* At extreme α the band matrix is too ill-conditioned to factor:
        * that α is simply not a candidate. */
@@ -146,7 +152,7 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
       for (int k = cur[sig] - 1; k <= cur[sig] + 1; k++)
         if (k >= 0 && k < SM_GCV_GRID && isnan(sc[k])) {
           any = need[k] = 1;
-          want[(size_t)k * nblk_all + sig / SM_LANES] = 1;
+          want[(size_t)k * nblk_all + sig / SM_LANES] |= (unsigned char)(1u << sig % SM_LANES);
         }
     }
     /* Only the blocks whose signals need a point are solved there (the

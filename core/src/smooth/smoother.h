@@ -19,6 +19,13 @@
 #else
 #define SM_UNROLL
 #endif
+/* Inlines a kernel at each call, so that its lane count is a constant
+ * there (spline_bspline_grid.c). */
+#if defined(__GNUC__)
+#define SM_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define SM_ALWAYS_INLINE
+#endif
 
 /* Largest B-spline degree held (2M − 1 for M = 3) and band width + 1. */
 #define SM_MAX_DEGREE 5
@@ -161,7 +168,9 @@ AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
  * (b·rows + i)·SM_LANES + l): yi the data (rows = knots), bty (rows = nb)
  * receives Bᵀy once; with the current factor, sm_bspline_rss_many gives
  * each signal's residual sum of squares (rss, n_blk·SM_LANES) using work
- * (nb·SM_LANES doubles), for the blocks b with want[b] (want NULL: all). */
+ * (nb·SM_LANES doubles), for the blocks b with want[b] set (bit l: lane
+ * l; want NULL: all): a block with one bit set only that lane's, with two
+ * or more every lane's (the others' rss left as they were). */
 #define SM_LANES 4
 void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
                          double *restrict bty);

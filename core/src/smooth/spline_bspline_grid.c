@@ -42,46 +42,97 @@ void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restri
     }
 }
 
-/* Row j of the forward solve L z = b for the SM_LANES signals of a block
- * (quintic, band width 6), with `first` = min(5, j) earlier rows:
- * z_j = (b_j − Σ L(j, j − o) z_{j−o}) / L(j, j), the sum from o = first
- * down to 1, then the product with the reciprocal of the pivot. */
+/* The kernels below run over NL lanes of a block whose rows hold ST
+ * doubles (the lanes of one block: NL = ST = SM_LANES; one lane of a
+ * block: NL = 1, ST = SM_LANES, the pointers offset to the lane). They are
+ * inlined with constant NL and ST, so each lane performs the same
+ * arithmetic whichever the count: the residuals are the same to the bit. */
+
+/* Row j of the forward solve L z = b (quintic, band width 6), with
+ * `first` = min(5, j) earlier rows: z_j = (b_j − Σ L(j, j − o) z_{j−o}) /
+ * L(j, j), the sum from o = first down to 1, then the product with the
+ * reciprocal of the pivot. */
+SM_ALWAYS_INLINE
 static inline void lanes_fwd_row(const double *restrict fac, const double *restrict rhs,
-                                 double *restrict c, size_t j, size_t first)
+                                 double *restrict c, size_t j, size_t first, const int NL,
+                                 const int ST)
 {
   double acc[SM_LANES];
-  for (int l = 0; l < SM_LANES; l++)
-    acc[l] = rhs[j * SM_LANES + (size_t)l];
+  for (int l = 0; l < NL; l++)
+    acc[l] = rhs[j * (size_t)ST + (size_t)l];
   SM_UNROLL
   for (size_t o = first; o >= 1; o--) {
     double lo = fac[(j - o) * 6 + o];
-    const double *co = c + (j - o) * SM_LANES;
-    for (int l = 0; l < SM_LANES; l++)
+    const double *co = c + (j - o) * (size_t)NL;
+    for (int l = 0; l < NL; l++)
       acc[l] -= lo * co[l];
   }
   double inv = 1.0 / fac[j * 6];
-  for (int l = 0; l < SM_LANES; l++)
-    c[j * SM_LANES + (size_t)l] = acc[l] * inv;
+  for (int l = 0; l < NL; l++)
+    c[j * (size_t)NL + (size_t)l] = acc[l] * inv;
 }
 
-/* Row j of the backward solve (Lᵀ c = z) for the SM_LANES signals of a
- * block with `last` entries below the diagonal. */
-
+/* Row j of the backward solve (Lᵀ c = z) with `last` entries below the
+ * diagonal. */
+SM_ALWAYS_INLINE
 static inline void lanes_back(const double *restrict col, double *restrict c, size_t j,
-                              size_t last)
+                              size_t last, const int NL)
 {
-  double inv = 1.0 / col[0], *cj = c + j * SM_LANES, acc[SM_LANES];
-  for (int l = 0; l < SM_LANES; l++)
+  double inv = 1.0 / col[0], *cj = c + j * (size_t)NL, acc[SM_LANES];
+  for (int l = 0; l < NL; l++)
     acc[l] = cj[l];
   SM_UNROLL
   for (size_t o = 1; o <= last; o++) {
     double lo = col[o];
-    const double *co = cj + o * SM_LANES;
-    for (int l = 0; l < SM_LANES; l++)
+    const double *co = cj + o * (size_t)NL;
+    for (int l = 0; l < NL; l++)
       acc[l] -= lo * co[l];
   }
-  for (int l = 0; l < SM_LANES; l++)
+  for (int l = 0; l < NL; l++)
     cj[l] = acc[l] * inv;
+}
+
+/* NL lanes of one block: yi and rhs (its data and Bᵀy, rows of ST), c the
+ * work (nb × NL), sum the lanes' residual sums of squares. */
+SM_ALWAYS_INLINE
+static inline void rss_block(const AdSmoother *w, const double *restrict yi,
+                             const double *restrict rhs, double *restrict c,
+                             double *restrict out, const int NL, const int ST)
+{
+  enum { K = 5 };
+  size_t nb = w->bs_nb, n = w->cur_n, bw = K + 1;
+  const double *fac = w->bs_fac;
+  /* L y = b, then Lᵀ c = y; the interior rows with the full band. The
+   * forward sweep by rows (each row's earlier terms subtracted in
+   * ascending order: the same arithmetic as by columns), reading b in
+   * place of a copy. */
+  size_t j = 0;
+  for (; j < K && j < nb; j++)
+    lanes_fwd_row(fac, rhs, c, j, j, NL, ST);
+  for (; j < nb; j++)
+    lanes_fwd_row(fac, rhs, c, j, K, NL, ST);
+  for (j = nb; j-- > 0 && j + K >= nb;)
+    lanes_back(fac + j * bw, c, j, nb - 1 - j, NL);
+  for (j++; j-- > 0;)
+    lanes_back(fac + j * bw, c, j, K, NL);
+  double sum[SM_LANES] = {0};
+  for (size_t i = 0; i < n; i++) {
+    const double *bv = w->bs_val + i * SM_BW, *y = yi + i * (size_t)ST;
+    const double *cr = c + (w->bs_span[i] - K) * (size_t)NL;
+    double g[SM_LANES] = {0};
+    SM_UNROLL
+    for (int r = 0; r <= K; r++) {
+      double bb = bv[r];
+      for (int l = 0; l < NL; l++)
+        g[l] += bb * cr[(size_t)r * (size_t)NL + (size_t)l];
+    }
+    for (int l = 0; l < NL; l++) {
+      double d = y[l] - g[l];
+      sum[l] += d * d;
+    }
+  }
+  for (int l = 0; l < NL; l++)
+    out[l] = sum[l];
 }
 
 void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
@@ -89,44 +140,17 @@ void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restri
                          const unsigned char *want)
 {
   AD_ASSERT(w->bs_m == 3);
-  enum { K = 5 };
-  size_t nb = w->bs_nb, n = w->cur_n, bw = K + 1;
-  const double *fac = w->bs_fac;
+  size_t nb = w->bs_nb, n = w->cur_n;
   for (size_t b = 0; b < n_blk; b++) {
-    if (want && !want[b])
+    unsigned mask = want ? want[b] : 0xfu;
+    if (!mask)
       continue;
-    double *restrict c = work;
-    const double *restrict rhs = bty + b * nb * SM_LANES;
-    /* L y = b, then Lᵀ c = y; the interior rows with the full band. The
-     * forward sweep by rows (each row's earlier terms subtracted in
-     * ascending order: the same arithmetic as by columns), reading b in
-     * place of a copy. */
-    size_t j = 0;
-    for (; j < K && j < nb; j++)
-      lanes_fwd_row(fac, rhs, c, j, j);
-    for (; j < nb; j++)
-      lanes_fwd_row(fac, rhs, c, j, K);
-    for (j = nb; j-- > 0 && j + K >= nb;)
-      lanes_back(fac + j * bw, c, j, nb - 1 - j);
-    for (j++; j-- > 0;)
-      lanes_back(fac + j * bw, c, j, K);
-    double sum[SM_LANES] = {0};
-    for (size_t i = 0; i < n; i++) {
-      const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
-      const double *cr = c + (w->bs_span[i] - K) * SM_LANES;
-      double g[SM_LANES] = {0};
-      SM_UNROLL
-      for (int r = 0; r <= K; r++) {
-        double bb = bv[r];
-        for (int l = 0; l < SM_LANES; l++)
-          g[l] += bb * cr[(size_t)r * SM_LANES + (size_t)l];
-      }
-      for (int l = 0; l < SM_LANES; l++) {
-        double d = y[l] - g[l];
-        sum[l] += d * d;
-      }
+    const double *yb = yi + b * n * SM_LANES, *rb = bty + b * nb * SM_LANES;
+    if (mask & (mask - 1)) { /* two lanes or more: the whole block */
+      rss_block(w, yb, rb, work, rss + b * SM_LANES, SM_LANES, SM_LANES);
+    } else { /* one lane: its column of the block alone */
+      int l = mask == 1u ? 0 : mask == 2u ? 1 : mask == 4u ? 2 : 3;
+      rss_block(w, yb + l, rb + l, work, rss + b * SM_LANES + l, 1, SM_LANES);
     }
-    for (int l = 0; l < SM_LANES; l++)
-      rss[b * SM_LANES + (size_t)l] = sum[l];
   }
 }
