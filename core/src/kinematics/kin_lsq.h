@@ -66,21 +66,34 @@ static inline void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV]
   }
 }
 
-/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x. The Jacobian's
- * zeros (a marker does not move with the coordinates distal to its
- * segment) are stored, so the loops have fixed bounds. */
-static inline void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DYN_MARKERS])
+/* The 3 markers of one segment into Jᵀ x: columns j < nc (the Jacobian's
+ * stored zeros — a marker does not move with the coordinates distal to its
+ * segment, nor row c with the shoulder's column c — left out: a product
+ * with an exact zero is ±0, and adding ±0 to a sum that starts at +0 leaves
+ * its bits as they are, so the sums are the same to the bit). */
+static inline void jt_mul_block(double *restrict acc, const double *restrict jac,
+                                const AdVec3 *restrict x, int nc)
 {
-  double acc[KIN_NV] = {0};
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+  for (int i = 0; i < 3; i++) {
     const double *row = jac + 3 * i * KIN_NV;
     double xv[3] = {x[i].x, x[i].y, x[i].z};
     KIN_UNROLL
     for (int r = 0; r < 3; r++)
       KIN_UNROLL
-      for (int j = 0; j < KIN_NV; j++)
-        acc[j] += row[r * KIN_NV + j] * xv[r];
+      for (int j = 0; j < nc; j++)
+        if (j != r)
+          acc[j] += row[r * KIN_NV + j] * xv[r];
   }
+}
+
+/* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x, segment by
+ * segment as jtj. */
+static inline void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DYN_MARKERS])
+{
+  double acc[KIN_NV] = {0};
+  jt_mul_block(acc, jac, x, 3);
+  jt_mul_block(acc, jac + 9 * KIN_NV, x + 3, 5);
+  jt_mul_block(acc, jac + 18 * KIN_NV, x + 6, KIN_NV);
   for (int j = 0; j < KIN_NV; j++)
     out[j] = acc[j];
 }
@@ -120,7 +133,8 @@ static inline void jtwj_block(double *restrict a, double *restrict b, const doub
       KIN_UNROLL
       for (int j = 0; j < nc; j++) {
         wr[j] = wt[r] * row[j];
-        b[j] += wr[j] * y[r];
+        if (j != c)
+          b[j] += wr[j] * y[r];
       }
       KIN_UNROLL
       for (int j = 0; j < nc; j++)
