@@ -127,8 +127,11 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
       g.bty = g.yi + np * nl;
       g.work = g.bty + w->bs_nb * nl;
       g.rss = g.work + w->bs_nb * SM_LANES;
-      for (size_t j = 0; j < np * nl; j++)
-        g.yi[j] = 0.0;
+      /* Every lane of a signal is written below: only the last block's
+       * spare lanes need their zeros. */
+      for (size_t j = (g.nblk - 1) * np * SM_LANES; ns % SM_LANES && j < np * nl; j++)
+        if (j % SM_LANES >= ns % SM_LANES)
+          g.yi[j] = 0.0;
       for (size_t f = run->first; f <= run->last; f++)
         if (run->knot_of[f] >= 0)
           for (size_t sig = 0; sig < ns; sig++)
