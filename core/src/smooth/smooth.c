@@ -40,6 +40,22 @@ AdSmoothOptions ad_smooth_default_options(void)
   return o;
 }
 
+/* Frames [from, to) of every signal excluded: NaN (a run's frames are
+ * all written by its smoothing, so only the frames outside the runs are
+ * filled). */
+static void nan_fill(const SmJob *job, size_t from, size_t to)
+{
+  for (size_t sig = 0; sig < job->n_sig; sig++)
+    for (size_t f = from; f < to; f++) {
+      size_t i = sig * job->n + f;
+      job->s[i] = NAN;
+      if (job->sd)
+        job->sd[i] = NAN;
+      if (job->sdd)
+        job->sdd[i] = NAN;
+    }
+}
+
 static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const double *fixed_hz,
                             double rate_hz, size_t n, size_t n_sig, const double *y,
                             const unsigned char *present, double *s, double *sd, double *sdd,
@@ -103,18 +119,11 @@ static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const dou
       free(job.rep);
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   }
-  for (size_t i = 0; i < n_sig * n; i++) {
-    s[i] = NAN;
-    if (sd)
-      sd[i] = NAN;
-    if (sdd)
-      sdd[i] = NAN;
-  }
   if (valid)
     memset(valid, 0, n);
   /* Find the runs (pass 0), remember the longest for the report, then
    * smooth them (pass 1). */
-  size_t best_first = 0, best_len = 0;
+  size_t best_first = 0, best_len = 0, done = 0; /* frames before done: written */
   int n_runs = 0, n_filled = 0;
   AdStatus status = AD_OK;
   for (int pass = 0; pass < 2 && status == AD_OK; pass++) {
@@ -150,6 +159,8 @@ static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const dou
               job.knot_of[g] = -1;
             }
           }
+          nan_fill(&job, done, first); /* frames outside every run */
+          done = first;
           int longest = first == best_first;
           status = opt->method == AD_SMOOTH_BUTTERWORTH
                        ? sm_run_butterworth(w, &job, first, last, np, longest)
@@ -159,6 +170,7 @@ static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const dou
                          ad_status_str(status));
             break;
           }
+          done = last + 1;
           n_runs++;
           n_filled += (int)(len - np);
           if (valid)
@@ -168,6 +180,7 @@ static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const dou
       f = last + 1;
     }
   }
+  nan_fill(&job, done, n);
   if (status == AD_OK && best_len == 0)
     status = ad_error_set(err, AD_ERR_DEGENERATE,
                           "seen in no stretch of %d frames or more (gaps of up to %d frames "

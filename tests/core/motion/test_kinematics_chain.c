@@ -7,7 +7,9 @@
  *    velocities and accelerations along a trajectory of the chain;
  *  - the virtual lab: a sideways reach to 90° of abduction (the Cardan
  *    shoulder's gimbal lock), noise-free, analysed by the default: every
- *    frame valid, torques within 0.2 % of their range of the truth. */
+ *    frame valid, torques within 0.2 % of their range of the truth;
+ *  - recomputing: the shortcuts that reuse a pose's turns or the markers'
+ *    positions give the same bits. */
 #include "ad_test.h"
 #include "kin_internal.h"
 #include "motion_lab.h"
@@ -75,7 +77,7 @@ static void test_against_forward_kinematics(void)
     KinMotion mo;
     double q[AD_NQ], qd[AD_NQ], qdd[AD_NQ];
     kin_pose(&pose, &s.model, ad_q_eul(fk.q, 0), th);
-    kin_motion(&mo, NULL, NULL, q, qd, qdd, &pose, &s.model, &st, v, vd);
+    kin_motion(&mo, NULL, NULL, NULL, q, qd, qdd, &pose, &s.model, &st, v, vd);
     for (int i = 0; i < AD_NQ; i++) {
       worst = fmax(worst, fabs(q[i] - fk.q[i]));
       worst = fmax(worst, fabs(qd[i] - fk.qd[i]) / 10.0);
@@ -149,7 +151,7 @@ static void test_finite_differences(void)
     }
     KinMotion mo;
     AdVec3 mv[9], ma[9];
-    kin_motion(&mo, mv, ma, NULL, NULL, NULL, &pose, &s.model, &st, v, vd);
+    kin_motion(&mo, mv, ma, NULL, NULL, NULL, NULL, &pose, &s.model, &st, v, vd);
     for (int i = 0; i < 9; i++) {
       AdVec3 fv = ad_v3_scale(ad_v3_add(ad_v3_sub(traj[0][i], ad_v3_scale(traj[1][i], 8.0)),
                                         ad_v3_sub(ad_v3_scale(traj[3][i], 8.0), traj[4][i])),
@@ -204,8 +206,53 @@ static void test_sideways_reach_to_90(void)
   ad_vlab_trial_free(t);
 }
 
+/* The speed-ups of issue 9 that reuse work must give the same bits as
+ * computing it again: a pose with another pronation from the first pose's
+ * KinTurns (the pronation step, then the output), and the markers'
+ * motion from the positions kin_markers gave (the projections). */
+static void test_reuse_same_bits(void)
+{
+  AdVlabSubject s;
+  AdStaticTrial st;
+  subject_static(&s, &st);
+  uint64_t seed = 5;
+  int differ = 0;
+  for (int trial = 0; trial < 200; trial++) {
+    AdVec3 phi = ad_v3(-2.0 + 4.0 * urand(&seed), -2.0 + 4.0 * urand(&seed),
+                       -2.0 + 4.0 * urand(&seed));
+    AdQuat e1 = qexp(phi);
+    double th[4], th2[4], v[KIN_NV], vd[KIN_NV];
+    for (int j = 0; j < 4; j++)
+      th[j] = -1.5 + 3.0 * urand(&seed);
+    memcpy(th2, th, sizeof th);
+    th2[1] += -0.3 + 0.6 * urand(&seed);
+    for (int j = 0; j < KIN_NV; j++) {
+      v[j] = -3.0 + 6.0 * urand(&seed);
+      vd[j] = -20.0 + 40.0 * urand(&seed);
+    }
+    KinPose a, b, c, d;
+    KinTurns t;
+    kin_pose(&a, &s.model, e1, th);
+    kin_pose_turns(&b, &s.model, e1, th, NULL, &t);
+    kin_pose(&c, &s.model, e1, th2);
+    kin_pose_turns(&d, &s.model, e1, th2, &t, NULL);
+    differ += memcmp(&a, &b, sizeof a) != 0;
+    differ += memcmp(&c, &d, sizeof c) != 0;
+    AdVec3 pred[AD_N_DYN_MARKERS], v1[AD_N_DYN_MARKERS], a1[AD_N_DYN_MARKERS],
+        v2[AD_N_DYN_MARKERS], a2[AD_N_DYN_MARKERS];
+    kin_markers(pred, NULL, &c, &s.model, &st);
+    KinMotion m1, m2;
+    kin_motion(&m1, v1, a1, NULL, NULL, NULL, NULL, &c, &s.model, &st, v, vd);
+    kin_motion(&m2, v2, a2, pred, NULL, NULL, NULL, &c, &s.model, &st, v, vd);
+    differ += memcmp(&m1, &m2, sizeof m1) != 0;
+    differ += memcmp(v1, v2, sizeof v1) != 0 || memcmp(a1, a2, sizeof a1) != 0;
+  }
+  AD_CHECK_MSG(differ == 0, "%d of 800 reused results differ from the recomputed ones", differ);
+}
+
 int main(void)
 {
+  AD_TEST_RUN(test_reuse_same_bits);
   AD_TEST_RUN(test_against_forward_kinematics);
   AD_TEST_RUN(test_finite_differences);
   AD_TEST_RUN(test_sideways_reach_to_90);
