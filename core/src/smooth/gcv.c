@@ -34,7 +34,7 @@ typedef struct {
   size_t first, last, np;
   double u_lo, step;
   double *batch, *yi, *bty, *work; /* B-spline form: interleaved data (smoother.h) */
-  double *rss;
+  double *rss, *pack;
   size_t nblk;
   double *trace; /* SM_GCV_GRID: tr(I − A) at each evaluated grid point */
 } Grid;
@@ -49,9 +49,9 @@ static void gather(AdSmoother *w, const SmRun *run, size_t sig)
 
 /* Grid point k; in the B-spline form only the signals whose lanes
  * want[block] has set (bit l for lane l; want NULL: all), the others'
- * scores left NaN — except that a block with two lanes set or more is
- * solved whole (a block costs about two lanes alone; every lane's
- * arithmetic is the same either way). */
+ * scores left NaN: the lanes wanted of blocks not wanted whole are solved
+ * four at a time (sm_bspline_rss_many; every lane's arithmetic the same
+ * either way). */
 static void grid_point(Grid *g, int k, double *trace, const unsigned char *want)
 {
   const SmRun *job = g->run;
@@ -61,14 +61,12 @@ static void grid_point(Grid *g, int k, double *trace, const unsigned char *want)
   if (!g->batch)
     want = NULL;
   if (good && g->batch)
-    sm_bspline_rss_many(g->w, g->nblk, g->yi, g->bty, g->work, g->rss, want);
+    sm_bspline_rss_many(g->w, g->nblk, job->n_sig, g->yi, g->bty, g->work, g->pack, g->rss,
+                        want);
   for (size_t sig = 0; sig < job->n_sig; sig++) {
     double *sc = g->score + sig * SM_GCV_GRID;
-    if (want) {
-      unsigned mask = want[sig / SM_LANES];
-      if (!(mask & (mask - 1)) && !(mask >> (sig % SM_LANES) & 1u))
-        continue;
-    }
+    if (want && !(want[sig / SM_LANES] >> (sig % SM_LANES) & 1u))
+      continue;
     if (!good) {
       /* At extreme α the band matrix is too ill-conditioned to factor:
        * that α is simply not a candidate. */
@@ -105,7 +103,7 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
     return AD_ERR_NOMEM;
   }
   Grid g = {w,    run,  score, run->first, run->last, np, u_lo, step, NULL, NULL, NULL, NULL,
-            NULL, 0,    trace_k};
+            NULL, NULL, 0,     trace_k};
   for (int k = 0; k < SM_GCV_GRID; k++)
     trace_k[k] = NAN;
   w->gcv_bty = NULL;
@@ -113,7 +111,7 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
   if (w->cur_form == 1) {
     g.nblk = (ns + SM_LANES - 1) / SM_LANES;
     size_t nl = g.nblk * SM_LANES;
-    size_t need = nl * (np + 2 * w->bs_nb + 1) + 1;
+    size_t need = nl * (np + 2 * w->bs_nb + 1) + SM_LANES * (np + w->bs_nb) + 1;
     if (w->gcv_cap < need) {
       double *grown = realloc(w->gcv_buf, sizeof(double) * need);
       if (grown) {
@@ -127,6 +125,7 @@ AdStatus sm_gcv_choose(AdSmoother *w, const SmRun *run, double u_lo, double step
       g.bty = g.yi + np * nl;
       g.work = g.bty + w->bs_nb * nl;
       g.rss = g.work + w->bs_nb * SM_LANES;
+      g.pack = g.rss + nl;
       /* Every lane of a signal is written below: only the last block's
        * spare lanes need their zeros. */
       for (size_t j = (g.nblk - 1) * np * SM_LANES; ns % SM_LANES && j < np * nl; j++)

@@ -168,14 +168,19 @@ AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
  * (b·rows + i)·SM_LANES + l): yi the data (rows = knots), bty (rows = nb)
  * receives Bᵀy once; with the current factor, sm_bspline_rss_many gives
  * each signal's residual sum of squares (rss, n_blk·SM_LANES) using work
- * (nb·SM_LANES doubles), for the blocks b with want[b] set (bit l: lane
- * l; want NULL: all): a block with one bit set only that lane's, with two
- * or more every lane's (the others' rss left as they were). */
+ * (nb·SM_LANES doubles), for the n_sig signals' lanes set in want[b]
+ * (bit l: lane l of block b; want NULL: all). A block wanted whole is
+ * solved in place; the lanes of blocks wanted in part are gathered four at
+ * a time into pack ((rows + nb)·SM_LANES doubles) and solved together, a
+ * last one alone (pack NULL: every block wanted in part solved in place,
+ * one lane alone or the whole block). The other lanes' rss may be written
+ * too. Each lane's arithmetic is the same whichever way. */
 #define SM_LANES 4
 void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
                          double *restrict bty);
-void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
-                         const double *restrict bty, double *restrict work, double *restrict rss,
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, size_t n_sig,
+                         const double *restrict yi, const double *restrict bty,
+                         double *restrict work, double *restrict pack, double *restrict rss,
                          const unsigned char *want);
 void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 

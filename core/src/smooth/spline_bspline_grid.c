@@ -135,22 +135,69 @@ static inline void rss_block(const AdSmoother *w, const double *restrict yi,
     out[l] = sum[l];
 }
 
-void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
-                         const double *restrict bty, double *restrict work, double *restrict rss,
+/* The lanes of pending[0..np) (block·SM_LANES + lane) solved together:
+ * copied into the block `pack` (n + nb rows of SM_LANES; the spare lanes
+ * zero), solved as one block, their sums put back. */
+static void rss_packed(const AdSmoother *w, const double *restrict yi, const double *restrict bty,
+                       double *restrict work, double *restrict pack, double *restrict rss,
+                       const size_t *pending, int np)
+{
+  size_t nb = w->bs_nb, n = w->cur_n;
+  double *py = pack, *pb = pack + n * SM_LANES, out[SM_LANES];
+  for (int l = 0; l < SM_LANES; l++) {
+    size_t b = l < np ? pending[l] / SM_LANES : 0, lane = l < np ? pending[l] % SM_LANES : 0;
+    const double *yb = yi + b * n * SM_LANES + lane, *rb = bty + b * nb * SM_LANES + lane;
+    for (size_t i = 0; i < n; i++)
+      py[i * SM_LANES + (size_t)l] = l < np ? yb[i * SM_LANES] : 0.0;
+    for (size_t j = 0; j < nb; j++)
+      pb[j * SM_LANES + (size_t)l] = l < np ? rb[j * SM_LANES] : 0.0;
+  }
+  rss_block(w, py, pb, work, out, SM_LANES, SM_LANES);
+  for (int l = 0; l < np; l++)
+    rss[pending[l]] = out[l];
+}
+
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, size_t n_sig,
+                         const double *restrict yi, const double *restrict bty,
+                         double *restrict work, double *restrict pack, double *restrict rss,
                          const unsigned char *want)
 {
   AD_ASSERT(w->bs_m == 3);
   size_t nb = w->bs_nb, n = w->cur_n;
+  /* Lanes of blocks wanted only in part, gathered four at a time (with
+   * pack); a block wanted whole is solved in place. */
+  size_t pending[SM_LANES];
+  int np = 0;
   for (size_t b = 0; b < n_blk; b++) {
     unsigned mask = want ? want[b] : 0xfu;
     if (!mask)
       continue;
-    const double *yb = yi + b * n * SM_LANES, *rb = bty + b * nb * SM_LANES;
-    if (mask & (mask - 1)) { /* two lanes or more: the whole block */
-      rss_block(w, yb, rb, work, rss + b * SM_LANES, SM_LANES, SM_LANES);
-    } else { /* one lane: its column of the block alone */
-      int l = mask == 1u ? 0 : mask == 2u ? 1 : mask == 4u ? 2 : 3;
-      rss_block(w, yb + l, rb + l, work, rss + b * SM_LANES + l, 1, SM_LANES);
+    size_t real = n_sig - b * SM_LANES < SM_LANES ? n_sig - b * SM_LANES : SM_LANES;
+    if (!pack || mask == (1u << real) - 1u || mask == 0xfu) {
+      if (!(mask & (mask - 1))) { /* one lane: its column alone */
+        int l = mask == 1u ? 0 : mask == 2u ? 1 : mask == 4u ? 2 : 3;
+        rss_block(w, yi + b * n * SM_LANES + l, bty + b * nb * SM_LANES + l, work,
+                  rss + b * SM_LANES + l, 1, SM_LANES);
+      } else {
+        rss_block(w, yi + b * n * SM_LANES, bty + b * nb * SM_LANES, work, rss + b * SM_LANES,
+                  SM_LANES, SM_LANES);
+      }
+      continue;
     }
+    for (int l = 0; l < SM_LANES; l++)
+      if (mask >> l & 1u) {
+        pending[np++] = b * SM_LANES + (size_t)l;
+        if (np == SM_LANES) {
+          rss_packed(w, yi, bty, work, pack, rss, pending, np);
+          np = 0;
+        }
+      }
+  }
+  if (np == 1) { /* one lane left: its column alone, in place */
+    size_t b = pending[0] / SM_LANES, l = pending[0] % SM_LANES;
+    rss_block(w, yi + b * n * SM_LANES + l, bty + b * nb * SM_LANES + l, work, rss + pending[0],
+              1, SM_LANES);
+  } else if (np > 1) {
+    rss_packed(w, yi, bty, work, pack, rss, pending, np);
   }
 }
