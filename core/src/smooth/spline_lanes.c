@@ -37,19 +37,60 @@ static inline int chol_row(double *fac, size_t j, size_t last)
     inv[l] = 1.0 / s;
     col[l] = s;
   }
+  /* The scaled column in a local copy: the updates below store into the
+   * band the column lies in, and without the copy every store would make
+   * the compiler load the column again. */
+  double cl[K + 1][NL];
   SM_UNROLL
   for (size_t o = 1; o <= last; o++)
     for (int l = 0; l < NL; l++)
-      col[o * NL + (size_t)l] *= inv[l];
+      col[o * NL + (size_t)l] = cl[o][l] = col[o * NL + (size_t)l] * inv[l];
   SM_UNROLL
   for (size_t o1 = 1; o1 <= last; o1++) {
     double *ci = fac + (j + o1) * W * NL;
     SM_UNROLL
     for (size_t o2 = o1; o2 <= last; o2++)
       for (int l = 0; l < NL; l++)
-        ci[(o2 - o1) * NL + (size_t)l] -= col[o2 * NL + (size_t)l] * col[o1 * NL + (size_t)l];
+        ci[(o2 - o1) * NL + (size_t)l] -= cl[o2][l] * cl[o1][l];
   }
   return 1;
+}
+
+/* Row j of L z = Bᵀy, `first` = min(K, j) earlier rows (bty may be c:
+ * row j is read before it is written). */
+SM_ALWAYS_INLINE
+static inline void fwd_row(const double *restrict fac, const double *bty, double *c, size_t j,
+                           size_t first)
+{
+  double acc[NL];
+  for (int l = 0; l < NL; l++)
+    acc[l] = bty[j * NL + (size_t)l];
+  SM_UNROLL
+  for (size_t o = first; o >= 1; o--) {
+    const double *lo = fac + ((j - o) * W + o) * NL, *co = c + (j - o) * NL;
+    for (int l = 0; l < NL; l++)
+      acc[l] -= lo[l] * co[l];
+  }
+  const double *piv = fac + j * W * NL;
+  for (int l = 0; l < NL; l++)
+    c[j * NL + (size_t)l] = acc[l] / piv[l];
+}
+
+/* Row j of Lᵀ c = z, `last` = min(K, nb − 1 − j) entries below. */
+SM_ALWAYS_INLINE
+static inline void back_row(const double *restrict fac, double *restrict c, size_t j,
+                            size_t last)
+{
+  const double *col = fac + j * W * NL;
+  double *cj = c + j * NL, s[NL];
+  for (int l = 0; l < NL; l++)
+    s[l] = cj[l];
+  SM_UNROLL
+  for (size_t o = 1; o <= last; o++)
+    for (int l = 0; l < NL; l++)
+      s[l] -= col[o * NL + (size_t)l] * cj[o * NL + (size_t)l];
+  for (int l = 0; l < NL; l++)
+    cj[l] = s[l] / col[l];
 }
 
 AdStatus sm_bspline_fit_lanes(AdSmoother *w, const double alpha[SM_LANES], const double *bty)
@@ -83,32 +124,15 @@ AdStatus sm_bspline_fit_lanes(AdSmoother *w, const double alpha[SM_LANES], const
    * rows, the earlier rows' terms subtracted in ascending order (the
    * arithmetic of the column sweep of sm_band_chol_solve), reading Bᵀy in
    * place (bty may be c). */
-  for (j = 0; j < nb; j++) {
-    double acc[NL];
-    for (int l = 0; l < NL; l++)
-      acc[l] = bty[j * NL + (size_t)l];
-    size_t first = j < K ? j : K;
-    for (size_t o = first; o >= 1; o--) {
-      const double *lo = fac + ((j - o) * W + o) * NL, *co = c + (j - o) * NL;
-      for (int l = 0; l < NL; l++)
-        acc[l] -= lo[l] * co[l];
-    }
-    const double *piv = fac + j * W * NL;
-    for (int l = 0; l < NL; l++)
-      c[j * NL + (size_t)l] = acc[l] / piv[l];
-  }
-  for (j = nb; j-- > 0;) {
-    const double *col = fac + j * W * NL;
-    double *cj = c + j * NL, s[NL];
-    for (int l = 0; l < NL; l++)
-      s[l] = cj[l];
-    size_t last = j + K < nb ? K : nb - 1 - j;
-    for (size_t o = 1; o <= last; o++)
-      for (int l = 0; l < NL; l++)
-        s[l] -= col[o * NL + (size_t)l] * cj[o * NL + (size_t)l];
-    for (int l = 0; l < NL; l++)
-      cj[l] = s[l] / col[l];
-  }
+  j = 0;
+  for (; j < K && j < nb; j++)
+    fwd_row(fac, bty, c, j, j);
+  for (; j < nb; j++) /* interior rows: the full band, unrolled */
+    fwd_row(fac, bty, c, j, K);
+  for (j = nb; j-- > 0 && j + K >= nb;)
+    back_row(fac, c, j, nb - 1 - j);
+  for (j++; j-- > 0;)
+    back_row(fac, c, j, K);
   return AD_OK;
 }
 
