@@ -50,14 +50,16 @@ AdStatus kin_smooth_markers(KinMarkers *out, AdTrialKinematics *kin, const AdMar
   }
   out->vel = out->pos + (size_t)KIN_NS * n;
   out->acc = out->vel + (size_t)KIN_NS * n;
-  for (int sgl = 0; sgl < KIN_NS; sgl++) {
-    int mk = sgl / 3, c = sgl % 3;
-    double *y = ys + (size_t)sgl * n;
-    unsigned char *pr = pres + (size_t)sgl * n;
+  for (int mk = 0; mk < AD_N_DYN_MARKERS; mk++) {
+    double *y = ys + (size_t)(3 * mk) * n;
+    unsigned char *pr = pres + (size_t)(3 * mk) * n;
     for (size_t f = 0; f < n; f++) {
       AdVec3 p = mt->pos[f * AD_N_DYN_MARKERS + (size_t)mk];
-      pr[f] = mt->present[f * AD_N_DYN_MARKERS + (size_t)mk];
-      y[f] = pr[f] ? (c == 0 ? p.x : c == 1 ? p.y : p.z) : 0.0;
+      unsigned char seen = mt->present[f * AD_N_DYN_MARKERS + (size_t)mk];
+      pr[f] = pr[f + n] = pr[f + 2 * n] = seen;
+      y[f] = seen ? p.x : 0.0;
+      y[f + n] = seen ? p.y : 0.0;
+      y[f + 2 * n] = seen ? p.z : 0.0;
     }
   }
   /* Markers with the same gaps are smoothed together (shared band

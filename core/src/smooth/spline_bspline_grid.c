@@ -23,10 +23,12 @@
  * (block b, row i, lane l at (b·rows + i)·SM_LANES + l), so that every
  * inner loop has a fixed trip count the compiler can vectorise. */
 
-void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
-                         double *restrict bty)
+/* The blocks' Bᵀy for degree k (the quintic's k = 5 given as a constant,
+ * so that the loop over the basis functions unrolls). */
+SM_ALWAYS_INLINE
+static inline void bty_blocks(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                              double *restrict bty, const int k)
 {
-  int k = 2 * w->bs_m - 1;
   size_t nb = w->bs_nb, n = w->cur_n;
   for (size_t j = 0; j < nb * n_blk * SM_LANES; j++)
     bty[j] = 0.0;
@@ -34,12 +36,22 @@ void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restri
     for (size_t i = 0; i < n; i++) {
       const double *bv = w->bs_val + i * SM_BW, *y = yi + (b * n + i) * SM_LANES;
       size_t j0 = w->bs_span[i] - (size_t)k;
+      SM_UNROLL
       for (int r = 0; r <= k; r++) {
         double bb = bv[r], *row = bty + (b * nb + j0 + (size_t)r) * SM_LANES;
         for (int l = 0; l < SM_LANES; l++)
           row[l] += bb * y[l];
       }
     }
+}
+
+void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
+                         double *restrict bty)
+{
+  if (w->bs_m == 3)
+    bty_blocks(w, n_blk, yi, bty, 5);
+  else
+    bty_blocks(w, n_blk, yi, bty, 2 * w->bs_m - 1);
 }
 
 /* The kernels below run over NL lanes of a block whose rows hold ST
