@@ -136,7 +136,8 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
     r0[2] = -r.y, r1[2] = r.x, r2[2] = 0.0;
     int ncol = s == 0 ? 3 : s == 1 ? 5 : KIN_NV;
     for (int j = 3; j < KIN_NV; j++) {
-      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->joint[centre_of[j]])) : ad_v3(0, 0, 0);
+      AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->joint[centre_of[j]]))
+                          : ad_v3(0, 0, 0);
       r0[j] = c.x;
       r1[j] = c.y;
       r2[j] = c.z;

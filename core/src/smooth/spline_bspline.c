@@ -206,6 +206,40 @@ static void keep_factor(AdSmoother *w, double au, size_t len)
   w->bs_fc_alpha[w->bs_fc_n++] = au;
 }
 
+/* tr(S BᵀB) from the bands of S (k + 1 wide) and BᵀB (k constant where
+ * inlined: the interior rows' loop unrolls). */
+SM_ALWAYS_INLINE
+static inline double trace_sum(const double *restrict inv, const double *restrict btb, size_t nb,
+                               const size_t k)
+{
+  double tr = 0.0;
+  for (size_t j = 0; j < nb; j++) {
+    const double *s = inv + j * (k + 1), *g = btb + j * SM_BW;
+    double row = s[0] * g[0];
+    if (j + k < nb) {
+      SM_UNROLL
+      for (size_t o = 1; o <= k; o++)
+        row += 2.0 * s[o] * g[o];
+    } else {
+      for (size_t o = 1; o <= nb - 1 - j; o++)
+        row += 2.0 * s[o] * g[o];
+    }
+    tr += row;
+  }
+  return tr;
+}
+
+/* BᵀB + au Ω into the bw-wide band fac (bw constant where inlined). */
+SM_ALWAYS_INLINE
+static inline void repack(double *restrict fac, const double *restrict btb,
+                          const double *restrict om, double au, size_t nb, const size_t bw)
+{
+  for (size_t j = 0; j < nb; j++)
+    SM_UNROLL
+    for (size_t o = 0; o < bw; o++)
+      fac[j * bw + o] = j + o < nb ? btb[j * SM_BW + o] + au * om[j * SM_BW + o] : 0.0;
+}
+
 AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
 {
   int m = w->bs_m, k = 2 * m - 1;
@@ -222,10 +256,10 @@ AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
     }
   if (!hit) {
     /* Repack from the SM_BW-wide arrays into the k+1-wide band LAPACK gets. */
-    for (size_t j = 0; j < nb; j++)
-      for (size_t o = 0; o < bw; o++)
-        fac[j * bw + o] =
-            j + o < nb ? w->bs_btb[j * SM_BW + o] + au * w->bs_om[j * SM_BW + o] : 0.0;
+    if (k == 5)
+      repack(fac, w->bs_btb, w->bs_om, au, nb, 6);
+    else
+      repack(fac, w->bs_btb, w->bs_om, au, nb, bw);
     AdStatus st = sm_band_chol_factor(fac, nb, k);
     if (st != AD_OK || !trace)
       return st;
@@ -242,15 +276,8 @@ AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
   sm_band_inverse(inv, fac, nb, k);
   /* tr A = tr(S BᵀB), S = (BᵀB + αΩ)⁻¹: both bands, so only S's band is
    * needed (Hutchinson & de Hoog). */
-  double tr = 0.0;
-  for (size_t j = 0; j < nb; j++) {
-    const double *s = inv + j * bw, *g = w->bs_btb + j * SM_BW;
-    double row = s[0] * g[0];
-    size_t last = j + (size_t)k < nb ? (size_t)k : nb - 1 - j;
-    for (size_t o = 1; o <= last; o++)
-      row += 2.0 * s[o] * g[o];
-    tr += row;
-  }
+  double tr =
+      k == 5 ? trace_sum(inv, w->bs_btb, nb, 5) : trace_sum(inv, w->bs_btb, nb, (size_t)k);
   *trace = (double)n - tr;
   if (w->bs_key_m == m && w->bs_tr_n < SM_TRACE_CACHE) {
     w->bs_tr_alpha[w->bs_tr_n] = au;
@@ -259,38 +286,55 @@ AdStatus sm_bspline_factor(AdSmoother *w, double alpha, double *trace)
   return AD_OK;
 }
 
-AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g)
+/* sm_bspline_solve for degree k (constant where inlined: the quintic's
+ * loops over the basis functions unroll). */
+SM_ALWAYS_INLINE
+static inline void solve_k(AdSmoother *w, const double *y, double *g, const int k)
 {
-  int k = 2 * w->bs_m - 1;
   size_t nb = w->bs_nb, n = w->cur_n;
   double *c = w->bs_coef;
+  const double *val = w->bs_val;
+  const size_t *span = w->bs_span;
   for (size_t j = 0; j < nb; j++)
     c[j] = 0.0;
   for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW;
-    size_t j0 = w->bs_span[i] - (size_t)k;
+    const double *bv = val + i * SM_BW;
+    size_t j0 = span[i] - (size_t)k;
+    double yv = y[i];
+    SM_UNROLL
     for (int r = 0; r <= k; r++)
-      c[j0 + (size_t)r] += bv[r] * y[i];
+      c[j0 + (size_t)r] += bv[r] * yv;
   }
   sm_band_chol_solve(w->bs_fac, nb, k, c);
   for (size_t i = 0; i < n; i++) {
-    const double *bv = w->bs_val + i * SM_BW;
-    size_t j0 = w->bs_span[i] - (size_t)k;
+    const double *bv = val + i * SM_BW;
+    size_t j0 = span[i] - (size_t)k;
     double v = 0.0;
+    SM_UNROLL
     for (int r = 0; r <= k; r++)
       v += bv[r] * c[j0 + (size_t)r];
     g[i] = v;
   }
+}
+
+AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g)
+{
+  if (w->bs_m == 3)
+    solve_k(w, y, g, 5);
+  else
+    solve_k(w, y, g, 2 * w->bs_m - 1);
   return AD_OK;
 }
 
-void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd)
+SM_ALWAYS_INLINE
+static inline void eval_knot_k(const AdSmoother *w, size_t i, double *v, double *d, double *dd,
+                               const int k)
 {
-  int k = 2 * w->bs_m - 1;
   size_t j0 = w->bs_span[i] - (size_t)k;
   const double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW,
                *b2 = w->bs_d2 + i * SM_BW, *c = w->bs_coef + j0;
   double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  SM_UNROLL
   for (int r = 0; r <= k; r++) {
     s0 += c[r] * bv[r];
     s1 += c[r] * b1[r];
@@ -299,6 +343,14 @@ void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, d
   *v = s0;
   *d = s1 / w->bs_T;
   *dd = s2 / (w->bs_T * w->bs_T);
+}
+
+void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd)
+{
+  if (w->bs_m == 3)
+    eval_knot_k(w, i, v, d, dd, 5);
+  else
+    eval_knot_k(w, i, v, d, dd, 2 * w->bs_m - 1);
 }
 
 void ad_spline_eval_bspline(const AdSmoother *w, double x, double *v, double *d, double *dd)
