@@ -193,8 +193,32 @@ void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, d
  * and derivatives at knot i, every lane; sm_bspline_take_lane copies one
  * lane's coefficients to w->bs_coef, for sm_eval between the knots. */
 AdStatus sm_bspline_fit_lanes(AdSmoother *w, const double alpha[SM_LANES], const double *bty);
-void sm_bspline_eval_knot_lanes(const AdSmoother *w, size_t i, double v[SM_LANES],
-                                double d[SM_LANES], double dd[SM_LANES]);
 void sm_bspline_take_lane(AdSmoother *w, int lane);
+
+/* Inline, so that the values stay in registers on their way to the
+ * caller's arrays (smooth_run.c; once per knot and block of signals). */
+static inline void sm_bspline_eval_knot_lanes(const AdSmoother *w, size_t i,
+                                              double v[SM_LANES], double d[SM_LANES],
+                                              double dd[SM_LANES])
+{
+  enum { K = 5 };
+  const double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW,
+               *b2 = w->bs_d2 + i * SM_BW, *c = w->bs_coef4 + (w->bs_span[i] - K) * SM_LANES;
+  double s0[SM_LANES] = {0}, s1[SM_LANES] = {0}, s2[SM_LANES] = {0};
+  SM_UNROLL
+  for (int r = 0; r <= K; r++)
+    for (int l = 0; l < SM_LANES; l++) {
+      double cr = c[(size_t)r * SM_LANES + (size_t)l];
+      s0[l] += cr * bv[r];
+      s1[l] += cr * b1[r];
+      s2[l] += cr * b2[r];
+    }
+  double T = w->bs_T;
+  for (int l = 0; l < SM_LANES; l++) {
+    v[l] = s0[l];
+    d[l] = s1[l] / T;
+    dd[l] = s2[l] / (T * T);
+  }
+}
 
 #endif

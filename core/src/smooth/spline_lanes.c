@@ -136,28 +136,6 @@ AdStatus sm_bspline_fit_lanes(AdSmoother *w, const double alpha[SM_LANES], const
   return AD_OK;
 }
 
-void sm_bspline_eval_knot_lanes(const AdSmoother *w, size_t i, double v[SM_LANES],
-                                double d[SM_LANES], double dd[SM_LANES])
-{
-  const double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW,
-               *b2 = w->bs_d2 + i * SM_BW, *c = w->bs_coef4 + (w->bs_span[i] - K) * NL;
-  double s0[NL] = {0}, s1[NL] = {0}, s2[NL] = {0};
-  SM_UNROLL
-  for (int r = 0; r <= K; r++)
-    for (int l = 0; l < NL; l++) {
-      double cr = c[(size_t)r * NL + (size_t)l];
-      s0[l] += cr * bv[r];
-      s1[l] += cr * b1[r];
-      s2[l] += cr * b2[r];
-    }
-  double T = w->bs_T;
-  for (int l = 0; l < NL; l++) {
-    v[l] = s0[l];
-    d[l] = s1[l] / T;
-    dd[l] = s2[l] / (T * T);
-  }
-}
-
 void sm_bspline_take_lane(AdSmoother *w, int lane)
 {
   for (size_t j = 0; j < w->bs_nb; j++)
