@@ -146,8 +146,12 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
 }
 
 /* Velocity and acceleration of point x of body s whose proximal joint P
- * moves with pv, pa. */
-static void point_motion(AdVec3 *xv, AdVec3 *xa, AdVec3 x, AdVec3 P, AdVec3 pv, AdVec3 pa,
+ * moves with pv, pa. Always inlined: its eight vectors by value went
+ * through the stack at every call (15 per frame and motion). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void point_motion(AdVec3 *xv, AdVec3 *xa, AdVec3 x, AdVec3 P, AdVec3 pv, AdVec3 pa,
                          AdVec3 w, AdVec3 wd)
 {
   AdVec3 r = ad_v3_sub(x, P), wr = ad_v3_cross(w, r);

@@ -96,9 +96,9 @@ static int fit_pose(Fit *fit, const AdModel *m, const AdStaticTrial *st,
     double step[KIN_NV], seg[3];
     if (!eval_pose(fit, step, seg, 1, m, st, mk))
       return 0;
-    double norm = 0.0;
+    double norm = 0.0; /* fmax's result (a NaN step left out), without its call */
     for (int j = 0; j < KIN_NV; j++)
-      norm = fmax(norm, fabs(step[j]));
+      norm = fabs(step[j]) > norm ? fabs(step[j]) : norm;
     if (!(norm < 1e3))
       return 0;
     /* Gauss–Newton converges linearly at about the ratio of the residuals
