@@ -78,18 +78,34 @@ static inline AdVec3 ad_quat_log(AdQuat q)
 }
 
 /* Scales *e to unit length. AD_ERR_BAD_INPUT (e unchanged) when e is not
- * finite or its norm is below 1e-12. */
-AdStatus ad_quat_normalize(AdQuat *e);
+ * finite or its norm is below 1e-12. (Inline, as the two below: the
+ * per-frame fit calls them thousands of times per trial.) */
+static inline AdStatus ad_quat_normalize(AdQuat *e)
+{
+  AD_ASSERT(e);
+  double n = ad_quat_norm(*e);
+  if (!isfinite(n) || n < 1e-12)
+    return AD_ERR_BAD_INPUT;
+  *e = ad_quat_scale(*e, 1.0 / n);
+  return AD_OK;
+}
 
 /* Rotation by `angle` (rad) about `axis` (any non-zero length; it is
  * normalised): e = (cos(angle/2), sin(angle/2) axis/|axis|). */
 AdQuat ad_quat_from_axis_angle(AdVec3 axis, double angle);
 
 /* Product p ⊗ q such that A(p ⊗ q) = A(p) A(q). */
-AdQuat ad_quat_mul(AdQuat p, AdQuat q);
+static inline AdQuat ad_quat_mul(AdQuat p, AdQuat q)
+{
+  AdVec3 pv = ad_quat_vec(p), qv = ad_quat_vec(q);
+  double s = p.e[0] * q.e[0] - ad_v3_dot(pv, qv);
+  AdVec3 v = ad_v3_add(ad_v3_add(ad_v3_scale(qv, p.e[0]), ad_v3_scale(pv, q.e[0])),
+                       ad_v3_cross(pv, qv));
+  return ad_quat(s, v.x, v.y, v.z);
+}
 
 /* Conjugate (e0, −ê): A(conj e) = A(e)ᵀ for unit e. */
-AdQuat ad_quat_conj(AdQuat e);
+static inline AdQuat ad_quat_conj(AdQuat e) { return ad_quat(e.e[0], -e.e[1], -e.e[2], -e.e[3]); }
 
 /* A(e) = E Gᵀ, body → ground. For a non-unit e this is |e|² times a
  * rotation (no normalisation is done). */

@@ -2,34 +2,12 @@
  * conversion (see euler.h for the conventions; REFERENCE §3, §4). */
 #include "armdyn/euler.h"
 
-AdStatus ad_quat_normalize(AdQuat *e)
-{
-  AD_ASSERT(e);
-  double n = ad_quat_norm(*e);
-  if (!isfinite(n) || n < 1e-12)
-    return AD_ERR_BAD_INPUT;
-  *e = ad_quat_scale(*e, 1.0 / n);
-  return AD_OK;
-}
-
 AdQuat ad_quat_from_axis_angle(AdVec3 axis, double angle)
 {
   AdVec3 u = ad_v3_unit(axis);
   double s = sin(0.5 * angle);
   return ad_quat(cos(0.5 * angle), s * u.x, s * u.y, s * u.z);
 }
-
-AdQuat ad_quat_mul(AdQuat p, AdQuat q)
-{
-  AdVec3 pv = ad_quat_vec(p), qv = ad_quat_vec(q);
-  double s = p.e[0] * q.e[0] - ad_v3_dot(pv, qv);
-  AdVec3 v = ad_v3_add(ad_v3_add(ad_v3_scale(qv, p.e[0]), ad_v3_scale(pv, q.e[0])),
-                       ad_v3_cross(pv, qv));
-  return ad_quat(s, v.x, v.y, v.z);
-}
-
-AdQuat ad_quat_conj(AdQuat e) { return ad_quat(e.e[0], -e.e[1], -e.e[2], -e.e[3]); }
-
 
 AdQuat ad_quat_from_rot(AdMat3 R)
 {
