@@ -19,6 +19,13 @@
 #else
 #define SM_UNROLL
 #endif
+/* Inlines a kernel at each call, so that its lane count is a constant
+ * there (spline_bspline_grid.c). */
+#if defined(__GNUC__)
+#define SM_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define SM_ALWAYS_INLINE
+#endif
 
 /* Largest B-spline degree held (2M − 1 for M = 3) and band width + 1. */
 #define SM_MAX_DEGREE 5
@@ -161,12 +168,19 @@ AdStatus sm_bspline_solve(AdSmoother *w, const double *y, double *g);
  * (b·rows + i)·SM_LANES + l): yi the data (rows = knots), bty (rows = nb)
  * receives Bᵀy once; with the current factor, sm_bspline_rss_many gives
  * each signal's residual sum of squares (rss, n_blk·SM_LANES) using work
- * (nb·SM_LANES doubles), for the blocks b with want[b] (want NULL: all). */
+ * (nb·SM_LANES doubles), for the n_sig signals' lanes set in want[b]
+ * (bit l: lane l of block b; want NULL: all). A block wanted whole is
+ * solved in place; the lanes of blocks wanted in part are gathered four at
+ * a time into pack ((rows + nb)·SM_LANES doubles) and solved together, a
+ * last one alone (pack NULL: every block wanted in part solved in place,
+ * one lane alone or the whole block). The other lanes' rss may be written
+ * too. Each lane's arithmetic is the same whichever way. */
 #define SM_LANES 4
 void sm_bspline_bty_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
                          double *restrict bty);
-void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, const double *restrict yi,
-                         const double *restrict bty, double *restrict work, double *restrict rss,
+void sm_bspline_rss_many(const AdSmoother *w, size_t n_blk, size_t n_sig,
+                         const double *restrict yi, const double *restrict bty,
+                         double *restrict work, double *restrict pack, double *restrict rss,
                          const unsigned char *want);
 void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, double *dd);
 
@@ -179,8 +193,32 @@ void sm_bspline_eval_knot(const AdSmoother *w, size_t i, double *v, double *d, d
  * and derivatives at knot i, every lane; sm_bspline_take_lane copies one
  * lane's coefficients to w->bs_coef, for sm_eval between the knots. */
 AdStatus sm_bspline_fit_lanes(AdSmoother *w, const double alpha[SM_LANES], const double *bty);
-void sm_bspline_eval_knot_lanes(const AdSmoother *w, size_t i, double v[SM_LANES],
-                                double d[SM_LANES], double dd[SM_LANES]);
 void sm_bspline_take_lane(AdSmoother *w, int lane);
+
+/* Inline, so that the values stay in registers on their way to the
+ * caller's arrays (smooth_run.c; once per knot and block of signals). */
+static inline void sm_bspline_eval_knot_lanes(const AdSmoother *w, size_t i,
+                                              double v[SM_LANES], double d[SM_LANES],
+                                              double dd[SM_LANES])
+{
+  enum { K = 5 };
+  const double *bv = w->bs_val + i * SM_BW, *b1 = w->bs_d1 + i * SM_BW,
+               *b2 = w->bs_d2 + i * SM_BW, *c = w->bs_coef4 + (w->bs_span[i] - K) * SM_LANES;
+  double s0[SM_LANES] = {0}, s1[SM_LANES] = {0}, s2[SM_LANES] = {0};
+  SM_UNROLL
+  for (int r = 0; r <= K; r++)
+    for (int l = 0; l < SM_LANES; l++) {
+      double cr = c[(size_t)r * SM_LANES + (size_t)l];
+      s0[l] += cr * bv[r];
+      s1[l] += cr * b1[r];
+      s2[l] += cr * b2[r];
+    }
+  double T = w->bs_T;
+  for (int l = 0; l < SM_LANES; l++) {
+    v[l] = s0[l];
+    d[l] = s1[l] / T;
+    dd[l] = s2[l] / (T * T);
+  }
+}
 
 #endif
