@@ -18,6 +18,7 @@ typedef struct {
   int key;       /* 1 for a key frame */
   int empty;     /* 1 for a zero-size packet (an AVI "drop frame": no picture, never sent —
                     libav would take it for the end of the stream) */
+  int open;      /* 1 for an H.264 key frame that is not an IDR: not a clean start */
   long pres;     /* its presentation index, −1 when not numbered (discarded by an edit list) */
 } AdPacketEntry;
 
@@ -49,6 +50,9 @@ struct AdVideo {
                                  AVDISCARD_NONREF since the last seek, −1 none: a
                                  frame at or below it may have been dropped, so
                                  reading it again needs a seek */
+  long seek_key;              /* decode index of the key packet of the last seek, −1
+                                 none: packets after it that show before it (an open
+                                 GOP's leading pictures) are not sent */
   int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
   long n_seeks;               /* seeks so far */

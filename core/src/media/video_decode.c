@@ -71,6 +71,7 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
   v->last_out = -1;
   v->bad_pk = -1;
   v->skip_hi = -1;
+  v->seek_key = k;
   int64_t target[3];
   int n_try = 0;
   target[n_try++] = v->pk[k].dts != AV_NOPTS_VALUE ? v->pk[k].dts : v->pk[k].ts;
@@ -214,6 +215,18 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
       continue;
     }
     v->next_pk = d + 1;
+    /* An open GOP's leading pictures (after the seek's key frame in decode
+     * order, before it in time: x264's open-gop, HEVC's RASL) refer to the
+     * group before, which was not decoded since the seek: they cannot come
+     * out right (the decoder flags them damaged, which would taint the
+     * frames after them) and no later picture refers to them: not sent.
+     * Read on from an earlier group, they are sent and decode. */
+    if (v->seek_key >= 0 && d > v->seek_key && v->pk[d].ts < v->pk[v->seek_key].ts) {
+      if (v->pk[d].pres > v->skip_hi)
+        v->skip_hi = v->pk[d].pres;
+      av_packet_unref(v->pkt);
+      continue;
+    }
     /* A picture before the ones wanted that nothing refers to need not be
      * decoded (the decoder knows which: AVDISCARD_NONREF). */
     v->dec->skip_frame = v->pk[d].pres < keep_from ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;

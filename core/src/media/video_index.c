@@ -28,9 +28,52 @@ static int cmp_i64(const void *a, const void *b)
   return (*x > *y) - (*x < *y);
 }
 
-static AdStatus read_packets(AdVideo *v, AdError *err)
+/* 1 when an H.264 packet holds an IDR picture (NAL unit type 5), in Annex B
+ * (start codes: MPEG-TS, raw) or length-prefixed (MP4, MKV: `len_size`
+ * bytes of length before each unit). */
+static int h264_has_idr(const uint8_t *p, int size, int len_size)
 {
-  long cap = 0;
+  if (size >= 4 && p[0] == 0 && p[1] == 0 && (p[2] == 1 || (p[2] == 0 && p[3] == 1))) {
+    for (int i = 0; i + 3 < size; i++)
+      if (p[i] == 0 && p[i + 1] == 0 && p[i + 2] == 1 && (p[i + 3] & 0x1f) == 5)
+        return 1;
+    return 0;
+  }
+  for (int i = 0; i + len_size < size;) {
+    long len = 0;
+    for (int k = 0; k < len_size; k++)
+      len = (len << 8) | p[i + k];
+    if ((p[i + len_size] & 0x1f) == 5)
+      return 1;
+    if (len <= 0 || len > size)
+      break;
+    i += len_size + (int)len;
+  }
+  return 0;
+}
+
+/* A key frame of H.264 that is not an IDR (a recovery point: x264's
+ * open-gop, broadcast and camcorder streams) is not a clean start: the
+ * pictures after it may refer to ones before it (an open GOP's leading
+ * B-frames), and its memory-management commands name pictures before it,
+ * which the decoder — set to fail on any error rather than show a wrong
+ * picture — reports as damage. Decoding starts at the key frame before. */
+static int h264_unclean_key(const AdVideo *v, const AVPacket *pkt)
+{
+  if (!(pkt->flags & AV_PKT_FLAG_KEY) || v->fmt->streams[v->stream]->codecpar->codec_id !=
+                                            AV_CODEC_ID_H264)
+    return 0;
+  const AVCodecParameters *par = v->fmt->streams[v->stream]->codecpar;
+  int len_size = par->extradata_size > 4 && par->extradata[0] == 1 ? (par->extradata[4] & 3) + 1
+                                                                    : 4;
+  return !h264_has_idr(pkt->data, pkt->size, len_size);
+}
+
+static AdStatus read_packets(AdVideo *v, long *n_nopts, AdError *err)
+{
+  long cap = v->n_pk; /* a second pass reuses the list */
+  v->n_pk = 0;
+  *n_nopts = 0;
   char buf[128];
   for (;;) {
     int rc = av_read_frame(v->fmt, v->pkt);
@@ -56,8 +99,10 @@ static AdStatus read_packets(AdVideo *v, AdError *err)
     e->pos = v->pkt->pos;
     e->dts = v->pkt->dts;
     e->ts = v->pkt->pts != AV_NOPTS_VALUE ? v->pkt->pts : v->pkt->dts;
+    *n_nopts += v->pkt->pts == AV_NOPTS_VALUE && v->pkt->size > 0;
     e->key = (v->pkt->flags & AV_PKT_FLAG_KEY) != 0;
     e->empty = v->pkt->size == 0;
+    e->open = h264_unclean_key(v, v->pkt);
     /* discarded by an edit list, or empty: decoded (or skipped) but never numbered */
     e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) || e->empty ? -2 : -1;
     int corrupt = (v->pkt->flags & AV_PKT_FLAG_CORRUPT) != 0;
@@ -73,6 +118,49 @@ static AdStatus read_packets(AdVideo *v, AdError *err)
   if (v->n_pk == 0)
     return ad_error_set(err, AD_ERR_PARSE, "%s: the video stream has no frames", v->path);
   return AD_OK;
+}
+
+/* Packets without a presentation time. Some have one (MPEG-PS/TS: B-frames
+ * and a few anchors): libavformat's generated times (AVFMT_FLAG_GENPTS, from
+ * the parser's picture types: an anchor is shown when the next anchor is
+ * decoded) fill in the others, and the index is read again with them; the
+ * reads later see the same times. None has one (AVI) and the codec reorders
+ * (B-frames: video_delay): the file says nothing of the order in which its
+ * pictures are shown, so frames could not be numbered exactly — refused. */
+static AdStatus read_all_packets(AdVideo *v, AdError *err)
+{
+  long n_nopts = 0;
+  AdStatus s = read_packets(v, &n_nopts, err);
+  if (s != AD_OK || n_nopts == 0)
+    return s;
+  const AVCodecParameters *par = v->fmt->streams[v->stream]->codecpar;
+  long n_pictures = 0;
+  for (long d = 0; d < v->n_pk; d++)
+    n_pictures += !v->pk[d].empty;
+  /* AVI's few times are the demuxer's guesses from its chunk count */
+  int avi = strcmp(v->fmt->iformat->name, "avi") == 0;
+  if (n_nopts == n_pictures || avi) {
+    if (par->video_delay > 0)
+      return ad_error_set(err, AD_ERR_PARSE,
+                          "%s: B-frames in a file that stores no presentation times (%s, "
+                          "%s): frames cannot be numbered exactly; re-encode it without "
+                          "B-frames or into MP4/MKV", v->path, v->fmt->iformat->name,
+                          avcodec_get_name(par->codec_id));
+    if (n_nopts == n_pictures)
+      return AD_OK; /* shown in the order stored */
+  }
+  v->fmt->flags |= AVFMT_FLAG_GENPTS;
+  if (avformat_seek_file(v->fmt, -1, INT64_MIN, INT64_MIN, INT64_MIN, 0) < 0 &&
+      av_seek_frame(v->fmt, v->stream, INT64_MIN, AVSEEK_FLAG_BACKWARD | AVSEEK_FLAG_BYTE) < 0)
+    return ad_error_set(err, AD_ERR_PARSE,
+                        "%s: some frames have no presentation time, and the file cannot be "
+                        "read again from its start", v->path);
+  s = read_packets(v, &n_nopts, err);
+  if (s == AD_OK && n_nopts > 0)
+    return ad_error_set(err, AD_ERR_PARSE,
+                        "%s: %ld frames have no presentation time; frames cannot be numbered "
+                        "exactly", v->path, n_nopts);
+  return s;
 }
 
 /* Presentation order, and the key packet each frame's decoding starts at. */
@@ -121,9 +209,9 @@ static AdStatus number_frames(AdVideo *v, AdError *err)
     v->pk[d].pres = i;
     /* The latest key packet at or before d in decode order whose own time is
      * not after the frame's (an open GOP's leading B-frames need the key
-     * frame before). */
+     * frame before), and that is a clean start (h264_unclean_key). */
     long k = v->pk[d].key ? d : prev_key[d];
-    while (k >= 0 && v->pk[k].ts > t[i].ts)
+    while (k >= 0 && (v->pk[k].ts > t[i].ts || v->pk[k].open))
       k = prev_key[k];
     v->key_of[i] = k >= 0 ? k : 0;
   }
@@ -258,7 +346,7 @@ static AdStatus timing(AdVideo *v, AdError *err)
 
 AdStatus ad_media_index(AdVideo *v, AdError *err)
 {
-  AdStatus s = read_packets(v, err);
+  AdStatus s = read_all_packets(v, err);
   if (s == AD_OK)
     s = number_frames(v, err);
   if (s == AD_OK)

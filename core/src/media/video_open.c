@@ -125,7 +125,8 @@ static AdStatus open_decoder(AdVideo *v, const AVCodecParameters *par, AdError *
   if (rc < 0)
     return ad_error_set(err, AD_ERR_PARSE, "%s: cannot open the %s decoder: %s", v->path,
                         codec->name, ad_media_strerror(rc, buf, sizeof buf));
-  snprintf(v->info.codec, sizeof v->info.codec, "%s", codec->name);
+  /* the codec's name, not the decoder's ("av1", not "libdav1d") */
+  snprintf(v->info.codec, sizeof v->info.codec, "%s", avcodec_get_name(par->codec_id));
   return AD_OK;
 }
 
@@ -141,6 +142,30 @@ static int has_audio_stream(const AVFormatContext *fmt, int *rate_hz)
   return 0;
 }
 
+/* The camera's picture among the file's video streams: not a cover or
+ * thumbnail picture (attached_pic), one libav decodes, the largest frame
+ * (a phone's or a recorder's preview track is smaller), then the first.
+ * -1 when there is none. Audio, subtitle and data streams before it do not
+ * matter. */
+static int video_stream_of(const AVFormatContext *fmt)
+{
+  int best = -1;
+  long long best_area = -1;
+  for (unsigned i = 0; i < fmt->nb_streams; i++) {
+    const AVStream *st = fmt->streams[i];
+    const AVCodecParameters *p = st->codecpar;
+    if (p->codec_type != AVMEDIA_TYPE_VIDEO || (st->disposition & AV_DISPOSITION_ATTACHED_PIC) ||
+        !avcodec_find_decoder(p->codec_id))
+      continue;
+    long long area = (long long)p->width * p->height;
+    if (area > best_area) {
+      best = (int)i;
+      best_area = area;
+    }
+  }
+  return best;
+}
+
 static AdStatus open_file(AdVideo *v, AdError *err)
 {
   char buf[128];
@@ -154,9 +179,17 @@ static AdStatus open_file(AdVideo *v, AdError *err)
   if (rc < 0)
     return ad_error_set(err, AD_ERR_PARSE, "%s: cannot read the streams: %s", v->path,
                         ad_media_strerror(rc, buf, sizeof buf));
-  rc = av_find_best_stream(v->fmt, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0);
-  if (rc < 0)
+  rc = video_stream_of(v->fmt);
+  if (rc < 0) {
+    rc = av_find_best_stream(v->fmt, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0);
+    if (rc >= 0 && (v->fmt->streams[rc]->disposition & AV_DISPOSITION_ATTACHED_PIC))
+      return ad_error_set(err, AD_ERR_PARSE, "%s: no video stream, only a cover picture",
+                          v->path);
+    if (rc >= 0)
+      return ad_error_set(err, AD_ERR_PARSE, "%s: unsupported video codec '%s'", v->path,
+                          avcodec_get_name(v->fmt->streams[rc]->codecpar->codec_id));
     return ad_error_set(err, AD_ERR_PARSE, "%s: no video stream", v->path);
+  }
   v->stream = rc;
   AVStream *st = v->fmt->streams[v->stream];
   for (unsigned i = 0; i < v->fmt->nb_streams; i++)
@@ -212,6 +245,7 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
   v->last_out = -1;
   v->skip_hi = -1;
   v->bad_pk = -1;
+  v->seek_key = -1;
   v->pkt = av_packet_alloc();
   v->frame = av_frame_alloc();
   AdStatus s = AD_OK;

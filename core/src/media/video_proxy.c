@@ -95,22 +95,36 @@ static enum AVPixelFormat stored_format(const AVFrame *f, enum AVColorRange *ran
   }
 }
 
-/* Encoder and file, from the first decoded picture (format and colour tags). */
-static AdStatus open_output(AdVideoProxy *p, const AVFrame *f, AdError *err)
+/* The same format without its alpha plane ("yuva444p12le" → "yuv444p12le",
+ * "gbrap" → "gbrp"), AV_PIX_FMT_NONE when it has none. The conversion to
+ * RGB and grey never reads alpha. */
+static enum AVPixelFormat without_alpha(enum AVPixelFormat fmt)
 {
-  const AVCodec *codec = avcodec_find_encoder(AV_CODEC_ID_FFVHUFF);
-  char buf[128];
-  int rc = avformat_alloc_output_context2(&p->fmt, NULL, "matroska", p->path);
-  if (rc < 0 || !p->fmt)
-    return ad_error_set(err, AD_ERR_IO, "%s: cannot create the proxy (%s)", p->path,
-                        ad_media_strerror(rc, buf, sizeof buf));
-  p->enc = avcodec_alloc_context3(codec);
-  p->st = avformat_new_stream(p->fmt, NULL);
-  if (!p->enc || !p->st)
-    return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
-  AVCodecContext *c = p->enc;
-  c->width = p->rw ? p->rw : f->width, c->height = p->rh ? p->rh : f->height;
-  c->pix_fmt = stored_format(f, &c->color_range);
+  const AVPixFmtDescriptor *d = av_pix_fmt_desc_get(fmt);
+  if (!d || !(d->flags & AV_PIX_FMT_FLAG_ALPHA) || !d->name)
+    return AV_PIX_FMT_NONE;
+  char name[64];
+  const char *a = strstr(d->name, "yuva") ? strstr(d->name, "yuva") + 3
+                  : strstr(d->name, "gbra") ? strstr(d->name, "gbra") + 3
+                                            : NULL;
+  if (!a || strlen(d->name) >= sizeof name)
+    return AV_PIX_FMT_NONE;
+  snprintf(name, sizeof name, "%.*s%s", (int)(a - d->name), d->name, a + 1);
+  return av_get_pix_fmt(name);
+}
+
+/* An encoder context for f's picture at c_w × c_h in pixel format fmt, or
+ * NULL when this encoder refuses it. */
+static AVCodecContext *try_encoder(enum AVCodecID id, const AVFrame *f, int c_w, int c_h,
+                                   enum AVPixelFormat fmt, enum AVColorRange range, int global)
+{
+  const AVCodec *codec = avcodec_find_encoder(id);
+  AVCodecContext *c = codec ? avcodec_alloc_context3(codec) : NULL;
+  if (!c)
+    return NULL;
+  c->width = c_w, c->height = c_h;
+  c->pix_fmt = fmt;
+  c->color_range = range;
   c->colorspace = f->colorspace;
   c->color_primaries = f->color_primaries;
   c->color_trc = f->color_trc;
@@ -118,12 +132,42 @@ static AdStatus open_output(AdVideoProxy *p, const AVFrame *f, AdError *err)
   c->sample_aspect_ratio = f->sample_aspect_ratio;
   c->time_base = (AVRational){1, 1000};
   c->thread_count = 1;
-  if (p->fmt->oformat->flags & AVFMT_GLOBALHEADER)
+  c->gop_size = 1; /* FFV1: every frame a key frame (ffvhuff always is) */
+  if (global)
     c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  if ((rc = avcodec_open2(c, codec, NULL)) < 0)
-    return ad_error_set(err, AD_ERR_PARSE, "%s: no lossless proxy for pixel format %s (%s)",
-                        p->src->path, av_get_pix_fmt_name(c->pix_fmt),
+  if (avcodec_open2(c, codec, NULL) < 0)
+    avcodec_free_context(&c);
+  return c;
+}
+
+/* Encoder and file, from the first decoded picture (format and colour tags).
+ * ffvhuff when it takes the picture as it is; FFV1 (slower to decode, also
+ * lossless and intra) for what ffvhuff lacks — odd widths or heights of
+ * subsampled formats, bgr0, … —; the picture without its alpha plane when
+ * neither takes the format with it (ProRes 4444's yuva444p12le). */
+static AdStatus open_output(AdVideoProxy *p, const AVFrame *f, AdError *err)
+{
+  char buf[128];
+  int rc = avformat_alloc_output_context2(&p->fmt, NULL, "matroska", p->path);
+  if (rc < 0 || !p->fmt)
+    return ad_error_set(err, AD_ERR_IO, "%s: cannot create the proxy (%s)", p->path,
                         ad_media_strerror(rc, buf, sizeof buf));
+  p->st = avformat_new_stream(p->fmt, NULL);
+  if (!p->st)
+    return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
+  enum AVColorRange range;
+  enum AVPixelFormat fmt = stored_format(f, &range);
+  enum AVPixelFormat fmts[2] = {fmt, without_alpha(fmt)};
+  const enum AVCodecID ids[2] = {AV_CODEC_ID_FFVHUFF, AV_CODEC_ID_FFV1};
+  int global = (p->fmt->oformat->flags & AVFMT_GLOBALHEADER) != 0;
+  int c_w = p->rw ? p->rw : f->width, c_h = p->rh ? p->rh : f->height;
+  for (int k = 0; k < 2 && !p->enc; k++)
+    for (int e = 0; e < 2 && !p->enc && fmts[k] != AV_PIX_FMT_NONE; e++)
+      p->enc = try_encoder(ids[e], f, c_w, c_h, fmts[k], range, global);
+  if (!p->enc)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: no lossless proxy for pixel format %s at %d × %d",
+                        p->src->path, av_get_pix_fmt_name(fmt), c_w, c_h);
+  AVCodecContext *c = p->enc;
   if ((rc = avcodec_parameters_from_context(p->st->codecpar, c)) < 0)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory");
   p->st->time_base = c->time_base;
@@ -154,15 +198,17 @@ static AdStatus drain(AdVideoProxy *p, AdError *err)
   return AD_OK;
 }
 
-/* Picture f (frame `index` of the source, format fmt) into p's file, scaled
- * first for a reduced companion. */
-static AdStatus encode(AdVideoProxy *p, AVFrame *f, long index, enum AVPixelFormat fmt,
-                       AdError *err)
+/* Picture f (frame `index` of the source) into p's file, scaled first for
+ * a reduced companion; in the proxy's pixel format (f's, or f's without
+ * alpha: the same planes). */
+static AdStatus encode(AdVideoProxy *p, AVFrame *f, long index, AdError *err)
 {
   char buf[128];
   AdStatus s = p->header_written ? AD_OK : open_output(p, f, err);
   if (s != AD_OK)
     return s;
+  enum AVPixelFormat fmt = p->enc->pix_fmt;
+  int src_format = f->format;
   if (p->rw) {
     if (!p->scaled) {
       p->scaled = av_frame_alloc();
@@ -185,7 +231,11 @@ static AdStatus encode(AdVideoProxy *p, AVFrame *f, long index, enum AVPixelForm
    * only the order matters (frame i of the proxy is frame i here). */
   f->pts = index;
   f->pict_type = AV_PICTURE_TYPE_NONE;
+  if (!p->rw)
+    f->format = fmt;
   int rc = avcodec_send_frame(p->enc, f);
+  if (!p->rw)
+    f->format = src_format;
   if (rc < 0)
     return ad_error_set(err, AD_ERR_PARSE, "%s: proxy encoder failed at frame %ld (%s)",
                         p->path, index, ad_media_strerror(rc, buf, sizeof buf));
@@ -226,12 +276,13 @@ AdStatus ad_video_proxy_step(AdVideoProxy *p, int *done, AdError *err)
     enum AVColorRange range;
     enum AVPixelFormat fmt = stored_format(v->frame, &range);
     if (p->header_written && (v->frame->width != p->enc->width ||
-                              v->frame->height != p->enc->height || fmt != p->enc->pix_fmt))
+                              v->frame->height != p->enc->height ||
+                              (fmt != p->enc->pix_fmt && without_alpha(fmt) != p->enc->pix_fmt)))
       return ad_error_set(err, AD_ERR_PARSE, "%s: frame %ld changes size or format", v->path,
                           p->next);
     v->frame->format = fmt, v->frame->color_range = range;
-    if ((s = encode(p, v->frame, p->next, fmt, err)) != AD_OK ||
-        (p->reduced && (s = encode(p->reduced, v->frame, p->next, fmt, err)) != AD_OK))
+    if ((s = encode(p, v->frame, p->next, err)) != AD_OK ||
+        (p->reduced && (s = encode(p->reduced, v->frame, p->next, err)) != AD_OK))
       return s;
     p->next++;
     return AD_OK;

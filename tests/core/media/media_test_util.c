@@ -169,6 +169,80 @@ int mt_run_ffmpeg(const char *args)
   return rc;
 }
 
+/* Turns a grey image by `deg` clockwise (0, 90, 180, 270). */
+AdImage8 *mt_turn_grey(const AdImage8 *a, int deg)
+{
+  int q = deg / 90;
+  AdImage8 *b = ad_image8_new(q % 2 ? a->height : a->width, q % 2 ? a->width : a->height, 0);
+  for (int y = 0; y < a->height; y++)
+    for (int x = 0; x < a->width; x++) {
+      int u = x, v = y;
+      if (q == 1) {
+        u = a->height - 1 - y;
+        v = x;
+      } else if (q == 2) {
+        u = a->width - 1 - x;
+        v = a->height - 1 - y;
+      } else if (q == 3) {
+        u = y;
+        v = a->width - 1 - x;
+      }
+      b->pixels[(size_t)v * (size_t)b->width + (size_t)u] =
+          a->pixels[(size_t)y * (size_t)a->width + (size_t)x];
+    }
+  return b;
+}
+
+int mt_write_raw(const char *path, int w, int h, long n, long offset)
+{
+  FILE *f = fopen(path, "wb");
+  AdImageRGB *img = ad_image_rgb_new(w, h, 0);
+  int rc = f && img ? 0 : -1;
+  for (long i = 0; i < n && rc == 0; i++) {
+    mt_paint(img, i + offset);
+    size_t bytes = (size_t)w * (size_t)h * 3;
+    if (fwrite(img->pixels, 1, bytes, f) != bytes)
+      rc = -1;
+  }
+  if (f && fclose(f) != 0)
+    rc = -1;
+  ad_image_rgb_free(img);
+  if (rc != 0)
+    fprintf(stderr, "cannot write %s\n", path);
+  return rc;
+}
+
+int mt_have_encoder(const char *name)
+{
+  static char *list;
+  if (!list) {
+    const char *ff = mt_ffmpeg();
+    if (!ff)
+      return 0;
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "'%s' -hide_banner -encoders 2>/dev/null", ff);
+    FILE *p = popen(cmd, "r");
+    if (!p)
+      return 0;
+    size_t cap = 1 << 16, len = 0;
+    list = calloc(cap, 1);
+    char line[512];
+    while (list && fgets(line, sizeof line, p)) {
+      /* " V....D libx264   description": the second field is the name */
+      char flags[16], enc[128];
+      if (sscanf(line, " %15s %127s", flags, enc) != 2 || len + strlen(enc) + 3 >= cap)
+        continue;
+      len += (size_t)snprintf(list + len, cap - len, " %s ", enc);
+    }
+    pclose(p);
+    if (!list)
+      return 0;
+  }
+  char key[160];
+  snprintf(key, sizeof key, " %s ", name);
+  return strstr(list, key) != NULL;
+}
+
 void mt_shuffle(long *order, long n, unsigned seed)
 {
   unsigned long long s = seed * 2654435761ull + 1;

@@ -42,6 +42,16 @@ int mt_run_ffmpeg(const char *args);
  * added to the expected code. Returns the number of wrong frames. */
 long mt_check_all_frames(const char *path, long expect_frames, long offset);
 
+/* Writes n coded frames (w × h, any size) as raw packed RGB24 to path (an
+ * input for `ffmpeg -f rawvideo -pix_fmt rgb24`): frame i carries i + offset.
+ * 0 on success. */
+int mt_write_raw(const char *path, int w, int h, long n, long offset);
+/* 1 when the ffmpeg program has an encoder of that name (`ffmpeg -encoders`). */
+int mt_have_encoder(const char *name);
+
+/* A new grey image: `a` turned by deg clockwise (0, 90, 180, 270). */
+AdImage8 *mt_turn_grey(const AdImage8 *a, int deg);
+
 /* A permutation of 0 … n−1 from a fixed seed. */
 void mt_shuffle(long *order, long n, unsigned seed);
 

@@ -14,3 +14,10 @@ foreach name : ['access', 'edits', 'errors', 'sequence', 'cache', 'audio', 'back
       link_with: media_test_util, dependencies: media_dep, c_args: media_test_args),
     suite: 'core', env: test_env, timeout: 120)
 endforeach
+# Conformance matrix: files made by ffmpeg's other encoders and muxers
+# (HEVC, VP8/9, AV1, ProRes, DNxHR, FFV1, … phone MOVs, VFR, extra streams).
+test('core-media-matrix',
+  executable('test-core-media-matrix', 'test_media_matrix.c',
+    include_directories: [test_inc, include_directories('../../../core/src/media')],
+    link_with: media_test_util, dependencies: media_dep, c_args: media_test_args),
+  suite: ['core', 'slow'], env: test_env, timeout: 900)

@@ -194,30 +194,6 @@ static void test_other_codecs(void)
   }
 }
 
-/* Turns a grey image by `deg` clockwise (0, 90, 180, 270). */
-static AdImage8 *turn(const AdImage8 *a, int deg)
-{
-  int q = deg / 90;
-  AdImage8 *b = ad_image8_new(q % 2 ? a->height : a->width, q % 2 ? a->width : a->height, 0);
-  for (int y = 0; y < a->height; y++)
-    for (int x = 0; x < a->width; x++) {
-      int u = x, v = y;
-      if (q == 1) {
-        u = a->height - 1 - y;
-        v = x;
-      } else if (q == 2) {
-        u = a->width - 1 - x;
-        v = a->height - 1 - y;
-      } else if (q == 3) {
-        u = y;
-        v = a->width - 1 - x;
-      }
-      b->pixels[(size_t)v * (size_t)b->width + (size_t)u] =
-          a->pixels[(size_t)y * (size_t)a->width + (size_t)x];
-    }
-  return b;
-}
-
 /* The rotation tag: our frame turned by rotation_deg clockwise must be
  * what ffmpeg shows (it applies the tag itself). */
 static void test_rotation(void)
@@ -247,7 +223,7 @@ static void test_rotation(void)
     AD_CHECK_MSG(rot != 0 && rot % 90 == 0, "%s: rotation %d", names[k], rot);
     AdImage8 *g = ad_image8_new(W, H, 0);
     AD_CHECK(ad_video_read_grey(v, 0, g, &err) == AD_OK);
-    AdImage8 *t = turn(g, rot);
+    AdImage8 *t = mt_turn_grey(g, rot);
     int same = t->width == ref->width && t->height == ref->height;
     double mad = 0.0;
     for (size_t p = 0; same && p < (size_t)t->width * (size_t)t->height; p++)
