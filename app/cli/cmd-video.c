@@ -97,6 +97,10 @@ static int cmd_info(int argc, char **argv)
     printf(_("duration: %.3f s\n"), in->duration_s);
     printf(_("start time: %.3f s\n"), in->start_time_s);
     printf(_("rotation tag: %d°\n"), in->rotation_deg);
+    if (in->rotation_deg != 0)
+      printf(_("  not applied: frames, clicks and tracks are in the stored orientation "
+               "(%d × %d px; the picture is shown upright turned %d° clockwise)\n"),
+             in->width, in->height, in->rotation_deg);
     if (in->has_audio)
       printf(_("audio: yes, %d Hz\n"), in->audio_rate_hz);
     else

@@ -31,6 +31,9 @@ test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli
 # video-tracking
 test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+# a phone's rotation tag: video info, video frame and track in the stored orientation
+test('cli-video-rotation', python3, args: [files('test_video_rotation.py'), armdyn_cli],
+  suite: 'cli', env: test_env, timeout: 120)
 
 # results: armdyn-cli plot writes valid PNG, PDF and SVG files
 test('cli-plot', python3, args: [files('test_plot.py'), armdyn_cli],

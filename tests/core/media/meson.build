@@ -16,8 +16,14 @@ foreach name : ['access', 'edits', 'errors', 'sequence', 'cache', 'audio', 'back
 endforeach
 # Conformance matrix: files made by ffmpeg's other encoders and muxers
 # (HEVC, VP8/9, AV1, ProRes, DNxHR, FFV1, … phone MOVs, VFR, extra streams).
-test('core-media-matrix',
-  executable('test-core-media-matrix', 'test_media_matrix.c',
-    include_directories: [test_inc, include_directories('../../../core/src/media')],
-    link_with: media_test_util, dependencies: media_dep, c_args: media_test_args),
-  suite: ['core', 'slow'], env: test_env, timeout: 900)
+media_matrix = executable('test-core-media-matrix', 'test_media_matrix.c',
+  include_directories: [test_inc, include_directories('../../../core/src/media')],
+  link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
+test('core-media-matrix', media_matrix, suite: ['core', 'slow'], env: test_env, timeout: 900)
+# one file of the matrix per fix it led to, in the core suite (and valgrind)
+foreach c : [['opengop', 'h264-opengop.mp4'], ['mpeg-ps', 'mpeg2-interlaced.mpg'],
+    ['avi-bframes', 'h264-bf.avi'], ['two-video', 'two-video.mp4'], ['cover', 'cover.mp4'],
+    ['odd-size', 'odd-mpeg4.mp4'], ['alpha', 'prores-4444.mov']]
+  test('core-media-other-' + c[0], media_matrix, args: [c[1]], suite: 'core', env: test_env,
+    timeout: 120)
+endforeach

@@ -17,7 +17,9 @@
  * every frame read forwards, backwards and at random decodes to its own
  * index; the frame cache gives the reader's pixels byte for byte; the
  * intra proxy equals the source byte for byte and its reduced companion
- * (half size) carries the same index frame by frame. Suite `slow`. */
+ * (half size) carries the same index frame by frame. Suite `slow`
+ * (core-media-matrix); given a file's name, only that case (the
+ * core-media-other-* tests of the core suite: one file per fix it led to). */
 #include "ad_test.h"
 #include "media_test_util.h"
 
@@ -183,6 +185,7 @@ static const char *refusal(const char *name)
   return NULL;
 }
 
+static const char *only_case; /* one case by name (argument), NULL: all */
 static char raw_main[600], raw_small[600], png_path[600], srt_path[600];
 
 /* s with each @KEY@ replaced; malloc'd. */
@@ -384,7 +387,7 @@ static int make_inputs(int w, int h)
 
 static void test_matrix(void)
 {
-  const char *only = getenv("ARMDYN_MATRIX_ONLY"); /* one case by name, for debugging */
+  const char *only = only_case;
   int ran = 0, skipped = 0;
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     const Case *k = &cases[c];
@@ -442,10 +445,12 @@ static void test_matrix(void)
     check_cache_and_proxy(k, out, frames, w, h);
   }
   printf("%d files checked, %d skipped (encoder absent)\n", ran, skipped);
+  AD_CHECK_MSG(ran + skipped > 0, "no case named %s", only ? only : "");
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+  only_case = argc > 1 ? argv[1] : getenv("ARMDYN_MATRIX_ONLY");
   if (!mt_ffmpeg()) {
     printf("SKIP: the ffmpeg program is not installed\n");
     return AD_TEST_SKIP;
