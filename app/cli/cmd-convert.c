@@ -210,7 +210,11 @@ int ad_cli_convert(const AdCliGlobal *g, int argc, char **argv)
   unsigned char head[16];
   size_t n = fread(head, 1, sizeof head, f);
   fclose(f);
-  if (ad_markers_sniff(head, n) != AD_MARKERS_UNKNOWN)
+  /* A marker file in, or a marker file asked for (the reader then says what
+   * the input is not: empty, neither C3D nor TRC). */
+  const char *oe = ext(out);
+  if (ad_markers_sniff(head, n) != AD_MARKERS_UNKNOWN || strcasecmp(oe, "c3d") == 0 ||
+      strcasecmp(oe, "trc") == 0)
     return convert_markers(in, out, map);
   if (map) {
     ad_cli_error(CMD, "%s", _("--map applies to marker files (C3D or TRC) only"));

@@ -31,6 +31,9 @@ test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli
 # video-tracking
 test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
+# other systems' C3D/TRC files (BTKData) through convert and trial import
+test('cli-conformance-markers', python3, args: [files('test_conformance_markers.py'),
+    armdyn_cli], suite: ['cli', 'slow'], env: test_env, timeout: 300)
 # a phone's rotation tag: video info, video frame and track in the stored orientation
 test('cli-video-rotation', python3, args: [files('test_video_rotation.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)

@@ -90,6 +90,74 @@ static void test_by_content(void)
   rmdir(dir);
 }
 
+/* Replaces every 4-byte `from` in the file by `to` (a label in the C3D's
+ * parameter section); returns how many. */
+static int patch_file(const char *path, const char *from, const char *to)
+{
+  FILE *f = fopen(path, "r+b");
+  if (!f)
+    return 0;
+  unsigned char buf[8192];
+  size_t n = fread(buf, 1, sizeof buf, f);
+  int hits = 0;
+  for (size_t i = 0; i + 4 <= n; i++)
+    if (memcmp(buf + i, from, 4) == 0) {
+      memcpy(buf + i, to, 4);
+      hits++;
+    }
+  rewind(f);
+  fwrite(buf, 1, n, f);
+  fclose(f);
+  return hits;
+}
+
+/* Points of a C3D sharing a label (BTK's sample21 has two 'RANK'): all kept,
+ * numbered "MKA (1)", "MKA (2)", … in point order with their own data, so
+ * that nothing named 'MKA' shadows the others; when a numbered name is
+ * already taken, the file is refused naming the two points. */
+static void test_shared_c3d_labels(void)
+{
+  char dir[] = "/tmp/armdyn-markers-XXXXXX";
+  if (!mkdtemp(dir))
+    return;
+  char path[128];
+  snprintf(path, sizeof path, "%s/shared.c3d", dir);
+  const char *names[] = {"MKA_", "MKB_", "MKC_", "MKD_"};
+  AdTrc *t = ad_trc_new(2, 4, 100.0), *u = NULL;
+  for (size_t m = 0; m < 4; m++) {
+    ad_trc_set_name(t, m, names[m]);
+    for (size_t f = 0; f < 2; f++) {
+      ad_trc_set_point(t, f, m, (AdVec3){0.1 * (double)m, 0.01 * (double)f, 0.5});
+    }
+  }
+  AdError err;
+  AD_CHECK(ad_c3d_write(path, t, NULL, 0, &err) == AD_OK);
+  AD_CHECK(patch_file(path, "MKB_", "MKA_") == 1 && patch_file(path, "MKD_", "MKA_") == 1);
+  AD_CHECK_MSG(ad_markers_read(path, &u, NULL, &err) == AD_OK, "%s", err.message);
+  if (u && u->n_markers == 4) {
+    const char *want[] = {"MKA_ (1)", "MKA_ (2)", "MKC_", "MKA_ (3)"};
+    for (size_t m = 0; m < 4; m++) {
+      AD_CHECK_MSG(strcmp(u->names[m], want[m]) == 0, "point %zu: '%s'", m + 1, u->names[m]);
+      AD_CHECK_ABS(ad_trc_point(u, 1, m).x, 0.1 * (double)m, 1e-6);
+      AD_CHECK_ABS(ad_trc_point(u, 1, m).y, 0.01, 1e-6);
+    }
+  }
+  ad_trc_free(u);
+  u = NULL;
+  /* "MKA_ (2)" exists already: two points would share it */
+  ad_trc_set_name(t, 2, "MKA_ (2)");
+  AD_CHECK(ad_c3d_write(path, t, NULL, 0, &err) == AD_OK);
+  AD_CHECK(patch_file(path, "MKB_", "MKA_") == 1);
+  AD_CHECK(ad_markers_read(path, &u, NULL, &err) == AD_ERR_PARSE);
+  AD_CHECK_MSG(strstr(err.message, "shared.c3d") && strstr(err.message, "'MKA_ (2)'") &&
+                   strstr(err.message, "points 2 and 3"),
+               "%s", err.message);
+  ad_trc_free(u);
+  ad_trc_free(t);
+  remove(path);
+  rmdir(dir);
+}
+
 static void test_map_parse(void)
 {
   AdMarkerMap *m = NULL;
@@ -161,6 +229,7 @@ int main(void)
 {
   AD_TEST_RUN(test_trc_commas);
   AD_TEST_RUN(test_by_content);
+  AD_TEST_RUN(test_shared_c3d_labels);
   AD_TEST_RUN(test_map_parse);
   AD_TEST_RUN(test_map_apply);
   return ad_test_finish();
