@@ -9,6 +9,8 @@
 
 #include <libavutil/pixdesc.h>
 #include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
 
 static int sws_space(enum AVColorSpace cs)
 {
@@ -38,10 +40,32 @@ static AdStatus convert(const char *path, struct SwsContext **ctx, const AVFrame
     sws_setColorspaceDetails(*ctx, sws_getCoefficients(sws_space(f->colorspace)), full,
                              sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
   }
-  uint8_t *planes[4] = {dst, NULL, NULL, NULL};
-  int strides[4] = {stride, 0, 0, 0};
+  /* libswscale's SIMD YUV → RGB converters write whole blocks of 16 pixels:
+   * for a width that is not a multiple of 16 they write up to 16 pixels past
+   * each row's end (measured: 4:2:0 and 4:2:2 to RGB24 and RGB32, e.g. a
+   * phone's 1080-wide portrait frame, DV's half width 360, a view's size).
+   * Within the image that lands on the next row, rewritten after; past the
+   * last row it would be outside the caller's buffer. Such a conversion goes
+   * through a padded scratch image, copied row by row. */
+  int bpp = dst_fmt == AV_PIX_FMT_RGB24 ? 3 : dst_fmt == AV_PIX_FMT_GRAY8 ? 1 : 4;
+  unsigned char *scratch = NULL;
+  int s_stride = stride;
+  if (dst_w % 16 != 0 && stride < bpp * (dst_w + 16)) {
+    s_stride = bpp * (dst_w + 16 - dst_w % 16) + 64;
+    scratch = malloc((size_t)s_stride * (size_t)dst_h + 64);
+    if (!scratch)
+      return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
+  }
+  uint8_t *planes[4] = {scratch ? scratch : dst, NULL, NULL, NULL};
+  int strides[4] = {s_stride, 0, 0, 0};
   int h = sws_scale(*ctx, (const uint8_t *const *)f->data, f->linesize, 0, f->height, planes,
                     strides);
+  if (scratch) {
+    for (int r = 0; r < dst_h && h == dst_h; r++)
+      memcpy(dst + (size_t)r * (size_t)stride, scratch + (size_t)r * (size_t)s_stride,
+             (size_t)bpp * (size_t)dst_w);
+    free(scratch);
+  }
   if (h != dst_h)
     return ad_error_set(err, AD_ERR_PARSE, "%s: pixel conversion failed", path);
   return AD_OK;

@@ -6,9 +6,10 @@
  * full-range MJPEG 4:2:2, H.264 4:2:2 / 4:4:4 / 10-bit / open GOP / 16
  * B-frames with a pyramid / interlaced in MPEG-TS, MPEG-2 in MPEG-PS,
  * Xvid and H.264 with B-frames in AVI, WMV in ASF, Theora in Ogg, odd frame
- * sizes, a phone-like MOV (rotation tag 90° / 270°, AAC, an edit list),
- * variable frame rate, a second (smaller) video stream, a cover picture,
- * subtitle or audio streams before the video. A case whose encoder this
+ * sizes, DV (PAL, interlaced) in DV and AVI, HEVC with open GOPs in MPEG-TS,
+ * a phone-like MOV (rotation tag 90° / 270°, AAC, an edit list), variable
+ * frame rate, a second (smaller) video stream, a cover picture, a timecode
+ * (data), subtitle or audio stream before the video. A case whose encoder this
  * ffmpeg lacks is skipped with a message.
  *
  * For each file: the metadata (frames, rate, size, rotation, variable
@@ -118,6 +119,13 @@ static const Case cases[] = {
   {"h264-interlaced.mts", "libx264", NULL,
    "@RAW@ " X264 " -flags +ildct+ilme -x264-params tff=1:keyint=12:bframes=2 @OUT@", 0, 0,
    "h264", 0, 0, 0, 0, 0},
+  {"hevc-opengop.ts", "libx265", NULL,
+   "@RAW@ -c:v libx265 -preset ultrafast -x265-params bframes=3:keyint=12:open-gop=1:log-level=0 "
+   "@OUT@", 0, 0, "hevc", 0, 0, 0, 0, 0},
+  {"dv-pal.dv", "dvvideo", NULL, "@RAW@ -c:v dvvideo -pix_fmt yuv420p @OUT@", 720, 576, "dvvideo",
+   0, 0, 0, 0, 0},
+  {"dv-pal.avi", "dvvideo", NULL, "@RAW@ -c:v dvvideo -pix_fmt yuv422p @OUT@", 720, 576,
+   "dvvideo", 0, 0, 0, 0, 0},
   {"mpeg2-interlaced.mpg", "mpeg2video", NULL,
    "@RAW@ -c:v mpeg2video -q:v 2 -bf 2 -g 12 -flags +ildct+ilme -top 1 @OUT@", 0, 0,
    "mpeg2video", 0, 0, 0, 0, 0},
@@ -165,6 +173,8 @@ static const Case cases[] = {
   {"cover.mp4", "libx264 png", NULL,
    "@PNG@ @RAW@ -map 0:v -map 1:v -c:v:0 png -disposition:v:0 attached_pic -c:v:1 libx264 "
    "-preset veryfast -crf 16 -bf 2 -g 12 @OUT@", 0, 0, "h264", 0, 0, 0, 0, 0},
+  {"data-first.mov", "libx264", "@RAW@ " X264 " -bf 2 -g 12 -timecode 01:00:00:00 @TMP@",
+   "-i @TMP@ -map 0:d -map 0:v -c copy @OUT@", 0, 0, "h264", 0, 0, 0, 0, 0},
   {"subtitle-first.mkv", "libx264 srt", NULL,
    "@SRT@ @RAW@ -map 0:s -map 1:v -c:s srt " X264 " -bf 2 -g 12 @OUT@", 0, 0, "h264", 0, 0, 0,
    0, 0},
@@ -409,7 +419,7 @@ static void test_matrix(void)
       continue;
     char out[600], tmp[640];
     mt_path(out, sizeof out, k->name);
-    snprintf(tmp, sizeof tmp, "%s.src.mp4", out);
+    snprintf(tmp, sizeof tmp, "%s.src.mov", out);
     int ok = 1;
     if (k->pre) {
       char *a = expand(k->pre, k, tmp, out);
