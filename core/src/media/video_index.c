@@ -29,11 +29,11 @@ static int cmp_i64(const void *a, const void *b)
 }
 
 /* 1 when an H.264 packet holds an IDR picture (NAL unit type 5), in Annex B
- * (start codes: MPEG-TS, raw) or length-prefixed (MP4, MKV: `len_size`
- * bytes of length before each unit). */
+ * (len_size 0: start codes, MPEG-TS, raw) or length-prefixed (MP4, MKV:
+ * `len_size` bytes of length before each unit). */
 static int h264_has_idr(const uint8_t *p, int size, int len_size)
 {
-  if (size >= 4 && p[0] == 0 && p[1] == 0 && (p[2] == 1 || (p[2] == 0 && p[3] == 1))) {
+  if (len_size == 0) {
     for (int i = 0; i + 3 < size; i++)
       if (p[i] == 0 && p[i + 1] == 0 && p[i + 2] == 1 && (p[i + 3] & 0x1f) == 5)
         return 1;
@@ -64,8 +64,9 @@ static int h264_unclean_key(const AdVideo *v, const AVPacket *pkt)
                                             AV_CODEC_ID_H264)
     return 0;
   const AVCodecParameters *par = v->fmt->streams[v->stream]->codecpar;
+  /* an avcC record (version 1) says length-prefixed units and their size */
   int len_size = par->extradata_size > 4 && par->extradata[0] == 1 ? (par->extradata[4] & 3) + 1
-                                                                    : 4;
+                                                                    : 0;
   return !h264_has_idr(pkt->data, pkt->size, len_size);
 }
 

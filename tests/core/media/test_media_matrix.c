@@ -22,6 +22,7 @@
  * (core-media-matrix); given a file's name, only that case (the
  * core-media-other-* tests of the core suite: one file per fix it led to). */
 #include "ad_test.h"
+#include "media_private.h"
 #include "media_test_util.h"
 
 #include <stdlib.h>
@@ -308,6 +309,18 @@ static void check_info(const Case *k, const char *path, long frames, int w, int 
   }
   if (k->rotation)
     check_rotation(k, v, path);
+  if (strcmp(in->codec, "h264") == 0) {
+    /* recovery-point key frames (not IDRs) found only in the open-GOP files,
+     * in MP4/MKV's length-prefixed units as in MPEG-TS's start codes */
+    long keys = 0, unclean = 0;
+    for (long d = 0; d < v->n_pk; d++) {
+      keys += v->pk[d].key;
+      unclean += v->pk[d].key && v->pk[d].open;
+    }
+    int open_gop = strstr(k->name, "opengop") != NULL;
+    AD_CHECK_MSG(open_gop ? unclean > 0 : unclean == 0, "%s: %ld of %ld key frames not IDRs",
+                 k->name, unclean, keys);
+  }
   AdImageRGB *img = ad_image_rgb_new(in->width, in->height, 0);
   if (ad_video_read_rgb(v, 0, img, &err) == AD_OK) {
     double d = colour_diff(img, k->offset);
@@ -320,6 +333,27 @@ static void check_info(const Case *k, const char *path, long frames, int w, int 
   }
   ad_image_rgb_free(img);
   ad_video_free(v);
+}
+
+/* Every frame read once in a random order carries its own index; the
+ * number that do not. */
+static long check_random(const char *path, long frames, long offset)
+{
+  AdVideo *v = NULL;
+  AdError err;
+  if (ad_video_open(path, NULL, &v, &err) != AD_OK || ad_video_info(v)->n_frames != frames) {
+    ad_video_free(v);
+    return frames;
+  }
+  AdImageRGB *img = ad_image_rgb_new(ad_video_info(v)->width, ad_video_info(v)->height, 0);
+  long order[N], wrong = 0;
+  mt_shuffle(order, frames, 29);
+  for (long j = 0; j < frames; j++)
+    wrong += ad_video_read_rgb(v, order[j], img, &err) != AD_OK ||
+             mt_read_rgb(img) != order[j] + offset;
+  ad_image_rgb_free(img);
+  ad_video_free(v);
+  return wrong;
 }
 
 /* The cache gives the reader's pixels; the proxy the same bytes; the
@@ -450,9 +484,13 @@ static void test_matrix(void)
     }
     long frames = k->frames ? k->frames : N;
     check_info(k, out, frames, w, h);
-    long wrong = mt_check_all_frames(out, frames, k->offset);
+    /* under the memory checker (ARMDYN_TRACK_QUICK, scripts/test.sh): one
+     * random-order pass instead of the six orders */
+    long wrong = getenv("ARMDYN_TRACK_QUICK") ? check_random(out, frames, k->offset)
+                                              : mt_check_all_frames(out, frames, k->offset);
     AD_CHECK_MSG(wrong == 0, "%s: %ld reads not their frame", k->name, wrong);
-    check_cache_and_proxy(k, out, frames, w, h);
+    if (!getenv("ARMDYN_TRACK_QUICK") || strstr(k->name, "odd") || strstr(k->name, "4444"))
+      check_cache_and_proxy(k, out, frames, w, h); /* the proxy's fixes, under valgrind too */
   }
   printf("%d files checked, %d skipped (encoder absent)\n", ran, skipped);
   AD_CHECK_MSG(ran + skipped > 0, "no case named %s", only ? only : "");
