@@ -4,7 +4,7 @@
  * of media_test_util.h — HEVC 8/10-bit, VP8/VP9, AV1 (three encoders),
  * ProRes, DNxHR, FFV1, HuffYUV, Ut Video, CineForm, QuickTime RLE,
  * full-range MJPEG 4:2:2, H.264 4:2:2 / 4:4:4 / 10-bit / open GOP / 16
- * B-frames with a pyramid / interlaced in MPEG-TS, MPEG-2 in MPEG-PS,
+ * B-frames with a pyramid / periodic intra refresh / interlaced in MPEG-TS, MPEG-2 in MPEG-PS,
  * Xvid and H.264 with B-frames in AVI, WMV in ASF, Theora in Ogg, odd frame
  * sizes, DV (PAL, interlaced) in DV and AVI, HEVC with open GOPs in MPEG-TS,
  * a phone-like MOV (rotation tag 90° / 270°, AAC, an edit list), variable
@@ -117,6 +117,9 @@ static const Case cases[] = {
   {"h264-b16.mkv", "libx264", NULL,
    "@RAW@ " X264 " -x264-params bframes=16:b-pyramid=strict:b-adapt=2:keyint=24 @OUT@", 0, 0,
    "h264", 0, 0, 0, 0, 0},
+  {"h264-intra-refresh.mp4", "libx264", NULL,
+   "@RAW@ " X264 " -x264-params intra-refresh=1:keyint=10:bframes=0 @OUT@", 0, 0, "h264", 0, 0, 0,
+   0, 0},
   {"h264-interlaced.mts", "libx264", NULL,
    "@RAW@ " X264 " -flags +ildct+ilme -x264-params tff=1:keyint=12:bframes=2 @OUT@", 0, 0,
    "h264", 0, 0, 0, 0, 0},
@@ -310,14 +313,15 @@ static void check_info(const Case *k, const char *path, long frames, int w, int 
   if (k->rotation)
     check_rotation(k, v, path);
   if (strcmp(in->codec, "h264") == 0) {
-    /* recovery-point key frames (not IDRs) found only in the open-GOP files,
-     * in MP4/MKV's length-prefixed units as in MPEG-TS's start codes */
+    /* recovery-point key frames (not IDRs) found only in the open-GOP and
+     * intra-refresh files, in MP4/MKV's length-prefixed units as in
+     * MPEG-TS's start codes */
     long keys = 0, unclean = 0;
     for (long d = 0; d < v->n_pk; d++) {
       keys += v->pk[d].key;
       unclean += v->pk[d].key && v->pk[d].open;
     }
-    int open_gop = strstr(k->name, "opengop") != NULL;
+    int open_gop = strstr(k->name, "opengop") || strstr(k->name, "intra-refresh");
     AD_CHECK_MSG(open_gop ? unclean > 0 : unclean == 0, "%s: %ld of %ld key frames not IDRs",
                  k->name, unclean, keys);
   }
