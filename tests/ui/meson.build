@@ -329,3 +329,16 @@ test('chooser-store', test_chooser_store,
   env: ui_test_env,
   suite: 'ui',
   timeout: 60)
+
+# A phone video's rotation tag: the digitiser's frames (its views' frame
+# source) are in the stored orientation, as video frame and track.
+test('frame-source-rotation', executable('test-frame-source-rotation',
+    'test-frame-source-rotation.c',
+    include_directories: [config_inc, test_inc],
+    dependencies: [ui_dep],
+    c_args: ['-DFFMPEG_PROGRAM="@0@"'.format(find_program('ffmpeg', required: false).found()
+      ? find_program('ffmpeg', required: false).full_path() : '')],
+    install: false),
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
