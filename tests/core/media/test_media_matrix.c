@@ -161,6 +161,18 @@ static const Case cases[] = {
    "@RAW@ @SINE@ -c:v libx265 -preset ultrafast -x265-params bframes=3:keyint=15:log-level=0 "
    "-tag:v hvc1 -c:a aac -shortest @TMP@",
    "-i @TMP@ -c copy -metadata:s:v rotate=90 @OUT@", 0, 0, "hevc", 0, 0, 90, 0, 0},
+  /* an iPhone's HDR video: HEVC Main 10, BT.2020 matrix and primaries, HLG,
+   * portrait; an Android phone's full-range BT.709 H.264 */
+  {"phone-hdr-hevc.mov", "libx265 aac",
+   "@RAW@ @SINE@ -vf scale=out_color_matrix=bt2020:out_range=tv,format=yuv420p10le -c:v libx265 "
+   "-preset ultrafast -x265-params bframes=2:keyint=15:log-level=0 -colorspace bt2020nc "
+   "-color_primaries bt2020 -color_trc arib-std-b67 -color_range tv -tag:v hvc1 -c:a aac "
+   "-shortest @TMP@",
+   "-i @TMP@ -c copy -metadata:s:v rotate=90 @OUT@", 0, 0, "hevc", 0, 0, 90, 0, 0},
+  {"phone-fullrange-709.mp4", "libx264", NULL,
+   "@RAW@ -vf scale=out_color_matrix=bt709:out_range=pc,format=yuvj420p " X264
+   " -colorspace bt709 -color_primaries bt709 -color_trc bt709 -color_range pc -bf 2 -g 15 @OUT@",
+   0, 0, "h264", 0, 0, 0, 0, 0},
   /* variable frame rate: intervals of 56, 24 and 40 ms in turn */
   {"vfr.mp4", "libx264", NULL,
    "@RAW@ -vf \"settb=1/1000,setpts=(N+0.4*eq(mod(N\\,3)\\,1))/25/TB\" -fps_mode vfr "
