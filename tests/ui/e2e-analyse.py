@@ -11,9 +11,10 @@ workspace volume, reach) equal to those of the CLI's `--summary` S.json on
 the same points. Then the Results cursor and the digitiser's frame, both
 ways, in the window: a click in the moments plot moves the digitiser to
 frame round(t × rate); → in the digitiser moves the cursor to frame / rate.
-Screenshot analyse.png (analyse-it.png).
+Screenshot analyse.png (analyse-it.png; analyse-it_IT.png on the real
+Italian locale, it_IT.UTF-8, whose numbers must be stored the same).
 
-usage: e2e-analyse.py ARMDYN ARMDYN_CLI DB_PROBE [it]   (exit 77 = skipped)
+usage: e2e-analyse.py ARMDYN ARMDYN_CLI DB_PROBE [it|it_IT]   (exit 77 = skipped)
 """
 import csv
 import json
@@ -35,7 +36,9 @@ tree = e2e.dogtail()
 e2e.timeout = 30
 
 app_path, cli, probe = sys.argv[1:4]
-italian = len(sys.argv) > 4 and sys.argv[4] == "it"
+lang = sys.argv[4] if len(sys.argv) > 4 else ""
+italian = lang in ("it", "it_IT")
+real_locale = lang == "it_IT"  # it_IT.UTF-8: a decimal comma in LC_NUMERIC
 tmp = e2e.private_dirs()
 artefacts = os.environ.get("ARTEFACTS", tmp)
 e2e.screenshot = os.path.join(artefacts, "analyse-failed.png")
@@ -51,6 +54,8 @@ if any(t[3] != "0" for t in trials):
 env = dict(os.environ)
 if italian:
     env["LANGUAGE"] = "it"
+if real_locale:
+    e2e.italian_locale(env)
 e2e.forget_stale_bus()  # the application finds the live bus
 proc = subprocess.Popen([app_path, "--db", db], env=env)
 e2e.procs.append(proc)
@@ -71,7 +76,7 @@ def show_step(prefix, png):
     e2e.shoot(os.path.join(artefacts, png))
 
 
-suffix = "-it" if italian else ""
+suffix = "-" + lang if lang else ""
 show_step("Calibration" if not italian else "Calibrazione", "window-calibration%s.png" % suffix)
 show_step("Static trial" if not italian else "Prova statica", "window-static%s.png" % suffix)
 show_step("Dynamic trials" if not italian else "Prove dinamiche", "window-dynamic%s.png" % suffix)
@@ -98,7 +103,7 @@ wait_for(lambda: [r for r in e2e.list_items(win)
          "the Analysis step shown", 10)
 elapsed = time.time() - t0
 time.sleep(0.5)
-e2e.shoot(os.path.join(artefacts, "analyse-it.png" if italian else "analyse.png"))
+e2e.shoot(os.path.join(artefacts, "analyse%s.png" % suffix))
 
 # The Results cursor and the digitiser's frame move together (issue 13,
 # ui/shell/ad-cursor-link.c): the trial opened in the digitiser; a real
@@ -164,9 +169,11 @@ proc.wait(10)
 trials = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
 if [t[3] for t in trials if t[0] == dynamic_id] != ["1"]:
     fail("expected one analysis of the dynamic trial in the store, got %s" % trials)
-if italian:
+if italian and not real_locale:
     # The analysis does not depend on the language of the window: the
-    # English run compares its numbers with the CLI chain's.
+    # English run compares its numbers with the CLI chain's (and so does
+    # the run on it_IT.UTF-8, where a printf or strtod of the window's
+    # process would see a decimal comma).
     print("ok: analysed through the Analyse button in %.1f s (Italian window)" % elapsed)
     sys.exit(0)
 

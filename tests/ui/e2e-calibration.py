@@ -9,9 +9,10 @@ calibrate --session` into a second session: the stored 3D error, RMS
 residuals and DLT parameters must be equal (one shared solver), the 3D
 error must be good (< 2 mm: the true points were clicked), and the stored
 clicks must lie within 0.1 px of the true blob centres (snap to blob).
-Screenshots: calibration.png (and calibration-it.png with LANGUAGE=it).
+Screenshots: calibration.png (and calibration-it.png with LANGUAGE=it,
+calibration-it_IT.png on the real Italian locale it_IT.UTF-8).
 
-usage: e2e-calibration.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it]   (exit 77 = skipped)
+usage: e2e-calibration.py ARMDYN ARMDYN_CLI DB_PROBE CUBE_CSV [it|it_IT]   (exit 77 = skipped)
 """
 import math
 import os
@@ -29,7 +30,9 @@ e2e.wait_for_bus()
 tree = e2e.dogtail()
 
 app_path, cli, probe, cube_csv = sys.argv[1:5]
-italian = len(sys.argv) > 5 and sys.argv[5] == "it"
+lang = sys.argv[5] if len(sys.argv) > 5 else ""
+italian = lang in ("it", "it_IT")
+real_locale = lang == "it_IT"  # it_IT.UTF-8: a decimal comma in LC_NUMERIC
 tmp = e2e.private_dirs()
 artefacts = os.environ.get("ARTEFACTS", tmp)
 e2e.screenshot = os.path.join(artefacts, "calibration-failed.png")
@@ -53,6 +56,8 @@ with open(os.path.join(os.environ["XDG_CONFIG_HOME"], "user-dirs.dirs"), "w") as
 env = dict(os.environ)
 if italian:
     env["LANGUAGE"] = "it"
+if real_locale:
+    e2e.italian_locale(env)
 e2e.forget_stale_bus()  # the application finds the live bus
 
 
@@ -179,7 +184,7 @@ for c in (1, 2):
             xdo("mousemove", int(x0 + view.size[0] * 0.3), int(y0 + view.size[1] * 0.4))
             time.sleep(0.4)
             e2e.shoot(os.path.join(
-                artefacts, "calibration-predicted%s.png" % ("-it" if italian else "")))
+                artefacts, "calibration-predicted%s.png" % ("-" + lang if lang else "")))
         if ("ring" if not italian else "anello") in text:
             predicted[c] += 1
         (vx, vy), (vw, vh) = view.position, view.size
@@ -211,7 +216,7 @@ def final_verdict():
 
 vtext = wait_for(final_verdict, "the verdict to give the stored 3D error", 10, give_up=False) \
     or verdict.queryText().getText(0, -1)
-e2e.shoot(os.path.join(artefacts, "calibration-it.png" if italian else "calibration.png"))
+e2e.shoot(os.path.join(artefacts, "calibration%s.png" % ("-" + lang if lang else "")))
 print("verdict:", vtext, "after", clicks, "clicks")
 proc.terminate()
 proc.wait(10)
@@ -260,7 +265,10 @@ if not e3d < 5.0:
     fail("3D error %.3f mm with the true points clicked (expected < 5 mm)" % e3d)
 words = (("buono", "accettabile") if italian else ("good", "acceptable"))
 word = words[0] if e3d <= 2.0 else words[1]
-if "%.2f" % e3d not in vtext.replace(",", ".") or word not in vtext:
-    fail("verdict '%s' does not say %.2f mm, %s" % (vtext, e3d, word))
+# The window shows numbers in its language: a decimal comma in Italian,
+# whatever the C library's locale (C.UTF-8 or it_IT.UTF-8).
+shown = "%.2f" % e3d if not italian else ("%.2f" % e3d).replace(".", ",")
+if shown not in vtext or word not in vtext:
+    fail("verdict '%s' does not say %s mm, %s" % (vtext, shown, word))
 print("ok: %d real clicks; 3D error %.4f mm stored, equal to armdyn-cli calibrate's; verdict: %s"
       % (clicks, gui[0]["e3d"], vtext))

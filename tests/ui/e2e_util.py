@@ -76,6 +76,18 @@ def dogtail(delay=0.05):
     return tree
 
 
+def italian_locale(env):
+    """Puts env on the real Italian locale (it_IT.UTF-8: LC_NUMERIC has a
+    decimal comma) besides the Italian catalogue; skips when the machine
+    has not generated that locale (scripts/deps.sh does)."""
+    have = subprocess.run(["locale", "-a"], capture_output=True, text=True).stdout.split()
+    if not any(l.lower().replace("-", "") == "it_it.utf8" for l in have):
+        skip("the it_IT.UTF-8 locale is not generated (locale -a); scripts/deps.sh generates it")
+    env["LANGUAGE"] = "it"
+    env["LANG"] = env["LC_ALL"] = "it_IT.UTF-8"
+    return env
+
+
 def private_dirs():
     """A fresh temporary folder, holding XDG_DATA_HOME and XDG_CONFIG_HOME
     (no settings or recent files from the user); returns it."""

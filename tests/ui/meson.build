@@ -181,20 +181,24 @@ if system_python.found()
     is_parallel: false,
     timeout: 240)
 endif
-# The same in Italian (screenshot calibration-it.png).
+# The same in Italian (screenshot calibration-it.png), and on the real
+# Italian locale it_IT.UTF-8 (decimal comma in LC_NUMERIC; skips when the
+# locale is not generated).
 if system_python.found()
-  test('e2e-calibration-it', system_python,
-    args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
-           meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv', 'it'],
-    env: ui_test_env,
-    suite: 'ui',
-    is_parallel: false,
-    timeout: 240)
+  foreach lang : ['it', 'it_IT']
+    test('e2e-calibration-' + lang, system_python,
+      args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
+             meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv', lang],
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 240)
+  endforeach
 endif
 
 # The Analyse button: the demo session to a stored analysis equal to the CLI chain's.
 if system_python.found()
-  foreach lang : ['', 'it']
+  foreach lang : ['', 'it', 'it_IT']
     test(lang == '' ? 'e2e-analyse' : 'e2e-analyse-' + lang, system_python,
       args: [files('e2e-analyse.py'), armdyn_gui, armdyn_cli, db_probe] + (lang == '' ? [] : [lang]),
       env: ui_test_env,

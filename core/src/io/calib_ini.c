@@ -28,7 +28,7 @@ static void put_name(FILE *f, const char *key, const char *value)
 static void put_mm(FILE *f, const char *key, double m)
 {
   if (isfinite(m))
-    fprintf(f, "%s = %.17g\n", key, m * 1e3);
+    ad_io_fprintf(f, "%s = %.17g\n", key, m * 1e3);
 }
 
 AdStatus ad_calib_write(const char *path, const AdCalib *calib, AdError *err)
@@ -65,13 +65,13 @@ AdStatus ad_calib_write(const char *path, const AdCalib *calib, AdError *err)
     if (calib->n_points[k])
       fprintf(f, "points = %zu\n", calib->n_points[k]);
     if (isfinite(calib->rms_px[k]))
-      fprintf(f, "rms_px = %.17g\n", calib->rms_px[k]);
+      ad_io_fprintf(f, "rms_px = %.17g\n", calib->rms_px[k]);
     for (int i = 0; i < 11; i++)
-      fprintf(f, "L%d = %.17g\n", i + 1, calib->cameras[k].L[i]);
+      ad_io_fprintf(f, "L%d = %.17g\n", i + 1, calib->cameras[k].L[i]);
     for (int i = 0; i < 5; i++)
-      fprintf(f, "L%d = %.17g\n", i + 12, calib->cameras[k].dist[i]);
+      ad_io_fprintf(f, "L%d = %.17g\n", i + 12, calib->cameras[k].dist[i]);
     if (calib->cameras[k].has_centre)
-      fprintf(f, "u0_px = %.17g\nv0_px = %.17g\n", calib->cameras[k].centre_px[0],
+      ad_io_fprintf(f, "u0_px = %.17g\nv0_px = %.17g\n", calib->cameras[k].centre_px[0],
               calib->cameras[k].centre_px[1]);
   }
   int bad = ferror(f);

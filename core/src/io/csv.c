@@ -267,7 +267,7 @@ AdStatus ad_csv_double(const AdCsv *csv, size_t row, size_t col, double *value, 
     return ad_csv_cell_error(csv, row, col, err, "is empty where a number is expected");
   char *end = NULL;
   errno = 0;
-  double v = strtod(s, &end);
+  double v = ad_io_strtod(s, &end);
   if (end == s || *end != '\0')
     return ad_csv_cell_error(csv, row, col, err, "is not a number");
   /* ERANGE with a finite result is an underflow to a tiny or subnormal

@@ -9,6 +9,7 @@
 
 #include "armdyn/csv.h"
 #include "armdyn/invdyn.h"
+#include "textfile.h"
 
 static const char *const coord_names[7] = {"x", "y", "z", "e0", "e1", "e2", "e3"};
 static const char *const order_suffix[3] = {"", "d", "dd"};
@@ -144,11 +145,11 @@ AdStatus ad_kinematics_csv_write(const char *path, const AdKinematics *k, AdErro
     }
   fputc('\n', f);
   for (size_t r = 0; r < k->n_frames; r++) {
-    fprintf(f, "%.17g", k->t[r]);
+    ad_io_fprintf(f, "%.17g", k->t[r]);
     const double *src[3] = {k->q + r * AD_NQ, k->qd + r * AD_NQ, k->qdd + r * AD_NQ};
     for (int o = 0; o < 3; o++)
       for (int i = 0; i < AD_NQ; i++)
-        fprintf(f, ",%.17g", src[o][i]);
+        ad_io_fprintf(f, ",%.17g", src[o][i]);
     fputc('\n', f);
   }
   int bad = ferror(f);

@@ -2,6 +2,8 @@
  * analysis' joint angles, torques and clinical moments for OpenSim. */
 #include "armdyn/mot.h"
 
+#include "textfile.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -40,11 +42,11 @@ AdStatus ad_mot_write(const char *path, const char *title, int in_degrees, const
     fprintf(f, "\t%s", names[c]);
   fputc('\n', f);
   for (size_t r = 0; r < n_rows; r++) {
-    fprintf(f, "%.8f", time[r]);
+    ad_io_fprintf(f, "%.8f", time[r]);
     for (size_t c = 0; c < n_cols; c++) {
       double v = data[r * n_cols + c];
       if (isfinite(v))
-        fprintf(f, "\t%.10g", v);
+        ad_io_fprintf(f, "\t%.10g", v);
       else
         fputs("\tNaN", f);
     }

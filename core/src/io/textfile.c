@@ -1,9 +1,11 @@
-/* textfile.c — whole-file reading, number parsing and duplicate finding
- * for the text formats of core/src/io (TRC, calib.ini, point tables). See
+/* textfile.c — whole-file reading, number parsing and writing in the C
+ * locale, and duplicate finding for the text formats of core/src/io (TRC,
+ * calib.ini, point tables, CSV). See
  * textfile.h. */
 #include "textfile.h"
 
 #include <errno.h>
+#include <locale.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -99,11 +101,53 @@ AdStatus ad_io_parse_error(AdError *err, const char *name, long line, const char
   return st;
 }
 
+/* The C locale for this thread, or (locale_t)0 when none could be made
+ * (the process' locale is then used: C for the CLI). *old gets the
+ * thread's locale to give back to uselocale. */
+static locale_t c_numeric_begin(locale_t *old)
+{
+  locale_t c = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+  *old = c ? uselocale(c) : (locale_t)0;
+  return c;
+}
+
+static void c_numeric_end(locale_t c, locale_t old)
+{
+  if (!c)
+    return;
+  uselocale(old);
+  freelocale(c);
+}
+
+double ad_io_strtod(const char *s, char **end)
+{
+  locale_t old;
+  locale_t c = c_numeric_begin(&old);
+  errno = 0;
+  double v = strtod(s, end);
+  int e = errno;
+  c_numeric_end(c, old);
+  errno = e;
+  return v;
+}
+
+int ad_io_fprintf(FILE *f, const char *fmt, ...)
+{
+  locale_t old;
+  locale_t c = c_numeric_begin(&old);
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vfprintf(f, fmt, ap);
+  va_end(ap);
+  c_numeric_end(c, old);
+  return n;
+}
+
 int ad_io_parse_double(const char *s, double *value)
 {
   char *end = NULL;
   errno = 0;
-  double v = strtod(s, &end);
+  double v = ad_io_strtod(s, &end);
   /* ERANGE with a finite result is an underflow to a tiny or subnormal
    * value, a valid number (as in csv.c); only overflow is refused. */
   if (end == s || !ad_io_is_blank(end) || !isfinite(v) || (errno == ERANGE && fabs(v) == HUGE_VAL))

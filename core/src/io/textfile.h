@@ -1,10 +1,11 @@
 /* textfile.h — private helpers of core/src/io: whole-file reading and line
- * splitting shared by the TRC, calib.ini and point-table readers. Not a
- * public API. */
+ * splitting shared by the TRC, calib.ini and point-table readers, and the
+ * C-locale number reading and writing of every file. Not a public API. */
 #ifndef ARMDYN_IO_TEXTFILE_H
 #define ARMDYN_IO_TEXTFILE_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "armdyn/status.h"
 
@@ -27,6 +28,15 @@ char *ad_io_copy_text(const char *text);
  * "name: reason", and err->line to line (or -1); returns AD_ERR_PARSE. */
 __attribute__((format(printf, 4, 5)))
 AdStatus ad_io_parse_error(AdError *err, const char *name, long line, const char *fmt, ...);
+
+/* strtod and fprintf in the C locale ('.' is the decimal point) whatever
+ * the process' LC_NUMERIC: a file is read and written the same in every
+ * language (the GUI runs under the user's locale, it_IT.UTF-8 has a
+ * decimal comma). Thread-safe (uselocale is per thread); errno as strtod
+ * leaves it. Every number of core/src/io goes through these two. */
+double ad_io_strtod(const char *s, char **end);
+__attribute__((format(printf, 2, 3)))
+int ad_io_fprintf(FILE *f, const char *fmt, ...);
 
 /* Parses the whole of s (leading and trailing blanks allowed) as a finite
  * double; returns 0 on success, -1 otherwise. */

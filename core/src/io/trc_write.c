@@ -59,7 +59,7 @@ AdStatus ad_trc_write(const char *path, const AdTrc *trc, const char *units, AdE
   fprintf(out, "PathFileType\t4\t(X/Y/Z)\t%s\n", base);
   fprintf(out, "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\t"
                "OrigDataStartFrame\tOrigNumFrames\n");
-  fprintf(out, "%.10g\t%.10g\t%zu\t%zu\t%s\t%.10g\t%ld\t%zu\n", trc->rate_hz, cam, trc->n_frames,
+  ad_io_fprintf(out, "%.10g\t%.10g\t%zu\t%zu\t%s\t%.10g\t%ld\t%zu\n", trc->rate_hz, cam, trc->n_frames,
           trc->n_markers, units, trc->rate_hz, first, trc->n_frames);
   fprintf(out, "Frame#\tTime");
   for (size_t m = 0; m < trc->n_markers; m++)
@@ -69,7 +69,7 @@ AdStatus ad_trc_write(const char *path, const AdTrc *trc, const char *units, AdE
     fprintf(out, "\tX%zu\tY%zu\tZ%zu", m + 1, m + 1, m + 1);
   fprintf(out, "\n\n");
   for (size_t f = 0; f < trc->n_frames; f++) {
-    fprintf(out, "%ld\t%.6f", trc->frame[f], trc->time_s[f]);
+    ad_io_fprintf(out, "%ld\t%.6f", trc->frame[f], trc->time_s[f]);
     for (size_t m = 0; m < trc->n_markers; m++) {
       const double *p = trc->xyz_m + (f * trc->n_markers + m) * 3;
       if (!trc->valid[f * trc->n_markers + m]) {
@@ -77,7 +77,7 @@ AdStatus ad_trc_write(const char *path, const AdTrc *trc, const char *units, AdE
         continue;
       }
       for (int a = 0; a < 3; a++)
-        fprintf(out, "\t%.*f", decimals, p[a] * scale);
+        ad_io_fprintf(out, "\t%.*f", decimals, p[a] * scale);
     }
     fputc('\n', out);
   }

@@ -1,4 +1,4 @@
-foreach name : ['csv', 'trc', 'calib_ini', 'points', 'io_robust']
+foreach name : ['csv', 'trc', 'calib_ini', 'points', 'io_robust', 'comma_locale']
   test('core-io-' + name,
     executable('test-core-io-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep,
