@@ -5,6 +5,7 @@
  *
  * Pipeline position: the store, after `analyse --uncertainty`.
  */
+#include "ad-db-private.h"
 #include "ad-trial-analyse.h"
 
 #include <math.h>
@@ -63,14 +64,14 @@ void ad_analysis_record_describe_bands(AdAnalysisRecord *r, const AdUncResult *u
     }
   g_string_append_c(p, '\n');
   if (u->n_cams == 0) /* 3D input; video input's marker noise is in pixels */
-    g_string_append_printf(p, "uncertainty-marker-noise-mm=%.3g\n", u->marker_noise_m * 1e3);
+    ad_db_append_c(p, "uncertainty-marker-noise-mm=%.3g\n", u->marker_noise_m * 1e3);
   if (u->n_cams > 0) {
     g_string_append(p, "uncertainty-pixel-noise-px=");
     for (size_t c = 0; c < u->n_cams; c++)
-      g_string_append_printf(p, "%s%.3g", c ? " " : "", u->sigma_px[c]);
+      ad_db_append_c(p, "%s%.3g", c ? " " : "", u->sigma_px[c]);
     g_string_append(p, "\nuncertainty-calibration-residual-px=");
     for (size_t c = 0; c < u->n_cams; c++)
-      g_string_append_printf(p, "%s%.3g", c ? " " : "", u->calib_sigma_px[c]);
+      ad_db_append_c(p, "%s%.3g", c ? " " : "", u->calib_sigma_px[c]);
     g_string_append_c(p, '\n');
   }
   /* The sensitivity table: each source's share of the series' variance
@@ -78,7 +79,7 @@ void ad_analysis_record_describe_bands(AdAnalysisRecord *r, const AdUncResult *u
   for (int k = 0; k < AD_UNC_N_SERIES; k++) {
     g_string_append_printf(p, "uncertainty-share-%s=", names[k]);
     for (int s = 0; s < AD_UNC_N_SOURCES; s++)
-      g_string_append_printf(p, "%s%.3f", s ? " " : "", u->share[s][k]);
+      ad_db_append_c(p, "%s%.3f", s ? " " : "", u->share[s][k]);
     g_string_append_c(p, '\n');
   }
   g_free(r->parameters);

@@ -7,6 +7,7 @@
  * Pipeline position: after ad_analysis_run, the last stage of
  * ad_trial_analyse and of `armdyn-cli analyse --trial` (which stores what
  * it computed from files). */
+#include "ad-db-private.h"
 #include "ad-trial-analyse.h"
 
 #include "config.h"
@@ -157,20 +158,20 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
   if (model->len && model->str[model->len - 1] != '\n')
     g_string_append_c(model, '\n');
   if (a->kin && isfinite(a->kin->cutoff_min_hz) && isfinite(a->kin->cutoff_max_hz))
-    g_string_append_printf(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
-                           a->kin->cutoff_max_hz);
+    ad_db_append_c(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
+                   a->kin->cutoff_max_hz);
   g_string_append(model, "model=");
   for (int b = 0; b < 3; b++) {
     const AdBodyParams *bp = &a->model.body[b];
-    g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g ", bp->mass, bp->a, bp->b,
-                           bp->Jxx, bp->Jyy, bp->Jzz);
+    ad_db_append_c(model, "%.17g %.17g %.17g %.17g %.17g %.17g ", bp->mass, bp->a, bp->b,
+                   bp->Jxx, bp->Jyy, bp->Jzz);
   }
   AdVec3 sho = ad_static_to_lab(&a->static_trial, a->model.shoulder_centre);
-  g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                         a->model.alpha, a->model.gravity.x, a->model.gravity.y,
-                         a->model.gravity.z, a->model.shoulder_centre.x,
-                         a->model.shoulder_centre.y, a->model.shoulder_centre.z, sho.x, sho.y,
-                         sho.z);
+  ad_db_append_c(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                 a->model.alpha, a->model.gravity.x, a->model.gravity.y,
+                 a->model.gravity.z, a->model.shoulder_centre.x,
+                 a->model.shoulder_centre.y, a->model.shoulder_centre.z, sho.x, sho.y,
+                 sho.z);
   g_free(r->parameters);
   r->parameters = g_string_free(model, FALSE);
   g_free(v);

@@ -6,6 +6,7 @@
  */
 #include "ad-db-private.h"
 
+#include <locale.h>
 #include <math.h>
 #include <string.h>
 
@@ -237,4 +238,18 @@ gchar *ad_db_counts_describe(const AdDbCounts *c)
 #pragma GCC diagnostic pop
   }
   return g_string_free(s, FALSE);
+}
+
+void ad_db_append_c(GString *g, const char *fmt, ...)
+{
+  locale_t c = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+  locale_t old = c ? uselocale(c) : (locale_t)0;
+  va_list ap;
+  va_start(ap, fmt);
+  g_string_append_vprintf(g, fmt, ap);
+  va_end(ap);
+  if (c) {
+    uselocale(old);
+    freelocale(c);
+  }
 }

@@ -78,6 +78,11 @@ gboolean ad_db_audit(AdDb *db, const char *action, const char *entity, gint64 en
  * the audit detail of an update ("mass_kg,notes"). */
 void ad_db_note_change(GString *changed, gboolean differs, const char *column);
 
+/* g_string_append_printf in the C locale: the store's texts (settings,
+ * model, uncertainty parameters) hold numbers with a decimal point
+ * whatever the process' LC_NUMERIC, as the CLI writes them. */
+void ad_db_append_c(GString *g, const char *fmt, ...) G_GNUC_PRINTF(2, 3);
+
 /* Now in UTC as "YYYY-MM-DDTHH:MM:SSZ" (g_free). */
 gchar *ad_db_now_utc(void);
 

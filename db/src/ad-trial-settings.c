@@ -186,13 +186,13 @@ gchar *ad_trial_settings_describe(const AdTrialSettings *s)
                          ad_shoulder_mode_name(s->shoulder), ad_axis_dir_name(s->axes.up),
                          ad_axis_dir_name(s->axes.forward));
   if (s->hand_mass_kg > 0.0)
-    g_string_append_printf(g, "--hand-mass=%.17g\n", s->hand_mass_kg);
+    ad_db_append_c(g, "--hand-mass=%.17g\n", s->hand_mass_kg);
   if (s->hand_load_path)
     g_string_append_printf(g, "--hand-load=%s\n", s->hand_load_path);
   if (!isnan(s->from_s))
-    g_string_append_printf(g, "--from=%.17g\n", s->from_s);
+    ad_db_append_c(g, "--from=%.17g\n", s->from_s);
   if (!isnan(s->to_s))
-    g_string_append_printf(g, "--to=%.17g\n", s->to_s);
+    ad_db_append_c(g, "--to=%.17g\n", s->to_s);
   if (s->neutral == AD_NEUTRAL_STATIC)
     g_string_append(g, "--neutral=static\n");
   if (s->shoulder_centre != AD_TRIAL_CENTRE_PROTOCOL)

@@ -10,6 +10,7 @@ db_tests = {
   'analysis-bands': files('test_analysis_bands.c'), # issue 16: the window's Analyse stores bands
   'trial-markers': files('test_trial_markers.c'),  # formats (issue 15)
   'protocol-many': files('test_protocol_many.c'),  # issue 10: more than 8 markers per segment
+  'comma-locale': files('test_comma_locale.c'),  # look5: numbers in the store's texts under it_IT.UTF-8
 }
 # The tests that want a fresh demo store copy one made once per build of
 # the db library (tests/demo_store.h).
