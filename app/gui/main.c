@@ -1,15 +1,25 @@
-/* main.c — armdyn, the GTK application: sets up gettext and runs
- * AdApplication (ui/ad-application.c), which does everything else. */
+/* main.c — armdyn, the GTK application: sets up the locale and gettext
+ * and runs AdApplication (ui/ad-application.c), which does everything
+ * else. */
 #include "config.h"
 
 #include "ad-application.h"
 
 #include <glib/gi18n.h>
+#include <gtk/gtk.h>
 #include <locale.h>
 
 int main(int argc, char **argv)
 {
   setlocale(LC_ALL, "");
+  /* Numbers in the C locale, as in armdyn-cli: every file and text of the
+   * store is written and read with a decimal point (under it_IT.UTF-8
+   * printf would write "0,5" and strtod stop at the '.' of "0.5"). What
+   * the window shows follows the language instead (ad_format_number, the
+   * translation's decimal separator), and entries take either separator
+   * (ad_parse_number). GTK must not set the locale again in gtk_init. */
+  setlocale(LC_NUMERIC, "C");
+  gtk_disable_setlocale();
   /* ARMDYN_LOCALEDIR lets the build tree's catalogues be used before an
    * install (tests and screenshots in Italian). */
   const char *localedir = g_getenv("ARMDYN_LOCALEDIR");

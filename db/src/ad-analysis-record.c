@@ -2,7 +2,7 @@
  * (ad-trial-analyse.h): the torques, joint angles, rcond, the hand's and
  * the shoulder's paths and speeds, the clinical moments, the frames eq. 30
  * flagged as series, their peaks, the metrics' figures, and the subject
- * model in the parameters.
+ * model and the static trial's lab checks in the parameters.
  *
  * Pipeline position: after ad_analysis_run, the last stage of
  * ad_trial_analyse and of `armdyn-cli analyse --trial` (which stores what
@@ -172,6 +172,16 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
                  a->model.gravity.z, a->model.shoulder_centre.x,
                  a->model.shoulder_centre.y, a->model.shoulder_centre.z, sho.x, sho.y,
                  sho.z);
+  /* The lab checks of the static trial (lab_axes.h), as `analyse` warns
+   * of them, for the Results screen and the report (ad_report_lab_warnings):
+   * the static arm's angle from up, and the codes of the CLI's JSON. */
+  if (isfinite(a->arm_from_up_deg))
+    ad_db_append_c(model, "lab-check-arm-from-up-deg=%.17g\n", a->arm_from_up_deg);
+  if (a->arm_not_hanging || a->medial_wrong)
+    g_string_append_printf(model, "lab-check-warnings=%s%s%s\n",
+                           a->arm_not_hanging ? "arm_not_hanging" : "",
+                           a->arm_not_hanging && a->medial_wrong ? "," : "",
+                           a->medial_wrong ? "medial_contradicts_side" : "");
   g_free(r->parameters);
   r->parameters = g_string_free(model, FALSE);
   g_free(v);

@@ -4,9 +4,12 @@
  * length worked out here (0.50 s, 30 frames, under the 2 s advised); once
  * a newer static trial of 150 frames (2.5 s) is the session's latest (the
  * one Analyse uses), the screen loaded again shows no warning; a static
- * trial of 120 frames at 60 Hz (exactly 2 s) is not warned either. */
+ * trial of 120 frames at 60 Hz (exactly 2 s) is not warned either. The
+ * lab checks' warnings (arm not hanging, medial directions against the
+ * side) on the screen and in the report: see lab_warning_case. */
 #include "config.h"
 
+#include "ad-report-doc.h"
 #include "ad-results-screen.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
@@ -27,11 +30,11 @@ static gint64 add_trial(AdDb *db, gint64 session, AdTrialKind kind, const char *
   return tid;
 }
 
-static void analysed(AdDb *db, gint64 tid)
+static void analysed_with(AdDb *db, gint64 tid, const char *parameters)
 {
   g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
   r->trial_id = tid;
-  r->parameters = g_strdup("--test\n");
+  r->parameters = g_strdup(parameters);
   r->engine_version = g_strdup("test");
   double v[60];
   for (int i = 0; i < 60; i++)
@@ -40,6 +43,11 @@ static void analysed(AdDb *db, gint64 tid)
   ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, RATE, v, 60);
   g_autoptr(GError) error = NULL;
   AD_CHECK_MSG(ad_analysis_add(db, r, &error) > 0, "%s", error ? error->message : "");
+}
+
+static void analysed(AdDb *db, gint64 tid)
+{
+  analysed_with(db, tid, "--test\n");
 }
 
 static gboolean is_warning(GtkWidget *w, gconstpointer prefix)
@@ -102,6 +110,99 @@ static void test_static_warning(void)
   ui_test_remove_tree(tmp);
 }
 
+/* The lab checks (look5): a dynamic trial whose stored analysis says the
+ * arm did not hang in the static trial (47.25° from up) or that the medial
+ * directions contradict the side — as db's ad_analysis_record_from_run
+ * keeps `analyse`'s checks — shows the warning on the Results screen when
+ * that trial is shown, and the report's measurement quality lists it; a
+ * trial whose checks passed (8°, no codes) shows none. `code` is the
+ * analysis's warning, `words` what the English message must say. */
+static void lab_warning_case(const char *code, const char *const *words)
+{
+  g_autofree char *tmp = g_dir_make_tmp("armdyn-results-lab-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(tmp, "r.db", NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  gint64 patient = ui_test_add_patient(db, "Lab Axes", "1970-01-01", AD_SEX_FEMALE, 60, 1.65,
+                                       NULL);
+  gint64 session = ui_test_add_session(db, patient, "2026-12-17", NULL);
+  add_trial(db, session, AD_TRIAL_STATIC, "static", 150); /* 2.5 s: no short-static warning */
+  gint64 bad = add_trial(db, session, AD_TRIAL_DYNAMIC, "reach", 60);
+  gint64 good = add_trial(db, session, AD_TRIAL_DYNAMIC, "turn", 60);
+  g_autofree char *params = g_strdup_printf("--test\nlab-check-arm-from-up-deg=%s\n"
+                                            "lab-check-warnings=%s\n",
+                                            "47.25", code);
+  analysed_with(db, bad, params);
+  analysed_with(db, good, "--test\nlab-check-arm-from-up-deg=8\n");
+  GtkWidget *screen = ad_results_screen_new();
+  GtkWidget *win = ui_test_window_with(screen, 1180, 960);
+  AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
+  g_autofree char *bad_name = g_strdup_printf(_("Trial %lld: %s"), (long long)bad, "reach");
+  g_autofree char *good_name = g_strdup_printf(_("Trial %lld: %s"), (long long)good, "turn");
+  for (int pass = 0; pass < 2; pass++) {
+    AD_CHECK(ad_results_screen_show_trial(AD_RESULTS_SCREEN(screen), pass ? good : bad));
+    ui_test_spin_for(0.3);
+    GtkWidget *l = warning(screen, bad_name);
+    if (pass) {
+      AD_CHECK_MSG(!l && !warning(screen, good_name), "%s: warned on a trial whose checks passed",
+                   code);
+      continue;
+    }
+    AD_CHECK_MSG(l != NULL, "%s: no warning on the Results screen", code);
+    const char *text = l ? gtk_label_get_text(GTK_LABEL(l)) : "";
+    for (const char *const *w = words; *w; w++)
+      AD_CHECK_MSG(strstr(text, *w) != NULL, "%s: the screen says '%s', not '%s'", code, text, *w);
+    printf("%s on the screen: %s\n", code, text);
+  }
+  /* The report's measurement quality: the same warning for the same trial
+   * (the PDF read back by poppler's pdftotext, white space collapsed). */
+  gint64 ids[2] = {bad, good};
+  g_autoptr(AdReportDoc) doc = ad_report_doc_load(db, session, ids, 2, NULL, &error);
+  AD_CHECK_MSG(doc != NULL, "%s", error ? error->message : "");
+  g_autofree char *pdf = g_build_filename(tmp, "report.pdf", NULL);
+  g_autofree char *out = NULL;
+  const char *argv[] = {"pdftotext", pdf, "-", NULL};
+  g_autofree char *pdftotext = g_find_program_in_path("pdftotext");
+  if (!pdftotext) {
+    printf("report not checked: pdftotext (poppler-utils) is not installed\n");
+  } else if (doc && ad_report_doc_write_pdf(doc, pdf, &error) &&
+             g_spawn_sync(NULL, (char **)argv, NULL, G_SPAWN_SEARCH_PATH, NULL, NULL, &out, NULL,
+                          NULL, &error)) {
+    g_auto(GStrv) parts = g_strsplit_set(out, " \n\t\f", -1);
+    g_autofree char *flat = g_strjoinv(" ", parts);
+    g_autofree char *first = g_strdup_printf("%s: %s", bad_name, words[0]);
+    AD_CHECK_MSG(strstr(flat, first) != NULL, "%s: the report does not say '%s'", code, first);
+    for (const char *const *w = words; *w; w++)
+      AD_CHECK_MSG(strstr(flat, *w) != NULL, "%s: the report does not say '%s'", code, *w);
+    g_autofree char *other = g_strdup_printf("%s: in the static", good_name);
+    g_autofree char *other2 = g_strdup_printf("%s: the medial", good_name);
+    AD_CHECK_MSG(!strstr(flat, other) && !strstr(flat, other2), "%s: warned on %s", code,
+                 good_name);
+  } else {
+    AD_CHECK_MSG(FALSE, "the report: %s", error ? error->message : "no document");
+  }
+  gtk_widget_destroy(win);
+  ad_db_close(db);
+  ui_test_remove_tree(tmp);
+}
+
+static void test_arm_not_hanging(void)
+{
+  static const char *const words[] = {"in the static trial the arm is 47° from hanging down "
+                                      "(more than 30°)", "Lab axis up", NULL};
+  lab_warning_case("arm_not_hanging", words);
+}
+
+static void test_medial_wrong(void)
+{
+  static const char *const words[] = {"the medial directions of the static trial contradict "
+                                      "the analysed side", "Subject faces", NULL};
+  lab_warning_case("medial_contradicts_side", words);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -111,5 +212,7 @@ int main(int argc, char **argv)
   setlocale(LC_ALL, "");
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_static_warning);
+  AD_TEST_RUN(test_arm_not_hanging);
+  AD_TEST_RUN(test_medial_wrong);
   return ad_test_finish();
 }

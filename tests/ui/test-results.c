@@ -32,6 +32,17 @@ static char *tmp_dir;
 static gboolean italian;
 static const char *cli_path; /* armdyn-cli, for the end-to-end case */
 
+/* A number as the window must show it in the test's language, made here
+ * independently of ad_format_number: a decimal comma in Italian (whatever
+ * the C library's locale), a true minus. */
+static char *shown(double v, int decimals)
+{
+  g_autofree char *c = g_strdup_printf("%.*f", decimals, fabs(v));
+  if (italian)
+    g_strdelimit(c, ".", ',');
+  return g_strconcat(v < 0 ? "−" : "", c, NULL);
+}
+
 #define RATE 60.0
 #define N_FRAMES 121 /* 0 … 2 s */
 
@@ -335,16 +346,18 @@ static void test_results(void)
   if (peaks) {
     g_autofree char *q = cell(peaks, 0, 0), *v0 = cell(peaks, 0, 1), *q3 = cell(peaks, 3, 0);
     g_autofree char *v3 = cell(peaks, 3, 1), *t3 = cell(peaks, 3, 2);
-    g_autofree char *want_v0 = g_strdup_printf(_("%.1f N·m"), 12.5);
-    g_autofree char *want_v3 = g_strdup_printf(_("%.1f N·m"), 12.5 * 0.7);
-    g_autofree char *want_t = g_strdup_printf(_("%.2f s"), 1.0);
+    g_autofree char *n_v0 = shown(12.5, 1), *n_v3 = shown(12.5 * 0.7, 1), *n_t = shown(1.0, 2);
+    g_autofree char *want_v0 = g_strdup_printf(_("%s N·m"), n_v0);
+    g_autofree char *want_v3 = g_strdup_printf(_("%s N·m"), n_v3);
+    g_autofree char *want_t = g_strdup_printf(_("%s s"), n_t);
     AD_CHECK(g_strcmp0(q, _("Shoulder flexion")) == 0);
     AD_CHECK_MSG(g_strcmp0(v0, want_v0) == 0, "%s", v0);
     AD_CHECK(g_strcmp0(q3, _("Elbow flexion")) == 0);
     AD_CHECK_MSG(g_strcmp0(v3, want_v3) == 0, "%s", v3);
     AD_CHECK_MSG(g_strcmp0(t3, want_t) == 0, "%s", t3);
     g_autofree char *qs = cell(peaks, 7, 0), *vs = cell(peaks, 7, 1);
-    g_autofree char *want_s = g_strdup_printf(_("%.2f m/s"), 0.8);
+    g_autofree char *n_s = shown(0.8, 2);
+    g_autofree char *want_s = g_strdup_printf(_("%s m/s"), n_s);
     AD_CHECK(g_strcmp0(qs, _("Hand speed")) == 0);
     AD_CHECK_MSG(g_strcmp0(vs, want_s) == 0, "%s", vs);
   }
@@ -451,7 +464,8 @@ static void test_results(void)
     AD_CHECK(ad_plot_view_get_n_series(cmp) == 2); /* reach forward 1 and 2, two sessions */
     GtkWidget *ct = table_named(screen, _("Peak of each trial"));
     g_autofree char *v1 = ct ? cell(ct, 1, 2) : NULL;
-    g_autofree char *want = g_strdup_printf(_("%.1f N·m"), 15.0 * 0.7);
+    g_autofree char *n1 = shown(15.0 * 0.7, 1);
+    g_autofree char *want = g_strdup_printf(_("%s N·m"), n1);
     AD_CHECK_MSG(g_strcmp0(v1, want) == 0, "%s", v1);
     GtkWidget *qc = ui_test_find_typed(screen, GTK_TYPE_COMBO_BOX, quantity_name);
     gtk_combo_box_set_active_id(GTK_COMBO_BOX(qc), "3:0"); /* hand speed */
@@ -652,8 +666,9 @@ static void check_norm_bands(AdPlotView *moments, GtkWidget *peaks, double age)
                  "%s: band %.4f … %.4f N·m, want %.4f ± %.4f", moment, r->y_lo, r->y_hi,
                  sign * mean, half);
     AD_CHECK(r->color == s->color);
-    g_autofree char *want = isfinite(sd) ? g_strdup_printf(_("%.1f ± %.1f N·m"), mean, sd)
-                                         : g_strdup_printf(_("%.1f N·m (no SD published)"), mean);
+    g_autofree char *n_mean = shown(mean, 1), *n_sd = shown(sd, 1);
+    g_autofree char *want = isfinite(sd) ? g_strdup_printf(_("%s ± %s N·m"), n_mean, n_sd)
+                                         : g_strdup_printf(_("%s N·m (no SD published)"), n_mean);
     AD_CHECK_MSG(g_strcmp0(row_norm, want) == 0, "%s: the table says %s, want %s", moment,
                  row_norm, want);
     with_sd += isfinite(sd);
@@ -765,8 +780,8 @@ static void test_negative_peak(void)
     if (g_strcmp0(q, _("Shoulder flexion")) != 0)
       continue;
     found = TRUE;
-    g_autofree char *want = g_strdup_printf(_("%.1f N·m"), 4.0);
-    g_autofree char *want_neg = g_strconcat("−", want, NULL);
+    g_autofree char *n_neg = shown(-4.0, 1);
+    g_autofree char *want_neg = g_strdup_printf(_("%s N·m"), n_neg);
     AD_CHECK_MSG(g_strcmp0(val, want_neg) == 0, "negative peak shown as '%s', want '%s'", val,
                  want_neg);
   }

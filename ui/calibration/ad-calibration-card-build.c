@@ -8,6 +8,8 @@
 #include "armdyn/dlt.h"
 #include "armdyn/track.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 #include <string.h>
@@ -143,9 +145,11 @@ void ad_calibration_card_set_result(AdCalibrationCard *self, double rms_px, doub
     }
     rms_px = sqrt(s2 / (double)m);
   }
-  /* Translators: RMS and largest reprojection residual in pixels, the id of that point */
-  g_autofree char *s = g_strdup_printf(_("Residual RMS %.2f px, largest %.2f px (point %s)"),
-                                       rms_px, max_px, self->ids[worst]);
+  g_autofree char *rms = ad_format_number(rms_px, 2), *max = ad_format_number(max_px, 2);
+  /* Translators: RMS and largest reprojection residual in pixels (the
+   * numbers with the decimal separator), the id of that point */
+  g_autofree char *s = g_strdup_printf(_("Residual RMS %s px, largest %s px (point %s)"), rms,
+                                       max, self->ids[worst]);
   gtk_label_set_text(self->summary_label, s);
 }
 

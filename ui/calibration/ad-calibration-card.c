@@ -10,6 +10,8 @@
 #include "armdyn/dlt.h"
 #include "armdyn/track.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 #include <string.h>
@@ -153,13 +155,11 @@ void ad_calibration_card_refresh(AdCalibrationCard *self)
   gtk_list_store_clear(self->store);
   for (gsize k = 0; k < self->n; k++) {
     int i = self->order[k];
-    char u[32] = "", v[32] = "", r[32] = "";
-    if (placed(self, i)) {
-      g_snprintf(u, sizeof u, "%.1f", self->uv[2 * i]);
-      g_snprintf(v, sizeof v, "%.1f", self->uv[2 * i + 1]);
-    }
-    if (isfinite(self->residual[i]))
-      g_snprintf(r, sizeof r, "%.2f", self->residual[i]);
+    /* In the language's decimal notation (ad_format_number). */
+    g_autofree char *u = placed(self, i) ? ad_format_number(self->uv[2 * i], 1) : g_strdup("");
+    g_autofree char *v = placed(self, i) ? ad_format_number(self->uv[2 * i + 1], 1) : g_strdup("");
+    g_autofree char *r =
+        isfinite(self->residual[i]) ? ad_format_number(self->residual[i], 2) : g_strdup("");
     const char *st = self->excluded[i] ? _("excluded")
                      : placed(self, i) ? _("placed")
                      : i == cur        ? _("next")

@@ -11,6 +11,8 @@
 #include "ad-step-screen.h"
 #include "armdyn/calib_solve.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 
@@ -79,35 +81,42 @@ gboolean ad_calibration_screen_solve(AdCalibrationScreen *self, gboolean save)
                                    (int)rep.worst[c]);
   double mm = 1e3 * rep.rms_3d_m, worst_mm = 1e3 * rep.max_3d_m;
   int wc = rep.max_px[1] > rep.max_px[0] ? 1 : 0;
-  switch (ad_calib_verdict(mm)) {
-  case AD_CALIB_GOOD:
-    /* Translators: 3D error of the control points in millimetres */
-    text = g_strdup_printf(_("3D error %.2f mm — good"), mm);
-    /* Translators: points reconstructed, the worst point's id and its error in mm */
-    reason = g_strdup_printf(_("The %zu control points are reconstructed within 2 mm (RMS): the "
-                               "cameras can be used. Largest error: point %s, %.2f mm."),
-                             (size_t)rep.n_3d, self->ids[rep.worst_3d], worst_mm);
-    set_verdict(self, "emblem-ok-symbolic", "ad-good", text, reason);
-    break;
-  case AD_CALIB_ACCEPTABLE:
-    text = g_strdup_printf(_("3D error %.2f mm — acceptable"), mm);
-    /* Translators: the worst point's id, its error in mm */
-    reason = g_strdup_printf(_("Between 2 and 5 mm: usable, but point %s (%.2f mm) is worth "
-                               "re-clicking or excluding."),
-                             self->ids[rep.worst_3d], worst_mm);
-    set_verdict(self, "dialog-warning-symbolic", "ad-acceptable", text, reason);
-    break;
-  case AD_CALIB_RECALIBRATE:
-  default:
-    text = g_strdup_printf(_("3D error %.2f mm — recalibrate"), mm);
-    /* Translators: camera number, point id, residual in px */
-    reason = g_strdup_printf(_("More than 5 mm: the markers would be placed too far off. Check "
-                               "camera %d, point %s (%.2f px): re-click or exclude it, or film "
-                               "the cube again."),
-                             wc + 1, self->ids[rep.worst[wc]], rep.max_px[wc]);
-    set_verdict(self, "dialog-error-symbolic", "ad-bad", text, reason);
-    break;
+  {
+    /* The numbers as the window shows them (the language's separator). */
+    g_autofree char *mm_s = ad_format_number(mm, 2), *worst_s = ad_format_number(worst_mm, 2);
+    g_autofree char *px_s = ad_format_number(rep.max_px[wc], 2);
+    switch (ad_calib_verdict(mm)) {
+    case AD_CALIB_GOOD:
+      /* Translators: 3D error of the control points in millimetres (%s: the
+       * number with the decimal separator) */
+      text = g_strdup_printf(_("3D error %s mm — good"), mm_s);
+      /* Translators: points reconstructed, the worst point's id and its error in mm */
+      reason = g_strdup_printf(_("The %zu control points are reconstructed within 2 mm (RMS): the "
+                                 "cameras can be used. Largest error: point %s, %s mm."),
+                               (size_t)rep.n_3d, self->ids[rep.worst_3d], worst_s);
+      set_verdict(self, "emblem-ok-symbolic", "ad-good", text, reason);
+      break;
+    case AD_CALIB_ACCEPTABLE:
+      text = g_strdup_printf(_("3D error %s mm — acceptable"), mm_s);
+      /* Translators: the worst point's id, its error in mm */
+      reason = g_strdup_printf(_("Between 2 and 5 mm: usable, but point %s (%s mm) is worth "
+                                 "re-clicking or excluding."),
+                               self->ids[rep.worst_3d], worst_s);
+      set_verdict(self, "dialog-warning-symbolic", "ad-acceptable", text, reason);
+      break;
+    case AD_CALIB_RECALIBRATE:
+    default:
+      text = g_strdup_printf(_("3D error %s mm — recalibrate"), mm_s);
+      /* Translators: camera number, point id, residual in px */
+      reason = g_strdup_printf(_("More than 5 mm: the markers would be placed too far off. Check "
+                                 "camera %d, point %s (%s px): re-click or exclude it, or film "
+                                 "the cube again."),
+                               wc + 1, self->ids[rep.worst[wc]], px_s);
+      set_verdict(self, "dialog-error-symbolic", "ad-bad", text, reason);
+      break;
+    }
   }
+
   if (save && self->db) {
     AdCalibrationSource src[N_CARDS];
     for (int c = 0; c < N_CARDS; c++) {

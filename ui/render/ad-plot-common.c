@@ -4,6 +4,7 @@
  */
 #include "ad-plot-private.h"
 
+#include <glib/gi18n.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -136,10 +137,21 @@ void ad_format_tick(char *buf, size_t cap, double v, double step)
     decimals = 9;
   if (fabs(v) < step * 1e-6)
     v = 0; /* no "-0" */
-  if (v < 0)
-    snprintf(buf, cap, "\u2212%.*f", decimals, -v);
-  else
-    snprintf(buf, cap, "%.*f", decimals, v);
+  /* The language's decimal separator, as the report's numbers
+   * (ad_report_number), whatever LC_NUMERIC. */
+  char num[64], fmt[16];
+  snprintf(fmt, sizeof fmt, "%%.%df", decimals);
+  g_ascii_formatd(num, sizeof num, fmt, fabs(v));
+  const char *sep = C_("decimal separator", ".");
+  GString *s = g_string_new(v < 0 ? "\u2212" : "");
+  for (const char *p = num; *p; p++) {
+    if (*p == '.')
+      g_string_append(s, sep);
+    else
+      g_string_append_c(s, *p);
+  }
+  g_strlcpy(buf, s->str, cap);
+  g_string_free(s, TRUE);
 }
 
 double ad_device_scale(cairo_t *cr)

@@ -104,6 +104,15 @@ G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdReportModel, ad_report_model_free)
  * Used by the report's measurement quality and the Results screen. */
 gchar *ad_report_static_warning(const AdReportTrial *r, const char *name);
 
+/* The warnings of the static trial's lab checks that `armdyn-cli analyse`
+ * prints (lab_axes.h), from what the analysis stored
+ * (lab-check-warnings in its parameters): the arm not hanging in the
+ * static trial (its angle from up, more than AD_LAB_HANG_MAX_DEG), and the
+ * medial directions contradicting the analysed side. Translated, in that
+ * order, each starting "name: "; an empty array when there is none or a is
+ * NULL. Used by the report's measurement quality and the Results screen. */
+GPtrArray *ad_report_lab_warnings(const AdAnalysisRecord *a, const char *name);
+
 /* The series `name` of an analysis, or NULL. */
 const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name);
 

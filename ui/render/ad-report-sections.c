@@ -214,6 +214,9 @@ static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray 
   gchar *short_static = ad_report_static_warning(r, name);
   if (short_static)
     g_ptr_array_add(warnings, short_static);
+  g_autoptr(GPtrArray) lab = ad_report_lab_warnings(r->analysis, name);
+  for (guint i = 0; i < lab->len; i++)
+    g_ptr_array_add(warnings, g_strdup(lab->pdata[i]));
   if (r->analysis && r->frames > 0 &&
       (double)(r->excluded + r->near_singular) > AD_REPORT_BAD_FRAME_SHARE_MAX * r->frames)
     g_ptr_array_add(warnings,

@@ -94,6 +94,13 @@ static GtkWidget *trial_view(AdResultsScreen *self)
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->static_warning)),
                               "warning");
   gtk_container_add(GTK_CONTAINER(quality), GTK_WIDGET(self->static_warning));
+  self->lab_warning = GTK_LABEL(gtk_label_new(NULL));
+  gtk_label_set_xalign(self->lab_warning, 0);
+  gtk_label_set_line_wrap(self->lab_warning, TRUE);
+  gtk_widget_set_no_show_all(GTK_WIDGET(self->lab_warning), TRUE);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->lab_warning)),
+                              "warning");
+  gtk_container_add(GTK_CONTAINER(quality), GTK_WIDGET(self->lab_warning));
   gtk_container_add(GTK_CONTAINER(quality), ad_results_tables_exclusion_widget(&self->tables));
   gtk_grid_attach(GTK_GRID(grid), quality, 0, 3, 2, 1);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->plot[PLOT_WORKSPACE]), 0, 4, 2, 1);

@@ -54,6 +54,18 @@ static void refresh_compare(AdResultsScreen *self)
 
 /* ---- one trial -------------------------------------------------------- */
 
+/* The shown analysis's lab checks, as the report words them. */
+static void show_lab_warnings(AdResultsScreen *self, const AdResultsTrial *t)
+{
+  g_autoptr(AdTrial) trial = self->db ? ad_trial_get(self->db, t->trial_id, NULL) : NULL;
+  g_autofree gchar *name = trial ? ad_report_trial_name(trial) : g_markup_escape_text(t->label, -1);
+  g_autoptr(GPtrArray) w = ad_report_lab_warnings(t->rec, name);
+  g_ptr_array_add(w, NULL);
+  g_autofree gchar *text = g_strjoinv("\n", (gchar **)w->pdata);
+  gtk_label_set_markup(self->lab_warning, text); /* name is escaped */
+  gtk_widget_set_visible(GTK_WIDGET(self->lab_warning), w->len > 1);
+}
+
 gboolean ad_results_screen_show_trial(AdResultsScreen *self, gint64 trial_id)
 {
   g_return_val_if_fail(AD_IS_RESULTS_SCREEN(self), FALSE);
@@ -76,6 +88,7 @@ gboolean ad_results_screen_show_trial(AdResultsScreen *self, gint64 trial_id)
     ad_results_tables_fill(&self->tables, t->rec, self->sex, self->age_years);
     ad_results_sensitivity_fill(&self->sensitivity, t->rec);
     ad_results_tables_fill_exclusions(&self->tables, self->db, t->rec);
+    show_lab_warnings(self, t);
     refresh_compare(self);
     g_object_notify_by_pspec(G_OBJECT(self), props[PROP_TRIAL_ID]);
   }
@@ -126,6 +139,7 @@ static void clear(AdResultsScreen *self)
   ad_plot_view_clear(self->compare.plot);
   ad_results_tables_clear(&self->tables);
   gtk_widget_set_visible(GTK_WIDGET(self->static_warning), FALSE);
+  gtk_widget_set_visible(GTK_WIDGET(self->lab_warning), FALSE);
 }
 
 static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError **error)

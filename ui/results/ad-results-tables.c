@@ -211,21 +211,24 @@ static char *true_minus(char *s)
 
 static char *format_value(double v, const char *unit)
 {
-  v = unsigned_zero(v, g_strcmp0(unit, "m/s") == 0 ? 2 : 1);
+  g_autofree char *n = ad_format_number(v, g_strcmp0(unit, "m/s") == 0 ? 2 : 1);
   if (g_strcmp0(unit, "m/s") == 0)
-    /* TRANSLATORS: a speed in metres per second */
-    return true_minus(g_strdup_printf(_("%.2f m/s"), v));
+    /* TRANSLATORS: a speed in metres per second; %s is the number with
+     * the language's decimal separator */
+    return g_strdup_printf(_("%s m/s"), n);
   if (g_strcmp0(unit, "°") == 0)
-    /* TRANSLATORS: an angle in degrees */
-    return true_minus(g_strdup_printf(_("%.1f°"), v));
-  /* TRANSLATORS: a moment in newton metres */
-  return true_minus(g_strdup_printf(_("%.1f N·m"), v));
+    /* TRANSLATORS: an angle in degrees; %s is the number */
+    return g_strdup_printf(_("%s°"), n);
+  /* TRANSLATORS: a moment in newton metres; %s is the number */
+  return g_strdup_printf(_("%s N·m"), n);
 }
 
 static char *format_time(double t_s)
 {
-  /* TRANSLATORS: a time in seconds of the trial */
-  return g_strdup_printf(_("%.2f s"), t_s);
+  g_autofree char *n = ad_format_number(t_s, 2);
+  /* TRANSLATORS: a time in seconds of the trial; %s is the number with
+   * the language's decimal separator */
+  return g_strdup_printf(_("%s s"), n);
 }
 
 void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex sex,
@@ -252,13 +255,16 @@ void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex
                                             : g_strdup(_("no norm"));
     /* The norm's spread as its source gives it (data/norms), or that it
      * gives none: never a made-up one. */
+    g_autofree char *mean = ad_format_number(norm.mean_Nm, 1);
+    g_autofree char *sd = ad_format_number(norm.sd_Nm, 1);
     g_autofree char *spread =
         !norm.found || !isfinite(norm.mean_Nm) ? g_strdup("—")
         : isfinite(norm.sd_Nm)
-            /* TRANSLATORS: a normative moment, mean ± standard deviation, newton metres */
-            ? g_strdup_printf(_("%.1f ± %.1f N·m"), norm.mean_Nm, norm.sd_Nm)
+            /* TRANSLATORS: a normative moment, mean ± standard deviation, newton
+             * metres; the numbers already have the decimal separator */
+            ? g_strdup_printf(_("%s ± %s N·m"), mean, sd)
             /* TRANSLATORS: a normative moment whose source gives no spread, newton metres */
-            : g_strdup_printf(_("%.1f N·m (no SD published)"), norm.mean_Nm);
+            : g_strdup_printf(_("%s N·m (no SD published)"), mean);
     gtk_list_store_insert_with_values(t->peaks, NULL, -1, PEAK_QUANTITY, p->quantity,
                                       PEAK_VALUE, value, PEAK_TIME, at, PEAK_PERCENT, pct,
                                       PEAK_NORM, spread, PEAK_SOURCE, source, -1);

@@ -94,8 +94,12 @@ gboolean ad_analyse_job_start(AdWorkerBar *bar, const char *db_path, gint64 sess
   j->db_path = g_strdup(db_path);
   j->session_id = session_id;
   j->options = ad_analyse_options_for(patient);
-  j->parameters = g_strdup_printf("--mass=%.17g\n--height=%.17g\n--sex=%s\n--side=%s\n",
-                                  j->options.mass_kg, j->options.height_m,
+  /* The options as armdyn-cli takes them: a decimal point whatever
+   * LC_NUMERIC. */
+  char mass[G_ASCII_DTOSTR_BUF_SIZE], height[G_ASCII_DTOSTR_BUF_SIZE];
+  g_ascii_formatd(mass, sizeof mass, "%.17g", j->options.mass_kg);
+  g_ascii_formatd(height, sizeof height, "%.17g", j->options.height_m);
+  j->parameters = g_strdup_printf("--mass=%s\n--height=%s\n--sex=%s\n--side=%s\n", mass, height,
                                   j->options.sex == AD_SEX_FEMALE ? "female" : "male",
                                   j->options.side == AD_SIDE_LEFT ? "left" : "right");
   return ad_worker_bar_run(bar, _("Analysing the session"), analyse_thread, j, analyse_job_free,

@@ -6,6 +6,7 @@
 #include "config.h"
 
 #include "ad-format.h"
+#include "ad-report-format.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -61,16 +62,73 @@ int ad_age_years(const char *iso_birth_date)
   return years;
 }
 
+char *ad_format_number(double value, int decimals)
+{
+  return ad_report_number(value, CLAMP(decimals, 0, 3));
+}
+
+char *ad_format_number_g(double value, int significant)
+{
+  if (!isfinite(value))
+    return g_strdup("—");
+  char buf[G_ASCII_DTOSTR_BUF_SIZE];
+  char fmt[16];
+  g_snprintf(fmt, sizeof fmt, "%%.%dg", CLAMP(significant, 1, 17));
+  g_ascii_formatd(buf, sizeof buf, fmt, value);
+  /* The separator the report and ad_format_number use. */
+  const char *sep = C_("decimal separator", ".");
+  GString *s = g_string_new(NULL);
+  for (const char *p = buf; *p; p++) {
+    if (*p == '.')
+      g_string_append(s, sep);
+    else if (*p == '-' && p == buf)
+      g_string_append(s, "−");
+    else
+      g_string_append_c(s, *p);
+  }
+  return g_string_free(s, FALSE);
+}
+
+static gint spin_input(GtkSpinButton *spin, gdouble *new_value, gpointer user_data)
+{
+  double v;
+  if (!ad_parse_number(gtk_entry_get_text(GTK_ENTRY(spin)), &v))
+    return GTK_INPUT_ERROR;
+  *new_value = v;
+  return TRUE;
+}
+
+static gboolean spin_output(GtkSpinButton *spin, gpointer user_data)
+{
+  g_autofree char *text = ad_format_number(gtk_spin_button_get_value(spin),
+                                           (int)gtk_spin_button_get_digits(spin));
+  if (g_strcmp0(text, gtk_entry_get_text(GTK_ENTRY(spin))) != 0)
+    gtk_entry_set_text(GTK_ENTRY(spin), text);
+  return TRUE;
+}
+
+void ad_format_spin_button(GtkSpinButton *spin)
+{
+  g_signal_connect(spin, "input", G_CALLBACK(spin_input), NULL);
+  g_signal_connect(spin, "output", G_CALLBACK(spin_output), NULL);
+  gtk_spin_button_update(spin);
+  spin_output(spin, NULL);
+}
+
 char *ad_format_mass(double mass_kg)
 {
-  /* Translators: a body mass in kilograms, e.g. "72.5 kg". */
-  return g_strdup_printf(_("%.1f kg"), mass_kg);
+  g_autofree char *n = ad_format_number(mass_kg, 1);
+  /* Translators: a body mass in kilograms, e.g. "72.5 kg"; %s is the
+   * number, already with the decimal separator of the language. */
+  return g_strdup_printf(_("%s kg"), n);
 }
 
 char *ad_format_height(double height_m)
 {
-  /* Translators: a standing height in metres, e.g. "1.68 m". */
-  return g_strdup_printf(_("%.2f m"), height_m);
+  g_autofree char *n = ad_format_number(height_m, 2);
+  /* Translators: a standing height in metres, e.g. "1.68 m"; %s is the
+   * number, already with the decimal separator of the language. */
+  return g_strdup_printf(_("%s m"), n);
 }
 
 gboolean ad_parse_number(const char *text, double *value)

@@ -10,6 +10,7 @@
 #include "armdyn-db.h"
 
 #include <glib.h>
+#include <gtk/gtk.h>
 
 G_BEGIN_DECLS
 
@@ -20,7 +21,24 @@ char *ad_format_date(const char *iso_date);
 /* Whole years between the ISO birth date and today, -1 when unknown. */
 int ad_age_years(const char *iso_birth_date);
 
-char *ad_format_mass(double mass_kg);     /* "72.5 kg" */
+/* A number as the window shows it: `decimals` (0..3) digits after the
+ * language's decimal separator — the translation's, as the report prints
+ * it (ad_report_number): "0,52" in Italian whatever the C library's
+ * locale, whose LC_NUMERIC stays "C" for the files (app/gui/main.c) —, a
+ * true minus (U+2212) for negatives, "—" for NaN. The one helper for every
+ * decimal number the window shows. */
+char *ad_format_number(double value, int decimals);
+
+/* The same with up to `significant` significant digits and no trailing
+ * zeros ("%g": 72.5, not 72.500000), e.g. to fill an entry with what was
+ * typed. */
+char *ad_format_number_g(double value, int significant);
+
+/* Makes a spin button show its value with ad_format_number (its digits)
+ * and read what is typed with ad_parse_number (either separator). */
+void ad_format_spin_button(GtkSpinButton *spin);
+
+char *ad_format_mass(double mass_kg);     /* "72.5 kg" (72,5 kg in Italian) */
 char *ad_format_height(double height_m);  /* "1.68 m" */
 
 /* A number typed by a person: "72.5" or "72,5", spaces around allowed.

@@ -310,10 +310,10 @@ static void fill_from(AdPatientDialog *self, const AdPatient *p)
   gtk_entry_set_text(self->birth_entry, p->birth_date ? p->birth_date : "");
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->sex_combo),
                               p->sex == AD_SEX_MALE ? "M" : "F");
-  /* %g keeps what was typed (72.5, not 72.500000), in the user's locale
-   * (72,5 in Italian), which ad_parse_number reads back. */
-  g_autofree char *mass = g_strdup_printf("%.6g", p->mass_kg);
-  g_autofree char *height = g_strdup_printf("%.6g", p->height_m);
+  /* %g keeps what was typed (72.5, not 72.500000), in the language's
+   * notation (72,5 in Italian), which ad_parse_number reads back. */
+  g_autofree char *mass = ad_format_number_g(p->mass_kg, 6);
+  g_autofree char *height = ad_format_number_g(p->height_m, 6);
   gtk_entry_set_text(self->mass_entry, mass);
   gtk_entry_set_text(self->height_entry, height);
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->dominant_combo),

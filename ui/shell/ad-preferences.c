@@ -11,6 +11,8 @@
 
 #include "ad-settings.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 
 struct _AdPreferences {
@@ -76,6 +78,7 @@ AdPreferences *ad_preferences_new(GtkWindow *parent, GSettings *settings)
                   G_SETTINGS_BIND_DEFAULT);
   g_settings_bind(settings, AD_SETTINGS_LENGTH_UNIT, self->length_combo, "active-id",
                   G_SETTINGS_BIND_DEFAULT);
+  ad_format_spin_button(self->cutoff_spin); /* the language's decimal separator */
   g_settings_bind(settings, AD_SETTINGS_CUTOFF_HZ, self->cutoff_spin, "value",
                   G_SETTINGS_BIND_DEFAULT);
   g_settings_bind(settings, AD_SETTINGS_WORKSHOP_NAME, self->workshop_entry, "text",

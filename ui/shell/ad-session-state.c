@@ -54,10 +54,12 @@ static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, 
     }
     calibrated++;
     if (isfinite(k->error_3d_mm) && k->error_3d_mm > AD_CALIBRATION_ACCEPTABLE_MM) {
+      g_autofree char *mm = ad_format_number(k->error_3d_mm, 1);
       /* Translators: a calibration that needs redoing; "%d" is the camera
-       * number (from 1), "%.1f mm" its 3D error. */
+       * number (from 1), "%s mm" its 3D error (the number already with
+       * the language's decimal separator). */
       set(s, AD_STEP_STATE_ATTENTION,
-          g_strdup_printf(_("camera %d: 3D error %.1f mm"), c->camera_index + 1, k->error_3d_mm));
+          g_strdup_printf(_("camera %d: 3D error %s mm"), c->camera_index + 1, mm));
       return TRUE;
     }
     if (isfinite(k->error_3d_mm) && (worst_mm < 0 || k->error_3d_mm > worst_mm))
@@ -74,12 +76,15 @@ static gboolean calibration_state(AdDb *db, gint64 session_id, AdStepStatus *s, 
     set(s, AD_STEP_STATE_DONE,
         g_strdup_printf(ngettext("%u camera calibrated", "%u cameras calibrated", calibrated),
                         calibrated));
-  else
+  else {
+    g_autofree char *mm = ad_format_number(worst_mm, 2);
     set(s, AD_STEP_STATE_DONE,
-        /* Translators: all cameras calibrated; "%.2f mm" is the largest 3D error. */
-        g_strdup_printf(ngettext("%u camera, 3D error up to %.2f mm",
-                                 "%u cameras, 3D error up to %.2f mm", calibrated),
-                        calibrated, worst_mm));
+        /* Translators: all cameras calibrated; "%s mm" is the largest 3D
+         * error (the number already with the decimal separator). */
+        g_strdup_printf(ngettext("%u camera, 3D error up to %s mm",
+                                 "%u cameras, 3D error up to %s mm", calibrated),
+                        calibrated, mm));
+  }
   return TRUE;
 }
 

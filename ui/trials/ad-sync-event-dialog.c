@@ -5,6 +5,8 @@
 
 #include "ad-sync-event-dialog.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 
 #define N_CAMS 2
@@ -95,9 +97,10 @@ static void on_opened(GObject *obj, GAsyncResult *res, gpointer user)
   ad_video_view_set_frame(self->view[c], (long)gtk_adjustment_get_value(self->frame[c]));
   gtk_widget_set_sensitive(self->scale[c], TRUE);
   gtk_widget_set_sensitive(self->spin[c], TRUE);
-  /* Translators: the frames of a video and its rate */
-  g_autofree char *t = g_strdup_printf(_("%ld frames at %.2f Hz"), n,
-                                       ad_frame_source_get_rate_hz(s));
+  g_autofree char *hz = ad_format_number(ad_frame_source_get_rate_hz(s), 2);
+  /* Translators: the frames of a video and its rate (the number with the
+   * decimal separator) */
+  g_autofree char *t = g_strdup_printf(_("%ld frames at %s Hz"), n, hz);
   gtk_label_set_text(self->note[c], t);
   show_offset(self);
 }

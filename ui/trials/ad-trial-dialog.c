@@ -11,6 +11,8 @@
 #include "ad-trial-dialog-private.h"
 #include "ad-trial-videos.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 
 G_DEFINE_FINAL_TYPE(AdTrialDialog, ad_trial_dialog, GTK_TYPE_DIALOG)
@@ -94,11 +96,13 @@ static void on_facts(GObject *obj, GAsyncResult *res, gpointer user)
                                  "ad-field-error");
   self->facts[c] = j->facts;
   self->have[c] = TRUE;
-  /* Translators: a video's frames, rate, size, and whether it has sound */
+  g_autofree char *hz = ad_format_number(j->facts.rate_hz, 2);
+  /* Translators: a video's frames, rate (the number with the decimal
+   * separator), size, and whether it has sound */
   g_autofree char *text = g_strdup_printf(
-      j->facts.has_audio ? _("%ld frames at %.2f Hz, %d × %d px, with sound")
-                         : _("%ld frames at %.2f Hz, %d × %d px, no sound"),
-      j->facts.n_frames, j->facts.rate_hz, j->facts.width_px, j->facts.height_px);
+      j->facts.has_audio ? _("%ld frames at %s Hz, %d × %d px, with sound")
+                         : _("%ld frames at %s Hz, %d × %d px, no sound"),
+      j->facts.n_frames, hz, j->facts.width_px, j->facts.height_px);
   gtk_label_set_text(self->facts_label[c], text);
   ad_trial_dialog_update(self);
 }

@@ -8,6 +8,8 @@
 
 #include "armdyn/markers.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 
 struct _AdTrialImportDialog {
@@ -124,11 +126,13 @@ static void on_read(GObject *obj, GAsyncResult *res, gpointer user)
   if (r)
     r->trc = NULL;
   if (self->trc) {
-    /* Translators: what an imported file holds: frames, markers, rate, format */
+    g_autofree char *hz = ad_format_number(self->trc->rate_hz, 2);
+    /* Translators: what an imported file holds: frames, markers, rate (the
+     * number with the decimal separator), format */
     g_autofree char *s = g_strdup_printf(
-        _("%zu frames of %zu markers at %.2f Hz (%s). Choose the file's marker for each "
+        _("%zu frames of %zu markers at %s Hz (%s). Choose the file's marker for each "
           "protocol marker."),
-        self->trc->n_frames, self->trc->n_markers, self->trc->rate_hz,
+        self->trc->n_frames, self->trc->n_markers, hz,
         self->format == AD_MARKERS_C3D ? "C3D" : "TRC");
     gtk_label_set_text(self->status, s);
   } else {

@@ -9,6 +9,8 @@
 
 #include "ad-trial-settings-dialog-private.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 
 static const char *const axis_ids[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
@@ -97,6 +99,7 @@ void ad_trial_settings_dialog_build(AdTrialSettingsDialog *self)
   row = build_centre_neutral(self, g, row);
   self->mass_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0.0, 50.0, 0.1));
   gtk_spin_button_set_digits(self->mass_spin, 2);
+  ad_format_spin_button(self->mass_spin); /* 0,50 in Italian; either separator typed */
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->mass_spin)),
                       _("Mass held in the hand in kilograms"));
   gtk_grid_attach(g, caption(_("_Held in the hand (kg)"), GTK_WIDGET(self->mass_spin)), 0, row,
@@ -140,6 +143,8 @@ void ad_trial_settings_dialog_build(AdTrialSettingsDialog *self)
   self->to_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0.0, 1e5, 0.1));
   gtk_spin_button_set_digits(self->from_spin, 2);
   gtk_spin_button_set_digits(self->to_spin, 2);
+  ad_format_spin_button(self->from_spin);
+  ad_format_spin_button(self->to_spin);
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->from_spin)),
                       _("From, seconds"));
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->to_spin)), _("To, seconds"));

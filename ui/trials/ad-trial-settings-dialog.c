@@ -7,6 +7,8 @@
 
 #include "ad-trial-settings-dialog-private.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 
@@ -58,8 +60,9 @@ static void show_load(AdTrialSettingsDialog *self, const AdHandLoad *h)
   }
   /* Translators: rows of a load file, its time span in seconds, and whether it gives a
      moment and a point of application */
+  g_autofree char *t0 = ad_format_number(h->t[0], 3), *t1 = ad_format_number(h->t[h->n - 1], 3);
   g_autofree gchar *text = g_strdup_printf(
-      _("%zu rows, %.3f to %.3f s%s%s"), h->n, h->t[0], h->t[h->n - 1],
+      _("%zu rows, %s to %s s%s%s"), h->n, t0, t1,
       h->has_moment ? _(", with a moment") : "", h->has_point ? _(", at given points") : "");
   gtk_label_set_text(self->load_label, text);
 }

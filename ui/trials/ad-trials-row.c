@@ -12,6 +12,8 @@
 #include "ad-trial-settings-dialog.h"
 #include "ad-trial-videos.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 
 static const char *check_text(AdVideoCheck c)
@@ -111,9 +113,10 @@ GtkWidget *ad_trials_screen_row(AdTrialsScreen *self, const AdTrial *t, guint *c
   GtkWidget *title = gtk_label_new(name);
   gtk_label_set_xalign(GTK_LABEL(title), 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(title), "ad-heading");
-  /* Translators: a trial's frame count and frame rate */
-  g_autofree char *facts = g_strdup_printf(_("%d frames at %.2f Hz"), t->frame_count,
-                                           t->frame_rate_hz);
+  g_autofree char *hz = ad_format_number(t->frame_rate_hz, 2);
+  /* Translators: a trial's frame count and frame rate (the number with the
+   * decimal separator) */
+  g_autofree char *facts = g_strdup_printf(_("%d frames at %s Hz"), t->frame_count, hz);
   GtkWidget *sub = gtk_label_new(facts);
   gtk_label_set_xalign(GTK_LABEL(sub), 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(sub), "dim-label");

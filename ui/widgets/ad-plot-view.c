@@ -8,6 +8,8 @@
 
 #include "ad-plot-view-private.h"
 
+#include "ad-format.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 
@@ -336,10 +338,12 @@ void ad_plot_view_set_series_visible(AdPlotView *self, guint i, gboolean visible
 /* The cursor in words for a screen reader (and the end-to-end tests). */
 static void describe_cursor(AdPlotView *self)
 {
+  g_autofree char *t = ad_format_number(self->cursor_t_s, 3);
   g_autofree char *d =
       isfinite(self->cursor_t_s)
-          /* Translators: accessible description of a plot: where its time cursor is, seconds */
-          ? g_strdup_printf(_("Time cursor at %.3f s"), self->cursor_t_s)
+          /* Translators: accessible description of a plot: where its time
+           * cursor is, seconds (the number with the decimal separator) */
+          ? g_strdup_printf(_("Time cursor at %s s"), t)
           : g_strdup(_("No time cursor"));
   atk_object_set_description(gtk_widget_get_accessible(GTK_WIDGET(self)), d);
 }
