@@ -12,6 +12,7 @@ db_sources = files(
   'src/ad-db-helpers.c', # shared helpers: errors, statements, transactions, audit
   'src/ad-schema.c',   # the schema of every version: steps 1-5, the list of all
   'src/ad-schema-v6-v9.c', # schema steps 6-9 (SQL kept verbatim)
+  'src/ad-schema-v10.c',   # schema step 10: skipped calibration points
   'src/ad-migrate.c',  # the migrations that run its steps
   'src/ad-text.c',     # search key folding, validation helpers
   'src/ad-patient.c',

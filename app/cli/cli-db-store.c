@@ -34,7 +34,7 @@ int ad_cli_db_store_calibration(const AdCliGlobal *g, const char *command, gint6
   gint64 ids[AD_CALIB_MAX_CAMERAS] = {0};
   AdCalibrationSource src[AD_CALIB_MAX_CAMERAS];
   for (size_t c = 0; c < nv; c++)
-    src[c] = (AdCalibrationSource){calib->view[c], calib->view[c], -1, 0, 0};
+    src[c] = (AdCalibrationSource){calib->view[c], calib->view[c], -1, 0, 0, NULL};
   gboolean ok = ad_session_save_calibration(db, session_id, calib, cube_path,
                                             (const char *const *)cube->ids, cube->xyz, cube->n,
                                             uv_all, res_all, NULL, src, ids, &err);

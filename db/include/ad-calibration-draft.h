@@ -27,6 +27,7 @@ typedef struct {
   int image_frame;   /* frame of that video, -1 when none */
   gchar *updated_at; /* UTC "YYYY-MM-DDTHH:MM:SSZ" */
   GArray *points;    /* of AdCalibrationPoint (residual_px NaN), by point_index */
+  GArray *skipped;   /* of int: points skipped (excluded without a click), ascending */
 } AdCalibrationDraft;
 
 void ad_calibration_draft_free(AdCalibrationDraft *d); /* NULL accepted */
@@ -34,7 +35,8 @@ G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdCalibrationDraft, ad_calibration_draft_free)
 
 /* Replaces the draft of (session, camera_index) in one durable
  * transaction: n_points cube points, uv[2 n] px with NaN where the point
- * is not clicked, excluded[n] (may be NULL: none). A draft without any
+ * is not clicked, excluded[n] (may be NULL: none); a point excluded
+ * without a click is a skipped one (schema 10: kept in d->skipped). A draft without any
  * point is still kept (it records the video and frame chosen).
  * AD_DB_ERROR_NOT_FOUND for an unknown session, AD_DB_ERROR_INVALID for a
  * negative camera index or frame below -1. */

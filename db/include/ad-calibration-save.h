@@ -26,6 +26,8 @@ typedef struct {
   const char *image_path; /* the file the points were clicked on (may be NULL) */
   int image_frame;        /* frame of that video, -1 for a still or a point file */
   int width_px, height_px;/* image size for a new camera, 0 when unknown */
+  const gboolean *skipped;/* n_points: the points left out unclicked (hidden on this
+                             camera), kept as skipped (schema 10); NULL for none */
 } AdCalibrationSource;
 
 /* Saves, in one transaction, the calibration of cameras 0 … calib->n_cameras − 1

@@ -51,6 +51,8 @@ typedef struct {
   double error_3d_mm;     /* 3D error of the control points, mm; NAN when unknown */
   gchar *created_at;      /* read-only, UTC */
   GArray *points;         /* of AdCalibrationPoint, may be NULL for none */
+  GArray *skipped;        /* of int: cube points skipped (left out unclicked, hidden on this
+                             camera), ascending, none in points; may be NULL (schema 10) */
 } AdCalibration;
 
 AdCalibration *ad_calibration_new(void);

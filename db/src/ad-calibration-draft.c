@@ -13,6 +13,8 @@ void ad_calibration_draft_free(AdCalibrationDraft *d)
   g_free(d->updated_at);
   if (d->points)
     g_array_unref(d->points);
+  if (d->skipped)
+    g_array_unref(d->skipped);
   g_free(d);
 }
 
@@ -54,8 +56,21 @@ static gboolean write_draft(AdDb *db, gint64 session_id, int camera_index,
   if (!ad_db_step_done(db, st, error, _("saving the calibration clicks")))
     return FALSE;
   for (gsize i = 0; i < n_points; i++) {
-    if (!(isfinite(uv[2 * i]) && isfinite(uv[2 * i + 1])))
+    if (!(isfinite(uv[2 * i]) && isfinite(uv[2 * i + 1]))) {
+      if (!excluded || !excluded[i])
+        continue; /* not clicked yet */
+      /* Skipped: excluded without a click (hidden on this camera). */
+      st = ad_db_stmt(db, "INSERT INTO calibration_draft_skipped (session_id, camera_index,"
+                          " point_index) VALUES (?1, ?2, ?3)", error);
+      if (!st)
+        return FALSE;
+      sqlite3_bind_int64(st, 1, session_id);
+      sqlite3_bind_int(st, 2, camera_index);
+      sqlite3_bind_int64(st, 3, (sqlite3_int64)i);
+      if (!ad_db_step_done(db, st, error, _("saving the calibration clicks")))
+        return FALSE;
       continue;
+    }
     st = ad_db_stmt(db, "INSERT INTO calibration_draft_points (session_id, camera_index,"
                         " point_index, u_px, v_px, excluded) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
                     error);
@@ -110,7 +125,11 @@ static gboolean read_points(AdDb *db, AdCalibrationDraft *d, GError **error)
   sqlite3_reset(st);
   if (rc != SQLITE_DONE)
     return ad_db_fail(db, error, _("reading the calibration clicks"));
-  return TRUE;
+  d->skipped = ad_db_skipped_points(db, "SELECT point_index FROM calibration_draft_skipped"
+                                        " WHERE session_id = ?1 AND camera_index = ?2"
+                                        " ORDER BY point_index",
+                                    d->session_id, d->camera_index, error);
+  return d->skipped != NULL;
 }
 
 AdCalibrationDraft *ad_calibration_draft_get(AdDb *db, gint64 session_id, int camera_index,

@@ -104,6 +104,11 @@ gboolean ad_session_save_calibration(AdDb *db, gint64 session_id, const AdCalib 
       } else if (isfinite(e[0]) && isfinite(e[1])) {
         AdCalibrationPoint p = {(int)i, e[0], e[1], NAN, TRUE};
         g_array_append_val(k->points, p);
+      } else if (src[c].skipped && src[c].skipped[i]) {
+        if (!k->skipped)
+          k->skipped = g_array_new(FALSE, FALSE, sizeof(int));
+        int index = (int)i;
+        g_array_append_val(k->skipped, index);
       }
     }
     gint64 id = ad_calibration_add(db, k, &err);

@@ -130,6 +130,8 @@ void ad_calibration_free(AdCalibration *k)
   g_free(k->created_at);
   if (k->points)
     g_array_unref(k->points);
+  if (k->skipped)
+    g_array_unref(k->skipped);
   g_free(k);
 }
 
@@ -163,6 +165,19 @@ static gboolean validate_calibration(const AdCalibration *k, GError **error)
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
                   _("Control point %u: the index must be >= 0, u and v finite, the residual >= 0."),
                   i + 1);
+      return FALSE;
+    }
+  }
+  for (guint i = 0; k->skipped && i < k->skipped->len; i++) {
+    int s = g_array_index(k->skipped, int, i);
+    gboolean clicked = FALSE;
+    for (guint j = 0; k->points && j < k->points->len; j++)
+      clicked = clicked || g_array_index(k->points, AdCalibrationPoint, j).point_index == s;
+    if (s < 0 || clicked) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                  _("Skipped control point %d: the index must be >= 0 and the point not "
+                    "clicked."),
+                  s);
       return FALSE;
     }
   }
@@ -219,6 +234,16 @@ gint64 ad_calibration_add(AdDb *db, AdCalibration *k, GError **error)
       if (!isnan(p->residual_px))
         sqlite3_bind_double(st, 5, p->residual_px);
       sqlite3_bind_int(st, 6, p->excluded ? 1 : 0);
+      ok = ad_db_step_done(db, st, error, _("saving the control points"));
+    }
+  }
+  for (guint i = 0; ok && k->skipped && i < k->skipped->len; i++) {
+    st = ad_db_stmt(db, "INSERT OR IGNORE INTO calibration_skipped_points (calibration_id,"
+                        " point_index) VALUES (?1, ?2)", error);
+    ok = st != NULL;
+    if (ok) {
+      sqlite3_bind_int64(st, 1, id);
+      sqlite3_bind_int(st, 2, g_array_index(k->skipped, int, i));
       ok = ad_db_step_done(db, st, error, _("saving the control points"));
     }
   }
@@ -285,8 +310,12 @@ static AdCalibration *calibration_by(AdDb *db, const char *sql, gint64 key, GErr
     g_array_append_val(k->points, p);
   }
   sqlite3_reset(st);
-  if (rc != SQLITE_DONE) {
-    ad_db_fail(db, error, _("reading the control points"));
+  if (rc != SQLITE_DONE || !(k->skipped = ad_db_skipped_points(
+                                 db, "SELECT point_index FROM calibration_skipped_points"
+                                     " WHERE calibration_id = ?1 ORDER BY point_index",
+                                 k->id, -1, error))) {
+    if (rc != SQLITE_DONE)
+      ad_db_fail(db, error, _("reading the control points"));
     ad_calibration_free(k);
     return NULL;
   }

@@ -253,3 +253,26 @@ void ad_db_append_c(GString *g, const char *fmt, ...)
     freelocale(c);
   }
 }
+
+GArray *ad_db_skipped_points(AdDb *db, const char *sql, gint64 key, gint64 key2, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
+  if (!st)
+    return NULL;
+  sqlite3_bind_int64(st, 1, key);
+  if (key2 >= 0)
+    sqlite3_bind_int64(st, 2, key2);
+  GArray *a = g_array_new(FALSE, FALSE, sizeof(int));
+  int rc;
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+    int i = sqlite3_column_int(st, 0);
+    g_array_append_val(a, i);
+  }
+  sqlite3_reset(st);
+  if (rc != SQLITE_DONE) {
+    g_array_unref(a);
+    ad_db_fail(db, error, _("reading the control points"));
+    return NULL;
+  }
+  return a;
+}

@@ -83,6 +83,11 @@ void ad_db_note_change(GString *changed, gboolean differs, const char *column);
  * whatever the process' LC_NUMERIC, as the CLI writes them. */
 void ad_db_append_c(GString *g, const char *fmt, ...) G_GNUC_PRINTF(2, 3);
 
+/* The point indices `sql` selects (one int column; ?1 bound to key, ?2 to
+ * key2 when key2 >= 0), as a new GArray of int; NULL with error. The
+ * skipped calibration points of a calibration or a draft (schema 10). */
+GArray *ad_db_skipped_points(AdDb *db, const char *sql, gint64 key, gint64 key2, GError **error);
+
 /* Now in UTC as "YYYY-MM-DDTHH:MM:SSZ" (g_free). */
 gchar *ad_db_now_utc(void);
 

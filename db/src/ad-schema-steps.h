@@ -10,4 +10,7 @@ extern const char *const ad_schema_step_v7[];
 extern const char *const ad_schema_step_v8[];
 extern const char *const ad_schema_step_v9[];
 
+/* ad-schema-v10.c */
+extern const char *const ad_schema_step_v10[];
+
 #endif

@@ -1,6 +1,6 @@
 /* ad-schema.c — the schema of the store, version by version: the SQL of
  * each step N-1 → N for versions 1 to 5, and the list of every step
- * (steps 6 to 9 are in ad-schema-v6-v9.c; the migrations that run them
+ * (steps 6 to 9 are in ad-schema-v6-v9.c, 10 in ad-schema-v10.c; the migrations that run them
  * are in ad-migrate.c).
  *
  * Every old step is kept verbatim: a migration from version k runs the
@@ -264,6 +264,7 @@ const char *const *ad_db_schema_step(int version)
   case 7: return ad_schema_step_v7;
   case 8: return ad_schema_step_v8;
   case 9: return ad_schema_step_v9;
+  case 10: return ad_schema_step_v10;
   default: return NULL;
   }
 }

@@ -12,6 +12,7 @@ db_tests = {
   'protocol-many': files('test_protocol_many.c'),  # issue 10: more than 8 markers per segment
   'comma-locale': files('test_comma_locale.c'),  # look5: numbers in the store's texts under it_IT.UTF-8
   'lab-checks': files('test_lab_checks.c'),  # look5: analyse's lab warnings kept for the window
+  'calibration-skipped': files('test_calibration_skipped.c'),  # look5: schema 10, skipped points
 }
 # The tests that want a fresh demo store copy one made once per build of
 # the db library (tests/demo_store.h).

@@ -68,7 +68,7 @@ static void test_migration_from_v8(void)
   AD_CHECK_MSG(db != NULL, "%s", err ? err->message : "");
   g_clear_error(&err);
   if (db) {
-    AD_CHECK(ad_db_get_schema_version(db) == 9);
+    AD_CHECK(ad_db_get_schema_version(db) == AD_DB_SCHEMA_VERSION);
     AdTrialSettings s;
     AD_CHECK(ad_trial_settings_get(db, 3, &s, NULL));
     AD_CHECK(s.hand_mass_kg == 2.5 && s.shoulder == AD_SHOULDER_FIXED && s.axes.up == AD_AXIS_PY);

@@ -156,6 +156,14 @@ static gboolean screen_load(AdStepScreen *screen, AdDb *db, gint64 session_id, G
         uv[2 * p->point_index + 1] = p->v_px;
         ex[p->point_index] = p->excluded;
       }
+      /* Skipped points (schema 10): excluded without a click, so that the
+       * card shows them skipped and does not offer them again. */
+      GArray *skipped = d ? d->skipped : k->skipped;
+      for (guint j = 0; skipped && j < skipped->len; j++) {
+        int i = g_array_index(skipped, int, j);
+        if (i >= 0 && (gsize)i < self->n && isnan(uv[2 * i]))
+          ex[i] = TRUE;
+      }
       video = d ? d->image_path : k->image_path;
       frame = MAX(d ? d->image_frame : k->image_frame, 0);
     }

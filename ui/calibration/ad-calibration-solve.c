@@ -119,17 +119,26 @@ gboolean ad_calibration_screen_solve(AdCalibrationScreen *self, gboolean save)
 
   if (save && self->db) {
     AdCalibrationSource src[N_CARDS];
+    /* A point excluded without a click is a skipped one: kept as such. */
+    gboolean *skipped = g_new0(gboolean, N_CARDS * n + 1);
     for (int c = 0; c < N_CARDS; c++) {
       int w, h;
       ad_calibration_card_get_size(self->card[c], &w, &h);
+      const double *q = ad_calibration_card_get_clicks(self->card[c]);
+      const gboolean *ex = ad_calibration_card_get_excluded(self->card[c]);
+      for (gsize i = 0; i < n; i++)
+        skipped[(gsize)c * n + i] = ex[i] && !(isfinite(q[2 * i]) && isfinite(q[2 * i + 1]));
       src[c] = (AdCalibrationSource){ad_calibration_card_get_video(self->card[c]),
                                      ad_calibration_card_get_video(self->card[c]),
-                                     ad_calibration_card_get_frame(self->card[c]), w, h};
+                                     ad_calibration_card_get_frame(self->card[c]), w, h,
+                                     skipped + (gsize)c * n};
     }
     GError *error = NULL;
-    if (ad_session_save_calibration(self->db, self->session_id, &calib, CUBE_NAME,
-                                    (const char *const *)self->ids, self->xyz, n, uv, res,
-                                    clicked, src, NULL, &error)) {
+    gboolean ok = ad_session_save_calibration(self->db, self->session_id, &calib, CUBE_NAME,
+                                              (const char *const *)self->ids, self->xyz, n, uv,
+                                              res, clicked, src, NULL, &error);
+    g_free(skipped);
+    if (ok) {
       gtk_label_set_text(self->saved_label, ""); /* the header bar says it */
       ad_step_screen_store_changed(AD_STEP_SCREEN(self));
       saved = TRUE;
