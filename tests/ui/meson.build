@@ -147,6 +147,11 @@ test_calibration_card = executable('test-calibration-card', 'test-calibration-ca
   install: false)
 test('calibration-card', test_calibration_card,
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
+# Schema 10: a skipped control point is shown skipped after reopening.
+test('calibration-reopen', executable('test-calibration-reopen', 'test-calibration-reopen.c',
+    'ui-test-util.c', include_directories: [config_inc, test_inc], dependencies: [ui_dep],
+    install: false),
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
 
 # The video view widget: frames, pixel convention, zoom, pan, clicks, overlays.
 test_video_view = executable('test-video-view', 'test-video-view.c', 'ui-test-util.c',
