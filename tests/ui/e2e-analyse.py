@@ -169,6 +169,15 @@ proc.wait(10)
 trials = [l.split("|") for l in run(probe, "trials", db, "1").splitlines()]
 if [t[3] for t in trials if t[0] == dynamic_id] != ["1"]:
     fail("expected one analysis of the dynamic trial in the store, got %s" % trials)
+# The analysis's parameters (options, model, lab checks, uncertainty) are
+# text the CLI reads back: numbers with a decimal point in every locale (on
+# it_IT.UTF-8 the window once stored "--height=1,6599…" and "model=1,736 …").
+params = sqlite3.connect(db).execute(
+    "SELECT parameters FROM analyses WHERE trial_id = ?", (int(dynamic_id),)).fetchone()[0]
+comma = re.search(r"[0-9],[0-9]", params)
+if comma or "--height=1.6" not in params or "model=" not in params:
+    fail("the stored parameters are not in the C notation: %r" % params[:400])
+print("ok: the stored parameters use a decimal point (%d lines)" % len(params.splitlines()))
 if italian and not real_locale:
     # The analysis does not depend on the language of the window: the
     # English run compares its numbers with the CLI chain's (and so does
