@@ -2,11 +2,12 @@
  * (ad-trial-analyse.h): the torques, joint angles, rcond, the hand's and
  * the shoulder's paths and speeds, the clinical moments, the frames eq. 30
  * flagged as series, their peaks, the metrics' figures, and the subject
- * model in the parameters.
+ * model and the static trial's lab checks in the parameters.
  *
  * Pipeline position: after ad_analysis_run, the last stage of
  * ad_trial_analyse and of `armdyn-cli analyse --trial` (which stores what
  * it computed from files). */
+#include "ad-db-private.h"
 #include "ad-trial-analyse.h"
 
 #include "config.h"
@@ -157,20 +158,30 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
   if (model->len && model->str[model->len - 1] != '\n')
     g_string_append_c(model, '\n');
   if (a->kin && isfinite(a->kin->cutoff_min_hz) && isfinite(a->kin->cutoff_max_hz))
-    g_string_append_printf(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
-                           a->kin->cutoff_max_hz);
+    ad_db_append_c(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
+                   a->kin->cutoff_max_hz);
   g_string_append(model, "model=");
   for (int b = 0; b < 3; b++) {
     const AdBodyParams *bp = &a->model.body[b];
-    g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g ", bp->mass, bp->a, bp->b,
-                           bp->Jxx, bp->Jyy, bp->Jzz);
+    ad_db_append_c(model, "%.17g %.17g %.17g %.17g %.17g %.17g ", bp->mass, bp->a, bp->b,
+                   bp->Jxx, bp->Jyy, bp->Jzz);
   }
   AdVec3 sho = ad_static_to_lab(&a->static_trial, a->model.shoulder_centre);
-  g_string_append_printf(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                         a->model.alpha, a->model.gravity.x, a->model.gravity.y,
-                         a->model.gravity.z, a->model.shoulder_centre.x,
-                         a->model.shoulder_centre.y, a->model.shoulder_centre.z, sho.x, sho.y,
-                         sho.z);
+  ad_db_append_c(model, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                 a->model.alpha, a->model.gravity.x, a->model.gravity.y,
+                 a->model.gravity.z, a->model.shoulder_centre.x,
+                 a->model.shoulder_centre.y, a->model.shoulder_centre.z, sho.x, sho.y,
+                 sho.z);
+  /* The lab checks of the static trial (lab_axes.h), as `analyse` warns
+   * of them, for the Results screen and the report (ad_report_lab_warnings):
+   * the static arm's angle from up, and the codes of the CLI's JSON. */
+  if (isfinite(a->arm_from_up_deg))
+    ad_db_append_c(model, "lab-check-arm-from-up-deg=%.17g\n", a->arm_from_up_deg);
+  if (a->arm_not_hanging || a->medial_wrong)
+    g_string_append_printf(model, "lab-check-warnings=%s%s%s\n",
+                           a->arm_not_hanging ? "arm_not_hanging" : "",
+                           a->arm_not_hanging && a->medial_wrong ? "," : "",
+                           a->medial_wrong ? "medial_contradicts_side" : "");
   g_free(r->parameters);
   r->parameters = g_string_free(model, FALSE);
   g_free(v);

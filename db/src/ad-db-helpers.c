@@ -6,6 +6,7 @@
  */
 #include "ad-db-private.h"
 
+#include <locale.h>
 #include <math.h>
 #include <string.h>
 
@@ -237,4 +238,41 @@ gchar *ad_db_counts_describe(const AdDbCounts *c)
 #pragma GCC diagnostic pop
   }
   return g_string_free(s, FALSE);
+}
+
+void ad_db_append_c(GString *g, const char *fmt, ...)
+{
+  locale_t c = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+  locale_t old = c ? uselocale(c) : (locale_t)0;
+  va_list ap;
+  va_start(ap, fmt);
+  g_string_append_vprintf(g, fmt, ap);
+  va_end(ap);
+  if (c) {
+    uselocale(old);
+    freelocale(c);
+  }
+}
+
+GArray *ad_db_skipped_points(AdDb *db, const char *sql, gint64 key, gint64 key2, GError **error)
+{
+  sqlite3_stmt *st = ad_db_stmt(db, sql, error);
+  if (!st)
+    return NULL;
+  sqlite3_bind_int64(st, 1, key);
+  if (key2 >= 0)
+    sqlite3_bind_int64(st, 2, key2);
+  GArray *a = g_array_new(FALSE, FALSE, sizeof(int));
+  int rc;
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+    int i = sqlite3_column_int(st, 0);
+    g_array_append_val(a, i);
+  }
+  sqlite3_reset(st);
+  if (rc != SQLITE_DONE) {
+    g_array_unref(a);
+    ad_db_fail(db, error, _("reading the control points"));
+    return NULL;
+  }
+  return a;
 }
