@@ -12,6 +12,7 @@ core_sources += files(
   'tracker_rigid.c',
   'tracker_run.c',
   'tracker_stereo_rigid.c',
+  'tracker_stereo_joint.c',
   'tracker_pair.c',
   'track_clusters.c',
   'epipolar.c',

@@ -60,6 +60,8 @@ typedef struct {
   double relock_du, relock_dv;/* px, its offset from the prediction */
   double qu, qv, qs;          /* px, this frame's prediction (NaN: none) */
   int q_next;                 /* it came from the next segment's markers */
+  int joint_now;              /* it came from the cluster's joint search (tracker_stereo_joint.c) */
+  int relock_joint;           /* the re-lock run's frames came from it */
   int pick_ok;                /* pick: the blob at it this frame */
   AdBlob pick;
   /* Stereo (tracker_stereo_rigid.c): its 3D point this frame (TRACKED
@@ -156,6 +158,15 @@ int ad_trk_stereo_mates(AdTracker *t);
 void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out);
 int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, double *uv,
                           double *s);
+/* The learnt 3D distance of markers i and j (a mate of i): mean and
+ * tolerance δ = max(3 %, 3 σ); 0 while unknown (tracker_stereo_rigid.c). */
+int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean, double *tol);
+/* The searching markers of cluster c found together through the other
+ * camera's rays and their learnt distances (tracker_stereo_joint.c): each
+ * one placed gets its prediction (qu, qv) ± qs and joint_now; the number
+ * placed, 0 when not unique. */
+int ad_trk_stereo_joint(AdTracker *t, int c, const AdImage8 *img, const double *other_uv,
+                        const AdTrackPoint *out);
 
 /* Re-acquisition (tracker_reacquire.c): a marker that must stop stops
  * (STOPPED), or — with a cluster to predict it — goes dormant (SEARCHING);

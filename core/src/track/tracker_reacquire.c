@@ -334,7 +334,7 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
   for (size_t i = 0; i < t->n; i++) {
     Marker *m = &t->m[i];
     m->qu = m->qv = m->qs = NAN;
-    m->q_next = m->pick_ok = 0;
+    m->q_next = m->pick_ok = m->joint_now = 0;
     if (!m->dormant)
       continue;
     any = 1;
@@ -356,6 +356,10 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
   }
   if (!any)
     return;
+  /* A segment searching here that the other camera follows: its markers
+   * found together on their rays (tracker_stereo_joint.c). */
+  for (int c = 0; c <= max_c; c++)
+    ad_trk_stereo_joint(t, c, img, other_uv, out);
   for (size_t i = 0; i < t->n; i++) {
     Marker *m = &t->m[i];
     if (m->dormant && isfinite(m->qu))
@@ -380,6 +384,7 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     const AdBlob *b = &m->pick;
     double du = b->u_px - m->qu, dv = b->v_px - m->qv;
     if (m->relock_run > 0 && m->relock_step == t->step - 1 &&
+        m->relock_joint == m->joint_now &&
         hypot(du - m->relock_du, dv - m->relock_dv) <= 0.5 * t->scale)
       m->relock_run++;
     else
@@ -391,5 +396,6 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     m->relock_step = t->step;
     m->relock_u = b->u_px, m->relock_v = b->v_px;
     m->relock_du = du, m->relock_dv = dv;
+    m->relock_joint = m->joint_now;
   }
 }

@@ -72,6 +72,14 @@ static int learnt(const AdTracker *t, size_t i, int a, double *mean, double *tol
   return 1;
 }
 
+int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean, double *tol)
+{
+  for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++)
+    if (t->mate[i * AD_TRK_MAX_ANCHORS + a] == (int)j)
+      return learnt(t, i, a, mean, tol);
+  return 0;
+}
+
 void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out)
 {
   for (size_t i = 0; i < t->n; i++)
