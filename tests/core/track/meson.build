@@ -11,3 +11,9 @@ test('core-track-tracker_pair',
   executable('test-core-track-tracker_pair', 'test_tracker_pair.c',
     include_directories: test_inc, dependencies: core_dep),
   suite: ['core', 'slow'], env: test_env, timeout: 600)
+
+# a segment lost in one camera found again through the other's rays (slow: 8 pair runs)
+test('core-track-tracker_joint',
+  executable('test-core-track-tracker_joint', 'test_tracker_joint.c',
+    include_directories: test_inc, dependencies: core_dep),
+  suite: ['core', 'slow'], env: test_env, timeout: 600)

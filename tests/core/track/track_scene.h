@@ -11,7 +11,8 @@
  * as bright and round as markers), skin-grey limb segments under the
  * markers, the markers as spheres of finite size with a soft (blurred)
  * edge and motion blur over half a frame's exposure, an occluder that
- * slides across one marker in camera 0's view, Gaussian sensor noise, 8-bit quantisation.
+ * slides across one marker in camera 0's view (or covers its whole segment: occ_segment),
+ * Gaussian sensor noise, 8-bit quantisation.
  * The truth of each marker-frame is its projected centre (px, u = 0.5 at
  * the centre of the first column) and whether it is fully visible and
  * apart from everything else (the frames the ≥ 98 % goal counts), partly
@@ -48,6 +49,8 @@ typedef struct {
   int n_clutter;
   int occluded;           /* marker slid over by the occluder (-1: none) */
   long occ_from, occ_frames;
+  int occ_segment;        /* 1: the occluder covers the occluded marker's whole segment, still
+                             against it (an arm passing in front of the forearm) */
   int crossing;           /* 1: add the crossing pair */
   unsigned arm_mask;      /* which of the 9 arm markers are drawn (bit i: protocol marker i) */
   int no_clusters;        /* 1: the tracker is not told which markers share a segment */
@@ -226,6 +229,21 @@ static int ts_occluder(const TsScene *s, int k, long f, double box[4])
   if (ad_vlab_project(&s->cam[k], X, &u, &v) != 0)
     return 0;
   double r = ts_image_radius(&s->cam[k], X, c->marker_radius_m) + c->edge_px;
+  if (c->occ_segment) { /* the segment's markers' bounding box, 2 px beyond their discs */
+    box[0] = box[1] = INFINITY, box[2] = box[3] = -INFINITY;
+    for (size_t m = 0; m < s->n_markers; m++) {
+      if (s->cluster[m] < 0 || s->cluster[m] != s->cluster[c->occluded])
+        continue;
+      AdVec3 Y = s->X[(size_t)f * s->n_markers + m];
+      double um, vm;
+      if (ad_vlab_project(&s->cam[k], Y, &um, &vm) != 0)
+        return 0;
+      double rm = ts_image_radius(&s->cam[k], Y, c->marker_radius_m) + c->edge_px + 2.0;
+      box[0] = fmin(box[0], um - rm), box[1] = fmin(box[1], vm - rm);
+      box[2] = fmax(box[2], um + rm), box[3] = fmax(box[3], vm + rm);
+    }
+    return 1;
+  }
   double W = 3 * r + 4, H = 3 * r + 2;
   double prog = -1.0 + 2.0 * (double)(f - c->occ_from) / (double)(c->occ_frames - 1);
   double uo = u + prog * (0.5 * W + r + 1);
