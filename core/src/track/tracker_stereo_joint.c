@@ -48,7 +48,6 @@ typedef struct {
   size_t marker;
   int n;
   double uv[JOINT_CAND][2];
-  int blob[JOINT_CAND]; /* frame-wide blob id */
   AdVec3 X[JOINT_CAND];
 } Member;
 
@@ -59,6 +58,16 @@ typedef struct {
   int pick[JOINT_MAX], best[JOINT_MAX];
   int best_count, n_best; /* placed markers of the best, how many assignments reach it */
 } Search;
+
+/* The marker a blob seen at (u, v) is assigned to this frame, -1 (the
+ * frame's blob table is only read: ad_trk_blob_id would add to it). */
+static int owner_of(const AdTracker *t, double u, double v)
+{
+  for (int i = 0; i < t->n_uniq; i++)
+    if (fabs(t->uniq_uv[2 * i] - u) < 0.5 && fabs(t->uniq_uv[2 * i + 1] - v) < 0.5)
+      return t->owner[i];
+  return -1;
+}
 
 /* 1 when blob b (u, v, radius) is another marker's position this frame. */
 static int others(const AdTracker *t, size_t i, const AdTrackPoint *out, const AdBlob *b)
@@ -94,7 +103,7 @@ static int candidates(AdTracker *t, size_t i, const AdImage8 *img, const double 
                                b->radius_px * t->o.max_size_change < m->radius_avg)) ||
         (m->contrast_avg > 0 &&
          (b->contrast > 1.5 * m->contrast_avg || 1.5 * b->contrast < m->contrast_avg)) ||
-        t->owner[ad_trk_blob_id(t, b->u_px, b->v_px)] >= 0 || others(t, i, out, b))
+        owner_of(t, b->u_px, b->v_px) >= 0 || others(t, i, out, b))
       continue;
     double uv[4] = {b->u_px, b->v_px, ouv[0], ouv[1]}, res = NAN;
     int nv = 0;
@@ -105,7 +114,6 @@ static int candidates(AdTracker *t, size_t i, const AdImage8 *img, const double 
     if (mb->n == JOINT_CAND)
       return 0; /* a crowd along the line: not searched */
     mb->uv[mb->n][0] = b->u_px, mb->uv[mb->n][1] = b->v_px;
-    mb->blob[mb->n] = ad_trk_blob_id(t, b->u_px, b->v_px);
     mb->X[mb->n] = X;
     mb->n++;
   }
@@ -122,7 +130,7 @@ static int fits(const Search *s, int k, int c)
       continue;
     const Member *b = &s->mb[l];
     double mean, tol;
-    if (b->blob[cl] == a->blob[c] ||
+    if (hypot(b->uv[cl][0] - a->uv[c][0], b->uv[cl][1] - a->uv[c][1]) < 0.5 ||
         !ad_trk_learnt_distance(s->t, a->marker, b->marker, &mean, &tol) ||
         fabs(ad_v3_norm(ad_v3_sub(a->X[c], b->X[cl])) - mean) > tol)
       return 0;
