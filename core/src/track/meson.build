@@ -14,6 +14,7 @@ core_sources += files(
   'tracker_stereo_rigid.c',
   'tracker_stereo_joint.c',
   'tracker_pair.c',
+  'tracker_pair_joint.c',
   'track_clusters.c',
   'epipolar.c',
   'sync_audio.c',

@@ -164,6 +164,7 @@ void ad_tracker_free(AdTracker *t)
   free(t->hist);
   free(t->mate);
   free(t->dist);
+  free(t->chir);
   free(t);
 }
 

@@ -62,6 +62,10 @@ typedef struct {
   int q_next;                 /* it came from the next segment's markers */
   int joint_now;              /* it came from the cluster's joint search (tracker_stereo_joint.c) */
   int relock_joint;           /* the re-lock run's frames came from it */
+  int pj_run;                 /* frames in a row placed by the two views' joint search */
+  long pj_step;               /* step of the last of them */
+  double pj_u, pj_v;          /* px, its blob there */
+  double pj_du, pj_dv;        /* px, that blob's offset from the prediction */
   int pick_ok;                /* pick: the blob at it this frame */
   AdBlob pick;
   /* Stereo (tracker_stereo_rigid.c): its 3D point this frame (TRACKED
@@ -95,6 +99,11 @@ struct AdTracker {
    * (count, sum, sum of squares, m). NULL until clusters are set. */
   int *mate;
   double *dist;
+  /* The handedness of each 3-marker cluster against the next segment
+   * (tracker_pair_joint.c): per marker index of the cluster's first
+   * marker, frames with a positive and a negative sign, and the least
+   * |sign| seen. NULL until the pair's joint search runs. */
+  double *chir;
 };
 
 /* Kalman filter per axis (tracker.c). */
@@ -175,5 +184,16 @@ int ad_trk_stereo_joint(AdTracker *t, int c, const AdImage8 *img, const double *
 void ad_trk_stop(AdTracker *t, Marker *m, AdTrackPoint *p);
 void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
                       AdTrackPoint *out);
+/* Marker i found again on blob b (its last blob before at relock_u, relock_v
+ * gives its velocity): TRACKED, RELOCKED in p, followed from here. */
+void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, AdTrackPoint *p);
+
+/* Both cameras (tracker_pair_joint.c): after both have stepped a frame, a
+ * segment searching in both views found by blob pairs on each other's
+ * epipolar lines that meet its learnt 3D distances (and, for three
+ * markers, the handedness learnt with them); re-locked in out[k] after
+ * relock_frames frames of one such assignment. */
+void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
+                       AdTrackPoint *const out[2]);
 
 #endif

@@ -89,5 +89,9 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   memcpy(ta->m, p->saved, p->n * sizeof *p->saved);
   ta->step = step, ta->width = width, ta->height = height;
   sure_positions(p, out[b]);
-  return ad_tracker_step(ta, frame[a], frame_index[a], p->uv, out[a], err);
+  if ((st = ad_tracker_step(ta, frame[a], frame_index[a], p->uv, out[a], err)) != AD_OK)
+    return st;
+  /* A segment lost in both views: searched in both (tracker_pair_joint.c). */
+  ad_trk_pair_joint(p->t, frame, out);
+  return AD_OK;
 }

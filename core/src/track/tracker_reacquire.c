@@ -243,7 +243,7 @@ static int pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
 }
 
 /* Marker i found again on blob b: followed from here, moving as b did. */
-static void relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, AdTrackPoint *p)
+void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, AdTrackPoint *p)
 {
   Marker *m = &t->m[i];
   double vu = b->u_px - m->relock_u, vv = b->v_px - m->relock_v, sv = 0.5 * t->scale;
@@ -390,7 +390,7 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     else
       m->relock_run = 1;
     if (m->relock_run >= t->o.relock_frames && m->relock_run > 1) {
-      relock(t, i, b, other_uv ? other_uv + 2 * i : NULL, p);
+      ad_trk_relock(t, i, b, other_uv ? other_uv + 2 * i : NULL, p);
       continue;
     }
     m->relock_step = t->step;

@@ -12,7 +12,7 @@ test('core-track-tracker_pair',
     include_directories: test_inc, dependencies: core_dep),
   suite: ['core', 'slow'], env: test_env, timeout: 600)
 
-# a segment lost in one camera found again through the other's rays (slow: 8 pair runs)
+# a segment lost in one camera or both found again (slow: 12 pair runs, ≈ 25 s CPU)
 test('core-track-tracker_joint',
   executable('test-core-track-tracker_joint', 'test_tracker_joint.c',
     include_directories: test_inc, dependencies: core_dep),

@@ -1,9 +1,10 @@
 /* test_tracker_joint.c — a segment lost in one camera while the other
- * camera follows it, found again together (tracker_stereo_joint.c) on the
- * rendered scenes of track_scene.h: the arm's 9 markers, 640 × 480, both
- * cameras tracked together (ad_tracker_pair_step, track.h), each marker
- * seeded once per camera at its first (backward: last) fully visible
- * frame, no click after. In camera 1 a grey box covers the whole forearm
+ * follows it (tracker_stereo_joint.c), or in both at once
+ * (tracker_pair_joint.c), found again together on the rendered scenes
+ * of track_scene.h: the arm's 9 markers, 640 × 480, both cameras tracked
+ * together (ad_tracker_pair_step, track.h), each marker seeded once per
+ * camera at its first (backward: last) fully visible frame, no click
+ * after. In camera 1 a grey box covers the whole forearm
  * (FA1–FA3) for occ_frames frames from frame 100, so that all three
  * markers are searching there at once with no mate seen in both views:
  * the 3D re-acquisition of one marker from a mate (tracker_stereo_rigid.c)
@@ -19,10 +20,16 @@
  *     again after it.
  * Measured: 95.6–100 % in all 8 runs, each marker back 4–8 frames after
  * the box (23–30 for FA3 where it touches another blob then); without the
- * joint search 0 % in the reach (both ways) and the lift backwards with
- * the 30-frame box (the markers never come back), the rest as now.
- * 15 s CPU: suite slow.
- * ARMDYN_TRACK_QUICK=1: the reach forwards, 12 frames only (valgrind). */
+ * joint search (tracker_stereo_joint.c) 0 % in the reach (both ways) and
+ * the lift backwards with the 30-frame box (the markers never come back).
+ * Then the same box over the forearm in BOTH cameras for 30 frames (the
+ * segment lost in both views at once, tracker_pair_joint.c), scored in
+ * both cameras: ≥ 60 % and two of the three markers back. Measured: reach
+ * 67.4 / 67.3 % (forwards / backwards; FA3, touching another blob, is not
+ * taken up), lift 93.4 / 95.7 %; without the two views' joint search 0 %
+ * in the reach both ways and in the lift backwards.
+ * ≈ 25 s CPU: suite slow. ARMDYN_TRACK_QUICK=1: the reach forwards only
+ * (the 30-frame boxes; valgrind). */
 #include <stdlib.h>
 
 #include "ad_test.h"
@@ -41,7 +48,7 @@ typedef struct {
   long back[3];
 } JScore;
 
-static JScore run(AdMotionKind motion, int backward, long occ_frames)
+static JScore run(AdMotionKind motion, int backward, long occ_frames, int both)
 {
   JScore js = {0, 0, 0, 0, {-1, -1, -1}};
   TsConfig c = ts_default_config();
@@ -50,6 +57,7 @@ static JScore run(AdMotionKind motion, int backward, long occ_frames)
   c.n_frames = 200;
   c.occluded = 4; /* FA2: its segment is the forearm (markers 3–5) */
   c.occ_segment = 1;
+  c.occ_both = both;
   c.occ_from = backward ? 200 - OCC_FROM - occ_frames : OCC_FROM;
   c.occ_frames = occ_frames;
   TsScene *s = ts_new(&c);
@@ -103,9 +111,9 @@ static JScore run(AdMotionKind motion, int backward, long occ_frames)
           printf("  camera %d frame %ld marker %zu: tracked %.2f px off\n", k + 1, f, m, e);
         }
         js.hidden_tracked += tracked && st[k][m] == TS_HIDDEN;
-        if (k != 0 || m < 3 || m > 5 || !past || !gone)
+        if ((k != 0 && !both) || m < 3 || m > 5 || !past || !gone)
           continue;
-        if (tracked && js.back[m - 3] < 0)
+        if (k == 0 && tracked && js.back[m - 3] < 0)
           js.back[m - 3] = after;
         if (st[k][m] != TS_VISIBLE)
           continue;
@@ -125,24 +133,28 @@ static JScore run(AdMotionKind motion, int backward, long occ_frames)
 int main(void)
 {
   int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
-  for (int mo = 0; mo < (quick ? 1 : 2); mo++)
-    for (int bw = 0; bw < (quick ? 1 : 2); bw++)
-      for (int len = 0; len < (quick ? 1 : 2); len++) {
-        AdMotionKind motion = mo ? AD_MOTION_LIFT : AD_MOTION_REACH;
-        long occ = len ? 30 : 12;
-        JScore js = run(motion, bw, occ);
-        printf("%s %s, forearm covered in camera 1 for %ld frames: after it %d of %d "
-               "visible marker-frames within 1 px (%.1f %%), first tracked after %ld, %ld, %ld "
-               "frames; %d tracked > 3 px off, %d while hidden\n",
-               mo ? "lift" : "reach", bw ? "backward" : "forward", occ, js.good, js.visible,
-               100.0 * js.good / (js.visible > 0 ? js.visible : 1), js.back[0], js.back[1],
-               js.back[2], js.off3, js.hidden_tracked);
-        AD_CHECK(js.visible > 100);
-        AD_CHECK(js.off3 == 0);
-        AD_CHECK(js.hidden_tracked == 0);
-        AD_CHECK(js.good >= 0.90 * js.visible);
-        for (int k = 0; k < 3; k++)
-          AD_CHECK(js.back[k] >= 1);
-      }
+  for (int both = 0; both < 2; both++)
+    for (int mo = 0; mo < (quick ? 1 : 2); mo++)
+      for (int bw = 0; bw < (quick ? 1 : 2); bw++)
+        for (int len = both || quick; len < 2; len++) {
+          AdMotionKind motion = mo ? AD_MOTION_LIFT : AD_MOTION_REACH;
+          long occ = len ? 30 : 12;
+          JScore js = run(motion, bw, occ, both);
+          printf("%s %s, forearm covered in %s for %ld frames: after it %d of %d visible "
+                 "marker-frames within 1 px (%.1f %%), first tracked after %ld, %ld, %ld "
+                 "frames; %d tracked > 3 px off, %d while hidden\n",
+                 mo ? "lift" : "reach", bw ? "backward" : "forward",
+                 both ? "both cameras" : "camera 1", occ, js.good, js.visible,
+                 100.0 * js.good / (js.visible > 0 ? js.visible : 1), js.back[0], js.back[1],
+                 js.back[2], js.off3, js.hidden_tracked);
+          AD_CHECK(js.visible > 100);
+          AD_CHECK(js.off3 == 0);
+          AD_CHECK(js.hidden_tracked == 0);
+          AD_CHECK(js.good >= (both ? 0.60 : 0.90) * js.visible);
+          int back = 0;
+          for (int k = 0; k < 3; k++)
+            back += js.back[k] >= 1;
+          AD_CHECK(back >= (both ? 2 : 3));
+        }
   return ad_test_finish();
 }

@@ -11,7 +11,8 @@
  * as bright and round as markers), skin-grey limb segments under the
  * markers, the markers as spheres of finite size with a soft (blurred)
  * edge and motion blur over half a frame's exposure, an occluder that
- * slides across one marker in camera 0's view (or covers its whole segment: occ_segment),
+ * slides across one marker in camera 0's view (or covers its whole segment: occ_segment;
+ * in both views: occ_both),
  * Gaussian sensor noise, 8-bit quantisation.
  * The truth of each marker-frame is its projected centre (px, u = 0.5 at
  * the centre of the first column) and whether it is fully visible and
@@ -51,6 +52,7 @@ typedef struct {
   long occ_from, occ_frames;
   int occ_segment;        /* 1: the occluder covers the occluded marker's whole segment, still
                              against it (an arm passing in front of the forearm) */
+  int occ_both;           /* 1: in both cameras' views (the segment lost in both at once) */
   int crossing;           /* 1: add the crossing pair */
   unsigned arm_mask;      /* which of the 9 arm markers are drawn (bit i: protocol marker i) */
   int no_clusters;        /* 1: the tracker is not told which markers share a segment */
@@ -222,7 +224,8 @@ static double ts_seg_dist(double u, double v, const double a[2], const double b[
 static int ts_occluder(const TsScene *s, int k, long f, double box[4])
 {
   const TsConfig *c = &s->c;
-  if (k != 0 || c->occluded < 0 || f < c->occ_from || f >= c->occ_from + c->occ_frames)
+  if ((k != 0 && !c->occ_both) || c->occluded < 0 || f < c->occ_from ||
+      f >= c->occ_from + c->occ_frames)
     return 0; /* camera 0 only, like an arm passing in front of it */
   AdVec3 X = s->X[(size_t)f * s->n_markers + (size_t)c->occluded];
   double u, v;
