@@ -12,12 +12,15 @@
  *    otherwise (then H once in that frame), marks it occluded (O) where
  *    the reference says the arm hides it; at a gap that follows a point
  *    it tracks on from that point (T) and clicks only where that leaves
- *    the gap; until every marker-frame is settled. H and T from a point
- *    in the static trial only: in the dynamic trial the technician clicks
- *    at each gap, and only Enter carries. BENCH_NO_STILL=1: the dynamic
- *    trial's way without Enter's still run (the digitiser before issue
- *    12's static fix). Reference: the first session's digitised
- *    points of the same videos (the virtual lab's truth + 0.5 px noise).
+ *    the gap; until every marker-frame is settled.
+ *    BENCH_TECHNICIAN=gaps: the technician of the last session, who uses H
+ *    and T from a point in the static trial only and in the dynamic trial
+ *    clicks at each gap (only Enter carries there). BENCH_NO_STILL=1: the
+ *    gaps technician without Enter's still run (the digitiser before issue
+ *    12's static fix). BENCH_CLICK_ERROR="1-2": every click 1–2 px off the
+ *    reference, snapped as in the window (bench-digitiser-tech.c).
+ *    Reference: the first session's digitised points of the same videos
+ *    (the virtual lab's truth + 0.5 px noise).
  *    Goal ≤ 0.02 clicks per marker-frame.
  * 2. Frame step latency with both views at 1080p and the CPU time of
  *    each stage of a step (bench-digitiser-step.c; needs a display, e.g.
@@ -168,12 +171,12 @@ static gboolean placed_before(AdDigitiserModel *m, GHashTable *ref, int f, int n
   return FALSE;
 }
 
-/* Clicks every visible marker without a position in frame f; with
- * `cache` (not NULL) the clicks are followed by H (counted in *holds). */
-static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int *clicks,
-                       AdFrameCache *const *cache, const int *offs, int *holds)
+/* Clicks every visible marker without a position in frame f (where the
+ * technician's hand puts it: bench-digitiser-tech.c); with `with_hold`
+ * the clicks are followed by H (counted in *holds). */
+static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int *clicks,
+                       AdFrameCache *const *cache, const int *offs, gboolean with_hold, int *holds)
 {
-  (void)nf;
   GArray *ed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   for (int c = 0; c < 2; c++)
     for (int k = 0; k < N_MK; k++) {
@@ -181,12 +184,14 @@ static void click_gaps(AdDigitiserModel *m, GHashTable *ref, int f, int nf, int 
       if (ad_digitiser_model_get(m, c, k, f)->state != AD_DIG_EMPTY || hidden(r))
         continue;
       AdDigEdit e = {c, k, f, {AD_DIG_MANUAL, r->u_px, r->v_px}};
+      bench_tech_click(m, cache[c], offs[c], c, k, f, r->u_px, r->v_px, &e.cell.u_px,
+                       &e.cell.v_px);
+      ad_digitiser_model_apply(m, &e, 1, NULL); /* one click after the other */
       g_array_append_val(ed, e);
       (*clicks)++;
       per_marker[c][k]++;
     }
-  ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
-  if (cache && ed->len > 0) {
+  if (with_hold && ed->len > 0) {
     (*holds)++;
     hold(m, cache, offs, f);
   }
@@ -259,9 +264,11 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   AdDltCamera dlt[2];
   gboolean stereo = g_getenv("BENCH_MONO") == NULL && ad_dig_load_cameras(db, c1, dlt, NULL);
   gboolean still = g_getenv("BENCH_NO_STILL") == NULL;
-  /* H, and T from a point a gap follows: the static trial's way (README);
-   * in a dynamic trial the technician clicks at the gaps. */
-  gboolean hold_keys = still && strcmp(what, "static") == 0;
+  /* H, and T from a point a gap follows (README); the gaps technician
+   * clicks at each gap of a dynamic trial instead. */
+  gboolean gaps_tech = g_strcmp0(g_getenv("BENCH_TECHNICIAN"), "gaps") == 0 || !still;
+  gboolean hold_keys = still && (!gaps_tech || strcmp(what, "static") == 0);
+  bench_tech_init();
   AdFrameCache *cache[2] = {NULL, NULL};
   for (int c = 0; c < 2; c++) {
     AdFrameCacheOptions co = ad_frame_cache_default_options();
@@ -273,13 +280,16 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   }
   printf("Enter carries a still run: %s\n", still ? "yes" : "no (BENCH_NO_STILL)");
   printf("tracking with %s\n", stereo ? "stereo (both cameras calibrated)" : "each camera alone");
+  printf("technician: %s\n", hold_keys ? "H and T from accepted points (default)"
+                                       : "clicks at each gap (BENCH_TECHNICIAN=gaps)");
+  bench_tech_describe();
   int clicks = 0, enters = 0, holds = 0, deletes = 0, runs = 0;
   double err2 = 0;
   int n_err = 0, n_off = 0;
   int frame = 0, gaps = 0;
   gint64 busy = 0;
   /* Frame 1: every visible marker clicked in both views. */
-  click_gaps(m, ref, 0, nf, &clicks, hold_keys ? cache : NULL, offs, &holds);
+  click_gaps(m, ref, 0, &clicks, cache, offs, hold_keys, &holds);
   for (;;) {
     Ctx x = {m, NULL};
     gint64 a = g_get_monotonic_time();
@@ -321,9 +331,16 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
             review[c][k].enters++;
           } else {
             e.cell = (AdDigCell){AD_DIG_MANUAL, r->u_px, r->v_px};
+            bench_tech_click(m, cache[c], offs[c], c, k, f, r->u_px, r->v_px, &e.cell.u_px,
+                             &e.cell.v_px);
             clicks++;
             review[c][k].clicks++;
           }
+          if (g_getenv("BENCH_DEBUG")) /* each review: camera, slot, frame, distance, what */
+            fprintf(stderr, "REVIEW c%d k%d f%d %.2f px -> %s\n", c, k, f + 1, hypot(du, dv),
+                    e.cell.state == AD_DIG_MANUAL    ? "click"
+                    : e.cell.state == AD_DIG_TRACKED ? "enter"
+                                                     : "delete");
           g_array_append_val(ed, e);
           ad_digitiser_model_apply(m, (AdDigEdit *)(void *)ed->data, ed->len, NULL);
           g_array_unref(ed);
@@ -348,7 +365,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
       frame = next - 1;
       continue;
     }
-    click_gaps(m, ref, next, nf, &clicks, hold_keys ? cache : NULL, offs, &holds);
+    click_gaps(m, ref, next, &clicks, cache, offs, hold_keys, &holds);
     frame = next;
   }
   for (int c = 0; c < 2; c++)

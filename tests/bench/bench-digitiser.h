@@ -3,6 +3,10 @@
 #ifndef BENCH_DIGITISER_H
 #define BENCH_DIGITISER_H
 
+#include "ad-digitiser-model.h"
+
+#include "armdyn/media.h"
+
 #include <glib.h>
 
 /* Runs the step benchmark with the scratch folder `dir` (which holds the
@@ -17,5 +21,15 @@ int bench_digitiser_step(const char *dir);
 long bench_xvfb_pid(void);
 double bench_pid_cpu_ms(long pid);
 gboolean bench_write_hd_video(const char *path, int n, int phase, int gop);
+
+/* bench-digitiser-tech.c: where the simulated technician's click lands
+ * (BENCH_CLICK_ERROR, BENCH_SEED, BENCH_NO_SNAP read by _init): the
+ * reference (ref_u, ref_v) of trial frame `frame`, or a point A … B px
+ * from it snapped to the blob there in camera video `cache`. */
+void bench_tech_init(void);
+gboolean bench_tech_noisy(void);
+void bench_tech_describe(void);
+void bench_tech_click(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
+                      int k, int frame, double ref_u, double ref_v, double *u, double *v);
 
 #endif

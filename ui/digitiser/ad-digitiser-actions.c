@@ -21,8 +21,7 @@
 #include <glib/gi18n.h>
 #include <math.h>
 
-#define SNAP_SCREEN_PX 12.0  /* screen px around a click searched for the blob */
-#define SNAP_MIN_QUALITY 0.5 /* a blob worse than this leaves the click as it is */
+#define SNAP_SCREEN_PX 2.0 /* screen px a click may miss the ball it is meant for by */
 
 gboolean ad_dig_apply(AdDigitiserScreen *self, const AdDigEdit *edits, gsize n)
 {
@@ -39,7 +38,9 @@ gboolean ad_dig_apply(AdDigitiserScreen *self, const AdDigEdit *edits, gsize n)
   return TRUE;
 }
 
-/* (u, v) moved onto the centre of a clean marker blob under it, if any. */
+/* (u, v) of the current marker moved onto the centre of the clean ball it
+ * was clicked on, if any and no other marker's point of this frame lies on
+ * it (ad_dig_snap_blob). */
 static void snap(AdDigitiserScreen *self, int c, double *u, double *v)
 {
   cairo_surface_t *s = ad_video_view_get_frame_surface(self->view[c]);
@@ -66,15 +67,18 @@ static void snap(AdDigitiserScreen *self, int c, double *u, double *v)
     }
     self->grey_frame[c] = f;
   }
-  double radius = CLAMP(SNAP_SCREEN_PX / ad_video_view_get_scale(self->view[c]), 4.0, 40.0);
-  AdBlobOptions opt = ad_blob_default_options();
-  AdBlob blob;
-  int found = 0;
-  if (ad_blob_snap(&blob, &found, g, *u, *v, radius, &opt, NULL) == AD_OK && found &&
-      blob.quality >= SNAP_MIN_QUALITY) {
-    *u = blob.u_px;
-    *v = blob.v_px;
+  double slack = CLAMP(SNAP_SCREEN_PX / ad_video_view_get_scale(self->view[c]), 1.0, 6.0);
+  g_autofree double *taken = g_new(double, 2 * (gsize)MAX(1, self->n_markers));
+  int n = 0;
+  for (int k = 0; k < self->n_markers; k++) {
+    const AdDigCell *o = ad_digitiser_model_get(self->model, c, k, self->frame);
+    if (k != self->marker && ad_dig_cell_has_position(o)) {
+      taken[2 * n] = o->u_px;
+      taken[2 * n + 1] = o->v_px;
+      n++;
+    }
   }
+  ad_dig_snap_blob(g, slack, taken, n, u, v);
 }
 
 /* After the current marker was placed in camera c: the next marker once

@@ -4,6 +4,7 @@
 
 #include "ad-digitiser-geometry.h"
 
+#include "armdyn/track.h"
 #include "armdyn/vec.h"
 
 #include <math.h>
@@ -102,5 +103,39 @@ gboolean ad_dig_predict(const AdDigitiserModel *m, int camera, int marker, int f
     *u_px = u1;
     *v_px = v1;
   }
+  return TRUE;
+}
+
+#define SNAP_MAX_BLOBS 16
+#define SNAP_SEARCH_PX 25.0 /* px: blobs whose centre may be this far (radius ≤ 20 + slack) */
+
+gboolean ad_dig_snap_blob(const AdImage8 *grey, double slack_px, const double *taken_uv,
+                          int n_taken, double *u_px, double *v_px)
+{
+  if (!grey || !u_px || !v_px || !isfinite(*u_px) || !isfinite(*v_px))
+    return FALSE;
+  AdBlobOptions opt = ad_blob_default_options();
+  AdBlob b[SNAP_MAX_BLOBS];
+  size_t nb = 0;
+  if (ad_blob_find(b, SNAP_MAX_BLOBS, &nb, grey, *u_px, *v_px, SNAP_SEARCH_PX + slack_px, &opt,
+                   NULL) != AD_OK)
+    return FALSE;
+  const AdBlob *best = NULL;
+  double best_d = INFINITY;
+  for (size_t i = 0; i < nb && i < SNAP_MAX_BLOBS; i++) {
+    double d = hypot(b[i].u_px - *u_px, b[i].v_px - *v_px);
+    if (d <= b[i].radius_px + slack_px && d < best_d)
+      best = &b[i], best_d = d;
+  }
+  if (!best || best->quality < AD_DIG_SNAP_MIN_QUALITY)
+    return FALSE;
+  for (int i = 0; taken_uv && i < n_taken; i++) {
+    double tu = taken_uv[2 * i], tv = taken_uv[2 * i + 1];
+    if (isfinite(tu) && isfinite(tv) &&
+        hypot(tu - best->u_px, tv - best->v_px) <= best->radius_px + 1.0)
+      return FALSE;
+  }
+  *u_px = best->u_px;
+  *v_px = best->v_px;
   return TRUE;
 }

@@ -12,6 +12,7 @@
 #include "ad-digitiser-model.h"
 
 #include "armdyn/dlt.h"
+#include "armdyn/image.h"
 
 G_BEGIN_DECLS
 
@@ -40,6 +41,22 @@ int ad_dig_residual_level(double gap_mm);
  * frame f − direction has no position. */
 gboolean ad_dig_predict(const AdDigitiserModel *m, int camera, int marker, int frame,
                         int direction, double *u_px, double *v_px);
+
+/* A click's snap: (u, v) moved onto the centre of a clean ball (quality ≥
+ * AD_DIG_SNAP_MIN_QUALITY) of `grey` that the click lies on — the blob
+ * nearest to it among those whose centre is within their radius +
+ * slack_px of it (slack: the click's own error, a screen pixel or two) —
+ * unless another marker's point of that view and frame lies on the same
+ * blob (taken_uv: n_taken (u, v) pairs, NaN skipped; within its radius +
+ * 1 px): that ball is the other marker's, or two markers merged, and the
+ * click stays where it was put. TRUE when it moved. The screen's click and
+ * bench-digitiser's noisy technician use it. (It once took the nearest
+ * blob within 12 screen px: a click 1–2 px off a merged or dim marker went
+ * onto a neighbour's ball, up to 7 px away — 13 of 70 clicks of the noisy
+ * technician on the demo's dynamic trial.) */
+#define AD_DIG_SNAP_MIN_QUALITY 0.5
+gboolean ad_dig_snap_blob(const AdImage8 *grey, double slack_px, const double *taken_uv,
+                          int n_taken, double *u_px, double *v_px);
 
 G_END_DECLS
 

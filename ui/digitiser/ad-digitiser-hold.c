@@ -10,7 +10,9 @@
 typedef struct {
   int c, k;
   double u_px, v_px;
-  guint8 *open; /* ad_dig_still_open_frames */
+  guint8 *open;  /* ad_dig_still_open_frames */
+  double *taken; /* ad_dig_still_taken: n_taken pairs */
+  int n_taken;
 } HoldMarker;
 
 struct AdDigHoldJob {
@@ -29,6 +31,7 @@ typedef struct {
 static void marker_clear(gpointer p)
 {
   g_free(((HoldMarker *)p)->open);
+  g_free(((HoldMarker *)p)->taken);
 }
 
 AdDigHoldJob *ad_dig_hold_job_new(const AdDigitiserModel *m, const char *const paths[2],
@@ -52,7 +55,8 @@ void ad_dig_hold_job_add(AdDigHoldJob *job, const AdDigitiserModel *m, int c, in
 {
   if (c < 0 || c > 1 || !job->path[c])
     return; /* no video: nothing is carried */
-  HoldMarker hm = {c, k, u_px, v_px, ad_dig_still_open_frames(m, c, k)};
+  HoldMarker hm = {c, k, u_px, v_px, ad_dig_still_open_frames(m, c, k), NULL, 0};
+  hm.taken = ad_dig_still_taken(m, c, k, job->from, &hm.n_taken);
   g_array_append_val(job->markers, hm);
 }
 
@@ -101,8 +105,8 @@ GArray *ad_dig_hold_run_sync(AdDigHoldJob *job, GCancellable *cancel, char **war
       GError *e = NULL;
       if (cache &&
           ad_dig_still_carry_open(hm->open, job->n_frames, cache, job->sync_offset[c], c, hm->k,
-                                  job->from, job->direction, hm->u_px, hm->v_px, edits, cancel,
-                                  &e) < 0) {
+                                  job->from, job->direction, hm->u_px, hm->v_px, hm->taken,
+                                  hm->n_taken, edits, cancel, &e) < 0) {
         if (g_error_matches(e, G_IO_ERROR, G_IO_ERROR_CANCELLED)) {
           g_propagate_error(error, e);
           ad_frame_cache_free(cache);

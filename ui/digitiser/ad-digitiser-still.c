@@ -56,9 +56,20 @@ static gboolean nearest_blob(const AdImage8 *img, double u, double v, double r, 
   return ad_blob_snap(b, &found, img, u, v, r, &opt, NULL) == AD_OK && found;
 }
 
+/* Another marker's point lies on blob b. */
+static gboolean taken_blob(const AdBlob *b, const double *taken_uv, int n_taken)
+{
+  for (int i = 0; taken_uv && i < n_taken; i++)
+    if (isfinite(taken_uv[2 * i]) && isfinite(taken_uv[2 * i + 1]) &&
+        hypot(taken_uv[2 * i] - b->u_px, taken_uv[2 * i + 1] - b->v_px) <= b->radius_px + 1.0)
+      return TRUE;
+  return FALSE;
+}
+
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
-                            GArray *edits, GCancellable *cancel, GError **error)
+                            const double *taken_uv, int n_taken, GArray *edits,
+                            GCancellable *cancel, GError **error)
 {
   if (!open || !cache || !edits || !isfinite(u_px) || !isfinite(v_px))
     return 0;
@@ -77,8 +88,9 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     n = -1;
   } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
              hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
-    gboolean clean =
-        b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX;
+    gboolean clean = b0.quality >= MIN_QUALITY &&
+                     hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX &&
+                     !taken_blob(&b0, taken_uv, n_taken);
     direction = direction >= 0 ? 1 : -1;
     for (int f = from + direction; f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;
@@ -128,6 +140,25 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
   if (!m)
     return 0;
   g_autofree guint8 *open = ad_dig_still_open_frames(m, c, k);
+  int n_taken = 0;
+  g_autofree double *taken = ad_dig_still_taken(m, c, k, from, &n_taken);
   return ad_dig_still_carry_open(open, ad_digitiser_model_n_frames(m), cache, sync_offset, c, k,
-                                 from, direction, u_px, v_px, edits, NULL, error);
+                                 from, direction, u_px, v_px, taken, n_taken, edits, NULL,
+                                 error);
+}
+
+double *ad_dig_still_taken(const AdDigitiserModel *m, int c, int k, int from, int *n_taken)
+{
+  int nk = ad_digitiser_model_n_markers(m), n = 0;
+  double *t = g_new(double, 2 * (gsize)MAX(1, nk));
+  for (int k2 = 0; from >= 0 && from < ad_digitiser_model_n_frames(m) && k2 < nk; k2++) {
+    const AdDigCell *o = ad_digitiser_model_get(m, c, k2, from);
+    if (k2 != k && ad_dig_cell_has_position(o)) {
+      t[2 * n] = o->u_px;
+      t[2 * n + 1] = o->v_px;
+      n++;
+    }
+  }
+  *n_taken = n;
+  return t;
 }

@@ -21,7 +21,10 @@
  * blob's centre when it is one clean ball (quality ≥ 0.5, as a click's
  * snap) within 2 px of the accepted position, else (a merged blob, or a
  * neighbour's ball) the accepted position moved by the blob's shift: the
- * marker keeps its place beside or in it. The anchor is that
+ * marker keeps its place beside or in it. A blob another marker's point
+ * of that frame lies on (within its radius + 1 px) is never taken as the
+ * marker's own ball: a click 1–2 px off HA3, which merges with HA1 in the
+ * demo's dynamic trial, was carried on HA1's centre, 3.2–4.2 px off. The anchor is that
  * one frame (never the last carried one), so there is no drift. A marker
  * that moves, a ball coming to touch it or leaving it, a marker hidden
  * (the blob shrinks or goes) all end the run at once. It also ends at a
@@ -58,9 +61,14 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
  * each frame: −1 with G_IO_ERROR_CANCELLED. */
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
-                            GArray *edits, GCancellable *cancel, GError **error);
+                            const double *taken_uv, int n_taken, GArray *edits,
+                            GCancellable *cancel, GError **error);
 /* That snapshot of the model (g_free it). */
 guint8 *ad_dig_still_open_frames(const AdDigitiserModel *m, int c, int k);
+/* The other markers' positions in frame `from` of camera c (any state with
+ * a position; *n_taken pairs, g_free it): a blob one of them lies on is not
+ * marker k's own clean ball, so a run is not moved onto its centre. */
+double *ad_dig_still_taken(const AdDigitiserModel *m, int c, int k, int from, int *n_taken);
 
 G_END_DECLS
 
