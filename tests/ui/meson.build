@@ -285,6 +285,15 @@ test('digitiser-still', test_digitiser_still,
   suite: 'ui',
   timeout: 60)
 
+# A click's snap: onto the ball it lies on, not a neighbour's, not another marker's (drawn image).
+test_digitiser_snap = executable('test-digitiser-snap', 'test-digitiser-snap.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-snap', test_digitiser_snap,
+  suite: 'ui',
+  timeout: 30)
+
 # The digitiser's tracking job clusters markers by the trial's protocol (UA4 …).
 test_dig_track_clusters = executable('test-digitiser-track-clusters',
   'test-digitiser-track-clusters.c',
