@@ -255,6 +255,16 @@ if system_python.found()
   endforeach
 endif
 
+# H and the Hold Still button on the real window: the carried points in the store.
+if system_python.found()
+  test('e2e-digitiser-hold', system_python,
+    args: [files('e2e-digitiser-hold.py'), armdyn_gui, db_probe],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 180)
+endif
+
 # Video files dragged (XDND, from another process) onto the trials screen and Add Trial's cards.
 if system_python.found()
   test('e2e-drop', system_python,
