@@ -88,16 +88,8 @@ void bench_tech_click(const AdDigitiserModel *m, AdFrameCache *cache, int sync_o
     return;
   const AdVideoInfo *info = ad_frame_cache_info(cache);
   AdImage8 *img = ad_image8_new(info->width, info->height, 0);
-  int nk = ad_digitiser_model_n_markers(m), n = 0;
-  double *taken = g_new(double, 2 * (gsize)nk);
-  for (int k2 = 0; k2 < nk; k2++) {
-    const AdDigCell *o = ad_digitiser_model_get(m, c, k2, frame);
-    if (k2 != k && ad_dig_cell_has_position(o)) {
-      taken[2 * n] = o->u_px;
-      taken[2 * n + 1] = o->v_px;
-      n++;
-    }
-  }
+  int n = 0;
+  double *taken = ad_dig_taken_points(m, c, k, frame, &n);
   AdError err;
   if (img && ad_frame_cache_get_grey(cache, (long)frame + sync_offset, img, &err) == AD_OK) {
     double u0 = *u, v0 = *v;

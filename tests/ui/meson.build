@@ -304,6 +304,16 @@ test('digitiser-snap', test_digitiser_snap,
   suite: 'ui',
   timeout: 30)
 
+# The tracking run stops a marker put on another marker's stored point, only there (drawn video).
+test_digitiser_mate = executable('test-digitiser-mate', 'test-digitiser-mate.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-mate', test_digitiser_mate,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
+
 # The digitiser's tracking job clusters markers by the trial's protocol (UA4 …).
 test_dig_track_clusters = executable('test-digitiser-track-clusters',
   'test-digitiser-track-clusters.c',

@@ -7,7 +7,7 @@
  *  - a click 4 … 7 px from a ball, with nothing under it (a hidden marker
  *    beside a neighbour's ball): left where it was put (the old snap took
  *    the nearest clean blob within 12 px: the noisy technician of
- *    bench-digitiser had 13 of 70 clicks moved up to 7.4 px, onto the
+ *    bench-digitiser had 10 of 67 clicks moved 2.5 … 7.4 px off, onto a
  *    neighbour's ball);
  *  - a click 1.5 px off a ball on which another marker's point of the
  *    frame already lies (HA1 and HA3 of the demo's dynamic trial, 1.9 px

@@ -68,16 +68,8 @@ static void snap(AdDigitiserScreen *self, int c, double *u, double *v)
     self->grey_frame[c] = f;
   }
   double slack = CLAMP(SNAP_SCREEN_PX / ad_video_view_get_scale(self->view[c]), 1.0, 6.0);
-  g_autofree double *taken = g_new(double, 2 * (gsize)MAX(1, self->n_markers));
   int n = 0;
-  for (int k = 0; k < self->n_markers; k++) {
-    const AdDigCell *o = ad_digitiser_model_get(self->model, c, k, self->frame);
-    if (k != self->marker && ad_dig_cell_has_position(o)) {
-      taken[2 * n] = o->u_px;
-      taken[2 * n + 1] = o->v_px;
-      n++;
-    }
-  }
+  g_autofree double *taken = ad_dig_taken_points(self->model, c, self->marker, self->frame, &n);
   ad_dig_snap_blob(g, slack, taken, n, u, v);
 }
 

@@ -139,3 +139,19 @@ gboolean ad_dig_snap_blob(const AdImage8 *grey, double slack_px, const double *t
   *v_px = best->v_px;
   return TRUE;
 }
+
+double *ad_dig_taken_points(const AdDigitiserModel *m, int c, int k, int f, int *n_taken)
+{
+  int nk = ad_digitiser_model_n_markers(m), n = 0;
+  double *t = g_new(double, 2 * (gsize)MAX(1, nk));
+  for (int k2 = 0; f >= 0 && f < ad_digitiser_model_n_frames(m) && k2 < nk; k2++) {
+    const AdDigCell *o = ad_digitiser_model_get(m, c, k2, f);
+    if (k2 != k && o->state != AD_DIG_UNCERTAIN && ad_dig_cell_has_position(o)) {
+      t[2 * n] = o->u_px;
+      t[2 * n + 1] = o->v_px;
+      n++;
+    }
+  }
+  *n_taken = n;
+  return t;
+}

@@ -52,8 +52,12 @@ gboolean ad_dig_predict(const AdDigitiserModel *m, int camera, int marker, int f
  * click stays where it was put. TRUE when it moved. The screen's click and
  * bench-digitiser's noisy technician use it. (It once took the nearest
  * blob within 12 screen px: a click 1–2 px off a merged or dim marker went
- * onto a neighbour's ball, up to 7 px away — 13 of 70 clicks of the noisy
- * technician on the demo's dynamic trial.) */
+ * onto a neighbour's ball, up to 7.4 px away — 10 of 67 clicks of the
+ * noisy technician on the demo's dynamic trial.) */
+/* The other markers' points in frame f of camera c: every marker but k
+ * with a stored position there (placed, tracked, accepted; a position to
+ * review is not one). *n_taken pairs; g_free it. */
+double *ad_dig_taken_points(const AdDigitiserModel *m, int c, int k, int f, int *n_taken);
 #define AD_DIG_SNAP_MIN_QUALITY 0.5
 gboolean ad_dig_snap_blob(const AdImage8 *grey, double slack_px, const double *taken_uv,
                           int n_taken, double *u_px, double *v_px);

@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include "ad-digitiser-hold.h"
+#include "ad-digitiser-geometry.h"
 #include "ad-digitiser-still.h"
 
 #include "armdyn/media.h"
@@ -11,7 +12,7 @@ typedef struct {
   int c, k;
   double u_px, v_px;
   guint8 *open;  /* ad_dig_still_open_frames */
-  double *taken; /* ad_dig_still_taken: n_taken pairs */
+  double *taken; /* ad_dig_taken_points: n_taken pairs */
   int n_taken;
 } HoldMarker;
 
@@ -56,7 +57,7 @@ void ad_dig_hold_job_add(AdDigHoldJob *job, const AdDigitiserModel *m, int c, in
   if (c < 0 || c > 1 || !job->path[c])
     return; /* no video: nothing is carried */
   HoldMarker hm = {c, k, u_px, v_px, ad_dig_still_open_frames(m, c, k), NULL, 0};
-  hm.taken = ad_dig_still_taken(m, c, k, job->from, &hm.n_taken);
+  hm.taken = ad_dig_taken_points(m, c, k, job->from, &hm.n_taken);
   g_array_append_val(job->markers, hm);
 }
 

@@ -4,6 +4,8 @@
 
 #include "ad-digitiser-still.h"
 
+#include "ad-digitiser-geometry.h"
+
 #include "armdyn/track.h"
 
 #include <gio/gio.h>
@@ -141,24 +143,8 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
     return 0;
   g_autofree guint8 *open = ad_dig_still_open_frames(m, c, k);
   int n_taken = 0;
-  g_autofree double *taken = ad_dig_still_taken(m, c, k, from, &n_taken);
+  g_autofree double *taken = ad_dig_taken_points(m, c, k, from, &n_taken);
   return ad_dig_still_carry_open(open, ad_digitiser_model_n_frames(m), cache, sync_offset, c, k,
                                  from, direction, u_px, v_px, taken, n_taken, edits, NULL,
                                  error);
-}
-
-double *ad_dig_still_taken(const AdDigitiserModel *m, int c, int k, int from, int *n_taken)
-{
-  int nk = ad_digitiser_model_n_markers(m), n = 0;
-  double *t = g_new(double, 2 * (gsize)MAX(1, nk));
-  for (int k2 = 0; from >= 0 && from < ad_digitiser_model_n_frames(m) && k2 < nk; k2++) {
-    const AdDigCell *o = ad_digitiser_model_get(m, c, k2, from);
-    if (k2 != k && ad_dig_cell_has_position(o)) {
-      t[2 * n] = o->u_px;
-      t[2 * n + 1] = o->v_px;
-      n++;
-    }
-  }
-  *n_taken = n;
-  return t;
 }

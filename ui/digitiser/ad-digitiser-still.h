@@ -65,10 +65,6 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
                             GCancellable *cancel, GError **error);
 /* That snapshot of the model (g_free it). */
 guint8 *ad_dig_still_open_frames(const AdDigitiserModel *m, int c, int k);
-/* The other markers' positions in frame `from` of camera c (any state with
- * a position; *n_taken pairs, g_free it): a blob one of them lies on is not
- * marker k's own clean ball, so a run is not moved onto its centre. */
-double *ad_dig_still_taken(const AdDigitiserModel *m, int c, int k, int from, int *n_taken);
 
 G_END_DECLS
 

@@ -30,16 +30,28 @@ static gboolean stored_cell(guint8 s)
   return s != AD_DIG_EMPTY && s != AD_DIG_UNCERTAIN;
 }
 
-/* 1 when (u, v) lies within 2 px of another marker's stored point in
- * frame f of camera c: a marker outside this run (its cell was stored)
- * owns that blob, which the tracker does not know (the demo's dynamic
- * trial, both cameras stepped together: HA3 moved onto HA1's blob, 3.1–3.8
- * px off for 26 frames). */
+/* How close a tracked point must be to another marker's stored point to
+ * be on it: the same blob's centre, found by this run and by the one that
+ * stored it (in the demo's dynamic trial every such stop was within 0.16
+ * px). */
+#define ON_MATE_PX 0.5
+
+/* 1 when (u, v) lies on another marker's stored point in frame f of camera
+ * c (within ON_MATE_PX): the tracker took the blob a marker outside this
+ * run (its cell was stored) was found on, which it does not know — the
+ * demo's dynamic trial: HA3 tracked alone onto HA1's ball, HA3's own not
+ * seen beside it, 3.1–4.1 px off for 21 frames without this stop. A clean
+ * ball merely near another marker's point (a hidden marker placed beside
+ * it, 1.7 px away) is the marker's own and does not stop it; the stop at
+ * every point within 2 px did, and made the same 19 stops in the demo.
+ * Stopping only on a blob the size of two balls (radius ≥ 1.3 × the
+ * marker's own) kept 2 of the 19 and brought the 21 wrong points back:
+ * the blob HA3 was taken onto is one ball, HA1's. */
 static gboolean on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u, double v)
 {
   for (int k2 = 0; k2 < j->n_markers; k2++) {
     const float *p = &j->stored_uv[2 * cell_i(j, c, k2, f)];
-    if (k2 != k && isfinite(p[0]) && hypot(u - (double)p[0], v - (double)p[1]) < 2.0)
+    if (k2 != k && isfinite(p[0]) && hypot(u - (double)p[0], v - (double)p[1]) < ON_MATE_PX)
       return TRUE;
   }
   return FALSE;
