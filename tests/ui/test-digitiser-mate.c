@@ -11,6 +11,8 @@
  *    (the demo's 21 confident points 3.1–4.1 px off); with it, B stops at
  *    once with the position left to review, and no tracked point of B is
  *    more than 1.5 px from its drawn centre;
+ *    the position left to review at that stop is B's last position moved
+ *    as A's stored point moved (within 0.3 px of B; it was A's point);
  *  - clean: a clean ball C moving 0.3 px a frame, with a hidden marker D
  *    placed (stored, by hand) 1.7 px from C's centre in every frame: C is
  *    tracked over all 39 frames within 0.3 px of its drawn centre, never
@@ -197,6 +199,37 @@ int main(void)
   AD_CHECK_MSG(c_tracked == NF - 1 && c_review == 0 && c_worst <= 0.3,
                "clean: C tracked over %d of %d frames, %d to review, worst %.3f px", c_tracked,
                NF - 1, c_review, c_worst);
+  g_array_unref(got);
+
+  /* B alone again from a click on its centre at frame 5: the position left
+   * to review at the stop is B's click moved as A's stored point moved (B
+   * riding the blob it is merged with), not A's point. */
+  centre(1, 5, &u, &v);
+  AdDigEdit click5 = {0, 1, 5, {AD_DIG_MANUAL, u, v}};
+  AD_CHECK(ad_digitiser_model_apply(m, &click5, 1, NULL));
+  gboolean only_b[NM] = {FALSE, TRUE, FALSE, FALSE};
+  job = ad_dig_track_job_new(m, paths, sync, 5, 1, only_b);
+  got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  AD_CHECK(ad_dig_track_run_sync(job, on_chunk, got, NULL, NULL) >= 0);
+  int n_review = 0;
+  double review_off = NAN;
+  for (guint i = 0; i < got->len; i++) {
+    const AdDigEdit *e = &g_array_index(got, AdDigEdit, i);
+    AD_CHECK_MSG(e->marker == 1 && e->cell.state != AD_DIG_TRACKED,
+                 "B from frame 5: a tracked point at frame %d", e->frame);
+    if (e->marker == 1 && e->cell.state == AD_DIG_UNCERTAIN) {
+      double tu, tv;
+      centre(1, e->frame, &tu, &tv);
+      review_off = hypot(e->cell.u_px - tu, e->cell.v_px - tv);
+      n_review++;
+      AD_CHECK_MSG(e->frame == 6, "B from frame 5 stopped at frame %d", e->frame);
+    }
+  }
+  AD_CHECK_MSG(n_review == 1 && review_off <= 0.3,
+               "B from frame 5: %d positions to review, %.2f px from B's drawn centre", n_review,
+               review_off);
+  printf("B from a click at frame 5: stopped at frame 6, the position to review %.3f px from B\n",
+         review_off);
   g_array_unref(got);
   ad_digitiser_model_free(m);
   ad_db_close(db);

@@ -16,8 +16,9 @@
  *  - a marker placed 3.4 px from a clean ball that is not it (hidden
  *    behind it, or merged): carried at its place beside the ball, never
  *    on the ball (what put HA3 3.4 px off in the dynamic trial's rest);
- *  - a ball another marker's point lies on is not the marker's own: a
- *    click 1.2 px off its centre is carried where it was put;
+ *  - a clean ball another marker's point lies on is not the marker's
+ *    own: a marker placed 1.2 px off its centre is not carried (19 frames
+ *    without that point);
  *  - a frame that already holds a stored point ends the run before it,
  *    and an uncertain one is carried (replaced by the blob's centre);
  *  - H's worker (ad-digitiser-hold.h): the main loop runs while it reads
@@ -304,31 +305,26 @@ int main(void)
   check_hold(m, cache, video, NF - 1, -1);
   GArray *e;
 
-  /* A ball another marker's point lies on at `from` (camera 1: slot 5's
-   * point on ball 1) is not the marker's own clean ball: a click 1.2 px off
-   * its centre is carried where it was put (moved with the blob), never
-   * onto the centre (a click 1-2 px off HA3, merged with HA1 in the demo's
-   * dynamic trial, was carried on HA1's centre, 3.2-4.2 px off). */
+  /* A clean ball another marker's point lies on at `from` (camera 1: slot
+   * 5's point on ball 1) is not the marker's own: a marker placed 1.2 px
+   * off its centre is hidden by it, and nothing in the image says whether
+   * it stays — it is not carried (a click 1-2 px off HA3, hidden beside
+   * HA1 in the demo's dynamic trial, was carried on HA1's centre, 3.2-4.2
+   * px off, and then beside it while HA3 moved 1-2 px inside HA1's ball).
+   * Without the other marker's point it is carried (on the ball). */
   double u1, v1;
   ball(1, 0, &u1, &v1);
+  e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  int alone = ad_dig_still_carry(m, cache, 0, 1, 1, 0, 1, u1 + 1.2, v1, e, NULL);
+  g_array_set_size(e, 0);
   AdDigEdit mate = {1, 5, 0, {AD_DIG_TRACKED, u1 + 0.1, v1 - 0.1}};
   AD_CHECK(ad_digitiser_model_apply(m, &mate, 1, NULL));
-  e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   int n1 = ad_dig_still_carry(m, cache, 0, 1, 1, 0, 1, u1 + 1.2, v1, e, NULL);
-  double far = 1e9, near = 0;
-  for (guint i = 0; i < e->len; i++) {
-    const AdDigEdit *x = &g_array_index(e, AdDigEdit, i);
-    double d = hypot(x->cell.u_px - (u1 + 1.2), x->cell.v_px - v1);
-    near = fmax(near, d);
-    far = fmin(far, hypot(x->cell.u_px - u1, x->cell.v_px - v1));
-  }
-  AD_CHECK_MSG(n1 == 19 && near <= 0.05 && far >= 1.1,
-               "a ball another marker's point lies on: %d frames, worst %.3f px from the placed "
-               "position, nearest %.3f px to the ball's centre",
-               n1, near, far);
-  printf("a ball another marker's point lies on: %d frames at the placed position (worst %.3f px; "
-         "%.3f px from the ball's centre)\n",
-         n1, near, far);
+  AD_CHECK_MSG(alone == 19 && n1 == 0 && e->len == 0,
+               "beside another marker's clean ball: %d frames carried (alone: %d, want 0 and 19)",
+               n1, alone);
+  printf("on another marker's clean ball: %d frames carried (the same click alone: %d)\n", n1,
+         alone);
   g_array_unref(e);
 
   /* Bad input: no cache or a non-finite anchor carries nothing. */

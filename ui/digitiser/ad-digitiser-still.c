@@ -34,6 +34,9 @@
  * hidden or merged — two balls' centres are two radii apart or the balls
  * merge. */
 #define ON_BALL_PX 2.0
+/* A blob this round (circularity) is one ball; two merged balls are
+ * elongated (HA1 and WRR in the demo's static trial, camera 2: 0.35). */
+#define ROUND 0.8
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)
@@ -90,11 +93,16 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     n = -1;
   } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
              hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
-    gboolean clean = b0.quality >= MIN_QUALITY &&
-                     hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX &&
-                     !taken_blob(&b0, taken_uv, n_taken);
+    gboolean taken = taken_blob(&b0, taken_uv, n_taken);
+    gboolean clean =
+        b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX && !taken;
+    /* Another marker's clean round ball: this marker is hidden by it (or
+     * misplaced), and nothing in the image says whether it stays (HA3
+     * beside HA1 in the demo's dynamic trial moved 1-2 px inside HA1's
+     * still ball). A merged blob of two balls (elongated) is carried. */
+    gboolean blind = taken && b0.quality >= MIN_QUALITY && b0.circularity >= ROUND;
     direction = direction >= 0 ? 1 : -1;
-    for (int f = from + direction; f >= 0 && f < nf; f += direction) {
+    for (int f = from + direction; !blind && f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;
       if (!open[f] || vf < 0 || vf >= info->n_frames)
         break;

@@ -47,14 +47,32 @@ static gboolean stored_cell(guint8 s)
  * Stopping only on a blob the size of two balls (radius ≥ 1.3 × the
  * marker's own) kept 2 of the 19 and brought the 21 wrong points back:
  * the blob HA3 was taken onto is one ball, HA1's. */
-static gboolean on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u, double v)
+static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u, double v)
 {
   for (int k2 = 0; k2 < j->n_markers; k2++) {
     const float *p = &j->stored_uv[2 * cell_i(j, c, k2, f)];
     if (k2 != k && isfinite(p[0]) && hypot(u - (double)p[0], v - (double)p[1]) < ON_MATE_PX)
-      return TRUE;
+      return k2;
   }
-  return FALSE;
+  return -1;
+}
+
+/* The position offered for review at such a stop: the marker's last
+ * position (its seed or last tracked point, `last`) moved as the mate's
+ * stored point moved from the frame before (the marker riding the ball it
+ * is hidden by or merged with: HA3 beside HA1), else the tracker's. */
+static void ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double *last,
+                      double *u, double *v)
+{
+  int prev = f - j->direction;
+  if (prev < 0 || prev >= j->n_frames || !isfinite(last[0]))
+    return;
+  const float *a = &j->stored_uv[2 * cell_i(j, c, k2, prev)];
+  const float *b = &j->stored_uv[2 * cell_i(j, c, k2, f)];
+  if (!isfinite(a[0]) || !isfinite(b[0]))
+    return;
+  *u = last[0] + ((double)b[0] - (double)a[0]);
+  *v = last[1] + ((double)b[1] - (double)a[1]);
 }
 
 AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const video_path[2],
@@ -191,6 +209,10 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   AdImage8 *img[N_CAMS] = {NULL, NULL};
   AdTrackPoint *out = g_new(AdTrackPoint, (gsize)j->n_markers);
   double *first_uv = g_new(double, (gsize)j->n_markers * 2); /* n_markers × 2 px */
+  /* Each marker's position in the frame before (seed, then tracked): 2 × n_markers × 2 px. */
+  double *last_uv = g_new(double, (gsize)N_CAMS * (gsize)j->n_markers * 2);
+  for (gsize i = 0; i < (gsize)N_CAMS * (gsize)j->n_markers * 2; i++)
+    last_uv[i] = NAN;
   gboolean *active = g_new0(gboolean, (gsize)N_CAMS * (gsize)j->n_markers);
   GArray *edits = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   AdError err;
@@ -222,6 +244,8 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
       if (isfinite(s[0]) && isfinite(s[1]) &&
           ad_tracker_seed(tr[c], (size_t)k, s[0], s[1], NULL) == AD_OK) {
         active[c * j->n_markers + k] = TRUE;
+        last_uv[2 * (c * j->n_markers + k)] = s[0];
+        last_uv[2 * (c * j->n_markers + k) + 1] = s[1];
         n_active++;
       }
     }
@@ -279,11 +303,15 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         guint8 have = j->state[cell_i(j, c, k, f)];
         AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
         gboolean stop = FALSE;
+        double *last = &last_uv[2 * (c * j->n_markers + k)];
+        int mate;
         if (stored_cell(have)) {
           stop = TRUE; /* what is stored is kept: the marker's run ends before it */
-        } else if (p->state != AD_TRACK_LOST && on_stored_mate(j, c, k, f, p->u_px, p->v_px)) {
-          /* Another marker's stored point: shown for review, and it stops. */
+        } else if (p->state != AD_TRACK_LOST &&
+                   (mate = on_stored_mate(j, c, k, f, p->u_px, p->v_px)) >= 0) {
+          /* Another marker's stored point: a position to review, and it stops. */
           e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+          ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px);
           g_array_append_val(edits, e);
           stop = TRUE;
         } else if (p->state == AD_TRACK_UNCERTAIN) {
@@ -295,7 +323,9 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
           e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
           g_array_append_val(edits, e);
           stop = (p->flags & STOP_FLAGS) != 0;
+          last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
         } else if (p->state == AD_TRACK_LOST) {
+          last[0] = last[1] = NAN;
           /* A gap (hidden, or no clean blob): nothing stored; the tracker
            * coasts on its prediction until it stops. */
           stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
@@ -305,6 +335,8 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
           }
         } else {
           g_array_append_val(edits, e);
+          last[0] = p->u_px;
+          last[1] = p->v_px;
         }
         if (stop) {
           active[c * j->n_markers + k] = FALSE;
@@ -350,6 +382,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   g_array_unref(edits);
   g_free(out);
   g_free(first_uv);
+  g_free(last_uv);
   g_free(active);
   return result;
 }

@@ -17,9 +17,12 @@
  * there; found again after a gap, or partly hidden, it goes on. Frames
  * with no clean blob (LOST) stay gaps while the tracker coasts; when it
  * gives up (STOPPED) the marker stops with its predicted position to
- * review. A marker also stops before a frame that already holds a stored
- * point (manual, tracked, accepted, occluded): a run fills up to what is
- * there and never replaces it. The run ends when every
+ * review. A marker the tracker put on another marker's stored point (the
+ * ball that marker was found on) stops there too, its position to review
+ * being its last one moved as that marker's point moved (it rides the
+ * ball it is merged with or hidden by). A marker also stops before a frame
+ * that already holds a stored point (manual, tracked, accepted, occluded):
+ * a run fills up to what is there and never replaces it. The run ends when every
  * marker has stopped, at the end of the trial, or on Cancel.
  */
 #ifndef AD_DIGITISER_TRACK_H
