@@ -264,6 +264,16 @@ if system_python.found()
   endforeach
 endif
 
+# H and the Hold Still button on the real window: the carried points in the store.
+if system_python.found()
+  test('e2e-digitiser-hold', system_python,
+    args: [files('e2e-digitiser-hold.py'), armdyn_gui, db_probe],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 180)
+endif
+
 # Video files dragged (XDND, from another process) onto the trials screen and Add Trial's cards.
 if system_python.found()
   test('e2e-drop', system_python,
@@ -290,6 +300,25 @@ test_digitiser_still = executable('test-digitiser-still', 'test-digitiser-still.
   dependencies: [ui_dep],
   install: false)
 test('digitiser-still', test_digitiser_still,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
+
+# A click's snap: onto the ball it lies on, not a neighbour's, not another marker's (drawn image).
+test_digitiser_snap = executable('test-digitiser-snap', 'test-digitiser-snap.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-snap', test_digitiser_snap,
+  suite: 'ui',
+  timeout: 30)
+
+# The tracking run stops a marker put on another marker's stored point, only there (drawn video).
+test_digitiser_mate = executable('test-digitiser-mate', 'test-digitiser-mate.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-mate', test_digitiser_mate,
   env: ui_test_env,
   suite: 'ui',
   timeout: 60)

@@ -4,6 +4,8 @@
 
 #include "ad-digitiser-still.h"
 
+#include "ad-digitiser-geometry.h"
+
 #include "armdyn/track.h"
 
 #include <gio/gio.h>
@@ -32,6 +34,9 @@
  * hidden or merged — two balls' centres are two radii apart or the balls
  * merge. */
 #define ON_BALL_PX 2.0
+/* A blob this round (circularity) is one ball; two merged balls are
+ * elongated (HA1 and WRR in the demo's static trial, camera 2: 0.35). */
+#define ROUND 0.8
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)
@@ -56,9 +61,20 @@ static gboolean nearest_blob(const AdImage8 *img, double u, double v, double r, 
   return ad_blob_snap(b, &found, img, u, v, r, &opt, NULL) == AD_OK && found;
 }
 
+/* Another marker's point lies on blob b. */
+static gboolean taken_blob(const AdBlob *b, const double *taken_uv, int n_taken)
+{
+  for (int i = 0; taken_uv && i < n_taken; i++)
+    if (isfinite(taken_uv[2 * i]) && isfinite(taken_uv[2 * i + 1]) &&
+        hypot(taken_uv[2 * i] - b->u_px, taken_uv[2 * i + 1] - b->v_px) <= b->radius_px + 1.0)
+      return TRUE;
+  return FALSE;
+}
+
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
-                            GArray *edits, GCancellable *cancel, GError **error)
+                            const double *taken_uv, int n_taken, GArray *edits,
+                            GCancellable *cancel, GError **error)
 {
   if (!open || !cache || !edits || !isfinite(u_px) || !isfinite(v_px))
     return 0;
@@ -77,10 +93,16 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     n = -1;
   } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
              hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
+    gboolean taken = taken_blob(&b0, taken_uv, n_taken);
     gboolean clean =
-        b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX;
+        b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX && !taken;
+    /* Another marker's clean round ball: this marker is hidden by it (or
+     * misplaced), and nothing in the image says whether it stays (HA3
+     * beside HA1 in the demo's dynamic trial moved 1-2 px inside HA1's
+     * still ball). A merged blob of two balls (elongated) is carried. */
+    gboolean blind = taken && b0.quality >= MIN_QUALITY && b0.circularity >= ROUND;
     direction = direction >= 0 ? 1 : -1;
-    for (int f = from + direction; f >= 0 && f < nf; f += direction) {
+    for (int f = from + direction; !blind && f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;
       if (!open[f] || vf < 0 || vf >= info->n_frames)
         break;
@@ -128,6 +150,9 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
   if (!m)
     return 0;
   g_autofree guint8 *open = ad_dig_still_open_frames(m, c, k);
+  int n_taken = 0;
+  g_autofree double *taken = ad_dig_taken_points(m, c, k, from, &n_taken);
   return ad_dig_still_carry_open(open, ad_digitiser_model_n_frames(m), cache, sync_offset, c, k,
-                                 from, direction, u_px, v_px, edits, NULL, error);
+                                 from, direction, u_px, v_px, taken, n_taken, edits, NULL,
+                                 error);
 }
