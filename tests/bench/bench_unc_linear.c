@@ -114,9 +114,12 @@ static void test_linear_vs_mc(void)
   static const double sig[2] = {1e-3, 3e-3};
   static const char *const names[4] = {"lift", "reach", "random 7", "random 11"};
   static const int motions[4] = {0, 1, 7, 11};
+  /* ARMDYN_UNC_LINEAR_ONLY=m: only motion m (0 lift, 1 reach, 7, 11). */
+  const char *only = getenv("ARMDYN_UNC_LINEAR_ONLY");
   for (int m = 0; m < 4; m++)
     for (int k = 0; k < 2; k++)
-      run_case(names[m], motions[m], sig[k], n_rep_env);
+      if (!only || atoi(only) == motions[m])
+        run_case(names[m], motions[m], sig[k], n_rep_env);
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   qsort(all_ratio, (size_t)n_ratio, sizeof all_ratio[0], unc_cmp_double);
   qsort(all_cov_mc, (size_t)n_cov_mc, sizeof all_cov_mc[0], unc_cmp_double);
