@@ -21,7 +21,7 @@
  *    frame at once, and g solves that triangular system. For g the
  *    pronation's per-frame signal is frozen at the nominal's
  *    (AdPronationProbe.sig_in); for h the same basis is added to that
- *    signal: 27 × 6 + 6 = 168 analyses (+ 54 for gf below). The offset's step also gives
+ *    signal: 27 × 6 + 6 = 168 analyses. The offset's step also gives
  *    a_c + b_c (the probe's sig_out); a_c is the probe's gain_out (in the
  *    analysis frame, turned here into the TRC's).
  *  - Var: the mean of δs² over n_draws draws of e ~ N(0, σ²) on the
@@ -29,17 +29,8 @@
  *    (ad_smooth_many_at; S_p at the pronation's) — no analysis, and exact
  *    in S and S_p (the first order's S Σ Sᵀ, with the cross terms between
  *    the two paths).
- *  - The markers' GCV choice: a sample smooths each coordinate at its own
- *    choice on the base plus its noise, which moves the smoothed signal
- *    and the coordinate's fc⁻⁵ weight in the acceleration fit together;
- *    so each draw makes that choice (ad_smooth_many on base + e) and adds
- *    gf_c · ln(fc'_c / fc_c), gf the series' derivative in ln fc_c
- *    (2 × 27 analyses at fixed cut-offs, ±5 %), and gfs_c the same to the
- *    pronation's per-frame signal r. (The choice per draw with the
- *    nominal's weights, i.e. without gf, made the torque bands 1.4–2.0 ×
- *    too wide.) The second-order terms (the choice's effect on the
- *    noise's own smoothing) are left out.
- * The bias term stays Monte Carlo (monte_carlo.c). Without the pronation
+ * Left out by construction: the spread of GCV's choice between samples;
+ * the bias term stays Monte Carlo (monte_carlo.c). Without the pronation
  * step (other kinematics paths) h = 0 and a = b = 0.
  * Measured (bench-unc-linear, README "Uncertainty").
  *
@@ -55,30 +46,6 @@
 #include <string.h>
 #include <threads.h>
 
-/* ds (nf × NS) and r (n) += the response of every series and of the
- * pronation refit to coordinate cc's cut-off moved by ln fc'/fc = dl
- * (linear_steps.c): a Δ / (1 + b Δ), Δ = e^(−5 dl) − 1 the relative change
- * of its weight fc⁻⁵, b the frame's. */
-static void add_cut_response(double *restrict ds, double *restrict r, const LinCtx *cx,
-                             size_t cc, double dl)
-{
-  size_t n = cx->n, nf = cx->nf;
-  /* Known from the steps up to ln fc'/fc = −LIN_DLOGF on the side where the
-   * weight grows (e^2.5 = 12 ×): held there beyond, not extrapolated. */
-  double dw = expm1(-5.0 * fmax(dl, -LIN_DLOGF));
-  const double *a = cx->gf + cc * nf * NS, *b = cx->gfb + cc * nf, *as = cx->gfs + cc * n;
-  for (size_t f = 0; f < n; f++) {
-    double p = dw / (1.0 + (f < nf ? b[f] : 0.0) * dw);
-    r[f] += as[f] * p;
-    if (f >= nf)
-      continue;
-    const double *af = a + f * NS;
-    double *o = ds + f * NS;
-    for (int q = 0; q < NS; q++)
-      o[q] += af[q] * p;
-  }
-}
-
 /* Draw d of the linearised model into ds (nf × NS). */
 static AdStatus lin_draw(LinCtx *cx, int d, double *ds, double *buf, unsigned char *pres,
                          AdSmoother *w)
@@ -87,30 +54,32 @@ static AdStatus lin_draw(LinCtx *cx, int d, double *ds, double *buf, unsigned ch
   const AdTrc *dy = proto->dy;
   size_t n = cx->n, nf = cx->nf;
   const AdSmoothOptions *so = &proto->aopt->smooth;
-  double *y = buf, *s = y + 27 * n, *sd = s + 3 * n, *sdd = sd + 3 * n, *r = sdd + 3 * n;
-  unsigned char *pk = pres, *valid = pk + 9 * n;
+  double *y = buf, *s = y + 3 * n, *sd = s + 3 * n, *sdd = sd + 3 * n, *r = sdd + 3 * n;
+  unsigned char *valid = pres + n;
+  AdRng rng;
+  ad_rng_seed(&rng, proto->uopt->seed ^ (0x6c696e6561720000ull +
+                                         0x9e3779b97f4a7c15ull * (uint64_t)(d + 1)));
   memset(ds, 0, sizeof(double) * nf * NS);
   memset(r, 0, sizeof(double) * n);
-  ad_unc_lin_noise(cx, d, y, pk);
-  /* This draw's GCV choices against the cut-offs linearised about. */
-  double dl[27] = {0};
-  for (int c = 0; cx->gf && c < 27; c++)
-    dl[c] = cx->lfc[(size_t)d * 27 + (size_t)c] - log(cx->fc[c]);
   for (int k = 0; k < 9; k++) {
     if (cx->mk[k] < 0)
       continue;
-    const double *yk = y + (size_t)(3 * k) * n;
-    if (ad_smooth_many_at(w, so, cx->fc + 3 * k, dy->rate_hz, n, 3, yk, pk + (size_t)k * n, s,
-                          sd, sdd, valid, NULL, NULL) != AD_OK)
+    size_t m = (size_t)cx->mk[k];
+    for (size_t f = 0; f < n; f++) {
+      size_t i = f * dy->n_markers + m;
+      pres[f] = dy->valid[i] && isfinite(dy->xyz_m[i * 3]);
+    }
+    for (size_t q = 0; q < 3 * n; q++)
+      y[q] = pres[q % n] ? proto->sigma * ad_rng_gauss(&rng) : 0.0;
+    if (ad_smooth_many_at(w, so, cx->fc + 3 * k, dy->rate_hz, n, 3, y, pres, s, sd, sdd, valid,
+                          NULL, NULL) != AD_OK)
       return AD_ERR_DEGENERATE;
     for (int c = 0; c < 3; c++) {
       size_t cc = (size_t)(3 * k + c);
       const double *xs = s + (size_t)c * n, *vs = sd + (size_t)c * n, *as = sdd + (size_t)c * n;
-      const double *yc = yk + (size_t)c * n, *ga = cx->ga + cc * n, *gb = cx->gb + cc * n;
+      const double *yc = y + (size_t)c * n, *ga = cx->ga + cc * n, *gb = cx->gb + cc * n;
       for (size_t f = 0; f < n; f++)
         r[f] += ga[f] * yc[f] + (valid[f] ? gb[f] * xs[f] : 0.0);
-      if (cx->gf && dl[cc] != 0.0)
-        add_cut_response(ds, r, cx, cc, dl[cc]);
       const double *g = cx->g + cc * nf * NS * 3;
       for (size_t f = 0; f < nf && f < n; f++) {
         if (!valid[f])
@@ -148,11 +117,11 @@ static int lin_draws(void *arg)
   LinJob *jb = arg;
   LinCtx *cx = jb->cx;
   size_t n = cx->n, nf = cx->nf;
-  double *buf = malloc(sizeof(double) * (37 * n + nf * NS + 1));
-  unsigned char *pres = malloc(10 * n + 1);
+  double *buf = malloc(sizeof(double) * (13 * n + nf * NS + 1));
+  unsigned char *pres = malloc(2 * n + 1);
   AdSmoother *w = ad_smoother_new(n);
   AdStatus status = buf && pres && w ? AD_OK : AD_ERR_NOMEM;
-  double *ds = buf + 37 * n;
+  double *ds = buf + 13 * n;
   for (int b = jb->t; status == AD_OK && b < cx->n_blocks; b += jb->n_threads) {
     double *part = cx->part + (size_t)b * nf * NS * 2;
     for (int d = b * LIN_BLOCK; status == AD_OK && d < (b + 1) * LIN_BLOCK && d < cx->n_draws;
@@ -171,7 +140,8 @@ static int lin_draws(void *arg)
   return 0;
 }
 
-AdStatus ad_unc_lin_run_threads(LinJob *jobs, int nt, int (*fn)(void *))
+/* fn on n_threads threads (job t on thread t, the first on this one). */
+static AdStatus run_threads(LinJob *jobs, int nt, thrd_start_t fn)
 {
   thrd_t th[9];
   int started[9] = {0};
@@ -219,53 +189,26 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
   cx.hp = calloc(nf * NS * 3 + 1, sizeof(double));
   cx.ga = calloc(54 * n + 1, sizeof(double));
   cx.gb = cx.ga ? cx.ga + 27 * n : NULL;
-  /* The cut-off steps need every coordinate's cut-off. */
-  int all_fc = 1;
-  for (int k = 0; k < 9; k++)
-    all_fc &= cx.mk[k] >= 0;
-  if (all_fc) {
-    cx.gf = calloc(28 * nf * NS + 27 * nf + 28 * n + 27 * (size_t)cx.n_draws + 1,
-                   sizeof(double));
-    cx.gfb = cx.gf ? cx.gf + 27 * nf * NS : NULL;
-    cx.gfs = cx.gf ? cx.gfb + 27 * nf : NULL;
-    cx.s0 = cx.gf ? cx.gfs + 27 * n : NULL;
-    cx.sigs0 = cx.gf ? cx.s0 + nf * NS : NULL;
-    cx.lfc = cx.gf ? cx.sigs0 + n : NULL;
-  }
-  atomic_init(&cx.next_unit, 0);
   cx.bad = calloc(nf * NS + 1, 1);
   cx.sig0 = malloc(sizeof(double) * (n + 1));
   cx.ppres = calloc(n + 1, 1);
   cx.part = calloc((size_t)cx.n_blocks * nf * NS * 2 + 1, sizeof(double));
   cx.sigb = malloc(sizeof(double) * (n + 1));
   AdStatus status =
-      cx.g && cx.hp && cx.ga && cx.bad && cx.sig0 && cx.sigb && cx.ppres && cx.part &&
-              (cx.gf || !all_fc)
-          ? AD_OK
-          : AD_ERR_NOMEM;
-  int nt = proto->uopt->n_threads;
-  nt = nt < 1 ? 1 : nt > 9 ? 9 : nt;
-  LinJob jobs[9];
-  for (int t = 0; t < nt; t++)
-    jobs[t] = (LinJob){&cx, t, nt, -1, AD_OK};
-  /* The draws' GCV choices first: everything below is linearised about
-   * their median (linear_choice.c). */
-  if (status == AD_OK && cx.gf) {
-    status = ad_unc_lin_choices(&cx, jobs, nt);
-    if (status == AD_ERR_DEGENERATE)
-      ad_error_set(err, status, "uncertainty: smoothing the linear method's noise draws failed");
-  }
+      cx.g && cx.hp && cx.ga && cx.bad && cx.sig0 && cx.sigb && cx.ppres && cx.part ? AD_OK
+                                                                                    : AD_ERR_NOMEM;
   if (status == AD_OK && !ad_unc_lin_nominal_pronation(&cx, NULL)) {
     free(cx.sig0);
     cx.sig0 = NULL;
     memset(cx.ga, 0, sizeof(double) * 27 * n);
   }
-  if (status == AD_OK && cx.gf && ad_unc_lin_cut_origin(&cx) != AD_OK) {
-    free(cx.gf);
-    cx.gf = cx.gfb = cx.gfs = cx.s0 = cx.sigs0 = cx.lfc = NULL;
-  }
+  int nt = proto->uopt->n_threads;
+  nt = nt < 1 ? 1 : nt > 9 ? 9 : nt;
+  LinJob jobs[9];
+  for (int t = 0; t < nt; t++)
+    jobs[t] = (LinJob){&cx, t, nt, -1, AD_OK};
   if (status == AD_OK) {
-    status = ad_unc_lin_run_threads(jobs, nt, ad_unc_lin_steps);
+    status = run_threads(jobs, nt, ad_unc_lin_steps);
     if (status == AD_ERR_DEGENERATE)
       for (int t = 0; t < nt; t++)
         if (jobs[t].status == AD_ERR_DEGENERATE) {
@@ -287,14 +230,9 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
         cx.bad[i] = 1;
         g[0] = g[NS] = g[2 * NS] = 0.0;
       }
-      double *gf = cx.gf && c < 27 ? cx.gf + (size_t)c * nf * NS + i : NULL;
-      if (gf && !isfinite(*gf)) {
-        cx.bad[i] = 1;
-        *gf = 0.0;
-      }
     }
   if (status == AD_OK) {
-    status = ad_unc_lin_run_threads(jobs, nt, lin_draws);
+    status = run_threads(jobs, nt, lin_draws);
     if (status == AD_ERR_DEGENERATE)
       ad_error_set(err, status, "uncertainty: smoothing the linear method's noise draws failed");
   }
@@ -311,7 +249,6 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
   if (status == AD_ERR_NOMEM)
     ad_error_set(err, status, "out of memory for the linear bands");
   free(cx.g);
-  free(cx.gf);
   free(cx.hp);
   free(cx.ga);
   free(cx.bad);

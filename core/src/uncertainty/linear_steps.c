@@ -2,8 +2,7 @@
  * (linear_bands.c describes the model): ±ε·(1, u, u²) on each dynamic
  * marker coordinate with the pronation step's per-frame signal frozen
  * (g, and a_c + b_c from the offset step), the same on that signal (h),
- * each coordinate's cut-off moved by ±5 % (gf, gfs: the spread of the
- * markers' GCV choice), and the nominal's and the base's pronation signals and the refit's exact
+ * and the nominal's and the base's pronation signals and the refit's exact
  * gains through AdPronationProbe (kinematics.h).
  *
  * Pipeline position: the uncertainty stage, called by linear_bands.c.
@@ -104,106 +103,6 @@ static AdStatus lin_unit(LinCtx *cx, int k, AdTrc *work, double *dp, double *sp,
   return AD_OK;
 }
 
-/* The analysis of the samples' base (the smoothed markers) with the
- * marker coordinates smoothed at the cut-offs fc (AdSmoothOptions.
- * marker_cutoff_hz) and the pronation's per-frame signal frozen at the
- * base's: its series into sp (nf × NS), its refit into sig (n, or NULL). */
-static AdStatus cut_run(LinCtx *cx, const double *fc, double *sp, double *sig,
-                        AdAnalysisOptions *o)
-{
-  const AdUncBlock *proto = cx->proto;
-  AdPronationProbe probe = {.sig_out = sig, .sig_in = cx->sigb, .cutoff_hz = NAN};
-  const double *fc_was = o->smooth.marker_cutoff_hz;
-  o->smooth.pronation_probe = cx->sig0 ? &probe : NULL;
-  o->smooth.marker_cutoff_hz = fc;
-  AdAnalysis *a = NULL;
-  AdStatus st = ad_analysis_run(&a, proto->st, proto->dy_base ? proto->dy_base : proto->dy, o,
-                                NULL);
-  o->smooth.marker_cutoff_hz = fc_was;
-  o->smooth.pronation_probe = NULL;
-  if (st != AD_OK)
-    return AD_ERR_DEGENERATE;
-  all_series(sp, a, cx->nf);
-  ad_analysis_free(a);
-  return AD_OK;
-}
-
-AdStatus ad_unc_lin_cut_origin(LinCtx *cx)
-{
-  AdAnalysisOptions o = *cx->proto->aopt;
-  o.anthro_perturb = NULL;
-  return cut_run(cx, cx->fc, cx->s0, cx->sig0 ? cx->sigs0 : NULL, &o);
-}
-
-/* a (NS values) and b of r(Δ) = a Δ / (1 + b Δ) for one frame's series
- * through r1 (NS) at Δ1 and r2 at Δ2. b is the frame's (a leverage: the
- * same for every series): from the 14 moments, in N·m alike, by least
- * squares on r1 Δ2 − r2 Δ1 = b Δ1 Δ2 (r2 − r1), kept in [0, 1]; then each
- * a by least squares through the two points. a NaN where r1 or r2 is. */
-static double fit_response(double *a, const double *r1, double d1, const double *r2, double d2)
-{
-  double sxy = 0.0, sxx = 0.0;
-  for (int q = 0; q < AD_UNC_SERIES_ANGLE; q++)
-    if (isfinite(r1[q]) && isfinite(r2[q])) {
-      double x = d1 * d2 * (r2[q] - r1[q]), y = r1[q] * d2 - r2[q] * d1;
-      sxy += x * y;
-      sxx += x * x;
-    }
-  double b = sxx > 0.0 ? fmin(fmax(sxy / sxx, 0.0), 0.9) : 0.0;
-  double p1 = d1 / (1.0 + b * d1), p2 = d2 / (1.0 + b * d2);
-  for (int q = 0; q < NS; q++)
-    a[q] = isfinite(r1[q]) && isfinite(r2[q]) ? (r1[q] * p1 + r2[q] * p2) / (p1 * p1 + p2 * p2)
-                                              : (double)NAN;
-  return b;
-}
-
-/* Unit 10 + cc: the base analysed as cut_run with coordinate cc's cut-off
- * moved by e^(±LIN_DLOGF): the response of every series and of the
- * pronation refit to that coordinate's cut-off (gf, gfs). That is what a
- * sample's own GCV choice does: it smooths the coordinate differently and
- * gives its acceleration the weight fc⁻⁵ in the fit (consistent.c step 3).
- * For one frame's fit, a weight moved by the factor 1 + Δ is a rank-one
- * change of its least squares, so the accelerations, and the series
- * linear in them, move by a Δ / (1 + b Δ) exactly (b in [0, 1] the row's
- * leverage, one per frame); that form, fitted through the two steps,
- * carries the smoothing's change too, and it saturates where a linear response would
- * not (a sample's choice reaches 3–9 × the nominal's now and then, which
- * the linear one turned into bands 1.08 × Monte Carlo's). On the base,
- * not the data: a sample varies its choice about the base plus its
- * noise. */
-static AdStatus lin_cut_unit(LinCtx *cx, int cc, double *dp, double *sp, double *sig,
-                             AdAnalysisOptions *o)
-{
-  size_t n = cx->n, nf = cx->nf;
-  double fc[27], *sigm = sig + n;
-  double *gf = cx->gf + (size_t)cc * nf * NS, *gfs = cx->gfs + (size_t)cc * n;
-  double dw1 = expm1(-5.0 * LIN_DLOGF), dw2 = expm1(5.0 * LIN_DLOGF);
-  for (int sign = 1; sign >= -1; sign -= 2) {
-    memcpy(fc, cx->fc, sizeof fc);
-    fc[cc] *= exp(sign * LIN_DLOGF);
-    if (cut_run(cx, fc, sign > 0 ? dp : sp, cx->sig0 ? (sign > 0 ? sig : sigm) : NULL, o) !=
-        AD_OK)
-      return AD_ERR_DEGENERATE;
-  }
-  double *gfb = cx->gfb + (size_t)cc * nf;
-  for (size_t i = 0; i < nf * NS; i++) {
-    dp[i] -= cx->s0[i];
-    sp[i] -= cx->s0[i];
-  }
-  for (size_t f = 0; f < nf; f++)
-    gfb[f] = fit_response(gf + f * NS, dp + f * NS, dw1, sp + f * NS, dw2);
-  /* The refit: the same form with its frame's b. */
-  for (size_t f = 0; f < n; f++) {
-    double b = f < nf ? gfb[f] : 0.0, p1 = dw1 / (1.0 + b * dw1), p2 = dw2 / (1.0 + b * dw2);
-    double r1 = cx->sig0 ? sig[f] - cx->sigs0[f] : (double)NAN;
-    double r2 = cx->sig0 ? sigm[f] - cx->sigs0[f] : (double)NAN;
-    gfs[f] = cx->sig0 && cx->ppres[f] && isfinite(r1) && isfinite(r2)
-                 ? (r1 * p1 + r2 * p2) / (p1 * p1 + p2 * p2)
-                 : 0.0;
-  }
-  return AD_OK;
-}
-
 int ad_unc_lin_steps(void *arg)
 {
   LinJob *jb = arg;
@@ -217,20 +116,13 @@ int ad_unc_lin_steps(void *arg)
   AdAnalysisOptions o = *cx->proto->aopt;
   o.smooth.workspace = w;
   o.anthro_perturb = NULL;
-  /* At the cut-offs linearised about (the offset, ramp and parabola keep
-   * GCV's choice anyway), when there are cut-off steps. */
-  o.smooth.marker_cutoff_hz = cx->gf ? cx->fc : NULL;
-  for (int k = atomic_fetch_add(&cx->next_unit, 1); status == AD_OK && k < LIN_UNITS;
-       k = atomic_fetch_add(&cx->next_unit, 1)) {
-    if ((k < 9 && cx->mk[k] < 0) || (k == 9 && !cx->sig0) || (k >= 10 && !cx->gf))
+  for (int k = jb->t; status == AD_OK && k < 10; k += jb->n_threads) {
+    if ((k < 9 && cx->mk[k] < 0) || (k == 9 && !cx->sig0))
       continue;
-    if (k < 10)
-      status = lin_unit(cx, k, work, dp, dp + 3 * nf * NS, dp + 4 * nf * NS,
-                        dp + 4 * nf * NS + n, &o);
-    else
-      status = lin_cut_unit(cx, k - 10, dp, dp + 3 * nf * NS, dp + 4 * nf * NS, &o);
+    status = lin_unit(cx, k, work, dp, dp + 3 * nf * NS, dp + 4 * nf * NS,
+                      dp + 4 * nf * NS + n, &o);
     if (status == AD_ERR_DEGENERATE)
-      jb->failed_marker = k < 9 ? cx->mk[k] : k >= 10 ? cx->mk[(k - 10) / 3] : -1;
+      jb->failed_marker = k < 9 ? cx->mk[k] : -1;
   }
   ad_trc_free(work);
   free(dp);
@@ -252,7 +144,6 @@ int ad_unc_lin_nominal_pronation(LinCtx *cx, AdError *err)
   AdAnalysisOptions o = *proto->aopt;
   o.anthro_perturb = NULL;
   o.smooth.pronation_probe = &probe;
-  o.smooth.marker_cutoff_hz = cx->gf ? cx->fc : NULL;
   for (size_t f = 0; f < n; f++)
     cx->sig0[f] = cx->sigb[f] = NAN;
   AdAnalysis *a = NULL;

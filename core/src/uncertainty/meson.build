@@ -2,7 +2,6 @@ core_sources += files(
   'anthro_spread.c',
   'bias_noise.c',
   'linear_bands.c',
-  'linear_choice.c',
   'linear_steps.c',
   'mc_2d.c',
   'mc_samples.c',
