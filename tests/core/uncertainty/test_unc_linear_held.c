@@ -16,7 +16,8 @@
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
-#include "unc_internal.h"
+#include "armdyn/lab_axes.h"
+#include "linear_internal.h"
 #include "unc_test.h"
 
 #include <math.h>
@@ -293,10 +294,103 @@ static void test_pronation_gain(void)
   ad_vlab_trial_free(t);
 }
 
+/* The same gains as the first order uses them, turned into the TRC's
+ * frame by ad_unc_lin_nominal_pronation (linear_steps.c: a_TRC = Rᵀ M
+ * a_analysis, R the lab axes' rotation, M the left arm's mirror in y), on
+ * a LEFT arm recorded in a lab whose Y axis points up and whose −Z the
+ * subject faces: the right arm's trial mirrored (y → −y) and written in
+ * those axes (Rᵀ), analysed with --side left --up +y --forward -z; the
+ * finite differences are taken on that TRC's own coordinates, as above.
+ * Each of those axes maps one TRC coordinate onto one analysis
+ * coordinate, so the smoother's weight s is still that coordinate's.
+ * Fails with the mirror or the rotation left out (a coordinate's gain
+ * then has the wrong sign or belongs to another coordinate). */
+static void test_pronation_gain_left_lab(void)
+{
+  AdVlabSubject s;
+  AdVlabTrial *t = unc_trial_new(&s, 7);
+  if (!t)
+    return;
+  AdRng rng;
+  ad_rng_seed(&rng, 5);
+  AdTrc *st0 = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+  AdTrc *dy0 = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  AdAnalysisOptions o = unc_analysis_options();
+  o.side = AD_SIDE_LEFT;
+  o.axes.up = AD_AXIS_PY;
+  o.axes.forward = AD_AXIS_NZ;
+  AdMat3 R, Mi = {{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}}};
+  AD_CHECK(ad_lab_axes_rotation(&R, &o.axes, NULL) == AD_OK);
+  AdMat3 W = ad_m3_mul(ad_m3_transpose(R), Mi);
+  AdTrc *st = ad_trc_rotated(st0, &W, 0, st0->n_frames);
+  AdTrc *dy = ad_trc_rotated(dy0, &W, 0, dy0->n_frames);
+  size_t n = dy ? dy->n_frames : 0;
+  AdUncOptions u = ad_unc_default_options();
+  AdUncBlock proto;
+  memset(&proto, 0, sizeof proto);
+  proto.st = st;
+  proto.dy = dy;
+  proto.aopt = &o;
+  proto.uopt = &u;
+  LinCtx cx;
+  memset(&cx, 0, sizeof cx);
+  cx.proto = &proto;
+  cx.n = cx.nf = n;
+  cx.sig0 = malloc(sizeof(double) * (n + 1));
+  cx.sigb = malloc(sizeof(double) * (n + 1));
+  cx.ppres = calloc(n + 1, 1);
+  cx.ga = calloc(27 * n + 1, sizeof(double));
+  double *sig = malloc(sizeof(double) * (n + 1));
+  AdError err;
+  AD_CHECK(st && dy && cx.sig0 && cx.sigb && cx.ppres && cx.ga && sig);
+  AD_CHECK_MSG(st && dy && ad_unc_lin_nominal_pronation(&cx, &err), "the pronation step");
+  AdPronationProbe probe = {sig, NULL, NULL, NAN};
+  o.smooth.pronation_probe = &probe;
+  double worst = 0.0;
+  int checked = 0;
+  for (int k = 3; dy && k < 9; k += 2)
+    for (int c = 0; c < 3; c++) {
+      size_t f = 150;
+      int mi = ad_trc_find(dy, o.protocol.name[AD_MK_DYNAMIC + k]);
+      AD_CHECK(mi >= 0);
+      if (mi < 0 || !cx.ppres[f])
+        continue;
+      double ga = cx.ga[(size_t)(3 * k + c) * n + f];
+      double sp, sm, xp, xm, wp, wm, yp, ym;
+      probe_step(&sp, &xp, st, dy, &o, f, mi, c, 1e-4, 0);
+      probe_step(&sm, &xm, st, dy, &o, f, mi, c, -1e-4, 0);
+      probe_step(&wp, &yp, st, dy, &o, f, mi, c, 1e-4, 1);
+      probe_step(&wm, &ym, st, dy, &o, f, mi, c, -1e-4, 1);
+      double d1 = (sp - sm) / 2e-4, d2 = (wp - wm) / 2e-4, sw = (xp - xm) / 2e-4;
+      double fd = d2 - (d2 - d1) / (1.0 - sw);
+      double e = fabs(fd - ga) / fmax(fabs(ga), 1.0);
+      worst = fmax(worst, e);
+      checked++;
+      AD_CHECK_MSG(e < 0.10, "left arm, Y up: marker %d coordinate %d: gain %.3f, differences "
+                             "%.3f (d1 %.3f, d2 %.3f, s %.3f)",
+                   k, c, ga, fd, d1, d2, sw);
+    }
+  printf("left arm, --up +y --forward -z: the first order's refit gain (TRC frame) against "
+         "finite differences: %d checked, worst %.1f %%\n",
+         checked, 100.0 * worst);
+  AD_CHECK(checked >= 8);
+  free(sig);
+  free(cx.sig0);
+  free(cx.sigb);
+  free(cx.ppres);
+  free(cx.ga);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_trc_free(st0);
+  ad_trc_free(dy0);
+  ad_vlab_trial_free(t);
+}
+
 int main(void)
 {
   AD_TEST_RUN(test_held_pose);
   AD_TEST_RUN(test_pronation_gain);
+  AD_TEST_RUN(test_pronation_gain_left_lab);
   AD_TEST_RUN(test_bad_method);
   return ad_test_finish();
 }
