@@ -22,7 +22,12 @@
  * (joint_metric.h, the one DESIGN §6's limits apply to: see README); then
  * a summary of the default path (worst with its condition, median) under
  * both. bench_kinematics_matrix_cells.c takes the worst cells apart.
- * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]; with
+ * Static trials of 120 frames (2 s, the analysis's AD_STATIC_MIN_S; 30 =
+ * 0.5 s until 2026-12-17: --static-frames 30 prints that matrix again).
+ * --means DRAWS: bench_kinematics_matrix_means.c (the issue's bar on the
+ * means over noise draws).
+ * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]
+ * [--static-frames N] [--means DRAWS]; with
  * MATRIX_LIST=1 it lists on stderr every condition-component where the
  * default is more than 1.5 × raw (MATRIX_LIST=1.1: more than 1.1 ×). */
 #include "armdyn/analysis.h"
@@ -66,32 +71,6 @@ static int analyse2(double pct[7], double jpct[7], const AdVlabTrial *t, const A
   return ok;
 }
 
-/* Motion k of the matrix for a trial of dur seconds (NULL on failure):
- * 0–9 random sines on the Cardan angles, 10–19 on the arm's rotation
- * vector, 20–22 the point-to-point motions (bench_kinematics_motions.c). */
-static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur, const char **name)
-{
-  static const char *const ptp[3] = {"lift", "reach", "sideways reach to 90 deg"};
-  size_t n = (size_t)(dur * 60.0 + 0.5);
-  if (k >= 20) {
-    *name = ptp[k - 20];
-    return mc_trial(s, k, dur, 0.0);
-  }
-  if (k >= 10) {
-    *name = "random (rotation vector)";
-    MlForeign g;
-    ml_foreign_make(&g, s, (uint64_t)(k + 1), dur);
-    return ml_foreign_trial(s, &g, 60.0, n);
-  }
-  *name = "random (Cardan)";
-  AdMotion mo;
-  AdVlabTrial *t = NULL;
-  ad_motion_random(&mo, (uint64_t)(k + 1), dur, NULL);
-  if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
-    return NULL;
-  return t;
-}
-
 /* One noise level's table: worst and median over the conditions of each
  * path and component, e[((ni·NPATH + path)·cap + condition)·7 + component]. */
 static void print_table(const double *e, int ni, size_t cap, size_t nc)
@@ -119,7 +98,21 @@ static void print_table(const double *e, int ni, size_t cap, size_t nc)
 
 int main(int argc, char **argv)
 {
-  int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+  int quick = 0, means = 0;
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--quick") == 0)
+      quick = 1;
+    else if (strcmp(argv[i], "--static-frames") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0)
+      mc_static_frames = (size_t)atoi(argv[++i]);
+    else if (strcmp(argv[i], "--means") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0)
+      means = atoi(argv[++i]);
+    else {
+      fprintf(stderr, "usage: %s [--quick] [--static-frames N] [--means DRAWS]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (means)
+    return mc_means_experiment(means, quick);
   static const double noise[5] = {0.5, 1.0, 2.0, 1.0, 3.0}; /* px ×3, mm ×2 */
   static const double radii[3] = {0.02, 0.03, 0.05};
   static const double lengths[2] = {2.0, 10.0};
@@ -146,7 +139,9 @@ int main(int argc, char **argv)
   memset(cls, 0, sizeof cls);
   memset(cls_rts, 0, sizeof cls_rts);
   const char *worst_design_motion[7] = {0};
-  printf("# kinematics accuracy matrix: torque RMS error, %% of the true range\n");
+  printf("# kinematics accuracy matrix: torque RMS error, %% of the true range; static trials "
+         "of %zu frames (%.2f s)\n",
+         mc_static_frames, (double)mc_static_frames / 60.0);
   for (int ni = 0; ni < 5; ni++) {
     size_t nc = 0;
     int lose_raw = 0, lose_best = 0, comps = 0, lose_as_j[7] = {0};
@@ -166,7 +161,7 @@ int main(int argc, char **argv)
           AdVlabSubject s;
           mc_subject(&s, radii[ri]);
           const char *name = "";
-          AdVlabTrial *t = make_trial(&s, k, lengths[li], &name);
+          AdVlabTrial *t = mc_matrix_trial(&s, k, lengths[li], &name);
           if (!t) {
             fprintf(stderr, "motion %d: no trial\n", k);
             continue;

@@ -13,14 +13,16 @@
  * measurement taken apart: exact cameras, a noisy calibration alone, noisy
  * pixels alone, both (the matrix's draw), 1 mm and 2.3 mm of isotropic 3D
  * noise, 0.5 px with an exact static trial, and with a static trial of 300
- * frames. It also checks the virtual lab's truth: its q̇, q̈ against central
+ * frames (the others: mc_static_frames, 120 = 2 s; --static-frames N before
+ * the other arguments sets it). It also checks the virtual lab's truth: its q̇, q̈ against central
  * differences, its torques against the Newton–Euler oracle.
  * bench_kinematics_matrix_experiments.c adds --ends, --cutoffs, --spread.
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix-cells [motion]
  * (motion 20 lift, 21 reach, 22 sideways reach; default 20 and 22), or
  * build/tests/bench/bench-kinematics-matrix-cells --ends|--cutoffs|--spread|--static [draws]
  * (--static: bench_kinematics_static_length.c), or --rts-oracle | --rts-spread [draws]
- * (bench_kinematics_rts_oracle.c). */
+ * (bench_kinematics_rts_oracle.c), or --loss-cause [draws]
+ * (bench_kinematics_loss_cause.c). */
 #include "bench_kinematics_matrix_cells.h"
 
 #include "armdyn/analysis.h"
@@ -192,6 +194,11 @@ static void report(const char *what, const AdVlabTrial *t, const AdTrc *st, cons
 int main(int argc, char **argv)
 {
   int mots[3] = {20, 22, 0}, nm = 2;
+  if (argc > 2 && strcmp(argv[1], "--static-frames") == 0 && atoi(argv[2]) > 0) {
+    mc_static_frames = (size_t)atoi(argv[2]);
+    argc -= 2;
+    argv += 2;
+  }
   if (argc > 1 && strcmp(argv[1], "--cutoffs") == 0) {
     mc_cutoff_experiment(argc > 2 ? atoi(argv[2]) : 8);
     return 0;
@@ -210,6 +217,10 @@ int main(int argc, char **argv)
   }
   if (argc > 1 && strcmp(argv[1], "--static") == 0) {
     mc_static_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 3);
+    return 0;
+  }
+  if (argc > 1 && strcmp(argv[1], "--loss-cause") == 0) {
+    mc_loss_cause_experiment(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 8);
     return 0;
   }
   if (argc > 1 && strcmp(argv[1], "--ends") == 0) {
@@ -256,12 +267,11 @@ int main(int argc, char **argv)
           ml_cameras(cams);
           const char *what = "";
           if (variant == 7) {
-            /* the matrix's 0.5 px trial with a static trial 10 times as long (5 s) */
-            size_t ns = 10 * t->n_static;
+            /* the matrix's 0.5 px trial with a static trial of 300 frames (5 s) */
+            size_t ns = 300;
             AdVec3 *sm = malloc(sizeof(AdVec3) * ns * AD_MK_N_ROLES);
-            for (size_t i = 0; sm && i < 10; i++)
-              memcpy(sm + i * t->n_static * AD_MK_N_ROLES, t->static_markers,
-                     sizeof(AdVec3) * t->n_static * AD_MK_N_ROLES);
+            for (size_t i = 0; sm && i < ns; i++)
+              memcpy(sm + i * AD_MK_N_ROLES, t->static_markers, sizeof(AdVec3) * AD_MK_N_ROLES);
             ml_calibrate(dlt, cams, 0.5, &rng);
             st = sm ? ml_reconstruct(sm, ns, AD_MK_N_ROLES, 0, dlt, cams, 0.5, &rng, 60.0, NULL)
                     : NULL;

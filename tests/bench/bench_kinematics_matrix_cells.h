@@ -10,11 +10,26 @@
 /* Torque component names, eq. 27 order. */
 extern const char *const mc_tnames[7];
 
+/* Frames of the static trial of every trial made below (at 60 Hz; 120 =
+ * 2 s, AD_STATIC_MIN_S; the matrix's option --static-frames sets it, 30 =
+ * the 0.5 s used until 2026-12-17). */
+extern size_t mc_static_frames;
+
+/* Replaces t's static trial by its pose held for n frames; 0 when out of
+ * memory (t unchanged). */
+int mc_set_static(AdVlabTrial *t, size_t n);
+
 /* Motion k of the matrix (20 lift, 21 reach, 22 sideways reach to 90°)
  * for dur seconds (bench_kinematics_motions.c, also used by
  * bench-kinematics-matrix), with pad seconds of rest added before and after it.
  * NULL on failure; freed with ad_vlab_trial_free. */
 AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad);
+
+/* Motion k of the whole matrix for dur seconds: 0–9 ArmDyn's random motions
+ * (sines on its Cardan angles, seeds 1–10), 10–19 random motions with a
+ * rotation-vector shoulder (seeds 11–20), 20–22 as mc_trial; *name says
+ * which kind. mc_static_frames static frames. NULL on failure. */
+AdVlabTrial *mc_matrix_trial(const AdVlabSubject *s, int k, double dur, const char **name);
 
 /* The matrix's subject: the reference arm with its shoulder at
  * (0.3, 0.5, 0.9) m and marker clusters of radius_m on all three segments. */
@@ -29,5 +44,12 @@ void mc_static_experiment(int draws);
 /* bench_kinematics_rts_oracle.c: --rts-oracle, --rts-spread [draws]. */
 void mc_rts_oracle_experiment(void);
 void mc_rts_spread_experiment(int draws);
+/* bench_kinematics_loss_cause.c: --loss-cause [draws]. */
+void mc_loss_cause_experiment(int draws);
+
+/* bench_kinematics_matrix_means.c: bench-kinematics-matrix --means DRAWS
+ * [--quick] (issue 9's bar on the means over noise draws). Returns the
+ * exit status. */
+int mc_means_experiment(int draws, int quick);
 
 #endif

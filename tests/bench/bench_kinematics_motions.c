@@ -1,14 +1,35 @@
-/* bench_kinematics_motions.c — the accuracy matrix's point-to-point motions
- * (the paper's lift, a forward reach, a sideways reach to 90° of abduction)
- * as virtual-lab trials, shared by bench-kinematics-matrix and
- * bench-kinematics-matrix-cells (declared in bench_kinematics_matrix_cells.h).
- * Benchmark support, not part of the product. */
+/* bench_kinematics_motions.c — the accuracy matrix's motions as
+ * virtual-lab trials (the random motions on the Cardan angles and on the
+ * arm's rotation vector, the paper's lift, a forward reach, a sideways
+ * reach to 90° of abduction) and their static trial's length, shared by
+ * bench-kinematics-matrix and bench-kinematics-matrix-cells (declared in
+ * bench_kinematics_matrix_cells.h). Benchmark support, not part of the
+ * product. */
 #include "bench_kinematics_matrix_cells.h"
 
 #include "armdyn/motions.h"
 #include "motion_lab.h"
 
+#include <stdlib.h>
 #include <string.h>
+
+size_t mc_static_frames = 120;
+
+int mc_set_static(AdVlabTrial *t, size_t n)
+{
+  if (!t || n == 0)
+    return 0;
+  AdVec3 *sm = malloc(sizeof(AdVec3) * n * AD_MK_N_ROLES);
+  if (!sm)
+    return 0;
+  /* the static pose is the same in every frame (ad_vlab_trial_new) */
+  for (size_t i = 0; i < n; i++)
+    memcpy(sm + i * AD_MK_N_ROLES, t->static_markers, sizeof(AdVec3) * AD_MK_N_ROLES);
+  free(t->static_markers);
+  t->static_markers = sm;
+  t->n_static = n;
+  return 1;
+}
 
 /* Motion k of the matrix for a trial of dur seconds, with pad seconds of
  * rest added before and after it (point-to-point motions only). */
@@ -37,8 +58,36 @@ AdVlabTrial *mc_trial(const AdVlabSubject *s, int k, double dur, double pad)
   }
   mo.duration += 2.0 * pad;
   mo.t_start += pad;
-  if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
+  if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, mc_static_frames, NULL) != AD_OK)
     return NULL;
+  return t;
+}
+
+AdVlabTrial *mc_matrix_trial(const AdVlabSubject *s, int k, double dur, const char **name)
+{
+  static const char *const ptp[3] = {"lift", "reach", "sideways reach to 90 deg"};
+  size_t n = (size_t)(dur * 60.0 + 0.5);
+  if (k >= 20) {
+    *name = ptp[k - 20];
+    return mc_trial(s, k, dur, 0.0);
+  }
+  AdVlabTrial *t = NULL;
+  if (k >= 10) {
+    *name = "random (rotation vector)";
+    MlForeign g;
+    ml_foreign_make(&g, s, (uint64_t)(k + 1), dur);
+    t = ml_foreign_trial(s, &g, 60.0, n);
+  } else {
+    *name = "random (Cardan)";
+    AdMotion mo;
+    ad_motion_random(&mo, (uint64_t)(k + 1), dur, NULL);
+    if (ad_vlab_trial_new(&t, s, &mo, 60.0, n, 30, NULL) != AD_OK)
+      return NULL;
+  }
+  if (t && !mc_set_static(t, mc_static_frames)) {
+    ad_vlab_trial_free(t);
+    return NULL;
+  }
   return t;
 }
 

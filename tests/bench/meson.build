@@ -27,7 +27,7 @@ bench_targets += executable('bench-kinematics-seeds', 'bench_kinematics_seeds.c'
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false)
 bench_targets += executable('bench-kinematics-matrix', 'bench_kinematics_matrix.c',
-  'bench_kinematics_motions.c',
+  'bench_kinematics_motions.c', 'bench_kinematics_matrix_means.c',
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false)
 # issue 10: the pose stage with 3 and 4 markers per segment
@@ -119,6 +119,7 @@ bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
 bench_targets += executable('bench-kinematics-matrix-cells', 'bench_kinematics_matrix_cells.c',
   'bench_kinematics_matrix_experiments.c', 'bench_kinematics_motions.c',
   'bench_kinematics_static_length.c', 'bench_kinematics_rts_oracle.c',
+  'bench_kinematics_loss_cause.c',
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false)
 
