@@ -1,9 +1,10 @@
 /* bench_kinematics_loss_cause.c — the experiment --loss-cause [draws] of
  * bench-kinematics-matrix-cells (issue 9): why the default loses, as the
  * mean over noise draws, to the old angle smoothing on the 10 s random
- * motions (bench-kinematics-matrix --means). On a Cardan and a
- * rotation-vector random motion (10 s and 2 s, 3 cm clusters) at 0.5 px
- * and 1 mm (the means' seeds) it analyses each draw with the default at
+ * motions and to raw on the 2 s forward reach (bench-kinematics-matrix
+ * --means). On a Cardan and a rotation-vector random motion (10 s) at
+ * 0.5 px and 1 mm, and the 2 s forward reach at 0.5 px, 1 and 3 mm (3 cm
+ * clusters, the means' seeds) it analyses each draw with the default at
  * GCV's marker cut-offs, at those cut-offs scaled by 0.5–0.85
  * (AdSmoothOptions.marker_cutoff_hz), at fixed cut-offs common to all
  * markers, and with angle smoothing and rts, and prints the mean error in
@@ -59,8 +60,15 @@ static int cmpd(const void *a, const void *b)
 
 void mc_loss_cause_experiment(int draws)
 {
-  static const int mk[2] = {0, 12};
-  static const double lengths[2] = {10.0, 2.0};
+  /* motion, length s, noise index of the matrix (0 = 0.5 px, 3 = 1 mm, 4 = 3 mm) */
+  static const struct {
+    int k;
+    double dur;
+    int ni;
+  } cs[7] = {{0, 10.0, 0}, {0, 10.0, 3}, {12, 10.0, 0}, {12, 10.0, 3},
+             {21, 2.0, 0},  {21, 2.0, 3},  {21, 2.0, 4}};
+  static const double px_of[5] = {0.5, 1.0, 2.0, 0.0, 0.0}, mm_of[5] = {0, 0, 0, 1e-3, 3e-3};
+  static const char *const nn[5] = {"0.5 px", "1 px", "2 px", "1 mm", "3 mm"};
   static const double scale[4] = {0.85, 0.7, 0.6, 0.5}, fixed[4] = {2.0, 3.0, 4.0, 6.0};
   static const char *const vname[NVAR] = {
       "default (GCV)", "default, GCV x 0.85", "default, GCV x 0.7", "default, GCV x 0.6",
@@ -69,25 +77,23 @@ void mc_loss_cause_experiment(int draws)
   printf("# why the default loses to angle smoothing on the random motions: mean of %d draws, "
          "%% of own range, 3 cm clusters, static %zu frames\n",
          draws, mc_static_frames);
-  for (int mi = 0; mi < 2; mi++)
-    for (int li = 0; li < 2; li++)
-      for (int ni = 0; ni < 2; ni++) {
+  for (int ci = 0; ci < 7; ci++) {
+        int ni = cs[ci].ni, lix = cs[ci].dur > 5.0;
         AdVlabSubject s;
         mc_subject(&s, 0.03);
         const char *name = "";
-        AdVlabTrial *t = mc_matrix_trial(&s, mk[mi], lengths[li], &name);
+        AdVlabTrial *t = mc_matrix_trial(&s, cs[ci].k, cs[ci].dur, &name);
         if (!t)
           continue;
         double sum[NVAR][7] = {{0}}, fcs[27 * 64];
         int nfc = 0, good = 0;
         for (int d = 0; d < draws; d++) {
-          /* the seeds of bench-kinematics-matrix --means (ri = 1; li: 1 = 10 s) */
-          int nix = ni ? 3 : 0, lix = li ? 0 : 1;
+          /* the seeds of bench-kinematics-matrix --means (ri = 1; lix 1 = 10 s) */
           AdRng rng;
-          ad_rng_seed(&rng, 1000u + (uint64_t)(100 * nix + 10 + lix) +
-                                (uint64_t)mk[mi] * 7919u + (uint64_t)d * 1000003u);
+          ad_rng_seed(&rng, 1000u + (uint64_t)(100 * ni + 10 + lix) +
+                                (uint64_t)cs[ci].k * 7919u + (uint64_t)d * 1000003u);
           AdTrc *st, *dy;
-          ml_measure(&st, &dy, t, ni ? 0.0 : 0.5, ni ? 1e-3 : 0.0, &rng);
+          ml_measure(&st, &dy, t, px_of[ni], mm_of[ni], &rng);
           double fc[27];
           if (!st || !dy || !gcv_cutoffs(fc, dy, t->n_frames)) {
             ad_trc_free(st);
@@ -133,7 +139,7 @@ void mc_loss_cause_experiment(int draws)
         qsort(fcs, (size_t)nfc, sizeof *fcs, cmpd);
         printf("\n## %s (motion %d), %.0f s, %s: %d draws; GCV marker cut-offs min / median / "
                "max %.2f / %.2f / %.2f Hz\n\n| variant |",
-               name, mk[mi], lengths[li], ni ? "1 mm" : "0.5 px", good,
+               name, cs[ci].k, cs[ci].dur, nn[ni], good,
                nfc ? fcs[0] : (double)NAN, nfc ? fcs[nfc / 2] : (double)NAN,
                nfc ? fcs[nfc - 1] : (double)NAN);
         for (int j = 0; j < 7; j++)
@@ -158,5 +164,5 @@ void mc_loss_cause_experiment(int draws)
         printf("\n");
         fflush(stdout);
         ad_vlab_trial_free(t);
-      }
+  }
 }
