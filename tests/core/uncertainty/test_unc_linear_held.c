@@ -11,7 +11,9 @@
  * motion: the linearisation is exact to first order, so this checks the
  * Jacobian steps and the smoothed noise's covariance against an
  * independent measurement. Also: the pronation refit's exact gain that
- * the first order uses (AdPronationProbe) against finite differences. */
+ * the first order uses (AdPronationProbe) against finite differences, on
+ * a right arm in the default axes and, turned into the TRC's frame, on a
+ * left arm recorded in other axes. */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
