@@ -10,8 +10,9 @@
  * time. A benchmark, not a test: it prints figures (README "Uncertainty";
  * `ninja -C build benchmarks`; ARMDYN_UNC_LINEAR_REPS realisations per
  * condition, default 8; about 90 s of CPU at 8; ARMDYN_UNC_LINEAR_RAW=1:
- * with the raw kinematics instead; ARMDYN_UNC_LINEAR_FRAMES: one
- * realisation frame by frame, below). */
+ * with the raw kinematics instead; ARMDYN_UNC_LINEAR_ONLY=m: only motion
+ * m, 0 lift, 1 reach, 7 or 11; ARMDYN_UNC_LINEAR_FRAMES: one realisation
+ * frame by frame, below). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
