@@ -33,6 +33,9 @@ static int peak_in, peak_n, vol_in, vol_n;
 static int n_cov;
 /* argv[1] "linear": the first-order method (linear_bands.c), else Monte Carlo. */
 static AdUncMethod method = AD_UNC_METHOD_MC;
+/* ARMDYN_UNC_COVERAGE_REP0=r: realisations r … r + 15 instead of 0 … 15
+ * (an independent replication of the matrix; the bars are for 0 … 15). */
+static int rep0;
 
 static void run_case(const char *label, int motion, double sigma_m, int n_rep, int n_samples)
 {
@@ -66,7 +69,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   double *e2sum = calloc(t->n_frames * 7, sizeof(double));
   double *sd2sum = calloc(t->n_frames * 7, sizeof(double));
   int *ecnt = calloc(t->n_frames * 7, sizeof(int));
-  for (int rep = 0; rep < n_rep; rep++) {
+  for (int rep = rep0; rep < rep0 + n_rep; rep++) {
     AdRng rng;
     ad_rng_seed(&rng, 1000u + (unsigned)motion * 97u + (unsigned)(sigma_m * 1e4) * 13u +
                           (unsigned)rep);
@@ -202,6 +205,12 @@ int main(int argc, char **argv)
 {
   if (argc > 1 && strcmp(argv[1], "linear") == 0)
     method = AD_UNC_METHOD_LINEAR;
+  const char *r0 = getenv("ARMDYN_UNC_COVERAGE_REP0");
+  rep0 = r0 ? atoi(r0) : 0;
+  if (rep0 < 0 || rep0 > 100000)
+    rep0 = 0;
+  if (rep0)
+    printf("realisations %d to %d\n", rep0, rep0 + 15);
   printf("method: %s\n", method == AD_UNC_METHOD_LINEAR ? "first order (linear)" : "Monte Carlo");
   AD_TEST_RUN(test_coverage_matrix);
   return ad_test_finish();
