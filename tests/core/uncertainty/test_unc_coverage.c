@@ -16,7 +16,9 @@
  * `test-core-unc-coverage linear` runs the same matrix with the first-order
  * method (linear_bands.c): measured 88.9–99.1 %, median 96.2 %, 51 of 56
  * within 90–98 %, so it fails these bars and is not registered as a test
- * (README "Uncertainty"). */
+ * (README "Uncertainty"). On realisations 16–31 (ARMDYN_UNC_COVERAGE_REP0)
+ * Monte Carlo has 53 of 56 (it fails the 95 % rule there) and the first
+ * order 52: the bars sit within the estimate's own noise. */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
