@@ -16,7 +16,7 @@ foreach name : ['access', 'edits', 'errors', 'sequence', 'cache', 'audio', 'back
 endforeach
 # Conformance matrix: files made by ffmpeg's other encoders and muxers
 # (HEVC, VP8/9, AV1, ProRes, DNxHR, FFV1, … phone MOVs, VFR, extra streams).
-media_matrix = executable('test-core-media-matrix', 'test_media_matrix.c',
+media_matrix = executable('test-core-media-matrix', 'test_media_matrix.c', 'media_matrix_cases.c',
   include_directories: [test_inc, include_directories('../../../core/src/media')],
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
 test('core-media-matrix', media_matrix, suite: ['core', 'slow'], env: test_env, timeout: 900)
