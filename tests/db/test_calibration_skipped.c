@@ -141,6 +141,8 @@ static void test_calibration(void)
     /* A point both clicked and skipped is refused. */
     if (c == 1 && k->points && k->points->len) {
       k->id = 0;
+      if (k->skipped)
+        g_array_unref(k->skipped);
       k->skipped = g_array_new(FALSE, FALSE, sizeof(int));
       int dup = g_array_index(k->points, AdCalibrationPoint, 0).point_index;
       g_array_append_val(k->skipped, dup);
