@@ -181,13 +181,34 @@ gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_futu
   return TRUE;
 }
 
+/* A limit in a message: "%g" with the language's decimal separator (the
+ * translation's, as the window and the report show numbers: "0,5" in
+ * Italian), whatever LC_NUMERIC. */
+static gchar *number_text(double v)
+{
+  char buf[G_ASCII_DTOSTR_BUF_SIZE];
+  g_ascii_formatd(buf, sizeof buf, "%g", v);
+  /* Translators: the decimal separator of numbers in the printed report */
+  const char *sep = C_("decimal separator", ".");
+  GString *s = g_string_new(NULL);
+  for (const char *p = buf; *p; p++) {
+    if (*p == '.')
+      g_string_append(s, sep);
+    else
+      g_string_append_c(s, *p);
+  }
+  return g_string_free(s, FALSE);
+}
+
 gboolean ad_db_check_finite_range(double v, double lo, double hi, const char *field,
                                   const char *unit, GError **error)
 {
   if (isfinite(v) && v >= lo && v <= hi)
     return TRUE;
-  /* Translators: "Body mass must be between 20 and 250 kg." */
-  g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s must be between %g and %g %s."),
-              field, lo, hi, unit);
+  g_autofree gchar *lo_s = number_text(lo), *hi_s = number_text(hi);
+  /* Translators: "Body mass must be between 20 and 250 kg."; the limits
+   * are already written with the decimal separator of the language */
+  g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s must be between %s and %s %s."),
+              field, lo_s, hi_s, unit);
   return FALSE;
 }

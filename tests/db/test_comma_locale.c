@@ -2,10 +2,12 @@
  * point whatever LC_NUMERIC (the window runs under the user's locale; on
  * it_IT.UTF-8 printf writes "0,5"): a trial's settings as the analysis
  * records them ("--hand-mass=0.5", as the CLI's options), the uncertainty
- * parameters of a record (ad_analysis_record_describe_bands). LC_NUMERIC
+ * parameters of a record (ad_analysis_record_describe_bands), and the
+ * limits in a range message follow the language. LC_NUMERIC
  * is a comma locale here (skips, 77, when none is generated). */
 #include "db-test.h"
 
+#include "ad-db-private.h"
 #include "ad-trial-analyse.h"
 #include "ad-trial-settings.h"
 
@@ -50,6 +52,17 @@ static void test_band_parameters(void)
   g_free(u);
 }
 
+/* A range message's limits follow the language (English here: a point),
+ * not LC_NUMERIC (printf's %g wrote "0,5"). */
+static void test_range_message(void)
+{
+  GError *err = NULL;
+  AD_CHECK(!ad_db_check_finite_range(3.0, 0.5, 2.5, "Height", "m", &err));
+  AD_CHECK_MSG(err && strcmp(err->message, "Height must be between 0.5 and 2.5 m.") == 0, "%s",
+               err ? err->message : "no error");
+  g_clear_error(&err);
+}
+
 int main(void)
 {
   static const char *const commas[] = {"it_IT.UTF-8", "it_IT.utf8", "de_DE.UTF-8", "fr_FR.UTF-8"};
@@ -66,6 +79,7 @@ int main(void)
   AD_CHECK(strcmp(probe, "0,25") == 0); /* the locale really is in force */
   AD_TEST_RUN(test_settings_text);
   AD_TEST_RUN(test_band_parameters);
+  AD_TEST_RUN(test_range_message);
   db_test_cleanup();
   return ad_test_finish();
 }
