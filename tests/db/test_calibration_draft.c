@@ -147,7 +147,8 @@ static void test_save_clears(void)
   double one[2] = {1.0, 2.0};
   AD_CHECK(ad_calibration_draft_save(db, sid, 0, NULL, 0, 1, one, NULL, NULL));
   AD_CHECK(ad_calibration_draft_save(db, sid, 1, NULL, 0, 1, one, NULL, NULL));
-  AdCalibrationSource src[2] = {{"a", NULL, -1, 1920, 1080, NULL}, {"b", NULL, -1, 1920, 1080, NULL}};
+  AdCalibrationSource src[2] = {{"a", NULL, -1, 1920, 1080, NULL},
+                                {"b", NULL, -1, 1920, 1080, NULL}};
   GError *err = NULL;
   AD_CHECK_MSG(ad_session_save_calibration(db, sid, &calib, "draft-test-cube", ids, xyz, NP, uv,
                                            res, NULL, src, NULL, &err),

@@ -75,7 +75,8 @@ static void test_reopen(const AdPointTable *cube, const char *tmp)
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s1, &error));
   ui_test_spin_for(0.2);
   AdCalibrationScreen *cs = AD_CALIBRATION_SCREEN(screen);
-  GtkWidget *card[2] = {ad_calibration_screen_get_card(cs, 0), ad_calibration_screen_get_card(cs, 1)};
+  GtkWidget *card[2] = {ad_calibration_screen_get_card(cs, 0),
+                        ad_calibration_screen_get_card(cs, 1)};
   size_t n = cube->n;
   double *uv = g_new(double, 2 * n);
   gboolean *ex = g_new0(gboolean, n);

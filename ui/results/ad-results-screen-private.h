@@ -26,7 +26,8 @@ struct _AdResultsScreen {
   AdResultsSensitivity sensitivity;
   GtkLabel *static_warning;  /* issue 9: the session's static trial is short (hidden if not) */
   GtkLabel *lab_warning;     /* the shown analysis's lab checks: arm not hanging, medial
-                               directions against the side (ad_report_lab_warnings; hidden if none) */
+                               directions against the side (ad_report_lab_warnings; hidden
+                               if none) */
   AdDb *db;                 /* transfer none, between load and unload */
   gint64 session_id;
   GPtrArray *trials;        /* of AdResultsTrial*: this session's */

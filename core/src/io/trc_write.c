@@ -59,8 +59,8 @@ AdStatus ad_trc_write(const char *path, const AdTrc *trc, const char *units, AdE
   fprintf(out, "PathFileType\t4\t(X/Y/Z)\t%s\n", base);
   fprintf(out, "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\t"
                "OrigDataStartFrame\tOrigNumFrames\n");
-  ad_io_fprintf(out, "%.10g\t%.10g\t%zu\t%zu\t%s\t%.10g\t%ld\t%zu\n", trc->rate_hz, cam, trc->n_frames,
-          trc->n_markers, units, trc->rate_hz, first, trc->n_frames);
+  ad_io_fprintf(out, "%.10g\t%.10g\t%zu\t%zu\t%s\t%.10g\t%ld\t%zu\n", trc->rate_hz, cam,
+                trc->n_frames, trc->n_markers, units, trc->rate_hz, first, trc->n_frames);
   fprintf(out, "Frame#\tTime");
   for (size_t m = 0; m < trc->n_markers; m++)
     fprintf(out, "\t%s\t\t", trc->names[m]);
