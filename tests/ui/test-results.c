@@ -13,6 +13,7 @@
 
 #include "ad-application.h"
 #include "ad-arm-plots.h"
+#include "ad-format.h"
 #include "ad-plot-view.h"
 #include "ad-report-norms.h"
 #include "ad-results-screen.h"
@@ -863,6 +864,34 @@ static void test_negative_peak(void)
   ad_results_tables_free(&t);
 }
 
+/* A spin button given ad_format_spin_button shows its value in the
+ * language's notation ("0,50" in Italian whatever LC_NUMERIC) and reads a
+ * typed value with either separator; nonsense leaves the value. */
+static void test_spin_separator(void)
+{
+  GtkSpinButton *spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0.0, 50.0, 0.1));
+  g_object_ref_sink(spin);
+  gtk_spin_button_set_numeric(spin, TRUE); /* as the Preferences' .ui may have it */
+  gtk_spin_button_set_digits(spin, 2);
+  ad_format_spin_button(spin);
+  gtk_spin_button_set_value(spin, 0.5);
+  const char *want = italian ? "0,50" : "0.50";
+  AD_CHECK_MSG(strcmp(gtk_entry_get_text(GTK_ENTRY(spin)), want) == 0, "shows '%s', want '%s'",
+               gtk_entry_get_text(GTK_ENTRY(spin)), want);
+  const char *typed[] = {"1,25", "2.75", " 3,5 "};
+  const double value[] = {1.25, 2.75, 3.5};
+  for (int i = 0; i < 3; i++) {
+    gtk_entry_set_text(GTK_ENTRY(spin), typed[i]);
+    gtk_spin_button_update(spin);
+    AD_CHECK_MSG(fabs(gtk_spin_button_get_value(spin) - value[i]) < 1e-12, "'%s' read as %g",
+                 typed[i], gtk_spin_button_get_value(spin));
+  }
+  gtk_entry_set_text(GTK_ENTRY(spin), "abc");
+  gtk_spin_button_update(spin);
+  AD_CHECK(fabs(gtk_spin_button_get_value(spin) - 3.5) < 1e-12);
+  g_object_unref(spin);
+}
+
 int main(int argc, char **argv)
 {
   if (!g_getenv("DISPLAY")) {
@@ -900,6 +929,7 @@ int main(int argc, char **argv)
   ad_application_load_style();
   AD_TEST_RUN(test_results);
   AD_TEST_RUN(test_negative_peak);
+  AD_TEST_RUN(test_spin_separator);
   if (cli_path)
     AD_TEST_RUN(test_results_from_cli);
   ui_test_remove_tree(tmp_dir);

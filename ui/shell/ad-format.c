@@ -92,8 +92,11 @@ char *ad_format_number_g(double value, int significant)
 static gint spin_input(GtkSpinButton *spin, gdouble *new_value, gpointer user_data)
 {
   double v;
-  if (!ad_parse_number(gtk_entry_get_text(GTK_ENTRY(spin)), &v))
+  if (!ad_parse_number(gtk_entry_get_text(GTK_ENTRY(spin)), &v)) {
+    /* GTK uses *new_value even after an error: keep the value. */
+    *new_value = gtk_spin_button_get_value(spin);
     return GTK_INPUT_ERROR;
+  }
   *new_value = v;
   return TRUE;
 }
@@ -109,6 +112,9 @@ static gboolean spin_output(GtkSpinButton *spin, gpointer user_data)
 
 void ad_format_spin_button(GtkSpinButton *spin)
 {
+  /* A numeric spin button refuses any character but the C library's
+   * decimal point ('.' here, LC_NUMERIC being "C"): "0,50" would vanish. */
+  gtk_spin_button_set_numeric(spin, FALSE);
   g_signal_connect(spin, "input", G_CALLBACK(spin_input), NULL);
   g_signal_connect(spin, "output", G_CALLBACK(spin_output), NULL);
   gtk_spin_button_update(spin);
