@@ -9,6 +9,7 @@
 #include "config.h"
 
 #include "ad-digitiser-private.h"
+#include "ad-format.h"
 
 #include "armdyn/track.h"
 
@@ -56,8 +57,9 @@ static void refresh_list(AdDigitiserScreen *self)
     gboolean bad = level == 2, check = level == 1;
     set_class(ctx, "ad-bad", bad);
     set_class(ctx, "ad-acceptable", check);
+    g_autofree char *num = ad_format_number(gap, 1);
     /* Translators: the 3D residual of a marker in this frame, millimetres. */
-    g_autofree char *mm = isfinite(gap) ? g_strdup_printf(_("%.1f mm"), gap) : g_strdup("—");
+    g_autofree char *mm = isfinite(gap) ? g_strdup_printf(_("%s mm"), num) : g_strdup("—");
     g_autofree char *res = bad ? g_strconcat("✕ ", mm, NULL)
                            : check ? g_strconcat("⚠ ", mm, NULL)
                                    : g_strdup(mm);

@@ -121,6 +121,9 @@ void ad_trk_judge(AdTracker *t);
 int ad_trk_close_call(const AdTracker *t, const Marker *m, int index);
 /* Frame-wide id of a blob seen at (u, v). */
 int ad_trk_blob_id(AdTracker *t, double u, double v);
+/* The marker the blob seen at (u, v) is assigned to this frame, -1; reads
+ * the frame's blob table only (ad_trk_blob_id would add to it). */
+int ad_trk_blob_owner(const AdTracker *t, double u, double v);
 
 /* Merged blobs (tracker_merge.c): after ad_trk_judge, a blob shared by 2–3
  * markers split by a fit of one disc each; a good split makes them clean. */

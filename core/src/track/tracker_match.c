@@ -9,6 +9,14 @@
 #include "stereo_help.h"
 #include "tracker_internal.h"
 
+int ad_trk_blob_owner(const AdTracker *t, double u, double v)
+{
+  for (int i = 0; i < t->n_uniq; i++)
+    if (fabs(t->uniq_uv[2 * i] - u) < 0.5 && fabs(t->uniq_uv[2 * i + 1] - v) < 0.5)
+      return t->owner[i];
+  return -1;
+}
+
 int ad_trk_blob_id(AdTracker *t, double u, double v)
 {
   for (int i = 0; i < t->n_uniq; i++)

@@ -86,14 +86,6 @@ typedef struct {
   int n_best;
 } Search;
 
-static int owner_of(const AdTracker *t, double u, double v)
-{
-  for (int i = 0; i < t->n_uniq; i++)
-    if (fabs(t->uniq_uv[2 * i] - u) < 0.5 && fabs(t->uniq_uv[2 * i + 1] - v) < 0.5)
-      return t->owner[i];
-  return -1;
-}
-
 /* Step 1 in camera t: marker i's blobs within R of (cu, cv) ± sigma; -1
  * when there are too many. */
 static int blobs_near(AdTracker *t, size_t i, const AdImage8 *img, const AdTrackPoint *out,
@@ -112,7 +104,7 @@ static int blobs_near(AdTracker *t, size_t i, const AdImage8 *img, const AdTrack
                                d->radius_px * t->o.max_size_change < m->radius_avg)) ||
         (m->contrast_avg > 0 && (d->contrast > PJ_CONTRAST * m->contrast_avg ||
                                  PJ_CONTRAST * d->contrast < m->contrast_avg)) ||
-        owner_of(t, d->u_px, d->v_px) >= 0)
+        ad_trk_blob_owner(t, d->u_px, d->v_px) >= 0)
       continue;
     int clean = 1;
     for (size_t l = 0; l < nd && l < MAX_DET && clean; l++)

@@ -59,16 +59,6 @@ typedef struct {
   int best_count, n_best; /* placed markers of the best, how many assignments reach it */
 } Search;
 
-/* The marker a blob seen at (u, v) is assigned to this frame, -1 (the
- * frame's blob table is only read: ad_trk_blob_id would add to it). */
-static int owner_of(const AdTracker *t, double u, double v)
-{
-  for (int i = 0; i < t->n_uniq; i++)
-    if (fabs(t->uniq_uv[2 * i] - u) < 0.5 && fabs(t->uniq_uv[2 * i + 1] - v) < 0.5)
-      return t->owner[i];
-  return -1;
-}
-
 /* 1 when blob b (u, v, radius) is another marker's position this frame. */
 static int others(const AdTracker *t, size_t i, const AdTrackPoint *out, const AdBlob *b)
 {
@@ -103,7 +93,7 @@ static int candidates(AdTracker *t, size_t i, const AdImage8 *img, const double 
                                b->radius_px * t->o.max_size_change < m->radius_avg)) ||
         (m->contrast_avg > 0 &&
          (b->contrast > 1.5 * m->contrast_avg || 1.5 * b->contrast < m->contrast_avg)) ||
-        owner_of(t, b->u_px, b->v_px) >= 0 || others(t, i, out, b))
+        ad_trk_blob_owner(t, b->u_px, b->v_px) >= 0 || others(t, i, out, b))
       continue;
     double uv[4] = {b->u_px, b->v_px, ouv[0], ouv[1]}, res = NAN;
     int nv = 0;
