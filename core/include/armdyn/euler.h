@@ -167,10 +167,20 @@ AdVec3 ad_quat_omega_body(AdQuat e, AdQuat ed);
 AdVec3 ad_quat_omega_ground(AdQuat e, AdQuat ed);
 /* ω̇' = 2 G(e) ë: angular acceleration in body coordinates, rad/s². */
 AdVec3 ad_quat_omegadot_body(AdQuat e, AdQuat edd);
-/* ė = ½ Gᵀ(e) ω' (1/s); e should be unit length. */
-AdQuat ad_quat_rate_from_omega_body(AdQuat e, AdVec3 omega_body);
+/* ė = ½ Gᵀ(e) ω' (1/s); e should be unit length. (Inline, as the next:
+ * three calls per frame of every analysis' output.) */
+static inline AdQuat ad_quat_rate_from_omega_body(AdQuat e, AdVec3 omega_body)
+{
+  AdMat34 G = ad_quat_G(e);
+  return ad_quat_scale(ad_mat34_tmul(&G, omega_body), 0.5);
+}
 /* ë = ½ Gᵀ(e) ω̇' − ¼ |ω'|² e (1/s²); e should be unit length. */
-AdQuat ad_quat_accel_from_body(AdQuat e, AdVec3 omega_body, AdVec3 omegadot_body);
+static inline AdQuat ad_quat_accel_from_body(AdQuat e, AdVec3 omega_body, AdVec3 omegadot_body)
+{
+  AdMat34 G = ad_quat_G(e);
+  AdQuat a = ad_quat_scale(ad_mat34_tmul(&G, omegadot_body), 0.5);
+  return ad_quat_add(a, ad_quat_scale(e, -0.25 * ad_v3_dot(omega_body, omega_body)));
+}
 
 /* B(e, s') = ∂(A(e) s')/∂e (3×4), the Jacobian of a body point s' (body
  * coordinates, any unit) in ground: B = 2[(e0 I + [ê×]) s', ê s'ᵀ −

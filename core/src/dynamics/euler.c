@@ -60,19 +60,6 @@ AdVec3 ad_quat_omegadot_body(AdQuat e, AdQuat edd)
   return ad_quat_omega_body(e, edd);
 }
 
-AdQuat ad_quat_rate_from_omega_body(AdQuat e, AdVec3 omega_body)
-{
-  AdMat34 G = ad_quat_G(e);
-  return ad_quat_scale(ad_mat34_tmul(&G, omega_body), 0.5);
-}
-
-AdQuat ad_quat_accel_from_body(AdQuat e, AdVec3 omega_body, AdVec3 omegadot_body)
-{
-  AdMat34 G = ad_quat_G(e);
-  AdQuat a = ad_quat_scale(ad_mat34_tmul(&G, omegadot_body), 0.5);
-  return ad_quat_add(a, ad_quat_scale(e, -0.25 * ad_v3_dot(omega_body, omega_body)));
-}
-
 AdMat34 ad_quat_B(AdQuat e, AdVec3 s)
 {
   AdVec3 ev = ad_quat_vec(e);

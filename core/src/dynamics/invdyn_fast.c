@@ -24,7 +24,10 @@ static inline double max3(double a, double b, double c)
 /* Solves the 3×3 system with columns c0, c1, c2 for x (Cramer's rule on
  * columns, fine for 3×3) and returns the reciprocal 1-norm condition number
  * of the column-normalised matrix, 0 when singular. */
-static double solve3(double x[3], AdVec3 c0, AdVec3 c1, AdVec3 c2, AdVec3 b)
+#if defined(__GNUC__)
+__attribute__((always_inline)) /* its four vectors by value went through the stack */
+#endif
+static inline double solve3(double x[3], AdVec3 c0, AdVec3 c1, AdVec3 c2, AdVec3 b)
 {
   double det = ad_v3_dot(c0, ad_v3_cross(c1, c2));
   double n0 = ad_v3_norm(c0), n1 = ad_v3_norm(c1), n2 = ad_v3_norm(c2);
