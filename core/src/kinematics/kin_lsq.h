@@ -87,7 +87,10 @@ static inline void jt_mul_block(double *restrict acc, const double *restrict jac
 }
 
 /* Jᵀ x for the 27 × 7 Jacobian and 9 marker vectors x, segment by
- * segment as jtj. */
+ * segment as jtj (always inlined: the result stays in registers). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 static inline void jt_mul(double out[KIN_NV], const double *jac, const AdVec3 x[AD_N_DYN_MARKERS])
 {
   double acc[KIN_NV] = {0};
