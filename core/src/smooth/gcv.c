@@ -12,9 +12,10 @@
  * tests and the conformance data — that is the grid's minimum. A grid
  * point's band system is factored and its trace computed once for all
  * signals; in the B-spline form their solves run in one sweep (Bᵀy once,
- * signals in blocks of SM_LANES, only the blocks whose walks need that
- * point), which gives one signal the same arithmetic as many (ad_smooth
- * and ad_smooth_many agree to the bit); Bᵀy is left in the workspace for
+ * signals in blocks of SM_LANES, only the signals whose walks need that
+ * point: a block wanted whole in place, the others' wanted lanes gathered
+ * four at a time), which gives one signal the same arithmetic as many
+ * (ad_smooth and ad_smooth_many agree to the bit); Bᵀy is left in the workspace for
  * the final fits (smooth.c). If no
  * score near the start is finite (the band systems failed to factor there)
  * the whole grid is evaluated.
