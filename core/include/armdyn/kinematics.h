@@ -29,8 +29,9 @@
  * coordinate j turns about its ground axis a_j through its joint centre
  * P_j: ∂m/∂v_j = a_j × (m − P_j)), J v = ṁ and J v̇ = m̈ − J̇ v in the least-
  * squares sense, the accelerations weighted by each coordinate's GCV
- * cut-off⁻⁵ (its smoothed acceleration noise has variance ∝ fc⁵; equal
- * weights let the fastest markers' noise into the whole chain). Pronation (the forearm's turn about its own axis, which
+ * cut-off⁻⁴ (its smoothed acceleration noise has variance ∝ fc⁵, and the
+ * lowest cut-offs lose signal; equal weights let the fastest markers'
+ * noise into the whole chain). Pronation (the forearm's turn about its own axis, which
  * small marker clusters determine worst) is then fitted alone to the
  * measured forearm and hand markers, the rest of the pose held, and
  * smoothed and differentiated as a signal of its own (smooth.h, GCV).

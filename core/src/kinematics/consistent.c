@@ -16,8 +16,9 @@
  *  2. velocity: J v = ṁ in the least-squares sense, J the 27 × 7 marker
  *     Jacobian (v: the arm's angular velocity and the 4 angle rates);
  *  3. acceleration: J v̇ = m̈ − J̇ v (J̇ v is the markers' acceleration at
- *     v̇ = 0), least squares weighted by each coordinate's cut-off⁻⁵ (the
- *     variance of its smoothed acceleration noise grows as fc⁵);
+ *     v̇ = 0), least squares weighted by each coordinate's cut-off⁻⁴
+ *     (below: its smoothed acceleration's noise grows as fc⁵, the signal
+ *     its smoothing loses grows as fc falls);
  *  4. pronation once more, in joint space (pronation.c): fitted alone to
  *     the measured forearm and hand markers and smoothed as a signal of
  *     its own;
@@ -177,7 +178,17 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
     if (km.fc[r] > 0.0)
       fc_lo = fmin(fc_lo, km.fc[r]);
   for (int r = 0; r < 3 * AD_N_DYN_MARKERS; r++)
-    wacc[r] = km.fc[r] > 0.0 && fc_lo < HUGE_VAL ? pow(fc_lo / km.fc[r], 5.0) : 1.0;
+    wacc[r] = km.fc[r] > 0.0 && fc_lo < HUGE_VAL ? pow(fc_lo / km.fc[r], 4.0) : 1.0;
+  /* Why fc⁻⁴ and not fc⁻⁵, the inverse of the noise variance alone (issue 9,
+   * bench-kinematics-matrix --means, 16 draws per condition): a marker
+   * coordinate that hardly moves gets a GCV cut-off down to 0.5 Hz, and
+   * with fc⁻⁵ almost all the weight, though its heavily smoothed
+   * acceleration has lost signal; on the 2 s forward reach shoulder
+   * flexion then lost to raw in every noise model (3 mm: 4.36 % against
+   * 3.24 %; fc⁻⁴ 3.43 %, fc⁻³ 2.83 %). fc⁻⁴ leaves 1 loss to raw on the
+   * means instead of 13 (components of ≥ 0.5 N·m range) and no worst
+   * mean worse by more than 0.02; fc⁻³ also widened the uncertainty
+   * bands of the random motions past 98 % coverage (core-unc-coverage). */
   double dt = 1.0 / mt->rate_hz;
   Fit fit;
   memset(&fit, 0, sizeof fit);
@@ -244,7 +255,8 @@ AdStatus ad_kinematics_consistent(AdTrialKinematics *out, const AdModel *m,
       bias_a[i] = ad_v3_sub(ma[i], bias_a[i]);
     /* Weighted (step 3): coordinate r's smoothed acceleration carries
      * noise of variance ∝ σ² fc_r⁵ (white noise through a low-pass at its
-     * GCV cut-off, differentiated twice), so its weight is fc_r⁻⁵;
+     * GCV cut-off, differentiated twice), so its weight is fc_r⁻⁴ (not
+     * fc_r⁻⁵: the lowest cut-offs also lose signal, see wacc above);
      * equal weights let the fastest, noisiest markers' acceleration noise
      * into the whole chain (issue 9: shoulder flexion lost to raw). */
     double awt[KIN_NV * KIN_NV];

@@ -24,8 +24,10 @@
  * 0.5 N·m range, within 1.1 × raw: the matrix's worst 2 s case (ArmDyn's
  * random motion 1, 5 cm clusters, 0.5 px), random motion 5 at 1 mm (where
  * the unweighted acceleration projection lost 1.11 × on T10y1) and a
- * rotation-vector motion at 1 mm. Pointing the default at the
- * angle-smoothing path fails it, and so does the unweighted projection.
+ * rotation-vector motion at 1 mm, and the forward reach at 3 mm (3 cm
+ * clusters; the projection weighted by fc⁻⁵ lost 1.41 × there). Pointing
+ * the default at the angle-smoothing path fails it, and so does the
+ * unweighted projection.
  * Suite `slow` too (a few seconds; the valgrind run may skip it). */
 #include "ad_test.h"
 #include "motion_lab.h"
@@ -181,8 +183,12 @@ static void check_short(const char *label, const AdVlabTrial *t, double px, doub
   double def[7], raw[7], range[7];
   mean_errors(def, raw, t, px, sigma_m, seed0, DRAWS, AD_KIN_CONSISTENT);
   ml_torque_range(range, t);
-  printf("%-28s 2 s %s, mean of %d draws, default/raw:", label, px > 0.0 ? "0.5 px" : "1 mm",
-         DRAWS);
+  char noise[32];
+  if (px > 0.0)
+    snprintf(noise, sizeof noise, "%.1f px", px);
+  else
+    snprintf(noise, sizeof noise, "%.0f mm", sigma_m * 1e3);
+  printf("%-28s 2 s %s, mean of %d draws, default/raw:", label, noise, DRAWS);
   for (int j = 0; j < 7; j++)
     printf(" %s %.2f/%.2f", tnames[j], def[j], raw[j]);
   printf("\n");
@@ -220,6 +226,23 @@ static void test_short_trials(void)
   AD_CHECK(t != NULL);
   if (t)
     check_short("rotation-vector shoulder 11", t, 0.0, 0.001, 401);
+  ad_vlab_trial_free(t);
+  /* The matrix's 2 s forward reach (a 0.7 s move out and back), 3 cm
+   * clusters, 3 mm: with the acceleration projection weighted by fc⁻⁵,
+   * shoulder flexion lost to raw systematically (the matrix's seeds, mean
+   * of 16 draws: 4.36 % against 3.24 %, bench-kinematics-matrix --means;
+   * here 4.65 % against 3.30 %): the markers that hardly move get GCV
+   * cut-offs down to 0.5 Hz, hence almost all the weight, and their
+   * heavily smoothed accelerations lose signal. With fc⁻⁴: 3.52 %. */
+  static const double r3[3] = {0.03, 0.03, 0.03};
+  ml_cluster_layout(&s, r3);
+  t = NULL;
+  AD_CHECK(ad_motion_reach(&mo, &s.model,
+                           ad_v3_add(s.model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), 2.0,
+                           NULL) == AD_OK);
+  AD_CHECK(ad_vlab_trial_new(&t, &s, &mo, 60.0, 120, 30, NULL) == AD_OK);
+  if (t)
+    check_short("forward reach", t, 0.0, 0.003, 451);
   ad_vlab_trial_free(t);
 }
 
