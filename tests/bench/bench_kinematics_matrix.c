@@ -23,7 +23,8 @@
  * a summary of the default path (worst with its condition, median) under
  * both. bench_kinematics_matrix_cells.c takes the worst cells apart.
  * Static trials of 120 frames (2 s, the analysis's AD_STATIC_MIN_S; 30 =
- * 0.5 s until 2026-12-17: --static-frames 30 prints that matrix again).
+ * 0.5 s until 2026-12-17: --static-frames 30 runs with those again; with the
+ * fc⁻⁵ acceleration weights of that time it printed the old matrix's bytes).
  * --means DRAWS: bench_kinematics_matrix_means.c (the issue's bar on the
  * means over noise draws).
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]
