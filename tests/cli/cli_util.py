@@ -1,6 +1,6 @@
 """Helpers shared by the CLI tests (tests/cli/test_*.py): the tally of
-checks, running armdyn-cli, reading the CSV files it writes, and the names
-of the torque columns. Test support only: nothing here computes a value a
+checks, running armdyn-cli, reading the CSV and PGM/PPM files it writes, and
+the names of the torque columns. Test support only: nothing here computes a value a
 test compares against (the truths stay in each test)."""
 import csv
 import subprocess
@@ -46,6 +46,22 @@ def read_csv(path):
     with '#' (analyse's comments) are passed over."""
     with open(path, newline="") as f:
         return list(csv.DictReader(l for l in f if not l.startswith("#")))
+
+
+def read_pnm(path):
+    """(magic, width, height, pixel bytes) of a binary PGM (P5) or PPM (P6)
+    file with a one-byte maxval, such as `video frame` and ffmpeg write."""
+    data = open(path, "rb").read()
+    fields, pos = [], 0
+    while len(fields) < 4:
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        start = pos
+        while not data[pos:pos + 1].isspace():
+            pos += 1
+        fields.append(data[start:pos])
+    pos += 1
+    return fields[0], int(fields[1]), int(fields[2]), data[pos:]
 
 
 # ---- TRC files edited by the tests (tab-separated, as armdyn-cli writes) ----

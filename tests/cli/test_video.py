@@ -19,7 +19,7 @@ import sys
 import tempfile
 import zlib
 
-from cli_util import Checks, cli_runner
+from cli_util import Checks, cli_runner, read_pnm
 
 CLI = sys.argv[1]
 check = Checks()
@@ -42,20 +42,6 @@ def frame_ppm(i):
             v = 220 if (code >> (by * 4 + bx)) & 1 else 30
             rows += bytes((v, v, v))
     return b"P6\n%d %d\n255\n" % (W, H) + bytes(rows)
-
-
-def read_pnm(path):
-    data = open(path, "rb").read()
-    fields, pos = [], 0
-    while len(fields) < 4:
-        while data[pos:pos + 1].isspace():
-            pos += 1
-        start = pos
-        while not data[pos:pos + 1].isspace():
-            pos += 1
-        fields.append(data[start:pos])
-    pos += 1
-    return fields[0], int(fields[1]), int(fields[2]), data[pos:]
 
 
 def grey_of(magic, pixels):

@@ -22,7 +22,7 @@ import subprocess
 import sys
 import tempfile
 
-from cli_util import Checks
+from cli_util import Checks, read_pnm
 
 CLI = sys.argv[1]
 check = Checks()
@@ -47,19 +47,6 @@ def disc_frame(u, v, r=3.5, bg=40, level=240):
                       if math.hypot(i + (a + 0.5) / 4 - u, j + (b + 0.5) / 4 - v) <= r)
             img[j * W + i] = int(round(bg + cov / 16 * (level - bg)))
     return b"P5\n%d %d\n255\n" % (W, H) + bytes(img)
-
-
-def read_pgm(path):
-    data = open(path, "rb").read()
-    fields, pos = [], 0
-    while len(fields) < 4:
-        while data[pos:pos + 1].isspace():
-            pos += 1
-        start = pos
-        while not data[pos:pos + 1].isspace():
-            pos += 1
-        fields.append(data[start:pos])
-    return int(fields[1]), int(fields[2]), data[pos + 1:]
 
 
 def centroid(w, h, pix, bg=40):
@@ -102,7 +89,7 @@ def main():
             shown = os.path.join(tmp, "shown%d.pgm" % tag)
             subprocess.run([FFMPEG, "-v", "error", "-y", "-i", mov, "-frames:v", "1",
                             "-pix_fmt", "gray", shown], check=True)
-            sw, sh, _ = read_pgm(shown)
+            _, sw, sh, _ = read_pnm(shown)
             check((sw, sh) == (H, W), "ffmpeg shows rot%d upright: %d x %d" % (tag, sw, sh))
             p = run("video", "info", mov, "--csv")
             row = p.stdout.splitlines()[1].split(",") if p.returncode == 0 else []
@@ -117,7 +104,7 @@ def main():
             out = os.path.join(tmp, "frame%d.pgm" % tag)
             p = run("video", "frame", mov, "--index", "7", "--out", out)
             check(p.returncode == 0, "video frame: " + p.stderr)
-            w, h, pix = read_pgm(out)
+            _, w, h, pix = read_pnm(out)
             check((w, h) == (W, H), "video frame writes the stored size: %d x %d" % (w, h))
             cu, cv = centroid(w, h, pix)
             tu, tv = truth(7)
