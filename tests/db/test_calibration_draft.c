@@ -9,9 +9,8 @@
  *  - SIGKILL: a child saves a growing draft click by click, reporting each
  *    acknowledged save; killed at a random instant, the file holds at least
  *    every click reported, with its values. */
-#include "db-test.h"
+#include "db-calib-test.h"
 
-#include "ad-db-private.h"
 #include "armdyn/calib_solve.h"
 
 #include <math.h>
@@ -25,16 +24,7 @@
 
 static gint64 make_session(AdDb *db)
 {
-  AdPatient *p = db_test_patient("Draft Test");
-  gint64 pid = ad_patient_add(db, p, NULL);
-  ad_patient_free(p);
-  AdSession *s = ad_session_new();
-  s->patient_id = pid;
-  s->date = g_strdup("2026-12-16");
-  gint64 sid = ad_session_add(db, s, NULL);
-  ad_session_free(s);
-  AD_CHECK(sid > 0);
-  return sid;
+  return db_test_session(db, "Draft Test", "2026-12-16");
 }
 
 /* The click of point i after `k` clicks: an exact binary fraction. */
@@ -124,20 +114,7 @@ static void test_save_clears(void)
   double xyz[3 * NP], uv[NP * 2 * 2], res[NP * 2];
   const char *ids[NP];
   char names[NP][8];
-  for (int i = 0; i < NP; i++) {
-    double x = 0.1 * (i % 3), y = 0.1 * ((i / 3) % 3), z = 0.1 * (i / 9) + 0.013 * (i % 2);
-    xyz[3 * i] = x;
-    xyz[3 * i + 1] = y;
-    xyz[3 * i + 2] = z;
-    g_snprintf(names[i], sizeof names[i], "P%d", i);
-    ids[i] = names[i];
-    for (int c = 0; c < 2; c++) {
-      /* A camera 2 m away along z (c = 0) or x (c = 1), f = 1000 px. */
-      double depth = c == 0 ? 2.0 - z : 2.0 - x, a = c == 0 ? x : z;
-      uv[(i * 2 + c) * 2] = 960.0 + 1000.0 * (a - 0.1) / depth;
-      uv[(i * 2 + c) * 2 + 1] = 540.0 + 1000.0 * (y - 0.1) / depth;
-    }
-  }
+  db_test_cube(NP, xyz, uv, ids, names);
   AdCalib calib;
   ad_calib_init(&calib);
   AdCalibSolveReport rep;
@@ -159,24 +136,11 @@ static void test_save_clears(void)
   ad_db_close(db);
 }
 
-/* Step 5 calls ad_fold (registered by ArmDyn's connections); here it runs
- * on no patient, so any function will do. */
-static void fold_stub(sqlite3_context *ctx, int argc, sqlite3_value **argv)
-{
-  sqlite3_result_value(ctx, argv[0]);
-}
-
 /* A file of version 5 as that version's code wrote it, with one point. */
 static void test_migration_from_v5(void)
 {
   g_autofree gchar *path = db_test_path("v5.db");
-  sqlite3 *c = NULL;
-  AD_CHECK(sqlite3_open(path, &c) == SQLITE_OK);
-  AD_CHECK(sqlite3_create_function(c, "ad_fold", 1, SQLITE_UTF8, NULL, fold_stub, NULL, NULL) ==
-           SQLITE_OK);
-  for (int v = 1; v <= 5; v++)
-    for (const char *const *sql = ad_db_schema_step(v); *sql; sql++)
-      AD_CHECK(sqlite3_exec(c, *sql, NULL, NULL, NULL) == SQLITE_OK);
+  sqlite3 *c = db_test_raw_schema(path, 5);
   AD_CHECK(sqlite3_exec(c,
       "PRAGMA application_id = 1098018116; PRAGMA user_version = 5; PRAGMA foreign_keys = ON;"
       "INSERT INTO patients (id, name, search_key, birth_date, sex, mass_kg, height_m, consent,"
