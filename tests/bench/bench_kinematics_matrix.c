@@ -40,8 +40,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                      "T21x2", "T32y2", "T32z2"};
 enum { NPATH = 4, NMOT = 23 };
 static const AdKinPath paths[NPATH] = {AD_KIN_CONSISTENT, AD_KIN_RAW, AD_KIN_ANGLE_SMOOTHING,
                                        AD_KIN_RTS};
@@ -76,13 +74,7 @@ static int analyse2(double pct[7], double jpct[7], const AdVlabTrial *t, const A
  * path and component, e[((ni·NPATH + path)·cap + condition)·7 + component]. */
 static void print_table(const double *e, int ni, size_t cap, size_t nc)
 {
-  printf("| path | stat |");
-  for (int j = 0; j < 7; j++)
-    printf(" %s |", tnames[j]);
-  printf("\n|---|---|");
-  for (int j = 0; j < 7; j++)
-    printf("---|");
-  printf("\n");
+  mc_table_head("| path | stat |", 2);
   for (int p = 0; p < NPATH; p++)
     for (int stat = 0; stat < 2; stat++) {
       printf("| %s | %s |", pname[p], stat ? "median" : "worst");
@@ -248,7 +240,7 @@ int main(int argc, char **argv)
                       "%s %.1f: %s r=%.0f mm %.0f s %s default %.2f raw %.2f (x%.2f), range "
                       "%.2f N m\n",
                       ni < 3 ? "px" : "mm", noise[ni], name, radii[ri] * 1e3, lengths[li],
-                      tnames[j], pct[0][j], pct[1][j], rr, range[j]);
+                      mc_tnames[j], pct[0][j], pct[1][j], rr, range[j]);
             if (ni == 0 && pct[0][j] > worst_design[j]) {
               worst_design[j] = pct[0][j];
               worst_design_motion[j] = name;
@@ -277,7 +269,7 @@ int main(int argc, char **argv)
     print_table(jerr, ni, cap, nc);
     printf("\nworst condition of the default per component (own range | joint):\n");
     for (int j = 0; j < 7; j++)
-      printf("  %s: %.2f %% (%s) | %.2f %% (%s)\n", tnames[j], wv_own[ni][0][j],
+      printf("  %s: %.2f %% (%s) | %.2f %% (%s)\n", mc_tnames[j], wv_own[ni][0][j],
              worst_own[ni][0][j], wv_joint[ni][0][j], worst_joint[ni][0][j]);
     printf("\ndefault > 1.1 x raw on %d of %d components (worst ratio %.2f); > 1.1 x the better "
            "of raw and angle smoothing on %d (worst ratio %.2f)\n",
@@ -294,15 +286,10 @@ int main(int argc, char **argv)
                worst_floor[li][fl]);
     printf("default > 1.1 x angle smoothing, per component:");
     for (int j = 0; j < 7; j++)
-      printf(" %s %d", tnames[j], lose_as_j[j]);
+      printf(" %s %d", mc_tnames[j], lose_as_j[j]);
     printf(" (of %zu)\n", nc);
-    printf("\nworst of the default per motion and length:\n\n| motion | length |");
-    for (int j = 0; j < 7; j++)
-      printf(" %s |", tnames[j]);
-    printf("\n|---|---|");
-    for (int j = 0; j < 7; j++)
-      printf("---|");
-    printf("\n");
+    printf("\nworst of the default per motion and length:\n\n");
+    mc_table_head("| motion | length |", 2);
     for (int ci = 0; ci < 5; ci++)
       for (int li = 0; li < 2; li++) {
         printf("| %s | %.0f s |", cname[ci], lengths[li]);
@@ -323,14 +310,11 @@ int main(int argc, char **argv)
   printf("\nDESIGN §6 at 0.5 px, worst condition of the default (limit 2 %% for T10y1, T12y1; "
          "5 %% for T21x2, T32y2, T32z2):");
   for (int j = 0; j < 7; j++)
-    printf(" %s %.2f (%s)", tnames[j], worst_design[j], worst_design_motion[j] ? worst_design_motion[j] : "-");
+    printf(" %s %.2f (%s)", mc_tnames[j], worst_design[j], worst_design_motion[j] ? worst_design_motion[j] : "-");
   /* The summary the README quotes: default path, both metrics. */
   static const char *const noise_name[5] = {"0.5 px", "1 px", "2 px", "1 mm", "3 mm"};
-  printf("\n## summary, default path: worst (its condition) and median over the matrix\n\n"
-         "| noise | metric | stat |");
-  for (int j = 0; j < 7; j++)
-    printf(" %s |", tnames[j]);
-  printf("\n|---|---|---|---|---|---|---|---|---|---|\n");
+  printf("\n## summary, default path: worst (its condition) and median over the matrix\n\n");
+  mc_table_head("| noise | metric | stat |", 3);
   for (int ni = 0; ni < 5; ni++)
     for (int mt = 0; mt < 2; mt++) {
       printf("| %s | %s | worst |", noise_name[ni], mt ? "joint" : "own range");
@@ -341,10 +325,8 @@ int main(int argc, char **argv)
         printf(" %.2f |", med[mt][ni][j]);
       printf("\n");
     }
-  printf("\nworst conditions (motion, cluster radius cm / length s):\n\n| noise | metric |");
-  for (int j = 0; j < 7; j++)
-    printf(" %s |", tnames[j]);
-  printf("\n|---|---|---|---|---|---|---|---|---|\n");
+  printf("\nworst conditions (motion, cluster radius cm / length s):\n\n");
+  mc_table_head("| noise | metric |", 2);
   for (int ni = 0; ni < 5; ni++)
     for (int mt = 0; mt < 2; mt++) {
       printf("| %s | %s |", noise_name[ni], mt ? "joint" : "own range");
@@ -361,13 +343,13 @@ int main(int argc, char **argv)
         wo = fmax(wo, cls[ni][ci][1][j]);
         wj = fmax(wj, cls_joint[ni][ci][1][j]);
       }
-      printf(" %s %.2f | %.2f;", tnames[j], wo, wj);
+      printf(" %s %.2f | %.2f;", mc_tnames[j], wo, wj);
     }
     printf("\n");
   }
   printf("\nDESIGN §6 at 0.5 px, per joint (joint_metric.h), worst condition of the default:");
   for (int j = 0; j < 7; j++)
-    printf(" %s %.2f (%s)", tnames[j], wv_joint[0][0][j], worst_joint[0][0][j]);
+    printf(" %s %.2f (%s)", mc_tnames[j], wv_joint[0][0][j], worst_joint[0][0][j]);
   printf("\n");
   free(err);
   free(jerr);

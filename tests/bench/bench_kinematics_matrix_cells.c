@@ -33,9 +33,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *const mc_tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                  "T21x2", "T32y2", "T32z2"};
-
 static AdVlabTrial *make_trial(const AdVlabSubject *s, int k, double dur)
 {
   return mc_trial(s, k, dur, 0.0);

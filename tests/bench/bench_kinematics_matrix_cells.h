@@ -7,8 +7,12 @@
 
 #include "armdyn/vlab_trial.h"
 
-/* Torque component names, eq. 27 order. */
+/* Torque component names, eq. 27 order (bench_kinematics_motions.c). */
 extern const char *const mc_tnames[7];
+
+/* Prints a Markdown table's head: lead (the first n_lead cells, "| a | b |"),
+ * a cell per torque component, then the rule line under all of them. */
+void mc_table_head(const char *lead, int n_lead);
 
 /* Frames of the static trial of every trial made below (at 60 Hz; 120 =
  * 2 s, AD_STATIC_MIN_S; the matrix's option --static-frames sets it, 30 =

@@ -29,8 +29,6 @@
 enum { NP = 4, NMOT = 23, NCOND = NMOT * 3 * 2, NNOISE = 5 };
 static const AdKinPath paths[NP] = {AD_KIN_CONSISTENT, AD_KIN_RAW, AD_KIN_ANGLE_SMOOTHING,
                                     AD_KIN_RTS};
-static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
-                                      "T21x2", "T32y2", "T32z2"};
 static const char *const noise_name[NNOISE] = {"0.5 px", "1 px", "2 px", "1 mm", "3 mm"};
 static const char *const kind_name[5] = {"Cardan", "rot-vec", "lift", "reach", "sideways"};
 /* true range bands of a component, N·m */
@@ -282,7 +280,7 @@ int mc_means_experiment(int draws, int quick)
     }
   printf("\n## the losses (all %d draws) by component, motion kind, length\n\n| noise |", draws);
   for (int j = 0; j < 7; j++)
-    printf(" %s |", tnames[j]);
+    printf(" %s |", mc_tnames[j]);
   for (int q = 0; q < 5; q++)
     printf(" %s |", kind_name[q]);
   printf(" 2 s | 10 s |\n|---|");
@@ -324,20 +322,14 @@ int mc_means_experiment(int draws, int quick)
                     "%s: %s %d, %.0f cm, %.0f s, %s: default %.3f raw %.3f angle %.3f rts %.3f "
                     "(x%.2f), range %.3f N m, share %.3f\n",
                     noise_name[ni], kind_name[kind_of(c->k)], c->k, radii[c->ri] * 100.0,
-                    lengths[c->li], tnames[j], m[0], m[1], m[2], m[3], m[0] / best,
+                    lengths[c->li], mc_tnames[j], m[0], m[1], m[2], m[3], m[0] / best,
                     c->range[j], c->share[j]);
         }
       }
   /* DESIGN §6 at 0.5 px: the default's worst mean, both measures */
-  printf("\n## the default's worst mean over %d draws (its condition), both measures\n\n"
-         "| noise | measure | lengths |",
+  printf("\n## the default's worst mean over %d draws (its condition), both measures\n\n",
          draws);
-  for (int j = 0; j < 7; j++)
-    printf(" %s |", tnames[j]);
-  printf("\n|---|---|---|");
-  for (int j = 0; j < 7; j++)
-    printf("---|");
-  printf("\n");
+  mc_table_head("| noise | measure | lengths |", 3);
   for (int ni = 0; ni < NNOISE; ni++)
     for (int mt = 0; mt < 2; mt++)
       for (int lsel = 0; lsel < 2; lsel++) {

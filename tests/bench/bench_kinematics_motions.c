@@ -1,7 +1,8 @@
 /* bench_kinematics_motions.c — the accuracy matrix's motions as
  * virtual-lab trials (the random motions on the Cardan angles and on the
  * arm's rotation vector, the paper's lift, a forward reach, a sideways
- * reach to 90° of abduction) and their static trial's length, shared by
+ * reach to 90° of abduction), their static trial's length, the torque
+ * components' names and a table's head, shared by
  * bench-kinematics-matrix and bench-kinematics-matrix-cells (declared in
  * bench_kinematics_matrix_cells.h). Benchmark support, not part of the
  * product. */
@@ -10,8 +11,23 @@
 #include "armdyn/motions.h"
 #include "motion_lab.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+const char *const mc_tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
+                                  "T21x2", "T32y2", "T32z2"};
+
+void mc_table_head(const char *lead, int n_lead)
+{
+  printf("%s", lead);
+  for (int j = 0; j < 7; j++)
+    printf(" %s |", mc_tnames[j]);
+  printf("\n|");
+  for (int j = 0; j < n_lead + 7; j++)
+    printf("---|");
+  printf("\n");
+}
 
 size_t mc_static_frames = 120;
 
