@@ -38,16 +38,42 @@ test('e2e-corrupt-database', files('e2e-corrupt.sh'),
   is_parallel: false,
   timeout: 120)
 
-# Widgets on their real templates (gtk_test_init).
-test_widgets = executable('test-widgets', 'test-widgets.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('widgets', test_widgets,
-  env: ui_test_env,
-  suite: 'ui',
-  is_parallel: false,
-  timeout: 60)
+# The programs of one test file with ui-test-util.c, in ui_test_env, no
+# arguments: test name: [program (its source: program + '.c'), timeout s,
+# may run in parallel with other tests].
+ui_util_tests = {
+  # Widgets on their real templates (gtk_test_init).
+  'widgets': ['test-widgets', 60, false],
+  # Issue 10: the thorax plot and peaks, and the frames not analysed with their causes.
+  'results-real': ['test-results-real', 60, false],
+  # Issue 9: the Results screen warns when the session's static trial is under 2 s.
+  'results-static-warning': ['test-results-static', 60, false],
+  # The Results cursor and the digitiser's frame bound both ways in the session page.
+  'results-cursor-link': ['test-cursor-link', 90, false],
+  # One calibration card: the other camera's video refused, this one's file
+  # guessed for the chooser, a hidden next point skipped (acceptance L3).
+  'calibration-card': ['test-calibration-card', 60, false],
+  # Schema 10: a skipped control point is shown skipped after reopening.
+  'calibration-reopen': ['test-calibration-reopen', 60, false],
+  # A dynamic trial's Analysis Settings dialog against the store (issue 10).
+  'trial-settings': ['test-trial-settings', 60, false],
+  # The digitiser's model written through to the store, undo/redo, 3D residual, prediction.
+  'digitiser-model': ['test-digitiser-model', 120, true],
+  # Enter's still run: a still marker carried while its blob stays within 0.5 px (drawn video).
+  'digitiser-still': ['test-digitiser-still', 60, true],
+  # The tracking run stops a marker put on another marker's stored point, only there (drawn video).
+  'digitiser-mate': ['test-digitiser-mate', 60, true],
+}
+foreach name, spec : ui_util_tests
+  test(name, executable(spec[0], spec[0] + '.c', 'ui-test-util.c',
+      include_directories: [config_inc, test_inc],
+      dependencies: [ui_dep],
+      install: false),
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: spec[2],
+    timeout: spec[1])
+endforeach
 
 # The Italian catalogue compiles and covers every string.
 test('po-italian-complete', files('check-translations.sh'),
@@ -113,45 +139,6 @@ test('results-screen', test_results, args: ['--cli', armdyn_cli],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
 test('results-screen-italian', test_results, args: ['--italian', '--cli', armdyn_cli],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
-
-# Issue 10: the thorax plot and peaks, and the frames not analysed with their causes.
-test_results_real = executable('test-results-real', 'test-results-real.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('results-real', test_results_real,
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
-
-# Issue 9: the Results screen warns when the session's static trial is under 2 s.
-test_results_static = executable('test-results-static', 'test-results-static.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('results-static-warning', test_results_static,
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
-
-# The Results cursor and the digitiser's frame bound both ways in the session page.
-test_cursor_link = executable('test-cursor-link', 'test-cursor-link.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('results-cursor-link', test_cursor_link,
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 90)
-
-# One calibration card: the other camera's video refused, this one's file
-# guessed for the chooser, a hidden next point skipped (acceptance L3).
-test_calibration_card = executable('test-calibration-card', 'test-calibration-card.c',
-  'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('calibration-card', test_calibration_card,
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
-# Schema 10: a skipped control point is shown skipped after reopening.
-test('calibration-reopen', executable('test-calibration-reopen', 'test-calibration-reopen.c',
-    'ui-test-util.c', include_directories: [config_inc, test_inc], dependencies: [ui_dep],
-    install: false),
-  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 60)
 
 # The video view widget: frames, pixel convention, zoom, pan, clicks, overlays.
 test_video_view = executable('test-video-view', 'test-video-view.c', 'ui-test-util.c',
@@ -240,17 +227,6 @@ test('trials-it', test_trials, args: ['--italian'],
   is_parallel: false,
   timeout: 180)
 
-# A dynamic trial's Analysis Settings dialog against the store (issue 10).
-test_trial_settings = executable('test-trial-settings', 'test-trial-settings.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('trial-settings', test_trial_settings,
-  env: ui_test_env,
-  suite: 'ui',
-  is_parallel: false,
-  timeout: 60)
-
 # The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
 if system_python.found()
   foreach lang : ['en', 'it']
@@ -284,26 +260,6 @@ if system_python.found()
     timeout: 180)
 endif
 
-# The digitiser's model written through to the store, undo/redo, 3D residual, prediction.
-test_digitiser_model = executable('test-digitiser-model', 'test-digitiser-model.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('digitiser-model', test_digitiser_model,
-  env: ui_test_env,
-  suite: 'ui',
-  timeout: 120)
-
-# Enter's still run: a still marker carried while its blob stays within 0.5 px (drawn video).
-test_digitiser_still = executable('test-digitiser-still', 'test-digitiser-still.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('digitiser-still', test_digitiser_still,
-  env: ui_test_env,
-  suite: 'ui',
-  timeout: 60)
-
 # A click's snap: onto the ball it lies on, not a neighbour's, not another marker's (drawn image).
 test_digitiser_snap = executable('test-digitiser-snap', 'test-digitiser-snap.c',
   include_directories: [config_inc, test_inc],
@@ -312,16 +268,6 @@ test_digitiser_snap = executable('test-digitiser-snap', 'test-digitiser-snap.c',
 test('digitiser-snap', test_digitiser_snap,
   suite: 'ui',
   timeout: 30)
-
-# The tracking run stops a marker put on another marker's stored point, only there (drawn video).
-test_digitiser_mate = executable('test-digitiser-mate', 'test-digitiser-mate.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('digitiser-mate', test_digitiser_mate,
-  env: ui_test_env,
-  suite: 'ui',
-  timeout: 60)
 
 # The digitiser's tracking job clusters markers by the trial's protocol (UA4 …).
 test_dig_track_clusters = executable('test-digitiser-track-clusters',
