@@ -42,20 +42,11 @@ db = os.path.join(tmp, "demo.db")
 
 def points(trial):
     """{(camera, marker, frame): (u, v, source)} from the store."""
-    out = {}
-    for line in run(probe, "points", db, str(trial)).splitlines():
-        f = line.split("|")
-        out[(int(f[1]), int(f[2]), int(f[3]))] = (float(f[4]), float(f[5]), f[6])
-    return out
+    return {key: x[:3] for key, x in e2e.probe_points(probe, db, trial).items()}
 
 
 run(probe, "demo", db)
-static = {}
-for s in (1, 2):
-    for line in run(probe, "trial-markers", db, str(s)).splitlines():
-        f = line.split("|")
-        if f[2] == "static":
-            static[s] = (int(f[1]), int(f[3]), f[4])
+static = e2e.probe_trials(probe, db, "static")
 ref = points(static[1][0])  # where the technician clicks: session 1's points
 trial, n_frames, label = static[2]
 if points(trial):

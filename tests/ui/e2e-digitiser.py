@@ -68,22 +68,13 @@ procs = e2e.procs
 
 def points(trial):
     """{(camera, marker, frame): (u, v, source, occluded)} from the store."""
-    out = {}
-    for line in run(probe, "points", db, str(trial)).splitlines():
-        f = line.split("|")
-        out[(int(f[1]), int(f[2]), int(f[3]))] = (float(f[4]), float(f[5]), f[6], f[7] == "1")
-    return out
+    return e2e.probe_points(probe, db, trial)
 
 
 run(probe, "demo", db)
-trials = {}
-for s in (1, 2):
-    for line in run(probe, "trial-markers", db, str(s)).splitlines():
-        f = line.split("|")
-        if f[2] == "dynamic":
-            trials[s] = (int(f[1]), int(f[3]))
+trials = e2e.probe_trials(probe, db, "dynamic")
 ref = points(trials[1][0])
-trial, n_frames = trials[2]
+trial, n_frames = trials[2][:2]
 if points(trial):
     fail("the second session's dynamic trial already has points")
 

@@ -4,7 +4,8 @@ e2e-drop.py) share: skipping (exit 77) without an X display, a session bus,
 xdotool or dogtail; the AT-SPI bus and dogtail set up; private XDG folders
 and a private runtime folder; waiting for a condition; failing with a
 screenshot and the application killed; finding the application on the bus;
-xdotool and the few moves every test makes on the window.
+xdotool and the few moves every test makes on the window; the trials and
+points of a store as tests/ui/db-probe lists them.
 
 Each script imports it from its own folder (see the sys.path line at its
 top), so it runs the same from meson, from the source tree or by hand.
@@ -113,6 +114,28 @@ def private_runtime(prefix):
 def run(*args):
     """Runs a program; its standard output (an error fails the test)."""
     return subprocess.run(list(args), check=True, capture_output=True, text=True).stdout
+
+
+def probe_points(probe, db, trial):
+    """{(camera, marker, frame): (u, v, source, occluded)} of a trial in the
+    store `db`, as db-probe's `points` lists them."""
+    out = {}
+    for line in run(probe, "points", db, str(trial)).splitlines():
+        f = line.split("|")
+        out[(int(f[1]), int(f[2]), int(f[3]))] = (float(f[4]), float(f[5]), f[6], f[7] == "1")
+    return out
+
+
+def probe_trials(probe, db, kind, sessions=(1, 2)):
+    """{session: (trial id, frames, label)} of each session's trial of that
+    kind ("static", "dynamic") in the store `db` (db-probe's trial-markers)."""
+    out = {}
+    for s in sessions:
+        for line in run(probe, "trial-markers", db, str(s)).splitlines():
+            f = line.split("|")
+            if f[2] == kind:
+                out[s] = (int(f[1]), int(f[3]), f[4])
+    return out
 
 
 def shoot(path):
