@@ -107,13 +107,28 @@ test('e2e-italian', files('e2e-italian.sh'),
 # End to end through the accessibility tree (AT-SPI, dogtail): the system
 # Python, where Debian installs python3-dogtail and python3-pyatspi.
 system_python = find_program('/usr/bin/python3', 'python3', required: false)
+# The scripts that take the window and db-probe only: test name (its
+# script: name + '.py'): timeout s.
+e2e_plain_tests = {
+  # End to end through the accessibility tree (AT-SPI, dogtail).
+  'e2e-a11y': 120,
+  # Issue 10: the Analysis Settings dialog driven through AT-SPI (angles' zero,
+  # shoulder centre), saved, then Analyse with them; screenshots *-real.png.
+  'e2e-real': 240,
+  # H and the Hold Still button on the real window: the carried points in the store.
+  'e2e-digitiser-hold': 180,
+  # Video files dragged (XDND, from another process) onto the trials screen and Add Trial's cards.
+  'e2e-drop': 180,
+}
 if system_python.found()
-  test('e2e-a11y', system_python,
-    args: [files('e2e-a11y.py'), armdyn_gui, db_probe],
-    env: ui_test_env,
-    suite: 'ui',
-    is_parallel: false,
-    timeout: 120)
+  foreach name, timeout_s : e2e_plain_tests
+    test(name, system_python,
+      args: [files(name + '.py'), armdyn_gui, db_probe],
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: timeout_s)
+  endforeach
 endif
 
 # report: the Report step in the window — preview, recommendations saved as
@@ -200,17 +215,6 @@ if system_python.found()
   endforeach
 endif
 
-# Issue 10: the Analysis Settings dialog driven through AT-SPI (angles' zero,
-# shoulder centre), saved, then Analyse with them; screenshots *-real.png.
-if system_python.found()
-  test('e2e-real', system_python,
-    args: [files('e2e-real.py'), armdyn_gui, db_probe],
-    env: ui_test_env,
-    suite: 'ui',
-    is_parallel: false,
-    timeout: 240)
-endif
-
 # The trials screen and the Add Trial dialog on the demo's real videos.
 test_trials = executable('test-trials', 'test-trials.c', 'ui-test-util.c',
   include_directories: [config_inc, test_inc],
@@ -238,26 +242,6 @@ if system_python.found()
       is_parallel: false,
       timeout: 300)
   endforeach
-endif
-
-# H and the Hold Still button on the real window: the carried points in the store.
-if system_python.found()
-  test('e2e-digitiser-hold', system_python,
-    args: [files('e2e-digitiser-hold.py'), armdyn_gui, db_probe],
-    env: ui_test_env,
-    suite: 'ui',
-    is_parallel: false,
-    timeout: 180)
-endif
-
-# Video files dragged (XDND, from another process) onto the trials screen and Add Trial's cards.
-if system_python.found()
-  test('e2e-drop', system_python,
-    args: [files('e2e-drop.py'), armdyn_gui, db_probe],
-    env: ui_test_env,
-    suite: 'ui',
-    is_parallel: false,
-    timeout: 180)
 endif
 
 # A click's snap: onto the ball it lies on, not a neighbour's, not another marker's (drawn image).
