@@ -34,7 +34,7 @@
 
 #include "ad_test.h"
 #include "armdyn/track.h"
-#include "track_scene.h"
+#include "track_eval_pair.h"
 
 #include <stdio.h>
 
@@ -85,14 +85,7 @@ static JScore run(AdMotionKind motion, int backward, long occ_frames, int both)
   for (size_t i = 0; pair && i < nf; i++) {
     long f = backward ? (long)(nf - 1 - i) : (long)i;
     int seed_now[2][TS_MAX_MARKERS] = {{0}};
-    for (int k = 0; k < 2; k++) {
-      ts_render(s, k, f, img[k], truth[k], st[k]);
-      for (size_t m = 0; m < n; m++)
-        if (st[k][m] == TS_VISIBLE && !seeded[k][m]) {
-          ad_tracker_seed(t[k], m, truth[k][2 * m] + 0.6, truth[k][2 * m + 1] - 0.3, NULL);
-          seeded[k][m] = seed_now[k][m] = 1;
-        }
-    }
+    te_pair_render_seed(s, t, f, img, truth, st, seeded, seed_now);
     const AdImage8 *frame[2] = {img[0], img[1]};
     long idx[2] = {f, f};
     AdTrackPoint *out[2] = {p[0], p[1]};

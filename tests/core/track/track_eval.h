@@ -35,8 +35,8 @@ typedef struct {
  * fully visible frame, 0.6 px off the truth like a click; with reseed,
  * also a marker the tracker stopped, at its next fully visible frame (a
  * click, counted). */
-static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o,
-                      const AdDltCamera *dlt, int reseed, AdImage8 *img)
+static inline TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o,
+                             const AdDltCamera *dlt, int reseed, AdImage8 *img)
 {
   TeScore sc = {0};
   size_t n = s->n_markers, nf = s->c.n_frames;
@@ -119,17 +119,17 @@ static TeScore te_run(TsScene *s, int k, int backward, const AdTrackerOptions *o
   return sc;
 }
 
-static double te_share(const TeScore *s)
+static inline double te_share(const TeScore *s)
 {
   return s->visible ? (double)s->good / (double)s->visible : 0.0;
 }
 
-static double te_share_arm(const TeScore *s)
+static inline double te_share_arm(const TeScore *s)
 {
   return s->visible_arm ? (double)s->good_arm / (double)s->visible_arm : 0.0;
 }
 
-static void te_print(const char *label, const TeScore *s)
+static inline void te_print(const char *label, const TeScore *s)
 {
   printf("  %-36s %5zu visible marker-frames: %6.2f %% within 1 px (arm's 9: %6.2f %%), %zu "
          "uncertain, %zu lost, %zu confident > 3 px (%zu hidden/near), worst tracked %.2f px, "

@@ -1,15 +1,16 @@
 /* track_eval_pair.h — both cameras of a rendered scene (track_scene.h)
  * tracked together from their own images (ad_tracker_pair_step, track.h)
  * and scored per camera against the truth as te_run scores one
- * (track_eval.h). Header-only test support. */
+ * (track_eval.h); the render-and-seed step of a frame also serves
+ * test_tracker_joint.c. Header-only test support. */
 #ifndef ARMDYN_TESTS_TRACK_EVAL_PAIR_H
 #define ARMDYN_TESTS_TRACK_EVAL_PAIR_H
 
 #include "track_eval.h"
 
 /* Camera k's point of marker m in frame f scored into sc. */
-static void te_score_point(TeScore *sc, const TsScene *s, size_t m, long f,
-                           const AdTrackPoint *p, const double *truth, const int *st)
+static inline void te_score_point(TeScore *sc, const TsScene *s, size_t m, long f,
+                                  const AdTrackPoint *p, const double *truth, const int *st)
 {
   double e = hypot(p->u_px - truth[2 * m], p->v_px - truth[2 * m + 1]);
   int tracked = p->state == AD_TRACK_TRACKED;
@@ -36,12 +37,32 @@ static void te_score_point(TeScore *sc, const TsScene *s, size_t m, long f,
   sc->lost += p->state == AD_TRACK_LOST;
 }
 
+/* Frame f of both cameras rendered into img[k] (truth[k], st[k]: as
+ * ts_render gives them), and each marker seeded in camera k at its first
+ * fully visible frame there, 0.6 px off the truth like a click: seeded[k][m]
+ * set, seed_now[k][m] set when that is this frame (the caller clears it). */
+static inline void te_pair_render_seed(TsScene *s, AdTracker *t[2], long f, AdImage8 *img[2],
+                                       double truth[2][2 * TS_MAX_MARKERS],
+                                       int st[2][TS_MAX_MARKERS], int seeded[2][TS_MAX_MARKERS],
+                                       int seed_now[2][TS_MAX_MARKERS])
+{
+  for (int k = 0; k < 2; k++) {
+    ts_render(s, k, f, img[k], truth[k], st[k]);
+    for (size_t m = 0; m < s->n_markers; m++)
+      if (st[k][m] == TS_VISIBLE && !seeded[k][m]) {
+        ad_tracker_seed(t[k], m, truth[k][2 * m] + 0.6, truth[k][2 * m + 1] - 0.3, NULL);
+        seeded[k][m] = seed_now[k][m] = 1;
+      }
+  }
+}
+
 /* Both cameras from their first (backward: last) frame, each marker
  * seeded in each camera at its first fully visible frame there, 0.6 px
  * off the truth like a click; no click after. sc[k]: camera k's score
  * (seconds: the pair's time, in both). */
-static void te_run_pair(TeScore sc[2], TsScene *s, int backward, const AdTrackerOptions *o,
-                        const AdDltCamera dlt[2], AdImage8 *img[2])
+static inline void te_run_pair(TeScore sc[2], TsScene *s, int backward,
+                               const AdTrackerOptions *o, const AdDltCamera dlt[2],
+                               AdImage8 *img[2])
 {
   memset(sc, 0, 2 * sizeof *sc);
   size_t n = s->n_markers, nf = s->c.n_frames;
@@ -63,14 +84,7 @@ static void te_run_pair(TeScore sc[2], TsScene *s, int backward, const AdTracker
   for (size_t i = 0; i < nf; i++) {
     long f = backward ? (long)(nf - 1 - i) : (long)i;
     int seed_now[2][TS_MAX_MARKERS] = {{0}};
-    for (int k = 0; k < 2; k++) {
-      ts_render(s, k, f, img[k], truth[k], st[k]);
-      for (size_t m = 0; m < n; m++)
-        if (st[k][m] == TS_VISIBLE && !seeded[k][m]) {
-          ad_tracker_seed(t[k], m, truth[k][2 * m] + 0.6, truth[k][2 * m + 1] - 0.3, NULL);
-          seeded[k][m] = seed_now[k][m] = 1;
-        }
-    }
+    te_pair_render_seed(s, t, f, img, truth, st, seeded, seed_now);
     const AdImage8 *frame[2] = {img[0], img[1]};
     long idx[2] = {f, f};
     AdTrackPoint *out[2] = {p[0], p[1]};
