@@ -162,20 +162,7 @@ int main(int argc, char **argv)
           AdRng rng;
           ad_rng_seed(&rng, 1000u + (uint64_t)(100 * ni + 10 * ri + li) + (uint64_t)k * 7919u);
           AdTrc *st, *dy;
-          if (ni < 3) {
-            AdVlabCamera cams[2];
-            AdDltCamera dlt[2];
-            ml_cameras(cams);
-            ml_calibrate(dlt, cams, noise[ni], &rng);
-            st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams,
-                                noise[ni], &rng, 60.0, NULL);
-            dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, noise[ni],
-                                &rng, 60.0, NULL);
-          } else {
-            st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-            dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, noise[ni] * 1e-3, &rng,
-                           60.0);
-          }
+          mc_measure(&st, &dy, t, noise[ni], ni < 3, &rng);
           double pct[NPATH][7], jpct[NPATH][7];
           for (int p = 0; p < NPATH; p++)
             if (!analyse2(pct[p], jpct[p], t, st, dy, paths[p]))

@@ -5,6 +5,8 @@
 #ifndef BENCH_KINEMATICS_MATRIX_CELLS_H
 #define BENCH_KINEMATICS_MATRIX_CELLS_H
 
+#include "armdyn/rng.h"
+#include "armdyn/trc.h"
 #include "armdyn/vlab_trial.h"
 
 /* Torque component names, eq. 27 order (bench_kinematics_motions.c). */
@@ -18,6 +20,13 @@ void mc_table_head(const char *lead, int n_lead);
  * 2 s, AD_STATIC_MIN_S; the matrix's option --static-frames sets it, 30 =
  * the 0.5 s used until 2026-12-17). */
 extern size_t mc_static_frames;
+
+/* t's static and dynamic trials as the matrix measures them (60 Hz), from
+ * rng: pixels, through the two 640×480 cameras with `noise` px (and a cube
+ * calibration under the same noise); else `noise` mm of isotropic 3D noise
+ * on the dynamic markers, the static trial exact. NULL where that failed. */
+void mc_measure(AdTrc **st, AdTrc **dy, const AdVlabTrial *t, double noise, int pixels,
+                AdRng *rng);
 
 /* Replaces t's static trial by its pose held for n frames; 0 when out of
  * memory (t unchanged). */

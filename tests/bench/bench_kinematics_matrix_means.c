@@ -66,19 +66,7 @@ static int one_draw(double e[NP * 7], double je[7], const AdVlabTrial *t, int ni
   ad_rng_seed(&rng, 1000u + (uint64_t)(100 * ni + 10 * ri + li) + (uint64_t)k * 7919u +
                         (uint64_t)d * 1000003u);
   AdTrc *st, *dy;
-  if (ni < 3) {
-    AdVlabCamera cams[2];
-    AdDltCamera dlt[2];
-    ml_cameras(cams);
-    ml_calibrate(dlt, cams, noise[ni], &rng);
-    st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, noise[ni],
-                        &rng, 60.0, NULL);
-    dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, noise[ni], &rng,
-                        60.0, NULL);
-  } else {
-    st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
-    dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, noise[ni] * 1e-3, &rng, 60.0);
-  }
+  mc_measure(&st, &dy, t, noise[ni], ni < 3, &rng);
   int ok = st && dy;
   for (int p = 0; p < NP; p++) {
     AdAnalysisOptions o = ad_analysis_default_options();

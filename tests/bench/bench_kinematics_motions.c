@@ -2,7 +2,7 @@
  * virtual-lab trials (the random motions on the Cardan angles and on the
  * arm's rotation vector, the paper's lift, a forward reach, a sideways
  * reach to 90° of abduction), their static trial's length, the torque
- * components' names and a table's head, shared by
+ * components' names, a trial's measurement and a table's head, shared by
  * bench-kinematics-matrix and bench-kinematics-matrix-cells (declared in
  * bench_kinematics_matrix_cells.h). Benchmark support, not part of the
  * product. */
@@ -30,6 +30,24 @@ void mc_table_head(const char *lead, int n_lead)
 }
 
 size_t mc_static_frames = 120;
+
+void mc_measure(AdTrc **st, AdTrc **dy, const AdVlabTrial *t, double noise, int pixels,
+                AdRng *rng)
+{
+  if (pixels) {
+    AdVlabCamera cams[2];
+    AdDltCamera dlt[2];
+    ml_cameras(cams);
+    ml_calibrate(dlt, cams, noise, rng);
+    *st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, noise, rng,
+                         60.0, NULL);
+    *dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, noise, rng, 60.0,
+                         NULL);
+  } else {
+    *st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, rng, 60.0);
+    *dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, noise * 1e-3, rng, 60.0);
+  }
+}
 
 int mc_set_static(AdVlabTrial *t, size_t n)
 {
