@@ -380,3 +380,13 @@ test('frame-source-rotation', executable('test-frame-source-rotation',
   env: ui_test_env,
   suite: 'ui',
   timeout: 60)
+
+# look6: the digitiser fits beside the session sidebar on a 1600 px screen, in English and Italian.
+test_digitiser_width = executable('test-digitiser-width', 'test-digitiser-width.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-width', test_digitiser_width, args: ['--probe', db_probe],
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
+test('digitiser-width-italian', test_digitiser_width, args: ['--probe', db_probe, '--italian'],
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)

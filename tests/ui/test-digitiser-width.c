@@ -1,0 +1,160 @@
+/* test-digitiser-width.c — the digitiser fits the window on a 1600 px wide
+ * screen in every language (look6, 2026-12-17). In Italian its toolbar
+ * ("Traccia all'indietro", "Mantieni fermi", the trial menu fixed at
+ * 260 px) asked for more than the room left beside the session sidebar:
+ * the window grew past the screen's right edge, the marker list's
+ * "Residuo 3D", the frame counter and the window's close button were cut
+ * off, and the window stayed that wide on the Report screen too.
+ *
+ * Checked under Xvfb, in English and (with --italian) with the Italian
+ * catalogue: the minimum width of each digitiser screen (static and
+ * dynamic) plus the minimum width of the session page's sidebar, is at most the 1600 px of the
+ * workshop's screen — the width the README's quick start and the e2e
+ * tests give the window. The sidebar is measured here on a real session
+ * page; the budget is the screen's, not a figure read from the code.
+ */
+#include "config.h"
+
+#include "ad-application.h"
+#include "ad-digitiser-screen.h"
+#include "ad-session-page.h"
+#include "ad-trial-step.h"
+#include "armdyn-db.h"
+#include "ad_test.h"
+#include "ui-test-util.h"
+
+#include <glib/gi18n.h>
+#include <gtk/gtk.h>
+#include <locale.h>
+#include <string.h>
+
+static gboolean italian;
+static const char *probe_path; /* db-probe, which makes the demo store */
+
+#define SCREEN_W 1600
+
+static int min_width(GtkWidget *w)
+{
+  int min = 0, nat = 0;
+  gtk_widget_get_preferred_width(w, &min, &nat);
+  return min;
+}
+
+/* The first GtkStack under w, or NULL. */
+static GtkWidget *find_stack(GtkWidget *w)
+{
+  if (GTK_IS_STACK(w))
+    return w;
+  if (!GTK_IS_CONTAINER(w))
+    return NULL;
+  GList *kids = gtk_container_get_children(GTK_CONTAINER(w));
+  GtkWidget *found = NULL;
+  for (GList *l = kids; l && !found; l = l->next)
+    found = find_stack(l->data);
+  g_list_free(kids);
+  return found;
+}
+
+/* The sidebar's share of the session page's minimum width: the page's
+ * minimum less that of its stack of step screens. */
+static int sidebar_width(GtkWidget *page)
+{
+  GtkWidget *stack = find_stack(page);
+  AD_CHECK(stack != NULL);
+  return min_width(page) - (stack ? min_width(stack) : 0);
+}
+
+/* The window's content on the demo's first session (db-probe demo: its
+ * real videos, calibrated cameras and digitised trials), each digitiser
+ * opened on its trial: its minimum width. */
+static void test_fits(void)
+{
+  g_autofree char *dir = g_dir_make_tmp("armdyn-width-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(dir, "demo.db", NULL);
+  const char *argv[] = {probe_path, "demo", path, NULL};
+  int status = -1;
+  GError *error = NULL;
+  AD_CHECK_MSG(g_spawn_sync(NULL, (char **)argv, NULL, G_SPAWN_STDOUT_TO_DEV_NULL, NULL, NULL,
+                            NULL, NULL, &status, &error) && status == 0,
+               "db-probe demo: %s", error ? error->message : "failed");
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
+  AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
+  if (!db)
+    return;
+  GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(win), 1200, 800);
+  AdSessionPage *page = AD_SESSION_PAGE(ad_session_page_new());
+  gtk_container_add(GTK_CONTAINER(win), GTK_WIDGET(page));
+  gtk_widget_show_all(win);
+  AD_CHECK_MSG(ad_session_page_load(page, db, 1, &error), "%s", error ? error->message : "");
+  int side = sidebar_width(GTK_WIDGET(page));
+  AD_CHECK_MSG(side > 100, "the sidebar measured %d px", side);
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, 1, &error);
+  AD_CHECK(trials && trials->len >= 2);
+  const AdSessionStep steps[2] = {AD_STEP_STATIC_TRIAL, AD_STEP_DYNAMIC_TRIALS};
+  for (int k = 0; trials && k < 2; k++) {
+    GtkWidget *step = ad_session_page_get_step_widget(page, steps[k]);
+    AdDigitiserScreen *dig = AD_DIGITISER_SCREEN(ad_trial_step_get_digitiser(AD_TRIAL_STEP(step)));
+    gint64 id = 0;
+    for (guint i = 0; i < trials->len && !id; i++) {
+      const AdTrial *t = trials->pdata[i];
+      if ((t->kind == AD_TRIAL_STATIC) == (k == 0))
+        id = t->id;
+    }
+    ad_session_page_show_step(page, steps[k]);
+    gtk_stack_set_visible_child(GTK_STACK(step), GTK_WIDGET(dig));
+    AD_CHECK_MSG(ad_digitiser_screen_open_trial(dig, id, &error), "%s",
+                 error ? error->message : "");
+    g_clear_error(&error);
+    ui_test_spin_for(1.0);
+    int w = min_width(GTK_WIDGET(page));
+    const char *what = k ? "dynamic" : "static";
+    printf("%s digitiser (%s): the session page needs %d px (sidebar %d px; screen %d px)\n", what,
+           italian ? "it" : "en", w, side, SCREEN_W);
+    AD_CHECK_MSG(w <= SCREEN_W, "%s digitiser (%s): the session page needs %d px, more than the %d px screen",
+                 what, italian ? "it" : "en", w, SCREEN_W);
+  }
+  gtk_widget_destroy(win);
+  ad_db_close(db);
+  ui_test_remove_tree(dir);
+}
+
+int main(int argc, char **argv)
+{
+  if (!g_getenv("DISPLAY")) {
+    printf("SKIP: no X display (run under xvfb-run)\n");
+    return 77;
+  }
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--italian") == 0)
+      italian = TRUE;
+    else if (strcmp(argv[i], "--probe") == 0 && i + 1 < argc)
+      probe_path = argv[++i];
+  if (!probe_path) {
+    printf("usage: test-digitiser-width --probe DB_PROBE [--italian]\n");
+    return 2;
+  }
+  if (italian) {
+    const char *dir = g_getenv("ARMDYN_LOCALEDIR");
+    g_autofree char *mo = g_build_filename(dir ? dir : ".", "it", "LC_MESSAGES", "armdyn.mo", NULL);
+    if (!g_file_test(mo, G_FILE_TEST_EXISTS)) {
+      printf("SKIP: the Italian catalogue is not built (%s)\n", mo);
+      return 77;
+    }
+    g_setenv("LANGUAGE", "it", TRUE);
+  }
+  setlocale(LC_ALL, "");
+  const char *localedir = g_getenv("ARMDYN_LOCALEDIR");
+  bindtextdomain(GETTEXT_PACKAGE, localedir && *localedir ? localedir : LOCALEDIR);
+  bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
+  textdomain(GETTEXT_PACKAGE);
+  int n = 1;
+  char *args[] = {argv[0], NULL};
+  char **av = args;
+  gtk_test_init(&n, &av, NULL);
+  /* gtk_test_init sets the C locale, where gettext ignores LANGUAGE. */
+  setlocale(LC_ALL, "");
+  ad_application_load_style();
+  AD_TEST_RUN(test_fits);
+  return ad_test_finish();
+}
