@@ -85,7 +85,15 @@ static GtkWidget *make_header(AdDigitiserScreen *self)
   gtk_style_context_add_class(gtk_widget_get_style_context(lbl), "dim-label");
   self->trial_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
   gtk_label_set_mnemonic_widget(GTK_LABEL(lbl), GTK_WIDGET(self->trial_combo));
-  gtk_widget_set_size_request(GTK_WIDGET(self->trial_combo), 260, -1);
+  /* The trial's name ellipsized rather than a fixed 260 px: in Italian
+   * the bar's buttons left no room for it beside the session sidebar on a
+   * 1600 px screen (tests/ui/test-digitiser-width.c). */
+  gtk_widget_set_size_request(GTK_WIDGET(self->trial_combo), 150, -1);
+  GList *cells = gtk_cell_layout_get_cells(GTK_CELL_LAYOUT(self->trial_combo));
+  for (GList *l = cells; l; l = l->next)
+    if (GTK_IS_CELL_RENDERER_TEXT(l->data))
+      g_object_set(l->data, "ellipsize", PANGO_ELLIPSIZE_END, NULL);
+  g_list_free(cells);
   gtk_box_pack_start(GTK_BOX(bar), lbl, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(bar), GTK_WIDGET(self->trial_combo), FALSE, FALSE, 0);
   GtkWidget *saved_icon = gtk_image_new_from_icon_name("emblem-ok-symbolic", GTK_ICON_SIZE_BUTTON);
