@@ -390,3 +390,11 @@ test('digitiser-width', test_digitiser_width, args: ['--probe', db_probe],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
 test('digitiser-width-italian', test_digitiser_width, args: ['--probe', db_probe, '--italian'],
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
+
+# look6: the demand chart says "never produced" where the control table does.
+test_results_demand = executable('test-results-demand', 'test-results-demand.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('results-demand-chart', test_results_demand,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)

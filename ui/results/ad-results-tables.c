@@ -350,9 +350,12 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
                                       reach, CTL_MARGIN, margin, CTL_RATIO, ratio, CTL_LIMIT,
                                       limit, -1);
     if (!c->failed && c->limiting >= 0 && isfinite(c->demand_Nm)) {
-      double v[2] = {c->demand_Nm, c->capacity_Nm > 0 && isfinite(c->capacity_Nm)
-                                       ? c->capacity_Nm
-                                       : (double)NAN};
+      /* Produced: none where the table says "never produced" (a capacity
+       * under core's counting floor, ratio ∞), not a sliver of a bar. */
+      double v[2] = {c->demand_Nm,
+                     !isinf(c->ratio) && c->capacity_Nm > 0 && isfinite(c->capacity_Nm)
+                         ? c->capacity_Nm
+                         : (double)NAN};
       g_ptr_array_add(t->demand_names, g_strdup(c->label));
       g_array_append_vals(t->demand_values, v, 2);
     }
