@@ -280,6 +280,12 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   }
   printf("Enter carries a still run: %s\n", still ? "yes" : "no (BENCH_NO_STILL)");
   printf("tracking with %s\n", stereo ? "stereo (both cameras calibrated)" : "each camera alone");
+  if (stereo) {
+    AdDigTrackJob *probe = ad_dig_track_job_new(m, paths, offs, 0, 1, NULL);
+    printf("cameras stepped %s\n", probe->pair ? "together (pair stepper; ARMDYN_DIG_PAIR)"
+                                               : "one after the other (ARMDYN_DIG_PAIR=0)");
+    ad_dig_track_job_free(probe);
+  }
   printf("technician: %s\n", hold_keys ? "H and T from accepted points (default)"
                                        : "clicks at each gap (BENCH_TECHNICIAN=gaps)");
   bench_tech_describe();

@@ -13,6 +13,8 @@
 #include <string.h>
 
 #define N_CAMS 2
+/* The pair stepper by default (ARMDYN_DIG_PAIR unset). */
+#define DIG_PAIR_DEFAULT FALSE
 /* Uncertain frames that stop a marker: it may have taken the wrong blob. */
 #define STOP_FLAGS                                                                             \
   ((unsigned)(AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_JUMP |            \
@@ -75,6 +77,20 @@ static void ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double
   *v = last[1] + ((double)b[1] - (double)a[1]);
 }
 
+/* Both cameras stepped together (the pair stepper) or one after the other:
+ * ARMDYN_DIG_PAIR=1 / 0, read once (the bench measures both). */
+static gboolean pair_default(void)
+{
+  static gsize once = 0;
+  static gboolean on = FALSE;
+  if (g_once_init_enter(&once)) {
+    const char *e = g_getenv("ARMDYN_DIG_PAIR");
+    on = e ? g_strcmp0(e, "0") != 0 : DIG_PAIR_DEFAULT;
+    g_once_init_leave(&once, 1);
+  }
+  return on;
+}
+
 AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const video_path[2],
                                     const int sync_offset[2], int from, int direction,
                                     const gboolean *which)
@@ -84,6 +100,7 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
   j->n_markers = ad_digitiser_model_n_markers(m);
   j->from = CLAMP(from, 0, j->n_frames - 1);
   j->direction = direction >= 0 ? 1 : -1;
+  j->pair = pair_default();
   j->seed_uv = g_new(double, (gsize)N_CAMS * (gsize)j->n_markers * 2);
   j->state = g_new(guint8, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames);
   j->stored_uv = g_new(float, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames * 2);
@@ -201,13 +218,113 @@ static gboolean deliver(GArray *edits, int reached, AdDigTrackChunkFunc func, gp
   return ch.ok;
 }
 
+/* Camera c's points of trial frame f (out: n_markers) into edits: stored,
+ * for review, or a gap; a marker that stops is dropped from the tracker
+ * t and from `active` (n_active counts the active markers left). */
+static void take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
+                        AdTracker *t, gboolean *active, double *last_uv, GArray *edits,
+                        int *n_active)
+{
+  for (int k = 0; f != j->from && k < j->n_markers; k++) {
+    if (!active[c * j->n_markers + k])
+      continue;
+    const AdTrackPoint *p = &out[k];
+    guint8 have = j->state[cell_i(j, c, k, f)];
+    AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
+    gboolean stop = FALSE;
+    double *last = &last_uv[2 * (c * j->n_markers + k)];
+    int mate;
+    if (stored_cell(have)) {
+      stop = TRUE; /* what is stored is kept: the marker's run ends before it */
+    } else if (p->state != AD_TRACK_LOST &&
+               (mate = on_stored_mate(j, c, k, f, p->u_px, p->v_px)) >= 0) {
+      /* Another marker's stored point: a position to review, and it stops. */
+      e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+      ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px);
+      g_array_append_val(edits, e);
+      stop = TRUE;
+    } else if (p->state == AD_TRACK_UNCERTAIN) {
+      /* Shown for review, not stored. Found again after a gap, or a
+       * blob of changed size or contrast (partly hidden): the marker
+       * goes on (the filter is not updated from it); two blobs, a
+       * blob shared with another marker, a jump or a blob off the
+       * epipolar line may be the wrong blob: the marker stops there. */
+      e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+      g_array_append_val(edits, e);
+      stop = (p->flags & STOP_FLAGS) != 0;
+      last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
+    } else if (p->state == AD_TRACK_LOST) {
+      last[0] = last[1] = NAN;
+      /* A gap (hidden, or no clean blob): nothing stored; the tracker
+       * coasts on its prediction until it stops. */
+      stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
+      if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
+        e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
+        g_array_append_val(edits, e);
+      }
+    } else {
+      g_array_append_val(edits, e);
+      last[0] = p->u_px;
+      last[1] = p->v_px;
+    }
+    if (stop) {
+      active[c * j->n_markers + k] = FALSE;
+      ad_tracker_drop(t, (size_t)k);
+      (*n_active)--;
+    }
+  }
+}
+
+/* Trial frame f of both cameras stepped together (ad_tracker_pair_step:
+ * each camera helped by the other's positions of the same instant, and
+ * the joint searches of a segment lost in one view or in both); a camera
+ * with no marker left, or whose video has no such frame, is left out
+ * (the other is stepped alone). out: 2 × n_markers. FALSE with err. */
+static gboolean pair_frame(AdDigTrackJob *j, AdTrackerPair *pair, AdFrameCache *const *cache,
+                           AdImage8 *const *img, int f, AdTrackPoint *out, AdTracker *const *tr,
+                           gboolean *active, double *last_uv, GArray *edits, int *n_active,
+                           AdError *err)
+{
+  const AdImage8 *frame[N_CAMS] = {NULL, NULL};
+  long vf[N_CAMS] = {0, 0};
+  for (int c = 0; c < N_CAMS; c++) {
+    gboolean any = FALSE;
+    for (int k = 0; k < j->n_markers; k++)
+      any = any || active[c * j->n_markers + k];
+    if (!any)
+      continue;
+    vf[c] = (long)f + j->sync_offset[c];
+    if (vf[c] < 0 || vf[c] >= ad_frame_cache_info(cache[c])->n_frames) {
+      for (int k = 0; k < j->n_markers; k++) /* this video has no such frame */
+        if (active[c * j->n_markers + k]) {
+          active[c * j->n_markers + k] = FALSE;
+          (*n_active)--;
+        }
+      continue;
+    }
+    if (ad_frame_cache_get_grey(cache[c], vf[c], img[c], err) != AD_OK)
+      return FALSE;
+    frame[c] = img[c];
+  }
+  if (!frame[0] && !frame[1])
+    return TRUE;
+  AdTrackPoint *o[N_CAMS] = {out, out + j->n_markers};
+  if (ad_tracker_pair_step(pair, frame, vf, o, err) != AD_OK)
+    return FALSE;
+  for (int c = 0; c < N_CAMS; c++)
+    if (frame[c])
+      take_points(j, c, f, o[c], tr[c], active, last_uv, edits, n_active);
+  return TRUE;
+}
+
 static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboolean on_main,
                GCancellable *cancellable, GError **error)
 {
   AdFrameCache *cache[N_CAMS] = {NULL, NULL};
   AdTracker *tr[N_CAMS] = {NULL, NULL};
   AdImage8 *img[N_CAMS] = {NULL, NULL};
-  AdTrackPoint *out = g_new(AdTrackPoint, (gsize)j->n_markers);
+  AdTrackPoint *out = g_new(AdTrackPoint, (gsize)N_CAMS * (gsize)j->n_markers);
+  AdTrackerPair *pair = NULL;
   double *first_uv = g_new(double, (gsize)j->n_markers * 2); /* n_markers × 2 px */
   /* Each marker's position in the frame before (seed, then tracked): 2 × n_markers × 2 px. */
   double *last_uv = g_new(double, (gsize)N_CAMS * (gsize)j->n_markers * 2);
@@ -259,6 +376,8 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   }
   if (!(tr[0] && tr[1]))
     j->stereo = FALSE;
+  if (j->stereo && j->pair)
+    pair = ad_tracker_pair_new(tr[0], tr[1]); /* NULL (out of memory): one after the other */
   /* Tests slow a run down to stop the process in the middle of it. */
   const char *delay_env = g_getenv("ARMDYN_DIGITISER_STEP_DELAY_MS");
   gulong delay_us = delay_env ? (gulong)g_ascii_strtoull(delay_env, NULL, 10) * 1000u : 0;
@@ -268,10 +387,15 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
       ok = FALSE;
       break;
     }
+    if (pair) {
+      ok = pair_frame(j, pair, cache, img, f, out, tr, active, last_uv, edits, &n_active, &err);
+      if (!ok)
+        g_set_error(error, G_IO_ERROR, G_IO_ERROR_FAILED, "%s", err.message);
+    }
     /* With stereo, the camera stepped second gets the first one's
      * positions of this frame; which one goes first alternates. */
     gboolean have_first = FALSE;
-    for (int cc = 0; ok && cc < N_CAMS; cc++) {
+    for (int cc = 0; !pair && ok && cc < N_CAMS; cc++) {
       int c = j->stereo ? (cc + f) % N_CAMS : cc;
       if (!tr[c])
         continue;
@@ -296,54 +420,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         ok = FALSE;
         break;
       }
-      for (int k = 0; f != j->from && k < j->n_markers; k++) {
-        if (!active[c * j->n_markers + k])
-          continue;
-        const AdTrackPoint *p = &out[k];
-        guint8 have = j->state[cell_i(j, c, k, f)];
-        AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
-        gboolean stop = FALSE;
-        double *last = &last_uv[2 * (c * j->n_markers + k)];
-        int mate;
-        if (stored_cell(have)) {
-          stop = TRUE; /* what is stored is kept: the marker's run ends before it */
-        } else if (p->state != AD_TRACK_LOST &&
-                   (mate = on_stored_mate(j, c, k, f, p->u_px, p->v_px)) >= 0) {
-          /* Another marker's stored point: a position to review, and it stops. */
-          e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
-          ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px);
-          g_array_append_val(edits, e);
-          stop = TRUE;
-        } else if (p->state == AD_TRACK_UNCERTAIN) {
-          /* Shown for review, not stored. Found again after a gap, or a
-           * blob of changed size or contrast (partly hidden): the marker
-           * goes on (the filter is not updated from it); two blobs, a
-           * blob shared with another marker, a jump or a blob off the
-           * epipolar line may be the wrong blob: the marker stops there. */
-          e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
-          g_array_append_val(edits, e);
-          stop = (p->flags & STOP_FLAGS) != 0;
-          last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
-        } else if (p->state == AD_TRACK_LOST) {
-          last[0] = last[1] = NAN;
-          /* A gap (hidden, or no clean blob): nothing stored; the tracker
-           * coasts on its prediction until it stops. */
-          stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
-          if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
-            e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
-            g_array_append_val(edits, e);
-          }
-        } else {
-          g_array_append_val(edits, e);
-          last[0] = p->u_px;
-          last[1] = p->v_px;
-        }
-        if (stop) {
-          active[c * j->n_markers + k] = FALSE;
-          ad_tracker_drop(tr[c], (size_t)k);
-          n_active--;
-        }
-      }
+      take_points(j, c, f, out, tr[c], active, last_uv, edits, &n_active);
       /* This camera's confident positions for the other one. */
       for (int k = 0; k < j->n_markers; k++) {
         gboolean sure = out[k].state == AD_TRACK_TRACKED;
@@ -374,6 +451,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   }
   if (ok)
     result = reached;
+  ad_tracker_pair_free(pair);
   for (int c = 0; c < N_CAMS; c++) {
     ad_tracker_free(tr[c]);
     ad_image8_free(img[c]);

@@ -51,6 +51,7 @@ typedef struct {
   gboolean stereo;        /* both cameras calibrated: cams holds them */
   AdDltCamera cams[2];
   int *cluster;           /* n_markers rigid clusters (ad_tracker_set_clusters), NULL: none */
+  gboolean pair;          /* with stereo, both cameras stepped together (ad_tracker_pair_step) */
 } AdDigTrackJob;
 
 /* Called on the main thread with one chunk (edits owned by the caller of
@@ -67,9 +68,14 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
                                     const gboolean *which);
 void ad_dig_track_job_free(AdDigTrackJob *job); /* NULL accepted */
 /* The two calibrated cameras (NULL: none): the trackers then use the
- * stereo prediction and the epipolar check (track.h), the camera stepped
- * second in a frame getting the first one's confident positions (which one
- * goes first alternates frame by frame). */
+ * stereo prediction and the epipolar check (track.h). With job->pair (set
+ * by ad_dig_track_job_new from ARMDYN_DIG_PAIR, read once) both cameras
+ * are stepped together (ad_tracker_pair_step, as `armdyn-cli track` with
+ * two videos: each camera helped by the other's positions of the same
+ * instant, the joint searches of a segment lost in one view or in both);
+ * otherwise one after the other, the camera stepped second in a frame
+ * getting the first one's confident positions (which one goes first
+ * alternates frame by frame). */
 void ad_dig_track_job_set_cameras(AdDigTrackJob *job, const AdDltCamera cams[2]);
 /* The markers' names (n_markers labels, "UA1"…): markers of one segment
  * of `protocol` (the trial's; NULL: the default protocol, as `armdyn-cli
