@@ -323,6 +323,16 @@ test('digitiser-mate', test_digitiser_mate,
   suite: 'ui',
   timeout: 60)
 
+# The tracking job with both cameras stepped together: a ball hidden in camera 1 tracked on (drawn videos).
+test_digitiser_pair = executable('test-digitiser-pair', 'test-digitiser-pair.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('digitiser-pair', test_digitiser_pair,
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
+
 # The digitiser's tracking job clusters markers by the trial's protocol (UA4 …).
 test_dig_track_clusters = executable('test-digitiser-track-clusters',
   'test-digitiser-track-clusters.c',
