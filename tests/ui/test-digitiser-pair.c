@@ -16,9 +16,9 @@
  *    projection of the truth (measured: from frame 35 on, 63 of 72
  *    marker-frames after the gap, worst 0.04 px);
  *  - one after the other: camera 1 gets camera 2's positions only on the
- *    frames camera 2 is stepped first (every other frame), the search's
- *    run of frames breaks, and the segment is not found again (measured:
- *    0 of 72); the pair must track more.
+ *    frames camera 2 is stepped first (every other frame; likely why the
+ *    segment is not found again, not traced): measured 0 of 72; the pair
+ *    must track more.
  * Truth: the 3D path and the cameras the test made (nothing from the
  * tracker). */
 #include "config.h"
