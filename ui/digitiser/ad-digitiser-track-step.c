@@ -1,0 +1,159 @@
+/* ad-digitiser-track-step.c — one frame of the digitiser's tracking run
+ * (ad-digitiser-track.c): both cameras stepped together (the pair
+ * stepper), and what each camera's points of the frame become — stored,
+ * for review, a gap — and where a marker stops. */
+#include "config.h"
+
+#include "ad-digitiser-track-step.h"
+
+#include <math.h>
+
+#define N_CAMS 2
+/* Uncertain frames that stop a marker: it may have taken the wrong blob. */
+#define STOP_FLAGS                                                                             \
+  ((unsigned)(AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_JUMP |            \
+              AD_TRACK_FLAG_EPIPOLAR))
+
+/* How close a tracked point must be to another marker's stored point to
+ * be on it: the same blob's centre, found by this run and by the one that
+ * stored it (in the demo's dynamic trial every such stop was within 0.16
+ * px). */
+#define ON_MATE_PX 0.5
+
+/* 1 when (u, v) lies on another marker's stored point in frame f of camera
+ * c (within ON_MATE_PX): the tracker took the blob a marker outside this
+ * run (its cell was stored) was found on, which it does not know — the
+ * demo's dynamic trial: HA3 tracked alone onto HA1's ball, HA3's own not
+ * seen beside it, 3.1–4.1 px off for 21 frames without this stop. A clean
+ * ball merely near another marker's point (a hidden marker placed beside
+ * it, 1.7 px away) is the marker's own and does not stop it; the stop at
+ * every point within 2 px did, and made the same 19 stops in the demo.
+ * Stopping only on a blob the size of two balls (radius ≥ 1.3 × the
+ * marker's own) kept 2 of the 19 and brought the 21 wrong points back:
+ * the blob HA3 was taken onto is one ball, HA1's. */
+static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u, double v)
+{
+  for (int k2 = 0; k2 < j->n_markers; k2++) {
+    const float *p = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
+    if (k2 != k && isfinite(p[0]) && hypot(u - (double)p[0], v - (double)p[1]) < ON_MATE_PX)
+      return k2;
+  }
+  return -1;
+}
+
+/* The position offered for review at such a stop: the marker's last
+ * position (its seed or last tracked point, `last`) moved as the mate's
+ * stored point moved from the frame before (the marker riding the ball it
+ * is hidden by or merged with: HA3 beside HA1), else the tracker's. */
+static void ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double *last,
+                      double *u, double *v)
+{
+  int prev = f - j->direction;
+  if (prev < 0 || prev >= j->n_frames || !isfinite(last[0]))
+    return;
+  const float *a = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, prev)];
+  const float *b = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
+  if (!isfinite(a[0]) || !isfinite(b[0]))
+    return;
+  *u = last[0] + ((double)b[0] - (double)a[0]);
+  *v = last[1] + ((double)b[1] - (double)a[1]);
+}
+
+/* Camera c's points of trial frame f (out: n_markers) into edits: stored,
+ * for review, or a gap; a marker that stops is dropped from the tracker
+ * t and from `active` (n_active counts the active markers left). */
+void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
+                              AdTracker *t, gboolean *active, double *last_uv, GArray *edits,
+                              int *n_active)
+{
+  for (int k = 0; f != j->from && k < j->n_markers; k++) {
+    if (!active[c * j->n_markers + k])
+      continue;
+    const AdTrackPoint *p = &out[k];
+    guint8 have = j->state[ad_dig_cell_i(j, c, k, f)];
+    AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
+    gboolean stop = FALSE;
+    double *last = &last_uv[2 * (c * j->n_markers + k)];
+    int mate;
+    if (ad_dig_stored_cell(have)) {
+      stop = TRUE; /* what is stored is kept: the marker's run ends before it */
+    } else if (p->state != AD_TRACK_LOST &&
+               (mate = on_stored_mate(j, c, k, f, p->u_px, p->v_px)) >= 0) {
+      /* Another marker's stored point: a position to review, and it stops. */
+      e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+      ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px);
+      g_array_append_val(edits, e);
+      stop = TRUE;
+    } else if (p->state == AD_TRACK_UNCERTAIN) {
+      /* Shown for review, not stored. Found again after a gap, or a
+       * blob of changed size or contrast (partly hidden): the marker
+       * goes on (the filter is not updated from it); two blobs, a
+       * blob shared with another marker, a jump or a blob off the
+       * epipolar line may be the wrong blob: the marker stops there. */
+      e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+      g_array_append_val(edits, e);
+      stop = (p->flags & STOP_FLAGS) != 0;
+      last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
+    } else if (p->state == AD_TRACK_LOST) {
+      last[0] = last[1] = NAN;
+      /* A gap (hidden, or no clean blob): nothing stored; the tracker
+       * coasts on its prediction until it stops. */
+      stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
+      if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
+        e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
+        g_array_append_val(edits, e);
+      }
+    } else {
+      g_array_append_val(edits, e);
+      last[0] = p->u_px;
+      last[1] = p->v_px;
+    }
+    if (stop) {
+      active[c * j->n_markers + k] = FALSE;
+      ad_tracker_drop(t, (size_t)k);
+      (*n_active)--;
+    }
+  }
+}
+
+/* Trial frame f of both cameras stepped together (ad_tracker_pair_step:
+ * each camera helped by the other's positions of the same instant, and
+ * the joint searches of a segment lost in one view or in both); a camera
+ * with no marker left, or whose video has no such frame, is left out
+ * (the other is stepped alone). out: 2 × n_markers. FALSE with err. */
+gboolean ad_dig_track_pair_frame(AdDigTrackJob *j, AdTrackerPair *pair, AdFrameCache *const *cache,
+                                 AdImage8 *const *img, int f, AdTrackPoint *out,
+                                 AdTracker *const *tr, gboolean *active, double *last_uv,
+                                 GArray *edits, int *n_active, AdError *err)
+{
+  const AdImage8 *frame[N_CAMS] = {NULL, NULL};
+  long vf[N_CAMS] = {0, 0};
+  for (int c = 0; c < N_CAMS; c++) {
+    gboolean any = FALSE;
+    for (int k = 0; k < j->n_markers; k++)
+      any = any || active[c * j->n_markers + k];
+    if (!any)
+      continue;
+    vf[c] = (long)f + j->sync_offset[c];
+    if (vf[c] < 0 || vf[c] >= ad_frame_cache_info(cache[c])->n_frames) {
+      for (int k = 0; k < j->n_markers; k++) /* this video has no such frame */
+        if (active[c * j->n_markers + k]) {
+          active[c * j->n_markers + k] = FALSE;
+          (*n_active)--;
+        }
+      continue;
+    }
+    if (ad_frame_cache_get_grey(cache[c], vf[c], img[c], err) != AD_OK)
+      return FALSE;
+    frame[c] = img[c];
+  }
+  if (!frame[0] && !frame[1])
+    return TRUE;
+  AdTrackPoint *o[N_CAMS] = {out, out + j->n_markers};
+  if (ad_tracker_pair_step(pair, frame, vf, o, err) != AD_OK)
+    return FALSE;
+  for (int c = 0; c < N_CAMS; c++)
+    if (frame[c])
+      ad_dig_track_take_points(j, c, f, o[c], tr[c], active, last_uv, edits, n_active);
+  return TRUE;
+}
