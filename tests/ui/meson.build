@@ -63,6 +63,8 @@ ui_util_tests = {
   'digitiser-still': ['test-digitiser-still', 60, true],
   # The tracking run stops a marker put on another marker's stored point, only there (drawn video).
   'digitiser-mate': ['test-digitiser-mate', 60, true],
+  # The tracking job with both cameras stepped together: a ball hidden in camera 1 tracked on (drawn videos).
+  'digitiser-pair': ['test-digitiser-pair', 60, true],
 }
 foreach name, spec : ui_util_tests
   test(name, executable(spec[0], spec[0] + '.c', 'ui-test-util.c',
