@@ -144,9 +144,60 @@ static void test_no_needless_break(void)
   AD_CHECK(ad_flow_paginate(f) == 1);
 }
 
+/* The last page holding a placement of block `b`, or -1. */
+static int last_page_of(const AdFlow *f, guint b)
+{
+  for (guint p = f->pages->len; p-- > 0;)
+    if (lines_on_page(f, b, p) > 0)
+      return (int)p;
+  return -1;
+}
+
+/* A long last paragraph kept with the signature after it
+ * (ad_flow_keep_with_next): wherever the paragraph's end falls, the
+ * signature is on the page of its last two lines. The same flow without
+ * the keep must leave the signature alone on a page for some filler, or
+ * the sweep would not test the rule. */
+static void test_signature_with_text(void)
+{
+  int alone_without = 0;
+  for (int keep = 0; keep <= 1; keep++)
+    for (double filler = 0; filler <= PAGE_H; filler += 4) {
+      g_autoptr(AdFlow) f = ad_flow_new(PAGE_W, PAGE_H);
+      guint n = 0;
+      if (filler > 0)
+        ad_flow_figure(f, filler, noop_draw, NULL, NULL), n++;
+      GString *s = g_string_new(NULL);
+      for (int i = 0; i < 30; i++)
+        g_string_append(s, lorem);
+      ad_flow_text(f, AD_FLOW_BODY, s->str);
+      g_string_free(s, TRUE);
+      guint text = n++;
+      if (keep)
+        ad_flow_keep_with_next(f);
+      ad_flow_space(f, 8);
+      n++;
+      ad_flow_figure(f, 52, noop_draw, NULL, NULL);
+      guint sig = n;
+      ad_flow_paginate(f);
+      int pt = last_page_of(f, text), ps = first_page_of(f, sig);
+      if (!keep) {
+        alone_without += pt != ps;
+        continue;
+      }
+      AD_CHECK_MSG(pt >= 0 && pt == ps, "filler %.0f pt: text ends on page %d, signature on %d",
+                   filler, pt + 1, ps + 1);
+      if (pt >= 0)
+        AD_CHECK_MSG(lines_on_page(f, text, (guint)pt) >= 2, "filler %.0f pt: %d line(s)", filler,
+                     lines_on_page(f, text, (guint)pt));
+    }
+  AD_CHECK_MSG(alone_without > 0, "the sweep never left the signature alone without the keep");
+}
+
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_keep_with_next);
   AD_TEST_RUN(test_no_needless_break);
+  AD_TEST_RUN(test_signature_with_text);
   return ad_test_finish();
 }

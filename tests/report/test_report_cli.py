@@ -194,6 +194,12 @@ for lang in ("en", "it"):
             # movement time, time to peak, speed peaks, SPARC
             check(f"en: the reach figures say '{which}'", flat.count(which) == 4,
                   f"{flat.count(which)} times")
+        # The torque components are signed along the segments' axes, the peaks
+        # by the movement: a reader sees the same torque with both signs
+        # (shoulder flexion 5.6 against T10y1 -5.6), so the page says why.
+        if "Torque component" in flat:
+            check("en: the torque components' signs explained",
+                  "can have the opposite sign of the same joint's moment in Peak values" in flat)
         unreached = flat.count("was not reached in the recorded movements")
         check(f"en: one sentence for the controls not reached ({unreached} single ones)",
               unreached <= 1)

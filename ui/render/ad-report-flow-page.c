@@ -126,6 +126,15 @@ static void paginate_text(Cursor *c, guint i, const Block *b)
     return;
   }
   c->y += before;
+  /* What must follow the paragraph's end on its page (keep_next). */
+  double tail = 0;
+  if (b->keep_next) {
+    guint j = i + 1;
+    tail = ad_flow_style_info[b->style].after;
+    for (; block_at(c->f, j) && block_at(c->f, j)->kind == B_SPACE; j++)
+      tail += block_at(c->f, j)->space;
+    tail = block_at(c->f, j) ? tail + start_height(block_at(c->f, j)) : 0;
+  }
   int first = 0;
   while (first < b->n_lines) {
     int last = first;
@@ -136,6 +145,14 @@ static void paginate_text(Cursor *c, guint i, const Block *b)
       last = first;
     else if (last < b->n_lines && b->n_lines - last == 1 && last - first > 2)
       last--;
+    /* The end with what follows: the last two lines go over with it. */
+    if (last == b->n_lines && tail > 0 && c->y + lines_height(b, first, last) + tail > H) {
+      int cut = MAX(b->n_lines - 2, first);
+      if (cut - first >= 2)
+        last = cut;
+      else if (c->y > 0)
+        last = first;
+    }
     if (last == first) {
       if (c->y == 0) /* a line taller than a page: place it anyway */
         last = first + 1;

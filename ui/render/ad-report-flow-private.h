@@ -36,6 +36,7 @@ typedef struct {
   gpointer data;
   GDestroyNotify free_data;
   AdFlowTable *table;
+  gboolean keep_next; /* B_TEXT: its last lines stay with the next block */
 } Block;
 
 typedef struct {

@@ -114,6 +114,14 @@ void ad_flow_text(AdFlow *f, AdFlowStyle style, const char *markup)
   b->markup = g_strdup(markup);
 }
 
+void ad_flow_keep_with_next(AdFlow *f)
+{
+  g_return_if_fail(f->blocks->len > 0);
+  Block *b = f->blocks->pdata[f->blocks->len - 1];
+  g_return_if_fail(b->kind == B_TEXT);
+  b->keep_next = TRUE;
+}
+
 void ad_flow_space(AdFlow *f, double points) { append(f, B_SPACE)->space = points; }
 void ad_flow_page_break(AdFlow *f) { append(f, B_BREAK); }
 void ad_flow_need(AdFlow *f, double points) { append(f, B_NEED)->space = points; }

@@ -59,6 +59,10 @@ const PangoFontDescription *ad_flow_font(AdFlow *f, AdFlowStyle style);
 /* Appends a paragraph of pango markup (escape user text with
  * g_markup_escape_text); newlines break lines. */
 void ad_flow_text(AdFlow *f, AdFlowStyle style, const char *markup);
+/* The paragraph just appended keeps its last two lines on the page of the
+ * block after it (through spaces): a signature is never alone on a page
+ * after a long text that broke across pages. */
+void ad_flow_keep_with_next(AdFlow *f);
 /* Appends vertical space, points. */
 void ad_flow_space(AdFlow *f, double points);
 /* The next block starts on a new page. */

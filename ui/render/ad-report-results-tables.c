@@ -215,8 +215,14 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
     ad_flow_table(f, tr);
   else
     ad_flow_table_free(tr);
-  if (n_torques > 0)
+  if (n_torques > 0) {
     ad_flow_table(f, tt);
-  else
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("Torque components: eq. 30's torques along each segment's own axes, with "
+                   "those axes' signs. A component can have the opposite sign of the same "
+                   "joint's moment in Peak values, which is signed by the movement it drives "
+                   "(flexion, abduction, internal rotation, pronation, radial deviation "
+                   "positive)."));
+  } else
     ad_flow_table_free(tt);
 }

@@ -351,6 +351,8 @@ static void recommendations_section(AdFlow *f, const AdReportModel *m)
       if (!p[1])
         ad_flow_need(f, 110);
       ad_flow_text(f, AD_FLOW_BODY, **p ? e : " ");
+      if (!p[1])
+        ad_flow_keep_with_next(f);
     }
   }
   ad_flow_space(f, 8);
