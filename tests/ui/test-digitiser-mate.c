@@ -54,15 +54,6 @@ static void centre(int k, int f, double *u, double *v)
   }
 }
 
-/* Coverage of pixel (i, j) by a disc (4 × 4 samples). */
-static double cover(int i, int j, double cu, double cv, double r)
-{
-  int in = 0;
-  for (int s = 0; s < 16; s++)
-    in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
-  return in / 16.0;
-}
-
 static gboolean write_video(const char *path)
 {
   AdVideoWriterOptions o = ad_video_writer_default_options();
@@ -82,8 +73,8 @@ static gboolean write_video(const char *path)
     for (int j = 0; j < H; j++)
       for (int i = 0; i < W; i++) {
         /* A in front of B; B dimmer (farther, turned away). */
-        double ca = cover(i, j, a[0][0], a[0][1], 3.0), cb = cover(i, j, a[1][0], a[1][1], 3.0);
-        double cc = cover(i, j, a[2][0], a[2][1], 3.0);
+        double ca = ui_test_disc_cover(i, j, a[0][0], a[0][1], 3.0), cb = ui_test_disc_cover(i, j, a[1][0], a[1][1], 3.0);
+        double cc = ui_test_disc_cover(i, j, a[2][0], a[2][1], 3.0);
         double g = 40 + 190 * ca + 70 * cb * (1 - ca) + 190 * cc;
         unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
         p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);

@@ -82,14 +82,6 @@ static void make_camera(AdDltCamera *cam, double cx, double yaw)
     cam->L[8 + j] = P[2][j] / P[2][3];
 }
 
-static double cover(int i, int j, double cu, double cv, double r)
-{
-  int in = 0;
-  for (int s = 0; s < 16; s++)
-    in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
-  return in / 16.0;
-}
-
 static gboolean write_video(const char *path, const AdDltCamera *cam, gboolean hide)
 {
   AdVideoWriterOptions o = ad_video_writer_default_options();
@@ -113,7 +105,7 @@ static gboolean write_video(const char *path, const AdDltCamera *cam, gboolean h
       for (int i = 0; i < W; i++) {
         double g = 40;
         for (int k = 0; k < NM; k++)
-          g += 190 * cover(i, j, u[k], v[k], RADIUS);
+          g += 190 * ui_test_disc_cover(i, j, u[k], v[k], RADIUS);
         unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
         p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
       }

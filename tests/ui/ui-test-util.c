@@ -2,6 +2,7 @@
  * GUI's C tests (see ui-test-util.h). */
 #include "ui-test-util.h"
 
+#include <math.h>
 #include <glib/gstdio.h>
 
 void ui_test_spin_for(double s)
@@ -157,4 +158,12 @@ void ui_test_remove_tree(const char *dir)
   if (d)
     g_dir_close(d);
   g_rmdir(dir);
+}
+
+double ui_test_disc_cover(int i, int j, double cu, double cv, double r)
+{
+  int in = 0;
+  for (int s = 0; s < 16; s++)
+    in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
+  return in / 16.0;
 }

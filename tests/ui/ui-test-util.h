@@ -62,4 +62,9 @@ AdDb *ui_test_make_trial_store(const char *path, const char *patient, int frame_
 /* Removes `dir` and everything below it. */
 void ui_test_remove_tree(const char *dir);
 
+/* How much of pixel (i, j) — spanning [i, i + 1] × [j, j + 1] — a disc of
+ * radius r centred at (cu, cv) covers, from 4 × 4 samples: 0 to 1. For the
+ * tests' drawn videos. */
+double ui_test_disc_cover(int i, int j, double cu, double cv, double r);
+
 #endif
