@@ -110,6 +110,9 @@ bench_targets += executable('bench-frame-source', 'bench-frame-source.c',
 # issues 9 and 16: every number of two analyses and a Monte Carlo, to compare builds
 bench_targets += executable('bench-speed-check', 'bench_speed_check.c',
   include_directories: test_inc, dependencies: core_dep)
+# issue 9: every number of five rts analyses, to compare builds of the rts path
+bench_targets += executable('bench-rts-check', 'bench_rts_check.c',
+  include_directories: test_inc, dependencies: core_dep)
 bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false,
