@@ -31,7 +31,7 @@
  * smoother, whose gain is 1/(1 + r (ω dt)^(2B) / λ) (the spline's, as
  * smooth.h defines its cut-off): λ = r̃ (2π fc dt)^(2B) / (√2 − 1) with r̃
  * the median r_k; a grid of 12 cut-offs from 0.2 Hz to 0.4 × the frame
- * rate (6 at a time in one pass over the frames), then parabolic steps on
+ * rate (2 at a time in one pass over the frames), then parabolic steps on
  * log fc around the best.
  */
 #include "rts_internal.h"
@@ -39,10 +39,37 @@
 #include <math.h>
 #include <stdlib.h>
 
-static int cmp_double(const void *a, const void *b)
+/* The k-th smallest of v[0..n) (0-based; v reordered): Hoare's selection
+ * (Hoare 1961, CACM 4:321, "FIND"), the same value a sort would put at k
+ * in a tenth of qsort's time. */
+static double select_kth(double *v, size_t n, size_t k)
 {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
+  size_t lo = 0, hi = n - 1;
+  while (lo < hi) {
+    double pivot = v[lo + (hi - lo) / 2];
+    size_t i = lo, j = hi;
+    while (i <= j) {
+      while (v[i] < pivot)
+        i++;
+      while (v[j] > pivot)
+        j--;
+      if (i <= j) {
+        double t = v[i];
+        v[i] = v[j], v[j] = t;
+        i++;
+        if (j == 0)
+          break;
+        j--;
+      }
+    }
+    if (k <= j) /* here v[lo..j] ≤ pivot ≤ v[i..hi], j < i */
+      hi = j;
+    else if (k >= i)
+      lo = i;
+    else
+      break;
+  }
+  return v[k];
 }
 
 /* Median of coordinate j's measurement variances (per unit variance). */
@@ -57,8 +84,7 @@ static double median_r(const RtsMeas *z, size_t n, int j)
       v[k++] = z[f].r[j * RTS_NZ + j];
   double med = 1.0;
   if (k) {
-    qsort(v, k, sizeof(double), cmp_double);
-    med = v[k / 2];
+    med = select_kth(v, k, k / 2);
   }
   free(v);
   return med;
@@ -71,11 +97,13 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
 
 /* The scalar filter for G ≤ RTS_NG values of λ at once (one pass over the
  * frames; the innermost loops run over the λ values); writes each one's
- * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g].
- * The search calls it with G = 1 (0.31 M instructions per run on a 10 s
- * trial; measured: G = 6 and 8 took 0.37 M per value, the 5 × 5 blocks of
- * all G no longer fitting the registers). */
-enum { RTS_NG = 8 };
+ * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g],
+ * each value's arithmetic the same as alone (the same bits). On a 10 s
+ * trial one value alone costs 0.31 M instructions; the grid's 12 go 2 at a
+ * time (RTS_GRID_G: the pair's loops become SSE2 pairs, 0.16 M per value;
+ * 4 at a time the same, 3 or 6 at a time 0.28–0.5 M, measured 2026-12-17),
+ * the 4 parabolic steps, one after the other, alone. */
+enum { RTS_NG = 8, RTS_GRID_G = 2 };
 
 #if defined(__GNUC__)
 #define RTS_INLINE __attribute__((always_inline)) inline
@@ -218,8 +246,8 @@ double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, dou
     double lg[NG], sg[NG], lam[NG];
     for (int i = 0; i < NG; i++)
       lam[i] = lambda_of(exp(lo + step * i), r_med, rate_hz);
-    for (int i = 0; i < NG; i++)
-      lg[i] = loglik1(&sg[i], z, n, j, lam[i], p0);
+    for (int i = 0; i < NG; i += RTS_GRID_G)
+      filter_loglik(lg + i, sg + i, z, n, j, lam + i, p0, RTS_GRID_G);
     for (int i = 0; i < NG; i++)
       if (lg[i] > best)
         best = lg[i], ib = i, best_fc = exp(lo + step * i), best_s = sg[i];
