@@ -35,21 +35,100 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2 };
+/* NS: P's and W's row stride, N rounded up to even, so that their rows go
+ * two doubles at a time (the padding column stays 0). */
+enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2, NS = (N + 1) & ~1 };
+
+/* Two doubles at a time (SSE2 with GCC and Clang; plain C elsewhere).
+ * Every element's arithmetic is the scalar loop's, in the same order, so
+ * the results are the same to the bit (bench-rts-check). */
+#if defined(__GNUC__)
+typedef double V2 __attribute__((vector_size(16)));
+static inline V2 v2_ld(const double *p)
+{
+  V2 v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void v2_st(double *p, V2 v)
+{
+  memcpy(p, &v, sizeof v);
+}
+static inline V2 v2_zero(void)
+{
+  return (V2){0.0, 0.0};
+}
+static inline V2 v2_madd(V2 acc, double s, V2 v) /* acc + s v */
+{
+  return acc + s * v;
+}
+static inline V2 v2_msub(V2 acc, double s, V2 v) /* acc − s v */
+{
+  return acc - s * v;
+}
+static inline V2 v2_add(V2 a, V2 b)
+{
+  return a + b;
+}
+static inline V2 v2_sub(V2 a, V2 b)
+{
+  return a - b;
+}
+static inline V2 v2_scale(V2 v, double s)
+{
+  return v * s;
+}
+#else
+typedef struct {
+  double e[2];
+} V2;
+static inline V2 v2_ld(const double *p)
+{
+  return (V2){{p[0], p[1]}};
+}
+static inline void v2_st(double *p, V2 v)
+{
+  p[0] = v.e[0], p[1] = v.e[1];
+}
+static inline V2 v2_zero(void)
+{
+  return (V2){{0.0, 0.0}};
+}
+static inline V2 v2_madd(V2 acc, double s, V2 v)
+{
+  return (V2){{acc.e[0] + s * v.e[0], acc.e[1] + s * v.e[1]}};
+}
+static inline V2 v2_msub(V2 acc, double s, V2 v)
+{
+  return (V2){{acc.e[0] - s * v.e[0], acc.e[1] - s * v.e[1]}};
+}
+static inline V2 v2_add(V2 a, V2 b)
+{
+  return (V2){{a.e[0] + b.e[0], a.e[1] + b.e[1]}};
+}
+static inline V2 v2_sub(V2 a, V2 b)
+{
+  return (V2){{a.e[0] - b.e[0], a.e[1] - b.e[1]}};
+}
+static inline V2 v2_scale(V2 v, double s)
+{
+  return (V2){{v.e[0] * s, v.e[1] * s}};
+}
+#endif
 
 /* What the backward pass needs of one frame. */
 typedef struct {
   double xp[N];     /* x⁻ (at the first measured frame: the start) */
   double pp[NP];    /* P⁻, lower triangle packed by rows */
-  double w[Z * N];  /* W = L⁻¹ H P⁻ */
+  double w[Z * NS]; /* W = L⁻¹ H P⁻ (row stride NS) */
   double l[Z * Z];  /* L (chol7: reciprocal diagonal) */
   double e[Z];      /* L⁻¹ ν */
   int upd;          /* 1: updated with a measurement */
 } FrameStore;
 
-/* The filter between frames. */
+/* The filter between frames: x (padded to NS), P (N × NS, symmetric). */
 typedef struct {
-  double x[N], P[N * N];
+  double x[NS], P[N * NS];
   int started;
 } FilterState;
 
@@ -58,8 +137,13 @@ static inline size_t pk(int i, int c) /* packed index, c ≤ i */
   return (size_t)i * (size_t)(i + 1) / 2 + (size_t)c;
 }
 
-static void predict(FilterState *fs, double F[B][B], double q1[B][B],
-                    const double q[Z])
+/* x⁻ = F x, P⁻ = F P Fᵀ + Q, F block-diagonal (one B × B block per
+ * coordinate). Each block (j, l ≥ j) of P⁻ in rts_fmf's order: first the
+ * rows, A = F P_jl (the rows of coordinate j, two columns at a time, from
+ * the first column of block j on), then the columns, A Fᵀ, row by row from
+ * the last (each row's blocks are still A when it is reached), the upper
+ * triangle computed and mirrored. */
+static void predict(FilterState *fs, double F[B][B], double q1[B][B], const double q[Z])
 {
   double *x = fs->x, *P = fs->P;
   for (int j = 0; j < Z; j++)
@@ -69,23 +153,42 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B],
         v += F[a][k] * x[j * B + k];
       x[j * B + a] = v;
     }
-  for (int j = 0; j < Z; j++)
+  for (int j = 0; j < Z; j++) { /* A = F P, rows of coordinate j, columns ≥ j B */
+    double *pj = P + j * B * NS;
+    for (int c = (j * B) & ~1; c < NS; c += 2)
+      RTS_UNROLL
+      for (int a = 0; a < B - 1; a++) {
+        V2 v = v2_ld(pj + a * NS + c);
+        RTS_UNROLL
+        for (int k = a + 1; k < B; k++)
+          v = v2_madd(v, F[a][k], v2_ld(pj + k * NS + c));
+        v2_st(pj + a * NS + c, v);
+      }
+  }
+  for (int r = N - 1; r >= 0; r--) { /* P⁻ = A Fᵀ (+ Q), upper triangle, mirrored */
+    int j = r / B, a = r % B;
+    double *pr = P + r * NS;
     for (int l = j; l < Z; l++) {
-      double M[B][B];
-      for (int a = 0; a < B; a++)
-        memcpy(M[a], P + (j * B + a) * N + l * B, sizeof M[a]);
-      rts_fmf(M, F, l == j);
+      double v[B], o[B];
+      memcpy(v, pr + l * B, sizeof v);
+      RTS_UNROLL
+      for (int c = 0; c < B; c++) {
+        double t = v[c];
+        RTS_UNROLL
+        for (int k = c + 1; k < B; k++)
+          t += v[k] * F[c][k];
+        o[c] = t;
+      }
+      int c0 = l == j ? a : 0;
       if (l == j)
-        for (int a = 0; a < B; a++)
-          for (int c = 0; c < B; c++)
-            M[a][c] += q[j] * q1[a][c];
-      for (int a = 0; a < B; a++) {
-        memcpy(P + (j * B + a) * N + l * B, M[a], sizeof M[a]);
-        if (l != j)
-          for (int c = 0; c < B; c++)
-            P[(l * B + c) * N + j * B + a] = M[a][c];
+        for (int c = a; c < B; c++)
+          o[c] += q[j] * q1[a][c];
+      for (int c = c0; c < B; c++) {
+        pr[l * B + c] = o[c];
+        P[(l * B + c) * NS + r] = o[c];
       }
     }
+  }
 }
 
 /* The update of fs with z (covariance R); writes st's w, l, e. 0 when S
@@ -95,40 +198,42 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
   double *x = fs->x, *P = fs->P, *w = st->w, *l = st->l, *e = st->e;
   for (int i = 0; i < Z; i++)
     for (int c = 0; c <= i; c++)
-      l[i * Z + c] = P[i * B * N + c * B] + R[i * Z + c];
+      l[i * Z + c] = P[i * B * NS + c * B] + R[i * Z + c];
   if (!chol7(l))
     return 0;
   for (int i = 0; i < Z; i++) { /* W = L⁻¹ H P⁻, e = L⁻¹ ν */
-    const double *pr = P + i * B * N;
+    const double *pr = P + i * B * NS;
     double s = z[i] - x[i * B];
     for (int k = 0; k < i; k++)
       s -= l[i * Z + k] * e[k];
     e[i] = s * l[i * Z + i];
-    for (int c = 0; c < N; c++) {
-      double v = pr[c];
+    for (int c = 0; c < NS; c += 2) {
+      V2 v = v2_ld(pr + c);
       for (int k = 0; k < i; k++)
-        v -= l[i * Z + k] * w[k * N + c];
-      w[i * N + c] = v * l[i * Z + i];
+        v = v2_msub(v, l[i * Z + k], v2_ld(w + k * NS + c));
+      v2_st(w + i * NS + c, v2_scale(v, l[i * Z + i]));
     }
   }
-  for (int r = 0; r < N; r++) {
-    double dx = 0.0;
+  for (int r = 0; r < NS; r += 2) { /* x += Wᵀ e */
+    V2 dx = v2_zero();
+    RTS_UNROLL
     for (int k = 0; k < Z; k++)
-      dx += w[k * N + r] * e[k];
-    x[r] += dx;
+      dx = v2_madd(dx, e[k], v2_ld(w + k * NS + r));
+    v2_st(x + r, v2_add(v2_ld(x + r), dx));
   }
-  for (int r = 0; r < N; r++) { /* P −= WᵀW */
-    double wr[Z];
+  for (int r = 0; r < N; r++) { /* P −= WᵀW: lower triangle (and P[r][r + 1]), mirrored */
+    double wr[Z], *pr = P + r * NS;
     for (int k = 0; k < Z; k++)
-      wr[k] = w[k * N + r];
-    for (int c = 0; c <= r; c++) {
-      double s = 0.0;
+      wr[k] = w[k * NS + r];
+    for (int c = 0; c <= r; c += 2) {
+      V2 s = v2_zero();
       RTS_UNROLL
       for (int k = 0; k < Z; k++)
-        s += wr[k] * w[k * N + c];
-      P[r * N + c] -= s;
-      P[c * N + r] = P[r * N + c];
+        s = v2_madd(s, wr[k], v2_ld(w + k * NS + c));
+      v2_st(pr + c, v2_sub(v2_ld(pr + c), s));
     }
+    for (int c = 0; c < r; c++)
+      P[c * NS + r] = pr[c];
   }
   return 1;
 }
@@ -154,9 +259,9 @@ static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, cons
       for (int i = 0; i < Z; i++) {
         fs->x[i * B] = zf->z[i];
         for (int c = 0; c < Z; c++)
-          fs->P[i * B * N + c * B] = R[i * Z + c];
+          fs->P[i * B * NS + c * B] = R[i * Z + c];
         for (int a = 1; a < B; a++)
-          fs->P[(i * B + a) * N + i * B + a] = RTS_P0_RATE;
+          fs->P[(i * B + a) * NS + i * B + a] = RTS_P0_RATE;
       }
       fs->started = start = 1;
     }
@@ -165,7 +270,7 @@ static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, cons
     return 0;
   memcpy(st->xp, fs->x, sizeof st->xp);
   for (int i = 0; i < N; i++)
-    memcpy(st->pp + pk(i, 0), fs->P + i * N, sizeof(double) * (size_t)(i + 1));
+    memcpy(st->pp + pk(i, 0), fs->P + i * NS, sizeof(double) * (size_t)(i + 1));
   if (start)
     return 1;
   if (zf->have && update(fs, st, zf->z, R))
@@ -183,7 +288,7 @@ static void backward_frame(double *out, double lam[N], const FrameStore *st,
     for (int k = 0; k < Z; k++) {
       double v = -st->e[k];
       for (int c = 0; c < N; c++)
-        v += st->w[k * N + c] * lam[c];
+        v += st->w[k * NS + c] * lam[c];
       u[k] = v;
     }
     for (int i = Z - 1; i >= 0; i--) { /* Lᵀ y = u */
