@@ -70,6 +70,14 @@ static inline V2 v2_add(V2 a, V2 b)
 {
   return a + b;
 }
+static inline V2 v2_lo(V2 a, V2 b) /* (a0, b0) */
+{
+  return (V2){a[0], b[0]};
+}
+static inline V2 v2_hi(V2 a, V2 b) /* (a1, b1) */
+{
+  return (V2){a[1], b[1]};
+}
 static inline V2 v2_sub(V2 a, V2 b)
 {
   return a - b;
@@ -106,6 +114,14 @@ static inline V2 v2_add(V2 a, V2 b)
 {
   return (V2){{a.e[0] + b.e[0], a.e[1] + b.e[1]}};
 }
+static inline V2 v2_lo(V2 a, V2 b)
+{
+  return (V2){{a.e[0], b.e[0]}};
+}
+static inline V2 v2_hi(V2 a, V2 b)
+{
+  return (V2){{a.e[1], b.e[1]}};
+}
 static inline V2 v2_sub(V2 a, V2 b)
 {
   return (V2){{a.e[0] - b.e[0], a.e[1] - b.e[1]}};
@@ -126,9 +142,10 @@ typedef struct {
   int upd;          /* 1: updated with a measurement */
 } FrameStore;
 
-/* The filter between frames: x (padded to NS), P (N × NS, symmetric). */
+/* The filter between frames: x (padded to NS), P (NS × NS, symmetric, the
+ * padding row and column 0). */
 typedef struct {
-  double x[NS], P[N * NS];
+  double x[NS], P[NS * NS];
   int started;
 } FilterState;
 
@@ -137,12 +154,37 @@ static inline size_t pk(int i, int c) /* packed index, c ≤ i */
   return (size_t)i * (size_t)(i + 1) / 2 + (size_t)c;
 }
 
+/* One triangle of the NS × NS matrix P copied into the other, 2 × 2
+ * blocks at a time: up: the upper into the lower, else the lower into the
+ * upper. */
+static void transpose_half(double *P, int up)
+{
+  for (int r = 0; r < NS; r += 2) {
+    double *d = P + r * NS + r;
+    if (up)
+      d[NS] = d[1];
+    else
+      d[1] = d[NS];
+    for (int c = r + 2; c < NS; c += 2) {
+      double *u = P + r * NS + c, *l = P + c * NS + r;
+      double *from = up ? u : l, *to = up ? l : u;
+      V2 a = v2_ld(from), b = v2_ld(from + NS);
+      v2_st(to, v2_lo(a, b));
+      v2_st(to + NS, v2_hi(a, b));
+    }
+  }
+}
+
 /* x⁻ = F x, P⁻ = F P Fᵀ + Q, F block-diagonal (one B × B block per
- * coordinate). Each block (j, l ≥ j) of P⁻ in rts_fmf's order: first the
- * rows, A = F P_jl (the rows of coordinate j, two columns at a time, from
- * the first column of block j on), then the columns, A Fᵀ, row by row from
- * the last (each row's blocks are still A when it is reached), the upper
- * triangle computed and mirrored. */
+ * coordinate), every entry in rts_fmf's order (first the rows, A = F P,
+ * then the columns, A Fᵀ), each step on whole rows two columns at a time:
+ *  1. A = F P on the rows of coordinate j, from the first column of
+ *     block j on (rts_fmf's blocks (j, l ≥ j));
+ *  2. A's upper triangle transposed into the lower: T = Aᵀ there;
+ *  3. F T on the rows of each block l, the columns up to the end of block
+ *     l: entry (l B + c, r) is then A's row r times Fᵀ's column c, which
+ *     is rts_fmf's entry (r, l B + c);
+ *  4. Q added, and the lower triangle mirrored. */
 static void predict(FilterState *fs, double F[B][B], double q1[B][B], const double q[Z])
 {
   double *x = fs->x, *P = fs->P;
@@ -153,7 +195,7 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B], const doub
         v += F[a][k] * x[j * B + k];
       x[j * B + a] = v;
     }
-  for (int j = 0; j < Z; j++) { /* A = F P, rows of coordinate j, columns ≥ j B */
+  for (int j = 0; j < Z; j++) { /* 1 */
     double *pj = P + j * B * NS;
     for (int c = (j * B) & ~1; c < NS; c += 2)
       RTS_UNROLL
@@ -165,30 +207,23 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B], const doub
         v2_st(pj + a * NS + c, v);
       }
   }
-  for (int r = N - 1; r >= 0; r--) { /* P⁻ = A Fᵀ (+ Q), upper triangle, mirrored */
-    int j = r / B, a = r % B;
-    double *pr = P + r * NS;
-    for (int l = j; l < Z; l++) {
-      double v[B], o[B];
-      memcpy(v, pr + l * B, sizeof v);
+  transpose_half(P, 1); /* 2 */
+  for (int l = 0; l < Z; l++) { /* 3 */
+    double *pl = P + l * B * NS;
+    for (int c = 0; c < l * B + B; c += 2)
       RTS_UNROLL
-      for (int c = 0; c < B; c++) {
-        double t = v[c];
+      for (int a = 0; a < B - 1; a++) {
+        V2 v = v2_ld(pl + a * NS + c);
         RTS_UNROLL
-        for (int k = c + 1; k < B; k++)
-          t += v[k] * F[c][k];
-        o[c] = t;
+        for (int k = a + 1; k < B; k++)
+          v = v2_madd(v, F[a][k], v2_ld(pl + k * NS + c));
+        v2_st(pl + a * NS + c, v);
       }
-      int c0 = l == j ? a : 0;
-      if (l == j)
-        for (int c = a; c < B; c++)
-          o[c] += q[j] * q1[a][c];
-      for (int c = c0; c < B; c++) {
-        pr[l * B + c] = o[c];
-        P[(l * B + c) * NS + r] = o[c];
-      }
-    }
+    for (int c = 0; c < B; c++) /* 4 */
+      for (int a = 0; a <= c; a++)
+        pl[c * NS + l * B + a] += q[l] * q1[a][c];
   }
+  transpose_half(P, 0);
 }
 
 /* The update of fs with z (covariance R); writes st's w, l, e. 0 when S
@@ -221,20 +256,25 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
       dx = v2_madd(dx, e[k], v2_ld(w + k * NS + r));
     v2_st(x + r, v2_add(v2_ld(x + r), dx));
   }
-  for (int r = 0; r < N; r++) { /* P −= WᵀW: lower triangle (and P[r][r + 1]), mirrored */
+  /* P −= WᵀW: the upper triangle (from the even column at or before the
+   * diagonal), then the lower halves of the diagonal blocks, all the next
+   * prediction reads. */
+  for (int r = 0; r < N; r++) {
     double wr[Z], *pr = P + r * NS;
     for (int k = 0; k < Z; k++)
       wr[k] = w[k * NS + r];
-    for (int c = 0; c <= r; c += 2) {
+    for (int c = r & ~1; c < NS; c += 2) {
       V2 s = v2_zero();
       RTS_UNROLL
       for (int k = 0; k < Z; k++)
         s = v2_madd(s, wr[k], v2_ld(w + k * NS + c));
       v2_st(pr + c, v2_sub(v2_ld(pr + c), s));
     }
-    for (int c = 0; c < r; c++)
-      P[c * NS + r] = pr[c];
   }
+  for (int j = 0; j < Z; j++)
+    for (int a = 1; a < B; a++)
+      for (int c = 0; c < a; c++)
+        P[(j * B + a) * NS + j * B + c] = P[(j * B + c) * NS + j * B + a];
   return 1;
 }
 
