@@ -113,6 +113,11 @@ bench_targets += executable('bench-speed-check', 'bench_speed_check.c',
 # issue 9: every number of five rts analyses, to compare builds of the rts path
 bench_targets += executable('bench-rts-check', 'bench_rts_check.c',
   include_directories: test_inc, dependencies: core_dep)
+# issue 9: the time of the rts kinematics, its stages and page faults
+bench_targets += executable('bench-rts-speed', 'bench_rts_speed.c',
+  include_directories: [test_inc, include_directories('../../core/src/kinematics')],
+  dependencies: core_dep,
+  build_by_default: false)
 bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
   include_directories: test_inc, dependencies: core_dep,
   build_by_default: false,
