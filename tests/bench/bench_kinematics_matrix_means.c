@@ -14,9 +14,11 @@
  * that give that ratio a standard error of 0.03), the losses with half the
  * draws and with all of them, by component, motion kind, length and the
  * component's true range (and its share of its joint's net-moment range,
- * joint_metric.h); rts against the same bar; then the default's worst
- * mean at 0.5 px under both measures (DESIGN §6). With MEANS_LIST=1 every
- * loss is listed on stderr. Not a test: it prints figures. */
+ * joint_metric.h); rts against the same bar; then the worst mean of the
+ * default and of rts under both measures (DESIGN §6), and how often rts's
+ * is the higher. With MEANS_LIST=1 every loss, and every condition-
+ * component where rts's mean is above 1.1 × the default's, is listed on
+ * stderr. Not a test: it prints figures. */
 #include "armdyn/analysis.h"
 #include "bench_kinematics_matrix_cells.h"
 #include "joint_metric.h"
@@ -57,8 +59,9 @@ static int band_of(double r)
 }
 
 /* One draw of condition (k, ri, li) at noise ni: own-range errors of the
- * four paths into e[p·7 + j], the default's joint measure into je. */
-static int one_draw(double e[NP * 7], double je[7], const AdVlabTrial *t, int ni, int k, int ri,
+ * four paths into e[p·7 + j], the joint measure of the default into je[0..7)
+ * and of rts into je[7..14). */
+static int one_draw(double e[NP * 7], double je[14], const AdVlabTrial *t, int ni, int k, int ri,
                     int li, int d)
 {
   static const double noise[NNOISE] = {0.5, 1.0, 2.0, 1.0, 3.0};
@@ -77,7 +80,7 @@ static int one_draw(double e[NP * 7], double je[7], const AdVlabTrial *t, int ni
     AdAnalysis *a = NULL;
     if (ok && ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK) {
       ml_torque_error(e + p * 7, a, t);
-      if (p == 0 && !jm_torque_error(je, a, t))
+      if ((p == 0 || p == 3) && !jm_torque_error(je + (p ? 7 : 0), a, t))
         ok = 0;
       ad_analysis_free(a);
     } else
@@ -166,7 +169,8 @@ int mc_means_experiment(int draws, int quick)
   int nmot = quick ? 4 : NMOT, nc = nmot * 6;
   size_t per = (size_t)NCOND * NP * 7 * (size_t)draws;
   double *e = malloc(sizeof(double) * per * NNOISE);
-  double *je = malloc(sizeof(double) * (size_t)NCOND * 7 * (size_t)draws * NNOISE);
+  /* joint measure: [noise][cond][default, rts][j][draw] */
+  double *je = malloc(sizeof(double) * (size_t)NCOND * 14 * (size_t)draws * NNOISE);
   Cond *cond = calloc((size_t)NCOND * NNOISE, sizeof *cond);
   if (!e || !je || !cond) {
     free(e);
@@ -195,16 +199,17 @@ int mc_means_experiment(int draws, int quick)
             continue;
           ml_torque_range(c->range, t);
           for (int d = 0; d < draws; d++) {
-            double ed[NP * 7], jd[7];
+            double ed[NP * 7], jd[14];
             c->ok &= one_draw(ed, jd, t, ni, k, ri, li, d);
             for (int p = 0; p < NP; p++)
               for (int j = 0; j < 7; j++)
                 e[(size_t)ni * per +
                   (((size_t)ci * NP + (size_t)p) * 7 + (size_t)j) * (size_t)draws + (size_t)d] =
                     ed[p * 7 + j];
-            for (int j = 0; j < 7; j++) {
-              je[(((size_t)ni * NCOND + (size_t)ci) * 7 + (size_t)j) * (size_t)draws +
+            for (int j = 0; j < 14; j++)
+              je[(((size_t)ni * NCOND + (size_t)ci) * 14 + (size_t)j) * (size_t)draws +
                  (size_t)d] = jd[j];
+            for (int j = 0; j < 7; j++) {
               if (d == 0)
                 c->share[j] = jd[j] / ed[j];
             }
@@ -314,39 +319,75 @@ int mc_means_experiment(int draws, int quick)
                     c->range[j], c->share[j]);
         }
       }
-  /* DESIGN §6 at 0.5 px: the default's worst mean, both measures */
-  printf("\n## the default's worst mean over %d draws (its condition), both measures\n\n",
+  /* DESIGN §6 at 0.5 px: the default's and rts's worst means, both measures;
+   * then how often rts's is above the default's, and where. */
+  printf("\n## the worst mean over %d draws (its condition), default and rts, both measures\n\n",
          draws);
-  mc_table_head("| noise | measure | lengths |", 3);
+  mc_table_head("| noise | measure | lengths | path |", 4);
+  int worse[NNOISE][2][2] = {{{0}}}; /* rts's worst mean above the default's */
   for (int ni = 0; ni < NNOISE; ni++)
     for (int mt = 0; mt < 2; mt++)
       for (int lsel = 0; lsel < 2; lsel++) {
-        printf("| %s | %s | %s |", noise_name[ni], mt ? "joint" : "own range",
-               lsel ? "10 s" : "all");
-        for (int j = 0; j < 7; j++) {
-          double w = 0.0;
-          int wc = -1;
-          for (int ci = 0; ci < nc; ci++) {
-            const Cond *c = &cond[ni * NCOND + ci];
-            if (!c->ok || (lsel && c->li == 0))
-              continue;
-            const double *x =
-                mt ? je + (((size_t)ni * NCOND + (size_t)ci) * 7 + (size_t)j) * (size_t)draws
-                   : e + (size_t)ni * per + ((size_t)ci * NP * 7 + (size_t)j) * (size_t)draws;
-            double m = mean_of(x, draws);
-            if (m > w) {
-              w = m;
-              wc = ci;
+        double wv[2][7];
+        for (int w = 0; w < 2; w++) {
+          printf("| %s | %s | %s | %s |", noise_name[ni], mt ? "joint" : "own range",
+                 lsel ? "10 s" : "all", w ? "rts" : "default");
+          for (int j = 0; j < 7; j++) {
+            double wm = 0.0;
+            int wc = -1;
+            for (int ci = 0; ci < nc; ci++) {
+              const Cond *c = &cond[ni * NCOND + ci];
+              if (!c->ok || (lsel && c->li == 0))
+                continue;
+              const double *x =
+                  mt ? je + (((size_t)ni * NCOND + (size_t)ci) * 14 + (size_t)(7 * w + j)) *
+                                (size_t)draws
+                     : e + (size_t)ni * per +
+                           ((size_t)ci * NP * 7 + (size_t)(w ? 3 * 7 + j : j)) * (size_t)draws;
+              double m = mean_of(x, draws);
+              if (m > wm) {
+                wm = m;
+                wc = ci;
+              }
             }
+            wv[w][j] = wm;
+            if (wc < 0)
+              printf(" - |");
+            else
+              printf(" %.2f (%s %.0f/%.0f) |", wm, kind_name[kind_of(cond[ni * NCOND + wc].k)],
+                     radii[cond[ni * NCOND + wc].ri] * 100.0, lengths[cond[ni * NCOND + wc].li]);
           }
-          if (wc < 0)
-            printf(" - |");
-          else
-            printf(" %.2f (%s %.0f/%.0f) |", w, kind_name[kind_of(cond[ni * NCOND + wc].k)],
-                   radii[cond[ni * NCOND + wc].ri] * 100.0, lengths[cond[ni * NCOND + wc].li]);
+          printf("\n");
         }
-        printf("\n");
+        for (int j = 0; j < 7; j++)
+          worse[ni][mt][lsel] += wv[1][j] > wv[0][j];
       }
+  printf("\n## rts against the default on means: worst-mean entries where rts's is higher (of 7 "
+         "per noise), and condition-components where rts's mean > 1.1 x the default's\n\n"
+         "| noise | own range, all | own range, 10 s | joint, all | joint, 10 s | comps rts > "
+         "1.1 x default (own range) | of which 2 s | of which lift/reach/sideways |\n"
+         "|---|---|---|---|---|---|---|---|\n");
+  for (int ni = 0; ni < NNOISE; ni++) {
+    int nw = 0, n2 = 0, nk = 0;
+    for (int ci = 0; ci < nc; ci++) {
+      const Cond *c = &cond[ni * NCOND + ci];
+      for (int j = 0; c->ok && j < 7; j++) {
+        const double *x0 = e + (size_t)ni * per + ((size_t)ci * NP * 7 + (size_t)j) * (size_t)draws;
+        double m0 = mean_of(x0, draws), m3 = mean_of(x0 + (size_t)21 * (size_t)draws, draws);
+        if (m3 > 1.1 * m0) {
+          nw++;
+          n2 += c->li == 0;
+          nk += kind_of(c->k) >= 2;
+          if (getenv("MEANS_LIST"))
+            fprintf(stderr, "rts worse, %s: %s %d, %.0f cm, %.0f s, %s: default %.3f rts %.3f\n",
+                    noise_name[ni], kind_name[kind_of(c->k)], c->k, radii[c->ri] * 100.0,
+                    lengths[c->li], mc_tnames[j], m0, m3);
+        }
+      }
+    }
+    printf("| %s | %d | %d | %d | %d | %d | %d | %d |\n", noise_name[ni], worse[ni][0][0],
+           worse[ni][0][1], worse[ni][1][0], worse[ni][1][1], nw, n2, nk);
+  }
   free(e);
   free(je);
   free(cond);
