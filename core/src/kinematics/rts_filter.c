@@ -18,15 +18,20 @@
  * Rauch, Tung & Striebel 1965 without a solve with P⁻): the adjoint λ (0
  * after the last frame),
  *   λ̃_k = λ_k − Hᵀ L⁻ᵀ (W λ_k − e)   (at an update; K_kᵀλ − S⁻¹ν = L⁻ᵀ(Wλ − e)),
- *   x̂_k = x⁻_k + P⁻_k λ̃_k,   λ_{k−1} = Fᵀ λ̃_k.
- * Memory: the backward pass needs each frame's x⁻, P⁻ (packed), W, L and
- * e (7.6 kB). Trials longer than RTS_SEG frames (rts_internal.h) are done
- * in segments: the forward pass keeps only the filter's state at each
- * segment's start (10 kB), and the backward pass runs the filter again
- * over one segment at a time from there — the same operations on the same
- * numbers, so the same results to the bit, for a second forward pass's
- * time; memory stays below 8 MB + 10 kB per RTS_SEG frames (a 10 min trial
- * at 60 Hz: 8.3 MB).
+ *   λ_{k−1} = Fᵀ λ̃_k,   x̂_k = x⁻_k + P⁻_k λ̃_k at every RTS_ANCHOR-th frame,
+ *   x̂_{k+1} = F x̂_k + Q λ̃_{k+1} between them (below).
+ * Memory: the backward pass needs each frame's W, L, e and λ̃ (2.7 kB)
+ * and each anchor's x⁻ and P⁻ (5.3 kB): 4 kB a frame. Trials longer than
+ * RTS_SEG frames (rts_internal.h) are done in segments: the forward pass
+ * keeps only the filter's state at each segment's start (10 kB), and the
+ * backward pass runs the filter again over one segment at a time from
+ * there — the same operations on the same numbers, so the same results to
+ * the bit, for a second forward pass's time; memory stays below 4.2 MB +
+ * 10 kB per RTS_SEG frames (a 10 min trial at 60 Hz: 4.6 MB).
+ * Speed (issue 9, 2026-12-17): the rows of P and W go two doubles at a
+ * time, the prediction's column step is a row step on the transposed half,
+ * the update writes the upper triangle only; each the same bits as the
+ * scalar loops; the anchors change the results by ≤ 4.4e-10 relative.
  */
 #include "kin_lsq.h"
 #include "rts_internal.h"
@@ -134,13 +139,30 @@ static inline V2 v2_scale(V2 v, double s)
 
 /* What the backward pass needs of one frame. */
 typedef struct {
-  double xp[N];     /* x⁻ (at the first measured frame: the start) */
-  double pp[NP];    /* P⁻, lower triangle packed by rows */
   double w[Z * NS]; /* W = L⁻¹ H P⁻ (row stride NS) */
   double l[Z * Z];  /* L (chol7: reciprocal diagonal) */
   double e[Z];      /* L⁻¹ ν */
+  double lt[N];     /* λ̃ (the backward pass's) */
   int upd;          /* 1: updated with a measurement */
 } FrameStore;
+
+/* x⁻ and P⁻ of an anchor frame (RTS_ANCHOR). */
+typedef struct {
+  double xp[N];  /* x⁻ (at the first measured frame: the start) */
+  double pp[NP]; /* P⁻, lower triangle packed by rows */
+} Anchor;
+
+/* Anchors: every RTS_ANCHOR-th frame, and the first measured frame (its
+ * own slot). Between anchors x̂_{k+1} = F x̂_k + Q λ̃_{k+1} (from x̂_k =
+ * x_k + P_k Fᵀ λ̃_{k+1} and F P_k Fᵀ = P⁻_{k+1} − Q), which needs no P⁻.
+ * Rounding errors grow along it with F's Jordan block, so the distance is
+ * short. Measured (bench-rts-check --compare against x⁻ + P⁻ λ̃ in every
+ * frame, largest relative difference of any output): 3.6e-10 at 2,
+ * 4.4e-10 at 4, 1.4e-9 at 8, 2.4e-8 at 32; against test_rts_filter's dense
+ * textbook smoother both forms are within 1e-9 of 0.6. 4 keeps 1e-9 and
+ * saves 3/4 of the P⁻ stores and products (3.0 of 3.7 M instructions on a
+ * 10 s trial). */
+#define RTS_ANCHOR 4
 
 /* The filter between frames: x (padded to NS), P (NS × NS, symmetric, the
  * padding row and column 0). */
@@ -181,8 +203,8 @@ static void transpose_half(double *P, int up)
  *  1. A = F P on the rows of coordinate j, from the first column of
  *     block j on (rts_fmf's blocks (j, l ≥ j));
  *  2. A's upper triangle transposed into the lower: T = Aᵀ there;
- *  3. F T on the rows of each block l, the columns up to the end of block
- *     l: entry (l B + c, r) is then A's row r times Fᵀ's column c, which
+ *  3. F T on the rows of each block l, the columns up to its diagonal in
+ *     block l: entry (l B + c, r) is then A's row r times Fᵀ's column c, which
  *     is rts_fmf's entry (r, l B + c);
  *  4. Q added, and the lower triangle mirrored. */
 static void predict(FilterState *fs, double F[B][B], double q1[B][B], const double q[Z])
@@ -210,7 +232,7 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B], const doub
   transpose_half(P, 1); /* 2 */
   for (int l = 0; l < Z; l++) { /* 3 */
     double *pl = P + l * B * NS;
-    for (int c = 0; c < l * B + B; c += 2)
+    for (int c = 0; c < l * B + B - 1; c += 2) /* rows a < B − 1 need columns ≤ l B + a */
       RTS_UNROLL
       for (int a = 0; a < B - 1; a++) {
         V2 v = v2_ld(pl + a * NS + c);
@@ -278,11 +300,12 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
   return 1;
 }
 
-/* Frame f of the filter: the prediction (once started), the store of x⁻
- * and P⁻, then the update (or the start). Returns 1 when the frame is
+/* Frame f of the filter: the prediction (once started), at an anchor (an)
+ * the store of x⁻ and P⁻, then the update (or the start). Returns 1 when the frame is
  * measured (the start or an update). */
-static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, const double q[Z],
-                        const double sc[Z], double F[B][B], double q1[B][B])
+static int filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas *zf,
+                        const double q[Z], const double ssc[Z * Z], double F[B][B],
+                        double q1[B][B])
 {
   double R[Z * Z];
   int start = 0;
@@ -292,7 +315,7 @@ static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, cons
   if (zf->have) {
     for (int i = 0; i < Z; i++)
       for (int c = 0; c < Z; c++)
-        R[i * Z + c] = sqrt(sc[i] * sc[c]) * zf->r[i * Z + c];
+        R[i * Z + c] = ssc[i * Z + c] * zf->r[i * Z + c];
     if (!fs->started) {
       memset(fs->x, 0, sizeof fs->x);
       memset(fs->P, 0, sizeof fs->P);
@@ -308,9 +331,11 @@ static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, cons
   }
   if (!fs->started)
     return 0;
-  memcpy(st->xp, fs->x, sizeof st->xp);
-  for (int i = 0; i < N; i++)
-    memcpy(st->pp + pk(i, 0), fs->P + i * NS, sizeof(double) * (size_t)(i + 1));
+  if (an) {
+    memcpy(an->xp, fs->x, sizeof an->xp);
+    for (int i = 0; i < N; i++)
+      memcpy(an->pp + pk(i, 0), fs->P + i * NS, sizeof(double) * (size_t)(i + 1));
+  }
   if (start)
     return 1;
   if (zf->have && update(fs, st, zf->z, R))
@@ -318,10 +343,9 @@ static int filter_frame(FilterState *fs, FrameStore *st, const RtsMeas *zf, cons
   return 0;
 }
 
-/* One backward step at frame f (step 4 above): λ becomes λ̃, x̂ is written
- * to out (derivative by derivative: out[a·RTS_NZ + j]), then λ ← Fᵀ λ̃. */
-static void backward_frame(double *out, double lam[N], const FrameStore *st,
-                           double F[B][B])
+/* One backward step at frame f (step 4 above): λ becomes λ̃ (kept in
+ * st->lt), then λ ← Fᵀ λ̃. */
+static void backward_frame(double lam[N], FrameStore *st, double F[B][B])
 {
   if (st->upd) {
     double u[Z];
@@ -339,21 +363,7 @@ static void backward_frame(double *out, double lam[N], const FrameStore *st,
       lam[i * B] -= u[i];
     }
   }
-  double v[N];
-  memcpy(v, st->xp, sizeof v);
-  const double *p = st->pp;
-  for (int i = 0; i < N; i++) {
-    double s = 0.0;
-    for (int c = 0; c < i; c++) {
-      s += p[c] * lam[c];
-      v[c] += p[c] * lam[i];
-    }
-    v[i] += s + p[i] * lam[i];
-    p += i + 1;
-  }
-  for (int j = 0; j < Z; j++)
-    for (int a = 0; a < B; a++)
-      out[a * Z + j] = v[j * B + a];
+  memcpy(st->lt, lam, sizeof st->lt);
   double g[N];
   for (int j = 0; j < Z; j++)
     for (int a = 0; a < B; a++) {
@@ -365,16 +375,60 @@ static void backward_frame(double *out, double lam[N], const FrameStore *st,
   memcpy(lam, g, sizeof g);
 }
 
+/* x̂ at an anchor: x⁻ + P⁻ λ̃. */
+static void smoothed_at_anchor(double xh[N], const Anchor *an, const double lt[N])
+{
+  memcpy(xh, an->xp, sizeof(double) * N);
+  const double *p = an->pp;
+  for (int i = 0; i < N; i++) {
+    double s = 0.0;
+    for (int c = 0; c < i; c++) {
+      s += p[c] * lt[c];
+      xh[c] += p[c] * lt[i];
+    }
+    xh[i] += s + p[i] * lt[i];
+    p += i + 1;
+  }
+}
+
+/* x̂ of the next frame from this one's: F x̂ + Q λ̃ (Q = q_j Q1 per coordinate). */
+static void smoothed_next(double xh[N], const double lt[N], const double q[Z], double F[B][B],
+                          double q1[B][B])
+{
+  for (int j = 0; j < Z; j++) {
+    double *x = xh + j * B;
+    const double *l = lt + j * B;
+    for (int a = 0; a < B; a++) {
+      double v = x[a], u = 0.0;
+      for (int k = a + 1; k < B; k++)
+        v += F[a][k] * x[k];
+      for (int c = 0; c < B; c++)
+        u += q1[a][c] * l[c];
+      x[a] = v + q[j] * u;
+    }
+  }
+}
+
 int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
                       const double q[RTS_NZ], const double sc[RTS_NZ], size_t seg_frames)
 {
-  double F[B][B], q1[B][B];
+  double F[B][B], q1[B][B], ssc[Z * Z];
   rts_model(F, q1);
-  size_t seg = n < seg_frames ? n : seg_frames ? seg_frames : 1, nseg = n ? (n + seg - 1) / seg : 0;
+  for (int i = 0; i < Z; i++)
+    for (int c = 0; c < Z; c++)
+      ssc[i * Z + c] = sqrt(sc[i] * sc[c]);
+  /* Segments of a multiple of RTS_ANCHOR frames, so that the anchors are
+   * the same frames however the trial is cut. */
+  size_t seg = seg_frames ? (seg_frames + RTS_ANCHOR - 1) / RTS_ANCHOR * RTS_ANCHOR : RTS_ANCHOR;
+  seg = n < seg ? n : seg;
+  size_t nseg = n ? (n + seg - 1) / seg : 0;
+  size_t nan = (seg + RTS_ANCHOR - 1) / RTS_ANCHOR; /* + 1: the start's */
   FrameStore *fst = malloc(sizeof *fst * (seg + 1));
+  Anchor *an = malloc(sizeof *an * (nan + 1));
   FilterState *cp = malloc(sizeof *cp * (nseg > 1 ? nseg : 1)), fs;
-  if (!fst || !cp) {
+  if (!fst || !an || !cp) {
     free(fst);
+    free(an);
     free(cp);
     return 0;
   }
@@ -382,29 +436,57 @@ int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z,
    * segment's start is kept (the last segment's stores stay in fst). */
   fs.started = 0;
   *first = n, *last = 0;
-  for (size_t f = 0; f < n; f++) {
-    if (f % seg == 0)
-      cp[nseg > 1 ? f / seg : 0] = fs;
-    if (filter_frame(&fs, fst + f % seg, z + f, q, sc, F, q1)) {
-      *first = *first < n ? *first : f;
-      *last = f;
+  for (int pass = 0; pass < 2; pass++) {
+    /* pass 0: the forward pass; pass 1: backward, segment by segment from
+     * the last, the filter run again over each but the last from its
+     * checkpoint, then x̂ forward over the segment from its anchors. Frames
+     * after the last measured one leave λ at 0 and are excluded. */
+    if (pass == 0) {
+      for (size_t f = 0; f < n; f++) {
+        size_t i = f % seg;
+        if (i == 0)
+          cp[nseg > 1 ? f / seg : 0] = fs;
+        Anchor *af = !fs.started && z[f].have ? an + nan : i % RTS_ANCHOR ? NULL : an + i / RTS_ANCHOR;
+        if (filter_frame(&fs, fst + i, af, z + f, q, ssc, F, q1)) {
+          *first = *first < n ? *first : f;
+          *last = f;
+        }
+      }
+      continue;
     }
-  }
-  /* Backward pass, segment by segment from the last. Frames after the last
-   * measured one leave λ at 0 and are excluded from the output. */
-  double lam[N] = {0};
-  for (size_t k = nseg; *first < n && k-- > 0;) {
-    size_t a = k * seg, b = a + seg < n ? a + seg : n;
-    if (k + 1 < nseg) {
-      fs = cp[k];
-      for (size_t f = a; f < b; f++)
-        filter_frame(&fs, fst + (f - a), z + f, q, sc, F, q1);
+    double lam[N] = {0}, xh[N];
+    for (size_t k = nseg; *first < n && k-- > 0;) {
+      size_t a = k * seg, b = a + seg < n ? a + seg : n;
+      if (k + 1 < nseg) {
+        fs = cp[k];
+        for (size_t f = a; f < b; f++) {
+          size_t i = f - a;
+          Anchor *af = !fs.started && z[f].have ? an + nan
+                       : i % RTS_ANCHOR                ? NULL
+                                                       : an + i / RTS_ANCHOR;
+          filter_frame(&fs, fst + i, af, z + f, q, ssc, F, q1);
+        }
+      }
+      size_t lo = a > *first ? a : *first, hi = b <= *last ? b : *last + 1;
+      for (size_t f = hi; f-- > lo;)
+        backward_frame(lam, fst + (f - a), F);
+      for (size_t f = lo; f < hi; f++) {
+        size_t i = f - a;
+        if (f == *first)
+          smoothed_at_anchor(xh, an + nan, fst[i].lt);
+        else if (i % RTS_ANCHOR == 0)
+          smoothed_at_anchor(xh, an + i / RTS_ANCHOR, fst[i].lt);
+        else
+          smoothed_next(xh, fst[i].lt, q, F, q1);
+        double *out = xs + f * N;
+        for (int j = 0; j < Z; j++)
+          for (int d = 0; d < B; d++)
+            out[d * Z + j] = xh[j * B + d];
+      }
     }
-    for (size_t f = b; f-- > a;)
-      if (f >= *first && f <= *last)
-        backward_frame(xs + f * N, lam, fst + (f - a), F);
   }
   free(fst);
+  free(an);
   free(cp);
   return 1;
 }

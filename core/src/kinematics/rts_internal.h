@@ -114,13 +114,14 @@ double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, dou
  * measured ones; *first = n when none) to xs (RTS_NX per frame, derivative
  * by derivative: xs[f·RTS_NX + a·RTS_NZ + j], scaled units); q: each
  * coordinate's process noise, sc its measurement scale (R = D r D,
- * D = diag(√sc)). Trials longer than seg_frames are done in segments of
- * that many frames (RTS_SEG; the results are the same to the bit, the
- * memory bounded). Returns 0 when out of memory. */
+ * D = diag(√sc)). Trials longer than seg_frames (rounded up to a multiple
+ * of 4 frames) are done in segments of that many frames (RTS_SEG; the
+ * results are the same to the bit, the memory bounded). Returns 0 when out
+ * of memory. */
 int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
                       const double q[RTS_NZ], const double sc[RTS_NZ], size_t seg_frames);
 
-/* Segment length of rts_filter_smooth (frames; 7.6 kB each). */
+/* Segment length of rts_filter_smooth (frames; 4 kB each). */
 #define RTS_SEG 1024
 
 /* Diffuse start: variance of the scaled rate and acceleration (ż dt, z̈ dt²)

@@ -34,7 +34,7 @@
  * so are frames before the first and after the last measurement. With a
  * fixed smoothing method (`--cutoff`) every coordinate takes that
  * equivalent cut-off instead of the likelihood's choice.
- * Memory: steps 3 and 4 at most about 8 MB whatever the trial's length
+ * Memory: steps 3 and 4 at most about 4.2 MB whatever the trial's length
  * (rts_filter.c); per frame the measurements (0.5 kB) and the smoothed
  * states (0.3 kB).
  */
