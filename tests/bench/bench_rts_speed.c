@@ -123,8 +123,7 @@ static void time_stages(void)
   double q[RTS_NZ], sc[RTS_NZ], best_ml = HUGE_VAL, best_f = HUGE_VAL, fc[RTS_NZ];
   for (int r = 0; r < REPS; r++) {
     double t0 = cpu_s();
-    for (int j = 0; j < RTS_NZ; j++)
-      fc[j] = rts_ml_noise(&q[j], &sc[j], z, NF, j, 1e-6, 60.0, 0.0);
+    rts_ml_noise(q, sc, fc, z, NF, 1e-6, 60.0, 0.0);
     best_ml = fmin(best_ml, cpu_s() - t0);
   }
   long faults = 0;

@@ -101,13 +101,13 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
  * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. */
 void rts_left_jacobian(double jl[9], const double phi[3]);
 
-/* Process noise of coordinate j (white noise of spectral density q on
- * derivative RTS_B, scaled units) by maximum likelihood over the measured
- * frames, the measurement variance s r_jj with s profiled out
- * (rts_noise.c). Returns the chosen equivalent cut-off (Hz) and writes q
- * and s. fixed_fc_hz > 0 skips the search and takes that cut-off. */
-double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
-                    double rate_hz, double fixed_fc_hz);
+/* Process noise of each coordinate j (white noise of spectral density
+ * q[j] on derivative RTS_B, scaled units) by maximum likelihood over the
+ * measured frames, the measurement variance s[j] r_jj with s[j] profiled
+ * out (rts_noise.c); fc[j]: the chosen equivalent cut-off (Hz).
+ * fixed_fc_hz > 0 skips the search and takes that cut-off. */
+void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const RtsMeas *z,
+                  size_t n, double sigma2, double rate_hz, double fixed_fc_hz);
 
 /* The coupled filter and backward pass over the n frames (rts_filter.c):
  * writes the smoothed state of frames *first..*last (the first and last

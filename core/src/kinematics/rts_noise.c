@@ -101,8 +101,9 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
  * each value's arithmetic the same as alone (the same bits). On a 10 s
  * trial one value alone costs 0.31 M instructions; the grid's 12 go 2 at a
  * time (RTS_GRID_G: the pair's loops become SSE2 pairs, 0.16 M per value;
- * 4 at a time the same, 3 or 6 at a time 0.28–0.5 M, measured 2026-12-17),
- * the 4 parabolic steps, one after the other, alone. */
+ * 4 at a time the same, 3 or 6 at a time 0.28–0.5 M, measured 2026-12-17);
+ * the parabolic steps, one after the other for a coordinate, go two
+ * coordinates at a time (each lane its own coordinate). */
 enum { RTS_NG = 8, RTS_GRID_G = 2 };
 
 #if defined(__GNUC__)
@@ -113,8 +114,8 @@ enum { RTS_NG = 8, RTS_GRID_G = 2 };
 
 /* G ≤ RTS_NG values; always inlined, so that each caller's constant G
  * gives loops of known length. */
-static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n, int j,
-                                     const double *lambda, double p0, const int G)
+static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n,
+                                     const int *jl, const double *lambda, double p0, const int G)
 {
   enum { B = RTS_B };
   double F[B][B], q1[B][B];
@@ -165,23 +166,25 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
     }
     if (!z[f].have)
       continue;
-    double r = z[f].r[j * RTS_NZ + j], zz = z[f].z[j];
+    double r[RTS_NG], zz[RTS_NG];
+    for (int g = 0; g < G; g++)
+      r[g] = z[f].r[jl[g] * RTS_NZ + jl[g]], zz[g] = z[f].z[jl[g]];
     if (!n_meas) {
       for (int a = 0; a < B; a++)
         for (int g = 0; g < G; g++) {
-          x[a][g] = a ? 0.0 : zz;
+          x[a][g] = a ? 0.0 : zz[g];
           for (int c = 0; c < B; c++)
-            P[a][c][g] = a != c ? 0.0 : a ? p0 : r;
+            P[a][c][g] = a != c ? 0.0 : a ? p0 : r[g];
         }
       n_meas = 1;
       continue;
     }
     double nu[RTS_NG], inv[RTS_NG];
     for (int g = 0; g < G; g++) {
-      double S = P[0][0][g] + r;
+      double S = P[0][0][g] + r[g];
       bad[g] |= !(S > 0.0);
       S = S > 0.0 ? S : 1.0;
-      nu[g] = zz - x[0][g];
+      nu[g] = zz[g] - x[0][g];
       inv[g] = 1.0 / S;
       if (n_meas >= B) {
         /* Σ log S as the log of products, 8 at a time (S stays within
@@ -222,71 +225,119 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
   }
 }
 
-static double loglik1(double *s, const RtsMeas *z, size_t n, int j, double lambda, double p0)
+/* One coordinate's search: the best point so far and the three best
+ * points of the parabolic steps (ordered by t = log fc). */
+typedef struct {
+  double r_med, best, best_fc, best_s, t[3], l3[3], s3[3], tv;
+  int active;
+} Search;
+
+/* ll and ŝ of the lanes' (coordinate jl[g], λ lam[g]) for m lanes, two at a
+ * time (a last one alone). */
+static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, const int *jl,
+                         const double *lam, int m, double p0)
 {
-  double ll;
-  filter_loglik(&ll, s, z, n, j, &lambda, p0, 1);
-  return ll;
+  int g = 0;
+  for (; g + 1 < m; g += 2)
+    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2);
+  if (g < m)
+    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 1);
 }
 
-double rts_ml_noise(double *q, double *s, const RtsMeas *z, size_t n, int j, double sigma2,
-                    double rate_hz, double fixed_fc_hz)
+void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const RtsMeas *z,
+                  size_t n, double sigma2, double rate_hz, double fixed_fc_hz)
 {
-  enum { NG = 12 };
-  double r_med = median_r(z, n, j), p0 = RTS_P0_RATE / fmax(sigma2, RTS_MIN_VAR);
-  double best_fc = fixed_fc_hz, best_s = 0.0, best = -HUGE_VAL;
+  enum { NG = 12, Z = RTS_NZ };
+  double p0 = RTS_P0_RATE / fmax(sigma2, RTS_MIN_VAR);
+  double lo = log(0.2), hi = log(0.4 * rate_hz), step = (hi - lo) / (NG - 1);
+  Search se[Z];
+  int jl[Z];
+  double lam[Z], ll[Z], sv[Z];
+  for (int j = 0; j < Z; j++) {
+    se[j].r_med = median_r(z, n, j);
+    se[j].best_fc = fixed_fc_hz, se[j].best_s = 0.0, se[j].best = -HUGE_VAL;
+    jl[j] = j;
+    lam[j] = lambda_of(fixed_fc_hz, se[j].r_med, rate_hz);
+  }
   if (fixed_fc_hz > 0.0) {
-    best = loglik1(&best_s, z, n, j, lambda_of(best_fc, r_med, rate_hz), p0);
+    loglik_lanes(ll, sv, z, n, jl, lam, Z, p0);
+    for (int j = 0; j < Z; j++)
+      se[j].best = ll[j], se[j].best_s = sv[j];
   } else {
-    /* A grid of 12 cut-offs, then
-     * successive parabolic interpolation on log fc through the best three
-     * points (the log-likelihood is smooth there), 4 steps. */
-    double lo = log(0.2), hi = log(0.4 * rate_hz), step = (hi - lo) / (NG - 1);
-    int ib = 0;
-    double lg[NG], sg[NG], lam[NG];
-    for (int i = 0; i < NG; i++)
-      lam[i] = lambda_of(exp(lo + step * i), r_med, rate_hz);
-    for (int i = 0; i < NG; i += RTS_GRID_G)
-      filter_loglik(lg + i, sg + i, z, n, j, lam + i, p0, RTS_GRID_G);
-    for (int i = 0; i < NG; i++)
-      if (lg[i] > best)
-        best = lg[i], ib = i, best_fc = exp(lo + step * i), best_s = sg[i];
-    double t[3], l3[3], s3[3];
-    int i0 = ib < 1 ? 0 : ib > NG - 2 ? NG - 3 : ib - 1;
-    for (int k = 0; k < 3; k++) {
-      t[k] = lo + step * (i0 + k);
-      l3[k] = lg[i0 + k];
-      s3[k] = sg[i0 + k];
+    /* A grid of 12 cut-offs per coordinate, then successive parabolic
+     * interpolation on log fc through the best three points (the
+     * log-likelihood is smooth there), up to 4 steps, the coordinates
+     * still stepping evaluated together. */
+    for (int j = 0; j < Z; j++) {
+      Search *c = &se[j];
+      double lg[NG], sg[NG], lm[NG];
+      int jj[NG], ib = 0;
+      for (int i = 0; i < NG; i++)
+        lm[i] = lambda_of(exp(lo + step * i), c->r_med, rate_hz), jj[i] = j;
+      for (int i = 0; i < NG; i += RTS_GRID_G)
+        filter_loglik(lg + i, sg + i, z, n, jj + i, lm + i, p0, RTS_GRID_G);
+      for (int i = 0; i < NG; i++)
+        if (lg[i] > c->best)
+          c->best = lg[i], ib = i, c->best_fc = exp(lo + step * i), c->best_s = sg[i];
+      int i0 = ib < 1 ? 0 : ib > NG - 2 ? NG - 3 : ib - 1;
+      for (int k = 0; k < 3; k++) {
+        c->t[k] = lo + step * (i0 + k);
+        c->l3[k] = lg[i0 + k];
+        c->s3[k] = sg[i0 + k];
+      }
+      c->active = 1;
     }
     for (int it = 0; it < 4; it++) {
-      double d1 = (t[1] - t[0]) * (l3[1] - l3[2]), d2 = (t[1] - t[2]) * (l3[1] - l3[0]);
-      double den = 2.0 * (d1 - d2);
-      if (!(fabs(den) > 0.0))
+      int m = 0;
+      for (int j = 0; j < Z; j++) {
+        Search *c = &se[j];
+        if (!c->active)
+          continue;
+        double *t = c->t, *l3 = c->l3;
+        double d1 = (t[1] - t[0]) * (l3[1] - l3[2]), d2 = (t[1] - t[2]) * (l3[1] - l3[0]);
+        double den = 2.0 * (d1 - d2);
+        if (!(fabs(den) > 0.0)) {
+          c->active = 0;
+          continue;
+        }
+        double tv = t[1] - ((t[1] - t[0]) * d1 - (t[1] - t[2]) * d2) / den;
+        c->tv = fmin(fmax(tv, lo), hi);
+        jl[m] = j;
+        lam[m++] = lambda_of(exp(c->tv), c->r_med, rate_hz);
+      }
+      if (!m)
         break;
-      double tv = t[1] - ((t[1] - t[0]) * d1 - (t[1] - t[2]) * d2) / den;
-      tv = fmin(fmax(tv, lo), hi);
-      double sv, lv = loglik1(&sv, z, n, j, lambda_of(exp(tv), r_med, rate_hz), p0);
-      if (lv > best)
-        best = lv, best_fc = exp(tv), best_s = sv;
-      /* Keep the three best points, ordered by t. */
-      int worst = 0;
-      for (int k = 1; k < 3; k++)
-        if (l3[k] < l3[worst])
-          worst = k;
-      if (lv <= l3[worst])
-        break;
-      t[worst] = tv, l3[worst] = lv, s3[worst] = sv;
-      for (int a2 = 0; a2 < 2; a2++)
-        for (int b2 = 0; b2 < 2 - a2; b2++)
-          if (t[b2] > t[b2 + 1]) {
-            double tt = t[b2];
-            t[b2] = t[b2 + 1], t[b2 + 1] = tt;
-            tt = l3[b2], l3[b2] = l3[b2 + 1], l3[b2 + 1] = tt;
-            tt = s3[b2], s3[b2] = s3[b2 + 1], s3[b2 + 1] = tt;
-          }
+      loglik_lanes(ll, sv, z, n, jl, lam, m, p0);
+      for (int g = 0; g < m; g++) {
+        Search *c = &se[jl[g]];
+        double lv = ll[g], svv = sv[g], tv = c->tv, *t = c->t, *l3 = c->l3, *s3 = c->s3;
+        if (lv > c->best)
+          c->best = lv, c->best_fc = exp(tv), c->best_s = svv;
+        /* Keep the three best points, ordered by t. */
+        int worst = 0;
+        for (int k = 1; k < 3; k++)
+          if (l3[k] < l3[worst])
+            worst = k;
+        if (lv <= l3[worst]) {
+          c->active = 0;
+          continue;
+        }
+        t[worst] = tv, l3[worst] = lv, s3[worst] = svv;
+        for (int a2 = 0; a2 < 2; a2++)
+          for (int b2 = 0; b2 < 2 - a2; b2++)
+            if (t[b2] > t[b2 + 1]) {
+              double tt = t[b2];
+              t[b2] = t[b2 + 1], t[b2 + 1] = tt;
+              tt = l3[b2], l3[b2] = l3[b2 + 1], l3[b2 + 1] = tt;
+              tt = s3[b2], s3[b2] = s3[b2 + 1], s3[b2 + 1] = tt;
+            }
+      }
     }
   }
-  *s = best > -HUGE_VAL && best_s > 0.0 ? best_s : fmax(sigma2, RTS_MIN_VAR);
-  *q = lambda_of(best_fc, r_med, rate_hz) * *s;
-  return best_fc;
+  for (int j = 0; j < Z; j++) {
+    Search *c = &se[j];
+    s[j] = c->best > -HUGE_VAL && c->best_s > 0.0 ? c->best_s : fmax(sigma2, RTS_MIN_VAR);
+    q[j] = lambda_of(c->best_fc, c->r_med, rate_hz) * s[j];
+    fc[j] = c->best_fc;
+  }
 }

@@ -110,16 +110,17 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
   out->cutoff_min_hz = HUGE_VAL;
   out->cutoff_max_hz = 0.0;
+  double fc[Z];
+  rts_ml_noise(q, sc, fc, z, n, sigma2, mt->rate_hz, fixed);
   for (int j = 0; j < Z; j++) {
-    double fc = rts_ml_noise(&q[j], &sc[j], z, n, j, sigma2, mt->rate_hz, fixed);
     /* At least (10 µm)² of marker noise: exact data would otherwise make
      * the filter's covariances lose their positive definiteness. */
     if (sc[j] < RTS_MIN_VAR) {
       q[j] *= RTS_MIN_VAR / sc[j];
       sc[j] = RTS_MIN_VAR;
     }
-    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fc);
-    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fc);
+    out->cutoff_min_hz = fmin(out->cutoff_min_hz, fc[j]);
+    out->cutoff_max_hz = fmax(out->cutoff_max_hz, fc[j]);
   }
   /* Steps 3 and 4 (rts_filter.c). */
   xs = malloc(sizeof(double) * N * (n + 1));
