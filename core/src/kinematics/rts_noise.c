@@ -99,12 +99,14 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
  * frames; the innermost loops run over the λ values); writes each one's
  * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g],
  * each value's arithmetic the same as alone (the same bits). On a 10 s
- * trial one value alone costs 0.31 M instructions; the grid's 12 go 2 at a
- * time (RTS_GRID_G: the pair's loops become SSE2 pairs, 0.16 M per value;
- * 4 at a time the same, 3 or 6 at a time 0.28–0.5 M, measured 2026-12-17);
- * the parabolic steps, one after the other for a coordinate, go two
- * coordinates at a time (each lane its own coordinate). */
-enum { RTS_NG = 8, RTS_GRID_G = 2 };
+ * trial one value alone costs 0.31 M instructions; G values at once go as
+ * SSE2 pairs: measured 2026-12-17 (instructions per value; CPU for the 7
+ * coordinates' searches, bench-rts-speed): 2 at a time 0.16 M, 1.43 ms;
+ * 4 at a time 0.15 M, 1.18 ms; 6 at a time 2.0 ms (registers spilled).
+ * So the grid's 12 go 4 at a time (RTS_GRID_G), and the parabolic steps,
+ * one after the other for a coordinate, go 4 coordinates at a time (each
+ * lane its own coordinate), then 2, then 1. */
+enum { RTS_NG = 8, RTS_GRID_G = 4 };
 
 #if defined(__GNUC__)
 #define RTS_INLINE __attribute__((always_inline)) inline
@@ -127,7 +129,7 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
   for (int g = 0; g < G; g++)
     prod[g] = 1.0;
   for (size_t f = 0; f < n; f++) {
-    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 (upper triangle) */
+    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 (P: its upper triangle only, P[i][c], i ≤ c) */
       RTS_UNROLL
       for (int a = 0; a < B; a++)
         RTS_UNROLL
@@ -138,14 +140,14 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
       RTS_UNROLL
       for (int a = 0; a < B; a++)
         RTS_UNROLL
-        for (int c = 0; c < B; c++) {
+        for (int c = a; c < B; c++) { /* the next step reads A's upper triangle only */
           double v[RTS_NG];
           for (int g = 0; g < G; g++)
             v[g] = P[a][c][g];
           RTS_UNROLL
           for (int k = a + 1; k < B; k++)
             for (int g = 0; g < G; g++)
-              v[g] += F[a][k] * P[k][c][g];
+              v[g] += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
           for (int g = 0; g < G; g++)
             A[a][c][g] = v[g];
         }
@@ -161,7 +163,7 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
             for (int g = 0; g < G; g++)
               v[g] += A[a][k][g] * F[c][k];
           for (int g = 0; g < G; g++)
-            P[a][c][g] = P[c][a][g] = v[g];
+            P[a][c][g] = v[g];
         }
     }
     if (!z[f].have)
@@ -201,7 +203,7 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
     double k[B][RTS_NG], p0r[B][RTS_NG];
     for (int a = 0; a < B; a++)
       for (int g = 0; g < G; g++)
-        k[a][g] = P[a][0][g] * inv[g], p0r[a][g] = P[0][a][g];
+        k[a][g] = P[0][a][g] * inv[g], p0r[a][g] = P[0][a][g];
     RTS_UNROLL
     for (int a = 0; a < B; a++) {
       for (int g = 0; g < G; g++)
@@ -209,7 +211,7 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
       RTS_UNROLL
       for (int c = a; c < B; c++)
         for (int g = 0; g < G; g++)
-          P[a][c][g] = P[c][a][g] = P[a][c][g] - k[a][g] * p0r[c][g];
+          P[a][c][g] = P[a][c][g] - k[a][g] * p0r[c][g];
     }
     n_meas++;
   }
@@ -238,6 +240,8 @@ static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, con
                          const double *lam, int m, double p0)
 {
   int g = 0;
+  for (; g + 3 < m; g += 4)
+    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 4);
   for (; g + 1 < m; g += 2)
     filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2);
   if (g < m)
