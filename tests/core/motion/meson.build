@@ -36,6 +36,14 @@ test('core-motion-rts_filter',
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
 
+# issue 9: the RTS kinematics' likelihood search (private header) against a
+# plain scalar Kalman filter's likelihood over a dense grid of cut-offs.
+test('core-motion-rts_noise',
+  executable('test-core-motion-rts_noise', 'test_rts_noise.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
+
 # issue 9: the rts kinematics' per-frame angles unwrapped (2 px, 2 cm clusters).
 test('core-motion-rts_unwrap',
   executable('test-core-motion-rts_unwrap', 'test_rts_unwrap.c',
