@@ -91,16 +91,22 @@ static void transpose_half(double *P, int up)
 {
   for (int r = 0; r < NS; r += 2) {
     double *d = P + r * NS + r;
-    if (up)
+    if (up) {
       d[NS] = d[1];
-    else
+      for (int c = r + 2; c < NS; c += 2) {
+        double *u = P + r * NS + c, *l = P + c * NS + r;
+        V2 a = v2_ld(u), b = v2_ld(u + NS);
+        v2_st(l, v2_lo(a, b));
+        v2_st(l + NS, v2_hi(a, b));
+      }
+    } else {
       d[1] = d[NS];
-    for (int c = r + 2; c < NS; c += 2) {
-      double *u = P + r * NS + c, *l = P + c * NS + r;
-      double *from = up ? u : l, *to = up ? l : u;
-      V2 a = v2_ld(from), b = v2_ld(from + NS);
-      v2_st(to, v2_lo(a, b));
-      v2_st(to + NS, v2_hi(a, b));
+      for (int c = r + 2; c < NS; c += 2) {
+        double *u = P + r * NS + c, *l = P + c * NS + r;
+        V2 a = v2_ld(l), b = v2_ld(l + NS);
+        v2_st(u, v2_lo(a, b));
+        v2_st(u + NS, v2_hi(a, b));
+      }
     }
   }
 }
