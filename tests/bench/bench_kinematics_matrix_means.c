@@ -16,7 +16,9 @@
  * component's true range (and its share of its joint's net-moment range,
  * joint_metric.h); rts against the same bar; then the worst mean of the
  * default and of rts under both measures (DESIGN §6), and how often rts's
- * is the higher. With MEANS_LIST=1 every loss, and every condition-
+ * is the higher. MEANS_EXACT_STATIC=1: every static trial without noise
+ * (an experiment: how much of the worst cases is the static trial's frame
+ * error). With MEANS_LIST=1 every loss, and every condition-
  * component where rts's mean is above 1.1 × the default's, is listed on
  * stderr. Not a test: it prints figures. */
 #include "armdyn/analysis.h"
@@ -70,6 +72,10 @@ static int one_draw(double e[NP * 7], double je[14], const AdVlabTrial *t, int n
                         (uint64_t)d * 1000003u);
   AdTrc *st, *dy;
   mc_measure(&st, &dy, t, noise[ni], ni < 3, &rng);
+  if (st && getenv("MEANS_EXACT_STATIC")) { /* experiment: the static trial without noise */
+    ad_trc_free(st);
+    st = ml_trc_3d(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
+  }
   int ok = st && dy;
   for (int p = 0; p < NP; p++) {
     AdAnalysisOptions o = ad_analysis_default_options();
