@@ -135,10 +135,15 @@ enum {
   AD_TRACK_FLAG_SEARCHING = 1 << 11, /* lost too long, but its cluster mates are seen: it is
                                         no longer followed (LOST) and its predicted place is
                                         watched for it (see relock_frames) */
-  AD_TRACK_FLAG_RELOCKED = 1 << 12   /* TRACKED again after SEARCHING: one blob, no other
+  AD_TRACK_FLAG_RELOCKED = 1 << 12,  /* TRACKED again after SEARCHING: one blob, no other
                                         marker's, of its size and contrast, stayed at its
                                         cluster's prediction with a steady offset for
                                         relock_frames frames (the frames before are gaps) */
+  AD_TRACK_FLAG_CONFIRMED = 1 << 13  /* TRACKED by both cameras together (ad_tracker_pair_step):
+                                        UNCERTAIN in this view (the flags above say why), but
+                                        its ray meets the other camera's TRACKED position, its
+                                        segment's learnt 3D distances hold and no other marker
+                                        is near it */
 };
 
 typedef enum {

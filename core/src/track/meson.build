@@ -15,6 +15,7 @@ core_sources += files(
   'tracker_stereo_joint.c',
   'tracker_pair.c',
   'tracker_pair_joint.c',
+  'tracker_confirm.c',
   'track_clusters.c',
   'epipolar.c',
   'sync_audio.c',

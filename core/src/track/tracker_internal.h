@@ -199,4 +199,10 @@ void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, A
 void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
                        AdTrackPoint *const out[2]);
 
+/* Both cameras (tracker_confirm.c): last, an UNCERTAIN position whose rays
+ * meet the other camera's TRACKED one, whose segment keeps its learnt 3D
+ * distances and whose blob no other marker is near made TRACKED (flag
+ * CONFIRMED) in out[k] only; scratch: 2 n bytes. */
+void ad_trk_confirm(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch);
+
 #endif

@@ -25,6 +25,7 @@ struct AdTrackerPair {
   size_t n;
   Marker *saved;
   double *uv; /* n × 2 px */
+  unsigned char *mark; /* 2 n: tracker_confirm.c's scratch */
   long steps;
 };
 
@@ -38,7 +39,8 @@ AdTrackerPair *ad_tracker_pair_new(AdTracker *camera0, AdTracker *camera1)
   p->t[0] = camera0, p->t[1] = camera1, p->n = camera0->n;
   p->saved = malloc(p->n * sizeof *p->saved);
   p->uv = malloc(2 * p->n * sizeof *p->uv);
-  if (!p->saved || !p->uv) {
+  p->mark = malloc(2 * p->n + 1);
+  if (!p->saved || !p->uv || !p->mark) {
     ad_tracker_pair_free(p);
     return NULL;
   }
@@ -51,6 +53,7 @@ void ad_tracker_pair_free(AdTrackerPair *p)
     return;
   free(p->saved);
   free(p->uv);
+  free(p->mark);
   free(p);
 }
 
@@ -93,5 +96,7 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
     return st;
   /* A segment lost in both views: searched in both (tracker_pair_joint.c). */
   ad_trk_pair_joint(p->t, frame, out);
+  /* An UNCERTAIN position both views and its segment confirm (tracker_confirm.c). */
+  ad_trk_confirm(p->t, out, p->mark);
   return AD_OK;
 }

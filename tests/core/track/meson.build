@@ -17,3 +17,9 @@ test('core-track-tracker_joint',
   executable('test-core-track-tracker_joint', 'test_tracker_joint.c',
     include_directories: test_inc, dependencies: core_dep),
   suite: ['core', 'slow'], env: test_env, timeout: 600)
+
+# an UNCERTAIN position confirmed by both cameras and its segment (slow: 8 pair runs)
+test('core-track-tracker_confirm',
+  executable('test-core-track-tracker_confirm', 'test_tracker_confirm.c',
+    include_directories: test_inc, dependencies: core_dep),
+  suite: ['core', 'slow'], env: test_env, timeout: 600)

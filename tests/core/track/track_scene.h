@@ -56,6 +56,11 @@ typedef struct {
   int crossing;           /* 1: add the crossing pair */
   unsigned arm_mask;      /* which of the 9 arm markers are drawn (bit i: protocol marker i) */
   int no_clusters;        /* 1: the tracker is not told which markers share a segment */
+  int dim_marker;         /* marker drawn dimmer in camera dim_camera for dim_frames (-1: none) */
+  int dim_camera;
+  long dim_from, dim_frames;
+  double dim_level;       /* its contrast there against the others' (0 … 1) */
+  double dim_other_level; /* the same in the other camera at those frames (0: not drawn) */
   unsigned long long seed;
 } TsConfig;
 
@@ -79,7 +84,7 @@ static TsConfig ts_default_config(void)
   TsConfig c = {.res = AD_VLAB_VGA, .distorted = 0, .motion = AD_MOTION_REACH, .n_frames = 180,
                 .marker_radius_m = 0.0125, .noise_sigma = 3.0, .edge_px = 1.5, .n_clutter = 30,
                 .occluded = 4, .occ_from = 60, .occ_frames = 16, .crossing = 1, .arm_mask = 0x1ff,
-                .seed = 11};
+                .dim_marker = -1, .dim_other_level = 1.0, .seed = 11};
   return c;
 }
 
@@ -131,7 +136,8 @@ static TsScene *ts_new(const TsConfig *c)
     s->cluster[j] = -1;
   s->X = malloc(c->n_frames * s->n_markers * sizeof *s->X);
   s->noise = malloc(TS_NOISE_TABLE * sizeof *s->noise);
-  s->buf = malloc((size_t)s->cam[0].width_px * (size_t)s->cam[0].height_px * sizeof *s->buf);
+  /* Twice the image: the second half is a dimmed marker's coverage. */
+  s->buf = malloc(2 * (size_t)s->cam[0].width_px * (size_t)s->cam[0].height_px * sizeof *s->buf);
   s->cov = malloc((size_t)s->cam[0].width_px * (size_t)s->cam[0].height_px * sizeof *s->cov);
   if (!s->X || !s->noise || !s->buf || !s->cov) {
     ts_free(s);
@@ -308,12 +314,22 @@ static void ts_render(TsScene *s, int k, long f, AdImage8 *img, double *truth, i
     if (ad_vlab_project(cam, s->X[(size_t)f * n + m], &(double){0}, &(double){0}) != 0)
       continue;
     double r = ts_image_radius(cam, s->X[(size_t)f * n + m], c->marker_radius_m);
+    int dim = (int)m == c->dim_marker && f >= c->dim_from && f < c->dim_from + c->dim_frames &&
+              (k == c->dim_camera || c->dim_other_level < 1.0);
+    double level = k == c->dim_camera ? c->dim_level : c->dim_other_level;
+    /* A dimmed marker: its own coverage, capped at dim_level. */
+    float *acc = dim ? s->buf + (size_t)w * (size_t)h : s->cov;
+    if (dim)
+      memset(acc, 0, (size_t)w * (size_t)h * sizeof *acc);
     for (int e = 0; e < 5; e++) {
       double u, v;
       AdVec3 Y = ts_marker_at(s, (size_t)f, m, 0.125 * (e - 2));
       if (ad_vlab_project(cam, Y, &u, &v) == 0)
-        ts_disc(s, s->cov, w, h, u, v, r, c->edge_px, 250.0, 0.2);
+        ts_disc(s, acc, w, h, u, v, r, c->edge_px, 250.0, 0.2);
     }
+    for (size_t p = 0; dim && p < (size_t)w * (size_t)h; p++)
+      if (acc[p] > 0)
+        s->cov[p] = fmaxf(s->cov[p], (acc[p] > 1 ? 1.0f : acc[p]) * (float)level);
   }
   for (size_t p = 0; p < (size_t)w * (size_t)h; p++)
     if (s->cov[p] > 0)

@@ -1,0 +1,128 @@
+/* tracker_confirm.c — an UNCERTAIN position confirmed by both cameras and
+ * its rigid segment (track.h: ad_tracker_pair_step, AD_TRACK_FLAG_CONFIRMED).
+ *
+ * Where it sits: the last stage of ad_tracker_pair_step (tracker_pair.c),
+ * after both cameras have stepped the frame and the two views' joint
+ * search (tracker_pair_joint.c) has run. It changes the frame's outcome
+ * only (state and flag), never a tracker's filter, clusters or learnt
+ * distances: what the next frames see is what they saw before.
+ *
+ * Why: measured on the virtual lab (8 runs, no click after the seeds),
+ * ≈ 570 positions within 1 px of the truth are UNCERTAIN — the blob's
+ * contrast or size changed (QUALITY), the marker was just found again
+ * (REACQUIRED), the blob sat at the gate's edge (JUMP) — and count as
+ * misses. Each rule is right to doubt a single view; the other view and
+ * the segment's rigidity are independent evidence. Marker i's UNCERTAIN
+ * position x in camera k becomes TRACKED (flag CONFIRMED, its other flags
+ * kept) only when all of these hold:
+ *   1. its flags are at most QUALITY, REACQUIRED, JUMP and RIGID (never
+ *      SHARED, SPLIT, AMBIGUOUS, EPIPOLAR, a seed, a stop);
+ *   2. the other camera has i TRACKED this frame, and the two rays meet:
+ *      the triangulated point X_i (ad_recon_point) reprojects within
+ *      CONFIRM_RAY_PX × scale (RMS of both views) — x lies on the other
+ *      camera's epipolar line;
+ *   3. every cluster mate j of i TRACKED in both views (at least one) is
+ *      at its learnt 3D distance: | |X_i − X_j| − d_ij | ≤ δ_ij
+ *      (ad_trk_learnt_distance: max(3 %, 3 σ)); none breaks it. The
+ *      ray condition fixes x across the epipolar line, the distances along
+ *      it (a shift along the line moves X_i in depth);
+ *   4. no other marker's position (any state) in camera k is within
+ *      CONFIRM_APART × (r_i + r_j) of x (radii of their blobs, at least
+ *      2 px × scale each): the blob is not shared with another ball.
+ * The rule reads the frame's positions as the steps left them, so a
+ * position confirmed here does not confirm another.
+ * Measured (8 virtual-lab runs, README "Tracking and synchronisation"):
+ * 182 positions confirmed, all within 1 px of the truth (160 within
+ * 0.5 px). The margins: with the nearest other marker allowed at 1.0 ×
+ * the radii instead of 1.5 ×, 4 confirmed positions were 1.0–1.9 px off
+ * (FA3 of the reach next to the hand); asking two mates instead of one
+ * confirmed 105; the ray's 0.5 px or 1 px changed nothing. */
+#include <math.h>
+
+#include "armdyn/reconstruct.h"
+#include "tracker_internal.h"
+
+#define CONFIRM_RAY_PX 0.5  /* px at 640 × 480: the rays' reprojection RMS */
+#define CONFIRM_APART 1.5   /* sum of the radii: the nearest other marker */
+#define CONFIRM_MIN_MATES 1
+
+static const unsigned allowed = AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_REACQUIRED |
+                                AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
+
+/* Marker i's 3D point from both views' positions (camera k's tracker t),
+ * 0 when the rays do not meet within the tolerance. */
+static int meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
+                AdVec3 *X)
+{
+  AdDltCamera cams[2] = {t->self, t->other};
+  AdReconOptions ro = ad_recon_default_options();
+  double uv[4] = {here->u_px, here->v_px, there->u_px, there->v_px}, res = NAN;
+  int nv = 0;
+  return ad_recon_point(X, &res, &nv, cams, 2, uv, &ro) == AD_OK && nv == 2 &&
+         ad_v3_isfinite(*X) && res <= CONFIRM_RAY_PX * t->scale;
+}
+
+static double blob_radius(const AdTracker *t, const AdTrackPoint *p)
+{
+  return fmax(isfinite(p->radius_px) ? p->radius_px : 0.0, 2.0 * t->scale);
+}
+
+/* Condition 4: no other marker's position near marker i's in this view. */
+static int apart(const AdTracker *t, size_t i, const AdTrackPoint *out)
+{
+  double ri = blob_radius(t, &out[i]);
+  for (size_t j = 0; j < t->n; j++) {
+    if (j == i || out[j].state == AD_TRACK_LOST || !isfinite(out[j].u_px))
+      continue;
+    double d = hypot(out[j].u_px - out[i].u_px, out[j].v_px - out[i].v_px);
+    if (d < CONFIRM_APART * (ri + blob_radius(t, &out[j])))
+      return 0;
+  }
+  return 1;
+}
+
+/* Conditions 1–4 for marker i of camera k (t its tracker, out its frame,
+ * other the other camera's frame). */
+static int confirmed(const AdTracker *t, size_t i, const AdTrackPoint *out,
+                     const AdTrackPoint *other)
+{
+  const AdTrackPoint *p = &out[i];
+  if (p->state != AD_TRACK_UNCERTAIN || (p->flags & ~allowed) || !isfinite(p->u_px) ||
+      other[i].state != AD_TRACK_TRACKED || !t->stereo || !t->mate)
+    return 0;
+  AdVec3 Xi;
+  if (!meet(t, p, &other[i], &Xi) || !apart(t, i, out))
+    return 0;
+  int held = 0;
+  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+    if (j < 0 || out[j].state != AD_TRACK_TRACKED || other[j].state != AD_TRACK_TRACKED)
+      continue;
+    AdVec3 Xj;
+    double mean, tol;
+    if (!ad_trk_learnt_distance(t, i, (size_t)j, &mean, &tol))
+      return 0;
+    if (!meet(t, &out[j], &other[j], &Xj) || fabs(ad_v3_norm(ad_v3_sub(Xi, Xj)) - mean) > tol)
+      return 0;
+    held++;
+  }
+  return held >= CONFIRM_MIN_MATES;
+}
+
+void ad_trk_confirm(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch)
+{
+  if (!t[0]->stereo || !t[1]->stereo)
+    return;
+  size_t n = t[0]->n;
+  /* Decided on the steps' states first, then applied. */
+  unsigned char *mark[2] = {scratch, scratch + n};
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < n; i++)
+      mark[k][i] = (unsigned char)confirmed(t[k], i, out[k], out[1 - k]);
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < n; i++)
+      if (mark[k][i]) {
+        out[k][i].state = AD_TRACK_TRACKED;
+        out[k][i].flags |= AD_TRACK_FLAG_CONFIRMED;
+      }
+}
