@@ -13,7 +13,14 @@ click, and scored against the renderer's truth (track_vlab_score.py).
     within 1 px with no click after the seeds, both directions (measured
     78.9 / 79.3 %; one camera alone, `track` without --calib: 76.3 /
     73.9 %, which the old code gave with no way to track both together);
-  - neither camera worse than tracked alone (1 point of slack).
+  - neither camera worse than tracked alone (1 point of slack);
+  - both cameras >= 88 % within 1 px, both directions: the hand lost in
+    both views in the fast part is found again where the lift ends, from
+    the forearm seen in both views in 3D (tracker_next3d.c) and with the
+    ball's contrast back up to its peak after the blur (measured 89.7 /
+    91.1 % camera 1, 89.0 / 91.0 % camera 2; the old code 84.3 / 86.9 %
+    and 82.2 / 80.8 %, the camera-2 hand searching for the last 85-90
+    frames of the run with its prediction 57-82 px off).
 """
 import os
 import subprocess
@@ -55,8 +62,7 @@ with tempfile.TemporaryDirectory() as d:
             check(off3 == 0, "camera %d %s: %d tracked rows > 3 px off" % (c + 1, way, off3))
             check(share >= mono - 0.01, "camera %d %s: %.2f %% together, %.2f %% alone" %
                   (c + 1, way, 100 * share, 100 * mono))
-            if c == 0:
-                check(share >= 0.78, "camera 1 %s: %.2f %% within 1 px" % (way, 100 * share))
+            check(share >= 0.88, "camera %d %s: %.2f %% within 1 px" % (c + 1, way, 100 * share))
     # Bad input: two videos need --calib; a third --video is refused.
     p = subprocess.run([CLI, "track", "--video", videos[0], "--video", videos[1],
                         "--seed", "a.csv", "--seed", "b.csv", "--out", "x.csv", "--out", "y.csv"],

@@ -16,6 +16,7 @@ core_sources += files(
   'tracker_pair.c',
   'tracker_pair_joint.c',
   'tracker_confirm.c',
+  'tracker_next3d.c',
   'track_clusters.c',
   'epipolar.c',
   'sync_audio.c',

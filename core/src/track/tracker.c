@@ -342,6 +342,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
     ad_trk_conclude(t, i, other_uv ? other_uv + 2 * i : NULL, p);
   }
   ad_trk_stereo_now(t, other_uv, out);
+  ad_trk_next3d_record(t);
   ad_trk_reacquire(t, frame, other_uv, out);
   ad_trk_rigid_record(t, out);
   return AD_OK;

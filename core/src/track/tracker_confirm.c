@@ -32,7 +32,7 @@
  * The rule reads the frame's positions as the steps left them, so a
  * position confirmed here does not confirm another.
  * Measured (8 virtual-lab runs, README "Tracking and synchronisation"):
- * 182 positions confirmed, all within 1 px of the truth (160 within
+ * 187 positions confirmed, all within 1 px of the truth (164 within
  * 0.5 px). The margins: with the nearest other marker allowed at 1.0 ×
  * the radii instead of 1.5 ×, 4 confirmed positions were 1.0–1.9 px off
  * (FA3 of the reach next to the hand); asking two mates instead of one

@@ -44,6 +44,7 @@ typedef struct {
   int fresh;                  /* the first frame after its seed is being judged */
   int stereo_now;             /* the prediction is the other camera's (3D) this frame */
   double contrast_avg;        /* grey levels, running contrast of the matched blobs */
+  double contrast_peak;       /* grey levels, the highest contrast_avg so far */
   int cluster;                /* rigid cluster, -1 none (tracker_rigid.c) */
   int rigid_now;              /* (ru, rv) ± rs: the cluster's prediction this frame */
   int rigid_settled;          /* this frame's match was settled by it */
@@ -72,6 +73,15 @@ typedef struct {
    * here and seen by the other camera), m, lab. */
   int X_ok;
   AdVec3 X_now;
+  /* Its 3D point in the frame of the previous (0) and the next (1)
+   * segment's markers when last seen with them in both views
+   * (tracker_next3d.c). */
+  double n3_rel[2][3];
+  int n3_ok[2];
+  double n3_anchor[2][3];     /* the first of the frames in a row where it stayed put there */
+  int n3_run[2];              /* their count */
+  int n3_now;                 /* this frame's prediction from it: (n3u, n3v) ± n3s, px */
+  double n3u, n3v, n3s;
 } Marker;
 
 struct AdTracker {
@@ -179,6 +189,13 @@ int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean,
  * placed, 0 when not unique. */
 int ad_trk_stereo_joint(AdTracker *t, int c, const AdImage8 *img, const double *other_uv,
                         const AdTrackPoint *out);
+
+/* The next segment in 3D (tracker_next3d.c): after ad_trk_stereo_now,
+ * each marker seen in both views kept in the frame of its neighbouring
+ * segments' markers seen in both views; the prediction (u, v) ± s of marker
+ * i from them this frame, 0 when there is none. */
+void ad_trk_next3d_record(AdTracker *t);
+int ad_trk_next3d_predict(const AdTracker *t, size_t i, double *u, double *v, double *s);
 
 /* Re-acquisition (tracker_reacquire.c): a marker that must stop stops
  * (STOPPED), or — with a cluster to predict it — goes dormant (SEARCHING);

@@ -70,6 +70,7 @@ void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
       m->radius_avg = m->radius_avg > 0 ? 0.8 * m->radius_avg + 0.2 * b->radius_px : b->radius_px;
       m->contrast_avg = m->contrast_avg > 0 ? 0.8 * m->contrast_avg + 0.2 * b->contrast
                                             : b->contrast;
+      m->contrast_peak = fmax(m->contrast_peak, m->contrast_avg);
       if (m->blind_run >= 1)
         m->reacquire_left = m->rigid_settled ? 0 : t->o.reacquire_frames;
       m->lost_run = m->blind_run = m->hidden_run = 0;

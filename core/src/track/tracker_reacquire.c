@@ -15,7 +15,11 @@
  * again by the filter from there) once, for relock_frames consecutive
  * frames, exactly one blob lay within the gate g of the prediction, and
  *   - it is round enough (quality ≥ min_quality), of the marker's running
- *     radius (within max_size_change) and contrast (within 1.5 ×);
+ *     radius (within max_size_change) and contrast (within 1.5 ×; above
+ *     it, up to 1.5 × the highest running contrast the marker had: motion
+ *     blur dims a ball in a fast swing, and the virtual lab's hand, still
+ *     again after the lift, was 2.2–2.8 × its running contrast, learnt in
+ *     the blur, for 80 frames of search);
  *   - no other blob lies within 2 g + both radii of it (not merged, not
  *     touched, nothing the marker could be instead);
  *   - it is no other marker's: not the blob of any other marker's position
@@ -209,8 +213,8 @@ static int pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
   if (b->quality < t->o.min_quality ||
       (m->radius_avg > 0 && (b->radius_px > t->o.max_size_change * m->radius_avg ||
                              b->radius_px * t->o.max_size_change < m->radius_avg)) ||
-      (m->contrast_avg > 0 &&
-       (b->contrast > 1.5 * m->contrast_avg || 1.5 * b->contrast < m->contrast_avg)))
+      (m->contrast_avg > 0 && (b->contrast > 1.5 * fmax(m->contrast_avg, m->contrast_peak) ||
+                               1.5 * b->contrast < m->contrast_avg)))
     merged = 1;
   if (merged) {
     AdBlob f = *b;
@@ -256,7 +260,13 @@ void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, A
   m->fresh = 0;
   m->n_X = 0;
   m->radius_avg = m->radius_avg > 0 ? 0.8 * m->radius_avg + 0.2 * b->radius_px : b->radius_px;
-  m->contrast_avg = m->contrast_avg > 0 ? 0.8 * m->contrast_avg + 0.2 * b->contrast : b->contrast;
+  /* Brighter than its running contrast (taken up to its peak, pick_blob):
+   * its own contrast from here, else every next frame's blob would be a
+   * contrast change (QUALITY) again. */
+  int brighter = m->contrast_avg > 0 && b->contrast > 1.5 * m->contrast_avg;
+  m->contrast_avg = m->contrast_avg > 0 && !brighter ? 0.8 * m->contrast_avg + 0.2 * b->contrast
+                                                     : b->contrast;
+  m->contrast_peak = fmax(m->contrast_peak, m->contrast_avg);
   t->owner[ad_trk_blob_id(t, b->u_px, b->v_px)] = (int)i;
   p->state = AD_TRACK_TRACKED;
   p->flags = AD_TRACK_FLAG_RELOCKED | AD_TRACK_FLAG_RIGID;
@@ -353,6 +363,9 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     else if (ns < 0)
       m->qu = m->qv = m->qs = NAN, how = 0; /* two places with a blob: neither */
     m->q_next = how == 2;
+    /* Where the ray does not fix it: the neighbouring segment in 3D too
+     * (tracker_next3d.c), tried first below. */
+    m->n3_now = ns != 1 && ad_trk_next3d_predict(t, i, &m->n3u, &m->n3v, &m->n3s);
   }
   if (!any)
     return;
@@ -362,8 +375,19 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     ad_trk_stereo_joint(t, c, img, other_uv, out);
   for (size_t i = 0; i < t->n; i++) {
     Marker *m = &t->m[i];
+    const double *ouv = other_uv ? other_uv + 2 * i : NULL;
+    if (m->dormant && m->n3_now && !m->joint_now) {
+      /* The 3D prediction of the neighbouring segment first; a blob there
+       * makes it the prediction, else the 2D one is tried as before. */
+      double u = m->qu, v = m->qv, sg = m->qs;
+      int next = m->q_next;
+      m->qu = m->n3u, m->qv = m->n3v, m->qs = m->n3s, m->q_next = 1;
+      if ((m->pick_ok = pick_blob(t, i, img, ouv, out, &m->pick) >= 0))
+        continue;
+      m->qu = u, m->qv = v, m->qs = sg, m->q_next = next;
+    }
     if (m->dormant && isfinite(m->qu))
-      m->pick_ok = pick_blob(t, i, img, other_uv ? other_uv + 2 * i : NULL, out, &m->pick) >= 0;
+      m->pick_ok = pick_blob(t, i, img, ouv, out, &m->pick) >= 0;
   }
   for (int c = 0; c <= max_c; c++)
     check_together(t, c);
