@@ -452,8 +452,8 @@ static void test_owned_range(void)
                           .hidden = hidden},
                          {.label = "B", .n = N, .rate_hz = 20, .y = b,
                           .color = AD_COLOR_VERMILION}};
-    AdPlotRange r[2] = {{"norm A", 0.15, 0.25, AD_COLOR_BLUE, 1},
-                        {"alone", -0.22, -0.2, AD_COLOR_BLUISH_GREEN, 0}};
+    AdPlotRange r[2] = {{"norm A", 0.15, 0.25, AD_COLOR_BLUE, 1, false},
+                        {"alone", -0.22, -0.2, AD_COLOR_BLUISH_GREEN, 0, false}};
     AdPlot p = ad_plot_default();
     p.series = s;
     p.n_series = 2;
@@ -502,7 +502,7 @@ static void test_far_range(void)
           y[i] = 0.5 * sign * sine(i / 20.0) * sine(i / 20.0);
         double c = side * (near ? 0.35 : 25.0);
         AdPlotSeries s = {.label = "M", .n = N, .rate_hz = 20, .y = y, .color = AD_COLOR_BLUE};
-        AdPlotRange r = {"norm", c - 0.1, c + 0.1, AD_COLOR_VERMILION, 1};
+        AdPlotRange r = {"norm", c - 0.1, c + 0.1, AD_COLOR_VERMILION, 1, false};
         AdPlot p = ad_plot_default();
         p.series = &s;
         p.n_series = 1;
@@ -537,6 +537,121 @@ static void test_far_range(void)
         }
         cairo_surface_destroy(im.s);
       }
+}
+
+/* Norms of several series (AdPlotRange.norm; look7): each a bar in its own
+ * lane right of the plot area, in its series' colour, so that overlapping
+ * norms (here all three share 0.25 … 0.35) cover neither each other nor
+ * the curves: inside the area, where no curve passes, it stays white at
+ * the norms' height; the lanes' full-colour pixels (their mean lines) lie
+ * in disjoint columns right of the area; a hidden series' norm is not
+ * drawn. Before, every norm was shaded across the area, the last on top. */
+static void test_norm_lanes(void)
+{
+  enum { N = 200 };
+  static double y[N];
+  for (int i = 0; i < N; i++)
+    y[i] = 0.5 * sin(2 * PI * i / (double)N); /* −0.5 at i = 150 */
+  static const AdColor col[3] = {AD_COLOR_BLUE, AD_COLOR_VERMILION, AD_COLOR_BLUISH_GREEN};
+  for (int hidden = -1; hidden < 3; hidden++) {
+    AdPlotSeries s[3];
+    AdPlotRange r[3];
+    for (int k = 0; k < 3; k++) {
+      s[k] = (AdPlotSeries){.label = "M", .n = N, .rate_hz = 20, .y = y, .color = col[k],
+                            .hidden = k == hidden};
+      r[k] = (AdPlotRange){"norm", 0.2 + 0.02 * k, 0.35 + 0.03 * k, col[k], k + 1, true};
+    }
+    AdPlot p = ad_plot_default();
+    p.series = s;
+    p.n_series = 3;
+    p.ranges = r;
+    p.n_ranges = 3;
+    Image im = image_new();
+    cairo_t *cr = cairo_create(im.s);
+    AdPlotLayout l;
+    ad_plot_render_layout(cr, &p, W, H, &l);
+    cairo_destroy(cr);
+    image_done(&im);
+    AD_CHECK_MSG(l.y_max >= 0.41, "axis %.2f … %.2f leaves the norms out", l.y_min, l.y_max);
+    int x = (int)ad_plot_layout_x_of(&l, 151 / 20.0), yn = (int)ad_plot_layout_y_of(&l, 0.27);
+    AD_CHECK_MSG(is_white(&im, x, yn), "a norm shaded inside the area (hidden %d)", hidden);
+    int x_right = (int)ceil(l.area_x + l.area_w) + 2, prev_hi = -1;
+    for (int k = 0; k < 3; k++) {
+      int lo = W, hi = -1, n = 0;
+      for (int xx = x_right; xx < W; xx++)
+        for (int yy = (int)l.area_y; yy < (int)(l.area_y + l.area_h); yy++)
+          if (is_color(&im, xx, yy, col[k], 30))
+            n++, lo = xx < lo ? xx : lo, hi = xx > hi ? xx : hi;
+      if (k == hidden) {
+        AD_CHECK_MSG(n == 0, "the hidden series' norm drawn (%d px)", n);
+        continue;
+      }
+      AD_CHECK_MSG(n >= 4, "norm %d: %d px of its colour right of the area (hidden %d)", k, n,
+                   hidden);
+      AD_CHECK_MSG(n == 0 || lo > prev_hi, "norm %d at x %d … %d overlaps the lane before (…%d)",
+                   k, lo, hi, prev_hi);
+      if (n > 0)
+        prev_hi = hi;
+    }
+    AD_CHECK(l.n_legend == 6);
+    cairo_surface_destroy(im.s);
+  }
+}
+
+/* Columns holding colour c in rows y0 … y1 of the area: the width of an
+ * off-scale marker and its value. */
+static int ink_columns(const Image *im, const AdPlotLayout *l, int y0, int y1, AdColor c)
+{
+  int n = 0;
+  for (int x = (int)l->area_x; x < (int)(l->area_x + l->area_w); x++)
+    n += count_color(im, x, x, y0, y1, c, 90) > 0;
+  return n;
+}
+
+/* An off-scale norm's marker reads the norm as a table of norms states
+ * it, a magnitude (the arrow gives the direction): "25.4 ▼" for a norm
+ * put below zero by a negative peak, where it read "−25.4 ▼" beside a
+ * table that says 25.4 N·m (look6's tour). The marker of a norm at −25 is
+ * as wide as that of the norm at +25 (no minus sign); a plain range keeps
+ * its sign (wider below). */
+static void test_norm_marker_sign(void)
+{
+  enum { N = 200 };
+  static double y[N];
+  for (int norm = 0; norm <= 1; norm++) {
+    int width[2];
+    for (int side = 0; side <= 1; side++) {
+      double c = side ? 25.4 : -25.4;
+      for (int i = 0; i < N; i++)
+        y[i] = (side ? 0.5 : -0.5) * sin(PI * i / (double)N);
+      AdPlotSeries s = {.label = "M", .n = N, .rate_hz = 20, .y = y, .color = AD_COLOR_BLUE};
+      AdPlotRange r = {"norm", c - 0.4, c + 0.4, AD_COLOR_VERMILION, 1, norm};
+      AdPlot p = ad_plot_default();
+      p.series = &s;
+      p.n_series = 1;
+      p.ranges = &r;
+      p.n_ranges = 1;
+      Image im = image_new();
+      cairo_t *cr = cairo_create(im.s);
+      AdPlotLayout l;
+      ad_plot_render_layout(cr, &p, W, H, &l);
+      cairo_destroy(cr);
+      image_done(&im);
+      int y0 = side ? (int)l.area_y : (int)(l.area_y + l.area_h - 20);
+      width[side] = ink_columns(&im, &l, y0, y0 + 20, AD_COLOR_VERMILION);
+      cairo_surface_destroy(im.s);
+    }
+    printf("# off-scale marker %s: %d px wide below, %d above\n", norm ? "norm" : "range",
+           width[0], width[1]);
+    AD_CHECK_MSG(width[1] > 10, "no marker above (%d px)", width[1]);
+    if (norm)
+      AD_CHECK_MSG(abs(width[0] - width[1]) <= 1,
+                   "the norm's marker below is %d px wide, above %d: a sign printed", width[0],
+                   width[1]);
+    else
+      AD_CHECK_MSG(width[0] >= width[1] + 3, "a plain range's marker lost its sign (%d, %d)",
+                   width[0], width[1]);
+  }
 }
 
 static void test_empty(void)
@@ -874,6 +989,8 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_toggle_band_cursor);
   AD_TEST_RUN(test_owned_range);
   AD_TEST_RUN(test_far_range);
+  AD_TEST_RUN(test_norm_lanes);
+  AD_TEST_RUN(test_norm_marker_sign);
   AD_TEST_RUN(test_empty);
   AD_TEST_RUN(test_workspace);
   AD_TEST_RUN(test_workspace_labels);

@@ -330,3 +330,10 @@ test_results_demand = executable('test-results-demand', 'test-results-demand.c',
   install: false)
 test('results-demand-chart', test_results_demand,
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
+# look7: the moments plot's norms, none for a noise-level peak.
+test_results_norms = executable('test-results-norms', 'test-results-norms.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+test('results-norm-bands', test_results_norms,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)

@@ -648,13 +648,18 @@ static void check_norm_bands(AdPlotView *moments, GtkWidget *peaks, double age)
     g_autofree char *moment = g_strndup(qi->series, strlen(qi->series) - strlen("_moment"));
     double mean = NAN, sd = NAN;
     gboolean has = peak != 0 && norm_of(moment, peak > 0 ? 1 : -1, age, &mean, &sd);
+    /* no band under core's counting floor (controls.h: 0.05 N·m) */
+    gboolean band = has && fabs(peak) >= 0.05;
     const AdPlotRange *r = NULL;
     for (size_t k = 0; k < pl->n_ranges; k++)
       if (pl->ranges[k].owner == (int)si + 1)
         r = &pl->ranges[k];
-    AD_CHECK_MSG(has == (r != NULL), "%s: norm %d, band %d", moment, has, r != NULL);
+    AD_CHECK_MSG(band == (r != NULL), "%s: norm %d (peak %.3f), band %d", moment, has, peak,
+                 r != NULL);
     /* The table's row of this moment (same order as the plot's series). */
     g_autofree char *row_norm = cell(peaks, (int)si, 4);
+    if (has && !band)
+      continue;
     if (!has || !r) {
       AD_CHECK_MSG(g_strcmp0(row_norm, "—") == 0, "%s: no norm, the table says %s", moment,
                    row_norm);

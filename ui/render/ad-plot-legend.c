@@ -1,7 +1,8 @@
 /* ad-plot-legend.c — the legend of a time-series plot (ui/render, no
  * GTK): one entry per labelled series and range, in rows under the axis;
  * a toggled-off series (and a range that belongs to it) greyed and struck
- * through, so that "off" is not told by colour alone. Called by ad-plot.c.
+ * through, so that "off" is not told by colour alone; a norm's swatch is
+ * a short bar like its lane (ad-plot.c). Called by ad-plot.c.
  */
 #include "ad-plot-private.h"
 
@@ -88,8 +89,17 @@ void ad_plot_legend_draw(AdText *t, const AdPlot *p, const AdPlotLayout *l, doub
       if (hidden)
         ad_set_grey(cr, 0.72, 0.3);
       else
-        ad_set_color(cr, r->color, 0.18);
-      cairo_rectangle(cr, x, y + 0.2 * h, sw, 0.6 * h);
+        ad_set_color(cr, r->color, r->norm ? 0.45 : 0.18);
+      if (r->norm) { /* as its lane: a short bar, its mean marked */
+        double bw = 0.55 * t->size, bx = x + 0.5 * (sw - bw);
+        cairo_rectangle(cr, bx, y + 0.1 * h, bw, 0.8 * h);
+        cairo_fill(cr);
+        if (!hidden)
+          ad_set_color(cr, r->color, 1);
+        cairo_rectangle(cr, bx, y + 0.5 * h - 1, bw, 2);
+      } else {
+        cairo_rectangle(cr, x, y + 0.2 * h, sw, 0.6 * h);
+      }
       cairo_fill(cr);
     }
     if (hidden)

@@ -130,6 +130,11 @@ typedef struct {
   int owner;          /* 0: stands alone; k > 0: belongs to series k − 1 — drawn, and
                        * counted in the automatic axis, only while that series is shown
                        * (greyed in the legend when it is not) */
+  bool norm;          /* a norm of its series (a capacity, signed by the direction of the
+                       * series' peak): drawn as a bar in its own lane right of the plot
+                       * area, so that several norms never cover each other or the curves,
+                       * and its off-scale marker reads its magnitude, as a table of norms
+                       * states it; false: shaded across the area */
 } AdPlotRange;
 
 /* A movement phase: [t_start_s, t_end_s] marked by two vertical lines

@@ -101,6 +101,21 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   g_strlcpy(out->source, nv.source, sizeof out->source);
 }
 
+gboolean ad_report_norm_band(const AdReportNorm *n, double peak, double *lo, double *hi,
+                             gboolean *has_sd)
+{
+  gboolean sd = n->found && isfinite(n->sd_Nm) && n->sd_Nm > 0;
+  if (has_sd)
+    *has_sd = sd;
+  if (!n->found || !isfinite(n->mean_Nm) || !isfinite(peak) ||
+      !(fabs(peak) >= ad_control_default_options().min_demand_Nm))
+    return FALSE;
+  double half = sd ? n->sd_Nm : 0.015 * n->mean_Nm, sign = peak < 0 ? -1 : 1;
+  *lo = sign * n->mean_Nm - half;
+  *hi = sign * n->mean_Nm + half;
+  return TRUE;
+}
+
 /* ---- car controls --------------------------------------------------- */
 
 static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left, AdVec3 *lab)

@@ -31,6 +31,16 @@ typedef struct {
 void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double value, AdSex sex,
                              int age_years);
 
+/* The normative band of a moment whose trial peak is `peak` (N·m, signed)
+ * and whose norm is n (ad_report_norm_for_peak of that peak): mean ± SD
+ * in the direction of the peak, or the mean ± 1.5 % when the source gives
+ * no SD (*has_sd FALSE; may be NULL). FALSE, no band, when there is no
+ * norm or the peak is under core's counting floor (controls.h's
+ * min_demand_Nm, 0.05 N·m): the sign of a noise-level peak says nothing
+ * of the direction. The window's moments plot and the report's draw it. */
+gboolean ad_report_norm_band(const AdReportNorm *n, double peak, double *lo, double *hi,
+                             gboolean *has_sd);
+
 #define AD_REPORT_N_MOMENTS 7
 
 typedef struct {

@@ -132,8 +132,9 @@ static const AdSeries *moment_series(const AdAnalysisRecord *a, int k)
   return (size_t)k < n ? ad_report_find_series(a, q[k].series) : NULL;
 }
 
-/* The normative band (mean ± SD, in the direction of the trial's peak)
- * of clinical moment k, added to panel i; FALSE when there is no norm. */
+/* The normative band (mean ± SD, in the direction of the trial's peak:
+ * ad_report_norm_band) of clinical moment k, added to panel i as a norm
+ * lane (ad-plot.h); FALSE when there is none. */
 static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
                               const AdReportTrial *t, int k, const AdSeries *s, const char *label)
 {
@@ -141,8 +142,6 @@ static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
   for (gsize j = 0; s && j < s->n_samples; j++)
     if (isfinite(s->samples[j]) && fabs(s->samples[j]) > fabs(peak))
       peak = s->samples[j];
-  if (peak == 0)
-    return FALSE;
   size_t nq;
   const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
   g_autofree gchar *name = g_strdup_printf("peak %s", q[k].series);
@@ -150,14 +149,11 @@ static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
   ad_report_norm_for_peak(&norm, name, peak,  m->patient->sex,
                           ad_report_age_years(m->patient->birth_date, m->session->date));
   AdPlot *p = &sf->plot[i];
-  if (!norm.found || p->n_ranges >= 8)
-    return FALSE;
-  /* Without a published SD the mean alone is drawn, as a thin band. */
-  gboolean has_sd = isfinite(norm.sd_Nm) && norm.sd_Nm > 0;
-  double sd = has_sd ? norm.sd_Nm : 0.015 * norm.mean_Nm, sign = peak < 0 ? -1 : 1;
+  gboolean has_sd;
   AdPlotRange *r = &sf->range[i][p->n_ranges];
-  r->y_lo = sign * norm.mean_Nm - sd;
-  r->y_hi = sign * norm.mean_Nm + sd;
+  if (p->n_ranges >= 8 || !ad_report_norm_band(&norm, peak, &r->y_lo, &r->y_hi, &has_sd))
+    return FALSE;
+  r->norm = true;
   r->label = keep(sf, has_sd
                           /* Translators: the legend of a normative band on a plot: the moment */
                           ? g_strdup_printf(_("norm: %s"), label)
@@ -209,10 +205,12 @@ static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTria
   ad_flow_figure(f, 190, draw_series_figure, sf, series_figure_free);
   if (bands)
     ad_flow_text(f, AD_FLOW_SMALL,
-                 _("Shaded: the normative maximal isometric moment (mean ± SD, or the mean "
-                   "alone where the source gives no SD) of people of the patient's sex and age, "
-                   "in the direction of the trial's peak, where a norm exists (see the peak "
-                   "table for its source)."));
+                 _("Bars right of a plot: the normative maximal isometric moment (mean ± SD, "
+                   "or the mean alone where the source gives no SD; the line marks the mean) of "
+                   "people of the patient's sex and age, one bar per moment in its colour, in "
+                   "the direction of the trial's peak, where a norm exists and the peak is at "
+                   "least 0.05 N·m (see the peak table for its source). A norm beyond the axis "
+                   "is marked by an arrow with its value."));
   if (unc)
     ad_flow_text(f, AD_FLOW_SMALL, uncertainty_note(t->analysis));
   if (!have_clinical)

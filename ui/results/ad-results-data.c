@@ -274,26 +274,22 @@ void ad_results_add_norm_bands(AdPlotView *v, const AdAnalysisRecord *r, AdSex s
     if (!ad_results_series(r, q[i].series))
       continue;
     guint series = k++;
-    double peak = 0, at = 0;
-    if (!ad_results_series_peak(r, q[i].series, q[i].series_scale, &peak, &at) || peak == 0)
+    double peak = 0, at = 0, lo, hi;
+    if (!ad_results_series_peak(r, q[i].series, q[i].series_scale, &peak, &at))
       continue;
     g_autofree char *name = g_strdup_printf("peak %s", q[i].series);
     AdReportNorm norm;
     ad_report_norm_for_peak(&norm, name, peak, sex, age_years);
-    if (!norm.found || !isfinite(norm.mean_Nm))
+    gboolean has_sd;
+    if (!ad_report_norm_band(&norm, peak, &lo, &hi, &has_sd))
       continue;
-    /* In the direction of the peak (that of the % of norm); without a
-     * published SD, the mean alone as a thin band (as the report draws it). */
-    gboolean has_sd = isfinite(norm.sd_Nm) && norm.sd_Nm > 0;
-    double sd = has_sd ? norm.sd_Nm : 0.015 * norm.mean_Nm, sign = peak < 0 ? -1 : 1;
     g_autofree char *label =
         has_sd
             /* Translators: the legend of a normative band on a plot: the moment */
             ? g_strdup_printf(_("norm: %s"), ad_arm_label(&q[i]))
             /* Translators: the legend of a norm's mean (no SD) on a plot */
             : g_strdup_printf(_("norm (mean): %s"), ad_arm_label(&q[i]));
-    ad_plot_view_add_series_range(v, series, label, sign * norm.mean_Nm - sd,
-                                  sign * norm.mean_Nm + sd);
+    ad_plot_view_add_series_range(v, series, label, lo, hi);
   }
 }
 

@@ -49,8 +49,10 @@ AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnaly
  * ad_results_fill_plot with AD_ARM_PLOT_MOMENTS) for a patient of sex and
  * age (years, < 0 unknown): per moment with a norm, mean ± SD (norms.h,
  * scaled for sex and age) in the direction of its peak, in the moment's
- * colour and hidden with it; a norm published without SD as its mean (a
- * band ±1.5 % of it, labelled "norm (mean)"). No norm, no band. */
+ * colour and hidden with it, as a bar in its own lane right of the plot
+ * (AdPlotRange.norm); a norm published without SD as its mean (a band
+ * ±1.5 % of it, labelled "norm (mean)"). No norm, or a peak under core's
+ * counting floor (ad_report_norm_band), no band. */
 void ad_results_add_norm_bands(AdPlotView *v, const AdAnalysisRecord *r, AdSex sex,
                                int age_years);
 

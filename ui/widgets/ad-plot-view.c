@@ -282,7 +282,7 @@ void ad_plot_view_add_range(AdPlotView *self, const char *label, double y_lo, do
                             AdColor color)
 {
   g_return_if_fail(AD_IS_PLOT_VIEW(self));
-  AdPlotRange r = {g_strdup(label), y_lo, y_hi, color, 0};
+  AdPlotRange r = {g_strdup(label), y_lo, y_hi, color, 0, FALSE};
   g_array_append_val(self->ranges, r);
   gtk_widget_queue_draw(GTK_WIDGET(self));
 }
@@ -292,7 +292,7 @@ void ad_plot_view_add_series_range(AdPlotView *self, guint i, const char *label,
 {
   g_return_if_fail(AD_IS_PLOT_VIEW(self) && i < self->series->len);
   const Series *s = g_ptr_array_index(self->series, i);
-  AdPlotRange r = {g_strdup(label), y_lo, y_hi, s->color, (int)i + 1};
+  AdPlotRange r = {g_strdup(label), y_lo, y_hi, s->color, (int)i + 1, TRUE};
   g_array_append_val(self->ranges, r);
   gtk_widget_queue_draw(GTK_WIDGET(self));
 }

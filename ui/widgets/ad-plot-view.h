@@ -45,8 +45,9 @@ guint ad_plot_view_add_series(AdPlotView *self, const char *label, double t0_s, 
 void ad_plot_view_set_band(AdPlotView *self, guint i, const double *lo, const double *hi);
 void ad_plot_view_add_range(AdPlotView *self, const char *label, double y_lo, double y_hi,
                             AdColor color);
-/* A range that belongs to series i (its colour; drawn only while the
- * series is shown), e.g. the normative band mean ± SD of a moment. */
+/* A norm of series i, e.g. mean ± SD of a moment's normative strength
+ * (its colour; drawn only while the series is shown): a bar in its own
+ * lane right of the plot (AdPlotRange.norm). */
 void ad_plot_view_add_series_range(AdPlotView *self, guint i, const char *label, double y_lo,
                                    double y_hi);
 void ad_plot_view_add_phase(AdPlotView *self, const char *label, double t_start_s,
