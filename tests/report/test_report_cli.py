@@ -203,6 +203,23 @@ for lang in ("en", "it"):
         unreached = flat.count("was not reached in the recorded movements")
         check(f"en: one sentence for the controls not reached ({unreached} single ones)",
               unreached <= 1)
+        # That sentence counts them and names none (the table does: listing
+        # 11 labels again in bold made a paragraph of names, look6's tour).
+        # The library's labels: a control not reached is in the table only,
+        # every other one in the table and in its own sentence.
+        m = re.search(r"(\d+) of (\d+) controls not reached in the recorded movements", flat)
+        if n_controls and (m or unreached == 0):
+            with open(lib) as fh:
+                rows = [l for l in fh if l.strip() and not l.startswith("#")]
+            col = rows[0].strip().split(",").index("label")
+            import csv
+            labels = [r[col] for r in csv.reader(rows[1:])]
+            once = sum(1 for l in labels if flat.count(l) == 1)
+            check("en: the controls not reached counted, not listed",
+                  m is not None and int(m.group(2)) == n_controls and int(m.group(1)) == once,
+                  f"{m.group(0) if m else 'no count'}; {once} labels printed once")
+            check("en: the old list of controls not reached gone",
+                  "distance beyond the furthest the hand went" not in flat)
         raw = open(pdf, "rb").read()
         for k, sec in enumerate(["Patient and session", "Measurement quality", "Results",
                                  "Car controls", "Comparison with earlier sessions",

@@ -123,27 +123,23 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
                  _("Demand / capacity “—”: the patient did not produce a moment in that "
                    "direction in the trials, so there is no capacity to compare the demand "
                    "with."));
-  /* The controls not reached get one sentence together, the others one each. */
-  g_autoptr(GString) unreached = g_string_new(NULL);
+  /* The controls not reached are said once, by their number (the table
+   * names each with its margin: listing them all again, in bold, made a
+   * paragraph of 11 names on page 5 — look6's tour); the others get one
+   * sentence each. */
   guint n_unreached = 0;
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = controls->pdata[i];
-    if (!c->reachable && c->in_arm_range && isfinite(c->margin_mm)) {
-      g_autofree gchar *label = g_markup_escape_text(c->label, -1);
-      g_autofree gchar *margin = ad_report_number(fabs(c->margin_mm), 0);
-      /* Translators: a control and how far (mm) beyond the hand's reach it lies */
-      g_autofree gchar *item = g_strdup_printf(_("<b>%s</b> (%s mm)"), label, margin);
-      g_string_append(unreached, n_unreached++ ? "; " : "");
-      g_string_append(unreached, item);
-    }
+    n_unreached += !c->reachable && c->in_arm_range && isfinite(c->margin_mm);
   }
   if (n_unreached > 1) {
     g_autofree gchar *line = g_strdup_printf(
-        /* Translators: %s lists the controls, each with its distance in mm */
-        _("Not reached in the recorded movements, although within the range of the arm's "
-          "joints (distance beyond the furthest the hand went): %s. Record a reach towards "
-          "them before deciding."),
-        unreached->str);
+        /* Translators: "11 of 15 controls …" (always two or more); the
+         * table's verdict is "not reached" */
+        _("%u of %u controls not reached in the recorded movements, although within the range "
+          "of the arm's joints (“not reached” in the table). Record a reach towards them "
+          "before deciding."),
+        n_unreached, controls->len);
     g_autofree gchar *bullet = g_strdup_printf("• %s", line);
     ad_flow_text(f, AD_FLOW_BODY, bullet);
   }
