@@ -498,5 +498,42 @@ check("no --session: usage error", rc == 2, err)
 rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "no", "dir", "x.pdf"))
 check("unwritable --out: exit 1 naming it", rc == 1 and "x.pdf" in err, err)
 
+# The analysis' options are told in words in the footer, in the report's
+# language ("--sex female --side right" stood in English in the Italian
+# report, look6's tour); the options as typed only on their own line of
+# the quality section (to run the same analysis again). The norms' sources
+# cite no internal document ("REFERENCE §6").
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--sex", "female", "--kinematics", "raw", "--max-gap", "5",
+                     "--out", os.path.join(tmp, "t2.csv"), "--trial", dyn_id)
+check("analyse with options: exit 0", rc == 0, err)
+settings = {"en": ("analysis: armdyn", ["sex: female", "kinematics: marker by marker",
+                                        "longest gap filled (frames): 5"],
+                   "Analysis options (armdyn-cli analyse):"),
+            "it": ("analisi: armdyn", ["sesso: femmina", "cinematica: marcatore per marcatore",
+                                       "lacuna più lunga colmata (fotogrammi): 5"],
+                   "Opzioni dell'analisi (armdyn-cli analyse):")}
+for lang, (foot, words_, opt_line) in settings.items():
+    pdf = os.path.join(tmp, f"options-{lang}.pdf")
+    rc, _, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", lang)
+    check(f"{lang} options: exit 0", rc == 0, err)
+    if rc:
+        continue
+    text = text_of(pdf)
+    flat = " ".join(text.split())
+    feet = [p[p.index(foot):] for p in text.split("\f") if foot in p]
+    check(f"{lang} options: a footer on every page", len(feet) == pdf_pages(pdf), str(len(feet)))
+    for f in feet[:1]:
+        f = " ".join(f.split())
+        for w_ in words_:
+            check(f"{lang} options: the footer says '{w_}'", w_ in f, f)
+        check(f"{lang} options: no command-line option in the footer", "--" not in f, f)
+    check(f"{lang} options: the exact options once, in the quality section",
+          flat.count(opt_line) == 1 and "--sex female" in flat and
+          flat.count("--sex female") == 1, flat[flat.find(opt_line):][:120])
+    check(f"{lang}: no internal 'REFERENCE §' cited", "REFERENCE" not in flat,
+          flat[max(0, flat.find("REFERENCE") - 60):][:120])
+
 print(f"{checks} checks, {failures} failed")
 sys.exit(1 if failures else 0)

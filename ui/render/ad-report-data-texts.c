@@ -62,6 +62,32 @@ static const char *const texts[] = {
        "middle, 71.5 %, taken, linear from 25 y"),
 };
 
+/* The data files cite "REFERENCE §6", the project's own collection of
+ * the figures (a document a patient or a clinician does not have): it is
+ * left out, with the punctuation around it, the published source named
+ * beside it kept ("(Clin Biomech 1989, REFERENCE §6)" → "(Clin Biomech
+ * 1989)", "(REFERENCE §6; cf. Axelsson 2018)" → "(cf. Axelsson 2018)",
+ * "women (REFERENCE §6): the middle" → "women: the middle"). */
+static void drop_internal_citations(GString *s)
+{
+  static const char tag[] = "REFERENCE §";
+  char *at;
+  while ((at = strstr(s->str, tag)) != NULL) {
+    gssize a = at - s->str, b = a + (gssize)strlen(tag);
+    while (b < (gssize)s->len && (g_ascii_isdigit(s->str[b]) || s->str[b] == '.'))
+      b++;
+    if (a >= 1 && s->str[a - 1] == '(' && s->str[b] == ')') {
+      a -= a >= 2 && s->str[a - 2] == ' ' ? 2 : 1; /* " (REFERENCE §6)" */
+      b++;
+    } else if (s->str[b] == ';' && s->str[b + 1] == ' ') {
+      b += 2; /* "REFERENCE §6; " */
+    } else if (a >= 2 && s->str[a - 2] == ',' && s->str[a - 1] == ' ') {
+      a -= 2; /* ", REFERENCE §6" */
+    }
+    g_string_erase(s, a, b - a);
+  }
+}
+
 gchar *ad_report_data_text(const char *text)
 {
   if (!text)
@@ -74,5 +100,6 @@ gchar *ad_report_data_text(const char *text)
     if (strcmp(tr, texts[k]) != 0 && strstr(out->str, texts[k]))
       g_string_replace(out, texts[k], tr, 0);
   }
+  drop_internal_citations(out);
   return g_string_free(out, FALSE);
 }

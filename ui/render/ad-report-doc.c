@@ -101,14 +101,16 @@ static gchar *iso_utc(gint64 unix_s)
   return g_date_time_format(t, "%Y-%m-%dT%H:%M:%SZ");
 }
 
-/* "armdyn 0.1.0 (--anthropometry paper)" for each distinct analysis. */
+/* "armdyn 0.1.0 (sex: female, right arm)" for each distinct analysis:
+ * its settings in words (the options themselves are in the quality
+ * section, for whoever re-runs it). */
 static gchar *analyses_line(const AdReportModel *m)
 {
   g_autoptr(GPtrArray) seen = g_ptr_array_new_with_free_func(g_free);
   for (guint i = 0; i < m->trials->len; i++) {
     const AdReportTrial *t = m->trials->pdata[i];
-    gchar *s = t->options && *t->options
-                   ? g_strdup_printf("%s (%s)", t->analysis->engine_version, t->options)
+    gchar *s = t->settings && *t->settings
+                   ? g_strdup_printf("%s (%s)", t->analysis->engine_version, t->settings)
                    /* Translators: the engine version of an analysis run with default options */
                    : g_strdup_printf(_("%s (default options)"), t->analysis->engine_version);
     gboolean dup = FALSE;

@@ -56,6 +56,7 @@ static void trial_free(gpointer data)
     g_array_unref(t->exclusions);
   g_free(t->smoothing);
   g_free(t->options);
+  g_free(t->settings);
   g_free(t);
 }
 
@@ -84,7 +85,7 @@ void ad_report_model_free(AdReportModel *m)
 
 /* The value of option `key` in an analysis' "key=value" lines, or NULL;
  * a flag without a value gives "". */
-static gchar *parameter(const char *parameters, const char *key)
+gchar *ad_report_parameter(const char *parameters, const char *key)
 {
   if (!parameters)
     return NULL;
@@ -102,9 +103,9 @@ static gchar *parameter(const char *parameters, const char *key)
 static void describe_options(AdReportTrial *t)
 {
   const char *params = t->analysis->parameters;
-  g_autofree gchar *cutoff = parameter(params, "--cutoff");
-  g_autofree gchar *smoother = parameter(params, "--smoother");
-  g_autofree gchar *spline = parameter(params, "--spline");
+  g_autofree gchar *cutoff = ad_report_parameter(params, "--cutoff");
+  g_autofree gchar *smoother = ad_report_parameter(params, "--smoother");
+  g_autofree gchar *spline = ad_report_parameter(params, "--spline");
   if (cutoff && *cutoff) {
     gboolean bw = g_strcmp0(smoother, "butterworth") == 0;
     t->smoothing = g_strdup_printf(
@@ -117,7 +118,7 @@ static void describe_options(AdReportTrial *t)
                                 ? _("automatic: cubic spline, cut-off chosen from the data")
                                 : _("automatic: quintic spline, cut-off chosen from the data"));
   }
-  g_autofree gchar *effective = parameter(params, "cutoff-effective-hz");
+  g_autofree gchar *effective = ad_report_parameter(params, "cutoff-effective-hz");
   double lo, hi;
   char *end;
   if (effective && (lo = g_ascii_strtod(effective, &end), end != effective) &&
@@ -134,12 +135,13 @@ static void describe_options(AdReportTrial *t)
                                      "--neutral", "shoulder-centre"};
   GString *s = g_string_new(NULL);
   for (size_t k = 0; k < G_N_ELEMENTS(keys); k++) {
-    g_autofree gchar *v = parameter(params, keys[k]);
+    g_autofree gchar *v = ad_report_parameter(params, keys[k]);
     if (!v)
       continue;
     g_string_append_printf(s, "%s%s%s%s", s->len ? " " : "", keys[k], *v ? " " : "", v);
   }
   t->options = g_string_free(s, FALSE);
+  t->settings = ad_report_settings_words(params);
 }
 
 /* Frames without a result and frames flagged near-singular, from the

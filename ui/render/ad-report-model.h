@@ -61,6 +61,7 @@ typedef struct {
   int near_singular;           /* frames flagged by eq. 30 */
   gchar *smoothing;            /* the smoothing chosen, in words (translated) */
   gchar *options;              /* the analysis options that change numbers, "key value, …" */
+  gchar *settings;             /* those options in words, translated (ad-report-settings.c) */
   GArray *exclusions;          /* of AdStoredExclusion: the analysis's excluded stretches and
                                   why (issue 10, schema v9); NULL without an analysis */
   int static_frames;           /* static trial: the fewest frames any marker is seen in by two
@@ -115,6 +116,15 @@ GPtrArray *ad_report_lab_warnings(const AdAnalysisRecord *a, const char *name);
 
 /* The series `name` of an analysis, or NULL. */
 const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name);
+
+/* The value of `key` in an analysis' parameters ("key=value" lines; ""
+ * for a bare key), or NULL; g_free. */
+gchar *ad_report_parameter(const char *parameters, const char *key);
+
+/* The options an analysis was run with (its parameters) in words for
+ * the reader, translated ("sex: female, right arm"); "" when none of
+ * those that change the numbers was given; g_free (ad-report-settings.c). */
+gchar *ad_report_settings_words(const char *parameters);
 
 G_END_DECLS
 

@@ -70,7 +70,8 @@ gboolean ad_report_shoulder_lab(const AdAnalysisRecord *a, double xyz[3]);
 
 /* `text` (a car control's label, a norm's source: the shipped data files'
  * English) in the report's language where the catalogue has it, else as
- * written; g_free (ad-report-data-texts.c). */
+ * written, without the files' citations of the project's REFERENCE
+ * document; g_free (ad-report-data-texts.c). */
 gchar *ad_report_data_text(const char *text);
 
 /* The translated name of clinical moment k (AD_MOM_* order). */

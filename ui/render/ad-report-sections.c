@@ -294,6 +294,16 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
     /* Translators: trial name, the smoothing in words */
     g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);
     ad_flow_text(f, AD_FLOW_SMALL, line);
+    if (r->options && *r->options) {
+      /* The exact options, to run the same analysis again (the footer
+       * says them in words). */
+      g_autofree gchar *opts = g_markup_escape_text(r->options, -1);
+      /* Translators: the command-line options of `armdyn-cli analyse`, kept
+       * as typed (not translated), e.g. "--sex female --side right" */
+      g_autofree gchar *how = g_strdup_printf(_("Analysis options (armdyn-cli analyse): %s"),
+                                              opts);
+      ad_flow_text(f, AD_FLOW_SMALL, how);
+    }
     exclusion_lines(f, r, name);
   }
   if (warnings->len == 0) {
