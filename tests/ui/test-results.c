@@ -684,6 +684,72 @@ static void check_norm_bands(AdPlotView *moments, GtkWidget *peaks, double age)
   printf("# moments plot: %d normative bands, %d with a published SD\n", want_bands, with_sd);
 }
 
+/* The page scrolled towards the "Car controls" heading (8 px of it under
+ * the bar when the page is long enough to put it there): a line (the separator under the pinned Trial bar, look7) lies between
+ * the bar and the scrolling page, the whole width, painted darker than
+ * the page, so the cut heading reads as scrolled under the bar and not
+ * as covered by it (look6's tour: "Car controls" half hidden right under
+ * the Trial menu, nothing between them). */
+static gboolean is_heading(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_LABEL(w) && g_strcmp0(gtk_label_get_text(GTK_LABEL(w)), text) == 0;
+}
+
+static gboolean is_switcher(GtkWidget *w, gconstpointer unused)
+{
+  return GTK_IS_STACK_SWITCHER(w);
+}
+
+static void check_bar_line(GtkWidget *win, GtkWidget *screen)
+{
+  GtkWidget *heading = ui_test_find(screen, is_heading, _("Car controls"));
+  GtkWidget *switcher = ui_test_find(screen, is_switcher, NULL);
+  AD_CHECK(heading != NULL && switcher != NULL);
+  if (!heading || !switcher)
+    return;
+  GtkWidget *scroll = gtk_widget_get_ancestor(heading, GTK_TYPE_SCROLLED_WINDOW);
+  GtkWidget *bar = gtk_widget_get_parent(switcher);
+  AD_CHECK(scroll != NULL);
+  if (!scroll)
+    return;
+  int hy = 0, sy = 0, by = 0;
+  gtk_widget_translate_coordinates(heading, scroll, 0, 0, NULL, &hy);
+  GtkAdjustment *v = gtk_scrolled_window_get_vadjustment(GTK_SCROLLED_WINDOW(scroll));
+  gtk_adjustment_set_value(v, gtk_adjustment_get_value(v) + hy + 8);
+  ui_test_spin_for(0.3);
+  gtk_widget_translate_coordinates(scroll, win, 0, 0, NULL, &sy);
+  gtk_widget_translate_coordinates(bar, win, 0, gtk_widget_get_allocated_height(bar), NULL, &by);
+  AD_CHECK_MSG(sy > by, "the page scrolls right under the bar (bar ends at %d, page at %d)", by,
+               sy);
+  GdkWindow *gw = gtk_widget_get_window(win);
+  gdk_display_sync(gtk_widget_get_display(win));
+  ui_test_spin_for(0.1);
+  int w = gdk_window_get_width(gw);
+  GdkPixbuf *pb = gdk_pixbuf_get_from_window(gw, 0, 0, w, gdk_window_get_height(gw));
+  AD_CHECK(pb != NULL);
+  if (!pb)
+    return;
+  /* A row between the bar and the page darker than the page's background
+   * (sampled just under the bar) over most of the screen's width. */
+  int sx = 0;
+  gtk_widget_translate_coordinates(screen, win, 0, 0, &sx, NULL);
+  int sw = gtk_widget_get_allocated_width(screen), stride = gdk_pixbuf_get_rowstride(pb);
+  int nch = gdk_pixbuf_get_n_channels(pb), best = 0;
+  const guchar *px = gdk_pixbuf_get_pixels(pb);
+  for (int y = by; y < sy && y < gdk_pixbuf_get_height(pb); y++) {
+    int dark = 0;
+    for (int x = sx + 2; x < sx + sw - 2 && x < w; x++) {
+      const guchar *p = px + y * stride + x * nch, *q = px + by * stride + x * nch;
+      dark += p[0] + p[1] + p[2] + 30 < q[0] + q[1] + q[2];
+    }
+    best = MAX(best, dark);
+  }
+  g_object_unref(pb);
+  AD_CHECK_MSG(best > 0.9 * (sw - 4), "no line between the bar and the page: %d of %d px", best,
+               sw - 4);
+  write_png(win, "results-scrolled.png");
+}
+
 /* The CLI stores a real analysis (its subject model in the parameters):
  * the screen then shows the car controls with their demand, the % of
  * norm of the moments that have a norm, and the workspace from the
@@ -752,6 +818,7 @@ static void test_results_from_cli(void)
   AD_CHECK(work != NULL);
   if (work && ctl_tv)
     check_workspace_controls(work, ctl_tv);
+  check_bar_line(win, screen);
   scroll_to_bottom(screen);
   ui_test_spin_for(0.3);
   write_png(win, italian ? "results-controls-it.png" : "results-controls.png");

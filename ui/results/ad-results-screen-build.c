@@ -147,6 +147,13 @@ void ad_results_screen_build(AdResultsScreen *self)
                     ad_results_labelled(_("T_rial"), GTK_WIDGET(self->trial_combo)));
   gtk_box_pack_end(GTK_BOX(bar), switcher, FALSE, FALSE, 0);
   gtk_container_add(GTK_CONTAINER(results), bar);
+  /* A line under the pinned bar: the page scrolls under it. Without one
+   * the bar seemed to cover a heading the scroll had half passed ("Car
+   * controls" cut in half right under the Trial menu, look6's tour). */
+  GtkWidget *line = gtk_separator_new(GTK_ORIENTATION_HORIZONTAL);
+  gtk_widget_set_margin_top(line, 8);
+  gtk_widget_set_name(line, "results-bar-line");
+  gtk_container_add(GTK_CONTAINER(results), line);
   gtk_widget_set_vexpand(GTK_WIDGET(self->views), TRUE);
   gtk_container_add(GTK_CONTAINER(results), GTK_WIDGET(self->views));
   gtk_stack_add_named(self->stack, results, "results");
