@@ -1,5 +1,7 @@
-/* test-digitiser-width.c — the digitiser fits the window on a 1600 px wide
- * screen in every language (look6, 2026-12-17). In Italian its toolbar
+/* test-digitiser-width.c — the digitiser fits the window on a 1366 × 768
+ * laptop screen in every language (look7, 2026-12-17; look6 checked a
+ * 1600 px screen: 1390 px in English, 1502 in Italian, the bar over the
+ * views the widest part — it now goes to two rows when narrow). In Italian its toolbar
  * ("Traccia all'indietro", "Mantieni fermi", the trial menu fixed at
  * 260 px) asked for more than the room left beside the session sidebar:
  * the window grew past the screen's right edge, the marker list's
@@ -8,9 +10,10 @@
  *
  * Checked under Xvfb, in English and (with --italian) with the Italian
  * catalogue: the minimum width of each digitiser screen (static and
- * dynamic) plus the minimum width of the session page's sidebar, is at most the 1600 px of the
- * workshop's screen — the width the README's quick start and the e2e
- * tests give the window. The sidebar is measured here on a real session
+ * dynamic) plus the minimum width of the session page's sidebar, is at most the 1366 px of a
+ * laptop's screen (the workshop's is 1600 px: the width the README's
+ * quick start and the e2e tests give the window), and each digitiser's
+ * minimum height at that width within its 768 px. The sidebar is measured here on a real session
  * page; the budget is the screen's, not a figure read from the code.
  */
 #include "config.h"
@@ -31,12 +34,21 @@
 static gboolean italian;
 static const char *probe_path; /* db-probe, which makes the demo store */
 
-#define SCREEN_W 1600
+#define SCREEN_W 1366 /* a laptop's screen (look7; look6 checked 1600) */
+#define SCREEN_H 768
 
 static int min_width(GtkWidget *w)
 {
   int min = 0, nat = 0;
   gtk_widget_get_preferred_width(w, &min, &nat);
+  return min;
+}
+
+/* The minimum height at width w (the bar over the views wraps when narrow). */
+static int min_height_for(GtkWidget *wd, int w)
+{
+  int min = 0, nat = 0;
+  gtk_widget_get_preferred_height_for_width(wd, w, &min, &nat);
   return min;
 }
 
@@ -109,6 +121,15 @@ static void test_fits(void)
     ui_test_spin_for(1.0);
     int w = min_width(GTK_WIDGET(page));
     const char *what = k ? "dynamic" : "static";
+    /* Its height where the bar over the views is in two rows: within a
+     * 768 px screen less the window's header bar (~50 px). (The session
+     * page as a whole asks more: its Calibration screen, ~750 px, sets the
+     * height of the page's stack of steps.) */
+    int hd = min_height_for(GTK_WIDGET(dig), SCREEN_W - side);
+    printf("%s digitiser (%s): %d px tall at %d px wide (%d px at 1600 px)\n", what,
+           italian ? "it" : "en", hd, SCREEN_W - side, min_height_for(GTK_WIDGET(dig), 1600 - side));
+    AD_CHECK_MSG(hd <= SCREEN_H - 50, "%s digitiser (%s): %d px tall, more than a %d px screen holds",
+                 what, italian ? "it" : "en", hd, SCREEN_H);
     printf("%s digitiser (%s): the session page needs %d px (sidebar %d px; screen %d px)\n", what,
            italian ? "it" : "en", w, side, SCREEN_W);
     AD_CHECK_MSG(w <= SCREEN_W, "%s digitiser (%s): the session page needs %d px, more than the %d px screen",
