@@ -69,6 +69,7 @@ ui_sources = files(
   'widgets/ad-timeline.c',      # per-marker state strips along the frames
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
   'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
+  'widgets/ad-video-view-labels.c', # … the markers' labels, placed apart
   'widgets/ad-video-view-frames.c', # … frames read in a worker, read-ahead
   'widgets/ad-video-view-read.c',   # … a frame read into a surface
   'widgets/ad-video-view-rescale.c', # … the frame shown reduced again after a zoom

@@ -314,6 +314,61 @@ static void test_video_view(void)
     }
   ad_video_view_clear_overlays(v);
 
+  /* The static trial's 16 markers at the default zoom (look6's tour: the
+   * subject small in the frame, every label over another): two columns of
+   * 8, 7 and 10 screen px apart, in the middle of the view, the current one (highlighted) at the top, in the
+   * middle, at the bottom. No label covers another or a marker; the
+   * current marker's label is always drawn; more than half are (beside their
+   * marker or, further out, with a line to it); the rest are left out —
+   * the marker list names every marker. */
+  for (int cur = 0; cur < 16; cur += 7)
+    for (int gap = 7; gap <= 10; gap += 3) {
+      ad_video_view_clear_overlays(v);
+      static const char *const names16[16] = {"UA1", "UA2", "UA3", "FA1", "FA2", "FA3",
+                                              "HA1", "HA2", "HA3", "SHO", "ELL", "ELM",
+                                              "WRR", "WRU", "MC2", "MC5"};
+      double xy[16][2], mx[16], my[16], box[16][4], cu, cv;
+      ad_video_view_widget_to_image(v, gtk_widget_get_allocated_width(GTK_WIDGET(v)) / 2.0,
+                                    gtk_widget_get_allocated_height(GTK_WIDGET(v)) / 2.0, &cu,
+                                    &cv);
+      double sc = ad_video_view_get_scale(v); /* screen px per image px */
+      for (int k = 0; k < 16; k++) {
+        xy[k][0] = cu + ((k % 2) * gap * 0.8) / sc, xy[k][1] = cv + ((k / 2) - 4) * gap / sc;
+        ad_video_view_add_point(v, xy[k][0], xy[k][1], AD_MARK_MANUAL, names16[k], k == cur);
+      }
+      cairo_surface_t *crowd = draw_widget(w);
+      if (cur == 7 && gap == 7 && g_getenv("ARTEFACTS")) {
+        g_autofree char *png = g_build_filename(g_getenv("ARTEFACTS"), "video-labels.png", NULL);
+        cairo_surface_write_to_png(crowd, png);
+      }
+      cairo_surface_destroy(crowd);
+      int drawn = 0, meets = 0, covers = 0;
+      gboolean shown[16];
+      for (int k = 0; k < 16; k++) {
+        shown[k] = ad_video_view_get_label_box(v, (guint)k, box[k]);
+        drawn += shown[k];
+        ad_video_view_image_to_widget(v, xy[k][0], xy[k][1], &mx[k], &my[k]);
+      }
+      for (int a1 = 0; a1 < 16; a1++) {
+        if (!shown[a1])
+          continue;
+        for (int b1 = a1 + 1; b1 < 16; b1++)
+          meets += shown[b1] && box[a1][0] < box[b1][2] && box[b1][0] < box[a1][2] &&
+                   box[a1][1] < box[b1][3] && box[b1][1] < box[a1][3];
+        for (int b1 = 0; b1 < 16; b1++)
+          covers += mx[b1] + 5 > box[a1][0] && mx[b1] - 5 < box[a1][2] &&
+                    my[b1] + 5 > box[a1][1] && my[b1] - 5 < box[a1][3];
+      }
+      printf("# 16 markers %d px apart, current %s: %d labels drawn, %d overlaps, %d over a "
+             "marker\n", gap, names16[cur], drawn, meets, covers);
+      AD_CHECK_MSG(shown[cur], "the current marker's label (%s) is not drawn", names16[cur]);
+      AD_CHECK_MSG(meets == 0 && covers == 0,
+                   "16 markers %d px apart: %d labels overlap, %d cover a marker", gap, meets,
+                   covers);
+      AD_CHECK_MSG(drawn > 8, "only %d of 16 labels drawn", drawn);
+    }
+  ad_video_view_clear_overlays(v);
+
   /* A new source starts again at its frame 0. */
   ad_video_view_set_source(v, NULL);
   AD_CHECK(ad_video_view_get_shown_frame(v) == -1);

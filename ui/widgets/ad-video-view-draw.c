@@ -85,85 +85,6 @@ void ad_mark_state_draw(cairo_t *cr, AdMarkState state, double x, double y, doub
 
 /* ---- drawing ------------------------------------------------------------ */
 
-static PangoLayout *label_layout(AdVideoView *self, const char *text)
-{
-  PangoLayout *layout = gtk_widget_create_pango_layout(GTK_WIDGET(self), text);
-  PangoFontDescription *fd = pango_font_description_from_string("Sans Bold 9");
-  pango_layout_set_font_description(layout, fd);
-  pango_font_description_free(fd);
-  return layout;
-}
-
-static double overlap(const double a[4], const double b[4])
-{
-  double w = MIN(a[2], b[2]) - MAX(a[0], b[0]), h = MIN(a[3], b[3]) - MAX(a[1], b[1]);
-  return w > 0 && h > 0 ? w * h : 0;
-}
-
-/* The labels' places: beside its marker where it covers no other label or
- * marker (upper right, lower right, upper left, lower left, right, left,
- * above, below: the first free one; else the one covering least). Markers
- * a few pixels apart (UA1–UA3) had their labels stacked unreadably. */
-static void place_labels(AdVideoView *self, double scale, double ox, double oy)
-{
-  const double r = POINT_RADIUS_PX;
-  guint n = self->points->len;
-  typedef struct {
-    double b[4];
-  } Box;
-  GArray *taken = g_array_sized_new(FALSE, FALSE, sizeof(Box), 2 * n);
-  for (guint i = 0; i < n; i++) {
-    ViewPoint *p = &g_array_index(self->points, ViewPoint, i);
-    double x = ox + p->u * scale, y = oy + p->v * scale;
-    Box b = {{x - 1.2 * r, y - 1.2 * r, x + 1.2 * r, y + 1.2 * r}};
-    g_array_append_val(taken, b);
-    memset(p->box, 0, sizeof p->box);
-  }
-  for (guint i = 0; i < n; i++) {
-    ViewPoint *p = &g_array_index(self->points, ViewPoint, i);
-    if (!p->label)
-      continue;
-    PangoLayout *layout = label_layout(self, p->label);
-    int lw, lh;
-    pango_layout_get_pixel_size(layout, &lw, &lh);
-    g_object_unref(layout);
-    double x = ox + p->u * scale, y = oy + p->v * scale, w = lw, h = lh;
-    const double cand[8][2] = {{x + 1.6 * r, y - 3.4 * r},     {x + 1.6 * r, y + 1.0 * r},
-                               {x - 1.6 * r - w, y - 3.4 * r}, {x - 1.6 * r - w, y + 1.0 * r},
-                               {x + 1.8 * r, y - h / 2},       {x - 1.8 * r - w, y - h / 2},
-                               {x - w / 2, y - 1.4 * r - h},   {x - w / 2, y + 1.4 * r}};
-    double best = INFINITY;
-    for (int k = 0; k < 8 && best > 0; k++) {
-      double b[4] = {cand[k][0], cand[k][1], cand[k][0] + w, cand[k][1] + h}, cover = 0;
-      for (guint j = 0; j < taken->len; j++)
-        if (j != i)
-          cover += overlap(b, g_array_index(taken, Box, j).b);
-      if (cover < best) {
-        best = cover;
-        memcpy(p->box, b, sizeof b);
-      }
-    }
-    Box placed;
-    memcpy(placed.b, p->box, sizeof placed.b);
-    g_array_append_val(taken, placed);
-  }
-  g_array_unref(taken);
-}
-
-static void draw_label(AdVideoView *self, cairo_t *cr, double x, double y, const char *text)
-{
-  PangoLayout *layout = label_layout(self, text);
-  cairo_move_to(cr, x, y);
-  pango_cairo_layout_path(cr, layout);
-  cairo_set_line_width(cr, 3.0);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_source_rgba(cr, 0, 0, 0, 0.75);
-  cairo_stroke_preserve(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_fill(cr);
-  g_object_unref(layout);
-}
-
 /* The full-resolution frame scaled by cairo. When only a part of it shows
  * (zoomed in, the loupe), that part is copied to a small surface first:
  * painting the whole 1080p surface made the X backend send all of it to
@@ -257,7 +178,7 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
     cairo_restore(cr);
   }
   if (labels)
-    place_labels(self, scale, ox, oy);
+    ad_video_view_place_labels(self, scale, ox, oy);
   for (guint i = 0; i < self->points->len; i++) {
     const ViewPoint *p = &g_array_index(self->points, ViewPoint, i);
     double x = ox + p->u * scale, y = oy + p->v * scale;
@@ -273,9 +194,9 @@ static void draw_scene(AdVideoView *self, cairo_t *cr, double scale, double ox, 
       cairo_restore(cr);
     }
     ad_mark_state_draw(cr, p->state, x, y, POINT_RADIUS_PX);
-    if (labels && p->label)
-      draw_label(self, cr, p->box[0], p->box[1], p->label);
   }
+  if (labels)
+    ad_video_view_draw_labels(self, cr, scale, ox, oy);
 }
 
 /* The loupe is drawn into a small image of its own and then painted in

@@ -30,6 +30,7 @@ typedef struct {
   char *label;
   gboolean highlight;
   double box[4]; /* its label as last drawn: x0, y0, x1, y1 widget px (0 0 0 0: none) */
+  gboolean leader; /* that label stands off, a line from the marker to it */
 } ViewPoint;
 
 typedef struct {
@@ -130,6 +131,10 @@ cairo_surface_t *ad_video_view_uploaded(cairo_surface_t *image);
 gboolean ad_video_view_draw_cb(GtkWidget *widget, cairo_t *cr);
 /* ad-video-view.c: screen px per image px that shows the whole frame. */
 double ad_video_view_fit_scale(AdVideoView *self);
+/* ad-video-view-labels.c: the points' label boxes (ViewPoint.box,
+ * .leader) for the transform (scale, ox, oy), then the labels drawn. */
+void ad_video_view_place_labels(AdVideoView *self, double scale, double ox, double oy);
+void ad_video_view_draw_labels(AdVideoView *self, cairo_t *cr, double scale, double ox, double oy);
 
 G_END_DECLS
 

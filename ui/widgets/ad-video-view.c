@@ -111,7 +111,7 @@ guint ad_video_view_add_point(AdVideoView *self, double u_px, double v_px, AdMar
                               const char *label, gboolean highlight)
 {
   g_return_val_if_fail(AD_IS_VIDEO_VIEW(self), 0);
-  ViewPoint p = {u_px, v_px, state, g_strdup(label), highlight, {0, 0, 0, 0}};
+  ViewPoint p = {u_px, v_px, state, g_strdup(label), highlight, {0, 0, 0, 0}, FALSE};
   g_array_append_val(self->points, p);
   gtk_widget_queue_draw(GTK_WIDGET(self));
   return self->points->len - 1;
