@@ -8,6 +8,7 @@
 #include "ad-plot.h"
 
 #include <pango/pangocairo.h>
+#include <stdint.h>
 
 #define AD_RENDER_PI 3.14159265358979323846
 
@@ -54,6 +55,13 @@ double ad_plot_legend_place(AdText *t, const AdPlot *p, double x, double y, doub
 void ad_plot_legend_draw(AdText *t, const AdPlot *p, const AdPlotLayout *l, double lw);
 /* Range r is drawn: it stands alone, or the series it belongs to is shown. */
 bool ad_plot_range_shown(const AdPlot *p, const AdPlotRange *r);
+
+/* The norms' lanes (ad-plot-norms.c): the width they take right of the
+ * area (0 without a norm); drawn for layout l, the ranges of bit r of
+ * `far` (off the axis: ad-plot.c marks them) left out. */
+double ad_plot_norm_lanes_width(const AdPlot *p, double fs);
+void ad_plot_draw_norm_lanes(cairo_t *cr, const AdPlot *p, const AdPlotLayout *l, double fs,
+                             uint64_t far);
 
 /* Walking a series by spans (ad-plot-pyramid.c): span() gets consecutive
  * valid samples first … last with their lowest and highest value (one

@@ -123,57 +123,6 @@ static void draw_far_ranges(AdText *t, const AdPlot *p, const AdPlotLayout *l, u
   }
 }
 
-/* ---- norm lanes ------------------------------------------------------- */
-
-/* Norms (AdPlotRange.norm) are bars in lanes right of the area, one lane
- * per norm in the order given, whether shown or not (toggling a series
- * does not move the others): overlapping norms of several moments shaded
- * across one plot hid each other and the curves (look6's tour). */
-#define LANE_W 0.55 /* × font size */
-#define LANE_GAP 0.3
-
-static size_t n_norm_lanes(const AdPlot *p)
-{
-  size_t n = 0;
-  for (size_t r = 0; r < p->n_ranges; r++)
-    n += p->ranges[r].norm;
-  return n;
-}
-
-static double lanes_width(const AdPlot *p, double fs)
-{
-  size_t n = n_norm_lanes(p);
-  return n ? (double)n * (LANE_W + LANE_GAP) * fs : 0;
-}
-
-static void draw_norm_lanes(cairo_t *cr, const AdPlot *p, const AdPlotLayout *l, double fs,
-                            uint64_t far)
-{
-  cairo_save(cr);
-  double x0 = l->area_x + l->area_w + LANE_GAP * fs;
-  cairo_rectangle(cr, x0, l->area_y, lanes_width(p, fs), l->area_h);
-  cairo_clip(cr);
-  size_t lane = 0;
-  for (size_t r = 0; r < p->n_ranges; r++) {
-    const AdPlotRange *rg = &p->ranges[r];
-    if (!rg->norm)
-      continue;
-    double x = x0 + (double)lane++ * (LANE_W + LANE_GAP) * fs;
-    if (!isfinite(rg->y_lo) || !isfinite(rg->y_hi) || !ad_plot_range_shown(p, rg) ||
-        (r < 64 && (far & (UINT64_C(1) << r))))
-      continue;
-    double ya = ad_plot_layout_y_of(l, rg->y_hi), yb = ad_plot_layout_y_of(l, rg->y_lo);
-    double ym = ad_plot_layout_y_of(l, 0.5 * (rg->y_lo + rg->y_hi));
-    ad_set_color(cr, rg->color, 0.45);
-    cairo_rectangle(cr, x, ya, LANE_W * fs, fmax(yb - ya, 1));
-    cairo_fill(cr);
-    ad_set_color(cr, rg->color, 1);
-    cairo_rectangle(cr, x, ym - 1, LANE_W * fs, 2);
-    cairo_fill(cr);
-  }
-  cairo_restore(cr);
-}
-
 /* ---- axes ------------------------------------------------------------- */
 
 #define MAX_TICKS 64
@@ -334,7 +283,7 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
    * and cheap. */
   lay.area_x = ceil(pad + (yl_w > 0 ? yl_w + 0.4 * fs : 0) + ytw + 0.5 * fs);
   lay.area_y = ceil(top);
-  lay.area_w = floor(fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs - lanes_width(p, fs)));
+  lay.area_w = floor(fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs - ad_plot_norm_lanes_width(p, fs)));
   lay.area_h = floor(area_h);
   lay.t_min_s = t0, lay.t_max_s = t1, lay.y_min = y0, lay.y_max = y1;
   size_t max_x = (size_t)fmax(2, floor(lay.area_w / (5.0 * fs)));
@@ -378,7 +327,7 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
   if (!y_fixed)
     draw_far_ranges(&t, p, &lay, far);
   cairo_restore(cr);
-  draw_norm_lanes(cr, p, &lay, fs, y_fixed ? 0 : far);
+  ad_plot_draw_norm_lanes(cr, p, &lay, fs, y_fixed ? 0 : far);
 
   cairo_set_dash(cr, NULL, 0, 0);
   cairo_set_line_width(cr, 1);

@@ -13,6 +13,7 @@ render_sources = files(
   'ad-plot-common.c',   # palette, line styles, nice ticks, text
   'ad-plot.c',          # time series: layout, axes, phases, cursor
   'ad-plot-legend.c',   # time series: the legend, toggled entries
+  'ad-plot-norms.c',    # time series: norms as bars in lanes right of the area
   'ad-plot-series.c',   # one series: band and line, gaps, dense envelopes
   'ad-plot-pyramid.c',  # min/max pyramid of a series, built once, for long trials
   'ad-workspace-plot.c', # three planes, hull outline, car controls
