@@ -1,7 +1,7 @@
 /* test-digitiser-width.c — the digitiser fits the window on a 1366 × 768
  * laptop screen in every language (look7, 2026-12-17; look6 checked a
  * 1600 px screen: 1390 px in English, 1502 in Italian, the bar over the
- * views the widest part — it now goes to two rows when narrow). In Italian its toolbar
+ * views the widest part — Track Backward and Occluded are now icons). In Italian its toolbar
  * ("Traccia all'indietro", "Mantieni fermi", the trial menu fixed at
  * 260 px) asked for more than the room left beside the session sidebar:
  * the window grew past the screen's right edge, the marker list's
@@ -44,7 +44,7 @@ static int min_width(GtkWidget *w)
   return min;
 }
 
-/* The minimum height at width w (the bar over the views wraps when narrow). */
+/* The minimum height at width w. */
 static int min_height_for(GtkWidget *wd, int w)
 {
   int min = 0, nat = 0;
@@ -121,8 +121,8 @@ static void test_fits(void)
     ui_test_spin_for(1.0);
     int w = min_width(GTK_WIDGET(page));
     const char *what = k ? "dynamic" : "static";
-    /* Its height where the bar over the views is in two rows: within a
-     * 768 px screen less the window's header bar (~50 px). (The session
+    /* Its height at that width: within a 768 px screen less the window's
+     * header bar (~50 px). (The session
      * page as a whole asks more: its Calibration screen, ~750 px, sets the
      * height of the page's stack of steps.) */
     int hd = min_height_for(GTK_WIDGET(dig), SCREEN_W - side);

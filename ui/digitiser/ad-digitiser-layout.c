@@ -74,43 +74,33 @@ static GtkWidget *icon_button(const char *icon, const char *label, const char *t
   return b;
 }
 
-/* One half of the bar over the views, in a cell of the bar's flow box that
- * neither takes the focus nor highlights (keys belong to the digitiser). */
-static GtkWidget *bar_half(GtkWidget *flow, GtkWidget *half, GtkAlign align)
+/* A button with its icon alone, named for people and the accessibility
+ * tree as its mnemonic label would have been ("Track _Backward" → "Track
+ * Backward"; the tests find it by that name); the tooltip gives its key. */
+static GtkWidget *icon_only_button(const char *icon, const char *mnemonic, const char *tooltip)
 {
-  GtkWidget *cell = gtk_flow_box_child_new();
-  gtk_widget_set_can_focus(cell, FALSE);
-  gtk_widget_set_hexpand(cell, TRUE);
-  gtk_widget_set_halign(half, align);
-  gtk_container_add(GTK_CONTAINER(cell), half);
-  gtk_container_add(GTK_CONTAINER(flow), cell);
-  return half;
+  GtkWidget *b = icon_button(icon, NULL, tooltip);
+  g_autoptr(GString) name = g_string_new(mnemonic);
+  g_string_replace(name, "_", "", 0);
+  atk_object_set_name(gtk_widget_get_accessible(b), name->str);
+  g_autofree char *tip = g_strdup_printf("%s — %s", name->str, tooltip);
+  gtk_widget_set_tooltip_text(b, tip);
+  return b;
 }
 
-/* The bar over the views: the trial and its saved points on the left, the
- * editing and tracking buttons on the right, in one row when there is
- * room and in two (the buttons under the trial, still at the right) when
- * there is not: in one row it asked 1168 px in English, 1280 in Italian,
- * so the session page needed 1390 / 1502 px — more than a 1366 px laptop
- * screen (tests/ui/test-digitiser-width.c). */
+/* The bar over the views. Track Backward and Occluded are icons alone
+ * (their names in the tooltips and the accessibility tree): with every
+ * button in words the bar asked 1168 px in English, 1280 in Italian, and
+ * the session page 1390 / 1502 px — more than a 1366 px laptop screen
+ * (tests/ui/test-digitiser-width.c). Track Forward, the step most used,
+ * and Hold Still keep their words. */
 static GtkWidget *make_header(AdDigitiserScreen *self)
 {
-  GtkWidget *flow = gtk_flow_box_new();
-  gtk_flow_box_set_selection_mode(GTK_FLOW_BOX(flow), GTK_SELECTION_NONE);
-  gtk_flow_box_set_min_children_per_line(GTK_FLOW_BOX(flow), 1);
-  gtk_flow_box_set_max_children_per_line(GTK_FLOW_BOX(flow), 2);
-  gtk_flow_box_set_row_spacing(GTK_FLOW_BOX(flow), 4);
-  gtk_flow_box_set_column_spacing(GTK_FLOW_BOX(flow), 12);
-  gtk_widget_set_can_focus(flow, FALSE);
-  gtk_widget_set_margin_start(flow, 12);
-  gtk_widget_set_margin_end(flow, 12);
-  gtk_widget_set_margin_top(flow, 8);
-  gtk_widget_set_margin_bottom(flow, 4);
-  /* self->header: the left half (ad_digitiser_screen_add_to_header puts
-   * the trial step's Back button at its start). */
-  GtkWidget *bar = bar_half(flow, gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6), GTK_ALIGN_START);
-  self->header = bar;
-  GtkWidget *tools = bar_half(flow, gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6), GTK_ALIGN_END);
+  GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  gtk_widget_set_margin_start(bar, 12);
+  gtk_widget_set_margin_end(bar, 12);
+  gtk_widget_set_margin_top(bar, 8);
+  gtk_widget_set_margin_bottom(bar, 4);
   GtkWidget *lbl = gtk_label_new_with_mnemonic(_("T_rial"));
   gtk_style_context_add_class(gtk_widget_get_style_context(lbl), "dim-label");
   self->trial_combo = GTK_COMBO_BOX_TEXT(gtk_combo_box_text_new());
@@ -143,24 +133,25 @@ static GtkWidget *make_header(AdDigitiserScreen *self)
   gtk_box_pack_start(GTK_BOX(edit), self->redo_button, FALSE, FALSE, 0);
   GtkWidget *track = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(track), "linked");
-  self->track_back_button =
-      icon_button("media-seek-backward-symbolic", _("Track _Backward"), _("Track backward (Shift+T)"));
+  self->track_back_button = icon_only_button("media-seek-backward-symbolic", _("Track _Backward"),
+                                             _("Track backward (Shift+T)"));
   self->track_fwd_button =
       icon_button("media-seek-forward-symbolic", _("_Track Forward"), _("Track forward (T)"));
   gtk_box_pack_start(GTK_BOX(track), self->track_back_button, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(track), self->track_fwd_button, FALSE, FALSE, 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(self->track_fwd_button),
                               "suggested-action");
-  self->occluded_button = icon_button("view-conceal-symbolic", _("_Occluded"),
-                                      _("Mark the current marker hidden in this frame (O)"));
+  self->occluded_button =
+      icon_only_button("view-conceal-symbolic", _("_Occluded"),
+                       _("Mark the current marker hidden in this frame (O)"));
   self->hold_button = icon_button("changes-prevent-symbolic", _("_Hold Still"),
                                   _("Carry the markers placed in this frame through the frames in "
                                     "which they stay still (H)"));
-  gtk_box_pack_end(GTK_BOX(tools), track, FALSE, FALSE, 0);
-  gtk_box_pack_end(GTK_BOX(tools), self->hold_button, FALSE, FALSE, 6);
-  gtk_box_pack_end(GTK_BOX(tools), self->occluded_button, FALSE, FALSE, 0);
-  gtk_box_pack_end(GTK_BOX(tools), edit, FALSE, FALSE, 6);
-  return flow;
+  gtk_box_pack_end(GTK_BOX(bar), track, FALSE, FALSE, 0);
+  gtk_box_pack_end(GTK_BOX(bar), self->hold_button, FALSE, FALSE, 6);
+  gtk_box_pack_end(GTK_BOX(bar), self->occluded_button, FALSE, FALSE, 0);
+  gtk_box_pack_end(GTK_BOX(bar), edit, FALSE, FALSE, 6);
+  return bar;
 }
 
 static GtkWidget *make_view(AdDigitiserScreen *self, int c)
@@ -349,7 +340,8 @@ void ad_dig_build(AdDigitiserScreen *self)
     self->grey_frame[c] = -1;
   }
   self->labels = g_new0(char *, 1);
-  gtk_box_pack_start(GTK_BOX(self), make_header(self), FALSE, FALSE, 0);
+  self->header = make_header(self);
+  gtk_box_pack_start(GTK_BOX(self), self->header, FALSE, FALSE, 0);
   self->info = GTK_INFO_BAR(gtk_info_bar_new());
   gtk_info_bar_set_show_close_button(self->info, TRUE);
   g_signal_connect(self->info, "response", G_CALLBACK(gtk_widget_hide), NULL);

@@ -30,7 +30,7 @@ struct _AdDigitiserScreen {
   gint64 session_id;
 
   /* widgets */
-  GtkWidget *header;          /* the left half of the bar over the views (trial, saved) */
+  GtkWidget *header;          /* the bar over the views */
   GtkComboBoxText *trial_combo;
   GtkLabel *saved_label;
   GtkStack *stack;            /* "empty" or "work" */
