@@ -203,6 +203,23 @@ for lang in ("en", "it"):
         unreached = flat.count("was not reached in the recorded movements")
         check(f"en: one sentence for the controls not reached ({unreached} single ones)",
               unreached <= 1)
+        # That sentence counts them and names none (the table does: listing
+        # 11 labels again in bold made a paragraph of names, look6's tour).
+        # The library's labels: a control not reached is in the table only,
+        # every other one in the table and in its own sentence.
+        m = re.search(r"(\d+) of (\d+) controls not reached in the recorded movements", flat)
+        if n_controls and (m or unreached == 0):
+            with open(lib) as fh:
+                rows = [l for l in fh if l.strip() and not l.startswith("#")]
+            col = rows[0].strip().split(",").index("label")
+            import csv
+            labels = [r[col] for r in csv.reader(rows[1:])]
+            once = sum(1 for l in labels if flat.count(l) == 1)
+            check("en: the controls not reached counted, not listed",
+                  m is not None and int(m.group(2)) == n_controls and int(m.group(1)) == once,
+                  f"{m.group(0) if m else 'no count'}; {once} labels printed once")
+            check("en: the old list of controls not reached gone",
+                  "distance beyond the furthest the hand went" not in flat)
         raw = open(pdf, "rb").read()
         for k, sec in enumerate(["Patient and session", "Measurement quality", "Results",
                                  "Car controls", "Comparison with earlier sessions",
@@ -480,6 +497,43 @@ rc, _, err = cli_run("report", "--out", os.path.join(tmp, "x.pdf"))
 check("no --session: usage error", rc == 2, err)
 rc, _, err = cli_run("report", "--session", "1", "--out", os.path.join(tmp, "no", "dir", "x.pdf"))
 check("unwritable --out: exit 1 naming it", rc == 1 and "x.pdf" in err, err)
+
+# The analysis' options are told in words in the footer, in the report's
+# language ("--sex female --side right" stood in English in the Italian
+# report, look6's tour); the options as typed only on their own line of
+# the quality section (to run the same analysis again). The norms' sources
+# cite no internal document ("REFERENCE §6").
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--sex", "female", "--kinematics", "raw", "--max-gap", "5",
+                     "--out", os.path.join(tmp, "t2.csv"), "--trial", dyn_id)
+check("analyse with options: exit 0", rc == 0, err)
+settings = {"en": ("analysis: armdyn", ["sex: female", "kinematics: marker by marker",
+                                        "longest gap filled (frames): 5"],
+                   "Analysis options (armdyn-cli analyse):"),
+            "it": ("analisi: armdyn", ["sesso: femmina", "cinematica: marcatore per marcatore",
+                                       "lacuna più lunga colmata (fotogrammi): 5"],
+                   "Opzioni dell'analisi (armdyn-cli analyse):")}
+for lang, (foot, words_, opt_line) in settings.items():
+    pdf = os.path.join(tmp, f"options-{lang}.pdf")
+    rc, _, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", lang)
+    check(f"{lang} options: exit 0", rc == 0, err)
+    if rc:
+        continue
+    text = text_of(pdf)
+    flat = " ".join(text.split())
+    feet = [p[p.index(foot):] for p in text.split("\f") if foot in p]
+    check(f"{lang} options: a footer on every page", len(feet) == pdf_pages(pdf), str(len(feet)))
+    for f in feet[:1]:
+        f = " ".join(f.split())
+        for w_ in words_:
+            check(f"{lang} options: the footer says '{w_}'", w_ in f, f)
+        check(f"{lang} options: no command-line option in the footer", "--" not in f, f)
+    check(f"{lang} options: the exact options once, in the quality section",
+          flat.count(opt_line) == 1 and "--sex female" in flat and
+          flat.count("--sex female") == 1, flat[flat.find(opt_line):][:120])
+    check(f"{lang}: no internal 'REFERENCE §' cited", "REFERENCE" not in flat,
+          flat[max(0, flat.find("REFERENCE") - 60):][:120])
 
 print(f"{checks} checks, {failures} failed")
 sys.exit(1 if failures else 0)

@@ -74,6 +74,26 @@ static GtkWidget *icon_button(const char *icon, const char *label, const char *t
   return b;
 }
 
+/* A button with its icon alone, named for people and the accessibility
+ * tree as its mnemonic label would have been ("Track _Backward" → "Track
+ * Backward"; the tests find it by that name); the tooltip gives its key. */
+static GtkWidget *icon_only_button(const char *icon, const char *mnemonic, const char *tooltip)
+{
+  GtkWidget *b = icon_button(icon, NULL, tooltip);
+  g_autoptr(GString) name = g_string_new(mnemonic);
+  g_string_replace(name, "_", "", 0);
+  atk_object_set_name(gtk_widget_get_accessible(b), name->str);
+  g_autofree char *tip = g_strdup_printf("%s — %s", name->str, tooltip);
+  gtk_widget_set_tooltip_text(b, tip);
+  return b;
+}
+
+/* The bar over the views. Track Backward and Occluded are icons alone
+ * (their names in the tooltips and the accessibility tree): with every
+ * button in words the bar asked 1168 px in English, 1280 in Italian, and
+ * the session page 1390 / 1502 px — more than a 1366 px laptop screen
+ * (tests/ui/test-digitiser-width.c). Track Forward, the step most used,
+ * and Hold Still keep their words. */
 static GtkWidget *make_header(AdDigitiserScreen *self)
 {
   GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
@@ -113,16 +133,17 @@ static GtkWidget *make_header(AdDigitiserScreen *self)
   gtk_box_pack_start(GTK_BOX(edit), self->redo_button, FALSE, FALSE, 0);
   GtkWidget *track = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(track), "linked");
-  self->track_back_button =
-      icon_button("media-seek-backward-symbolic", _("Track _Backward"), _("Track backward (Shift+T)"));
+  self->track_back_button = icon_only_button("media-seek-backward-symbolic", _("Track _Backward"),
+                                             _("Track backward (Shift+T)"));
   self->track_fwd_button =
       icon_button("media-seek-forward-symbolic", _("_Track Forward"), _("Track forward (T)"));
   gtk_box_pack_start(GTK_BOX(track), self->track_back_button, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(track), self->track_fwd_button, FALSE, FALSE, 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(self->track_fwd_button),
                               "suggested-action");
-  self->occluded_button = icon_button("view-conceal-symbolic", _("_Occluded"),
-                                      _("Mark the current marker hidden in this frame (O)"));
+  self->occluded_button =
+      icon_only_button("view-conceal-symbolic", _("_Occluded"),
+                       _("Mark the current marker hidden in this frame (O)"));
   self->hold_button = icon_button("changes-prevent-symbolic", _("_Hold Still"),
                                   _("Carry the markers placed in this frame through the frames in "
                                     "which they stay still (H)"));

@@ -97,7 +97,7 @@ static bool data_limits(const AdPlot *p, double *t0, double *t1, double *y0, dou
 
 /* A range beyond the axis: an arrow at the top or bottom edge, in its
  * colour, pointing to where it lies, with its middle value (the legend
- * names it). */
+ * names it; a norm's magnitude: the arrow gives its direction). */
 static void draw_far_ranges(AdText *t, const AdPlot *p, const AdPlotLayout *l, uint64_t far)
 {
   cairo_t *cr = t->cr;
@@ -117,7 +117,7 @@ static void draw_far_ranges(AdText *t, const AdPlot *p, const AdPlotLayout *l, u
     cairo_close_path(cr);
     cairo_fill(cr);
     char buf[64];
-    ad_format_tick(buf, sizeof buf, mid, 0.1);
+    ad_format_tick(buf, sizeof buf, rg->norm ? fabs(mid) : mid, 0.1);
     ad_text_draw(t, buf, 0.85, false, x - 0.7 * fs, 0.5 * (tip + base), 1, 0.5, 0);
     x -= 5 * fs; /* the next one beside it */
   }
@@ -283,7 +283,7 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
    * and cheap. */
   lay.area_x = ceil(pad + (yl_w > 0 ? yl_w + 0.4 * fs : 0) + ytw + 0.5 * fs);
   lay.area_y = ceil(top);
-  lay.area_w = floor(fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs));
+  lay.area_w = floor(fmax(2 * fs, w - lay.area_x - pad - 0.6 * fs - ad_plot_norm_lanes_width(p, fs)));
   lay.area_h = floor(area_h);
   lay.t_min_s = t0, lay.t_max_s = t1, lay.y_min = y0, lay.y_max = y1;
   size_t max_x = (size_t)fmax(2, floor(lay.area_w / (5.0 * fs)));
@@ -310,7 +310,7 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
   cairo_clip(cr);
   for (size_t r = 0; r < p->n_ranges; r++) {
     const AdPlotRange *rg = &p->ranges[r];
-    if (!isfinite(rg->y_lo) || !isfinite(rg->y_hi) || !ad_plot_range_shown(p, rg))
+    if (rg->norm || !isfinite(rg->y_lo) || !isfinite(rg->y_hi) || !ad_plot_range_shown(p, rg))
       continue;
     double ya = ad_plot_layout_y_of(&lay, rg->y_hi), yb = ad_plot_layout_y_of(&lay, rg->y_lo);
     ad_set_color(cr, rg->color, 0.18);
@@ -327,6 +327,7 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
   if (!y_fixed)
     draw_far_ranges(&t, p, &lay, far);
   cairo_restore(cr);
+  ad_plot_draw_norm_lanes(cr, p, &lay, fs, y_fixed ? 0 : far);
 
   cairo_set_dash(cr, NULL, 0, 0);
   cairo_set_line_width(cr, 1);

@@ -13,6 +13,7 @@ render_sources = files(
   'ad-plot-common.c',   # palette, line styles, nice ticks, text
   'ad-plot.c',          # time series: layout, axes, phases, cursor
   'ad-plot-legend.c',   # time series: the legend, toggled entries
+  'ad-plot-norms.c',    # time series: norms as bars in lanes right of the area
   'ad-plot-series.c',   # one series: band and line, gaps, dense envelopes
   'ad-plot-pyramid.c',  # min/max pyramid of a series, built once, for long trials
   'ad-workspace-plot.c', # three planes, hull outline, car controls
@@ -40,6 +41,7 @@ render_dep = declare_dependency(
 gdk_pixbuf_dep = dependency('gdk-pixbuf-2.0', version: '>= 2.42')
 report_render_lib = static_library('armdyn-report-render', files(
     'ad-report-model.c',    # the session's material, read from the store once
+    'ad-report-settings.c', # the analysis' options in words
     'ad-report-warnings.c', # the static trial's warnings: short, lab checks
     'ad-report-format.c',   # numbers, dates and names as printed
     'ad-report-flow.c',     # blocks of the column and their layout
