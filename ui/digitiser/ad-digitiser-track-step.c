@@ -5,14 +5,21 @@
 #include "config.h"
 
 #include "ad-digitiser-track-step.h"
+#include "ad-digitiser-rigid.h"
 
 #include <math.h>
+#include <stdio.h>
 
 #define N_CAMS 2
 /* Uncertain frames that stop a marker: it may have taken the wrong blob. */
 #define STOP_FLAGS                                                                             \
   ((unsigned)(AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_JUMP |            \
               AD_TRACK_FLAG_EPIPOLAR))
+
+static gboolean rigid_offers(void)
+{
+  return g_getenv("DIG5_NORIGID") == NULL;
+}
 
 /* How close a tracked point must be to another marker's stored point to
  * be on it: the same blob's centre, found by this run and by the one that
@@ -59,13 +66,38 @@ static void ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double
   *v = last[1] + ((double)b[1] - (double)a[1]);
 }
 
-/* Camera c's points of trial frame f (out: n_markers) into edits: stored,
- * for review, or a gap; a marker that stops is dropped from the tracker
- * t and from `active` (n_active counts the active markers left). */
-void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
-                              AdTracker *t, gboolean *active, double *last_uv, GArray *edits,
-                              int *n_active)
+/* A point of marker m in camera c at frame f an offer may build on
+ * (AdDigKnownFunc): its stored point, else this frame's confident one
+ * (tracked, no stop flag, not on another marker's stored point). */
+static gboolean known_point(const AdDigTrackJob *j, const AdTrackPoint *const pts[2], int c, int m,
+                            int f, double uv[2])
 {
+  const float *s = &j->stored_uv[2 * ad_dig_cell_i(j, c, m, f)];
+  if (isfinite(s[0])) {
+    uv[0] = (double)s[0];
+    uv[1] = (double)s[1];
+    return TRUE;
+  }
+  const AdTrackPoint *p = pts[c] ? &pts[c][m] : NULL;
+  if (!p || p->state != AD_TRACK_TRACKED || (p->flags & STOP_FLAGS) ||
+      on_stored_mate(j, c, m, f, p->u_px, p->v_px) >= 0)
+    return FALSE;
+  uv[0] = p->u_px;
+  uv[1] = p->v_px;
+  return TRUE;
+}
+
+/* Camera c's points of trial frame f (out: n_markers; other: the other
+ * camera's of the same frame, NULL: none) into edits: stored, for review,
+ * or a gap; a marker that stops is dropped from the tracker t and from
+ * `active` (n_active counts the active markers left). */
+void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
+                              const AdTrackPoint *other, AdTracker *t, gboolean *active,
+                              double *last_uv, GArray *edits, int *n_active)
+{
+  const AdTrackPoint *pts[N_CAMS];
+  pts[c] = out;
+  pts[1 - c] = other;
   for (int k = 0; f != j->from && k < j->n_markers; k++) {
     if (!active[c * j->n_markers + k])
       continue;
@@ -74,6 +106,7 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
     AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
     gboolean stop = FALSE;
     double *last = &last_uv[2 * (c * j->n_markers + k)];
+    guint n_before = edits->len;
     int mate;
     if (ad_dig_stored_cell(have)) {
       stop = TRUE; /* what is stored is kept: the marker's run ends before it */
@@ -108,6 +141,17 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
       last[0] = p->u_px;
       last[1] = p->v_px;
     }
+    if (edits->len > n_before && rigid_offers()) {
+      AdDigEdit *added = &g_array_index(edits, AdDigEdit, edits->len - 1);
+      if (added->cell.state == AD_DIG_UNCERTAIN)
+        ad_dig_rigid_offer(j->rigid, j, pts, known_point, c, k, f, &added->cell.u_px,
+                           &added->cell.v_px);
+      e = *added;
+    }
+    if (g_getenv("DIG5_DEBUG") && (stop || e.cell.state == AD_DIG_UNCERTAIN))
+      fprintf(stderr, "STOP c%d k%d f%d st%d fl%x trk %.2f,%.2f pred %.2f,%.2f off %.2f,%.2f r %.2f q %.2f %s\n", c, k, f + 1,
+              p->state, p->flags, p->u_px, p->v_px, p->predicted_u_px, p->predicted_v_px,
+              e.cell.u_px, e.cell.v_px, p->radius_px, p->quality, stop ? "stop" : "go");
     if (stop) {
       active[c * j->n_markers + k] = FALSE;
       ad_tracker_drop(t, (size_t)k);
@@ -154,6 +198,7 @@ gboolean ad_dig_track_pair_frame(AdDigTrackJob *j, AdTrackerPair *pair, AdFrameC
     return FALSE;
   for (int c = 0; c < N_CAMS; c++)
     if (frame[c])
-      ad_dig_track_take_points(j, c, f, o[c], tr[c], active, last_uv, edits, n_active);
+      ad_dig_track_take_points(j, c, f, o[c], frame[1 - c] ? o[1 - c] : NULL, tr[c], active,
+                               last_uv, edits, n_active);
   return TRUE;
 }

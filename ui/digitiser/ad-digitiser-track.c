@@ -6,6 +6,7 @@
 
 #include "ad-digitiser-track.h"
 #include "ad-digitiser-track-step.h"
+#include "ad-digitiser-rigid.h"
 
 #include "armdyn/media.h"
 #include "armdyn/track.h"
@@ -222,6 +223,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
     j->stereo = FALSE;
   if (j->stereo && j->pair)
     pair = ad_tracker_pair_new(tr[0], tr[1]); /* NULL (out of memory): one after the other */
+  j->rigid = ad_dig_rigid_new(j);
   /* Tests slow a run down to stop the process in the middle of it. */
   const char *delay_env = g_getenv("ARMDYN_DIGITISER_STEP_DELAY_MS");
   gulong delay_us = delay_env ? (gulong)g_ascii_strtoull(delay_env, NULL, 10) * 1000u : 0;
@@ -264,7 +266,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         ok = FALSE;
         break;
       }
-      ad_dig_track_take_points(j, c, f, out, tr[c], active, last_uv, edits, &n_active);
+      ad_dig_track_take_points(j, c, f, out, NULL, tr[c], active, last_uv, edits, &n_active);
       /* This camera's confident positions for the other one. */
       for (int k = 0; k < j->n_markers; k++) {
         gboolean sure = out[k].state == AD_TRACK_TRACKED;
@@ -296,6 +298,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   if (ok)
     result = reached;
   ad_tracker_pair_free(pair);
+  g_clear_pointer(&j->rigid, ad_dig_rigid_free);
   for (int c = 0; c < N_CAMS; c++) {
     ad_tracker_free(tr[c]);
     ad_image8_free(img[c]);

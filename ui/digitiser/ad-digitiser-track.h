@@ -52,6 +52,7 @@ typedef struct {
   AdDltCamera cams[2];
   int *cluster;           /* n_markers rigid clusters (ad_tracker_set_clusters), NULL: none */
   gboolean pair;          /* with stereo, both cameras stepped together (ad_tracker_pair_step) */
+  struct AdDigRigid *rigid; /* the run's cluster distances (ad-digitiser-rigid.h), NULL: none */
 } AdDigTrackJob;
 
 /* Called on the main thread with one chunk (edits owned by the caller of
