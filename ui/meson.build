@@ -34,6 +34,7 @@ ui_sources = files(
   'digitiser/ad-digitiser-track.c',    # track forward/backward in a worker
   'digitiser/ad-digitiser-track-step.c', # … one frame: the pair step, what its points become
   'digitiser/ad-digitiser-rigid.c',    # … the position offered at a stop, from the cluster
+  'digitiser/ad-digitiser-parts.c',    # … refined on a merged blob
   'digitiser/ad-digitiser-trial.c',    # the session's trials, opening one
   'digitiser/ad-trial-step.c',         # a trials step: the trial list, then the digitiser
   'shell/ad-analyse-job.c',   # the Analyse action's worker

@@ -289,6 +289,15 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
   printf("technician: %s\n", hold_keys ? "H and T from accepted points (default)"
                                        : "clicks at each gap (BENCH_TECHNICIAN=gaps)");
   bench_tech_describe();
+  bench_why_reset();
+  if (stereo) {
+    AdDigTrackJob *probe = ad_dig_track_job_new(m, paths, offs, 0, 1, NULL);
+    printf("offered at a stop: %s\n", probe->offers ? "the cluster's / fitted position (default)"
+                                                     : "the tracker's (ARMDYN_DIG_OFFER=0)");
+    ad_dig_track_job_free(probe);
+  }
+  printf("review clicks (camera, marker, frame: why the tracker stopped or was unsure; "
+         "what was offered, its distance to the reference):\n");
   int clicks = 0, enters = 0, holds = 0, deletes = 0, runs = 0;
   double err2 = 0;
   int n_err = 0, n_off = 0;
@@ -305,6 +314,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
       ad_dig_track_job_set_markers(job, labels, NULL);
     if (stereo)
       ad_dig_track_job_set_cameras(job, dlt);
+    job->offer_func = bench_why_offer;
     runs++;
     if (ad_dig_track_run_sync(job, on_chunk, &x, NULL, &error) < 0) {
       fprintf(stderr, "bench-digitiser: tracking: %s\n", error->message);
@@ -341,6 +351,7 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
                              &e.cell.v_px);
             clicks++;
             review[c][k].clicks++;
+            bench_why_click(c, k, f, r->u_px, r->v_px, labels);
           }
           if (g_getenv("BENCH_DEBUG")) /* each review: camera, slot, frame, distance, what */
             fprintf(stderr, "REVIEW c%d k%d f%d %.2f px -> %s\n", c, k, f + 1, hypot(du, dv),

@@ -4,6 +4,7 @@
 #define BENCH_DIGITISER_H
 
 #include "ad-digitiser-model.h"
+#include "ad-digitiser-track.h"
 
 #include "armdyn/media.h"
 
@@ -31,5 +32,12 @@ gboolean bench_tech_noisy(void);
 void bench_tech_describe(void);
 void bench_tech_click(const AdDigitiserModel *m, AdFrameCache *cache, int sync_offset, int c,
                       int k, int frame, double ref_u, double ref_v, double *u, double *v);
+
+/* bench-digitiser-why.c: the positions the runs offered (bench_why_offer
+ * is a job's offer_func), and a line per review click saying why the
+ * tracker stopped there, what was offered and how far off it was. */
+void bench_why_reset(void);
+void bench_why_offer(const AdDigOffer *o, gpointer user);
+void bench_why_click(int c, int k, int f, double ref_u, double ref_v, const char *const *labels);
 
 #endif

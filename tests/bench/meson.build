@@ -85,7 +85,7 @@ bench_targets += executable('bench-vlab-video', 'bench_vlab_video.c',
 # calibration-digitiser: clicks per marker-frame on the demo trial, 1080p frame
 # step latency (run under xvfb-run: build/tests/bench/bench-digitiser).
 bench_targets += executable('bench-digitiser', 'bench-digitiser.c', 'bench-digitiser-step.c',
-  'bench-digitiser-util.c', 'bench-digitiser-tech.c',
+  'bench-digitiser-util.c', 'bench-digitiser-tech.c', 'bench-digitiser-why.c',
   include_directories: [config_inc, include_directories('../../ui/digitiser')],
   dependencies: [ui_dep],
   build_by_default: false,

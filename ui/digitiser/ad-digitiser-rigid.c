@@ -209,8 +209,6 @@ gboolean ad_dig_rigid_offer(const AdDigRigid *r, const AdDigTrackJob *j,
                             const AdTrackPoint *const pts[2], AdDigKnownFunc known, int c, int k,
                             int f, double *u, double *v)
 {
-  if (g_getenv("DIG5_DEBUG"))
-    g_printerr("RIGID? c%d k%d f%d r %p\n", c, k, f + 1, (const void *)r);
   if (!r || !isfinite(*u) || !isfinite(*v))
     return FALSE;
   int o = 1 - c;
@@ -224,8 +222,6 @@ gboolean ad_dig_rigid_offer(const AdDigRigid *r, const AdDigTrackJob *j,
       continue;
     F.d[F.n_mates++] = r->dist[k * r->n + m];
   }
-  if (g_getenv("DIG5_DEBUG"))
-    g_printerr("RIGID c%d k%d f%d mates %d ray %.2f,%.2f\n", c, k, f + 1, F.n_mates, F.ray[0], F.ray[1]);
   if (F.n_mates < 1)
     return FALSE;
   double uv[N_CAMS][2];
@@ -239,14 +235,6 @@ gboolean ad_dig_rigid_offer(const AdDigRigid *r, const AdDigTrackJob *j,
   if (!gauss_newton(&F, &X))
     return FALSE;
   double res[MAX_RES];
-  if (g_getenv("DIG5_DEBUG")) {
-    double pu0 = NAN, pv0 = NAN;
-    int nr = residuals(&F, X, res);
-    ad_dlt_project(F.cam_c, X, &pu0, &pv0);
-    g_printerr("RIGIDFIT c%d k%d f%d n%d ray %.2f px mate %.4f %.4f shift %.2f -> %.2f,%.2f\n", c, k, f + 1, nr,
-               hypot(res[0], res[1]) * RAY_PX, res[4] * DIST_M, F.n_mates > 1 ? res[5] * DIST_M : 0.0,
-               hypot(pu0 - *u, pv0 - *v), pu0, pv0);
-  }
   if (residuals(&F, X, res) < 0 || hypot(res[0], res[1]) * RAY_PX > MAX_RAY_PX)
     return FALSE;
   for (int i = 0; i < F.n_mates; i++)

@@ -5,21 +5,17 @@
 #include "config.h"
 
 #include "ad-digitiser-track-step.h"
+#include "ad-digitiser-parts.h"
 #include "ad-digitiser-rigid.h"
 
 #include <math.h>
-#include <stdio.h>
+#include <string.h>
 
 #define N_CAMS 2
 /* Uncertain frames that stop a marker: it may have taken the wrong blob. */
 #define STOP_FLAGS                                                                             \
   ((unsigned)(AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_JUMP |            \
               AD_TRACK_FLAG_EPIPOLAR))
-
-static gboolean rigid_offers(void)
-{
-  return g_getenv("DIG5_NORIGID") == NULL;
-}
 
 /* How close a tracked point must be to another marker's stored point to
  * be on it: the same blob's centre, found by this run and by the one that
@@ -52,18 +48,19 @@ static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u,
  * position (its seed or last tracked point, `last`) moved as the mate's
  * stored point moved from the frame before (the marker riding the ball it
  * is hidden by or merged with: HA3 beside HA1), else the tracker's. */
-static void ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double *last,
-                      double *u, double *v)
+static gboolean ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double *last,
+                          double *u, double *v)
 {
   int prev = f - j->direction;
   if (prev < 0 || prev >= j->n_frames || !isfinite(last[0]))
-    return;
+    return FALSE;
   const float *a = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, prev)];
   const float *b = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
   if (!isfinite(a[0]) || !isfinite(b[0]))
-    return;
+    return FALSE;
   *u = last[0] + ((double)b[0] - (double)a[0]);
   *v = last[1] + ((double)b[1] - (double)a[1]);
+  return TRUE;
 }
 
 /* A point of marker m in camera c at frame f an offer may build on
@@ -87,13 +84,42 @@ static gboolean known_point(const AdDigTrackJob *j, const AdTrackPoint *const pt
   return TRUE;
 }
 
+/* The position offered for review of marker k (camera c, frame f) in
+ * *cell, first the tracker's (its blob, its prediction, or riding the mate
+ * it lies on: `how`): with job->offers, replaced by the one its rigid
+ * cluster and the other camera give (ad-digitiser-rigid.h), that refined
+ * on a blob shared with a neighbour (ad-digitiser-parts.h). Measured on
+ * the demo store (bench-digitiser clicks): the dynamic trial's clicks 51 →
+ * 42 with the cluster's position, → 37 with the refinement; noisy
+ * technician (seeds 1/2/3) 55/51/49 → 37/40/37; 0 points > 3 px off.
+ * Reported to job->offer_func. */
+static void offer(const AdDigTrackJob *j, const AdImage8 *img, const AdTrackPoint *const pts[2],
+                  int c, int k, int f, const AdTrackPoint *p, int mate, gboolean stop,
+                  const char *how, AdDigCell *cell)
+{
+  if (j->offers) {
+    if (ad_dig_rigid_offer(j->rigid, j, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
+      how = "cluster";
+    if (ad_dig_parts_refine(j, img, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
+      how = strcmp(how, "cluster") == 0 ? "cluster, fitted" : "fitted";
+    else if (strcmp(how, "cluster") == 0 &&
+             ad_dig_parts_snap(j, img, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
+      how = "cluster, snapped";
+  }
+  if (j->offer_func) {
+    AdDigOffer o = {c, k, f, p->state, p->flags, mate, stop, {p->u_px, p->v_px},
+                    {cell->u_px, cell->v_px}, how};
+    j->offer_func(&o, j->offer_user);
+  }
+}
+
 /* Camera c's points of trial frame f (out: n_markers; other: the other
  * camera's of the same frame, NULL: none) into edits: stored, for review,
  * or a gap; a marker that stops is dropped from the tracker t and from
  * `active` (n_active counts the active markers left). */
-void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
-                              const AdTrackPoint *other, AdTracker *t, gboolean *active,
-                              double *last_uv, GArray *edits, int *n_active)
+void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImage8 *img,
+                              const AdTrackPoint *out, const AdTrackPoint *other, AdTracker *t,
+                              gboolean *active, double *last_uv, GArray *edits, int *n_active)
 {
   const AdTrackPoint *pts[N_CAMS];
   pts[c] = out;
@@ -106,7 +132,6 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
     AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, p->u_px, p->v_px}};
     gboolean stop = FALSE;
     double *last = &last_uv[2 * (c * j->n_markers + k)];
-    guint n_before = edits->len;
     int mate;
     if (ad_dig_stored_cell(have)) {
       stop = TRUE; /* what is stored is kept: the marker's run ends before it */
@@ -114,9 +139,11 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
                (mate = on_stored_mate(j, c, k, f, p->u_px, p->v_px)) >= 0) {
       /* Another marker's stored point: a position to review, and it stops. */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
-      ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px);
-      g_array_append_val(edits, e);
       stop = TRUE;
+      offer(j, img, pts, c, k, f, p, mate, stop,
+            ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px) ? "riding" : "tracker",
+            &e.cell);
+      g_array_append_val(edits, e);
     } else if (p->state == AD_TRACK_UNCERTAIN) {
       /* Shown for review, not stored. Found again after a gap, or a
        * blob of changed size or contrast (partly hidden): the marker
@@ -124,8 +151,9 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
        * blob shared with another marker, a jump or a blob off the
        * epipolar line may be the wrong blob: the marker stops there. */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
-      g_array_append_val(edits, e);
       stop = (p->flags & STOP_FLAGS) != 0;
+      offer(j, img, pts, c, k, f, p, -1, stop, "tracker", &e.cell);
+      g_array_append_val(edits, e);
       last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
     } else if (p->state == AD_TRACK_LOST) {
       last[0] = last[1] = NAN;
@@ -134,6 +162,7 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
       stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
       if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
         e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
+        offer(j, img, pts, c, k, f, p, -1, stop, "prediction", &e.cell);
         g_array_append_val(edits, e);
       }
     } else {
@@ -141,17 +170,6 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
       last[0] = p->u_px;
       last[1] = p->v_px;
     }
-    if (edits->len > n_before && rigid_offers()) {
-      AdDigEdit *added = &g_array_index(edits, AdDigEdit, edits->len - 1);
-      if (added->cell.state == AD_DIG_UNCERTAIN)
-        ad_dig_rigid_offer(j->rigid, j, pts, known_point, c, k, f, &added->cell.u_px,
-                           &added->cell.v_px);
-      e = *added;
-    }
-    if (g_getenv("DIG5_DEBUG") && (stop || e.cell.state == AD_DIG_UNCERTAIN))
-      fprintf(stderr, "STOP c%d k%d f%d st%d fl%x trk %.2f,%.2f pred %.2f,%.2f off %.2f,%.2f r %.2f q %.2f %s\n", c, k, f + 1,
-              p->state, p->flags, p->u_px, p->v_px, p->predicted_u_px, p->predicted_v_px,
-              e.cell.u_px, e.cell.v_px, p->radius_px, p->quality, stop ? "stop" : "go");
     if (stop) {
       active[c * j->n_markers + k] = FALSE;
       ad_tracker_drop(t, (size_t)k);
@@ -198,7 +216,7 @@ gboolean ad_dig_track_pair_frame(AdDigTrackJob *j, AdTrackerPair *pair, AdFrameC
     return FALSE;
   for (int c = 0; c < N_CAMS; c++)
     if (frame[c])
-      ad_dig_track_take_points(j, c, f, o[c], frame[1 - c] ? o[1 - c] : NULL, tr[c], active,
-                               last_uv, edits, n_active);
+      ad_dig_track_take_points(j, c, f, frame[c], o[c], frame[1 - c] ? o[1 - c] : NULL, tr[c],
+                               active, last_uv, edits, n_active);
   return TRUE;
 }

@@ -24,11 +24,11 @@ static inline gboolean ad_dig_stored_cell(guint8 s)
 }
 
 /* Camera c's points of trial frame f (out: n_markers; other: the other
- * camera's, NULL: none) into edits: stored, for review, or a gap; a marker that stops is dropped from the tracker
+ * camera's, NULL: none; img: the frame) into edits: stored, for review, or a gap; a marker that stops is dropped from the tracker
  * t and from `active` (n_active counts the active markers left). */
-void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
-                              const AdTrackPoint *other, AdTracker *t, gboolean *active,
-                              double *last_uv, GArray *edits, int *n_active);
+void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImage8 *img,
+                              const AdTrackPoint *out, const AdTrackPoint *other, AdTracker *t,
+                              gboolean *active, double *last_uv, GArray *edits, int *n_active);
 
 /* Trial frame f of both cameras stepped together (ad_tracker_pair_step),
  * then ad_dig_track_take_points for each camera stepped; see the .c.

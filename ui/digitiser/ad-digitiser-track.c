@@ -35,6 +35,19 @@ static gboolean pair_default(void)
   return on;
 }
 
+/* The cluster's / fitted positions offered at a stop (ad-digitiser-track-
+ * step.c) unless ARMDYN_DIG_OFFER=0 (the bench measures both), read once. */
+static gboolean offers_default(void)
+{
+  static gsize once = 0;
+  static gboolean on = TRUE;
+  if (g_once_init_enter(&once)) {
+    on = g_strcmp0(g_getenv("ARMDYN_DIG_OFFER"), "0") != 0;
+    g_once_init_leave(&once, 1);
+  }
+  return on;
+}
+
 AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const video_path[2],
                                     const int sync_offset[2], int from, int direction,
                                     const gboolean *which)
@@ -45,6 +58,7 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
   j->from = CLAMP(from, 0, j->n_frames - 1);
   j->direction = direction >= 0 ? 1 : -1;
   j->pair = pair_default();
+  j->offers = offers_default();
   j->seed_uv = g_new(double, (gsize)N_CAMS * (gsize)j->n_markers * 2);
   j->state = g_new(guint8, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames);
   j->stored_uv = g_new(float, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames * 2);
@@ -266,7 +280,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         ok = FALSE;
         break;
       }
-      ad_dig_track_take_points(j, c, f, out, NULL, tr[c], active, last_uv, edits, &n_active);
+      ad_dig_track_take_points(j, c, f, img[c], out, NULL, tr[c], active, last_uv, edits, &n_active);
       /* This camera's confident positions for the other one. */
       for (int k = 0; k < j->n_markers; k++) {
         gboolean sure = out[k].state == AD_TRACK_TRACKED;

@@ -38,6 +38,22 @@ G_BEGIN_DECLS
 
 #define AD_DIG_TRACK_CHUNK 30 /* frames per saved chunk */
 
+/* A position offered for review (a tracking stop, or a frame shown for
+ * review as the marker goes on), as the run made it: for benchmarks and
+ * tests (AdDigTrackJob's offer_func, called in the run's thread). */
+typedef struct {
+  int camera, marker, frame;  /* 0-based */
+  int state;                  /* the tracker's AdTrackState of the frame */
+  unsigned flags;             /* its AD_TRACK_FLAG_* (why it is uncertain or stopped) */
+  int on_marker;              /* the marker whose stored point it lay on (it stops), −1: none */
+  gboolean stopped;           /* the marker stopped there */
+  double tracker_uv[2];       /* px, the tracker's position (NaN when lost) */
+  double offered_uv[2];       /* px, the position offered */
+  const char *how;            /* "tracker", "prediction", "riding", "cluster", "fitted",
+                                 "cluster, fitted" (ad-digitiser-track-step.c) */
+} AdDigOffer;
+typedef void (*AdDigOfferFunc)(const AdDigOffer *offer, gpointer user);
+
 typedef struct {
   char *video_path[2];    /* the trial's video of each camera */
   int sync_offset[2];     /* video frame showing trial frame 0 */
@@ -52,7 +68,10 @@ typedef struct {
   AdDltCamera cams[2];
   int *cluster;           /* n_markers rigid clusters (ad_tracker_set_clusters), NULL: none */
   gboolean pair;          /* with stereo, both cameras stepped together (ad_tracker_pair_step) */
-  struct AdDigRigid *rigid; /* the run's cluster distances (ad-digitiser-rigid.h), NULL: none */
+  gboolean offers;        /* offer the cluster's / fitted position at a stop (ARMDYN_DIG_OFFER=0: off) */
+  AdDigOfferFunc offer_func; /* NULL, or told of every position offered */
+  gpointer offer_user;
+  struct AdDigRigid *rigid; /* during a run: its cluster distances (ad-digitiser-rigid.h) */
 } AdDigTrackJob;
 
 /* Called on the main thread with one chunk (edits owned by the caller of
