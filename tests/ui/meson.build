@@ -65,6 +65,8 @@ ui_util_tests = {
   'digitiser-mate': ['test-digitiser-mate', 60, true],
   # The tracking job with both cameras stepped together: a ball hidden in camera 1 tracked on (drawn videos).
   'digitiser-pair': ['test-digitiser-pair', 60, true],
+  # The position offered where a marker's ball merges with a neighbour's: from its cluster and the other camera (drawn videos).
+  'digitiser-offer': ['test-digitiser-offer', 60, true],
 }
 foreach name, spec : ui_util_tests
   test(name, executable(spec[0], spec[0] + '.c', 'ui-test-util.c',

@@ -29,11 +29,12 @@
 #define MAX_DIST_M 0.004 /* m, largest mate distance residual */
 #define MAX_SHIFT_PX 8.0 /* px, largest move from the tracker's position */
 #define MAX_POINT_PX 2.0 /* px, largest 3D residual of a mate's point */
-#define MIN_MATE_FRAMES 5 /* stored frames a mate distance is measured over */
+#define MIN_MATE_FRAMES 5 /* frames a mate distance is measured over (stored, or tracked in both cameras) */
 
 struct AdDigRigid {
   int n;
-  double *dist; /* n × n, m; NaN: not in one cluster, or not measured */
+  double *dist;    /* n × n, m: the median of the samples; NaN: not in one cluster, too few */
+  GArray **sample; /* n × n (a < b used): the pair's distances, m, one a frame */
 };
 
 static int cmp_double(const void *a, const void *b)
@@ -67,6 +68,25 @@ static gboolean stored_point3(const AdDigTrackJob *j, int m, int f, AdVec3 *X)
   return point3(j, uv[0], uv[1], MAX_POINT_PX, X);
 }
 
+/* The median of pair (a, b)'s samples into dist once there are enough. */
+static void update(AdDigRigid *r, int a, int b)
+{
+  GArray *g = r->sample[a * r->n + b];
+  if (g->len < MIN_MATE_FRAMES)
+    return;
+  double *d = g_memdup2(g->data, g->len * sizeof(double));
+  qsort(d, g->len, sizeof *d, cmp_double);
+  r->dist[a * r->n + b] = r->dist[b * r->n + a] = d[g->len / 2];
+  g_free(d);
+}
+
+static void add_sample(AdDigRigid *r, int a, int b, AdVec3 Xa, AdVec3 Xb)
+{
+  double d = ad_v3_norm(ad_v3_sub(Xa, Xb));
+  g_array_append_val(r->sample[a * r->n + b], d);
+  update(r, a, b);
+}
+
 AdDigRigid *ad_dig_rigid_new(const AdDigTrackJob *j)
 {
   if (!j->stereo || !j->cluster)
@@ -75,37 +95,72 @@ AdDigRigid *ad_dig_rigid_new(const AdDigTrackJob *j)
   AdDigRigid *r = g_new(AdDigRigid, 1);
   r->n = n;
   r->dist = g_new(double, (gsize)n * (gsize)n);
+  r->sample = g_new0(GArray *, (gsize)n * (gsize)n);
   for (int i = 0; i < n * n; i++)
     r->dist[i] = NAN;
-  AdVec3 *X = g_new(AdVec3, (gsize)n * (gsize)j->n_frames);
-  gboolean *has = g_new0(gboolean, (gsize)n * (gsize)j->n_frames);
-  for (int m = 0; m < n; m++)
-    for (int f = 0; f < j->n_frames; f++)
-      has[m * j->n_frames + f] = j->cluster[m] >= 0 && stored_point3(j, m, f, &X[m * j->n_frames + f]);
-  double *d = g_new(double, (gsize)j->n_frames);
   for (int a = 0; a < n; a++)
-    for (int b = a + 1; b < n; b++) {
-      if (j->cluster[a] < 0 || j->cluster[a] != j->cluster[b])
-        continue;
-      int nd = 0;
-      for (int f = 0; f < j->n_frames; f++)
-        if (has[a * j->n_frames + f] && has[b * j->n_frames + f])
-          d[nd++] = ad_v3_norm(ad_v3_sub(X[a * j->n_frames + f], X[b * j->n_frames + f]));
-      if (nd < MIN_MATE_FRAMES)
-        continue;
-      qsort(d, (size_t)nd, sizeof *d, cmp_double);
-      r->dist[a * n + b] = r->dist[b * n + a] = d[nd / 2];
-    }
-  g_free(d);
+    for (int b = a + 1; b < n; b++)
+      if (j->cluster[a] >= 0 && j->cluster[a] == j->cluster[b])
+        r->sample[a * n + b] = g_array_new(FALSE, FALSE, sizeof(double));
+  AdVec3 *X = g_new(AdVec3, (gsize)n);
+  gboolean *has = g_new0(gboolean, (gsize)n);
+  for (int f = 0; f < j->n_frames; f++) {
+    for (int m = 0; m < n; m++)
+      has[m] = j->cluster[m] >= 0 && stored_point3(j, m, f, &X[m]);
+    for (int a = 0; a < n; a++)
+      for (int b = a + 1; b < n; b++)
+        if (r->sample[a * n + b] && has[a] && has[b]) {
+          double d = ad_v3_norm(ad_v3_sub(X[a], X[b]));
+          g_array_append_val(r->sample[a * n + b], d);
+        }
+  }
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++)
+      if (r->sample[a * n + b])
+        update(r, a, b);
   g_free(X);
   g_free(has);
   return r;
+}
+
+/* 1 when marker m has a stored point at frame f in both cameras. */
+static gboolean stored_both(const AdDigTrackJob *j, int m, int f)
+{
+  for (int c = 0; c < N_CAMS; c++)
+    if (!isfinite(j->stored_uv[2 * ad_dig_cell_i(j, c, m, f)]))
+      return FALSE;
+  return TRUE;
+}
+
+void ad_dig_rigid_add_frame(AdDigRigid *r, const AdDigTrackJob *j,
+                            const AdTrackPoint *const pts[2], AdDigKnownFunc known, int f)
+{
+  if (!r || !pts[0] || !pts[1])
+    return;
+  int n = r->n;
+  AdVec3 *X = g_new(AdVec3, (gsize)n);
+  gboolean *has = g_new0(gboolean, (gsize)n);
+  for (int m = 0; m < n; m++) {
+    double uv[N_CAMS][2];
+    has[m] = j->cluster[m] >= 0 && known(j, pts, 0, m, f, uv[0]) &&
+             known(j, pts, 1, m, f, uv[1]) && point3(j, uv[0], uv[1], MAX_POINT_PX, &X[m]);
+  }
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++)
+      if (r->sample[a * n + b] && has[a] && has[b] && !(stored_both(j, a, f) && stored_both(j, b, f)))
+        add_sample(r, a, b, X[a], X[b]); /* (a frame all stored was counted by _new) */
+  g_free(X);
+  g_free(has);
 }
 
 void ad_dig_rigid_free(AdDigRigid *r)
 {
   if (!r)
     return;
+  for (int i = 0; i < r->n * r->n; i++)
+    if (r->sample[i])
+      g_array_unref(r->sample[i]);
+  g_free(r->sample);
   g_free(r->dist);
   g_free(r);
 }

@@ -19,17 +19,24 @@
 
 G_BEGIN_DECLS
 
-/* The distances of the job's cluster mates, measured once from its stored
- * frames (both cameras). NULL without stereo or clusters. */
-typedef struct AdDigRigid AdDigRigid;
-AdDigRigid *ad_dig_rigid_new(const AdDigTrackJob *j);
-void ad_dig_rigid_free(AdDigRigid *r); /* NULL accepted */
-
 /* A point of marker m in camera c at trial frame f the offer may build on:
  * its stored point, else this frame's confident one (pts[c], NULL: none).
  * FALSE when neither. */
 typedef gboolean (*AdDigKnownFunc)(const AdDigTrackJob *j, const AdTrackPoint *const pts[2], int c,
                                    int m, int f, double uv[2]);
+
+/* The distances of the job's cluster mates (the median over the frames
+ * where both are seen in both cameras): from its stored frames, then from
+ * each frame the run tracks (ad_dig_rigid_add_frame). NULL without stereo
+ * or clusters. */
+typedef struct AdDigRigid AdDigRigid;
+AdDigRigid *ad_dig_rigid_new(const AdDigTrackJob *j);
+void ad_dig_rigid_free(AdDigRigid *r); /* NULL accepted */
+
+/* Frame f's pairs of markers known (known()) in both cameras (pts: both
+ * cameras' points of the frame) added to the distances. */
+void ad_dig_rigid_add_frame(AdDigRigid *r, const AdDigTrackJob *j,
+                            const AdTrackPoint *const pts[2], AdDigKnownFunc known, int f);
 
 /* The position of marker k in camera c at frame f from its cluster (see
  * above), starting from (and pulled weakly towards) the tracker's (u, v);

@@ -214,6 +214,10 @@ gboolean ad_dig_track_pair_frame(AdDigTrackJob *j, AdTrackerPair *pair, AdFrameC
   AdTrackPoint *o[N_CAMS] = {out, out + j->n_markers};
   if (ad_tracker_pair_step(pair, frame, vf, o, err) != AD_OK)
     return FALSE;
+  if (frame[0] && frame[1]) {
+    const AdTrackPoint *pts[N_CAMS] = {o[0], o[1]};
+    ad_dig_rigid_add_frame(j->rigid, j, pts, known_point, f);
+  }
   for (int c = 0; c < N_CAMS; c++)
     if (frame[c])
       ad_dig_track_take_points(j, c, f, frame[c], o[c], frame[1 - c] ? o[1 - c] : NULL, tr[c],

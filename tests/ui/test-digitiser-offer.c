@@ -1,0 +1,285 @@
+/* test-digitiser-offer.c — the position the digitiser's tracking run offers
+ * for review where a marker's ball merges with a neighbour's
+ * (ad-digitiser-track-step.c, offer(): the marker's 3D point from the other
+ * camera and its rigid cluster, ad-digitiser-rigid.c; refined on the image,
+ * ad-digitiser-parts.c), against the tracker's own position (job->offers
+ * FALSE: the code before issue 12's last stage), on two videos the test
+ * draws of the hand's three balls seen by two pinhole cameras (DLT
+ * parameters built from K [R | t], as test-digitiser-pair).
+ *
+ * HA1 and HA2 lie on a vertical line; HA3 turns about it (a rigid hand
+ * turning about the HA1–HA2 axis, the one rotation two markers leave
+ * open), and passes behind HA1 as seen by camera 1 (its ball merged with
+ * HA1's, then hidden by it), always apart in camera 2. HA1 and HA2 are
+ * placed in every frame (digitised before), HA3 clicked in both views at
+ * frame 0 and tracked alone, forward, once each way. Checked against the
+ * projection of the truth (nothing from the tracker):
+ *  - new: every position HA3 gets to review in camera 1 (the merged
+ *    frames, shown as it goes on, and its stop) lies within NEW_PX of the
+ *    truth (measured: 11 positions, worst 0.41 px), some from the cluster;
+ *  - old: the worst of them (the merged blob's centre) is more than
+ *    OLD_PX off (measured 2.09 px) — the test fails on the old code;
+ *  - no tracked point of either run more than 1 px off. */
+#include "config.h"
+
+#include "ad-digitiser-model.h"
+#include "ad-digitiser-track.h"
+#include "ad_test.h"
+#include "ui-test-util.h"
+#include "armdyn-db.h"
+
+#include "armdyn/dlt.h"
+#include "armdyn/media.h"
+
+#include <glib/gstdio.h>
+#include <math.h>
+#include <string.h>
+
+#define W 200
+#define H 150
+#define NF 48
+#define NM 3 /* HA1, HA2, HA3: the hand's rigid cluster */
+#define RADIUS 2.2
+#define NEW_PX 0.5
+#define OLD_PX 1.5
+
+/* Marker k's centre at frame f, m: HA1 drifting 1.5 m in front of the
+ * cameras, HA2 50 mm above it, HA3 100 mm from HA1 turning about the
+ * vertical through both, 30° → 89° (camera 1 looks along 68°). */
+static AdVec3 truth(int k, int f)
+{
+  AdVec3 x = {-0.03 + 0.0008 * f, 0.01 - 0.0004 * f, 1.5};
+  if (k == 1)
+    x.y += 0.05;
+  if (k == 2) {
+    double a = (30.0 + 1.25 * f) * G_PI / 180.0;
+    x.x += 0.1 * cos(a);
+    x.z += 0.1 * sin(a);
+  }
+  return x;
+}
+
+/* A pinhole camera at (cx, 0, 0) turned by `yaw` about the y axis towards
+ * the scene, focal length 300 px, principal point at the image centre. */
+static void make_camera(AdDltCamera *cam, double cx, double yaw)
+{
+  double c = cos(yaw), s = sin(yaw);
+  double R[3][3] = {{c, 0, -s}, {0, 1, 0}, {s, 0, c}};
+  double C[3] = {cx, 0, 0};
+  double t[3];
+  for (int i = 0; i < 3; i++)
+    t[i] = -(R[i][0] * C[0] + R[i][1] * C[1] + R[i][2] * C[2]);
+  double K[3][3] = {{300, 0, W / 2.0}, {0, 300, H / 2.0}, {0, 0, 1}};
+  double P[3][4];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 4; j++) {
+      double a = 0;
+      for (int k = 0; k < 3; k++)
+        a += K[i][k] * (j < 3 ? R[k][j] : t[k]);
+      P[i][j] = a;
+    }
+  memset(cam, 0, sizeof *cam);
+  for (int j = 0; j < 4; j++) {
+    cam->L[j] = P[0][j] / P[2][3];
+    cam->L[4 + j] = P[1][j] / P[2][3];
+  }
+  for (int j = 0; j < 3; j++)
+    cam->L[8 + j] = P[2][j] / P[2][3];
+}
+
+/* Camera c's video: the balls drawn far to near (a nearer one hides a
+ * farther one where they overlap). */
+static gboolean write_video(const char *path, const AdDltCamera *cam, const double centre[3])
+{
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.rate_hz = 60;
+  o.codec = AD_VIDEO_CODEC_MJPEG;
+  o.quality = 1;
+  AdVideoWriter *w = NULL;
+  AdError err;
+  if (ad_video_writer_open(path, W, H, &o, &w, &err) != AD_OK)
+    return FALSE;
+  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
+  gboolean ok = TRUE;
+  for (int f = 0; ok && f < NF; f++) {
+    double u[NM], v[NM], depth[NM];
+    int order[NM] = {0, 1, 2};
+    for (int k = 0; k < NM; k++) {
+      AdVec3 x = truth(k, f);
+      ad_dlt_project(cam, x, &u[k], &v[k]);
+      depth[k] = hypot(hypot(x.x - centre[0], x.y - centre[1]), x.z - centre[2]);
+    }
+    for (int a = 1; a < NM; a++) /* far to near */
+      for (int b = a; b > 0 && depth[order[b]] > depth[order[b - 1]]; b--) {
+        int t = order[b];
+        order[b] = order[b - 1];
+        order[b - 1] = t;
+      }
+    for (int j = 0; j < H; j++)
+      for (int i = 0; i < W; i++) {
+        double g = 40;
+        for (int n = 0; n < NM; n++) {
+          double cover = ui_test_disc_cover(i, j, u[order[n]], v[order[n]], RADIUS);
+          g = g * (1 - cover) + 230 * cover;
+        }
+        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
+        p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
+      }
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
+  }
+  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return ok;
+}
+
+static gboolean on_chunk(const AdDigEdit *edits, gsize n, int reached, gpointer user)
+{
+  (void)reached;
+  g_array_append_vals(user, edits, (guint)n);
+  return TRUE;
+}
+
+typedef struct {
+  const AdDltCamera *cams;
+  int n_cluster;     /* offers of HA3 in camera 1 from the cluster */
+  double worst_cluster; /* px, the worst of them */
+} Offers;
+
+static void on_offer(const AdDigOffer *o, gpointer user)
+{
+  Offers *x = user;
+  if (o->camera != 0 || o->marker != 2 || strncmp(o->how, "cluster", 7) != 0)
+    return;
+  double u, v;
+  ad_dlt_project(&x->cams[0], truth(2, o->frame), &u, &v);
+  x->n_cluster++;
+  x->worst_cluster = fmax(x->worst_cluster, hypot(o->offered_uv[0] - u, o->offered_uv[1] - v));
+}
+
+/* Tracks HA3 from its clicks at frame 0 (offers on or off): the worst
+ * distance of HA3's camera-1 positions to review (NaN: none), how many
+ * there were and the frame of the last (its stop); the worst tracked point. */
+static double track(AdDigitiserModel *m, const char *const paths[2], const AdDltCamera cams[2],
+                    gboolean offers, Offers *seen, int *n_review, int *stop_frame, double *worst)
+{
+  const int sync[2] = {0, 0};
+  static const char *const labels[NM] = {"HA1", "HA2", "HA3"};
+  static const gboolean which[NM] = {FALSE, FALSE, TRUE}; /* HA3 alone */
+  AdDigTrackJob *job = ad_dig_track_job_new(m, paths, sync, 0, 1, which);
+  ad_dig_track_job_set_cameras(job, cams);
+  ad_dig_track_job_set_markers(job, labels, NULL);
+  job->pair = TRUE;
+  job->offers = offers;
+  job->offer_func = on_offer;
+  job->offer_user = seen;
+  GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GError *error = NULL;
+  AD_CHECK_MSG(ad_dig_track_run_sync(job, on_chunk, got, NULL, &error) >= 0, "run: %s",
+               error ? error->message : "?");
+  g_clear_error(&error);
+  double review = NAN;
+  *stop_frame = -1;
+  *n_review = 0;
+  *worst = 0;
+  for (guint i = 0; i < got->len; i++) {
+    const AdDigEdit *e = &g_array_index(got, AdDigEdit, i);
+    double u, v;
+    ad_dlt_project(&cams[e->camera], truth(e->marker, e->frame), &u, &v);
+    double d = hypot(e->cell.u_px - u, e->cell.v_px - v);
+    if (g_getenv("OFFER_DEBUG"))
+      printf("offers %d c%d k%d f%d state %d (%.2f, %.2f) %.2f px\n", offers, e->camera,
+             e->marker, e->frame, e->cell.state, e->cell.u_px, e->cell.v_px, d);
+    if (e->cell.state == AD_DIG_TRACKED)
+      *worst = fmax(*worst, d);
+    if (e->cell.state == AD_DIG_UNCERTAIN && e->camera == 0 && e->marker == 2) {
+      review = isfinite(review) ? fmax(review, d) : d;
+      (*n_review)++;
+      *stop_frame = e->frame; /* the last one: where HA3 stopped */
+    }
+  }
+  g_array_unref(got);
+  return review;
+}
+
+int main(void)
+{
+  g_autofree char *dir = g_dir_make_tmp("test-dig-offer-XXXXXX", NULL);
+  g_autofree char *video0 = g_build_filename(dir, "cam1.avi", NULL);
+  g_autofree char *video1 = g_build_filename(dir, "cam2.avi", NULL);
+  g_autofree char *store = g_build_filename(dir, "offer.db", NULL);
+  AdDltCamera cams[2];
+  const double centre[2][3] = {{-0.6, 0, 0}, {0.6, 0, 0}};
+  make_camera(&cams[0], centre[0][0], 0.4);
+  make_camera(&cams[1], centre[1][0], -0.4);
+  /* Premises: every ball inside both images; HA3 apart from HA1 in camera
+   * 2 in every frame and in camera 1 at frame 0, merged with it (closer
+   * than two radii) in camera 1 somewhere. */
+  int merged = 0;
+  for (int f = 0; f < NF; f++) {
+    double d[2];
+    for (int c = 0; c < 2; c++) {
+      double u[NM], v[NM];
+      for (int k = 0; k < NM; k++) {
+        AD_CHECK(ad_dlt_project(&cams[c], truth(k, f), &u[k], &v[k]) == 0);
+        AD_CHECK_MSG(u[k] > 10 && u[k] < W - 10 && v[k] > 10 && v[k] < H - 10,
+                     "premise: camera %d frame %d marker %d at (%.1f, %.1f)", c + 1, f, k, u[k],
+                     v[k]);
+      }
+      d[c] = hypot(u[2] - u[0], v[2] - v[0]);
+    }
+    AD_CHECK_MSG(d[1] > 2 * RADIUS + 1.5, "premise: camera 2 frame %d HA3 %.1f px from HA1", f,
+                 d[1]);
+    merged += d[0] < 2 * RADIUS;
+    if (f == 0)
+      AD_CHECK_MSG(d[0] > 2 * RADIUS + 1.5, "premise: camera 1 frame 0 HA3 %.1f px from HA1", d[0]);
+  }
+  AD_CHECK_MSG(merged > 0, "premise: HA3 never merged with HA1 in camera 1");
+  AD_CHECK(write_video(video0, &cams[0], centre[0]));
+  AD_CHECK(write_video(video1, &cams[1], centre[1]));
+  gint64 trial_id, cam_id[2];
+  gboolean ok = FALSE;
+  AdDb *db = ui_test_make_trial_store(store, "Offer Test", NF, cam_id, &trial_id, &ok);
+  AD_CHECK(ok && db);
+  static const int marker_index[NM] = {6, 7, 8};
+  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AD_CHECK(m != NULL);
+  /* HA1 and HA2 placed in every frame of both views (digitised before),
+   * HA3 clicked at frame 0 in both. */
+  GArray *placed = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  for (int c = 0; c < 2; c++)
+    for (int k = 0; k < NM; k++)
+      for (int f = 0; f < (k == 2 ? 1 : NF); f++) {
+        double u, v;
+        ad_dlt_project(&cams[c], truth(k, f), &u, &v);
+        AdDigEdit e = {c, k, f, {AD_DIG_MANUAL, u, v}};
+        g_array_append_val(placed, e);
+      }
+  AD_CHECK(ad_digitiser_model_apply(m, (const AdDigEdit *)(void *)placed->data, placed->len, NULL));
+  g_array_unref(placed);
+  const char *paths[2] = {video0, video1};
+  Offers seen_old = {cams, 0, 0}, seen_new = {cams, 0, 0};
+  int f_old, f_new, n_old, n_new;
+  double worst_old, worst_new;
+  double old = track(m, paths, cams, FALSE, &seen_old, &n_old, &f_old, &worst_old);
+  double new = track(m, paths, cams, TRUE, &seen_new, &n_new, &f_new, &worst_new);
+  printf("HA3 in camera 1 (merged with HA1 in %d frames), positions to review: old %d, worst "
+         "%.2f px (stop at frame %d); new %d, worst %.2f px (stop at frame %d), %d from the "
+         "cluster (worst %.2f px); worst tracked point %.2f / %.2f px\n",
+         merged, n_old, old, f_old, n_new, new, f_new, seen_new.n_cluster,
+         seen_new.worst_cluster, worst_old, worst_new);
+  AD_CHECK_MSG(n_new > 0 && isfinite(new) && new <= NEW_PX,
+               "new: %d positions to review of HA3, worst %.2f px off", n_new, new);
+  AD_CHECK_MSG(seen_new.n_cluster > 0 && seen_new.worst_cluster <= NEW_PX,
+               "new: %d offers from the cluster, worst %.2f px", seen_new.n_cluster,
+               seen_new.worst_cluster);
+  AD_CHECK_MSG(seen_old.n_cluster == 0, "old: %d offers from the cluster", seen_old.n_cluster);
+  AD_CHECK_MSG(isfinite(old) && old > OLD_PX, "old: HA3's positions to review at worst %.2f px off",
+               old);
+  AD_CHECK_MSG(worst_old <= 1.0 && worst_new <= 1.0, "a tracked point %.2f / %.2f px off",
+               worst_old, worst_new);
+  ad_digitiser_model_free(m);
+  ad_db_close(db);
+  ui_test_remove_tree(dir);
+  return ad_test_finish();
+}
