@@ -10,15 +10,19 @@
  * HA1 and HA2 lie on a vertical line; HA3 turns about it (a rigid hand
  * turning about the HA1–HA2 axis, the one rotation two markers leave
  * open), and passes behind HA1 as seen by camera 1 (its ball merged with
- * HA1's, then hidden by it), always apart in camera 2. HA1 and HA2 are
+ * HA1's, then hidden by it), always apart in camera 2; then the other way
+ * round (turning the other way, behind HA1 in camera 2). HA1 and HA2 are
  * placed in every frame (digitised before), HA3 clicked in both views at
  * frame 0 and tracked alone, forward, once each way. Checked against the
  * projection of the truth (nothing from the tracker):
- *  - new: every position HA3 gets to review in camera 1 (the merged
+ *  - new: every position HA3 gets to review in that camera (the merged
  *    frames, shown as it goes on, and its stop) lies within NEW_PX of the
- *    truth (measured: 11 positions, worst 0.41 px), some from the cluster;
+ *    truth, some from the cluster;
  *  - old: the worst of them (the merged blob's centre) is more than
- *    OLD_PX off (measured 2.09 px) — the test fails on the old code;
+ *    OLD_PX off in one of the cases — the test fails on the old code
+ *    (measured: camera 1, 11 positions, new worst 0.41 px, old 2.09 px;
+ *    camera 2: HA3 stops at frame 20 before the balls merge, 4 positions,
+ *    new 0.07 px, old 0.26 px);
  *  - no tracked point of either run more than 1 px off. */
 #include "config.h"
 
@@ -37,22 +41,25 @@
 
 #define W 200
 #define H 150
-#define NF 48
+#define NF 40
 #define NM 3 /* HA1, HA2, HA3: the hand's rigid cluster */
 #define RADIUS 2.2
 #define NEW_PX 0.5
 #define OLD_PX 1.5
 
+static int behind; /* the camera in which HA3 passes behind HA1: the case run */
+
 /* Marker k's centre at frame f, m: HA1 drifting 1.5 m in front of the
  * cameras, HA2 50 mm above it, HA3 100 mm from HA1 turning about the
- * vertical through both, 30° → 89° (camera 1 looks along 68°). */
+ * vertical through both, 30° → 79° (camera 1 looks along 68°), or, for
+ * camera 2 (looking along 112°), 150° → 101°. */
 static AdVec3 truth(int k, int f)
 {
   AdVec3 x = {-0.03 + 0.0008 * f, 0.01 - 0.0004 * f, 1.5};
   if (k == 1)
     x.y += 0.05;
   if (k == 2) {
-    double a = (30.0 + 1.25 * f) * G_PI / 180.0;
+    double a = (behind == 0 ? 30.0 + 1.25 * f : 150.0 - 1.25 * f) * G_PI / 180.0;
     x.x += 0.1 * cos(a);
     x.z += 0.1 * sin(a);
   }
@@ -149,10 +156,10 @@ typedef struct {
 static void on_offer(const AdDigOffer *o, gpointer user)
 {
   Offers *x = user;
-  if (o->camera != 0 || o->marker != 2 || strncmp(o->how, "cluster", 7) != 0)
+  if (o->camera != behind || o->marker != 2 || strncmp(o->how, "cluster", 7) != 0)
     return;
   double u, v;
-  ad_dlt_project(&x->cams[0], truth(2, o->frame), &u, &v);
+  ad_dlt_project(&x->cams[behind], truth(2, o->frame), &u, &v);
   x->n_cluster++;
   x->worst_cluster = fmax(x->worst_cluster, hypot(o->offered_uv[0] - u, o->offered_uv[1] - v));
 }
@@ -192,7 +199,7 @@ static double track(AdDigitiserModel *m, const char *const paths[2], const AdDlt
              e->marker, e->frame, e->cell.state, e->cell.u_px, e->cell.v_px, d);
     if (e->cell.state == AD_DIG_TRACKED)
       *worst = fmax(*worst, d);
-    if (e->cell.state == AD_DIG_UNCERTAIN && e->camera == 0 && e->marker == 2) {
+    if (e->cell.state == AD_DIG_UNCERTAIN && e->camera == behind && e->marker == 2) {
       review = isfinite(review) ? fmax(review, d) : d;
       (*n_review)++;
       *stop_frame = e->frame; /* the last one: where HA3 stopped */
@@ -202,8 +209,11 @@ static double track(AdDigitiserModel *m, const char *const paths[2], const AdDlt
   return review;
 }
 
-int main(void)
+/* One case (behind: the camera HA3 passes behind HA1 in); the worst of
+ * the old code's positions to review of HA3 there. */
+static double run_case(void)
 {
+  int apart = 1 - behind;
   g_autofree char *dir = g_dir_make_tmp("test-dig-offer-XXXXXX", NULL);
   g_autofree char *video0 = g_build_filename(dir, "cam1.avi", NULL);
   g_autofree char *video1 = g_build_filename(dir, "cam2.avi", NULL);
@@ -212,9 +222,9 @@ int main(void)
   const double centre[2][3] = {{-0.6, 0, 0}, {0.6, 0, 0}};
   make_camera(&cams[0], centre[0][0], 0.4);
   make_camera(&cams[1], centre[1][0], -0.4);
-  /* Premises: every ball inside both images; HA3 apart from HA1 in camera
-   * 2 in every frame and in camera 1 at frame 0, merged with it (closer
-   * than two radii) in camera 1 somewhere. */
+  /* Premises: every ball inside both images; HA3 apart from HA1 in the
+   * other camera in every frame and in this one at frame 0, merged with it
+   * (closer than two radii) in this one somewhere. */
   int merged = 0;
   for (int f = 0; f < NF; f++) {
     double d[2];
@@ -228,13 +238,14 @@ int main(void)
       }
       d[c] = hypot(u[2] - u[0], v[2] - v[0]);
     }
-    AD_CHECK_MSG(d[1] > 2 * RADIUS + 1.5, "premise: camera 2 frame %d HA3 %.1f px from HA1", f,
-                 d[1]);
-    merged += d[0] < 2 * RADIUS;
+    AD_CHECK_MSG(d[apart] > 2 * RADIUS + 1.5, "premise: camera %d frame %d HA3 %.1f px from HA1",
+                 apart + 1, f, d[apart]);
+    merged += d[behind] < 2 * RADIUS;
     if (f == 0)
-      AD_CHECK_MSG(d[0] > 2 * RADIUS + 1.5, "premise: camera 1 frame 0 HA3 %.1f px from HA1", d[0]);
+      AD_CHECK_MSG(d[behind] > 2 * RADIUS + 1.5, "premise: camera %d frame 0 HA3 %.1f px from HA1",
+                   behind + 1, d[behind]);
   }
-  AD_CHECK_MSG(merged > 0, "premise: HA3 never merged with HA1 in camera 1");
+  AD_CHECK_MSG(merged > 0, "premise: HA3 never merged with HA1 in camera %d", behind + 1);
   AD_CHECK(write_video(video0, &cams[0], centre[0]));
   AD_CHECK(write_video(video1, &cams[1], centre[1]));
   gint64 trial_id, cam_id[2];
@@ -263,10 +274,10 @@ int main(void)
   double worst_old, worst_new;
   double old = track(m, paths, cams, FALSE, &seen_old, &n_old, &f_old, &worst_old);
   double new = track(m, paths, cams, TRUE, &seen_new, &n_new, &f_new, &worst_new);
-  printf("HA3 in camera 1 (merged with HA1 in %d frames), positions to review: old %d, worst "
+  printf("HA3 in camera %d (merged with HA1 in %d frames), positions to review: old %d, worst "
          "%.2f px (stop at frame %d); new %d, worst %.2f px (stop at frame %d), %d from the "
          "cluster (worst %.2f px); worst tracked point %.2f / %.2f px\n",
-         merged, n_old, old, f_old, n_new, new, f_new, seen_new.n_cluster,
+         behind + 1, merged, n_old, old, f_old, n_new, new, f_new, seen_new.n_cluster,
          seen_new.worst_cluster, worst_old, worst_new);
   AD_CHECK_MSG(n_new > 0 && isfinite(new) && new <= NEW_PX,
                "new: %d positions to review of HA3, worst %.2f px off", n_new, new);
@@ -274,12 +285,21 @@ int main(void)
                "new: %d offers from the cluster, worst %.2f px", seen_new.n_cluster,
                seen_new.worst_cluster);
   AD_CHECK_MSG(seen_old.n_cluster == 0, "old: %d offers from the cluster", seen_old.n_cluster);
-  AD_CHECK_MSG(isfinite(old) && old > OLD_PX, "old: HA3's positions to review at worst %.2f px off",
-               old);
   AD_CHECK_MSG(worst_old <= 1.0 && worst_new <= 1.0, "a tracked point %.2f / %.2f px off",
                worst_old, worst_new);
   ad_digitiser_model_free(m);
   ad_db_close(db);
   ui_test_remove_tree(dir);
+  return isfinite(old) ? old : 0;
+}
+
+int main(void)
+{
+  double old = 0;
+  for (behind = 0; behind < 2; behind++)
+    old = fmax(old, run_case());
+  /* Camera 2's case stops HA3 before the balls merge (a good offer
+   * either way); camera 1's keeps it on the merged blob. */
+  AD_CHECK_MSG(old > OLD_PX, "old: HA3's positions to review at worst %.2f px off", old);
   return ad_test_finish();
 }

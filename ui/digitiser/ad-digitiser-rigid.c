@@ -3,9 +3,10 @@
  * header): a 3D point X fitted by Gauss–Newton to
  *   – the other camera's point of the marker (σ RAY_PX),
  *   – |X − M_i| = d_i for each cluster mate i seen in both cameras at that
- *     frame (M_i its reconstructed point, REFERENCE §2's two-camera
- *     solution; d_i the median of the pair's distance over the trial's
- *     stored frames; σ DIST_M),
+ *     frame (M_i its point reconstructed from both, REFERENCE §1's DLT,
+ *     ad_recon_point; d_i the median of the pair's distance over the
+ *     trial's stored frames and the frames the run tracked in both
+ *     cameras; σ DIST_M),
  *   – weakly, the tracker's position in this camera (σ PRIOR_PX), which
  *     picks the root when one mate leaves two,
  * then projected into this camera. Refused (the tracker's position stays)
@@ -22,6 +23,7 @@
 #include <math.h>
 
 #define N_CAMS 2
+#define MAX_MATES 16      /* cluster mates used (a segment has 2–5) */
 #define RAY_PX 0.5       /* px, a point's noise in the other camera */
 #define DIST_M 0.002     /* m, a mate distance's spread */
 #define PRIOR_PX 5.0     /* px, how far the tracker's position may be off */
@@ -168,12 +170,12 @@ void ad_dig_rigid_free(AdDigRigid *r)
 typedef struct {
   const AdDltCamera *cam_c, *cam_o; /* this camera, the other */
   double prior[2], ray[2];          /* px: the tracker's here, the marker's there */
-  AdVec3 M[16];
-  double d[16];
+  AdVec3 M[MAX_MATES];
+  double d[MAX_MATES];
   int n_mates;
 } Fit;
 
-#define MAX_RES (4 + 16)
+#define MAX_RES (4 + MAX_MATES)
 
 /* Residuals (already divided by their σ); n returned, −1 if a projection failed. */
 static int residuals(const Fit *F, AdVec3 X, double *r)
@@ -270,7 +272,7 @@ gboolean ad_dig_rigid_offer(const AdDigRigid *r, const AdDigTrackJob *j,
   Fit F = {&j->cams[c], &j->cams[o], {*u, *v}, {0, 0}, {{0, 0, 0}}, {0}, 0};
   if (!known(j, pts, o, k, f, F.ray))
     return FALSE;
-  for (int m = 0; m < j->n_markers && F.n_mates < 16; m++) {
+  for (int m = 0; m < j->n_markers && F.n_mates < MAX_MATES; m++) {
     double uv[N_CAMS][2];
     if (m == k || !isfinite(r->dist[k * r->n + m]) || !known(j, pts, 0, m, f, uv[0]) ||
         !known(j, pts, 1, m, f, uv[1]) || !point3(j, uv[0], uv[1], MAX_POINT_PX, &F.M[F.n_mates]))
