@@ -316,6 +316,8 @@ static int digitise_trial(AdDb *db, const AdTrial *ref_trial, const AdTrial *tri
       ad_dig_track_job_set_cameras(job, dlt);
     job->offer_func = bench_why_offer;
     runs++;
+    if (g_getenv("BENCH_DEBUG"))
+      fprintf(stderr, "RUN from frame %d\n", frame + 1);
     if (ad_dig_track_run_sync(job, on_chunk, &x, NULL, &error) < 0) {
       fprintf(stderr, "bench-digitiser: tracking: %s\n", error->message);
       return 1;

@@ -90,16 +90,25 @@ static gboolean known_point(const AdDigTrackJob *j, const AdTrackPoint *const pt
  * cluster and the other camera give (ad-digitiser-rigid.h), that refined
  * on a blob shared with a neighbour (ad-digitiser-parts.h). Measured on
  * the demo store (bench-digitiser clicks): the dynamic trial's clicks 51 →
- * 42 with the cluster's position, → 37 with the refinement; noisy
- * technician (seeds 1/2/3) 55/51/49 → 37/40/37; 0 points > 3 px off.
- * Reported to job->offer_func. */
+ * 42 with the cluster's position, → 35 with the refinement; noisy
+ * technician (seeds 1/2/3) 55/51/49 → 35/35/35; 0 points > 3 px off.
+ * A marker going on (*stop FALSE, `may_stop`) whose cluster position lies
+ * more than DISAGREE_PX from the tracker's is stopped: the tracker is on
+ * another ball (the demo, a technician clicking 2–3 px off: HA2 going on
+ * from HA3's ball, its cluster position 3–7 px away, then tracked 9–10 px
+ * off for 111 frames). Reported to job->offer_func. */
+#define DISAGREE_PX 2.5
 static void offer(const AdDigTrackJob *j, const AdImage8 *img, const AdTrackPoint *const pts[2],
-                  int c, int k, int f, const AdTrackPoint *p, int mate, gboolean stop,
-                  const char *how, AdDigCell *cell)
+                  int c, int k, int f, const AdTrackPoint *p, int mate, gboolean may_stop,
+                  gboolean *stop, const char *how, AdDigCell *cell)
 {
   if (j->offers) {
-    if (ad_dig_rigid_offer(j->rigid, j, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
+    if (ad_dig_rigid_offer(j->rigid, j, pts, known_point, c, k, f, &cell->u_px, &cell->v_px)) {
       how = "cluster";
+      if (may_stop && !*stop && isfinite(p->u_px) &&
+          hypot(cell->u_px - p->u_px, cell->v_px - p->v_px) > DISAGREE_PX)
+        *stop = TRUE;
+    }
     if (ad_dig_parts_refine(j, img, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
       how = strcmp(how, "cluster") == 0 ? "cluster, fitted" : "fitted";
     else if (strcmp(how, "cluster") == 0 &&
@@ -107,7 +116,7 @@ static void offer(const AdDigTrackJob *j, const AdImage8 *img, const AdTrackPoin
       how = "cluster, snapped";
   }
   if (j->offer_func) {
-    AdDigOffer o = {c, k, f, p->state, p->flags, mate, stop, {p->u_px, p->v_px},
+    AdDigOffer o = {c, k, f, p->state, p->flags, mate, *stop, {p->u_px, p->v_px},
                     {cell->u_px, cell->v_px}, how};
     j->offer_func(&o, j->offer_user);
   }
@@ -140,7 +149,7 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImag
       /* Another marker's stored point: a position to review, and it stops. */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
       stop = TRUE;
-      offer(j, img, pts, c, k, f, p, mate, stop,
+      offer(j, img, pts, c, k, f, p, mate, FALSE, &stop,
             ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px) ? "riding" : "tracker",
             &e.cell);
       g_array_append_val(edits, e);
@@ -149,10 +158,11 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImag
        * blob of changed size or contrast (partly hidden): the marker
        * goes on (the filter is not updated from it); two blobs, a
        * blob shared with another marker, a jump or a blob off the
-       * epipolar line may be the wrong blob: the marker stops there. */
+       * epipolar line may be the wrong blob: the marker stops there,
+       * and where its cluster's position disagrees (offer()). */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
       stop = (p->flags & STOP_FLAGS) != 0;
-      offer(j, img, pts, c, k, f, p, -1, stop, "tracker", &e.cell);
+      offer(j, img, pts, c, k, f, p, -1, TRUE, &stop, "tracker", &e.cell);
       g_array_append_val(edits, e);
       last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
     } else if (p->state == AD_TRACK_LOST) {
@@ -162,7 +172,7 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImag
       stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
       if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
         e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
-        offer(j, img, pts, c, k, f, p, -1, stop, "prediction", &e.cell);
+        offer(j, img, pts, c, k, f, p, -1, FALSE, &stop, "prediction", &e.cell);
         g_array_append_val(edits, e);
       }
     } else {
