@@ -24,6 +24,14 @@
  * that already holds a stored point (manual, tracked, accepted, occluded):
  * a run fills up to what is there and never replaces it. The run ends when every
  * marker has stopped, at the end of the trial, or on Cancel.
+ *
+ * With both cameras calibrated and clusters, a position to review is the
+ * marker's 3D point from the other camera's point of it and its segment's
+ * markers, projected (ad-digitiser-rigid.h), refined on a blob it shares
+ * with a neighbour or snapped onto its own clean ball (ad-digitiser-
+ * parts.h); a marker going on from an unsure frame stops there when that
+ * position is more than 2.5 px from the tracker's (it is on another ball).
+ * job->offers FALSE (ARMDYN_DIG_OFFER=0) leaves the tracker's positions.
  */
 #ifndef AD_DIGITISER_TRACK_H
 #define AD_DIGITISER_TRACK_H
@@ -50,7 +58,7 @@ typedef struct {
   double tracker_uv[2];       /* px, the tracker's position (NaN when lost) */
   double offered_uv[2];       /* px, the position offered */
   const char *how;            /* "tracker", "prediction", "riding", "cluster", "fitted",
-                                 "cluster, fitted" (ad-digitiser-track-step.c) */
+                                 "cluster, fitted", "cluster, snapped" (ad-digitiser-track-step.c) */
 } AdDigOffer;
 typedef void (*AdDigOfferFunc)(const AdDigOffer *offer, gpointer user);
 
