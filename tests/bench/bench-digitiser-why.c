@@ -35,7 +35,8 @@ void bench_why_offer(const AdDigOffer *o, gpointer user)
   *key = key_of(o->camera, o->marker, o->frame);
   g_hash_table_replace(offers, key, g_memdup2(o, sizeof *o));
   if (g_getenv("BENCH_DEBUG")) /* every offer: camera, slot, frame, state, flags, how */
-    fprintf(stderr, "OFFER c%d k%d f%d state %d flags %#x on %d %s tracker %.2f,%.2f offered %.2f,%.2f %s\n",
+    fprintf(stderr,
+            "OFFER c%d k%d f%d state %d flags %#x on %d %s tracker %.2f,%.2f offered %.2f,%.2f %s\n",
             o->camera, o->marker, o->frame + 1, o->state, o->flags, o->on_marker,
             o->stopped ? "stop" : "go", o->tracker_uv[0], o->tracker_uv[1], o->offered_uv[0],
             o->offered_uv[1], o->how);

@@ -5,7 +5,10 @@
  * blob, started at the offer and at the neighbours' points, give each ball
  * its own centre — when the marker's ball is there to be seen: its fitted
  * contrast must be at least MIN_AMPLITUDE of its neighbours', the fit good
- * (MIN_QUALITY) and no disc moved far (MAX_MOVE_PX, MAX_MATE_MOVE_PX). */
+ * (MIN_QUALITY) and no disc moved far (MAX_MOVE_PX, MAX_MATE_MOVE_PX).
+ * Where no neighbour shares the blob, the cluster's position may go onto
+ * the clean round ball of the marker's size it lies on (ad_dig_parts_snap),
+ * unless another marker's point lies on that ball. */
 #include "config.h"
 
 #include "ad-digitiser-parts.h"
@@ -32,7 +35,8 @@ static double ball_radius(const AdDigTrackJob *j, const AdImage8 *img,
 {
   const AdTrackPoint *pts = all[c];
   const unsigned alone = AD_TRACK_FLAG_SHARED | AD_TRACK_FLAG_AMBIGUOUS | AD_TRACK_FLAG_QUALITY;
-  if (pts && pts[m].state == AD_TRACK_TRACKED && !(pts[m].flags & alone) && isfinite(pts[m].radius_px))
+  if (pts && pts[m].state == AD_TRACK_TRACKED && !(pts[m].flags & alone) &&
+      isfinite(pts[m].radius_px))
     return pts[m].radius_px;
   double r[8];
   int n = 0;

@@ -31,7 +31,8 @@
 #define MAX_DIST_M 0.004 /* m, largest mate distance residual */
 #define MAX_SHIFT_PX 8.0 /* px, largest move from the tracker's position */
 #define MAX_POINT_PX 2.0 /* px, largest 3D residual of a mate's point */
-#define MIN_MATE_FRAMES 5 /* frames a mate distance is measured over (stored, or tracked in both cameras) */
+/* Frames a mate distance is measured over (stored, or tracked in both cameras). */
+#define MIN_MATE_FRAMES 5
 
 struct AdDigRigid {
   int n;
@@ -149,7 +150,8 @@ void ad_dig_rigid_add_frame(AdDigRigid *r, const AdDigTrackJob *j,
   }
   for (int a = 0; a < n; a++)
     for (int b = a + 1; b < n; b++)
-      if (r->sample[a * n + b] && has[a] && has[b] && !(stored_both(j, a, f) && stored_both(j, b, f)))
+      if (r->sample[a * n + b] && has[a] && has[b] &&
+          !(stored_both(j, a, f) && stored_both(j, b, f)))
         add_sample(r, a, b, X[a], X[b]); /* (a frame all stored was counted by _new) */
   g_free(X);
   g_free(has);

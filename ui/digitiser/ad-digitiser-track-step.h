@@ -24,8 +24,9 @@ static inline gboolean ad_dig_stored_cell(guint8 s)
 }
 
 /* Camera c's points of trial frame f (out: n_markers; other: the other
- * camera's, NULL: none; img: the frame) into edits: stored, for review, or a gap; a marker that stops is dropped from the tracker
- * t and from `active` (n_active counts the active markers left). */
+ * camera's, NULL: none; img: the frame) into edits: stored, for review,
+ * or a gap; a marker that stops is dropped from the tracker t and from
+ * `active` (n_active counts the active markers left). */
 void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImage8 *img,
                               const AdTrackPoint *out, const AdTrackPoint *other, AdTracker *t,
                               gboolean *active, double *last_uv, GArray *edits, int *n_active);

@@ -58,7 +58,8 @@ typedef struct {
   double tracker_uv[2];       /* px, the tracker's position (NaN when lost) */
   double offered_uv[2];       /* px, the position offered */
   const char *how;            /* "tracker", "prediction", "riding", "cluster", "fitted",
-                                 "cluster, fitted", "cluster, snapped" (ad-digitiser-track-step.c) */
+                                 "cluster, fitted", "cluster, snapped"
+                                 (ad-digitiser-track-step.c) */
 } AdDigOffer;
 typedef void (*AdDigOfferFunc)(const AdDigOffer *offer, gpointer user);
 
@@ -76,7 +77,7 @@ typedef struct {
   AdDltCamera cams[2];
   int *cluster;           /* n_markers rigid clusters (ad_tracker_set_clusters), NULL: none */
   gboolean pair;          /* with stereo, both cameras stepped together (ad_tracker_pair_step) */
-  gboolean offers;        /* offer the cluster's / fitted position at a stop (ARMDYN_DIG_OFFER=0: off) */
+  gboolean offers;        /* offer the cluster's / fitted position (ARMDYN_DIG_OFFER=0: off) */
   AdDigOfferFunc offer_func; /* NULL, or told of every position offered */
   gpointer offer_user;
   struct AdDigRigid *rigid; /* during a run: its cluster distances (ad-digitiser-rigid.h) */
