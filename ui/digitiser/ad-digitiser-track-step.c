@@ -5,8 +5,11 @@
 #include "config.h"
 
 #include "ad-digitiser-track-step.h"
+#include "ad-digitiser-parts.h"
+#include "ad-digitiser-rigid.h"
 
 #include <math.h>
+#include <string.h>
 
 #define N_CAMS 2
 /* Uncertain frames that stop a marker: it may have taken the wrong blob. */
@@ -45,27 +48,91 @@ static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u,
  * position (its seed or last tracked point, `last`) moved as the mate's
  * stored point moved from the frame before (the marker riding the ball it
  * is hidden by or merged with: HA3 beside HA1), else the tracker's. */
-static void ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double *last,
-                      double *u, double *v)
+static gboolean ride_mate(const AdDigTrackJob *j, int c, int k2, int f, const double *last,
+                          double *u, double *v)
 {
   int prev = f - j->direction;
   if (prev < 0 || prev >= j->n_frames || !isfinite(last[0]))
-    return;
+    return FALSE;
   const float *a = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, prev)];
   const float *b = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
   if (!isfinite(a[0]) || !isfinite(b[0]))
-    return;
+    return FALSE;
   *u = last[0] + ((double)b[0] - (double)a[0]);
   *v = last[1] + ((double)b[1] - (double)a[1]);
+  return TRUE;
 }
 
-/* Camera c's points of trial frame f (out: n_markers) into edits: stored,
- * for review, or a gap; a marker that stops is dropped from the tracker
- * t and from `active` (n_active counts the active markers left). */
-void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrackPoint *out,
-                              AdTracker *t, gboolean *active, double *last_uv, GArray *edits,
-                              int *n_active)
+/* A point of marker m in camera c at frame f an offer may build on
+ * (AdDigKnownFunc): its stored point, else this frame's confident one
+ * (tracked, no stop flag, not on another marker's stored point). */
+static gboolean known_point(const AdDigTrackJob *j, const AdTrackPoint *const pts[2], int c, int m,
+                            int f, double uv[2])
 {
+  const float *s = &j->stored_uv[2 * ad_dig_cell_i(j, c, m, f)];
+  if (isfinite(s[0])) {
+    uv[0] = (double)s[0];
+    uv[1] = (double)s[1];
+    return TRUE;
+  }
+  const AdTrackPoint *p = pts[c] ? &pts[c][m] : NULL;
+  if (!p || p->state != AD_TRACK_TRACKED || (p->flags & STOP_FLAGS) ||
+      on_stored_mate(j, c, m, f, p->u_px, p->v_px) >= 0)
+    return FALSE;
+  uv[0] = p->u_px;
+  uv[1] = p->v_px;
+  return TRUE;
+}
+
+/* The position offered for review of marker k (camera c, frame f) in
+ * *cell, first the tracker's (its blob, its prediction, or riding the mate
+ * it lies on: `how`): with job->offers, replaced by the one its rigid
+ * cluster and the other camera give (ad-digitiser-rigid.h), that refined
+ * on a blob shared with a neighbour (ad-digitiser-parts.h). Measured on
+ * the demo store (bench-digitiser clicks): the dynamic trial's clicks 51 →
+ * 42 with the cluster's position, → 35 with the refinement; noisy
+ * technician (seeds 1/2/3) 55/51/49 → 35/35/35; 0 points > 3 px off.
+ * A marker going on (*stop FALSE, `may_stop`) whose cluster position lies
+ * more than DISAGREE_PX from the tracker's is stopped: the tracker is on
+ * another ball (the demo, a technician clicking 2–3 px off: HA2 going on
+ * from HA3's ball, its cluster position 3–7 px away, then tracked 9–10 px
+ * off for 111 frames). Reported to job->offer_func. */
+#define DISAGREE_PX 2.5
+static void offer(const AdDigTrackJob *j, const AdImage8 *img, const AdTrackPoint *const pts[2],
+                  int c, int k, int f, const AdTrackPoint *p, int mate, gboolean may_stop,
+                  gboolean *stop, const char *how, AdDigCell *cell)
+{
+  if (j->offers) {
+    if (ad_dig_rigid_offer(j->rigid, j, pts, known_point, c, k, f, &cell->u_px, &cell->v_px)) {
+      how = "cluster";
+      if (may_stop && !*stop && isfinite(p->u_px) &&
+          hypot(cell->u_px - p->u_px, cell->v_px - p->v_px) > DISAGREE_PX)
+        *stop = TRUE;
+    }
+    if (ad_dig_parts_refine(j, img, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
+      how = strcmp(how, "cluster") == 0 ? "cluster, fitted" : "fitted";
+    else if (strcmp(how, "cluster") == 0 &&
+             ad_dig_parts_snap(j, img, pts, known_point, c, k, f, &cell->u_px, &cell->v_px))
+      how = "cluster, snapped";
+  }
+  if (j->offer_func) {
+    AdDigOffer o = {c, k, f, p->state, p->flags, mate, *stop, {p->u_px, p->v_px},
+                    {cell->u_px, cell->v_px}, how};
+    j->offer_func(&o, j->offer_user);
+  }
+}
+
+/* Camera c's points of trial frame f (out: n_markers; other: the other
+ * camera's of the same frame, NULL: none) into edits: stored, for review,
+ * or a gap; a marker that stops is dropped from the tracker t and from
+ * `active` (n_active counts the active markers left). */
+void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImage8 *img,
+                              const AdTrackPoint *out, const AdTrackPoint *other, AdTracker *t,
+                              gboolean *active, double *last_uv, GArray *edits, int *n_active)
+{
+  const AdTrackPoint *pts[N_CAMS];
+  pts[c] = out;
+  pts[1 - c] = other;
   for (int k = 0; f != j->from && k < j->n_markers; k++) {
     if (!active[c * j->n_markers + k])
       continue;
@@ -81,18 +148,22 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
                (mate = on_stored_mate(j, c, k, f, p->u_px, p->v_px)) >= 0) {
       /* Another marker's stored point: a position to review, and it stops. */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
-      ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px);
-      g_array_append_val(edits, e);
       stop = TRUE;
+      offer(j, img, pts, c, k, f, p, mate, FALSE, &stop,
+            ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px) ? "riding" : "tracker",
+            &e.cell);
+      g_array_append_val(edits, e);
     } else if (p->state == AD_TRACK_UNCERTAIN) {
       /* Shown for review, not stored. Found again after a gap, or a
        * blob of changed size or contrast (partly hidden): the marker
        * goes on (the filter is not updated from it); two blobs, a
        * blob shared with another marker, a jump or a blob off the
-       * epipolar line may be the wrong blob: the marker stops there. */
+       * epipolar line may be the wrong blob: the marker stops there,
+       * and where its cluster's position disagrees (offer()). */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
-      g_array_append_val(edits, e);
       stop = (p->flags & STOP_FLAGS) != 0;
+      offer(j, img, pts, c, k, f, p, -1, TRUE, &stop, "tracker", &e.cell);
+      g_array_append_val(edits, e);
       last[0] = last[1] = NAN; /* only a confident frame before is ridden from */
     } else if (p->state == AD_TRACK_LOST) {
       last[0] = last[1] = NAN;
@@ -101,6 +172,7 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdTrac
       stop = (p->flags & AD_TRACK_FLAG_STOPPED) != 0;
       if (stop && isfinite(p->predicted_u_px) && isfinite(p->predicted_v_px)) {
         e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->predicted_u_px, p->predicted_v_px};
+        offer(j, img, pts, c, k, f, p, -1, FALSE, &stop, "prediction", &e.cell);
         g_array_append_val(edits, e);
       }
     } else {
@@ -152,8 +224,13 @@ gboolean ad_dig_track_pair_frame(AdDigTrackJob *j, AdTrackerPair *pair, AdFrameC
   AdTrackPoint *o[N_CAMS] = {out, out + j->n_markers};
   if (ad_tracker_pair_step(pair, frame, vf, o, err) != AD_OK)
     return FALSE;
+  if (frame[0] && frame[1]) {
+    const AdTrackPoint *pts[N_CAMS] = {o[0], o[1]};
+    ad_dig_rigid_add_frame(j->rigid, j, pts, known_point, f);
+  }
   for (int c = 0; c < N_CAMS; c++)
     if (frame[c])
-      ad_dig_track_take_points(j, c, f, o[c], tr[c], active, last_uv, edits, n_active);
+      ad_dig_track_take_points(j, c, f, frame[c], o[c], frame[1 - c] ? o[1 - c] : NULL, tr[c],
+                               active, last_uv, edits, n_active);
   return TRUE;
 }

@@ -6,6 +6,7 @@
 
 #include "ad-digitiser-track.h"
 #include "ad-digitiser-track-step.h"
+#include "ad-digitiser-rigid.h"
 
 #include "armdyn/media.h"
 #include "armdyn/track.h"
@@ -34,6 +35,19 @@ static gboolean pair_default(void)
   return on;
 }
 
+/* The cluster's / fitted positions offered at a stop (ad-digitiser-track-
+ * step.c) unless ARMDYN_DIG_OFFER=0 (the bench measures both), read once. */
+static gboolean offers_default(void)
+{
+  static gsize once = 0;
+  static gboolean on = TRUE;
+  if (g_once_init_enter(&once)) {
+    on = g_strcmp0(g_getenv("ARMDYN_DIG_OFFER"), "0") != 0;
+    g_once_init_leave(&once, 1);
+  }
+  return on;
+}
+
 AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const video_path[2],
                                     const int sync_offset[2], int from, int direction,
                                     const gboolean *which)
@@ -44,6 +58,7 @@ AdDigTrackJob *ad_dig_track_job_new(const AdDigitiserModel *m, const char *const
   j->from = CLAMP(from, 0, j->n_frames - 1);
   j->direction = direction >= 0 ? 1 : -1;
   j->pair = pair_default();
+  j->offers = offers_default();
   j->seed_uv = g_new(double, (gsize)N_CAMS * (gsize)j->n_markers * 2);
   j->state = g_new(guint8, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames);
   j->stored_uv = g_new(float, (gsize)N_CAMS * (gsize)j->n_markers * (gsize)j->n_frames * 2);
@@ -222,6 +237,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
     j->stereo = FALSE;
   if (j->stereo && j->pair)
     pair = ad_tracker_pair_new(tr[0], tr[1]); /* NULL (out of memory): one after the other */
+  j->rigid = ad_dig_rigid_new(j);
   /* Tests slow a run down to stop the process in the middle of it. */
   const char *delay_env = g_getenv("ARMDYN_DIGITISER_STEP_DELAY_MS");
   gulong delay_us = delay_env ? (gulong)g_ascii_strtoull(delay_env, NULL, 10) * 1000u : 0;
@@ -264,7 +280,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
         ok = FALSE;
         break;
       }
-      ad_dig_track_take_points(j, c, f, out, tr[c], active, last_uv, edits, &n_active);
+      ad_dig_track_take_points(j, c, f, img[c], out, NULL, tr[c], active, last_uv, edits, &n_active);
       /* This camera's confident positions for the other one. */
       for (int k = 0; k < j->n_markers; k++) {
         gboolean sure = out[k].state == AD_TRACK_TRACKED;
@@ -296,6 +312,7 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   if (ok)
     result = reached;
   ad_tracker_pair_free(pair);
+  g_clear_pointer(&j->rigid, ad_dig_rigid_free);
   for (int c = 0; c < N_CAMS; c++) {
     ad_tracker_free(tr[c]);
     ad_image8_free(img[c]);
