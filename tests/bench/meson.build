@@ -129,6 +129,11 @@ bench_targets += executable('bench-unc-linear', 'bench_unc_linear.c',
   dependencies: core_dep,
   build_by_default: false)
 
+# uncertainty (issue 16): the true error split by source against each source's band
+bench_targets += executable('bench-unc-cause', 'bench_unc_cause.c',
+  include_directories: [test_inc, include_directories('../core/uncertainty', '../../core/src/uncertainty')], dependencies: core_dep,
+  build_by_default: false)
+
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)
 endif
