@@ -227,7 +227,7 @@ static void pronation_choice(int motion, double sigma_m, int n_rep, int n_draw)
     AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
     AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
     AdAnalysisOptions o = unc_analysis_options();
-    AdPronationProbe probe = {NULL, NULL, NULL, NAN};
+    AdPronationProbe probe = {NULL, NULL, NULL, NAN, NULL};
     o.smooth.pronation_probe = &probe;
     AdAnalysis *a = NULL;
     if (ad_analysis_run(&a, st, dy, &o, &err) == AD_OK && probe.cutoff_hz > 0.0) {

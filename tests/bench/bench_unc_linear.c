@@ -160,7 +160,7 @@ static void per_frame(const char *spec)
   AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
   AdAnalysisOptions o = unc_analysis_options();
   AdAnalysis *a = NULL;
-  AdPronationProbe probe = {NULL, NULL, NULL, NAN};
+  AdPronationProbe probe = {NULL, NULL, NULL, NAN, NULL};
   o.smooth.pronation_probe = &probe;
   AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
   o.smooth.pronation_probe = NULL;

@@ -145,6 +145,10 @@ struct AdPronationProbe {
   const double *sig_in;   /* in: the per-frame pronation smoothed instead of the refit
                              (finite where refitted): a frozen or shifted signal */
   double cutoff_hz;       /* out: the cut-off its smoothing chose (Hz; NaN when none) */
+  const double *sig_add;  /* in: added to the refit (rad, where finite) before its smoothing
+                             (not with sig_in): the Monte Carlo bands move a sample's
+                             pronation base from the refit of the smoothed markers to the
+                             data's own smoothed pronation (core/src/uncertainty) */
 };
 typedef struct AdPronationProbe AdPronationProbe;
 

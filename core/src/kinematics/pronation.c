@@ -79,6 +79,8 @@ void kin_pronation_pass(KinState *x, const unsigned char *ok, KinTurns *turns,
     sig[f] = th[1];
     if (pp && pp->sig_out)
       pp->sig_out[f] = th[1];
+    if (pp && pp->sig_add && isfinite(pp->sig_add[f]))
+      sig[f] += pp->sig_add[f];
     /* The probe's gains: ∂ atan2(sn, cs)/∂m_i = (cs (a × r⊥) − sn r⊥) / (sn² + cs²). */
     for (int i = 3; pp && pp->gain_out && i < AD_N_DYN_MARKERS; i++) {
       AdVec3 r = ad_v3_sub(pred[i], e);

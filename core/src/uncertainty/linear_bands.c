@@ -97,7 +97,11 @@ static AdStatus lin_draw(LinCtx *cx, int d, double *ds, double *buf, unsigned ch
      * signal plus this draw's (the spread of that choice is large where
      * the forearm hardly turns: 0.2–1.3 Hz between samples of a lift). */
     for (size_t f = 0; f < n; f++)
-      r[f] = cx->ppres[f] ? cx->sigb[f] + r[f] : 0.0;
+      r[f] = cx->ppres[f] ? cx->sigb[f] + r[f] +
+                                (cx->proto->pron_add && isfinite(cx->proto->pron_add[f])
+                                     ? cx->proto->pron_add[f]
+                                     : 0.0)
+                          : 0.0;
     if (ad_smooth(w, so, dy->rate_hz, n, r, cx->ppres, s, sd, sdd, valid, NULL, NULL) != AD_OK)
       return AD_ERR_DEGENERATE;
     for (size_t f = 0; f < nf && f < n; f++) {

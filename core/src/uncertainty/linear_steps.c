@@ -62,7 +62,7 @@ static AdStatus lin_unit(LinCtx *cx, int k, AdTrc *work, double *dp, double *sp,
   const AdTrc *dy = proto->dy;
   size_t n = cx->n, nf = cx->nf;
   double t0 = dy->time_s[0], t1 = dy->time_s[n - 1], tm = 0.5 * (t0 + t1), h = 0.5 * (t1 - t0);
-  AdPronationProbe probe = {NULL, NULL, NULL, NAN};
+  AdPronationProbe probe = {NULL, NULL, NULL, NAN, NULL};
   o->smooth.pronation_probe = cx->sig0 ? &probe : NULL;
   int nc = k < 9 ? 3 : 1;
   for (int c = 0; c < nc; c++) {
@@ -140,7 +140,7 @@ int ad_unc_lin_nominal_pronation(LinCtx *cx, AdError *err)
   const AdUncBlock *proto = cx->proto;
   size_t n = cx->n;
   double *gan = malloc(sizeof(double) * (27 * n + 1));
-  AdPronationProbe probe = {cx->sig0, gan, NULL, NAN};
+  AdPronationProbe probe = {cx->sig0, gan, NULL, NAN, NULL};
   AdAnalysisOptions o = *proto->aopt;
   o.anthro_perturb = NULL;
   o.smooth.pronation_probe = &probe;
@@ -154,7 +154,7 @@ int ad_unc_lin_nominal_pronation(LinCtx *cx, AdError *err)
   ad_analysis_free(a);
   /* The base's per-frame signal (the samples add their noise to the
    * smoothed markers, monte_carlo.c). */
-  AdPronationProbe pb = {cx->sigb, NULL, NULL, NAN};
+  AdPronationProbe pb = {cx->sigb, NULL, NULL, NAN, NULL};
   o.smooth.pronation_probe = &pb;
   if (ad_analysis_run(&a, proto->st, proto->dy_base ? proto->dy_base : proto->dy, &o, err) !=
       AD_OK) {

@@ -161,6 +161,11 @@ static int run_block(void *arg)
    * not a GCV search per sample (uncertainty.h: faster, not calibrated). */
   if (o.smooth.method == AD_SMOOTH_SPLINE_GCV && b->uopt->fixed_smoothing)
     o.smooth.marker_cutoff_hz = b->marker_cut;
+  /* The pronation step's base (pronation_base.c): the thread's own probe,
+   * since the step writes its cut-off into it. */
+  AdPronationProbe probe = {NULL, NULL, NULL, NAN, b->pron_add};
+  if (b->pron_add && (b->sources & AD_UNC_MARKERS))
+    o.smooth.pronation_probe = &probe;
   for (int i = b->i0; i < b->i1; i++) {
     AdRng rng;
     ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));

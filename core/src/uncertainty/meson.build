@@ -6,6 +6,7 @@ core_sources += files(
   'mc_2d.c',
   'mc_samples.c',
   'monte_carlo.c',
+  'pronation_base.c',
   'smoothing_bias.c',
   'unc_series.c',
 )

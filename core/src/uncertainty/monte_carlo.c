@@ -178,6 +178,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   double *linvar = NULL;
   AdTrc *base = NULL, *base2 = NULL;
   unsigned char *hull_frames = NULL;
+  double *padd = NULL;
   double *cut = malloc(sizeof(double) * (dynamic_trc->n_markers * 3 + 1));
   if (!cut || !r->lo || !r->hi || !r->sd || !peaks) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
@@ -254,6 +255,18 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     proto.marker_cut = marker_cut;
   proto.aopt = aopt;
   proto.uopt = uopt;
+  /* The pronation step's base (pronation_base.c), for 3D marker input
+   * (from video, ad_unc_run_2d, measured and left out: README "Uncertainty"). */
+  padd = malloc(sizeof(double) * (2 * dynamic_trc->n_frames + 1));
+  if (!padd) {
+    status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
+    goto fail;
+  }
+  if (!ctx && (uopt->sources & AD_UNC_MARKERS) &&
+      ad_unc_pronation_base(padd, padd + dynamic_trc->n_frames, &proto, base, base2)) {
+    proto.pron_add = padd;
+    proto.pron_add2 = padd + dynamic_trc->n_frames;
+  }
   proto.sigma = r->marker_noise_m;
   proto.sigma_s = r->static_noise_m;
 
@@ -432,6 +445,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   ad_trc_free(base);
   ad_trc_free(base2);
   free(hull_frames);
+  free(padd);
   *out = r;
   return AD_OK;
 fail:
@@ -443,6 +457,7 @@ fail:
   ad_trc_free(base);
   ad_trc_free(base2);
   free(hull_frames);
+  free(padd);
   ad_unc_free(r);
   return status;
 }

@@ -37,7 +37,11 @@ double *ad_unc_project_base(const AdUnc2DCtx *ctx, const AdTrc *t)
 AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base, size_t nf)
 {
   AdAnalysis *a = NULL;
-  AdStatus st = ad_analysis_run(&a, proto->st, base, proto->aopt, NULL);
+  AdAnalysisOptions o = *proto->aopt;
+  AdPronationProbe probe = {NULL, NULL, NULL, NAN, proto->pron_add};
+  if (proto->pron_add)
+    o.smooth.pronation_probe = &probe;
+  AdStatus st = ad_analysis_run(&a, proto->st, base, &o, NULL);
   for (size_t f = 0; f < nf; f++)
     for (int k = 0; k < NS; k++)
       d[f * NS + (size_t)k] = st == AD_OK && f < a->n_frames && a->valid[f]
@@ -80,6 +84,7 @@ AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d
   AdUncSums lvl2 = {NULL, NULL, NULL};
   int done = 0, failed = 0;
   proto.dy_base = base2;
+  proto.pron_add = proto.pron_add2;
   proto.sources = AD_UNC_MARKERS;
   proto.stream = 0x2545f4914f6cdd1dull;
   AdStatus st = peaks2 && d2 ? ad_unc_base_shift(d2, &proto, base2, nf) : AD_ERR_NOMEM;

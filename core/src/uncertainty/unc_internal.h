@@ -58,6 +58,9 @@ typedef struct {
   const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
                                the samples are smoothed with fixed_smoothing
                                (AdSmoothOptions.marker_cutoff_hz); NULL = GCV per sample */
+  const double *pron_add;  /* n_frames: the pronation base's offset, added to every
+                              sample's refit (pronation_base.c); NULL = none */
+  const double *pron_add2; /* the same for the bias estimate's second level (base2) */
   const AdAnalysisOptions *aopt;
   const AdUncOptions *uopt;
   unsigned sources;
@@ -141,6 +144,15 @@ AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cu
  * AD_ERR_DEGENERATE when a step's analysis fails, AD_ERR_NOMEM. */
 AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const double *cut,
                                   int n_draws, size_t nf, AdError *err);
+
+/* The pronation step's bootstrap base (pronation_base.c): add1 (n_frames of
+ * proto->dy) = the data's refitted pronation smoothed at its own cut-off
+ * less the refit of base (the smoothed markers), add2 = that smoothed
+ * twice less the refit of base2; NaN where either is missing. 0 (arrays
+ * unset) when the kinematics has no pronation step, smoothing is not GCV,
+ * an analysis fails or out of memory. */
+int ad_unc_pronation_base(double *add1, double *add2, const AdUncBlock *proto, const AdTrc *base,
+                          const AdTrc *base2);
 
 /* ad_unc_run, and ad_unc_run_2d with ctx (ad_unc_run_2d fills it). */
 AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdTrc *static_trc,

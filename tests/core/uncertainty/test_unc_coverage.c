@@ -166,12 +166,12 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   for (int j = 0; j < 7; j++) {
     all_cov[n_cov++] = cov[j];
     /* Never below the issue's 90 % (a band too narrow would let a report
-     * show a difference that is noise), and at most 99 %: ABOVE the
-     * issue's 98 % two components remain (T21x2 of random 11, 98.7 and
-     * 98.2 %; see README "Uncertainty"). Before the data's own noise was
-     * taken out of the bias term (bias_noise.c) random 11 reached 99.4 %
-     * and only 43 of 56 components were within 90–98 %: both fail here. */
-    AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= 99.0, "%s %.1f mm: %s coverage %.1f %%", label,
+     * show a difference that is noise), and at most 98.5 %. Before the
+     * samples' pronation base was the data's smoothed pronation
+     * (pronation_base.c) T21x2 of random 11 reached 98.7 %; before the
+     * data's own noise was taken out of the bias term (bias_noise.c)
+     * 99.4 %: both fail here. */
+    AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= 98.5, "%s %.1f mm: %s coverage %.1f %%", label,
                  sigma_m * 1e3, unc_tnames[j], cov[j]);
   }
   /* The noise estimate from the smoothing residuals: within 15 %. */
@@ -185,15 +185,22 @@ static void test_coverage_matrix(void)
   static const double sig[2] = {1e-3, 3e-3};
   static const char *const names[4] = {"lift", "reach", "random 7", "random 11"};
   static const int motions[4] = {0, 1, 7, 11};
+  /* ARMDYN_UNC_COVERAGE_ONLY=m: only motion m (0 lift, 1 reach, 7, 11),
+   * to look at one condition (the bars are for the whole matrix). */
+  const char *only = getenv("ARMDYN_UNC_COVERAGE_ONLY");
   for (int m = 0; m < 4; m++)
     for (int k = 0; k < 2; k++)
-      run_case(names[m], motions[m], sig[k], 16, 60);
+      if (!only || atoi(only) == motions[m])
+        run_case(names[m], motions[m], sig[k], 16, 60);
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
   for (int i = 0; i < n_cov; i++)
     within += all_cov[i] >= 90.0 && all_cov[i] <= 98.0;
   printf("%d of %d condition-components within 90-98 %%\n", within, n_cov);
-  AD_CHECK_MSG(within >= 0.95 * n_cov, "only %d of %d within 90-98 %%", within, n_cov);
+  /* At most one component outside 90–98 %, also over a subset
+   * (ARMDYN_UNC_COVERAGE_ONLY); before the pronation base 54 of 56, before
+   * bias_noise.c 43. */
+  AD_CHECK_MSG(within >= n_cov - 1, "only %d of %d within 90-98 %%", within, n_cov);
   printf("true torque peaks (largest and smallest) inside their bands: %.1f %% of %d\n",
          peak_n > 0 ? 100.0 * peak_in / peak_n : 0.0, peak_n);
   printf("true workspace volume inside its band: %d of %d\n", vol_in, vol_n);

@@ -247,7 +247,7 @@ static void test_pronation_gain(void)
   AdAnalysisOptions o = unc_analysis_options();
   size_t n = dy->n_frames;
   double *sig = malloc(sizeof(double) * n), *gain = malloc(sizeof(double) * n * 27);
-  AdPronationProbe probe = {sig, gain, NULL, NAN};
+  AdPronationProbe probe = {sig, gain, NULL, NAN, NULL};
   o.smooth.pronation_probe = &probe;
   AdAnalysis *a = NULL;
   AdError err;
@@ -346,7 +346,7 @@ static void test_pronation_gain_left_lab(void)
   AdError err;
   AD_CHECK(st && dy && cx.sig0 && cx.sigb && cx.ppres && cx.ga && sig);
   AD_CHECK_MSG(st && dy && ad_unc_lin_nominal_pronation(&cx, &err), "the pronation step");
-  AdPronationProbe probe = {sig, NULL, NULL, NAN};
+  AdPronationProbe probe = {sig, NULL, NULL, NAN, NULL};
   o.smooth.pronation_probe = &probe;
   double worst = 0.0;
   int checked = 0;
