@@ -6,19 +6,21 @@
  * matrix of motions and noise levels (each condition pools 16 noise
  * realisations: the static trial's error is one constant per trial, so one
  * trial's frames are not independent repetitions). The issue's bar is
- * 90–98 % for every component; measured 90.2–98.7 % (median 96.2 %; 54 of
- * 56 within 90–98 %, the two others T21x2 of random 11 at 98.7 and 98.2 %):
- * the test holds every component in 90–99 % and ≥ 95 % of them in 90–98 %.
+ * 90–98 % for every component; measured 90.1–97.9 % (median 96.2 %; all
+ * 56 within 90–98 %) since the samples' pronation base is the data's
+ * smoothed pronation (pronation_base.c; before: 90.2–98.7 %, 54 of 56, the
+ * others T21x2 of random 11): the test holds every component in 90–98.5 %
+ * and at most one outside 90–98 %.
  * Also printed: the true joint-angle coverage, and per component the
  * nominal's true bias (mean error over the realisations), its RMS error and
  * the band's RMS SD. The noise is estimated from the data as the CLI does
  * (uncertainty.h), so the estimator is part of what is tested.
  * `test-core-unc-coverage linear` runs the same matrix with the first-order
- * method (linear_bands.c): measured 88.9–99.1 %, median 96.2 %, 51 of 56
- * within 90–98 %, so it fails these bars and is not registered as a test
- * (README "Uncertainty"). On realisations 16–31 (ARMDYN_UNC_COVERAGE_REP0)
- * Monte Carlo has 53 of 56 (it fails the 95 % rule there) and the first
- * order 52: the bars sit within the estimate's own noise. */
+ * method (linear_bands.c), not registered (README "Uncertainty"). On
+ * realisations 16–31 (ARMDYN_UNC_COVERAGE_REP0=16) Monte Carlo has 53 of 56
+ * (up to 98.5 %), pooled over the 32 realisations 55 of 56 (90.2–98.2 %):
+ * the bars sit within the estimate's own noise. ARMDYN_UNC_COVERAGE_ONLY=m
+ * runs one motion (0 lift, 1 reach, 7, 11). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
