@@ -100,8 +100,9 @@ typedef enum {
                              AD_UNC_LINEAR_MC) samples. 3D input and spline smoothing only
                              (AD_ERR_BAD_INPUT otherwise). About 2× cheaper than 1000
                              samples; measured (README "Uncertainty", core-unc-coverage
-                             linear) within 90–98 % on 51 of 56 virtual-lab components
-                             against Monte Carlo's 54, so not the default */
+                             linear, pooled over 32 realisations) within 90–98 % on 54 of
+                             56 virtual-lab components against Monte Carlo's 55, so not
+                             the default */
   AD_UNC_METHOD_AUTO      /* LINEAR where it applies (3D input, the markers source, spline
                              smoothing, the consistent or raw kinematics) and n_samples ≥
                              AD_UNC_LINEAR_FROM (below that the samples cost less than its
