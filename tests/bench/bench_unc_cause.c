@@ -18,7 +18,11 @@
  * `ninja -C build benchmarks`). ARMDYN_UNC_CAUSE_REPS realisations per
  * condition (default 16, the coverage test's seeds), ARMDYN_UNC_CAUSE_ONLY=m
  * one motion (0 lift, 1 reach, 7 or 11), ARMDYN_UNC_CAUSE_SIGMA=mm one noise
- * level, ARMDYN_UNC_CAUSE_LINEAR=1 the first-order method. */
+ * level, ARMDYN_UNC_CAUSE_LINEAR=1 the first-order method,
+ * ARMDYN_UNC_CAUSE_BOTH=1 only the combined band (the coverage test's, three
+ * times faster), ARMDYN_UNC_CAUSE_COMP=j component j per 0.5 s,
+ * ARMDYN_UNC_CAUSE_PRONATION=1 the pronation's GCV choice (below). Measured:
+ * README "Uncertainty" (why T21x2 over-covered). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
