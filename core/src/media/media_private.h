@@ -18,7 +18,10 @@ typedef struct {
   int key;       /* 1 for a key frame */
   int empty;     /* 1 for a zero-size packet (an AVI "drop frame": no picture, never sent —
                     libav would take it for the end of the stream) */
-  int open;      /* 1 for an H.264 key frame that is not an IDR: not a clean start */
+  int open;      /* 1 for an H.264 key frame that is no start: not an IDR nor a
+                    recovery point (h264_keys.c) */
+  int recovery;  /* 1 for an H.264 recovery point (non-IDR intra picture, SEI
+                    recovery_frame_cnt 0): a start for the pictures shown from it on */
   long pres;     /* its presentation index, −1 when not numbered (discarded by an edit list) */
 } AdPacketEntry;
 
@@ -53,11 +56,20 @@ struct AdVideo {
   long seek_key;              /* decode index of the key packet of the last seek, −1
                                  none: packets after it that show before it (an open
                                  GOP's leading pictures) are not sent */
+  long tolerate_to;           /* after a seek to an H.264 recovery point: decode index of
+                                 the next key packet; before it, the decoder's complaint
+                                 about memory-management commands naming pictures before
+                                 the seek ("mmco: unref short failure") is not damage.
+                                 −1 none */
   int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
   long n_seeks;               /* seeks so far */
   AVPacket *pkt;
-  AVCodecContext *dec;
+  AVCodecContext *dec;        /* the decoder in use: dec_mt, or dec_st after a seek to a
+                                 recovery point (frame threads stop on the first error
+                                 of such a start: every later packet fails) */
+  AVCodecContext *dec_mt;     /* opened with opt.decoder_threads */
+  AVCodecContext *dec_st;     /* single-threaded, opened at the first such seek */
   AVFrame *frame;
 
   /* an image sequence */
@@ -68,8 +80,20 @@ struct AdVideo {
   struct SwsContext *sws_grey; /* to GRAY8 */
 };
 
-/* Libav silenced once per process: core never prints. */
+/* Libav silenced once per process: core never prints. Its error messages
+ * are counted per thread instead (ad_media_log_counts). */
 void ad_media_quiet(void);
+/* This thread's count of libav error messages so far, and of those that are
+ * H.264 memory-management complaints ("mmco: …"). A single-threaded
+ * decoder logs from the caller's thread. */
+void ad_media_log_counts(unsigned long *errors, unsigned long *mmco);
+
+/* The kind of start an H.264 key packet is (h264_keys.c); `len_size` 0 for
+ * Annex B start codes, else the bytes of each unit's length (avcC). */
+typedef enum { AD_H264_IDR, AD_H264_RECOVERY, AD_H264_UNCLEAN } AdH264Key;
+AdH264Key ad_h264_key_kind(const uint8_t *p, int size, int len_size);
+/* Opens v->dec_st (single-threaded) when absent (video_open.c). */
+AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err);
 /* A libav error code as text. */
 const char *ad_media_strerror(int averr, char *buf, size_t size);
 

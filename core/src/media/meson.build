@@ -13,6 +13,7 @@ libav_deps = [
 media_lib = static_library('armdyn-media',
   'video_open.c',
   'video_index.c',
+  'h264_keys.c',
   'video_decode.c',
   'video_backward.c',
   'video_proxy.c',

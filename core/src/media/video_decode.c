@@ -66,6 +66,21 @@ static int next_video_packet(AdVideo *v)
 /* Positions the demuxer so that v->pkt holds key packet k; next_pk = k. */
 static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
 {
+  /* A recovery point: its first pictures draw the decoder's complaints
+   * about pictures before it (tolerate_to), which stop frame threads for
+   * good: such a start is decoded single-threaded. */
+  v->dec = v->dec_mt;
+  v->tolerate_to = -1;
+  if (v->pk[k].recovery) {
+    AdStatus s = ad_media_open_single_decoder(v, err);
+    if (s != AD_OK)
+      return s;
+    if (v->dec_st)
+      v->dec = v->dec_st;
+    v->tolerate_to = k + 1;
+    while (v->tolerate_to < v->n_pk && !v->pk[v->tolerate_to].key)
+      v->tolerate_to++;
+  }
   avcodec_flush_buffers(v->dec);
   v->n_seeks++;
   v->last_out = -1;
@@ -116,6 +131,38 @@ static AdStatus frame_error(AdVideo *v, long index, AdError *err, const char *wh
   return s;
 }
 
+/* 1 for packet d when the last seek was to key packet seek_key and d is one
+ * of its leading pictures (after it in decode order, shown before it). */
+static int leading(const AdVideo *v, long d)
+{
+  return v->seek_key >= 0 && d > v->seek_key && v->pk[d].ts < v->pk[v->seek_key].ts;
+}
+
+/* The same after a seek to an H.264 recovery point: such leading pictures
+ * are decoded (later pictures' reference lists count them), never shown. */
+static int leading_after_recovery(const AdVideo *v, long d)
+{
+  return v->tolerate_to >= 0 && leading(v, d);
+}
+
+/* 1 when the failure of packet d's decoding is the expected one after a
+ * seek to a recovery point: a leading picture (it lacks the group before,
+ * and is never shown), or, before the next key packet, a picture whose only
+ * complaints (errors/mmco: the thread's counts before and after) were
+ * memory-management commands naming pictures before the seek — the
+ * pictures shown from the recovery point on do not refer to those (H.264
+ * §D.2.8), and come out undamaged. */
+static int expected_failure(const AdVideo *v, long d, unsigned long errors0, unsigned long mmco0)
+{
+  if (leading_after_recovery(v, d))
+    return 1;
+  if (v->tolerate_to < 0 || d >= v->tolerate_to)
+    return 0;
+  unsigned long errors, mmco;
+  ad_media_log_counts(&errors, &mmco);
+  return mmco > mmco0 && errors - errors0 == mmco - mmco0;
+}
+
 /* Takes every picture the decoder has ready; 1 when `index` is in v->frame. */
 static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
                           int *rc_out, const char **why)
@@ -125,7 +172,7 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     int64_t ts = v->frame->pts != AV_NOPTS_VALUE ? v->frame->pts
                                                  : v->frame->best_effort_timestamp;
     long i = find_frame(v, ts);
-    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out)
+    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out || leading_after_recovery(v, v->dec_of[i]))
       continue;
     v->last_out = i;
     int damaged = v->frame->decode_error_flags != 0 ||
@@ -220,8 +267,11 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
      * group before, which was not decoded since the seek: they cannot come
      * out right (the decoder flags them damaged, which would taint the
      * frames after them) and no later picture refers to them: not sent.
-     * Read on from an earlier group, they are sent and decode. */
-    if (v->seek_key >= 0 && d > v->seek_key && v->pk[d].ts < v->pk[v->seek_key].ts) {
+     * Read on from an earlier group, they are sent and decode.
+     * After a seek to an H.264 recovery point they are sent (the reference
+     * lists of the pictures after them count them) and never shown. */
+    int lead = leading(v, d);
+    if (lead && v->tolerate_to < 0) {
       if (v->pk[d].pres > v->skip_hi)
         v->skip_hi = v->pk[d].pres;
       av_packet_unref(v->pkt);
@@ -229,13 +279,16 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     }
     /* A picture before the ones wanted that nothing refers to need not be
      * decoded (the decoder knows which: AVDISCARD_NONREF). */
-    v->dec->skip_frame = v->pk[d].pres < keep_from ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
-    if (v->pk[d].pres < keep_from && v->pk[d].pres > v->skip_hi)
+    int unwanted = v->pk[d].pres < keep_from || lead;
+    v->dec->skip_frame = unwanted ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
+    if (unwanted && v->pk[d].pres > v->skip_hi)
       v->skip_hi = v->pk[d].pres;
+    unsigned long errors0, mmco0;
+    ad_media_log_counts(&errors0, &mmco0);
     rc = avcodec_send_packet(v->dec, v->pkt);
     v->n_sent++;
     av_packet_unref(v->pkt);
-    if (rc < 0 && rc != AVERROR(EAGAIN)) {
+    if (rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0)) {
       v->bad_pk = d;
       if (v->pk[d].pres == index)
         return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));

@@ -28,46 +28,21 @@ static int cmp_i64(const void *a, const void *b)
   return (*x > *y) - (*x < *y);
 }
 
-/* 1 when an H.264 packet holds an IDR picture (NAL unit type 5), in Annex B
- * (len_size 0: start codes, MPEG-TS, raw) or length-prefixed (MP4, MKV:
- * `len_size` bytes of length before each unit). */
-static int h264_has_idr(const uint8_t *p, int size, int len_size)
+/* What kind of start an H.264 key packet is (h264_keys.c); AD_H264_IDR for
+ * any other codec and for packets that are not key frames. A key frame of
+ * H.264 that is not an IDR may be a recovery point (x264's open-gop,
+ * camcorder and broadcast streams: its leading pictures refer to the group
+ * before, the pictures shown from it on do not) or no start at all (a key
+ * flag on a P-slice intra refresh). */
+static AdH264Key h264_key(const AdVideo *v, const AVPacket *pkt)
 {
-  if (len_size == 0) {
-    for (int i = 0; i + 3 < size; i++)
-      if (p[i] == 0 && p[i + 1] == 0 && p[i + 2] == 1 && (p[i + 3] & 0x1f) == 5)
-        return 1;
-    return 0;
-  }
-  for (int i = 0; i + len_size < size;) {
-    long len = 0;
-    for (int k = 0; k < len_size; k++)
-      len = (len << 8) | p[i + k];
-    if ((p[i + len_size] & 0x1f) == 5)
-      return 1;
-    if (len <= 0 || len > size)
-      break;
-    i += len_size + (int)len;
-  }
-  return 0;
-}
-
-/* A key frame of H.264 that is not an IDR (a recovery point: x264's
- * open-gop, broadcast and camcorder streams) is not a clean start: the
- * pictures after it may refer to ones before it (an open GOP's leading
- * B-frames), and its memory-management commands name pictures before it,
- * which the decoder — set to fail on any error rather than show a wrong
- * picture — reports as damage. Decoding starts at the key frame before. */
-static int h264_unclean_key(const AdVideo *v, const AVPacket *pkt)
-{
-  if (!(pkt->flags & AV_PKT_FLAG_KEY) || v->fmt->streams[v->stream]->codecpar->codec_id !=
-                                            AV_CODEC_ID_H264)
-    return 0;
   const AVCodecParameters *par = v->fmt->streams[v->stream]->codecpar;
+  if (!(pkt->flags & AV_PKT_FLAG_KEY) || par->codec_id != AV_CODEC_ID_H264)
+    return AD_H264_IDR;
   /* an avcC record (version 1) says length-prefixed units and their size */
   int len_size = par->extradata_size > 4 && par->extradata[0] == 1 ? (par->extradata[4] & 3) + 1
                                                                     : 0;
-  return !h264_has_idr(pkt->data, pkt->size, len_size);
+  return ad_h264_key_kind(pkt->data, pkt->size, len_size);
 }
 
 static AdStatus read_packets(AdVideo *v, long *n_nopts, AdError *err)
@@ -103,7 +78,9 @@ static AdStatus read_packets(AdVideo *v, long *n_nopts, AdError *err)
     *n_nopts += v->pkt->pts == AV_NOPTS_VALUE && v->pkt->size > 0;
     e->key = (v->pkt->flags & AV_PKT_FLAG_KEY) != 0;
     e->empty = v->pkt->size == 0;
-    e->open = h264_unclean_key(v, v->pkt);
+    AdH264Key kind = h264_key(v, v->pkt);
+    e->open = kind == AD_H264_UNCLEAN;
+    e->recovery = kind == AD_H264_RECOVERY;
     /* discarded by an edit list, or empty: decoded (or skipped) but never numbered */
     e->pres = (v->pkt->flags & AV_PKT_FLAG_DISCARD) || e->empty ? -2 : -1;
     int corrupt = (v->pkt->flags & AV_PKT_FLAG_CORRUPT) != 0;
@@ -210,7 +187,8 @@ static AdStatus number_frames(AdVideo *v, AdError *err)
     v->pk[d].pres = i;
     /* The latest key packet at or before d in decode order whose own time is
      * not after the frame's (an open GOP's leading B-frames need the key
-     * frame before), and that is a clean start (h264_unclean_key). */
+     * frame before), and that is a start (h264_key: an IDR or a recovery
+     * point, whose pictures from it on decode alone). */
     long k = v->pk[d].key ? d : prev_key[d];
     while (k >= 0 && (v->pk[k].ts > t[i].ts || v->pk[k].open))
       k = prev_key[k];

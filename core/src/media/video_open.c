@@ -5,6 +5,7 @@
 #include "media_private.h"
 
 #include <libavutil/display.h>
+#include <stdarg.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -13,9 +14,29 @@
 
 static pthread_once_t quiet_once = PTHREAD_ONCE_INIT;
 
+static _Thread_local unsigned long log_errors, log_mmco;
+
+/* Prints nothing; counts the error messages of the calling thread. */
+static void count_log(void *avcl, int level, const char *fmt, va_list vl)
+{
+  (void)avcl;
+  (void)vl;
+  if (level > AV_LOG_ERROR || !fmt)
+    return;
+  log_errors++;
+  log_mmco += strncmp(fmt, "mmco", 4) == 0;
+}
+
 static void quiet_init(void)
 {
   av_log_set_level(AV_LOG_QUIET);
+  av_log_set_callback(count_log);
+}
+
+void ad_media_log_counts(unsigned long *errors, unsigned long *mmco)
+{
+  *errors = log_errors;
+  *mmco = log_mmco;
 }
 
 void ad_media_quiet(void)
@@ -60,7 +81,9 @@ void ad_video_free(AdVideo *v)
   free(v->key_of);
   av_packet_free(&v->pkt);
   av_frame_free(&v->frame);
-  avcodec_free_context(&v->dec);
+  avcodec_free_context(&v->dec_mt);
+  avcodec_free_context(&v->dec_st);
+  v->dec = NULL;
   avformat_close_input(&v->fmt);
   sws_freeContext(v->sws);
   sws_freeContext(v->sws_grey);
@@ -103,31 +126,65 @@ static int rotation_of(const AVStream *st)
   return (int)r;
 }
 
-static AdStatus open_decoder(AdVideo *v, const AVCodecParameters *par, AdError *err)
+/* A decoder context for the stream with `threads` threads (0: libav's
+ * choice) and the AV_CODEC_FLAG_ `flags` into *out. */
+static AdStatus make_decoder(AdVideo *v, const AVCodecParameters *par, int threads, int flags,
+                             AVCodecContext **out, AdError *err)
 {
   const AVCodec *codec = avcodec_find_decoder(par->codec_id);
   if (!codec)
     return ad_error_set(err, AD_ERR_PARSE, "%s: unsupported video codec '%s'", v->path,
                         avcodec_get_name(par->codec_id));
-  v->dec = avcodec_alloc_context3(codec);
-  if (!v->dec)
+  AVCodecContext *c = *out = avcodec_alloc_context3(codec);
+  if (!c)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
   char buf[128];
-  int rc = avcodec_parameters_to_context(v->dec, par);
+  int rc = avcodec_parameters_to_context(c, par);
   if (rc >= 0) {
-    v->dec->thread_count = v->opt.decoder_threads;
+    c->thread_count = threads;
+    c->flags |= flags;
     /* a detected bitstream error fails the picture instead of being hidden */
-    v->dec->err_recognition |= AV_EF_EXPLODE | AV_EF_CRCCHECK | AV_EF_BITSTREAM | AV_EF_BUFFER;
+    c->err_recognition |= AV_EF_EXPLODE | AV_EF_CRCCHECK | AV_EF_BITSTREAM | AV_EF_BUFFER;
     if (v->fmt)
-      v->dec->pkt_timebase = v->fmt->streams[v->stream]->time_base;
-    rc = avcodec_open2(v->dec, codec, NULL);
+      c->pkt_timebase = v->fmt->streams[v->stream]->time_base;
+    rc = avcodec_open2(c, codec, NULL);
   }
   if (rc < 0)
     return ad_error_set(err, AD_ERR_PARSE, "%s: cannot open the %s decoder: %s", v->path,
                         codec->name, ad_media_strerror(rc, buf, sizeof buf));
+  return AD_OK;
+}
+
+static AdStatus open_decoder(AdVideo *v, const AVCodecParameters *par, AdError *err)
+{
+  AdStatus s = make_decoder(v, par, v->opt.decoder_threads, 0, &v->dec_mt, err);
+  v->dec = v->dec_mt;
+  if (s != AD_OK)
+    return s;
   /* the codec's name, not the decoder's ("av1", not "libdav1d") */
   snprintf(v->info.codec, sizeof v->info.codec, "%s", avcodec_get_name(par->codec_id));
   return AD_OK;
+}
+
+AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err)
+{
+  if (v->dec_st)
+    return AD_OK;
+  if (v->opt.decoder_threads == 1) {
+    v->dec_st = NULL;
+    return AD_OK; /* dec_mt is single-threaded already */
+  }
+  /* Output corrupt: libav's H.264 decoder counts a picture decoded before
+   * the recovery point was shown as not recovered, and at the end of the
+   * stream drops such pictures instead of showing them (the last frames of a
+   * file read after a seek to its last recovery point). The pictures before
+   * the recovery point (its leading pictures) come out flagged corrupt, and
+   * video_decode.c never shows them. */
+  AdStatus s = make_decoder(v, v->fmt->streams[v->stream]->codecpar, 1,
+                            AV_CODEC_FLAG_OUTPUT_CORRUPT, &v->dec_st, err);
+  if (s != AD_OK)
+    avcodec_free_context(&v->dec_st);
+  return s;
 }
 
 static int has_audio_stream(const AVFormatContext *fmt, int *rate_hz)
@@ -246,6 +303,7 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
   v->skip_hi = -1;
   v->bad_pk = -1;
   v->seek_key = -1;
+  v->tolerate_to = -1;
   v->pkt = av_packet_alloc();
   v->frame = av_frame_alloc();
   AdStatus s = AD_OK;

@@ -210,7 +210,7 @@ AdStatus ad_media_sequence_list(AdVideo *v, AdError *err)
   const AVCodec *codec = avcodec_find_decoder(id);
   if (!codec)
     return ad_error_set(err, AD_ERR_PARSE, "%s: no decoder for %s", v->path, v->files[0]);
-  v->dec = avcodec_alloc_context3(codec);
+  v->dec = v->dec_mt = avcodec_alloc_context3(codec);
   if (!v->dec)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
   v->dec->thread_count = 1;

@@ -14,6 +14,16 @@ foreach name : ['access', 'edits', 'errors', 'sequence', 'cache', 'audio', 'back
       link_with: media_test_util, dependencies: media_dep, c_args: media_test_args),
     suite: 'core', env: test_env, timeout: 120)
 endforeach
+# Open-GOP H.264 with one IDR: seeks start at recovery points; every path
+# gives the sequential decode's bytes, damage stays damage. The core suite
+# (valgrind) runs the MP4 with fewer reads; the slow suite MP4, MKV and TS.
+media_opengop = executable('test-core-media-opengop', 'test_media_opengop.c',
+  include_directories: [test_inc, include_directories('../../../core/src/media')],
+  link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
+test('core-media-opengop', media_opengop, args: ['quick'], suite: 'core', env: test_env,
+  timeout: 120)
+test('core-media-opengop-all', media_opengop, suite: ['core', 'slow'], env: test_env,
+  timeout: 600)
 # Conformance matrix: files made by ffmpeg's other encoders and muxers
 # (HEVC, VP8/9, AV1, ProRes, DNxHR, FFV1, … phone MOVs, VFR, extra streams).
 media_matrix = executable('test-core-media-matrix', 'test_media_matrix.c', 'media_matrix_cases.c',

@@ -154,17 +154,22 @@ static void check_info(const MxCase *k, const char *path, long frames, int w, in
   if (k->rotation)
     check_rotation(k, v, path);
   if (strcmp(in->codec, "h264") == 0) {
-    /* recovery-point key frames (not IDRs) found only in the open-GOP and
-     * intra-refresh files, in MP4/MKV's length-prefixed units as in
-     * MPEG-TS's start codes */
-    long keys = 0, unclean = 0;
+    /* key frames that are not IDRs found only in the open-GOP files (as
+     * recovery points: intra pictures with the SEI, a seek starts there)
+     * and the intra-refresh files (P slices: no start), in MP4/MKV's
+     * length-prefixed units as in MPEG-TS's start codes */
+    long keys = 0, unclean = 0, recovery = 0;
     for (long d = 0; d < v->n_pk; d++) {
       keys += v->pk[d].key;
       unclean += v->pk[d].key && v->pk[d].open;
+      recovery += v->pk[d].key && v->pk[d].recovery;
     }
-    int open_gop = strstr(k->name, "opengop") || strstr(k->name, "intra-refresh");
-    AD_CHECK_MSG(open_gop ? unclean > 0 : unclean == 0, "%s: %ld of %ld key frames not IDRs",
-                 k->name, unclean, keys);
+    int open_gop = strstr(k->name, "opengop") != NULL;
+    int refresh = strstr(k->name, "intra-refresh") != NULL;
+    AD_CHECK_MSG((open_gop ? recovery > 0 : recovery == 0) &&
+                 (refresh ? unclean > 0 : unclean == 0),
+                 "%s: of %ld key frames, %ld recovery points and %ld neither IDR nor recovery "
+                 "point", k->name, keys, recovery, unclean);
   }
   AdImageRGB *img = ad_image_rgb_new(in->width, in->height, 0);
   if (ad_video_read_rgb(v, 0, img, &err) == AD_OK) {
