@@ -1,9 +1,10 @@
 /* Open-GOP H.264 with a single IDR (media.h; h264_keys.c, video_decode.c):
- * x264 open-gop, keyint 250, scene cuts off, 3 B-frames, 600 frames — an IDR
- * at frame 0 and recovery points (non-IDR I + SEI) at 250 and 500 — in MP4
- * (length-prefixed units) and MPEG-TS (Annex B start codes).
+ * x264 open-gop, keyint 250, scene cuts off, 3 B-frames, 754 frames — an IDR
+ * at frame 0 and recovery points (non-IDR I + SEI) at 250, 500 and 750, the
+ * last one 4 frames before the end — in MP4 and MKV (length-prefixed units)
+ * and MPEG-TS (Annex B start codes).
  *
- * Truth: the sequential decode (frames 0 … 599 read in order from the IDR,
+ * Truth: the sequential decode (frames 0 … 753 read in order from the IDR,
  * one seek) gives each frame's RGB hash, and each frame carries its index
  * as the block code. Every other path — random order, skips of 13, every
  * other frame, backwards in blocks — must give the same bytes; a cold read
@@ -24,7 +25,7 @@
 
 #define W 160
 #define H 120
-#define N 600
+#define N 754 /* the last recovery point (750) 4 frames before the end */
 
 static uint64_t hash_rgb(const AdImageRGB *img)
 {
@@ -171,7 +172,7 @@ static void check_file(const char *name, const char *container_args, long n_rand
     free(t);
     return;
   }
-  /* the file is what the test is about: one IDR, recovery points at 250, 500 */
+  /* the file is what the test is about: one IDR, recovery points at 250, 500, 750 */
   AdVideo *v = open_or_fail(path);
   if (!v) {
     free(t);
@@ -184,8 +185,8 @@ static void check_file(const char *name, const char *container_args, long n_rand
       unclean += v->pk[d].open;
       idr += !v->pk[d].recovery && !v->pk[d].open;
     }
-  AD_CHECK_MSG(idr == 1 && recovery == 2 && unclean == 0,
-               "%s: %ld IDR, %ld recovery points, %ld other keys (1, 2, 0 expected)", name, idr,
+  AD_CHECK_MSG(idr == 1 && recovery == 3 && unclean == 0,
+               "%s: %ld IDR, %ld recovery points, %ld other keys (1, 3, 0 expected)", name, idr,
                recovery, unclean);
   AD_CHECK_MSG(ad_video_frame_is_key(v, 250) && ad_video_frame_is_key(v, 500),
                "%s: frames 250 and 500 are not starts", name);
@@ -221,7 +222,7 @@ static void check_file(const char *name, const char *container_args, long n_rand
   n = 0;
   for (long i = 3; i < N; i += 13)
     order[n++] = i;
-  for (long i = 1; i < N; i += 2)
+  for (long i = 1; i < N && !quick; i += 2)
     order[n++] = i;
   errors += read_paths(path, t, order, n, NULL, &wrong);
   AD_CHECK_MSG(errors == 0 && wrong == 0, "%s: %ld errors, %ld frames differ by path", name,
