@@ -72,6 +72,9 @@ bench_targets += executable('bench-render', 'bench_render.c', dependencies: rend
 # video-tracking: decoding, random access, the frame cache
 bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_dep,
   build_by_default: false)
+# video-tracking: seeks in open-GOP H.264 with a single IDR (recovery points)
+bench_targets += executable('bench-media-opengop', 'bench_media_opengop.c',
+  dependencies: media_dep, build_by_default: false)
 
 # results (issue 13): metrics of a 10 s trial
 bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep,
