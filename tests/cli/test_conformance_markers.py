@@ -66,7 +66,8 @@ TRC = [("MOTEK/T.trc", 30, 41, 89, [(3, 1, 0, -171.03949, 1e-4)]),
        ("MOTEK/ballet_reduced.trc", 30, 41, 100, [(82, 40, 2, -112.24601, 1e-4)]),
        ("Knee.trc", 200, 71, 200, [(83, 1, 0, 301.65476, 1e-4)]),
        ("UpperLimbStatic.trc", 100, 34, 146, [])]
-BAD = [("c3d/btk/sample18/bad_parameter_section.c3d", "parameter section"),
+BAD = [("c3d/btk/sample18/bad_parameter_section.c3d",
+        "EVENT:LABELS (byte 5564, 192 bytes) run past byte 5632"),
        ("trc/btk/Empty.trc", "empty"),
        ("trc/btk/Truncated.trc", "ends inside the header")]
 

@@ -154,8 +154,12 @@ int ad_c3d_params_parse(C3dParams *ps, AdC3dProcessor proc, const unsigned char 
       p.data = bytes + body + 2 + (size_t)p.n_dims;
       p.size = size;
       if ((size_t)(p.data - bytes) + size > end) {
-        snprintf(why, why_size, "the data of parameter %s (byte %zu, %zu bytes) run past the end "
-                 "of the section", p.name, pos, size);
+        const char *group = "?";
+        for (size_t g = 0; g < n_groups; g++)
+          if (groups[g].id == gid)
+            group = groups[g].name;
+        snprintf(why, why_size, "the data of parameter %s:%s (byte %zu, %zu bytes) run past "
+                 "byte %zu, the end of the section", group, p.name, pos, size, end);
         BAD();
       }
       if (ps->n == cap) {

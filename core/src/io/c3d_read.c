@@ -102,7 +102,7 @@ static int trial_field(Reader *r, const char *name, double *v)
 
 static AdStatus parse(Reader *r)
 {
-  char why[200];
+  char why[400];
   if (r->len < C3D_BLOCK)
     return ad_c3d_fail(r, "header", "the file is shorter than one 512-byte block: not a C3D file",
                 NULL);
@@ -136,6 +136,14 @@ static AdStatus parse(Reader *r)
                                pend, why, sizeof why);
   if (rc == -2)
     return ad_c3d_nomem(r);
+  if (rc != 0 && declared > pend && pend < r->len) {
+    /* sample18: the records run into the data (its first frame's bytes read
+     * as a parameter's characters and a bogus group) */
+    size_t n = strlen(why);
+    snprintf(why + n, sizeof why - n, "; the section declares %d blocks from block %zu, past "
+             "the start of the data at block %zu (byte %zu): parameters and data overlap",
+             r->b[pstart + 2], pblock, hdr_data, pend);
+  }
   if (rc != 0)
     return ad_c3d_fail(r, "parameter section", "", why);
 

@@ -228,8 +228,16 @@ static void test_broken_files_fail_cleanly(void)
   AdError err;
   AdStatus st = ad_c3d_read(path, &c, &err);
   AD_CHECK(st == AD_ERR_PARSE && c == NULL);
+  /* the reason, precisely: EVENT:LABELS (6 labels of 32 characters from
+   * byte 5578) runs into the data, which start at block 12 (byte 5632, as
+   * the header and POINT:DATA_START say) while the parameter section
+   * declares 12 blocks from block 2: "Foot Strike", "Foot Off", then the
+   * first frame's bytes, then a bogus group (the one BTK's readme names) */
   AD_CHECK_MSG(strstr(err.message, "bad_parameter_section.c3d") &&
-                   strstr(err.message, "parameter section"),
+                   strstr(err.message, "parameter section") &&
+                   strstr(err.message, "EVENT:LABELS (byte 5564, 192 bytes)") &&
+                   strstr(err.message, "start of the data at block 12 (byte 5632)") &&
+                   strstr(err.message, "declares 12 blocks from block 2"),
                "%s", err.message);
   /* sample21: rates in the parameters are wrong, yet the file is read
    * (the data layout follows the header). */
