@@ -204,21 +204,31 @@ out:
   return s;
 }
 
+/* Consecutive intervals that are all whole multiples k ≥ 2 of the median
+ * from which on the camera filmed at a lower rate (a phone going from 60 to
+ * 30 Hz, or 30 to 15 in low light) rather than dropped frames: dropped
+ * frames leave single gaps or short bursts. */
+#define RATE_CHANGE_RUN 8
+
 /* A constant rate with frames missing: every interval a whole multiple k
- * of one interval, some k ≥ 2. The frames are then numbered by time
- * (slot = elapsed / interval), so that frame numbers stay frame times —
- * what synchronising with the other camera needs — and the missing ones
- * are known. Returns 0 when the file has no gaps, 1 when renumbered, -1
- * out of memory. `m` is the median interval (ticks). */
+ * of one interval, some k ≥ 2, never RATE_CHANGE_RUN of them in a row. The
+ * frames are then numbered by time (slot = elapsed / interval), so that
+ * frame numbers stay frame times — what synchronising with the other
+ * camera needs — and the missing ones are known. Returns 0 when the file
+ * has no gaps or changes its rate, 1 when renumbered, -1 out of memory.
+ * `m` is the median interval (ticks). */
 static int number_by_time(AdVideo *v, double m)
 {
   long n = v->info.n_frames;
   double tol = 1.0 + 0.01 * m, sum_dt = 0.0;
-  long sum_k = 0, gaps = 0;
+  long sum_k = 0, gaps = 0, run = 0;
   for (long i = 1; i < n; i++) {
     double dt = (double)(v->pts[i] - v->pts[i - 1]);
     long k = lround(dt / m);
     if (k < 1 || fabs(dt - (double)k * m) > tol * (double)k)
+      return 0;
+    run = k > 1 ? run + 1 : 0;
+    if (run >= RATE_CHANGE_RUN)
       return 0;
     gaps += k > 1;
     sum_dt += dt;
