@@ -92,7 +92,8 @@ void ad_media_log_counts(unsigned long *errors, unsigned long *mmco);
  * Annex B start codes, else the bytes of each unit's length (avcC). */
 typedef enum { AD_H264_IDR, AD_H264_RECOVERY, AD_H264_UNCLEAN } AdH264Key;
 AdH264Key ad_h264_key_kind(const uint8_t *p, int size, int len_size);
-/* Opens v->dec_st (single-threaded) when absent (video_open.c). */
+/* Opens v->dec_st (single-threaded, and showing the pictures libav's H.264
+ * decoder counts as not recovered) when absent (video_open.c). */
 AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err);
 /* A libav error code as text. */
 const char *ad_media_strerror(int averr, char *buf, size_t size);

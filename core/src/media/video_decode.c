@@ -75,8 +75,7 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
     AdStatus s = ad_media_open_single_decoder(v, err);
     if (s != AD_OK)
       return s;
-    if (v->dec_st)
-      v->dec = v->dec_st;
+    v->dec = v->dec_st;
     v->tolerate_to = k + 1;
     while (v->tolerate_to < v->n_pk && !v->pk[v->tolerate_to].key)
       v->tolerate_to++;

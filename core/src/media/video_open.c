@@ -170,10 +170,6 @@ AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err)
 {
   if (v->dec_st)
     return AD_OK;
-  if (v->opt.decoder_threads == 1) {
-    v->dec_st = NULL;
-    return AD_OK; /* dec_mt is single-threaded already */
-  }
   /* Output corrupt: libav's H.264 decoder counts a picture decoded before
    * the recovery point was shown as not recovered, and at the end of the
    * stream drops such pictures instead of showing them (the last frames of a

@@ -51,14 +51,23 @@ typedef struct {
   uint64_t rgb[N], grey[N];
 } Truth;
 
-static AdVideo *open_or_fail(const char *path)
+static AdVideo *open_with(const char *path, int threads)
 {
   AdVideo *v = NULL;
   AdError err;
-  AdStatus s = ad_video_open(path, NULL, &v, &err);
+  AdVideoOptions o = ad_video_default_options();
+  o.decoder_threads = threads;
+  AdStatus s = ad_video_open(path, &o, &v, &err);
   AD_CHECK_MSG(s == AD_OK, "%s: %s", path, err.message);
   return s == AD_OK ? v : NULL;
 }
+
+static AdVideo *open_or_fail(const char *path)
+{
+  return open_with(path, 0);
+}
+
+static int reader_threads; /* decoder_threads of read_paths' reader */
 
 /* The sequential decode of the clean file. */
 static int sequential_truth(const char *path, Truth *t)
@@ -114,7 +123,7 @@ static AdStatus back_seen(void *user, long index, const AdImage8 *g, AdError *er
 static long read_paths(const char *path, const Truth *t, const long *order, long n,
                        const long *damaged, long *wrong)
 {
-  AdVideo *v = open_or_fail(path);
+  AdVideo *v = open_with(path, reader_threads);
   if (!v)
     return -1;
   AdImageRGB *img = ad_image_rgb_new(W, H, 0);
@@ -217,6 +226,9 @@ static void check_file(const char *name, const char *container_args, long n_rand
     order[n++] = N - j;
   }
   long errors = read_paths(path, t, order, n, NULL, &wrong);
+  reader_threads = 1; /* the same with a single-threaded reader (the proxy maker's) */
+  errors += read_paths(path, t, order, n, NULL, &wrong);
+  reader_threads = 0;
   mt_shuffle(order, N, 11);
   errors += read_paths(path, t, order, n_random, NULL, &wrong);
   n = 0;
