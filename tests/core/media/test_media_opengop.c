@@ -2,7 +2,8 @@
  * x264 open-gop, keyint 250, scene cuts off, 3 B-frames, 754 frames — an IDR
  * at frame 0 and recovery points (non-IDR I + SEI) at 250, 500 and 750, the
  * last one 4 frames before the end — in MP4 and MKV (length-prefixed units)
- * and MPEG-TS (Annex B start codes).
+ * and MPEG-TS (Annex B start codes); and the same from x265 (CRA pictures
+ * with RASL leading pictures: starts already) in the full run.
  *
  * Truth: the sequential decode (frames 0 … 753 read in order from the IDR,
  * one seek) gives each frame's RGB hash, and each frame carries its index
@@ -163,15 +164,21 @@ static long first_trailing(const AdVideo *v, long frame, long *pres)
   return -1;
 }
 
-static void check_file(const char *name, const char *container_args, long n_random, int damage)
+#define X264 "-c:v libx264 -preset veryfast -crf 18 " \
+  "-x264-params open-gop=1:keyint=250:min-keyint=250:scenecut=0:bframes=3"
+/* HEVC: CRA pictures (libav's key frames) with RASL leading pictures */
+#define X265 "-c:v libx265 -preset ultrafast -x265-params " \
+  "open-gop=1:keyint=250:min-keyint=250:scenecut=0:bframes=3:log-level=0 -tag:v hvc1"
+
+static void check_file(const char *name, const char *codec_args, const char *container_args,
+                       long n_random, int damage)
 {
   char raw[600], path[600], cmd[2400];
   mt_path(raw, sizeof raw, "og.rgb");
   mt_path(path, sizeof path, name);
-  snprintf(cmd, sizeof cmd,
-           "-f rawvideo -pix_fmt rgb24 -s %dx%d -r 30 -i %s -c:v libx264 -preset veryfast "
-           "-crf 18 -x264-params open-gop=1:keyint=250:min-keyint=250:scenecut=0:bframes=3 "
-           "-pix_fmt yuv420p %s %s", W, H, raw, container_args, path);
+  int h264 = strstr(codec_args, "libx264") != NULL;
+  snprintf(cmd, sizeof cmd, "-f rawvideo -pix_fmt rgb24 -s %dx%d -r 30 -i %s %s -pix_fmt yuv420p "
+           "%s %s", W, H, raw, codec_args, container_args, path);
   if (mt_run_ffmpeg(cmd) != 0) {
     AD_CHECK_MSG(0, "ffmpeg could not make %s", path);
     return;
@@ -194,9 +201,9 @@ static void check_file(const char *name, const char *container_args, long n_rand
       unclean += v->pk[d].open;
       idr += !v->pk[d].recovery && !v->pk[d].open;
     }
-  AD_CHECK_MSG(idr == 1 && recovery == 3 && unclean == 0,
-               "%s: %ld IDR, %ld recovery points, %ld other keys (1, 3, 0 expected)", name, idr,
-               recovery, unclean);
+  /* (HEVC: the IDR and the CRAs all count as IDRs here) */
+  AD_CHECK_MSG(idr == (h264 ? 1 : 4) && recovery == (h264 ? 3 : 0) && unclean == 0,
+               "%s: %ld IDR, %ld recovery points, %ld other keys", name, idr, recovery, unclean);
   AD_CHECK_MSG(ad_video_frame_is_key(v, 250) && ad_video_frame_is_key(v, 500),
                "%s: frames 250 and 500 are not starts", name);
   AD_CHECK_MSG(v->key_of[249] < v->dec_of[250], "%s: leading frame 249 starts at its own group",
@@ -248,7 +255,7 @@ static void check_file(const char *name, const char *container_args, long n_rand
   ad_video_free(v);
 
   /* damaged copy (MPEG-TS: bytes over its packet headers make the demuxer
-   * refuse the file at open, tested elsewhere) */
+   * refuse the file at open, tested elsewhere; HEVC: see test_open_gop) */
   if (!damage) {
     free(t);
     return;
@@ -299,10 +306,17 @@ static void test_open_gop(void)
   }
   char raw[600];
   AD_CHECK(mt_write_raw(mt_path(raw, sizeof raw, "og.rgb"), W, H, N, 0) == 0);
-  check_file("og.mp4", "", quick ? 24 : 90, 1);
+  check_file("og.mp4", X264, "", quick ? 24 : 90, 1);
   if (!quick) {
-    check_file("og.mkv", "", 60, 1);
-    check_file("og.ts", "-f mpegts", 60, 0);
+    check_file("og.mkv", X264, "", 60, 1);
+    check_file("og.ts", X264, "-f mpegts", 60, 0);
+    /* no damaged copy: libav's HEVC decoder reports nothing for random
+     * bytes over a packet's slice data (0 of 754 reads fail; 484 frames come
+     * out other than the clean file's, some showing another frame's code) */
+    if (mt_have_encoder("libx265"))
+      check_file("og-hevc.mp4", X265, "", 60, 0);
+    else
+      printf("  (no libx265: HEVC skipped)\n");
   }
 }
 
