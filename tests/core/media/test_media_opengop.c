@@ -47,6 +47,7 @@ static uint64_t hash_grey(const AdImage8 *img)
 }
 
 static int quick; /* argument "quick": MP4 only, fewer reads (the core suite, valgrind) */
+static int memcheck; /* ARMDYN_TRACK_QUICK set (scripts/test.sh's valgrind lane): fewer still */
 
 typedef struct {
   uint64_t rgb[N], grey[N];
@@ -239,7 +240,7 @@ static void check_file(const char *name, const char *codec_args, const char *con
   mt_shuffle(order, N, 11);
   errors += read_paths(path, t, order, n_random, NULL, &wrong);
   n = 0;
-  for (long i = 3; i < N; i += 13)
+  for (long i = 3; i < N && !memcheck; i += 13)
     order[n++] = i;
   for (long i = 1; i < N && !quick; i += 2)
     order[n++] = i;
@@ -284,7 +285,8 @@ static void check_file(const char *name, const char *codec_args, const char *con
    * read makes the next one seek) */
   n = 0;
   for (long i = 0; i < N; i++)
-    if (!quick || (i >= 245 && i < 265) || (i >= 552 && i < 566))
+    if (!quick || (i >= (memcheck ? 249 : 245) && i < (memcheck ? 257 : 265)) ||
+        (i >= (memcheck ? 557 : 552) && i < (memcheck ? 562 : 566)))
       order[n++] = i;
   long n_seq = n;
   err_seq = read_paths(path, t, order, n_seq, damaged, &wrong);
@@ -306,7 +308,7 @@ static void test_open_gop(void)
   }
   char raw[600];
   AD_CHECK(mt_write_raw(mt_path(raw, sizeof raw, "og.rgb"), W, H, N, 0) == 0);
-  check_file("og.mp4", X264, "", quick ? 24 : 90, 1);
+  check_file("og.mp4", X264, "", memcheck ? 10 : quick ? 24 : 90, 1);
   if (!quick) {
     check_file("og.mkv", X264, "", 60, 1);
     check_file("og.ts", X264, "-f mpegts", 60, 0);
@@ -323,6 +325,7 @@ static void test_open_gop(void)
 int main(int argc, char **argv)
 {
   quick = argc > 1 && strcmp(argv[1], "quick") == 0;
+  memcheck = quick && getenv("ARMDYN_TRACK_QUICK") != NULL;
   AD_TEST_RUN(test_open_gop);
   mt_cleanup();
   return ad_test_finish();

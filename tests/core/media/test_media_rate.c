@@ -15,6 +15,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #define W 160
 #define H 120
@@ -133,8 +134,12 @@ static void test_rates(void)
   }
   char raw[600];
   AD_CHECK(mt_write_raw(mt_path(raw, sizeof raw, "rate.rgb"), W, H, N, 0) == 0);
+  /* under the memory checker (ARMDYN_TRACK_QUICK, scripts/test.sh): the two
+   * rate changes that were misread and the burst of drops */
+  int memcheck = getenv("ARMDYN_TRACK_QUICK") != NULL;
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
-    run_case(&cases[i], raw);
+    if (!memcheck || i == 0 || i == 2 || i == 6)
+      run_case(&cases[i], raw);
 }
 
 int main(void)
