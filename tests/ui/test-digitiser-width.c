@@ -15,6 +15,10 @@
  * quick start and the e2e tests give the window), and each digitiser's
  * minimum height at that width within its 768 px. The sidebar is measured here on a real session
  * page; the budget is the screen's, not a figure read from the code.
+ * Then the session page's minimum height on every step (Calibration,
+ * Static, Dynamic, Results, Report) at 1366 px wide: within 768 px less
+ * the header bar (laptop: the homogeneous step stack gave every step the
+ * Calibration screen's 771 px, 788 in Italian).
  */
 #include "config.h"
 
@@ -122,9 +126,7 @@ static void test_fits(void)
     int w = min_width(GTK_WIDGET(page));
     const char *what = k ? "dynamic" : "static";
     /* Its height at that width: within a 768 px screen less the window's
-     * header bar (~50 px). (The session
-     * page as a whole asks more: its Calibration screen, ~750 px, sets the
-     * height of the page's stack of steps.) */
+     * header bar (~50 px); the whole page on every step is checked below. */
     int hd = min_height_for(GTK_WIDGET(dig), SCREEN_W - side);
     printf("%s digitiser (%s): %d px tall at %d px wide (%d px at 1600 px)\n", what,
            italian ? "it" : "en", hd, SCREEN_W - side, min_height_for(GTK_WIDGET(dig), 1600 - side));
@@ -134,6 +136,28 @@ static void test_fits(void)
            italian ? "it" : "en", w, side, SCREEN_W);
     AD_CHECK_MSG(w <= SCREEN_W, "%s digitiser (%s): the session page needs %d px, more than the %d px screen",
                  what, italian ? "it" : "en", w, SCREEN_W);
+  }
+  /* Every step: the session page's minimum height at the screen's width
+   * within the screen less the window's header bar. (The step stack was
+   * homogeneous: the Calibration screen's two cards, 771 px with the
+   * page's margins, set the height of every step — laptop, 2026-12-17.) */
+  static const struct {
+    AdSessionStep step;
+    const char *name;
+  } all[] = {{AD_STEP_CALIBRATION, "Calibration"},
+             {AD_STEP_STATIC_TRIAL, "Static"},
+             {AD_STEP_DYNAMIC_TRIALS, "Dynamic"},
+             {AD_STEP_ANALYSIS, "Results"},
+             {AD_STEP_REPORT, "Report"}};
+  for (gsize k = 0; k < G_N_ELEMENTS(all); k++) {
+    ad_session_page_show_step(page, all[k].step);
+    ui_test_spin_for(0.5);
+    int h = min_height_for(GTK_WIDGET(page), SCREEN_W);
+    printf("%s step (%s): the session page needs %d px of height at %d px wide\n", all[k].name,
+           italian ? "it" : "en", h, SCREEN_W);
+    AD_CHECK_MSG(h <= SCREEN_H - 50, "%s step (%s): the session page needs %d px of height, "
+                 "more than a %d px screen holds below the header bar",
+                 all[k].name, italian ? "it" : "en", h, SCREEN_H);
   }
   gtk_widget_destroy(win);
   ad_db_close(db);

@@ -205,7 +205,9 @@ static void build(AdCalibrationCard *self)
   /* The frame. */
   GtkWidget *frame = gtk_frame_new(NULL);
   self->view = AD_VIDEO_VIEW(ad_video_view_new());
-  gtk_widget_set_size_request(GTK_WIDGET(self->view), 320, 240);
+  /* 320 × 180 at least, larger as the window allows: the two cards side
+   * by side fit a 1366 × 768 screen (a 240 px minimum did not). */
+  gtk_widget_set_size_request(GTK_WIDGET(self->view), 320, 180);
   /* Translators: accessible name of a camera's cube frame, camera number from 1 */
   g_autofree char *view_acc = g_strdup_printf(_("Camera %d cube frame"), self->camera_index + 1);
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->view)), view_acc);
@@ -295,7 +297,7 @@ static void build(AdCalibrationCard *self)
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(sw), GTK_POLICY_NEVER,
                                  GTK_POLICY_AUTOMATIC);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(sw), GTK_SHADOW_IN);
-  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 120);
+  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 96);
   gtk_container_add(GTK_CONTAINER(sw), GTK_WIDGET(self->table));
 
   gtk_box_pack_start(GTK_BOX(row), GTK_WIDGET(self->sketch), FALSE, FALSE, 0);
