@@ -151,7 +151,7 @@ static void test_fits(void)
              {AD_STEP_REPORT, "Report"}};
   for (gsize k = 0; k < G_N_ELEMENTS(all); k++) {
     ad_session_page_show_step(page, all[k].step);
-    ui_test_spin_for(0.5);
+    ui_test_spin_for(0.3); /* past the stack's 200 ms crossfade */
     int h = min_height_for(GTK_WIDGET(page), SCREEN_W);
     printf("%s step (%s): the session page needs %d px of height at %d px wide\n", all[k].name,
            italian ? "it" : "en", h, SCREEN_W);
