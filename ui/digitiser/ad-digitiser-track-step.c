@@ -44,6 +44,37 @@ static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u,
   return -1;
 }
 
+/* Without stereo (one camera tracked alone, not calibrated), 1 when the
+ * tracked point (u, v) of marker k (blob radius r) lies within the sum of
+ * the two balls' radii of another marker's point in frame f of camera c:
+ * this step's (tracked or not, out) or its stored one. Two balls that
+ * close are one blob; the tracker may have taken the other marker's ball
+ * and, the other stopped, goes on on it alone. Measured on the demo's
+ * dynamic trial with BENCH_MONO=1: HA3 in camera 1 took HA1's ball at
+ * frame 2 (HA1, flagged shared, stopped; HA3 tracked) and stayed on it,
+ * 3.0–13.5 px off for 46 stored frames; HA2 went onto HA3's at 62–65. */
+static gboolean mono_near_mate(const AdDigTrackJob *j, const AdTrackPoint *out, int c, int k, int f,
+                               double u, double v, double r)
+{
+  if (j->stereo)
+    return FALSE;
+  double rk = isfinite(r) && r > 1.0 ? r : 1.0;
+  for (int k2 = 0; k2 < j->n_markers; k2++) {
+    if (k2 == k)
+      continue;
+    const AdTrackPoint *q = &out[k2];
+    if (q->state != AD_TRACK_LOST && isfinite(q->u_px)) {
+      double r2 = isfinite(q->radius_px) && q->radius_px > rk ? q->radius_px : rk;
+      if (hypot(u - q->u_px, v - q->v_px) < rk + r2)
+        return TRUE;
+    }
+    const float *s = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
+    if (isfinite(s[0]) && hypot(u - (double)s[0], v - (double)s[1]) < 2.0 * rk)
+      return TRUE;
+  }
+  return FALSE;
+}
+
 /* The position offered for review at such a stop: the marker's last
  * position (its seed or last tracked point, `last`) moved as the mate's
  * stored point moved from the frame before (the marker riding the ball it
@@ -153,6 +184,15 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImag
             ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px) ? "riding" : "tracker",
             &e.cell);
       g_array_append_val(edits, e);
+    } else if (p->state == AD_TRACK_TRACKED &&
+               mono_near_mate(j, out, c, k, f, p->u_px, p->v_px, p->radius_px)) {
+      /* One camera alone, on or beside another marker's ball: a position
+       * to review, and it stops. */
+      e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
+      stop = TRUE;
+      offer(j, img, pts, c, k, f, p, -1, FALSE, &stop, "tracker", &e.cell);
+      g_array_append_val(edits, e);
+      last[0] = last[1] = NAN;
     } else if (p->state == AD_TRACK_UNCERTAIN) {
       /* Shown for review, not stored. Found again after a gap, or a
        * blob of changed size or contrast (partly hidden): the marker
