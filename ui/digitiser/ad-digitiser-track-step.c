@@ -46,13 +46,16 @@ static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u,
 
 /* Without stereo (one camera tracked alone, not calibrated), 1 when the
  * tracked point (u, v) of marker k (blob radius r) lies within the sum of
- * the two balls' radii of another marker's point in frame f of camera c:
- * this step's (tracked or not, out) or its stored one. Two balls that
- * close are one blob; the tracker may have taken the other marker's ball
- * and, the other stopped, goes on on it alone. Measured on the demo's
+ * the two balls' radii of another marker's point of this step (tracked or
+ * not, out), or within MONO_STORED_PX of its stored point, in frame f of
+ * camera c. Two balls that close are one blob; the tracker may have taken
+ * the other marker's ball and, the other stopped, goes on on it alone. A
+ * hidden marker placed by hand 1.7 px from a clean ball does not stop the
+ * ball's marker (test-digitiser-mate; 2 × the radius did). Measured on the demo's
  * dynamic trial with BENCH_MONO=1: HA3 in camera 1 took HA1's ball at
  * frame 2 (HA1, flagged shared, stopped; HA3 tracked) and stayed on it,
  * 3.0–13.5 px off for 46 stored frames; HA2 went onto HA3's at 62–65. */
+#define MONO_STORED_PX 1.0
 static gboolean mono_near_mate(const AdDigTrackJob *j, const AdTrackPoint *out, int c, int k, int f,
                                double u, double v, double r)
 {
@@ -69,7 +72,7 @@ static gboolean mono_near_mate(const AdDigTrackJob *j, const AdTrackPoint *out, 
         return TRUE;
     }
     const float *s = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
-    if (isfinite(s[0]) && hypot(u - (double)s[0], v - (double)s[1]) < 2.0 * rk)
+    if (isfinite(s[0]) && hypot(u - (double)s[0], v - (double)s[1]) < MONO_STORED_PX)
       return TRUE;
   }
   return FALSE;
