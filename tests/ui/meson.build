@@ -67,6 +67,8 @@ ui_util_tests = {
   'digitiser-pair': ['test-digitiser-pair', 60, true],
   # The position offered where a marker's ball merges with a neighbour's: from its cluster and the other camera (drawn videos).
   'digitiser-offer': ['test-digitiser-offer', 60, true],
+  # One camera alone (no stereo): no confident point on another marker's ball (drawn video).
+  'digitiser-mono': ['test-digitiser-mono', 60, true],
 }
 foreach name, spec : ui_util_tests
   test(name, executable(spec[0], spec[0] + '.c', 'ui-test-util.c',
