@@ -219,6 +219,18 @@ if system_python.found()
   endforeach
 endif
 
+# Issue 12: the whole demo session from its videos to a stored analysis
+# through the window only (calibration, both trials digitised, Analyse),
+# equal to the CLI chain's; the normal build only (minutes of real clicks).
+if system_python.found() and get_option('b_sanitize') == 'none'
+  test('e2e-whole', system_python,
+    args: [files('e2e-whole.py'), armdyn_gui, armdyn_cli, db_probe],
+    env: ui_test_env,
+    suite: 'ui',
+    is_parallel: false,
+    timeout: 900)
+endif
+
 # The trials screen and the Add Trial dialog on the demo's real videos.
 test_trials = executable('test-trials', 'test-trials.c', 'ui-test-util.c',
   include_directories: [config_inc, test_inc],
