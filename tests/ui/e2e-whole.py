@@ -75,6 +75,14 @@ def step_done(name, t0, c0, k0):
     print("step %s: %d clicks, %d keys, %.1f s" % figures[-1])
 
 
+def kill_on_error(kind, value, tb):
+    """An unexpected error also ends the application (meson waits for it)."""
+    for q in e2e.procs:
+        q.kill()
+    sys.__excepthook__(kind, value, tb)
+
+
+sys.excepthook = kill_on_error
 p = subprocess.Popen([app_path, "--db", db], env=dict(os.environ))
 e2e.procs.append(p)
 app = e2e.find_app(p.pid, 60)
@@ -101,12 +109,12 @@ def drafts(session):
 
 
 def truth_csv(path):
-    """{frame: {name: (u, v) or None}} from <video>-truth.csv."""
+    """{frame: {name: (u, v)}} from <video>-truth.csv: the projected
+    position, also of a point the cube hides (the card asks for all 26)."""
     out = {}
     with open(path) as f:
         for r in csv.DictReader(f):
-            out.setdefault(int(r["frame"]), {})[r["marker"]] = (
-                (float(r["u"]), float(r["v"])) if r.get("visible", "1") == "1" else None)
+            out.setdefault(int(r["frame"]), {})[r["marker"]] = (float(r["u"]), float(r["v"]))
     return out
 
 
