@@ -332,6 +332,8 @@ def digitise(kind, step, deadline):
                 key("h")
             pts, unsure = idle(trial)
         nxt = first_long_gap(pts, ref, nf, nm)
+        print("%s trial: run %d from frame %d: %d points, first long gap at frame %d (%.0f s)"
+              % (kind, runs, start + 1, len(pts), nxt + 1, time.time() - t0), flush=True)
         if nxt < 0:
             break
         if nxt > 0 and nxt - 1 != start and placed_before(pts, ref, nxt, nf, nm):
