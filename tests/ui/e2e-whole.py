@@ -197,13 +197,15 @@ def idle(trial):
     last = None
     end = time.time() + 180
     while time.time() < end:
-        busy = win.findChildren(lambda n: n.roleName == "progress bar" and n.showing)
+        busy = [b for b in win.findChildren(lambda n: n.roleName == "progress bar" and n.showing)
+                if e2e.try_value(lambda: b.queryValue().currentValue < b.queryValue().maximumValue)]
         now = (e2e.probe_points(probe, db, trial), uncertain(trial))
         if not busy and now == last:
             return now
         last = now
         time.sleep(0.3)
-    fail("the digitiser still busy after 180 s")
+    fail("the digitiser still busy after 180 s (a progress bar short of its end, or the store "
+         "still changing)")
 
 
 def go_to(f):
