@@ -305,6 +305,7 @@ def digitise(kind, step, deadline):
     nm = len([r for r in win.findChildren(lambda n: n.roleName == "list item" and n.showing and
                                           re.match(r"^\S+: .+ · ", n.name or ""))])
     runs = reviews = 0
+    again = -10  # the frame the last T from a point before a gap started at
     # Frame 1: every visible marker in both views, H, then T from there.
     click_gaps(views, trial, ref, {}, 0, nm)
     start = 0
@@ -338,8 +339,10 @@ def digitise(kind, step, deadline):
               % (kind, runs, start + 1, len(pts), nxt + 1, time.time() - t0), flush=True)
         if nxt < 0:
             break
-        if nxt > 0 and nxt - 1 != start and placed_before(pts, ref, nxt, nf, nm):
-            start = nxt - 1
+        # T from the point before the gap, unless the last such run started
+        # just before (it stopped after a frame or two: click instead).
+        if nxt > 0 and nxt - 1 > again + 2 and placed_before(pts, ref, nxt, nf, nm):
+            start = again = nxt - 1
             continue
         click_gaps(views, trial, ref, pts, nxt, nm)
         start = nxt
