@@ -346,6 +346,12 @@ def digitise(kind, step, deadline):
             continue
         click_gaps(views, trial, ref, pts, nxt, nm)
         start = nxt
+    else:
+        pts, unsure = idle(trial)
+        step_done("%s trial (unfinished)" % kind, t0, c0, k0)
+        fail("%s trial: the time ran out with long gaps left (first at frame %d of %d, %d points "
+             "stored, %d to review)" % (kind, first_long_gap(pts, ref, nf, nm) + 1, nf, len(pts),
+                                        len(unsure)))
     pts, unsure = idle(trial)
     step_done("%s trial (%d tracking runs, %d reviews)" % (kind, runs, reviews), t0, c0, k0)
     if unsure:
