@@ -208,6 +208,13 @@ def idle(trial):
          "still changing)")
 
 
+def banner():
+    """The digitiser's "Tracking finished …" banner text, or None."""
+    found = [n.name for n in win.findChildren(lambda n: n.roleName == "label" and n.showing)
+             if (n.name or "").startswith("Tracking finished")]
+    return found[0] if found else None
+
+
 def go_to(f):
     """The frame shown moved to f by keys (Home, Shift+→, →)."""
     cur = frame_shown()
@@ -311,8 +318,13 @@ def digitise(kind, step, deadline):
     start = 0
     while time.time() < deadline:
         go_to(start)
+        before = banner()
         key("t")
         runs += 1
+        # The store changes once per 30-frame chunk: the run is over when
+        # the banner says so anew (its counts change), not when two reads agree.
+        wait_for(lambda: banner() not in (None, before), "the end of the tracking run", 120,
+                 give_up=False)
         pts, unsure = idle(trial)
         # The positions to review, from U to U.
         while unsure and time.time() < deadline:
