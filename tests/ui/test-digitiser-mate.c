@@ -87,13 +87,6 @@ static gboolean write_video(const char *path)
   return ok;
 }
 
-static gboolean on_chunk(const AdDigEdit *edits, gsize n, int reached, gpointer user)
-{
-  (void)reached;
-  g_array_append_vals(user, edits, (guint)n);
-  return TRUE;
-}
-
 int main(void)
 {
   g_autofree char *dir = g_dir_make_tmp("test-dig-mate-XXXXXX", NULL);
@@ -155,7 +148,7 @@ int main(void)
   AD_CHECK(ad_dig_track_job_n_seeded(job) == 2);
   GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, on_chunk, got, NULL, &error) >= 0, "run: %s",
+  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
                error ? error->message : "?");
 
   int b_tracked = 0, b_off = 0, b_review = 0, c_tracked = 0, c_review = 0;
@@ -201,7 +194,7 @@ int main(void)
   gboolean only_b[NM] = {FALSE, TRUE, FALSE, FALSE};
   job = ad_dig_track_job_new(m, paths, sync, 5, 1, only_b);
   got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
-  AD_CHECK(ad_dig_track_run_sync(job, on_chunk, got, NULL, NULL) >= 0);
+  AD_CHECK(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, NULL) >= 0);
   int n_review = 0;
   double review_off = NAN;
   for (guint i = 0; i < got->len; i++) {

@@ -80,13 +80,6 @@ static gboolean write_video(const char *path, double dv)
   return ok;
 }
 
-static gboolean on_chunk(const AdDigEdit *edits, gsize n, int reached, gpointer user)
-{
-  (void)reached;
-  g_array_append_vals(user, edits, (guint)n);
-  return TRUE;
-}
-
 /* One run: B passing dv px below A. Out: tracked points more than 1.5 px
  * off (any marker), the worst distance, B's tracked count, A's and B's
  * positions to review (and the first one's frame), A's tracked count. */
@@ -119,7 +112,7 @@ static void run(const char *dir, double dv, int *n_off, double *worst, int *b_tr
   ad_dig_track_job_set_markers(job, labels, NULL);
   GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, on_chunk, got, NULL, &error) >= 0, "run: %s",
+  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
                error ? error->message : "?");
   *n_off = *b_tracked = *review = *a_tracked = 0;
   *worst = 0;

@@ -66,34 +66,6 @@ static AdVec3 truth(int k, int f)
   return x;
 }
 
-/* A pinhole camera at (cx, 0, 0) turned by `yaw` about the y axis towards
- * the scene, focal length 300 px, principal point at the image centre. */
-static void make_camera(AdDltCamera *cam, double cx, double yaw)
-{
-  double c = cos(yaw), s = sin(yaw);
-  double R[3][3] = {{c, 0, -s}, {0, 1, 0}, {s, 0, c}};
-  double C[3] = {cx, 0, 0};
-  double t[3];
-  for (int i = 0; i < 3; i++)
-    t[i] = -(R[i][0] * C[0] + R[i][1] * C[1] + R[i][2] * C[2]);
-  double K[3][3] = {{300, 0, W / 2.0}, {0, 300, H / 2.0}, {0, 0, 1}};
-  double P[3][4];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 4; j++) {
-      double a = 0;
-      for (int k = 0; k < 3; k++)
-        a += K[i][k] * (j < 3 ? R[k][j] : t[k]);
-      P[i][j] = a;
-    }
-  memset(cam, 0, sizeof *cam);
-  for (int j = 0; j < 4; j++) {
-    cam->L[j] = P[0][j] / P[2][3];
-    cam->L[4 + j] = P[1][j] / P[2][3];
-  }
-  for (int j = 0; j < 3; j++)
-    cam->L[8 + j] = P[2][j] / P[2][3];
-}
-
 /* Camera c's video: the balls drawn far to near (a nearer one hides a
  * farther one where they overlap). */
 static gboolean write_video(const char *path, const AdDltCamera *cam, const double centre[3])
@@ -140,13 +112,6 @@ static gboolean write_video(const char *path, const AdDltCamera *cam, const doub
   return ok;
 }
 
-static gboolean on_chunk(const AdDigEdit *edits, gsize n, int reached, gpointer user)
-{
-  (void)reached;
-  g_array_append_vals(user, edits, (guint)n);
-  return TRUE;
-}
-
 typedef struct {
   const AdDltCamera *cams;
   int n_cluster;     /* offers of HA3 in camera 1 from the cluster */
@@ -182,7 +147,7 @@ static double track(AdDigitiserModel *m, const char *const paths[2], const AdDlt
   job->offer_user = seen;
   GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, on_chunk, got, NULL, &error) >= 0, "run: %s",
+  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
                error ? error->message : "?");
   g_clear_error(&error);
   double review = NAN;
@@ -220,8 +185,8 @@ static double run_case(void)
   g_autofree char *store = g_build_filename(dir, "offer.db", NULL);
   AdDltCamera cams[2];
   const double centre[2][3] = {{-0.6, 0, 0}, {0.6, 0, 0}};
-  make_camera(&cams[0], centre[0][0], 0.4);
-  make_camera(&cams[1], centre[1][0], -0.4);
+  ui_test_pinhole_camera(&cams[0], centre[0][0], 0.4, W, H);
+  ui_test_pinhole_camera(&cams[1], centre[1][0], -0.4, W, H);
   /* Premises: every ball inside both images; HA3 apart from HA1 in the
    * other camera in every frame and in this one at frame 0, merged with it
    * (closer than two radii) in this one somewhere. */

@@ -54,34 +54,6 @@ static AdVec3 truth(int k, int f)
   return x;
 }
 
-/* A pinhole camera at (cx, 0, 0) turned by `yaw` about the y axis towards
- * the scene, focal length 300 px, principal point at the image centre. */
-static void make_camera(AdDltCamera *cam, double cx, double yaw)
-{
-  double c = cos(yaw), s = sin(yaw);
-  double R[3][3] = {{c, 0, -s}, {0, 1, 0}, {s, 0, c}};
-  double C[3] = {cx, 0, 0};
-  double t[3];
-  for (int i = 0; i < 3; i++)
-    t[i] = -(R[i][0] * C[0] + R[i][1] * C[1] + R[i][2] * C[2]);
-  double K[3][3] = {{300, 0, W / 2.0}, {0, 300, H / 2.0}, {0, 0, 1}};
-  double P[3][4];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 4; j++) {
-      double a = 0;
-      for (int k = 0; k < 3; k++)
-        a += K[i][k] * (j < 3 ? R[k][j] : t[k]);
-      P[i][j] = a;
-    }
-  memset(cam, 0, sizeof *cam);
-  for (int j = 0; j < 4; j++) {
-    cam->L[j] = P[0][j] / P[2][3];
-    cam->L[4 + j] = P[1][j] / P[2][3];
-  }
-  for (int j = 0; j < 3; j++)
-    cam->L[8 + j] = P[2][j] / P[2][3];
-}
-
 static gboolean write_video(const char *path, const AdDltCamera *cam, gboolean hide)
 {
   AdVideoWriterOptions o = ad_video_writer_default_options();
@@ -117,13 +89,6 @@ static gboolean write_video(const char *path, const AdDltCamera *cam, gboolean h
   return ok;
 }
 
-static gboolean on_chunk(const AdDigEdit *edits, gsize n, int reached, gpointer user)
-{
-  (void)reached;
-  g_array_append_vals(user, edits, (guint)n);
-  return TRUE;
-}
-
 /* Tracks from the clicks at frame 0; camera 1's tracked frames after the
  * gap (and the worst distance of any tracked point to the truth). */
 static int track(AdDigitiserModel *m, const char *const paths[2], const AdDltCamera cams[2],
@@ -137,7 +102,7 @@ static int track(AdDigitiserModel *m, const char *const paths[2], const AdDltCam
   job->pair = pair;
   GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, on_chunk, got, NULL, &error) >= 0, "run: %s",
+  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
                error ? error->message : "?");
   g_clear_error(&error);
   int after = 0;
@@ -165,8 +130,8 @@ int main(void)
   g_autofree char *video1 = g_build_filename(dir, "cam2.avi", NULL);
   g_autofree char *store = g_build_filename(dir, "pair.db", NULL);
   AdDltCamera cams[2];
-  make_camera(&cams[0], -0.3, 0.2);
-  make_camera(&cams[1], 0.3, -0.2);
+  ui_test_pinhole_camera(&cams[0], -0.3, 0.2, W, H);
+  ui_test_pinhole_camera(&cams[1], 0.3, -0.2, W, H);
   for (int f = 0; f < NF; f += NF - 1) /* premise: the ball inside both images */
     for (int c = 0; c < 2; c++) {
       double u, v;

@@ -3,6 +3,7 @@
 #include "ui-test-util.h"
 
 #include <math.h>
+#include <string.h>
 #include <glib/gstdio.h>
 
 void ui_test_spin_for(double s)
@@ -166,4 +167,37 @@ double ui_test_disc_cover(int i, int j, double cu, double cv, double r)
   for (int s = 0; s < 16; s++)
     in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
   return in / 16.0;
+}
+
+void ui_test_pinhole_camera(AdDltCamera *cam, double cx, double yaw, int width, int height)
+{
+  double c = cos(yaw), s = sin(yaw);
+  double R[3][3] = {{c, 0, -s}, {0, 1, 0}, {s, 0, c}};
+  double C[3] = {cx, 0, 0};
+  double t[3];
+  for (int i = 0; i < 3; i++)
+    t[i] = -(R[i][0] * C[0] + R[i][1] * C[1] + R[i][2] * C[2]);
+  double K[3][3] = {{300, 0, width / 2.0}, {0, 300, height / 2.0}, {0, 0, 1}};
+  double P[3][4];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 4; j++) {
+      double a = 0;
+      for (int k = 0; k < 3; k++)
+        a += K[i][k] * (j < 3 ? R[k][j] : t[k]);
+      P[i][j] = a;
+    }
+  memset(cam, 0, sizeof *cam);
+  for (int j = 0; j < 4; j++) {
+    cam->L[j] = P[0][j] / P[2][3];
+    cam->L[4 + j] = P[1][j] / P[2][3];
+  }
+  for (int j = 0; j < 3; j++)
+    cam->L[8 + j] = P[2][j] / P[2][3];
+}
+
+gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user)
+{
+  (void)reached;
+  g_array_append_vals(user, edits, (guint)n);
+  return TRUE;
 }

@@ -8,7 +8,9 @@
 #ifndef ARMDYN_UI_TEST_UTIL_H
 #define ARMDYN_UI_TEST_UTIL_H
 
+#include "ad-digitiser-model.h"
 #include "armdyn-db.h"
+#include "armdyn/dlt.h"
 
 #include <gtk/gtk.h>
 
@@ -66,5 +68,14 @@ void ui_test_remove_tree(const char *dir);
  * radius r centred at (cu, cv) covers, from 4 × 4 samples: 0 to 1. For the
  * tests' drawn videos. */
 double ui_test_disc_cover(int i, int j, double cu, double cv, double r);
+
+/* A pinhole camera at (cx, 0, 0) turned by `yaw` about the y axis towards
+ * the scene, focal length 300 px, principal point at the centre of a
+ * width × height image: its 11 DLT parameters. For the drawn videos. */
+void ui_test_pinhole_camera(AdDltCamera *cam, double cx, double yaw, int width, int height);
+
+/* A tracking job's chunk callback (ad_dig_track_run_sync) that appends the
+ * chunk's edits to the GArray of AdDigEdit given as `user`. */
+gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user);
 
 #endif
