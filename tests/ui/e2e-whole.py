@@ -381,7 +381,7 @@ t_start = time.time()
 static_id = digitise("static", "Static trial", t_start + 240)
 if not os.environ.get("E2E_WHOLE_FULL"):
     # The dynamic trial does not converge yet (one marker's gap crawls a
-    # frame or two per tracking run: /work/wt/notes/whole.md): what works is
+    # frame or two per tracking run; README, e2e-whole): what works is
     # checked; E2E_WHOLE_FULL=1 runs the rest (dynamic trial, Analyse, CLI).
     print("NOT RUN (E2E_WHOLE_FULL=1 runs them): the dynamic trial, Analyse, the CLI comparison")
     p.terminate()
