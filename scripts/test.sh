@@ -97,9 +97,12 @@ lane_other() {
   if [ $built = 1 ]; then
     run_suite normal build --no-suite ui --num-processes 2 --wrap "$low" || rc=1
   fi
+  # Under the sanitizers the bands' coverage matrix (core-unc-coverage, 8
+  # conditions, the lane's longest test: 250 s there) runs the lift's two
+  # conditions: the same code paths; the normal build above checks all 8.
   if [ $asan_built = 1 ]; then
-    ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan --no-suite ui --num-processes 2 \
-      --wrap "$low" || rc=1
+    ARMDYN_UNC_COVERAGE_ONLY=0 ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan \
+      --no-suite ui --num-processes 2 --wrap "$low" || rc=1
   fi
   # The tracker's full matrix and the accuracy comparison (suite slow) take
   # many minutes under valgrind: they run in the two builds above; here the
