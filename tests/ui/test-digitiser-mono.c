@@ -48,14 +48,10 @@ static void centre(int k, int f, double dv, double *u, double *v)
 
 static gboolean write_video(const char *path, double dv)
 {
-  AdVideoWriterOptions o = ad_video_writer_default_options();
-  o.rate_hz = 60;
-  o.codec = AD_VIDEO_CODEC_MJPEG;
-  o.quality = 1;
-  AdVideoWriter *w = NULL;
-  AdError err;
-  if (ad_video_writer_open(path, W, H, &o, &w, &err) != AD_OK)
+  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
+  if (!w)
     return FALSE;
+  AdError err;
   AdImageRGB *img = ad_image_rgb_new(W, H, 40);
   gboolean ok = TRUE;
   for (int f = 0; ok && f < NF; f++) {

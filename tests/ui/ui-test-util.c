@@ -201,3 +201,14 @@ gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpo
   g_array_append_vals(user, edits, (guint)n);
   return TRUE;
 }
+
+AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height)
+{
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.rate_hz = 60;
+  o.codec = AD_VIDEO_CODEC_MJPEG;
+  o.quality = 1;
+  AdVideoWriter *w = NULL;
+  AdError err;
+  return ad_video_writer_open(path, width, height, &o, &w, &err) == AD_OK ? w : NULL;
+}

@@ -11,6 +11,7 @@
 #include "ad-digitiser-model.h"
 #include "armdyn-db.h"
 #include "armdyn/dlt.h"
+#include "armdyn/media.h"
 
 #include <gtk/gtk.h>
 
@@ -73,6 +74,10 @@ double ui_test_disc_cover(int i, int j, double cu, double cv, double r);
  * the scene, focal length 300 px, principal point at the centre of a
  * width × height image: its 11 DLT parameters. For the drawn videos. */
 void ui_test_pinhole_camera(AdDltCamera *cam, double cx, double yaw, int width, int height);
+
+/* A 60 Hz MJPEG writer (quality 1) of width × height frames at `path`, for
+ * the drawn videos; NULL if it cannot be opened. */
+AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height);
 
 /* A tracking job's chunk callback (ad_dig_track_run_sync) that appends the
  * chunk's edits to the GArray of AdDigEdit given as `user`. */
