@@ -18,6 +18,7 @@
 #include "ad-digitiser-track-step.h"
 
 #include "armdyn/dlt.h"
+#include "armdyn/linalg.h"
 #include "armdyn/reconstruct.h"
 
 #include <math.h>
@@ -197,40 +198,6 @@ static int residuals(const Fit *F, AdVec3 X, double *r)
   return n;
 }
 
-/* Solves the 3 × 3 system A x = b (Gaussian elimination with pivoting). */
-static gboolean solve3(double A[3][3], double b[3], double x[3])
-{
-  for (int i = 0; i < 3; i++) {
-    int p = i;
-    for (int r = i + 1; r < 3; r++)
-      if (fabs(A[r][i]) > fabs(A[p][i]))
-        p = r;
-    if (fabs(A[p][i]) < 1e-300)
-      return FALSE;
-    for (int cc = 0; cc < 3; cc++) {
-      double t = A[i][cc];
-      A[i][cc] = A[p][cc];
-      A[p][cc] = t;
-    }
-    double t = b[i];
-    b[i] = b[p];
-    b[p] = t;
-    for (int r = i + 1; r < 3; r++) {
-      double q = A[r][i] / A[i][i];
-      for (int cc = i; cc < 3; cc++)
-        A[r][cc] -= q * A[i][cc];
-      b[r] -= q * b[i];
-    }
-  }
-  for (int i = 2; i >= 0; i--) {
-    double s = b[i];
-    for (int cc = i + 1; cc < 3; cc++)
-      s -= A[i][cc] * x[cc];
-    x[i] = s / A[i][i];
-  }
-  return TRUE;
-}
-
 static gboolean gauss_newton(const Fit *F, AdVec3 *X)
 {
   double r[MAX_RES], rp[MAX_RES], J[MAX_RES][3];
@@ -248,14 +215,15 @@ static gboolean gauss_newton(const Fit *F, AdVec3 *X)
       for (int i = 0; i < n; i++)
         J[i][a] = (rp[i] - r[i]) / h;
     }
-    double A[3][3] = {{0}}, b[3] = {0}, dx[3];
+    double A[3][3] = {{0}}, dx[3] = {0};
     for (int i = 0; i < n; i++)
       for (int a = 0; a < 3; a++) {
-        b[a] -= J[i][a] * r[i];
+        dx[a] -= J[i][a] * r[i];
         for (int cc = 0; cc < 3; cc++)
           A[a][cc] += J[i][a] * J[i][cc];
       }
-    if (!solve3(A, b, dx))
+    /* The normal equations (JᵀJ) dx = −Jᵀr, by Cholesky. */
+    if (ad_la_spd_solve(&A[0][0], 3, dx, 1) != AD_OK)
       return FALSE;
     *X = ad_v3_add(*X, ad_v3(dx[0], dx[1], dx[2]));
     if (fabs(dx[0]) + fabs(dx[1]) + fabs(dx[2]) < 1e-8)
