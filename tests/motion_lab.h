@@ -248,10 +248,10 @@ static inline void ml_foreign_angles(double th[7], const AdVlabSubject *s, const
     th[j] = near[j] + remainder(th[j] - near[j], 2.0 * AD_PI);
 }
 
-/* The trial of such a motion (same layout as ad_vlab_trial_new; 30 static
- * frames). NULL when out of memory. */
-static inline AdVlabTrial *ml_foreign_trial(const AdVlabSubject *s, const MlForeign *g, double rate_hz,
-                                     size_t n_frames)
+/* An empty trial of the subject s (same layout as ad_vlab_trial_new; 30
+ * exact static frames at s's static pose), its dynamic frames to be set
+ * by ml_trial_set_frame. NULL when out of memory. */
+static inline AdVlabTrial *ml_trial_alloc(const AdVlabSubject *s, double rate_hz, size_t n_frames)
 {
   AdVlabTrial *t = calloc(1, sizeof *t);
   if (!t)
@@ -275,6 +275,37 @@ static inline AdVlabTrial *ml_foreign_trial(const AdVlabSubject *s, const MlFore
   ad_vlab_markers(m16, s, s->static_angle, NULL);
   for (int f = 0; f < 30; f++)
     memcpy(t->static_markers + f * AD_MK_N_ROLES, m16, sizeof m16);
+  return t;
+}
+
+/* Frame f of t from the exact joint state js (angles, rates,
+ * accelerations): forward kinematics, eq. 30 (dense solver), markers. */
+static inline void ml_trial_set_frame(AdVlabTrial *t, size_t f, const AdJointState *js,
+                                      AdInvdynWork *work)
+{
+  const AdVlabSubject *s = &t->subject;
+  AdVec3 m16[AD_MK_N_ROLES];
+  AdFkResult fk;
+  AdInvdynResult id;
+  ad_fk_solve(&s->model, js, &fk, NULL);
+  ad_invdyn_frame(&id, &s->model, work, AD_SOLVER_DENSE, fk.q, fk.qd, fk.qdd, NULL);
+  ad_vlab_markers(m16, s, js->angle, NULL);
+  memcpy(t->markers + f * 9, m16 + AD_MK_DYNAMIC, sizeof(AdVec3) * 9);
+  memcpy(t->angle + f * 7, js->angle, sizeof js->angle);
+  memcpy(t->q + f * AD_NQ, fk.q, sizeof fk.q);
+  memcpy(t->qd + f * AD_NQ, fk.qd, sizeof fk.qd);
+  memcpy(t->qdd + f * AD_NQ, fk.qdd, sizeof fk.qdd);
+  memcpy(t->torque + f * 7, id.torque, sizeof id.torque);
+}
+
+/* The trial of such a motion (same layout as ad_vlab_trial_new; 30 static
+ * frames). NULL when out of memory. */
+static inline AdVlabTrial *ml_foreign_trial(const AdVlabSubject *s, const MlForeign *g, double rate_hz,
+                                     size_t n_frames)
+{
+  AdVlabTrial *t = ml_trial_alloc(s, rate_hz, n_frames);
+  if (!t)
+    return NULL;
   double prev[7];
   AdInvdynWork work;
   for (size_t f = 0; f < n_frames; f++) {
@@ -290,17 +321,7 @@ static inline AdVlabTrial *ml_foreign_trial(const AdVlabSubject *s, const MlFore
                     (12.0 * h * h);
     }
     memcpy(prev, c, sizeof c);
-    AdFkResult fk;
-    AdInvdynResult id;
-    ad_fk_solve(&s->model, &js, &fk, NULL);
-    ad_invdyn_frame(&id, &s->model, &work, AD_SOLVER_DENSE, fk.q, fk.qd, fk.qdd, NULL);
-    ad_vlab_markers(m16, s, js.angle, NULL);
-    memcpy(t->markers + f * 9, m16 + AD_MK_DYNAMIC, sizeof(AdVec3) * 9);
-    memcpy(t->angle + f * 7, js.angle, sizeof js.angle);
-    memcpy(t->q + f * AD_NQ, fk.q, sizeof fk.q);
-    memcpy(t->qd + f * AD_NQ, fk.qd, sizeof fk.qd);
-    memcpy(t->qdd + f * AD_NQ, fk.qdd, sizeof fk.qdd);
-    memcpy(t->torque + f * 7, id.torque, sizeof id.torque);
+    ml_trial_set_frame(t, f, &js, &work);
   }
   return t;
 }

@@ -17,6 +17,7 @@
 #include "armdyn/workspace.h"
 
 #include <math.h>
+#include <string.h>
 
 /* Largest |value| of a series and when. */
 static void add_peak(AdAnalysisRecord *r, const AdAnalysis *a, const double *v, size_t stride,
@@ -81,6 +82,16 @@ static void add_path(AdAnalysisRecord *r, const char *const names[3], const AdVe
       v[i] = k == 0 ? p[i].x : k == 1 ? p[i].y : p[i].z;
     ad_analysis_record_add_series(r, names[k], "m", t0, rate, v, n);
   }
+}
+
+/* Whether the stored options (one a line, "--key=value" or "--key") have key. */
+static gboolean has_option(const char *parameters, const char *key)
+{
+  size_t n = strlen(key);
+  for (const char *l = parameters; l && *l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : "")
+    if (strncmp(l, key, n) == 0 && (l[n] == '=' || l[n] == '\n' || l[n] == '\0'))
+      return TRUE;
+  return FALSE;
 }
 
 AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_id,
@@ -157,6 +168,14 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
   GString *model = g_string_new(r->parameters);
   if (model->len && model->str[model->len - 1] != '\n')
     g_string_append_c(model, '\n');
+  /* The kinematics used, when the options left it to the default: the
+   * default changed (consistent → rts, issue 9), so a record without it
+   * would not say which the numbers came from. */
+  if (!has_option(r->parameters, "--kinematics")) {
+    static const char *const paths[] = {"consistent", "raw", NULL, "rts"};
+    if ((size_t)a->path < G_N_ELEMENTS(paths) && paths[a->path])
+      g_string_append_printf(model, "--kinematics=%s\n", paths[a->path]);
+  }
   if (a->kin && isfinite(a->kin->cutoff_min_hz) && isfinite(a->kin->cutoff_max_hz))
     ad_db_append_c(model, "cutoff-effective-hz=%.3g %.3g\n", a->kin->cutoff_min_hz,
                    a->kin->cutoff_max_hz);

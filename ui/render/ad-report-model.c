@@ -106,7 +106,16 @@ static void describe_options(AdReportTrial *t)
   g_autofree gchar *cutoff = ad_report_parameter(params, "--cutoff");
   g_autofree gchar *smoother = ad_report_parameter(params, "--smoother");
   g_autofree gchar *spline = ad_report_parameter(params, "--spline");
-  if (cutoff && *cutoff) {
+  g_autofree gchar *kinematics = ad_report_parameter(params, "--kinematics");
+  if (g_strcmp0(kinematics, "rts") == 0) {
+    /* The joint-space smoother: no spline or filter on the markers. */
+    t->smoothing = cutoff && *cutoff
+                       /* Translators: %s is a frequency as typed, e.g. "6" */
+                       ? g_strdup_printf(_("fixed cut-off at %s Hz, joint-space Kalman smoother"),
+                                         cutoff)
+                       : g_strdup(_("automatic: joint-space Kalman smoother, cut-offs chosen "
+                                    "from the data"));
+  } else if (cutoff && *cutoff) {
     gboolean bw = g_strcmp0(smoother, "butterworth") == 0;
     t->smoothing = g_strdup_printf(
         bw ? _("fixed cut-off at %s Hz, zero-lag Butterworth filter")

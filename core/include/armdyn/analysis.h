@@ -1,5 +1,5 @@
 /* analysis.h — one whole analysis of a dynamic trial: static trial →
- * subject model → kinematics (consistent or raw) → inverse dynamics
+ * subject model → kinematics (rts, consistent or raw) → inverse dynamics
  * (eq. 30) → derived kinematics (joint angles, hand position and speed).
  *
  * Pipeline position: the headless "Analysis" step of the workflow (DESIGN
@@ -67,7 +67,7 @@ typedef struct {
   AdSex sex;
   AdAnthroMethod anthropometry;/* default Dempster/Winter (matches Table II) */
   AdSide side;                 /* default right */
-  AdKinPath path;              /* default consistent */
+  AdKinPath path;              /* default rts (issue 9; consistent until 2026-12-17) */
   AdSmoothOptions smooth;      /* default ad_smooth_default_options() (GCV quintic) */
   AdInvdynSolver solver;       /* default fast */
   AdProtocol protocol;         /* default ad_protocol_default() */
@@ -145,6 +145,7 @@ typedef struct {
   size_t n_load_outside;     /* valid frames outside the hand-load file's time span (no load) */
   double static_s;           /* s: the static trial's frames averaged ÷ its frame rate */
   int static_short;          /* static_s < AD_STATIC_MIN_S: warn (the arm frame is less sure) */
+  AdKinPath path;            /* the kinematics used (the options'), for the stored record */
 } AdAnalysis;
 
 /* thorax_angles.c: fills a->thorax_angle when the protocol has the thorax

@@ -1,6 +1,7 @@
 /* kinematics.h — from the dynamic markers of a trial to the generalised
  * coordinates q, q̇, q̈ of eq. 30: the paper's direct path ("raw"), the
- * constraint-consistent default, or the older angle-smoothing path.
+ * constraint-consistent path, the joint-space Kalman / RTS smoother (the
+ * default since issue 9) or the older angle-smoothing path.
  *
  * Pipeline position: after the static trial (protocol.h) and the model
  * (model.h), before inverse dynamics. The marker trial is the dynamic TRC
@@ -16,7 +17,7 @@
  * e kept on one sign from frame to frame, ė = ½ Gᵀ ω', ë = ½ Gᵀ ω̇' −
  * ¼ |ω'|² e (euler.h). Nothing forces Ψ(q) = 0.
  *
- * Consistent path (the default; beyond the paper, DESIGN §3a): the marker
+ * Consistent path (the default until 2026-12-17; beyond the paper, DESIGN §3a): the marker
  * coordinates are smoothed and differentiated exactly as for the raw path;
  * then per frame the model is fitted to the smoothed markers (Gauss–Newton
  * on the 9 marker distances; the markers sit at fixed body-frame positions
@@ -98,12 +99,13 @@ AdStatus ad_marker_trial_from_trc(AdMarkerTrial **out, const AdTrc *trc, const A
                                   const AdStaticTrial *st, AdError *err);
 
 typedef enum {
-  AD_KIN_CONSISTENT = 0,  /* smoothed markers → model fit and joint-space projection (default) */
+  AD_KIN_CONSISTENT = 0,  /* smoothed markers → model fit and joint-space projection (the
+                             default until 2026-12-17) */
   AD_KIN_RAW,             /* the paper's path: smoothed markers → segment poses */
   AD_KIN_ANGLE_SMOOTHING, /* joint angles fitted to the raw markers, then smoothed (before
                              issue 9; for comparison) */
   AD_KIN_RTS              /* Kalman filter and RTS smoother in joint space, the markers as
-                             measurements (rts_smoother.c) */
+                             measurements (rts_smoother.c); the default (issue 9) */
 } AdKinPath;
 
 /* Kinematics of a trial. Owned by the caller (ad_trial_kinematics_new → _free). */

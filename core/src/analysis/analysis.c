@@ -19,7 +19,7 @@ AdAnalysisOptions ad_analysis_default_options(void)
   o.sex = AD_SEX_MALE;
   o.anthropometry = AD_ANTHRO_DEMPSTER_WINTER;
   o.side = AD_SIDE_RIGHT;
-  o.path = AD_KIN_CONSISTENT;
+  o.path = AD_KIN_RTS; /* issue 9: at least as good as raw and consistent */
   o.smooth = ad_smooth_default_options();
   o.solver = AD_SOLVER_FAST;
   o.protocol = ad_protocol_default();
@@ -167,6 +167,7 @@ static AdStatus run_prepared(AdAnalysis **out, const AdTrc *static_trc, const Ad
   AdAnalysis *a = alloc_analysis(n, dynamic_trc->rate_hz);
   if (!a)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
+  a->path = opt->path;
   AdMarkerTrial *mt = NULL;
   status = ad_marker_trial_checked(&mt, a->seg_check, dynamic_trc, &opt->protocol, &st, err);
   if (status != AD_OK) {

@@ -128,10 +128,11 @@ static AdProtocol four_markers(void)
   return p;
 }
 
-static AdAnalysis *analyse_as(const AdTrc *st, const AdTrc *dy, const AdProtocol *p,
-                              AdNeutral neutral)
+static AdAnalysis *analyse_path(const AdTrc *st, const AdTrc *dy, const AdProtocol *p,
+                                AdNeutral neutral, AdKinPath path)
 {
   AdAnalysisOptions o = ad_analysis_default_options();
+  o.path = path;
   o.mass_kg = 65.0;
   o.height_m = 1.74;
   o.anthropometry = AD_ANTHRO_PAPER;
@@ -142,6 +143,12 @@ static AdAnalysis *analyse_as(const AdTrc *st, const AdTrc *dy, const AdProtocol
   ad_error_clear(&err);
   AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
   return a;
+}
+
+static AdAnalysis *analyse_as(const AdTrc *st, const AdTrc *dy, const AdProtocol *p,
+                              AdNeutral neutral)
+{
+  return analyse_path(st, dy, p, neutral, ad_analysis_default_options().path);
 }
 
 static AdAnalysis *analyse(const Lab *lab, const AdProtocol *p)
@@ -174,7 +181,18 @@ static void test_four_markers_and_gaps(void)
     ad_trc_set_missing(lab.dy, f, 4);
   for (size_t f = 60; f < 100; f++)
     ad_trc_set_missing(lab.dy, f, 9);
+  /* The default (rts) fits a frame to the markers present while every
+   * segment keeps 2 of its 3 (rts_measure.c): with 3 markers it loses no
+   * frame here. */
   a3 = analyse(&lab, &p3);
+  double e3g = worst_error(a3, &lab);
+  printf("with gaps, default (rts): 3 markers %d of %d frames analysed, worst torque error "
+         "%.4f %%\n", a3 ? a3->n_valid : -1, NF, e3g);
+  AD_CHECK(a3 && a3->n_valid == NF);
+  AD_CHECK_MSG(e3g < 0.2, "3 markers with gaps, rts: %.4f %%", e3g);
+  ad_analysis_free(a3);
+  /* The consistent path's pose stage (and the raw path's) lose them. */
+  a3 = analyse_path(lab.st, lab.dy, &p3, AD_NEUTRAL_ANATOMICAL, AD_KIN_CONSISTENT);
   a4 = analyse(&lab, &p4);
   e4 = worst_error(a4, &lab);
   printf("with gaps of 11, 30, 40 frames: 3 markers %d of %d frames analysed, 4 markers %d, "
@@ -182,7 +200,7 @@ static void test_four_markers_and_gaps(void)
          a3 ? a3->n_valid : -1, NF, a4 ? a4->n_valid : -1, e4);
   AD_CHECK(a4 && a4->n_valid == NF);
   AD_CHECK_MSG(e4 < 0.2, "4 markers with gaps: %.4f %%", e4);
-  /* The old pose stage's behaviour: 3 markers lose the long gaps. */
+  /* The consistent path: 3 markers lose the long gaps. */
   AD_CHECK(a3 && a3->n_valid <= NF - 41);
   /* … and says so: the 11-frame HA1 gap and the 30-frame FA2 gap. */
   int saw_hand = 0, saw_fore = 0;
