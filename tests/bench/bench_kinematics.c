@@ -1,21 +1,23 @@
-/* bench_kinematics.c — the time of the default analysis from 3D markers
+/* bench_kinematics.c — the time of the analysis from 3D markers: the
+ * default (rts since 2026-12-17), the consistent path and the raw path
  * (issue 9; DESIGN §6 asks ≤ 2 ms for a 10 s, 60 Hz trial so that issue
- * 16's 1000 Monte Carlo samples fit in a second), and of its largest
- * stage, the GCV smoothing of the 27 marker coordinates.
+ * 16's 1000 Monte Carlo samples fit in a second), and of the consistent
+ * path's largest stage, the GCV smoothing of the 27 marker coordinates.
  *
  * The trial: the virtual lab's random 3D motion (seed 3), 10 s at 60 Hz,
  * markers seen by the two 640×480 cameras with 0.5 px noise and
  * reconstructed once; the timed part starts from the two TRC files'
  * contents (static and dynamic), as `armdyn-cli analyse` does after
  * reading them. CPU time of the process, best of 60 (the machine is
- * shared). `--profile` runs only the default analysis 20 times, for
- * valgrind --tool=callgrind (instruction counts are repeatable); `--profile rts`
- * the same for the joint-space Kalman / RTS path.
+ * shared). `--profile [rts|consistent|raw]` runs only that analysis (the
+ * default without a word) 20 times, for valgrind --tool=callgrind
+ * (instruction counts are repeatable).
  * Not a test: it prints figures. Run: build/tests/bench/bench-kinematics
- * [--profile [rts]]. */
+ * [--profile [rts|consistent|raw]]. */
 #include "armdyn/analysis.h"
 #include "armdyn/smooth.h"
 #include "armdyn/vlab_trial.h"
+#include "bench_speed_trial.h"
 #include "motion_lab.h"
 
 #include <math.h>
@@ -24,27 +26,16 @@
 #include <string.h>
 #include <time.h>
 
-static double now_s(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static double time_analysis(const AdTrc *st, const AdTrc *dy, AdKinPath path, int reps)
 {
-  AdAnalysisOptions o = ad_analysis_default_options();
-  o.mass_kg = 65.0;
-  o.height_m = 1.74;
-  o.anthropometry = AD_ANTHRO_PAPER;
-  o.path = path;
+  AdAnalysisOptions o = bs_options(path);
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
     AdAnalysis *a = NULL;
     AdError err;
-    double t0 = now_s();
+    double t0 = bs_cpu_s();
     AdStatus s = ad_analysis_run(&a, st, dy, &o, &err);
-    double t1 = now_s();
+    double t1 = bs_cpu_s();
     if (s != AD_OK) {
       fprintf(stderr, "analysis failed: %s\n", err.message);
       return NAN;
@@ -75,10 +66,10 @@ static double time_marker_smoothing(const AdTrc *dy, int reps)
   AdSmoothOptions so = ad_smooth_default_options();
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
-    double t0 = now_s();
+    double t0 = bs_cpu_s();
     ad_smooth_many(w, &so, dy->rate_hz, n, ns, y, NULL, y + ns * n, y + 2 * ns * n,
                    y + 3 * ns * n, NULL, NULL, NULL);
-    best = fmin(best, now_s() - t0);
+    best = fmin(best, bs_cpu_s() - t0);
   }
   free(y);
   ad_smoother_free(w);
@@ -88,41 +79,26 @@ static double time_marker_smoothing(const AdTrc *dy, int reps)
 int main(int argc, char **argv)
 {
   int profile = argc > 1 && strcmp(argv[1], "--profile") == 0;
-  AdVlabSubject s;
-  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-  AdMotion rnd;
-  AdError err;
-  ad_motion_random(&rnd, 3, 10.0, &err);
-  AdVlabTrial *t = NULL;
-  if (ad_vlab_trial_new(&t, &s, &rnd, 60.0, 600, 30, &err) != AD_OK) {
-    fprintf(stderr, "virtual trial: %s\n", err.message);
+  AdVlabTrial *t;
+  AdTrc *st, *dy;
+  if (!bs_trial(&t, &st, &dy))
     return 1;
-  }
-  AdVlabCamera cams[2];
-  AdDltCamera dlt[2];
-  AdRng rng;
-  ml_cameras(cams);
-  ad_rng_seed(&rng, 99);
-  ml_calibrate(dlt, cams, 0.5, &rng);
-  AdTrc *st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, 0.5,
-                             &rng, 60.0, NULL);
-  AdTrc *dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, 0.5, &rng,
-                             60.0, NULL);
-  if (!st || !dy) {
-    fprintf(stderr, "out of memory\n");
-    return 1;
-  }
   if (profile) {
-    time_analysis(st, dy, argc > 2 && strcmp(argv[2], "rts") == 0 ? AD_KIN_RTS : AD_KIN_CONSISTENT,
-                  20);
+    AdKinPath p = ad_analysis_default_options().path;
+    if (argc > 2)
+      p = strcmp(argv[2], "rts") == 0 ? AD_KIN_RTS
+          : strcmp(argv[2], "raw") == 0 ? AD_KIN_RAW
+                                        : AD_KIN_CONSISTENT;
+    time_analysis(st, dy, p, 20);
   } else {
     printf("# kinematics timing, 10 s at 60 Hz from 3D markers, CPU ms, best of 60\n");
-    printf("default analysis (consistent): %.3f ms (goal <= 2 ms)\n",
+    printf("default analysis (rts): %.3f ms (goal <= 2 ms)\n",
+           1e3 * time_analysis(st, dy, AD_KIN_RTS, 60));
+    printf("consistent path analysis: %.3f ms\n",
            1e3 * time_analysis(st, dy, AD_KIN_CONSISTENT, 60));
     printf("  of which GCV smoothing of the 27 marker coordinates: %.3f ms\n",
            1e3 * time_marker_smoothing(dy, 60));
     printf("raw path analysis: %.3f ms\n", 1e3 * time_analysis(st, dy, AD_KIN_RAW, 60));
-    printf("rts path analysis: %.3f ms\n", 1e3 * time_analysis(st, dy, AD_KIN_RTS, 60));
   }
   ad_trc_free(st);
   ad_trc_free(dy);

@@ -15,33 +15,13 @@
  * OUT.txt; build/tests/bench/bench-rts-check --compare OLD.txt NEW.txt [TOL] */
 #include "armdyn/analysis.h"
 #include "armdyn/vlab_trial.h"
+#include "bench_dump.h"
 #include "motion_lab.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void dump(FILE *o, const char *what, const double *v, size_t n)
-{
-  fprintf(o, "# %s %zu\n", what, n);
-  for (size_t i = 0; i < n; i++)
-    fprintf(o, "%a\n", v[i]);
-}
-
-static void dump_analysis(FILE *o, const AdAnalysis *a)
-{
-  size_t n = a->n_frames;
-  dump(o, "torque", a->torque, n * AD_NTORQUE);
-  dump(o, "angle", a->angle, n * AD_N_JOINT_ANGLES);
-  dump(o, "hand_lab", (const double *)a->hand_lab, 3 * n);
-  dump(o, "moments", (const double *)a->moments, n * sizeof *a->moments / sizeof(double));
-  dump(o, "q", a->kin->q, n * AD_NQ);
-  dump(o, "qd", a->kin->qd, n * AD_NQ);
-  dump(o, "qdd", a->kin->qdd, n * AD_NQ);
-  double c[2] = {a->kin->cutoff_min_hz, a->kin->cutoff_max_hz};
-  dump(o, "cutoffs", c, 2);
-}
 
 /* Block by block: the largest |a − b| over the largest |a| (NaN = NaN). */
 static int compare(const char *pa, const char *pb, double tol)
@@ -171,7 +151,7 @@ int main(int argc, char **argv)
       return 1;
     }
     fprintf(o, "## trial %d\n", trial);
-    dump_analysis(o, a);
+    bd_dump_analysis(o, a, 0);
     ad_analysis_free(a);
     ad_trc_free(st);
     ad_trc_free(dy);

@@ -1,9 +1,10 @@
 /* bench_rts_speed.c — issue 9: the time of the joint-space Kalman / RTS
- * kinematics (`--kinematics rts`) against the default, and of its stages.
+ * kinematics (`--kinematics rts`, the default since 2026-12-17) against the
+ * consistent path (the default before), and of its stages.
  *
  *  - the whole analysis of bench-kinematics's trial (the virtual lab's
  *    random motion, seed 3, 10 s at 60 Hz, 0.5 px through the two cameras),
- *    default and rts: CPU time of the process, best of 60, and the minor
+ *    rts and consistent: CPU time of the process, best of 60, and the minor
  *    page faults per analysis (the kernel's, counted by getrusage);
  *  - rts's stages on 600 frames of synthetic pseudo-measurements (7
  *    coordinates of slow sines plus correlated noise, the covariance
@@ -17,6 +18,7 @@
 #include "armdyn/analysis.h"
 #include "armdyn/rng.h"
 #include "armdyn/vlab_trial.h"
+#include "bench_speed_trial.h"
 #include "motion_lab.h"
 #include "rts_internal.h"
 
@@ -29,13 +31,6 @@
 
 enum { REPS = 60, NF = 600 };
 
-static double cpu_s(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static long minflt(void)
 {
   struct rusage ru;
@@ -45,20 +40,16 @@ static long minflt(void)
 
 static void time_analysis(const AdTrc *st, const AdTrc *dy, AdKinPath path, const char *what)
 {
-  AdAnalysisOptions o = ad_analysis_default_options();
-  o.mass_kg = 65.0;
-  o.height_m = 1.74;
-  o.anthropometry = AD_ANTHRO_PAPER;
-  o.path = path;
+  AdAnalysisOptions o = bs_options(path);
   double best = HUGE_VAL;
   long faults = 0;
   for (int r = 0; r < REPS; r++) {
     AdAnalysis *a = NULL;
     AdError err;
     long f0 = minflt();
-    double t0 = cpu_s();
+    double t0 = bs_cpu_s();
     AdStatus s = ad_analysis_run(&a, st, dy, &o, &err);
-    double t1 = cpu_s();
+    double t1 = bs_cpu_s();
     faults += minflt() - f0;
     if (s != AD_OK) {
       fprintf(stderr, "analysis failed: %s\n", err.message);
@@ -122,20 +113,20 @@ static void time_stages(void)
   make_meas(z, &rng);
   double q[RTS_NZ], sc[RTS_NZ], best_ml = HUGE_VAL, best_f = HUGE_VAL, fc[RTS_NZ];
   for (int r = 0; r < REPS; r++) {
-    double t0 = cpu_s();
+    double t0 = bs_cpu_s();
     rts_ml_noise(q, sc, fc, z, NF, 1e-6, 60.0, 0.0);
-    best_ml = fmin(best_ml, cpu_s() - t0);
+    best_ml = fmin(best_ml, bs_cpu_s() - t0);
   }
   long faults = 0;
   for (int r = 0; r < REPS; r++) {
     size_t first, last;
     long f0 = minflt();
-    double t0 = cpu_s();
+    double t0 = bs_cpu_s();
     if (!rts_filter_smooth(xs, &first, &last, z, NF, q, sc, RTS_SEG)) {
       fprintf(stderr, "out of memory\n");
       break;
     }
-    best_f = fmin(best_f, cpu_s() - t0);
+    best_f = fmin(best_f, bs_cpu_s() - t0);
     faults += minflt() - f0;
   }
   printf("likelihood search, 7 coordinates %7.3f ms  (cut-offs %.2f-%.2f Hz)\n", 1e3 * best_ml,
@@ -148,33 +139,13 @@ static void time_stages(void)
 
 int main(void)
 {
-  AdVlabSubject s;
-  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
-  AdMotion rnd;
-  AdError err;
-  ad_motion_random(&rnd, 3, 10.0, &err);
-  AdVlabTrial *t = NULL;
-  if (ad_vlab_trial_new(&t, &s, &rnd, 60.0, 600, 30, &err) != AD_OK) {
-    fprintf(stderr, "virtual trial: %s\n", err.message);
+  AdVlabTrial *t;
+  AdTrc *st, *dy;
+  if (!bs_trial(&t, &st, &dy))
     return 1;
-  }
-  AdVlabCamera cams[2];
-  AdDltCamera dlt[2];
-  AdRng rng;
-  ml_cameras(cams);
-  ad_rng_seed(&rng, 99);
-  ml_calibrate(dlt, cams, 0.5, &rng);
-  AdTrc *st = ml_reconstruct(t->static_markers, t->n_static, AD_MK_N_ROLES, 0, dlt, cams, 0.5,
-                             &rng, 60.0, NULL);
-  AdTrc *dy = ml_reconstruct(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, 0.5, &rng,
-                             60.0, NULL);
-  if (!st || !dy) {
-    fprintf(stderr, "out of memory\n");
-    return 1;
-  }
   printf("# rts timing, 10 s at 60 Hz, CPU ms, best of %d\n", REPS);
-  time_analysis(st, dy, AD_KIN_CONSISTENT, "default analysis (consistent)");
-  time_analysis(st, dy, AD_KIN_RTS, "rts analysis");
+  time_analysis(st, dy, AD_KIN_RTS, "rts analysis (the default)");
+  time_analysis(st, dy, AD_KIN_CONSISTENT, "consistent analysis");
   printf("# rts stages on %d frames of synthetic measurements\n", NF);
   time_stages();
   ad_trc_free(st);

@@ -10,33 +10,11 @@
 #include "armdyn/analysis.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
+#include "bench_dump.h"
 #include "motion_lab.h"
 
 #include <stdio.h>
 #include <stdlib.h>
-
-static void dump(FILE *o, const char *what, const double *v, size_t n)
-{
-  fprintf(o, "# %s %zu\n", what, n);
-  for (size_t i = 0; i < n; i++)
-    fprintf(o, "%a\n", v[i]);
-}
-
-static void dump_analysis(FILE *o, const AdAnalysis *a)
-{
-  size_t n = a->n_frames;
-  dump(o, "torque", a->torque, n * AD_NTORQUE);
-  dump(o, "angle", a->angle, n * AD_N_JOINT_ANGLES);
-  dump(o, "hand_lab", (const double *)a->hand_lab, 3 * n);
-  dump(o, "hand_speed", a->hand_speed, n);
-  dump(o, "moments", (const double *)a->moments, n * sizeof *a->moments / sizeof(double));
-  dump(o, "q", a->kin->q, n * AD_NQ);
-  dump(o, "qd", a->kin->qd, n * AD_NQ);
-  dump(o, "qdd", a->kin->qdd, n * AD_NQ);
-  dump(o, "residual", a->kin->residual_m, 3 * n);
-  double c[2] = {a->kin->cutoff_min_hz, a->kin->cutoff_max_hz};
-  dump(o, "cutoffs", c, 2);
-}
 
 int main(int argc, char **argv)
 {
@@ -88,7 +66,7 @@ int main(int argc, char **argv)
         return 1;
       }
       fprintf(o, "## trial %d path %d\n", trial, path);
-      dump_analysis(o, a);
+      bd_dump_analysis(o, a, 1);
       if (path == 0) {
         AdUncOptions u = ad_unc_default_options();
         u.n_samples = 60;
@@ -100,15 +78,15 @@ int main(int argc, char **argv)
           return 1;
         }
         size_t nb = r->n_frames * AD_UNC_N_SERIES;
-        dump(o, "unc_lo", r->lo, nb);
-        dump(o, "unc_hi", r->hi, nb);
-        dump(o, "unc_sd", r->sd, nb);
-        dump(o, "unc_peak_max", (const double *)r->peak_max, 3 * AD_UNC_N_SERIES);
-        dump(o, "unc_peak_min", (const double *)r->peak_min, 3 * AD_UNC_N_SERIES);
-        dump(o, "unc_volume", (const double *)&r->workspace_volume, 3);
-        dump(o, "unc_share", &r->share[0][0], AD_UNC_N_SOURCES * AD_UNC_N_SERIES);
+        bd_dump(o, "unc_lo", r->lo, nb);
+        bd_dump(o, "unc_hi", r->hi, nb);
+        bd_dump(o, "unc_sd", r->sd, nb);
+        bd_dump(o, "unc_peak_max", (const double *)r->peak_max, 3 * AD_UNC_N_SERIES);
+        bd_dump(o, "unc_peak_min", (const double *)r->peak_min, 3 * AD_UNC_N_SERIES);
+        bd_dump(o, "unc_volume", (const double *)&r->workspace_volume, 3);
+        bd_dump(o, "unc_share", &r->share[0][0], AD_UNC_N_SOURCES * AD_UNC_N_SERIES);
         double nm[2] = {r->marker_noise_m, r->static_noise_m};
-        dump(o, "unc_noise", nm, 2);
+        bd_dump(o, "unc_noise", nm, 2);
         ad_unc_free(r);
       }
       ad_analysis_free(a);
