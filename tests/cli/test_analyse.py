@@ -223,13 +223,20 @@ def errors(tmp):
     bad = os.path.join(tmp, "static_flat_hand.trc")  # no "collinear" in the name
     collinear_hand(st, bad)
     bad_file("collinear markers in the static trial", dy, bad, "static_flat_hand.trc", "collinear")
-    # A dynamic trial whose hand marker disappears for 1 s: those frames are
-    # excluded (valid 0, empty cells), the others analysed.
+    # A dynamic trial whose hand marker disappears for 1 s: with the
+    # consistent path those frames are excluded (valid 0, empty cells), the
+    # others analysed; the default (rts) fits them to the 2 hand markers left.
     gappy = os.path.join(tmp, "dyn_gap.trc")
     blank_marker(dy, gappy, marker_index=7, first=30, last=90)
-    out = os.path.join(tmp, "gap.csv")
+    out = os.path.join(tmp, "gap_rts.csv")
     r = run("analyse", "--markers", gappy, "--static", st, "--mass", "65", "--height", "1.74",
             "--out", out)
+    check(r.returncode == 0 and all(row["valid"] == "1" and row["T10y1"] not in ("", "nan")
+                                    for row in read_csv(out)),
+          "gap trial, rts: every frame analysed " + r.stderr)
+    out = os.path.join(tmp, "gap.csv")
+    r = run("analyse", "--markers", gappy, "--static", st, "--mass", "65", "--height", "1.74",
+            "--kinematics", "consistent", "--out", out)
     check(r.returncode == 0, "gap trial: " + r.stderr)
     if r.returncode == 0:
         rows = read_csv(out)

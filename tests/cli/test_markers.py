@@ -111,8 +111,16 @@ def main():
             f.write(proto + "hand_4,HA4\n")
         base = ["analyse", "--static", p("static4.trc"), "--markers", p("dyn4.trc"),
                 "--mass", "65", "--height", "1.74"]
-        # 3 markers: the gap excludes frames and says why.
-        r = run(*base, "--out", p("t3.csv"), "--summary", p("s3.json"))
+        # 3 markers, the default kinematics (rts): each frame is fitted to the
+        # markers present while every segment keeps 2 of its 3: no exclusion.
+        r = run(*base, "--out", p("t3r.csv"))
+        check(r.returncode == 0, "analyse, 3 markers, rts: " + r.stderr)
+        with open(p("t3r.csv"), newline="") as f:
+            check(all(row["valid"] == "1" for row in csv.DictReader(f)),
+                  "3 markers, rts: every frame analysed")
+        # 3 markers, the consistent path: the gap excludes frames and says why.
+        r = run(*base, "--kinematics", "consistent", "--out", p("t3.csv"), "--summary",
+                p("s3.json"))
         check(r.returncode == 0, "analyse, 3 markers: " + r.stderr)
         with open(p("t3.csv"), newline="") as f:
             rows = list(csv.DictReader(f))

@@ -14,7 +14,9 @@ lengths are worked out here from the rows written:
 - 150 rows with ELL blank in the first 60: 90 frames averaged, 1.50 s,
   warned;
 - the warning changes no number: the exact static trial's 30 rows give the
-  same torques as its 150 (1e-9 N m).
+  same torques as its 150 (1e-6 N m: the default kinematics, rts, stops its
+  likelihood search and per-frame fits at a tolerance, so the two averages,
+  equal to about 1e-16 m, gave 2.6e-8 N m; the consistent path 1e-9).
 
 usage: test_static_warning.py ARMDYN_CLI
 """
@@ -88,7 +90,7 @@ def main(tmp):
         print(f"{name}: {frames} static frames, {seconds:.3f} s, warnings {s['warnings']}")
     if "full" in torq and "s30" in torq:
         d = max(abs(a - b) for ra, rb in zip(torq["full"], torq["s30"]) for a, b in zip(ra, rb))
-        check(len(torq["full"]) == len(torq["s30"]) and d < 1e-9,
+        check(len(torq["full"]) == len(torq["s30"]) and d < 1e-6,
               f"the exact static's 30 rows give the 150 rows' torques ({d} N m)")
     return check.summary()
 

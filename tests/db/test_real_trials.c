@@ -592,10 +592,21 @@ static void test_four_marker_cluster(AdDb *db, gint64 st_id, gint64 dy_id,
       hid[f - GAP_FIRST] = (AdPoint){0, f, NAN, NAN, AD_POINT_MANUAL, TRUE, FALSE};
     AD_CHECK(ad_points_set_many(db, dy_id, cam_id[c], hid, G_N_ELEMENTS(hid), NULL));
   }
-  /* 3 markers (the default protocol): the gap's frames are excluded, and
-   * stored as a gap of UA1 on the upper arm */
+  /* 3 markers (the default protocol), the default kinematics (rts): each
+   * frame fitted to the markers present while every segment keeps 2 of its
+   * 3, so the gap is bridged (README, RTS smoother) */
+  gint64 a3r = 0;
+  AdAnalysisRecord *r3r = analyse(db, st_id, dy_id, o, &a3r);
+  const AdSeries *t3r = r3r ? series(r3r, "T10y1") : NULL;
+  AD_CHECK(t3r && t3r->n_samples > GAP_LAST && isfinite(t3r->samples[(GAP_FIRST + GAP_LAST) / 2]));
+  if (r3r)
+    ad_analysis_record_free(r3r);
+  /* The consistent path: the gap's frames are excluded, and stored as a gap
+   * of UA1 on the upper arm */
+  AdAnalysisOptions oc = *o;
+  oc.path = AD_KIN_CONSISTENT;
   gint64 a3 = 0;
-  AdAnalysisRecord *r3 = analyse(db, st_id, dy_id, o, &a3);
+  AdAnalysisRecord *r3 = analyse(db, st_id, dy_id, &oc, &a3);
   GArray *ex = ad_analysis_exclusions_get(db, a3, NULL);
   const AdStoredExclusion *gap = NULL;
   for (guint i = 0; ex && i < ex->len; i++) {
