@@ -16,14 +16,15 @@
  * error there; (b) over the trial (0.5 s from either end) within whole ×
  * the better of raw and consistent. The issue's bar (1.1 ×) is NOT met
  * here (2026-12-17): every smoother blurs the stop's torque spike, the
- * default (rts) most: around the stop 1.05–1.46 × raw with noise (the
- * consistent path 0.85–1.13 ×), over the trial up to 1.39 × the better
- * path; with exact markers 0.89–1.35 ×. rts's one process noise per
- * coordinate for the whole trial gives a bandwidth for the smooth parts
- * (with a fixed 8 Hz instead of the likelihood's ≈ 5 Hz: shoulder and
- * elbow flexion below raw around the stop, T10z1 above). So the test
+ * default (rts) most: around the stop 0.83–1.46 × raw with noise (the
+ * consistent path 0.73–1.20 ×), over the trial 1.08–1.39 × the better
+ * path; with exact markers 0.87–1.35 × (trial 0.86–1.36 ×). rts's one
+ * process noise per coordinate for the whole trial gives a bandwidth for
+ * the smooth parts (with a fixed 8 Hz instead of the likelihood's choice:
+ * shoulder and elbow flexion below raw around the stop, T10z1 above). So the test
  * holds the default to near = 1.6 and whole = 1.5, which a smoother that
- * rings, or one made worse, fails. About 0.5 s. */
+ * rings, or one made worse, fails (rts with its cut-offs fixed at 3 Hz:
+ * 1.67 × raw around the stop). About 0.5 s. */
 #include "ad_test.h"
 #include "motion_lab.h"
 
