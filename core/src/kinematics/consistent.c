@@ -1,11 +1,12 @@
-/* consistent.c — the default kinematics (kinematics.h): the markers are
+/* consistent.c — the consistent kinematics (kinematics.h; the default until
+ * 2026-12-17, now rts_smoother.c's): the markers are
  * smoothed first (marker_smoothing.c, GCV), then in every frame the model
  * is fitted to the smoothed markers and their velocities and accelerations
  * are projected into joint space, so q, q̇, q̈ satisfy the 14 constraints
  * (DESIGN §3, beyond the paper a) and carry what the markers carry.
  *
  * Pipeline position: between the marker trial and inverse dynamics (eq.
- * 30), the default of ad_analysis_run().
+ * 30), `--kinematics consistent`.
  *
  * Per frame, in the coordinates of chain.c (the arm's orientation, no
  * gimbal lock, and the 4 elbow and wrist angles):

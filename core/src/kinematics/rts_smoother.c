@@ -4,7 +4,8 @@
  * al. 2008 (J Biomech 41:3390).
  *
  * Pipeline position: between the marker trial and inverse dynamics (eq.
- * 30), an alternative to the consistent default (consistent.c).
+ * 30); the default since 2026-12-17 (issue 9), the consistent path
+ * (consistent.c) the alternative.
  *
  *  1. per frame the model is fitted to the measured markers (rts_measure.c):
  *     the pseudo-measurement z of the 7 coordinates (the arm's rotation
