@@ -50,11 +50,12 @@ test('core-motion-rts_unwrap',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
 
-# issue 9: the default (rts) on a reach that stops dead and holds (about 0.5 s).
+# issue 9: the default (rts) on a reach that stops dead and holds (0.25 s
+# CPU; also in suite `slow` so that the valgrind run, 16 s there, leaves it out).
 test('core-motion-abrupt_stop',
   executable('test-core-motion-abrupt_stop', 'test_abrupt_stop.c',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
-  suite: 'core', env: test_env)
+  suite: ['core', 'slow'], env: test_env)
 
 # issue 9: the warning on a short static trial (AdAnalysis.static_short).
 test('core-motion-static_length',
