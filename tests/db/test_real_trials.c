@@ -599,6 +599,10 @@ static void test_four_marker_cluster(AdDb *db, gint64 st_id, gint64 dy_id,
   AdAnalysisRecord *r3r = analyse(db, st_id, dy_id, o, &a3r);
   const AdSeries *t3r = r3r ? series(r3r, "T10y1") : NULL;
   AD_CHECK(t3r && t3r->n_samples > GAP_LAST && isfinite(t3r->samples[(GAP_FIRST + GAP_LAST) / 2]));
+  /* The record says which kinematics ran, the options having left it to
+   * the default (ad-analysis-record.c). */
+  AD_CHECK_MSG(r3r && r3r->parameters && strstr(r3r->parameters, "--kinematics=rts\n"), "%s",
+               r3r && r3r->parameters ? r3r->parameters : "(none)");
   if (r3r)
     ad_analysis_record_free(r3r);
   /* The consistent path: the gap's frames are excluded, and stored as a gap
@@ -622,6 +626,8 @@ static void test_four_marker_cluster(AdDb *db, gint64 st_id, gint64 dy_id,
     AD_CHECK_MSG(strstr(words, "upper arm: UA1 missing (2 of 3 markers seen)"), "%s", words);
     g_free(words);
   }
+  AD_CHECK(r3 && r3->parameters && strstr(r3->parameters, "--kinematics=consistent\n") &&
+           !strstr(r3->parameters, "--kinematics=rts"));
   const AdSeries *t3 = r3 ? series(r3, "T10y1") : NULL;
   AD_CHECK(t3 && t3->n_samples > GAP_LAST && isnan(t3->samples[(GAP_FIRST + GAP_LAST) / 2]));
   if (ex)

@@ -535,5 +535,22 @@ for lang, (foot, words_, opt_line) in settings.items():
     check(f"{lang}: no internal 'REFERENCE §' cited", "REFERENCE" not in flat,
           flat[max(0, flat.find("REFERENCE") - 60):][:120])
 
+# The kinematics left to the default (rts since 2026-12-17): the stored
+# options say which ran, so the footer and the smoothing line name it.
+rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
+                     os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
+                     "--out", os.path.join(tmp, "t3.csv"), "--trial", dyn_id)
+check("analyse, default kinematics: exit 0", rc == 0, err)
+pdf = os.path.join(tmp, "default-kinematics.pdf")
+rc, _, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", "en")
+check("default kinematics report: exit 0", rc == 0, err)
+if rc == 0:
+    flat = " ".join(text_of(pdf).split())
+    check("default kinematics: the footer says 'kinematics: joint-space smoothing'",
+          "kinematics: joint-space smoothing" in flat, flat[-400:])
+    check("default kinematics: the smoothing is the joint-space Kalman smoother",
+          "automatic: joint-space Kalman smoother, cut-offs chosen from the data" in flat,
+          flat[flat.find("smoothing:"):][:160])
+
 print(f"{checks} checks, {failures} failed")
 sys.exit(1 if failures else 0)
