@@ -212,6 +212,26 @@ static double shape_circularity(const Ctx *c, const int *list, int n)
   return tr - det > 0 ? sqrt((tr - det) / (tr + det)) : 0.0;
 }
 
+/* A component reaching into the search circle whose centre (unweighted)
+ * lies outside it: a patch of skin with the sought marker on its edge
+ * (the virtual lab's reach, camera 1: the hand's and the forearm's skin
+ * one component of 561 px at the window's first threshold, HA1's ball on
+ * it at the search centre, measured whole 18 px away; a window 2 px
+ * wider moved the threshold and split it). What lies inside is looked
+ * for in it, as in a non-round one. */
+static int around_circle(const Ctx *c, const int *list, int n)
+{
+  double su = 0, sv = 0;
+  int inside = 0;
+  for (int k = 0; k < n; k++) {
+    double x = list[k] % c->w + c->x0 + 0.5, y = list[k] / c->w + c->y0 + 0.5;
+    su += x, sv += y;
+    inside = inside || (x - c->cu) * (x - c->cu) + (y - c->cv) * (y - c->cv) <= c->r2;
+  }
+  double du = su / n - c->cu, dv = sv / n - c->cv;
+  return inside && du * du + dv * dv > c->r2;
+}
+
 /* The component list[0 … n), stamped st, at threshold t: measured, or
  * split at a higher threshold. Returns the blobs it gave. */
 static int component(Ctx *c, int *list, int n, int st, int t, int depth)
@@ -229,7 +249,8 @@ static int component(Ctx *c, int *list, int n, int st, int t, int depth)
   /* A bright core on a plateau (a small marker on skin cut round by the
      search region): most of the component sits well below its peak. */
   int cored = n >= 12 && sum / n - t < 0.3 * (peak - t);
-  int not_round = !too_big && n >= 12 && (cored || shape_circularity(c, list, n) < 0.7);
+  int not_round = !too_big && n >= 12 &&
+                  (cored || shape_circularity(c, list, n) < 0.7 || around_circle(c, list, n));
   int t2 = t + (peak - t + 1) / 2;
   if ((too_big || not_round) && depth < MAX_DEPTH && peak - t2 >= c->o->min_contrast / 2) {
     size_t n_before = c->n;

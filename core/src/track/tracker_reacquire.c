@@ -199,6 +199,12 @@ static int pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
   if (k < 0)
     return -1;
   const AdBlob *b = &t->det[k];
+  /* With stereo and the other camera's position of the marker, its ball
+   * lies on that position's epipolar line: a blob off it is not one this
+   * marker could be instead. */
+  double line[3];
+  int epi = t->stereo && ouv && isfinite(ouv[0]) && isfinite(ouv[1]) &&
+            ad_dlt_epipolar_line(line, &t->other, &t->self, ouv[0], ouv[1]) == AD_OK;
   int merged = 0;
   for (size_t j = 0; j < nd && j < MAX_DET; j++) {
     const AdBlob *o = &t->det[j];
@@ -207,7 +213,9 @@ static int pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
     if (hypot(o->u_px - b->u_px, o->v_px - b->v_px) < b->radius_px + o->radius_px + s)
       merged = 1; /* touching: merged, or its centroid pulled */
     else if (hypot(o->u_px - m->qu, o->v_px - m->qv) < 2.0 * g + o->radius_px &&
-             !explained(t, i, out, o, g))
+             !explained(t, i, out, o, g) &&
+             !(epi && ad_epipolar_distance(line, &t->self, o->u_px, o->v_px) >
+                          t->o.epipolar_tolerance_px))
       return -1; /* a blob this marker could be instead */
   }
   if (b->quality < t->o.min_quality ||
@@ -237,9 +245,7 @@ static int pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
       return -1;
   }
   if (t->stereo && ouv && isfinite(ouv[0]) && isfinite(ouv[1])) {
-    double line[3];
-    if (ad_dlt_epipolar_line(line, &t->other, &t->self, ouv[0], ouv[1]) != AD_OK ||
-        ad_epipolar_distance(line, &t->self, b->u_px, b->v_px) > t->o.epipolar_tolerance_px)
+    if (!epi || ad_epipolar_distance(line, &t->self, b->u_px, b->v_px) > t->o.epipolar_tolerance_px)
       return -1;
   }
   *pick = *b;

@@ -1,6 +1,7 @@
 /* test_blob.c — blob detection and snap-to-blob (track.h) against images
  * whose blobs are known: the pixel convention on a block of whole pixels,
- * sub-pixel discs with noise, dark stickers, a marker on skin, two markers
+ * sub-pixel discs with noise, dark stickers, a marker on skin (also a small
+ * ball on the rim of a skin patch the search circle does not hold), two markers
  * touching, a half-hidden marker, the image border, bad input. */
 #include "ad_test.h"
 #include "armdyn/rng.h"
@@ -121,6 +122,58 @@ static void test_marker_on_skin(void)
   ad_image8_free(img);
 }
 
+static void test_marker_on_skin_edge(void)
+{
+  /* A small ball on the rim of a round patch of skin (the virtual lab's
+   * hand at 640 × 480: balls of 1.3–1.8 px on skin), the search circle
+   * (3–6 px) centred on the ball and the patch's middle outside it. At
+   * the window's first threshold ball and patch are one round component;
+   * measured whole, its centre lay outside the circle and the ball was
+   * never returned (the old code, on most of this matrix). Asserted: the
+   * ball found within 0.3 px in every case, and never a blob at the
+   * patch's middle inside the circle. */
+  const double patch_r[] = {9.0, 13.0}, skin[] = {105.0, 135.0}, ball_r[] = {1.3, 1.8};
+  const double search[] = {3.0, 6.0};
+  AdRng rng;
+  ad_rng_seed(&rng, 11);
+  AdBlobOptions o = ad_blob_default_options();
+  int cases = 0, found_all = 0;
+  double worst = 0;
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < 2; b++)
+      for (int c = 0; c < 2; c++)
+        for (int d = 0; d < 2; d++)
+          for (int rep = 0; rep < 3; rep++) {
+            AdImage8 *img = ad_image8_new(100, 80, 40);
+            double pu = 45 + 3 * ad_rng_uniform(&rng), pv = 38 + 3 * ad_rng_uniform(&rng);
+            double ang = 2 * 3.14159265358979 * ad_rng_uniform(&rng);
+            double bu = pu + (patch_r[a] - 2.0) * cos(ang), bv = pv + (patch_r[a] - 2.0) * sin(ang);
+            ad_vlab_draw_disc(img, pu, pv, patch_r[a], (unsigned char)skin[b]);
+            ad_vlab_draw_disc(img, bu, bv, ball_r[c], (unsigned char)(skin[b] + 110));
+            add_noise(img, 2.0, &rng);
+            AdBlob out[8];
+            size_t n = 0;
+            AD_CHECK(ad_blob_find(out, 8, &n, img, bu + 0.2, bv - 0.2, search[d], &o, NULL) ==
+                     AD_OK);
+            int got = 0;
+            for (size_t k = 0; k < n; k++) {
+              double e = hypot(out[k].u_px - bu, out[k].v_px - bv);
+              if (e < 0.3)
+                got = 1, worst = fmax(worst, e);
+              AD_CHECK_MSG(hypot(out[k].u_px - pu, out[k].v_px - pv) > 3.0,
+                           "a blob at the patch's middle (patch %g px, skin %g)", patch_r[a],
+                           skin[b]);
+            }
+            cases++;
+            found_all += got;
+            AD_CHECK_MSG(got, "ball %g px on a %g px patch (skin %g), search %g px: not found "
+                         "(%zu blobs)", ball_r[c], patch_r[a], skin[b], search[d], n);
+            ad_image8_free(img);
+          }
+  printf("  ball on the patch's rim found in %d of %d cases, worst %.3f px\n", found_all, cases,
+         worst);
+}
+
 static void test_touching_markers(void)
 {
   /* Two markers 8.6 px apart (radius 4, touching): two blobs, each near
@@ -197,6 +250,7 @@ int main(void)
   AD_TEST_RUN(test_subpixel_discs);
   AD_TEST_RUN(test_dark_sticker);
   AD_TEST_RUN(test_marker_on_skin);
+  AD_TEST_RUN(test_marker_on_skin_edge);
   AD_TEST_RUN(test_touching_markers);
   AD_TEST_RUN(test_half_hidden);
   AD_TEST_RUN(test_limits_and_bad_input);
