@@ -1,6 +1,7 @@
 /* test-digitiser-mono.c — the digitiser's tracking run with one camera
  * alone (no stereo) does not store a confident point on another marker's
- * ball (ad-digitiser-track-step.c, mono_near_mate); on a video the test
+ * ball (the tracker's one-camera rule, core/src/track/tracker_alone.c, which
+ * makes such a point SHARED; it was mono_near_mate here); on a video the test
  * draws, against the centres it drew:
  *  - three balls of the same size in one camera, the hand's cluster (HA1
  *    = A, HA2 = C, HA3 = B): A and C still and bright, B dimmer and

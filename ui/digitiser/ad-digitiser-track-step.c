@@ -45,34 +45,23 @@ static int on_stored_mate(const AdDigTrackJob *j, int c, int k, int f, double u,
 }
 
 /* Without stereo (one camera tracked alone, not calibrated), 1 when the
- * tracked point (u, v) of marker k (blob radius r) lies within the sum of
- * the two balls' radii of another marker's point of this step (tracked or
- * not, out), or within MONO_STORED_PX of its stored point, in frame f of
- * camera c. Two balls that close are one blob; the tracker may have taken
- * the other marker's ball and, the other stopped, goes on on it alone. A
- * hidden marker placed by hand 1.7 px from a clean ball does not stop the
- * ball's marker (test-digitiser-mate; 2 × the radius did). Measured on the demo's
- * dynamic trial with BENCH_MONO=1: HA3 in camera 1 took HA1's ball at
- * frame 2 (HA1, flagged shared, stopped; HA3 tracked) and stayed on it,
- * 3.0–13.5 px off for 46 stored frames; HA2 went onto HA3's at 62–65. */
+ * tracked point (u, v) of marker k lies within MONO_STORED_PX of another
+ * marker's stored point in frame f of camera c: the tracker does not know
+ * the stored points. (A point on or beside another marker's point of the
+ * same step is the tracker's own rule now, core/src/track/tracker_alone.c:
+ * UNCERTAIN, SHARED, so it stops below.) A hidden marker placed by hand
+ * 1.7 px from a clean ball does not stop the ball's marker
+ * (test-digitiser-mate; 2 × the radius did). Measured on the demo's
+ * dynamic trial with BENCH_MONO=1: HA2 went onto HA3's ball at frames
+ * 62–65, 0.75 px from HA3's stored point. */
 #define MONO_STORED_PX 1.0
-static gboolean mono_near_mate(const AdDigTrackJob *j, const AdTrackPoint *out, int c, int k, int f,
-                               double u, double v, double r)
+static gboolean mono_on_stored(const AdDigTrackJob *j, int c, int k, int f, double u, double v)
 {
   if (j->stereo)
     return FALSE;
-  double rk = isfinite(r) && r > 1.0 ? r : 1.0;
   for (int k2 = 0; k2 < j->n_markers; k2++) {
-    if (k2 == k)
-      continue;
-    const AdTrackPoint *q = &out[k2];
-    if (q->state != AD_TRACK_LOST && isfinite(q->u_px)) {
-      double r2 = isfinite(q->radius_px) && q->radius_px > rk ? q->radius_px : rk;
-      if (hypot(u - q->u_px, v - q->v_px) < rk + r2)
-        return TRUE;
-    }
     const float *s = &j->stored_uv[2 * ad_dig_cell_i(j, c, k2, f)];
-    if (isfinite(s[0]) && hypot(u - (double)s[0], v - (double)s[1]) < MONO_STORED_PX)
+    if (k2 != k && isfinite(s[0]) && hypot(u - (double)s[0], v - (double)s[1]) < MONO_STORED_PX)
       return TRUE;
   }
   return FALSE;
@@ -187,9 +176,8 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImag
             ride_mate(j, c, mate, f, last, &e.cell.u_px, &e.cell.v_px) ? "riding" : "tracker",
             &e.cell);
       g_array_append_val(edits, e);
-    } else if (p->state == AD_TRACK_TRACKED &&
-               mono_near_mate(j, out, c, k, f, p->u_px, p->v_px, p->radius_px)) {
-      /* One camera alone, on or beside another marker's ball: a position
+    } else if (p->state == AD_TRACK_TRACKED && mono_on_stored(j, c, k, f, p->u_px, p->v_px)) {
+      /* One camera alone, beside another marker's stored point: a position
        * to review, and it stops. */
       e.cell = (AdDigCell){AD_DIG_UNCERTAIN, p->u_px, p->v_px};
       stop = TRUE;

@@ -21,9 +21,10 @@
  * ball that marker was found on) stops there too, its position to review
  * being its last one moved as that marker's point moved (it rides the
  * ball it is merged with or hidden by). Without stereo (one camera
- * alone), a tracked point within the two balls' radii of another marker's
- * point of the frame, or 1 px of a stored one, is to review and stops
- * too (ad-digitiser-track-step.c). A marker also stops before a frame
+ * alone), a tracked point within 1 px of another marker's stored one is to
+ * review and stops too (ad-digitiser-track-step.c); one within the two
+ * balls' radii of another marker's point of the frame the tracker itself
+ * makes UNCERTAIN, SHARED (core/src/track/tracker_alone.c). A marker also stops before a frame
  * that already holds a stored point (manual, tracked, accepted, occluded):
  * a run fills up to what is there and never replaces it. The run ends when every
  * marker has stopped, at the end of the trial, or on Cancel.

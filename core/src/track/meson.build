@@ -10,6 +10,7 @@ core_sources += files(
   'tracker_outcome.c',
   'tracker_reacquire.c',
   'tracker_rigid.c',
+  'tracker_alone.c',
   'tracker_run.c',
   'tracker_stereo_rigid.c',
   'tracker_stereo_joint.c',

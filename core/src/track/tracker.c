@@ -324,6 +324,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   ad_trk_judge(t);
   ad_trk_merge(t, frame);
   ad_trk_rigid(t, frame, out);
+  ad_trk_alone_match(t, out);
   for (size_t i = 0; i < t->n; i++) {
     Marker *m = &t->m[i];
     AdTrackPoint *p = &out[i];
@@ -344,6 +345,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   ad_trk_stereo_now(t, other_uv, out);
   ad_trk_next3d_record(t);
   ad_trk_reacquire(t, frame, other_uv, out);
+  ad_trk_alone(t, out);
   ad_trk_rigid_record(t, out);
   return AD_OK;
 }

@@ -159,6 +159,15 @@ int ad_trk_predict(const AdTracker *t, size_t i, const int *anchor, int n_anchor
                    const double *now_uv, double *pu, double *pv, double *sigma);
 
 
+/* One camera alone (tracker_alone.c): last, a TRACKED position within the
+ * two balls' radii of another marker's point of the frame in out (or its
+ * prediction while it is followed or searched for) made UNCERTAIN
+ * (SHARED); nothing with stereo. */
+void ad_trk_alone(AdTracker *t, AdTrackPoint *out);
+/* The same before the outcome, on the matches (so that such a match does
+ * not update the marker's filter): a clean one made SHARED. */
+void ad_trk_alone_match(AdTracker *t, const AdTrackPoint *out);
+
 /* Outcome (tracker_outcome.c): marker i's point of the frame, its filter
  * updated from a confident match only; stereo memory of a match. */
 void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p);
