@@ -9,6 +9,8 @@ core_sources += files(
   'tracker_merge.c',
   'tracker_outcome.c',
   'tracker_reacquire.c',
+  'tracker_reacquire_predict.c',
+  'tracker_reacquire_pick.c',
   'tracker_rigid.c',
   'tracker_alone.c',
   'tracker_run.c',

@@ -213,6 +213,14 @@ int ad_trk_next3d_predict(const AdTracker *t, size_t i, double *u, double *v, do
 void ad_trk_stop(AdTracker *t, Marker *m, AdTrackPoint *p);
 void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
                       AdTrackPoint *out);
+/* Its stages (tracker_reacquire_predict.c, tracker_reacquire_pick.c): of
+ * two places of the stereo prediction (uv: 2 × 2 px, ± s), the one with a
+ * blob (1, moved to uv[0, 1]; 0 neither, -1 both); the one blob that may
+ * be marker i's this frame at its prediction (qu, qv) ± qs (*pick, its
+ * index among t->det; -1 none). */
+int ad_trk_one_place(AdTracker *t, const AdImage8 *img, double *uv, double s);
+int ad_trk_pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
+                     const AdTrackPoint *out, AdBlob *pick);
 /* Marker i found again on blob b (its last blob before at relock_u, relock_v
  * gives its velocity): TRACKED, RELOCKED in p, followed from here. */
 void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, AdTrackPoint *p);
