@@ -238,12 +238,10 @@ static void settle(AdTracker *t, Marker *m, int index, const AdImage8 *img)
   int o = t->owner[id];
   if (o >= 0 && o != index)
     return; /* another marker's blob */
-  /* One camera alone, a blob another marker is SHARED on this frame: two
-   * markers took it and the cluster cannot tell which one's it is (the
-   * digitiser's demo: HA3 settled on HA1's ball, then followed it alone;
-   * see tracker_alone.c). Not with stereo: there the epipolar line tells
-   * them apart, and this veto cost the vlab's lift, both cameras tracked
-   * together (camera 1 forwards 89.7 → 85.9 %, 52 rows > 3 px off). */
+  /* One camera alone, a blob another marker is SHARED on this frame: the
+   * cluster cannot tell whose it is (tracker_alone.c: the demo's HA3 on
+   * HA1's ball). Not with stereo (the epipolar line tells them apart; the
+   * veto cost the vlab's lift 89.7 → 85.9 %, 52 rows > 3 px off). */
   for (size_t j = 0; !t->stereo && j < t->n; j++) {
     const Marker *mj = &t->m[j];
     if ((int)j != index && mj->active && mj->assigned >= 0 &&
