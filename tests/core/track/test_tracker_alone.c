@@ -14,7 +14,8 @@
  *  - Apart (B passing 9 px below A): every frame of all three TRACKED
  *    within 0.3 px (the rule stops nothing that does not touch).
  *  - Two markers crossing with no cluster (test_tracker_merge.c's matrix
- *    keeps its split centres TRACKED; here one case, the split exempt). */
+ *    keeps its split centres TRACKED; here one case, the split exempt).
+ * ARMDYN_TRACK_QUICK=1 (valgrind): 2 merging runs, 1 apart. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -22,6 +23,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define W 160
@@ -104,13 +106,15 @@ static void run(double speed, double dv, double b_level, double *worst, int *all
   ad_tracker_free(t);
 }
 
+static int quick(void) { return getenv("ARMDYN_TRACK_QUICK") != NULL; }
+
 static void test_merging(void)
 {
   const double speeds[] = {0.5, 0.9}, dvs[] = {-0.8, 0.0, 0.8}, levels[] = {95, 120};
   double worst_all = 0;
   for (int a = 0; a < 2; a++)
-    for (int b = 0; b < 3; b++)
-      for (int c = 0; c < 2; c++) {
+    for (int b = quick() ? 1 : 0; b < (quick() ? 2 : 3); b++)
+      for (int c = quick() ? 1 : 0; c < 2; c++) {
         double worst;
         int good;
         run(speeds[a], dvs[b], levels[c], &worst, &good);
@@ -120,12 +124,12 @@ static void test_merging(void)
                      "position %.2f px off",
                      speeds[a], dvs[b], levels[c], worst);
       }
-  printf("  merging: worst TRACKED position %.2f px off (12 runs)\n", worst_all);
+  printf("  merging: worst TRACKED position %.2f px off (%d runs)\n", worst_all, quick() ? 2 : 12);
 }
 
 static void test_apart(void)
 {
-  for (int a = 0; a < 2; a++) {
+  for (int a = quick() ? 1 : 0; a < 2; a++) {
     double worst;
     int good;
     run(a ? 0.9 : 0.5, 9.0, 120, &worst, &good);
