@@ -9,6 +9,7 @@
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libswscale/swscale.h>
+#include <stdatomic.h>
 
 /* One video packet, in decode (file) order. */
 typedef struct {
@@ -61,6 +62,12 @@ struct AdVideo {
                                  about memory-management commands naming pictures before
                                  the seek ("mmco: unref short failure") is not damage.
                                  −1 none */
+  /* libav's complaints about this video's decoders (every thread), counted
+   * by the log callback (video_open.c), and the counts already looked at
+   * (video_decode.c): errors, of those the "mmco" ones, and H.264 "frame
+   * num gap" notes (a reference picture lost). */
+  atomic_ulong log_errors, log_mmco, log_gaps;
+  unsigned long seen_errors, seen_mmco, seen_gaps;
   int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
   long n_seeks;               /* seeks so far */
@@ -92,6 +99,9 @@ void ad_media_log_counts(unsigned long *errors, unsigned long *mmco);
  * Annex B start codes, else the bytes of each unit's length (avcC). */
 typedef enum { AD_H264_IDR, AD_H264_RECOVERY, AD_H264_UNCLEAN } AdH264Key;
 AdH264Key ad_h264_key_kind(const uint8_t *p, int size, int len_size);
+/* 1 when an H.264 or HEVC packet breaks the byte rules of every valid
+ * stream (a zero-filled block, a cut unit; nal_check.c); 0 for other codecs. */
+int ad_media_nal_damaged(const AVCodecParameters *par, const uint8_t *p, int size);
 /* Opens v->dec_st (single-threaded, and showing the pictures libav's H.264
  * decoder counts as not recovered) when absent (video_open.c). */
 AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err);

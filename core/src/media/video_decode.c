@@ -4,7 +4,11 @@
  * the decoder, send packets from there and take each picture's timestamp
  * back to its frame number; the picture whose number is N is the answer.
  * A picture past N before N came out, a damaged picture, or the end of the
- * stream first are errors naming the frame — never another frame. */
+ * stream first are errors naming the frame — never another frame.
+ * Damage is what the decoder returns or flags, what it logs about this
+ * video (a missing reference: H.264's frame num gap, HEVC's "could not find
+ * ref"), and packets that break the byte rules of H.264 / HEVC
+ * (nal_check.c): libav's decoders show such pictures without a word. */
 #include "media_private.h"
 
 #include <stdlib.h>
@@ -162,6 +166,29 @@ static int expected_failure(const AdVideo *v, long d, unsigned long errors0, uns
   return mmco > mmco0 && errors - errors0 == mmco - mmco0;
 }
 
+/* The complaints libav logged about this video since the last look (any
+ * thread): 1 when they mean damage in packet d or before, d the last packet
+ * sent (or read past). An H.264 recovery point's
+ * first pictures draw "mmco" complaints and a frame num gap for the seek's
+ * key packet; its leading pictures lack their references: those are
+ * expected (single-threaded decoder there: logged while sending). */
+static int new_complaints(AdVideo *v, long d)
+{
+  unsigned long e = atomic_load(&v->log_errors), m = atomic_load(&v->log_mmco),
+                g = atomic_load(&v->log_gaps);
+  unsigned long de = e - v->seen_errors, dm = m - v->seen_mmco, dg = g - v->seen_gaps;
+  v->seen_errors = e;
+  v->seen_mmco = m;
+  v->seen_gaps = g;
+  if (d >= 0 && leading_after_recovery(v, d))
+    return 0;
+  if (d == v->seek_key)
+    dg = 0;
+  if (v->tolerate_to >= 0 && d < v->tolerate_to)
+    de -= dm;
+  return de > 0 || dg > 0;
+}
+
 /* Takes every picture the decoder has ready; 1 when `index` is in v->frame. */
 static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
                           int *rc_out, const char **why)
@@ -174,6 +201,11 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out || leading_after_recovery(v, v->dec_of[i]))
       continue;
     v->last_out = i;
+    /* a complaint from a frame thread since the last look: about a packet
+     * sent so far */
+    long last = v->next_pk > v->n_pk ? v->n_pk - 1 : v->next_pk - 1;
+    if (new_complaints(v, last) && last > v->bad_pk)
+      v->bad_pk = last;
     int damaged = v->frame->decode_error_flags != 0 ||
                   (v->frame->flags & AV_FRAME_FLAG_CORRUPT) != 0;
     if (damaged && v->dec_of[i] > v->bad_pk)
@@ -282,15 +314,36 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     v->dec->skip_frame = unwanted ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
     if (unwanted && v->pk[d].pres > v->skip_hi)
       v->skip_hi = v->pk[d].pres;
+    /* bytes no valid stream has: damage, even where the decoder would
+     * show a picture (the packet is still sent: the decoder's state stays
+     * in step, and what depends on it is refused by bad_pk) */
+    int broken = !leading_after_recovery(v, d) &&
+                 ad_media_nal_damaged(v->fmt->streams[v->stream]->codecpar, v->pkt->data,
+                                      v->pkt->size);
     unsigned long errors0, mmco0;
     ad_media_log_counts(&errors0, &mmco0);
+    if (new_complaints(v, d - 1) && d - 1 > v->bad_pk) /* from a frame thread: before d */
+      v->bad_pk = d - 1;
     rc = avcodec_send_packet(v->dec, v->pkt);
     v->n_sent++;
     av_packet_unref(v->pkt);
-    if (rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0)) {
+    int complained = new_complaints(v, d);
+    int failed = rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0);
+    if (broken || complained || failed) {
       v->bad_pk = d;
+      /* Every picture from the target's key frame on is refused now: stop
+       * (libav's HEVC decoder, fed on after such a packet, once crashed).
+       * A target in a later group starts again from its own key frame. */
       if (v->pk[d].pres == index)
-        return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+        return frame_error(v, index, err, failed   ? ad_media_strerror(rc, buf, sizeof buf)
+                                          : broken ? "its data hold bytes no valid stream has"
+                                                   : "the decoder reports damaged data");
+      if (v->key_of[index] <= d)
+        return frame_error(v, index, err, "damaged data, or a frame it depends on is damaged");
+      AdStatus s = seek_to(v, v->key_of[index], index, err);
+      if (s != AD_OK)
+        return s;
+      pending = 1;
     }
   }
 }

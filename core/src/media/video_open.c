@@ -16,15 +16,30 @@ static pthread_once_t quiet_once = PTHREAD_ONCE_INIT;
 
 static _Thread_local unsigned long log_errors, log_mmco;
 
-/* Prints nothing; counts the error messages of the calling thread. */
+/* Prints nothing; counts the error messages of the calling thread, and
+ * those of a video's decoder in the video (AdVideo.log_errors …: the
+ * decoder's opaque, which libav's frame threads copy with the context). */
 static void count_log(void *avcl, int level, const char *fmt, va_list vl)
 {
-  (void)avcl;
   (void)vl;
-  if (level > AV_LOG_ERROR || !fmt)
+  if (!fmt)
     return;
+  AdVideo *v = NULL;
+  if (avcl && *(const AVClass *const *)avcl == avcodec_get_class())
+    v = ((const AVCodecContext *)avcl)->opaque;
+  /* H.264: a reference picture missing from the stream (a debug note) */
+  if (v && strncmp(fmt, "Frame num gap", 13) == 0)
+    atomic_fetch_add(&v->log_gaps, 1);
+  if (level > AV_LOG_ERROR)
+    return;
+  int mmco = strncmp(fmt, "mmco", 4) == 0;
   log_errors++;
-  log_mmco += strncmp(fmt, "mmco", 4) == 0;
+  log_mmco += (unsigned long)mmco;
+  if (v) {
+    atomic_fetch_add(&v->log_errors, 1);
+    if (mmco)
+      atomic_fetch_add(&v->log_mmco, 1);
+  }
 }
 
 static void quiet_init(void)
@@ -140,9 +155,16 @@ static AdStatus make_decoder(AdVideo *v, const AVCodecParameters *par, int threa
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", v->path);
   char buf[128];
   int rc = avcodec_parameters_to_context(c, par);
+  /* libav 5.1's MPEG-4 part 2 decoder with frame threads aborts the
+   * process (an assertion in decode.c) on some damaged pictures when a
+   * detected error fails the picture (AV_EF_EXPLODE); ffmpeg itself does.
+   * Single-threaded it reports them: that decoder is light. */
+  if (par->codec_id == AV_CODEC_ID_MPEG4)
+    threads = 1;
   if (rc >= 0) {
     c->thread_count = threads;
     c->flags |= flags;
+    c->opaque = v; /* count_log's key to the video */
     /* a detected bitstream error fails the picture instead of being hidden */
     c->err_recognition |= AV_EF_EXPLODE | AV_EF_CRCCHECK | AV_EF_BITSTREAM | AV_EF_BUFFER;
     if (v->fmt)
@@ -294,6 +316,9 @@ AdStatus ad_video_open(const char *path, const AdVideoOptions *opt, AdVideo **ou
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
   }
   v->opt = o;
+  atomic_init(&v->log_errors, 0);
+  atomic_init(&v->log_mmco, 0);
+  atomic_init(&v->log_gaps, 0);
   v->next_pk = 0;
   v->last_out = -1;
   v->skip_hi = -1;

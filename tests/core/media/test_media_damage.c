@@ -1,0 +1,387 @@
+/* Damaged videos (media.h; video_decode.c): a frame is either the clean
+ * file's picture or an error naming the file and the frame — never another
+ * picture. Issue #11: "a frame that fails to decode in the middle of a file
+ * is reported as such, never as a wrong frame".
+ *
+ * Files: 64 × 48, 60 frames carrying their index as the block code, made by
+ * the ffmpeg program — x265 (closed and open GOP, B-frames), x264 (closed,
+ * open GOP, B-frames), MPEG-4 part 2 (B-frames) and MJPEG — then copied
+ * packet by packet (libavformat, the same container) with one packet
+ * damaged: bytes zeroed over its middle, a few bits flipped, cut to half its
+ * size, or lost. The damaged packet is a key packet or a reference picture
+ * in the middle of a group.
+ *
+ * Truth: the clean file read in order (every frame carries its own code).
+ * Each damaged copy is read in order and in a random order; every frame
+ * read as good must have the clean file's bytes (the same decoder: no
+ * tolerance), every other read must fail naming the file and the frame.
+ * Frames shown from the first key frame after the damaged packet on cannot
+ * depend on it: read in order they must be good, so refusing everything
+ * does not pass. Figures per codec and damage: good / damaged / wrong.
+ * The known limit: a few flipped bits inside the slice data of a stream
+ * with no checksum (H.264; HEVC without picture hash SEIs) decode to
+ * another picture without a word from the decoder — counted, not failed;
+ * the same flips in an HEVC stream with MD5 picture hashes must be caught;
+ * and a lost MPEG-4 part 2 key packet (no picture numbers in that syntax).
+ *
+ * Argument "quick" (the core suite): x265 and x264 closed GOP, all damages
+ * on the reference picture; the full run (slow suite) everything. */
+#include "ad_test.h"
+#include "media_test_util.h"
+
+#include <libavformat/avformat.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define W 64
+#define H 48
+#define N 60
+
+typedef enum { DMG_ZERO, DMG_FLIP, DMG_CUT, DMG_LOSE, DMG_COUNT } Damage;
+static const char *const damage_name[DMG_COUNT] = {"zeroed", "bits flipped", "cut", "lost"};
+
+typedef struct {
+  const char *name, *encoder, *args, *ext;
+  int quick;      /* in the quick run */
+  int flips_seen; /* 0: a few flipped bits in slice data pass unseen (no checksum in the
+                     stream: H.264, HEVC without picture hashes) — counted, not failed */
+  int loss_seen;  /* 0: a lost key packet passes unseen (MPEG-4 part 2: no picture
+                     numbers; the P pictures after it decode on the group before) */
+} Codec;
+
+static const Codec codecs[] = {
+    {"x265 closed GOP", "libx265",
+     "-c:v libx265 -x265-params log-level=error:keyint=20:min-keyint=20:scenecut=0:bframes=3:"
+     "open-gop=0",
+     "mp4", 1, 0, 1},
+    {"x265 open GOP", "libx265",
+     "-c:v libx265 -x265-params log-level=error:keyint=20:min-keyint=20:scenecut=0:bframes=3:"
+     "open-gop=1",
+     "mp4", 0, 0, 1},
+    {"x265 MD5 hashes", "libx265",
+     "-c:v libx265 -x265-params log-level=error:keyint=20:min-keyint=20:scenecut=0:bframes=3:"
+     "hash=1",
+     "mkv", 0, 1, 1},
+    {"x264 closed GOP", "libx264", "-c:v libx264 -g 20 -keyint_min 20 -sc_threshold 0 -bf 3",
+     "mp4", 1, 0, 1},
+    {"x264 open GOP", "libx264",
+     "-c:v libx264 -g 20 -keyint_min 20 -sc_threshold 0 -bf 3 -x264-params open-gop=1", "mkv",
+     0, 0, 1},
+    {"mpeg4 B-frames", "mpeg4", "-c:v mpeg4 -g 20 -bf 2 -q:v 4", "mp4", 0, 1, 0},
+    {"mjpeg", "mjpeg", "-c:v mjpeg -q:v 4", "avi", 0, 1, 1},
+};
+
+static int quick;
+
+/* Copies `in` to `out` (the same container), packet `target` of the video
+ * stream (decode order) damaged by `d`; 0 on success. */
+static int damage_copy(const char *in, const char *out, long target, Damage d)
+{
+  AVFormatContext *ic = NULL, *oc = NULL;
+  AVPacket *p = av_packet_alloc();
+  int rc = avformat_open_input(&ic, in, NULL, NULL);
+  if (rc >= 0)
+    rc = avformat_find_stream_info(ic, NULL);
+  int vs = rc >= 0 ? av_find_best_stream(ic, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0) : -1;
+  if (vs >= 0)
+    rc = avformat_alloc_output_context2(&oc, NULL, NULL, out);
+  AVStream *os = NULL;
+  if (vs >= 0 && rc >= 0 && (os = avformat_new_stream(oc, NULL))) {
+    rc = avcodec_parameters_copy(os->codecpar, ic->streams[vs]->codecpar);
+    os->codecpar->codec_tag = 0;
+    os->time_base = ic->streams[vs]->time_base;
+    if (rc >= 0)
+      rc = avio_open(&oc->pb, out, AVIO_FLAG_WRITE);
+    if (rc >= 0)
+      rc = avformat_write_header(oc, NULL);
+  } else {
+    rc = -1;
+  }
+  long n = 0;
+  int done = 0;
+  while (rc >= 0 && av_read_frame(ic, p) >= 0) {
+    if (p->stream_index != vs) {
+      av_packet_unref(p);
+      continue;
+    }
+    int keep = 1;
+    if (n++ == target) {
+      done = 1;
+      int a = p->size / 2, len = p->size / 4 > 4 ? p->size / 4 : 4;
+      if (d == DMG_ZERO)
+        memset(p->data + a, 0, (size_t)(a + len <= p->size ? len : p->size - a));
+      else if (d == DMG_FLIP)
+        for (int i = 0; i < 3; i++)
+          p->data[(p->size * (i + 2)) / 6] ^= (uint8_t)(0x11u << i);
+      else if (d == DMG_CUT)
+        av_shrink_packet(p, p->size / 2);
+      else
+        keep = 0;
+    }
+    p->stream_index = 0;
+    av_packet_rescale_ts(p, ic->streams[vs]->time_base, os->time_base);
+    p->pos = -1;
+    if (keep)
+      rc = av_write_frame(oc, p);
+    av_packet_unref(p);
+  }
+  if (rc >= 0)
+    rc = av_write_trailer(oc);
+  if (oc)
+    avio_closep(&oc->pb);
+  avformat_free_context(oc);
+  avformat_close_input(&ic);
+  av_packet_free(&p);
+  return rc >= 0 && done ? 0 : -1;
+}
+
+typedef struct {
+  unsigned char *rgb[N]; /* the clean decode, frame by frame */
+  int key[N];            /* 1 for a key frame */
+  long dec[N];           /* each frame's packet in decode order, −1 unknown */
+} Clean;
+
+/* The decode order of the packets of `path`: dec[frame] by pts rank. */
+static int decode_order(const char *path, long *dec)
+{
+  AVFormatContext *ic = NULL;
+  AVPacket *p = av_packet_alloc();
+  int64_t pts[N + 8];
+  long n = 0;
+  int rc = avformat_open_input(&ic, path, NULL, NULL);
+  if (rc >= 0)
+    rc = avformat_find_stream_info(ic, NULL);
+  int vs = rc >= 0 ? av_find_best_stream(ic, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0) : -1;
+  while (vs >= 0 && av_read_frame(ic, p) >= 0) {
+    if (p->stream_index == vs && n < N + 8)
+      pts[n++] = p->pts != AV_NOPTS_VALUE ? p->pts : p->dts;
+    av_packet_unref(p);
+  }
+  avformat_close_input(&ic);
+  av_packet_free(&p);
+  if (n != N)
+    return -1;
+  for (long d = 0; d < n; d++) {
+    long rank = 0;
+    for (long j = 0; j < n; j++)
+      rank += pts[j] < pts[d];
+    dec[rank] = d;
+  }
+  return 0;
+}
+
+static int read_clean(const char *path, Clean *c)
+{
+  AdVideo *v = NULL;
+  AdError err;
+  if (ad_video_open(path, NULL, &v, &err) != AD_OK) {
+    AD_CHECK_MSG(0, "%s", err.message);
+    return -1;
+  }
+  AD_CHECK_MSG(ad_video_info(v)->n_frames == N, "%s: %ld frames", path,
+               ad_video_info(v)->n_frames);
+  AdImageRGB *img = ad_image_rgb_new(W, H, 0);
+  long bad = 0;
+  for (long i = 0; i < N; i++) {
+    c->rgb[i] = malloc(3 * W * H);
+    AdStatus s = ad_video_read_rgb(v, i, img, &err);
+    AD_CHECK_MSG(s == AD_OK, "%s", err.message);
+    bad += s != AD_OK || mt_read_rgb(img) != i;
+    memcpy(c->rgb[i], img->pixels, 3 * W * H);
+    c->key[i] = ad_video_frame_is_key(v, i);
+  }
+  AD_CHECK_MSG(bad == 0, "%s: %ld frames not their own", path, bad);
+  ad_image_rgb_free(img);
+  ad_video_free(v);
+  return decode_order(path, c->dec) == 0 && bad == 0 ? 0 : -1;
+}
+
+typedef struct {
+  long good, damaged, wrong, must_fail_read, must_good_failed;
+  int refused; /* the file was refused at open */
+  int quiet;   /* do not print refused independent frames */
+} Tally;
+
+/* Reads frames order[0 … n−1] of `path` with one reader, against the clean
+ * decode; frame `hit` is the damaged packet's, must_good[i] marks frames
+ * that cannot depend on it. */
+static void read_all(const char *path, const Clean *c, const long *order, long n, long hit,
+                     const int *must_good, int lost, Tally *t)
+{
+  AdVideo *v = NULL;
+  AdError err;
+  if (ad_video_open(path, NULL, &v, &err) != AD_OK) {
+    /* refused whole (an AVI whose header counts the lost frame): no wrong
+     * picture either, if the reason names the file */
+    AD_CHECK_MSG(strstr(err.message, path) != NULL, "%s", err.message);
+    t->refused = 1;
+    t->damaged += n;
+    return;
+  }
+  AD_CHECK_MSG(ad_video_info(v)->n_frames == N, "%s: %ld frames", path,
+               ad_video_info(v)->n_frames);
+  AdImageRGB *img = ad_image_rgb_new(W, H, 0);
+  for (long k = 0; k < n && ad_video_info(v)->n_frames == N; k++) {
+    long i = order[k];
+    AdStatus s = ad_video_read_rgb(v, i, img, &err);
+    if (s == AD_OK) {
+      if (memcmp(img->pixels, c->rgb[i], 3 * W * H) == 0) {
+        t->good++;
+      } else {
+        t->wrong++;
+        if (t->wrong <= 3)
+          fprintf(stderr, "  %s: frame %ld read as a picture other than the clean one "
+                          "(its code: %ld)\n", path, i, mt_read_rgb(img));
+      }
+      t->must_fail_read += i == hit && lost;
+    } else {
+      t->damaged++;
+      char want[64];
+      snprintf(want, sizeof want, "frame %ld ", i);
+      AD_CHECK_MSG(err.frame == i && strstr(err.message, path) && strstr(err.message, want),
+                   "frame %ld: the error does not name the file and frame: %s", i,
+                   err.message);
+      t->must_good_failed += must_good[i];
+      if (must_good[i] && t->must_good_failed <= 3 && !t->quiet)
+        fprintf(stderr, "  %s: frame %ld cannot depend on the damage, but: %s\n", path, i,
+                err.message);
+    }
+  }
+  ad_image_rgb_free(img);
+  ad_video_free(v);
+}
+
+static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long *unseen_wrong)
+{
+  char clean[600], name[64], cmd[2000];
+  snprintf(name, sizeof name, "clean-%s.%s", cd->encoder, cd->ext);
+  for (char *q = name; *q; q++)
+    if (*q == ' ')
+      *q = '-';
+  mt_path(clean, sizeof clean, name);
+  snprintf(cmd, sizeof cmd, "-f rawvideo -pix_fmt rgb24 -s %dx%d -r 30 -i %s %s -pix_fmt %s "
+           "-an %s", W, H, raw, cd->args, strcmp(cd->encoder, "mjpeg") == 0 ? "yuvj420p" :
+           "yuv420p", clean);
+  if (mt_run_ffmpeg(cmd) != 0) {
+    AD_CHECK_MSG(0, "%s: ffmpeg failed", cd->name);
+    return 0;
+  }
+  Clean *c = calloc(1, sizeof *c);
+  if (read_clean(clean, c) != 0) {
+    for (long i = 0; i < N; i++)
+      free(c->rgb[i]);
+    free(c);
+    return 0;
+  }
+  /* the damaged packets: the key packet shown at 20 (or the first key at
+   * or after it), and the reference picture of the middle of that group
+   * (MJPEG: every frame is a key; frames 20 and 30) */
+  long key_frame = 20;
+  while (key_frame < N && !c->key[key_frame])
+    key_frame++;
+  long ref_frame = key_frame + 8 < N ? key_frame + 8 : N - 1;
+  /* a picture others refer to: for x264/x265 with B-frames the 4th frame
+   * of a mini-group is a P; take the decode order's packet right after the
+   * key's, the first forward reference */
+  long targets[2] = {c->dec[key_frame], c->dec[key_frame] + 1};
+  if (strcmp(cd->encoder, "mjpeg") == 0)
+    targets[1] = c->dec[ref_frame];
+  long n_files = 0;
+  for (int ti = 0; ti < 2; ti++) {
+    if (quick && ti == 0)
+      continue;
+    long target = targets[ti];
+    long hit = -1;
+    for (long i = 0; i < N; i++)
+      if (c->dec[i] == target)
+        hit = i;
+    /* frames that cannot depend on packet `target`: decoded before the key
+     * packet at or before it, or shown from the first key frame whose packet
+     * comes after it */
+    long key_before = 0, key_after = N;
+    for (long i = 0; i < N; i++) {
+      if (c->key[i] && c->dec[i] <= target && c->dec[i] >= key_before)
+        key_before = c->dec[i];
+      if (c->key[i] && c->dec[i] > target && i < key_after)
+        key_after = i;
+    }
+    int must_good[N];
+    for (long i = 0; i < N; i++)
+      must_good[i] = i >= key_after;
+    for (int d = 0; d < DMG_COUNT; d++) {
+      char dmg[600], dname[96];
+      snprintf(dname, sizeof dname, "d%d-%d-%s", ti, d, name);
+      mt_path(dmg, sizeof dmg, dname);
+      if (damage_copy(clean, dmg, target, (Damage)d) != 0) {
+        AD_CHECK_MSG(0, "%s: cannot write the damaged copy", dmg);
+        continue;
+      }
+      n_files++;
+      long order[N];
+      for (long i = 0; i < N; i++)
+        order[i] = i;
+      Tally seq = {0, 0, 0, 0, 0, 0, 0}, rnd = {0, 0, 0, 0, 0, 0, 1};
+      read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &seq);
+      mt_shuffle(order, N, (unsigned)(7 + d + 4 * ti));
+      read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &rnd);
+      int unseen = (d == DMG_FLIP && !cd->flips_seen) || (d == DMG_LOSE && !cd->loss_seen);
+      printf("  %-16s %-9s packet %2ld (frame %2ld), %-12s: in order %2ld good %2ld damaged "
+             "%2ld wrong; random %2ld / %2ld / %2ld%s\n", cd->name, ti ? "reference" : "key",
+             target, hit, damage_name[d], seq.good, seq.damaged, seq.wrong, rnd.good,
+             rnd.damaged, rnd.wrong, seq.refused ? " (refused at open)" :
+             unseen && seq.wrong + rnd.wrong ? " (known limit)" : "");
+      if (unseen)
+        *unseen_wrong += seq.wrong + rnd.wrong;
+      else
+        AD_CHECK_MSG(seq.wrong == 0 && rnd.wrong == 0, "%s, %s packet %ld %s: %ld + %ld wrong "
+                     "pictures", cd->name, ti ? "reference" : "key", target, damage_name[d],
+                     seq.wrong, rnd.wrong);
+      /* in order only: a random read that goes on from a damaged group into
+       * the next may refuse a frame there (x264 open GOP, key lost: 1 of 60) */
+      AD_CHECK_MSG(seq.must_good_failed == 0,
+                   "%s, %s %s: %ld frames independent of the damage refused", cd->name,
+                   ti ? "reference" : "key", damage_name[d], seq.must_good_failed);
+      AD_CHECK_MSG(seq.must_fail_read == 0 && rnd.must_fail_read == 0,
+                   "%s: the lost frame %ld was read", cd->name, hit);
+      if (!unseen)
+        *total_wrong += seq.wrong + rnd.wrong;
+    }
+  }
+  for (long i = 0; i < N; i++)
+    free(c->rgb[i]);
+  free(c);
+  return n_files;
+}
+
+static void test_damage_matrix(void)
+{
+  if (!mt_ffmpeg()) {
+    printf("SKIP: no ffmpeg program\n");
+    return;
+  }
+  char raw[600];
+  AD_CHECK(mt_write_raw(mt_path(raw, sizeof raw, "dmg.rgb"), W, H, N, 0) == 0);
+  long files = 0, wrong = 0, unseen = 0;
+  for (size_t k = 0; k < sizeof codecs / sizeof codecs[0]; k++) {
+    if (quick && !codecs[k].quick)
+      continue;
+    if (!mt_have_encoder(codecs[k].encoder)) {
+      printf("  (no %s: %s skipped)\n", codecs[k].encoder, codecs[k].name);
+      continue;
+    }
+    files += run_codec(&codecs[k], raw, &wrong, &unseen);
+  }
+  printf("  %ld damaged files, %ld wrong pictures; %ld more in the known limits (bits flipped "
+         "in slice data without checksums, an MPEG-4 key packet lost)\n", files, wrong, unseen);
+  AD_CHECK(files > 0);
+}
+
+int main(int argc, char **argv)
+{
+  quick = argc > 1 && strcmp(argv[1], "quick") == 0;
+  AD_TEST_RUN(test_damage_matrix);
+  mt_cleanup();
+  return ad_test_finish();
+}
