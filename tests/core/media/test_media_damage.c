@@ -4,8 +4,9 @@
  * is reported as such, never as a wrong frame".
  *
  * Files: 64 × 48, 60 frames carrying their index as the block code, made by
- * the ffmpeg program — x265 (closed and open GOP, B-frames), x264 (closed,
- * open GOP, B-frames), MPEG-4 part 2 (B-frames) and MJPEG — then copied
+ * the ffmpeg program — x265 (closed and open GOP, B-frames; MP4, and MKV
+ * with MD5 picture hashes), x264 (closed, open GOP, B-frames; MP4, MKV and
+ * MPEG-TS: Annex B), MPEG-4 part 2 (B-frames, MP4) and MJPEG (AVI) — copied
  * packet by packet (libavformat, the same container) with one packet
  * damaged: bytes zeroed over its middle, a few bits flipped, cut to half its
  * size, or lost. The damaged packet is a key packet or a reference picture
@@ -69,6 +70,8 @@ static const Codec codecs[] = {
     {"x264 open GOP", "libx264",
      "-c:v libx264 -g 20 -keyint_min 20 -sc_threshold 0 -bf 3 -x264-params open-gop=1", "mkv",
      0, 0, 1},
+    {"x264 MPEG-TS", "libx264", "-c:v libx264 -g 20 -keyint_min 20 -sc_threshold 0 -bf 3",
+     "ts", 0, 0, 1},
     {"mpeg4 B-frames", "mpeg4", "-c:v mpeg4 -g 20 -bf 2 -q:v 4", "mp4", 0, 1, 0},
     {"mjpeg", "mjpeg", "-c:v mjpeg -q:v 4", "avi", 0, 1, 1},
 };
