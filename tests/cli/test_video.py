@@ -109,6 +109,46 @@ def ffmpeg(*args):
                    check=True)
 
 
+def damaged_frame(tmp, mp4):
+    """A copy of the MP4 with zeros over the middle of one picture's packet
+    (a lost disk sector): that frame exits 1 naming the file, the frame and
+    the reason, writes nothing; a frame of a later group still reads. (HEVC:
+    libav's decoder says nothing of such zeros; ArmDyn used to write the
+    picture before it again.)"""
+    probe = shutil.which("ffprobe")
+    if not probe:
+        print("(no ffprobe: the damaged frame is not checked)")
+        return
+    rows = subprocess.run([probe, "-v", "error", "-select_streams", "v:0", "-show_entries",
+                           "packet=pts,pos,size,flags", "-of", "csv=p=0", mp4],
+                          capture_output=True, text=True, check=True).stdout.split()
+    pk = [dict(zip(("pts", "size", "pos", "flags"), r.split(","))) for r in rows]
+    ranks = sorted(int(p["pts"]) for p in pk)
+    # the first packet after the second key packet that is not a key: a P picture
+    keys = [k for k, p in enumerate(pk) if "K" in p["flags"]]
+    target = pk[keys[1] + 1]
+    frame = ranks.index(int(target["pts"]))
+    data = bytearray(open(mp4, "rb").read())
+    pos, size = int(target["pos"]), int(target["size"])
+    data[pos + size // 2:pos + size // 2 + max(8, size // 4)] = bytes(max(8, size // 4))
+    bad = os.path.join(tmp, "zeroed-" + os.path.basename(mp4))
+    open(bad, "wb").write(bytes(data))
+    out = os.path.join(tmp, "damaged.png")
+    if os.path.exists(out):
+        os.remove(out)
+    r = run("video", "frame", bad, "--index", str(frame), "--out", out)
+    check(r.returncode == 1 and bad in r.stderr and ("frame %d " % frame) in r.stderr
+          and "does not decode" in r.stderr and r.stdout == "",
+          "damaged frame %d: exit %d, stderr %r" % (frame, r.returncode, r.stderr))
+    check(not os.path.exists(out), "damaged frame: no file written")
+    later = N - 2
+    r = run("video", "frame", bad, "--index", str(later), "--out", out)
+    check(r.returncode == 0, "frame %d after the damage: exit %d %r" % (later, r.returncode, r.stderr))
+    if r.returncode == 0:
+        w, h, px = read_png_rgb(out)
+        check(read_code(w, h, grey_of(b"P6", px)) == later, "frame %d after the damage: its code" % later)
+
+
 def main():
     if not FFMPEG:
         print("SKIP: the ffmpeg program is not installed")
@@ -216,6 +256,16 @@ def main():
         check(r.returncode == 1 and "nodir" in r.stderr, "unwritable output: %r" % r.stderr)
         r = run("video", "--help")
         check(r.returncode == 0 and "video info FILE [--csv]" in r.stdout, "help")
+        for name, enc in (("h264-b.mp4", None), ("hevc.mp4", "libx265")):
+            path = os.path.join(tmp, name)
+            if enc:
+                try:
+                    ffmpeg(*src, "-c:v", enc, "-x265-params", "log-level=error:keyint=12:bframes=3",
+                           "-pix_fmt", "yuv420p", path)
+                except subprocess.CalledProcessError:
+                    print("(no %s: its damaged frame is not checked)" % enc)
+                    continue
+            damaged_frame(tmp, path)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return check.summary()
