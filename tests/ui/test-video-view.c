@@ -5,7 +5,8 @@
  * shows source pixel (i, j)), clicks reported in full-resolution image
  * pixels at several zooms and pans, zoom about the cursor keeps the point
  * under it, fast frame requests end on the last one asked, a frame that
- * fails is named, dragging a point, and the overlay colours (Okabe–Ito)
+ * fails is named (the frame before not left under the message), dragging
+ * a point, and the overlay colours (Okabe–Ito)
  * drawn where the points are; frames read ahead in the direction of the
  * step and kept (stepping back and forth reads nothing again); a source
  * that scales itself (as the video source does) is read at the view's
@@ -246,6 +247,13 @@ static void test_video_view(void)
   ad_video_view_set_frame(v, 13);
   ui_test_spin_for(0.3);
   AD_CHECK(ad_video_view_get_shown_frame(v) == -1);
+  /* …and the frame before is not left on the screen under the message */
+  AD_CHECK(ad_video_view_get_frame_surface(v) == NULL);
+  shot = draw_widget(w);
+  guint32 under = vv_test_pixel(shot, 101, 81); /* image pixel (50, 40) at 2× */
+  AD_CHECK_MSG(under != pattern(N_FRAMES - 1, 50, 40), "frame %d still drawn after frame 13 "
+               "failed", N_FRAMES - 1);
+  cairo_surface_destroy(shot);
   ad_video_view_set_frame(v, 14);
   AD_CHECK(vv_test_wait_frame(v, 14, 5.0));
 

@@ -239,6 +239,10 @@ static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)
     g_free(self->error);
     self->error = g_strdup(error->message);
     self->shown = -1;
+    /* the frame before must not stay under the message: it would pass for
+     * the frame asked (a damaged frame is named, never shown as another) */
+    g_clear_pointer(&self->frame, cairo_surface_destroy);
+    g_clear_pointer(&self->scaled, cairo_surface_destroy);
     g_clear_error(&error);
     gtk_widget_queue_draw(GTK_WIDGET(self));
   }
