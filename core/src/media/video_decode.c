@@ -72,7 +72,11 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
 {
   /* A recovery point: its first pictures draw the decoder's complaints
    * about pictures before it (tolerate_to), which stop frame threads for
-   * good: such a start is decoded single-threaded. */
+   * good: such a start is decoded single-threaded.
+   * The decoder in use is flushed first (its frame threads finish what
+   * they were decoding, and may still complain): complaints from before the
+   * seek are about pictures no longer wanted. */
+  avcodec_flush_buffers(v->dec);
   v->dec = v->dec_mt;
   v->tolerate_to = -1;
   if (v->pk[k].recovery) {
@@ -85,6 +89,9 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
       v->tolerate_to++;
   }
   avcodec_flush_buffers(v->dec);
+  v->seen_errors = atomic_load(&v->log_errors);
+  v->seen_mmco = atomic_load(&v->log_mmco);
+  v->seen_gaps = atomic_load(&v->log_gaps);
   v->n_seeks++;
   v->last_out = -1;
   v->bad_pk = -1;
@@ -204,8 +211,15 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     /* a complaint from a frame thread since the last look: about a packet
      * sent so far */
     long last = v->next_pk > v->n_pk ? v->n_pk - 1 : v->next_pk - 1;
-    if (new_complaints(v, last) && last > v->bad_pk)
-      v->bad_pk = last;
+    if (new_complaints(v, last)) {
+      if (last > v->bad_pk)
+        v->bad_pk = last;
+      if (v->bad_pk >= v->key_of[index]) { /* the target may depend on it: stop */
+        *why = "damaged data, or a frame it depends on is damaged";
+        *rc_out = AVERROR_INVALIDDATA;
+        return 0;
+      }
+    }
     int damaged = v->frame->decode_error_flags != 0 ||
                   (v->frame->flags & AV_FRAME_FLAG_CORRUPT) != 0;
     if (damaged && v->dec_of[i] > v->bad_pk)
@@ -315,20 +329,28 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     if (unwanted && v->pk[d].pres > v->skip_hi)
       v->skip_hi = v->pk[d].pres;
     /* bytes no valid stream has: damage, even where the decoder would
-     * show a picture (the packet is still sent: the decoder's state stays
-     * in step, and what depends on it is refused by bad_pk) */
+     * show a picture; not sent (what depends on it is refused by bad_pk,
+     * and the read stops or seeks below) */
     int broken = !leading_after_recovery(v, d) &&
                  ad_media_nal_damaged(v->fmt->streams[v->stream]->codecpar, v->pkt->data,
                                       v->pkt->size);
-    unsigned long errors0, mmco0;
-    ad_media_log_counts(&errors0, &mmco0);
-    if (new_complaints(v, d - 1) && d - 1 > v->bad_pk) /* from a frame thread: before d */
+    /* a complaint from a frame thread since the last look: about a packet
+     * before d */
+    int before = new_complaints(v, d - 1);
+    if (before && d - 1 > v->bad_pk)
       v->bad_pk = d - 1;
-    rc = avcodec_send_packet(v->dec, v->pkt);
-    v->n_sent++;
+    int complained = 0, failed = 0;
+    if (!broken) {
+      unsigned long errors0, mmco0;
+      ad_media_log_counts(&errors0, &mmco0);
+      rc = avcodec_send_packet(v->dec, v->pkt);
+      v->n_sent++;
+      complained = new_complaints(v, d);
+      failed = rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0);
+    }
     av_packet_unref(v->pkt);
-    int complained = new_complaints(v, d);
-    int failed = rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0);
+    if (before && !(broken || complained || failed) && v->key_of[index] <= d - 1)
+      return frame_error(v, index, err, "damaged data, or a frame it depends on is damaged");
     if (broken || complained || failed) {
       v->bad_pk = d;
       /* Every picture from the target's key frame on is refused now: stop
