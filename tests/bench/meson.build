@@ -76,6 +76,13 @@ bench_targets += executable('bench-media', 'bench_media.c', dependencies: media_
 bench_targets += executable('bench-media-opengop', 'bench_media_opengop.c',
   dependencies: media_dep, build_by_default: false)
 
+# video-tracking: the damage matrix (every codec, damage and packet: good /
+# refused / wrong reads; the core suite's core-media-damage runs a part)
+bench_targets += executable('bench-media-damage', files('../core/media/test_media_damage.c'),
+  include_directories: [test_inc, include_directories('../../core/src/media')],
+  link_with: media_test_util, dependencies: media_dep, c_args: media_test_args,
+  build_by_default: false)
+
 # results (issue 13): metrics of a 10 s trial
 bench_targets += executable('bench-metrics', 'bench_metrics.c', dependencies: core_dep,
   build_by_default: false)

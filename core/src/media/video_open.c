@@ -167,6 +167,12 @@ static AdStatus make_decoder(AdVideo *v, const AVCodecParameters *par, int threa
     c->opaque = v; /* count_log's key to the video */
     /* a detected bitstream error fails the picture instead of being hidden */
     c->err_recognition |= AV_EF_EXPLODE | AV_EF_CRCCHECK | AV_EF_BITSTREAM | AV_EF_BUFFER;
+    /* libav 5.1's HEVC decoder with frame threads, failing a picture whose
+     * MD5 picture hash does not match (explode), crashes on the next packet
+     * (a reference without its buffer): for HEVC such errors are logged
+     * only, and the log is the damage (count_log, video_decode.c) */
+    if (par->codec_id == AV_CODEC_ID_HEVC)
+      c->err_recognition &= ~AV_EF_EXPLODE;
     if (v->fmt)
       c->pkt_timebase = v->fmt->streams[v->stream]->time_base;
     rc = avcodec_open2(c, codec, NULL);

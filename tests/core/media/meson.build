@@ -40,11 +40,10 @@ endforeach
 # Damaged files (one packet zeroed, bits flipped, cut or lost; x265, x264,
 # MPEG-4, MJPEG, open and closed GOP): a read gives the clean file's picture
 # or an error naming the frame, never another picture. The core suite runs
-# x265 and x264 closed GOP; the slow suite the whole matrix.
+# x265 and x264 closed GOP; the whole matrix is tests/bench's
+# bench-media-damage (the same program without "quick").
 media_damage = executable('test-core-media-damage', 'test_media_damage.c',
   include_directories: [test_inc, include_directories('../../../core/src/media')],
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
 test('core-media-damage', media_damage, args: ['quick'], suite: 'core', env: test_env,
   timeout: 120)
-test('core-media-damage-all', media_damage, suite: ['core', 'slow'], env: test_env,
-  timeout: 300)

@@ -25,8 +25,10 @@
  * the same flips in an HEVC stream with MD5 picture hashes must be caught;
  * and a lost MPEG-4 part 2 key packet (no picture numbers in that syntax).
  *
- * Argument "quick" (the core suite): x265 and x264 closed GOP, all damages
- * on the reference picture; the full run (slow suite) everything. */
+ * Argument "quick" (the core suite, core-media-damage): x265 and x264
+ * closed GOP, all damages on the reference picture (under valgrind, with
+ * ARMDYN_TRACK_QUICK set: read in order only); without it (the
+ * benchmark bench-media-damage, tests/bench) the whole matrix. */
 #include "ad_test.h"
 #include "media_test_util.h"
 
@@ -77,6 +79,7 @@ static const Codec codecs[] = {
 };
 
 static int quick;
+static int memcheck; /* ARMDYN_TRACK_QUICK set (scripts/test.sh's valgrind lane): in order only */
 
 /* Copies `in` to `out` (the same container), packet `target` of the video
  * stream (decode order) damaged by `d`; 0 on success. */
@@ -328,7 +331,8 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
       Tally seq = {0, 0, 0, 0, 0, 0, 0}, rnd = {0, 0, 0, 0, 0, 0, 1};
       read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &seq);
       mt_shuffle(order, N, (unsigned)(7 + d + 4 * ti));
-      read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &rnd);
+      if (!memcheck)
+        read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &rnd);
       int unseen = (d == DMG_FLIP && !cd->flips_seen) || (d == DMG_LOSE && !cd->loss_seen);
       printf("  %-16s %-9s packet %2ld (frame %2ld), %-12s: in order %2ld good %2ld damaged "
              "%2ld wrong; random %2ld / %2ld / %2ld%s\n", cd->name, ti ? "reference" : "key",
@@ -384,6 +388,7 @@ static void test_damage_matrix(void)
 int main(int argc, char **argv)
 {
   quick = argc > 1 && strcmp(argv[1], "quick") == 0;
+  memcheck = quick && getenv("ARMDYN_TRACK_QUICK") != NULL;
   AD_TEST_RUN(test_damage_matrix);
   mt_cleanup();
   return ad_test_finish();
