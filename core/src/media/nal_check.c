@@ -11,7 +11,8 @@
  *    (emulation prevention, H.264 §7.4.1, HEVC §7.4.2), and its last byte is
  *    not 00;
  *  - the forbidden_zero_bit of each NAL unit header is 0;
- *  - length-prefixed units (MP4, MKV: avcC / hvcC) fill the packet exactly.
+ *  - length-prefixed units (MP4, MKV: avcC / hvcC) fill the packet, but for
+ *    zero padding after the last one.
  * Annex B packets (MPEG-TS, raw streams) split at start codes: a run of
  * zeros may only end in a start code (00 … 00 01), the escape 03 (after
  * exactly two zeros) or the end of the packet.
@@ -57,10 +58,22 @@ static int bad_annex_b(const uint8_t *p, long n)
   return 0;
 }
 
+/* 1 when p[i … n−1] are all zeros. */
+static int zero_tail(const uint8_t *p, long i, long n)
+{
+  while (i < n && p[i] == 0)
+    i++;
+  return i == n;
+}
+
 static int bad_length_prefixed(const uint8_t *p, long n, int len_size)
 {
   long i = 0;
   while (i < n) {
+    /* zeros after the last whole unit: padding some muxers write, not a
+     * unit (zeros over a unit's own bytes are caught inside it) */
+    if (i > 0 && zero_tail(p, i, n))
+      return 0;
     if (n - i < len_size)
       return 1;
     unsigned long len = 0;

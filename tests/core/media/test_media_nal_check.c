@@ -4,9 +4,10 @@
  * Annex B (start codes, leading and trailing zeros). The truth is the
  * standards' rules (H.264 §7.4.1, B.1; HEVC §7.4.2, B.2): 00 00 00/01/02
  * never inside a unit, a unit never ends in 00, forbidden_zero_bit 0,
- * lengths fill the packet. Every valid packet must pass (a false alarm
- * refuses a good frame), every broken one must be caught, and a run of
- * three zeros written anywhere inside a valid unit must be caught. */
+ * lengths fill the packet (zero padding after the last unit allowed).
+ * Every valid packet must pass (a false alarm refuses a good frame), every
+ * broken one must be caught, and a run of three zeros written anywhere
+ * inside a valid unit must be caught. */
 #include "ad_test.h"
 #include "media_private.h"
 
@@ -122,11 +123,20 @@ static void check_codec(enum AVCodecID id, const uint8_t *unit, int un, const ch
       AD_CHECK_MSG(damaged(p, buf, n), "%s len %d: a unit ending in 00 passed", name, ls);
       n = build(buf, ls, units, lens, 1);
       AD_CHECK_MSG(damaged(p, buf, n - 1), "%s len %d: a cut unit passed", name, ls);
-      memset(buf + n, 0, (size_t)ls);
-      AD_CHECK_MSG(ls == 1 || damaged(p, buf, n + ls - 1), "%s len %d: a cut length field passed",
-                   name, ls);
-      AD_CHECK_MSG(damaged(p, buf, n + ls), "%s len %d: a unit of length 0 passed", name, ls);
+      memset(buf + n, 0, (size_t)ls + 8);
+      AD_CHECK_MSG(!damaged(p, buf, n + ls + 5), "%s len %d: zero padding after the units "
+                   "refused", name, ls);
+      if (ls > 1) { /* a length field cut by the packet's end */
+        buf[n + ls - 2] = 0x01;
+        AD_CHECK_MSG(damaged(p, buf, n + ls - 1), "%s len %d: a cut length field passed", name,
+                     ls);
+        buf[n + ls - 2] = 0;
+      }
+      buf[n + ls] = 0x65; /* a length of 0, then data */
+      AD_CHECK_MSG(damaged(p, buf, n + ls + 2), "%s len %d: a unit of length 0 passed", name, ls);
       AD_CHECK_MSG(!damaged(p, buf, n), "%s len %d: one valid unit refused", name, ls);
+      static const uint8_t zeros[8] = {0};
+      AD_CHECK_MSG(damaged(p, zeros, 8), "%s len %d: a packet of zeros passed", name, ls);
     } else {
       /* Annex B: zeros ending in a byte other than 01 / 03; 00 00 00 03 */
       static const uint8_t bad1[] = {0, 0, 0, 1, 0x65, 0x88, 0, 0, 0, 0, 0x37, 0x80};
