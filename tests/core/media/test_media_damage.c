@@ -13,7 +13,9 @@
  * in the middle of a group.
  *
  * Truth: the clean file read in order (every frame carries its own code).
- * Each damaged copy is read in order and in a random order; every frame
+ * Each damaged copy is read in order, in a random order and backwards
+ * (ad_video_read_grey_backward: pictures through the decoder's callback,
+ * compared in grey; it stops at the first refused frame); every frame
  * read as good must have the clean file's bytes (the same decoder: no
  * tolerance), every other read must fail naming the file and the frame.
  * Frames shown from the first key frame after the damaged packet on cannot
@@ -145,6 +147,7 @@ static int damage_copy(const char *in, const char *out, long target, Damage d)
 
 typedef struct {
   unsigned char *rgb[N]; /* the clean decode, frame by frame */
+  unsigned char *grey[N];
   int key[N];            /* 1 for a key frame */
   long dec[N];           /* each frame's packet in decode order, −1 unknown */
 } Clean;
@@ -198,6 +201,13 @@ static int read_clean(const char *path, Clean *c)
     memcpy(c->rgb[i], img->pixels, 3 * W * H);
     c->key[i] = ad_video_frame_is_key(v, i);
   }
+  AdImage8 *g = ad_image8_new(W, H, 0);
+  for (long i = 0; i < N; i++) {
+    c->grey[i] = malloc(W * H);
+    AD_CHECK(ad_video_read_grey(v, i, g, &err) == AD_OK);
+    memcpy(c->grey[i], g->pixels, W * H);
+  }
+  ad_image8_free(g);
   AD_CHECK_MSG(bad == 0, "%s: %ld frames not their own", path, bad);
   ad_image_rgb_free(img);
   ad_video_free(v);
@@ -259,6 +269,43 @@ static void read_all(const char *path, const Clean *c, const long *order, long n
   ad_video_free(v);
 }
 
+typedef struct {
+  const Clean *c;
+  long given, wrong, expect;
+} Back;
+
+static AdStatus back_seen(void *user, long index, const AdImage8 *g, AdError *err)
+{
+  (void)err;
+  Back *b = user;
+  b->given++;
+  b->wrong += index != b->expect || memcmp(g->pixels, b->c->grey[index], W * H) != 0;
+  b->expect = index - 1;
+  return AD_OK;
+}
+
+/* The backward reader (blocks decoded forwards, pictures handed out by the
+ * decoder's callback) over the whole damaged file: every frame handed out
+ * is the clean one, in order from the last; where it stops, the error
+ * names the next frame; it gets at least down to key_after. Returns the
+ * wrong frames. */
+static long read_backward(const char *path, const Clean *c, long key_after)
+{
+  AdVideo *v = NULL;
+  AdError err;
+  if (ad_video_open(path, NULL, &v, &err) != AD_OK)
+    return 0; /* refused at open: read_all counted it */
+  Back b = {c, 0, 0, N - 1};
+  AdStatus s = ad_video_read_grey_backward(v, 0, N - 1, 64, back_seen, &b, &err);
+  AD_CHECK_MSG(s == AD_OK || (err.frame == b.expect && strstr(err.message, path)),
+               "%s backwards: stopped after frame %ld with: %s", path, b.expect + 1,
+               err.message);
+  AD_CHECK_MSG(b.expect < key_after, "%s backwards: stopped at frame %ld, before the key frame "
+               "%ld after the damage", path, b.expect, key_after);
+  ad_video_free(v);
+  return b.wrong;
+}
+
 static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long *unseen_wrong)
 {
   char clean[600], name[64], cmd[2000];
@@ -276,8 +323,10 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
   }
   Clean *c = calloc(1, sizeof *c);
   if (read_clean(clean, c) != 0) {
-    for (long i = 0; i < N; i++)
+    for (long i = 0; i < N; i++) {
       free(c->rgb[i]);
+      free(c->grey[i]);
+    }
     free(c);
     return 0;
   }
@@ -331,8 +380,11 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
       Tally seq = {0, 0, 0, 0, 0, 0, 0}, rnd = {0, 0, 0, 0, 0, 0, 1};
       read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &seq);
       mt_shuffle(order, N, (unsigned)(7 + d + 4 * ti));
-      if (!memcheck)
+      long back_wrong = 0;
+      if (!memcheck) {
         read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &rnd);
+        back_wrong = read_backward(dmg, c, key_after);
+      }
       int unseen = (d == DMG_FLIP && !cd->flips_seen) || (d == DMG_LOSE && !cd->loss_seen);
       printf("  %-16s %-9s packet %2ld (frame %2ld), %-12s: in order %2ld good %2ld damaged "
              "%2ld wrong; random %2ld / %2ld / %2ld%s\n", cd->name, ti ? "reference" : "key",
@@ -340,11 +392,12 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
              rnd.damaged, rnd.wrong, seq.refused ? " (refused at open)" :
              unseen && seq.wrong + rnd.wrong ? " (known limit)" : "");
       if (unseen)
-        *unseen_wrong += seq.wrong + rnd.wrong;
+        *unseen_wrong += seq.wrong + rnd.wrong + back_wrong;
       else
-        AD_CHECK_MSG(seq.wrong == 0 && rnd.wrong == 0, "%s, %s packet %ld %s: %ld + %ld wrong "
-                     "pictures", cd->name, ti ? "reference" : "key", target, damage_name[d],
-                     seq.wrong, rnd.wrong);
+        AD_CHECK_MSG(seq.wrong == 0 && rnd.wrong == 0 && back_wrong == 0,
+                     "%s, %s packet %ld %s: %ld + %ld wrong pictures, %ld backwards", cd->name,
+                     ti ? "reference" : "key", target, damage_name[d], seq.wrong, rnd.wrong,
+                     back_wrong);
       /* in order only: a random read that goes on from a damaged group into
        * the next may refuse a frame there (x264 open GOP, key lost: 1 of 60) */
       AD_CHECK_MSG(seq.must_good_failed == 0,
@@ -353,11 +406,13 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
       AD_CHECK_MSG(seq.must_fail_read == 0 && rnd.must_fail_read == 0,
                    "%s: the lost frame %ld was read", cd->name, hit);
       if (!unseen)
-        *total_wrong += seq.wrong + rnd.wrong;
+        *total_wrong += seq.wrong + rnd.wrong + back_wrong;
     }
   }
-  for (long i = 0; i < N; i++)
+  for (long i = 0; i < N; i++) {
     free(c->rgb[i]);
+    free(c->grey[i]);
+  }
   free(c);
   return n_files;
 }
