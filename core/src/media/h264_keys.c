@@ -11,66 +11,18 @@
  * after the recovery point in output order are correct when decoding
  * starts there). Only the first bytes of each NAL unit are read. */
 #include "media_private.h"
+#include "h264_bits.h"
 
 #include <string.h>
-
-/* A NAL unit's payload without its emulation-prevention bytes (00 00 03),
- * at most `cap` bytes; returns the length written. */
-static int unescape(const uint8_t *p, int size, uint8_t *out, int cap)
-{
-  int n = 0, zeros = 0;
-  for (int i = 0; i < size && n < cap; i++) {
-    if (zeros >= 2 && p[i] == 3) {
-      zeros = 0;
-      continue;
-    }
-    zeros = p[i] == 0 ? zeros + 1 : 0;
-    out[n++] = p[i];
-  }
-  return n;
-}
-
-typedef struct {
-  const uint8_t *b;
-  int n;    /* bytes */
-  long bit; /* next bit */
-} Bits;
-
-static int read_bit(Bits *r)
-{
-  if (r->bit >= 8L * r->n)
-    return -1;
-  int v = (r->b[r->bit >> 3] >> (7 - (r->bit & 7))) & 1;
-  r->bit++;
-  return v;
-}
-
-/* Exp-Golomb ue(v) (§9.1); −1 when the bits run out or it is too long. */
-static long read_ue(Bits *r)
-{
-  int zeros = 0, b;
-  while ((b = read_bit(r)) == 0)
-    if (++zeros > 30)
-      return -1;
-  if (b < 0)
-    return -1;
-  long v = 1;
-  for (int i = 0; i < zeros; i++) {
-    if ((b = read_bit(r)) < 0)
-      return -1;
-    v = (v << 1) | b;
-  }
-  return v - 1;
-}
 
 /* slice_type of a slice NAL (after its header byte), −1 unreadable. */
 static long slice_type(const uint8_t *p, int size)
 {
   uint8_t buf[32];
-  Bits r = {buf, unescape(p, size, buf, (int)sizeof buf), 0};
-  if (read_ue(&r) < 0) /* first_mb_in_slice */
+  AdH264Bits r = {buf, ad_h264_unescape(p, size, buf, (int)sizeof buf), 0};
+  if (ad_h264_read_ue(&r) < 0) /* first_mb_in_slice */
     return -1;
-  return read_ue(&r);
+  return ad_h264_read_ue(&r);
 }
 
 /* 1 when an SEI NAL (after its header byte) holds a recovery point with
@@ -78,7 +30,7 @@ static long slice_type(const uint8_t *p, int size)
 static int sei_recovery(const uint8_t *p, int size)
 {
   uint8_t buf[2048];
-  int n = unescape(p, size, buf, (int)sizeof buf);
+  int n = ad_h264_unescape(p, size, buf, (int)sizeof buf);
   for (int i = 0; i < n && buf[i] != 0x80;) { /* 0x80: rbsp trailing bits */
     long type = 0, len = 0;
     while (i < n && buf[i] == 0xff)
@@ -92,8 +44,8 @@ static int sei_recovery(const uint8_t *p, int size)
       break;
     len += buf[i++];
     if (type == 6) {
-      Bits r = {buf + i, n - i, 0};
-      long cnt = read_ue(&r);
+      AdH264Bits r = {buf + i, n - i, 0};
+      long cnt = ad_h264_read_ue(&r);
       return cnt == 0 ? 1 : 2;
     }
     i += (int)len;

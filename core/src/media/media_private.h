@@ -67,6 +67,8 @@ struct AdVideo {
    * (video_decode.c): errors, of those the "mmco" ones, and H.264 "frame
    * num gap" notes (a reference picture lost). */
   atomic_ulong log_errors, log_mmco, log_gaps;
+  int gaps_allowed;           /* H.264 whose SPS allows gaps in frame_num (h264_sps.c):
+                                 a frame num gap there is no damage */
   unsigned long seen_errors, seen_mmco, seen_gaps;
   int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
@@ -102,6 +104,9 @@ AdH264Key ad_h264_key_kind(const uint8_t *p, int size, int len_size);
 /* 1 when an H.264 or HEVC packet breaks the byte rules of every valid
  * stream (a zero-filled block, a cut unit; nal_check.c); 0 for other codecs. */
 int ad_media_nal_damaged(const AVCodecParameters *par, const uint8_t *p, int size);
+/* gaps_in_frame_num_value_allowed_flag of the H.264 SPS in a stream's
+ * extradata (avcC or Annex B): 1, 0, or −1 when not found (h264_sps.c). */
+int ad_h264_gaps_allowed(const uint8_t *extradata, int size);
 /* Opens v->dec_st (single-threaded, and showing the pictures libav's H.264
  * decoder counts as not recovered) when absent (video_open.c). */
 AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err);

@@ -189,7 +189,7 @@ static int new_complaints(AdVideo *v, long d)
   v->seen_gaps = g;
   if (d >= 0 && leading_after_recovery(v, d))
     return 0;
-  if (d == v->seek_key)
+  if (d == v->seek_key || v->gaps_allowed)
     dg = 0;
   if (v->tolerate_to >= 0 && d < v->tolerate_to)
     de -= dm;

@@ -286,6 +286,9 @@ static AdStatus open_file(AdVideo *v, AdError *err)
   AdStatus s = open_decoder(v, st->codecpar, err);
   if (s != AD_OK)
     return s;
+  if (st->codecpar->codec_id == AV_CODEC_ID_H264)
+    v->gaps_allowed =
+        ad_h264_gaps_allowed(st->codecpar->extradata, st->codecpar->extradata_size) == 1;
   return ad_media_index(v, err);
 }
 

@@ -32,6 +32,7 @@
  * ARMDYN_TRACK_QUICK set: read in order only); without it (the
  * benchmark bench-media-damage, tests/bench) the whole matrix. */
 #include "ad_test.h"
+#include "media_private.h"
 #include "media_test_util.h"
 
 #include <libavformat/avformat.h>
@@ -163,6 +164,12 @@ static int decode_order(const char *path, long *dec)
   if (rc >= 0)
     rc = avformat_find_stream_info(ic, NULL);
   int vs = rc >= 0 ? av_find_best_stream(ic, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0) : -1;
+  if (vs >= 0 && ic->streams[vs]->codecpar->codec_id == AV_CODEC_ID_H264) {
+    /* x264 allows no gaps in frame_num: its SPS, as avcC or Annex B, says so */
+    const AVCodecParameters *par = ic->streams[vs]->codecpar;
+    int gaps = ad_h264_gaps_allowed(par->extradata, par->extradata_size);
+    AD_CHECK_MSG(gaps == 0, "%s: the SPS's gaps flag read as %d", path, gaps);
+  }
   while (vs >= 0 && av_read_frame(ic, p) >= 0) {
     if (p->stream_index == vs && n < N + 8)
       pts[n++] = p->pts != AV_NOPTS_VALUE ? p->pts : p->dts;
