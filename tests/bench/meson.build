@@ -78,7 +78,8 @@ bench_targets += executable('bench-media-opengop', 'bench_media_opengop.c',
 
 # video-tracking: the damage matrix (every codec, damage and packet: good /
 # refused / wrong reads; the core suite's core-media-damage runs a part)
-bench_targets += executable('bench-media-damage', files('../core/media/test_media_damage.c'),
+bench_targets += executable('bench-media-damage',
+  files('../core/media/test_media_damage.c', '../core/media/media_damage_copy.c'),
   include_directories: [test_inc, include_directories('../../core/src/media')],
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args,
   build_by_default: false)

@@ -42,7 +42,7 @@ endforeach
 # or an error naming the frame, never another picture. The core suite runs
 # x265 and x264 closed GOP; the whole matrix is tests/bench's
 # bench-media-damage (the same program without "quick").
-media_damage = executable('test-core-media-damage', 'test_media_damage.c',
+media_damage = executable('test-core-media-damage', 'test_media_damage.c', 'media_damage_copy.c',
   include_directories: [test_inc, include_directories('../../../core/src/media')],
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
 test('core-media-damage', media_damage, args: ['quick'], suite: 'core', env: test_env,

@@ -33,6 +33,7 @@
  * benchmark bench-media-damage, tests/bench) the whole matrix. */
 #include "ad_test.h"
 #include "media_private.h"
+#include "media_damage_copy.h"
 #include "media_test_util.h"
 
 #include <libavformat/avformat.h>
@@ -45,8 +46,7 @@
 #define H 48
 #define N 60
 
-typedef enum { DMG_ZERO, DMG_FLIP, DMG_CUT, DMG_LOSE, DMG_COUNT } Damage;
-static const char *const damage_name[DMG_COUNT] = {"zeroed", "bits flipped", "cut", "lost"};
+static const char *const damage_name[MD_COUNT] = {"zeroed", "bits flipped", "cut", "lost"};
 
 typedef struct {
   const char *name, *encoder, *args, *ext;
@@ -83,68 +83,6 @@ static const Codec codecs[] = {
 
 static int quick;
 static int memcheck; /* ARMDYN_TRACK_QUICK set (scripts/test.sh's valgrind lane): in order only */
-
-/* Copies `in` to `out` (the same container), packet `target` of the video
- * stream (decode order) damaged by `d`; 0 on success. */
-static int damage_copy(const char *in, const char *out, long target, Damage d)
-{
-  AVFormatContext *ic = NULL, *oc = NULL;
-  AVPacket *p = av_packet_alloc();
-  int rc = avformat_open_input(&ic, in, NULL, NULL);
-  if (rc >= 0)
-    rc = avformat_find_stream_info(ic, NULL);
-  int vs = rc >= 0 ? av_find_best_stream(ic, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0) : -1;
-  if (vs >= 0)
-    rc = avformat_alloc_output_context2(&oc, NULL, NULL, out);
-  AVStream *os = NULL;
-  if (vs >= 0 && rc >= 0 && (os = avformat_new_stream(oc, NULL))) {
-    rc = avcodec_parameters_copy(os->codecpar, ic->streams[vs]->codecpar);
-    os->codecpar->codec_tag = 0;
-    os->time_base = ic->streams[vs]->time_base;
-    if (rc >= 0)
-      rc = avio_open(&oc->pb, out, AVIO_FLAG_WRITE);
-    if (rc >= 0)
-      rc = avformat_write_header(oc, NULL);
-  } else {
-    rc = -1;
-  }
-  long n = 0;
-  int done = 0;
-  while (rc >= 0 && av_read_frame(ic, p) >= 0) {
-    if (p->stream_index != vs) {
-      av_packet_unref(p);
-      continue;
-    }
-    int keep = 1;
-    if (n++ == target) {
-      done = 1;
-      int a = p->size / 2, len = p->size / 4 > 4 ? p->size / 4 : 4;
-      if (d == DMG_ZERO)
-        memset(p->data + a, 0, (size_t)(a + len <= p->size ? len : p->size - a));
-      else if (d == DMG_FLIP)
-        for (int i = 0; i < 3; i++)
-          p->data[(p->size * (i + 2)) / 6] ^= (uint8_t)(0x11u << i);
-      else if (d == DMG_CUT)
-        av_shrink_packet(p, p->size / 2);
-      else
-        keep = 0;
-    }
-    p->stream_index = 0;
-    av_packet_rescale_ts(p, ic->streams[vs]->time_base, os->time_base);
-    p->pos = -1;
-    if (keep)
-      rc = av_write_frame(oc, p);
-    av_packet_unref(p);
-  }
-  if (rc >= 0)
-    rc = av_write_trailer(oc);
-  if (oc)
-    avio_closep(&oc->pb);
-  avformat_free_context(oc);
-  avformat_close_input(&ic);
-  av_packet_free(&p);
-  return rc >= 0 && done ? 0 : -1;
-}
 
 typedef struct {
   unsigned char *rgb[N]; /* the clean decode, frame by frame */
@@ -372,11 +310,11 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
     int must_good[N];
     for (long i = 0; i < N; i++)
       must_good[i] = i >= key_after;
-    for (int d = 0; d < DMG_COUNT; d++) {
+    for (int d = 0; d < MD_COUNT; d++) {
       char dmg[600], dname[96];
       snprintf(dname, sizeof dname, "d%d-%d-%s", ti, d, name);
       mt_path(dmg, sizeof dmg, dname);
-      if (damage_copy(clean, dmg, target, (Damage)d) != 0) {
+      if (md_damage_copy(clean, dmg, target, (MdDamage)d) != 0) {
         AD_CHECK_MSG(0, "%s: cannot write the damaged copy", dmg);
         continue;
       }
@@ -385,14 +323,14 @@ static long run_codec(const Codec *cd, const char *raw, long *total_wrong, long 
       for (long i = 0; i < N; i++)
         order[i] = i;
       Tally seq = {0, 0, 0, 0, 0, 0, 0}, rnd = {0, 0, 0, 0, 0, 0, 1};
-      read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &seq);
+      read_all(dmg, c, order, N, hit, must_good, d == MD_LOSE, &seq);
       mt_shuffle(order, N, (unsigned)(7 + d + 4 * ti));
       long back_wrong = 0;
       if (!memcheck) {
-        read_all(dmg, c, order, N, hit, must_good, d == DMG_LOSE, &rnd);
+        read_all(dmg, c, order, N, hit, must_good, d == MD_LOSE, &rnd);
         back_wrong = read_backward(dmg, c, key_after);
       }
-      int unseen = (d == DMG_FLIP && !cd->flips_seen) || (d == DMG_LOSE && !cd->loss_seen);
+      int unseen = (d == MD_FLIP && !cd->flips_seen) || (d == MD_LOSE && !cd->loss_seen);
       printf("  %-16s %-9s packet %2ld (frame %2ld), %-12s: in order %2ld good %2ld damaged "
              "%2ld wrong; random %2ld / %2ld / %2ld%s\n", cd->name, ti ? "reference" : "key",
              target, hit, damage_name[d], seq.good, seq.damaged, seq.wrong, rnd.good,
