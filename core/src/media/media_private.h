@@ -129,6 +129,19 @@ AdStatus ad_media_index(AdVideo *v, AdError *err);
 AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
                          void *user, AdError *err);
 
+/* What counts as damage (video_damage.c). 1 for packet d when it is a
+ * leading picture of the last seek's key packet (after it in decode order,
+ * shown before it); the same after a seek to an H.264 recovery point. */
+int ad_media_leading(const AdVideo *v, long d);
+int ad_media_leading_after_recovery(const AdVideo *v, long d);
+/* 1 when packet d's failure is the one expected after a seek to a recovery
+ * point; errors0 / mmco0: this thread's counts before sending it. */
+int ad_media_expected_failure(const AdVideo *v, long d, unsigned long errors0,
+                              unsigned long mmco0);
+/* 1 when the complaints logged about this video since the last look mean
+ * damage in packet d (the last sent) or before. */
+int ad_media_new_complaints(AdVideo *v, long d);
+
 /* 1 when frame `index` is read by decoding on from the decoder's position,
  * without a seek (video_decode.c). */
 int ad_media_can_go_on(const AdVideo *v, long index);

@@ -141,61 +141,6 @@ static AdStatus frame_error(AdVideo *v, long index, AdError *err, const char *wh
   return s;
 }
 
-/* 1 for packet d when the last seek was to key packet seek_key and d is one
- * of its leading pictures (after it in decode order, shown before it). */
-static int leading(const AdVideo *v, long d)
-{
-  return v->seek_key >= 0 && d > v->seek_key && v->pk[d].ts < v->pk[v->seek_key].ts;
-}
-
-/* The same after a seek to an H.264 recovery point: such leading pictures
- * are decoded (later pictures' reference lists count them), never shown. */
-static int leading_after_recovery(const AdVideo *v, long d)
-{
-  return v->tolerate_to >= 0 && leading(v, d);
-}
-
-/* 1 when the failure of packet d's decoding is the expected one after a
- * seek to a recovery point: a leading picture (it lacks the group before,
- * and is never shown), or, before the next key packet, a picture whose only
- * complaints (errors/mmco: the thread's counts before and after) were
- * memory-management commands naming pictures before the seek — the
- * pictures shown from the recovery point on do not refer to those (H.264
- * §D.2.8), and come out undamaged. */
-static int expected_failure(const AdVideo *v, long d, unsigned long errors0, unsigned long mmco0)
-{
-  if (leading_after_recovery(v, d))
-    return 1;
-  if (v->tolerate_to < 0 || d >= v->tolerate_to)
-    return 0;
-  unsigned long errors, mmco;
-  ad_media_log_counts(&errors, &mmco);
-  return mmco > mmco0 && errors - errors0 == mmco - mmco0;
-}
-
-/* The complaints libav logged about this video since the last look (any
- * thread): 1 when they mean damage in packet d or before, d the last packet
- * sent (or read past). An H.264 recovery point's
- * first pictures draw "mmco" complaints and a frame num gap for the seek's
- * key packet; its leading pictures lack their references: those are
- * expected (single-threaded decoder there: logged while sending). */
-static int new_complaints(AdVideo *v, long d)
-{
-  unsigned long e = atomic_load(&v->log_errors), m = atomic_load(&v->log_mmco),
-                g = atomic_load(&v->log_gaps);
-  unsigned long de = e - v->seen_errors, dm = m - v->seen_mmco, dg = g - v->seen_gaps;
-  v->seen_errors = e;
-  v->seen_mmco = m;
-  v->seen_gaps = g;
-  if (d >= 0 && leading_after_recovery(v, d))
-    return 0;
-  if (d == v->seek_key || v->gaps_allowed)
-    dg = 0;
-  if (v->tolerate_to >= 0 && d < v->tolerate_to)
-    de -= dm;
-  return de > 0 || dg > 0;
-}
-
 /* Takes every picture the decoder has ready; 1 when `index` is in v->frame. */
 static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
                           int *rc_out, const char **why)
@@ -205,13 +150,14 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     int64_t ts = v->frame->pts != AV_NOPTS_VALUE ? v->frame->pts
                                                  : v->frame->best_effort_timestamp;
     long i = find_frame(v, ts);
-    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out || leading_after_recovery(v, v->dec_of[i]))
+    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out ||
+        ad_media_leading_after_recovery(v, v->dec_of[i]))
       continue;
     v->last_out = i;
     /* a complaint from a frame thread since the last look: about a packet
      * sent so far */
     long last = v->next_pk > v->n_pk ? v->n_pk - 1 : v->next_pk - 1;
-    if (new_complaints(v, last)) {
+    if (ad_media_new_complaints(v, last)) {
       if (last > v->bad_pk)
         v->bad_pk = last;
       if (v->bad_pk >= v->key_of[index]) { /* the target may depend on it: stop */
@@ -315,7 +261,7 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
      * Read on from an earlier group, they are sent and decode.
      * After a seek to an H.264 recovery point they are sent (the reference
      * lists of the pictures after them count them) and never shown. */
-    int lead = leading(v, d);
+    int lead = ad_media_leading(v, d);
     if (lead && v->tolerate_to < 0) {
       if (v->pk[d].pres > v->skip_hi)
         v->skip_hi = v->pk[d].pres;
@@ -331,12 +277,12 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     /* bytes no valid stream has: damage, even where the decoder would
      * show a picture; not sent (what depends on it is refused by bad_pk,
      * and the read stops or seeks below) */
-    int broken = !leading_after_recovery(v, d) &&
+    int broken = !ad_media_leading_after_recovery(v, d) &&
                  ad_media_nal_damaged(v->fmt->streams[v->stream]->codecpar, v->pkt->data,
                                       v->pkt->size);
     /* a complaint from a frame thread since the last look: about a packet
      * before d */
-    int before = new_complaints(v, d - 1);
+    int before = ad_media_new_complaints(v, d - 1);
     if (before && d - 1 > v->bad_pk)
       v->bad_pk = d - 1;
     int complained = 0, failed = 0;
@@ -345,8 +291,9 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
       ad_media_log_counts(&errors0, &mmco0);
       rc = avcodec_send_packet(v->dec, v->pkt);
       v->n_sent++;
-      complained = new_complaints(v, d);
-      failed = rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0);
+      complained = ad_media_new_complaints(v, d);
+      failed = rc < 0 && rc != AVERROR(EAGAIN) &&
+               !ad_media_expected_failure(v, d, errors0, mmco0);
     }
     av_packet_unref(v->pkt);
     if (before && !(broken || complained || failed) && v->key_of[index] <= d - 1)
