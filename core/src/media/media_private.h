@@ -9,6 +9,7 @@
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libswscale/swscale.h>
+#include <stdatomic.h>
 
 /* One video packet, in decode (file) order. */
 typedef struct {
@@ -61,6 +62,14 @@ struct AdVideo {
                                  about memory-management commands naming pictures before
                                  the seek ("mmco: unref short failure") is not damage.
                                  −1 none */
+  /* libav's complaints about this video's decoders (every thread), counted
+   * by the log callback (video_open.c), and the counts already looked at
+   * (video_decode.c): errors, of those the "mmco" ones, and H.264 "frame
+   * num gap" notes (a reference picture lost). */
+  atomic_ulong log_errors, log_mmco, log_gaps;
+  int gaps_allowed;           /* H.264 whose SPS allows gaps in frame_num (h264_sps.c):
+                                 a frame num gap there is no damage */
+  unsigned long seen_errors, seen_mmco, seen_gaps;
   int cancelled;              /* the last read was stopped by its callback */
   long n_sent;                /* packets sent to the decoder so far (tests, benchmarks) */
   long n_seeks;               /* seeks so far */
@@ -92,6 +101,12 @@ void ad_media_log_counts(unsigned long *errors, unsigned long *mmco);
  * Annex B start codes, else the bytes of each unit's length (avcC). */
 typedef enum { AD_H264_IDR, AD_H264_RECOVERY, AD_H264_UNCLEAN } AdH264Key;
 AdH264Key ad_h264_key_kind(const uint8_t *p, int size, int len_size);
+/* 1 when an H.264 or HEVC packet breaks the byte rules of every valid
+ * stream (a zero-filled block, a cut unit; nal_check.c); 0 for other codecs. */
+int ad_media_nal_damaged(const AVCodecParameters *par, const uint8_t *p, int size);
+/* gaps_in_frame_num_value_allowed_flag of the H.264 SPS in a stream's
+ * extradata (avcC or Annex B): 1, 0, or −1 when not found (h264_sps.c). */
+int ad_h264_gaps_allowed(const uint8_t *extradata, int size);
 /* Opens v->dec_st (single-threaded, and showing the pictures libav's H.264
  * decoder counts as not recovered) when absent (video_open.c). */
 AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err);
@@ -113,6 +128,19 @@ AdStatus ad_media_index(AdVideo *v, AdError *err);
  * picture refers to (most B-frames) are skipped, not decoded. */
 AdStatus ad_media_decode(AdVideo *v, long index, long keep_from, AdVideoFrameFn fn,
                          void *user, AdError *err);
+
+/* What counts as damage (video_damage.c). 1 for packet d when it is a
+ * leading picture of the last seek's key packet (after it in decode order,
+ * shown before it); the same after a seek to an H.264 recovery point. */
+int ad_media_leading(const AdVideo *v, long d);
+int ad_media_leading_after_recovery(const AdVideo *v, long d);
+/* 1 when packet d's failure is the one expected after a seek to a recovery
+ * point; errors0 / mmco0: this thread's counts before sending it. */
+int ad_media_expected_failure(const AdVideo *v, long d, unsigned long errors0,
+                              unsigned long mmco0);
+/* 1 when the complaints logged about this video since the last look mean
+ * damage in packet d (the last sent) or before. */
+int ad_media_new_complaints(AdVideo *v, long d);
 
 /* 1 when frame `index` is read by decoding on from the decoder's position,
  * without a seek (video_decode.c). */

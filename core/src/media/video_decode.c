@@ -4,7 +4,11 @@
  * the decoder, send packets from there and take each picture's timestamp
  * back to its frame number; the picture whose number is N is the answer.
  * A picture past N before N came out, a damaged picture, or the end of the
- * stream first are errors naming the frame — never another frame. */
+ * stream first are errors naming the frame — never another frame.
+ * Damage is what the decoder returns or flags, what it logs about this
+ * video (a missing reference: H.264's frame num gap, HEVC's "could not find
+ * ref"), and packets that break the byte rules of H.264 / HEVC
+ * (nal_check.c): libav's decoders show such pictures without a word. */
 #include "media_private.h"
 
 #include <stdlib.h>
@@ -68,7 +72,11 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
 {
   /* A recovery point: its first pictures draw the decoder's complaints
    * about pictures before it (tolerate_to), which stop frame threads for
-   * good: such a start is decoded single-threaded. */
+   * good: such a start is decoded single-threaded.
+   * The decoder in use is flushed first (its frame threads finish what
+   * they were decoding, and may still complain): complaints from before the
+   * seek are about pictures no longer wanted. */
+  avcodec_flush_buffers(v->dec);
   v->dec = v->dec_mt;
   v->tolerate_to = -1;
   if (v->pk[k].recovery) {
@@ -81,6 +89,9 @@ static AdStatus seek_to(AdVideo *v, long k, long frame, AdError *err)
       v->tolerate_to++;
   }
   avcodec_flush_buffers(v->dec);
+  v->seen_errors = atomic_load(&v->log_errors);
+  v->seen_mmco = atomic_load(&v->log_mmco);
+  v->seen_gaps = atomic_load(&v->log_gaps);
   v->n_seeks++;
   v->last_out = -1;
   v->bad_pk = -1;
@@ -130,38 +141,6 @@ static AdStatus frame_error(AdVideo *v, long index, AdError *err, const char *wh
   return s;
 }
 
-/* 1 for packet d when the last seek was to key packet seek_key and d is one
- * of its leading pictures (after it in decode order, shown before it). */
-static int leading(const AdVideo *v, long d)
-{
-  return v->seek_key >= 0 && d > v->seek_key && v->pk[d].ts < v->pk[v->seek_key].ts;
-}
-
-/* The same after a seek to an H.264 recovery point: such leading pictures
- * are decoded (later pictures' reference lists count them), never shown. */
-static int leading_after_recovery(const AdVideo *v, long d)
-{
-  return v->tolerate_to >= 0 && leading(v, d);
-}
-
-/* 1 when the failure of packet d's decoding is the expected one after a
- * seek to a recovery point: a leading picture (it lacks the group before,
- * and is never shown), or, before the next key packet, a picture whose only
- * complaints (errors/mmco: the thread's counts before and after) were
- * memory-management commands naming pictures before the seek — the
- * pictures shown from the recovery point on do not refer to those (H.264
- * §D.2.8), and come out undamaged. */
-static int expected_failure(const AdVideo *v, long d, unsigned long errors0, unsigned long mmco0)
-{
-  if (leading_after_recovery(v, d))
-    return 1;
-  if (v->tolerate_to < 0 || d >= v->tolerate_to)
-    return 0;
-  unsigned long errors, mmco;
-  ad_media_log_counts(&errors, &mmco);
-  return mmco > mmco0 && errors - errors0 == mmco - mmco0;
-}
-
 /* Takes every picture the decoder has ready; 1 when `index` is in v->frame. */
 static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
                           int *rc_out, const char **why)
@@ -171,9 +150,22 @@ static int drain_pictures(AdVideo *v, long index, AdVideoFrameFn fn, void *user,
     int64_t ts = v->frame->pts != AV_NOPTS_VALUE ? v->frame->pts
                                                  : v->frame->best_effort_timestamp;
     long i = find_frame(v, ts);
-    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out || leading_after_recovery(v, v->dec_of[i]))
+    if (i < 0 || v->dec_of[i] < 0 || i <= v->last_out ||
+        ad_media_leading_after_recovery(v, v->dec_of[i]))
       continue;
     v->last_out = i;
+    /* a complaint from a frame thread since the last look: about a packet
+     * sent so far */
+    long last = v->next_pk > v->n_pk ? v->n_pk - 1 : v->next_pk - 1;
+    if (ad_media_new_complaints(v, last)) {
+      if (last > v->bad_pk)
+        v->bad_pk = last;
+      if (v->bad_pk >= v->key_of[index]) { /* the target may depend on it: stop */
+        *why = "damaged data, or a frame it depends on is damaged";
+        *rc_out = AVERROR_INVALIDDATA;
+        return 0;
+      }
+    }
     int damaged = v->frame->decode_error_flags != 0 ||
                   (v->frame->flags & AV_FRAME_FLAG_CORRUPT) != 0;
     if (damaged && v->dec_of[i] > v->bad_pk)
@@ -269,7 +261,7 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
      * Read on from an earlier group, they are sent and decode.
      * After a seek to an H.264 recovery point they are sent (the reference
      * lists of the pictures after them count them) and never shown. */
-    int lead = leading(v, d);
+    int lead = ad_media_leading(v, d);
     if (lead && v->tolerate_to < 0) {
       if (v->pk[d].pres > v->skip_hi)
         v->skip_hi = v->pk[d].pres;
@@ -282,15 +274,45 @@ static AdStatus decode_file(AdVideo *v, long index, long keep_from, AdVideoFrame
     v->dec->skip_frame = unwanted ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
     if (unwanted && v->pk[d].pres > v->skip_hi)
       v->skip_hi = v->pk[d].pres;
-    unsigned long errors0, mmco0;
-    ad_media_log_counts(&errors0, &mmco0);
-    rc = avcodec_send_packet(v->dec, v->pkt);
-    v->n_sent++;
+    /* bytes no valid stream has: damage, even where the decoder would
+     * show a picture; not sent (what depends on it is refused by bad_pk,
+     * and the read stops or seeks below) */
+    int broken = !ad_media_leading_after_recovery(v, d) &&
+                 ad_media_nal_damaged(v->fmt->streams[v->stream]->codecpar, v->pkt->data,
+                                      v->pkt->size);
+    /* a complaint from a frame thread since the last look: about a packet
+     * before d */
+    int before = ad_media_new_complaints(v, d - 1);
+    if (before && d - 1 > v->bad_pk)
+      v->bad_pk = d - 1;
+    int complained = 0, failed = 0;
+    if (!broken) {
+      unsigned long errors0, mmco0;
+      ad_media_log_counts(&errors0, &mmco0);
+      rc = avcodec_send_packet(v->dec, v->pkt);
+      v->n_sent++;
+      complained = ad_media_new_complaints(v, d);
+      failed = rc < 0 && rc != AVERROR(EAGAIN) &&
+               !ad_media_expected_failure(v, d, errors0, mmco0);
+    }
     av_packet_unref(v->pkt);
-    if (rc < 0 && rc != AVERROR(EAGAIN) && !expected_failure(v, d, errors0, mmco0)) {
+    if (before && !(broken || complained || failed) && v->key_of[index] <= d - 1)
+      return frame_error(v, index, err, "damaged data, or a frame it depends on is damaged");
+    if (broken || complained || failed) {
       v->bad_pk = d;
+      /* Every picture from the target's key frame on is refused now: stop
+       * (libav's HEVC decoder, fed on after such a packet, once crashed).
+       * A target in a later group starts again from its own key frame. */
       if (v->pk[d].pres == index)
-        return frame_error(v, index, err, ad_media_strerror(rc, buf, sizeof buf));
+        return frame_error(v, index, err, failed   ? ad_media_strerror(rc, buf, sizeof buf)
+                                          : broken ? "its data hold bytes no valid stream has"
+                                                   : "the decoder reports damaged data");
+      if (v->key_of[index] <= d)
+        return frame_error(v, index, err, "damaged data, or a frame it depends on is damaged");
+      AdStatus s = seek_to(v, v->key_of[index], index, err);
+      if (s != AD_OK)
+        return s;
+      pending = 1;
     }
   }
 }

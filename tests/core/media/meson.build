@@ -7,7 +7,7 @@ media_test_args = ['-DFFMPEG_PROGRAM="@0@"'.format(
 media_test_util = static_library('media-test-util', 'media_test_util.c',
   include_directories: test_inc, dependencies: media_dep, c_args: media_test_args)
 foreach name : ['access', 'edits', 'errors', 'sequence', 'cache', 'audio', 'backward', 'proxy', 'held',
-    'reduced', 'jump', 'bounds', 'rate', 'h264_keys']
+    'reduced', 'jump', 'bounds', 'rate', 'h264_keys', 'h264_sps', 'nal_check']
   test('core-media-' + name,
     executable('test-core-media-' + name, 'test_media_' + name + '.c',
       include_directories: [test_inc, include_directories('../../../core/src/media')],
@@ -37,3 +37,13 @@ foreach c : [['opengop', 'h264-opengop.mp4'], ['mpeg-ps', 'mpeg2-interlaced.mpg'
   test('core-media-other-' + c[0], media_matrix, args: [c[1]], suite: 'core', env: test_env,
     timeout: 120)
 endforeach
+# Damaged files (one packet zeroed, bits flipped, cut or lost; x265, x264,
+# MPEG-4, MJPEG, open and closed GOP): a read gives the clean file's picture
+# or an error naming the frame, never another picture. The core suite runs
+# x265 and x264 closed GOP; the whole matrix is tests/bench's
+# bench-media-damage (the same program without "quick").
+media_damage = executable('test-core-media-damage', 'test_media_damage.c', 'media_damage_copy.c',
+  include_directories: [test_inc, include_directories('../../../core/src/media')],
+  link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
+test('core-media-damage', media_damage, args: ['quick'], suite: 'core', env: test_env,
+  timeout: 120)
