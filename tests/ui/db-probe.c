@@ -22,6 +22,7 @@
  *                               point|camera index|marker|frame|u|v|source|occluded
  *   db-probe uncertain PATH TRIAL the positions stored for review (schema 6):
  *                               uncertain|camera index|marker|frame|u|v
+ *   db-probe cells PATH TRIAL   both lists in one run (points, then uncertain)
  *   db-probe drafts PATH SESSION the calibration clicks kept before a calibration:
  *                               draft|camera index|image|frame|points
  *                               then draft-point|index|u|v|excluded   (%.17g)
@@ -149,7 +150,7 @@ static int probe_trial_markers(AdDb *db, char **argv)
 /* The digitised points of the trial, camera by camera: every point
  * (ad_points_get), or only those stored for review (ad_points_get_all,
  * uncertain). */
-static int print_points(AdDb *db, char **argv, gboolean uncertain)
+static int print_points(AdDb *db, char **argv, gboolean uncertain, gboolean both)
 {
   GError *error = NULL;
   g_autoptr(AdTrial) t = ad_trial_get(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
@@ -160,12 +161,14 @@ static int print_points(AdDb *db, char **argv, gboolean uncertain)
     return fail("cameras", error);
   for (guint c = 0; c < cams->len; c++) {
     const AdCamera *cam = cams->pdata[c];
-    g_autoptr(GArray) pts = uncertain ? ad_points_get_all(db, t->id, cam->id, &error)
-                                      : ad_points_get(db, t->id, cam->id, &error);
+    g_autoptr(GArray) pts = uncertain || both ? ad_points_get_all(db, t->id, cam->id, &error)
+                                              : ad_points_get(db, t->id, cam->id, &error);
     if (!pts)
       return fail("points", error);
     for (guint i = 0; i < pts->len; i++) {
       const AdPoint *p = &g_array_index(pts, AdPoint, i);
+      if (both && p->uncertain)
+        continue;
       if (!uncertain)
         printf("point|%d|%d|%d|%.17g|%.17g|%s|%d\n", cam->camera_index, p->marker_index,
                p->frame, p->u_px, p->v_px, ad_point_source_to_string(p->source),
@@ -175,17 +178,22 @@ static int print_points(AdDb *db, char **argv, gboolean uncertain)
                p->frame, p->u_px, p->v_px);
     }
   }
-  return 0;
+  return both ? print_points(db, argv, TRUE, FALSE) : 0;
 }
 
 static int probe_points(AdDb *db, char **argv)
 {
-  return print_points(db, argv, FALSE);
+  return print_points(db, argv, FALSE, FALSE);
 }
 
 static int probe_uncertain(AdDb *db, char **argv)
 {
-  return print_points(db, argv, TRUE);
+  return print_points(db, argv, TRUE, FALSE);
+}
+
+static int probe_cells(AdDb *db, char **argv)
+{
+  return print_points(db, argv, FALSE, TRUE);
 }
 
 static int probe_drafts(AdDb *db, char **argv)
@@ -222,6 +230,7 @@ static const struct {
   {"trial-markers", 4, probe_trial_markers},
   {"points", 4, probe_points},
   {"uncertain", 4, probe_uncertain},
+  {"cells", 4, probe_cells},
   {"drafts", 4, probe_drafts},
 };
 

@@ -35,6 +35,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_util import fail, run, wait_for, xdo  # noqa: E402
 import e2e_util as e2e  # noqa: E402
+import e2e_technician as technician  # noqa: E402
 
 e2e.require_desktop()
 e2e.private_runtime("e2e-whole-run-")
@@ -48,7 +49,6 @@ artefacts = os.environ.get("ARTEFACTS", tmp)
 e2e.screenshot = os.path.join(artefacts, "whole-failed.png")
 db = os.path.join(tmp, "demo.db")
 videos = db + "-videos"
-MAX_GAP = 10  # frames of a gap the smoothing fills (bench-digitiser.c)
 
 run(probe, "demo", db)
 os.makedirs(os.environ["XDG_CONFIG_HOME"], exist_ok=True)
@@ -109,15 +109,18 @@ def drafts(session):
 
 
 def truth_csv(path):
-    """{frame: {name: (u, v)}} from <video>-truth.csv: the projected
-    position, also of a point the cube hides (the card asks for all 26)."""
+    """{frame: {name: (u, v, visible)}} from <video>-truth.csv: the
+    projected position, also of a point the cube hides."""
     out = {}
     with open(path) as f:
         for r in csv.DictReader(f):
-            out.setdefault(int(r["frame"]), {})[r["marker"]] = (float(r["u"]), float(r["v"]))
+            out.setdefault(int(r["frame"]), {})[r["marker"]] = (float(r["u"]), float(r["v"]),
+                                                                r["visible"] == "1")
     return out
 
 
+CAL_NEAR_PX = 1.0  # a ring this close to the true point is accepted (Enter)
+rings = [0, 0]  # rings accepted, of which undone and clicked
 title = "Choose the Cube Video"
 for c in (1, 2):
     chooser_button = "Choose the cube video of camera %d" % c
@@ -147,246 +150,93 @@ for c in (1, 2):
                                         "-show_entries", "stream=width,height", "-of",
                                         "csv=p=0", image))[:2])
     e2e.steady(view)
+    focused = False
     for k in range(40):
         text = label.queryText().getText(0, -1)
         words = text.split()
         if len(words) < 3 or words[1] != "point":
             break
-        u, v = truth[words[2]]
-        click_at(view, u, v, size)
+        u, v, seen = truth[words[2]]
+        if not seen or "Enter" in text:
+            if not focused:  # the keyboard to the card's view (Tab, counted as a key)
+                view.grabFocus()
+                counts["keys"] += 1
+                focused = True
+            before = drafts(2)[c - 1][2] if seen else None
+            key("s" if not seen else "Return")
+        else:
+            click_at(view, u, v, size)
+            focused = True
         wait_for(lambda: label.queryText().getText(0, -1) != text,
                  "the next point after %s" % words[2], 15)
+        if seen and "Enter" in text:
+            # The ring accepted: undone and clicked when it was not on the ball.
+            new = wait_for(lambda: [q for q in drafts(2)[c - 1][2] if q not in before],
+                           "the accepted ring of point %s in the store" % words[2], 5,
+                           give_up=False) or []
+            if not new or math.hypot(new[0][1] - u, new[0][2] - v) > CAL_NEAR_PX:
+                key("ctrl+z")
+                wait_for(lambda: label.queryText().getText(0, -1) == text,
+                         "point %s asked again after Ctrl+Z" % words[2], 15)
+                click_at(view, u, v, size)
+                wait_for(lambda: label.queryText().getText(0, -1) != text,
+                         "the next point after %s" % words[2], 15)
+                rings[1] += 1
+            rings[0] += 1
 xdo("mousemove", 5, 995)
 cal = [l.split("|") for l in run(probe, "calib", db, "2").splitlines() if l.startswith("camera")]
 if len(cal) != 2:
     fail("after the clicks the store holds %d calibrated cameras for session 2" % len(cal))
 e3d = float(cal[0][8])
-print("calibration: 3D error %.2f mm, RMS %s / %s px" % (e3d, cal[0][7], cal[1][7]))
+print("calibration: 3D error %.2f mm, RMS %s / %s px; %d rings accepted by Enter (%d of them "
+      "undone and clicked)" % (e3d, cal[0][7], cal[1][7], rings[0], rings[1]))
 if not e3d < 5.0:
-    fail("3D error %.2f mm with the true points clicked" % e3d)
+    fail("3D error %.2f mm with the true points clicked or accepted" % e3d)
 step_done("calibration", t0, c0, k0)
 
 # ---------------------------------------------------------------- 2. digitising
 size = (int(cal[0][2]), int(cal[0][3]))
-frame_re = re.compile(r"^Frame ([0-9]+) of ([0-9]+)$")
-
-
-def hidden(r):
-    """The reference says the marker is not to be seen (bench-digitiser.c)."""
-    return r is None or r[3] or r[2] == "predicted"
-
-
-def uncertain(trial):
-    """{(camera, marker, frame): (u, v)} of the positions left to review."""
-    out = {}
-    for line in run(probe, "uncertain", db, str(trial)).splitlines():
-        f = line.split("|")
-        out[(int(f[1]), int(f[2]), int(f[3]))] = (float(f[4]), float(f[5]))
-    return out
-
-
-def frame_shown():
-    labels = [l for l in win.findChildren(lambda n: n.roleName == "label" and n.showing)
-              if frame_re.match(l.name or "")]
-    return int(frame_re.match(labels[0].name).group(1)) - 1 if labels else None
-
-
-def idle(trial):
-    """Waits until no job runs (no progress bar shown) and the store stands
-    still (the same points twice, 0.3 s apart); returns the points."""
-    last = None
-    end = time.time() + 180
-    while time.time() < end:
-        busy = [b for b in win.findChildren(lambda n: n.roleName == "progress bar" and n.showing)
-                if e2e.try_value(lambda: b.queryValue().currentValue < b.queryValue().maximumValue)]
-        now = (e2e.probe_points(probe, db, trial), uncertain(trial))
-        if not busy and now == last:
-            return now
-        last = now
-        time.sleep(0.3)
-    fail("the digitiser still busy after 180 s (a progress bar short of its end, or the store "
-         "still changing)")
-
-
-def banner():
-    """The digitiser's "Tracking finished …" banner text, or None."""
-    found = [n.name for n in win.findChildren(lambda n: n.roleName == "label" and n.showing)
-             if (n.name or "").startswith("Tracking finished")]
-    return found[0] if found else None
-
-
-def go_to(f):
-    """The frame shown moved to f by keys (Home, Shift+→, →)."""
-    cur = frame_shown()
-    if cur == f:
-        return
-    if cur is None or f < cur:
-        key("Home")
-        cur = 0
-    n10, n1 = divmod(f - cur, 10)
-    key(*(["shift+Right"] * n10 + ["Right"] * n1))
-    wait_for(lambda: frame_shown() == f, "frame %d shown" % (f + 1), 10)
-
-
-def marker_row(k):
-    rows = [r for r in win.findChildren(lambda n: n.roleName == "list item" and n.showing and
-                                        re.match(r"^\S+: .+ · ", n.name or ""))]
-    return rows[k]
-
-
-def select_marker(k):
-    if not marker_row(k).selected:
-        e2e.click_until(lambda: marker_row(k), "marker %d's row" % (k + 1),
-                        lambda: marker_row(k).selected, "marker %d's row selected" % (k + 1),
-                        seconds=20)
-        counts["clicks"] += 1
-
-
-def place(views, trial, c, k, f, r):
-    """The reference of (c, k, f) clicked (or O over the view when hidden)."""
-    if hidden(r):
-        (x, y), (w, h) = views[c].position, views[c].size
-        xdo("mousemove", x + w // 2, y + h // 2)
-        key("o")
-    else:
-        click_at(views[c], r[0], r[1], size)
-    wait_for(lambda: (c, k, f) in e2e.probe_points(probe, db, trial) and
-             (c, k, f) not in uncertain(trial), "(%d, %d, %d) in the store" % (c, k, f), 15)
-
-
-def gap_length(pts, ref, c, k, f, nf):
-    g = f
-    while g < nf and (c, k, g) not in pts and not hidden(ref.get((c, k, g))):
-        g += 1
-    return g - f
-
-
-def first_long_gap(pts, ref, nf, nm):
-    for f in range(nf):
-        for c in (0, 1):
-            for k in range(nm):
-                starts = f == 0 or (c, k, f - 1) in pts or hidden(ref.get((c, k, f - 1)))
-                if starts and gap_length(pts, ref, c, k, f, nf) > MAX_GAP:
-                    return f
-    return -1
-
-
-def placed_before(pts, ref, f, nf, nm):
-    return any((c, k, f - 1) in pts and not pts[(c, k, f - 1)][3] and (c, k, f) not in pts
-               and gap_length(pts, ref, c, k, f, nf) > MAX_GAP
-               for c in (0, 1) for k in range(nm))
-
-
-def click_gaps(views, trial, ref, pts, f, nm):
-    """Every visible marker without a position in frame f clicked, then H."""
-    go_to(f)
-    clicked = False
-    for k in range(nm):
-        todo = [c for c in (0, 1) if (c, k, f) not in pts and not hidden(ref.get((c, k, f)))]
-        if todo:
-            select_marker(k)
-        for c in todo:
-            place(views, trial, c, k, f, ref[(c, k, f)])
-            clicked = True
-    if clicked:
-        key("h")
-        idle(trial)
 
 
 def digitise(kind, step, deadline):
+    """The trial of that kind digitised by bench-digitiser's technician
+    (e2e_technician.py); the stored measured points checked against the
+    reference. Returns the trial's id."""
     t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
     trials = e2e.probe_trials(probe, db, kind)
     ref = e2e.probe_points(probe, db, trials[1][0])
     trial, nf = trials[2][:2]
     e2e.show_step(win, step)
-    dig = e2e.click_until(lambda: [b for b in win.findChildren(
+    e2e.click_until(lambda: [b for b in win.findChildren(
         lambda n: n.roleName == "push button" and n.showing)
         if (b.name or "").startswith("Digitise ")][0], "the trial's Digitise button",
-        lambda: frame_shown() is not None, "the digitiser", seconds=40)
+        lambda: [n for n in win.findChildren(lambda n: n.roleName == "label" and n.showing)
+                 if technician.FRAME_RE.match(n.name or "")], "the digitiser", seconds=40)
     counts["clicks"] += 1
-    views = [wait_for(lambda c=c: win.child(name="Camera %d video" % c, retry=False),
-                      "camera %d's view" % c) for c in (1, 2)]
-    for v in views:
-        e2e.steady(v)
     xdo("windowfocus", "--sync", wid)
-    nm = len([r for r in win.findChildren(lambda n: n.roleName == "list item" and n.showing and
-                                          re.match(r"^\S+: .+ · ", n.name or ""))])
-    runs = reviews = 0
-    again = -10  # the frame the last T from a point before a gap started at
-    # Frame 1: every visible marker in both views, H, then T from there.
-    click_gaps(views, trial, ref, {}, 0, nm)
-    start = 0
-    while time.time() < deadline:
-        go_to(start)
-        before = banner()
-        key("t")
-        runs += 1
-        # The store changes once per 30-frame chunk: the run is over when
-        # the banner says so anew (its counts change), not when two reads agree.
-        wait_for(lambda: banner() not in (None, before), "the end of the tracking run", 120,
-                 give_up=False)
-        pts, unsure = idle(trial)
-        # The positions to review, from U to U.
-        while unsure and time.time() < deadline:
-            cur = frame_shown()
-            frames = sorted({f for (_, _, f) in unsure})
-            target = ([f for f in frames if f > cur] or frames)[0]
-            k = min(k for (_, k, f) in unsure if f == target)
-            key("u")
-            wait_for(lambda: frame_shown() == target, "U to frame %d" % (target + 1), 10)
-            reviews += 1
-            cams = [c for c in (0, 1) if (c, k, target) in unsure]
-            off = [c for c in cams if hidden(ref.get((c, k, target))) or
-                   math.hypot(unsure[(c, k, target)][0] - ref[(c, k, target)][0],
-                              unsure[(c, k, target)][1] - ref[(c, k, target)][1]) >= 1.5]
-            if not off:
-                key("Return")
-            else:
-                for c in off:
-                    place(views, trial, c, k, target, ref.get((c, k, target)))
-                key("h")
-            pts, unsure = idle(trial)
-        nxt = first_long_gap(pts, ref, nf, nm)
-        print("%s trial: run %d from frame %d: %d points, first long gap at frame %d (%.0f s)"
-              % (kind, runs, start + 1, len(pts), nxt + 1, time.time() - t0), flush=True)
-        if nxt < 0:
-            break
-        # T from the point before the gap, unless the last such run started
-        # just before (it stopped after a frame or two: click instead).
-        if nxt > 0 and nxt - 1 > again + 2 and placed_before(pts, ref, nxt, nf, nm):
-            start = again = nxt - 1
-            continue
-        click_gaps(views, trial, ref, pts, nxt, nm)
-        start = nxt
-    else:
-        pts, unsure = idle(trial)
-        step_done("%s trial (unfinished)" % kind, t0, c0, k0)
-        fail("%s trial: the time ran out with long gaps left (first at frame %d of %d, %d points "
-             "stored, %d to review)" % (kind, first_long_gap(pts, ref, nf, nm) + 1, nf, len(pts),
-                                        len(unsure)))
-    pts, unsure = idle(trial)
-    step_done("%s trial (%d tracking runs, %d reviews)" % (kind, runs, reviews), t0, c0, k0)
+    tech = technician.Technician(win, probe, db, trial, nf, ref, size, counts,
+                                 debug=bool(os.environ.get("E2E_WHOLE_DEBUG")))
+    pts, unsure = tech.digitise(kind, deadline, t0)
+    step_done("%s trial (%d tracking runs, %d reviews; %.0f s waiting for the window's jobs)"
+              % (kind, tech.runs, tech.reviews, tech.job_s), t0, c0, k0)
     if unsure:
-        fail("%s trial: %d positions still to review when time ran out" % (kind, len(unsure)))
-    worst = max(math.hypot(x[0] - ref[k][0], x[1] - ref[k][1]) for k, x in pts.items()
-                if not x[3] and not hidden(ref.get(k)))
-    print("%s trial: %d points stored, the farthest %.2f px from the reference"
-          % (kind, len(pts), worst))
-    if worst > 3.0:
-        fail("%s trial: a stored point is %.2f px from the reference" % (kind, worst))
+        fail("%s trial: %d positions still to review" % (kind, len(unsure)))
+    off = sorted(((math.hypot(x[0] - ref[k][0], x[1] - ref[k][1]), k, x[2])
+                  for k, x in pts.items() if not x[3] and not technician.hidden(ref.get(k))),
+                 reverse=True)
+    print("%s trial: %d points stored, the farthest %.2f px from the reference; %d more than "
+          "3 px off%s" % (kind, len(pts), off[0][0], sum(d > 3.0 for d, _, _ in off),
+                          "".join("\n  %.2f px: camera %d, marker %d, frame %d (%s)"
+                                  % (d, k[0] + 1, k[1], k[2] + 1, src)
+                                  for d, k, src in off if d > 3.0)))
+    if off[0][0] > 3.0:
+        fail("%s trial: a stored point is %.2f px from the reference" % (kind, off[0][0]))
+    e2e.shoot(os.path.join(artefacts, "whole-%s.png" % kind))
     return trial
 
 
 t_start = time.time()
 static_id = digitise("static", "Static trial", t_start + 240)
-if not os.environ.get("E2E_WHOLE_FULL"):
-    # The dynamic trial does not converge yet (one marker's gap crawls a
-    # frame or two per tracking run; README, e2e-whole): what works is
-    # checked; E2E_WHOLE_FULL=1 runs the rest (dynamic trial, Analyse, CLI).
-    print("NOT RUN (E2E_WHOLE_FULL=1 runs them): the dynamic trial, Analyse, the CLI comparison")
-    p.terminate()
-    p.wait(10)
-    sys.exit(0)
 dynamic_id = digitise("dynamic", "Dynamic trials", t_start + 600)
 
 # ---------------------------------------------------------------- 3. Analyse
@@ -412,10 +262,45 @@ wait_for(lambda: [r for r in e2e.list_items(win)
 step_done("analyse", t0, c0, k0)
 xdo("mousemove", 1590, 990)
 e2e.shoot(os.path.join(artefacts, "whole.png"))
+
+# ---------------------------------------------------------------- 4. the report
+# Export PDF… on the Report step; the file named in the save dialog by keys.
+t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
+e2e.show_step(win, "Report")
+export = wait_for(lambda: win.child(name="Export the report as PDF", roleName="push button",
+                                    retry=False), "the Report step's Export PDF… button")
+wait_for(lambda: export.sensitive, "the report's pages (Export PDF… sensitive)", 60)
+e2e.shoot(os.path.join(artefacts, "whole-report.png"))
+title = "Export the Report"
+e2e.click_until(lambda: export, "Export PDF…", lambda: e2e.x_windows("--name", title),
+                "the export dialog")
+counts["clicks"] += 1
+dialog = wait_for(lambda: app.child(name=title, retry=False), "the export dialog on the bus")
+e2e.steady(dialog)
+pdf = os.path.join(tmp, "report.pdf")
+xdo("key", "ctrl+a")
+xdo("type", "--delay", "15", pdf)
+xdo("key", "Return")
+counts["keys"] += len(pdf) + 2
+wait_for(lambda: not e2e.x_windows("--name", title), "the export dialog to close", 30)
+wait_for(lambda: [n for n in win.findChildren(lambda n: n.roleName == "label" and n.showing)
+                  if (n.name or "") == "Report exported to report.pdf"],
+         "\"Report exported to report.pdf\"", 60)
+step_done("report", t0, c0, k0)
 p.terminate()
 p.wait(10)
+info = run("pdfinfo", pdf)
+pages = int(re.search(r"^Pages:\s+([0-9]+)", info, re.M).group(1))
+text = " ".join(run("pdftotext", pdf, "-").split())
+for want in ("Demo Giulia Ferrari", "Peak values", "Torque component",
+             "Elbow flexion–extension torque (T12y1)"):
+    if want not in text:
+        fail("the exported report (%d pages) does not say \"%s\"" % (pages, want))
+if pages < 1:
+    fail("the exported report has no page")
+print("report: %s, %d pages, with the patient's name and the torque table" % (pdf, pages))
 
-# ---------------------------------------------------------------- 4. the CLI chain
+# ---------------------------------------------------------------- 5. the CLI chain
 s_trc, d_trc, out = (os.path.join(tmp, n) for n in ("static.trc", "dynamic.trc", "torques.csv"))
 run(cli, "--db", db, "reconstruct", "--trial", str(static_id), "--out", s_trc)
 run(cli, "--db", db, "reconstruct", "--trial", str(dynamic_id), "--out", d_trc)
@@ -440,7 +325,7 @@ for name in ("T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2"):
 print("ok: 7 torques stored by the window equal the CLI chain's (largest difference %.2g of "
       "the range)" % worst)
 
-# ---------------------------------------------------------------- 5. figures
+# ---------------------------------------------------------------- 6. figures
 total = sum(x[3] for x in figures)
 print("whole session through the window: %d clicks, %d keys, %.1f s (%.1f min); load %s"
       % (sum(x[1] for x in figures), sum(x[2] for x in figures), total, total / 60.0,

@@ -9,6 +9,7 @@
 #include "ad-digitiser-rigid.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define N_CAMS 2
@@ -156,6 +157,18 @@ static void offer(const AdDigTrackJob *j, const AdImage8 *img, const AdTrackPoin
   }
 }
 
+/* ARMDYN_DIG_DEBUG=1: each marker's stop printed (stderr), read once. */
+static gboolean debug_stops(void)
+{
+  static gsize once = 0;
+  static gboolean on = FALSE;
+  if (g_once_init_enter(&once)) {
+    on = g_getenv("ARMDYN_DIG_DEBUG") != NULL;
+    g_once_init_leave(&once, 1);
+  }
+  return on;
+}
+
 /* Camera c's points of trial frame f (out: n_markers; other: the other
  * camera's of the same frame, NULL: none) into edits: stored, for review,
  * or a gap; a marker that stops is dropped from the tracker t and from
@@ -224,6 +237,14 @@ void ad_dig_track_take_points(const AdDigTrackJob *j, int c, int f, const AdImag
       last[1] = p->v_px;
     }
     if (stop) {
+      if (debug_stops())
+        fprintf(stderr, "dig-stop: camera %d marker %d frame %d (run from %d): %s, state %d "
+                        "flags 0x%x\n",
+                c + 1, k, f + 1, j->from + 1,
+                ad_dig_stored_cell(have) ? "stored point ahead"
+                : e.cell.state == AD_DIG_UNCERTAIN ? "to review"
+                                                    : "lost",
+                p->state, p->flags);
       active[c * j->n_markers + k] = FALSE;
       ad_tracker_drop(t, (size_t)k);
       (*n_active)--;

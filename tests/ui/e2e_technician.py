@@ -1,0 +1,311 @@
+"""e2e_technician.py — bench-digitiser's simulated technician (tests/bench/
+bench-digitiser.c) driving the real window's digitiser by xdotool keys and
+clicks, for e2e-whole.py. The rules are the bench's, in this one place:
+
+ - frame 1: every visible marker clicked at its reference in both views,
+   H (each marker's still run carried), then T (track forward) from there;
+ - after each run, every position to review, in frame order (Home first
+   when the next one lies behind the frame shown, so that U moves forward
+   and Enter's still run is carried forward, as the bench's is): U, then
+   Enter when the positions offered in both views are within 1.5 px of the
+   reference, else a click on the reference (O where the reference says
+   the marker is hidden; the bench deletes the position, the window has no
+   such key) and H;
+ - then the first frame where a visible marker's gap longer than MAX_GAP
+   frames starts: when a placed point precedes it and the last run did not
+   start there, T from that point; else every visible marker without a
+   point in that frame clicked, H, and T from there;
+ - until no such gap is left.
+The reference is the first session's stored points of the same videos (the
+virtual lab's truth + 0.5 px noise).
+
+The window is read through a few accessible nodes found once (the frame
+label, the "N points saved" label, Track Forward, the end-of-run banner,
+the marker rows), and the store through `db-probe cells` once per run and
+where a review may have changed more than its own cell: walking the whole
+window's tree at every poll (findChildren) took most of a tracking run's
+time under load.
+"""
+import math
+import re
+import time
+
+import e2e_util as e2e
+from e2e_util import fail, wait_for, xdo
+
+MAX_GAP = 10  # frames of a gap the smoothing fills (bench-digitiser.c)
+NEAR_PX = 1.5  # an offered position this close to the reference is accepted
+FRAME_RE = re.compile(r"^Frame ([0-9]+) of ([0-9]+)$")
+SAVED_RE = re.compile(r"^[0-9]+ points? saved$")
+
+
+def hidden(r):
+    """The reference says the marker is not to be seen (bench-digitiser.c)."""
+    return r is None or r[3] or r[2] == "predicted"
+
+
+def cells(probe, db, trial):
+    """({(camera, marker, frame): (u, v, source, occluded)} of the measured
+    points, {(camera, marker, frame): (u, v)} of the positions to review)."""
+    pts, unsure = {}, {}
+    for line in e2e.run(probe, "cells", db, str(trial)).splitlines():
+        f = line.split("|")
+        key = (int(f[1]), int(f[2]), int(f[3]))
+        if f[0] == "point":
+            pts[key] = (float(f[4]), float(f[5]), f[6], f[7] == "1")
+        elif f[0] == "uncertain":
+            unsure[key] = (float(f[4]), float(f[5]))
+    return pts, unsure
+
+
+def gap_length(pts, ref, c, k, f, nf):
+    g = f
+    while g < nf and (c, k, g) not in pts and not hidden(ref.get((c, k, g))):
+        g += 1
+    return g - f
+
+
+def long_gap(pts, ref, nf, nm):
+    """(frame, camera, marker) of the first frame starting a gap longer than
+    MAX_GAP frames of a visible marker, or None (the bench's first_long_gap)."""
+    for f in range(nf):
+        for c in (0, 1):
+            for k in range(nm):
+                starts = f == 0 or (c, k, f - 1) in pts or hidden(ref.get((c, k, f - 1)))
+                if starts and gap_length(pts, ref, c, k, f, nf) > MAX_GAP:
+                    return f, c, k
+    return None
+
+
+def placed_before(pts, ref, f, nf, nm):
+    """Some long gap starting at frame f follows a placed point at f − 1."""
+    return any((c, k, f - 1) in pts and not pts[(c, k, f - 1)][3] and (c, k, f) not in pts
+               and gap_length(pts, ref, c, k, f, nf) > MAX_GAP
+               for c in (0, 1) for k in range(nm))
+
+
+class Technician:
+    """The digitiser of one trial, open in the window `win`; `counts` is
+    the caller's {"clicks": n, "keys": n}, `size` the videos' (w, h)."""
+
+    def __init__(self, win, probe, db, trial, nf, ref, size, counts, debug=False):
+        self.win, self.probe, self.db, self.trial, self.nf = win, probe, db, trial, nf
+        self.ref, self.size, self.counts, self.debug = ref, size, counts, debug
+        self.views = [wait_for(lambda c=c: win.child(name="Camera %d video" % c, retry=False),
+                               "camera %d's view" % c) for c in (1, 2)]
+        for v in self.views:
+            e2e.steady(v)
+        labels = win.findChildren(lambda n: n.roleName == "label" and n.showing)
+        self.frame_label = [n for n in labels if FRAME_RE.match(n.name or "")][0]
+        self.saved_label = [n for n in labels if SAVED_RE.match(n.name or "")][0]
+        self.track = win.child(name="Track Forward", roleName="push button")
+        self.rows = [n for n in win.findChildren(lambda n: n.roleName == "list item" and
+                                                 n.showing and
+                                                 re.match(r"^\S+: .+ · ", n.name or ""))]
+        self.nm = len(self.rows)
+        self.banner_label = None
+        self.runs = self.reviews = self.rereads = 0
+        self.job_s = 0.0  # wall time from a key to the end of the job it started
+
+    # ------------------------------------------------------------ the window
+    def key(self, *names):
+        if names:
+            xdo("key", *names)
+            self.counts["keys"] += len(names)
+
+    def frame(self):
+        return int(FRAME_RE.match(self.frame_label.name).group(1)) - 1
+
+    def saved(self):
+        return self.saved_label.name
+
+    def banner(self):
+        """The "Tracking finished …" banner's text, or None while hidden."""
+        if self.banner_label is None:
+            found = [n for n in self.win.findChildren(lambda n: n.roleName == "label" and
+                                                      n.showing)
+                     if (n.name or "").startswith("Tracking finished")]
+            if not found:
+                return None
+            self.banner_label = found[0]
+        n = self.banner_label
+        return n.name if n.showing and (n.name or "").startswith("Tracking") else None
+
+    def idle(self):
+        return self.track.sensitive
+
+    def wait_job(self, done, what, started=lambda: False, quiet=0.6, seconds=180):
+        """After a key: until done() holds with no job running (Track Forward
+        sensitive again). A job seen running (or started() seen) that ended
+        without done() (H that carried nothing) counts as done once the
+        window stayed idle 0.3 s; a key whose job could not be seen to start
+        (it changed nothing the test reads) after `quiet` s."""
+        t0 = time.time()
+        seen, idle_since = False, t0
+        while time.time() - t0 < seconds:
+            idle = e2e.try_value(self.idle)
+            now = time.time()
+            if idle is False or e2e.try_value(started):
+                seen, idle_since = True, now
+            if idle and (e2e.try_value(done) or now - idle_since > (0.3 if seen else quiet)):
+                self.job_s += time.time() - t0
+                return
+            time.sleep(0.03)
+        fail("%s: the digitiser still busy after %d s" % (what, seconds))
+
+    def go_to(self, f):
+        """The frame shown moved to f by keys (Home, Shift+→, →)."""
+        cur = self.frame()
+        if cur == f:
+            return
+        keys = []
+        if f < cur:
+            keys.append("Home")
+            cur = 0
+        n10, n1 = divmod(f - cur, 10)
+        self.key(*(keys + ["shift+Right"] * n10 + ["Right"] * n1))
+        wait_for(lambda: self.frame() == f, "frame %d shown" % (f + 1), 10)
+
+    def select_marker(self, k):
+        row = self.rows[k]
+        if not row.selected:
+            e2e.click_until(lambda: row, "marker %d's row" % (k + 1), lambda: row.selected,
+                            "marker %d's row selected" % (k + 1), seconds=20)
+            self.counts["clicks"] += 1
+
+    def place(self, c, k, f, r):
+        """The reference of (c, k, f) clicked (or O over the view when hidden);
+        waits until the store has it (the saved count changes)."""
+        before = self.saved()
+        # Read at each click: the banner above the views moves them.
+        (x, y), (w, h) = self.views[c].position, self.views[c].size
+        if hidden(r):
+            xdo("mousemove", x + w // 2, y + h // 2)
+            self.key("o")
+        else:
+            width, height = self.size
+            s = min(w / float(width), h / float(height))
+            ox, oy = (w - width * s) / 2, (h - height * s) / 2
+            xdo("mousemove", int(round(x + ox + r[0] * s)), int(round(y + oy + r[1] * s)))
+            time.sleep(0.03)
+            xdo("click", 1)
+            self.counts["clicks"] += 1
+        if not wait_for(lambda: self.saved() != before, "(%d, %d, %d) saved" % (c, k, f), 5,
+                        give_up=False):
+            wait_for(lambda: (c, k, f) in cells(self.probe, self.db, self.trial)[0],
+                     "(%d, %d, %d) in the store" % (c, k, f), 10)
+
+    def hold(self):
+        before = self.saved()
+        self.key("h")
+        self.wait_job(lambda: self.saved() != before, "H", quiet=1.0)
+
+    def click_gaps(self, pts, f):
+        """Every visible marker without a position in frame f clicked, then H."""
+        self.go_to(f)
+        clicked = False
+        for k in range(self.nm):
+            todo = [c for c in (0, 1) if (c, k, f) not in pts and
+                    not hidden(self.ref.get((c, k, f)))]
+            if todo:
+                self.select_marker(k)
+            for c in todo:
+                self.place(c, k, f, self.ref[(c, k, f)])
+                clicked = True
+        if clicked:
+            self.hold()
+
+    def track_forward(self, f):
+        self.go_to(f)
+        before = self.banner()
+        self.key("t")
+        self.runs += 1
+        # The banner hides when the run starts, and shows its counts at the end.
+        self.wait_job(lambda: self.banner() not in (None, before), "T from frame %d" % (f + 1),
+                      started=(lambda: self.banner() is None) if before else (lambda: False),
+                      quiet=2.0)
+
+    # ------------------------------------------------------------ the rules
+    def review(self, pts, unsure):
+        """Every position to review, U from one to the next (Enter, or clicks
+        and H); returns the cells after them. The store is read again only
+        where the saved count says that more than the reviewed cells changed
+        (a still run carried, H), or after O."""
+        while unsure:
+            cur = self.frame()
+            frames = sorted({f for (_, _, f) in unsure})
+            ahead = [f for f in frames if f > cur]
+            if not ahead:
+                self.key("Home")  # U then moves forward: Enter carries forward
+                wait_for(lambda: self.frame() == 0, "frame 1 shown", 10)
+                ahead = [f for f in frames if f > 0] or frames
+            target = ahead[0]
+            k = min(k for (_, k, f) in unsure if f == target)
+            self.key("u")
+            wait_for(lambda: self.frame() == target, "U to frame %d" % (target + 1), 10)
+            self.reviews += 1
+            cams = [c for c in (0, 1) if (c, k, target) in unsure]
+            ref = [self.ref.get((c, k, target)) for c in (0, 1)]
+            off = [c for c in cams if hidden(ref[c]) or
+                   math.hypot(unsure[(c, k, target)][0] - ref[c][0],
+                              unsure[(c, k, target)][1] - ref[c][1]) >= NEAR_PX]
+            n0 = self.count()
+            if not off:
+                before = self.saved()
+                self.key("Return")
+                self.wait_job(lambda: self.saved() != before, "Enter at frame %d" % (target + 1))
+                for c in cams:
+                    u, v = unsure.pop((c, k, target))
+                    pts[(c, k, target)] = (u, v, "tracked", False)
+                done = cams
+            else:
+                for c in off:
+                    self.place(c, k, target, ref[c])
+                    unsure.pop((c, k, target))
+                    pts[(c, k, target)] = ((math.nan, math.nan, "manual", True) if hidden(ref[c])
+                                           else (ref[c][0], ref[c][1], "manual", False))
+                self.hold()
+                done = off
+            if self.count() != n0 + len(done) or any(hidden(ref[c]) for c in done):
+                pts, unsure = cells(self.probe, self.db, self.trial)
+                self.rereads += 1
+        return pts, unsure
+
+    def count(self):
+        """The measured points the digitiser says the store holds."""
+        return int(self.saved().split()[0])
+
+    def digitise(self, kind, deadline, t0):
+        """The whole trial; returns the store's (points, positions to review)."""
+        self.click_gaps({}, 0)
+        start = 0
+        while time.time() < deadline:
+            self.track_forward(start)
+            pts, unsure = cells(self.probe, self.db, self.trial)
+            if self.count() != len(pts):
+                fail("the digitiser says \"%s\", the store holds %d points"
+                     % (self.saved(), len(pts)))
+            if unsure:
+                pts, unsure = self.review(pts, unsure)
+            gap = long_gap(pts, self.ref, self.nf, self.nm)
+            if self.debug or not gap or self.runs % 10 == 0:
+                print("%s trial: run %d from frame %d: %d points, first long gap %s (%.0f s)"
+                      % (kind, self.runs, start + 1, len(pts),
+                         "at frame %d (camera %d, marker %d)" % (gap[0] + 1, gap[1] + 1, gap[2])
+                         if gap else "none", time.time() - t0), flush=True)
+            if not gap:
+                return cells(self.probe, self.db, self.trial)
+            nxt = gap[0]
+            # A gap right after a point: T from that point first, a click
+            # only if the last run started there already.
+            if nxt > 0 and nxt - 1 != start and placed_before(pts, self.ref, nxt, self.nf,
+                                                              self.nm):
+                start = nxt - 1
+                continue
+            self.click_gaps(pts, nxt)
+            start = nxt
+        pts, unsure = cells(self.probe, self.db, self.trial)
+        gap = long_gap(pts, self.ref, self.nf, self.nm)
+        fail("%s trial: the time ran out with long gaps left (first at frame %d of %d, %d points "
+             "stored, %d to review, %d tracking runs)"
+             % (kind, gap[0] + 1 if gap else 0, self.nf, len(pts), len(unsure), self.runs))
