@@ -244,6 +244,14 @@ void ad_dig_next_review(AdDigitiserScreen *self, int direction)
         break;
       }
   ad_dig_show_frame(self, target);
+  /* U reviews forward, Shift+U backward, also when it went round again to
+   * the first (last) frame: Enter then carries the accepted point's still
+   * run the way the review goes, not back over the frames just done. */
+  int way = direction > 0 ? 1 : -1;
+  if (self->direction != way) {
+    self->direction = way;
+    ad_dig_refresh(self); /* the ring predicted the way the review goes */
+  }
 }
 
 static void on_cancel_clicked(AdDigitiserScreen *self)

@@ -1,0 +1,184 @@
+/* test-digitiser-review-way.c — U (next to review) going round again to
+ * the trial's first position to review, then Enter: the accepted point's
+ * still run is carried forward, the way U reviews (ad_dig_next_review), on
+ * the Digitiser screen with a video the test draws, against the centre it
+ * drew (not the code's own output).
+ *
+ * One still ball (marker UA1) in both cameras' 40 frames; stored: its
+ * click at frame 1; left for review (as a tracking run leaves them): its
+ * position at frames 6 and 26 of camera 1. The frame shown is 31; U goes
+ * round to frame 6; Enter accepts it and carries it over frames 7–40 (the
+ * position to review at 26 carried too), each within 0.3 px of the drawn
+ * centre, frames 2–5 left empty. In camera 2 (click at frame 40, to review
+ * at 16 and 35), Shift+U from frame 1 goes round to frame 35 and Enter
+ * carries backward over frames 1–34, none of 36–39. On the code before, U going
+ * round moved the screen back (frame 31 → 6) and Enter carried backward:
+ * frames 2–5, nothing after frame 6 (the e2e-whole technician pressed Home
+ * before each such U).
+ */
+#include "config.h"
+
+#include "ad-digitiser-private.h"
+#include "ad-step-screen.h"
+#include "ad_test.h"
+#include "ui-test-util.h"
+#include "armdyn-db.h"
+
+#include "armdyn/media.h"
+
+#include <glib/gstdio.h>
+#include <math.h>
+
+#define W 160
+#define H 120
+#define NF 40
+static const double BALL[2] = {60.3, 50.6};
+
+static gboolean write_video(const char *path)
+{
+  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
+  if (!w)
+    return FALSE;
+  AdError err;
+  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) {
+      double g = 40 + 190 * ui_test_disc_cover(i, j, BALL[0], BALL[1], 3.0);
+      unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
+      p[0] = p[1] = p[2] = (unsigned char)g;
+    }
+  gboolean ok = TRUE;
+  for (int f = 0; ok && f < NF; f++)
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
+  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return ok;
+}
+
+/* A key press on the window (the digitiser listens on its toplevel). */
+static void press_key(GtkWidget *win, guint keyval, GdkModifierType state)
+{
+  GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
+  ev->key.window = g_object_ref(gtk_widget_get_window(win));
+  ev->key.keyval = keyval;
+  ev->key.state = state;
+  ev->key.time = GDK_CURRENT_TIME;
+  gdk_event_set_device(ev, gdk_seat_get_keyboard(
+                               gdk_display_get_default_seat(gtk_widget_get_display(win))));
+  gtk_widget_event(win, ev);
+  gdk_event_free(ev);
+}
+
+static gboolean job_done(gpointer data)
+{
+  return ((AdDigitiserScreen *)data)->track_cancel == NULL;
+}
+
+/* The screen's marker 0 in camera c: frames carried (tracked) in [a, b],
+ * the worst distance to the drawn centre, the frames in [e0, e1] not empty. */
+static void count_cells(AdDigitiserModel *m, int c, int a, int b, int e0, int e1, int *carried,
+                        double *worst, int *filled)
+{
+  *carried = *filled = 0;
+  *worst = 0;
+  for (int f = a; f <= b; f++) {
+    const AdDigCell *cell = ad_digitiser_model_get(m, c, 0, f);
+    if (cell->state == AD_DIG_TRACKED) {
+      (*carried)++;
+      *worst = fmax(*worst, hypot(cell->u_px - BALL[0], cell->v_px - BALL[1]));
+    }
+  }
+  for (int f = e0; f <= e1; f++)
+    *filled += ad_digitiser_model_get(m, c, 0, f)->state != AD_DIG_EMPTY;
+}
+
+/* Stores marker 0's click in camera c at frame `click` and its two
+ * positions to review. */
+static void seed(AdDigitiserScreen *ds, int c, int click, int r1, int r2)
+{
+  AdDigEdit e[3] = {{c, 0, click, {AD_DIG_MANUAL, BALL[0], BALL[1]}},
+                    {c, 0, r1, {AD_DIG_UNCERTAIN, BALL[0] + 0.4, BALL[1] - 0.3}},
+                    {c, 0, r2, {AD_DIG_UNCERTAIN, BALL[0] - 0.3, BALL[1] + 0.4}}};
+  AD_CHECK(ad_digitiser_model_apply(ds->model, e, 3, NULL));
+}
+
+int main(int argc, char **argv)
+{
+  gtk_test_init(&argc, &argv, NULL);
+  g_autofree char *dir = g_dir_make_tmp("test-dig-way-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(dir, "way.db", NULL);
+  char *v[2] = {g_build_filename(dir, "way1.avi", NULL), g_build_filename(dir, "way2.avi", NULL)};
+  AD_CHECK(write_video(v[0]) && write_video(v[1]));
+  gint64 cam[2], unused;
+  gboolean ok = FALSE;
+  AdDb *db = ui_test_make_trial_store(path, "Way Test", NF, cam, &unused, &ok);
+  AD_CHECK(ok && db);
+  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+  AD_CHECK(p != NULL);
+  AdTrial *t = ad_trial_new();
+  t->session_id = 1;
+  t->kind = AD_TRIAL_STATIC;
+  t->label = g_strdup("still");
+  t->protocol_id = p ? p->id : 0;
+  t->frame_rate_hz = 60;
+  t->frame_count = NF;
+  for (int c = 0; c < 2; c++)
+    ad_trial_add_video(t, cam[c], v[c], NULL, 0);
+  GError *error = NULL;
+  gint64 trial = ad_trial_add(db, t, &error);
+  AD_CHECK_MSG(trial > 0, "%s", error ? error->message : "");
+
+  GtkWidget *screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
+  GtkWidget *win = ui_test_window_with(screen, 1400, 900);
+  AdDigitiserScreen *ds = AD_DIGITISER_SCREEN(screen);
+  AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
+                   ad_digitiser_screen_open_trial(ds, trial, &error),
+               "%s", error ? error->message : "");
+  AD_CHECK(ds->model != NULL);
+  if (!ds->model)
+    return 1;
+
+  /* U round again (frame 31 → 6), Enter: carried forward. */
+  seed(ds, 0, 0, 5, 25);
+  ad_digitiser_screen_set_frame(ds, 30);
+  press_key(win, GDK_KEY_u, 0);
+  AD_CHECK_MSG(ad_digitiser_screen_get_frame(ds) == 5, "U from frame 31 showed frame %d",
+               ad_digitiser_screen_get_frame(ds) + 1);
+  press_key(win, GDK_KEY_Return, 0);
+  ui_test_spin_until(job_done, ds, 20);
+  int carried, filled;
+  double worst;
+  count_cells(ds->model, 0, 6, NF - 1, 1, 4, &carried, &worst, &filled);
+  AD_CHECK_MSG(ad_digitiser_model_get(ds->model, 0, 0, 5)->state == AD_DIG_TRACKED,
+               "frame 6 not accepted");
+  AD_CHECK_MSG(carried == NF - 6 && worst <= 0.3,
+               "U round again, Enter: %d of frames 7-40 carried (want %d), worst %.3f px", carried,
+               NF - 6, worst);
+  AD_CHECK_MSG(filled == 0, "U round again, Enter: %d of frames 2-5 carried backward", filled);
+
+  /* Camera 2: Shift+U round again (frame 1 → 35, forward in frames),
+   * Enter: carried backward. */
+  seed(ds, 1, NF - 1, 15, 34);
+  ad_digitiser_screen_set_frame(ds, 0);
+  press_key(win, GDK_KEY_u, GDK_SHIFT_MASK);
+  AD_CHECK_MSG(ad_digitiser_screen_get_frame(ds) == 34, "Shift+U from frame 1 showed frame %d",
+               ad_digitiser_screen_get_frame(ds) + 1);
+  press_key(win, GDK_KEY_Return, 0);
+  ui_test_spin_until(job_done, ds, 20);
+  count_cells(ds->model, 1, 0, 33, 35, NF - 2, &carried, &worst, &filled);
+  AD_CHECK_MSG(carried == 34 && worst <= 0.3,
+               "Shift+U round again, Enter: %d of frames 1-34 carried (want 34), worst %.3f px",
+               carried, worst);
+  AD_CHECK_MSG(filled == 0, "Shift+U round again, Enter: %d of frames 36-39 carried forward",
+               filled);
+
+  gtk_widget_destroy(win);
+  ad_trial_free(t);
+  ad_marker_protocol_free(p);
+  ad_db_close(db);
+  ui_test_remove_tree(dir);
+  g_free(v[0]);
+  g_free(v[1]);
+  return ad_test_finish();
+}
