@@ -88,7 +88,6 @@ static void advance(AdDigitiserScreen *self, int c)
 static void on_clicked(AdVideoView *v, double u, double vv, guint button, GdkModifierType state,
                        AdDigitiserScreen *self)
 {
-  (void)state;
   if (!self->model || self->track_cancel)
     return;
   int c = v == self->view[0] ? 0 : 1;
@@ -110,7 +109,10 @@ static void on_clicked(AdVideoView *v, double u, double vv, guint button, GdkMod
   }
   if (button != GDK_BUTTON_PRIMARY)
     return;
-  snap(self, c, &u, &vv);
+  /* Shift+click: exactly where clicked (a partly hidden marker whose
+   * neighbour's clean ball the snap would take it onto). */
+  if (!(state & GDK_SHIFT_MASK))
+    snap(self, c, &u, &vv);
   AdDigEdit e = {c, self->marker, self->frame, {AD_DIG_MANUAL, u, vv}};
   if (ad_dig_apply(self, &e, 1))
     advance(self, c);
@@ -131,8 +133,8 @@ static AdDigHoldJob *hold_job(AdDigitiserScreen *self)
                              self->direction);
 }
 
-/* Enter: the current marker's ring (prediction) or position to review
- * becomes a point, in each camera where it has one. A position to review
+/* Enter: the current marker's position to review, in each camera where it
+ * has one, else its ring (prediction), becomes a point. A position to review
  * accepted is also carried over the following frames (the way the
  * technician last moved) while the blob under it stays within 0.5 px —
  * the still run of a marker at rest, reviewed once (ad-digitiser-still.h),
@@ -141,6 +143,14 @@ static void accept(AdDigitiserScreen *self)
 {
   GArray *e = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
   AdDigHoldJob *job = hold_job(self);
+  /* A position to review in either camera: Enter accepts that, and no ring
+   * in the other camera (a ring there, from the two frames before, was
+   * 4–6 px off the demo's HA2 in camera 1 at frames 188–189). */
+  gboolean review = FALSE;
+  for (int c = 0; c < AD_DIG_N_CAMS; c++)
+    review = review ||
+             ad_digitiser_model_get(self->model, c, self->marker, self->frame)->state ==
+                 AD_DIG_UNCERTAIN;
   for (int c = 0; c < AD_DIG_N_CAMS; c++) {
     const AdDigCell *cell = ad_digitiser_model_get(self->model, c, self->marker, self->frame);
     double u, v;
@@ -149,7 +159,7 @@ static void accept(AdDigitiserScreen *self)
       one.cell = (AdDigCell){AD_DIG_TRACKED, cell->u_px, cell->v_px};
       g_array_append_val(e, one);
       ad_dig_hold_job_add(job, self->model, c, self->marker, one.cell.u_px, one.cell.v_px);
-    } else if (cell->state == AD_DIG_EMPTY &&
+    } else if (cell->state == AD_DIG_EMPTY && !review &&
                (ad_dig_predict(self->model, c, self->marker, self->frame, self->direction, &u,
                                &v) ||
                 ad_dig_predict(self->model, c, self->marker, self->frame, -self->direction, &u,
