@@ -23,6 +23,8 @@
  *   db-probe uncertain PATH TRIAL the positions stored for review (schema 6):
  *                               uncertain|camera index|marker|frame|u|v
  *   db-probe cells PATH TRIAL   both lists in one run (points, then uncertain)
+ *   db-probe videos PATH TRIAL  one line per video of the trial:
+ *                               video|camera index|sync offset (frames)|path
  *   db-probe drafts PATH SESSION the calibration clicks kept before a calibration:
  *                               draft|camera index|image|frame|points
  *                               then draft-point|index|u|v|excluded   (%.17g)
@@ -191,6 +193,26 @@ static int probe_uncertain(AdDb *db, char **argv)
   return print_points(db, argv, TRUE, FALSE);
 }
 
+static int probe_videos(AdDb *db, char **argv)
+{
+  GError *error = NULL;
+  g_autoptr(AdTrial) t = ad_trial_get(db, g_ascii_strtoll(argv[3], NULL, 10), &error);
+  if (!t)
+    return fail("trial", error);
+  g_autoptr(GPtrArray) cams = ad_camera_list(db, t->session_id, &error);
+  if (!cams)
+    return fail("cameras", error);
+  for (guint i = 0; t->videos && i < t->videos->len; i++) {
+    const AdTrialVideo *v = &g_array_index(t->videos, AdTrialVideo, i);
+    for (guint c = 0; c < cams->len; c++) {
+      const AdCamera *cam = cams->pdata[c];
+      if (cam->id == v->camera_id)
+        printf("video|%d|%d|%s\n", cam->camera_index, v->sync_offset_frames, v->video_path);
+    }
+  }
+  return 0;
+}
+
 static int probe_cells(AdDb *db, char **argv)
 {
   return print_points(db, argv, FALSE, TRUE);
@@ -231,6 +253,7 @@ static const struct {
   {"points", 4, probe_points},
   {"uncertain", 4, probe_uncertain},
   {"cells", 4, probe_cells},
+  {"videos", 4, probe_videos},
   {"drafts", 4, probe_drafts},
 };
 

@@ -1,27 +1,29 @@
 #!/usr/bin/python3
 """The whole demo session through the window only (issue 12): a fresh demo
 store's second session (Demo Giulia Ferrari, 22 September 2025: its videos
-only) taken from its videos to a stored analysis by real clicks and keys
-(xdotool), the store read (db-probe, read-only) to decide what to click.
+only) taken from its videos to a printed report by real clicks and keys
+(xdotool), the store read (db-probe, read-only) to decide what to do.
 
  1. Calibration: each camera's cube video chosen in the file chooser, then
-    every point the card asks for clicked at its true image position (the
-    demo video's <video>-truth.csv beside it, at the card's frame).
- 2. The static and the dynamic trial digitised in the digitiser like the
-    simulated technician of bench-digitiser: every marker clicked at its
-    reference in both views on frame 1, H (hold still), T (track); then
-    at each position to review (U) Enter when the offered positions are
-    within 1.5 px of the reference, else a click on the reference (O
-    where the reference says the marker is hidden) and H; at a long gap
-    (> 10 frames) T from the point before it, or clicks there, H and T;
-    until no position is left to review. The reference: the first
-    session's stored points of the same videos (truth + 0.5 px noise).
+    each point the card asks for: a click on its true image position (the
+    demo video's <video>-truth.csv beside it, at the card's frame); Enter
+    where the card offers its ring (checked in the store within 1 px of
+    the truth, else undone and clicked); S where the cube hides it.
+ 2. The static and the dynamic trial digitised by bench-digitiser's
+    simulated technician (its rules: e2e_technician.py; its reference is the
+    first session's points of the same videos). Every stored measured point
+    lies within 3 px of the virtual lab's truth (<video>-truth.csv).
  3. Analyse pressed in the header bar, the worker awaited.
- 4. The stored analysis' torques equal the CLI chain's on the points the
-    store holds (`armdyn-cli reconstruct --trial` ×2 + `analyse`), and the
-    stored measured points lie within 3 px of the reference.
- 5. The clicks, keys and wall time of each step are printed.
+ 4. The report exported to PDF on the Report step (Export PDF…, the file
+    named in the save dialog by keys): pdfinfo's pages, pdftotext's
+    patient name and torque table.
+ 5. The stored analysis' torques equal the CLI chain's on the points the
+    store holds (`armdyn-cli reconstruct --trial` ×2 + `analyse`).
+ 6. The clicks, keys and wall time of each step are printed, and the
+    minutes of the technician's model (3 s a click, 0.5 s a key).
 
+E2E_WHOLE_DEBUG=1 prints every tracking run (ARMDYN_DIG_DEBUG=1: the
+application prints each marker's stop).
 usage: e2e-whole.py ARMDYN ARMDYN_CLI DB_PROBE   (exit 77 = skipped)
 """
 import csv
@@ -70,9 +72,21 @@ def key(*names):
         counts["keys"] += 1
 
 
-def step_done(name, t0, c0, k0):
-    figures.append((name, counts["clicks"] - c0, counts["keys"] - k0, time.time() - t0))
-    print("step %s: %d clicks, %d keys, %.1f s" % figures[-1])
+CLICK_S, KEY_S = 3.0, 0.5  # the technician's model: seconds a click, a key
+
+
+def step_done(name, t0, c0, k0, machine=None):
+    """One step's figures: clicks, keys, the test's wall time, and the
+    minutes of the model: the machine's time (the window's jobs; the step's
+    wall time where not given) + 3 s a click + 0.5 s a key."""
+    wall = time.time() - t0
+    clicks, keys = counts["clicks"] - c0, counts["keys"] - k0
+    machine = wall if machine is None else machine
+    minutes = (machine + CLICK_S * clicks + KEY_S * keys) / 60.0
+    figures.append((name, clicks, keys, wall, machine, minutes))
+    print("step %s: %d clicks, %d keys, %.1f s wall; %.1f min by the model (machine %.0f s + "
+          "%.0f s clicks + %.0f s keys)" % (name, clicks, keys, wall, minutes, machine,
+                                            CLICK_S * clicks, KEY_S * keys), flush=True)
 
 
 def kill_on_error(kind, value, tb):
@@ -108,6 +122,22 @@ def drafts(session):
     return out
 
 
+def placed(c):
+    """[(i, u, v)] of camera c's control points in the store: the draft's,
+    or the calibration's once the last point made it (the draft then goes)."""
+    d = drafts(2)
+    if c - 1 in d:
+        return d[c - 1][2]
+    out, cam = [], None
+    for line in run(probe, "calib", db, "2").splitlines():
+        f = line.split("|")
+        if f[0] == "camera":
+            cam = int(f[1])
+        elif f[0] == "point" and cam == c - 1:
+            out.append((int(f[1]), float(f[2]), float(f[3])))
+    return out
+
+
 def truth_csv(path):
     """{frame: {name: (u, v, visible)}} from <video>-truth.csv: the
     projected position, also of a point the cube hides."""
@@ -121,6 +151,7 @@ def truth_csv(path):
 
 CAL_NEAR_PX = 1.0  # a ring this close to the true point is accepted (Enter)
 rings = [0, 0]  # rings accepted, of which undone and clicked
+cal_wait = [0.0]  # s: the card's answer to a click or key (the machine's time)
 title = "Choose the Cube Video"
 for c in (1, 2):
     chooser_button = "Choose the cube video of camera %d" % c
@@ -162,16 +193,18 @@ for c in (1, 2):
                 view.grabFocus()
                 counts["keys"] += 1
                 focused = True
-            before = drafts(2)[c - 1][2] if seen else None
+            before = placed(c) if seen else None
             key("s" if not seen else "Return")
         else:
             click_at(view, u, v, size)
             focused = True
+        w0 = time.time()
         wait_for(lambda: label.queryText().getText(0, -1) != text,
                  "the next point after %s" % words[2], 15)
+        cal_wait[0] += time.time() - w0
         if seen and "Enter" in text:
             # The ring accepted: undone and clicked when it was not on the ball.
-            new = wait_for(lambda: [q for q in drafts(2)[c - 1][2] if q not in before],
+            new = wait_for(lambda: [q for q in placed(c) if q not in before],
                            "the accepted ring of point %s in the store" % words[2], 5,
                            give_up=False) or []
             if not new or math.hypot(new[0][1] - u, new[0][2] - v) > CAL_NEAR_PX:
@@ -192,7 +225,7 @@ print("calibration: 3D error %.2f mm, RMS %s / %s px; %d rings accepted by Enter
       "undone and clicked)" % (e3d, cal[0][7], cal[1][7], rings[0], rings[1]))
 if not e3d < 5.0:
     fail("3D error %.2f mm with the true points clicked or accepted" % e3d)
-step_done("calibration", t0, c0, k0)
+step_done("calibration", t0, c0, k0, cal_wait[0])
 
 # ---------------------------------------------------------------- 2. digitising
 size = (int(cal[0][2]), int(cal[0][3]))
@@ -217,20 +250,35 @@ def digitise(kind, step, deadline):
     tech = technician.Technician(win, probe, db, trial, nf, ref, size, counts,
                                  debug=bool(os.environ.get("E2E_WHOLE_DEBUG")))
     pts, unsure = tech.digitise(kind, deadline, t0)
-    step_done("%s trial (%d tracking runs, %d reviews; %.0f s waiting for the window's jobs)"
-              % (kind, tech.runs, tech.reviews, tech.job_s), t0, c0, k0)
+    step_done("%s trial (%d tracking runs, %d reviews, %d store reads after a review, %d "
+              "snapped clicks undone and Shift+clicked, %d hidden markers placed)"
+              % (kind, tech.runs, tech.reviews, tech.rereads, tech.unsnapped, tech.estimated),
+              t0, c0, k0, tech.job_s)
     if unsure:
         fail("%s trial: %d positions still to review" % (kind, len(unsure)))
-    off = sorted(((math.hypot(x[0] - ref[k][0], x[1] - ref[k][1]), k, x[2])
-                  for k, x in pts.items() if not x[3] and not technician.hidden(ref.get(k))),
+    # Against the virtual lab's truth (the <video>-truth.csv beside each
+    # video, at trial frame + the video's sync offset): every measured point.
+    labels = {int(x.split(":")[0]): x.split(":")[1]
+              for x in [l for l in run(probe, "trial-markers", db, "2").splitlines()
+                        if l.split("|")[1] == str(trial)][0].split("|")[5].split(",")}
+    truth = {}
+    for line in run(probe, "videos", db, str(trial)).splitlines():
+        _, c, offset, path = line.split("|", 3)
+        for f, by_name in truth_csv(path[:-4] + "-truth.csv").items():
+            for name, t in by_name.items():
+                truth[(int(c), name, f - int(offset))] = t
+    off = sorted(((math.hypot(x[0] - t[0], x[1] - t[1]), k, x[2]) for k, x in pts.items()
+                  if not x[3] for t in [truth.get((k[0], labels[k[1]], k[2]))] if t and t[2]),
                  reverse=True)
-    print("%s trial: %d points stored, the farthest %.2f px from the reference; %d more than "
-          "3 px off%s" % (kind, len(pts), off[0][0], sum(d > 3.0 for d, _, _ in off),
-                          "".join("\n  %.2f px: camera %d, marker %d, frame %d (%s)"
-                                  % (d, k[0] + 1, k[1], k[2] + 1, src)
-                                  for d, k, src in off if d > 3.0)))
+    rms = math.sqrt(sum(d * d for d, _, _ in off) / len(off))
+    print("%s trial: %d points stored, %d of them measured and visible: RMS %.2f px from the "
+          "virtual lab's truth, the farthest %.2f px; %d more than 3 px off%s"
+          % (kind, len(pts), len(off), rms, off[0][0], sum(d > 3.0 for d, _, _ in off),
+             "".join("\n  %.2f px: camera %d, %s, frame %d (%s)"
+                     % (d, k[0] + 1, labels[k[1]], k[2] + 1, src)
+                     for d, k, src in off if d > 3.0)))
     if off[0][0] > 3.0:
-        fail("%s trial: a stored point is %.2f px from the reference" % (kind, off[0][0]))
+        fail("%s trial: a stored point is %.2f px from the truth" % (kind, off[0][0]))
     e2e.shoot(os.path.join(artefacts, "whole-%s.png" % kind))
     return trial
 
@@ -327,6 +375,7 @@ print("ok: 7 torques stored by the window equal the CLI chain's (largest differe
 
 # ---------------------------------------------------------------- 6. figures
 total = sum(x[3] for x in figures)
-print("whole session through the window: %d clicks, %d keys, %.1f s (%.1f min); load %s"
-      % (sum(x[1] for x in figures), sum(x[2] for x in figures), total, total / 60.0,
-         open("/proc/loadavg").read().split()[0]))
+print("whole session through the window: %d clicks, %d keys, %.1f s wall (%.1f min); by the "
+      "model (%.0f s a click, %.1f s a key) %.1f min; load %s"
+      % (sum(x[1] for x in figures), sum(x[2] for x in figures), total, total / 60.0, CLICK_S,
+         KEY_S, sum(x[5] for x in figures), open("/proc/loadavg").read().split()[0]))

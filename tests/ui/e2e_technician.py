@@ -3,14 +3,18 @@ bench-digitiser.c) driving the real window's digitiser by xdotool keys and
 clicks, for e2e-whole.py. The rules are the bench's, in this one place:
 
  - frame 1: every visible marker clicked at its reference in both views,
+   and a marker the first session's technician placed where the arm hides
+   it (a "predicted" reference) Shift+clicked there
+   (where the click's snap moved it more than 1.5 px — onto a neighbour's
+   ball — Ctrl+Z and Shift+click, which is not snapped: the bench's exact
+   technician does not snap),
    H (each marker's still run carried), then T (track forward) from there;
- - after each run, every position to review, in frame order (Home first
-   when the next one lies behind the frame shown, so that U moves forward
-   and Enter's still run is carried forward, as the bench's is): U, then
-   Enter when the positions offered in both views are within 1.5 px of the
-   reference, else a click on the reference (O where the reference says
-   the marker is hidden; the bench deletes the position, the window has no
-   such key) and H;
+ - after each run, every position to review, U from one to the next (in
+   frame order from the frame shown, round again to the first: Enter's
+   still run is carried forward, as the bench's is): Enter when the
+   positions offered in both views are within 1.5 px of the reference,
+   else a click on the reference, and H; a right click removes the position where the
+   reference says the marker is hidden (the bench's Delete);
  - then the first frame where a visible marker's gap longer than MAX_GAP
    frames starts: when a placed point precedes it and the last run did not
    start there, T from that point; else every visible marker without a
@@ -35,6 +39,7 @@ from e2e_util import fail, wait_for, xdo
 
 MAX_GAP = 10  # frames of a gap the smoothing fills (bench-digitiser.c)
 NEAR_PX = 1.5  # an offered position this close to the reference is accepted
+SNAPPED_PX = 1.5  # a click the snap moved farther is undone and Shift+clicked
 FRAME_RE = re.compile(r"^Frame ([0-9]+) of ([0-9]+)$")
 SAVED_RE = re.compile(r"^[0-9]+ points? saved$")
 
@@ -42,6 +47,11 @@ SAVED_RE = re.compile(r"^[0-9]+ points? saved$")
 def hidden(r):
     """The reference says the marker is not to be seen (bench-digitiser.c)."""
     return r is None or r[3] or r[2] == "predicted"
+
+
+def estimated(r):
+    """The reference is a hidden marker's place estimated by hand."""
+    return r is not None and not r[3] and r[2] == "predicted"
 
 
 def cells(probe, db, trial):
@@ -104,7 +114,7 @@ class Technician:
                                                  re.match(r"^\S+: .+ · ", n.name or ""))]
         self.nm = len(self.rows)
         self.banner_label = None
-        self.runs = self.reviews = self.rereads = 0
+        self.runs = self.reviews = self.rereads = self.unsnapped = self.estimated = 0
         self.job_s = 0.0  # wall time from a key to the end of the job it started
 
     # ------------------------------------------------------------ the window
@@ -173,23 +183,49 @@ class Technician:
                             "marker %d's row selected" % (k + 1), seconds=20)
             self.counts["clicks"] += 1
 
-    def place(self, c, k, f, r):
-        """The reference of (c, k, f) clicked (or O over the view when hidden);
-        waits until the store has it (the saved count changes)."""
-        before = self.saved()
-        # Read at each click: the banner above the views moves them.
+    def mouse_to(self, c, u, v):
+        """The pointer over pixel (u, v) of camera c's view (the image scaled
+        to fit, centred; read at each move: the banner above the views
+        moves them)."""
         (x, y), (w, h) = self.views[c].position, self.views[c].size
-        if hidden(r):
-            xdo("mousemove", x + w // 2, y + h // 2)
-            self.key("o")
+        width, height = self.size
+        s = min(w / float(width), h / float(height))
+        ox, oy = (w - width * s) / 2, (h - height * s) / 2
+        xdo("mousemove", int(round(x + ox + u * s)), int(round(y + oy + v * s)))
+        time.sleep(0.03)
+
+    def remove(self, c, k, f, uv):
+        """The position to review of (c, k, f) removed by a right click on it
+        (the bench's Delete, where the reference says the marker is hidden)."""
+        self.mouse_to(c, uv[0], uv[1])
+        xdo("click", 3)
+        self.counts["clicks"] += 1
+        wait_for(lambda: (c, k, f) not in cells(self.probe, self.db, self.trial)[1],
+                 "(%d, %d, %d) removed" % (c, k, f), 10)
+
+    def place(self, c, k, f, r):
+        """The reference r of (c, k, f) clicked; waits until the store has it
+        (the saved count changes)."""
+        self.click(c, k, f, r, False)
+        got = cells(self.probe, self.db, self.trial)[0].get((c, k, f))
+        if got and math.hypot(got[0] - r[0], got[1] - r[1]) > SNAPPED_PX:
+            # The point jumped onto another ball (the snap): undone, and
+            # Shift+click, which places it where clicked.
+            before = self.saved()
+            self.key("ctrl+z")
+            wait_for(lambda: self.saved() != before, "Ctrl+Z of the snapped click", 10)
+            self.select_marker(k)  # the click had moved on to the next marker
+            self.click(c, k, f, r, True)
+            self.unsnapped += 1
+
+    def click(self, c, k, f, r, shift):
+        before = self.saved()
+        self.mouse_to(c, r[0], r[1])
+        if shift:  # Shift is not counted as a key
+            xdo("keydown", "shift", "click", "1", "keyup", "shift")
         else:
-            width, height = self.size
-            s = min(w / float(width), h / float(height))
-            ox, oy = (w - width * s) / 2, (h - height * s) / 2
-            xdo("mousemove", int(round(x + ox + r[0] * s)), int(round(y + oy + r[1] * s)))
-            time.sleep(0.03)
-            xdo("click", 1)
-            self.counts["clicks"] += 1
+            xdo("click", "1")
+        self.counts["clicks"] += 1
         if not wait_for(lambda: self.saved() != before, "(%d, %d, %d) saved" % (c, k, f), 5,
                         give_up=False):
             wait_for(lambda: (c, k, f) in cells(self.probe, self.db, self.trial)[0],
@@ -201,16 +237,25 @@ class Technician:
         self.wait_job(lambda: self.saved() != before, "H", quiet=1.0)
 
     def click_gaps(self, pts, f):
-        """Every visible marker without a position in frame f clicked, then H."""
+        """Every visible marker without a position in frame f clicked, then H.
+        On frame 1 also a marker the arm hides in one view whose place the
+        first session's technician estimated (a "predicted" reference: the
+        static trial's ELM, WRU and MC5 in camera 2, without which the
+        static trial cannot be analysed), by Shift+click at that place."""
         self.go_to(f)
         clicked = False
         for k in range(self.nm):
+            refs = [self.ref.get((c, k, f)) for c in (0, 1)]
             todo = [c for c in (0, 1) if (c, k, f) not in pts and
-                    not hidden(self.ref.get((c, k, f)))]
+                    (not hidden(refs[c]) or estimated(refs[c]) and f == 0)]
             if todo:
                 self.select_marker(k)
             for c in todo:
-                self.place(c, k, f, self.ref[(c, k, f)])
+                if hidden(refs[c]):
+                    self.click(c, k, f, refs[c], True)
+                    self.estimated += 1
+                else:
+                    self.place(c, k, f, refs[c])
                 clicked = True
         if clicked:
             self.hold()
@@ -234,12 +279,9 @@ class Technician:
         while unsure:
             cur = self.frame()
             frames = sorted({f for (_, _, f) in unsure})
-            ahead = [f for f in frames if f > cur]
-            if not ahead:
-                self.key("Home")  # U then moves forward: Enter carries forward
-                wait_for(lambda: self.frame() == 0, "frame 1 shown", 10)
-                ahead = [f for f in frames if f > 0] or frames
-            target = ahead[0]
+            # U: the next frame to review, round again to the first (Enter
+            # then carries forward all the same, the way U reviews).
+            target = ([f for f in frames if f > cur] or frames)[0]
             k = min(k for (_, k, f) in unsure if f == target)
             self.key("u")
             wait_for(lambda: self.frame() == target, "U to frame %d" % (target + 1), 10)
@@ -260,13 +302,16 @@ class Technician:
                 done = cams
             else:
                 for c in off:
-                    self.place(c, k, target, ref[c])
-                    unsure.pop((c, k, target))
-                    pts[(c, k, target)] = ((math.nan, math.nan, "manual", True) if hidden(ref[c])
-                                           else (ref[c][0], ref[c][1], "manual", False))
-                self.hold()
-                done = off
-            if self.count() != n0 + len(done) or any(hidden(ref[c]) for c in done):
+                    uv = unsure.pop((c, k, target))
+                    if hidden(ref[c]):
+                        self.remove(c, k, target, uv)
+                    else:
+                        self.place(c, k, target, ref[c])
+                        pts[(c, k, target)] = (ref[c][0], ref[c][1], "manual", False)
+                if any(not hidden(ref[c]) for c in off):
+                    self.hold()
+                done = [c for c in off if not hidden(ref[c])]
+            if self.count() != n0 + len(done) or len(done) < len(off if off else cams):
                 pts, unsure = cells(self.probe, self.db, self.trial)
                 self.rereads += 1
         return pts, unsure

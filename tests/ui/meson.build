@@ -223,18 +223,17 @@ if system_python.found()
   endforeach
 endif
 
-# Issue 12: the demo session from its videos through the window only: by
-# default both cameras calibrated and the static trial digitised by real
-# clicks and keys; E2E_WHOLE_FULL=1 also the dynamic trial, Analyse and the
-# CLI comparison (the dynamic trial does not converge yet). The normal build
-# only (a minute of real clicks).
+# Issue 12: the demo session from its videos through the window only, by
+# real clicks and keys: both cameras calibrated, the static and the dynamic
+# trial digitised, Analyse, the report exported to PDF, the torques compared
+# with the CLI chain's. The normal build only (3–4 minutes at CI load).
 if system_python.found() and get_option('b_sanitize') == 'none'
   test('e2e-whole', system_python,
     args: [files('e2e-whole.py'), armdyn_gui, armdyn_cli, db_probe],
     env: ui_test_env,
     suite: 'ui',
     is_parallel: false,
-    timeout: 900)
+    timeout: 600)
 endif
 
 # The trials screen and the Add Trial dialog on the demo's real videos.
