@@ -163,18 +163,18 @@ class Technician:
             time.sleep(0.03)
         fail("%s: the digitiser still busy after %d s" % (what, seconds))
 
-    def go_to(self, f):
-        """The frame shown moved to f by keys (Home, Shift+→, →)."""
+    def go_to(self, f, then=()):
+        """The frame shown moved to f by keys (Home, Shift+→, →), then the
+        keys `then` in the same xdotool call (the window takes them in order)."""
         cur = self.frame()
-        if cur == f:
-            return
         keys = []
         if f < cur:
             keys.append("Home")
             cur = 0
         n10, n1 = divmod(f - cur, 10)
-        self.key(*(keys + ["shift+Right"] * n10 + ["Right"] * n1))
-        wait_for(lambda: self.frame() == f, "frame %d shown" % (f + 1), 10)
+        self.key(*(keys + ["shift+Right"] * n10 + ["Right"] * n1 + list(then)))
+        if not then:
+            wait_for(lambda: self.frame() == f, "frame %d shown" % (f + 1), 10)
 
     def select_marker(self, k):
         row = self.rows[k]
@@ -261,9 +261,8 @@ class Technician:
             self.hold()
 
     def track_forward(self, f):
-        self.go_to(f)
         before = self.banner()
-        self.key("t")
+        self.go_to(f, ["t"])
         self.runs += 1
         # The banner hides when the run starts, and shows its counts at the end.
         self.wait_job(lambda: self.banner() not in (None, before), "T from frame %d" % (f + 1),
@@ -283,8 +282,6 @@ class Technician:
             # then carries forward all the same, the way U reviews).
             target = ([f for f in frames if f > cur] or frames)[0]
             k = min(k for (_, k, f) in unsure if f == target)
-            self.key("u")
-            wait_for(lambda: self.frame() == target, "U to frame %d" % (target + 1), 10)
             self.reviews += 1
             cams = [c for c in (0, 1) if (c, k, target) in unsure]
             ref = [self.ref.get((c, k, target)) for c in (0, 1)]
@@ -293,14 +290,20 @@ class Technician:
                               unsure[(c, k, target)][1] - ref[c][1]) >= NEAR_PX]
             n0 = self.count()
             if not off:
+                # U and Enter in one go (the window takes them in order).
                 before = self.saved()
-                self.key("Return")
+                self.key("u", "Return")
                 self.wait_job(lambda: self.saved() != before, "Enter at frame %d" % (target + 1))
+                if self.frame() != target:
+                    fail("U from frame %d went to frame %d, not %d"
+                         % (cur + 1, self.frame() + 1, target + 1))
                 for c in cams:
                     u, v = unsure.pop((c, k, target))
                     pts[(c, k, target)] = (u, v, "tracked", False)
                 done = cams
             else:
+                self.key("u")
+                wait_for(lambda: self.frame() == target, "U to frame %d" % (target + 1), 10)
                 for c in off:
                     uv = unsure.pop((c, k, target))
                     if hidden(ref[c]):
