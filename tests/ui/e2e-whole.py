@@ -335,6 +335,9 @@ wait_for(lambda: [n for n in win.findChildren(lambda n: n.roleName == "label" an
                   if (n.name or "") == "Report exported to report.pdf"],
          "\"Report exported to report.pdf\"", 60)
 step_done("report", t0, c0, k0)
+with open("/proc/%d/stat" % p.pid) as f:  # utime, stime: fields 14, 15 after the name
+    app_cpu = sum(int(x) for x in f.read().rsplit(")", 1)[1].split()[11:13]) / os.sysconf(
+        "SC_CLK_TCK")
 p.terminate()
 p.wait(10)
 info = run("pdfinfo", pdf)
@@ -375,7 +378,11 @@ print("ok: 7 torques stored by the window equal the CLI chain's (largest differe
 
 # ---------------------------------------------------------------- 6. figures
 total = sum(x[3] for x in figures)
+cpu = os.times()
 print("whole session through the window: %d clicks, %d keys, %.1f s wall (%.1f min); by the "
-      "model (%.0f s a click, %.1f s a key) %.1f min; load %s"
+      "model (%.0f s a click, %.1f s a key) %.1f min; CPU: the application %.1f s, this test "
+      "%.1f s, its other children (db-probe, xdotool, the CLI) %.1f s; load %s"
       % (sum(x[1] for x in figures), sum(x[2] for x in figures), total, total / 60.0, CLICK_S,
-         KEY_S, sum(x[5] for x in figures), open("/proc/loadavg").read().split()[0]))
+         KEY_S, sum(x[5] for x in figures), app_cpu, cpu.user + cpu.system,
+         cpu.children_user + cpu.children_system - app_cpu,
+         open("/proc/loadavg").read().split()[0]))
