@@ -98,10 +98,12 @@ lane_other() {
     run_suite normal build --no-suite ui --num-processes 2 --wrap "$low" || rc=1
   fi
   # Under the sanitizers the bands' coverage matrix (core-unc-coverage, 8
-  # conditions, the lane's longest test: 250 s there) runs the lift's two
-  # conditions: the same code paths; the normal build above checks all 8.
+  # conditions for the consistent kinematics, 4 for rts, the lane's longest
+  # test: 250 s there) runs one condition, random 7 at 1 mm (calibrated on
+  # both paths; about the CPU of the lift's two consistent conditions with
+  # rts): the same code paths; the normal build above checks the whole list.
   if [ $asan_built = 1 ]; then
-    ARMDYN_UNC_COVERAGE_ONLY=0 ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan \
+    ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan \
       --no-suite ui --num-processes 2 --wrap "$low" || rc=1
   fi
   # The tracker's full matrix and the accuracy comparison (suite slow) take

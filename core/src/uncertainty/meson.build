@@ -5,8 +5,11 @@ core_sources += files(
   'linear_steps.c',
   'mc_2d.c',
   'mc_samples.c',
+  'model_base.c',
   'monte_carlo.c',
   'pronation_base.c',
   'smoothing_bias.c',
+  'unc_options.c',
   'unc_series.c',
+  'unc_summary.c',
 )

@@ -1,7 +1,10 @@
-/* monte_carlo.c — ad_unc_run(): the noise levels, the Monte Carlo of all
- * sources (mc_samples.c), per-frame bands and peak bands from the
- * samples' spread, and the sensitivity table (see uncertainty.h for the
- * model of each source).
+/* monte_carlo.c — ad_unc_run(): the noise levels and the bootstrap's base
+ * (smoothed markers, or for the RTS kinematics the model's markers,
+ * model_base.c), the Monte Carlo of all sources (mc_samples.c) or the
+ * first order (linear_bands.c), and the per-frame bands from the samples'
+ * spread and the smoothing's bias; the peak bands and the sensitivity
+ * table are unc_summary.c's, the options and noise helpers unc_options.c's
+ * (see uncertainty.h for the model of each source).
  *
  * Pipeline position: the uncertainty stage, after the nominal analysis.
  */
@@ -13,111 +16,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* z of the two-sided band of coverage level: Φ(z) = (1 + level) / 2. */
-static double band_z(double level)
-{
-  double lo = 0.0, hi = 10.0, p = 0.5 * (1.0 + level);
-  for (int it = 0; it < 100; it++) {
-    double mid = 0.5 * (lo + hi);
-    if (0.5 * erfc(-mid / sqrt(2.0)) < p)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-/* σ_s: pooled scatter of the static trial's protocol markers about their
- * means; 0 when it has fewer than 3 frames. */
-static double static_scatter(const AdTrc *t, const AdProtocol *p)
-{
-  double ss = 0.0, dof = 0.0;
-  for (int r = 0; r < AD_MK_N_ROLES; r++) {
-    int m = ad_trc_find(t, p->name[r]);
-    if (m < 0)
-      continue;
-    for (int c = 0; c < 3; c++) {
-      double sum = 0.0, sum2 = 0.0;
-      int k = 0;
-      for (size_t f = 0; f < t->n_frames; f++) {
-        size_t i = f * t->n_markers + (size_t)m;
-        double v = t->xyz_m[i * 3 + (size_t)c];
-        if (t->valid[i] && isfinite(v)) {
-          sum += v;
-          sum2 += v * v;
-          k++;
-        }
-      }
-      if (k >= 3) {
-        double mean = sum / k;
-        ss += fmax(sum2 - k * mean * mean, 0.0);
-        dof += k - 1;
-      }
-    }
-  }
-  return dof >= 2.0 ? sqrt(ss / dof) : 0.0;
-}
-
-/* NaN for the ±HUGE_VAL of an empty maximum. */
-static double finite_or_nan(double v)
-{
-  return isfinite(v) ? v : (double)NAN;
-}
-
-/* Band of a per-sample scalar (slot `slot` of the samples' records) about
- * its nominal value: the spread, plus the smoothing's bias as for the
- * frames (uncertainty.h). */
-static AdUncScalar scalar_band(const double *rec, size_t slot, const AdUncOptions *uopt,
-                               double value, double z)
-{
-  double s1 = 0.0, s2 = 0.0;
-  int n = 0;
-  for (int i = 0; i < uopt->n_samples; i++) {
-    double p = rec[(size_t)i * AD_UNC_STRIDE + slot];
-    if (isfinite(p)) {
-      s1 += p;
-      s2 += p * p;
-      n++;
-    }
-  }
-  AdUncScalar o = {value, (double)NAN, (double)NAN};
-  if (n < 2 || !isfinite(value))
-    return o;
-  double var = fmax((s2 - s1 * s1 / n) / (n - 1), 0.0);
-  if (uopt->sources & AD_UNC_MARKERS) {
-    double bias = s1 / n - value;
-    var += fmax(bias * bias - var / n, 0.0);
-  }
-  o.lo = value - z * sqrt(var);
-  o.hi = value + z * sqrt(var);
-  return o;
-}
-
-static AdStatus check_options(const AdUncOptions *u, int two_d, AdError *err)
-{
-  if (u->n_samples < 2 || u->n_samples > 1000000)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: %d samples (2 to 1000000)",
-                        u->n_samples);
-  if (u->n_threads < 1 || u->n_threads > 64 || !(u->level > 0.5 && u->level < 0.9999) ||
-      u->sensitivity_samples < 0 || !(u->marker_noise_m >= 0.0 && u->marker_noise_m < 0.1) ||
-      !(u->static_noise_m >= 0.0 && u->static_noise_m < 0.1))
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: bad options");
-  if ((u->sources & AD_UNC_CALIBRATION) && !two_d)
-    return ad_error_set(err, AD_ERR_BAD_INPUT,
-                        "uncertainty: the calibration source needs the 2D observations and "
-                        "the calibration; 3D marker input has neither");
-  if ((u->sources & (AD_UNC_MARKERS | AD_UNC_STATIC | AD_UNC_ANTHROPOMETRY |
-                     AD_UNC_CALIBRATION)) == 0)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: no source to propagate");
-  if (u->method != AD_UNC_METHOD_MC && u->method != AD_UNC_METHOD_LINEAR &&
-      u->method != AD_UNC_METHOD_AUTO)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: unknown method %d", (int)u->method);
-  if (u->method == AD_UNC_METHOD_LINEAR && two_d)
-    return ad_error_set(err, AD_ERR_BAD_INPUT,
-                        "uncertainty: the linear method is for 3D marker input only");
-  return AD_OK;
-}
 
 AdStatus ad_unc_run(AdUncResult **out, const AdAnalysis *nominal, const AdTrc *static_trc,
                     const AdTrc *dynamic_trc, const AdAnalysisOptions *aopt,
@@ -132,7 +30,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
 {
   AD_ASSERT(out && nominal && static_trc && dynamic_trc && aopt && uopt);
   *out = NULL;
-  AdStatus status = check_options(uopt, ctx != NULL, err);
+  AdStatus status = ad_unc_check_options(uopt, ctx != NULL, err);
   if (status != AD_OK)
     return status;
   /* The linear method (linear_bands.c): its Monte Carlo run, for the
@@ -174,7 +72,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   int n_sens = uopt->sensitivity_samples;
   int n_peaks = uopt->n_samples > n_sens ? uopt->n_samples : n_sens;
   double *peaks = malloc(sizeof(double) * ((size_t)n_peaks * AD_UNC_STRIDE + 1));
-  AdUncSums total = {NULL, NULL, NULL}, other = {NULL, NULL, NULL};
+  AdUncSums total = {NULL, NULL, NULL, NULL}, other = {NULL, NULL, NULL, NULL};
   double *linvar = NULL;
   AdTrc *base = NULL, *base2 = NULL;
   unsigned char *hull_frames = NULL;
@@ -212,7 +110,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     r->marker_noise_estimated = 1;
   }
   r->static_noise_m = uopt->static_noise_m > 0.0 ? uopt->static_noise_m
-                                                 : static_scatter(static_trc, &aopt->protocol);
+                                                 : ad_unc_static_scatter(static_trc, &aopt->protocol);
   if (r->static_noise_m == 0.0)
     r->static_noise_m = r->marker_noise_m;
   double rs = 0.0;
@@ -235,6 +133,23 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     if (!ctx->base_dyn_uv) {
       status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
       goto fail;
+    }
+  }
+
+  /* The RTS kinematics: the base is the model's markers at the nominal's
+   * pose (model_base.c). */
+  int model_base = 0;
+  if (!ctx && aopt->path == AD_KIN_RTS && (uopt->sources & AD_UNC_MARKERS)) {
+    AdTrc *mb = ad_unc_trc_clone(dynamic_trc);
+    if (mb) {
+      memcpy(mb->xyz_m, base->xyz_m, sizeof(double) * 3 * base->n_frames * base->n_markers);
+      model_base = ad_unc_model_base(mb, nominal, NULL, dynamic_trc, aopt, r->marker_noise_m);
+    }
+    if (model_base) {
+      ad_trc_free(base);
+      base = mb;
+    } else {
+      ad_trc_free(mb);
     }
   }
 
@@ -325,7 +240,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       }
     }
   }
-  double z = band_z(uopt->level), lam[NS];
+  double z = ad_unc_band_z(uopt->level), lam[NS];
   for (int k = 0; k < NS; k++)
     lam[k] = 1.0;
   double *d1 = NULL, *nv = NULL;
@@ -333,7 +248,10 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     d1 = malloc(sizeof(double) * (nf * NS + 1));
     nv = malloc(sizeof(double) * (nf * NS + 1));
     status = d1 && nv ? ad_unc_base_shift(d1, &proto, base, nf) : AD_ERR_NOMEM;
-    if (status == AD_OK)
+    if (status == AD_OK && model_base)
+      for (size_t i = 0; i < nf * NS; i++)
+        nv[i] = 0.0;
+    else if (status == AD_OK)
       status = ad_unc_bias_noise(nv, &proto, cut, AD_UNC_NOISE_DRAWS, nf);
     if (status != AD_OK) {
       free(d1);
@@ -342,7 +260,21 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       goto fail;
     }
     int n2 = uopt->n_samples / 4 < 8 ? 8 : uopt->n_samples / 4 > 50 ? 50 : uopt->n_samples / 4;
-    status = ad_unc_bias_gain(lam, &total, d1, proto, base2, n2, uopt->n_threads, nf);
+    /* The RTS base's second level: the model's markers at the band's
+     * samples' mean pose (what the smoother makes of its base, as S²y is
+     * for the marker smoothing). */
+    int have2 = !model_base;
+    if (model_base) {
+      double *th2 = malloc(sizeof(double) * (nf * 7 + 1));
+      for (size_t f = 0; th2 && f < nf; f++)
+        for (int j = 0; j < 7; j++)
+          th2[f * 7 + (size_t)j] = total.n[f] >= 2 ? total.th[f * 7 + (size_t)j] / total.n[f]
+                                                    : nominal->kin->theta[f * 7 + (size_t)j];
+      have2 = th2 && ad_unc_model_base(base2, nominal, th2, dynamic_trc, aopt, r->marker_noise_m);
+      free(th2);
+    }
+    if (have2)
+      status = ad_unc_bias_gain(lam, &total, d1, proto, base2, n2, uopt->n_threads, nf);
     if (status != AD_OK) {
       free(d1);
       free(nv);
@@ -377,69 +309,13 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   free(linvar);
   linvar = NULL;
   ad_unc_sums_free(&other);
-  other.s1 = other.s2 = NULL;
-  other.n = NULL;
-  for (int k = 0; k < NS; k++) {
-    double vmax = -HUGE_VAL, vmin = HUGE_VAL;
-    for (size_t f = 0; f < nf; f++)
-      if (nominal->valid[f]) {
-        vmax = fmax(vmax, ad_unc_series_value(nominal, f, k));
-        vmin = fmin(vmin, ad_unc_series_value(nominal, f, k));
-      }
-    r->peak_max[k] = scalar_band(peaks, 2 * (size_t)k, uopt, finite_or_nan(vmax), z);
-    r->peak_min[k] = scalar_band(peaks, 2 * (size_t)k + 1, uopt, finite_or_nan(vmin), z);
-  }
-  r->workspace_volume =
-      scalar_band(peaks, 2 * NS, uopt, ad_unc_workspace_volume(nominal, hull_frames), z);
+  ad_unc_peak_bands(r, nominal, peaks, uopt, hull_frames, z);
   ad_unc_sums_free(&total);
-  total.s1 = total.s2 = NULL;
-  total.n = NULL;
 
-  /* Sensitivity: each source alone; shares of the summed variance. */
-  double var[AD_UNC_N_SOURCES][NS];
-  for (int s = 0; s < AD_UNC_N_SOURCES; s++)
-    for (int k = 0; k < NS; k++) {
-      var[s][k] = NAN;
-      r->share[s][k] = NAN;
-    }
-  for (int s = 0; n_sens >= 2 && s < AD_UNC_N_SOURCES; s++) {
-    if (!(uopt->sources & (1u << s)))
-      continue;
-    proto.sources = 1u << s;
-    proto.stream = 0x5bd1e995ull * (uint64_t)(s + 1) << 20;
-    int done = 0, failed = 0;
-    status = ad_unc_run_mc(&total, peaks, &done, &failed, proto, n_sens, uopt->n_threads);
-    if (status != AD_OK) {
-      ad_error_set(err, status, "out of memory for the sensitivity samples");
-      goto fail;
-    }
-    for (int k = 0; k < NS; k++) {
-      double acc = 0.0;
-      for (size_t f = 0; f < nf; f++) {
-        double v = ad_unc_sums_var(&total, f, k);
-        if (isfinite(v) && nominal->valid[f])
-          acc += v;
-      }
-      var[s][k] = done >= 2 ? acc : (double)NAN;
-    }
-    ad_unc_sums_free(&total);
-    total.s1 = total.s2 = NULL;
-    total.n = NULL;
-  }
-  for (int k = 0; k < NS; k++) {
-    double sum = 0.0;
-    for (int s = 0; s < AD_UNC_N_SOURCES; s++)
-      if (isfinite(var[s][k]))
-        sum += var[s][k];
-    r->dominant[k] = -1;
-    for (int s = 0; s < AD_UNC_N_SOURCES; s++) {
-      if (!isfinite(var[s][k]))
-        continue;
-      r->share[s][k] = sum > 0.0 ? var[s][k] / sum : 0.0;
-      if (r->dominant[k] < 0 || r->share[s][k] > r->share[r->dominant[k]][k])
-        r->dominant[k] = s;
-    }
-  }
+  /* Sensitivity: each source alone (unc_summary.c). */
+  status = ad_unc_sensitivity(r, proto, peaks, n_sens, err);
+  if (status != AD_OK)
+    goto fail;
   free(peaks);
   free(cut);
   ad_trc_free(base);

@@ -26,6 +26,8 @@ AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, d
 typedef struct {
   double *s1, *s2; /* n_frames × NS */
   int *n;          /* n_frames: samples that had the frame */
+  double *th;      /* n_frames × 7: sums of the kinematics' joint angles (kin->theta) over
+                      the same samples (the RTS base's second level, model_base.c) */
 } AdUncSums;
 
 /* What 2D samples are drawn from (mc_2d.c). */
@@ -87,6 +89,7 @@ int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
 /* A copy of t's names, frames, times and flags (coordinates unset). */
 AdTrc *ad_unc_trc_clone(const AdTrc *t);
 int ad_unc_sums_alloc(AdUncSums *s, size_t n_frames);
+/* Frees and sets the pointers NULL. */
 void ad_unc_sums_free(AdUncSums *s);
 /* The samples' variance of series k at frame f; NaN below 2 samples. */
 double ad_unc_sums_var(const AdUncSums *s, size_t f, int k);
@@ -117,7 +120,8 @@ AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base
 /* lam (NS values in [1/2, 1]): the gain with which the bootstrap shows the
  * smoothing's bias, from lvl1 (the band's samples) with d1 its base shift,
  * and a second level of n2 marker samples of base2 (the markers smoothed
- * twice). AD_ERR_NOMEM only. */
+ * twice; for the RTS base the model's markers at lvl1's mean pose,
+ * model_base.c). AD_ERR_NOMEM only. */
 AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d1,
                           AdUncBlock proto, AdTrc *base2, int n2, int n_threads, size_t nf);
 
@@ -153,6 +157,32 @@ AdStatus ad_unc_linear_marker_var(double *var, const AdUncBlock *proto, const do
  * an analysis fails or out of memory. */
 int ad_unc_pronation_base(double *add1, double *add2, const AdUncBlock *proto, const AdTrc *base,
                           const AdTrc *base2);
+
+/* The RTS kinematics' bootstrap base (model_base.c): base (a copy of the
+ * smoothed markers of dy) gets, at every valid frame of nom, the model's 9
+ * dynamic markers at the joint angles theta (n_frames × 7; NULL = nom's)
+ * in dy's frame. 0 when that fails or the measured markers lie further
+ * than 3 σ_m (+ 1 mm) RMS from them (base then partly overwritten: the
+ * caller drops it). */
+int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, const AdTrc *dy,
+                      const AdAnalysisOptions *aopt, double sigma_m);
+
+/* unc_options.c: z of the two-sided band of coverage level (Φ(z) =
+ * (1 + level) / 2); σ_s, the pooled scatter of the static trial's protocol
+ * markers about their means (0 below 3 frames); the options' check
+ * (AD_ERR_BAD_INPUT naming what is wrong; two_d: 2D input). */
+double ad_unc_band_z(double level);
+double ad_unc_static_scatter(const AdTrc *t, const AdProtocol *p);
+AdStatus ad_unc_check_options(const AdUncOptions *u, int two_d, AdError *err);
+
+/* unc_summary.c: r's peak and workspace-volume bands from the band run's
+ * records peaks (AD_UNC_STRIDE per sample) at z; r's sensitivity table
+ * from n_sens samples of each of proto's sources alone (none below 2;
+ * AD_ERR_NOMEM only). */
+void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *peaks,
+                       const AdUncOptions *uopt, const unsigned char *hull_frames, double z);
+AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int n_sens,
+                            AdError *err);
 
 /* ad_unc_run, and ad_unc_run_2d with ctx (ad_unc_run_2d fills it). */
 AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdTrc *static_trc,

@@ -13,6 +13,8 @@
 #include "armdyn/vlab_trial.h"
 
 #include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* The torque components' names, in the order of the analysis' series. */
 static const char *const unc_tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
@@ -39,11 +41,24 @@ static inline AdVlabTrial *unc_trial_new(AdVlabSubject *s, int motion)
   return t;
 }
 
+/* The kinematics path the tests and benches run: the analysis' default,
+ * or ARMDYN_UNC_PATH=consistent|rts to measure the other one. */
+static inline AdKinPath unc_path(void)
+{
+  const char *v = getenv("ARMDYN_UNC_PATH");
+  if (v && strcmp(v, "rts") == 0)
+    return AD_KIN_RTS;
+  if (v && strcmp(v, "consistent") == 0)
+    return AD_KIN_CONSISTENT;
+  return ad_analysis_default_options().path;
+}
+
 /* The analysis options of the virtual-lab subject (65 kg, 1.74 m, the
- * paper's anthropometry). */
+ * paper's anthropometry), on unc_path(). */
 static inline AdAnalysisOptions unc_analysis_options(void)
 {
   AdAnalysisOptions o = ad_analysis_default_options();
+  o.path = unc_path();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
   o.anthropometry = AD_ANTHRO_PAPER;
