@@ -14,7 +14,8 @@
  *                                    the instructions per sample:
  *     valgrind --tool=callgrind bench-uncertainty --mc-only 20   (and 60;
  *     per sample = (Ir(60) − Ir(20)) / 40)
- * Not a test: it prints figures. */
+ * ARMDYN_UNC_PATH=consistent|rts times that kinematics instead of the
+ * analysis' default. Not a test: it prints figures. */
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
@@ -99,6 +100,15 @@ int main(int argc, char **argv)
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
+  /* ARMDYN_UNC_PATH=consistent|rts: that kinematics instead of the default. */
+  const char *path = getenv("ARMDYN_UNC_PATH");
+  if (path && strcmp(path, "rts") == 0)
+    o.path = AD_KIN_RTS;
+  else if (path && strcmp(path, "consistent") == 0)
+    o.path = AD_KIN_CONSISTENT;
+  printf("kinematics: %s\n", o.path == AD_KIN_RTS ? "rts" : o.path == AD_KIN_CONSISTENT
+                                                                ? "consistent"
+                                                                : "other");
   AdAnalysis *a = NULL;
   if (mc_only) {
     if (ad_analysis_run(&a, st, dy, &o, &err) != AD_OK) {

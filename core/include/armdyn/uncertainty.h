@@ -39,7 +39,9 @@
  *
  * Marker samples are a parametric bootstrap: noise is added to the
  * smoothed markers (not to the measured ones, which already carry it), so
- * each sample is smoothed as the data were. Band of a series at a frame:
+ * each sample is smoothed as the data were; with the RTS kinematics
+ * (AD_KIN_RTS, which smooths joint coordinates, not markers) to the
+ * model's markers at the nominal's pose (core/src/uncertainty/model_base.c). Band of a series at a frame:
  * the nominal value ± z·e, centred on the nominal analysis (the estimate
  * reported), z = 1.96 for 95 %, e² = s² + max(b² − s²/n, 0): s the
  * samples' standard deviation there, b their mean shift from the nominal

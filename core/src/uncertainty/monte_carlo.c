@@ -121,6 +121,23 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       nr++;
     }
   r->fit_residual_m = nr > 0 ? sqrt(rs / nr) : (double)NAN;
+  /* The RTS kinematics: the base is the model's markers at the nominal's
+   * pose (model_base.c); with 2D input seen by the nominal cameras. */
+  int model_base = 0;
+  if (aopt->path == AD_KIN_RTS && (uopt->sources & AD_UNC_MARKERS)) {
+    AdTrc *mb = ad_unc_trc_clone(dynamic_trc);
+    if (mb) {
+      memcpy(mb->xyz_m, base->xyz_m, sizeof(double) * 3 * base->n_frames * base->n_markers);
+      model_base = ad_unc_model_base(mb, nominal, NULL, dynamic_trc, aopt, r->marker_noise_m);
+    }
+    if (model_base) {
+      ad_trc_free(base);
+      base = mb;
+    } else {
+      ad_trc_free(mb);
+    }
+  }
+
   if (ctx) {
     /* 2D: the pixel noise levels, and the smoothed markers seen by the
      * nominal cameras as the base the pixel noise is added to. */
@@ -133,23 +150,6 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     if (!ctx->base_dyn_uv) {
       status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
       goto fail;
-    }
-  }
-
-  /* The RTS kinematics: the base is the model's markers at the nominal's
-   * pose (model_base.c). */
-  int model_base = 0;
-  if (!ctx && aopt->path == AD_KIN_RTS && (uopt->sources & AD_UNC_MARKERS)) {
-    AdTrc *mb = ad_unc_trc_clone(dynamic_trc);
-    if (mb) {
-      memcpy(mb->xyz_m, base->xyz_m, sizeof(double) * 3 * base->n_frames * base->n_markers);
-      model_base = ad_unc_model_base(mb, nominal, NULL, dynamic_trc, aopt, r->marker_noise_m);
-    }
-    if (model_base) {
-      ad_trc_free(base);
-      base = mb;
-    } else {
-      ad_trc_free(mb);
     }
   }
 

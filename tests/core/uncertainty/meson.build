@@ -19,3 +19,7 @@ test('core-unc-linear-held',
   executable('test-core-unc-linear-held', 'test_unc_linear_held.c',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
   suite: 'core', env: test_env)
+test('core-unc-model-base',
+  executable('test-core-unc-model-base', 'test_unc_model_base.c',
+    include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
+  suite: 'core', env: test_env)
