@@ -21,7 +21,9 @@
  * level, ARMDYN_UNC_CAUSE_LINEAR=1 the first-order method,
  * ARMDYN_UNC_CAUSE_BOTH=1 only the combined band (the coverage test's, three
  * times faster), ARMDYN_UNC_CAUSE_COMP=j component j per 0.5 s,
- * ARMDYN_UNC_CAUSE_PRONATION=1 the pronation's GCV choice (below). Measured:
+ * ARMDYN_UNC_CAUSE_PRONATION=1 the pronation's GCV choice (below);
+ * ARMDYN_UNC_PATH=consistent|rts the kinematics (unc_test.h; default: the
+ * analysis'). Measured:
  * README "Uncertainty" (why T21x2 over-covered). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
