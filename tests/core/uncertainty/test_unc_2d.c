@@ -108,10 +108,11 @@ static void test_coverage_2d(void)
   /* The RTS kinematics' bands are calibrated on the random motions only
    * (test_unc_coverage.c; model_base.c): its lift under-covers here as in
    * 3D (measured 79.3–95.6 %), so its list is random 7 with 24
-   * realisations per condition instead of 12 (the same CPU): its T21x2 at
-   * 0.5 px sits near the bar (89.97 % on realisations 0–11, 92.6 % on
-   * 12–23). Random 11 (not in the list): 92.5–98.6 %, 13 of 14 within
-   * 90–98 %. ARMDYN_UNC_COVERAGE_ONLY=m: only motion m's conditions (the
+   * realisations per condition instead of 12 (13.5 s CPU against 10.7 s
+   * for the consistent list): its T21x2 sits at the bar (0.5 px: 89.97 %
+   * on realisations 0–11, 92.6 % on 12–23, 89.8 % on 0–19, 91.3 % on
+   * 0–23; the cause of that slightly narrow band not examined). Random 11
+   * (not in the list): 92.5–98.6 %, 13 of 14 within 90–98 %. ARMDYN_UNC_COVERAGE_ONLY=m: only motion m's conditions (the
    * bars are for the whole list); ARMDYN_UNC_COVERAGE_REP0=r: realisations
    * from r. */
   int rts = unc_path() == AD_KIN_RTS;
