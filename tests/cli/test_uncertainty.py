@@ -160,10 +160,12 @@ with tempfile.TemporaryDirectory() as d:
     # trial (the markers and the static trial): the bands about as wide, the
     # truth inside most frames, the method named in the summary line and
     # S.json; Monte Carlo by default.
+    # (The first order needs a marker-smoothing kinematics: consistent.)
     pm = analyse(d, "mc.csv", "--uncertainty", "100", "--sources", "markers,static",
-                 "--uncertainty-method", "mc")
+                 "--uncertainty-method", "mc", "--kinematics", "consistent")
     pl = analyse(d, "lin.csv", "--uncertainty", "60", "--sources", "markers,static",
-                 "--uncertainty-method", "linear", "--summary", os.path.join(d, "lin.json"))
+                 "--uncertainty-method", "linear", "--kinematics", "consistent",
+                 "--summary", os.path.join(d, "lin.json"))
     check(pm.returncode == 0 and pl.returncode == 0, "method runs: " + pm.stderr + pl.stderr)
     check("100 Monte Carlo samples" in pm.stdout, "mc summary line: " + pm.stdout[:200])
     check("first order" in pl.stdout and "50 Monte Carlo samples" in pl.stdout,
@@ -183,8 +185,14 @@ with tempfile.TemporaryDirectory() as d:
         with open(os.path.join(d, "lin.json")) as f:
             check(json.load(f)["uncertainty"]["method"] == "linear", "method in S.json")
     # Its frames are the trial's: a time window is refused with a reason.
-    p = analyse(d, "w.csv", "--uncertainty", "20", "--uncertainty-method", "linear", "--from", "1")
+    p = analyse(d, "w.csv", "--uncertainty", "20", "--uncertainty-method", "linear",
+                "--kinematics", "consistent", "--from", "1")
     check(p.returncode == 1 and "time window" in p.stderr, f"linear with --from: {p.stderr!r}")
+    # With the rts kinematics it is refused with a reason.
+    p = analyse(d, "r.csv", "--uncertainty", "20", "--uncertainty-method", "linear",
+                "--kinematics", "rts")
+    check(p.returncode == 1 and "consistent or the raw" in p.stderr,
+          f"linear with rts: {p.stderr!r}")
 
     # Without --uncertainty, no band columns.
     p = analyse(d, "plain.csv")

@@ -263,7 +263,10 @@ static void test_fixed_smoothing(void)
   ad_rng_seed(&rng, 21);
   AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
   AdTrc *dy = ml_trc_3d(t->markers, t->n_frames, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  /* Per-coordinate marker cut-offs: the marker-smoothing paths' (the rts
+   * default smooths joint coordinates, not markers). */
   AdAnalysisOptions o = unc_analysis_options();
+  o.path = AD_KIN_CONSISTENT;
   o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
   o.smooth.cutoff_hz = 6.0;
   double fc[27];
@@ -293,6 +296,7 @@ static void test_fixed_smoothing(void)
   ad_analysis_free(a3);
   /* The bands (GCV, the default smoothing), markers source only. */
   o = unc_analysis_options();
+  o.path = AD_KIN_CONSISTENT;
   AdAnalysis *a = NULL;
   AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
   AdUncOptions u = ad_unc_default_options();

@@ -52,6 +52,7 @@ static void held_case(uint64_t pose_seed, double sigma, double tol)
   if (!t)
     return;
   AdAnalysisOptions o = unc_analysis_options();
+  o.path = AD_KIN_CONSISTENT; /* the first order's paths: consistent or raw */
   AdRng rng;
   ad_rng_seed(&rng, 77 + pose_seed);
   AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
@@ -155,6 +156,7 @@ static void test_bad_method(void)
   AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
   AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
   AdAnalysisOptions o = unc_analysis_options();
+  o.path = AD_KIN_CONSISTENT; /* the first order's paths: consistent or raw */
   AdAnalysis *a = NULL;
   AdError err;
   AD_CHECK(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK);
@@ -245,6 +247,7 @@ static void test_pronation_gain(void)
   AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
   AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
   AdAnalysisOptions o = unc_analysis_options();
+  o.path = AD_KIN_CONSISTENT; /* the first order's paths: consistent or raw */
   size_t n = dy->n_frames;
   double *sig = malloc(sizeof(double) * n), *gain = malloc(sizeof(double) * n * 27);
   AdPronationProbe probe = {sig, gain, NULL, NAN, NULL};
@@ -318,6 +321,7 @@ static void test_pronation_gain_left_lab(void)
   AdTrc *st0 = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng, 60.0);
   AdTrc *dy0 = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
   AdAnalysisOptions o = unc_analysis_options();
+  o.path = AD_KIN_CONSISTENT; /* the first order's paths: consistent or raw */
   o.side = AD_SIDE_LEFT;
   o.axes.up = AD_AXIS_PY;
   o.axes.forward = AD_AXIS_NZ;
