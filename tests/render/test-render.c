@@ -9,7 +9,9 @@
  * PNG, PDF and SVG files are written and a bad name is refused; the
  * label of an instant (the peak hand speed) lies beside its line, never
  * across it, in the middle and at either end of the time axis; each joint
- * has the same name in the angles' and the moments' legends.
+ * has the same name in the angles' and the moments' legends; a short
+ * series on a vector surface (the PDF report) follows the data between
+ * its samples, not in steps.
  */
 #include "ad-arm-plots.h"
 #include "ad-plot.h"
@@ -977,12 +979,86 @@ static void test_joint_names(void)
                  a[i].label, m[i].label);
 }
 
+/* ---- a short series on a vector surface (the PDF report) -------------- */
+
+/* A 4 s trial at 60 Hz (240 samples) in a plot narrower than 240 points,
+ * as the report's half-page moment plots are, drawn on a recording
+ * surface (a vector surface, as the PDF) and replayed 4× onto an image:
+ * the line follows the data between the samples, not in steps (the old
+ * code reduced it to 1 pt columns: flat tops, a jump at each column).
+ * Per image column the middle of the line's ink against the data. */
+static void test_vector_line(void)
+{
+  const int vw = 260, vh = 200, k = 4;
+  const size_t n = 240;
+  double y[240];
+  for (size_t i = 0; i < n; i++)
+    y[i] = sin(2 * PI * (double)i / 60.0 / 2.0); /* period 2 s */
+  AdPlotSeries s = {.label = "moment", .n = n, .t0_s = 0, .rate_hz = 60, .y = y,
+                    .color = AD_COLOR_BLUE, .style = AD_LINE_SOLID, .line_width = 1.2};
+  AdPlot p = ad_plot_default();
+  p.x_label = "Time (s)";
+  p.y_label = "Moment (N·m)";
+  p.series = &s;
+  p.n_series = 1;
+  p.y_min = -1.2, p.y_max = 1.2;
+  cairo_surface_t *rec = cairo_recording_surface_create(CAIRO_CONTENT_COLOR_ALPHA, NULL);
+  cairo_t *cr = cairo_create(rec);
+  AdPlotLayout l;
+  ad_plot_render_layout(cr, &p, vw, vh, &l);
+  cairo_destroy(cr);
+  AD_CHECK_MSG(l.area_w < (double)n, "plot area %.0f units: fewer than the %zu samples", l.area_w,
+               n);
+  cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, vw * k, vh * k);
+  cr = cairo_create(img);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_scale(cr, k, k);
+  cairo_set_source_surface(cr, rec, 0, 0);
+  cairo_paint(cr);
+  cairo_destroy(cr);
+  cairo_surface_flush(img);
+  const unsigned char *px = cairo_image_surface_get_data(img);
+  int stride = cairo_image_surface_get_stride(img);
+  double rgb[3];
+  ad_color_rgb(AD_COLOR_BLUE, rgb);
+  int columns = 0, off = 0;
+  double worst = 0;
+  for (int x = (int)ceil(l.area_x * k) + 8; x < (int)((l.area_x + l.area_w) * k) - 8; x++) {
+    int top = -1, bottom = -1;
+    for (int yy = (int)(l.area_y * k) + 2; yy < (int)((l.area_y + l.area_h) * k) - 2; yy++) {
+      const unsigned char *q = px + yy * stride + 4 * x;
+      if (abs(q[2] - (int)lround(rgb[0] * 255)) <= 40 && abs(q[1] - (int)lround(rgb[1] * 255)) <= 40 &&
+          abs(q[0] - (int)lround(rgb[2] * 255)) <= 40) {
+        if (top < 0)
+          top = yy;
+        bottom = yy;
+      }
+    }
+    if (top < 0)
+      continue;
+    double t = l.t_min_s + ((x + 0.5) / k - l.area_x) / l.area_w * (l.t_max_s - l.t_min_s);
+    double e = fabs((top + bottom + 1) / 2.0 / k - ad_plot_layout_y_of(&l, sin(2 * PI * t / 2.0)));
+    columns++;
+    worst = fmax(worst, e);
+    off += e > 0.5; /* half a point */
+  }
+  printf("# vector line: %d image columns, the line's middle at most %.2f pt from the data\n",
+         columns, worst);
+  AD_CHECK_MSG(columns > (int)(l.area_w * k) * 9 / 10, "line in %d image columns", columns);
+  AD_CHECK_MSG(off == 0, "%d of %d image columns: the line's middle over 0.5 pt from the data "
+               "(worst %.2f pt)", off, columns, worst);
+  cairo_surface_destroy(img);
+  cairo_surface_destroy(rec);
+}
+
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_ticks);
   AD_TEST_RUN(test_palette);
   AD_TEST_RUN(test_lines_and_gaps);
   AD_TEST_RUN(test_pyramid);
+  AD_TEST_RUN(test_vector_line);
   AD_TEST_RUN(test_lone_sample);
   AD_TEST_RUN(test_instant_label);
   AD_TEST_RUN(test_joint_names);

@@ -1,7 +1,7 @@
 /* ad-plot-series.c — one series of a time-series plot (ui/render, no
  * GTK): its uncertainty band and its line, gaps kept. A series with at
- * most one sample per pixel column is stroked through its samples; a
- * denser one is drawn as its per-column envelope (see dense()), from its
+ * most one sample per pixel column (a quarter point on a vector surface)
+ * is stroked through its samples; a denser one is drawn as its per-column envelope (see dense()), from its
  * min/max pyramid when it has one (ad-plot-pyramid.c).
  * Called by ad-plot.c inside the plot area's clip.
  */
@@ -166,6 +166,9 @@ static void emit_columns(cairo_t *cr, const Column *c, size_t nc, double lw, boo
     cairo_close_path(cr);
   }
 }
+
+/* Reduction columns per device unit on a vector surface. */
+#define VECTOR_COLUMNS_PER_UNIT 4.0
 
 static bool pixel_surface(cairo_t *cr)
 {
@@ -350,7 +353,13 @@ static void band_path(cairo_t *cr, const Mapper *m, const AdPlotSeries *s)
 void ad_plot_draw_series(cairo_t *cr, const AdPlotLayout *lay, const AdPlotSeries *s, double lw)
 {
   Mapper m;
-  mapper_init(&m, lay, 1.0 / ad_device_scale(cr));
+  /* On a vector surface (the PDF report, SVG, printing) a device unit is
+   * a point, 0.35 mm: a series of a few samples per point (a 4 s trial in
+   * the report's half-page plot) drawn as 1 pt columns showed their steps
+   * on paper. There a column is a quarter of a unit, so such a series is
+   * stroked through its samples and only a denser one is reduced. */
+  double per_unit = pixel_surface(cr) ? 1.0 : VECTOR_COLUMNS_PER_UNIT;
+  mapper_init(&m, lay, 1.0 / (ad_device_scale(cr) * per_unit));
   m.reduce = (double)s->n > lay->area_w / m.col_w;
   /* Scratch for a dense series: one entry per pixel column (and a few
    * for the runs' ends). */
