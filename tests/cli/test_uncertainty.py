@@ -227,6 +227,9 @@ with tempfile.TemporaryDirectory() as d:
         txt = subprocess.run(["pdftotext", os.path.join(d, "r.pdf"), "-"], capture_output=True,
                              text=True).stdout.replace("\n", " ")
         check("uncertainty band" in txt, "the report explains its uncertainty bands")
+        # Once for the trial (under the moments), not again under the hand speed.
+        check(txt.count("its uncertainty band (95") == 1,
+              "the bands' note printed %d times for one trial" % txt.count("its uncertainty band (95"))
         check("What the uncertainty comes from" in txt and "Anthropometry" in txt,
               "the report has the sensitivity table")
     # The sensitivity table is stored with the analysis: for every banded

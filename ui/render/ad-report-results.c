@@ -177,7 +177,8 @@ static const char *uncertainty_note(const AdAnalysisRecord *a)
            "trial and the spread of published body-segment tables (Monte Carlo).");
 }
 
-static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
+/* Returns whether the uncertainty bands' note was printed under it. */
+static gboolean moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
 {
   static const char *const torques[] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                         "T21x2", "T32y2", "T32z2"};
@@ -218,9 +219,12 @@ static void moments_figure(AdFlow *f, const AdReportModel *m, const AdReportTria
                  _("The seven torque components of the arm model (eq. 27), each about its "
                    "segment's own axes: T10 at the shoulder (x along the upper arm), T12y1 the "
                    "elbow flexion axis, T21x2 along the forearm, T32 at the wrist."));
+  return unc;
 }
 
-static void speed_figure(AdFlow *f, const AdReportTrial *t)
+/* The bands' note once per trial: under the moments when it is there
+ * (the same sentence under the hand speed, a few lines on, repeated it). */
+static void speed_figure(AdFlow *f, const AdReportTrial *t, gboolean noted)
 {
   const AdSeries *s = ad_report_find_series(t->analysis, "hand_speed");
   if (!s)
@@ -247,7 +251,7 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t)
   }
   ad_flow_text(f, AD_FLOW_H2, C_("report", "Hand speed"));
   ad_flow_figure(f, 112, draw_series_figure, sf, series_figure_free);
-  if (unc)
+  if (unc && !noted)
     ad_flow_text(f, AD_FLOW_SMALL, uncertainty_note(t->analysis));
 }
 
@@ -338,8 +342,8 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
       (long long)t->trial->id, t->frames, rate, secs, when, engine);
   ad_flow_text(f, AD_FLOW_BODY, line);
   ad_report_angles_table(f, t);
-  moments_figure(f, m, t);
-  speed_figure(f, t);
+  gboolean noted = moments_figure(f, m, t);
+  speed_figure(f, t, noted);
   workspace_figure(f, t);
   ad_report_peaks_table(f, m, t);
   ad_report_sensitivity_table(f, t->analysis);
