@@ -551,6 +551,20 @@ if rc == 0:
     check("default kinematics: the smoothing is the joint-space Kalman smoother",
           "automatic: joint-space Kalman smoother, cut-offs chosen from the data" in flat,
           flat[flat.find("smoothing:"):][:160])
+# In Italian one word for smoothing, the one of the smoothing line
+# ("lisciamento"): the footer said "smussamento" (bevelling).
+pdf = os.path.join(tmp, "default-kinematics-it.pdf")
+rc, _, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", "it")
+check("default kinematics report (it): exit 0", rc == 0, err)
+if rc == 0:
+    flat = " ".join(text_of(pdf).split())
+    check("default kinematics (it): the footer says 'cinematica: lisciamento nello spazio "
+          "articolare'", "cinematica: lisciamento nello spazio articolare" in flat, flat[-400:])
+    check("default kinematics (it): the smoothing line says 'lisciamento'",
+          "lisciamento: automatico: filtro di Kalman nello spazio articolare" in flat,
+          flat[flat.find("lisciamento:"):][:160])
+    check("default kinematics (it): no 'smussamento'", "smussament" not in flat,
+          flat[max(0, flat.find("smussament") - 60):][:120])
 
 print(f"{checks} checks, {failures} failed")
 sys.exit(1 if failures else 0)
