@@ -381,6 +381,18 @@ static void test_results(void)
                      g_strcmp0(m1, "90 %") == 0 && g_strcmp0(d1, _("Markers")) == 0,
                  "%s %s %s", r1, m1, d1);
     AD_CHECK(extra == NULL); /* only the results stored */
+    /* As tall as its rows, the wheel left to the page (it scrolled by
+     * itself in 200 px: 15 rows on the demo, 2 here in a mostly empty box). */
+    GtkWidget *sw = sens, *tv = gtk_bin_get_child(GTK_BIN(sens));
+    GtkPolicyType hp, vp;
+    gtk_scrolled_window_get_policy(GTK_SCROLLED_WINDOW(sw), &hp, &vp);
+    AD_CHECK_MSG(vp == GTK_POLICY_NEVER, "the sensitivity table scrolls by itself");
+    int h_rows;
+    gtk_widget_get_preferred_height(tv, NULL, &h_rows);
+    AD_CHECK_MSG(gtk_widget_get_allocated_height(sw) <= h_rows + 4,
+                 "the sensitivity table is %d px tall for %d px of rows",
+                 gtk_widget_get_allocated_height(sw), h_rows);
+    check_peak_rows_fit(sw);
   }
 
   /* The movement phase of 0.8 sin(πt/2) m/s: above 5 % of its peak from

@@ -35,9 +35,10 @@ void ad_results_sensitivity_init(AdResultsSensitivity *s)
   atk_object_set_name(gtk_widget_get_accessible(view), _("Sources of uncertainty"));
   GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(scroll), GTK_SHADOW_IN);
+  /* As tall as its rows, as the peak table: the wheel scrolls the page
+   * (in 200 px it scrolled by itself, 15 rows on the demo, half a row cut). */
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(scroll), GTK_POLICY_AUTOMATIC,
-                                 GTK_POLICY_AUTOMATIC);
-  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(scroll), 200);
+                                 GTK_POLICY_NEVER);
   gtk_scrolled_window_set_propagate_natural_height(GTK_SCROLLED_WINDOW(scroll), TRUE);
   gtk_container_add(GTK_CONTAINER(scroll), view);
 
@@ -50,7 +51,7 @@ void ad_results_sensitivity_init(AdResultsSensitivity *s)
   gtk_widget_set_valign(none, GTK_ALIGN_START);
   gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
   s->stack = GTK_STACK(gtk_stack_new());
-  /* The note alone takes its own height, not the table's 200 px. */
+  /* The note alone takes its own height, not the table's. */
   gtk_stack_set_vhomogeneous(s->stack, FALSE);
   gtk_stack_add_named(s->stack, none, "none");
   gtk_stack_add_named(s->stack, scroll, "table");
