@@ -723,6 +723,84 @@ static void test_workspace(void)
   }
 }
 
+/* The report's workspace figure (499 × 168 pt, 7.2 pt text) of the
+ * demo's reach: the hand hanging, lifted forward to the horizontal, then
+ * up to 34 cm above the shoulder (its extent in the demo's analysis). Every panel has at least two grid lines across and
+ * two up, one spacing for both (the old code kept, of the up axis' 20 cm
+ * ticks, only those on the common 50 cm step: the 0 alone). Grid lines
+ * are the renderer's 0.9 grey, counted per third of the width. */
+static void test_workspace_grid(void)
+{
+  enum { N = 240, WW = 499, WH = 168 };
+  static double xyz[N * 3];
+  for (int i = 0; i < N / 2; i++) { /* hanging to forward, 0…90° */
+    double a = 0.5 * PI * i / (N / 2 - 1);
+    xyz[3 * i] = 54 * sin(a);
+    xyz[3 * i + 1] = 3 * sin(a);
+    xyz[3 * i + 2] = -61 * cos(a);
+  }
+  for (int i = N / 2; i < N; i++) { /* then the elbow bent: the hand up to 34 cm */
+    double f = (double)(i - N / 2 + 1) / (N / 2);
+    xyz[3 * i] = 54 - 27 * f;
+    xyz[3 * i + 1] = 3;
+    xyz[3 * i + 2] = 34 * f;
+  }
+  AdWorkspacePath path = {.label = "Hand path", .n = N, .xyz_cm = xyz, .color = AD_COLOR_BLUE};
+  AdWorkspace ws = ad_workspace_default();
+  ws.axis_labels[0] = "X forward (cm)", ws.axis_labels[1] = "Y left (cm)";
+  ws.axis_labels[2] = "Z up (cm)";
+  ws.paths = &path;
+  ws.n_paths = 1;
+  ws.hull_xyz_cm = xyz;
+  ws.n_hull = N;
+  ws.font_family = "DejaVu Sans";
+  ws.font_size = 7.2;
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, WW, WH);
+  cairo_t *cr = cairo_create(s);
+  ad_workspace_render(cr, &ws, WW, WH);
+  cairo_destroy(cr);
+  cairo_surface_flush(s);
+  const unsigned char *px = cairo_image_surface_get_data(s);
+  int stride = cairo_image_surface_get_stride(s);
+#define GRID(x, y) (abs(px[(y) * stride + 4 * (x)] - 230) <= 3 && \
+                    abs(px[(y) * stride + 4 * (x) + 1] - 230) <= 3)
+  for (int third = 0; third < 3; third++) {
+    int x0 = third * WW / 3, x1 = (third + 1) * WW / 3;
+    int across = 0, up = 0, first_a = -1, last_a = -1, first_u = -1, last_u = -1;
+    for (int y = 0; y < WH; y++) { /* a row with a run of 20 grid pixels */
+      int run = 0, best = 0;
+      for (int x = x0; x < x1; x++)
+        run = GRID(x, y) ? run + 1 : 0, best = best > run ? best : run;
+      if (best >= 20) {
+        across++;
+        if (first_a < 0)
+          first_a = y;
+        last_a = y;
+      }
+    }
+    for (int x = x0; x < x1; x++) {
+      int run = 0, best = 0;
+      for (int y = 0; y < WH; y++)
+        run = GRID(x, y) ? run + 1 : 0, best = best > run ? best : run;
+      if (best >= 20) {
+        up++;
+        if (first_u < 0)
+          first_u = x;
+        last_u = x;
+      }
+    }
+    printf("# workspace grid, panel %d: %d lines across, %d up\n", third, across, up);
+    AD_CHECK_MSG(across >= 2 && up >= 2, "panel %d: %d grid lines across, %d up", third, across,
+                 up);
+    if (across >= 2 && up >= 2) { /* one spacing (± a pixel of rounding) */
+      double da = (double)(last_a - first_a) / (across - 1), du = (double)(last_u - first_u) / (up - 1);
+      AD_CHECK_MSG(fabs(da - du) <= 1.0, "panel %d: grid %.1f px across, %.1f up", third, da, du);
+    }
+  }
+#undef GRID
+  cairo_surface_destroy(s);
+}
+
 /* ---- bars -------------------------------------------------------------- */
 
 static bool boxes_meet(const double a[4], const double b[4])
@@ -1069,6 +1147,7 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_norm_marker_sign);
   AD_TEST_RUN(test_empty);
   AD_TEST_RUN(test_workspace);
+  AD_TEST_RUN(test_workspace_grid);
   AD_TEST_RUN(test_workspace_labels);
   AD_TEST_RUN(test_bars);
   AD_TEST_RUN(test_files);

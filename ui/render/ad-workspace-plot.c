@@ -112,6 +112,15 @@ static void draw_path(cairo_t *cr, const AdWorkspacePath *p, int pl, const AdWsP
   cairo_stroke(cr);
 }
 
+/* The multiples of step within [lo, hi], at most cap. */
+static size_t multiples(double lo, double hi, double step, double *out, size_t cap)
+{
+  size_t n = 0;
+  for (double k = ceil(lo / step - 1e-9); k * step <= hi + step * 1e-9 && n < cap; k++)
+    out[n++] = k * step;
+  return n;
+}
+
 static void draw_panel_axes(AdText *t, const AdWsPanel *pn, const char *ulabel, const char *vlabel)
 {
   cairo_t *cr = t->cr;
@@ -122,8 +131,13 @@ static void draw_panel_axes(AdText *t, const AdWsPanel *pn, const char *ulabel, 
   size_t max_v = (size_t)fmax(2, floor(pn->h / (2.2 * t->size)));
   size_t nu = ad_nice_ticks(u0, u1, max_u < 32 ? max_u : 32, ut, 32, &us);
   size_t nv = ad_nice_ticks(v0, v1, max_v < 32 ? max_v : 32, vt, 32, &vs);
-  /* One step for both axes: a square grid shows the equal scale. */
+  /* One step for both axes: a square grid shows the equal scale. Each
+   * axis gets every multiple of it: keeping only the ticks of its own
+   * step that fell on the other's (20 cm ticks under a 50 cm step) left
+   * the report's up axes with the 0 alone. */
   double step = fmax(us, vs);
+  nu = multiples(u0, u1, step, ut, 32);
+  nv = multiples(v0, v1, step, vt, 32);
   cairo_set_dash(cr, NULL, 0, 0);
   cairo_set_line_width(cr, 1);
   ad_set_grey(cr, 0.9, 1);
