@@ -551,6 +551,11 @@ if rc == 0:
     check("default kinematics: the smoothing is the joint-space Kalman smoother",
           "automatic: joint-space Kalman smoother, cut-offs chosen from the data" in flat,
           flat[flat.find("smoothing:"):][:160])
+    # Its cut-offs are one per joint coordinate (the lowest, 0.2 Hz, of a
+    # joint that hardly moved): said so, not "the effective cut-off 0.2 Hz".
+    check("default kinematics: the cut-offs are those of the joint coordinates",
+          "equivalent cut-off of each joint coordinate between" in flat and
+          "effective cut-off" not in flat, flat[flat.find("smoothing:"):][:240])
 # In Italian one word for smoothing, the one of the smoothing line
 # ("lisciamento"): the footer said "smussamento" (bevelling).
 pdf = os.path.join(tmp, "default-kinematics-it.pdf")
@@ -563,6 +568,9 @@ if rc == 0:
     check("default kinematics (it): the smoothing line says 'lisciamento'",
           "lisciamento: automatico: filtro di Kalman nello spazio articolare" in flat,
           flat[flat.find("lisciamento:"):][:160])
+    check("default kinematics (it): the cut-offs of the joint coordinates",
+          "frequenza di taglio equivalente di ciascuna coordinata articolare tra" in flat,
+          flat[flat.find("lisciamento:"):][:240])
     check("default kinematics (it): no 'smussamento'", "smussament" not in flat,
           flat[max(0, flat.find("smussament") - 60):][:120])
 

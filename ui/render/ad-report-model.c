@@ -133,9 +133,18 @@ static void describe_options(AdReportTrial *t)
   if (effective && (lo = g_ascii_strtod(effective, &end), end != effective) &&
       (hi = g_ascii_strtod(end, NULL), isfinite(lo) && isfinite(hi))) {
     g_autofree gchar *l = ad_report_number(lo, 1), *h = ad_report_number(hi, 1);
-    /* Translators: the smoothing in words, then the range of the effective
-     * cut-off frequencies, Hz */
-    gchar *s = g_strdup_printf(_("%s (effective cut-off %s–%s Hz)"), t->smoothing, l, h);
+    /* The joint-space smoother's are one per joint coordinate, the lowest
+     * that of a joint that hardly moved (0.2 Hz, its search's floor): "the
+     * effective cut-off 0.2 Hz" read as the whole movement smoothed so. */
+    gchar *s = g_strcmp0(kinematics, "rts") == 0
+                   /* Translators: the smoothing in words, then the range of the
+                    * joint-space smoother's cut-offs, one per joint coordinate, Hz */
+                   ? g_strdup_printf(_("%s (equivalent cut-off of each joint coordinate "
+                                       "between %s and %s Hz)"),
+                                     t->smoothing, l, h)
+                   /* Translators: the smoothing in words, then the range of the
+                    * effective cut-off frequencies, Hz */
+                   : g_strdup_printf(_("%s (effective cut-off %s–%s Hz)"), t->smoothing, l, h);
     g_free(t->smoothing);
     t->smoothing = s;
   }
