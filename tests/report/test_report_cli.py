@@ -563,8 +563,8 @@ rc, _, err = cli_run("report", "--session", "1", "--out", pdf, "--lang", "it")
 check("default kinematics report (it): exit 0", rc == 0, err)
 if rc == 0:
     flat = " ".join(text_of(pdf).split())
-    check("default kinematics (it): the footer says 'cinematica: lisciamento nello spazio "
-          "articolare'", "cinematica: lisciamento nello spazio articolare" in flat, flat[-400:])
+    check("default kinematics (it): the footer says 'cinematica: lisciamento articolare'",
+          "cinematica: lisciamento articolare" in flat, flat[-400:])
     check("default kinematics (it): the smoothing line says 'lisciamento'",
           "lisciamento: automatico: filtro di Kalman nello spazio articolare" in flat,
           flat[flat.find("lisciamento:"):][:160])
