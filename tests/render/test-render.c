@@ -1121,8 +1121,8 @@ static void test_vector_line(void)
     worst = fmax(worst, e);
     off += e > 0.5; /* half a point */
   }
-  printf("# vector line: %d image columns, the line's middle at most %.2f pt from the data\n",
-         columns, worst);
+  printf("# vector line: %zu samples in %.0f units, %d image columns, the line's middle at most "
+         "%.2f pt from the data\n", n, l.area_w, columns, worst);
   AD_CHECK_MSG(columns > (int)(l.area_w * k) * 9 / 10, "line in %d image columns", columns);
   AD_CHECK_MSG(off == 0, "%d of %d image columns: the line's middle over 0.5 pt from the data "
                "(worst %.2f pt)", off, columns, worst);
