@@ -534,6 +534,12 @@ for lang, (foot, words_, opt_line) in settings.items():
           flat.count("--sex female") == 1, flat[flat.find(opt_line):][:120])
     check(f"{lang}: no internal 'REFERENCE §' cited", "REFERENCE" not in flat,
           flat[max(0, flat.find("REFERENCE") - 60):][:120])
+    # The spline's smoothing in words, without a second colon ("smoothing:
+    # automatic: quintic spline").
+    spline = {"en": "smoothing: quintic spline, cut-off chosen automatically from the data",
+              "it": "lisciamento: spline quintica, frequenza di taglio scelta automaticamente "
+                    "dai dati"}[lang]
+    check(f"{lang} options: '{spline}'", spline in flat, flat[flat.find("— "):][:160])
 
 # The kinematics left to the default (rts since 2026-12-17): the stored
 # options say which ran, so the footer and the smoothing line name it.
@@ -549,7 +555,8 @@ if rc == 0:
     check("default kinematics: the footer says 'kinematics: joint-space smoothing'",
           "kinematics: joint-space smoothing" in flat, flat[-400:])
     check("default kinematics: the smoothing is the joint-space Kalman smoother",
-          "automatic: joint-space Kalman smoother, cut-offs chosen from the data" in flat,
+          "smoothing: joint-space Kalman smoother, cut-offs chosen automatically from the data"
+          in flat and "smoothing: automatic:" not in flat,
           flat[flat.find("smoothing:"):][:160])
     # Its cut-offs are one per joint coordinate (the lowest, 0.2 Hz, of a
     # joint that hardly moved): said so, not "the effective cut-off 0.2 Hz".
@@ -566,7 +573,8 @@ if rc == 0:
     check("default kinematics (it): the footer says 'cinematica: lisciamento articolare'",
           "cinematica: lisciamento articolare" in flat, flat[-400:])
     check("default kinematics (it): the smoothing line says 'lisciamento'",
-          "lisciamento: automatico: filtro di Kalman nello spazio articolare" in flat,
+          "lisciamento: filtro di Kalman nello spazio articolare, frequenze di taglio scelte "
+          "automaticamente dai dati" in flat,
           flat[flat.find("lisciamento:"):][:160])
     check("default kinematics (it): the cut-offs of the joint coordinates",
           "frequenza di taglio equivalente di ciascuna coordinata articolare tra" in flat,

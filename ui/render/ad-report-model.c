@@ -113,8 +113,8 @@ static void describe_options(AdReportTrial *t)
                        /* Translators: %s is a frequency as typed, e.g. "6" */
                        ? g_strdup_printf(_("fixed cut-off at %s Hz, joint-space Kalman smoother"),
                                          cutoff)
-                       : g_strdup(_("automatic: joint-space Kalman smoother, cut-offs chosen "
-                                    "from the data"));
+                       : g_strdup(_("joint-space Kalman smoother, cut-offs chosen "
+                                    "automatically from the data"));
   } else if (cutoff && *cutoff) {
     gboolean bw = g_strcmp0(smoother, "butterworth") == 0;
     t->smoothing = g_strdup_printf(
@@ -124,8 +124,8 @@ static void describe_options(AdReportTrial *t)
         cutoff);
   } else {
     t->smoothing = g_strdup(g_strcmp0(spline, "cubic") == 0
-                                ? _("automatic: cubic spline, cut-off chosen from the data")
-                                : _("automatic: quintic spline, cut-off chosen from the data"));
+                                ? _("cubic spline, cut-off chosen automatically from the data")
+                                : _("quintic spline, cut-off chosen automatically from the data"));
   }
   g_autofree gchar *effective = ad_report_parameter(params, "cutoff-effective-hz");
   double lo, hi;
