@@ -71,8 +71,8 @@ void ad_report_describe_options(AdReportTrial *t)
                        /* Translators: %s is a frequency as typed, e.g. "6" */
                        ? g_strdup_printf(_("fixed cut-off at %s Hz, joint-space Kalman smoother"),
                                          cutoff)
-                       : g_strdup(_("automatic: joint-space Kalman smoother, cut-offs chosen "
-                                    "from the data"));
+                       : g_strdup(_("joint-space Kalman smoother, cut-offs chosen "
+                                    "automatically from the data"));
   } else if (cutoff && *cutoff) {
     gboolean bw = g_strcmp0(smoother, "butterworth") == 0;
     t->smoothing = g_strdup_printf(
@@ -82,8 +82,8 @@ void ad_report_describe_options(AdReportTrial *t)
         cutoff);
   } else {
     t->smoothing = g_strdup(g_strcmp0(spline, "cubic") == 0
-                                ? _("automatic: cubic spline, cut-off chosen from the data")
-                                : _("automatic: quintic spline, cut-off chosen from the data"));
+                                ? _("cubic spline, cut-off chosen automatically from the data")
+                                : _("quintic spline, cut-off chosen automatically from the data"));
   }
   g_autofree gchar *effective = ad_report_parameter(params, "cutoff-effective-hz");
   double lo, hi;
@@ -91,9 +91,18 @@ void ad_report_describe_options(AdReportTrial *t)
   if (effective && (lo = g_ascii_strtod(effective, &end), end != effective) &&
       (hi = g_ascii_strtod(end, NULL), isfinite(lo) && isfinite(hi))) {
     g_autofree gchar *l = ad_report_number(lo, 1), *h = ad_report_number(hi, 1);
-    /* Translators: the smoothing in words, then the range of the effective
-     * cut-off frequencies, Hz */
-    gchar *s = g_strdup_printf(_("%s (effective cut-off %s–%s Hz)"), t->smoothing, l, h);
+    /* The joint-space smoother's are one per joint coordinate, the lowest
+     * that of a joint that hardly moved (0.2 Hz, its search's floor): "the
+     * effective cut-off 0.2 Hz" read as the whole movement smoothed so. */
+    gchar *s = g_strcmp0(kinematics, "rts") == 0
+                   /* Translators: the smoothing in words, then the range of the
+                    * joint-space smoother's cut-offs, one per joint coordinate, Hz */
+                   ? g_strdup_printf(_("%s (equivalent cut-off of each joint coordinate "
+                                       "between %s and %s Hz)"),
+                                     t->smoothing, l, h)
+                   /* Translators: the smoothing in words, then the range of the
+                    * effective cut-off frequencies, Hz */
+                   : g_strdup_printf(_("%s (effective cut-off %s–%s Hz)"), t->smoothing, l, h);
     g_free(t->smoothing);
     t->smoothing = s;
   }
