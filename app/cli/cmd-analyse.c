@@ -70,6 +70,10 @@ static void usage(FILE *f)
             "         [--summary S.json]  also write the trial's metrics as JSON\n"
             "         [--controls FILE.csv] [--age YEARS] [--norms DIR]  car controls to check,\n"
             "                        the patient's age and the normative tables for S.json\n"));
+  fprintf(f, "%s",
+          _("         --kinematics: rts, the joint-space Kalman smoother, is the default;\n"
+            "                        consistent smooths the joint angles (the paper's path),\n"
+            "                        raw smooths the markers\n"));
   fprintf(f, "%s", ad_cli_real_trial_usage());
   fprintf(f, "%s",
           _("         [--neutral anatomical|static]  angles from the model's zero or relative\n"

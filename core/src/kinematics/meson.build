@@ -9,6 +9,7 @@ core_sources += files(
   'fit_angles.c',
   'rts_measure.c',
   'rts_noise.c',
+  'rts_local_noise.c',
   'rts_filter.c',
   'rts_smoother.c',
 )

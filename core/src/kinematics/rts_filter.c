@@ -323,9 +323,27 @@ static void smoothed_next(double xh[N], const double lt[N], const double q[Z], d
   }
 }
 
+/* Frame f's process noise: q, times qw's row f when given. */
+static const double *frame_q(double buf[Z], const double q[Z], const double *qw, size_t f)
+{
+  if (!qw)
+    return q;
+  for (int j = 0; j < Z; j++)
+    buf[j] = q[j] * qw[f * Z + j];
+  return buf;
+}
+
 int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
                       const double q[RTS_NZ], const double sc[RTS_NZ], size_t seg_frames)
 {
+  return rts_filter_smooth_tv(xs, first, last, z, n, q, NULL, sc, seg_frames);
+}
+
+int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
+                         const double q[RTS_NZ], const double *qw, const double sc[RTS_NZ],
+                         size_t seg_frames)
+{
+  double qb[Z];
   double F[B][B], q1[B][B], ssc[Z * Z];
   rts_model(F, q1);
   for (int i = 0; i < Z; i++)
@@ -361,7 +379,7 @@ int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z,
         if (i == 0)
           cp[nseg > 1 ? f / seg : 0] = fs;
         Anchor *af = !fs.started && z[f].have ? an + nan : i % RTS_ANCHOR ? NULL : an + i / RTS_ANCHOR;
-        if (filter_frame(&fs, fst + i, af, z + f, q, ssc, F, q1)) {
+        if (filter_frame(&fs, fst + i, af, z + f, frame_q(qb, q, qw, f), ssc, F, q1)) {
           *first = *first < n ? *first : f;
           *last = f;
         }
@@ -378,7 +396,7 @@ int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z,
           Anchor *af = !fs.started && z[f].have ? an + nan
                        : i % RTS_ANCHOR                ? NULL
                                                        : an + i / RTS_ANCHOR;
-          filter_frame(&fs, fst + i, af, z + f, q, ssc, F, q1);
+          filter_frame(&fs, fst + i, af, z + f, frame_q(qb, q, qw, f), ssc, F, q1);
         }
       }
       size_t lo = a > *first ? a : *first, hi = b <= *last ? b : *last + 1;
@@ -391,7 +409,7 @@ int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z,
         else if (i % RTS_ANCHOR == 0)
           smoothed_at_anchor(xh, an + i / RTS_ANCHOR, fst[i].lt);
         else
-          smoothed_next(xh, fst[i].lt, q, F, q1);
+          smoothed_next(xh, fst[i].lt, frame_q(qb, q, qw, f), F, q1);
         double *out = xs + f * N;
         for (int j = 0; j < Z; j++)
           for (int d = 0; d < B; d++)

@@ -121,6 +121,25 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
 int rts_filter_smooth(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
                       const double q[RTS_NZ], const double sc[RTS_NZ], size_t seg_frames);
 
+/* rts_filter_smooth with a process noise that varies in time: frame f's
+ * coordinate j has q[j] qw[f·RTS_NZ + j], the noise of the step from frame
+ * f − 1 to f (qw NULL: q throughout, the same bits as rts_filter_smooth). */
+int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas *z, size_t n,
+                         const double q[RTS_NZ], const double *qw, const double sc[RTS_NZ],
+                         size_t seg_frames);
+
+/* Per-frame multipliers qw (n × RTS_NZ) of the levels q, ŝ chosen by
+ * rts_ml_noise (rts_local_noise.c). Returns 0 when out of memory. */
+int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
+                    const double s[RTS_NZ], double rate_hz);
+
+/* rts_local_noise's window (± seconds), steps, and the bounds of a step's
+ * and of the whole multiplier. */
+#define RTS_LOCAL_HALF_S 0.2
+#define RTS_LOCAL_ITERS 3
+#define RTS_QW_STEP 10.0
+#define RTS_QW_LIM 100.0
+
 /* Segment length of rts_filter_smooth (frames; 4 kB each). */
 #define RTS_SEG 1024
 

@@ -89,7 +89,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   size_t n = mt->n_frames;
   double dt = 1.0 / mt->rate_hz;
   RtsMeas *z = malloc(sizeof *z * (n + 1));
-  double *xs = NULL;
+  double *xs = NULL, *qw = NULL;
   if (!z)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
   AdQuat e_ref;
@@ -125,8 +125,12 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   }
   /* Steps 3 and 4 (rts_filter.c). */
   xs = malloc(sizeof(double) * N * (n + 1));
+  qw = malloc(sizeof(double) * Z * (n + 1));
   size_t first = n, last = 0;
-  if (!xs || !rts_filter_smooth(xs, &first, &last, z, n, q, sc, RTS_SEG)) {
+  /* With a fixed cut-off (--cutoff) the noise stays one level. */
+  int local = fixed == 0.0;
+  if (!xs || !qw || (local && !rts_local_noise(qw, z, n, q, sc, mt->rate_hz)) ||
+      !rts_filter_smooth_tv(xs, &first, &last, z, n, q, local ? qw : NULL, sc, RTS_SEG)) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
   }
@@ -163,5 +167,6 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
 done:
   free(z);
   free(xs);
+  free(qw);
   return status;
 }
