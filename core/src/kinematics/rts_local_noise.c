@@ -29,86 +29,147 @@
 #include <math.h>
 #include <stdlib.h>
 
-/* What the backward pass needs of one frame: K = P⁻ Hᵀ / S and ν / S. */
+/* What the backward pass needs of one frame and lane: K = P⁻ Hᵀ / S and
+ * ν / S (upd 0: no update there). */
 typedef struct {
   double k[RTS_B], e;
   int upd;
 } ScalarStore;
 
-/* u[f·RTS_NZ + j] of coordinate j over frames 0..n (0 where none). */
-static void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n, int j,
-                          double q, double s, const double *qw)
+#if defined(__GNUC__)
+#define RTS_LN_INLINE __attribute__((always_inline)) inline
+#else
+#define RTS_LN_INLINE inline
+#endif
+
+enum { LN_G = 4 };
+
+/* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
+ * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
+ * as rts_noise.c's filter_loglik); st: n × LN_G stores. */
+static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
+                                        const int *jl, const double *q, const double *s,
+                                        const double *qw, const int G)
 {
   enum { B = RTS_B, Z = RTS_NZ };
-  double F[B][B], q1[B][B], x[B] = {0}, P[B][B] = {{0}};
+  double F[B][B], q1[B][B], x[B][LN_G] = {{0}}, P[B][B][LN_G] = {{{0}}};
   rts_model(F, q1);
   int started = 0;
   size_t first = n, last = 0;
   for (size_t f = 0; f < n; f++) {
-    st[f].upd = 0;
-    u[f * Z + j] = 0.0;
-    if (started) {
+    ScalarStore *sf = st + f * LN_G;
+    for (int g = 0; g < G; g++)
+      sf[g].upd = 0, u[f * Z + jl[g]] = 0.0;
+    if (started) { /* x = F x, P = F P Fᵀ + q_f Q1 (P: its upper triangle only) */
+      RTS_UNROLL
       for (int a = 0; a < B; a++)
+        RTS_UNROLL
         for (int c = a + 1; c < B; c++)
-          x[a] += F[a][c] * x[c];
-      rts_fmf(P, F, 1);
-      double qf = q * qw[f * Z + j];
+          for (int g = 0; g < G; g++)
+            x[a][g] += F[a][c] * x[c][g];
+      double A[B][B][LN_G];
+      RTS_UNROLL
       for (int a = 0; a < B; a++)
-        for (int c = 0; c < B; c++)
-          P[a][c] += qf * q1[a][c];
+        RTS_UNROLL
+        for (int c = a; c < B; c++) /* the next step reads A's upper triangle only */
+          for (int g = 0; g < G; g++) {
+            double v = P[a][c][g];
+            for (int k = a + 1; k < B; k++)
+              v += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
+            A[a][c][g] = v;
+          }
+      double qf[LN_G];
+      for (int g = 0; g < G; g++)
+        qf[g] = q[g] * qw[f * Z + jl[g]];
+      RTS_UNROLL
+      for (int a = 0; a < B; a++)
+        RTS_UNROLL
+        for (int c = a; c < B; c++)
+          for (int g = 0; g < G; g++) {
+            double v = A[a][c][g] + qf[g] * q1[a][c];
+            for (int k = c + 1; k < B; k++)
+              v += A[a][k][g] * F[c][k];
+            P[a][c][g] = v;
+          }
     }
     if (!z[f].have)
       continue;
-    double r = s * z[f].r[j * Z + j];
+    double r[LN_G], zz[LN_G];
+    for (int g = 0; g < G; g++)
+      r[g] = s[g] * z[f].r[jl[g] * Z + jl[g]], zz[g] = z[f].z[jl[g]];
     if (!started) {
-      for (int a = 0; a < B; a++) {
-        x[a] = a ? 0.0 : z[f].z[j];
+      for (int a = 0; a < B; a++)
         for (int c = 0; c < B; c++)
-          P[a][c] = a != c ? 0.0 : a ? RTS_P0_RATE : r;
-      }
+          for (int g = 0; g < G; g++) {
+            x[a][g] = a ? 0.0 : zz[g];
+            P[a][c][g] = a != c ? 0.0 : a ? RTS_P0_RATE : r[g];
+          }
       started = 1;
       first = last = f;
       continue;
     }
-    double S = P[0][0] + r;
-    if (!(S > 0.0))
-      continue;
-    double nu = z[f].z[j] - x[0], p0[B];
-    for (int a = 0; a < B; a++)
-      p0[a] = P[0][a], st[f].k[a] = p0[a] / S;
-    st[f].e = nu / S;
-    st[f].upd = 1;
     last = f;
+    double p0[B][LN_G], nu[LN_G];
+    for (int g = 0; g < G; g++) {
+      double S = P[0][0][g] + r[g];
+      sf[g].upd = S > 0.0;
+      double inv = S > 0.0 ? 1.0 / S : 0.0;
+      nu[g] = zz[g] - x[0][g];
+      sf[g].e = nu[g] * inv;
+      for (int a = 0; a < B; a++)
+        p0[a][g] = P[0][a][g], sf[g].k[a] = p0[a][g] * inv;
+    }
+    RTS_UNROLL
     for (int a = 0; a < B; a++) {
-      x[a] += st[f].k[a] * nu;
-      for (int c = 0; c < B; c++)
-        P[a][c] -= st[f].k[a] * p0[c];
+      for (int g = 0; g < G; g++)
+        x[a][g] += sf[g].k[a] * nu[g];
+      RTS_UNROLL
+      for (int c = a; c < B; c++)
+        for (int g = 0; g < G; g++)
+          P[a][c][g] -= sf[g].k[a] * p0[c][g];
     }
   }
   if (first >= last)
     return;
-  double lam[B] = {0};
+  double lam[B][LN_G] = {{0}};
   for (size_t f = last + 1; f-- > first + 1;) {
-    if (st[f].upd) { /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S */
-      double kl = 0.0;
-      for (int a = 0; a < B; a++)
-        kl += st[f].k[a] * lam[a];
-      lam[0] += st[f].e - kl;
+    ScalarStore *sf = st + f * LN_G;
+    for (int g = 0; g < G; g++)
+      if (sf[g].upd) { /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S */
+        double kl = 0.0;
+        for (int a = 0; a < B; a++)
+          kl += sf[g].k[a] * lam[a][g];
+        lam[0][g] += sf[g].e - kl;
+      }
+    for (int g = 0; g < G; g++) {
+      double v = 0.0;
+      for (int a = 0; a < B; a++) {
+        double w = 0.0;
+        for (int c = 0; c < B; c++)
+          w += q1[a][c] * lam[c][g];
+        v += lam[a][g] * w;
+      }
+      u[f * Z + jl[g]] = q[g] * qw[f * Z + jl[g]] * v;
     }
-    double v = 0.0;
-    for (int a = 0; a < B; a++)
-      for (int c = 0; c < B; c++)
-        v += lam[a] * q1[a][c] * lam[c];
-    u[f * Z + j] = q * qw[f * Z + j] * v;
-    double g[B]; /* λ ← Fᵀ λ̃ */
-    for (int a = 0; a < B; a++) {
-      g[a] = 0.0;
-      for (int c = 0; c <= a; c++)
-        g[a] += F[c][a] * lam[c];
-    }
-    for (int a = 0; a < B; a++)
-      lam[a] = g[a];
+    RTS_UNROLL
+    for (int a = B - 1; a >= 0; a--) /* λ ← Fᵀ λ̃ (from the last row: λ_a reads λ_c, c ≤ a) */
+      for (int g = 0; g < G; g++) {
+        double v = lam[a][g];
+        for (int c = 0; c < a; c++)
+          v += F[c][a] * lam[c][g];
+        lam[a][g] = v;
+      }
   }
+}
+
+/* The 7 coordinates 4, 2 and 1 at a time. */
+static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, const double *q,
+                     const double *s, const double *qw)
+{
+  static const int jl[RTS_NZ] = {0, 1, 2, 3, 4, 5, 6};
+  scalar_energy(u, st, z, n, jl, q, s, qw, 4);
+  scalar_energy(u, st, z, n, jl + 4, q + 4, s + 4, qw, 2);
+  scalar_energy(u, st, z, n, jl + 6, q + 6, s + 6, qw, 1);
 }
 
 int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
@@ -119,14 +180,14 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
   for (size_t i = 0; i < n * Z; i++)
     qw[i] = 1.0;
   double *u = malloc(sizeof(double) * Z * (n + 1)), *cs = malloc(sizeof(double) * (n + 1));
-  ScalarStore *st = malloc(sizeof *st * (n + 1));
+  ScalarStore *st = malloc(sizeof *st * LN_G * (n + 1));
   if (!u || !cs || !st) {
     free(u), free(cs), free(st);
     return 0;
   }
-  for (int it = 0; it < RTS_LOCAL_ITERS; it++)
+  for (int it = 0; it < RTS_LOCAL_ITERS; it++) {
+    energies(u, st, z, n, q, s, qw);
     for (int j = 0; j < Z; j++) {
-      scalar_energy(u, st, z, n, j, q[j], s[j], qw);
       /* Frames with a noise: those after the first measured one up to the
        * last one; ū_W over the window ±half cut at their ends. */
       size_t a = n, b = 0;
@@ -148,6 +209,7 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
         qw[f * Z + j] = fmin(fmax(qw[f * Z + j] * k, 1.0 / RTS_QW_LIM), RTS_QW_LIM);
       }
     }
+  }
   free(u), free(cs), free(st);
   return 1;
 }
