@@ -12,7 +12,10 @@
  * same in exact arithmetic). Then that the segmented run (trials
  * longer than RTS_SEG frames: backward segment by segment from
  * checkpoints) gives the same numbers to the bit for segments of 1, 7, 300
- * and 1024 frames over a trial of 2500. About 0.2 s. */
+ * and 1024 frames over a trial of 2500. The same with a process noise
+ * that varies from frame to frame (rts_filter_smooth_tv, multipliers
+ * 1e-2..1e2 and a burst of 50 ×), and multipliers of 1 give the bits of one
+ * level. About 0.4 s. */
 #include "ad_test.h"
 #include "armdyn/rng.h"
 #include "rts_internal.h"
@@ -57,7 +60,7 @@ static void make_meas(RtsMeas *z, size_t n, AdRng *rng)
 
 /* The textbook smoother: xs as rts_filter_smooth writes it. */
 static int reference(double *xs, const RtsMeas *z, size_t n, const double q[Z],
-                     const double sc[Z])
+                     const double *qw, const double sc[Z])
 {
   double Fb[B][B], q1[B][B], F[N * N] = {0}, Q[N * N] = {0};
   rts_model(Fb, q1);
@@ -74,8 +77,12 @@ static int reference(double *xs, const RtsMeas *z, size_t n, const double q[Z],
   size_t first = n, last = 0;
   double x[N] = {0}, P[N * N] = {0};
   for (size_t f = 0; f < n; f++) {
-    if (first < n) { /* x⁻ = F x, P⁻ = F P Fᵀ + Q */
+    if (first < n) { /* x⁻ = F x, P⁻ = F P Fᵀ + Q (Q of frame f: q_j qw_f,j Q1) */
       double t[N * N], x2[N];
+      for (int j = 0; j < Z; j++)
+        for (int a = 0; a < B; a++)
+          for (int c = 0; c < B; c++)
+            Q[(j * B + a) * N + j * B + c] = q[j] * (qw ? qw[f * Z + j] : 1.0) * q1[a][c];
       for (int i = 0; i < N; i++) {
         x2[i] = 0.0;
         for (int k = 0; k < N; k++)
@@ -208,7 +215,7 @@ static void test_against_textbook(void)
   size_t first = 0, last = 0;
   AD_CHECK(rts_filter_smooth(xs, &first, &last, z, NF, q, sc, RTS_SEG) == 1);
   AD_CHECK(first == 4 && last == NF - 4);
-  AD_CHECK(reference(xr, z, NF, q, sc) == 1);
+  AD_CHECK(reference(xr, z, NF, q, NULL, sc) == 1);
   /* per derivative a, the largest difference relative to the largest value */
   for (int a = 0; a < B; a++) {
     double dmax = 0.0, vmax = 0.0;
@@ -254,9 +261,92 @@ static void test_segments(void)
   free(x1);
 }
 
+/* Per-frame multipliers of 1e-2..1e2, changing slowly, and a burst of
+ * 50 × at frames 150..160 (the stop of a movement). */
+static void make_qw(double *qw, size_t n)
+{
+  for (size_t f = 0; f < n; f++)
+    for (int j = 0; j < Z; j++) {
+      double v = exp(4.6 * sin(0.02 * (double)f + 0.7 * j));
+      if (f >= 150 && f < 160)
+        v = 50.0;
+      qw[f * Z + j] = v;
+    }
+}
+
+/* The process noise that varies in time (rts_filter_smooth_tv): the same
+ * textbook smoother with Q per frame, within 1e-7 as above; with every
+ * multiplier 1 the same bits as rts_filter_smooth; segmented runs the same
+ * bits as one. */
+static void test_time_varying(void)
+{
+  enum { NF = 300, NL = 2500 };
+  RtsMeas *z = malloc(sizeof *z * NL);
+  double *xs = calloc(NL * N, sizeof(double)), *xr = calloc(NL * N, sizeof(double));
+  double *qw = malloc(sizeof(double) * NL * Z), *ones = malloc(sizeof(double) * NL * Z);
+  AD_CHECK(z && xs && xr && qw && ones);
+  if (!z || !xs || !xr || !qw || !ones)
+    return;
+  AdRng rng;
+  ad_rng_seed(&rng, 9);
+  make_meas(z, NF, &rng);
+  z[0].have = z[NF - 1].have = 0;
+  for (size_t f = 100; f < 105; f++)
+    z[f].have = 0;
+  make_qw(qw, NL);
+  size_t first = 0, last = 0;
+  AD_CHECK(rts_filter_smooth_tv(xs, &first, &last, z, NF, q, qw, sc, RTS_SEG) == 1);
+  AD_CHECK(first == 1 && last == NF - 2);
+  AD_CHECK(reference(xr, z, NF, q, qw, sc) == 1);
+  for (int a = 0; a < B; a++) {
+    double dmax = 0.0, vmax = 0.0;
+    for (size_t f = first; f <= last; f++)
+      for (int j = 0; j < Z; j++) {
+        dmax = fmax(dmax, fabs(xs[f * N + a * Z + j] - xr[f * N + a * Z + j]));
+        vmax = fmax(vmax, fabs(xr[f * N + a * Z + j]));
+      }
+    printf("per-frame Q, derivative %d: largest difference %.3g of %.3g\n", a, dmax, vmax);
+    AD_CHECK_MSG(dmax <= 1e-7 * vmax, "per-frame Q, derivative %d: %g > 1e-7 x %g", a, dmax,
+                 vmax);
+  }
+  /* The burst must matter: the smoothed states differ from those of one
+   * level (else the test above could pass with qw ignored). */
+  AD_CHECK(reference(xr, z, NF, q, NULL, sc) == 1);
+  double d4 = 0.0, v4 = 0.0;
+  for (size_t f = first; f <= last; f++)
+    for (int j = 0; j < Z; j++) {
+      d4 = fmax(d4, fabs(xs[f * N + 4 * Z + j] - xr[f * N + 4 * Z + j]));
+      v4 = fmax(v4, fabs(xr[f * N + 4 * Z + j]));
+    }
+  AD_CHECK_MSG(d4 > 0.1 * v4, "per-frame Q changed the 4th derivative by only %g of %g", d4, v4);
+  for (size_t i = 0; i < (size_t)NL * Z; i++)
+    ones[i] = 1.0;
+  make_meas(z, NL, &rng);
+  z[0].have = 0;
+  for (size_t f = 1020; f < 1030; f++)
+    z[f].have = 0;
+  size_t f0, l0, f1, l1;
+  AD_CHECK(rts_filter_smooth(xs, &f0, &l0, z, NL, q, sc, RTS_SEG) == 1);
+  AD_CHECK(rts_filter_smooth_tv(xr, &f1, &l1, z, NL, q, ones, sc, RTS_SEG) == 1);
+  AD_CHECK_MSG(f0 == f1 && l0 == l1 &&
+                   memcmp(xs + f0 * N, xr + f0 * N, sizeof(double) * N * (l0 - f0 + 1)) == 0,
+               "multipliers of 1: not the same numbers as one level");
+  AD_CHECK(rts_filter_smooth_tv(xs, &f0, &l0, z, NL, q, qw, sc, NL) == 1);
+  AD_CHECK(rts_filter_smooth_tv(xr, &f1, &l1, z, NL, q, qw, sc, 300) == 1);
+  AD_CHECK_MSG(f0 == f1 && l0 == l1 &&
+                   memcmp(xs + f0 * N, xr + f0 * N, sizeof(double) * N * (l0 - f0 + 1)) == 0,
+               "per-frame Q in segments of 300 frames: not the same numbers");
+  free(z);
+  free(xs);
+  free(xr);
+  free(qw);
+  free(ones);
+}
+
 int main(void)
 {
   test_against_textbook();
   test_segments();
+  test_time_varying();
   return ad_test_finish();
 }
