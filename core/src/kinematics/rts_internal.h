@@ -133,11 +133,13 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
 int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
                     const double s[RTS_NZ], double rate_hz);
 
-/* rts_local_noise's window (± seconds), steps, and the bounds of a step's
- * and of the whole multiplier. */
+/* rts_local_noise's window (± seconds), steps, the bounds of a step's
+ * and of the whole multiplier, and its dead zone (a step's ratio within
+ * 1/RTS_QW_DEAD..RTS_QW_DEAD is taken as 1). */
 #define RTS_LOCAL_HALF_S 0.2
 #define RTS_LOCAL_ITERS 3
 #define RTS_QW_STEP 10.0
+#define RTS_QW_DEAD 3.0
 #define RTS_QW_LIM 100.0
 
 /* Segment length of rts_filter_smooth (frames; 4 kB each). */

@@ -16,13 +16,21 @@
  * Time Ser. Anal. 3:253) re-estimates q in a window W as
  * q · mean_W(u_f + c_f) / B, c_f the part of the smoothed noise's
  * covariance. c_f is not computed: the multiplier is taken as the ratio
- * of the window's mean of u to the trial's, qw ← qw · ū_W / ū (kept within
- * RTS_QW_STEP⁻¹..RTS_QW_STEP per step and RTS_QW_LIM⁻¹..RTS_QW_LIM), so
- * the trial's mean level stays the likelihood's. Measured (issue 9,
- * core-motion-abrupt_stop, core-motion-default_vs_raw, bench-kinematics-
- * matrix --means): with c = B − ū the multipliers stay near 1 and help
- * little; the ratio, RTS_LOCAL_ITERS steps, window ±RTS_LOCAL_HALF_S,
- * is what lowered the errors at a dead stop.
+ * of the window's mean of u to the trial's, qw ← qw · ū_W / ū, a ratio
+ * within RTS_QW_DEAD⁻¹..RTS_QW_DEAD taken as 1 (kept within
+ * RTS_QW_STEP⁻¹..RTS_QW_STEP per step, RTS_QW_LIM⁻¹..RTS_QW_LIM in all),
+ * RTS_LOCAL_ITERS steps over windows of ±RTS_LOCAL_HALF_S.
+ * Measured (issue 9, 2026-12-17; core-motion-abrupt_stop,
+ * core-motion-default_vs_raw, bench-kinematics-matrix --means 4):
+ *  - the EM form with c = B − ū: multipliers near 1, little change (the
+ *    dead stop's worst 1.46 → 1.40 × the better path);
+ *  - the ratio without a dead zone: the stop 1.46 → 0.92 ×, but on smooth
+ *    10 s motions the window's estimate adds variance: rts's misses of
+ *    the issue's bar 61 → 144 of 1704 (4 draws);
+ *  - with the dead zone of 3: the stop as good (≤ 1.02 ×), the smooth
+ *    motions as before (README, RTS smoother, for the matrix).
+ * Cost: 3.7 M instructions per step on a 10 s trial at 60 Hz (the 7
+ * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood).
  */
 #include "rts_internal.h"
 
@@ -205,6 +213,7 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
       for (size_t f = a; f <= b; f++) {
         size_t lo = f >= a + half ? f - half : a, hi = f + half <= b ? f + half : b;
         double k = (cs[hi + 1] - cs[lo]) / (double)(hi + 1 - lo) / mean;
+        k = k < RTS_QW_DEAD && k > 1.0 / RTS_QW_DEAD ? 1.0 : k;
         k = fmin(fmax(k, 1.0 / RTS_QW_STEP), RTS_QW_STEP);
         qw[f * Z + j] = fmin(fmax(qw[f * Z + j] * k, 1.0 / RTS_QW_LIM), RTS_QW_LIM);
       }

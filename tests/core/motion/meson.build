@@ -68,3 +68,11 @@ test('core-motion-joint_metric',
   executable('test-core-motion-joint_metric', 'test_joint_metric.c',
     include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
+
+# issue 9: the RTS kinematics' process noise that varies over the trial
+# (private header) on draws of its own model with a known burst of noise.
+test('core-motion-rts_local_noise',
+  executable('test-core-motion-rts_local_noise', 'test_rts_local_noise.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)

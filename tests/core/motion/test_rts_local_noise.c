@@ -1,0 +1,105 @@
+/* The process noise that varies over the trial (core/src/kinematics/
+ * rts_local_noise.c, private) on measurements drawn from the very model it
+ * assumes, with a known noise intensity per frame: 7 coordinates, 600
+ * frames, white noise on the 5th derivative (covariance q_f Q1, drawn
+ * through Q1's Cholesky factor), measurement noise of variance s r_f.
+ *  - A burst: q 30 × higher in frames 280..310 (a stop). The multipliers'
+ *    geometric mean there over that of frames far from it (< 200, > 400)
+ *    must be ≥ 4 on every coordinate (the truth 30; measured 9-70 ×).
+ *  - One level throughout: at least 80 % of the frames keep a multiplier
+ *    within 0.5..2 (the truth 1), every coordinate.
+ *  - Several noise draws (seeds 1-3). About 0.05 s. */
+#include "ad_test.h"
+#include "armdyn/rng.h"
+#include "rts_internal.h"
+
+#include <lapacke.h>
+#include <stdlib.h>
+
+enum { NF = 600, Z = RTS_NZ, B = RTS_B };
+
+static const double q0[Z] = {1e-9, 3e-9, 1e-8, 2e-10, 5e-9, 1e-9, 4e-9};
+static const double s0[Z] = {1e-6, 2e-6, 1e-6, 0.5e-6, 1e-6, 3e-6, 1e-6};
+
+/* The model's draw; burst: q × 30 in frames 280..310. */
+static void simulate(RtsMeas *z, AdRng *rng, int burst)
+{
+  double F[B][B], q1[B][B], l[B * B];
+  rts_model(F, q1);
+  for (int a = 0; a < B; a++)
+    for (int c = 0; c < B; c++)
+      l[a * B + c] = q1[a][c];
+  LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'L', B, l, B);
+  double x[Z][B] = {{0}};
+  for (size_t f = 0; f < NF; f++) {
+    double k = burst && f >= 280 && f < 310 ? 30.0 : 1.0;
+    for (int j = 0; j < Z; j++) {
+      double e[B], y[B];
+      for (int a = 0; a < B; a++)
+        e[a] = ad_rng_gauss(rng);
+      for (int a = 0; a < B; a++) {
+        double v = 0.0;
+        for (int c = a; c < B; c++)
+          v += F[a][c] * x[j][c];
+        y[a] = v;
+        for (int c = 0; c <= a; c++)
+          y[a] += sqrt(k * q0[j]) * l[a * B + c] * e[c];
+      }
+      for (int a = 0; a < B; a++)
+        x[j][a] = y[a];
+    }
+    memset(z[f].r, 0, sizeof z[f].r);
+    for (int j = 0; j < Z; j++) {
+      double r = 1.0 + 0.5 * sin(0.01 * (double)f + j);
+      z[f].r[j * Z + j] = r;
+      z[f].z[j] = x[j][0] + sqrt(s0[j] * r) * ad_rng_gauss(rng);
+    }
+    z[f].have = 1;
+  }
+}
+
+int main(void)
+{
+  RtsMeas *z = malloc(sizeof *z * NF);
+  double *qw = malloc(sizeof(double) * NF * Z);
+  AD_CHECK(z && qw);
+  if (!z || !qw)
+    return ad_test_finish();
+  for (uint64_t seed = 1; seed <= 3; seed++) {
+    AdRng rng;
+    ad_rng_seed(&rng, seed);
+    simulate(z, &rng, 1);
+    double qm[Z]; /* the trial's mean level, what the likelihood would choose */
+    for (int j = 0; j < Z; j++)
+      qm[j] = q0[j] * (1.0 + 29.0 * 30.0 / NF);
+    AD_CHECK(rts_local_noise(qw, z, NF, qm, s0, 60.0) == 1);
+    for (int j = 0; j < Z; j++) {
+      double in = 0.0, out = 0.0;
+      int ni = 0, no = 0;
+      for (size_t f = 0; f < NF; f++) {
+        if (f >= 280 && f < 310)
+          in += log(qw[f * Z + j]), ni++;
+        else if (f < 200 || f > 400)
+          out += log(qw[f * Z + j]), no++;
+      }
+      double ratio = exp(in / ni - out / no);
+      printf("seed %d, coordinate %d: burst/elsewhere %.1f (truth 30)\n", (int)seed, j, ratio);
+      AD_CHECK_MSG(ratio >= 4.0, "seed %d coordinate %d: burst/elsewhere %.2f < 4", (int)seed, j,
+                   ratio);
+    }
+    simulate(z, &rng, 0);
+    AD_CHECK(rts_local_noise(qw, z, NF, q0, s0, 60.0) == 1);
+    for (int j = 0; j < Z; j++) {
+      int near1 = 0;
+      for (size_t f = 0; f < NF; f++)
+        near1 += qw[f * Z + j] >= 0.5 && qw[f * Z + j] <= 2.0;
+      printf("seed %d, coordinate %d, one level: %d of %d frames within 0.5..2\n", (int)seed, j,
+             near1, NF);
+      AD_CHECK_MSG(near1 >= 0.8 * NF, "seed %d coordinate %d: %d of %d frames within 0.5..2",
+                   (int)seed, j, near1, NF);
+    }
+  }
+  free(z);
+  free(qw);
+  return ad_test_finish();
+}
