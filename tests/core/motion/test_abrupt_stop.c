@@ -11,20 +11,18 @@
  * of 3D noise and 0.5 px through the cameras; mean over 8 noise draws.
  * Checked per torque component, error in % of its true range over the
  * trial: (a) around the stop (frames within 0.25 s of its middle) the
- * default within stop_pct of the truth (exact markers 2.5 %, measured
- * ≤ 1.80; with noise 25 %, measured ≤ 19.3) and within near × raw's mean
+ * default within stop_pct of the truth (exact markers 2 %, measured
+ * ≤ 1.53; with noise 20 %, measured ≤ 15.5) and within near × raw's mean
  * error there; (b) over the trial (0.5 s from either end) within whole ×
- * the better of raw and consistent. The issue's bar (1.1 ×) is NOT met
- * here (2026-12-17): every smoother blurs the stop's torque spike, the
- * default (rts) most: around the stop 0.83–1.46 × raw with noise (the
- * consistent path 0.73–1.20 ×), over the trial 1.08–1.39 × the better
- * path; with exact markers 0.87–1.35 × (trial 0.86–1.36 ×). rts's one
- * process noise per coordinate for the whole trial gives a bandwidth for
- * the smooth parts (with a fixed 8 Hz instead of the likelihood's choice:
- * shoulder and elbow flexion below raw around the stop, T10z1 above). So the test
- * holds the default to near = 1.6 and whole = 1.5, which a smoother that
- * rings, or one made worse, fails (rts with its cut-offs fixed at 3 Hz:
- * 1.67 × raw around the stop). About 0.5 s. */
+ * the better of raw and consistent. Both at the issue's bar, 1.1 ×.
+ * Measured 2026-12-17 with rts's process noise varying over the trial
+ * (rts_local_noise.c): around the stop 0.52–1.02 × raw with noise, over
+ * the trial 0.65–0.98 × the better path; exact markers 0.78–0.84 ×
+ * (trial 0.80–0.86 ×). With one level per coordinate for the whole trial
+ * (before) rts was 0.83–1.46 × raw around the stop and 1.08–1.39 × the
+ * better path over the trial: its bandwidth fitted the smooth parts.
+ * A smoother that rings, or one made worse, fails (rts with its cut-offs
+ * fixed at 3 Hz: 1.67 × raw around the stop). About 0.5 s. */
 #include "ad_test.h"
 #include "motion_lab.h"
 
@@ -183,10 +181,10 @@ int main(void)
     AD_CHECK(t != NULL);
     if (!t)
       continue;
-    condition(t, td[k], 0.0, 0.0, 480u, 2.5, 1.5, 1.5);
-    condition(t, td[k], 0.0, 0.001, 500u + 100u * (uint64_t)k, 25.0, 1.6, 1.5);
-    condition(t, td[k], 0.0, 0.003, 520u + 100u * (uint64_t)k, 25.0, 1.6, 1.5);
-    condition(t, td[k], 0.5, 0.0, 540u + 100u * (uint64_t)k, 25.0, 1.6, 1.5);
+    condition(t, td[k], 0.0, 0.0, 480u, 2.0, 1.1, 1.1);
+    condition(t, td[k], 0.0, 0.001, 500u + 100u * (uint64_t)k, 20.0, 1.1, 1.1);
+    condition(t, td[k], 0.0, 0.003, 520u + 100u * (uint64_t)k, 20.0, 1.1, 1.1);
+    condition(t, td[k], 0.5, 0.0, 540u + 100u * (uint64_t)k, 20.0, 1.1, 1.1);
     ad_vlab_trial_free(t);
   }
   return ad_test_finish();

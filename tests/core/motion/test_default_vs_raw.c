@@ -38,22 +38,23 @@
 static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                       "T21x2", "T32y2", "T32z2"};
 
-/* The bar is 1.1 × raw and 1.1 × consistent, but for the misses the
+/* The bar is 1.1 × raw and 1.1 × consistent, but for the miss the
  * default (rts, since issue 9) is known to have here, measured 2026-12-17:
- * elbow flexion on the point-to-point motions, rts's one process noise
- * per coordinate for a motion that starts and stops (README, RTS
- * smoother; test_abrupt_stop.c): the lift (mean of 16) 1.16 × consistent,
- * the 2 s forward reach at 3 mm 1.14 × raw and 1.17 × consistent. They are
- * held at 1.25 × so that they cannot grow unseen. vs: 0 raw, 1 consistent. */
+ * elbow flexion on the 2 s forward reach at 3 mm, 1.15 × raw and 1.18 ×
+ * consistent (README, RTS smoother). It is held at 1.2 × so that it
+ * cannot grow unseen. The lift's elbow (mean of 16), 1.16 × consistent
+ * with one process-noise level for the trial, is 1.09 × with the level
+ * varying over it (rts_local_noise.c), within the bar. vs: 0 raw,
+ * 1 consistent. */
 static double bar(const char *label, int j, int vs)
 {
   static const struct {
     const char *label;
     int j, vs;
-  } known[] = {{"lift-and-lower", 3, 1}, {"forward reach", 3, 0}, {"forward reach", 3, 1}};
+  } known[] = {{"forward reach", 3, 0}, {"forward reach", 3, 1}};
   for (size_t k = 0; k < sizeof known / sizeof known[0]; k++)
     if (strcmp(known[k].label, label) == 0 && known[k].j == j && known[k].vs == vs)
-      return 1.25;
+      return 1.2;
   return 1.1;
 }
 
