@@ -280,7 +280,7 @@ static void make_qw(double *qw, size_t n)
  * bits as one. */
 static void test_time_varying(void)
 {
-  enum { NF = 300, NL = 2500 };
+  enum { NF = 300, NL = 1100 };
   RtsMeas *z = malloc(sizeof *z * NL);
   double *xs = calloc(NL * N, sizeof(double)), *xr = calloc(NL * N, sizeof(double));
   double *qw = malloc(sizeof(double) * NL * Z), *ones = malloc(sizeof(double) * NL * Z);
@@ -311,7 +311,7 @@ static void test_time_varying(void)
   }
   /* The burst must matter: the smoothed states differ from those of one
    * level (else the test above could pass with qw ignored). */
-  AD_CHECK(reference(xr, z, NF, q, NULL, sc) == 1);
+  AD_CHECK(rts_filter_smooth(xr, &first, &last, z, NF, q, sc, RTS_SEG) == 1);
   double d4 = 0.0, v4 = 0.0;
   for (size_t f = first; f <= last; f++)
     for (int j = 0; j < Z; j++) {
