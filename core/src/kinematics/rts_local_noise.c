@@ -24,13 +24,15 @@
  * core-motion-default_vs_raw, bench-kinematics-matrix --means 4):
  *  - the EM form with c = B − ū: multipliers near 1, little change (the
  *    dead stop's worst 1.46 → 1.40 × the better path);
- *  - the ratio without a dead zone: the stop 1.46 → 0.92 ×, but on smooth
+ *  - the ratio without a dead zone: the stop 1.46 → 1.02 ×, but on smooth
  *    10 s motions the window's estimate adds variance: rts's misses of
  *    the issue's bar 61 → 144 of 1704 (4 draws);
  *  - with the dead zone of 3: the stop as good (≤ 1.02 ×), the smooth
  *    motions as before (README, RTS smoother, for the matrix).
  * Cost: 3.7 M instructions per step on a 10 s trial at 60 Hz (the 7
- * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood).
+ * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood); memory
+ * 0.3 kB per frame while it runs (the multipliers, 56 B a frame, stay for
+ * the filter).
  */
 #include "rts_internal.h"
 
