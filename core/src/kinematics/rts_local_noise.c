@@ -1,0 +1,226 @@
+/* rts_local_noise.c — the process noise of the joint-space RTS kinematics
+ * made to vary over the trial (issue 9): one level per coordinate
+ * (rts_noise.c) cannot follow both a movement and the hold where the arm
+ * stops and turns.
+ *
+ * Pipeline position: after the likelihood's levels q_j (rts_noise.c),
+ * before the coupled filter (rts_filter.c), which then takes q_j qw_f,j at
+ * frame f.
+ *
+ * For coordinate j alone (the scalar model of rts_noise.c, measurement
+ * variance ŝ_j r_f,jj) a Kalman filter and a Bryson–Frazier backward pass
+ * (Bierman 1973, Int. J. Control 18:65) give the adjoint λ̃_f and the
+ * smoothed noise of the step into frame f, ŵ_f = Q_f λ̃_f, Q_f = q_f Q1;
+ * its energy in units of its own covariance is u_f = ŵᵀ Q_f⁻¹ ŵ =
+ * q_f λ̃ᵀ Q1 λ̃. EM for the noise intensity (Shumway & Stoffer 1982, J
+ * Time Ser. Anal. 3:253) re-estimates q in a window W as
+ * q · mean_W(u_f + c_f) / B, c_f the part of the smoothed noise's
+ * covariance. c_f is not computed: the multiplier is taken as the ratio
+ * of the window's mean of u to the trial's, qw ← qw · ū_W / ū, a ratio
+ * within RTS_QW_DEAD⁻¹..RTS_QW_DEAD taken as 1 (kept within
+ * RTS_QW_STEP⁻¹..RTS_QW_STEP per step, RTS_QW_LIM⁻¹..RTS_QW_LIM in all),
+ * RTS_LOCAL_ITERS steps over windows of ±RTS_LOCAL_HALF_S.
+ * Measured (issue 9, 2026-12-17; core-motion-abrupt_stop,
+ * core-motion-default_vs_raw, bench-kinematics-matrix --means 4):
+ *  - the EM form with c = B − ū: multipliers near 1, little change (the
+ *    dead stop's worst 1.46 → 1.40 × the better path);
+ *  - the ratio without a dead zone: the stop 1.46 → 1.02 ×, but on smooth
+ *    10 s motions the window's estimate adds variance: rts's misses of
+ *    the issue's bar 61 → 144 of 1704 (4 draws);
+ *  - with the dead zone of 3: the stop as good (≤ 1.02 ×), the smooth
+ *    motions as before (README, RTS smoother, for the matrix).
+ * Cost: 3.7 M instructions per step on a 10 s trial at 60 Hz (the 7
+ * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood); memory
+ * 0.3 kB per frame while it runs (the multipliers, 56 B a frame, stay for
+ * the filter).
+ */
+#include "rts_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* What the backward pass needs of one frame and lane: K = P⁻ Hᵀ / S and
+ * ν / S (upd 0: no update there). */
+typedef struct {
+  double k[RTS_B], e;
+  int upd;
+} ScalarStore;
+
+#if defined(__GNUC__)
+#define RTS_LN_INLINE __attribute__((always_inline)) inline
+#else
+#define RTS_LN_INLINE inline
+#endif
+
+enum { LN_G = 4 };
+
+/* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
+ * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
+ * as rts_noise.c's filter_loglik); st: n × LN_G stores. */
+static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
+                                        const int *jl, const double *q, const double *s,
+                                        const double *qw, const int G)
+{
+  enum { B = RTS_B, Z = RTS_NZ };
+  double F[B][B], q1[B][B], x[B][LN_G] = {{0}}, P[B][B][LN_G] = {{{0}}};
+  rts_model(F, q1);
+  int started = 0;
+  size_t first = n, last = 0;
+  for (size_t f = 0; f < n; f++) {
+    ScalarStore *sf = st + f * LN_G;
+    for (int g = 0; g < G; g++)
+      sf[g].upd = 0, u[f * Z + jl[g]] = 0.0;
+    if (started) { /* x = F x, P = F P Fᵀ + q_f Q1 (P: its upper triangle only) */
+      RTS_UNROLL
+      for (int a = 0; a < B; a++)
+        RTS_UNROLL
+        for (int c = a + 1; c < B; c++)
+          for (int g = 0; g < G; g++)
+            x[a][g] += F[a][c] * x[c][g];
+      double A[B][B][LN_G];
+      RTS_UNROLL
+      for (int a = 0; a < B; a++)
+        RTS_UNROLL
+        for (int c = a; c < B; c++) /* the next step reads A's upper triangle only */
+          for (int g = 0; g < G; g++) {
+            double v = P[a][c][g];
+            for (int k = a + 1; k < B; k++)
+              v += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
+            A[a][c][g] = v;
+          }
+      double qf[LN_G];
+      for (int g = 0; g < G; g++)
+        qf[g] = q[g] * qw[f * Z + jl[g]];
+      RTS_UNROLL
+      for (int a = 0; a < B; a++)
+        RTS_UNROLL
+        for (int c = a; c < B; c++)
+          for (int g = 0; g < G; g++) {
+            double v = A[a][c][g] + qf[g] * q1[a][c];
+            for (int k = c + 1; k < B; k++)
+              v += A[a][k][g] * F[c][k];
+            P[a][c][g] = v;
+          }
+    }
+    if (!z[f].have)
+      continue;
+    double r[LN_G], zz[LN_G];
+    for (int g = 0; g < G; g++)
+      r[g] = s[g] * z[f].r[jl[g] * Z + jl[g]], zz[g] = z[f].z[jl[g]];
+    if (!started) {
+      for (int a = 0; a < B; a++)
+        for (int c = 0; c < B; c++)
+          for (int g = 0; g < G; g++) {
+            x[a][g] = a ? 0.0 : zz[g];
+            P[a][c][g] = a != c ? 0.0 : a ? RTS_P0_RATE : r[g];
+          }
+      started = 1;
+      first = last = f;
+      continue;
+    }
+    last = f;
+    double p0[B][LN_G], nu[LN_G];
+    for (int g = 0; g < G; g++) {
+      double S = P[0][0][g] + r[g];
+      sf[g].upd = S > 0.0;
+      double inv = S > 0.0 ? 1.0 / S : 0.0;
+      nu[g] = zz[g] - x[0][g];
+      sf[g].e = nu[g] * inv;
+      for (int a = 0; a < B; a++)
+        p0[a][g] = P[0][a][g], sf[g].k[a] = p0[a][g] * inv;
+    }
+    RTS_UNROLL
+    for (int a = 0; a < B; a++) {
+      for (int g = 0; g < G; g++)
+        x[a][g] += sf[g].k[a] * nu[g];
+      RTS_UNROLL
+      for (int c = a; c < B; c++)
+        for (int g = 0; g < G; g++)
+          P[a][c][g] -= sf[g].k[a] * p0[c][g];
+    }
+  }
+  if (first >= last)
+    return;
+  double lam[B][LN_G] = {{0}};
+  for (size_t f = last + 1; f-- > first + 1;) {
+    ScalarStore *sf = st + f * LN_G;
+    for (int g = 0; g < G; g++)
+      if (sf[g].upd) { /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S */
+        double kl = 0.0;
+        for (int a = 0; a < B; a++)
+          kl += sf[g].k[a] * lam[a][g];
+        lam[0][g] += sf[g].e - kl;
+      }
+    for (int g = 0; g < G; g++) {
+      double v = 0.0;
+      for (int a = 0; a < B; a++) {
+        double w = 0.0;
+        for (int c = 0; c < B; c++)
+          w += q1[a][c] * lam[c][g];
+        v += lam[a][g] * w;
+      }
+      u[f * Z + jl[g]] = q[g] * qw[f * Z + jl[g]] * v;
+    }
+    RTS_UNROLL
+    for (int a = B - 1; a >= 0; a--) /* λ ← Fᵀ λ̃ (from the last row: λ_a reads λ_c, c ≤ a) */
+      for (int g = 0; g < G; g++) {
+        double v = lam[a][g];
+        for (int c = 0; c < a; c++)
+          v += F[c][a] * lam[c][g];
+        lam[a][g] = v;
+      }
+  }
+}
+
+/* The 7 coordinates 4, 2 and 1 at a time. */
+static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, const double *q,
+                     const double *s, const double *qw)
+{
+  static const int jl[RTS_NZ] = {0, 1, 2, 3, 4, 5, 6};
+  scalar_energy(u, st, z, n, jl, q, s, qw, 4);
+  scalar_energy(u, st, z, n, jl + 4, q + 4, s + 4, qw, 2);
+  scalar_energy(u, st, z, n, jl + 6, q + 6, s + 6, qw, 1);
+}
+
+int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
+                    const double s[RTS_NZ], double rate_hz)
+{
+  enum { Z = RTS_NZ };
+  size_t half = (size_t)lround(RTS_LOCAL_HALF_S * rate_hz);
+  for (size_t i = 0; i < n * Z; i++)
+    qw[i] = 1.0;
+  double *u = malloc(sizeof(double) * Z * (n + 1)), *cs = malloc(sizeof(double) * (n + 1));
+  ScalarStore *st = malloc(sizeof *st * LN_G * (n + 1));
+  if (!u || !cs || !st) {
+    free(u), free(cs), free(st);
+    return 0;
+  }
+  for (int it = 0; it < RTS_LOCAL_ITERS; it++) {
+    energies(u, st, z, n, q, s, qw);
+    for (int j = 0; j < Z; j++) {
+      /* Frames with a noise: those after the first measured one up to the
+       * last one; ū_W over the window ±half cut at their ends. */
+      size_t a = n, b = 0;
+      for (size_t f = 0; f < n; f++)
+        if (u[f * Z + j] > 0.0)
+          a = f < a ? f : a, b = f;
+      if (a >= b)
+        continue;
+      cs[a] = 0.0;
+      for (size_t f = a; f <= b; f++)
+        cs[f + 1] = cs[f] + u[f * Z + j];
+      double mean = cs[b + 1] / (double)(b + 1 - a);
+      if (!(mean > 0.0))
+        continue;
+      for (size_t f = a; f <= b; f++) {
+        size_t lo = f >= a + half ? f - half : a, hi = f + half <= b ? f + half : b;
+        double k = (cs[hi + 1] - cs[lo]) / (double)(hi + 1 - lo) / mean;
+        k = k < RTS_QW_DEAD && k > 1.0 / RTS_QW_DEAD ? 1.0 : k;
+        k = fmin(fmax(k, 1.0 / RTS_QW_STEP), RTS_QW_STEP);
+        qw[f * Z + j] = fmin(fmax(qw[f * Z + j] * k, 1.0 / RTS_QW_LIM), RTS_QW_LIM);
+      }
+    }
+  }
+  free(u), free(cs), free(st);
+  return 1;
+}
