@@ -8,8 +8,8 @@ those (trial_settings.neutral = 'static', shoulder_centre = 'acromion').
 A click on Analyse stores an analysis made with them (its parameters say
 --neutral=static and shoulder-centre=acromion), and the Results screen
 shows it with its "Frames not analysed" table, whose row says why the
-frames where UA1 was hidden (30 frames, set so in the store beforehand)
-were left out: "upper arm: UA1 missing (2 of 3 markers seen) …".
+frames where UA1 and UA2 were hidden (30 frames, set so in the store
+beforehand) were left out: "upper arm: UA1, UA2 missing (1 of 3 markers seen) …".
 Screenshots trial-settings-real.png, results-real.png.
 
 usage: e2e-real.py ARMDYN DB_PROBE   (exit 77 = skipped)
@@ -41,11 +41,13 @@ dynamic_id = [t[0] for t in trials if t[1] == "dynamic"][0]
 if any(t[3] != "0" for t in trials):
     skip("the demo session already holds an analysis")
 
-# UA1 (marker 0) hidden in frames 100–129 of both cameras: 3 markers per
-# segment, so those frames cannot be analysed, and the Results say why.
+# UA1 and UA2 (markers 0, 1) hidden in frames 100–129 of both cameras: one
+# of the upper arm's 3 markers left, so those frames cannot be analysed (the
+# default joint-space smoother fits a segment that lost only one marker, and
+# bridges no gap longer than max_gap), and the Results say why.
 con = sqlite3.connect(db)
 con.execute("UPDATE points SET occluded = 1, u_px = NULL, v_px = NULL, uncertain = 0"
-            " WHERE trial_id = ? AND marker_index = 0 AND frame BETWEEN 100 AND 129",
+            " WHERE trial_id = ? AND marker_index IN (0, 1) AND frame BETWEEN 100 AND 129",
             (int(dynamic_id),))
 con.commit()
 con.close()
@@ -126,7 +128,7 @@ table = wait_for(lambda: [t for t in win.findChildren(
     lambda n: n.roleName in ("table", "tree table") and n.name == "Frames not analysed")][0],
     "the Results screen's Frames not analysed table")
 cause = wait_for(lambda: [c for c in table.findChildren(
-    lambda n: n.roleName == "table cell" and "UA1 missing" in (n.name or ""))][0],
+    lambda n: n.roleName == "table cell" and "UA1" in (n.name or "") and "missing" in (n.name or ""))][0],
     "UA1's gap as the cause of the frames left out")
 print("cause shown: " + cause.name)
 # scroll the Results down to the section, then the screenshot
