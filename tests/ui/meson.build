@@ -65,6 +65,8 @@ ui_util_tests = {
   'digitiser-mate': ['test-digitiser-mate', 60, true],
   # U / Shift+U going round again, then Enter: the still run carried the way the review goes (drawn videos).
   'digitiser-review-way': ['test-digitiser-review-way', 60, true],
+  # H on a static trial: a marker placed by hand where another marker's ball hides it held over the still frames (drawn video).
+  'digitiser-hold-hidden': ['test-digitiser-hold-hidden', 60, true],
   # The tracking job with both cameras stepped together: a ball hidden in camera 1 tracked on (drawn videos).
   'digitiser-pair': ['test-digitiser-pair', 60, true],
   # The position offered where a marker's ball merges with a neighbour's: from its cluster and the other camera (drawn videos).

@@ -177,7 +177,10 @@ static void accept(AdDigitiserScreen *self)
 
 /* H (hold): every marker placed in the frame shown (clicked, tracked or
  * accepted), in both cameras, carried over its still run — a static
- * trial's markers clicked once on its first frame and held with one key.
+ * trial's markers clicked once on its first frame and held with one key;
+ * on a static trial a clicked one also where another marker's ball hides
+ * it (the posture is held; in a dynamic trial HA3 moved 1-2 px inside
+ * HA1's still ball, so there it is not).
  * One undo step; read in a worker. */
 static void hold_still(AdDigitiserScreen *self)
 {
@@ -185,8 +188,10 @@ static void hold_still(AdDigitiserScreen *self)
   for (int c = 0; c < AD_DIG_N_CAMS; c++)
     for (int k = 0; k < self->n_markers; k++) {
       const AdDigCell *cell = ad_digitiser_model_get(self->model, c, k, self->frame);
-      if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED ||
-          cell->state == AD_DIG_PREDICTED)
+      if (cell->state == AD_DIG_MANUAL && self->kind == AD_TRIAL_STATIC)
+        ad_dig_hold_job_add_by_hand(job, self->model, c, k, cell->u_px, cell->v_px);
+      else if (cell->state == AD_DIG_MANUAL || cell->state == AD_DIG_TRACKED ||
+               cell->state == AD_DIG_PREDICTED)
         ad_dig_hold_job_add(job, self->model, c, k, cell->u_px, cell->v_px);
     }
   ad_dig_hold(self, job, NULL, 0, FALSE);

@@ -14,6 +14,7 @@ typedef struct {
   guint8 *open;  /* ad_dig_still_open_frames */
   double *taken; /* ad_dig_taken_points: n_taken pairs */
   int n_taken;
+  gboolean hand; /* placed by hand: carried on another marker's ball */
 } HoldMarker;
 
 struct AdDigHoldJob {
@@ -51,14 +52,26 @@ AdDigHoldJob *ad_dig_hold_job_new(const AdDigitiserModel *m, const char *const p
   return j;
 }
 
-void ad_dig_hold_job_add(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
-                         double u_px, double v_px)
+static void add_marker(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k, double u_px,
+                       double v_px, gboolean hand)
 {
   if (c < 0 || c > 1 || !job->path[c])
     return; /* no video: nothing is carried */
-  HoldMarker hm = {c, k, u_px, v_px, ad_dig_still_open_frames(m, c, k), NULL, 0};
+  HoldMarker hm = {c, k, u_px, v_px, ad_dig_still_open_frames(m, c, k), NULL, 0, hand};
   hm.taken = ad_dig_taken_points(m, c, k, job->from, &hm.n_taken);
   g_array_append_val(job->markers, hm);
+}
+
+void ad_dig_hold_job_add(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
+                         double u_px, double v_px)
+{
+  add_marker(job, m, c, k, u_px, v_px, FALSE);
+}
+
+void ad_dig_hold_job_add_by_hand(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
+                                 double u_px, double v_px)
+{
+  add_marker(job, m, c, k, u_px, v_px, TRUE);
 }
 
 guint ad_dig_hold_job_n_markers(const AdDigHoldJob *job)
@@ -107,7 +120,7 @@ GArray *ad_dig_hold_run_sync(AdDigHoldJob *job, GCancellable *cancel, char **war
       if (cache &&
           ad_dig_still_carry_open(hm->open, job->n_frames, cache, job->sync_offset[c], c, hm->k,
                                   job->from, job->direction, hm->u_px, hm->v_px, hm->taken,
-                                  hm->n_taken, edits, cancel, &e) < 0) {
+                                  hm->n_taken, hm->hand, edits, cancel, &e) < 0) {
         if (g_error_matches(e, G_IO_ERROR, G_IO_ERROR_CANCELLED)) {
           g_propagate_error(error, e);
           ad_frame_cache_free(cache);

@@ -73,8 +73,8 @@ static gboolean taken_blob(const AdBlob *b, const double *taken_uv, int n_taken)
 
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
-                            const double *taken_uv, int n_taken, GArray *edits,
-                            GCancellable *cancel, GError **error)
+                            const double *taken_uv, int n_taken, gboolean hand,
+                            GArray *edits, GCancellable *cancel, GError **error)
 {
   if (!open || !cache || !edits || !isfinite(u_px) || !isfinite(v_px))
     return 0;
@@ -99,8 +99,11 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     /* Another marker's clean round ball: this marker is hidden by it (or
      * misplaced), and nothing in the image says whether it stays (HA3
      * beside HA1 in the demo's dynamic trial moved 1-2 px inside HA1's
-     * still ball). A merged blob of two balls (elongated) is carried. */
-    gboolean blind = taken && b0.quality >= MIN_QUALITY && b0.circularity >= ROUND;
+     * still ball). A merged blob of two balls (elongated) is carried. A
+     * point the technician placed there by hand (H on a static trial: ELM,
+     * WRU and MC5 hidden by the arm in the demo's camera 2) is carried
+     * while that ball stays still: the posture is held, so is the marker. */
+    gboolean blind = taken && !hand && b0.quality >= MIN_QUALITY && b0.circularity >= ROUND;
     direction = direction >= 0 ? 1 : -1;
     for (int f = from + direction; !blind && f >= 0 && f < nf; f += direction) {
       long vf = (long)f + sync_offset;
@@ -153,6 +156,6 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
   int n_taken = 0;
   g_autofree double *taken = ad_dig_taken_points(m, c, k, from, &n_taken);
   return ad_dig_still_carry_open(open, ad_digitiser_model_n_frames(m), cache, sync_offset, c, k,
-                                 from, direction, u_px, v_px, taken, n_taken, edits, NULL,
-                                 error);
+                                 from, direction, u_px, v_px, taken, n_taken, FALSE, edits,
+                                 NULL, error);
 }

@@ -58,10 +58,13 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
  * frame f of slot k, camera c holds nothing stored yet (empty or to
  * review), for nf frames — what a worker thread reads instead of the
  * model (ad-digitiser-hold.c). cancel (may be NULL) is looked at before
- * each frame: −1 with G_IO_ERROR_CANCELLED. */
+ * each frame: −1 with G_IO_ERROR_CANCELLED. hand: the point was placed by
+ * hand (H): on another marker's clean round ball it is carried (at its
+ * place on the ball, moved by the ball's shift) while that ball stays,
+ * instead of not at all. */
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
-                            const double *taken_uv, int n_taken, GArray *edits,
+                            const double *taken_uv, int n_taken, gboolean hand, GArray *edits,
                             GCancellable *cancel, GError **error);
 /* That snapshot of the model (g_free it). */
 guint8 *ad_dig_still_open_frames(const AdDigitiserModel *m, int c, int k);

@@ -1,0 +1,220 @@
+/* test-digitiser-hold-hidden.c — H (hold) on a static trial carries a
+ * marker the technician placed by hand where another marker's ball hides
+ * it, over the frames the posture is held, on the Digitiser screen with a
+ * video the test draws, against the positions it drew (not the code's own
+ * output).
+ *
+ * Camera 1's video: ball A still over frames 1–30, then 1 px to the right
+ * (the scene moved); ball B still over all 40 frames. Stored at frame 1:
+ * marker 0 clicked on A, marker 1 placed by hand 1.1 px off A's centre (on
+ * A's ball: hidden behind it, as the demo's ELM, WRU and MC5 in camera 2),
+ * marker 2 clicked on B, and marker 3 a tracker's point 1 px off B's
+ * centre. H from frame 1: markers 0 and 1 are carried over frames 2–30,
+ * each at its place (within 0.3 px of the drawn ball + the placed offset),
+ * none of frames 31–40 (A moved); marker 2 over every frame; marker 3 (the
+ * tracker's) on none. Camera 2 (nothing stored) gets nothing. Ctrl+Z
+ * undoes the whole hold in one step. The same H on a dynamic trial does
+ * not hold marker 1. On the code before, H did not carry a
+ * point on another marker's clean ball: markers 0 and 1 got no frame (so
+ * the demo's static trial was analysed on its first frame alone).
+ */
+#include "config.h"
+
+#include "ad-digitiser-private.h"
+#include "ad-step-screen.h"
+#include "ad_test.h"
+#include "ui-test-util.h"
+#include "armdyn-db.h"
+
+#include "armdyn/media.h"
+
+#include <glib/gstdio.h>
+#include <math.h>
+
+#define W 160
+#define H 120
+#define NF 40
+#define MOVED 30 /* A moves 1 px from this frame (0-based) */
+static const double A[2] = {60.3, 50.6}, B[2] = {110.4, 70.2};
+static const double HIDDEN_OFF[2] = {0.9, -0.6}; /* marker 1 on A's ball */
+static const double TRACKED_OFF[2] = {0.8, 0.6}; /* marker 3 on B's ball */
+
+/* Ball A's centre in frame f. */
+static double a_u(int f)
+{
+  return A[0] + (f >= MOVED ? 1.0 : 0.0);
+}
+
+static gboolean write_video(const char *path)
+{
+  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
+  if (!w)
+    return FALSE;
+  AdError err;
+  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
+  gboolean ok = img != NULL;
+  for (int f = 0; ok && f < NF; f++) {
+    for (int j = 0; j < H; j++)
+      for (int i = 0; i < W; i++) {
+        double cover = fmin(1.0, ui_test_disc_cover(i, j, a_u(f), A[1], 3.0) +
+                                     ui_test_disc_cover(i, j, B[0], B[1], 3.0));
+        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
+        p[0] = p[1] = p[2] = (unsigned char)(40 + 190 * cover);
+      }
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
+  }
+  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return ok;
+}
+
+/* A key press on the window (the digitiser listens on its toplevel). */
+static void press_key(GtkWidget *win, guint keyval, GdkModifierType state)
+{
+  GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
+  ev->key.window = g_object_ref(gtk_widget_get_window(win));
+  ev->key.keyval = keyval;
+  ev->key.state = state;
+  ev->key.time = GDK_CURRENT_TIME;
+  gdk_event_set_device(ev, gdk_seat_get_keyboard(
+                               gdk_display_get_default_seat(gtk_widget_get_display(win))));
+  gtk_widget_event(win, ev);
+  gdk_event_free(ev);
+}
+
+static gboolean job_done(gpointer data)
+{
+  return ((AdDigitiserScreen *)data)->track_cancel == NULL;
+}
+
+/* Marker k of camera c over frames [a, b]: how many carried (tracked),
+ * the worst distance to (u(f) + du, v + dv); *other: frames in [a, b]
+ * neither carried nor empty. */
+static int carried(AdDigitiserModel *m, int c, int k, int a, int b, gboolean on_a, double du,
+                   double dv, double *worst, int *other)
+{
+  int n = 0;
+  *worst = 0;
+  *other = 0;
+  for (int f = a; f <= b; f++) {
+    const AdDigCell *cell = ad_digitiser_model_get(m, c, k, f);
+    double u = (on_a ? a_u(f) : B[0]) + du, v = (on_a ? A[1] : B[1]) + dv;
+    if (cell->state == AD_DIG_TRACKED) {
+      n++;
+      *worst = fmax(*worst, hypot(cell->u_px - u, cell->v_px - v));
+    } else if (cell->state != AD_DIG_EMPTY)
+      (*other)++;
+  }
+  return n;
+}
+
+int main(int argc, char **argv)
+{
+  gtk_test_init(&argc, &argv, NULL);
+  g_autofree char *dir = g_dir_make_tmp("test-dig-hidden-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(dir, "hidden.db", NULL);
+  char *v[2] = {g_build_filename(dir, "hidden1.avi", NULL),
+                g_build_filename(dir, "hidden2.avi", NULL)};
+  AD_CHECK(write_video(v[0]) && write_video(v[1]));
+  gint64 cam[2], unused;
+  gboolean ok = FALSE;
+  AdDb *db = ui_test_make_trial_store(path, "Hidden Test", NF, cam, &unused, &ok);
+  AD_CHECK(ok && db);
+  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+  AD_CHECK(p != NULL);
+  AdTrial *t = ad_trial_new();
+  t->session_id = 1;
+  t->kind = AD_TRIAL_STATIC;
+  t->label = g_strdup("posture");
+  t->protocol_id = p ? p->id : 0;
+  t->frame_rate_hz = 60;
+  t->frame_count = NF;
+  for (int c = 0; c < 2; c++)
+    ad_trial_add_video(t, cam[c], v[c], NULL, 0);
+  GError *error = NULL;
+  gint64 trial = ad_trial_add(db, t, &error);
+  AD_CHECK_MSG(trial > 0, "%s", error ? error->message : "");
+
+  GtkWidget *screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
+  GtkWidget *win = ui_test_window_with(screen, 1400, 900);
+  AdDigitiserScreen *ds = AD_DIGITISER_SCREEN(screen);
+  AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
+                   ad_digitiser_screen_open_trial(ds, trial, &error),
+               "%s", error ? error->message : "");
+  AD_CHECK(ds->model != NULL && ds->n_markers >= 4);
+  if (!ds->model || ds->n_markers < 4)
+    return 1;
+
+  AdDigEdit seed[4] = {
+      {0, 0, 0, {AD_DIG_MANUAL, A[0], A[1]}},
+      {0, 1, 0, {AD_DIG_MANUAL, A[0] + HIDDEN_OFF[0], A[1] + HIDDEN_OFF[1]}},
+      {0, 2, 0, {AD_DIG_MANUAL, B[0], B[1]}},
+      {0, 3, 0, {AD_DIG_TRACKED, B[0] + TRACKED_OFF[0], B[1] + TRACKED_OFF[1]}}};
+  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 4, NULL));
+  ad_digitiser_screen_set_frame(ds, 0);
+  press_key(win, GDK_KEY_h, 0);
+  ui_test_spin_until(job_done, ds, 20);
+
+  double worst;
+  int other;
+  int n0 = carried(ds->model, 0, 0, 1, MOVED - 1, TRUE, 0, 0, &worst, &other);
+  AD_CHECK_MSG(n0 == MOVED - 1 && worst <= 0.3 && other == 0,
+               "marker 0 on ball A: %d of frames 2-%d carried (want %d), worst %.3f px", n0,
+               MOVED, MOVED - 1, worst);
+  int n1 = carried(ds->model, 0, 1, 1, MOVED - 1, TRUE, HIDDEN_OFF[0], HIDDEN_OFF[1], &worst,
+                   &other);
+  AD_CHECK_MSG(n1 == MOVED - 1 && worst <= 0.3 && other == 0,
+               "marker 1 placed by hand on A's ball: %d of frames 2-%d carried (want %d), "
+               "worst %.3f px",
+               n1, MOVED, MOVED - 1, worst);
+  printf("hidden marker placed by hand: %d frames held (want %d), worst %.3f px\n", n1,
+         MOVED - 1, worst);
+  for (int k = 0; k < 2; k++) {
+    int after = carried(ds->model, 0, k, MOVED, NF - 1, TRUE, 0, 0, &worst, &other);
+    AD_CHECK_MSG(after == 0 && other == 0,
+                 "marker %d carried into %d of frames %d-%d, after ball A moved", k, after,
+                 MOVED + 1, NF);
+  }
+  int n2 = carried(ds->model, 0, 2, 1, NF - 1, FALSE, 0, 0, &worst, &other);
+  AD_CHECK_MSG(n2 == NF - 1 && worst <= 0.3,
+               "marker 2 on ball B: %d of frames 2-%d carried (want %d), worst %.3f px", n2, NF,
+               NF - 1, worst);
+  int n3 = carried(ds->model, 0, 3, 1, NF - 1, FALSE, TRACKED_OFF[0], TRACKED_OFF[1], &worst,
+                   &other);
+  AD_CHECK_MSG(n3 == 0 && other == 0,
+               "the tracker's point on B's ball (marker 3): %d frames carried (want 0)", n3);
+  int in2 = 0;
+  for (int k = 0; k < 4; k++)
+    in2 += carried(ds->model, 1, k, 0, NF - 1, TRUE, 0, 0, &worst, &other) + other;
+  AD_CHECK_MSG(in2 == 0, "camera 2 (nothing stored): %d cells filled", in2);
+
+  /* One undo step: every carried frame goes, the frame-1 points stay. */
+  press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
+  int left = 0;
+  for (int k = 0; k < 4; k++)
+    left += carried(ds->model, 0, k, 1, NF - 1, TRUE, 0, 0, &worst, &other) + other;
+  AD_CHECK_MSG(left == 0, "Ctrl+Z after H: %d carried cells left", left);
+  for (int k = 0; k < 4; k++)
+    AD_CHECK_MSG(ad_digitiser_model_get(ds->model, 0, k, 0)->state == seed[k].cell.state,
+                 "Ctrl+Z after H also undid marker %d's point at frame 1", k);
+
+  /* In a dynamic trial a point by hand on another marker's ball is not
+   * held (HA3 moved 1-2 px inside HA1's still ball in the demo). */
+  ds->kind = AD_TRIAL_DYNAMIC;
+  press_key(win, GDK_KEY_h, 0);
+  ui_test_spin_until(job_done, ds, 20);
+  int dyn = carried(ds->model, 0, 1, 1, NF - 1, TRUE, HIDDEN_OFF[0], HIDDEN_OFF[1], &worst,
+                    &other);
+  AD_CHECK_MSG(dyn == 0 && other == 0,
+               "dynamic trial: marker 1 on A's ball held over %d frames (want 0)", dyn);
+
+  gtk_widget_destroy(win);
+  ad_trial_free(t);
+  ad_marker_protocol_free(p);
+  ad_db_close(db);
+  ui_test_remove_tree(dir);
+  g_free(v[0]);
+  g_free(v[1]);
+  return ad_test_finish();
+}
