@@ -1,22 +1,25 @@
 /* test-digitiser-hold-hidden.c — H (hold) on a static trial carries a
- * marker the technician placed by hand where another marker's ball hides
- * it, over the frames the posture is held, on the Digitiser screen with a
- * video the test draws, against the positions it drew (not the code's own
- * output).
+ * marker the technician placed by hand where it is hidden (on another
+ * marker's ball, or beside one), over the frames the posture is held, on
+ * the Digitiser screen with a video the test draws, against the positions
+ * it drew (not the code's own output).
  *
  * Camera 1's video: ball A still over frames 1–30, then 1 px to the right
  * (the scene moved); ball B still over all 40 frames. Stored at frame 1:
  * marker 0 clicked on A, marker 1 placed by hand 1.1 px off A's centre (on
- * A's ball: hidden behind it, as the demo's ELM, WRU and MC5 in camera 2),
- * marker 2 clicked on B, and marker 3 a tracker's point 1 px off B's
- * centre. H from frame 1: markers 0 and 1 are carried over frames 2–30,
- * each at its place (within 0.3 px of the drawn ball + the placed offset),
- * none of frames 31–40 (A moved); marker 2 over every frame; marker 3 (the
+ * A's ball: hidden behind it), marker 2 clicked on B, marker 3 a tracker's
+ * point 1 px off B's centre, and marker 4 placed by hand 6 px beside A
+ * (off every ball: the demo's ELM, WRU and MC5, hidden by the arm in
+ * camera 2, are 3.9–6.2 px from ELL's, WRR's and HA2's balls). H from
+ * frame 1: markers 0, 1 and 4 are carried over frames 2–30, each at its
+ * place (within 0.3 px of the drawn ball + the placed offset), none of
+ * frames 31–40 (A moved); marker 2 over every frame; marker 3 (the
  * tracker's) on none. Camera 2 (nothing stored) gets nothing. Ctrl+Z
- * undoes the whole hold in one step. The same H on a dynamic trial does
- * not hold marker 1. On the code before, H did not carry a
- * point on another marker's clean ball: markers 0 and 1 got no frame (so
- * the demo's static trial was analysed on its first frame alone).
+ * undoes the whole hold in one step. The same H on a dynamic trial holds
+ * neither marker 1 nor 4. On the code before, H did not carry a point on
+ * another marker's clean ball nor one off every ball: markers 0, 1, 2 and 4
+ * got no frame (so the demo's static trial was analysed on its first frame
+ * alone).
  */
 #include "config.h"
 
@@ -38,6 +41,7 @@
 static const double A[2] = {60.3, 50.6}, B[2] = {110.4, 70.2};
 static const double HIDDEN_OFF[2] = {0.9, -0.6}; /* marker 1 on A's ball */
 static const double TRACKED_OFF[2] = {0.8, 0.6}; /* marker 3 on B's ball */
+static const double BESIDE_OFF[2] = {-5.0, 3.4};  /* marker 4: 6.05 px beside A */
 
 /* Ball A's centre in frame f. */
 static double a_u(int f)
@@ -142,16 +146,17 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
                    ad_digitiser_screen_open_trial(ds, trial, &error),
                "%s", error ? error->message : "");
-  AD_CHECK(ds->model != NULL && ds->n_markers >= 4);
-  if (!ds->model || ds->n_markers < 4)
+  AD_CHECK(ds->model != NULL && ds->n_markers >= 5);
+  if (!ds->model || ds->n_markers < 5)
     return 1;
 
-  AdDigEdit seed[4] = {
+  AdDigEdit seed[5] = {
       {0, 0, 0, {AD_DIG_MANUAL, A[0], A[1]}},
       {0, 1, 0, {AD_DIG_MANUAL, A[0] + HIDDEN_OFF[0], A[1] + HIDDEN_OFF[1]}},
       {0, 2, 0, {AD_DIG_MANUAL, B[0], B[1]}},
-      {0, 3, 0, {AD_DIG_TRACKED, B[0] + TRACKED_OFF[0], B[1] + TRACKED_OFF[1]}}};
-  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 4, NULL));
+      {0, 3, 0, {AD_DIG_TRACKED, B[0] + TRACKED_OFF[0], B[1] + TRACKED_OFF[1]}},
+      {0, 4, 0, {AD_DIG_MANUAL, A[0] + BESIDE_OFF[0], A[1] + BESIDE_OFF[1]}}};
+  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 5, NULL));
   ad_digitiser_screen_set_frame(ds, 0);
   press_key(win, GDK_KEY_h, 0);
   ui_test_spin_until(job_done, ds, 20);
@@ -170,7 +175,18 @@ int main(int argc, char **argv)
                n1, MOVED, MOVED - 1, worst);
   printf("hidden marker placed by hand: %d frames held (want %d), worst %.3f px\n", n1,
          MOVED - 1, worst);
-  for (int k = 0; k < 2; k++) {
+  int n4 = carried(ds->model, 0, 4, 1, MOVED - 1, TRUE, BESIDE_OFF[0], BESIDE_OFF[1], &worst,
+                   &other);
+  AD_CHECK_MSG(n4 == MOVED - 1 && worst <= 0.3 && other == 0,
+               "marker 4 placed by hand 6 px beside A: %d of frames 2-%d carried (want %d), "
+               "worst %.3f px",
+               n4, MOVED, MOVED - 1, worst);
+  printf("hidden marker placed by hand 6 px beside a ball: %d frames held (want %d), worst %.3f "
+         "px\n",
+         n4, MOVED - 1, worst);
+  static const int ON_A[3] = {0, 1, 4};
+  for (int i = 0; i < 3; i++) {
+    int k = ON_A[i];
     int after = carried(ds->model, 0, k, MOVED, NF - 1, TRUE, 0, 0, &worst, &other);
     AD_CHECK_MSG(after == 0 && other == 0,
                  "marker %d carried into %d of frames %d-%d, after ball A moved", k, after,
@@ -185,17 +201,17 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(n3 == 0 && other == 0,
                "the tracker's point on B's ball (marker 3): %d frames carried (want 0)", n3);
   int in2 = 0;
-  for (int k = 0; k < 4; k++)
+  for (int k = 0; k < 5; k++)
     in2 += carried(ds->model, 1, k, 0, NF - 1, TRUE, 0, 0, &worst, &other) + other;
   AD_CHECK_MSG(in2 == 0, "camera 2 (nothing stored): %d cells filled", in2);
 
   /* One undo step: every carried frame goes, the frame-1 points stay. */
   press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
   int left = 0;
-  for (int k = 0; k < 4; k++)
+  for (int k = 0; k < 5; k++)
     left += carried(ds->model, 0, k, 1, NF - 1, TRUE, 0, 0, &worst, &other) + other;
   AD_CHECK_MSG(left == 0, "Ctrl+Z after H: %d carried cells left", left);
-  for (int k = 0; k < 4; k++)
+  for (int k = 0; k < 5; k++)
     AD_CHECK_MSG(ad_digitiser_model_get(ds->model, 0, k, 0)->state == seed[k].cell.state,
                  "Ctrl+Z after H also undid marker %d's point at frame 1", k);
 
@@ -208,6 +224,9 @@ int main(int argc, char **argv)
                     &other);
   AD_CHECK_MSG(dyn == 0 && other == 0,
                "dynamic trial: marker 1 on A's ball held over %d frames (want 0)", dyn);
+  dyn = carried(ds->model, 0, 4, 1, NF - 1, TRUE, BESIDE_OFF[0], BESIDE_OFF[1], &worst, &other);
+  AD_CHECK_MSG(dyn == 0 && other == 0,
+               "dynamic trial: marker 4 beside A held over %d frames (want 0)", dyn);
 
   gtk_widget_destroy(win);
   ad_trial_free(t);

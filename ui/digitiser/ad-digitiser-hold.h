@@ -28,8 +28,9 @@ AdDigHoldJob *ad_dig_hold_job_new(const AdDigitiserModel *m, const char *const p
 /* Marker slot k of camera c, placed at (u_px, v_px) in frame `from`. */
 void ad_dig_hold_job_add(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
                          double u_px, double v_px);
-/* The same for a point the technician placed by hand (H): also carried
- * where another marker's clean ball covers it, while that ball stays. */
+/* The same for a point the technician placed by hand (H on a static
+ * trial): also carried where another marker's clean ball covers it, or
+ * beside the nearest ball (within 12 px), while that ball stays. */
 void ad_dig_hold_job_add_by_hand(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
                                  double u_px, double v_px);
 guint ad_dig_hold_job_n_markers(const AdDigHoldJob *job);

@@ -92,7 +92,10 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
   if (!read_frame(cache, vf0, img, error)) {
     n = -1;
   } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
-             hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX) {
+             (hand || hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX)) {
+    /* By hand, the nearest ball within ANCHOR_SEARCH_PX even off it: the
+     * demo's ELM, WRU and MC5, hidden by the arm in camera 2, lie 3.9-6.2
+     * px from ELL, WRR and HA2's balls. */
     gboolean taken = taken_blob(&b0, taken_uv, n_taken);
     gboolean clean =
         b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX && !taken;
