@@ -37,6 +37,9 @@
 /* A blob this round (circularity) is one ball; two merged balls are
  * elongated (HA1 and WRR in the demo's static trial, camera 2: 0.35). */
 #define ROUND 0.8
+/* A point placed by hand where it is hidden: the balls around it that
+ * tell whether the posture is held. */
+#define MAX_ANCHORS 4
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)
@@ -71,6 +74,16 @@ static gboolean taken_blob(const AdBlob *b, const double *taken_uv, int n_taken)
   return FALSE;
 }
 
+/* The blob in frame img that continues anchor a: within SEARCH_PX of its
+ * centre, moved at most AD_DIG_STILL_TOL_PX, of the same size and shape. */
+static gboolean still_blob(const AdImage8 *img, const AdBlob *a, AdBlob *b)
+{
+  return nearest_blob(img, a->u_px, a->v_px, SEARCH_PX, b) &&
+         hypot(b->u_px - a->u_px, b->v_px - a->v_px) <= AD_DIG_STILL_TOL_PX &&
+         fabs(b->radius_px - a->radius_px) <= RADIUS_TOL * a->radius_px &&
+         fabs(b->circularity - a->circularity) <= CIRCULARITY_TOL;
+}
+
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
                             const double *taken_uv, int n_taken, gboolean hand,
@@ -87,54 +100,75 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     g_set_error_literal(error, G_IO_ERROR, G_IO_ERROR_FAILED, _("out of memory for the frame"));
     return -1;
   }
-  int n = 0;
-  AdBlob b0, b;
+  int n = 0, na = 0;
+  AdBlob anchor[MAX_ANCHORS], b;
+  gboolean alive[MAX_ANCHORS] = {FALSE};
+  gboolean clean = FALSE;
   if (!read_frame(cache, vf0, img, error)) {
     n = -1;
-  } else if (nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
-             (hand || hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX)) {
-    /* By hand, the nearest ball within ANCHOR_SEARCH_PX even off it: the
-     * demo's ELM, WRU and MC5, hidden by the arm in camera 2, lie 3.9-6.2
-     * px from ELL, WRR and HA2's balls. */
-    gboolean taken = taken_blob(&b0, taken_uv, n_taken);
-    gboolean clean =
-        b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX && !taken;
-    /* Another marker's clean round ball: this marker is hidden by it (or
-     * misplaced), and nothing in the image says whether it stays (HA3
-     * beside HA1 in the demo's dynamic trial moved 1-2 px inside HA1's
-     * still ball). A merged blob of two balls (elongated) is carried. A
-     * point the technician placed there by hand (H on a static trial: ELM,
-     * WRU and MC5 hidden by the arm in the demo's camera 2) is carried
-     * while that ball stays still: the posture is held, so is the marker. */
-    gboolean blind = taken && !hand && b0.quality >= MIN_QUALITY && b0.circularity >= ROUND;
-    direction = direction >= 0 ? 1 : -1;
-    for (int f = from + direction; !blind && f >= 0 && f < nf; f += direction) {
-      long vf = (long)f + sync_offset;
-      if (!open[f] || vf < 0 || vf >= info->n_frames)
-        break;
-      if (g_cancellable_set_error_if_cancelled(cancel, error)) {
-        n = -1;
-        break;
-      }
-      if (!read_frame(cache, vf, img, error)) {
-        n = -1;
-        break;
-      }
-      if (!nearest_blob(img, b0.u_px, b0.v_px, SEARCH_PX, &b))
-        break;
-      double du = b.u_px - b0.u_px, dv = b.v_px - b0.v_px;
-      if (hypot(du, dv) > AD_DIG_STILL_TOL_PX ||
-          fabs(b.radius_px - b0.radius_px) > RADIUS_TOL * b0.radius_px ||
-          fabs(b.circularity - b0.circularity) > CIRCULARITY_TOL)
-        break;
-      /* A clean blob is the marker: its centre. A merged one: the marker
-       * keeps its place in it. */
-      AdDigEdit e = {c, k, f, {AD_DIG_TRACKED, u_px + du, v_px + dv}};
-      if (clean)
-        e.cell = (AdDigCell){AD_DIG_TRACKED, b.u_px, b.v_px};
-      g_array_append_val(edits, e);
-      n++;
+  } else {
+    AdBlob b0;
+    gboolean on = nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
+                  hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX;
+    gboolean taken = on && taken_blob(&b0, taken_uv, n_taken);
+    if (on && !taken) {
+      /* Its own ball (clean: its centre) or a merged blob it is part of. */
+      anchor[na++] = b0;
+      clean = b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX;
+    } else if (on && !hand && !(b0.quality >= MIN_QUALITY && b0.circularity >= ROUND)) {
+      /* Another marker's clean round ball: this marker is hidden by it (or
+       * misplaced), and nothing in the image says whether it stays (HA3
+       * beside HA1 in the demo's dynamic trial moved 1-2 px inside HA1's
+       * still ball). A merged blob of two balls (elongated) is carried. */
+      anchor[na++] = b0;
+    } else if (hand) {
+      /* Placed by hand where it is hidden (H on a static trial: the
+       * posture is held, so is the marker): on another marker's ball or
+       * off every ball — the demo's ELM, WRU and MC5, hidden by the arm in
+       * camera 2, lie 3.9-6.2 px from ELL's, WRR's and HA2's balls. Held
+       * while any ball within ANCHOR_SEARCH_PX stays still (HA2's changes
+       * at frame 47 of that trial), moved by that ball's shift. */
+      size_t found = 0;
+      AdBlobOptions opt = ad_blob_default_options();
+      if (ad_blob_find(anchor, MAX_ANCHORS, &found, img, u_px, v_px, ANCHOR_SEARCH_PX, &opt,
+                       NULL) == AD_OK)
+        na = (int)MIN(found, (size_t)MAX_ANCHORS);
     }
+  }
+  for (int i = 0; i < na; i++)
+    alive[i] = TRUE;
+  direction = direction >= 0 ? 1 : -1;
+  for (int f = from + direction; n >= 0 && na > 0 && f >= 0 && f < nf; f += direction) {
+    long vf = (long)f + sync_offset;
+    if (!open[f] || vf < 0 || vf >= info->n_frames)
+      break;
+    if (g_cancellable_set_error_if_cancelled(cancel, error) || !read_frame(cache, vf, img, error)) {
+      n = -1;
+      break;
+    }
+    /* The first anchor still there gives the shift. */
+    int first = -1;
+    AdBlob bf = {0};
+    for (int i = 0; i < na; i++) {
+      if (!alive[i])
+        continue;
+      alive[i] = still_blob(img, &anchor[i], &b);
+      if (alive[i] && first < 0) {
+        first = i;
+        bf = b;
+      }
+    }
+    if (first < 0)
+      break;
+    /* A clean blob is the marker: its centre. Else the marker keeps its
+     * place beside or in it. */
+    AdDigEdit e = {c, k, f,
+                   {AD_DIG_TRACKED, u_px + bf.u_px - anchor[first].u_px,
+                    v_px + bf.v_px - anchor[first].v_px}};
+    if (clean)
+      e.cell = (AdDigCell){AD_DIG_TRACKED, bf.u_px, bf.v_px};
+    g_array_append_val(edits, e);
+    n++;
   }
   ad_image8_free(img);
   return n;
