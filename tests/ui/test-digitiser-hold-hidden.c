@@ -5,19 +5,21 @@
  * it drew (not the code's own output).
  *
  * Camera 1's video: ball A still over frames 1–30, then 1 px to the right
- * (the scene moved); ball B still over all 40 frames. Stored at frame 1:
+ * (the scene moved); balls B and C still over all 40 frames. Stored at frame 1:
  * marker 0 clicked on A, marker 1 placed by hand 1.1 px off A's centre (on
  * A's ball: hidden behind it), marker 2 clicked on B, marker 3 a tracker's
- * point 1 px off B's centre, and marker 4 placed by hand 6 px beside A
+ * point 1 px off B's centre, marker 4 placed by hand 6 px beside A
  * (off every ball: the demo's ELM, WRU and MC5, hidden by the arm in
- * camera 2, are 3.9–6.2 px from ELL's, WRR's and HA2's balls). H from
+ * camera 2, are 3.9–6.2 px from ELL's, WRR's and HA2's balls), and
+ * marker 5 by hand between A and C. H from
  * frame 1: markers 0, 1 and 4 are carried over frames 2–30, each at its
  * place (within 0.3 px of the drawn ball + the placed offset), none of
- * frames 31–40 (A moved); marker 2 over every frame; marker 3 (the
+ * frames 31–40 (A moved); markers 2 and 5 (C stays) over every frame,
+ * marker 5 at its place within 0.3 px; marker 3 (the
  * tracker's) on none. Camera 2 (nothing stored) gets nothing. Ctrl+Z
  * undoes the whole hold in one step. The same H on a dynamic trial holds
  * neither marker 1 nor 4. On the code before, H did not carry a point on
- * another marker's clean ball nor one off every ball: markers 0, 1, 2 and 4
+ * another marker's clean ball nor one off every ball: markers 0, 1, 2, 4, 5
  * got no frame (so the demo's static trial was analysed on its first frame
  * alone).
  */
@@ -42,6 +44,8 @@ static const double A[2] = {60.3, 50.6}, B[2] = {110.4, 70.2};
 static const double HIDDEN_OFF[2] = {0.9, -0.6}; /* marker 1 on A's ball */
 static const double TRACKED_OFF[2] = {0.8, 0.6}; /* marker 3 on B's ball */
 static const double BESIDE_OFF[2] = {-5.0, 3.4};  /* marker 4: 6.05 px beside A */
+static const double C[2] = {73.3, 53.6};           /* a ball that stays, 13.3 px from A */
+static const double BETWEEN[2] = {67.3, 52.6};     /* marker 5: 7.3 px from A, 6.1 from C */
 
 /* Ball A's centre in frame f. */
 static double a_u(int f)
@@ -61,7 +65,8 @@ static gboolean write_video(const char *path)
     for (int j = 0; j < H; j++)
       for (int i = 0; i < W; i++) {
         double cover = fmin(1.0, ui_test_disc_cover(i, j, a_u(f), A[1], 3.0) +
-                                     ui_test_disc_cover(i, j, B[0], B[1], 3.0));
+                                     ui_test_disc_cover(i, j, B[0], B[1], 3.0) +
+                                     ui_test_disc_cover(i, j, C[0], C[1], 3.0));
         unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
         p[0] = p[1] = p[2] = (unsigned char)(40 + 190 * cover);
       }
@@ -146,17 +151,18 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
                    ad_digitiser_screen_open_trial(ds, trial, &error),
                "%s", error ? error->message : "");
-  AD_CHECK(ds->model != NULL && ds->n_markers >= 5);
-  if (!ds->model || ds->n_markers < 5)
+  AD_CHECK(ds->model != NULL && ds->n_markers >= 6);
+  if (!ds->model || ds->n_markers < 6)
     return 1;
 
-  AdDigEdit seed[5] = {
+  AdDigEdit seed[6] = {
       {0, 0, 0, {AD_DIG_MANUAL, A[0], A[1]}},
       {0, 1, 0, {AD_DIG_MANUAL, A[0] + HIDDEN_OFF[0], A[1] + HIDDEN_OFF[1]}},
       {0, 2, 0, {AD_DIG_MANUAL, B[0], B[1]}},
       {0, 3, 0, {AD_DIG_TRACKED, B[0] + TRACKED_OFF[0], B[1] + TRACKED_OFF[1]}},
-      {0, 4, 0, {AD_DIG_MANUAL, A[0] + BESIDE_OFF[0], A[1] + BESIDE_OFF[1]}}};
-  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 5, NULL));
+      {0, 4, 0, {AD_DIG_MANUAL, A[0] + BESIDE_OFF[0], A[1] + BESIDE_OFF[1]}},
+      {0, 5, 0, {AD_DIG_MANUAL, BETWEEN[0], BETWEEN[1]}}};
+  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 6, NULL));
   ad_digitiser_screen_set_frame(ds, 0);
   press_key(win, GDK_KEY_h, 0);
   ui_test_spin_until(job_done, ds, 20);
@@ -184,6 +190,20 @@ int main(int argc, char **argv)
   printf("hidden marker placed by hand 6 px beside a ball: %d frames held (want %d), worst %.3f "
          "px\n",
          n4, MOVED - 1, worst);
+  /* Marker 5, between A and C: held while either stays (C does). */
+  int n5 = 0;
+  double worst5 = 0;
+  for (int f = 1; f < NF; f++) {
+    const AdDigCell *cell = ad_digitiser_model_get(ds->model, 0, 5, f);
+    if (cell->state == AD_DIG_TRACKED) {
+      n5++;
+      worst5 = fmax(worst5, hypot(cell->u_px - BETWEEN[0], cell->v_px - BETWEEN[1]));
+    }
+  }
+  AD_CHECK_MSG(n5 == NF - 1 && worst5 <= 0.3,
+               "marker 5 between A and a still ball C: %d of frames 2-%d held (want %d), worst "
+               "%.3f px",
+               n5, NF, NF - 1, worst5);
   static const int ON_A[3] = {0, 1, 4};
   for (int i = 0; i < 3; i++) {
     int k = ON_A[i];
@@ -201,17 +221,17 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(n3 == 0 && other == 0,
                "the tracker's point on B's ball (marker 3): %d frames carried (want 0)", n3);
   int in2 = 0;
-  for (int k = 0; k < 5; k++)
+  for (int k = 0; k < 6; k++)
     in2 += carried(ds->model, 1, k, 0, NF - 1, TRUE, 0, 0, &worst, &other) + other;
   AD_CHECK_MSG(in2 == 0, "camera 2 (nothing stored): %d cells filled", in2);
 
   /* One undo step: every carried frame goes, the frame-1 points stay. */
   press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
   int left = 0;
-  for (int k = 0; k < 5; k++)
+  for (int k = 0; k < 6; k++)
     left += carried(ds->model, 0, k, 1, NF - 1, TRUE, 0, 0, &worst, &other) + other;
   AD_CHECK_MSG(left == 0, "Ctrl+Z after H: %d carried cells left", left);
-  for (int k = 0; k < 5; k++)
+  for (int k = 0; k < 6; k++)
     AD_CHECK_MSG(ad_digitiser_model_get(ds->model, 0, k, 0)->state == seed[k].cell.state,
                  "Ctrl+Z after H also undid marker %d's point at frame 1", k);
 
