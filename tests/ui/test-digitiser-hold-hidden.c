@@ -4,7 +4,7 @@
  * the Digitiser screen with a video the test draws, against the positions
  * it drew (not the code's own output).
  *
- * Camera 1's video: ball A still over frames 1–30, then 1 px to the right
+ * Camera 1's video: ball A still over frames 1–30, then 1.5 px to the right
  * (the scene moved); balls B and C still over all 40 frames. Stored at frame 1:
  * marker 0 clicked on A, marker 1 placed by hand 1.1 px off A's centre (on
  * A's ball: hidden behind it), marker 2 clicked on B, marker 3 a tracker's
@@ -39,7 +39,7 @@
 #define W 160
 #define H 120
 #define NF 40
-#define MOVED 30 /* A moves 1 px from this frame (0-based) */
+#define MOVED 30 /* A moves 1.5 px from this frame (0-based) */
 static const double A[2] = {60.3, 50.6}, B[2] = {110.4, 70.2};
 static const double HIDDEN_OFF[2] = {0.9, -0.6}; /* marker 1 on A's ball */
 static const double TRACKED_OFF[2] = {0.8, 0.6}; /* marker 3 on B's ball */
@@ -50,7 +50,7 @@ static const double BETWEEN[2] = {67.3, 52.6};     /* marker 5: 7.3 px from A, 6
 /* Ball A's centre in frame f. */
 static double a_u(int f)
 {
-  return A[0] + (f >= MOVED ? 1.0 : 0.0);
+  return A[0] + (f >= MOVED ? 1.5 : 0.0);
 }
 
 static gboolean write_video(const char *path)

@@ -40,6 +40,7 @@
 /* A point placed by hand where it is hidden: the balls around it that
  * tell whether the posture is held. */
 #define MAX_ANCHORS 4
+#define HIDDEN_TOL_PX 1.0
 
 /* A frame that may be carried: nothing stored there yet. */
 static gboolean open_cell(const AdDigCell *cell)
@@ -84,6 +85,16 @@ static gboolean still_blob(const AdImage8 *img, const AdBlob *a, AdBlob *b)
          fabs(b->circularity - a->circularity) <= CIRCULARITY_TOL;
 }
 
+/* The same for a ball beside a hidden point placed by hand: only its
+ * centre, within HIDDEN_TOL_PX (the demo's static videos change the balls'
+ * size and shape at each key frame, every 60 frames, with nothing moving;
+ * the arm moving shifts them more). */
+static gboolean still_centre(const AdImage8 *img, const AdBlob *a, AdBlob *b)
+{
+  return nearest_blob(img, a->u_px, a->v_px, SEARCH_PX, b) &&
+         hypot(b->u_px - a->u_px, b->v_px - a->v_px) <= HIDDEN_TOL_PX;
+}
+
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
                             const double *taken_uv, int n_taken, gboolean hand,
@@ -103,7 +114,7 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
   int n = 0, na = 0;
   AdBlob anchor[MAX_ANCHORS], b;
   gboolean alive[MAX_ANCHORS] = {FALSE};
-  gboolean clean = FALSE;
+  gboolean clean = FALSE, hidden = FALSE;
   if (!read_frame(cache, vf0, img, error)) {
     n = -1;
   } else {
@@ -133,6 +144,7 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
       if (ad_blob_find(anchor, MAX_ANCHORS, &found, img, u_px, v_px, ANCHOR_SEARCH_PX, &opt,
                        NULL) == AD_OK)
         na = (int)MIN(found, (size_t)MAX_ANCHORS);
+      hidden = TRUE;
     }
   }
   for (int i = 0; i < na; i++)
@@ -152,7 +164,7 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     for (int i = 0; i < na; i++) {
       if (!alive[i])
         continue;
-      alive[i] = still_blob(img, &anchor[i], &b);
+      alive[i] = hidden ? still_centre(img, &anchor[i], &b) : still_blob(img, &anchor[i], &b);
       if (alive[i] && first < 0) {
         first = i;
         bf = b;
