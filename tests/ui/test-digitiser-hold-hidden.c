@@ -44,8 +44,8 @@ static const double A[2] = {60.3, 50.6}, B[2] = {110.4, 70.2};
 static const double HIDDEN_OFF[2] = {0.9, -0.6}; /* marker 1 on A's ball */
 static const double TRACKED_OFF[2] = {0.8, 0.6}; /* marker 3 on B's ball */
 static const double BESIDE_OFF[2] = {-5.0, 3.4};  /* marker 4: 6.05 px beside A */
-static const double C[2] = {73.3, 53.6};           /* a ball that stays, 13.3 px from A */
-static const double BETWEEN[2] = {67.3, 52.6};     /* marker 5: 7.3 px from A, 6.1 from C */
+static const double C[2] = {78.3, 50.6};           /* a ball that stays, 18 px from A */
+static const double BETWEEN[2] = {69.3, 50.6};     /* marker 5: 9 px from A and from C */
 
 /* Ball A's centre in frame f. */
 static double a_u(int f)

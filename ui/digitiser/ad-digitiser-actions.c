@@ -178,9 +178,10 @@ static void accept(AdDigitiserScreen *self)
 /* H (hold): every marker placed in the frame shown (clicked, tracked or
  * accepted), in both cameras, carried over its still run — a static
  * trial's markers clicked once on its first frame and held with one key;
- * on a static trial a clicked one also where another marker's ball hides
- * it (the posture is held; in a dynamic trial HA3 moved 1-2 px inside
- * HA1's still ball, so there it is not).
+ * on a static trial a clicked one also where it is hidden (on another
+ * marker's ball, or off every ball where the arm hides it): the posture
+ * is held (in a dynamic trial HA3 moved 1-2 px inside HA1's still ball,
+ * so there it is not).
  * One undo step; read in a worker. */
 static void hold_still(AdDigitiserScreen *self)
 {

@@ -29,8 +29,8 @@ AdDigHoldJob *ad_dig_hold_job_new(const AdDigitiserModel *m, const char *const p
 void ad_dig_hold_job_add(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
                          double u_px, double v_px);
 /* The same for a point the technician placed by hand (H on a static
- * trial): also carried where another marker's clean ball covers it, or
- * beside the nearest ball (within 12 px), while that ball stays. */
+ * trial): also carried where it is hidden — on another marker's ball or
+ * off every ball — while a ball within 16 px of it stays (still.h). */
 void ad_dig_hold_job_add_by_hand(AdDigHoldJob *job, const AdDigitiserModel *m, int c, int k,
                                  double u_px, double v_px);
 guint ad_dig_hold_job_n_markers(const AdDigHoldJob *job);

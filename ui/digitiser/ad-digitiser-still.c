@@ -39,7 +39,8 @@
 #define ROUND 0.8
 /* A point placed by hand where it is hidden: the balls around it that
  * tell whether the posture is held. */
-#define MAX_ANCHORS 4
+#define MAX_ANCHORS 6
+#define HIDDEN_SEARCH_PX 16.0 /* WRU: HA3 12.3 px, WRR and HA1 merged 6.5 px */
 #define HIDDEN_TOL_PX 1.0
 
 /* A frame that may be carried: nothing stored there yet. */
@@ -122,7 +123,10 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
     gboolean on = nearest_blob(img, u_px, v_px, ANCHOR_SEARCH_PX, &b0) &&
                   hypot(b0.u_px - u_px, b0.v_px - v_px) <= b0.radius_px + ANCHOR_SLACK_PX;
     gboolean taken = on && taken_blob(&b0, taken_uv, n_taken);
-    if (on && !taken) {
+    /* By hand, a faint blob under the point (quality under MIN_QUALITY:
+     * MC5's visible sliver in the demo, gone at a key frame) is no ball
+     * of its own: it is hidden. */
+    if (on && !taken && !(hand && b0.quality < MIN_QUALITY)) {
       /* Its own ball (clean: its centre) or a merged blob it is part of. */
       anchor[na++] = b0;
       clean = b0.quality >= MIN_QUALITY && hypot(b0.u_px - u_px, b0.v_px - v_px) <= ON_BALL_PX;
@@ -137,11 +141,11 @@ int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int
        * posture is held, so is the marker): on another marker's ball or
        * off every ball — the demo's ELM, WRU and MC5, hidden by the arm in
        * camera 2, lie 3.9-6.2 px from ELL's, WRR's and HA2's balls. Held
-       * while any ball within ANCHOR_SEARCH_PX stays still (HA2's changes
-       * at frame 47 of that trial), moved by that ball's shift. */
+       * while any ball within HIDDEN_SEARCH_PX stays (WRR and HA1's merged
+       * blob splits at a key frame), moved by that ball's shift. */
       size_t found = 0;
       AdBlobOptions opt = ad_blob_default_options();
-      if (ad_blob_find(anchor, MAX_ANCHORS, &found, img, u_px, v_px, ANCHOR_SEARCH_PX, &opt,
+      if (ad_blob_find(anchor, MAX_ANCHORS, &found, img, u_px, v_px, HIDDEN_SEARCH_PX, &opt,
                        NULL) == AD_OK)
         na = (int)MIN(found, (size_t)MAX_ANCHORS);
       hidden = TRUE;

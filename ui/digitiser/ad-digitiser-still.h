@@ -59,10 +59,10 @@ int ad_dig_still_carry(const AdDigitiserModel *m, AdFrameCache *cache, int sync_
  * review), for nf frames — what a worker thread reads instead of the
  * model (ad-digitiser-hold.c). cancel (may be NULL) is looked at before
  * each frame: −1 with G_IO_ERROR_CANCELLED. hand: the point was placed by
- * hand (H on a static trial): anchored to the nearest ball within 12 px
- * even when it lies off it, and carried also on another marker's clean
- * round ball (at its place, moved by the ball's shift) while that ball
- * stays, instead of not at all. */
+ * hand (H on a static trial): when it lies on another marker's ball or
+ * off every ball (hidden), it is carried at its place, moved by the shift
+ * of the first of the balls within 16 px of it (up to 6) whose centre
+ * stays within 1 px of where it was at `from`, instead of not at all. */
 int ad_dig_still_carry_open(const guint8 *open, int nf, AdFrameCache *cache, int sync_offset,
                             int c, int k, int from, int direction, double u_px, double v_px,
                             const double *taken_uv, int n_taken, gboolean hand, GArray *edits,
