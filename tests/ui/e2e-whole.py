@@ -279,10 +279,21 @@ def digitise(kind, step, deadline):
                      for d, k, src in off if d > 3.0)))
     if off[0][0] > 3.0:
         fail("%s trial: a stored point is %.2f px from the truth" % (kind, off[0][0]))
+    if kind == "static":
+        # H holds the markers placed by hand where the arm hides them (ELM,
+        # WRU, MC5 in camera 2) too: the frames where every marker placed
+        # on frame 1 has a point in both cameras are the static posture
+        # analysed (one frame on the code before: the report warned).
+        placed = {k for (c, k, f) in pts if f == 0}
+        full = sum(all((c, k, f) in pts for c in (0, 1) for k in placed) for f in range(nf))
+        print("static trial: %d of its %d frames hold every marker placed on frame 1 in both "
+              "cameras" % (full, nf))
+        static_full[0] = full
     e2e.shoot(os.path.join(artefacts, "whole-%s.png" % kind))
     return trial
 
 
+static_full = [0]
 t_start = time.time()
 static_id = digitise("static", "Static trial", t_start + 240)
 dynamic_id = digitise("dynamic", "Dynamic trials", t_start + 600)
@@ -349,6 +360,9 @@ for want in ("Demo Giulia Ferrari", "Peak values", "Torque component",
         fail("the exported report (%d pages) does not say \"%s\"" % (pages, want))
 if pages < 1:
     fail("the exported report has no page")
+if "the static trial is" in text:
+    fail("the exported report warns that the static trial is short (%d frames with every marker"
+         "): \"%s\"" % (static_full[0], text[text.find("the static trial is") - 40:][:160]))
 print("report: %s, %d pages, with the patient's name and the torque table" % (pdf, pages))
 
 # ---------------------------------------------------------------- 5. the CLI chain
