@@ -11,17 +11,19 @@
  * point 1 px off B's centre, marker 4 placed by hand 6 px beside A
  * (off every ball: the demo's ELM, WRU and MC5, hidden by the arm in
  * camera 2, are 3.9–6.2 px from ELL's, WRR's and HA2's balls), and
- * marker 5 by hand between A and C. H from
+ * marker 5 by hand between A and C, marker 6 by hand on a faint sliver
+ * (quality 0.16, as MC5's) drawn over frames 1–10 only, 7.9 px from ball
+ * E (still). H from
  * frame 1: markers 0, 1 and 4 are carried over frames 2–30, each at its
  * place (within 0.3 px of the drawn ball + the placed offset), none of
- * frames 31–40 (A moved); markers 2 and 5 (C stays) over every frame,
- * marker 5 at its place within 0.3 px; marker 3 (the
+ * frames 31–40 (A moved); markers 2, 5 (C stays) and 6 (E stays) over
+ * every frame, 5 and 6 at their place within 0.3 px; marker 3 (the
  * tracker's) on none. Camera 2 (nothing stored) gets nothing. Ctrl+Z
  * undoes the whole hold in one step. The same H on a dynamic trial holds
  * neither marker 1 nor 4. On the code before, H did not carry a point on
  * another marker's clean ball nor one off every ball: markers 0, 1, 2, 4, 5
- * got no frame (so the demo's static trial was analysed on its first frame
- * alone).
+ * got no frame, marker 6 frames 2-10 (so the demo's static trial was
+ * analysed on its first frame alone).
  */
 #include "config.h"
 
@@ -32,6 +34,7 @@
 #include "armdyn-db.h"
 
 #include "armdyn/media.h"
+#include "armdyn/track.h"
 
 #include <glib/gstdio.h>
 #include <math.h>
@@ -46,6 +49,9 @@ static const double TRACKED_OFF[2] = {0.8, 0.6}; /* marker 3 on B's ball */
 static const double BESIDE_OFF[2] = {-5.0, 3.4};  /* marker 4: 6.05 px beside A */
 static const double C[2] = {78.3, 50.6};           /* a ball that stays, 18 px from A */
 static const double BETWEEN[2] = {69.3, 50.6};     /* marker 5: 9 px from A and from C */
+static const double D[2] = {30.4, 90.3};            /* a faint sliver, frames 1-10 only */
+static const double E[2] = {38.3, 90.6};            /* a ball that stays, 7.9 px from D */
+#define FAINT_TO 10
 
 /* Ball A's centre in frame f. */
 static double a_u(int f)
@@ -66,7 +72,11 @@ static gboolean write_video(const char *path)
       for (int i = 0; i < W; i++) {
         double cover = fmin(1.0, ui_test_disc_cover(i, j, a_u(f), A[1], 3.0) +
                                      ui_test_disc_cover(i, j, B[0], B[1], 3.0) +
-                                     ui_test_disc_cover(i, j, C[0], C[1], 3.0));
+                                     ui_test_disc_cover(i, j, C[0], C[1], 3.0) +
+                                     ui_test_disc_cover(i, j, E[0], E[1], 3.0)) +
+                      (f < FAINT_TO ? 0.2 * fmin(1.0, ui_test_disc_cover(i, j, D[0] - 1.0, D[1], 1.2) +
+                                                         ui_test_disc_cover(i, j, D[0] + 1.0, D[1], 1.2))
+                                    : 0.0);
         unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
         p[0] = p[1] = p[2] = (unsigned char)(40 + 190 * cover);
       }
@@ -126,6 +136,25 @@ int main(int argc, char **argv)
   char *v[2] = {g_build_filename(dir, "hidden1.avi", NULL),
                 g_build_filename(dir, "hidden2.avi", NULL)};
   AD_CHECK(write_video(v[0]) && write_video(v[1]));
+  {
+    /* The sliver is a blob, and a faint one (what MC5 lay on). */
+    AdFrameCacheOptions co = ad_frame_cache_default_options();
+    AdFrameCache *fc = NULL;
+    AdError err;
+    AD_CHECK(ad_frame_cache_open(v[0], &co, &fc, &err) == AD_OK);
+    AdImage8 *img = fc ? ad_image8_new(W, H, 0) : NULL;
+    AdBlob fb = {0};
+    int found = 0;
+    AdBlobOptions bo = ad_blob_default_options();
+    if (img && ad_frame_cache_get_grey(fc, 0, img, &err) == AD_OK)
+      ad_blob_snap(&fb, &found, img, D[0], D[1], 3.0, &bo, NULL);
+    printf("the sliver: found %d, at %.2f px from D, radius %.2f, quality %.2f\n", found,
+           hypot(fb.u_px - D[0], fb.v_px - D[1]), fb.radius_px, fb.quality);
+    AD_CHECK_MSG(found && hypot(fb.u_px - D[0], fb.v_px - D[1]) < 1.0 && fb.quality < 0.5,
+                 "the faint sliver: found %d, quality %.2f", found, fb.quality);
+    ad_image8_free(img);
+    ad_frame_cache_free(fc);
+  }
   gint64 cam[2], unused;
   gboolean ok = FALSE;
   AdDb *db = ui_test_make_trial_store(path, "Hidden Test", NF, cam, &unused, &ok);
@@ -151,18 +180,19 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
                    ad_digitiser_screen_open_trial(ds, trial, &error),
                "%s", error ? error->message : "");
-  AD_CHECK(ds->model != NULL && ds->n_markers >= 6);
-  if (!ds->model || ds->n_markers < 6)
+  AD_CHECK(ds->model != NULL && ds->n_markers >= 7);
+  if (!ds->model || ds->n_markers < 7)
     return 1;
 
-  AdDigEdit seed[6] = {
+  AdDigEdit seed[7] = {
       {0, 0, 0, {AD_DIG_MANUAL, A[0], A[1]}},
       {0, 1, 0, {AD_DIG_MANUAL, A[0] + HIDDEN_OFF[0], A[1] + HIDDEN_OFF[1]}},
       {0, 2, 0, {AD_DIG_MANUAL, B[0], B[1]}},
       {0, 3, 0, {AD_DIG_TRACKED, B[0] + TRACKED_OFF[0], B[1] + TRACKED_OFF[1]}},
       {0, 4, 0, {AD_DIG_MANUAL, A[0] + BESIDE_OFF[0], A[1] + BESIDE_OFF[1]}},
-      {0, 5, 0, {AD_DIG_MANUAL, BETWEEN[0], BETWEEN[1]}}};
-  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 6, NULL));
+      {0, 5, 0, {AD_DIG_MANUAL, BETWEEN[0], BETWEEN[1]}},
+      {0, 6, 0, {AD_DIG_MANUAL, D[0], D[1]}}};
+  AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 7, NULL));
   ad_digitiser_screen_set_frame(ds, 0);
   press_key(win, GDK_KEY_h, 0);
   ui_test_spin_until(job_done, ds, 20);
@@ -204,6 +234,20 @@ int main(int argc, char **argv)
                "marker 5 between A and a still ball C: %d of frames 2-%d held (want %d), worst "
                "%.3f px",
                n5, NF, NF - 1, worst5);
+  /* Marker 6, on the faint sliver that goes at frame 11: held by E. */
+  int n6 = 0;
+  double worst6 = 0;
+  for (int f = 1; f < NF; f++) {
+    const AdDigCell *cell = ad_digitiser_model_get(ds->model, 0, 6, f);
+    if (cell->state == AD_DIG_TRACKED) {
+      n6++;
+      worst6 = fmax(worst6, hypot(cell->u_px - D[0], cell->v_px - D[1]));
+    }
+  }
+  AD_CHECK_MSG(n6 == NF - 1 && worst6 <= 0.3,
+               "marker 6 on a faint sliver gone at frame %d: %d of frames 2-%d held (want %d), "
+               "worst %.3f px",
+               FAINT_TO + 1, n6, NF, NF - 1, worst6);
   static const int ON_A[3] = {0, 1, 4};
   for (int i = 0; i < 3; i++) {
     int k = ON_A[i];
@@ -221,17 +265,17 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(n3 == 0 && other == 0,
                "the tracker's point on B's ball (marker 3): %d frames carried (want 0)", n3);
   int in2 = 0;
-  for (int k = 0; k < 6; k++)
+  for (int k = 0; k < 7; k++)
     in2 += carried(ds->model, 1, k, 0, NF - 1, TRUE, 0, 0, &worst, &other) + other;
   AD_CHECK_MSG(in2 == 0, "camera 2 (nothing stored): %d cells filled", in2);
 
   /* One undo step: every carried frame goes, the frame-1 points stay. */
   press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
   int left = 0;
-  for (int k = 0; k < 6; k++)
+  for (int k = 0; k < 7; k++)
     left += carried(ds->model, 0, k, 1, NF - 1, TRUE, 0, 0, &worst, &other) + other;
   AD_CHECK_MSG(left == 0, "Ctrl+Z after H: %d carried cells left", left);
-  for (int k = 0; k < 6; k++)
+  for (int k = 0; k < 7; k++)
     AD_CHECK_MSG(ad_digitiser_model_get(ds->model, 0, k, 0)->state == seed[k].cell.state,
                  "Ctrl+Z after H also undid marker %d's point at frame 1", k);
 
