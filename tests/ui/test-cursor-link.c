@@ -117,20 +117,6 @@ static gint64 add_trial(AdDb *db, gint64 session, const gint64 cam[2], AdTrialKi
   return id;
 }
 
-/* A key press on the window (the digitiser listens on its toplevel). */
-static void press_key(GtkWidget *win, guint keyval, GdkModifierType state)
-{
-  GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
-  ev->key.window = g_object_ref(gtk_widget_get_window(win));
-  ev->key.keyval = keyval;
-  ev->key.state = state;
-  ev->key.time = GDK_CURRENT_TIME;
-  gdk_event_set_device(ev, gdk_seat_get_keyboard(gdk_display_get_default_seat(
-                               gtk_widget_get_display(win))));
-  gtk_widget_event(win, ev);
-  gdk_event_free(ev);
-}
-
 typedef struct {
   GtkWidget *win;
   AdSessionPage *page;
@@ -269,11 +255,11 @@ static void test_cursor_link(void)
   show_digitiser(&u);
   ad_digitiser_screen_set_frame(u.dig, 40);
   check_frame_to_cursor(&u, 60, 40);
-  press_key(u.win, GDK_KEY_Right, 0);
+  ui_test_press_key(u.win, GDK_KEY_Right, 0);
   AD_CHECK_MSG(ad_digitiser_screen_get_frame(u.dig) == 41, "→: frame %d",
                ad_digitiser_screen_get_frame(u.dig));
   check_frame_to_cursor(&u, 60, 41);
-  press_key(u.win, GDK_KEY_Right, GDK_SHIFT_MASK);
+  ui_test_press_key(u.win, GDK_KEY_Right, GDK_SHIFT_MASK);
   AD_CHECK_MSG(ad_digitiser_screen_get_frame(u.dig) == 51, "Shift+→: frame %d",
                ad_digitiser_screen_get_frame(u.dig));
   check_frame_to_cursor(&u, 60, 51);

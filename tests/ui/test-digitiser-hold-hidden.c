@@ -88,20 +88,6 @@ static gboolean write_video(const char *path)
   return ok;
 }
 
-/* A key press on the window (the digitiser listens on its toplevel). */
-static void press_key(GtkWidget *win, guint keyval, GdkModifierType state)
-{
-  GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
-  ev->key.window = g_object_ref(gtk_widget_get_window(win));
-  ev->key.keyval = keyval;
-  ev->key.state = state;
-  ev->key.time = GDK_CURRENT_TIME;
-  gdk_event_set_device(ev, gdk_seat_get_keyboard(
-                               gdk_display_get_default_seat(gtk_widget_get_display(win))));
-  gtk_widget_event(win, ev);
-  gdk_event_free(ev);
-}
-
 static gboolean job_done(gpointer data)
 {
   return ((AdDigitiserScreen *)data)->track_cancel == NULL;
@@ -159,29 +145,10 @@ int main(int argc, char **argv)
   gboolean ok = FALSE;
   AdDb *db = ui_test_make_trial_store(path, "Hidden Test", NF, cam, &unused, &ok);
   AD_CHECK(ok && db);
-  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
-  AD_CHECK(p != NULL);
-  AdTrial *t = ad_trial_new();
-  t->session_id = 1;
-  t->kind = AD_TRIAL_STATIC;
-  t->label = g_strdup("posture");
-  t->protocol_id = p ? p->id : 0;
-  t->frame_rate_hz = 60;
-  t->frame_count = NF;
-  for (int c = 0; c < 2; c++)
-    ad_trial_add_video(t, cam[c], v[c], NULL, 0);
-  GError *error = NULL;
-  gint64 trial = ad_trial_add(db, t, &error);
-  AD_CHECK_MSG(trial > 0, "%s", error ? error->message : "");
-
-  GtkWidget *screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
-  GtkWidget *win = ui_test_window_with(screen, 1400, 900);
-  AdDigitiserScreen *ds = AD_DIGITISER_SCREEN(screen);
-  AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
-                   ad_digitiser_screen_open_trial(ds, trial, &error),
-               "%s", error ? error->message : "");
-  AD_CHECK(ds->model != NULL && ds->n_markers >= 7);
-  if (!ds->model || ds->n_markers < 7)
+  GtkWidget *win = NULL;
+  AdDigitiserScreen *ds = ui_test_open_static_trial(db, cam, v, NF, "posture", &win);
+  AD_CHECK(ds && ds->model != NULL && ds->n_markers >= 7);
+  if (!ds || !ds->model || ds->n_markers < 7)
     return 1;
 
   AdDigEdit seed[7] = {
@@ -194,7 +161,7 @@ int main(int argc, char **argv)
       {0, 6, 0, {AD_DIG_MANUAL, D[0], D[1]}}};
   AD_CHECK(ad_digitiser_model_apply(ds->model, seed, 7, NULL));
   ad_digitiser_screen_set_frame(ds, 0);
-  press_key(win, GDK_KEY_h, 0);
+  ui_test_press_key(win, GDK_KEY_h, 0);
   ui_test_spin_until(job_done, ds, 20);
 
   double worst;
@@ -270,7 +237,7 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(in2 == 0, "camera 2 (nothing stored): %d cells filled", in2);
 
   /* One undo step: every carried frame goes, the frame-1 points stay. */
-  press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
+  ui_test_press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
   int left = 0;
   for (int k = 0; k < 7; k++)
     left += carried(ds->model, 0, k, 1, NF - 1, TRUE, 0, 0, &worst, &other) + other;
@@ -282,7 +249,7 @@ int main(int argc, char **argv)
   /* In a dynamic trial a point by hand on another marker's ball is not
    * held (HA3 moved 1-2 px inside HA1's still ball in the demo). */
   ds->kind = AD_TRIAL_DYNAMIC;
-  press_key(win, GDK_KEY_h, 0);
+  ui_test_press_key(win, GDK_KEY_h, 0);
   ui_test_spin_until(job_done, ds, 20);
   int dyn = carried(ds->model, 0, 1, 1, NF - 1, TRUE, HIDDEN_OFF[0], HIDDEN_OFF[1], &worst,
                     &other);
@@ -293,8 +260,6 @@ int main(int argc, char **argv)
                "dynamic trial: marker 4 beside A held over %d frames (want 0)", dyn);
 
   gtk_widget_destroy(win);
-  ad_trial_free(t);
-  ad_marker_protocol_free(p);
   ad_db_close(db);
   ui_test_remove_tree(dir);
   g_free(v[0]);

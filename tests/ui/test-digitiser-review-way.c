@@ -62,20 +62,6 @@ static gboolean write_video(const char *path)
   return ok;
 }
 
-/* A key press on the window (the digitiser listens on its toplevel). */
-static void press_key(GtkWidget *win, guint keyval, GdkModifierType state)
-{
-  GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
-  ev->key.window = g_object_ref(gtk_widget_get_window(win));
-  ev->key.keyval = keyval;
-  ev->key.state = state;
-  ev->key.time = GDK_CURRENT_TIME;
-  gdk_event_set_device(ev, gdk_seat_get_keyboard(
-                               gdk_display_get_default_seat(gtk_widget_get_display(win))));
-  gtk_widget_event(win, ev);
-  gdk_event_free(ev);
-}
-
 static gboolean frame_shown(gpointer view)
 {
   return ad_video_view_get_shown_frame(AD_VIDEO_VIEW(view)) == 2 &&
@@ -126,29 +112,10 @@ int main(int argc, char **argv)
   gboolean ok = FALSE;
   AdDb *db = ui_test_make_trial_store(path, "Way Test", NF, cam, &unused, &ok);
   AD_CHECK(ok && db);
-  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
-  AD_CHECK(p != NULL);
-  AdTrial *t = ad_trial_new();
-  t->session_id = 1;
-  t->kind = AD_TRIAL_STATIC;
-  t->label = g_strdup("still");
-  t->protocol_id = p ? p->id : 0;
-  t->frame_rate_hz = 60;
-  t->frame_count = NF;
-  for (int c = 0; c < 2; c++)
-    ad_trial_add_video(t, cam[c], v[c], NULL, 0);
-  GError *error = NULL;
-  gint64 trial = ad_trial_add(db, t, &error);
-  AD_CHECK_MSG(trial > 0, "%s", error ? error->message : "");
-
-  GtkWidget *screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
-  GtkWidget *win = ui_test_window_with(screen, 1400, 900);
-  AdDigitiserScreen *ds = AD_DIGITISER_SCREEN(screen);
-  AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
-                   ad_digitiser_screen_open_trial(ds, trial, &error),
-               "%s", error ? error->message : "");
-  AD_CHECK(ds->model != NULL);
-  if (!ds->model)
+  GtkWidget *win = NULL;
+  AdDigitiserScreen *ds = ui_test_open_static_trial(db, cam, v, NF, "still", &win);
+  AD_CHECK(ds && ds->model != NULL);
+  if (!ds || !ds->model)
     return 1;
 
   /* U round again (frame 31 → 6), Enter: carried forward; camera 2 has
@@ -158,10 +125,10 @@ int main(int argc, char **argv)
                        {1, 0, 4, {AD_DIG_MANUAL, BALL[0], BALL[1]}}};
   AD_CHECK(ad_digitiser_model_apply(ds->model, ring, 2, NULL));
   ad_digitiser_screen_set_frame(ds, 30);
-  press_key(win, GDK_KEY_u, 0);
+  ui_test_press_key(win, GDK_KEY_u, 0);
   AD_CHECK_MSG(ad_digitiser_screen_get_frame(ds) == 5, "U from frame 31 showed frame %d",
                ad_digitiser_screen_get_frame(ds) + 1);
-  press_key(win, GDK_KEY_Return, 0);
+  ui_test_press_key(win, GDK_KEY_Return, 0);
   ui_test_spin_until(job_done, ds, 20);
   int carried, filled;
   double worst;
@@ -180,10 +147,10 @@ int main(int argc, char **argv)
    * Enter: carried backward. */
   seed(ds, 1, NF - 1, 15, 34);
   ad_digitiser_screen_set_frame(ds, 0);
-  press_key(win, GDK_KEY_u, GDK_SHIFT_MASK);
+  ui_test_press_key(win, GDK_KEY_u, GDK_SHIFT_MASK);
   AD_CHECK_MSG(ad_digitiser_screen_get_frame(ds) == 34, "Shift+U from frame 1 showed frame %d",
                ad_digitiser_screen_get_frame(ds) + 1);
-  press_key(win, GDK_KEY_Return, 0);
+  ui_test_press_key(win, GDK_KEY_Return, 0);
   ui_test_spin_until(job_done, ds, 20);
   count_cells(ds->model, 1, 5, 33, 35, NF - 2, &carried, &worst, &filled);
   AD_CHECK_MSG(carried == 29 && worst <= 0.3,
@@ -204,7 +171,7 @@ int main(int argc, char **argv)
                    hypot(cell->u_px - BALL[0], cell->v_px - BALL[1]) <= 0.3,
                "click beside the ball: state %d at %.2f px from its centre", cell->state,
                hypot(cell->u_px - BALL[0], cell->v_px - BALL[1]));
-  press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
+  ui_test_press_key(win, GDK_KEY_z, GDK_CONTROL_MASK);
   ad_dig_set_marker(ds, 1);
   AD_CHECK(cell->state == AD_DIG_EMPTY);
   g_signal_emit_by_name(view, "image-clicked", BALL[0] + 2.5, BALL[1], 1u,
@@ -215,8 +182,6 @@ int main(int argc, char **argv)
                cell->state, cell->u_px, cell->v_px, BALL[0] + 2.5, BALL[1]);
 
   gtk_widget_destroy(win);
-  ad_trial_free(t);
-  ad_marker_protocol_free(p);
   ad_db_close(db);
   ui_test_remove_tree(dir);
   g_free(v[0]);

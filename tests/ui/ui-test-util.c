@@ -2,6 +2,8 @@
  * GUI's C tests (see ui-test-util.h). */
 #include "ui-test-util.h"
 
+#include "ad-step-screen.h"
+
 #include <math.h>
 #include <string.h>
 #include <glib/gstdio.h>
@@ -211,4 +213,53 @@ AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height)
   AdVideoWriter *w = NULL;
   AdError err;
   return ad_video_writer_open(path, width, height, &o, &w, &err) == AD_OK ? w : NULL;
+}
+
+void ui_test_press_key(GtkWidget *win, guint keyval, GdkModifierType state)
+{
+  GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
+  ev->key.window = g_object_ref(gtk_widget_get_window(win));
+  ev->key.keyval = keyval;
+  ev->key.state = state;
+  ev->key.time = GDK_CURRENT_TIME;
+  gdk_event_set_device(ev, gdk_seat_get_keyboard(
+                               gdk_display_get_default_seat(gtk_widget_get_display(win))));
+  gtk_widget_event(win, ev);
+  gdk_event_free(ev);
+}
+
+AdDigitiserScreen *ui_test_open_static_trial(AdDb *db, const gint64 cam_id[2],
+                                             char *const videos[2], int frame_count,
+                                             const char *label, GtkWidget **win)
+{
+  *win = NULL;
+  AdMarkerProtocol *p = ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+  if (!p) {
+    g_printerr("ui_test_open_static_trial: no marker protocol %s\n", AD_DEFAULT_PROTOCOL_NAME);
+    return NULL;
+  }
+  AdTrial *t = ad_trial_new();
+  t->session_id = 1;
+  t->kind = AD_TRIAL_STATIC;
+  t->label = g_strdup(label);
+  t->protocol_id = p->id;
+  t->frame_rate_hz = 60;
+  t->frame_count = frame_count;
+  for (int c = 0; c < 2; c++)
+    ad_trial_add_video(t, cam_id[c], videos[c], NULL, 0);
+  GError *error = NULL;
+  gint64 trial = ad_trial_add(db, t, &error);
+  ad_trial_free(t);
+  ad_marker_protocol_free(p);
+  GtkWidget *screen = NULL;
+  if (trial > 0) {
+    screen = ad_digitiser_screen_new(AD_TRIAL_STATIC);
+    *win = ui_test_window_with(screen, 1400, 900);
+  }
+  gboolean opened = trial > 0 && ad_step_screen_load(AD_STEP_SCREEN(screen), db, 1, &error) &&
+                    ad_digitiser_screen_open_trial(AD_DIGITISER_SCREEN(screen), trial, &error);
+  if (!opened)
+    g_printerr("ui_test_open_static_trial: %s\n", error ? error->message : "trial not added");
+  g_clear_error(&error);
+  return opened ? AD_DIGITISER_SCREEN(screen) : NULL;
 }

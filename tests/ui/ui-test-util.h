@@ -9,6 +9,7 @@
 #define ARMDYN_UI_TEST_UTIL_H
 
 #include "ad-digitiser-model.h"
+#include "ad-digitiser-screen.h"
 #include "armdyn-db.h"
 #include "armdyn/dlt.h"
 #include "armdyn/media.h"
@@ -82,5 +83,16 @@ AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height);
 /* A tracking job's chunk callback (ad_dig_track_run_sync) that appends the
  * chunk's edits to the GArray of AdDigEdit given as `user`. */
 gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user);
+
+/* A key press on the window `win` (the digitiser listens on its toplevel). */
+void ui_test_press_key(GtkWidget *win, guint keyval, GdkModifierType state);
+
+/* A static trial `label` of session 1 (60 Hz, `frame_count` frames, the
+ * default marker protocol, camera c's video `videos[c]` on camera
+ * `cam_id[c]`) added to `db` and opened in a new digitiser screen in a
+ * 1400 × 900 window (`*win`); the screen, or NULL (the failure checked). */
+AdDigitiserScreen *ui_test_open_static_trial(AdDb *db, const gint64 cam_id[2],
+                                             char *const videos[2], int frame_count,
+                                             const char *label, GtkWidget **win);
 
 #endif
