@@ -329,6 +329,7 @@ e2e.show_step(win, "Report")
 export = wait_for(lambda: win.child(name="Export the report as PDF", roleName="push button",
                                     retry=False), "the Report step's Export PDF… button")
 wait_for(lambda: export.sensitive, "the report's pages (Export PDF… sensitive)", 60)
+time.sleep(1.0)  # the step's cross-fade over (the screenshot caught the Results under the pages)
 e2e.shoot(os.path.join(artefacts, "whole-report.png"))
 title = "Export the Report"
 e2e.click_until(lambda: export, "Export PDF…", lambda: e2e.x_windows("--name", title),
