@@ -30,12 +30,14 @@ media_matrix = executable('test-core-media-matrix', 'test_media_matrix.c', 'medi
   include_directories: [test_inc, include_directories('../../../core/src/media')],
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
 test('core-media-matrix', media_matrix, suite: ['core', 'slow'], env: test_env, timeout: 900)
-# one file of the matrix per fix it led to, in the core suite (and valgrind)
+# one file of the matrix per fix it led to, in the core suite (and valgrind);
+# suite slow-part: the same program on the same file as core-media-matrix,
+# so scripts/test.sh runs them only where the slow suite does not run
 foreach c : [['opengop', 'h264-opengop.mp4'], ['mpeg-ps', 'mpeg2-interlaced.mpg'],
     ['avi-bframes', 'h264-bf.avi'], ['two-video', 'two-video.mp4'], ['cover', 'cover.mp4'],
     ['odd-size', 'odd-mpeg4.mp4'], ['alpha', 'prores-4444.mov']]
-  test('core-media-other-' + c[0], media_matrix, args: [c[1]], suite: 'core', env: test_env,
-    timeout: 120)
+  test('core-media-other-' + c[0], media_matrix, args: [c[1]], suite: ['core', 'slow-part'],
+    env: test_env, timeout: 120)
 endforeach
 # Damaged files (one packet zeroed, bits flipped, cut or lost; x265, x264,
 # MPEG-4, MJPEG, open and closed GOP): a read gives the clean file's picture
