@@ -123,8 +123,12 @@ static void test_coverage_2d(void)
     run_case("lift", 0, 1.0, 12, 50);
   }
   if (!only || atoi(only) == 7) {
-    run_case("random 7", 7, 0.5, rts ? 24 : 12, 50);
-    run_case("random 7", 7, 1.0, rts ? 24 : 12, 50);
+    /* ARMDYN_UNC_COVERAGE_ONLY=7,x: at x px only (the sanitizer run's "7,1") */
+    const char *px = only ? strchr(only, ',') : NULL;
+    if (!px || fabs(atof(px + 1) - 0.5) < 1e-9)
+      run_case("random 7", 7, 0.5, rts ? 24 : 12, 50);
+    if (!px || fabs(atof(px + 1) - 1.0) < 1e-9)
+      run_case("random 7", 7, 1.0, rts ? 24 : 12, 50);
   }
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
