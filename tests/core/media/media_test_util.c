@@ -300,11 +300,18 @@ long mt_check_all_frames(const char *path, long expect_frames, long offset)
   for (long i = 0; i < n; i++)
     order[i] = i;
   wrong += check_order(v, order, n, offset, 0, "forward");
-  for (long i = 0; i < n; i++)
-    order[i] = n - 1 - i;
-  wrong += check_order(v, order, n, offset, 1, "backward");
-  mt_shuffle(order, n, 7);
-  wrong += check_order(v, order, n, offset, 0, "random");
+  /* Under the memory checker (ARMDYN_TRACK_QUICK, scripts/test.sh's
+   * valgrind lane) each read path once: in order, one random order (seeks
+   * back and ahead, grey), every other frame and the skips of 13 (2.6
+   * reads per frame instead of 4.6); the other builds read all six orders. */
+  int memcheck = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  if (!memcheck) {
+    for (long i = 0; i < n; i++)
+      order[i] = n - 1 - i;
+    wrong += check_order(v, order, n, offset, 1, "backward");
+    mt_shuffle(order, n, 7);
+    wrong += check_order(v, order, n, offset, 0, "random");
+  }
   mt_shuffle(order, n, 11);
   wrong += check_order(v, order, n, offset, 1, "random (grey)");
   /* every other frame forwards, then skips of a GOP and more */
