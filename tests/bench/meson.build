@@ -120,10 +120,12 @@ bench_targets += executable('bench-frame-source', 'bench-frame-source.c',
 # uncertainty (issue 16): 1000 Monte Carlo samples of a 10 s trial
 # issues 9 and 16: every number of two analyses and a Monte Carlo, to compare builds
 bench_targets += executable('bench-speed-check', 'bench_speed_check.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 # issue 9: every number of five rts analyses, to compare builds of the rts path
 bench_targets += executable('bench-rts-check', 'bench_rts_check.c',
-  include_directories: test_inc, dependencies: core_dep)
+  include_directories: test_inc, dependencies: core_dep,
+  build_by_default: false)
 # issue 9: the time of the rts kinematics, its stages and page faults
 bench_targets += executable('bench-rts-speed', 'bench_rts_speed.c',
   include_directories: [test_inc, include_directories('../../core/src/kinematics')],
