@@ -94,17 +94,28 @@ low=$top/scripts/ci-background.sh
 lane_other() {
   local rc=0
   unset DISPLAY WAYLAND_DISPLAY
+  # Suite slow-part: a test that runs the same program on the same data as
+  # one in suite slow (core-media-other-*: one file of core-media-matrix
+  # each); where slow runs it is left out, the valgrind stage runs it.
   if [ $built = 1 ]; then
-    run_suite normal build --no-suite ui --num-processes 2 --wrap "$low" || rc=1
+    run_suite normal build --no-suite ui --no-suite slow-part --num-processes 2 --wrap "$low" || rc=1
   fi
   # Under the sanitizers the bands' coverage matrix (core-unc-coverage, 8
   # conditions for the consistent kinematics, 4 for rts, the lane's longest
   # test: 250 s there) runs one condition, random 7 at 1 mm (calibrated on
   # both paths; about the CPU of the lift's two consistent conditions with
-  # rts): the same code paths; the normal build above checks the whole list.
+  # rts), and core-unc-coverage-2d random 7 at 1 px (of 0.5 and 1 px, 78 s
+  # there): the same code paths; the normal build above checks the whole lists.
   if [ $asan_built = 1 ]; then
     ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan \
-      --no-suite ui --num-processes 2 --wrap "$low" || rc=1
+      --no-suite ui --no-suite slow-part --no-suite quick-sanitizers --num-processes 2 \
+      --wrap "$low" || rc=1
+    # The tracker's scene matrices (suite quick-sanitizers: core-track-tracker,
+    # tracker_pair, _joint, _confirm; 168 s of ASan CPU, the stage's largest)
+    # run their short scenes here (ARMDYN_TRACK_QUICK, as under valgrind;
+    # 22 s); the normal build above checks the whole matrices.
+    ARMDYN_TRACK_QUICK=1 ASAN_OPTIONS=$asan_options run_suite quick-sanitizers build-asan \
+      --suite quick-sanitizers --num-processes 2 --wrap "$low" || rc=1
   fi
   # The tracker's full matrix and the accuracy comparison (suite slow) take
   # many minutes under valgrind: they run in the two builds above; here the
