@@ -104,10 +104,15 @@ lane_other() {
   # conditions for the consistent kinematics, 4 for rts, the lane's longest
   # test: 250 s there) runs one condition, random 7 at 1 mm (calibrated on
   # both paths; about the CPU of the lift's two consistent conditions with
-  # rts), and core-unc-coverage-2d random 7 at 1 px (of 0.5 and 1 px, 78 s
-  # there): the same code paths; the normal build above checks the whole lists.
+  # rts), and core-unc-coverage-2d random 7 at 1 px only (of 0.5 and 1 px; 74 s
+  # of ASan CPU for that one): the same code paths; the normal build above
+  # checks the whole lists.
+  # The media tests read each file's frames in 4 of their 6 orders (each read
+  # path once, ARMDYN_MEDIA_QUICK_READS; core-media-matrix: 61 -> 50 s CPU
+  # in the normal build, most of it in libav, which ASan does not see).
   if [ $asan_built = 1 ]; then
-    ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options run_suite sanitizers build-asan \
+    ARMDYN_MEDIA_QUICK_READS=1 ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options \
+      run_suite sanitizers build-asan \
       --no-suite ui --no-suite slow-part --no-suite quick-sanitizers --num-processes 2 \
       --wrap "$low" || rc=1
     # The tracker's scene matrices (suite quick-sanitizers: core-track-tracker,
@@ -118,8 +123,8 @@ lane_other() {
       --suite quick-sanitizers --num-processes 2 --wrap "$low" || rc=1
   fi
   # The tracker's full matrix and the accuracy comparison (suite slow) take
-  # many minutes under valgrind: they run in the two builds above; here the
-  # tracker runs its short scene.
+  # many minutes under valgrind: they run in the normal build above (the
+  # sanitizers: the short scenes); here the tracker runs its short scene.
   if [ $built = 1 ]; then
     ARMDYN_TRACK_QUICK=1 timeout_multiplier=20 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
       --wrap "$low valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \

@@ -300,11 +300,13 @@ long mt_check_all_frames(const char *path, long expect_frames, long offset)
   for (long i = 0; i < n; i++)
     order[i] = i;
   wrong += check_order(v, order, n, offset, 0, "forward");
-  /* Under the memory checker (ARMDYN_TRACK_QUICK, scripts/test.sh's
-   * valgrind lane) each read path once: in order, one random order (seeks
-   * back and ahead, grey), every other frame and the skips of 13 (2.6
-   * reads per frame instead of 4.6); the other builds read all six orders. */
-  int memcheck = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  /* Under the memory checkers (ARMDYN_TRACK_QUICK: scripts/test.sh's
+   * valgrind stage; ARMDYN_MEDIA_QUICK_READS: its sanitizer stage) each
+   * read path once: in order, one random order (seeks back and ahead,
+   * grey), every other frame and the skips of 13 (2.6 reads per frame
+   * instead of 4.6); the normal build reads all six orders. */
+  int memcheck = getenv("ARMDYN_TRACK_QUICK") != NULL ||
+                 getenv("ARMDYN_MEDIA_QUICK_READS") != NULL;
   if (!memcheck) {
     for (long i = 0; i < n; i++)
       order[i] = n - 1 - i;

@@ -39,8 +39,9 @@ int mt_run_ffmpeg(const char *args);
 
 /* Checks that every frame of `path` decodes to its own index, read
  * forwards, backwards and in a random order (RGB and grey), with `offset`
- * added to the expected code (ARMDYN_TRACK_QUICK set: not backwards, one
- * random order, see the .c). Returns the number of wrong frames. */
+ * added to the expected code (ARMDYN_TRACK_QUICK or ARMDYN_MEDIA_QUICK_READS
+ * set: not backwards, one random order, see the .c). Returns the number of
+ * wrong frames. */
 long mt_check_all_frames(const char *path, long expect_frames, long offset);
 
 /* Writes n coded frames (w × h, any size) as raw packed RGB24 to path (an
