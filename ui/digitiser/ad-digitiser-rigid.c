@@ -158,6 +158,15 @@ void ad_dig_rigid_add_frame(AdDigRigid *r, const AdDigTrackJob *j,
   g_free(has);
 }
 
+void ad_dig_rigid_teach(const AdDigRigid *r, AdTracker *t)
+{
+  for (int a = 0; r && t && a < r->n; a++)
+    for (int b = a + 1; b < r->n; b++)
+      for (guint k = 0; r->sample[a * r->n + b] && k < r->sample[a * r->n + b]->len; k++)
+        ad_tracker_add_distance(t, (size_t)a, (size_t)b,
+                                g_array_index(r->sample[a * r->n + b], double, k), NULL);
+}
+
 void ad_dig_rigid_free(AdDigRigid *r)
 {
   if (!r)

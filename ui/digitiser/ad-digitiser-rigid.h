@@ -32,6 +32,10 @@ typedef gboolean (*AdDigKnownFunc)(const AdDigTrackJob *j, const AdTrackPoint *c
 typedef struct AdDigRigid AdDigRigid;
 AdDigRigid *ad_dig_rigid_new(const AdDigTrackJob *j);
 void ad_dig_rigid_free(AdDigRigid *r); /* NULL accepted */
+/* The stored frames' mate distances (ad_dig_rigid_new) taught to tracker t
+ * (ad_tracker_add_distance), so that a run that starts beside stored points
+ * carries a marker through a blob it shares at once (NULL accepted). */
+void ad_dig_rigid_teach(const AdDigRigid *r, AdTracker *t);
 
 /* Frame f's pairs of markers known (known()) in both cameras (pts: both
  * cameras' points of the frame) added to the distances. */

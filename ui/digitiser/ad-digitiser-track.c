@@ -238,6 +238,8 @@ static int run(AdDigTrackJob *j, AdDigTrackChunkFunc func, gpointer user, gboole
   if (j->stereo && j->pair)
     pair = ad_tracker_pair_new(tr[0], tr[1]); /* NULL (out of memory): one after the other */
   j->rigid = ad_dig_rigid_new(j);
+  for (int c = 0; j->stereo && c < N_CAMS; c++)
+    ad_dig_rigid_teach(j->rigid, tr[c]);
   /* Tests slow a run down to stop the process in the middle of it. */
   const char *delay_env = g_getenv("ARMDYN_DIGITISER_STEP_DELAY_MS");
   gulong delay_us = delay_env ? (gulong)g_ascii_strtoull(delay_env, NULL, 10) * 1000u : 0;

@@ -139,11 +139,17 @@ enum {
                                         marker's, of its size and contrast, stayed at its
                                         cluster's prediction with a steady offset for
                                         relock_frames frames (the frames before are gaps) */
-  AD_TRACK_FLAG_CONFIRMED = 1 << 13  /* TRACKED by both cameras together (ad_tracker_pair_step):
+  AD_TRACK_FLAG_CONFIRMED = 1 << 13, /* TRACKED by both cameras together (ad_tracker_pair_step):
                                         UNCERTAIN in this view (the flags above say why), but
                                         its ray meets the other camera's TRACKED position, its
                                         segment's learnt 3D distances hold and no other marker
                                         is near it */
+  AD_TRACK_FLAG_CARRIED = 1 << 14    /* TRACKED by both cameras together (ad_tracker_pair_step):
+                                        not placed by this view (a blob shared with another
+                                        marker, searched for: the flags above say why), its
+                                        position the image of its 3D point on the other
+                                        camera's ray where its segment's learnt 3D distances
+                                        all hold, on a blob here */
 };
 
 typedef enum {
@@ -243,6 +249,17 @@ AdStatus ad_tracker_set_stereo(AdTracker *t, const AdDltCamera *self, const AdDl
  * otherwise the marker coasts on it and, as with stereo, does not stop.
  * AD_ERR_BAD_INPUT for a value below -1, AD_ERR_NOMEM. */
 AdStatus ad_tracker_set_clusters(AdTracker *t, const int *cluster, AdError *err);
+
+/* One 3D distance between cluster mates i and j measured elsewhere (m:
+ * their points triangulated in a frame digitised before, by the caller's
+ * calibration): counted with the distances the tracker learns itself from
+ * frames where both are TRACKED in both views (the stereo re-acquisition,
+ * the confirmation and the carry of ad_tracker_pair_step lean on them
+ * once 10 are known). A tracking run that starts beside stored points
+ * need not track 10 frames first. Call after ad_tracker_set_clusters (which
+ * forgets them). AD_ERR_RANGE when i or j is no marker, AD_ERR_BAD_INPUT
+ * when they are not mates or d_m is not a positive finite distance. */
+AdStatus ad_tracker_add_distance(AdTracker *t, size_t i, size_t j, double d_m, AdError *err);
 
 /* The rigid clusters of markers named names[0 … n_markers−1] under
  * protocol p, for ad_tracker_set_clusters: cluster[m] = 0, 1, 2 for the

@@ -19,6 +19,7 @@ core_sources += files(
   'tracker_pair.c',
   'tracker_pair_joint.c',
   'tracker_confirm.c',
+  'tracker_carry.c',
   'tracker_next3d.c',
   'track_clusters.c',
   'epipolar.c',

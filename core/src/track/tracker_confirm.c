@@ -49,17 +49,15 @@
 static const unsigned allowed = AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_REACQUIRED |
                                 AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
 
-/* Marker i's 3D point from both views' positions (camera k's tracker t),
- * 0 when the rays do not meet within the tolerance. */
-static int meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
-                AdVec3 *X)
+int ad_trk_meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
+                double max_px, AdVec3 *X)
 {
   AdDltCamera cams[2] = {t->self, t->other};
   AdReconOptions ro = ad_recon_default_options();
   double uv[4] = {here->u_px, here->v_px, there->u_px, there->v_px}, res = NAN;
   int nv = 0;
   return ad_recon_point(X, &res, &nv, cams, 2, uv, &ro) == AD_OK && nv == 2 &&
-         ad_v3_isfinite(*X) && res <= CONFIRM_RAY_PX * t->scale;
+         ad_v3_isfinite(*X) && res <= max_px;
 }
 
 static double blob_radius(const AdTracker *t, const AdTrackPoint *p)
@@ -91,7 +89,7 @@ static int confirmed(const AdTracker *t, size_t i, const AdTrackPoint *out,
       other[i].state != AD_TRACK_TRACKED || !t->stereo || !t->mate)
     return 0;
   AdVec3 Xi;
-  if (!meet(t, p, &other[i], &Xi) || !apart(t, i, out))
+  if (!ad_trk_meet(t, p, &other[i], CONFIRM_RAY_PX * t->scale, &Xi) || !apart(t, i, out))
     return 0;
   int held = 0;
   for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
@@ -102,7 +100,8 @@ static int confirmed(const AdTracker *t, size_t i, const AdTrackPoint *out,
     double mean, tol;
     if (!ad_trk_learnt_distance(t, i, (size_t)j, &mean, &tol))
       return 0;
-    if (!meet(t, &out[j], &other[j], &Xj) || fabs(ad_v3_norm(ad_v3_sub(Xi, Xj)) - mean) > tol)
+    if (!ad_trk_meet(t, &out[j], &other[j], CONFIRM_RAY_PX * t->scale, &Xj) ||
+        fabs(ad_v3_norm(ad_v3_sub(Xi, Xj)) - mean) > tol)
       return 0;
     held++;
   }

@@ -238,5 +238,19 @@ void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
  * distances and whose blob no other marker is near made TRACKED (flag
  * CONFIRMED) in out[k] only; scratch: 2 n bytes. */
 void ad_trk_confirm(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch);
+/* A marker's 3D point X (m, lab) from its positions here and there (the
+ * other camera's), 0 when the two rays' reprojection RMS exceeds max_px
+ * (tracker_confirm.c). */
+int ad_trk_meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
+                double max_px, AdVec3 *X);
+
+/* Both cameras (tracker_carry.c): after the confirmation, a marker not
+ * TRACKED in a view but TRACKED in the other, whose 3D point on that
+ * view's ray meets every learnt distance of its segment (fixed mates
+ * TRACKED in both views) in one way only and images on a blob here, made
+ * TRACKED there (flag CARRIED) in out[k] only; scratch: 2 n bytes
+ * (mark) and 4 n doubles (uv). */
+void ad_trk_carry(AdTracker *const t[2], const AdImage8 *const img[2],
+                  AdTrackPoint *const out[2], unsigned char *mark, double *uv);
 
 #endif

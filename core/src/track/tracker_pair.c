@@ -25,7 +25,8 @@ struct AdTrackerPair {
   size_t n;
   Marker *saved;
   double *uv; /* n × 2 px */
-  unsigned char *mark; /* 2 n: tracker_confirm.c's scratch */
+  unsigned char *mark; /* 2 n: tracker_confirm.c's and tracker_carry.c's scratch */
+  double *carry_uv;    /* 4 n px: tracker_carry.c's scratch */
   long steps;
 };
 
@@ -40,7 +41,8 @@ AdTrackerPair *ad_tracker_pair_new(AdTracker *camera0, AdTracker *camera1)
   p->saved = malloc(p->n * sizeof *p->saved);
   p->uv = malloc(2 * p->n * sizeof *p->uv);
   p->mark = malloc(2 * p->n + 1);
-  if (!p->saved || !p->uv || !p->mark) {
+  p->carry_uv = malloc(4 * p->n * sizeof *p->carry_uv);
+  if (!p->saved || !p->uv || !p->mark || !p->carry_uv) {
     ad_tracker_pair_free(p);
     return NULL;
   }
@@ -54,6 +56,7 @@ void ad_tracker_pair_free(AdTrackerPair *p)
   free(p->saved);
   free(p->uv);
   free(p->mark);
+  free(p->carry_uv);
   free(p);
 }
 
@@ -98,5 +101,7 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   ad_trk_pair_joint(p->t, frame, out);
   /* An UNCERTAIN position both views and its segment confirm (tracker_confirm.c). */
   ad_trk_confirm(p->t, out, p->mark);
+  /* One not placed in a view, carried by the other and its segment (tracker_carry.c). */
+  ad_trk_carry(p->t, frame, out, p->mark, p->carry_uv);
   return AD_OK;
 }

@@ -80,6 +80,30 @@ int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean,
   return 0;
 }
 
+static void add_sample(AdTracker *t, size_t i, size_t j, double d)
+{
+  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++)
+    if (t->mate[i * AD_TRK_MAX_ANCHORS + a] == (int)j) {
+      double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
+      st[0] += 1.0, st[1] += d, st[2] += d * d;
+    }
+}
+
+AdStatus ad_tracker_add_distance(AdTracker *t, size_t i, size_t j, double d_m, AdError *err)
+{
+  if (i >= t->n || j >= t->n)
+    return ad_error_set(err, AD_ERR_RANGE, "Marker %zu or %zu does not exist (the tracker has "
+                                           "%zu).", i + 1, j + 1, t->n);
+  if (!(isfinite(d_m) && d_m > 0) || i == j || !t->mate || t->m[i].cluster < 0 ||
+      t->m[i].cluster != t->m[j].cluster)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "Markers %zu and %zu are not cluster mates, or "
+                                               "their distance %g m is not positive.",
+                        i + 1, j + 1, d_m);
+  add_sample(t, i, j, d_m);
+  add_sample(t, j, i, d_m);
+  return AD_OK;
+}
+
 void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out)
 {
   for (size_t i = 0; i < t->n; i++)

@@ -1,0 +1,250 @@
+/* test_tracker_carry.c — a marker carried through a blob it shares with
+ * another in one view by the other view and its rigid segment
+ * (tracker_carry.c, AD_TRACK_FLAG_CARRIED), both cameras tracked together
+ * (ad_tracker_pair_step).
+ *
+ * The scene, drawn here (4 × 4 supersampled discs of radius 2.5 px on a
+ * flat background, uniform noise of σ = 1): a rigid triangle of three balls A, B, C
+ * (6 cm from A to B, C 4 cm above their midpoint) turning about the
+ * vertical through that midpoint, 2 m in front of two cameras 90° apart
+ * (120 × 90 px, f = 600 px). In camera 1 A and B pass one behind the
+ * other — their images meet, one blob for several frames — while camera
+ * 2 sees them 13–18 px apart. Each ball seeded once per camera at the
+ * run's first frame (the tracker learns the segment's distances while the
+ * balls are apart). Truth: the projections of the balls' centres.
+ *
+ * The matrix: turn 0.7 and 1.0° a frame, B passing level with A or
+ * 0.6 px above it in camera 1, forwards and backwards (8 runs).
+ * Asserted in every run:
+ *   - in camera 1's frames where A's and B's images are less than one
+ *     radius apart (one blob), ≥ 60 % of A's and B's positions TRACKED
+ *     within 1 px of the truth (measured: 73 % in the worst run; the old
+ *     code, which has no carry: 0–43 %, all 8 runs fail);
+ *   - no TRACKED position in either camera more than 3 px off (a wrong
+ *     confident position is worse than a gap; the partly covered ball's
+ *     own centroid is up to 1.4 px off, old code and new), none CARRIED
+ *     more than 0.75 px off (measured 0.18 px).
+ * And a run that starts on the merged blob (seeded there, as the
+ * digitiser's runs start from stored points): taught the segment's
+ * distances (ad_tracker_add_distance) it carries the merge at once (≥ 60
+ * %), untaught it carries nothing (no distance is known yet).
+ * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px and 2 of 18, 1.6 s CPU;
+ * ARMDYN_TRACK_QUICK=1: 2 runs, 0.3 s. */
+#include "ad_test.h"
+
+#include "armdyn/rng.h"
+#include "armdyn/track.h"
+#include "armdyn/vlab_cameras.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define W 120
+#define H 90
+#define NM 3
+#define R 2.5
+#define F_PX 600.0
+#define PI 3.14159265358979323846
+
+typedef struct {
+  AdVlabCamera cam[2];
+  AdDltCamera dlt[2];
+  double turn_deg; /* a frame */
+  double dz_m;     /* B's height against A's */
+  int n_frames;
+} Scene;
+
+/* Ball k's centre at frame f, m, ground (Z up). */
+static AdVec3 ball(const Scene *s, int k, int f)
+{
+  double th = (45.0 + s->turn_deg * f) * PI / 180.0, c = cos(th), sn = sin(th);
+  double lift = 0.0002 * f; /* the whole triangle rises slowly */
+  if (k == 0)
+    return (AdVec3){0.03 * c, 0.03 * sn, lift};
+  if (k == 1)
+    return (AdVec3){-0.03 * c, -0.03 * sn, lift + s->dz_m};
+  return (AdVec3){0.02 * c - 0.03 * sn, 0.02 * sn + 0.03 * c, 0.03 + lift};
+}
+
+static double cover(int i, int j, double u, double v)
+{
+  if (fabs(i + 0.5 - u) > R + 1 || fabs(j + 0.5 - v) > R + 1)
+    return 0.0;
+  int in = 0;
+  for (int sy = 0; sy < 4; sy++)
+    for (int sx = 0; sx < 4; sx++) {
+      double du = i + (sx + 0.5) / 4 - u, dv = j + (sy + 0.5) / 4 - v;
+      in += du * du + dv * dv <= R * R;
+    }
+  return in / 16.0;
+}
+
+/* Camera k's frame f: the balls nearest the camera drawn over the others. */
+static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], AdRng *rng)
+{
+  double depth[NM];
+  int order[NM] = {0, 1, 2};
+  for (int b = 0; b < NM; b++) {
+    AdVec3 X = ball(s, b, f);
+    ad_vlab_project(&s->cam[k], X, &uv[b][0], &uv[b][1]);
+    depth[b] = ad_vlab_depth(&s->cam[k], X);
+  }
+  for (int a = 0; a < NM; a++) /* farthest first */
+    for (int b = a + 1; b < NM; b++)
+      if (depth[order[b]] > depth[order[a]]) {
+        int x = order[a];
+        order[a] = order[b], order[b] = x;
+      }
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) {
+      double g = 40;
+      for (int o = 0; o < NM; o++) {
+        double cv = cover(i, j, uv[order[o]][0], uv[order[o]][1]);
+        g = g * (1 - cv) + 220 * cv;
+      }
+      g += 3.46 * ((double)(ad_rng_next(rng) >> 11) / 9007199254740992.0 - 0.5); /* σ = 1 */
+      img->pixels[j * W + i] = (unsigned char)(g < 0 ? 0 : g > 255 ? 255 : lround(g));
+    }
+}
+
+typedef struct {
+  int merged, merged_good; /* camera 1's A and B positions where their images meet */
+  int carried;
+  double worst_tracked, worst_carried; /* px */
+} Score;
+
+/* One run over frames first … last − 1 of the scene (0, 0: all; backward:
+ * from the last frame down);
+ * teach: the balls' true 3D distances given to both trackers first
+ * (ad_tracker_add_distance, 10 samples each). */
+static Score run_from(double turn_deg, double dz_m, int backward, int first, int last, int teach)
+{
+  Score r = {0};
+  Scene s = {.turn_deg = turn_deg, .dz_m = dz_m, .n_frames = (int)lround(90.0 / turn_deg)};
+  AD_CHECK(ad_vlab_camera_look_at(&s.cam[0], W, H, F_PX, F_PX, (AdVec3){0, -2, 0.02},
+                                  (AdVec3){0, 0, 0.02}, (AdVec3){0, 0, 1}) == AD_OK);
+  AD_CHECK(ad_vlab_camera_look_at(&s.cam[1], W, H, F_PX, F_PX, (AdVec3){2, 0, 0.02},
+                                  (AdVec3){0, 0, 0.02}, (AdVec3){0, 0, 1}) == AD_OK);
+  AdTrackerOptions o = ad_tracker_default_options();
+  AdTracker *t[2];
+  const int cluster[NM] = {0, 0, 0};
+  for (int k = 0; k < 2; k++) {
+    AD_CHECK(ad_vlab_camera_dlt(&s.cam[k], &s.dlt[k]) == AD_OK);
+    t[k] = ad_tracker_new(NM, &o);
+    AD_CHECK(t[k] != NULL);
+    AD_CHECK(ad_tracker_set_clusters(t[k], cluster, NULL) == AD_OK);
+  }
+  for (int k = 0; k < 2; k++)
+    AD_CHECK(ad_tracker_set_stereo(t[k], &s.dlt[k], &s.dlt[1 - k], NULL) == AD_OK);
+  for (int k = 0; teach && k < 2; k++)
+    for (int a = 0; a < NM; a++)
+      for (int b = a + 1; b < NM; b++)
+        for (int n = 0; n < 10; n++)
+          AD_CHECK(ad_tracker_add_distance(t[k], (size_t)a, (size_t)b,
+                                           ad_v3_norm(ad_v3_sub(ball(&s, a, 0), ball(&s, b, 0))),
+                                           NULL) == AD_OK);
+  AdTrackerPair *pair = ad_tracker_pair_new(t[0], t[1]);
+  AD_CHECK(pair != NULL);
+  AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
+  AdRng rng;
+  ad_rng_seed(&rng, (uint64_t)(1000 * turn_deg + 1e4 * dz_m + backward));
+  for (int n = first; n < (last > 0 ? last : s.n_frames); n++) {
+    int f = backward ? s.n_frames - 1 - n : n;
+    double uv[2][NM][2];
+    for (int k = 0; k < 2; k++) {
+      draw(&s, k, f, img[k], uv[k], &rng);
+      for (int b = 0; n == first && b < NM; b++)
+        AD_CHECK(ad_tracker_seed(t[k], (size_t)b, uv[k][b][0], uv[k][b][1], NULL) == AD_OK);
+    }
+    AdTrackPoint p[2][NM];
+    AdTrackPoint *out[2] = {p[0], p[1]};
+    const AdImage8 *frame[2] = {img[0], img[1]};
+    long idx[2] = {f, f};
+    AD_CHECK(ad_tracker_pair_step(pair, frame, idx, out, NULL) == AD_OK);
+    int merged = hypot(uv[0][0][0] - uv[0][1][0], uv[0][0][1] - uv[0][1][1]) < R;
+    for (int k = 0; k < 2; k++)
+      for (int b = 0; b < NM; b++) {
+        double e = hypot(p[k][b].u_px - uv[k][b][0], p[k][b].v_px - uv[k][b][1]);
+        int tracked = p[k][b].state == AD_TRACK_TRACKED;
+        if (tracked)
+          r.worst_tracked = fmax(r.worst_tracked, e);
+        if (tracked && (p[k][b].flags & AD_TRACK_FLAG_CARRIED))
+          r.carried++, r.worst_carried = fmax(r.worst_carried, e);
+        if (k == 0 && b < 2 && merged)
+          r.merged++, r.merged_good += tracked && e <= 1.0;
+      }
+  }
+  for (int k = 0; k < 2; k++) {
+    ad_image8_free(img[k]);
+    ad_tracker_free(t[k]);
+  }
+  ad_tracker_pair_free(pair);
+  return r;
+}
+
+static Score run(double turn_deg, double dz_m, int backward)
+{
+  return run_from(turn_deg, dz_m, backward, 0, 0, 0);
+}
+
+/* A run that starts on the merged blob (seeded there, as the digitiser
+ * does from stored points) knows no distances unless taught: nothing
+ * carried then; taught, the merge is carried from its first frame. And
+ * the taught distance's bad input. */
+static void test_taught(void)
+{
+  Score cold = run_from(1.0, 0.0, 0, 38, 56, 0), taught = run_from(1.0, 0.0, 0, 38, 56, 1);
+  printf("started on the merged blob: %d of %d merged positions TRACKED within 1 px untaught, "
+         "%d taught\n",
+         cold.merged_good, cold.merged, taught.merged_good);
+  AD_CHECK_MSG(taught.merged >= 8 && taught.merged_good >= 0.6 * taught.merged,
+               "taught: %d of %d", taught.merged_good, taught.merged);
+  AD_CHECK(taught.worst_carried <= 0.75 && taught.worst_tracked <= 3.0);
+  AD_CHECK_MSG(cold.carried == 0, "untaught: %d carried", cold.carried);
+  AdTrackerOptions o = ad_tracker_default_options();
+  AdTracker *t = ad_tracker_new(4, &o);
+  const int cluster[4] = {0, 0, 1, -1};
+  AD_CHECK(ad_tracker_set_clusters(t, cluster, NULL) == AD_OK);
+  AdError err;
+  AD_CHECK(ad_tracker_add_distance(t, 0, 1, 0.05, &err) == AD_OK);
+  AD_CHECK(ad_tracker_add_distance(t, 0, 4, 0.05, &err) == AD_ERR_RANGE);
+  AD_CHECK(ad_tracker_add_distance(t, 0, 2, 0.05, &err) == AD_ERR_BAD_INPUT); /* not mates */
+  AD_CHECK(ad_tracker_add_distance(t, 3, 3, 0.05, &err) == AD_ERR_BAD_INPUT);
+  AD_CHECK(ad_tracker_add_distance(t, 0, 1, NAN, &err) == AD_ERR_BAD_INPUT);
+  AD_CHECK(ad_tracker_add_distance(t, 0, 1, -0.01, &err) == AD_ERR_BAD_INPUT);
+  ad_tracker_free(t);
+}
+
+int main(void)
+{
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  const double turns[] = {0.7, 1.0}, dzs[] = {0.0, 0.002}; /* 2 mm ≈ 0.6 px */
+  double worst_share = 1.0, worst_tracked = 0, worst_carried = 0;
+  int runs = 0, carried = 0;
+  for (int a = quick; a < 2; a++)
+    for (int b = 0; b < (quick ? 1 : 2); b++)
+      for (int backward = 0; backward < 2; backward++) {
+        Score r = run(turns[a], dzs[b], backward);
+        double share = r.merged ? (double)r.merged_good / r.merged : 0.0;
+        AD_CHECK_MSG(r.merged >= 8 && share >= 0.6,
+                     "turn %.1f°/frame, B %+.0f mm, %s: %d of %d merged positions TRACKED "
+                     "within 1 px",
+                     turns[a], 1e3 * dzs[b], backward ? "backwards" : "forwards", r.merged_good,
+                     r.merged);
+        AD_CHECK_MSG(r.worst_tracked <= 3.0 && r.worst_carried <= 0.75,
+                     "turn %.1f°/frame, B %+.0f mm, %s: TRACKED %.2f px off, CARRIED %.2f px off",
+                     turns[a], 1e3 * dzs[b], backward ? "backwards" : "forwards",
+                     r.worst_tracked, r.worst_carried);
+        worst_share = fmin(worst_share, share);
+        worst_tracked = fmax(worst_tracked, r.worst_tracked);
+        worst_carried = fmax(worst_carried, r.worst_carried);
+        carried += r.carried;
+        runs++;
+      }
+  test_taught();
+  printf("%d runs: merged positions TRACKED within 1 px: worst %.0f %%; %d CARRIED, worst "
+         "%.2f px; worst TRACKED %.2f px\n",
+         runs, 100 * worst_share, carried, worst_carried, worst_tracked);
+  return ad_test_finish();
+}
