@@ -16,6 +16,23 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The sideways reach to 90° of shoulder abduction (the Cardan shoulder's
+ * gimbal lock), elbow flexed and forearm pronated 30° at the target: rest
+ * until t_start, move in t_move, hold t_hold, back, rest until duration (s). */
+static inline void ml_motion_sideways(AdMotion *mo, double duration, double t_start, double t_move,
+                                      double t_hold)
+{
+  memset(mo, 0, sizeof *mo);
+  mo->kind = AD_MOTION_REACH;
+  mo->duration = duration;
+  mo->t_start = t_start;
+  mo->t_move = t_move;
+  mo->t_hold = t_hold;
+  mo->target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
+  mo->target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
+  mo->target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+}
+
 /* The two default 640×480 cameras, undistorted. */
 static inline void ml_cameras(AdVlabCamera cams[2])
 {

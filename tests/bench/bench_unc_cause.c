@@ -180,13 +180,15 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep)
   const char *cs = getenv("ARMDYN_UNC_CAUSE_COMP");
   for (int j = cs ? atoi(cs) : -1; esum && j >= 0 && j < 7; j = 7) {
     size_t nb = t->n_frames / 12;
-    printf("%s, markers part, per 0.5 s: coverage %% / true SD / true bias / band SD\n",
-           unc_tnames[j]);
+    /* With ARMDYN_UNC_CAUSE_BOTH the combined band's part (the only one run). */
+    size_t po = getenv("ARMDYN_UNC_CAUSE_BOTH") ? (size_t)P_BOTH * nn : 0;
+    printf("%s, %s part, per 0.5 s: coverage %% / true SD / true bias / band SD\n",
+           unc_tnames[j], po ? "both" : "markers");
     for (size_t b = 0; b < 12; b++) {
       double b2 = 0.0, v = 0.0, sd2 = 0.0;
       int nf = 0, cin = 0, cn = 0;
       for (size_t f = b * nb; f < (b + 1) * nb; f++) {
-        size_t o = f * 7 + (size_t)j;
+        size_t o = po + f * 7 + (size_t)j;
         int c = ecnt[o];
         if (c < 2)
           continue;

@@ -72,6 +72,45 @@ static int draw_diff(double *d, const AdUncBlock *proto, AdTrc *dy, const double
   return ok;
 }
 
+int ad_unc_noise_draw(AdTrc *st, AdTrc *dy, AdUnc2DWork *w2, const AdUncBlock *proto,
+                      const AdTrc *base, uint64_t stream)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, proto->uopt->seed ^ stream);
+  if (w2)
+    return ad_unc_2d_sample(st, dy, w2, proto->two_d, proto->base_uv, AD_UNC_MARKERS, &rng);
+  const AdTrc *ref = proto->dy;
+  memcpy(st->xyz_m, proto->st->xyz_m, sizeof(double) * 3 * st->n_frames * st->n_markers);
+  size_t nc = ref->n_frames * ref->n_markers;
+  for (size_t i = 0; i < nc; i++)
+    for (int c = 0; c < 3; c++) {
+      double v = base->xyz_m[i * 3 + (size_t)c];
+      dy->xyz_m[i * 3 + (size_t)c] =
+          ref->valid[i] && isfinite(v) ? v + proto->sigma * ad_rng_gauss(&rng) : v;
+    }
+  return 1;
+}
+
+void ad_unc_pooled_var(double *nv, double *tmp, const double *s1, const double *s2, const int *cnt,
+                       size_t nf, int half)
+{
+  for (size_t i = 0; i < nf * NS; i++)
+    tmp[i] = cnt[i] >= 2 ? fmax((s2[i] - s1[i] * s1[i] / cnt[i]) / (cnt[i] - 1), 0.0)
+                         : (double)NAN;
+  for (size_t f = 0; f < nf; f++)
+    for (int k = 0; k < NS; k++) {
+      double acc = 0.0;
+      int used = 0;
+      size_t f0 = f > (size_t)half ? f - (size_t)half : 0;
+      for (size_t g = f0; g < nf && g <= f + (size_t)half; g++)
+        if (isfinite(tmp[g * NS + (size_t)k])) {
+          acc += tmp[g * NS + (size_t)k];
+          used++;
+        }
+      nv[f * NS + (size_t)k] = used > 0 ? acc / used : 0.0;
+    }
+}
+
 AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cut, int m,
                            size_t nf)
 {
@@ -92,22 +131,9 @@ AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cu
   for (size_t i = 0; i < nf * NS; i++)
     nv[i] = 0.0;
   for (int j = 0; status == AD_OK && j < m; j++) {
-    AdRng rng;
-    ad_rng_seed(&rng, proto->uopt->seed ^ (0x6a09e667f3bcc909ull + 0x9e3779b97f4a7c15ull *
-                                                                        (uint64_t)(j + 1)));
-    if (w2) {
-      if (!ad_unc_2d_sample(st, dy, w2, proto->two_d, proto->base_uv, AD_UNC_MARKERS, &rng))
-        continue;
-    } else {
-      memcpy(st->xyz_m, proto->st->xyz_m, sizeof(double) * 3 * st->n_frames * st->n_markers);
-      size_t nc = n * ref->n_markers;
-      for (size_t i = 0; i < nc; i++)
-        for (int c = 0; c < 3; c++) {
-          double v = proto->dy_base->xyz_m[i * 3 + (size_t)c];
-          dy->xyz_m[i * 3 + (size_t)c] =
-              ref->valid[i] && isfinite(v) ? v + proto->sigma * ad_rng_gauss(&rng) : v;
-        }
-    }
+    if (!ad_unc_noise_draw(st, dy, w2, proto, proto->dy_base,
+                           0x6a09e667f3bcc909ull + 0x9e3779b97f4a7c15ull * (uint64_t)(j + 1)))
+      continue;
     AdUncBlock b = *proto;
     b.st = st;
     if (!draw_diff(d, &b, dy, cut, w, y, s, pr, va, nf))
@@ -120,20 +146,8 @@ AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cu
       }
   }
   /* Per frame: the draws' variance; pooled over the window. */
-  for (size_t i = 0; status == AD_OK && i < nf * NS; i++)
-    d[i] = cnt[i] >= 2 ? fmax((s2[i] - s1[i] * s1[i] / cnt[i]) / (cnt[i] - 1), 0.0) : (double)NAN;
-  for (size_t f = 0; status == AD_OK && f < nf; f++)
-    for (int k = 0; k < NS; k++) {
-      double acc = 0.0;
-      int used = 0;
-      size_t f0 = f > AD_UNC_NOISE_HALF ? f - AD_UNC_NOISE_HALF : 0;
-      for (size_t g = f0; g < nf && g <= f + AD_UNC_NOISE_HALF; g++)
-        if (isfinite(d[g * NS + (size_t)k])) {
-          acc += d[g * NS + (size_t)k];
-          used++;
-        }
-      nv[f * NS + (size_t)k] = used > 0 ? acc / used : 0.0;
-    }
+  if (status == AD_OK)
+    ad_unc_pooled_var(nv, d, s1, s2, cnt, nf, AD_UNC_NOISE_HALF);
   ad_unc_2d_work_free(w2);
   ad_trc_free(st);
   ad_trc_free(dy);

@@ -68,8 +68,7 @@ int ad_unc_sums_alloc(AdUncSums *s, size_t n)
   s->s1 = calloc(n * NS + 1, sizeof(double));
   s->s2 = calloc(n * NS + 1, sizeof(double));
   s->n = calloc(n + 1, sizeof(int));
-  s->th = calloc(n * 7 + 1, sizeof(double));
-  return s->s1 && s->s2 && s->n && s->th;
+  return s->s1 && s->s2 && s->n;
 }
 
 void ad_unc_sums_free(AdUncSums *s)
@@ -77,8 +76,7 @@ void ad_unc_sums_free(AdUncSums *s)
   free(s->s1);
   free(s->s2);
   free(s->n);
-  free(s->th);
-  s->s1 = s->s2 = s->th = NULL;
+  s->s1 = s->s2 = NULL;
   s->n = NULL;
 }
 
@@ -133,9 +131,6 @@ static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak, int i)
       s2[k] += d * d;
     }
     b->sums.n[f]++;
-    const double *th = a->kin->theta + f * 7;
-    for (int j = 0; a->kin->theta && j < 7; j++)
-      b->sums.th[f * 7 + (size_t)j] += th[j];
   }
 }
 
@@ -256,8 +251,6 @@ AdStatus ad_unc_run_mc(AdUncSums *total, double *peaks, int *n_done, int *n_fail
     }
     for (size_t f = 0; f < nf; f++)
       total->n[f] += b[t].sums.n[f];
-    for (size_t i = 0; i < nf * 7; i++)
-      total->th[i] += b[t].sums.th[i];
     *n_done += b[t].n_done;
     *n_failed += b[t].n_failed;
   }

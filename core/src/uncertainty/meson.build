@@ -8,6 +8,7 @@ core_sources += files(
   'model_base.c',
   'monte_carlo.c',
   'pronation_base.c',
+  'rts_bias.c',
   'smoothing_bias.c',
   'unc_options.c',
   'unc_series.c',

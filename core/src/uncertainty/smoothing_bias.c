@@ -81,7 +81,7 @@ AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d
   }
   double *peaks2 = malloc(sizeof(double) * ((size_t)n2 * AD_UNC_STRIDE + 1));
   double *d2 = malloc(sizeof(double) * (nf * NS + 1));
-  AdUncSums lvl2 = {NULL, NULL, NULL, NULL};
+  AdUncSums lvl2 = {NULL, NULL, NULL};
   int done = 0, failed = 0;
   proto.dy_base = base2;
   proto.pron_add = proto.pron_add2;

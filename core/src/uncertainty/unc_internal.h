@@ -26,8 +26,6 @@ AdStatus ad_unc_smooth_markers(double *sigma_m, AdTrc *smoothed, AdTrc *twice, d
 typedef struct {
   double *s1, *s2; /* n_frames × NS */
   int *n;          /* n_frames: samples that had the frame */
-  double *th;      /* n_frames × 7: sums of the kinematics' joint angles (kin->theta) over
-                      the same samples (the RTS base's second level, model_base.c) */
 } AdUncSums;
 
 /* What 2D samples are drawn from (mc_2d.c). */
@@ -120,8 +118,7 @@ AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base
 /* lam (NS values in [1/2, 1]): the gain with which the bootstrap shows the
  * smoothing's bias, from lvl1 (the band's samples) with d1 its base shift,
  * and a second level of n2 marker samples of base2 (the markers smoothed
- * twice; for the RTS base the model's markers at lvl1's mean pose,
- * model_base.c). AD_ERR_NOMEM only. */
+ * twice; none for the RTS base, rts_bias.c). AD_ERR_NOMEM only. */
 AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d1,
                           AdUncBlock proto, AdTrc *base2, int n2, int n_threads, size_t nf);
 
@@ -136,6 +133,19 @@ AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d
  * (n_markers × 3, ad_unc_smooth_markers) (bias_noise.c). AD_ERR_NOMEM only. */
 AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cut, int m,
                            size_t nf);
+
+/* One draw of the marker noise alone for the bias estimates (bias_noise.c,
+ * rts_bias.c): dy = base + N(0, σ²) per present coordinate and st the
+ * data's static trial (3D input), or from pixels about proto's pixel base
+ * (w2, 2D input); the stream is xor'ed with the seed. 0 when a 2D sample
+ * fails. */
+int ad_unc_noise_draw(AdTrc *st, AdTrc *dy, AdUnc2DWork *w2, const AdUncBlock *proto,
+                      const AdTrc *base, uint64_t stream);
+/* nv (nf × NS) = the draws' variance per frame and series (sums s1, s2 of
+ * cnt draws; NaN below 2) averaged over ±half frames (0 where none); tmp:
+ * nf × NS scratch. */
+void ad_unc_pooled_var(double *nv, double *tmp, const double *s1, const double *s2, const int *cnt,
+                       size_t nf, int half);
 
 /* Smoothed-noise draws per marker for the linear method's covariance. */
 #define AD_UNC_LINEAR_DRAWS 400
@@ -166,6 +176,24 @@ int ad_unc_pronation_base(double *add1, double *add2, const AdUncBlock *proto, c
  * caller drops it). */
 int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, const AdTrc *dy,
                       const AdAnalysisOptions *aopt, double sigma_m);
+
+/* The RTS bias term's less-smoothed analysis (rts_bias.c): the data's
+ * markers drawn towards the model's by this factor (lift at 1 mm, worst
+ * component unpooled: 0.3 89.8 %, 0.15 91.3 %), the draws that measure its
+ * noise, and the frames either side over which its square is pooled
+ * (0.15, worst: ±0 91.3 %, ±6 92.4 %, ±10 92.5 %, ±15 92.5 %; these with
+ * the bias gain's second level, since dropped for RTS: monte_carlo.c). */
+#define AD_UNC_RTS_SHRINK 0.15
+#define AD_UNC_RTS_DRAWS 8
+#define AD_UNC_RTS_HALF 10
+
+/* b2 (nf × NS): the RTS kinematics' smoothing-bias term (rts_bias.c): the
+ * squared difference of a less-smoothed analysis of the data (its markers
+ * drawn towards base, the model's markers at the nominal pose) and the
+ * nominal, pooled over ±AD_UNC_RTS_HALF frames, less the variance the
+ * marker noise puts into it (AD_UNC_RTS_DRAWS draws about base), at least
+ * 0; 0 where the analysis fails. AD_ERR_NOMEM only. */
+AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf);
 
 /* unc_options.c: z of the two-sided band of coverage level (Φ(z) =
  * (1 + level) / 2); σ_s, the pooled scatter of the static trial's protocol

@@ -71,7 +71,7 @@ AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int
   const AdUncOptions *uopt = proto.uopt;
   const AdAnalysis *nominal = proto.nominal;
   size_t nf = nominal->n_frames;
-  AdUncSums total = {NULL, NULL, NULL, NULL};
+  AdUncSums total = {NULL, NULL, NULL};
   double var[AD_UNC_N_SOURCES][NS];
   for (int s = 0; s < AD_UNC_N_SOURCES; s++)
     for (int k = 0; k < NS; k++) {

@@ -165,15 +165,7 @@ static void test_guaranteed(void)
   ad_vlab_trial_free(t);
   /* The sideways reach to 90° of abduction (the Cardan gimbal lock). */
   AdMotion mo;
-  memset(&mo, 0, sizeof mo);
-  mo.kind = AD_MOTION_REACH;
-  mo.duration = 10.0;
-  mo.t_start = 1.0;
-  mo.t_move = 3.5;
-  mo.t_hold = 1.0;
-  mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
-  mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
-  mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+  ml_motion_sideways(&mo, 10.0, 1.0, 3.5, 1.0);
   t = NULL;
   AD_CHECK(ad_vlab_trial_new(&t, &s, &mo, 60.0, 600, 30, NULL) == AD_OK);
   if (t) {

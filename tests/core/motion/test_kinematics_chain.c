@@ -178,15 +178,7 @@ static void test_sideways_reach_to_90(void)
   AdVlabSubject s;
   ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
   AdMotion mo;
-  memset(&mo, 0, sizeof mo);
-  mo.kind = AD_MOTION_REACH;
-  mo.duration = 6.0;
-  mo.t_start = 0.6;
-  mo.t_move = 2.1;
-  mo.t_hold = 0.6;
-  mo.target[AD_JA_SHOULDER_ABDUCTION] = AD_PI / 2;
-  mo.target[AD_JA_ELBOW_FLEXION] = 30.0 * AD_PI / 180.0;
-  mo.target[AD_JA_PRONATION] = 30.0 * AD_PI / 180.0;
+  ml_motion_sideways(&mo, 6.0, 0.6, 2.1, 0.6);
   AdVlabTrial *t = NULL;
   AD_CHECK(ad_vlab_trial_new(&t, &s, &mo, 60.0, 360, 30, NULL) == AD_OK);
   if (!t)

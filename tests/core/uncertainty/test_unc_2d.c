@@ -105,9 +105,10 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
 
 static void test_coverage_2d(void)
 {
-  /* The RTS kinematics' bands are calibrated on the random motions only
-   * (test_unc_coverage.c; model_base.c): its lift under-covers here as in
-   * 3D (measured 79.3–95.6 %), so its list is random 7 with 24
+  /* The RTS kinematics' bands (test_unc_coverage.c; model_base.c,
+   * rts_bias.c): its lift under-covers here as in 3D at 3 mm (measured
+   * 86.4–96.2 % at 0.5 and 1 px, 10 of 14 within 90–98 %, 89.0–95.8 % at
+   * 2 px; 79.3–95.6 % before rts_bias.c), so its list is random 7 with 24
    * realisations per condition instead of 12 (13.5 s CPU against 10.7 s
    * for the consistent list): its T21x2 sits at the bar (0.5 px: 89.97 %
    * on realisations 0–11, 92.6 % on 12–23, 89.8 % on 0–19, 91.3 % on
@@ -118,9 +119,13 @@ static void test_coverage_2d(void)
   int rts = unc_path() == AD_KIN_RTS;
   printf("kinematics: %s\n", rts ? "rts" : "consistent");
   const char *only = getenv("ARMDYN_UNC_COVERAGE_ONLY");
-  if (!rts && (!only || atoi(only) == 0)) {
+  /* The lift: on the consistent list; with RTS only when asked for
+   * (ARMDYN_UNC_COVERAGE_ONLY=0, also at 2 px). */
+  if (!rts ? !only || atoi(only) == 0 : only && atoi(only) == 0) {
     run_case("lift", 0, 0.5, 12, 50);
     run_case("lift", 0, 1.0, 12, 50);
+    if (rts)
+      run_case("lift", 0, 2.0, 12, 50);
   }
   if (!only || atoi(only) == 7) {
     run_case("random 7", 7, 0.5, rts ? 24 : 12, 50);

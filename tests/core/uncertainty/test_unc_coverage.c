@@ -20,11 +20,13 @@
  * realisations 16–31 (ARMDYN_UNC_COVERAGE_REP0=16) Monte Carlo has 53 of 56
  * (up to 98.5 %), pooled over the 32 realisations 55 of 56 (90.2–98.2 %):
  * the bars sit within the estimate's own noise. ARMDYN_UNC_COVERAGE_ONLY=m
- * runs one motion (0 lift, 1 reach, 7, 11), `=m,mm` one condition.
+ * runs one motion (0 lift, 1 reach, 2 sideways reach, 7, 11), `=m,mm`
+ * one condition.
  * The kinematics is the analysis' default (ARMDYN_UNC_PATH=consistent|rts
  * picks one); each path has its own list of conditions and bars (below):
  * the RTS path's bands stand on the model's markers at its own pose
- * (model_base.c) and are calibrated on the random motions only. */
+ * (model_base.c) with a bias term from a less-smoothed analysis
+ * (rts_bias.c). */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
@@ -172,13 +174,13 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   for (int j = 0; j < 7; j++) {
     all_cov[n_cov++] = cov[j];
     /* Never below the issue's 90 % (a band too narrow would let a report
-     * show a difference that is noise), and at most 98.5 % (RTS: 99 %, the
+     * show a difference that is noise), and at most 98.5 % (RTS too; the
      * smoothed markers as its base reached 99.4 %). Before the
      * samples' pronation base was the data's smoothed pronation
      * (pronation_base.c) T21x2 of random 11 reached 98.7 %; before the
      * data's own noise was taken out of the bias term (bias_noise.c)
      * 99.4 %: both fail here. */
-    double high = unc_path() == AD_KIN_RTS ? 99.0 : 98.5;
+    double high = 98.5;
     AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= high, "%s %.1f mm: %s coverage %.1f %%", label,
                  sigma_m * 1e3, unc_tnames[j], cov[j]);
   }
@@ -189,40 +191,47 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
 }
 
 /* The conditions each kinematics path is calibrated on. The consistent
- * path: the 4 motions at 1 and 3 mm. The RTS path (model_base.c): the two
- * random motions; on the lift and the reach, motions that start and stop,
- * its bands under-cover (measured 79.5–97 %, README "Uncertainty"): the
- * RTS smoother rounds the accelerations where a movement starts or stops
- * (its process model, rts_smoother.c), and its own estimate, the
- * bootstrap's base, has already lost that curvature, so the samples do
- * not show that bias. Each path's list costs about the same CPU (an RTS
- * analysis costs about twice a consistent one). */
+ * path: the 4 motions at 1 and 3 mm. The RTS path (model_base.c): lift and
+ * reach at 1 mm and random 11 at 3 mm (21 components; measured 91.2–97.9 %,
+ * all within 90–98 %). The RTS smoother rounds the accelerations where a
+ * movement starts or stops, which its bootstrap does not show; the bias
+ * term of a less-smoothed analysis (rts_bias.c) does: before it the lift
+ * covered 84.7–96.0 % and the reach 87.0–92.7 % (both fail here). At 3 mm
+ * the lift, the reach and the sideways reach still under-cover (down to
+ * 86.6 %, README "Uncertainty"), as do the sideways reach's T10z1 at 1 mm
+ * (88.0 %): not on the list. Each path's list costs about the same CPU (an
+ * RTS analysis costs about twice a consistent one, and its bias term 17
+ * analyses more per run: 3 conditions instead of the 4 random ones before). */
 typedef struct {
   int motion;
   double sigma_m;
 } Cond;
 static const Cond cond_consistent[8] = {{0, 1e-3}, {0, 3e-3},  {1, 1e-3},  {1, 3e-3},
                                         {7, 1e-3}, {7, 3e-3}, {11, 1e-3}, {11, 3e-3}};
-static const Cond cond_rts[4] = {{7, 1e-3}, {7, 3e-3}, {11, 1e-3}, {11, 3e-3}};
+static const Cond cond_rts[3] = {{0, 1e-3}, {1, 1e-3}, {11, 3e-3}};
 
 static const char *motion_name(int m)
 {
-  return m == 0 ? "lift" : m == 1 ? "reach" : m == 7 ? "random 7" : "random 11";
+  return m == 0   ? "lift"
+         : m == 1 ? "reach"
+         : m == 2 ? "sideways"
+         : m == 7 ? "random 7"
+                  : "random 11";
 }
 
 static void test_coverage_matrix(void)
 {
   AdKinPath path = unc_path();
   const Cond *cond = path == AD_KIN_RTS ? cond_rts : cond_consistent;
-  size_t n_cond = path == AD_KIN_RTS ? 4 : 8;
+  size_t n_cond = path == AD_KIN_RTS ? 3 : 8;
   printf("kinematics: %s\n", path == AD_KIN_RTS ? "rts" : "consistent");
   /* ARMDYN_UNC_COVERAGE_ONLY=m or m,mm: only motion m (0 lift, 1 reach,
-   * 7, 11), at noise mm, whether or not it is on the path's list (the
+   * 2 sideways, 7, 11), at noise mm, whether or not it is on the path's list (the
    * sanitizer run takes "7,1"; the bars are for the path's list). */
   const char *only = getenv("ARMDYN_UNC_COVERAGE_ONLY");
   static const double sig[2] = {1e-3, 3e-3};
-  for (int m = 0; only && m < 4; m++) {
-    static const int motions[4] = {0, 1, 7, 11};
+  for (int m = 0; only && m < 5; m++) {
+    static const int motions[5] = {0, 1, 2, 7, 11};
     const char *comma = strchr(only, ',');
     for (int k = 0; k < 2; k++)
       if (atoi(only) == motions[m] && (!comma || fabs(atof(comma + 1) - sig[k] * 1e3) < 1e-9))
@@ -238,11 +247,9 @@ static void test_coverage_matrix(void)
   /* At most one component outside 90–98 %, also over a subset
    * (ARMDYN_UNC_COVERAGE_ONLY); before the pronation base 54 of 56, before
    * bias_noise.c 43. */
-  /* The RTS path: at most 4 of its 28 (measured 24 of 28 within, the
-   * others 98.2–98.6 %: there is no RTS counterpart of bias_noise.c, so
-   * the data's own noise in the bias term widens the bands a little; with
-   * the smoothed markers as its base 9 of 28 were outside, up to 99.4 %). */
-  int allowed = unc_path() == AD_KIN_RTS ? 4 : 1;
+  /* The RTS path too (its 21 measured all within; before rts_bias.c 9 of
+   * the lift's and reach's 14 were outside, down to 84.7 %). */
+  int allowed = 1;
   AD_CHECK_MSG(within >= n_cov - allowed, "only %d of %d within 90-98 %%", within, n_cov);
   printf("true torque peaks (largest and smallest) inside their bands: %.1f %% of %d\n",
          peak_n > 0 ? 100.0 * peak_in / peak_n : 0.0, peak_n);

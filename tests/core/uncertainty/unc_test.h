@@ -11,6 +11,7 @@
 #include "armdyn/analysis.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
+#include "motion_lab.h"
 
 #include <stddef.h>
 #include <stdlib.h>
@@ -20,7 +21,9 @@
 static const char *const unc_tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                           "T21x2", "T32y2", "T32z2"};
 
-/* The default subject and a 6 s motion: 0 lift, 1 reach, else random with
+/* The default subject and a 6 s motion: 0 lift, 1 reach (forward), 2 the
+ * sideways reach to 90° of abduction (motion_lab.h, as core-kinematics-
+ * chain's: rest 0.6 s, move 2.1 s, hold 0.6 s, back, rest), else random with
  * that seed; simulated at 60 Hz (360 frames, 30 static frames). Returns
  * NULL (the failure checked) when the motion or the simulation fails. */
 static inline AdVlabTrial *unc_trial_new(AdVlabSubject *s, int motion)
@@ -30,6 +33,8 @@ static inline AdVlabTrial *unc_trial_new(AdVlabSubject *s, int motion)
   AdError err;
   if (motion == 0)
     AD_CHECK(ad_motion_lift(&mo, s->model.alpha, 6.0, &err) == AD_OK);
+  else if (motion == 2)
+    ml_motion_sideways(&mo, 6.0, 0.6, 2.1, 0.6);
   else if (motion == 1)
     AD_CHECK(ad_motion_reach(&mo, &s->model,
                              ad_v3_add(s->model.shoulder_centre, ad_v3(0.40, 0.05, -0.12)), 6.0,
