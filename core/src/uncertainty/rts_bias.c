@@ -98,6 +98,7 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
   /* The data's d. */
   int have = status == AD_OK &&
              shrunk_diff(dd, proto, proto->st, proto->nominal, ref, base, work, c, nf);
+  int n_ok = 0;
   for (int j = 0; have && j < m; j++) {
     if (!ad_unc_noise_draw(st, dy, w2, proto, base,
                            0x3c6ef372fe94f82bull + 0x9e3779b97f4a7c15ull * (uint64_t)(j + 1)))
@@ -111,6 +112,7 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
     int ok = ad_unc_model_base(mbz, az, NULL, dy, proto->aopt, proto->sigma) &&
              shrunk_diff(d, proto, st, az, dy, mbz, work, c, nf);
     ad_analysis_free(az);
+    n_ok += ok;
     for (size_t i = 0; ok && i < nf * NS; i++)
       if (isfinite(d[i])) {
         s1[i] += d[i];
@@ -119,7 +121,10 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
       }
   }
   /* The noise's variance per frame, pooled over ±RTS_BIAS_NOISE_HALF
-   * frames (into s1); then the data's d² pooled over ±half frames less it. */
+   * frames (into s1); then the data's d² pooled over ±half frames less it.
+   * No term when fewer than 2 draws could be analysed (the noise in d² not
+   * known). */
+  have = have && n_ok >= 2;
   if (have)
     ad_unc_pooled_var(s1, d, s1, s2, cnt, nf, RTS_BIAS_NOISE_HALF);
   for (size_t f = 0; have && f < nf; f++)

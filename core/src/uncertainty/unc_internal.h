@@ -192,7 +192,8 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
  * drawn towards base, the model's markers at the nominal pose) and the
  * nominal, pooled over ±AD_UNC_RTS_HALF frames, less the variance the
  * marker noise puts into it (AD_UNC_RTS_DRAWS draws about base), at least
- * 0; 0 where the analysis fails. AD_ERR_NOMEM only. */
+ * 0; 0 everywhere when the analysis or all but one draw fail. AD_ERR_NOMEM
+ * only. */
 AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf);
 
 /* unc_options.c: z of the two-sided band of coverage level (Φ(z) =
