@@ -247,7 +247,7 @@ static void test_coverage_matrix(void)
   /* At most one component outside 90–98 %, also over a subset
    * (ARMDYN_UNC_COVERAGE_ONLY); before the pronation base 54 of 56, before
    * bias_noise.c 43. */
-  /* The RTS path too (its 21 measured all within; before rts_bias.c 9 of
+  /* The RTS path too (its 21 measured all within; before rts_bias.c 7 of
    * the lift's and reach's 14 were outside, down to 84.7 %). */
   int allowed = 1;
   AD_CHECK_MSG(within >= n_cov - allowed, "only %d of %d within 90-98 %%", within, n_cov);
