@@ -91,6 +91,37 @@ lane_ui() {
 # measured on the machine at load 7, six UI tests took 101 s alone, 112 s
 # beside this lane, 161 s beside it with plain nice.
 low=$top/scripts/ci-background.sh
+# Valgrind 3.19 refuses RDTSCP where the CPU's CPUID does not list it (some
+# virtual machines hide it while the instruction still runs natively), and
+# Debian's libavcodec loads libhwy (through libjxl), whose start-up runs it:
+# there every test that links libavcodec dies with SIGILL before its main.
+# The probe runs armdyn-cli (which links it) under valgrind; where that dies,
+# the tests linking libavcodec are left out of the valgrind stage, named in
+# the log and counted as skipped (they still run in the normal and sanitizer
+# builds). valgrind_libav_probe DIR ARRAY: ARRAY gets the test names to run
+# (empty: all).
+valgrind_libav_probe() {
+  local dir=$1; local -n names=$2
+  sh -c 'valgrind -q "$0" --help >/dev/null 2>&1' "$dir/app/armdyn-cli" 2>/dev/null
+  [ $? -ne 132 ] && return 0
+  echo "valgrind: armdyn-cli dies with SIGILL under valgrind on this CPU (libhwy's RDTSCP, hidden by CPUID);"
+  echo "valgrind: the core tests that link libavcodec are left out of the valgrind stage (skipped):"
+  mapfile -t names < <(meson introspect "$dir" --tests | python3 -c '
+import json, subprocess, sys
+skipped = open(sys.argv[1], "w")
+for t in json.load(sys.stdin):
+    suites = [s.split(":")[-1] for s in t["suite"]]
+    if "core" not in suites or "slow" in suites:
+        continue
+    libs = subprocess.run(["ldd", t["cmd"][0]], capture_output=True, text=True).stdout
+    if "libavcodec" in libs:
+        print("valgrind:   " + t["name"], file=sys.stderr)
+        skipped.write(json.dumps({"name": t["name"], "result": "SKIP"}) + "\n")
+    else:
+        print(t["name"])
+' "$top/build-logs/valgrind-libav-skipped.json")
+  [ ${#names[@]} -gt 0 ]
+}
 lane_other() {
   local rc=0
   unset DISPLAY WAYLAND_DISPLAY
@@ -126,9 +157,11 @@ lane_other() {
   # many minutes under valgrind: they run in the normal build above (the
   # sanitizers: the short scenes); here the tracker runs its short scene.
   if [ $built = 1 ]; then
+    local only=()
+    valgrind_libav_probe build only || rc=1
     ARMDYN_TRACK_QUICK=1 timeout_multiplier=20 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
       --wrap "$low valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
-      || rc=1
+      "${only[@]}" || rc=1
   fi
   return $rc
 }
