@@ -83,7 +83,11 @@ assert rc == 0, err
 # of the fastest one, and the report says which.
 import json
 with open(os.path.join(tmp, "summary.json")) as fh:
-    phases = json.load(fh).get("phases", [])
+    summary = json.load(fh)
+phases = summary.get("phases", [])
+# The shoulder model the CLI says it used (the demo's dynamic trial does not
+# follow SHO: fixed, though moving is the default asked for).
+shoulder_used = summary.get("shoulder", {}).get("model")
 fastest = 1 + max(range(len(phases)), key=lambda k: phases[k]["peak_speed_m_s"]) if phases else 0
 
 con = sqlite3.connect(db)
@@ -157,6 +161,12 @@ for lang in ("en", "it"):
           info)
     n = pdf_pages(pdf)
     check(f"{lang}: several pages", 3 <= n <= 8, f"{n} pages")
+    pages_of = globals().setdefault("pages_of", {})
+    pages_of[lang] = n
+    if lang == "it":
+        # The Italian words are longer; the report keeps the English one's
+        # pages (it was 6 against 5: wrapped table cells pushed §4 over).
+        check("it: as many pages as in English", n == pages_of.get("en"), str(pages_of))
     check(f"{lang}: says it wrote {n} pages", f"({n} " in out, out)
     check(f"{lang}: creator", re.search(r"Creator:\s+ArmDyn", info) is not None, info)
     check(f"{lang}: author is the workshop",
@@ -190,10 +200,50 @@ for lang in ("en", "it"):
         check("en: the 'never produced' note at most once",
               flat.count("there is no capacity to compare the demand with") <= 1)
         if len(phases) > 1:
-            which = f"movement {fastest} of {len(phases)} (the fastest)"
+            which = f"{fastest} of {len(phases)} (the fastest)"
             # movement time, time to peak, speed peaks, SPARC
             check(f"en: the reach figures say '{which}'", flat.count(which) == 4,
                   f"{flat.count(which)} times")
+            # ... under a heading of their own (the column had none).
+            check("en: the reach table's third column has a heading",
+                  "Reach and workspace Value Movement" in flat,
+                  flat[flat.find("Reach and workspace"):][:80])
+        # The reach rows in reading order: the movement, then the space
+        # (they came in the store's order: SPARC first).
+        order = ["Movement time", "Time to peak hand speed", "Peaks of hand speed",
+                 "Smoothness of the movement (SPARC)", "Longest reach from the shoulder",
+                 "Volume of the workspace"]
+        at = [flat.find(o, flat.find("Reach and workspace")) for o in order]
+        check("en: the reach rows in order", all(a >= 0 for a in at) and at == sorted(at),
+              str(list(zip(order, at))))
+        # The hand speed plot marks the movements the metrics found (S.json),
+        # as the Results screen does.
+        for k in range(1, len(phases) + 1):
+            check(f"en: the hand speed plot marks movement {k}", f"Movement {k}" in flat)
+        check(f"en: no movement {len(phases) + 1} marked", f"Movement {len(phases) + 1}" not in flat)
+        # A peak moment under 0.05 N·m (noise level) has no % of norm: "below
+        # the measurable floor", never "0 %".
+        tiny = [n for n, u, v in peaks if u == "N.m" and n.endswith("_moment") and abs(v) < 0.05]
+        if tiny:
+            check(f"en: peaks under the floor said so ({len(tiny)})",
+                  flat.count("below the measurable floor") == len(tiny),
+                  f"{flat.count('below the measurable floor')} of {tiny}")
+            check("en: no '0 %' in the peak table", " 0 % " not in
+                  flat[flat.find("Peak values"):flat.find("% of norm: the peak")], "")
+        # The methods say which shoulder model the numbers came from, as the
+        # CLI's summary does (the stored options say what was asked).
+        said = {"fixed": "shoulder: fixed at its centre in the static trial (the paper's model), "
+                         "not moving as asked",
+                "moving": "shoulder: moving with its marker"}.get(shoulder_used, "?")
+        check(f"en: the shoulder model used ({shoulder_used}) said", said in flat,
+              flat[flat.find("shoulder:"):][:200])
+        # The time axes reach the trial's end (240 frames at 60 Hz: 4 s) with a
+        # tick there: the moment plots ended at 3.983 s with their last tick at 3.
+        trial_s = 240 / 60
+        res = flat[flat.find("Net joint moments"):flat.find("Workspace of the hand")]
+        ticks = [float(x) for x in re.findall(r"(?<![\d.])(\d+(?:\.\d+)?)(?= )", res)]
+        check("en: a time tick at the trial's end (4 s)", any(abs(t - trial_s) < 1e-9
+                                                              for t in ticks), res[:400])
         # The torque components are signed along the segments' axes, the peaks
         # by the movement: a reader sees the same torque with both signs
         # (shoulder flexion 5.6 against T10y1 -5.6), so the page says why.

@@ -351,9 +351,9 @@ static void test_results(void)
     g_autofree char *want_v0 = g_strdup_printf(_("%s N·m"), n_v0);
     g_autofree char *want_v3 = g_strdup_printf(_("%s N·m"), n_v3);
     g_autofree char *want_t = g_strdup_printf(_("%s s"), n_t);
-    AD_CHECK(g_strcmp0(q, _("Shoulder flexion")) == 0);
+    AD_CHECK(g_strcmp0(q, C_("report", "Shoulder flexion moment")) == 0);
     AD_CHECK_MSG(g_strcmp0(v0, want_v0) == 0, "%s", v0);
-    AD_CHECK(g_strcmp0(q3, _("Elbow flexion")) == 0);
+    AD_CHECK(g_strcmp0(q3, C_("report", "Elbow flexion moment")) == 0);
     AD_CHECK_MSG(g_strcmp0(v3, want_v3) == 0, "%s", v3);
     AD_CHECK_MSG(g_strcmp0(t3, want_t) == 0, "%s", t3);
     g_autofree char *qs = cell(peaks, 7, 0), *vs = cell(peaks, 7, 1);
@@ -862,7 +862,7 @@ static void test_negative_peak(void)
        ok = gtk_tree_model_iter_next(m, &it)) {
     g_autofree char *q = NULL, *val = NULL;
     gtk_tree_model_get(m, &it, 0, &q, 1, &val, -1);
-    if (g_strcmp0(q, _("Shoulder flexion")) != 0)
+    if (g_strcmp0(q, C_("report", "Shoulder flexion moment")) != 0)
       continue;
     found = TRUE;
     g_autofree char *n_neg = shown(-4.0, 1);
@@ -877,7 +877,7 @@ static void test_negative_peak(void)
        ok = gtk_tree_model_iter_next(m, &it)) {
     g_autofree char *q = NULL, *src = NULL;
     gtk_tree_model_get(m, &it, 0, &q, 5, &src, -1);
-    if (g_strcmp0(q, _("Wrist flexion")) != 0)
+    if (g_strcmp0(q, C_("report", "Wrist flexion moment")) != 0)
       continue;
     found = TRUE;
     const char *want = italian ? "età del campione presa come riferimento"

@@ -16,7 +16,7 @@ static const AdArmQuantity angles[] = {
     {"shoulder_abduction_deg", "shoulder_abduction", N_("Shoulder abduction"), 1, DEG},
     {"shoulder_rotation_deg", "shoulder_rotation", N_("Shoulder internal rotation"), 1, DEG},
     {"elbow_flexion_deg", "elbow_flexion", N_("Elbow flexion"), 1, DEG},
-    {"pronation_deg", "pronation", N_("Pronation"), 1, DEG},
+    {"pronation_deg", "pronation", N_("Forearm pronation"), 1, DEG},
     {"wrist_flexion_deg", "wrist_flexion", N_("Wrist flexion"), 1, DEG},
     {"wrist_radial_deviation_deg", "wrist_deviation", N_("Wrist radial deviation"), 1, DEG},
 };
@@ -27,7 +27,7 @@ static const AdArmQuantity moments[] = {
     {"shoulder_int_rotation_Nm", "shoulder_int_rotation_moment", N_("Shoulder internal rotation"),
      1, 1},
     {"elbow_flexion_Nm", "elbow_flexion_moment", N_("Elbow flexion"), 1, 1},
-    {"elbow_pronation_Nm", "elbow_pronation_moment", N_("Pronation"), 1, 1},
+    {"elbow_pronation_Nm", "elbow_pronation_moment", N_("Forearm pronation"), 1, 1},
     {"wrist_flexion_Nm", "wrist_flexion_moment", N_("Wrist flexion"), 1, 1},
     {"wrist_radial_dev_Nm", "wrist_radial_dev_moment", N_("Wrist radial deviation"), 1, 1},
 };

@@ -288,6 +288,19 @@ void ad_plot_render_layout(cairo_t *cr, const AdPlot *p, double w, double h,
   lay.t_min_s = t0, lay.t_max_s = t1, lay.y_min = y0, lay.y_max = y1;
   size_t max_x = (size_t)fmax(2, floor(lay.area_w / (5.0 * fs)));
   size_t nx = ad_nice_ticks(t0, t1, max_x < MAX_TICKS ? max_x : MAX_TICKS, xt, MAX_TICKS, &xstep);
+  /* An automatic time axis ends on a tick: a 4 s trial (last sample at
+   * 3.983 s) ended at 3.983 with its last tick at 3, and the trial seemed
+   * to stop there. Out to the next multiple of the step, again if the
+   * wider span takes a coarser step. */
+  for (int pass = 0; pass < 4 && nx > 0 && !(isfinite(p->t_min_s) && isfinite(p->t_max_s)); pass++) {
+    double a = isfinite(p->t_min_s) ? t0 : floor(t0 / xstep + 1e-9) * xstep;
+    double b = isfinite(p->t_max_s) ? t1 : ceil(t1 / xstep - 1e-9) * xstep;
+    if (a == t0 && b == t1)
+      break;
+    t0 = a, t1 = b;
+    nx = ad_nice_ticks(t0, t1, max_x < MAX_TICKS ? max_x : MAX_TICKS, xt, MAX_TICKS, &xstep);
+  }
+  lay.t_min_s = t0, lay.t_max_s = t1;
   /* The legend rows now get their place under the axis label. */
   double legend_y = lay.area_y + lay.area_h + 1.5 * fs + xl_h + 0.4 * fs;
   for (size_t k = 0; k < lay.n_legend; k++)

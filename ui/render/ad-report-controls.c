@@ -92,7 +92,7 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
         "direction (demand / capacity; above 100 %% the control is too heavy)."),
       lib);
   ad_flow_text(f, AD_FLOW_BODY, intro);
-  static const double w[] = {2.3, 0.8, 1.4, 0.9, 0.9, 1.0};
+  static const double w[] = {2.3, 0.75, 1.4, 0.8, 0.85, 1.2};
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
   AdFlowTable *tb = ad_flow_table_new(6, w, a);

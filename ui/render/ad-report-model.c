@@ -28,6 +28,7 @@ static void trial_free(gpointer data)
   g_free(t->smoothing);
   g_free(t->options);
   g_free(t->settings);
+  g_free(t->shoulder);
   g_free(t);
 }
 

@@ -62,6 +62,8 @@ typedef struct {
   gchar *smoothing;            /* the smoothing chosen, in words (translated) */
   gchar *options;              /* the analysis options that change numbers, "key value, …" */
   gchar *settings;             /* those options in words, translated (ad-report-settings.c) */
+  gchar *shoulder;             /* the shoulder model the numbers came from, a sentence
+                                  (translated); NULL when the analysis does not say */
   GArray *exclusions;          /* of AdStoredExclusion: the analysis's excluded stretches and
                                   why (issue 10, schema v9); NULL without an analysis */
   int static_frames;           /* static trial: the fewest frames any marker is seen in by two
@@ -116,6 +118,13 @@ GPtrArray *ad_report_lab_warnings(const AdAnalysisRecord *a, const char *name);
 
 /* The series `name` of an analysis, or NULL. */
 const AdSeries *ad_report_find_series(const AdAnalysisRecord *a, const char *name);
+
+/* The movement phases of an analysis' hand speed (core metrics.h, the
+ * rule of the trial's metrics: above 5 % of the peak speed, at least
+ * 0.02 m/s): up to cap (start, end) times, s; returns how many. The one
+ * detection behind the phases of the Results screen's plots and of the
+ * report's, and the report's "movement k of n" (ad-report-results-tables.c). */
+gsize ad_report_phases(const AdAnalysisRecord *a, double *start_s, double *end_s, gsize cap);
 
 /* The value of `key` in an analysis' parameters ("key=value" lines; ""
  * for a bare key), or NULL; g_free. */

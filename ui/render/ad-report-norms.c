@@ -99,6 +99,18 @@ void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double va
   out->sd_Nm = nv.sd_Nm;
   out->percent = ad_norms_percent(value, &nv);
   g_strlcpy(out->source, nv.source, sizeof out->source);
+  /* A noise-level peak's % is no measurement ("0 % of norm" read as no
+   * strength at all), and its sign does not say the direction. */
+  out->below_floor = !(fabs(value) >= ad_control_default_options().min_demand_Nm);
+  if (out->below_floor)
+    out->percent = NAN;
+}
+
+const char *ad_report_floor_text(void)
+{
+  /* Translators: instead of a % of norm for a peak moment under 0.05 N·m
+   * (noise level) */
+  return _("below the measurable floor");
 }
 
 gboolean ad_report_norm_band(const AdReportNorm *n, double peak, double *lo, double *hi,

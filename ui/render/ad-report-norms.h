@@ -23,6 +23,9 @@ typedef struct {
   double sd_Nm;        /* its spread, N·m; NAN when the source gives none */
   gchar source[600];   /* the norm's source (found) */
   const char *reason;  /* why there is none (not found), translated, static */
+  gboolean below_floor; /* found, but |peak| is under core's counting floor (controls.h's
+                           min_demand_Nm, 0.05 N·m): percent is NAN, say
+                           ad_report_floor_text() instead */
 } AdReportNorm;
 
 /* The norm of the stored peak `peak_name` ("peak elbow_flexion_moment",
@@ -30,6 +33,11 @@ typedef struct {
  * and `age_years` (< 0 unknown). */
 void ad_report_norm_for_peak(AdReportNorm *out, const char *peak_name, double value, AdSex sex,
                              int age_years);
+
+/* What is said instead of a % of norm for a peak below the floor
+ * (AdReportNorm.below_floor): translated, static; the window's peak
+ * table and the report's print it. */
+const char *ad_report_floor_text(void);
 
 /* The normative band of a moment whose trial peak is `peak` (N·m, signed)
  * and whose norm is n (ad_report_norm_for_peak of that peak): mean ± SD

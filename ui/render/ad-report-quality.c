@@ -56,6 +56,58 @@ gchar *ad_report_parameter(const char *parameters, const char *key)
   return NULL;
 }
 
+/* The largest distance (m) of the stored shoulder centre from its first
+ * position, NAN when the analysis holds no shoulder path. */
+static double shoulder_excursion_m(const AdAnalysisRecord *a)
+{
+  const AdSeries *c[3] = {ad_report_find_series(a, "shoulder_x"),
+                          ad_report_find_series(a, "shoulder_y"),
+                          ad_report_find_series(a, "shoulder_z")};
+  if (!c[0] || !c[1] || !c[2])
+    return NAN;
+  gsize n = MIN(c[0]->n_samples, MIN(c[1]->n_samples, c[2]->n_samples));
+  double first[3] = {NAN, NAN, NAN}, worst = NAN;
+  for (gsize i = 0; i < n; i++) {
+    double p[3] = {c[0]->samples[i], c[1]->samples[i], c[2]->samples[i]};
+    if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+      continue;
+    if (!isfinite(first[0]))
+      memcpy(first, p, sizeof first), worst = 0;
+    worst = fmax(worst, sqrt((p[0] - first[0]) * (p[0] - first[0]) +
+                             (p[1] - first[1]) * (p[1] - first[1]) +
+                             (p[2] - first[2]) * (p[2] - first[2])));
+  }
+  return worst;
+}
+
+/* The shoulder model the numbers came from. The options say what was
+ * asked (the window stores --shoulder=moving, the command line's default
+ * too); the stored shoulder path says what was used: a dynamic trial that
+ * does not follow the shoulder's marker (the demo's, digitised without
+ * SHO) keeps the paper's fixed centre, as `analyse` prints. */
+static void describe_shoulder(AdReportTrial *t, const char *params)
+{
+  double moved = shoulder_excursion_m(t->analysis);
+  if (!isfinite(moved))
+    return;
+  g_autofree gchar *asked = ad_report_parameter(params, "--shoulder");
+  gboolean fixed = !(moved > 1e-9);
+  g_autofree gchar *mm = ad_report_number(1000 * moved, 1);
+  t->shoulder =
+      !fixed ? g_strdup_printf(
+                   /* Translators: the shoulder model of an analysis; %s mm is how far the
+                    * shoulder centre moved from the static trial's */
+                   _("shoulder: moving with its marker, up to %s mm from its centre in the "
+                     "static trial"),
+                   mm)
+      : g_strcmp0(asked, "fixed") == 0
+          ? g_strdup(_("shoulder: fixed at its centre in the static trial (the paper's model, "
+                       "as asked)"))
+          : g_strdup(_("shoulder: fixed at its centre in the static trial (the paper's model), "
+                       "not moving as asked: the dynamic trial does not follow the shoulder's "
+                       "marker"));
+}
+
 /* The smoothing in words and the options that change the numbers, from
  * the options the analysis was run with (cli-db-store.c keeps them). */
 void ad_report_describe_options(AdReportTrial *t)
@@ -118,6 +170,7 @@ void ad_report_describe_options(AdReportTrial *t)
   }
   t->options = g_string_free(s, FALSE);
   t->settings = ad_report_settings_words(params);
+  describe_shoulder(t, params);
 }
 
 /* Frames without a result and frames flagged near-singular, from the

@@ -17,6 +17,25 @@
 #include <math.h>
 #include <string.h>
 
+gsize ad_report_phases(const AdAnalysisRecord *a, double *start_s, double *end_s, gsize cap)
+{
+  const AdSeries *s = ad_report_find_series(a, "hand_speed");
+  if (!s || s->n_samples < 2 || !(s->rate_hz > 0))
+    return 0;
+  double *time = g_new(double, s->n_samples);
+  for (gsize i = 0; i < s->n_samples; i++)
+    time[i] = s->t0_s + (double)i / s->rate_hz;
+  AdPhaseMetrics *ph = g_new0(AdPhaseMetrics, AD_METRICS_MAX_PHASES);
+  AdMetricsOptions mo = ad_metrics_default_options();
+  gsize n = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, time, s->samples, s->n_samples, &mo);
+  n = MIN(n, cap);
+  for (gsize k = 0; k < n; k++)
+    start_s[k] = ph[k].start_s, end_s[k] = ph[k].end_s;
+  g_free(ph);
+  g_free(time);
+  return n;
+}
+
 /* Which movement the reach figures (movement time, time to peak, speed
  * peaks, SPARC) describe: the phase holding the peak hand speed (metrics.h,
  * "PRIMARY"), found again in the stored hand speed with the same phase
@@ -24,27 +43,20 @@
  * one described, 0 when unknown. */
 static int described_movement(const AdReportTrial *t, size_t *n)
 {
-  *n = 0;
+  double t0[AD_METRICS_MAX_PHASES], t1[AD_METRICS_MAX_PHASES];
+  *n = ad_report_phases(t->analysis, t0, t1, AD_METRICS_MAX_PHASES);
   const AdSeries *s = ad_report_find_series(t->analysis, "hand_speed");
-  if (!s || s->n_samples < 2 || !(s->rate_hz > 0))
+  if (*n == 0 || !s)
     return 0;
-  double *time = g_new(double, s->n_samples);
   size_t best = 0;
-  for (gsize i = 0; i < s->n_samples; i++) {
-    time[i] = s->t0_s + (double)i / s->rate_hz;
+  for (gsize i = 0; i < s->n_samples; i++)
     if (isfinite(s->samples[i]) && !(s->samples[i] <= s->samples[best]))
       best = i;
-  }
-  AdPhaseMetrics *ph = g_new0(AdPhaseMetrics, AD_METRICS_MAX_PHASES);
-  AdMetricsOptions mo = ad_metrics_default_options();
-  *n = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, time, s->samples, s->n_samples, &mo);
-  int which = 0;
-  for (size_t k = 0; k < *n && !which; k++)
-    if (ph[k].first <= best && best <= ph[k].last)
-      which = (int)k + 1;
-  g_free(ph);
-  g_free(time);
-  return which;
+  double at = s->t0_s + (double)best / s->rate_hz;
+  for (size_t k = 0; k < *n; k++)
+    if (t0[k] <= at && at <= t1[k])
+      return (int)k + 1;
+  return 0;
 }
 
 /* The reach figures that are of one movement only. */
@@ -100,16 +112,25 @@ static double stored_percent(const AdAnalysisRecord *a, const char *peak_name)
   return NAN;
 }
 
+/* The reach figures in the order a reader follows them: the movement
+ * (its time, when it was fastest, how many speed peaks, how smooth), then
+ * the space (the longest reach, the volume). They came in the store's
+ * order (SPARC first, the reach between two times). */
+static const char *const reach_order[] = {"movement time",    "time to peak hand speed",
+                                          "hand speed peaks", "SPARC smoothness",
+                                          "reach max",        "workspace volume"};
+
 /* Peaks in the order of the arm: moments by joint, then the hand speed,
- * then every other peak of the analysis, each once. */
+ * then the reach figures (reach_order), then every other peak of the
+ * analysis, each once. */
 static GArray *peak_order(const AdAnalysisRecord *a)
 {
-  size_t nq;
+  size_t nq, nr = G_N_ELEMENTS(reach_order);
   const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
   GArray *order = g_array_new(FALSE, FALSE, sizeof(guint));
   gboolean *used = g_new0(gboolean, a->peaks->len + 1);
-  for (size_t k = 0; k <= nq; k++) {
-    const char *want = k < nq ? q[k].series : "hand speed";
+  for (size_t k = 0; k <= nq + nr; k++) {
+    const char *want = k < nq ? q[k].series : k == nq ? "hand speed" : reach_order[k - nq - 1];
     for (guint i = 0; i < a->peaks->len; i++) {
       g_autofree gchar *key = ad_report_peak_key(g_array_index(a->peaks, AdPeak, i).name);
       if (!used[i] && strcmp(key, want) == 0)
@@ -125,10 +146,10 @@ static GArray *peak_order(const AdAnalysisRecord *a)
 
 void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
 {
-  static const double w[] = {2.6, 0.95, 0.7, 0.8, 1.6};
+  static const double w[] = {2.5, 0.9, 0.65, 0.8, 1.8};
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
-  static const double wt[] = {3.3, 1.0, 0.8, 2.05};
+  static const double wt[] = {4.0, 1.0, 1.0, 1.15};
   static const double wr[] = {3.3, 1.0, 2.85};
   AdFlowTable *tb = ad_flow_table_new(5, w, a);
   AdFlowTable *tt = ad_flow_table_new(4, wt, a);
@@ -138,14 +159,22 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
                         _("% of norm"), C_("report", "Norm and source")};
   const char *head_t[] = {C_("report", "Torque component"), C_("report", "Peak"),
                           C_("report", "At (s)"), ""};
-  const char *head_r[] = {C_("report", "Reach and workspace"), C_("report", "Value"), ""};
+  int age = ad_report_age_years(m->patient->birth_date, m->session->date);
+  guint n_torques = 0, n_reach = 0;
+  gboolean floored = FALSE;
+  size_t n_moves = 0;
+  int moved = described_movement(t, &n_moves);
+  /* The third column says which movement a figure is of, when there are
+   * several; it had no heading. */
+  const char *head_r[] = {C_("report", "Reach and workspace"), C_("report", "Value"),
+                          n_moves > 1 && moved > 0
+                              /* Translators: the heading of the column saying which of the
+                               * trial's movements a reach figure is of ("1 of 2 (the fastest)") */
+                              ? C_("report", "Movement")
+                              : ""};
   ad_flow_table_header(tb, head);
   ad_flow_table_header(tt, head_t);
   ad_flow_table_header(tr, head_r);
-  int age = ad_report_age_years(m->patient->birth_date, m->session->date);
-  guint n_torques = 0, n_reach = 0;
-  size_t n_moves = 0;
-  int moved = described_movement(t, &n_moves);
   g_autoptr(GPtrArray) sources = g_ptr_array_new_with_free_func(g_free);
   GArray *order = peak_order(t->analysis);
   for (guint r = 0; r < order->len; r++) {
@@ -167,9 +196,10 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
       /* Say which movement a figure of one movement is of, when there are
        * several (it read as if of the whole trial). */
       g_autofree gchar *which = n_moves > 1 && moved > 0 && of_one_movement(key)
-                                    /* Translators: movement k of n, the fastest */
-                                    ? g_strdup_printf(_("movement %d of %zu (the fastest)"),
-                                                      moved, n_moves)
+                                    /* Translators: under the heading "Movement": movement
+                                     * k of the trial's n, the fastest */
+                                    ? g_strdup_printf(_("%d of %zu (the fastest)"), moved,
+                                                      n_moves)
                                     : g_strdup("");
       ad_report_row(tr, name, value, which, NULL);
       n_reach++;
@@ -177,7 +207,7 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
     }
     AdReportNorm norm;
     ad_report_norm_for_peak(&norm, p->name, p->value, m->patient->sex, age);
-    double pct = stored_percent(t->analysis, p->name);
+    double pct = norm.below_floor ? (double)NAN : stored_percent(t->analysis, p->name);
     if (!isfinite(pct))
       pct = norm.percent;
     g_autofree gchar *pct_n = ad_report_number(pct, 0);
@@ -188,14 +218,17 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
     for (guint k = 0; norm.found && k < sources->len && !ref; k++)
       if (strcmp(sources->pdata[k], norm.source) == 0)
         ref = k + 1;
-    if (norm.found && !ref) {
+    if (norm.found && !ref && !norm.below_floor) {
       g_ptr_array_add(sources, g_strdup(norm.source));
       ref = sources->len;
     }
     /* Translators: the norm in N·m, then the number of its source below the table */
-    g_autofree gchar *source = norm.found ? g_strdup_printf(_("%s N·m [%u]"), mean, ref)
-                                          : g_strdup_printf("<i>%s</i>", norm.reason);
+    g_autofree gchar *source = norm.below_floor ? g_markup_printf_escaped("<i>%s</i>",
+                                                                          ad_report_floor_text())
+                               : norm.found ? g_strdup_printf(_("%s N·m [%u]"), mean, ref)
+                                            : g_strdup_printf("<i>%s</i>", norm.reason);
     ad_report_row(tb, name, value, at, pct_s, source, NULL);
+    floored |= norm.below_floor;
   }
   g_array_unref(order);
   ad_flow_text(f, AD_FLOW_H2, C_("report", "Peak values"));
@@ -205,6 +238,13 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
                _("% of norm: the peak against the mean maximal isometric strength of people of "
                  "the patient's sex and age (the source is named). A peak in a movement is not "
                  "a maximal effort, so it is a lower bound of the patient's strength."));
+  if (floored)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 /* Translators: explains ad_report_floor_text(), "below the measurable
+                  * floor", in the peak table */
+                 /* xgettext:no-c-format */
+                 _("Below the measurable floor: a peak under 0.05 N·m, the level of the "
+                   "noise, has no % of norm (its sign does not even give the direction)."));
   for (guint k = 0; k < sources->len; k++) {
     g_autofree gchar *said = ad_report_data_text(sources->pdata[k]);
     g_autofree gchar *src = g_markup_escape_text(said, -1);

@@ -15,6 +15,8 @@
 #include "ad-report-norms.h"
 #include "ad-report-sensitivity.h"
 
+#include "armdyn/metrics.h"
+
 #include <glib/gi18n.h>
 #include <math.h>
 #include <string.h>
@@ -29,7 +31,7 @@ typedef struct {
   int n_panels;
   AdPlot plot[2];
   AdPlotSeries series[2][8];
-  AdPlotPhase phase[2];
+  AdPlotPhase phase[2][AD_METRICS_MAX_PHASES + 1];
   AdPlotRange range[2][8];
   GPtrArray *owned; /* strings and sample buffers */
 } SeriesFigure;
@@ -182,9 +184,13 @@ static gboolean moments_figure(AdFlow *f, const AdReportModel *m, const AdReport
 {
   static const char *const torques[] = {"T10x1", "T10y1", "T10z1", "T12y1",
                                         "T21x2", "T32y2", "T32z2"};
-  const char *clinical[] = {C_("report", "Flexion"),       C_("report", "Abduction"),      C_("report", "Internal rotation"),
-                            C_("report", "Elbow flexion"), C_("report", "Pronation"),      C_("report", "Wrist flexion"),
-                            C_("report", "Radial deviation")};
+  /* The moments' names of the Results screen's legend (ad-arm-plots.c):
+   * one name per quantity in the window and the report. */
+  size_t nq;
+  const AdArmQuantity *q = ad_arm_plot_quantities(AD_ARM_PLOT_MOMENTS, &nq);
+  const char *clinical[7];
+  for (size_t k = 0; k < 7; k++)
+    clinical[k] = k < nq ? ad_arm_label(&q[k]) : torques[k];
   gboolean have_clinical = FALSE;
   for (int k = 0; k < 7; k++)
     have_clinical |= moment_series(t->analysis, k) != NULL;
@@ -202,7 +208,8 @@ static gboolean moments_figure(AdFlow *f, const AdReportModel *m, const AdReport
     if (have_clinical && s)
       bands |= add_norm_band(sf, k < 3 ? 0 : 1, m, t, k, s, clinical[k]);
   }
-  ad_flow_text(f, AD_FLOW_H2, have_clinical ? C_("report", "Joint moments") : C_("report", "Joint torques"));
+  ad_flow_text(f, AD_FLOW_H2,
+               have_clinical ? C_("report", "Net joint moments") : C_("report", "Joint torques"));
   ad_flow_figure(f, 190, draw_series_figure, sf, series_figure_free);
   if (bands)
     ad_flow_text(f, AD_FLOW_SMALL,
@@ -240,15 +247,36 @@ static void speed_figure(AdFlow *f, const AdReportTrial *t, gboolean noted)
       best = s->samples[i];
       at = s->t0_s + (double)i / s->rate_hz;
     }
-  if (isfinite(best)) {
-    g_autofree gchar *v = ad_report_number(best, 2);
-    /* Translators: the mark of the peak hand speed on the plot */
-    sf->phase[0].label = keep(sf, g_strdup_printf(_("peak %s m/s"), v));
-    sf->phase[0].t_start_s = at;
-    sf->phase[0].t_end_s = NAN;
-    sf->plot[0].phases = sf->phase[0].label ? sf->phase : NULL;
-    sf->plot[0].n_phases = 1;
+  /* The movements, shaded and numbered as on the Results screen (the
+   * same detection, ad_report_phases, and the same renderer); the one
+   * holding the peak says it in its label (a mark of its own at the peak
+   * ran into that label). Without movements the peak alone is marked. */
+  AdPlotPhase *ph = sf->phase[0];
+  double t0[AD_METRICS_MAX_PHASES], t1[AD_METRICS_MAX_PHASES];
+  gsize np = ad_report_phases(t->analysis, t0, t1, AD_METRICS_MAX_PHASES);
+  g_autofree gchar *v = isfinite(best) ? ad_report_number(best, 2) : NULL;
+  gboolean told = FALSE;
+  for (gsize k = 0; k < np; k++) {
+    gboolean here = v && !told && t0[k] <= at && at <= t1[k];
+    ph[k].label = keep(sf, here
+                               /* Translators: a movement found from the hand speed (counted
+                                * from 1) and the peak hand speed in it, m/s */
+                               ? g_strdup_printf(_("Movement %d, peak %s m/s"), (int)k + 1, v)
+                               /* TRANSLATORS: a movement phase found from the hand speed; %d counts from 1 */
+                               : g_strdup_printf(_("Movement %d"), (int)k + 1));
+    ph[k].t_start_s = t0[k];
+    ph[k].t_end_s = t1[k];
+    told |= here;
   }
+  if (v && !told) {
+    /* Translators: the mark of the peak hand speed on the plot */
+    ph[np].label = keep(sf, g_strdup_printf(_("peak %s m/s"), v));
+    ph[np].t_start_s = at;
+    ph[np].t_end_s = NAN;
+    np++;
+  }
+  sf->plot[0].phases = np ? ph : NULL;
+  sf->plot[0].n_phases = np;
   ad_flow_text(f, AD_FLOW_H2, C_("report", "Hand speed"));
   ad_flow_figure(f, 112, draw_series_figure, sf, series_figure_free);
   if (unc && !noted)

@@ -294,6 +294,13 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
     /* Translators: trial name, the smoothing in words */
     g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);
     ad_flow_text(f, AD_FLOW_SMALL, line);
+    if (r->shoulder) {
+      /* The model behind the numbers, whatever the options asked. */
+      g_autofree gchar *sh = g_markup_escape_text(r->shoulder, -1);
+      /* Translators: trial name, the shoulder model in words */
+      g_autofree gchar *sl = g_strdup_printf(_("%s — %s."), name, sh);
+      ad_flow_text(f, AD_FLOW_SMALL, sl);
+    }
     if (r->options && *r->options) {
       /* The exact options, to run the same analysis again (the footer
        * says them in words). */

@@ -78,7 +78,7 @@ void ad_report_sensitivity_table(AdFlow *f, const AdAnalysisRecord *a)
 {
   size_t n = 0;
   const char *const *names = ad_sensitivity_series(&n);
-  static const double w[] = {2.4, 1, 1.1, 1.1, 1.4, 1.4};
+  static const double w[] = {2.9, 1.05, 1.25, 0.95, 1.45, 1.25};
   static const AdFlowAlign al[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                    AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
   AdFlowTable *tb = ad_flow_table_new(6, w, al);

@@ -7,6 +7,7 @@
 #include "ad-results-data.h"
 
 #include "ad-format.h"
+#include "ad-report-format.h"
 #include "ad-report-norms.h"
 #include "armdyn/metrics.h"
 #include "armdyn/workspace.h"
@@ -223,7 +224,7 @@ AdArmPlotKind ad_results_fill_plot(AdPlotView *v, AdArmPlotKind k, const AdAnaly
   ad_plot_view_set_workspace_mode(v, FALSE);
   set_labels(v, k);
   double t0[AD_METRICS_MAX_PHASES], t1[AD_METRICS_MAX_PHASES];
-  gsize np = ad_results_phases(r, t0, t1, AD_METRICS_MAX_PHASES);
+  gsize np = ad_report_phases(r, t0, t1, AD_METRICS_MAX_PHASES);
   for (gsize i = 0; i < np; i++) {
     /* TRANSLATORS: a movement phase found from the hand speed; %d counts from 1 */
     g_autofree char *label = g_strdup_printf(_("Movement %d"), (int)i + 1);
@@ -351,7 +352,10 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r)
       if (!ad_results_series_peak(r, q[i].series, q[i].series_scale, &p.value, &p.at_s))
         continue;
       p.series = q[i].series;
-      p.quantity = g_strdup(ad_arm_label(&q[i]));
+      /* The report's peak table's names ("Shoulder flexion moment"), one
+       * name per quantity on the screen and on paper. */
+      const char *named = ad_report_quantity_label(q[i].series);
+      p.quantity = g_strdup(named ? named : ad_arm_label(&q[i]));
       p.unit = kinds[j] == AD_ARM_PLOT_SPEED ? "m/s" : "N·m";
       g_array_append_val(out, p);
     }
@@ -369,22 +373,4 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r)
     g_array_append_val(out, p);
   }
   return out;
-}
-
-gsize ad_results_phases(const AdAnalysisRecord *r, double *start_s, double *end_s, gsize cap)
-{
-  const AdSeries *s = ad_results_series(r, "hand_speed");
-  if (!s || s->n_samples < 2)
-    return 0;
-  double *t = g_new(double, s->n_samples);
-  for (gsize i = 0; i < s->n_samples; i++)
-    t[i] = s->t0_s + (double)i / s->rate_hz;
-  AdPhaseMetrics ph[AD_METRICS_MAX_PHASES];
-  AdMetricsOptions opt = ad_metrics_default_options();
-  gsize n = ad_metrics_phases(ph, AD_METRICS_MAX_PHASES, NULL, t, s->samples, s->n_samples, &opt);
-  g_free(t);
-  n = MIN(n, cap);
-  for (gsize i = 0; i < n; i++)
-    start_s[i] = ph[i].start_s, end_s[i] = ph[i].end_s;
-  return n;
 }

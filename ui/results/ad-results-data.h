@@ -87,11 +87,6 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r);
 gboolean ad_results_series_peak(const AdAnalysisRecord *r, const char *name, double scale,
                                 double *value, double *at_s);
 
-/* Movement phases found in the hand speed (core metrics.h: threshold
- * 5 % of the peak speed, at least 0.02 m/s): up to cap (start, end)
- * times, s; returns how many. */
-gsize ad_results_phases(const AdAnalysisRecord *r, double *start_s, double *end_s, gsize cap);
-
 G_END_DECLS
 
 #endif

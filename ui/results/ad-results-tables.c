@@ -240,13 +240,14 @@ void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex
     const AdResultsPeak *p = &g_array_index(peaks, AdResultsPeak, i);
     g_autofree char *value = format_value(p->value, p->unit);
     g_autofree char *at = format_time(p->at_s);
-    AdReportNorm norm = {.found = FALSE, .percent = NAN, .reason = NULL};
-    if (g_strcmp0(p->unit, "N·m") == 0) {
-      g_autofree char *name = g_strdup_printf("peak %s", p->series);
-      ad_report_norm_for_peak(&norm, name, p->value, sex, age_years);
-    }
+    /* One reading of the norms for the window and the report: the same
+     * reasons ("not a strength" for the hand speed), the same floor. */
+    AdReportNorm norm;
+    g_autofree char *name = g_strdup_printf("peak %s", p->series);
+    ad_report_norm_for_peak(&norm, name, p->value, sex, age_years);
     /* TRANSLATORS: a percentage of the normative strength */
-    g_autofree char *pct = norm.found && isfinite(norm.percent)
+    g_autofree char *pct = norm.below_floor ? g_strdup(ad_report_floor_text())
+                           : norm.found && isfinite(norm.percent)
                                ? g_strdup_printf(_("%.0f %%"), norm.percent)
                                : g_strdup("—");
     /* the data file's source in the window's language (ad-report-norms.h) */

@@ -48,10 +48,52 @@ void ad_window_notify(AdWindow *self, const char *text)
 {
   g_return_if_fail(AD_IS_WINDOW(self));
   gtk_label_set_text(self->notification_label, text);
+  gtk_widget_queue_resize(GTK_WIDGET(self->notification_revealer)); /* on_overlay_child_position */
   gtk_revealer_set_reveal_child(self->notification_revealer, TRUE);
   g_clear_handle_id(&self->notification_timeout, g_source_remove);
   self->notification_timeout =
       g_timeout_add_seconds(AD_NOTIFICATION_SECONDS, hide_notification, self);
+}
+
+/* Where the notification goes. On the Session level the top of the page
+ * holds each step's own controls — the Trial selector of the Results
+ * screen (covered at 1366 px), the report's first page — so it goes to
+ * the sidebar, in the free space under the steps and above Edit
+ * Session…; on the other levels, top centre under the header bar (the
+ * GTK in-app notification's place, UI.md). FALSE: the overlay's own
+ * placement (halign/valign of the template). */
+static gboolean on_overlay_child_position(GtkOverlay *overlay, GtkWidget *child,
+                                          GdkRectangle *rect, AdWindow *self)
+{
+  if (child != GTK_WIDGET(self->notification_revealer) || !self->session_page ||
+      gtk_stack_get_visible_child(self->stack) != GTK_WIDGET(self->session_page))
+    return FALSE;
+  GList *parts = gtk_container_get_children(GTK_CONTAINER(self->session_page));
+  GtkWidget *sidebar = parts ? parts->data : NULL;
+  g_list_free(parts);
+  if (!sidebar || !GTK_IS_CONTAINER(sidebar) || !gtk_widget_get_mapped(sidebar))
+    return FALSE;
+  GList *rows = gtk_container_get_children(GTK_CONTAINER(sidebar));
+  GtkWidget *below = rows ? g_list_last(rows)->data : NULL; /* Edit Session… */
+  g_list_free(rows);
+  GtkAllocation sa, ba;
+  gtk_widget_get_allocation(sidebar, &sa);
+  int x, y, bottom;
+  if (!gtk_widget_translate_coordinates(sidebar, GTK_WIDGET(overlay), 0, 0, &x, &y))
+    return FALSE;
+  bottom = y + sa.height;
+  if (below) {
+    gtk_widget_get_allocation(below, &ba);
+    bottom = y + (ba.y - sa.y) - gtk_widget_get_margin_top(below);
+  }
+  int margin = 12, nat_w, nat_h;
+  gtk_widget_get_preferred_width(child, NULL, &nat_w);
+  rect->width = MAX(1, MIN(nat_w, sa.width - 2 * margin));
+  gtk_widget_get_preferred_height_for_width(child, rect->width, NULL, &nat_h);
+  rect->height = nat_h;
+  rect->x = x + margin;
+  rect->y = MAX(y, bottom - margin - rect->height);
+  return TRUE;
 }
 
 const char *ad_window_get_notification(AdWindow *self)
@@ -333,6 +375,7 @@ static void ad_window_class_init(AdWindowClass *klass)
   gtk_widget_class_bind_template_callback(wc, on_session_activated);
   gtk_widget_class_bind_template_callback(wc, on_session_delete_requested);
   gtk_widget_class_bind_template_callback(wc, on_notification_dismiss);
+  gtk_widget_class_bind_template_callback(wc, on_overlay_child_position);
 }
 
 static void ad_window_init(AdWindow *self)
