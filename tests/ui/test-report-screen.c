@@ -114,6 +114,64 @@ static gint64 add_analysis(AdDb *db, gint64 session_id)
   return ad_analysis_add(db, a, NULL);
 }
 
+
+/* A revealer holding a label with the text `data`. */
+static gboolean label_has_text(GtkWidget *w, gconstpointer data)
+{
+  return GTK_IS_LABEL(w) && g_strcmp0(gtk_label_get_text(GTK_LABEL(w)), data) == 0;
+}
+
+static gboolean is_revealer_with(GtkWidget *w, gconstpointer data)
+{
+  return GTK_IS_REVEALER(w) && ui_test_find(w, label_has_text, data) != NULL;
+}
+
+static gboolean is_mapped_combo(GtkWidget *w, gconstpointer data)
+{
+  return GTK_IS_COMBO_BOX(w) && gtk_widget_get_mapped(w);
+}
+
+/* w's rectangle in the window's coordinates; FALSE when not shown. */
+static gboolean window_rect(GtkWidget *w, GtkWidget *win, GdkRectangle *r)
+{
+  if (!w || !gtk_widget_get_mapped(w))
+    return FALSE;
+  GtkAllocation a;
+  gtk_widget_get_allocation(w, &a);
+  r->width = a.width, r->height = a.height;
+  return gtk_widget_translate_coordinates(w, win, 0, 0, &r->x, &r->y);
+}
+
+/* The "Analysis done" notification at 1366 × 768 (look9): it covered the
+ * Results screen's Trial selector and the report's first page; it must
+ * cover neither, on the Analysis and the Report steps. */
+static void check_notification_place(AdWindow *win, AdSessionPage *page)
+{
+  gtk_window_resize(GTK_WINDOW(win), 1366, 768);
+  const char *text = "Analysis done — 1 trial";
+  ad_window_notify(win, text);
+  GtkWidget *rev = ui_test_find(GTK_WIDGET(win), is_revealer_with, text);
+  AD_CHECK(rev != NULL);
+  const AdSessionStep steps[] = {AD_STEP_ANALYSIS, AD_STEP_REPORT};
+  for (gsize k = 0; rev && k < G_N_ELEMENTS(steps); k++) {
+    ad_session_page_show_step(page, steps[k]);
+    ui_test_spin_for(0.6);
+    GtkWidget *step = ad_session_page_get_step_widget(page, steps[k]);
+    GtkWidget *what = steps[k] == AD_STEP_ANALYSIS
+                          ? ui_test_find(step, is_mapped_combo, NULL)
+                          : ui_test_find_by_name(step, "Report preview");
+    GdkRectangle rn, rw, cut;
+    int ww = gtk_widget_get_allocated_width(GTK_WIDGET(win));
+    AD_CHECK_MSG(ww <= 1366 + 24, "window %d px wide", ww); /* its frame included */
+    AD_CHECK(window_rect(rev, GTK_WIDGET(win), &rn) && rn.width > 0 && rn.height > 0);
+    AD_CHECK_MSG(window_rect(what, GTK_WIDGET(win), &rw), "step %d: no %s", (int)steps[k],
+                 steps[k] == AD_STEP_ANALYSIS ? "Trial selector" : "report preview");
+    AD_CHECK_MSG(!gdk_rectangle_intersect(&rn, &rw, &cut),
+                 "step %d: the notification %d,%d %dx%d covers %d,%d %dx%d", (int)steps[k],
+                 rn.x, rn.y, rn.width, rn.height, rw.x, rw.y, rw.width, rw.height);
+  }
+}
+
 static void test_report_screen(void)
 {
   g_autofree char *path = g_build_filename(tmp_dir, "report.db", NULL);
@@ -345,6 +403,7 @@ static void test_report_screen(void)
   AD_CHECK_MSG(again_text && strstr(again_text, "0.91 m/s") && strstr(again_text, "armdyn test 2"),
                "the report was not read again after the new analysis");
   g_string_free(rec, TRUE);
+  check_notification_place(win, page);
   gtk_widget_destroy(GTK_WIDGET(win));
   ui_test_spin_for(0.1);
   g_object_unref(app);
