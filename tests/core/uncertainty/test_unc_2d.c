@@ -119,6 +119,8 @@ static void test_coverage_2d(void)
   int rts = unc_path() == AD_KIN_RTS;
   printf("kinematics: %s\n", rts ? "rts" : "consistent");
   const char *only = getenv("ARMDYN_UNC_COVERAGE_ONLY");
+  if (only && !*only)
+    only = NULL; /* set but empty: the whole list */
   /* The lift: on the consistent list; with RTS only when asked for
    * (ARMDYN_UNC_COVERAGE_ONLY=0, also at 2 px). */
   if (!rts ? !only || atoi(only) == 0 : only && atoi(only) == 0) {
@@ -135,6 +137,9 @@ static void test_coverage_2d(void)
     if (!px || fabs(atof(px + 1) - 1.0) < 1e-9)
       run_case("random 7", 7, 1.0, rts ? 24 : 12, 50);
   }
+  /* A list that names no condition (ARMDYN_UNC_COVERAGE_ONLY empty or a
+   * motion not in the test) must fail, not pass with nothing measured. */
+  AD_CHECK_MSG(n_cov > 0, "no condition ran (ARMDYN_UNC_COVERAGE_ONLY=%s)", only ? only : "unset");
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
   for (int i = 0; i < n_cov; i++)

@@ -229,6 +229,8 @@ static void test_coverage_matrix(void)
    * 2 sideways, 7, 11), at noise mm, whether or not it is on the path's list (the
    * sanitizer run takes "7,1"; the bars are for the path's list). */
   const char *only = getenv("ARMDYN_UNC_COVERAGE_ONLY");
+  if (only && !*only)
+    only = NULL; /* set but empty: the whole list */
   static const double sig[2] = {1e-3, 3e-3};
   for (int m = 0; only && m < 5; m++) {
     static const int motions[5] = {0, 1, 2, 7, 11};
@@ -239,6 +241,9 @@ static void test_coverage_matrix(void)
   }
   for (size_t c = 0; !only && c < n_cond; c++)
     run_case(motion_name(cond[c].motion), cond[c].motion, cond[c].sigma_m, 16, 60);
+  /* A list that names no condition (ARMDYN_UNC_COVERAGE_ONLY empty or a
+   * motion not in the test) must fail, not pass with nothing measured. */
+  AD_CHECK_MSG(n_cov > 0, "no condition ran (ARMDYN_UNC_COVERAGE_ONLY=%s)", only ? only : "unset");
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
   for (int i = 0; i < n_cov; i++)
