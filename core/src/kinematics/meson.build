@@ -10,6 +10,7 @@ core_sources += files(
   'rts_measure.c',
   'rts_noise.c',
   'rts_local_noise.c',
+  'rts_filter_step.c',
   'rts_filter.c',
   'rts_smoother.c',
 )

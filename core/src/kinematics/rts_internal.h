@@ -5,8 +5,11 @@
  *  - rts_measure.c: per frame, the model fitted to the measured markers
  *    (the pseudo-measurement of the 7 joint coordinates) and its
  *    covariance per unit marker variance;
- *  - rts_noise.c: each coordinate's process noise by maximum likelihood;
- *  - rts_filter.c: the coupled forward filter and the backward pass;
+ *  - rts_noise.c: each coordinate's process noise by maximum likelihood,
+ *    rts_local_noise.c: made to vary over the trial;
+ *  - rts_filter_step.c: one frame of the coupled forward filter, and
+ *    rts_filter.c: the filter over the trial and the backward pass
+ *    (rts_filter.h between the two);
  *  - rts_smoother.c: the whole path and its output.
  *
  * Coordinates z (7): the arm's orientation as the rotation vector φ of

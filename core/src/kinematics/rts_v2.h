@@ -1,5 +1,5 @@
 /* rts_v2.h — private: two doubles at a time for the joint-space RTS
- * filter (rts_filter.c): GCC's and Clang's vector extension (SSE2 on
+ * filter (rts_filter_step.c): GCC's and Clang's vector extension (SSE2 on
  * x86-64), plain C elsewhere. Not installed.
  */
 #ifndef ARMDYN_RTS_V2_H
