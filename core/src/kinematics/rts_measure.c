@@ -54,11 +54,19 @@ void rts_left_jacobian(double jl[9], const double phi[3])
     }
 }
 
-/* The fit stops when its step is below this (rad): a tenth of the joint
- * coordinates' noise at 0.5 px (≥ 1e-3 rad). Gauss–Newton converges here
- * by a factor of 10–20 per step (measured), so the pose is then within
- * about 1e-5 rad of the least-squares optimum. */
+/* The fit stops when its step is below RTS_FIT_TOL (rad): a tenth of the
+ * joint coordinates' noise at 0.5 px (≥ 1e-3 rad), or below RTS_FIT_REL of
+ * the fit's own standard deviation (the step's Mahalanobis size, stepᵀ JᵀJ
+ * step over the frame's marker variance; issue 9, 2026-12-17: the
+ * pronation and wrist angles' noise is 10–100 × RTS_FIT_TOL, so the
+ * absolute tolerance alone took a 4th iteration on 3 of 4 frames).
+ * Gauss–Newton converges here by a factor of 10–20 per step (measured), so
+ * the pose is then within about 1e-5 rad, or 0.01 standard deviations, of
+ * the least-squares optimum. Measured on bench-kinematics's trial: 0.1
+ * saves 2.4 M of 61 M instructions and moves every output by ≤ 6e-4
+ * relative (bench-rts-check; 0.3: 3.6 M, 6e-3). */
 #define RTS_FIT_TOL 1e-4
+#define RTS_FIT_REL 0.1
 
 /* The largest turn of the arm from the trial's mean orientation that has a
  * measurement (rad, 330°): J_l(φ), and with it the information of φ, is
@@ -79,6 +87,7 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     kin_pose(&p, m, *e1, th);
     kin_markers(pred, jac, &p, m, st);
     *rss = 0.0;
+    int n_pr = 0;
     for (int s = 0; s < 3; s++) {
       double ss = 0.0;
       int np = 0;
@@ -95,6 +104,7 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
       }
       seg[s] = sqrt(ss / np);
       *rss += ss;
+      n_pr += np;
     }
     jtj(fac, jac);
     for (int i = 0; i < KIN_NV; i++)
@@ -102,7 +112,9 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
         a[i * KIN_NV + j] = a[j * KIN_NV + i] = fac[i * KIN_NV + j];
     if (!chol7(fac))
       return 0;
+    double grad[KIN_NV];
     jt_mul(step, jac, res);
+    memcpy(grad, step, sizeof grad);
     chol7_solve(fac, step);
     double norm = 0.0;
     for (int j = 0; j < KIN_NV; j++)
@@ -114,7 +126,14 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     ad_quat_normalize(e1);
     for (int j = 0; j < 4; j++)
       th[j] += scale * step[3 + j];
-    if (norm < RTS_FIT_TOL) {
+    /* The step's size in the fit's own standard deviations: stepᵀ JᵀJ step
+     * (= stepᵀ Jᵀ res, the markers' predicted change, m²) over the marker
+     * variance rss / dof. */
+    double dec = 0.0;
+    for (int j = 0; j < KIN_NV; j++)
+      dec += step[j] * grad[j];
+    if (norm < RTS_FIT_TOL ||
+        (scale == 1.0 && dec < RTS_FIT_REL * RTS_FIT_REL * *rss / (double)(3 * n_pr - KIN_NV))) {
       for (int s = 0; s < 3; s++)
         if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
