@@ -31,8 +31,9 @@
  * smoother, whose gain is 1/(1 + r (ω dt)^(2B) / λ) (the spline's, as
  * smooth.h defines its cut-off): λ = r̃ (2π fc dt)^(2B) / (√2 − 1) with r̃
  * the median r_k; a grid of 12 cut-offs from 0.2 Hz to 0.4 × the frame
- * rate (2 at a time in one pass over the frames), then parabolic steps on
- * log fc around the best.
+ * rate (4 at a time in one pass over the frames; the last 4 left out when
+ * the first 8 passed the peak), then parabolic steps on log fc around the
+ * best.
  */
 #include "rts_internal.h"
 
@@ -248,6 +249,29 @@ static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, con
     filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 1);
 }
 
+/* The grid's last 4 cut-offs (6.5–24 Hz at 60 Hz) are left out when the
+ * first RTS_GRID_HEAD already passed the peak: their best is at most at
+ * index RTS_GRID_HEAD − 1 − RTS_GRID_FALLS and the likelihood falls at every
+ * step from there on, at least RTS_GRID_FALLS steps (issue 9, 2026-12-17;
+ * the likelihood's peak is at 1–4 Hz on the test trials). Measured
+ * (bench-kinematics-matrix --means 4, every condition and draw, and
+ * bench-rts-check's five analyses): with 1 fall and with 2 every rts
+ * output the same as with the full grid; saved on a 10 s trial 4.1 M
+ * (1 fall) and 2.7 M (2) of 77 M instructions. The grid itself cut to 8
+ * points saved 4.7 M but changed the choice: the bar's misses 17, 18,
+ * 30, 23, 17 → 30, 26, 42, 25, 31 (README). */
+enum { RTS_GRID_HEAD = 8, RTS_GRID_FALLS = 1 };
+
+static int grid_past_peak(const double *lg)
+{
+  int b = 0, falls = 1;
+  for (int k = 1; k < RTS_GRID_HEAD; k++)
+    b = lg[k] > lg[b] ? k : b;
+  for (int k = b; k < RTS_GRID_HEAD - 1; k++)
+    falls &= lg[k + 1] < lg[k];
+  return falls && b <= RTS_GRID_HEAD - 1 - RTS_GRID_FALLS;
+}
+
 void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const RtsMeas *z,
                   size_t n, double sigma2, double rate_hz, double fixed_fc_hz)
 {
@@ -278,8 +302,14 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
       int jj[NG], ib = 0;
       for (int i = 0; i < NG; i++)
         lm[i] = lambda_of(exp(lo + step * i), c->r_med, rate_hz), jj[i] = j;
-      for (int i = 0; i < NG; i += RTS_GRID_G)
+      for (int i = 0; i < NG; i += RTS_GRID_G) {
+        if (i == RTS_GRID_HEAD && grid_past_peak(lg)) {
+          for (int k = i; k < NG; k++)
+            lg[k] = -HUGE_VAL, sg[k] = 0.0;
+          break;
+        }
         filter_loglik(lg + i, sg + i, z, n, jj + i, lm + i, p0, RTS_GRID_G);
+      }
       for (int i = 0; i < NG; i++)
         if (lg[i] > c->best)
           c->best = lg[i], ib = i, c->best_fc = exp(lo + step * i), c->best_s = sg[i];
