@@ -50,6 +50,22 @@ static void transpose_half(double *P, int up)
   }
 }
 
+/* F times the B rows of one coordinate's block pb (row stride NS), columns
+ * c0 up to c1 (not included; c0 even), two at a time (F's last row is the
+ * identity's). */
+static inline void f_rows(double *pb, int c0, int c1, double F[B][B])
+{
+  for (int c = c0; c < c1; c += 2)
+    RTS_UNROLL
+    for (int a = 0; a < B - 1; a++) {
+      V2 v = v2_ld(pb + a * NS + c);
+      RTS_UNROLL
+      for (int k = a + 1; k < B; k++)
+        v = v2_madd(v, F[a][k], v2_ld(pb + k * NS + c));
+      v2_st(pb + a * NS + c, v);
+    }
+}
+
 /* x⁻ = F x, P⁻ = F P Fᵀ + Q, F block-diagonal (one B × B block per
  * coordinate), every entry in rts_fmf's order (first the rows, A = F P,
  * then the columns, A Fᵀ), each step on whole rows two columns at a time:
@@ -70,30 +86,12 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B], const doub
         v += F[a][k] * x[j * B + k];
       x[j * B + a] = v;
     }
-  for (int j = 0; j < Z; j++) { /* 1 */
-    double *pj = P + j * B * NS;
-    for (int c = (j * B) & ~1; c < NS; c += 2)
-      RTS_UNROLL
-      for (int a = 0; a < B - 1; a++) {
-        V2 v = v2_ld(pj + a * NS + c);
-        RTS_UNROLL
-        for (int k = a + 1; k < B; k++)
-          v = v2_madd(v, F[a][k], v2_ld(pj + k * NS + c));
-        v2_st(pj + a * NS + c, v);
-      }
-  }
+  for (int j = 0; j < Z; j++) /* 1 */
+    f_rows(P + j * B * NS, (j * B) & ~1, NS, F);
   transpose_half(P, 1); /* 2 */
   for (int l = 0; l < Z; l++) { /* 3 */
     double *pl = P + l * B * NS;
-    for (int c = 0; c < l * B + B - 1; c += 2) /* rows a < B − 1 need columns ≤ l B + a */
-      RTS_UNROLL
-      for (int a = 0; a < B - 1; a++) {
-        V2 v = v2_ld(pl + a * NS + c);
-        RTS_UNROLL
-        for (int k = a + 1; k < B; k++)
-          v = v2_madd(v, F[a][k], v2_ld(pl + k * NS + c));
-        v2_st(pl + a * NS + c, v);
-      }
+    f_rows(pl, 0, l * B + B - 1, F); /* rows a < B − 1 need columns ≤ l B + a */
     for (int c = 0; c < B; c++) /* 4 */
       for (int a = 0; a <= c; a++)
         pl[c * NS + l * B + a] += q[l] * q1[a][c];
