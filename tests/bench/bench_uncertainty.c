@@ -144,9 +144,13 @@ int main(int argc, char **argv)
            "calibrated): %.3f s wall, %.3f s CPU (%.2f ms CPU per sample)\n",
            tf, cf, 1e3 * cf / n);
     double tl = time_mc(a, st, dy, &o, n, 2, 2), cl = last_cpu;
-    printf("the first-order method (AD_UNC_METHOD_LINEAR, --uncertainty-method linear): "
-           "%.3f s wall, %.3f s CPU\n",
-           tl, cl);
+    if (tl < 0.0) /* refused (the error above): no time to print */
+      printf("the first-order method (AD_UNC_METHOD_LINEAR, --uncertainty-method linear): "
+             "refused for this kinematics\n");
+    else
+      printf("the first-order method (AD_UNC_METHOD_LINEAR, --uncertainty-method linear): "
+             "%.3f s wall, %.3f s CPU\n",
+             tl, cl);
     double t1 = time_mc(a, st, dy, &o, n, 1, 0), c1 = last_cpu;
     printf("1 thread: %.3f s wall, %.3f s CPU\n", t1, c1);
     print_load();

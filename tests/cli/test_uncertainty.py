@@ -145,16 +145,21 @@ with tempfile.TemporaryDirectory() as d:
     check(read("a.csv") == read("b.csv"), "same seed, same file")
     check(read("a.csv") != read("c.csv"), "another seed, another file")
 
-    # A given marker noise: four times the noise, about four times the band
-    # of the marker-dominated hand speed.
-    p1 = analyse(d, "n1.csv", "--uncertainty", "40", "--sources", "markers", "--marker-noise", "1")
-    p4 = analyse(d, "n4.csv", "--uncertainty", "40", "--sources", "markers", "--marker-noise", "4")
+    # A given marker noise: four times the data's own noise (2 mm) gives a
+    # band of the marker-dominated hand speed 2-6 times as wide: less than 4
+    # times, as each noisier sample is smoothed more, and under the rts
+    # default the band's bias term (rts_bias.c, measured on the data) does
+    # not grow with the noise given. (From an understated 1 mm it is the
+    # bias term that keeps the rts band as wide as at 2 mm: 0.0060 against
+    # 0.0061 m/s, where the consistent path's falls to 0.0061 from 0.0096.)
+    p1 = analyse(d, "n1.csv", "--uncertainty", "40", "--sources", "markers", "--marker-noise", "2")
+    p4 = analyse(d, "n4.csv", "--uncertainty", "40", "--sources", "markers", "--marker-noise", "8")
     check(p1.returncode == 0 and p4.returncode == 0, "--marker-noise runs: " + p1.stderr + p4.stderr)
     check("as given" in p1.stdout, "given noise printed")
     if p1.returncode == 0 and p4.returncode == 0:
         ratio = half_width(read_csv(os.path.join(d, "n4.csv")), "hand_speed_m_s") / \
             half_width(read_csv(os.path.join(d, "n1.csv")), "hand_speed_m_s")
-        check(2.5 < ratio < 6.0, f"band ratio for 4x the noise: {ratio}")
+        check(2.0 < ratio < 6.0, f"band ratio for 4x the noise: {ratio}")
 
     # --uncertainty-method: the first order against Monte Carlo on the same
     # trial (the markers and the static trial): the bands about as wide, the
