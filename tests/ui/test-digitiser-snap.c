@@ -15,6 +15,12 @@
  *    9 px away does not stop the snap;
  *  - two balls 3 px apart (one blob): the first click goes onto the
  *    blob's centre, the second, with the first's point there, stays;
+ *  - a ball on lit, noisy skin beside a dark wall (the wall about 30 % of
+ *    the search region; the demo's SHO lies beside the arm): every click that snaps, on a 0.3 px grid over the ball,
+ *    at the slacks of three zooms, gives the same point to the last bit
+ *    (the detection's region, and so its threshold, followed the click:
+ *    with the old snap 287 of the 851 clicks gave another point, and the
+ *    demo's SHO in camera 2 two points 0.02 px apart);
  *  - a non-finite click, no image: nothing moves.
  */
 #include "config.h"
@@ -31,16 +37,22 @@
 #define H 120
 #define SLACK 2.0 /* the window's 2 screen px at a view scale of 1 */
 
+/* The share of pixel (i, j) a disc of radius r covers (4 × 4 samples). */
+static double cover(int i, int j, double cu, double cv, double r)
+{
+  int in = 0;
+  for (int s = 0; s < 16; s++)
+    in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
+  return in / 16.0;
+}
+
 /* An anti-aliased disc of radius r (4 × 4 samples a pixel), bright on grey. */
 static void disc(AdImage8 *img, double cu, double cv, double r)
 {
   for (int j = (int)(cv - r - 2); j <= (int)(cv + r + 2); j++)
     for (int i = (int)(cu - r - 2); i <= (int)(cu + r + 2); i++) {
-      int in = 0;
-      for (int s = 0; s < 16; s++)
-        in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
       unsigned char *p = &img->pixels[(size_t)j * W + (size_t)i];
-      int g = *p + (230 - 40) * in / 16;
+      int g = *p + (int)lround((230 - 40) * cover(i, j, cu, cv, r) * 16) / 16;
       *p = (unsigned char)(g > 255 ? 255 : g);
     }
 }
@@ -127,6 +139,53 @@ int main(void)
   double second_u = 123.4, second_v = 94.6;
   double d = snap_dist(img, second_u, second_v, (double[]){u, v}, 1, second_u, second_v, &moved);
   AD_CHECK_MSG(!moved && d == 0, "the second marker of a merged blob moved %.2f px", d);
+
+  /* A ball on noisy skin beside a dark wall: the same point wherever it is
+   * clicked, whatever the zoom. */
+  AdImage8 *skin = ad_image8_new(W, H, 0);
+  guint32 seed = 12345;
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) {
+      seed = seed * 1664525u + 1013904223u;
+      /* dark wall left, lit skin right: the wall about 30 % of the search region */
+      double g = (i < 80 ? 45 : 115 + 0.8 * (i - 80)) + 0.3 * j +
+                 (double)(seed >> 24) / 255.0 * 14.0 - 7.0;
+      skin->pixels[(size_t)j * W + (size_t)i] = (unsigned char)CLAMP(g, 0, 255);
+    }
+  const double sball[3] = {100.37, 60.58, 2.2};
+  for (int j = 50; j < 72; j++)
+    for (int i = 90; i < 112; i++) {
+      unsigned char *p = &skin->pixels[(size_t)j * W + (size_t)i];
+      double g = *p + 120 * cover(i, j, sball[0], sball[1], sball[2]);
+      *p = (unsigned char)(g > 255 ? 255 : g);
+    }
+  static const double slacks[3] = {1.0, 2.0, 4.0}; /* zoom 2, 1, 0.5 */
+  int n_snapped = 0, n_clicks = 0, n_other = 0;
+  double su = NAN, sv = NAN;
+  for (int si = 0; si < 3; si++)
+    for (int a = -8; a <= 8; a++)
+      for (int b = -8; b <= 8; b++) {
+        double x = sball[0] + 0.3 * a, y = sball[1] + 0.3 * b;
+        if (hypot(x - sball[0], y - sball[1]) > sball[2] + slacks[si] - 0.2)
+          continue;
+        n_clicks++;
+        if (!ad_dig_snap_blob(skin, slacks[si], NULL, 0, &x, &y))
+          continue;
+        n_snapped++;
+        if (isnan(su))
+          su = x, sv = y;
+        n_other += x != su || y != sv;
+      }
+  AD_CHECK_MSG(n_snapped == n_clicks, "ball on skin: %d of %d clicks snapped", n_snapped,
+               n_clicks);
+  AD_CHECK_MSG(n_other == 0, "ball on skin: %d of %d snapped clicks gave another point than "
+               "(%.6f, %.6f)", n_other, n_snapped, su, sv);
+  AD_CHECK_MSG(hypot(su - sball[0], sv - sball[1]) <= 0.25,
+               "ball on skin: snapped %.3f px from the drawn centre",
+               hypot(su - sball[0], sv - sball[1]));
+  printf("ball on skin: %d of %d clicks snapped, %d onto another point, %.3f px from the drawn "
+         "centre\n", n_snapped, n_clicks, n_other, hypot(su - sball[0], sv - sball[1]));
+  ad_image8_free(skin);
 
   /* Bad input. */
   u = NAN, v = 40.7;

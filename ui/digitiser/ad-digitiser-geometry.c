@@ -108,35 +108,64 @@ gboolean ad_dig_predict(const AdDigitiserModel *m, int camera, int marker, int f
 
 #define SNAP_MAX_BLOBS 16
 #define SNAP_SEARCH_PX 25.0 /* px: blobs whose centre may be this far (radius ≤ 20 + slack) */
+#define SNAP_SETTLE 4       /* re-measurements of the ball from its own pixel, at most */
+
+/* The blob nearest (u, v) among those found around it within radius_px
+ * whose centre lies within their radius + slack_px of it, or FALSE. */
+static gboolean nearest_blob(const AdImage8 *grey, double u, double v, double radius_px,
+                             double slack_px, AdBlob *out)
+{
+  AdBlobOptions opt = ad_blob_default_options();
+  AdBlob b[SNAP_MAX_BLOBS];
+  size_t nb = 0;
+  if (ad_blob_find(b, SNAP_MAX_BLOBS, &nb, grey, u, v, radius_px, &opt, NULL) != AD_OK)
+    return FALSE;
+  const AdBlob *best = NULL;
+  double best_d = INFINITY;
+  for (size_t i = 0; i < nb && i < SNAP_MAX_BLOBS; i++) {
+    double d = hypot(b[i].u_px - u, b[i].v_px - v);
+    if (d <= b[i].radius_px + slack_px && d < best_d)
+      best = &b[i], best_d = d;
+  }
+  if (best)
+    *out = *best;
+  return best != NULL;
+}
 
 gboolean ad_dig_snap_blob(const AdImage8 *grey, double slack_px, const double *taken_uv,
                           int n_taken, double *u_px, double *v_px)
 {
   if (!grey || !u_px || !v_px || !isfinite(*u_px) || !isfinite(*v_px))
     return FALSE;
-  AdBlobOptions opt = ad_blob_default_options();
-  AdBlob b[SNAP_MAX_BLOBS];
-  size_t nb = 0;
-  if (ad_blob_find(b, SNAP_MAX_BLOBS, &nb, grey, *u_px, *v_px, SNAP_SEARCH_PX + slack_px, &opt,
-                   NULL) != AD_OK)
+  AdBlob best;
+  if (!nearest_blob(grey, *u_px, *v_px, SNAP_SEARCH_PX + slack_px, slack_px, &best))
     return FALSE;
-  const AdBlob *best = NULL;
-  double best_d = INFINITY;
-  for (size_t i = 0; i < nb && i < SNAP_MAX_BLOBS; i++) {
-    double d = hypot(b[i].u_px - *u_px, b[i].v_px - *v_px);
-    if (d <= b[i].radius_px + slack_px && d < best_d)
-      best = &b[i], best_d = d;
+  /* The ball measured again from the centre of the pixel its centre lies
+   * in, until that pixel stays: the detection's region (and with it its
+   * threshold, blob.c) then no longer follows the click or the zoom, so a
+   * ball gives one point wherever on it the technician clicks (the demo's
+   * SHO in camera 2 gave two points 0.02 px apart; a ball beside a dark
+   * wall in test digitiser-snap another point for 287 of 851 clicks). */
+  for (int i = 0; i < SNAP_SETTLE; i++) {
+    double cu = floor(best.u_px) + 0.5, cv = floor(best.v_px) + 0.5;
+    AdBlob again;
+    if (!nearest_blob(grey, cu, cv, SNAP_SEARCH_PX, 0.5, &again))
+      break; /* (not seen from there: the click's measure stays) */
+    gboolean settled = floor(again.u_px) + 0.5 == cu && floor(again.v_px) + 0.5 == cv;
+    best = again;
+    if (settled)
+      break;
   }
-  if (!best || best->quality < AD_DIG_SNAP_MIN_QUALITY)
+  if (best.quality < AD_DIG_SNAP_MIN_QUALITY)
     return FALSE;
   for (int i = 0; taken_uv && i < n_taken; i++) {
     double tu = taken_uv[2 * i], tv = taken_uv[2 * i + 1];
     if (isfinite(tu) && isfinite(tv) &&
-        hypot(tu - best->u_px, tv - best->v_px) <= best->radius_px + 1.0)
+        hypot(tu - best.u_px, tv - best.v_px) <= best.radius_px + 1.0)
       return FALSE;
   }
-  *u_px = best->u_px;
-  *v_px = best->v_px;
+  *u_px = best.u_px;
+  *v_px = best.v_px;
   return TRUE;
 }
 
