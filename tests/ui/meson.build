@@ -73,6 +73,8 @@ ui_util_tests = {
   'digitiser-offer': ['test-digitiser-offer', 60, true],
   # One camera alone (no stereo): no confident point on another marker's ball (drawn video).
   'digitiser-mono': ['test-digitiser-mono', 60, true],
+  # A click's snap the same every time on the frame shown, caches busy; a click before its frame refused (drawn video).
+  'digitiser-click-repeat': ['test-digitiser-click-repeat', 60, true],
 }
 foreach name, spec : ui_util_tests
   test(name, executable(spec[0], spec[0] + '.c', 'ui-test-util.c',

@@ -92,8 +92,24 @@ static void on_clicked(AdVideoView *v, double u, double vv, guint button, GdkMod
     return;
   int c = v == self->view[0] ? 0 : 1;
   self->active_camera = c;
-  if (ad_video_view_get_shown_frame(v) != (long)self->frame + self->sync_offset[c])
-    return; /* the frame asked for is not on the screen yet */
+  if (ad_video_view_get_shown_frame(v) != (long)self->frame + self->sync_offset[c]) {
+    /* The frame asked for is not on the screen yet: the picture clicked on
+     * is another frame (or none), and the snap would measure a picture the
+     * technician has not seen. Refused, and said (it used to be dropped
+     * without a word). */
+    /* Translators: a click on a view whose frame (number) is still being
+     * read from the video. */
+    g_autofree char *t = g_strdup_printf(_("Frame %d is still being read: nothing was placed. "
+                                           "Click again once it is shown."),
+                                         self->frame + 1);
+    ad_dig_message(self, GTK_MESSAGE_INFO, t);
+    self->click_refused = TRUE;
+    return;
+  }
+  if (self->click_refused) { /* that message is answered */
+    self->click_refused = FALSE;
+    ad_dig_message(self, GTK_MESSAGE_INFO, NULL);
+  }
   if (button == GDK_BUTTON_SECONDARY) { /* removes the point clicked on */
     int i = ad_video_view_find_point(v, u, vv, 10.0);
     int k = i >= 0 && (guint)i < self->point_marker[c]->len

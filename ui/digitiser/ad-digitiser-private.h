@@ -71,6 +71,7 @@ struct _AdDigitiserScreen {
   int active_camera;      /* the view last clicked or pointed at */
   int direction;          /* +1 / −1: the way the technician last moved */
   int maximised;          /* −1, or the camera shown alone */
+  gboolean click_refused; /* the info bar says a click came before its frame */
   GArray *point_marker[AD_DIG_N_CAMS]; /* overlay point index → marker */
   AdImage8 *grey[AD_DIG_N_CAMS];
   long grey_frame[AD_DIG_N_CAMS];

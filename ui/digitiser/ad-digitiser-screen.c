@@ -58,6 +58,7 @@ const char *ad_dig_state_text(guint8 state)
 
 void ad_dig_message(AdDigitiserScreen *self, GtkMessageType type, const char *text)
 {
+  self->click_refused = FALSE; /* whatever said it, the bar says something else now */
   if (!text) {
     gtk_widget_hide(GTK_WIDGET(self->info));
     return;
