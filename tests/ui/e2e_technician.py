@@ -124,7 +124,9 @@ class Technician:
             self.counts["keys"] += len(names)
 
     def frame(self):
-        return int(FRAME_RE.match(self.frame_label.name).group(1)) - 1
+        # (read again when AT-SPI answers nothing for a moment, on a loaded machine)
+        m = wait_for(lambda: FRAME_RE.match(self.frame_label.name or ""), "the frame label", 10)
+        return int(m.group(1)) - 1
 
     def saved(self):
         return self.saved_label.name
@@ -203,22 +205,29 @@ class Technician:
         wait_for(lambda: (c, k, f) not in cells(self.probe, self.db, self.trial)[1],
                  "(%d, %d, %d) removed" % (c, k, f), 10)
 
+    def stored(self, c, k, f):
+        """The store's measured point of (c, k, f), or None."""
+        return cells(self.probe, self.db, self.trial)[0].get((c, k, f))
+
     def place(self, c, k, f, r):
-        """The reference r of (c, k, f) clicked; waits until the store has it
-        (the saved count changes)."""
-        self.click(c, k, f, r, False)
-        got = cells(self.probe, self.db, self.trial)[0].get((c, k, f))
-        if got and math.hypot(got[0] - r[0], got[1] - r[1]) > SNAPPED_PX:
+        """The reference r of (c, k, f) clicked; waits until the store has it."""
+        got = self.click(c, k, f, r, False)
+        if math.hypot(got[0] - r[0], got[1] - r[1]) > SNAPPED_PX:
             # The point jumped onto another ball (the snap): undone, and
             # Shift+click, which places it where clicked.
-            before = self.saved()
             self.key("ctrl+z")
-            wait_for(lambda: self.saved() != before, "Ctrl+Z of the snapped click", 10)
+            wait_for(lambda: self.stored(c, k, f) is None, "Ctrl+Z of the snapped click", 10)
             self.select_marker(k)  # the click had moved on to the next marker
             self.click(c, k, f, r, True)
             self.unsnapped += 1
 
     def click(self, c, k, f, r, shift):
+        """A click at r on (c, k, f), a cell with no measured point; returns
+        the store's point once it holds one. The saved count is not enough:
+        read through AT-SPI it can lag one edit behind, so that it changed
+        before this click was stored (the store then did not have the point
+        yet, and the snap check of place() was skipped: SHO of the static
+        trial stored 280.95 in one run, Shift+clicked at 282.86 in another)."""
         before = self.saved()
         self.mouse_to(c, r[0], r[1])
         if shift:  # Shift is not counted as a key
@@ -226,10 +235,10 @@ class Technician:
         else:
             xdo("click", "1")
         self.counts["clicks"] += 1
-        if not wait_for(lambda: self.saved() != before, "(%d, %d, %d) saved" % (c, k, f), 5,
-                        give_up=False):
-            wait_for(lambda: (c, k, f) in cells(self.probe, self.db, self.trial)[0],
-                     "(%d, %d, %d) in the store" % (c, k, f), 10)
+        # the count first (cheap to read), then the store
+        wait_for(lambda: self.saved() != before, "(%d, %d, %d) saved" % (c, k, f), 5,
+                 give_up=False)
+        return wait_for(lambda: self.stored(c, k, f), "(%d, %d, %d) in the store" % (c, k, f), 15)
 
     def hold(self):
         before = self.saved()
