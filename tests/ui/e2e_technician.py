@@ -323,7 +323,10 @@ class Technician:
                 if any(not hidden(ref[c]) for c in off):
                     self.hold()
                 done = [c for c in off if not hidden(ref[c])]
-            if self.count() != n0 + len(done) or len(done) < len(off if off else cams):
+            # After clicks and H the store is read again whatever the count
+            # says: read through AT-SPI it can lag behind the hold (a still
+            # run over a later position to review, then U went past it).
+            if off or self.count() != n0 + len(done) or len(done) < len(cams):
                 pts, unsure = cells(self.probe, self.db, self.trial)
                 self.rereads += 1
         return pts, unsure
