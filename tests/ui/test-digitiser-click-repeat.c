@@ -98,6 +98,8 @@ int main(int argc, char **argv)
   /* The same click, again and again, with the caches busy between. */
   static const int frames[5] = {3, 17, 30, 9, 24};
   double first[5][2];
+  for (int i = 0; i < 5; i++) /* a frame whose first clicks were not stored compares unequal */
+    first[i][0] = first[i][1] = NAN;
   int n_same = 0, n_near = 0, n_clicks = 0;
   double worst = 0;
   for (int n = 0; n < 24; n++) {
@@ -154,6 +156,21 @@ int main(int argc, char **argv)
                "the click again once shown: state %d, %.3f px from frame 37's ball", cell->state,
                hypot(cell->u_px - ball_u(36), cell->v_px - BALL_V));
   AD_CHECK_MSG(!gtk_widget_get_visible(GTK_WIDGET(ds->info)), "the message stayed after the click");
+
+  /* A camera whose video has no picture at the trial's frame (a sync offset
+   * past its end): the view holds its last frame; the click is refused and
+   * the camera named (it used to say "still being read", forever). */
+  int keep[2] = {ds->sync_offset[0], ds->sync_offset[1]};
+  double u36 = cell->u_px, v36 = cell->v_px;
+  ds->sync_offset[0] = ds->sync_offset[1] = 100000;
+  g_signal_emit_by_name(view, "image-clicked", ball_u(36) + 1.5, BALL_V + 1.0, 1u, 0u);
+  cell = ad_digitiser_model_get(ds->model, 0, 0, 36);
+  AD_CHECK_MSG(cell->u_px == u36 && cell->v_px == v36, "a click on a camera with no picture moved "
+               "the point");
+  AD_CHECK_MSG(strstr(gtk_label_get_text(ds->info_label), "has no picture") != NULL,
+               "a click on a camera with no picture at the frame: the info bar says \"%s\"",
+               gtk_label_get_text(ds->info_label));
+  ds->sync_offset[0] = keep[0], ds->sync_offset[1] = keep[1];
 
   gtk_widget_destroy(win);
   ad_db_close(db);

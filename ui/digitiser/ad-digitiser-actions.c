@@ -92,7 +92,22 @@ static void on_clicked(AdVideoView *v, double u, double vv, guint button, GdkMod
     return;
   int c = v == self->view[0] ? 0 : 1;
   self->active_camera = c;
-  if (ad_video_view_get_shown_frame(v) != (long)self->frame + self->sync_offset[c]) {
+  long want = (long)self->frame + self->sync_offset[c];
+  AdFrameSource *src = ad_video_view_get_source(v);
+  if (!src || want < 0 || want >= ad_frame_source_get_n_frames(src)) {
+    /* This camera's video has no picture at this instant (it started later
+     * or stopped earlier than the trial's frame): the view shows its nearest
+     * frame, which must not be clicked on as this one. */
+    /* Translators: a click on a camera view (number) whose video has no
+     * picture at the trial's frame (number). */
+    g_autofree char *t = g_strdup_printf(_("Camera %d has no picture at frame %d (its video "
+                                           "starts later or ends earlier): nothing was placed."),
+                                         c + 1, self->frame + 1);
+    ad_dig_message(self, GTK_MESSAGE_INFO, t);
+    self->click_refused = TRUE;
+    return;
+  }
+  if (ad_video_view_get_shown_frame(v) != want) {
     /* The frame asked for is not on the screen yet: the picture clicked on
      * is another frame (or none), and the snap would measure a picture the
      * technician has not seen. Refused, and said (it used to be dropped

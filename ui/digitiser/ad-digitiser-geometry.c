@@ -146,15 +146,25 @@ gboolean ad_dig_snap_blob(const AdImage8 *grey, double slack_px, const double *t
    * ball gives one point wherever on it the technician clicks (the demo's
    * SHO in camera 2 gave two points 0.02 px apart; a ball beside a dark
    * wall in test digitiser-snap another point for 287 of 851 clicks). */
+  double pu = NAN, pv = NAN; /* the pixel measured from before (cu, cv) */
   for (int i = 0; i < SNAP_SETTLE; i++) {
     double cu = floor(best.u_px) + 0.5, cv = floor(best.v_px) + 0.5;
     AdBlob again;
     if (!nearest_blob(grey, cu, cv, SNAP_SEARCH_PX, 0.5, &again))
       break; /* (not seen from there: the click's measure stays) */
-    gboolean settled = floor(again.u_px) + 0.5 == cu && floor(again.v_px) + 0.5 == cv;
-    best = again;
-    if (settled)
+    double au = floor(again.u_px) + 0.5, av = floor(again.v_px) + 0.5;
+    if (au == pu && av == pv) {
+      /* Two pixels that measure each other (a centre near a pixel corner):
+       * the measure from the first of them in row order, whichever of the
+       * two the click reached first (best was measured from (pu, pv)). */
+      if (cv < pv || (cv == pv && cu < pu))
+        best = again;
       break;
+    }
+    best = again;
+    if (au == cu && av == cv)
+      break;
+    pu = cu, pv = cv;
   }
   if (best.quality < AD_DIG_SNAP_MIN_QUALITY)
     return FALSE;

@@ -158,13 +158,26 @@ void ad_dig_rigid_add_frame(AdDigRigid *r, const AdDigTrackJob *j,
   g_free(has);
 }
 
+/* Only the samples near the pair's median are taught: the tracker keeps a
+ * mean and spread that never forget, so one stored frame with two labels
+ * swapped (a 100 mm sample among 50 mm ones) would loosen every rigid check
+ * of the run; the median is what this file's own fits use. */
+#define TEACH_TOL_REL 0.03 /* of the median */
+#define TEACH_TOL_M 0.002  /* m, at least */
 void ad_dig_rigid_teach(const AdDigRigid *r, AdTracker *t)
 {
   for (int a = 0; r && t && a < r->n; a++)
-    for (int b = a + 1; b < r->n; b++)
-      for (guint k = 0; r->sample[a * r->n + b] && k < r->sample[a * r->n + b]->len; k++)
-        ad_tracker_add_distance(t, (size_t)a, (size_t)b,
-                                g_array_index(r->sample[a * r->n + b], double, k), NULL);
+    for (int b = a + 1; b < r->n; b++) {
+      const GArray *g = r->sample[a * r->n + b];
+      double med = r->dist[a * r->n + b];
+      if (!g || !isfinite(med))
+        continue;
+      for (guint k = 0; k < g->len; k++) {
+        double d = g_array_index(g, double, k);
+        if (fabs(d - med) <= fmax(TEACH_TOL_REL * med, TEACH_TOL_M))
+          ad_tracker_add_distance(t, (size_t)a, (size_t)b, d, NULL);
+      }
+    }
 }
 
 void ad_dig_rigid_free(AdDigRigid *r)

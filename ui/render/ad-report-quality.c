@@ -96,9 +96,9 @@ static void describe_shoulder(AdReportTrial *t, const char *params)
   t->shoulder =
       !fixed ? g_strdup_printf(
                    /* Translators: the shoulder model of an analysis; %s mm is how far the
-                    * shoulder centre moved from the static trial's */
-                   _("shoulder: moving with its marker, up to %s mm from its centre in the "
-                     "static trial"),
+                    * shoulder centre moved from where it was at the trial's first frame */
+                   _("shoulder: moving with its marker, up to %s mm from where it was at the "
+                     "trial's start"),
                    mm)
       : g_strcmp0(asked, "fixed") == 0
           ? g_strdup(_("shoulder: fixed at its centre in the static trial (the paper's model, "

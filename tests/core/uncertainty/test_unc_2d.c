@@ -140,6 +140,8 @@ static void test_coverage_2d(void)
   /* A list that names no condition (ARMDYN_UNC_COVERAGE_ONLY empty or a
    * motion not in the test) must fail, not pass with nothing measured. */
   AD_CHECK_MSG(n_cov > 0, "no condition ran (ARMDYN_UNC_COVERAGE_ONLY=%s)", only ? only : "unset");
+  if (n_cov == 0)
+    return;
   qsort(all_cov, (size_t)n_cov, sizeof all_cov[0], unc_cmp_double);
   int within = 0;
   for (int i = 0; i < n_cov; i++)
