@@ -343,16 +343,24 @@ static inline AdVlabTrial *ml_foreign_trial(const AdVlabSubject *s, const MlFore
   return t;
 }
 
-/* Torque error (ml_torque_error) of one analysis of (static, dynamic) with
- * the paper's anthropometry and kinematics `path`; 0 when it failed. */
-static inline int ml_analyse(double pct[7], const AdVlabTrial *t, const AdTrc *st, const AdTrc *dy,
-                      AdKinPath path)
+/* The analysis options of the virtual-lab subject (65 kg, 1.74 m, the
+ * paper's anthropometry) on kinematics `path`. */
+static inline AdAnalysisOptions ml_options(AdKinPath path)
 {
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
   o.anthropometry = AD_ANTHRO_PAPER;
   o.path = path;
+  return o;
+}
+
+/* Torque error (ml_torque_error) of one analysis of (static, dynamic) with
+ * the paper's anthropometry and kinematics `path`; 0 when it failed. */
+static inline int ml_analyse(double pct[7], const AdVlabTrial *t, const AdTrc *st, const AdTrc *dy,
+                      AdKinPath path)
+{
+  AdAnalysisOptions o = ml_options(path);
   AdAnalysis *a = NULL;
   if (ad_analysis_run(&a, st, dy, &o, NULL) != AD_OK)
     return 0;

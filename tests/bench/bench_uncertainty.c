@@ -15,7 +15,8 @@
  *     valgrind --tool=callgrind bench-uncertainty --mc-only 20   (and 60;
  *     per sample = (Ir(60) − Ir(20)) / 40)
  * ARMDYN_UNC_PATH=consistent|rts times that kinematics instead of the
- * analysis' default. Not a test: it prints figures. */
+ * analysis' default; ARMDYN_UNC_RTS_LEVELS=0|1|2 sets the samples'
+ * rts_nominal_levels (uncertainty.h). Not a test: it prints figures. */
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
@@ -49,6 +50,9 @@ static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
   u.n_threads = threads;
   u.fixed_smoothing = fixed == 1;
   u.method = fixed == 2 ? AD_UNC_METHOD_LINEAR : AD_UNC_METHOD_MC;
+  const char *lv = getenv("ARMDYN_UNC_RTS_LEVELS");
+  if (lv && lv[0] >= '0' && lv[0] <= '2' && !lv[1])
+    u.rts_nominal_levels = lv[0] - '0';
   AdUncResult *r = NULL;
   AdError err;
   double t0 = wall_s(), c0 = cpu_s();

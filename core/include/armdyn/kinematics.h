@@ -193,6 +193,20 @@ AdStatus ad_kinematics_angle_smoothing(AdTrialKinematics *out, const AdModel *m,
 AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth, AdError *err);
 
+/* The noise levels the RTS kinematics chose for a trial (rts_smoother.c
+ * steps 2 and 3; AdSmoothOptions.rts_levels): per coordinate the process
+ * noise q and measurement scale sc (scaled units, rts_internal.h) and the
+ * equivalent cut-off fc (Hz); qw, when the caller gives n_frames × 7
+ * doubles of its own, the per-frame multipliers of q (rts_local_noise.c).
+ * A run that takes them with qw NULL (or another n_frames) works the
+ * multipliers out from q and sc itself. */
+typedef struct AdRtsLevels {
+  int have;              /* 0: to be recorded; 1: q, sc, fc (and qw) hold a choice */
+  double q[7], sc[7], fc[7];
+  double *qw;            /* NULL or n_frames × 7, the caller's */
+  size_t n_frames;
+} AdRtsLevels;
+
 /* Largest per-segment RMS marker residual (m) a joint-angle fit may
  * leave: beyond it the fit found a wrong local minimum (or the markers do
  * not belong to this subject) and the frame counts as not fitted. */

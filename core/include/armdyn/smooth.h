@@ -78,6 +78,13 @@ typedef struct {
                             takes (kinematics.h): the first-order bands'
                             (uncertainty.h) view into it. Read by the
                             consistent kinematics only. */
+  struct AdRtsLevels *rts_levels; /* NULL (the default), or the RTS kinematics'
+                            noise levels (kinematics.h, AdRtsLevels): with
+                            have = 0 the RTS kinematics records its choice in
+                            it, with have = 1 it takes them instead of its
+                            likelihood search (the Monte Carlo's samples,
+                            uncertainty.h rts_nominal_levels). Read by the
+                            RTS kinematics only, with GCV smoothing only. */
 } AdSmoothOptions;
 
 /* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's

@@ -132,6 +132,12 @@ typedef struct {
                               (README "Uncertainty"), so it is not calibrated; where a
                               dynamic marker has no cut-off the samples use GCV */
   AdUncMethod method;      /* AD_UNC_METHOD_MC (default), _LINEAR or _AUTO */
+  int rts_nominal_levels;  /* RTS kinematics, 3D input only: 0: each sample chooses its noise
+                              levels by likelihood, as the analysis does; 1 (default since
+                              2026-12-17): the samples take the nominal's per-coordinate levels
+                              (AdRtsLevels) and work out their per-frame noise, coverage as with
+                              0; 2: also the nominal's per-frame noise, which under-covers the
+                              lift at 1 mm (88.9 %; README "Uncertainty", the measurement) */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);

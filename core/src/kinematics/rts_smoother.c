@@ -34,7 +34,10 @@
  * model (filled) when the gap is at most max_gap_frames, else excluded;
  * so are frames before the first and after the last measurement. With a
  * fixed smoothing method (`--cutoff`) every coordinate takes that
- * equivalent cut-off instead of the likelihood's choice.
+ * equivalent cut-off instead of the likelihood's choice. With
+ * AdSmoothOptions.rts_levels the levels of steps 2 and 3 are recorded, or
+ * taken from an earlier run instead of chosen (the Monte Carlo's samples,
+ * uncertainty.h rts_nominal_levels); without it, the same bits as before.
  * Memory: steps 3 and 4 at most about 4.2 MB whatever the trial's length
  * (rts_filter.c); per frame the measurements (0.5 kB) and the smoothed
  * states (0.3 kB).
@@ -106,13 +109,21 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
                           n_fit);
     goto done;
   }
-  /* Step 2. */
+  /* Step 2; with levels given (AdRtsLevels) theirs instead of a search. */
   double q[Z], sc[Z];
   double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
+  AdRtsLevels *lv = fixed == 0.0 ? smooth->rts_levels : NULL;
+  int given = lv && lv->have;
   out->cutoff_min_hz = HUGE_VAL;
   out->cutoff_max_hz = 0.0;
   double fc[Z];
-  rts_ml_noise(q, sc, fc, z, n, sigma2, mt->rate_hz, fixed);
+  if (given) {
+    memcpy(q, lv->q, sizeof q);
+    memcpy(sc, lv->sc, sizeof sc);
+    memcpy(fc, lv->fc, sizeof fc);
+  } else {
+    rts_ml_noise(q, sc, fc, z, n, sigma2, mt->rate_hz, fixed);
+  }
   for (int j = 0; j < Z; j++) {
     /* At least (10 µm)² of marker noise: exact data would otherwise make
      * the filter's covariances lose their positive definiteness. */
@@ -129,10 +140,21 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   size_t first = n, last = 0;
   /* With a fixed cut-off (--cutoff) the noise stays one level. */
   int local = fixed == 0.0;
-  if (!xs || !qw || (local && !rts_local_noise(qw, z, n, q, sc, mt->rate_hz)) ||
+  int given_qw = given && lv->qw && lv->n_frames == n;
+  if (given_qw && qw)
+    memcpy(qw, lv->qw, sizeof(double) * Z * n);
+  if (!xs || !qw || (local && !given_qw && !rts_local_noise(qw, z, n, q, sc, mt->rate_hz)) ||
       !rts_filter_smooth_tv(xs, &first, &last, z, n, q, local ? qw : NULL, sc, RTS_SEG)) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
+  }
+  if (lv && !given) {
+    memcpy(lv->q, q, sizeof q);
+    memcpy(lv->sc, sc, sizeof sc);
+    memcpy(lv->fc, fc, sizeof fc);
+    if (lv->qw && lv->n_frames == n)
+      memcpy(lv->qw, qw, sizeof(double) * Z * n);
+    lv->have = 1;
   }
   /* Step 5. Gaps longer than max_gap_frames are excluded. */
   double prev_ang[3] = {0};

@@ -163,6 +163,9 @@ static int run_block(void *arg)
    * not a GCV search per sample (uncertainty.h: faster, not calibrated). */
   if (o.smooth.method == AD_SMOOTH_SPLINE_GCV && b->uopt->fixed_smoothing)
     o.smooth.marker_cutoff_hz = b->marker_cut;
+  /* With rts_nominal_levels: the nominal's RTS noise levels, no likelihood
+   * search per sample (rts_levels.c). */
+  o.smooth.rts_levels = b->rts_levels;
   /* The pronation step's base (pronation_base.c): the thread's own probe,
    * since the step writes its cut-off into it. */
   AdPronationProbe probe = {NULL, NULL, NULL, NAN, b->pron_add};

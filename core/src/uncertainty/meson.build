@@ -9,6 +9,7 @@ core_sources += files(
   'monte_carlo.c',
   'pronation_base.c',
   'rts_bias.c',
+  'rts_levels.c',
   'smoothing_bias.c',
   'unc_options.c',
   'unc_series.c',

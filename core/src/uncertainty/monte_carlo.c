@@ -77,6 +77,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   AdTrc *base = NULL, *base2 = NULL;
   unsigned char *hull_frames = NULL;
   double *padd = NULL;
+  AdRtsLevels rts_lv = {0, {0}, {0}, {0}, NULL, 0};
   double *cut = malloc(sizeof(double) * (dynamic_trc->n_markers * 3 + 1));
   if (!cut || !r->lo || !r->hi || !r->sd || !peaks) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
@@ -170,6 +171,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     proto.marker_cut = marker_cut;
   proto.aopt = aopt;
   proto.uopt = uopt;
+  if (!ctx && (uopt->sources & AD_UNC_MARKERS) &&
+      ad_unc_rts_levels(&rts_lv, static_trc, dynamic_trc, nf, aopt, uopt->rts_nominal_levels))
+    proto.rts_levels = &rts_lv;
   /* The pronation step's base (pronation_base.c), for 3D marker input
    * (from video, ad_unc_run_2d, measured and left out: README "Uncertainty"). */
   padd = malloc(sizeof(double) * (2 * dynamic_trc->n_frames + 1));
@@ -324,6 +328,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   free(peaks);
   free(cut);
   ad_trc_free(base);
+  free(rts_lv.qw);
   ad_trc_free(base2);
   free(hull_frames);
   free(padd);
@@ -336,6 +341,7 @@ fail:
   free(peaks);
   free(cut);
   ad_trc_free(base);
+  free(rts_lv.qw);
   ad_trc_free(base2);
   free(hull_frames);
   free(padd);

@@ -58,6 +58,9 @@ typedef struct {
   const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
                                the samples are smoothed with fixed_smoothing
                                (AdSmoothOptions.marker_cutoff_hz); NULL = GCV per sample */
+  struct AdRtsLevels *rts_levels; /* the nominal's RTS noise levels (have = 1, only read)
+                               the samples take (AdUncOptions.rts_nominal_levels); NULL =
+                               chosen per sample */
   const double *pron_add;  /* n_frames: the pronation base's offset, added to every
                               sample's refit (pronation_base.c); NULL = none */
   const double *pron_add2; /* the same for the bias estimate's second level (base2) */
@@ -81,6 +84,13 @@ typedef struct {
 /* The 27 cut-offs of cut (n_markers × 3 of trc, ad_unc_smooth_markers) in
  * the kinematics' order (dynamic marker k, coordinate c at 3k + c); 0 when
  * a marker is missing or has no valid cut-off. */
+/* The RTS noise levels of the nominal analysis (rts_levels.c) into lv for
+ * rts_nominal_levels 1 or 2 (2: lv->qw allocated here, free it); 0 when
+ * they are not to be used (option off, another path or smoothing, the
+ * analysis failed or out of memory). */
+int ad_unc_rts_levels(struct AdRtsLevels *lv, const AdTrc *static_trc, const AdTrc *dynamic_trc,
+                      size_t n_frames, const AdAnalysisOptions *aopt, int mode);
+
 int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
                           const AdProtocol *p);
 

@@ -102,6 +102,7 @@ AdUncOptions ad_unc_default_options(void)
   o.n_threads = 2;
   o.level = 0.95;
   o.method = AD_UNC_METHOD_MC;
+  o.rts_nominal_levels = 1; /* issue 16: coverage as before, fewer instructions (README) */
   return o;
 }
 

@@ -15,7 +15,8 @@
  * high (an equivalent cut-off of 0.3 Hz or 20 Hz through `--cutoff`,
  * instead of the maximum likelihood's 1.3–3.4 Hz) the same bounds must not
  * hold. Last, gaps: short ones bridged within the bounds, a long one
- * excluded. About 0.3 s. */
+ * excluded. Given noise levels (AdRtsLevels) reproduce the run that
+ * chose them. About 0.3 s. */
 #include "ad_test.h"
 #include "motion_lab.h"
 
@@ -32,11 +33,7 @@ static const char *const tnames[7] = {"T10x1", "T10y1", "T10z1", "T12y1",
 static int analyse(double pct[7], double acc[2], double fc[2], const AdVlabTrial *t,
                    const AdTrc *st, const AdTrc *dy, double fixed_fc_hz)
 {
-  AdAnalysisOptions o = ad_analysis_default_options();
-  o.mass_kg = 65.0;
-  o.height_m = 1.74;
-  o.anthropometry = AD_ANTHRO_PAPER;
-  o.path = AD_KIN_RTS;
+  AdAnalysisOptions o = ml_options(AD_KIN_RTS);
   if (fixed_fc_hz > 0.0) {
     o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
     o.smooth.cutoff_hz = fixed_fc_hz;
@@ -102,11 +99,7 @@ static void test_gaps(const AdVlabTrial *t)
   make_gap(dy, -1, 150, 154);
   make_gap(dy, -1, 250, 280);
   make_gap(dy, 7, 180, 240); /* one hand marker for 60 frames */
-  AdAnalysisOptions o = ad_analysis_default_options();
-  o.mass_kg = 65.0;
-  o.height_m = 1.74;
-  o.anthropometry = AD_ANTHRO_PAPER;
-  o.path = AD_KIN_RTS;
+  AdAnalysisOptions o = ml_options(AD_KIN_RTS);
   AdAnalysis *a = NULL;
   AD_CHECK(ad_analysis_run(&a, st, dy, &o, NULL) == AD_OK);
   if (a) {
@@ -234,6 +227,94 @@ static void test_wide_turn(const AdVlabSubject *s)
   ad_vlab_trial_free(t);
 }
 
+/* Given noise levels (AdSmoothOptions.rts_levels, issue 16: the Monte
+ * Carlo's samples take the nominal's): levels recorded by one run and
+ * given back to a run on the same data reproduce it to the bit, with the
+ * per-frame noise given (qw) and worked out again (qw NULL); levels
+ * recorded on the same motion with 4 mm of noise, given to the 1 mm data,
+ * change its torques (the levels are used, not chosen again) and its
+ * reported cut-offs are theirs; with a fixed cut-off nothing is recorded. */
+static int rts_run(AdAnalysis **a, const AdTrc *st, const AdTrc *dy, AdRtsLevels *lv,
+                   double fixed_fc_hz)
+{
+  AdAnalysisOptions o = ml_options(AD_KIN_RTS);
+  o.smooth.rts_levels = lv;
+  if (fixed_fc_hz > 0.0) {
+    o.smooth.method = AD_SMOOTH_SPLINE_CUTOFF;
+    o.smooth.cutoff_hz = fixed_fc_hz;
+  }
+  return ad_analysis_run(a, st, dy, &o, NULL) == AD_OK;
+}
+
+static double max_torque_diff(const AdAnalysis *x, const AdAnalysis *y)
+{
+  double d = 0.0;
+  for (size_t i = 0; i < x->n_frames * AD_NTORQUE; i++)
+    if (x->valid[i / AD_NTORQUE] != y->valid[i / AD_NTORQUE])
+      return HUGE_VAL;
+    else if (x->valid[i / AD_NTORQUE])
+      d = fmax(d, fabs(x->torque[i] - y->torque[i]));
+  return d;
+}
+
+static void test_given_levels(const AdVlabTrial *t)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, 107);
+  AdTrc *st, *dy, *st4, *dy4;
+  ml_measure(&st, &dy, t, 0.0, 0.001, &rng);
+  ml_measure(&st4, &dy4, t, 0.0, 0.004, &rng);
+  AD_CHECK(st && dy && st4 && dy4);
+  if (!st || !dy || !st4 || !dy4)
+    goto done;
+  size_t n = dy->n_frames;
+  double *qw = malloc(sizeof(double) * 7 * n);
+  AdRtsLevels lv = {0, {0}, {0}, {0}, qw, n}, lv4 = {0, {0}, {0}, {0}, NULL, 0};
+  AdAnalysis *a0 = NULL, *a1 = NULL, *a2 = NULL, *a4 = NULL, *af = NULL;
+  AD_CHECK(qw && rts_run(&a0, st, dy, NULL, 0.0) && rts_run(&a1, st, dy, &lv, 0.0));
+  AD_CHECK(lv.have == 1);
+  if (a0 && a1) /* recording changes nothing */
+    AD_CHECK_MSG(max_torque_diff(a0, a1) == 0.0, "recording: %g N m", max_torque_diff(a0, a1));
+  AD_CHECK(rts_run(&a2, st, dy, &lv, 0.0));
+  if (a0 && a2)
+    AD_CHECK_MSG(max_torque_diff(a0, a2) == 0.0, "given with qw: %g N m", max_torque_diff(a0, a2));
+  ad_analysis_free(a2);
+  a2 = NULL;
+  lv.qw = NULL;
+  AD_CHECK(rts_run(&a2, st, dy, &lv, 0.0));
+  if (a0 && a2)
+    AD_CHECK_MSG(max_torque_diff(a0, a2) == 0.0, "given, qw worked out: %g N m",
+                 max_torque_diff(a0, a2));
+  AD_CHECK(rts_run(&af, st4, dy4, &lv4, 0.0) && lv4.have == 1);
+  ad_analysis_free(af);
+  af = NULL;
+  AD_CHECK(rts_run(&a4, st, dy, &lv4, 0.0));
+  if (a0 && a4) {
+    double lo = HUGE_VAL, hi = 0.0;
+    for (int j = 0; j < 7; j++)
+      lo = fmin(lo, lv4.fc[j]), hi = fmax(hi, lv4.fc[j]);
+    printf("given levels: the 1 mm data's cut-offs %.2f-%.2f Hz, the 4 mm data's %.2f-%.2f Hz, "
+           "torques moved by up to %.3f N m\n",
+           a0->kin->cutoff_min_hz, a0->kin->cutoff_max_hz, lo, hi, max_torque_diff(a0, a4));
+    AD_CHECK(a4->kin->cutoff_min_hz == lo && a4->kin->cutoff_max_hz == hi);
+    AD_CHECK(hi < a0->kin->cutoff_max_hz);
+    AD_CHECK(max_torque_diff(a0, a4) > 1e-3);
+  }
+  AdRtsLevels lvf = {0, {0}, {0}, {0}, NULL, 0};
+  AD_CHECK(rts_run(&af, st, dy, &lvf, 3.0) && lvf.have == 0);
+  ad_analysis_free(a0);
+  ad_analysis_free(a1);
+  ad_analysis_free(a2);
+  ad_analysis_free(a4);
+  ad_analysis_free(af);
+  free(qw);
+done:
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_trc_free(st4);
+  ad_trc_free(dy4);
+}
+
 int main(void)
 {
   AdVlabSubject s;
@@ -255,6 +336,7 @@ int main(void)
     AD_CHECK(!condition("rotation-vector shoulder", a, 0.0, 0.001, 103, 20.0, TQ_PCT, ACC_PCT, 0));
     condition("noise-free", a, 0.0, 0.0, 103, 0.0, 0.05, 0.5, 1);
     test_gaps(a);
+    test_given_levels(a);
   }
   test_wide_turn(&s);
   ad_vlab_trial_free(a);

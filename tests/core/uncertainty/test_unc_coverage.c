@@ -93,6 +93,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
     u.method = method;
     u.seed = 7 + (uint64_t)rep;
     u.sources = AD_UNC_MARKERS | AD_UNC_STATIC;
+    u.rts_nominal_levels = unc_rts_levels(u.rts_nominal_levels);
     AdUncResult *r = NULL;
     if (a)
       AD_CHECK_MSG(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
