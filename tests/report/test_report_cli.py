@@ -66,7 +66,9 @@ check("no analysis: exit 1", rc == 1, f"rc={rc}")
 check("no analysis: says so", "has no analysis yet" in err, err)
 check("no analysis: no file", not os.path.exists(os.path.join(tmp, "none.pdf")))
 
-# Analyse the demo's dynamic trial as tests/cli/test_db_engine.sh does.
+# Analyse the demo's dynamic trial as tests/cli/test_db_engine.sh does, with
+# uncertainty bands as the window's Analyse stores them (8 samples: the
+# report's uncertainty and sensitivity tables, its longest pages; 0.4 s CPU).
 rc, out, err = cli_run("trial", "list", "--session", "1", "--csv")
 rows = [l.split(",") for l in out.strip().splitlines()[1:]]
 static_id = next(r[0] for r in rows if r[2] == "static")
@@ -77,7 +79,7 @@ for tid, name in ((static_id, "s.trc"), (dyn_id, "d.trc")):
 rc, _, err = cli_run("analyse", "--markers", os.path.join(tmp, "d.trc"), "--static",
                      os.path.join(tmp, "s.trc"), "--mass", "62", "--height", "1.66",
                      "--out", os.path.join(tmp, "t.csv"), "--trial", dyn_id,
-                     "--summary", os.path.join(tmp, "summary.json"))
+                     "--summary", os.path.join(tmp, "summary.json"), "--uncertainty", "8")
 assert rc == 0, err
 # The movements the metrics found (analyse --summary): the reach figures are
 # of the fastest one, and the report says which.
@@ -166,6 +168,8 @@ for lang in ("en", "it"):
     if lang == "it":
         # The Italian words are longer; the report keeps the English one's
         # pages (it was 6 against 5: wrapped table cells pushed §4 over).
+        # Only the uncertainty analysis shows it: without its tables the
+        # Italian report was 5 pages before look9's fix as well.
         check("it: as many pages as in English", n == pages_of.get("en"), str(pages_of))
     check(f"{lang}: says it wrote {n} pages", f"({n} " in out, out)
     check(f"{lang}: creator", re.search(r"Creator:\s+ArmDyn", info) is not None, info)
