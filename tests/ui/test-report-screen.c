@@ -142,6 +142,73 @@ static gboolean window_rect(GtkWidget *w, GtkWidget *win, GdkRectangle *r)
   return gtk_widget_translate_coordinates(w, win, 0, 0, &r->x, &r->y);
 }
 
+static gboolean is_mapped_control(GtkWidget *w, gconstpointer data)
+{
+  return (GTK_IS_ENTRY(w) || GTK_IS_BUTTON(w) || GTK_IS_TREE_VIEW(w)) && gtk_widget_get_mapped(w);
+}
+
+/* The first mapped control (entry, button, list) or label text under w
+ * that rn covers, NULL when none. A label's allocation can be the row's
+ * whole width (the patient's name): its text's ink is what is covered. */
+static GtkWidget *covered_by(GtkWidget *w, GtkWidget *win, const GdkRectangle *rn)
+{
+  GdkRectangle r, cut;
+  if (!gtk_widget_get_mapped(w))
+    return NULL;
+  if (GTK_IS_LABEL(w) && *gtk_label_get_text(GTK_LABEL(w)) && window_rect(w, win, &r)) {
+    PangoRectangle ink;
+    int lx, ly, wx, wy;
+    gtk_label_get_layout_offsets(GTK_LABEL(w), &lx, &ly);
+    pango_layout_get_pixel_extents(gtk_label_get_layout(GTK_LABEL(w)), &ink, NULL);
+    /* layout offsets are in the label's window's coordinates */
+    gtk_widget_translate_coordinates(w, win, 0, 0, &wx, &wy);
+    GtkAllocation a;
+    gtk_widget_get_allocation(w, &a);
+    if (!gtk_widget_get_has_window(w))
+      lx -= a.x, ly -= a.y;
+    GdkRectangle t = {wx + lx + ink.x, wy + ly + ink.y, ink.width, ink.height};
+    if (gdk_rectangle_intersect(&t, rn, &cut))
+      return w;
+  } else if (is_mapped_control(w, NULL) && window_rect(w, win, &r) &&
+             gdk_rectangle_intersect(&r, rn, &cut)) {
+    return w;
+  }
+  GtkWidget *found = NULL;
+  if (GTK_IS_CONTAINER(w)) {
+    GList *kids = gtk_container_get_children(GTK_CONTAINER(w));
+    for (GList *l = kids; l && !found; l = l->next)
+      found = covered_by(l->data, win, rn);
+    g_list_free(kids);
+  }
+  return found;
+}
+
+/* On the Patients and Patient levels the notification stays top centre
+ * (look10: at 1366 × 768 and 1600 × 1000 it sits in the free strip between
+ * the search entry and the patient count, and right of the patient's
+ * name): it must cover no control and no text there. */
+static void check_notification_levels(AdWindow *win, GtkWidget *rev, const char *text)
+{
+  const char *levels[] = {"patient", "patients"};
+  for (gsize k = 0; rev && k < G_N_ELEMENTS(levels); k++) {
+    ad_window_go_back(win);
+    ad_window_notify(win, text);
+    ui_test_spin_for(0.5);
+    AD_CHECK_MSG(g_strcmp0(ad_window_get_level(win), levels[k]) == 0, "level %s, want %s",
+                 ad_window_get_level(win), levels[k]);
+    GdkRectangle rn;
+    AD_CHECK(window_rect(rev, GTK_WIDGET(win), &rn) && rn.width > 0 && rn.height > 0);
+    GtkWidget *stack =
+        gtk_widget_get_ancestor(GTK_WIDGET(ad_window_get_patient_list(win)), GTK_TYPE_STACK);
+    GtkWidget *shown = stack ? gtk_stack_get_visible_child(GTK_STACK(stack)) : NULL;
+    AD_CHECK(shown != NULL);
+    GtkWidget *hit = shown ? covered_by(shown, GTK_WIDGET(win), &rn) : NULL;
+    AD_CHECK_MSG(hit == NULL, "%s: the notification %d,%d %dx%d covers a %s '%s'", levels[k],
+                 rn.x, rn.y, rn.width, rn.height, hit ? G_OBJECT_TYPE_NAME(hit) : "",
+                 hit && GTK_IS_LABEL(hit) ? gtk_label_get_text(GTK_LABEL(hit)) : "");
+  }
+}
+
 /* The "Analysis done" notification at 1366 × 768 (look9): it covered the
  * Results screen's Trial selector and the report's first page; it must
  * cover neither, on the Analysis and the Report steps. */
@@ -170,6 +237,7 @@ static void check_notification_place(AdWindow *win, AdSessionPage *page)
                  "step %d: the notification %d,%d %dx%d covers %d,%d %dx%d", (int)steps[k],
                  rn.x, rn.y, rn.width, rn.height, rw.x, rw.y, rw.width, rw.height);
   }
+  check_notification_levels(win, rev, text);
 }
 
 static void test_report_screen(void)
