@@ -22,8 +22,9 @@ only) taken from its videos to a printed report by real clicks and keys
  6. The clicks, keys and wall time of each step are printed, and the
     minutes of the technician's model (3 s a click, 0.5 s a key).
 
-E2E_WHOLE_DEBUG=1 prints every tracking run (ARMDYN_DIG_DEBUG=1: the
-application prints each marker's stop).
+E2E_WHOLE_DEBUG=1 prints every tracking run and every decision of the
+technician (each click's stored point, each review), so that two runs can
+be diffed (ARMDYN_DIG_DEBUG=1: the application prints each marker's stop).
 usage: e2e-whole.py ARMDYN ARMDYN_CLI DB_PROBE   (exit 77 = skipped)
 """
 import csv

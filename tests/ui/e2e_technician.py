@@ -26,11 +26,17 @@ virtual lab's truth + 0.5 px noise).
 The window is read through a few accessible nodes found once (the frame
 label, the "N points saved" label, Track Forward, the end-of-run banner,
 the marker rows), and the store through `db-probe cells` once per run and
-where a review may have changed more than its own cell: walking the whole
-window's tree at every poll (findChildren) took most of a tracking run's
-time under load.
+once after each click, Ctrl+Z, H and review: walking the whole window's
+tree at every poll (findChildren) took most of a tracking run's time under
+load. The technician decides from the store only, as the bench's does:
+the "N points saved" count, read through AT-SPI, can lag one edit behind
+(a skipped snap check, a still run missed by U). That an edit was stored
+is seen from the store's files (WAL: each commit changes the -wal file),
+which costs no process; the count is only checked against the store after
+each run.
 """
 import math
+import os
 import re
 import time
 
@@ -118,6 +124,11 @@ class Technician:
         self.job_s = 0.0  # wall time from a key to the end of the job it started
 
     # ------------------------------------------------------------ the window
+    def log(self, text):
+        """E2E_WHOLE_DEBUG=1: each decision printed (two runs diffed)."""
+        if self.debug:
+            print("  " + text, flush=True)
+
     def key(self, *names):
         if names:
             xdo("key", *names)
@@ -130,6 +141,22 @@ class Technician:
 
     def saved(self):
         return self.saved_label.name
+
+    def mark(self):
+        """The store's files' (mtime, size): a committed edit changes them
+        (WAL); db-probe's reads do not."""
+        out = []
+        for path in (self.db, self.db + "-wal"):
+            try:
+                st = os.stat(path)
+                out.append((st.st_mtime_ns, st.st_size))
+            except OSError:
+                out.append(None)
+        return tuple(out)
+
+    def written(self, mark):
+        """Some edit was stored since mark() gave `mark`."""
+        return self.mark() != mark
 
     def banner(self):
         """The "Tracking finished …" banner's text, or None while hidden."""
@@ -146,20 +173,26 @@ class Technician:
     def idle(self):
         return self.track.sensitive
 
-    def wait_job(self, done, what, started=lambda: False, quiet=0.6, seconds=180):
+    def wait_job(self, done, what, started=lambda: False, quiet=0.6, seconds=180, settle=0.0):
         """After a key: until done() holds with no job running (Track Forward
-        sensitive again). A job seen running (or started() seen) that ended
-        without done() (H that carried nothing) counts as done once the
-        window stayed idle 0.3 s; a key whose job could not be seen to start
-        (it changed nothing the test reads) after `quiet` s."""
+        sensitive again), and the window stayed idle `settle` s more (Enter
+        stores its accepted point before its still run's job starts, and
+        the job's busy state, read through AT-SPI, can arrive after the
+        store shows that point). A job seen running (or started() seen)
+        that ended without done() (H that carried nothing) counts as done
+        once the window stayed idle 0.3 s; a key whose job could not be
+        seen to start (it changed nothing the test reads) after `quiet` s."""
         t0 = time.time()
-        seen, idle_since = False, t0
+        seen, idle_since, done_at = False, t0, None
         while time.time() - t0 < seconds:
             idle = e2e.try_value(self.idle)
             now = time.time()
             if idle is False or e2e.try_value(started):
-                seen, idle_since = True, now
-            if idle and (e2e.try_value(done) or now - idle_since > (0.3 if seen else quiet)):
+                seen, idle_since, done_at = True, now, None
+            if idle and done_at is None and e2e.try_value(done):
+                done_at = now
+            if idle and (done_at is not None and now - done_at >= settle or
+                         now - idle_since > (0.3 if seen else quiet)):
                 self.job_s += time.time() - t0
                 return
             time.sleep(0.03)
@@ -212,10 +245,16 @@ class Technician:
     def place(self, c, k, f, r):
         """The reference r of (c, k, f) clicked; waits until the store has it."""
         got = self.click(c, k, f, r, False)
-        if math.hypot(got[0] - r[0], got[1] - r[1]) > SNAPPED_PX:
+        d = math.hypot(got[0] - r[0], got[1] - r[1])
+        self.log("click (%d, %d, %d) at (%.2f, %.2f): stored (%.2f, %.2f), %.2f px%s"
+                 % (c, k, f, r[0], r[1], got[0], got[1], d, ", undone" if d > SNAPPED_PX else ""))
+        if d > SNAPPED_PX:
             # The point jumped onto another ball (the snap): undone, and
             # Shift+click, which places it where clicked.
+            mark = self.mark()
             self.key("ctrl+z")
+            wait_for(lambda: self.written(mark), "Ctrl+Z of the snapped click stored", 10,
+                     give_up=False)
             wait_for(lambda: self.stored(c, k, f) is None, "Ctrl+Z of the snapped click", 10)
             self.select_marker(k)  # the click had moved on to the next marker
             self.click(c, k, f, r, True)
@@ -228,22 +267,23 @@ class Technician:
         before this click was stored (the store then did not have the point
         yet, and the snap check of place() was skipped: SHO of the static
         trial stored 280.95 in one run, Shift+clicked at 282.86 in another)."""
-        before = self.saved()
+        mark = self.mark()
         self.mouse_to(c, r[0], r[1])
         if shift:  # Shift is not counted as a key
             xdo("keydown", "shift", "click", "1", "keyup", "shift")
         else:
             xdo("click", "1")
         self.counts["clicks"] += 1
-        # the count first (cheap to read), then the store
-        wait_for(lambda: self.saved() != before, "(%d, %d, %d) saved" % (c, k, f), 5,
+        # the store's files first (no process), then the store
+        wait_for(lambda: self.written(mark), "(%d, %d, %d) saved" % (c, k, f), 5,
                  give_up=False)
         return wait_for(lambda: self.stored(c, k, f), "(%d, %d, %d) in the store" % (c, k, f), 15)
 
     def hold(self):
-        before = self.saved()
+        """H, until its job ended (its still runs are stored when it ends)."""
+        mark = self.mark()
         self.key("h")
-        self.wait_job(lambda: self.saved() != before, "H", quiet=1.0)
+        self.wait_job(lambda: self.written(mark), "H", quiet=1.0)
 
     def click_gaps(self, pts, f):
         """Every visible marker without a position in frame f clicked, then H.
@@ -281,9 +321,9 @@ class Technician:
     # ------------------------------------------------------------ the rules
     def review(self, pts, unsure):
         """Every position to review, U from one to the next (Enter, or clicks
-        and H); returns the cells after them. The store is read again only
-        where the saved count says that more than the reviewed cells changed
-        (a still run carried, H), or after O."""
+        and H); returns the cells after them. The store is read again after
+        each (one db-probe call): Enter's and H's still runs carry points
+        and positions to review the test cannot foresee."""
         while unsure:
             cur = self.frame()
             frames = sorted({f for (_, _, f) in unsure})
@@ -297,19 +337,19 @@ class Technician:
             off = [c for c in cams if hidden(ref[c]) or
                    math.hypot(unsure[(c, k, target)][0] - ref[c][0],
                               unsure[(c, k, target)][1] - ref[c][1]) >= NEAR_PX]
-            n0 = self.count()
+            self.log("review frame %d marker %d from frame %d: %s" % (
+                target + 1, k, cur + 1, "Enter" if not off else
+                " ".join("camera %d %s" % (c + 1, "removed" if hidden(ref[c]) else "clicked")
+                         for c in off)))
             if not off:
                 # U and Enter in one go (the window takes them in order).
-                before = self.saved()
+                mark = self.mark()
                 self.key("u", "Return")
-                self.wait_job(lambda: self.saved() != before, "Enter at frame %d" % (target + 1))
+                self.wait_job(lambda: self.written(mark), "Enter at frame %d" % (target + 1),
+                              settle=0.1)
                 if self.frame() != target:
                     fail("U from frame %d went to frame %d, not %d"
                          % (cur + 1, self.frame() + 1, target + 1))
-                for c in cams:
-                    u, v = unsure.pop((c, k, target))
-                    pts[(c, k, target)] = (u, v, "tracked", False)
-                done = cams
             else:
                 self.key("u")
                 wait_for(lambda: self.frame() == target, "U to frame %d" % (target + 1), 10)
@@ -319,16 +359,14 @@ class Technician:
                         self.remove(c, k, target, uv)
                     else:
                         self.place(c, k, target, ref[c])
-                        pts[(c, k, target)] = (ref[c][0], ref[c][1], "manual", False)
                 if any(not hidden(ref[c]) for c in off):
                     self.hold()
-                done = [c for c in off if not hidden(ref[c])]
-            # After clicks and H the store is read again whatever the count
-            # says: read through AT-SPI it can lag behind the hold (a still
-            # run over a later position to review, then U went past it).
-            if off or self.count() != n0 + len(done) or len(done) < len(cams):
-                pts, unsure = cells(self.probe, self.db, self.trial)
-                self.rereads += 1
+            # The store, not the saved count (read through AT-SPI it can lag
+            # behind a hold: a still run over a later position to review,
+            # then U went past it).
+            pts, unsure = cells(self.probe, self.db, self.trial)
+            self.rereads += 1
+            self.log("  %d points, %d to review" % (len(pts), len(unsure)))
         return pts, unsure
 
     def count(self):
@@ -342,7 +380,9 @@ class Technician:
         while time.time() < deadline:
             self.track_forward(start)
             pts, unsure = cells(self.probe, self.db, self.trial)
-            if self.count() != len(pts):
+            # (the count read through AT-SPI may lag a moment behind the store)
+            if not wait_for(lambda: self.count() == len(pts), "the saved count", 5,
+                            give_up=False):
                 fail("the digitiser says \"%s\", the store holds %d points"
                      % (self.saved(), len(pts)))
             if unsure:
