@@ -138,13 +138,19 @@ lane_other() {
   # rts), and core-unc-coverage-2d random 7 at 1 px only (of 0.5 and 1 px; 74 s
   # of ASan CPU for that one): the same code paths; the normal build above
   # checks the whole lists.
+  # The media matrices (suite whole-matrix: core-media-matrix, 56 files,
+  # 182 s under ASan, and core-media-opengop-all) are left to the normal
+  # build; here the matrix's files that each led to a fix run one by one
+  # (suite slow-part, core-media-other-*), and core-media-opengop its quick
+  # part: the same code of ours, most of the matrix's time being libav's
+  # own decoding, which ASan does not instrument.
   # The media tests read each file's frames in 4 of their 6 orders (each read
   # path once, ARMDYN_MEDIA_QUICK_READS; core-media-matrix: 61 -> 50 s CPU
   # in the normal build, most of it in libav, which ASan does not see).
   if [ $asan_built = 1 ]; then
     ARMDYN_MEDIA_QUICK_READS=1 ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options \
       run_suite sanitizers build-asan \
-      --no-suite ui --no-suite slow-part --no-suite quick-sanitizers --num-processes 2 \
+      --no-suite ui --no-suite whole-matrix --no-suite quick-sanitizers --num-processes 2 \
       --wrap "$low" || rc=1
     # The tracker's scene matrices (suite quick-sanitizers: core-track-tracker,
     # tracker_pair, _joint, _confirm; 168 s of ASan CPU, the stage's largest)

@@ -22,14 +22,18 @@ media_opengop = executable('test-core-media-opengop', 'test_media_opengop.c',
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
 test('core-media-opengop', media_opengop, args: ['quick'], suite: 'core', env: test_env,
   timeout: 120)
-test('core-media-opengop-all', media_opengop, suite: ['core', 'slow'], env: test_env,
+test('core-media-opengop-all', media_opengop, suite: ['core', 'slow', 'whole-matrix'], env: test_env,
   timeout: 600)
 # Conformance matrix: files made by ffmpeg's other encoders and muxers
 # (HEVC, VP8/9, AV1, ProRes, DNxHR, FFV1, … phone MOVs, VFR, extra streams).
 media_matrix = executable('test-core-media-matrix', 'test_media_matrix.c', 'media_matrix_cases.c',
   include_directories: [test_inc, include_directories('../../../core/src/media')],
   link_with: media_test_util, dependencies: media_dep, c_args: media_test_args)
-test('core-media-matrix', media_matrix, suite: ['core', 'slow'], env: test_env, timeout: 900)
+# suite whole-matrix: the whole matrices, run in the normal build; the
+# sanitizer build runs the slow-part files below instead (libav's own
+# decoding, most of the matrix's time, is not instrumented by ASan)
+test('core-media-matrix', media_matrix, suite: ['core', 'slow', 'whole-matrix'], env: test_env,
+  timeout: 900)
 # one file of the matrix per fix it led to, in the core suite (and valgrind);
 # suite slow-part: the same program on the same file as core-media-matrix,
 # so scripts/test.sh runs them only where the slow suite does not run
