@@ -192,6 +192,23 @@ static int reference(double *xs, const RtsMeas *z, size_t n, const double q[Z],
 static const double q[Z] = {1e-6, 3e-6, 1e-5, 2e-7, 5e-6, 1e-6, 4e-6};
 static const double sc[Z] = {1e-6, 2e-6, 1e-6, 0.5e-6, 1e-6, 3e-6, 1e-6};
 
+/* Per derivative a, the largest difference of xs from the reference xr over
+ * frames first..last, relative to the reference's largest value: ≤ 1e-7. */
+static void check_against_reference(const double *xs, const double *xr, size_t first,
+                                    size_t last, const char *what)
+{
+  for (int a = 0; a < B; a++) {
+    double dmax = 0.0, vmax = 0.0;
+    for (size_t f = first; f <= last; f++)
+      for (int j = 0; j < Z; j++) {
+        dmax = fmax(dmax, fabs(xs[f * N + a * Z + j] - xr[f * N + a * Z + j]));
+        vmax = fmax(vmax, fabs(xr[f * N + a * Z + j]));
+      }
+    printf("%sderivative %d: largest difference %.3g of %.3g\n", what, a, dmax, vmax);
+    AD_CHECK_MSG(dmax <= 1e-7 * vmax, "%sderivative %d: %g > 1e-7 x %g", what, a, dmax, vmax);
+  }
+}
+
 static void test_against_textbook(void)
 {
   enum { NF = 300 };
@@ -216,17 +233,7 @@ static void test_against_textbook(void)
   AD_CHECK(rts_filter_smooth(xs, &first, &last, z, NF, q, sc, RTS_SEG) == 1);
   AD_CHECK(first == 4 && last == NF - 4);
   AD_CHECK(reference(xr, z, NF, q, NULL, sc) == 1);
-  /* per derivative a, the largest difference relative to the largest value */
-  for (int a = 0; a < B; a++) {
-    double dmax = 0.0, vmax = 0.0;
-    for (size_t f = first; f <= last; f++)
-      for (int j = 0; j < Z; j++) {
-        dmax = fmax(dmax, fabs(xs[f * N + a * Z + j] - xr[f * N + a * Z + j]));
-        vmax = fmax(vmax, fabs(xr[f * N + a * Z + j]));
-      }
-    printf("derivative %d: largest difference %.3g of %.3g\n", a, dmax, vmax);
-    AD_CHECK_MSG(dmax <= 1e-7 * vmax, "derivative %d: %g > 1e-7 x %g", a, dmax, vmax);
-  }
+  check_against_reference(xs, xr, first, last, "");
   free(z);
   free(xs);
   free(xr);
@@ -298,17 +305,7 @@ static void test_time_varying(void)
   AD_CHECK(rts_filter_smooth_tv(xs, &first, &last, z, NF, q, qw, sc, RTS_SEG) == 1);
   AD_CHECK(first == 1 && last == NF - 2);
   AD_CHECK(reference(xr, z, NF, q, qw, sc) == 1);
-  for (int a = 0; a < B; a++) {
-    double dmax = 0.0, vmax = 0.0;
-    for (size_t f = first; f <= last; f++)
-      for (int j = 0; j < Z; j++) {
-        dmax = fmax(dmax, fabs(xs[f * N + a * Z + j] - xr[f * N + a * Z + j]));
-        vmax = fmax(vmax, fabs(xr[f * N + a * Z + j]));
-      }
-    printf("per-frame Q, derivative %d: largest difference %.3g of %.3g\n", a, dmax, vmax);
-    AD_CHECK_MSG(dmax <= 1e-7 * vmax, "per-frame Q, derivative %d: %g > 1e-7 x %g", a, dmax,
-                 vmax);
-  }
+  check_against_reference(xs, xr, first, last, "per-frame Q, ");
   /* The burst must matter: the smoothed states differ from those of one
    * level (else the test above could pass with qw ignored). */
   AD_CHECK(rts_filter_smooth(xr, &first, &last, z, NF, q, sc, RTS_SEG) == 1);
