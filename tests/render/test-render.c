@@ -729,6 +729,36 @@ static void test_workspace(void)
  * two up, one spacing for both (the old code kept, of the up axis' 20 cm
  * ticks, only those on the common 50 cm step: the 0 alone). Grid lines
  * are the renderer's 0.9 grey, counted per third of the width. */
+
+/* A pixel of the workspace plot's grid (its light grey, ±3). */
+static int grid_px(const unsigned char *px, int stride, int x, int y)
+{
+  return abs(px[y * stride + 4 * x] - 230) <= 3 && abs(px[y * stride + 4 * x + 1] - 230) <= 3;
+}
+
+/* The grid lines among lines l0..l1−1 (rows when rows, else columns): those
+ * with a run of 20 grid pixels along s0..s1−1; the first and last of them. */
+static int grid_lines(const unsigned char *px, int stride, int l0, int l1, int s0, int s1,
+                      int rows, int *first, int *last)
+{
+  int n = 0;
+  *first = *last = -1;
+  for (int l = l0; l < l1; l++) {
+    int run = 0, best = 0;
+    for (int t = s0; t < s1; t++) {
+      run = grid_px(px, stride, rows ? t : l, rows ? l : t) ? run + 1 : 0;
+      best = best > run ? best : run;
+    }
+    if (best >= 20) {
+      n++;
+      if (*first < 0)
+        *first = l;
+      *last = l;
+    }
+  }
+  return n;
+}
+
 static void test_workspace_grid(void)
 {
   enum { N = 240, WW = 499, WH = 168 };
@@ -762,33 +792,11 @@ static void test_workspace_grid(void)
   cairo_surface_flush(s);
   const unsigned char *px = cairo_image_surface_get_data(s);
   int stride = cairo_image_surface_get_stride(s);
-#define GRID(x, y) (abs(px[(y) * stride + 4 * (x)] - 230) <= 3 && \
-                    abs(px[(y) * stride + 4 * (x) + 1] - 230) <= 3)
   for (int third = 0; third < 3; third++) {
     int x0 = third * WW / 3, x1 = (third + 1) * WW / 3;
-    int across = 0, up = 0, first_a = -1, last_a = -1, first_u = -1, last_u = -1;
-    for (int y = 0; y < WH; y++) { /* a row with a run of 20 grid pixels */
-      int run = 0, best = 0;
-      for (int x = x0; x < x1; x++)
-        run = GRID(x, y) ? run + 1 : 0, best = best > run ? best : run;
-      if (best >= 20) {
-        across++;
-        if (first_a < 0)
-          first_a = y;
-        last_a = y;
-      }
-    }
-    for (int x = x0; x < x1; x++) {
-      int run = 0, best = 0;
-      for (int y = 0; y < WH; y++)
-        run = GRID(x, y) ? run + 1 : 0, best = best > run ? best : run;
-      if (best >= 20) {
-        up++;
-        if (first_u < 0)
-          first_u = x;
-        last_u = x;
-      }
-    }
+    int first_a, last_a, first_u, last_u;
+    int across = grid_lines(px, stride, 0, WH, x0, x1, 1, &first_a, &last_a);
+    int up = grid_lines(px, stride, x0, x1, 0, WH, 0, &first_u, &last_u);
     printf("# workspace grid, panel %d: %d lines across, %d up\n", third, across, up);
     AD_CHECK_MSG(across >= 2 && up >= 2, "panel %d: %d grid lines across, %d up", third, across,
                  up);
@@ -797,7 +805,6 @@ static void test_workspace_grid(void)
       AD_CHECK_MSG(fabs(da - du) <= 1.0, "panel %d: grid %.1f px across, %.1f up", third, da, du);
     }
   }
-#undef GRID
   cairo_surface_destroy(s);
 }
 
