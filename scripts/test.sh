@@ -44,16 +44,30 @@ run_suite() { # name builddir [meson test args]
 mkdir -p "$top/build-logs"
 rm -f "$top/build-logs/"*.json "$top/build-logs/"lane-*.log
 
-# Both trees are built first (the benchmarks too, in the normal tree only,
-# so that they keep compiling with -Werror).
+# The normal tree is built first (the benchmarks too, in the normal tree only,
+# so that they keep compiling with -Werror); the sanitizer tree is built in
+# the background while the normal tree's tests run (at their low priority:
+# scripts/ci-background.sh), and the sanitizer stages wait for it
+# (asan_ready). The build is CPU-bound, the test stages are not always (the
+# UI tests wait for the window, a stage's last test runs alone): the build
+# fills those gaps instead of running before them.
 built=1
 if ! "$top/scripts/build.sh" build -Dwerror=true || ! ninja -C build ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"} benchmarks; then
   echo "build failed"; status=1; built=0
 fi
-asan_built=1
-if ! "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true; then
-  echo "sanitizer build failed"; status=1; asan_built=0
-fi
+low=$top/scripts/ci-background.sh
+rm -f "$top/build-logs/build-asan.rc"
+# (setsid: in a session of its own, so that ci-background.sh lowers the
+# priority of the build's session, not that of this script, Xvfb included.)
+( setsid -w "$low" "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
+    >"$top/build-logs/build-asan.log" 2>&1
+  echo $? >"$top/build-logs/build-asan.rc.tmp" && mv "$top/build-logs/build-asan.rc.tmp" "$top/build-logs/build-asan.rc" ) &
+asan_build_pid=$!
+# asan_ready: waits for the sanitizer tree's build; true if it built.
+asan_ready() {
+  while [ ! -f "$top/build-logs/build-asan.rc" ]; do sleep 2; done
+  [ "$(cat "$top/build-logs/build-asan.rc")" = 0 ]
+}
 # GTK and fontconfig keep caches for the life of the process: leaks are
 # checked by valgrind on the core instead.
 asan_options=detect_leaks=0:abort_on_error=1
@@ -66,23 +80,24 @@ export top
 # `meson test` runs each of them alone and leaves the second core idle for
 # half of the run; here the other lane (core, db, cli, render of both
 # trees, then the core under valgrind) fills it.
-# Lane 1: the ui suite of both trees (under Xvfb, a D-Bus session of its
-# own), then the fuzzers. (xvfb-run is a dash script: dash drops exported
+# Lane 1: the ui suite of the normal tree (under Xvfb, a D-Bus session of
+# its own), the fuzzers, then the ui suite of the sanitizer tree. (xvfb-run is a dash script: dash drops exported
 # bash functions, so run_suite goes in the command itself.)
 lane_ui() {
   local rc=0 x=(dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" bash -c)
   if [ $built = 1 ]; then
     "${x[@]}" "$(declare -f run_suite); run_suite ui-normal build --suite ui --num-processes 2" || rc=1
   fi
-  if [ $asan_built = 1 ]; then
+  # formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
+  # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
+  # `scripts/fuzz.sh long`. (Before the sanitizer stage: it needs no
+  # sanitizer tree.)
+  echo "=== fuzz"
+  "$top/scripts/fuzz.sh" ci 8 || rc=1
+  if asan_ready; then
     ASAN_OPTIONS=$asan_options \
       "${x[@]}" "$(declare -f run_suite); run_suite ui-sanitizers build-asan --suite ui --num-processes 2" || rc=1
   fi
-  # formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
-  # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
-  # `scripts/fuzz.sh long`.
-  echo "=== fuzz"
-  "$top/scripts/fuzz.sh" ci 8 || rc=1
   return $rc
 }
 # Lane 2: every other suite, two tests at a time (no display: they need
@@ -90,7 +105,6 @@ lane_ui() {
 # tests, which mostly wait for the window, get the CPU as soon as they ask:
 # measured on the machine at load 7, six UI tests took 101 s alone, 112 s
 # beside this lane, 161 s beside it with plain nice.
-low=$top/scripts/ci-background.sh
 # Valgrind 3.19 refuses RDTSCP where the CPU's CPUID does not list it (some
 # virtual machines hide it while the instruction still runs natively), and
 # Debian's libavcodec loads libhwy (through libjxl), whose start-up runs it:
@@ -131,23 +145,37 @@ lane_other() {
   if [ $built = 1 ]; then
     run_suite normal build --no-suite ui --no-suite slow-part --num-processes 2 --wrap "$low" || rc=1
   fi
+  # The tracker's full matrix and the accuracy comparison (suite slow) take
+  # many minutes under valgrind: they run in the normal build above (the
+  # sanitizers below: the short scenes); here the tracker runs its short scene.
+  if [ $built = 1 ]; then
+    local only=()
+    valgrind_libav_probe build only || rc=1
+    ARMDYN_TRACK_QUICK=1 timeout_multiplier=20 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
+      --wrap "$low valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
+      "${only[@]}" || rc=1
+  fi
   # Under the sanitizers the bands' coverage matrix (core-unc-coverage, 8
   # conditions for the consistent kinematics, 4 for rts, the lane's longest
   # test: 250 s there) runs one condition, random 7 at 1 mm (calibrated on
   # both paths; about the CPU of the lift's two consistent conditions with
-  # rts), and core-unc-coverage-2d random 7 at 1 px only (of 0.5 and 1 px; 74 s
-  # of ASan CPU for that one): the same code paths; the normal build above
-  # checks the whole lists.
-  # The media matrices (suite whole-matrix: core-media-matrix, 56 files,
-  # 182 s under ASan, and core-media-opengop-all) are left to the normal
-  # build; here the matrix's files that each led to a fix run one by one
+  # rts): the same code paths; the normal build above checks the whole lists.
+  # Suite whole-matrix runs in the normal build only: the media matrices
+  # (core-media-matrix, 56 files, 182 s under ASan, and
+  # core-media-opengop-all), the pixel input's coverage matrix
+  # (core-unc-coverage-2d, 96 s; db-analysis-bands runs the same Monte Carlo
+  # on clicked pixels here) and other systems' marker files through the CLI
+  # (cli-conformance-markers, 41 s; their readers read them here in
+  # core-io-c3d_conformance, and all of them under the fuzzers). Here the matrix's files that each led to a fix run one by one
   # (suite slow-part, core-media-other-*), and core-media-opengop its quick
   # part: the same code of ours, most of the matrix's time being libav's
   # own decoding, which ASan does not instrument.
   # The media tests read each file's frames in 4 of their 6 orders (each read
   # path once, ARMDYN_MEDIA_QUICK_READS; core-media-matrix: 61 -> 50 s CPU
   # in the normal build, most of it in libav, which ASan does not see).
-  if [ $asan_built = 1 ]; then
+  # (After the valgrind stage, which needs only the normal tree: the
+  # sanitizer tree is built meanwhile.)
+  if asan_ready; then
     ARMDYN_MEDIA_QUICK_READS=1 ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options \
       run_suite sanitizers build-asan \
       --no-suite ui --no-suite whole-matrix --no-suite quick-sanitizers --num-processes 2 \
@@ -159,16 +187,6 @@ lane_other() {
     ARMDYN_TRACK_QUICK=1 ASAN_OPTIONS=$asan_options run_suite quick-sanitizers build-asan \
       --suite quick-sanitizers --num-processes 2 --wrap "$low" || rc=1
   fi
-  # The tracker's full matrix and the accuracy comparison (suite slow) take
-  # many minutes under valgrind: they run in the normal build above (the
-  # sanitizers: the short scenes); here the tracker runs its short scene.
-  if [ $built = 1 ]; then
-    local only=()
-    valgrind_libav_probe build only || rc=1
-    ARMDYN_TRACK_QUICK=1 timeout_multiplier=20 run_suite valgrind build --suite core --no-suite slow --num-processes 2 \
-      --wrap "$low valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
-      "${only[@]}" || rc=1
-  fi
   return $rc
 }
 lane_ui >"$top/build-logs/lane-ui.log" 2>&1 &
@@ -177,6 +195,10 @@ lane_other >"$top/build-logs/lane-other.log" 2>&1 &
 other_pid=$!
 wait $ui_pid || status=1
 wait $other_pid || status=1
+wait $asan_build_pid
+echo "=== sanitizer build (build-asan)"
+cat "$top/build-logs/build-asan.log"
+asan_ready || { echo "sanitizer build failed"; status=1; }
 cat "$top/build-logs/lane-other.log" "$top/build-logs/lane-ui.log"
 
 python3 - "$top/build-logs" "$status" <<'PY'

@@ -11,10 +11,14 @@ test('core-unc-basics',
   executable('test-core-unc-basics', 'test_unc_basics.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
   suite: 'core', env: test_env)
+# The pixel input's coverage matrix (suite whole-matrix: run in the normal
+# build only; under the sanitizers db-analysis-bands runs the same Monte
+# Carlo on the demo store's clicked pixels, 2 cameras, in a quarter of its
+# 96 s of ASan time).
 test('core-unc-coverage-2d',
   executable('test-core-unc-coverage-2d', 'test_unc_2d.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
-  suite: ['core', 'slow'], env: test_env, timeout: 300)
+  suite: ['core', 'slow', 'whole-matrix'], env: test_env, timeout: 300)
 test('core-unc-linear-held',
   executable('test-core-unc-linear-held', 'test_unc_linear_held.c',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
