@@ -165,8 +165,8 @@ lane_other() {
   # core-media-opengop-all), the pixel input's coverage matrix
   # (core-unc-coverage-2d, 96 s; db-analysis-bands runs the same Monte Carlo
   # on clicked pixels here) and other systems' marker files through the CLI
-  # (cli-conformance-markers, 41 s; their readers read them here in
-  # core-io-c3d_conformance, and all of them under the fuzzers). Here the matrix's files that each led to a fix run one by one
+  # (cli-conformance-markers, 41 s; their readers read them whole here in
+  # core-io-c3d_conformance and core-io-trc_conformance). Here the matrix's files that each led to a fix run one by one
   # (suite slow-part, core-media-other-*), and core-media-opengop its quick
   # part: the same code of ours, most of the matrix's time being libav's
   # own decoding, which ASan does not instrument.

@@ -32,10 +32,9 @@ test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli
 test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 120)
 # other systems' C3D/TRC files (BTKData) through convert and trial import
-# (suite whole-matrix: the normal build only; under the sanitizers the same
-# readers read the same C3D files in core-io-c3d_conformance, and every
-# conformance C3D and TRC file is a seed of the fuzzers, which run them all
-# first under ASan + UBSan)
+# (suite whole-matrix: the normal build only; under the sanitizers and
+# valgrind the same readers read the same files whole in
+# core-io-c3d_conformance and core-io-trc_conformance)
 test('cli-conformance-markers', python3, args: [files('test_conformance_markers.py'),
     armdyn_cli], suite: ['cli', 'slow', 'whole-matrix'], env: test_env, timeout: 300)
 # a phone's rotation tag: video info, video frame and track in the stored orientation

@@ -10,8 +10,8 @@ test('core-io-kinematics-csv',
   executable('test-core-io-kinematics-csv', 'test_kinematics_csv.c',
     include_directories: test_inc, dependencies: core_dep),
   suite: 'core', env: test_env)
-# formats (#15): C3D conformance (BTKData), round trips and broken files
-foreach name : ['c3d_conformance', 'c3d_roundtrip', 'markers', 'mot']
+# formats (#15): C3D and TRC conformance (BTKData), round trips and broken files
+foreach name : ['c3d_conformance', 'trc_conformance', 'c3d_roundtrip', 'markers', 'mot']
   test('core-io-' + name.underscorify(),
     executable('test-core-io-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep),
