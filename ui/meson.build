@@ -105,6 +105,7 @@ ui_resources_lib = static_library('armdyn-ui-resources', ui_resources,
   install: false)
 
 ui_lib = static_library('armdyn-ui', ui_sources, ui_resources[1],
+  c_pch: 'pch/ui-pch.h',
   include_directories: [config_inc, include_directories('shell', 'widgets', 'results', 'calibration', 'trials', 'digitiser', ui_screen_inc)],
   c_args: ['-DG_LOG_DOMAIN="armdyn"',
            '-DGLIB_VERSION_MIN_REQUIRED=GLIB_VERSION_2_74',
