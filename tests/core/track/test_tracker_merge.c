@@ -10,9 +10,11 @@
  * both markers UNCERTAIN, SHARED, at the merged centroid up to d/2 off,
  * where the digitiser stops them); no TRACKED position more than 3 px off
  * in any pass, nor in true crossings (d_min 0–1 px, one marker in front of
- * the other). */
+ * the other). ARMDYN_TRACK_QUICK=1 (valgrind): the matrix's corners at the
+ * highest noise and tilt (4 passes) and the crossings at one speed. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "armdyn/rng.h"
@@ -80,11 +82,14 @@ int main(void)
   const double speeds[] = {0.8, 1.2, 1.6};
   const double noises[] = {0.0, 2.0, 4.0};
   const double tilts[] = {0.0, 0.05};
+  const int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
   int cases = 0, good = 0, n_bad_total = 0, n_total = 0;
   for (size_t a = 0; a < 4; a++)
     for (size_t b = 0; b < 3; b++)
       for (size_t c = 0; c < 3; c++)
         for (size_t d = 0; d < 2; d++) {
+          if (quick && ((a != 0 && a != 3) || b == 1 || c != 2 || d != 1))
+            continue;
           int ok, merged, bad;
           double worst;
           int off = run(dmins[a], speeds[b], noises[c], tilts[d], &ok, &merged, &worst, &bad);
@@ -111,7 +116,7 @@ int main(void)
   /* True crossings: no confident wrong position. */
   int off_total = 0;
   for (int k = 0; k < 2; k++)
-    for (size_t b = 0; b < 3; b++) {
+    for (size_t b = quick ? 2 : 0; b < 3; b++) {
       int ok, merged, bad;
       double worst;
       int off = run(k * 1.0, speeds[b], 2.0, 0.0, &ok, &merged, &worst, &bad);

@@ -21,9 +21,13 @@
  *    never makes C TRACKED (and no marker is TRACKED > 3 px off);
  *  - without the cluster C is STOPPED and never found again (what the
  *    first bar owes to the cluster's re-acquisition); with relock_frames 0
- *    it is never SEARCHING nor RELOCKED. */
+ *    it is never SEARCHING nor RELOCKED.
+ * ARMDYN_TRACK_QUICK=1 (valgrind): the matrix's passes hidden 6 and 40
+ * frames, turning, noise 4, both directions (4 of 24: a re-lock with and
+ * without SEARCHING each way); the other checks whole. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "armdyn/rng.h"
 #include "armdyn/track.h"
@@ -151,11 +155,14 @@ static void test_matrix(void)
 {
   const int hidden[] = {6, 15, 40};
   const double turn[] = {0.0, 0.012}, noise[] = {0.0, 4.0};
+  const int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
   int passes = 0, back_all = 0, after = 0, good = 0, worst_delay = 0;
   for (int h = 0; h < 3; h++)
     for (int a = 0; a < 2; a++)
       for (int z = 0; z < 2; z++)
         for (int dir = -1; dir <= 1; dir += 2) {
+          if (quick && (h == 1 || a == 0 || z == 0))
+            continue;
           Case c = {hidden[h], turn[a], noise[z], dir, 0, 1, 4};
           Result r = run(&c);
           passes++;
