@@ -202,9 +202,12 @@ if system_python.found()
 endif
 # The same in Italian (screenshot calibration-it.png), and on the real
 # Italian locale it_IT.UTF-8 (decimal comma in LC_NUMERIC; skips when the
-# locale is not generated).
+# locale is not generated). Under the sanitizers the it_IT run only (the
+# same Italian messages and the same code, on the comma locale as well;
+# scripts/deps.sh generates it): the plain Italian one repeats it.
+ui_italian_runs = get_option('b_sanitize') == 'none' ? ['it', 'it_IT'] : ['it_IT']
 if system_python.found()
-  foreach lang : ['it', 'it_IT']
+  foreach lang : ui_italian_runs
     test('e2e-calibration-' + lang, system_python,
       args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
              meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv', lang],
@@ -217,7 +220,7 @@ endif
 
 # The Analyse button: the demo session to a stored analysis equal to the CLI chain's.
 if system_python.found()
-  foreach lang : ['', 'it', 'it_IT']
+  foreach lang : [''] + ui_italian_runs
     test(lang == '' ? 'e2e-analyse' : 'e2e-analyse-' + lang, system_python,
       args: [files('e2e-analyse.py'), armdyn_gui, armdyn_cli, db_probe] + (lang == '' ? [] : [lang]),
       env: ui_test_env,
