@@ -7,3 +7,11 @@ report_test_env.set('ARMDYN_LOCALEDIR', meson.project_build_root() / 'po')
 test('cli-report', find_program('python3'),
   args: [files('test_report_cli.py'), armdyn_cli, meson.project_source_root()],
   env: report_test_env, suite: 'cli', timeout: 120)
+
+# A line never breaks between a number and its unit, in a paragraph or a
+# table cell (suite 'render': the page flow alone, no display, no store).
+test_report_units = executable('test-report-units', 'test-report-units.c',
+  include_directories: test_inc,
+  dependencies: [report_render_dep],
+  install: false)
+test('report-units', test_report_units, env: test_env, suite: 'render', timeout: 30)

@@ -75,6 +75,10 @@ static inline gboolean ad_flow_boxed(AdFlowStyle s)
 }
 static inline gboolean ad_flow_heading(AdFlowStyle s) { return s <= AD_FLOW_H2; }
 
+/* A copy of `markup` whose spaces between a number and its unit are
+ * no-break spaces (free with g_free). */
+char *ad_flow_bind_units(const char *markup);
+
 /* Lays out the blocks not laid out yet (pango, at the column's width). */
 void ad_flow_layout_blocks(AdFlow *f);
 

@@ -8,6 +8,8 @@
  */
 #include "ad-report-flow-private.h"
 
+#include <string.h>
+
 const AdFlowStyleInfo ad_flow_style_info[AD_FLOW_NOTE + 1] = {
     [AD_FLOW_TITLE] = {"DejaVu Sans Bold 17", 0, 8},
     [AD_FLOW_H1] = {"DejaVu Sans Bold 12.5", 16, 7},
@@ -171,6 +173,44 @@ void ad_flow_table(AdFlow *f, AdFlowTable *t) { append(f, B_TABLE)->table = t; }
 
 /* ---- layout ------------------------------------------------------------ */
 
+/* The units a number is printed with in the report (ad-report-format.c and
+ * the translations): a line never breaks between the number and its unit. */
+static const char *const units[] = {"%", "mm", "cm", "cm³", "m", "m/s", "N·m", "px",
+                                    "s", "ms", "Hz", "kg", "°", "y", "kB"};
+
+/* A word ends at white space, markup, or punctuation other than the
+ * units' own ("/", "·", "³"). */
+static gboolean word_end(char c)
+{
+  return c == '\0' || c == ' ' || c == '\n' || c == '<' || c == '&' || strchr(",;:.)]", c) != NULL;
+}
+
+/* `markup` with the space between a number and a unit made a no-break
+ * space (U+00A0): "above 5 mm" never ends a line with "5" ("5" and "mm"
+ * read the same in the PDF's text). Tags are left alone: their spaces
+ * follow a quote or a letter, never a digit. */
+char *ad_flow_bind_units(const char *markup)
+{
+  GString *out = g_string_sized_new(strlen(markup) + 16);
+  for (const char *p = markup; *p; p++) {
+    if (*p == ' ' && p > markup && g_ascii_isdigit(p[-1])) {
+      const char *w = p + 1;
+      const char *e = w;
+      while (!word_end(*e))
+        e++;
+      gboolean unit = FALSE;
+      for (gsize k = 0; k < G_N_ELEMENTS(units) && !unit; k++)
+        unit = strlen(units[k]) == (gsize)(e - w) && strncmp(w, units[k], (gsize)(e - w)) == 0;
+      if (unit) {
+        g_string_append(out, "\xc2\xa0"); /* U+00A0 */
+        continue;
+      }
+    }
+    g_string_append_c(out, *p);
+  }
+  return g_string_free(out, FALSE);
+}
+
 static PangoLayout *new_layout(AdFlow *f, const PangoFontDescription *font, const char *markup,
                                double width, AdFlowAlign align)
 {
@@ -181,7 +221,8 @@ static PangoLayout *new_layout(AdFlow *f, const PangoFontDescription *font, cons
   pango_layout_set_alignment(l, align == AD_FLOW_ALIGN_RIGHT    ? PANGO_ALIGN_RIGHT
                                 : align == AD_FLOW_ALIGN_CENTER ? PANGO_ALIGN_CENTER
                                                                 : PANGO_ALIGN_LEFT);
-  pango_layout_set_markup(l, markup, -1);
+  g_autofree char *bound = ad_flow_bind_units(markup);
+  pango_layout_set_markup(l, bound, -1);
   return l;
 }
 
