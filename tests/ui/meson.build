@@ -53,6 +53,8 @@ ui_util_tests = {
   # One calibration card: the other camera's video refused, this one's file
   # guessed for the chooser, a hidden next point skipped (acceptance L3).
   'calibration-card': ['test-calibration-card', 60, false],
+  # A card as narrow as on a 1366 px screen cuts none of its words (look11).
+  'calibration-card-narrow': ['test-calibration-card-narrow', 30, false],
   # Schema 10: a skipped control point is shown skipped after reopening.
   'calibration-reopen': ['test-calibration-reopen', 60, false],
   # A dynamic trial's Analysis Settings dialog against the store (issue 10).

@@ -186,7 +186,10 @@ static void build(AdCalibrationCard *self)
   g_autofree char *title = g_strdup_printf(_("Camera %d"), self->camera_index + 1);
   GtkWidget *tl = gtk_label_new(title);
   gtk_style_context_add_class(gtk_widget_get_style_context(tl), "ad-subtitle");
-  self->file_label = GTK_LABEL(gtk_label_new(_("No cube video")));
+  /* The file's name only: empty until a video is chosen (the frame says
+   * "No video"); a refusal goes in the wrapped line under the row, which a
+   * narrow card would otherwise cut to "Nessun…el cubo". */
+  self->file_label = GTK_LABEL(gtk_label_new(NULL));
   gtk_label_set_ellipsize(self->file_label, PANGO_ELLIPSIZE_MIDDLE);
   gtk_label_set_xalign(self->file_label, 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_label)),
@@ -201,6 +204,13 @@ static void build(AdCalibrationCard *self)
   gtk_box_pack_start(GTK_BOX(head), GTK_WIDGET(self->file_label), TRUE, TRUE, 0);
   gtk_box_pack_end(GTK_BOX(head), choose, FALSE, FALSE, 0);
   gtk_box_pack_start(box, head, FALSE, FALSE, 0);
+  self->file_error = GTK_LABEL(gtk_label_new(NULL));
+  gtk_label_set_line_wrap(self->file_error, TRUE);
+  gtk_label_set_xalign(self->file_error, 0.0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_error)),
+                              "ad-field-error");
+  gtk_widget_set_no_show_all(GTK_WIDGET(self->file_error), TRUE);
+  gtk_box_pack_start(box, GTK_WIDGET(self->file_error), FALSE, FALSE, 0);
 
   /* The frame. */
   GtkWidget *frame = gtk_frame_new(NULL);

@@ -52,6 +52,7 @@ struct _AdCalibrationCard {
   GCancellable *opening;
   /* widgets */
   GtkLabel *file_label, *progress_label, *next_label, *summary_label;
+  GtkLabel *file_error; /* under the title row, wrapped: why a video was refused */
   AdVideoView *view;
   GtkAdjustment *frame_adj;
   GtkWidget *frame_row, *undo_button, *exclude_button, *remove_button;

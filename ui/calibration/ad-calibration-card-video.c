@@ -39,6 +39,14 @@ static void open_thread(GTask *task, gpointer object, gpointer data, GCancellabl
     g_task_return_error(task, error);
 }
 
+/* Why the last video was refused, in the wrapped line under the title
+ * row (NULL: nothing refused, the line hidden). */
+static void show_refusal(AdCalibrationCard *self, const char *why)
+{
+  gtk_label_set_text(self->file_error, why ? why : "");
+  gtk_widget_set_visible(GTK_WIDGET(self->file_error), why != NULL);
+}
+
 static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
 {
   GError *error = NULL;
@@ -51,15 +59,14 @@ static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
   }
   AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
   g_clear_object(&self->opening);
-  GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(self->file_label));
   if (!s) {
-    gtk_label_set_text(self->file_label, error->message);
-    gtk_style_context_add_class(ctx, "ad-field-error");
+    gtk_label_set_text(self->file_label, "");
+    show_refusal(self, error->message);
     g_clear_error(&error);
     ad_video_view_set_source(self->view, NULL);
     return;
   }
-  gtk_style_context_remove_class(ctx, "ad-field-error");
+  show_refusal(self, NULL);
   g_autofree char *base = g_path_get_basename(self->video);
   gtk_label_set_text(self->file_label, base);
   gtk_widget_set_tooltip_text(GTK_WIDGET(self->file_label), self->video);
@@ -86,7 +93,8 @@ void ad_calibration_card_set_video(AdCalibrationCard *self, const char *path, in
   ad_video_view_set_source(self->view, NULL);
   gtk_widget_set_visible(self->frame_row, FALSE);
   if (!path) {
-    gtk_label_set_text(self->file_label, _("No cube video"));
+    gtk_label_set_text(self->file_label, "");
+    show_refusal(self, NULL);
     ad_calibration_card_refresh(self);
     return;
   }
@@ -131,9 +139,7 @@ gboolean ad_calibration_card_choose_video(AdCalibrationCard *self, const char *p
         _("%s is camera %d's cube video: each camera needs the video it filmed. Choose "
           "camera %d's."),
         base, 2 - self->camera_index, self->camera_index + 1);
-    gtk_label_set_text(self->file_label, t);
-    gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_label)),
-                                "ad-field-error");
+    show_refusal(self, t);
     return FALSE;
   }
   ad_calibration_card_set_video(self, path, 0);
