@@ -186,8 +186,8 @@ static gboolean word_end(char c)
 }
 
 /* `markup` with the space between a number and a unit made a no-break
- * space (U+00A0): "above 5 mm" never ends a line with "5" ("5" and "mm"
- * read the same in the PDF's text). Tags are left alone: their spaces
+ * space (U+00A0): "above 5 mm" never ends a line with "5" (pdftotext
+ * still reads a space there). Tags are left alone: their spaces
  * follow a quote or a letter, never a digit. */
 char *ad_flow_bind_units(const char *markup)
 {
