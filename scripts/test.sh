@@ -27,9 +27,15 @@ export XDG_RUNTIME_DIR
 trap 'rm -rf "$XDG_RUNTIME_DIR"' EXIT
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
+# Seconds since the run began, and the CPUs' busy and total jiffies so far
+# (/proc/stat), for the stages' start times and the last lines' summary.
+ci_t0=$(date +%s)
+cpu_jiffies() { awk '/^cpu /{t=0; for (i=2; i<=NF; i++) t+=$i; print t-$5-$6, t}' /proc/stat; }
+read -r ci_busy0 ci_total0 < <(cpu_jiffies)
+export ci_t0
 run_suite() { # name builddir [meson test args]
   local name=$1 dir=$2 rc=0; shift 2
-  echo "=== $name"
+  echo "=== $name (from $(( $(date +%s) - ci_t0 )) s)"
   rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
   meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" \
     --timeout-multiplier "${timeout_multiplier:-3}" "$@" || rc=1
@@ -55,12 +61,14 @@ built=1
 if ! "$top/scripts/build.sh" build -Dwerror=true || ! ninja -C build ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"} benchmarks; then
   echo "build failed"; status=1; built=0
 fi
+echo "normal tree built at $(( $(date +%s) - ci_t0 )) s"
 low=$top/scripts/ci-background.sh
 rm -f "$top/build-logs/build-asan.rc"
 # (setsid: in a session of its own, so that ci-background.sh lowers the
 # priority of the build's session, not that of this script, Xvfb included.)
 ( setsid -w "$low" "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
     >"$top/build-logs/build-asan.log" 2>&1
+  echo "sanitizer tree built at $(( $(date +%s) - ci_t0 )) s" >>"$top/build-logs/build-asan.log"
   echo $? >"$top/build-logs/build-asan.rc.tmp" && mv "$top/build-logs/build-asan.rc.tmp" "$top/build-logs/build-asan.rc" ) &
 asan_build_pid=$!
 # asan_ready: waits for the sanitizer tree's build; true if it built.
@@ -92,7 +100,7 @@ lane_ui() {
   # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
   # `scripts/fuzz.sh long`. (Before the sanitizer stage: it needs no
   # sanitizer tree.)
-  echo "=== fuzz"
+  echo "=== fuzz (from $(( $(date +%s) - ci_t0 )) s)"
   "$top/scripts/fuzz.sh" ci 8 || rc=1
   if asan_ready; then
     ASAN_OPTIONS=$asan_options \
@@ -200,6 +208,8 @@ echo "=== sanitizer build (build-asan)"
 cat "$top/build-logs/build-asan.log"
 asan_ready || { echo "sanitizer build failed"; status=1; }
 cat "$top/build-logs/lane-other.log" "$top/build-logs/lane-ui.log"
+read -r ci_busy1 ci_total1 < <(cpu_jiffies)
+echo "run: $(( $(date +%s) - ci_t0 )) s wall on $(nproc) CPUs, busy $(( 100 * (ci_busy1 - ci_busy0) / (ci_total1 - ci_total0 + 1) )) % of it"
 
 python3 - "$top/build-logs" "$status" <<'PY'
 import json, sys, pathlib
