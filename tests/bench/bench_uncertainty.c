@@ -16,10 +16,13 @@
  *     per sample = (Ir(60) − Ir(20)) / 40)
  * ARMDYN_UNC_PATH=consistent|rts times that kinematics instead of the
  * analysis' default; ARMDYN_UNC_RTS_LEVELS=0|1|2 sets the samples'
- * rts_nominal_levels (uncertainty.h). Not a test: it prints figures. */
+ * rts_nominal_levels (uncertainty.h); ARMDYN_UNC_2D=px runs the trial
+ * from video instead (two cameras, pixel noise px, ad_unc_run_2d with the
+ * pixel, static and calibration sources). Not a test: it prints figures. */
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
+#include "unc_test.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,6 +44,8 @@ static double cpu_s(void)
 }
 
 static double last_cpu;
+/* ARMDYN_UNC_2D: the cameras and observations of the video trial. */
+static const AdUnc2D *video;
 
 static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
                       const AdAnalysisOptions *o, int n, int threads, int fixed)
@@ -56,7 +61,10 @@ static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
   AdUncResult *r = NULL;
   AdError err;
   double t0 = wall_s(), c0 = cpu_s();
-  if (ad_unc_run(&r, a, st, dy, o, &u, &err) != AD_OK) {
+  if (video)
+    u.sources = AD_UNC_MARKERS | AD_UNC_STATIC | AD_UNC_CALIBRATION;
+  if ((video ? ad_unc_run_2d(&r, a, st, dy, video, o, &u, &err)
+             : ad_unc_run(&r, a, st, dy, o, &u, &err)) != AD_OK) {
     fprintf(stderr, "bench-uncertainty: %s\n", err.message);
     return -1.0;
   }
@@ -99,8 +107,32 @@ int main(int argc, char **argv)
   }
   AdRng rng;
   ad_rng_seed(&rng, 5);
-  AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
-  AdTrc *dy = ml_trc_3d(t->markers, 600, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  AdTrc *st, *dy;
+  const char *px = getenv("ARMDYN_UNC_2D");
+  AdUnc2D u2;
+  AdVlabCamera cams[2];
+  AdVec3 cube[AD_VLAB_CUBE_POINTS];
+  int ids[AD_VLAB_CUBE_POINTS];
+  double clicks[2][2 * AD_VLAB_CUBE_POINTS], *suv = NULL, *duv = NULL;
+  if (px && atof(px) > 0.0) {
+    ml_cameras(cams);
+    ad_vlab_cube_points(cube, ids, 1.0);
+    if (!unc_2d_calibrate(&u2, clicks, cube, cams, atof(px), &rng)) {
+      fprintf(stderr, "bench-uncertainty: the calibration failed\n");
+      return 1;
+    }
+    st = ml_reconstruct(t->static_markers, 30, AD_MK_N_ROLES, 0, u2.cams, cams, atof(px), &rng,
+                        60.0, &suv);
+    dy = ml_reconstruct(t->markers, 600, 9, AD_MK_DYNAMIC, u2.cams, cams, atof(px), &rng, 60.0,
+                        &duv);
+    u2.static_uv = suv;
+    u2.dynamic_uv = duv;
+    video = &u2;
+    printf("from video, %.2f px\n", atof(px));
+  } else {
+    st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
+    dy = ml_trc_3d(t->markers, 600, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  }
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
@@ -162,6 +194,8 @@ int main(int argc, char **argv)
   ad_analysis_free(a);
   ad_trc_free(st);
   ad_trc_free(dy);
+  free(suv);
+  free(duv);
   ad_vlab_trial_free(t);
   return 0;
 }

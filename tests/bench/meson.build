@@ -132,7 +132,7 @@ bench_targets += executable('bench-rts-speed', 'bench_rts_speed.c',
   dependencies: core_dep,
   build_by_default: false)
 bench_targets += executable('bench-uncertainty', 'bench_uncertainty.c',
-  include_directories: test_inc, dependencies: core_dep,
+  include_directories: [test_inc, include_directories('../core/uncertainty')], dependencies: core_dep,
   build_by_default: false,
   install: false)
 

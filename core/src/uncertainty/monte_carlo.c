@@ -171,6 +171,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     proto.marker_cut = marker_cut;
   proto.aopt = aopt;
   proto.uopt = uopt;
+  /* Not from video (ad_unc_run_2d): there the samples still search
+   * (measured, the lift's worst component 86.4 → 85.1 %: README
+   * "Uncertainty"). */
   if (!ctx && (uopt->sources & AD_UNC_MARKERS) &&
       ad_unc_rts_levels(&rts_lv, static_trc, dynamic_trc, nf, aopt, uopt->rts_nominal_levels))
     proto.rts_levels = &rts_lv;

@@ -16,7 +16,9 @@
  * model_base.c), y_c = Sy + c (y − Sy) with 0 < c < 1. The measured noise
  * is then c σ, so the likelihood (rts_noise.c) chooses every coordinate's
  * cut-off higher by itself (per coordinate, with its local levels; lift at
- * 1 mm: the highest 1.8 → 2.7–2.95 Hz, the lowest 0.2 → 0.2–0.34), and for
+ * 1 mm: the highest 1.8 → 2.7–2.95 Hz, the lowest 0.2 → 0.2–0.34); c is
+ * 0.15, or 0.15 mm / σ above 1 mm of noise (the noise left at most
+ * AD_UNC_RTS_LEFT_M, so at 3 mm the cut-offs rise as far as at 1 mm), and for
  * a smoother S_c of higher cut-off (S_c S ≈ S)
  *     d = (A(y_c) − A(y)) / c ≈ (S_c − S) y = (S_c − S) x + (S_c − S) e,
  * the part of the nominal's bias that S_c keeps, plus noise. The noise's
@@ -33,7 +35,7 @@
  * of frames inside (T10y1's band SD 0.023 → 0.030 N·m against an RMS
  * error of 0.028), reach 87.0–92.7 → 90.7–94.3 %; the random motions'
  * bands 0–19 % wider (median 9 %). At 3 mm the lift and the reaches still
- * under-cover (down to 85.7 %).
+ * under-cover (down to 86.9 %; 85.4 % with c = 0.15 there too).
  *
  * Pipeline position: helper of the uncertainty stage (monte_carlo.c).
  */
@@ -78,7 +80,10 @@ static int shrunk_diff(double *d, const AdUncBlock *proto, const AdTrc *st, cons
 
 AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf)
 {
-  const double c = AD_UNC_RTS_SHRINK;
+  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.15 up to 1 mm). */
+  const double c = proto->sigma > AD_UNC_RTS_LEFT_M / AD_UNC_RTS_SHRINK
+                       ? AD_UNC_RTS_LEFT_M / proto->sigma
+                       : AD_UNC_RTS_SHRINK;
   const int m = AD_UNC_RTS_DRAWS, half = AD_UNC_RTS_HALF;
   const AdTrc *ref = proto->dy;
   size_t n = ref->n_frames;

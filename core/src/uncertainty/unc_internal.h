@@ -194,6 +194,13 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
  * (0.15, worst: ±0 91.3 %, ±6 92.4 %, ±10 92.5 %, ±15 92.5 %; these with
  * the bias gain's second level, since dropped for RTS: monte_carlo.c). */
 #define AD_UNC_RTS_SHRINK 0.15
+/* ... and the noise left in the shrunken markers at most 0.15 mm: above
+ * 1 mm of marker noise the shrink is 0.15 mm / σ (3 mm: 0.05), so the
+ * less-smoothed analysis' cut-offs stay as high as at 1 mm (lift and
+ * reach at 3 mm, worst / median: 87.6 / 89.5 → 88.0 / 90.2 % and 85.4 /
+ * 87.2 → 86.9 / 89.2 %; a noise left of 0.08 or 0.05 mm no better:
+ * README "Uncertainty"). */
+#define AD_UNC_RTS_LEFT_M 0.15e-3
 #define AD_UNC_RTS_DRAWS 8
 #define AD_UNC_RTS_HALF 10
 

@@ -43,21 +43,8 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
     ad_rng_seed(&rng, 77u + (unsigned)motion * 31u + (unsigned)(noise_px * 100) * 7u +
                           (unsigned)rep * 1000u);
     AdUnc2D u2;
-    memset(&u2, 0, sizeof u2);
-    u2.n_cams = 2;
-    u2.dlt_options = ad_dlt_default_options();
     double clicks[2][2 * AD_VLAB_CUBE_POINTS];
-    int ok = 1;
-    for (int c = 0; c < 2 && ok; c++) {
-      ok = ad_vlab_observe(&cams[c], cube, AD_VLAB_CUBE_POINTS, noise_px, &rng, clicks[c]) ==
-               AD_VLAB_CUBE_POINTS &&
-           ad_dlt_calibrate(&u2.cams[c], NULL, NULL, cube, clicks[c], AD_VLAB_CUBE_POINTS,
-                            &u2.dlt_options, NULL) == AD_OK;
-      u2.ctrl_X[c] = cube;
-      u2.ctrl_uv[c] = clicks[c];
-      u2.n_ctrl[c] = AD_VLAB_CUBE_POINTS;
-    }
-    AD_CHECK(ok);
+    AD_CHECK(unc_2d_calibrate(&u2, clicks, cube, cams, noise_px, &rng));
     double *suv = NULL, *duv = NULL;
     AdTrc *st = ml_reconstruct(t->static_markers, 30, AD_MK_N_ROLES, 0, u2.cams, cams, noise_px,
                                &rng, 60.0, &suv);
@@ -72,6 +59,7 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
     u.n_samples = n_samples;
     u.seed = 3 + (uint64_t)rep;
     u.sources = AD_UNC_MARKERS | AD_UNC_STATIC | AD_UNC_CALIBRATION;
+    u.rts_nominal_levels = unc_rts_levels(u.rts_nominal_levels);
     AdUncResult *r = NULL;
     if (a)
       AD_CHECK_MSG(ad_unc_run_2d(&r, a, st, dy, &u2, &o, &u, &err) == AD_OK, "%s", err.message);

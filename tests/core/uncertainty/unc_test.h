@@ -94,6 +94,31 @@ static inline void unc_coverage(int in[7], int n[7], const AdUncResult *u, const
     }
 }
 
+/* The video set-up of test_unc_2d.c and bench-uncertainty's 2D mode: u2
+ * (zeroed here) gets both cameras calibrated from the 1 m cube (cube,
+ * AD_VLAB_CUBE_POINTS points) clicked with noise_px into clicks, which it
+ * points to. Returns 0 when a camera's clicks or calibration fail (the
+ * caller checks). */
+static inline int unc_2d_calibrate(AdUnc2D *u2, double clicks[2][2 * AD_VLAB_CUBE_POINTS],
+                                   const AdVec3 *cube, const AdVlabCamera cams[2],
+                                   double noise_px, AdRng *rng)
+{
+  memset(u2, 0, sizeof *u2);
+  u2->n_cams = 2;
+  u2->dlt_options = ad_dlt_default_options();
+  for (int c = 0; c < 2; c++) {
+    if (ad_vlab_observe(&cams[c], cube, AD_VLAB_CUBE_POINTS, noise_px, rng, clicks[c]) !=
+            AD_VLAB_CUBE_POINTS ||
+        ad_dlt_calibrate(&u2->cams[c], NULL, NULL, cube, clicks[c], AD_VLAB_CUBE_POINTS,
+                         &u2->dlt_options, NULL) != AD_OK)
+      return 0;
+    u2->ctrl_X[c] = cube;
+    u2->ctrl_uv[c] = clicks[c];
+    u2->n_ctrl[c] = AD_VLAB_CUBE_POINTS;
+  }
+  return 1;
+}
+
 /* qsort's order of doubles, ascending. */
 static inline int unc_cmp_double(const void *x, const void *y)
 {
