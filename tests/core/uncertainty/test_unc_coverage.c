@@ -199,7 +199,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
  * term of a less-smoothed analysis (rts_bias.c) does: before it the lift
  * covered 84.7–96.0 % and the reach 87.0–92.7 % (both fail here). At 3 mm
  * the lift, the reach and the sideways reach still under-cover (down to
- * 86.6 %, README "Uncertainty"), as do the sideways reach's T10z1 at 1 mm
+ * 86.9 %, README "Uncertainty"), as do the sideways reach's T10z1 at 1 mm
  * (88.0 %): not on the list. Each path's list costs about the same CPU (an
  * RTS analysis costs about twice a consistent one, and its bias term 17
  * analyses more per run: 3 conditions instead of the 4 random ones before). */
