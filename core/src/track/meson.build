@@ -20,6 +20,7 @@ core_sources += files(
   'tracker_pair_joint.c',
   'tracker_confirm.c',
   'tracker_carry.c',
+  'tracker_carry_segment.c',
   'tracker_next3d.c',
   'track_clusters.c',
   'epipolar.c',

@@ -54,34 +54,7 @@
 #include <string.h>
 
 #include "stereo_help.h"
-#include "tracker_internal.h"
-
-#define CARRY_MAX 4          /* carried markers of a segment */
-#define CARRY_MAX_FIXED 8
-#define CARRY_RAY_PX 1.0     /* px at 640 × 480: a fixed mate's reprojection RMS */
-#define CARRY_SPREAD_PX 1.5  /* px at 640 × 480: a carried depth's spread in the image */
-#define CARRY_OWN_PX 2.0     /* px at 640 × 480: from its own UNCERTAIN position */
-#define CARRY_MIN_CHECKS 1
-#define CARRY_PRED_PX 2.0    /* px at 640 × 480: two places, the one at the prediction */
-
-typedef struct {
-  size_t i;
-  AdVec3 C, d;          /* the other view's ray */
-  int n_root;
-  double s[2], sig[2];  /* depths along it, their image spread (px) */
-  double uv[2][2];      /* their images in this view */
-  int usable[2];        /* its image qualifies: spread, own position, a blob there */
-  int pick;
-} Carried;
-
-typedef struct {
-  const AdTracker *t;
-  Carried cr[CARRY_MAX];
-  int n_cr;
-  size_t fixed[CARRY_MAX_FIXED];
-  AdVec3 Xf[CARRY_MAX_FIXED];
-  int n_fixed;
-} Segment;
+#include "tracker_carry.h"
 
 /* The image spread of the ray's stretch around depth s over which sphere
  * (centre X, tolerance tol) is met within tol; and the steepness |cos|. */
@@ -137,8 +110,7 @@ static int roots(const Segment *g, Carried *c)
   return c->n_root;
 }
 
-/* A blob in this view within its radius + 0.5 px × scale of (u, v). */
-static int blob_at(AdTracker *t, const AdImage8 *img, double u, double v)
+int ad_trk_carry_blob_at(AdTracker *t, const AdImage8 *img, double u, double v)
 {
   double s = t->scale;
   if (!(u > 0 && v > 0 && u < img->width && v < img->height))
@@ -150,8 +122,7 @@ static int blob_at(AdTracker *t, const AdImage8 *img, double u, double v)
   return 0;
 }
 
-/* The 3D point of carried marker a at its root r. */
-static AdVec3 point_of(const Carried *a, int r)
+AdVec3 ad_trk_carry_point(const Carried *a, int r)
 {
   return ad_v3_add(a->C, ad_v3_scale(a->d, a->s[r]));
 }
@@ -163,7 +134,7 @@ static int consistent(const Segment *g, const int *pick)
 {
   const AdTracker *t = g->t;
   for (int a = 0; a < g->n_cr; a++) {
-    AdVec3 Xa = point_of(&g->cr[a], pick[a]);
+    AdVec3 Xa = ad_trk_carry_point(&g->cr[a], pick[a]);
     int checks = -1; /* the root's own sphere is held by construction */
     for (int f = 0; f < g->n_fixed; f++) {
       double mean, tol;
@@ -177,7 +148,7 @@ static int consistent(const Segment *g, const int *pick)
       double mean, tol;
       if (b == a || !ad_trk_learnt_distance(t, g->cr[a].i, g->cr[b].i, &mean, &tol))
         continue;
-      if (fabs(ad_v3_norm(ad_v3_sub(Xa, point_of(&g->cr[b], pick[b]))) - mean) > tol)
+      if (fabs(ad_v3_norm(ad_v3_sub(Xa, ad_trk_carry_point(&g->cr[b], pick[b]))) - mean) > tol)
         return 0;
       checks++;
     }
@@ -212,41 +183,51 @@ static double off_prediction(const Segment *g, const int *pick, const AdTrackPoi
   return worst;
 }
 
-/* Segment g of camera k: the one placement of its carried markers (their
- * pick), 1; 0 when none, or several that differ and the markers'
- * predictions here do not tell them apart. */
-static int place(Segment *g, AdTracker *t, const AdImage8 *img, const AdTrackPoint *out)
+int ad_trk_carry_images(const Segment *g, AdTracker *t, const AdImage8 *img,
+                        const AdTrackPoint *out, Carried *c)
+{
+  double s = t->scale;
+  if (!roots(g, c))
+    return 0;
+  const AdTrackPoint *p = &out[c->i];
+  for (int r = 0; r < c->n_root; r++) {
+    double *uv = c->uv[r];
+    int pr = ad_dlt_project(&t->self, ad_trk_carry_point(c, r), &uv[0], &uv[1]) == 0 &&
+             isfinite(uv[0]) && isfinite(uv[1]);
+    if (!pr)
+      uv[0] = uv[1] = INFINITY;
+    int seen = pr && c->sig[r] <= 2.0 * CARRY_SPREAD_PX * s &&
+               (p->state != AD_TRACK_UNCERTAIN || !isfinite(p->u_px) ||
+                hypot(uv[0] - p->u_px, uv[1] - p->v_px) <= CARRY_OWN_PX * s) &&
+               ad_trk_carry_blob_at(t, img, uv[0], uv[1]);
+    c->usable[r] = seen && c->sig[r] <= CARRY_SPREAD_PX * s;
+    c->wide[r] = seen && !c->usable[r];
+  }
+  return c->n_root;
+}
+
+int ad_trk_carry_place(Segment *g, AdTracker *t, const AdImage8 *img, const AdTrackPoint *out,
+                       int partial)
 {
   double s = t->scale;
   int n_combo = 1;
   for (int a = 0; a < g->n_cr; a++) {
-    Carried *c = &g->cr[a];
-    if (!roots(g, c))
+    if (!ad_trk_carry_images(g, t, img, out, &g->cr[a]))
       return 0;
-    n_combo *= c->n_root;
-    const AdTrackPoint *p = &out[c->i];
-    for (int r = 0; r < c->n_root; r++) {
-      double *uv = c->uv[r];
-      int pr = ad_dlt_project(&t->self, point_of(c, r), &uv[0], &uv[1]) == 0 &&
-               isfinite(uv[0]) && isfinite(uv[1]);
-      if (!pr)
-        uv[0] = uv[1] = INFINITY;
-      c->usable[r] = pr && c->sig[r] <= CARRY_SPREAD_PX * s &&
-                     (p->state != AD_TRACK_UNCERTAIN || !isfinite(p->u_px) ||
-                      hypot(uv[0] - p->u_px, uv[1] - p->v_px) <= CARRY_OWN_PX * s) &&
-                     blob_at(t, img, uv[0], uv[1]);
-    }
+    n_combo *= g->cr[a].n_root;
   }
   /* The placements every learnt distance allows; of the usable ones, the
    * nearest the markers' predictions, and how near the others come. */
   int pick[CARRY_MAX], first[CARRY_MAX], best[CARRY_MAX], n_ok = 0, n_best = 0, apart = 0;
   double best_off = INFINITY, next_off = INFINITY;
   for (int combo = 0; combo < n_combo; combo++) {
-    int rest = combo, on_blobs = 1;
+    int rest = combo, on_blobs = 1, n_usable = 0;
     for (int a = 0; a < g->n_cr; a++) {
       pick[a] = rest % g->cr[a].n_root, rest /= g->cr[a].n_root;
-      on_blobs = on_blobs && g->cr[a].usable[pick[a]];
+      on_blobs = on_blobs && (g->cr[a].usable[pick[a]] || (partial && g->cr[a].wide[pick[a]]));
+      n_usable += g->cr[a].usable[pick[a]];
     }
+    on_blobs = on_blobs && n_usable > 0;
     if (!consistent(g, pick))
       continue;
     if (n_ok++ == 0)
@@ -299,12 +280,24 @@ static void carry_segment(AdTracker *t, const AdImage8 *img, const AdTrackPoint 
       g.n_cr++;
     }
   }
-  if (g.n_fixed == 0 || g.n_cr == 0 || !place(&g, t, img, out))
+  double at[CARRY_MAX][2];
+  if (g.n_cr == 0)
     return;
+  if (g.n_fixed == 0) { /* the whole segment lost here (tracker_carry_segment.c) */
+    if (!ad_trk_carry_anchored(&g, t, img, out, other, at))
+      return;
+  } else {
+    if (!ad_trk_carry_place(&g, t, img, out, 0))
+      return;
+    for (int a = 0; a < g.n_cr; a++)
+      at[a][0] = g.cr[a].uv[g.cr[a].pick][0], at[a][1] = g.cr[a].uv[g.cr[a].pick][1];
+  }
   for (int a = 0; a < g.n_cr; a++) {
-    const Carried *cr = &g.cr[a];
-    mark[cr->i] = 1;
-    uv[2 * cr->i] = cr->uv[cr->pick][0], uv[2 * cr->i + 1] = cr->uv[cr->pick][1];
+    size_t i = g.cr[a].i;
+    if (!isfinite(at[a][0]))
+      continue; /* checked, not carried (tracker_carry_segment.c) */
+    mark[i] = 1;
+    uv[2 * i] = at[a][0], uv[2 * i + 1] = at[a][1];
   }
 }
 

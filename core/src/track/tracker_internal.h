@@ -198,6 +198,20 @@ int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean,
  * placed, 0 when not unique. */
 int ad_trk_stereo_joint(AdTracker *t, int c, const AdImage8 *img, const double *other_uv,
                         const AdTrackPoint *out);
+/* Its step 1: marker i's blobs here on the epipolar line of its position
+ * ouv in the other view, within max_search_px of the line's point nearest
+ * its prediction (qu, qv, else its filter's), of its size and contrast, no
+ * other marker's, each triangulated with ouv (X, m, lab); the count, 0
+ * when it has none, no ray, or more than AD_TRK_LINE_CAND. */
+#define AD_TRK_LINE_CAND 6
+typedef struct {
+  size_t marker;
+  int n;
+  double uv[AD_TRK_LINE_CAND][2];
+  AdVec3 X[AD_TRK_LINE_CAND];
+} AdTrkLineCand;
+int ad_trk_line_candidates(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
+                           const AdTrackPoint *out, AdTrkLineCand *mb);
 
 /* The next segment in 3D (tracker_next3d.c): after ad_trk_stereo_now,
  * each marker seen in both views kept in the frame of its neighbouring

@@ -42,14 +42,8 @@
 #include "tracker_internal.h"
 
 #define JOINT_MAX 4 /* searching markers of a cluster searched together */
-#define JOINT_CAND 6
 
-typedef struct {
-  size_t marker;
-  int n;
-  double uv[JOINT_CAND][2];
-  AdVec3 X[JOINT_CAND];
-} Member;
+typedef AdTrkLineCand Member;
 
 typedef struct {
   const AdTracker *t;
@@ -69,9 +63,9 @@ static int others(const AdTracker *t, size_t i, const AdTrackPoint *out, const A
   return 0;
 }
 
-/* Marker i's candidates (step 1); 0 when it has none or no ray. */
-static int candidates(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
-                      const AdTrackPoint *out, Member *mb)
+/* Marker i's candidates (step 1; tracker_internal.h). */
+int ad_trk_line_candidates(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
+                           const AdTrackPoint *out, AdTrkLineCand *mb)
 {
   Marker *m = &t->m[i];
   mb->marker = i, mb->n = 0;
@@ -101,7 +95,7 @@ static int candidates(AdTracker *t, size_t i, const AdImage8 *img, const double 
     if (ad_recon_point(&X, &res, &nv, cams, 2, uv, &ro) != AD_OK || nv < 2 ||
         !ad_v3_isfinite(X) || !(res <= t->o.epipolar_tolerance_px))
       continue;
-    if (mb->n == JOINT_CAND)
+    if (mb->n == AD_TRK_LINE_CAND)
       return 0; /* a crowd along the line: not searched */
     mb->uv[mb->n][0] = b->u_px, mb->uv[mb->n][1] = b->v_px;
     mb->X[mb->n] = X;
@@ -167,7 +161,7 @@ int ad_trk_stereo_joint(AdTracker *t, int c, const AdImage8 *img, const double *
       continue;
     if (n == JOINT_MAX)
       return 0;
-    if (candidates(t, i, img, other_uv + 2 * i, out, &mb[n]) > 0)
+    if (ad_trk_line_candidates(t, i, img, other_uv + 2 * i, out, &mb[n]) > 0)
       n++;
   }
   if (n < 2)

@@ -28,8 +28,10 @@
  * digitiser's runs start from stored points): taught the segment's
  * distances (ad_tracker_add_distance) it carries the merge at once (≥ 60
  * %), untaught it carries nothing (no distance is known yet).
- * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px and 2 of 18, 1.6 s CPU;
- * ARMDYN_TRACK_QUICK=1: 2 runs, 0.3 s. */
+ * And the whole triangle hidden in camera 1 for a stretch while camera 2
+ * sees it, back while A and B are one blob (test_whole_segment).
+ * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 2 of 18 and 4 of
+ * ≤ 74, 2.0 s CPU; ARMDYN_TRACK_QUICK=1: 4 runs and 2, 0.5 s. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -81,7 +83,8 @@ static double cover(int i, int j, double u, double v)
 }
 
 /* Camera k's frame f: the balls nearest the camera drawn over the others. */
-static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], AdRng *rng)
+static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], AdRng *rng,
+                 int hidden)
 {
   double depth[NM];
   int order[NM] = {0, 1, 2};
@@ -99,7 +102,7 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
   for (int j = 0; j < H; j++)
     for (int i = 0; i < W; i++) {
       double g = 40;
-      for (int o = 0; o < NM; o++) {
+      for (int o = 0; !hidden && o < NM; o++) {
         double cv = cover(i, j, uv[order[o]][0], uv[order[o]][1]);
         g = g * (1 - cv) + 220 * cv;
       }
@@ -110,6 +113,7 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
 
 typedef struct {
   int merged, merged_good; /* camera 1's A and B positions where their images meet */
+  int back, back_good;     /* camera 1's positions of all three after a stretch hidden */
   int carried;
   double worst_tracked, worst_carried; /* px */
 } Score;
@@ -117,8 +121,11 @@ typedef struct {
 /* One run over frames first … last − 1 of the scene (0, 0: all; backward:
  * from the last frame down);
  * teach: the balls' true 3D distances given to both trackers first
- * (ad_tracker_add_distance, 10 samples each). */
-static Score run_from(double turn_deg, double dz_m, int backward, int first, int last, int teach)
+ * (ad_tracker_add_distance, 10 samples each);
+ * the whole triangle hidden in camera 1 over the run's frames hide0 …
+ * hide1 − 1 (none: 0, 0), scored (back) over hide1 … last − 1. */
+static Score run_hidden(double turn_deg, double dz_m, int backward, int first, int last,
+                        int teach, int hide0, int hide1)
 {
   Score r = {0};
   Scene s = {.turn_deg = turn_deg, .dz_m = dz_m, .n_frames = (int)lround(90.0 / turn_deg)};
@@ -153,7 +160,7 @@ static Score run_from(double turn_deg, double dz_m, int backward, int first, int
     int f = backward ? s.n_frames - 1 - n : n;
     double uv[2][NM][2];
     for (int k = 0; k < 2; k++) {
-      draw(&s, k, f, img[k], uv[k], &rng);
+      draw(&s, k, f, img[k], uv[k], &rng, k == 0 && n >= hide0 && n < hide1);
       for (int b = 0; n == first && b < NM; b++)
         AD_CHECK(ad_tracker_seed(t[k], (size_t)b, uv[k][b][0], uv[k][b][1], NULL) == AD_OK);
     }
@@ -173,6 +180,8 @@ static Score run_from(double turn_deg, double dz_m, int backward, int first, int
           r.carried++, r.worst_carried = fmax(r.worst_carried, e);
         if (k == 0 && b < 2 && merged)
           r.merged++, r.merged_good += tracked && e <= 1.0;
+        if (k == 0 && hide1 > hide0 && n >= hide1)
+          r.back++, r.back_good += tracked && e <= 1.0;
       }
   }
   for (int k = 0; k < 2; k++) {
@@ -183,9 +192,44 @@ static Score run_from(double turn_deg, double dz_m, int backward, int first, int
   return r;
 }
 
+static Score run_from(double turn_deg, double dz_m, int backward, int first, int last, int teach)
+{
+  return run_hidden(turn_deg, dz_m, backward, first, last, teach, 0, 0);
+}
+
 static Score run(double turn_deg, double dz_m, int backward)
 {
   return run_from(turn_deg, dz_m, backward, 0, 0, 0);
+}
+
+/* The whole segment lost in camera 1 while camera 2 sees it
+ * (tracker_carry_segment.c): the triangle hidden in camera 1 while it
+ * turns 14°–36° past the start, back while A and B are one blob there
+ * (36°–52°). No mate is TRACKED in both views then, and the merged blob
+ * is no marker's clean candidate, so the re-acquisition cannot place A
+ * and B; C's ball on its epipolar line anchors the segment. Asserted in
+ * each run: ≥ 15 % of camera 1's positions of the three over the frames
+ * after the stretch TRACKED within 1 px (measured 20–44 %, all of them
+ * CARRIED; the old code: 0 in every run, all 4 fail), none CARRIED > 1 px
+ * off (measured 0.06 px), none TRACKED > 3 px off. 4 runs of 52–74
+ * frame pairs, ≈ 0.45 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs. */
+static void test_whole_segment(int quick)
+{
+  const double turns[] = {0.7, 1.0};
+  for (int a = quick; a < 2; a++)
+    for (int backward = 0; backward < 2; backward++) {
+      double tn = turns[a];
+      Score r = run_hidden(tn, 0.0, backward, 0, (int)lround(52 / tn), 0, (int)lround(14 / tn),
+                           (int)lround(36 / tn));
+      double share = r.back ? (double)r.back_good / r.back : 0.0;
+      printf("hidden in camera 1, turn %.1f°/frame, %s: %d of %d positions after it TRACKED "
+             "within 1 px; %d CARRIED, worst %.2f px; worst TRACKED %.2f px\n",
+             tn, backward ? "backwards" : "forwards", r.back_good, r.back, r.carried,
+             r.worst_carried, r.worst_tracked);
+      AD_CHECK_MSG(r.back >= 30 && share >= 0.15, "hidden, turn %.1f, %s: %d of %d", tn,
+                   backward ? "backwards" : "forwards", r.back_good, r.back);
+      AD_CHECK(r.worst_carried <= 1.0 && r.worst_tracked <= 3.0);
+    }
 }
 
 /* A run that starts on the merged blob (seeded there, as the digitiser
@@ -243,6 +287,7 @@ int main(void)
         runs++;
       }
   test_taught();
+  test_whole_segment(quick);
   printf("%d runs: merged positions TRACKED within 1 px: worst %.0f %%; %d CARRIED, worst "
          "%.2f px; worst TRACKED %.2f px\n",
          runs, 100 * worst_share, carried, worst_carried, worst_tracked);
