@@ -248,8 +248,14 @@ int ad_trk_carry_place(Segment *g, AdTracker *t, const AdImage8 *img, const AdTr
     return 0;
   /* Two places the distances cannot tell apart (a ray meets the circle of
    * two mates' spheres twice): the one on blobs at the markers'
-   * predictions, the others far from them. */
-  if (apart && !(best_off <= CARRY_PRED_PX * s && next_off > 2.0 * CARRY_PRED_PX * s))
+   * predictions, the others far from them. Partial (an anchor blob, the
+   * markers searching: their predictions stale, 4.4 px off on the reach's
+   * forearm while the other place was 23 px off): within 3 × CARRY_PRED_PX
+   * and the others 3 times as far. */
+  int near = partial ? best_off <= 3.0 * CARRY_PRED_PX * s && next_off > 3.0 * best_off &&
+                           next_off > 2.0 * CARRY_PRED_PX * s
+                     : best_off <= CARRY_PRED_PX * s && next_off > 2.0 * CARRY_PRED_PX * s;
+  if (apart && !near)
     return 0;
   for (int a = 0; a < g->n_cr; a++)
     g->cr[a].pick = best[a];

@@ -50,7 +50,8 @@ int ad_trk_carry_blob_at(AdTracker *t, const AdImage8 *img, double u, double v);
  * markers' predictions here do not tell them apart (tracker_carry.c).
  * partial: a marker whose image is wide (spread up to twice the bar) may
  * take part, its distances checked, as long as one marker is usable; only
- * the usable ones are carried (usable[pick]). */
+ * the usable ones are carried (usable[pick]); and of two places, the one
+ * nearer the predictions is taken on a looser rule (see the code). */
 int ad_trk_carry_place(Segment *g, AdTracker *t, const AdImage8 *img, const AdTrackPoint *out,
                        int partial);
 /* Segment g with no fixed mate: each carried marker's image here in at, 1;

@@ -25,7 +25,10 @@
  *   - X_a is taken as a fixed mate and the other carried markers placed
  *     on their rays by tracker_carry.c's rules (depth from X_a's sphere,
  *     every learnt distance among them held, each image on a blob here,
- *     one placement or the one at the predictions);
+ *     one placement, or of two the one nearer the markers' predictions:
+ *     within 3 × CARRY_PRED_PX × scale and the other 3 times as far — the
+ *     searching markers' predictions go stale, 4.4 px off on the reach's
+ *     forearm, where the other place was 23 px off and on no blob);
  *   - a marker whose depth is loose (image spread between CARRY_SPREAD_PX
  *     and twice that, × scale: the 3 % tolerance of a sphere the ray
  *     crosses at a slant) takes part in those checks but is not carried;
@@ -38,8 +41,9 @@
  * Every anchor and blob that succeeds must give the same images (each
  * marker within CARRY_SPREAD_PX × scale) and none may fail the labels:
  * else nothing is carried. The anchor is carried at the image of X_a.
- * Measured (the virtual lab's eight runs): misses 1 196 → 1 142, 54 more
- * positions carried, none > 1 px off. */
+ * Measured (the virtual lab's eight runs): misses 1 196 → 1 059, 137 more
+ * positions carried, none > 1 px off (with tracker_carry.c's rule of two
+ * places, 2 px and 4 px: 1 142, 54 more). */
 #include <math.h>
 
 #include "tracker_carry.h"
