@@ -31,7 +31,8 @@
  * And the whole triangle hidden in camera 1 for a stretch while camera 2
  * sees it, back while A and B are one blob (test_whole_segment).
  * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 2 of 18 and 4 of
- * ≤ 74, 2.0 s CPU; ARMDYN_TRACK_QUICK=1: 4 runs and 2, 0.5 s. */
+ * ≤ 74, 1.9 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, the 2 short ones and 2
+ * hidden, 0.4 s (valgrind 16.7 s). */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
