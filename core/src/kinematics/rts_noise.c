@@ -31,9 +31,9 @@
  * smoother, whose gain is 1/(1 + r (ω dt)^(2B) / λ) (the spline's, as
  * smooth.h defines its cut-off): λ = r̃ (2π fc dt)^(2B) / (√2 − 1) with r̃
  * the median r_k; a grid of 12 cut-offs from 0.2 Hz to 0.4 × the frame
- * rate (4 at a time in one pass over the frames; the last 4 left out when
- * the first 8 passed the peak), then parabolic steps on log fc around the
- * best.
+ * rate (4 at a time in one pass over the frames, the middle 4 first; the
+ * first 4 left out when the middle rises to its peak, the last 4 when the
+ * first 8 passed it), then parabolic steps on log fc around the best.
  */
 #include "rts_internal.h"
 
@@ -272,6 +272,26 @@ static int grid_past_peak(const double *lg)
   return falls && b <= RTS_GRID_HEAD - 1 - RTS_GRID_FALLS;
 }
 
+/* The grid's middle 4 (1.15–4.2 Hz at 60 Hz) rise from their first to
+ * their best, which is not the first: the low 4 (0.2–0.74 Hz) are left
+ * out (the mirror of grid_past_peak; issue 9, 2026-12-17). Measured: saved
+ * 4.1 M of 67.4 M instructions on a 10 s trial; bench-rts-check's five
+ * analyses the same to the bit; bench-kinematics-matrix's rts cells the
+ * same (one draw; its misses 60, 63, 98, 43, 41 → 60, 62, 98, 43, 41);
+ * --means 4: the worst means the same but two, both 2 s reaches whose
+ * likelihood has a second peak below 0.74 Hz (0.5 px own range T10x1
+ * 7.66 → 6.49 %, 1 px joint T32y2 3.56 → 3.59 %), the bar's misses the
+ * same. */
+static int grid_rises_to_peak(const double *lg)
+{
+  int b = RTS_GRID_G, rises = 1;
+  for (int k = RTS_GRID_G + 1; k < 2 * RTS_GRID_G; k++)
+    b = lg[k] > lg[b] ? k : b;
+  for (int k = RTS_GRID_G; k < b; k++)
+    rises &= lg[k + 1] > lg[k];
+  return rises && b >= RTS_GRID_G + RTS_GRID_FALLS;
+}
+
 void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const RtsMeas *z,
                   size_t n, double sigma2, double rate_hz, double fixed_fc_hz)
 {
@@ -302,13 +322,23 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
       int jj[NG], ib = 0;
       for (int i = 0; i < NG; i++)
         lm[i] = lambda_of(exp(lo + step * i), c->r_med, rate_hz), jj[i] = j;
-      for (int i = 0; i < NG; i += RTS_GRID_G) {
-        if (i == RTS_GRID_HEAD && grid_past_peak(lg)) {
-          for (int k = i; k < NG; k++)
-            lg[k] = -HUGE_VAL, sg[k] = 0.0;
-          break;
-        }
-        filter_loglik(lg + i, sg + i, z, n, jj + i, lm + i, p0, RTS_GRID_G);
+      /* The middle 4 first; the low 4 only when the middle's best is at
+       * its low end or not reached by a rise from there; the high 4 only
+       * when the first 8 have not passed the peak. */
+      filter_loglik(lg + RTS_GRID_G, sg + RTS_GRID_G, z, n, jj + RTS_GRID_G, lm + RTS_GRID_G, p0,
+                    RTS_GRID_G);
+      if (grid_rises_to_peak(lg)) {
+        for (int k = 0; k < RTS_GRID_G; k++)
+          lg[k] = -HUGE_VAL, sg[k] = 0.0;
+      } else {
+        filter_loglik(lg, sg, z, n, jj, lm, p0, RTS_GRID_G);
+      }
+      if (grid_past_peak(lg)) {
+        for (int k = RTS_GRID_HEAD; k < NG; k++)
+          lg[k] = -HUGE_VAL, sg[k] = 0.0;
+      } else {
+        filter_loglik(lg + RTS_GRID_HEAD, sg + RTS_GRID_HEAD, z, n, jj + RTS_GRID_HEAD,
+                      lm + RTS_GRID_HEAD, p0, RTS_GRID_G);
       }
       for (int i = 0; i < NG; i++)
         if (lg[i] > c->best)
