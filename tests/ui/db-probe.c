@@ -28,6 +28,14 @@
  *   db-probe drafts PATH SESSION the calibration clicks kept before a calibration:
  *                               draft|camera index|image|frame|points
  *                               then draft-point|index|u|v|excluded   (%.17g)
+ *   db-probe serve PATH         the store opened once; then one request a line
+ *                               of stdin, any of the above but demo without
+ *                               the PATH ("cells 3"), answered as above and
+ *                               ended by a line end|STATUS (0: done, 1: failed,
+ *                               said on stderr; 2: not a request). Every
+ *                               request reads the store's latest committed
+ *                               state (no read transaction stays open between
+ *                               requests); it writes nothing. Ends at EOF.
  */
 #include "armdyn-db.h"
 #include "demo_store.h"
@@ -257,6 +265,44 @@ static const struct {
   {"drafts", 4, probe_drafts},
 };
 
+/* The probe named argv[1] with argc arguments, or NULL. */
+static int (*find_probe(int argc, char **argv))(AdDb *, char **)
+{
+  for (gsize i = 0; argc > 1 && i < G_N_ELEMENTS(probes); i++)
+    if (argc == probes[i].argc && strcmp(argv[1], probes[i].name) == 0)
+      return probes[i].run;
+  return NULL;
+}
+
+/* serve: each line "NAME ARG…" run as "db-probe NAME PATH ARG…" on the one
+ * open store. */
+static int serve(const char *path)
+{
+  GError *error = NULL;
+  g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
+  if (!db)
+    return fail("open", error);
+  char line[4096];
+  while (fgets(line, sizeof line, stdin)) {
+    g_auto(GStrv) words = g_strsplit_set(g_strstrip(line), " \t", -1);
+    int n = (int)g_strv_length(words);
+    /* argv as the one-shot call's: db-probe NAME PATH ARG… */
+    g_autofree char **argv = g_new0(char *, n + 2);
+    argv[0] = (char *)"db-probe";
+    argv[1] = n > 0 ? words[0] : (char *)"";
+    argv[2] = (char *)path;
+    for (int k = 1; k < n; k++)
+      argv[k + 2] = words[k];
+    int (*run)(AdDb *, char **) = find_probe(n + 2, argv);
+    int status = run ? run(db, argv) : 2;
+    if (!run)
+      fprintf(stderr, "db-probe serve: not a request: %s\n", line);
+    printf("end|%d\n", status);
+    fflush(stdout);
+  }
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   GError *error = NULL;
@@ -265,16 +311,18 @@ int main(int argc, char **argv)
       return fail("demo", error);
     return 0;
   }
-  for (gsize i = 0; argc > 1 && i < G_N_ELEMENTS(probes); i++) {
-    if (argc != probes[i].argc || strcmp(argv[1], probes[i].name) != 0)
-      continue;
+  if (argc == 3 && strcmp(argv[1], "serve") == 0)
+    return serve(argv[2]);
+  int (*run)(AdDb *, char **) = find_probe(argc, argv);
+  if (run) {
     g_autoptr(AdDb) db = ad_db_open(argv[2], AD_DB_OPEN_DEFAULT, &error);
     if (!db)
       return fail("open", error);
-    return probes[i].run(db, argv);
+    return run(db, argv);
   }
   fprintf(stderr, "usage: db-probe demo PATH | find PATH TEXT | calib PATH SESSION | "
                   "trials PATH SESSION | series PATH TRIAL NAME | trial-markers PATH SESSION | "
-                  "points PATH TRIAL | uncertain PATH TRIAL | drafts PATH SESSION\n");
+                  "points PATH TRIAL | uncertain PATH TRIAL | cells PATH TRIAL | "
+                  "videos PATH TRIAL | drafts PATH SESSION | serve PATH\n");
   return 2;
 }

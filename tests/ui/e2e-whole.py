@@ -251,6 +251,7 @@ def digitise(kind, step, deadline):
     tech = technician.Technician(win, probe, db, trial, nf, ref, size, counts,
                                  debug=bool(os.environ.get("E2E_WHOLE_DEBUG")))
     pts, unsure = tech.digitise(kind, deadline, t0)
+    tech.close()
     step_done("%s trial (%d tracking runs, %d reviews, %d store reads after a review, %d "
               "snapped clicks undone and Shift+clicked, %d hidden markers placed)"
               % (kind, tech.runs, tech.reviews, tech.rereads, tech.unsnapped, tech.estimated),

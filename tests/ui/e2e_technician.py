@@ -25,8 +25,9 @@ virtual lab's truth + 0.5 px noise).
 
 The window is read through a few accessible nodes found once (the frame
 label, the "N points saved" label, Track Forward, the end-of-run banner,
-the marker rows), and the store through `db-probe cells` once per run and
-once after each click, Ctrl+Z, H and review: walking the whole window's
+the marker rows), and the store through `db-probe serve`'s `cells` (one
+process for the trial, e2e_util.ProbeServer) once per run and once after
+each click, Ctrl+Z, H and review: walking the whole window's
 tree at every poll (findChildren) took most of a tracking run's time under
 load. The technician decides from the store only, as the bench's does:
 the "N points saved" count, read through AT-SPI, can lag one edit behind
@@ -60,11 +61,12 @@ def estimated(r):
     return r is not None and not r[3] and r[2] == "predicted"
 
 
-def cells(probe, db, trial):
+def read_cells(store, trial):
     """({(camera, marker, frame): (u, v, source, occluded)} of the measured
-    points, {(camera, marker, frame): (u, v)} of the positions to review)."""
+    points, {(camera, marker, frame): (u, v)} of the positions to review),
+    read through the ProbeServer `store`."""
     pts, unsure = {}, {}
-    for line in e2e.run(probe, "cells", db, str(trial)).splitlines():
+    for line in store.ask("cells", trial):
         f = line.split("|")
         key = (int(f[1]), int(f[2]), int(f[3]))
         if f[0] == "point":
@@ -102,10 +104,12 @@ def placed_before(pts, ref, f, nf, nm):
 
 class Technician:
     """The digitiser of one trial, open in the window `win`; `counts` is
-    the caller's {"clicks": n, "keys": n}, `size` the videos' (w, h)."""
+    the caller's {"clicks": n, "keys": n}, `size` the videos' (w, h).
+    close() ends its store reader."""
 
     def __init__(self, win, probe, db, trial, nf, ref, size, counts, debug=False):
-        self.win, self.probe, self.db, self.trial, self.nf = win, probe, db, trial, nf
+        self.win, self.db, self.trial, self.nf = win, db, trial, nf
+        self.store = e2e.ProbeServer(probe, db)
         self.ref, self.size, self.counts, self.debug = ref, size, counts, debug
         self.views = [wait_for(lambda c=c: win.child(name="Camera %d video" % c, retry=False),
                                "camera %d's view" % c) for c in (1, 2)]
@@ -122,6 +126,13 @@ class Technician:
         self.banner_label = None
         self.runs = self.reviews = self.rereads = self.unsnapped = self.estimated = 0
         self.job_s = 0.0  # wall time from a key to the end of the job it started
+
+    def close(self):
+        self.store.close()
+
+    def cells(self):
+        """The store's (points, positions to review) of the trial now."""
+        return read_cells(self.store, self.trial)
 
     # ------------------------------------------------------------ the window
     def log(self, text):
@@ -235,12 +246,12 @@ class Technician:
         self.mouse_to(c, uv[0], uv[1])
         xdo("click", 3)
         self.counts["clicks"] += 1
-        wait_for(lambda: (c, k, f) not in cells(self.probe, self.db, self.trial)[1],
+        wait_for(lambda: (c, k, f) not in self.cells()[1],
                  "(%d, %d, %d) removed" % (c, k, f), 10)
 
     def stored(self, c, k, f):
         """The store's measured point of (c, k, f), or None."""
-        return cells(self.probe, self.db, self.trial)[0].get((c, k, f))
+        return self.cells()[0].get((c, k, f))
 
     def place(self, c, k, f, r):
         """The reference r of (c, k, f) clicked; waits until the store has it."""
@@ -364,7 +375,7 @@ class Technician:
             # The store, not the saved count (read through AT-SPI it can lag
             # behind a hold: a still run over a later position to review,
             # then U went past it).
-            pts, unsure = cells(self.probe, self.db, self.trial)
+            pts, unsure = self.cells()
             self.rereads += 1
             self.log("  %d points, %d to review" % (len(pts), len(unsure)))
         return pts, unsure
@@ -379,7 +390,7 @@ class Technician:
         start = 0
         while time.time() < deadline:
             self.track_forward(start)
-            pts, unsure = cells(self.probe, self.db, self.trial)
+            pts, unsure = self.cells()
             # (the count read through AT-SPI may lag a moment behind the store)
             if not wait_for(lambda: self.count() == len(pts), "the saved count", 5,
                             give_up=False):
@@ -394,7 +405,7 @@ class Technician:
                          "at frame %d (camera %d, marker %d)" % (gap[0] + 1, gap[1] + 1, gap[2])
                          if gap else "none", time.time() - t0), flush=True)
             if not gap:
-                return cells(self.probe, self.db, self.trial)
+                return self.cells()
             nxt = gap[0]
             # A gap right after a point: T from that point first, a click
             # only if the last run started there already.
@@ -404,7 +415,7 @@ class Technician:
                 continue
             self.click_gaps(pts, nxt)
             start = nxt
-        pts, unsure = cells(self.probe, self.db, self.trial)
+        pts, unsure = self.cells()
         gap = long_gap(pts, self.ref, self.nf, self.nm)
         fail("%s trial: the time ran out with long gaps left (first at frame %d of %d, %d points "
              "stored, %d to review, %d tracking runs)"

@@ -116,6 +116,37 @@ def run(*args):
     return subprocess.run(list(args), check=True, capture_output=True, text=True).stdout
 
 
+class ProbeServer:
+    """`db-probe serve` on the store `db`: one process answering every read
+    (each sees the store's latest committed state), instead of one process
+    a read. close() ends it (and waits, so that its CPU time is counted in
+    os.times()' children)."""
+
+    def __init__(self, probe, db):
+        self.proc = subprocess.Popen([probe, "serve", db], stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, text=True, bufsize=1)
+
+    def ask(self, *words):
+        """The answer's lines to the request `words` ("cells", "3"); an
+        error fails the test."""
+        request = " ".join(str(w) for w in words)
+        self.proc.stdin.write(request + "\n")
+        self.proc.stdin.flush()
+        lines = []
+        for line in self.proc.stdout:
+            if line.startswith("end|"):
+                if line.strip() != "end|0":
+                    fail("db-probe serve: %s: %s" % (request, line.strip()))
+                return lines
+            lines.append(line.rstrip("\n"))
+        fail("db-probe serve ended (exit %s) during %s" % (self.proc.wait(), request))
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.stdin.close()
+            self.proc.wait()
+
+
 def probe_points(probe, db, trial):
     """{(camera, marker, frame): (u, v, source, occluded)} of a trial in the
     store `db`, as db-probe's `points` lists them."""

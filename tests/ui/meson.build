@@ -22,6 +22,13 @@ db_probe = executable('db-probe', 'db-probe.c', '../demo_store.c',
   dependencies: [db_dep],
   install: false)
 
+# db-probe serve reads what another process commits while it stays open.
+test('probe-serve', files('check-probe-serve.sh'),
+  args: [db_probe, armdyn_cli],
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 30)
+
 # End to end on the real window (xdotool): create, refuse, find, store.
 test('e2e-patient', files('e2e-patient.sh'),
   args: [armdyn_gui, db_probe],
