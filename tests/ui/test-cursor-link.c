@@ -293,10 +293,8 @@ out:
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   tmp_dir = g_dir_make_tmp("armdyn-cursor-link-XXXXXX", NULL);
   g_autofree char *data_home = g_build_filename(tmp_dir, "data", NULL);
   g_setenv("XDG_DATA_HOME", data_home, TRUE);

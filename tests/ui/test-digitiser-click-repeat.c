@@ -36,32 +36,18 @@
 static double ball_u(int f) { return 60.37 + 1.3 * f; }
 static const double BALL_V = 60.58;
 
-static gboolean write_video(const char *path)
+/* The ball beside its wall on noisy skin; the noise is the same in every
+ * frame (its generator restarts at each frame's first pixel). */
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 0);
-  gboolean ok = img != NULL;
-  for (int f = 0; ok && f < NF; f++) {
-    guint32 seed = 12345;
-    int wall = (int)ball_u(f) - 20; /* the wall keeps its place beside the ball */
-    for (int j = 0; j < H; j++)
-      for (int i = 0; i < W; i++) {
-        seed = seed * 1664525u + 1013904223u;
-        double g = (i < wall ? 45 : 115 + 0.8 * (i - wall)) + 0.3 * j +
-                   (double)(seed >> 24) / 255.0 * 14.0 - 7.0;
-        g += 120 * ui_test_disc_cover(i, j, ball_u(f), BALL_V, R);
-        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-        p[0] = p[1] = p[2] = (unsigned char)CLAMP(g, 0, 255);
-      }
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
-  }
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  guint32 *seed = data;
+  if (i == 0 && j == 0)
+    *seed = 12345;
+  *seed = *seed * 1664525u + 1013904223u;
+  int wall = (int)ball_u(f) - 20; /* the wall keeps its place beside the ball */
+  double g = (i < wall ? 45 : 115 + 0.8 * (i - wall)) + 0.3 * j +
+             (double)(*seed >> 24) / 255.0 * 14.0 - 7.0;
+  return g + 120 * ui_test_disc_cover(i, j, ball_u(f), BALL_V, R);
 }
 
 typedef struct {
@@ -80,19 +66,14 @@ static gboolean frame_shown(gpointer data)
 int main(int argc, char **argv)
 {
   gtk_test_init(&argc, &argv, NULL);
-  g_autofree char *dir = g_dir_make_tmp("test-dig-repeat-XXXXXX", NULL);
-  g_autofree char *path = g_build_filename(dir, "repeat.db", NULL);
-  char *v[2] = {g_build_filename(dir, "r1.avi", NULL), g_build_filename(dir, "r2.avi", NULL)};
-  AD_CHECK(write_video(v[0]) && write_video(v[1]));
-  gint64 cam[2], unused;
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(path, "Repeat Test", NF, cam, &unused, &ok);
-  AD_CHECK(ok && db);
-  GtkWidget *win = NULL;
-  AdDigitiserScreen *ds = ui_test_open_static_trial(db, cam, v, NF, "repeat", &win);
-  AD_CHECK(ds && ds->model != NULL);
-  if (!ds || !ds->model)
+  guint32 seed = 0;
+  UiTestStaticTrial t;
+  gboolean opened = ui_test_static_trial_open(&t, "repeat", W, H, NF, grey, &seed);
+  AD_CHECK(opened);
+  if (!opened)
     return 1;
+  AdDigitiserScreen *ds = t.ds;
+  GtkWidget *win = t.win;
   GtkWidget *view = ad_digitiser_screen_get_view(ds, 0);
 
   /* The same click, again and again, with the caches busy between. */
@@ -172,10 +153,6 @@ int main(int argc, char **argv)
                gtk_label_get_text(ds->info_label));
   ds->sync_offset[0] = keep[0], ds->sync_offset[1] = keep[1];
 
-  gtk_widget_destroy(win);
-  ad_db_close(db);
-  ui_test_remove_tree(dir);
-  g_free(v[0]);
-  g_free(v[1]);
+  ui_test_static_trial_close(&t);
   return ad_test_finish();
 }

@@ -59,33 +59,17 @@ static double a_u(int f)
   return A[0] + (f >= MOVED ? 1.5 : 0.0);
 }
 
-static gboolean write_video(const char *path)
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  gboolean ok = img != NULL;
-  for (int f = 0; ok && f < NF; f++) {
-    for (int j = 0; j < H; j++)
-      for (int i = 0; i < W; i++) {
-        double cover = fmin(1.0, ui_test_disc_cover(i, j, a_u(f), A[1], 3.0) +
-                                     ui_test_disc_cover(i, j, B[0], B[1], 3.0) +
-                                     ui_test_disc_cover(i, j, C[0], C[1], 3.0) +
-                                     ui_test_disc_cover(i, j, E[0], E[1], 3.0)) +
-                      (f < FAINT_TO ? 0.2 * fmin(1.0, ui_test_disc_cover(i, j, D[0] - 1.0, D[1], 1.2) +
-                                                         ui_test_disc_cover(i, j, D[0] + 1.0, D[1], 1.2))
-                                    : 0.0);
-        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-        p[0] = p[1] = p[2] = (unsigned char)(40 + 190 * cover);
-      }
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
-  }
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  (void)data;
+  double cover = fmin(1.0, ui_test_disc_cover(i, j, a_u(f), A[1], 3.0) +
+                               ui_test_disc_cover(i, j, B[0], B[1], 3.0) +
+                               ui_test_disc_cover(i, j, C[0], C[1], 3.0) +
+                               ui_test_disc_cover(i, j, E[0], E[1], 3.0)) +
+                 (f < FAINT_TO ? 0.2 * fmin(1.0, ui_test_disc_cover(i, j, D[0] - 1.0, D[1], 1.2) +
+                                                    ui_test_disc_cover(i, j, D[0] + 1.0, D[1], 1.2))
+                               : 0.0);
+  return 40 + 190 * cover;
 }
 
 static gboolean job_done(gpointer data)
@@ -117,17 +101,19 @@ static int carried(AdDigitiserModel *m, int c, int k, int a, int b, gboolean on_
 int main(int argc, char **argv)
 {
   gtk_test_init(&argc, &argv, NULL);
-  g_autofree char *dir = g_dir_make_tmp("test-dig-hidden-XXXXXX", NULL);
-  g_autofree char *path = g_build_filename(dir, "hidden.db", NULL);
-  char *v[2] = {g_build_filename(dir, "hidden1.avi", NULL),
-                g_build_filename(dir, "hidden2.avi", NULL)};
-  AD_CHECK(write_video(v[0]) && write_video(v[1]));
+  UiTestStaticTrial t;
+  gboolean opened = ui_test_static_trial_open(&t, "hidden", W, H, NF, grey, NULL);
+  AD_CHECK(opened && t.ds->n_markers >= 7);
+  if (!opened || t.ds->n_markers < 7)
+    return 1;
+  AdDigitiserScreen *ds = t.ds;
+  GtkWidget *win = t.win;
   {
     /* The sliver is a blob, and a faint one (what MC5 lay on). */
     AdFrameCacheOptions co = ad_frame_cache_default_options();
     AdFrameCache *fc = NULL;
     AdError err;
-    AD_CHECK(ad_frame_cache_open(v[0], &co, &fc, &err) == AD_OK);
+    AD_CHECK(ad_frame_cache_open(t.videos[0], &co, &fc, &err) == AD_OK);
     AdImage8 *img = fc ? ad_image8_new(W, H, 0) : NULL;
     AdBlob fb = {0};
     int found = 0;
@@ -141,15 +127,6 @@ int main(int argc, char **argv)
     ad_image8_free(img);
     ad_frame_cache_free(fc);
   }
-  gint64 cam[2], unused;
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(path, "Hidden Test", NF, cam, &unused, &ok);
-  AD_CHECK(ok && db);
-  GtkWidget *win = NULL;
-  AdDigitiserScreen *ds = ui_test_open_static_trial(db, cam, v, NF, "posture", &win);
-  AD_CHECK(ds && ds->model != NULL && ds->n_markers >= 7);
-  if (!ds || !ds->model || ds->n_markers < 7)
-    return 1;
 
   AdDigEdit seed[7] = {
       {0, 0, 0, {AD_DIG_MANUAL, A[0], A[1]}},
@@ -259,10 +236,6 @@ int main(int argc, char **argv)
   AD_CHECK_MSG(dyn == 0 && other == 0,
                "dynamic trial: marker 4 beside A held over %d frames (want 0)", dyn);
 
-  gtk_widget_destroy(win);
-  ad_db_close(db);
-  ui_test_remove_tree(dir);
-  g_free(v[0]);
-  g_free(v[1]);
+  ui_test_static_trial_close(&t);
   return ad_test_finish();
 }

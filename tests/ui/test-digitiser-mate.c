@@ -54,33 +54,17 @@ static void centre(int k, int f, double *u, double *v)
   }
 }
 
-static gboolean write_video(const char *path)
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  gboolean ok = TRUE;
-  for (int f = 0; ok && f < NF; f++) {
-    double a[3][2];
-    for (int k = 0; k < 3; k++)
-      centre(k, f, &a[k][0], &a[k][1]);
-    for (int j = 0; j < H; j++)
-      for (int i = 0; i < W; i++) {
-        /* A in front of B; B dimmer (farther, turned away). */
-        double ca = ui_test_disc_cover(i, j, a[0][0], a[0][1], 3.0), cb = ui_test_disc_cover(i, j, a[1][0], a[1][1], 3.0);
-        double cc = ui_test_disc_cover(i, j, a[2][0], a[2][1], 3.0);
-        double g = 40 + 190 * ca + 70 * cb * (1 - ca) + 190 * cc;
-        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-        p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
-      }
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
-  }
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  (void)data;
+  double a[3][2];
+  for (int k = 0; k < 3; k++)
+    centre(k, f, &a[k][0], &a[k][1]);
+  /* A in front of B; B dimmer (farther, turned away). */
+  double ca = ui_test_disc_cover(i, j, a[0][0], a[0][1], 3.0);
+  double cb = ui_test_disc_cover(i, j, a[1][0], a[1][1], 3.0);
+  double cc = ui_test_disc_cover(i, j, a[2][0], a[2][1], 3.0);
+  return 40 + 190 * ca + 70 * cb * (1 - ca) + 190 * cc;
 }
 
 int main(void)
@@ -88,13 +72,10 @@ int main(void)
   g_autofree char *dir = g_dir_make_tmp("test-dig-mate-XXXXXX", NULL);
   g_autofree char *video = g_build_filename(dir, "mate.avi", NULL);
   g_autofree char *store = g_build_filename(dir, "mate.db", NULL);
-  AD_CHECK(write_video(video));
-  gint64 trial_id, cam_id[2];
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(store, "Mate Test", NF, cam_id, &trial_id, &ok);
-  AD_CHECK(ok && db);
+  AD_CHECK(ui_test_write_video(video, W, H, NF, grey, NULL));
   static const int marker_index[NM] = {0, 1, 2, 3};
-  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AdDb *db = NULL;
+  AdDigitiserModel *m = ui_test_make_model(store, NF, NM, marker_index, &db);
   AD_CHECK(m != NULL);
 
   /* The store: A's tracker positions (the merged blob's centre, found as

@@ -47,34 +47,16 @@ static void centre(int k, int f, double dv, double *u, double *v)
     *u = 85.2 - 0.6 * f, *v = 60.4 + dv;
 }
 
-static gboolean write_video(const char *path, double dv)
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  gboolean ok = TRUE;
-  for (int f = 0; ok && f < NF; f++) {
-    double a[NM][2];
-    for (int k = 0; k < NM; k++)
-      centre(k, f, dv, &a[k][0], &a[k][1]);
-    for (int j = 0; j < H; j++)
-      for (int i = 0; i < W; i++) {
-        /* A in front of B; B dimmer (farther). */
-        double ca = ui_test_disc_cover(i, j, a[0][0], a[0][1], R);
-        double cb = ui_test_disc_cover(i, j, a[1][0], a[1][1], R);
-        double cc = ui_test_disc_cover(i, j, a[2][0], a[2][1], R);
-        double g = 40 + 190 * ca + 120 * cb * (1 - ca) + 190 * cc;
-        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-        p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
-      }
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
-  }
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  double a[NM][2];
+  for (int k = 0; k < NM; k++)
+    centre(k, f, *(const double *)data, &a[k][0], &a[k][1]);
+  /* A in front of B; B dimmer (farther). */
+  double ca = ui_test_disc_cover(i, j, a[0][0], a[0][1], R);
+  double cb = ui_test_disc_cover(i, j, a[1][0], a[1][1], R);
+  double cc = ui_test_disc_cover(i, j, a[2][0], a[2][1], R);
+  return 40 + 190 * ca + 120 * cb * (1 - ca) + 190 * cc;
 }
 
 /* One run: B passing dv px below A. Out: tracked points more than 1.5 px
@@ -85,13 +67,10 @@ static void run(const char *dir, double dv, int *n_off, double *worst, int *b_tr
 {
   g_autofree char *video = g_strdup_printf("%s/mono-%g.avi", dir, dv);
   g_autofree char *store = g_strdup_printf("%s/mono-%g.db", dir, dv);
-  AD_CHECK(write_video(video, dv));
-  gint64 trial_id, cam_id[2];
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(store, "Mono Test", NF, cam_id, &trial_id, &ok);
-  AD_CHECK(ok && db);
+  AD_CHECK(ui_test_write_video(video, W, H, NF, grey, &dv));
   static const int marker_index[NM] = {6, 8, 7};
-  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AdDb *db = NULL;
+  AdDigitiserModel *m = ui_test_make_model(store, NF, NM, marker_index, &db);
   AD_CHECK(m != NULL);
   AdDigEdit clicks[NM];
   for (int k = 0; k < NM; k++) {

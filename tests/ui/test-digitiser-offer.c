@@ -68,44 +68,39 @@ static AdVec3 truth(int k, int f)
 
 /* Camera c's video: the balls drawn far to near (a nearer one hides a
  * farther one where they overlap). */
-static gboolean write_video(const char *path, const AdDltCamera *cam, const double centre[3])
+typedef struct {
+  const AdDltCamera *cam;
+  const double *centre; /* the camera's, m */
+  int frame;            /* the frame u, v and order are of */
+  double u[NM], v[NM];
+  int order[NM];
+} View;
+
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  gboolean ok = TRUE;
-  for (int f = 0; ok && f < NF; f++) {
-    double u[NM], v[NM], depth[NM];
-    int order[NM] = {0, 1, 2};
+  View *s = data;
+  if (f != s->frame) {
+    s->frame = f;
+    double depth[NM];
     for (int k = 0; k < NM; k++) {
       AdVec3 x = truth(k, f);
-      ad_dlt_project(cam, x, &u[k], &v[k]);
-      depth[k] = hypot(hypot(x.x - centre[0], x.y - centre[1]), x.z - centre[2]);
+      ad_dlt_project(s->cam, x, &s->u[k], &s->v[k]);
+      depth[k] = hypot(hypot(x.x - s->centre[0], x.y - s->centre[1]), x.z - s->centre[2]);
+      s->order[k] = k;
     }
     for (int a = 1; a < NM; a++) /* far to near */
-      for (int b = a; b > 0 && depth[order[b]] > depth[order[b - 1]]; b--) {
-        int t = order[b];
-        order[b] = order[b - 1];
-        order[b - 1] = t;
+      for (int b = a; b > 0 && depth[s->order[b]] > depth[s->order[b - 1]]; b--) {
+        int t = s->order[b];
+        s->order[b] = s->order[b - 1];
+        s->order[b - 1] = t;
       }
-    for (int j = 0; j < H; j++)
-      for (int i = 0; i < W; i++) {
-        double g = 40;
-        for (int n = 0; n < NM; n++) {
-          double cover = ui_test_disc_cover(i, j, u[order[n]], v[order[n]], RADIUS);
-          g = g * (1 - cover) + 230 * cover;
-        }
-        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-        p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
-      }
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
   }
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  double g = 40;
+  for (int n = 0; n < NM; n++) {
+    double cover = ui_test_disc_cover(i, j, s->u[s->order[n]], s->v[s->order[n]], RADIUS);
+    g = g * (1 - cover) + 230 * cover;
+  }
+  return g;
 }
 
 typedef struct {
@@ -207,14 +202,13 @@ static double run_case(void)
                    behind + 1, d[behind]);
   }
   AD_CHECK_MSG(merged > 0, "premise: HA3 never merged with HA1 in camera %d", behind + 1);
-  AD_CHECK(write_video(video0, &cams[0], centre[0]));
-  AD_CHECK(write_video(video1, &cams[1], centre[1]));
-  gint64 trial_id, cam_id[2];
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(store, "Offer Test", NF, cam_id, &trial_id, &ok);
-  AD_CHECK(ok && db);
+  View view[2] = {{&cams[0], centre[0], -1, {0}, {0}, {0}},
+                  {&cams[1], centre[1], -1, {0}, {0}, {0}}};
+  AD_CHECK(ui_test_write_video(video0, W, H, NF, grey, &view[0]));
+  AD_CHECK(ui_test_write_video(video1, W, H, NF, grey, &view[1]));
   static const int marker_index[NM] = {6, 7, 8};
-  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AdDb *db = NULL;
+  AdDigitiserModel *m = ui_test_make_model(store, NF, NM, marker_index, &db);
   AD_CHECK(m != NULL);
   /* HA1 and HA2 placed in every frame of both views (digitised before),
    * HA3 clicked at frame 0 in both. */

@@ -54,35 +54,29 @@ static AdVec3 truth(int k, int f)
   return x;
 }
 
-static gboolean write_video(const char *path, const AdDltCamera *cam, gboolean hide)
+/* A camera's video: the balls, not drawn over the gap where `hide`. */
+typedef struct {
+  const AdDltCamera *cam;
+  gboolean hide;
+  int frame; /* the frame u, v are of */
+  double u[NM], v[NM];
+} View;
+
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  gboolean ok = TRUE;
-  for (int f = 0; ok && f < NF; f++) {
-    double u[NM], v[NM];
+  View *s = data;
+  if (f != s->frame) {
+    s->frame = f;
     for (int k = 0; k < NM; k++) {
-      u[k] = v[k] = -100;
-      if (!(hide && f >= HIDE_FROM && f <= HIDE_TO))
-        ad_dlt_project(cam, truth(k, f), &u[k], &v[k]);
+      s->u[k] = s->v[k] = -100;
+      if (!(s->hide && f >= HIDE_FROM && f <= HIDE_TO))
+        ad_dlt_project(s->cam, truth(k, f), &s->u[k], &s->v[k]);
     }
-    for (int j = 0; j < H; j++)
-      for (int i = 0; i < W; i++) {
-        double g = 40;
-        for (int k = 0; k < NM; k++)
-          g += 190 * ui_test_disc_cover(i, j, u[k], v[k], RADIUS);
-        unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-        p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
-      }
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
   }
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  double g = 40;
+  for (int k = 0; k < NM; k++)
+    g += 190 * ui_test_disc_cover(i, j, s->u[k], s->v[k], RADIUS);
+  return g;
 }
 
 /* Tracks from the clicks at frame 0; camera 1's tracked frames after the
@@ -135,14 +129,12 @@ int main(void)
       AD_CHECK_MSG(u > 10 && u < W - 10 && v > 10 && v < H - 10,
                    "premise: camera %d frame %d at (%.1f, %.1f)", c + 1, f, u, v);
     }
-  AD_CHECK(write_video(video0, &cams[0], TRUE));
-  AD_CHECK(write_video(video1, &cams[1], FALSE));
-  gint64 trial_id, cam_id[2];
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(store, "Pair Test", NF, cam_id, &trial_id, &ok);
-  AD_CHECK(ok && db);
+  View view[2] = {{&cams[0], TRUE, -1, {0}, {0}}, {&cams[1], FALSE, -1, {0}, {0}}};
+  AD_CHECK(ui_test_write_video(video0, W, H, NF, grey, &view[0]));
+  AD_CHECK(ui_test_write_video(video1, W, H, NF, grey, &view[1]));
   static const int marker_index[NM] = {0, 1, 2};
-  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AdDb *db = NULL;
+  AdDigitiserModel *m = ui_test_make_model(store, NF, NM, marker_index, &db);
   AD_CHECK(m != NULL);
   AdDigEdit click[2 * NM];
   for (int c = 0; c < 2; c++)

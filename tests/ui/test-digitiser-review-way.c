@@ -40,26 +40,10 @@
 #define NF 40
 static const double BALL[2] = {60.3, 50.6};
 
-static gboolean write_video(const char *path)
+static double grey(int f, int i, int j, gpointer data)
 {
-  AdVideoWriter *w = ui_test_mjpeg_writer(path, W, H);
-  if (!w)
-    return FALSE;
-  AdError err;
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  for (int j = 0; j < H; j++)
-    for (int i = 0; i < W; i++) {
-      double g = 40 + 190 * ui_test_disc_cover(i, j, BALL[0], BALL[1], 3.0);
-      unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-      p[0] = p[1] = p[2] = (unsigned char)g;
-    }
-  gboolean ok = TRUE;
-  for (int f = 0; ok && f < NF; f++)
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
-  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
+  (void)f, (void)data;
+  return 40 + 190 * ui_test_disc_cover(i, j, BALL[0], BALL[1], 3.0);
 }
 
 static gboolean frame_shown(gpointer view)
@@ -104,19 +88,13 @@ static void seed(AdDigitiserScreen *ds, int c, int click, int r1, int r2)
 int main(int argc, char **argv)
 {
   gtk_test_init(&argc, &argv, NULL);
-  g_autofree char *dir = g_dir_make_tmp("test-dig-way-XXXXXX", NULL);
-  g_autofree char *path = g_build_filename(dir, "way.db", NULL);
-  char *v[2] = {g_build_filename(dir, "way1.avi", NULL), g_build_filename(dir, "way2.avi", NULL)};
-  AD_CHECK(write_video(v[0]) && write_video(v[1]));
-  gint64 cam[2], unused;
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(path, "Way Test", NF, cam, &unused, &ok);
-  AD_CHECK(ok && db);
-  GtkWidget *win = NULL;
-  AdDigitiserScreen *ds = ui_test_open_static_trial(db, cam, v, NF, "still", &win);
-  AD_CHECK(ds && ds->model != NULL);
-  if (!ds || !ds->model)
+  UiTestStaticTrial t;
+  gboolean opened = ui_test_static_trial_open(&t, "way", W, H, NF, grey, NULL);
+  AD_CHECK(opened);
+  if (!opened)
     return 1;
+  AdDigitiserScreen *ds = t.ds;
+  GtkWidget *win = t.win;
 
   /* U round again (frame 31 → 6), Enter: carried forward; camera 2 has
    * marker 0's points at frames 4 and 5 (its ring at frame 6). */
@@ -181,10 +159,6 @@ int main(int argc, char **argv)
                "Shift+click beside the ball: state %d at (%.3f, %.3f), clicked at (%.3f, %.3f)",
                cell->state, cell->u_px, cell->v_px, BALL[0] + 2.5, BALL[1]);
 
-  gtk_widget_destroy(win);
-  ad_db_close(db);
-  ui_test_remove_tree(dir);
-  g_free(v[0]);
-  g_free(v[1]);
+  ui_test_static_trial_close(&t);
   return ad_test_finish();
 }

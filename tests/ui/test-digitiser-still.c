@@ -49,8 +49,6 @@
 #define NM 6
 #define R_PX 3.0
 
-static gint64 trial_id, cam_id[2];
-
 /* Ball centres of marker slot k in frame f (NaN: not drawn), and the
  * balls that are no marker. */
 static void ball(int k, int f, double *u, double *v)
@@ -77,64 +75,22 @@ static void others(int f, double uv[4][2])
   uv[1][1] = 95.2;
 }
 
-/* Anti-aliased discs (4 × 4 samples a pixel), bright on grey. */
-static void draw_disc(AdImageRGB *img, double cu, double cv)
+/* Anti-aliased discs (ui_test_disc_cover's 4 × 4 samples a pixel), each
+ * adding up to 190 to the grey 40 (a disc at NaN is not drawn). */
+static double grey(int f, int i, int j, gpointer data)
 {
-  if (!isfinite(cu))
-    return;
-  for (int j = (int)(cv - R_PX - 2); j <= (int)(cv + R_PX + 2); j++)
-    for (int i = (int)(cu - R_PX - 2); i <= (int)(cu + R_PX + 2); i++) {
-      int in = 0;
-      for (int s = 0; s < 16; s++) {
-        double x = i + (s % 4 + 0.5) / 4.0, y = j + (s / 4 + 0.5) / 4.0;
-        in += hypot(x - cu, y - cv) <= R_PX; /* pixel i spans [i, i + 1] */
-      }
-      unsigned char *p = &img->pixels[((size_t)j * W + (size_t)i) * 3];
-      int g = p[0] + (230 - 40) * in / 16;
-      p[0] = p[1] = p[2] = (unsigned char)(g > 255 ? 255 : g);
-    }
-}
-
-static gboolean write_video(const char *path)
-{
-  AdVideoWriterOptions o = ad_video_writer_default_options();
-  o.rate_hz = 60;
-  o.codec = AD_VIDEO_CODEC_MJPEG;
-  o.quality = 1;
-  AdVideoWriter *w = NULL;
-  AdError err;
-  if (ad_video_writer_open(path, W, H, &o, &w, &err) != AD_OK) {
-    fprintf(stderr, "%s\n", err.message);
-    return FALSE;
+  (void)data;
+  double uv[NM - 1][2], o[4][2];
+  for (int k = 0; k < NM - 1; k++)
+    ball(k, f, &uv[k][0], &uv[k][1]);
+  others(f, o);
+  int g = 40;
+  for (int b = 0; b < NM - 1 + 4; b++) {
+    const double *c = b < NM - 1 ? uv[b] : o[b - (NM - 1)];
+    if (isfinite(c[0]))
+      g += (230 - 40) * (int)(16 * ui_test_disc_cover(i, j, c[0], c[1], R_PX) + 0.5) / 16;
   }
-  AdImageRGB *img = ad_image_rgb_new(W, H, 40);
-  gboolean ok = TRUE;
-  for (int f = 0; ok && f < NF; f++) {
-    memset(img->pixels, 40, (size_t)W * H * 3);
-    double u, v, o2[4][2];
-    for (int k = 0; k < NM - 1; k++) {
-      ball(k, f, &u, &v);
-      draw_disc(img, u, v);
-    }
-    others(f, o2);
-    for (int b = 0; b < 4; b++)
-      draw_disc(img, o2[b][0], o2[b][1]);
-    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
-  }
-  ok = ok && ad_video_writer_close(w, &err) == AD_OK;
-  if (!ok)
-    fprintf(stderr, "%s: %s\n", path, err.message);
-  ad_video_writer_free(w);
-  ad_image_rgb_free(img);
-  return ok;
-}
-
-static AdDb *make_store(const char *path)
-{
-  gboolean ok = FALSE;
-  AdDb *db = ui_test_make_trial_store(path, "Still Test", NF, cam_id, &trial_id, &ok);
-  AD_CHECK(ok);
-  return db;
+  return g;
 }
 
 /* Carries slot k of camera c from `from` (anchored 0.2 px off the drawn
@@ -261,10 +217,10 @@ int main(void)
   g_autofree char *dir = g_dir_make_tmp("test-dig-still-XXXXXX", NULL);
   g_autofree char *video = g_build_filename(dir, "still.avi", NULL);
   g_autofree char *store = g_build_filename(dir, "still.db", NULL);
-  AD_CHECK(write_video(video));
-  AdDb *db = make_store(store);
+  AD_CHECK(ui_test_write_video(video, W, H, NF, grey, NULL));
   static const int marker_index[NM] = {0, 1, 2, 3, 4, 5};
-  AdDigitiserModel *m = ad_digitiser_model_new(db, trial_id, cam_id, NM, marker_index, NF, NULL);
+  AdDb *db = NULL;
+  AdDigitiserModel *m = ui_test_make_model(store, NF, NM, marker_index, &db);
   AD_CHECK(m != NULL);
   AdFrameCacheOptions co = ad_frame_cache_default_options();
   AdFrameCache *cache = NULL;

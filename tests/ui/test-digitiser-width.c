@@ -166,10 +166,8 @@ static void test_fits(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   for (int i = 1; i < argc; i++)
     if (strcmp(argv[i], "--italian") == 0)
       italian = TRUE;
@@ -180,25 +178,10 @@ int main(int argc, char **argv)
     return 2;
   }
   if (italian) {
-    const char *dir = g_getenv("ARMDYN_LOCALEDIR");
-    g_autofree char *mo = g_build_filename(dir ? dir : ".", "it", "LC_MESSAGES", "armdyn.mo", NULL);
-    if (!g_file_test(mo, G_FILE_TEST_EXISTS)) {
-      printf("SKIP: the Italian catalogue is not built (%s)\n", mo);
+    if (!ui_test_italian())
       return 77;
-    }
-    g_setenv("LANGUAGE", "it", TRUE);
   }
-  setlocale(LC_ALL, "");
-  const char *localedir = g_getenv("ARMDYN_LOCALEDIR");
-  bindtextdomain(GETTEXT_PACKAGE, localedir && *localedir ? localedir : LOCALEDIR);
-  bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
-  textdomain(GETTEXT_PACKAGE);
-  int n = 1;
-  char *args[] = {argv[0], NULL};
-  char **av = args;
-  gtk_test_init(&n, &av, NULL);
-  /* gtk_test_init sets the C locale, where gettext ignores LANGUAGE. */
-  setlocale(LC_ALL, "");
+  ui_test_gtk_init(argv[0]);
   ad_application_load_style();
   AD_TEST_RUN(test_fits);
   return ad_test_finish();

@@ -153,10 +153,8 @@ static void test_real_results(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   setlocale(LC_ALL, "");
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_real_results);

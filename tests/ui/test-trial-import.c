@@ -171,10 +171,8 @@ static void test_import(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   gtk_test_init(&argc, &argv, NULL);
   if (argc < 2) {
     fprintf(stderr, "usage: test-trial-import ARMDYN_CLI\n");

@@ -406,29 +406,15 @@ static void test_trials(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   if (argc > 1 && strcmp(argv[1], "--italian") == 0) {
     /* The same in Italian, for the screenshots (name-it.png). */
-    const char *dir = g_getenv("ARMDYN_LOCALEDIR");
-    g_autofree char *mo = g_build_filename(dir ? dir : ".", "it", "LC_MESSAGES", "armdyn.mo", NULL);
-    if (!g_file_test(mo, G_FILE_TEST_EXISTS)) {
-      printf("SKIP: the Italian catalogue is not built (%s)\n", mo);
+    if (!ui_test_italian())
       return 77;
-    }
-    g_setenv("LANGUAGE", "it", TRUE);
     shot_suffix = "-it";
-    argc = 1;
   }
-  const char *localedir = g_getenv("ARMDYN_LOCALEDIR");
-  bindtextdomain(GETTEXT_PACKAGE, localedir && *localedir ? localedir : LOCALEDIR);
-  bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
-  textdomain(GETTEXT_PACKAGE);
-  gtk_test_init(&argc, &argv, NULL);
-  /* gtk_test_init sets the C locale, where gettext ignores LANGUAGE. */
-  setlocale(LC_ALL, "");
+  ui_test_gtk_init(argv[0]);
   AD_TEST_RUN(test_trials);
   return ad_test_finish();
 }

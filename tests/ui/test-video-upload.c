@@ -232,10 +232,8 @@ static void test_ahead_after_paint(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_upload);
   AD_TEST_RUN(test_ahead_after_paint);

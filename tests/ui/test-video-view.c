@@ -667,10 +667,8 @@ static void test_loupe_after_jump(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_video_view);
   AD_TEST_RUN(test_kept_frames);

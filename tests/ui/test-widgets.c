@@ -1288,10 +1288,8 @@ static void test_window(void)
 
 int main(int argc, char **argv)
 {
-  if (!g_getenv("DISPLAY")) {
-    printf("SKIP: no X display (run under xvfb-run)\n");
+  if (!ui_test_have_display())
     return 77;
-  }
   /* Nothing of the user's is read or written (recent files, stores). */
   tmp_dir = g_dir_make_tmp("armdyn-ui-XXXXXX", NULL);
   g_autofree char *data_home = g_build_filename(tmp_dir, "data", NULL);

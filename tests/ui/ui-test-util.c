@@ -1,12 +1,52 @@
 /* ui-test-util.c — main-loop, widget-finding, click, store and clean-up helpers of the
  * GUI's C tests (see ui-test-util.h). */
+#include "config.h"
+
 #include "ui-test-util.h"
 
+#include "ad-digitiser-private.h"
 #include "ad-step-screen.h"
 
+#include <libintl.h>
+#include <locale.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <glib/gstdio.h>
+
+gboolean ui_test_have_display(void)
+{
+  if (g_getenv("DISPLAY"))
+    return TRUE;
+  printf("SKIP: no X display (run under xvfb-run)\n");
+  return FALSE;
+}
+
+gboolean ui_test_italian(void)
+{
+  const char *dir = g_getenv("ARMDYN_LOCALEDIR");
+  g_autofree char *mo = g_build_filename(dir ? dir : ".", "it", "LC_MESSAGES", "armdyn.mo", NULL);
+  if (!g_file_test(mo, G_FILE_TEST_EXISTS)) {
+    printf("SKIP: the Italian catalogue is not built (%s)\n", mo);
+    return FALSE;
+  }
+  g_setenv("LANGUAGE", "it", TRUE);
+  return TRUE;
+}
+
+void ui_test_gtk_init(const char *argv0)
+{
+  setlocale(LC_ALL, "");
+  const char *localedir = g_getenv("ARMDYN_LOCALEDIR");
+  bindtextdomain(GETTEXT_PACKAGE, localedir && *localedir ? localedir : LOCALEDIR);
+  bind_textdomain_codeset(GETTEXT_PACKAGE, "UTF-8");
+  textdomain(GETTEXT_PACKAGE);
+  int n = 1;
+  char *args[] = {(char *)argv0, NULL};
+  char **av = args;
+  gtk_test_init(&n, &av, NULL);
+  setlocale(LC_ALL, "");
+}
 
 void ui_test_spin_for(double s)
 {
@@ -165,6 +205,10 @@ void ui_test_remove_tree(const char *dir)
 
 double ui_test_disc_cover(int i, int j, double cu, double cv, double r)
 {
+  /* The samples lie within 0.54 px of the pixel's centre: none inside when
+   * the centre is farther than r + 1 from the disc's (most pixels). */
+  if (!(fabs(i + 0.5 - cu) <= r + 1 && fabs(j + 0.5 - cv) <= r + 1))
+    return 0;
   int in = 0;
   for (int s = 0; s < 16; s++)
     in += hypot(i + (s % 4 + 0.5) / 4.0 - cu, j + (s / 4 + 0.5) / 4.0 - cv) <= r;
@@ -215,6 +259,48 @@ AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height)
   return ad_video_writer_open(path, width, height, &o, &w, &err) == AD_OK ? w : NULL;
 }
 
+gboolean ui_test_write_video(const char *path, int width, int height, int n_frames,
+                             UiTestGreyFunc grey, gpointer data)
+{
+  AdVideoWriter *w = ui_test_mjpeg_writer(path, width, height);
+  if (!w) {
+    g_printerr("ui_test_write_video: %s: cannot open\n", path);
+    return FALSE;
+  }
+  AdError err = {0};
+  AdImageRGB *img = ad_image_rgb_new(width, height, 0);
+  gboolean ok = img != NULL;
+  for (int f = 0; ok && f < n_frames; f++) {
+    for (int j = 0; j < height; j++)
+      for (int i = 0; i < width; i++) {
+        double g = grey(f, i, j, data);
+        unsigned char *p = &img->pixels[((size_t)j * (size_t)width + (size_t)i) * 3];
+        p[0] = p[1] = p[2] = (unsigned char)CLAMP(g, 0, 255);
+      }
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
+  }
+  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
+  if (!ok)
+    g_printerr("ui_test_write_video: %s: %s\n", path, err.message);
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return ok;
+}
+
+AdDigitiserModel *ui_test_make_model(const char *path, int frame_count, int n_markers,
+                                     const int *marker_index, AdDb **db)
+{
+  gint64 trial_id, cam_id[2];
+  gboolean ok = FALSE;
+  *db = ui_test_make_trial_store(path, "Model Test", frame_count, cam_id, &trial_id, &ok);
+  AdDigitiserModel *m = NULL;
+  if (*db && ok)
+    m = ad_digitiser_model_new(*db, trial_id, cam_id, n_markers, marker_index, frame_count, NULL);
+  if (!m)
+    g_printerr("ui_test_make_model: %s: no %s\n", path, *db && ok ? "model" : "trial store");
+  return m;
+}
+
 void ui_test_press_key(GtkWidget *win, guint keyval, GdkModifierType state)
 {
   GdkEvent *ev = gdk_event_new(GDK_KEY_PRESS);
@@ -262,4 +348,44 @@ AdDigitiserScreen *ui_test_open_static_trial(AdDb *db, const gint64 cam_id[2],
     g_printerr("ui_test_open_static_trial: %s\n", error ? error->message : "trial not added");
   g_clear_error(&error);
   return opened ? AD_DIGITISER_SCREEN(screen) : NULL;
+}
+
+gboolean ui_test_static_trial_open(UiTestStaticTrial *t, const char *name, int width, int height,
+                                   int n_frames, UiTestGreyFunc grey, gpointer data)
+{
+  memset(t, 0, sizeof *t);
+  g_autofree char *tmpl = g_strdup_printf("test-dig-%s-XXXXXX", name);
+  t->dir = g_dir_make_tmp(tmpl, NULL);
+  if (!t->dir) {
+    g_printerr("ui_test_static_trial_open: no temporary folder\n");
+    return FALSE;
+  }
+  g_autofree char *store = g_strdup_printf("%s/%s.db", t->dir, name);
+  for (int c = 0; c < 2; c++)
+    t->videos[c] = g_strdup_printf("%s/%s%d.avi", t->dir, name, c + 1);
+  if (!ui_test_write_video(t->videos[0], width, height, n_frames, grey, data) ||
+      !ui_test_write_video(t->videos[1], width, height, n_frames, grey, data))
+    return FALSE;
+  gint64 unused;
+  gboolean ok = FALSE;
+  t->db = ui_test_make_trial_store(store, "Digitiser Test", n_frames, t->cam_id, &unused, &ok);
+  if (!t->db || !ok) {
+    g_printerr("ui_test_static_trial_open: %s: no trial store\n", store);
+    return FALSE;
+  }
+  t->ds = ui_test_open_static_trial(t->db, t->cam_id, t->videos, n_frames, name, &t->win);
+  return t->ds && t->ds->model;
+}
+
+void ui_test_static_trial_close(UiTestStaticTrial *t)
+{
+  if (t->win)
+    gtk_widget_destroy(t->win);
+  ad_db_close(t->db);
+  if (t->dir)
+    ui_test_remove_tree(t->dir);
+  for (int c = 0; c < 2; c++)
+    g_free(t->videos[c]);
+  g_free(t->dir);
+  memset(t, 0, sizeof *t);
 }

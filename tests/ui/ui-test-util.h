@@ -16,6 +16,21 @@
 
 #include <gtk/gtk.h>
 
+/* Whether there is an X display; without one, says SKIP (the caller
+ * returns 77). */
+gboolean ui_test_have_display(void);
+
+/* Asks for Italian messages (LANGUAGE=it) when the Italian catalogue is
+ * built ($ARMDYN_LOCALEDIR/it/LC_MESSAGES/armdyn.mo); FALSE, and SKIP said
+ * (the caller returns 77), when it is not. */
+gboolean ui_test_italian(void);
+
+/* The locale from the environment, the gettext domain bound
+ * ($ARMDYN_LOCALEDIR, else LOCALEDIR), GTK started for tests (with no
+ * arguments of its own: `argv0` only), then the locale set again
+ * (gtk_test_init sets the C one, where gettext ignores LANGUAGE). */
+void ui_test_gtk_init(const char *argv0);
+
 /* Runs the default main context for `s` seconds (sleeping 1 ms when idle). */
 void ui_test_spin_for(double s);
 
@@ -80,6 +95,23 @@ void ui_test_pinhole_camera(AdDltCamera *cam, double cx, double yaw, int width, 
  * the drawn videos; NULL if it cannot be opened. */
 AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height);
 
+/* Pixel (i, j)'s grey level in frame `frame` of a drawn video. */
+typedef double (*UiTestGreyFunc)(int frame, int i, int j, gpointer data);
+
+/* A drawn video at `path` (ui_test_mjpeg_writer's): `n_frames` frames of
+ * width × height whose pixel (i, j) is grey(frame, i, j, data), clamped to
+ * 0–255 and truncated. grey is asked frame by frame, row by row (j), left
+ * to right (i). FALSE when it could not be written (said on stderr). */
+gboolean ui_test_write_video(const char *path, int width, int height, int n_frames,
+                             UiTestGreyFunc grey, gpointer data);
+
+/* A digitiser model of the trial of a new store at `path`
+ * (ui_test_make_trial_store's, `frame_count` frames) over the default
+ * protocol's markers marker_index[0 … n_markers − 1]; the store in `*db`.
+ * NULL when the store or the model could not be made (said on stderr). */
+AdDigitiserModel *ui_test_make_model(const char *path, int frame_count, int n_markers,
+                                     const int *marker_index, AdDb **db);
+
 /* A tracking job's chunk callback (ad_dig_track_run_sync) that appends the
  * chunk's edits to the GArray of AdDigEdit given as `user`. */
 gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user);
@@ -94,5 +126,25 @@ void ui_test_press_key(GtkWidget *win, guint keyval, GdkModifierType state);
 AdDigitiserScreen *ui_test_open_static_trial(AdDb *db, const gint64 cam_id[2],
                                              char *const videos[2], int frame_count,
                                              const char *label, GtkWidget **win);
+
+/* A static trial open on the Digitiser screen, for the tests that drive it. */
+typedef struct {
+  char *dir;       /* the temporary folder everything is in */
+  char *videos[2]; /* camera c's video */
+  AdDb *db;
+  gint64 cam_id[2];
+  GtkWidget *win; /* the 1400 × 900 window holding the screen */
+  AdDigitiserScreen *ds;
+} UiTestStaticTrial;
+
+/* In a new temporary folder (test-dig-NAME-XXXXXX): the same drawn video
+ * (ui_test_write_video) for both cameras, a store (ui_test_make_trial_store)
+ * and a static trial `name` of them opened (ui_test_open_static_trial).
+ * TRUE when t->ds is open with its model; else FALSE, said on stderr. */
+gboolean ui_test_static_trial_open(UiTestStaticTrial *t, const char *name, int width, int height,
+                                   int n_frames, UiTestGreyFunc grey, gpointer data);
+
+/* Destroys the window, closes the store, removes the folder. */
+void ui_test_static_trial_close(UiTestStaticTrial *t);
 
 #endif
