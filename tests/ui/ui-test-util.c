@@ -1,5 +1,5 @@
-/* ui-test-util.c — main-loop, widget-finding, click, store and clean-up helpers of the
- * GUI's C tests (see ui-test-util.h). */
+/* ui-test-util.c — start, main-loop, widget-finding, click, store, drawn-video and
+ * clean-up helpers of the GUI's C tests (see ui-test-util.h). */
 #include "config.h"
 
 #include "ui-test-util.h"

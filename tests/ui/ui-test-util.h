@@ -1,10 +1,12 @@
 /* ui-test-util.h — what the C tests of the GUI (tests/ui/test-*.c) share:
- * running the main loop for a while or until something holds, finding a
- * widget in a tree by type, accessible name or any test, a synthetic click,
- * a shown window holding a widget, a patient, a session and a trial put in
- * a store (or a store with two cameras and a trial), and removing a test's
- * temporary folder. Test code only, linked into those tests; it makes no
- * checks of its own (AD_CHECK counts per test file). */
+ * their start (an X display, Italian, gettext and GTK), running the main
+ * loop for a while or until something holds, finding a widget in a tree by
+ * type, accessible name or any test, a synthetic click or key, a shown
+ * window holding a widget, a patient, a session and a trial put in a store
+ * (or a store with two cameras and a trial, and a digitiser model of it),
+ * drawn videos, a static trial open on the Digitiser screen, and removing a
+ * test's temporary folder. Test code only, linked into those tests; it
+ * makes no checks of its own (AD_CHECK counts per test file). */
 #ifndef ARMDYN_UI_TEST_UTIL_H
 #define ARMDYN_UI_TEST_UTIL_H
 
