@@ -30,7 +30,8 @@
  *                               then draft-point|index|u|v|excluded   (%.17g)
  *   db-probe serve PATH         the store opened once; then one request a line
  *                               of stdin, any of the above but demo without
- *                               the PATH ("cells 3"), answered as above and
+ *                               the PATH ("cells 3"; words separated by
+ *                               spaces, none holding one), answered as above and
  *                               ended by a line end|STATUS (0: done, 1: failed,
  *                               said on stderr; 2: not a request). Every
  *                               request reads the store's latest committed
