@@ -29,16 +29,19 @@
  *    the issue's bar 61 → 144 of 1704 (4 draws);
  *  - with the dead zone of 3: the stop as good (≤ 1.02 ×), the smooth
  *    motions as before (README, RTS smoother, for the matrix).
- * The energies are taken on every second frame (RTS_LOCAL_STRIDE, the
- * model of a 2-frame step, rts_model_steps; every frame takes the
- * multiplier of the sampled frame whose step it is in). Measured (issue 9,
- * 2026-12-17, against every frame): 12.0 → 6.2 M instructions on
+ * The energies can be taken on every RTS_LOCAL_STRIDE-th frame (the
+ * model of a d-frame step, rts_model_steps; every frame takes the
+ * multiplier of the sampled frame whose step it is in); they are taken on
+ * every frame (stride 1, the same to the bit as without the stride), for
+ * the worst noise model's sake. Measured (issue 9, 2026-12-17, stride 2
+ * against every frame): 12.0 → 6.2 M instructions on
  * bench-kinematics's 10 s trial; bench-kinematics-matrix's rts worst and
  * median cells 0.93–1.06 × (median 1.00), its --means 4 worst means
  * 0.89–1.07 ×, the bar's misses (4 draws) 17, 18, 30, 23, 17 → 18, 18,
- * 36, 22, 16; core-motion-abrupt_stop around the stop 0.52–1.03 × raw
- * (before 1.02); every third frame: the matrix's 3 mm worst T10y1 1.29 ×,
- * not kept.
+ * 36, 22, 16 — the 2 px model, already the one with most misses, loses 6
+ * (not kept: defaults go by the worst case); core-motion-abrupt_stop
+ * around the stop 0.52–1.03 × raw (before 1.02); every third frame: the
+ * matrix's 3 mm worst T10y1 1.29 ×.
  * Cost: 1.7 M instructions per step on a 10 s trial at 60 Hz (the 7
  * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood; 3.7 M on
  * every frame); memory 0.3 kB per frame while it runs (the multipliers,
@@ -67,7 +70,7 @@ enum { LN_G = 4 };
 /* The energies are taken on every RTS_LOCAL_STRIDE-th frame (the model of
  * that many frames' step; 1: every frame, the same bits as before the
  * stride; measured above). */
-#define RTS_LOCAL_STRIDE 2
+#define RTS_LOCAL_STRIDE 1
 
 /* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
  * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
