@@ -188,6 +188,14 @@ static gint64 read_time(long k)
   return t;
 }
 
+static gboolean all_read_ahead(long k)
+{
+  for (long d = 1; d <= READ_AHEAD; d++)
+    if (read_time(k + d) == 0)
+      return FALSE;
+  return TRUE;
+}
+
 /* A jump: the frames after it are read ahead only once the window has
  * painted the frame asked for (they would take the CPU from its paint). */
 static void test_ahead_after_paint(void)
@@ -213,7 +221,10 @@ static void test_ahead_after_paint(void)
     g_mutex_unlock(&read_lock);
     ad_video_view_set_frame(v, k);
     AD_CHECK(vv_test_wait_frame(v, k, 5.0));
-    ui_test_spin_for(0.15);
+    /* The read-ahead runs in the source's worker: wait for it (up to 5 s;
+     * a fixed 0.15 s was too short on a loaded machine). */
+    for (int i = 0; i < 500 && !all_read_ahead(k); i++)
+      ui_test_spin_for(0.01);
     for (long d = 1; d <= READ_AHEAD; d++) {
       gint64 t = read_time(k + d);
       AD_CHECK_MSG(t > 0, "frame %ld not read ahead after the jump to %ld", k + d, k);
