@@ -122,8 +122,9 @@ GtkWidget *ad_trials_screen_row(AdTrialsScreen *self, const AdTrial *t, guint *c
   gtk_style_context_add_class(gtk_widget_get_style_context(sub), "dim-label");
   /* The title line: the trial's name and Digitise… (the digitiser). */
   GtkWidget *head = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 12);
+  /* A plain button: the page's one suggested action is Analyse in the
+   * header bar (UI.md); a blue Digitise… on every row made three. */
   GtkWidget *digitise = gtk_button_new_with_mnemonic(_("_Digitise…"));
-  gtk_style_context_add_class(gtk_widget_get_style_context(digitise), "suggested-action");
   gtk_widget_set_valign(digitise, GTK_ALIGN_CENTER);
   /* Translators: accessible name of a trial's Digitise button, the trial's name */
   g_autofree char *dname =
