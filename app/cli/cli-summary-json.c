@@ -184,6 +184,17 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     json_builder_begin_object(b);
     text(b, "name", c->name);
     text(b, "label", c->label);
+    text(b, "arm", c->arm == AD_SIDE_LEFT ? "left" : c->arm == AD_SIDE_RIGHT ? "right" : NULL);
+    /* For the hand of the arm not analysed: not measured, nothing else
+     * (a verdict would read as a finding on this arm). */
+    gboolean measured = ad_control_for_side(c, s->opt.side);
+    boolean(b, "measured", measured);
+    if (!measured) {
+      boolean(b, "estimate", c->estimate);
+      text(b, "source", c->source);
+      json_builder_end_object(b);
+      continue;
+    }
     boolean(b, "reachable", d->reachable);
     boolean(b, "in_arm_range", d->in_arm_range);
     num(b, "margin_mm", d->margin_mm);

@@ -92,6 +92,10 @@ int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a
       co.side = opt->side;
       s->demand = g_new0(AdControlDemand, s->controls->n);
       for (size_t i = 0; i < s->controls->n; i++) {
+        /* The other hand's control is not scored (not measured; the
+         * summary says so). */
+        if (!ad_control_for_side(&s->controls->control[i], opt->side))
+          continue;
         /* A posture that did not settle is still the best found: its
          * error is reported, so it is not a failure of the command. */
         AdStatus st = ad_control_evaluate(&s->demand[i], &a->model, &s->controls->control[i], &co,

@@ -133,7 +133,16 @@ def summary(tmp):
         # Controls: one per row, ratio and limiting joint from demand and capacity.
         names = [x["name"] for x in read_csv(CONTROLS)]
         check([c["name"] for c in s["controls"]] == names, "every control, in file order")
+        # A control for the other hand (the library's "arm"; the labels name
+        # the hand) is not scored for this right arm: no verdict at all.
+        other = [c for c in s["controls"] if "left hand" in c["label"]]
+        check(len(other) == 4, f"the library's 4 left-hand grips ({len(other)})")
         for c in s["controls"]:
+            if "left hand" in c["label"]:
+                check(c.get("arm") == "left" and c.get("measured") is False and "reachable" not in c,
+                      c["name"] + ": the left hand's, not measured")
+                continue
+            check(c.get("measured") is True, c["name"] + ": measured")
             for key in ["reachable", "margin_mm", "demand_Nm", "capacity_ratio", "limiting_joint"]:
                 check(key in c, c["name"] + " has " + key)
             check(c["reachable"] == (c["margin_mm"] >= 0), c["name"] + ": reachable ⇔ margin ≥ 0")

@@ -71,6 +71,7 @@ check("no analysis: no file", not os.path.exists(os.path.join(tmp, "none.pdf")))
 # report's uncertainty and sensitivity tables, its longest pages; 0.4 s CPU).
 rc, out, err = cli_run("trial", "list", "--session", "1", "--csv")
 rows = [l.split(",") for l in out.strip().splitlines()[1:]]
+trial_rows = rows
 static_id = next(r[0] for r in rows if r[2] == "static")
 dyn_id = next(r[0] for r in rows if r[2] == "dynamic")
 for tid, name in ((static_id, "s.trc"), (dyn_id, "d.trc")):
@@ -143,11 +144,11 @@ if os.path.exists(lib):
 words = {
     "en": {"title": "Arm function report", "verdicts": ["out of reach", "can be used",
                                                          "too heavy", "within reach",
-                                                         "not reached"],
+                                                         "not reached", "arm: not measured"],
            "page": "Page {k} of {n}", "comma": False},
     "it": {"title": "Referto sulla funzione del braccio",
            "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata",
-                        "non raggiunto"],
+                        "non raggiunto", "braccio sinistro: non misurato"],
            "page": "Pagina {k} di {n}", "comma": True},
 }
 
@@ -268,12 +269,36 @@ for lang in ("en", "it"):
             col = rows[0].strip().split(",").index("label")
             import csv
             labels = [r[col] for r in csv.reader(rows[1:])]
-            once = sum(1 for l in labels if flat.count(l) == 1)
+            # The other hand's controls (the library's labels name the hand;
+            # the demo analyses the right arm) are in the table only too.
+            once = sum(1 for l in labels if flat.count(l) == 1 and "left hand" not in l)
             check("en: the controls not reached counted, not listed",
-                  m is not None and int(m.group(2)) == n_controls and int(m.group(1)) == once,
+                  m is not None and int(m.group(1)) == once and int(m.group(2)) ==
+                  n_controls - sum(1 for l in labels if "left hand" in l),
                   f"{m.group(0) if m else 'no count'}; {once} labels printed once")
             check("en: the old list of controls not reached gone",
                   "distance beyond the furthest the hand went" not in flat)
+        # A control for the other hand is not scored against this arm: "not
+        # measured" in the table and one sentence, never "not reached"
+        # (look11: the left hand's grips at −327 mm, "not reached").
+        if n_controls:
+            import csv
+            with open(lib) as fh:
+                lrows = list(csv.DictReader(l for l in fh if l.strip() and not l.startswith("#")))
+            left = sum(1 for r in lrows if "left hand" in r["label"])
+            check(f"en: the {left} left-hand controls not measured",
+                  left == 4 and flat.count("left arm: not measured") == left and
+                  f"{left} controls are for the left hand: the left arm was not measured" in flat,
+                  f"{flat.count('left arm: not measured')} of {left}")
+        # Trials as the window shows them: by kind and place in the session
+        # (the trial list's order), never by the store's id.
+        kinds = [r[2] for r in sorted(trial_rows, key=lambda r: int(r[0]))]
+        check("en: the dynamic trial is 'Dynamic trial 1'", "Dynamic trial 1: " in flat and
+              kinds.count("dynamic") >= 1)
+        check("en: the static trial is 'Static trial'", ("Static trial: " in flat) ==
+              (kinds.count("static") == 1))
+        check("en: no trial named by its store id", re.search(r"\bTrial \d+", flat)
+              is None, str(re.findall(r".{30}Trial \d+.{20}", flat)[:3]))
         raw = open(pdf, "rb").read()
         for k, sec in enumerate(["Patient and session", "Measurement quality", "Results",
                                  "Car controls", "Comparison with earlier sessions",
@@ -434,31 +459,52 @@ def set_errors(e1, e2):
 
 
 q = os.path.join(tmp, "quality.pdf")
+PAIR = "3D error of the control points, for the pair of cameras:"
+
+
+def pair_line(text):
+    """The pair's 3D error: one line under the cameras' table, as the
+    Calibration step says it; never on each camera's row."""
+    flat = " ".join(text.split())
+    at = flat.find(PAIR)
+    cam_rows = [l for l in text.splitlines() if re.match(r"\s*Camera [12]\s", l)]
+    return flat.count(PAIR), flat[at:at + 160] if at >= 0 else "", cam_rows
+
+
+# Calibrated together (the Calibration step stores the pair's error on
+# both cameras): said once (look11: "3.65 mm" on each camera's row).
+set_errors(1.2, 1.2)
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+quality = text_of(q, layout=True)
+n, line, cam_rows = pair_line(quality)
+check("quality: the pair's 3D error once", n == 1 and "1.20 mm — good." in line, line)
+check("quality: no 3D error on the cameras' rows", len(cam_rows) == 2 and
+      not any(" mm" in l for l in cam_rows), cam_rows)
+check("quality: 1.20 mm printed once", " ".join(quality.split()).count("1.20 mm") == 1)
+# Calibrated apart: the larger is judged, both are named.
 set_errors(1.2, 3.4)
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
-cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
-check("quality: camera 1 good", any("1.20 mm" in l and "good" in l for l in cam_lines), cam_lines)
-check("quality: camera 2 acceptable", any("3.40 mm" in l and "acceptable" in l
-                                          for l in cam_lines), cam_lines)
+n, line, _ = pair_line(quality)
+check("quality: the larger judged: acceptable", n == 1 and line.startswith(PAIR + " 3.40 mm — "
+      "acceptable") and "1.20 mm and 3.40 mm" in line, line)
 check("quality: within the bars", "Quality within the bars" in quality and
       "below the bars" not in quality)
 set_errors(1.2, 6.1)
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
-cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
-check("quality: camera 2 recalibrate", any("6.10 mm" in l and "recalibrate" in l
-                                           for l in cam_lines), cam_lines)
-check("quality: warning block", "Warning: the quality is below the bars" in quality and
-      "above the 5 mm bar" in quality and "Quality within the bars" not in quality)
+n, line, _ = pair_line(quality)
+check("quality: 6.10 mm recalibrate", n == 1 and "6.10 mm — recalibrate" in line, line)
+flatq = " ".join(quality.split())
+check("quality: warning block", "Warning: the quality is below the bars" in flatq and
+      flatq.count("above the 5 mm bar") == 1 and "Quality within the bars" not in flatq)
 # Just past the bar: printed with the Calibration step's two decimals, so the
 # number and its verdict agree (one decimal printed "5.0 mm  recalibrate").
-set_errors(1.5, 5.04)
+set_errors(5.04, 5.04)
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
-cam_lines = [l for l in quality.splitlines() if re.match(r"\s*Camera [12]\s", l)]
-check("quality: 5.04 mm recalibrate", any("5.04 mm" in l and "recalibrate" in l
-                                          for l in cam_lines), cam_lines)
+n, line, _ = pair_line(quality)
+check("quality: 5.04 mm recalibrate", n == 1 and "5.04 mm — recalibrate" in line, line)
 set_errors(5.0, 2.0)  # the bars themselves are inside
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)

@@ -57,7 +57,7 @@ void ad_report_comparison(AdFlow *f, const AdReportModel *m)
     }
     w[nb + 1] = 1.0, a[nb + 1] = AD_FLOW_ALIGN_RIGHT, head[nb + 1] = C_("report", "This session");
     w[nb + 2] = 0.9, a[nb + 2] = AD_FLOW_ALIGN_RIGHT, head[nb + 2] = C_("report", "Change");
-    g_autofree gchar *title = ad_report_trial_name(r->trial);
+    g_autofree gchar *title = ad_report_trial_name(r);
     ad_flow_text(f, AD_FLOW_H2, title);
     AdFlowTable *t = ad_flow_table_new(nc, w, a);
     ad_flow_table_header(t, head);

@@ -17,6 +17,9 @@
 /* The verdict word of a control and a sentence for people. */
 static const char *control_verdict(const AdReportControl *c)
 {
+  if (c->other_arm)
+    return c->left ? C_("control", "left arm: not measured")
+                   : C_("control", "right arm: not measured");
   if (!c->reachable && c->in_arm_range && isfinite(c->margin_mm))
     return C_("report", "not reached");
   if (!c->reachable)
@@ -114,6 +117,10 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
                               : isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
                                                    : g_strdup("—");
     g_autofree gchar *verdict = g_strdup_printf("<b>%s</b>", control_verdict(c));
+    if (c->other_arm) {
+      ad_report_row(tb, label, "—", "—", "—", "—", verdict, NULL);
+      continue;
+    }
     ad_report_row(tb, label, margin, c->limiting >= 0 ? ad_report_moment_label(c->limiting) : "—",
                   demand, ratio, verdict, NULL);
   }
@@ -132,19 +139,32 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
     const AdReportControl *c = controls->pdata[i];
     n_unreached += !c->reachable && c->in_arm_range && isfinite(c->margin_mm);
   }
+  /* The other hand's controls (the library's "arm"): in the table, then
+   * said once, by their number — this arm's reach and strength say
+   * nothing of them — and left out of the count of those not reached. */
+  guint n_other = 0;
+  for (guint i = 0; i < controls->len; i++)
+    n_other += ((const AdReportControl *)controls->pdata[i])->other_arm;
   if (n_unreached > 1) {
     g_autofree gchar *line = g_strdup_printf(
-        /* Translators: "11 of 15 controls …" (always two or more); the
-         * table's verdict is "not reached" */
+        /* Translators: "11 of 15 controls …" (always two or more; of the
+         * controls measured); the table's verdict is "not reached" */
         _("%u of %u controls not reached in the recorded movements, although within the range "
           "of the arm's joints (“not reached” in the table). Record a reach towards them "
           "before deciding."),
-        n_unreached, controls->len);
+        n_unreached, controls->len - n_other);
     g_autofree gchar *bullet = g_strdup_printf("• %s", line);
+    ad_flow_text(f, AD_FLOW_BODY, bullet);
+  }
+  g_autofree gchar *other = ad_report_controls_other_arm(controls);
+  if (other) {
+    g_autofree gchar *bullet = g_strdup_printf("• %s", other);
     ad_flow_text(f, AD_FLOW_BODY, bullet);
   }
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = controls->pdata[i];
+    if (c->other_arm)
+      continue;
     if (n_unreached > 1 && !c->reachable && c->in_arm_range && isfinite(c->margin_mm))
       continue;
     g_autofree gchar *line = control_sentence(c);

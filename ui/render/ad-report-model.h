@@ -66,6 +66,9 @@ typedef struct {
                                   (translated); NULL when the analysis does not say */
   GArray *exclusions;          /* of AdStoredExclusion: the analysis's excluded stretches and
                                   why (issue 10, schema v9); NULL without an analysis */
+  guint number;                /* its place among the session's trials of its kind, from 1, in
+                                  the order the window lists them (creation order) */
+  gboolean only_of_kind;       /* the session's only trial of its kind */
   int static_frames;           /* static trial: the fewest frames any marker is seen in by two
                                   cameras or more (what the analysis averages); 0 when none is */
 } AdReportTrial;

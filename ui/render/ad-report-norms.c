@@ -217,6 +217,33 @@ static void add_trial(const AdReportTrial *t, AdVec3 shoulder_lab, GArray *pts, 
   g_free(ok);
 }
 
+gchar *ad_report_controls_other_arm(GPtrArray *controls)
+{
+  guint n = 0;
+  gboolean left = FALSE;
+  for (guint i = 0; controls && i < controls->len; i++) {
+    const AdReportControl *c = controls->pdata[i];
+    n += c->other_arm;
+    left = left || (c->other_arm && c->left);
+  }
+  if (n == 0)
+    return NULL;
+  return g_strdup_printf(
+      left
+          /* Translators: "4 controls are for the left hand …" */
+          ? ngettext("%u control is for the left hand: the left arm was not measured in these "
+                     "trials, so it is not checked here.",
+                     "%u controls are for the left hand: the left arm was not measured in these "
+                     "trials, so they are not checked here.",
+                     n)
+          : ngettext("%u control is for the right hand: the right arm was not measured in these "
+                     "trials, so it is not checked here.",
+                     "%u controls are for the right hand: the right arm was not measured in "
+                     "these trials, so they are not checked here.",
+                     n),
+      n);
+}
+
 GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, const char **why)
 {
   *library = NULL;
@@ -251,6 +278,17 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
   int age = ad_report_age_years(m->patient->birth_date, m->session->date);
   GPtrArray *out = g_ptr_array_new_with_free_func(control_free);
   for (size_t i = 0; i < controls->n; i++) {
+    if (!ad_control_for_side(&controls->control[i], opt.side)) {
+      /* The other hand's control: this arm's reach says nothing of it. */
+      AdReportControl *c = g_new0(AdReportControl, 1);
+      c->label = ad_report_data_text(controls->control[i].label);
+      c->other_arm = TRUE;
+      c->left = !left;
+      c->margin_mm = c->ratio = c->demand_Nm = c->capacity_Nm = NAN;
+      c->limiting = -1;
+      g_ptr_array_add(out, c);
+      continue;
+    }
     AdControlDemand d;
     AdStatus st = ad_control_evaluate(&d, &model, &controls->control[i], &opt, hull, &cap,
                                       norms(), m->patient->sex, age >= 0 ? age : (double)NAN, NULL);

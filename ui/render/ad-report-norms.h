@@ -62,6 +62,9 @@ typedef struct {
   double demand_Nm;      /* |demand| of the limiting moment, N·m */
   double capacity_Nm;    /* what the patient produced in that direction, N·m */
   gboolean failed;       /* the posture could not be found: no demand */
+  gboolean other_arm;    /* for the hand of the arm NOT analysed (the library's "arm"):
+                            not measured, nothing else is set */
+  gboolean left;         /* with other_arm: that arm is the left (else the right) */
 } AdReportControl;
 
 /* The car controls of the library evaluated for the model and trials of
@@ -70,6 +73,12 @@ typedef struct {
  * subject model, or the library is missing. `library` receives the file
  * used (g_free). */
 GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, const char **why);
+
+/* The controls of `controls` for the arm not analysed (other_arm), said
+ * once as the report and the Results screen say it ("4 controls are for
+ * the left hand: the left arm was not measured…"; translated, g_free), or
+ * NULL when there is none. */
+gchar *ad_report_controls_other_arm(GPtrArray *controls);
 
 /* The shoulder centre of an analysis' subject model in the lab frame, m
  * (mirrored back for a left arm); FALSE when the analysis does not hold

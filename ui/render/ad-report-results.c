@@ -358,16 +358,21 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
   g_autofree gchar *title = g_strdup_printf("3.%u  %s", n, label);
   ad_flow_need(f, 200);
   ad_flow_text(f, AD_FLOW_H2, title);
+  /* Its kind and place alone: the title above gives the name. */
+  g_autofree gchar *place = ad_report_trial_name(&(AdReportTrial){
+      .trial = &(AdTrial){.id = t->trial->id, .kind = t->trial->kind},
+      .number = t->number,
+      .only_of_kind = t->only_of_kind});
   g_autofree gchar *rate = ad_report_number(t->trial->frame_rate_hz, 0);
   double dur = t->trial->frame_rate_hz > 0 ? t->frames / t->trial->frame_rate_hz : (double)NAN;
   g_autofree gchar *secs = ad_report_number(dur, 1);
   g_autofree gchar *when = ad_report_date(t->analysis->created_at);
   g_autofree gchar *engine = g_markup_escape_text(t->analysis->engine_version, -1);
   g_autofree gchar *line = g_strdup_printf(
-      /* Translators: trial id, frames, rate in Hz, duration in s, analysis
-       * date, engine version */
-      _("Trial %lld: %d frames at %s Hz (%s s), analysed on %s by %s."),
-      (long long)t->trial->id, t->frames, rate, secs, when, engine);
+      /* Translators: the trial's kind and place ("Dynamic trial 2"), frames,
+       * rate in Hz, duration in s, analysis date, engine version */
+      _("%s: %d frames at %s Hz (%s s), analysed on %s by %s."),
+      place, t->frames, rate, secs, when, engine);
   ad_flow_text(f, AD_FLOW_BODY, line);
   ad_report_angles_table(f, t);
   gboolean noted = moments_figure(f, m, t);

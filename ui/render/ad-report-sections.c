@@ -117,25 +117,96 @@ static gchar *percent(gint64 part, gint64 whole)
   return g_strdup_printf(_("%s %%"), n);
 }
 
-gchar *ad_report_trial_name(const AdTrial *t)
+gchar *ad_report_trial_name(const AdReportTrial *r)
 {
+  const AdTrial *t = r->trial;
+  gboolean is_static = t->kind == AD_TRIAL_STATIC;
+  g_autofree gchar *kind =
+      is_static && r->only_of_kind
+          ? g_strdup(C_("report", "Static trial"))
+          /* Translators: a trial's place among the session's trials of its
+           * kind, as the window lists them */
+          : g_strdup_printf(is_static ? C_("report", "Static trial %u") : C_("report", "Dynamic trial %u"),
+                            r->number);
   g_autofree gchar *title = ad_trial_title(t);
-  g_autofree gchar *escaped = g_markup_escape_text(title, -1);
   g_autofree gchar *unnamed = ad_trial_title(&(AdTrial){.id = t->id});
-  /* A named trial is cited with its number too. */
-  return g_strcmp0(title, unnamed) != 0
-             ? g_strdup_printf(_("Trial %lld: %s"), (long long)t->id, escaped)
-             : g_steal_pointer(&escaped);
+  if (g_strcmp0(title, unnamed) == 0) /* no name: its place says it */
+    return g_steal_pointer(&kind);
+  g_autofree gchar *escaped = g_markup_escape_text(title, -1);
+  /* Translators: the trial's kind and place ("Dynamic trial 2"), its name */
+  return g_strdup_printf(C_("report", "%s: %s"), kind, escaped);
+}
+
+/* The 3D error is the pair's (the cameras are calibrated together, and
+ * each camera's calibration stores the same value): said once, under the
+ * cameras' table, as the Calibration step says it. When the newest
+ * calibrations differ (calibrated apart), the larger is judged and both
+ * are named. */
+static void pair_error(AdFlow *f, const AdReportModel *m, GPtrArray *warnings)
+{
+  double worst = NAN, least = NAN;
+  gboolean any = FALSE, unknown = FALSE;
+  for (guint i = 0; i < m->cameras->len; i++) {
+    const AdCalibration *k = ((const AdReportCamera *)m->cameras->pdata[i])->calibration;
+    if (!k)
+      continue;
+    any = TRUE;
+    if (!isfinite(k->error_3d_mm)) {
+      unknown = TRUE;
+      continue;
+    }
+    worst = isfinite(worst) ? fmax(worst, k->error_3d_mm) : k->error_3d_mm;
+    least = isfinite(least) ? fmin(least, k->error_3d_mm) : k->error_3d_mm;
+  }
+  if (!any)
+    return;
+  AdReportVerdict v = ad_report_calibration_verdict(unknown ? (double)NAN : worst);
+  /* Two decimals, as the Calibration step shows it: one would print 5.04 mm,
+   * past the 5 mm bar, as "5.0 mm — recalibrate". */
+  g_autofree gchar *worst_n = ad_report_number(worst, 2);
+  g_autofree gchar *least_n = ad_report_number(least, 2);
+  g_autofree gchar *verdict = v == AD_REPORT_VERDICT_GOOD || v == AD_REPORT_VERDICT_ACCEPTABLE
+                                  ? g_strdup(verdict_text(v))
+                                  : g_strdup_printf("<b>%s</b>", verdict_text(v));
+  g_autofree gchar *line = NULL;
+  if (v == AD_REPORT_VERDICT_UNKNOWN)
+    line = g_strdup_printf(_("3D error of the control points, for the pair of cameras: not "
+                             "recorded — %s."),
+                           verdict);
+  else if (g_strcmp0(worst_n, least_n) == 0)
+    /* Translators: 3D error in mm, verdict */
+    line = g_strdup_printf(_("3D error of the control points, for the pair of cameras: %s mm — "
+                             "%s."),
+                           worst_n, verdict);
+  else
+    /* Translators: larger 3D error in mm, verdict, smaller 3D error in mm */
+    line = g_strdup_printf(_("3D error of the control points, for the pair of cameras: %s mm — "
+                             "%s (the cameras' newest calibrations differ: %s mm and %s mm)."),
+                           worst_n, verdict, least_n, worst_n);
+  ad_flow_text(f, AD_FLOW_BODY, line);
+  if (v == AD_REPORT_VERDICT_UNKNOWN)
+    g_ptr_array_add(warnings,
+                    g_strdup(_("The 3D error of the control points was not recorded, so the "
+                               "accuracy of the positions cannot be stated. Calibrate the "
+                               "cameras again to measure it.")));
+  else if (v == AD_REPORT_VERDICT_RECALIBRATE)
+    g_ptr_array_add(warnings,
+                    /* Translators: 3D error in mm */
+                    g_strdup_printf(_("The 3D error of the control points is %s mm, above the "
+                                      "5 mm bar. Every position, angle and moment of this "
+                                      "session is less accurate than stated: calibrate the "
+                                      "cameras again and repeat the analysis."),
+                                    worst_n));
 }
 
 static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings)
 {
-  static const double w[] = {1.1, 1.2, 1.1, 1.3, 1.1, 1.2};
-  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_LEFT,  AD_FLOW_ALIGN_RIGHT,
-                                  AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
-  AdFlowTable *t = ad_flow_table_new(6, w, a);
-  const char *head[] = {C_("report", "Camera"), C_("report", "Image"), C_("report", "Control points"),
-                        C_("report", "Reprojection RMS"), C_("report", "3D error"), C_("report", "Verdict")};
+  static const double w[] = {1.2, 1.4, 1.3, 1.5};
+  static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT,
+                                  AD_FLOW_ALIGN_RIGHT};
+  AdFlowTable *t = ad_flow_table_new(4, w, a);
+  const char *head[] = {C_("report", "Camera"), C_("report", "Image"),
+                        C_("report", "Control points"), C_("report", "Reprojection RMS")};
   ad_flow_table_header(t, head);
   for (guint i = 0; i < m->cameras->len; i++) {
     const AdReportCamera *c = m->cameras->pdata[i];
@@ -151,48 +222,24 @@ static void cameras_table(AdFlow *f, const AdReportModel *m, GPtrArray *warnings
       used += !g_array_index(k->points, AdCalibrationPoint, j).excluded;
     g_autofree gchar *points = k ? g_strdup_printf("%u", used) : g_strdup("—");
     g_autofree gchar *rms_n = ad_report_number(k ? k->rms_residual_px : (double)NAN, 2);
-    /* Two decimals, as the Calibration step shows it: one would print 5.04 mm,
-     * past the 5 mm bar, as "5.0 mm — recalibrate". */
-    g_autofree gchar *err_n = ad_report_number(k ? k->error_3d_mm : (double)NAN, 2);
     /* Translators: pixels */
-    g_autofree gchar *rms = k && isfinite(k->rms_residual_px) ? g_strdup_printf(_("%s px"), rms_n)
-                                                                : g_strdup("—");
-    /* Translators: millimetres */
-    g_autofree gchar *err = k && isfinite(k->error_3d_mm) ? g_strdup_printf(_("%s mm"), err_n)
-                                                            : g_strdup("—");
-    AdReportVerdict v = ad_report_calibration_verdict(k ? k->error_3d_mm : (double)NAN);
-    g_autofree gchar *verdict =
-        v == AD_REPORT_VERDICT_RECALIBRATE || v == AD_REPORT_VERDICT_UNKNOWN
-            ? g_strdup_printf("<b>%s</b>", k ? verdict_text(v) : C_("report", "not calibrated"))
-            : g_strdup(verdict_text(v));
-    ad_report_row(t, name, size, points, rms, err, verdict, NULL);
+    g_autofree gchar *rms = !k ? g_strdup_printf("<b>%s</b>", C_("report", "not calibrated"))
+                            : isfinite(k->rms_residual_px) ? g_strdup_printf(_("%s px"), rms_n)
+                                                           : g_strdup("—");
+    ad_report_row(t, name, size, points, rms, NULL);
     if (!k)
       g_ptr_array_add(warnings, g_strdup_printf(_("%s is not calibrated: positions measured "
                                                   "with it cannot be trusted."),
                                                 name));
-    else if (v == AD_REPORT_VERDICT_UNKNOWN)
-      g_ptr_array_add(warnings,
-                      /* Translators: camera name */
-                      g_strdup_printf(_("%s: the 3D error of the control points was not "
-                                        "recorded, so the accuracy of the positions cannot be "
-                                        "stated. Calibrate the camera again to measure it."),
-                                      name));
-    else if (v == AD_REPORT_VERDICT_RECALIBRATE)
-      g_ptr_array_add(warnings,
-                      /* Translators: camera name, 3D error in mm */
-                      g_strdup_printf(_("%s: the 3D error of the control points is %s mm, above "
-                                        "the 5 mm bar. Every position, angle and moment of this "
-                                        "session is less accurate than stated: calibrate the "
-                                        "camera again and repeat the analysis."),
-                                      name, err_n));
   }
   ad_flow_table(f, t);
+  pair_error(f, m, warnings);
 }
 
 static void trial_quality_row(AdFlowTable *t, const AdReportTrial *r, GPtrArray *warnings)
 {
   const AdReportPointCounts *c = &r->points;
-  g_autofree gchar *name = ad_report_trial_name(r->trial);
+  g_autofree gchar *name = ad_report_trial_name(r);
   g_autofree gchar *manual = percent(c->manual, c->expected);
   g_autofree gchar *tracked = percent(c->tracked + c->predicted, c->expected);
   g_autofree gchar *gaps = percent(c->occluded + c->missing, c->expected);
@@ -289,7 +336,7 @@ static void quality_section(AdFlow *f, const AdReportModel *m)
   ad_flow_table(f, t);
   for (guint i = 0; i < m->trials->len; i++) {
     const AdReportTrial *r = m->trials->pdata[i];
-    g_autofree gchar *name = ad_report_trial_name(r->trial);
+    g_autofree gchar *name = ad_report_trial_name(r);
     g_autofree gchar *smoothing = g_markup_escape_text(r->smoothing, -1);
     /* Translators: trial name, the smoothing in words */
     g_autofree gchar *line = g_strdup_printf(_("%s — smoothing: %s."), name, smoothing);

@@ -27,8 +27,10 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m);
 /* §5: the comparison with earlier sessions (ad-report-compare.c). */
 void ad_report_comparison(AdFlow *f, const AdReportModel *m);
 
-/* "Trial 2: lift forward" (markup-escaped label), g_free. */
-gchar *ad_report_trial_name(const AdTrial *t);
+/* A trial as the window shows it, by kind and place in the session, with
+ * its name: "Dynamic trial 2: lift forward", "Static trial" (markup-escaped),
+ * g_free. */
+gchar *ad_report_trial_name(const AdReportTrial *r);
 
 /* A table row of up to 8 cells given as arguments (NULL-terminated). */
 void ad_report_row(AdFlowTable *t, const char *first, ...) G_GNUC_NULL_TERMINATED;

@@ -260,6 +260,8 @@ void ad_results_add_controls(AdPlotView *v, const AdAnalysisRecord *r, GPtrArray
     return;
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = g_ptr_array_index(controls, i);
+    if (c->other_arm) /* the other hand's: not where this arm was measured */
+      continue;
     ad_plot_view_add_control(v, c->label, c->target_cm, c->reachable,
                              c->in_arm_range && isfinite(c->margin_mm));
   }

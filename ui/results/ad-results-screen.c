@@ -57,8 +57,8 @@ static void refresh_compare(AdResultsScreen *self)
 /* The shown analysis's lab checks, as the report words them. */
 static void show_lab_warnings(AdResultsScreen *self, const AdResultsTrial *t)
 {
-  g_autoptr(AdTrial) trial = self->db ? ad_trial_get(self->db, t->trial_id, NULL) : NULL;
-  g_autofree gchar *name = trial ? ad_report_trial_name(trial) : g_markup_escape_text(t->label, -1);
+  /* The trial as the Trial menu names it. */
+  g_autofree gchar *name = g_markup_escape_text(t->label, -1);
   g_autoptr(GPtrArray) w = ad_report_lab_warnings(t->rec, name);
   g_ptr_array_add(w, NULL);
   g_autofree gchar *text = g_strjoinv("\n", (gchar **)w->pdata);
@@ -183,7 +183,7 @@ static gboolean load(AdStepScreen *screen, AdDb *db, gint64 session_id, GError *
     /* the static trial the analysis used: the session's latest (ad-analyse-job.c) */
     const AdReportTrial *st =
         model && model->statics->len ? model->statics->pdata[model->statics->len - 1] : NULL;
-    g_autofree gchar *name = st ? ad_report_trial_name(st->trial) : NULL;
+    g_autofree gchar *name = st ? ad_report_trial_name(st) : NULL;
     g_autofree gchar *warning = st ? ad_report_static_warning(st, name) : NULL;
     gtk_label_set_markup(self->static_warning, warning ? warning : ""); /* name is escaped */
     gtk_widget_set_visible(GTK_WIDGET(self->static_warning), warning != NULL);

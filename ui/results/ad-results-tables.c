@@ -124,6 +124,15 @@ void ad_results_tables_init(AdResultsTables *t)
   GtkWidget *with_chart = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
   gtk_container_add(GTK_CONTAINER(with_chart),
                     table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 0));
+  /* The other hand's controls: not in the table nor on the workspace view
+   * (this arm's reach says nothing of them), said once under the table. */
+  GtkWidget *other = gtk_label_new(NULL);
+  t->control_other = GTK_LABEL(other);
+  gtk_label_set_line_wrap(GTK_LABEL(other), TRUE);
+  gtk_label_set_xalign(GTK_LABEL(other), 0);
+  gtk_style_context_add_class(gtk_widget_get_style_context(other), "dim-label");
+  gtk_widget_set_no_show_all(other, TRUE);
+  gtk_container_add(GTK_CONTAINER(with_chart), other);
   t->demand_chart = gtk_drawing_area_new();
   gtk_widget_set_size_request(t->demand_chart, 380, 260);
   atk_object_set_name(gtk_widget_get_accessible(t->demand_chart), _("Demand against capacity"));
@@ -327,8 +336,10 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
   }
   for (guint i = 0; i < controls->len; i++) {
     const AdReportControl *c = g_ptr_array_index(controls, i);
+    if (c->other_arm) /* said under the table */
+      continue;
     /* Symbol and word: never colour alone. */
-    const char *reach = c->reachable                                      ? _("● reachable")
+    const char *reach = c->reachable                                ? _("● reachable")
                         : c->in_arm_range && isfinite(c->margin_mm) ? _("○ not reached yet")
                                                                     : _("✕ out of reach");
     /* TRANSLATORS: distance of a control inside (+) or outside (−) the workspace */
@@ -362,5 +373,8 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
     }
   }
   gtk_widget_set_visible(t->demand_chart, t->demand_names->len > 0);
+  g_autofree gchar *other = ad_report_controls_other_arm(controls);
+  gtk_label_set_text(t->control_other, other ? other : "");
+  gtk_widget_set_visible(GTK_WIDGET(t->control_other), other != NULL);
   gtk_stack_set_visible_child_name(t->control_stack, "table");
 }

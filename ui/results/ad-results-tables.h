@@ -22,6 +22,7 @@ typedef struct {
   GtkWidget *exclusion_widget;
   GtkStack *control_stack; /* "none" | "table" */
   GtkLabel *control_none;   /* why there is no table */
+  GtkLabel *control_other;  /* the controls for the arm not analysed, said once */
   GtkWidget *demand_chart;  /* drawing area: demand against capacity (ad_bar_chart_render) */
   GPtrArray *demand_names;  /* of char*: the controls charted */
   GArray *demand_values;    /* of double: (demand, produced) per control, N·m */
@@ -42,8 +43,9 @@ void ad_results_tables_clear(AdResultsTables *t);
  * and age (years, < 0 unknown). */
 void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex sex,
                             int age_years);
-/* The car-control table: controls (of AdReportControl*, ad-report-norms.h),
- * or NULL with `why` (translated) shown instead. */
+/* The car-control table: controls (of AdReportControl*, ad-report-norms.h;
+ * those for the arm not analysed are said in one line under it), or NULL
+ * with `why` (translated) shown instead. */
 void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, const char *why);
 /* Peak of quantity q in each trial. */
 void ad_results_tables_fill_compare(AdResultsTables *t, const AdArmQuantity *q,

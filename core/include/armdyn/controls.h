@@ -24,6 +24,12 @@
  *  axis_*     about this axis (0 and 0 0 0 when none)
  *  estimate   1 when the figure is an estimate (no published value), 0 given by the source
  *  source     where the figures come from (REFERENCE §7 …)
+ *  arm        optional column: "right" or "left" when the control is for
+ *             that hand only (the steering grips at 2 and 10 o'clock),
+ *             empty or absent for either hand. A control for the arm not
+ *             analysed is not scored: it was not measured (the method
+ *             mirrors a left arm for the computation, DESIGN §3, not one
+ *             arm's reach onto the other's controls).
  * The hand receives the opposite force and moment; the grip point is the
  * hand end (mid(MC2, MC5)). Lines starting with '#' are comments.
  *
@@ -72,6 +78,7 @@ typedef struct {
   AdVec3 moment_Nm;   /* N·m, driver frame: moment the hand applies */
   int estimate;
   char source[AD_CONTROL_TEXT];
+  int arm;            /* AD_SIDE_RIGHT or AD_SIDE_LEFT: for that hand only; -1 either hand */
   long line;          /* line of the file it came from */
 } AdControl;
 
@@ -86,6 +93,10 @@ typedef struct {
  * name); AD_ERR_NOMEM. */
 AdStatus ad_controls_read(AdControlTable **out, const char *path, AdError *err);
 void ad_controls_free(AdControlTable *t); /* NULL accepted */
+
+/* 1 when control c can be scored for the arm analysed (c is for that hand
+ * or for either), 0 when it is for the other hand: not measured. */
+int ad_control_for_side(const AdControl *c, AdSide side);
 
 typedef struct {
   AdSide side;                 /* the arm analysed (default right) */

@@ -33,10 +33,26 @@ static int good_name(const char *s)
 enum { C_NAME, C_LABEL, C_X, C_Y, C_Z, C_F, C_DX, C_DY, C_DZ, C_M, C_AX, C_AY, C_AZ, C_EST,
        C_SRC, C_N };
 
+int ad_control_for_side(const AdControl *c, AdSide side)
+{
+  return c->arm < 0 || c->arm == (int)side;
+}
+
 static AdStatus read_row(AdControl *c, const AdCsv *csv, size_t r, const int col[C_N],
-                         AdError *err)
+                         int arm_col, AdError *err)
 {
   memset(c, 0, sizeof *c);
+  c->arm = -1;
+  if (arm_col >= 0) {
+    const char *arm = ad_csv_text(csv, r, (size_t)arm_col);
+    if (strcmp(arm, "right") == 0)
+      c->arm = AD_SIDE_RIGHT;
+    else if (strcmp(arm, "left") == 0)
+      c->arm = AD_SIDE_LEFT;
+    else if (arm[0])
+      return ad_csv_cell_error(csv, r, (size_t)arm_col, err,
+                               "is not right, left or empty (either hand)");
+  }
   const char *name = ad_csv_text(csv, r, (size_t)col[C_NAME]);
   if (!good_name(name))
     return ad_csv_cell_error(csv, r, (size_t)col[C_NAME], err,
@@ -90,6 +106,7 @@ AdStatus ad_controls_read(AdControlTable **out, const char *path, AdError *err)
   int col[C_N];
   for (int k = 0; k < C_N && st == AD_OK; k++)
     st = ad_csv_require(csv, names[k], &col[k], err);
+  int arm_col = ad_csv_find(csv, "arm"); /* optional */
   size_t n = ad_csv_n_rows(csv);
   AdControlTable *t = calloc(1, sizeof *t);
   if (st == AD_OK && (!t || !(t->control = calloc(n ? n : 1, sizeof *t->control))))
@@ -97,7 +114,7 @@ AdStatus ad_controls_read(AdControlTable **out, const char *path, AdError *err)
   if (st == AD_OK && n == 0)
     st = ad_error_set(err, AD_ERR_PARSE, "%s: no control in the file", path);
   for (size_t r = 0; st == AD_OK && r < n; r++) {
-    st = read_row(&t->control[r], csv, r, col, err);
+    st = read_row(&t->control[r], csv, r, col, arm_col, err);
     for (size_t q = 0; st == AD_OK && q < r; q++)
       if (strcmp(t->control[q].name, t->control[r].name) == 0)
         st = ad_csv_cell_error(csv, r, (size_t)col[C_NAME], err, "is a duplicate name");

@@ -44,6 +44,14 @@ static void test_library(void)
   for (size_t i = 0; i < t->n; i++) {
     const AdControl *c = &t->control[i];
     AD_CHECK(strlen(c->source) > 10);
+    /* The hand a control is for: as its label names it (the steering
+     * grips), else either hand. */
+    int arm = strstr(c->label, "left hand") ? AD_SIDE_LEFT
+              : strstr(c->label, "right hand") ? AD_SIDE_RIGHT
+                                                : -1;
+    AD_CHECK_MSG(c->arm == arm, "%s: arm %d, label says %d", c->name, c->arm, arm);
+    AD_CHECK(ad_control_for_side(c, AD_SIDE_RIGHT) == (arm != AD_SIDE_LEFT));
+    AD_CHECK(ad_control_for_side(c, AD_SIDE_LEFT) == (arm != AD_SIDE_RIGHT));
     if (strcmp(c->name, "steering_power_right_grip_turn_right") == 0) {
       found = 1;
       AD_CHECK_ABS(ad_v3_norm(c->force_N), 15.3, 1e-12);
@@ -281,6 +289,16 @@ static void test_bad_files(void)
     AD_CHECK_MSG(strstr(err.message, why[i]) && strstr(err.message, where[i]), "%s",
                  err.message);
   }
+  /* The optional "arm" column: right, left or empty, nothing else. */
+  FILE *f = fopen(path, "w");
+  fprintf(f, "%.*s,arm\nok,a,1,2,3,10,1,0,0,0,0,0,0,1,src,both\n", (int)strlen(head) - 1, head);
+  fclose(f);
+  AdControlTable *t = NULL;
+  AdError err;
+  ad_error_clear(&err);
+  AD_CHECK(ad_controls_read(&t, path, &err) != AD_OK && t == NULL);
+  AD_CHECK_MSG(strstr(err.message, "right, left or empty") && strstr(err.message, ":2:"), "%s",
+               err.message);
   remove(path);
 }
 
