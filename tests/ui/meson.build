@@ -360,6 +360,10 @@ test_results_demand = executable('test-results-demand', 'test-results-demand.c',
   install: false)
 test('results-demand-chart', test_results_demand,
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
+# look12: the other hand's car controls are not in the table, said once under it.
+test('results-other-arm', executable('test-results-other-arm', 'test-results-other-arm.c',
+    include_directories: [config_inc, test_inc], dependencies: [ui_dep], install: false),
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
 # look7: the moments plot's norms, none for a noise-level peak.
 test_results_norms = executable('test-results-norms', 'test-results-norms.c',
   include_directories: [config_inc, test_inc],
