@@ -505,6 +505,19 @@ rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
 n, line, _ = pair_line(quality)
 check("quality: 5.04 mm recalibrate", n == 1 and "5.04 mm — recalibrate" in line, line)
+# An unnamed trial: its kind and place in the heading too, never the store's
+# id ("3.1  Trial 2"). The label is put back after.
+con = sqlite3.connect(db)
+old_label = con.execute("SELECT label FROM trials WHERE id = ?", (dyn_id,)).fetchone()[0]
+con.execute("UPDATE trials SET label = '' WHERE id = ?", (dyn_id,))
+con.commit()
+rc, _, err = cli_run("report", "--session", "1", "--out", q)
+flatq = " ".join(text_of(q).split())
+check("unnamed trial: '3.1 Dynamic trial 1'", "3.1 Dynamic trial 1 Dynamic trial 1: " in flatq and
+      re.search(r"\bTrial \d+", flatq) is None, str(re.findall(r".{20}Trial \d+.{20}", flatq)[:3]))
+con.execute("UPDATE trials SET label = ? WHERE id = ?", (old_label, dyn_id))
+con.commit()
+con.close()
 set_errors(5.0, 2.0)  # the bars themselves are inside
 rc, _, err = cli_run("report", "--session", "1", "--out", q)
 quality = text_of(q, layout=True)
