@@ -62,6 +62,8 @@ ui_util_tests = {
   'calibration-card': ['test-calibration-card', 60, false],
   # A card as narrow as on a 1366 px screen cuts none of its words (look11).
   'calibration-card-narrow': ['test-calibration-card-narrow', 30, false],
+  # A trial page shows no suggested action of its own: its one is Analyse (look12).
+  'trials-one-action': ['test-trials-one-action', 30, false],
   # Schema 10: a skipped control point is shown skipped after reopening.
   'calibration-reopen': ['test-calibration-reopen', 60, false],
   # A dynamic trial's Analysis Settings dialog against the store (issue 10).
@@ -364,6 +366,10 @@ test_results_demand = executable('test-results-demand', 'test-results-demand.c',
   dependencies: [ui_dep],
   install: false)
 test('results-demand-chart', test_results_demand,
+  env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
+# look12: the other hand's car controls are not in the table, said once under it.
+test('results-other-arm', executable('test-results-other-arm', 'test-results-other-arm.c',
+    include_directories: [config_inc, test_inc], dependencies: [ui_dep], install: false),
   env: ui_test_env, suite: 'ui', is_parallel: false, timeout: 30)
 # look7: the moments plot's norms, none for a noise-level peak.
 test_results_norms = executable('test-results-norms', 'test-results-norms.c',

@@ -353,9 +353,17 @@ static void workspace_figure(AdFlow *f, const AdReportTrial *t)
 
 void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTrial *t, guint n)
 {
+  /* Its kind and place alone (the name is the title; an unnamed trial's
+   * title is its kind and place too, never the store's id). */
+  g_autofree gchar *place = ad_report_trial_name(&(AdReportTrial){
+      .trial = &(AdTrial){.id = t->trial->id, .kind = t->trial->kind},
+      .number = t->number,
+      .only_of_kind = t->only_of_kind});
+  g_autofree gchar *full = ad_report_trial_name(t);
   g_autofree gchar *name = ad_trial_title(t->trial);
   g_autofree gchar *label = g_markup_escape_text(name, -1);
-  g_autofree gchar *title = g_strdup_printf("3.%u  %s", n, label);
+  g_autofree gchar *title =
+      g_strdup_printf("3.%u  %s", n, g_strcmp0(full, place) == 0 ? place : label);
   ad_flow_need(f, 200);
   ad_flow_text(f, AD_FLOW_H2, title);
   g_autofree gchar *rate = ad_report_number(t->trial->frame_rate_hz, 0);
@@ -364,10 +372,10 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
   g_autofree gchar *when = ad_report_date(t->analysis->created_at);
   g_autofree gchar *engine = g_markup_escape_text(t->analysis->engine_version, -1);
   g_autofree gchar *line = g_strdup_printf(
-      /* Translators: trial id, frames, rate in Hz, duration in s, analysis
-       * date, engine version */
-      _("Trial %lld: %d frames at %s Hz (%s s), analysed on %s by %s."),
-      (long long)t->trial->id, t->frames, rate, secs, when, engine);
+      /* Translators: the trial's kind and place ("Dynamic trial 2"), frames,
+       * rate in Hz, duration in s, analysis date, engine version */
+      _("%s: %d frames at %s Hz (%s s), analysed on %s by %s."),
+      place, t->frames, rate, secs, when, engine);
   ad_flow_text(f, AD_FLOW_BODY, line);
   ad_report_angles_table(f, t);
   gboolean noted = moments_figure(f, m, t);
