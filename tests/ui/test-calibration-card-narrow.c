@@ -15,20 +15,12 @@
 #include <gtk/gtk.h>
 #include <string.h>
 
-/* The first mapped label of `w` whose text pango ellipsized, or NULL. */
-static GtkWidget *cut_label(GtkWidget *w)
+/* A mapped label whose text pango ellipsized (for ui_test_find). */
+static gboolean is_cut_label(GtkWidget *w, gconstpointer unused)
 {
-  if (GTK_IS_LABEL(w) && gtk_widget_get_mapped(w) &&
-      pango_layout_is_ellipsized(gtk_label_get_layout(GTK_LABEL(w))))
-    return w;
-  if (!GTK_IS_CONTAINER(w))
-    return NULL;
-  GList *kids = gtk_container_get_children(GTK_CONTAINER(w));
-  GtkWidget *found = NULL;
-  for (GList *l = kids; l && !found; l = l->next)
-    found = cut_label(l->data);
-  g_list_free(kids);
-  return found;
+  (void)unused;
+  return GTK_IS_LABEL(w) && gtk_widget_get_mapped(w) &&
+         pango_layout_is_ellipsized(gtk_label_get_layout(GTK_LABEL(w)));
 }
 
 static gboolean shown_label_has(GtkWidget *w, gconstpointer text)
@@ -43,7 +35,7 @@ static void test_narrow(const char *cam1, int width)
   GtkWidget *win = ui_test_window_with(card, width, 700);
   gtk_widget_set_size_request(win, width, -1);
   ui_test_spin_for(0.3);
-  GtkWidget *cut = cut_label(card);
+  GtkWidget *cut = ui_test_find(card, is_cut_label, NULL);
   AD_CHECK_MSG(cut == NULL, "%d px, no video: '%s' is cut", width,
                cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
 
@@ -55,7 +47,7 @@ static void test_narrow(const char *cam1, int width)
   AD_CHECK_MSG(why != NULL, "%d px: the refusal is not shown", width);
   AD_CHECK_MSG(why && strstr(gtk_label_get_text(GTK_LABEL(why)), "Choose camera 2's."),
                "%d px: the refusal does not say what to do", width);
-  cut = cut_label(card);
+  cut = ui_test_find(card, is_cut_label, NULL);
   AD_CHECK_MSG(cut == NULL, "%d px, refused: '%s' is cut", width,
                cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
   gtk_widget_destroy(win);

@@ -56,26 +56,17 @@ static int min_height_for(GtkWidget *wd, int w)
   return min;
 }
 
-/* The first GtkStack under w, or NULL. */
-static GtkWidget *find_stack(GtkWidget *w)
+static gboolean is_stack(GtkWidget *w, gconstpointer unused)
 {
-  if (GTK_IS_STACK(w))
-    return w;
-  if (!GTK_IS_CONTAINER(w))
-    return NULL;
-  GList *kids = gtk_container_get_children(GTK_CONTAINER(w));
-  GtkWidget *found = NULL;
-  for (GList *l = kids; l && !found; l = l->next)
-    found = find_stack(l->data);
-  g_list_free(kids);
-  return found;
+  (void)unused;
+  return GTK_IS_STACK(w);
 }
 
 /* The sidebar's share of the session page's minimum width: the page's
  * minimum less that of its stack of step screens. */
 static int sidebar_width(GtkWidget *page)
 {
-  GtkWidget *stack = find_stack(page);
+  GtkWidget *stack = ui_test_find(page, is_stack, NULL); /* the first GtkStack */
   AD_CHECK(stack != NULL);
   return min_width(page) - (stack ? min_width(stack) : 0);
 }

@@ -81,8 +81,10 @@ static void test_static_warning(void)
   GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
   ui_test_spin_for(0.3);
-  /* the report's "Trial N: label" name */
-  g_autofree char *name = g_strdup_printf(_("Trial %lld: %s"), (long long)s1, "short static");
+  /* the report's name of the trial: its kind (the session's only static
+   * trial) and its name */
+  (void)s1;
+  const char *name = "Static trial: short static";
   GtkWidget *l = warning(screen, name);
   AD_CHECK_MSG(l != NULL, "no warning for a 0.5 s static trial");
   if (l) {
@@ -96,15 +98,18 @@ static void test_static_warning(void)
   ad_step_screen_unload(AD_STEP_SCREEN(screen));
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
   ui_test_spin_for(0.3);
-  g_autofree char *name3 = g_strdup_printf(_("Trial %lld: %s"), (long long)s3, "long static");
-  AD_CHECK_MSG(!warning(screen, name) && !warning(screen, name3), "warned on a 2.5 s static");
+  (void)s3;
+  /* two static trials now: each named by its place among them */
+  AD_CHECK_MSG(!warning(screen, "Static trial 1: short static") &&
+                   !warning(screen, "Static trial 2: long static"),
+               "warned on a 2.5 s static");
   /* exactly 2 s: not warned */
   gint64 s4 = add_trial(db, session, AD_TRIAL_STATIC, "two seconds", 120);
   ad_step_screen_unload(AD_STEP_SCREEN(screen));
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
   ui_test_spin_for(0.3);
-  g_autofree char *name4 = g_strdup_printf(_("Trial %lld: %s"), (long long)s4, "two seconds");
-  AD_CHECK_MSG(!warning(screen, name4), "warned on a 2.0 s static");
+  (void)s4;
+  AD_CHECK_MSG(!warning(screen, "Static trial 3: two seconds"), "warned on a 2.0 s static");
   gtk_widget_destroy(win);
   ad_db_close(db);
   ui_test_remove_tree(tmp);
@@ -140,8 +145,10 @@ static void lab_warning_case(const char *code, const char *const *words)
   GtkWidget *screen = ad_results_screen_new();
   GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
-  g_autofree char *bad_name = g_strdup_printf(_("Trial %lld: %s"), (long long)bad, "reach");
-  g_autofree char *good_name = g_strdup_printf(_("Trial %lld: %s"), (long long)good, "turn");
+  /* The screen names the trial as its Trial menu does (its name); the
+   * report by its kind and place among the session's dynamic trials. */
+  const char *bad_name = "reach", *good_name = "turn";
+  const char *bad_report = "Dynamic trial 1: reach", *good_report = "Dynamic trial 2: turn";
   for (int pass = 0; pass < 2; pass++) {
     AD_CHECK(ad_results_screen_show_trial(AD_RESULTS_SCREEN(screen), pass ? good : bad));
     ui_test_spin_for(0.3);
@@ -173,14 +180,14 @@ static void lab_warning_case(const char *code, const char *const *words)
                           NULL, &error)) {
     g_auto(GStrv) parts = g_strsplit_set(out, " \n\t\f", -1);
     g_autofree char *flat = g_strjoinv(" ", parts);
-    g_autofree char *first = g_strdup_printf("%s: %s", bad_name, words[0]);
+    g_autofree char *first = g_strdup_printf("%s: %s", bad_report, words[0]);
     AD_CHECK_MSG(strstr(flat, first) != NULL, "%s: the report does not say '%s'", code, first);
     for (const char *const *w = words; *w; w++)
       AD_CHECK_MSG(strstr(flat, *w) != NULL, "%s: the report does not say '%s'", code, *w);
-    g_autofree char *other = g_strdup_printf("%s: in the static", good_name);
-    g_autofree char *other2 = g_strdup_printf("%s: the medial", good_name);
+    g_autofree char *other = g_strdup_printf("%s: in the static", good_report);
+    g_autofree char *other2 = g_strdup_printf("%s: the medial", good_report);
     AD_CHECK_MSG(!strstr(flat, other) && !strstr(flat, other2), "%s: warned on %s", code,
-                 good_name);
+                 good_report);
   } else {
     AD_CHECK_MSG(FALSE, "the report: %s", error ? error->message : "no document");
   }
