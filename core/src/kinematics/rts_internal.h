@@ -22,8 +22,6 @@
 
 #include "kin_internal.h"
 
-#include <string.h>
-
 /* States per coordinate: z and its first RTS_B − 1 derivatives; the
  * process noise drives derivative RTS_B. Measured (issue 9, bench-
  * kinematics-matrix): 3 (white jerk, the quintic spline's model) left the
@@ -48,31 +46,6 @@ static inline void rts_model(double F[RTS_B][RTS_B], double Q1[RTS_B][RTS_B])
       F[i][j] = j >= i ? 1.0 / fact[j - i] : 0.0;
       Q1[i][j] = 1.0 / (fact[RTS_B - 1 - i] * fact[RTS_B - 1 - j] * (2 * RTS_B - 1 - i - j));
     }
-}
-
-/* The model of a step of d frames: F^d and Σ_{i<d} F^i Q1 F^iᵀ (the exact
- * discretisation over d intervals: Q(i + 1) = F Q(i) Fᵀ + Q1); d = 1:
- * rts_model's. */
-static inline void rts_model_steps(double F[RTS_B][RTS_B], double Q1[RTS_B][RTS_B], int d)
-{
-  double F1[RTS_B][RTS_B], Q0[RTS_B][RTS_B];
-  rts_model(F1, Q0);
-  rts_model(F, Q1);
-  for (int i = 1; i < d; i++) {
-    double T[RTS_B][RTS_B], Q[RTS_B][RTS_B];
-    for (int a = 0; a < RTS_B; a++)
-      for (int c = 0; c < RTS_B; c++) {
-        double v = 0.0, w = Q0[a][c];
-        for (int k = 0; k < RTS_B; k++) {
-          v += F[a][k] * F1[k][c];
-          for (int l = 0; l < RTS_B; l++)
-            w += F1[a][k] * Q1[k][l] * F1[c][l];
-        }
-        T[a][c] = v, Q[a][c] = w;
-      }
-    memcpy(F, T, sizeof T);
-    memcpy(Q1, Q, sizeof Q);
-  }
 }
 
 #if defined(__GNUC__)

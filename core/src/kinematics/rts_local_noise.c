@@ -29,23 +29,17 @@
  *    the issue's bar 61 → 144 of 1704 (4 draws);
  *  - with the dead zone of 3: the stop as good (≤ 1.02 ×), the smooth
  *    motions as before (README, RTS smoother, for the matrix).
- * The energies can be taken on every RTS_LOCAL_STRIDE-th frame (the
- * model of a d-frame step, rts_model_steps; every frame takes the
- * multiplier of the sampled frame whose step it is in); they are taken on
- * every frame (stride 1, the same to the bit as without the stride), for
- * the worst noise model's sake. Measured (issue 9, 2026-12-17, stride 2
- * against every frame): 12.0 → 6.2 M instructions on
- * bench-kinematics's 10 s trial; bench-kinematics-matrix's rts worst and
- * median cells 0.93–1.06 × (median 1.00), its --means 4 worst means
- * 0.89–1.07 ×, the bar's misses (4 draws) 17, 18, 30, 23, 17 → 18, 18,
- * 36, 22, 16 — the 2 px model, already the one with most misses, loses 6
- * (not kept: defaults go by the worst case); core-motion-abrupt_stop
- * around the stop 0.52–1.03 × raw (before 1.02); every third frame: the
- * matrix's 3 mm worst T10y1 1.29 ×.
- * Cost: 1.7 M instructions per step on a 10 s trial at 60 Hz (the 7
- * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood; 3.7 M on
- * every frame); memory 0.3 kB per frame while it runs (the multipliers,
- * 56 B a frame, stay for the filter).
+ * Measured and not kept (issue 9, 2026-12-17): the energies on every
+ * second frame (the exact model of a 2-frame step, F² and F Q1 Fᵀ + Q1;
+ * each frame the multiplier of the sampled frame whose step it is in):
+ * 12.0 → 6.2 M instructions on bench-kinematics's 10 s trial, the matrix's
+ * cells within ±7 %, but the bar's misses at 2 px (bench-kinematics-matrix
+ * --means 4), already the noise model with most, 30 → 36; every third
+ * frame: the 3 mm worst T10y1 1.29 ×.
+ * Cost: 3.7 M instructions per step on a 10 s trial at 60 Hz (the 7
+ * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood); memory
+ * 0.3 kB per frame while it runs (the multipliers, 56 B a frame, stay for
+ * the filter).
  */
 #include "rts_internal.h"
 
@@ -67,29 +61,22 @@ typedef struct {
 
 enum { LN_G = 4 };
 
-/* The energies are taken on every RTS_LOCAL_STRIDE-th frame (the model of
- * that many frames' step; 1: every frame, the same bits as before the
- * stride; measured above). */
-#define RTS_LOCAL_STRIDE 1
-
 /* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
  * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
  * as rts_noise.c's filter_loglik); st: n × LN_G stores. */
 static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
                                         const int *jl, const double *q, const double *s,
-                                        const double *qw, double F[RTS_B][RTS_B],
-                                        double q1[RTS_B][RTS_B], const int G)
+                                        const double *qw, const int G)
 {
-  enum { B = RTS_B, Z = RTS_NZ, D = RTS_LOCAL_STRIDE };
-  double x[B][LN_G] = {{0}}, P[B][B][LN_G] = {{{0}}};
+  enum { B = RTS_B, Z = RTS_NZ };
+  double F[B][B], q1[B][B], x[B][LN_G] = {{0}}, P[B][B][LN_G] = {{{0}}};
+  rts_model(F, q1);
   int started = 0;
   size_t first = n, last = 0;
   for (size_t f = 0; f < n; f++) {
     ScalarStore *sf = st + f * LN_G;
     for (int g = 0; g < G; g++)
       sf[g].upd = 0, u[f * Z + jl[g]] = 0.0;
-    if (f % D)
-      continue;
     if (started) { /* x = F x, P = F P Fᵀ + q_f Q1 (P: its upper triangle only) */
       RTS_UNROLL
       for (int a = 0; a < B; a++)
@@ -162,7 +149,7 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
   if (first >= last)
     return;
   double lam[B][LN_G] = {{0}};
-  for (size_t f = last; f > first; f -= D) {
+  for (size_t f = last + 1; f-- > first + 1;) {
     ScalarStore *sf = st + f * LN_G;
     for (int g = 0; g < G; g++)
       if (sf[g].upd) { /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S */
@@ -197,17 +184,9 @@ static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, con
                      const double *s, const double *qw)
 {
   static const int jl[RTS_NZ] = {0, 1, 2, 3, 4, 5, 6};
-  double F[RTS_B][RTS_B], q1[RTS_B][RTS_B];
-  rts_model_steps(F, q1, RTS_LOCAL_STRIDE);
-  scalar_energy(u, st, z, n, jl, q, s, qw, F, q1, 4);
-  scalar_energy(u, st, z, n, jl + 4, q + 4, s + 4, qw, F, q1, 2);
-  scalar_energy(u, st, z, n, jl + 6, q + 6, s + 6, qw, F, q1, 1);
-}
-
-/* The number of sampled frames (multiples of RTS_LOCAL_STRIDE) in lo..hi. */
-static double sampled(size_t lo, size_t hi)
-{
-  return (double)(hi / RTS_LOCAL_STRIDE - (lo + RTS_LOCAL_STRIDE - 1) / RTS_LOCAL_STRIDE + 1);
+  scalar_energy(u, st, z, n, jl, q, s, qw, 4);
+  scalar_energy(u, st, z, n, jl + 4, q + 4, s + 4, qw, 2);
+  scalar_energy(u, st, z, n, jl + 6, q + 6, s + 6, qw, 1);
 }
 
 int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
@@ -237,18 +216,12 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
       cs[a] = 0.0;
       for (size_t f = a; f <= b; f++)
         cs[f + 1] = cs[f] + u[f * Z + j];
-      double mean = cs[b + 1] / sampled(a, b);
+      double mean = cs[b + 1] / (double)(b + 1 - a);
       if (!(mean > 0.0))
         continue;
-      /* Every frame takes the window about the sampled frame whose step
-       * it is in (the next one; a or b at the ends). */
-      size_t back = RTS_LOCAL_STRIDE - 1;
-      size_t fa = a > back ? a - back : 0, fb = b + back < n ? b + back : n - 1;
-      for (size_t f = fa; f <= fb; f++) {
-        size_t c = (f + RTS_LOCAL_STRIDE - 1) / RTS_LOCAL_STRIDE * RTS_LOCAL_STRIDE;
-        c = c < a ? a : c > b ? b : c;
-        size_t lo = c >= a + half ? c - half : a, hi = c + half <= b ? c + half : b;
-        double k = (cs[hi + 1] - cs[lo]) / sampled(lo, hi) / mean;
+      for (size_t f = a; f <= b; f++) {
+        size_t lo = f >= a + half ? f - half : a, hi = f + half <= b ? f + half : b;
+        double k = (cs[hi + 1] - cs[lo]) / (double)(hi + 1 - lo) / mean;
         k = k < RTS_QW_DEAD && k > 1.0 / RTS_QW_DEAD ? 1.0 : k;
         k = fmin(fmax(k, 1.0 / RTS_QW_STEP), RTS_QW_STEP);
         qw[f * Z + j] = fmin(fmax(qw[f * Z + j] * k, 1.0 / RTS_QW_LIM), RTS_QW_LIM);

@@ -8,15 +8,12 @@
  *    must be ≥ 4 on every coordinate (the truth 30; measured 9-70 ×).
  *  - One level throughout: at least 80 % of the frames keep a multiplier
  *    within 0.5..2 (the truth 1), every coordinate.
- *  - Several noise draws (seeds 1-3). About 0.05 s.
- * And the d-frame model the energies are taken with (rts_model_steps)
- * against its closed form. */
+ *  - Several noise draws (seeds 1-3). About 0.05 s. */
 #include "ad_test.h"
 #include "armdyn/rng.h"
 #include "rts_internal.h"
 
 #include <lapacke.h>
-#include <math.h>
 #include <stdlib.h>
 
 enum { NF = 600, Z = RTS_NZ, B = RTS_B };
@@ -61,33 +58,8 @@ static void simulate(RtsMeas *z, AdRng *rng, int burst)
   }
 }
 
-/* rts_model_steps (the d-frame model rts_local_noise.c takes its energies
- * with, built by repeating one frame's step) against the closed form of
- * the d-frame interval: F_ac = d^(c−a)/(c−a)!, Q_ac = d^(2B−1−a−c) /
- * ((B−1−a)! (B−1−c)! (2B−1−a−c)). */
-static void check_model_steps(void)
-{
-  double fact[2 * B] = {1.0};
-  for (int i = 1; i < 2 * B; i++)
-    fact[i] = fact[i - 1] * i;
-  for (int d = 1; d <= 3; d++) {
-    double F[B][B], Q[B][B], worst = 0.0;
-    rts_model_steps(F, Q, d);
-    for (int a = 0; a < B; a++)
-      for (int c = 0; c < B; c++) {
-        double f = c >= a ? pow(d, c - a) / fact[c - a] : 0.0;
-        double q = pow(d, 2 * B - 1 - a - c) /
-                   (fact[B - 1 - a] * fact[B - 1 - c] * (2 * B - 1 - a - c));
-        worst = fmax(worst, fabs(F[a][c] - f) / fmax(fabs(f), 1.0));
-        worst = fmax(worst, fabs(Q[a][c] - q) / q);
-      }
-    AD_CHECK_MSG(worst < 1e-12, "rts_model_steps(%d): largest relative error %.3g", d, worst);
-  }
-}
-
 int main(void)
 {
-  check_model_steps();
   RtsMeas *z = malloc(sizeof *z * NF);
   double *qw = malloc(sizeof(double) * NF * Z);
   AD_CHECK(z && qw);
