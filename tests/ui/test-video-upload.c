@@ -10,7 +10,9 @@
  * shown or its neighbour would be far off. Independent truth: the formula,
  * and the server's own pixels. After a jump, the frames after it are read
  * ahead only once the window has painted the frame asked for (the times of
- * the source's reads against the frame clock's paints). */
+ * the source's reads against the frame clock's paints), also when a
+ * read-ahead was still being read at the jump (held by the source, the
+ * window's updates frozen until it is done). */
 #include "config.h"
 
 #include "ad-video-view.h"
@@ -21,6 +23,7 @@
 
 #include <gtk/gtk.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define W 640
 #define H 400
@@ -38,12 +41,19 @@ static guint32 pattern(long k, int i, int j)
 static gint64 read_start[N_FRAMES]; /* monotonic µs of each frame's last read, 0 none */
 static GMutex read_lock;
 
+static long hold_frame = -1; /* a read of this frame waits until released */
+static gboolean hold_released;
+static GCond hold_cond;
+
 static gboolean synth_read(gpointer impl, long k, guint8 *rgb24, int stride, GError **error)
 {
   if (k >= 0 && k < N_FRAMES)
   {
     g_mutex_lock(&read_lock);
     read_start[k] = g_get_monotonic_time();
+    gint64 until = g_get_monotonic_time() + 5 * G_TIME_SPAN_SECOND;
+    while (k == hold_frame && !hold_released && g_cond_wait_until(&hold_cond, &read_lock, until))
+      ;
     g_mutex_unlock(&read_lock);
   }
   vv_test_fill(rgb24, stride, W, H, k, pattern);
@@ -241,6 +251,67 @@ static void test_ahead_after_paint(void)
   ui_test_spin_for(0.1);
 }
 
+static void release_hold(void)
+{
+  g_mutex_lock(&read_lock);
+  hold_released = TRUE;
+  g_cond_broadcast(&hold_cond);
+  g_mutex_unlock(&read_lock);
+}
+
+/* A jump while a read-ahead is still being read: when that read is done,
+ * the next read-ahead still waits for the paint of the frame asked for
+ * (the window's updates frozen meanwhile, so that no paint can come). */
+static void test_ahead_in_flight(void)
+{
+  g_autoptr(AdFrameSource) src =
+      ad_frame_source_new(W, H, N_FRAMES, 30.0, "in flight", &synth_funcs, NULL);
+  GtkWidget *w = NULL;
+  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
+  AdVideoView *v = AD_VIDEO_VIEW(w);
+  ui_test_spin_for(0.15);
+  ad_video_view_set_source(v, src);
+  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
+  ui_test_spin_for(0.15);
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(w);
+  gulong id = g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), v);
+  g_mutex_lock(&read_lock);
+  memset(read_start, 0, sizeof read_start);
+  hold_frame = 12, hold_released = FALSE; /* the jump to 10 reads 11, then 12 ahead */
+  g_mutex_unlock(&read_lock);
+  ad_video_view_set_frame(v, 10);
+  AD_CHECK(vv_test_wait_frame(v, 10, 5.0));
+  for (int i = 0; i < 500 && read_time(12) == 0; i++)
+    ui_test_spin_for(0.01);
+  AD_CHECK_MSG(read_time(12) > 0, "frame 12 not read ahead after the jump to 10");
+  GdkWindow *top = gtk_widget_get_window(win);
+  gdk_window_freeze_updates(top);
+  painted_at = 0;
+  shown_watch = 13;
+  ad_video_view_set_frame(v, 13); /* read beside the held read-ahead of 12 */
+  gboolean shown = vv_test_wait_frame(v, 13, 5.0);
+  release_hold();
+  ui_test_spin_for(0.3);
+  gint64 early = read_time(14);
+  printf("  jump to 13 with frame 12 in flight: 13 %s, frame 14 %s before the paint\n",
+         shown ? "shown" : "NOT shown", early ? "read" : "not read");
+  AD_CHECK(shown);
+  AD_CHECK_MSG(painted_at == 0, "a paint of frame 13 came with the updates frozen");
+  AD_CHECK_MSG(early == 0, "frame 14 read ahead before frame 13 was painted");
+  gdk_window_thaw_updates(top);
+  gtk_widget_queue_draw(w);
+  for (int i = 0; i < 500 && !all_read_ahead(13); i++)
+    ui_test_spin_for(0.01);
+  AD_CHECK_MSG(painted_at > 0, "jump to 13: no paint seen after the thaw");
+  AD_CHECK_MSG(read_time(14) > painted_at, "frame 14 not read ahead after the paint");
+  g_mutex_lock(&read_lock);
+  hold_frame = -1;
+  g_mutex_unlock(&read_lock);
+  g_signal_handler_disconnect(clock, id);
+  gtk_widget_destroy(win);
+  ui_test_spin_for(0.1);
+}
+
 int main(int argc, char **argv)
 {
   if (!ui_test_have_display())
@@ -248,5 +319,6 @@ int main(int argc, char **argv)
   gtk_test_init(&argc, &argv, NULL);
   AD_TEST_RUN(test_upload);
   AD_TEST_RUN(test_ahead_after_paint);
+  AD_TEST_RUN(test_ahead_in_flight);
   return ad_test_finish();
 }

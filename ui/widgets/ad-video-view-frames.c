@@ -134,12 +134,24 @@ static void read_ahead(AdVideoView *self)
 
 static void run_full(AdVideoView *self);
 
+/* Whether what comes after a jump waits for the frame clock's next paint
+ * (next_job_after_paint); FALSE on a clock gone with its window. */
+static gboolean waiting_for_paint(AdVideoView *self)
+{
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
+  return self->after_paint_id && clock &&
+         g_signal_handler_is_connected(clock, self->after_paint_id);
+}
+
 /* After a load: the frame wanted, else the full frame the loupe waits
- * for, else the read-ahead. */
+ * for, else the read-ahead; the last two not before the paint of a frame
+ * jumped to (a read-ahead that was in flight at the jump ends here too). */
 static void next_job(AdVideoView *self)
 {
   if (self->source && self->wanted != self->shown)
     start_load(self);
+  else if (waiting_for_paint(self))
+    return; /* on_after_paint comes back here */
   else if (self->full_pending && !self->frame && self->shown >= 0) {
     if (!self->bg_loading) /* else when the read-ahead running now is done */
       run_full(self);
@@ -178,10 +190,10 @@ static void on_after_paint(GdkFrameClock *clock, gpointer data)
  * when the view is not on the screen. */
 static void next_job_after_paint(AdVideoView *self)
 {
-  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
-  if (self->after_paint_id && clock && g_signal_handler_is_connected(clock, self->after_paint_id))
+  if (waiting_for_paint(self))
     return; /* waiting already */
   self->after_paint_id = 0; /* (or on a clock gone with its window) */
+  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
   if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self))) {
     next_job(self);
     return;
