@@ -206,21 +206,45 @@ static gboolean all_read_ahead(long k)
   return TRUE;
 }
 
+/* A window whose view shows frame 0 of a synthetic source, settled (its
+ * paints done), its frame clock's paints then watched by on_after_paint. */
+typedef struct {
+  AdFrameSource *src;
+  GtkWidget *win;
+  AdVideoView *v;
+  GdkFrameClock *clock;
+  gulong id;
+} Watched;
+
+static void watched_open(Watched *t, const char *name)
+{
+  GtkWidget *w = NULL;
+  t->src = ad_frame_source_new(W, H, N_FRAMES, 30.0, name, &synth_funcs, NULL);
+  t->win = vv_test_window(W / 2, H / 2, &w);
+  t->v = AD_VIDEO_VIEW(w);
+  ui_test_spin_for(0.15);
+  ad_video_view_set_source(t->v, t->src);
+  AD_CHECK(vv_test_wait_frame(t->v, 0, 5.0));
+  ui_test_spin_for(0.15);
+  t->clock = gtk_widget_get_frame_clock(w);
+  t->id = g_signal_connect(t->clock, "after-paint", G_CALLBACK(on_after_paint), t->v);
+}
+
+static void watched_close(Watched *t)
+{
+  g_signal_handler_disconnect(t->clock, t->id);
+  gtk_widget_destroy(t->win);
+  ui_test_spin_for(0.1);
+  ad_frame_source_unref(t->src);
+}
+
 /* A jump: the frames after it are read ahead only once the window has
  * painted the frame asked for (they would take the CPU from its paint). */
 static void test_ahead_after_paint(void)
 {
-  g_autoptr(AdFrameSource) src =
-      ad_frame_source_new(W, H, N_FRAMES, 30.0, "ahead", &synth_funcs, NULL);
-  GtkWidget *w = NULL;
-  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
-  AdVideoView *v = AD_VIDEO_VIEW(w);
-  ui_test_spin_for(0.15);
-  ad_video_view_set_source(v, src);
-  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
-  ui_test_spin_for(0.15);
-  GdkFrameClock *clock = gtk_widget_get_frame_clock(w);
-  gulong id = g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), v);
+  Watched t;
+  watched_open(&t, "ahead");
+  AdVideoView *v = t.v;
   int late = 0, checked = 0;
   for (long k = 10; k <= 16; k += 3) { /* jumps: 10, 13, 16 */
     painted_at = 0;
@@ -236,9 +260,9 @@ static void test_ahead_after_paint(void)
     for (int i = 0; i < 500 && !all_read_ahead(k); i++)
       ui_test_spin_for(0.01);
     for (long d = 1; d <= READ_AHEAD; d++) {
-      gint64 t = read_time(k + d);
-      AD_CHECK_MSG(t > 0, "frame %ld not read ahead after the jump to %ld", k + d, k);
-      late += painted_at > 0 && t > painted_at;
+      gint64 at = read_time(k + d);
+      AD_CHECK_MSG(at > 0, "frame %ld not read ahead after the jump to %ld", k + d, k);
+      late += painted_at > 0 && at > painted_at;
       checked++;
     }
     AD_CHECK_MSG(painted_at > 0, "jump to %ld: no paint seen", k);
@@ -246,9 +270,7 @@ static void test_ahead_after_paint(void)
   printf("  3 jumps: %d of %d frames read ahead after the frame asked for was painted\n", late,
          checked);
   AD_CHECK(late == checked);
-  g_signal_handler_disconnect(clock, id);
-  gtk_widget_destroy(win);
-  ui_test_spin_for(0.1);
+  watched_close(&t);
 }
 
 static void release_hold(void)
@@ -264,17 +286,9 @@ static void release_hold(void)
  * (the window's updates frozen meanwhile, so that no paint can come). */
 static void test_ahead_in_flight(void)
 {
-  g_autoptr(AdFrameSource) src =
-      ad_frame_source_new(W, H, N_FRAMES, 30.0, "in flight", &synth_funcs, NULL);
-  GtkWidget *w = NULL;
-  GtkWidget *win = vv_test_window(W / 2, H / 2, &w);
-  AdVideoView *v = AD_VIDEO_VIEW(w);
-  ui_test_spin_for(0.15);
-  ad_video_view_set_source(v, src);
-  AD_CHECK(vv_test_wait_frame(v, 0, 5.0));
-  ui_test_spin_for(0.15);
-  GdkFrameClock *clock = gtk_widget_get_frame_clock(w);
-  gulong id = g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), v);
+  Watched t;
+  watched_open(&t, "in flight");
+  AdVideoView *v = t.v;
   g_mutex_lock(&read_lock);
   memset(read_start, 0, sizeof read_start);
   hold_frame = 12, hold_released = FALSE; /* the jump to 10 reads 11, then 12 ahead */
@@ -284,7 +298,7 @@ static void test_ahead_in_flight(void)
   for (int i = 0; i < 500 && read_time(12) == 0; i++)
     ui_test_spin_for(0.01);
   AD_CHECK_MSG(read_time(12) > 0, "frame 12 not read ahead after the jump to 10");
-  GdkWindow *top = gtk_widget_get_window(win);
+  GdkWindow *top = gtk_widget_get_window(t.win);
   gdk_window_freeze_updates(top);
   painted_at = 0;
   shown_watch = 13;
@@ -299,7 +313,7 @@ static void test_ahead_in_flight(void)
   AD_CHECK_MSG(painted_at == 0, "a paint of frame 13 came with the updates frozen");
   AD_CHECK_MSG(early == 0, "frame 14 read ahead before frame 13 was painted");
   gdk_window_thaw_updates(top);
-  gtk_widget_queue_draw(w);
+  gtk_widget_queue_draw(GTK_WIDGET(v));
   for (int i = 0; i < 500 && !all_read_ahead(13); i++)
     ui_test_spin_for(0.01);
   AD_CHECK_MSG(painted_at > 0, "jump to 13: no paint seen after the thaw");
@@ -307,9 +321,7 @@ static void test_ahead_in_flight(void)
   g_mutex_lock(&read_lock);
   hold_frame = -1;
   g_mutex_unlock(&read_lock);
-  g_signal_handler_disconnect(clock, id);
-  gtk_widget_destroy(win);
-  ui_test_spin_for(0.1);
+  watched_close(&t);
 }
 
 int main(int argc, char **argv)
