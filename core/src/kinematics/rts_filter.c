@@ -120,7 +120,12 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
 {
   double qb[Z];
   double F[B][B], q1[B][B], ssc[Z * Z];
-  rts_model(F, q1);
+  rts_model(F, q1); /* in Taylor units (rts_filter.h): D F D⁻¹, D Q1 D */
+  for (int a = 0; a < B; a++)
+    for (int k = 0; k < B; k++) {
+      F[a][k] *= rts_fact(k) / rts_fact(a);
+      q1[a][k] /= rts_fact(a) * rts_fact(k);
+    }
   for (int i = 0; i < Z; i++)
     for (int c = 0; c < Z; c++)
       ssc[i * Z + c] = sqrt(sc[i] * sc[c]);
@@ -188,7 +193,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
         double *out = xs + f * N;
         for (int j = 0; j < Z; j++)
           for (int d = 0; d < B; d++)
-            out[d * Z + j] = xh[j * B + d];
+            out[d * Z + j] = xh[j * B + d] * rts_fact(d);
       }
     }
   }

@@ -14,6 +14,22 @@
  * two doubles at a time (the padding column stays 0). */
 enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2, NS = (N + 1) & ~1 };
 
+/* Units: the filter's state is the Taylor coefficients of each coordinate
+ * over one frame interval, x_a = z^(a) dt^a / a! (RTS_B of them), not
+ * rts_model's scaled derivatives z^(a) dt^a: F becomes the Pascal matrix
+ * (F_ak = C(k, a)), which the prediction applies with additions only
+ * (rts_filter_step.c's f_rows), Q1 becomes D Q1 D and the start's rate
+ * variances RTS_P0_RATE / a!², D = diag(1/a!); rts_filter.c converts the
+ * smoothed states back. The same model: the results differ by rounding
+ * only (bench-rts-check --compare: README, "Speed, fourth round"). */
+static inline double rts_fact(int a) /* a! */
+{
+  double f = 1.0;
+  for (int i = 2; i <= a; i++)
+    f *= i;
+  return f;
+}
+
 /* What the backward pass needs of one frame. */
 typedef struct {
   double w[Z * NS]; /* W = L⁻¹ H P⁻ (row stride NS) */

@@ -15,7 +15,11 @@
  * Speed (issue 9, 2026-12-17): the rows of P and W go two doubles at a
  * time, the prediction's column step is a row step on the transposed half,
  * the update writes the upper triangle only; each the same bits as the
- * scalar loops.
+ * scalar loops. Fourth round (2026-12-17): the state in Taylor units
+ * (rts_filter.h), so that F's products are additions (f_rows; 2.5 M
+ * instructions less on a 10 s trial, results within 1.5e-9), and the
+ * rank-7 update two rows at a time, W's loads shared (0.8 M; the same
+ * bits).
  */
 #include "kin_lsq.h"
 #include "rts_filter.h"
@@ -51,19 +55,27 @@ static void transpose_half(double *P, int up)
 }
 
 /* F times the B rows of one coordinate's block pb (row stride NS), columns
- * c0 up to c1 (not included; c0 even), two at a time (F's last row is the
- * identity's). */
-static inline void f_rows(double *pb, int c0, int c1, double F[B][B])
+ * c0 up to c1 (not included; c0 even), two at a time. In the filter's
+ * Taylor units (rts_filter.h) F is the upper Pascal matrix, F_ak = C(k, a):
+ * the shift of a polynomial's coefficients from t to t + 1, which the
+ * Ruffini–Horner scheme computes with B(B − 1)/2 additions and no
+ * product (x_a += x_{a+1} for a from B − 2 down to i, i = 0 … B − 2). */
+static inline void f_rows(double *pb, int c0, int c1)
 {
-  for (int c = c0; c < c1; c += 2)
+  for (int c = c0; c < c1; c += 2) {
+    V2 v[B];
     RTS_UNROLL
-    for (int a = 0; a < B - 1; a++) {
-      V2 v = v2_ld(pb + a * NS + c);
+    for (int a = 0; a < B; a++)
+      v[a] = v2_ld(pb + a * NS + c);
+    RTS_UNROLL
+    for (int i = 0; i < B - 1; i++)
       RTS_UNROLL
-      for (int k = a + 1; k < B; k++)
-        v = v2_madd(v, F[a][k], v2_ld(pb + k * NS + c));
-      v2_st(pb + a * NS + c, v);
-    }
+      for (int a = B - 2; a >= i; a--)
+        v[a] = v2_add(v[a], v[a + 1]);
+    RTS_UNROLL
+    for (int a = 0; a < B - 1; a++)
+      v2_st(pb + a * NS + c, v[a]);
+  }
 }
 
 /* x⁻ = F x, P⁻ = F P Fᵀ + Q, F block-diagonal (one B × B block per
@@ -87,11 +99,11 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B], const doub
       x[j * B + a] = v;
     }
   for (int j = 0; j < Z; j++) /* 1 */
-    f_rows(P + j * B * NS, (j * B) & ~1, NS, F);
+    f_rows(P + j * B * NS, (j * B) & ~1, NS);
   transpose_half(P, 1); /* 2 */
   for (int l = 0; l < Z; l++) { /* 3 */
     double *pl = P + l * B * NS;
-    f_rows(pl, 0, l * B + B - 1, F); /* rows a < B − 1 need columns ≤ l B + a */
+    f_rows(pl, 0, l * B + B - 1); /* rows a < B − 1 need columns ≤ l B + a */
     for (int c = 0; c < B; c++) /* 4 */
       for (int a = 0; a <= c; a++)
         pl[c * NS + l * B + a] += q[l] * q1[a][c];
@@ -132,16 +144,20 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
   /* P −= WᵀW: the upper triangle (from the even column at or before the
    * diagonal), then the lower halves of the diagonal blocks, all the next
    * prediction reads. */
-  for (int r = 0; r < N; r++) {
-    double wr[Z], *pr = P + r * NS;
+  for (int r = 0; r < N; r += 2) { /* rows r and r + 1 share W's loads */
+    double w0[Z], w1[Z], *p0 = P + r * NS, *p1 = p0 + NS;
     for (int k = 0; k < Z; k++)
-      wr[k] = w[k * NS + r];
-    for (int c = r & ~1; c < NS; c += 2) {
-      V2 s = v2_zero();
+      w0[k] = w[k * NS + r], w1[k] = w[k * NS + r + 1]; /* W's padding column is 0 */
+    for (int c = r; c < NS; c += 2) {
+      V2 s0 = v2_zero(), s1 = v2_zero();
       RTS_UNROLL
-      for (int k = 0; k < Z; k++)
-        s = v2_madd(s, wr[k], v2_ld(w + k * NS + c));
-      v2_st(pr + c, v2_sub(v2_ld(pr + c), s));
+      for (int k = 0; k < Z; k++) {
+        V2 v = v2_ld(w + k * NS + c);
+        s0 = v2_madd(s0, w0[k], v);
+        s1 = v2_madd(s1, w1[k], v);
+      }
+      v2_st(p0 + c, v2_sub(v2_ld(p0 + c), s0));
+      v2_st(p1 + c, v2_sub(v2_ld(p1 + c), s1));
     }
   }
   for (int j = 0; j < Z; j++)
@@ -171,8 +187,8 @@ int rts_filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas 
         fs->x[i * B] = zf->z[i];
         for (int c = 0; c < Z; c++)
           fs->P[i * B * NS + c * B] = R[i * Z + c];
-        for (int a = 1; a < B; a++)
-          fs->P[(i * B + a) * NS + i * B + a] = RTS_P0_RATE;
+        for (int a = 1; a < B; a++) /* RTS_P0_RATE in Taylor units */
+          fs->P[(i * B + a) * NS + i * B + a] = RTS_P0_RATE / (rts_fact(a) * rts_fact(a));
       }
       fs->started = start = 1;
     }
