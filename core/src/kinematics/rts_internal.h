@@ -32,6 +32,18 @@
 #define RTS_B 5
 enum { RTS_NZ = KIN_NV, RTS_NX = RTS_B * KIN_NV };
 
+/* RTS_UNROLL_ALL: rts_model's loops unrolled, so that where it is inlined
+ * F and Q1 are constants (products by 1 gone; rts_noise.c and
+ * rts_local_noise.c: 2.2 M instructions less on a 10 s trial, the same
+ * bits). */
+#if defined(__GNUC__)
+#define RTS_UNROLL _Pragma("GCC unroll 8")
+#define RTS_UNROLL_ALL _Pragma("GCC unroll 16")
+#else
+#define RTS_UNROLL
+#define RTS_UNROLL_ALL
+#endif
+
 /* The process model in units of the frame interval: F (transition,
  * F_ij = 1/(j − i)! for j ≥ i) and Q1 (noise covariance per unit spectral
  * density, Q1_ij = 1/((B−1−i)! (B−1−j)! (2B−1−i−j)): the integral over one
@@ -39,20 +51,18 @@ enum { RTS_NZ = KIN_NV, RTS_NX = RTS_B * KIN_NV };
 static inline void rts_model(double F[RTS_B][RTS_B], double Q1[RTS_B][RTS_B])
 {
   double fact[2 * RTS_B] = {1.0};
+  RTS_UNROLL_ALL
   for (int i = 1; i < 2 * RTS_B; i++)
     fact[i] = fact[i - 1] * i;
+  RTS_UNROLL_ALL
   for (int i = 0; i < RTS_B; i++)
+    RTS_UNROLL_ALL
     for (int j = 0; j < RTS_B; j++) {
       F[i][j] = j >= i ? 1.0 / fact[j - i] : 0.0;
       Q1[i][j] = 1.0 / (fact[RTS_B - 1 - i] * fact[RTS_B - 1 - j] * (2 * RTS_B - 1 - i - j));
     }
 }
 
-#if defined(__GNUC__)
-#define RTS_UNROLL _Pragma("GCC unroll 8")
-#else
-#define RTS_UNROLL
-#endif
 
 /* M ← F M Fᵀ for one RTS_B × RTS_B block (F upper triangular); sym: M is
  * symmetric (only its upper triangle is computed, then mirrored). */

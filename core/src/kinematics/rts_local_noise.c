@@ -36,21 +36,24 @@
  * cells within ±7 %, but the bar's misses at 2 px (bench-kinematics-matrix
  * --means 4), already the noise model with most, 30 → 36; every third
  * frame: the 3 mm worst T10y1 1.29 ×.
- * Cost: 3.7 M instructions per step on a 10 s trial at 60 Hz (the 7
- * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood); memory
- * 0.3 kB per frame while it runs (the multipliers, 56 B a frame, stay for
- * the filter).
+ * Cost: 1.6 M instructions per step on a 10 s trial at 60 Hz (the 7
+ * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood; 3.7 M
+ * until the fourth round of speed, 2026-12-17: every loop now with the
+ * lanes innermost, the stores lane by lane, F and Q1 constants, the same
+ * bits); memory 0.3 kB per frame while it runs (the multipliers, 56 B a
+ * frame, stay for the filter).
  */
 #include "rts_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-/* What the backward pass needs of one frame and lane: K = P⁻ Hᵀ / S and
- * ν / S (upd 0: no update there). */
+/* What the backward pass needs of one frame, lane by lane (the innermost
+ * index, as the filter's loops): K = P⁻ Hᵀ / S and ν / S (both 0 where
+ * the frame has no update). */
+enum { LN_G = 4 };
 typedef struct {
-  double k[RTS_B], e;
-  int upd;
+  double k[RTS_B][LN_G], e[LN_G];
 } ScalarStore;
 
 #if defined(__GNUC__)
@@ -59,11 +62,9 @@ typedef struct {
 #define RTS_LN_INLINE inline
 #endif
 
-enum { LN_G = 4 };
-
 /* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
  * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
- * as rts_noise.c's filter_loglik); st: n × LN_G stores. */
+ * as rts_noise.c's filter_loglik); st: n stores. */
 static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
                                         const int *jl, const double *q, const double *s,
                                         const double *qw, const int G)
@@ -74,9 +75,12 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
   int started = 0;
   size_t first = n, last = 0;
   for (size_t f = 0; f < n; f++) {
-    ScalarStore *sf = st + f * LN_G;
-    for (int g = 0; g < G; g++)
-      sf[g].upd = 0, u[f * Z + jl[g]] = 0.0;
+    ScalarStore *sf = st + f;
+    for (int g = 0; g < G; g++) {
+      u[f * Z + jl[g]] = sf->e[g] = 0.0;
+      for (int a = 0; a < B; a++)
+        sf->k[a][g] = 0.0;
+    }
     if (started) { /* x = F x, P = F P Fᵀ + q_f Q1 (P: its upper triangle only) */
       RTS_UNROLL
       for (int a = 0; a < B; a++)
@@ -88,26 +92,28 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
       RTS_UNROLL
       for (int a = 0; a < B; a++)
         RTS_UNROLL
-        for (int c = a; c < B; c++) /* the next step reads A's upper triangle only */
-          for (int g = 0; g < G; g++) {
-            double v = P[a][c][g];
-            for (int k = a + 1; k < B; k++)
-              v += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
-            A[a][c][g] = v;
-          }
+        for (int c = a; c < B; c++) { /* the next step reads A's upper triangle only */
+          for (int g = 0; g < G; g++)
+            A[a][c][g] = P[a][c][g];
+          RTS_UNROLL
+          for (int k = a + 1; k < B; k++)
+            for (int g = 0; g < G; g++)
+              A[a][c][g] += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
+        }
       double qf[LN_G];
       for (int g = 0; g < G; g++)
         qf[g] = q[g] * qw[f * Z + jl[g]];
       RTS_UNROLL
       for (int a = 0; a < B; a++)
         RTS_UNROLL
-        for (int c = a; c < B; c++)
-          for (int g = 0; g < G; g++) {
-            double v = A[a][c][g] + qf[g] * q1[a][c];
-            for (int k = c + 1; k < B; k++)
-              v += A[a][k][g] * F[c][k];
-            P[a][c][g] = v;
-          }
+        for (int c = a; c < B; c++) {
+          for (int g = 0; g < G; g++)
+            P[a][c][g] = A[a][c][g] + qf[g] * q1[a][c];
+          RTS_UNROLL
+          for (int k = c + 1; k < B; k++)
+            for (int g = 0; g < G; g++)
+              P[a][c][g] += A[a][k][g] * F[c][k];
+        }
     }
     if (!z[f].have)
       continue;
@@ -127,55 +133,58 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
     }
     last = f;
     double p0[B][LN_G], nu[LN_G];
+    double inv[LN_G];
     for (int g = 0; g < G; g++) {
       double S = P[0][0][g] + r[g];
-      sf[g].upd = S > 0.0;
-      double inv = S > 0.0 ? 1.0 / S : 0.0;
+      inv[g] = S > 0.0 ? 1.0 / S : 0.0;
       nu[g] = zz[g] - x[0][g];
-      sf[g].e = nu[g] * inv;
-      for (int a = 0; a < B; a++)
-        p0[a][g] = P[0][a][g], sf[g].k[a] = p0[a][g] * inv;
+      sf->e[g] = nu[g] * inv[g];
     }
+    RTS_UNROLL
+    for (int a = 0; a < B; a++)
+      for (int g = 0; g < G; g++)
+        p0[a][g] = P[0][a][g], sf->k[a][g] = p0[a][g] * inv[g];
     RTS_UNROLL
     for (int a = 0; a < B; a++) {
       for (int g = 0; g < G; g++)
-        x[a][g] += sf[g].k[a] * nu[g];
+        x[a][g] += sf->k[a][g] * nu[g];
       RTS_UNROLL
       for (int c = a; c < B; c++)
         for (int g = 0; g < G; g++)
-          P[a][c][g] -= sf[g].k[a] * p0[c][g];
+          P[a][c][g] -= sf->k[a][g] * p0[c][g];
     }
   }
   if (first >= last)
     return;
   double lam[B][LN_G] = {{0}};
   for (size_t f = last + 1; f-- > first + 1;) {
-    ScalarStore *sf = st + f * LN_G;
+    const ScalarStore *sf = st + f;
+    double kl[LN_G] = {0}; /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S (K, ν / S 0: λ) */
+    RTS_UNROLL
+    for (int a = 0; a < B; a++)
+      for (int g = 0; g < G; g++)
+        kl[g] += sf->k[a][g] * lam[a][g];
     for (int g = 0; g < G; g++)
-      if (sf[g].upd) { /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S */
-        double kl = 0.0;
-        for (int a = 0; a < B; a++)
-          kl += sf[g].k[a] * lam[a][g];
-        lam[0][g] += sf[g].e - kl;
-      }
-    for (int g = 0; g < G; g++) {
-      double v = 0.0;
-      for (int a = 0; a < B; a++) {
-        double w = 0.0;
-        for (int c = 0; c < B; c++)
-          w += q1[a][c] * lam[c][g];
-        v += lam[a][g] * w;
-      }
-      u[f * Z + jl[g]] = q[g] * qw[f * Z + jl[g]] * v;
+      lam[0][g] += sf->e[g] - kl[g];
+    double v[LN_G] = {0};
+    RTS_UNROLL
+    for (int a = 0; a < B; a++) {
+      double w[LN_G] = {0};
+      RTS_UNROLL
+      for (int c = 0; c < B; c++)
+        for (int g = 0; g < G; g++)
+          w[g] += q1[a][c] * lam[c][g];
+      for (int g = 0; g < G; g++)
+        v[g] += lam[a][g] * w[g];
     }
+    for (int g = 0; g < G; g++)
+      u[f * Z + jl[g]] = q[g] * qw[f * Z + jl[g]] * v[g];
     RTS_UNROLL
     for (int a = B - 1; a >= 0; a--) /* λ ← Fᵀ λ̃ (from the last row: λ_a reads λ_c, c ≤ a) */
-      for (int g = 0; g < G; g++) {
-        double v = lam[a][g];
-        for (int c = 0; c < a; c++)
-          v += F[c][a] * lam[c][g];
-        lam[a][g] = v;
-      }
+      RTS_UNROLL
+      for (int c = 0; c < a; c++)
+        for (int g = 0; g < G; g++)
+          lam[a][g] += F[c][a] * lam[c][g];
   }
 }
 
@@ -197,7 +206,7 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
   for (size_t i = 0; i < n * Z; i++)
     qw[i] = 1.0;
   double *u = malloc(sizeof(double) * Z * (n + 1)), *cs = malloc(sizeof(double) * (n + 1));
-  ScalarStore *st = malloc(sizeof *st * LN_G * (n + 1));
+  ScalarStore *st = malloc(sizeof *st * (n + 1));
   if (!u || !cs || !st) {
     free(u), free(cs), free(st);
     return 0;
