@@ -68,6 +68,25 @@ void rts_left_jacobian(double jl[9], const double phi[3])
 #define RTS_FIT_TOL 1e-4
 #define RTS_FIT_REL 0.1
 
+/* Two more rules (issue 9, the fourth round of speed, 2026-12-17):
+ *  - the chord: after a step below RTS_FIT_CHORD standard deviations and
+ *    RTS_FIT_CHORD_RAD (rad, the largest of its 7 coordinates) the next
+ *    iterations keep J and the Cholesky factor of JᵀJ (the markers'
+ *    positions only, no Jacobian, no factorisation). J changes by about
+ *    the step's angle, so the fixed point moves by about that fraction of
+ *    the residual's projection. Without the bound in radians a step of
+ *    1 σ on a poorly held angle (pronation at 2 px, 2 cm clusters: σ up to
+ *    0.2 rad) kept a J far off, and one 10 s trial of
+ *    bench-kinematics-matrix went from 1.9 to 31 % on T32z2;
+ *  - what is left: the last two steps' ratio ρ (√(dec / dec_prev)) is the
+ *    contraction, so the error after a step is about ρ |step|; the fit
+ *    stops when that is below RTS_FIT_LEFT standard deviations, what the
+ *    rule on the step leaves (0.1 × a contraction of 0.05–0.1).
+ * Measured: README, "Speed, fourth round". */
+#define RTS_FIT_CHORD 1.0
+#define RTS_FIT_CHORD_RAD 0.01
+#define RTS_FIT_LEFT 0.01
+
 /* The largest turn of the arm from the trial's mean orientation that has a
  * measurement (rad, 330°): J_l(φ), and with it the information of φ, is
  * singular at 360°. */
@@ -75,17 +94,21 @@ void rts_left_jacobian(double jl[9], const double phi[3])
 
 /* Gauss–Newton on the markers mk that are present (pr) from (e1, th); 1
  * when it settles with every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
- * (full, symmetric), rss: Σ |residual|² there (m²). */
+ * where J was evaluated (full, symmetric; the chord's, below), rss: Σ |residual|² at the
+ * last pose (m²). */
 static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
                   const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
                   const unsigned char pr[AD_N_DYN_MARKERS])
 {
+  double jac[3 * AD_N_DYN_MARKERS * KIN_NV], fac[KIN_NV * KIN_NV];
+  int chord = 0; /* 1: J and its factor kept from the last full iteration */
+  double dec_prev = 0.0; /* the last step's stepᵀ JᵀJ step (0: none, or scaled down) */
   for (int it = 0; it < 40; it++) {
     KinPose p;
     AdVec3 pred[AD_N_DYN_MARKERS], res[AD_N_DYN_MARKERS];
-    double jac[3 * AD_N_DYN_MARKERS * KIN_NV], fac[KIN_NV * KIN_NV], step[KIN_NV], seg[3];
+    double step[KIN_NV], seg[3];
     kin_pose(&p, m, *e1, th);
-    kin_markers(pred, jac, &p, m, st);
+    kin_markers(pred, chord ? NULL : jac, &p, m, st);
     *rss = 0.0;
     int n_pr = 0;
     for (int s = 0; s < 3; s++) {
@@ -95,7 +118,8 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
         int i = 3 * s + k;
         if (!pr[i]) { /* a missing marker: no residual, no rows in J */
           res[i] = ad_v3(0, 0, 0);
-          memset(jac + 3 * i * KIN_NV, 0, sizeof(double) * 3 * KIN_NV);
+          if (!chord)
+            memset(jac + 3 * i * KIN_NV, 0, sizeof(double) * 3 * KIN_NV);
           continue;
         }
         res[i] = ad_v3_sub(mk[i], pred[i]);
@@ -106,12 +130,14 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
       *rss += ss;
       n_pr += np;
     }
-    jtj(fac, jac);
-    for (int i = 0; i < KIN_NV; i++)
-      for (int j = 0; j <= i; j++)
-        a[i * KIN_NV + j] = a[j * KIN_NV + i] = fac[i * KIN_NV + j];
-    if (!chol7(fac))
-      return 0;
+    if (!chord) {
+      jtj(fac, jac);
+      for (int i = 0; i < KIN_NV; i++)
+        for (int j = 0; j <= i; j++)
+          a[i * KIN_NV + j] = a[j * KIN_NV + i] = fac[i * KIN_NV + j];
+      if (!chol7(fac))
+        return 0;
+    }
     double grad[KIN_NV];
     jt_mul(step, jac, res);
     memcpy(grad, step, sizeof grad);
@@ -132,8 +158,14 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     double dec = 0.0;
     for (int j = 0; j < KIN_NV; j++)
       dec += step[j] * grad[j];
-    if (norm < RTS_FIT_TOL ||
-        (scale == 1.0 && dec < RTS_FIT_REL * RTS_FIT_REL * *rss / (double)(3 * n_pr - KIN_NV))) {
+    double var = *rss / (double)(3 * n_pr - KIN_NV);
+    chord = norm < RTS_FIT_CHORD_RAD && dec < RTS_FIT_CHORD * RTS_FIT_CHORD * var;
+    /* ρ² = dec / dec_prev: what is left after this step, ρ² dec, below
+     * RTS_FIT_LEFT² var. */
+    int left = scale == 1.0 && dec_prev > 0.0 && dec < dec_prev &&
+               dec * dec < RTS_FIT_LEFT * RTS_FIT_LEFT * var * dec_prev;
+    dec_prev = scale == 1.0 ? dec : 0.0;
+    if (norm < RTS_FIT_TOL || (scale == 1.0 && dec < RTS_FIT_REL * RTS_FIT_REL * var) || left) {
       for (int s = 0; s < 3; s++)
         if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
