@@ -193,7 +193,8 @@ static const double q[Z] = {1e-6, 3e-6, 1e-5, 2e-7, 5e-6, 1e-6, 4e-6};
 static const double sc[Z] = {1e-6, 2e-6, 1e-6, 0.5e-6, 1e-6, 3e-6, 1e-6};
 
 /* Per derivative a, the largest difference of xs from the reference xr over
- * frames first..last, relative to the reference's largest value: ≤ 1e-7. */
+ * frames first..last, relative to the reference's largest value: ≤ 1e-7
+ * (a NaN counts as an infinite difference: fmax would drop it). */
 static void check_against_reference(const double *xs, const double *xr, size_t first,
                                     size_t last, const char *what)
 {
@@ -201,7 +202,8 @@ static void check_against_reference(const double *xs, const double *xr, size_t f
     double dmax = 0.0, vmax = 0.0;
     for (size_t f = first; f <= last; f++)
       for (int j = 0; j < Z; j++) {
-        dmax = fmax(dmax, fabs(xs[f * N + a * Z + j] - xr[f * N + a * Z + j]));
+        double d = fabs(xs[f * N + a * Z + j] - xr[f * N + a * Z + j]);
+        dmax = d <= dmax ? dmax : isnan(d) ? HUGE_VAL : d;
         vmax = fmax(vmax, fabs(xr[f * N + a * Z + j]));
       }
     printf("%sderivative %d: largest difference %.3g of %.3g\n", what, a, dmax, vmax);
