@@ -62,6 +62,8 @@ ui_util_tests = {
   'calibration-card': ['test-calibration-card', 60, false],
   # A card as narrow as on a 1366 px screen cuts none of its words (look11).
   'calibration-card-narrow': ['test-calibration-card-narrow', 30, false],
+  # Each card's cube sketch as its own camera sees the cube (look11).
+  'calibration-sketch': ['test-calibration-sketch', 30, false],
   # A trial page shows no suggested action of its own: its one is Analyse (look12).
   'trials-one-action': ['test-trials-one-action', 30, false],
   # Schema 10: a skipped control point is shown skipped after reopening.

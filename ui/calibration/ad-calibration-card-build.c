@@ -7,6 +7,7 @@
 
 #include "armdyn/dlt.h"
 #include "armdyn/track.h"
+#include "armdyn/vlab_cameras.h"
 
 #include "ad-format.h"
 
@@ -69,6 +70,32 @@ void ad_calibration_card_set_cube(AdCalibrationCard *self, gsize n, const char *
   g_array_set_size(self->undo, 0);
   ad_cube_sketch_set_cube(self->sketch, n, ids, xyz);
   ad_calibration_card_refresh(self);
+}
+
+void ad_calibration_card_set_view(AdCalibrationCard *self, const double *L)
+{
+  g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
+  gboolean calibrated = L != NULL;
+  AdDltCamera nominal;
+  if (!L) {
+    /* Where the protocol puts this camera: the virtual lab's, the demo's
+     * and the paper's placement (vlab_cameras.h), until it is calibrated. */
+    AdVlabCamera cam;
+    ad_vlab_camera_default(&cam, self->camera_index, AD_VLAB_VGA, 0);
+    if (ad_vlab_camera_dlt(&cam, &nominal) == AD_OK)
+      L = nominal.L;
+  }
+  /* The caption says whose view it is: a calibrated camera's is its own,
+   * the usual place's only a guess to check against the picture. */
+  g_autofree char *caption =
+      calibrated
+          /* Translators: under the cube sketch (about 30 characters); %d
+           * is the camera's number */
+          ? g_strdup_printf(_("As camera %d sees it"), self->camera_index + 1)
+          /* Translators: under the cube sketch before the camera is
+           * calibrated (about 30 characters); %d is the camera's number */
+          : g_strdup_printf(_("From camera %d's usual place"), self->camera_index + 1);
+  ad_cube_sketch_set_view(self->sketch, L, caption);
 }
 
 void ad_calibration_card_set_clicks(AdCalibrationCard *self, const double *uv,
@@ -360,6 +387,7 @@ GtkWidget *ad_calibration_card_new(int camera_index)
   AdCalibrationCard *self = g_object_new(AD_TYPE_CALIBRATION_CARD, NULL);
   self->camera_index = camera_index;
   build(self);
+  ad_calibration_card_set_view(self, NULL);
   ad_calibration_card_refresh(self);
   return GTK_WIDGET(self);
 }

@@ -45,6 +45,11 @@ gboolean ad_calibration_card_choose_video(AdCalibrationCard *self, const char *p
  * says this camera ("cam2", "camera_2"…) and is not `other_video`; NULL
  * when none (g_free). */
 char *ad_calibration_guess_video(const char *folder, int camera_index, const char *other_video);
+/* The view the cube sketch shows: this camera's DLT L1..L11 (dlt.h,
+ * copied) once it is calibrated; NULL: where the protocol puts this
+ * camera (vlab_cameras.h's default cameras, the demo's), until it is. The
+ * sketch's caption (and tooltip) says which. */
+void ad_calibration_card_set_view(AdCalibrationCard *self, const double *L);
 /* Clicks read back from the store: uv n × 2 px (NaN: not clicked),
  * excluded n flags. No "changed". */
 void ad_calibration_card_set_clicks(AdCalibrationCard *self, const double *uv,

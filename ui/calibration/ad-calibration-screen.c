@@ -144,6 +144,9 @@ static gboolean screen_load(AdStepScreen *screen, AdDb *db, gint64 session_id, G
       if (cam->camera_index == c)
         k = ad_calibration_latest(db, cam->id, NULL);
     }
+    /* The sketch as this camera sees the cube: its calibration's view,
+     * else where the protocol puts it. */
+    ad_calibration_card_set_view(card, k ? k->dlt : NULL);
     /* A draft is newer than any calibration (saving one removes them). */
     g_autoptr(AdCalibrationDraft) d = ad_calibration_draft_get(db, session_id, c, NULL);
     GArray *points = d ? d->points : k ? k->points : NULL;

@@ -80,6 +80,11 @@ gboolean ad_calibration_screen_solve(AdCalibrationScreen *self, gboolean save)
     ad_calibration_card_set_result(self->card[c], rep.rms_px[c], rep.max_px[c],
                                    (int)rep.worst[c]);
   double mm = 1e3 * rep.rms_3d_m, worst_mm = 1e3 * rep.max_3d_m;
+  /* A usable solution is how each camera sees the cube: its sketch follows
+   * (a "recalibrate" one could draw it askew, so the last view stays). */
+  if (ad_calib_verdict(mm) != AD_CALIB_RECALIBRATE)
+    for (int c = 0; c < N_CARDS; c++)
+      ad_calibration_card_set_view(self->card[c], calib.cameras[c].L);
   int wc = rep.max_px[1] > rep.max_px[0] ? 1 : 0;
   {
     /* The numbers as the window shows them (the language's separator). */

@@ -1,13 +1,16 @@
 /* ad-cube-sketch.c — the cube drawing of the calibration card (see the
- * header): an oblique projection of the cube's points, the edges of its
- * bounding box, each point's symbol in its state and its id; for a screen
- * reader, a name and the next point as its description. */
+ * header): the cube's points projected as the card's camera sees them (its
+ * DLT, dlt.h's model without the lens terms) or, without one, in a fixed
+ * oblique view; the edges of its bounding box, each point's symbol in its
+ * state and its id; for a screen reader, a name and the next point as its
+ * description. */
 #include "config.h"
 
 #include "ad-cube-sketch.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
+#include <string.h>
 
 struct _AdCubeSketch {
   GtkDrawingArea parent_instance;
@@ -16,21 +19,39 @@ struct _AdCubeSketch {
   double *xyz;
   AdMarkState *state;
   int current;
+  gboolean has_view;
+  double L[11]; /* the camera's DLT L1..L11 when has_view */
+  char *caption; /* drawn under the cube, or NULL */
 };
 
 G_DEFINE_FINAL_TYPE(AdCubeSketch, ad_cube_sketch, GTK_TYPE_DRAWING_AREA)
 
 /* Oblique view from the front-right, above: X towards the viewer. */
-static void project(const double p[3], double *x, double *y)
+static void project_oblique(const double p[3], double *x, double *y)
 {
   *x = p[1] - 0.55 * p[0];
   *y = -p[2] + 0.35 * p[0] - 0.12 * p[1];
 }
 
-static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
+/* The camera's image point of p (px, v down: the screen's way), from the
+ * linear DLT (dlt.h); FALSE when p is not in front of the camera. */
+static gboolean project_dlt(const double L[11], const double p[3], double *x, double *y)
 {
-  AdCubeSketch *self = AD_CUBE_SKETCH(widget);
-  double w = gtk_widget_get_allocated_width(widget), h = gtk_widget_get_allocated_height(widget);
+  double r = L[8] * p[0] + L[9] * p[1] + L[10] * p[2] + 1.0;
+  if (!(r > 1e-9))
+    return FALSE;
+  *x = (L[0] * p[0] + L[1] * p[1] + L[2] * p[2] + L[3]) / r;
+  *y = (L[4] * p[0] + L[5] * p[1] + L[6] * p[2] + L[7]) / r;
+  return isfinite(*x) && isfinite(*y);
+}
+
+/* The drawing's layout in a w × h widget: the n points' positions (pt,
+ * n × 2) and the bounding box's 8 corners' (corners), scaled to fit with a
+ * margin. The camera's view when it has one and sees every corner in
+ * front of it, else the oblique one. FALSE when there is nothing to draw. */
+static gboolean layout_points(AdCubeSketch *self, double w, double h, double *pt,
+                              double corners[8][2])
+{
   if (self->n == 0)
     return FALSE;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -39,11 +60,29 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
       lo[k] = MIN(lo[k], self->xyz[3 * i + k]);
       hi[k] = MAX(hi[k], self->xyz[3 * i + k]);
     }
+  gboolean camera = self->has_view;
+  for (int pass = 0; pass < 2; pass++) {
+    gboolean ok = TRUE;
+    for (int c = 0; c < 8 && ok; c++) {
+      double p[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]};
+      if (camera)
+        ok = project_dlt(self->L, p, &corners[c][0], &corners[c][1]);
+      else
+        project_oblique(p, &corners[c][0], &corners[c][1]);
+    }
+    for (gsize i = 0; i < self->n && ok; i++) {
+      if (camera)
+        ok = project_dlt(self->L, &self->xyz[3 * i], &pt[2 * i], &pt[2 * i + 1]);
+      else
+        project_oblique(&self->xyz[3 * i], &pt[2 * i], &pt[2 * i + 1]);
+    }
+    if (ok)
+      break;
+    camera = FALSE; /* a view that puts the cube behind the camera tells nothing */
+  }
   /* Screen box of the bounding box's corners. */
-  double corners[8][2], xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int c = 0; c < 8; c++) {
-    double p[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]};
-    project(p, &corners[c][0], &corners[c][1]);
     xmin = MIN(xmin, corners[c][0]);
     xmax = MAX(xmax, corners[c][0]);
     ymin = MIN(ymin, corners[c][1]);
@@ -52,6 +91,47 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
   double margin = 18.0;
   double s = MIN((w - 2 * margin) / MAX(xmax - xmin, 1e-9), (h - 2 * margin) / MAX(ymax - ymin, 1e-9));
   double ox = (w - s * (xmax - xmin)) / 2 - s * xmin, oy = (h - s * (ymax - ymin)) / 2 - s * ymin;
+  for (int c = 0; c < 8; c++) {
+    corners[c][0] = ox + s * corners[c][0];
+    corners[c][1] = oy + s * corners[c][1];
+  }
+  for (gsize i = 0; i < self->n; i++) {
+    pt[2 * i] = ox + s * pt[2 * i];
+    pt[2 * i + 1] = oy + s * pt[2 * i + 1];
+  }
+  return TRUE;
+}
+
+/* The caption wrapped to the widget's width w, centred (NULL: none), and
+ * its height in px. */
+static PangoLayout *caption_layout(AdCubeSketch *self, double w, int *height)
+{
+  *height = 0;
+  if (!self->caption || !*self->caption)
+    return NULL;
+  PangoLayout *l = gtk_widget_create_pango_layout(GTK_WIDGET(self), self->caption);
+  PangoFontDescription *fd = pango_font_description_from_string("Sans 7");
+  pango_layout_set_font_description(l, fd);
+  pango_font_description_free(fd);
+  pango_layout_set_width(l, (int)(MAX(w - 4, 1) * PANGO_SCALE));
+  pango_layout_set_wrap(l, PANGO_WRAP_WORD_CHAR);
+  pango_layout_set_alignment(l, PANGO_ALIGN_CENTER);
+  pango_layout_get_pixel_size(l, NULL, height);
+  return l;
+}
+
+static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
+{
+  AdCubeSketch *self = AD_CUBE_SKETCH(widget);
+  double w = gtk_widget_get_allocated_width(widget), h = gtk_widget_get_allocated_height(widget);
+  double corners[8][2];
+  g_autofree double *pt = g_new(double, 2 * self->n + 2);
+  int cap_h;
+  PangoLayout *cap = caption_layout(self, w, &cap_h);
+  if (!layout_points(self, w, h - cap_h, pt, corners)) {
+    g_clear_object(&cap);
+    return FALSE;
+  }
   GtkStyleContext *ctx = gtk_widget_get_style_context(widget);
   GdkRGBA fg;
   gtk_style_context_get_color(ctx, gtk_style_context_get_state(ctx), &fg);
@@ -62,8 +142,8 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
       int d = a ^ b;
       if (d != 1 && d != 2 && d != 4)
         continue; /* an edge joins corners that differ in one axis */
-      cairo_move_to(cr, ox + s * corners[a][0], oy + s * corners[a][1]);
-      cairo_line_to(cr, ox + s * corners[b][0], oy + s * corners[b][1]);
+      cairo_move_to(cr, corners[a][0], corners[a][1]);
+      cairo_line_to(cr, corners[b][0], corners[b][1]);
     }
   cairo_stroke(cr);
   PangoLayout *layout = gtk_widget_create_pango_layout(widget, NULL);
@@ -71,10 +151,7 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
   pango_layout_set_font_description(layout, fd);
   pango_font_description_free(fd);
   for (gsize i = 0; i < self->n; i++) {
-    double x, y;
-    project(&self->xyz[3 * i], &x, &y);
-    x = ox + s * x;
-    y = oy + s * y;
+    double x = pt[2 * i], y = pt[2 * i + 1];
     AdMarkState st = self->state ? self->state[i] : AD_MARK_PREDICTED;
     if ((int)i == self->current) {
       cairo_arc(cr, x, y, 8.0, 0, 2 * G_PI);
@@ -91,6 +168,12 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
     pango_cairo_show_layout(cr, layout);
   }
   g_object_unref(layout);
+  if (cap) {
+    cairo_move_to(cr, 2, h - cap_h);
+    cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, 0.7);
+    pango_cairo_show_layout(cr, cap);
+    g_object_unref(cap);
+  }
   return FALSE;
 }
 
@@ -109,6 +192,34 @@ void ad_cube_sketch_set_cube(AdCubeSketch *self, gsize n, const char *const *ids
   self->state = NULL;
   self->current = -1;
   gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+void ad_cube_sketch_set_view(AdCubeSketch *self, const double *L, const char *caption)
+{
+  g_return_if_fail(AD_IS_CUBE_SKETCH(self));
+  self->has_view = L != NULL;
+  if (L)
+    memcpy(self->L, L, sizeof self->L);
+  g_free(self->caption);
+  self->caption = g_strdup(caption);
+  gtk_widget_set_tooltip_text(GTK_WIDGET(self), caption);
+  gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+gboolean ad_cube_sketch_get_point(AdCubeSketch *self, gsize i, double *x, double *y)
+{
+  g_return_val_if_fail(AD_IS_CUBE_SKETCH(self), FALSE);
+  GtkWidget *w = GTK_WIDGET(self);
+  double corners[8][2], width = gtk_widget_get_allocated_width(w);
+  g_autofree double *pt = g_new(double, 2 * self->n + 2);
+  int cap_h;
+  g_autoptr(PangoLayout) cap = caption_layout(self, width, &cap_h);
+  if (i >= self->n ||
+      !layout_points(self, width, gtk_widget_get_allocated_height(w) - cap_h, pt, corners))
+    return FALSE;
+  *x = pt[2 * i];
+  *y = pt[2 * i + 1];
+  return TRUE;
 }
 
 void ad_cube_sketch_set_states(AdCubeSketch *self, const AdMarkState *state, int current)
@@ -134,6 +245,7 @@ static void ad_cube_sketch_finalize(GObject *object)
   g_strfreev(self->ids);
   g_free(self->xyz);
   g_free(self->state);
+  g_free(self->caption);
   G_OBJECT_CLASS(ad_cube_sketch_parent_class)->finalize(object);
 }
 

@@ -1,0 +1,126 @@
+/* test-calibration-sketch.c — each calibration card's cube sketch shows the
+ * cube as its own camera sees it (look11: one drawing for both cameras, and
+ * camera 2 films the cube from another side, so a technician clicking
+ * camera 2's picture "in the order the sketch shows" went wrong).
+ *
+ * The truth is the virtual lab's cameras (vlab_cameras.h), projected
+ * here: for every pair of control points farther apart in the camera's
+ * picture than a tenth of the cube's extent, left/right and up/down in the
+ * sketch must be as in the picture. Three views:
+ *  - before calibration, each card its camera's usual place (the demo's
+ *    cameras: camera 1 front-right, camera 2 on the right side);
+ *  - a calibrated camera elsewhere (on the patient's left, higher up): its
+ *    DLT solved from the lab's projections of the cube, given to the card,
+ *    and the caption says the view is the camera's own.
+ */
+#include "config.h"
+
+#include "ad-calibration-card.h"
+#include "ad-cube-sketch.h"
+#include "ad_test.h"
+#include "ui-test-util.h"
+
+#include "armdyn/dlt.h"
+#include "armdyn/vlab_cameras.h"
+
+#include <gtk/gtk.h>
+#include <math.h>
+#include <string.h>
+
+#define N AD_VLAB_CUBE_POINTS
+
+/* The sketch's caption (its tooltip too) says `text`. */
+static gboolean caption_says(GtkWidget *card, const char *text)
+{
+  GtkWidget *sk = ui_test_find_typed(card, AD_TYPE_CUBE_SKETCH, NULL);
+  g_autofree char *tip = sk ? gtk_widget_get_tooltip_text(sk) : NULL;
+  return tip && strstr(tip, text) != NULL;
+}
+
+/* Pairs whose order in the sketch differs from the picture's. */
+static int misordered(const char *what, GtkWidget *card, const AdVlabCamera *cam,
+                      const AdVec3 *X)
+{
+  AdCubeSketch *sk = AD_CUBE_SKETCH(ui_test_find_typed(card, AD_TYPE_CUBE_SKETCH, NULL));
+  double uv[2 * N], xy[2 * N], lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int i = 0; i < N; i++) {
+    AD_CHECK(ad_vlab_project(cam, X[i], &uv[2 * i], &uv[2 * i + 1]) == 0);
+    AD_CHECK_MSG(sk && ad_cube_sketch_get_point(sk, (gsize)i, &xy[2 * i], &xy[2 * i + 1]),
+                 "%s: point %d not drawn", what, i + 1);
+    for (int k = 0; k < 2; k++) {
+      lo[k] = fmin(lo[k], uv[2 * i + k]);
+      hi[k] = fmax(hi[k], uv[2 * i + k]);
+    }
+  }
+  int bad = 0, pairs = 0;
+  for (int i = 0; i < N; i++)
+    for (int j = i + 1; j < N; j++)
+      for (int k = 0; k < 2; k++) {
+        double d = uv[2 * i + k] - uv[2 * j + k];
+        if (fabs(d) < 0.1 * (hi[k] - lo[k]))
+          continue;
+        pairs++;
+        bad += (d > 0) != (xy[2 * i + k] - xy[2 * j + k] > 0);
+      }
+  printf("%s: %d of %d ordered pairs as in the picture\n", what, pairs - bad, pairs);
+  return bad;
+}
+
+int main(int argc, char **argv)
+{
+  if (!ui_test_have_display())
+    return 77;
+  ui_test_gtk_init(argv[0]);
+  (void)argc;
+  AdVec3 X[N];
+  int ids[N];
+  ad_vlab_cube_points(X, ids, 1.0);
+  char *id_text[N];
+  double xyz[3 * N];
+  for (int i = 0; i < N; i++) {
+    id_text[i] = g_strdup_printf("%d", ids[i]);
+    xyz[3 * i] = X[i].x;
+    xyz[3 * i + 1] = X[i].y;
+    xyz[3 * i + 2] = X[i].z;
+  }
+  for (int c = 0; c < 2; c++) {
+    GtkWidget *card = ad_calibration_card_new(c);
+    GtkWidget *win = ui_test_window_with(card, 640, 760);
+    ad_calibration_card_set_cube(AD_CALIBRATION_CARD(card), N, (const char *const *)id_text, xyz);
+    ui_test_spin_for(0.2);
+    AdVlabCamera cam;
+    ad_vlab_camera_default(&cam, c, AD_VLAB_VGA, 0);
+    g_autofree char *what = g_strdup_printf("camera %d, before calibration", c + 1);
+    int bad = misordered(what, card, &cam, X);
+    AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
+    g_autofree char *usual = g_strdup_printf("From camera %d's usual place", c + 1);
+    AD_CHECK_MSG(caption_says(card, usual), "%s: no caption '%s'", what, usual);
+
+    /* Calibrated where the lab puts no camera: its DLT from the lab's
+     * projections of the cube (exact, no noise). */
+    AdVlabCamera other;
+    AD_CHECK(ad_vlab_camera_look_at(&other, 640, 480, 700.0, 700.0,
+                                    ad_v3(0.5 + 1.5 * c, 4.0, 2.6), ad_v3(0.5, 0.5, 0.5),
+                                    ad_v3(0, 0, 1)) == AD_OK);
+    double uv[2 * N];
+    AD_CHECK(ad_vlab_observe(&other, X, N, 0.0, NULL, uv) == N);
+    AdDltOptions opt = ad_dlt_default_options();
+    AdDltCamera dlt;
+    AdDltReport rep;
+    AdError err;
+    double res[N];
+    AD_CHECK(ad_dlt_calibrate(&dlt, &rep, res, X, uv, N, &opt, &err) == AD_OK);
+    ad_calibration_card_set_view(AD_CALIBRATION_CARD(card), dlt.L);
+    ui_test_spin_for(0.1);
+    g_free(what);
+    what = g_strdup_printf("camera %d, calibrated on the left", c + 1);
+    bad = misordered(what, card, &other, X);
+    AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
+    g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
+    AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
+    gtk_widget_destroy(win);
+  }
+  for (int i = 0; i < N; i++)
+    g_free(id_text[i]);
+  return ad_test_finish();
+}
