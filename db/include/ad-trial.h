@@ -42,12 +42,25 @@ G_DEFINE_AUTOPTR_CLEANUP_FUNC(AdTrial, ad_trial_free)
 void ad_trial_add_video(AdTrial *t, gint64 camera_id, const char *path, const char *sha256,
                         int sync_offset_frames);
 
-/* Validates and inserts the trial with its videos in one transaction. */
-/* The trial's name on every screen and in the report: its label, or for a
- * trial without one "Trial <id>" — the number armdyn-cli trial list shows
- * (transfer full). */
-gchar *ad_trial_title(const AdTrial *t);
+/* A trial's place in its session: its number among the session's trials
+ * of its kind, from 1, in `session_trials`' order (ad_trial_list's: the
+ * order the trial pages and the report list them), found by id; 0 when it
+ * is not there. `only_of_kind` (may be NULL): the session has no other
+ * trial of its kind. */
+guint ad_trial_place(const AdTrial *t, const GPtrArray *session_trials, gboolean *only_of_kind);
+/* The trial's name on every screen and in the report (transfer full): its
+ * kind and place — "Static trial" for a session's only one, else "Static
+ * trial 2", "Dynamic trial 1" — then its label when it has one (not blank):
+ * "Dynamic trial 1: reach forward". Never the store's id (ids run across
+ * sessions: look11 read "Trial 3" and "Trial 4" for a session's two). */
+gchar *ad_trial_title_at(const AdTrial *t, guint number, gboolean only_of_kind);
+/* ad_trial_title_at() at the trial's place in `session_trials`. */
+gchar *ad_trial_title(const AdTrial *t, const GPtrArray *session_trials);
+/* The kind and place alone ("Dynamic trial 1"), for where the label is
+ * said apart (transfer full). */
+gchar *ad_trial_kind_place(AdTrialKind kind, guint number, gboolean only_of_kind);
 
+/* Validates and inserts the trial with its videos in one transaction. */
 gint64 ad_trial_add(AdDb *db, AdTrial *t, GError **error);
 AdTrial *ad_trial_get(AdDb *db, gint64 id, GError **error);
 /* Trials of a session in creation order: new array of AdTrial*. */

@@ -83,17 +83,53 @@ static gboolean validate_trial(const AdTrial *t, GError **error)
   return TRUE;
 }
 
-gchar *ad_trial_title(const AdTrial *t)
+guint ad_trial_place(const AdTrial *t, const GPtrArray *session_trials, gboolean *only_of_kind)
+{
+  g_return_val_if_fail(t != NULL, 0);
+  guint number = 0, of_kind = 0;
+  for (guint i = 0; session_trials && i < session_trials->len; i++) {
+    const AdTrial *o = session_trials->pdata[i];
+    if (!o || o->kind != t->kind)
+      continue;
+    of_kind++;
+    if (o->id == t->id && number == 0)
+      number = of_kind;
+  }
+  if (only_of_kind)
+    *only_of_kind = number > 0 && of_kind == 1;
+  return number;
+}
+
+gchar *ad_trial_kind_place(AdTrialKind kind, guint number, gboolean only_of_kind)
+{
+  if (kind == AD_TRIAL_STATIC && (only_of_kind || number == 0))
+    return g_strdup(C_("trial", "Static trial"));
+  if (number == 0)
+    return g_strdup(C_("trial", "Dynamic trial"));
+  /* Translators: a trial's place among the session's trials of its kind,
+   * as the trial pages list them */
+  return g_strdup_printf(kind == AD_TRIAL_STATIC ? C_("trial", "Static trial %u")
+                                                 : C_("trial", "Dynamic trial %u"),
+                         number);
+}
+
+gchar *ad_trial_title_at(const AdTrial *t, guint number, gboolean only_of_kind)
 {
   g_return_val_if_fail(t != NULL, NULL);
-  if (t->label) {
-    g_autofree gchar *trimmed = g_strstrip(g_strdup(t->label));
-    if (*trimmed)
-      return g_strdup(t->label);
-  }
-  /* Translators: a trial without a name; %lld is its number, as the
-   * command line's trial list shows it */
-  return g_strdup_printf(_("Trial %lld"), (long long)t->id);
+  g_autofree gchar *place = ad_trial_kind_place(t->kind, number, only_of_kind);
+  g_autofree gchar *trimmed = t->label ? g_strstrip(g_strdup(t->label)) : NULL;
+  if (!trimmed || !*trimmed)
+    return g_steal_pointer(&place);
+  /* Translators: a trial's kind and place ("Dynamic trial 2"), its name */
+  return g_strdup_printf(C_("trial", "%s: %s"), place, t->label);
+}
+
+gchar *ad_trial_title(const AdTrial *t, const GPtrArray *session_trials)
+{
+  g_return_val_if_fail(t != NULL, NULL);
+  gboolean only = FALSE;
+  guint number = ad_trial_place(t, session_trials, &only);
+  return ad_trial_title_at(t, number, only);
 }
 
 gint64 ad_trial_add(AdDb *db, AdTrial *t, GError **error)

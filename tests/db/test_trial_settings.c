@@ -281,26 +281,59 @@ static void test_analyse_applies_them(void)
 }
 
 /* One name for a trial everywhere (look3: "Untitled trial" on the trials
- * screen, "Trial 2" in the digitiser): the label, or "Trial <id>" when the
- * label is missing, empty or blank; the id is what trial list prints. */
+ * screen, "Trial 2" in the digitiser; look12/look13: "Trial <id>" in the
+ * window while the report said "Dynamic trial 1"): its kind and place in
+ * its session, then its label unless that is missing, empty or blank. A
+ * session of (id, kind): 40 static, 41 dynamic, 7 dynamic (ids need not
+ * grow), 50 static, 51 dynamic; another session's trial 8 is in no place. */
 static void test_title(void)
 {
   static const struct {
     gint64 id;
+    AdTrialKind kind;
+  } session[] = {{40, AD_TRIAL_STATIC},  {41, AD_TRIAL_DYNAMIC}, {7, AD_TRIAL_DYNAMIC},
+                 {50, AD_TRIAL_STATIC},  {51, AD_TRIAL_DYNAMIC}};
+  g_autoptr(GPtrArray) trials = g_ptr_array_new_with_free_func((GDestroyNotify)ad_trial_free);
+  for (size_t i = 0; i < G_N_ELEMENTS(session); i++) {
+    AdTrial *t = ad_trial_new();
+    t->id = session[i].id;
+    t->kind = session[i].kind;
+    g_ptr_array_add(trials, t);
+  }
+  static const struct {
+    gint64 id;
+    AdTrialKind kind;
     const char *label, *want;
   } cases[] = {
-      {7, NULL, "Trial 7"},       {7, "", "Trial 7"},
-      {12, "   ", "Trial 12"},    {3, "reach forward 1", "reach forward 1"},
-      {3, " lift ", " lift "},    {123456789012, NULL, "Trial 123456789012"},
+      {41, AD_TRIAL_DYNAMIC, NULL, "Dynamic trial 1"},
+      {7, AD_TRIAL_DYNAMIC, "", "Dynamic trial 2"},
+      {51, AD_TRIAL_DYNAMIC, "   ", "Dynamic trial 3"},
+      {7, AD_TRIAL_DYNAMIC, "reach forward 1", "Dynamic trial 2: reach forward 1"},
+      {40, AD_TRIAL_STATIC, " lift ", "Static trial 1:  lift "},
+      {50, AD_TRIAL_STATIC, NULL, "Static trial 2"},
+      {8, AD_TRIAL_DYNAMIC, "elsewhere", "Dynamic trial: elsewhere"},
   };
   for (size_t i = 0; i < G_N_ELEMENTS(cases); i++) {
     g_autoptr(AdTrial) t = ad_trial_new();
     t->id = cases[i].id;
+    t->kind = cases[i].kind;
     t->label = g_strdup(cases[i].label);
-    g_autofree gchar *got = ad_trial_title(t);
+    g_autofree gchar *got = ad_trial_title(t, trials);
     AD_CHECK_MSG(g_strcmp0(got, cases[i].want) == 0, "case %zu: '%s', want '%s'", i, got,
                  cases[i].want);
   }
+  /* A session's only static trial has no number. */
+  g_ptr_array_remove_index(trials, 3);
+  g_autoptr(AdTrial) st = ad_trial_new();
+  st->id = 40;
+  st->kind = AD_TRIAL_STATIC;
+  st->label = g_strdup("static, arm hanging");
+  g_autofree gchar *got = ad_trial_title(st, trials);
+  AD_CHECK_MSG(g_strcmp0(got, "Static trial: static, arm hanging") == 0, "only static: '%s'",
+               got);
+  gboolean only = TRUE;
+  AD_CHECK(ad_trial_place(st, trials, &only) == 1 && only);
+  AD_CHECK(ad_trial_place(((AdTrial *)trials->pdata[2]), trials, &only) == 2 && !only);
 }
 
 int main(void)

@@ -74,11 +74,11 @@ e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22"], last=False)
 e2e.click_until(lambda: [r for r in e2e.list_items(win)
                          if (r.name or "").startswith("Static trial:")][0],
                 "the Static trial step",
-                lambda: win.child(name="Digitise " + label, roleName="push button", retry=False),
+                lambda: win.child(name="Digitise Static trial: " + label, roleName="push button", retry=False),
                 "the trial's Digitise button", seconds=40)
 views = None
 for attempt in range(4):
-    dig = wait_for(lambda: win.child(name="Digitise " + label, roleName="push button",
+    dig = wait_for(lambda: win.child(name="Digitise Static trial: " + label, roleName="push button",
                                      retry=False), "the trial's Digitise button")
     dig.doActionNamed("click")
     views = [wait_for(lambda c=c: win.child(name="Camera %d video" % c, retry=False),

@@ -46,11 +46,11 @@ app_path, cli, probe, cube_csv = sys.argv[1:5]
 italian = len(sys.argv) > 5 and sys.argv[5] == "it"
 
 T = {"view": "Camera %d video", "step": "Dynamic trials",
-     "digitise": "Digitise lift forward to horizontal", "saved": "saved",
+     "digitise": "Digitise Dynamic trial 1: lift forward to horizontal", "saved": "saved",
      "finished": "Tracking finished", "markers": "Markers"}
 if italian:
     T = {"view": "Video della telecamera %d", "step": "Prove dinamiche",
-         "digitise": "Digitalizza lift forward to horizontal", "saved": "salvat",
+         "digitise": "Digitalizza Prova dinamica 1: lift forward to horizontal", "saved": "salvat",
          "finished": "Tracciamento finito", "markers": "Marcatori"}
 STATES = {"manual": "manual", "tracked": "tracked", "predicted": "predicted",
           "occluded": "occluded", "to review": "uncertain", "not placed": None}

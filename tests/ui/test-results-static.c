@@ -145,10 +145,10 @@ static void lab_warning_case(const char *code, const char *const *words)
   GtkWidget *screen = ad_results_screen_new();
   GtkWidget *win = ui_test_window_with(screen, 1180, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error));
-  /* The screen names the trial as its Trial menu does (its name); the
-   * report by its kind and place among the session's dynamic trials. */
-  const char *bad_name = "reach", *good_name = "turn";
-  const char *bad_report = "Dynamic trial 1: reach", *good_report = "Dynamic trial 2: turn";
+  /* The screen and the report name a trial alike (look13): its kind and
+   * place among the session's dynamic trials, then its name. */
+  const char *bad_name = "Dynamic trial 1: reach", *good_name = "Dynamic trial 2: turn";
+  const char *bad_report = bad_name, *good_report = good_name;
   for (int pass = 0; pass < 2; pass++) {
     AD_CHECK(ad_results_screen_show_trial(AD_RESULTS_SCREEN(screen), pass ? good : bad));
     ui_test_spin_for(0.3);

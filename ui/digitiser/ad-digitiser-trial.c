@@ -43,7 +43,7 @@ gboolean ad_dig_fill_trials(AdDigitiserScreen *self, GError **error)
       continue;
     n++;
     g_autofree char *id = g_strdup_printf("%" G_GINT64_FORMAT, t->id);
-    g_autofree char *title = ad_trial_title(t);
+    g_autofree char *title = ad_trial_title(t, trials);
     gtk_combo_box_text_append(self->trial_combo, id, title);
     if (!self->wanted_trial)
       self->wanted_trial = t->id;

@@ -189,22 +189,21 @@ static gboolean load_trials(AdDb *db, AdReportModel *m, const gint64 *ids, gsize
   /* Numbered as the window lists them: by kind, in the session's order
    * (the store's ids run across sessions: "Trial 3" and "Trial 4" for a
    * session's only two trials, look11's tour). */
-  guint of_kind[2] = {0, 0};
+  g_autofree guint *number = g_new(guint, trials->len + 1);
+  g_autofree gboolean *only = g_new(gboolean, trials->len + 1);
   for (guint i = 0; i < trials->len; i++)
-    of_kind[((AdTrial *)trials->pdata[i])->kind == AD_TRIAL_STATIC]++;
-  guint seen[2] = {0, 0};
+    number[i] = ad_trial_place(trials->pdata[i], trials, &only[i]);
   for (guint i = 0; i < trials->len; i++) {
     AdTrial *tr = trials->pdata[i];
     gboolean is_static = tr->kind == AD_TRIAL_STATIC;
-    guint number = ++seen[is_static];
     if (!is_static && n_ids > 0 && !chosen(ids, n_ids, tr->id))
       continue;
     trials->pdata[i] = NULL;
     AdReportTrial *t = load_trial(db, tr, m->cameras, error);
     if (!t)
       return FALSE;
-    t->number = number;
-    t->only_of_kind = of_kind[is_static] == 1;
+    t->number = number[i];
+    t->only_of_kind = only[i];
     if (is_static) {
       g_ptr_array_add(m->statics, t);
     } else if (t->analysis) {

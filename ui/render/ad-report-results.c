@@ -355,15 +355,12 @@ void ad_report_results_trial(AdFlow *f, const AdReportModel *m, const AdReportTr
 {
   /* Its kind and place alone (the name is the title; an unnamed trial's
    * title is its kind and place too, never the store's id). */
-  g_autofree gchar *place = ad_report_trial_name(&(AdReportTrial){
-      .trial = &(AdTrial){.id = t->trial->id, .kind = t->trial->kind},
-      .number = t->number,
-      .only_of_kind = t->only_of_kind});
-  g_autofree gchar *full = ad_report_trial_name(t);
-  g_autofree gchar *name = ad_trial_title(t->trial);
-  g_autofree gchar *label = g_markup_escape_text(name, -1);
+  g_autofree gchar *kind = ad_trial_kind_place(t->trial->kind, t->number, t->only_of_kind);
+  g_autofree gchar *place = g_markup_escape_text(kind, -1);
+  g_autofree gchar *full = ad_trial_title_at(t->trial, t->number, t->only_of_kind);
+  g_autofree gchar *label = g_markup_escape_text(t->trial->label ? t->trial->label : "", -1);
   g_autofree gchar *title =
-      g_strdup_printf("3.%u  %s", n, g_strcmp0(full, place) == 0 ? place : label);
+      g_strdup_printf("3.%u  %s", n, g_strcmp0(full, kind) == 0 ? place : label);
   ad_flow_need(f, 200);
   ad_flow_text(f, AD_FLOW_H2, title);
   g_autofree gchar *rate = ad_report_number(t->trial->frame_rate_hz, 0);

@@ -119,22 +119,9 @@ static gchar *percent(gint64 part, gint64 whole)
 
 gchar *ad_report_trial_name(const AdReportTrial *r)
 {
-  const AdTrial *t = r->trial;
-  gboolean is_static = t->kind == AD_TRIAL_STATIC;
-  g_autofree gchar *kind =
-      is_static && r->only_of_kind
-          ? g_strdup(C_("report", "Static trial"))
-          /* Translators: a trial's place among the session's trials of its
-           * kind, as the window lists them */
-          : g_strdup_printf(is_static ? C_("report", "Static trial %u") : C_("report", "Dynamic trial %u"),
-                            r->number);
-  g_autofree gchar *title = ad_trial_title(t);
-  g_autofree gchar *unnamed = ad_trial_title(&(AdTrial){.id = t->id});
-  if (g_strcmp0(title, unnamed) == 0) /* no name: its place says it */
-    return g_steal_pointer(&kind);
-  g_autofree gchar *escaped = g_markup_escape_text(title, -1);
-  /* Translators: the trial's kind and place ("Dynamic trial 2"), its name */
-  return g_strdup_printf(C_("report", "%s: %s"), kind, escaped);
+  /* The window's name of the trial (db's one function), as markup. */
+  g_autofree gchar *title = ad_trial_title_at(r->trial, r->number, r->only_of_kind);
+  return g_markup_escape_text(title, -1);
 }
 
 /* The 3D error is the pair's (the cameras are calibrated together, and

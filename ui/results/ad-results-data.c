@@ -70,8 +70,13 @@ static gboolean load_session(AdDb *db, const AdSession *s, GPtrArray *out, GErro
     r->trial_id = t->id;
     r->session_id = s->id;
     r->session_date = g_strdup(s->date);
-    r->label = ad_trial_title(t);
-    r->kind_key = kind_key(r->label);
+    r->label = ad_trial_title(t, trials);
+    /* The kind of movement is the label's (its place in the session is
+     * not: "Dynamic trial 2: reach forward" is a reach forward). */
+    g_autofree char *trimmed = t->label ? g_strstrip(g_strdup(t->label)) : NULL;
+    g_autofree char *kind = trimmed && *trimmed ? g_strdup(trimmed)
+                                                : ad_trial_kind_place(t->kind, 1, FALSE);
+    r->kind_key = kind_key(kind);
     r->rec = rec;
     g_ptr_array_add(out, r);
   }

@@ -109,7 +109,7 @@ GtkWidget *ad_trials_screen_row(AdTrialsScreen *self, const AdTrial *t, guint *c
 {
   GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 4);
   g_object_set(box, "margin", 12, NULL);
-  g_autofree char *name = ad_trial_title(t);
+  g_autofree char *name = ad_trial_title(t, self->trials); /* the trials of this kind */
   GtkWidget *title = gtk_label_new(name);
   gtk_label_set_xalign(GTK_LABEL(title), 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(title), "ad-heading");
