@@ -37,7 +37,7 @@ static const DemoPatient demo_patients[] = {
 
 static const DemoSession demo_sessions[] = {
   {0, "2025-03-10", "Officina Mobilità Torino", "L. Bianchi", "Fiat Panda 2021",
-   "steering with the left arm"},
+   "steering and the gear lever with the right arm"},
   {0, "2025-09-22", "Officina Mobilità Torino", "L. Bianchi", "Fiat Panda 2021",
    "check after physiotherapy"},
   {1, "2025-06-05", "Officina Mobilità Torino", "M. Conti", "Renault Kangoo",

@@ -290,6 +290,16 @@ for lang in ("en", "it"):
                   left == 4 and flat.count("left arm: not measured") == left and
                   f"{left} controls are for the left hand: the left arm was not measured" in flat,
                   f"{flat.count('left arm: not measured')} of {left}")
+        # The session's goal names the arm measured (look12: the demo's goal
+        # was "steering with the left arm", its analysed arm the right, so
+        # the report said its own goal's arm was not measured).
+        goal = re.search(r"Goal\s+(.*?)\s+Vehicle", flat)
+        goal_arm = re.search(r"\b(left|right) arm\b", goal.group(1)) if goal else None
+        check("en: the goal names an arm", goal_arm is not None, goal.group(0) if goal else flat[:300])
+        check("en: the goal's arm is the one measured", goal_arm is not None and
+              f"the {goal_arm.group(1)} arm was not measured" not in flat and
+              f"{goal_arm.group(1)} arm: not measured" not in flat,
+              goal.group(0) if goal else "")
         # Trials as the window shows them: by kind and place in the session
         # (the trial list's order), never by the store's id.
         kinds = [r[2] for r in sorted(trial_rows, key=lambda r: int(r[0]))]
