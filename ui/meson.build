@@ -93,7 +93,8 @@ ui_sources += files(
 )
 
 # report: the Report step's screen (ui/report), over the report renderer
-ui_sources += files('report/ad-report-screen.c', 'report/ad-report-output.c')
+ui_sources += files('report/ad-report-screen.c', 'report/ad-report-output.c',
+                     'report/ad-report-preview.c') # … the page preview and its zoom
 ui_screen_deps = [report_render_dep]
 ui_screen_inc = ['report']
 

@@ -64,6 +64,8 @@ ui_util_tests = {
   'calibration-card-narrow': ['test-calibration-card-narrow', 30, false],
   # Each card's cube sketch as its own camera sees the cube (look11).
   'calibration-sketch': ['test-calibration-sketch', 30, false],
+  # The report preview's zoom: whole page, fit width, 100 % (look11).
+  'report-zoom': ['test-report-zoom', 30, false],
   # A trial page shows no suggested action of its own: its one is Analyse (look12).
   'trials-one-action': ['test-trials-one-action', 30, false],
   # Schema 10: a skipped control point is shown skipped after reopening.

@@ -32,17 +32,9 @@ static gint64 add_trial(AdDb *db, gint64 session, AdTrialKind kind, const char *
 
 static void analysed_with(AdDb *db, gint64 tid, const char *parameters)
 {
-  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
-  r->trial_id = tid;
-  r->parameters = g_strdup(parameters);
-  r->engine_version = g_strdup("test");
-  double v[60];
-  for (int i = 0; i < 60; i++)
-    v[i] = sin(G_PI * i / RATE);
-  ad_analysis_record_add_series(r, "elbow_flexion", "rad", 0, RATE, v, 60);
-  ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, RATE, v, 60);
   g_autoptr(GError) error = NULL;
-  AD_CHECK_MSG(ad_analysis_add(db, r, &error) > 0, "%s", error ? error->message : "");
+  AD_CHECK_MSG(ui_test_add_analysis(db, tid, parameters, RATE, 60, &error) > 0, "%s",
+               error ? error->message : "");
 }
 
 static void analysed(AdDb *db, gint64 tid)

@@ -155,6 +155,21 @@ gint64 ui_test_add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const ch
   return ad_trial_add(db, t, error);
 }
 
+gint64 ui_test_add_analysis(AdDb *db, gint64 trial_id, const char *parameters, double rate_hz,
+                            int frames, GError **error)
+{
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
+  r->trial_id = trial_id;
+  r->parameters = g_strdup(parameters);
+  r->engine_version = g_strdup("test");
+  g_autofree double *v = g_new(double, frames + 1);
+  for (int i = 0; i < frames; i++)
+    v[i] = sin(G_PI * i / rate_hz);
+  ad_analysis_record_add_series(r, "elbow_flexion", "rad", 0, rate_hz, v, frames);
+  ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, rate_hz, v, frames);
+  return ad_analysis_add(db, r, error);
+}
+
 GtkWidget *ui_test_window_with(GtkWidget *child, int width, int height)
 {
   GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);

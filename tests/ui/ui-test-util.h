@@ -72,6 +72,14 @@ gint64 ui_test_add_session(AdDb *db, gint64 patient_id, const char *date, GError
 gint64 ui_test_add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const char *label,
                          double rate_hz, int frame_count, GError **error);
 
+/* An analysis of trial `trial_id` stored with these `parameters` (the
+ * analysis's options, one a line), its engine "test" and two series of
+ * `frames` frames at `rate_hz` (elbow_flexion in rad, hand_speed in m/s:
+ * half a sine); its id, or 0 (error set). For screens that only need an
+ * analysis to be there. */
+gint64 ui_test_add_analysis(AdDb *db, gint64 trial_id, const char *parameters, double rate_hz,
+                            int frames, GError **error);
+
 /* A new store at `path` holding one patient named `patient` (born
  * 1980-05-17, female, 60 kg, 1.70 m), a session of 2026-01-01 with cameras
  * 0 and 1 (their ids in `cam_id`) and a 60 Hz trial of `frame_count` frames

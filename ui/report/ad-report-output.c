@@ -32,6 +32,8 @@ gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *er
 
 gboolean ad_report_screen_on_scroll(GtkWidget *w, GdkEventScroll *ev, AdReportScreen *self)
 {
+  if (self->zoom != AD_REPORT_ZOOM_PAGE)
+    return FALSE; /* the scroller's: the zoomed page scrolls */
   double dx, dy;
   int step = ev->direction == GDK_SCROLL_DOWN ? 1 : ev->direction == GDK_SCROLL_UP ? -1 : 0;
   /* Smooth scrolling: a page per wheel notch, not per pixel of a touchpad. */

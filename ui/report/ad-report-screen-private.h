@@ -13,7 +13,11 @@ G_BEGIN_DECLS
 
 struct _AdReportScreen {
   GtkBox parent_instance;
-  GtkWidget *preview;     /* GtkDrawingArea */
+  GtkWidget *preview;     /* GtkDrawingArea, in scroller */
+  GtkWidget *scroller;    /* GtkScrolledWindow: the zoomed page scrolls */
+  GtkComboBoxText *zoom_combo;
+  AdReportZoom zoom;
+  guint resize_source;    /* the preview's size for a new width (fit width) */
   GtkWidget *prev_button, *next_button;
   GtkLabel *page_label;
   GtkTextView *text;
@@ -32,8 +36,18 @@ struct _AdReportScreen {
 /* The Print… button (the print dialog, errors shown). */
 void ad_report_screen_on_print(AdReportScreen *self);
 
-/* The scroll wheel on the preview turns the pages (down: next). */
+/* The scroll wheel on the preview turns the pages (down: next) when the
+ * whole page is shown; zoomed, it scrolls the page. */
 gboolean ad_report_screen_on_scroll(GtkWidget *w, GdkEventScroll *ev, AdReportScreen *self);
+
+/* ad-report-preview.c: the preview's drawing, its zoom and scroller. */
+gboolean ad_report_preview_draw(GtkWidget *w, cairo_t *cr, AdReportScreen *self);
+/* The scroller with the preview in it; the zoom's combo is made too
+ * (self->zoom_combo, for the caller to place). */
+GtkWidget *ad_report_preview_build(AdReportScreen *self);
+/* Scrolls back to the page's top-left corner (a new page). */
+void ad_report_preview_top(AdReportScreen *self);
+void ad_report_preview_dispose(AdReportScreen *self);
 
 /* What the preview says when the report could not be made (err: why). */
 gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *err);

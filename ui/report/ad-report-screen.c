@@ -81,46 +81,13 @@ static void rebuild(AdReportScreen *self)
   update_controls(self);
 }
 
-static gboolean draw_preview(GtkWidget *w, cairo_t *cr, AdReportScreen *self)
-{
-  double W = gtk_widget_get_allocated_width(w), H = gtk_widget_get_allocated_height(w);
-  GtkStyleContext *sc = gtk_widget_get_style_context(w);
-  gtk_render_background(sc, cr, 0, 0, W, H);
-  if (!self->doc) {
-    PangoLayout *l = gtk_widget_create_pango_layout(w, self->message ? self->message : "");
-    pango_layout_set_width(l, (int)((W - 48) * PANGO_SCALE));
-    pango_layout_set_alignment(l, PANGO_ALIGN_CENTER);
-    pango_layout_set_wrap(l, PANGO_WRAP_WORD_CHAR);
-    int th;
-    pango_layout_get_pixel_size(l, NULL, &th);
-    gtk_render_layout(sc, cr, 24, (H - th) / 2, l);
-    g_object_unref(l);
-    return FALSE;
-  }
-  double pad = 16;
-  double s = MIN((W - 2 * pad) / AD_REPORT_PAGE_WIDTH, (H - 2 * pad) / AD_REPORT_PAGE_HEIGHT);
-  if (s <= 0)
-    return FALSE;
-  double pw = AD_REPORT_PAGE_WIDTH * s, ph = AD_REPORT_PAGE_HEIGHT * s;
-  double x = (W - pw) / 2, y = (H - ph) / 2;
-  cairo_set_source_rgba(cr, 0, 0, 0, 0.18); /* the sheet's shadow */
-  cairo_rectangle(cr, x + 2, y + 3, pw, ph);
-  cairo_fill(cr);
-  cairo_save(cr);
-  cairo_translate(cr, x, y);
-  cairo_scale(cr, s, s);
-  cairo_rectangle(cr, 0, 0, AD_REPORT_PAGE_WIDTH, AD_REPORT_PAGE_HEIGHT);
-  cairo_clip(cr);
-  ad_report_doc_draw_page(self->doc, cr, self->page);
-  cairo_restore(cr);
-  return FALSE;
-}
-
 void ad_report_screen_set_page(AdReportScreen *self, guint page)
 {
   g_return_if_fail(AD_IS_REPORT_SCREEN(self));
-  guint n = ad_report_screen_get_n_pages(self);
+  guint n = ad_report_screen_get_n_pages(self), was = self->page;
   self->page = n ? MIN(page, n - 1) : 0;
+  if (self->page != was)
+    ad_report_preview_top(self); /* a new page is read from its top */
   update_controls(self);
 }
 
@@ -150,6 +117,15 @@ static gboolean on_preview_key(GtkWidget *w, GdkEventKey *ev, AdReportScreen *se
     return TRUE;
   case GDK_KEY_End:
     ad_report_screen_set_page(self, G_MAXUINT);
+    return TRUE;
+  case GDK_KEY_plus:
+  case GDK_KEY_equal:
+  case GDK_KEY_KP_Add:
+    ad_report_screen_set_zoom(self, MIN(self->zoom + 1, AD_REPORT_ZOOM_ACTUAL));
+    return TRUE;
+  case GDK_KEY_minus:
+  case GDK_KEY_KP_Subtract:
+    ad_report_screen_set_zoom(self, self->zoom > 0 ? self->zoom - 1 : AD_REPORT_ZOOM_PAGE);
     return TRUE;
   default:
     return FALSE;
@@ -272,6 +248,7 @@ static void ad_report_screen_dispose(GObject *object)
   if (self->db)
     screen_unload(AD_STEP_SCREEN(self));
   g_clear_handle_id(&self->save_source, g_source_remove);
+  ad_report_preview_dispose(self);
   G_OBJECT_CLASS(ad_report_screen_parent_class)->dispose(object);
 }
 
@@ -359,7 +336,7 @@ static void ad_report_screen_init(AdReportScreen *self)
                         GDK_KEY_PRESS_MASK | GDK_BUTTON_PRESS_MASK | GDK_SCROLL_MASK);
   gtk_widget_set_vexpand(self->preview, TRUE);
   gtk_widget_set_size_request(self->preview, 300, 400);
-  g_signal_connect(self->preview, "draw", G_CALLBACK(draw_preview), self);
+  g_signal_connect(self->preview, "draw", G_CALLBACK(ad_report_preview_draw), self);
   g_signal_connect(self->preview, "key-press-event", G_CALLBACK(on_preview_key), self);
   g_signal_connect(self->preview, "button-press-event", G_CALLBACK(on_preview_click), self);
   g_signal_connect(self->preview, "scroll-event", G_CALLBACK(ad_report_screen_on_scroll), self);
@@ -381,7 +358,9 @@ static void ad_report_screen_init(AdReportScreen *self)
   gtk_box_pack_start(GTK_BOX(nav), self->prev_button, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(nav), GTK_WIDGET(self->page_label), FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(nav), self->next_button, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(left), self->preview, TRUE, TRUE, 0);
+  GtkWidget *scroller = ad_report_preview_build(self);
+  gtk_box_pack_start(GTK_BOX(nav), GTK_WIDGET(self->zoom_combo), FALSE, FALSE, 12);
+  gtk_box_pack_start(GTK_BOX(left), scroller, TRUE, TRUE, 0);
   gtk_box_pack_start(GTK_BOX(left), nav, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(self), left, TRUE, TRUE, 0);
   gtk_box_pack_start(GTK_BOX(self), gtk_separator_new(GTK_ORIENTATION_VERTICAL), FALSE, FALSE, 0);

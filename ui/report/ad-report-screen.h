@@ -26,6 +26,17 @@ guint ad_report_screen_get_n_pages(AdReportScreen *self);
 /* The page previewed (0-based); set clamps. */
 guint ad_report_screen_get_page(AdReportScreen *self);
 void ad_report_screen_set_page(AdReportScreen *self, guint page);
+/* The preview's zoom (look11: at 1366 px the whole page is too small to
+ * read): the whole page in view (the default), the page's width filling
+ * the preview (scrolled up and down), or its printed size at the screen's
+ * resolution (scrolled both ways). + and − on the preview step it. */
+typedef enum {
+  AD_REPORT_ZOOM_PAGE = 0,
+  AD_REPORT_ZOOM_WIDTH,
+  AD_REPORT_ZOOM_ACTUAL
+} AdReportZoom;
+void ad_report_screen_set_zoom(AdReportScreen *self, AdReportZoom zoom);
+AdReportZoom ad_report_screen_get_zoom(AdReportScreen *self);
 /* The text under the preview when there is no report (translated). */
 const char *ad_report_screen_get_message(AdReportScreen *self);
 
