@@ -123,10 +123,9 @@ int main(void)
   const int sync[2] = {0, 0};
   AdDigTrackJob *job = ad_dig_track_job_new(m, paths, sync, 0, 1, NULL);
   AD_CHECK(ad_dig_track_job_n_seeded(job) == 2);
-  GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GArray *got = NULL;
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
-               error ? error->message : "?");
+  AD_CHECK_MSG(ui_test_track_run(job, &got, &error), "run: %s", error ? error->message : "?");
 
   int b_tracked = 0, b_off = 0, b_review = 0, c_tracked = 0, c_review = 0;
   double b_worst = 0, c_worst = 0;
@@ -170,8 +169,7 @@ int main(void)
   AD_CHECK(ad_digitiser_model_apply(m, &click5, 1, NULL));
   gboolean only_b[NM] = {FALSE, TRUE, FALSE, FALSE};
   job = ad_dig_track_job_new(m, paths, sync, 5, 1, only_b);
-  got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
-  AD_CHECK(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, NULL) >= 0);
+  AD_CHECK(ui_test_track_run(job, &got, NULL));
   int n_review = 0;
   double review_off = NAN;
   for (guint i = 0; i < got->len; i++) {

@@ -86,10 +86,9 @@ static void run(const char *dir, double dv, int *n_off, double *worst, int *b_tr
   AD_CHECK(ad_dig_track_job_n_seeded(job) == NM);
   static const char *const labels[NM] = {"HA1", "HA3", "HA2"};
   ad_dig_track_job_set_markers(job, labels, NULL);
-  GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GArray *got = NULL;
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
-               error ? error->message : "?");
+  AD_CHECK_MSG(ui_test_track_run(job, &got, &error), "run: %s", error ? error->message : "?");
   *n_off = *b_tracked = *review = *a_tracked = 0;
   *worst = 0;
   *first_review = -1;

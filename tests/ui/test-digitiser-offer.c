@@ -136,10 +136,9 @@ static double track(AdDigitiserModel *m, const char *const paths[2], const AdDlt
   job->offers = offers;
   job->offer_func = on_offer;
   job->offer_user = seen;
-  GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GArray *got = NULL;
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
-               error ? error->message : "?");
+  AD_CHECK_MSG(ui_test_track_run(job, &got, &error), "run: %s", error ? error->message : "?");
   g_clear_error(&error);
   double review = NAN;
   *stop_frame = -1;

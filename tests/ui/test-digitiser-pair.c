@@ -90,10 +90,9 @@ static int track(AdDigitiserModel *m, const char *const paths[2], const AdDltCam
   ad_dig_track_job_set_cameras(job, cams);
   ad_dig_track_job_set_markers(job, labels, NULL);
   job->pair = pair;
-  GArray *got = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  GArray *got = NULL;
   GError *error = NULL;
-  AD_CHECK_MSG(ad_dig_track_run_sync(job, ui_test_collect_edits, got, NULL, &error) >= 0, "run: %s",
-               error ? error->message : "?");
+  AD_CHECK_MSG(ui_test_track_run(job, &got, &error), "run: %s", error ? error->message : "?");
   g_clear_error(&error);
   int after = 0;
   *worst = 0;

@@ -256,11 +256,19 @@ void ui_test_pinhole_camera(AdDltCamera *cam, double cx, double yaw, int width, 
     cam->L[8 + j] = P[2][j] / P[2][3];
 }
 
-gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user)
+/* A tracking job's chunk callback: the chunk's edits appended to the
+ * GArray of AdDigEdit `user`. */
+static gboolean collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user)
 {
   (void)reached;
   g_array_append_vals(user, edits, (guint)n);
   return TRUE;
+}
+
+gboolean ui_test_track_run(AdDigTrackJob *job, GArray **edits, GError **error)
+{
+  *edits = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  return ad_dig_track_run_sync(job, collect_edits, *edits, NULL, error) >= 0;
 }
 
 AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height)

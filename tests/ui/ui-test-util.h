@@ -12,6 +12,7 @@
 
 #include "ad-digitiser-model.h"
 #include "ad-digitiser-screen.h"
+#include "ad-digitiser-track.h"
 #include "armdyn-db.h"
 #include "armdyn/dlt.h"
 #include "armdyn/media.h"
@@ -122,9 +123,10 @@ gboolean ui_test_write_video(const char *path, int width, int height, int n_fram
 AdDigitiserModel *ui_test_make_model(const char *path, int frame_count, int n_markers,
                                      const int *marker_index, AdDb **db);
 
-/* A tracking job's chunk callback (ad_dig_track_run_sync) that appends the
- * chunk's edits to the GArray of AdDigEdit given as `user`. */
-gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user);
+/* Runs the tracking job `job` (ownership taken) in this thread: *edits
+ * gets every edit it made, in order (a new GArray of AdDigEdit, also when
+ * the run failed; g_array_unref). FALSE when it failed, why in error. */
+gboolean ui_test_track_run(AdDigTrackJob *job, GArray **edits, GError **error);
 
 /* A key press on the window `win` (the digitiser listens on its toplevel). */
 void ui_test_press_key(GtkWidget *win, guint keyval, GdkModifierType state);
