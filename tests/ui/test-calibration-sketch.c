@@ -11,11 +11,17 @@
  *    cameras: camera 1 front-right, camera 2 on the right side);
  *  - a calibrated camera elsewhere (on the patient's left, higher up): its
  *    DLT solved from the lab's projections of the cube, given to the card,
- *    and the caption says the view is the camera's own.
+ *    and the caption says the view is the camera's own;
+ *  - through the Calibration screen: a session whose two cameras' clicks
+ *    (a draft) are the lab's projections of cameras standing on the
+ *    patient's left, where no camera usually stands: once the screen has
+ *    solved them, each card draws its camera's view.
  */
 #include "config.h"
 
 #include "ad-calibration-card.h"
+#include "ad-calibration-screen.h"
+#include "ad-step-screen.h"
 #include "ad-cube-sketch.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
@@ -64,6 +70,54 @@ static int misordered(const char *what, GtkWidget *card, const AdVlabCamera *cam
       }
   printf("%s: %d of %d ordered pairs as in the picture\n", what, pairs - bad, pairs);
   return bad;
+}
+
+/* Camera c on the patient's left (the default cameras mirrored, higher). */
+static void left_camera(AdVlabCamera *cam, int c)
+{
+  double az = (c == 0 ? 30.0 : 120.0) * G_PI / 180.0;
+  AD_CHECK(ad_vlab_camera_look_at(cam, 640, 480, 800.0, 796.0,
+                                  ad_v3(0.5 + 4.0 * cos(az), 0.5 + 4.0 * sin(az), 1.6),
+                                  ad_v3(0.5, 0.5, 0.5), ad_v3(0, 0, 1)) == AD_OK);
+}
+
+static void test_screen(const AdVec3 *X)
+{
+  g_autofree char *tmp = g_dir_make_tmp("armdyn-sketch-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(tmp, "s.db", NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  gint64 patient = ui_test_add_patient(db, "Sketch Test", "1970-01-01", AD_SEX_MALE, 70, 1.75,
+                                       NULL);
+  gint64 session = ui_test_add_session(db, patient, "2026-12-01", NULL);
+  AdVlabCamera cam[2];
+  for (int c = 0; c < 2; c++) {
+    left_camera(&cam[c], c);
+    double uv[2 * N];
+    AD_CHECK(ad_vlab_observe(&cam[c], X, N, 0.0, NULL, uv) == N);
+    AD_CHECK_MSG(ad_calibration_draft_save(db, session, c, NULL, -1, N, uv, NULL, &error),
+                 "draft: %s", error ? error->message : "");
+  }
+  GtkWidget *screen = ad_calibration_screen_new();
+  GtkWidget *win = ui_test_window_with(screen, 1100, 860);
+  AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(screen), db, session, &error), "load: %s",
+               error ? error->message : "");
+  ui_test_spin_for(0.3);
+  for (int c = 0; c < 2; c++) {
+    GtkWidget *card = ad_calibration_screen_get_card(AD_CALIBRATION_SCREEN(screen), c);
+    g_autofree char *what = g_strdup_printf("screen, camera %d on the left", c + 1);
+    int bad = misordered(what, card, &cam[c], X);
+    AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
+    g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
+    AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
+  }
+  ad_step_screen_unload(AD_STEP_SCREEN(screen));
+  gtk_widget_destroy(win);
+  ad_db_close(db);
+  ui_test_remove_tree(tmp);
 }
 
 int main(int argc, char **argv)
@@ -120,6 +174,7 @@ int main(int argc, char **argv)
     AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
     gtk_widget_destroy(win);
   }
+  test_screen(X);
   for (int i = 0; i < N; i++)
     g_free(id_text[i]);
   return ad_test_finish();
