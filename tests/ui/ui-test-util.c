@@ -155,6 +155,21 @@ gint64 ui_test_add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const ch
   return ad_trial_add(db, t, error);
 }
 
+gint64 ui_test_add_analysis(AdDb *db, gint64 trial_id, const char *parameters, double rate_hz,
+                            int frames, GError **error)
+{
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
+  r->trial_id = trial_id;
+  r->parameters = g_strdup(parameters);
+  r->engine_version = g_strdup("test");
+  g_autofree double *v = g_new(double, frames + 1);
+  for (int i = 0; i < frames; i++)
+    v[i] = sin(G_PI * i / rate_hz);
+  ad_analysis_record_add_series(r, "elbow_flexion", "rad", 0, rate_hz, v, frames);
+  ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, rate_hz, v, frames);
+  return ad_analysis_add(db, r, error);
+}
+
 GtkWidget *ui_test_window_with(GtkWidget *child, int width, int height)
 {
   GtkWidget *win = gtk_window_new(GTK_WINDOW_TOPLEVEL);
@@ -241,11 +256,19 @@ void ui_test_pinhole_camera(AdDltCamera *cam, double cx, double yaw, int width, 
     cam->L[8 + j] = P[2][j] / P[2][3];
 }
 
-gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user)
+/* A tracking job's chunk callback: the chunk's edits appended to the
+ * GArray of AdDigEdit `user`. */
+static gboolean collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user)
 {
   (void)reached;
   g_array_append_vals(user, edits, (guint)n);
   return TRUE;
+}
+
+gboolean ui_test_track_run(AdDigTrackJob *job, GArray **edits, GError **error)
+{
+  *edits = g_array_new(FALSE, FALSE, sizeof(AdDigEdit));
+  return ad_dig_track_run_sync(job, collect_edits, *edits, NULL, error) >= 0;
 }
 
 AdVideoWriter *ui_test_mjpeg_writer(const char *path, int width, int height)

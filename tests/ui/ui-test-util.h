@@ -12,6 +12,7 @@
 
 #include "ad-digitiser-model.h"
 #include "ad-digitiser-screen.h"
+#include "ad-digitiser-track.h"
 #include "armdyn-db.h"
 #include "armdyn/dlt.h"
 #include "armdyn/media.h"
@@ -72,6 +73,14 @@ gint64 ui_test_add_session(AdDb *db, gint64 patient_id, const char *date, GError
 gint64 ui_test_add_trial(AdDb *db, gint64 session_id, AdTrialKind kind, const char *label,
                          double rate_hz, int frame_count, GError **error);
 
+/* An analysis of trial `trial_id` stored with these `parameters` (the
+ * analysis's options, one a line), its engine "test" and two series of
+ * `frames` frames at `rate_hz` (elbow_flexion in rad, hand_speed in m/s:
+ * half a sine); its id, or 0 (error set). For screens that only need an
+ * analysis to be there. */
+gint64 ui_test_add_analysis(AdDb *db, gint64 trial_id, const char *parameters, double rate_hz,
+                            int frames, GError **error);
+
 /* A new store at `path` holding one patient named `patient` (born
  * 1980-05-17, female, 60 kg, 1.70 m), a session of 2026-01-01 with cameras
  * 0 and 1 (their ids in `cam_id`) and a 60 Hz trial of `frame_count` frames
@@ -114,9 +123,10 @@ gboolean ui_test_write_video(const char *path, int width, int height, int n_fram
 AdDigitiserModel *ui_test_make_model(const char *path, int frame_count, int n_markers,
                                      const int *marker_index, AdDb **db);
 
-/* A tracking job's chunk callback (ad_dig_track_run_sync) that appends the
- * chunk's edits to the GArray of AdDigEdit given as `user`. */
-gboolean ui_test_collect_edits(const AdDigEdit *edits, gsize n, int reached, gpointer user);
+/* Runs the tracking job `job` (ownership taken) in this thread: *edits
+ * gets every edit it made, in order (a new GArray of AdDigEdit, also when
+ * the run failed; g_array_unref). FALSE when it failed, why in error. */
+gboolean ui_test_track_run(AdDigTrackJob *job, GArray **edits, GError **error);
 
 /* A key press on the window `win` (the digitiser listens on its toplevel). */
 void ui_test_press_key(GtkWidget *win, guint keyval, GdkModifierType state);
