@@ -8,6 +8,7 @@ core_sources += files(
   'tracker_match.c',
   'tracker_merge.c',
   'tracker_outcome.c',
+  'tracker_look.c',
   'tracker_reacquire.c',
   'tracker_reacquire_predict.c',
   'tracker_reacquire_pick.c',

@@ -45,6 +45,7 @@ typedef struct {
   int stereo_now;             /* the prediction is the other camera's (3D) this frame */
   double contrast_avg;        /* grey levels, running contrast of the matched blobs */
   double contrast_peak;       /* grey levels, the highest contrast_avg so far */
+  double background_avg;      /* grey levels, running local background of those blobs */
   int cluster;                /* rigid cluster, -1 none (tracker_rigid.c) */
   int rigid_now;              /* (ru, rv) ± rs: the cluster's prediction this frame */
   int rigid_settled;          /* this frame's match was settled by it */
@@ -115,6 +116,15 @@ struct AdTracker {
    * |sign| seen. NULL until the pair's joint search runs. */
   double *chir;
 };
+
+/* The ball's look (tracker_look.c): learnt from a confident match (its
+ * running radius, contrast and background; restart: contrast and
+ * background from this blob alone); 1 when blob b's contrast changed:
+ * outside [1/1.5, 1.5] × the marker's running contrast, unless the same
+ * peak on the marker's running background (a ball in front of something
+ * brighter or darker) lies in it and b has the marker's size. */
+void ad_trk_look_learn(Marker *m, const AdBlob *b, int restart);
+int ad_trk_contrast_changed(const AdTracker *t, const Marker *m, const AdBlob *b);
 
 /* Kalman filter per axis (tracker.c). */
 void ad_trk_kf_init(const AdTracker *t, Marker *m, double u, double v);

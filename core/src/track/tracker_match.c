@@ -50,7 +50,7 @@ void ad_trk_seed_frame(AdTracker *t, Marker *m, int index, const AdImage8 *img, 
   m->contrast_avg = 0.0;
   for (size_t i = 0; i < nd && i < MAX_DET; i++)
     if (t->det[i].u_px == u && t->det[i].v_px == v)
-      m->contrast_avg = t->det[i].contrast;
+      m->contrast_avg = t->det[i].contrast, m->background_avg = t->det[i].background;
   if (isfinite(r))
     t->owner[ad_trk_blob_id(t, u, v)] = index;
   p->state = AD_TRACK_TRACKED;
@@ -230,11 +230,8 @@ void ad_trk_judge(AdTracker *t)
       m->flags |= AD_TRACK_FLAG_JUMP; /* after a gap: beyond half the gate */
     if (a->blob.quality < t->o.min_quality || a->crowded)
       m->flags |= AD_TRACK_FLAG_QUALITY;
-    if (m->contrast_avg > 0) {
-      double ratio = a->blob.contrast / m->contrast_avg;
-      if (ratio > 1.5 || ratio < 1 / 1.5)
-        m->flags |= AD_TRACK_FLAG_QUALITY;
-    }
+    if (ad_trk_contrast_changed(t, m, &a->blob))
+      m->flags |= AD_TRACK_FLAG_QUALITY;
     if (m->radius_avg > 0) {
       double ratio = a->blob.radius_px / m->radius_avg;
       if (ratio > t->o.max_size_change || ratio * t->o.max_size_change < 1)

@@ -67,10 +67,7 @@ void ad_trk_conclude(AdTracker *t, size_t i, const double *ouv, AdTrackPoint *p)
     p->u_px = b->u_px, p->v_px = b->v_px, p->radius_px = b->radius_px, p->quality = b->quality;
     if (!(m->flags & bad)) {
       ad_trk_kf_update(t, m, b->u_px, b->v_px, r2);
-      m->radius_avg = m->radius_avg > 0 ? 0.8 * m->radius_avg + 0.2 * b->radius_px : b->radius_px;
-      m->contrast_avg = m->contrast_avg > 0 ? 0.8 * m->contrast_avg + 0.2 * b->contrast
-                                            : b->contrast;
-      m->contrast_peak = fmax(m->contrast_peak, m->contrast_avg);
+      ad_trk_look_learn(m, b, 0);
       if (m->blind_run >= 1)
         m->reacquire_left = m->rigid_settled ? 0 : t->o.reacquire_frames;
       m->lost_run = m->blind_run = m->hidden_run = 0;

@@ -59,14 +59,10 @@ void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, A
   m->lost_run = m->blind_run = m->hidden_run = m->reacquire_left = 0;
   m->fresh = 0;
   m->n_X = 0;
-  m->radius_avg = m->radius_avg > 0 ? 0.8 * m->radius_avg + 0.2 * b->radius_px : b->radius_px;
   /* Brighter than its running contrast (taken up to its peak, pick_blob):
    * its own contrast from here, else every next frame's blob would be a
    * contrast change (QUALITY) again. */
-  int brighter = m->contrast_avg > 0 && b->contrast > 1.5 * m->contrast_avg;
-  m->contrast_avg = m->contrast_avg > 0 && !brighter ? 0.8 * m->contrast_avg + 0.2 * b->contrast
-                                                     : b->contrast;
-  m->contrast_peak = fmax(m->contrast_peak, m->contrast_avg);
+  ad_trk_look_learn(m, b, m->contrast_avg > 0 && b->contrast > 1.5 * m->contrast_avg);
   t->owner[ad_trk_blob_id(t, b->u_px, b->v_px)] = (int)i;
   p->state = AD_TRACK_TRACKED;
   p->flags = AD_TRACK_FLAG_RELOCKED | AD_TRACK_FLAG_RIGID;
