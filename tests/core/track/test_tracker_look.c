@@ -20,7 +20,8 @@
  * TRACKED position more than 1 px off in any frame (the worst, 0.85 px, is
  * a ball right on the edge, as with the old code). A control: a ball
  * passing a still spot as bright as itself, touching or overlapping it, is
- * never TRACKED more than 1 px off. */
+ * never TRACKED more than 1 px off. 0.4 s CPU; ARMDYN_TRACK_QUICK=1 (valgrind):
+ * 6 + 8 runs, 2.5 s under valgrind. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -76,6 +77,9 @@ static void render(AdImage8 *img, const Case *c, double u, double v, const doubl
     img->pixels[i] = (unsigned char)(p < 0 ? 0 : p > 255 ? 255 : lround(p));
   }
 }
+
+/* ARMDYN_TRACK_QUICK=1 (valgrind): a few runs of each matrix. */
+static int quick(void) { return getenv("ARMDYN_TRACK_QUICK") != NULL; }
 
 typedef struct {
   int far, good, off; /* frames on the far side; of those TRACKED within 0.5 px; any TRACKED > 1 px */
@@ -134,11 +138,15 @@ static void test_other_surface(void)
 {
   const double radii[] = {1.3, 2.5}, speeds[] = {1.5, 3.5};
   double worst_share = 1.0, worst_px = 0.0;
+  int runs = 0;
   for (int dark = 0; dark < 2; dark++)
     for (int ri = 0; ri < 2; ri++)
       for (int si = 0; si < 2; si++)
         for (int onto = 0; onto < 2; onto++)
           for (int backward = 0; backward < 2; backward++) {
+            if (quick() && (dark + ri + si + onto + backward) % 4 != 1)
+              continue;
+            runs++;
             Case c = {dark, radii[ri], speeds[si], onto, backward};
             Score sc = run(&c, NULL);
             double share = sc.far ? (double)sc.good / sc.far : 0.0;
@@ -156,9 +164,9 @@ static void test_other_surface(void)
             AD_CHECK_MSG(sc.off == 0, "%s: %d tracked > 1 px off (worst %.2f px)", label,
                          sc.off, sc.worst);
           }
-  printf("  other surface, 32 runs: worst %.1f %% tracked within 0.5 px on the far side, "
+  printf("  other surface, %d runs: worst %.1f %% tracked within 0.5 px on the far side, "
          "worst tracked %.2f px off\n",
-         100 * worst_share, worst_px);
+         runs, 100 * worst_share, worst_px);
 }
 
 /* A ball passing a still spot as bright as itself, touching or overlapping
@@ -176,6 +184,8 @@ static void test_spot_beside(void)
       for (int gi = 0; gi < 2; gi++)
         for (int backward = 0; backward < 2; backward++)
           for (int side = -1; side <= 1; side += 2) {
+            if (quick() && (ri + ki + backward + side) != 2)
+              continue;
             double r = ri ? 2.5 : 1.3, gap = gi ? 0.5 : -1.0;
             Case c = {0, r, 2.0, 1, backward};
             /* on the ground, beside the path: its edge `gap` px from the ball's */
