@@ -152,7 +152,7 @@ static int consistent(const Segment *g, const int *pick)
         return 0;
       checks++;
     }
-    if (checks < CARRY_MIN_CHECKS)
+    if (checks < (g->two_rays ? 0 : CARRY_MIN_CHECKS))
       return 0;
   }
   return 1;

@@ -33,6 +33,8 @@ typedef struct {
   size_t fixed[CARRY_MAX_FIXED];
   AdVec3 Xf[CARRY_MAX_FIXED];
   int n_fixed;
+  int two_rays; /* the other view has two of its markers only: a carried marker is held by
+                   its distance to the anchor alone (tracker_carry_segment.c) */
 } Segment;
 
 /* The 3D point of carried marker a at its root r (m, lab). */

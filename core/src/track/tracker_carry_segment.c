@@ -4,8 +4,9 @@
  *
  * Where it sits: tracker_carry.c's segment stage, for a segment none of
  * whose markers is TRACKED in both views (no fixed mate to lean on) and
- * at least three of which the other camera has TRACKED. Like the rest of
- * the carry it changes the frame's outcome only, never a filter.
+ * at least two of which the other camera has TRACKED (two: see "Two
+ * rays" below). Like the rest of the carry it changes the frame's outcome
+ * only, never a filter.
  *
  * Why: the virtual lab's forearm in camera 1 of the reach — FA1 hidden
  * behind FA2, the two one blob of quality 0.27, FA3 a clean ball — was
@@ -41,6 +42,17 @@
  * Every anchor and blob that succeeds must give the same images (each
  * marker within CARRY_SPREAD_PX × scale) and none may fail the labels:
  * else nothing is carried. The anchor is carried at the image of X_a.
+ * Two rays only (the other camera has two of the segment's markers, the
+ * third lost there too): no distance checks the carried marker beyond its
+ * own sphere, so the anchor must be the one blob on its line (one
+ * candidate), and the rest is as above (its image on a blob, its spread,
+ * of two places the one at the predictions, the labels, both anchors
+ * agreeing where both have a ball). Measured on the virtual lab's reach,
+ * camera 1, forwards: FA1 behind FA2, their balls one blob 2.7 px across
+ * (quality 0.23), FA1 lost at the elbow in camera 2 as well; FA3 a clean
+ * ball on its line anchors and FA2 lands on the merged blob: that run
+ * 94.7 → 98.0 % within 1 px, the eight runs' misses 396 → 304, no
+ * position of theirs > 1 px off.
  * Measured (the virtual lab's eight runs): misses 1 196 → 1 059, 137 more
  * positions carried, none > 1 px off (with tracker_carry.c's rule of two
  * places, 2 px and 4 px: 1 142, 54 more). */
@@ -114,8 +126,9 @@ static void record(Search *q, const Segment *h, double fuv[][2])
 int ad_trk_carry_anchored(const Segment *g, AdTracker *t, const AdImage8 *img,
                           const AdTrackPoint *out, const AdTrackPoint *other, double at[][2])
 {
-  if (g->n_cr < 3)
-    return 0; /* an anchor and two carried, each checked beyond its own sphere */
+  int two = g->n_cr == 2;
+  if (g->n_cr < 2)
+    return 0;
   double s = t->scale;
   Search q = {.g = g, .t = t, .img = img, .out = out, .at = at};
   for (int a = 0; a < g->n_cr && !q.clash; a++) {
@@ -123,6 +136,8 @@ int ad_trk_carry_anchored(const Segment *g, AdTracker *t, const AdImage8 *img,
     double ouv[2] = {other[ia].u_px, other[ia].v_px};
     AdTrkLineCand lc;
     int nlc = ad_trk_line_candidates(t, ia, img, ouv, out, &lc);
+    if (two && nlc != 1)
+      continue; /* two rays: the anchor's ball the one blob on its line */
     for (int c = 0; c < nlc; c++) {
       double fuv[CARRY_MAX_FIXED][2];
       if (ad_dlt_project(&t->self, lc.X[c], &fuv[0][0], &fuv[0][1]) != 0 ||
@@ -132,7 +147,7 @@ int ad_trk_carry_anchored(const Segment *g, AdTracker *t, const AdImage8 *img,
       if (p->state == AD_TRACK_UNCERTAIN && isfinite(p->u_px) &&
           hypot(fuv[0][0] - p->u_px, fuv[0][1] - p->v_px) > CARRY_OWN_PX * s)
         continue;
-      Segment h = {.t = t, .n_fixed = 1};
+      Segment h = {.t = t, .n_fixed = 1, .two_rays = two};
       h.fixed[0] = ia, h.Xf[0] = lc.X[c];
       for (int b = 0; b < g->n_cr; b++)
         if (b != a)

@@ -29,10 +29,11 @@
  * distances (ad_tracker_add_distance) it carries the merge at once (≥ 60
  * %), untaught it carries nothing (no distance is known yet).
  * And the whole triangle hidden in camera 1 for a stretch while camera 2
- * sees it, back while A and B are one blob (test_whole_segment).
- * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 2 of 18 and 4 of
- * ≤ 74, 1.9 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, the 2 short ones and 2
- * hidden, 0.4 s (valgrind 16.7 s). */
+ * sees it, back while A and B are one blob (test_whole_segment), and the
+ * same with B hidden in camera 2 too (two rays).
+ * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 2 of 18 and 8 of
+ * ≤ 74, 2.35 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, the 2 short ones and 4
+ * hidden, 0.5 s. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -83,7 +84,8 @@ static double cover(int i, int j, double u, double v)
   return in / 16.0;
 }
 
-/* Camera k's frame f: the balls nearest the camera drawn over the others. */
+/* Camera k's frame f: the balls nearest the camera drawn over the others,
+ * but for the balls in mask `hidden` (bit b: ball b). */
 static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], AdRng *rng,
                  int hidden)
 {
@@ -103,7 +105,9 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
   for (int j = 0; j < H; j++)
     for (int i = 0; i < W; i++) {
       double g = 40;
-      for (int o = 0; !hidden && o < NM; o++) {
+      for (int o = 0; o < NM; o++) {
+        if (hidden & (1 << order[o]))
+          continue;
         double cv = cover(i, j, uv[order[o]][0], uv[order[o]][1]);
         g = g * (1 - cv) + 220 * cv;
       }
@@ -115,6 +119,7 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
 typedef struct {
   int merged, merged_good; /* camera 1's A and B positions where their images meet */
   int back, back_good;     /* camera 1's positions of all three after a stretch hidden */
+  int back_ac, back_ac_good; /* of those, A's and C's */
   int carried;
   double worst_tracked, worst_carried; /* px */
 } Score;
@@ -124,9 +129,10 @@ typedef struct {
  * teach: the balls' true 3D distances given to both trackers first
  * (ad_tracker_add_distance, 10 samples each);
  * the whole triangle hidden in camera 1 over the run's frames hide0 …
- * hide1 − 1 (none: 0, 0), scored (back) over hide1 … last − 1. */
+ * hide1 − 1 (none: 0, 0), scored (back) over hide1 … last − 1, and the
+ * balls in mask hide2 hidden in camera 2 from hide0 on. */
 static Score run_hidden(double turn_deg, double dz_m, int backward, int first, int last,
-                        int teach, int hide0, int hide1)
+                        int teach, int hide0, int hide1, int hide2)
 {
   Score r = {0};
   Scene s = {.turn_deg = turn_deg, .dz_m = dz_m, .n_frames = (int)lround(90.0 / turn_deg)};
@@ -161,7 +167,8 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
     int f = backward ? s.n_frames - 1 - n : n;
     double uv[2][NM][2];
     for (int k = 0; k < 2; k++) {
-      draw(&s, k, f, img[k], uv[k], &rng, k == 0 && n >= hide0 && n < hide1);
+      int mask = k == 0 ? (n >= hide0 && n < hide1 ? 7 : 0) : (n >= hide0 ? hide2 : 0);
+      draw(&s, k, f, img[k], uv[k], &rng, mask);
       for (int b = 0; n == first && b < NM; b++)
         AD_CHECK(ad_tracker_seed(t[k], (size_t)b, uv[k][b][0], uv[k][b][1], NULL) == AD_OK);
     }
@@ -183,6 +190,8 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
           r.merged++, r.merged_good += tracked && e <= 1.0;
         if (k == 0 && hide1 > hide0 && n >= hide1)
           r.back++, r.back_good += tracked && e <= 1.0;
+        if (k == 0 && hide1 > hide0 && n >= hide1 && b != 1)
+          r.back_ac++, r.back_ac_good += tracked && e <= 1.0;
       }
   }
   for (int k = 0; k < 2; k++) {
@@ -195,7 +204,7 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
 
 static Score run_from(double turn_deg, double dz_m, int backward, int first, int last, int teach)
 {
-  return run_hidden(turn_deg, dz_m, backward, first, last, teach, 0, 0);
+  return run_hidden(turn_deg, dz_m, backward, first, last, teach, 0, 0, 0);
 }
 
 static Score run(double turn_deg, double dz_m, int backward)
@@ -213,22 +222,33 @@ static Score run(double turn_deg, double dz_m, int backward)
  * after the stretch TRACKED within 1 px (measured 20–44 %, all of them
  * CARRIED; the old code: 0 in every run, all 4 fail), none CARRIED > 1 px
  * off (measured 0.06 px), none TRACKED > 3 px off. 4 runs of 52–74
- * frame pairs, ≈ 0.45 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs. */
-static void test_whole_segment(int quick)
+ * frame pairs, ≈ 0.45 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs.
+ * two_rays: the same with B hidden in camera 2 from the stretch on, so
+ * that the other camera has two of the three markers (A and C), A merged
+ * with B in camera 1 (two rays: C's one clean ball on its epipolar line
+ * anchors, A on its ray at the learnt distance lands on the merged blob).
+ * Asserted: ≥ 58 % of camera 1's A and C positions after the stretch
+ * TRACKED within 1 px (measured 62.5–65 %; the old code, which carried no
+ * segment with two rays: 44–52 %, all 4 fail), none CARRIED > 1 px off
+ * (measured 0.59 px), none TRACKED > 3 px off. The same cost. */
+static void test_whole_segment(int quick, int two_rays)
 {
   const double turns[] = {0.7, 1.0};
   for (int a = quick; a < 2; a++)
     for (int backward = 0; backward < 2; backward++) {
       double tn = turns[a];
       Score r = run_hidden(tn, 0.0, backward, 0, (int)lround(52 / tn), 0, (int)lround(14 / tn),
-                           (int)lround(36 / tn));
-      double share = r.back ? (double)r.back_good / r.back : 0.0;
-      printf("hidden in camera 1, turn %.1f°/frame, %s: %d of %d positions after it TRACKED "
+                           (int)lround(36 / tn), two_rays ? 2 : 0);
+      int n = two_rays ? r.back_ac : r.back, good = two_rays ? r.back_ac_good : r.back_good;
+      double share = n ? (double)good / n : 0.0;
+      printf("hidden in camera 1%s, turn %.1f°/frame, %s: %d of %d %s after it TRACKED "
              "within 1 px; %d CARRIED, worst %.2f px; worst TRACKED %.2f px\n",
-             tn, backward ? "backwards" : "forwards", r.back_good, r.back, r.carried,
-             r.worst_carried, r.worst_tracked);
-      AD_CHECK_MSG(r.back >= 30 && share >= 0.15, "hidden, turn %.1f, %s: %d of %d", tn,
-                   backward ? "backwards" : "forwards", r.back_good, r.back);
+             two_rays ? ", B in camera 2" : "", tn, backward ? "backwards" : "forwards", good, n,
+             two_rays ? "A and C positions" : "positions", r.carried, r.worst_carried,
+             r.worst_tracked);
+      AD_CHECK_MSG(n >= (two_rays ? 20 : 30) && share >= (two_rays ? 0.58 : 0.15),
+                   "hidden%s, turn %.1f, %s: %d of %d", two_rays ? ", two rays" : "", tn,
+                   backward ? "backwards" : "forwards", good, n);
       AD_CHECK(r.worst_carried <= 1.0 && r.worst_tracked <= 3.0);
     }
 }
@@ -288,7 +308,8 @@ int main(void)
         runs++;
       }
   test_taught();
-  test_whole_segment(quick);
+  test_whole_segment(quick, 0);
+  test_whole_segment(quick, 1);
   printf("%d runs: merged positions TRACKED within 1 px: worst %.0f %%; %d CARRIED, worst "
          "%.2f px; worst TRACKED %.2f px\n",
          runs, 100 * worst_share, carried, worst_carried, worst_tracked);
