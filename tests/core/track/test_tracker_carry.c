@@ -228,7 +228,7 @@ static Score run(double turn_deg, double dz_m, int backward)
  * with B in camera 1 (two rays: C's one clean ball on its epipolar line
  * anchors, A on its ray at the learnt distance lands on the merged blob).
  * Asserted: ≥ 58 % of camera 1's A and C positions after the stretch
- * TRACKED within 1 px (measured 62.5–65 %; the old code, which carried no
+ * TRACKED within 1 px (measured 62.5–65.6 %; the old code, which carried no
  * segment with two rays: 44–52 %, all 4 fail), none CARRIED > 1 px off
  * (measured 0.59 px), none TRACKED > 3 px off. The same cost. */
 static void test_whole_segment(int quick, int two_rays)
