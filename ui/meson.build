@@ -76,6 +76,7 @@ ui_sources = files(
   'widgets/ad-video-view-read.c',   # … a frame read into a surface
   'widgets/ad-video-view-rescale.c', # … the frame shown reduced again after a zoom
   'widgets/ad-video-view-kept.c',    # … the frames kept
+  'widgets/ad-paint-wait.c',         # … waiting for the next paint (read-ahead, uploads)
   'widgets/ad-video-view-upload.c',  # … the frames sent to the display server ahead
 )
 

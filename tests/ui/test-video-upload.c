@@ -304,20 +304,33 @@ static void test_ahead_in_flight(void)
   shown_watch = 13;
   ad_video_view_set_frame(v, 13); /* read beside the held read-ahead of 12 */
   gboolean shown = vv_test_wait_frame(v, 13, 5.0);
+  gint64 shown_at = g_get_monotonic_time(); /* (the fallback's clock starts a little earlier) */
   release_hold();
-  ui_test_spin_for(0.3);
+  /* frame 12's read done and handled (the view's next job decided), then
+   * a little more: a read of 14 would have started by now */
+  for (int i = 0; i < 500 && (v->bg_loading || ad_video_view_find_kept(v, 12) < 0); i++)
+    ui_test_spin_for(0.01);
+  AD_CHECK_MSG(!v->bg_loading && ad_video_view_find_kept(v, 12) >= 0, "frame 12 not kept");
+  ui_test_spin_for(0.1);
   gint64 early = read_time(14);
+  gint64 gap = early - shown_at; /* µs; only the fallback may read 14 unpainted */
   printf("  jump to 13 with frame 12 in flight: 13 %s, frame 14 %s before the paint\n",
          shown ? "shown" : "NOT shown", early ? "read" : "not read");
   AD_CHECK(shown);
   AD_CHECK_MSG(painted_at == 0, "a paint of frame 13 came with the updates frozen");
-  AD_CHECK_MSG(early == 0, "frame 14 read ahead before frame 13 was painted");
-  gdk_window_thaw_updates(top);
-  gtk_widget_queue_draw(GTK_WIDGET(v));
-  for (int i = 0; i < 500 && !all_read_ahead(13); i++)
+  AD_CHECK_MSG(early == 0 || gap >= JUMP_WAIT_MS * 800,
+               "frame 14 read ahead %.3f s after frame 13 was shown, before its paint",
+               gap * 1e-6);
+  /* No paint comes (still frozen): the read-ahead starts after
+   * JUMP_WAIT_MS all the same, never stalls. */
+  for (int i = 0; i < 300 && read_time(14) == 0; i++)
     ui_test_spin_for(0.01);
-  AD_CHECK_MSG(painted_at > 0, "jump to 13: no paint seen after the thaw");
-  AD_CHECK_MSG(read_time(14) > painted_at, "frame 14 not read ahead after the paint");
+  gap = read_time(14) - shown_at;
+  printf("  no paint: frame 14 read ahead %.2f s after 13 was shown (fallback %d ms)\n", gap * 1e-6,
+         JUMP_WAIT_MS);
+  AD_CHECK_MSG(read_time(14) > 0 && gap >= JUMP_WAIT_MS * 800 && painted_at == 0,
+               "frame 14 not read ahead after the fallback without a paint");
+  gdk_window_thaw_updates(top);
   g_mutex_lock(&read_lock);
   hold_frame = -1;
   g_mutex_unlock(&read_lock);

@@ -134,15 +134,6 @@ static void read_ahead(AdVideoView *self)
 
 static void run_full(AdVideoView *self);
 
-/* Whether what comes after a jump waits for the frame clock's next paint
- * (next_job_after_paint); FALSE on a clock gone with its window. */
-static gboolean waiting_for_paint(AdVideoView *self)
-{
-  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
-  return self->after_paint_id && clock &&
-         g_signal_handler_is_connected(clock, self->after_paint_id);
-}
-
 /* After a load: the frame wanted, else the full frame the loupe waits
  * for, else the read-ahead; the last two not before the paint of a frame
  * jumped to (a read-ahead that was in flight at the jump ends here too). */
@@ -150,8 +141,8 @@ static void next_job(AdVideoView *self)
 {
   if (self->source && self->wanted != self->shown)
     start_load(self);
-  else if (waiting_for_paint(self))
-    return; /* on_after_paint comes back here */
+  else if (ad_paint_wait_pending(&self->jump_wait))
+    return; /* after_jump_paint comes back here */
   else if (self->full_pending && !self->frame && self->shown >= 0) {
     if (!self->bg_loading) /* else when the read-ahead running now is done */
       run_full(self);
@@ -176,30 +167,23 @@ static void run_full(AdVideoView *self)
   g_object_unref(task);
 }
 
-static void on_after_paint(GdkFrameClock *clock, gpointer data)
+static void after_jump_paint(gpointer data)
 {
-  AdVideoView *self = data;
-  g_signal_handler_disconnect(clock, self->after_paint_id);
-  self->after_paint_id = 0;
-  next_job(self);
+  next_job(data);
 }
 
 /* A frame read and shown (a jump): what comes next (the read-ahead, the
  * loupe's full frame) waits for the window to have painted it, so that it
- * does not take the CPU from the other view's read and the paint; at once
- * when the view is not on the screen. */
+ * does not take the CPU from the other view's read and the paint (at most
+ * JUMP_WAIT_MS, should no paint come); at once when the view is not on the
+ * screen. */
 static void next_job_after_paint(AdVideoView *self)
 {
-  if (waiting_for_paint(self))
+  if (ad_paint_wait_pending(&self->jump_wait))
     return; /* waiting already */
-  self->after_paint_id = 0; /* (or on a clock gone with its window) */
-  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
-  if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self))) {
+  if (!ad_paint_wait_start(&self->jump_wait, GTK_WIDGET(self), JUMP_WAIT_MS, after_jump_paint,
+                           self))
     next_job(self);
-    return;
-  }
-  self->after_paint_id =
-      g_signal_connect_object(clock, "after-paint", G_CALLBACK(on_after_paint), self, 0);
 }
 
 static void on_loaded(GObject *object, GAsyncResult *result, gpointer user_data)

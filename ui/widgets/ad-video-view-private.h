@@ -10,6 +10,7 @@
 #ifndef AD_VIDEO_VIEW_PRIVATE_H
 #define AD_VIDEO_VIEW_PRIVATE_H
 
+#include "ad-paint-wait.h"
 #include "ad-video-view.h"
 
 G_BEGIN_DECLS
@@ -22,6 +23,7 @@ G_BEGIN_DECLS
 #define LOUPE_OFFSET_PX 96.0
 #define KEPT_SLOTS 6        /* converted frames kept: read ahead and recently shown */
 #define READ_AHEAD 2        /* frames read ahead in the direction of the last step */
+#define JUMP_WAIT_MS 1000  /* the next job after a jump when no paint comes */
 #define RESCALE_DELAY_MS 60 /* after a zoom or resize settles: the frame reduced again */
 
 typedef struct {
@@ -61,10 +63,8 @@ struct _AdVideoView {
   guint64 tick;
   guint rescale_id;       /* pending ad_video_view_rescale_later, or 0 */
   guint upload_id;        /* pending ad_video_view_upload_later's idle, or 0 */
-  guint upload_wait_id;   /* its start when no paint comes, or 0 */
-  gulong upload_paint_id; /* its start after the next paint (on upload_clock), or 0 */
-  GdkFrameClock *upload_clock;
-  gulong after_paint_id;  /* the frame clock's after-paint: the next job after a jump */
+  AdPaintWait upload_wait; /* its start after the next paint */
+  AdPaintWait jump_wait;   /* the next job after a jump, after its paint */
   gboolean upload_failed; /* no server surfaces here: the images are painted */
   guint n_uploads;        /* copies sent to the server so far (tests) */
   int direction;          /* +1 or −1: the last step's */

@@ -82,55 +82,24 @@ static gboolean upload_idle(gpointer data)
 /* The uploads start when the main loop is idle after the window's next
  * paint (or UPLOAD_WAIT_MS when none comes), so that they never delay the
  * paint of a step or a jump, nor take the X server's CPU from it. */
-static void stop_waiting(AdVideoView *self)
+static void start_idle(gpointer data)
 {
-  /* (a disposed clock, the window gone, has dropped its handlers already) */
-  if (self->upload_paint_id &&
-      g_signal_handler_is_connected(self->upload_clock, self->upload_paint_id))
-    g_signal_handler_disconnect(self->upload_clock, self->upload_paint_id);
-  self->upload_paint_id = 0;
-  g_clear_object(&self->upload_clock);
-  if (self->upload_wait_id)
-    g_source_remove(self->upload_wait_id);
-  self->upload_wait_id = 0;
-}
-
-static void start_idle(AdVideoView *self)
-{
-  stop_waiting(self);
+  AdVideoView *self = data;
   if (!self->upload_id)
     self->upload_id = g_idle_add_full(G_PRIORITY_LOW, upload_idle, self, NULL);
 }
 
-static void on_after_paint(GdkFrameClock *clock, gpointer data)
-{
-  start_idle(data);
-}
-
-static gboolean on_wait(gpointer data)
-{
-  AdVideoView *self = data;
-  self->upload_wait_id = 0;
-  start_idle(self);
-  return G_SOURCE_REMOVE;
-}
-
 void ad_video_view_upload_later(AdVideoView *self)
 {
-  if (self->upload_id || self->upload_failed || self->upload_wait_id)
+  if (self->upload_id || self->upload_failed || ad_paint_wait_pending(&self->upload_wait))
     return;
-  GdkFrameClock *clock = gtk_widget_get_frame_clock(GTK_WIDGET(self));
-  if (!clock || !gtk_widget_get_mapped(GTK_WIDGET(self)))
-    return; /* not on the screen: nothing to paint from */
-  self->upload_clock = g_object_ref(clock);
-  self->upload_paint_id =
-      g_signal_connect(clock, "after-paint", G_CALLBACK(on_after_paint), self);
-  self->upload_wait_id = g_timeout_add(UPLOAD_WAIT_MS, on_wait, self);
+  /* (not on the screen: nothing to paint from, so no wait starts) */
+  ad_paint_wait_start(&self->upload_wait, GTK_WIDGET(self), UPLOAD_WAIT_MS, start_idle, self);
 }
 
 void ad_video_view_upload_stop(AdVideoView *self)
 {
-  stop_waiting(self);
+  ad_paint_wait_stop(&self->upload_wait);
   if (self->upload_id)
     g_source_remove(self->upload_id);
   self->upload_id = 0;

@@ -295,6 +295,7 @@ static void ad_video_view_dispose(GObject *object)
     self->rescale_id = 0;
   }
   ad_video_view_upload_stop(self);
+  ad_paint_wait_stop(&self->jump_wait);
   g_clear_pointer(&self->source, ad_frame_source_unref);
   g_clear_pointer(&self->frame, cairo_surface_destroy);
   g_clear_pointer(&self->scaled, cairo_surface_destroy);
