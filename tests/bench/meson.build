@@ -154,6 +154,14 @@ bench_targets += executable('bench-unc-linear', 'bench_unc_linear.c',
 bench_targets += executable('bench-unc-cause', 'bench_unc_cause.c',
   include_directories: [test_inc, include_directories('../core/uncertainty', '../../core/src/uncertainty')], dependencies: core_dep,
   build_by_default: false)
+# uncertainty (issue 16): the markers' true bias against the smoothing's and the RTS bias term
+bench_targets += executable('bench-unc-bias', 'bench_unc_bias.c',
+  include_directories: [test_inc, include_directories('../core/uncertainty', '../../core/src/uncertainty')], dependencies: core_dep,
+  build_by_default: false)
+# uncertainty (issue 16): the static trial's part, step by step, samples against realisations
+bench_targets += executable('bench-unc-static', 'bench_unc_static.c',
+  include_directories: [test_inc, include_directories('../core/uncertainty', '../../core/src/uncertainty')], dependencies: core_dep,
+  build_by_default: false)
 
 if bench_targets.length() > 0
   alias_target('benchmarks', bench_targets)

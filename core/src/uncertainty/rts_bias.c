@@ -26,7 +26,7 @@
  * z = Sy + e (the band's own noise draws, marker noise only) as the spread
  * of the same d(z) (with Sz the model's markers at z's own pose), pooled
  * over ±RTS_BIAS_NOISE_HALF frames (as bias_noise.c). The bias term is
- * d² pooled over ±AD_UNC_RTS_HALF frames less that variance, at least 0,
+ * d² pooled over ±AD_UNC_RTS_HALF_S seconds less that variance, at least 0,
  * added to the band's variance in quadrature (monte_carlo.c), beside the
  * bootstrap's own term (λ = 1: no second level; without the bootstrap's
  * term the lift covered 2–5 points less). Cost: 1 + 2 × AD_UNC_RTS_DRAWS analyses per run.
@@ -34,8 +34,9 @@
  * samples; README "Uncertainty"): lift at 1 mm 84.7–96.0 % → 91.3–97.1 %
  * of frames inside (T10y1's band SD 0.023 → 0.030 N·m against an RMS
  * error of 0.028), reach 87.0–92.7 → 90.7–94.3 %; the random motions'
- * bands 0–19 % wider (median 9 %). At 3 mm the lift and the reaches still
- * under-cover (down to 86.9 %; 85.4 % with c = 0.15 there too).
+ * bands 0–19 % wider (median 9 %). At 3 mm the lift and the reaches
+ * under-cover on the test's 16 realisations (down to 86.6 %) but not over
+ * 64 (90.9 % worst since d² is pooled over ±0.75 s; 88.0 % with ±10 frames).
  *
  * Pipeline position: helper of the uncertainty stage (monte_carlo.c).
  */
@@ -84,8 +85,9 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
   const double c = proto->sigma > AD_UNC_RTS_LEFT_M / AD_UNC_RTS_SHRINK
                        ? AD_UNC_RTS_LEFT_M / proto->sigma
                        : AD_UNC_RTS_SHRINK;
-  const int m = AD_UNC_RTS_DRAWS, half = AD_UNC_RTS_HALF;
   const AdTrc *ref = proto->dy;
+  const int m = AD_UNC_RTS_DRAWS;
+  const int half = ref->rate_hz > 0.0 ? (int)lround(AD_UNC_RTS_HALF_S * ref->rate_hz) : 45;
   size_t n = ref->n_frames;
   AdTrc *st = ad_unc_trc_clone(proto->st), *dy = ad_unc_trc_clone(ref);
   AdTrc *mbz = ad_unc_trc_clone(ref), *work = ad_unc_trc_clone(ref);

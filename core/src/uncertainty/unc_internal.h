@@ -202,12 +202,20 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
  * README "Uncertainty"). */
 #define AD_UNC_RTS_LEFT_M 0.15e-3
 #define AD_UNC_RTS_DRAWS 8
-#define AD_UNC_RTS_HALF 10
+/* ... and its square pooled over ±0.75 s (45 frames at 60 Hz; was ±10
+ * frames): the term is right on average but scatters between noise
+ * realisations as much as it is large (lift at 3 mm, T10y1: 0.074 ± 0.049
+ * against a true smoothing bias of 0.052 N·m, bench-unc-bias), and
+ * the wider pooling takes some of that scatter out (± 0.041). Over 64
+ * realisations the lift, reach and sideways reach at 3 mm then cover
+ * 91.2, 90.9 and 91.0 % worst (before 89.0, 90.3, 88.0; README
+ * "Uncertainty"; ±0.5 s and ±1 s measured too). */
+#define AD_UNC_RTS_HALF_S 0.75
 
 /* b2 (nf × NS): the RTS kinematics' smoothing-bias term (rts_bias.c): the
  * squared difference of a less-smoothed analysis of the data (its markers
  * drawn towards base, the model's markers at the nominal pose) and the
- * nominal, pooled over ±AD_UNC_RTS_HALF frames, less the variance the
+ * nominal, pooled over ±AD_UNC_RTS_HALF_S, less the variance the
  * marker noise puts into it (AD_UNC_RTS_DRAWS draws about base), at least
  * 0; 0 everywhere when the analysis or all but one draw fail. AD_ERR_NOMEM
  * only. */

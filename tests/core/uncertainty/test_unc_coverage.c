@@ -198,9 +198,11 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
  * movement starts or stops, which its bootstrap does not show; the bias
  * term of a less-smoothed analysis (rts_bias.c) does: before it the lift
  * covered 84.7–96.0 % and the reach 87.0–92.7 % (both fail here). At 3 mm
- * the lift, the reach and the sideways reach still under-cover (down to
- * 86.9 %, README "Uncertainty"), as do the sideways reach's T10z1 at 1 mm
- * (88.0 %): not on the list. Each path's list costs about the same CPU (an
+ * the lift, the reach and the sideways reach under-cover on the first 16
+ * realisations (down to 86.6 %; over 64, ARMDYN_UNC_COVERAGE_REPS=64, they
+ * are within 90–98 %: 90.9 % worst, about 23 s CPU each; README
+ * "Uncertainty"), and the sideways reach's T10z1 at 1 mm (88.9 %; 89.3 %
+ * over 64): not on the list. Each path's list costs about the same CPU (an
  * RTS analysis costs about twice a consistent one, and its bias term 17
  * analyses more per run: 3 conditions instead of the 4 random ones before). */
 typedef struct {
@@ -233,12 +235,19 @@ static void test_coverage_matrix(void)
   if (only && !*only)
     only = NULL; /* set but empty: the whole list */
   static const double sig[2] = {1e-3, 3e-3};
+  /* ARMDYN_UNC_COVERAGE_REPS=n: n realisations per condition of ONLY
+   * instead of 16 (the bars hold over more realisations too: with 64 the
+   * RTS lift, reach and sideways reach at 3 mm are within 90-98 %, and
+   * with the RTS bias term pooled over ±10 frames, as before 2026-12-18,
+   * the lift at 3 mm fails: T10y1 89.0 %; README "Uncertainty"). */
+  const char *reps = getenv("ARMDYN_UNC_COVERAGE_REPS");
+  int n_rep = reps && atoi(reps) >= 2 && atoi(reps) <= 1000 ? atoi(reps) : 16;
   for (int m = 0; only && m < 5; m++) {
     static const int motions[5] = {0, 1, 2, 7, 11};
     const char *comma = strchr(only, ',');
     for (int k = 0; k < 2; k++)
       if (atoi(only) == motions[m] && (!comma || fabs(atof(comma + 1) - sig[k] * 1e3) < 1e-9))
-        run_case(motion_name(motions[m]), motions[m], sig[k], 16, 60);
+        run_case(motion_name(motions[m]), motions[m], sig[k], n_rep, 60);
   }
   for (size_t c = 0; !only && c < n_cond; c++)
     run_case(motion_name(cond[c].motion), cond[c].motion, cond[c].sigma_m, 16, 60);
