@@ -42,12 +42,10 @@ static void clean_bias(const char *label, int motion, double sigma_m, int n_rep)
   double *rq2 = calloc(nn + 1, sizeof(double));
   int *rn = calloc(nn + 1, sizeof(int));
   for (int rep = 0; es && e2 && cs && cn && rs && rq && rq2 && rn && rep < n_rep; rep++) {
-    AdRng rng, rng0;
-    ad_rng_seed(&rng, 1000u + (unsigned)motion * 97u + (unsigned)(sigma_m * 1e4) * 13u +
-                          (unsigned)rep);
+    AdRng rng0;
     ad_rng_seed(&rng0, 1u);
-    AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
-    AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
+    AdTrc *st, *dy;
+    unc_realisation(&st, &dy, t, motion, sigma_m, rep);
     AdTrc *st0 = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng0, 60.0);
     AdTrc *x = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, 0.0, &rng0, 60.0);
     AdAnalysisOptions o = unc_analysis_options();
@@ -145,14 +143,8 @@ int main(void)
   const char *e = getenv("ARMDYN_UNC_BIAS_REPS");
   if (e && atoi(e) > 1)
     n_rep = atoi(e);
-  const char *only = getenv("ARMDYN_UNC_BIAS_ONLY"), *sg = getenv("ARMDYN_UNC_BIAS_SIGMA");
-  static const double sig[2] = {1e-3, 3e-3};
-  static const char *const names[4] = {"lift", "reach", "random 7", "random 11"};
-  static const int motions[4] = {0, 1, 7, 11};
   printf("%d realisations per condition\n", n_rep);
-  for (int m = 0; m < 4; m++)
-    for (int k = 0; k < 2; k++)
-      if ((!only || atoi(only) == motions[m]) && (!sg || fabs(atof(sg) * 1e-3 - sig[k]) < 1e-6))
-        clean_bias(names[m], motions[m], sig[k], n_rep);
+  unc_each_condition(getenv("ARMDYN_UNC_BIAS_ONLY"), getenv("ARMDYN_UNC_BIAS_SIGMA"), n_rep,
+                     clean_bias);
   return ad_test_finish();
 }

@@ -114,12 +114,10 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep)
   }
   double *mtorque = malloc(sizeof(double) * (t->n_frames * AD_NTORQUE + 1));
   for (int rep = 0; esum && ecnt && mtorque && rep < n_rep; rep++) {
-    AdRng rng, rng0;
-    ad_rng_seed(&rng, 1000u + (unsigned)motion * 97u + (unsigned)(sigma_m * 1e4) * 13u +
-                          (unsigned)rep);
+    AdRng rng0;
     ad_rng_seed(&rng0, 1u);
-    AdTrc *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
-    AdTrc *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
+    AdTrc *st, *dy;
+    unc_realisation(&st, &dy, t, motion, sigma_m, rep);
     AdTrc *st0 = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, 0.0, &rng0, 60.0);
     AdAnalysisOptions o = unc_analysis_options();
     AdAnalysis *a = NULL, *am = NULL;
@@ -328,6 +326,12 @@ static void pronation_choice(int motion, double sigma_m, int n_rep, int n_draw)
   ad_vlab_trial_free(t);
 }
 
+static void pronation_case(const char *label, int motion, double sigma_m, int n_rep)
+{
+  (void)label;
+  pronation_choice(motion, sigma_m, n_rep, 8);
+}
+
 int main(void)
 {
   int n_rep = 16;
@@ -336,19 +340,9 @@ int main(void)
     n_rep = atoi(e);
   if (getenv("ARMDYN_UNC_CAUSE_LINEAR"))
     method = AD_UNC_METHOD_LINEAR;
-  const char *only = getenv("ARMDYN_UNC_CAUSE_ONLY"), *sg = getenv("ARMDYN_UNC_CAUSE_SIGMA");
-  static const double sig[2] = {1e-3, 3e-3};
-  static const char *const names[4] = {"lift", "reach", "random 7", "random 11"};
-  static const int motions[4] = {0, 1, 7, 11};
   printf("method: %s, %d realisations per condition\n",
          method == AD_UNC_METHOD_LINEAR ? "first order" : "Monte Carlo (60 samples)", n_rep);
-  for (int m = 0; m < 4; m++)
-    for (int k = 0; k < 2; k++)
-      if ((!only || atoi(only) == motions[m]) && (!sg || fabs(atof(sg) * 1e-3 - sig[k]) < 1e-6)) {
-        if (getenv("ARMDYN_UNC_CAUSE_PRONATION"))
-          pronation_choice(motions[m], sig[k], n_rep, 8);
-        else
-          run_case(names[m], motions[m], sig[k], n_rep);
-      }
+  unc_each_condition(getenv("ARMDYN_UNC_CAUSE_ONLY"), getenv("ARMDYN_UNC_CAUSE_SIGMA"), n_rep,
+                     getenv("ARMDYN_UNC_CAUSE_PRONATION") ? pronation_case : run_case);
   return ad_test_finish();
 }

@@ -134,6 +134,18 @@ static double pool_bias(const Pool *p)
   return p->nb > 0 ? sqrt(fmax(p->b2 / p->nb, 0.0)) : (double)NAN;
 }
 
+/* Into p[j] (j < stride), for each of n rows of acc: its variance and its
+ * mean's squared shift from ref (less the mean's own variance). */
+static void pool_accs(Pool *p, const Acc *acc, const double *ref, size_t n, int stride)
+{
+  for (size_t f = 0; f < n; f++)
+    for (int j = 0; j < stride; j++) {
+      const Acc *q = &acc[f * (size_t)stride + (size_t)j];
+      double mb = q->n ? q->s1 / q->n - ref[f * (size_t)stride + (size_t)j] : (double)NAN;
+      pool_add(&p[j], acc_var(q), q->n > 1 ? mb * mb - acc_var(q) / q->n : (double)NAN);
+    }
+}
+
 static void run(int motion, double sigma, int D, int K, int J, int M)
 {
   AdVlabSubject s;
@@ -240,18 +252,10 @@ static void run(int motion, double sigma, int D, int K, int J, int M)
         free(lvn.qw);
         /* samples: variance, and the mean shift from their base */
         static_scalars(x, &sk, &ref);
-        for (int i = 0; i < NSC; i++) {
-          double mb = bsc[i].n ? bsc[i].s1 / bsc[i].n - x[i] : (double)NAN;
-          pool_add(&ps_sc[i], acc_var(&bsc[i]), mb * mb - acc_var(&bsc[i]) / bsc[i].n);
-        }
+        pool_accs(ps_sc, bsc, x, 1, NSC);
         for (int j = 0; j < 7; j++)
           pool_add(&ps_fc[j], acc_var(&bfc[j]), NAN);
-        for (size_t f = 0; f < nf; f++)
-          for (int j = 0; j < NSER; j++) {
-            Acc *q = &as[f * NSER + (size_t)j];
-            double mb = q->n ? q->s1 / q->n - serb[f * NSER + (size_t)j] : (double)NAN;
-            pool_add(&ps_se[j], acc_var(q), q->n > 1 ? mb * mb - acc_var(q) / q->n : (double)NAN);
-          }
+        pool_accs(ps_se, as, serb, nf, NSER);
       }
       ad_analysis_free(a);
       ad_trc_free(st);
@@ -259,19 +263,11 @@ static void run(int motion, double sigma, int D, int K, int J, int M)
     /* truth: variance over the K, and the mean error from the exact trial */
     double x0[NSC];
     static_scalars(x0, &ref, &ref);
-    for (int i = 0; i < NSC; i++) {
-      double mb = asc[i].n ? asc[i].s1 / asc[i].n - x0[i] : (double)NAN;
-      pool_add(&pt_sc[i], acc_var(&asc[i]), mb * mb - acc_var(&asc[i]) / asc[i].n);
-    }
+    pool_accs(pt_sc, asc, x0, 1, NSC);
     for (int j = 0; j < 7; j++)
       pool_add(&pt_fc[j], acc_var(&afc[j]),
                afc[j].n ? pow(afc[j].s1 / afc[j].n - lv0.fc[j], 2) : (double)NAN);
-    for (size_t f = 0; f < nf; f++)
-      for (int j = 0; j < NSER; j++) {
-        Acc *q = &at[f * NSER + (size_t)j];
-        double mb = q->n ? q->s1 / q->n - ser0[f * NSER + (size_t)j] : (double)NAN;
-        pool_add(&pt_se[j], acc_var(q), q->n > 1 ? mb * mb - acc_var(q) / q->n : (double)NAN);
-      }
+    pool_accs(pt_se, at, ser0, nf, NSER);
     ad_analysis_free(a0);
     ad_trc_free(dy);
   }

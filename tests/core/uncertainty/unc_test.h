@@ -13,6 +13,7 @@
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,6 +45,36 @@ static inline AdVlabTrial *unc_trial_new(AdVlabSubject *s, int motion)
   AdVlabTrial *t = NULL;
   AD_CHECK_MSG(ad_vlab_trial_new(&t, s, &mo, 60.0, 360, 30, &err) == AD_OK, "%s", err.message);
   return t;
+}
+
+/* Realisation rep of t (motion m) at sigma_m per coordinate, as the
+ * coverage tests draw it: the static trial's 30 frames, then the dynamic
+ * trial's 360, from one stream seeded by the condition and rep. Both
+ * NULL-checked by the caller; freed with ad_trc_free. */
+static inline void unc_realisation(AdTrc **st, AdTrc **dy, const AdVlabTrial *t, int motion,
+                                   double sigma_m, int rep)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, 1000u + (unsigned)motion * 97u + (unsigned)(sigma_m * 1e4) * 13u +
+                        (unsigned)rep);
+  *st = ml_trc_3d(t->static_markers, 30, AD_MK_N_ROLES, 0, sigma_m, &rng, 60.0);
+  *dy = ml_trc_3d(t->markers, 360, 9, AD_MK_DYNAMIC, sigma_m, &rng, 60.0);
+}
+
+/* The benches' conditions: run(label, motion, σ, n_rep) on lift, reach,
+ * random 7 and random 11 at 1 and 3 mm, or on the motion only ("m") and
+ * the noise level sigma_mm ("mm") names (NULL: all). */
+static inline void unc_each_condition(const char *only, const char *sigma_mm, int n_rep,
+                                      void (*run)(const char *, int, double, int))
+{
+  static const double sig[2] = {1e-3, 3e-3};
+  static const char *const names[4] = {"lift", "reach", "random 7", "random 11"};
+  static const int motions[4] = {0, 1, 7, 11};
+  for (int m = 0; m < 4; m++)
+    for (int k = 0; k < 2; k++)
+      if ((!only || atoi(only) == motions[m]) &&
+          (!sigma_mm || fabs(atof(sigma_mm) * 1e-3 - sig[k]) < 1e-6))
+        run(names[m], motions[m], sig[k], n_rep);
 }
 
 /* The kinematics path the tests and benches run: the analysis' default,
