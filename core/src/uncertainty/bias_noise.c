@@ -107,7 +107,7 @@ void ad_unc_pooled_var(double *nv, double *tmp, const double *s1, const double *
           acc += tmp[g * NS + (size_t)k];
           used++;
         }
-      nv[f * NS + (size_t)k] = used > 0 ? acc / used : 0.0;
+      nv[f * NS + (size_t)k] = used > 0 ? acc / used : (double)NAN;
     }
 }
 
@@ -146,8 +146,12 @@ AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cu
       }
   }
   /* Per frame: the draws' variance; pooled over the window. */
-  if (status == AD_OK)
+  if (status == AD_OK) {
     ad_unc_pooled_var(nv, d, s1, s2, cnt, nf, AD_UNC_NOISE_HALF);
+    for (size_t i = 0; i < nf * NS; i++)
+      if (!isfinite(nv[i]))
+        nv[i] = 0.0; /* no draw near the frame: no noise taken off there */
+  }
   ad_unc_2d_work_free(w2);
   ad_trc_free(st);
   ad_trc_free(dy);

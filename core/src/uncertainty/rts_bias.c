@@ -146,7 +146,9 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
           used++;
         }
       }
-      if (used > 0)
+      /* (none where no draw near the frame could be analysed: the noise
+       * in d² is not known there, and d² alone would be 1/c² × it) */
+      if (used > 0 && isfinite(s1[f * NS + (size_t)k]))
         b2[f * NS + (size_t)k] = fmax(acc / used - s1[f * NS + (size_t)k], 0.0);
     }
   ad_unc_2d_work_free(w2);

@@ -152,7 +152,7 @@ AdStatus ad_unc_bias_noise(double *nv, const AdUncBlock *proto, const double *cu
 int ad_unc_noise_draw(AdTrc *st, AdTrc *dy, AdUnc2DWork *w2, const AdUncBlock *proto,
                       const AdTrc *base, uint64_t stream);
 /* nv (nf × NS) = the draws' variance per frame and series (sums s1, s2 of
- * cnt draws; NaN below 2) averaged over ±half frames (0 where none); tmp:
+ * cnt draws; NaN below 2) averaged over ±half frames (NaN where none); tmp:
  * nf × NS scratch. */
 void ad_unc_pooled_var(double *nv, double *tmp, const double *s1, const double *s2, const int *cnt,
                        size_t nf, int half);
