@@ -76,3 +76,12 @@ test('core-motion-rts_local_noise',
     include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
+
+# issue 9: the rts kinematics' per-frame fits (private header) against a
+# full Gauss–Newton fit done in the test (1 and 3 mm, 2 cm clusters, markers
+# missing, a fast reach; about 0.01 s).
+test('core-motion-rts_measure',
+  executable('test-core-motion-rts_measure', 'test_rts_measure.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
