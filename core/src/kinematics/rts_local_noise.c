@@ -138,7 +138,8 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
       double S = P[0][0][g] + r[g];
       inv[g] = S > 0.0 ? 1.0 / S : 0.0;
       nu[g] = zz[g] - x[0][g];
-      sf->e[g] = nu[g] * inv[g];
+      sf->e[g] = inv[g] != 0.0 ? nu[g] * inv[g] : 0.0; /* S ≤ 0 (or NaN): no update, even
+                                                          for a NaN innovation */
     }
     RTS_UNROLL
     for (int a = 0; a < B; a++)
