@@ -34,7 +34,7 @@
 
 /* One backward step at frame f (step 4 above): λ becomes λ̃ (kept in
  * st->lt), then λ ← Fᵀ λ̃. */
-static void backward_frame(double lam[N], FrameStore *st, double F[B][B])
+static void backward_frame(double lam[N], FrameStore *st, const RtsTaylorModel *tm)
 {
   if (st->upd) {
     double u[Z];
@@ -58,7 +58,7 @@ static void backward_frame(double lam[N], FrameStore *st, double F[B][B])
     for (int a = 0; a < B; a++) {
       double s = 0.0;
       for (int k = 0; k <= a; k++)
-        s += F[k][a] * lam[j * B + k];
+        s += tm->F[k][a] * lam[j * B + k];
       g[j * B + a] = s;
     }
   memcpy(lam, g, sizeof g);
@@ -81,8 +81,8 @@ static void smoothed_at_anchor(double xh[N], const Anchor *an, const double lt[N
 }
 
 /* x̂ of the next frame from this one's: F x̂ + Q λ̃ (Q = q_j Q1 per coordinate). */
-static void smoothed_next(double xh[N], const double lt[N], const double q[Z], double F[B][B],
-                          double q1[B][B])
+static void smoothed_next(double xh[N], const double lt[N], const double q[Z],
+                          const RtsTaylorModel *tm)
 {
   for (int j = 0; j < Z; j++) {
     double *x = xh + j * B;
@@ -90,9 +90,9 @@ static void smoothed_next(double xh[N], const double lt[N], const double q[Z], d
     for (int a = 0; a < B; a++) {
       double v = x[a], u = 0.0;
       for (int k = a + 1; k < B; k++)
-        v += F[a][k] * x[k];
+        v += tm->F[a][k] * x[k];
       for (int c = 0; c < B; c++)
-        u += q1[a][c] * l[c];
+        u += tm->q1[a][c] * l[c];
       x[a] = v + q[j] * u;
     }
   }
@@ -119,13 +119,9 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
                          size_t seg_frames)
 {
   double qb[Z];
-  double F[B][B], q1[B][B], ssc[Z * Z];
-  rts_model(F, q1); /* in Taylor units (rts_filter.h): D F D⁻¹, D Q1 D */
-  for (int a = 0; a < B; a++)
-    for (int k = 0; k < B; k++) {
-      F[a][k] *= rts_fact(k) / rts_fact(a);
-      q1[a][k] /= rts_fact(a) * rts_fact(k);
-    }
+  double ssc[Z * Z];
+  RtsTaylorModel tm; /* in Taylor units (rts_filter.h) */
+  rts_taylor_model(&tm);
   for (int i = 0; i < Z; i++)
     for (int c = 0; c < Z; c++)
       ssc[i * Z + c] = sqrt(sc[i] * sc[c]);
@@ -159,7 +155,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
         if (i == 0)
           cp[nseg > 1 ? f / seg : 0] = fs;
         Anchor *af = !fs.started && z[f].have ? an + nan : i % RTS_ANCHOR ? NULL : an + i / RTS_ANCHOR;
-        if (rts_filter_frame(&fs, fst + i, af, z + f, frame_q(qb, q, qw, f), ssc, F, q1)) {
+        if (rts_filter_frame(&fs, fst + i, af, z + f, frame_q(qb, q, qw, f), ssc, &tm)) {
           *first = *first < n ? *first : f;
           *last = f;
         }
@@ -176,12 +172,12 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
           Anchor *af = !fs.started && z[f].have ? an + nan
                        : i % RTS_ANCHOR                ? NULL
                                                        : an + i / RTS_ANCHOR;
-          rts_filter_frame(&fs, fst + i, af, z + f, frame_q(qb, q, qw, f), ssc, F, q1);
+          rts_filter_frame(&fs, fst + i, af, z + f, frame_q(qb, q, qw, f), ssc, &tm);
         }
       }
       size_t lo = a > *first ? a : *first, hi = b <= *last ? b : *last + 1;
       for (size_t f = hi; f-- > lo;)
-        backward_frame(lam, fst + (f - a), F);
+        backward_frame(lam, fst + (f - a), &tm);
       for (size_t f = lo; f < hi; f++) {
         size_t i = f - a;
         if (f == *first)
@@ -189,7 +185,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
         else if (i % RTS_ANCHOR == 0)
           smoothed_at_anchor(xh, an + i / RTS_ANCHOR, fst[i].lt);
         else
-          smoothed_next(xh, fst[i].lt, frame_q(qb, q, qw, f), F, q1);
+          smoothed_next(xh, fst[i].lt, frame_q(qb, q, qw, f), &tm);
         double *out = xs + f * N;
         for (int j = 0; j < Z; j++)
           for (int d = 0; d < B; d++)

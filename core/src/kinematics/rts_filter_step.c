@@ -4,9 +4,10 @@
  *
  * Pipeline position: rts_smoother.c step 3, inside rts_filter.c.
  *
- * State (35): per coordinate j its RTS_B scaled derivatives, stored
- * coordinate by coordinate (index j·RTS_B + a), so that F acts on 5 × 5
- * blocks of P and the measurement rows of P are rows j·RTS_B.
+ * State (35): per coordinate j its RTS_B Taylor coefficients over one
+ * frame interval (rts_filter.h), stored coordinate by coordinate (index
+ * j·RTS_B + a), so that F acts on 5 × 5 blocks of P and the measurement
+ * rows of P are rows j·RTS_B.
  *   prediction  x⁻ = F x,  P⁻ = F P Fᵀ + Q  (Särkkä 2013, Th. 4.2)
  *   update      S = H P⁻ Hᵀ + R = L Lᵀ (Cholesky),  W = L⁻¹ H P⁻,
  *               e = L⁻¹ (z − H x⁻),  x = x⁻ + Wᵀ e,  P = P⁻ − Wᵀ W
@@ -87,15 +88,17 @@ static inline void f_rows(double *pb, int c0, int c1)
  *  3. F T on the rows of each block l, the columns up to its diagonal in
  *     block l: entry (l B + c, r) is then A's row r times Fᵀ's column c, which
  *     is rts_fmf's entry (r, l B + c);
- *  4. Q added, and the lower triangle mirrored. */
-static void predict(FilterState *fs, double F[B][B], double q1[B][B], const double q[Z])
+ *  4. Q added, and the lower triangle mirrored.
+ * tm: rts_taylor_model's, the one model of x and P (x⁻ with its F's
+ * entries, P⁻ with f_rows, which applies the same matrix). */
+static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z])
 {
   double *x = fs->x, *P = fs->P;
   for (int j = 0; j < Z; j++)
     for (int a = 0; a < B; a++) {
       double v = x[j * B + a];
       for (int k = a + 1; k < B; k++)
-        v += F[a][k] * x[j * B + k];
+        v += tm->F[a][k] * x[j * B + k];
       x[j * B + a] = v;
     }
   for (int j = 0; j < Z; j++) /* 1 */
@@ -106,7 +109,7 @@ static void predict(FilterState *fs, double F[B][B], double q1[B][B], const doub
     f_rows(pl, 0, l * B + B - 1); /* rows a < B − 1 need columns ≤ l B + a */
     for (int c = 0; c < B; c++) /* 4 */
       for (int a = 0; a <= c; a++)
-        pl[c * NS + l * B + a] += q[l] * q1[a][c];
+        pl[c * NS + l * B + a] += q[l] * tm->q1[a][c];
   }
   transpose_half(P, 0);
 }
@@ -168,14 +171,13 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
 }
 
 int rts_filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas *zf,
-                     const double q[Z], const double ssc[Z * Z], double F[B][B],
-                     double q1[B][B])
+                     const double q[Z], const double ssc[Z * Z], const RtsTaylorModel *tm)
 {
   double R[Z * Z];
   int start = 0;
   st->upd = 0;
   if (fs->started)
-    predict(fs, F, q1, q);
+    predict(fs, tm, q);
   if (zf->have) {
     for (int i = 0; i < Z; i++)
       for (int c = 0; c < Z; c++)
@@ -188,7 +190,7 @@ int rts_filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas 
         for (int c = 0; c < Z; c++)
           fs->P[i * B * NS + c * B] = R[i * Z + c];
         for (int a = 1; a < B; a++) /* RTS_P0_RATE in Taylor units */
-          fs->P[(i * B + a) * NS + i * B + a] = RTS_P0_RATE / (rts_fact(a) * rts_fact(a));
+          fs->P[(i * B + a) * NS + i * B + a] = tm->p0[a];
       }
       fs->started = start = 1;
     }
