@@ -72,21 +72,31 @@ static int learnt(const AdTracker *t, size_t i, int a, double *mean, double *tol
   return 1;
 }
 
-int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean, double *tol)
+/* Which of marker i's mates j is (its slot), -1 when none. */
+static int mate_slot(const AdTracker *t, size_t i, size_t j)
 {
   for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++)
     if (t->mate[i * AD_TRK_MAX_ANCHORS + a] == (int)j)
-      return learnt(t, i, a, mean, tol);
-  return 0;
+      return a;
+  return -1;
 }
 
-static void add_sample(AdTracker *t, size_t i, size_t j, double d)
+int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean, double *tol)
 {
-  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++)
-    if (t->mate[i * AD_TRK_MAX_ANCHORS + a] == (int)j) {
-      double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
-      st[0] += 1.0, st[1] += d, st[2] += d * d;
-    }
+  int a = mate_slot(t, i, j);
+  return a >= 0 && learnt(t, i, a, mean, tol);
+}
+
+/* One sample of the distance between i and its mate j; 0 when j is not
+ * among i's mates (a cluster larger than AD_TRK_MAX_ANCHORS + 1). */
+static int add_sample(AdTracker *t, size_t i, size_t j, double d)
+{
+  int a = mate_slot(t, i, j);
+  if (a < 0)
+    return 0;
+  double *st = &t->dist[(i * AD_TRK_MAX_ANCHORS + (size_t)a) * 3];
+  st[0] += 1.0, st[1] += d, st[2] += d * d;
+  return 1;
 }
 
 AdStatus ad_tracker_add_distance(AdTracker *t, size_t i, size_t j, double d_m, AdError *err)
@@ -99,8 +109,13 @@ AdStatus ad_tracker_add_distance(AdTracker *t, size_t i, size_t j, double d_m, A
     return ad_error_set(err, AD_ERR_BAD_INPUT, "Markers %zu and %zu are not cluster mates, or "
                                                "their distance %g m is not positive.",
                         i + 1, j + 1, d_m);
-  add_sample(t, i, j, d_m);
-  add_sample(t, j, i, d_m);
+  int used = add_sample(t, i, j, d_m);
+  used += add_sample(t, j, i, d_m);
+  if (!used)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "Markers %zu and %zu are in one cluster, but "
+                                               "neither is among the other's first %d mates: "
+                                               "their distance is not used.",
+                        i + 1, j + 1, AD_TRK_MAX_ANCHORS);
   return AD_OK;
 }
 

@@ -279,6 +279,15 @@ static void test_taught(void)
   AD_CHECK(ad_tracker_add_distance(t, 0, 1, NAN, &err) == AD_ERR_BAD_INPUT);
   AD_CHECK(ad_tracker_add_distance(t, 0, 1, -0.01, &err) == AD_ERR_BAD_INPUT);
   ad_tracker_free(t);
+  /* A cluster of 10: each marker leans on its first 8 mates, so markers 9
+   * and 10 (indices 8, 9) know nothing of each other — refused, not
+   * "stored"; markers 1 and 10 are (10 leans on 1). */
+  int big[10] = {0};
+  t = ad_tracker_new(10, &o);
+  AD_CHECK(ad_tracker_set_clusters(t, big, NULL) == AD_OK);
+  AD_CHECK(ad_tracker_add_distance(t, 8, 9, 0.05, &err) == AD_ERR_BAD_INPUT);
+  AD_CHECK(ad_tracker_add_distance(t, 0, 9, 0.05, &err) == AD_OK);
+  ad_tracker_free(t);
 }
 
 int main(void)
