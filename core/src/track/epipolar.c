@@ -56,7 +56,13 @@ AdStatus ad_epipolar_curve(double *uv, size_t max_points, size_t *n_points,
   return AD_OK;
 }
 
-int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v)
+double ad_stereo_denominator(const AdDltCamera *cam, AdVec3 X)
+{
+  const double *L = cam->L;
+  return L[8] * X.x + L[9] * X.y + L[10] * X.z + 1.0;
+}
+
+int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v, int front)
 {
   if (ad_dlt_camera_centre(cam, C) != AD_OK)
     return -1;
@@ -69,6 +75,16 @@ int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double
   double nn = sqrt(ad_v3_dot(n, n));
   if (!(nn > 0))
     return -1;
+  /* n = adj(M) (u, v, 1) for M = L's 3 × 3 part: its sign is Hartley and
+   * Zisserman's (2004, §6.2.3: depth ∝ sign(det M) w), front only for a
+   * right-handed lab frame seen with u right, v down. The denominator R
+   * is 0 at C and R(C + s n) = s (L9, L10, L11)·n, so the side of the
+   * camera's principal plane R = 0 that n points to is known; it is
+   * turned to the side where R has the sign `front` (that of points the
+   * camera saw). */
+  double w = L[8] * n.x + L[9] * n.y + L[10] * n.z;
+  if (front < 0 ? w > 0 : w < 0)
+    n = ad_v3_scale(n, -1.0);
   *d = ad_v3_scale(n, 1.0 / nn);
   return 0;
 }
@@ -77,7 +93,7 @@ int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDlt
                       AdVec3 X_guess, double uo, double vo)
 {
   AdVec3 C, d;
-  if (ad_stereo_ray(&C, &d, other, uo, vo) != 0)
+  if (ad_stereo_ray(&C, &d, other, uo, vo, 0) != 0) /* d's sign does not matter here */
     return -1;
   AdVec3 X = ad_v3_add(C, ad_v3_scale(d, ad_v3_dot(ad_v3_sub(X_guess, C), d)));
   return ad_dlt_project(self, X, u, v);

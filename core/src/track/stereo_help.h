@@ -13,8 +13,18 @@ int ad_stereo_predict(double *u, double *v, const AdDltCamera *self, const AdDlt
                       AdVec3 X_guess, double uo, double vo);
 
 /* Camera cam's ray through its observed pixel (u, v): centre C and unit
- * direction d (m, lab). Returns 0, or -1 when the camera has no centre. */
-int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v);
+ * direction d (m, lab), pointing into the scene: C + s d, s > 0, is in
+ * front of the camera where R (ad_stereo_denominator) has the sign
+ * `front` there, the sign it has at points the camera saw (> 0, < 0; 0:
+ * not known, taken > 0: R = 1 at the lab origin, which the calibration
+ * object usually defines). Any DLT: a left-handed lab frame, v up, a lab
+ * origin behind the camera. Returns 0, or -1 when the camera has no
+ * centre. */
+int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v, int front);
+
+/* The denominator R = L9 X + L10 Y + L11 Z + 1 of cam's projection at X
+ * (dlt.h): 0 on the camera's principal plane, one sign in front of it. */
+double ad_stereo_denominator(const AdDltCamera *cam, AdVec3 X);
 
 /* The point of line (corrected pixels of camera b, ad_dlt_epipolar_line)
  * nearest to b's observed pixel (u0, v0), as an observed pixel. Returns 0,

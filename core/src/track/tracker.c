@@ -287,7 +287,7 @@ AdStatus ad_tracker_set_stereo(AdTracker *t, const AdDltCamera *self, const AdDl
     return ad_error_set(err, st, st == AD_ERR_SINGULAR
                                      ? "A camera of the stereo pair has no projection centre."
                                      : "The two cameras share their projection centre.");
-  t->self = *self, t->other = *other, t->stereo = 1;
+  t->self = *self, t->other = *other, t->stereo = 1, t->other_front = 0;
   for (size_t i = 0; i < t->n; i++)
     t->m[i].n_X = 0;
   return AD_OK;

@@ -281,7 +281,8 @@ static void carry_segment(AdTracker *t, const AdImage8 *img, const AdTrackPoint 
         return;
       Carried *cr = &g.cr[g.n_cr];
       cr->i = j;
-      if (ad_stereo_ray(&cr->C, &cr->d, &t->other, other[j].u_px, other[j].v_px) != 0)
+      if (ad_stereo_ray(&cr->C, &cr->d, &t->other, other[j].u_px, other[j].v_px,
+                        t->other_front) != 0)
         return;
       g.n_cr++;
     }

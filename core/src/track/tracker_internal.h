@@ -101,6 +101,10 @@ struct AdTracker {
   long step;
   int stereo;
   AdDltCamera self, other;
+  int other_front;        /* the sign of the other camera's projection denominator in
+                             front of it (epipolar.c's ad_stereo_ray): votes of the points
+                             triangulated from both views (tracker_stereo_rigid.c),
+                             clamped to ±FRONT_VOTES; 0 until one is */
   double scale;           /* the frame's size against 640 × 480 (min_search_px / 6) */
   int clusters;           /* 1 when a marker has a cluster */
   double *hist;           /* n × AD_TRK_HIST × 2: clean positions by step (NaN: none) */

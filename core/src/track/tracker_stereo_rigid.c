@@ -38,6 +38,7 @@
 #include "tracker_internal.h"
 
 #define MIN_SAMPLES 10.0
+#define FRONT_VOTES 64 /* points: a few wrong ones cannot turn the other camera's rays */
 
 int ad_trk_stereo_mates(AdTracker *t)
 {
@@ -136,8 +137,13 @@ void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out)
     int nv = 0;
     AdVec3 X;
     if (ad_recon_point(&X, &res, &nv, cams, 2, uv, &ro) == AD_OK && nv >= 2 &&
-        ad_v3_isfinite(X) && res <= t->o.epipolar_tolerance_px)
+        ad_v3_isfinite(X) && res <= t->o.epipolar_tolerance_px) {
       t->m[i].X_now = X, t->m[i].X_ok = 1;
+      /* A point both cameras saw: in front of the other one. */
+      double r = ad_stereo_denominator(&t->other, X);
+      int vote = t->other_front + (r > 0) - (r < 0);
+      t->other_front = vote > FRONT_VOTES ? FRONT_VOTES : vote < -FRONT_VOTES ? -FRONT_VOTES : vote;
+    }
   }
   if (!t->mate)
     return;
@@ -221,7 +227,7 @@ int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, doubl
     q[nq++] = (Sphere){t->m[j].X_now, mean, tol};
   }
   AdVec3 C, d;
-  if (nq == 0 || ad_stereo_ray(&C, &d, &t->other, ouv[0], ouv[1]) != 0)
+  if (nq == 0 || ad_stereo_ray(&C, &d, &t->other, ouv[0], ouv[1], t->other_front) != 0)
     return 0;
   /* The places on the ray at the first mate's distance (or the nearest
    * point when the ray passes within its tolerance of that sphere). */

@@ -30,10 +30,12 @@
  * %), untaught it carries nothing (no distance is known yet).
  * And the whole triangle hidden in camera 1 for a stretch while camera 2
  * sees it, back while A and B are one blob (test_whole_segment), and the
- * same with B hidden in camera 2 too (two rays).
- * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 2 of 18 and 8 of
- * ≤ 74, 2.35 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, the 2 short ones and 4
- * hidden, 0.5 s. */
+ * same with B hidden in camera 2 too (two rays). And the short taught
+ * run and a two-ray run with the DLTs given in other lab frames
+ * (test_lab_frames).
+ * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 6 of 18 and 12 of
+ * ≤ 74, 1.9 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, 5 short ones and 7
+ * hidden, 0.55 s. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -116,11 +118,38 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
     }
 }
 
+/* The lab frame the cameras' DLTs are given in (test_lab_frames), the
+ * scene and its images unchanged: bit 0 x → −x (a left-handed frame),
+ * bit 1 the origin moved to (3, −3, 0) m, behind both cameras. */
+static int lab_frame;
+
+/* DLT c refitted (exactly) to lab_frame: X = S X' + O, S = diag(±1, 1, 1),
+ * so P' = P [S O; 0 1], scaled back to L12 = 1 (negative when O is
+ * behind the camera). */
+static void refit(AdDltCamera *c)
+{
+  double sx = lab_frame & 1 ? -1.0 : 1.0, O[3] = {lab_frame & 2 ? 3.0 : 0.0,
+                                                  lab_frame & 2 ? -3.0 : 0.0, 0.0};
+  double P[3][4] = {{c->L[0], c->L[1], c->L[2], c->L[3]},
+                    {c->L[4], c->L[5], c->L[6], c->L[7]},
+                    {c->L[8], c->L[9], c->L[10], 1.0}};
+  for (int r = 0; r < 3; r++) {
+    P[r][3] += P[r][0] * O[0] + P[r][1] * O[1] + P[r][2] * O[2];
+    P[r][0] *= sx;
+  }
+  double k = P[2][3];
+  for (int j = 0; j < 4; j++)
+    c->L[j] = P[0][j] / k, c->L[4 + j] = P[1][j] / k;
+  for (int j = 0; j < 3; j++)
+    c->L[8 + j] = P[2][j] / k;
+}
+
 typedef struct {
   int merged, merged_good; /* camera 1's A and B positions where their images meet */
   int back, back_good;     /* camera 1's positions of all three after a stretch hidden */
   int back_ac, back_ac_good; /* of those, A's and C's */
   int carried;
+  double carried_u, carried_v; /* px: the sums of the CARRIED positions */
   double worst_tracked, worst_carried; /* px */
 } Score;
 
@@ -145,6 +174,7 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
   const int cluster[NM] = {0, 0, 0};
   for (int k = 0; k < 2; k++) {
     AD_CHECK(ad_vlab_camera_dlt(&s.cam[k], &s.dlt[k]) == AD_OK);
+    refit(&s.dlt[k]);
     t[k] = ad_tracker_new(NM, &o);
     AD_CHECK(t[k] != NULL);
     AD_CHECK(ad_tracker_set_clusters(t[k], cluster, NULL) == AD_OK);
@@ -185,7 +215,8 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
         if (tracked)
           r.worst_tracked = fmax(r.worst_tracked, e);
         if (tracked && (p[k][b].flags & AD_TRACK_FLAG_CARRIED))
-          r.carried++, r.worst_carried = fmax(r.worst_carried, e);
+          r.carried++, r.worst_carried = fmax(r.worst_carried, e), r.carried_u += p[k][b].u_px,
+          r.carried_v += p[k][b].v_px;
         if (k == 0 && b < 2 && merged)
           r.merged++, r.merged_good += tracked && e <= 1.0;
         if (k == 0 && hide1 > hide0 && n >= hide1)
@@ -290,6 +321,44 @@ static void test_taught(void)
   ad_tracker_free(t);
 }
 
+/* The carry does not depend on the lab frame's handedness or origin
+ * (epipolar.c: the rays oriented by the side of each camera's principal
+ * plane its triangulated points lie on). The short taught run and the
+ * two-ray run (1.0°/frame, forwards), the DLTs refitted to a mirrored
+ * frame, an origin behind both cameras, and both: the same positions
+ * TRACKED and CARRIED as in the cube's frame (sums within 1e-6 px), and
+ * some carried. The taught run also re-acquires through the other
+ * camera's ray (tracker_stereo_rigid.c: 8 places). The old code's rays,
+ * oriented by sign(det M) (right for a right-handed frame only), carried
+ * nothing and placed nothing by the ray in the mirrored frames; the lab
+ * origin's side alone (no votes) carried nothing with the origin behind. */
+static void test_lab_frames(int quick)
+{
+  Score ref[2] = {{0}};
+  for (lab_frame = 0; lab_frame < 4; lab_frame++) {
+    if (quick && lab_frame == 2)
+      continue;
+    Score r[2] = {run_from(1.0, 0.0, 0, 38, 56, 1),
+                  run_hidden(1.0, 0.0, 0, 0, 52, 0, 14, 36, 2)};
+    for (int c = 0; c < 2; c++) {
+      if (lab_frame == 0)
+        ref[c] = r[c];
+      printf("lab frame%s%s, %s run: %d CARRIED (%d in the cube's frame), %d and %d merged and "
+             "back positions TRACKED within 1 px (%d and %d)\n",
+             lab_frame & 1 ? " mirrored" : "", lab_frame & 2 ? " origin behind" : "",
+             c ? "two-ray" : "taught", r[c].carried, ref[c].carried, r[c].merged_good,
+             r[c].back_good, ref[c].merged_good, ref[c].back_good);
+      AD_CHECK_MSG(r[c].carried > 0 && r[c].carried == ref[c].carried &&
+                       r[c].merged_good == ref[c].merged_good &&
+                       r[c].back_good == ref[c].back_good &&
+                       fabs(r[c].carried_u - ref[c].carried_u) <= 1e-6 &&
+                       fabs(r[c].carried_v - ref[c].carried_v) <= 1e-6,
+                   "lab frame %d, %s run", lab_frame, c ? "two-ray" : "taught");
+    }
+  }
+  lab_frame = 0;
+}
+
 int main(void)
 {
   int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
@@ -319,6 +388,7 @@ int main(void)
   test_taught();
   test_whole_segment(quick, 0);
   test_whole_segment(quick, 1);
+  test_lab_frames(quick);
   printf("%d runs: merged positions TRACKED within 1 px: worst %.0f %%; %d CARRIED, worst "
          "%.2f px; worst TRACKED %.2f px\n",
          runs, 100 * worst_share, carried, worst_carried, worst_tracked);
