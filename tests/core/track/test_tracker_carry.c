@@ -34,8 +34,8 @@
  * run and a two-ray run with the DLTs given in other lab frames
  * (test_lab_frames).
  * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 6 of 18 and 12 of
- * ≤ 74, 1.9 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, 5 short ones and 7
- * hidden, 0.55 s. */
+ * ≤ 74, 1.9 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, 4 short ones and 6
+ * hidden, 0.5 s. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -336,8 +336,8 @@ static void test_lab_frames(int quick)
 {
   Score ref[2] = {{0}};
   for (lab_frame = 0; lab_frame < 4; lab_frame++) {
-    if (quick && lab_frame == 2)
-      continue;
+    if (quick && (lab_frame == 1 || lab_frame == 2))
+      continue; /* both changes at once fail either old rule */
     Score r[2] = {run_from(1.0, 0.0, 0, 38, 56, 1),
                   run_hidden(1.0, 0.0, 0, 0, 52, 0, 14, 36, 2)};
     for (int c = 0; c < 2; c++) {
