@@ -6,7 +6,8 @@
  * insensitive), takes the mapping, and stores the trial: the stored markers
  * equal the file's, bit for bit, under the protocol's names; the Digitise
  * button of the imported trial is insensitive; the session's steps say
- * calibration not needed and static/dynamic done, so the window's Analyse
+ * calibration not needed and static/dynamic done (imported, not digitised),
+ * so the window's Analyse
  * is enabled; the analysis the Analyse job runs (ad_trial_analyse) stores
  * the torques ad_analysis_run gives on the same markers.
  * usage: test-trial-import ARMDYN_CLI
@@ -139,6 +140,12 @@ static void test_import(void)
                    steps[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_DONE &&
                    steps[AD_STEP_DYNAMIC_TRIALS].state == AD_STEP_STATE_DONE,
                "calibration: %s", steps[AD_STEP_CALIBRATION].reason);
+  /* Their reasons say the markers came from files, not "digitised" or
+   * "recorded" (nobody placed a point in a video). */
+  AD_CHECK_MSG(g_strcmp0(steps[AD_STEP_STATIC_TRIAL].reason, "3D markers imported") == 0,
+               "static trial: %s", steps[AD_STEP_STATIC_TRIAL].reason);
+  AD_CHECK_MSG(g_strcmp0(steps[AD_STEP_DYNAMIC_TRIALS].reason, "1 trial imported") == 0,
+               "dynamic trials: %s", steps[AD_STEP_DYNAMIC_TRIALS].reason);
   ad_step_status_clear(steps);
   /* What the Analyse job does for the trial. */
   AdAnalysisOptions o = ad_analyse_options_for(p);
@@ -159,6 +166,28 @@ static void test_import(void)
   for (size_t i = 0; t12 && a && i < t12->n_samples; i++)
     bad += a->valid[i] && t12->samples[i] != a->torque[i * AD_NTORQUE + 3];
   AD_CHECK_MSG(bad == 0, "%zu frames of T12y1 differ", bad);
+  /* A second dynamic trial, filmed and digitised in full (9 markers × 10
+   * frames in its one video): the step counts each kind. */
+  g_autoptr(AdCamera) cam = ad_camera_new();
+  cam->session_id = sid;
+  gint64 cam_id = ad_camera_add(db, cam, NULL);
+  g_autoptr(AdTrial) filmed = ad_trial_new();
+  filmed->session_id = sid;
+  filmed->kind = AD_TRIAL_DYNAMIC;
+  filmed->frame_rate_hz = 60.0;
+  filmed->frame_count = 10;
+  ad_trial_add_video(filmed, cam_id, "/videos/cam1.mp4", NULL, 0);
+  gint64 filmed_id = cam_id > 0 ? ad_trial_add(db, filmed, NULL) : 0;
+  AdPoint pts[9 * 10];
+  for (int k = 0; k < 9 * 10; k++)
+    pts[k] = (AdPoint){.marker_index = k / 10, .frame = k % 10, .u_px = 100.0 + k,
+                       .v_px = 100.0, .source = AD_POINT_MANUAL};
+  AD_CHECK(filmed_id > 0 && ad_points_set_many(db, filmed_id, cam_id, pts, 9 * 10, NULL));
+  AD_CHECK(ad_session_state_compute(db, sid, steps, NULL));
+  AD_CHECK_MSG(steps[AD_STEP_DYNAMIC_TRIALS].state == AD_STEP_STATE_DONE &&
+                   g_strcmp0(steps[AD_STEP_DYNAMIC_TRIALS].reason, "1 digitised, 1 imported") == 0,
+               "dynamic trials: %s", steps[AD_STEP_DYNAMIC_TRIALS].reason);
+  ad_step_status_clear(steps);
   ad_analysis_free(a);
   ad_trc_free(st_back);
   ad_trc_free(back);

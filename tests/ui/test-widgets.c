@@ -745,10 +745,10 @@ static void test_session_page(void)
    * at 89 % (under the 90 % bar) and then 90.2 %. */
   struct { int trial, markers, frames; const char *static_reason, *dyn_reason; } fills[] = {
       {0, 16, 300, "50 % of the positions digitised", "0 of 2 trials fully digitised"},
-      {0, 16, 600, "Recorded", "0 of 2 trials fully digitised"},
-      {1, 9, 600, "Recorded", "1 of 2 trials fully digitised"},
-      {2, 9, 534, "Recorded", "1 of 2 trials fully digitised"},
-      {2, 9, 541, "Recorded", "2 trials recorded"},
+      {0, 16, 600, "Digitised", "0 of 2 trials fully digitised"},
+      {1, 9, 600, "Digitised", "1 of 2 trials fully digitised"},
+      {2, 9, 534, "Digitised", "1 of 2 trials fully digitised"},
+      {2, 9, 541, "Digitised", "2 trials digitised"},
   };
   for (gsize k = 0; k < G_N_ELEMENTS(fills); k++) {
     g_autoptr(GArray) pts = g_array_new(FALSE, FALSE, sizeof(AdPoint));
@@ -763,7 +763,7 @@ static void test_session_page(void)
                                       (const AdPoint *)(void *)pts->data, pts->len, &error),
                    "%s", error ? error->message : "");
     AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
-    gboolean full = g_str_has_prefix(fills[k].static_reason, "Recorded");
+    gboolean full = g_str_has_prefix(fills[k].static_reason, "Digitised");
     AD_CHECK_MSG(st[AD_STEP_STATIC_TRIAL].state ==
                          (full ? AD_STEP_STATE_DONE : AD_STEP_STATE_ATTENTION) &&
                      g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, fills[k].static_reason) == 0,
@@ -796,7 +796,7 @@ static void test_session_page(void)
   AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
   AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_DONE);
   AD_CHECK(st[AD_STEP_DYNAMIC_TRIALS].state == AD_STEP_STATE_DONE);
-  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, "2 trials recorded") == 0, "%s",
+  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, "2 trials digitised") == 0, "%s",
                st[AD_STEP_DYNAMIC_TRIALS].reason);
   AD_CHECK(st[AD_STEP_ANALYSIS].state == AD_STEP_STATE_TODO);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_ANALYSIS].reason, "1 of 2 trials analysed") == 0, "%s",

@@ -9,7 +9,9 @@
  * analysis is ready only then; while less than AD_DIGITISED_ENOUGH of its
  * markers' positions (markers × frames × cameras) hold a point, the step
  * needs attention and says how much is done (one click made it "done").
- * A later step that waits for an earlier one says so.
+ * A later step that waits for an earlier one says so. The words keep the
+ * stages apart: recorded (videos chosen), digitised (points stored),
+ * imported (3D markers from a file), analysed.
  */
 #include "config.h"
 
@@ -152,6 +154,7 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
   }
   guint n_static = 0, n_dynamic = 0, n_analysed = 0;
   guint static_digitised = 0, dynamic_digitised = 0; /* trials with points */
+  guint static_imported = 0, dynamic_imported = 0;   /* of those, 3D markers from a file */
   double static_share = 1.0, dynamic_share = 1.0;     /* the least digitised one's */
   guint dynamic_partial = 0;                          /* started, under the bar */
   for (guint i = 0; i < trials->len; i++) {
@@ -162,18 +165,26 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
       return FALSE;
     }
     /* A trial without videos (markers from a file) has nothing to digitise. */
-    if (!t->videos || t->videos->len == 0)
+    gboolean from_file = FALSE;
+    if (!t->videos || t->videos->len == 0) {
       n_points = MAX(n_points, 1);
+      if (!ad_trial_has_markers(db, t->id, &from_file, error)) {
+        ad_step_status_clear(st);
+        return FALSE;
+      }
+    }
     double share = n_points > 0 ? digitised_share(db, t, n_points) : 0.0;
     if (t->kind == AD_TRIAL_STATIC) {
       n_static++;
       static_digitised += n_points > 0;
+      static_imported += from_file;
       if (n_points > 0)
         static_share = MIN(static_share, share);
       continue;
     }
     n_dynamic++;
     dynamic_digitised += n_points > 0;
+    dynamic_imported += from_file;
     if (n_points > 0 && share < AD_DIGITISED_ENOUGH) {
       dynamic_partial++;
       dynamic_share = MIN(dynamic_share, share);
@@ -194,8 +205,12 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
 
   if (static_digitised > 0 && static_share < AD_DIGITISED_ENOUGH)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_ATTENTION, share_text(static_share));
+  else if (static_digitised > 0 && static_imported == static_digitised)
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("3D markers imported")));
   else if (static_digitised > 0)
-    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("Recorded")));
+    /* Translators: the static trial's markers are placed in its videos
+     * ("recorded" would only mean that its videos were chosen). */
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("Digitised")));
   else if (n_static > 0)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_TODO, g_strdup(_("Videos only: digitise it")));
   else
@@ -214,10 +229,22 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
          * markers' positions or more), of all of them. */
         g_strdup_printf(_("%u of %u trials fully digitised"), n_dynamic - dynamic_partial,
                         n_dynamic));
+  else if (n_dynamic > 0 && dynamic_imported == 0)
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_DONE,
+        /* Translators: every dynamic trial's markers are placed in its videos. */
+        g_strdup_printf(ngettext("%u trial digitised", "%u trials digitised", n_dynamic),
+                        n_dynamic));
+  else if (n_dynamic > 0 && dynamic_imported == n_dynamic)
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_DONE,
+        /* Translators: every dynamic trial's 3D markers came from a C3D or TRC file. */
+        g_strdup_printf(ngettext("%u trial imported", "%u trials imported", n_dynamic),
+                        n_dynamic));
   else if (n_dynamic > 0)
     set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_DONE,
-        g_strdup_printf(ngettext("%u trial recorded", "%u trials recorded", n_dynamic),
-                        n_dynamic));
+        /* Translators: dynamic trials digitised in the window, then those
+         * whose 3D markers came from a file. */
+        g_strdup_printf(_("%u digitised, %u imported"), n_dynamic - dynamic_imported,
+                        dynamic_imported));
   else
     set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_TODO, g_strdup(_("No trial recorded yet")));
 
