@@ -69,6 +69,7 @@ ui_sources = files(
   'widgets/ad-frame-source.c',  # where a video view's pictures come from
   'widgets/ad-frame-source-media.c', # a video through core/media's frame cache
   'widgets/ad-timeline.c',      # per-marker state strips along the frames
+  'widgets/ad-label-place.c',   # labels placed apart (video view, cube sketch)
   'widgets/ad-video-view.c',    # one camera's frame: zoom, pan, loupe, overlays
   'widgets/ad-video-view-draw.c',   # … painting the frame, overlays, loupe
   'widgets/ad-video-view-labels.c', # … the markers' labels, placed apart

@@ -8,7 +8,7 @@
  * picture than a tenth of the cube's extent, left/right and up/down in the
  * sketch must be as in the picture. Three views:
  *  - before calibration, each card its camera's usual place (the demo's
- *    cameras: camera 1 front-right, camera 2 on the right side);
+ *    cameras: camera 1 front-right, camera 2 behind and to the right);
  *  - a calibrated camera elsewhere (on the patient's left, higher up): its
  *    DLT solved from the lab's projections of the cube, given to the card,
  *    and the caption says the view is the camera's own;
@@ -16,6 +16,9 @@
  *    (a draft) are the lab's projections of cameras standing on the
  *    patient's left, where no camera usually stands: once the screen has
  *    solved them, each card draws its camera's view.
+ * In each view every id is drawn, inside the sketch, over no other id and
+ * no other point's symbol (boxes from the sketch, symbols where it draws
+ * the points).
  */
 #include "config.h"
 
@@ -72,6 +75,50 @@ static int misordered(const char *what, GtkWidget *card, const AdVlabCamera *cam
   return bad;
 }
 
+static gboolean boxes_meet(const double a[4], const double b[4])
+{
+  return MIN(a[2], b[2]) > MAX(a[0], b[0]) && MIN(a[3], b[3]) > MAX(a[1], b[1]);
+}
+
+/* Ids drawn over one another or over another point's symbol, or not
+ * drawn at all, in the card's sketch (the top row's ids crowded where the
+ * camera sees the top face almost edge-on). */
+static int crowded(const char *what, GtkWidget *card)
+{
+  AdCubeSketch *sk = AD_CUBE_SKETCH(ui_test_find_typed(card, AD_TYPE_CUBE_SKETCH, NULL));
+  double box[N][4], xy[2 * N];
+  int bad = 0, shown = 0;
+  gboolean has[N];
+  for (int i = 0; i < N; i++) {
+    has[i] = sk && ad_cube_sketch_get_label_box(sk, (gsize)i, box[i]);
+    shown += has[i];
+    if (!sk || !ad_cube_sketch_get_point(sk, (gsize)i, &xy[2 * i], &xy[2 * i + 1]))
+      return N;
+  }
+  double w = gtk_widget_get_allocated_width(GTK_WIDGET(sk));
+  double h = gtk_widget_get_allocated_height(GTK_WIDGET(sk));
+  for (int i = 0; i < N; i++) {
+    if (!has[i])
+      continue;
+    bad += box[i][0] < 0 || box[i][1] < 0 || box[i][2] > w || box[i][3] > h;
+    for (int j = 0; j < N; j++) {
+      /* another point's symbol (3.5 px), or another id's box */
+      double sym[4] = {xy[2 * j] - 3.5, xy[2 * j + 1] - 3.5, xy[2 * j] + 3.5,
+                       xy[2 * j + 1] + 3.5};
+      if (j != i && boxes_meet(box[i], sym)) {
+        printf("  %s: id %d over point %d\n", what, i + 1, j + 1);
+        bad++;
+      }
+      if (j > i && has[j] && boxes_meet(box[i], box[j])) {
+        printf("  %s: ids %d and %d meet\n", what, i + 1, j + 1);
+        bad++;
+      }
+    }
+  }
+  printf("%s: %d of %d ids drawn, %d overlaps\n", what, shown, N, bad);
+  return bad + (N - shown);
+}
+
 /* Camera c on the patient's left (the default cameras mirrored, higher). */
 static void left_camera(AdVlabCamera *cam, int c)
 {
@@ -113,6 +160,8 @@ static void test_screen(const AdVec3 *X)
     AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
     g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
     AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
+    bad = crowded(what, card);
+    AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);
   }
   ad_step_screen_unload(AD_STEP_SCREEN(screen));
   gtk_widget_destroy(win);
@@ -149,6 +198,8 @@ int main(int argc, char **argv)
     AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
     g_autofree char *usual = g_strdup_printf("From camera %d's usual place", c + 1);
     AD_CHECK_MSG(caption_says(card, usual), "%s: no caption '%s'", what, usual);
+    bad = crowded(what, card);
+    AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);
 
     /* Calibrated where the lab puts no camera: its DLT from the lab's
      * projections of the cube (exact, no noise). */
@@ -172,6 +223,8 @@ int main(int argc, char **argv)
     AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
     g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
     AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
+    bad = crowded(what, card);
+    AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);
     gtk_widget_destroy(win);
   }
   test_screen(X);

@@ -2,11 +2,15 @@
  * header): the cube's points projected as the card's camera sees them (its
  * DLT, dlt.h's model without the lens terms) or, without one, in a fixed
  * oblique view; the edges of its bounding box, each point's symbol in its
- * state and its id; for a screen reader, a name and the next point as its
- * description. */
+ * state and its id, the ids placed apart as the digitiser's labels
+ * (ad-label-place.h; the top row's crowded where the camera sees the top
+ * face almost edge-on); for a screen reader, a name and the next point as
+ * its description. */
 #include "config.h"
 
 #include "ad-cube-sketch.h"
+
+#include "ad-label-place.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -102,6 +106,36 @@ static gboolean layout_points(AdCubeSketch *self, double w, double h, double *pt
   return TRUE;
 }
 
+#define SYMBOL_RADIUS_PX 3.5
+
+static PangoLayout *id_layout(AdCubeSketch *self)
+{
+  PangoLayout *layout = gtk_widget_create_pango_layout(GTK_WIDGET(self), NULL);
+  PangoFontDescription *fd = pango_font_description_from_string("Sans 7");
+  pango_layout_set_font_description(layout, fd);
+  pango_font_description_free(fd);
+  return layout;
+}
+
+/* The ids' boxes (spots, n) for the points at pt in a w × h drawing, the
+ * next point's first; every id has one, where it covers least when no
+ * place is free. */
+static void place_ids(AdCubeSketch *self, const double *pt, double w, double h,
+                      AdLabelSpot *spots)
+{
+  PangoLayout *layout = id_layout(self);
+  for (gsize i = 0; i < self->n; i++) {
+    int lw, lh;
+    pango_layout_set_text(layout, self->ids[i], -1);
+    pango_layout_get_pixel_size(layout, &lw, &lh);
+    spots[i] = (AdLabelSpot){.x = pt[2 * i], .y = pt[2 * i + 1], .w = lw, .h = lh,
+                             .highlight = (int)i == self->current};
+  }
+  g_object_unref(layout);
+  /* every id drawn: the technician clicks the points in their order */
+  ad_label_place(spots, (guint)self->n, SYMBOL_RADIUS_PX, w, h, 10, TRUE);
+}
+
 /* The caption wrapped to the widget's width w, centred (NULL: none), and
  * its height in px. */
 static PangoLayout *caption_layout(AdCubeSketch *self, double w, int *height)
@@ -146,10 +180,9 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
       cairo_line_to(cr, corners[b][0], corners[b][1]);
     }
   cairo_stroke(cr);
-  PangoLayout *layout = gtk_widget_create_pango_layout(widget, NULL);
-  PangoFontDescription *fd = pango_font_description_from_string("Sans 7");
-  pango_layout_set_font_description(layout, fd);
-  pango_font_description_free(fd);
+  g_autofree AdLabelSpot *spots = g_new0(AdLabelSpot, self->n + 1);
+  place_ids(self, pt, w, h - cap_h, spots);
+  PangoLayout *layout = id_layout(self);
   for (gsize i = 0; i < self->n; i++) {
     double x = pt[2 * i], y = pt[2 * i + 1];
     AdMarkState st = self->state ? self->state[i] : AD_MARK_PREDICTED;
@@ -161,10 +194,24 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
       cairo_set_line_width(cr, 1.0);
       cairo_stroke(cr);
     }
-    ad_mark_state_draw(cr, st, x, y, 3.5);
+    ad_mark_state_draw(cr, st, x, y, SYMBOL_RADIUS_PX);
+  }
+  for (gsize i = 0; i < self->n; i++) {
+    const AdLabelSpot *sp = &spots[i];
+    if (!(sp->box[2] > sp->box[0]))
+      continue;
+    double alpha = (int)i == self->current ? 1.0 : 0.7;
+    cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, 0.4 * alpha);
+    if (sp->leader) {
+      cairo_set_line_width(cr, 0.8);
+      cairo_move_to(cr, sp->x, sp->y);
+      cairo_line_to(cr, CLAMP(sp->x, sp->box[0], sp->box[2]),
+                    CLAMP(sp->y, sp->box[1], sp->box[3]));
+      cairo_stroke(cr);
+    }
     pango_layout_set_text(layout, self->ids[i], -1);
-    cairo_move_to(cr, x + 5, y - 12);
-    cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, (int)i == self->current ? 1.0 : 0.7);
+    cairo_move_to(cr, sp->box[0], sp->box[1]);
+    cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, alpha);
     pango_cairo_show_layout(cr, layout);
   }
   g_object_unref(layout);
@@ -220,6 +267,23 @@ gboolean ad_cube_sketch_get_point(AdCubeSketch *self, gsize i, double *x, double
   *x = pt[2 * i];
   *y = pt[2 * i + 1];
   return TRUE;
+}
+
+gboolean ad_cube_sketch_get_label_box(AdCubeSketch *self, gsize i, double box[4])
+{
+  g_return_val_if_fail(AD_IS_CUBE_SKETCH(self), FALSE);
+  GtkWidget *w = GTK_WIDGET(self);
+  double corners[8][2], width = gtk_widget_get_allocated_width(w);
+  g_autofree double *pt = g_new(double, 2 * self->n + 2);
+  int cap_h;
+  g_autoptr(PangoLayout) cap = caption_layout(self, width, &cap_h);
+  double height = gtk_widget_get_allocated_height(w) - cap_h;
+  if (i >= self->n || !layout_points(self, width, height, pt, corners))
+    return FALSE;
+  g_autofree AdLabelSpot *spots = g_new0(AdLabelSpot, self->n + 1);
+  place_ids(self, pt, width, height, spots);
+  memcpy(box, spots[i].box, 4 * sizeof *box);
+  return box[2] > box[0];
 }
 
 void ad_cube_sketch_set_states(AdCubeSketch *self, const AdMarkState *state, int current)

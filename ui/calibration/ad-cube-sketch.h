@@ -29,6 +29,9 @@ void ad_cube_sketch_set_view(AdCubeSketch *self, const double *L, const char *ca
 /* Where point i is drawn in the widget as allocated (px); FALSE when there
  * is no such point. */
 gboolean ad_cube_sketch_get_point(AdCubeSketch *self, gsize i, double *x, double *y);
+/* The box of point i's id as drawn (px: x0, y0, x1, y1); FALSE when it
+ * has none (no such point). */
+gboolean ad_cube_sketch_get_label_box(AdCubeSketch *self, gsize i, double box[4]);
 /* state[i]: AD_MARK_MANUAL placed, AD_MARK_EXCLUDED excluded, AD_MARK_PREDICTED
  * still to click; `current` the next one (-1 none). */
 void ad_cube_sketch_set_states(AdCubeSketch *self, const AdMarkState *state, int current);
