@@ -69,13 +69,16 @@ typedef enum {
 AdStatus ad_vlab_camera_look_at(AdVlabCamera *cam, int width_px, int height_px, double fx_px,
                                 double fy_px, AdVec3 centre_m, AdVec3 target_m, AdVec3 up);
 
-/* One of the two default cameras (index 0 or 1), placed like the paper's
- * two cameras in front of and beside the subject filming the right arm in
- * the cube volume: 4 m from the cube centre horizontally, 1.2 m high,
- * camera 0 at 30° to the right of straight ahead (azimuth −30° from +X),
- * camera 1 on the right side (azimuth −120°), 90° apart; lenses that
- * frame the cube with margin. distorted: 1 gives each lens a realistic
- * barrel distortion and a slight decentring. */
+/* One of the two default cameras (index 0 or 1), both on the subject's
+ * right, filming the right arm in the cube volume (the paper does not say
+ * where its two cameras stood): 4 m from the cube centre horizontally,
+ * 1.2 m high, aimed at the centre; azimuth measured from +X (anterior)
+ * towards +Y (left), so negative is to the right. Camera 0 at −30°: in
+ * front and to the right. Camera 1 at −120°: behind and to the right,
+ * 30° behind the right side (−90°): it sees the right side and some of
+ * the back. The two are 90° apart. Lenses that frame the cube with
+ * margin. distorted: 1 gives each lens a realistic barrel distortion and
+ * a slight decentring. */
 void ad_vlab_camera_default(AdVlabCamera *cam, int index, AdVlabResolution res, int distorted);
 
 /* Observed (distorted) pixel of X (m, ground). Returns 0, or -1 when X is
