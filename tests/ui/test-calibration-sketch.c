@@ -16,9 +16,9 @@
  *    (a draft) are the lab's projections of cameras standing on the
  *    patient's left, where no camera usually stands: once the screen has
  *    solved them, each card draws its camera's view.
- * In each view every id is drawn, inside the sketch, over no other id and
- * no other point's symbol (boxes from the sketch, symbols where it draws
- * the points).
+ * In each view every id is drawn, inside the sketch, within 65 px of its
+ * point, over no other id and no other point's symbol (boxes from the
+ * sketch, symbols where it draws the points).
  */
 #include "config.h"
 
@@ -88,6 +88,7 @@ static int crowded(const char *what, GtkWidget *card)
   AdCubeSketch *sk = AD_CUBE_SKETCH(ui_test_find_typed(card, AD_TYPE_CUBE_SKETCH, NULL));
   double box[N][4], xy[2 * N];
   int bad = 0, shown = 0;
+  double far_most = 0;
   gboolean has[N];
   for (int i = 0; i < N; i++) {
     has[i] = sk && ad_cube_sketch_get_label_box(sk, (gsize)i, box[i]);
@@ -101,6 +102,15 @@ static int crowded(const char *what, GtkWidget *card)
     if (!has[i])
       continue;
     bad += box[i][0] < 0 || box[i][1] < 0 || box[i][2] > w || box[i][3] > h;
+    /* near its point: within 65 px (the furthest place tried, 13 symbol
+     * radii out along a diagonal, is 64.3 px off) */
+    double far = hypot(CLAMP(xy[2 * i], box[i][0], box[i][2]) - xy[2 * i],
+                       CLAMP(xy[2 * i + 1], box[i][1], box[i][3]) - xy[2 * i + 1]);
+    far_most = fmax(far_most, far);
+    if (far > 65.0) {
+      printf("  %s: id %d %.0f px from its point\n", what, i + 1, far);
+      bad++;
+    }
     for (int j = 0; j < N; j++) {
       /* another point's symbol (3.5 px), or another id's box */
       double sym[4] = {xy[2 * j] - 3.5, xy[2 * j + 1] - 3.5, xy[2 * j] + 3.5,
@@ -115,7 +125,8 @@ static int crowded(const char *what, GtkWidget *card)
       }
     }
   }
-  printf("%s: %d of %d ids drawn, %d overlaps\n", what, shown, N, bad);
+  printf("%s: %d of %d ids drawn, %d faults, the furthest %.0f px from its point\n", what, shown,
+         N, bad, far_most);
   return bad + (N - shown);
 }
 

@@ -132,8 +132,9 @@ static void place_ids(AdCubeSketch *self, const double *pt, double w, double h,
                              .highlight = (int)i == self->current};
   }
   g_object_unref(layout);
-  /* every id drawn: the technician clicks the points in their order */
-  ad_label_place(spots, (guint)self->n, SYMBOL_RADIUS_PX, w, h, 10, TRUE);
+  /* every id drawn (the technician clicks the points in their order),
+   * none further out than 13 symbol radii (45 px; 64 px along a diagonal) */
+  ad_label_place(spots, (guint)self->n, SYMBOL_RADIUS_PX, w, h, 5, TRUE);
 }
 
 /* The caption wrapped to the widget's width w, centred (NULL: none), and
@@ -201,13 +202,16 @@ static gboolean ad_cube_sketch_draw(GtkWidget *widget, cairo_t *cr)
     if (!(sp->box[2] > sp->box[0]))
       continue;
     double alpha = (int)i == self->current ? 1.0 : 0.7;
-    cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, 0.4 * alpha);
-    if (sp->leader) {
-      cairo_set_line_width(cr, 0.8);
+    cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, 0.6 * alpha);
+    if (sp->leader) { /* dotted, not to be taken for an edge of the cube */
+      const double dots[2] = {1.0, 2.0};
+      cairo_set_dash(cr, dots, 2, 0);
+      cairo_set_line_width(cr, 1.0);
       cairo_move_to(cr, sp->x, sp->y);
       cairo_line_to(cr, CLAMP(sp->x, sp->box[0], sp->box[2]),
                     CLAMP(sp->y, sp->box[1], sp->box[3]));
       cairo_stroke(cr);
+      cairo_set_dash(cr, NULL, 0, 0);
     }
     pango_layout_set_text(layout, self->ids[i], -1);
     cairo_move_to(cr, sp->box[0], sp->box[1]);
