@@ -257,16 +257,28 @@ void ad_cube_sketch_set_view(AdCubeSketch *self, const double *L, const char *ca
   gtk_widget_queue_draw(GTK_WIDGET(self));
 }
 
+/* The points' places (n × 2, g_free) in the widget as allocated, and the
+ * drawing's size above the caption; NULL when there is nothing drawn. */
+static double *allocated_points(AdCubeSketch *self, double *width, double *height)
+{
+  GtkWidget *w = GTK_WIDGET(self);
+  double corners[8][2];
+  *width = gtk_widget_get_allocated_width(w);
+  int cap_h;
+  g_autoptr(PangoLayout) cap = caption_layout(self, *width, &cap_h);
+  *height = gtk_widget_get_allocated_height(w) - cap_h;
+  double *pt = g_new(double, 2 * self->n + 2);
+  if (!layout_points(self, *width, *height, pt, corners))
+    g_clear_pointer(&pt, g_free);
+  return pt;
+}
+
 gboolean ad_cube_sketch_get_point(AdCubeSketch *self, gsize i, double *x, double *y)
 {
   g_return_val_if_fail(AD_IS_CUBE_SKETCH(self), FALSE);
-  GtkWidget *w = GTK_WIDGET(self);
-  double corners[8][2], width = gtk_widget_get_allocated_width(w);
-  g_autofree double *pt = g_new(double, 2 * self->n + 2);
-  int cap_h;
-  g_autoptr(PangoLayout) cap = caption_layout(self, width, &cap_h);
-  if (i >= self->n ||
-      !layout_points(self, width, gtk_widget_get_allocated_height(w) - cap_h, pt, corners))
+  double width, height;
+  g_autofree double *pt = i < self->n ? allocated_points(self, &width, &height) : NULL;
+  if (!pt)
     return FALSE;
   *x = pt[2 * i];
   *y = pt[2 * i + 1];
@@ -276,13 +288,9 @@ gboolean ad_cube_sketch_get_point(AdCubeSketch *self, gsize i, double *x, double
 gboolean ad_cube_sketch_get_label_box(AdCubeSketch *self, gsize i, double box[4])
 {
   g_return_val_if_fail(AD_IS_CUBE_SKETCH(self), FALSE);
-  GtkWidget *w = GTK_WIDGET(self);
-  double corners[8][2], width = gtk_widget_get_allocated_width(w);
-  g_autofree double *pt = g_new(double, 2 * self->n + 2);
-  int cap_h;
-  g_autoptr(PangoLayout) cap = caption_layout(self, width, &cap_h);
-  double height = gtk_widget_get_allocated_height(w) - cap_h;
-  if (i >= self->n || !layout_points(self, width, height, pt, corners))
+  double width, height;
+  g_autofree double *pt = i < self->n ? allocated_points(self, &width, &height) : NULL;
+  if (!pt)
     return FALSE;
   g_autofree AdLabelSpot *spots = g_new0(AdLabelSpot, self->n + 1);
   place_ids(self, pt, width, height, spots);
