@@ -11,6 +11,7 @@
 #include "ad-cube-sketch.h"
 
 #include "ad-label-place.h"
+#include "armdyn/dlt.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -24,7 +25,7 @@ struct _AdCubeSketch {
   AdMarkState *state;
   int current;
   gboolean has_view;
-  double L[11]; /* the camera's DLT L1..L11 when has_view */
+  AdDltCamera view; /* the camera's DLT L1..L11 when has_view (no lens terms) */
   char *caption; /* drawn under the cube, or NULL */
 };
 
@@ -38,15 +39,15 @@ static void project_oblique(const double p[3], double *x, double *y)
 }
 
 /* The camera's image point of p (px, v down: the screen's way), from the
- * linear DLT (dlt.h); FALSE when p is not in front of the camera. */
-static gboolean project_dlt(const double L[11], const double p[3], double *x, double *y)
+ * linear DLT; FALSE when p is not in front of the camera: not on the side
+ * of its principal plane where the lab origin, a corner of the cube, is
+ * (R = 1 there, dlt.h). */
+static gboolean project_dlt(const AdDltCamera *cam, const double p[3], double *x, double *y)
 {
-  double r = L[8] * p[0] + L[9] * p[1] + L[10] * p[2] + 1.0;
-  if (!(r > 1e-9))
+  const double *L = cam->L;
+  if (!(L[8] * p[0] + L[9] * p[1] + L[10] * p[2] + 1.0 > 1e-9))
     return FALSE;
-  *x = (L[0] * p[0] + L[1] * p[1] + L[2] * p[2] + L[3]) / r;
-  *y = (L[4] * p[0] + L[5] * p[1] + L[6] * p[2] + L[7]) / r;
-  return isfinite(*x) && isfinite(*y);
+  return ad_dlt_project_linear(cam, ad_v3(p[0], p[1], p[2]), x, y) == 0;
 }
 
 /* The drawing's layout in a w × h widget: the n points' positions (pt,
@@ -70,13 +71,13 @@ static gboolean layout_points(AdCubeSketch *self, double w, double h, double *pt
     for (int c = 0; c < 8 && ok; c++) {
       double p[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]};
       if (camera)
-        ok = project_dlt(self->L, p, &corners[c][0], &corners[c][1]);
+        ok = project_dlt(&self->view, p, &corners[c][0], &corners[c][1]);
       else
         project_oblique(p, &corners[c][0], &corners[c][1]);
     }
     for (gsize i = 0; i < self->n && ok; i++) {
       if (camera)
-        ok = project_dlt(self->L, &self->xyz[3 * i], &pt[2 * i], &pt[2 * i + 1]);
+        ok = project_dlt(&self->view, &self->xyz[3 * i], &pt[2 * i], &pt[2 * i + 1]);
       else
         project_oblique(&self->xyz[3 * i], &pt[2 * i], &pt[2 * i + 1]);
     }
@@ -144,10 +145,8 @@ static PangoLayout *caption_layout(AdCubeSketch *self, double w, int *height)
   *height = 0;
   if (!self->caption || !*self->caption)
     return NULL;
-  PangoLayout *l = gtk_widget_create_pango_layout(GTK_WIDGET(self), self->caption);
-  PangoFontDescription *fd = pango_font_description_from_string("Sans 7");
-  pango_layout_set_font_description(l, fd);
-  pango_font_description_free(fd);
+  PangoLayout *l = id_layout(self); /* the ids' font */
+  pango_layout_set_text(l, self->caption, -1);
   pango_layout_set_width(l, (int)(MAX(w - 4, 1) * PANGO_SCALE));
   pango_layout_set_wrap(l, PANGO_WRAP_WORD_CHAR);
   pango_layout_set_alignment(l, PANGO_ALIGN_CENTER);
@@ -249,8 +248,10 @@ void ad_cube_sketch_set_view(AdCubeSketch *self, const double *L, const char *ca
 {
   g_return_if_fail(AD_IS_CUBE_SKETCH(self));
   self->has_view = L != NULL;
-  if (L)
-    memcpy(self->L, L, sizeof self->L);
+  if (L) {
+    self->view = (AdDltCamera){0};
+    memcpy(self->view.L, L, sizeof self->view.L);
+  }
   g_free(self->caption);
   self->caption = g_strdup(caption);
   gtk_widget_set_tooltip_text(GTK_WIDGET(self), caption);
