@@ -66,10 +66,15 @@ low=$top/scripts/ci-background.sh
 rm -f "$top/build-logs/build-asan.rc"
 # (setsid: in a session of its own, so that ci-background.sh lowers the
 # priority of the build's session, not that of this script, Xvfb included.)
+# -g1 (line tables only: the sanitizers' reports keep file and line, the
+# variables' locations are dropped): 21 % less compile CPU than -g, measured
+# on 100 of its files (101.7 -> 80.8 s), about a sixth of the run's CPU.
 ( setsid -w "$low" "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
+    -Dc_args=-g1 \
     >"$top/build-logs/build-asan.log" 2>&1
+  rc=$?  # (the build's status, before the echo below replaces $?)
   echo "sanitizer tree built at $(( $(date +%s) - ci_t0 )) s" >>"$top/build-logs/build-asan.log"
-  echo $? >"$top/build-logs/build-asan.rc.tmp" && mv "$top/build-logs/build-asan.rc.tmp" "$top/build-logs/build-asan.rc" ) &
+  echo $rc >"$top/build-logs/build-asan.rc.tmp" && mv "$top/build-logs/build-asan.rc.tmp" "$top/build-logs/build-asan.rc" ) &
 asan_build_pid=$!
 # asan_ready: waits for the sanitizer tree's build; true if it built.
 asan_ready() {

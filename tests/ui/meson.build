@@ -217,10 +217,13 @@ if system_python.found()
 endif
 # The same in Italian (screenshot calibration-it.png), and on the real
 # Italian locale it_IT.UTF-8 (decimal comma in LC_NUMERIC; skips when the
-# locale is not generated). Under the sanitizers the it_IT run only (the
-# same Italian messages and the same code, on the comma locale as well;
-# scripts/deps.sh generates it): the plain Italian one repeats it.
-ui_italian_runs = get_option('b_sanitize') == 'none' ? ['it', 'it_IT'] : ['it_IT']
+# locale is not generated). Where the locale is there (scripts/deps.sh
+# generates it) the it_IT run only: the same Italian messages and the same
+# code, on the comma locale as well, so the plain Italian run would repeat it
+# (46 s of CI); where it is not, the plain Italian run instead of a skip.
+ui_it_locale = run_command('sh', '-c', 'locale -a 2>/dev/null | grep -qix it_IT.utf8',
+                           check: false).returncode() == 0
+ui_italian_runs = ui_it_locale ? ['it_IT'] : ['it']
 if system_python.found()
   foreach lang : ui_italian_runs
     test('e2e-calibration-' + lang, system_python,

@@ -34,8 +34,13 @@ static void test_audio_offsets(void)
   const double d_frames[] = {7.0, -12.0, 0.0, 3.4, 150.0};
   AdSyncOptions o = ad_sync_default_options();
   double worst = 0;
+  /* ARMDYN_TRACK_QUICK=1 (valgrind, 2.6 s a case there): one offset per
+   * frame rate and the 5 s one, 4 of the 15 cases. */
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
   for (int fi = 0; fi < 3; fi++)
     for (int di = 0; di < 5; di++) {
+      if (quick && di != fi + 1 && !(fi == 0 && di == 4))
+        continue;
       double d_s = d_frames[di] / fps[fi], t_a = 7.5;
       size_t na, nb;
       /* A at 48 kHz, B at 44.1 kHz, half the gain, more noise. */

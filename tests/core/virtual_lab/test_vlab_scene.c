@@ -42,10 +42,17 @@ static int centroid(const AdImageRGB *img, double u, double v, double *cu, doubl
   return 1;
 }
 
+/* ARMDYN_TRACK_QUICK=1 (the valgrind lane, where a 640 × 480 render takes
+ * seconds): camera 1 undistorted and camera 2 with its lens only, and the
+ * occlusion before camera 1 only — the same code paths as every pair. */
+static int quick(void) { return getenv("ARMDYN_TRACK_QUICK") != NULL; }
+
 static void test_cube_centroids(void)
 {
   for (int c = 0; c < 2; c++)
     for (int distorted = 0; distorted < 2; distorted++) {
+      if (quick() && distorted != c)
+        continue;
       AdVlabCamera cam;
       ad_vlab_camera_default(&cam, c, AD_VLAB_VGA, distorted);
       AdVlabSceneOptions o = ad_vlab_scene_default_options();
@@ -117,7 +124,7 @@ static void test_occlusion(void)
   AdError err;
   AD_CHECK(ad_fk_solve(&o.subject.model, &js, &fk, &err) == AD_OK);
   AdVec3 mid = ad_v3_scale(ad_v3_add(fk.point[AD_FK_SHOULDER], fk.point[AD_FK_ELBOW]), 0.5);
-  for (int c = 0; c < 2; c++) {
+  for (int c = 0; c < (quick() ? 1 : 2); c++) {
     AdVlabCamera cam;
     ad_vlab_camera_default(&cam, c, AD_VLAB_VGA, 1);
     AdVec3 to_cam = ad_v3_unit(ad_v3_sub(cam.centre_m, mid));
