@@ -24,6 +24,22 @@ static gboolean stop(gboolean (*cancelled)(gpointer), gpointer data, GError **er
   return cancelled && cancelled(data); /* no error: the caller knows it cancelled */
 }
 
+/* The bands' samples: AD_TRIAL_ANALYSE_UNC_SAMPLES, or ARMDYN_UNC_SAMPLES
+ * (2 to 100 000; a slow computer, or a test that checks no band), the
+ * sensitivity table's a quarter of them up to AD_TRIAL_ANALYSE_SENS_SAMPLES.
+ * The record's parameters say how many ran (uncertainty-samples). */
+static void band_samples(AdUncOptions *uo)
+{
+  uo->n_samples = AD_TRIAL_ANALYSE_UNC_SAMPLES;
+  uo->sensitivity_samples = AD_TRIAL_ANALYSE_SENS_SAMPLES;
+  const char *env = g_getenv("ARMDYN_UNC_SAMPLES");
+  gint64 n = env ? g_ascii_strtoll(env, NULL, 10) : 0;
+  if (n >= 2 && n <= 100000) {
+    uo->n_samples = (int)n;
+    uo->sensitivity_samples = (int)MIN(n / 4, AD_TRIAL_ANALYSE_SENS_SAMPLES);
+  }
+}
+
 gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
                         const AdAnalysisOptions *options, const char *parameters,
                         gboolean (*cancelled)(gpointer), gpointer cancel_data, GError **error)
@@ -79,8 +95,7 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
   AdUncResult *unc = NULL;
   if (status == AD_OK && !stop(cancelled, cancel_data, NULL)) {
     AdUncOptions uo = ad_unc_default_options();
-    uo.n_samples = AD_TRIAL_ANALYSE_UNC_SAMPLES;
-    uo.sensitivity_samples = AD_TRIAL_ANALYSE_SENS_SAMPLES;
+    band_samples(&uo);
     unc = ad_trial_uncertainty(db, t->session_id, have_calib ? &calib : NULL, a, st, dy, uv_s,
                                uv_d, &opt, &uo);
   }

@@ -23,12 +23,22 @@ db_env.set('LC_ALL', 'C.UTF-8')
 if conformance_dir != ''
   db_env.set('ARMDYN_CONFORMANCE_DATA', conformance_dir)
 endif
+# Only db-analysis-bands checks the bands that the window's Analyse adds
+# (200 Monte Carlo samples, 50 per source): the others analyse with 20
+# (ARMDYN_UNC_SAMPLES, ad-trial-analyse.c), which were 85 % of
+# db-real-trials' CPU (15.0 -> 2.4 s).
+db_env_few = environment(demo_env)
+db_env_few.set('LC_ALL', 'C.UTF-8')
+db_env_few.set('ARMDYN_UNC_SAMPLES', '20')
+if conformance_dir != ''
+  db_env_few.set('ARMDYN_CONFORMANCE_DATA', conformance_dir)
+endif
 foreach name, src : db_tests
   test('db-' + name,
     executable('test-db-' + name, src, '../demo_store.c',
       include_directories: [test_inc, db_private_inc, config_inc],
       dependencies: [db_dep, thread_dep]),
-    suite: 'db', env: db_env, timeout: 60)
+    suite: 'db', env: name == 'analysis-bands' ? db_env : db_env_few, timeout: 60)
 endforeach
 
 # GIO's opens of the store in the process vs a second process (ad-db-guard.c)
@@ -41,6 +51,7 @@ test('db-foreign-open',
 # issue 10 (schema v9): the window's Analyse against armdyn-cli analyse, run as a program
 real_env = environment()
 real_env.set('LC_ALL', 'C.UTF-8')
+real_env.set('ARMDYN_UNC_SAMPLES', '20')
 real_env.set('ARMDYN_CLI', armdyn_cli.full_path())
 real_env.set('ARMDYN_DEMO_TEMPLATE_DIR', demo_env['ARMDYN_DEMO_TEMPLATE_DIR'])
 real_env.set('ARMDYN_DEMO_KEY', demo_env['ARMDYN_DEMO_KEY'])

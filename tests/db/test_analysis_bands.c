@@ -47,11 +47,17 @@ static void test_analyse_stores_bands(void)
   AdAnalysisOptions o = ad_analysis_default_options();
   o.mass_kg = 65.0;
   o.height_m = 1.74;
+  /* Every series banded whatever the count: 30 samples (ARMDYN_UNC_SAMPLES),
+   * and the parameters say so; test_video_sources analyses with the 200. */
+  g_setenv("ARMDYN_UNC_SAMPLES", "30", TRUE);
   gint64 id = ad_trial_analyse(db, dy_id, st_id, &o, "--mass=65\n", NULL, NULL, &err);
+  g_unsetenv("ARMDYN_UNC_SAMPLES");
   AD_CHECK_MSG(id > 0, "%s", err ? err->message : "");
   g_clear_error(&err);
   AdAnalysisRecord *rec = id > 0 ? ad_analysis_get(db, id, NULL) : NULL;
   AD_CHECK(rec != NULL);
+  AD_CHECK_MSG(rec && rec->parameters && strstr(rec->parameters, "uncertainty-samples=30\n"),
+               "the parameters do not say 30 samples");
   for (size_t k = 0; rec && k < G_N_ELEMENTS(names); k++) {
     g_autofree gchar *nlo = g_strdup_printf("%s_lo", names[k]);
     g_autofree gchar *nhi = g_strdup_printf("%s_hi", names[k]);

@@ -52,6 +52,10 @@ if any(t[3] != "0" for t in trials):
     skip("the demo session already holds an analysis")
 
 env = dict(os.environ)
+# The bands' Monte Carlo with 20 samples instead of 200 (ARMDYN_UNC_SAMPLES):
+# this test checks the torques; db-analysis-bands checks the window's bands,
+# e2e-whole the whole Analyse at its real cost.
+env["ARMDYN_UNC_SAMPLES"] = "20"
 if italian:
     env["LANGUAGE"] = "it"
 if real_locale:
