@@ -278,8 +278,10 @@ test('trials-it', test_trials, args: ['--italian'],
   timeout: 180)
 
 # The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
+# In Italian too, in the normal build (under the sanitizers the Italian run
+# repeats the English one's code with other words: 43 s of CI).
 if system_python.found()
-  foreach lang : ['en', 'it']
+  foreach lang : get_option('b_sanitize') == 'none' ? ['en', 'it'] : ['en']
     test(lang == 'en' ? 'e2e-digitiser' : 'e2e-digitiser-it', system_python,
       args: [files('e2e-digitiser.py'), armdyn_gui, armdyn_cli, db_probe,
              meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv'] + (lang == 'it' ? ['it'] : []),
