@@ -7,49 +7,13 @@
 #define ARMDYN_RTS_FILTER_H
 
 #include "rts_internal.h"
+#include "rts_taylor.h"
 
 #include <stddef.h>
 
 /* NS: P's and W's row stride, N rounded up to even, so that their rows go
  * two doubles at a time (the padding column stays 0). */
 enum { N = RTS_NX, Z = RTS_NZ, B = RTS_B, NP = N * (N + 1) / 2, NS = (N + 1) & ~1 };
-
-/* Units: the filter's state is the Taylor coefficients of each coordinate
- * over one frame interval, x_a = z^(a) dt^a / a! (RTS_B of them), not
- * rts_model's scaled derivatives z^(a) dt^a. With D = diag(1/a!), F
- * becomes D F D⁻¹, the Pascal matrix (F_ak = C(k, a)), whose products with
- * P the prediction does with additions only (rts_filter_step.c's f_rows;
- * x⁻ = F x is still a product with F's entries), Q1 becomes D Q1 D and the
- * start's rate variances RTS_P0_RATE / a!²; rts_filter.c converts the
- * smoothed states back. The same model: the results differ by rounding
- * only (bench-rts-check --compare: README, "Speed, fourth round"). */
-static inline double rts_fact(int a) /* a! */
-{
-  double f = 1.0;
-  for (int i = 2; i <= a; i++)
-    f *= i;
-  return f;
-}
-
-/* The process model in those units, built in one place (rts_taylor_model)
- * for the forward step and the backward pass alike. */
-typedef struct {
-  double F[B][B];  /* D F D⁻¹: F_ak = C(k, a), exact in double (f_rows applies the same) */
-  double q1[B][B]; /* D Q1 D */
-  double p0[B];    /* the start's variances of x_a, a ≥ 1: RTS_P0_RATE / a!² (p0[0] unused) */
-} RtsTaylorModel;
-
-static inline void rts_taylor_model(RtsTaylorModel *tm)
-{
-  rts_model(tm->F, tm->q1);
-  for (int a = 0; a < B; a++) {
-    for (int k = 0; k < B; k++) {
-      tm->F[a][k] *= rts_fact(k) / rts_fact(a);
-      tm->q1[a][k] /= rts_fact(a) * rts_fact(k);
-    }
-    tm->p0[a] = a ? RTS_P0_RATE / (rts_fact(a) * rts_fact(a)) : 0.0;
-  }
-}
 
 /* What the backward pass needs of one frame. */
 typedef struct {

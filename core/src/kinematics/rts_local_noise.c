@@ -40,10 +40,13 @@
  * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood; 3.7 M
  * until the fourth round of speed, 2026-12-17: every loop now with the
  * lanes innermost, the stores lane by lane, F and Q1 constants, the same
- * bits); memory 0.3 kB per frame while it runs (the multipliers, 56 B a
- * frame, stay for the filter).
+ * bits; 1.5 M since the fifth round, 2026-12-18: the filters in Taylor
+ * units, rts_taylor.h, F's products additions, results within rounding);
+ * memory 0.3 kB per frame while it runs (the multipliers, 56 B a frame,
+ * stay for the filter).
  */
 #include "rts_internal.h"
+#include "rts_taylor.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -56,22 +59,17 @@ typedef struct {
   double k[RTS_B][LN_G], e[LN_G];
 } ScalarStore;
 
-#if defined(__GNUC__)
-#define RTS_LN_INLINE __attribute__((always_inline)) inline
-#else
-#define RTS_LN_INLINE inline
-#endif
-
 /* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
  * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
  * as rts_noise.c's filter_loglik); st: n stores. */
-static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
+static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
                                         const int *jl, const double *q, const double *s,
                                         const double *qw, const int G)
 {
   enum { B = RTS_B, Z = RTS_NZ };
-  double F[B][B], q1[B][B], x[B][LN_G] = {{0}}, P[B][B][LN_G] = {{{0}}};
-  rts_model(F, q1);
+  RtsTaylorModel tm; /* the state in Taylor units (rts_taylor.h) */
+  rts_taylor_model(&tm);
+  double x[B][RTS_LANES] = {{0}}, P[B][B][RTS_LANES] = {{{0}}};
   int started = 0;
   size_t first = n, last = 0;
   for (size_t f = 0; f < n; f++) {
@@ -82,38 +80,10 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
         sf->k[a][g] = 0.0;
     }
     if (started) { /* x = F x, P = F P Fᵀ + q_f Q1 (P: its upper triangle only) */
-      RTS_UNROLL
-      for (int a = 0; a < B; a++)
-        RTS_UNROLL
-        for (int c = a + 1; c < B; c++)
-          for (int g = 0; g < G; g++)
-            x[a][g] += F[a][c] * x[c][g];
-      double A[B][B][LN_G];
-      RTS_UNROLL
-      for (int a = 0; a < B; a++)
-        RTS_UNROLL
-        for (int c = a; c < B; c++) { /* the next step reads A's upper triangle only */
-          for (int g = 0; g < G; g++)
-            A[a][c][g] = P[a][c][g];
-          RTS_UNROLL
-          for (int k = a + 1; k < B; k++)
-            for (int g = 0; g < G; g++)
-              A[a][c][g] += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
-        }
-      double qf[LN_G];
+      double qf[RTS_LANES];
       for (int g = 0; g < G; g++)
         qf[g] = q[g] * qw[f * Z + jl[g]];
-      RTS_UNROLL
-      for (int a = 0; a < B; a++)
-        RTS_UNROLL
-        for (int c = a; c < B; c++) {
-          for (int g = 0; g < G; g++)
-            P[a][c][g] = A[a][c][g] + qf[g] * q1[a][c];
-          RTS_UNROLL
-          for (int k = c + 1; k < B; k++)
-            for (int g = 0; g < G; g++)
-              P[a][c][g] += A[a][k][g] * F[c][k];
-        }
+      rts_pascal_predict(x, P, qf, tm.q1, NULL, G);
     }
     if (!z[f].have)
       continue;
@@ -125,7 +95,7 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
         for (int c = 0; c < B; c++)
           for (int g = 0; g < G; g++) {
             x[a][g] = a ? 0.0 : zz[g];
-            P[a][c][g] = a != c ? 0.0 : a ? RTS_P0_RATE : r[g];
+            P[a][c][g] = a != c ? 0.0 : a ? tm.p0[a] : r[g];
           }
       started = 1;
       first = last = f;
@@ -157,7 +127,7 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
   }
   if (first >= last)
     return;
-  double lam[B][LN_G] = {{0}};
+  double lam[B][RTS_LANES] = {{0}};
   for (size_t f = last + 1; f-- > first + 1;) {
     const ScalarStore *sf = st + f;
     double kl[LN_G] = {0}; /* λ̃ = λ − Hᵀ Kᵀ λ + Hᵀ ν / S (K, ν / S 0: λ) */
@@ -174,18 +144,13 @@ static RTS_LN_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMea
       RTS_UNROLL
       for (int c = 0; c < B; c++)
         for (int g = 0; g < G; g++)
-          w[g] += q1[a][c] * lam[c][g];
+          w[g] += tm.q1[a][c] * lam[c][g];
       for (int g = 0; g < G; g++)
         v[g] += lam[a][g] * w[g];
     }
     for (int g = 0; g < G; g++)
       u[f * Z + jl[g]] = q[g] * qw[f * Z + jl[g]] * v[g];
-    RTS_UNROLL
-    for (int a = B - 1; a >= 0; a--) /* λ ← Fᵀ λ̃ (from the last row: λ_a reads λ_c, c ≤ a) */
-      RTS_UNROLL
-      for (int c = 0; c < a; c++)
-        for (int g = 0; g < G; g++)
-          lam[a][g] += F[c][a] * lam[c][g];
+    rts_pascal_adjoint(lam, G); /* λ ← Fᵀ λ̃ */
   }
 }
 

@@ -13,7 +13,9 @@
  *   y_{k+1} = F y_k + w,  F_ab = 1/(b − a)! (b ≥ a),
  *   Q = λ s Q1,  Q1_ab = 1/((B−1−a)! (B−1−b)! (2B−1−a−b)),
  * measured as z_k = y_k,0 + v, v ~ N(0, s r_k) with r_k the fit's variance
- * per unit marker variance (diagonal element j). The measurements of one
+ * per unit marker variance (diagonal element j); the filter runs in Taylor
+ * units (y_a / a!: F the Pascal matrix, its products additions only;
+ * rts_taylor.h), the same model. The measurements of one
  * coordinate alone follow exactly this scalar model (the coordinates'
  * processes are independent), so its likelihood is a consistent criterion
  * for λ; the coupled filter then uses all 7 with their correlations. The
@@ -36,6 +38,7 @@
  * first 8 passed it), then parabolic steps on log fc around the best.
  */
 #include "rts_internal.h"
+#include "rts_taylor.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -107,65 +110,29 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
  * So the grid's 12 go 4 at a time (RTS_GRID_G), and the parabolic steps,
  * one after the other for a coordinate, go 4 coordinates at a time (each
  * lane its own coordinate), then 2, then 1. */
-enum { RTS_NG = 8, RTS_GRID_G = 4 };
-
-#if defined(__GNUC__)
-#define RTS_INLINE __attribute__((always_inline)) inline
-#else
-#define RTS_INLINE inline
-#endif
+enum { RTS_NG = RTS_LANES, RTS_GRID_G = 4 };
 
 /* G ≤ RTS_NG values; always inlined, so that each caller's constant G
  * gives loops of known length. */
-static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n,
+static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n,
                                      const int *jl, const double *lambda, double p0, const int G)
 {
   enum { B = RTS_B };
-  double F[B][B], q1[B][B];
-  rts_model(F, q1);
+  RtsTaylorModel tm; /* the state in Taylor units (rts_taylor.h) */
+  rts_taylor_model(&tm);
   double x[B][RTS_NG] = {{0}}, P[B][B][RTS_NG] = {{{0}}}, sum_log[RTS_NG] = {0},
-         sum_q[RTS_NG] = {0}, prod[RTS_NG];
+         sum_q[RTS_NG] = {0}, prod[RTS_NG], lq[B][B][RTS_NG];
   int bad[RTS_NG] = {0};
   long n_meas = 0, n_used = 0;
   for (int g = 0; g < G; g++)
     prod[g] = 1.0;
+  for (int a = 0; a < B; a++) /* λ Q1, the same every frame */
+    for (int c = a; c < B; c++)
+      for (int g = 0; g < G; g++)
+        lq[a][c][g] = lambda[g] * tm.q1[a][c];
   for (size_t f = 0; f < n; f++) {
     if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 (P: its upper triangle only, P[i][c], i ≤ c) */
-      RTS_UNROLL
-      for (int a = 0; a < B; a++)
-        RTS_UNROLL
-        for (int k = a + 1; k < B; k++)
-          for (int g = 0; g < G; g++)
-            x[a][g] += F[a][k] * x[k][g];
-      double A[B][B][RTS_NG];
-      RTS_UNROLL
-      for (int a = 0; a < B; a++)
-        RTS_UNROLL
-        for (int c = a; c < B; c++) { /* the next step reads A's upper triangle only */
-          double v[RTS_NG];
-          for (int g = 0; g < G; g++)
-            v[g] = P[a][c][g];
-          RTS_UNROLL
-          for (int k = a + 1; k < B; k++)
-            for (int g = 0; g < G; g++)
-              v[g] += F[a][k] * P[k < c ? k : c][k < c ? c : k][g];
-          for (int g = 0; g < G; g++)
-            A[a][c][g] = v[g];
-        }
-      RTS_UNROLL
-      for (int a = 0; a < B; a++)
-        RTS_UNROLL
-        for (int c = a; c < B; c++) {
-          double v[RTS_NG];
-          for (int g = 0; g < G; g++)
-            v[g] = A[a][c][g] + lambda[g] * q1[a][c];
-          RTS_UNROLL
-          for (int k = c + 1; k < B; k++)
-            for (int g = 0; g < G; g++)
-              v[g] += A[a][k][g] * F[c][k];
-          for (int g = 0; g < G; g++)
-            P[a][c][g] = v[g];
-        }
+      rts_pascal_predict(x, P, lambda, tm.q1, lq, G);
     }
     if (!z[f].have)
       continue;
@@ -177,7 +144,7 @@ static RTS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, si
         for (int g = 0; g < G; g++) {
           x[a][g] = a ? 0.0 : zz[g];
           for (int c = 0; c < B; c++)
-            P[a][c][g] = a != c ? 0.0 : a ? p0 : r[g];
+            P[a][c][g] = a != c ? 0.0 : a ? p0 / (rts_fact(a) * rts_fact(a)) : r[g];
         }
       n_meas = 1;
       continue;

@@ -44,6 +44,14 @@ test('core-motion-rts_noise',
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
 
+# issue 9: the scalar filters' prediction and adjoint in Taylor units (private
+# header, the Ruffini–Horner shift) against explicit matrix products.
+test('core-motion-rts_taylor',
+  executable('test-core-motion-rts_taylor', 'test_rts_taylor.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
+
 # issue 9: the rts kinematics' per-frame angles unwrapped (2 px, 2 cm clusters).
 test('core-motion-rts_unwrap',
   executable('test-core-motion-rts_unwrap', 'test_rts_unwrap.c',
