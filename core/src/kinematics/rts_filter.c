@@ -34,7 +34,7 @@
 
 /* One backward step at frame f (step 4 above): λ becomes λ̃ (kept in
  * st->lt), then λ ← Fᵀ λ̃. */
-static void backward_frame(double lam[N], FrameStore *st, const RtsTaylorModel *tm)
+static void backward_frame(double lam[N], FrameStore *st)
 {
   if (st->upd) {
     double u[Z];
@@ -53,15 +53,8 @@ static void backward_frame(double lam[N], FrameStore *st, const RtsTaylorModel *
     }
   }
   memcpy(st->lt, lam, sizeof st->lt);
-  double g[N];
   for (int j = 0; j < Z; j++)
-    for (int a = 0; a < B; a++) {
-      double s = 0.0;
-      for (int k = 0; k <= a; k++)
-        s += tm->F[k][a] * lam[j * B + k];
-      g[j * B + a] = s;
-    }
-  memcpy(lam, g, sizeof g);
+    rts_pascal_shift_t(lam + j * B);
 }
 
 /* x̂ at an anchor: x⁻ + P⁻ λ̃. */
@@ -87,13 +80,12 @@ static void smoothed_next(double xh[N], const double lt[N], const double q[Z],
   for (int j = 0; j < Z; j++) {
     double *x = xh + j * B;
     const double *l = lt + j * B;
+    rts_pascal_shift(x);
     for (int a = 0; a < B; a++) {
-      double v = x[a], u = 0.0;
-      for (int k = a + 1; k < B; k++)
-        v += tm->F[a][k] * x[k];
+      double u = 0.0;
       for (int c = 0; c < B; c++)
         u += tm->q1[a][c] * l[c];
-      x[a] = v + q[j] * u;
+      x[a] += q[j] * u;
     }
   }
 }
@@ -122,6 +114,9 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
   double ssc[Z * Z];
   RtsTaylorModel tm; /* in Taylor units (rts_filter.h) */
   rts_taylor_model(&tm);
+  double fact[B]; /* d!: the output's units from the Taylor units */
+  for (int d = 0; d < B; d++)
+    fact[d] = rts_fact(d);
   for (int i = 0; i < Z; i++)
     for (int c = 0; c < Z; c++)
       ssc[i * Z + c] = sqrt(sc[i] * sc[c]);
@@ -177,7 +172,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
       }
       size_t lo = a > *first ? a : *first, hi = b <= *last ? b : *last + 1;
       for (size_t f = hi; f-- > lo;)
-        backward_frame(lam, fst + (f - a), &tm);
+        backward_frame(lam, fst + (f - a));
       for (size_t f = lo; f < hi; f++) {
         size_t i = f - a;
         if (f == *first)
@@ -189,7 +184,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
         double *out = xs + f * N;
         for (int j = 0; j < Z; j++)
           for (int d = 0; d < B; d++)
-            out[d * Z + j] = xh[j * B + d] * rts_fact(d);
+            out[d * Z + j] = xh[j * B + d] * fact[d];
       }
     }
   }

@@ -95,12 +95,7 @@ static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z]
 {
   double *x = fs->x, *P = fs->P;
   for (int j = 0; j < Z; j++)
-    for (int a = 0; a < B; a++) {
-      double v = x[j * B + a];
-      for (int k = a + 1; k < B; k++)
-        v += tm->F[a][k] * x[j * B + k];
-      x[j * B + a] = v;
-    }
+    rts_pascal_shift(x + j * B);
   for (int j = 0; j < Z; j++) /* 1 */
     f_rows(P + j * B * NS, (j * B) & ~1, NS);
   transpose_half(P, 1); /* 2 */

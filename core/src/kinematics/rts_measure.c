@@ -46,12 +46,8 @@ void rts_left_jacobian(double jl[9], const double phi[3])
   const double x = phi[0], y = phi[1], z = phi[2];
   const double k[9] = {0, -z, y, z, 0, -x, -y, x, 0}; /* [φ]× */
   for (int i = 0; i < 3; i++)
-    for (int c = 0; c < 3; c++) {
-      double kk = 0.0;
-      for (int l = 0; l < 3; l++)
-        kk += k[3 * i + l] * k[3 * l + c];
-      jl[3 * i + c] = (i == c ? 1.0 : 0.0) + a * k[3 * i + c] + b * kk;
-    }
+    for (int c = 0; c < 3; c++) /* [φ]×² = φ φᵀ − θ² I */
+      jl[3 * i + c] = (i == c ? 1.0 - b * t2 : 0.0) + a * k[3 * i + c] + b * (phi[i] * phi[c]);
 }
 
 /* The fit stops when its step is below RTS_FIT_TOL (rad): a tenth of the

@@ -149,4 +149,25 @@ static RTS_ALWAYS_INLINE void rts_pascal_adjoint(double lam[RTS_B][RTS_LANES], c
         lam[a + 1][g] += lam[a][g];
 }
 
+/* The same two on one coordinate's RTS_B values (the coupled filter's
+ * layout): v ← F v (the shift) and v ← Fᵀ v (its steps transposed in the
+ * reverse order), 10 additions each. */
+static inline void rts_pascal_shift(double v[RTS_B])
+{
+  RTS_UNROLL
+  for (int i = 0; i < RTS_B - 1; i++)
+    RTS_UNROLL
+    for (int a = RTS_B - 2; a >= i; a--)
+      v[a] += v[a + 1];
+}
+
+static inline void rts_pascal_shift_t(double v[RTS_B])
+{
+  RTS_UNROLL
+  for (int i = RTS_B - 2; i >= 0; i--)
+    RTS_UNROLL
+    for (int a = i; a <= RTS_B - 2; a++)
+      v[a + 1] += v[a];
+}
+
 #endif

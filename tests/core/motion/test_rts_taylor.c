@@ -7,7 +7,8 @@
  * (2B−1−a−b))) taken to Taylor units by D = diag(1/a!) (F_T = D F D⁻¹,
  * Q1_T = D Q1 D), then x' = F_T x, P' = F_T P F_Tᵀ + q Q1_T and
  * λ' = F_Tᵀ λ by plain loops. Random x, symmetric positive definite P and
- * q per lane, for 1, 2, 4 and 8 lanes (the lanes must not mix), with q Q1
+ * q per lane (and rts_pascal_shift and rts_pascal_shift_t, the coupled
+ * filter's F v and Fᵀ v on one coordinate), for 1, 2, 4 and 8 lanes (the lanes must not mix), with q Q1
  * given as q and Q1 or as the products; rts_taylor_model's F, Q1 and start
  * variances against the same matrices. Within 1e-13 of each result's
  * largest value (measured: a few 1e-16). A few milliseconds. */
@@ -138,6 +139,18 @@ int main(void)
   for (int a = 1; a < B; a++)
     AD_CHECK_MSG(fabs(tm.p0[a] * fact(a) * fact(a) / RTS_P0_RATE - 1.0) < 1e-15,
                  "start variance %d", a);
+  for (int rep = 0; rep < 20; rep++) { /* the coupled filter's: one coordinate's values */
+    double v[B], w[B], vr[B] = {0}, wr[B] = {0};
+    for (int i = 0; i < B; i++)
+      v[i] = ad_rng_gauss(&rng), w[i] = ad_rng_gauss(&rng);
+    for (int i = 0; i < B; i++)
+      for (int k = 0; k < B; k++)
+        vr[i] += ft[i][k] * v[k], wr[i] += ft[k][i] * w[k];
+    rts_pascal_shift(v);
+    rts_pascal_shift_t(w);
+    AD_CHECK_MSG(rel(v, vr, B) < 1e-13, "rep %d: F v %.2e", rep, rel(v, vr, B));
+    AD_CHECK_MSG(rel(w, wr, B) < 1e-13, "rep %d: F' v %.2e", rep, rel(w, wr, B));
+  }
   static const int lanes[] = {1, 2, 4, L};
   for (int rep = 0; rep < 20; rep++)
     for (int k = 0; k < 4; k++)
