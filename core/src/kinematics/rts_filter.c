@@ -27,22 +27,23 @@
  * ≤ 4.4e-10 relative (the forward step's speed: rts_filter_step.c).
  */
 #include "rts_filter.h"
+#include "rts_v2.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* One backward step at frame f (step 4 above): λ becomes λ̃ (kept in
- * st->lt), then λ ← Fᵀ λ̃. */
-static void backward_frame(double lam[N], FrameStore *st)
+ * st->lt), then λ ← Fᵀ λ̃; λ padded to NS (the padding 0). */
+static void backward_frame(double lam[NS], FrameStore *st)
 {
   if (st->upd) {
     double u[Z];
-    for (int k = 0; k < Z; k++) {
-      double v = -st->e[k];
-      for (int c = 0; c < N; c++)
-        v += st->w[k * NS + c] * lam[c];
-      u[k] = v;
+    for (int k = 0; k < Z; k++) { /* W λ − e, two columns at a time (W's and λ's padding 0) */
+      V2 v = v2_zero();
+      for (int c = 0; c < NS; c += 2)
+        v = v2_vmadd(v, v2_ld(st->w + k * NS + c), v2_ld(lam + c));
+      u[k] = v2_hsum(v) - st->e[k];
     }
     for (int i = Z - 1; i >= 0; i--) { /* Lᵀ y = u */
       double v = u[i];
@@ -157,7 +158,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
       }
       continue;
     }
-    double lam[N] = {0}, xh[N];
+    double lam[NS] = {0}, xh[N];
     for (size_t k = nseg; *first < n && k-- > 0;) {
       size_t a = k * seg, b = a + seg < n ? a + seg : n;
       if (k + 1 < nseg) {

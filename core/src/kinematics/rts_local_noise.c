@@ -137,17 +137,21 @@ static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const Rt
         kl[g] += sf->k[a][g] * lam[a][g];
     for (int g = 0; g < G; g++)
       lam[0][g] += sf->e[g] - kl[g];
-    double v[LN_G] = {0};
+    double v[LN_G] = {0}; /* λᵀ Q1 λ: Q1's upper triangle, the off-diagonal twice */
     RTS_UNROLL
     for (int a = 0; a < B; a++) {
-      double w[LN_G] = {0};
+      double w[LN_G];
+      for (int g = 0; g < G; g++)
+        w[g] = 0.5 * tm.q1[a][a] * lam[a][g];
       RTS_UNROLL
-      for (int c = 0; c < B; c++)
+      for (int c = a + 1; c < B; c++)
         for (int g = 0; g < G; g++)
           w[g] += tm.q1[a][c] * lam[c][g];
       for (int g = 0; g < G; g++)
         v[g] += lam[a][g] * w[g];
     }
+    for (int g = 0; g < G; g++)
+      v[g] *= 2.0;
     for (int g = 0; g < G; g++)
       u[f * Z + jl[g]] = q[g] * qw[f * Z + jl[g]] * v[g];
     rts_pascal_adjoint(lam, G); /* λ ← Fᵀ λ̃ */
