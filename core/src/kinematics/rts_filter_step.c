@@ -89,8 +89,9 @@ static inline void f_rows(double *pb, int c0, int c1)
  *     block l: entry (l B + c, r) is then A's row r times Fᵀ's column c, which
  *     is rts_fmf's entry (r, l B + c);
  *  4. Q added, and the lower triangle mirrored.
- * tm: rts_taylor_model's, the one model of x and P (x⁻ with its F's
- * entries, P⁻ with f_rows, which applies the same matrix). */
+ * tm: rts_taylor_model's Q1; F (the Pascal matrix) applied to x by
+ * rts_pascal_shift, to P by f_rows (the same shift, two columns at a
+ * time). */
 static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z])
 {
   double *x = fs->x, *P = fs->P;

@@ -13,7 +13,8 @@
  * rts_model's scaled derivatives z^(a) dt^a. With D = diag(1/a!), F
  * becomes D F D⁻¹, the Pascal matrix (F_ak = C(k, a)), whose products with
  * P the prediction does with additions only (rts_filter_step.c's f_rows;
- * x⁻ = F x is still a product with F's entries), Q1 becomes D Q1 D and the
+ * x⁻ = F x, F x̂ and Fᵀ λ too since the fifth round: rts_pascal_shift and
+ * rts_pascal_shift_t below), Q1 becomes D Q1 D and the
  * start's rate variances RTS_P0_RATE / a!²; rts_filter.c converts the
  * smoothed states back. The same model: the results differ by rounding
  * only (bench-rts-check --compare: README, "Speed, fourth round"). The
@@ -30,7 +31,8 @@ static inline double rts_fact(int a) /* a! */
 /* The process model in those units, built in one place (rts_taylor_model)
  * for the forward step and the backward pass alike. */
 typedef struct {
-  double F[RTS_B][RTS_B];  /* D F D⁻¹: F_ak = C(k, a), exact in double (f_rows applies the same) */
+  double F[RTS_B][RTS_B];  /* D F D⁻¹: F_ak = C(k, a), exact in double; the filters apply it
+                              by the shifts below (test_rts_taylor: the same matrix) */
   double q1[RTS_B][RTS_B]; /* D Q1 D */
   double p0[RTS_B]; /* the start's variances of x_a, a ≥ 1: RTS_P0_RATE / a!² (p0[0] unused) */
 } RtsTaylorModel;
