@@ -27,22 +27,23 @@
  * ≤ 4.4e-10 relative (the forward step's speed: rts_filter_step.c).
  */
 #include "rts_filter.h"
+#include "rts_v2.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* One backward step at frame f (step 4 above): λ becomes λ̃ (kept in
- * st->lt), then λ ← Fᵀ λ̃. */
-static void backward_frame(double lam[N], FrameStore *st, const RtsTaylorModel *tm)
+ * st->lt), then λ ← Fᵀ λ̃; λ padded to NS (the padding 0). */
+static void backward_frame(double lam[NS], FrameStore *st)
 {
   if (st->upd) {
     double u[Z];
-    for (int k = 0; k < Z; k++) {
-      double v = -st->e[k];
-      for (int c = 0; c < N; c++)
-        v += st->w[k * NS + c] * lam[c];
-      u[k] = v;
+    for (int k = 0; k < Z; k++) { /* W λ − e, two columns at a time (W's and λ's padding 0) */
+      V2 v = v2_zero();
+      for (int c = 0; c < NS; c += 2)
+        v = v2_vmadd(v, v2_ld(st->w + k * NS + c), v2_ld(lam + c));
+      u[k] = v2_hsum(v) - st->e[k];
     }
     for (int i = Z - 1; i >= 0; i--) { /* Lᵀ y = u */
       double v = u[i];
@@ -53,15 +54,8 @@ static void backward_frame(double lam[N], FrameStore *st, const RtsTaylorModel *
     }
   }
   memcpy(st->lt, lam, sizeof st->lt);
-  double g[N];
   for (int j = 0; j < Z; j++)
-    for (int a = 0; a < B; a++) {
-      double s = 0.0;
-      for (int k = 0; k <= a; k++)
-        s += tm->F[k][a] * lam[j * B + k];
-      g[j * B + a] = s;
-    }
-  memcpy(lam, g, sizeof g);
+    rts_pascal_shift_t(lam + j * B);
 }
 
 /* x̂ at an anchor: x⁻ + P⁻ λ̃. */
@@ -87,13 +81,12 @@ static void smoothed_next(double xh[N], const double lt[N], const double q[Z],
   for (int j = 0; j < Z; j++) {
     double *x = xh + j * B;
     const double *l = lt + j * B;
+    rts_pascal_shift(x);
     for (int a = 0; a < B; a++) {
-      double v = x[a], u = 0.0;
-      for (int k = a + 1; k < B; k++)
-        v += tm->F[a][k] * x[k];
+      double u = 0.0;
       for (int c = 0; c < B; c++)
         u += tm->q1[a][c] * l[c];
-      x[a] = v + q[j] * u;
+      x[a] += q[j] * u;
     }
   }
 }
@@ -122,6 +115,9 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
   double ssc[Z * Z];
   RtsTaylorModel tm; /* in Taylor units (rts_filter.h) */
   rts_taylor_model(&tm);
+  double fact[B]; /* d!: the output's units from the Taylor units */
+  for (int d = 0; d < B; d++)
+    fact[d] = rts_fact(d);
   for (int i = 0; i < Z; i++)
     for (int c = 0; c < Z; c++)
       ssc[i * Z + c] = sqrt(sc[i] * sc[c]);
@@ -162,7 +158,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
       }
       continue;
     }
-    double lam[N] = {0}, xh[N];
+    double lam[NS] = {0}, xh[N];
     for (size_t k = nseg; *first < n && k-- > 0;) {
       size_t a = k * seg, b = a + seg < n ? a + seg : n;
       if (k + 1 < nseg) {
@@ -177,7 +173,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
       }
       size_t lo = a > *first ? a : *first, hi = b <= *last ? b : *last + 1;
       for (size_t f = hi; f-- > lo;)
-        backward_frame(lam, fst + (f - a), &tm);
+        backward_frame(lam, fst + (f - a));
       for (size_t f = lo; f < hi; f++) {
         size_t i = f - a;
         if (f == *first)
@@ -189,7 +185,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
         double *out = xs + f * N;
         for (int j = 0; j < Z; j++)
           for (int d = 0; d < B; d++)
-            out[d * Z + j] = xh[j * B + d] * rts_fact(d);
+            out[d * Z + j] = xh[j * B + d] * fact[d];
       }
     }
   }
