@@ -17,7 +17,7 @@
  * A benchmark, not a test: it prints figures (README "Uncertainty";
  * `ninja -C build benchmarks`). ARMDYN_UNC_CAUSE_REPS realisations per
  * condition (default 16, the coverage test's seeds), ARMDYN_UNC_CAUSE_ONLY=m
- * one motion (0 lift, 1 reach, 7 or 11), ARMDYN_UNC_CAUSE_SIGMA=mm one noise
+ * one motion (0 lift, 1 reach, 2 sideways, 7 or 11), ARMDYN_UNC_CAUSE_SIGMA=mm one noise
  * level, ARMDYN_UNC_CAUSE_LINEAR=1 the first-order method,
  * ARMDYN_UNC_CAUSE_BOTH=1 only the combined band (the coverage test's, three
  * times faster), ARMDYN_UNC_CAUSE_COMP=j component j per 0.5 s,

@@ -7,6 +7,14 @@ unc_coverage_exe = executable('test-core-unc-coverage', 'test_unc_coverage.c',
 test('core-unc-coverage', unc_coverage_exe,
   suite: ['core', 'slow'], env: test_env, timeout: 300)
 
+# The static trial's part on 64 static trials (the 3 mm conditions; suite
+# slow: not under valgrind; the sanitizers run its quick variant,
+# ARMDYN_UNC_QUICK).
+test('core-unc-static',
+  executable('test-core-unc-static', 'test_unc_static.c',
+    include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
+  suite: ['core', 'slow'], env: test_env, timeout: 300)
+
 test('core-unc-basics',
   executable('test-core-unc-basics', 'test_unc_basics.c',
     include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),

@@ -46,6 +46,11 @@ static AdUncMethod method = AD_UNC_METHOD_MC;
 /* ARMDYN_UNC_COVERAGE_REP0=r: realisations r … r + 15 instead of 0 … 15
  * (an independent replication of the matrix; the bars are for 0 … 15). */
 static int rep0;
+/* ARMDYN_UNC_QUICK=1 (the sanitizer run, which checks memory, not
+ * calibration): 2 realisations per condition, 20 samples, no coverage
+ * bar (the same code paths; 49 s of ASan CPU for random 7 at 1 mm with
+ * 16 realisations, README "Uncertainty"). */
+static int quick;
 
 static void run_case(const char *label, int motion, double sigma_m, int n_rep, int n_samples)
 {
@@ -182,7 +187,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
      * data's own noise was taken out of the bias term (bias_noise.c)
      * 99.4 %: both fail here. */
     double high = 98.5;
-    AD_CHECK_MSG(cov[j] >= 90.0 && cov[j] <= high, "%s %.1f mm: %s coverage %.1f %%", label,
+    AD_CHECK_MSG(quick || (cov[j] >= 90.0 && cov[j] <= high), "%s %.1f mm: %s coverage %.1f %%", label,
                  sigma_m * 1e3, unc_tnames[j], cov[j]);
   }
   /* The noise estimate from the smoothing residuals: within 15 %. */
@@ -235,22 +240,25 @@ static void test_coverage_matrix(void)
   if (only && !*only)
     only = NULL; /* set but empty: the whole list */
   static const double sig[2] = {1e-3, 3e-3};
-  /* ARMDYN_UNC_COVERAGE_REPS=n: n realisations per condition of ONLY
-   * instead of 16 (the bars hold over more realisations too: with 64 the
+  /* ARMDYN_UNC_COVERAGE_REPS=n: n realisations per condition (of ONLY, or
+   * of the list) instead of 16 (the bars hold over more realisations too: with 64 the
    * RTS lift, reach and sideways reach at 3 mm are within 90-98 %, and
    * with the RTS bias term pooled over ±10 frames, as before 2026-12-18,
    * the lift at 3 mm fails: T10y1 89.0 %; README "Uncertainty"). */
   const char *reps = getenv("ARMDYN_UNC_COVERAGE_REPS");
-  int n_rep = reps && atoi(reps) >= 2 && atoi(reps) <= 1000 ? atoi(reps) : 16;
+  int n_rep = reps && atoi(reps) >= 2 && atoi(reps) <= 1000 ? atoi(reps) : quick ? 2 : 16;
+  /* ARMDYN_UNC_COVERAGE_SAMPLES=n: n samples per band instead of 60. */
+  const char *ns = getenv("ARMDYN_UNC_COVERAGE_SAMPLES");
+  int n_samples = ns && atoi(ns) >= 2 && atoi(ns) <= 100000 ? atoi(ns) : quick ? 20 : 60;
   for (int m = 0; only && m < 5; m++) {
     static const int motions[5] = {0, 1, 2, 7, 11};
     const char *comma = strchr(only, ',');
     for (int k = 0; k < 2; k++)
       if (atoi(only) == motions[m] && (!comma || fabs(atof(comma + 1) - sig[k] * 1e3) < 1e-9))
-        run_case(motion_name(motions[m]), motions[m], sig[k], n_rep, 60);
+        run_case(motion_name(motions[m]), motions[m], sig[k], n_rep, n_samples);
   }
   for (size_t c = 0; !only && c < n_cond; c++)
-    run_case(motion_name(cond[c].motion), cond[c].motion, cond[c].sigma_m, 16, 60);
+    run_case(motion_name(cond[c].motion), cond[c].motion, cond[c].sigma_m, n_rep, n_samples);
   /* A list that names no condition (ARMDYN_UNC_COVERAGE_ONLY empty or a
    * motion not in the test) must fail, not pass with nothing measured. */
   AD_CHECK_MSG(n_cov > 0, "no condition ran (ARMDYN_UNC_COVERAGE_ONLY=%s)", only ? only : "unset");
@@ -265,7 +273,7 @@ static void test_coverage_matrix(void)
   /* The RTS path too (its 21 measured all within; before rts_bias.c 7 of
    * the lift's and reach's 14 were outside, down to 84.7 %). */
   int allowed = 1;
-  AD_CHECK_MSG(within >= n_cov - allowed, "only %d of %d within 90-98 %%", within, n_cov);
+  AD_CHECK_MSG(quick || within >= n_cov - allowed, "only %d of %d within 90-98 %%", within, n_cov);
   printf("true torque peaks (largest and smallest) inside their bands: %.1f %% of %d\n",
          peak_n > 0 ? 100.0 * peak_in / peak_n : 0.0, peak_n);
   printf("true workspace volume inside its band: %d of %d\n", vol_in, vol_n);
@@ -281,6 +289,10 @@ int main(int argc, char **argv)
     method = AD_UNC_METHOD_LINEAR;
   const char *r0 = getenv("ARMDYN_UNC_COVERAGE_REP0");
   rep0 = r0 ? atoi(r0) : 0;
+  const char *q = getenv("ARMDYN_UNC_QUICK");
+  quick = q && *q && *q != '0';
+  if (quick)
+    printf("quick: 2 realisations, 20 samples, no coverage bar\n");
   if (rep0 < 0 || rep0 > 100000)
     rep0 = 0;
   if (rep0)

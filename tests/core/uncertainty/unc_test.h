@@ -62,15 +62,15 @@ static inline void unc_realisation(AdTrc **st, AdTrc **dy, const AdVlabTrial *t,
 }
 
 /* The benches' conditions: run(label, motion, σ, n_rep) on lift, reach,
- * random 7 and random 11 at 1 and 3 mm, or on the motion only ("m") and
- * the noise level sigma_mm ("mm") names (NULL: all). */
+ * the sideways reach, random 7 and random 11 at 1 and 3 mm, or on the
+ * motion only ("m") and the noise level sigma_mm ("mm") names (NULL: all). */
 static inline void unc_each_condition(const char *only, const char *sigma_mm, int n_rep,
                                       void (*run)(const char *, int, double, int))
 {
   static const double sig[2] = {1e-3, 3e-3};
-  static const char *const names[4] = {"lift", "reach", "random 7", "random 11"};
-  static const int motions[4] = {0, 1, 7, 11};
-  for (int m = 0; m < 4; m++)
+  static const char *const names[5] = {"lift", "reach", "sideways", "random 7", "random 11"};
+  static const int motions[5] = {0, 1, 2, 7, 11};
+  for (int m = 0; m < 5; m++)
     for (int k = 0; k < 2; k++)
       if ((!only || atoi(only) == motions[m]) &&
           (!sigma_mm || fabs(atof(sigma_mm) * 1e-3 - sig[k]) < 1e-6))
