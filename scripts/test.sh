@@ -163,11 +163,12 @@ lane_other() {
       --wrap "$low valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite -q" \
       "${only[@]}" || rc=1
   fi
-  # Under the sanitizers the bands' coverage matrix (core-unc-coverage, 8
-  # conditions for the consistent kinematics, 4 for rts, the lane's longest
-  # test: 250 s there) runs one condition, random 7 at 1 mm (calibrated on
-  # both paths; about the CPU of the lift's two consistent conditions with
-  # rts): the same code paths; the normal build above checks the whole lists.
+  # Under the sanitizers the bands' coverage matrix (core-unc-coverage) and
+  # the static part's check (core-unc-static) run their quick variants
+  # (ARMDYN_UNC_QUICK: the same code paths on 2 realisations of 20 samples,
+  # and 8 static trials, no calibration bar; ASan checks memory): the normal
+  # build above checks the calibration (before: random 7 at 1 mm, 16
+  # realisations, 49 s).
   # Suite whole-matrix runs in the normal build only: the media matrices
   # (core-media-matrix, 56 files, 182 s under ASan, and
   # core-media-opengop-all), the pixel input's coverage matrix
@@ -184,7 +185,7 @@ lane_other() {
   # (After the valgrind stage, which needs only the normal tree: the
   # sanitizer tree is built meanwhile.)
   if asan_ready; then
-    ARMDYN_MEDIA_QUICK_READS=1 ARMDYN_UNC_COVERAGE_ONLY=7,1 ASAN_OPTIONS=$asan_options \
+    ARMDYN_MEDIA_QUICK_READS=1 ARMDYN_UNC_QUICK=1 ASAN_OPTIONS=$asan_options \
       run_suite sanitizers build-asan \
       --no-suite ui --no-suite whole-matrix --no-suite quick-sanitizers --num-processes 2 \
       --wrap "$low" || rc=1

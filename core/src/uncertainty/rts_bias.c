@@ -16,9 +16,9 @@
  * model_base.c), y_c = Sy + c (y − Sy) with 0 < c < 1. The measured noise
  * is then c σ, so the likelihood (rts_noise.c) chooses every coordinate's
  * cut-off higher by itself (per coordinate, with its local levels; lift at
- * 1 mm: the highest 1.8 → 2.7–2.95 Hz, the lowest 0.2 → 0.2–0.34); c is
- * 0.15, or 0.15 mm / σ above 1 mm of noise (the noise left at most
- * AD_UNC_RTS_LEFT_M, so at 3 mm the cut-offs rise as far as at 1 mm), and for
+ * 1 mm, c = 0.15: the highest 1.8 → 2.7–2.95 Hz, the lowest 0.2 → 0.2–0.34);
+ * c is 0.05 (AD_UNC_RTS_SHRINK), or 0.15 mm / σ above 3 mm of noise (the
+ * noise left at most AD_UNC_RTS_LEFT_M), and for
  * a smoother S_c of higher cut-off (S_c S ≈ S)
  *     d = (A(y_c) − A(y)) / c ≈ (S_c − S) y = (S_c − S) x + (S_c − S) e,
  * the part of the nominal's bias that S_c keeps, plus noise. The noise's
@@ -81,7 +81,7 @@ static int shrunk_diff(double *d, const AdUncBlock *proto, const AdTrc *st, cons
 
 AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf)
 {
-  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.15 up to 1 mm). */
+  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.05 up to 3 mm). */
   const double c = proto->sigma > AD_UNC_RTS_LEFT_M / AD_UNC_RTS_SHRINK
                        ? AD_UNC_RTS_LEFT_M / proto->sigma
                        : AD_UNC_RTS_SHRINK;

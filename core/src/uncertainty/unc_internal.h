@@ -188,18 +188,22 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
                       const AdAnalysisOptions *aopt, double sigma_m);
 
 /* The RTS bias term's less-smoothed analysis (rts_bias.c): the data's
- * markers drawn towards the model's by this factor (lift at 1 mm, worst
- * component unpooled: 0.3 89.8 %, 0.15 91.3 %), the draws that measure its
- * noise, and the frames either side over which its square is pooled
- * (0.15, worst: ±0 91.3 %, ±6 92.4 %, ±10 92.5 %, ±15 92.5 %; these with
- * the bias gain's second level, since dropped for RTS: monte_carlo.c). */
-#define AD_UNC_RTS_SHRINK 0.15
+ * markers drawn towards the model's by this factor, the draws that
+ * measure its noise, and the frames either side over which its square is
+ * pooled. 0.05 since 2026-12-18 (was 0.15): at 1 mm the sideways reach's
+ * T10z1 covered 89.3 % over 64 realisations, its bias at the hold's stop
+ * and start (0.022 N·m against a band SD of 0.015, bench-unc-cause) read
+ * only in part by the less-smoothed analysis; 0.1, 0.07, 0.05: 89.8, 90.0,
+ * 90.1 %, and the other 1 mm conditions keep 91.3 % or more, random 7
+ * 97.8 % at most (README "Uncertainty"). Before (lift at 1 mm, worst
+ * component unpooled): 0.3 89.8 %, 0.15 91.3 %. */
+#define AD_UNC_RTS_SHRINK 0.05
 /* ... and the noise left in the shrunken markers at most 0.15 mm: above
- * 1 mm of marker noise the shrink is 0.15 mm / σ (3 mm: 0.05), so the
- * less-smoothed analysis' cut-offs stay as high as at 1 mm (lift and
- * reach at 3 mm, worst / median: 87.6 / 89.5 → 88.0 / 90.2 % and 85.4 /
- * 87.2 → 86.9 / 89.2 %; a noise left of 0.08 or 0.05 mm no better:
- * README "Uncertainty"). */
+ * 3 mm of marker noise the shrink is 0.15 mm / σ, so the less-smoothed
+ * analysis' cut-offs stay as high as at 3 mm (with a shrink of 0.15, from
+ * 1 mm: lift and reach at 3 mm, worst / median: 87.6 / 89.5 → 88.0 / 90.2 %
+ * and 85.4 / 87.2 → 86.9 / 89.2 %; a noise left of 0.08 or 0.05 mm no
+ * better: README "Uncertainty"). */
 #define AD_UNC_RTS_LEFT_M 0.15e-3
 #define AD_UNC_RTS_DRAWS 8
 /* ... and its square pooled over ±0.75 s (45 frames at 60 Hz; was ±10

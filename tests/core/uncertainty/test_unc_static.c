@@ -2,24 +2,31 @@
  * The static trial averages its 30 frames, so its error is one draw of a
  * few dozen numbers per trial: core-unc-coverage's 16 realisations pin its
  * true SD only to about ±18 %, too loosely for the 3 mm conditions (README
- * "Uncertainty"). Here the static source is tested alone, on K = 64
+ * "Uncertainty"). Here the static source is tested alone, on K = 128
  * static trials about ONE dynamic trial, at a fraction of the coverage
  * test's cost per realisation (one analysis each, not 80):
  *   - the truth of the static part: A(noisy dynamic, static trial k) −
  *     A(noisy dynamic, TRUE static trial), per frame and torque (the
  *     split of bench-unc-cause);
- *   - the band: the static source alone (AD_UNC_STATIC, 60 samples as
- *     core-unc-coverage's) about J = 4 of the K analyses; their variances
+ *   - the band: the static source alone (AD_UNC_STATIC, M = 30 samples)
+ *     about J = 4 of the K analyses; their variances
  *     pooled per frame stand for every trial's band, scaled by each
  *     trial's own σ_s (the static trial's frame-to-frame scatter,
  *     ad_unc_static_scatter, which the samples' noise is: the static
  *     part is linear in it at these noise levels).
  * Checked per component, on the lift, the forward and the sideways reach
  * at 3 mm (RTS or the analysis' default path, unc_test.h): the true static
- * error lies within the 95 % band in 90–98.5 % of the frames × trials, and
- * the band's RMS SD is 0.85–1.2 × the static part's RMS error (64 trials
- * give that error to about ±9 %). A band made too narrow fails:
- * ARMDYN_UNC_STATIC_SCALE=0.5 gives the samples half the static noise.
+ * error lies within the 95 % band in 90–98.5 % of the frames × trials (as
+ * core-unc-coverage's bars, at most one outside 90–98 %), and the band's
+ * RMS SD is within a factor 1.25 of the static part's RMS error (0.8–1.25;
+ * 128 trials give that error to about ±6–9 %, the 4 × 30 samples the
+ * band's to about ±6 %). Measured (RTS): 93.3 / 95.7 / 98.2 % (worst low /
+ * median / worst high), 20 of 21 within 90–98 %, ratio 0.96–1.18 (the
+ * 98.2 % and the 1.18 are the sideways reach's T10x1, whose first 128
+ * trials err little: 0.0089 N·m, 0.0092 over 256, where it covers 95.7 %
+ * with a ratio of 1.00).
+ * A band made too narrow fails: ARMDYN_UNC_STATIC_SCALE=0.5 gives the
+ * samples half the static noise (65.5–74.8 %, all 21 fail; 2.5 s CPU).
  * ARMDYN_UNC_QUICK=1 (the sanitizer run: memory, not calibration) runs
  * the lift only, on 8 trials, one band of 10 samples, and checks no bar. */
 #include "ad_test.h"
@@ -34,6 +41,9 @@
 #include <stdlib.h>
 
 static int quick;
+/* Every component's coverage and band SD ÷ RMS error, for the summary. */
+static double all_cov[3 * 7], all_ratio[3 * 7];
+static int n_all;
 static double noise_scale = 1.0;
 /* ARMDYN_UNC_STATIC_KJM=K,J,M: K static trials, J bands of M samples;
  * ARMDYN_UNC_STATIC_ONLY=m: motion m only (0, 1, 2);
@@ -132,11 +142,15 @@ static void run_case(const char *label, int motion, double sigma_m)
     printf("  %s %.1f/%.4f/%.4f", unc_tnames[j], cov, n > 0 ? sqrt(e2 / n) : (double)NAN,
            n > 0 ? sqrt(s2 / n) : (double)NAN);
     AD_CHECK_MSG(n > 0, "%s: no frame of %s analysed", label, unc_tnames[j]);
+    if (n_all < 3 * 7) {
+      all_cov[n_all] = cov;
+      all_ratio[n_all++] = ratio;
+    }
     if (quick)
       continue;
     AD_CHECK_MSG(cov >= 90.0 && cov <= 98.5, "%s %.0f mm: static part %s coverage %.1f %%",
                  label, sigma_m * 1e3, unc_tnames[j], cov);
-    AD_CHECK_MSG(ratio >= 0.85 && ratio <= 1.2, "%s %.0f mm: static part %s band SD / RMS error %.2f",
+    AD_CHECK_MSG(ratio >= 0.8 && ratio <= 1.25, "%s %.0f mm: static part %s band SD / RMS error %.2f",
                  label, sigma_m * 1e3, unc_tnames[j], ratio);
   }
   printf("\n");
@@ -161,6 +175,19 @@ static void test_static_part(void)
   for (int m = 0; m < (quick ? 1 : 3); m++)
     if (!only || atoi(only) == m)
       run_case(names[m], m, sigma);
+  if (n_all == 0)
+    return;
+  int within = 0;
+  for (int i = 0; i < n_all; i++)
+    within += all_cov[i] >= 90.0 && all_cov[i] <= 98.0;
+  qsort(all_cov, (size_t)n_all, sizeof all_cov[0], unc_cmp_double);
+  qsort(all_ratio, (size_t)n_all, sizeof all_ratio[0], unc_cmp_double);
+  printf("static part over %d components: worst low %.1f %%, median %.1f %%, worst high %.1f %%, "
+         "%d within 90-98 %%; band SD / RMS error %.2f-%.2f (median %.2f)\n",
+         n_all, all_cov[0], all_cov[n_all / 2], all_cov[n_all - 1], within, all_ratio[0],
+         all_ratio[n_all - 1], all_ratio[n_all / 2]);
+  /* As core-unc-coverage: at most one component outside 90–98 %. */
+  AD_CHECK_MSG(quick || within >= n_all - 1, "only %d of %d within 90-98 %%", within, n_all);
 }
 
 int main(void)
