@@ -198,16 +198,18 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
 
 /* The conditions each kinematics path is calibrated on. The consistent
  * path: the 4 motions at 1 and 3 mm. The RTS path (model_base.c): lift and
- * reach at 1 mm and random 11 at 3 mm (21 components; measured 91.2–97.9 %,
- * all within 90–98 %). The RTS smoother rounds the accelerations where a
+ * reach at 1 mm and random 11 at 3 mm (21 components; measured 90.4–97.8 %,
+ * median 94.5 %, all within 90–98 %). The RTS smoother rounds the accelerations where a
  * movement starts or stops, which its bootstrap does not show; the bias
  * term of a less-smoothed analysis (rts_bias.c) does: before it the lift
  * covered 84.7–96.0 % and the reach 87.0–92.7 % (both fail here). At 3 mm
  * the lift, the reach and the sideways reach under-cover on the first 16
  * realisations (down to 86.6 %; over 64, ARMDYN_UNC_COVERAGE_REPS=64, they
  * are within 90–98 %: 90.9 % worst, about 23 s CPU each; README
- * "Uncertainty"), and the sideways reach's T10z1 at 1 mm (88.9 %; 89.3 %
- * over 64): not on the list. Each path's list costs about the same CPU (an
+ * "Uncertainty"; their static part is checked on 128 static trials by
+ * core-unc-static): not on the list; the sideways reach at 1 mm neither
+ * (T10z1 on the bar: 90.0 %, 90.1 % over 64, since the bias term's shrink
+ * is 0.05; 88.9 and 89.3 % before). Each path's list costs about the same CPU (an
  * RTS analysis costs about twice a consistent one, and its bias term 17
  * analyses more per run: 3 conditions instead of the 4 random ones before). */
 typedef struct {
