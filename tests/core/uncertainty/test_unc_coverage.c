@@ -48,8 +48,9 @@ static AdUncMethod method = AD_UNC_METHOD_MC;
 static int rep0;
 /* ARMDYN_UNC_QUICK=1 (the sanitizer run, which checks memory, not
  * calibration): 2 realisations per condition, 20 samples, no coverage
- * bar (the same code paths; 49 s of ASan CPU for random 7 at 1 mm with
- * 16 realisations, README "Uncertainty"). */
+ * bar (the same code paths: the list in 5.9 s of ASan CPU, against 27 s
+ * for random 7 at 1 mm with 16 realisations before; README
+ * "Uncertainty"). */
 static int quick;
 
 static void run_case(const char *label, int motion, double sigma_m, int n_rep, int n_samples)
@@ -187,8 +188,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
      * data's own noise was taken out of the bias term (bias_noise.c)
      * 99.4 %: both fail here. */
     double high = 98.5;
-    AD_CHECK_MSG(quick || (cov[j] >= 90.0 && cov[j] <= high), "%s %.1f mm: %s coverage %.1f %%", label,
-                 sigma_m * 1e3, unc_tnames[j], cov[j]);
+    AD_CHECK_MSG(quick || (cov[j] >= 90.0 && cov[j] <= high), "%s %.1f mm: %s coverage %.1f %%",
+                 label, sigma_m * 1e3, unc_tnames[j], cov[j]);
   }
   /* The noise estimate from the smoothing residuals: within 15 %. */
   AD_CHECK_REL(est_max, sigma_m, 0.15, 0.0);
@@ -199,8 +200,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
 /* The conditions each kinematics path is calibrated on. The consistent
  * path: the 4 motions at 1 and 3 mm. The RTS path (model_base.c): lift and
  * reach at 1 mm and random 11 at 3 mm (21 components; measured 90.4–97.8 %,
- * median 94.5 %, all within 90–98 %). The RTS smoother rounds the accelerations where a
- * movement starts or stops, which its bootstrap does not show; the bias
+ * median 94.5 %, all within 90–98 %). The RTS smoother rounds the
+ * accelerations where a movement starts or stops, which its bootstrap does not show; the bias
  * term of a less-smoothed analysis (rts_bias.c) does: before it the lift
  * covered 84.7–96.0 % and the reach 87.0–92.7 % (both fail here). At 3 mm
  * the lift, the reach and the sideways reach under-cover on the first 16
@@ -209,7 +210,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
  * "Uncertainty"; their static part is checked on 128 static trials by
  * core-unc-static): not on the list; the sideways reach at 1 mm neither
  * (T10z1 on the bar: 90.0 %, 90.1 % over 64, since the bias term's shrink
- * is 0.05; 88.9 and 89.3 % before). Each path's list costs about the same CPU (an
+ * is 0.05; 88.9 and 89.3 % before). Each path's list costs about the same
+ * CPU (an
  * RTS analysis costs about twice a consistent one, and its bias term 17
  * analyses more per run: 3 conditions instead of the 4 random ones before). */
 typedef struct {
@@ -243,8 +245,8 @@ static void test_coverage_matrix(void)
     only = NULL; /* set but empty: the whole list */
   static const double sig[2] = {1e-3, 3e-3};
   /* ARMDYN_UNC_COVERAGE_REPS=n: n realisations per condition (of ONLY, or
-   * of the list) instead of 16 (the bars hold over more realisations too: with 64 the
-   * RTS lift, reach and sideways reach at 3 mm are within 90-98 %, and
+   * of the list) instead of 16 (the bars hold over more realisations too:
+   * with 64 the RTS lift, reach and sideways reach at 3 mm are within 90-98 %, and
    * with the RTS bias term pooled over ±10 frames, as before 2026-12-18,
    * the lift at 3 mm fails: T10y1 89.0 %; README "Uncertainty"). */
   const char *reps = getenv("ARMDYN_UNC_COVERAGE_REPS");

@@ -26,7 +26,8 @@
  * trials err little: 0.0089 N·m, 0.0092 over 256, where it covers 95.7 %
  * with a ratio of 1.00).
  * A band made too narrow fails: ARMDYN_UNC_STATIC_SCALE=0.5 gives the
- * samples half the static noise (65.5–74.8 %, all 21 fail; 2.5 s CPU).
+ * samples half the static noise (65.5–74.8 %, all 21 fail; with 0.75
+ * 82.9–92.3 %, 20 fail). 2.6 s CPU.
  * ARMDYN_UNC_QUICK=1 (the sanitizer run: memory, not calibration) runs
  * the lift only, on 8 trials, one band of 10 samples, and checks no bar. */
 #include "ad_test.h"
@@ -76,6 +77,7 @@ static void run_case(const char *label, int motion, double sigma_m)
   if (st0 && dy)
     AD_CHECK_MSG(ad_analysis_run(&a0, st0, dy, &o, &err) == AD_OK, "%s", err.message);
   double sig_j = 0.0;
+  int n_bands = 0;
   for (int k = 0; a0 && err_k && sd2 && scale && nsd && k < K; k++) {
     AdRng rs;
     ad_rng_seed(&rs, 5000u + (unsigned)motion * 131u + (unsigned)(sigma_m * 1e4) * 17u +
@@ -87,7 +89,7 @@ static void run_case(const char *label, int motion, double sigma_m)
     scale[k] = st ? ad_unc_static_scatter(st, &o.protocol) : (double)NAN;
     if (st)
       AD_CHECK_MSG(ad_analysis_run(&a, st, dy, &o, &err) == AD_OK, "%s", err.message);
-    for (size_t f = 0; a && f < nf && f < a->n_frames; f++)
+    for (size_t f = 0; a && f < nf && f < a->n_frames && f < a0->n_frames; f++)
       for (int j = 0; a->valid[f] && a0->valid[f] && j < 7; j++)
         err_k[(size_t)k * nn + f * 7 + (size_t)j] =
             a->torque[f * AD_NTORQUE + (size_t)j] - a0->torque[f * AD_NTORQUE + (size_t)j];
@@ -108,8 +110,10 @@ static void run_case(const char *label, int motion, double sigma_m)
             nsd[f * 7 + (size_t)j]++;
           }
         }
-      if (r)
+      if (r) {
         sig_j += scale[k];
+        n_bands++;
+      }
       ad_unc_free(r);
     }
     ad_analysis_free(a);
@@ -117,8 +121,9 @@ static void run_case(const char *label, int motion, double sigma_m)
   }
   /* Each trial's band: the J bands' pooled variance at the J trials'
    * mean σ_s, scaled to the trial's own σ_s. */
-  sig_j /= J;
-  double z = 1.959964;
+  sig_j = n_bands > 0 ? sig_j / n_bands : (double)NAN;
+  AD_CHECK_MSG(sig_j > 0.0, "%s: no band of the static source", label);
+  double z = ad_unc_band_z(ad_unc_default_options().level);
   printf("%-9s %.0f mm, %d static trials, %d bands of %d samples: coverage %% / RMS error / "
          "band SD (N.m)",
          label, sigma_m * 1e3, K, J, M);
@@ -129,7 +134,7 @@ static void run_case(const char *label, int motion, double sigma_m)
       for (size_t f = 0; f < nf; f++) {
         size_t i = f * 7 + (size_t)j;
         double e = err_k[(size_t)k * nn + i];
-        if (!isfinite(e) || nsd[i] == 0 || !isfinite(scale[k]))
+        if (!isfinite(e) || nsd[i] == 0 || !isfinite(scale[k]) || !(sig_j > 0.0))
           continue;
         double sd = sqrt(sd2[i] / nsd[i]) * scale[k] / sig_j;
         in += fabs(e) <= z * sd;
@@ -150,8 +155,9 @@ static void run_case(const char *label, int motion, double sigma_m)
       continue;
     AD_CHECK_MSG(cov >= 90.0 && cov <= 98.5, "%s %.0f mm: static part %s coverage %.1f %%",
                  label, sigma_m * 1e3, unc_tnames[j], cov);
-    AD_CHECK_MSG(ratio >= 0.8 && ratio <= 1.25, "%s %.0f mm: static part %s band SD / RMS error %.2f",
-                 label, sigma_m * 1e3, unc_tnames[j], ratio);
+    AD_CHECK_MSG(ratio >= 0.8 && ratio <= 1.25,
+                 "%s %.0f mm: static part %s band SD / RMS error %.2f", label, sigma_m * 1e3,
+                 unc_tnames[j], ratio);
   }
   printf("\n");
   free(err_k);
