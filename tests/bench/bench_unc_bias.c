@@ -11,7 +11,7 @@
  * true SD, the term (root of its mean square over the realisations) and
  * its scatter over the realisations.
  * A benchmark, not a test: it prints figures (README "Uncertainty").
- * ARMDYN_UNC_BIAS_ONLY=m one motion (0 lift, 1 reach, 7, 11),
+ * ARMDYN_UNC_BIAS_ONLY=m one motion (0 lift, 1 reach, 2 sideways, 7, 11),
  * ARMDYN_UNC_BIAS_SIGMA=mm one noise level, ARMDYN_UNC_BIAS_REPS=n
  * realisations (16); ARMDYN_UNC_PATH as unc_test.h (the term is RTS's). */
 #include "ad_test.h"
