@@ -195,7 +195,8 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
  * and start (0.022 N·m against a band SD of 0.015, bench-unc-cause) read
  * only in part by the less-smoothed analysis; 0.1, 0.07, 0.05: 89.8, 90.0,
  * 90.1 %, and the other 1 mm conditions keep 91.3 % or more, random 7
- * 97.8 % at most (README "Uncertainty"). Before (lift at 1 mm, worst
+ * 97.8 % at most; the price: the 1 mm bands up to 18 % wider, most where
+ * they were wide already (README "Uncertainty"). Before (lift at 1 mm, worst
  * component unpooled): 0.3 89.8 %, 0.15 91.3 %. */
 #define AD_UNC_RTS_SHRINK 0.05
 /* ... and the noise left in the shrunken markers at most 0.15 mm: above
