@@ -15,8 +15,14 @@
  * A split is confident (the SHARED and QUALITY flags of the merge
  * cleared, AD_TRACK_FLAG_SPLIT set) only when all of these hold; else the
  * markers stay UNCERTAIN as judged (and coast as before):
- *  - every marker of the blob was followed up to the frame before, with a
- *    known radius and contrast, and is not a seed of this frame;
+ *  - every marker of the blob has a known radius and contrast, is not a
+ *    seed of this frame, and was followed up to the frame before — or
+ *    coasted at most max_lost_frames since (its blob SHARED or hidden, its
+ *    filter not updated) and its disc's centre is within 1 px × scale of
+ *    its prediction. Without that second case a marker whose first merged
+ *    frame was not split could never be split again, and stopped (the
+ *    reach's FA1 beside UA3 at the elbow, camera 2, 42 frames lost; the
+ *    8 virtual-lab pair runs 304 → 244 misses);
  *  - the fit's quality ≥ 0.85 and each disc's amplitude within
  *    [0.5, 2] × its marker's running contrast;
  *  - each fitted centre within half the gate of its own prediction
@@ -97,8 +103,9 @@ static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, i
   int usable = 1;
   for (int k = 0; k < n; k++) {
     const Marker *m = &t->m[group[k]];
-    usable &= m->radius_avg > 0 && m->contrast_avg > 0 && m->blind_run == 0 &&
-              !m->seeded_now && isfinite(m->cu) && isfinite(m->cv);
+    usable &= m->radius_avg > 0 && m->contrast_avg > 0 &&
+              m->blind_run <= t->o.max_lost_frames && !m->seeded_now && isfinite(m->cu) &&
+              isfinite(m->cv);
     part[k].u_px = m->cu, part[k].v_px = m->cv;
     part[k].radius_px = m->radius_avg > 0.35 ? fmin(m->radius_avg, 20.0) : merged->radius_px;
   }
@@ -124,7 +131,8 @@ static void split_blob(AdTracker *t, const AdImage8 *img, const size_t *group, i
                 (part[k].v_px - m->cv) * (part[k].v_px - m->cv) / m->sv;
     const AdBlob *own = &m->cand[m->assigned].blob; /* the merged blob, or its touching one */
     ok = ratio >= 0.5 && ratio <= 2.0 && d2 <= 0.25 * g2 &&
-         hypot(part[k].u_px - own->u_px, part[k].v_px - own->v_px) <= own->radius_px + s;
+         hypot(part[k].u_px - own->u_px, part[k].v_px - own->v_px) <= own->radius_px + s &&
+         (m->blind_run == 0 || hypot(part[k].u_px - m->cu, part[k].v_px - m->cv) <= s);
   }
   for (int a = 0; a < n && ok; a++)
     for (int b = a + 1; b < n && ok; b++) {

@@ -76,6 +76,53 @@ static int run(double d_min, double speed, double noise, double tilt, int *all_o
   return off;
 }
 
+/* A marker back from two hidden frames onto a merged blob (the reach's FA1
+ * next to UA3 at the elbow, camera 2): marker B eases to rest d px from a
+ * still marker A, their blobs merged; B is hidden for two frames (A alone
+ * is drawn), then seen again on the merged blob for 30 frames. B coasted
+ * (its filter not updated), so the merge stage once refused to split the
+ * blob (blind_run > 0) and B stayed UNCERTAIN (SHARED) until it stopped.
+ * Returns B's frames after it is seen again, TRACKED within 0.5 px, in
+ * *good (of *seen), and the TRACKED positions of either more than 1 px off. */
+static int run_back(double d, double ra, double rb, double noise, int *good, int *seen)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, (uint64_t)(100 * d + 10 * noise + rb));
+  AdTrackerOptions o = ad_tracker_default_options();
+  AdTracker *t = ad_tracker_new(2, &o);
+  unsigned char px[W * H];
+  AdImage8 img = {W, H, px};
+  TdScene sc = {W, H, 40, 0.3, 0.2, 160, 0.6, noise, 1};
+  const int arrive = 20, hide = 30, back = 32, frames = 62;
+  int off = 0;
+  *good = *seen = 0;
+  for (int f = 0; f < frames && t; f++) {
+    double rest = f < arrive ? 1.0 - (double)f / arrive : 0.0; /* eases to rest */
+    double x = 40 + d + 8.0 * rest * rest;
+    double uv[4] = {40, 24, x, 24.3};
+    td_draw(px, &sc, f >= hide && f < back ? 1 : 2, uv, (const double[]){ra, rb}, &rng);
+    if (f == 0) {
+      ad_tracker_seed(t, 0, uv[0] + 0.3, uv[1] - 0.2, NULL);
+      ad_tracker_seed(t, 1, uv[2] - 0.2, uv[3] + 0.3, NULL);
+    }
+    AdTrackPoint p[2];
+    if (ad_tracker_step(t, &img, f, NULL, p, NULL) != AD_OK)
+      break;
+    for (int k = 0; k < 2; k++) {
+      double e = hypot(p[k].u_px - uv[2 * k], p[k].v_px - uv[2 * k + 1]);
+      if (p[k].state == AD_TRACK_TRACKED && !(e <= 1.0) && (k == 0 || f < hide || f >= back))
+        off++;
+    }
+    if (f >= back) {
+      double e = hypot(p[1].u_px - uv[2], p[1].v_px - uv[3]);
+      (*seen)++;
+      *good += p[1].state == AD_TRACK_TRACKED && e <= 0.5;
+    }
+  }
+  ad_tracker_free(t);
+  return off;
+}
+
 int main(void)
 {
   const double dmins[] = {2.5, 3.0, 3.5, 4.0};
@@ -128,6 +175,26 @@ int main(void)
       }
     }
   printf("crossings: %d tracked positions > 3 px off\n", off_total);
+  /* Back onto a merged blob: B tracked again through the split (measured
+   * 28 of its 30 frames in every case, the 2 REACQUIRED ones not; before,
+   * none). At noise 4 the split itself is unsteady (3.4 px apart, equal
+   * radii: none), so noise 0 and 2 only. */
+  const double backs[][3] = {{3.4, 2.0, 1.7}, {3.6, 2.0, 1.7}, {3.4, 1.8, 1.8}, {3.0, 1.6, 1.6}};
+  for (size_t a = 0; a < 4; a++)
+    for (int c = 0; c < 2; c++) {
+      if (quick && (a % 2 || c != 1))
+        continue;
+      int good_b, seen_b;
+      double noise = 2.0 * c;
+      int off = run_back(backs[a][0], backs[a][1], backs[a][2], noise, &good_b, &seen_b);
+      printf("back onto a merged blob %.1f px apart, radii %.1f and %.1f px, noise %.0f: "
+             "%d of %d frames tracked within 0.5 px, %d tracked > 1 px off\n",
+             backs[a][0], backs[a][1], backs[a][2], noise, good_b, seen_b, off);
+      if (off || !(good_b >= seen_b - 6)) {
+        failures++;
+        printf("FAIL: the marker back onto a merged blob\n");
+      }
+    }
   printf("%d failures\n", failures);
   return failures ? 1 : 0;
 }

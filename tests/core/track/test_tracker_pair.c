@@ -13,8 +13,8 @@
  *     either camera (never a confident wrong position);
  *   - neither camera worse than tracked alone (0.5 point of slack);
  *   - camera 1 ≥ 98 % within 1 px with no click (the DESIGN goal; the
- *     lift forwards ≥ 85 %) and ≥ 10 points above camera 1 alone, which
- *     stays below 90 %: the markers lost behind the occluder or in a fast
+ *     lift forwards ≥ 85 %) and ≥ 5 points above camera 1 alone, which
+ *     stays below 95 %: the markers lost behind the occluder or in a fast
  *     swing come back through camera 2's rays and their cluster's learnt 3D
  *     distances.
  * Bad use: a pair of one tracker with itself, or of trackers of different
@@ -56,11 +56,13 @@ static void run(AdMotionKind motion, int backward)
     AD_CHECK(pair[k].hidden_tracked == 0);
     AD_CHECK(te_share(&pair[k]) >= te_share(&alone[k]) - 0.005);
   }
-  /* Measured: reach 79.8 → 100 %, 79.5 → 99.9 % (forwards, backwards),
-   * lift 74.5 → 88.2 %, 84.5 → 99.6 %. */
+  /* Measured: reach 79.8 → 100 %, 93.0 → 100 % (forwards, backwards),
+   * lift 74.5 → 88.2 %, 84.5 → 100 %. Camera 1 alone backwards in the
+   * reach was 79.5 % until the merge stage split a marker that had coasted
+   * (tracker_merge.c). */
   int lift_fwd = motion == AD_MOTION_LIFT && !backward;
-  AD_CHECK(te_share(&alone[0]) < 0.90);
-  AD_CHECK(te_share(&pair[0]) >= te_share(&alone[0]) + 0.10);
+  AD_CHECK(te_share(&alone[0]) < 0.95);
+  AD_CHECK(te_share(&pair[0]) >= te_share(&alone[0]) + 0.05);
   AD_CHECK(te_share(&pair[0]) >= (lift_fwd ? 0.85 : 0.98));
   ad_image8_free(img[0]);
   ad_image8_free(img[1]);
