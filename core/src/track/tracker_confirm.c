@@ -26,9 +26,15 @@
  *      (ad_trk_learnt_distance: max(3 %, 3 σ)); none breaks it. The
  *      ray condition fixes x across the epipolar line, the distances along
  *      it (a shift along the line moves X_i in depth);
- *   4. no other marker's position (any state) in camera k is within
- *      CONFIRM_APART × (r_i + r_j) of x (radii of their blobs, at least
- *      2 px × scale each): the blob is not shared with another ball.
+ *   4. no other marker's position (TRACKED or UNCERTAIN; a LOST one's
+ *      prediction) in camera k is within CONFIRM_APART × (r_i + r_j) of x
+ *      (radii of their blobs, at least 2 px × scale each): the blob is not
+ *      shared with another ball. When x's blob has marker i's own size
+ *      (radius ≤ CONFIRM_OWN_SIZE × its running radius: one ball, not two
+ *      merged), only a position within CONFIRM_SAME_SPOT × (r_i + r_j)
+ *      counts (the other marker on this very blob; a LOST one's
+ *      prediction still within CONFIRM_APART): the hand's balls sit
+ *      1–1.5 × their radii apart and each is its own blob.
  * The rule reads the frame's positions as the steps left them, so a
  * position confirmed here does not confirm another.
  * Measured (8 virtual-lab runs, README "Tracking and synchronisation"):
@@ -36,7 +42,15 @@
  * 0.5 px). The margins: with the nearest other marker allowed at 1.0 ×
  * the radii instead of 1.5 ×, 4 confirmed positions were 1.0–1.9 px off
  * (FA3 of the reach next to the hand); asking two mates instead of one
- * confirmed 105; the ray's 0.5 px or 1 px changed nothing. */
+ * confirmed 105; the ray's 0.5 px or 1 px changed nothing.
+ * The one-ball case and the LOST predictions (track12): the 8 runs 244 →
+ * 237 misses; on 24 runs the rules were not developed on (other seeds,
+ * the random motion, MJPEG) 10 123 → 10 055 misses and TRACKED 1–3 px off
+ * 51 → 49. Without the LOST predictions (the old rule too) a ball merged
+ * with a LOST neighbour was confirmed 1.9 px off (test_tracker_carry.c's
+ * test_near: the neighbour had no position to count); the nearest
+ * other marker at 1.0 × the radii without the size test confirmed 1.4 px
+ * off on those 24 runs. */
 #include <math.h>
 
 #include "armdyn/reconstruct.h"
@@ -44,6 +58,8 @@
 
 #define CONFIRM_RAY_PX 0.5  /* px at 640 × 480: the rays' reprojection RMS */
 #define CONFIRM_APART 1.5   /* sum of the radii: the nearest other marker */
+#define CONFIRM_OWN_SIZE 1.1  /* × the running radius: a blob of one ball (tracker_look.c's bar) */
+#define CONFIRM_SAME_SPOT 0.5 /* sum of the radii: another marker on the same blob */
 #define CONFIRM_MIN_MATES 1
 
 static const unsigned allowed = AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_REACQUIRED |
@@ -65,15 +81,21 @@ static double blob_radius(const AdTracker *t, const AdTrackPoint *p)
   return fmax(isfinite(p->radius_px) ? p->radius_px : 0.0, 2.0 * t->scale);
 }
 
-/* Condition 4: no other marker's position near marker i's in this view. */
+/* Condition 4: no other marker's position near marker i's in this view;
+ * only on the same spot when i's blob has i's own size (one ball). */
 static int apart(const AdTracker *t, size_t i, const AdTrackPoint *out)
 {
-  double ri = blob_radius(t, &out[i]);
+  double ri = blob_radius(t, &out[i]), own = t->m[i].radius_avg;
+  int one_ball = own > 0 && out[i].radius_px <= CONFIRM_OWN_SIZE * own;
+  double near = one_ball ? CONFIRM_SAME_SPOT : CONFIRM_APART;
   for (size_t j = 0; j < t->n; j++) {
-    if (j == i || out[j].state == AD_TRACK_LOST || !isfinite(out[j].u_px))
+    int lost = out[j].state == AD_TRACK_LOST;
+    double uj = lost ? out[j].predicted_u_px : out[j].u_px;
+    double vj = lost ? out[j].predicted_v_px : out[j].v_px;
+    if (j == i || !isfinite(uj) || !isfinite(vj))
       continue;
-    double d = hypot(out[j].u_px - out[i].u_px, out[j].v_px - out[i].v_px);
-    if (d < CONFIRM_APART * (ri + blob_radius(t, &out[j])))
+    double d = hypot(uj - out[i].u_px, vj - out[i].v_px);
+    if (d < (lost ? CONFIRM_APART : near) * (ri + blob_radius(t, &out[j])))
       return 0;
   }
   return 1;

@@ -32,7 +32,7 @@
  * sees it, back while A and B are one blob (test_whole_segment), and the
  * same with B hidden in camera 2 too (two rays). And the short taught
  * run and a two-ray run with the DLTs given in other lab frames
- * (test_lab_frames).
+ * (test_lab_frames). And A dimmed beside B (test_near).
  * Cost: 8 runs of ≤ 130 frame pairs of 120 × 90 px, 6 of 18 and 12 of
  * ≤ 74, 1.9 s CPU; ARMDYN_TRACK_QUICK=1: 2 runs, 4 short ones and 6
  * hidden, 0.5 s. */
@@ -86,6 +86,20 @@ static double cover(int i, int j, double u, double v)
   return in / 16.0;
 }
 
+/* test_near: ball A drawn at DIM_LEVEL of its contrast in camera 1 where
+ * its image is NEAR_FROM … NEAR_TO radii from B's (two blobs that do not
+ * touch, closer than the confirmation's old 1.5 × the radii). */
+static int dim_near;
+#define DIM_LEVEL 0.55
+#define NEAR_FROM 2.2
+#define NEAR_TO 3.0
+
+static int near_dimmed(int k, double uv[NM][2])
+{
+  double d = hypot(uv[0][0] - uv[1][0], uv[0][1] - uv[1][1]);
+  return dim_near && k == 0 && d > NEAR_FROM * R && d < NEAR_TO * R;
+}
+
 /* Camera k's frame f: the balls nearest the camera drawn over the others,
  * but for the balls in mask `hidden` (bit b: ball b). */
 static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], AdRng *rng,
@@ -104,6 +118,7 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
         int x = order[a];
         order[a] = order[b], order[b] = x;
       }
+  int dim = near_dimmed(k, uv);
   for (int j = 0; j < H; j++)
     for (int i = 0; i < W; i++) {
       double g = 40;
@@ -111,7 +126,7 @@ static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], 
         if (hidden & (1 << order[o]))
           continue;
         double cv = cover(i, j, uv[order[o]][0], uv[order[o]][1]);
-        g = g * (1 - cv) + 220 * cv;
+        g = g * (1 - cv) + (dim && order[o] == 0 ? 40 + DIM_LEVEL * 180 : 220) * cv;
       }
       g += 3.46 * ((double)(ad_rng_next(rng) >> 11) / 9007199254740992.0 - 0.5); /* σ = 1 */
       img->pixels[j * W + i] = (unsigned char)(g < 0 ? 0 : g > 255 ? 255 : lround(g));
@@ -149,6 +164,8 @@ typedef struct {
   int back, back_good;     /* camera 1's positions of all three after a stretch hidden */
   int back_ac, back_ac_good; /* of those, A's and C's */
   int carried;
+  int near, near_good, near_confirmed; /* camera 1's dimmed A (test_near) */
+  int confirmed, confirmed_off;        /* CONFIRMED, both cameras; of those > 1 px off */
   double carried_u, carried_v; /* px: the sums of the CARRIED positions */
   double worst_tracked, worst_carried; /* px */
 } Score;
@@ -217,6 +234,10 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
         if (tracked && (p[k][b].flags & AD_TRACK_FLAG_CARRIED))
           r.carried++, r.worst_carried = fmax(r.worst_carried, e), r.carried_u += p[k][b].u_px,
           r.carried_v += p[k][b].v_px;
+        int conf = tracked && (p[k][b].flags & AD_TRACK_FLAG_CONFIRMED);
+        r.confirmed += conf, r.confirmed_off += conf && !(e <= 1.0);
+        if (k == 0 && b == 0 && near_dimmed(0, uv[0]))
+          r.near++, r.near_good += tracked && e <= 1.0, r.near_confirmed += conf;
         if (k == 0 && b < 2 && merged)
           r.merged++, r.merged_good += tracked && e <= 1.0;
         if (k == 0 && hide1 > hide0 && n >= hide1)
@@ -359,6 +380,38 @@ static void test_lab_frames(int quick)
   lab_frame = 0;
 }
 
+/* An UNCERTAIN position beside another marker's blob, confirmed
+ * (tracker_confirm.c): A dimmed in camera 1 (its contrast changed:
+ * QUALITY) where its image is 2.2–3 radii from B's, two blobs of their
+ * own size, while camera 2 sees all three apart. The confirmation once
+ * refused any position with another marker within 1.5 × the radii (7.5
+ * px here); now only one on the same blob, unless the blob is bigger than
+ * the marker's own (two merged). And a LOST marker's prediction counts:
+ * here A, once lost, merges with B, whose bigger blob the old code
+ * confirmed 1.85–1.99 px off (A had no position). Asserted, turn 0.7 and
+ * 1.0°/frame, forwards and backwards: ≥ 3 of A's dimmed positions
+ * CONFIRMED (measured 3–5; the old code 0: all 4 runs fail), none
+ * CONFIRMED > 1 px off in the run (the old code: 2 and 1 at 0.7°/frame),
+ * none TRACKED > 3 px off. Not in ARMDYN_TRACK_QUICK (valgrind) mode: 4
+ * runs of 52–74 frame pairs, 0.3 s CPU. */
+static void test_near(void)
+{
+  const double turns[] = {0.7, 1.0};
+  dim_near = 1;
+  for (int a = 0; a < 2; a++)
+    for (int backward = 0; backward < 2; backward++) {
+      Score r = run_hidden(turns[a], 0.0, backward, 0, (int)lround(52 / turns[a]), 0, 0, 0, 0);
+      printf("A dimmed beside B in camera 1, turn %.1f°/frame, %s: %d of %d TRACKED within 1 "
+             "px (%d CONFIRMED); %d CONFIRMED in the run, %d > 1 px off; worst TRACKED %.2f px\n",
+             turns[a], backward ? "backwards" : "forwards", r.near_good, r.near,
+             r.near_confirmed, r.confirmed, r.confirmed_off, r.worst_tracked);
+      AD_CHECK_MSG(r.near >= 6 && r.near_confirmed >= 3, "near, turn %.1f, %s: %d of %d",
+                   turns[a], backward ? "backwards" : "forwards", r.near_confirmed, r.near);
+      AD_CHECK(r.confirmed_off == 0 && r.worst_tracked <= 3.0);
+    }
+  dim_near = 0;
+}
+
 int main(void)
 {
   int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
@@ -389,6 +442,8 @@ int main(void)
   test_whole_segment(quick, 0);
   test_whole_segment(quick, 1);
   test_lab_frames(quick);
+  if (!quick)
+    test_near();
   printf("%d runs: merged positions TRACKED within 1 px: worst %.0f %%; %d CARRIED, worst "
          "%.2f px; worst TRACKED %.2f px\n",
          runs, 100 * worst_share, carried, worst_carried, worst_tracked);
