@@ -10,8 +10,10 @@
  * both markers UNCERTAIN, SHARED, at the merged centroid up to d/2 off,
  * where the digitiser stops them); no TRACKED position more than 3 px off
  * in any pass, nor in true crossings (d_min 0–1 px, one marker in front of
- * the other). ARMDYN_TRACK_QUICK=1 (valgrind): the matrix's corners at the
- * highest noise and tilt (4 passes) and the crossings at one speed. */
+ * the other). And a marker back from two hidden frames onto a merged blob
+ * (run_back, 8 runs). ARMDYN_TRACK_QUICK=1 (valgrind): the matrix's corners at the
+ * highest noise and tilt (4 passes), the crossings at one speed and one
+ * run_back. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -182,7 +184,7 @@ int main(void)
   const double backs[][3] = {{3.4, 2.0, 1.7}, {3.6, 2.0, 1.7}, {3.4, 1.8, 1.8}, {3.0, 1.6, 1.6}};
   for (size_t a = 0; a < 4; a++)
     for (int c = 0; c < 2; c++) {
-      if (quick && (a % 2 || c != 1))
+      if (quick && (a != 0 || c != 1))
         continue;
       int good_b, seen_b;
       double noise = 2.0 * c;
