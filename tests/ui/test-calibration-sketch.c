@@ -7,8 +7,9 @@
  * here: for every pair of control points farther apart in the camera's
  * picture than a tenth of the cube's extent, left/right and up/down in the
  * sketch must be as in the picture. Three views:
- *  - before calibration, each card its camera's usual place (the demo's
- *    cameras: camera 1 front-right, camera 2 behind and to the right);
+ *  - before calibration, each card its camera placed as in the demo (the
+ *    virtual lab's cameras: camera 1 front-right, camera 2 behind and to
+ *    the right), and the caption says so;
  *  - a calibrated camera elsewhere (on the patient's left, higher up): its
  *    DLT solved from the lab's projections of the cube, given to the card,
  *    and the caption says the view is the camera's own;
@@ -207,7 +208,7 @@ int main(int argc, char **argv)
     g_autofree char *what = g_strdup_printf("camera %d, before calibration", c + 1);
     int bad = misordered(what, card, &cam, X);
     AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
-    g_autofree char *usual = g_strdup_printf("From camera %d's usual place", c + 1);
+    g_autofree char *usual = g_strdup_printf("Camera %d placed as in the demo", c + 1);
     AD_CHECK_MSG(caption_says(card, usual), "%s: no caption '%s'", what, usual);
     bad = crowded(what, card);
     AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);

@@ -806,6 +806,34 @@ static void test_session_page(void)
   AD_CHECK(ad_session_page_load(page, db, s->id, NULL));
   AD_CHECK(ad_session_page_get_step_state(page, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE);
   AD_CHECK(ad_session_page_get_current_step(page) == AD_STEP_ANALYSIS);
+
+  /* A session whose trials have neither videos nor imported 3D markers
+   * (made with `armdyn-cli trial add` and nothing else): nothing is
+   * digitised, so the steps are still to do and say why (they said
+   * "✓ Digitised" and "✓ 1 trial digitised"). */
+  g_autoptr(AdSession) s2 = ad_session_new();
+  s2->patient_id = p->id;
+  s2->date = g_strdup("2024-04-01");
+  AD_CHECK_MSG(ad_session_add(db, s2, &error) > 0, "%s", error ? error->message : "");
+  for (int i = 0; i < 3; i++) {
+    g_autoptr(AdTrial) t = ad_trial_new();
+    t->session_id = s2->id;
+    t->kind = i == 0 ? AD_TRIAL_STATIC : AD_TRIAL_DYNAMIC;
+    t->frame_rate_hz = 60.0;
+    t->frame_count = 600;
+    AD_CHECK_MSG(ad_trial_add(db, t, &error) > 0, "%s", error ? error->message : "");
+    g_clear_error(&error);
+  }
+  AD_CHECK(ad_session_state_compute(db, s2->id, st, NULL));
+  AD_CHECK_MSG(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_TODO &&
+                   g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, "No videos or 3D markers yet") == 0,
+               "empty static trial: '%s'", st[AD_STEP_STATIC_TRIAL].reason);
+  AD_CHECK_MSG(st[AD_STEP_DYNAMIC_TRIALS].state == AD_STEP_STATE_TODO &&
+                   g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason,
+                             "2 trials have no videos or 3D markers") == 0,
+               "empty dynamic trials: '%s'", st[AD_STEP_DYNAMIC_TRIALS].reason);
+  AD_CHECK(!ad_session_state_can_analyse(AD_STEP_STATE_DONE, st[AD_STEP_STATIC_TRIAL].state,
+                                         st[AD_STEP_DYNAMIC_TRIALS].state));
   ad_step_status_clear(st);
   g_object_unref(page);
   ad_db_close(db);

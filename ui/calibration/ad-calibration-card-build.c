@@ -85,16 +85,19 @@ void ad_calibration_card_set_view(AdCalibrationCard *self, const double *L)
     if (ad_vlab_camera_dlt(&cam, &nominal) == AD_OK)
       L = nominal.L;
   }
-  /* The caption says whose view it is: a calibrated camera's is its own,
-   * the usual place's only a guess to check against the picture. */
+  /* The caption says whose view it is: a calibrated camera's is its own;
+   * before that it is the demo's (virtual lab's) camera, the same for
+   * every workshop, so only a guess to check against the picture. */
   g_autofree char *caption =
       calibrated
           /* Translators: under the cube sketch (about 30 characters); %d
            * is the camera's number */
           ? g_strdup_printf(_("As camera %d sees it"), self->camera_index + 1)
           /* Translators: under the cube sketch before the camera is
-           * calibrated (about 30 characters); %d is the camera's number */
-          : g_strdup_printf(_("From camera %d's usual place"), self->camera_index + 1);
+           * calibrated (about 30 characters): the cube drawn from where
+           * the demo's camera stands, not this workshop's; %d is the
+           * camera's number */
+          : g_strdup_printf(_("Camera %d placed as in the demo"), self->camera_index + 1);
   ad_cube_sketch_set_view(self->sketch, L, caption);
 }
 

@@ -11,7 +11,8 @@
  * needs attention and says how much is done (one click made it "done").
  * A later step that waits for an earlier one says so. The words keep the
  * stages apart: recorded (videos chosen), digitised (points stored),
- * imported (3D markers from a file), analysed.
+ * imported (3D markers from a file), analysed. A trial with neither videos
+ * nor imported markers is empty: still to do, and it says so.
  */
 #include "config.h"
 
@@ -157,6 +158,7 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
   guint static_imported = 0, dynamic_imported = 0;   /* of those, 3D markers from a file */
   double static_share = 1.0, dynamic_share = 1.0;     /* the least digitised one's */
   guint dynamic_partial = 0;                          /* started, under the bar */
+  guint static_empty = 0, dynamic_empty = 0;          /* neither videos nor 3D markers */
   for (guint i = 0; i < trials->len; i++) {
     const AdTrial *t = trials->pdata[i];
     gint64 n_points = ad_points_count(db, t->id, error);
@@ -164,18 +166,21 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
       ad_step_status_clear(st);
       return FALSE;
     }
-    /* A trial without videos (markers from a file) has nothing to digitise. */
-    gboolean from_file = FALSE;
+    /* A trial without videos has nothing to digitise: it is done when its
+     * 3D markers came from a file, and empty (neither) otherwise. */
+    gboolean from_file = FALSE, empty = FALSE;
     if (!t->videos || t->videos->len == 0) {
-      n_points = MAX(n_points, 1);
       if (!ad_trial_has_markers(db, t->id, &from_file, error)) {
         ad_step_status_clear(st);
         return FALSE;
       }
+      n_points = from_file ? MAX(n_points, 1) : 0;
+      empty = !from_file;
     }
     double share = n_points > 0 ? digitised_share(db, t, n_points) : 0.0;
     if (t->kind == AD_TRIAL_STATIC) {
       n_static++;
+      static_empty += empty;
       static_digitised += n_points > 0;
       static_imported += from_file;
       if (n_points > 0)
@@ -183,6 +188,7 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
       continue;
     }
     n_dynamic++;
+    dynamic_empty += empty;
     dynamic_digitised += n_points > 0;
     dynamic_imported += from_file;
     if (n_points > 0 && share < AD_DIGITISED_ENOUGH) {
@@ -211,13 +217,24 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
     /* Translators: the static trial's markers are placed in its videos
      * ("recorded" would only mean that its videos were chosen). */
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("Digitised")));
+  else if (n_static > 0 && static_empty == n_static)
+    /* Translators: the static trial was made without videos and without
+     * a C3D/TRC file: there is nothing to digitise or analyse yet. */
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_TODO, g_strdup(_("No videos or 3D markers yet")));
   else if (n_static > 0)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_TODO, g_strdup(_("Videos only: digitise it")));
   else
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_TODO,
         g_strdup(calibrated ? _("No static trial yet") : _("Waits for the calibration")));
 
-  if (n_dynamic > 0 && dynamic_digitised < n_dynamic)
+  if (dynamic_empty > 0)
+    set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_TODO,
+        /* Translators: dynamic trials made without videos and without a
+         * C3D/TRC file (nothing to digitise or analyse). */
+        g_strdup_printf(ngettext("%u trial has no videos or 3D markers",
+                                 "%u trials have no videos or 3D markers", dynamic_empty),
+                        dynamic_empty));
+  else if (n_dynamic > 0 && dynamic_digitised < n_dynamic)
     set(&st[AD_STEP_DYNAMIC_TRIALS], AD_STEP_STATE_TODO,
         /* Translators: dynamic trials with digitised points, of all of them. */
         g_strdup_printf(_("%u of %u trials digitised"), dynamic_digitised, n_dynamic));
