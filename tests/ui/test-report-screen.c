@@ -187,6 +187,18 @@ static GtkWidget *covered_by(GtkWidget *w, GtkWidget *win, const GdkRectangle *r
  * (look10: at 1366 × 768 and 1600 × 1000 it sits in the free strip between
  * the search entry and the patient count, and right of the patient's
  * name): it must cover no control and no text there. */
+/* The header bar's Export PDF… says what it does, not what Analyse does. */
+static void check_export_tooltip(AdWindow *win, AdSessionPage *page, const char *when)
+{
+  AD_CHECK(ad_session_page_refresh_states(page, NULL));
+  ui_test_spin_for(0.2); /* laid out again before anything draws it */
+  GtkWidget *bar = gtk_window_get_titlebar(GTK_WINDOW(win));
+  GtkWidget *b = bar ? ui_test_find(bar, is_button, "E_xport PDF…") : NULL;
+  g_autofree char *tip = b ? gtk_widget_get_tooltip_text(b) : NULL;
+  AD_CHECK_MSG(g_strcmp0(tip, "Write the report as a PDF file") == 0, "%s: Export PDF…'s tooltip '%s'",
+               when, tip ? tip : "(none)");
+}
+
 static void check_notification_levels(AdWindow *win, GtkWidget *rev, const char *text)
 {
   const char *levels[] = {"patient", "patients"};
@@ -277,6 +289,7 @@ static void test_report_screen(void)
   ad_session_page_show_step(page, AD_STEP_REPORT);
   AD_CHECK(bar && ui_test_find(bar, is_button, "E_xport PDF…") != NULL);
   ui_test_spin_for(0.3);
+  check_export_tooltip(win, page, "on the Report step");
   guint n0 = ad_report_screen_get_n_pages(screen);
   AD_CHECK_MSG(n0 >= 3, "%u pages", n0);
   AD_CHECK(ad_report_screen_get_message(screen) == NULL);
@@ -379,6 +392,9 @@ static void test_report_screen(void)
   g_clear_error(&err);
   AD_CHECK_MSG(ad_report_screen_export_pdf(screen, exported, &err), "%s",
                err ? err->message : "");
+  /* The report made changes the steps' states: the button keeps its words. */
+  ui_test_spin_for(0.2);
+  check_export_tooltip(win, page, "after Export PDF…");
   g_autoptr(GPtrArray) reports = ad_report_list(db, 1, NULL);
   AD_CHECK(reports && reports->len >= 1);
   if (reports && reports->len >= 1) {

@@ -207,7 +207,11 @@ void ad_window_update_analyse(AdWindow *self)
   ad_window_enable(self, "analyse", ready);
   gboolean calibrated =
       session && ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE;
-  if (session)
+  /* The tooltip is Analyse's only while the primary button is Analyse:
+   * on the Report step it is Export PDF… (it kept Analyse's words after
+   * each change of the steps' states, e.g. after an export). */
+  if (session && g_strcmp0(gtk_actionable_get_action_name(GTK_ACTIONABLE(self->primary_button)),
+                           "win.analyse") == 0)
     gtk_widget_set_tooltip_text(GTK_WIDGET(self->primary_button),
                                 ready || ad_worker_bar_is_busy(self->worker_bar)
                                     ? _("Reconstruct and analyse every trial of the session")
