@@ -227,6 +227,31 @@ int main(int argc, char **argv)
     AdError err;
     double res[N];
     AD_CHECK(ad_dlt_calibrate(&dlt, &rep, res, X, uv, N, &opt, &err) == AD_OK);
+    /* Its own clicks first, the other camera having none: from 7 points
+     * (the cube's 8 corners here) the card's live DLT is the view. */
+    {
+      double corners_uv[2 * N];
+      int n_corners = 0;
+      for (int i = 0; i < N; i++) {
+        gboolean corner = TRUE;
+        for (int k = 0; k < 3; k++)
+          corner = corner && (xyz[3 * i + k] == 0.0 || xyz[3 * i + k] == 1.0);
+        corners_uv[2 * i] = corner ? uv[2 * i] : (double)NAN;
+        corners_uv[2 * i + 1] = corner ? uv[2 * i + 1] : (double)NAN;
+        n_corners += corner;
+      }
+      AD_CHECK(n_corners == 8);
+      gboolean none_excluded[N];
+      memset(none_excluded, 0, sizeof none_excluded);
+      ad_calibration_card_set_clicks(AD_CALIBRATION_CARD(card), corners_uv, none_excluded);
+      ui_test_spin_for(0.1);
+      g_free(what);
+      what = g_strdup_printf("camera %d, 8 of its own clicks on the left", c + 1);
+      bad = misordered(what, card, &other, X);
+      AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
+      g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
+      AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
+    }
     ad_calibration_card_set_view(AD_CALIBRATION_CARD(card), dlt.L);
     ui_test_spin_for(0.1);
     g_free(what);

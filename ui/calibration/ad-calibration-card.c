@@ -41,7 +41,15 @@ gsize ad_calibration_card_get_n_used(AdCalibrationCard *self)
   return n;
 }
 
-/* The DLT of the points placed so far: residuals and predictions. */
+/* From this many of its own points, fitted within LIVE_VIEW_RMS_PX, a
+ * camera's live DLT is how it sees the cube: the sketch follows it
+ * without waiting for the other camera (7: one more than the 11
+ * parameters need, so the RMS says something). */
+#define LIVE_VIEW_POINTS 7
+#define LIVE_VIEW_RMS_PX 2.0
+
+/* The DLT of the points placed so far: residuals, predictions and, once
+ * it fits, the sketch's view. */
 static void solve_live(AdCalibrationCard *self)
 {
   for (gsize i = 0; i < self->n; i++) {
@@ -76,6 +84,8 @@ static void solve_live(AdCalibrationCard *self)
         self->predicted[2 * i + 1] = v;
       }
     }
+    if (m >= LIVE_VIEW_POINTS && rep.rms_px <= LIVE_VIEW_RMS_PX)
+      ad_calibration_card_set_view(self, cam.L);
   }
   g_free(X);
   g_free(p);

@@ -48,7 +48,9 @@ char *ad_calibration_guess_video(const char *folder, int camera_index, const cha
 /* The view the cube sketch shows: this camera's DLT L1..L11 (dlt.h,
  * copied) once it is calibrated; NULL: where the protocol puts this
  * camera (vlab_cameras.h's default cameras, the demo's), until it is. The
- * sketch's caption (and tooltip) says which. */
+ * sketch's caption (and tooltip) says which. The card also sets its own
+ * view once 7 of its points fit a DLT within 2 px (RMS), so a camera's
+ * sketch need not wait for the other camera's clicks. */
 void ad_calibration_card_set_view(AdCalibrationCard *self, const double *L);
 /* Clicks read back from the store: uv n × 2 px (NaN: not clicked),
  * excluded n flags. No "changed". */
