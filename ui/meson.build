@@ -42,6 +42,7 @@ ui_sources = files(
   'shell/ad-cursor-link.c',   # the Results cursor <-> the digitiser's frame
   'shell/ad-format.c',
   'shell/ad-message.c',
+  'shell/ad-same-file.c',
   'shell/ad-patient-dialog.c',
   'shell/ad-patient-list.c',
   'shell/ad-patient-page.c',

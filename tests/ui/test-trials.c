@@ -213,6 +213,17 @@ static gboolean label_starts(GtkWidget *w, gconstpointer text)
          g_str_has_prefix(gtk_label_get_text(GTK_LABEL(w)), text);
 }
 
+typedef struct {
+  GtkWidget *dialog;
+  const char *text;
+} RefusalWait;
+
+static gboolean refusal_shown(gpointer p)
+{
+  const RefusalWait *w = p;
+  return ui_test_find(w->dialog, label_starts, w->text) != NULL;
+}
+
 static void test_trials(void)
 {
   g_autofree char *tmp = g_dir_make_tmp("armdyn-trials-XXXXXX", NULL);
@@ -264,6 +275,44 @@ static void test_trials(void)
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, elsewhere);
     g_autofree char *got2 = b2 ? gtk_file_chooser_get_current_folder(GTK_FILE_CHOOSER(b2)) : NULL;
     AD_CHECK_MSG(g_strcmp0(got2, tmp) == 0, "camera 2's chooser opens in %s, not %s", got2, tmp);
+    gtk_widget_destroy(dv);
+    ui_test_spin_for(0.2);
+  }
+
+  {
+    /* The folder holds the cube videos and the trials' side by side: a
+     * session's cube video, or one video for both cameras, is refused in
+     * the line under the camera and Add stays insensitive (they were
+     * taken; cube-cam1.mp4 is the first name the chooser offers). */
+    g_autoptr(GPtrArray) cams1 = ad_camera_list(db, 1, NULL);
+    g_autoptr(AdCalibration) k1 =
+        cams1 && cams1->len > 0 ? ad_calibration_latest(db, ((AdCamera *)cams1->pdata[0])->id, NULL)
+                                : NULL;
+    AD_CHECK(k1 && k1->image_path);
+    GtkWidget *dv = ad_trial_dialog_new(NULL, db, 1, AD_TRIAL_STATIC);
+    g_autofree char *cube_base = k1 ? g_path_get_basename(k1->image_path) : NULL;
+    g_autofree char *cube_says = g_strdup_printf(
+        "%s is camera %d's cube video (Calibration)", cube_base,
+        ((AdCamera *)cams1->pdata[0])->camera_index + 1);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, k1 ? k1->image_path : NULL);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, v2);
+    RefusalWait rw = {dv, cube_says};
+    ui_test_spin_until(refusal_shown, &rw, 30);
+    AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' under camera 1", cube_says);
+    ui_test_spin_for(0.3);
+    AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
+    g_autofree char *v2_base = g_path_get_basename(v2);
+    g_autofree char *too = g_strdup_printf("%s is camera 2's video too", v2_base);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, v2);
+    rw.text = too;
+    ui_test_spin_until(refusal_shown, &rw, 30);
+    AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' under camera 1", too);
+    ui_test_spin_for(0.3);
+    AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
+    /* Camera 1's own video: accepted. */
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, v1);
+    ui_test_spin_until(can_add, dv, 30);
+    AD_CHECK(ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
     gtk_widget_destroy(dv);
     ui_test_spin_for(0.2);
   }

@@ -6,11 +6,11 @@
 
 #include "ad-calibration-card-private.h"
 
+#include "ad-same-file.h"
 #include "armdyn/dlt.h"
 #include "armdyn/track.h"
 
 #include <glib/gi18n.h>
-#include <glib/gstdio.h>
 #include <math.h>
 #include <string.h>
 
@@ -109,19 +109,6 @@ void ad_calibration_card_set_video(AdCalibrationCard *self, const char *path, in
 
 /* ---- which file: the other camera's is refused, this one's guessed ---- */
 
-static gboolean same_file(const char *a, const char *b)
-{
-  if (!a || !b)
-    return FALSE;
-  g_autoptr(GFile) fa = g_file_new_for_path(a);
-  g_autoptr(GFile) fb = g_file_new_for_path(b);
-  if (g_file_equal(fa, fb))
-    return TRUE;
-  GStatBuf sa, sb; /* the same file by another path (a link, "..") */
-  return g_stat(a, &sa) == 0 && g_stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-         sa.st_ino == sb.st_ino;
-}
-
 void ad_calibration_card_set_other_video(AdCalibrationCard *self, const char *path)
 {
   g_return_if_fail(AD_IS_CALIBRATION_CARD(self));
@@ -132,7 +119,7 @@ void ad_calibration_card_set_other_video(AdCalibrationCard *self, const char *pa
 gboolean ad_calibration_card_choose_video(AdCalibrationCard *self, const char *path)
 {
   g_return_val_if_fail(AD_IS_CALIBRATION_CARD(self) && path, FALSE);
-  if (same_file(path, self->other_video)) {
+  if (ad_same_file(path, self->other_video)) {
     g_autofree char *base = g_path_get_basename(path);
     /* Translators: a file name, then the other camera's number and this one's */
     g_autofree char *t = g_strdup_printf(
@@ -192,7 +179,7 @@ char *ad_calibration_guess_video(const char *folder, int camera_index, const cha
     gboolean video = is_still(name) || g_str_has_suffix(lower, ".mp4") ||
                      g_str_has_suffix(lower, ".mov") || g_str_has_suffix(lower, ".avi") ||
                      g_str_has_suffix(lower, ".mkv");
-    if (!video || camera_number_at(name, me) < 0 || same_file(path, other_video) ||
+    if (!video || camera_number_at(name, me) < 0 || ad_same_file(path, other_video) ||
         !g_file_test(path, G_FILE_TEST_IS_REGULAR))
       continue;
     /* A cube's video first, then the first name in order. */

@@ -12,6 +12,7 @@
 #include "ad-trial-videos.h"
 
 #include "ad-format.h"
+#include "ad-same-file.h"
 
 #include <glib/gi18n.h>
 
@@ -73,6 +74,38 @@ static void facts_thread(GTask *task, gpointer obj, gpointer data, GCancellable 
     g_task_return_error(task, error);
 }
 
+/* Why `path` cannot be camera c's video of this trial, or NULL: it is the
+ * other camera's video too, or a cube video of the session's calibration
+ * (the file chooser opens on the folder that holds both kinds). */
+static char *video_refusal(AdTrialDialog *self, int c, const char *path)
+{
+  g_autofree char *base = g_path_get_basename(path);
+  if (ad_same_file(path, self->path[1 - c]))
+    /* Translators: a file name, then the other camera's number */
+    return g_strdup_printf(_("%s is camera %d's video too: each camera needs the video it "
+                             "filmed."),
+                           base, 2 - c);
+  g_autoptr(GPtrArray) cams = self->db ? ad_camera_list(self->db, self->session_id, NULL) : NULL;
+  for (int k = 0; k < N_CAMS; k++) {
+    g_autoptr(AdCalibrationDraft) d =
+        self->db ? ad_calibration_draft_get(self->db, self->session_id, k, NULL) : NULL;
+    gboolean cube = d && ad_same_file(path, d->image_path);
+    for (guint j = 0; cams && !cube && j < cams->len; j++) {
+      const AdCamera *cam = cams->pdata[j];
+      if (cam->camera_index != k)
+        continue;
+      g_autoptr(AdCalibration) cal = ad_calibration_latest(self->db, cam->id, NULL);
+      cube = cal && ad_same_file(path, cal->image_path);
+    }
+    if (cube)
+      /* Translators: a file name, then a camera number */
+      return g_strdup_printf(_("%s is camera %d's cube video (Calibration): choose the video of "
+                               "this trial."),
+                             base, k + 1);
+  }
+  return NULL;
+}
+
 static void on_facts(GObject *obj, GAsyncResult *res, gpointer user)
 {
   if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
@@ -83,7 +116,11 @@ static void on_facts(GObject *obj, GAsyncResult *res, gpointer user)
   int c = j->camera;
   if (g_strcmp0(j->path, self->path[c]) != 0)
     return; /* another file was chosen meanwhile */
-  if (!g_task_propagate_boolean(G_TASK(res), &error)) {
+  g_autofree char *refusal = NULL;
+  if (g_task_propagate_boolean(G_TASK(res), &error) &&
+      (refusal = video_refusal(self, c, j->path)) != NULL)
+    g_set_error_literal(&error, G_IO_ERROR, G_IO_ERROR_INVALID_ARGUMENT, refusal);
+  if (error) {
     gtk_label_set_text(self->facts_label[c], error->message);
     gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->facts_label[c])),
                                 "ad-field-error");
