@@ -988,6 +988,24 @@ static void new_session_in_window(AdWindow *win, gint64 patient_id, GSettings *s
     if (!GTK_IS_ENTRY(tech))
       return;
     ui_test_spin_for(0.1);
+    /* The patient's car and workshop as in the latest session (they were
+     * empty: typed again for every session). */
+    g_autoptr(GPtrArray) earlier = ad_session_list(db, patient_id, NULL);
+    const AdSession *latest = earlier && earlier->len ? earlier->pdata[0] : NULL;
+    AD_CHECK(latest && latest->vehicle && *latest->vehicle);
+    GtkWidget *car = ui_test_find_by_name(d, "Vehicle");
+    AD_CHECK_MSG(GTK_IS_ENTRY(car) && latest &&
+                     g_strcmp0(gtk_entry_get_text(GTK_ENTRY(car)), latest->vehicle) == 0,
+                 "round %d: vehicle '%s', the latest session's '%s'", round,
+                 GTK_IS_ENTRY(car) ? gtk_entry_get_text(GTK_ENTRY(car)) : "?",
+                 latest ? latest->vehicle : "?");
+    g_autofree char *pref_ws = g_settings_get_string(settings, AD_SETTINGS_WORKSHOP_NAME);
+    const char *want_ws = pref_ws && *pref_ws ? pref_ws : latest ? latest->workshop : NULL;
+    GtkWidget *ws = ui_test_find_by_name(d, "Workshop");
+    AD_CHECK_MSG(GTK_IS_ENTRY(ws) && g_strcmp0(gtk_entry_get_text(GTK_ENTRY(ws)),
+                                               want_ws ? want_ws : "") == 0,
+                 "round %d: workshop '%s', want '%s'", round,
+                 GTK_IS_ENTRY(ws) ? gtk_entry_get_text(GTK_ENTRY(ws)) : "?", want_ws ? want_ws : "");
     const char *shown = gtk_entry_get_text(GTK_ENTRY(tech));
     if (round == 0) {
       /* Fresh settings: nothing proposed, whatever the login's name. */

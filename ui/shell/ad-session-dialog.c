@@ -165,7 +165,8 @@ static void ad_session_dialog_init(AdSessionDialog *self)
 }
 
 AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
-                                       const char *workshop, const char *technician)
+                                       const char *workshop, const char *technician,
+                                       const char *vehicle)
 {
   AdSessionDialog *self = g_object_new(AD_TYPE_SESSION_DIALOG, "use-header-bar", TRUE,
                                        "transient-for", parent, "title", _("New Session"), NULL);
@@ -178,6 +179,8 @@ AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
   }
   if (workshop)
     gtk_entry_set_text(self->workshop_entry, workshop);
+  if (vehicle)
+    gtk_entry_set_text(self->vehicle_entry, vehicle);
   validate(self);
   gtk_widget_grab_focus(GTK_WIDGET(self->goal_entry));
   return self;

@@ -17,12 +17,14 @@ G_BEGIN_DECLS
 G_DECLARE_FINAL_TYPE(AdSessionDialog, ad_session_dialog, AD, SESSION_DIALOG, GtkDialog)
 
 /* A form for a new session of `patient_id`, dated today, the workshop
- * from the preferences (`workshop`, may be NULL) and the technician of the
- * last session created (`technician`, may be NULL: the field stays empty).
- * The prefilled technician is selected when the field takes the focus, so
- * that typing replaces it. */
+ * (`workshop`: the preferences', else the patient's latest session's; may
+ * be NULL), the technician of the last session created (`technician`, may
+ * be NULL: the field stays empty) and the patient's car (`vehicle`: the
+ * latest session's, may be NULL). The prefilled technician is selected
+ * when the field takes the focus, so that typing replaces it. */
 AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
-                                       const char *workshop, const char *technician);
+                                       const char *workshop, const char *technician,
+                                       const char *vehicle);
 
 /* A form holding `session` (copied) to edit; the patient cannot change.
  * get_session() then returns the edited copy with the same id and every

@@ -174,9 +174,19 @@ static void on_new_session(GSimpleAction *a, GVariant *v, gpointer user_data)
   g_autofree char *workshop = g_settings_get_string(self->settings, AD_SETTINGS_WORKSHOP_NAME);
   g_autofree char *technician =
       g_settings_get_string(self->settings, AD_SETTINGS_LAST_TECHNICIAN);
+  /* The patient's car and, without a workshop in the preferences, the
+   * workshop: as in the latest session (they were typed again each time). */
+  g_autoptr(GPtrArray) earlier = self->db ? ad_session_list(self->db, p->id, NULL) : NULL;
+  const AdSession *latest = earlier && earlier->len > 0 ? earlier->pdata[0] : NULL;
+  if ((!workshop || !*workshop) && latest && latest->workshop && *latest->workshop) {
+    g_free(workshop);
+    workshop = g_strdup(latest->workshop);
+  }
+  const char *vehicle = latest && latest->vehicle && *latest->vehicle ? latest->vehicle : NULL;
   AdSessionDialog *dialog = ad_session_dialog_new(GTK_WINDOW(self), p->id,
                                                   workshop && *workshop ? workshop : NULL,
-                                                  technician && *technician ? technician : NULL);
+                                                  technician && *technician ? technician : NULL,
+                                                  vehicle);
   g_signal_connect(dialog, "response", G_CALLBACK(on_session_dialog_response), self);
   gtk_window_present(GTK_WINDOW(dialog));
 }
