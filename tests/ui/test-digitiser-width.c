@@ -36,6 +36,11 @@
 #include <string.h>
 
 static gboolean italian;
+
+static gboolean label_is(GtkWidget *w, gconstpointer text)
+{
+  return GTK_IS_LABEL(w) && g_strcmp0(gtk_label_get_text(GTK_LABEL(w)), text) == 0;
+}
 static const char *probe_path; /* db-probe, which makes the demo store */
 
 #define SCREEN_W 1366 /* a laptop's screen (look7; look6 checked 1600) */
@@ -150,6 +155,28 @@ static void test_fits(void)
                  "more than a %d px screen holds below the header bar",
                  all[k].name, italian ? "it" : "en", h, SCREEN_H);
   }
+  /* The sidebar's longest reasons are read whole (they were cut with
+   * "…" in Italian, the analysis' "Richiede una prova statica e una
+   * dinam…"), and the page still fits the screen's height. */
+  g_autofree char *cams = g_strdup_printf(_("%u of %u cameras calibrated; two are needed"), 1u, 2u);
+  const char *longest[AD_N_STEPS] = {_("Not needed: the trials' 3D markers were imported"),
+                                     _("Under 1 % of the positions digitised"), cams,
+                                     _("Needs a static and a dynamic trial"),
+                                     _("Needs an analysis")};
+  for (int k = 0; k < AD_N_STEPS; k++)
+    ad_session_page_set_step_state(page, (AdSessionStep)k, AD_STEP_STATE_TODO, longest[k]);
+  ui_test_spin_for(0.3);
+  for (int k = 0; k < AD_N_STEPS; k++) {
+    GtkWidget *l = ui_test_find(GTK_WIDGET(page), label_is, longest[k]);
+    AD_CHECK_MSG(l != NULL, "no sidebar label '%s'", longest[k]);
+    AD_CHECK_MSG(l && !pango_layout_is_ellipsized(gtk_label_get_layout(GTK_LABEL(l))),
+                 "sidebar (%s): '%s' is cut short", italian ? "it" : "en", longest[k]);
+  }
+  ad_session_page_show_step(page, AD_STEP_CALIBRATION);
+  ui_test_spin_for(0.3);
+  int hs = min_height_for(GTK_WIDGET(page), SCREEN_W);
+  AD_CHECK_MSG(hs <= SCREEN_H - 50, "with the longest reasons (%s) the page needs %d px of height",
+               italian ? "it" : "en", hs);
   gtk_widget_destroy(win);
   ad_db_close(db);
   ui_test_remove_tree(dir);

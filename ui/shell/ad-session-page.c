@@ -134,9 +134,14 @@ static GtkWidget *make_row(AdSessionPage *self, AdSessionStep i)
   gtk_style_context_add_class(gtk_widget_get_style_context(name), "ad-heading");
   GtkWidget *reason = gtk_label_new(NULL);
   gtk_label_set_xalign(GTK_LABEL(reason), 0.0);
+  /* Room for the usual reasons in Italian too; longer ones wrap to a
+   * second line (Italian's "Richiede una prova statica e una dinamica"
+   * was cut to "…dinam…"), then end in "…" with the whole in the tooltip. */
+  gtk_label_set_line_wrap(GTK_LABEL(reason), TRUE);
+  gtk_label_set_lines(GTK_LABEL(reason), 2);
   gtk_label_set_ellipsize(GTK_LABEL(reason), PANGO_ELLIPSIZE_END);
-  /* Room for the usual reasons in Italian too; longer ones: tooltip. */
   gtk_label_set_width_chars(GTK_LABEL(reason), 34);
+  gtk_label_set_max_width_chars(GTK_LABEL(reason), 34);
   GtkStyleContext *ctx = gtk_widget_get_style_context(reason);
   gtk_style_context_add_class(ctx, "dim-label");
   gtk_style_context_add_class(ctx, "ad-caption");
