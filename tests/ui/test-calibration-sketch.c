@@ -131,6 +131,18 @@ static int crowded(const char *what, GtkWidget *card)
   return bad + (N - shown);
 }
 
+/* A card's sketch drawn as `cam` sees the cube, with `caption` under it
+ * and every id placed apart. */
+static void check_view(const char *what, GtkWidget *card, const AdVlabCamera *cam,
+                       const AdVec3 *X, const char *caption)
+{
+  int bad = misordered(what, card, cam, X);
+  AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
+  AD_CHECK_MSG(caption_says(card, caption), "%s: no caption '%s'", what, caption);
+  bad = crowded(what, card);
+  AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);
+}
+
 /* Camera c on the patient's left (the default cameras mirrored, higher). */
 static void left_camera(AdVlabCamera *cam, int c)
 {
@@ -206,12 +218,8 @@ int main(int argc, char **argv)
     AdVlabCamera cam;
     ad_vlab_camera_default(&cam, c, AD_VLAB_VGA, 0);
     g_autofree char *what = g_strdup_printf("camera %d, before calibration", c + 1);
-    int bad = misordered(what, card, &cam, X);
-    AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
     g_autofree char *usual = g_strdup_printf("Camera %d placed as in the demo", c + 1);
-    AD_CHECK_MSG(caption_says(card, usual), "%s: no caption '%s'", what, usual);
-    bad = crowded(what, card);
-    AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);
+    check_view(what, card, &cam, X, usual);
 
     /* Calibrated where the lab puts no camera: its DLT from the lab's
      * projections of the cube (exact, no noise). */
@@ -229,6 +237,7 @@ int main(int argc, char **argv)
     AD_CHECK(ad_dlt_calibrate(&dlt, &rep, res, X, uv, N, &opt, &err) == AD_OK);
     /* Its own clicks first, the other camera having none: from 7 points
      * (the cube's 8 corners here) the card's live DLT is the view. */
+    g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
     {
       double corners_uv[2 * N];
       int n_corners = 0;
@@ -247,21 +256,13 @@ int main(int argc, char **argv)
       ui_test_spin_for(0.1);
       g_free(what);
       what = g_strdup_printf("camera %d, 8 of its own clicks on the left", c + 1);
-      bad = misordered(what, card, &other, X);
-      AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
-      g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
-      AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
+      check_view(what, card, &other, X, own);
     }
     ad_calibration_card_set_view(AD_CALIBRATION_CARD(card), dlt.L);
     ui_test_spin_for(0.1);
     g_free(what);
     what = g_strdup_printf("camera %d, calibrated on the left", c + 1);
-    bad = misordered(what, card, &other, X);
-    AD_CHECK_MSG(bad == 0, "%s: %d pairs of points the other way round", what, bad);
-    g_autofree char *own = g_strdup_printf("As camera %d sees it", c + 1);
-    AD_CHECK_MSG(caption_says(card, own), "%s: no caption '%s'", what, own);
-    bad = crowded(what, card);
-    AD_CHECK_MSG(bad == 0, "%s: %d ids over another or missing", what, bad);
+    check_view(what, card, &other, X, own);
     gtk_widget_destroy(win);
   }
   test_screen(X);
