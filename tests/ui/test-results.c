@@ -248,8 +248,9 @@ static void test_results(void)
       ui_test_add_patient(db, "Anna Bianchi", "1971-05-20", AD_SEX_FEMALE, 64.5, 1.66, NULL);
   AD_CHECK(patient > 0);
   gint64 s_empty = add_session(db, patient, "2023-11-10");
-  add_trial(db, s_empty, AD_TRIAL_STATIC, "static");
-  add_trial(db, s_empty, AD_TRIAL_DYNAMIC, "reach forward 1"); /* not analysed */
+  gint64 empty_trials[2] = {add_trial(db, s_empty, AD_TRIAL_STATIC, "static"),
+                            add_trial(db, s_empty, AD_TRIAL_DYNAMIC, "reach forward 1")};
+  /* not analysed */
   gint64 s1 = add_session(db, patient, "2024-03-01");
   add_trial(db, s1, AD_TRIAL_STATIC, "static");
   gint64 reach1 = add_trial(db, s1, AD_TRIAL_DYNAMIC, "reach forward 1");
@@ -288,6 +289,16 @@ static void test_results(void)
   /* Calibrated, every step done but the analysis: "press Analyse"
    * (acceptance review L6), both on loading and when shown again. */
   calibrate(db, s_empty);
+  /* Its trials hold points (a trial with neither videos, markers nor
+   * points is not digitised). */
+  g_autoptr(GPtrArray) empty_cams = ad_camera_list(db, s_empty, NULL);
+  AD_CHECK(empty_cams && empty_cams->len == 2);
+  for (int i = 0; empty_cams && empty_cams->len > 0 && i < 2; i++) {
+    AdPoint pt = {.marker_index = 0, .frame = 0, .u_px = 320.0, .v_px = 240.0,
+                  .source = AD_POINT_MANUAL};
+    AD_CHECK(ad_points_set(db, empty_trials[i], ((AdCamera *)empty_cams->pdata[0])->id, &pt,
+                           NULL));
+  }
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s_empty, &error));
   ui_test_spin_for(0.2);
   AD_CHECK(ui_test_find(screen, label_has, ready) != NULL);

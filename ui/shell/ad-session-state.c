@@ -167,15 +167,17 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
       return FALSE;
     }
     /* A trial without videos has nothing to digitise: it is done when its
-     * 3D markers came from a file, and empty (neither) otherwise. */
+     * 3D markers came from a file (or it holds points, stored without
+     * their videos), and empty otherwise. */
     gboolean from_file = FALSE, empty = FALSE;
     if (!t->videos || t->videos->len == 0) {
       if (!ad_trial_has_markers(db, t->id, &from_file, error)) {
         ad_step_status_clear(st);
         return FALSE;
       }
-      n_points = from_file ? MAX(n_points, 1) : 0;
-      empty = !from_file;
+      if (from_file)
+        n_points = MAX(n_points, 1);
+      empty = n_points == 0;
     }
     double share = n_points > 0 ? digitised_share(db, t, n_points) : 0.0;
     if (t->kind == AD_TRIAL_STATIC) {
