@@ -7,7 +7,8 @@ xdotool drags them with the mouse
     camera 2 filled, in the order dropped (each card then reads its video:
     frames, rate, size);
  2. one file onto camera 1's card of that dialog: camera 1 now has that
-    video (the other one), camera 2 keeps its own.
+    video (the other one), and refuses it under the card, since camera 2
+    has it too; camera 2 keeps its own.
 The truth is the files dropped: each card must name the file it was given.
 Screenshot: drop.png.
 
@@ -128,11 +129,20 @@ card_btn = dlg.child(name="Video of camera 1")
 e2e.steady(card_btn)
 (cx, cy), (cw, ch) = card_btn.position, card_btn.size
 drag([cam2], cx + cw // 2, cy + ch + 12)
-dlg, names, facts = wait_for(lambda: (lambda r: r if b2 in r[1][0] and len(r[2]) == 2 else None)(
-    cards()), "camera 1's card to take the dropped video", 30)
+too = "%s is camera 2's video too" % b2
+
+
+def refused():
+    return [n.name for n in dlg.findChildren(lambda n: n.roleName == "label" and
+                                             (n.name or "").startswith(too))]
+
+
+dlg, names, facts = wait_for(lambda: (lambda r: r if b2 in r[1][0] and refused() else None)(
+    cards()), "camera 1's card to take the dropped video and refuse it", 30)
 if b2 not in names[1]:
     fail("camera 2's card lost its video: %s" % names)
 e2e.shoot(os.path.join(artefacts, "drop.png"))
-print("ok: one file dropped on camera 1's card: camera 1 %s, camera 2 %s" % (b2, b2))
+print("ok: one file dropped on camera 1's card: camera 1 %s (refused: %s), camera 2 %s"
+      % (b2, refused()[0], b2))
 for q in e2e.procs:
     q.terminate()

@@ -292,8 +292,8 @@ static void test_trials(void)
     GtkWidget *dv = ad_trial_dialog_new(NULL, db, 1, AD_TRIAL_STATIC);
     g_autofree char *cube_base = k1 ? g_path_get_basename(k1->image_path) : NULL;
     g_autofree char *cube_says = g_strdup_printf(
-        "%s is camera %d's cube video (Calibration)", cube_base,
-        ((AdCamera *)cams1->pdata[0])->camera_index + 1);
+        _("%s is camera %d's cube video (Calibration): choose the video of this trial."),
+        cube_base, ((AdCamera *)cams1->pdata[0])->camera_index + 1);
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, k1 ? k1->image_path : NULL);
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, v2);
     RefusalWait rw = {dv, cube_says};
@@ -302,14 +302,24 @@ static void test_trials(void)
     ui_test_spin_for(0.3);
     AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
     g_autofree char *v2_base = g_path_get_basename(v2);
-    g_autofree char *too = g_strdup_printf("%s is camera 2's video too", v2_base);
+    g_autofree char *too =
+        g_strdup_printf(_("%s is camera %d's video too: each camera needs the video it filmed."),
+                        v2_base, 2);
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, v2);
     rw.text = too;
     ui_test_spin_until(refusal_shown, &rw, 30);
     AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' under camera 1", too);
     ui_test_spin_for(0.3);
     AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
-    /* Camera 1's own video: accepted. */
+    /* Camera 2 chosen the same as camera 1: refused too; then camera 1's
+     * own video: both are accepted (camera 2 need not be chosen again). */
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, v2);
+    g_autofree char *too1 =
+        g_strdup_printf(_("%s is camera %d's video too: each camera needs the video it filmed."),
+                        v2_base, 1);
+    rw.text = too1;
+    ui_test_spin_until(refusal_shown, &rw, 30);
+    AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' under camera 2", too1);
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, v1);
     ui_test_spin_until(can_add, dv, 30);
     AD_CHECK(ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));

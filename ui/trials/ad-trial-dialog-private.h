@@ -22,6 +22,7 @@ struct _AdTrialDialog {
   char *path[N_CAMS];
   AdVideoFacts facts[N_CAMS];
   gboolean have[N_CAMS];
+  gboolean refused[N_CAMS]; /* read, but refused: see video_refusal */
   GtkEntry *label_entry;
   GtkFileChooserButton *chooser[N_CAMS];
   GtkLabel *facts_label[N_CAMS];

@@ -120,6 +120,17 @@ static void on_facts(GObject *obj, GAsyncResult *res, gpointer user)
   if (g_task_propagate_boolean(G_TASK(res), &error) &&
       (refusal = video_refusal(self, c, j->path)) != NULL)
     g_set_error_literal(&error, G_IO_ERROR, G_IO_ERROR_INVALID_ARGUMENT, refusal);
+  self->refused[c] = refusal != NULL;
+  /* The other camera's video refused as this one's: read it again, now
+   * that this camera has another (it stayed refused until chosen again). */
+  int o = 1 - c;
+  if (self->refused[o] && self->path[o] && !ad_same_file(self->path[o], j->path)) {
+    g_autofree char *still = video_refusal(self, o, self->path[o]);
+    if (!still) {
+      g_autofree char *again = g_strdup(self->path[o]);
+      ad_trial_dialog_set_video(self, o, again);
+    }
+  }
   if (error) {
     gtk_label_set_text(self->facts_label[c], error->message);
     gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->facts_label[c])),
