@@ -109,7 +109,13 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
  * 4 at a time 0.15 M, 1.18 ms; 6 at a time 2.0 ms (registers spilled).
  * So the grid's 12 go 4 at a time (RTS_GRID_G), and the parabolic steps,
  * one after the other for a coordinate, go 4 coordinates at a time (each
- * lane its own coordinate), then 2, then 1. */
+ * lane its own coordinate), then 2, then 1. Every pass goes through
+ * loglik_lanes, also compiled for AVX2 (RTS_SIMD_CLONES: the 4 lanes one
+ * register, the same bits): measured 2026-12-18, bench-rts-speed 8 pairs,
+ * the search 0.649 → 0.502 ms (median), 8.08 → 4.93 M instructions per
+ * 10 s trial. 8 lanes at a time (two coordinates' grid passes side by
+ * side, or the parabolic steps' 7 in one pass) were slower with AVX2 too
+ * (0.63 and 0.56 ms: registers spilled). */
 enum { RTS_NG = RTS_LANES, RTS_GRID_G = 4 };
 
 /* G ≤ RTS_NG values; always inlined, so that each caller's constant G
@@ -202,8 +208,9 @@ typedef struct {
   int active;
 } Search;
 
-/* ll and ŝ of the lanes' (coordinate jl[g], λ lam[g]) for m lanes, two at a
- * time (a last one alone). */
+/* ll and ŝ of the lanes' (coordinate jl[g], λ lam[g]) for m lanes, 4 at a
+ * time, then 2, then 1. */
+RTS_SIMD_CLONES
 static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, const int *jl,
                          const double *lam, int m, double p0)
 {
@@ -292,20 +299,20 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
       /* The middle 4 first; the low 4 only when the middle's best is at
        * its low end or not reached by a rise from there; the high 4 only
        * when the first 8 have not passed the peak. */
-      filter_loglik(lg + RTS_GRID_G, sg + RTS_GRID_G, z, n, jj + RTS_GRID_G, lm + RTS_GRID_G, p0,
-                    RTS_GRID_G);
+      loglik_lanes(lg + RTS_GRID_G, sg + RTS_GRID_G, z, n, jj + RTS_GRID_G, lm + RTS_GRID_G,
+                   RTS_GRID_G, p0);
       if (grid_rises_to_peak(lg)) {
         for (int k = 0; k < RTS_GRID_G; k++)
           lg[k] = -HUGE_VAL, sg[k] = 0.0;
       } else {
-        filter_loglik(lg, sg, z, n, jj, lm, p0, RTS_GRID_G);
+        loglik_lanes(lg, sg, z, n, jj, lm, RTS_GRID_G, p0);
       }
       if (grid_past_peak(lg)) {
         for (int k = RTS_GRID_HEAD; k < NG; k++)
           lg[k] = -HUGE_VAL, sg[k] = 0.0;
       } else {
-        filter_loglik(lg + RTS_GRID_HEAD, sg + RTS_GRID_HEAD, z, n, jj + RTS_GRID_HEAD,
-                      lm + RTS_GRID_HEAD, p0, RTS_GRID_G);
+        loglik_lanes(lg + RTS_GRID_HEAD, sg + RTS_GRID_HEAD, z, n, jj + RTS_GRID_HEAD,
+                     lm + RTS_GRID_HEAD, RTS_GRID_G, p0);
       }
       for (int i = 0; i < NG; i++)
         if (lg[i] > c->best)

@@ -66,6 +66,20 @@ enum { RTS_LANES = 8 };
 #define RTS_ALWAYS_INLINE inline
 #endif
 
+/* RTS_SIMD_CLONES: a function also compiled for AVX2 (without FMA, so
+ * every product and sum rounds as in the SSE2 build: the same bits),
+ * chosen at load time by the CPU (GCC's target_clones, an ifunc: x86-64
+ * GNU/Linux only). The scalar filters' lanes (4 doubles) then fit one
+ * register: issue 9, 2026-12-18 (README, "Speed, sixth round"). */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__gnu_linux__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define RTS_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef RTS_SIMD_CLONES
+#define RTS_SIMD_CLONES
+#endif
+
 /* The scalar filters' prediction in Taylor units, for G ≤ RTS_LANES
  * lanes: x ← F x and P ← F P Fᵀ + q_g Q1 (q1: rts_taylor_model's; or
  * lq[a][c][g] = q_g Q1_ac when given, the same every frame) on P's upper
