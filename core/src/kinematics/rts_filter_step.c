@@ -110,9 +110,28 @@ static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z]
   transpose_half(P, 0);
 }
 
+/* Four doubles at a time for the update's two long loops, in its AVX2
+ * version only (with SSE2 they were slower than V2: the filter 1.09 →
+ * 1.34 ms, bench-rts-speed); each element's arithmetic V2's, the same
+ * bits. */
+#if RTS_AVX2
+typedef double V4 __attribute__((vector_size(32)));
+/* By pointer: a 32-byte vector by value would change the SSE2 build's ABI. */
+static inline void v4_ld(V4 *v, const double *p)
+{
+  memcpy(v, p, sizeof *v);
+}
+static inline void v4_st(double *p, const V4 *v)
+{
+  memcpy(p, v, sizeof *v);
+}
+#endif
+
 /* The update of fs with z (covariance R); writes st's w, l, e. 0 when S
- * is not positive definite (no update). */
-static int update(FilterState *fs, FrameStore *st, const double z[Z], const double R[Z * Z])
+ * is not positive definite (no update). wide: V4 where it fits (the
+ * AVX2 version, update_avx2). */
+static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const double z[Z],
+                                         const double R[Z * Z], const int wide)
 {
   double *x = fs->x, *P = fs->P, *w = st->w, *l = st->l, *e = st->e;
   for (int i = 0; i < Z; i++)
@@ -126,7 +145,20 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
     for (int k = 0; k < i; k++)
       s -= l[i * Z + k] * e[k];
     e[i] = s * l[i * Z + i];
-    for (int c = 0; c < NS; c += 2) {
+    int c = 0;
+#if RTS_AVX2
+    for (; wide && c + 4 <= NS; c += 4) {
+      V4 v, u;
+      v4_ld(&v, pr + c);
+      for (int k = 0; k < i; k++) {
+        v4_ld(&u, w + k * NS + c);
+        v = v - l[i * Z + k] * u;
+      }
+      v = v * l[i * Z + i];
+      v4_st(w + i * NS + c, &v);
+    }
+#endif
+    for (; c < NS; c += 2) {
       V2 v = v2_ld(pr + c);
       for (int k = 0; k < i; k++)
         v = v2_msub(v, l[i * Z + k], v2_ld(w + k * NS + c));
@@ -147,7 +179,24 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
     double w0[Z], w1[Z], *p0 = P + r * NS, *p1 = p0 + NS;
     for (int k = 0; k < Z; k++)
       w0[k] = w[k * NS + r], w1[k] = w[k * NS + r + 1]; /* W's padding column is 0 */
-    for (int c = r; c < NS; c += 2) {
+    int c = r;
+#if RTS_AVX2
+    for (; wide && c + 4 <= NS; c += 4) {
+      V4 s0 = {0.0, 0.0, 0.0, 0.0}, s1 = s0;
+      RTS_UNROLL
+      for (int k = 0; k < Z; k++) {
+        V4 v;
+        v4_ld(&v, w + k * NS + c);
+        s0 = s0 + w0[k] * v;
+        s1 = s1 + w1[k] * v;
+      }
+      V4 a0, a1;
+      v4_ld(&a0, p0 + c), v4_ld(&a1, p1 + c);
+      a0 = a0 - s0, a1 = a1 - s1;
+      v4_st(p0 + c, &a0), v4_st(p1 + c, &a1);
+    }
+#endif
+    for (; c < NS; c += 2) {
       V2 s0 = v2_zero(), s1 = v2_zero();
       RTS_UNROLL
       for (int k = 0; k < Z; k++) {
@@ -164,6 +213,26 @@ static int update(FilterState *fs, FrameStore *st, const double z[Z], const doub
       for (int c = 0; c < a; c++)
         P[(j * B + a) * NS + j * B + c] = P[(j * B + c) * NS + j * B + a];
   return 1;
+}
+
+#if RTS_AVX2
+__attribute__((target("avx2"))) static int update_avx2(FilterState *fs, FrameStore *st,
+                                                       const double z[Z], const double R[Z * Z])
+{
+  return update_body(fs, st, z, R, 1);
+}
+#endif
+
+/* update_body, its AVX2 version where the CPU has it (issue 9,
+ * 2026-12-18: the filter 1.13 → 0.98 ms, bench-rts-speed; README, "Speed,
+ * sixth round"). */
+static int update(FilterState *fs, FrameStore *st, const double z[Z], const double R[Z * Z])
+{
+#if RTS_AVX2
+  if (__builtin_cpu_supports("avx2"))
+    return update_avx2(fs, st, z, R);
+#endif
+  return update_body(fs, st, z, R, 0);
 }
 
 int rts_filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas *zf,

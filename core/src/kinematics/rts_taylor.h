@@ -74,10 +74,12 @@ enum { RTS_LANES = 8 };
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__gnu_linux__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
 #define RTS_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#define RTS_AVX2 1 /* also for rts_filter_step.c's explicit AVX2 update */
 #endif
 #endif
 #ifndef RTS_SIMD_CLONES
 #define RTS_SIMD_CLONES
+#define RTS_AVX2 0
 #endif
 
 /* The scalar filters' prediction in Taylor units, for G ≤ RTS_LANES
