@@ -69,6 +69,7 @@ rm -f "$top/build-logs/build-asan.rc"
 # -g1 (line tables only: the sanitizers' reports keep file and line, the
 # variables' locations are dropped): 21 % less compile CPU than -g, measured
 # on 100 of its files (101.7 -> 80.8 s), about a sixth of the run's CPU.
+# (Set when the tree is configured: on a clean clone, as in CI.)
 ( setsid -w "$low" "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
     -Dc_args=-g1 \
     >"$top/build-logs/build-asan.log" 2>&1

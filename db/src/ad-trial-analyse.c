@@ -26,18 +26,26 @@ static gboolean stop(gboolean (*cancelled)(gpointer), gpointer data, GError **er
 
 /* The bands' samples: AD_TRIAL_ANALYSE_UNC_SAMPLES, or ARMDYN_UNC_SAMPLES
  * (2 to 100 000; a slow computer, or a test that checks no band), the
- * sensitivity table's a quarter of them up to AD_TRIAL_ANALYSE_SENS_SAMPLES.
- * The record's parameters say how many ran (uncertainty-samples). */
+ * sensitivity table's a quarter of them, at least 2 (ad_unc_sensitivity's
+ * least) and at most AD_TRIAL_ANALYSE_SENS_SAMPLES. Another value is
+ * ignored with a warning. The record's parameters say how many ran
+ * (uncertainty-samples). */
 static void band_samples(AdUncOptions *uo)
 {
   uo->n_samples = AD_TRIAL_ANALYSE_UNC_SAMPLES;
   uo->sensitivity_samples = AD_TRIAL_ANALYSE_SENS_SAMPLES;
   const char *env = g_getenv("ARMDYN_UNC_SAMPLES");
-  gint64 n = env ? g_ascii_strtoll(env, NULL, 10) : 0;
-  if (n >= 2 && n <= 100000) {
-    uo->n_samples = (int)n;
-    uo->sensitivity_samples = (int)MIN(n / 4, AD_TRIAL_ANALYSE_SENS_SAMPLES);
+  if (!env)
+    return;
+  gchar *end = NULL;
+  gint64 n = g_ascii_strtoll(env, &end, 10);
+  if (end == env || *end != '\0' || n < 2 || n > 100000) {
+    g_warning("ARMDYN_UNC_SAMPLES=%s is not a count from 2 to 100000: %d samples", env,
+              AD_TRIAL_ANALYSE_UNC_SAMPLES);
+    return;
   }
+  uo->n_samples = (int)n;
+  uo->sensitivity_samples = (int)CLAMP(n / 4, 2, AD_TRIAL_ANALYSE_SENS_SAMPLES);
 }
 
 gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,

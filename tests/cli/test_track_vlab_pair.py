@@ -22,10 +22,10 @@ click, and scored against the renderer's truth (track_vlab_score.py).
     size do not: tracker_look.c) (measured 98.19 / 98.99 % camera 1,
     98.13 / 99.16 % camera 2, forwards / backwards; before tracker_look.c
     89.7 / 91.1 % and 89.0 / 91.0 %, before tracker_next3d.c 84.3 / 86.9 %
-    and 82.2 / 80.8 %). The bar is the worst, 98.13 %, less 1.1 points
-    for another machine's H.264 encoder: the same lift re-encoded as MJPEG
-    measured 96.98-99.12 %, so an encoder moves these figures by about a
-    point.
+    and 82.2 / 80.8 %). The bar is 96 %: the same lift re-encoded as MJPEG
+    measured 96.98-99.12 %, so another machine's encoder can move these
+    figures by more than a point (the worst H.264 run, 98.13 %, less 1.1
+    points would be at the edge of what was measured).
 """
 import os
 import subprocess
@@ -67,7 +67,7 @@ with tempfile.TemporaryDirectory() as d:
             check(off3 == 0, "camera %d %s: %d tracked rows > 3 px off" % (c + 1, way, off3))
             check(share >= mono - 0.01, "camera %d %s: %.2f %% together, %.2f %% alone" %
                   (c + 1, way, 100 * share, 100 * mono))
-            check(share >= 0.97, "camera %d %s: %.2f %% within 1 px" % (c + 1, way, 100 * share))
+            check(share >= 0.96, "camera %d %s: %.2f %% within 1 px" % (c + 1, way, 100 * share))
     # Bad input: two videos need --calib; a third --video is refused.
     p = subprocess.run([CLI, "track", "--video", videos[0], "--video", videos[1],
                         "--seed", "a.csv", "--seed", "b.csv", "--out", "x.csv", "--out", "y.csv"],

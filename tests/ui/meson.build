@@ -221,7 +221,7 @@ endif
 # generates it) the it_IT run only: the same Italian messages and the same
 # code, on the comma locale as well, so the plain Italian run would repeat it
 # (46 s of CI); where it is not, the plain Italian run instead of a skip.
-ui_it_locale = run_command('sh', '-c', 'locale -a 2>/dev/null | grep -qix it_IT.utf8',
+ui_it_locale = run_command('sh', '-c', 'locale -a 2>/dev/null | grep -qiE "^it_IT\\.utf-?8$"',
                            check: false).returncode() == 0
 ui_italian_runs = ui_it_locale ? ['it_IT'] : ['it']
 if system_python.found()

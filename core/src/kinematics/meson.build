@@ -11,6 +11,7 @@ core_sources += files(
   'rts_noise.c',
   'rts_local_noise.c',
   'rts_filter_step.c',
+  'rts_simd.c',
   'rts_filter.c',
   'rts_smoother.c',
 )

@@ -216,7 +216,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
 }
 
 #if RTS_AVX2
-__attribute__((target("avx2"))) static int update_avx2(FilterState *fs, FrameStore *st,
+RTS_TARGET_AVX2 static int update_avx2(FilterState *fs, FrameStore *st,
                                                        const double z[Z], const double R[Z * Z])
 {
   return update_body(fs, st, z, R, 1);
@@ -229,7 +229,7 @@ __attribute__((target("avx2"))) static int update_avx2(FilterState *fs, FrameSto
 static int update(FilterState *fs, FrameStore *st, const double z[Z], const double R[Z * Z])
 {
 #if RTS_AVX2
-  if (__builtin_cpu_supports("avx2"))
+  if (rts_avx2())
     return update_avx2(fs, st, z, R);
 #endif
   return update_body(fs, st, z, R, 0);

@@ -110,7 +110,7 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
  * So the grid's 12 go 4 at a time (RTS_GRID_G), and the parabolic steps,
  * one after the other for a coordinate, go 4 coordinates at a time (each
  * lane its own coordinate), then 2, then 1. Every pass goes through
- * loglik_lanes, also compiled for AVX2 (RTS_SIMD_CLONES: the 4 lanes one
+ * loglik_lanes, also compiled for AVX2 (RTS_AVX2: the 4 lanes one
  * register, the same bits): measured 2026-12-18, bench-rts-speed 8 pairs,
  * the search 0.649 → 0.502 ms (median), 8.08 → 4.93 M instructions per
  * 10 s trial. 8 lanes at a time (two coordinates' grid passes side by
@@ -210,9 +210,9 @@ typedef struct {
 
 /* ll and ŝ of the lanes' (coordinate jl[g], λ lam[g]) for m lanes, 4 at a
  * time, then 2, then 1. */
-RTS_SIMD_CLONES
-static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, const int *jl,
-                         const double *lam, int m, double p0)
+static RTS_ALWAYS_INLINE void loglik_lanes_body(double *ll, double *sv, const RtsMeas *z,
+                                                size_t n, const int *jl, const double *lam,
+                                                int m, double p0)
 {
   int g = 0;
   for (; g + 3 < m; g += 4)
@@ -221,6 +221,26 @@ static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, con
     filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2);
   if (g < m)
     filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 1);
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static void loglik_lanes_avx2(double *ll, double *sv, const RtsMeas *z, size_t n,
+                                              const int *jl, const double *lam, int m, double p0)
+{
+  loglik_lanes_body(ll, sv, z, n, jl, lam, m, p0);
+}
+#endif
+
+static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, const int *jl,
+                         const double *lam, int m, double p0)
+{
+#if RTS_AVX2
+  if (rts_avx2()) {
+    loglik_lanes_avx2(ll, sv, z, n, jl, lam, m, p0);
+    return;
+  }
+#endif
+  loglik_lanes_body(ll, sv, z, n, jl, lam, m, p0);
 }
 
 /* The grid's last 4 cut-offs (6.5–24 Hz at 60 Hz) are left out when the

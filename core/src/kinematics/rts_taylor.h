@@ -66,21 +66,27 @@ enum { RTS_LANES = 8 };
 #define RTS_ALWAYS_INLINE inline
 #endif
 
-/* RTS_SIMD_CLONES: a function also compiled for AVX2 (without FMA, so
- * every product and sum rounds as in the SSE2 build: the same bits),
- * chosen at load time by the CPU (GCC's target_clones, an ifunc: x86-64
- * GNU/Linux only). The scalar filters' lanes (4 doubles) then fit one
- * register: issue 9, 2026-12-18 (README, "Speed, sixth round"). */
+/* RTS_AVX2: the scalar filters' lanes (4 doubles, one register) and the
+ * coupled filter's update also compiled for AVX2 (RTS_TARGET_AVX2, without
+ * FMA, so every product and sum rounds as in the SSE2 build: the same
+ * bits), chosen at run time by rts_avx2() (x86-64 GNU/Linux, GCC or Clang):
+ * issue 9, 2026-12-18 (README, "Speed, sixth round"). */
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__gnu_linux__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-#define RTS_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#define RTS_AVX2 1 /* also for rts_filter_step.c's explicit AVX2 update */
+#if __has_attribute(target)
+#define RTS_TARGET_AVX2 __attribute__((target("avx2")))
+#define RTS_AVX2 1
 #endif
 #endif
-#ifndef RTS_SIMD_CLONES
-#define RTS_SIMD_CLONES
+#ifndef RTS_AVX2
 #define RTS_AVX2 0
 #endif
+
+/* 1 where the AVX2 versions run: the CPU has AVX2 (asked once) and
+ * rts_avx2_allow has not turned them off. rts_avx2_allow(0) is for the
+ * tests: the SSE2 versions on an AVX2 machine, whose outputs must be the
+ * same bits (core-motion-rts_simd); not while an analysis runs. */
+int rts_avx2(void);
+void rts_avx2_allow(int allow);
 
 /* The scalar filters' prediction in Taylor units, for G ≤ RTS_LANES
  * lanes: x ← F x and P ← F P Fᵀ + q_g Q1 (q1: rts_taylor_model's; or

@@ -36,6 +36,13 @@ test('core-motion-rts_filter',
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
 
+# issue 9: the RTS kinematics' AVX2 kernels against the SSE2 ones (the same bits).
+test('core-motion-rts_simd',
+  executable('test-core-motion-rts_simd', 'test_rts_simd.c',
+    include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
+    dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
+
 # issue 9: the RTS kinematics' likelihood search (private header) against a
 # plain scalar Kalman filter's likelihood over a dense grid of cut-offs.
 test('core-motion-rts_noise',

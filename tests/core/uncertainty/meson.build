@@ -7,7 +7,7 @@ unc_coverage_exe = executable('test-core-unc-coverage', 'test_unc_coverage.c',
 test('core-unc-coverage', unc_coverage_exe,
   suite: ['core', 'slow'], env: test_env, timeout: 300)
 
-# The static trial's part on 64 static trials (the 3 mm conditions; suite
+# The static trial's part on 128 static trials (the 3 mm conditions; suite
 # slow: not under valgrind; the sanitizers run its quick variant,
 # ARMDYN_UNC_QUICK).
 test('core-unc-static',

@@ -118,7 +118,7 @@ static void test_coverage_2d(void)
       run_case("lift", 0, 2.0, 12, 50);
   }
   if (!only || atoi(only) == 7) {
-    /* ARMDYN_UNC_COVERAGE_ONLY=7,x: at x px only (the sanitizer run's "7,1") */
+    /* ARMDYN_UNC_COVERAGE_ONLY=7,x: at x px only */
     const char *px = only ? strchr(only, ',') : NULL;
     if (!px || fabs(atof(px + 1) - 0.5) < 1e-9)
       run_case("random 7", 7, 0.5, rts ? 24 : 12, 50);

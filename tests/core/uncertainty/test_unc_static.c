@@ -128,14 +128,18 @@ static void run_case(const char *label, int motion, double sigma_m)
          "band SD (N.m)",
          label, sigma_m * 1e3, K, J, M);
   for (int j = 0; a0 && err_k && sd2 && scale && nsd && j < 7; j++) {
-    int in = 0, n = 0;
+    int in = 0, n = 0, unbanded = 0;
     double e2 = 0.0, s2 = 0.0;
     for (int k = 0; k < K; k++)
       for (size_t f = 0; f < nf; f++) {
         size_t i = f * 7 + (size_t)j;
         double e = err_k[(size_t)k * nn + i];
-        if (!isfinite(e) || nsd[i] == 0 || !isfinite(scale[k]) || !(sig_j > 0.0))
+        if (!isfinite(e) || !isfinite(scale[k]) || !(sig_j > 0.0))
           continue;
+        if (nsd[i] == 0) { /* a frame with a true error but no band */
+          unbanded++;
+          continue;
+        }
         double sd = sqrt(sd2[i] / nsd[i]) * scale[k] / sig_j;
         in += fabs(e) <= z * sd;
         n++;
@@ -147,6 +151,8 @@ static void run_case(const char *label, int motion, double sigma_m)
     printf("  %s %.1f/%.4f/%.4f", unc_tnames[j], cov, n > 0 ? sqrt(e2 / n) : (double)NAN,
            n > 0 ? sqrt(s2 / n) : (double)NAN);
     AD_CHECK_MSG(n > 0, "%s: no frame of %s analysed", label, unc_tnames[j]);
+    AD_CHECK_MSG(unbanded == 0, "%s: %d frames of %s with an error and no band", label,
+                 unbanded, unc_tnames[j]);
     if (n_all < 3 * 7) {
       all_cov[n_all] = cov;
       all_ratio[n_all++] = ratio;
