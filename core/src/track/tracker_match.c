@@ -177,6 +177,28 @@ static double cost_of(const Marker *m, int id)
   return INFINITY;
 }
 
+/* A marker followed up to the last frame that has no blob in its gate now
+ * while another marker's blob, matched away from that marker's own
+ * prediction (beyond one sigma of its gate), lies just beyond it (1.5 ×
+ * its gate's radius): a hand starting or stopping abruptly moves every
+ * ball by about a spacing, each onto where the next one was predicted,
+ * the next one's blob out of its gate (random motion seed 4, camera 2:
+ * HA2 took HA3's blob 3.1 px from its own still prediction, 6.6 px from
+ * HA3's; TRACKED 9.5 px off). Either may own the blob: SHARED. */
+static void neighbour_gone(AdTracker *t, const Marker *m)
+{
+  double gate = t->o.gate_sigma * sqrt(fmax(m->su, m->sv));
+  double reach = 1.5 * fmin(fmax(gate, t->o.min_search_px), t->o.max_search_px);
+  for (size_t j = 0; j < t->n; j++) {
+    Marker *mo = &t->m[j];
+    if (mo == m || !mo->active || mo->seeded_now || mo->assigned < 0)
+      continue;
+    const Cand *a = &mo->cand[mo->assigned];
+    if (a->d2 > 1.0 && hypot(a->blob.u_px - m->cu, a->blob.v_px - m->cv) < reach)
+      mo->flags |= AD_TRACK_FLAG_SHARED;
+  }
+}
+
 /* The rules of UNCERTAIN (see the top of the file). */
 void ad_trk_judge(AdTracker *t)
 {
@@ -201,8 +223,11 @@ void ad_trk_judge(AdTracker *t)
           break;
         }
       }
-      if (m->assigned < 0)
+      if (m->assigned < 0) {
         m->flags |= AD_TRACK_FLAG_NO_BLOB;
+        if (m->n_cand == 0 && m->blind_run == 0)
+          neighbour_gone(t, m);
+      }
       continue;
     }
     const Cand *a = &m->cand[m->assigned];

@@ -126,6 +126,50 @@ static void test_moving_close_markers(void)
     }
 }
 
+/* Two markers `gap` px apart, still, that start (or, at a steady speed,
+ * stop) at once, both moving `jump` px along the line between them in one
+ * frame: the one behind lands 1.5–3.2 px from where the one ahead was
+ * predicted, and each one's own blob is beyond its gate (6 px; the random
+ * motion's hand, seed 4, camera 2: HA2 TRACKED on HA3's blob 9.5 px off,
+ * HA3 with no blob). A TRACKED position is never more than 3 px off
+ * (the stops pass on the old rules too: a control). Truth: the discs
+ * drawn. Not covered (still confidently wrong): a jump within the gate
+ * (5.3 px at gap 8.5 px), three in a row (the one ahead takes the middle
+ * one's blob in turn). */
+static void test_sudden_start(void)
+{
+  const double gaps[] = {8.5, 9.5}, jumps[] = {6.3, 7.0};
+  for (int g = 0; g < 2; g++)
+    for (int j = 0; j < 2; j++)
+      for (int stop = 0; stop < 2; stop++) {
+        const double gap = gaps[g], jump = jumps[j], du = 0.8, dv = -0.6;
+        AdImage8 *img = ad_image8_new(W, H, 40);
+        AdTrackerOptions o = ad_tracker_default_options();
+        AdTracker *t = ad_tracker_new(2, &o);
+        double uv[N][2] = {{50, 70}, {50 + gap * du, 70 + gap * dv}, {-50, -50}, {-50, -50}};
+        for (int k = 0; k < 2; k++)
+          ad_tracker_seed(t, (size_t)k, uv[k][0], uv[k][1], NULL);
+        unsigned seed = 5u;
+        int wrong = 0;
+        for (int f = 0; f < 12; f++) {
+          /* start: still, then jump px/frame; stop: the reverse. */
+          if (stop ? f > 0 && f <= 6 : f > 6)
+            for (int k = 0; k < 2; k++)
+              uv[k][0] += jump * du, uv[k][1] += jump * dv;
+          AdTrackPoint p[2];
+          draw(img, uv, 1.8, 4, &seed);
+          AD_CHECK(ad_tracker_step(t, img, f, NULL, p, NULL) == AD_OK);
+          for (int k = 0; k < 2; k++)
+            wrong += p[k].state == AD_TRACK_TRACKED &&
+                     hypot(p[k].u_px - uv[k][0], p[k].v_px - uv[k][1]) > 3.0;
+        }
+        AD_CHECK_MSG(wrong == 0, "gap %.1f px, jump %.1f px, %s: %d confident > 3 px off", gap, jump,
+                     stop ? "stop" : "start", wrong);
+        ad_tracker_free(t);
+        ad_image8_free(img);
+      }
+}
+
 /* A seed on a disc (radius r, click up to r + 1 px off) snaps to its
  * centre; a seed 3.5 px or more beyond the disc's edge (a neighbour, or a
  * merged pair's centre) is taken as given. Truth: the disc drawn. */
@@ -179,6 +223,7 @@ int main(void)
 {
   AD_TEST_RUN(test_still_close_markers);
   AD_TEST_RUN(test_moving_close_markers);
+  AD_TEST_RUN(test_sudden_start);
   AD_TEST_RUN(test_seed_snap);
   AD_TEST_RUN(test_clusters_for_names);
   return ad_test_finish();
