@@ -13,6 +13,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define W 160
@@ -139,9 +140,10 @@ static void test_moving_close_markers(void)
 static void test_sudden_start(void)
 {
   const double gaps[] = {8.5, 9.5}, jumps[] = {6.3, 7.0};
-  for (int g = 0; g < 2; g++)
-    for (int j = 0; j < 2; j++)
-      for (int stop = 0; stop < 2; stop++) {
+  const int n = getenv("ARMDYN_TRACK_QUICK") ? 1 : 2; /* valgrind: one start */
+  for (int g = 0; g < n; g++)
+    for (int j = 0; j < n; j++)
+      for (int stop = 0; stop < n; stop++) {
         const double gap = gaps[g], jump = jumps[j], du = 0.8, dv = -0.6;
         AdImage8 *img = ad_image8_new(W, H, 40);
         AdTrackerOptions o = ad_tracker_default_options();
