@@ -115,9 +115,6 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
   double ssc[Z * Z];
   RtsTaylorModel tm; /* in Taylor units (rts_filter.h) */
   rts_taylor_model(&tm);
-  double fact[B]; /* d!: the output's units from the Taylor units */
-  for (int d = 0; d < B; d++)
-    fact[d] = rts_fact(d);
   for (int i = 0; i < Z; i++)
     for (int c = 0; c < Z; c++)
       ssc[i * Z + c] = sqrt(sc[i] * sc[c]);
@@ -185,7 +182,7 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
         double *out = xs + f * N;
         for (int j = 0; j < Z; j++)
           for (int d = 0; d < B; d++)
-            out[d * Z + j] = xh[j * B + d] * fact[d];
+            out[d * Z + j] = xh[j * B + d] * tm.fact[d]; /* from the Taylor units */
       }
     }
   }

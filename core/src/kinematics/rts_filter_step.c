@@ -216,8 +216,8 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
 }
 
 #if RTS_AVX2
-RTS_TARGET_AVX2 static int update_avx2(FilterState *fs, FrameStore *st,
-                                                       const double z[Z], const double R[Z * Z])
+RTS_TARGET_AVX2 static int update_avx2(FilterState *fs, FrameStore *st, const double z[Z],
+                                       const double R[Z * Z])
 {
   return update_body(fs, st, z, R, 1);
 }

@@ -62,9 +62,9 @@ typedef struct {
 /* u[f·RTS_NZ + jl[g]] of the coordinates jl[0..G) over frames 0..n (0
  * where none), G ≤ LN_G lanes at once (the innermost loops over the lanes,
  * as rts_noise.c's filter_loglik); st: n stores. */
-static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
-                                        const int *jl, const double *q, const double *s,
-                                        const double *qw, const int G)
+static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const RtsMeas *z,
+                                            size_t n, const int *jl, const double *q,
+                                            const double *s, const double *qw, const int G)
 {
   enum { B = RTS_B, Z = RTS_NZ };
   RtsTaylorModel tm; /* the state in Taylor units (rts_taylor.h) */

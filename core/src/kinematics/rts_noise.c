@@ -121,7 +121,8 @@ enum { RTS_NG = RTS_LANES, RTS_GRID_G = 4 };
 /* G ≤ RTS_NG values; always inlined, so that each caller's constant G
  * gives loops of known length. */
 static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n,
-                                     const int *jl, const double *lambda, double p0, const int G)
+                                            const int *jl, const double *lambda, double p0,
+                                            const int G)
 {
   enum { B = RTS_B };
   RtsTaylorModel tm; /* the state in Taylor units (rts_taylor.h) */

@@ -35,12 +35,14 @@ typedef struct {
                               by the shifts below (test_rts_taylor: the same matrix) */
   double q1[RTS_B][RTS_B]; /* D Q1 D */
   double p0[RTS_B]; /* the start's variances of x_a, a ≥ 1: RTS_P0_RATE / a!² (p0[0] unused) */
+  double fact[RTS_B]; /* a!: a state's units back from the Taylor units (rts_filter.c) */
 } RtsTaylorModel;
 
 static inline void rts_taylor_model(RtsTaylorModel *tm)
 {
-  double fact[RTS_B] = {1.0}; /* a!, as rts_fact; a table and unrolled loops, so that the
-                                 entries fold to constants where this is inlined */
+  double *fact = tm->fact; /* a!, as rts_fact; a table and unrolled loops, so that the
+                              entries fold to constants where this is inlined */
+  fact[0] = 1.0;
   RTS_UNROLL_ALL
   for (int i = 1; i < RTS_B; i++)
     fact[i] = fact[i - 1] * i;

@@ -56,10 +56,16 @@ AdStatus ad_epipolar_curve(double *uv, size_t max_points, size_t *n_points,
   return AD_OK;
 }
 
-double ad_stereo_denominator(const AdDltCamera *cam, AdVec3 X)
+/* (L9, L10, L11)·v: the denominator's row of cam's projection (dlt.h). */
+static double denominator_row(const AdDltCamera *cam, AdVec3 v)
 {
   const double *L = cam->L;
-  return L[8] * X.x + L[9] * X.y + L[10] * X.z + 1.0;
+  return L[8] * v.x + L[9] * v.y + L[10] * v.z;
+}
+
+double ad_stereo_denominator(const AdDltCamera *cam, AdVec3 X)
+{
+  return denominator_row(cam, X) + 1.0;
 }
 
 int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double v, int front)
@@ -82,7 +88,7 @@ int ad_stereo_ray(AdVec3 *C, AdVec3 *d, const AdDltCamera *cam, double u, double
    * camera's principal plane R = 0 that n points to is known; it is
    * turned to the side where R has the sign `front` (that of points the
    * camera saw). */
-  double w = L[8] * n.x + L[9] * n.y + L[10] * n.z;
+  double w = denominator_row(cam, n);
   if (front < 0 ? w > 0 : w < 0)
     n = ad_v3_scale(n, -1.0);
   *d = ad_v3_scale(n, 1.0 / nn);
