@@ -5,7 +5,11 @@
  *   cube-cam1.mp4, cube-cam2.mp4        the calibration cube (26 balls)
  *   static-cam1.mp4, static-cam2.mp4    the static trial (16 markers)
  *   dynamic-cam1.mp4, dynamic-cam2.mp4  the dynamic trial (9 markers)
- *   <same name>-truth.csv               frame,marker,u,v,visible per video
+ *   cam1.mp4, cam2.mp4                  each camera's whole session: the
+ *                                       three takes joined (media.h's
+ *                                       ad_video_join), as a camera left
+ *                                       recording films them
+ *   <take>-camK-truth.csv               frame,marker,u,v,visible per take
  *   videos.csv                          each video's frames, rate, codec, the
  *                                       frame showing trial frame 0, the clap
  *                                       frame and camera 2's delay
@@ -16,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "armdyn/media.h"
 #include "armdyn/protocol.h"
 #include "armdyn/vlab_video.h"
 
@@ -45,9 +50,11 @@ int ad_cli_synth_videos(const char *cmd, const char *dir, const AdVlabTrial *tri
   fprintf(idx, "file,camera,take,frames,rate_hz,width,height,codec,trial_frame0,clap_frame,"
                "delay_frames\n");
   int status = 0;
+  long take_frames[3] = {0, 0, 0};
   for (int t = 0; t < 3 && status == 0; t++) {
     AdVlabTake take = (AdVlabTake)t;
     long frames = ad_vlab_film_frames(take, trial, &film);
+    take_frames[t] = frames;
     int nm = ad_vlab_film_markers(take);
     for (int m = 0; m < nm; m++) {
       if (take == AD_VLAB_TAKE_CUBE) {
@@ -88,14 +95,36 @@ int ad_cli_synth_videos(const char *cmd, const char *dir, const AdVlabTrial *tri
     }
     free(truth);
   }
+  /* each camera's session: cube, static, dynamic in one file */
+  for (int c = 0; c < 2 && status == 0; c++) {
+    char takes[3][4096];
+    const char *in[3];
+    for (int t = 0; t < 3; t++) {
+      snprintf(takes[t], sizeof takes[t], "%s/%s-cam%d.mp4", dir, take_name[t], c + 1);
+      in[t] = takes[t];
+    }
+    snprintf(path[c], sizeof path[c], "%s/cam%d.mp4", dir, c + 1);
+    AdError err;
+    ad_error_clear(&err);
+    if (ad_video_join(in, 3, path[c], &err) != AD_OK) {
+      ad_cli_error(cmd, "%s", err.message);
+      status = 1;
+      break;
+    }
+    int d = c ? film.delay_frames : 0;
+    fprintf(idx, "cam%d.mp4,%d,session,%ld,%g,%d,%d,%s,%ld,%d,%d\n", c + 1, c + 1,
+            take_frames[0] + take_frames[1] + take_frames[2], trial->rate_hz, cams[c].width_px,
+            cams[c].height_px, ad_vlab_video_codec_name((AdVideoCodec)codec),
+            take_frames[0] + take_frames[1] + film.lead_frames - d, film.clap_frame - d, d);
+  }
   if (fclose(idx) != 0 && status == 0) {
     ad_cli_error(cmd, _("%s: cannot write the file"), "videos.csv");
     status = 1;
   }
   if (status == 0)
     /* TRANSLATORS: the codec name, the delay in frames */
-    printf(_("videos (%s): cube, static and dynamic takes of both cameras, camera 2 started "
-             "%d frames later\n"),
+    printf(_("videos (%s): cube, static and dynamic takes of both cameras and each camera's "
+             "whole session (cam1.mp4, cam2.mp4), camera 2 started %d frames later\n"),
            ad_vlab_video_codec_name((AdVideoCodec)codec), film.delay_frames);
   return status;
 }

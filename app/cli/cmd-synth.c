@@ -298,14 +298,20 @@ int ad_cli_synth(const AdCliGlobal *g, int argc, char **argv)
               "  cube-cam1.mp4, cube-cam2.mp4        the calibration cube (26 white balls)\n"
               "  static-cam1.mp4, static-cam2.mp4    the static trial (16 markers)\n"
               "  dynamic-cam1.mp4, dynamic-cam2.mp4  the dynamic trial (9 markers)\n"
-              "  <video>-truth.csv   frame,marker,u,v,visible: each marker's projected centre\n"
+              "  cam1.mp4, cam2.mp4                  each camera's whole session: the three\n"
+              "                      takes one after the other, as a camera left recording\n"
+              "                      films them (the pictures are the takes' bit for bit)\n"
+              "  <take>-camK-truth.csv  frame,marker,u,v,visible: each marker's projected centre\n"
               "                      (px, origin at the top-left corner, u = 0.5 the centre of\n"
               "                      the first column) and whether 95 %% of it is seen\n"
               "  videos.csv          frames, rate, codec; trial_frame0: the video frame that\n"
               "                      shows trial frame 0; clap_frame: the frame of the hand\n"
               "                      clap on the sound track; delay_frames: camera 2 started\n"
-              "                      that many frames after camera 1 (7)\n"
-              "armdyn-cli sync --video static-cam1.mp4 --video static-cam2.mp4   # offset 7\n");
+              "                      that many frames after camera 1 (7); take \"session\":\n"
+              "                      cam1.mp4 and cam2.mp4, trial_frame0 that of the dynamic\n"
+              "                      trial, clap_frame the first clap\n"
+              "armdyn-cli sync --video static-cam1.mp4 --video static-cam2.mp4   # offset 7\n"
+              "armdyn-cli sync --video cam1.mp4 --video cam2.mp4                 # offset 7\n");
     ok &= fclose(f) == 0;
   }
   if (!ok) {

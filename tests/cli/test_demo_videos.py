@@ -12,7 +12,9 @@ program (when present), never by the code that wrote them.
 - the digitised points lie on bright blobs of the decoded frames.
 - the clap, found on each sound track by an envelope threshold, is 7
   frames earlier in camera 2's video.
-- synth --video writes the named videos, their truth files and videos.csv.
+- synth --video writes the named videos, their truth files and videos.csv,
+  and each camera's session (cam1.mp4, cam2.mp4): its three takes joined,
+  frame for frame their pictures, camera 2 still 7 frames late.
 
 usage: test_demo_videos.py CLI
 """
@@ -180,14 +182,42 @@ for n in names:
         check(any(r_[4] == "1" for r_ in rows_t[1:]), "%s has visible markers" % truth)
 with open(os.path.join(out, "videos.csv")) as f:
     vids = list(csv.DictReader(f))
-check(len(vids) == 6, "videos.csv lists the six videos")
+check(len(vids) == 8, "videos.csv lists the six takes and the two sessions")
 for v in vids:
     check(int(v["delay_frames"]) == (7 if v["camera"] == "2" else 0), "delay of %s" % v["file"])
     check(int(v["frames"]) == int(info(os.path.join(out, v["file"])).get("frames", -1)),
           "%s: frame count as the decoder reads it" % v["file"])
 with open(os.path.join(out, "README.txt")) as f:
     readme = f.read()
-check("dynamic-cam1.mp4" in readme and "videos.csv" in readme, "README.txt names the videos")
+check("dynamic-cam1.mp4" in readme and "videos.csv" in readme and "cam1.mp4, cam2.mp4" in readme,
+      "README.txt names the videos")
+
+# Each camera's session (cam1.mp4, cam2.mp4): its takes one after the other,
+# frame for frame the takes' own pictures (decoded by `video frame`, compared
+# byte for byte), at one rate, and camera 2 still 7 frames late by the sound.
+by_take = {(v["take"], v["camera"]): v for v in vids}
+for c in ("1", "2"):
+    sess = by_take.get(("session", c))
+    check(sess is not None and sess["file"] == "cam%s.mp4" % c, "videos.csv has cam%s.mp4" % c)
+    if sess is None:
+        continue
+    lens = [int(by_take[(t, c)]["frames"]) for t in ("cube", "static", "dynamic")]
+    check(int(sess["frames"]) == sum(lens), "cam%s.mp4: %s frames = %s" % (c, sess["frames"], lens))
+    meta = info(os.path.join(out, sess["file"]))
+    check(meta.get("variable_rate") == "0" and meta.get("has_audio") == "1",
+          "cam%s.mp4 constant rate, with sound" % c)
+    check(int(sess["trial_frame0"]) == lens[0] + lens[1] + int(by_take[("dynamic", c)]["trial_frame0"]),
+          "cam%s.mp4: the dynamic trial's frame 0 at %s" % (c, sess["trial_frame0"]))
+    for take, base, k in (("cube", 0, 0), ("static", lens[0], 0), ("static", lens[0], lens[1] - 1),
+                          ("dynamic", lens[0] + lens[1], 3)):
+        a, b = os.path.join(tmp, "a.ppm"), os.path.join(tmp, "b.ppm")
+        ra = run("video", "frame", os.path.join(out, sess["file"]), "--index", str(base + k), "--out", a)
+        rb = run("video", "frame", os.path.join(out, "%s-cam%s.mp4" % (take, c)), "--index", str(k),
+                 "--out", b)
+        same = ra.returncode == 0 and rb.returncode == 0 and open(a, "rb").read() == open(b, "rb").read()
+        check(same, "cam%s.mp4 frame %d is %s-cam%s.mp4's frame %d" % (c, base + k, take, c, k))
+r = run("sync", "--video", os.path.join(out, "cam1.mp4"), "--video", os.path.join(out, "cam2.mp4"))
+check(r.returncode == 0 and "offset: 7 frames" in r.stdout, "sync of the sessions: %s" % r.stdout)
 
 # Visibility in both cameras from the truth files (camera 2's frame g shows
 # trial frame g - trial_frame0, as camera 1's frame f does f - trial_frame0):

@@ -112,6 +112,15 @@ int ad_h264_gaps_allowed(const uint8_t *extradata, int size);
 AdStatus ad_media_open_single_decoder(AdVideo *v, AdError *err);
 /* A libav error code as text. */
 const char *ad_media_strerror(int averr, char *buf, size_t size);
+/* A writer whose video stream is a copy of `video`'s (codec parameters,
+ * time base, rate) and whose packets come from ad_media_writer_copy_packet,
+ * with a mono audio track encoded as usual when audio_rate_hz > 0
+ * (video_writer.c; what video_join.c writes with). */
+AdStatus ad_media_writer_open_copy(const char *path, const AVStream *video, int audio_rate_hz,
+                                   AdVideoWriter **out, AdError *err);
+/* Writes one video packet whose timestamps are in `tb` (rescaled in place). */
+AdStatus ad_media_writer_copy_packet(AdVideoWriter *w, AVPacket *pkt, AVRational tb,
+                                     AdError *err);
 
 /* Lists an image sequence (folder or printf pattern) into v->files and
  * sets info.n_frames; AD_ERR_IO when `path` is neither. */

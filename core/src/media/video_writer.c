@@ -189,11 +189,32 @@ static AdStatus open_audio(AdVideoWriter *w, AdError *err)
   return AD_OK;
 }
 
-AdStatus ad_video_writer_open(const char *path, int width, int height,
-                              const AdVideoWriterOptions *opt, AdVideoWriter **out,
-                              AdError *err)
+/* A video stream copied from another file's (video_join.c): its packets
+ * come through ad_media_writer_copy_packet instead of an encoder. */
+static AdStatus open_copy(AdVideoWriter *w, const AVStream *src, AdError *err)
 {
-  ad_error_clear(err);
+  if (avformat_query_codec(w->fmt->oformat, src->codecpar->codec_id, FF_COMPLIANCE_NORMAL) != 1)
+    return ad_error_set(err, AD_ERR_PARSE, "%s: the %s container cannot hold %s video",
+                        w->path, w->fmt->oformat->name, avcodec_get_name(src->codecpar->codec_id));
+  if (strcmp(w->fmt->oformat->name, "avi") == 0 && src->codecpar->video_delay > 0)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: AVI cannot store B-frame timestamps; use "
+                        "MP4, MKV or MOV", w->path);
+  w->vst = avformat_new_stream(w->fmt, NULL);
+  if (!w->vst)
+    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
+  int rc = avcodec_parameters_copy(w->vst->codecpar, src->codecpar);
+  if (rc < 0)
+    return averr(w, AD_ERR_NOMEM, "cannot copy the video stream", rc, err);
+  w->vst->codecpar->codec_tag = 0;
+  w->vst->time_base = src->time_base;
+  w->vst->avg_frame_rate = src->avg_frame_rate;
+  return AD_OK;
+}
+
+static AdStatus writer_open(const char *path, int width, int height,
+                            const AdVideoWriterOptions *opt, const AVStream *copy,
+                            AdVideoWriter **out, AdError *err)
+{
   *out = NULL;
   AdVideoWriterOptions o = opt ? *opt : ad_video_writer_default_options();
   const char *dot = path ? strrchr(path, '.') : NULL;
@@ -220,7 +241,7 @@ AdStatus ad_video_writer_open(const char *path, int width, int height,
   if (rc < 0 || !w->fmt)
     s = averr(w, AD_ERR_BAD_INPUT, "unknown container", rc, err);
   if (s == AD_OK)
-    s = open_video(w, err);
+    s = copy ? open_copy(w, copy, err) : open_video(w, err);
   if (s == AD_OK && o.audio_rate_hz > 0)
     s = open_audio(w, err);
   if (s == AD_OK && !(w->pkt = av_packet_alloc()))
@@ -236,6 +257,36 @@ AdStatus ad_video_writer_open(const char *path, int width, int height,
   w->header_written = 1;
   *out = w;
   return AD_OK;
+}
+
+AdStatus ad_video_writer_open(const char *path, int width, int height,
+                              const AdVideoWriterOptions *opt, AdVideoWriter **out,
+                              AdError *err)
+{
+  ad_error_clear(err);
+  return writer_open(path, width, height, opt, NULL, out, err);
+}
+
+AdStatus ad_media_writer_open_copy(const char *path, const AVStream *video, int audio_rate_hz,
+                                   AdVideoWriter **out, AdError *err)
+{
+  ad_error_clear(err);
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  if (video->avg_frame_rate.num > 0 && video->avg_frame_rate.den > 0)
+    o.rate_hz = av_q2d(video->avg_frame_rate);
+  o.audio_rate_hz = audio_rate_hz;
+  return writer_open(path, video->codecpar->width, video->codecpar->height, &o, video, out, err);
+}
+
+AdStatus ad_media_writer_copy_packet(AdVideoWriter *w, AVPacket *pkt, AVRational tb, AdError *err)
+{
+  if (w->venc || w->closed)
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: not a writer of copied packets", w->path);
+  av_packet_rescale_ts(pkt, tb, w->vst->time_base);
+  pkt->stream_index = w->vst->index;
+  pkt->pos = -1;
+  int rc = av_interleaved_write_frame(w->fmt, pkt);
+  return rc < 0 ? averr(w, AD_ERR_IO, "write error", rc, err) : AD_OK;
 }
 
 /* Sends `frame` (NULL flushes) and writes every packet that comes out. */
@@ -262,7 +313,8 @@ static AdStatus encode(AdVideoWriter *w, AVCodecContext *c, AVStream *st, AVFram
 AdStatus ad_video_writer_add_rgb(AdVideoWriter *w, const AdImageRGB *frame, AdError *err)
 {
   ad_error_clear(err);
-  if (w->closed || !frame || frame->width != w->width || frame->height != w->height)
+  if (w->closed || !w->venc || !frame || frame->width != w->width ||
+      frame->height != w->height)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: a %d × %d frame expected", w->path,
                         w->width, w->height);
   if (av_frame_make_writable(w->vframe) < 0)
@@ -342,7 +394,7 @@ AdStatus ad_video_writer_close(AdVideoWriter *w, AdError *err)
   ad_error_clear(err);
   if (w->closed)
     return AD_OK;
-  AdStatus s = encode(w, w->venc, w->vst, NULL, err);
+  AdStatus s = w->venc ? encode(w, w->venc, w->vst, NULL, err) : AD_OK;
   if (s == AD_OK && w->aenc) {
     int fs = audio_frame_size(w);
     int small = (w->aenc->codec->capabilities &

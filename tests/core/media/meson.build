@@ -7,7 +7,7 @@ media_test_args = ['-DFFMPEG_PROGRAM="@0@"'.format(
 media_test_util = static_library('media-test-util', 'media_test_util.c',
   include_directories: test_inc, dependencies: media_dep, c_args: media_test_args)
 foreach name : ['access', 'edits', 'errors', 'sequence', 'cache', 'audio', 'backward', 'proxy', 'held',
-    'reduced', 'jump', 'bounds', 'rate', 'h264_keys', 'h264_sps', 'nal_check']
+    'reduced', 'jump', 'bounds', 'rate', 'h264_keys', 'h264_sps', 'nal_check', 'join']
   test('core-media-' + name,
     executable('test-core-media-' + name, 'test_media_' + name + '.c',
       include_directories: [test_inc, include_directories('../../../core/src/media')],
