@@ -4,7 +4,10 @@
  * folder beside the database file, hashed for the store, with the truth of
  * every marker (which ones the arm hides; written beside each video as
  * <video>-truth.csv) so that the demo's digitised points agree with what
- * the videos show. See ad-demo-lab.h.
+ * the videos show; and each camera's whole session in one file (cam1.mp4,
+ * cam2.mp4: the three takes joined, as a camera left recording films them),
+ * for a technician who starts a session from two recordings. See
+ * ad-demo-lab.h.
  */
 #include "ad-db-private.h"
 #include "ad-demo-lab.h"
@@ -14,6 +17,7 @@
 #include <glib/gstdio.h>
 #include <string.h>
 
+#include "armdyn/media.h"
 #include "armdyn/protocol.h"
 #include "armdyn/vlab_video.h"
 
@@ -166,6 +170,20 @@ gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **erro
         ad_demo_videos_clear(v);
         return FALSE;
       }
+  for (int c = 0; c < 2; c++) {
+    const char *takes[3] = {v->path[0][c], v->path[1][c], v->path[2][c]};
+    gchar *name = g_strdup_printf("cam%d.mp4", c + 1);
+    gchar *session = g_build_filename(v->dir, name, NULL);
+    AdStatus st = ad_video_join(takes, 3, session, &e);
+    g_free(session);
+    g_free(name);
+    if (st != AD_OK) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("The demo videos cannot be made: %s"),
+                  e.message);
+      ad_demo_videos_clear(v);
+      return FALSE;
+    }
+  }
   return TRUE;
 }
 

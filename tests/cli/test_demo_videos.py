@@ -4,7 +4,8 @@ outside: the store read with Python's sqlite3, the files hashed with
 hashlib, frames and sound decoded by `armdyn-cli video` and the ffmpeg
 program (when present), never by the code that wrote them.
 
-- demo-db writes <db>-videos/ with six videos; every trial video row names
+- demo-db writes <db>-videos/ with six videos and each camera's session
+  (cam1.mp4, cam2.mp4: the takes joined); every trial video row names
   an existing file whose SHA-256 matches, with the sync offsets of the
   timeline (camera 2 started 7 frames late); the cameras have the videos'
   size; the calibrations point at the cube videos; session 1 is digitised,
@@ -84,8 +85,13 @@ check(r.returncode == 0, "demo-db exits 0 (%s)" % r.stderr)
 check(elapsed < 60, "demo-db took %.1f s" % elapsed)
 vdir = db + "-videos"
 names = ["%s-cam%d.mp4" % (t, c) for t in ("cube", "static", "dynamic") for c in (1, 2)]
-for n in names:
+for n in names + ["cam1.mp4", "cam2.mp4"]:
     check(os.path.isfile(os.path.join(vdir, n)), "demo video %s written" % n)
+for c in (1, 2):  # each camera's session: its three takes one after the other
+    takes = [int(info(os.path.join(vdir, "%s-cam%d.mp4" % (t, c))).get("frames", -1))
+             for t in ("cube", "static", "dynamic")]
+    whole = int(info(os.path.join(vdir, "cam%d.mp4" % c)).get("frames", -1))
+    check(whole == sum(takes), "demo cam%d.mp4: %d frames = %s" % (c, whole, takes))
 
 con = sqlite3.connect(db)
 cams = {row[0]: row[1:] for row in con.execute(

@@ -218,6 +218,11 @@ typedef struct {
   const char *text;
 } RefusalWait;
 
+static gboolean spin_positive(gpointer w)
+{
+  return gtk_spin_button_get_value_as_int(w) > 0;
+}
+
 static gboolean refusal_shown(gpointer p)
 {
   const RefusalWait *w = p;
@@ -280,27 +285,54 @@ static void test_trials(void)
   }
 
   {
-    /* The folder holds the cube videos and the trials' side by side: a
-     * session's cube video, or one video for both cameras, is refused in
-     * the line under the camera and Add stays insensitive (they were
-     * taken; cube-cam1.mp4 is the first name the chooser offers). */
+    /* The folder holds the cube videos and the trials' side by side. A
+     * camera's own cube video is taken (one recording of the cube and the
+     * trials), but while the trial's frames include the cube's frame Add
+     * stays insensitive and the status line says why; leaving the cube's
+     * frame out makes Add possible. The OTHER camera's cube video, or one
+     * video for both cameras, is refused in the line under the camera. */
     g_autoptr(GPtrArray) cams1 = ad_camera_list(db, 1, NULL);
     g_autoptr(AdCalibration) k1 =
         cams1 && cams1->len > 0 ? ad_calibration_latest(db, ((AdCamera *)cams1->pdata[0])->id, NULL)
                                 : NULL;
-    AD_CHECK(k1 && k1->image_path);
+    AD_CHECK(k1 && k1->image_path && ((AdCamera *)cams1->pdata[0])->camera_index == 0);
     GtkWidget *dv = ad_trial_dialog_new(NULL, db, 1, AD_TRIAL_STATIC);
     g_autofree char *cube_base = k1 ? g_path_get_basename(k1->image_path) : NULL;
-    g_autofree char *cube_says = g_strdup_printf(
-        _("%s is camera %d's cube video (Calibration): choose the video of this trial."),
-        cube_base, ((AdCamera *)cams1->pdata[0])->camera_index + 1);
+    int cube_frame = k1 ? MAX(k1->image_frame, 0) : 0;
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, k1 ? k1->image_path : NULL);
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, v2);
-    RefusalWait rw = {dv, cube_says};
+    GtkWidget *first = ui_test_find_typed(dv, GTK_TYPE_SPIN_BUTTON, _("First frame"));
+    GtkWidget *last = ui_test_find_typed(dv, GTK_TYPE_SPIN_BUTTON, _("Last frame"));
+    AD_CHECK(first && last);
+    if (last)
+      ui_test_spin_until(spin_positive, last, 30); /* both videos read: the range offered */
+    g_autofree char *also = g_strdup_printf(
+        _("%s is also camera %d's cube video, which shows the cube at its frame %d: set First "
+          "and Last frame (%d–%d) to this trial's part of the recording."),
+        cube_base, 1, cube_frame, 0,
+        last ? gtk_spin_button_get_value_as_int(GTK_SPIN_BUTTON(last)) : 0);
+    RefusalWait rw = {dv, also};
     ui_test_spin_until(refusal_shown, &rw, 30);
-    AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' under camera 1", cube_says);
+    AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' in the dialog", also);
+    AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
+    if (first)
+      gtk_spin_button_set_value(GTK_SPIN_BUTTON(first), cube_frame + 1);
+    ui_test_spin_until(can_add, dv, 10);
+    AD_CHECK_MSG(ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)),
+                 "the cube's frame %d left out, yet Add is not possible", cube_frame);
+    AD_CHECK(!refusal_shown(&rw));
+    /* the other camera's cube video: refused */
+    g_autofree char *cube_says = g_strdup_printf(
+        _("%s is camera %d's cube video (Calibration): choose the video of this trial."),
+        cube_base, 1);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, v1);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, k1 ? k1->image_path : NULL);
+    rw.text = cube_says;
+    ui_test_spin_until(refusal_shown, &rw, 30);
+    AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' under camera 2", cube_says);
     ui_test_spin_for(0.3);
     AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, v2);
     g_autofree char *v2_base = g_path_get_basename(v2);
     g_autofree char *too =
         g_strdup_printf(_("%s is camera %d's video too: each camera needs the video it filmed."),

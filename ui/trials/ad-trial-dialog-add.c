@@ -95,5 +95,6 @@ void ad_trial_dialog_add(AdTrialDialog *self)
 
 gboolean ad_trial_dialog_can_add(AdTrialDialog *self)
 {
-  return self->have[0] && self->have[1] && !self->busy;
+  g_autofree char *cube = ad_trial_dialog_cube_in_range(self);
+  return self->have[0] && self->have[1] && !self->busy && !cube;
 }

@@ -23,6 +23,9 @@ struct _AdTrialDialog {
   AdVideoFacts facts[N_CAMS];
   gboolean have[N_CAMS];
   gboolean refused[N_CAMS]; /* read, but refused: see video_refusal */
+  int cube_frame[N_CAMS];   /* this video is also this camera's cube video (one recording of
+                               the cube and the trials): the cube's frame, which the trial's
+                               frames must leave out; -1 otherwise */
   GtkEntry *label_entry;
   GtkFileChooserButton *chooser[N_CAMS];
   GtkLabel *facts_label[N_CAMS];
@@ -33,10 +36,15 @@ struct _AdTrialDialog {
   gboolean busy;
   gboolean offset_set;    /* the offset was found, marked or typed (0 is only the start) */
   int range_lo, range_hi; /* the frames offered last (-1: none yet) */
+  gboolean cube_warned;   /* the status line says the frames include the cube */
 };
 
 /* ad-trial-dialog.c: sensitivity of the buttons and the frame range. */
 void ad_trial_dialog_update(AdTrialDialog *self);
+/* ad-trial-dialog.c: why the frames chosen cannot be this trial's — they
+ * include the cube's frame of a video that is also a cube video — or NULL
+ * (g_free). */
+char *ad_trial_dialog_cube_in_range(AdTrialDialog *self);
 /* ad-trial-dialog-sync.c: the folder the video choosers open in — that of
  * the session's latest trial video, else of a camera's cube video, else
  * the user's Videos folder — or NULL (g_free). */

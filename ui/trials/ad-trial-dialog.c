@@ -49,6 +49,37 @@ void ad_trial_dialog_update(AdTrialDialog *self)
     self->range_lo = lo;
     self->range_hi = hi;
   }
+  /* One recording of the cube and the trials: the trial leaves the cube out. */
+  g_autofree char *why = ad_trial_dialog_cube_in_range(self);
+  if (why || self->cube_warned) {
+    gtk_label_set_text(self->status_label, why ? why : "");
+    self->cube_warned = why != NULL;
+  }
+  if (why)
+    gtk_widget_set_sensitive(self->add_button, FALSE);
+}
+
+char *ad_trial_dialog_cube_in_range(AdTrialDialog *self)
+{
+  if (!self->have[0] || !self->have[1])
+    return NULL;
+  int d = gtk_spin_button_get_value_as_int(self->offset_spin);
+  int first = gtk_spin_button_get_value_as_int(self->first_spin);
+  int last = gtk_spin_button_get_value_as_int(self->last_spin);
+  for (int c = 0; c < N_CAMS; c++) {
+    int shift = c == 0 ? 0 : d; /* camera 2's frame = camera 1's − offset */
+    int f = self->cube_frame[c];
+    if (f >= 0 && f >= first - shift && f <= last - shift) {
+      g_autofree char *base = g_path_get_basename(self->path[c]);
+      /* Translators: a file name, a camera number, the cube's frame of that
+       * camera's video, then the frame range chosen for camera 1 */
+      return g_strdup_printf(_("%s is also camera %d's cube video, which shows the cube at its "
+                               "frame %d: set First and Last frame (%d–%d) to this trial's part "
+                               "of the recording."),
+                             base, c + 1, f, first, last);
+    }
+  }
+  return NULL;
 }
 
 typedef struct {
@@ -74,9 +105,33 @@ static void facts_thread(GTask *task, gpointer obj, gpointer data, GCancellable 
     g_task_return_error(task, error);
 }
 
+/* The cube's frame when `path` is camera k's cube video (the session's
+ * calibration draft or latest calibration), else -1. */
+static int cube_frame_in(AdTrialDialog *self, int k, const char *path)
+{
+  if (!self->db)
+    return -1;
+  g_autoptr(AdCalibrationDraft) d = ad_calibration_draft_get(self->db, self->session_id, k, NULL);
+  if (d && ad_same_file(path, d->image_path))
+    return MAX(d->image_frame, 0);
+  g_autoptr(GPtrArray) cams = ad_camera_list(self->db, self->session_id, NULL);
+  for (guint j = 0; cams && j < cams->len; j++) {
+    const AdCamera *cam = cams->pdata[j];
+    if (cam->camera_index != k)
+      continue;
+    g_autoptr(AdCalibration) cal = ad_calibration_latest(self->db, cam->id, NULL);
+    if (cal && ad_same_file(path, cal->image_path))
+      return MAX(cal->image_frame, 0);
+  }
+  return -1;
+}
+
 /* Why `path` cannot be camera c's video of this trial, or NULL: it is the
- * other camera's video too, or a cube video of the session's calibration
- * (the file chooser opens on the folder that holds both kinds). */
+ * other camera's video too, or the other camera's cube video (the file
+ * chooser opens on the folder that holds both kinds). This camera's own
+ * cube video is taken — a camera left recording films the cube and the
+ * trials in one file — but the trial's frames must leave the cube's out
+ * (cube_frame, checked in ad_trial_dialog_update). */
 static char *video_refusal(AdTrialDialog *self, int c, const char *path)
 {
   g_autofree char *base = g_path_get_basename(path);
@@ -85,24 +140,11 @@ static char *video_refusal(AdTrialDialog *self, int c, const char *path)
     return g_strdup_printf(_("%s is camera %d's video too: each camera needs the video it "
                              "filmed."),
                            base, 2 - c);
-  g_autoptr(GPtrArray) cams = self->db ? ad_camera_list(self->db, self->session_id, NULL) : NULL;
-  for (int k = 0; k < N_CAMS; k++) {
-    g_autoptr(AdCalibrationDraft) d =
-        self->db ? ad_calibration_draft_get(self->db, self->session_id, k, NULL) : NULL;
-    gboolean cube = d && ad_same_file(path, d->image_path);
-    for (guint j = 0; cams && !cube && j < cams->len; j++) {
-      const AdCamera *cam = cams->pdata[j];
-      if (cam->camera_index != k)
-        continue;
-      g_autoptr(AdCalibration) cal = ad_calibration_latest(self->db, cam->id, NULL);
-      cube = cal && ad_same_file(path, cal->image_path);
-    }
-    if (cube)
-      /* Translators: a file name, then a camera number */
-      return g_strdup_printf(_("%s is camera %d's cube video (Calibration): choose the video of "
-                               "this trial."),
-                             base, k + 1);
-  }
+  if (cube_frame_in(self, 1 - c, path) >= 0)
+    /* Translators: a file name, then a camera number */
+    return g_strdup_printf(_("%s is camera %d's cube video (Calibration): choose the video of "
+                             "this trial."),
+                           base, 2 - c);
   return NULL;
 }
 
@@ -121,6 +163,7 @@ static void on_facts(GObject *obj, GAsyncResult *res, gpointer user)
       (refusal = video_refusal(self, c, j->path)) != NULL)
     g_set_error_literal(&error, G_IO_ERROR, G_IO_ERROR_INVALID_ARGUMENT, refusal);
   self->refused[c] = refusal != NULL;
+  self->cube_frame[c] = refusal ? -1 : cube_frame_in(self, c, j->path);
   /* The other camera's video refused as this one's: read it again, now
    * that this camera has another (it stayed refused until chosen again). */
   int o = 1 - c;
@@ -251,6 +294,7 @@ static void ad_trial_dialog_init(AdTrialDialog *self)
 {
   self->cancel = g_cancellable_new();
   self->range_lo = self->range_hi = -1;
+  self->cube_frame[0] = self->cube_frame[1] = -1;
 }
 
 static void build(AdTrialDialog *self)
@@ -351,8 +395,15 @@ static void build(AdTrialDialog *self)
   gtk_box_pack_start(GTK_BOX(range), GTK_WIDGET(self->last_spin), FALSE, FALSE, 0);
   gtk_grid_attach(GTK_GRID(grid), caption(_("Frames of camera 1")), 0, row, 1, 1);
   gtk_grid_attach(GTK_GRID(grid), range, 1, row++, 2, 1);
+  /* the cube left out of a recording that also shows it */
+  g_signal_connect_swapped(self->first_spin, "value-changed", G_CALLBACK(ad_trial_dialog_update),
+                           self);
+  g_signal_connect_swapped(self->last_spin, "value-changed", G_CALLBACK(ad_trial_dialog_update),
+                           self);
   self->status_label = GTK_LABEL(gtk_label_new(NULL));
   gtk_label_set_xalign(self->status_label, 0.0);
+  gtk_label_set_line_wrap(self->status_label, TRUE);
+  gtk_label_set_max_width_chars(self->status_label, 60);
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->status_label), 0, row++, 3, 1);
   gtk_container_add(GTK_CONTAINER(gtk_dialog_get_content_area(dlg)), grid);
   gtk_widget_show_all(grid);
