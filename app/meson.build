@@ -40,7 +40,7 @@ cli_deps += [dependency('json-glib-1.0')]
 cli_sources += files('cli/cli-summary.c', 'cli/cli-summary-json.c', 'cli/cli-exclusions.c')
 cli_sources += files('cli/cli-real-trial.c')
 # uncertainty (issue 16): analyse --uncertainty N
-cli_sources += files('cli/cli-uncertainty.c')
+cli_sources += files('cli/cli-uncertainty.c', 'cli/cli-stored-trial.c')
 
 cli_sources += files('cli/cmd-track.c', 'cli/cmd-track-pair.c', 'cli/cmd-sync.c')
 

@@ -40,8 +40,9 @@ void ad_cli_unc_usage(FILE *f)
   fprintf(f, "%s",
           _("         [--uncertainty N]  95 % bands from N Monte Carlo samples (2 to 100000)\n"
             "         [--seed S]  their random seed (default 1: the same bands every run)\n"
-            "         [--sources markers,static,anthropometry]  the errors to propagate\n"
-            "                        (default all three)\n"
+            "         [--sources markers,calibration,static,anthropometry]  the errors\n"
+            "                        to propagate (default: all the input allows;\n"
+            "                        calibration with --trial and --static-trial)\n"
             "         [--marker-noise MM]  marker noise per coordinate (default: estimated\n"
             "                        from the data)\n"));
   fprintf(f, "%s",
@@ -77,34 +78,59 @@ int ad_cli_unc_parse(const char *opt, const char *v, AdCliUncOptions *u, int *ok
   return 1;
 }
 
-int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
-                   const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
-                   const AdAnalysisOptions *o)
+int ad_cli_unc_options(const char *cmd, const AdCliUncOptions *u, int video, AdUncOptions *uo)
 {
-  AdUncOptions uo = ad_unc_default_options();
+  *uo = ad_unc_default_options();
   AdError err;
   ad_error_clear(&err);
-  uo.n_samples = u->n_samples;
-  uo.seed = u->seed;
-  uo.method = u->method;
-  uo.sensitivity_samples = u->n_samples / 4 > 20 ? u->n_samples / 4 : 20;
-  if (u->sources && ad_unc_sources_parse(u->sources, &uo.sources, &err) != AD_OK) {
+  uo->n_samples = u->n_samples;
+  uo->seed = u->seed;
+  uo->method = u->method;
+  uo->sensitivity_samples = u->n_samples / 4 > 20 ? u->n_samples / 4 : 20;
+  if (video)
+    uo->sources |= AD_UNC_CALIBRATION; /* all that the input allows */
+  if (u->sources && ad_unc_sources_parse(u->sources, &uo->sources, &err) != AD_OK) {
     ad_cli_error(cmd, _("invalid value '%s' for --sources: %s"), u->sources, err.message);
     return 2;
   }
-  if (uo.sources & AD_UNC_CALIBRATION) {
+  if ((uo->sources & AD_UNC_CALIBRATION) && !video) {
     ad_cli_error(cmd, "%s",
                  _("--sources calibration: 3D marker input (TRC) has no calibration; use "
                    "markers, static, anthropometry"));
     return 2;
   }
-  if (!isnan(u->marker_noise_mm))
-    uo.marker_noise_m = u->marker_noise_mm * 1e-3;
+  if (!isnan(u->marker_noise_mm)) {
+    if (video) {
+      ad_cli_error(cmd, "%s",
+                   _("--marker-noise: digitised trials' noise is measured on their points, "
+                     "in pixels"));
+      return 2;
+    }
+    uo->marker_noise_m = u->marker_noise_mm * 1e-3;
+  }
+  return 0;
+}
+
+int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
+                   const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
+                   const AdAnalysisOptions *o)
+{
+  AdUncOptions uo;
+  int rc = ad_cli_unc_options(cmd, u, 0, &uo);
+  if (rc)
+    return rc;
+  AdError err;
+  ad_error_clear(&err);
   if (ad_unc_run(out, a, st, dy, o, &uo, &err) != AD_OK) {
     ad_cli_error(cmd, "%s", err.message);
     return 1;
   }
-  const AdUncResult *r = *out;
+  ad_cli_unc_print(*out, u);
+  return 0;
+}
+
+void ad_cli_unc_print(const AdUncResult *r, const AdCliUncOptions *u)
+{
   char list[128] = "";
   for (int s = 0; s < AD_UNC_N_SOURCES; s++)
     if (r->sources & (1u << s)) {
@@ -122,7 +148,12 @@ int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
     printf(_("uncertainty: %d Monte Carlo samples (%d failed), seed %llu, sources %s; 95 %% "
              "bands\n"),
            r->n_samples, r->n_failed, (unsigned long long)u->seed, list);
-  if (r->sources & AD_UNC_MARKERS) {
+  if ((r->sources & AD_UNC_MARKERS) && r->n_cams > 0) {
+    /* TRANSLATORS: the digitisation noise of the first two cameras, in pixels */
+    printf(_("pixel noise: %.2f px (camera 1), %.2f px (camera 2) per coordinate, from the "
+             "points' reprojection residual\n"),
+           r->sigma_px[0], r->sigma_px[1]);
+  } else if (r->sources & AD_UNC_MARKERS) {
     if (r->marker_noise_estimated)
       /* TRANSLATORS: the marker noise and the fit residual, in millimetres */
       printf(_("marker noise: %.2f mm per coordinate, estimated from the smoothing residuals "
@@ -131,20 +162,26 @@ int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
     else
       printf(_("marker noise: %.2f mm per coordinate, as given\n"), r->marker_noise_m * 1e3);
   }
+  if (r->sources & AD_UNC_CALIBRATION)
+    /* TRANSLATORS: the calibration fit's residual of the first two cameras, in pixels */
+    printf(_("calibration: each camera's DLT re-drawn from its cube clicks (fit residual "
+             "%.2f px, %.2f px)\n"),
+           r->calib_sigma_px[0], r->calib_sigma_px[1]);
   if (r->sources & AD_UNC_STATIC)
     printf(_("static trial: %.2f mm per coordinate and frame, from its frame-to-frame "
              "scatter\n"),
            r->static_noise_m * 1e3);
   printf("%s", _("sensitivity (share of each result's variance by source):\n"));
   printf("  %-28s", _("result"));
+  int cal = (r->sources & AD_UNC_CALIBRATION) != 0; /* its column only when run */
   for (int s = 0; s < AD_UNC_N_SOURCES; s++)
-    if (s != 1)
+    if (s != 1 || cal)
       printf(" %14s", ad_unc_source_name(s));
   printf("  %s\n", _("dominant"));
   for (int k = 0; k < AD_UNC_N_SERIES; k++) {
     printf("  %-28s", columns[k]);
     for (int s = 0; s < AD_UNC_N_SOURCES; s++) {
-      if (s == 1)
+      if (s == 1 && !cal)
         continue;
       if (isfinite(r->share[s][k]))
         printf(" %12.0f %%", 100.0 * r->share[s][k]);
@@ -153,7 +190,6 @@ int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
     }
     printf("  %s\n", r->dominant[k] >= 0 ? ad_unc_source_name(r->dominant[k]) : "-");
   }
-  return 0;
 }
 
 void ad_cli_unc_csv_header(FILE *f)

@@ -30,6 +30,13 @@ void ad_cli_unc_usage(FILE *f);
  * returns 1 (and *ok 0 for a bad value), else 0. */
 int ad_cli_unc_parse(const char *opt, const char *v, AdCliUncOptions *u, int *ok);
 
+/* The core's options from the CLI's; `video` 1 for digitised trials (the
+ * calibration source allowed and on by default, no --marker-noise).
+ * Exit status: 0, or 2 (bad option printed). */
+int ad_cli_unc_options(const char *cmd, const AdCliUncOptions *u, int video, AdUncOptions *uo);
+/* Prints what the Monte Carlo used (noise levels) and the sensitivity table. */
+void ad_cli_unc_print(const AdUncResult *r, const AdCliUncOptions *u);
+
 /* Runs the Monte Carlo and prints what it used and the sensitivity table.
  * Exit status: 0, 1 (error printed), 2 (bad option printed). */
 int ad_cli_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,

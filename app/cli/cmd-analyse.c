@@ -11,6 +11,11 @@
  *       [--up ±x|±y|±z] [--forward ±x|±y|±z] [--from S] [--to S]
  *       [--uncertainty N [--seed S] [--sources LIST] [--marker-noise MM]
  *        [--uncertainty-method mc|linear]]
+ *   armdyn-cli analyse --trial ID --static-trial ID --mass KG --height M ...
+ *       a trial of the store instead of files (cli-stored-trial.c): its
+ *       digitised points reconstructed with the session's calibration (or
+ *       its imported markers), its protocol; the bands then also carry the
+ *       calibration's error.
  *
  * torques.csv: t, the torque columns of `invdyn` (T10x1 … T32z2, N·m, and
  * rcond), valid, near_singular, the 7 joint angles in degrees, the hand end
@@ -36,6 +41,7 @@
 #include "cli-real-trial.h"
 #include "cli-summary.h"
 #include "cli-markers.h"
+#include "cli-stored-trial.h"
 #include "cli-uncertainty.h"
 
 #include "armdyn/analysis.h"
@@ -79,6 +85,13 @@ static void usage(FILE *f)
           _("         [--neutral anatomical|static]  angles from the model's zero or relative\n"
             "                        to the static trial's posture\n"));
   ad_cli_unc_usage(f);
+  fprintf(f, "%s",
+          _("       armdyn-cli analyse --trial ID --static-trial ID --mass KG --height M\n"
+            "                        --out torques.csv [the options above]\n"
+            "                        trials of the database instead of files: digitised\n"
+            "                        points reconstructed with the session's calibration (or\n"
+            "                        imported markers), the trial's protocol; --uncertainty\n"
+            "                        then also carries the calibration's error\n"));
   fprintf(f, "%s",
           _("         [--map map.csv]  rename the files' markers (name_in_file,protocol_marker);\n"
             "                        --markers and --static may be C3D or TRC files\n"));
@@ -151,7 +164,8 @@ static int write_csv(const char *path, const AdAnalysis *a, const AdUncResult *u
 int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
 {
   const char *cmd = "analyse";
-  gint64 trial_id = 0; /* --trial: also save in the store */
+  gint64 trial_id = 0;  /* --trial: also save in the store */
+  gint64 static_id = 0; /* --static-trial: with --trial and no files, the trials from the store */
   const char *markers = NULL, *stat = NULL, *outp = NULL, *protocol = NULL;
   const char *map = NULL; /* --map map.csv: the files' marker names → protocol (cli-markers.c) */
   AdAnalysisOptions o = ad_analysis_default_options();
@@ -185,10 +199,11 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       map = v;
     else if (strcmp(opt, "--out") == 0)
       outp = v;
-    else if (strcmp(opt, "--trial") == 0) {
+    else if (strcmp(opt, "--trial") == 0 || strcmp(opt, "--static-trial") == 0) {
       char *end;
-      trial_id = g_ascii_strtoll(v, &end, 10);
-      ok = *v && *end == '\0' && trial_id > 0;
+      gint64 *id = opt[2] == 't' ? &trial_id : &static_id;
+      *id = g_ascii_strtoll(v, &end, 10);
+      ok = *v && *end == '\0' && *id > 0;
     } else if (strcmp(opt, "--protocol") == 0)
       protocol = v;
     else if (strcmp(opt, "--summary") == 0)
@@ -241,7 +256,13 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       return 2;
     }
   }
-  if (!markers || !stat || !outp || isnan(mass) || isnan(height)) {
+  int stored = static_id > 0; /* the trials from the store */
+  if (stored && (markers || stat || map || !trial_id)) {
+    ad_cli_error(cmd, "%s", _("--static-trial takes the trials from the database: give --trial "
+                              "and no --markers, --static or --map"));
+    return 2;
+  }
+  if ((!stored && (!markers || !stat)) || !outp || isnan(mass) || isnan(height)) {
     ad_cli_error(cmd, "%s", _("--markers, --static, --mass, --height and --out are required"));
     usage(stderr);
     return 2;
@@ -277,12 +298,27 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   if (ad_cli_real_trial_load(cmd, &rt, &o) != 0)
     return 1;
   AdTrc *st = NULL, *dy = NULL;
-  /* C3D or TRC, by content. */
-  if (ad_cli_markers_load(cmd, stat, map, &st) != 0) {
+  AdCliStoredTrial db_trials;
+  memset(&db_trials, 0, sizeof db_trials);
+  char dy_name[64], st_name[64];
+  if (stored) {
+    /* the trials' names in the messages below */
+    g_snprintf(dy_name, sizeof dy_name, _("trial %lld"), (long long)trial_id);
+    g_snprintf(st_name, sizeof st_name, _("trial %lld"), (long long)static_id);
+    markers = dy_name;
+    stat = st_name;
+    if (ad_cli_stored_trial_load(g, cmd, trial_id, static_id, protocol != NULL, &o, &db_trials,
+                                 &st, &dy) != 0) {
+      ad_cli_stored_trial_clear(&db_trials);
+      ad_cli_real_trial_clear(&rt);
+      return 1;
+    }
+  } else if (ad_cli_markers_load(cmd, stat, map, &st) != 0) {
+    /* C3D or TRC, by content */
     ad_cli_real_trial_clear(&rt);
     return 1;
   }
-  if (ad_cli_markers_load(cmd, markers, map, &dy) != 0) {
+  if (!stored && ad_cli_markers_load(cmd, markers, map, &dy) != 0) {
     ad_trc_free(st);
     ad_cli_real_trial_clear(&rt);
     return 1;
@@ -296,6 +332,7 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
                  cutoff, 0.4 * dy->rate_hz, dy->rate_hz, markers);
     ad_trc_free(st);
     ad_trc_free(dy);
+    ad_cli_stored_trial_clear(&db_trials);
     ad_cli_real_trial_clear(&rt);
     return 2;
   }
@@ -303,17 +340,20 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
   AdStatus status = ad_analysis_run(&a, st, dy, &o, &err);
   AdUncResult *unc = NULL;
   if (status == AD_OK && uo.n_samples > 0) {
-    int urc = ad_cli_unc_run(&unc, cmd, &uo, a, st, dy, &o);
+    int urc = stored ? ad_cli_stored_trial_unc_run(&unc, cmd, &uo, &db_trials, a, st, dy, &o)
+                     : ad_cli_unc_run(&unc, cmd, &uo, a, st, dy, &o);
     if (urc != 0) {
       ad_cli_real_trial_clear(&rt);
       ad_analysis_free(a);
       ad_trc_free(st);
       ad_trc_free(dy);
+      ad_cli_stored_trial_clear(&db_trials);
       return urc;
     }
   }
   ad_trc_free(st);
   ad_trc_free(dy);
+  ad_cli_stored_trial_clear(&db_trials);
   if (status != AD_OK) {
     ad_cli_real_trial_clear(&rt);
     /* Name the file the problem is in: the static trial's own messages say

@@ -29,6 +29,16 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *ca
                                   const double *uv_s, const double *uv_d,
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo);
 
+/* As ad_trial_uncertainty with exactly uo's sources: the calibration source
+ * only when uo asks for it, and then only for a digitised session whose
+ * cameras' calibrations hold their cube clicks (`armdyn-cli analyse
+ * --trial ID --static-trial ID`). NULL with error naming why. */
+AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                          const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
+                                          const double *uv_s, const double *uv_d,
+                                          const AdAnalysisOptions *opt, const AdUncOptions *uo,
+                                          GError **error);
+
 G_END_DECLS
 
 #endif

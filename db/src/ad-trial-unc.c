@@ -129,34 +129,60 @@ static void reprojection(double *rss, double *dof, const AdTrc *t, const double 
   }
 }
 
+AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                          const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
+                                          const double *uv_s, const double *uv_d,
+                                          const AdAnalysisOptions *opt, const AdUncOptions *uo,
+                                          GError **error)
+{
+  AdUncOptions u2 = *uo;
+  AdUncResult *u = NULL;
+  AdError e;
+  ad_error_clear(&e);
+  if (!(uo->sources & AD_UNC_CALIBRATION)) {
+    if (ad_unc_run(&u, a, st, dy, opt, uo, &e) != AD_OK)
+      g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, e.message);
+    return u;
+  }
+  Obs o;
+  memset(&o, 0, sizeof o);
+  gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
+                   uv_s && uv_d && load_clicks(&o, db, session_id, calib);
+  if (!video) {
+    obs_clear(&o);
+    g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                        _("the calibration's error needs digitised trials and each camera's "
+                          "calibration with its cube clicks"));
+    return NULL;
+  }
+  double rss = 0.0, dof = 0.0;
+  reprojection(&rss, &dof, st, uv_s, calib);
+  reprojection(&rss, &dof, dy, uv_d, calib);
+  for (size_t c = 0; c < o.in.n_cams; c++)
+    o.in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
+  o.in.static_uv = uv_s;
+  o.in.dynamic_uv = uv_d;
+  if (ad_unc_run_2d(&u, a, st, dy, &o.in, opt, &u2, &e) != AD_OK) {
+    u = NULL;
+    g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, e.message);
+  }
+  obs_clear(&o);
+  return u;
+}
+
 AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *calib,
                                   const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
                                   const double *uv_s, const double *uv_d,
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo_in)
 {
   AdUncOptions uo = *uo_in;
-  AdUncResult *u = NULL;
-  Obs o;
-  memset(&o, 0, sizeof o);
-  gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
-                   uv_s && uv_d && load_clicks(&o, db, session_id, calib);
-  if (video) {
-    double rss = 0.0, dof = 0.0;
-    reprojection(&rss, &dof, st, uv_s, calib);
-    reprojection(&rss, &dof, dy, uv_d, calib);
-    for (size_t c = 0; c < o.in.n_cams; c++)
-      o.in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
-    o.in.static_uv = uv_s;
-    o.in.dynamic_uv = uv_d;
-    uo.sources |= AD_UNC_CALIBRATION;
-    if (ad_unc_run_2d(&u, a, st, dy, &o.in, opt, &uo, NULL) != AD_OK)
-      u = NULL;
-  }
-  obs_clear(&o);
+  uo.sources |= AD_UNC_CALIBRATION;
+  AdUncResult *u = ad_trial_uncertainty_sources(db, session_id, calib, a, st, dy, uv_s, uv_d,
+                                                opt, &uo, NULL);
   if (!u) {
     uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;
-    if (ad_unc_run(&u, a, st, dy, opt, &uo, NULL) != AD_OK)
-      u = NULL;
+    u = ad_trial_uncertainty_sources(db, session_id, calib, a, st, dy, uv_s, uv_d, opt, &uo,
+                                     NULL);
   }
   return u;
 }

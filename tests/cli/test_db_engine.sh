@@ -76,6 +76,41 @@ check "analyse the store's reconstruction" status_is 0 "$cli" analyse --markers 
   --out "$tmp/torques-db.csv"
 check "identical torques through the store" cmp -s "$tmp/torques-file.csv" "$tmp/torques-db.csv"
 
+# analyse --trial --static-trial: the trials straight from the store, the
+# same torques as through the TRC files; with --uncertainty every source a
+# digitised session allows, the calibration's error too (which a TRC cannot
+# carry), and that source alone gives bands of its own.
+check "analyse the stored trials" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
+  --mass 65 --height 1.74 --anthropometry paper --out "$tmp/torques-stored.csv"
+# (the TRC files hold 0.0001 mm: every cell within 0.001 of the file chain's)
+check "  the same torques as through the TRC files" awk -F, '
+  NR == FNR { for (i = 1; i <= NF; i++) a[FNR, i] = $i; n = FNR; next }
+  { for (i = 1; i <= NF; i++) { d = a[FNR, i] - $i; if ((a[FNR, i] == "") != ($i == "") ||
+      d > 1e-3 || d < -1e-3) bad++ } m = FNR }
+  END { exit !(m == n && n > 80 && bad == 0) }' "$tmp/torques-db.csv" "$tmp/torques-stored.csv"
+check "stored trials with bands" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
+  --mass 65 --height 1.74 --anthropometry paper --out "$tmp/bands.csv" --uncertainty 12
+check "  all four sources" has "$tmp/out" "sources markers, calibration, static, anthropometry"
+check "  the pixel noise measured" has "$tmp/out" "pixel noise:"
+check "  the calibration's column in the sensitivity table" grep -q "^  result .*calibration" "$tmp/out"
+check "calibration alone" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
+  --mass 65 --height 1.74 --anthropometry paper --out "$tmp/bands-cal.csv" --uncertainty 12 \
+  --sources calibration
+check "  banded" has "$tmp/out" "sources calibration;"
+# T10y1's band has a width and holds its value in the frames that have one
+check "  T10y1's band holds it, not zero wide" awk -F, '
+  NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+  $(col["T10y1_lo"]) != "" { n++; v = $(col["T10y1"]); lo = $(col["T10y1_lo"]); hi = $(col["T10y1_hi"])
+    if (lo <= v && v <= hi) inside++; if (hi - lo > 1e-4) wide++ }
+  END { exit !(n > 50 && inside == n && wide == n) }' "$tmp/bands-cal.csv"
+check "--static-trial with --markers refused" status_is 2 "$cli" analyse --trial "$dt" \
+  --static-trial "$st" --markers "$tmp/dyn-db.trc" --mass 65 --height 1.74 --out "$tmp/x.csv"
+check "a dynamic trial as --static-trial refused" status_is 1 "$cli" analyse --trial "$dt" \
+  --static-trial "$dt" --mass 65 --height 1.74 --out "$tmp/x.csv"
+check "  says so" has "$tmp/err" "is not a static trial"
+check "--marker-noise for digitised trials refused" status_is 2 "$cli" analyse --trial "$dt" \
+  --static-trial "$st" --mass 65 --height 1.74 --out "$tmp/x.csv" --uncertainty 4 --marker-noise 2
+
 # Read from the store, the trial's own frame rate is used.
 t50=$("$cli" trial add --session "$sid" --kind dynamic --rate 50 --label "at 50 Hz")
 check "tracks into a 50 Hz trial" status_is 0 "$cli" reconstruct --calib "$tmp/calib.ini" \
@@ -84,7 +119,7 @@ check "reconstruct it from the store" status_is 0 "$cli" reconstruct --trial "$t
 check "  at 50 Hz" grep -q "^50	50	" "$tmp/t50.trc"
 
 check "trial list" status_is 0 "$cli" trial list --session "$sid" --csv
-check "  dynamic trial with its points and analysis" grep -q "^$dt,$sid,dynamic,lift,60,90,[1-9][0-9]*,1," "$tmp/out"
+check "  dynamic trial with its points and analyses" grep -q "^$dt,$sid,dynamic,lift,60,90,[1-9][0-9]*,4," "$tmp/out"
 check "analyse --trial unknown" status_is 1 "$cli" analyse --markers "$tmp/dyn-file.trc" \
   --static "$tmp/static-file.trc" --mass 65 --height 1.74 --out "$tmp/t3.csv" --trial 999
 check "  says so" has "$tmp/err" "no trial 999"

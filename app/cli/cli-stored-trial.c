@@ -1,0 +1,91 @@
+/* cli-stored-trial.c — analyse a stored trial (see cli-stored-trial.h). */
+#include "cli.h"
+#include "cli-stored-trial.h"
+
+#include "ad-protocol.h"
+#include "ad-trial-markers.h"
+#include "ad-trial-unc.h"
+
+#include <string.h>
+
+static AdTrial *get_trial(AdDb *db, const char *cmd, gint64 id, AdTrialKind kind)
+{
+  GError *error = NULL;
+  AdTrial *t = ad_trial_get(db, id, &error);
+  if (!t) {
+    ad_cli_db_fail(cmd, db, NULL, error);
+    return NULL;
+  }
+  if (t->kind != kind) {
+    ad_cli_error(cmd,
+                 kind == AD_TRIAL_STATIC ? _("trial %lld is not a static trial (--static-trial)")
+                                         : _("trial %lld is not a dynamic trial (--trial)"),
+                 (long long)id);
+    ad_trial_free(t);
+    return NULL;
+  }
+  return t;
+}
+
+int ad_cli_stored_trial_load(const AdCliGlobal *g, const char *cmd, gint64 trial_id,
+                             gint64 static_id, int protocol_given, AdAnalysisOptions *o,
+                             AdCliStoredTrial *s, AdTrc **st, AdTrc **dy)
+{
+  memset(s, 0, sizeof *s);
+  *st = *dy = NULL;
+  if (!(s->db = ad_cli_db_open(cmd, g, AD_DB_OPEN_DEFAULT)))
+    return 1;
+  g_autoptr(AdTrial) t = get_trial(s->db, cmd, trial_id, AD_TRIAL_DYNAMIC);
+  g_autoptr(AdTrial) ts = t ? get_trial(s->db, cmd, static_id, AD_TRIAL_STATIC) : NULL;
+  if (!ts)
+    return 1;
+  if (ts->session_id != t->session_id) {
+    ad_cli_error(cmd, _("trials %lld and %lld are of different sessions"), (long long)trial_id,
+                 (long long)static_id);
+    return 1;
+  }
+  s->session_id = t->session_id;
+  GError *error = NULL;
+  if (!protocol_given && t->protocol_id > 0 &&
+      !ad_marker_protocol_analysis_by_id(s->db, t->protocol_id, &o->protocol, &error))
+    return ad_cli_db_fail(cmd, s->db, NULL, error);
+  *st = ad_trial_markers_3d(s->db, ts, &s->calib, &s->have_calib, &s->uv_s, &error);
+  if (*st)
+    *dy = ad_trial_markers_3d(s->db, t, &s->calib, &s->have_calib, &s->uv_d, &error);
+  if (!*dy) {
+    ad_trc_free(*st);
+    *st = NULL;
+    return ad_cli_db_fail(cmd, s->db, NULL, error);
+  }
+  return 0;
+}
+
+int ad_cli_stored_trial_unc_run(AdUncResult **out, const char *cmd, const AdCliUncOptions *u,
+                                const AdCliStoredTrial *s, const AdAnalysis *a,
+                                const AdTrc *st, const AdTrc *dy, const AdAnalysisOptions *o)
+{
+  int digitised = s->have_calib && s->uv_s && s->uv_d;
+  AdUncOptions uo;
+  int rc = ad_cli_unc_options(cmd, u, digitised, &uo);
+  if (rc)
+    return rc;
+  GError *error = NULL;
+  *out = ad_trial_uncertainty_sources(s->db, s->session_id, digitised ? &s->calib : NULL, a, st,
+                                      dy, s->uv_s, s->uv_d, o, &uo, &error);
+  if (!*out) {
+    ad_cli_error(cmd, "%s", error ? error->message : "");
+    g_clear_error(&error);
+    return 1;
+  }
+  ad_cli_unc_print(*out, u);
+  return 0;
+}
+
+void ad_cli_stored_trial_clear(AdCliStoredTrial *s)
+{
+  g_free(s->uv_s);
+  g_free(s->uv_d);
+  if (s->db)
+    ad_db_close(s->db);
+  memset(s, 0, sizeof *s);
+}
