@@ -14,6 +14,7 @@ static AdTrial *get_trial(AdDb *db, const char *cmd, gint64 id, AdTrialKind kind
   AdTrial *t = ad_trial_get(db, id, &error);
   if (!t) {
     ad_cli_db_fail(cmd, db, NULL, error);
+    g_clear_error(&error);
     return NULL;
   }
   if (t->kind != kind) {
@@ -46,16 +47,23 @@ int ad_cli_stored_trial_load(const AdCliGlobal *g, const char *cmd, gint64 trial
   }
   s->session_id = t->session_id;
   GError *error = NULL;
+  int rc = 0;
   if (!protocol_given && t->protocol_id > 0 &&
       !ad_marker_protocol_analysis_by_id(s->db, t->protocol_id, &o->protocol, &error))
-    return ad_cli_db_fail(cmd, s->db, NULL, error);
+    rc = ad_cli_db_fail(cmd, s->db, NULL, error);
+  if (rc) {
+    g_clear_error(&error);
+    return rc;
+  }
   *st = ad_trial_markers_3d(s->db, ts, &s->calib, &s->have_calib, &s->uv_s, &error);
   if (*st)
     *dy = ad_trial_markers_3d(s->db, t, &s->calib, &s->have_calib, &s->uv_d, &error);
   if (!*dy) {
     ad_trc_free(*st);
     *st = NULL;
-    return ad_cli_db_fail(cmd, s->db, NULL, error);
+    rc = ad_cli_db_fail(cmd, s->db, NULL, error);
+    g_clear_error(&error);
+    return rc;
   }
   return 0;
 }
@@ -64,14 +72,15 @@ int ad_cli_stored_trial_unc_run(AdUncResult **out, const char *cmd, const AdCliU
                                 const AdCliStoredTrial *s, const AdAnalysis *a,
                                 const AdTrc *st, const AdTrc *dy, const AdAnalysisOptions *o)
 {
-  int digitised = s->have_calib && s->uv_s && s->uv_d;
+  int video = s->have_calib &&
+              ad_trial_uncertainty_video(s->db, s->session_id, &s->calib, s->uv_s, s->uv_d);
   AdUncOptions uo;
-  int rc = ad_cli_unc_options(cmd, u, digitised, &uo);
+  int rc = ad_cli_unc_options(cmd, u, video, &uo);
   if (rc)
     return rc;
   GError *error = NULL;
-  *out = ad_trial_uncertainty_sources(s->db, s->session_id, digitised ? &s->calib : NULL, a, st,
-                                      dy, s->uv_s, s->uv_d, o, &uo, &error);
+  *out = ad_trial_uncertainty_sources(s->db, s->session_id, s->have_calib ? &s->calib : NULL, a,
+                                      st, dy, s->uv_s, s->uv_d, o, &uo, &error);
   if (!*out) {
     ad_cli_error(cmd, "%s", error ? error->message : "");
     g_clear_error(&error);

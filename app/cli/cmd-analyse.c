@@ -201,7 +201,7 @@ int ad_cli_analyse(const AdCliGlobal *g, int argc, char **argv)
       outp = v;
     else if (strcmp(opt, "--trial") == 0 || strcmp(opt, "--static-trial") == 0) {
       char *end;
-      gint64 *id = opt[2] == 't' ? &trial_id : &static_id;
+      gint64 *id = strcmp(opt, "--trial") == 0 ? &trial_id : &static_id;
       *id = g_ascii_strtoll(v, &end, 10);
       ok = *v && *end == '\0' && *id > 0;
     } else if (strcmp(opt, "--protocol") == 0)

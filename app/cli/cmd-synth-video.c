@@ -20,7 +20,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "armdyn/media.h"
 #include "armdyn/protocol.h"
 #include "armdyn/vlab_video.h"
 
@@ -96,21 +95,13 @@ int ad_cli_synth_videos(const char *cmd, const char *dir, const AdVlabTrial *tri
     free(truth);
   }
   /* each camera's session: cube, static, dynamic in one file */
+  AdError jerr;
+  ad_error_clear(&jerr);
+  if (status == 0 && ad_vlab_video_join_sessions(dir, &jerr) != AD_OK) {
+    ad_cli_error(cmd, "%s", jerr.message);
+    status = 1;
+  }
   for (int c = 0; c < 2 && status == 0; c++) {
-    char takes[3][4096];
-    const char *in[3];
-    for (int t = 0; t < 3; t++) {
-      snprintf(takes[t], sizeof takes[t], "%s/%s-cam%d.mp4", dir, take_name[t], c + 1);
-      in[t] = takes[t];
-    }
-    snprintf(path[c], sizeof path[c], "%s/cam%d.mp4", dir, c + 1);
-    AdError err;
-    ad_error_clear(&err);
-    if (ad_video_join(in, 3, path[c], &err) != AD_OK) {
-      ad_cli_error(cmd, "%s", err.message);
-      status = 1;
-      break;
-    }
     int d = c ? film.delay_frames : 0;
     fprintf(idx, "cam%d.mp4,%d,session,%ld,%g,%d,%d,%s,%ld,%d,%d\n", c + 1, c + 1,
             take_frames[0] + take_frames[1] + take_frames[2], trial->rate_hz, cams[c].width_px,

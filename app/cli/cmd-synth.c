@@ -15,7 +15,7 @@
  * With --video, DIR also receives the videos that the two cameras film
  * (cmd-synth-video.c): cube-cam1.mp4, cube-cam2.mp4, static-cam1.mp4,
  * static-cam2.mp4, dynamic-cam1.mp4, dynamic-cam2.mp4, the truth of each
- * (<video>-truth.csv: frame,marker,u,v,visible) and videos.csv (frames,
+ * (<take>-camK-truth.csv: frame,marker,u,v,visible) and videos.csv (frames,
  * rate, codec, the frame showing trial frame 0, the clap, camera 2's delay).
  * Subject: the paper's arm (Table II, 65 kg, 1.74 m, α = 95°), right side,
  * shoulder at (0.3, 0.5, 0.9) m in the cube's frame.

@@ -29,10 +29,16 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *ca
                                   const double *uv_s, const double *uv_d,
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo);
 
-/* As ad_trial_uncertainty with exactly uo's sources: the calibration source
- * only when uo asks for it, and then only for a digitised session whose
- * cameras' calibrations hold their cube clicks (`armdyn-cli analyse
- * --trial ID --static-trial ID`). NULL with error naming why. */
+/* TRUE when the trials are digitised (calib, uv_s, uv_d given) and every
+ * camera's calibration holds its cube clicks: then the bands come from the
+ * video sources (pixel noise on the points; the calibration re-drawn), else
+ * from 3D marker noise. */
+gboolean ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                    const double *uv_s, const double *uv_d);
+/* As ad_trial_uncertainty with exactly uo's sources (`armdyn-cli analyse
+ * --trial ID --static-trial ID`): the video model whenever
+ * ad_trial_uncertainty_video holds, whichever sources are asked for; the
+ * calibration source refused otherwise. NULL with error naming why. */
 AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
                                           const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
                                           const double *uv_s, const double *uv_d,

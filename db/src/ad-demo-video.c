@@ -17,7 +17,6 @@
 #include <glib/gstdio.h>
 #include <string.h>
 
-#include "armdyn/media.h"
 #include "armdyn/protocol.h"
 #include "armdyn/vlab_video.h"
 
@@ -170,19 +169,11 @@ gboolean ad_demo_videos_make(AdDemoVideos *v, const char *db_path, GError **erro
         ad_demo_videos_clear(v);
         return FALSE;
       }
-  for (int c = 0; c < 2; c++) {
-    const char *takes[3] = {v->path[0][c], v->path[1][c], v->path[2][c]};
-    gchar *name = g_strdup_printf("cam%d.mp4", c + 1);
-    gchar *session = g_build_filename(v->dir, name, NULL);
-    AdStatus st = ad_video_join(takes, 3, session, &e);
-    g_free(session);
-    g_free(name);
-    if (st != AD_OK) {
-      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("The demo videos cannot be made: %s"),
-                  e.message);
-      ad_demo_videos_clear(v);
-      return FALSE;
-    }
+  if (ad_vlab_video_join_sessions(v->dir, &e) != AD_OK) {
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_IO, _("The demo videos cannot be made: %s"),
+                e.message);
+    ad_demo_videos_clear(v);
+    return FALSE;
   }
   return TRUE;
 }

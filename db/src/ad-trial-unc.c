@@ -129,6 +129,17 @@ static void reprojection(double *rss, double *dof, const AdTrc *t, const double 
   }
 }
 
+gboolean ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                    const double *uv_s, const double *uv_d)
+{
+  Obs o;
+  memset(&o, 0, sizeof o);
+  gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
+                   uv_s && uv_d && load_clicks(&o, db, session_id, calib);
+  obs_clear(&o);
+  return video;
+}
+
 AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
                                           const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
                                           const double *uv_s, const double *uv_d,
@@ -139,22 +150,24 @@ AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdC
   AdUncResult *u = NULL;
   AdError e;
   ad_error_clear(&e);
-  if (!(uo->sources & AD_UNC_CALIBRATION)) {
-    if (ad_unc_run(&u, a, st, dy, opt, uo, &e) != AD_OK)
-      g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, e.message);
-    return u;
-  }
   Obs o;
   memset(&o, 0, sizeof o);
   gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
                    uv_s && uv_d && load_clicks(&o, db, session_id, calib);
   if (!video) {
+    /* imported markers, or no clicks to re-draw the calibration from: 3D */
     obs_clear(&o);
-    g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
-                        _("the calibration's error needs digitised trials and each camera's "
-                          "calibration with its cube clicks"));
-    return NULL;
+    if (uo->sources & AD_UNC_CALIBRATION) {
+      g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                          _("the calibration's error needs digitised trials and each camera's "
+                            "calibration with its cube clicks"));
+      return NULL;
+    }
+    if (ad_unc_run(&u, a, st, dy, opt, uo, &e) != AD_OK)
+      g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, e.message);
+    return u;
   }
+  /* the video sources, whichever are asked for: pixel noise on the points */
   double rss = 0.0, dof = 0.0;
   reprojection(&rss, &dof, st, uv_s, calib);
   reprojection(&rss, &dof, dy, uv_d, calib);
@@ -176,13 +189,17 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *ca
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo_in)
 {
   AdUncOptions uo = *uo_in;
-  uo.sources |= AD_UNC_CALIBRATION;
+  if (ad_trial_uncertainty_video(db, session_id, calib, uv_s, uv_d))
+    uo.sources |= AD_UNC_CALIBRATION;
+  else
+    uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;
   AdUncResult *u = ad_trial_uncertainty_sources(db, session_id, calib, a, st, dy, uv_s, uv_d,
                                                 opt, &uo, NULL);
-  if (!u) {
+  if (!u && (uo.sources & AD_UNC_CALIBRATION)) {
+    /* the 2D Monte Carlo failed: the 3D bands rather than none */
     uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;
-    u = ad_trial_uncertainty_sources(db, session_id, calib, a, st, dy, uv_s, uv_d, opt, &uo,
-                                     NULL);
+    if (ad_unc_run(&u, a, st, dy, opt, &uo, NULL) != AD_OK)
+      u = NULL;
   }
   return u;
 }

@@ -91,7 +91,9 @@ check "  the same torques as through the TRC files" awk -F, '
 check "stored trials with bands" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
   --mass 65 --height 1.74 --anthropometry paper --out "$tmp/bands.csv" --uncertainty 12
 check "  all four sources" has "$tmp/out" "sources markers, calibration, static, anthropometry"
-check "  the pixel noise measured" has "$tmp/out" "pixel noise:"
+# the synth's pixel noise is 0.5 px: measured on the points' reprojection residual
+check "  the pixel noise measured, 0.4-0.6 px" awk '/^pixel noise:/ { n++; if ($3 >= 0.4 && $3 <= 0.6 && $7 >= 0.4 && $7 <= 0.6) ok++ }
+  END { exit !(n == 1 && ok == 1) }' "$tmp/out"
 check "  the calibration's column in the sensitivity table" grep -q "^  result .*calibration" "$tmp/out"
 check "calibration alone" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
   --mass 65 --height 1.74 --anthropometry paper --out "$tmp/bands-cal.csv" --uncertainty 12 \
@@ -108,6 +110,9 @@ check "--static-trial with --markers refused" status_is 2 "$cli" analyse --trial
 check "a dynamic trial as --static-trial refused" status_is 1 "$cli" analyse --trial "$dt" \
   --static-trial "$dt" --mass 65 --height 1.74 --out "$tmp/x.csv"
 check "  says so" has "$tmp/err" "is not a static trial"
+check "markers alone: the same pixel-noise model" status_is 0 "$cli" analyse --trial "$dt" \
+  --static-trial "$st" --mass 65 --height 1.74 --out "$tmp/bands-m.csv" --uncertainty 4 --sources markers
+check "  says pixel noise" has "$tmp/out" "pixel noise:"
 check "--marker-noise for digitised trials refused" status_is 2 "$cli" analyse --trial "$dt" \
   --static-trial "$st" --mass 65 --height 1.74 --out "$tmp/x.csv" --uncertainty 4 --marker-noise 2
 
@@ -119,7 +124,7 @@ check "reconstruct it from the store" status_is 0 "$cli" reconstruct --trial "$t
 check "  at 50 Hz" grep -q "^50	50	" "$tmp/t50.trc"
 
 check "trial list" status_is 0 "$cli" trial list --session "$sid" --csv
-check "  dynamic trial with its points and analyses" grep -q "^$dt,$sid,dynamic,lift,60,90,[1-9][0-9]*,4," "$tmp/out"
+check "  dynamic trial with its points and analyses" grep -q "^$dt,$sid,dynamic,lift,60,90,[1-9][0-9]*,5," "$tmp/out"
 check "analyse --trial unknown" status_is 1 "$cli" analyse --markers "$tmp/dyn-file.trc" \
   --static "$tmp/static-file.trc" --mass 65 --height 1.74 --out "$tmp/t3.csv" --trial 999
 check "  says so" has "$tmp/err" "no trial 999"

@@ -47,6 +47,13 @@ static void on_hashed(GObject *obj, GAsyncResult *res, gpointer user)
   GError *error = NULL;
   self->busy = FALSE;
   gboolean ok = g_task_propagate_boolean(G_TASK(res), &error);
+  /* the frames may have been changed while the files were hashed */
+  g_autofree char *cube = ok ? ad_trial_dialog_cube_in_range(self) : NULL;
+  if (cube) {
+    gtk_label_set_text(self->status_label, cube);
+    ad_trial_dialog_update(self);
+    return;
+  }
   int d = gtk_spin_button_get_value_as_int(self->offset_spin);
   int first = gtk_spin_button_get_value_as_int(self->first_spin);
   int last = gtk_spin_button_get_value_as_int(self->last_spin);

@@ -298,13 +298,17 @@ AdStatus ad_video_writer_close(AdVideoWriter *w, AdError *err);
 /* Frees the writer (closing the file without a trailer if not closed); NULL accepted. */
 void ad_video_writer_free(AdVideoWriter *w);
 
-/* Joins n video files end to end into `output` by stream copy (video_join.c):
- * the pictures are the inputs' bit for bit, input k starting where input
- * k − 1's last picture ends; audio (if every input has it) keeps its time
- * relative to its input's video, at most one packet lost at each joint.
- * The inputs must have the same codec parameters (a camera's recordings,
- * the virtual lab's takes): AD_ERR_BAD_INPUT naming the one that differs;
- * AD_ERR_IO / AD_ERR_PARSE naming the file. A failed join leaves no output. */
+/* Joins n video files end to end into `output` (video_join.c): the video
+ * by stream copy (the pictures are the inputs' bit for bit), input k
+ * starting where input k − 1's last picture ends; the sound, when the first
+ * input has some, decoded and encoded again as mono over exactly each
+ * input's pictures, so that it stays on the video's clock (every later input
+ * must then have sound at the same rate). The inputs must have the same video
+ * parameters and time base and no pictures hidden by an edit list (a
+ * camera's recordings, the virtual lab's takes): AD_ERR_BAD_INPUT naming the
+ * one that differs, or when the output is one of the inputs; AD_ERR_IO /
+ * AD_ERR_PARSE naming the file. The output is written under a temporary
+ * name and renamed when complete: a failed join leaves `output` as it was. */
 AdStatus ad_video_join(const char *const *inputs, int n, const char *output, AdError *err);
 
 /* ----------------------------------------------------------------- stills */

@@ -41,6 +41,12 @@ AdStatus ad_vlab_video_write(const char *const paths[2], AdVlabTake take,
                              const AdVlabFilmOptions *film, const AdVlabVideoOptions *opt,
                              AdVlabBallTruth *truth, AdError *err);
 
+/* Joins each camera's takes in folder `dir` — cube-camK.mp4,
+ * static-camK.mp4, dynamic-camK.mp4, as the virtual lab names them — into
+ * camK.mp4 (K = 1, 2): the camera's whole session in one recording
+ * (ad_video_join). The errors of ad_video_join, naming the file. */
+AdStatus ad_vlab_video_join_sessions(const char *dir, AdError *err);
+
 #ifdef __cplusplus
 }
 #endif

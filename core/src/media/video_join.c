@@ -13,15 +13,22 @@
  * of the sound would carry each input's encoder priming and end padding into
  * the middle of the file and shift every later sample by them (≈ 16–30 ms a
  * joint at 48 kHz AAC, as measured here). The inputs must hold the same video
- * stream parameters (codec, size, pixel format, encoder headers) — only then
- * is the copy one valid stream — and, if the first has sound, sound at the
- * same rate. */
+ * stream parameters (codec, size, pixel format, encoder headers) and time
+ * base — only then is the copy one valid stream — every packet a picture
+ * shown (a file cut by stream copy holds pictures its edit list hides: refused)
+ * and, if the first has sound, sound at the same rate.
+ *
+ * Nothing is lost on failure: the output is written under a temporary name
+ * beside it and renamed over it only when complete, and an output that is one
+ * of the inputs (by device and inode, so also through another path or a link)
+ * is refused before anything is opened for writing. */
 #include "media_private.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef struct {
   AVFormatContext *in;
@@ -32,6 +39,7 @@ typedef struct {
   int audio_rate;            /* 0: no sound */
   int64_t base;              /* the current input's start on the timeline (tb) */
   int64_t last_dts;          /* the last video dts written (tb), AV_NOPTS_VALUE none */
+  long copied;               /* the current input's video packets written */
   long samples;              /* sound samples written so far */
 } Joiner;
 
@@ -69,8 +77,10 @@ static AdStatus copy_video(Joiner *j, const char *path, int vs, int64_t *end, Ad
     av_packet_rescale_ts(j->pkt, st->time_base, j->tb);
     if (j->pkt->pts == AV_NOPTS_VALUE || j->pkt->dts == AV_NOPTS_VALUE) {
       av_packet_unref(j->pkt);
-      return ad_error_set(err, AD_ERR_PARSE, "%s: a video packet without timestamps: cannot "
-                          "be joined", path);
+      return ad_error_set(err, AD_ERR_PARSE, "%s: a video packet without %s: cannot be joined "
+                          "(Matroska with B-frames stores no decode times: join MP4 or MOV "
+                          "files)", path, j->pkt->pts == AV_NOPTS_VALUE ? "a presentation time"
+                                                                          : "a decode time");
     }
     int64_t dur = j->pkt->duration > 0 ? j->pkt->duration : frame;
     if (j->pkt->pts - start + dur > *end)
@@ -83,6 +93,7 @@ static AdStatus copy_video(Joiner *j, const char *path, int vs, int64_t *end, Ad
                           "before: cannot be joined", path);
     }
     j->last_dts = j->pkt->dts;
+    j->copied++;
     AdStatus s = ad_media_writer_copy_packet(j->w, j->pkt, j->tb, err);
     av_packet_unref(j->pkt);
     if (s != AD_OK)
@@ -143,6 +154,13 @@ static AdStatus join_one(Joiner *j, const char *path, const char *output, int k,
     s = ad_error_set(err, AD_ERR_BAD_INPUT, "%s: not a video file (an image sequence cannot "
                      "be joined)", path);
   const AdVideoInfo *info = ad_video_info(v);
+  if (s == AD_OK && info->n_frames != v->n_pk)
+    s = ad_error_set(err, AD_ERR_BAD_INPUT, "%s: %ld packets for %ld pictures shown (cut by "
+                     "stream copy, or frames dropped): cannot be joined", path, v->n_pk,
+                     info->n_frames);
+  if (s == AD_OK && k > 0 && av_cmp_q(j->in->streams[vs]->time_base, j->tb) != 0)
+    s = ad_error_set(err, AD_ERR_BAD_INPUT, "%s: cannot be joined to the files before: its "
+                     "video's time base differs", path);
   if (s == AD_OK && k == 0) {
     j->tb = j->in->streams[vs]->time_base;
     j->audio_rate = info->has_audio ? info->audio_rate_hz : 0;
@@ -160,8 +178,12 @@ static AdStatus join_one(Joiner *j, const char *path, const char *output, int k,
                        "be joined", path);
   }
   int64_t end = 0;
+  j->copied = 0;
   if (s == AD_OK)
     s = copy_video(j, path, vs, &end, err);
+  if (s == AD_OK && j->copied != v->n_pk)
+    s = ad_error_set(err, AD_ERR_PARSE, "%s: %ld of its %ld video packets read: cannot be "
+                     "joined", path, j->copied, v->n_pk);
   if (s == AD_OK && j->audio_rate)
     s = add_sound(j, v, (double)(j->base + end) * av_q2d(j->tb), err);
   j->base += end;
@@ -170,28 +192,49 @@ static AdStatus join_one(Joiner *j, const char *path, const char *output, int k,
   return s;
 }
 
+/* 1 when a and b name one existing file (device and inode). */
+static int same_file(const char *a, const char *b)
+{
+  struct stat sa, sb;
+  return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
 AdStatus ad_video_join(const char *const *inputs, int n, const char *output, AdError *err)
 {
   ad_error_clear(err);
   if (!inputs || n < 1 || !output)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "join: no input files or no output file");
   for (int k = 0; k < n; k++)
-    if (!inputs[k] || strcmp(inputs[k], output) == 0)
+    if (!inputs[k] || strcmp(inputs[k], output) == 0 || same_file(inputs[k], output))
       return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: the output cannot be one of the inputs",
                           output);
+  /* "<name>.joining.<ext>": the writer takes the container from the extension */
+  const char *dot = strrchr(output, '.');
+  const char *slash = strrchr(output, '/');
+  if (!dot || (slash && dot < slash))
+    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: unknown video extension (.mp4, .mkv, .avi "
+                        "or .mov)", output);
+  size_t stem = (size_t)(dot - output), len = strlen(output) + sizeof ".joining";
+  char *part = malloc(len);
+  if (!part)
+    return ad_error_set(err, AD_ERR_NOMEM, "join: out of memory");
+  snprintf(part, len, "%.*s.joining%s", (int)stem, output, dot);
   Joiner j = {0};
   j.last_dts = AV_NOPTS_VALUE;
   AdStatus s = (j.pkt = av_packet_alloc()) ? AD_OK
                                            : ad_error_set(err, AD_ERR_NOMEM, "join: out of memory");
   for (int k = 0; k < n && s == AD_OK; k++)
-    s = join_one(&j, inputs[k], output, k, err);
+    s = join_one(&j, inputs[k], part, k, err);
   if (s == AD_OK)
     s = ad_video_writer_close(j.w, err);
-  int created = j.w != NULL;
   ad_video_writer_free(j.w);
   avcodec_parameters_free(&j.first);
   av_packet_free(&j.pkt);
-  if (s != AD_OK && created)
-    remove(output);
+  if (s == AD_OK && rename(part, output) != 0)
+    s = ad_error_set(err, AD_ERR_IO, "%s: cannot write the file", output);
+  if (s != AD_OK)
+    remove(part); /* our own temporary file, whatever stage failed */
+  free(part);
   return s;
 }
