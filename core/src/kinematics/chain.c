@@ -118,12 +118,20 @@ void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
  * turns about. */
 static const int centre_of[KIN_NV] = {0, 0, 0, 1, 1, 2, 2};
 
-void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
-                 const AdStaticTrial *st)
+/* The 3 markers of segment s (ncol: the coordinates it moves with, 3, 5
+ * or 7) into pred and, if jac is not NULL, their rows of the Jacobian.
+ * Always inlined with constant s, ncol and jac's nullness (kin_markers), so
+ * that the loops unroll and the branches go (issue 9's ≤ 2 ms; the same
+ * operations on the same numbers, so the same bits). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void segment_markers(AdVec3 *pred, double *jac, const KinPose *p, const AdModel *m,
+                                   const AdStaticTrial *st, int s, int ncol)
 {
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    int s = i / 3;
-    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, i % 3)));
+  for (int k = 0; k < 3; k++) {
+    int i = 3 * s + k;
+    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, k)));
     pred[i] = x;
     if (!jac)
       continue;
@@ -134,7 +142,6 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
     r0[0] = 0.0, r1[0] = -r.z, r2[0] = r.y;
     r0[1] = r.z, r1[1] = 0.0, r2[1] = -r.x;
     r0[2] = -r.y, r1[2] = r.x, r2[2] = 0.0;
-    int ncol = s == 0 ? 3 : s == 1 ? 5 : KIN_NV;
     for (int j = 3; j < KIN_NV; j++) {
       AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->joint[centre_of[j]]))
                           : ad_v3(0, 0, 0);
@@ -142,6 +149,20 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
       r1[j] = c.y;
       r2[j] = c.z;
     }
+  }
+}
+
+void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
+                 const AdStaticTrial *st)
+{
+  if (jac) {
+    segment_markers(pred, jac, p, m, st, 0, 3);
+    segment_markers(pred, jac, p, m, st, 1, 5);
+    segment_markers(pred, jac, p, m, st, 2, KIN_NV);
+  } else {
+    segment_markers(pred, NULL, p, m, st, 0, 3);
+    segment_markers(pred, NULL, p, m, st, 1, 5);
+    segment_markers(pred, NULL, p, m, st, 2, KIN_NV);
   }
 }
 

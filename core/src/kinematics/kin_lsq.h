@@ -46,13 +46,16 @@ static inline int chol7(double a[KIN_NV * KIN_NV])
   return 1;
 }
 
-static inline void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV])
+/* L Lᵀ x = b for b whose first `first` entries are +0 (a unit column, say):
+ * the forward pass starts there (its products with those zeros, ±0, would
+ * leave every sum as it is, so the same bits as from 0). */
+static inline void chol7_solve_from(const double l[KIN_NV * KIN_NV], double b[KIN_NV], int first)
 {
   KIN_UNROLL
-  for (int i = 0; i < KIN_NV; i++) {
+  for (int i = first; i < KIN_NV; i++) {
     double s = b[i];
     KIN_UNROLL
-    for (int k = 0; k < i; k++)
+    for (int k = first; k < i; k++)
       s -= l[i * KIN_NV + k] * b[k];
     b[i] = s * l[i * KIN_NV + i];
   }
@@ -64,6 +67,11 @@ static inline void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV]
       s -= l[k * KIN_NV + i] * b[k];
     b[i] = s * l[i * KIN_NV + i];
   }
+}
+
+static inline void chol7_solve(const double l[KIN_NV * KIN_NV], double b[KIN_NV])
+{
+  chol7_solve_from(l, b, 0);
 }
 
 /* The 3 markers of one segment into Jᵀ x: columns j < nc (the Jacobian's

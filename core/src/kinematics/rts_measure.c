@@ -24,6 +24,7 @@
  */
 #include "kin_lsq.h"
 #include "rts_internal.h"
+#include "rts_taylor.h"
 
 #include "armdyn/forward_kinematics.h"
 #include "armdyn/pose.h"
@@ -45,7 +46,9 @@ void rts_left_jacobian(double jl[9], const double phi[3])
   }
   const double x = phi[0], y = phi[1], z = phi[2];
   const double k[9] = {0, -z, y, z, 0, -x, -y, x, 0}; /* [φ]× */
+  KIN_UNROLL
   for (int i = 0; i < 3; i++)
+    KIN_UNROLL
     for (int c = 0; c < 3; c++) /* [φ]×² = φ φᵀ − θ² I */
       jl[3 * i + c] = (i == c ? 1.0 - b * t2 : 0.0) + a * k[3 * i + c] + b * (phi[i] * phi[c]);
 }
@@ -92,7 +95,7 @@ void rts_left_jacobian(double jl[9], const double phi[3])
  * when it settles with every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
  * where J was evaluated (full, symmetric; the chord's, below), rss: Σ |residual|² at the
  * last pose (m²). */
-static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
+static RTS_ALWAYS_INLINE int gn_fit_body(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
                   const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
                   const unsigned char pr[AD_N_DYN_MARKERS])
 {
@@ -128,7 +131,9 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     }
     if (!chord) {
       jtj(fac, jac);
+      KIN_UNROLL
       for (int i = 0; i < KIN_NV; i++)
+        KIN_UNROLL
         for (int j = 0; j <= i; j++)
           a[i * KIN_NV + j] = a[j * KIN_NV + i] = fac[i * KIN_NV + j];
       if (!chol7(fac))
@@ -139,8 +144,8 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
     memcpy(grad, step, sizeof grad);
     chol7_solve(fac, step);
     double norm = 0.0;
-    for (int j = 0; j < KIN_NV; j++)
-      norm = fmax(norm, fabs(step[j]));
+    for (int j = 0; j < KIN_NV; j++) /* fmax(norm, |step_j|) without the call (a NaN step_j */
+      norm = fabs(step[j]) > norm ? fabs(step[j]) : norm; /* leaves norm, as fmax does) */
     if (!(norm < 1e3))
       return 0;
     double scale = norm > 0.3 ? 0.3 / norm : 1.0;
@@ -171,6 +176,26 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
   return 0;
 }
 
+#if RTS_AVX2
+RTS_TARGET_AVX2 static int gn_fit_avx2(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
+                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
+                  const unsigned char pr[AD_N_DYN_MARKERS])
+{
+  return gn_fit_body(e1, th, a, rss, m, st, mk, pr);
+}
+#endif
+
+static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
+                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
+                  const unsigned char pr[AD_N_DYN_MARKERS])
+{
+#if RTS_AVX2
+  if (rts_avx2())
+    return gn_fit_avx2(e1, th, a, rss, m, st, mk, pr);
+#endif
+  return gn_fit_body(e1, th, a, rss, m, st, mk, pr);
+}
+
 /* Start from the segments' SVD poses, the angles on the branch of near. */
 static int svd_start(AdQuat *e1, double th[4], const AdModel *m, const AdStaticTrial *st,
                      const AdVec3 mk[AD_N_DYN_MARKERS], const double *near, const AdQuat *e_near)
@@ -192,6 +217,84 @@ static int svd_start(AdQuat *e1, double th[4], const AdModel *m, const AdStaticT
   for (int j = 0; j < 4; j++)
     th[j] = near ? near[j] + remainder(ang[3 + j] - near[j], 2.0 * AD_PI) : ang[3 + j];
   return 1;
+}
+
+/* The pseudo-measurement's covariance per unit marker variance, r = (Tᵀ A
+ * T)⁻¹ with A = JᵀJ at the fit (full, symmetric) and T = diag(J_l(φ), I):
+ * 0 when Tᵀ A T is not positive definite. Always inlined into a plain and
+ * an AVX2 version (rts_taylor.h; without FMA: the same bits), the loops
+ * unrolled, and each unit column's solve started at its 1 (the products
+ * with its leading zeros left out: they leave the sums as they are). */
+static RTS_ALWAYS_INLINE int pseudo_cov_body(double r[KIN_NV * KIN_NV], const double phi[3],
+                                             const double a[KIN_NV * KIN_NV])
+{
+  /* Information per unit variance in z: Tᵀ (JᵀJ) T, T = diag(J_l, I). */
+  double jl[9], info[KIN_NV * KIN_NV];
+  rts_left_jacobian(jl, phi);
+  KIN_UNROLL
+  for (int i = 0; i < KIN_NV; i++) /* the angles' block as it is */
+    KIN_UNROLL
+    for (int c = 0; c < KIN_NV; c++)
+      info[i * KIN_NV + c] = a[i * KIN_NV + c];
+  KIN_UNROLL
+  for (int i = 0; i < 3; i++) /* J_lᵀ A (rows 0–2) */
+    KIN_UNROLL
+    for (int c = 0; c < KIN_NV; c++) {
+      double v = 0.0;
+      KIN_UNROLL
+      for (int l = 0; l < 3; l++)
+        v += jl[3 * l + i] * a[l * KIN_NV + c];
+      info[i * KIN_NV + c] = v;
+    }
+  KIN_UNROLL
+  for (int i = 0; i < KIN_NV; i++) { /* (J_lᵀ A) J_l (columns 0–2), mirrored */
+    double v[3];
+    KIN_UNROLL
+    for (int c = 0; c < 3; c++) {
+      v[c] = 0.0;
+      KIN_UNROLL
+      for (int l = 0; l < 3; l++)
+        v[c] += info[i * KIN_NV + l] * jl[3 * l + c];
+    }
+    for (int c = 0; c < 3; c++)
+      info[i * KIN_NV + c] = v[c];
+  }
+  KIN_UNROLL
+  for (int i = 0; i < 3; i++)
+    KIN_UNROLL
+    for (int c = 3; c < KIN_NV; c++)
+      info[c * KIN_NV + i] = info[i * KIN_NV + c];
+  /* r = info⁻¹, column by column through the Cholesky factor. */
+  if (!chol7(info))
+    return 0;
+  KIN_UNROLL
+  for (int c = 0; c < KIN_NV; c++) {
+    double col[KIN_NV] = {0};
+    col[c] = 1.0;
+    chol7_solve_from(info, col, c);
+    KIN_UNROLL
+    for (int i = 0; i < KIN_NV; i++)
+      r[i * KIN_NV + c] = col[i];
+  }
+  return 1;
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static int pseudo_cov_avx2(double r[KIN_NV * KIN_NV], const double phi[3],
+                                           const double a[KIN_NV * KIN_NV])
+{
+  return pseudo_cov_body(r, phi, a);
+}
+#endif
+
+static int pseudo_cov(double r[KIN_NV * KIN_NV], const double phi[3],
+                      const double a[KIN_NV * KIN_NV])
+{
+#if RTS_AVX2
+  if (rts_avx2())
+    return pseudo_cov_avx2(r, phi, a);
+#endif
+  return pseudo_cov_body(r, phi, a);
 }
 
 long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
@@ -297,45 +400,8 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
       continue;
     }
     z[f].z[0] = k * d.e[1], z[f].z[1] = k * d.e[2], z[f].z[2] = k * d.e[3];
-    /* Information per unit variance in z: Tᵀ (JᵀJ) T, T = diag(J_l, I). */
-    double jl[9], info[KIN_NV * KIN_NV];
-    rts_left_jacobian(jl, z[f].z);
-    const double *a = jtj_f[f];
-    for (int i = 0; i < KIN_NV; i++) /* the angles' block as it is */
-      for (int c = 0; c < KIN_NV; c++)
-        info[i * KIN_NV + c] = a[i * KIN_NV + c];
-    for (int i = 0; i < 3; i++) /* J_lᵀ A (rows 0–2) */
-      for (int c = 0; c < KIN_NV; c++) {
-        double v = 0.0;
-        for (int l = 0; l < 3; l++)
-          v += jl[3 * l + i] * a[l * KIN_NV + c];
-        info[i * KIN_NV + c] = v;
-      }
-    for (int i = 0; i < KIN_NV; i++) { /* (J_lᵀ A) J_l (columns 0–2), mirrored */
-      double v[3];
-      for (int c = 0; c < 3; c++) {
-        v[c] = 0.0;
-        for (int l = 0; l < 3; l++)
-          v[c] += info[i * KIN_NV + l] * jl[3 * l + c];
-      }
-      for (int c = 0; c < 3; c++)
-        info[i * KIN_NV + c] = v[c];
-    }
-    for (int i = 0; i < 3; i++)
-      for (int c = 3; c < KIN_NV; c++)
-        info[c * KIN_NV + i] = info[i * KIN_NV + c];
-    /* r = info⁻¹, column by column through the Cholesky factor. */
-    if (!chol7(info)) {
+    if (!pseudo_cov(z[f].r, z[f].z, jtj_f[f]))
       z[f].have = 0;
-      continue;
-    }
-    for (int c = 0; c < KIN_NV; c++) {
-      double col[KIN_NV] = {0};
-      col[c] = 1.0;
-      chol7_solve(info, col);
-      for (int i = 0; i < KIN_NV; i++)
-        z[f].r[i * KIN_NV + c] = col[i];
-    }
   }
   free(e);
   free(jtj_f);
