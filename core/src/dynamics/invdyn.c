@@ -10,11 +10,21 @@ static const char *const what_names[3] = {"q", "qd", "qdd"};
 
 static AdStatus check_inputs(const double *v[3], AdError *err)
 {
-  for (int k = 0; k < 3; k++)
-    for (int i = 0; i < AD_NQ; i++)
-      if (!isfinite(v[k][i]))
-        return ad_error_set(err, AD_ERR_BAD_INPUT, "%s %s_%d is not finite", what_names[k],
-                            coord_names[i % 7], i / 7 + 1);
+  /* First all at once: x − x is +0 for a finite x and NaN otherwise, so
+   * the three sums (q, q̇, q̈) are 0 exactly when every value is finite;
+   * when one is not, the loop that names it. */
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  for (int i = 0; i < AD_NQ; i++) {
+    s0 += v[0][i] - v[0][i];
+    s1 += v[1][i] - v[1][i];
+    s2 += v[2][i] - v[2][i];
+  }
+  if (!(s0 == 0.0 && s1 == 0.0 && s2 == 0.0))
+    for (int k = 0; k < 3; k++)
+      for (int i = 0; i < AD_NQ; i++)
+        if (!isfinite(v[k][i]))
+          return ad_error_set(err, AD_ERR_BAD_INPUT, "%s %s_%d is not finite", what_names[k],
+                              coord_names[i % 7], i / 7 + 1);
   for (int b = 0; b < AD_N_BODIES; b++) {
     double n = ad_quat_norm(ad_q_eul(v[0], b));
     if (!(fabs(n - 1.0) <= AD_INVDYN_EULER_NORM_TOL))

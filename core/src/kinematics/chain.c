@@ -19,6 +19,7 @@
  * ṗ = Ṗ + Ω × (p − P), p̈ = P̈ + Ω̇ × (p − P) + Ω × (Ω × (p − P)).
  */
 #include "kin_internal.h"
+#include "rts_taylor.h"
 
 #include <math.h>
 
@@ -68,8 +69,8 @@ static void carrying_turn(double alpha, double *c, double *s)
   *s = last_s;
 }
 
-void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
-                    const KinTurns *use, KinTurns *t)
+static RTS_ALWAYS_INLINE void pose_body(KinPose *p, const AdModel *m, AdQuat e1,
+                                        const double th[4], const KinTurns *use, KinTurns *t)
 {
   p->e[0] = e1;
   AdQuat e2;
@@ -107,6 +108,12 @@ void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
   p->axis[4] = ad_m3_col(p->R[1], 0);
   p->axis[5] = ad_v3_scale(ad_m3_col(p->R[1], 1), -1.0);
   p->axis[6] = ad_m3_col(p->R[2], 2);
+}
+
+void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
+                    const KinTurns *use, KinTurns *t)
+{
+  pose_body(p, m, e1, th, use, t);
 }
 
 void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
@@ -152,8 +159,9 @@ static inline void segment_markers(AdVec3 *pred, double *jac, const KinPose *p, 
   }
 }
 
-void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
-                 const AdStaticTrial *st)
+static RTS_ALWAYS_INLINE void markers_body(AdVec3 pred[AD_N_DYN_MARKERS], double *jac,
+                                           const KinPose *p, const AdModel *m,
+                                           const AdStaticTrial *st)
 {
   if (jac) {
     segment_markers(pred, jac, p, m, st, 0, 3);
@@ -164,6 +172,37 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
     segment_markers(pred, NULL, p, m, st, 1, 5);
     segment_markers(pred, NULL, p, m, st, 2, KIN_NV);
   }
+}
+
+void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
+                 const AdStaticTrial *st)
+{
+  markers_body(pred, jac, p, m, st);
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static void pose_markers_avx2(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS],
+                                              double *jac, const AdModel *m,
+                                              const AdStaticTrial *st, AdQuat e1,
+                                              const double th[4])
+{
+  pose_body(p, m, e1, th, NULL, NULL);
+  markers_body(pred, jac, p, m, st);
+}
+#endif
+
+void kin_pose_markers(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const AdModel *m,
+                      const AdStaticTrial *st, AdQuat e1, const double th[4], int wide)
+{
+#if RTS_AVX2
+  if (wide) {
+    pose_markers_avx2(p, pred, jac, m, st, e1, th);
+    return;
+  }
+#endif
+  (void)wide;
+  pose_body(p, m, e1, th, NULL, NULL);
+  markers_body(pred, jac, p, m, st);
 }
 
 /* Velocity and acceleration of point x of body s whose proximal joint P

@@ -94,10 +94,12 @@ void rts_left_jacobian(double jl[9], const double phi[3])
 /* Gauss–Newton on the markers mk that are present (pr) from (e1, th); 1
  * when it settles with every segment within AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose
  * where J was evaluated (full, symmetric; the chord's, below), rss: Σ |residual|² at the
- * last pose (m²). */
-static RTS_ALWAYS_INLINE int gn_fit_body(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
-                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
-                  const unsigned char pr[AD_N_DYN_MARKERS])
+ * last pose (m²). Always inlined into gn_fit's plain and AVX2 versions (wide: the pose's
+ * too, kin_pose_markers; without FMA, the same bits; issue 9's ≤ 2 ms). */
+static RTS_ALWAYS_INLINE int gn_fit_body(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV],
+                                         double *rss, const AdModel *m, const AdStaticTrial *st,
+                                         const AdVec3 mk[AD_N_DYN_MARKERS],
+                                         const unsigned char pr[AD_N_DYN_MARKERS], int wide)
 {
   double jac[3 * AD_N_DYN_MARKERS * KIN_NV], fac[KIN_NV * KIN_NV];
   int chord = 0; /* 1: J and its factor kept from the last full iteration */
@@ -106,8 +108,7 @@ static RTS_ALWAYS_INLINE int gn_fit_body(AdQuat *e1, double th[4], double a[KIN_
     KinPose p;
     AdVec3 pred[AD_N_DYN_MARKERS], res[AD_N_DYN_MARKERS];
     double step[KIN_NV], seg[3];
-    kin_pose(&p, m, *e1, th);
-    kin_markers(pred, chord ? NULL : jac, &p, m, st);
+    kin_pose_markers(&p, pred, chord ? NULL : jac, m, st, *e1, th, wide);
     *rss = 0.0;
     int n_pr = 0;
     for (int s = 0; s < 3; s++) {
@@ -177,11 +178,12 @@ static RTS_ALWAYS_INLINE int gn_fit_body(AdQuat *e1, double th[4], double a[KIN_
 }
 
 #if RTS_AVX2
-RTS_TARGET_AVX2 static int gn_fit_avx2(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss,
-                  const AdModel *m, const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
-                  const unsigned char pr[AD_N_DYN_MARKERS])
+RTS_TARGET_AVX2 static int gn_fit_avx2(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV],
+                                       double *rss, const AdModel *m, const AdStaticTrial *st,
+                                       const AdVec3 mk[AD_N_DYN_MARKERS],
+                                       const unsigned char pr[AD_N_DYN_MARKERS])
 {
-  return gn_fit_body(e1, th, a, rss, m, st, mk, pr);
+  return gn_fit_body(e1, th, a, rss, m, st, mk, pr, 1);
 }
 #endif
 
@@ -193,7 +195,7 @@ static int gn_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *r
   if (rts_avx2())
     return gn_fit_avx2(e1, th, a, rss, m, st, mk, pr);
 #endif
-  return gn_fit_body(e1, th, a, rss, m, st, mk, pr);
+  return gn_fit_body(e1, th, a, rss, m, st, mk, pr, 0);
 }
 
 /* Start from the segments' SVD poses, the angles on the branch of near. */
