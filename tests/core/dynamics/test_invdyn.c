@@ -471,6 +471,28 @@ static void test_bad_input(void)
   AD_CHECK(ad_invdyn_frame(&r, &m, &w, AD_SOLVER_FAST, q, qd, qdd, &err) == AD_ERR_BAD_INPUT);
   AD_CHECK_MSG(strstr(err.message, "qd e2_2") != NULL, "%s", err.message);
   qd[12] = 0.0;
+  /* NaN and ±∞ in each of q, q̇, q̈, first, middle and last (invdyn.c checks
+   * all 63 values at once first, then names the one) */
+  {
+    double *vs[3] = {q, qd, qdd}, bad[3] = {NAN, INFINITY, -INFINITY};
+    const char *want[3][3] = {{"q x_1", "q e0_2", "q e3_3"},
+                              {"qd x_1", "qd e0_2", "qd e3_3"},
+                              {"qdd x_1", "qdd e0_2", "qdd e3_3"}};
+    const int at[3] = {0, 10, 20};
+    for (int k = 0; k < 3; k++)
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+          double keep = vs[k][at[a]];
+          vs[k][at[a]] = bad[b];
+          AD_CHECK(ad_invdyn_frame(&r, &m, &w, AD_SOLVER_FAST, q, qd, qdd, &err) ==
+                   AD_ERR_BAD_INPUT);
+          char expect[64];
+          snprintf(expect, sizeof expect, "%s is not finite", want[k][a]);
+          AD_CHECK_MSG(strstr(err.message, expect) != NULL, "%s", err.message);
+          vs[k][at[a]] = keep;
+        }
+    AD_CHECK(ad_invdyn_frame(&r, &m, &w, AD_SOLVER_FAST, q, qd, qdd, &err) == AD_OK);
+  }
   q[3] *= 1.01;
   AD_CHECK(ad_invdyn_frame(&r, &m, &w, AD_SOLVER_DENSE, q, qd, qdd, &err) == AD_ERR_BAD_INPUT);
   AD_CHECK_MSG(strstr(err.message, "body 1") != NULL, "%s", err.message);
