@@ -19,6 +19,7 @@
  * ṗ = Ṗ + Ω × (p − P), p̈ = P̈ + Ω̇ × (p − P) + Ω × (Ω × (p − P)).
  */
 #include "kin_internal.h"
+#include "rts_taylor.h"
 
 #include <math.h>
 
@@ -68,8 +69,8 @@ static void carrying_turn(double alpha, double *c, double *s)
   *s = last_s;
 }
 
-void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
-                    const KinTurns *use, KinTurns *t)
+static RTS_ALWAYS_INLINE void pose_body(KinPose *p, const AdModel *m, AdQuat e1,
+                                        const double th[4], const KinTurns *use, KinTurns *t)
 {
   p->e[0] = e1;
   AdQuat e2;
@@ -109,6 +110,12 @@ void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
   p->axis[6] = ad_m3_col(p->R[2], 2);
 }
 
+void kin_pose_turns(KinPose *p, const AdModel *m, AdQuat e1, const double th[4],
+                    const KinTurns *use, KinTurns *t)
+{
+  pose_body(p, m, e1, th, use, t);
+}
+
 void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
 {
   kin_pose_turns(p, m, e1, th, NULL, NULL);
@@ -118,12 +125,20 @@ void kin_pose(KinPose *p, const AdModel *m, AdQuat e1, const double th[4])
  * turns about. */
 static const int centre_of[KIN_NV] = {0, 0, 0, 1, 1, 2, 2};
 
-void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
-                 const AdStaticTrial *st)
+/* The 3 markers of segment s (ncol: the coordinates it moves with, 3, 5
+ * or 7) into pred and, if jac is not NULL, their rows of the Jacobian.
+ * Always inlined with constant s, ncol and jac's nullness (kin_markers), so
+ * that the loops unroll and the branches go (issue 9's ≤ 2 ms; the same
+ * operations on the same numbers, so the same bits). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void segment_markers(AdVec3 *pred, double *jac, const KinPose *p, const AdModel *m,
+                                   const AdStaticTrial *st, int s, int ncol)
 {
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    int s = i / 3;
-    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, i % 3)));
+  for (int k = 0; k < 3; k++) {
+    int i = 3 * s + k;
+    AdVec3 x = ad_v3_add(p->com[s], ad_m3_mul_v(p->R[s], marker_body(m, st, s, k)));
     pred[i] = x;
     if (!jac)
       continue;
@@ -134,7 +149,6 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
     r0[0] = 0.0, r1[0] = -r.z, r2[0] = r.y;
     r0[1] = r.z, r1[1] = 0.0, r2[1] = -r.x;
     r0[2] = -r.y, r1[2] = r.x, r2[2] = 0.0;
-    int ncol = s == 0 ? 3 : s == 1 ? 5 : KIN_NV;
     for (int j = 3; j < KIN_NV; j++) {
       AdVec3 c = j < ncol ? ad_v3_cross(p->axis[j], ad_v3_sub(x, p->joint[centre_of[j]]))
                           : ad_v3(0, 0, 0);
@@ -143,6 +157,52 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
       r2[j] = c.z;
     }
   }
+}
+
+static RTS_ALWAYS_INLINE void markers_body(AdVec3 pred[AD_N_DYN_MARKERS], double *jac,
+                                           const KinPose *p, const AdModel *m,
+                                           const AdStaticTrial *st)
+{
+  if (jac) {
+    segment_markers(pred, jac, p, m, st, 0, 3);
+    segment_markers(pred, jac, p, m, st, 1, 5);
+    segment_markers(pred, jac, p, m, st, 2, KIN_NV);
+  } else {
+    segment_markers(pred, NULL, p, m, st, 0, 3);
+    segment_markers(pred, NULL, p, m, st, 1, 5);
+    segment_markers(pred, NULL, p, m, st, 2, KIN_NV);
+  }
+}
+
+void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, const AdModel *m,
+                 const AdStaticTrial *st)
+{
+  markers_body(pred, jac, p, m, st);
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static void pose_markers_avx2(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS],
+                                              double *jac, const AdModel *m,
+                                              const AdStaticTrial *st, AdQuat e1,
+                                              const double th[4])
+{
+  pose_body(p, m, e1, th, NULL, NULL);
+  markers_body(pred, jac, p, m, st);
+}
+#endif
+
+void kin_pose_markers(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const AdModel *m,
+                      const AdStaticTrial *st, AdQuat e1, const double th[4], int wide)
+{
+#if RTS_AVX2
+  if (wide) {
+    pose_markers_avx2(p, pred, jac, m, st, e1, th);
+    return;
+  }
+#endif
+  (void)wide;
+  pose_body(p, m, e1, th, NULL, NULL);
+  markers_body(pred, jac, p, m, st);
 }
 
 /* Velocity and acceleration of point x of body s whose proximal joint P
