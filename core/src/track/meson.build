@@ -6,6 +6,7 @@ core_sources += files(
   'blob_fit.c',
   'tracker.c',
   'tracker_match.c',
+  'tracker_shift.c',
   'tracker_merge.c',
   'tracker_outcome.c',
   'tracker_look.c',

@@ -320,8 +320,10 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   for (size_t i = 0; i < t->n; i++)
     if (t->m[i].active && !t->m[i].seeded_now)
       ad_trk_search(t, &t->m[i], frame, other_uv ? other_uv + 2 * i : NULL);
+  ad_trk_shift(t, frame, other_uv);
   ad_trk_assign(t);
   ad_trk_judge(t);
+  ad_trk_shift_flag(t);
   ad_trk_merge(t, frame);
   ad_trk_rigid(t, frame, out);
   ad_trk_alone_match(t, out);

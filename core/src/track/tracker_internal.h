@@ -82,6 +82,7 @@ typedef struct {
   double n3_anchor[2][3];     /* the first of the frames in a row where it stayed put there */
   int n3_run[2];              /* their count */
   int n3_now;                 /* this frame's prediction from it: (n3u, n3v) ± n3s, px */
+  int shifted;                /* its prediction was moved by its segment's shift this frame */
   double n3u, n3v, n3s;
 } Marker;
 
@@ -138,6 +139,14 @@ void ad_trk_kf_update(const AdTracker *t, Marker *m, double u, double v, double 
 /* Matching (tracker_match.c), in the order ad_tracker_step calls them. */
 void ad_trk_seed_frame(AdTracker *t, Marker *m, int index, const AdImage8 *img, AdTrackPoint *p);
 void ad_trk_search(AdTracker *t, Marker *m, const AdImage8 *img, const double *ouv);
+/* The search of ad_trk_search from the filter's predicted state as it is
+ * (no new prediction): after tracker_shift.c moved it. */
+void ad_trk_search_here(AdTracker *t, Marker *m, const AdImage8 *img, const double *ouv);
+/* A segment that started or stopped at once (tracker_shift.c): its
+ * markers' predictions moved by the one shift that puts a blob under each;
+ * ad_trk_shift_flag marks them JUMP (UNCERTAIN) after the judgement. */
+void ad_trk_shift(AdTracker *t, const AdImage8 *img, const double *other_uv);
+void ad_trk_shift_flag(AdTracker *t);
 void ad_trk_assign(AdTracker *t);
 void ad_trk_judge(AdTracker *t);
 /* 1 when marker m (index) is UNCERTAIN only for a close neighbour, on a

@@ -63,6 +63,11 @@ void ad_trk_seed_frame(AdTracker *t, Marker *m, int index, const AdImage8 *img, 
 void ad_trk_search(AdTracker *t, Marker *m, const AdImage8 *img, const double *ouv)
 {
   ad_trk_kf_predict(t, m);
+  ad_trk_search_here(t, m, img, ouv);
+}
+
+void ad_trk_search_here(AdTracker *t, Marker *m, const AdImage8 *img, const double *ouv)
+{
   m->cu = m->x[0][0], m->cv = m->x[1][0];
   double line[3];
   int has_line = 0;
