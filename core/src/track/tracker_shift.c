@@ -11,23 +11,29 @@
  * of a still marker, so a ball has no blob in it, or only a neighbour's
  * (refused as SHARED since track13); the three balls were lost in both
  * views at once, their 2D predictions drifted 30–60 px away, and the hand
- * was never found again: 2 400 of camera 1's and camera 2's 4 384 visible
- * marker-frames of that run (the 38 % run). A segment's balls move
- * together: one image shift d (the same for each ball within 1 px) puts a
- * blob under every ball's prediction.
+ * and then the forearm were never found again: 2 361 of the run's 4 384
+ * visible marker-frames (both cameras; camera 1 at 38 %). A segment's
+ * balls move together: one image shift d (the same for each ball within
+ * 1.5 px: the hand turns a little too) puts a blob under every ball's
+ * prediction.
  *
- * The rule, for each cluster of ≥ 3 markers all followed up to the frame
- * before (blind_run 0), one at least with no blob in its gate:
+ * The rule, for the markers of a cluster followed up to the frame before
+ * (blind_run 0; at least two: going backwards, the hand's HA1 was
+ * searching already when HA2 and HA3 stopped at once), one at least with
+ * no blob in its gate:
  *   1. the blobs within SH_RANGE × min_search_px of the markers'
  *      predictions, each of the marker's size (within max_size_change)
  *      and of quality ≥ min_quality;
- * *   2. each blob b of a marker k gives a shift d = b − p_k (|d| ≤
+ *   2. each blob b of a marker k gives a shift d = b − p_k (|d| ≤
  *      SH_RANGE × min_search_px); d holds when every other marker j has a
  *      blob of its size within SH_TOL px × scale of p_j + d, all distinct,
  *      and the mean shift of those blobs leaves each within SH_TOL;
  *   3. exactly one such shift (two more than 2 SH_TOL apart: neither —
  *      the hand's balls sit 3–9 px apart, so a shift by one spacing can
- *      fit two of three, never all three of a non-degenerate triangle),
+ *      fit two of three, never all three of a non-degenerate triangle;
+ *      two balls fit a wrong shift only where two other blobs repeat
+ *      their spacing within 2 SH_TOL; if the right shift fits as well,
+ *      neither is taken),
  *      and |d| ≥ half the gate floor (a smaller one the gates take);
  *   4. each marker's predicted position and velocity move by d (a ball
  *      that was at rest now moves d a frame; one whose prediction overshot
@@ -138,19 +144,17 @@ void ad_trk_shift(AdTracker *t, const AdImage8 *img, const double *other_uv)
     max_c = t->m[i].cluster > max_c ? t->m[i].cluster : max_c;
   for (int c = 0; c <= max_c; c++) {
     Group g = {.n = 0};
-    int ok = 1, gone = 0;
-    for (size_t i = 0; i < t->n && ok; i++) {
+    int gone = 0;
+    for (size_t i = 0; i < t->n && g.n < SH_MAX; i++) {
       const Marker *m = &t->m[i];
-      if (m->cluster != c)
-        continue;
-      ok = m->active && !m->seeded_now && !m->pending && m->blind_run == 0 && g.n < SH_MAX &&
-           isfinite(m->cu) && isfinite(m->cv);
-      if (ok)
-        g.idx[g.n++] = i;
-      gone += ok && m->n_cand == 0;
+      if (m->cluster != c || !m->active || m->seeded_now || m->pending || m->blind_run != 0 ||
+          !isfinite(m->cu) || !isfinite(m->cv))
+        continue; /* not followed up to this frame: not shifted */
+      g.idx[g.n++] = i;
+      gone += m->n_cand == 0;
     }
     double du, dv;
-    if (!ok || g.n < 3 || !gone || !one_shift(t, img, &g, &du, &dv))
+    if (g.n < 2 || !gone || !one_shift(t, img, &g, &du, &dv))
       continue;
     for (int k = 0; k < g.n; k++) {
       Marker *m = &t->m[g.idx[k]];

@@ -176,10 +176,11 @@ static void test_sudden_start(void)
  * three balls (one rigid cluster, 6–10 px apart) rests for 10 frames, then
  * moves `speed` px a frame in one direction, turning 0.5° a frame — the
  * virtual lab's random motion, whose hand went from rest to 6.6 px a frame
- * and was lost for good in both views. Truth: the discs drawn. Asserted:
- * each ball TRACKED within 1 px in ≥ 8 of the 12 moving frames (the first
- * one or three are UNCERTAIN: the jump, then the re-acquisition), none
- * TRACKED > 3 px off. */
+ * and was lost for good in both views. Also with the third ball hidden
+ * throughout (not drawn, not seeded): two balls followed. Truth: the discs
+ * drawn. Asserted: each ball followed TRACKED within 1 px in ≥ 8 of the 12
+ * moving frames (the first one or three are UNCERTAIN: the jump, then the
+ * re-acquisition), none TRACKED > 3 px off. */
 static void test_cluster_start(void)
 {
   const double speeds[] = {6.5, 7.5}, dirs[] = {-2.3, 0.4}; /* rad */
@@ -187,44 +188,46 @@ static void test_cluster_start(void)
   const double shape[3][2] = {{0, 0}, {5.8, -7.8}, {4.5, 1.6}};
   for (int s = 0; s < n; s++)
     for (int d = 0; d < n; d++)
-      for (int noise = 0; noise <= 3; noise += 3) {
-        AdImage8 *img = ad_image8_new(W, H, 40);
-        AdTrackerOptions o = ad_tracker_default_options();
-        AdTracker *t = ad_tracker_new(3, &o);
-        const int cl[3] = {0, 0, 0};
-        AD_CHECK(ad_tracker_set_clusters(t, cl, NULL) == AD_OK);
-        double cu = 80 - 30 * cos(dirs[d]), cv = 60 - 30 * sin(dirs[d]), a = 0;
-        double uv[N][2] = {{0, 0}, {0, 0}, {0, 0}, {-50, -50}};
-        unsigned seed = 11u + (unsigned)noise;
-        int good[3] = {0, 0, 0}, wrong = 0;
-        for (int f = 0; f < 22; f++) {
-          if (f >= 10)
-            cu += speeds[s] * cos(dirs[d]), cv += speeds[s] * sin(dirs[d]), a += 0.0087;
-          for (int k = 0; k < 3; k++) {
-            uv[k][0] = cu + shape[k][0] * cos(a) - shape[k][1] * sin(a);
-            uv[k][1] = cv + shape[k][0] * sin(a) + shape[k][1] * cos(a);
+      for (int noise = 0; noise <= 3; noise += 3)
+        for (int nb = 2; nb <= 3; nb++) {
+          AdImage8 *img = ad_image8_new(W, H, 40);
+          AdTrackerOptions o = ad_tracker_default_options();
+          AdTracker *t = ad_tracker_new(3, &o);
+          const int cl[3] = {0, 0, 0};
+          AD_CHECK(ad_tracker_set_clusters(t, cl, NULL) == AD_OK);
+          double cu = 80 - 30 * cos(dirs[d]), cv = 60 - 30 * sin(dirs[d]), a = 0;
+          double uv[N][2] = {{0, 0}, {0, 0}, {-50, -50}, {-50, -50}};
+          unsigned seed = 11u + (unsigned)noise;
+          int good[3] = {0, 0, 0}, wrong = 0;
+          for (int f = 0; f < 22; f++) {
+            if (f >= 10)
+              cu += speeds[s] * cos(dirs[d]), cv += speeds[s] * sin(dirs[d]), a += 0.0087;
+            for (int k = 0; k < nb; k++) {
+              uv[k][0] = cu + shape[k][0] * cos(a) - shape[k][1] * sin(a);
+              uv[k][1] = cv + shape[k][0] * sin(a) + shape[k][1] * cos(a);
+            }
+            if (f == 0)
+              for (int k = 0; k < nb; k++)
+                ad_tracker_seed(t, (size_t)k, uv[k][0], uv[k][1], NULL);
+            AdTrackPoint p[3];
+            draw(img, uv, 1.4, noise, &seed);
+            AD_CHECK(ad_tracker_step(t, img, f, NULL, p, NULL) == AD_OK);
+            for (int k = 0; k < nb; k++) {
+              double e = hypot(p[k].u_px - uv[k][0], p[k].v_px - uv[k][1]);
+              int tr = p[k].state == AD_TRACK_TRACKED;
+              wrong += tr && e > 3.0;
+              good[k] += f >= 10 && tr && e <= 1.0;
+            }
           }
-          if (f == 0)
-            for (int k = 0; k < 3; k++)
-              ad_tracker_seed(t, (size_t)k, uv[k][0], uv[k][1], NULL);
-          AdTrackPoint p[3];
-          draw(img, uv, 1.4, noise, &seed);
-          AD_CHECK(ad_tracker_step(t, img, f, NULL, p, NULL) == AD_OK);
-          for (int k = 0; k < 3; k++) {
-            double e = hypot(p[k].u_px - uv[k][0], p[k].v_px - uv[k][1]);
-            int tr = p[k].state == AD_TRACK_TRACKED;
-            wrong += tr && e > 3.0;
-            good[k] += f >= 10 && tr && e <= 1.0;
-          }
+          for (int k = 0; k < nb; k++)
+            AD_CHECK_MSG(good[k] >= 8,
+                         "speed %.1f, direction %.1f, noise %d, %d balls: ball %d tracked in %d of 12",
+                         speeds[s], dirs[d], noise, nb, k, good[k]);
+          AD_CHECK_MSG(wrong == 0, "speed %.1f, direction %.1f, noise %d, %d balls: %d confident > 3 px off",
+                       speeds[s], dirs[d], noise, nb, wrong);
+          ad_tracker_free(t);
+          ad_image8_free(img);
         }
-        for (int k = 0; k < 3; k++)
-          AD_CHECK_MSG(good[k] >= 8, "speed %.1f, direction %.1f, noise %d: ball %d tracked in %d of 12",
-                       speeds[s], dirs[d], noise, k, good[k]);
-        AD_CHECK_MSG(wrong == 0, "speed %.1f, direction %.1f, noise %d: %d confident > 3 px off",
-                     speeds[s], dirs[d], noise, wrong);
-        ad_tracker_free(t);
-        ad_image8_free(img);
-      }
 }
 
 /* A seed on a disc (radius r, click up to r + 1 px off) snaps to its
