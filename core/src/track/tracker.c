@@ -30,9 +30,12 @@
  * markers is fitted with as many discs of their known radius
  * (tracker_merge.c, blob_fit.c); each marker takes its disc's centre
  * when the fit is good and cannot be read the other way round.
- * The outcome of each frame is tracker_outcome.c's. A marker of a
- * cluster that must stop is SEARCHING instead, and re-locked by
- * tracker_reacquire.c when one blob stays at its cluster's prediction.
+ * A segment that starts or stops at once, its balls beyond their gates
+ * together, is followed by one shift of their predictions
+ * (tracker_shift.c). The outcome of each frame is tracker_outcome.c's.
+ * A marker of a cluster that must stop is SEARCHING instead, and
+ * re-locked by tracker_reacquire.c when one blob stays at its cluster's
+ * prediction.
  */
 #include <math.h>
 #include <stdlib.h>
