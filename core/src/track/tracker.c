@@ -30,9 +30,12 @@
  * markers is fitted with as many discs of their known radius
  * (tracker_merge.c, blob_fit.c); each marker takes its disc's centre
  * when the fit is good and cannot be read the other way round.
- * The outcome of each frame is tracker_outcome.c's. A marker of a
- * cluster that must stop is SEARCHING instead, and re-locked by
- * tracker_reacquire.c when one blob stays at its cluster's prediction.
+ * A segment that starts or stops at once, its balls beyond their gates
+ * together, is followed by one shift of their predictions
+ * (tracker_shift.c). The outcome of each frame is tracker_outcome.c's.
+ * A marker of a cluster that must stop is SEARCHING instead, and
+ * re-locked by tracker_reacquire.c when one blob stays at its cluster's
+ * prediction.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -320,8 +323,10 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   for (size_t i = 0; i < t->n; i++)
     if (t->m[i].active && !t->m[i].seeded_now)
       ad_trk_search(t, &t->m[i], frame, other_uv ? other_uv + 2 * i : NULL);
+  ad_trk_shift(t, frame, other_uv);
   ad_trk_assign(t);
   ad_trk_judge(t);
+  ad_trk_shift_flag(t);
   ad_trk_merge(t, frame);
   ad_trk_rigid(t, frame, out);
   ad_trk_alone_match(t, out);
