@@ -185,7 +185,7 @@ static void run(int motion, double sigma, int D, int K, int J, int M)
     }
     series(ser0, a0, nf);
     AdRtsLevels lv0 = {0, {0}, {0}, {0}, NULL, 0};
-    ad_unc_rts_levels(&lv0, st0, dy, nf, &o, 1);
+    ad_unc_rts_levels(&lv0, st0, dy, nf, &o, 1, NULL);
     Acc asc[NSC], afc[7];
     memset(asc, 0, sizeof asc), memset(afc, 0, sizeof afc);
     memset(at, 0, sizeof(Acc) * nf * NSER);
@@ -217,7 +217,7 @@ static void run(int motion, double sigma, int D, int K, int J, int M)
         sig_s += ss * ss;
         n_sig++;
         AdRtsLevels lvn = {0, {0}, {0}, {0}, NULL, 0};
-        int use_lv = ad_unc_rts_levels(&lvn, st, dy, nf, &o, lv_mode);
+        int use_lv = ad_unc_rts_levels(&lvn, st, dy, nf, &o, lv_mode, NULL);
         Acc bsc[NSC], bfc[7];
         memset(bsc, 0, sizeof bsc), memset(bfc, 0, sizeof bfc);
         memset(as, 0, sizeof(Acc) * nf * NSER);

@@ -15,7 +15,7 @@
  *     valgrind --tool=callgrind bench-uncertainty --mc-only 20   (and 60;
  *     per sample = (Ir(60) − Ir(20)) / 40)
  * ARMDYN_UNC_PATH=consistent|rts times that kinematics instead of the
- * analysis' default; ARMDYN_UNC_RTS_LEVELS=0|1|2 sets the samples'
+ * analysis' default; ARMDYN_UNC_RTS_LEVELS=0|1|2|3 sets the samples'
  * rts_nominal_levels (uncertainty.h); ARMDYN_UNC_2D=px runs the trial
  * from video instead (two cameras, pixel noise px, ad_unc_run_2d with the
  * pixel, static and calibration sources). Not a test: it prints figures. */
@@ -56,7 +56,7 @@ static double time_mc(const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
   u.fixed_smoothing = fixed == 1;
   u.method = fixed == 2 ? AD_UNC_METHOD_LINEAR : AD_UNC_METHOD_MC;
   const char *lv = getenv("ARMDYN_UNC_RTS_LEVELS");
-  if (lv && lv[0] >= '0' && lv[0] <= '2' && !lv[1])
+  if (lv && lv[0] >= '0' && lv[0] <= '3' && !lv[1])
     u.rts_nominal_levels = lv[0] - '0';
   AdUncResult *r = NULL;
   AdError err;

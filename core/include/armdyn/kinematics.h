@@ -207,6 +207,24 @@ typedef struct AdRtsLevels {
   size_t n_frames;
 } AdRtsLevels;
 
+/* The RTS kinematics' filter gains for one trial (AdSmoothOptions.rts_gains,
+ * core/src/kinematics/rts_gains.c): an empty one (ad_rts_gains_new) is
+ * filled by a run that records its levels (AdRtsLevels have = 0); a run
+ * given the levels with their qw and a filled one runs only the filter's
+ * linear recursion on its own per-frame fits (no covariance recursion, no
+ * per-frame noise of its own), when its frames are measured where the
+ * recording run's were, else the whole filter. The Monte Carlo's
+ * linearised RTS samples (uncertainty.h, rts_nominal_levels 3). */
+typedef struct AdRtsGains AdRtsGains;
+AdRtsGains *ad_rts_gains_new(void);
+/* An empty one whose runs take their per-frame fits from fits (which
+ * must outlive it), so that it records only a filter's gains: the gains of
+ * a run with its own per-frame noise (a Monte Carlo pilot sample). */
+AdRtsGains *ad_rts_gains_new_sharing(const AdRtsGains *fits);
+void ad_rts_gains_free(AdRtsGains *g);
+/* The recorded trial's frames; 0 when none is recorded (or g NULL). */
+size_t ad_rts_gains_frames(const AdRtsGains *g);
+
 /* Largest per-segment RMS marker residual (m) a joint-angle fit may
  * leave: beyond it the fit found a wrong local minimum (or the markers do
  * not belong to this subject) and the frame counts as not fitted. */

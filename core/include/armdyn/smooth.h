@@ -85,6 +85,10 @@ typedef struct {
                             likelihood search (the Monte Carlo's samples,
                             uncertainty.h rts_nominal_levels). Read by the
                             RTS kinematics only, with GCV smoothing only. */
+  struct AdRtsGains *rts_gains; /* NULL (the default), or the RTS filter's gains
+                            (kinematics.h, AdRtsGains) beside rts_levels:
+                            recorded with them, or taken (the linear pass
+                            only) when they are given with their qw. */
 } AdSmoothOptions;
 
 /* GCV quintic spline, cut-off 15 Hz for the fixed methods (the paper's

@@ -13,5 +13,7 @@ core_sources += files(
   'rts_filter_step.c',
   'rts_simd.c',
   'rts_filter.c',
+  'rts_gains.c',
+  'rts_gains_fit.c',
   'rts_smoother.c',
 )

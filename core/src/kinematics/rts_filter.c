@@ -26,70 +26,13 @@
  * Speed (issue 9, 2026-12-17): the anchors change the results by
  * ≤ 4.4e-10 relative (the forward step's speed: rts_filter_step.c).
  */
+#include "rts_backward.h"
 #include "rts_filter.h"
 #include "rts_v2.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* One backward step at frame f (step 4 above): λ becomes λ̃ (kept in
- * st->lt), then λ ← Fᵀ λ̃; λ padded to NS (the padding 0). */
-static void backward_frame(double lam[NS], FrameStore *st)
-{
-  if (st->upd) {
-    double u[Z];
-    for (int k = 0; k < Z; k++) { /* W λ − e, two columns at a time (W's and λ's padding 0) */
-      V2 v = v2_zero();
-      for (int c = 0; c < NS; c += 2)
-        v = v2_vmadd(v, v2_ld(st->w + k * NS + c), v2_ld(lam + c));
-      u[k] = v2_hsum(v) - st->e[k];
-    }
-    for (int i = Z - 1; i >= 0; i--) { /* Lᵀ y = u */
-      double v = u[i];
-      for (int k = i + 1; k < Z; k++)
-        v -= st->l[k * Z + i] * u[k];
-      u[i] = v * st->l[i * Z + i];
-      lam[i * B] -= u[i];
-    }
-  }
-  memcpy(st->lt, lam, sizeof st->lt);
-  for (int j = 0; j < Z; j++)
-    rts_pascal_shift_t(lam + j * B);
-}
-
-/* x̂ at an anchor: x⁻ + P⁻ λ̃. */
-static void smoothed_at_anchor(double xh[N], const Anchor *an, const double lt[N])
-{
-  memcpy(xh, an->xp, sizeof(double) * N);
-  const double *p = an->pp;
-  for (int i = 0; i < N; i++) {
-    double s = 0.0;
-    for (int c = 0; c < i; c++) {
-      s += p[c] * lt[c];
-      xh[c] += p[c] * lt[i];
-    }
-    xh[i] += s + p[i] * lt[i];
-    p += i + 1;
-  }
-}
-
-/* x̂ of the next frame from this one's: F x̂ + Q λ̃ (Q = q_j Q1 per coordinate). */
-static void smoothed_next(double xh[N], const double lt[N], const double q[Z],
-                          const RtsTaylorModel *tm)
-{
-  for (int j = 0; j < Z; j++) {
-    double *x = xh + j * B;
-    const double *l = lt + j * B;
-    rts_pascal_shift(x);
-    for (int a = 0; a < B; a++) {
-      double u = 0.0;
-      for (int c = 0; c < B; c++)
-        u += tm->q1[a][c] * l[c];
-      x[a] += q[j] * u;
-    }
-  }
-}
 
 /* Frame f's process noise: q, times qw's row f when given. */
 static const double *frame_q(double buf[Z], const double q[Z], const double *qw, size_t f)
@@ -170,19 +113,16 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
       }
       size_t lo = a > *first ? a : *first, hi = b <= *last ? b : *last + 1;
       for (size_t f = hi; f-- > lo;)
-        backward_frame(lam, fst + (f - a));
+        rts_backward_frame(lam, fst + (f - a));
       for (size_t f = lo; f < hi; f++) {
         size_t i = f - a;
         if (f == *first)
-          smoothed_at_anchor(xh, an + nan, fst[i].lt);
+          rts_smoothed_at_anchor(xh, an + nan, fst[i].lt);
         else if (i % RTS_ANCHOR == 0)
-          smoothed_at_anchor(xh, an + i / RTS_ANCHOR, fst[i].lt);
+          rts_smoothed_at_anchor(xh, an + i / RTS_ANCHOR, fst[i].lt);
         else
-          smoothed_next(xh, fst[i].lt, frame_q(qb, q, qw, f), &tm);
-        double *out = xs + f * N;
-        for (int j = 0; j < Z; j++)
-          for (int d = 0; d < B; d++)
-            out[d * Z + j] = xh[j * B + d] * tm.fact[d]; /* from the Taylor units */
+          rts_smoothed_next(xh, fst[i].lt, frame_q(qb, q, qw, f), &tm);
+        rts_store_smoothed(xs + f * N, xh, &tm); /* from the Taylor units */
       }
     }
   }

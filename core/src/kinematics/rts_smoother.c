@@ -38,10 +38,14 @@
  * AdSmoothOptions.rts_levels the levels of steps 2 and 3 are recorded, or
  * taken from an earlier run instead of chosen (the Monte Carlo's samples,
  * uncertainty.h rts_nominal_levels); without it, the same bits as before.
+ * With AdSmoothOptions.rts_gains as well, the filter's gains are recorded,
+ * or, given with the levels and their qw, steps 3 and 4 are only the
+ * linear recursion on them (rts_gains.c; the linearised Monte Carlo).
  * Memory: steps 3 and 4 at most about 4.2 MB whatever the trial's length
  * (rts_filter.c); per frame the measurements (0.5 kB) and the smoothed
  * states (0.3 kB).
  */
+#include "rts_gains.h"
 #include "rts_internal.h"
 
 #include <math.h>
@@ -97,7 +101,17 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
   AdQuat e_ref;
   double sigma2;
-  long n_fit = rts_measure(z, &e_ref, &sigma2, m, st, mt);
+  double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
+  AdRtsLevels *lv = fixed == 0.0 ? smooth->rts_levels : NULL;
+  int given = lv && lv->have;
+  int given_qw = given && lv->qw && lv->n_frames == n;
+  /* With gains given as well (AdRtsGains): step 1 from the recorded fits
+   * (rts_gains_fit.c), steps 3 and 4 the linear pass only (rts_gains.c),
+   * where this trial is measured in the recorded frames; else the whole. */
+  AdRtsGains *gn = lv ? smooth->rts_gains : NULL;
+  long n_fit = gn && given ? rts_gains_measure(z, &e_ref, &sigma2, gn, m, st, mt) : 0;
+  if (n_fit <= 0)
+    n_fit = rts_measure(z, &e_ref, &sigma2, m, st, mt);
   AdStatus status = AD_OK;
   if (n_fit < 0) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
@@ -111,9 +125,6 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   }
   /* Step 2; with levels given (AdRtsLevels) theirs instead of a search. */
   double q[Z], sc[Z];
-  double fixed = smooth->method == AD_SMOOTH_SPLINE_GCV ? 0.0 : smooth->cutoff_hz;
-  AdRtsLevels *lv = fixed == 0.0 ? smooth->rts_levels : NULL;
-  int given = lv && lv->have;
   out->cutoff_min_hz = HUGE_VAL;
   out->cutoff_max_hz = 0.0;
   double fc[Z];
@@ -140,14 +151,19 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   size_t first = n, last = 0;
   /* With a fixed cut-off (--cutoff) the noise stays one level. */
   int local = fixed == 0.0;
-  int given_qw = given && lv->qw && lv->n_frames == n;
   if (given_qw && qw)
     memcpy(qw, lv->qw, sizeof(double) * Z * n);
-  if (!xs || !qw || (local && !given_qw && !rts_local_noise(qw, z, n, q, sc, mt->rate_hz)) ||
-      !rts_filter_smooth_tv(xs, &first, &last, z, n, q, local ? qw : NULL, sc, RTS_SEG)) {
+  int linear = xs && given && local && gn && rts_gains_smooth(xs, &first, &last, gn, z, n);
+  if (!linear &&
+      (!xs || !qw || (local && !given_qw && !rts_local_noise(qw, z, n, q, sc, mt->rate_hz)) ||
+       !rts_filter_smooth_tv(xs, &first, &last, z, n, q, local ? qw : NULL, sc, RTS_SEG))) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
     goto done;
   }
+  /* Empty gains record this run's (and, with no levels given, its fits). */
+  if (gn && !ad_rts_gains_frames(gn) && rts_gains_record(gn, z, n, q, local ? qw : NULL, sc) &&
+      !given)
+    rts_gains_record_fit(gn, z, e_ref, sigma2, n_fit, m, st, mt);
   if (lv && !given) {
     memcpy(lv->q, q, sizeof q);
     memcpy(lv->sc, sc, sizeof sc);

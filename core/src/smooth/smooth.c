@@ -36,7 +36,7 @@ enum { GCV_GRID = SM_GCV_GRID };
 
 AdSmoothOptions ad_smooth_default_options(void)
 {
-  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8, NULL, NULL, NULL, NULL};
+  AdSmoothOptions o = {AD_SMOOTH_SPLINE_GCV, 3, 15.0, 10, 8, NULL, NULL, NULL, NULL, NULL};
   return o;
 }
 

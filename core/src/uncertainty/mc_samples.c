@@ -189,6 +189,9 @@ static int run_block(void *arg)
         perturb(dy, b->dy, 0.0, &rng);
       perturb(st, b->st, b->sources & AD_UNC_STATIC ? b->sigma_s : 0.0, &rng);
     }
+    /* rts_nominal_levels 3: the linear pass on the nominal's fits and a
+     * pilot sample's gains (rts_levels.c, rts_gains.c). */
+    o.smooth.rts_gains = b->n_rts_slots ? b->rts_slots[i % b->n_rts_slots] : b->rts_gains;
     AdAnthroPerturb ap;
     o.anthro_perturb = NULL;
     if (b->sources & AD_UNC_ANTHROPOMETRY) {

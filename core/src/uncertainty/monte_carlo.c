@@ -78,6 +78,8 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   unsigned char *hull_frames = NULL;
   double *padd = NULL;
   AdRtsLevels rts_lv = {0, {0}, {0}, {0}, NULL, 0};
+  AdRtsGains *rts_gn = NULL, *rts_slot[AD_UNC_RTS_SLOTS];
+  int n_slots = 0;
   double *cut = malloc(sizeof(double) * (dynamic_trc->n_markers * 3 + 1));
   if (!cut || !r->lo || !r->hi || !r->sd || !peaks) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
@@ -174,9 +176,14 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   /* Not from video (ad_unc_run_2d): there the samples still search
    * (measured, the lift's worst component 86.4 → 85.1 %: README
    * "Uncertainty"). */
+  if (!ctx && (uopt->sources & AD_UNC_MARKERS) && uopt->rts_nominal_levels >= 3)
+    rts_gn = ad_rts_gains_new();
   if (!ctx && (uopt->sources & AD_UNC_MARKERS) &&
-      ad_unc_rts_levels(&rts_lv, static_trc, dynamic_trc, nf, aopt, uopt->rts_nominal_levels))
+      ad_unc_rts_levels(&rts_lv, static_trc, dynamic_trc, nf, aopt, uopt->rts_nominal_levels,
+                        rts_gn)) {
     proto.rts_levels = &rts_lv;
+    proto.rts_gains = ad_rts_gains_frames(rts_gn) ? rts_gn : NULL;
+  }
   /* The pronation step's base (pronation_base.c), for 3D marker input
    * (from video, ad_unc_run_2d, measured and left out: README "Uncertainty"). */
   padd = malloc(sizeof(double) * (2 * dynamic_trc->n_frames + 1));
@@ -191,6 +198,17 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   }
   proto.sigma = r->marker_noise_m;
   proto.sigma_s = r->static_noise_m;
+  /* rts_nominal_levels 3: the pilot samples' gains (rts_levels.c). */
+  if (proto.rts_gains) {
+    proto.sources = uopt->sources;
+    n_slots = ad_unc_rts_slots(rts_slot, &proto, uopt->n_threads);
+    proto.rts_slots = rts_slot;
+    proto.n_rts_slots = n_slots;
+    /* No pilot (a trial too long for the gains' memory): whole samples,
+     * as rts_nominal_levels 1. */
+    if (!n_slots)
+      proto.rts_gains = NULL;
+  }
 
   /* The band: all sources together (the only run whose workspace volumes
    * are used). */
@@ -332,6 +350,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   free(cut);
   ad_trc_free(base);
   free(rts_lv.qw);
+  for (int i = 0; i < n_slots; i++)
+    ad_rts_gains_free(rts_slot[i]);
+  ad_rts_gains_free(rts_gn);
   ad_trc_free(base2);
   free(hull_frames);
   free(padd);
@@ -345,6 +366,9 @@ fail:
   free(cut);
   ad_trc_free(base);
   free(rts_lv.qw);
+  for (int i = 0; i < n_slots; i++)
+    ad_rts_gains_free(rts_slot[i]);
+  ad_rts_gains_free(rts_gn);
   ad_trc_free(base2);
   free(hull_frames);
   free(padd);

@@ -61,6 +61,11 @@ typedef struct {
   struct AdRtsLevels *rts_levels; /* the nominal's RTS noise levels (have = 1, only read)
                                the samples take (AdUncOptions.rts_nominal_levels); NULL =
                                chosen per sample */
+  struct AdRtsGains *rts_gains; /* with them (rts_nominal_levels 3): the nominal's filter
+                               gains, the samples' linear pass (rts_gains.c); NULL = none */
+  struct AdRtsGains *const *rts_slots; /* n_rts_slots pilot samples' gains (rts_levels.c):
+                               sample i takes slot i % n_rts_slots; NULL = rts_gains */
+  int n_rts_slots;
   const double *pron_add;  /* n_frames: the pronation base's offset, added to every
                               sample's refit (pronation_base.c); NULL = none */
   const double *pron_add2; /* the same for the bias estimate's second level (base2) */
@@ -85,11 +90,22 @@ typedef struct {
  * the kinematics' order (dynamic marker k, coordinate c at 3k + c); 0 when
  * a marker is missing or has no valid cut-off. */
 /* The RTS noise levels of the nominal analysis (rts_levels.c) into lv for
- * rts_nominal_levels 1 or 2 (2: lv->qw allocated here, free it); 0 when
+ * rts_nominal_levels 1, 2 or 3 (2: lv->qw allocated here, free it; 3: as 1, and the
+ * filter's gains and fits recorded into gains, which may be NULL); 0 when
  * they are not to be used (option off, another path or smoothing, the
  * analysis failed or out of memory). */
 int ad_unc_rts_levels(struct AdRtsLevels *lv, const AdTrc *static_trc, const AdTrc *dynamic_trc,
-                      size_t n_frames, const AdAnalysisOptions *aopt, int mode);
+                      size_t n_frames, const AdAnalysisOptions *aopt, int mode,
+                      struct AdRtsGains *gains);
+
+/* Pilot samples for the linearised RTS (rts_nominal_levels 3; rts_levels.c):
+ * up to AD_UNC_RTS_SLOTS full samples of proto (its rts_levels and
+ * rts_gains set), each choosing its own per-frame noise, whose filter
+ * gains go into slots (new, sharing proto's fits; free them with
+ * ad_rts_gains_free). Returns how many were recorded (0: none). */
+#define AD_UNC_RTS_SLOTS 8
+int ad_unc_rts_slots(struct AdRtsGains *slots[AD_UNC_RTS_SLOTS], const AdUncBlock *proto,
+                     int n_threads);
 
 int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
                           const AdProtocol *p);

@@ -61,7 +61,7 @@ AdStatus ad_unc_check_options(const AdUncOptions *u, int two_d, AdError *err)
   if (u->n_threads < 1 || u->n_threads > 64 || !(u->level > 0.5 && u->level < 0.9999) ||
       u->sensitivity_samples < 0 || !(u->marker_noise_m >= 0.0 && u->marker_noise_m < 0.1) ||
       !(u->static_noise_m >= 0.0 && u->static_noise_m < 0.1) || u->rts_nominal_levels < 0 ||
-      u->rts_nominal_levels > 2)
+      u->rts_nominal_levels > 3)
     return ad_error_set(err, AD_ERR_BAD_INPUT, "uncertainty: bad options");
   if ((u->sources & AD_UNC_CALIBRATION) && !two_d)
     return ad_error_set(err, AD_ERR_BAD_INPUT,

@@ -102,7 +102,10 @@ AdUncOptions ad_unc_default_options(void)
   o.n_threads = 2;
   o.level = 0.95;
   o.method = AD_UNC_METHOD_MC;
-  o.rts_nominal_levels = 1; /* issue 16: coverage as before, fewer instructions (README) */
+  /* issue 16: coverage as before, fewer instructions (README); 3, the linearised samples
+   * (rts_gains.c), halves them but loses up to 0.7 points of coverage (the sideways reach's
+   * T10z1 at 1 mm 90.1 → 89.6 %, README "Uncertainty"), so it is not the default */
+  o.rts_nominal_levels = 1;
   return o;
 }
 

@@ -90,11 +90,11 @@ static inline AdKinPath unc_path(void)
 }
 
 /* AdUncOptions.rts_nominal_levels for the tests and benches: the
- * default's, or ARMDYN_UNC_RTS_LEVELS=0|1|2 to measure another one. */
+ * default's, or ARMDYN_UNC_RTS_LEVELS=0|1|2|3 to measure another one. */
 static inline int unc_rts_levels(int dflt)
 {
   const char *v = getenv("ARMDYN_UNC_RTS_LEVELS");
-  return v && v[0] >= '0' && v[0] <= '2' && !v[1] ? v[0] - '0' : dflt;
+  return v && v[0] >= '0' && v[0] <= '3' && !v[1] ? v[0] - '0' : dflt;
 }
 
 /* The analysis options of the virtual-lab subject (65 kg, 1.74 m, the
