@@ -610,12 +610,12 @@ static int ink_columns(const Image *im, const AdPlotLayout *l, int y0, int y1, A
   return n;
 }
 
-/* An off-scale norm's marker reads the norm as a table of norms states
- * it, a magnitude (the arrow gives the direction): "25.4 ▼" for a norm
- * put below zero by a negative peak, where it read "−25.4 ▼" beside a
- * table that says 25.4 N·m (look6's tour). The marker of a norm at −25 is
- * as wide as that of the norm at +25 (no minus sign); a plain range keeps
- * its sign (wider below). */
+/* An off-scale marker reads the middle of its range with the axis's sign,
+ * a norm's as a plain range's: "−25.4 ▼" for a norm put below zero by a
+ * negative peak. It read "25.4 ▼" (the magnitude, as the peak table
+ * gives it), which looked like a positive norm under the axis (look15's
+ * tour). The marker of a range at −25.4 is wider than that of the range
+ * at +25.4: it holds the minus sign. */
 static void test_norm_marker_sign(void)
 {
   enum { N = 200 };
@@ -646,13 +646,8 @@ static void test_norm_marker_sign(void)
     printf("# off-scale marker %s: %d px wide below, %d above\n", norm ? "norm" : "range",
            width[0], width[1]);
     AD_CHECK_MSG(width[1] > 10, "no marker above (%d px)", width[1]);
-    if (norm)
-      AD_CHECK_MSG(abs(width[0] - width[1]) <= 1,
-                   "the norm's marker below is %d px wide, above %d: a sign printed", width[0],
-                   width[1]);
-    else
-      AD_CHECK_MSG(width[0] >= width[1] + 3, "a plain range's marker lost its sign (%d, %d)",
-                   width[0], width[1]);
+    AD_CHECK_MSG(width[0] >= width[1] + 3, "the %s's marker below has no sign (%d px, %d above)",
+                 norm ? "norm" : "range", width[0], width[1]);
   }
 }
 

@@ -2,7 +2,7 @@
  * 2026-12-17): a band only where the trial's peak is at least core's
  * counting floor (controls.h's min_demand_Nm, 0.05 N·m), placed by its
  * sign; each band a norm (AdPlotRange.norm: a bar in its own lane, its
- * off-scale marker unsigned, test-render.c checks the drawing). Before, the
+ * off-scale marker signed as the axis, test-render.c checks the drawing). Before, the
  * sign of a noise-level peak (wrist radial deviation "0.0 N·m" in the
  * demo) put a whole band at −4.8 N·m. A matrix of peaks of pronation (a
  * norm with an SD both ways) and shoulder abduction (a mean alone): under

@@ -96,8 +96,9 @@ static bool data_limits(const AdPlot *p, double *t0, double *t1, double *y0, dou
 }
 
 /* A range beyond the axis: an arrow at the top or bottom edge, in its
- * colour, pointing to where it lies, with its middle value (the legend
- * names it; a norm's magnitude: the arrow gives its direction). */
+ * colour, pointing to where it lies, with its middle value, signed as the
+ * axis is (the legend names it): "−25.4 ▼" for a norm plotted at −25.4
+ * N·m, where the magnitude alone read as a positive value (look15). */
 static void draw_far_ranges(AdText *t, const AdPlot *p, const AdPlotLayout *l, uint64_t far)
 {
   cairo_t *cr = t->cr;
@@ -117,7 +118,7 @@ static void draw_far_ranges(AdText *t, const AdPlot *p, const AdPlotLayout *l, u
     cairo_close_path(cr);
     cairo_fill(cr);
     char buf[64];
-    ad_format_tick(buf, sizeof buf, rg->norm ? fabs(mid) : mid, 0.1);
+    ad_format_tick(buf, sizeof buf, mid, 0.1);
     ad_text_draw(t, buf, 0.85, false, x - 0.7 * fs, 0.5 * (tip + base), 1, 0.5, 0);
     x -= 5 * fs; /* the next one beside it */
   }

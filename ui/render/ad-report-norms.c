@@ -128,6 +128,12 @@ gboolean ad_report_norm_band(const AdReportNorm *n, double peak, double *lo, dou
   return TRUE;
 }
 
+gchar *ad_report_norm_legend(const char *label)
+{
+  /* Translators: the legend of a normative band on a plot: the moment */
+  return g_strdup_printf(_("norm: %s"), label);
+}
+
 /* ---- car controls --------------------------------------------------- */
 
 static gboolean parse_model(const char *parameters, AdModel *m, gboolean *left, AdVec3 *lab)

@@ -49,6 +49,11 @@ const char *ad_report_floor_text(void);
 gboolean ad_report_norm_band(const AdReportNorm *n, double peak, double *lo, double *hi,
                              gboolean *has_sd);
 
+/* The legend of a moment's normative band on a plot, `label` the moment
+ * ("norm: Shoulder abduction"): one wording whether the source gives an SD
+ * or a mean alone (the peak table says which). Newly allocated. */
+gchar *ad_report_norm_legend(const char *label);
+
 #define AD_REPORT_N_MOMENTS 7
 
 typedef struct {

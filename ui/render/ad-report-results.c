@@ -151,16 +151,11 @@ static gboolean add_norm_band(SeriesFigure *sf, int i, const AdReportModel *m,
   ad_report_norm_for_peak(&norm, name, peak,  m->patient->sex,
                           ad_report_age_years(m->patient->birth_date, m->session->date));
   AdPlot *p = &sf->plot[i];
-  gboolean has_sd;
   AdPlotRange *r = &sf->range[i][p->n_ranges];
-  if (p->n_ranges >= 8 || !ad_report_norm_band(&norm, peak, &r->y_lo, &r->y_hi, &has_sd))
+  if (p->n_ranges >= 8 || !ad_report_norm_band(&norm, peak, &r->y_lo, &r->y_hi, NULL))
     return FALSE;
   r->norm = true;
-  r->label = keep(sf, has_sd
-                          /* Translators: the legend of a normative band on a plot: the moment */
-                          ? g_strdup_printf(_("norm: %s"), label)
-                          /* Translators: the legend of a norm's mean (no SD) on a plot */
-                          : g_strdup_printf(_("norm (mean): %s"), label));
+  r->label = keep(sf, ad_report_norm_legend(label));
   r->color = sf->series[i][p->n_series - 1].color;
   p->ranges = sf->range[i];
   p->n_ranges++;

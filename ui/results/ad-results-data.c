@@ -288,15 +288,9 @@ void ad_results_add_norm_bands(AdPlotView *v, const AdAnalysisRecord *r, AdSex s
     g_autofree char *name = g_strdup_printf("peak %s", q[i].series);
     AdReportNorm norm;
     ad_report_norm_for_peak(&norm, name, peak, sex, age_years);
-    gboolean has_sd;
-    if (!ad_report_norm_band(&norm, peak, &lo, &hi, &has_sd))
+    if (!ad_report_norm_band(&norm, peak, &lo, &hi, NULL))
       continue;
-    g_autofree char *label =
-        has_sd
-            /* Translators: the legend of a normative band on a plot: the moment */
-            ? g_strdup_printf(_("norm: %s"), ad_arm_label(&q[i]))
-            /* Translators: the legend of a norm's mean (no SD) on a plot */
-            : g_strdup_printf(_("norm (mean): %s"), ad_arm_label(&q[i]));
+    g_autofree char *label = ad_report_norm_legend(ad_arm_label(&q[i]));
     ad_plot_view_add_series_range(v, series, label, lo, hi);
   }
 }
