@@ -1098,9 +1098,17 @@ static void test_window(void)
                                "Rossi;Mario;1950-01-01\n", -1, NULL));
   {
     g_autoptr(GFile) ffile = g_file_new_for_path(foreign);
+    /* The welcome page's buttons are insensitive while a file is opened
+     * (or the demo made) under the worker bar, and come back after. */
+    GtkWidget *demo_button =
+        ui_test_find_typed(GTK_WIDGET(win), GTK_TYPE_BUTTON, "Open the Demo Database");
+    AD_CHECK(demo_button && gtk_widget_is_sensitive(demo_button));
     ad_window_open_file(win, ffile);
+    AD_CHECK_MSG(demo_button && !gtk_widget_is_sensitive(demo_button),
+                 "the welcome page's buttons are offered while the file is opened");
     ui_test_spin_for(0.1);
     ui_test_spin_until(worker_idle, win, 10.0);
+    AD_CHECK(demo_button && gtk_widget_is_sensitive(demo_button));
     AD_CHECK(g_strcmp0(ad_window_get_level(win), "welcome") == 0);
     AD_CHECK(ad_window_get_db(win) == NULL);
     int n_dialogs = 0;

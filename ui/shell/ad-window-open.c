@@ -131,6 +131,7 @@ static void open_done(GObject *source, GAsyncResult *result, gpointer user_data)
   AdWindow *self = user_data;
   g_autoptr(GError) error = NULL;
   AdDb *db = ad_worker_bar_finish(AD_WORKER_BAR(source), result, &error);
+  gtk_widget_set_sensitive(self->welcome_buttons, TRUE);
   if (!db) {
     if (!g_error_matches(error, G_IO_ERROR, G_IO_ERROR_CANCELLED))
       ad_show_error(GTK_WINDOW(self), _("Cannot Open the Database"), error);
@@ -162,7 +163,11 @@ void ad_window_open_path(AdWindow *self, const char *path, gboolean create, gboo
     open_request_free(r);
     g_object_unref(self);
     ad_window_notify(self, _("Wait for the work under way to finish, or cancel it."));
+    return;
   }
+  /* The welcome page stays under the bar while the demo is made (seconds):
+   * its buttons would only answer "wait" (look15's tour). */
+  gtk_widget_set_sensitive(self->welcome_buttons, FALSE);
 }
 
 void ad_window_open_file(AdWindow *self, GFile *file)

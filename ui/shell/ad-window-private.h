@@ -30,6 +30,7 @@ struct _AdWindow {
   GtkLabel *notification_label;
   GtkLabel *welcome_title;
   GtkLabel *welcome_text;
+  GtkWidget *welcome_buttons; /* insensitive while a store is being opened or made */
   GMenu *recent_section;
 
   GSettings *settings; /* the application's, referenced */

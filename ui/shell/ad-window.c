@@ -373,6 +373,7 @@ static void ad_window_class_init(AdWindowClass *klass)
   BIND(notification_label);
   BIND(welcome_title);
   BIND(welcome_text);
+  BIND(welcome_buttons);
   BIND(recent_section);
 #undef BIND
   gtk_widget_class_bind_template_callback(wc, on_patient_activated);
