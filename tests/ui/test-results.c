@@ -213,6 +213,30 @@ static void check_peak_columns_fit(GtkWidget *peaks)
                gtk_widget_get_allocated_width(GTK_WIDGET(tv)));
 }
 
+/* Column c of a table is read whole on every row: the cell's natural
+ * width within the column's (the car controls' "Limiting joint" was cut
+ * to "shoulder abduc…" at 1366 px, look15). */
+static void check_column_whole(GtkTreeView *tv, int c)
+{
+  GtkTreeViewColumn *col = gtk_tree_view_get_column(tv, c);
+  GtkTreeModel *m = gtk_tree_view_get_model(tv);
+  GList *cells = gtk_cell_layout_get_cells(GTK_CELL_LAYOUT(col));
+  GtkCellRenderer *r = cells ? cells->data : NULL;
+  g_list_free(cells);
+  AD_CHECK(r != NULL);
+  GtkTreeIter it;
+  int row = 0, worst = 0;
+  for (gboolean ok = r && gtk_tree_model_get_iter_first(m, &it); ok;
+       ok = gtk_tree_model_iter_next(m, &it), row++) {
+    gtk_tree_view_column_cell_set_cell_data(col, m, &it, FALSE, FALSE);
+    int min = 0, nat = 0;
+    gtk_cell_renderer_get_preferred_width(r, GTK_WIDGET(tv), &min, &nat);
+    worst = MAX(worst, nat - gtk_tree_view_column_get_width(col));
+  }
+  AD_CHECK_MSG(worst <= 0, "'%s' is cut: a cell needs %d px more than the column's %d px",
+               gtk_tree_view_column_get_title(col), worst, gtk_tree_view_column_get_width(col));
+}
+
 /* The peak table (and the car controls' one) is as tall as its rows and
  * leaves the wheel to the page (it showed 7½ of 8 rows and scrolled
  * itself under the pointer). */
@@ -808,7 +832,8 @@ static void test_results_from_cli(void)
   if (!db)
     return;
   GtkWidget *screen = ad_results_screen_new();
-  GtkWidget *win = ui_test_window_with(screen, 1180, 960);
+  /* The room beside the session sidebar on a 1366 px laptop screen. */
+  GtkWidget *win = ui_test_window_with(screen, 1030, 960);
   AD_CHECK(ad_step_screen_load(AD_STEP_SCREEN(screen), db, s, &error));
   ui_test_spin_for(0.3);
   AD_CHECK(ad_results_screen_get_trial_id(AD_RESULTS_SCREEN(screen)) == reach);
@@ -820,6 +845,8 @@ static void test_results_from_cli(void)
     AD_CHECK_MSG(rows >= 3, "%d car controls", rows);
     AD_CHECK(gtk_widget_get_mapped(ctl_tv));
     check_peak_rows_fit(gtk_widget_get_parent(ctl_tv)); /* the controls' table too */
+    for (int c = 1; c < (int)gtk_tree_view_get_n_columns(GTK_TREE_VIEW(ctl_tv)); c++)
+      check_column_whole(GTK_TREE_VIEW(ctl_tv), c);
   }
   /* Some moments have a published norm (REFERENCE §6: wrist, forearm). */
   GtkWidget *peaks = table_named(screen, _("Peak values"));

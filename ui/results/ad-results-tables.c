@@ -20,9 +20,11 @@ enum { EXC_FROM, EXC_TO, EXC_FRAMES, EXC_SEGMENT, EXC_CAUSE, EXC_N };
 /* numeric: bit c set when column c holds a number (right-aligned).
  * min_height 0: as tall as all its rows, never scrolled on its own, so
  * the mouse wheel over it scrolls the page (the peak table showed 7½ of
- * its 8 rows and kept the wheel). */
+ * its 8 rows and kept the wheel). wrap_first > 0: the first column's text
+ * wraps at that width (px) and the last is shown whole; else the last is
+ * cut, whole in the tooltip. */
 static GtkWidget *table(GtkListStore *store, const char *name, const char *const *titles, int n,
-                        unsigned numeric, int min_height)
+                        unsigned numeric, int min_height, int wrap_first)
 {
   GtkWidget *view = gtk_tree_view_new_with_model(GTK_TREE_MODEL(store));
   for (int c = 0; c < n; c++) {
@@ -32,11 +34,13 @@ static GtkWidget *table(GtkListStore *store, const char *name, const char *const
     GtkTreeViewColumn *col =
         gtk_tree_view_column_new_with_attributes(_(titles[c]), r, "text", c, NULL);
     gtk_tree_view_column_set_expand(col, !(numeric & (1u << c))); /* text takes the room */
-    if (c == n - 1) /* long sources: cut, whole in the tooltip */
+    if (c == 0 && wrap_first > 0)
+      g_object_set(r, "wrap-mode", PANGO_WRAP_WORD_CHAR, "wrap-width", wrap_first, NULL);
+    else if (c == n - 1 && wrap_first <= 0) /* long sources: cut, whole in the tooltip */
       g_object_set(r, "ellipsize", PANGO_ELLIPSIZE_END, NULL);
     gtk_tree_view_append_column(GTK_TREE_VIEW(view), col);
   }
-  gtk_tree_view_set_tooltip_column(GTK_TREE_VIEW(view), n - 1);
+  gtk_tree_view_set_tooltip_column(GTK_TREE_VIEW(view), wrap_first > 0 ? -1 : n - 1);
   atk_object_set_name(gtk_widget_get_accessible(view), name);
   GtkWidget *scroll = gtk_scrolled_window_new(NULL, NULL);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(scroll), GTK_SHADOW_IN);
@@ -104,8 +108,8 @@ void ad_results_tables_init(AdResultsTables *t)
                                                   /* xgettext:no-c-format */
                                                   N_("% of norm"), N_("Norm (mean ± SD)"),
                                                   N_("Source of the norm")};
-  t->peak_widget = titled(_("Peak values"),
-                          table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0x1E, 0), FALSE);
+  t->peak_widget = titled(
+      _("Peak values"), table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0x1E, 0, 0), FALSE);
   g_object_unref(t->peaks);
 
   static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
@@ -122,8 +126,10 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_style_context_add_class(gtk_widget_get_style_context(none), "dim-label");
   gtk_stack_add_named(t->control_stack, none, "none");
   GtkWidget *with_chart = gtk_box_new(GTK_ORIENTATION_VERTICAL, 6);
+  /* The controls' long names wrap, the limiting joint is read whole: at
+   * 1366 px the names took the row and cut "shoulder abduc…" (look15). */
   gtk_container_add(GTK_CONTAINER(with_chart),
-                    table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 0));
+                    table(t->controls, _("Car controls"), ctl_titles, CTL_N, 0xC, 0, 360));
   /* The other hand's controls: not in the table nor on the workspace view
    * (this arm's reach says nothing of them), said once under the table. */
   GtkWidget *other = gtk_label_new(NULL);
@@ -144,9 +150,9 @@ void ad_results_tables_init(AdResultsTables *t)
 
   static const char *const cmp_titles[CMP_N] = {N_("Session"), N_("Trial"), N_("Peak"),
                                                 N_("At")};
-  t->compare_widget = titled(_("Peak of each trial"),
-                             table(t->compare, _("Peak of each trial"), cmp_titles, CMP_N, 0xC, 120),
-                             FALSE);
+  t->compare_widget =
+      titled(_("Peak of each trial"),
+             table(t->compare, _("Peak of each trial"), cmp_titles, CMP_N, 0xC, 120, 0), FALSE);
   g_object_unref(t->compare);
 
   t->exclusions = gtk_list_store_new(EXC_N, G_TYPE_STRING, G_TYPE_STRING, G_TYPE_STRING,
@@ -163,7 +169,7 @@ void ad_results_tables_init(AdResultsTables *t)
   gtk_stack_add_named(t->exclusion_stack, all, "none");
   gtk_stack_add_named(t->exclusion_stack,
                       /* As tall as its rows: 80 px showed 3 of 6 and kept the wheel. */
-                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 0),
+                      table(t->exclusions, _("Frames not analysed"), exc_titles, EXC_N, 0x7, 0, 0),
                       "table");
   g_object_unref(t->exclusions);
   t->exclusion_widget = titled(_("Frames not analysed"), GTK_WIDGET(t->exclusion_stack), FALSE);
