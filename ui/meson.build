@@ -18,6 +18,7 @@ ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
   'calibration/ad-calibration-card-build.c', # … its data in and out, widgets, type
   'calibration/ad-calibration-card-video.c', # … its cube video
+  'calibration/ad-calibration-card-zoom.c', # … its zoom hint below 1:1
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, drafts
   'calibration/ad-calibration-solve.c', # … solving, the verdict, saving
   'calibration/ad-cube-sketch.c',        # the cube drawing with the next point
@@ -40,6 +41,7 @@ ui_sources = files(
   'shell/ad-analyse-job.c',   # the Analyse action's worker
   'shell/ad-application.c',
   'shell/ad-cursor-link.c',   # the Results cursor <-> the digitiser's frame
+  'shell/ad-dialog-fit.c',    # file choosers kept within the screen
   'shell/ad-format.c',
   'shell/ad-message.c',
   'shell/ad-same-file.c',

@@ -277,6 +277,34 @@ test('trials-it', test_trials, args: ['--italian'],
   is_parallel: false,
   timeout: 180)
 
+# File choosers within a 1366 × 768 screen with no window manager (look16):
+# on an Xvfb screen of its own that size.
+xvfb_run = find_program('xvfb-run', required: false)
+if xvfb_run.found()
+  test('dialog-fit', xvfb_run,
+    args: ['-a', '-s', '-screen 0 1366x768x24 -noreset',
+           executable('test-dialog-fit', 'test-dialog-fit.c', 'ui-test-util.c',
+             include_directories: [config_inc, test_inc],
+             dependencies: [ui_dep],
+             install: false)],
+    env: ui_test_env,
+    suite: 'ui',
+    timeout: 30)
+endif
+
+# The session form's date as the window shows dates, in English and Italian (look16).
+test_session_date = executable('test-session-date', 'test-session-date.c', 'ui-test-util.c',
+  include_directories: [config_inc, test_inc],
+  dependencies: [ui_dep],
+  install: false)
+foreach lang : ['en', 'it']
+  test('session-date-' + lang, test_session_date,
+    args: lang == 'it' ? ['--italian'] : [],
+    env: ui_test_env,
+    suite: 'ui',
+    timeout: 30)
+endforeach
+
 # The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
 # In Italian too, in the normal build (under the sanitizers the Italian run
 # repeats the English one's code with other words: 43 s of CI).

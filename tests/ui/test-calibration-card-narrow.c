@@ -6,13 +6,21 @@
  *
  * The truth is pango's own: no label the card shows is ellipsized, and
  * the refusal is shown whole, at three widths (460, 480, 520 px).
+ *
+ * Then the card's own 640 × 480 cube frame, shown smaller than 1:1 in a
+ * card that narrow: a line gives the view's zoom and asks to zoom in (one
+ * screen pixel was 2.3 image pixels, and nothing said so: look15's clicks
+ * landed 3–6 px off). Zoomed to 1:1 the line goes; a 64 × 48 frame, shown
+ * larger than 1:1, never has it.
  */
 #include "config.h"
 #include "ad-calibration-card.h"
+#include "ad-video-view.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
 #include <gdk-pixbuf/gdk-pixbuf.h>
 #include <gtk/gtk.h>
+#include <math.h>
 #include <string.h>
 
 /* A mapped label whose text pango ellipsized (for ui_test_find). */
@@ -29,7 +37,55 @@ static gboolean shown_label_has(GtkWidget *w, gconstpointer text)
          strstr(gtk_label_get_text(GTK_LABEL(w)), text) != NULL;
 }
 
-static void test_narrow(const char *cam1, int width)
+static gboolean is_video_view(GtkWidget *w, gconstpointer unused)
+{
+  (void)unused;
+  return AD_IS_VIDEO_VIEW(w);
+}
+
+typedef struct {
+  GtkWidget *card;
+  AdVideoView *view;
+} Shown;
+
+static gboolean frame_shown(gpointer data)
+{
+  const Shown *s = data;
+  return ad_video_view_get_frame_surface(s->view) != NULL;
+}
+
+/* The card's zoom hint for its own cube frame `path`, of `frame_w` px. */
+static void check_zoom_hint(GtkWidget *card, const char *path, int width, int frame_w)
+{
+  AD_CHECK(ad_calibration_card_choose_video(AD_CALIBRATION_CARD(card), path));
+  Shown s = {card, AD_VIDEO_VIEW(ui_test_find(card, is_video_view, NULL))};
+  AD_CHECK(s.view != NULL);
+  if (!s.view)
+    return;
+  ui_test_spin_until(frame_shown, &s, 10.0);
+  ui_test_spin_for(0.1);
+  double scale = ad_video_view_get_scale(s.view);
+  GtkWidget *hint = ui_test_find(card, shown_label_has, "zoom in");
+  printf("# %d px card, %d px frame: shown at %.2f×, hint %s\n", width, frame_w, scale,
+         hint ? "shown" : "not shown");
+  if (scale >= 1) {
+    AD_CHECK_MSG(hint == NULL, "%d px frame at %.2f×: '%s'", frame_w, scale,
+                 hint ? gtk_label_get_text(GTK_LABEL(hint)) : "");
+    return;
+  }
+  g_autofree char *pct = g_strdup_printf("%d %%", (int)lround(100 * scale));
+  AD_CHECK_MSG(hint && strstr(gtk_label_get_text(GTK_LABEL(hint)), pct),
+               "%d px card, frame at %.2f×: no line says '%s' and to zoom in", width, scale, pct);
+  GtkWidget *cut = ui_test_find(card, is_cut_label, NULL);
+  AD_CHECK_MSG(cut == NULL, "%d px, zoom hint: '%s' is cut", width,
+               cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
+  ad_video_view_zoom_at(s.view, 1.0 / scale, 320, 240);
+  ui_test_spin_for(0.1);
+  AD_CHECK_MSG(ui_test_find(card, shown_label_has, "zoom in") == NULL,
+               "%d px card: the zoom hint stays at %.2f×", width, ad_video_view_get_scale(s.view));
+}
+
+static void test_narrow(const char *cam1, const char *cam2, const char *small2, int width)
 {
   GtkWidget *card = ad_calibration_card_new(1); /* camera 2 */
   GtkWidget *win = ui_test_window_with(card, width, 700);
@@ -50,6 +106,8 @@ static void test_narrow(const char *cam1, int width)
   cut = ui_test_find(card, is_cut_label, NULL);
   AD_CHECK_MSG(cut == NULL, "%d px, refused: '%s' is cut", width,
                cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
+  check_zoom_hint(card, small2, width, 64);
+  check_zoom_hint(card, cam2, width, 640);
   gtk_widget_destroy(win);
 }
 
@@ -64,10 +122,17 @@ int main(int argc, char **argv)
   gdk_pixbuf_fill(pb, 0x808080ff);
   g_autofree char *cam1 = g_build_filename(tmp, "cube-cam1.png", NULL);
   AD_CHECK(gdk_pixbuf_save(pb, cam1, "png", NULL, NULL));
+  g_autofree char *small2 = g_build_filename(tmp, "small-cam2.png", NULL);
+  AD_CHECK(gdk_pixbuf_save(pb, small2, "png", NULL, NULL));
+  g_object_unref(pb);
+  pb = gdk_pixbuf_new(GDK_COLORSPACE_RGB, FALSE, 8, 640, 480);
+  gdk_pixbuf_fill(pb, 0x606060ff);
+  g_autofree char *cam2 = g_build_filename(tmp, "cube-cam2.png", NULL);
+  AD_CHECK(gdk_pixbuf_save(pb, cam2, "png", NULL, NULL));
   g_object_unref(pb);
   static const int widths[] = {460, 480, 520};
   for (gsize k = 0; k < G_N_ELEMENTS(widths); k++)
-    test_narrow(cam1, widths[k]);
+    test_narrow(cam1, cam2, small2, widths[k]);
   ui_test_remove_tree(tmp);
   return ad_test_finish();
 }

@@ -61,6 +61,30 @@ static int min_height_for(GtkWidget *wd, int w)
   return min;
 }
 
+static gboolean is_combo(GtkWidget *w, gconstpointer unused)
+{
+  (void)unused;
+  return GTK_IS_COMBO_BOX(w) && gtk_widget_get_mapped(w);
+}
+
+/* The trial menu of `dig` at the window's size now: its trial's name read
+ * whole (a combo box shows its natural width when it has it; at 1366 px
+ * it read "Dynamic trial 1: lift forward to hori…", look15). */
+static void check_trial_menu(GtkWidget *dig, const char *what)
+{
+  GtkWidget *combo = ui_test_find(dig, is_combo, NULL);
+  AD_CHECK_MSG(combo != NULL, "%s: no trial menu", what);
+  if (!combo)
+    return;
+  int min = 0, nat = 0;
+  gtk_widget_get_preferred_width(combo, &min, &nat);
+  int got = gtk_widget_get_allocated_width(combo);
+  printf("%s (%s): the trial menu is %d px wide, its name needs %d px\n", what,
+         italian ? "it" : "en", got, nat);
+  AD_CHECK_MSG(got >= nat, "%s (%s): the trial menu is %d px wide, its trial's name needs %d px",
+               what, italian ? "it" : "en", got, nat);
+}
+
 static gboolean is_stack(GtkWidget *w, gconstpointer unused)
 {
   (void)unused;
@@ -132,6 +156,11 @@ static void test_fits(void)
            italian ? "it" : "en", w, side, SCREEN_W);
     AD_CHECK_MSG(w <= SCREEN_W, "%s digitiser (%s): the session page needs %d px, more than the %d px screen",
                  what, italian ? "it" : "en", w, SCREEN_W);
+    /* The page as wide as the laptop's screen: the trial's name whole. */
+    gtk_window_resize(GTK_WINDOW(win), SCREEN_W, SCREEN_H - 50);
+    ui_test_spin_for(0.3);
+    check_trial_menu(GTK_WIDGET(dig), what);
+    gtk_window_resize(GTK_WINDOW(win), 1200, 800);
   }
   /* Every step: the session page's minimum height at the screen's width
    * within the screen less the window's header bar. (The step stack was

@@ -256,7 +256,14 @@ static void build(AdCalibrationCard *self)
   g_signal_connect(self->view, "image-dragged", G_CALLBACK(ad_calibration_card_on_dragged), self);
   g_signal_connect(self->view, "image-released", G_CALLBACK(ad_calibration_card_on_released), self);
   g_signal_connect(self->view, "key-press-event", G_CALLBACK(ad_calibration_card_on_key), self);
-  gtk_container_add(GTK_CONTAINER(frame), GTK_WIDGET(self->view));
+  /* The zoom hint over the frame's top left corner: a line of the card
+   * would make the Calibration step taller than a 768 px screen holds. */
+  GtkWidget *overlay = gtk_overlay_new();
+  gtk_container_add(GTK_CONTAINER(overlay), GTK_WIDGET(self->view));
+  GtkWidget *zoom = GTK_WIDGET(ad_calibration_card_zoom_hint_new(self));
+  gtk_overlay_add_overlay(GTK_OVERLAY(overlay), zoom);
+  gtk_overlay_set_overlay_pass_through(GTK_OVERLAY(overlay), zoom, TRUE);
+  gtk_container_add(GTK_CONTAINER(frame), overlay);
   gtk_box_pack_start(box, frame, TRUE, TRUE, 0);
   static const GtkTargetEntry uri = {(char *)"text/uri-list", 0, 0};
   gtk_drag_dest_set(GTK_WIDGET(self), GTK_DEST_DEFAULT_ALL, &uri, 1, GDK_ACTION_COPY);
@@ -353,6 +360,7 @@ static void ad_calibration_card_dispose(GObject *object)
   if (self->opening)
     g_cancellable_cancel(self->opening);
   g_clear_object(&self->opening);
+  g_clear_handle_id(&self->zoom_idle, g_source_remove);
   G_OBJECT_CLASS(ad_calibration_card_parent_class)->dispose(object);
 }
 

@@ -53,6 +53,8 @@ struct _AdCalibrationCard {
   /* widgets */
   GtkLabel *file_label, *progress_label, *next_label, *summary_label;
   GtkLabel *file_error; /* under the title row, wrapped: why a video was refused */
+  GtkLabel *zoom_label; /* "Shown at 43 %: zoom in…" below 1:1 (ad-calibration-card-zoom.c) */
+  guint zoom_idle;
   AdVideoView *view;
   GtkAdjustment *frame_adj;
   GtkWidget *frame_row, *undo_button, *exclude_button, *remove_button;
@@ -66,6 +68,11 @@ enum { SIG_CHANGED, N_SIGNALS };
 extern guint ad_calibration_card_signals[N_SIGNALS];
 
 enum { COL_POINT, COL_ID, COL_U, COL_V, COL_RESIDUAL, COL_STATE, N_COLS };
+
+/* ad-calibration-card-zoom.c: the zoom hint's label (hidden, no show-all;
+ * an overlay of the view), brought up to date after each drawing of
+ * self->view (made first). */
+GtkLabel *ad_calibration_card_zoom_hint_new(AdCalibrationCard *self);
 
 /* ad-calibration-card.c */
 void ad_calibration_card_refresh(AdCalibrationCard *self);

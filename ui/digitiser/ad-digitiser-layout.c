@@ -116,14 +116,6 @@ static GtkWidget *make_header(AdDigitiserScreen *self)
   g_list_free(cells);
   gtk_box_pack_start(GTK_BOX(bar), lbl, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(bar), GTK_WIDGET(self->trial_combo), FALSE, FALSE, 0);
-  GtkWidget *saved_icon = gtk_image_new_from_icon_name("emblem-ok-symbolic", GTK_ICON_SIZE_BUTTON);
-  gtk_style_context_add_class(gtk_widget_get_style_context(saved_icon), "dim-label");
-  self->saved_label = GTK_LABEL(gtk_label_new(""));
-  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->saved_label)),
-                              "dim-label");
-  gtk_widget_set_margin_start(saved_icon, 12);
-  gtk_box_pack_start(GTK_BOX(bar), saved_icon, FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(bar), GTK_WIDGET(self->saved_label), FALSE, FALSE, 0);
 
   GtkWidget *edit = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 0);
   gtk_style_context_add_class(gtk_widget_get_style_context(edit), "linked");
@@ -234,6 +226,18 @@ static GtkWidget *make_sidebar(AdDigitiserScreen *self)
     gtk_container_add(GTK_CONTAINER(legend), item);
   }
   gtk_box_pack_start(GTK_BOX(box), legend, FALSE, FALSE, 0);
+  /* The points saved, under the legend: in the bar over the views they
+   * took the room of the trial's name, cut at 1366 px to "Dynamic trial
+   * 1: lift forward to hori…" (look15; tests/ui/test-digitiser-width.c). */
+  GtkWidget *saved = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+  GtkWidget *saved_icon = gtk_image_new_from_icon_name("emblem-ok-symbolic", GTK_ICON_SIZE_BUTTON);
+  gtk_style_context_add_class(gtk_widget_get_style_context(saved_icon), "dim-label");
+  self->saved_label = GTK_LABEL(gtk_label_new(""));
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->saved_label)),
+                              "dim-label");
+  gtk_box_pack_start(GTK_BOX(saved), saved_icon, FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(saved), GTK_WIDGET(self->saved_label), FALSE, FALSE, 0);
+  gtk_box_pack_start(GTK_BOX(box), saved, FALSE, FALSE, 0);
   return box;
 }
 

@@ -9,6 +9,7 @@
 
 #include "ad-application.h"
 
+#include "ad-dialog-fit.h"
 #include "ad-preferences.h"
 #include "ad-settings.h"
 #include "ad-window.h"
@@ -136,6 +137,7 @@ static void ad_application_startup(GApplication *app)
                                           accels[i].accels);
   gtk_window_set_default_icon_name(APP_ID);
   ad_application_load_style();
+  ad_dialog_fit_install();
 }
 
 static void ad_application_activate(GApplication *app)

@@ -28,6 +28,15 @@ static gboolean parse_iso_day(const char *iso, GDate *date)
   return TRUE;
 }
 
+/* How a date is shown, and typed in the forms. */
+static const char *date_format(void)
+{
+  /* Translators: how a date is shown (strftime format), with the year in
+   * four digits: "%d/%m/%Y" in Italian. Only %d, %m, %Y and the
+   * characters between them: the forms read dates back in this format. */
+  return _("%Y-%m-%d");
+}
+
 char *ad_format_date(const char *iso_date)
 {
   if (!iso_date || !*iso_date)
@@ -35,15 +44,66 @@ char *ad_format_date(const char *iso_date)
   GDate date;
   if (!parse_iso_day(iso_date, &date))
     return g_strdup(iso_date);
-  /* Translators: how a date is shown (strftime format), with the year in
-   * four digits: "%d/%m/%Y" in Italian. */
-  const char *format = _("%Y-%m-%d");
+  const char *format = date_format();
   char buf[64];
   /* A calendar day needs no time zone: GDate is much cheaper than
    * GDateTime, which matters when a list shows a thousand rows. */
   if (g_date_strftime(buf, sizeof buf, format, &date) == 0)
     return g_strdup(iso_date);
   return g_strdup(buf);
+}
+
+char *ad_parse_date(const char *text)
+{
+  if (!text)
+    return NULL;
+  g_autofree char *t = g_strstrip(g_strdup(text));
+  int ymd[3] = {-1, -1, -1}; /* year, month, day */
+  const char *p = t;
+  gboolean ok = TRUE;
+  for (const char *c = date_format(); *c && ok; c++) {
+    if (*c != '%') {
+      ok = *p++ == *c;
+      continue;
+    }
+    int k = c[1] == 'Y' ? 0 : c[1] == 'm' ? 1 : c[1] == 'd' ? 2 : -1;
+    if (k < 0)
+      break; /* a format the forms cannot read: ISO only */
+    c++;
+    int v = 0, n = 0;
+    while (n < (k ? 2 : 4) && g_ascii_isdigit(*p))
+      v = 10 * v + (*p++ - '0'), n++;
+    ok = n > 0 && (k > 0 || n == 4);
+    ymd[k] = v;
+  }
+  GDate date;
+  if (!(ok && *p == '\0' && ymd[0] > 0 && ymd[1] > 0 && ymd[2] > 0 &&
+        g_date_valid_dmy((GDateDay)ymd[2], (GDateMonth)ymd[1], (GDateYear)ymd[0]))) {
+    if (!parse_iso_day(t, &date)) /* ISO is read in every language */
+      return NULL;
+    ymd[0] = g_date_get_year(&date), ymd[1] = g_date_get_month(&date);
+    ymd[2] = g_date_get_day(&date);
+  }
+  return g_strdup_printf("%04d-%02d-%02d", ymd[0], ymd[1], ymd[2]);
+}
+
+char *ad_date_placeholder(void)
+{
+  GString *s = g_string_new(NULL);
+  for (const char *c = date_format(); *c; c++) {
+    if (*c != '%' || !c[1]) {
+      g_string_append_c(s, *c);
+      continue;
+    }
+    c++;
+    /* Translators: the parts of a date in a form's empty field, in the
+     * order of the date's format: "GG/MM/AAAA" in Italian. */
+    g_string_append(s, *c == 'Y'   ? C_("date field", "YYYY")
+                       : *c == 'm' ? C_("date field", "MM")
+                       : *c == 'd' ? C_("date field", "DD")
+                                   : "");
+  }
+  return g_string_free(s, FALSE);
 }
 
 int ad_age_years(const char *iso_birth_date)

@@ -18,6 +18,14 @@ G_BEGIN_DECLS
  * NULL or "", the text itself when it is not a valid date. */
 char *ad_format_date(const char *iso_date);
 
+/* A date typed in a form, in the format ad_format_date shows ("18/12/2026"
+ * in Italian) or as ISO: its ISO "YYYY-MM-DD", or NULL when it is neither
+ * a real calendar day. */
+char *ad_parse_date(const char *text);
+
+/* That format spelled for an empty field: "YYYY-MM-DD", "GG/MM/AAAA". */
+char *ad_date_placeholder(void);
+
 /* Whole years between the ISO birth date and today, -1 when unknown. */
 int ad_age_years(const char *iso_birth_date);
 

@@ -41,7 +41,12 @@ AdSession *ad_session_dialog_get_session(AdSessionDialog *self)
   g_free(s->technician);
   g_free(s->workshop);
   g_free(s->notes);
-  s->date = g_strdup(gtk_entry_get_text(self->date_entry));
+  /* Typed as the window shows dates (18/12/2026 in Italian), stored ISO;
+   * what does not read as a date goes as typed, for the check to refuse. */
+  const char *date = gtk_entry_get_text(self->date_entry);
+  s->date = ad_parse_date(date);
+  if (!s->date)
+    s->date = g_strdup(date);
   s->goal = text_or_null(self->goal_entry);
   s->vehicle = text_or_null(self->vehicle_entry);
   s->technician = text_or_null(self->technician_entry);
@@ -73,7 +78,21 @@ static void validate(AdSessionDialog *self)
   for (size_t i = 0; i < G_N_ELEMENTS(fields); i++) {
     g_autoptr(GError) error = NULL;
     GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(fields[i].entry));
-    if (!ad_session_validate_field(s, fields[i].field, &error)) {
+    g_autofree char *iso = fields[i].field == AD_SESSION_FIELD_DATE
+                               ? ad_parse_date(gtk_entry_get_text(fields[i].entry))
+                               : NULL;
+    if (fields[i].field == AD_SESSION_FIELD_DATE && !iso && *s->date) {
+      /* The store's message would ask for YYYY-MM-DD, in every language. */
+      ok = FALSE;
+      g_autofree char *today_iso = ad_today_iso();
+      g_autofree char *today = ad_format_date(today_iso);
+      g_autofree char *form = ad_date_placeholder();
+      /* Translators: %s: the date's format ("GG/MM/AAAA"), then today's date in it */
+      g_autofree char *msg = g_strdup_printf(_("Write the date as %s, e.g. %s."), form, today);
+      gtk_label_set_text(fields[i].error, msg);
+      gtk_widget_show(GTK_WIDGET(fields[i].error));
+      gtk_style_context_add_class(ctx, "error");
+    } else if (!ad_session_validate_field(s, fields[i].field, &error)) {
       ok = FALSE;
       gtk_label_set_text(fields[i].error, error ? error->message : _("This value is not valid."));
       gtk_widget_show(GTK_WIDGET(fields[i].error));
@@ -158,6 +177,8 @@ static void ad_session_dialog_class_init(AdSessionDialogClass *klass)
 static void ad_session_dialog_init(AdSessionDialog *self)
 {
   gtk_widget_init_template(GTK_WIDGET(self));
+  g_autofree char *form = ad_date_placeholder();
+  gtk_entry_set_placeholder_text(self->date_entry, form);
   gtk_dialog_set_default_response(GTK_DIALOG(self), GTK_RESPONSE_ACCEPT);
   g_signal_connect(self->technician_entry, "focus-in-event",
                    G_CALLBACK(on_technician_focus_in), self);
@@ -171,7 +192,8 @@ AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
   AdSessionDialog *self = g_object_new(AD_TYPE_SESSION_DIALOG, "use-header-bar", TRUE,
                                        "transient-for", parent, "title", _("New Session"), NULL);
   self->patient_id = patient_id;
-  g_autofree char *today = ad_today_iso();
+  g_autofree char *today_iso = ad_today_iso();
+  g_autofree char *today = ad_format_date(today_iso);
   gtk_entry_set_text(self->date_entry, today);
   if (technician && *technician) {
     gtk_entry_set_text(self->technician_entry, technician);
@@ -198,7 +220,8 @@ AdSessionDialog *ad_session_dialog_new_edit(GtkWindow *parent, const AdSession *
                                        "transient-for", parent, "title", _("Edit Session"), NULL);
   self->original = ad_session_copy(session);
   self->patient_id = session->patient_id;
-  set_text(self->date_entry, session->date);
+  g_autofree char *date = session->date && *session->date ? ad_format_date(session->date) : NULL;
+  set_text(self->date_entry, date);
   set_text(self->goal_entry, session->goal);
   set_text(self->vehicle_entry, session->vehicle);
   set_text(self->technician_entry, session->technician);
