@@ -8,7 +8,8 @@
  * window manager: a GtkFileChooserNative (as every chooser of the window
  * is made) for opening and for saving, and a GtkFileChooserDialog made
  * directly, each shown over a window; the truth is the X server's: the
- * dialog's window lies within the screen.
+ * dialog's window lies within the screen. And a plain window that asks
+ * for 60 px more than the screen's height.
  */
 #include "config.h"
 
@@ -83,6 +84,21 @@ int main(int argc, char **argv)
     g_object_unref(fc);
     ui_test_spin_for(0.1);
   }
+  /* A window of its own asking for more than the screen: brought within
+   * it too. */
+  GtkWidget *big = gtk_window_new(GTK_WINDOW_TOPLEVEL);
+  gtk_window_set_default_size(GTK_WINDOW(big), geo.width - 200, geo.height + 60);
+  gtk_widget_show(big);
+  ui_test_spin_for(0.5);
+  int bx, by;
+  GdkWindow *bw = gtk_widget_get_window(big);
+  gdk_window_get_origin(bw, &bx, &by);
+  int bww = gdk_window_get_width(bw), bh = gdk_window_get_height(bw);
+  printf("# window: %d × %d px at (%d, %d)\n", bww, bh, bx, by);
+  AD_CHECK_MSG(bx >= 0 && by >= 0 && bx + bww <= geo.width && by + bh <= geo.height,
+               "window: %d × %d px at (%d, %d) sticks out of the %d × %d screen", bww, bh, bx,
+               by, geo.width, geo.height);
+  gtk_widget_destroy(big);
   GtkWidget *d = gtk_file_chooser_dialog_new("direct", GTK_WINDOW(win),
                                              GTK_FILE_CHOOSER_ACTION_OPEN, "_Cancel",
                                              GTK_RESPONSE_CANCEL, "_Open", GTK_RESPONSE_ACCEPT,
