@@ -9,6 +9,7 @@
  * block was placed and compares the pages.
  */
 #include "ad-report-flow-private.h"
+#include "ad-report-sections.h"
 #include "ad_test.h"
 
 #include <string.h>
@@ -194,10 +195,61 @@ static void test_signature_with_text(void)
   AD_CHECK_MSG(alone_without > 0, "the sweep never left the signature alone without the keep");
 }
 
+/* The report's recommendations (ad_report_recommendations): heading, a
+ * two-line text and the signature lines, below a filler of every height.
+ * They stay on the filler's page whenever they fit below it, and never
+ * part (the heading, the text's end and the signature on one page). The
+ * room they need is measured on a flow holding them alone. A fixed 110 pt
+ * asked before the last paragraph moved them to a page of their own with
+ * room left (the Italian report's page 6, look15). */
+static void check_recommendations(const char *rec)
+{
+  g_autoptr(AdFlow) probe = ad_flow_new(PAGE_W, PAGE_H);
+  ad_report_recommendations(probe, rec, "L. Bianchi");
+  AD_CHECK(ad_flow_paginate(probe) == 1);
+  const GArray *pl = probe->pages->pdata[0];
+  const Place *end = &g_array_index(pl, Place, pl->len - 1);
+  const Block *sig_block = probe->blocks->pdata[end->block];
+  AD_CHECK(sig_block->kind == B_FIGURE);
+  double section = end->y + sig_block->height;
+  int stayed = 0, fit = 0;
+  for (double filler = 4; filler <= PAGE_H; filler += 2) {
+    g_autoptr(AdFlow) f = ad_flow_new(PAGE_W, PAGE_H);
+    ad_flow_figure(f, filler, noop_draw, NULL, NULL);
+    ad_report_recommendations(f, rec, "L. Bianchi");
+    ad_flow_paginate(f);
+    guint heading = 1, sig = f->blocks->len - 1;
+    int ph = first_page_of(f, heading), ps = first_page_of(f, sig);
+    AD_CHECK_MSG(ph >= 0 && ph == ps, "filler %.0f pt: heading on page %d, signature on %d",
+                 filler, ph + 1, ps + 1);
+    gboolean fits = filler + FIGURE_AFTER + ad_flow_style_info[AD_FLOW_H1].before + section <=
+                    PAGE_H - 1;
+    fit += fits;
+    stayed += fits && ph == 0;
+    AD_CHECK_MSG(!fits || ph == 0,
+                 "filler %.0f pt: %.0f pt left for the %.0f pt of the recommendations, moved "
+                 "to page %d",
+                 filler, PAGE_H - filler - FIGURE_AFTER, section, ph + 1);
+  }
+  printf("# recommendations: %.0f pt; kept below the filler in %d of the %d fillers they fit "
+         "under\n", section, stayed, fit);
+  AD_CHECK(fit > 0);
+}
+
+/* One paragraph of two lines (as in look15's report), and two paragraphs. */
+static void test_recommendations_kept(void)
+{
+  check_recommendations("Power steering and a spinner knob on the left of the wheel. Automatic "
+                        "gearbox. Check again in three months, after the physiotherapy.");
+  check_recommendations("Power steering and a spinner knob on the left of the wheel.\n"
+                        "Automatic gearbox. Check again in three months, after the physiotherapy.");
+}
+
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_keep_with_next);
   AD_TEST_RUN(test_no_needless_break);
   AD_TEST_RUN(test_signature_with_text);
+  AD_TEST_RUN(test_recommendations_kept);
   return ad_test_finish();
 }

@@ -387,29 +387,27 @@ static void draw_signature(cairo_t *cr, double x, double y, double w, double h, 
   }
 }
 
-static void recommendations_section(AdFlow *f, const AdReportModel *m)
+/* The text is one block (its lines as typed), kept with the signature
+ * (ad_flow_keep_with_next: its last two lines go over with it); the
+ * heading keeps a text of up to 6 lines whole with the signature, and the
+ * start of a longer one. A fixed 110 pt asked before the last paragraph
+ * moved the heading too: the Italian report's page 6 held only a two-line
+ * recommendation and the signature, with a sixth of page 5 free (look15,
+ * look16). */
+void ad_report_recommendations(AdFlow *f, const char *rec, const char *technician)
 {
   ad_flow_text(f, AD_FLOW_H1, C_("report", "6  Recommendations"));
-  const char *rec = m->session->recommendations;
   g_autofree gchar *trimmed = g_strstrip(g_strdup(rec ? rec : ""));
   if (!*trimmed) {
     ad_flow_text(f, AD_FLOW_BODY, _("<i>No recommendations were written for this session.</i>"));
   } else {
-    g_auto(GStrv) paras = g_strsplit(g_strchomp(trimmed), "\n", -1);
-    for (char **p = paras; *p; p++) {
-      g_autofree gchar *e = g_markup_escape_text(*p, -1);
-      /* The last lines go with the signature, never the signature alone. */
-      if (!p[1])
-        ad_flow_need(f, 110);
-      ad_flow_text(f, AD_FLOW_BODY, **p ? e : " ");
-      if (!p[1])
-        ad_flow_keep_with_next(f);
-    }
+    g_autofree gchar *e = g_markup_escape_text(trimmed, -1);
+    ad_flow_text(f, AD_FLOW_BODY, e);
+    ad_flow_keep_with_next(f);
   }
   ad_flow_space(f, 8);
-  g_autofree gchar *tech = m->session->technician && *m->session->technician
-                               ? g_strdup_printf(_("Technician: %s — signature"),
-                                                 m->session->technician)
+  g_autofree gchar *tech = technician && *technician
+                               ? g_strdup_printf(_("Technician: %s — signature"), technician)
                                : g_strdup(C_("report", "Technician's signature"));
   gchar **labels = g_new0(gchar *, 3);
   labels[0] = g_steal_pointer(&tech);
@@ -434,5 +432,5 @@ void ad_report_sections_build(AdFlow *f, const AdReportModel *m, const char *pri
     ad_report_results_trial(f, m, m->trials->pdata[i], i + 1);
   ad_report_results_controls(f, m);
   ad_report_comparison(f, m);
-  recommendations_section(f, m);
+  ad_report_recommendations(f, m->session->recommendations, m->session->technician);
 }

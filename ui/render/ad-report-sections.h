@@ -27,6 +27,10 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m);
 /* §5: the comparison with earlier sessions (ad-report-compare.c). */
 void ad_report_comparison(AdFlow *f, const AdReportModel *m);
 
+/* §6: the recommendations (may be NULL or blank) and the signature lines
+ * of `technician` (may be NULL). */
+void ad_report_recommendations(AdFlow *f, const char *recommendations, const char *technician);
+
 /* A trial as the window shows it, by kind and place in the session, with
  * its name: "Dynamic trial 2: lift forward", "Static trial" (markup-escaped),
  * g_free. */
