@@ -19,20 +19,9 @@
 
 #include <gtk/gtk.h>
 
-static GtkWindow *shown_chooser(void)
-{
-  GtkWindow *found = NULL;
-  GList *tops = gtk_window_list_toplevels();
-  for (GList *l = tops; l; l = l->next)
-    if (GTK_IS_FILE_CHOOSER_DIALOG(l->data) && gtk_widget_get_mapped(l->data))
-      found = l->data;
-  g_list_free(tops);
-  return found;
-}
-
 static void check_within(const char *what, int sw, int sh)
 {
-  GtkWindow *d = shown_chooser();
+  GtkWindow *d = GTK_WINDOW(ui_test_visible_toplevel(GTK_TYPE_FILE_CHOOSER_DIALOG));
   AD_CHECK_MSG(d != NULL, "%s: no file chooser shown", what);
   if (!d)
     return;

@@ -108,13 +108,9 @@ static void test_date(void)
 
 int main(int argc, char **argv)
 {
-  if (!ui_test_have_display())
-    return 77;
-  if (argc > 1 && strcmp(argv[1], "--italian") == 0) {
-    if (!ui_test_italian())
-      return 77;
-    italian = TRUE;
-  }
+  italian = argc > 1 && g_str_equal(argv[1], "--italian");
+  if (!ui_test_have_display() || (italian && !ui_test_italian()))
+    return 77; /* skipped: no display, or no Italian catalogue built */
   ui_test_gtk_init(argv[0]);
   AD_TEST_RUN(test_date);
   return ad_test_finish();

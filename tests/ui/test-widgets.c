@@ -878,13 +878,7 @@ static gboolean worker_idle(gpointer p)
 
 static GtkWidget *visible_session_dialog(void)
 {
-  GtkWidget *found = NULL;
-  GList *all = gtk_window_list_toplevels();
-  for (GList *l = all; l; l = l->next)
-    if (AD_IS_SESSION_DIALOG(l->data) && gtk_widget_get_visible(l->data))
-      found = l->data;
-  g_list_free(all);
-  return found;
+  return ui_test_visible_toplevel(AD_TYPE_SESSION_DIALOG);
 }
 
 /* Session editing in the window (issue 12): Edit Session… (Ctrl+E at this

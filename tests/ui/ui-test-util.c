@@ -106,6 +106,17 @@ GtkWidget *ui_test_find_by_name(GtkWidget *w, const char *name)
   return ui_test_find_typed(w, GTK_TYPE_WIDGET, name);
 }
 
+GtkWidget *ui_test_visible_toplevel(GType type)
+{
+  GtkWidget *found = NULL;
+  GList *all = gtk_window_list_toplevels();
+  for (GList *l = all; l; l = l->next)
+    if (g_type_is_a(G_OBJECT_TYPE(l->data), type) && gtk_widget_get_visible(l->data))
+      found = l->data;
+  g_list_free(all);
+  return found;
+}
+
 void ui_test_click(GtkWidget *w, double x, double y)
 {
   GdkEventType types[2] = {GDK_BUTTON_PRESS, GDK_BUTTON_RELEASE};

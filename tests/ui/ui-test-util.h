@@ -56,6 +56,10 @@ GtkWidget *ui_test_find_typed(GtkWidget *w, GType type, const char *name);
 /* The first, of any type, whose accessible name is `name`. */
 GtkWidget *ui_test_find_by_name(GtkWidget *w, const char *name);
 
+/* The last visible toplevel window of `type` (a dialog shown by the code
+ * under test), or NULL. */
+GtkWidget *ui_test_visible_toplevel(GType type);
+
 /* A primary-button press and release at (x, y) of `w`'s window, sent to
  * `w` directly (no pointer moves). */
 void ui_test_click(GtkWidget *w, double x, double y);
