@@ -261,21 +261,29 @@ if system_python.found() and get_option('b_sanitize') == 'none'
     timeout: 600)
 endif
 
-# The trials screen and the Add Trial dialog on the demo's real videos.
-test_trials = executable('test-trials', 'test-trials.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-test('trials', test_trials,
-  env: ui_test_env,
-  suite: 'ui',
-  is_parallel: false,
-  timeout: 180)
-test('trials-it', test_trials, args: ['--italian'],
-  env: ui_test_env,
-  suite: 'ui',
-  is_parallel: false,
-  timeout: 180)
+# Tests run in English (NAME) and in Italian (NAME-it, --italian): test
+# name: [program (its source: program + '.c'), timeout s, may run in
+# parallel with other tests].
+ui_lang_tests = {
+  # The trials screen and the Add Trial dialog on the demo's real videos.
+  'trials': ['test-trials', 180, false],
+  # The session form's date as the window shows dates (look16).
+  'session-date': ['test-session-date', 30, true],
+}
+foreach name, spec : ui_lang_tests
+  exe = executable(spec[0], spec[0] + '.c', 'ui-test-util.c',
+    include_directories: [config_inc, test_inc],
+    dependencies: [ui_dep],
+    install: false)
+  foreach lang : ['', '-it']
+    test(name + lang, exe,
+      args: lang == '' ? [] : ['--italian'],
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: spec[2],
+      timeout: spec[1])
+  endforeach
+endforeach
 
 # File choosers within a 1366 × 768 screen with no window manager (look16):
 # on an Xvfb screen of its own that size.
@@ -291,19 +299,6 @@ if xvfb_run.found()
     suite: 'ui',
     timeout: 30)
 endif
-
-# The session form's date as the window shows dates, in English and Italian (look16).
-test_session_date = executable('test-session-date', 'test-session-date.c', 'ui-test-util.c',
-  include_directories: [config_inc, test_inc],
-  dependencies: [ui_dep],
-  install: false)
-foreach lang : ['en', 'it']
-  test('session-date-' + lang, test_session_date,
-    args: lang == 'it' ? ['--italian'] : [],
-    env: ui_test_env,
-    suite: 'ui',
-    timeout: 30)
-endforeach
 
 # The digitiser by real clicks and tracking: undo/redo, screen = store, SIGKILL mid-run.
 # In Italian too, in the normal build (under the sanitizers the Italian run
