@@ -173,15 +173,16 @@ void ad_cli_unc_print(const AdUncResult *r, const AdCliUncOptions *u)
            r->static_noise_m * 1e3);
   printf("%s", _("sensitivity (share of each result's variance by source):\n"));
   printf("  %-28s", _("result"));
-  int cal = (r->sources & AD_UNC_CALIBRATION) != 0; /* its column only when run */
+  /* the calibration's column only when it was run */
+  unsigned shown = r->sources & AD_UNC_CALIBRATION ? ~0u : ~(unsigned)AD_UNC_CALIBRATION;
   for (int s = 0; s < AD_UNC_N_SOURCES; s++)
-    if (s != 1 || cal)
+    if (shown & (1u << s))
       printf(" %14s", ad_unc_source_name(s));
   printf("  %s\n", _("dominant"));
   for (int k = 0; k < AD_UNC_N_SERIES; k++) {
     printf("  %-28s", columns[k]);
     for (int s = 0; s < AD_UNC_N_SOURCES; s++) {
-      if (s == 1 && !cal)
+      if (!(shown & (1u << s)))
         continue;
       if (isfinite(r->share[s][k]))
         printf(" %12.0f %%", 100.0 * r->share[s][k]);

@@ -129,13 +129,21 @@ static void reprojection(double *rss, double *dof, const AdTrc *t, const double 
   }
 }
 
+/* Digitised trials whose cameras' calibrations hold their clicks: *o
+ * loaded for ad_unc_run_2d (obs_clear it either way). */
+static gboolean video_obs(Obs *o, AdDb *db, gint64 session_id, const AdCalib *calib,
+                          const double *uv_s, const double *uv_d)
+{
+  memset(o, 0, sizeof *o);
+  return calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS && uv_s && uv_d &&
+         load_clicks(o, db, session_id, calib);
+}
+
 gboolean ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
                                     const double *uv_s, const double *uv_d)
 {
   Obs o;
-  memset(&o, 0, sizeof o);
-  gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
-                   uv_s && uv_d && load_clicks(&o, db, session_id, calib);
+  gboolean video = video_obs(&o, db, session_id, calib, uv_s, uv_d);
   obs_clear(&o);
   return video;
 }
@@ -151,10 +159,7 @@ AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdC
   AdError e;
   ad_error_clear(&e);
   Obs o;
-  memset(&o, 0, sizeof o);
-  gboolean video = calib && calib->n_cameras >= 2 && calib->n_cameras <= AD_UNC_MAX_CAMS &&
-                   uv_s && uv_d && load_clicks(&o, db, session_id, calib);
-  if (!video) {
+  if (!video_obs(&o, db, session_id, calib, uv_s, uv_d)) {
     /* imported markers, or no clicks to re-draw the calibration from: 3D */
     obs_clear(&o);
     if (uo->sources & AD_UNC_CALIBRATION) {
