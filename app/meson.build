@@ -13,7 +13,7 @@ cli_sources += files('cli/cmd-invdyn.c')
 cli_sources += files('cli/cmd-calibrate.c', 'cli/cmd-reconstruct.c', 'cli/cmd-synth-cameras.c')
 
 # motion-analysis
-cli_sources += files('cli/cmd-analyse.c', 'cli/cmd-synth.c')
+cli_sources += files('cli/cmd-analyse.c', 'cli/cli-torques-csv.c', 'cli/cmd-synth.c')
 
 # database (adds db_dep to cli_deps)
 cli_deps += [db_dep]

@@ -5,6 +5,7 @@
  * appended; angles in degrees as there, the rest in SI units.
  */
 #include "cli.h"
+#include "cli-torques-csv.h"
 #include "cli-uncertainty.h"
 
 #include <math.h>
@@ -12,12 +13,8 @@
 #include <string.h>
 
 static const char *const columns[AD_UNC_N_SERIES] = {
-    "T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2",
-    "shoulder_flexion_Nm", "shoulder_abduction_Nm", "shoulder_int_rotation_Nm",
-    "elbow_flexion_Nm", "elbow_pronation_Nm", "wrist_flexion_Nm", "wrist_radial_dev_Nm",
-    "shoulder_flexion_deg", "shoulder_abduction_deg", "shoulder_rotation_deg",
-    "elbow_flexion_deg", "pronation_deg", "wrist_flexion_deg", "wrist_radial_deviation_deg",
-    "hand_speed_m_s"};
+    "T10x1", "T10y1", "T10z1", "T12y1", "T21x2", "T32y2", "T32z2", AD_CLI_MOMENT_COLUMNS,
+    AD_CLI_ANGLE_COLUMNS, "hand_speed_m_s"};
 
 /* Series unit (SI) → column unit. */
 static double scale(int k)
