@@ -1,34 +1,18 @@
-/* video_writer.c — encoding RGB frames (and an optional mono audio track)
- * into a video file (media.h): the virtual lab's demo videos and the test
- * videos of core/media. The container follows the extension; the codec is
+/* video_writer.c — encoding RGB frames into a video file (media.h), or
+ * copying another file's video packets (video_join.c): the virtual lab's
+ * demo videos and the test videos of core/media; the optional mono audio
+ * track is video_writer_audio.c's. The container follows the extension; the codec is
  * H.264 (libx264) when this libav has it, else MPEG-4 part 2, or MJPEG on
  * request. A start offset in frames makes the first timestamp ≠ 0 (MP4
  * and MOV then carry an edit list), as phones write. */
 #include "media_private.h"
+#include "video_writer_private.h"
 
 #include <libavutil/opt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-
-struct AdVideoWriter {
-  char *path;
-  AdVideoWriterOptions opt;
-  int width, height;
-  AVFormatContext *fmt;
-  AVStream *vst, *ast;
-  AVCodecContext *venc, *aenc;
-  AVFrame *vframe, *aframe;
-  AVFrame *rgb;         /* the caller's frame, copied into padded rows */
-  AVPacket *pkt;
-  struct SwsContext *sws;
-  int64_t next_pts;     /* video, encoder time base (frames) */
-  int64_t next_apts;    /* audio, samples */
-  float *abuf;          /* audio samples waiting for a whole encoder frame */
-  long an, acap;
-  int header_written, closed;
-};
 
 AdVideoWriterOptions ad_video_writer_default_options(void)
 {
@@ -74,8 +58,8 @@ void ad_video_writer_free(AdVideoWriter *w)
   free(w);
 }
 
-static AdStatus averr(const AdVideoWriter *w, AdStatus s, const char *what, int rc,
-                      AdError *err)
+AdStatus ad_writer_averr(const AdVideoWriter *w, AdStatus s, const char *what, int rc,
+                         AdError *err)
 {
   char buf[128];
   return ad_error_set(err, s, "%s: %s: %s", w->path, what, ad_media_strerror(rc, buf, sizeof buf));
@@ -129,10 +113,10 @@ static AdStatus open_video(AdVideoWriter *w, AdError *err)
     c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   int rc = avcodec_open2(c, codec, NULL);
   if (rc < 0)
-    return averr(w, AD_ERR_PARSE, "cannot open the video encoder", rc, err);
+    return ad_writer_averr(w, AD_ERR_PARSE, "cannot open the video encoder", rc, err);
   rc = avcodec_parameters_from_context(w->vst->codecpar, c);
   if (rc < 0)
-    return averr(w, AD_ERR_PARSE, "cannot set up the video stream", rc, err);
+    return ad_writer_averr(w, AD_ERR_PARSE, "cannot set up the video stream", rc, err);
   w->vst->time_base = c->time_base;
   w->vst->avg_frame_rate = c->framerate;
   w->vframe = av_frame_alloc();
@@ -159,36 +143,6 @@ static AdStatus open_video(AdVideoWriter *w, AdError *err)
   return AD_OK;
 }
 
-static AdStatus open_audio(AdVideoWriter *w, AdError *err)
-{
-  int pcm = strcmp(w->fmt->oformat->name, "avi") == 0;
-  const AVCodec *codec = avcodec_find_encoder(pcm ? AV_CODEC_ID_PCM_S16LE : AV_CODEC_ID_AAC);
-  if (!codec)
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no audio encoder", w->path);
-  w->ast = avformat_new_stream(w->fmt, NULL);
-  w->aenc = avcodec_alloc_context3(codec);
-  w->aframe = av_frame_alloc();
-  if (!w->ast || !w->aenc || !w->aframe)
-    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
-  AVCodecContext *c = w->aenc;
-  c->sample_rate = w->opt.audio_rate_hz;
-  c->sample_fmt = pcm ? AV_SAMPLE_FMT_S16 : AV_SAMPLE_FMT_FLTP;
-  av_channel_layout_default(&c->ch_layout, 1);
-  c->time_base = (AVRational){1, c->sample_rate};
-  c->bit_rate = pcm ? 0 : 128000;
-  if (w->fmt->oformat->flags & AVFMT_GLOBALHEADER)
-    c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  int rc = avcodec_open2(c, codec, NULL);
-  if (rc < 0)
-    return averr(w, AD_ERR_PARSE, "cannot open the audio encoder", rc, err);
-  rc = avcodec_parameters_from_context(w->ast->codecpar, c);
-  if (rc < 0)
-    return averr(w, AD_ERR_PARSE, "cannot set up the audio stream", rc, err);
-  w->ast->time_base = c->time_base;
-  w->next_apts = llround((double)w->opt.start_frames / w->opt.rate_hz * c->sample_rate);
-  return AD_OK;
-}
-
 /* A video stream copied from another file's (video_join.c): its packets
  * come through ad_media_writer_copy_packet instead of an encoder. */
 static AdStatus open_copy(AdVideoWriter *w, const AVStream *src, AdError *err)
@@ -204,7 +158,7 @@ static AdStatus open_copy(AdVideoWriter *w, const AVStream *src, AdError *err)
     return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
   int rc = avcodec_parameters_copy(w->vst->codecpar, src->codecpar);
   if (rc < 0)
-    return averr(w, AD_ERR_NOMEM, "cannot copy the video stream", rc, err);
+    return ad_writer_averr(w, AD_ERR_NOMEM, "cannot copy the video stream", rc, err);
   w->vst->codecpar->codec_tag = 0;
   w->vst->time_base = src->time_base;
   w->vst->avg_frame_rate = src->avg_frame_rate;
@@ -239,17 +193,17 @@ static AdStatus writer_open(const char *path, int width, int height,
   AdStatus s = AD_OK;
   int rc = avformat_alloc_output_context2(&w->fmt, NULL, NULL, path);
   if (rc < 0 || !w->fmt)
-    s = averr(w, AD_ERR_BAD_INPUT, "unknown container", rc, err);
+    s = ad_writer_averr(w, AD_ERR_BAD_INPUT, "unknown container", rc, err);
   if (s == AD_OK)
     s = copy ? open_copy(w, copy, err) : open_video(w, err);
   if (s == AD_OK && o.audio_rate_hz > 0)
-    s = open_audio(w, err);
+    s = ad_writer_open_audio(w, err);
   if (s == AD_OK && !(w->pkt = av_packet_alloc()))
     s = ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", path);
   if (s == AD_OK && (rc = avio_open(&w->fmt->pb, path, AVIO_FLAG_WRITE)) < 0)
-    s = averr(w, AD_ERR_IO, "cannot create", rc, err);
+    s = ad_writer_averr(w, AD_ERR_IO, "cannot create", rc, err);
   if (s == AD_OK && (rc = avformat_write_header(w->fmt, NULL)) < 0)
-    s = averr(w, AD_ERR_IO, "cannot write the header", rc, err);
+    s = ad_writer_averr(w, AD_ERR_IO, "cannot write the header", rc, err);
   if (s != AD_OK) {
     ad_video_writer_free(w);
     return s;
@@ -286,27 +240,27 @@ AdStatus ad_media_writer_copy_packet(AdVideoWriter *w, AVPacket *pkt, AVRational
   pkt->stream_index = w->vst->index;
   pkt->pos = -1;
   int rc = av_interleaved_write_frame(w->fmt, pkt);
-  return rc < 0 ? averr(w, AD_ERR_IO, "write error", rc, err) : AD_OK;
+  return rc < 0 ? ad_writer_averr(w, AD_ERR_IO, "write error", rc, err) : AD_OK;
 }
 
 /* Sends `frame` (NULL flushes) and writes every packet that comes out. */
-static AdStatus encode(AdVideoWriter *w, AVCodecContext *c, AVStream *st, AVFrame *frame,
-                       AdError *err)
+AdStatus ad_writer_encode(AdVideoWriter *w, AVCodecContext *c, AVStream *st, AVFrame *frame,
+                          AdError *err)
 {
   int rc = avcodec_send_frame(c, frame);
   if (rc < 0)
-    return averr(w, AD_ERR_PARSE, "cannot encode", rc, err);
+    return ad_writer_averr(w, AD_ERR_PARSE, "cannot encode", rc, err);
   for (;;) {
     rc = avcodec_receive_packet(c, w->pkt);
     if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF)
       return AD_OK;
     if (rc < 0)
-      return averr(w, AD_ERR_PARSE, "cannot encode", rc, err);
+      return ad_writer_averr(w, AD_ERR_PARSE, "cannot encode", rc, err);
     av_packet_rescale_ts(w->pkt, c->time_base, st->time_base);
     w->pkt->stream_index = st->index;
     rc = av_interleaved_write_frame(w->fmt, w->pkt);
     if (rc < 0)
-      return averr(w, AD_ERR_IO, "write error", rc, err);
+      return ad_writer_averr(w, AD_ERR_IO, "write error", rc, err);
   }
 }
 
@@ -329,64 +283,7 @@ AdStatus ad_video_writer_add_rgb(AdVideoWriter *w, const AdImageRGB *frame, AdEr
   sws_scale(w->sws, (const uint8_t *const *)w->rgb->data, w->rgb->linesize, 0, w->height,
             w->vframe->data, w->vframe->linesize);
   w->vframe->pts = w->next_pts++;
-  return encode(w, w->venc, w->vst, w->vframe, err);
-}
-
-/* Encodes `n` buffered samples (n ≤ the encoder's frame size). */
-static AdStatus encode_audio(AdVideoWriter *w, int n, AdError *err)
-{
-  AVFrame *f = w->aframe;
-  av_frame_unref(f);
-  f->format = w->aenc->sample_fmt;
-  f->nb_samples = n;
-  f->sample_rate = w->aenc->sample_rate;
-  if (av_channel_layout_copy(&f->ch_layout, &w->aenc->ch_layout) < 0 ||
-      av_frame_get_buffer(f, 0) < 0)
-    return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
-  for (int i = 0; i < n; i++) {
-    float x = w->abuf[i];
-    x = x > 1.0f ? 1.0f : (x < -1.0f ? -1.0f : x);
-    if (f->format == AV_SAMPLE_FMT_S16)
-      ((int16_t *)(void *)f->data[0])[i] = (int16_t)lrintf(x * 32767.0f);
-    else
-      ((float *)(void *)f->data[0])[i] = x;
-  }
-  f->pts = w->next_apts;
-  w->next_apts += n;
-  w->an -= n;
-  memmove(w->abuf, w->abuf + n, (size_t)w->an * sizeof *w->abuf);
-  return encode(w, w->aenc, w->ast, f, err);
-}
-
-static int audio_frame_size(const AdVideoWriter *w)
-{
-  return w->aenc->frame_size > 0 ? w->aenc->frame_size : 1024;
-}
-
-AdStatus ad_video_writer_add_audio(AdVideoWriter *w, const float *samples, long n, AdError *err)
-{
-  ad_error_clear(err);
-  if (!w->aenc || w->closed || n < 0 || (n > 0 && !samples))
-    return ad_error_set(err, AD_ERR_BAD_INPUT, "%s: no audio track to add samples to", w->path);
-  if (w->an + n > w->acap) {
-    long cap = w->acap ? w->acap : 8192;
-    while (cap < w->an + n)
-      cap *= 2;
-    float *nb = realloc(w->abuf, (size_t)cap * sizeof *nb);
-    if (!nb)
-      return ad_error_set(err, AD_ERR_NOMEM, "%s: out of memory", w->path);
-    w->abuf = nb;
-    w->acap = cap;
-  }
-  memcpy(w->abuf + w->an, samples, (size_t)n * sizeof *samples);
-  w->an += n;
-  int fs = audio_frame_size(w);
-  while (w->an >= fs) {
-    AdStatus s = encode_audio(w, fs, err);
-    if (s != AD_OK)
-      return s;
-  }
-  return AD_OK;
+  return ad_writer_encode(w, w->venc, w->vst, w->vframe, err);
 }
 
 AdStatus ad_video_writer_close(AdVideoWriter *w, AdError *err)
@@ -394,29 +291,17 @@ AdStatus ad_video_writer_close(AdVideoWriter *w, AdError *err)
   ad_error_clear(err);
   if (w->closed)
     return AD_OK;
-  AdStatus s = w->venc ? encode(w, w->venc, w->vst, NULL, err) : AD_OK;
-  if (s == AD_OK && w->aenc) {
-    int fs = audio_frame_size(w);
-    int small = (w->aenc->codec->capabilities &
-                 (AV_CODEC_CAP_SMALL_LAST_FRAME | AV_CODEC_CAP_VARIABLE_FRAME_SIZE)) != 0;
-    if (w->an > 0 && !small) { /* pad the last frame with silence */
-      float zero = 0.0f;
-      while (s == AD_OK && w->an < fs)
-        s = ad_video_writer_add_audio(w, &zero, 1, err);
-    }
-    if (s == AD_OK && w->an > 0)
-      s = encode_audio(w, (int)w->an, err);
-    if (s == AD_OK)
-      s = encode(w, w->aenc, w->ast, NULL, err);
-  }
+  AdStatus s = w->venc ? ad_writer_encode(w, w->venc, w->vst, NULL, err) : AD_OK;
+  if (s == AD_OK && w->aenc)
+    s = ad_writer_audio_flush(w, err);
   w->closed = 1;
   if (s != AD_OK)
     return s;
   int rc = av_write_trailer(w->fmt);
   if (rc < 0)
-    return averr(w, AD_ERR_IO, "cannot finish the file", rc, err);
+    return ad_writer_averr(w, AD_ERR_IO, "cannot finish the file", rc, err);
   rc = avio_closep(&w->fmt->pb);
   if (rc < 0)
-    return averr(w, AD_ERR_IO, "cannot close", rc, err);
+    return ad_writer_averr(w, AD_ERR_IO, "cannot close", rc, err);
   return AD_OK;
 }
