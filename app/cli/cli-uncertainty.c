@@ -145,7 +145,14 @@ void ad_cli_unc_print(const AdUncResult *r, const AdCliUncOptions *u)
     printf(_("uncertainty: %d Monte Carlo samples (%d failed), seed %llu, sources %s; 95 %% "
              "bands\n"),
            r->n_samples, r->n_failed, (unsigned long long)u->seed, list);
-  if ((r->sources & AD_UNC_MARKERS) && r->n_cams > 0) {
+  if ((r->sources & AD_UNC_MARKERS) && r->n_cams > 0 && r->sigma_px[0] == r->sigma_px[1]) {
+    /* Two cameras leave one degree of freedom per point, shared by both:
+     * the residual gives one figure for the pair (ad-trial-unc.c). */
+    /* TRANSLATORS: the digitisation noise, in pixels, one figure for both cameras */
+    printf(_("pixel noise: %.2f px per coordinate in each camera, pooled over the cameras "
+             "from the points' reprojection residual\n"),
+           r->sigma_px[0]);
+  } else if ((r->sources & AD_UNC_MARKERS) && r->n_cams > 0) {
     /* TRANSLATORS: the digitisation noise of the first two cameras, in pixels */
     printf(_("pixel noise: %.2f px (camera 1), %.2f px (camera 2) per coordinate, from the "
              "points' reprojection residual\n"),

@@ -91,8 +91,9 @@ check "  the same torques as through the TRC files" awk -F, '
 check "stored trials with bands" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
   --mass 65 --height 1.74 --anthropometry paper --out "$tmp/bands.csv" --uncertainty 12
 check "  all four sources" has "$tmp/out" "sources markers, calibration, static, anthropometry"
-# the synth's pixel noise is 0.5 px: measured on the points' reprojection residual
-check "  the pixel noise measured, 0.4-0.6 px" awk '/^pixel noise:/ { n++; if ($3 >= 0.4 && $3 <= 0.6 && $7 >= 0.4 && $7 <= 0.6) ok++ }
+# the synth's pixel noise is 0.5 px: measured on the points' reprojection residual,
+# one figure for the two cameras (each point's one degree of freedom is shared)
+check "  the pixel noise measured, 0.4-0.6 px, pooled" awk '/^pixel noise:/ { n++; if ($3 >= 0.4 && $3 <= 0.6 && / pooled over the cameras /) ok++ }
   END { exit !(n == 1 && ok == 1) }' "$tmp/out"
 check "  the calibration's column in the sensitivity table" grep -q "^  result .*calibration" "$tmp/out"
 check "calibration alone" status_is 0 "$cli" analyse --trial "$dt" --static-trial "$st" \
