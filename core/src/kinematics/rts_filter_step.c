@@ -20,7 +20,10 @@
  * (rts_filter.h), so that F's products are additions (f_rows; 2.5 M
  * instructions less on a 10 s trial, results within 1.5e-9), and the
  * rank-7 update two rows at a time, W's loads shared (0.8 M; the same
- * bits).
+ * bits). Eighth round (2026-12-18): the prediction also compiled for AVX2
+ * (its shifts and transposes four doubles at a time), its Q and the
+ * update's mirror unrolled: 40.63 → 37.96 M instructions per 10 s trial,
+ * the same bits.
  */
 #include "kin_lsq.h"
 #include "rts_filter.h"
@@ -28,12 +31,58 @@
 
 #include <string.h>
 
-/* One triangle of the NS × NS matrix P copied into the other, 2 × 2
- * blocks at a time: up: the upper into the lower, else the lower into the
- * upper. */
-static void transpose_half(double *P, int up)
+/* Four doubles at a time for the update's two long loops and the
+ * prediction's shifts and transposes, in their AVX2 versions only (with
+ * SSE2 they were slower than V2: the filter 1.09 → 1.34 ms,
+ * bench-rts-speed); each element's arithmetic V2's, the same bits. */
+#if RTS_AVX2
+typedef double V4 __attribute__((vector_size(32)));
+/* By pointer: a 32-byte vector by value would change the SSE2 build's ABI. */
+static inline void v4_ld(V4 *v, const double *p)
 {
-  for (int r = 0; r < NS; r += 2) {
+  memcpy(v, p, sizeof *v);
+}
+static inline void v4_st(double *p, const V4 *v)
+{
+  memcpy(p, v, sizeof *v);
+}
+#endif
+
+/* One triangle of the NS × NS matrix P copied into the other, 2 × 2
+ * blocks at a time (wide: 4 × 4 blocks off the diagonal, the AVX2
+ * version): up: the upper into the lower, else the lower into the
+ * upper. */
+static RTS_ALWAYS_INLINE void transpose_half(double *P, int up, const int wide)
+{
+  int r0 = 0;
+#if RTS_AVX2
+  for (; wide && r0 + 4 <= NS; r0 += 4) {
+    double *g = P + r0 * NS + r0; /* the diagonal block */
+    if (up) {
+      RTS_UNROLL
+      for (int a = 0; a < 4; a++)
+        RTS_UNROLL
+        for (int c = a + 1; c < 4; c++)
+          g[c * NS + a] = g[a * NS + c];
+    } else {
+      RTS_UNROLL
+      for (int a = 0; a < 4; a++)
+        RTS_UNROLL
+        for (int c = a + 1; c < 4; c++)
+          g[a * NS + c] = g[c * NS + a];
+    }
+    for (int c = r0 + 4; c < NS; c += 4) {
+      double *u = P + r0 * NS + c, *l = P + c * NS + r0, *from = up ? u : l, *to = up ? l : u;
+      V4 a, b, d, e;
+      v4_ld(&a, from), v4_ld(&b, from + NS), v4_ld(&d, from + 2 * NS), v4_ld(&e, from + 3 * NS);
+      V4 t0 = {a[0], b[0], d[0], e[0]}, t1 = {a[1], b[1], d[1], e[1]};
+      V4 t2 = {a[2], b[2], d[2], e[2]}, t3 = {a[3], b[3], d[3], e[3]};
+      v4_st(to, &t0), v4_st(to + NS, &t1), v4_st(to + 2 * NS, &t2), v4_st(to + 3 * NS, &t3);
+    }
+  }
+#endif
+  (void)wide;
+  for (int r = r0; r < NS; r += 2) {
     double *d = P + r * NS + r;
     if (up) {
       d[NS] = d[1];
@@ -61,9 +110,27 @@ static void transpose_half(double *P, int up)
  * the shift of a polynomial's coefficients from t to t + 1, which the
  * Ruffini–Horner scheme computes with B(B − 1)/2 additions and no
  * product (x_a += x_{a+1} for a from B − 2 down to i, i = 0 … B − 2). */
-static inline void f_rows(double *pb, int c0, int c1)
+static RTS_ALWAYS_INLINE void f_rows(double *pb, int c0, int c1, const int wide)
 {
-  for (int c = c0; c < c1; c += 2) {
+  int c = c0;
+#if RTS_AVX2
+  for (; wide && c + 4 <= ((c1 + 1) & ~1); c += 4) { /* the columns V2 would do */
+    V4 v[B];
+    RTS_UNROLL
+    for (int a = 0; a < B; a++)
+      v4_ld(&v[a], pb + a * NS + c);
+    RTS_UNROLL
+    for (int i = 0; i < B - 1; i++)
+      RTS_UNROLL
+      for (int a = B - 2; a >= i; a--)
+        v[a] = v[a] + v[a + 1];
+    RTS_UNROLL
+    for (int a = 0; a < B - 1; a++)
+      v4_st(pb + a * NS + c, &v[a]);
+  }
+#endif
+  (void)wide;
+  for (; c < c1; c += 2) {
     V2 v[B];
     RTS_UNROLL
     for (int a = 0; a < B; a++)
@@ -92,40 +159,47 @@ static inline void f_rows(double *pb, int c0, int c1)
  * tm: rts_taylor_model's Q1; F (the Pascal matrix) applied to x by
  * rts_pascal_shift, to P by f_rows (the same shift, two columns at a
  * time). */
-static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z])
+static RTS_ALWAYS_INLINE void predict_body(FilterState *fs, const RtsTaylorModel *tm,
+                                           const double q[Z], const int wide)
 {
   double *x = fs->x, *P = fs->P;
   for (int j = 0; j < Z; j++)
     rts_pascal_shift(x + j * B);
   for (int j = 0; j < Z; j++) /* 1 */
-    f_rows(P + j * B * NS, (j * B) & ~1, NS);
-  transpose_half(P, 1); /* 2 */
+    f_rows(P + j * B * NS, (j * B) & ~1, NS, wide);
+  transpose_half(P, 1, wide); /* 2 */
   for (int l = 0; l < Z; l++) { /* 3 */
     double *pl = P + l * B * NS;
-    f_rows(pl, 0, l * B + B - 1); /* rows a < B − 1 need columns ≤ l B + a */
+    f_rows(pl, 0, l * B + B - 1, wide); /* rows a < B − 1 need columns ≤ l B + a */
+    RTS_UNROLL
     for (int c = 0; c < B; c++) /* 4 */
+      RTS_UNROLL
       for (int a = 0; a <= c; a++)
         pl[c * NS + l * B + a] += q[l] * tm->q1[a][c];
   }
-  transpose_half(P, 0);
+  transpose_half(P, 0, wide);
 }
 
-/* Four doubles at a time for the update's two long loops, in its AVX2
- * version only (with SSE2 they were slower than V2: the filter 1.09 →
- * 1.34 ms, bench-rts-speed); each element's arithmetic V2's, the same
- * bits. */
 #if RTS_AVX2
-typedef double V4 __attribute__((vector_size(32)));
-/* By pointer: a 32-byte vector by value would change the SSE2 build's ABI. */
-static inline void v4_ld(V4 *v, const double *p)
+RTS_TARGET_AVX2 static void predict_avx2(FilterState *fs, const RtsTaylorModel *tm,
+                                         const double q[Z])
 {
-  memcpy(v, p, sizeof *v);
-}
-static inline void v4_st(double *p, const V4 *v)
-{
-  memcpy(p, v, sizeof *v);
+  predict_body(fs, tm, q, 1);
 }
 #endif
+
+/* predict_body, its AVX2 version where the CPU has it (issue 9, eighth
+ * round: README, "Speed, eighth round"). */
+static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z])
+{
+#if RTS_AVX2
+  if (rts_avx2()) {
+    predict_avx2(fs, tm, q);
+    return;
+  }
+#endif
+  predict_body(fs, tm, q, 0);
+}
 
 /* The update of fs with z (covariance R); writes st's w, l, e. 0 when S
  * is not positive definite (no update). wide: V4 where it fits (the
@@ -209,7 +283,9 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     }
   }
   for (int j = 0; j < Z; j++)
+    RTS_UNROLL
     for (int a = 1; a < B; a++)
+      RTS_UNROLL
       for (int c = 0; c < a; c++)
         P[(j * B + a) * NS + j * B + c] = P[(j * B + c) * NS + j * B + a];
   return 1;
