@@ -22,7 +22,7 @@
  * rank-7 update two rows at a time, W's loads shared (0.8 M; the same
  * bits). Eighth round (2026-12-18): the prediction also compiled for AVX2
  * (its shifts and transposes four doubles at a time), its Q and the
- * update's mirror unrolled: 40.63 → 37.96 M instructions per 10 s trial,
+ * update's mirror and W's rows unrolled: 40.63 → 37.73 M instructions per 10 s trial,
  * the same bits.
  */
 #include "kin_lsq.h"
@@ -213,6 +213,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
       l[i * Z + c] = P[i * B * NS + c * B] + R[i * Z + c];
   if (!chol7(l))
     return 0;
+  RTS_UNROLL
   for (int i = 0; i < Z; i++) { /* W = L⁻¹ H P⁻, e = L⁻¹ ν */
     const double *pr = P + i * B * NS;
     double s = z[i] - x[i * B];
