@@ -219,9 +219,11 @@ static inline void point_motion(AdVec3 *xv, AdVec3 *xa, AdVec3 x, AdVec3 P, AdVe
   *xa = ad_v3_add(pa, ad_v3_add(ad_v3_cross(wd, r), ad_v3_cross(w, wr)));
 }
 
-void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, const AdVec3 *mpos, double *q,
-                double *qd, double *qdd, const KinPose *p, const AdModel *m,
-                const AdStaticTrial *st, const double v[KIN_NV], const double vd[KIN_NV])
+static RTS_ALWAYS_INLINE void motion_body(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc,
+                                          const AdVec3 *mpos, double *q, double *qd,
+                                          double *qdd, const KinPose *p, const AdModel *m,
+                                          const AdStaticTrial *st, const double v[KIN_NV],
+                                          const double vd[KIN_NV])
 {
   const AdVec3 *a = p->axis;
   mo->w[0] = ad_v3(v[0], v[1], v[2]);
@@ -259,4 +261,45 @@ void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, const AdVec3 *mpos, d
       ad_q_set_eul(qd, s, ad_quat_rate_from_omega_body(p->e[s], wb));
       ad_q_set_eul(qdd, s, ad_quat_accel_from_body(p->e[s], wb, wdb));
     }
+}
+
+void kin_motion(KinMotion *mo, AdVec3 *mvel, AdVec3 *macc, const AdVec3 *mpos, double *q,
+                double *qd, double *qdd, const KinPose *p, const AdModel *m,
+                const AdStaticTrial *st, const double v[KIN_NV], const double vd[KIN_NV])
+{
+  motion_body(mo, mvel, macc, mpos, q, qd, qdd, p, m, st, v, vd);
+}
+
+static RTS_ALWAYS_INLINE void output_body(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS],
+                                          KinMotion *mo, double *q, double *qd, double *qdd,
+                                          const AdModel *m, const AdStaticTrial *st,
+                                          const KinState *x, const KinTurns *t)
+{
+  pose_body(p, m, x->e1, x->th, t, NULL);
+  markers_body(pred, NULL, p, m, st);
+  motion_body(mo, NULL, NULL, NULL, q, qd, qdd, p, m, st, x->v, x->vd);
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static void output_avx2(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS], KinMotion *mo,
+                                        double *q, double *qd, double *qdd, const AdModel *m,
+                                        const AdStaticTrial *st, const KinState *x,
+                                        const KinTurns *t)
+{
+  output_body(p, pred, mo, q, qd, qdd, m, st, x, t);
+}
+#endif
+
+void kin_pose_output(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS], KinMotion *mo, double *q,
+                     double *qd, double *qdd, const AdModel *m, const AdStaticTrial *st,
+                     const KinState *x, const KinTurns *t, int wide)
+{
+#if RTS_AVX2
+  if (wide) {
+    output_avx2(p, pred, mo, q, qd, qdd, m, st, x, t);
+    return;
+  }
+#endif
+  (void)wide;
+  output_body(p, pred, mo, q, qd, qdd, m, st, x, t);
 }

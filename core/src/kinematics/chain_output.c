@@ -8,6 +8,7 @@
  * pronation step, before inverse dynamics (eq. 30).
  */
 #include "kin_internal.h"
+#include "rts_taylor.h"
 
 #include "armdyn/forward_kinematics.h"
 
@@ -83,17 +84,18 @@ void kin_emit_frame_turns(AdTrialKinematics *out, size_t f, const KinState *x,
   KinPose pose;
   KinMotion mo;
   AdVec3 pred[AD_N_DYN_MARKERS];
-  kin_pose_turns(&pose, m, x->e1, x->th, t, NULL);
-  kin_markers(pred, NULL, &pose, m, st);
-  kin_motion(&mo, NULL, NULL, NULL, out->q + f * AD_NQ, out->qd + f * AD_NQ, out->qdd + f * AD_NQ,
-             &pose, m, st, x->v, x->vd);
+  kin_pose_output(&pose, pred, &mo, out->q + f * AD_NQ, out->qd + f * AD_NQ,
+                  out->qdd + f * AD_NQ, m, st, x, t, rts_avx2());
   /* Reported angles: the Cardan shoulder from the arm's orientation, kept
    * on one branch from frame to frame. */
   double ang[3], *th = out->theta + f * 7;
   if (!shoulder_cardan(ang, pose.R[0]))
     memcpy(ang, prev_ang, sizeof(double) * 3); /* exactly at the gimbal lock */
-  for (int j = 0; j < 3; j++)
-    th[j] = *have_ang ? prev_ang[j] + remainder(ang[j] - prev_ang[j], 2.0 * AD_PI) : ang[j];
+  for (int j = 0; j < 3; j++) {
+    /* remainder(d, 2π) is d itself when |d| ≤ π: libm only when it is not. */
+    double d = ang[j] - prev_ang[j];
+    th[j] = *have_ang ? prev_ang[j] + (fabs(d) <= AD_PI ? d : remainder(d, 2.0 * AD_PI)) : ang[j];
+  }
   memcpy(prev_ang, th, sizeof(double) * 3);
   *have_ang = 1;
   shoulder_rates(out->theta_d + f * 7, out->theta_dd + f * 7, th, pose.R[0], mo.w[0], mo.wd[0]);

@@ -111,6 +111,14 @@ typedef struct {
   double vd[KIN_NV];  /* ω̇1 (ground, rad/s²), angle accelerations (rad/s²) */
 } KinState;
 
+/* The output's pose, markers and motion of state x in one call
+ * (kin_pose_turns with t, kin_markers without a Jacobian, kin_motion with
+ * q, q̇, q̈ and no markers' motion); wide: the version compiled for AVX2
+ * (rts_taylor.h, when rts_avx2(); without FMA: the same bits). */
+void kin_pose_output(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS], KinMotion *mo, double *q,
+                     double *qd, double *qdd, const AdModel *m, const AdStaticTrial *st,
+                     const KinState *x, const KinTurns *t, int wide);
+
 /* pronation.c: pronation refitted to the measured markers and smoothed
  * in joint space for the frames with ok[f] (x: n frames of mt, updated in
  * place; out: its cut-off range widened to the pronation signal's), with

@@ -46,6 +46,15 @@ static inline void v4_st(double *p, const V4 *v)
 {
   memcpy(p, v, sizeof *v);
 }
+/* The 4 × 4 transposes by shuffles (GCC ≥ 12, Clang); else by V2. */
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define RTS_WIDE_TRANSPOSE 1
+#endif
+#endif
+#endif
+#ifndef RTS_WIDE_TRANSPOSE
+#define RTS_WIDE_TRANSPOSE 0
 #endif
 
 /* One triangle of the NS × NS matrix P copied into the other, 2 × 2
@@ -55,7 +64,7 @@ static inline void v4_st(double *p, const V4 *v)
 static RTS_ALWAYS_INLINE void transpose_half(double *P, int up, const int wide)
 {
   int r0 = 0;
-#if RTS_AVX2
+#if RTS_WIDE_TRANSPOSE
   for (; wide && r0 + 4 <= NS; r0 += 4) {
     double *g = P + r0 * NS + r0; /* the diagonal block */
     if (up) {
@@ -75,8 +84,15 @@ static RTS_ALWAYS_INLINE void transpose_half(double *P, int up, const int wide)
       double *u = P + r0 * NS + c, *l = P + c * NS + r0, *from = up ? u : l, *to = up ? l : u;
       V4 a, b, d, e;
       v4_ld(&a, from), v4_ld(&b, from + NS), v4_ld(&d, from + 2 * NS), v4_ld(&e, from + 3 * NS);
-      V4 t0 = {a[0], b[0], d[0], e[0]}, t1 = {a[1], b[1], d[1], e[1]};
-      V4 t2 = {a[2], b[2], d[2], e[2]}, t3 = {a[3], b[3], d[3], e[3]};
+      /* (a0 b0 a2 b2), (a1 b1 a3 b3), the same of d and e, then their halves */
+      V4 ab0 = __builtin_shufflevector(a, b, 0, 4, 2, 6);
+      V4 ab1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+      V4 de0 = __builtin_shufflevector(d, e, 0, 4, 2, 6);
+      V4 de1 = __builtin_shufflevector(d, e, 1, 5, 3, 7);
+      V4 t0 = __builtin_shufflevector(ab0, de0, 0, 1, 4, 5);
+      V4 t1 = __builtin_shufflevector(ab1, de1, 0, 1, 4, 5);
+      V4 t2 = __builtin_shufflevector(ab0, de0, 2, 3, 6, 7);
+      V4 t3 = __builtin_shufflevector(ab1, de1, 2, 3, 6, 7);
       v4_st(to, &t0), v4_st(to + NS, &t1), v4_st(to + 2 * NS, &t2), v4_st(to + 3 * NS, &t3);
     }
   }
