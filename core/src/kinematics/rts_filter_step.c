@@ -20,10 +20,11 @@
  * (rts_filter.h), so that F's products are additions (f_rows; 2.5 M
  * instructions less on a 10 s trial, results within 1.5e-9), and the
  * rank-7 update two rows at a time, W's loads shared (0.8 M; the same
- * bits). Eighth round (2026-12-18): the prediction also compiled for AVX2
- * (its shifts and transposes four doubles at a time), its Q and the
- * update's mirror and W's rows unrolled: 40.63 → 37.73 M instructions per 10 s trial,
- * the same bits.
+ * bits). Eighth round (2026-12-18): the prediction also compiled for
+ * AVX2 (its shifts and transposes four doubles at a time), its Q and the
+ * update's mirror and W's rows unrolled, P − WᵀW four rows at a time in
+ * the AVX2 version: with chain.c's output stage 40.63 → 36.10 M
+ * instructions per 10 s trial, the same bits.
  */
 #include "kin_lsq.h"
 #include "rts_filter.h"
@@ -266,28 +267,41 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
   /* P −= WᵀW: the upper triangle (from the even column at or before the
    * diagonal), then the lower halves of the diagonal blocks, all the next
    * prediction reads. */
-  for (int r = 0; r < N; r += 2) { /* rows r and r + 1 share W's loads */
-    double w0[Z], w1[Z], *p0 = P + r * NS, *p1 = p0 + NS;
-    for (int k = 0; k < Z; k++)
-      w0[k] = w[k * NS + r], w1[k] = w[k * NS + r + 1]; /* W's padding column is 0 */
-    int c = r;
+  int r = 0;
 #if RTS_AVX2
-    for (; wide && c + 4 <= NS; c += 4) {
-      V4 s0 = {0.0, 0.0, 0.0, 0.0}, s1 = s0;
+  /* Wide: rows r … r + 3 share W's loads, from column r (the entries left of
+   * the diagonal that rows r + 2 and r + 3 get are below it, where the next
+   * prediction reads nothing). */
+  for (; wide && r + 4 <= NS; r += 4) {
+    double wr[4][Z];
+    for (int k = 0; k < Z; k++)
+      for (int i = 0; i < 4; i++)
+        wr[i][k] = w[k * NS + r + i];
+    for (int c = r; c < NS; c += 4) {
+      V4 s4[4] = {{0.0, 0.0, 0.0, 0.0}}; /* all four 0 */
       RTS_UNROLL
       for (int k = 0; k < Z; k++) {
         V4 v;
         v4_ld(&v, w + k * NS + c);
-        s0 = s0 + w0[k] * v;
-        s1 = s1 + w1[k] * v;
+        RTS_UNROLL
+        for (int i = 0; i < 4; i++)
+          s4[i] = s4[i] + wr[i][k] * v;
       }
-      V4 a0, a1;
-      v4_ld(&a0, p0 + c), v4_ld(&a1, p1 + c);
-      a0 = a0 - s0, a1 = a1 - s1;
-      v4_st(p0 + c, &a0), v4_st(p1 + c, &a1);
+      RTS_UNROLL
+      for (int i = 0; i < 4; i++) {
+        V4 a4;
+        v4_ld(&a4, P + (r + i) * NS + c);
+        a4 = a4 - s4[i];
+        v4_st(P + (r + i) * NS + c, &a4);
+      }
     }
+  }
 #endif
-    for (; c < NS; c += 2) {
+  for (; r < N; r += 2) { /* rows r and r + 1 share W's loads */
+    double w0[Z], w1[Z], *p0 = P + r * NS, *p1 = p0 + NS;
+    for (int k = 0; k < Z; k++)
+      w0[k] = w[k * NS + r], w1[k] = w[k * NS + r + 1]; /* W's padding column is 0 */
+    for (int c = r; c < NS; c += 2) {
       V2 s0 = v2_zero(), s1 = v2_zero();
       RTS_UNROLL
       for (int k = 0; k < Z; k++) {
