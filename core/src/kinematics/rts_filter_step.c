@@ -23,8 +23,8 @@
  * bits). Eighth round (2026-12-18): the prediction also compiled for
  * AVX2 (its shifts and transposes four doubles at a time), its Q and the
  * update's mirror and W's rows unrolled, P − WᵀW four rows at a time in
- * the AVX2 version: with chain.c's output stage 40.63 → 36.10 M
- * instructions per 10 s trial, the same bits.
+ * the AVX2 version: with chain.c's output stage and rts_backward.h
+ * 40.63 → 34.54 M instructions per 10 s trial, the same bits.
  */
 #include "kin_lsq.h"
 #include "rts_filter.h"
@@ -242,6 +242,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     for (; wide && c + 4 <= NS; c += 4) {
       V4 v, u;
       v4_ld(&v, pr + c);
+      RTS_UNROLL
       for (int k = 0; k < i; k++) {
         v4_ld(&u, w + k * NS + c);
         v = v - l[i * Z + k] * u;
@@ -252,6 +253,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
 #endif
     for (; c < NS; c += 2) {
       V2 v = v2_ld(pr + c);
+      RTS_UNROLL
       for (int k = 0; k < i; k++)
         v = v2_msub(v, l[i * Z + k], v2_ld(w + k * NS + c));
       v2_st(w + i * NS + c, v2_scale(v, l[i * Z + i]));
