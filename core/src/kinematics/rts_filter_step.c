@@ -24,7 +24,7 @@
  * AVX2 (its shifts and transposes four doubles at a time), its Q and the
  * update's mirror and W's rows unrolled, P − WᵀW four rows at a time in
  * the AVX2 version: with chain.c's output stage and rts_backward.h
- * 40.63 → 34.54 M instructions per 10 s trial, the same bits.
+ * 40.63 → 34.35 M instructions per 10 s trial, the same bits.
  */
 #include "kin_lsq.h"
 #include "rts_filter.h"
@@ -225,7 +225,9 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
                                          const double R[Z * Z], const int wide)
 {
   double *x = fs->x, *P = fs->P, *w = st->w, *l = st->l, *e = st->e;
+  RTS_UNROLL
   for (int i = 0; i < Z; i++)
+    RTS_UNROLL
     for (int c = 0; c <= i; c++)
       l[i * Z + c] = P[i * B * NS + c * B] + R[i * Z + c];
   if (!chol7(l))
@@ -353,9 +355,9 @@ int rts_filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas 
   if (fs->started)
     predict(fs, tm, q);
   if (zf->have) {
-    for (int i = 0; i < Z; i++)
-      for (int c = 0; c < Z; c++)
-        R[i * Z + c] = ssc[i * Z + c] * zf->r[i * Z + c];
+    RTS_UNROLL_ALL
+    for (int i = 0; i < Z * Z; i++)
+      R[i] = ssc[i] * zf->r[i];
     if (!fs->started) {
       memset(fs->x, 0, sizeof fs->x);
       memset(fs->P, 0, sizeof fs->P);
