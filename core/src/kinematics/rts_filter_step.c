@@ -175,7 +175,7 @@ static RTS_ALWAYS_INLINE void f_rows(double *pb, int c0, int c1, const int wide)
  *  4. Q added, and the lower triangle mirrored.
  * tm: rts_taylor_model's Q1; F (the Pascal matrix) applied to x by
  * rts_pascal_shift, to P by f_rows (the same shift, two columns at a
- * time). */
+ * time; wide: four, the AVX2 version predict_avx2). */
 static RTS_ALWAYS_INLINE void predict_body(FilterState *fs, const RtsTaylorModel *tm,
                                            const double q[Z], const int wide)
 {
