@@ -20,7 +20,11 @@
  * (rts_filter.h), so that F's products are additions (f_rows; 2.5 M
  * instructions less on a 10 s trial, results within 1.5e-9), and the
  * rank-7 update two rows at a time, W's loads shared (0.8 M; the same
- * bits).
+ * bits). Eighth round (2026-12-18): the prediction also compiled for
+ * AVX2 (its shifts and transposes four doubles at a time), its Q and the
+ * update's mirror and W's rows unrolled, P − WᵀW four rows at a time in
+ * the AVX2 version: with chain.c's output stage and rts_backward.h
+ * 40.63 → 34.35 M instructions per 10 s trial, the same bits.
  */
 #include "kin_lsq.h"
 #include "rts_filter.h"
@@ -28,12 +32,74 @@
 
 #include <string.h>
 
-/* One triangle of the NS × NS matrix P copied into the other, 2 × 2
- * blocks at a time: up: the upper into the lower, else the lower into the
- * upper. */
-static void transpose_half(double *P, int up)
+/* Four doubles at a time for the update's two long loops and the
+ * prediction's shifts and transposes, in their AVX2 versions only (with
+ * SSE2 they were slower than V2: the filter 1.09 → 1.34 ms,
+ * bench-rts-speed); each element's arithmetic V2's, the same bits. */
+#if RTS_AVX2
+typedef double V4 __attribute__((vector_size(32)));
+/* By pointer: a 32-byte vector by value would change the SSE2 build's ABI. */
+static inline void v4_ld(V4 *v, const double *p)
 {
-  for (int r = 0; r < NS; r += 2) {
+  memcpy(v, p, sizeof *v);
+}
+static inline void v4_st(double *p, const V4 *v)
+{
+  memcpy(p, v, sizeof *v);
+}
+/* The 4 × 4 transposes by shuffles (GCC ≥ 12, Clang); else by V2. */
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define RTS_WIDE_TRANSPOSE 1
+#endif
+#endif
+#endif
+#ifndef RTS_WIDE_TRANSPOSE
+#define RTS_WIDE_TRANSPOSE 0
+#endif
+
+/* One triangle of the NS × NS matrix P copied into the other, 2 × 2
+ * blocks at a time (wide: 4 × 4 blocks off the diagonal, the AVX2
+ * version): up: the upper into the lower, else the lower into the
+ * upper. */
+static RTS_ALWAYS_INLINE void transpose_half(double *P, int up, const int wide)
+{
+  int r0 = 0;
+#if RTS_WIDE_TRANSPOSE
+  for (; wide && r0 + 4 <= NS; r0 += 4) {
+    double *g = P + r0 * NS + r0; /* the diagonal block */
+    if (up) {
+      RTS_UNROLL
+      for (int a = 0; a < 4; a++)
+        RTS_UNROLL
+        for (int c = a + 1; c < 4; c++)
+          g[c * NS + a] = g[a * NS + c];
+    } else {
+      RTS_UNROLL
+      for (int a = 0; a < 4; a++)
+        RTS_UNROLL
+        for (int c = a + 1; c < 4; c++)
+          g[a * NS + c] = g[c * NS + a];
+    }
+    for (int c = r0 + 4; c < NS; c += 4) {
+      double *u = P + r0 * NS + c, *l = P + c * NS + r0, *from = up ? u : l, *to = up ? l : u;
+      V4 a, b, d, e;
+      v4_ld(&a, from), v4_ld(&b, from + NS), v4_ld(&d, from + 2 * NS), v4_ld(&e, from + 3 * NS);
+      /* (a0 b0 a2 b2), (a1 b1 a3 b3), the same of d and e, then their halves */
+      V4 ab0 = __builtin_shufflevector(a, b, 0, 4, 2, 6);
+      V4 ab1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+      V4 de0 = __builtin_shufflevector(d, e, 0, 4, 2, 6);
+      V4 de1 = __builtin_shufflevector(d, e, 1, 5, 3, 7);
+      V4 t0 = __builtin_shufflevector(ab0, de0, 0, 1, 4, 5);
+      V4 t1 = __builtin_shufflevector(ab1, de1, 0, 1, 4, 5);
+      V4 t2 = __builtin_shufflevector(ab0, de0, 2, 3, 6, 7);
+      V4 t3 = __builtin_shufflevector(ab1, de1, 2, 3, 6, 7);
+      v4_st(to, &t0), v4_st(to + NS, &t1), v4_st(to + 2 * NS, &t2), v4_st(to + 3 * NS, &t3);
+    }
+  }
+#endif
+  (void)wide;
+  for (int r = r0; r < NS; r += 2) {
     double *d = P + r * NS + r;
     if (up) {
       d[NS] = d[1];
@@ -61,9 +127,27 @@ static void transpose_half(double *P, int up)
  * the shift of a polynomial's coefficients from t to t + 1, which the
  * Ruffini–Horner scheme computes with B(B − 1)/2 additions and no
  * product (x_a += x_{a+1} for a from B − 2 down to i, i = 0 … B − 2). */
-static inline void f_rows(double *pb, int c0, int c1)
+static RTS_ALWAYS_INLINE void f_rows(double *pb, int c0, int c1, const int wide)
 {
-  for (int c = c0; c < c1; c += 2) {
+  int c = c0;
+#if RTS_AVX2
+  for (; wide && c + 4 <= ((c1 + 1) & ~1); c += 4) { /* the columns V2 would do */
+    V4 v[B];
+    RTS_UNROLL
+    for (int a = 0; a < B; a++)
+      v4_ld(&v[a], pb + a * NS + c);
+    RTS_UNROLL
+    for (int i = 0; i < B - 1; i++)
+      RTS_UNROLL
+      for (int a = B - 2; a >= i; a--)
+        v[a] = v[a] + v[a + 1];
+    RTS_UNROLL
+    for (int a = 0; a < B - 1; a++)
+      v4_st(pb + a * NS + c, &v[a]);
+  }
+#endif
+  (void)wide;
+  for (; c < c1; c += 2) {
     V2 v[B];
     RTS_UNROLL
     for (int a = 0; a < B; a++)
@@ -91,41 +175,48 @@ static inline void f_rows(double *pb, int c0, int c1)
  *  4. Q added, and the lower triangle mirrored.
  * tm: rts_taylor_model's Q1; F (the Pascal matrix) applied to x by
  * rts_pascal_shift, to P by f_rows (the same shift, two columns at a
- * time). */
-static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z])
+ * time; wide: four, the AVX2 version predict_avx2). */
+static RTS_ALWAYS_INLINE void predict_body(FilterState *fs, const RtsTaylorModel *tm,
+                                           const double q[Z], const int wide)
 {
   double *x = fs->x, *P = fs->P;
   for (int j = 0; j < Z; j++)
     rts_pascal_shift(x + j * B);
   for (int j = 0; j < Z; j++) /* 1 */
-    f_rows(P + j * B * NS, (j * B) & ~1, NS);
-  transpose_half(P, 1); /* 2 */
+    f_rows(P + j * B * NS, (j * B) & ~1, NS, wide);
+  transpose_half(P, 1, wide); /* 2 */
   for (int l = 0; l < Z; l++) { /* 3 */
     double *pl = P + l * B * NS;
-    f_rows(pl, 0, l * B + B - 1); /* rows a < B − 1 need columns ≤ l B + a */
+    f_rows(pl, 0, l * B + B - 1, wide); /* rows a < B − 1 need columns ≤ l B + a */
+    RTS_UNROLL
     for (int c = 0; c < B; c++) /* 4 */
+      RTS_UNROLL
       for (int a = 0; a <= c; a++)
         pl[c * NS + l * B + a] += q[l] * tm->q1[a][c];
   }
-  transpose_half(P, 0);
+  transpose_half(P, 0, wide);
 }
 
-/* Four doubles at a time for the update's two long loops, in its AVX2
- * version only (with SSE2 they were slower than V2: the filter 1.09 →
- * 1.34 ms, bench-rts-speed); each element's arithmetic V2's, the same
- * bits. */
 #if RTS_AVX2
-typedef double V4 __attribute__((vector_size(32)));
-/* By pointer: a 32-byte vector by value would change the SSE2 build's ABI. */
-static inline void v4_ld(V4 *v, const double *p)
+RTS_TARGET_AVX2 static void predict_avx2(FilterState *fs, const RtsTaylorModel *tm,
+                                         const double q[Z])
 {
-  memcpy(v, p, sizeof *v);
-}
-static inline void v4_st(double *p, const V4 *v)
-{
-  memcpy(p, v, sizeof *v);
+  predict_body(fs, tm, q, 1);
 }
 #endif
+
+/* predict_body, its AVX2 version where the CPU has it (issue 9, eighth
+ * round: README, "Speed, eighth round"). */
+static void predict(FilterState *fs, const RtsTaylorModel *tm, const double q[Z])
+{
+#if RTS_AVX2
+  if (rts_avx2()) {
+    predict_avx2(fs, tm, q);
+    return;
+  }
+#endif
+  predict_body(fs, tm, q, 0);
+}
 
 /* The update of fs with z (covariance R); writes st's w, l, e. 0 when S
  * is not positive definite (no update). wide: V4 where it fits (the
@@ -134,11 +225,14 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
                                          const double R[Z * Z], const int wide)
 {
   double *x = fs->x, *P = fs->P, *w = st->w, *l = st->l, *e = st->e;
+  RTS_UNROLL
   for (int i = 0; i < Z; i++)
+    RTS_UNROLL
     for (int c = 0; c <= i; c++)
       l[i * Z + c] = P[i * B * NS + c * B] + R[i * Z + c];
   if (!chol7(l))
     return 0;
+  RTS_UNROLL
   for (int i = 0; i < Z; i++) { /* W = L⁻¹ H P⁻, e = L⁻¹ ν */
     const double *pr = P + i * B * NS;
     double s = z[i] - x[i * B];
@@ -150,6 +244,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     for (; wide && c + 4 <= NS; c += 4) {
       V4 v, u;
       v4_ld(&v, pr + c);
+      RTS_UNROLL
       for (int k = 0; k < i; k++) {
         v4_ld(&u, w + k * NS + c);
         v = v - l[i * Z + k] * u;
@@ -160,6 +255,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
 #endif
     for (; c < NS; c += 2) {
       V2 v = v2_ld(pr + c);
+      RTS_UNROLL
       for (int k = 0; k < i; k++)
         v = v2_msub(v, l[i * Z + k], v2_ld(w + k * NS + c));
       v2_st(w + i * NS + c, v2_scale(v, l[i * Z + i]));
@@ -175,28 +271,41 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
   /* P −= WᵀW: the upper triangle (from the even column at or before the
    * diagonal), then the lower halves of the diagonal blocks, all the next
    * prediction reads. */
-  for (int r = 0; r < N; r += 2) { /* rows r and r + 1 share W's loads */
-    double w0[Z], w1[Z], *p0 = P + r * NS, *p1 = p0 + NS;
-    for (int k = 0; k < Z; k++)
-      w0[k] = w[k * NS + r], w1[k] = w[k * NS + r + 1]; /* W's padding column is 0 */
-    int c = r;
+  int r = 0;
 #if RTS_AVX2
-    for (; wide && c + 4 <= NS; c += 4) {
-      V4 s0 = {0.0, 0.0, 0.0, 0.0}, s1 = s0;
+  /* Wide: rows r … r + 3 share W's loads, from column r (the entries left of
+   * the diagonal that rows r + 2 and r + 3 get are below it, where the next
+   * prediction reads nothing). */
+  for (; wide && r + 4 <= NS; r += 4) {
+    double wr[4][Z];
+    for (int k = 0; k < Z; k++)
+      for (int i = 0; i < 4; i++)
+        wr[i][k] = w[k * NS + r + i];
+    for (int c = r; c < NS; c += 4) {
+      V4 s4[4] = {{0.0, 0.0, 0.0, 0.0}}; /* all four 0 */
       RTS_UNROLL
       for (int k = 0; k < Z; k++) {
         V4 v;
         v4_ld(&v, w + k * NS + c);
-        s0 = s0 + w0[k] * v;
-        s1 = s1 + w1[k] * v;
+        RTS_UNROLL
+        for (int i = 0; i < 4; i++)
+          s4[i] = s4[i] + wr[i][k] * v;
       }
-      V4 a0, a1;
-      v4_ld(&a0, p0 + c), v4_ld(&a1, p1 + c);
-      a0 = a0 - s0, a1 = a1 - s1;
-      v4_st(p0 + c, &a0), v4_st(p1 + c, &a1);
+      RTS_UNROLL
+      for (int i = 0; i < 4; i++) {
+        V4 a4;
+        v4_ld(&a4, P + (r + i) * NS + c);
+        a4 = a4 - s4[i];
+        v4_st(P + (r + i) * NS + c, &a4);
+      }
     }
+  }
 #endif
-    for (; c < NS; c += 2) {
+  for (; r < N; r += 2) { /* rows r and r + 1 share W's loads */
+    double w0[Z], w1[Z], *p0 = P + r * NS, *p1 = p0 + NS;
+    for (int k = 0; k < Z; k++)
+      w0[k] = w[k * NS + r], w1[k] = w[k * NS + r + 1]; /* W's padding column is 0 */
+    for (int c = r; c < NS; c += 2) {
       V2 s0 = v2_zero(), s1 = v2_zero();
       RTS_UNROLL
       for (int k = 0; k < Z; k++) {
@@ -209,7 +318,9 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     }
   }
   for (int j = 0; j < Z; j++)
+    RTS_UNROLL
     for (int a = 1; a < B; a++)
+      RTS_UNROLL
       for (int c = 0; c < a; c++)
         P[(j * B + a) * NS + j * B + c] = P[(j * B + c) * NS + j * B + a];
   return 1;
@@ -244,9 +355,9 @@ int rts_filter_frame(FilterState *fs, FrameStore *st, Anchor *an, const RtsMeas 
   if (fs->started)
     predict(fs, tm, q);
   if (zf->have) {
-    for (int i = 0; i < Z; i++)
-      for (int c = 0; c < Z; c++)
-        R[i * Z + c] = ssc[i * Z + c] * zf->r[i * Z + c];
+    RTS_UNROLL_ALL
+    for (int i = 0; i < Z * Z; i++)
+      R[i] = ssc[i] * zf->r[i];
     if (!fs->started) {
       memset(fs->x, 0, sizeof fs->x);
       memset(fs->P, 0, sizeof fs->P);
