@@ -68,6 +68,8 @@ typedef struct {
   long pj_step;               /* step of the last of them */
   double pj_u, pj_v;          /* px, its blob there */
   double pj_du, pj_dv;        /* px, that blob's offset from the prediction */
+  int pj_sphere;              /* those frames placed it on its sphere about a joint centre */
+  double pj_vu, pj_vv;        /* px, the offset's change in the last of them */
   int pick_ok;                /* pick: the blob at it this frame */
   AdBlob pick;
   /* Stereo (tracker_stereo_rigid.c): its 3D point this frame (TRACKED
@@ -85,6 +87,8 @@ typedef struct {
   int shifted;                /* its prediction was moved by its segment's shift this frame */
   double n3u, n3v, n3s;
 } Marker;
+
+typedef struct AdTrkJointFit AdTrkJointFit;
 
 struct AdTracker {
   AdTrackerOptions o;
@@ -120,6 +124,9 @@ struct AdTracker {
    * marker, frames with a positive and a negative sign, and the least
    * |sign| seen. NULL until the pair's joint search runs. */
   double *chir;
+  /* The joints' fits, 2 n (cluster × side; tracker_joint_centre.c), NULL
+   * until learnt. */
+  AdTrkJointFit *joint;
 };
 
 /* The ball's look (tracker_look.c): learnt from a confident match (its
@@ -207,11 +214,12 @@ int ad_trk_rigid_predict(const AdTracker *t, size_t i, const AdTrackPoint *out, 
  * point of this frame and the distances learnt from them; the prediction
  * (a TRACKED one whose point breaks its learnt distances made UNCERTAIN,
  * JUMP); the prediction of marker i from the other camera's ray through ouv and its mates'
- * distances: up to 2 places (uv: 2 × 2 px) ± s, the number returned. */
+ * distances (none seen in both views and joint set: its joint's sphere,
+ * tracker_joint_centre.c): up to 2 places (uv: 2 × 2 px) ± s, the number returned. */
 int ad_trk_stereo_mates(AdTracker *t);
 void ad_trk_stereo_now(AdTracker *t, const double *other_uv, AdTrackPoint *out);
-int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, double *uv,
-                          double *s);
+int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, int joint,
+                          double *uv, double *s);
 /* The learnt 3D distance of markers i and j (a mate of i): mean and
  * tolerance δ = max(3 %, 3 σ); 0 while unknown (tracker_stereo_rigid.c). */
 int ad_trk_learnt_distance(const AdTracker *t, size_t i, size_t j, double *mean, double *tol);
@@ -242,6 +250,24 @@ int ad_trk_line_candidates(AdTracker *t, size_t i, const AdImage8 *img, const do
  * i from them this frame, 0 when there is none. */
 void ad_trk_next3d_record(AdTracker *t);
 int ad_trk_next3d_predict(const AdTracker *t, size_t i, double *u, double *v, double *s);
+/* The frame of cluster c's first three markers seen in both views: origin
+ * o = Y_1, e_1 = (Y_2 − Y_1)/|·|, e_3 = e_1 × (Y_3 − Y_1)/|·|, e_2 = e_3 × e_1;
+ * 0 when it has fewer, one is not seen or they are nearly in line
+ * (tracker_joint_centre.c). */
+int ad_trk_segment_frame(const AdTracker *t, int c, AdVec3 *o, AdVec3 e[3]);
+
+/* The joint between cluster c and its neighbour c − 1 (side 0) or c + 1
+ * (side 1) (tracker_joint_centre.c): learnt after every frame of a pair
+ * (each camera's tracker, its markers seen in both views); its centre C now (m, lab:
+ * from the neighbour seen in both views) and the distances r (m) of c's
+ * first three markers from it, within tol (m); 0 while not known. */
+void ad_trk_joint_learn(AdTracker *t);
+int ad_trk_joint_centre(const AdTracker *t, int c, int side, AdVec3 *C, double r[3],
+                        double tol[3]);
+/* The same for marker i alone: its sphere |X − C| = r ± tol (m) about its
+ * segment's joint on that side, 0 while its distance is not known. */
+int ad_trk_joint_sphere(const AdTracker *t, size_t i, int side, AdVec3 *C, double *r,
+                        double *tol);
 
 /* Re-acquisition (tracker_reacquire.c): a marker that must stop stops
  * (STOPPED), or — with a cluster to predict it — goes dormant (SEARCHING);
@@ -269,6 +295,17 @@ void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, A
  * relock_frames frames of one such assignment. */
 void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
                        AdTrackPoint *const out[2]);
+
+/* Its step 4 (tracker_pair_hand.c): the handedness of three points
+ * against R (NAN when degenerate); for cluster c (its three markers idx,
+ * camera 1's tracker t0), each reference R now (camera 1's centre, camera
+ * 2's, the next segment's centroid, the joint centres with the previous
+ * and the next segment) and the sign learnt against it (±1, 0 while not
+ * settled, also when R is not available now); the number settled. */
+#define AD_TRK_N_REF 5
+double ad_trk_handedness(AdVec3 X0, AdVec3 X1, AdVec3 X2, AdVec3 R);
+int ad_trk_pair_hand(AdTracker *t0, int c, const size_t idx[3], AdVec3 R[AD_TRK_N_REF],
+                     double sign[AD_TRK_N_REF]);
 
 /* Both cameras (tracker_confirm.c): last, an UNCERTAIN position whose rays
  * meet the other camera's TRACKED one, whose segment keeps its learnt 3D

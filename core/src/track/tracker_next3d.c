@@ -41,32 +41,6 @@
 #define N3_STILL 0.03    /* of its distance from the segment's first marker */
 #define N3_FRAMES 10     /* frames in a row it stayed put against the segment */
 
-/* The first three markers of cluster c with their 3D points this frame
- * (X_ok), 0 when it has fewer or one is not seen in both views. */
-static int frame_of(const AdTracker *t, int c, AdVec3 *o, AdVec3 e[3])
-{
-  AdVec3 Y[3];
-  int n = 0;
-  for (size_t j = 0; j < t->n && n < 3; j++)
-    if (t->m[j].cluster == c) {
-      if (!t->m[j].X_ok)
-        return 0;
-      Y[n++] = t->m[j].X_now;
-    }
-  if (n < 3)
-    return 0;
-  AdVec3 a = ad_v3_sub(Y[1], Y[0]), b = ad_v3_sub(Y[2], Y[0]);
-  AdVec3 n3 = ad_v3_cross(a, b);
-  double la = ad_v3_norm(a), lb = ad_v3_norm(b), ln = ad_v3_norm(n3);
-  if (!(la > 0) || !(lb > 0) || !(ln >= 0.2 * la * lb))
-    return 0;
-  e[0] = ad_v3_scale(a, 1.0 / la);
-  e[2] = ad_v3_scale(n3, 1.0 / ln);
-  e[1] = ad_v3_cross(e[2], e[0]);
-  *o = Y[0];
-  return 1;
-}
-
 void ad_trk_next3d_record(AdTracker *t)
 {
   if (!t->stereo || !t->clusters)
@@ -77,7 +51,7 @@ void ad_trk_next3d_record(AdTracker *t)
       continue;
     for (int s = 0; s < 2; s++) {
       AdVec3 o, e[3];
-      if (!frame_of(t, m->cluster + (s ? 1 : -1), &o, e))
+      if (!ad_trk_segment_frame(t, m->cluster + (s ? 1 : -1), &o, e))
         continue;
       AdVec3 d = ad_v3_sub(m->X_now, o);
       double *a = m->n3_anchor[s], *r = m->n3_rel[s];
@@ -107,7 +81,7 @@ int ad_trk_next3d_predict(const AdTracker *t, size_t i, double *u, double *v, do
   for (int side = 0; side < 2; side++) {
     AdVec3 o, e[3];
     if (!m->n3_ok[side] || m->n3_run[side] < N3_FRAMES ||
-        !frame_of(t, m->cluster + (side ? 1 : -1), &o, e))
+        !ad_trk_segment_frame(t, m->cluster + (side ? 1 : -1), &o, e))
       continue;
     AdVec3 X = o;
     for (int k = 0; k < 3; k++)

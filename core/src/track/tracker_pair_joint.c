@@ -19,6 +19,16 @@
  *      the hand's balls lose contrast in the fast part) and roundness,
  *      touching no other marker-sized blob, no other marker's; at most 6
  *      per marker and view;
+ *      where that finds no single assignment (or some of the cluster's
+ *      markers are seen in both views, the others lost in both), the
+ *      sphere search: marker i's ball lies on |X − C| = r_i ± tol_i about
+ *      the segment's joint centre C with a neighbour seen in both views
+ *      (tracker_joint_centre.c; only when the handedness against C is
+ *      settled, step 4), so its blobs are those within the sphere's
+ *      outline in each view (C's image, radius the farthest image of C ±
+ *      (r_i + tol_i) along the lab's axes × 1.1; windows of max_search
+ *      px, six more around the first when the outline is larger), at most
+ *      16, and step 2 keeps only the points on the sphere;
  *   2. each pair (blob in camera 1, blob in camera 2) triangulated
  *      (ad_recon_point, reprojection RMS ≤ epipolar_tolerance_px: the pair
  *      meets the epipolar constraint): marker i's 3D candidates;
@@ -29,8 +39,8 @@
  *   4. and when it has the cluster's handedness h = n̂·(R − X̄)/|R − X̄|,
  *      n = (X_2 − X_1) × (X_3 − X_1), X̄ their centroid, against each
  *      reference R whose sign is settled: camera 1's centre, camera 2's,
- *      the next segment's centroid (its markers all seen in both views).
- *      A sign is learnt every frame the cluster is all seen in both views
+ *      the next segment's centroid (its markers all seen in both views),
+ *      the joint centres (tracker_pair_hand.c). A sign is learnt every frame the cluster is all seen in both views
  *      and settled after ≥ 10 frames with never the other sign and |h| ≥
  *      0.2 (the lift's hand: against camera 2's centre |h| ≥ 0.26, against
  *      camera 1's the sign flips, against the forearm |h| falls to 0.05 —
@@ -44,12 +54,19 @@
  *      Exactly one such assignment must exist, else nothing is done (a
  *      wrong confident position is worse than a gap);
  *   5. a marker placed in relock_frames frames in a row, its blob's offset
- *      from its prediction changing by at most 1.5 px × scale a frame, is
+ *      from its prediction changing by at most 1.5 px × scale a frame (on
+ *      the sphere: its offset from C's image changing by ≤ 12 px × scale
+ *      a frame, and that change by ≤ 1.5 px × scale), is
  *      re-locked in each view where it is not TRACKED (TRACKED, RELOCKED;
  *      the frames before stay gaps), and the frame's clean positions are
  *      recorded again so that the cluster's 2D offsets start from there.
- * Its cost: a few blob detections per searching marker and frame, only
- * while a segment is lost in both views. */
+ * Its cost: a few blob detections per searching marker and frame (up to
+ * 7 per view on the sphere), only while a segment is lost in both views.
+ * Measured (track15): the sphere search re-locks a segment hidden in both
+ * views while its joint turned by 0.9–1.3 rad (test_tracker_joint_centre:
+ * 0 → 65 % and 53 → 77 % within 1 px after its return); on the 40
+ * virtual-lab runs it never fires (the neighbour is seldom seen in both
+ * views long enough for the joint's fit, README). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,18 +76,21 @@
 #include "tracker_internal.h"
 
 #define PJ_MAX 3  /* markers of a cluster searched together */
-#define PJ_BLOBS 6
+#define PJ_BLOBS 6   /* blobs per marker and view near its prediction */
+#define PJ_SBLOBS 16 /* on its sphere about a joint centre */
 #define PJ_CAND 8
 
 #define PJ_CONTRAST 2.0
-#define CHIR_FRAMES 10.0
-#define N_REF 3 /* handedness references: camera 1's centre, camera 2's, the next segment */
 
 typedef struct {
   size_t marker;
   int fixed[2]; /* TRACKED in that view: b[k][0] is its position */
   int nb[2];
-  AdBlob b[2][PJ_BLOBS];
+  AdBlob b[2][PJ_SBLOBS];
+  int sphere;       /* searched on its sphere |X − C| = r ± tol, m */
+  AdVec3 C;
+  double r, tol;
+  double ref[2][2]; /* px: C's image in each view (the sphere search's reference) */
   int n;
   int pick[PJ_CAND][2]; /* indices in b[0], b[1] */
   AdVec3 X[PJ_CAND];
@@ -80,26 +100,32 @@ typedef struct {
   const AdTracker *t;
   Member *mb;
   int n;
-  AdVec3 ref[N_REF];
-  double learnt[N_REF]; /* the learnt handedness sign against each: +1, -1, 0 unsettled */
+  AdVec3 ref[AD_TRK_N_REF];
+  double learnt[AD_TRK_N_REF]; /* the learnt handedness sign against each: +1, -1, 0 unsettled */
   int pick[PJ_MAX], best[PJ_MAX];
   int n_best;
 } Search;
 
-/* Step 1 in camera t: marker i's blobs within R of (cu, cv) ± sigma; -1
- * when there are too many. */
+/* Step 1 in camera t: marker i's blobs within R px of (cu, cv) (at most
+ * max_search_px − 4 px × scale) and within Rq of q, added to the n in b
+ * (a blob already there is not added again); the count, -1 when more than
+ * cap. */
 static int blobs_near(AdTracker *t, size_t i, const AdImage8 *img, const AdTrackPoint *out,
-                      double cu, double cv, double sigma, AdBlob *b)
+                      double cu, double cv, double R, const double *q, double Rq, AdBlob *b,
+                      int n, int cap)
 {
   const Marker *m = &t->m[i];
   double s = t->scale;
-  double R = fmin(fmax(4.0 * sigma, 12.0 * s), t->o.max_search_px - 4.0 * s);
+  R = fmin(R, t->o.max_search_px - 4.0 * s);
   size_t nd = ad_blob_detect(t->det, MAX_DET, img, cu, cv, R + 4.0 * s, &t->o.blob,
                              &t->scratch);
-  int n = 0;
   for (size_t k = 0; k < nd && k < MAX_DET; k++) {
     const AdBlob *d = &t->det[k];
-    if (hypot(d->u_px - cu, d->v_px - cv) > R || d->quality < t->o.min_quality ||
+    int seen = 0;
+    for (int l = 0; l < n && !seen; l++)
+      seen = hypot(b[l].u_px - d->u_px, b[l].v_px - d->v_px) < 0.5;
+    if (seen || hypot(d->u_px - cu, d->v_px - cv) > R ||
+        hypot(d->u_px - q[0], d->v_px - q[1]) > Rq || d->quality < t->o.min_quality ||
         (m->radius_avg > 0 && (d->radius_px > t->o.max_size_change * m->radius_avg ||
                                d->radius_px * t->o.max_size_change < m->radius_avg)) ||
         (m->contrast_avg > 0 && (d->contrast > PJ_CONTRAST * m->contrast_avg ||
@@ -116,7 +142,7 @@ static int blobs_near(AdTracker *t, size_t i, const AdImage8 *img, const AdTrack
               hypot(out[j].u_px - d->u_px, out[j].v_px - d->v_px) >= d->radius_px + 1.5 * s;
     if (!clean)
       continue;
-    if (n == PJ_BLOBS)
+    if (n == cap)
       return -1; /* a crowd: not searched */
     b[n++] = *d;
   }
@@ -135,6 +161,34 @@ static int member_view(AdTracker *t, size_t i, const AdImage8 *img, const AdTrac
                           .radius_px = out[i].radius_px, .quality = out[i].quality};
     return 1;
   }
+  if (e->sphere) {
+    /* The sphere's outline in this view: C's image, and the farthest
+     * image of C ± r along the lab's axes (× 1.1: perspective). */
+    double *q = e->ref[k], R = 0.0;
+    if (ad_dlt_project(&t->self, e->C, &q[0], &q[1]) != 0 || !isfinite(q[0]) ||
+        !isfinite(q[1]))
+      return 0;
+    for (int a = 0; a < 6; a++) {
+      AdVec3 d = {0, 0, 0};
+      double u, v, *da = a % 3 == 0 ? &d.x : a % 3 == 1 ? &d.y : &d.z;
+      *da = a < 3 ? e->r + e->tol : -(e->r + e->tol);
+      if (ad_dlt_project(&t->self, ad_v3_add(e->C, d), &u, &v) != 0 || !isfinite(u) ||
+          !isfinite(v))
+        return 0;
+      R = fmax(R, hypot(u - q[0], v - q[1]));
+    }
+    /* Searched in windows of at most max_search_px: C's image and, for a
+     * larger outline, six around it (a hexagonal cover, up to about 2 × that). */
+    double Rq = 1.1 * R + 2.0 * t->scale, W = t->o.max_search_px - 4.0 * t->scale;
+    int n = blobs_near(t, i, img, out, q[0], q[1], Rq, q, Rq, e->b[k], 0, PJ_SBLOBS);
+    for (int a = 0; a < 6 && Rq > W && n >= 0; a++) {
+      double ang = a * acos(-1.0) / 3.0, d = fmin(Rq - 0.5 * W, W * sqrt(3.0) * 0.999);
+      n = blobs_near(t, i, img, out, q[0] + d * cos(ang), q[1] + d * sin(ang), W, q, Rq,
+                     e->b[k], n, PJ_SBLOBS);
+    }
+    e->nb[k] = n;
+    return n >= 0;
+  }
   double cu = m->qu, cv = m->qv, sg = m->qs;
   if (!m->dormant) {
     if (!m->active)
@@ -143,7 +197,8 @@ static int member_view(AdTracker *t, size_t i, const AdImage8 *img, const AdTrac
   }
   if (!isfinite(cu) || !isfinite(cv) || !isfinite(sg))
     return 0;
-  e->nb[k] = blobs_near(t, i, img, out, cu, cv, sg, e->b[k]);
+  double R = fmax(4.0 * sg, 12.0 * t->scale), q[2] = {cu, cv};
+  e->nb[k] = blobs_near(t, i, img, out, cu, cv, R, q, INFINITY, e->b[k], 0, PJ_BLOBS);
   return e->nb[k] >= 0;
 }
 
@@ -160,7 +215,8 @@ static int triangulate(const AdTracker *t0, Member *e)
       int nv = 0;
       AdVec3 X;
       if (ad_recon_point(&X, &res, &nv, cams, 2, uv, &ro) != AD_OK || nv < 2 ||
-          !ad_v3_isfinite(X) || !(res <= t0->o.epipolar_tolerance_px))
+          !ad_v3_isfinite(X) || !(res <= t0->o.epipolar_tolerance_px) ||
+          (e->sphere && !(fabs(ad_v3_norm(ad_v3_sub(X, e->C)) - e->r) <= e->tol)))
         continue;
       if (e->n == PJ_CAND)
         return -1;
@@ -173,15 +229,6 @@ static int triangulate(const AdTracker *t0, Member *e)
 static int same_blob(const AdBlob *a, const AdBlob *b)
 {
   return hypot(a->u_px - b->u_px, a->v_px - b->v_px) < 0.5;
-}
-
-/* The handedness of three points against R (step 4); NAN when degenerate. */
-static double handedness(AdVec3 X0, AdVec3 X1, AdVec3 X2, AdVec3 R)
-{
-  AdVec3 nrm = ad_v3_cross(ad_v3_sub(X1, X0), ad_v3_sub(X2, X0));
-  AdVec3 c = ad_v3_scale(ad_v3_add(ad_v3_add(X0, X1), X2), 1.0 / 3.0), w = ad_v3_sub(R, c);
-  double a = ad_v3_norm(nrm), b = ad_v3_norm(w);
-  return a > 0 && b > 0 ? ad_v3_dot(nrm, w) / (a * b) : (double)NAN;
 }
 
 static int fits(const Search *s, int k, int c)
@@ -204,10 +251,12 @@ static int fits(const Search *s, int k, int c)
 static void enumerate(Search *s, int k)
 {
   if (k == s->n) {
-    for (int r = 0; r < N_REF; r++) {
-      double h = handedness(s->mb[0].X[s->pick[0]], s->mb[1].X[s->pick[1]],
-                            s->mb[2].X[s->pick[2]], s->ref[r]);
-      if (s->learnt[r] != 0.0 && !(h * s->learnt[r] >= 0.1))
+    for (int r = 0; r < AD_TRK_N_REF; r++) {
+      if (s->learnt[r] == 0.0)
+        continue; /* not settled, or not available now */
+      double h = ad_trk_handedness(s->mb[0].X[s->pick[0]], s->mb[1].X[s->pick[1]],
+                                   s->mb[2].X[s->pick[2]], s->ref[r]);
+      if (!(h * s->learnt[r] >= 0.1))
         return;
     }
     if (s->n_best++ == 0)
@@ -223,16 +272,27 @@ static void enumerate(Search *s, int k)
 
 /* Step 5 for marker i of camera t on blob b (the partner's blob ob): its
  * offset from the prediction may change by 1.5 px × scale a frame (the
- * blob moves with the segment, not a still spot the prediction passes). */
+ * blob moves with the segment, not a still spot the prediction passes).
+ * Placed on its sphere (ref: C's image here), the segment turns about C:
+ * the offset from ref may change by 12 px × scale a frame, and that
+ * change by 1.5 px × scale (the blob keeps its pace about the joint). */
 static int count_frame(AdTracker *t, size_t i, const AdBlob *b, const AdBlob *ob,
-                       AdTrackPoint *p)
+                       const double *ref, AdTrackPoint *p)
 {
   Marker *m = &t->m[i];
-  double qu = m->dormant ? m->qu : m->cu, qv = m->dormant ? m->qv : m->cv;
-  double du = b->u_px - qu, dv = b->v_px - qv;
-  int steady = m->pj_run > 0 && m->pj_step == t->step - 1 &&
-               hypot(du - m->pj_du, dv - m->pj_dv) <= 1.5 * t->scale;
+  int sph = ref != NULL;
+  double qu = sph ? ref[0] : m->dormant ? m->qu : m->cu;
+  double qv = sph ? ref[1] : m->dormant ? m->qv : m->cv;
+  double du = b->u_px - qu, dv = b->v_px - qv, s = t->scale;
+  int cont = m->pj_run > 0 && m->pj_step == t->step - 1 && m->pj_sphere == sph;
+  double vu = cont ? du - m->pj_du : 0.0, vv = cont ? dv - m->pj_dv : 0.0;
+  int steady = cont && (sph ? hypot(vu, vv) <= 12.0 * s &&
+                                  (m->pj_run == 1 ||
+                                   hypot(vu - m->pj_vu, vv - m->pj_vv) <= 1.5 * s)
+                            : hypot(vu, vv) <= 1.5 * s);
   m->pj_run = steady ? m->pj_run + 1 : 1;
+  m->pj_sphere = sph;
+  m->pj_vu = vu, m->pj_vv = vv;
   if (m->pj_run >= t->o.relock_frames && m->pj_run > 1) {
     double ouv[2] = {ob->u_px, ob->v_px};
     m->relock_u = m->pj_u, m->relock_v = m->pj_v;
@@ -246,22 +306,32 @@ static int count_frame(AdTracker *t, size_t i, const AdBlob *b, const AdBlob *ob
   return 0;
 }
 
-/* The centroid of cluster c's markers, all seen in both views (X_ok). */
-static int centroid(const AdTracker *t, int c, AdVec3 *R)
+/* Steps 1–4 for the cluster's markers idx: near their predictions (side
+ * −1) or on their spheres about its joint centre with the previous (side
+ * 0) or the next (1) segment; the number of assignments (s->best: the
+ * first). */
+static int search(AdTracker *const t[2], const AdImage8 *const img[2],
+                  AdTrackPoint *const out[2], const size_t *idx, int side, Search *s)
 {
-  AdVec3 sum = {0, 0, 0};
-  int n = 0;
-  for (size_t j = 0; j < t->n; j++)
-    if (t->m[j].cluster == c) {
-      if (!t->m[j].X_ok)
-        return 0;
-      sum = ad_v3_add(sum, t->m[j].X_now);
-      n++;
-    }
-  if (n == 0)
+  AdVec3 C;
+  double r[3], tol[3];
+  if (side >= 0 && !ad_trk_joint_centre(t[0], t[0]->m[idx[0]].cluster, side, &C, r, tol))
     return 0;
-  *R = ad_v3_scale(sum, 1.0 / n);
-  return 1;
+  for (int k = 0; k < 3; k++) {
+    Member *e = &s->mb[k];
+    e->marker = idx[k];
+    e->sphere = side >= 0;
+    if (e->sphere)
+      e->C = C, e->r = r[k], e->tol = tol[k];
+    for (int v = 0; v < 2; v++)
+      if (!member_view(t[v], idx[k], img[v], out[v], e, v))
+        return 0;
+    if (triangulate(t[0], e) <= 0)
+      return 0;
+  }
+  s->n_best = 0;
+  enumerate(s, 0);
+  return s->n_best;
 }
 
 /* Cluster c's markers (at most 3 kept), their count. */
@@ -277,42 +347,14 @@ static int members_of(const AdTracker *t, int c, size_t *idx)
   return n;
 }
 
-/* The handedness of cluster c (markers idx) against reference r (R, NULL
- * when not available this frame), learnt while its markers are all seen in
- * both views; returns the learnt sign, 0 while not settled. */
-static double learn_sign(AdTracker *t0, const size_t *idx, int r, const AdVec3 *R)
-{
-  double *ch = &t0->chir[(N_REF * idx[0] + (size_t)r) * 3];
-  int all = R != NULL;
-  for (int k = 0; k < 3 && all; k++)
-    all = t0->m[idx[k]].X_ok;
-  if (all) {
-    double h = handedness(t0->m[idx[0]].X_now, t0->m[idx[1]].X_now, t0->m[idx[2]].X_now, *R);
-    if (isfinite(h)) {
-      ch[h > 0 ? 0 : 1] += 1.0;
-      ch[2] = fmin(ch[2], fabs(h));
-    }
-  }
-  if (R && ch[0] >= CHIR_FRAMES && ch[1] == 0 && ch[2] >= 0.2)
-    return 1.0;
-  if (R && ch[1] >= CHIR_FRAMES && ch[0] == 0 && ch[2] >= 0.2)
-    return -1.0;
-  return 0.0;
-}
-
 void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
                        AdTrackPoint *const out[2])
 {
   AdTracker *t0 = t[0];
   if (!t0->stereo || !t0->mate || !t0->clusters || !t[1]->clusters)
     return;
-  if (!t0->chir) {
-    t0->chir = malloc(N_REF * 3 * t0->n * sizeof *t0->chir);
-    if (!t0->chir)
-      return;
-    for (size_t i = 0; i < N_REF * t0->n; i++)
-      t0->chir[3 * i] = t0->chir[3 * i + 1] = 0.0, t0->chir[3 * i + 2] = INFINITY;
-  }
+  ad_trk_joint_learn(t[0]);
+  ad_trk_joint_learn(t[1]);
   int max_c = -1;
   for (size_t i = 0; i < t0->n; i++)
     max_c = t0->m[i].cluster > max_c ? t0->m[i].cluster : max_c;
@@ -320,40 +362,30 @@ void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
     size_t idx[PJ_MAX];
     if (members_of(t0, c, idx) != 3)
       continue;
-    AdVec3 R[N_REF];
-    double sign[N_REF];
-    int ref[N_REF] = {ad_dlt_camera_centre(&t0->self, &R[0]) == AD_OK,
-                      ad_dlt_camera_centre(&t0->other, &R[1]) == AD_OK,
-                      centroid(t0, c > 0 ? c - 1 : c + 1, &R[2])};
-    int settled = 0;
-    for (int r = 0; r < N_REF; r++) {
-      sign[r] = learn_sign(t0, idx, r, ref[r] ? &R[r] : NULL);
-      settled += sign[r] != 0.0;
-    }
-    int any_x = 0, lost_both = 0;
+    AdVec3 R[AD_TRK_N_REF];
+    double sign[AD_TRK_N_REF];
+    int settled = ad_trk_pair_hand(t0, c, idx, R, sign);
+    int any_x = 0, all_x = 1, lost_both = 0;
     for (int k = 0; k < 3; k++) {
       size_t i = idx[k];
       any_x = any_x || t0->m[i].X_ok || t[1]->m[i].X_ok;
+      all_x = all_x && (t0->m[i].X_ok || t[1]->m[i].X_ok);
       lost_both = lost_both || (out[0][i].state != AD_TRACK_TRACKED &&
                                 out[1][i].state != AD_TRACK_TRACKED);
     }
-    if (!settled || any_x || !lost_both)
+    if (!settled || all_x || !lost_both)
       continue;
     Member mb[PJ_MAX];
-    int ok = 1;
-    for (int k = 0; k < 3 && ok; k++) {
-      mb[k].marker = idx[k];
-      for (int v = 0; v < 2 && ok; v++)
-        ok = member_view(t[v], idx[k], img[v], out[v], &mb[k], v);
-      ok = ok && triangulate(t0, &mb[k]) > 0;
-    }
-    if (!ok)
-      continue;
     Search s = {.t = t0, .mb = mb, .n = 3, .n_best = 0};
     memcpy(s.ref, R, sizeof s.ref);
     memcpy(s.learnt, sign, sizeof s.learnt);
-    enumerate(&s, 0);
-    if (s.n_best != 1)
+    /* Near the predictions; else on the spheres about a joint centre
+     * whose handedness is learnt (a mirror image keeps every distance). */
+    int found = any_x ? 0 : search(t, img, out, idx, -1, &s);
+    for (int side = 0; side < 2 && found != 1; side++)
+      if (sign[3 + side] != 0.0)
+        found = search(t, img, out, idx, side, &s);
+    if (found != 1)
       continue;
     int relocked = 0;
     for (int k = 0; k < 3; k++) {
@@ -362,7 +394,7 @@ void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
       for (int v = 0; v < 2; v++)
         if (!e->fixed[v])
           relocked += count_frame(t[v], e->marker, &e->b[v][pk[v]], &e->b[1 - v][pk[1 - v]],
-                                  &out[v][e->marker]);
+                                  e->sphere ? e->ref[v] : NULL, &out[v][e->marker]);
     }
     /* The frame's clean positions again, with those re-locked: the
      * cluster's 2D offsets start from here, not from before the loss. */

@@ -127,7 +127,7 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
     /* The other camera's ray and the mates' 3D distances, where they fix
      * the place (tracker_stereo_rigid.c), come before the 2D prediction. */
     double suv[4], ss = NAN;
-    int ns = ad_trk_stereo_predict(t, i, other_uv ? other_uv + 2 * i : NULL, suv, &ss);
+    int ns = ad_trk_stereo_predict(t, i, other_uv ? other_uv + 2 * i : NULL, !how, suv, &ss);
     if (ns == 2)
       ns = ad_trk_one_place(t, img, suv, ss);
     if (ns == 1)

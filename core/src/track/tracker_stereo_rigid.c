@@ -212,8 +212,8 @@ static double spread_px(const AdTracker *t, AdVec3 C, AdVec3 d, double s, const 
   return 0.5 * hypot(u1 - u0, v1 - v0);
 }
 
-int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, double *uv,
-                          double *s)
+int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, int joint,
+                          double *uv, double *s)
 {
   if (!t->stereo || !t->mate || !ouv || !isfinite(ouv[0]) || !isfinite(ouv[1]))
     return 0;
@@ -225,6 +225,17 @@ int ad_trk_stereo_predict(const AdTracker *t, size_t i, const double *ouv, doubl
     if (j < 0 || !t->m[j].X_ok || !learnt(t, i, a, &mean, &tol))
       continue;
     q[nq++] = (Sphere){t->m[j].X_now, mean, tol};
+  }
+  /* No mate seen in both views and (joint) no other prediction: the
+   * sphere about its segment's joint with a neighbour seen in both views
+   * (tracker_joint_centre.c). Measured (track15): used also where the 2D
+   * prediction exists, it moved the reach's FA3 to a re-lock that cost
+   * FA2 its carry (the development runs' worst 98.13 → 96.74 %). */
+  for (int side = 0; side < 2 && nq == 0 && joint; side++) {
+    double r, tol;
+    AdVec3 J;
+    if (ad_trk_joint_sphere(t, i, side, &J, &r, &tol))
+      q[nq++] = (Sphere){J, r, tol};
   }
   AdVec3 C, d;
   if (nq == 0 || ad_stereo_ray(&C, &d, &t->other, ouv[0], ouv[1], t->other_front) != 0)
