@@ -97,7 +97,9 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   sure_positions(p, out[b]);
   if ((st = ad_tracker_step(ta, frame[a], frame_index[a], p->uv, out[a], err)) != AD_OK)
     return st;
-  /* A segment lost in both views: searched in both (tracker_pair_joint.c). */
+  /* A segment lost in both views: searched in both (tracker_pair_joint.c),
+   * near its predictions or on the spheres about its joint centres, which
+   * it learns first (tracker_joint_centre.c). */
   ad_trk_pair_joint(p->t, frame, out);
   /* An UNCERTAIN position both views and its segment confirm (tracker_confirm.c). */
   ad_trk_confirm(p->t, out, p->mark);
