@@ -133,19 +133,20 @@ typedef struct {
                               dynamic marker has no cut-off the samples use GCV */
   AdUncMethod method;      /* AD_UNC_METHOD_MC (default), _LINEAR or _AUTO */
   int rts_nominal_levels;  /* RTS kinematics, 3D input only: 0: each sample chooses its noise
-                              levels by likelihood, as the analysis does; 1 (default since
-                              2026-12-17): the samples take the nominal's per-coordinate levels
-                              (AdRtsLevels) and work out their per-frame noise, coverage as with
-                              0; 2: also the nominal's per-frame noise, which under-covers the
-                              lift at 1 mm (88.9 %; README "Uncertainty", the measurement);
-                              3: linearised samples (about half the instructions) — each
-                              sample's per-frame fits by the chord from the nominal's, and the
-                              filter's linear recursion only, on the gains of the nominal's
-                              levels with the per-frame noise of one of 8 pilot samples in
-                              turn (core/src/kinematics/rts_gains.c); where a sample's frames
-                              or markers differ from the nominal's, or its fit does not
-                              settle, or the trial is over 6000 frames, whole samples as 1;
-                              not the default: coverage up to 0.7 points lower (README) */
+                              levels by likelihood, as the analysis does; 1 (the default
+                              2026-12-17 to 18): the samples take the nominal's per-coordinate
+                              levels (AdRtsLevels) and work out their per-frame noise, coverage
+                              as with 0; 2: also the nominal's per-frame noise, which
+                              under-covers the lift at 1 mm (88.9 %; README "Uncertainty", the
+                              measurement); 3 (the default): linearised samples (about half
+                              the instructions) — each sample's per-frame fits by the chord
+                              from the nominal's, and the filter's linear recursion only, on
+                              the gains of the nominal's levels with the per-frame noise of
+                              one of 16 pilot samples in turn (core/src/kinematics/
+                              rts_gains.c), their variance scaled per series by the pilots'
+                              whole ÷ linear ratio (rts_levels.c); where a sample's frames or
+                              markers differ from the nominal's, or its fit does not settle,
+                              or the trial is over 6000 frames, whole samples as 1 */
 } AdUncOptions;
 
 AdUncOptions ad_unc_default_options(void);

@@ -36,7 +36,10 @@ AdTrc *ad_unc_trc_clone(const AdTrc *t)
 /* work = orig + N(0, sigma²) on every present coordinate (sigma 0: copy).
  * (Marsaglia's polar method instead of ad_rng_gauss's Box–Muller saved 3 %
  * of a sample's instructions, but a new random stream moved the coverage
- * tests' figures by up to 2.8 points, README "Uncertainty": kept as is.) */
+ * tests' figures by up to 2.8 points, README "Uncertainty": kept as is.
+ * So did the ziggurat, 3.2 → 1.0 M instructions per sample: the sideways
+ * reach's T10z1 at 1 mm, on the bar, fell to 89.7 % linearised and 90.0 %
+ * whole, below it; README "Uncertainty".) */
 static void perturb(AdTrc *work, const AdTrc *orig, double sigma, AdRng *rng)
 {
   size_t n = orig->n_frames * orig->n_markers;
@@ -190,8 +193,16 @@ static int run_block(void *arg)
       perturb(st, b->st, b->sources & AD_UNC_STATIC ? b->sigma_s : 0.0, &rng);
     }
     /* rts_nominal_levels 3: the linear pass on the nominal's fits and a
-     * pilot sample's gains (rts_levels.c, rts_gains.c). */
-    o.smooth.rts_gains = b->n_rts_slots ? b->rts_slots[i % b->n_rts_slots] : b->rts_gains;
+     * pilot sample's gains (rts_levels.c, rts_gains.c). The pilots' gains
+     * carry the marker noise's per-frame noise choice, so a run without
+     * the markers source (the sensitivity table's) takes the nominal's
+     * gains, and one that leaves the kinematics' input as it is (the
+     * anthropometry alone) the whole kinematics with the nominal's levels,
+     * which reproduce the nominal's to the bit (the angles' share 0). */
+    o.smooth.rts_gains = !(b->sources & AD_UNC_MARKERS)
+                             ? (b->sources & AD_UNC_STATIC ? b->rts_gains : NULL)
+                         : b->n_rts_slots ? b->rts_slots[i % b->n_rts_slots]
+                                          : b->rts_gains;
     AdAnthroPerturb ap;
     o.anthro_perturb = NULL;
     if (b->sources & AD_UNC_ANTHROPOMETRY) {

@@ -80,6 +80,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   AdRtsLevels rts_lv = {0, {0}, {0}, {0}, NULL, 0};
   AdRtsGains *rts_gn = NULL, *rts_slot[AD_UNC_RTS_SLOTS];
   int n_slots = 0;
+  double rts_ratio[NS];
+  for (int k = 0; k < NS; k++)
+    rts_ratio[k] = 1.0;
   double *cut = malloc(sizeof(double) * (dynamic_trc->n_markers * 3 + 1));
   if (!cut || !r->lo || !r->hi || !r->sd || !peaks) {
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
@@ -201,7 +204,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   /* rts_nominal_levels 3: the pilot samples' gains (rts_levels.c). */
   if (proto.rts_gains) {
     proto.sources = uopt->sources;
-    n_slots = ad_unc_rts_slots(rts_slot, &proto, uopt->n_threads);
+    n_slots = ad_unc_rts_slots(rts_slot, rts_ratio, &proto, uopt->n_threads);
     proto.rts_slots = rts_slot;
     proto.n_rts_slots = n_slots;
     /* No pilot (a trial too long for the gains' memory): whole samples,
@@ -313,6 +316,10 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     for (int k = 0; k < NS; k++) {
       size_t i = f * NS + (size_t)k;
       double s2 = ad_unc_sums_var(&total, f, k), v = ad_unc_series_value(nominal, f, k);
+      /* Linearised samples: their spread scaled to the whole analysis'
+       * (the pilots' ratio, rts_levels.c). */
+      if (n_slots && isfinite(s2))
+        s2 *= rts_ratio[k];
       double s2mc = s2;
       if (linvar && isfinite(linvar[i]) && isfinite(s2))
         s2 = linvar[i] + (other.n ? ad_unc_sums_var(&other, f, k) : 0.0);

@@ -29,7 +29,10 @@
  * d² pooled over ±AD_UNC_RTS_HALF_S seconds less that variance, at least 0,
  * added to the band's variance in quadrature (monte_carlo.c), beside the
  * bootstrap's own term (λ = 1: no second level; without the bootstrap's
- * term the lift covered 2–5 points less). Cost: 1 + 2 × AD_UNC_RTS_DRAWS analyses per run.
+ * term the lift covered 2–5 points less). Cost: 1 + 2 × AD_UNC_RTS_DRAWS analyses per run,
+ * the draws' on the run's threads (about 0.8 G instructions on a 10 s trial,
+ * a twentieth of 1000 samples; summed in draw order, so the same bits on
+ * any number of threads).
  * Measured on the virtual lab (core-unc-coverage, 16 realisations, 60
  * samples; README "Uncertainty"): lift at 1 mm 84.7–96.0 % → 91.3–97.1 %
  * of frames inside (T10y1's band SD 0.023 → 0.030 N·m against an RMS
@@ -45,6 +48,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <threads.h>
 
 /* Frames either side over which the noise variance is pooled. */
 #define RTS_BIAS_NOISE_HALF 15
@@ -79,6 +83,59 @@ static int shrunk_diff(double *d, const AdUncBlock *proto, const AdTrc *st, cons
   return ok;
 }
 
+/* One thread's share of the draws (every n_threads-th from j0): each
+ * draw's d into its own row of dall (ok[j] 1 when it could be analysed),
+ * so that the sums below are made in draw order whatever the threads. */
+typedef struct {
+  const AdUncBlock *proto;
+  const AdTrc *base;
+  double c, *dall;
+  int *ok;
+  int j0, step, m;
+  size_t nf;
+  AdStatus status;
+} DrawJob;
+
+static int run_draws(void *arg)
+{
+  DrawJob *jb = arg;
+  /* The thread's own options: a smoothing workspace is not shared between
+   * threads (smooth.h; the same results without one). */
+  AdAnalysisOptions o = *jb->proto->aopt;
+  o.smooth.workspace = NULL;
+  AdUncBlock pb = *jb->proto;
+  pb.aopt = &o;
+  const AdUncBlock *proto = &pb;
+  const AdTrc *ref = proto->dy;
+  size_t n = ref->n_frames, nf = jb->nf;
+  AdTrc *st = ad_unc_trc_clone(proto->st), *dy = ad_unc_trc_clone(ref);
+  AdTrc *mbz = ad_unc_trc_clone(ref), *work = ad_unc_trc_clone(ref);
+  AdUnc2DWork *w2 = proto->two_d ? ad_unc_2d_work_new(proto->two_d) : NULL;
+  jb->status = st && dy && mbz && work && (!proto->two_d || w2) ? AD_OK : AD_ERR_NOMEM;
+  for (int j = jb->j0; jb->status == AD_OK && j < jb->m; j += jb->step) {
+    jb->ok[j] = 0;
+    if (!ad_unc_noise_draw(st, dy, w2, proto, jb->base,
+                           0x3c6ef372fe94f82bull + 0x9e3779b97f4a7c15ull * (uint64_t)(j + 1)))
+      continue;
+    AdAnalysis *az = NULL;
+    if (ad_analysis_run(&az, st, dy, proto->aopt, NULL) != AD_OK) {
+      ad_analysis_free(az);
+      continue;
+    }
+    memcpy(mbz->xyz_m, dy->xyz_m, sizeof(double) * 3 * n * ref->n_markers);
+    jb->ok[j] = ad_unc_model_base(mbz, az, NULL, dy, proto->aopt, proto->sigma) &&
+                shrunk_diff(jb->dall + (size_t)j * nf * NS, proto, st, az, dy, mbz, work, jb->c,
+                            nf);
+    ad_analysis_free(az);
+  }
+  ad_unc_2d_work_free(w2);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_trc_free(mbz);
+  ad_trc_free(work);
+  return 0;
+}
+
 AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf)
 {
   /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.05 up to 3 mm). */
@@ -88,39 +145,43 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
   const AdTrc *ref = proto->dy;
   const int m = AD_UNC_RTS_DRAWS;
   const int half = ref->rate_hz > 0.0 ? (int)lround(AD_UNC_RTS_HALF_S * ref->rate_hz) : 45;
-  size_t n = ref->n_frames;
-  AdTrc *st = ad_unc_trc_clone(proto->st), *dy = ad_unc_trc_clone(ref);
-  AdTrc *mbz = ad_unc_trc_clone(ref), *work = ad_unc_trc_clone(ref);
-  double *d = malloc(sizeof(double) * (nf * NS + 1));
+  AdTrc *work = ad_unc_trc_clone(ref);
+  double *dall = malloc(sizeof(double) * ((size_t)m * nf * NS + 1));
   double *dd = malloc(sizeof(double) * (nf * NS + 1));
   double *s1 = calloc(nf * NS + 1, sizeof(double)), *s2 = calloc(nf * NS + 1, sizeof(double));
-  int *cnt = calloc(nf * NS + 1, sizeof(int));
-  AdUnc2DWork *w2 = proto->two_d ? ad_unc_2d_work_new(proto->two_d) : NULL;
-  AdStatus status = st && dy && mbz && work && d && dd && s1 && s2 && cnt &&
-                            (!proto->two_d || w2)
-                        ? AD_OK
-                        : AD_ERR_NOMEM;
+  int *cnt = calloc(nf * NS + 1, sizeof(int)), ok[AD_UNC_RTS_DRAWS] = {0};
+  AdStatus status = work && dall && dd && s1 && s2 && cnt ? AD_OK : AD_ERR_NOMEM;
   for (size_t i = 0; i < nf * NS; i++)
     b2[i] = 0.0;
   /* The data's d. */
   int have = status == AD_OK &&
              shrunk_diff(dd, proto, proto->st, proto->nominal, ref, base, work, c, nf);
+  /* The draws' d, on the run's threads (the first on this one). */
+  int nt = proto->uopt->n_threads < 1 ? 1 : proto->uopt->n_threads > m ? m : proto->uopt->n_threads;
+  DrawJob jobs[AD_UNC_RTS_DRAWS];
+  thrd_t th[AD_UNC_RTS_DRAWS];
+  int started[AD_UNC_RTS_DRAWS] = {0};
+  for (int t = 0; have && t < nt; t++) {
+    jobs[t] = (DrawJob){proto, base, c, dall, ok, t, nt, m, nf, AD_OK};
+    if (t > 0)
+      started[t] = thrd_create(&th[t], run_draws, &jobs[t]) == thrd_success;
+  }
+  if (have)
+    run_draws(&jobs[0]);
+  for (int t = 1; have && t < nt; t++) {
+    if (started[t])
+      thrd_join(th[t], NULL);
+    else
+      run_draws(&jobs[t]);
+  }
   int n_ok = 0;
-  for (int j = 0; have && j < m; j++) {
-    if (!ad_unc_noise_draw(st, dy, w2, proto, base,
-                           0x3c6ef372fe94f82bull + 0x9e3779b97f4a7c15ull * (uint64_t)(j + 1)))
-      continue;
-    AdAnalysis *az = NULL;
-    if (ad_analysis_run(&az, st, dy, proto->aopt, NULL) != AD_OK) {
-      ad_analysis_free(az);
-      continue;
-    }
-    memcpy(mbz->xyz_m, dy->xyz_m, sizeof(double) * 3 * n * ref->n_markers);
-    int ok = ad_unc_model_base(mbz, az, NULL, dy, proto->aopt, proto->sigma) &&
-             shrunk_diff(d, proto, st, az, dy, mbz, work, c, nf);
-    ad_analysis_free(az);
-    n_ok += ok;
-    for (size_t i = 0; ok && i < nf * NS; i++)
+  for (int t = 0; have && t < nt; t++)
+    if (jobs[t].status != AD_OK)
+      status = jobs[t].status;
+  for (int j = 0; have && status == AD_OK && j < m; j++) {
+    const double *d = dall + (size_t)j * nf * NS;
+    n_ok += ok[j];
+    for (size_t i = 0; ok[j] && i < nf * NS; i++)
       if (isfinite(d[i])) {
         s1[i] += d[i];
         s2[i] += d[i] * d[i];
@@ -131,9 +192,9 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
    * frames (into s1); then the data's d² pooled over ±half frames less it.
    * No term when fewer than 2 draws could be analysed (the noise in d² not
    * known). */
-  have = have && n_ok >= 2;
+  have = have && status == AD_OK && n_ok >= 2;
   if (have)
-    ad_unc_pooled_var(s1, d, s1, s2, cnt, nf, RTS_BIAS_NOISE_HALF);
+    ad_unc_pooled_var(s1, dall, s1, s2, cnt, nf, RTS_BIAS_NOISE_HALF);
   for (size_t f = 0; have && f < nf; f++)
     for (int k = 0; k < NS; k++) {
       double acc = 0.0;
@@ -151,12 +212,8 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
       if (used > 0 && isfinite(s1[f * NS + (size_t)k]))
         b2[f * NS + (size_t)k] = fmax(acc / used - s1[f * NS + (size_t)k], 0.0);
     }
-  ad_unc_2d_work_free(w2);
-  ad_trc_free(st);
-  ad_trc_free(dy);
-  ad_trc_free(mbz);
   ad_trc_free(work);
-  free(d);
+  free(dall);
   free(dd);
   free(s1);
   free(s2);

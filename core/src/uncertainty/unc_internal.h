@@ -102,10 +102,13 @@ int ad_unc_rts_levels(struct AdRtsLevels *lv, const AdTrc *static_trc, const AdT
  * up to AD_UNC_RTS_SLOTS full samples of proto (its rts_levels and
  * rts_gains set), each choosing its own per-frame noise, whose filter
  * gains go into slots (new, sharing proto's fits; free them with
- * ad_rts_gains_free). Returns how many were recorded (0: none). */
-#define AD_UNC_RTS_SLOTS 8
-int ad_unc_rts_slots(struct AdRtsGains *slots[AD_UNC_RTS_SLOTS], const AdUncBlock *proto,
-                     int n_threads);
+ * ad_rts_gains_free), and per series the ratio of their variance to that
+ * of the same draws as linear samples (1 where not measured; at most
+ * AD_UNC_RTS_RATIO_MAX either way). Returns how many were recorded (0: none). */
+#define AD_UNC_RTS_SLOTS 16
+#define AD_UNC_RTS_RATIO_MAX 1.25
+int ad_unc_rts_slots(struct AdRtsGains *slots[AD_UNC_RTS_SLOTS], double ratio[NS],
+                     const AdUncBlock *proto, int n_threads);
 
 int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
                           const AdProtocol *p);

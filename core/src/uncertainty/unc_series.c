@@ -102,10 +102,11 @@ AdUncOptions ad_unc_default_options(void)
   o.n_threads = 2;
   o.level = 0.95;
   o.method = AD_UNC_METHOD_MC;
-  /* issue 16: coverage as before, fewer instructions (README); 3, the linearised samples
-   * (rts_gains.c), halves them but loses up to 0.7 points of coverage (the sideways reach's
-   * T10z1 at 1 mm 90.1 → 89.6 %, README "Uncertainty"), so it is not the default */
-  o.rts_nominal_levels = 1;
+  /* issue 16: the linearised samples (rts_gains.c, rts_levels.c: 16 pilots and their
+   * whole ÷ linear variance ratio), half the instructions of whole samples (setting 1) and
+   * as well calibrated: 64 realisations of the 10 RTS conditions, 70 of 70 components within
+   * 90–98 % (README "Uncertainty") */
+  o.rts_nominal_levels = 3;
   return o;
 }
 

@@ -199,8 +199,12 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
 
 /* The conditions each kinematics path is calibrated on. The consistent
  * path: the 4 motions at 1 and 3 mm. The RTS path (model_base.c): lift and
- * reach at 1 mm and random 11 at 3 mm (21 components; measured 90.4–97.8 %,
- * median 94.5 %, all within 90–98 %). The RTS smoother rounds the
+ * reach at 1 mm and random 11 at 3 mm (21 components; measured with the
+ * linearised samples, the default since 2026-12-18, 90.4–98.1 %, median
+ * 94.5 %, 20 within 90–98 %, random 11's T10z1 at 98.1 %; with whole
+ * samples, ARMDYN_UNC_RTS_LEVELS=1, 90.4–97.8 %, all 21; over 64
+ * realisations of all 10 conditions both have 70 of 70, README
+ * "Uncertainty"). The RTS smoother rounds the
  * accelerations where a movement starts or stops, which its bootstrap does not show; the bias
  * term of a less-smoothed analysis (rts_bias.c) does: before it the lift
  * covered 84.7–96.0 % and the reach 87.0–92.7 % (both fail here). At 3 mm

@@ -11,8 +11,8 @@
  *     difference (the sample's own covariances and Jacobians left out) is
  *     a small part of the realisation's own change;
  *  3. the bands: the same Monte Carlo draws (seed) run whole (mode 1, the
- *     default before) and linearised (mode 3): each torque's band SD
- *     (RMS over the frames) within AD_BAR of the whole one's.
+ *     default before) and linearised (mode 3, the default): each torque's
+ *     band SD (RMS over the frames) within AD_BAR of the whole one's.
  * ARMDYN_UNC_QUICK=1 (the sanitizer runs): 3 runs 12 samples each, no bar
  * on the ratio (printed). */
 #include "ad_test.h"
@@ -24,11 +24,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Part 3's bar on the band SD ratio, linearised over whole; measured
- * 0.934–0.996 with 40 samples (T10y1 the lowest; 0.95–0.97 with 200):
- * the pilots give the spread of the per-frame noise choice, not its tie to
- * each sample's own noise (README "Uncertainty"). */
-#define AD_BAR 0.08
+/* Part 3's bar on the band SD ratio, linearised over whole: measured
+ * 0.959–1.000 with 40 samples (T10y1 the lowest) with 16 pilots and their
+ * whole ÷ linear variance ratio (rts_levels.c); 0.934 (T10y1) with 8
+ * pilots and no ratio, which fails here (the pilots give the spread of
+ * the per-frame noise choice, not its tie to each sample's own noise).
+ * With 200 samples and seeds 3–5 (ARMDYN_UNC_RTS_LINEAR_SAMPLES,
+ * ARMDYN_UNC_RTS_LINEAR_SEED) 0.980–1.031 against 0.949–1.000 before
+ * (README "Uncertainty"). */
+#define AD_BAR 0.06
 
 static int quick;
 
