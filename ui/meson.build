@@ -59,6 +59,7 @@ ui_sources = files(
   'shell/ad-window-records.c', # … its patient and session actions
   'shell/ad-window-database.c', # … its database actions: open, new, recent, check
   'trials/ad-trial-dialog.c',   # Add Trial: a video per camera, sync, frames
+  'trials/ad-trial-dialog-range.c', # … its frames: range, cube left out, preview
   'trials/ad-trial-dialog-add.c', # … Add: the videos' SHA-256, the trial stored
   'trials/ad-trial-settings-dialog.c', # a dynamic trial's analysis settings (issue 10)
   'trials/ad-trial-settings-build.c', # … its widgets

@@ -81,6 +81,11 @@ static gboolean can_add(gpointer d)
   return ad_trial_dialog_can_add(d);
 }
 
+static gboolean cannot_add(gpointer d)
+{
+  return !ad_trial_dialog_can_add(d);
+}
+
 static gboolean gone(gpointer p)
 {
   return *(gpointer *)p == NULL;
@@ -223,10 +228,60 @@ static gboolean spin_positive(gpointer w)
   return gtk_spin_button_get_value_as_int(w) > 0;
 }
 
+typedef struct {
+  GtkWidget *spin;
+  int value;
+} SpinWait;
+
+static gboolean spin_is(gpointer p)
+{
+  const SpinWait *w = p;
+  return gtk_spin_button_get_value_as_int(GTK_SPIN_BUTTON(w->spin)) == w->value;
+}
+
 static gboolean refusal_shown(gpointer p)
 {
   const RefusalWait *w = p;
   return ui_test_find(w->dialog, label_starts, w->text) != NULL;
+}
+
+/* As a technician: shows camera 1's frame `frame` on the Add Trial
+ * dialog's preview (its frame number) and waits until both views show it
+ * (camera 2's at frame − offset, when it has that frame). TRUE when shown. */
+static gboolean previews_open(gpointer dlg)
+{
+  for (int c = 0; c < 2; c++)
+    if (!ad_video_view_get_source(ad_trial_dialog_get_preview(dlg, c)))
+      return FALSE;
+  return TRUE;
+}
+
+static gboolean preview_at(GtkWidget *dlg, long frame)
+{
+  GtkWidget *spin = ui_test_find_typed(dlg, GTK_TYPE_SPIN_BUTTON, _("Camera 1 frame"));
+  if (!spin)
+    return FALSE;
+  ui_test_spin_until(previews_open, dlg, 30); /* opened in workers */
+  gtk_spin_button_set_value(GTK_SPIN_BUTTON(spin), (double)frame);
+  int d, first, last;
+  ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dlg), &d, &first, &last);
+  Shown s1 = {ad_trial_dialog_get_preview(AD_TRIAL_DIALOG(dlg), 0), frame};
+  Shown s2 = {ad_trial_dialog_get_preview(AD_TRIAL_DIALOG(dlg), 1), frame - d};
+  ui_test_spin_until(frame_shown, &s1, 10);
+  if (s2.frame < 0) /* before camera 2's first frame */
+    return frame_shown(&s1);
+  ui_test_spin_until(frame_shown, &s2, 10);
+  return frame_shown(&s1) && frame_shown(&s2);
+}
+
+/* Presses the dialog's button labelled `mnemonic`; FALSE when there is none. */
+static gboolean press(GtkWidget *dlg, const char *mnemonic)
+{
+  GtkWidget *b = ui_test_find(dlg, is_button_labelled, mnemonic);
+  if (!b || !gtk_widget_is_sensitive(b))
+    return FALSE;
+  gtk_button_clicked(GTK_BUTTON(b));
+  return TRUE;
 }
 
 static void test_trials(void)
@@ -315,9 +370,15 @@ static void test_trials(void)
     ui_test_spin_until(refusal_shown, &rw, 30);
     AD_CHECK_MSG(refusal_shown(&rw), "no '%s…' in the dialog", also);
     AD_CHECK(!ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
-    if (first)
-      gtk_spin_button_set_value(GTK_SPIN_BUTTON(first), cube_frame + 1);
+    /* the trial's first frame chosen on the preview, after the cube's */
+    gtk_widget_show(dv);
+    AD_CHECK_MSG(preview_at(dv, cube_frame + 1), "preview: frame %d not shown", cube_frame + 1);
+    AD_CHECK_MSG(press(dv, _("Set as _First")), "no Set as First to press");
     ui_test_spin_until(can_add, dv, 10);
+    int d0 = -1, f0 = -1, l0 = -1;
+    ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dv), &d0, &f0, &l0);
+    AD_CHECK_MSG(f0 == cube_frame + 1, "Set as First at frame %d gave First %d", cube_frame + 1,
+                 f0);
     AD_CHECK_MSG(ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)),
                  "the cube's frame %d left out, yet Add is not possible", cube_frame);
     AD_CHECK(!refusal_shown(&rw));
@@ -355,6 +416,43 @@ static void test_trials(void)
     ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 0, v1);
     ui_test_spin_until(can_add, dv, 30);
     AD_CHECK(ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv)));
+    /* Camera 2's own cube video, camera 2 starting 5 frames later: its
+     * cube frame c2 is camera 1's c2 + 5, which First and Last must leave
+     * out at either end (a wrong sign of the shift puts it at c2 − 5). */
+    g_autoptr(GPtrArray) cams = ad_camera_list(db, 1, NULL);
+    g_autoptr(AdCalibration) k2 =
+        cams && cams->len > 1 ? ad_calibration_latest(db, ((AdCamera *)cams->pdata[1])->id, NULL)
+                              : NULL;
+    AD_CHECK(k2 && k2->image_path && ((AdCamera *)cams->pdata[1])->camera_index == 1);
+    const int shift = 5;
+    int at = (k2 ? MAX(k2->image_frame, 0) : 0) + shift; /* in camera 1's frames */
+    if (first) /* from the range's start again */
+      gtk_spin_button_set_value(GTK_SPIN_BUTTON(first), 0);
+    ad_trial_dialog_set_video(AD_TRIAL_DIALOG(dv), 1, k2 ? k2->image_path : NULL);
+    GtkWidget *offset = ui_test_find_typed(dv, GTK_TYPE_SPIN_BUTTON, _("Camera 2 offset in frames"));
+    AD_CHECK(offset != NULL);
+    if (offset)
+      gtk_spin_button_set_value(GTK_SPIN_BUTTON(offset), shift);
+    SpinWait read2 = {first, shift}; /* camera 2's video read: the range offered from 5 */
+    if (first)
+      ui_test_spin_until(spin_is, &read2, 30);
+    ui_test_spin_until(cannot_add, dv, 5); /* the whole range holds the cube */
+    int d, lo, hi;
+    ad_trial_dialog_get_values(AD_TRIAL_DIALOG(dv), &d, &lo, &hi);
+    AD_CHECK_MSG(d == shift && lo == shift && hi > at + 1, "offset %d, frames %d–%d", d, lo, hi);
+    /* {first, last, Add possible} */
+    const int ends[][3] = {{lo, hi, 0},     {at, hi, 0},     {at + 1, hi, 1},
+                           {lo, at, 0},     {lo, at - 1, 1}, {at - 1, at + 1, 0},
+                           {at + 2, hi, 1}, {lo, at - 2, 1}};
+    for (size_t i = 0; first && last && i < G_N_ELEMENTS(ends); i++) {
+      gtk_spin_button_set_value(GTK_SPIN_BUTTON(first), lo);
+      gtk_spin_button_set_value(GTK_SPIN_BUTTON(last), ends[i][1]);
+      gtk_spin_button_set_value(GTK_SPIN_BUTTON(first), ends[i][0]);
+      ui_test_spin_for(0.02);
+      gboolean can = ad_trial_dialog_can_add(AD_TRIAL_DIALOG(dv));
+      AD_CHECK_MSG(can == ends[i][2], "camera 2's cube at camera 1's frame %d, frames %d–%d: Add "
+                   "%s", at, ends[i][0], ends[i][1], can ? "possible" : "not possible");
+    }
     gtk_widget_destroy(dv);
     ui_test_spin_for(0.2);
   }
@@ -490,6 +588,31 @@ static void test_trials(void)
   ui_test_spin_until(can_add, d3, 60);
   int back = mark_flash(AD_TRIAL_DIALOG(d3), "sync-event-dropped.png");
   AD_CHECK_MSG(back == CLIP_DELAY, "two dropped: offset %d, expected %d", back, CLIP_DELAY);
+  /* The preview shows one instant in both views: the flash, written at
+   * camera 1's frame 40 and camera 2's 33, is white in both at camera 1's
+   * frame 40 and in neither at 41; Set as Last there ends the trial. */
+  for (long fr = 40; fr <= 41; fr++) {
+    AD_CHECK_MSG(preview_at(d3, fr), "preview: camera 1's frame %ld not shown in both", fr);
+    for (int c = 0; c < 2; c++) {
+      double g = mean_grey(ad_trial_dialog_get_preview(AD_TRIAL_DIALOG(d3), c));
+      AD_CHECK_MSG(fr == 40 ? g > 200 : g < 100,
+                   "preview at camera 1's frame %ld: camera %d's mean grey %.0f", fr, c + 1, g);
+    }
+  }
+  AD_CHECK(press(d3, _("Set as _Last")));
+  AD_CHECK(preview_at(d3, 20) && press(d3, _("Set as _First")));
+  int d3d, d3f, d3l;
+  ad_trial_dialog_get_values(AD_TRIAL_DIALOG(d3), &d3d, &d3f, &d3l);
+  AD_CHECK_MSG(d3f == 20 && d3l == 41, "Set as First at 20, as Last at 41: frames %d–%d", d3f,
+               d3l);
+  /* before camera 2's first frame (camera 1's 7): not a trial frame */
+  AD_CHECK(preview_at(d3, CLIP_DELAY - 1));
+  AD_CHECK(!press(d3, _("Set as _First")));
+  /* it fits a 768 px screen with its header bar */
+  int min_h = 0;
+  gtk_widget_get_preferred_height(d3, &min_h, NULL);
+  AD_CHECK_MSG(min_h <= 700, "Add Trial is at least %d px tall", min_h);
+  shot(d3, "trial-dialog-preview.png");
   gtk_widget_destroy(d3);
   gtk_widget_destroy(win);
   g_rename(moved, v1);

@@ -1,5 +1,6 @@
 /* ad-trial-dialog-private.h — the Add Trial dialog's state, shared by
- * ad-trial-dialog.c (cards, facts, range), ad-trial-dialog-add.c (Add: the
+ * ad-trial-dialog.c (cards, facts), ad-trial-dialog-range.c (the frames:
+ * range, cube, preview), ad-trial-dialog-add.c (Add: the
  * SHA-256 and the trial stored) and ad-trial-dialog-sync.c
  * (the offset from the sound or from one event marked in both views, and
  * files dropped on the cards). Not for other code: use ad-trial-dialog.h. */
@@ -9,6 +10,7 @@
 #include "ad-trial-dialog.h"
 
 #include "ad-trial-videos.h"
+#include "ad-video-view.h"
 
 G_BEGIN_DECLS
 
@@ -37,11 +39,24 @@ struct _AdTrialDialog {
   gboolean offset_set;    /* the offset was found, marked or typed (0 is only the start) */
   int range_lo, range_hi; /* the frames offered last (-1: none yet) */
   gboolean cube_warned;   /* the status line says the frames include the cube */
+  /* the preview on which First and Last are chosen (ad-trial-dialog-range.c) */
+  AdVideoView *preview[N_CAMS];
+  long preview_n[N_CAMS]; /* frames of the video each view shows (0: none yet) */
+  GtkAdjustment *preview_frame; /* camera 1's frame shown */
+  GtkWidget *preview_scale, *preview_spin, *set_first_button, *set_last_button;
+  GtkLabel *preview_note; /* camera 2's frame of the same instant */
 };
 
-/* ad-trial-dialog.c: sensitivity of the buttons and the frame range. */
+/* ad-trial-dialog-range.c: sensitivity of the buttons, the frame range and
+ * the preview's marks. */
 void ad_trial_dialog_update(AdTrialDialog *self);
-/* ad-trial-dialog.c: why the frames chosen cannot be this trial's — they
+/* ad-trial-dialog-range.c: the preview, First and Last in `grid` from row
+ * `row` (columns 0–2); returns the next free row. */
+int ad_trial_dialog_range_attach(AdTrialDialog *self, GtkGrid *grid, int row);
+/* ad-trial-dialog-range.c: opens camera `camera`'s video (self->path) in
+ * its preview, in a worker. */
+void ad_trial_dialog_preview_open(AdTrialDialog *self, int camera);
+/* ad-trial-dialog-range.c: why the frames chosen cannot be this trial's — they
  * include the cube's frame of a video that is also a cube video — or NULL
  * (g_free). */
 char *ad_trial_dialog_cube_in_range(AdTrialDialog *self);

@@ -1,5 +1,6 @@
-/* ad-trial-dialog.c — the Add Trial dialog (see the header): its cards,
- * the videos' facts, the frame range. The slow parts (reading a video's
+/* ad-trial-dialog.c — the Add Trial dialog (see the header): its cards
+ * and the videos' facts. The frames (range, cube, preview) are in
+ * ad-trial-dialog-range.c. The slow parts (reading a video's
  * index, the SHA-256) run in GTasks through ad-trial-videos.c; the dialog
  * only shows their results. Add (hashing, storing) is in
  * ad-trial-dialog-add.c; how the offset is found (sound, one event marked)
@@ -20,67 +21,6 @@ G_DEFINE_FINAL_TYPE(AdTrialDialog, ad_trial_dialog, GTK_TYPE_DIALOG)
 
 enum { SIG_ADDED, N_SIGNALS };
 static guint signals[N_SIGNALS];
-
-void ad_trial_dialog_update(AdTrialDialog *self)
-{
-  gboolean ready = self->have[0] && self->have[1] && !self->busy;
-  gtk_widget_set_sensitive(self->add_button, ready);
-  gtk_widget_set_sensitive(self->sync_button, ready && self->facts[0].has_audio &&
-                                                  self->facts[1].has_audio);
-  gtk_widget_set_sensitive(self->event_button, ready);
-  ad_trial_dialog_show_sync_state(self, ready);
-  if (self->have[0] && self->have[1]) {
-    /* The frames camera 1 can use given the offset of camera 2 (trial
-     * frame 0 is camera 1's `first`, camera 2's `first − offset`). */
-    int d = gtk_spin_button_get_value_as_int(self->offset_spin);
-    int lo = MAX(0, d), hi = (int)MIN(self->facts[0].n_frames, self->facts[1].n_frames + d) - 1;
-    hi = MAX(lo, hi);
-    /* All the frames both cameras have, unless narrowed by hand. */
-    gboolean whole = self->range_hi < 0 ||
-                     gtk_spin_button_get_value_as_int(self->last_spin) == self->range_hi;
-    gboolean from_start = self->range_hi < 0 ||
-                          gtk_spin_button_get_value_as_int(self->first_spin) == self->range_lo;
-    gtk_spin_button_set_range(self->first_spin, lo, hi);
-    gtk_spin_button_set_range(self->last_spin, lo, hi);
-    if (from_start)
-      gtk_spin_button_set_value(self->first_spin, lo);
-    if (whole)
-      gtk_spin_button_set_value(self->last_spin, hi);
-    self->range_lo = lo;
-    self->range_hi = hi;
-  }
-  /* One recording of the cube and the trials: the trial leaves the cube out. */
-  g_autofree char *why = ad_trial_dialog_cube_in_range(self);
-  if (why || self->cube_warned) {
-    gtk_label_set_text(self->status_label, why ? why : "");
-    self->cube_warned = why != NULL;
-  }
-  if (why)
-    gtk_widget_set_sensitive(self->add_button, FALSE);
-}
-
-char *ad_trial_dialog_cube_in_range(AdTrialDialog *self)
-{
-  if (!self->have[0] || !self->have[1])
-    return NULL;
-  int d = gtk_spin_button_get_value_as_int(self->offset_spin);
-  int first = gtk_spin_button_get_value_as_int(self->first_spin);
-  int last = gtk_spin_button_get_value_as_int(self->last_spin);
-  for (int c = 0; c < N_CAMS; c++) {
-    int shift = c == 0 ? 0 : d; /* camera 2's frame = camera 1's − offset */
-    int f = self->cube_frame[c];
-    if (f >= 0 && f >= first - shift && f <= last - shift) {
-      g_autofree char *base = g_path_get_basename(self->path[c]);
-      /* Translators: a file name, a camera number, the cube's frame of that
-       * camera's video, then the frame range chosen for camera 1 */
-      return g_strdup_printf(_("%s is also camera %d's cube video, which shows the cube at its "
-                               "frame %d: set First and Last frame (%d–%d) to this trial's part "
-                               "of the recording."),
-                             base, c + 1, f, first, last);
-    }
-  }
-  return NULL;
-}
 
 typedef struct {
   char *path;
@@ -221,6 +161,7 @@ void ad_trial_dialog_set_video(AdTrialDialog *self, int camera, const char *path
   g_task_set_task_data(task, j, facts_job_free);
   g_task_run_in_thread(task, facts_thread);
   g_object_unref(task);
+  ad_trial_dialog_preview_open(self, camera);
   ad_trial_dialog_update(self);
 }
 
@@ -385,21 +326,7 @@ static void build(AdTrialDialog *self)
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->sync_label)),
                               "dim-label");
   gtk_grid_attach(GTK_GRID(grid), GTK_WIDGET(self->sync_label), 1, row++, 2, 1);
-  self->first_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0, 0, 1));
-  self->last_spin = GTK_SPIN_BUTTON(gtk_spin_button_new_with_range(0, 0, 1));
-  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->first_spin)), _("First frame"));
-  atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->last_spin)), _("Last frame"));
-  GtkWidget *range = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
-  gtk_box_pack_start(GTK_BOX(range), GTK_WIDGET(self->first_spin), FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(range), gtk_label_new(_("to")), FALSE, FALSE, 0);
-  gtk_box_pack_start(GTK_BOX(range), GTK_WIDGET(self->last_spin), FALSE, FALSE, 0);
-  gtk_grid_attach(GTK_GRID(grid), caption(_("Frames of camera 1")), 0, row, 1, 1);
-  gtk_grid_attach(GTK_GRID(grid), range, 1, row++, 2, 1);
-  /* the cube left out of a recording that also shows it */
-  g_signal_connect_swapped(self->first_spin, "value-changed", G_CALLBACK(ad_trial_dialog_update),
-                           self);
-  g_signal_connect_swapped(self->last_spin, "value-changed", G_CALLBACK(ad_trial_dialog_update),
-                           self);
+  row = ad_trial_dialog_range_attach(self, GTK_GRID(grid), row);
   self->status_label = GTK_LABEL(gtk_label_new(NULL));
   gtk_label_set_xalign(self->status_label, 0.0);
   gtk_label_set_line_wrap(self->status_label, TRUE);

@@ -2,12 +2,14 @@
  * video per camera (file chooser filtered to videos, or dropped on the
  * camera's card), what each holds, the frame offset of camera 2 found
  * from the sound, by marking one event in both views
- * (ad-sync-event-dialog.h) or typed, the frames to use; Add hashes the
+ * (ad-sync-event-dialog.h) or typed, the frames to use (typed, or chosen
+ * on a preview of both videos: Set as First, Set as Last); Add hashes the
  * files (SHA-256) in a worker and stores the trial with its videos, making
  * the session's cameras with the video size as needed. */
 #ifndef AD_TRIAL_DIALOG_H
 #define AD_TRIAL_DIALOG_H
 
+#include "ad-video-view.h"
 #include "armdyn-db.h"
 
 #include <gtk/gtk.h>
@@ -34,6 +36,9 @@ GtkWidget *ad_trial_dialog_mark_event(AdTrialDialog *self);
 int ad_trial_dialog_drop_uris(AdTrialDialog *self, int camera, const char *const *uris);
 /* The values shown (tests): offset of camera 2, first and last frame. */
 void ad_trial_dialog_get_values(AdTrialDialog *self, int *offset, int *first, int *last);
+/* Camera `camera`'s preview (transfer none; tests read the frame shown):
+ * camera 1's frame chosen with the slider, camera 2's of the same instant. */
+AdVideoView *ad_trial_dialog_get_preview(AdTrialDialog *self, int camera);
 /* TRUE once Add is possible (both videos read). */
 gboolean ad_trial_dialog_can_add(AdTrialDialog *self);
 /* Presses Add (tests). */
