@@ -130,6 +130,14 @@ gboolean ad_db_verify_file(const char *path, int *schema_version, GError **error
  * _IO, _SQLITE, _BUSY otherwise (the store is then unchanged). */
 gboolean ad_db_restore(AdDb *db, const char *backup_path, GError **error);
 
+/* How the user's language writes dates: a strftime format of %d, %m, %Y
+ * and the characters between them ("%d/%m/%Y" in Italian), translated. */
+const char *ad_db_date_format(void);
+/* An ISO "YYYY-MM-DD" day in that format ("18/12/2026" in Italian), for
+ * messages and the window; the text itself when it is not a calendar day.
+ * The store keeps ISO. g_free the result. */
+gchar *ad_db_format_date(const char *iso_date);
+
 /* Counts of what an aggregate holds, for delete confirmations. */
 typedef struct {
   gint64 sessions;

@@ -6,6 +6,7 @@
 #include "ad-patient.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 /* Letters that Unicode does not decompose into a base letter + accent,
@@ -142,6 +143,32 @@ gboolean ad_db_check_text(const char *text, gboolean required, const char *field
   return TRUE;
 }
 
+const char *ad_db_date_format(void)
+{
+  /* Translators: how a date is shown (strftime format), with the year in
+   * four digits: "%d/%m/%Y" in Italian. Only %d, %m, %Y and the
+   * characters between them: the forms read dates back in this format. */
+  return _("%Y-%m-%d");
+}
+
+gchar *ad_db_format_date(const char *iso_date)
+{
+  int y, m, d;
+  char tail;
+  if (!iso_date || sscanf(iso_date, "%4d-%2d-%2d%c", &y, &m, &d, &tail) != 3 ||
+      !g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y))
+    return g_strdup(iso_date ? iso_date : "");
+  /* A calendar day needs no time zone: GDate is much cheaper than
+   * GDateTime, which matters when a list shows a thousand rows. */
+  GDate date;
+  g_date_clear(&date, 1);
+  g_date_set_dmy(&date, (GDateDay)d, (GDateMonth)m, (GDateYear)y);
+  char buf[64];
+  if (g_date_strftime(buf, sizeof buf, ad_db_date_format(), &date) == 0)
+    return g_strdup(iso_date);
+  return g_strdup(buf);
+}
+
 gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_future,
                           const char *field, GError **error)
 {
@@ -171,9 +198,14 @@ gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_futu
     gchar *today = g_date_time_format(now, "%Y-%m-%d");
     g_date_time_unref(now);
     gboolean future = strcmp(date, today) > 0; /* same fixed-width form: text order = date order */
-    if (future)
+    if (future) {
+      /* both days as the language writes dates: the store's ISO is not what
+       * an Italian window shows or lets one type */
+      g_autofree gchar *shown = ad_db_format_date(date), *today_shown = ad_db_format_date(today);
       g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
-                  _("%s cannot be in the future (%s is after today, %s)."), field, date, today);
+                  _("%s cannot be in the future (%s is after today, %s)."), field, shown,
+                  today_shown);
+    }
     g_free(today);
     if (future)
       return FALSE;

@@ -368,7 +368,7 @@ static void test_dialog_other_fields(void)
   AD_CHECK(ad_patient_dialog_get_field_error(d, AD_PATIENT_FIELD_BIRTH_DATE) != NULL);
   set_entry(w, "Birth date", "1971-05-20");
   /* The calendar button opens on the typed date; a chosen day is written
-   * back in ISO form. */
+   * back in the window's date format (ISO in English). */
   GtkWidget *cal_button = ui_test_find_by_name(w, "Choose the birth date");
   AD_CHECK(GTK_IS_MENU_BUTTON(cal_button));
   if (GTK_IS_MENU_BUTTON(cal_button)) {

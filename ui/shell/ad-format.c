@@ -28,29 +28,27 @@ static gboolean parse_iso_day(const char *iso, GDate *date)
   return TRUE;
 }
 
-/* How a date is shown, and typed in the forms. */
+/* How a date is shown, and typed in the forms (the store's messages write
+ * dates the same way). */
 static const char *date_format(void)
 {
-  /* Translators: how a date is shown (strftime format), with the year in
-   * four digits: "%d/%m/%Y" in Italian. Only %d, %m, %Y and the
-   * characters between them: the forms read dates back in this format. */
-  return _("%Y-%m-%d");
+  return ad_db_date_format();
 }
 
 char *ad_format_date(const char *iso_date)
 {
   if (!iso_date || !*iso_date)
     return g_strdup("—");
-  GDate date;
-  if (!parse_iso_day(iso_date, &date))
-    return g_strdup(iso_date);
-  const char *format = date_format();
-  char buf[64];
-  /* A calendar day needs no time zone: GDate is much cheaper than
-   * GDateTime, which matters when a list shows a thousand rows. */
-  if (g_date_strftime(buf, sizeof buf, format, &date) == 0)
-    return g_strdup(iso_date);
-  return g_strdup(buf);
+  return ad_db_format_date(iso_date);
+}
+
+char *ad_date_hint(void)
+{
+  g_autofree char *today_iso = ad_today_iso();
+  g_autofree char *today = ad_format_date(today_iso);
+  g_autofree char *form = ad_date_placeholder();
+  /* Translators: %s: the date's format ("GG/MM/AAAA"), then today's date in it */
+  return g_strdup_printf(_("Write the date as %s, e.g. %s."), form, today);
 }
 
 char *ad_parse_date(const char *text)

@@ -26,6 +26,11 @@ char *ad_parse_date(const char *text);
 /* That format spelled for an empty field: "YYYY-MM-DD", "GG/MM/AAAA". */
 char *ad_date_placeholder(void);
 
+/* What to write in a date field that does not read as a date: "Write the
+ * date as GG/MM/AAAA, e.g. 18/12/2026." (the store's own message would ask
+ * for YYYY-MM-DD in every language). */
+char *ad_date_hint(void);
+
 /* Whole years between the ISO birth date and today, -1 when unknown. */
 int ad_age_years(const char *iso_birth_date);
 

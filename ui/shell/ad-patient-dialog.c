@@ -55,6 +55,16 @@ static char *entry_text_or_null(GtkEntry *e)
   return t && *t ? g_strdup(t) : NULL;
 }
 
+/* A date field: typed as the window shows dates (18/12/2026 in Italian)
+ * or as ISO, stored ISO; what does not read as a date goes as typed, for
+ * the check to refuse (first_problem names the format to use). */
+static char *form_date(GtkEntry *entry)
+{
+  const char *text = gtk_entry_get_text(entry);
+  char *iso = ad_parse_date(text);
+  return iso ? iso : g_strdup(text);
+}
+
 /* The form as a patient. Numbers that do not parse are left NAN and
  * `*mass_ok`/`*height_ok` say so; `*sex_ok` is FALSE while no sex is chosen. */
 static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboolean *height_ok,
@@ -67,7 +77,7 @@ static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboo
   g_free(p->code);
   p->code = entry_text_or_null(self->code_entry);
   g_free(p->birth_date);
-  p->birth_date = g_strdup(gtk_entry_get_text(self->birth_entry));
+  p->birth_date = form_date(self->birth_entry);
 
   const char *sex = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->sex_combo));
   *sex_ok = sex != NULL;
@@ -103,7 +113,9 @@ static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboo
 
   p->consent = gtk_toggle_button_get_active(GTK_TOGGLE_BUTTON(self->consent_check));
   g_free(p->consent_date);
-  p->consent_date = p->consent ? entry_text_or_null(self->consent_entry) : NULL;
+  p->consent_date = p->consent ? form_date(self->consent_entry) : NULL;
+  if (p->consent_date && !*p->consent_date)
+    g_clear_pointer(&p->consent_date, g_free);
   return p;
 }
 
@@ -151,6 +163,15 @@ static const char *first_problem(AdPatientDialog *self, const AdPatient *p, int 
     return _("Enter the height as a number of metres, e.g. 1.68.");
   if (i == FIELD_SEX && !sex_ok)
     return _("Choose the sex: it selects the anthropometric tables.");
+  GtkEntry *date = i == FIELD_BIRTH                   ? self->birth_entry
+                   : i == FIELD_CONSENT && p->consent ? self->consent_entry
+                                                      : NULL;
+  g_autofree char *iso = date ? ad_parse_date(gtk_entry_get_text(date)) : NULL;
+  if (date && !iso && *gtk_entry_get_text(date)) {
+    g_free(self->problem[i]);
+    self->problem[i] = ad_date_hint();
+    return self->problem[i];
+  }
   g_autoptr(GError) error = NULL;
   if (ad_patient_validate_field(p, self->fields[i].field, &error))
     return NULL;
@@ -195,7 +216,8 @@ static void on_consent_toggled(AdPatientDialog *self, GtkToggleButton *check)
   gboolean on = gtk_toggle_button_get_active(check);
   gtk_widget_set_sensitive(GTK_WIDGET(self->consent_entry), on);
   if (on && !*gtk_entry_get_text(self->consent_entry)) {
-    g_autofree char *today = ad_today_iso();
+    g_autofree char *today_iso = ad_today_iso();
+    g_autofree char *today = ad_format_date(today_iso);
     gtk_entry_set_text(self->consent_entry, today);
   }
   self->fields[FIELD_CONSENT].touched = TRUE;
@@ -209,10 +231,8 @@ static void on_birth_button_toggled(AdPatientDialog *self, GtkToggleButton *butt
   if (!gtk_toggle_button_get_active(button))
     return;
   int y, m, d;
-  char tail;
-  const char *text = gtk_entry_get_text(self->birth_entry);
-  if (sscanf(text, "%4d-%2d-%2d%c", &y, &m, &d, &tail) == 3 && m >= 1 && m <= 12 && d >= 1 &&
-      d <= 31) {
+  g_autofree char *iso = ad_parse_date(gtk_entry_get_text(self->birth_entry));
+  if (iso && sscanf(iso, "%4d-%2d-%2d", &y, &m, &d) == 3) {
     gtk_calendar_select_month(self->birth_calendar, (guint)(m - 1), (guint)y);
     gtk_calendar_select_day(self->birth_calendar, (guint)d);
   } else {
@@ -226,7 +246,8 @@ static void on_birth_day_chosen(AdPatientDialog *self, GtkCalendar *calendar)
   guint y, m, d;
   gtk_calendar_get_date(calendar, &y, &m, &d);
   g_autofree char *iso = g_strdup_printf("%04u-%02u-%02u", y, m + 1, d);
-  gtk_entry_set_text(self->birth_entry, iso);
+  g_autofree char *shown = ad_format_date(iso);
+  gtk_entry_set_text(self->birth_entry, shown);
   gtk_popover_popdown(self->birth_popover);
 }
 
@@ -301,13 +322,18 @@ static void ad_patient_dialog_init(AdPatientDialog *self)
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->dominant_combo), "");
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->affected_combo), "");
   gtk_dialog_set_default_response(GTK_DIALOG(self), GTK_RESPONSE_ACCEPT);
+  /* the dates' format, as the window writes dates ("GG/MM/AAAA") */
+  g_autofree char *form = ad_date_placeholder();
+  gtk_entry_set_placeholder_text(self->birth_entry, form);
+  gtk_entry_set_placeholder_text(self->consent_entry, form);
 }
 
 static void fill_from(AdPatientDialog *self, const AdPatient *p)
 {
   gtk_entry_set_text(self->name_entry, p->name ? p->name : "");
   gtk_entry_set_text(self->code_entry, p->code ? p->code : "");
-  gtk_entry_set_text(self->birth_entry, p->birth_date ? p->birth_date : "");
+  g_autofree char *birth = p->birth_date && *p->birth_date ? ad_format_date(p->birth_date) : NULL;
+  gtk_entry_set_text(self->birth_entry, birth ? birth : "");
   gtk_combo_box_set_active_id(GTK_COMBO_BOX(self->sex_combo),
                               p->sex == AD_SEX_MALE ? "M" : "F");
   /* %g keeps what was typed (72.5, not 72.500000), in the language's
@@ -323,7 +349,9 @@ static void fill_from(AdPatientDialog *self, const AdPatient *p)
   gtk_entry_set_text(self->diagnosis_entry, p->diagnosis ? p->diagnosis : "");
   gtk_text_buffer_set_text(gtk_text_view_get_buffer(self->notes_view), p->notes ? p->notes : "",
                            -1);
-  gtk_entry_set_text(self->consent_entry, p->consent_date ? p->consent_date : "");
+  g_autofree char *consent =
+      p->consent_date && *p->consent_date ? ad_format_date(p->consent_date) : NULL;
+  gtk_entry_set_text(self->consent_entry, consent ? consent : "");
   gtk_toggle_button_set_active(GTK_TOGGLE_BUTTON(self->consent_check), p->consent);
 }
 

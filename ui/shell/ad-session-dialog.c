@@ -84,11 +84,7 @@ static void validate(AdSessionDialog *self)
     if (fields[i].field == AD_SESSION_FIELD_DATE && !iso && *s->date) {
       /* The store's message would ask for YYYY-MM-DD, in every language. */
       ok = FALSE;
-      g_autofree char *today_iso = ad_today_iso();
-      g_autofree char *today = ad_format_date(today_iso);
-      g_autofree char *form = ad_date_placeholder();
-      /* Translators: %s: the date's format ("GG/MM/AAAA"), then today's date in it */
-      g_autofree char *msg = g_strdup_printf(_("Write the date as %s, e.g. %s."), form, today);
+      g_autofree char *msg = ad_date_hint();
       gtk_label_set_text(fields[i].error, msg);
       gtk_widget_show(GTK_WIDGET(fields[i].error));
       gtk_style_context_add_class(ctx, "error");
