@@ -60,8 +60,6 @@ ui_util_tests = {
   # One calibration card: the other camera's video refused, this one's file
   # guessed for the chooser, a hidden next point skipped (acceptance L3).
   'calibration-card': ['test-calibration-card', 60, false],
-  # A card as narrow as on a 1366 px screen cuts none of its words (look11).
-  'calibration-card-narrow': ['test-calibration-card-narrow', 30, false],
   # Each card's cube sketch as its own camera sees the cube (look11).
   'calibration-sketch': ['test-calibration-sketch', 30, false],
   # The report preview's zoom: whole page, fit width, 100 % (look11).
@@ -269,6 +267,8 @@ ui_lang_tests = {
   'trials': ['test-trials', 180, false],
   # The session form's date as the window shows dates (look16).
   'session-date': ['test-session-date', 30, true],
+  # A card as narrow as on a 1366 px screen cuts none of its words (look11).
+  'calibration-card-narrow': ['test-calibration-card-narrow', 30, false],
 }
 foreach name, spec : ui_lang_tests
   exe = executable(spec[0], spec[0] + '.c', 'ui-test-util.c',

@@ -12,13 +12,20 @@
  * screen pixel was 2.3 image pixels, and nothing said so: look15's clicks
  * landed 3–6 px off). Zoomed to 1:1 the line goes; a 64 × 48 frame, shown
  * larger than 1:1, never has it.
+ *
+ * In English and (with --italian) in Italian (look17): the Italian card
+ * cut its cube file's name in the title row ("cube-c…1.mp4", beside
+ * "Scegli il video del cubo…"); with a video open the button now says
+ * "Cambia…".
  */
 #include "config.h"
+#include "ad-application.h"
 #include "ad-calibration-card.h"
 #include "ad-video-view.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
 #include <gdk-pixbuf/gdk-pixbuf.h>
+#include <glib/gi18n.h>
 #include <gtk/gtk.h>
 #include <math.h>
 #include <string.h>
@@ -35,6 +42,15 @@ static gboolean shown_label_has(GtkWidget *w, gconstpointer text)
 {
   return GTK_IS_LABEL(w) && gtk_widget_get_mapped(w) &&
          strstr(gtk_label_get_text(GTK_LABEL(w)), text) != NULL;
+}
+
+/* The zoom hint's first words ("Shown at ", "Mostrato al "). */
+static char *hint_head(void)
+{
+  const char *f = _("Shown at %d %%: zoom in with the mouse wheel to place each point within a "
+                    "pixel.");
+  const char *d = strstr(f, "%d");
+  return g_strndup(f, d ? (gsize)(d - f) : strlen(f));
 }
 
 static gboolean is_video_view(GtkWidget *w, gconstpointer unused)
@@ -65,7 +81,8 @@ static void check_zoom_hint(GtkWidget *card, const char *path, int width, int fr
   ui_test_spin_until(frame_shown, &s, 10.0);
   ui_test_spin_for(0.1);
   double scale = ad_video_view_get_scale(s.view);
-  GtkWidget *hint = ui_test_find(card, shown_label_has, "zoom in");
+  g_autofree char *head = hint_head();
+  GtkWidget *hint = ui_test_find(card, shown_label_has, head);
   printf("# %d px card, %d px frame: shown at %.2f×, hint %s\n", width, frame_w, scale,
          hint ? "shown" : "not shown");
   if (scale >= 1) {
@@ -81,7 +98,7 @@ static void check_zoom_hint(GtkWidget *card, const char *path, int width, int fr
                cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
   ad_video_view_zoom_at(s.view, 1.0 / scale, 320, 240);
   ui_test_spin_for(0.1);
-  AD_CHECK_MSG(ui_test_find(card, shown_label_has, "zoom in") == NULL,
+  AD_CHECK_MSG(ui_test_find(card, shown_label_has, head) == NULL,
                "%d px card: the zoom hint stays at %.2f×", width, ad_video_view_get_scale(s.view));
 }
 
@@ -99,10 +116,13 @@ static void test_narrow(const char *cam1, const char *cam2, const char *small2, 
   ad_calibration_card_set_other_video(AD_CALIBRATION_CARD(card), cam1);
   AD_CHECK(!ad_calibration_card_choose_video(AD_CALIBRATION_CARD(card), cam1));
   ui_test_spin_for(0.3);
-  GtkWidget *why = ui_test_find(card, shown_label_has, "is camera 1's cube video");
-  AD_CHECK_MSG(why != NULL, "%d px: the refusal is not shown", width);
-  AD_CHECK_MSG(why && strstr(gtk_label_get_text(GTK_LABEL(why)), "Choose camera 2's."),
-               "%d px: the refusal does not say what to do", width);
+  g_autofree char *base = g_path_get_basename(cam1);
+  g_autofree char *says = g_strdup_printf(
+      _("%s is camera %d's cube video: each camera needs the video it filmed. Choose "
+        "camera %d's."),
+      base, 1, 2);
+  GtkWidget *why = ui_test_find(card, shown_label_has, says);
+  AD_CHECK_MSG(why != NULL, "%d px: the refusal '%s' is not shown whole", width, says);
   cut = ui_test_find(card, is_cut_label, NULL);
   AD_CHECK_MSG(cut == NULL, "%d px, refused: '%s' is cut", width,
                cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
@@ -113,7 +133,12 @@ static void test_narrow(const char *cam1, const char *cam2, const char *small2, 
 
 int main(int argc, char **argv)
 {
-  gtk_test_init(&argc, &argv, NULL);
+  if (!ui_test_have_display())
+    return 77;
+  if (argc > 1 && strcmp(argv[1], "--italian") == 0 && !ui_test_italian())
+    return 77; /* no Italian catalogue built */
+  ui_test_gtk_init(argv[0]);
+  ad_application_load_style(); /* the window's fonts: the title row's widths */
   g_autofree char *tmp = g_dir_make_tmp("armdyn-calnarrow-XXXXXX", NULL);
   AD_CHECK(tmp != NULL);
   if (!tmp)

@@ -224,7 +224,7 @@ static void build(AdCalibrationCard *self)
   gtk_label_set_xalign(self->file_label, 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_label)),
                               "dim-label");
-  GtkWidget *choose = gtk_button_new_with_mnemonic(_("C_hoose Cube Video…"));
+  GtkWidget *choose = self->choose_button = gtk_button_new_with_mnemonic(_("C_hoose Cube Video…"));
   /* Translators: accessible name of a camera's Choose Cube Video button */
   g_autofree char *choose_acc = g_strdup_printf(_("Choose the cube video of camera %d"),
                                                 self->camera_index + 1);

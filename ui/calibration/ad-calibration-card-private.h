@@ -52,6 +52,7 @@ struct _AdCalibrationCard {
   GCancellable *opening;
   /* widgets */
   GtkLabel *file_label, *progress_label, *next_label, *summary_label;
+  GtkWidget *choose_button; /* "Choose Cube Video…", "Change…" once one is open */
   GtkLabel *file_error; /* under the title row, wrapped: why a video was refused */
   GtkLabel *zoom_label; /* "Shown at 43 %: zoom in…" below 1:1 (ad-calibration-card-zoom.c) */
   guint zoom_idle;

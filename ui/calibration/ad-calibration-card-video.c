@@ -47,6 +47,18 @@ static void show_refusal(AdCalibrationCard *self, const char *why)
   gtk_widget_set_visible(GTK_WIDGET(self->file_error), why != NULL);
 }
 
+/* The file's name and the Choose button's words: with a video open the
+ * button says only "Change…", which leaves the name room beside the
+ * camera's title (it read "cube-c…1.mp4" in Italian at 1366 px). */
+static void show_file(AdCalibrationCard *self, const char *name)
+{
+  gtk_label_set_text(self->file_label, name ? name : "");
+  gtk_button_set_label(GTK_BUTTON(self->choose_button),
+                       name ? _("C_hange…") : _("C_hoose Cube Video…"));
+  gtk_widget_set_tooltip_text(self->choose_button,
+                              name ? _("Choose another cube video") : NULL);
+}
+
 static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
 {
   GError *error = NULL;
@@ -60,7 +72,7 @@ static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
   AdCalibrationCard *self = AD_CALIBRATION_CARD(object);
   g_clear_object(&self->opening);
   if (!s) {
-    gtk_label_set_text(self->file_label, "");
+    show_file(self, NULL);
     show_refusal(self, error->message);
     g_clear_error(&error);
     ad_video_view_set_source(self->view, NULL);
@@ -68,7 +80,7 @@ static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
   }
   show_refusal(self, NULL);
   g_autofree char *base = g_path_get_basename(self->video);
-  gtk_label_set_text(self->file_label, base);
+  show_file(self, base);
   gtk_widget_set_tooltip_text(GTK_WIDGET(self->file_label), self->video);
   self->width = ad_frame_source_get_width(s);
   self->height = ad_frame_source_get_height(s);
@@ -93,7 +105,7 @@ void ad_calibration_card_set_video(AdCalibrationCard *self, const char *path, in
   ad_video_view_set_source(self->view, NULL);
   gtk_widget_set_visible(self->frame_row, FALSE);
   if (!path) {
-    gtk_label_set_text(self->file_label, "");
+    show_file(self, NULL);
     show_refusal(self, NULL);
     ad_calibration_card_refresh(self);
     return;
