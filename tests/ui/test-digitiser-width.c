@@ -160,6 +160,13 @@ static void test_fits(void)
     gtk_window_resize(GTK_WINDOW(win), SCREEN_W, SCREEN_H - 50);
     ui_test_spin_for(0.3);
     check_trial_menu(GTK_WIDGET(dig), what);
+    /* the keys' line under the views read whole (Italian: "… Ctrl+1/2: un…") */
+    GtkWidget *keys = ui_test_find(
+        GTK_WIDGET(dig), label_is,
+        _("Enter: accept the ring · Tab: next marker · ←/→: frame · Ctrl+1/2: one view"));
+    AD_CHECK_MSG(keys && !pango_layout_is_ellipsized(gtk_label_get_layout(GTK_LABEL(keys))),
+                 "%s (%s): the keys' line is %s", what, italian ? "it" : "en",
+                 keys ? "cut" : "not there");
     gtk_window_resize(GTK_WINDOW(win), 1200, 800);
   }
   /* Every step: the session page's minimum height at the screen's width

@@ -280,8 +280,13 @@ static GtkWidget *make_bottom(AdDigitiserScreen *self)
   gtk_label_set_ellipsize(self->review_label, PANGO_ELLIPSIZE_END);
   gtk_box_pack_start(GTK_BOX(box), self->review_button, FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(box), GTK_WIDGET(self->review_label), TRUE, TRUE, 0);
-  GtkWidget *hint = gtk_label_new(_("Click: place · Enter: accept the ring · Tab: next marker · "
-                                    "←/→: frame · Ctrl+1/2: one view"));
+  /* The keys only, the whole of it in the tooltip: with "Click: place"
+   * first, the Italian line was cut at 1366 px (look16). */
+  GtkWidget *hint = gtk_label_new(
+      _("Enter: accept the ring · Tab: next marker · ←/→: frame · Ctrl+1/2: one view"));
+  gtk_widget_set_tooltip_text(hint, _("Click places the current marker and goes to the next "
+                                      "one; Enter accepts the ring; Tab goes to the next marker, "
+                                      "←/→ one frame, Ctrl+1/2 shows one view"));
   gtk_style_context_add_class(gtk_widget_get_style_context(hint), "dim-label");
   gtk_label_set_ellipsize(GTK_LABEL(hint), PANGO_ELLIPSIZE_END);
   gtk_box_pack_end(GTK_BOX(box), hint, FALSE, FALSE, 0);
