@@ -24,6 +24,7 @@
 #include "ad-video-view.h"
 #include "ad_test.h"
 #include "ui-test-util.h"
+#include "armdyn/media.h"
 #include <gdk-pixbuf/gdk-pixbuf.h>
 #include <glib/gi18n.h>
 #include <gtk/gtk.h>
@@ -102,7 +103,47 @@ static void check_zoom_hint(GtkWidget *card, const char *path, int width, int fr
                "%d px card: the zoom hint stays at %.2f×", width, ad_video_view_get_scale(s.view));
 }
 
-static void test_narrow(const char *cam1, const char *cam2, const char *small2, int width)
+/* A 64 × 48 clip of `n` grey frames: a recording with the cube in it. */
+static gboolean write_clip(const char *path, int n)
+{
+  AdVideoWriterOptions o = ad_video_writer_default_options();
+  o.codec = AD_VIDEO_CODEC_MPEG4;
+  AdVideoWriter *w = NULL;
+  AdError err;
+  if (ad_video_writer_open(path, 64, 48, &o, &w, &err) != AD_OK)
+    return FALSE;
+  AdImageRGB *img = ad_image_rgb_new(64, 48, 90);
+  gboolean ok = TRUE;
+  for (int f = 0; ok && f < n; f++)
+    ok = ad_video_writer_add_rgb(w, img, &err) == AD_OK;
+  ok = ad_video_writer_close(w, &err) == AD_OK && ok;
+  ad_video_writer_free(w);
+  ad_image_rgb_free(img);
+  return ok;
+}
+
+static gboolean is_scale_mapped(GtkWidget *w, gconstpointer name)
+{
+  AtkObject *a = GTK_IS_SCALE(w) ? gtk_widget_get_accessible(w) : NULL;
+  return a && g_strcmp0(atk_object_get_name(a), name) == 0 && gtk_widget_get_mapped(w);
+}
+
+/* A recording of several frames: the cube frame's slider is shown (its row
+ * was shown empty). */
+static void check_frame_slider(GtkWidget *card, const char *clip, int width)
+{
+  AD_CHECK(ad_calibration_card_choose_video(AD_CALIBRATION_CARD(card), clip));
+  Shown s = {card, AD_VIDEO_VIEW(ui_test_find(card, is_video_view, NULL))};
+  if (!s.view)
+    return;
+  ui_test_spin_until(frame_shown, &s, 10.0);
+  ui_test_spin_for(0.1);
+  AD_CHECK_MSG(ui_test_find(card, is_scale_mapped, _("Cube frame")) != NULL,
+               "%d px: a 5-frame video, but no Cube frame slider shown", width);
+}
+
+static void test_narrow(const char *cam1, const char *cam2, const char *small2,
+                        const char *clip2, int width)
 {
   GtkWidget *card = ad_calibration_card_new(1); /* camera 2 */
   GtkWidget *win = ui_test_window_with(card, width, 700);
@@ -128,6 +169,7 @@ static void test_narrow(const char *cam1, const char *cam2, const char *small2, 
                cut ? gtk_label_get_text(GTK_LABEL(cut)) : "");
   check_zoom_hint(card, small2, width, 64);
   check_zoom_hint(card, cam2, width, 640);
+  check_frame_slider(card, clip2, width);
   gtk_widget_destroy(win);
 }
 
@@ -155,9 +197,11 @@ int main(int argc, char **argv)
   g_autofree char *cam2 = g_build_filename(tmp, "cube-cam2.png", NULL);
   AD_CHECK(gdk_pixbuf_save(pb, cam2, "png", NULL, NULL));
   g_object_unref(pb);
+  g_autofree char *clip2 = g_build_filename(tmp, "session-cam2.mp4", NULL);
+  AD_CHECK(write_clip(clip2, 5));
   static const int widths[] = {460, 480, 520};
   for (gsize k = 0; k < G_N_ELEMENTS(widths); k++)
-    test_narrow(cam1, cam2, small2, widths[k]);
+    test_narrow(cam1, cam2, small2, clip2, widths[k]);
   ui_test_remove_tree(tmp);
   return ad_test_finish();
 }

@@ -284,6 +284,12 @@ static void build(AdCalibrationCard *self)
   gtk_box_pack_start(GTK_BOX(self->frame_row), scale, TRUE, TRUE, 0);
   gtk_box_pack_start(GTK_BOX(self->frame_row), spin, FALSE, FALSE, 0);
   gtk_box_pack_start(box, self->frame_row, FALSE, FALSE, 0);
+  /* shown with a video of more than one frame: its children now, since
+   * show_all stops at a no-show-all widget (the row was shown empty, and a
+   * recording's cube frame could not be chosen: look17) */
+  gtk_widget_show(fl);
+  gtk_widget_show(scale);
+  gtk_widget_show(spin);
   gtk_widget_set_no_show_all(self->frame_row, TRUE);
 
   /* Sketch beside progress, next point, actions, summary. */
@@ -344,7 +350,9 @@ static void build(AdCalibrationCard *self)
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(sw), GTK_POLICY_NEVER,
                                  GTK_POLICY_AUTOMATIC);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(sw), GTK_SHADOW_IN);
-  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 96);
+  /* three rows and the header: a fourth made the Italian window 778 px
+   * tall on a 768 px screen with no window manager (look16) */
+  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 78);
   gtk_container_add(GTK_CONTAINER(sw), GTK_WIDGET(self->table));
 
   gtk_box_pack_start(GTK_BOX(row), GTK_WIDGET(self->sketch), FALSE, FALSE, 0);
