@@ -207,7 +207,9 @@ static void build(AdCalibrationCard *self)
 {
   GtkBox *box = GTK_BOX(self);
   gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
-  gtk_box_set_spacing(box, 6);
+  /* 4 px between the rows: with the cube frame's slider shown the Italian
+   * Calibration step needed 720 px at 1366 px, 2 more than 768 px hold */
+  gtk_box_set_spacing(box, 4);
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self)), "ad-card");
 
   /* Title, file, Choose. */
