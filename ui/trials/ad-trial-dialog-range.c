@@ -34,10 +34,15 @@ static void show_preview_state(AdTrialDialog *self)
                        _("Last"));
   }
   int d = gtk_spin_button_get_value_as_int(self->offset_spin);
-  for (int c = 0; c < N_CAMS; c++)
-    if (self->cube_frame[c] >= 0) /* in camera 1's frames */
-      gtk_scale_add_mark(scale, self->cube_frame[c] + (c == 0 ? 0 : d), GTK_POS_TOP,
-                         _("cube"));
+  long marked = -1;
+  for (int c = 0; c < N_CAMS; c++) {
+    long at = self->cube_frame[c] + (c == 0 ? 0 : d); /* in camera 1's frames */
+    /* once, and only where camera 1 has that frame */
+    if (self->cube_frame[c] >= 0 && at != marked && at >= 0 && at < self->preview_n[0]) {
+      gtk_scale_add_mark(scale, (double)at, GTK_POS_TOP, _("cube"));
+      marked = at;
+    }
+  }
   /* camera 2's frame of the same instant, or why there is none */
   long f2 = f - d;
   gboolean has = f2 >= 0 && f2 < self->preview_n[1];
