@@ -51,38 +51,14 @@ static void on_frame_changed(GtkAdjustment *adj, AdSyncEventDialog *self)
   show_offset(self);
 }
 
-typedef struct {
-  int camera;
-  char *path;
-} OpenJob;
-
-static void open_job_free(gpointer p)
-{
-  OpenJob *j = p;
-  g_free(j->path);
-  g_free(j);
-}
-
-static void open_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
-{
-  OpenJob *j = data;
-  GError *error = NULL;
-  AdFrameSource *s = ad_frame_source_new_for_video(j->path, &error);
-  if (s)
-    g_task_return_pointer(task, s, (GDestroyNotify)ad_frame_source_unref);
-  else
-    g_task_return_error(task, error);
-}
-
 static void on_opened(GObject *obj, GAsyncResult *res, gpointer user)
 {
   if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
     return;
   AdSyncEventDialog *self = AD_SYNC_EVENT_DIALOG(obj);
-  OpenJob *j = g_task_get_task_data(G_TASK(res));
-  int c = j->camera;
+  int c = GPOINTER_TO_INT(user);
   GError *error = NULL;
-  g_autoptr(AdFrameSource) s = g_task_propagate_pointer(G_TASK(res), &error);
+  g_autoptr(AdFrameSource) s = ad_frame_source_open_video_finish(res, NULL, &error);
   self->opened[c] = TRUE;
   if (!s) {
     gtk_label_set_text(self->note[c], error->message);
@@ -246,13 +222,7 @@ GtkWidget *ad_sync_event_dialog_new(GtkWindow *parent, const char *video1, const
   self->start[1] = frame1 - offset;
   for (int c = 0; c < N_CAMS; c++) {
     self->path[c] = g_strdup(paths[c]);
-    OpenJob *j = g_new0(OpenJob, 1);
-    j->camera = c;
-    j->path = g_strdup(paths[c]);
-    GTask *task = g_task_new(self, self->cancel, on_opened, NULL);
-    g_task_set_task_data(task, j, open_job_free);
-    g_task_run_in_thread(task, open_thread);
-    g_object_unref(task);
+    ad_frame_source_open_video(self, paths[c], self->cancel, on_opened, GINT_TO_POINTER(c));
   }
   return GTK_WIDGET(self);
 }

@@ -158,38 +158,15 @@ static void on_set_last(AdTrialDialog *self)
   set_end(self, FALSE);
 }
 
-typedef struct {
-  int camera;
-  char *path;
-} OpenJob;
-
-static void open_job_free(gpointer p)
-{
-  OpenJob *j = p;
-  g_free(j->path);
-  g_free(j);
-}
-
-static void open_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
-{
-  OpenJob *j = data;
-  GError *error = NULL;
-  AdFrameSource *s = ad_frame_source_new_for_video(j->path, &error);
-  if (s)
-    g_task_return_pointer(task, s, (GDestroyNotify)ad_frame_source_unref);
-  else
-    g_task_return_error(task, error);
-}
-
 static void on_opened(GObject *obj, GAsyncResult *res, gpointer user)
 {
   if (g_cancellable_is_cancelled(g_task_get_cancellable(G_TASK(res))))
     return;
   AdTrialDialog *self = AD_TRIAL_DIALOG(obj);
-  OpenJob *j = g_task_get_task_data(G_TASK(res));
-  int c = j->camera;
-  g_autoptr(AdFrameSource) s = g_task_propagate_pointer(G_TASK(res), NULL);
-  if (g_strcmp0(j->path, self->path[c]) != 0)
+  int c = GPOINTER_TO_INT(user);
+  const char *path = NULL;
+  g_autoptr(AdFrameSource) s = ad_frame_source_open_video_finish(res, &path, NULL);
+  if (g_strcmp0(path, self->path[c]) != 0)
     return; /* another file was chosen meanwhile; the card says why one fails */
   ad_video_view_set_source(self->preview[c], s);
   self->preview_n[c] = s ? ad_frame_source_get_n_frames(s) : 0;
@@ -208,13 +185,8 @@ void ad_trial_dialog_preview_open(AdTrialDialog *self, int camera)
   self->preview_n[camera] = 0;
   if (!self->path[camera])
     return;
-  OpenJob *j = g_new0(OpenJob, 1);
-  j->camera = camera;
-  j->path = g_strdup(self->path[camera]);
-  GTask *task = g_task_new(self, self->cancel, on_opened, NULL);
-  g_task_set_task_data(task, j, open_job_free);
-  g_task_run_in_thread(task, open_thread);
-  g_object_unref(task);
+  ad_frame_source_open_video(self, self->path[camera], self->cancel, on_opened,
+                             GINT_TO_POINTER(camera));
 }
 
 AdVideoView *ad_trial_dialog_get_preview(AdTrialDialog *self, int camera)

@@ -133,3 +133,32 @@ AdFrameSource *ad_frame_source_new_for_video_with_proxy(const char *path, GError
 {
   return open_video(path, TRUE, error);
 }
+
+/* ---- opened in a worker ------------------------------------------------- */
+
+static void open_thread(GTask *task, gpointer obj, gpointer data, GCancellable *c)
+{
+  GError *error = NULL;
+  AdFrameSource *s = open_video(data, FALSE, &error);
+  if (s)
+    g_task_return_pointer(task, s, (GDestroyNotify)ad_frame_source_unref);
+  else
+    g_task_return_error(task, error);
+}
+
+void ad_frame_source_open_video(gpointer owner, const char *path, GCancellable *cancel,
+                                GAsyncReadyCallback done, gpointer data)
+{
+  GTask *task = g_task_new(owner, cancel, done, data);
+  g_task_set_task_data(task, g_strdup(path), g_free);
+  g_task_run_in_thread(task, open_thread);
+  g_object_unref(task);
+}
+
+AdFrameSource *ad_frame_source_open_video_finish(GAsyncResult *res, const char **path,
+                                                 GError **error)
+{
+  if (path)
+    *path = g_task_get_task_data(G_TASK(res));
+  return g_task_propagate_pointer(G_TASK(res), error);
+}

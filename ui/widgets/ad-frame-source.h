@@ -62,6 +62,14 @@ AdFrameSource *ad_frame_source_new_for_video(const char *path, GError **error);
  * source; ARMDYN_VIDEO_PROXY=0 in the environment turns it off. Same pixels
  * either way. */
 AdFrameSource *ad_frame_source_new_for_video_with_proxy(const char *path, GError **error);
+/* ad_frame_source_new_for_video in a worker thread: `done` (on the main
+ * context, `owner` as its source object, `data` as its user data) calls
+ * ad_frame_source_open_video_finish, which gives the source (transfer
+ * full) or NULL with error, and `path` (valid while `res` is). */
+void ad_frame_source_open_video(gpointer owner, const char *path, GCancellable *cancel,
+                                GAsyncReadyCallback done, gpointer data);
+AdFrameSource *ad_frame_source_open_video_finish(GAsyncResult *res, const char **path,
+                                                 GError **error);
 /* A one-frame source showing `pixbuf` (copied). */
 AdFrameSource *ad_frame_source_new_for_pixbuf(GdkPixbuf *pixbuf, const char *name);
 
