@@ -207,7 +207,9 @@ static void build(AdCalibrationCard *self)
 {
   GtkBox *box = GTK_BOX(self);
   gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
-  gtk_box_set_spacing(box, 6);
+  /* 4 px between the rows: with the cube frame's slider shown the Italian
+   * Calibration step needed 720 px at 1366 px, 2 more than 768 px hold */
+  gtk_box_set_spacing(box, 4);
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self)), "ad-card");
 
   /* Title, file, Choose. */
@@ -224,7 +226,7 @@ static void build(AdCalibrationCard *self)
   gtk_label_set_xalign(self->file_label, 0.0);
   gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->file_label)),
                               "dim-label");
-  GtkWidget *choose = gtk_button_new_with_mnemonic(_("C_hoose Cube Video…"));
+  GtkWidget *choose = self->choose_button = gtk_button_new_with_mnemonic(_("C_hoose Cube Video…"));
   /* Translators: accessible name of a camera's Choose Cube Video button */
   g_autofree char *choose_acc = g_strdup_printf(_("Choose the cube video of camera %d"),
                                                 self->camera_index + 1);
@@ -284,6 +286,12 @@ static void build(AdCalibrationCard *self)
   gtk_box_pack_start(GTK_BOX(self->frame_row), scale, TRUE, TRUE, 0);
   gtk_box_pack_start(GTK_BOX(self->frame_row), spin, FALSE, FALSE, 0);
   gtk_box_pack_start(box, self->frame_row, FALSE, FALSE, 0);
+  /* shown with a video of more than one frame: its children now, since
+   * show_all stops at a no-show-all widget (the row was shown empty, and a
+   * recording's cube frame could not be chosen: look17) */
+  gtk_widget_show(fl);
+  gtk_widget_show(scale);
+  gtk_widget_show(spin);
   gtk_widget_set_no_show_all(self->frame_row, TRUE);
 
   /* Sketch beside progress, next point, actions, summary. */
@@ -344,7 +352,9 @@ static void build(AdCalibrationCard *self)
   gtk_scrolled_window_set_policy(GTK_SCROLLED_WINDOW(sw), GTK_POLICY_NEVER,
                                  GTK_POLICY_AUTOMATIC);
   gtk_scrolled_window_set_shadow_type(GTK_SCROLLED_WINDOW(sw), GTK_SHADOW_IN);
-  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 96);
+  /* three rows and the header: a fourth made the Italian window 778 px
+   * tall on a 768 px screen with no window manager (look16) */
+  gtk_scrolled_window_set_min_content_height(GTK_SCROLLED_WINDOW(sw), 78);
   gtk_container_add(GTK_CONTAINER(sw), GTK_WIDGET(self->table));
 
   gtk_box_pack_start(GTK_BOX(row), GTK_WIDGET(self->sketch), FALSE, FALSE, 0);
