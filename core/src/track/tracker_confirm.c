@@ -56,7 +56,6 @@
 #include "armdyn/reconstruct.h"
 #include "tracker_internal.h"
 
-#define CONFIRM_RAY_PX 0.5  /* px at 640 × 480: the rays' reprojection RMS */
 #define CONFIRM_APART 1.5   /* sum of the radii: the nearest other marker */
 #define CONFIRM_OWN_SIZE 1.1  /* × the running radius: a blob of one ball (tracker_look.c's bar) */
 #define CONFIRM_SAME_SPOT 0.5 /* sum of the radii: another marker on the same blob */
@@ -65,15 +64,23 @@
 static const unsigned allowed = AD_TRACK_FLAG_QUALITY | AD_TRACK_FLAG_REACQUIRED |
                                 AD_TRACK_FLAG_JUMP | AD_TRACK_FLAG_RIGID;
 
-int ad_trk_meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
-                double max_px, AdVec3 *X)
+double ad_trk_ray_rms(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
+                      AdVec3 *X)
 {
   AdDltCamera cams[2] = {t->self, t->other};
   AdReconOptions ro = ad_recon_default_options();
   double uv[4] = {here->u_px, here->v_px, there->u_px, there->v_px}, res = NAN;
   int nv = 0;
-  return ad_recon_point(X, &res, &nv, cams, 2, uv, &ro) == AD_OK && nv == 2 &&
-         ad_v3_isfinite(*X) && res <= max_px;
+  if (ad_recon_point(X, &res, &nv, cams, 2, uv, &ro) != AD_OK || nv != 2 ||
+      !ad_v3_isfinite(*X) || !isfinite(res))
+    return INFINITY;
+  return res;
+}
+
+int ad_trk_meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
+                double max_px, AdVec3 *X)
+{
+  return ad_trk_ray_rms(t, here, there, X) <= max_px;
 }
 
 static double blob_radius(const AdTracker *t, const AdTrackPoint *p)

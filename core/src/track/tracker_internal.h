@@ -317,6 +317,17 @@ void ad_trk_confirm(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned 
  * (tracker_confirm.c). */
 int ad_trk_meet(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
                 double max_px, AdVec3 *X);
+/* The two rays' reprojection RMS (px) of a marker seen here and there,
+ * its 3D point in X; INFINITY when they cannot be triangulated. */
+double ad_trk_ray_rms(const AdTracker *t, const AdTrackPoint *here, const AdTrackPoint *there,
+                      AdVec3 *X);
+#define CONFIRM_RAY_PX 0.5 /* px at 640 × 480: two rays meet (tracker_confirm.c, tracker_doubt.c) */
+
+/* Both cameras (tracker_doubt.c): last, a TRACKED position whose blob the
+ * other camera's ray of a cluster mate not placed here explains better
+ * than its own (or, carried, as well) made UNCERTAIN (flag SHARED) in
+ * out[k] only; scratch: 2 n bytes. */
+void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch);
 
 /* Both cameras (tracker_carry.c): after the confirmation, a marker not
  * TRACKED in a view but TRACKED in the other, whose 3D point on that

@@ -25,7 +25,7 @@ struct AdTrackerPair {
   size_t n;
   Marker *saved;
   double *uv; /* n × 2 px */
-  unsigned char *mark; /* 2 n: tracker_confirm.c's and tracker_carry.c's scratch */
+  unsigned char *mark; /* 2 n: tracker_confirm.c's, tracker_carry.c's, tracker_doubt.c's scratch */
   double *carry_uv;    /* 4 n px: tracker_carry.c's scratch */
   long steps;
 };
@@ -105,5 +105,7 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   ad_trk_confirm(p->t, out, p->mark);
   /* One not placed in a view, carried by the other and its segment (tracker_carry.c). */
   ad_trk_carry(p->t, frame, out, p->mark, p->carry_uv);
+  /* A TRACKED blob the other view says is a neighbour's (tracker_doubt.c). */
+  ad_trk_doubt(p->t, out, p->mark);
   return AD_OK;
 }

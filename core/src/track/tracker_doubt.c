@@ -1,0 +1,98 @@
+/* tracker_doubt.c — a TRACKED position whose blob is more likely a cluster
+ * mate's ball, by the other camera's rays (track.h: ad_tracker_pair_step,
+ * AD_TRACK_FLAG_SHARED).
+ *
+ * Where it sits: the last stage of ad_tracker_pair_step (tracker_pair.c),
+ * after the confirmation (tracker_confirm.c) and the carry
+ * (tracker_carry.c). Like them it changes the frame's outcome only (state
+ * and flags), never a tracker's filter, clusters or learnt distances.
+ *
+ * Why: on a virtual-lab run generated after the rules were tuned (random
+ * motion, seed 9) 8 TRACKED positions of the hand were 5–7 px off, each on
+ * a neighbour's ball. Camera 1: HA2, found again while HA1 and HA3 were
+ * lost, stayed on HA3's ball, which was still (5 frames). Camera 2,
+ * backwards: the hand started at once, HA3's prediction fell nearer HA2's
+ * ball than its own and HA2 found nothing (1 frame). Camera 2: HA2 and HA3
+ * carried swapped, their two balls on one epipolar line (1 frame). In
+ * each case the other camera saw the balls right: the blob's ray met the
+ * other view's position of the mate better than the marker's own.
+ * For marker i TRACKED at x in camera k (not a seed), with a position y_i
+ * in the other camera (TRACKED or UNCERTAIN), r_i the two rays' RMS of
+ * (x, y_i) and r_j that of (x, y_j) for each cluster mate j with a
+ * position y_j there:
+ *   - placed by its own blob here: i is doubted when r_i > CONFIRM_RAY_PX
+ *     × scale (the rays do not meet) and some mate j not TRACKED here has
+ *     r_j < r_i (the blob fits j's ray better: j's ball, j unplaced);
+ *   - CARRIED (x is the image of a point on y_i's ray, r_i ≈ 0) with a
+ *     mate j CARRIED too at x_j: both are doubted when the swapped
+ *     pairing fits the rays nearly as well, r(x, y_j) + r(x_j, y_i) <
+ *     r_i + r(x_j, y_j) + 2 CONFIRM_RAY_PX × scale (the two balls lie on
+ *     one epipolar line: only the depth from the learnt distances chose
+ *     which is which).
+ * A doubted position becomes UNCERTAIN with flag SHARED (CARRIED cleared).
+ * Measured on 44 virtual-lab runs (README "Tracking and synchronisation"):
+ * see doc/tracking.md. */
+#include <math.h>
+#include <string.h>
+
+#include "tracker_internal.h"
+
+static int placed(const AdTrackPoint *p)
+{
+  return p->state != AD_TRACK_LOST && isfinite(p->u_px) && isfinite(p->v_px);
+}
+
+/* Marker i of camera k (t its tracker, out its frame, other the other's). */
+static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
+                   const AdTrackPoint *other)
+{
+  const AdTrackPoint *p = &out[i];
+  if (p->state != AD_TRACK_TRACKED || (p->flags & AD_TRACK_FLAG_SEED) || !placed(p) ||
+      !placed(&other[i]) || !t->stereo || !t->mate)
+    return 0;
+  AdVec3 X;
+  double ray = CONFIRM_RAY_PX * t->scale, ri = ad_trk_ray_rms(t, p, &other[i], &X);
+  if (p->flags & AD_TRACK_FLAG_CARRIED) {
+    /* Carried with a mate carried too: the swapped pairing of the two
+     * blobs and the other view's two positions fits the rays as well. */
+    for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+      int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+      if (j < 0 || out[j].state != AD_TRACK_TRACKED || !(out[j].flags & AD_TRACK_FLAG_CARRIED) ||
+          !placed(&out[j]) || !placed(&other[j]))
+        continue;
+      double own = ri + ad_trk_ray_rms(t, &out[j], &other[j], &X);
+      double swapped = ad_trk_ray_rms(t, p, &other[j], &X) + ad_trk_ray_rms(t, &out[j], &other[i], &X);
+      if (swapped < own + 2.0 * ray)
+        return 1;
+    }
+    return 0;
+  }
+  if (!isfinite(ri) || ri <= ray)
+    return 0;
+  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+    if (j >= 0 && placed(&other[j]) && out[j].state != AD_TRACK_TRACKED &&
+        ad_trk_ray_rms(t, p, &other[j], &X) < ri)
+      return 1;
+  }
+  return 0;
+}
+
+void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch)
+{
+  if (!t[0]->stereo || !t[1]->stereo || !t[0]->mate || !t[1]->mate)
+    return;
+  size_t n = t[0]->n;
+  /* Decided on the frame as the earlier stages left it, then applied. */
+  unsigned char *mark[2] = {scratch, scratch + n};
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < n; i++)
+      mark[k][i] = (unsigned char)doubted(t[k], i, out[k], out[1 - k]);
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < n; i++)
+      if (mark[k][i]) {
+        out[k][i].state = AD_TRACK_UNCERTAIN;
+        out[k][i].flags = (out[k][i].flags & ~(unsigned)AD_TRACK_FLAG_CARRIED) |
+                          AD_TRACK_FLAG_SHARED;
+      }
+}

@@ -1,0 +1,174 @@
+/* test_tracker_doubt.c — a ball that takes its neighbour's blob in one view
+ * when its segment starts at once, doubted by the other view's rays
+ * (tracker_doubt.c), both cameras tracked together (ad_tracker_pair_step).
+ *
+ * The scene, drawn here (4 × 4 supersampled discs of radius 2.5 px on a
+ * flat background, uniform noise of σ = 1): a rigid triangle of three balls
+ * A, B, C 2 m in front of two cameras 90° apart (160 × 120 px, f = 600 px;
+ * camera 1 looks along +Y, camera 2 along −X). C is 2 cm from B along X and
+ * Y and dz above it, so in camera 1 C's image is 6 px right of B's and
+ * 300 dz px above it. The triangle drifts slowly (0.1 px a frame) for the
+ * first S frames, then in one frame jumps by C − B's X and Z (camera 1: B
+ * lands on C's old place, each ball moves 6–7 px; camera 2: a 300 dz px
+ * step and a change of depth) and drifts on. This is the virtual lab's
+ * sudden start (random motion, seed 9, camera 2 backwards, frame 261): C's
+ * prediction is nearest B's ball. Truth: the projections of the centres.
+ * The matrix: dz 5.0 and 6.7 mm (1.5 and 2 px: off each other's epipolar
+ * line by less than the match's 3 px tolerance), the jump towards C or
+ * away from it (then C lands on B's place) (4 runs).
+ * Asserted in every run: no TRACKED position in either camera more than
+ * 3 px off (a wrong confident position is worse than a gap), and ≥ 80 % of
+ * all positions TRACKED within 1 px (the rule must not doubt the balls
+ * that are right; measured 83.8–87.2 %). The old code (no doubt stage):
+ * in camera 1 the ball that lost its blob in the jump comes back on its
+ * neighbour's (still) ball, TRACKED 6.0–6.3 px off with no flag 5 frames
+ * after the jump: all 4 runs fail. With dz 8.3 mm the old code passes
+ * (the match's epipolar test already refuses it).
+ * Cost: 4 runs of 40 frame pairs, 0.14 s CPU; ARMDYN_TRACK_QUICK=1: 1 run. */
+#include "ad_test.h"
+
+#include "armdyn/rng.h"
+#include "armdyn/track.h"
+#include "armdyn/vlab_cameras.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define W 160
+#define H 120
+#define NM 3
+#define R 2.5
+#define F_PX 600.0
+#define N_FRAMES 40
+#define JUMP_AT 25
+
+typedef struct {
+  AdVlabCamera cam[2];
+  AdDltCamera dlt[2];
+  double dz_m;  /* C's height above B */
+  double sign;  /* the jump: +1 B onto C's place, −1 C onto B's */
+} Scene;
+
+/* Ball k's centre at frame f, m, ground (Z up). */
+static AdVec3 ball(const Scene *s, int k, int f)
+{
+  AdVec3 X = k == 0 ? (AdVec3){-0.012, -0.01, 0.03}
+             : k == 1 ? (AdVec3){0.0, 0.0, 0.0}
+                      : (AdVec3){0.02, 0.02, s->dz_m};
+  double drift = 0.00033 * f; /* 0.1 px a frame */
+  X.x += drift, X.z += 0.5 * drift;
+  if (f >= JUMP_AT)
+    X.x += s->sign * 0.02, X.z += s->sign * s->dz_m;
+  return X;
+}
+
+static double cover(int i, int j, double u, double v)
+{
+  if (fabs(i + 0.5 - u) > R + 1 || fabs(j + 0.5 - v) > R + 1)
+    return 0.0;
+  int in = 0;
+  for (int sy = 0; sy < 4; sy++)
+    for (int sx = 0; sx < 4; sx++) {
+      double du = i + (sx + 0.5) / 4 - u, dv = j + (sy + 0.5) / 4 - v;
+      in += du * du + dv * dv <= R * R;
+    }
+  return in / 16.0;
+}
+
+static void draw(const Scene *s, int k, int f, AdImage8 *img, double uv[NM][2], AdRng *rng)
+{
+  for (int b = 0; b < NM; b++)
+    ad_vlab_project(&s->cam[k], ball(s, b, f), &uv[b][0], &uv[b][1]);
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) {
+      double g = 40;
+      for (int b = 0; b < NM; b++) {
+        double cv = cover(i, j, uv[b][0], uv[b][1]);
+        g = g * (1 - cv) + 220 * cv;
+      }
+      g += 3.46 * ((double)(ad_rng_next(rng) >> 11) / 9007199254740992.0 - 0.5); /* σ = 1 */
+      img->pixels[j * W + i] = (unsigned char)(g < 0 ? 0 : g > 255 ? 255 : lround(g));
+    }
+}
+
+typedef struct {
+  int n, good;
+  double worst_tracked; /* px */
+} Score;
+
+static Score run(double dz_m, double sign)
+{
+  Score r = {0};
+  Scene s = {.dz_m = dz_m, .sign = sign};
+  AD_CHECK(ad_vlab_camera_look_at(&s.cam[0], W, H, F_PX, F_PX, (AdVec3){0, -2, 0.01},
+                                  (AdVec3){0, 0, 0.01}, (AdVec3){0, 0, 1}) == AD_OK);
+  AD_CHECK(ad_vlab_camera_look_at(&s.cam[1], W, H, F_PX, F_PX, (AdVec3){2, 0, 0.01},
+                                  (AdVec3){0, 0, 0.01}, (AdVec3){0, 0, 1}) == AD_OK);
+  AdTrackerOptions o = ad_tracker_default_options();
+  AdTracker *t[2];
+  const int cluster[NM] = {0, 0, 0};
+  for (int k = 0; k < 2; k++) {
+    AD_CHECK(ad_vlab_camera_dlt(&s.cam[k], &s.dlt[k]) == AD_OK);
+    t[k] = ad_tracker_new(NM, &o);
+    AD_CHECK(t[k] != NULL);
+    AD_CHECK(ad_tracker_set_clusters(t[k], cluster, NULL) == AD_OK);
+  }
+  for (int k = 0; k < 2; k++)
+    AD_CHECK(ad_tracker_set_stereo(t[k], &s.dlt[k], &s.dlt[1 - k], NULL) == AD_OK);
+  AdTrackerPair *pair = ad_tracker_pair_new(t[0], t[1]);
+  AD_CHECK(pair != NULL);
+  AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
+  AdRng rng;
+  ad_rng_seed(&rng, (uint64_t)(1e5 * dz_m + 10 * sign + 20));
+  for (int f = 0; f < N_FRAMES; f++) {
+    double uv[2][NM][2];
+    for (int k = 0; k < 2; k++) {
+      draw(&s, k, f, img[k], uv[k], &rng);
+      for (int b = 0; f == 0 && b < NM; b++)
+        AD_CHECK(ad_tracker_seed(t[k], (size_t)b, uv[k][b][0], uv[k][b][1], NULL) == AD_OK);
+    }
+    AdTrackPoint p[2][NM];
+    AdTrackPoint *out[2] = {p[0], p[1]};
+    const AdImage8 *frame[2] = {img[0], img[1]};
+    long idx[2] = {f, f};
+    AD_CHECK(ad_tracker_pair_step(pair, frame, idx, out, NULL) == AD_OK);
+    for (int k = 0; f > 0 && k < 2; k++)
+      for (int b = 0; b < NM; b++) {
+        double e = hypot(p[k][b].u_px - uv[k][b][0], p[k][b].v_px - uv[k][b][1]);
+        int tracked = p[k][b].state == AD_TRACK_TRACKED;
+        if (tracked)
+          r.worst_tracked = fmax(r.worst_tracked, e);
+        if (tracked && e > 3.0)
+          printf("  frame %d camera %d ball %c TRACKED %.2f px off (flags %#x)\n", f, k + 1,
+                 'A' + b, e, p[k][b].flags);
+        r.n++, r.good += tracked && e <= 1.0;
+      }
+  }
+  for (int k = 0; k < 2; k++) {
+    ad_image8_free(img[k]);
+    ad_tracker_free(t[k]);
+  }
+  ad_tracker_pair_free(pair);
+  return r;
+}
+
+int main(void)
+{
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  const double dzs[] = {0.005, 0.0067}, signs[] = {1.0, -1.0};
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < 2; b++) {
+      if (quick && (a || b))
+        continue;
+      Score r = run(dzs[a], signs[b]);
+      double share = r.n ? (double)r.good / r.n : 0.0;
+      printf("dz %.1f mm, jump %s: %d of %d positions TRACKED within 1 px (%.1f %%); worst "
+             "TRACKED %.2f px\n",
+             1000 * dzs[a], signs[b] > 0 ? "B onto C" : "C onto B", r.good, r.n, 100 * share,
+             r.worst_tracked);
+      AD_CHECK(r.worst_tracked <= 3.0);
+      AD_CHECK(share >= 0.80);
+    }
+  return ad_test_finish();
+}
