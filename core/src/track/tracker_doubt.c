@@ -28,7 +28,8 @@
  *     pairing fits the rays nearly as well, r(x, y_j) + r(x_j, y_i) <
  *     r_i + r(x_j, y_j) + 2 CONFIRM_RAY_PX × scale (the two balls lie on
  *     one epipolar line: only the depth from the learnt distances chose
- *     which is which).
+ *     which is which), and x_i and x_j lie more than DOUBT_SWAP_PX × scale
+ *     apart (two balls merged into one blob are carried by design).
  * A doubted position becomes UNCERTAIN with flag SHARED (CARRIED cleared).
  * Measured on 44 virtual-lab runs (README "Tracking and synchronisation"):
  * see doc/tracking.md. */
@@ -36,6 +37,9 @@
 #include <string.h>
 
 #include "tracker_internal.h"
+
+#define DOUBT_SWAP_PX 3.0 /* px at 640 × 480: a swap moves each ball by their distance; within
+                            this bar it stays within a confident position's bound (DESIGN §6) */
 
 static int placed(const AdTrackPoint *p)
 {
@@ -58,7 +62,8 @@ static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
     for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
       int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
       if (j < 0 || out[j].state != AD_TRACK_TRACKED || !(out[j].flags & AD_TRACK_FLAG_CARRIED) ||
-          !placed(&out[j]) || !placed(&other[j]))
+          !placed(&out[j]) || !placed(&other[j]) ||
+          hypot(out[j].u_px - p->u_px, out[j].v_px - p->v_px) <= DOUBT_SWAP_PX * t->scale)
         continue;
       double own = ri + ad_trk_ray_rms(t, &out[j], &other[j], &X);
       double swapped = ad_trk_ray_rms(t, p, &other[j], &X) + ad_trk_ray_rms(t, &out[j], &other[i], &X);
