@@ -66,7 +66,8 @@ static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
           hypot(out[j].u_px - p->u_px, out[j].v_px - p->v_px) <= DOUBT_SWAP_PX * t->scale)
         continue;
       double own = ri + ad_trk_ray_rms(t, &out[j], &other[j], &X);
-      double swapped = ad_trk_ray_rms(t, p, &other[j], &X) + ad_trk_ray_rms(t, &out[j], &other[i], &X);
+      double swapped =
+          ad_trk_ray_rms(t, p, &other[j], &X) + ad_trk_ray_rms(t, &out[j], &other[i], &X);
       if (swapped < own + 2.0 * ray)
         return 1;
     }

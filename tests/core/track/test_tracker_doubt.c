@@ -3,25 +3,26 @@
  * (tracker_doubt.c), both cameras tracked together (ad_tracker_pair_step).
  *
  * The scene (track_discs.h: discs of radius 2.5 px, edges blurred by
- * 0.5 px, on a flat background, Gaussian noise of σ = 1): a rigid triangle of three balls
- * A, B, C 2 m in front of two cameras 90° apart (160 × 120 px, f = 600 px;
- * camera 1 looks along +Y, camera 2 along −X). C is 2 cm from B along X and
- * Y and dz above it, so in camera 1 C's image is 6 px right of B's and
- * 300 dz px above it. The triangle drifts slowly (0.1 px a frame) for the
- * first S frames, then in one frame jumps by C − B's X and Z (camera 1: B
- * lands on C's old place, each ball moves 6–7 px; camera 2: a 300 dz px
- * step and a change of depth) and drifts on. This is the virtual lab's
- * sudden start (random motion, seed 9, camera 2 backwards, frame 261): C's
- * prediction is nearest B's ball. Truth: the projections of the centres.
+ * 0.5 px, on a flat background, Gaussian noise of σ = 1): a rigid
+ * triangle of three balls A, B, C 2 m in front of two cameras 90° apart
+ * (160 × 120 px, f = 600 px; camera 1 looks along +Y, camera 2 along −X).
+ * C is 2 cm from B along X and Y and dz above it, so in camera 1 C's image
+ * is 6 px right of B's and 300 dz px above it. The triangle drifts slowly
+ * (0.1 px a frame) for the first JUMP_AT frames, then in one frame jumps
+ * by C − B's X and Z (camera 1: B lands on C's old place, each ball moves
+ * 6–7 px; camera 2: a 300 dz px step and a change of depth) and drifts on:
+ * the virtual lab's sudden start (random motion, seed 9), where a ball
+ * that lost its blob comes back on its neighbour's. Truth: the
+ * projections of the centres.
  * The matrix: dz 5.0 and 6.7 mm (1.5 and 2 px: off each other's epipolar
  * line by less than the match's 3 px tolerance), the jump towards C or
  * away from it (then C lands on B's place) (4 runs).
  * Asserted in every run: no TRACKED position in either camera more than
  * 3 px off (a wrong confident position is worse than a gap), and ≥ 75 % of
  * all positions TRACKED within 1 px (the rule must not doubt the balls
- * that are right; measured 80.8–87.2 %, the same as the old code's). The old code (no doubt stage):
- * in camera 1 the ball that lost its blob in the jump comes back on its
- * neighbour's (still) ball, TRACKED 6.1–6.3 px off with no flag from 5
+ * that are right; measured 80.8–87.2 %, the same as the old code's).
+ * The old code (no doubt stage): in camera 1 the ball that lost its blob
+ * in the jump comes back on its neighbour's (still) ball, TRACKED 6.1–6.3 px off with no flag from 5
  * frames after the jump: all 4 runs fail. With dz 8.3 mm the old code passes
  * (the match's epipolar test already refuses it).
  * Cost: 4 runs of 40 frame pairs, 0.14 s CPU; ARMDYN_TRACK_QUICK=1: 1 run. */
