@@ -31,8 +31,9 @@
  *     which is which), and x_i and x_j lie more than DOUBT_SWAP_PX × scale
  *     apart (two balls merged into one blob are carried by design).
  * A doubted position becomes UNCERTAIN with flag SHARED (CARRIED cleared).
- * Measured on 44 virtual-lab runs (README "Tracking and synchronisation"):
- * see doc/tracking.md. */
+ * Measured on 44 virtual-lab runs (doc/tracking.md): TRACKED > 3 px off
+ * 8 → 0 on seed 9, 0 → 0 on the other 40; 9 positions within 1 px of the
+ * truth doubted in all (development worst and median unchanged). */
 #include <math.h>
 #include <string.h>
 
