@@ -1,4 +1,5 @@
 core_sources += files(
   'status.c',
   'linalg.c',
+  'simd.c',
 )

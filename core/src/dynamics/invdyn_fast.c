@@ -10,8 +10,11 @@
  * equation that gives it; the constraint columns then become moments of
  * the joint forces, 2 s' × Aᵀλ (proj_point). The translational rows give the spherical
  * reactions: λw = m3 (r̈3 − g), λe = m2 (r̈2 − g) + λw, λs = m1 (r̈1 − g) + λe.
+ * Also compiled for AVX2 (armdyn/simd.h: without FMA, the same bits),
+ * chosen at run time (issue 9, README "Speed, ninth round").
  */
 #include "armdyn/invdyn.h"
+#include "armdyn/simd.h"
 
 #include <string.h>
 
@@ -65,6 +68,9 @@ typedef struct {
   double e; /* eᵀ Bᵀ x */
 } Proj;
 
+#if defined(__GNUC__)
+__attribute__((always_inline)) /* else not inlined into solve_avx2 */
+#endif
 static inline Proj proj_point(const AdMat3 *A, AdVec3 s, AdVec3 x)
 {
   Proj p = {ad_v3_scale(ad_v3_cross(s, ad_m3_tmul_v(*A, x)), 2.0),
@@ -74,6 +80,9 @@ static inline Proj proj_point(const AdMat3 *A, AdVec3 s, AdVec3 x)
 
 /* G and eᵀ projections of the rotational right-hand side
  * 4 Gᵀ J G ë − 8 Ġᵀ J Ġ e with Ġ = G(ė) and Ġ e = −G ė. */
+#if defined(__GNUC__)
+__attribute__((always_inline)) /* else not inlined into solve_avx2 */
+#endif
 static inline Proj proj_rhs(const AdBodyParams *b, const AdMat34 *G, double n2, AdQuat ed,
                             AdQuat edd)
 {
@@ -88,10 +97,12 @@ static inline Proj proj_rhs(const AdBodyParams *b, const AdMat34 *G, double n2, 
   return p;
 }
 
-AdStatus ad_invdyn_solve_fast(AdInvdynResult *out, const AdModel *m, const double q[AD_NQ],
-                              const double qd[AD_NQ], const double qdd[AD_NQ])
+#if defined(__GNUC__)
+__attribute__((always_inline)) /* once in each version below */
+#endif
+static inline AdStatus solve_body(AdInvdynResult *out, const AdModel *m, const double q[AD_NQ],
+                                  const double qd[AD_NQ], const double qdd[AD_NQ])
 {
-  AD_ASSERT(out && m && q && qd && qdd);
   AdMat3 A[3];
   AdMat34 G[3];
   Proj b[3];
@@ -175,4 +186,24 @@ AdStatus ad_invdyn_solve_fast(AdInvdynResult *out, const AdModel *m, const doubl
     return AD_ERR_SINGULAR;
   }
   return AD_OK;
+}
+
+#if AD_AVX2
+AD_TARGET_AVX2 static AdStatus solve_avx2(AdInvdynResult *out, const AdModel *m,
+                                          const double q[AD_NQ], const double qd[AD_NQ],
+                                          const double qdd[AD_NQ])
+{
+  return solve_body(out, m, q, qd, qdd);
+}
+#endif
+
+AdStatus ad_invdyn_solve_fast(AdInvdynResult *out, const AdModel *m, const double q[AD_NQ],
+                              const double qd[AD_NQ], const double qdd[AD_NQ])
+{
+  AD_ASSERT(out && m && q && qd && qdd);
+#if AD_AVX2
+  if (ad_avx2())
+    return solve_avx2(out, m, q, qd, qdd);
+#endif
+  return solve_body(out, m, q, qd, qdd);
 }

@@ -11,7 +11,6 @@ core_sources += files(
   'rts_noise.c',
   'rts_local_noise.c',
   'rts_filter_step.c',
-  'rts_simd.c',
   'rts_filter.c',
   'rts_gains.c',
   'rts_gains_fit.c',

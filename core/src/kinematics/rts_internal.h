@@ -22,6 +22,8 @@
 
 #include "kin_internal.h"
 
+#include <math.h>
+
 /* States per coordinate: z and its first RTS_B − 1 derivatives; the
  * process noise drives derivative RTS_B. Measured (issue 9, bench-
  * kinematics-matrix): 3 (white jerk, the quintic spline's model) left the
@@ -111,8 +113,28 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
                  const AdStaticTrial *st, const AdMarkerTrial *mt);
 
 /* Left Jacobian of SO(3) at φ (3 × 3 row-major): Exp(φ + δ) ≈
- * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. */
-void rts_left_jacobian(double jl[9], const double phi[3]);
+ * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. Inline so
+ * that the AVX2 versions of its callers (rts_measure.c's pseudo-covariance,
+ * rts_smoother.c's to_state) compile it with them (the same bits). */
+static inline void rts_left_jacobian(double jl[9], const double phi[3])
+{
+  double t2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2], t = sqrt(t2);
+  double a, b; /* (1 − cos θ)/θ², (θ − sin θ)/θ³ */
+  if (t < 1e-4) {
+    a = 0.5 - t2 / 24.0;
+    b = 1.0 / 6.0 - t2 / 120.0;
+  } else {
+    a = (1.0 - cos(t)) / t2;
+    b = (t - sin(t)) / (t2 * t);
+  }
+  const double x = phi[0], y = phi[1], z = phi[2];
+  const double k[9] = {0, -z, y, z, 0, -x, -y, x, 0}; /* [φ]× */
+  RTS_UNROLL
+  for (int i = 0; i < 3; i++)
+    RTS_UNROLL
+    for (int c = 0; c < 3; c++) /* [φ]×² = φ φᵀ − θ² I */
+      jl[3 * i + c] = (i == c ? 1.0 - b * t2 : 0.0) + a * k[3 * i + c] + b * (phi[i] * phi[c]);
+}
 
 /* Process noise of each coordinate j (white noise of spectral density
  * q[j] on derivative RTS_B, scaled units) by maximum likelihood over the

@@ -33,26 +33,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-void rts_left_jacobian(double jl[9], const double phi[3])
-{
-  double t2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2], t = sqrt(t2);
-  double a, b; /* (1 − cos θ)/θ², (θ − sin θ)/θ³ */
-  if (t < 1e-4) {
-    a = 0.5 - t2 / 24.0;
-    b = 1.0 / 6.0 - t2 / 120.0;
-  } else {
-    a = (1.0 - cos(t)) / t2;
-    b = (t - sin(t)) / (t2 * t);
-  }
-  const double x = phi[0], y = phi[1], z = phi[2];
-  const double k[9] = {0, -z, y, z, 0, -x, -y, x, 0}; /* [φ]× */
-  KIN_UNROLL
-  for (int i = 0; i < 3; i++)
-    KIN_UNROLL
-    for (int c = 0; c < 3; c++) /* [φ]×² = φ φᵀ − θ² I */
-      jl[3 * i + c] = (i == c ? 1.0 - b * t2 : 0.0) + a * k[3 * i + c] + b * (phi[i] * phi[c]);
-}
-
 /* The fit stops when its step is below RTS_FIT_TOL (rad): a tenth of the
  * joint coordinates' noise at 0.5 px (≥ 1e-3 rad), or below RTS_FIT_REL of
  * the fit's own standard deviation (the step's Mahalanobis size, stepᵀ JᵀJ

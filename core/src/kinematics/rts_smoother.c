@@ -47,13 +47,17 @@
  */
 #include "rts_gains.h"
 #include "rts_internal.h"
+#include "rts_taylor.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Step 5: the state of frame f from the smoothed x (scaled units). */
-static void to_state(KinState *s, const double *x, AdQuat e_ref, double dt)
+/* Step 5: the state of frame f from the smoothed x (scaled units). Always
+ * inlined into a plain and an AVX2 version (rts_taylor.h; without FMA: the
+ * same bits), rts_left_jacobian with it. */
+static RTS_ALWAYS_INLINE void to_state_body(KinState *s, const double *x, AdQuat e_ref,
+                                            double dt)
 {
   const double *z = x, *zd = x + RTS_NZ, *zdd = x + 2 * RTS_NZ;
   double phi[3] = {z[0], z[1], z[2]}, pd[3], pdd[3], jl[9], jp[9], jm[9], h = 1e-3;
@@ -86,6 +90,25 @@ static void to_state(KinState *s, const double *x, AdQuat e_ref, double dt)
     s->v[3 + j] = zd[3 + j] / dt;
     s->vd[3 + j] = zdd[3 + j] / (dt * dt);
   }
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static void to_state_avx2(KinState *s, const double *x, AdQuat e_ref, double dt)
+{
+  to_state_body(s, x, e_ref, dt);
+}
+#endif
+
+static void to_state(KinState *s, const double *x, AdQuat e_ref, double dt, int wide)
+{
+#if RTS_AVX2
+  if (wide) {
+    to_state_avx2(s, x, e_ref, dt);
+    return;
+  }
+#endif
+  (void)wide;
+  to_state_body(s, x, e_ref, dt);
 }
 
 AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
@@ -174,8 +197,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   }
   /* Step 5. Gaps longer than max_gap_frames are excluded. */
   double prev_ang[3] = {0};
-  int have_ang = 0;
-  out->n_filled = 0;
+  int have_ang = 0, wide = rts_avx2();
   size_t f = 0;
   while (f < n) {
     if (f < first || f > last) {
@@ -190,14 +212,14 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
       kin_clear_frame(out, f);
       if (fill) {
         KinState s;
-        to_state(&s, xs + f * N, e_ref, dt);
+        to_state(&s, xs + f * N, e_ref, dt, wide);
         kin_emit_frame(out, f, &s, prev_ang, &have_ang, m, st, mt);
         out->n_filled++;
       }
     }
     if (f <= last) {
       KinState s;
-      to_state(&s, xs + f * N, e_ref, dt);
+      to_state(&s, xs + f * N, e_ref, dt, wide);
       kin_emit_frame(out, f, &s, prev_ang, &have_ang, m, st, mt);
       f++;
     }

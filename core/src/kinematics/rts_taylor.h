@@ -8,6 +8,8 @@
 
 #include "rts_internal.h"
 
+#include "armdyn/simd.h"
+
 /* Units: the filter's state is the Taylor coefficients of each coordinate
  * over one frame interval, x_a = z^(a) dt^a / a! (RTS_B of them), not
  * rts_model's scaled derivatives z^(a) dt^a. With D = diag(1/a!), F
@@ -68,27 +70,26 @@ enum { RTS_LANES = 8 };
 #define RTS_ALWAYS_INLINE inline
 #endif
 
-/* RTS_AVX2: the scalar filters' lanes (4 doubles, one register) and the
- * coupled filter's update also compiled for AVX2 (RTS_TARGET_AVX2, without
- * FMA, so every product and sum rounds as in the SSE2 build: the same
- * bits), chosen at run time by rts_avx2() (x86-64 GNU/Linux, GCC or Clang):
- * issue 9, 2026-12-18 (README, "Speed, sixth round"). */
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__gnu_linux__) && defined(__has_attribute)
-#if __has_attribute(target)
-#define RTS_TARGET_AVX2 __attribute__((target("avx2")))
-#define RTS_AVX2 1
-#endif
-#endif
-#ifndef RTS_AVX2
-#define RTS_AVX2 0
+/* RTS_AVX2: the scalar filters' lanes (4 doubles, one register), the
+ * coupled filter's prediction and update and the output stage also compiled
+ * for AVX2 (RTS_TARGET_AVX2, without FMA: the same bits), chosen at run
+ * time by rts_avx2(): common's probe (armdyn/simd.h), shared with eq. 30
+ * (issue 9, README "Speed, sixth round"). rts_avx2_allow(0) is for the
+ * tests (core-motion-rts_simd): the SSE2 versions on an AVX2 machine. */
+#define RTS_AVX2 AD_AVX2
+#if AD_AVX2
+#define RTS_TARGET_AVX2 AD_TARGET_AVX2
 #endif
 
-/* 1 where the AVX2 versions run: the CPU has AVX2 (asked once) and
- * rts_avx2_allow has not turned them off. rts_avx2_allow(0) is for the
- * tests: the SSE2 versions on an AVX2 machine, whose outputs must be the
- * same bits (core-motion-rts_simd); not while an analysis runs. */
-int rts_avx2(void);
-void rts_avx2_allow(int allow);
+static inline int rts_avx2(void)
+{
+  return ad_avx2();
+}
+
+static inline void rts_avx2_allow(int allow)
+{
+  ad_avx2_allow(allow);
+}
 
 /* The scalar filters' prediction in Taylor units, for G ≤ RTS_LANES
  * lanes: x ← F x and P ← F P Fᵀ + q_g Q1 (q1: rts_taylor_model's; or
