@@ -41,8 +41,9 @@
  * until the fourth round of speed, 2026-12-17: every loop now with the
  * lanes innermost, the stores lane by lane, F and Q1 constants, the same
  * bits; 1.5 M since the fifth round, 2026-12-18: the filters in Taylor
- * units, rts_taylor.h, F's products additions, results within rounding);
- * memory 0.3 kB per frame while it runs (the multipliers, 56 B a frame,
+ * units, rts_taylor.h, F's products additions, results within rounding;
+ * 0.94 M since the ninth, 2026-12-18: also compiled for AVX2, the same
+ * bits, CPU per pair median 0.985 × over 12 pairs); memory 0.3 kB per frame while it runs (the multipliers, 56 B a frame,
  * stay for the filter).
  */
 #include "rts_internal.h"
@@ -158,14 +159,36 @@ static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const Rt
   }
 }
 
-/* The 7 coordinates 4, 2 and 1 at a time. */
-static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, const double *q,
-                     const double *s, const double *qw)
+/* The 7 coordinates 4, 2 and 1 at a time; also compiled for AVX2
+ * (rts_taylor.h; without FMA: the same bits). */
+static RTS_ALWAYS_INLINE void energies_body(double *u, ScalarStore *st, const RtsMeas *z,
+                                            size_t n, const double *q, const double *s,
+                                            const double *qw)
 {
   static const int jl[RTS_NZ] = {0, 1, 2, 3, 4, 5, 6};
   scalar_energy(u, st, z, n, jl, q, s, qw, 4);
   scalar_energy(u, st, z, n, jl + 4, q + 4, s + 4, qw, 2);
   scalar_energy(u, st, z, n, jl + 6, q + 6, s + 6, qw, 1);
+}
+
+#if RTS_AVX2
+RTS_TARGET_AVX2 static void energies_avx2(double *u, ScalarStore *st, const RtsMeas *z, size_t n,
+                                          const double *q, const double *s, const double *qw)
+{
+  energies_body(u, st, z, n, q, s, qw);
+}
+#endif
+
+static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, const double *q,
+                     const double *s, const double *qw)
+{
+#if RTS_AVX2
+  if (rts_avx2()) {
+    energies_avx2(u, st, z, n, q, s, qw);
+    return;
+  }
+#endif
+  energies_body(u, st, z, n, q, s, qw);
 }
 
 int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],

@@ -70,8 +70,9 @@ enum { RTS_LANES = 8 };
 #define RTS_ALWAYS_INLINE inline
 #endif
 
-/* RTS_AVX2: the scalar filters' lanes (4 doubles, one register), the
- * coupled filter's prediction and update and the output stage also compiled
+/* RTS_AVX2: the scalar filters' lanes (4 doubles, one register; the
+ * likelihood's and the varying noise's), the coupled filter's prediction
+ * and update, the fits and the output stage also compiled
  * for AVX2 (RTS_TARGET_AVX2, without FMA: the same bits), chosen at run
  * time by rts_avx2(): common's probe (armdyn/simd.h), shared with eq. 30
  * (issue 9, README "Speed, sixth round"). rts_avx2_allow(0) is for the

@@ -1,6 +1,7 @@
 /* test_rts_simd.c — issue 9: the RTS kinematics' AVX2 kernels
- * (chosen by common's simd.c; the scalar filters' lanes, the coupled
- * filter, the output stage, to_state and eq. 30's block elimination,
+ * (chosen by common's simd.c; the scalar filters' lanes of the likelihood
+ * and the varying noise, the coupled filter, the fits, the output stage,
+ * to_state and eq. 30's block elimination,
  * compiled without FMA) give the same bits as the SSE2 ones that a CPU
  * without AVX2 runs. Three analyses of a virtual-lab trial (2 s of a random
  * motion at 60 Hz, 1 mm of marker noise; the same with a 6-frame gap of one
