@@ -1,6 +1,6 @@
 /* sync_audio.c — the frame offset of two cameras from their audio tracks
- * (sync.h): onset envelopes, their cross-correlation by FFT, the peak
- * refined by a parabola, and how much it stands out.
+ * (sync.h): onset envelopes, their cross-correlation by FFT summed over a
+ * few ms, the peak refined by a parabola, and how much it stands out.
  *
  * Where it sits: `armdyn-cli sync --method audio` and the digitiser's
  * sync step feed it the decoded mono tracks (media.h).
@@ -174,32 +174,58 @@ AdStatus ad_sync_audio(AdSyncResult *out, const float *a, size_t n_a, double rat
   lo = lo < -kmax ? -kmax : lo;
   hi = hi > kmax ? kmax : hi;
 #define R(k) (re[(size_t)((k) < 0 ? (long)n + (k) : (k))] / (double)n)
+  /* The correlation summed over ±tol with triangular weights: one session
+   * file's takes each carry a clap, and their pairs' lags scatter by a few
+   * ms (each joined take's sound re-encoded, video_join.c), so at the hop
+   * resolution they fall in different bins, where one pairing of two loud
+   * claps at a wrong lag could outweigh each of them. 6 ms stays well
+   * inside a frame (16.7 ms at 60 Hz). */
+  long tol = (long)ceil(0.006 / o.hop_s);
+  long ns = hi - lo + 1;
+  double *sm = calloc((size_t)(ns > 0 ? ns : 1), sizeof *sm);
+  if (!sm)
+    goto done;
+  for (long k = lo; k <= hi; k++) {
+    double acc = 0.0;
+    for (long j = -tol; j <= tol; j++)
+      if (k + j >= lo && k + j <= hi)
+        acc += (1.0 - (double)labs(j) / (double)(tol + 1)) * R(k + j);
+    sm[k - lo] = acc;
+  }
+#define S(k) (sm[(k) - lo])
   long best = lo;
   for (long k = lo; k <= hi; k++)
-    if (R(k) > R(best))
+    if (S(k) > S(best))
       best = k;
-  double peak = R(best);
+  double peak = S(best);
   if (!(peak > 0)) {
+    free(sm);
     st = ad_error_set(err, AD_ERR_DEGENERATE, "The audio tracks have no onset in common.");
     goto done;
   }
   double frac = 0.0;
   if (best > lo && best < hi) {
-    double ym = R(best - 1), yp = R(best + 1), den = ym - 2.0 * peak + yp;
+    double ym = S(best - 1), yp = S(best + 1), den = ym - 2.0 * peak + yp;
     if (den < 0)
       frac = 0.5 * (ym - yp) / den;
   }
   long away = (long)ceil(0.05 / o.hop_s);
   double second = 0.0;
   for (long k = lo; k <= hi; k++)
-    if (labs(k - best) > away && R(k) > second)
-      second = R(k);
+    if (labs(k - best) > away && S(k) > second)
+      second = S(k);
+  double raw_peak = 0.0; /* the correlation's own largest value within ±tol */
+  for (long k = best - tol; k <= best + tol; k++)
+    if (k >= lo && k <= hi && R(k) > raw_peak)
+      raw_peak = R(k);
+  free(sm);
+#undef S
 #undef R
   out->offset_s = ((double)best + frac) * o.hop_s;
   out->offset_frames = out->offset_s * frame_rate_hz;
   out->offset_frames_rounded = lround(out->offset_frames);
   out->confidence = fmax(0.0, fmin(1.0, 1.0 - second / peak));
-  out->correlation = peak / sqrt(saa * sbb);
+  out->correlation = raw_peak / sqrt(saa * sbb);
   st = AD_OK;
 done:
   if (st == AD_ERR_NOMEM)

@@ -1,6 +1,7 @@
 /* test_sync.c — camera synchronisation (sync.h) against known offsets:
  * a synthetic hand clap in two noisy tracks at different sample rates and
- * gains, B starting a known number of frames later (or earlier); a flash
+ * gains, B starting a known number of frames later (or earlier); one
+ * recording of several takes, a clap in each; a flash
  * in two brightness series with sub-frame phases; silence and noise give
  * errors or a low confidence; bad input. */
 #include "ad_test.h"
@@ -61,6 +62,50 @@ static void test_audio_offsets(void)
     }
   printf("  audio: worst sub-frame error %.3f frames\n", worst);
   AD_CHECK(worst < 0.1);
+}
+
+/* One camera left recording over several takes (video_join.c's sessions):
+ * a clap in each take, the loudest in a different take in each track, and
+ * each clap's time in B off the true offset by up to 2.5 ms (every joined
+ * take's sound re-encoded: within 2 ms of its frame in each file). The
+ * three claps agree within a few hops; the one pairing of the two loud
+ * claps at a wrong lag must not win over them. */
+static void add_clap(float *x, size_t n, double rate, double t_clap, double amp, AdRng *rng)
+{
+  for (size_t i = (size_t)(t_clap * rate); i < n && (double)i / rate < t_clap + 0.04; i++)
+    x[i] += (float)(amp * exp(-((double)i / rate - t_clap) / 0.008) * ad_rng_gauss(rng));
+}
+
+static void test_audio_takes(void)
+{
+  AdRng rng;
+  ad_rng_seed(&rng, 5);
+  const double fps = 60.0, d_s = 7.0 / fps;
+  const double t_a[3] = {0.133, 0.500, 3.417}, amp_a[3] = {1.0, 0.35, 0.35};
+  const double amp_b[3] = {0.35, 0.35, 1.0};
+  const double jitter[4][3] = {{-0.0020, 0.0020, -0.0010}, {0.0025, -0.0015, 0.0},
+                               {0.0010, -0.0025, 0.0020}, {0.0, 0.0, 0.0}};
+  /* ARMDYN_TRACK_QUICK=1 (valgrind): the set the old peak got wrong by 190 frames. */
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  for (int k = quick ? 2 : 0; k < (quick ? 3 : 4); k++) {
+    size_t na, nb;
+    float *a = track(&na, 48000, 7.7, NAN, NAN, 1.0, 0.005, &rng);
+    float *b = track(&nb, 48000, 7.7, NAN, NAN, 1.0, 0.005, &rng);
+    for (int c = 0; c < 3; c++) {
+      add_clap(a, na, 48000, t_a[c], amp_a[c], &rng);
+      add_clap(b, nb, 48000, t_a[c] - d_s + jitter[k][c], amp_b[c], &rng);
+    }
+    AdSyncResult r;
+    AdError err;
+    AD_CHECK_MSG(ad_sync_audio(&r, a, na, 48000, b, nb, 48000, fps, NULL, &err) == AD_OK, "%s",
+                 err.message);
+    AD_CHECK_MSG(r.offset_frames_rounded == 7, "jitter set %d: %ld frames (%.2f), want 7; "
+                 "confidence %.2f", k, r.offset_frames_rounded, r.offset_frames, r.confidence);
+    AD_CHECK_ABS(r.offset_s, d_s, 0.003);
+    AD_CHECK_MSG(r.confidence > 0.4, "jitter set %d: confidence %.2f", k, r.confidence);
+    free(a);
+    free(b);
+  }
 }
 
 static void test_audio_without_clap(void)
@@ -154,6 +199,7 @@ static void test_flash_offsets(void)
 int main(void)
 {
   AD_TEST_RUN(test_audio_offsets);
+  AD_TEST_RUN(test_audio_takes);
   AD_TEST_RUN(test_audio_without_clap);
   AD_TEST_RUN(test_flash_offsets);
   return ad_test_finish();
