@@ -48,7 +48,8 @@ static void show_preview_state(AdTrialDialog *self)
   gboolean has = f2 >= 0 && f2 < self->preview_n[1];
   if (has)
     ad_video_view_set_frame(self->preview[1], f2);
-  /* a frame camera 2 does not have: its last one shown, faded */
+  else if (self->preview_n[1] > 0) /* the end camera 2 has on that side, faded */
+    ad_video_view_set_frame(self->preview[1], f2 < 0 ? 0 : self->preview_n[1] - 1);
   gtk_widget_set_opacity(GTK_WIDGET(self->preview[1]), has || self->preview_n[1] <= 0 ? 1.0 : 0.3);
   g_autofree char *t = NULL;
   if (self->preview_n[1] <= 0)

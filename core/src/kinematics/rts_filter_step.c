@@ -81,6 +81,7 @@ static RTS_ALWAYS_INLINE void transpose_half(double *P, int up, const int wide)
         for (int c = a + 1; c < 4; c++)
           g[a * NS + c] = g[c * NS + a];
     }
+    _Static_assert(NS % 4 == 0, "the wide transpose takes 4 columns at a time");
     for (int c = r0 + 4; c < NS; c += 4) {
       double *u = P + r0 * NS + c, *l = P + c * NS + r0, *from = up ? u : l, *to = up ? l : u;
       V4 a, b, d, e;
@@ -281,6 +282,7 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     for (int k = 0; k < Z; k++)
       for (int i = 0; i < 4; i++)
         wr[i][k] = w[k * NS + r + i];
+    _Static_assert(NS % 4 == 0, "P - W'W takes 4 columns at a time");
     for (int c = r; c < NS; c += 4) {
       V4 s4[4] = {{0.0, 0.0, 0.0, 0.0}}; /* all four 0 */
       RTS_UNROLL

@@ -199,6 +199,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   double prev_ang[3] = {0};
   int have_ang = 0, wide = rts_avx2();
   size_t f = 0;
+  out->n_filled = 0;
   while (f < n) {
     if (f < first || f > last) {
       kin_clear_frame(out, f++);

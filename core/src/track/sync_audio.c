@@ -180,7 +180,7 @@ AdStatus ad_sync_audio(AdSyncResult *out, const float *a, size_t n_a, double rat
    * resolution they fall in different bins, where one pairing of two loud
    * claps at a wrong lag could outweigh each of them. 6 ms stays well
    * inside a frame (16.7 ms at 60 Hz). */
-  long tol = (long)ceil(0.006 / o.hop_s);
+  long tol = (long)floor(0.006 / o.hop_s); /* 0 for hops over 6 ms: no sum */
   long ns = hi - lo + 1;
   double *sm = calloc((size_t)(ns > 0 ? ns : 1), sizeof *sm);
   if (!sm)

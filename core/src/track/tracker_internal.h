@@ -299,7 +299,8 @@ void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
 /* Its step 4 (tracker_pair_hand.c): the handedness of three points
  * against R (NAN when degenerate); for cluster c (its three markers idx,
  * camera 1's tracker t0), each reference R now (camera 1's centre, camera
- * 2's, the next segment's centroid, the joint centres with the previous
+ * 2's, a neighbour's centroid (the previous segment's, the next one's for
+ * the first), the joint centres with the previous
  * and the next segment) and the sign learnt against it (±1, 0 while not
  * settled, also when R is not available now); the number settled. */
 #define AD_TRK_N_REF 5

@@ -55,6 +55,8 @@ int ad_trk_segment_frame(const AdTracker *t, int c, AdVec3 *o, AdVec3 e[3])
 {
   AdVec3 Y[3];
   int n = 0;
+  if (c < 0) /* the unclustered markers' "cluster" (tracker.c): no segment */
+    return 0;
   for (size_t j = 0; j < t->n && n < 3; j++)
     if (t->m[j].cluster == c) {
       if (!t->m[j].X_ok)

@@ -3,8 +3,9 @@
  * the two views' joint search (tracker_pair_joint.c, its top comment).
  *
  * h = n̂·(R − X̄)/|R − X̄|, n = (X_2 − X_1) × (X_3 − X_1), X̄ their
- * centroid, against each reference R: camera 1's centre, camera 2's, the
- * next segment's centroid (its markers all seen in both views), and the
+ * centroid, against each reference R: camera 1's centre, camera 2's, a
+ * neighbour's centroid (the previous segment's; the next one's for the
+ * first segment; its markers all seen in both views), and the
  * segment's joint centres with the previous and the next segment
  * (tracker_joint_centre.c). A joint centre is a point fixed in the
  * segment's own frame, so h against it does not change however the

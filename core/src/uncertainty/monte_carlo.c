@@ -317,10 +317,11 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       size_t i = f * NS + (size_t)k;
       double s2 = ad_unc_sums_var(&total, f, k), v = ad_unc_series_value(nominal, f, k);
       /* Linearised samples: their spread scaled to the whole analysis'
-       * (the pilots' ratio, rts_levels.c). */
+       * (the pilots' ratio, rts_levels.c); the mean's own Monte Carlo
+       * variance below is the samples' as they are. */
+      double s2mc = s2;
       if (n_slots && isfinite(s2))
         s2 *= rts_ratio[k];
-      double s2mc = s2;
       if (linvar && isfinite(linvar[i]) && isfinite(s2))
         s2 = linvar[i] + (other.n ? ad_unc_sums_var(&other, f, k) : 0.0);
       if ((uopt->sources & AD_UNC_MARKERS) && isfinite(s2)) {
@@ -346,7 +347,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   free(linvar);
   linvar = NULL;
   ad_unc_sums_free(&other);
-  ad_unc_peak_bands(r, nominal, peaks, uopt, hull_frames, z);
+  ad_unc_peak_bands(r, nominal, peaks, n_slots ? rts_ratio : NULL, uopt, hull_frames, z);
   ad_unc_sums_free(&total);
 
   /* Sensitivity: each source alone (unc_summary.c). */

@@ -254,11 +254,14 @@ double ad_unc_static_scatter(const AdTrc *t, const AdProtocol *p);
 AdStatus ad_unc_check_options(const AdUncOptions *u, int two_d, AdError *err);
 
 /* unc_summary.c: r's peak and workspace-volume bands from the band run's
- * records peaks (AD_UNC_STRIDE per sample) at z; r's sensitivity table
+ * records peaks (AD_UNC_STRIDE per sample) at z, each series' peaks'
+ * spread scaled by ratio[k] (linearised samples' variance ratio,
+ * rts_levels.c; NULL: 1; the volume's is not scaled); r's sensitivity table
  * from n_sens samples of each of proto's sources alone (none below 2;
  * AD_ERR_NOMEM only). */
 void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *peaks,
-                       const AdUncOptions *uopt, const unsigned char *hull_frames, double z);
+                       const double *ratio, const AdUncOptions *uopt,
+                       const unsigned char *hull_frames, double z);
 AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int n_sens,
                             AdError *err);
 

@@ -19,10 +19,10 @@ static double finite_or_nan(double v)
 }
 
 /* Band of a per-sample scalar (slot `slot` of the samples' records) about
- * its nominal value: the spread, plus the smoothing's bias as for the
- * frames (uncertainty.h). */
+ * its nominal value: the spread (its variance × ratio), plus the
+ * smoothing's bias as for the frames (uncertainty.h). */
 static AdUncScalar scalar_band(const double *rec, size_t slot, const AdUncOptions *uopt,
-                               double value, double z)
+                               double value, double ratio, double z)
 {
   double s1 = 0.0, s2 = 0.0;
   int n = 0;
@@ -37,10 +37,10 @@ static AdUncScalar scalar_band(const double *rec, size_t slot, const AdUncOption
   AdUncScalar o = {value, (double)NAN, (double)NAN};
   if (n < 2 || !isfinite(value))
     return o;
-  double var = fmax((s2 - s1 * s1 / n) / (n - 1), 0.0);
+  double spread = fmax((s2 - s1 * s1 / n) / (n - 1), 0.0), var = spread * ratio;
   if (uopt->sources & AD_UNC_MARKERS) {
     double bias = s1 / n - value;
-    var += fmax(bias * bias - var / n, 0.0);
+    var += fmax(bias * bias - spread / n, 0.0);
   }
   o.lo = value - z * sqrt(var);
   o.hi = value + z * sqrt(var);
@@ -48,7 +48,8 @@ static AdUncScalar scalar_band(const double *rec, size_t slot, const AdUncOption
 }
 
 void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *peaks,
-                       const AdUncOptions *uopt, const unsigned char *hull_frames, double z)
+                       const double *ratio, const AdUncOptions *uopt,
+                       const unsigned char *hull_frames, double z)
 {
   size_t nf = nominal->n_frames;
   for (int k = 0; k < NS; k++) {
@@ -58,11 +59,12 @@ void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *
         vmax = fmax(vmax, ad_unc_series_value(nominal, f, k));
         vmin = fmin(vmin, ad_unc_series_value(nominal, f, k));
       }
-    r->peak_max[k] = scalar_band(peaks, 2 * (size_t)k, uopt, finite_or_nan(vmax), z);
-    r->peak_min[k] = scalar_band(peaks, 2 * (size_t)k + 1, uopt, finite_or_nan(vmin), z);
+    double rk = ratio ? ratio[k] : 1.0;
+    r->peak_max[k] = scalar_band(peaks, 2 * (size_t)k, uopt, finite_or_nan(vmax), rk, z);
+    r->peak_min[k] = scalar_band(peaks, 2 * (size_t)k + 1, uopt, finite_or_nan(vmin), rk, z);
   }
   r->workspace_volume =
-      scalar_band(peaks, 2 * NS, uopt, ad_unc_workspace_volume(nominal, hull_frames), z);
+      scalar_band(peaks, 2 * NS, uopt, ad_unc_workspace_volume(nominal, hull_frames), 1.0, z);
 }
 
 AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int n_sens,

@@ -140,6 +140,23 @@ static void test_analytic_motion(void)
   }
   AD_CHECK(bad == 0);
   AD_CHECK(kin->n_filled == 15);
+  /* Every path's counts are of its own run: an output filled before (by
+   * the raw path above, then by the other paths) gives the counts of a
+   * fresh one. */
+  for (size_t f = 300; f < 304; f++) /* every marker, 4 frames */
+    for (int j = 0; j < 9; j++)
+      mt->present[f * 9 + (size_t)j] = 0;
+  AdStatus (*paths[3])(AdTrialKinematics *, const AdModel *, const AdStaticTrial *,
+                       const AdMarkerTrial *, const AdSmoothOptions *, AdError *) = {
+      ad_kinematics_consistent, ad_kinematics_rts, ad_kinematics_raw};
+  for (int k = 0; k < 3; k++) {
+    AdTrialKinematics *fresh = ad_trial_kinematics_new(n, rate);
+    AD_CHECK(paths[k](fresh, &m, &st, mt, &so, &err) == AD_OK);
+    AD_CHECK(paths[k](kin, &m, &st, mt, &so, &err) == AD_OK);
+    AD_CHECK_MSG(kin->n_filled == fresh->n_filled, "path %d: %d filled, %d in a fresh output", k,
+                 kin->n_filled, fresh->n_filled);
+    ad_trial_kinematics_free(fresh);
+  }
   ad_trial_kinematics_free(kin);
   ad_marker_trial_free(mt);
 }
