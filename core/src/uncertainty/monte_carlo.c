@@ -351,7 +351,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   ad_unc_sums_free(&total);
 
   /* Sensitivity: each source alone (unc_summary.c). */
-  status = ad_unc_sensitivity(r, proto, peaks, n_sens, err);
+  status = ad_unc_sensitivity(r, proto, peaks, n_sens, n_slots ? rts_ratio : NULL, err);
   if (status != AD_OK)
     goto fail;
   free(peaks);

@@ -257,13 +257,14 @@ AdStatus ad_unc_check_options(const AdUncOptions *u, int two_d, AdError *err);
  * records peaks (AD_UNC_STRIDE per sample) at z, each series' peaks'
  * spread scaled by ratio[k] (linearised samples' variance ratio,
  * rts_levels.c; NULL: 1; the volume's is not scaled); r's sensitivity table
- * from n_sens samples of each of proto's sources alone (none below 2;
+ * from n_sens samples of each of proto's sources alone (the markers' spread
+ * scaled by ratio as the bands' when they run linearised; none below 2;
  * AD_ERR_NOMEM only). */
 void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *peaks,
                        const double *ratio, const AdUncOptions *uopt,
                        const unsigned char *hull_frames, double z);
 AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int n_sens,
-                            AdError *err);
+                            const double *ratio, AdError *err);
 
 /* ad_unc_run, and ad_unc_run_2d with ctx (ad_unc_run_2d fills it). */
 AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdTrc *static_trc,

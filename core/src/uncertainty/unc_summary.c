@@ -68,7 +68,7 @@ void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *
 }
 
 AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int n_sens,
-                            AdError *err)
+                            const double *ratio, AdError *err)
 {
   const AdUncOptions *uopt = proto.uopt;
   const AdAnalysis *nominal = proto.nominal;
@@ -99,6 +99,10 @@ AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int
         if (isfinite(v) && nominal->valid[f])
           acc += v;
       }
+      /* The markers alone run linearised on the pilots' gains: their
+       * spread scaled as the band's (monte_carlo.c). */
+      if (ratio && proto.sources == AD_UNC_MARKERS && proto.n_rts_slots > 0)
+        acc *= ratio[k];
       var[s][k] = done >= 2 ? acc : (double)NAN;
     }
     ad_unc_sums_free(&total);
