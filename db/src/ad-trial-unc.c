@@ -148,20 +148,20 @@ gboolean ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *
   return video;
 }
 
-AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
-                                          const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
-                                          const double *uv_s, const double *uv_d,
-                                          const AdAnalysisOptions *opt, const AdUncOptions *uo,
-                                          GError **error)
+/* ad_trial_uncertainty_sources on clicks already loaded: video tells
+ * whether video_obs held for *o (which is cleared here either way). */
+static AdUncResult *run_sources(Obs *o, gboolean video, const AdCalib *calib, const AdAnalysis *a,
+                                const AdTrc *st, const AdTrc *dy, const double *uv_s,
+                                const double *uv_d, const AdAnalysisOptions *opt,
+                                const AdUncOptions *uo, GError **error)
 {
   AdUncOptions u2 = *uo;
   AdUncResult *u = NULL;
   AdError e;
   ad_error_clear(&e);
-  Obs o;
-  if (!video_obs(&o, db, session_id, calib, uv_s, uv_d)) {
+  if (!video) {
     /* imported markers, or no clicks to re-draw the calibration from: 3D */
-    obs_clear(&o);
+    obs_clear(o);
     if (uo->sources & AD_UNC_CALIBRATION) {
       g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
                           _("the calibration's error needs digitised trials and each camera's "
@@ -176,16 +176,27 @@ AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdC
   double rss = 0.0, dof = 0.0;
   reprojection(&rss, &dof, st, uv_s, calib);
   reprojection(&rss, &dof, dy, uv_d, calib);
-  for (size_t c = 0; c < o.in.n_cams; c++)
-    o.in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
-  o.in.static_uv = uv_s;
-  o.in.dynamic_uv = uv_d;
-  if (ad_unc_run_2d(&u, a, st, dy, &o.in, opt, &u2, &e) != AD_OK) {
+  for (size_t c = 0; c < o->in.n_cams; c++)
+    o->in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
+  o->in.static_uv = uv_s;
+  o->in.dynamic_uv = uv_d;
+  if (ad_unc_run_2d(&u, a, st, dy, &o->in, opt, &u2, &e) != AD_OK) {
     u = NULL;
     g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, e.message);
   }
-  obs_clear(&o);
+  obs_clear(o);
   return u;
+}
+
+AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                          const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
+                                          const double *uv_s, const double *uv_d,
+                                          const AdAnalysisOptions *opt, const AdUncOptions *uo,
+                                          GError **error)
+{
+  Obs o;
+  gboolean video = video_obs(&o, db, session_id, calib, uv_s, uv_d);
+  return run_sources(&o, video, calib, a, st, dy, uv_s, uv_d, opt, uo, error);
 }
 
 AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *calib,
@@ -194,12 +205,15 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *ca
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo_in)
 {
   AdUncOptions uo = *uo_in;
-  if (ad_trial_uncertainty_video(db, session_id, calib, uv_s, uv_d))
+  /* the clicks loaded once: whether the session is digitised, and the
+   * video sources' input */
+  Obs o;
+  gboolean video = video_obs(&o, db, session_id, calib, uv_s, uv_d);
+  if (video)
     uo.sources |= AD_UNC_CALIBRATION;
   else
     uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;
-  AdUncResult *u = ad_trial_uncertainty_sources(db, session_id, calib, a, st, dy, uv_s, uv_d,
-                                                opt, &uo, NULL);
+  AdUncResult *u = run_sources(&o, video, calib, a, st, dy, uv_s, uv_d, opt, &uo, NULL);
   if (!u && (uo.sources & AD_UNC_CALIBRATION)) {
     /* the 2D Monte Carlo failed: the 3D bands rather than none */
     uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;

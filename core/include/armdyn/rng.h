@@ -6,6 +6,7 @@
 #ifndef ARMDYN_RNG_H
 #define ARMDYN_RNG_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -26,6 +27,10 @@ uint64_t ad_rng_next(AdRng *rng);
 
 /* Uniform in [0, 1), 53 random bits. */
 double ad_rng_uniform(AdRng *rng);
+
+/* n uniforms into u: those of n ad_rng_uniform calls in a row (the same
+ * stream, the generator inlined: for batches, as the Monte Carlo's). */
+void ad_rng_uniform_fill(AdRng *rng, double *u, size_t n);
 
 /* Standard normal N(0, 1) (Box–Muller). */
 double ad_rng_gauss(AdRng *rng);

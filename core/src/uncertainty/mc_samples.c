@@ -33,22 +33,35 @@ AdTrc *ad_unc_trc_clone(const AdTrc *t)
   return c;
 }
 
-/* work = orig + N(0, sigma²) on every present coordinate (sigma 0: copy).
- * (Marsaglia's polar method instead of ad_rng_gauss's Box–Muller saved 3 %
- * of a sample's instructions, but a new random stream moved the coverage
- * tests' figures by up to 2.8 points, README "Uncertainty": kept as is.
- * So did the ziggurat, 3.2 → 1.0 M instructions per sample: the sideways
- * reach's T10z1 at 1 mm, on the bar, fell to 89.7 % linearised and 90.0 %
- * whole, below it; README "Uncertainty".) */
-static void perturb(AdTrc *work, const AdTrc *orig, double sigma, AdRng *rng)
+/* work = orig + N(0, sigma²) on every present coordinate (sigma 0: copy),
+ * the draws ad_rng_gauss's in a batch (mc_draws.c: the same stream and
+ * transform, to rounding); draw holds 3 × orig's frames × markers.
+ * (Marsaglia's polar method instead of Box–Muller saved 3 % of a sample's
+ * instructions, but a new random stream moved the coverage tests' figures
+ * by up to 2.8 points, README "Uncertainty": kept as is. So did the
+ * ziggurat, 3.2 → 1.0 M instructions per sample: the sideways reach's
+ * T10z1 at 1 mm, on the bar, fell to 89.7 % linearised and 90.0 % whole,
+ * below it; README "Uncertainty".) */
+static void perturb(AdTrc *work, const AdTrc *orig, double sigma, AdRng *rng, double *draw)
 {
-  size_t n = orig->n_frames * orig->n_markers;
+  size_t n = orig->n_frames * orig->n_markers, nd = 0;
+  const double *x = orig->xyz_m;
+  double *y = work->xyz_m;
+  if (!(sigma > 0.0)) {
+    memcpy(y, x, sizeof(double) * 3 * n);
+    return;
+  }
   for (size_t i = 0; i < n; i++)
-    for (int c = 0; c < 3; c++) {
-      double v = orig->xyz_m[i * 3 + (size_t)c];
-      work->xyz_m[i * 3 + (size_t)c] =
-          sigma > 0.0 && orig->valid[i] && isfinite(v) ? v + sigma * ad_rng_gauss(rng) : v;
-    }
+    if (orig->valid[i])
+      nd += (size_t)isfinite(x[3 * i]) + (size_t)isfinite(x[3 * i + 1]) +
+            (size_t)isfinite(x[3 * i + 2]);
+  ad_unc_gauss_fill(draw, nd, rng);
+  const double *d = draw;
+  for (size_t i = 0; i < n; i++) {
+    int ok = orig->valid[i];
+    for (size_t c = 3 * i; c < 3 * i + 3; c++)
+      y[c] = ok && isfinite(x[c]) ? x[c] + sigma * *d++ : x[c];
+  }
 }
 
 int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
@@ -142,10 +155,15 @@ static int run_block(void *arg)
   AdUncBlock *b = arg;
   size_t n = b->nominal->n_frames;
   AdTrc *st = ad_unc_trc_clone(b->st), *dy = ad_unc_trc_clone(b->dy);
-  if (!st || !dy || !ad_unc_sums_alloc(&b->sums, n)) {
+  size_t nd = 3 * (b->st->n_frames * b->st->n_markers > b->dy->n_frames * b->dy->n_markers
+                       ? b->st->n_frames * b->st->n_markers
+                       : b->dy->n_frames * b->dy->n_markers);
+  double *draw = malloc(sizeof(double) * (nd + 1));
+  if (!st || !dy || !draw || !ad_unc_sums_alloc(&b->sums, n)) {
     b->status = AD_ERR_NOMEM;
     ad_trc_free(st);
     ad_trc_free(dy);
+    free(draw);
     return 0;
   }
   AdUnc2DWork *w2 = b->two_d ? ad_unc_2d_work_new(b->two_d) : NULL;
@@ -153,6 +171,7 @@ static int run_block(void *arg)
     b->status = AD_ERR_NOMEM;
     ad_trc_free(st);
     ad_trc_free(dy);
+    free(draw);
     return 0;
   }
   AdAnalysisOptions o = *b->aopt;
@@ -174,56 +193,64 @@ static int run_block(void *arg)
   AdPronationProbe probe = {NULL, NULL, NULL, NAN, b->pron_add};
   if (b->pron_add && (b->sources & AD_UNC_MARKERS))
     o.smooth.pronation_probe = &probe;
-  for (int i = b->i0; i < b->i1; i++) {
-    AdRng rng;
-    ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));
-    double *peak = b->peaks + (size_t)(i - b->i0) * AD_UNC_STRIDE;
-    if (w2) {
-      if (!ad_unc_2d_sample(st, dy, w2, b->two_d, b->base_uv, b->sources, &rng)) {
+  /* With pilot slots, the samples one slot after another (i % n_slots):
+   * a thread's linear passes then read one pilot's gains (2.2 MB on a 10 s
+   * trial) for many samples in a row, not 16 pilots' in turn. Each sample
+   * is as it was (its draws seeded by i, its peaks at i); only the order
+   * in which the sums add up changes (rounding). */
+  int ns = b->n_rts_slots > 1 && (b->sources & AD_UNC_MARKERS) ? b->n_rts_slots : 1;
+  for (int s = 0; s < ns; s++)
+    for (int i = b->i0 + ((s - b->i0 % ns) % ns + ns) % ns; i < b->i1; i += ns) {
+      AdRng rng;
+      ad_rng_seed(&rng, b->uopt->seed ^ (b->stream + 0x9e3779b97f4a7c15ull * (uint64_t)(i + 1)));
+      double *peak = b->peaks + (size_t)(i - b->i0) * AD_UNC_STRIDE;
+      if (w2) {
+        if (!ad_unc_2d_sample(st, dy, w2, b->two_d, b->base_uv, b->sources, &rng)) {
+          b->n_failed++;
+          for (int k = 0; k < AD_UNC_STRIDE; k++)
+            peak[k] = NAN;
+          continue;
+        }
+      } else {
+        if (b->sources & AD_UNC_MARKERS)
+          perturb(dy, b->dy_base, b->sigma, &rng, draw);
+        else
+          perturb(dy, b->dy, 0.0, &rng, draw);
+        perturb(st, b->st, b->sources & AD_UNC_STATIC ? b->sigma_s : 0.0, &rng, draw);
+      }
+      /* rts_nominal_levels 3: the linear pass on the nominal's fits and a
+       * pilot sample's gains (rts_levels.c, rts_gains.c). The pilots' gains
+       * carry the marker noise's per-frame noise choice, so a run without
+       * the markers source (the sensitivity table's) takes the nominal's
+       * gains, and one that leaves the kinematics' input as it is (the
+       * anthropometry alone) the whole kinematics with the nominal's levels,
+       * which reproduce the nominal's to the bit (the angles' share 0). */
+      o.smooth.rts_gains = !(b->sources & AD_UNC_MARKERS)
+                               ? (b->sources & AD_UNC_STATIC ? b->rts_gains : NULL)
+                           : b->n_rts_slots ? b->rts_slots[i % b->n_rts_slots]
+                                            : b->rts_gains;
+      AdAnthroPerturb ap;
+      o.anthro_perturb = NULL;
+      if (b->sources & AD_UNC_ANTHROPOMETRY) {
+        ad_anthro_perturb_draw(&ap, &b->uopt->spread, &rng);
+        o.anthro_perturb = &ap;
+      }
+      AdAnalysis *a = NULL;
+      if (ad_analysis_run(&a, st, dy, &o, NULL) != AD_OK) {
         b->n_failed++;
         for (int k = 0; k < AD_UNC_STRIDE; k++)
           peak[k] = NAN;
         continue;
       }
-    } else {
-      if (b->sources & AD_UNC_MARKERS)
-        perturb(dy, b->dy_base, b->sigma, &rng);
-      else
-        perturb(dy, b->dy, 0.0, &rng);
-      perturb(st, b->st, b->sources & AD_UNC_STATIC ? b->sigma_s : 0.0, &rng);
+      add_sample(b, a, peak, i);
+      ad_analysis_free(a);
+      b->n_done++;
     }
-    /* rts_nominal_levels 3: the linear pass on the nominal's fits and a
-     * pilot sample's gains (rts_levels.c, rts_gains.c). The pilots' gains
-     * carry the marker noise's per-frame noise choice, so a run without
-     * the markers source (the sensitivity table's) takes the nominal's
-     * gains, and one that leaves the kinematics' input as it is (the
-     * anthropometry alone) the whole kinematics with the nominal's levels,
-     * which reproduce the nominal's to the bit (the angles' share 0). */
-    o.smooth.rts_gains = !(b->sources & AD_UNC_MARKERS)
-                             ? (b->sources & AD_UNC_STATIC ? b->rts_gains : NULL)
-                         : b->n_rts_slots ? b->rts_slots[i % b->n_rts_slots]
-                                          : b->rts_gains;
-    AdAnthroPerturb ap;
-    o.anthro_perturb = NULL;
-    if (b->sources & AD_UNC_ANTHROPOMETRY) {
-      ad_anthro_perturb_draw(&ap, &b->uopt->spread, &rng);
-      o.anthro_perturb = &ap;
-    }
-    AdAnalysis *a = NULL;
-    if (ad_analysis_run(&a, st, dy, &o, NULL) != AD_OK) {
-      b->n_failed++;
-      for (int k = 0; k < AD_UNC_STRIDE; k++)
-        peak[k] = NAN;
-      continue;
-    }
-    add_sample(b, a, peak, i);
-    ad_analysis_free(a);
-    b->n_done++;
-  }
   ad_smoother_free(sw);
   ad_unc_2d_work_free(w2);
   ad_trc_free(st);
   ad_trc_free(dy);
+  free(draw);
   return 0;
 }
 

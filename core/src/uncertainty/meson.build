@@ -4,6 +4,7 @@ core_sources += files(
   'linear_bands.c',
   'linear_steps.c',
   'mc_2d.c',
+  'mc_draws.c',
   'mc_samples.c',
   'model_base.c',
   'monte_carlo.c',

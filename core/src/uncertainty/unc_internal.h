@@ -115,6 +115,12 @@ int ad_unc_marker_cutoffs(double out[27], const double *cut, const AdTrc *trc,
 
 /* A copy of t's names, frames, times and flags (coordinates unset). */
 AdTrc *ad_unc_trc_clone(const AdTrc *t);
+/* n normal draws into out: those of n ad_rng_gauss(rng) calls in a row, to
+ * rounding, and rng left as they leave it (its spare too; mc_draws.c). */
+void ad_unc_gauss_fill(double *out, size_t n, AdRng *rng);
+/* Box–Muller on n pairs (n % 4 == 0): c[i] = √(−2 ln u1[i]) cos(2π u2[i]),
+ * s[i] the same with sin, u1 in (0, 1], u2 in [0, 1) (mc_draws.c). */
+void ad_unc_box_muller(double *c, double *s, const double *u1, const double *u2, size_t n);
 int ad_unc_sums_alloc(AdUncSums *s, size_t n_frames);
 /* Frees and sets the pointers NULL. */
 void ad_unc_sums_free(AdUncSums *s);

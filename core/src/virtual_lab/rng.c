@@ -24,9 +24,11 @@ void ad_rng_seed(AdRng *rng, uint64_t seed)
   rng->spare = 0.0;
 }
 
-uint64_t ad_rng_next(AdRng *rng)
+/* The generator's step and the uniform of its bits, inlined into the
+ * batch (ad_rng_uniform_fill): the public functions may be interposed in
+ * the shared library, so the compiler keeps their calls. */
+static inline uint64_t step(uint64_t *s)
 {
-  uint64_t *s = rng->s;
   uint64_t result = rotl(s[1] * 5, 7) * 9;
   uint64_t t = s[1] << 17;
   s[2] ^= s[0];
@@ -38,9 +40,25 @@ uint64_t ad_rng_next(AdRng *rng)
   return result;
 }
 
+static inline double unit(uint64_t x)
+{
+  return (double)(x >> 11) * 0x1.0p-53;
+}
+
+uint64_t ad_rng_next(AdRng *rng)
+{
+  return step(rng->s);
+}
+
 double ad_rng_uniform(AdRng *rng)
 {
-  return (double)(ad_rng_next(rng) >> 11) * 0x1.0p-53;
+  return unit(step(rng->s));
+}
+
+void ad_rng_uniform_fill(AdRng *rng, double *u, size_t n)
+{
+  for (size_t i = 0; i < n; i++)
+    u[i] = unit(step(rng->s));
 }
 
 double ad_rng_gauss(AdRng *rng)

@@ -36,9 +36,14 @@ test('core-unc-model-base',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
   suite: 'core', env: test_env)
 # The linearised RTS samples against the whole analysis (issue 16,
-# rts_nominal_levels 3; 0.7 s CPU): suite slow, so not under valgrind (about
+# rts_nominal_levels 3; 0.95 s CPU with part 4): suite slow, so not under valgrind (about
 # 20 s there); the sanitizers run ARMDYN_UNC_QUICK.
 test('core-unc-rts-linear',
   executable('test-core-unc-rts-linear', 'test_unc_rts_linear.c',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
   suite: ['core', 'slow'], env: test_env)
+# The samples' batched normal draws against ad_rng_gauss (mc_draws.c; cheap).
+test('core-unc-draws',
+  executable('test-core-unc-draws', 'test_unc_draws.c',
+    include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
+  suite: 'core', env: test_env)

@@ -12,9 +12,16 @@
  *     a small part of the realisation's own change;
  *  3. the bands: the same Monte Carlo draws (seed) run whole (mode 1, the
  *     default before) and linearised (mode 3, the default): each torque's
- *     band SD (RMS over the frames) within AD_BAR of the whole one's.
- * ARMDYN_UNC_QUICK=1 (the sanitizer runs): 3 runs 12 samples each, no bar
- * on the ratio (printed). */
+ *     band SD (RMS over the frames) within AD_BAR of the whole one's. This
+ *     is partly calibrated by construction: the linearised band's variance
+ *     is scaled by the pilots' ratio (rts_levels.c), an estimate of the
+ *     same quantity on another stream (review5); so
+ *  4. the pilots' ratios themselves against an independent measure: 96
+ *     other draws (their own stream) analysed both whole and as linear
+ *     samples on the pilots' gains; per torque the variance summed over
+ *     the frames, whole ÷ linear (AD_RATIO_BAR, AD_RATIO_SHARE below).
+ * ARMDYN_UNC_QUICK=1 (the sanitizer runs): 3 runs 12 samples each and 8
+ * draws in part 4, no bar on the ratios (printed). */
 #include "ad_test.h"
 #include "motion_lab.h"
 #include "unc_internal.h"
@@ -33,6 +40,17 @@
  * ARMDYN_UNC_RTS_LINEAR_SEED) 0.980–1.031 against 0.949–1.000 before
  * (README "Uncertainty"). */
 #define AD_BAR 0.06
+/* Part 4's bars: each torque's pilots' variance ratio (16 draws) within
+ * AD_RATIO_BAR of the ratio measured on 96 other draws (off by up to 0.150
+ * at seed 3, 0.179 over seeds 3–8: the ratio is heavy-tailed, a few draws
+ * near a stop carry it); and the sum over the torques of ln ratio at least
+ * AD_RATIO_SHARE of the measure's (which is 0.165–0.702 over seeds 3–8,
+ * at least AD_RATIO_SEEN here): 0.63 at seed 3, 0.18–2.2 over seeds 3–8.
+ * Forced to 1 the sum is 0 and fails the second; doubled (clamped to
+ * 1.25) T32z2 is 0.24 off its 1.008 and fails the first. */
+#define AD_RATIO_BAR 0.2
+#define AD_RATIO_SHARE 0.15
+#define AD_RATIO_SEEN 0.1
 
 static int quick;
 
@@ -174,11 +192,116 @@ static void test_bands(void)
   ad_vlab_trial_free(t);
 }
 
+/* Part 4: the pilots' variance ratios (ad_unc_rts_slots) against the same
+ * ratio measured on n other draws, each analysed whole (the nominal's
+ * levels, its own per-frame noise) and as a linear sample on the pilots'
+ * gains; out[k] the measure of torque k, ratio[k] the pilots'. */
+static int ratios(double ratio[7], double out[7], const AdTrc *st, const AdTrc *dy,
+                  const AdAnalysis *a, int n, uint64_t seed)
+{
+  AdAnalysisOptions o = unc_analysis_options();
+  o.path = AD_KIN_RTS;
+  AdUncOptions u = ad_unc_default_options();
+  u.seed = seed;
+  AdTrc *base = ad_unc_trc_clone(dy);
+  AdRtsLevels lv = {0, {0}, {0}, {0}, NULL, 0};
+  AdRtsGains *g = ad_rts_gains_new(), *slots[AD_UNC_RTS_SLOTS];
+  int ok = base && g;
+  if (ok)
+    memcpy(base->xyz_m, dy->xyz_m, sizeof(double) * 3 * dy->n_frames * dy->n_markers);
+  ok = ok && ad_unc_model_base(base, a, NULL, dy, &o, 1e-3) &&
+       ad_unc_rts_levels(&lv, st, dy, a->n_frames, &o, 3, g);
+  AdUncBlock proto;
+  memset(&proto, 0, sizeof proto);
+  proto.nominal = a;
+  proto.st = st;
+  proto.dy = dy;
+  proto.dy_base = base;
+  proto.aopt = &o;
+  proto.uopt = &u;
+  proto.sources = AD_UNC_MARKERS | AD_UNC_STATIC;
+  proto.sigma = proto.sigma_s = 1e-3;
+  proto.rts_levels = &lv;
+  proto.rts_gains = g;
+  double r[AD_UNC_N_SERIES];
+  int made = ok ? ad_unc_rts_slots(slots, r, &proto, 2) : 0;
+  ok = ok && made == AD_UNC_RTS_SLOTS;
+  AdUncSums whole = {NULL, NULL, NULL}, lin = {NULL, NULL, NULL};
+  double *peaks = malloc(sizeof(double) * (size_t)n * AD_UNC_STRIDE);
+  int done = 0, failed = 0;
+  proto.stream = 0x7e57ull << 40; /* neither the band's nor the pilots' */
+  proto.rts_slots = slots;
+  proto.n_rts_slots = made;
+  ok = ok && peaks && ad_unc_run_mc(&lin, peaks, &done, &failed, proto, n, 2) == AD_OK &&
+       failed == 0;
+  proto.rts_gains = NULL;
+  proto.rts_slots = NULL;
+  proto.n_rts_slots = 0;
+  ok = ok && ad_unc_run_mc(&whole, peaks, &done, &failed, proto, n, 2) == AD_OK && failed == 0;
+  for (int j = 0; ok && j < 7; j++) {
+    int k = AD_UNC_SERIES_TORQUE + j;
+    double vw = 0.0, vl = 0.0;
+    for (size_t f = 0; f < a->n_frames; f++) {
+      double w = ad_unc_sums_var(&whole, f, k), l = ad_unc_sums_var(&lin, f, k);
+      if (isfinite(w) && isfinite(l))
+        vw += w, vl += l;
+    }
+    ratio[j] = r[k];
+    out[j] = vw / vl;
+  }
+  ad_unc_sums_free(&whole);
+  ad_unc_sums_free(&lin);
+  free(peaks);
+  for (int i = 0; i < made; i++)
+    ad_rts_gains_free(slots[i]);
+  ad_rts_gains_free(g);
+  ad_trc_free(base);
+  return ok;
+}
+
+static void test_ratios(void)
+{
+  AdVlabSubject s;
+  AdVlabTrial *t = unc_trial_new(&s, 0);
+  AdTrc *st = NULL, *dy = NULL;
+  if (t)
+    unc_realisation(&st, &dy, t, 0, 1e-3, 2);
+  AD_CHECK(st && dy);
+  AdAnalysis *a = st && dy ? run_with(st, dy, NULL, NULL) : NULL;
+  const char *ns = getenv("ARMDYN_UNC_RTS_RATIO_SAMPLES"), *sd = getenv("ARMDYN_UNC_RTS_LINEAR_SEED");
+  int n = ns && atoi(ns) >= 2 ? atoi(ns) : quick ? 8 : 96;
+  double ratio[7], meas[7];
+  int ok = a && ratios(ratio, meas, st, dy, a, n, sd ? (uint64_t)atoi(sd) : 3);
+  AD_CHECK_MSG(ok, "the ratios were not made");
+  double worst = 0.0, lr = 0.0, lm = 0.0;
+  for (int j = 0; ok && j < 7; j++) {
+    printf("%s: the pilots' variance ratio %.3f, measured on %d other draws %.3f\n",
+           unc_tnames[j], ratio[j], n, meas[j]);
+    worst = fmax(worst, fabs(ratio[j] - meas[j]));
+    lr += log(ratio[j]);
+    lm += log(meas[j]);
+    AD_CHECK_MSG(quick || fabs(ratio[j] - meas[j]) <= AD_RATIO_BAR,
+                 "%s: the pilots' ratio %.3f against %.3f measured", unc_tnames[j], ratio[j],
+                 meas[j]);
+  }
+  printf("worst ratio off the measure: %.3f (bar %.2f); sum of ln ratio: the pilots' %.3f, the "
+         "measure's %.3f (share %.2f, bar %.2f%s)\n",
+         worst, AD_RATIO_BAR, lr, lm, lr / lm, AD_RATIO_SHARE, quick ? ", not held" : "");
+  AD_CHECK_MSG(quick || lm >= AD_RATIO_SEEN, "the measure shows no loss (sum of ln %.3f)", lm);
+  AD_CHECK_MSG(quick || lr >= AD_RATIO_SHARE * lm,
+               "the pilots' ratios (sum of ln %.3f) miss the measured loss (%.3f)", lr, lm);
+  ad_analysis_free(a);
+  ad_trc_free(st);
+  ad_trc_free(dy);
+  ad_vlab_trial_free(t);
+}
+
 int main(void)
 {
   const char *q = getenv("ARMDYN_UNC_QUICK");
   quick = q && *q && *q != '0';
   AD_TEST_RUN(test_linear_pass);
   AD_TEST_RUN(test_bands);
+  AD_TEST_RUN(test_ratios);
   return ad_test_finish();
 }
