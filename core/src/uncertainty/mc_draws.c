@@ -37,6 +37,15 @@ typedef uint64_t U4 __attribute__((vector_size(32)));
 #define d4(x) ((D4){(x), (x), (x), (x)})
 #define i4(x) ((I4){(x), (x), (x), (x)})
 
+/* *p = c[0] z^(n−1) + … + c[n−1], by Horner's rule. */
+static DRAWS_INLINE void horner(D4 *p, const D4 *z, const double *c, int n)
+{
+  D4 acc = d4(c[0]);
+  for (int i = 1; i < n; i++)
+    acc = acc * *z + c[i];
+  *p = acc;
+}
+
 /* ln u for u in [2⁻⁵³, 1] (normal, positive): u = m 2ᵉ with m in
  * [√½, √2) by the bits (the bits of √½ subtracted, 1024·2⁵² added to
  * keep them positive: e the quotient by 2⁵², less 1024);
@@ -56,17 +65,11 @@ static DRAWS_INLINE void log4(D4 *out, const D4 *up)
   D4 ed = (D4)(e + (I4)d4(0x1.8p52)) - d4(0x1.8p52);
   D4 f = m - 1.0;
   D4 s = f / (2.0 + f), z = s * s;
-  D4 R = d4(2.0 / 23.0);
-  R = R * z + 2.0 / 21.0;
-  R = R * z + 2.0 / 19.0;
-  R = R * z + 2.0 / 17.0;
-  R = R * z + 2.0 / 15.0;
-  R = R * z + 2.0 / 13.0;
-  R = R * z + 2.0 / 11.0;
-  R = R * z + 2.0 / 9.0;
-  R = R * z + 2.0 / 7.0;
-  R = R * z + 2.0 / 5.0;
-  R = R * z + 2.0 / 3.0;
+  static const double atanh2[11] = {2.0 / 23.0, 2.0 / 21.0, 2.0 / 19.0, 2.0 / 17.0,
+                                    2.0 / 15.0, 2.0 / 13.0, 2.0 / 11.0, 2.0 / 9.0,
+                                    2.0 / 7.0,  2.0 / 5.0,  2.0 / 3.0};
+  D4 R;
+  horner(&R, &z, atanh2, 11);
   R = R * z;
   D4 hfsq = 0.5 * f * f;
   const double ln2_hi = 0x1.62e42fefa3900p-1, ln2_lo = 0x1.de6af278ece60p-46;
@@ -89,23 +92,19 @@ static DRAWS_INLINE void sincos4(D4 *sn, D4 *cs, const D4 *ap)
   D4 k = t - 0x1.8p52;
   D4 r = ((a - k * p1) - k * p2) - k * p3;
   D4 z = r * r;
-  D4 ps = d4(1.0 / 355687428096000.0); /* 1/17! */
-  ps = ps * z - 1.0 / 1307674368000.0;
-  ps = ps * z + 1.0 / 6227020800.0;
-  ps = ps * z - 1.0 / 39916800.0;
-  ps = ps * z + 1.0 / 362880.0;
-  ps = ps * z - 1.0 / 5040.0;
-  ps = ps * z + 1.0 / 120.0;
-  ps = ps * z - 1.0 / 6.0;
+  /* ±1/n!: sin's from 1/17! down to −1/3!, cos's from −1/18! to 1/4! */
+  static const double sin_c[8] = {1.0 / 355687428096000.0, -1.0 / 1307674368000.0,
+                                  1.0 / 6227020800.0,      -1.0 / 39916800.0,
+                                  1.0 / 362880.0,          -1.0 / 5040.0,
+                                  1.0 / 120.0,             -1.0 / 6.0};
+  static const double cos_c[8] = {-1.0 / 6402373705728000.0, 1.0 / 20922789888000.0,
+                                  -1.0 / 87178291200.0,      1.0 / 479001600.0,
+                                  -1.0 / 3628800.0,          1.0 / 40320.0,
+                                  -1.0 / 720.0,              1.0 / 24.0};
+  D4 ps, pc;
+  horner(&ps, &z, sin_c, 8);
+  horner(&pc, &z, cos_c, 8);
   D4 s = r + r * z * ps;
-  D4 pc = d4(-1.0 / 6402373705728000.0); /* −1/18! */
-  pc = pc * z + 1.0 / 20922789888000.0;
-  pc = pc * z - 1.0 / 87178291200.0;
-  pc = pc * z + 1.0 / 479001600.0;
-  pc = pc * z - 1.0 / 3628800.0;
-  pc = pc * z + 1.0 / 40320.0;
-  pc = pc * z - 1.0 / 720.0;
-  pc = pc * z + 1.0 / 24.0;
   D4 hz = 0.5 * z, w = 1.0 - hz;
   D4 c = w + (((1.0 - w) - hz) + z * z * pc);
   /* quadrant q: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s) */

@@ -150,48 +150,6 @@ static double band_sd(const AdUncResult *r, const AdAnalysis *a, int j)
   return n ? sqrt(ss / (double)n) : (double)NAN;
 }
 
-static void test_bands(void)
-{
-  AdVlabSubject s;
-  AdVlabTrial *t = unc_trial_new(&s, 0);
-  AdTrc *st = NULL, *dy = NULL;
-  if (t)
-    unc_realisation(&st, &dy, t, 0, 1e-3, 2);
-  AD_CHECK(st && dy);
-  AdAnalysis *a = st && dy ? run_with(st, dy, NULL, NULL) : NULL;
-  AdUncResult *r[2] = {NULL, NULL};
-  for (int k = 0; a && k < 2; k++) {
-    AdAnalysisOptions o = unc_analysis_options();
-    o.path = AD_KIN_RTS;
-    AdUncOptions u = ad_unc_default_options();
-    const char *ns = getenv("ARMDYN_UNC_RTS_LINEAR_SAMPLES"), *sd = getenv("ARMDYN_UNC_RTS_LINEAR_SEED");
-    u.n_samples = ns && atoi(ns) >= 2 ? atoi(ns) : quick ? 12 : 40;
-    u.sensitivity_samples = 0;
-    u.sources = AD_UNC_MARKERS | AD_UNC_STATIC; /* the anthropometry would hide them */
-    u.seed = sd ? (uint64_t)atoi(sd) : 3;
-    u.rts_nominal_levels = k ? 3 : 1;
-    AdError err;
-    AD_CHECK_MSG(ad_unc_run(&r[k], a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
-  }
-  double worst = 0.0;
-  for (int j = 0; r[0] && r[1] && j < 7; j++) {
-    double w = band_sd(r[0], a, j), l = band_sd(r[1], a, j);
-    printf("%s: band SD whole %.4f, linearised %.4f N.m (ratio %.3f)\n", unc_tnames[j], w, l,
-           l / w);
-    worst = fmax(worst, fabs(l / w - 1.0));
-    AD_CHECK_MSG(quick || fabs(l / w - 1.0) <= AD_BAR, "%s: linearised band SD %.4f against %.4f",
-                 unc_tnames[j], l, w);
-  }
-  printf("worst band SD ratio off 1: %.3f (bar %.2f%s)\n", worst, AD_BAR, quick ? ", not held" : "");
-  AD_CHECK(r[0] && r[1]);
-  ad_unc_free(r[0]);
-  ad_unc_free(r[1]);
-  ad_analysis_free(a);
-  ad_trc_free(st);
-  ad_trc_free(dy);
-  ad_vlab_trial_free(t);
-}
-
 /* Part 4: the pilots' variance ratios (ad_unc_rts_slots) against the same
  * ratio measured on n other draws, each analysed whole (the nominal's
  * levels, its own per-frame noise) and as a linear sample on the pilots'
@@ -211,18 +169,9 @@ static int ratios(double ratio[7], double out[7], const AdTrc *st, const AdTrc *
     memcpy(base->xyz_m, dy->xyz_m, sizeof(double) * 3 * dy->n_frames * dy->n_markers);
   ok = ok && ad_unc_model_base(base, a, NULL, dy, &o, 1e-3) &&
        ad_unc_rts_levels(&lv, st, dy, a->n_frames, &o, 3, g);
-  AdUncBlock proto;
-  memset(&proto, 0, sizeof proto);
-  proto.nominal = a;
-  proto.st = st;
-  proto.dy = dy;
-  proto.dy_base = base;
-  proto.aopt = &o;
-  proto.uopt = &u;
-  proto.sources = AD_UNC_MARKERS | AD_UNC_STATIC;
-  proto.sigma = proto.sigma_s = 1e-3;
-  proto.rts_levels = &lv;
-  proto.rts_gains = g;
+  AdUncBlock proto = {.nominal = a, .st = st, .dy = dy, .dy_base = base, .aopt = &o, .uopt = &u,
+                      .sources = AD_UNC_MARKERS | AD_UNC_STATIC, .sigma = 1e-3, .sigma_s = 1e-3,
+                      .rts_levels = &lv, .rts_gains = g};
   double r[AD_UNC_N_SERIES];
   int made = ok ? ad_unc_rts_slots(slots, r, &proto, 2) : 0;
   ok = ok && made == AD_UNC_RTS_SLOTS;
@@ -259,15 +208,9 @@ static int ratios(double ratio[7], double out[7], const AdTrc *st, const AdTrc *
   return ok;
 }
 
-static void test_ratios(void)
+/* Part 4 on part 3's data (st, dy) and its analysis a. */
+static void check_ratios(const AdTrc *st, const AdTrc *dy, const AdAnalysis *a)
 {
-  AdVlabSubject s;
-  AdVlabTrial *t = unc_trial_new(&s, 0);
-  AdTrc *st = NULL, *dy = NULL;
-  if (t)
-    unc_realisation(&st, &dy, t, 0, 1e-3, 2);
-  AD_CHECK(st && dy);
-  AdAnalysis *a = st && dy ? run_with(st, dy, NULL, NULL) : NULL;
   const char *ns = getenv("ARMDYN_UNC_RTS_RATIO_SAMPLES"), *sd = getenv("ARMDYN_UNC_RTS_LINEAR_SEED");
   int n = ns && atoi(ns) >= 2 ? atoi(ns) : quick ? 8 : 96;
   double ratio[7], meas[7];
@@ -290,6 +233,46 @@ static void test_ratios(void)
   AD_CHECK_MSG(quick || lm >= AD_RATIO_SEEN, "the measure shows no loss (sum of ln %.3f)", lm);
   AD_CHECK_MSG(quick || lr >= AD_RATIO_SHARE * lm,
                "the pilots' ratios (sum of ln %.3f) miss the measured loss (%.3f)", lr, lm);
+}
+
+static void test_bands(void)
+{
+  AdVlabSubject s;
+  AdVlabTrial *t = unc_trial_new(&s, 0);
+  AdTrc *st = NULL, *dy = NULL;
+  if (t)
+    unc_realisation(&st, &dy, t, 0, 1e-3, 2);
+  AD_CHECK(st && dy);
+  AdAnalysis *a = st && dy ? run_with(st, dy, NULL, NULL) : NULL;
+  AdUncResult *r[2] = {NULL, NULL};
+  for (int k = 0; a && k < 2; k++) {
+    AdAnalysisOptions o = unc_analysis_options();
+    o.path = AD_KIN_RTS;
+    AdUncOptions u = ad_unc_default_options();
+    const char *ns = getenv("ARMDYN_UNC_RTS_LINEAR_SAMPLES"), *sd = getenv("ARMDYN_UNC_RTS_LINEAR_SEED");
+    u.n_samples = ns && atoi(ns) >= 2 ? atoi(ns) : quick ? 12 : 40;
+    u.sensitivity_samples = 0;
+    u.sources = AD_UNC_MARKERS | AD_UNC_STATIC; /* the anthropometry would hide them */
+    u.seed = sd ? (uint64_t)atoi(sd) : 3;
+    u.rts_nominal_levels = k ? 3 : 1;
+    AdError err;
+    AD_CHECK_MSG(ad_unc_run(&r[k], a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
+  }
+  double worst = 0.0;
+  for (int j = 0; r[0] && r[1] && j < 7; j++) {
+    double w = band_sd(r[0], a, j), l = band_sd(r[1], a, j);
+    printf("%s: band SD whole %.4f, linearised %.4f N.m (ratio %.3f)\n", unc_tnames[j], w, l,
+           l / w);
+    worst = fmax(worst, fabs(l / w - 1.0));
+    AD_CHECK_MSG(quick || fabs(l / w - 1.0) <= AD_BAR, "%s: linearised band SD %.4f against %.4f",
+                 unc_tnames[j], l, w);
+  }
+  printf("worst band SD ratio off 1: %.3f (bar %.2f%s)\n", worst, AD_BAR, quick ? ", not held" : "");
+  AD_CHECK(r[0] && r[1]);
+  ad_unc_free(r[0]);
+  ad_unc_free(r[1]);
+  if (a)
+    check_ratios(st, dy, a);
   ad_analysis_free(a);
   ad_trc_free(st);
   ad_trc_free(dy);
@@ -302,6 +285,5 @@ int main(void)
   quick = q && *q && *q != '0';
   AD_TEST_RUN(test_linear_pass);
   AD_TEST_RUN(test_bands);
-  AD_TEST_RUN(test_ratios);
   return ad_test_finish();
 }
