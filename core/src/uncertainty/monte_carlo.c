@@ -177,8 +177,9 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   proto.aopt = aopt;
   proto.uopt = uopt;
   /* Not from video (ad_unc_run_2d): there the samples still search
-   * (measured, the lift's worst component 86.4 → 85.1 %: README
-   * "Uncertainty"). */
+   * (measured, the lift's worst component 86.4 → 85.1 %; linearised,
+   * core-unc-coverage-2d 13 of 14 within 90–98 %, T32y2 at 98.1 %, and
+   * slower: README "Uncertainty"). */
   if (!ctx && (uopt->sources & AD_UNC_MARKERS) && uopt->rts_nominal_levels >= 3)
     rts_gn = ad_rts_gains_new();
   if (!ctx && (uopt->sources & AD_UNC_MARKERS) &&
