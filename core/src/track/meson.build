@@ -26,6 +26,7 @@ core_sources += files(
   'tracker_carry.c',
   'tracker_carry_segment.c',
   'tracker_doubt.c',
+  'tracker_lone.c',
   'tracker_next3d.c',
   'track_clusters.c',
   'epipolar.c',

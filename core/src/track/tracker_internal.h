@@ -86,6 +86,11 @@ typedef struct {
   int n3_now;                 /* this frame's prediction from it: (n3u, n3v) ± n3s, px */
   int shifted;                /* its prediction was moved by its segment's shift this frame */
   double n3u, n3v, n3s;
+  /* Both cameras (tracker_lone.c): found again while its segment was lost
+   * in both views and not confirmed since (2: confirmed this frame); TRACKED
+   * in the pair's outcome of the frame before (its input). */
+  int lone;
+  int pair_tracked;
 } Marker;
 
 typedef struct AdTrkJointFit AdTrkJointFit;
@@ -338,5 +343,15 @@ void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned ch
  * (mark) and 4 n doubles (uv). */
 void ad_trk_carry(AdTracker *const t[2], const AdImage8 *const img[2],
                   AdTrackPoint *const out[2], unsigned char *mark, double *uv);
+
+/* Both cameras (tracker_lone.c): last, a marker found again while no
+ * cluster mate was seen in either view stays UNCERTAIN (flag REACQUIRED)
+ * in out[k] until the other camera's ray or its mates seen again in this
+ * view confirm it; only the views k with have[k] (out[k] is this frame's);
+ * scratch: 2 n bytes. ad_trk_is_lone: it is waiting so (its position is
+ * not handed to the other camera). */
+void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
+                 unsigned char *scratch);
+int ad_trk_is_lone(const AdTracker *t, size_t i);
 
 #endif

@@ -60,11 +60,12 @@ void ad_tracker_pair_free(AdTrackerPair *p)
   free(p);
 }
 
-/* The TRACKED positions of out, NaN elsewhere. */
-static void sure_positions(const AdTrackerPair *p, const AdTrackPoint *out)
+/* The TRACKED positions of out (camera t's), NaN elsewhere and where t
+ * waits for a lone return's confirmation (tracker_lone.c). */
+static void sure_positions(const AdTrackerPair *p, const AdTracker *t, const AdTrackPoint *out)
 {
   for (size_t i = 0; i < p->n; i++) {
-    int sure = out[i].state == AD_TRACK_TRACKED;
+    int sure = out[i].state == AD_TRACK_TRACKED && !ad_trk_is_lone(t, i);
     p->uv[2 * i] = sure ? out[i].u_px : (double)NAN;
     p->uv[2 * i + 1] = sure ? out[i].v_px : (double)NAN;
   }
@@ -75,9 +76,13 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
                               AdError *err)
 {
   if (!frame[0] || !frame[1]) { /* one camera has no such frame: the other alone */
-    int c = frame[0] ? 0 : 1;
-    return frame[c] ? ad_tracker_step(p->t[c], frame[c], frame_index[c], NULL, out[c], err)
-                    : AD_OK;
+    int c = frame[0] ? 0 : 1, have[2] = {c == 0, c == 1};
+    if (!frame[c])
+      return AD_OK;
+    AdStatus st = ad_tracker_step(p->t[c], frame[c], frame_index[c], NULL, out[c], err);
+    if (st == AD_OK) /* a ball found again alone (tracker_lone.c), this view only */
+      ad_trk_lone(p->t, out, have, p->mark);
+    return st;
   }
   int a = (int)(p->steps++ % 2), b = 1 - a;
   AdTracker *ta = p->t[a];
@@ -87,14 +92,14 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   AdStatus st = ad_tracker_step(ta, frame[a], frame_index[a], NULL, out[a], err);
   if (st != AD_OK)
     return st;
-  sure_positions(p, out[a]);
+  sure_positions(p, ta, out[a]);
   if ((st = ad_tracker_step(p->t[b], frame[b], frame_index[b], p->uv, out[b], err)) != AD_OK)
     return st;
   /* Back to before step 1 (the clusters' history slot of this step is
    * written again by the step below). */
   memcpy(ta->m, p->saved, p->n * sizeof *p->saved);
   ta->step = step, ta->width = width, ta->height = height;
-  sure_positions(p, out[b]);
+  sure_positions(p, p->t[b], out[b]);
   if ((st = ad_tracker_step(ta, frame[a], frame_index[a], p->uv, out[a], err)) != AD_OK)
     return st;
   /* A segment lost in both views: searched in both (tracker_pair_joint.c),
@@ -107,5 +112,7 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   ad_trk_carry(p->t, frame, out, p->mark, p->carry_uv);
   /* A TRACKED blob the other view says is a neighbour's (tracker_doubt.c). */
   ad_trk_doubt(p->t, out, p->mark);
+  /* A ball found again alone, not yet confirmed (tracker_lone.c). */
+  ad_trk_lone(p->t, out, (const int[2]){1, 1}, p->mark);
   return AD_OK;
 }

@@ -1,0 +1,152 @@
+/* tracker_lone.c — a ball found again while its whole segment is lost in
+ * both views kept UNCERTAIN until something confirms it (track.h:
+ * ad_tracker_pair_step, AD_TRACK_FLAG_REACQUIRED).
+ *
+ * Where it sits: the last stage of ad_tracker_pair_step (tracker_pair.c),
+ * after the doubt (tracker_doubt.c). Like the confirm, carry and doubt
+ * stages it changes the frame's outcome only (state and flags) and keeps
+ * two numbers per marker (lone, pair_tracked); filters, clusters and
+ * learnt distances are left alone. tracker_pair.c does not hand a lone
+ * position to the other camera (its epipolar line would lead that camera
+ * to the same wrong ball, and the two would then agree).
+ *
+ * Why: on a virtual-lab run generated after the rules were tuned (random
+ * motion, seed 11, camera 1 backwards) the forearm was lost in both
+ * views; FA3 was found again on FA2's ball (0.5 px from FA2's truth,
+ * 15.7 px from its own) and followed TRACKED for 67 frames, 14.5–16.5 px
+ * off. Nothing could tell: no mate was seen in either view, and camera 2
+ * had none of the forearm. A ball found again alone has only its own 2D
+ * prediction, made across the whole loss, to say which ball it is; a
+ * neighbour's ball lies one spacing away, inside that prediction's gate.
+ *
+ * The rule, for marker i with cluster mates in camera k: it returns when
+ * it is TRACKED now and was not in the frame before (this stage's input).
+ * Its return is lone when no mate is anchored now: TRACKED in either view
+ * and neither returning now nor lone. A lone marker stays lone until
+ *   (a) the other camera has it TRACKED and the two rays meet within
+ *       CONFIRM_RAY_PX × scale (the confirmation's bar), no mate's
+ *       position there meeting its ray better (tracker_doubt.c's test): an
+ *       independent view of the same ball; or
+ *   (b) its mates TRACKED in this view (anchored, or found again too)
+ *       predict it (its cluster's 2D offsets, ad_trk_rigid_predict) within
+ *       LONE_RIGID_PX × scale: the segment is seen again and the ball sits
+ *       where the segment puts it, not a spacing away (a ball on its
+ *       neighbour's would need the neighbour one spacing off too, along
+ *       the same line);
+ * or until it has no position (LOST) or is seeded again. In the frames
+ * where one camera has no frame (the other started later, or stopped
+ * earlier) only that camera's view counts, and only (b) can confirm. While lone, a
+ * TRACKED position becomes UNCERTAIN, flag REACQUIRED (found again after
+ * lost frames: not yet trusted); the tracker still follows it. */
+#include <math.h>
+#include <string.h>
+
+#include "tracker_internal.h"
+
+#define LONE_RIGID_PX 2.0 /* px at 640 × 480: below half a ball spacing (≥ 5 px on the lab's
+                            segments), above the cluster prediction's error on a still segment */
+
+static int tracked(const AdTrackPoint *p)
+{
+  return p->state == AD_TRACK_TRACKED && isfinite(p->u_px) && isfinite(p->v_px);
+}
+
+/* Marker j anchors its segment now in a view of have (returning: the
+ * markers returning this frame, by view). */
+static int anchored(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
+                    unsigned char *const returning[2], size_t j)
+{
+  for (int k = 0; k < 2; k++)
+    if (have[k] && tracked(&out[k][j]) && !returning[k][j] && !t[k]->m[j].lone)
+      return 1;
+  return 0;
+}
+
+/* (a): the other camera's TRACKED position of i meets its ray, no mate's
+ * there meets it better. */
+static int rays_meet(const AdTracker *t, size_t i, const AdTrackPoint *out,
+                     const AdTrackPoint *other)
+{
+  if (!tracked(&other[i]) || !t->stereo)
+    return 0;
+  AdVec3 X;
+  double ri = ad_trk_ray_rms(t, &out[i], &other[i], &X);
+  if (!(ri <= CONFIRM_RAY_PX * t->scale))
+    return 0;
+  for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++) {
+    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+    if (j >= 0 && other[j].state != AD_TRACK_LOST && isfinite(other[j].u_px) &&
+        isfinite(other[j].v_px) && ad_trk_ray_rms(t, &out[i], &other[j], &X) < ri)
+      return 0;
+  }
+  return 1;
+}
+
+/* (b): its mates TRACKED in this view predict it where it is. */
+static int segment_agrees(const AdTracker *t, size_t i, const AdTrackPoint *out)
+{
+  double u, v, s;
+  return ad_trk_rigid_predict(t, i, out, &u, &v, &s) == 1 &&
+         hypot(out[i].u_px - u, out[i].v_px - v) <= LONE_RIGID_PX * t->scale;
+}
+
+void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
+                 unsigned char *scratch)
+{
+  if (!t[0]->clusters || !t[1]->clusters)
+    return;
+  size_t n = t[0]->n;
+  unsigned char *returning[2] = {scratch, scratch + n};
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < n; i++) {
+      Marker *m = &t[k]->m[i];
+      const AdTrackPoint *p = &out[k][i];
+      returning[k][i] = 0;
+      if (!have[k])
+        continue;
+      returning[k][i] =
+          (unsigned char)(tracked(p) && !m->pair_tracked && !(p->flags & AD_TRACK_FLAG_SEED));
+      m->pair_tracked = tracked(p);
+      if (p->state == AD_TRACK_LOST || (p->flags & AD_TRACK_FLAG_SEED))
+        m->lone = 0;
+    }
+  /* New lone returns: no mate anchored in the views of this frame. */
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; i < n; i++) {
+      Marker *m = &t[k]->m[i];
+      if (!returning[k][i] || m->lone || m->cluster < 0)
+        continue;
+      int mates = 0, anchors = 0;
+      for (size_t j = 0; j < n; j++)
+        if (j != i && m->cluster == t[k]->m[j].cluster)
+          mates++, anchors += anchored(t, out, have, returning, j);
+      m->lone = mates > 0 && anchors == 0;
+    }
+  /* Confirmed, else UNCERTAIN: decided on the frame as it came in. */
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; have[k] && i < n; i++) {
+      Marker *m = &t[k]->m[i];
+      if (m->lone && tracked(&out[k][i]) &&
+          ((have[1 - k] && rays_meet(t[k], i, out[k], out[1 - k])) ||
+           segment_agrees(t[k], i, out[k])))
+        m->lone = 2; /* confirmed this frame; cleared below (both views decided first) */
+    }
+  for (int k = 0; k < 2; k++)
+    for (size_t i = 0; have[k] && i < n; i++) {
+      Marker *m = &t[k]->m[i];
+      if (m->lone == 2)
+        m->lone = 0;
+      else if (m->lone && tracked(&out[k][i])) {
+        out[k][i].state = AD_TRACK_UNCERTAIN;
+        out[k][i].flags = (out[k][i].flags & ~(unsigned)(AD_TRACK_FLAG_RELOCKED |
+                                                          AD_TRACK_FLAG_CONFIRMED |
+                                                          AD_TRACK_FLAG_CARRIED)) |
+                          AD_TRACK_FLAG_REACQUIRED;
+      }
+    }
+}
+
+int ad_trk_is_lone(const AdTracker *t, size_t i)
+{
+  return t->m[i].lone != 0;
+}
