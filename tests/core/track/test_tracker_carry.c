@@ -41,6 +41,7 @@
 #include "armdyn/rng.h"
 #include "armdyn/track.h"
 #include "armdyn/vlab_cameras.h"
+#include "track_pair_rig.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -182,22 +183,13 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
 {
   Score r = {0};
   Scene s = {.turn_deg = turn_deg, .dz_m = dz_m, .n_frames = (int)lround(90.0 / turn_deg)};
-  AD_CHECK(ad_vlab_camera_look_at(&s.cam[0], W, H, F_PX, F_PX, (AdVec3){0, -2, 0.02},
-                                  (AdVec3){0, 0, 0.02}, (AdVec3){0, 0, 1}) == AD_OK);
-  AD_CHECK(ad_vlab_camera_look_at(&s.cam[1], W, H, F_PX, F_PX, (AdVec3){2, 0, 0.02},
-                                  (AdVec3){0, 0, 0.02}, (AdVec3){0, 0, 1}) == AD_OK);
-  AdTrackerOptions o = ad_tracker_default_options();
-  AdTracker *t[2];
   const int cluster[NM] = {0, 0, 0};
-  for (int k = 0; k < 2; k++) {
-    AD_CHECK(ad_vlab_camera_dlt(&s.cam[k], &s.dlt[k]) == AD_OK);
-    refit(&s.dlt[k]);
-    t[k] = ad_tracker_new(NM, &o);
-    AD_CHECK(t[k] != NULL);
-    AD_CHECK(ad_tracker_set_clusters(t[k], cluster, NULL) == AD_OK);
-  }
-  for (int k = 0; k < 2; k++)
-    AD_CHECK(ad_tracker_set_stereo(t[k], &s.dlt[k], &s.dlt[1 - k], NULL) == AD_OK);
+  TpRig rig;
+  int ok = tp_rig_open(&rig, s.cam, s.dlt, W, H, F_PX, 0.02, NM, cluster, refit);
+  AD_CHECK(ok);
+  if (!ok)
+    return r;
+  AdTracker *const *t = rig.t;
   for (int k = 0; teach && k < 2; k++)
     for (int a = 0; a < NM; a++)
       for (int b = a + 1; b < NM; b++)
@@ -205,8 +197,7 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
           AD_CHECK(ad_tracker_add_distance(t[k], (size_t)a, (size_t)b,
                                            ad_v3_norm(ad_v3_sub(ball(&s, a, 0), ball(&s, b, 0))),
                                            NULL) == AD_OK);
-  AdTrackerPair *pair = ad_tracker_pair_new(t[0], t[1]);
-  AD_CHECK(pair != NULL);
+  AdTrackerPair *pair = rig.pair;
   AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
   AdRng rng;
   ad_rng_seed(&rng, (uint64_t)(1000 * turn_deg + 1e4 * dz_m + backward));
@@ -246,11 +237,9 @@ static Score run_hidden(double turn_deg, double dz_m, int backward, int first, i
           r.back_ac++, r.back_ac_good += tracked && e <= 1.0;
       }
   }
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < 2; k++)
     ad_image8_free(img[k]);
-    ad_tracker_free(t[k]);
-  }
-  ad_tracker_pair_free(pair);
+  tp_rig_close(&rig);
   return r;
 }
 

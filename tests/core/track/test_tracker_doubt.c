@@ -32,6 +32,7 @@
 #include "armdyn/track.h"
 #include "armdyn/vlab_cameras.h"
 #include "track_discs.h"
+#include "track_pair_rig.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -86,23 +87,13 @@ static Score run(double dz_m, double sign)
 {
   Score r = {0};
   Scene s = {.dz_m = dz_m, .sign = sign};
-  AD_CHECK(ad_vlab_camera_look_at(&s.cam[0], W, H, F_PX, F_PX, (AdVec3){0, -2, 0.01},
-                                  (AdVec3){0, 0, 0.01}, (AdVec3){0, 0, 1}) == AD_OK);
-  AD_CHECK(ad_vlab_camera_look_at(&s.cam[1], W, H, F_PX, F_PX, (AdVec3){2, 0, 0.01},
-                                  (AdVec3){0, 0, 0.01}, (AdVec3){0, 0, 1}) == AD_OK);
-  AdTrackerOptions o = ad_tracker_default_options();
-  AdTracker *t[2];
   const int cluster[NM] = {0, 0, 0};
-  for (int k = 0; k < 2; k++) {
-    AD_CHECK(ad_vlab_camera_dlt(&s.cam[k], &s.dlt[k]) == AD_OK);
-    t[k] = ad_tracker_new(NM, &o);
-    AD_CHECK(t[k] != NULL);
-    AD_CHECK(ad_tracker_set_clusters(t[k], cluster, NULL) == AD_OK);
-  }
-  for (int k = 0; k < 2; k++)
-    AD_CHECK(ad_tracker_set_stereo(t[k], &s.dlt[k], &s.dlt[1 - k], NULL) == AD_OK);
-  AdTrackerPair *pair = ad_tracker_pair_new(t[0], t[1]);
-  AD_CHECK(pair != NULL);
+  TpRig rig;
+  int ok = tp_rig_open(&rig, s.cam, s.dlt, W, H, F_PX, 0.01, NM, cluster, NULL);
+  AD_CHECK(ok);
+  if (!ok)
+    return r;
+  AdTracker *const *t = rig.t;
   AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
   AdRng rng;
   ad_rng_seed(&rng, (uint64_t)(1e5 * dz_m + 10 * sign + 20));
@@ -117,7 +108,7 @@ static Score run(double dz_m, double sign)
     AdTrackPoint *out[2] = {p[0], p[1]};
     const AdImage8 *frame[2] = {img[0], img[1]};
     long idx[2] = {f, f};
-    AD_CHECK(ad_tracker_pair_step(pair, frame, idx, out, NULL) == AD_OK);
+    AD_CHECK(ad_tracker_pair_step(rig.pair, frame, idx, out, NULL) == AD_OK);
     for (int k = 0; f > 0 && k < 2; k++)
       for (int b = 0; b < NM; b++) {
         double e = hypot(p[k][b].u_px - uv[k][b][0], p[k][b].v_px - uv[k][b][1]);
@@ -130,11 +121,9 @@ static Score run(double dz_m, double sign)
         r.n++, r.good += tracked && e <= 1.0;
       }
   }
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < 2; k++)
     ad_image8_free(img[k]);
-    ad_tracker_free(t[k]);
-  }
-  ad_tracker_pair_free(pair);
+  tp_rig_close(&rig);
   return r;
 }
 
