@@ -1,0 +1,173 @@
+/* test_tracker_lone.c — a ball found again while its whole segment is lost
+ * in both views, on its neighbour's ball, kept UNCERTAIN (tracker_lone.c),
+ * both cameras tracked together (ad_tracker_pair_step).
+ *
+ * The scene (track_discs.h: discs of radius 2.5 px, edges blurred by
+ * 0.5 px, on a flat background, Gaussian noise of σ = 1; the cameras of
+ * track_pair_rig.h, 128 × 96 px, f = 600 px, 2 m away): two rigid
+ * segments of three balls, U1–U3 above, A, B, C below (3 cm apart along
+ * X: 9 px in camera 1), all drifting 0.1 px a frame. Over frames
+ * HIDE_AT … BACK_AT − 1 the lower segment is hidden in both views and
+ * moves against the upper one by B's offset to a neighbour (to C or to A);
+ * from BACK_AT on camera 1 sees B alone, camera 2 none of A, B, C: the
+ * virtual lab's random motion, seed 11, where FA3 was found again on FA2's
+ * ball. The neighbour's prediction from the upper segment then falls on
+ * B's ball. Truth: the projections of the centres; a hidden ball's
+ * position is off by its distance from the ball imaged there.
+ * The control: no move, B back alone in camera 1 at BACK_AT, the whole
+ * segment back in both views at ALL_AT.
+ * The matrix: the move towards C or A (2 runs) and the control, each with
+ * two noise seeds (6 runs).
+ * Asserted in every run: no TRACKED position in either camera more than
+ * 3 px off (a wrong confident position is worse than a gap), and the upper
+ * segment TRACKED within 1 px in ≥ 95 % of its positions; in the control,
+ * ≥ 80 % of A's, B's and C's positions in the last TAIL frames TRACKED
+ * within 1 px in both cameras (the rule lets a confirmed segment through).
+ * Measured: worst TRACKED 0.02–0.03 px, upper segment 100 %, control's
+ * last frames 100 %. The old code (no lone stage) re-locks the neighbour
+ * on B's ball 10 frames after B's return and follows it TRACKED, 10.6 px
+ * (C) and 9.2 px (A) off: all 4 moved runs fail.
+ * Cost: 6 runs of 60 frame pairs, 0.8 s CPU; ARMDYN_TRACK_QUICK=1: 1 run
+ * (moved towards C), 5.4 s CPU under valgrind. */
+#include "ad_test.h"
+
+#include "armdyn/rng.h"
+#include "armdyn/track.h"
+#include "armdyn/vlab_cameras.h"
+#include "track_discs.h"
+#include "track_pair_rig.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define W 128
+#define H 96
+#define NM 6
+#define R 2.5
+#define F_PX 600.0
+#define N_FRAMES 60
+#define HIDE_AT 16
+#define BACK_AT 28
+#define ALL_AT 42
+#define TAIL 10
+
+typedef struct {
+  AdVlabCamera cam[2];
+  AdDltCamera dlt[2];
+  int to;      /* the move: B's offset to ball `to` (2: C, 0: A; -1 none, the control) */
+} Scene;
+
+static const AdVec3 rest[NM] = {
+    {0.000, 0.030, -0.020}, {0.030, 0.000, -0.030}, {0.060, -0.030, -0.015}, /* A, B, C */
+    {0.000, 0.020, 0.050},  {0.030, -0.010, 0.065}, {0.055, -0.035, 0.045},  /* U1–U3 */
+};
+
+/* Ball k's centre at frame f, m (Z up). */
+static AdVec3 ball(const Scene *s, int k, int f)
+{
+  AdVec3 X = rest[k];
+  double drift = 0.00033 * f; /* 0.1 px a frame */
+  X.x += drift - 0.03, X.z += 0.5 * drift;
+  if (k < 3 && s->to >= 0 && f >= HIDE_AT)
+    X = ad_v3_add(X, ad_v3_sub(rest[s->to], rest[1]));
+  return X;
+}
+
+/* Ball k seen by camera c at frame f. */
+static int seen(const Scene *s, int c, int k, int f)
+{
+  if (k >= 3 || f < HIDE_AT)
+    return 1;
+  if (s->to < 0 && f >= ALL_AT)
+    return 1;
+  return f >= BACK_AT && c == 0 && k == 1;
+}
+
+static void draw(const Scene *s, int c, int f, AdImage8 *img, double uv[NM][2], AdRng *rng)
+{
+  const TdScene sc = {.w = W, .h = H, .bg0 = 40, .amp = 180, .blur = 0.5, .noise = 1, .front = 1};
+  double d[2 * NM], r[NM];
+  size_t n = 0;
+  for (int k = 0; k < NM; k++) {
+    ad_vlab_project(&s->cam[c], ball(s, k, f), &uv[k][0], &uv[k][1]);
+    if (seen(s, c, k, f))
+      d[2 * n] = uv[k][0], d[2 * n + 1] = uv[k][1], r[n++] = R;
+  }
+  td_draw(img->pixels, &sc, n, d, r, rng);
+}
+
+typedef struct {
+  int upper, upper_good, tail, tail_good;
+  double worst_tracked; /* px */
+} Score;
+
+static Score run(int to, int seed)
+{
+  Score r = {0};
+  Scene s = {.to = to};
+  const int cluster[NM] = {1, 1, 1, 0, 0, 0};
+  TpRig rig;
+  int ok = tp_rig_open(&rig, s.cam, s.dlt, W, H, F_PX, 0.0, NM, cluster, NULL);
+  AD_CHECK(ok);
+  if (!ok)
+    return r;
+  AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
+  AdRng rng;
+  ad_rng_seed(&rng, (uint64_t)(100 + 10 * to + seed));
+  for (int f = 0; f < N_FRAMES; f++) {
+    double uv[2][NM][2];
+    for (int c = 0; c < 2; c++) {
+      draw(&s, c, f, img[c], uv[c], &rng);
+      for (int k = 0; f == 0 && k < NM; k++)
+        AD_CHECK(ad_tracker_seed(rig.t[c], (size_t)k, uv[c][k][0], uv[c][k][1], NULL) == AD_OK);
+    }
+    AdTrackPoint p[2][NM];
+    AdTrackPoint *out[2] = {p[0], p[1]};
+    const AdImage8 *frame[2] = {img[0], img[1]};
+    long idx[2] = {f, f};
+    AD_CHECK(ad_tracker_pair_step(rig.pair, frame, idx, out, NULL) == AD_OK);
+    for (int c = 0; f > 0 && c < 2; c++)
+      for (int k = 0; k < NM; k++) {
+        double e = hypot(p[c][k].u_px - uv[c][k][0], p[c][k].v_px - uv[c][k][1]);
+        int tracked = p[c][k].state == AD_TRACK_TRACKED, good = tracked && e <= 1.0;
+        if (tracked)
+          r.worst_tracked = fmax(r.worst_tracked, e);
+        if (tracked && e > 3.0)
+          printf("  frame %d camera %d ball %s TRACKED %.2f px off (flags %#x)\n", f, c + 1,
+                 (const char *[]){"A", "B", "C", "U1", "U2", "U3"}[k], e, p[c][k].flags);
+        if (k >= 3)
+          r.upper++, r.upper_good += good;
+        else if (f >= N_FRAMES - TAIL)
+          r.tail++, r.tail_good += good;
+      }
+  }
+  for (int c = 0; c < 2; c++)
+    ad_image8_free(img[c]);
+  tp_rig_close(&rig);
+  return r;
+}
+
+int main(void)
+{
+  int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  const int tos[] = {2, 0, -1};
+  for (int a = 0; a < 3; a++)
+    for (int seed = 0; seed < 2; seed++) {
+      if (quick && (seed || a != 0))
+        continue;
+      Score r = run(tos[a], seed);
+      double upper = r.upper ? (double)r.upper_good / r.upper : 0.0;
+      double tail = r.tail ? (double)r.tail_good / r.tail : 0.0;
+      printf("%s, seed %d: upper segment %.1f %% TRACKED within 1 px; A, B, C in the last %d "
+             "frames %.1f %%; worst TRACKED %.2f px\n",
+             tos[a] == 2 ? "moved by B's offset to C" : tos[a] == 0 ? "moved by B's offset to A"
+                                                               : "control (not moved)",
+             seed, 100 * upper, TAIL, 100 * tail, r.worst_tracked);
+      AD_CHECK(r.worst_tracked <= 3.0);
+      AD_CHECK(upper >= 0.95);
+      if (tos[a] < 0)
+        AD_CHECK(tail >= 0.8);
+    }
+  return ad_test_finish();
+}
