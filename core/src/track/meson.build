@@ -20,6 +20,7 @@ core_sources += files(
   'tracker_stereo_joint.c',
   'tracker_pair.c',
   'tracker_pair_joint.c',
+  'tracker_pair_relock.c',
   'tracker_pair_hand.c',
   'tracker_joint_centre.c',
   'tracker_confirm.c',

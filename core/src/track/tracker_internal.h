@@ -301,6 +301,13 @@ void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, A
 void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
                        AdTrackPoint *const out[2]);
 
+/* Its step 5 (tracker_pair_relock.c): marker i of camera t placed on blob
+ * b (the other view's blob ob; ref: C's image here when placed on its
+ * sphere about a joint centre, else NULL) this frame; re-locked in p
+ * (1) after relock_frames steady frames, else 0. */
+int ad_trk_pair_relock(AdTracker *t, size_t i, const AdBlob *b, const AdBlob *ob,
+                       const double *ref, AdTrackPoint *p);
+
 /* Its step 4 (tracker_pair_hand.c): the handedness of three points
  * against R (NAN when degenerate); for cluster c (its three markers idx,
  * camera 1's tracker t0), each reference R now (camera 1's centre, camera

@@ -53,11 +53,11 @@
  *      markers a swap keeps every distance, so all three are needed.
  *      Exactly one such assignment must exist, else nothing is done (a
  *      wrong confident position is worse than a gap);
- *   5. a marker placed in relock_frames frames in a row, its blob's offset
- *      from its prediction changing by at most 1.5 px × scale a frame (on
- *      the sphere: its offset from C's image changing by ≤ 12 px × scale
- *      a frame, and that change by ≤ 1.5 px × scale), is
- *      re-locked in each view where it is not TRACKED (TRACKED, RELOCKED;
+ *   5. (tracker_pair_relock.c) a marker placed in relock_frames frames
+ *      in a row, its blob's offset from its prediction changing by at
+ *      most 1.5 px × scale a frame (on the sphere: its offset from C's
+ *      image changing by ≤ 12 px × scale a frame, and that change by ≤
+ *      1.5 px × scale), is re-locked in each view where it is not TRACKED (TRACKED, RELOCKED;
  *      the frames before stay gaps), and the frame's clean positions are
  *      recorded again so that the cluster's 2D offsets start from there.
  * Its cost: a few blob detections per searching marker and frame (up to
@@ -270,42 +270,6 @@ static void enumerate(Search *s, int k)
     }
 }
 
-/* Step 5 for marker i of camera t on blob b (the partner's blob ob): its
- * offset from the prediction may change by 1.5 px × scale a frame (the
- * blob moves with the segment, not a still spot the prediction passes).
- * Placed on its sphere (ref: C's image here), the segment turns about C:
- * the offset from ref may change by 12 px × scale a frame, and that
- * change by 1.5 px × scale (the blob keeps its pace about the joint). */
-static int count_frame(AdTracker *t, size_t i, const AdBlob *b, const AdBlob *ob,
-                       const double *ref, AdTrackPoint *p)
-{
-  Marker *m = &t->m[i];
-  int sph = ref != NULL;
-  double qu = sph ? ref[0] : m->dormant ? m->qu : m->cu;
-  double qv = sph ? ref[1] : m->dormant ? m->qv : m->cv;
-  double du = b->u_px - qu, dv = b->v_px - qv, s = t->scale;
-  int cont = m->pj_run > 0 && m->pj_step == t->step - 1 && m->pj_sphere == sph;
-  double vu = cont ? du - m->pj_du : 0.0, vv = cont ? dv - m->pj_dv : 0.0;
-  int steady = cont && (sph ? hypot(vu, vv) <= 12.0 * s &&
-                                  (m->pj_run == 1 ||
-                                   hypot(vu - m->pj_vu, vv - m->pj_vv) <= 1.5 * s)
-                            : hypot(vu, vv) <= 1.5 * s);
-  m->pj_run = steady ? m->pj_run + 1 : 1;
-  m->pj_sphere = sph;
-  m->pj_vu = vu, m->pj_vv = vv;
-  if (m->pj_run >= t->o.relock_frames && m->pj_run > 1) {
-    double ouv[2] = {ob->u_px, ob->v_px};
-    m->relock_u = m->pj_u, m->relock_v = m->pj_v;
-    ad_trk_relock(t, i, b, ouv, p);
-    m->pj_run = 0;
-    return 1;
-  }
-  m->pj_step = t->step;
-  m->pj_u = b->u_px, m->pj_v = b->v_px;
-  m->pj_du = du, m->pj_dv = dv;
-  return 0;
-}
-
 /* Steps 1–4 for the cluster's markers idx: near their predictions (side
  * −1) or on their spheres about its joint centre with the previous (side
  * 0) or the next (1) segment; the number of assignments (s->best: the
@@ -393,8 +357,8 @@ void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
       const int *pk = e->pick[s.best[k]];
       for (int v = 0; v < 2; v++)
         if (!e->fixed[v])
-          relocked += count_frame(t[v], e->marker, &e->b[v][pk[v]], &e->b[1 - v][pk[1 - v]],
-                                  e->sphere ? e->ref[v] : NULL, &out[v][e->marker]);
+          relocked += ad_trk_pair_relock(t[v], e->marker, &e->b[v][pk[v]], &e->b[1 - v][pk[1 - v]],
+                                         e->sphere ? e->ref[v] : NULL, &out[v][e->marker]);
     }
     /* The frame's clean positions again, with those re-locked: the
      * cluster's 2D offsets start from here, not from before the loss. */
