@@ -87,10 +87,8 @@ typedef struct {
   int shifted;                /* its prediction was moved by its segment's shift this frame */
   double n3u, n3v, n3s;
   /* Both cameras (tracker_lone.c): found again while its segment was lost
-   * in both views and not confirmed since (2: confirmed this frame); TRACKED
-   * in the pair's outcome of the frame before (its input). */
+   * in both views and not confirmed since (2: confirmed this frame). */
   int lone;
-  int pair_tracked;
 } Marker;
 
 typedef struct AdTrkJointFit AdTrkJointFit;

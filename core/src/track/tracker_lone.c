@@ -5,7 +5,7 @@
  * Where it sits: the last stage of ad_tracker_pair_step (tracker_pair.c),
  * after the doubt (tracker_doubt.c). Like the confirm, carry and doubt
  * stages it changes the frame's outcome only (state and flags) and keeps
- * two numbers per marker (lone, pair_tracked); filters, clusters and
+ * one number per marker (lone); filters, clusters and
  * learnt distances are left alone. tracker_pair.c does not hand a lone
  * position to the other camera (its epipolar line would lead that camera
  * to the same wrong ball, and the two would then agree).
@@ -20,9 +20,16 @@
  * neighbour's ball lies one spacing away, inside that prediction's gate.
  *
  * The rule, for marker i with cluster mates in camera k: it returns when
- * it is TRACKED now and was not in the frame before (this stage's input).
- * Its return is lone when no mate is anchored now: TRACKED in either view
- * and neither returning now nor lone. A lone marker stays lone until
+ * it is re-locked (TRACKED, RELOCKED; tracker_reacquire.c) on a blob at
+ * the place its neighbouring segment predicted (none of its own mates was
+ * seen in this view: q_next). That prediction crosses a joint whose angle
+ * changed during the loss, so it can be a ball spacing off; a prediction
+ * from its own mates or its own filter cannot be lone.
+ * Its return is lone when some mate is followed (seeded and not stopped
+ * for good: active or searching, in either view) and none is anchored
+ * now: TRACKED in either view and neither returning now nor lone. Mates
+ * not followed at all (not seeded in this run, as in the digitiser's runs
+ * of a few markers) say nothing about where the segment is. A lone marker stays lone until
  *   (a) the other camera has it TRACKED and the two rays meet within
  *       CONFIRM_RAY_PX × scale (the confirmation's bar), no mate's
  *       position there meeting its ray better (tracker_doubt.c's test): an
@@ -58,6 +65,16 @@ static int anchored(AdTracker *const t[2], AdTrackPoint *const out[2], const int
 {
   for (int k = 0; k < 2; k++)
     if (have[k] && tracked(&out[k][j]) && !returning[k][j] && !t[k]->m[j].lone)
+      return 1;
+  return 0;
+}
+
+/* Marker j is followed or searched for in a view of have (seeded in this
+ * run and not stopped for good). */
+static int followed(AdTracker *const t[2], const int have[2], size_t j)
+{
+  for (int k = 0; k < 2; k++)
+    if (have[k] && (t[k]->m[j].active || t[k]->m[j].dormant))
       return 1;
   return 0;
 }
@@ -104,9 +121,9 @@ void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int ha
       returning[k][i] = 0;
       if (!have[k])
         continue;
-      returning[k][i] =
-          (unsigned char)(tracked(p) && !m->pair_tracked && !(p->flags & AD_TRACK_FLAG_SEED));
-      m->pair_tracked = tracked(p);
+      /* Re-locked (tracker_reacquire.c) where the next segment predicted it. */
+      returning[k][i] = (unsigned char)(tracked(p) && (p->flags & AD_TRACK_FLAG_RELOCKED) &&
+                                        !(p->flags & AD_TRACK_FLAG_SEED) && m->q_next);
       if (p->state == AD_TRACK_LOST || (p->flags & AD_TRACK_FLAG_SEED))
         m->lone = 0;
     }
@@ -119,7 +136,7 @@ void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int ha
       int mates = 0, anchors = 0;
       for (size_t j = 0; j < n; j++)
         if (j != i && m->cluster == t[k]->m[j].cluster)
-          mates++, anchors += anchored(t, out, have, returning, j);
+          mates += followed(t, have, j), anchors += anchored(t, out, have, returning, j);
       m->lone = mates > 0 && anchors == 0;
     }
   /* Confirmed, else UNCERTAIN: decided on the frame as it came in. */
