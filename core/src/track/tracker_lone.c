@@ -5,8 +5,8 @@
  * Where it sits: the last stage of ad_tracker_pair_step (tracker_pair.c),
  * after the doubt (tracker_doubt.c). Like the confirm, carry and doubt
  * stages it changes the frame's outcome only (state and flags) and keeps
- * one number per marker (lone); filters, clusters and
- * learnt distances are left alone. tracker_pair.c does not hand a lone
+ * one number per marker (lone); filters, clusters and learnt distances
+ * are left alone. tracker_pair.c does not hand a lone
  * position to the other camera (its epipolar line would lead that camera
  * to the same wrong ball, and the two would then agree).
  *
@@ -29,7 +29,8 @@
  * for good: active or searching, in either view) and none is anchored
  * now: TRACKED in either view and neither returning now nor lone. Mates
  * not followed at all (not seeded in this run, as in the digitiser's runs
- * of a few markers) say nothing about where the segment is. A lone marker stays lone until
+ * of a few markers) say nothing about where the segment is. A lone
+ * marker stays lone until
  *   (a) the other camera has it TRACKED and the two rays meet within
  *       CONFIRM_RAY_PX × scale (the confirmation's bar), no mate's
  *       position there meeting its ray better (tracker_doubt.c's test): an
@@ -42,16 +43,21 @@
  *       the same line);
  * or until it has no position (LOST) or is seeded again. In the frames
  * where one camera has no frame (the other started later, or stopped
- * earlier) only that camera's view counts, and only (b) can confirm. While lone, a
- * TRACKED position becomes UNCERTAIN, flag REACQUIRED (found again after
- * lost frames: not yet trusted); the tracker still follows it. */
+ * earlier) only that camera's view counts, and only (b) can confirm.
+ * While lone, a TRACKED position becomes UNCERTAIN, flag REACQUIRED (found
+ * again after lost frames: not yet trusted); the tracker still follows
+ * it.
+ * Measured on 52 virtual-lab runs (doc/tracking.md): TRACKED > 3 px off
+ * 65 → 0 on seed 11, 0 → 0 on the other 48; no other row changes. A
+ * broader first rule (any marker TRACKED again after a loss or an
+ * UNCERTAIN frame) removed the 65 too but cost 130 positions within 1 px
+ * and the demo store's dynamic trial 4 clicks and 194 Enter presses. */
 #include <math.h>
-#include <string.h>
 
 #include "tracker_internal.h"
 
-#define LONE_RIGID_PX 2.0 /* px at 640 × 480: below half a ball spacing (≥ 5 px on the lab's
-                            segments), above the cluster prediction's error on a still segment */
+#define LONE_RIGID_PX 2.0 /* px at 640 × 480: a neighbour's ball lies one spacing away (5 px
+                            and more where two balls are imaged apart); chosen, not tuned */
 
 static int tracked(const AdTrackPoint *p)
 {

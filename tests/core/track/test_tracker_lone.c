@@ -25,8 +25,8 @@
  * within 1 px in both cameras (the rule lets a confirmed segment through).
  * Measured: worst TRACKED 0.02–0.03 px, upper segment 100 %, control's
  * last frames 100 %. The old code (no lone stage) re-locks the neighbour
- * on B's ball 10 frames after B's return and follows it TRACKED, 10.6 px
- * (C) and 9.2 px (A) off: all 4 moved runs fail.
+ * on B's ball a few frames after B's return and follows it TRACKED,
+ * 10.6 px (C) and 9.2 px (A) off: all 4 moved runs fail.
  * Cost: 6 runs of 60 frame pairs, 0.8 s CPU; ARMDYN_TRACK_QUICK=1: 1 run
  * (moved towards C), 5.4 s CPU under valgrind. */
 #include "ad_test.h"
