@@ -86,6 +86,9 @@ typedef struct {
   int n3_now;                 /* this frame's prediction from it: (n3u, n3v) ± n3s, px */
   int shifted;                /* its prediction was moved by its segment's shift this frame */
   double n3u, n3v, n3s;
+  /* Both cameras (tracker_lone.c): found again while its segment was lost
+   * in both views and not confirmed since (2: confirmed this frame). */
+  int lone;
 } Marker;
 
 typedef struct AdTrkJointFit AdTrkJointFit;
@@ -296,6 +299,13 @@ void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, A
 void ad_trk_pair_joint(AdTracker *const t[2], const AdImage8 *const img[2],
                        AdTrackPoint *const out[2]);
 
+/* Its step 5 (tracker_pair_relock.c): marker i of camera t placed on blob
+ * b (the other view's blob ob; ref: C's image here when placed on its
+ * sphere about a joint centre, else NULL) this frame; re-locked in p
+ * (1) after relock_frames steady frames, else 0. */
+int ad_trk_pair_relock(AdTracker *t, size_t i, const AdBlob *b, const AdBlob *ob,
+                       const double *ref, AdTrackPoint *p);
+
 /* Its step 4 (tracker_pair_hand.c): the handedness of three points
  * against R (NAN when degenerate); for cluster c (its three markers idx,
  * camera 1's tracker t0), each reference R now (camera 1's centre, camera
@@ -338,5 +348,15 @@ void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned ch
  * (mark) and 4 n doubles (uv). */
 void ad_trk_carry(AdTracker *const t[2], const AdImage8 *const img[2],
                   AdTrackPoint *const out[2], unsigned char *mark, double *uv);
+
+/* Both cameras (tracker_lone.c): last, a marker found again while no
+ * cluster mate was seen in either view stays UNCERTAIN (flag REACQUIRED)
+ * in out[k] until the other camera's ray or its mates seen again in this
+ * view confirm it; only the views k with have[k] (out[k] is this frame's);
+ * scratch: 2 n bytes. ad_trk_is_lone: it is waiting so (its position is
+ * not handed to the other camera). */
+void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
+                 unsigned char *scratch);
+int ad_trk_is_lone(const AdTracker *t, size_t i);
 
 #endif
