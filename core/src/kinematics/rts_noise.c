@@ -210,7 +210,10 @@ typedef struct {
 } Search;
 
 /* ll and ŝ of the lanes' (coordinate jl[g], λ lam[g]) for m lanes, 4 at a
- * time, then 2, then 1. */
+ * time, then 2, then 1; 3 left (the parabolic steps' 7 coordinates) go as
+ * 4, the 4th lane a copy of the 3rd, whose results are dropped: the lanes'
+ * arithmetic is independent, so the same bits in one pass for two (issue
+ * 9, 2026-12-18: 2 of 19 passes per 10 s trial, 4.75 → 4.45 M). */
 static RTS_ALWAYS_INLINE void loglik_lanes_body(double *ll, double *sv, const RtsMeas *z,
                                                 size_t n, const int *jl, const double *lam,
                                                 int m, double p0)
@@ -218,6 +221,14 @@ static RTS_ALWAYS_INLINE void loglik_lanes_body(double *ll, double *sv, const Rt
   int g = 0;
   for (; g + 3 < m; g += 4)
     filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 4);
+  if (m - g == 3) {
+    int j4[4] = {jl[g], jl[g + 1], jl[g + 2], jl[g + 2]};
+    double l4[4] = {lam[g], lam[g + 1], lam[g + 2], lam[g + 2]}, ll4[4], sv4[4];
+    filter_loglik(ll4, sv4, z, n, j4, l4, p0, 4);
+    for (int k = 0; k < 3; k++)
+      ll[g + k] = ll4[k], sv[g + k] = sv4[k];
+    return;
+  }
   for (; g + 1 < m; g += 2)
     filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2);
   if (g < m)
