@@ -37,14 +37,15 @@
  * --means 4), already the noise model with most, 30 → 36; every third
  * frame: the 3 mm worst T10y1 1.29 ×.
  * Cost: 1.6 M instructions per step on a 10 s trial at 60 Hz (the 7
- * coordinates 4, 2 and 1 at a time, as rts_noise.c's likelihood; 3.7 M
+ * coordinates 4, 2 and 1 at a time; 3.7 M
  * until the fourth round of speed, 2026-12-17: every loop now with the
  * lanes innermost, the stores lane by lane, F and Q1 constants, the same
  * bits; 1.5 M since the fifth round, 2026-12-18: the filters in Taylor
  * units, rts_taylor.h, F's products additions, results within rounding;
  * 0.94 M since the ninth, 2026-12-18: also compiled for AVX2, the same
- * bits, CPU per pair median 0.985 × over 12 pairs); memory 0.3 kB per frame while it runs (the multipliers, 56 B a frame,
- * stay for the filter).
+ * bits, CPU per pair median 0.985 × over 12 pairs; 0.69 M since the tenth,
+ * the last 3 coordinates as one 4-lane pass); memory 0.3 kB per frame
+ * while it runs (the multipliers, 56 B a frame, stay for the filter).
  */
 #include "rts_internal.h"
 #include "rts_taylor.h"
@@ -159,16 +160,18 @@ static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const Rt
   }
 }
 
-/* The 7 coordinates 4, 2 and 1 at a time; also compiled for AVX2
- * (rts_taylor.h; without FMA: the same bits). */
+/* The 7 coordinates 4 and 4 at a time, the 8th lane a copy of the 7th
+ * (the lanes' arithmetic is independent: it writes the 7th's u again, the
+ * same bits; one pass instead of 2 + 1, issue 9, 2026-12-18); also
+ * compiled for AVX2 (rts_taylor.h; without FMA: the same bits). */
 static RTS_ALWAYS_INLINE void energies_body(double *u, ScalarStore *st, const RtsMeas *z,
                                             size_t n, const double *q, const double *s,
                                             const double *qw)
 {
-  static const int jl[RTS_NZ] = {0, 1, 2, 3, 4, 5, 6};
+  static const int jl[8] = {0, 1, 2, 3, 4, 5, 6, 6};
+  const double q8[4] = {q[4], q[5], q[6], q[6]}, s8[4] = {s[4], s[5], s[6], s[6]};
   scalar_energy(u, st, z, n, jl, q, s, qw, 4);
-  scalar_energy(u, st, z, n, jl + 4, q + 4, s + 4, qw, 2);
-  scalar_energy(u, st, z, n, jl + 6, q + 6, s + 6, qw, 1);
+  scalar_energy(u, st, z, n, jl + 4, q8, s8, qw, 4);
 }
 
 #if RTS_AVX2
