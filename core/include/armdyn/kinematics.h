@@ -129,7 +129,10 @@ typedef struct {
                             its arrays hold NaN */
   double cutoff_min_hz;  /* Hz, lowest and highest effective cut-off over the smoothed */
   double cutoff_max_hz;  /*     signals (GCV: what it chose; fixed: the one given) */
-  int n_filled;          /* sample frames filled across short gaps, all signals */
+  int n_filled;          /* sample frames filled across short gaps, all signals: raw,
+                            consistent and rts the 27 marker coordinates' (a marker's
+                            gap of at most max_gap_frames in a run of its seen frames
+                            counts 3 per frame), angle smoothing its 7 angles' */
 } AdTrialKinematics;
 
 /* What the consistent path's pronation step (consistent.c step 4) records

@@ -111,6 +111,38 @@ static void to_state(KinState *s, const double *x, AdQuat e_ref, double dt, int 
   to_state_body(s, x, e_ref, dt);
 }
 
+/* AdTrialKinematics.n_filled as the raw and consistent paths count it
+ * (their markers' smoothing, smooth.h): per marker, each run of its seen
+ * frames whose gaps are at most max_gap_frames (of min_run_frames or more,
+ * with 4 seen or more) adds its missing frames, 3 samples each (x, y, z).
+ * The filter's own bridging is counted in frames, not in samples of
+ * signals; issue 9, 2026-12-18: a 4-frame gap of every marker was 0 here
+ * (its frames excluded around failed fits) and 108 with the consistent
+ * path. */
+static int markers_filled(const AdMarkerTrial *mt, const AdSmoothOptions *o)
+{
+  size_t n = mt->n_frames, gap = (size_t)o->max_gap_frames, run = (size_t)o->min_run_frames;
+  int sum = 0;
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
+    const unsigned char *pr = mt->present + i;
+    size_t f = 0;
+    while (f < n) {
+      while (f < n && !pr[f * AD_N_DYN_MARKERS])
+        f++;
+      if (f == n)
+        break;
+      size_t start = f, end = f, seen = 1; /* end: the run's last seen frame */
+      for (size_t g = f + 1; g < n && g - end - 1 <= gap; g++)
+        if (pr[g * AD_N_DYN_MARKERS])
+          end = g, seen++;
+      if (end - start + 1 >= run && seen >= 4)
+        sum += 3 * (int)(end - start + 1 - seen);
+      f = end + 1;
+    }
+  }
+  return sum;
+}
+
 AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdStaticTrial *st,
                            const AdMarkerTrial *mt, const AdSmoothOptions *smooth, AdError *err)
 {
@@ -199,7 +231,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   double prev_ang[3] = {0};
   int have_ang = 0, wide = rts_avx2();
   size_t f = 0;
-  out->n_filled = 0;
+  out->n_filled = markers_filled(mt, smooth);
   while (f < n) {
     if (f < first || f > last) {
       kin_clear_frame(out, f++);
@@ -215,7 +247,6 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
         KinState s;
         to_state(&s, xs + f * N, e_ref, dt, wide);
         kin_emit_frame(out, f, &s, prev_ang, &have_ang, m, st, mt);
-        out->n_filled++;
       }
     }
     if (f <= last) {

@@ -155,6 +155,11 @@ static void test_analytic_motion(void)
     AD_CHECK(paths[k](kin, &m, &st, mt, &so, &err) == AD_OK);
     AD_CHECK_MSG(kin->n_filled == fresh->n_filled, "path %d: %d filled, %d in a fresh output", k,
                  kin->n_filled, fresh->n_filled);
+    /* And the same count on every path (kinematics.h): by hand 27 × 4 + 3 × 5 marker samples,
+     * whether or not the frames around them are then fitted (here the segments do not move
+     * as the model's chain, so most fits fail; the RTS path counted 0 until 2026-12-18). */
+    AD_CHECK_MSG(fresh->n_filled == 27 * 4 + 3 * 5, "path %d: %d filled, %d by hand", k,
+                 fresh->n_filled, 27 * 4 + 3 * 5);
     ad_trial_kinematics_free(fresh);
   }
   ad_trial_kinematics_free(kin);

@@ -149,6 +149,20 @@ static void test_gaps(const AdVlabTrial *t)
            worst1);
     AD_CHECK_MSG(worst1 <= TQ_PCT, "one marker missing: %.2f %% of range > %.1f %%", worst1,
                  TQ_PCT);
+    /* n_filled (kinematics.h): the marker samples bridged across gaps of at most max_gap
+     * frames, by hand 3 × 6 (marker 4) + 27 × 4 (every marker); the 30- and 60-frame gaps are
+     * longer. The consistent path's count of the same trial is the same. */
+    AD_CHECK(o.smooth.max_gap_frames >= 6 && o.smooth.max_gap_frames < 30);
+    int hand = 3 * 6 + 27 * 4;
+    AdAnalysisOptions oc = ml_options(AD_KIN_CONSISTENT);
+    AdAnalysis *c = NULL;
+    AD_CHECK(ad_analysis_run(&c, st, dy, &oc, NULL) == AD_OK);
+    printf("gaps: filled samples rts %d, consistent %d, by hand %d\n", a->kin->n_filled,
+           c ? c->kin->n_filled : -1, hand);
+    AD_CHECK_MSG(a->kin->n_filled == hand, "rts: %d filled, %d by hand", a->kin->n_filled, hand);
+    AD_CHECK_MSG(c && c->kin->n_filled == hand, "consistent: %d filled, %d by hand",
+                 c ? c->kin->n_filled : -1, hand);
+    ad_analysis_free(c);
   }
   ad_analysis_free(a);
   ad_trc_free(st);
