@@ -6,6 +6,7 @@
  */
 #include "armdyn/pose.h"
 #include "armdyn/segment_check.h"
+#include "line_spread3.h"
 
 #include <math.h>
 
@@ -30,7 +31,8 @@ static int seg_count(const AdStaticTrial *st, int s)
 static void pass_three(AdMarkerTrial *mt, AdSegCheck *c, size_t j)
 {
   unsigned char *pr = mt->present + j;
-  if (pr[0] && pr[1] && pr[2] && ad_pose_line_spread(mt->pos + j, NULL, 3) < AD_POSE_MIN_SPREAD_M) {
+  const AdVec3 *p = mt->pos + j;
+  if (pr[0] && pr[1] && pr[2] && pose_line_spread3(p[0], p[1], p[2]) < AD_POSE_MIN_SPREAD_M) {
     pr[0] = pr[1] = pr[2] = 0;
     mt->n_rejected++;
     c->code = AD_SEG_COLLINEAR;

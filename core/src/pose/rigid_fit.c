@@ -6,6 +6,7 @@
  */
 #include "armdyn/linalg.h"
 #include "armdyn/pose.h"
+#include "line_spread3.h"
 
 #include <math.h>
 
@@ -34,25 +35,13 @@ double ad_pose_line_spread(const AdVec3 *p, const unsigned char *present, size_t
   AdVec3 c = centroid(p, present, n, &k);
   if (k < 2)
     return 0.0;
-  if (k == 3) {
-    /* Three points lie in a plane: the scatter matrix has eigenvalues 0,
-     * λ2, λ3 with λ2 + λ3 = T = Σ|r|² and λ2 λ3 = |u × v|² / 3 (u, v two
-     * sides; Cauchy–Binet), so the squared distances from the best line sum
-     * to λ2, in closed form (the segment check of every frame). */
+  if (k == 3) { /* the closed form (line_spread3.h), as the segment check uses it */
     AdVec3 q[3];
     int m = 0;
     for (size_t i = 0; i < n && m < 3; i++)
       if (!present || present[i])
         q[m++] = p[i];
-    double t = 0.0;
-    for (int i = 0; i < 3; i++) {
-      AdVec3 r = ad_v3_sub(q[i], c);
-      t += ad_v3_dot(r, r);
-    }
-    AdVec3 x = ad_v3_cross(ad_v3_sub(q[1], q[0]), ad_v3_sub(q[2], q[0]));
-    double det = ad_v3_dot(x, x) / 3.0, disc = fmax(0.0, t * t - 4.0 * det);
-    double l2 = t > 0.0 ? 2.0 * det / (t + sqrt(disc)) : 0.0; /* stable small root */
-    return sqrt(l2 / 3.0);
+    return pose_line_spread3(q[0], q[1], q[2]);
   }
   /* Scatter matrix; its two smallest eigenvalues sum the squared
    * distances from the principal line. */
