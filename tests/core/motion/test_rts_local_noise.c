@@ -8,6 +8,7 @@
  *    must be ≥ 4 on every coordinate (the truth 30; measured 9-70 ×).
  *  - One level throughout: at least 80 % of the frames keep a multiplier
  *    within 0.5..2 (the truth 1), every coordinate.
+ *  - Each coordinate alone (check_alone): the same multipliers, to the bit.
  *  - Several noise draws (seeds 1-3). About 0.05 s. */
 #include "ad_test.h"
 #include "armdyn/rng.h"
@@ -15,6 +16,7 @@
 
 #include <lapacke.h>
 #include <stdlib.h>
+#include <string.h>
 
 enum { NF = 600, Z = RTS_NZ, B = RTS_B };
 
@@ -58,6 +60,41 @@ static void simulate(RtsMeas *z, AdRng *rng, int burst)
   }
 }
 
+/* Each coordinate's multipliers depend on its own measurements, level and
+ * scale alone (the coordinates' processes are independent): a trial whose
+ * 7 coordinates are all copies of coordinate j must give every coordinate
+ * the multipliers j had in qw, to the bit. Fails when the filters' lanes
+ * mix coordinates (a lane given another coordinate's level, say: the
+ * tenth speed round packs the last 3 coordinates with a copied 8th lane). */
+static void check_alone(const RtsMeas *z, const double *qw, const double q[Z])
+{
+  RtsMeas *c = malloc(sizeof *c * NF);
+  double *cw = malloc(sizeof(double) * NF * Z);
+  AD_CHECK(c && cw);
+  for (int j = 0; j < Z && c && cw; j++) {
+    double qj[Z], sj[Z];
+    for (int k = 0; k < Z; k++)
+      qj[k] = q[j], sj[k] = s0[j];
+    for (size_t f = 0; f < NF; f++) {
+      c[f].have = z[f].have;
+      memset(c[f].r, 0, sizeof c[f].r);
+      for (int k = 0; k < Z; k++) {
+        c[f].z[k] = z[f].z[j];
+        c[f].r[k * Z + k] = z[f].r[j * Z + j];
+      }
+    }
+    AD_CHECK(rts_local_noise(cw, c, NF, qj, sj, 60.0) == 1);
+    int differ = 0;
+    for (size_t f = 0; f < NF; f++)
+      for (int k = 0; k < Z; k++)
+        differ += memcmp(&cw[f * Z + k], &qw[f * Z + j], sizeof(double)) != 0;
+    AD_CHECK_MSG(differ == 0, "coordinate %d alone: %d of %d multipliers differ", j, differ,
+                 NF * Z);
+  }
+  free(c);
+  free(cw);
+}
+
 int main(void)
 {
   RtsMeas *z = malloc(sizeof *z * NF);
@@ -87,6 +124,8 @@ int main(void)
       AD_CHECK_MSG(ratio >= 4.0, "seed %d coordinate %d: burst/elsewhere %.2f < 4", (int)seed, j,
                    ratio);
     }
+    if (seed == 1)
+      check_alone(z, qw, qm);
     simulate(z, &rng, 0);
     AD_CHECK(rts_local_noise(qw, z, NF, q0, s0, 60.0) == 1);
     for (int j = 0; j < Z; j++) {
