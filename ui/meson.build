@@ -16,7 +16,8 @@ ui_resources = gnome.compile_resources('ad-resources',
 
 ui_sources = files(
   'calibration/ad-calibration-card.c',   # one camera's clicks on the cube frame
-  'calibration/ad-calibration-card-build.c', # … its data in and out, widgets, type
+  'calibration/ad-calibration-card-build.c', # … its widgets, type
+  'calibration/ad-calibration-card-data.c', # … its data in and out
   'calibration/ad-calibration-card-video.c', # … its cube video
   'calibration/ad-calibration-card-zoom.c', # … its zoom hint below 1:1
   'calibration/ad-calibration-screen.c', # the Calibration step: cards, drafts
@@ -43,6 +44,7 @@ ui_sources = files(
   'shell/ad-cursor-link.c',   # the Results cursor <-> the digitiser's frame
   'shell/ad-dialog-fit.c',    # file choosers kept within the screen
   'shell/ad-format.c',
+  'shell/ad-date-field.c',   # a form's date entry (patient, session)
   'shell/ad-message.c',
   'shell/ad-same-file.c',
   'shell/ad-patient-dialog.c',

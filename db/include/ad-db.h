@@ -137,6 +137,13 @@ const char *ad_db_date_format(void);
  * messages and the window; the text itself when it is not a calendar day.
  * The store keeps ISO. g_free the result. */
 gchar *ad_db_format_date(const char *iso_date);
+/* Reads an ISO "YYYY-MM-DD" calendar day (exactly that shape: ten
+ * characters, digits and two '-') into `date`; FALSE, `date` untouched,
+ * when it is not one. The one reader of the store's dates (db and ui). */
+gboolean ad_db_parse_iso_day(const char *iso, GDate *date);
+/* Whether an ISO day is after today (the local calendar); FALSE when
+ * `iso` is not a calendar day. Puts today's ISO day in `today`. */
+gboolean ad_db_date_is_future(const char *iso, char today[11]);
 
 /* Counts of what an aggregate holds, for delete confirmations. */
 typedef struct {

@@ -151,18 +151,40 @@ const char *ad_db_date_format(void)
   return _("%Y-%m-%d");
 }
 
-gchar *ad_db_format_date(const char *iso_date)
+gboolean ad_db_parse_iso_day(const char *iso, GDate *date)
 {
-  int y, m, d;
-  char tail;
-  if (!iso_date || sscanf(iso_date, "%4d-%2d-%2d%c", &y, &m, &d, &tail) != 3 ||
-      !g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y))
-    return g_strdup(iso_date ? iso_date : "");
+  gboolean shape = iso && strlen(iso) == 10 && iso[4] == '-' && iso[7] == '-';
+  for (int i = 0; shape && i < 10; i++)
+    if (i != 4 && i != 7)
+      shape = g_ascii_isdigit(iso[i]);
+  if (!shape)
+    return FALSE;
+  int y = atoi(iso), m = atoi(iso + 5), d = atoi(iso + 8);
+  if (y < 1 || !g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y))
+    return FALSE;
   /* A calendar day needs no time zone: GDate is much cheaper than
    * GDateTime, which matters when a list shows a thousand rows. */
+  g_date_clear(date, 1);
+  g_date_set_dmy(date, (GDateDay)d, (GDateMonth)m, (GDateYear)y);
+  return TRUE;
+}
+
+gboolean ad_db_date_is_future(const char *iso, char today[11])
+{
+  GDateTime *now = g_date_time_new_now_local();
+  g_autofree gchar *t = g_date_time_format(now, "%Y-%m-%d");
+  g_date_time_unref(now);
+  g_strlcpy(today, t, 11);
   GDate date;
-  g_date_clear(&date, 1);
-  g_date_set_dmy(&date, (GDateDay)d, (GDateMonth)m, (GDateYear)y);
+  /* same fixed-width form: text order = date order */
+  return ad_db_parse_iso_day(iso, &date) && strcmp(iso, today) > 0;
+}
+
+gchar *ad_db_format_date(const char *iso_date)
+{
+  GDate date;
+  if (!ad_db_parse_iso_day(iso_date, &date))
+    return g_strdup(iso_date ? iso_date : "");
   char buf[64];
   if (g_date_strftime(buf, sizeof buf, ad_db_date_format(), &date) == 0)
     return g_strdup(iso_date);
@@ -178,37 +200,19 @@ gboolean ad_db_check_date(const char *date, gboolean required, gboolean not_futu
     g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s is required."), field);
     return FALSE;
   }
-  gboolean shape = strlen(date) == 10 && date[4] == '-' && date[7] == '-';
-  for (int i = 0; shape && i < 10; i++)
-    if (i != 4 && i != 7)
-      shape = g_ascii_isdigit(date[i]);
-  int y = 0, m = 0, d = 0;
-  if (shape) {
-    y = atoi(date);
-    m = atoi(date + 5);
-    d = atoi(date + 8);
-  }
-  if (!shape || y < 1 || !g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y)) {
+  GDate day;
+  if (!ad_db_parse_iso_day(date, &day)) {
     g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
                 _("%s must be a calendar date written YYYY-MM-DD (got \"%s\")."), field, date);
     return FALSE;
   }
-  if (not_future) {
-    GDateTime *now = g_date_time_new_now_local();
-    gchar *today = g_date_time_format(now, "%Y-%m-%d");
-    g_date_time_unref(now);
-    gboolean future = strcmp(date, today) > 0; /* same fixed-width form: text order = date order */
-    if (future) {
-      /* both days as the language writes dates: the store's ISO is not what
-       * an Italian window shows or lets one type */
-      g_autofree gchar *shown = ad_db_format_date(date), *today_shown = ad_db_format_date(today);
-      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
-                  _("%s cannot be in the future (%s is after today, %s)."), field, shown,
-                  today_shown);
-    }
-    g_free(today);
-    if (future)
-      return FALSE;
+  char today[11];
+  if (not_future && ad_db_date_is_future(date, today)) {
+    /* both days as the store and the command line write them (ISO); the
+     * window's forms say it in the window's format before the store does */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                _("%s cannot be in the future (%s is after today, %s)."), field, date, today);
+    return FALSE;
   }
   return TRUE;
 }

@@ -53,6 +53,13 @@ check "file mode 0600" [ "$(stat -c %a "$db")" = 600 ]
 check "future birth refused" status_is 1 run patient add --name X --birth 2999-01-01 --sex F --mass 60 --height 1.6
 check "  names the field" has "$tmp/err" "Birth date"
 check "  names the file" has "$tmp/err" "$db"
+check "  writes the days as typed (ISO)" has "$tmp/err" "2999-01-01 is after today, $(date +%Y-%m-%d)"
+# In Italian too: the command line types ISO, so the message shows ISO (it
+# showed 01/01/2999, the window's format, which no option here accepts).
+check "future birth refused in Italian" status_is 1 env LANGUAGE=it \
+  ARMDYN_LOCALEDIR="$(dirname "$cli")/../po" "$cli" --db "$db" patient add --name X \
+  --birth 2999-01-01 --sex F --mass 60 --height 1.6
+check "  writes the days as typed (ISO)" has "$tmp/err" "2999-01-01 è dopo oggi, $(date +%Y-%m-%d)"
 check "negative mass refused" status_is 1 run patient add --name X --birth 1999-01-01 --sex F --mass -60 --height 1.6
 check "  names the field" has "$tmp/err" "Body mass must be between 20 and 250 kg"
 check "bad sex refused" status_is 1 run patient add --name X --birth 1999-01-01 --sex Q --mass 60 --height 1.6

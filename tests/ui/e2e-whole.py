@@ -1,18 +1,27 @@
 #!/usr/bin/python3
-"""The whole demo session through the window only (issue 12): a fresh demo
-store's second session (Demo Giulia Ferrari, 22 September 2025: its videos
-only) taken from its videos to a printed report by real clicks and keys
-(xdotool), the store read (db-probe, read-only) to decide what to do.
+"""The whole session through the window only (issue 12), from one recording
+per camera: a fresh demo store's patient (Demo Giulia Ferrari) gets a new
+session whose every step uses the demo's cam1.mp4 and cam2.mp4 (each
+camera's cube, static and dynamic takes one after the other, as a camera
+left recording films them), by real clicks and keys (xdotool), the store
+read (db-probe, read-only) to decide what to do.
 
- 1. Calibration: each camera's cube video chosen in the file chooser, then
-    each point the card asks for: a click on its true image position (the
-    demo video's <video>-truth.csv beside it, at the card's frame); Enter
-    where the card offers its ring (checked in the store within 1 px of
-    the truth, else undone and clicked); S where the cube hides it.
- 2. The static and the dynamic trial digitised by bench-digitiser's
-    simulated technician (its rules: e2e_technician.py; its reference is the
-    first session's points of the same videos). Every stored measured point
-    lies within 3 px of the virtual lab's truth (<video>-truth.csv).
+ 0. New Session (Ctrl+Shift+N on the patient's page), its goal typed.
+ 1. Calibration: each camera's recording chosen in the file chooser (its
+    name typed), the cube's frame typed in the card's frame number (frame
+    10 of the cube take), then each point the card asks for: a click on
+    its true image position (the takes' <take>-truth.csv beside the
+    videos, shifted by the frames before the take); Enter where the card
+    offers its ring (checked in the store within 1 px of the truth, else
+    undone and clicked); S where the cube hides it.
+ 1b. The static and the dynamic trial added from the two recordings: Find
+    from the Sound (must give the 7 frames the demo filmed camera 2 late),
+    First and Last chosen on the preview (the frame typed, Set as First /
+    Set as Last): the frames of the take the first session's trial of that
+    kind has, so that its points are the technician's reference.
+ 2. Both trials digitised by bench-digitiser's simulated technician (its
+    rules: e2e_technician.py). Every stored measured point lies within
+    3 px of the virtual lab's truth.
  3. Analyse pressed in the header bar, the worker awaited.
  4. The report exported to PDF on the Report step (Export PDF…, the file
     named in the save dialog by keys): pdfinfo's pages, pdftotext's
@@ -22,6 +31,10 @@ only) taken from its videos to a printed report by real clicks and keys
  6. The clicks, keys and wall time of each step are printed, and the
     minutes of the technician's model (3 s a click, 0.5 s a key).
 
+The per-take videos (cube-cam1.mp4 …) are walked by e2e-calibration and
+e2e-digitiser. E2E_WHOLE_SHOTS=DIR saves a screenshot of each step there
+(and the PDF's pages, pdftoppm -r 60); E2E_WHOLE_WINDOW=1366x768 sizes the
+window (on a screen that size: the walk of a laptop).
 E2E_WHOLE_DEBUG=1 prints every tracking run and every decision of the
 technician (each click's stored point, each review), so that two runs can
 be diffed (ARMDYN_DIG_DEBUG=1: the application prints each marker's stop).
@@ -31,6 +44,7 @@ import csv
 import math
 import os
 import re
+import sqlite3
 import subprocess
 import sys
 import time
@@ -57,6 +71,18 @@ run(probe, "demo", db)
 os.makedirs(os.environ["XDG_CONFIG_HOME"], exist_ok=True)
 with open(os.path.join(os.environ["XDG_CONFIG_HOME"], "user-dirs.dirs"), "w") as f:
     f.write('XDG_VIDEOS_DIR="%s"\n' % videos)
+
+# E2E_WHOLE_SHOTS=DIR: a screenshot of every step there (the walk's record);
+# E2E_WHOLE_WINDOW=1366x768: the window's size (the screen's own, on a laptop).
+shots = os.environ.get("E2E_WHOLE_SHOTS")
+WINDOW = [int(x) for x in os.environ.get("E2E_WHOLE_WINDOW", "").split("x") if x]
+
+
+def shot(name):
+    if shots:
+        os.makedirs(shots, exist_ok=True)
+        e2e.shoot(os.path.join(shots, name + ".png"))
+
 
 figures = []  # (step, clicks, keys, seconds)
 counts = {"clicks": 0, "keys": 0}
@@ -103,9 +129,49 @@ e2e.procs.append(p)
 app = e2e.find_app(p.pid, 60)
 win = e2e.main_window(app)
 wid = e2e.place_window("--pid", str(p.pid))
-e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22", "22/09/2025"], last=False)
+if WINDOW:
+    xdo("windowsize", wid, *WINDOW)
+    time.sleep(0.5)
+
+# ---------------------------------------------------------------- 0. the session
+# A new session of the demo patient (New Session, Ctrl+Shift+N on her page),
+# whose every step works on the two recordings cam1.mp4 and cam2.mp4.
+t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
+
+
+def store_rows(sql, *args):
+    """Rows of a read-only query of the store (the session's id)."""
+    con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+    try:
+        return con.execute(sql, args).fetchall()
+    finally:
+        con.close()
+
+
+before = {r[0] for r in store_rows("SELECT id FROM sessions")}
+activate_patient = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell",
+                                              retry=False), "the demo patient in the list")
+e2e.activate(activate_patient)
+wait_for(lambda: [r for r in e2e.list_items(win) if "2025-09-22" in (r.name or "")],
+         "the patient's sessions")
+xdo("windowfocus", "--sync", wid)
+key("ctrl+shift+n")
+wait_for(lambda: e2e.x_windows("--name", "^New Session$"), "the New Session dialog")
+time.sleep(0.5)
+xdo("type", "--delay", "15", "whole session from one recording per camera")
+counts["keys"] += 1
+key("Return")
+session = wait_for(lambda: [i for (i,) in store_rows("SELECT id FROM sessions") if i not in before],
+                   "the new session in the store")[0]
+wait_for(lambda: [r for r in e2e.list_items(win) if (r.name or "").startswith("Calibration:")],
+         "the new session's steps")
+shot("01-session")
+step_done("new session", t0, c0, k0)
 
 # ---------------------------------------------------------------- 1. calibration
+# Each camera's recording chosen in the file chooser (its name typed, as a
+# technician whose chooser preselects the cube take's own file does), the
+# cube's frame chosen on the card's frame number, then each point.
 t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
 e2e.show_step(win, "Calibration")
 wait_for(lambda: win.child(name="Camera 1 cube frame", retry=False), "the calibration cards")
@@ -126,11 +192,11 @@ def drafts(session):
 def placed(c):
     """[(i, u, v)] of camera c's control points in the store: the draft's,
     or the calibration's once the last point made it (the draft then goes)."""
-    d = drafts(2)
+    d = drafts(session)
     if c - 1 in d:
         return d[c - 1][2]
     out, cam = [], None
-    for line in run(probe, "calib", db, "2").splitlines():
+    for line in run(probe, "calib", db, str(session)).splitlines():
         f = line.split("|")
         if f[0] == "camera":
             cam = int(f[1])
@@ -139,44 +205,86 @@ def placed(c):
     return out
 
 
-def truth_csv(path):
-    """{frame: {name: (u, v, visible)}} from <video>-truth.csv: the
-    projected position, also of a point the cube hides."""
-    out = {}
+def truth_csv(path, shift=0, out=None):
+    """{frame + shift: {name: (u, v, visible)}} from <video>-truth.csv:
+    the projected position, also of a point the cube hides."""
+    out = {} if out is None else out
     with open(path) as f:
         for r in csv.DictReader(f):
-            out.setdefault(int(r["frame"]), {})[r["marker"]] = (float(r["u"]), float(r["v"]),
-                                                                r["visible"] == "1")
+            out.setdefault(int(r["frame"]) + shift, {})[r["marker"]] = (
+                float(r["u"]), float(r["v"]), r["visible"] == "1")
     return out
 
+
+def frames_of(path):
+    return int(run("ffprobe", "-v", "error", "-count_packets", "-select_streams", "v:0",
+                   "-show_entries", "stream=nb_read_packets", "-of", "csv=p=0", path))
+
+
+# The recordings are the takes one after the other (cube, static, dynamic):
+# the truth of camera c's recording is the takes' truths, each shifted by
+# the frames before it; takes[c][kind] is where that take starts.
+TAKES = ("cube", "static", "dynamic")
+takes, recording_truth = [{}, {}], [{}, {}]
+for c in (0, 1):
+    at = 0
+    for kind in TAKES:
+        take = os.path.join(videos, "%s-cam%d.mp4" % (kind, c + 1))
+        takes[c][kind] = at
+        truth_csv(take[:-4] + "-truth.csv", at, recording_truth[c])
+        at += frames_of(take)
+    if at != frames_of(os.path.join(videos, "cam%d.mp4" % (c + 1))):
+        fail("cam%d.mp4 is not its three takes one after the other" % (c + 1))
+CUBE_FRAME = 10  # the cube frame chosen on each card (the card opens on frame 0)
 
 CAL_NEAR_PX = 1.0  # a ring this close to the true point is accepted (Enter)
 rings = [0, 0]  # rings accepted, of which undone and clicked
 cal_wait = [0.0]  # s: the card's answer to a click or key (the machine's time)
-title = "Choose the Cube Video"
-for c in (1, 2):
-    chooser_button = "Choose the cube video of camera %d" % c
-    e2e.click_until(lambda: win.child(name=chooser_button, roleName="push button", retry=False),
-                    "camera %d's Choose button" % c,
-                    lambda: e2e.x_windows("--name", title), "the file chooser")
+
+
+def choose_file(button, title, name, where):
+    """The file chooser opened by a click on `button`, the file `name`
+    (in the folder it opens on) typed in its location entry, Open."""
+    e2e.click_until(button, "the button of the %s" % where,
+                    lambda: e2e.x_windows("--name", "^%s$" % title), "the file chooser")
     counts["clicks"] += 1
     chooser = wait_for(lambda: app.child(name=title, retry=False), "the chooser on the bus")
     e2e.steady(chooser)
-    cell = wait_for(lambda: chooser.child(name="cube-cam%d.mp4" % c, roleName="table cell",
-                                          retry=False), "cube-cam%d.mp4 in the chooser" % c)
-    cell.grabFocus()
-    e2e.click_until(lambda: chooser.child(name="Open", roleName="push button", retry=False),
-                    "the chooser's Open", lambda: not e2e.x_windows("--name", title),
-                    "the chooser to close")
-    counts["clicks"] += 1
-    wait_for(lambda: c - 1 in drafts(2), "camera %d's cube video in the store" % c)
+    xdo("windowfocus", "--sync", e2e.x_windows("--name", "^%s$" % title)[-1])
+    key("ctrl+l")
+    time.sleep(0.3)
+    xdo("type", "--delay", "15", name)
+    counts["keys"] += 1
+    time.sleep(0.3)
+    key("Return")
+    wait_for(lambda: not e2e.x_windows("--name", "^%s$" % title), "the chooser to close")
+
+
+for c in (1, 2):
+    choose_file(lambda: win.child(name="Choose the cube video of camera %d" % c,
+                                  roleName="push button", retry=False),
+                "Choose the Cube Video", "cam%d.mp4" % c, "camera %d's card" % c)
+    wait_for(lambda: c - 1 in drafts(session) and
+             drafts(session)[c - 1][0].endswith("/cam%d.mp4" % c),
+             "camera %d's recording in the store" % c)
+    spin = wait_for(lambda: [n for n in win.findChildren(
+        lambda n: n.name == "Cube frame number" and n.showing)][c - 1],
+        "camera %d's cube frame number" % c)
+    spin.grabFocus()
+    key("ctrl+a")
+    xdo("type", "--delay", "15", str(CUBE_FRAME))
+    counts["keys"] += 1
+    key("Tab")
+    # (stored with the first point placed on it)
+    wait_for(lambda: int(spin.queryValue().currentValue) == CUBE_FRAME,
+             "camera %d's cube frame %d" % (c, CUBE_FRAME))
+shot("02-cube-frames")
 
 for c in (1, 2):
     view = win.child(name="Camera %d cube frame" % c)
     label = win.child(name="Camera %d next point" % c)
-    image, frame, _ = drafts(2)[c - 1]
-    every = truth_csv(image[:-4] + "-truth.csv")  # the cube stands still: any frame
-    truth = every.get(frame, every[max(every)])
+    image = drafts(session)[c - 1][0]
+    truth = recording_truth[c - 1][CUBE_FRAME]
     size = tuple(int(x) for x in
                  re.findall(r"\d+", run("ffprobe", "-v", "error", "-select_streams", "v:0",
                                         "-show_entries", "stream=width,height", "-of",
@@ -203,6 +311,9 @@ for c in (1, 2):
         wait_for(lambda: label.queryText().getText(0, -1) != text,
                  "the next point after %s" % words[2], 15)
         cal_wait[0] += time.time() - w0
+        if k == 0 and drafts(session)[c - 1][1] != CUBE_FRAME:
+            fail("camera %d's first point stored on frame %d, not the cube frame chosen (%d)"
+                 % (c, drafts(session)[c - 1][1], CUBE_FRAME))
         if seen and "Enter" in text:
             # The ring accepted: undone and clicked when it was not on the ball.
             new = wait_for(lambda: [q for q in placed(c) if q not in before],
@@ -218,15 +329,110 @@ for c in (1, 2):
                 rings[1] += 1
             rings[0] += 1
 xdo("mousemove", 5, 995)
-cal = [l.split("|") for l in run(probe, "calib", db, "2").splitlines() if l.startswith("camera")]
+cal = [l.split("|") for l in run(probe, "calib", db, str(session)).splitlines()
+       if l.startswith("camera")]
 if len(cal) != 2:
-    fail("after the clicks the store holds %d calibrated cameras for session 2" % len(cal))
+    fail("after the clicks the store holds %d calibrated cameras for the session" % len(cal))
 e3d = float(cal[0][8])
-print("calibration: 3D error %.2f mm, RMS %s / %s px; %d rings accepted by Enter (%d of them "
-      "undone and clicked)" % (e3d, cal[0][7], cal[1][7], rings[0], rings[1]))
+print("calibration on cam1.mp4/cam2.mp4 frame %d: 3D error %.2f mm, RMS %s / %s px; %d rings "
+      "accepted by Enter (%d of them undone and clicked)"
+      % (CUBE_FRAME, e3d, cal[0][7], cal[1][7], rings[0], rings[1]))
 if not e3d < 5.0:
     fail("3D error %.2f mm with the true points clicked or accepted" % e3d)
+shot("03-calibrated")
 step_done("calibration", t0, c0, k0, cal_wait[0])
+
+# ---------------------------------------------------------------- 1b. the trials
+# Each trial added from the two recordings: Find from the Sound for the
+# offset, First and Last chosen on the preview (its frame number typed, Set
+# as First / Set as Last): the frames the first session's trial of that
+# kind has in its take, so that its points are the technician's reference.
+
+
+def add_trial(kind, step, label_text):
+    t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
+    first_trial = e2e.probe_trials(probe, db, kind, sessions=(1,))[1]
+    starts = {int(l.split("|")[1]): int(l.split("|")[2])
+              for l in run(probe, "videos", db, str(first_trial[0])).splitlines()}
+    first = takes[0][kind] + starts[0]
+    last = first + first_trial[1] - 1
+    want_offset = first - (takes[1][kind] + starts[1])
+    e2e.show_step(win, step)
+    title = "Add %s Trial" % kind.capitalize()
+    e2e.click_until(lambda: win.child(name="Add Trial…", roleName="push button", retry=False),
+                    "the Add Trial… button", lambda: e2e.x_windows("--name", "^%s$" % title),
+                    "the Add Trial dialog")
+    counts["clicks"] += 1
+    dlg = wait_for(lambda: app.child(name=title, roleName="dialog", retry=False),
+                   "the dialog on the bus")
+    e2e.steady(dlg)
+    dlg.child(name="Label").grabFocus()
+    xdo("type", "--delay", "15", label_text)
+    counts["keys"] += 1
+    for c in (1, 2):
+        choose_file(lambda: dlg.child(name="Video of camera %d" % c,
+                                      retry=False),
+                    "Video of camera %d" % c, "cam%d.mp4" % c, "dialog's camera %d" % c)
+    wait_for(lambda: len(dlg.findChildren(lambda n: n.roleName == "label" and
+                                          " frames at " in (n.name or ""))) == 2,
+             "both recordings read", 30)
+    sound = dlg.child(name="Find from the Sound", roleName="push button")
+    wait_for(lambda: sound.sensitive, "Find from the Sound sensitive", 30)
+    offset = dlg.child(name="Camera 2 offset in frames")
+    e2e.click_until(lambda: sound, "Find from the Sound",
+                    lambda: int(offset.queryValue().currentValue) != 0, "the offset found", 60)
+    counts["clicks"] += 1
+    got = int(offset.queryValue().currentValue)
+    if got != want_offset:
+        fail("%s trial: Find from the Sound on the recordings gives %d frames, the demo filmed "
+             "camera 2 %d late" % (kind, got, want_offset))
+    frame = dlg.child(name="Camera 1 frame", roleName="spin button")
+    wait_for(lambda: frame.sensitive, "the preview's frame number", 30)
+    for at, button, spin in ((first, "Set as First", "First frame"),
+                             (last, "Set as Last", "Last frame")):
+        frame.grabFocus()
+        key("ctrl+a")
+        xdo("type", "--delay", "15", str(at))
+        counts["keys"] += 1
+        key("Tab")
+        wait_for(lambda: int(frame.queryValue().currentValue) == at, "the preview at %d" % at)
+        shot("04-%s-preview-%d" % (kind, at))
+        e2e.click_until(lambda: dlg.child(name=button, roleName="push button", retry=False),
+                        button, lambda: int(dlg.child(name=spin).queryValue().currentValue) == at,
+                        "%s = %d" % (spin, at))
+        counts["clicks"] += 1
+    e2e.click_until(lambda: dlg.child(name="Add", roleName="push button", retry=False), "Add",
+                    lambda: gone(dlg) or not e2e.x_windows("--name", "^%s$" % title),
+                    "the dialog to close", seconds=60)
+    counts["clicks"] += 1
+    trial = wait_for(lambda: session_trial(kind), "the %s trial in the store" % kind)
+    stored = {int(l.split("|")[1]): int(l.split("|")[2])
+              for l in run(probe, "videos", db, str(trial)).splitlines()}
+    if stored != {0: first, 1: first - want_offset}:
+        fail("%s trial stored from frames %s; chosen camera 1's %d (camera 2's %d)"
+             % (kind, stored, first, first - want_offset))
+    rows = "%d frames at 60.00 Hz" % first_trial[1]
+    wait_for(lambda: win.findChildren(lambda n: n.roleName == "label" and n.showing and
+                                      (n.name or "").startswith(rows)),
+             "the trial's row saying \"%s\"" % rows)
+    print("%s trial added: cam1.mp4 frames %d–%d, offset %d (Find from the Sound)"
+          % (kind, first, last, got))
+    step_done("add the %s trial" % kind, t0, c0, k0)
+
+
+def gone(node):
+    return e2e.gone(node)
+
+
+def session_trial(kind):
+    """The id of the new session's trial of that kind (None before it)."""
+    ids = [int(f[0]) for f in (l.split("|") for l in run(probe, "trials", db, str(session))
+                               .splitlines()) if f[1] == kind]
+    return ids[0] if ids else None
+
+
+add_trial("static", "Static trial", "static, arm hanging")
+add_trial("dynamic", "Dynamic trials", "lift forward to horizontal")
 
 # ---------------------------------------------------------------- 2. digitising
 size = (int(cal[0][2]), int(cal[0][3]))
@@ -237,9 +443,9 @@ def digitise(kind, step, deadline):
     (e2e_technician.py); the stored measured points checked against the
     reference. Returns the trial's id."""
     t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
-    trials = e2e.probe_trials(probe, db, kind)
-    ref = e2e.probe_points(probe, db, trials[1][0])
-    trial, nf = trials[2][:2]
+    first_trial = e2e.probe_trials(probe, db, kind, sessions=(1,))[1]
+    ref = e2e.probe_points(probe, db, first_trial[0])
+    trial, nf = session_trial(kind), first_trial[1]
     e2e.show_step(win, step)
     e2e.click_until(lambda: [b for b in win.findChildren(
         lambda n: n.roleName == "push button" and n.showing)
@@ -258,15 +464,20 @@ def digitise(kind, step, deadline):
               t0, c0, k0, tech.job_s)
     if unsure:
         fail("%s trial: %d positions still to review" % (kind, len(unsure)))
-    # Against the virtual lab's truth (the <video>-truth.csv beside each
-    # video, at trial frame + the video's sync offset): every measured point.
+    # Against the virtual lab's truth (the takes' <video>-truth.csv, at the
+    # recording's frame: trial frame + the trial's first frame in it): every
+    # measured point.
+    # (the markers of the first session's trial: the same protocol, and the
+    # new session's dynamic trial has none before it is digitised)
     labels = {int(x.split(":")[0]): x.split(":")[1]
-              for x in [l for l in run(probe, "trial-markers", db, "2").splitlines()
-                        if l.split("|")[1] == str(trial)][0].split("|")[5].split(",")}
+              for x in [l for l in run(probe, "trial-markers", db, "1").splitlines()
+                        if l.split("|")[1] == str(first_trial[0])][0].split("|")[5].split(",")}
     truth = {}
     for line in run(probe, "videos", db, str(trial)).splitlines():
         _, c, offset, path = line.split("|", 3)
-        for f, by_name in truth_csv(path[:-4] + "-truth.csv").items():
+        if not path.endswith("/cam%d.mp4" % (int(c) + 1)):
+            fail("%s trial: camera %d's video is %s, not the recording" % (kind, int(c) + 1, path))
+        for f, by_name in recording_truth[int(c)].items():
             for name, t in by_name.items():
                 truth[(int(c), name, f - int(offset))] = t
     off = sorted(((math.hypot(x[0] - t[0], x[1] - t[1]), k, x[2]) for k, x in pts.items()
@@ -292,6 +503,7 @@ def digitise(kind, step, deadline):
               "cameras" % (full, nf))
         static_full[0] = full
     e2e.shoot(os.path.join(artefacts, "whole-%s.png" % kind))
+    shot("05-%s-digitised" % kind)
     return trial
 
 
@@ -309,7 +521,7 @@ wait_for(lambda: button.sensitive, "Analyse to become sensitive")
 
 
 def analysed():
-    rows = [l.split("|") for l in run(probe, "trials", db, "2").splitlines()]
+    rows = [l.split("|") for l in run(probe, "trials", db, str(session)).splitlines()]
     return [t[3] for t in rows if t[0] == str(dynamic_id)] == ["1"]
 
 
@@ -323,6 +535,7 @@ wait_for(lambda: [r for r in e2e.list_items(win)
 step_done("analyse", t0, c0, k0)
 xdo("mousemove", 1590, 990)
 e2e.shoot(os.path.join(artefacts, "whole.png"))
+shot("06-analysis")
 
 # ---------------------------------------------------------------- 4. the report
 # Export PDF… on the Report step; the file named in the save dialog by keys.
@@ -333,6 +546,7 @@ export = wait_for(lambda: win.child(name="Export the report as PDF", roleName="p
 wait_for(lambda: export.sensitive, "the report's pages (Export PDF… sensitive)", 60)
 time.sleep(1.0)  # the step's cross-fade over (the screenshot caught the Results under the pages)
 e2e.shoot(os.path.join(artefacts, "whole-report.png"))
+shot("07-report")
 title = "Export the Report"
 e2e.click_until(lambda: export, "Export PDF…", lambda: e2e.x_windows("--name", title),
                 "the export dialog")
@@ -367,6 +581,8 @@ if "the static trial is" in text:
     fail("the exported report warns that the static trial is short (%d frames with every marker"
          "): \"%s\"" % (static_full[0], text[text.find("the static trial is") - 40:][:160]))
 print("report: %s, %d pages, with the patient's name and the torque table" % (pdf, pages))
+if shots:  # every page, to look at
+    run("pdftoppm", "-png", "-r", "60", pdf, os.path.join(shots, "08-report-page"))
 
 # ---------------------------------------------------------------- 5. the CLI chain
 s_trc, d_trc, out = (os.path.join(tmp, n) for n in ("static.trc", "dynamic.trc", "torques.csv"))

@@ -573,6 +573,8 @@ static void test_trials(void)
   g_autofree char *u1 = g_filename_to_uri(c1, NULL, NULL);
   g_autofree char *u2 = g_filename_to_uri(c2, NULL, NULL);
   GtkWidget *d3 = ad_trials_screen_add_trial(screen);
+  int nat_w0 = 0; /* the width it opens with, before any video */
+  gtk_widget_get_preferred_width(d3, NULL, &nat_w0);
   const char *remote[] = {"https://example.invalid/cam1.mp4", NULL};
   AD_CHECK(ad_trial_dialog_drop_uris(AD_TRIAL_DIALOG(d3), 0, remote) == 0);
   const char *one2[] = {u2, NULL}, *one1[] = {u1, NULL};
@@ -608,6 +610,28 @@ static void test_trials(void)
   /* before camera 2's first frame (camera 1's 7): not a trial frame */
   AD_CHECK(preview_at(d3, CLIP_DELAY - 1));
   AD_CHECK(!press(d3, _("Set as _First")));
+  /* The preview's lines do not make it wider than it opened (look17: 1000
+   * → 1166 px in Italian, the line beside Set as Last unwrapped): camera 2
+   * not recording yet, stopped, and the long line of a doubtful sync. */
+  for (int k = 0; k < 3; k++) {
+    if (k == 2) {
+      g_autofree char *doubt = g_strdup_printf(
+          _("Found from the sound: %ld frames, but the confidence is low (%.0f %%): check it on "
+            "a clear event in both videos"), -190L, 19.0);
+      g_autofree char *marked =
+          g_strdup_printf(_("Offset %d frames, from the event marked in both views."), back);
+      GtkWidget *sync = ui_test_find(d3, label_starts, marked);
+      AD_CHECK_MSG(sync != NULL, "no sync line after the event marked");
+      if (sync)
+        gtk_label_set_text(GTK_LABEL(sync), doubt);
+    }
+    AD_CHECK(preview_at(d3, k == 1 ? CLIP_FRAMES - 1 : CLIP_DELAY - 1));
+    int nat_w = 0;
+    gtk_widget_get_preferred_width(d3, NULL, &nat_w);
+    AD_CHECK_MSG(nat_w <= nat_w0, "Add Trial widens from %d to %d px (%s)", nat_w0, nat_w,
+                 k == 0 ? "camera 2 not recording yet" : k == 1 ? "camera 2 stopped"
+                                                        : "a doubtful sync");
+  }
   /* it fits a 768 px screen with its header bar */
   int min_h = 0;
   gtk_widget_get_preferred_height(d3, &min_h, NULL);

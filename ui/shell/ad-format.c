@@ -14,20 +14,6 @@
 #include <string.h>
 #include <time.h>
 
-/* Reads "YYYY-MM-DD" into a GDate (a calendar day, no time zone). */
-static gboolean parse_iso_day(const char *iso, GDate *date)
-{
-  int y, m, d;
-  char tail;
-  if (!iso || sscanf(iso, "%4d-%2d-%2d%c", &y, &m, &d, &tail) != 3)
-    return FALSE;
-  if (!g_date_valid_dmy((GDateDay)d, (GDateMonth)m, (GDateYear)y))
-    return FALSE;
-  g_date_clear(date, 1);
-  g_date_set_dmy(date, (GDateDay)d, (GDateMonth)m, (GDateYear)y);
-  return TRUE;
-}
-
 /* How a date is shown, and typed in the forms (the store's messages write
  * dates the same way). */
 static const char *date_format(void)
@@ -49,6 +35,17 @@ char *ad_date_hint(void)
   g_autofree char *form = ad_date_placeholder();
   /* Translators: %s: the date's format ("GG/MM/AAAA"), then today's date in it */
   return g_strdup_printf(_("Write the date as %s, e.g. %s."), form, today);
+}
+
+char *ad_future_date_problem(const char *field, const char *iso)
+{
+  char today[11];
+  if (!ad_db_date_is_future(iso, today))
+    return NULL;
+  g_autofree char *shown = ad_format_date(iso), *today_shown = ad_format_date(today);
+  /* the store's message (db/src/ad-text.c), with both days as the window writes them */
+  return g_strdup_printf(_("%s cannot be in the future (%s is after today, %s)."), field, shown,
+                         today_shown);
 }
 
 char *ad_parse_date(const char *text)
@@ -77,7 +74,7 @@ char *ad_parse_date(const char *text)
   GDate date;
   if (!(ok && *p == '\0' && ymd[0] > 0 && ymd[1] > 0 && ymd[2] > 0 &&
         g_date_valid_dmy((GDateDay)ymd[2], (GDateMonth)ymd[1], (GDateYear)ymd[0]))) {
-    if (!parse_iso_day(t, &date)) /* ISO is read in every language */
+    if (!ad_db_parse_iso_day(t, &date)) /* ISO is read in every language */
       return NULL;
     ymd[0] = g_date_get_year(&date), ymd[1] = g_date_get_month(&date);
     ymd[2] = g_date_get_day(&date);
@@ -107,7 +104,7 @@ char *ad_date_placeholder(void)
 int ad_age_years(const char *iso_birth_date)
 {
   GDate birth;
-  if (!parse_iso_day(iso_birth_date, &birth))
+  if (!ad_db_parse_iso_day(iso_birth_date, &birth))
     return -1;
   GDate today;
   g_date_clear(&today, 1);

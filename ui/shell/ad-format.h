@@ -22,6 +22,11 @@ char *ad_format_date(const char *iso_date);
  * in Italian) or as ISO: its ISO "YYYY-MM-DD", or NULL when it is neither
  * a real calendar day. */
 char *ad_parse_date(const char *text);
+/* "<field> cannot be in the future (…)" with both days in the window's
+ * format when the ISO day `iso` is after today, else NULL. The store's
+ * check says the same in ISO (the command line's form); the forms show
+ * this one first. g_free the result. */
+char *ad_future_date_problem(const char *field, const char *iso);
 
 /* That format spelled for an empty field: "YYYY-MM-DD", "GG/MM/AAAA". */
 char *ad_date_placeholder(void);

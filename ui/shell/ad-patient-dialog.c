@@ -10,6 +10,7 @@
 
 #include "ad-patient-dialog.h"
 
+#include "ad-date-field.h"
 #include "ad-format.h"
 
 #include <glib/gi18n.h>
@@ -55,16 +56,6 @@ static char *entry_text_or_null(GtkEntry *e)
   return t && *t ? g_strdup(t) : NULL;
 }
 
-/* A date field: typed as the window shows dates (18/12/2026 in Italian)
- * or as ISO, stored ISO; what does not read as a date goes as typed, for
- * the check to refuse (first_problem names the format to use). */
-static char *form_date(GtkEntry *entry)
-{
-  const char *text = gtk_entry_get_text(entry);
-  char *iso = ad_parse_date(text);
-  return iso ? iso : g_strdup(text);
-}
-
 /* The form as a patient. Numbers that do not parse are left NAN and
  * `*mass_ok`/`*height_ok` say so; `*sex_ok` is FALSE while no sex is chosen. */
 static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboolean *height_ok,
@@ -77,7 +68,7 @@ static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboo
   g_free(p->code);
   p->code = entry_text_or_null(self->code_entry);
   g_free(p->birth_date);
-  p->birth_date = form_date(self->birth_entry);
+  p->birth_date = ad_date_field_value(self->birth_entry);
 
   const char *sex = gtk_combo_box_get_active_id(GTK_COMBO_BOX(self->sex_combo));
   *sex_ok = sex != NULL;
@@ -113,7 +104,7 @@ static AdPatient *form_to_patient(AdPatientDialog *self, gboolean *mass_ok, gboo
 
   p->consent = gtk_toggle_button_get_active(GTK_TOGGLE_BUTTON(self->consent_check));
   g_free(p->consent_date);
-  p->consent_date = p->consent ? form_date(self->consent_entry) : NULL;
+  p->consent_date = p->consent ? ad_date_field_value(self->consent_entry) : NULL;
   if (p->consent_date && !*p->consent_date)
     g_clear_pointer(&p->consent_date, g_free);
   return p;
@@ -166,10 +157,13 @@ static const char *first_problem(AdPatientDialog *self, const AdPatient *p, int 
   GtkEntry *date = i == FIELD_BIRTH                   ? self->birth_entry
                    : i == FIELD_CONSENT && p->consent ? self->consent_entry
                                                       : NULL;
-  g_autofree char *iso = date ? ad_parse_date(gtk_entry_get_text(date)) : NULL;
-  if (date && !iso && *gtk_entry_get_text(date)) {
+  /* a date the store would refuse in ISO words (the command line's) */
+  g_autofree char *wrong =
+      date ? ad_date_field_problem(date, i == FIELD_BIRTH ? _("Birth date") : _("Consent date"))
+           : NULL;
+  if (wrong) {
     g_free(self->problem[i]);
-    self->problem[i] = ad_date_hint();
+    self->problem[i] = g_steal_pointer(&wrong);
     return self->problem[i];
   }
   g_autoptr(GError) error = NULL;
@@ -215,11 +209,8 @@ static void on_consent_toggled(AdPatientDialog *self, GtkToggleButton *check)
 {
   gboolean on = gtk_toggle_button_get_active(check);
   gtk_widget_set_sensitive(GTK_WIDGET(self->consent_entry), on);
-  if (on && !*gtk_entry_get_text(self->consent_entry)) {
-    g_autofree char *today_iso = ad_today_iso();
-    g_autofree char *today = ad_format_date(today_iso);
-    gtk_entry_set_text(self->consent_entry, today);
-  }
+  if (on)
+    ad_date_field_propose_today(self->consent_entry);
   self->fields[FIELD_CONSENT].touched = TRUE;
   validate(self);
 }
@@ -228,26 +219,13 @@ static void on_consent_toggled(AdPatientDialog *self, GtkToggleButton *check)
  * most patients are adults), and a double click writes the day back. */
 static void on_birth_button_toggled(AdPatientDialog *self, GtkToggleButton *button)
 {
-  if (!gtk_toggle_button_get_active(button))
-    return;
-  int y, m, d;
-  g_autofree char *iso = ad_parse_date(gtk_entry_get_text(self->birth_entry));
-  if (iso && sscanf(iso, "%4d-%2d-%2d", &y, &m, &d) == 3) {
-    gtk_calendar_select_month(self->birth_calendar, (guint)(m - 1), (guint)y);
-    gtk_calendar_select_day(self->birth_calendar, (guint)d);
-  } else {
-    gtk_calendar_select_month(self->birth_calendar, 0, 1960);
-    gtk_calendar_select_day(self->birth_calendar, 1);
-  }
+  if (gtk_toggle_button_get_active(button))
+    ad_date_field_show_in_calendar(self->birth_entry, self->birth_calendar, 1960);
 }
 
 static void on_birth_day_chosen(AdPatientDialog *self, GtkCalendar *calendar)
 {
-  guint y, m, d;
-  gtk_calendar_get_date(calendar, &y, &m, &d);
-  g_autofree char *iso = g_strdup_printf("%04u-%02u-%02u", y, m + 1, d);
-  g_autofree char *shown = ad_format_date(iso);
-  gtk_entry_set_text(self->birth_entry, shown);
+  ad_date_field_set_from_calendar(self->birth_entry, calendar);
   gtk_popover_popdown(self->birth_popover);
 }
 

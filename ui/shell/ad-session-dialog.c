@@ -4,6 +4,7 @@
 
 #include "ad-session-dialog.h"
 
+#include "ad-date-field.h"
 #include "ad-format.h"
 
 #include <glib/gi18n.h>
@@ -41,12 +42,7 @@ AdSession *ad_session_dialog_get_session(AdSessionDialog *self)
   g_free(s->technician);
   g_free(s->workshop);
   g_free(s->notes);
-  /* Typed as the window shows dates (18/12/2026 in Italian), stored ISO;
-   * what does not read as a date goes as typed, for the check to refuse. */
-  const char *date = gtk_entry_get_text(self->date_entry);
-  s->date = ad_parse_date(date);
-  if (!s->date)
-    s->date = g_strdup(date);
+  s->date = ad_date_field_value(self->date_entry);
   s->goal = text_or_null(self->goal_entry);
   s->vehicle = text_or_null(self->vehicle_entry);
   s->technician = text_or_null(self->technician_entry);
@@ -78,13 +74,12 @@ static void validate(AdSessionDialog *self)
   for (size_t i = 0; i < G_N_ELEMENTS(fields); i++) {
     g_autoptr(GError) error = NULL;
     GtkStyleContext *ctx = gtk_widget_get_style_context(GTK_WIDGET(fields[i].entry));
-    g_autofree char *iso = fields[i].field == AD_SESSION_FIELD_DATE
-                               ? ad_parse_date(gtk_entry_get_text(fields[i].entry))
+    /* The store's messages would write YYYY-MM-DD, in every language. */
+    g_autofree char *msg = fields[i].field == AD_SESSION_FIELD_DATE
+                               ? ad_date_field_problem(fields[i].entry, _("Session date"))
                                : NULL;
-    if (fields[i].field == AD_SESSION_FIELD_DATE && !iso && *s->date) {
-      /* The store's message would ask for YYYY-MM-DD, in every language. */
+    if (msg) {
       ok = FALSE;
-      g_autofree char *msg = ad_date_hint();
       gtk_label_set_text(fields[i].error, msg);
       gtk_widget_show(GTK_WIDGET(fields[i].error));
       gtk_style_context_add_class(ctx, "error");
@@ -188,9 +183,7 @@ AdSessionDialog *ad_session_dialog_new(GtkWindow *parent, gint64 patient_id,
   AdSessionDialog *self = g_object_new(AD_TYPE_SESSION_DIALOG, "use-header-bar", TRUE,
                                        "transient-for", parent, "title", _("New Session"), NULL);
   self->patient_id = patient_id;
-  g_autofree char *today_iso = ad_today_iso();
-  g_autofree char *today = ad_format_date(today_iso);
-  gtk_entry_set_text(self->date_entry, today);
+  ad_date_field_propose_today(self->date_entry);
   if (technician && *technician) {
     gtk_entry_set_text(self->technician_entry, technician);
     self->technician_prefilled = TRUE;

@@ -37,9 +37,12 @@ static void show_preview_state(AdTrialDialog *self)
   long marked = -1;
   for (int c = 0; c < N_CAMS; c++) {
     long at = self->cube_frame[c] + (c == 0 ? 0 : d); /* in camera 1's frames */
-    /* once, and only where camera 1 has that frame */
+    /* once, and only where camera 1 has that frame; a second mark close
+     * to the first is not named again (the two names overlapped: "cube
+     * cube", look18) */
     if (self->cube_frame[c] >= 0 && at != marked && at >= 0 && at < self->preview_n[0]) {
-      gtk_scale_add_mark(scale, (double)at, GTK_POS_TOP, _("cube"));
+      gboolean near = marked >= 0 && ABS(at - marked) * 20 < self->preview_n[0];
+      gtk_scale_add_mark(scale, (double)at, GTK_POS_TOP, near ? NULL : _("cube"));
       marked = at;
     }
   }
@@ -60,6 +63,7 @@ static void show_preview_state(AdTrialDialog *self)
   else
     t = g_strdup(f2 < 0 ? _("Camera 2 is not recording yet") : _("Camera 2 has stopped"));
   gtk_label_set_text(self->preview_note, t);
+  gtk_widget_set_visible(GTK_WIDGET(self->preview_note), *t != '\0');
 }
 
 void ad_trial_dialog_update(AdTrialDialog *self)
@@ -206,7 +210,26 @@ static GtkWidget *preview_view(AdTrialDialog *self, int c)
   /* Translators: camera number from 1 */
   g_autofree char *name = g_strdup_printf(_("Camera %d video"), c + 1);
   atk_object_set_name(gtk_widget_get_accessible(GTK_WIDGET(self->preview[c])), name);
-  return GTK_WIDGET(self->preview[c]);
+  if (c == 0)
+    return GTK_WIDGET(self->preview[c]);
+  /* Camera 2's frame number, or why it has none, over its view's corner:
+   * beside Set as Last it made the dialog wider than it opened once a long
+   * note came ("La telecamera 2 non sta ancora registrando", look17: 1000
+   * → 1166 px). Not faded with the view. */
+  self->preview_note = GTK_LABEL(gtk_label_new(NULL));
+  GtkWidget *note = GTK_WIDGET(self->preview_note);
+  gtk_style_context_add_class(gtk_widget_get_style_context(note), "ad-view-hint");
+  gtk_label_set_line_wrap(self->preview_note, TRUE);
+  gtk_label_set_max_width_chars(self->preview_note, 30);
+  gtk_widget_set_halign(note, GTK_ALIGN_END);
+  gtk_widget_set_valign(note, GTK_ALIGN_END);
+  g_object_set(note, "margin", 6, NULL);
+  gtk_widget_set_no_show_all(note, TRUE);
+  GtkWidget *overlay = gtk_overlay_new();
+  gtk_container_add(GTK_CONTAINER(overlay), GTK_WIDGET(self->preview[c]));
+  gtk_overlay_add_overlay(GTK_OVERLAY(overlay), note);
+  gtk_overlay_set_overlay_pass_through(GTK_OVERLAY(overlay), note, TRUE);
+  return overlay;
 }
 
 int ad_trial_dialog_range_attach(AdTrialDialog *self, GtkGrid *grid, int row)
@@ -230,10 +253,6 @@ int ad_trial_dialog_range_attach(AdTrialDialog *self, GtkGrid *grid, int row)
   atk_object_set_name(gtk_widget_get_accessible(self->preview_spin), _("Camera 1 frame"));
   gtk_widget_set_sensitive(self->preview_scale, FALSE);
   gtk_widget_set_sensitive(self->preview_spin, FALSE);
-  self->preview_note = GTK_LABEL(gtk_label_new(NULL));
-  gtk_label_set_xalign(self->preview_note, 1.0);
-  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->preview_note)),
-                              "dim-label");
   GtkWidget *slide = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
   gtk_box_pack_start(GTK_BOX(slide), self->preview_scale, TRUE, TRUE, 0);
   gtk_box_pack_start(GTK_BOX(slide), self->preview_spin, FALSE, FALSE, 0);
@@ -250,7 +269,6 @@ int ad_trial_dialog_range_attach(AdTrialDialog *self, GtkGrid *grid, int row)
   gtk_box_pack_start(GTK_BOX(range), gtk_label_new(_("to")), FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(range), GTK_WIDGET(self->last_spin), FALSE, FALSE, 0);
   gtk_box_pack_start(GTK_BOX(range), self->set_last_button, FALSE, FALSE, 0);
-  gtk_box_pack_end(GTK_BOX(range), GTK_WIDGET(self->preview_note), TRUE, TRUE, 0);
   GtkWidget *cap = gtk_label_new(_("Frames of camera 1"));
   gtk_label_set_xalign(GTK_LABEL(cap), 1.0);
   gtk_label_set_yalign(GTK_LABEL(cap), 0.0);
