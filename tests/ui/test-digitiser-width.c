@@ -45,6 +45,7 @@ static const char *probe_path; /* db-probe, which makes the demo store */
 
 #define SCREEN_W 1366 /* a laptop's screen (look7; look6 checked 1600) */
 #define SCREEN_H 768
+#define WINDOW_FRAME_W 40 /* px of the screen's width a window's frame may take */
 
 static int min_width(GtkWidget *w)
 {
@@ -160,7 +161,13 @@ static void test_fits(void)
     gtk_window_resize(GTK_WINDOW(win), SCREEN_W, SCREEN_H - 50);
     ui_test_spin_for(0.3);
     check_trial_menu(GTK_WIDGET(dig), what);
-    /* the keys' line under the views read whole (Italian: "… Ctrl+1/2: un…") */
+    /* the keys' line under the views read whole (Italian: "… Ctrl+1/2: un…"),
+     * in a window narrower than the screen by its frame: look16's real
+     * window was 1336 px wide on the 1366 px screen, and the old line
+     * ("Clic: posiziona · …") is cut below 1350 px but fitted this test's
+     * 1366 px window (1004 of its row's 1010 px; look18) */
+    gtk_window_resize(GTK_WINDOW(win), SCREEN_W - WINDOW_FRAME_W, SCREEN_H - 50);
+    ui_test_spin_for(0.3);
     GtkWidget *keys = ui_test_find(
         GTK_WIDGET(dig), label_is,
         _("Enter: accept the ring · Tab: next marker · ←/→: frame · Ctrl+1/2: one view"));
