@@ -31,6 +31,8 @@ read (db-probe, read-only) to decide what to do.
  6. The clicks, keys and wall time of each step are printed, and the
     minutes of the technician's model (3 s a click, 0.5 s a key).
 
+Steps 1 and 1b are e2e_recording.py's (the recordings and their truth, the
+chooser, a card's points, a trial added on the preview).
 The per-take videos (cube-cam1.mp4 …) are walked by e2e-calibration and
 e2e-digitiser. E2E_WHOLE_SHOTS=DIR saves a screenshot of each step there
 (and the PDF's pages, pdftoppm -r 60); E2E_WHOLE_WINDOW=1366x768 sizes the
@@ -48,10 +50,12 @@ import sqlite3
 import subprocess
 import sys
 import time
+import types
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_util import fail, run, wait_for, xdo  # noqa: E402
 import e2e_util as e2e  # noqa: E402
+import e2e_recording as recording  # noqa: E402
 import e2e_technician as technician  # noqa: E402
 
 e2e.require_desktop()
@@ -149,9 +153,9 @@ def store_rows(sql, *args):
 
 
 before = {r[0] for r in store_rows("SELECT id FROM sessions")}
-activate_patient = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell",
-                                              retry=False), "the demo patient in the list")
-e2e.activate(activate_patient)
+patient = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell",
+                                     retry=False), "the demo patient in the list")
+e2e.activate(patient)
 wait_for(lambda: [r for r in e2e.list_items(win) if "2025-09-22" in (r.name or "")],
          "the patient's sessions")
 xdo("windowfocus", "--sync", wid)
@@ -175,97 +179,19 @@ step_done("new session", t0, c0, k0)
 t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
 e2e.show_step(win, "Calibration")
 wait_for(lambda: win.child(name="Camera 1 cube frame", retry=False), "the calibration cards")
-
-
-def drafts(session):
-    """{camera: (image path, frame, [(i, u, v)])} of the session's calibration drafts."""
-    out = {}
-    for line in run(probe, "drafts", db, str(session)).splitlines():
-        f = line.split("|")
-        if f[0] == "draft":
-            cur = out[int(f[1])] = (f[2], int(f[3]), [])
-        elif f[0] == "draft-point":
-            cur[2].append((int(f[1]), float(f[2]), float(f[3])))
-    return out
-
-
-def placed(c):
-    """[(i, u, v)] of camera c's control points in the store: the draft's,
-    or the calibration's once the last point made it (the draft then goes)."""
-    d = drafts(session)
-    if c - 1 in d:
-        return d[c - 1][2]
-    out, cam = [], None
-    for line in run(probe, "calib", db, str(session)).splitlines():
-        f = line.split("|")
-        if f[0] == "camera":
-            cam = int(f[1])
-        elif f[0] == "point" and cam == c - 1:
-            out.append((int(f[1]), float(f[2]), float(f[3])))
-    return out
-
-
-def truth_csv(path, shift=0, out=None):
-    """{frame + shift: {name: (u, v, visible)}} from <video>-truth.csv:
-    the projected position, also of a point the cube hides."""
-    out = {} if out is None else out
-    with open(path) as f:
-        for r in csv.DictReader(f):
-            out.setdefault(int(r["frame"]) + shift, {})[r["marker"]] = (
-                float(r["u"]), float(r["v"]), r["visible"] == "1")
-    return out
-
-
-def frames_of(path):
-    return int(run("ffprobe", "-v", "error", "-count_packets", "-select_streams", "v:0",
-                   "-show_entries", "stream=nb_read_packets", "-of", "csv=p=0", path))
-
-
-# The recordings are the takes one after the other (cube, static, dynamic):
-# the truth of camera c's recording is the takes' truths, each shifted by
-# the frames before it; takes[c][kind] is where that take starts.
-TAKES = ("cube", "static", "dynamic")
-takes, recording_truth = [{}, {}], [{}, {}]
-for c in (0, 1):
-    at = 0
-    for kind in TAKES:
-        take = os.path.join(videos, "%s-cam%d.mp4" % (kind, c + 1))
-        takes[c][kind] = at
-        truth_csv(take[:-4] + "-truth.csv", at, recording_truth[c])
-        at += frames_of(take)
-    if at != frames_of(os.path.join(videos, "cam%d.mp4" % (c + 1))):
-        fail("cam%d.mp4 is not its three takes one after the other" % (c + 1))
-CUBE_FRAME = 10  # the cube frame chosen on each card (the card opens on frame 0)
-
-CAL_NEAR_PX = 1.0  # a ring this close to the true point is accepted (Enter)
-rings = [0, 0]  # rings accepted, of which undone and clicked
-cal_wait = [0.0]  # s: the card's answer to a click or key (the machine's time)
-
-
-def choose_file(button, title, name, where):
-    """The file chooser opened by a click on `button`, the file `name`
-    (in the folder it opens on) typed in its location entry, Open."""
-    e2e.click_until(button, "the button of the %s" % where,
-                    lambda: e2e.x_windows("--name", "^%s$" % title), "the file chooser")
-    counts["clicks"] += 1
-    chooser = wait_for(lambda: app.child(name=title, retry=False), "the chooser on the bus")
-    e2e.steady(chooser)
-    xdo("windowfocus", "--sync", e2e.x_windows("--name", "^%s$" % title)[-1])
-    key("ctrl+l")
-    time.sleep(0.3)
-    xdo("type", "--delay", "15", name)
-    counts["keys"] += 1
-    time.sleep(0.3)
-    key("Return")
-    wait_for(lambda: not e2e.x_windows("--name", "^%s$" % title), "the chooser to close")
-
+# The recordings' takes and truth; the cube frame chosen on each card (the
+# card opens on frame 0).
+takes, recording_truth = recording.recordings(videos)
+CUBE_FRAME = 10
+w = types.SimpleNamespace(app=app, win=win, probe=probe, db=db, session=session, counts=counts,
+                          key=key, click_at=click_at, shot=shot)
 
 for c in (1, 2):
-    choose_file(lambda: win.child(name="Choose the cube video of camera %d" % c,
-                                  roleName="push button", retry=False),
-                "Choose the Cube Video", "cam%d.mp4" % c, "camera %d's card" % c)
-    wait_for(lambda: c - 1 in drafts(session) and
-             drafts(session)[c - 1][0].endswith("/cam%d.mp4" % c),
+    recording.choose_file(w, lambda: win.child(name="Choose the cube video of camera %d" % c,
+                                               roleName="push button", retry=False),
+                          "Choose the Cube Video", "cam%d.mp4" % c, "camera %d's card" % c)
+    wait_for(lambda: c - 1 in recording.drafts(w) and
+             recording.drafts(w)[c - 1][0].endswith("/cam%d.mp4" % c),
              "camera %d's recording in the store" % c)
     spin = wait_for(lambda: [n for n in win.findChildren(
         lambda n: n.name == "Cube frame number" and n.showing)][c - 1],
@@ -280,54 +206,11 @@ for c in (1, 2):
              "camera %d's cube frame %d" % (c, CUBE_FRAME))
 shot("02-cube-frames")
 
+rings, cal_wait = [0, 0], 0.0  # rings accepted, of them undone and clicked; the card's answers
 for c in (1, 2):
-    view = win.child(name="Camera %d cube frame" % c)
-    label = win.child(name="Camera %d next point" % c)
-    image = drafts(session)[c - 1][0]
-    truth = recording_truth[c - 1][CUBE_FRAME]
-    size = tuple(int(x) for x in
-                 re.findall(r"\d+", run("ffprobe", "-v", "error", "-select_streams", "v:0",
-                                        "-show_entries", "stream=width,height", "-of",
-                                        "csv=p=0", image))[:2])
-    e2e.steady(view)
-    focused = False
-    for k in range(40):
-        text = label.queryText().getText(0, -1)
-        words = text.split()
-        if len(words) < 3 or words[1] != "point":
-            break
-        u, v, seen = truth[words[2]]
-        if not seen or "Enter" in text:
-            if not focused:  # the keyboard to the card's view (Tab, counted as a key)
-                view.grabFocus()
-                counts["keys"] += 1
-                focused = True
-            before = placed(c) if seen else None
-            key("s" if not seen else "Return")
-        else:
-            click_at(view, u, v, size)
-            focused = True
-        w0 = time.time()
-        wait_for(lambda: label.queryText().getText(0, -1) != text,
-                 "the next point after %s" % words[2], 15)
-        cal_wait[0] += time.time() - w0
-        if k == 0 and drafts(session)[c - 1][1] != CUBE_FRAME:
-            fail("camera %d's first point stored on frame %d, not the cube frame chosen (%d)"
-                 % (c, drafts(session)[c - 1][1], CUBE_FRAME))
-        if seen and "Enter" in text:
-            # The ring accepted: undone and clicked when it was not on the ball.
-            new = wait_for(lambda: [q for q in placed(c) if q not in before],
-                           "the accepted ring of point %s in the store" % words[2], 5,
-                           give_up=False) or []
-            if not new or math.hypot(new[0][1] - u, new[0][2] - v) > CAL_NEAR_PX:
-                key("ctrl+z")
-                wait_for(lambda: label.queryText().getText(0, -1) == text,
-                         "point %s asked again after Ctrl+Z" % words[2], 15)
-                click_at(view, u, v, size)
-                wait_for(lambda: label.queryText().getText(0, -1) != text,
-                         "the next point after %s" % words[2], 15)
-                rings[1] += 1
-            rings[0] += 1
+    got = recording.place_points(w, c, recording_truth[c - 1][CUBE_FRAME], CUBE_FRAME)
+    rings = [rings[0] + got[0], rings[1] + got[1]]
+    cal_wait += got[2]
 xdo("mousemove", 5, 995)
 cal = [l.split("|") for l in run(probe, "calib", db, str(session)).splitlines()
        if l.startswith("camera")]
@@ -340,99 +223,19 @@ print("calibration on cam1.mp4/cam2.mp4 frame %d: 3D error %.2f mm, RMS %s / %s 
 if not e3d < 5.0:
     fail("3D error %.2f mm with the true points clicked or accepted" % e3d)
 shot("03-calibrated")
-step_done("calibration", t0, c0, k0, cal_wait[0])
+step_done("calibration", t0, c0, k0, cal_wait)
 
 # ---------------------------------------------------------------- 1b. the trials
 # Each trial added from the two recordings: Find from the Sound for the
 # offset, First and Last chosen on the preview (its frame number typed, Set
 # as First / Set as Last): the frames the first session's trial of that
 # kind has in its take, so that its points are the technician's reference.
-
-
-def add_trial(kind, step, label_text):
+trial_ids = {}
+for kind, step, label in (("static", "Static trial", "static, arm hanging"),
+                          ("dynamic", "Dynamic trials", "lift forward to horizontal")):
     t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
-    first_trial = e2e.probe_trials(probe, db, kind, sessions=(1,))[1]
-    starts = {int(l.split("|")[1]): int(l.split("|")[2])
-              for l in run(probe, "videos", db, str(first_trial[0])).splitlines()}
-    first = takes[0][kind] + starts[0]
-    last = first + first_trial[1] - 1
-    want_offset = first - (takes[1][kind] + starts[1])
-    e2e.show_step(win, step)
-    title = "Add %s Trial" % kind.capitalize()
-    e2e.click_until(lambda: win.child(name="Add Trial…", roleName="push button", retry=False),
-                    "the Add Trial… button", lambda: e2e.x_windows("--name", "^%s$" % title),
-                    "the Add Trial dialog")
-    counts["clicks"] += 1
-    dlg = wait_for(lambda: app.child(name=title, roleName="dialog", retry=False),
-                   "the dialog on the bus")
-    e2e.steady(dlg)
-    dlg.child(name="Label").grabFocus()
-    xdo("type", "--delay", "15", label_text)
-    counts["keys"] += 1
-    for c in (1, 2):
-        choose_file(lambda: dlg.child(name="Video of camera %d" % c,
-                                      retry=False),
-                    "Video of camera %d" % c, "cam%d.mp4" % c, "dialog's camera %d" % c)
-    wait_for(lambda: len(dlg.findChildren(lambda n: n.roleName == "label" and
-                                          " frames at " in (n.name or ""))) == 2,
-             "both recordings read", 30)
-    sound = dlg.child(name="Find from the Sound", roleName="push button")
-    wait_for(lambda: sound.sensitive, "Find from the Sound sensitive", 30)
-    offset = dlg.child(name="Camera 2 offset in frames")
-    e2e.click_until(lambda: sound, "Find from the Sound",
-                    lambda: int(offset.queryValue().currentValue) != 0, "the offset found", 60)
-    counts["clicks"] += 1
-    got = int(offset.queryValue().currentValue)
-    if got != want_offset:
-        fail("%s trial: Find from the Sound on the recordings gives %d frames, the demo filmed "
-             "camera 2 %d late" % (kind, got, want_offset))
-    frame = dlg.child(name="Camera 1 frame", roleName="spin button")
-    wait_for(lambda: frame.sensitive, "the preview's frame number", 30)
-    for at, button, spin in ((first, "Set as First", "First frame"),
-                             (last, "Set as Last", "Last frame")):
-        frame.grabFocus()
-        key("ctrl+a")
-        xdo("type", "--delay", "15", str(at))
-        counts["keys"] += 1
-        key("Tab")
-        wait_for(lambda: int(frame.queryValue().currentValue) == at, "the preview at %d" % at)
-        shot("04-%s-preview-%d" % (kind, at))
-        e2e.click_until(lambda: dlg.child(name=button, roleName="push button", retry=False),
-                        button, lambda: int(dlg.child(name=spin).queryValue().currentValue) == at,
-                        "%s = %d" % (spin, at))
-        counts["clicks"] += 1
-    e2e.click_until(lambda: dlg.child(name="Add", roleName="push button", retry=False), "Add",
-                    lambda: gone(dlg) or not e2e.x_windows("--name", "^%s$" % title),
-                    "the dialog to close", seconds=60)
-    counts["clicks"] += 1
-    trial = wait_for(lambda: session_trial(kind), "the %s trial in the store" % kind)
-    stored = {int(l.split("|")[1]): int(l.split("|")[2])
-              for l in run(probe, "videos", db, str(trial)).splitlines()}
-    if stored != {0: first, 1: first - want_offset}:
-        fail("%s trial stored from frames %s; chosen camera 1's %d (camera 2's %d)"
-             % (kind, stored, first, first - want_offset))
-    rows = "%d frames at 60.00 Hz" % first_trial[1]
-    wait_for(lambda: win.findChildren(lambda n: n.roleName == "label" and n.showing and
-                                      (n.name or "").startswith(rows)),
-             "the trial's row saying \"%s\"" % rows)
-    print("%s trial added: cam1.mp4 frames %d–%d, offset %d (Find from the Sound)"
-          % (kind, first, last, got))
+    trial_ids[kind] = recording.add_trial(w, takes, kind, step, label)
     step_done("add the %s trial" % kind, t0, c0, k0)
-
-
-def gone(node):
-    return e2e.gone(node)
-
-
-def session_trial(kind):
-    """The id of the new session's trial of that kind (None before it)."""
-    ids = [int(f[0]) for f in (l.split("|") for l in run(probe, "trials", db, str(session))
-                               .splitlines()) if f[1] == kind]
-    return ids[0] if ids else None
-
-
-add_trial("static", "Static trial", "static, arm hanging")
-add_trial("dynamic", "Dynamic trials", "lift forward to horizontal")
 
 # ---------------------------------------------------------------- 2. digitising
 size = (int(cal[0][2]), int(cal[0][3]))
@@ -445,7 +248,7 @@ def digitise(kind, step, deadline):
     t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
     first_trial = e2e.probe_trials(probe, db, kind, sessions=(1,))[1]
     ref = e2e.probe_points(probe, db, first_trial[0])
-    trial, nf = session_trial(kind), first_trial[1]
+    trial, nf = trial_ids[kind], first_trial[1]
     e2e.show_step(win, step)
     e2e.click_until(lambda: [b for b in win.findChildren(
         lambda n: n.roleName == "push button" and n.showing)
