@@ -58,6 +58,7 @@ struct _AdCalibrationCard {
   guint zoom_idle;
   AdVideoView *view;
   GtkAdjustment *frame_adj;
+  gboolean frame_from_store; /* the frame set as the video opens: no edit */
   GtkWidget *frame_row, *undo_button, *exclude_button, *remove_button;
   AdCubeSketch *sketch;
   GtkListStore *store;

@@ -87,7 +87,12 @@ static void on_opened(GObject *object, GAsyncResult *result, gpointer frame_p)
   long n = ad_frame_source_get_n_frames(s);
   int frame = CLAMP(GPOINTER_TO_INT(frame_p), 0, (int)n - 1);
   ad_video_view_set_source(self->view, s);
+  /* The frame the video was stored with is no edit: as a change it saved
+   * the calibration again each time the session was opened (twice, the
+   * first with camera 2's frame still 0: look18). */
+  self->frame_from_store = TRUE;
   gtk_adjustment_configure(self->frame_adj, frame, 0, (double)(n - 1), 1, 10, 0);
+  self->frame_from_store = FALSE;
   gtk_widget_set_visible(self->frame_row, n > 1);
   ad_video_view_set_frame(self->view, frame);
   ad_frame_source_unref(s);
@@ -267,7 +272,8 @@ void ad_calibration_card_on_drop(GtkWidget *w, GdkDragContext *ctx, int x, int y
 void ad_calibration_card_on_frame_changed(GtkAdjustment *adj, AdCalibrationCard *self)
 {
   ad_video_view_set_frame(self->view, (long)gtk_adjustment_get_value(adj));
-  if (ad_calibration_card_get_n_used(self) > 0)
+  /* kept at once, also before the first click (the draft holds the frame) */
+  if (!self->frame_from_store)
     g_signal_emit(self, ad_calibration_card_signals[SIG_CHANGED], 0);
 }
 
