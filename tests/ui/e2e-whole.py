@@ -1,18 +1,27 @@
 #!/usr/bin/python3
-"""The whole demo session through the window only (issue 12): a fresh demo
-store's second session (Demo Giulia Ferrari, 22 September 2025: its videos
-only) taken from its videos to a printed report by real clicks and keys
-(xdotool), the store read (db-probe, read-only) to decide what to do.
+"""The whole session through the window only (issue 12), from one recording
+per camera: a fresh demo store's patient (Demo Giulia Ferrari) gets a new
+session whose every step uses the demo's cam1.mp4 and cam2.mp4 (each
+camera's cube, static and dynamic takes one after the other, as a camera
+left recording films them), by real clicks and keys (xdotool), the store
+read (db-probe, read-only) to decide what to do.
 
- 1. Calibration: each camera's cube video chosen in the file chooser, then
-    each point the card asks for: a click on its true image position (the
-    demo video's <video>-truth.csv beside it, at the card's frame); Enter
-    where the card offers its ring (checked in the store within 1 px of
-    the truth, else undone and clicked); S where the cube hides it.
- 2. The static and the dynamic trial digitised by bench-digitiser's
-    simulated technician (its rules: e2e_technician.py; its reference is the
-    first session's points of the same videos). Every stored measured point
-    lies within 3 px of the virtual lab's truth (<video>-truth.csv).
+ 0. New Session (Ctrl+Shift+N on the patient's page), its goal typed.
+ 1. Calibration: each camera's recording chosen in the file chooser (its
+    name typed), the cube's frame typed in the card's frame number (frame
+    10 of the cube take), then each point the card asks for: a click on
+    its true image position (the takes' <take>-truth.csv beside the
+    videos, shifted by the frames before the take); Enter where the card
+    offers its ring (checked in the store within 1 px of the truth, else
+    undone and clicked); S where the cube hides it.
+ 1b. The static and the dynamic trial added from the two recordings: Find
+    from the Sound (must give the 7 frames the demo filmed camera 2 late),
+    First and Last chosen on the preview (the frame typed, Set as First /
+    Set as Last): the frames of the take the first session's trial of that
+    kind has, so that its points are the technician's reference.
+ 2. Both trials digitised by bench-digitiser's simulated technician (its
+    rules: e2e_technician.py). Every stored measured point lies within
+    3 px of the virtual lab's truth.
  3. Analyse pressed in the header bar, the worker awaited.
  4. The report exported to PDF on the Report step (Export PDF…, the file
     named in the save dialog by keys): pdfinfo's pages, pdftotext's
@@ -22,6 +31,12 @@ only) taken from its videos to a printed report by real clicks and keys
  6. The clicks, keys and wall time of each step are printed, and the
     minutes of the technician's model (3 s a click, 0.5 s a key).
 
+Steps 1 and 1b are e2e_recording.py's (the recordings and their truth, the
+chooser, a card's points, a trial added on the preview).
+The per-take videos (cube-cam1.mp4 …) are walked by e2e-calibration and
+e2e-digitiser. E2E_WHOLE_SHOTS=DIR saves a screenshot of each step there
+(and the PDF's pages, pdftoppm -r 60); E2E_WHOLE_WINDOW=1366x768 sizes the
+window (on a screen that size: the walk of a laptop).
 E2E_WHOLE_DEBUG=1 prints every tracking run and every decision of the
 technician (each click's stored point, each review), so that two runs can
 be diffed (ARMDYN_DIG_DEBUG=1: the application prints each marker's stop).
@@ -31,13 +46,16 @@ import csv
 import math
 import os
 import re
+import sqlite3
 import subprocess
 import sys
 import time
+import types
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_util import fail, run, wait_for, xdo  # noqa: E402
 import e2e_util as e2e  # noqa: E402
+import e2e_recording as recording  # noqa: E402
 import e2e_technician as technician  # noqa: E402
 
 e2e.require_desktop()
@@ -57,6 +75,18 @@ run(probe, "demo", db)
 os.makedirs(os.environ["XDG_CONFIG_HOME"], exist_ok=True)
 with open(os.path.join(os.environ["XDG_CONFIG_HOME"], "user-dirs.dirs"), "w") as f:
     f.write('XDG_VIDEOS_DIR="%s"\n' % videos)
+
+# E2E_WHOLE_SHOTS=DIR: a screenshot of every step there (the walk's record);
+# E2E_WHOLE_WINDOW=1366x768: the window's size (the screen's own, on a laptop).
+shots = os.environ.get("E2E_WHOLE_SHOTS")
+WINDOW = [int(x) for x in os.environ.get("E2E_WHOLE_WINDOW", "").split("x") if x]
+
+
+def shot(name):
+    if shots:
+        os.makedirs(shots, exist_ok=True)
+        e2e.shoot(os.path.join(shots, name + ".png"))
+
 
 figures = []  # (step, clicks, keys, seconds)
 counts = {"clicks": 0, "keys": 0}
@@ -103,130 +133,109 @@ e2e.procs.append(p)
 app = e2e.find_app(p.pid, 60)
 win = e2e.main_window(app)
 wid = e2e.place_window("--pid", str(p.pid))
-e2e.open_session(win, "Demo Giulia Ferrari", ["2025-09-22", "22/09/2025"], last=False)
+if WINDOW:
+    xdo("windowsize", wid, *WINDOW)
+    time.sleep(0.5)
+
+# ---------------------------------------------------------------- 0. the session
+# A new session of the demo patient (New Session, Ctrl+Shift+N on her page),
+# whose every step works on the two recordings cam1.mp4 and cam2.mp4.
+t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
+
+
+def store_rows(sql, *args):
+    """Rows of a read-only query of the store (the session's id)."""
+    con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+    try:
+        return con.execute(sql, args).fetchall()
+    finally:
+        con.close()
+
+
+before = {r[0] for r in store_rows("SELECT id FROM sessions")}
+patient = wait_for(lambda: win.child(name="Demo Giulia Ferrari", roleName="table cell",
+                                     retry=False), "the demo patient in the list")
+e2e.activate(patient)
+wait_for(lambda: [r for r in e2e.list_items(win) if "2025-09-22" in (r.name or "")],
+         "the patient's sessions")
+xdo("windowfocus", "--sync", wid)
+key("ctrl+shift+n")
+wait_for(lambda: e2e.x_windows("--name", "^New Session$"), "the New Session dialog")
+time.sleep(0.5)
+xdo("type", "--delay", "15", "whole session from one recording per camera")
+counts["keys"] += 1
+key("Return")
+session = wait_for(lambda: [i for (i,) in store_rows("SELECT id FROM sessions") if i not in before],
+                   "the new session in the store")[0]
+wait_for(lambda: [r for r in e2e.list_items(win) if (r.name or "").startswith("Calibration:")],
+         "the new session's steps")
+shot("01-session")
+step_done("new session", t0, c0, k0)
 
 # ---------------------------------------------------------------- 1. calibration
+# Each camera's recording chosen in the file chooser (its name typed, as a
+# technician whose chooser preselects the cube take's own file does), the
+# cube's frame chosen on the card's frame number, then each point.
 t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
 e2e.show_step(win, "Calibration")
 wait_for(lambda: win.child(name="Camera 1 cube frame", retry=False), "the calibration cards")
-
-
-def drafts(session):
-    """{camera: (image path, frame, [(i, u, v)])} of the session's calibration drafts."""
-    out = {}
-    for line in run(probe, "drafts", db, str(session)).splitlines():
-        f = line.split("|")
-        if f[0] == "draft":
-            cur = out[int(f[1])] = (f[2], int(f[3]), [])
-        elif f[0] == "draft-point":
-            cur[2].append((int(f[1]), float(f[2]), float(f[3])))
-    return out
-
-
-def placed(c):
-    """[(i, u, v)] of camera c's control points in the store: the draft's,
-    or the calibration's once the last point made it (the draft then goes)."""
-    d = drafts(2)
-    if c - 1 in d:
-        return d[c - 1][2]
-    out, cam = [], None
-    for line in run(probe, "calib", db, "2").splitlines():
-        f = line.split("|")
-        if f[0] == "camera":
-            cam = int(f[1])
-        elif f[0] == "point" and cam == c - 1:
-            out.append((int(f[1]), float(f[2]), float(f[3])))
-    return out
-
-
-def truth_csv(path):
-    """{frame: {name: (u, v, visible)}} from <video>-truth.csv: the
-    projected position, also of a point the cube hides."""
-    out = {}
-    with open(path) as f:
-        for r in csv.DictReader(f):
-            out.setdefault(int(r["frame"]), {})[r["marker"]] = (float(r["u"]), float(r["v"]),
-                                                                r["visible"] == "1")
-    return out
-
-
-CAL_NEAR_PX = 1.0  # a ring this close to the true point is accepted (Enter)
-rings = [0, 0]  # rings accepted, of which undone and clicked
-cal_wait = [0.0]  # s: the card's answer to a click or key (the machine's time)
-title = "Choose the Cube Video"
-for c in (1, 2):
-    chooser_button = "Choose the cube video of camera %d" % c
-    e2e.click_until(lambda: win.child(name=chooser_button, roleName="push button", retry=False),
-                    "camera %d's Choose button" % c,
-                    lambda: e2e.x_windows("--name", title), "the file chooser")
-    counts["clicks"] += 1
-    chooser = wait_for(lambda: app.child(name=title, retry=False), "the chooser on the bus")
-    e2e.steady(chooser)
-    cell = wait_for(lambda: chooser.child(name="cube-cam%d.mp4" % c, roleName="table cell",
-                                          retry=False), "cube-cam%d.mp4 in the chooser" % c)
-    cell.grabFocus()
-    e2e.click_until(lambda: chooser.child(name="Open", roleName="push button", retry=False),
-                    "the chooser's Open", lambda: not e2e.x_windows("--name", title),
-                    "the chooser to close")
-    counts["clicks"] += 1
-    wait_for(lambda: c - 1 in drafts(2), "camera %d's cube video in the store" % c)
+# The recordings' takes and truth; the cube frame chosen on each card (the
+# card opens on frame 0).
+takes, recording_truth = recording.recordings(videos)
+CUBE_FRAME = 10
+w = types.SimpleNamespace(app=app, win=win, probe=probe, db=db, session=session, counts=counts,
+                          key=key, click_at=click_at, shot=shot)
 
 for c in (1, 2):
-    view = win.child(name="Camera %d cube frame" % c)
-    label = win.child(name="Camera %d next point" % c)
-    image, frame, _ = drafts(2)[c - 1]
-    every = truth_csv(image[:-4] + "-truth.csv")  # the cube stands still: any frame
-    truth = every.get(frame, every[max(every)])
-    size = tuple(int(x) for x in
-                 re.findall(r"\d+", run("ffprobe", "-v", "error", "-select_streams", "v:0",
-                                        "-show_entries", "stream=width,height", "-of",
-                                        "csv=p=0", image))[:2])
-    e2e.steady(view)
-    focused = False
-    for k in range(40):
-        text = label.queryText().getText(0, -1)
-        words = text.split()
-        if len(words) < 3 or words[1] != "point":
-            break
-        u, v, seen = truth[words[2]]
-        if not seen or "Enter" in text:
-            if not focused:  # the keyboard to the card's view (Tab, counted as a key)
-                view.grabFocus()
-                counts["keys"] += 1
-                focused = True
-            before = placed(c) if seen else None
-            key("s" if not seen else "Return")
-        else:
-            click_at(view, u, v, size)
-            focused = True
-        w0 = time.time()
-        wait_for(lambda: label.queryText().getText(0, -1) != text,
-                 "the next point after %s" % words[2], 15)
-        cal_wait[0] += time.time() - w0
-        if seen and "Enter" in text:
-            # The ring accepted: undone and clicked when it was not on the ball.
-            new = wait_for(lambda: [q for q in placed(c) if q not in before],
-                           "the accepted ring of point %s in the store" % words[2], 5,
-                           give_up=False) or []
-            if not new or math.hypot(new[0][1] - u, new[0][2] - v) > CAL_NEAR_PX:
-                key("ctrl+z")
-                wait_for(lambda: label.queryText().getText(0, -1) == text,
-                         "point %s asked again after Ctrl+Z" % words[2], 15)
-                click_at(view, u, v, size)
-                wait_for(lambda: label.queryText().getText(0, -1) != text,
-                         "the next point after %s" % words[2], 15)
-                rings[1] += 1
-            rings[0] += 1
+    recording.choose_file(w, lambda: win.child(name="Choose the cube video of camera %d" % c,
+                                               roleName="push button", retry=False),
+                          "Choose the Cube Video", "cam%d.mp4" % c, "camera %d's card" % c)
+    wait_for(lambda: c - 1 in recording.drafts(w) and
+             recording.drafts(w)[c - 1][0].endswith("/cam%d.mp4" % c),
+             "camera %d's recording in the store" % c)
+    spin = wait_for(lambda: [n for n in win.findChildren(
+        lambda n: n.name == "Cube frame number" and n.showing)][c - 1],
+        "camera %d's cube frame number" % c)
+    spin.grabFocus()
+    key("ctrl+a")
+    xdo("type", "--delay", "15", str(CUBE_FRAME))
+    counts["keys"] += 1
+    key("Tab")
+    # (stored with the first point placed on it)
+    wait_for(lambda: int(spin.queryValue().currentValue) == CUBE_FRAME,
+             "camera %d's cube frame %d" % (c, CUBE_FRAME))
+shot("02-cube-frames")
+
+rings, cal_wait = [0, 0], 0.0  # rings accepted, of them undone and clicked; the card's answers
+for c in (1, 2):
+    got = recording.place_points(w, c, recording_truth[c - 1][CUBE_FRAME], CUBE_FRAME)
+    rings = [rings[0] + got[0], rings[1] + got[1]]
+    cal_wait += got[2]
 xdo("mousemove", 5, 995)
-cal = [l.split("|") for l in run(probe, "calib", db, "2").splitlines() if l.startswith("camera")]
+cal = [l.split("|") for l in run(probe, "calib", db, str(session)).splitlines()
+       if l.startswith("camera")]
 if len(cal) != 2:
-    fail("after the clicks the store holds %d calibrated cameras for session 2" % len(cal))
+    fail("after the clicks the store holds %d calibrated cameras for the session" % len(cal))
 e3d = float(cal[0][8])
-print("calibration: 3D error %.2f mm, RMS %s / %s px; %d rings accepted by Enter (%d of them "
-      "undone and clicked)" % (e3d, cal[0][7], cal[1][7], rings[0], rings[1]))
+print("calibration on cam1.mp4/cam2.mp4 frame %d: 3D error %.2f mm, RMS %s / %s px; %d rings "
+      "accepted by Enter (%d of them undone and clicked)"
+      % (CUBE_FRAME, e3d, cal[0][7], cal[1][7], rings[0], rings[1]))
 if not e3d < 5.0:
     fail("3D error %.2f mm with the true points clicked or accepted" % e3d)
-step_done("calibration", t0, c0, k0, cal_wait[0])
+shot("03-calibrated")
+step_done("calibration", t0, c0, k0, cal_wait)
+
+# ---------------------------------------------------------------- 1b. the trials
+# Each trial added from the two recordings: Find from the Sound for the
+# offset, First and Last chosen on the preview (its frame number typed, Set
+# as First / Set as Last): the frames the first session's trial of that
+# kind has in its take, so that its points are the technician's reference.
+trial_ids = {}
+for kind, step, label in (("static", "Static trial", "static, arm hanging"),
+                          ("dynamic", "Dynamic trials", "lift forward to horizontal")):
+    t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
+    trial_ids[kind] = recording.add_trial(w, takes, kind, step, label)
+    step_done("add the %s trial" % kind, t0, c0, k0)
 
 # ---------------------------------------------------------------- 2. digitising
 size = (int(cal[0][2]), int(cal[0][3]))
@@ -237,9 +246,9 @@ def digitise(kind, step, deadline):
     (e2e_technician.py); the stored measured points checked against the
     reference. Returns the trial's id."""
     t0, c0, k0 = time.time(), counts["clicks"], counts["keys"]
-    trials = e2e.probe_trials(probe, db, kind)
-    ref = e2e.probe_points(probe, db, trials[1][0])
-    trial, nf = trials[2][:2]
+    first_trial = e2e.probe_trials(probe, db, kind, sessions=(1,))[1]
+    ref = e2e.probe_points(probe, db, first_trial[0])
+    trial, nf = trial_ids[kind], first_trial[1]
     e2e.show_step(win, step)
     e2e.click_until(lambda: [b for b in win.findChildren(
         lambda n: n.roleName == "push button" and n.showing)
@@ -258,15 +267,20 @@ def digitise(kind, step, deadline):
               t0, c0, k0, tech.job_s)
     if unsure:
         fail("%s trial: %d positions still to review" % (kind, len(unsure)))
-    # Against the virtual lab's truth (the <video>-truth.csv beside each
-    # video, at trial frame + the video's sync offset): every measured point.
+    # Against the virtual lab's truth (the takes' <video>-truth.csv, at the
+    # recording's frame: trial frame + the trial's first frame in it): every
+    # measured point.
+    # (the markers of the first session's trial: the same protocol, and the
+    # new session's dynamic trial has none before it is digitised)
     labels = {int(x.split(":")[0]): x.split(":")[1]
-              for x in [l for l in run(probe, "trial-markers", db, "2").splitlines()
-                        if l.split("|")[1] == str(trial)][0].split("|")[5].split(",")}
+              for x in [l for l in run(probe, "trial-markers", db, "1").splitlines()
+                        if l.split("|")[1] == str(first_trial[0])][0].split("|")[5].split(",")}
     truth = {}
     for line in run(probe, "videos", db, str(trial)).splitlines():
         _, c, offset, path = line.split("|", 3)
-        for f, by_name in truth_csv(path[:-4] + "-truth.csv").items():
+        if not path.endswith("/cam%d.mp4" % (int(c) + 1)):
+            fail("%s trial: camera %d's video is %s, not the recording" % (kind, int(c) + 1, path))
+        for f, by_name in recording_truth[int(c)].items():
             for name, t in by_name.items():
                 truth[(int(c), name, f - int(offset))] = t
     off = sorted(((math.hypot(x[0] - t[0], x[1] - t[1]), k, x[2]) for k, x in pts.items()
@@ -292,6 +306,7 @@ def digitise(kind, step, deadline):
               "cameras" % (full, nf))
         static_full[0] = full
     e2e.shoot(os.path.join(artefacts, "whole-%s.png" % kind))
+    shot("05-%s-digitised" % kind)
     return trial
 
 
@@ -309,7 +324,7 @@ wait_for(lambda: button.sensitive, "Analyse to become sensitive")
 
 
 def analysed():
-    rows = [l.split("|") for l in run(probe, "trials", db, "2").splitlines()]
+    rows = [l.split("|") for l in run(probe, "trials", db, str(session)).splitlines()]
     return [t[3] for t in rows if t[0] == str(dynamic_id)] == ["1"]
 
 
@@ -323,6 +338,7 @@ wait_for(lambda: [r for r in e2e.list_items(win)
 step_done("analyse", t0, c0, k0)
 xdo("mousemove", 1590, 990)
 e2e.shoot(os.path.join(artefacts, "whole.png"))
+shot("06-analysis")
 
 # ---------------------------------------------------------------- 4. the report
 # Export PDF… on the Report step; the file named in the save dialog by keys.
@@ -333,6 +349,7 @@ export = wait_for(lambda: win.child(name="Export the report as PDF", roleName="p
 wait_for(lambda: export.sensitive, "the report's pages (Export PDF… sensitive)", 60)
 time.sleep(1.0)  # the step's cross-fade over (the screenshot caught the Results under the pages)
 e2e.shoot(os.path.join(artefacts, "whole-report.png"))
+shot("07-report")
 title = "Export the Report"
 e2e.click_until(lambda: export, "Export PDF…", lambda: e2e.x_windows("--name", title),
                 "the export dialog")
@@ -367,6 +384,8 @@ if "the static trial is" in text:
     fail("the exported report warns that the static trial is short (%d frames with every marker"
          "): \"%s\"" % (static_full[0], text[text.find("the static trial is") - 40:][:160]))
 print("report: %s, %d pages, with the patient's name and the torque table" % (pdf, pages))
+if shots:  # every page, to look at
+    run("pdftoppm", "-png", "-r", "60", pdf, os.path.join(shots, "08-report-page"))
 
 # ---------------------------------------------------------------- 5. the CLI chain
 s_trc, d_trc, out = (os.path.join(tmp, n) for n in ("static.trc", "dynamic.trc", "torques.csv"))
