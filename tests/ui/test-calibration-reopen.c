@@ -142,6 +142,12 @@ static void test_recording(GtkWidget *screen, GtkWidget *card[2], AdDb *db, gint
   g_autoptr(GError) error = NULL;
   AD_CHECK_MSG(ad_step_screen_load(AD_STEP_SCREEN(again), db, s3, &error), "%s",
                error ? error->message : "");
+  /* still opening: a save now (the other card changed) must store frame 3 */
+  for (int c = 0; c < 2; c++) {
+    int f = ad_calibration_card_get_frame(
+        AD_CALIBRATION_CARD(ad_calibration_screen_get_card(AD_CALIBRATION_SCREEN(again), c)));
+    AD_CHECK_MSG(f == 3, "camera %d, its video still opening, gives frame %d, not 3", c + 1, f);
+  }
   for (int c = 0; c < 2; c++) {
     FrameWait fw = {ad_calibration_screen_get_card(AD_CALIBRATION_SCREEN(again), c), 3};
     ui_test_spin_until(frame_is, &fw, 10.0);

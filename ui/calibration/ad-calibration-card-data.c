@@ -121,6 +121,10 @@ const char *ad_calibration_card_get_video(AdCalibrationCard *self)
 
 int ad_calibration_card_get_frame(AdCalibrationCard *self)
 {
+  /* While the video opens its slider still reads 0: a save then (the other
+   * card changed) would store this camera on frame 0 (review6). */
+  if (self->opening)
+    return self->opening_frame;
   return (int)gtk_adjustment_get_value(self->frame_adj);
 }
 

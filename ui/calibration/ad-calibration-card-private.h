@@ -59,6 +59,7 @@ struct _AdCalibrationCard {
   AdVideoView *view;
   GtkAdjustment *frame_adj;
   gboolean frame_from_store; /* the frame set as the video opens: no edit */
+  int opening_frame;         /* while the video opens: the frame it will show */
   GtkWidget *frame_row, *undo_button, *exclude_button, *remove_button;
   AdCubeSketch *sketch;
   GtkListStore *store;

@@ -117,7 +117,8 @@ void ad_calibration_card_set_video(AdCalibrationCard *self, const char *path, in
   }
   gtk_label_set_text(self->file_label, _("Opening…"));
   self->opening = g_cancellable_new();
-  GTask *task = g_task_new(self, self->opening, on_opened, GINT_TO_POINTER(MAX(frame, 0)));
+  self->opening_frame = MAX(frame, 0);
+  GTask *task = g_task_new(self, self->opening, on_opened, GINT_TO_POINTER(self->opening_frame));
   g_task_set_task_data(task, g_strdup(path), g_free);
   g_task_run_in_thread(task, open_thread);
   g_object_unref(task);
