@@ -249,7 +249,7 @@ endif
 # Issue 12: the demo session from its videos through the window only, by
 # real clicks and keys: both cameras calibrated, the static and the dynamic
 # trial digitised, Analyse, the report exported to PDF, the torques compared
-# with the CLI chain's. The normal build only (≈ 2.5 minutes in CI; 4–7 at load 11–18).
+# with the CLI chain's. The normal build only (4–7 minutes at load 11–18; the per-take walk took 133 s in CI).
 if system_python.found() and get_option('b_sanitize') == 'none'
   test('e2e-whole', system_python,
     args: [files('e2e-whole.py'), armdyn_gui, armdyn_cli, db_probe],
