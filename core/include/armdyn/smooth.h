@@ -132,6 +132,21 @@ AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, si
                    const double *y, const unsigned char *present, double *s, double *sd,
                    double *sdd, unsigned char *valid, AdSmoothReport *rep, AdError *err);
 
+/* The runs ad_smooth cuts a signal into (the one place they are cut; the
+ * RTS path counts its bridged samples with it): the run that starts at the
+ * first present sample at or after frame f, gaps of at most max_gap_frames
+ * bridged; present[k * stride] flags frame k (NULL: all present). Returns 0
+ * when no present sample is left, else 1 with the run's first and last
+ * present frame and its number of present samples. A run is smoothed (its
+ * missing samples filled) when ad_smooth_run_kept. */
+int ad_smooth_next_run(const unsigned char *present, size_t stride, size_t n, size_t f,
+                       int max_gap_frames, size_t *first, size_t *last, size_t *n_present);
+static inline int ad_smooth_run_kept(const AdSmoothOptions *opt, size_t first, size_t last,
+                                     size_t n_present)
+{
+  return last - first + 1 >= (size_t)opt->min_run_frames && n_present >= 4;
+}
+
 /* Several signals sampled alike — the same present flags, e.g. the three
  * coordinates of a marker or the 7 joint angles — in one call: y, s, sd,
  * sdd are n_sig × n row-major (signal-major), present and valid n flags

@@ -121,25 +121,14 @@ static void to_state(KinState *s, const double *x, AdQuat e_ref, double dt, int 
  * path. */
 static int markers_filled(const AdMarkerTrial *mt, const AdSmoothOptions *o)
 {
-  size_t n = mt->n_frames, gap = (size_t)o->max_gap_frames, run = (size_t)o->min_run_frames;
+  size_t n = mt->n_frames, f, first, last, np;
   int sum = 0;
-  for (int i = 0; i < AD_N_DYN_MARKERS; i++) {
-    const unsigned char *pr = mt->present + i;
-    size_t f = 0;
-    while (f < n) {
-      while (f < n && !pr[f * AD_N_DYN_MARKERS])
-        f++;
-      if (f == n)
-        break;
-      size_t start = f, end = f, seen = 1; /* end: the run's last seen frame */
-      for (size_t g = f + 1; g < n && g - end - 1 <= gap; g++)
-        if (pr[g * AD_N_DYN_MARKERS])
-          end = g, seen++;
-      if (end - start + 1 >= run && seen >= 4)
-        sum += 3 * (int)(end - start + 1 - seen);
-      f = end + 1;
-    }
-  }
+  for (int i = 0; i < AD_N_DYN_MARKERS; i++)
+    for (f = 0; ad_smooth_next_run(mt->present + i, AD_N_DYN_MARKERS, n, f, o->max_gap_frames,
+                                   &first, &last, &np);
+         f = last + 1)
+      if (ad_smooth_run_kept(o, first, last, np))
+        sum += 3 * (int)(last - first + 1 - np);
   return sum;
 }
 

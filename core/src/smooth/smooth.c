@@ -127,23 +127,11 @@ static AdStatus smooth_many(AdSmoother *w, const AdSmoothOptions *opt, const dou
   int n_runs = 0, n_filled = 0;
   AdStatus status = AD_OK;
   for (int pass = 0; pass < 2 && status == AD_OK; pass++) {
-    size_t f = 0;
-    while (f < n && status == AD_OK) {
-      while (f < n && present && !present[f])
-        f++;
-      if (f >= n)
-        break;
-      size_t first = f, last = f, np = 1;
-      for (size_t g = f + 1; g < n; g++) {
-        if (present && !present[g])
-          continue;
-        if (g - last - 1 > (size_t)opt->max_gap_frames)
-          break;
-        last = g;
-        np++;
-      }
+    size_t f = 0, first, last, np;
+    while (status == AD_OK &&
+           ad_smooth_next_run(present, 1, n, f, opt->max_gap_frames, &first, &last, &np)) {
       size_t len = last - first + 1;
-      if (len >= (size_t)opt->min_run_frames && np >= 4) {
+      if (ad_smooth_run_kept(opt, first, last, np)) {
         if (pass == 0) {
           if (len > best_len) {
             best_len = len;
@@ -221,6 +209,28 @@ AdStatus ad_smooth_many_at(AdSmoother *w, const AdSmoothOptions *opt, const doub
   AD_ASSERT(cutoff_hz);
   return smooth_many(w, opt, cutoff_hz, rate_hz, n, n_sig, y, present, s, sd, sdd, valid, rep,
                      err);
+}
+
+int ad_smooth_next_run(const unsigned char *present, size_t stride, size_t n, size_t f,
+                       int max_gap_frames, size_t *first, size_t *last, size_t *n_present)
+{
+  while (f < n && present && !present[f * stride])
+    f++;
+  if (f >= n)
+    return 0;
+  size_t end = f, np = 1;
+  for (size_t g = f + 1; g < n; g++) {
+    if (present && !present[g * stride])
+      continue;
+    if (g - end - 1 > (size_t)max_gap_frames)
+      break;
+    end = g;
+    np++;
+  }
+  *first = f;
+  *last = end;
+  *n_present = np;
+  return 1;
 }
 
 AdStatus ad_smooth(AdSmoother *w, const AdSmoothOptions *opt, double rate_hz, size_t n,
