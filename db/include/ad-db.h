@@ -134,8 +134,9 @@ gboolean ad_db_restore(AdDb *db, const char *backup_path, GError **error);
  * and the characters between them ("%d/%m/%Y" in Italian), translated. */
 const char *ad_db_date_format(void);
 /* An ISO "YYYY-MM-DD" day in that format ("18/12/2026" in Italian), for
- * messages and the window; the text itself when it is not a calendar day.
- * The store keeps ISO. g_free the result. */
+ * the window (ui's ad_format_date; the store's own messages show ISO, as the CLI
+ * types it); the text itself when it is not a calendar day. The store keeps
+ * ISO. g_free the result. */
 gchar *ad_db_format_date(const char *iso_date);
 /* Reads an ISO "YYYY-MM-DD" calendar day (exactly that shape: ten
  * characters, digits and two '-') into `date`; FALSE, `date` untouched,
