@@ -5,5 +5,16 @@
 # with autogroup scheduling (Linux's default, sched(7)) CPU time is shared
 # between sessions whatever the processes' nice values; so the session's
 # autogroup is given nice 10 as well.
+# With $ARMDYN_CI_CPU_DIR set (scripts/test.sh: build-logs/cpu-STAGE), the
+# command's CPU time (user and system, its children's included: the shell's
+# `times`) and its command line go to a file of its own there, for the
+# run's ranking of the tests by CPU (the load of the machine moves their
+# wall times, not their CPU).
 echo 10 >/proc/self/autogroup 2>/dev/null || true
-exec nice -n 10 "$@"
+if [ -z "${ARMDYN_CI_CPU_DIR:-}" ]; then
+  exec nice -n 10 "$@"
+fi
+nice -n 10 "$@"
+rc=$?
+{ times; printf '%s\n' "$*"; } >"$ARMDYN_CI_CPU_DIR/$$.txt" 2>/dev/null || true
+exit $rc

@@ -37,7 +37,10 @@ run_suite() { # name builddir [meson test args]
   local name=$1 dir=$2 rc=0; shift 2
   echo "=== $name (from $(( $(date +%s) - ci_t0 )) s)"
   rm -f "$dir/meson-logs/ci-$name".json "$dir/meson-logs/ci-$name"-*.json
-  meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" \
+  # (each test wrapped in ci-background.sh writes its CPU time there)
+  rm -rf "$top/build-logs/cpu-$name" && mkdir -p "$top/build-logs/cpu-$name"
+  ARMDYN_CI_CPU_DIR=$top/build-logs/cpu-$name \
+    meson test -C "$dir" --no-rebuild --print-errorlogs --logbase "ci-$name" \
     --timeout-multiplier "${timeout_multiplier:-3}" "$@" || rc=1
   # With --wrap, meson names the log after the wrapper too (ci-normal-ci-background.sh.json);
   # so no stage's name may start with another's and a dash (hence ui-normal).
@@ -48,7 +51,7 @@ run_suite() { # name builddir [meson test args]
   return $rc
 }
 mkdir -p "$top/build-logs"
-rm -f "$top/build-logs/"*.json "$top/build-logs/"lane-*.log
+rm -rf "$top/build-logs/"*.json "$top/build-logs/"lane-*.log "$top/build-logs/"cpu-*
 
 # The normal tree is built first (the benchmarks too, in the normal tree only,
 # so that they keep compiling with -Werror); the sanitizer tree is built in
@@ -215,6 +218,27 @@ echo "=== sanitizer build (build-asan)"
 cat "$top/build-logs/build-asan.log"
 asan_ready || { echo "sanitizer build failed"; status=1; }
 cat "$top/build-logs/lane-other.log" "$top/build-logs/lane-ui.log"
+# The stages' CPU (the tests wrapped in ci-background.sh: all but the UI
+# suites): each stage's sum and its dearest tests.
+python3 - "$top/build-logs" <<'PY'
+import pathlib, sys
+def secs(t):  # the shell's `times`: 1m2.500000s
+    m, s = t.rstrip("s").split("m")
+    return 60 * float(m) + float(s)
+for d in sorted(pathlib.Path(sys.argv[1]).glob("cpu-*")):
+    rows = []
+    for f in d.glob("*.txt"):
+        lines = f.read_text().splitlines()
+        if len(lines) < 3:
+            continue
+        user, system = (secs(t) for t in lines[1].split())
+        words = [pathlib.Path(w).name for w in lines[2].split() if not w.startswith("-")]
+        name = " ".join(w for w in words if w not in ("valgrind", "python3", "sh", "bash"))
+        rows.append((user + system, name[:48]))
+    rows.sort(reverse=True)
+    print("CPU %s: %d tests, %.0f s; dearest: %s" % (d.name[4:], len(rows), sum(r[0] for r in rows),
+          ", ".join("%s %.1f" % (n, c) for c, n in rows[:12])))
+PY
 read -r ci_busy1 ci_total1 < <(cpu_jiffies)
 echo "run: $(( $(date +%s) - ci_t0 )) s wall on $(nproc) CPUs, busy $(( 100 * (ci_busy1 - ci_busy0) / (ci_total1 - ci_total0 + 1) )) % of it"
 

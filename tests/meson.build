@@ -7,12 +7,18 @@ if conformance_dir != ''
   test_env.set('ARMDYN_CONFORMANCE_DATA', conformance_dir)
 endif
 test_env.set('LC_ALL', 'C.UTF-8')
+# The demo store made once per build and copied (tests/demo_store.h: db-probe
+# demo, the db tests), one template for the db, UI, CLI and report tests;
+# keyed on armdyn-cli, which links the whole demo (the db library, the virtual
+# lab's renderer and the video writer): a rebuilt one makes a new template.
+demo_template_env = {'ARMDYN_DEMO_TEMPLATE_DIR': meson.current_build_dir() / 'demo-templates',
+                     'ARMDYN_DEMO_KEY': armdyn_cli.full_path()}
 
 subdir('core')
 subdir('db')
 subdir('render')
+subdir('ui')  # (before cli: cli-database-engine copies the demo store with db-probe)
 subdir('cli')
-subdir('ui')
 subdir('report')
 subdir('bench')
 subdir('fuzz')

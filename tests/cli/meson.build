@@ -25,8 +25,12 @@ endforeach
 # database
 test('cli-database', find_program('test_db_cli.sh'), args: [armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
-test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli],
-  suite: 'cli', env: test_env, timeout: 120)
+# (its demo store a copy of the tests' template, db-probe demo: cli-demo-videos
+# checks demo-db's own store)
+cli_demo_env = environment(demo_template_env)
+cli_demo_env.set('LC_ALL', 'C.UTF-8')
+test('cli-database-engine', find_program('test_db_engine.sh'), args: [armdyn_cli, db_probe],
+  suite: 'cli', env: cli_demo_env, timeout: 120)
 
 # video-tracking
 test('cli-video', python3, args: [files('test_video.py'), armdyn_cli],
@@ -75,12 +79,10 @@ test('cli-analyse-real-trial', python3, args: [files('test_real_trial.py'), armd
 test('cli-analyse-static-warning', python3, args: [files('test_static_warning.py'), armdyn_cli],
   suite: 'cli', env: test_env, timeout: 60)
 
-# video-tracking: track on synth --video's own videos against the renderer's truth
-test('cli-track-vlab', python3, args: [files('test_track_vlab.py'), armdyn_cli],
-  suite: 'cli', env: test_env, timeout: 600)
-
-# both cameras tracked together (track with two videos, --calib, --offset) on
-# synth --video's lift: camera 1's hand re-acquired through camera 2
+# video-tracking: track on synth --video's own videos against the renderer's
+# truth: both cameras tracked together (track with two videos, --calib,
+# --offset) on synth --video's lift, camera 1's hand re-acquired through
+# camera 2; and each camera alone (cli-track-vlab's checks, on the same runs)
 test('cli-track-vlab-pair', python3, args: [files('test_track_vlab_pair.py'), armdyn_cli],
   suite: ['cli', 'slow'], env: test_env, timeout: 600)
 

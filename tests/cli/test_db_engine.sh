@@ -8,6 +8,7 @@
 # every number exactly.
 set -u
 cli=$1
+probe=${2:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -136,8 +137,15 @@ check "reconstruct without calibration" status_is 1 "$cli" reconstruct --out "$t
 check "  says why" has "$tmp/err" "calibrat"
 check "store sound" status_is 0 "$cli" check
 
-# The demo database is ready to reconstruct and analyse.
-check "demo-db" status_is 0 "$cli" demo-db --to "$tmp/demo.db"
+# The demo database is ready to reconstruct and analyse. With db-probe (the
+# second argument) it is a copy of the tests' demo store, made once per build
+# by the same ad_db_create_demo (tests/demo_store.h; cli-demo-videos checks
+# demo-db's own); without it, demo-db's.
+if [ -n "$probe" ]; then
+  check "demo store (db-probe demo)" status_is 0 "$probe" demo "$tmp/demo.db"
+else
+  check "demo-db" status_is 0 "$cli" demo-db --to "$tmp/demo.db"
+fi
 check "demo-db never overwrites" status_is 1 "$cli" demo-db --to "$tmp/demo.db"
 check "demo trials" status_is 0 "$cli" --db "$tmp/demo.db" trial list --session 1 --csv
 read -r dst ddy < <(awk -F, 'NR > 1 { printf "%s ", $1 }' "$tmp/out")

@@ -14,6 +14,12 @@ click, and scored against the renderer's truth (track_vlab_score.py).
     78.9 / 79.3 %; one camera alone, `track` without --calib: 76.3 /
     73.9 %, which the old code gave with no way to track both together);
   - neither camera worse than tracked alone (1 point of slack);
+  - each camera tracked alone (`track` with one video, no --calib), as
+    cli-track-vlab asserted before it was folded in here: no row more than
+    3 px off, >= 65 % within 1 px (measured 74-77 % forwards; the DESIGN
+    goal of 98 % is not met alone on these views: the hand's three balls
+    sit 3-9 px apart and merge in motion, and the forearm's are lost
+    together when the arm swings fast);
   - both cameras >= 97 % within 1 px, both directions: the hand lost in
     both views in the fast part is found again where the lift ends, from
     the forearm seen in both views in 3D (tracker_next3d.c), and no longer
@@ -67,6 +73,11 @@ with tempfile.TemporaryDirectory() as d:
             check(off3 == 0, "camera %d %s: %d tracked rows > 3 px off" % (c + 1, way, off3))
             check(share >= mono - 0.01, "camera %d %s: %.2f %% together, %.2f %% alone" %
                   (c + 1, way, 100 * share, 100 * mono))
+            # one camera alone (what cli-track-vlab asserted on the same lab and
+            # runs, folded in here: the same four runs were made twice)
+            check(mvis > 2000, "camera %d alone: %d visible marker-frames" % (c + 1, mvis))
+            check(moff3 == 0, "camera %d %s alone: %d tracked rows > 3 px off" % (c + 1, way, moff3))
+            check(mono >= 0.65, "camera %d %s alone: %.2f %% within 1 px" % (c + 1, way, 100 * mono))
             check(share >= 0.96, "camera %d %s: %.2f %% within 1 px" % (c + 1, way, 100 * share))
     # Bad input: two videos need --calib; a third --video is refused.
     p = subprocess.run([CLI, "track", "--video", videos[0], "--video", videos[1],

@@ -14,10 +14,9 @@ db_tests = {
   'lab-checks': files('test_lab_checks.c'),  # look5: analyse's lab warnings kept for the window
   'calibration-skipped': files('test_calibration_skipped.c'),  # look5: schema 10, skipped points
 }
-# The tests that want a fresh demo store copy one made once per build of
-# the db library (tests/demo_store.h).
-demo_env = {'ARMDYN_DEMO_TEMPLATE_DIR': meson.current_build_dir() / 'demo-templates',
-            'ARMDYN_DEMO_KEY': db_lib.full_path()}
+# The tests that want a fresh demo store copy one made once per build
+# (tests/demo_store.h; the template of tests/meson.build).
+demo_env = demo_template_env
 db_env = environment(demo_env)
 db_env.set('LC_ALL', 'C.UTF-8')
 if conformance_dir != ''

@@ -1,11 +1,11 @@
 # report (issue 14): the printed report. The CLI's PDF is checked with
 # poppler's tools (suite 'cli'); the Report screen and its print operation
 # under Xvfb are in tests/ui (suite 'ui').
-report_test_env = environment()
+report_test_env = environment(demo_template_env)  # (db-probe demo: the demo store's copy)
 report_test_env.set('LC_ALL', 'C.UTF-8')
 report_test_env.set('ARMDYN_LOCALEDIR', meson.project_build_root() / 'po')
 test('cli-report', find_program('python3'),
-  args: [files('test_report_cli.py'), armdyn_cli, meson.project_source_root()],
+  args: [files('test_report_cli.py'), armdyn_cli, meson.project_source_root(), db_probe],
   env: report_test_env, suite: 'cli', timeout: 120)
 
 # A line never breaks between a number and its unit, in a paragraph or a

@@ -7,7 +7,9 @@ two for m/s, a true minus sign, the decimal comma in Italian), the A4 page
 size in points, poppler's own reading of the PDF (pdfinfo, pdftotext,
 pdffonts, pdfimages, pdftoppm), and the page images' pixels.
 
-usage: test_report_cli.py ARMDYN_CLI SOURCE_ROOT
+usage: test_report_cli.py ARMDYN_CLI SOURCE_ROOT [DB_PROBE]
+(with DB_PROBE the demo store is db-probe demo's copy of the tests' one,
+made once per build: tests/demo_store.h; without it, demo-db's)
 """
 import os
 import re
@@ -19,6 +21,7 @@ import tempfile
 import zlib
 
 cli, src = sys.argv[1], sys.argv[2]
+probe = sys.argv[3] if len(sys.argv) > 3 else None
 failures = 0
 checks = 0
 
@@ -57,7 +60,7 @@ def cli_run(*args, env=None):
     return run(cli, "--db", db, *args, env=env)
 
 
-rc, _, err = run(cli, "demo-db", "--to", db)
+rc, _, err = run(probe, "demo", db) if probe else run(cli, "demo-db", "--to", db)
 assert rc == 0, err
 
 # Before any analysis: a clear error, not an empty report.

@@ -14,8 +14,10 @@ ui_test_env.set('LANGUAGE', 'en')
 ui_test_env.set('GTK_THEME', 'Adwaita')
 ui_test_env.set('ARMDYN_LOCALEDIR', meson.project_build_root() / 'po')
 ui_test_env.set('ARTEFACTS', meson.current_build_dir())
-# db-probe demo makes the demo store once per build here and copies it (a dozen tests).
-ui_test_env.set('ARMDYN_DEMO_TEMPLATE_DIR', meson.current_build_dir() / 'demo-templates')
+# db-probe demo makes the demo store once per build and copies it (a dozen
+# tests; the template the db tests copy too: tests/meson.build).
+ui_test_env.set('ARMDYN_DEMO_TEMPLATE_DIR', demo_template_env['ARMDYN_DEMO_TEMPLATE_DIR'])
+ui_test_env.set('ARMDYN_DEMO_KEY', demo_template_env['ARMDYN_DEMO_KEY'])
 
 db_probe = executable('db-probe', 'db-probe.c', '../demo_store.c',
   include_directories: [test_inc],
