@@ -240,7 +240,12 @@ for d in sorted(pathlib.Path(sys.argv[1]).glob("cpu-*")):
           ", ".join("%s %.1f" % (n, c) for c, n in rows[:12])))
 PY
 read -r ci_busy1 ci_total1 < <(cpu_jiffies)
-echo "run: $(( $(date +%s) - ci_t0 )) s wall on $(nproc) CPUs, busy $(( 100 * (ci_busy1 - ci_busy0) / (ci_total1 - ci_total0 + 1) )) % of it"
+# The CPU time of the run's own processes (the shell's `times`: its
+# children's, every one waited for), which the machine's other load does not
+# move as it moves the wall time.
+times >"$top/build-logs/times.txt"  # (in this shell: in a pipe it would be a subshell's)
+ci_cpu=$(tail -1 "$top/build-logs/times.txt" | awk '{ t = 0; for (i = 1; i <= 2; i++) { split($i, a, "m"); t += 60 * a[1] + a[2] } printf "%.0f", t }')
+echo "run: $(( $(date +%s) - ci_t0 )) s wall on $(nproc) CPUs, busy $(( 100 * (ci_busy1 - ci_busy0) / (ci_total1 - ci_total0 + 1) )) % of it; the run's own processes: $ci_cpu s CPU"
 
 python3 - "$top/build-logs" "$status" <<'PY'
 import json, sys, pathlib

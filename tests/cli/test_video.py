@@ -187,10 +187,13 @@ def main():
             check(row["variable_rate"] == "0", "%s: variable_rate" % name)
             r = run("video", "info", path)
             check(r.returncode == 0 and "frames: %d" % N in r.stdout, "%s: plain info" % name)
-            # frames in random order, as PGM (grey) and PPM (colour)
+            # frames in random order, as PGM (grey) and PPM (colour); under
+            # the sanitizers (ARMDYN_MEDIA_QUICK_READS, scripts/test.sh) 4 of
+            # the 16, each way of writing and of reading still used
             order = list(range(N))
             random.Random(name).shuffle(order)
-            for k, i in enumerate(order[:16] + [0, N - 1]):
+            n_random = 4 if os.environ.get("ARMDYN_MEDIA_QUICK_READS") else 16
+            for k, i in enumerate(order[:n_random] + [0, N - 1]):
                 out = os.path.join(tmp, "out.pgm" if k % 2 else "out.ppm")
                 r = run("video", "frame", path, "--index", str(i), "--out", out)
                 check(r.returncode == 0, "%s: frame %d exit %d: %s" % (name, i, r.returncode, r.stderr))

@@ -224,8 +224,15 @@ endif
 ui_it_locale = run_command('sh', '-c', 'locale -a 2>/dev/null | grep -qiE "^it_IT\\.utf-?8$"',
                            check: false).returncode() == 0
 ui_italian_runs = ui_it_locale ? ['it_IT'] : ['it']
+# Under the sanitizers the Italian runs of e2e-calibration, e2e-analyse and
+# trials are left to the normal build, as e2e-digitiser's below: the English
+# run's code with other words (62 s of CI's ASan UI lane); the sanitizers keep
+# the short Italian tests (digitiser-width-italian, results-screen-italian,
+# calibration-card-narrow-it, session-date-it: Italian words in the widgets,
+# the decimal comma in the formatted numbers).
+ui_italian_runs_asan = get_option('b_sanitize') == 'none' ? ui_italian_runs : []
 if system_python.found()
-  foreach lang : ui_italian_runs
+  foreach lang : ui_italian_runs_asan
     test('e2e-calibration-' + lang, system_python,
       args: [files('e2e-calibration.py'), armdyn_gui, armdyn_cli, db_probe,
              meson.project_source_root() / 'data' / 'cubes' / 'cube-1m.csv', lang],
@@ -238,7 +245,7 @@ endif
 
 # The Analyse button: the demo session to a stored analysis equal to the CLI chain's.
 if system_python.found()
-  foreach lang : [''] + ui_italian_runs
+  foreach lang : [''] + ui_italian_runs_asan
     test(lang == '' ? 'e2e-analyse' : 'e2e-analyse-' + lang, system_python,
       args: [files('e2e-analyse.py'), armdyn_gui, armdyn_cli, db_probe] + (lang == '' ? [] : [lang]),
       env: ui_test_env,
@@ -277,7 +284,7 @@ foreach name, spec : ui_lang_tests
     include_directories: [config_inc, test_inc],
     dependencies: [ui_dep],
     install: false)
-  foreach lang : ['', '-it']
+  foreach lang : name == 'trials' and get_option('b_sanitize') != 'none' ? [''] : ['', '-it']
     test(name + lang, exe,
       args: lang == '' ? [] : ['--italian'],
       env: ui_test_env,
