@@ -235,6 +235,8 @@ for d in sorted(pathlib.Path(sys.argv[1]).glob("cpu-*")):
         words = [pathlib.Path(w).name for w in lines[2].split() if not w.startswith("-")]
         name = " ".join(w for w in words if w not in ("valgrind", "python3", "sh", "bash"))
         rows.append((user + system, name[:48]))
+    if not rows:  # (the UI stages: their tests are not wrapped)
+        continue
     rows.sort(reverse=True)
     print("CPU %s: %d tests, %.0f s; dearest: %s" % (d.name[4:], len(rows), sum(r[0] for r in rows),
           ", ".join("%s %.1f" % (n, c) for c, n in rows[:12])))
