@@ -17,4 +17,9 @@ fi
 nice -n 10 "$@"
 rc=$?
 { times; printf '%s\n' "$*"; } >"$ARMDYN_CI_CPU_DIR/$$.txt" 2>/dev/null || true
+# A test killed by a signal (ASan's abort, a crash): the same signal here, so
+# that meson reports it as the signal it was, as with exec.
+if [ $rc -gt 128 ] && [ $rc -lt 160 ]; then
+  kill -$((rc - 128)) $$
+fi
 exit $rc
