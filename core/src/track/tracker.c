@@ -168,6 +168,7 @@ void ad_tracker_free(AdTracker *t)
   free(t->mate);
   free(t->dist);
   free(t->chir);
+  free(t->flipped);
   free(t->joint);
   free(t);
 }

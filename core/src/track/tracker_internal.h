@@ -127,6 +127,8 @@ struct AdTracker {
    * marker, frames with a positive and a negative sign, and the least
    * |sign| seen. NULL until the pair's joint search runs. */
   double *chir;
+  unsigned char *flipped; /* n: one of two labels its cluster's flipped handedness says are
+                             swapped, until a frame all seen (tracker_pair_hand.c) */
   /* The joints' fits, 2 n (cluster × side; tracker_joint_centre.c), NULL
    * until learnt. */
   AdTrkJointFit *joint;
@@ -317,6 +319,10 @@ int ad_trk_pair_relock(AdTracker *t, size_t i, const AdBlob *b, const AdBlob *ob
 double ad_trk_handedness(AdVec3 X0, AdVec3 X1, AdVec3 X2, AdVec3 R);
 int ad_trk_pair_hand(AdTracker *t0, int c, const size_t idx[3], AdVec3 R[AD_TRK_N_REF],
                      double sign[AD_TRK_N_REF]);
+/* The two markers of a cluster whose handedness turned over (two labels
+ * swapped in both views; tracker_pair_hand.c): their TRACKED positions
+ * made UNCERTAIN, flag SHARED (CARRIED cleared). */
+void ad_trk_hand_flip(AdTracker *const t[2], AdTrackPoint *const out[2]);
 
 /* Both cameras (tracker_confirm.c): last, an UNCERTAIN position whose rays
  * meet the other camera's TRACKED one, whose segment keeps its learnt 3D

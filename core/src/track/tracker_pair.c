@@ -112,6 +112,8 @@ AdStatus ad_tracker_pair_step(AdTrackerPair *p, const AdImage8 *const frame[2],
   ad_trk_carry(p->t, frame, out, p->mark, p->carry_uv);
   /* A TRACKED blob the other view says is a neighbour's (tracker_doubt.c). */
   ad_trk_doubt(p->t, out, p->mark);
+  /* A segment's handedness flipped: two of its labels swapped (tracker_pair_hand.c). */
+  ad_trk_hand_flip(p->t, out);
   /* A ball found again alone, not yet confirmed (tracker_lone.c). */
   ad_trk_lone(p->t, out, (const int[2]){1, 1}, p->mark);
   return AD_OK;
