@@ -111,9 +111,14 @@ gint64 ad_trial_analyse(AdDb *db, gint64 trial_id, gint64 static_trial_id,
   ad_trc_free(st);
   ad_trc_free(dy);
   if (status != AD_OK) {
-    /* Translators: trial id, the reason the analysis failed */
-    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld: %s"),
-                (long long)trial_id, err.message);
+    /* The trial by its title, as every screen names it (the store's id
+     * meant nothing to the user: "trial 6"). */
+    g_autoptr(GPtrArray) trials = ad_trial_list(db, t->session_id, NULL);
+    g_autofree gchar *title = ad_trial_title(t, trials);
+    /* Translators: the trial's title ("Dynamic trial 1: reach"), then the
+     * reason its analysis failed */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, C_("analysis failed", "%s — %s"), title,
+                err.message);
     return 0;
   }
   gint64 id = 0;

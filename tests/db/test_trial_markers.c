@@ -156,6 +156,22 @@ static void analyse_pair(const char *static_path, const char *dyn_path, const ch
   }
   ad_analysis_record_free(r);
   ad_analysis_free(a);
+  /* A static trial with its markers missing in every frame: the error
+   * names the analysed trial by its title, with its label, as the screens
+   * do — not by the store's id ("trial 6: static trial: marker SHO…"). */
+  for (size_t f = 0; f < st->n_frames; f++)
+    for (size_t m = 0; m < st->n_markers; m++)
+      ad_trc_set_missing(st, f, m);
+  gint64 blank = ad_trial_import_markers(db, session_id, AD_TRIAL_STATIC, "blank", st, NULL,
+                                         static_path, "trc", &e);
+  AD_CHECK_MSG(blank > 0, "%s", e ? e->message : "");
+  g_clear_error(&e);
+  AD_CHECK(ad_trial_analyse(db, did, blank, &o, "test", NULL, NULL, &e) == 0 && e);
+  g_autofree gchar *by_id = g_strdup_printf("trial %lld", (long long)did);
+  AD_CHECK_MSG(e && strstr(e->message, "Dynamic trial") && strstr(e->message, ": dynamic — ") &&
+                   strstr(e->message, "missing in every frame") && !strstr(e->message, by_id),
+               "%s", e ? e->message : "no error");
+  g_clear_error(&e);
   ad_trc_free(st);
   ad_trc_free(dy);
 }

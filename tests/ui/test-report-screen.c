@@ -50,6 +50,11 @@ static gboolean is_button(GtkWidget *w, gconstpointer label)
          g_strcmp0(gtk_button_get_label(GTK_BUTTON(w)), label) == 0;
 }
 
+static gboolean has_suggested(GtkWidget *w)
+{
+  return w && gtk_style_context_has_class(gtk_widget_get_style_context(w), "suggested-action");
+}
+
 /* stdout of a poppler tool on `pdf`, NULL when it failed. */
 static char *tool(const char *name, const char *pdf)
 {
@@ -284,10 +289,18 @@ static void test_report_screen(void)
   AD_CHECK(g_action_group_get_action_enabled(G_ACTION_GROUP(win), "export-report"));
   GtkWidget *bar = gtk_window_get_titlebar(GTK_WINDOW(win));
   AD_CHECK(bar && ui_test_find(bar, is_button, "E_xport PDF…") != NULL);
+  AD_CHECK(bar && has_suggested(ui_test_find(bar, is_button, "E_xport PDF…")));
   ad_session_page_show_step(page, AD_STEP_CALIBRATION);
   AD_CHECK(bar && ui_test_find(bar, is_button, "E_xport PDF…") == NULL);
+  /* The session is analysed: Analyse is still there (to analyse again)
+   * but no longer the suggested action (it stayed blue). */
+  AD_CHECK(ad_session_page_get_step_state(page, AD_STEP_ANALYSIS) == AD_STEP_STATE_DONE);
+  GtkWidget *analyse = bar ? ui_test_find(bar, is_button, "_Analyse") : NULL;
+  AD_CHECK_MSG(analyse && !has_suggested(analyse), "Analyse %s",
+               analyse ? "suggested after the analysis" : "not found");
   ad_session_page_show_step(page, AD_STEP_REPORT);
   AD_CHECK(bar && ui_test_find(bar, is_button, "E_xport PDF…") != NULL);
+  AD_CHECK(bar && has_suggested(ui_test_find(bar, is_button, "E_xport PDF…")));
   ui_test_spin_for(0.3);
   check_export_tooltip(win, page, "on the Report step");
   guint n0 = ad_report_screen_get_n_pages(screen);
@@ -387,11 +400,24 @@ static void test_report_screen(void)
   g_autofree char *last = g_strdup_printf("Page %u of %u", n1, n1);
   AD_CHECK(text && strstr(text, last));
 
+  /* Export PDF… opens in the user's Documents (home without one) before
+   * any export, not in the program's working folder… */
+  {
+    const char *docs = g_get_user_special_dir(G_USER_DIRECTORY_DOCUMENTS);
+    const char *want = docs && g_file_test(docs, G_FILE_TEST_IS_DIR) ? docs : g_get_home_dir();
+    g_autofree char *folder = ad_report_screen_export_folder(screen);
+    AD_CHECK_MSG(g_strcmp0(folder, want) == 0, "export opens in %s, want %s", folder, want);
+  }
   /* Export PDF…: the file is recorded with its SHA-256. */
   g_autofree char *exported = g_build_filename(tmp_dir, "exported.pdf", NULL);
   g_clear_error(&err);
   AD_CHECK_MSG(ad_report_screen_export_pdf(screen, exported, &err), "%s",
                err ? err->message : "");
+  /* …and then in the folder of the last export. */
+  {
+    g_autofree char *folder = ad_report_screen_export_folder(screen);
+    AD_CHECK_MSG(g_strcmp0(folder, tmp_dir) == 0, "export opens in %s, want %s", folder, tmp_dir);
+  }
   /* The report made changes the steps' states: the button keeps its words. */
   ui_test_spin_for(0.2);
   check_export_tooltip(win, page, "after Export PDF…");

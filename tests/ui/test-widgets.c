@@ -726,14 +726,59 @@ static void test_session_page(void)
   AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
   /* One click of 16 markers × 600 frames × 2 cameras is not a digitised
    * static trial: it needs attention and says how little is done (it said
-   * "✓ Recorded"); the analysis can start all the same. */
+   * "✓ Recorded"). The analysis cannot start yet: no static marker is in
+   * two cameras, and the static trial's markers are averaged over the
+   * frames where they are (core pose/static_trial.c), so it would fail
+   * ("Ready to analyse" was said, and Analyse then failed). Partly
+   * digitised trials still do not stop Analyse: the fills below. */
   AD_CHECK(st[AD_STEP_STATIC_TRIAL].state == AD_STEP_STATE_ATTENTION);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_STATIC_TRIAL].reason, "Under 1 % of the positions digitised") == 0,
                "%s", st[AD_STEP_STATIC_TRIAL].reason);
   AD_CHECK_MSG(g_strcmp0(st[AD_STEP_DYNAMIC_TRIALS].reason, "1 of 2 trials digitised") == 0, "%s",
                st[AD_STEP_DYNAMIC_TRIALS].reason);
-  AD_CHECK_MSG(g_strcmp0(st[AD_STEP_ANALYSIS].reason, "Ready to analyse") == 0, "%s",
-               st[AD_STEP_ANALYSIS].reason);
+  AD_CHECK_MSG(st[AD_STEP_ANALYSIS].state == AD_STEP_STATE_ATTENTION &&
+                   g_str_has_prefix(st[AD_STEP_ANALYSIS].reason, "Static trial: place ") &&
+                   g_str_has_suffix(st[AD_STEP_ANALYSIS].reason, " in two cameras first"),
+               "%s", st[AD_STEP_ANALYSIS].reason);
+  AD_CHECK(!ad_session_state_ready_to_analyse(db, s->id));
+  /* look18's case: every static marker in both cameras but SHO; then SHO
+   * in camera 1 only; then in both: only then is the session ready. */
+  {
+    g_autoptr(AdMarkerProtocol) proto =
+        ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+    int sho = -1;
+    for (guint i = 0; proto && i < proto->markers->len; i++)
+      if (g_strcmp0(g_array_index(proto->markers, AdProtocolMarker, i).label, "SHO") == 0)
+        sho = g_array_index(proto->markers, AdProtocolMarker, i).index;
+    AD_CHECK(sho >= 0 && sho < 16);
+    const char *want[3] = {"Static trial: place SHO in two cameras first",
+                           "Static trial: place SHO in two cameras first", "Ready to analyse"};
+    for (int step = 0; step < 3; step++) {
+      g_autoptr(GArray) pts = g_array_new(FALSE, FALSE, sizeof(AdPoint));
+      for (int m = 0; m < 16; m++)
+        for (int f = 0; f < 5; f++) {
+          AdPoint pt = {.marker_index = m, .frame = f, .u_px = 100.0 + m, .v_px = 100.0 + f,
+                        .source = AD_POINT_MANUAL};
+          if (m != sho || step > 0)
+            g_array_append_val(pts, pt);
+        }
+      for (int c = 0; c < 2; c++) {
+        g_autoptr(GArray) mine = g_array_new(FALSE, FALSE, sizeof(AdPoint));
+        for (guint i = 0; i < pts->len; i++)
+          if (g_array_index(pts, AdPoint, i).marker_index != sho || c == 0 || step == 2)
+            g_array_append_val(mine, g_array_index(pts, AdPoint, i));
+        AD_CHECK_MSG(ad_points_set_many(db, trial_ids[0], cam[c],
+                                        (const AdPoint *)(void *)mine->data, mine->len, &error),
+                     "%s", error ? error->message : "");
+      }
+      AD_CHECK(ad_session_state_compute(db, s->id, st, NULL));
+      AD_CHECK_MSG(g_strcmp0(st[AD_STEP_ANALYSIS].reason, want[step]) == 0, "step %d: '%s'", step,
+                   st[AD_STEP_ANALYSIS].reason);
+      AD_CHECK_MSG((st[AD_STEP_ANALYSIS].state == AD_STEP_STATE_TODO) == (step == 2) &&
+                       ad_session_state_ready_to_analyse(db, s->id) == (step == 2),
+                   "step %d: state %d", step, st[AD_STEP_ANALYSIS].state);
+    }
+  }
   {
     AdPoint pt = {.marker_index = 0, .frame = 0, .u_px = 320.0, .v_px = 240.0,
                   .source = AD_POINT_MANUAL};

@@ -3,7 +3,9 @@
  * preview says when there is no report to show: GtkPrintOperation whose begin-print sets the
  * number of pages and whose draw-page draws the page with the report
  * renderer on the print context's cairo (in points, A4, full page), and
- * the PDF file of the renderer, recorded in the store's reports table.
+ * the PDF file of the renderer, recorded in the store's reports table;
+ * Export PDF… opens in the last export's folder (this run's, else the
+ * session's latest report's), else in Documents.
  */
 #include "config.h"
 
@@ -92,6 +94,28 @@ GtkPrintOperationResult ad_report_screen_print(AdReportScreen *self, GtkPrintOpe
   return gtk_print_operation_run(op, action, GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL, error);
 }
 
+/* The folder of the last report exported in this run (NULL until one). */
+static gchar *last_export_folder;
+
+gchar *ad_report_screen_export_folder(AdReportScreen *self)
+{
+  g_return_val_if_fail(AD_IS_REPORT_SCREEN(self), NULL);
+  if (last_export_folder && g_file_test(last_export_folder, G_FILE_TEST_IS_DIR))
+    return g_strdup(last_export_folder);
+  g_autoptr(GPtrArray) reports =
+      self->db ? ad_report_list(self->db, self->session_id, NULL) : NULL;
+  if (reports && reports->len > 0) {
+    const AdReport *r = reports->pdata[reports->len - 1];
+    g_autofree gchar *dir = r->file_path ? g_path_get_dirname(r->file_path) : NULL;
+    if (dir && g_path_is_absolute(dir) && g_file_test(dir, G_FILE_TEST_IS_DIR))
+      return g_steal_pointer(&dir);
+  }
+  const char *docs = g_get_user_special_dir(G_USER_DIRECTORY_DOCUMENTS);
+  if (docs && g_file_test(docs, G_FILE_TEST_IS_DIR))
+    return g_strdup(docs);
+  return g_strdup(g_get_home_dir());
+}
+
 gboolean ad_report_screen_export_pdf(AdReportScreen *self, const char *path, GError **error)
 {
   g_return_val_if_fail(AD_IS_REPORT_SCREEN(self), FALSE);
@@ -103,6 +127,8 @@ gboolean ad_report_screen_export_pdf(AdReportScreen *self, const char *path, GEr
   if (!ad_report_doc_write_pdf(self->doc, path, error) ||
       !ad_report_add(self->db, self->session_id, path, error))
     return FALSE;
+  g_free(last_export_folder);
+  last_export_folder = g_path_get_dirname(path);
   g_autofree gchar *base = g_path_get_basename(path);
   /* Translators: %s is the file name of the exported report */
   g_autofree gchar *done = g_strdup_printf(_("Report exported to %s"), base);
@@ -145,6 +171,8 @@ void ad_report_screen_export_dialog(AdReportScreen *self)
   /* Translators: the suggested file name of an exported report: patient, date */
   g_autofree gchar *name = g_strdup_printf(_("Report %s %s.pdf"), m->patient->name,
                                            m->session->date);
+  g_autofree gchar *folder = ad_report_screen_export_folder(self);
+  gtk_file_chooser_set_current_folder(ch, folder);
   gtk_file_chooser_set_current_name(ch, name);
   GtkFileFilter *pdf = gtk_file_filter_new();
   gtk_file_filter_set_name(pdf, _("PDF documents"));

@@ -52,6 +52,10 @@ gboolean ad_report_screen_export_pdf(AdReportScreen *self, const char *path, GEr
 /* Export PDF…: a file chooser, then ad_report_screen_export_pdf() (errors
  * in a dialog). The window's primary action on the Report step. */
 void ad_report_screen_export_dialog(AdReportScreen *self);
+/* The folder that dialog opens in (transfer full): the folder of the last
+ * report exported in this run, else of the session's latest recorded
+ * report, when it exists; else the user's Documents, else home. */
+gchar *ad_report_screen_export_folder(AdReportScreen *self);
 
 /* Runs the print operation with `action` (GTK_PRINT_OPERATION_ACTION_
  * PRINT_DIALOG for Print…; _EXPORT with `export_path` to print to a PDF

@@ -115,6 +115,51 @@ static double digitised_share(AdDb *db, const AdTrial *t, gint64 n_points)
   return all > 0 ? MIN(1.0, (double)n_points / all) : 1.0;
 }
 
+/* The label of the first marker of static trial t (a static trial
+ * digitises every marker of its protocol) that no frame holds in two of
+ * its cameras — measured points only, as reconstruction reads them
+ * (ad_points_get leaves the uncertain ones out; hidden ones do not count)
+ * — or NULL when each has such a frame or nothing can be told (fewer than
+ * two videos, no protocol). Such a marker makes the analysis fail ("is
+ * missing in every frame", core pose/static_trial.c), so the session is
+ * not ready (look18 read "Ready to analyse" with SHO never placed). */
+static char *static_marker_missing(AdDb *db, const AdTrial *t)
+{
+  if (!t->videos || t->videos->len < 2 || t->frame_count <= 0)
+    return NULL;
+  g_autoptr(AdMarkerProtocol) p =
+      t->protocol_id > 0 ? ad_marker_protocol_get(db, t->protocol_id, NULL)
+                         : ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
+  if (!p || p->markers->len == 0)
+    return NULL;
+  int n_index = 0;
+  for (guint i = 0; i < p->markers->len; i++)
+    n_index = MAX(n_index, g_array_index(p->markers, AdProtocolMarker, i).index + 1);
+  gsize fc = (gsize)t->frame_count;
+  g_autofree guint8 *views = g_new0(guint8, (gsize)n_index * fc); /* cameras per (marker, frame) */
+  for (guint v = 0; v < t->videos->len; v++) {
+    g_autoptr(GArray) pts =
+        ad_points_get(db, t->id, g_array_index(t->videos, AdTrialVideo, v).camera_id, NULL);
+    for (guint i = 0; pts && i < pts->len; i++) {
+      const AdPoint *pt = &g_array_index(pts, AdPoint, i);
+      if (!pt->occluded && pt->marker_index >= 0 && pt->marker_index < n_index &&
+          pt->frame >= 0 && (gsize)pt->frame < fc) {
+        guint8 *c = &views[(gsize)pt->marker_index * fc + (gsize)pt->frame];
+        *c = (guint8)MIN(*c + 1, 2);
+      }
+    }
+  }
+  for (guint i = 0; i < p->markers->len; i++) {
+    const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, i);
+    gboolean seen = FALSE;
+    for (gsize f = 0; f < fc && !seen; f++)
+      seen = views[(gsize)m->index * fc + f] >= 2;
+    if (!seen)
+      return g_strdup(m->label);
+  }
+  return NULL;
+}
+
 /* "63 % of the positions digitised" (never "0 %" for a started trial). */
 static char *share_text(double share)
 {
@@ -159,6 +204,8 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
   double static_share = 1.0, dynamic_share = 1.0;     /* the least digitised one's */
   guint dynamic_partial = 0;                          /* started, under the bar */
   guint static_empty = 0, dynamic_empty = 0;          /* neither videos nor 3D markers */
+  g_autofree char *missing = NULL;       /* the latest static trial's marker never */
+  g_autofree char *missing_trial = NULL; /* in two cameras, and that trial's title */
   for (guint i = 0; i < trials->len; i++) {
     const AdTrial *t = trials->pdata[i];
     gint64 n_points = ad_points_count(db, t->id, error);
@@ -187,6 +234,11 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
       static_imported += from_file;
       if (n_points > 0)
         static_share = MIN(static_share, share);
+      /* the latest static trial is the one analysed (ad-analyse-job.c) */
+      g_clear_pointer(&missing, g_free);
+      g_clear_pointer(&missing_trial, g_free);
+      if (n_points > 0 && !from_file && (missing = static_marker_missing(db, t)))
+        missing_trial = ad_trial_title(t, trials);
       continue;
     }
     n_dynamic++;
@@ -213,6 +265,11 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
 
   if (static_digitised > 0 && static_share < AD_DIGITISED_ENOUGH)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_ATTENTION, share_text(static_share));
+  else if (missing)
+    set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_ATTENTION,
+        /* Translators: %s is a marker's label ("SHO"): no frame of the
+         * static trial has it placed in two cameras. */
+        g_strdup_printf(_("%s is not placed in two cameras in any frame"), missing));
   else if (static_digitised > 0 && static_imported == static_digitised)
     set(&st[AD_STEP_STATIC_TRIAL], AD_STEP_STATE_DONE, g_strdup(_("3D markers imported")));
   else if (static_digitised > 0)
@@ -275,6 +332,12 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
     set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_TODO,
         /* Translators: some of the dynamic trials are analysed. */
         g_strdup_printf(_("%u of %u trials analysed"), n_analysed, n_dynamic));
+  else if (calibrated && static_digitised > 0 && dynamic_digitised > 0 && missing)
+    set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_ATTENTION,
+        /* Translators: the first %s is the static trial's title ("Static
+         * trial"), the second a marker's label ("SHO"); the analysis
+         * cannot start until that marker is placed. */
+        g_strdup_printf(_("%s: place %s in two cameras first"), missing_trial, missing));
   else if (calibrated && static_digitised > 0 && dynamic_digitised > 0)
     set(&st[AD_STEP_ANALYSIS], AD_STEP_STATE_TODO, g_strdup(_("Ready to analyse")));
   else if (n_static > 0 && n_dynamic > 0)
@@ -285,7 +348,7 @@ static gboolean compute(AdDb *db, gint64 session_id, AdStepStatus out[AD_N_STEPS
         g_strdup(_("Needs a static and a dynamic trial")));
 
   if (ready)
-    *ready = calibrated && static_digitised > 0 && dynamic_digitised > 0;
+    *ready = calibrated && static_digitised > 0 && dynamic_digitised > 0 && !missing;
 
   if (reports->len > 0) {
     const AdReport *r = reports->pdata[reports->len - 1];

@@ -32,6 +32,9 @@ static void set_primary(AdWindow *self, const char *label, const char *action,
   gtk_button_set_label(self->primary_button, label);
   gtk_actionable_set_action_name(GTK_ACTIONABLE(self->primary_button), action);
   gtk_widget_set_tooltip_text(GTK_WIDGET(self->primary_button), tooltip);
+  /* suggested, but for Analyse once the session is analysed (ad_window_update_analyse) */
+  gtk_style_context_add_class(gtk_widget_get_style_context(GTK_WIDGET(self->primary_button)),
+                              "suggested-action");
 }
 
 static void set_titles(AdWindow *self, const char *title, const char *subtitle)

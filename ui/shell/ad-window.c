@@ -194,7 +194,9 @@ static void on_close(GSimpleAction *a, GVariant *v, gpointer user_data)
 
 /* Analyse is possible once the cameras are calibrated and a static and a
  * dynamic trial are digitised, even in part (ad_session_state_can_analyse),
- * and no job runs. */
+ * the Analysis step does not need attention (a static marker never placed
+ * in two cameras: ad-session-state.c) and no job runs. It is the suggested
+ * action until the session is analysed (it stayed blue after). */
 void ad_window_update_analyse(AdWindow *self)
 {
   gboolean session = g_strcmp0(gtk_stack_get_visible_child_name(self->stack), "session") == 0;
@@ -203,8 +205,16 @@ void ad_window_update_analyse(AdWindow *self)
                    ad_session_state_can_analyse(
                        ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION),
                        ad_session_page_get_step_state(sp, AD_STEP_STATIC_TRIAL),
-                       ad_session_page_get_step_state(sp, AD_STEP_DYNAMIC_TRIALS));
+                       ad_session_page_get_step_state(sp, AD_STEP_DYNAMIC_TRIALS)) &&
+                   ad_session_page_get_step_state(sp, AD_STEP_ANALYSIS) != AD_STEP_STATE_ATTENTION;
   ad_window_enable(self, "analyse", ready);
+  GtkStyleContext *style = gtk_widget_get_style_context(GTK_WIDGET(self->primary_button));
+  if (session && g_strcmp0(gtk_actionable_get_action_name(GTK_ACTIONABLE(self->primary_button)),
+                           "win.analyse") == 0 &&
+      ad_session_page_get_step_state(sp, AD_STEP_ANALYSIS) == AD_STEP_STATE_DONE)
+    gtk_style_context_remove_class(style, "suggested-action");
+  else
+    gtk_style_context_add_class(style, "suggested-action");
   gboolean calibrated =
       session && ad_session_page_get_step_state(sp, AD_STEP_CALIBRATION) == AD_STEP_STATE_DONE;
   /* The tooltip is Analyse's only while the primary button is Analyse:
