@@ -202,6 +202,58 @@ static void test_medial_wrong(void)
   lab_warning_case("medial_contradicts_side", words);
 }
 
+/* The report's comparison (§5) while the patient's earlier session has a
+ * trial of the same kind digitised but not analysed: it says so, not that
+ * there is none (look18); once analysed, that session is compared. */
+static void test_compare_not_analysed(void)
+{
+  g_autofree char *tmp = g_dir_make_tmp("armdyn-results-compare-XXXXXX", NULL);
+  g_autofree char *path = g_build_filename(tmp, "c.db", NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK(db != NULL);
+  if (!db)
+    return;
+  gint64 patient = ui_test_add_patient(db, "Two Visits", "1970-01-01", AD_SEX_FEMALE, 60, 1.65,
+                                       NULL);
+  gint64 before = ui_test_add_session(db, patient, "2026-11-02", NULL);
+  gint64 old_reach = add_trial(db, before, AD_TRIAL_DYNAMIC, "reach", 60);
+  gint64 now = ui_test_add_session(db, patient, "2026-12-17", NULL);
+  add_trial(db, now, AD_TRIAL_STATIC, "static", 150);
+  analysed(db, add_trial(db, now, AD_TRIAL_DYNAMIC, "reach", 60));
+  g_autofree char *pdftotext = g_find_program_in_path("pdftotext");
+  if (!pdftotext) {
+    printf("comparison not checked: pdftotext (poppler-utils) is not installed\n");
+    ad_db_close(db);
+    ui_test_remove_tree(tmp);
+    return;
+  }
+  for (int pass = 0; pass < 2; pass++) {
+    if (pass == 1)
+      analysed(db, old_reach);
+    g_autoptr(AdReportDoc) doc = ad_report_doc_load(db, now, NULL, 0, NULL, &error);
+    AD_CHECK_MSG(doc != NULL, "%s", error ? error->message : "");
+    g_autofree char *pdf = g_build_filename(tmp, "report.pdf", NULL);
+    g_autofree char *out = NULL;
+    const char *argv[] = {"pdftotext", pdf, "-", NULL};
+    AD_CHECK_MSG(doc && ad_report_doc_write_pdf(doc, pdf, &error) &&
+                     g_spawn_sync(NULL, (char **)argv, NULL, G_SPAWN_SEARCH_PATH, NULL, NULL,
+                                  &out, NULL, NULL, &error),
+                 "%s", error ? error->message : "no document");
+    g_auto(GStrv) parts = g_strsplit_set(out ? out : "", " \n\t\f", -1);
+    g_autofree char *flat = g_strjoinv(" ", parts);
+    const char *none = "There is no earlier session";
+    const char *later = "not analysed yet";
+    AD_CHECK_MSG(!strstr(flat, none), "pass %d: the report says '%s'", pass, none);
+    AD_CHECK_MSG((strstr(flat, later) != NULL) == (pass == 0), "pass %d: '%s' %s", pass, later,
+                 pass == 0 ? "not said" : "said after the analysis");
+    if (pass == 1)
+      AD_CHECK_MSG(strstr(flat, "This session") != NULL, "no comparison table");
+  }
+  ad_db_close(db);
+  ui_test_remove_tree(tmp);
+}
+
 int main(int argc, char **argv)
 {
   if (!ui_test_have_display())
@@ -211,5 +263,6 @@ int main(int argc, char **argv)
   AD_TEST_RUN(test_static_warning);
   AD_TEST_RUN(test_arm_not_hanging);
   AD_TEST_RUN(test_medial_wrong);
+  AD_TEST_RUN(test_compare_not_analysed);
   return ad_test_finish();
 }

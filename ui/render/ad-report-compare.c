@@ -103,6 +103,12 @@ void ad_report_comparison(AdFlow *f, const AdReportModel *m)
     ad_flow_text(f, AD_FLOW_SMALL,
                  _("Change: the size of this session's peak against the first session listed, "
                    "in per cent; trials are compared when they carry the same name."));
+  else if (m->earlier_unanalysed > 0)
+    /* an earlier trial of the same kind is there but not analysed: "none"
+     * was wrong (look18) */
+    ad_flow_text(f, AD_FLOW_BODY,
+                 _("An earlier session of this patient has a trial of the same kind, not analysed "
+                   "yet: analyse it to compare with."));
   else
     ad_flow_text(f, AD_FLOW_BODY,
                  _("There is no earlier session of this patient with a trial of the same kind "

@@ -103,7 +103,8 @@ static gboolean chosen(const gint64 *ids, gsize n, gint64 id)
 }
 
 /* Dynamic trials of the patient's earlier sessions with the label of one
- * of the reported trials, each with its newest analysis. */
+ * of the reported trials, each with its newest analysis; those without
+ * one are counted (m->earlier_unanalysed). */
 static gboolean load_earlier(AdDb *db, AdReportModel *m, GError **error)
 {
   g_autoptr(GPtrArray) sessions = ad_session_list(db, m->patient->id, error);
@@ -132,8 +133,10 @@ static gboolean load_earlier(AdDb *db, AdReportModel *m, GError **error)
       AdAnalysisRecord *a = newest_analysis(db, tr->id, &failed, error);
       if (failed)
         return FALSE;
-      if (!a)
+      if (!a) {
+        m->earlier_unanalysed++;
         continue;
+      }
       AdReportEarlier *e = g_new0(AdReportEarlier, 1);
       e->session_date = g_strdup(s->date);
       e->session_id = s->id;

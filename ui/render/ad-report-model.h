@@ -88,6 +88,7 @@ typedef struct {
   GPtrArray *statics;     /* of AdReportTrial*: the session's static trials */
   GPtrArray *trials;      /* of AdReportTrial*: the dynamic trials reported, each analysed */
   GPtrArray *earlier;     /* of AdReportEarlier*, oldest session first */
+  guint earlier_unanalysed; /* earlier sessions' dynamic trials of a reported kind, not analysed */
   GPtrArray *reports;     /* of AdReport*: reports already written, newest first */
 } AdReportModel;
 
