@@ -42,6 +42,16 @@ static void analysed(AdDb *db, gint64 tid)
   analysed_with(db, tid, "--test\n");
 }
 
+/* A new empty store `name` in `tmp`, NULL (a failed check) when it cannot be made. */
+static AdDb *new_store(const char *tmp, const char *name)
+{
+  g_autofree char *path = g_build_filename(tmp, name, NULL);
+  g_autoptr(GError) error = NULL;
+  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
+  AD_CHECK_MSG(db != NULL, "%s", error ? error->message : "");
+  return db;
+}
+
 static gboolean is_warning(GtkWidget *w, gconstpointer prefix)
 {
   return GTK_IS_LABEL(w) && g_str_has_prefix(gtk_label_get_text(GTK_LABEL(w)), prefix);
@@ -58,10 +68,8 @@ static GtkWidget *warning(GtkWidget *screen, const char *static_name)
 static void test_static_warning(void)
 {
   g_autofree char *tmp = g_dir_make_tmp("armdyn-results-static-XXXXXX", NULL);
-  g_autofree char *path = g_build_filename(tmp, "r.db", NULL);
   g_autoptr(GError) error = NULL;
-  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
-  AD_CHECK(db != NULL);
+  AdDb *db = new_store(tmp, "r.db");
   if (!db)
     return;
   gint64 patient = ui_test_add_patient(db, "Static Length", "1970-01-01", AD_SEX_MALE, 70, 1.75,
@@ -117,10 +125,8 @@ static void test_static_warning(void)
 static void lab_warning_case(const char *code, const char *const *words)
 {
   g_autofree char *tmp = g_dir_make_tmp("armdyn-results-lab-XXXXXX", NULL);
-  g_autofree char *path = g_build_filename(tmp, "r.db", NULL);
   g_autoptr(GError) error = NULL;
-  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
-  AD_CHECK(db != NULL);
+  AdDb *db = new_store(tmp, "r.db");
   if (!db)
     return;
   gint64 patient = ui_test_add_patient(db, "Lab Axes", "1970-01-01", AD_SEX_FEMALE, 60, 1.65,
@@ -208,10 +214,8 @@ static void test_medial_wrong(void)
 static void test_compare_not_analysed(void)
 {
   g_autofree char *tmp = g_dir_make_tmp("armdyn-results-compare-XXXXXX", NULL);
-  g_autofree char *path = g_build_filename(tmp, "c.db", NULL);
   g_autoptr(GError) error = NULL;
-  AdDb *db = ad_db_open(path, AD_DB_OPEN_CREATE, &error);
-  AD_CHECK(db != NULL);
+  AdDb *db = new_store(tmp, "c.db");
   if (!db)
     return;
   gint64 patient = ui_test_add_patient(db, "Two Visits", "1970-01-01", AD_SEX_FEMALE, 60, 1.65,
