@@ -58,6 +58,11 @@
       <summary>First run</summary>
       <description>True until a database has been opened once; the first run offers the demo database.</description>
     </key>
+    <key name="last-export-folder" type="s">
+      <default>''</default>
+      <summary>Folder of the last exported report</summary>
+      <description>Folder in which the last report was exported as PDF; Export PDF… opens in it when it still exists, else in the folder of the session's latest report, else in Documents.</description>
+    </key>
     <key name="window-width" type="i">
       <default>1120</default>
       <summary>Window width</summary>

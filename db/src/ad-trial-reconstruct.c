@@ -49,6 +49,14 @@ gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GErr
   return TRUE;
 }
 
+/* The trial as every screen names it ("Dynamic trial 2: reach"): the
+ * store's id ("trial 6") meant nothing to the user (look19, look20). */
+static gchar *title_of(AdDb *db, const AdTrial *t)
+{
+  g_autoptr(GPtrArray) trials = ad_trial_list(db, t->session_id, NULL);
+  return ad_trial_title(t, trials);
+}
+
 AdTrc *ad_trial_reconstruct(AdDb *db, gint64 trial_id, const AdCalib *calib, GError **error)
 {
   return ad_trial_reconstruct_uv(db, trial_id, calib, NULL, error);
@@ -83,8 +91,9 @@ AdTrc *ad_trial_reconstruct_uv(AdDb *db, gint64 trial_id, const AdCalib *calib, 
   AdTrc *trc = NULL;
   double *uv = NULL;
   if (ok && max_frame < 0) {
-    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld has no digitised points."),
-                (long long)trial_id);
+    g_autofree gchar *title = title_of(db, t);
+    /* Translators: the trial's title ("Static trial: standing") */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s has no digitised points."), title);
     ok = FALSE;
   }
   size_t nf = (size_t)max_frame + 1;
@@ -120,8 +129,10 @@ AdTrc *ad_trial_reconstruct_uv(AdDb *db, gint64 trial_id, const AdCalib *calib, 
     }
   AdError err;
   if (ok && ad_recon_trial(trc, NULL, NULL, calib->cameras, nc, uv, NULL, &err) != AD_OK) {
-    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld: %s"),
-                (long long)trial_id, err.message);
+    g_autofree gchar *title = title_of(db, t);
+    /* the same message as a failed analysis (ad-trial-analyse.c) */
+    g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, C_("analysis failed", "%s — %s"), title,
+                err.message);
     ok = FALSE;
   }
   for (size_t c = 0; c < nc; c++)

@@ -67,10 +67,20 @@ static void test_round_trip_and_delete(void)
   plain->session_id = session_id;
   plain->kind = AD_TRIAL_STATIC;
   plain->frame_rate_hz = 60;
+  plain->label = g_strdup("standing");
   gint64 pid = ad_trial_add(db, plain, NULL);
   ad_trial_free(plain);
   back = ad_trial_markers_get(db, pid, &found, &e);
   AD_CHECK(!back && !found && !e);
+  /* Nor digitised points: its reconstruction is refused naming the trial
+   * as the screens do (the only static trial, its label), not by the
+   * store's id ("trial 2 has no digitised points.", look20). */
+  AdCalib none;
+  memset(&none, 0, sizeof none);
+  AD_CHECK(ad_trial_reconstruct(db, pid, &none, &e) == NULL);
+  AD_CHECK_MSG(e && strcmp(e->message, "Static trial: standing has no digitised points.") == 0,
+               "%s", e ? e->message : "no error");
+  g_clear_error(&e);
   /* A damaged track (the CHECK on its length bypassed by a new count). */
   AD_CHECK(ad_db_exec(db, "UPDATE trial_markers SET frame_count = 49", NULL, ""));
   back = ad_trial_markers_get(db, id, &found, &e);

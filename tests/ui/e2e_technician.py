@@ -119,9 +119,13 @@ class Technician:
         self.frame_label = [n for n in labels if FRAME_RE.match(n.name or "")][0]
         self.saved_label = [n for n in labels if SAVED_RE.match(n.name or "")][0]
         self.track = win.child(name="Track Forward", roleName="push button")
-        self.rows = [n for n in win.findChildren(lambda n: n.roleName == "list item" and
-                                                 n.showing and
-                                                 re.match(r"^\S+: .+ · ", n.name or ""))]
+        # Every row of the marker list shown, those scrolled out of sight too
+        # (at 1366 × 768 the static trial's list shows 8 of its 16 rows: the
+        # walk read only those and never placed SHO, look18).
+        marker_list = [n for n in win.findChildren(lambda n: n.name == "Markers" and
+                                                   n.roleName == "list box" and n.showing)][0]
+        self.rows = [n for n in marker_list.children if n.roleName == "list item" and
+                     re.match(r"^\S+: .+ · ", n.name or "")]
         self.nm = len(self.rows)
         self.banner_label = None
         self.runs = self.reviews = self.rereads = self.unsnapped = self.estimated = 0
@@ -224,6 +228,13 @@ class Technician:
 
     def select_marker(self, k):
         row = self.rows[k]
+        if not row.selected and not row.showing:
+            # out of sight in the list: Tab / Shift+Tab to it (the list
+            # scrolls to the current marker)
+            cur = [i for i, r in enumerate(self.rows) if r.selected]
+            d = k - (cur[0] if cur else 0)
+            self.key(*(["Tab"] * d if d > 0 else ["shift+Tab"] * -d))
+            wait_for(lambda: row.selected, "marker %d's row selected by Tab" % (k + 1), 20)
         if not row.selected:
             e2e.click_until(lambda: row, "marker %d's row" % (k + 1), lambda: row.selected,
                             "marker %d's row selected" % (k + 1), seconds=20)

@@ -23,6 +23,7 @@
 #include "config.h"
 
 #include "ad-application.h"
+#include "ad-digitiser-private.h" /* the marker list, the current marker */
 #include "ad-digitiser-screen.h"
 #include "ad-session-page.h"
 #include "ad-trial-step.h"
@@ -84,6 +85,39 @@ static void check_trial_menu(GtkWidget *dig, const char *what)
          italian ? "it" : "en", got, nat);
   AD_CHECK_MSG(got >= nat, "%s (%s): the trial menu is %d px wide, its trial's name needs %d px",
                what, italian ? "it" : "en", got, nat);
+}
+
+/* Every marker made current in turn (as a click or Tab goes on to the
+ * next): its row in the marker list shows whole in the list's scroller.
+ * At 1366 × 768 the static trial's list shows 8 of its 16 rows and the
+ * list stayed at the top, so the ninth marker on was out of sight (look20;
+ * the technician could not see which marker a click would place). */
+static void check_rows_show(AdDigitiserScreen *dig, const char *what)
+{
+  GtkWidget *list = GTK_WIDGET(dig->marker_list);
+  GtkWidget *sc = gtk_widget_get_ancestor(list, GTK_TYPE_SCROLLED_WINDOW);
+  AD_CHECK_MSG(sc != NULL, "%s: the marker list has no scroller", what);
+  if (!sc)
+    return;
+  int hidden = 0, first_hidden = -1, n = dig->n_markers;
+  for (int k = 0; k < n; k++) {
+    ad_dig_set_marker(dig, k);
+    ui_test_spin_for(0.02);
+    GtkWidget *row = GTK_WIDGET(gtk_list_box_get_row_at_index(dig->marker_list, k));
+    int y = -1;
+    gboolean ok = row && gtk_widget_translate_coordinates(row, sc, 0, 0, NULL, &y);
+    int h = row ? gtk_widget_get_allocated_height(row) : 0;
+    if (!ok || y < 0 || y + h > gtk_widget_get_allocated_height(sc)) {
+      if (first_hidden < 0)
+        first_hidden = k;
+      hidden++;
+    }
+  }
+  printf("%s (%s): %d markers, %d current rows out of sight in a %d px list\n", what,
+         italian ? "it" : "en", n, hidden, gtk_widget_get_allocated_height(sc));
+  AD_CHECK_MSG(n > 0 && hidden == 0, "%s (%s): %d of %d markers' rows out of sight when current "
+               "(the first: marker %d)", what, italian ? "it" : "en", hidden, n, first_hidden + 1);
+  ad_dig_set_marker(dig, 0);
 }
 
 static gboolean is_stack(GtkWidget *w, gconstpointer unused)
@@ -161,6 +195,7 @@ static void test_fits(void)
     gtk_window_resize(GTK_WINDOW(win), SCREEN_W, SCREEN_H - 50);
     ui_test_spin_for(0.3);
     check_trial_menu(GTK_WIDGET(dig), what);
+    check_rows_show(dig, what);
     /* the keys' line under the views read whole (Italian: "… Ctrl+1/2: un…"),
      * in a window narrower than the screen by its frame: look16's real
      * window was 1336 px wide on the 1366 px screen, and the old line

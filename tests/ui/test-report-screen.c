@@ -400,8 +400,21 @@ static void test_report_screen(void)
   g_autofree char *last = g_strdup_printf("Page %u of %u", n1, n1);
   AD_CHECK(text && strstr(text, last));
 
-  /* Export PDF… opens in the user's Documents (home without one) before
-   * any export, not in the program's working folder… */
+  /* Export PDF… opens in the folder an earlier run exported to (the
+   * last-export-folder setting, look20; it was this run's only)… */
+  g_autoptr(GSettings) settings = g_settings_new(APP_ID);
+  g_autofree char *earlier = g_build_filename(tmp_dir, "earlier run", NULL);
+  g_mkdir(earlier, 0700);
+  {
+    g_settings_set_string(settings, AD_SETTINGS_LAST_EXPORT_FOLDER, earlier);
+    g_autofree char *folder = ad_report_screen_export_folder(screen);
+    AD_CHECK_MSG(g_strcmp0(folder, earlier) == 0, "export opens in %s, want the earlier run's %s",
+                 folder, earlier);
+    /* …not when that folder is gone: */
+    g_rmdir(earlier);
+  }
+  /* …then in the user's Documents (home without one) before any export,
+   * not in the program's working folder… */
   {
     const char *docs = g_get_user_special_dir(G_USER_DIRECTORY_DOCUMENTS);
     const char *want = docs && g_file_test(docs, G_FILE_TEST_IS_DIR) ? docs : g_get_home_dir();
@@ -413,10 +426,14 @@ static void test_report_screen(void)
   g_clear_error(&err);
   AD_CHECK_MSG(ad_report_screen_export_pdf(screen, exported, &err), "%s",
                err ? err->message : "");
-  /* …and then in the folder of the last export. */
+  /* …and then in the folder of the last export, kept for the next run. */
   {
     g_autofree char *folder = ad_report_screen_export_folder(screen);
     AD_CHECK_MSG(g_strcmp0(folder, tmp_dir) == 0, "export opens in %s, want %s", folder, tmp_dir);
+    g_autoptr(GSettings) next_run = g_settings_new(APP_ID);
+    g_autofree char *kept = g_settings_get_string(next_run, AD_SETTINGS_LAST_EXPORT_FOLDER);
+    AD_CHECK_MSG(g_strcmp0(kept, tmp_dir) == 0, "last-export-folder is '%s', want %s", kept,
+                 tmp_dir);
   }
   /* The report made changes the steps' states: the button keeps its words. */
   ui_test_spin_for(0.2);
@@ -459,7 +476,6 @@ static void test_report_screen(void)
   AD_CHECK(ad_session_page_get_step_state(page, AD_STEP_REPORT) == AD_STEP_STATE_DONE);
 
   /* A missing logo is named on the screen; the report is still made. */
-  g_autoptr(GSettings) settings = g_settings_new(APP_ID);
   g_autofree char *logo = g_build_filename(tmp_dir, "missing-logo.png", NULL);
   g_settings_set_string(settings, AD_SETTINGS_WORKSHOP_LOGO, logo);
   AD_CHECK(ad_window_show_session(win, 1));

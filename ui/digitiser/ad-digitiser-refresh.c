@@ -38,6 +38,21 @@ void ad_dig_set_text(GtkLabel *l, const char *text)
     gtk_label_set_text(l, text);
 }
 
+/* The list scrolled so that the current marker's row shows whole: at
+ * 1366 × 768 the static trial's list shows 8 of its 16 rows, and a click
+ * that went on to the ninth left the current marker out of sight (look20).
+ * A row not laid out yet (a trial just opened) is left as it is. */
+static void show_row(GtkListBox *list, GtkListBoxRow *row)
+{
+  GtkWidget *sc = gtk_widget_get_ancestor(GTK_WIDGET(list), GTK_TYPE_SCROLLED_WINDOW);
+  int y = 0, h = gtk_widget_get_allocated_height(GTK_WIDGET(row));
+  if (!sc || h <= 1 || !gtk_widget_translate_coordinates(GTK_WIDGET(row), GTK_WIDGET(list), 0, 0,
+                                                         NULL, &y))
+    return;
+  gtk_adjustment_clamp_page(gtk_scrolled_window_get_vadjustment(GTK_SCROLLED_WINDOW(sc)), y,
+                            y + h);
+}
+
 static void refresh_list(AdDigitiserScreen *self)
 {
   for (int k = 0; k < self->n_markers; k++) {
@@ -89,6 +104,7 @@ static void refresh_list(AdDigitiserScreen *self)
     self->updating = TRUE;
     gtk_list_box_select_row(self->marker_list, row);
     self->updating = FALSE;
+    show_row(self->marker_list, row);
   }
 }
 

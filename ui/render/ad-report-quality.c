@@ -9,6 +9,7 @@
 
 #include "ad-report-model-private.h"
 
+#include "ad-point-views.h"
 #include "ad-report-format.h"
 
 #include "armdyn/analysis.h"
@@ -220,11 +221,10 @@ gboolean ad_report_count_points(AdDb *db, AdReportTrial *t, const GPtrArray *cam
     g_autoptr(GArray) pts = ad_points_get(db, t->trial->id, cam->camera->id, error);
     if (!pts)
       return FALSE;
+    if (seen)
+      ad_point_views_add(seen, (int)n_mk, (int)n_fr, pts);
     for (guint i = 0; i < pts->len; i++) {
       const AdPoint *p = &g_array_index(pts, AdPoint, i);
-      if (seen && !p->occluded && !p->uncertain && p->marker_index >= 0 &&
-          (gsize)p->marker_index < n_mk && p->frame >= 0 && (gsize)p->frame < n_fr)
-        seen[(gsize)p->marker_index * n_fr + (gsize)p->frame]++;
       if (p->occluded)
         c->occluded++;
       else if (p->source == AD_POINT_MANUAL)
@@ -238,11 +238,8 @@ gboolean ad_report_count_points(AdDb *db, AdReportTrial *t, const GPtrArray *cam
   /* the fewest frames of two views over the markers digitised at all (as the static trial's
    * average counts them, static_trial.c) */
   for (gsize m = 0; seen && m < n_mk; m++) {
-    int two = 0, any = 0;
-    for (gsize f = 0; f < n_fr; f++) {
-      two += seen[m * n_fr + f] >= 2;
-      any |= seen[m * n_fr + f] > 0;
-    }
+    gboolean any = FALSE;
+    int two = ad_point_views_in_two(seen, (int)n_fr, (int)m, &any);
     if (any && (t->static_frames == 0 || two < t->static_frames))
       t->static_frames = two;
   }

@@ -4,12 +4,15 @@
  * number of pages and whose draw-page draws the page with the report
  * renderer on the print context's cairo (in points, A4, full page), and
  * the PDF file of the renderer, recorded in the store's reports table;
- * Export PDF… opens in the last export's folder (this run's, else the
- * session's latest report's), else in Documents.
+ * Export PDF… opens in the last export's folder (kept across runs in the
+ * last-export-folder setting, this run's without the schema), else the
+ * session's latest report's, else in Documents.
  */
 #include "config.h"
 
 #include "ad-report-screen-private.h"
+
+#include "ad-settings.h"
 
 #include <glib/gi18n.h>
 
@@ -94,14 +97,41 @@ GtkPrintOperationResult ad_report_screen_print(AdReportScreen *self, GtkPrintOpe
   return gtk_print_operation_run(op, action, GTK_IS_WINDOW(top) ? GTK_WINDOW(top) : NULL, error);
 }
 
-/* The folder of the last report exported in this run (NULL until one). */
+/* The folder of the last report exported in this run (NULL until one),
+ * for when the settings' schema is not installed. */
 static gchar *last_export_folder;
+
+/* The folder of the last report exported (transfer full; NULL for none). */
+static gchar *last_folder(void)
+{
+  g_autoptr(GSettings) s = ad_report_screen_settings();
+  g_autofree gchar *kept = s ? g_settings_get_string(s, AD_SETTINGS_LAST_EXPORT_FOLDER) : NULL;
+  if (kept && *kept)
+    return g_steal_pointer(&kept);
+  return g_strdup(last_export_folder);
+}
+
+static void keep_folder(const char *path)
+{
+  g_free(last_export_folder);
+  last_export_folder = g_path_get_dirname(path);
+  if (!g_path_is_absolute(last_export_folder)) {
+    g_autofree gchar *cwd = g_get_current_dir();
+    g_autofree gchar *abs = g_build_filename(cwd, last_export_folder, NULL);
+    g_free(last_export_folder);
+    last_export_folder = g_canonicalize_filename(abs, NULL);
+  }
+  g_autoptr(GSettings) s = ad_report_screen_settings();
+  if (s)
+    g_settings_set_string(s, AD_SETTINGS_LAST_EXPORT_FOLDER, last_export_folder);
+}
 
 gchar *ad_report_screen_export_folder(AdReportScreen *self)
 {
   g_return_val_if_fail(AD_IS_REPORT_SCREEN(self), NULL);
-  if (last_export_folder && g_file_test(last_export_folder, G_FILE_TEST_IS_DIR))
-    return g_strdup(last_export_folder);
+  g_autofree gchar *last = last_folder();
+  if (last && g_file_test(last, G_FILE_TEST_IS_DIR))
+    return g_steal_pointer(&last);
   g_autoptr(GPtrArray) reports =
       self->db ? ad_report_list(self->db, self->session_id, NULL) : NULL;
   if (reports && reports->len > 0) {
@@ -127,8 +157,7 @@ gboolean ad_report_screen_export_pdf(AdReportScreen *self, const char *path, GEr
   if (!ad_report_doc_write_pdf(self->doc, path, error) ||
       !ad_report_add(self->db, self->session_id, path, error))
     return FALSE;
-  g_free(last_export_folder);
-  last_export_folder = g_path_get_dirname(path);
+  keep_folder(path);
   g_autofree gchar *base = g_path_get_basename(path);
   /* Translators: %s is the file name of the exported report */
   g_autofree gchar *done = g_strdup_printf(_("Report exported to %s"), base);

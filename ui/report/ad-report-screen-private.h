@@ -49,6 +49,10 @@ GtkWidget *ad_report_preview_build(AdReportScreen *self);
 void ad_report_preview_top(AdReportScreen *self);
 void ad_report_preview_dispose(AdReportScreen *self);
 
+/* The program's settings (transfer full), NULL when the schema is not
+ * installed (run from the build tree without GSETTINGS_SCHEMA_DIR). */
+GSettings *ad_report_screen_settings(void);
+
 /* What the preview says when the report could not be made (err: why). */
 gchar *ad_report_screen_no_report_message(AdReportScreen *self, const GError *err);
 

@@ -22,15 +22,20 @@ static void step_screen_iface_init(AdStepScreenInterface *iface);
 G_DEFINE_FINAL_TYPE_WITH_CODE(AdReportScreen, ad_report_screen, GTK_TYPE_BOX,
                               G_IMPLEMENT_INTERFACE(AD_TYPE_STEP_SCREEN, step_screen_iface_init))
 
+GSettings *ad_report_screen_settings(void)
+{
+  GSettingsSchemaSource *src = g_settings_schema_source_get_default();
+  g_autoptr(GSettingsSchema) schema = src ? g_settings_schema_source_lookup(src, APP_ID, TRUE)
+                                          : NULL;
+  return schema ? g_settings_new(APP_ID) : NULL;
+}
+
 /* The workshop of Preferences; empty when the schema is not installed. */
 static void header_options(AdReportOptions *opt, gchar **name, gchar **address, gchar **logo)
 {
   *name = *address = *logo = NULL;
-  GSettingsSchemaSource *src = g_settings_schema_source_get_default();
-  g_autoptr(GSettingsSchema) schema = src ? g_settings_schema_source_lookup(src, APP_ID, TRUE)
-                                          : NULL;
-  if (schema) {
-    g_autoptr(GSettings) s = g_settings_new(APP_ID);
+  g_autoptr(GSettings) s = ad_report_screen_settings();
+  if (s) {
     *name = g_settings_get_string(s, AD_SETTINGS_WORKSHOP_NAME);
     *address = g_settings_get_string(s, AD_SETTINGS_WORKSHOP_ADDRESS);
     *logo = g_settings_get_string(s, AD_SETTINGS_WORKSHOP_LOGO);

@@ -19,6 +19,7 @@
 #include "ad-session-state.h"
 
 #include "ad-format.h"
+#include "ad-point-views.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
@@ -140,21 +141,11 @@ static char *static_marker_missing(AdDb *db, const AdTrial *t)
   for (guint v = 0; v < t->videos->len; v++) {
     g_autoptr(GArray) pts =
         ad_points_get(db, t->id, g_array_index(t->videos, AdTrialVideo, v).camera_id, NULL);
-    for (guint i = 0; pts && i < pts->len; i++) {
-      const AdPoint *pt = &g_array_index(pts, AdPoint, i);
-      if (!pt->occluded && pt->marker_index >= 0 && pt->marker_index < n_index &&
-          pt->frame >= 0 && (gsize)pt->frame < fc) {
-        guint8 *c = &views[(gsize)pt->marker_index * fc + (gsize)pt->frame];
-        *c = (guint8)MIN(*c + 1, 2);
-      }
-    }
+    ad_point_views_add(views, n_index, (int)fc, pts);
   }
   for (guint i = 0; i < p->markers->len; i++) {
     const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, i);
-    gboolean seen = FALSE;
-    for (gsize f = 0; f < fc && !seen; f++)
-      seen = views[(gsize)m->index * fc + f] >= 2;
-    if (!seen)
+    if (ad_point_views_in_two(views, (int)fc, m->index, NULL) == 0)
       return g_strdup(m->label);
   }
   return NULL;

@@ -18,6 +18,7 @@
 #define AD_SETTINGS_WINDOW_WIDTH "window-width"         /* int, px */
 #define AD_SETTINGS_WINDOW_HEIGHT "window-height"       /* int, px */
 #define AD_SETTINGS_WINDOW_MAXIMIZED "window-maximized" /* boolean */
+#define AD_SETTINGS_LAST_EXPORT_FOLDER "last-export-folder" /* string, folder path or "" */
 
 /* How many recent databases the menu lists. */
 #define AD_RECENT_DATABASES_MAX 8
