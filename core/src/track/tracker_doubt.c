@@ -74,12 +74,22 @@ static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
     }
     return 0;
   }
-  if (!isfinite(ri) || ri <= ray)
-    return 0;
-  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+  return isfinite(ri) && ri > ray &&
+         ad_trk_mate_ray_within(t, i, out, other, ri, AD_TRK_MATE_UNTRACKED_HERE);
+}
+
+int ad_trk_mate_ray_within(const AdTracker *t, size_t i, const AdTrackPoint *out,
+                           const AdTrackPoint *other, double bar, unsigned need)
+{
+  AdVec3 X;
+  for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++) {
     int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
-    if (j >= 0 && placed(&other[j]) && out[j].state != AD_TRACK_TRACKED &&
-        ad_trk_ray_rms(t, p, &other[j], &X) < ri)
+    if (j < 0 || !placed(&other[j]) ||
+        ((need & AD_TRK_MATE_UNTRACKED_HERE) && out[j].state == AD_TRACK_TRACKED) ||
+        ((need & AD_TRK_MATE_UNPLACED_HERE) && placed(&out[j])) ||
+        ((need & AD_TRK_MATE_TRACKED_THERE) && other[j].state != AD_TRACK_TRACKED))
+      continue;
+    if (ad_trk_ray_rms(t, &out[i], &other[j], &X) < bar)
       return 1;
   }
   return 0;

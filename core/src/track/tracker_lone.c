@@ -6,15 +6,17 @@
  * after the doubt (tracker_doubt.c). Like the confirm, carry and doubt
  * stages it changes the frame's outcome only (state and flags) and keeps
  * one number per marker (lone); filters, clusters and learnt distances
- * are left alone. tracker_pair.c does not hand a lone
- * position to the other camera (its epipolar line would lead that camera
- * to the same wrong ball, and the two would then agree).
+ * are left alone. tracker_pair.c does not hand a lone position to the
+ * other camera, nor one returning lone in this very frame by its own view
+ * (ad_trk_lone_here: before its lone state is set at the end of the
+ * step): its epipolar line would lead that camera to the same wrong ball,
+ * and the two would then agree.
  *
  * Why: on a virtual-lab run generated after the rules were tuned (random
  * motion, seed 11, camera 1 backwards) the forearm was lost in both
  * views; FA3 was found again on FA2's ball (0.5 px from FA2's truth,
- * 15.7 px from its own) and followed TRACKED for 67 frames, 14.5–16.5 px
- * off. Nothing could tell: no mate was seen in either view, and camera 2
+ * 15.7 px from its own) and followed TRACKED, 14.5–16.5 px off (65 rows
+ * more than 3 px off). Nothing could tell: no mate was seen in either view, and camera 2
  * had none of the forearm. A ball found again alone has only its own 2D
  * prediction, made across the whole loss, to say which ball it is; a
  * neighbour's ball lies one spacing away, inside that prediction's gate.
@@ -31,10 +33,13 @@
  * not followed at all (not seeded in this run, as in the digitiser's runs
  * of a few markers) say nothing about where the segment is. A lone
  * marker stays lone until
- *   (a) the other camera has it TRACKED and the two rays meet within
- *       CONFIRM_RAY_PX × scale (the confirmation's bar), no mate's
- *       position there meeting its ray better (tracker_doubt.c's test): an
- *       independent view of the same ball; or
+ *   (a) the other camera has it TRACKED, not lone there too, and the two
+ *       rays meet within CONFIRM_RAY_PX × scale (the confirmation's bar),
+ *       no mate's position there meeting its ray better (tracker_doubt.c's
+ *       test, ad_trk_mate_ray_within): an independent view of the same
+ *       ball (two lone returns of one frame, each on the neighbour's ball
+ *       at its view's prediction, meet as well: test_tracker_lone.c's
+ *       variant with B back in both views); or
  *   (b) its mates TRACKED in this view (anchored, or found again too)
  *       predict it (its cluster's 2D offsets, ad_trk_rigid_predict) within
  *       LONE_RIGID_PX × scale: the segment is seen again and the ball sits
@@ -64,6 +69,13 @@ static int tracked(const AdTrackPoint *p)
   return p->state == AD_TRACK_TRACKED && isfinite(p->u_px) && isfinite(p->v_px);
 }
 
+/* Re-locked (tracker_reacquire.c) where the next segment predicted it. */
+static int returns(const Marker *m, const AdTrackPoint *p)
+{
+  return tracked(p) && (p->flags & AD_TRACK_FLAG_RELOCKED) && !(p->flags & AD_TRACK_FLAG_SEED) &&
+         m->q_next;
+}
+
 /* Marker j anchors its segment now in a view of have (returning: the
  * markers returning this frame, by view). */
 static int anchored(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
@@ -85,24 +97,16 @@ static int followed(AdTracker *const t[2], const int have[2], size_t j)
   return 0;
 }
 
-/* (a): the other camera's TRACKED position of i meets its ray, no mate's
- * there meets it better. */
+/* (a): the other camera's TRACKED position of i, not lone there too,
+ * meets its ray, no mate's there meets it better. */
 static int rays_meet(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                     const AdTrackPoint *other)
+                     const AdTracker *ot, const AdTrackPoint *other)
 {
-  if (!tracked(&other[i]) || !t->stereo)
+  if (!tracked(&other[i]) || !t->stereo || ot->m[i].lone)
     return 0;
   AdVec3 X;
   double ri = ad_trk_ray_rms(t, &out[i], &other[i], &X);
-  if (!(ri <= CONFIRM_RAY_PX * t->scale))
-    return 0;
-  for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++) {
-    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
-    if (j >= 0 && other[j].state != AD_TRACK_LOST && isfinite(other[j].u_px) &&
-        isfinite(other[j].v_px) && ad_trk_ray_rms(t, &out[i], &other[j], &X) < ri)
-      return 0;
-  }
-  return 1;
+  return ri <= CONFIRM_RAY_PX * t->scale && !ad_trk_mate_ray_within(t, i, out, other, ri, 0);
 }
 
 /* (b): its mates TRACKED in this view predict it where it is. */
@@ -127,9 +131,7 @@ void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int ha
       returning[k][i] = 0;
       if (!have[k])
         continue;
-      /* Re-locked (tracker_reacquire.c) where the next segment predicted it. */
-      returning[k][i] = (unsigned char)(tracked(p) && (p->flags & AD_TRACK_FLAG_RELOCKED) &&
-                                        !(p->flags & AD_TRACK_FLAG_SEED) && m->q_next);
+      returning[k][i] = (unsigned char)returns(m, p);
       if (p->state == AD_TRACK_LOST || (p->flags & AD_TRACK_FLAG_SEED))
         m->lone = 0;
     }
@@ -150,7 +152,7 @@ void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int ha
     for (size_t i = 0; have[k] && i < n; i++) {
       Marker *m = &t[k]->m[i];
       if (m->lone && tracked(&out[k][i]) &&
-          ((have[1 - k] && rays_meet(t[k], i, out[k], out[1 - k])) ||
+          ((have[1 - k] && rays_meet(t[k], i, out[k], t[1 - k], out[1 - k])) ||
            segment_agrees(t[k], i, out[k])))
         m->lone = 2; /* confirmed this frame; cleared below (both views decided first) */
     }
@@ -172,4 +174,21 @@ void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int ha
 int ad_trk_is_lone(const AdTracker *t, size_t i)
 {
   return t->m[i].lone != 0;
+}
+
+int ad_trk_lone_here(const AdTracker *t, const AdTrackPoint *out, size_t i)
+{
+  const Marker *m = &t->m[i];
+  if (!t->clusters || m->cluster < 0 || !returns(m, &out[i]))
+    return 0;
+  int mates = 0;
+  for (size_t j = 0; j < t->n; j++) {
+    const Marker *o = &t->m[j];
+    if (j == i || o->cluster != m->cluster)
+      continue;
+    if (tracked(&out[j]) && !returns(o, &out[j]) && !o->lone)
+      return 0; /* anchored here */
+    mates += o->active || o->dormant;
+  }
+  return mates > 0;
 }

@@ -16,8 +16,11 @@
  * position is off by its distance from the ball imaged there.
  * The control: no move, B back alone in camera 1 at BACK_AT, the whole
  * segment back in both views at ALL_AT.
+ * The variant: B back in camera 2 too from BACK_AT (its marker there
+ * lost), so both views re-lock the neighbour on B's ball in one frame.
  * The matrix: the move towards C or A (2 runs) and the control, each with
- * two noise seeds (6 runs).
+ * two noise seeds, and the variant moved towards C or A, one seed (8
+ * runs).
  * Asserted in every run: no TRACKED position in either camera more than
  * 3 px off (a wrong confident position is worse than a gap), and the upper
  * segment TRACKED within 1 px in ≥ 95 % of its positions; in the control,
@@ -26,8 +29,11 @@
  * Measured: worst TRACKED 0.02–0.03 px, upper segment 100 %, control's
  * last frames 100 %. The old code (no lone stage) re-locks the neighbour
  * on B's ball a few frames after B's return and follows it TRACKED,
- * 10.6 px (C) and 9.2 px (A) off: all 4 moved runs fail.
- * Cost: 6 runs of 60 frame pairs, 0.8 s CPU; ARMDYN_TRACK_QUICK=1: 1 run
+ * 10.6 px (C) and 9.2 px (A) off: all 4 moved runs fail. The variant on
+ * the code before the rule "not lone there too" (tracker_lone.c, test
+ * (a)): the two views' lone returns confirm each other at once, TRACKED
+ * 10.6 px (C) and 9.2 px (A) off in both cameras: both variant runs fail.
+ * Cost: 8 runs of 60 frame pairs, 1.6 s CPU (load 13); ARMDYN_TRACK_QUICK=1: 1 run
  * (moved towards C), 5.4 s CPU under valgrind. */
 #include "ad_test.h"
 
@@ -56,6 +62,7 @@ typedef struct {
   AdVlabCamera cam[2];
   AdDltCamera dlt[2];
   int to;      /* the move: B's offset to ball `to` (2: C, 0: A; -1 none, the control) */
+  int both;    /* B back in camera 2 too (its marker there lost) */
 } Scene;
 
 static const AdVec3 rest[NM] = {
@@ -81,7 +88,7 @@ static int seen(const Scene *s, int c, int k, int f)
     return 1;
   if (s->to < 0 && f >= ALL_AT)
     return 1;
-  return f >= BACK_AT && c == 0 && k == 1;
+  return f >= BACK_AT && (c == 0 || s->both) && k == 1;
 }
 
 static void draw(const Scene *s, int c, int f, AdImage8 *img, double uv[NM][2], AdRng *rng)
@@ -102,10 +109,10 @@ typedef struct {
   double worst_tracked; /* px */
 } Score;
 
-static Score run(int to, int seed)
+static Score run(int to, int both, int seed)
 {
   Score r = {0};
-  Scene s = {.to = to};
+  Scene s = {.to = to, .both = both};
   const int cluster[NM] = {1, 1, 1, 0, 0, 0};
   TpRig rig;
   int ok = tp_rig_open(&rig, s.cam, s.dlt, W, H, F_PX, 0.0, NM, cluster, NULL);
@@ -114,7 +121,7 @@ static Score run(int to, int seed)
     return r;
   AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
   AdRng rng;
-  ad_rng_seed(&rng, (uint64_t)(100 + 10 * to + seed));
+  ad_rng_seed(&rng, (uint64_t)(100 + 10 * to + 5 * both + seed));
   for (int f = 0; f < N_FRAMES; f++) {
     double uv[2][NM][2];
     for (int c = 0; c < 2; c++) {
@@ -151,19 +158,20 @@ static Score run(int to, int seed)
 int main(void)
 {
   int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
-  const int tos[] = {2, 0, -1};
-  for (int a = 0; a < 3; a++)
+  const int tos[] = {2, 0, -1, 2, 0}, boths[] = {0, 0, 0, 1, 1};
+  for (int a = 0; a < 5; a++)
     for (int seed = 0; seed < 2; seed++) {
-      if (quick && (seed || a != 0))
+      if ((quick && (seed || a != 0)) || (boths[a] && seed))
         continue;
-      Score r = run(tos[a], seed);
+      Score r = run(tos[a], boths[a], seed);
       double upper = r.upper ? (double)r.upper_good / r.upper : 0.0;
       double tail = r.tail ? (double)r.tail_good / r.tail : 0.0;
-      printf("%s, seed %d: upper segment %.1f %% TRACKED within 1 px; A, B, C in the last %d "
+      printf("%s%s, seed %d: upper segment %.1f %% TRACKED within 1 px; A, B, C in the last %d "
              "frames %.1f %%; worst TRACKED %.2f px\n",
              tos[a] == 2 ? "moved by B's offset to C" : tos[a] == 0 ? "moved by B's offset to A"
                                                                : "control (not moved)",
-             seed, 100 * upper, TAIL, 100 * tail, r.worst_tracked);
+             boths[a] ? ", B back in camera 2 too" : "", seed, 100 * upper, TAIL, 100 * tail,
+             r.worst_tracked);
       AD_CHECK(r.worst_tracked <= 3.0);
       AD_CHECK(upper >= 0.95);
       if (tos[a] < 0)
