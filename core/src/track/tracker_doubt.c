@@ -29,7 +29,17 @@
  *     r_i + r(x_j, y_j) + 2 CONFIRM_RAY_PX × scale (the two balls lie on
  *     one epipolar line: only the depth from the learnt distances chose
  *     which is which), and x_i and x_j lie more than DOUBT_SWAP_PX × scale
- *     apart (two balls merged into one blob are carried by design).
+ *     apart (two balls merged into one blob are carried by design);
+ *   - with no position in the other camera: i is doubted when its blob's
+ *     ray meets, within CONFIRM_RAY_PX × scale, that of a mate j TRACKED
+ *     there and not placed here, and the segment's learnt distances from
+ *     that point X to the mates seen in both views fit j's and not i's
+ *     (distances_say_j: j's ball; with no such evidence, or the other
+ *     way round, j's label in the other view may be the wrong one, and
+ *     nothing is doubted here: that is the other view's call). Random
+ *     lab, seed 13 (generated after the rules above): UA3 on UA2's ball
+ *     in camera 1, 4.8–13.5 px off, while camera 2 TRACKED UA2 and had
+ *     no UA3.
  * A doubted position becomes UNCERTAIN with flag SHARED (CARRIED cleared).
  * Measured on 44 virtual-lab runs (doc/tracking.md): TRACKED > 3 px off
  * 8 → 0 on seed 9, 0 → 0 on the other 40; 9 positions within 1 px of the
@@ -47,16 +57,57 @@ static int placed(const AdTrackPoint *p)
   return p->state != AD_TRACK_LOST && isfinite(p->u_px) && isfinite(p->v_px);
 }
 
+/* The segment's learnt distances put the point X at mate j's place, not
+ * at marker i's: X within the tolerance of every learnt d_jk (k a mate
+ * seen in both views, not j; at least one), and not within that of every
+ * learnt d_ik (or none is learnt). */
+static int distances_say_j(const AdTracker *t, size_t i, size_t j, AdVec3 X)
+{
+  int n_i = 0, n_j = 0, fits_i = 1, fits_j = 1;
+  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+    int k = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+    double dm, tol;
+    if (k < 0 || (size_t)k == j || !t->m[k].X_ok)
+      continue;
+    double d = ad_v3_norm(ad_v3_sub(X, t->m[k].X_now));
+    if (ad_trk_learnt_distance(t, i, (size_t)k, &dm, &tol))
+      n_i++, fits_i = fits_i && fabs(d - dm) <= tol;
+    if (ad_trk_learnt_distance(t, j, (size_t)k, &dm, &tol))
+      n_j++, fits_j = fits_j && fabs(d - dm) <= tol;
+  }
+  return n_j > 0 && fits_j && !(n_i > 0 && fits_i);
+}
+
+/* Marker i with no position in the other view: its blob here meets the
+ * ray of a mate j TRACKED there and not placed here, and the segment's
+ * distances say the ball is j's. */
+static int on_unplaced_mate(const AdTracker *t, size_t i, const AdTrackPoint *out,
+                            const AdTrackPoint *other)
+{
+  AdVec3 X;
+  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
+    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
+    if (j >= 0 && other[j].state == AD_TRACK_TRACKED && placed(&other[j]) && !placed(&out[j]) &&
+        ad_trk_ray_rms(t, &out[i], &other[j], &X) < CONFIRM_RAY_PX * t->scale &&
+        distances_say_j(t, i, (size_t)j, X))
+      return 1;
+  }
+  return 0;
+}
+
 /* Marker i of camera k (t its tracker, out its frame, other the other's). */
 static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
                    const AdTrackPoint *other)
 {
   const AdTrackPoint *p = &out[i];
   if (p->state != AD_TRACK_TRACKED || (p->flags & AD_TRACK_FLAG_SEED) || !placed(p) ||
-      !placed(&other[i]) || !t->stereo || !t->mate)
+      !t->stereo || !t->mate)
     return 0;
+  double ray = CONFIRM_RAY_PX * t->scale;
+  if (!placed(&other[i]))
+    return on_unplaced_mate(t, i, out, other);
   AdVec3 X;
-  double ray = CONFIRM_RAY_PX * t->scale, ri = ad_trk_ray_rms(t, p, &other[i], &X);
+  double ri = ad_trk_ray_rms(t, p, &other[i], &X);
   if (p->flags & AD_TRACK_FLAG_CARRIED) {
     /* Carried with a mate carried too: the swapped pairing of the two
      * blobs and the other view's two positions fits the rays as well. */
@@ -75,21 +126,17 @@ static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
     return 0;
   }
   return isfinite(ri) && ri > ray &&
-         ad_trk_mate_ray_within(t, i, out, other, ri, AD_TRK_MATE_UNTRACKED_HERE);
+         ad_trk_mate_ray_within(t, i, out, other, ri, 1);
 }
 
 int ad_trk_mate_ray_within(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                           const AdTrackPoint *other, double bar, unsigned need)
+                           const AdTrackPoint *other, double bar, int untracked_here)
 {
   AdVec3 X;
   for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++) {
     int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
-    if (j < 0 || !placed(&other[j]) ||
-        ((need & AD_TRK_MATE_UNTRACKED_HERE) && out[j].state == AD_TRACK_TRACKED) ||
-        ((need & AD_TRK_MATE_UNPLACED_HERE) && placed(&out[j])) ||
-        ((need & AD_TRK_MATE_TRACKED_THERE) && other[j].state != AD_TRACK_TRACKED))
-      continue;
-    if (ad_trk_ray_rms(t, &out[i], &other[j], &X) < bar)
+    if (j >= 0 && placed(&other[j]) && !(untracked_here && out[j].state == AD_TRACK_TRACKED) &&
+        ad_trk_ray_rms(t, &out[i], &other[j], &X) < bar)
       return 1;
   }
   return 0;

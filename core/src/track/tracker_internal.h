@@ -342,21 +342,16 @@ double ad_trk_ray_rms(const AdTracker *t, const AdTrackPoint *here, const AdTrac
 
 /* Both cameras (tracker_doubt.c): last, a TRACKED position whose blob the
  * other camera's ray of a cluster mate not placed here explains better
- * than its own (or, carried, as well) made UNCERTAIN (flag SHARED) in
- * out[k] only; scratch: 2 n bytes. */
+ * than its own (or, carried, as well; or, with no position of its own
+ * there, meets, the segment's distances saying the mate's) made
+ * UNCERTAIN (flag SHARED) in out[k] only; scratch: 2 n bytes. */
 void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch);
 /* 1 when the ray of marker i's position here (out[i]) meets the other
- * view's position of a cluster mate j with a reprojection RMS below bar
- * px: the mate's ball, not i's (tracker_doubt.c; tracker_lone.c's test
- * (a) too). need: the mates j that count, AD_TRK_MATE_* (0: any with a
- * position there). */
-enum {
-  AD_TRK_MATE_UNTRACKED_HERE = 1, /* j not TRACKED here */
-  AD_TRK_MATE_UNPLACED_HERE = 2,  /* j has no position here */
-  AD_TRK_MATE_TRACKED_THERE = 4   /* j TRACKED there */
-};
+ * view's position of a cluster mate j (one not TRACKED here when
+ * untracked_here) with a reprojection RMS below bar px: the mate's ball,
+ * not i's (tracker_doubt.c; tracker_lone.c's test (a) too). */
 int ad_trk_mate_ray_within(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                           const AdTrackPoint *other, double bar, unsigned need);
+                           const AdTrackPoint *other, double bar, int untracked_here);
 
 /* Both cameras (tracker_carry.c): after the confirmation, a marker not
  * TRACKED in a view but TRACKED in the other, whose 3D point on that
