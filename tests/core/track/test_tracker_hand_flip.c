@@ -39,8 +39,7 @@
 #include "armdyn/rng.h"
 #include "armdyn/track.h"
 #include "armdyn/vlab_cameras.h"
-#include "track_discs.h"
-#include "track_pair_rig.h"
+#include "track_pair_frames.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -83,15 +82,11 @@ static AdVec3 ball(const Scene *s, int k, int f)
 
 static void draw(const Scene *s, int c, int f, AdImage8 *img, double uv[NM][2], AdRng *rng)
 {
-  const TdScene sc = {.w = W, .h = H, .bg0 = 40, .amp = 180, .blur = 0.5, .noise = 1, .front = 1};
-  double d[2 * NM], r[NM];
-  size_t n = 0;
-  for (int k = 0; k < NM; k++) {
-    ad_vlab_project(&s->cam[c], ball(s, k, f), &uv[k][0], &uv[k][1]);
-    if (k >= 3 || f < HIDE_AT || f >= SWAP_AT)
-      d[2 * n] = uv[k][0], d[2 * n + 1] = uv[k][1], r[n++] = R;
-  }
-  td_draw(img->pixels, &sc, n, d, r, rng);
+  AdVec3 X[NM];
+  int vis[NM];
+  for (int k = 0; k < NM; k++)
+    X[k] = ball(s, k, f), vis[k] = k >= 3 || f < HIDE_AT || f >= SWAP_AT;
+  tp_draw(&s->cam[c], X, vis, R, img, uv, rng);
 }
 
 typedef struct {
@@ -103,42 +98,31 @@ static Score run(int swap, int turn, int seed)
 {
   Score r = {0};
   Scene s = {.swap = swap, .turn = turn};
-  const int cluster[NM] = {1, 1, 1, 0, 0, 0};
-  TpRig rig;
-  int ok = tp_rig_open(&rig, s.cam, s.dlt, W, H, F_PX, 0.0, NM, cluster, NULL);
+  TpRun tr;
+  int ok = tp_run_open(&tr, s.cam, s.dlt, W, H, F_PX, (uint64_t)(300 + 10 * swap + 20 * turn + seed));
   AD_CHECK(ok);
   if (!ok)
     return r;
-  AdImage8 *img[2] = {ad_image8_new(W, H, 40), ad_image8_new(W, H, 40)};
-  AdRng rng;
-  ad_rng_seed(&rng, (uint64_t)(300 + 10 * swap + 20 * turn + seed));
+  TpRig *rig = &tr.rig;
+  AdImage8 **img = tr.img;
   for (int f = 0; f < N_FRAMES; f++) {
     double uv[2][NM][2];
     for (int c = 0; c < 2; c++) {
-      draw(&s, c, f, img[c], uv[c], &rng);
+      draw(&s, c, f, img[c], uv[c], &tr.rng);
       for (int k = 0; f == 0 && k < NM; k++)
-        AD_CHECK(ad_tracker_seed(rig.t[c], (size_t)k, uv[c][k][0], uv[c][k][1], NULL) == AD_OK);
+        AD_CHECK(ad_tracker_seed(rig->t[c], (size_t)k, uv[c][k][0], uv[c][k][1], NULL) == AD_OK);
       for (int k = 0; f == SWAP_AT && k < 3; k++) {
         int at = swap && k ? 3 - k : k; /* B on C's ball, C on B's */
-        AD_CHECK(ad_tracker_seed(rig.t[c], (size_t)k, uv[c][at][0], uv[c][at][1], NULL) == AD_OK);
+        AD_CHECK(ad_tracker_seed(rig->t[c], (size_t)k, uv[c][at][0], uv[c][at][1], NULL) == AD_OK);
       }
     }
     AdTrackPoint p[2][NM];
-    AdTrackPoint *out[2] = {p[0], p[1]};
-    const AdImage8 *frame[2] = {img[0], img[1]};
-    long idx[2] = {f, f};
-    AD_CHECK(ad_tracker_pair_step(rig.pair, frame, idx, out, NULL) == AD_OK);
+    AD_CHECK(tp_step(rig, img, f, p));
     for (int c = 0; f > 0 && c < 2; c++)
       for (int k = 0; k < NM; k++) {
-        if (p[c][k].flags & AD_TRACK_FLAG_SEED)
+        int judged = tp_judge(&p[c][k], uv[c][k], f, c, k, &r.worst_tracked), good = judged == 1;
+        if (judged < 0)
           continue;
-        double e = hypot(p[c][k].u_px - uv[c][k][0], p[c][k].v_px - uv[c][k][1]);
-        int tracked = p[c][k].state == AD_TRACK_TRACKED, good = tracked && e <= 1.0;
-        if (tracked)
-          r.worst_tracked = fmax(r.worst_tracked, e);
-        if (tracked && e > 3.0)
-          printf("  frame %d camera %d ball %s TRACKED %.2f px off (flags %#x)\n", f, c + 1,
-                 (const char *[]){"A", "B", "C", "U1", "U2", "U3"}[k], e, p[c][k].flags);
         if (k >= 3)
           r.upper++, r.upper_good += good;
         else if (k == 0 && f > SWAP_AT)
@@ -147,9 +131,7 @@ static Score run(int swap, int turn, int seed)
           r.bc++, r.bc_good += good;
       }
   }
-  for (int c = 0; c < 2; c++)
-    ad_image8_free(img[c]);
-  tp_rig_close(&rig);
+  tp_run_close(&tr);
   return r;
 }
 
