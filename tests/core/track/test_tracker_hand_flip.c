@@ -33,7 +33,7 @@
  * followed TRACKED swapped, 8.6 px (drifting) and 10.3 px (turning) off:
  * the 4 swapped runs fail.
  * Cost: 8 runs of 36 frame pairs, 1.0 s CPU; ARMDYN_TRACK_QUICK=1: 1 run
- * (swapped, turning). */
+ * (swapped, turning) of SWAP_AT + 8 frames, 3.6 s CPU under valgrind. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -51,6 +51,9 @@
 #define R 2.5
 #define F_PX 600.0
 #define N_FRAMES 36
+#define QUICK_FRAMES (SWAP_AT + 8) /* ARMDYN_TRACK_QUICK=1 */
+
+static int n_frames = N_FRAMES;
 #define HIDE_AT 12
 #define SWAP_AT 20
 #define TURN_RAD 0.00698 /* 0.4° a frame, in the rotating runs */
@@ -105,7 +108,7 @@ static Score run(int swap, int turn, int seed)
     return r;
   TpRig *rig = &tr.rig;
   AdImage8 **img = tr.img;
-  for (int f = 0; f < N_FRAMES; f++) {
+  for (int f = 0; f < n_frames; f++) {
     double uv[2][NM][2];
     for (int c = 0; c < 2; c++) {
       draw(&s, c, f, img[c], uv[c], &tr.rng);
@@ -138,6 +141,8 @@ static Score run(int swap, int turn, int seed)
 int main(void)
 {
   int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  if (quick)
+    n_frames = QUICK_FRAMES;
   for (int swap = 1; swap >= 0; swap--)
     for (int turn = 1; turn >= 0; turn--)
       for (int seed = 0; seed < 2; seed++) {

@@ -25,7 +25,7 @@
  * position in the other camera) C is followed TRACKED on B's ball,
  * 10.2 px off: the 2 wrong runs fail.
  * Cost: 4 runs of 36 frame pairs, 0.5 s CPU; ARMDYN_TRACK_QUICK=1: 1 run
- * (wrong). */
+ * (wrong) of SEED_AT + 8 frames, 3.0 s CPU under valgrind. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -43,6 +43,9 @@
 #define R 2.5
 #define F_PX 600.0
 #define N_FRAMES 36
+#define QUICK_FRAMES (SEED_AT + 8) /* ARMDYN_TRACK_QUICK=1 */
+
+static int n_frames = N_FRAMES;
 #define HIDE_AT 12
 #define SEED_AT 20
 
@@ -99,7 +102,7 @@ static Score run(int wrong, int seed)
     return r;
   TpRig *rig = &tr.rig;
   AdImage8 **img = tr.img;
-  for (int f = 0; f < N_FRAMES; f++) {
+  for (int f = 0; f < n_frames; f++) {
     double uv[2][NM][2];
     for (int c = 0; c < 2; c++) {
       draw(&s, c, f, img[c], uv[c], &tr.rng);
@@ -134,6 +137,8 @@ static Score run(int wrong, int seed)
 int main(void)
 {
   int quick = getenv("ARMDYN_TRACK_QUICK") != NULL;
+  if (quick)
+    n_frames = QUICK_FRAMES;
   for (int wrong = 1; wrong >= 0; wrong--)
     for (int seed = 0; seed < 2; seed++) {
       if (quick && (!wrong || seed))
