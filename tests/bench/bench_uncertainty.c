@@ -7,7 +7,8 @@
  * calibrated), then on 1 thread, and the machine's load.
  *   bench-uncertainty [N]            N samples (1000)
  *   bench-uncertainty --mc-only N [fixed|linear]  only the nominal and one
- *                                    run of N samples on 1 thread (fixed: with
+ *                                    run of N samples on 1 thread, or
+ *                                    ARMDYN_UNC_THREADS (fixed: with
  *                                    fixed_smoothing; linear: the first-order
  *                                    method, linear_bands.c): for callgrind,
  *                                    whose instruction counts at two N give
@@ -154,8 +155,12 @@ int main(int argc, char **argv)
     int mode = argc > 3 && strcmp(argv[3], "fixed") == 0    ? 1
                : argc > 3 && strcmp(argv[3], "linear") == 0 ? 2
                                                             : 0;
-    double tm = time_mc(a, st, dy, &o, n, 1, mode);
-    printf("%d samples on 1 thread: %.3f s wall, %.3f s CPU\n", n, tm, last_cpu);
+    /* ARMDYN_UNC_THREADS: that many threads (callgrind --separate-threads
+     * then gives each thread's instructions: the critical path's). */
+    const char *th = getenv("ARMDYN_UNC_THREADS");
+    int nt = th && atoi(th) > 0 ? atoi(th) : 1;
+    double tm = time_mc(a, st, dy, &o, n, nt, mode);
+    printf("%d samples on %d thread(s): %.3f s wall, %.3f s CPU\n", n, nt, tm, last_cpu);
   } else {
     double best = 1e9, best_cpu = 1e9;
     for (int i = 0; i < 7; i++) {

@@ -120,9 +120,12 @@ static void series_row(double v[NS], const AdAnalysis *a, size_t f)
  * into peak (AD_UNC_STRIDE values). */
 static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak, int i)
 {
-  peak[2 * NS] = b->want_volume && i < AD_UNC_HULL_SAMPLES
-                     ? ad_unc_workspace_volume(a, b->hull_frames)
-                     : (double)NAN;
+  /* With b->hulls the points are kept and the volume made later, on all
+   * threads (unc_pool.c; here the first block's thread made all of them). */
+  int hull = b->want_volume && i < AD_UNC_HULL_SAMPLES;
+  if (hull && b->hulls)
+    ad_unc_hulls_keep(b->hulls, a, b->hull_frames, i);
+  peak[2 * NS] = hull && !b->hulls ? ad_unc_workspace_volume(a, b->hull_frames) : (double)NAN;
   const AdAnalysis *nom = b->nominal;
   for (int k = 0; k < NS; k++) {
     peak[2 * k] = -HUGE_VAL;

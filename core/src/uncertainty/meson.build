@@ -12,7 +12,9 @@ core_sources += files(
   'rts_bias.c',
   'rts_levels.c',
   'smoothing_bias.c',
+  'unc_fixed.c',
   'unc_options.c',
+  'unc_pool.c',
   'unc_series.c',
   'unc_summary.c',
 )

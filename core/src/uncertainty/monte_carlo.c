@@ -76,10 +76,12 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   double *linvar = NULL;
   AdTrc *base = NULL, *base2 = NULL;
   unsigned char *hull_frames = NULL;
+  AdUncHulls *hulls = NULL;
   double *padd = NULL;
   AdRtsLevels rts_lv = {0, {0}, {0}, {0}, NULL, 0};
   AdRtsGains *rts_gn = NULL, *rts_slot[AD_UNC_RTS_SLOTS];
-  int n_slots = 0;
+  int n_slots = 0, want_lv = 0;
+  AdUncLevelsJob lj;
   double rts_ratio[NS];
   for (int k = 0; k < NS; k++)
     rts_ratio[k] = 1.0;
@@ -88,6 +90,14 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     status = ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", nf);
     goto fail;
   }
+  /* The RTS levels' analysis (rts_levels.c) on a thread of its own while
+   * the markers are smoothed (unc_fixed.c); joined below, and on failure. */
+  want_lv = !ctx && (uopt->sources & AD_UNC_MARKERS);
+  if (want_lv && uopt->rts_nominal_levels >= 3)
+    rts_gn = ad_rts_gains_new();
+  if (want_lv)
+    ad_unc_levels_start(&lj, &rts_lv, static_trc, dynamic_trc, nf, aopt,
+                        uopt->rts_nominal_levels, rts_gn, uopt->n_threads);
   /* The noise levels, and the smoothed markers that the marker noise is
    * added to (a parametric bootstrap: each sample then carries the noise
    * of the data once, not twice, so its smoothing is chosen as the data's). */
@@ -180,11 +190,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * (measured, the lift's worst component 86.4 → 85.1 %; linearised,
    * core-unc-coverage-2d 13 of 14 within 90–98 %, T32y2 at 98.1 %, and
    * slower: README "Uncertainty"). */
-  if (!ctx && (uopt->sources & AD_UNC_MARKERS) && uopt->rts_nominal_levels >= 3)
-    rts_gn = ad_rts_gains_new();
-  if (!ctx && (uopt->sources & AD_UNC_MARKERS) &&
-      ad_unc_rts_levels(&rts_lv, static_trc, dynamic_trc, nf, aopt, uopt->rts_nominal_levels,
-                        rts_gn)) {
+  if (want_lv && ad_unc_levels_join(&lj)) {
     proto.rts_levels = &rts_lv;
     proto.rts_gains = ad_rts_gains_frames(rts_gn) ? rts_gn : NULL;
   }
@@ -218,8 +224,13 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
    * are used). */
   proto.sources = uopt->sources;
   proto.want_volume = 1;
+  /* its hulls made after it on all threads (unc_fixed.c; in the samples
+   * when out of memory for their points) */
+  hulls = ad_unc_hulls_new(nominal, hull_frames, peaks);
+  proto.hulls = hulls;
   status = ad_unc_run_mc(&total, peaks, &r->n_samples, &r->n_failed, proto, uopt->n_samples,
                   uopt->n_threads);
+  proto.hulls = NULL;
   if (status != AD_OK) {
     ad_error_set(err, status, "out of memory for the Monte Carlo samples");
     goto fail;
@@ -276,7 +287,12 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   if (uopt->sources & AD_UNC_MARKERS) {
     d1 = malloc(sizeof(double) * (nf * NS + 1));
     nv = malloc(sizeof(double) * (nf * NS + 1));
-    status = d1 && nv ? ad_unc_base_shift(d1, &proto, base, nf) : AD_ERR_NOMEM;
+    rb2 = model_base ? malloc(sizeof(double) * (nf * NS + 1)) : NULL;
+    /* d1, the RTS base's bias term (rb2, below) and the hulls on all
+     * threads (unc_fixed.c) */
+    status = d1 && nv && (rb2 || !model_base)
+                 ? ad_unc_fixed_terms(d1, rb2, hulls, &proto, base, nf)
+                 : AD_ERR_NOMEM;
     if (status == AD_OK && model_base)
       for (size_t i = 0; i < nf * NS; i++)
         nv[i] = 0.0;
@@ -301,10 +317,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     /* The RTS base's samples show little of the smoother's bias where a
      * movement starts or stops (rts_bias.c): a less-smoothed analysis of
      * the data shows it, added in quadrature. */
-    if (status == AD_OK && model_base) {
-      rb2 = malloc(sizeof(double) * (nf * NS + 1));
-      status = rb2 ? ad_unc_rts_bias(rb2, &proto, base, nf) : AD_ERR_NOMEM;
-    }
+    /* (rb2 made above) */
     if (status != AD_OK) {
       free(d1);
       free(nv);
@@ -312,6 +325,12 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       ad_error_set(err, status, "out of memory for the Monte Carlo samples");
       goto fail;
     }
+  }
+  else
+    status = ad_unc_fixed_terms(NULL, NULL, hulls, &proto, base, nf);
+  if (status != AD_OK) {
+    ad_error_set(err, status, "out of memory for the workspace hulls");
+    goto fail;
   }
   for (size_t f = 0; f < nf; f++)
     for (int k = 0; k < NS; k++) {
@@ -353,21 +372,13 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
 
   /* Sensitivity: each source alone (unc_summary.c). */
   status = ad_unc_sensitivity(r, proto, peaks, n_sens, n_slots ? rts_ratio : NULL, err);
-  if (status != AD_OK)
-    goto fail;
-  free(peaks);
-  free(cut);
-  ad_trc_free(base);
-  free(rts_lv.qw);
-  for (int i = 0; i < n_slots; i++)
-    ad_rts_gains_free(rts_slot[i]);
-  ad_rts_gains_free(rts_gn);
-  ad_trc_free(base2);
-  free(hull_frames);
-  free(padd);
-  *out = r;
-  return AD_OK;
+  if (status == AD_OK) {
+    *out = r;
+    r = NULL;
+  }
 fail:
+  if (want_lv)
+    ad_unc_levels_join(&lj);
   ad_unc_sums_free(&total);
   ad_unc_sums_free(&other);
   free(linvar);
@@ -380,6 +391,7 @@ fail:
   ad_rts_gains_free(rts_gn);
   ad_trc_free(base2);
   free(hull_frames);
+  ad_unc_hulls_free(hulls);
   free(padd);
   ad_unc_free(r);
   return status;

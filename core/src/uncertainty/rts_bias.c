@@ -48,7 +48,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <threads.h>
 
 /* Frames either side over which the noise variance is pooled. */
 #define RTS_BIAS_NOISE_HALF 15
@@ -83,101 +82,112 @@ static int shrunk_diff(double *d, const AdUncBlock *proto, const AdTrc *st, cons
   return ok;
 }
 
-/* One thread's share of the draws (every n_threads-th from j0): each
- * draw's d into its own row of dall (ok[j] 1 when it could be analysed),
- * so that the sums below are made in draw order whatever the threads. */
-typedef struct {
-  const AdUncBlock *proto;
-  const AdTrc *base;
-  double c, *dall;
-  int *ok;
-  int j0, step, m;
-  size_t nf;
-  AdStatus status;
-} DrawJob;
-
-static int run_draws(void *arg)
+/* One task of the bias term: j −1 the data's d (into rb->dd), j ≥ 0
+ * draw j's (into its own row of rb->dall; rb->ok[j] 1 when it could be
+ * analysed), so that the sums below are made in draw order whatever the
+ * threads (unc_pool.c). Each task has its own options: a smoothing
+ * workspace is not shared between threads (smooth.h; the same results
+ * without one). */
+static void bias_task(void *arg, int j)
 {
-  DrawJob *jb = arg;
-  /* The thread's own options: a smoothing workspace is not shared between
-   * threads (smooth.h; the same results without one). */
-  AdAnalysisOptions o = *jb->proto->aopt;
+  AdUncRtsBias *rb = arg;
+  AdAnalysisOptions o = *rb->proto->aopt;
   o.smooth.workspace = NULL;
-  AdUncBlock pb = *jb->proto;
+  AdUncBlock pb = *rb->proto;
   pb.aopt = &o;
   const AdUncBlock *proto = &pb;
   const AdTrc *ref = proto->dy;
-  size_t n = ref->n_frames, nf = jb->nf;
-  AdTrc *st = ad_unc_trc_clone(proto->st), *dy = ad_unc_trc_clone(ref);
-  AdTrc *mbz = ad_unc_trc_clone(ref), *work = ad_unc_trc_clone(ref);
-  AdUnc2DWork *w2 = proto->two_d ? ad_unc_2d_work_new(proto->two_d) : NULL;
-  jb->status = st && dy && mbz && work && (!proto->two_d || w2) ? AD_OK : AD_ERR_NOMEM;
-  for (int j = jb->j0; jb->status == AD_OK && j < jb->m; j += jb->step) {
-    jb->ok[j] = 0;
-    if (!ad_unc_noise_draw(st, dy, w2, proto, jb->base,
-                           0x3c6ef372fe94f82bull + 0x9e3779b97f4a7c15ull * (uint64_t)(j + 1)))
-      continue;
-    AdAnalysis *az = NULL;
-    if (ad_analysis_run(&az, st, dy, proto->aopt, NULL) != AD_OK) {
-      ad_analysis_free(az);
-      continue;
-    }
-    memcpy(mbz->xyz_m, dy->xyz_m, sizeof(double) * 3 * n * ref->n_markers);
-    jb->ok[j] = ad_unc_model_base(mbz, az, NULL, dy, proto->aopt, proto->sigma) &&
-                shrunk_diff(jb->dall + (size_t)j * nf * NS, proto, st, az, dy, mbz, work, jb->c,
-                            nf);
-    ad_analysis_free(az);
+  size_t n = ref->n_frames, nf = rb->nf;
+  AdTrc *work = ad_unc_trc_clone(ref);
+  if (j < 0) {
+    rb->have = work && shrunk_diff(rb->dd, proto, proto->st, proto->nominal, ref, rb->base, work,
+                                   rb->c, nf);
+    rb->status[0] = work ? AD_OK : AD_ERR_NOMEM;
+    ad_trc_free(work);
+    return;
   }
+  AdTrc *st = ad_unc_trc_clone(proto->st), *dy = ad_unc_trc_clone(ref);
+  AdTrc *mbz = ad_unc_trc_clone(ref);
+  AdUnc2DWork *w2 = proto->two_d ? ad_unc_2d_work_new(proto->two_d) : NULL;
+  AdStatus status = st && dy && mbz && work && (!proto->two_d || w2) ? AD_OK : AD_ERR_NOMEM;
+  rb->ok[j] = 0;
+  AdAnalysis *az = NULL;
+  if (status == AD_OK &&
+      ad_unc_noise_draw(st, dy, w2, proto, rb->base,
+                        0x3c6ef372fe94f82bull + 0x9e3779b97f4a7c15ull * (uint64_t)(j + 1)) &&
+      ad_analysis_run(&az, st, dy, proto->aopt, NULL) == AD_OK) {
+    memcpy(mbz->xyz_m, dy->xyz_m, sizeof(double) * 3 * n * ref->n_markers);
+    rb->ok[j] = ad_unc_model_base(mbz, az, NULL, dy, proto->aopt, proto->sigma) &&
+                shrunk_diff(rb->dall + (size_t)j * nf * NS, proto, st, az, dy, mbz, work, rb->c,
+                            nf);
+  }
+  ad_analysis_free(az);
+  rb->status[j + 1] = status;
   ad_unc_2d_work_free(w2);
   ad_trc_free(st);
   ad_trc_free(dy);
   ad_trc_free(mbz);
   ad_trc_free(work);
-  return 0;
+}
+
+AdStatus ad_unc_rts_bias_begin(AdUncRtsBias *rb, const AdUncBlock *proto, const AdTrc *base,
+                               size_t nf)
+{
+  memset(rb, 0, sizeof *rb);
+  rb->proto = proto;
+  rb->base = base;
+  rb->nf = nf;
+  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.05 up to 3 mm). */
+  rb->c = proto->sigma > AD_UNC_RTS_LEFT_M / AD_UNC_RTS_SHRINK ? AD_UNC_RTS_LEFT_M / proto->sigma
+                                                                : AD_UNC_RTS_SHRINK;
+  rb->dall = malloc(sizeof(double) * ((size_t)AD_UNC_RTS_DRAWS * nf * NS + 1));
+  rb->dd = malloc(sizeof(double) * (nf * NS + 1));
+  if (!rb->dall || !rb->dd) {
+    free(rb->dall);
+    free(rb->dd);
+    rb->dall = rb->dd = NULL;
+    return AD_ERR_NOMEM;
+  }
+  return AD_OK;
+}
+
+int ad_unc_rts_bias_tasks(AdUncTask *t, AdUncRtsBias *rb)
+{
+  for (int j = -1; j < AD_UNC_RTS_DRAWS; j++)
+    t[j + 1] = (AdUncTask){bias_task, rb, j};
+  return AD_UNC_RTS_DRAWS + 1;
 }
 
 AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf)
 {
-  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.05 up to 3 mm). */
-  const double c = proto->sigma > AD_UNC_RTS_LEFT_M / AD_UNC_RTS_SHRINK
-                       ? AD_UNC_RTS_LEFT_M / proto->sigma
-                       : AD_UNC_RTS_SHRINK;
-  const AdTrc *ref = proto->dy;
+  AdUncRtsBias rb;
+  AdStatus status = ad_unc_rts_bias_begin(&rb, proto, base, nf);
+  if (status != AD_OK)
+    return status;
+  AdUncTask t[AD_UNC_RTS_DRAWS + 1];
+  ad_unc_pool_run(t, ad_unc_rts_bias_tasks(t, &rb), proto->uopt->n_threads);
+  return ad_unc_rts_bias_end(b2, &rb);
+}
+
+AdStatus ad_unc_rts_bias_end(double *b2, AdUncRtsBias *rb)
+{
+  size_t nf = rb->nf;
+  const AdTrc *ref = rb->proto->dy;
   const int m = AD_UNC_RTS_DRAWS;
   const int half = ref->rate_hz > 0.0 ? (int)lround(AD_UNC_RTS_HALF_S * ref->rate_hz) : 45;
-  AdTrc *work = ad_unc_trc_clone(ref);
-  double *dall = malloc(sizeof(double) * ((size_t)m * nf * NS + 1));
-  double *dd = malloc(sizeof(double) * (nf * NS + 1));
+  double *dall = rb->dall;
+  const double *dd = rb->dd;
+  const int *ok = rb->ok;
   double *s1 = calloc(nf * NS + 1, sizeof(double)), *s2 = calloc(nf * NS + 1, sizeof(double));
-  int *cnt = calloc(nf * NS + 1, sizeof(int)), ok[AD_UNC_RTS_DRAWS] = {0};
-  AdStatus status = work && dall && dd && s1 && s2 && cnt ? AD_OK : AD_ERR_NOMEM;
+  int *cnt = calloc(nf * NS + 1, sizeof(int));
+  AdStatus status = s1 && s2 && cnt ? AD_OK : AD_ERR_NOMEM;
   for (size_t i = 0; i < nf * NS; i++)
     b2[i] = 0.0;
-  /* The data's d. */
-  int have = status == AD_OK &&
-             shrunk_diff(dd, proto, proto->st, proto->nominal, ref, base, work, c, nf);
-  /* The draws' d, on the run's threads (the first on this one). */
-  int nt = proto->uopt->n_threads < 1 ? 1 : proto->uopt->n_threads > m ? m : proto->uopt->n_threads;
-  DrawJob jobs[AD_UNC_RTS_DRAWS];
-  thrd_t th[AD_UNC_RTS_DRAWS];
-  int started[AD_UNC_RTS_DRAWS] = {0};
-  for (int t = 0; have && t < nt; t++) {
-    jobs[t] = (DrawJob){proto, base, c, dall, ok, t, nt, m, nf, AD_OK};
-    if (t > 0)
-      started[t] = thrd_create(&th[t], run_draws, &jobs[t]) == thrd_success;
-  }
-  if (have)
-    run_draws(&jobs[0]);
-  for (int t = 1; have && t < nt; t++) {
-    if (started[t])
-      thrd_join(th[t], NULL);
-    else
-      run_draws(&jobs[t]);
-  }
+  for (int j = 0; j <= m; j++)
+    if (rb->status[j] != AD_OK)
+      status = rb->status[j];
+  int have = rb->have;
   int n_ok = 0;
-  for (int t = 0; have && t < nt; t++)
-    if (jobs[t].status != AD_OK)
-      status = jobs[t].status;
   for (int j = 0; have && status == AD_OK && j < m; j++) {
     const double *d = dall + (size_t)j * nf * NS;
     n_ok += ok[j];
@@ -212,9 +222,9 @@ AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base,
       if (used > 0 && isfinite(s1[f * NS + (size_t)k]))
         b2[f * NS + (size_t)k] = fmax(acc / used - s1[f * NS + (size_t)k], 0.0);
     }
-  ad_trc_free(work);
-  free(dall);
-  free(dd);
+  free(rb->dall);
+  free(rb->dd);
+  rb->dall = rb->dd = NULL;
   free(s1);
   free(s2);
   free(cnt);

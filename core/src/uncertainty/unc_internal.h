@@ -4,6 +4,8 @@
 
 #include "armdyn/uncertainty.h"
 
+#include <threads.h>
+
 /* Smooths every dynamic marker coordinate of trc as the analysis does and
  * returns the pooled residual σ (uncertainty.h); when smoothed is not NULL
  * (a copy of trc) its present, smoothed samples are replaced by the
@@ -47,6 +49,27 @@ void ad_unc_2d_work_free(AdUnc2DWork *w);
 int ad_unc_2d_sample(AdTrc *st, AdTrc *dy, AdUnc2DWork *w, const AdUnc2DCtx *ctx,
                      const double *base_uv, unsigned sources, AdRng *rng);
 
+/* The band run's hull points: sample i's hand at the frames used (valid,
+ * and among hull_frames) at pts + i × cap, their count n[i] (−1: none
+ * kept, the sample failed); the volumes go to peaks (AD_UNC_STRIDE per
+ * sample, at 2 NS). */
+typedef struct AdUncHulls {
+  AdVec3 *pts;
+  int *n;
+  size_t cap;
+  double *peaks;
+} AdUncHulls;
+
+/* unc_pool.c: n independent tasks (each run(arg, j) once, writing its
+ * own outputs only) on up to n_threads threads, this one among them. */
+typedef struct {
+  void (*run)(void *arg, int j);
+  void *arg;
+  int j;
+} AdUncTask;
+#define AD_UNC_POOL_THREADS 64
+void ad_unc_pool_run(const AdUncTask *tasks, int n, int n_threads);
+
 typedef struct {
   const AdAnalysis *nominal;
   const AdTrc *st, *dy;   /* what the samples perturb */
@@ -54,6 +77,9 @@ typedef struct {
   const AdUnc2DCtx *two_d; /* NULL for 3D input */
   const double *base_uv;  /* 2D: the markers source's pixel base; NULL = two_d->base_dyn_uv */
   const unsigned char *hull_frames; /* frames for the workspace hull, NULL = all */
+  struct AdUncHulls *hulls; /* want_volume: where the samples' hull points are kept for
+                              ad_unc_hull_tasks (the volume left NaN); NULL = the volume
+                              made in the sample */
   int want_volume;        /* the band's run: its first AD_UNC_HULL_SAMPLES build the hull */
   const double *marker_cut; /* the nominal's 27 marker cut-offs (kinematics order) at which
                                the samples are smoothed with fixed_smoothing
@@ -136,6 +162,16 @@ AdStatus ad_unc_run_mc(AdUncSums *total, double *peaks, int *n_done, int *n_fail
  * frames of `frames` (NULL: all); NaN when there is none (fewer than 4
  * points, all on a plane). */
 double ad_unc_workspace_volume(const AdAnalysis *a, const unsigned char *frames);
+/* The hull points kept (AdUncBlock.hulls; h->n all −1 on return of
+ * _new, NULL when out of memory) made into each sample's volume, one task
+ * per sample kept (written to t, at most AD_UNC_HULL_SAMPLES of them;
+ * their count returned): the same volume as ad_unc_workspace_volume in
+ * the sample gives (unc_series.c). */
+AdUncHulls *ad_unc_hulls_new(const AdAnalysis *nominal, const unsigned char *frames,
+                             double *peaks);
+void ad_unc_hulls_free(AdUncHulls *h);
+void ad_unc_hulls_keep(AdUncHulls *h, const AdAnalysis *a, const unsigned char *frames, int i);
+int ad_unc_hull_tasks(AdUncTask *t, AdUncHulls *h);
 
 /* The frames whose nominal hand position lies within depth_m of the
  * surface of the nominal hull (n_frames flags, malloc'ed): the only ones
@@ -250,6 +286,47 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
  * 0; 0 everywhere when the analysis or all but one draw fail. AD_ERR_NOMEM
  * only. */
 AdStatus ad_unc_rts_bias(double *b2, const AdUncBlock *proto, const AdTrc *base, size_t nf);
+/* The same in parts, so that its 1 + AD_UNC_RTS_DRAWS analyses share a
+ * pool with other tasks (unc_pool.c): begin (AD_ERR_NOMEM only), the
+ * tasks (written to t, their count returned), then end (b2 as above;
+ * frees rb's buffers; call it whenever begin succeeded). */
+typedef struct {
+  const AdUncBlock *proto;
+  const AdTrc *base;
+  size_t nf;
+  double c, *dall, *dd;
+  int have, ok[AD_UNC_RTS_DRAWS];
+  AdStatus status[AD_UNC_RTS_DRAWS + 1];
+} AdUncRtsBias;
+AdStatus ad_unc_rts_bias_begin(AdUncRtsBias *rb, const AdUncBlock *proto, const AdTrc *base,
+                               size_t nf);
+int ad_unc_rts_bias_tasks(AdUncTask *t, AdUncRtsBias *rb);
+AdStatus ad_unc_rts_bias_end(double *b2, AdUncRtsBias *rb);
+
+/* unc_fixed.c: the RTS levels' analysis (ad_unc_rts_levels) started on
+ * a thread of its own (n_threads ≥ 2; else run by the join), and its
+ * result (ad_unc_rts_levels' return) when joined; join once or more
+ * before lv or gains are read or freed. */
+typedef struct {
+  struct AdRtsLevels *lv;
+  const AdTrc *st, *dy;
+  size_t nf;
+  AdAnalysisOptions aopt;
+  int mode;
+  struct AdRtsGains *gains;
+  int ok, started, joined;
+  thrd_t th;
+} AdUncLevelsJob;
+void ad_unc_levels_start(AdUncLevelsJob *j, struct AdRtsLevels *lv, const AdTrc *st,
+                         const AdTrc *dy, size_t nf, const AdAnalysisOptions *aopt, int mode,
+                         struct AdRtsGains *gains, int n_threads);
+int ad_unc_levels_join(AdUncLevelsJob *j);
+/* The terms after the band's samples, as one pool of tasks on
+ * proto->uopt->n_threads threads: d1 (ad_unc_base_shift; NULL: not made),
+ * rb2 (ad_unc_rts_bias; NULL: not made) and the hulls' volumes (hulls
+ * NULL: none). AD_ERR_NOMEM only. */
+AdStatus ad_unc_fixed_terms(double *d1, double *rb2, AdUncHulls *hulls, const AdUncBlock *proto,
+                            const AdTrc *base, size_t nf);
 
 /* unc_options.c: z of the two-sided band of coverage level (Φ(z) =
  * (1 + level) / 2); σ_s, the pooled scatter of the static trial's protocol

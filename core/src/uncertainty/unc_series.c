@@ -79,6 +79,69 @@ double ad_unc_workspace_volume(const AdAnalysis *a, const unsigned char *frames)
   return v;
 }
 
+AdUncHulls *ad_unc_hulls_new(const AdAnalysis *nominal, const unsigned char *frames,
+                             double *peaks)
+{
+  size_t cap = 0;
+  for (size_t f = 0; f < nominal->n_frames; f++)
+    cap += !frames || frames[f];
+  AdUncHulls *h = calloc(1, sizeof *h);
+  if (!h)
+    return NULL;
+  h->cap = cap;
+  h->peaks = peaks;
+  h->pts = malloc(sizeof(AdVec3) * (cap * AD_UNC_HULL_SAMPLES + 1));
+  h->n = malloc(sizeof(int) * AD_UNC_HULL_SAMPLES);
+  if (!h->pts || !h->n) {
+    ad_unc_hulls_free(h);
+    return NULL;
+  }
+  for (int i = 0; i < AD_UNC_HULL_SAMPLES; i++)
+    h->n[i] = -1;
+  return h;
+}
+
+void ad_unc_hulls_free(AdUncHulls *h)
+{
+  if (!h)
+    return;
+  free(h->pts);
+  free(h->n);
+  free(h);
+}
+
+/* The points ad_unc_workspace_volume gives the hull, in the same order
+ * (ad_hull_build keeps the finite ones of them, so the same volume). */
+void ad_unc_hulls_keep(AdUncHulls *h, const AdAnalysis *a, const unsigned char *frames, int i)
+{
+  AdVec3 *p = h->pts + (size_t)i * h->cap;
+  int m = 0;
+  for (size_t f = 0; f < a->n_frames && (size_t)m < h->cap; f++)
+    if (a->valid[f] && (!frames || frames[f]))
+      p[m++] = a->hand_lab[f];
+  h->n[i] = m;
+}
+
+static void hull_task(void *arg, int i)
+{
+  AdUncHulls *h = arg;
+  AdHull *hull = NULL;
+  double v = NAN;
+  if (ad_hull_build(&hull, h->pts + (size_t)i * h->cap, NULL, (size_t)h->n[i], NULL) == AD_OK)
+    v = hull->volume_m3;
+  ad_hull_free(hull);
+  h->peaks[(size_t)i * AD_UNC_STRIDE + 2 * NS] = v;
+}
+
+int ad_unc_hull_tasks(AdUncTask *t, AdUncHulls *h)
+{
+  int n = 0;
+  for (int i = 0; h && i < AD_UNC_HULL_SAMPLES; i++)
+    if (h->n[i] >= 0)
+      t[n++] = (AdUncTask){hull_task, h, i};
+  return n;
+}
+
 unsigned char *ad_unc_hull_frames(const AdAnalysis *a, double depth_m)
 {
   AdHull *h = NULL;
