@@ -72,15 +72,20 @@ int ad_cli_stored_trial_unc_run(AdUncResult **out, const char *cmd, const AdCliU
                                 const AdCliStoredTrial *s, const AdAnalysis *a,
                                 const AdTrc *st, const AdTrc *dy, const AdAnalysisOptions *o)
 {
-  int video = s->have_calib &&
-              ad_trial_uncertainty_video(s->db, s->session_id, &s->calib, s->uv_s, s->uv_d);
+  /* the clicks loaded once: whether the trials are digitised (the
+   * default sources), then the video sources' input */
+  AdTrialUncVideo *v = s->have_calib ? ad_trial_uncertainty_video(s->db, s->session_id, &s->calib,
+                                                                  s->uv_s, s->uv_d)
+                                     : NULL;
   AdUncOptions uo;
-  int rc = ad_cli_unc_options(cmd, u, video, &uo);
-  if (rc)
+  int rc = ad_cli_unc_options(cmd, u, v != NULL, &uo);
+  if (rc) {
+    ad_trial_uncertainty_video_free(v);
     return rc;
+  }
   GError *error = NULL;
-  *out = ad_trial_uncertainty_sources(s->db, s->session_id, s->have_calib ? &s->calib : NULL, a,
-                                      st, dy, s->uv_s, s->uv_d, o, &uo, &error);
+  *out = ad_trial_uncertainty_sources(v, a, st, dy, o, &uo, &error);
+  ad_trial_uncertainty_video_free(v);
   if (!*out) {
     ad_cli_error(cmd, "%s", error ? error->message : "");
     g_clear_error(&error);

@@ -29,19 +29,21 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *ca
                                   const double *uv_s, const double *uv_d,
                                   const AdAnalysisOptions *opt, const AdUncOptions *uo);
 
-/* TRUE when the trials are digitised (calib, uv_s, uv_d given) and every
- * camera's calibration holds its cube clicks: then the bands come from the
- * video sources (pixel noise on the points; the calibration re-drawn), else
- * from 3D marker noise. */
-gboolean ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
-                                    const double *uv_s, const double *uv_d);
+/* The video sources' input (each camera's clicks and cube points, loaded
+ * once) when the trials are digitised (calib, uv_s, uv_d given; borrowed,
+ * they must outlive it) and every camera's calibration holds its cube
+ * clicks: then the bands come from the video sources (pixel noise on the
+ * points; the calibration re-drawn). NULL otherwise: 3D marker noise. */
+typedef struct AdTrialUncVideo AdTrialUncVideo;
+AdTrialUncVideo *ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                            const double *uv_s, const double *uv_d);
+void ad_trial_uncertainty_video_free(AdTrialUncVideo *v);
 /* As ad_trial_uncertainty with exactly uo's sources (`armdyn-cli analyse
- * --trial ID --static-trial ID`): the video model whenever
- * ad_trial_uncertainty_video holds, whichever sources are asked for; the
- * calibration source refused otherwise. NULL with error naming why. */
-AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
-                                          const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
-                                          const double *uv_s, const double *uv_d,
+ * --trial ID --static-trial ID`): the video model with v (from
+ * ad_trial_uncertainty_video), whichever sources are asked for; without
+ * (v NULL) the calibration source refused. NULL with error naming why. */
+AdUncResult *ad_trial_uncertainty_sources(const AdTrialUncVideo *v, const AdAnalysis *a,
+                                          const AdTrc *st, const AdTrc *dy,
                                           const AdAnalysisOptions *opt, const AdUncOptions *uo,
                                           GError **error);
 

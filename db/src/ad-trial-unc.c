@@ -139,29 +139,45 @@ static gboolean video_obs(Obs *o, AdDb *db, gint64 session_id, const AdCalib *ca
          load_clicks(o, db, session_id, calib);
 }
 
-gboolean ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
-                                    const double *uv_s, const double *uv_d)
-{
+struct AdTrialUncVideo {
   Obs o;
-  gboolean video = video_obs(&o, db, session_id, calib, uv_s, uv_d);
-  obs_clear(&o);
-  return video;
+  const AdCalib *calib;
+  const double *uv_s, *uv_d;
+};
+
+AdTrialUncVideo *ad_trial_uncertainty_video(AdDb *db, gint64 session_id, const AdCalib *calib,
+                                            const double *uv_s, const double *uv_d)
+{
+  AdTrialUncVideo *v = g_new0(AdTrialUncVideo, 1);
+  if (!video_obs(&v->o, db, session_id, calib, uv_s, uv_d)) {
+    ad_trial_uncertainty_video_free(v);
+    return NULL;
+  }
+  v->calib = calib;
+  v->uv_s = uv_s;
+  v->uv_d = uv_d;
+  return v;
 }
 
-/* ad_trial_uncertainty_sources on clicks already loaded: video tells
- * whether video_obs held for *o (which is cleared here either way). */
-static AdUncResult *run_sources(Obs *o, gboolean video, const AdCalib *calib, const AdAnalysis *a,
-                                const AdTrc *st, const AdTrc *dy, const double *uv_s,
-                                const double *uv_d, const AdAnalysisOptions *opt,
-                                const AdUncOptions *uo, GError **error)
+void ad_trial_uncertainty_video_free(AdTrialUncVideo *v)
+{
+  if (!v)
+    return;
+  obs_clear(&v->o);
+  g_free(v);
+}
+
+AdUncResult *ad_trial_uncertainty_sources(const AdTrialUncVideo *v, const AdAnalysis *a,
+                                          const AdTrc *st, const AdTrc *dy,
+                                          const AdAnalysisOptions *opt, const AdUncOptions *uo,
+                                          GError **error)
 {
   AdUncOptions u2 = *uo;
   AdUncResult *u = NULL;
   AdError e;
   ad_error_clear(&e);
-  if (!video) {
+  if (!v) {
     /* imported markers, or no clicks to re-draw the calibration from: 3D */
-    obs_clear(o);
     if (uo->sources & AD_UNC_CALIBRATION) {
       g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
                           _("the calibration's error needs digitised trials and each camera's "
@@ -174,29 +190,18 @@ static AdUncResult *run_sources(Obs *o, gboolean video, const AdCalib *calib, co
   }
   /* the video sources, whichever are asked for: pixel noise on the points */
   double rss = 0.0, dof = 0.0;
-  reprojection(&rss, &dof, st, uv_s, calib);
-  reprojection(&rss, &dof, dy, uv_d, calib);
-  for (size_t c = 0; c < o->in.n_cams; c++)
-    o->in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
-  o->in.static_uv = uv_s;
-  o->in.dynamic_uv = uv_d;
-  if (ad_unc_run_2d(&u, a, st, dy, &o->in, opt, &u2, &e) != AD_OK) {
+  reprojection(&rss, &dof, st, v->uv_s, v->calib);
+  reprojection(&rss, &dof, dy, v->uv_d, v->calib);
+  AdUnc2D in = v->o.in;
+  for (size_t c = 0; c < in.n_cams; c++)
+    in.sigma_px[c] = dof > 0.0 ? sqrt(rss / dof) : 0.0; /* 0: the fit's residual */
+  in.static_uv = v->uv_s;
+  in.dynamic_uv = v->uv_d;
+  if (ad_unc_run_2d(&u, a, st, dy, &in, opt, &u2, &e) != AD_OK) {
     u = NULL;
     g_set_error_literal(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, e.message);
   }
-  obs_clear(o);
   return u;
-}
-
-AdUncResult *ad_trial_uncertainty_sources(AdDb *db, gint64 session_id, const AdCalib *calib,
-                                          const AdAnalysis *a, const AdTrc *st, const AdTrc *dy,
-                                          const double *uv_s, const double *uv_d,
-                                          const AdAnalysisOptions *opt, const AdUncOptions *uo,
-                                          GError **error)
-{
-  Obs o;
-  gboolean video = video_obs(&o, db, session_id, calib, uv_s, uv_d);
-  return run_sources(&o, video, calib, a, st, dy, uv_s, uv_d, opt, uo, error);
 }
 
 AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *calib,
@@ -207,13 +212,13 @@ AdUncResult *ad_trial_uncertainty(AdDb *db, gint64 session_id, const AdCalib *ca
   AdUncOptions uo = *uo_in;
   /* the clicks loaded once: whether the session is digitised, and the
    * video sources' input */
-  Obs o;
-  gboolean video = video_obs(&o, db, session_id, calib, uv_s, uv_d);
-  if (video)
+  AdTrialUncVideo *v = ad_trial_uncertainty_video(db, session_id, calib, uv_s, uv_d);
+  if (v)
     uo.sources |= AD_UNC_CALIBRATION;
   else
     uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;
-  AdUncResult *u = run_sources(&o, video, calib, a, st, dy, uv_s, uv_d, opt, &uo, NULL);
+  AdUncResult *u = ad_trial_uncertainty_sources(v, a, st, dy, opt, &uo, NULL);
+  ad_trial_uncertainty_video_free(v);
   if (!u && (uo.sources & AD_UNC_CALIBRATION)) {
     /* the 2D Monte Carlo failed: the 3D bands rather than none */
     uo.sources &= ~(unsigned)AD_UNC_CALIBRATION;

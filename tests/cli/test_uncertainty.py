@@ -82,6 +82,21 @@ with tempfile.TemporaryDirectory() as d:
             est = float(line.split()[2])
     check(est is not None and abs(est - 2.0) <= 0.3, f"estimated marker noise {est} mm vs 2 mm")
     check("sensitivity" in out and "dominant" in out, "sensitivity table printed")
+    # The same from C3D (the contract's TRC/C3D): the noise estimated and
+    # printed from the converted files, as from the TRCs (C3D keeps its
+    # coordinates in single precision: equal to 0.05 mm).
+    for f in ("dyn", "static"):
+        p = run("convert", "--in", os.path.join(d, f + ".trc"), "--out", os.path.join(d, f + ".c3d"))
+        check(p.returncode == 0, "convert to C3D: " + p.stderr)
+    p = run("analyse", "--markers", os.path.join(d, "dyn.c3d"), "--static",
+            os.path.join(d, "static.c3d"), "--mass", "65", "--height", "1.74", "--anthropometry",
+            "paper", "--out", os.path.join(d, "c3d.csv"), "--uncertainty", "8")
+    est3 = None
+    for line in p.stdout.splitlines():
+        if line.startswith("marker noise:"):
+            est3 = float(line.split()[2])
+    check(p.returncode == 0 and est3 is not None and abs(est3 - est) <= 0.05,
+          f"C3D: estimated marker noise {est3} mm vs {est} mm from the TRC ({p.stderr})")
     rows = read_csv(os.path.join(d, "u.csv"))
     cols = rows[0].keys()
     for s in SERIES:
