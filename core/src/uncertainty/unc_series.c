@@ -63,6 +63,18 @@ double ad_unc_series_value(const AdAnalysis *a, size_t f, int k)
   return a->hand_speed[f];
 }
 
+/* The volume of the hull of p's points where use is 1 (NULL: all); NaN
+ * when it cannot be built. */
+static double hull_volume(const AdVec3 *p, const unsigned char *use, size_t n)
+{
+  AdHull *h = NULL;
+  double v = NAN;
+  if (ad_hull_build(&h, p, use, n, NULL) == AD_OK)
+    v = h->volume_m3;
+  ad_hull_free(h);
+  return v;
+}
+
 double ad_unc_workspace_volume(const AdAnalysis *a, const unsigned char *frames)
 {
   unsigned char *use = malloc(a->n_frames + 1);
@@ -70,11 +82,7 @@ double ad_unc_workspace_volume(const AdAnalysis *a, const unsigned char *frames)
     return NAN;
   for (size_t f = 0; f < a->n_frames; f++)
     use[f] = a->valid[f] && (!frames || frames[f]);
-  AdHull *h = NULL;
-  double v = NAN;
-  if (ad_hull_build(&h, a->hand_lab, use, a->n_frames, NULL) == AD_OK)
-    v = h->volume_m3;
-  ad_hull_free(h);
+  double v = hull_volume(a->hand_lab, use, a->n_frames);
   free(use);
   return v;
 }
@@ -125,12 +133,8 @@ void ad_unc_hulls_keep(AdUncHulls *h, const AdAnalysis *a, const unsigned char *
 static void hull_task(void *arg, int i)
 {
   AdUncHulls *h = arg;
-  AdHull *hull = NULL;
-  double v = NAN;
-  if (ad_hull_build(&hull, h->pts + (size_t)i * h->cap, NULL, (size_t)h->n[i], NULL) == AD_OK)
-    v = hull->volume_m3;
-  ad_hull_free(hull);
-  h->peaks[(size_t)i * AD_UNC_STRIDE + 2 * NS] = v;
+  h->peaks[(size_t)i * AD_UNC_STRIDE + 2 * NS] =
+      hull_volume(h->pts + (size_t)i * h->cap, NULL, (size_t)h->n[i]);
 }
 
 int ad_unc_hull_tasks(AdUncTask *t, AdUncHulls *h)
