@@ -62,7 +62,11 @@ int ad_unc_rts_levels(AdRtsLevels *lv, const AdTrc *static_trc, const AdTrc *dyn
  * core-unc-rts-linear's part 3): 8 pilots without the ratio 0.949–1.000
  * (T10y1 and T12y1 the low ones), with it 0.956–1.016; 16 pilots with it
  * 0.980–1.031 (median 0.999). Cost: 16 whole and 16 linear analyses per
- * run (about 1 G instructions on a 10 s trial). README "Uncertainty". */
+ * run (about 1 G instructions on a 10 s trial). The ratio is noisy (seeds
+ * 3–14, against the mean of twelve 96-draw measures: 0.058 RMS, 0.245
+ * worst); pooled over the series or shrunk towards the pool it was no
+ * better where it matters (0.057 and 0.049 RMS, a band SD 0.5 % closer),
+ * so each series keeps its own. README "Uncertainty". */
 int ad_unc_rts_slots(AdRtsGains *slots[AD_UNC_RTS_SLOTS], double ratio[NS], const AdUncBlock *proto,
                      int n_threads)
 {

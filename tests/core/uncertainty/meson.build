@@ -36,7 +36,7 @@ test('core-unc-model-base',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
   suite: 'core', env: test_env)
 # The linearised RTS samples against the whole analysis (issue 16,
-# rts_nominal_levels 3; 0.95 s CPU with part 4): suite slow, so not under valgrind (about
+# rts_nominal_levels 3; with part 4 0.75 s CPU (unc16), 1.0 s at load 15): suite slow, so not under valgrind (about
 # 20 s there); the sanitizers run ARMDYN_UNC_QUICK.
 test('core-unc-rts-linear',
   executable('test-core-unc-rts-linear', 'test_unc_rts_linear.c',
