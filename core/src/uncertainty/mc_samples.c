@@ -134,7 +134,7 @@ static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak, int i)
   for (size_t f = 0; f < nom->n_frames && f < a->n_frames; f++) {
     if (!a->valid[f])
       continue;
-    double v[NS], vn[NS];
+    double v[NS];
     series_row(v, a, f);
     for (int k = 0; k < NS; k++) {
       peak[2 * k] = fmax(peak[2 * k], v[k]);
@@ -142,7 +142,7 @@ static void add_sample(AdUncBlock *b, const AdAnalysis *a, double *peak, int i)
     }
     if (!nom->valid[f])
       continue;
-    series_row(vn, nom, f);
+    const double *vn = b->nom_rows + f * NS;
     double *s1 = b->sums.s1 + f * NS, *s2 = b->sums.s2 + f * NS;
     for (int k = 0; k < NS; k++) {
       double d = v[k] - vn[k];
@@ -268,9 +268,16 @@ AdStatus ad_unc_run_mc(AdUncSums *total, double *peaks, int *n_done, int *n_fail
   AdUncBlock *b = calloc((size_t)n_threads, sizeof *b);
   thrd_t *th = calloc((size_t)n_threads, sizeof *th);
   int *started = calloc((size_t)n_threads, sizeof *started);
-  AdStatus status = b && th && started && ad_unc_sums_alloc(total, nf) ? AD_OK : AD_ERR_NOMEM;
+  /* the nominal's series, once for all samples (series_row of each valid frame) */
+  double *rows = malloc(sizeof(double) * (nf * NS + 1));
+  AdStatus status =
+      b && th && started && rows && ad_unc_sums_alloc(total, nf) ? AD_OK : AD_ERR_NOMEM;
+  for (size_t f = 0; rows && f < nf; f++)
+    if (proto.nominal->valid[f])
+      series_row(rows + f * NS, proto.nominal, f);
   for (int t = 0; status == AD_OK && t < n_threads; t++) {
     b[t] = proto;
+    b[t].nom_rows = rows;
     b[t].i0 = (int)((long)n * t / n_threads);
     b[t].i1 = (int)((long)n * (t + 1) / n_threads);
     b[t].peaks = peaks + (size_t)b[t].i0 * AD_UNC_STRIDE;
@@ -306,6 +313,7 @@ AdStatus ad_unc_run_mc(AdUncSums *total, double *peaks, int *n_done, int *n_fail
   free(b);
   free(th);
   free(started);
+  free(rows);
   return status;
 }
 

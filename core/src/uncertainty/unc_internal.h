@@ -102,6 +102,7 @@ typedef struct {
   double sigma, sigma_s; /* m */
   int i0, i1;            /* samples of this block */
   AdUncSums sums;
+  const double *nom_rows; /* the nominal's NS series per valid frame (ad_unc_run_mc) */
   double *peaks;         /* (i1 − i0) × AD_UNC_STRIDE, NaN when the sample failed */
   int n_done, n_failed;
   AdStatus status;       /* AD_ERR_NOMEM only */
