@@ -30,7 +30,9 @@
  * Not a test. Run: build/tests/bench/bench-kinematics-matrix [--quick]
  * [--static-frames N] [--means DRAWS]; with
  * MATRIX_LIST=1 it lists on stderr every condition-component where the
- * default is more than 1.5 × raw (MATRIX_LIST=1.1: more than 1.1 ×). */
+ * default is more than 1.5 × raw (MATRIX_LIST=1.1: more than 1.1 ×); with
+ * MATRIX_DIGITS=4 the per-noise tables print 4 decimals (to compare two
+ * builds' cells closer than 0.01). */
 #include "armdyn/analysis.h"
 #include "bench_kinematics_matrix_cells.h"
 #include "joint_metric.h"
@@ -70,6 +72,10 @@ static int analyse2(double pct[7], double jpct[7], const AdVlabTrial *t, const A
   return ok;
 }
 
+/* The tables' decimals: 2, or MATRIX_DIGITS (1–6) to compare two builds'
+ * cells closer than the printed 0.01. */
+static int table_digits = 2;
+
 /* One noise level's table: worst and median over the conditions of each
  * path and component, e[((ni·NPATH + path)·cap + condition)·7 + component]. */
 static void print_table(const double *e, int ni, size_t cap, size_t nc)
@@ -83,7 +89,7 @@ static void print_table(const double *e, int ni, size_t cap, size_t nc)
         for (size_t c = 0; c < nc; c++)
           col[c] = e[((size_t)(ni * NPATH + p) * cap + c) * 7 + (size_t)j];
         qsort(col, nc, sizeof col[0], cmp);
-        printf(" %.2f |", stat ? col[nc / 2] : col[nc - 1]);
+        printf(" %.*f |", table_digits, stat ? col[nc / 2] : col[nc - 1]);
       }
       printf("\n");
     }
@@ -91,6 +97,9 @@ static void print_table(const double *e, int ni, size_t cap, size_t nc)
 
 int main(int argc, char **argv)
 {
+  const char *digits = getenv("MATRIX_DIGITS");
+  if (digits && atoi(digits) >= 1 && atoi(digits) <= 6)
+    table_digits = atoi(digits);
   int quick = 0, means = 0;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--quick") == 0)

@@ -59,12 +59,18 @@
  *    bench-kinematics-matrix went from 1.9 to 31 % on T32z2;
  *  - what is left: the last two steps' ratio ρ (√(dec / dec_prev)) is the
  *    contraction, so the error after a step is about ρ |step|; the fit
- *    stops when that is below RTS_FIT_LEFT standard deviations, what the
- *    rule on the step leaves (0.1 × a contraction of 0.05–0.1).
- * Measured: README, "Speed, fourth round". */
+ *    stops when that is below RTS_FIT_LEFT standard deviations (0.01
+ *    until the eleventh round, what the rule on the step leaves: 0.1 × a
+ *    contraction of 0.05–0.1; 0.03 since, 2026-12-18: 2.47 → 2.15
+ *    iterations a frame with the 3-fit start below. Against the same fits
+ *    run on to 1e-10 of their variance, over bench-kinematics-matrix's
+ *    248 000 fits the stopped ones were within 0.1 σ in 99.98 % before
+ *    and after (RTS_FIT_LEFT 0.1: 98.1 %, and a stop on any step below
+ *    1 σ, 94.4 %, with a 2 px T32z2 cell 7.4 → 188 %).
+ * Measured: README, "Speed, fourth round"; doc/kinematics.md, eleventh. */
 #define RTS_FIT_CHORD 1.0
 #define RTS_FIT_CHORD_RAD 0.01
-#define RTS_FIT_LEFT 0.01
+#define RTS_FIT_LEFT 0.03
 
 /* The largest turn of the arm from the trial's mean orientation that has a
  * measurement (rad, 330°): J_l(φ), and with it the information of φ, is
@@ -148,6 +154,9 @@ static RTS_ALWAYS_INLINE int gn_fit_body(AdQuat *e1, double th[4], double a[KIN_
                dec * dec < RTS_FIT_LEFT * RTS_FIT_LEFT * var * dec_prev;
     dec_prev = scale == 1.0 ? dec : 0.0;
     if (norm < RTS_FIT_TOL || (scale == 1.0 && dec < RTS_FIT_REL * RTS_FIT_REL * var) || left) {
+      /* rss at the pose returned, to first order: the step lowers Σ |res|²
+       * by stepᵀ Jᵀ res = dec (exact for a linear model). */
+      *rss = *rss > dec ? *rss - dec : 0.0;
       for (int s = 0; s < 3; s++)
         if (seg[s] > AD_KIN_MAX_RESIDUAL_M)
           return 0;
@@ -290,8 +299,8 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     free(jtj_f);
     return -1;
   }
-  AdQuat e1 = ad_quat_identity(), e_last = e1, e_prev = e1, sum = ad_quat(0, 0, 0, 0);
-  double th[4] = {0}, th_last[4] = {0}, th_prev[4] = {0}, rss_sum = 0.0;
+  AdQuat e1 = ad_quat_identity(), e_last = e1, e_prev = e1, e_prev2 = e1, sum = ad_quat(0, 0, 0, 0);
+  double th[4] = {0}, th_last[4] = {0}, th_prev[4] = {0}, th_prev2[4] = {0}, rss_sum = 0.0;
   long dof = 0; /* of the residuals: 3 per marker present − 7 per frame */
   long n_fit = 0;
   int run = 0; /* consecutive fitted frames before this one */
@@ -317,12 +326,25 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     double rss = 0.0;
     int ok = 0;
     if (run) {
-      /* The pose extrapolated linearly: the arm turned again by its last
-       * step (ground), the angles by theirs. */
-      e1 = run > 1 ? ad_quat_mul(ad_quat_mul(e_last, ad_quat_conj(e_prev)), e_last) : e_last;
+      if (run > 2) {
+        /* The least-squares line through the last 3 fits, at this frame:
+         * (4 x₀ + x₋₁ − 2 x₋₂) / 3, the quaternions (on one sign) the same
+         * way, normalised. Its noise is 1.5 σ² against the line through
+         * the last 2 fits' 5 σ² (σ²: one fit's), so the first step is
+         * shorter: 2.71 → 2.47 iterations a frame on bench-kinematics's
+         * trial (issue 9, eleventh round: doc/kinematics.md). */
+        for (int k = 0; k < 4; k++)
+          e1.e[k] = (4.0 * e_last.e[k] + e_prev.e[k] - 2.0 * e_prev2.e[k]) / 3.0;
+        for (int j = 0; j < 4; j++)
+          th[j] = (4.0 * th_last[j] + th_prev[j] - 2.0 * th_prev2[j]) / 3.0;
+      } else {
+        /* The pose extrapolated linearly: the arm turned again by its last
+         * step (ground), the angles by theirs. */
+        e1 = run > 1 ? ad_quat_mul(ad_quat_mul(e_last, ad_quat_conj(e_prev)), e_last) : e_last;
+        for (int j = 0; j < 4; j++)
+          th[j] = run > 1 ? 2.0 * th_last[j] - th_prev[j] : th_last[j];
+      }
       ad_quat_normalize(&e1);
-      for (int j = 0; j < 4; j++)
-        th[j] = run > 1 ? 2.0 * th_last[j] - th_prev[j] : th_last[j];
       ok = gn_fit(&e1, th, jtj_f[f], &rss, m, st, mk, pr);
     }
     if (!ok && all && svd_start(&e1, th, m, st, mk, n_fit ? th_last : NULL, n_fit ? &e_last : NULL))
@@ -340,8 +362,10 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
       for (int j = 0; j < 4; j++)
         th[j] += 2.0 * AD_PI * nearbyint((th_last[j] - th[j]) / (2.0 * AD_PI));
     }
+    memcpy(th_prev2, th_prev, sizeof th);
     memcpy(th_prev, th_last, sizeof th);
     memcpy(th_last, th, sizeof th);
+    e_prev2 = e_prev;
     e_prev = e_last;
     e_last = e1;
     run++;
