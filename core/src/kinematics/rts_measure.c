@@ -62,11 +62,12 @@
  *    stops when that is below RTS_FIT_LEFT standard deviations (0.01
  *    until the eleventh round, what the rule on the step leaves: 0.1 × a
  *    contraction of 0.05–0.1; 0.03 since, 2026-12-18: 2.47 → 2.15
- *    iterations a frame with the 3-fit start below. Against the same fits
- *    run on to 1e-10 of their variance, over bench-kinematics-matrix's
- *    248 000 fits the stopped ones were within 0.1 σ in 99.98 % before
- *    and after (RTS_FIT_LEFT 0.1: 98.1 %, and a stop on any step below
- *    1 σ, 94.4 %, with a 2 px T32z2 cell 7.4 → 188 %).
+ *    iterations a frame with the 3-fit start below). Against the same
+ *    fits run on to 1e-10 of their variance, over bench-kinematics-matrix's
+ *    248 000 fits the fits stopped within 0.1 σ (the fit's own metric) in
+ *    99.98 % before, 99.93 % after (at most 2.1 σ both; RTS_FIT_LEFT 0.1:
+ *    98.1 %, and a stop on any step below 1 σ: 94.4 %, a 2 px T32z2 cell
+ *    7.4 → 188 %).
  * Measured: README, "Speed, fourth round"; doc/kinematics.md, eleventh. */
 #define RTS_FIT_CHORD 1.0
 #define RTS_FIT_CHORD_RAD 0.01
