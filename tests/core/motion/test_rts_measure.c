@@ -17,8 +17,10 @@
  * optimum (the arm's turn in ground, the 4 angles) in the fit's own
  * standard deviations, dᵀ JᵀJ d / σ² (σ the markers' noise; the same as Δzᵀ info Δz
  * with info = Tᵀ JᵀJ T / σ² to first order), must be
- * ≤ 0.15² in every frame (review 2, finding 1). Measured: the code as it
- * is, worst 0.052, median 0.0035–0.0061 standard deviations; J never
+ * ≤ 0.15² in every frame (review 2, finding 1). Measured: worst 0.052,
+ * median 0.0035–0.0061 standard deviations until the eleventh speed round
+ * (2026-12-18); since (the start from the last 3 fits, RTS_FIT_LEFT 0.03)
+ * worst 0.085 (3 mm), median 0.0031–0.0085; J never
  * evaluated again (RTS_FIT_CHORD, RTS_FIT_CHORD_RAD 1e9) 0.45–1.43 worst;
  * the stop on what is left 1e5 times looser (RTS_FIT_LEFT 1e3) 0.23–0.25
  * at 3 mm (0.04–0.13 at 1 mm). About 0.01 s. */
