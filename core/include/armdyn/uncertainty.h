@@ -65,6 +65,7 @@
 
 #include "armdyn/analysis.h"
 #include "armdyn/anthro_spread.h"
+#include "armdyn/controls.h"
 #include "armdyn/dlt.h"
 
 enum {
@@ -217,5 +218,39 @@ AdStatus ad_unc_run_2d(AdUncResult **out, const AdAnalysis *nominal, const AdTrc
                        const AdTrc *dynamic_trc, const AdUnc2D *in,
                        const AdAnalysisOptions *aopt, const AdUncOptions *uopt,
                        AdError *err);
+
+/* Band of one evaluated car control's demand / capacity (control_band.c).
+ * Capacity: the trial's peak clinical moment in the demand's direction
+ * (peak_max of series 7 + k, or −peak_min for a negative demand); its sd =
+ * (hi − lo) / 2z of that peak's band, relative to the capacity used.
+ * Demand: when r propagated the anthropometric source, n_draws seeded
+ * draws of the segment parameters (ad_anthro_perturb_draw/apply on a copy
+ * of m's bodies; lengths and axes kept) re-evaluate the control
+ * (ad_control_evaluate), sd / |demand| over them; 0 otherwise. The static
+ * trial's lengths in the demand are not varied here. Combined in log
+ * space as independent (relative sds in quadrature; where a heavier arm
+ * raises both the demand and the measured peaks this overstates the
+ * spread: conservative): band r·exp(±z·s). The upper end is ∞ when the
+ * capacity's lower end is below opt->min_demand_Nm; NaN where the ratio
+ * is NaN or the peak's band is unknown. The limiting ratio's band is that
+ * of the nominal's limiting joint. */
+#define AD_CONTROL_BAND_DRAWS 256
+typedef struct {
+  AdUncScalar ratio[AD_N_MOMENTS];      /* capacity_ratio[k] and its band */
+  AdUncScalar limiting;                 /* limiting_ratio and its band */
+  double capacity_rel_sd[AD_N_MOMENTS]; /* sd / capacity; NaN unknown */
+  double demand_rel_sd[AD_N_MOMENTS];   /* sd / |demand|; 0 when not propagated */
+  int n_draws;                          /* draws behind demand_rel_sd (0: none) */
+} AdControlBand;
+
+/* d: ad_control_evaluate of control c with model m, options opt and a
+ * capacity; r: the trial's uncertainty run; uopt: its options (level,
+ * seed, spread); n_draws ≥ 2 when r->sources has AD_UNC_ANTHROPOMETRY.
+ * AD_ERR_BAD_INPUT for too few draws, or when fewer than 2 draws gave a
+ * demand. Thread-safe. */
+AdStatus ad_control_band(AdControlBand *out, const AdControlDemand *d, const AdModel *m,
+                         const AdControl *c, const AdControlOptions *opt,
+                         const AdUncResult *r, const AdUncOptions *uopt, int n_draws,
+                         AdError *err);
 
 #endif

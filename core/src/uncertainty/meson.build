@@ -1,6 +1,7 @@
 core_sources += files(
   'anthro_spread.c',
   'bias_noise.c',
+  'control_band.c',
   'linear_bands.c',
   'linear_steps.c',
   'mc_2d.c',
