@@ -174,6 +174,36 @@ static void per_moment(JsonBuilder *b, const char *key, const double *v)
   json_builder_end_object(b);
 }
 
+/* With --uncertainty: the band of the ratio (null ends when unknown; an
+ * unbounded upper end, the capacity's lower end below the counting floor,
+ * is null with capacity_ratio_hi_unbounded true). */
+static void control_band(JsonBuilder *b, const AdCliSummary *s, size_t i)
+{
+  AdControlBand band;
+  AdError err;
+  ad_error_clear(&err);
+  int got = ad_cli_summary_control_band(&band, s, i, &err);
+  if (got == 0)
+    return;
+  if (got < 0) {
+    /* Not fatal: the nominal figures stand; the band is unknown. */
+    g_printerr("armdyn-cli: %s\n", err.message);
+    for (int k = 0; k < AD_N_MOMENTS; k++)
+      band.ratio[k].lo = band.ratio[k].hi = NAN;
+    band.limiting.lo = band.limiting.hi = NAN;
+  }
+  double lo[AD_N_MOMENTS], hi[AD_N_MOMENTS];
+  for (int k = 0; k < AD_N_MOMENTS; k++) {
+    lo[k] = band.ratio[k].lo;
+    hi[k] = band.ratio[k].hi;
+  }
+  num(b, "capacity_ratio_lo", band.limiting.lo);
+  num(b, "capacity_ratio_hi", band.limiting.hi);
+  boolean(b, "capacity_ratio_hi_unbounded", isinf(band.limiting.hi));
+  per_moment(b, "capacity_ratio_by_joint_lo", lo);
+  per_moment(b, "capacity_ratio_by_joint_hi", hi);
+}
+
 static void controls(JsonBuilder *b, const AdCliSummary *s)
 {
   json_builder_set_member_name(b, "controls");
@@ -226,6 +256,7 @@ static void controls(JsonBuilder *b, const AdCliSummary *s)
     per_moment(b, "capacity_ratio_by_joint", d->capacity_ratio);
     per_moment(b, "demand_percent_of_norm", d->percent_of_norm);
     num(b, "capacity_ratio", d->limiting_ratio);
+    control_band(b, s, i);
     text(b, "limiting_joint", d->limiting >= 0 ? ad_moment_name(d->limiting) : NULL);
     /* ∞: the limiting moment was never produced in the trial. */
     boolean(b, "limiting_never_produced", d->limiting >= 0 && isinf(d->limiting_ratio));

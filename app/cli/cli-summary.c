@@ -4,6 +4,7 @@
  */
 #include "cli-summary.h"
 
+#include "cli-uncertainty.h"
 #include "cli.h"
 
 #include "config.h"
@@ -40,6 +41,27 @@ static void find_norms(char *out, size_t cap, const char *given)
     snprintf(out, cap, "%s", SOURCE_DATADIR "/norms");
   else
     snprintf(out, cap, "%s", PKGDATADIR "/norms");
+}
+
+static AdControlOptions control_options(AdSide side)
+{
+  AdControlOptions co = ad_control_default_options();
+  co.side = side;
+  return co;
+}
+
+int ad_cli_summary_control_band(AdControlBand *out, const AdCliSummary *s, size_t i,
+                                AdError *err)
+{
+  if (!s->unc || !s->analysis || !s->demand)
+    return 0;
+  const AdCliUncOptions *u = s->unc_opt;
+  AdUncOptions uo = ad_unc_default_options();
+  uo.seed = u ? u->seed : uo.seed;
+  AdControlOptions co = control_options(s->opt.side);
+  AdStatus st = ad_control_band(out, &s->demand[i], &s->analysis->model, &s->controls->control[i],
+                                &co, s->unc, &uo, AD_CONTROL_BAND_DRAWS, err);
+  return st == AD_OK ? 1 : -1;
 }
 
 int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a,
@@ -88,8 +110,7 @@ int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a
       AdCapacity cap;
       ad_capacity_clear(&cap);
       ad_capacity_add(&cap, mom, a->valid, n);
-      AdControlOptions co = ad_control_default_options();
-      co.side = opt->side;
+      AdControlOptions co = control_options(opt->side);
       s->demand = g_new0(AdControlDemand, s->controls->n);
       for (size_t i = 0; i < s->controls->n; i++) {
         /* The other hand's control is not scored (not measured; the

@@ -49,6 +49,12 @@ int ad_cli_summary_compute(AdCliSummary *s, const char *cmd, const AdAnalysis *a
                            const AdCliSummaryOptions *opt);
 void ad_cli_summary_clear(AdCliSummary *s);
 
+/* The band of control i's demand / capacity (core ad_control_band, the
+ * run's seed): 1 when computed, 0 without --uncertainty, −1 on an error
+ * (err says why). */
+int ad_cli_summary_control_band(AdControlBand *out, const AdCliSummary *s, size_t i,
+                                AdError *err);
+
 /* Writes S.json. Exit status as above. */
 int ad_cli_summary_write_json(const AdCliSummary *s, const char *cmd, const char *path);
 

@@ -24,6 +24,8 @@ import tempfile
 from cli_util import TORQUES, Checks, cli_runner, read_csv
 
 CLI = sys.argv[1]
+CONTROLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data",
+                        "controls", "compact-car.csv")
 check = Checks()
 run = cli_runner(CLI)
 MOMENTS = ["shoulder_flexion_Nm", "shoulder_abduction_Nm", "shoulder_int_rotation_Nm",
@@ -72,7 +74,7 @@ with tempfile.TemporaryDirectory() as d:
     add_noise(os.path.join(d, "trial", "truth_dyn.trc"), os.path.join(d, "dyn.trc"), 2.0, 2)
 
     p = analyse(d, "u.csv", "--uncertainty", "80", "--seed", "5", "--summary",
-                os.path.join(d, "s.json"))
+                os.path.join(d, "s.json"), "--controls", CONTROLS)
     check(p.returncode == 0, "analyse --uncertainty: " + p.stderr)
     out = p.stdout
     check("80 Monte Carlo samples" in out and "seed 5" in out, "summary line: " + out[:200])
@@ -150,6 +152,36 @@ with tempfile.TemporaryDirectory() as d:
         # Joint angles do not depend on segment masses.
         check(u["sensitivity"]["elbow_flexion_deg"]["anthropometry"] < 1e-9,
               "angles independent of anthropometry")
+        # Each control's demand / capacity band beside the existing keys:
+        # about the ratio, and at least as wide as the capacity's band
+        # alone gives (the ratio over the peak's upper end in the demand's
+        # direction).
+        measured = [c for c in summary["controls"] if c["measured"]]
+        check(len(measured) > 0, "measured controls")
+        n_band = 0
+        for c in measured:
+            for key in ("capacity_ratio", "capacity_ratio_by_joint", "limiting_joint",
+                        "capacity_ratio_lo", "capacity_ratio_hi", "capacity_ratio_hi_unbounded",
+                        "capacity_ratio_by_joint_lo", "capacity_ratio_by_joint_hi"):
+                check(key in c, f"{c['name']}: key {key}")
+            for j, r in c["capacity_ratio_by_joint"].items():
+                lo, hi = c["capacity_ratio_by_joint_lo"][j], c["capacity_ratio_by_joint_hi"][j]
+                if r is None:
+                    continue
+                dem = c["demand_Nm"][j]
+                pk = u["peaks"][j + "_Nm"]
+                top = pk["max_hi"] if dem >= 0 else -pk["min_lo"]
+                check(lo is not None and lo <= r * (1 + 1e-12), f"{c['name']} {j}: lo {lo} r {r}")
+                check(hi is None or hi >= r * (1 - 1e-12), f"{c['name']} {j}: hi {hi} r {r}")
+                if lo is not None and top > 0.05:
+                    check(lo <= abs(dem) / top * (1 + 1e-9),
+                          f"{c['name']} {j}: lo {lo} above |demand| / peak's upper end")
+                n_band += hi is not None
+            if c["capacity_ratio"] is not None:
+                lj = c["limiting_joint"]
+                check(c["capacity_ratio_lo"] == c["capacity_ratio_by_joint_lo"][lj],
+                      f"{c['name']}: limiting band is its joint's")
+        check(n_band > 0, f"{n_band} finite ratio bands")
 
     # Reproducible from the seed.
     p1 = analyse(d, "a.csv", "--uncertainty", "30", "--seed", "9")
