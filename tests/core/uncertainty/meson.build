@@ -47,8 +47,10 @@ test('core-unc-draws',
   executable('test-core-unc-draws', 'test_unc_draws.c',
     include_directories: [test_inc, include_directories('../../../core/src/uncertainty')], dependencies: core_dep, c_args: unc_test_args),
   suite: 'core', env: test_env)
-# The band of a car control's demand / capacity (control_band.c; cheap).
-test('core-unc-control-band',
-  executable('test-core-unc-control-band', 'test_unc_control_band.c',
-    include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args),
-  suite: 'core', env: test_env)
+# The band of a car control's demand / capacity (control_band.c; cheap);
+# its 2000-draw convergence check in suite slow (9 s under valgrind).
+unc_control_band_exe = executable('test-core-unc-control-band', 'test_unc_control_band.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: unc_test_args)
+test('core-unc-control-band', unc_control_band_exe, suite: 'core', env: test_env)
+test('core-unc-control-band-converge', unc_control_band_exe, args: ['converge'],
+  suite: ['core', 'slow'], env: test_env)

@@ -10,11 +10,11 @@
  *     the forearm: M ∝ m2·a2 + m3·(L2 + a3). Its relative sd by the chain
  *     rule from the spread table (mass and CoM of both segments, with the
  *     products' second-order terms) against the draws': within 10 % at the
- *     default count, 5 % at 2000; the combined band's log half-width
+ *     default count, 5 % at 2000 (argument "converge"); the combined band's log half-width
  *     against z·√(sc² + sd²) within 10 % (fails if either sd is dropped);
  *  3. counts: n_draws reported, fewer than 2 refused, none without the
  *     anthropometric source.
- * About 2300 posture solves: cheap. */
+ * About 260 posture solves (2300 with "converge"): 0.02 / 0.14 s. */
 #include "ad_test.h"
 #include "armdyn/uncertainty.h"
 
@@ -119,6 +119,10 @@ static double hand_rel_sd(const AdModel *m, const AdAnthroSpread *s)
   return sqrt(v) / M;
 }
 
+/* 1 for the convergence check (argument "converge": 2000 draws, suite
+ * slow, so not under valgrind, 9 s there). */
+static int converge;
+
 static void test_demand_spread(void)
 {
   AdModel m;
@@ -165,10 +169,12 @@ static void test_demand_spread(void)
   double sc = 3.0 / Z95 / 20.0;
   AD_CHECK_REL(half, Z95 * hypot(sc, want), 0.10, 0);
   AD_CHECK_REL(log(b.ratio[E].value / b.ratio[E].lo), half, 1e-9, 0);
-  AD_CHECK(ad_control_band(&b, &d, &m, &c, &opt, &r, &uo, 2000, &err) == AD_OK);
-  AD_CHECK(b.n_draws == 2000);
-  printf("rel sd 2000 draws %.4f\n", b.demand_rel_sd[E]);
-  AD_CHECK_REL(b.demand_rel_sd[E], want, 0.05, 0);
+  if (converge) {
+    AD_CHECK(ad_control_band(&b, &d, &m, &c, &opt, &r, &uo, 2000, &err) == AD_OK);
+    AD_CHECK(b.n_draws == 2000);
+    printf("rel sd 2000 draws %.4f\n", b.demand_rel_sd[E]);
+    AD_CHECK_REL(b.demand_rel_sd[E], want, 0.05, 0);
+  }
   /* Counts. */
   AD_CHECK(ad_control_band(&b, &d, &m, &c, &opt, &r, &uo, 1, &err) == AD_ERR_BAD_INPUT);
   r.sources = AD_UNC_MARKERS;
@@ -177,8 +183,9 @@ static void test_demand_spread(void)
   AD_CHECK_REL(log(b.ratio[E].hi / b.ratio[E].value), Z95 * sc, 1e-9, 0);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+  converge = argc > 1 && strcmp(argv[1], "converge") == 0;
   AD_TEST_RUN(test_capacity_only);
   AD_TEST_RUN(test_demand_spread);
   return ad_test_finish();
