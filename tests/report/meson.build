@@ -15,3 +15,11 @@ test_report_units = executable('test-report-units', 'test-report-units.c',
   dependencies: [report_render_dep],
   install: false)
 test('report-units', test_report_units, env: test_env, suite: 'render', timeout: 30)
+
+# The band of a car control's demand / capacity in the report and the
+# results screen (issue 16): by hand against stored per-frame bands.
+test_report_control_band = executable('test-report-control-band', 'test-report-control-band.c',
+  include_directories: test_inc,
+  dependencies: [report_render_dep],
+  install: false)
+test('report-control-band', test_report_control_band, env: test_env, suite: 'render', timeout: 30)

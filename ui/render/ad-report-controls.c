@@ -9,10 +9,21 @@
 #include "ad-report-sections.h"
 
 #include "ad-report-format.h"
+#include "ad-report-control-band.h"
 #include "ad-report-norms.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
+
+/* The demand / capacity cell: "34 % (30–40)", the band when there is one. */
+static gchar *ratio_cell(const AdReportControl *c)
+{
+  if (!isfinite(c->ratio))
+    return g_strdup("—");
+  g_autofree gchar *v = c->ratio > 9.99 ? g_strdup("> 999") : ad_report_number(100.0 * c->ratio, 0);
+  g_autofree gchar *band = ad_report_control_band_text(c);
+  return band ? g_strdup_printf("%s %% %s", v, band) : g_strdup_printf("%s %%", v);
+}
 
 /* The verdict word of a control and a sentence for people. */
 static const char *control_verdict(const AdReportControl *c)
@@ -26,6 +37,8 @@ static const char *control_verdict(const AdReportControl *c)
     return C_("report", "out of reach");
   if (c->failed || c->limiting < 0)
     return C_("report", "within reach");
+  if (ad_report_control_borderline(c))
+    return C_("report", "borderline");
   return c->ratio <= 1.0 ? C_("report", "can be used") : C_("report", "too heavy");
 }
 
@@ -63,6 +76,16 @@ static gchar *control_sentence(const AdReportControl *c)
                              "before deciding."),
                            label, demand, joint);
   g_autofree gchar *pct = ad_report_number(100.0 * c->ratio, 0);
+  if (ad_report_control_borderline(c)) {
+    g_autofree gchar *band = ratio_cell(c);
+    /* Translators: control, moment N·m, joint moment name, ratio with its band
+     * ("34 % (30–40)"), capacity N·m */
+    return g_strdup_printf(_("<b>%s</b> is within reach, but it is borderline: it needs %s N·m "
+                             "of %s, %s of the %s N·m the patient produced, and the band of "
+                             "that ratio (95 %%) holds 100 %%. Test it in the car before "
+                             "deciding."),
+                           label, demand, joint, band, cap);
+  }
   if (c->ratio <= 1.0)
     /* Translators: control, moment N·m, joint moment name, percent, capacity N·m */
     return g_strdup_printf(_("<b>%s</b> can be used: it is within reach and needs %s N·m of %s, "
@@ -108,14 +131,11 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
     g_autofree gchar *label = g_markup_escape_text(c->label, -1);
     g_autofree gchar *margin = ad_report_number(c->margin_mm, 0);
     g_autofree gchar *demand = ad_report_number(c->demand_Nm, 1);
-    g_autofree gchar *pct_n = ad_report_number(100.0 * c->ratio, 0);
     /* Never produced: "—", said once under the table (an "∞" beside every
      * "not reached" alarmed more than it told). */
     if (!isfinite(c->ratio) && c->limiting >= 0 && !c->failed)
       never_produced++;
-    g_autofree gchar *ratio = isfinite(c->ratio) && c->ratio > 9.99 ? g_strdup("> 999 %")
-                              : isfinite(c->ratio) ? g_strdup_printf("%s %%", pct_n)
-                                                   : g_strdup("—");
+    g_autofree gchar *ratio = ratio_cell(c);
     g_autofree gchar *verdict = g_strdup_printf("<b>%s</b>", control_verdict(c));
     if (c->other_arm) {
       ad_report_row(tb, label, "—", "—", "—", "—", verdict, NULL);
@@ -125,6 +145,14 @@ void ad_report_results_controls(AdFlow *f, const AdReportModel *m)
                   demand, ratio, verdict, NULL);
   }
   ad_flow_table(f, tb);
+  gboolean banded = FALSE;
+  for (guint i = 0; i < controls->len; i++)
+    banded = banded || isfinite(((const AdReportControl *)controls->pdata[i])->ratio_lo);
+  if (banded)
+    ad_flow_text(f, AD_FLOW_SMALL,
+                 _("Demand / capacity in brackets: its uncertainty band (95 %), from the "
+                   "capacity's band in the trials and the spread of the arm's segment masses; "
+                   "“borderline” where the band holds 100 %."));
   if (never_produced > 0)
     ad_flow_text(f, AD_FLOW_SMALL,
                  _("Demand / capacity “—”: the patient did not produce a moment in that "

@@ -9,6 +9,8 @@
 
 #include "ad-report-norms.h"
 
+#include "ad-report-control-band.h"
+
 #include "ad-report-format.h"
 
 #include "armdyn/controls.h"
@@ -290,7 +292,7 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
       c->label = ad_report_data_text(controls->control[i].label);
       c->other_arm = TRUE;
       c->left = !left;
-      c->margin_mm = c->ratio = c->demand_Nm = c->capacity_Nm = NAN;
+      c->margin_mm = c->ratio = c->ratio_lo = c->ratio_hi = c->demand_Nm = c->capacity_Nm = NAN;
       c->limiting = -1;
       g_ptr_array_add(out, c);
       continue;
@@ -311,6 +313,10 @@ GPtrArray *ad_report_controls_evaluate(const AdReportModel *m, gchar **library, 
     c->ratio = c->limiting >= 0 ? d.limiting_ratio : (double)NAN;
     c->demand_Nm = c->limiting >= 0 ? fabs(d.demand_Nm[c->limiting]) : (double)NAN;
     c->capacity_Nm = c->limiting >= 0 ? d.capacity_Nm[c->limiting] : (double)NAN;
+    c->ratio_lo = c->ratio_hi = NAN;
+    if (c->limiting >= 0)
+      ad_report_control_band(c, m, moment_series[c->limiting], &d, &model, &controls->control[i],
+                             &opt);
     g_ptr_array_add(out, c);
   }
   ad_hull_free(hull);

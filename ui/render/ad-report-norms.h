@@ -64,6 +64,8 @@ typedef struct {
   double margin_mm;      /* > 0 inside the workspace, < 0 outside; NAN without a hull */
   int limiting;          /* AD_MOM_* of the largest demand/capacity, -1 for none */
   double ratio;          /* that demand / capacity (INFINITY: never produced), NAN none */
+  double ratio_lo, ratio_hi; /* its 95 % band (issue 16; ad-report-control-band.c): NAN
+                                when the trials hold no band, ratio_hi INFINITY unbounded */
   double demand_Nm;      /* |demand| of the limiting moment, N·m */
   double capacity_Nm;    /* what the patient produced in that direction, N·m */
   gboolean failed;       /* the posture could not be found: no demand */

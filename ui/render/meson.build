@@ -55,6 +55,7 @@ report_render_lib = static_library('armdyn-report-render', files(
     'ad-report-sensitivity.c', # per trial: which input dominates the uncertainty (issue 16)
     'ad-report-controls.c', # the car controls and their verdicts
     'ad-report-norms.c',    # % of norm and car controls through core metrics
+    'ad-report-control-band.c', # the band of a control's demand / capacity (issue 16)
     'ad-report-data-texts.c', # the data files' labels and sources, translated
     'ad-report-doc.c',      # pages with header and footer, the PDF
   ),

@@ -7,6 +7,7 @@
 #include "ad-results-tables.h"
 
 #include "ad-format.h"
+#include "ad-report-control-band.h"
 #include "ad-report-norms.h"
 
 #include <glib/gi18n.h>
@@ -359,9 +360,12 @@ void ad_results_tables_fill_controls(AdResultsTables *t, GPtrArray *controls, co
     else if (isinf(c->ratio))
       ratio = g_strdup(_("never produced"));
     else if (isfinite(c->ratio))
+    {
       /* TRANSLATORS: demand as a percentage of the capacity the patient showed */
-      ratio = g_strdup_printf(_("%.0f %%"), 100 * c->ratio);
-    else
+      g_autofree char *pct = g_strdup_printf(_("%.0f %%"), 100 * c->ratio);
+      g_autofree char *band = ad_report_control_band_text(c);
+      ratio = band ? g_strdup_printf("%s %s", pct, band) : g_steal_pointer(&pct);
+    } else
       ratio = g_strdup("—");
     const char *limit = c->limiting >= 0 ? ad_report_moment_label(c->limiting) : "—";
     gtk_list_store_insert_with_values(t->controls, NULL, -1, CTL_NAME, c->label, CTL_REACH,

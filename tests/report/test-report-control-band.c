@@ -1,0 +1,149 @@
+/* test-report-control-band.c — the report's band of a car control's
+ * demand / capacity (issue 16; ui/render/ad-report-control-band.c).
+ *
+ * Truth by hand: the capacity is the trials' largest moment in the
+ * demand's direction, and its band is the stored per-frame band at that
+ * frame. Without the anthropometric source the demand has no spread, so
+ * the band is ratio · exp(±z · sd / capacity) with sd = (hi − lo) / 2z:
+ * for a band of ±1.96 · 0.5 N·m about 10 N·m that is ratio · exp(±0.098).
+ * A decoy frame (a smaller moment with a wider band, in another trial) and
+ * the other direction's peak must not be used; "borderline" when the band
+ * holds 100 %.
+ */
+#include "ad-report-control-band.h"
+#include "ad_test.h"
+
+#include <math.h>
+#include <string.h>
+
+enum { N = 5 };
+
+static AdSeries *series(const char *name, const double v[N])
+{
+  AdSeries *s = g_new0(AdSeries, 1);
+  s->name = g_strdup(name);
+  s->unit = g_strdup("N.m");
+  s->rate_hz = 60.0;
+  s->n_samples = N;
+  s->samples = g_memdup2(v, N * sizeof(double));
+  return s;
+}
+
+static void series_free(gpointer p)
+{
+  AdSeries *s = p;
+  g_free(s->name);
+  g_free(s->unit);
+  g_free(s->samples);
+  g_free(s);
+}
+
+/* A trial whose elbow flexion moment is v, banded [lo, hi], its analysis's
+ * uncertainty sources `sources`. */
+static AdReportTrial *trial(const double v[N], const double lo[N], const double hi[N],
+                            const char *sources)
+{
+  AdReportTrial *t = g_new0(AdReportTrial, 1);
+  t->analysis = g_new0(AdAnalysisRecord, 1);
+  t->analysis->parameters = g_strdup_printf("cutoff=6\nuncertainty-samples=200\n"
+                                            "uncertainty-sources=%s\n", sources);
+  t->analysis->series = g_ptr_array_new_with_free_func(series_free);
+  g_ptr_array_add(t->analysis->series, series("elbow_flexion_moment", v));
+  g_ptr_array_add(t->analysis->series, series("elbow_flexion_moment_lo", lo));
+  g_ptr_array_add(t->analysis->series, series("elbow_flexion_moment_hi", hi));
+  return t;
+}
+
+static void trial_free(gpointer p)
+{
+  AdReportTrial *t = p;
+  g_ptr_array_unref(t->analysis->series);
+  g_free(t->analysis->parameters);
+  g_free(t->analysis);
+  g_free(t);
+}
+
+/* The control's evaluation as ad_control_evaluate leaves it: the elbow
+ * limits with |demand| / capacity. */
+static AdControlDemand demand(double demand_Nm, double capacity_Nm)
+{
+  AdControlDemand d;
+  memset(&d, 0, sizeof d);
+  d.limiting = AD_MOM_ELBOW_FLEXION;
+  d.demand_Nm[AD_MOM_ELBOW_FLEXION] = demand_Nm;
+  d.capacity_Nm[AD_MOM_ELBOW_FLEXION] = capacity_Nm;
+  d.capacity_ratio[AD_MOM_ELBOW_FLEXION] = fabs(demand_Nm) / capacity_Nm;
+  d.limiting_ratio = d.capacity_ratio[AD_MOM_ELBOW_FLEXION];
+  return d;
+}
+
+static AdReportControl band_of(const AdReportModel *m, AdControlDemand d)
+{
+  AdModel model;
+  memset(&model, 0, sizeof model);
+  AdControl ctl;
+  memset(&ctl, 0, sizeof ctl);
+  AdControlOptions opt = ad_control_default_options();
+  AdReportControl c;
+  memset(&c, 0, sizeof c);
+  c.limiting = d.limiting;
+  c.ratio = d.limiting_ratio;
+  ad_report_control_band(&c, m, "elbow_flexion_moment", &d, &model, &ctl, &opt);
+  return c;
+}
+
+static void test_band(void)
+{
+  const double z = 1.959963984540054, sd = 0.5;
+  /* Trial 1: a decoy (8 N·m, a wide band) and the negative peak (−6 N·m). */
+  const double v1[N] = {1, 8, 3, -6, 0}, lo1[N] = {0, 4, 2, -7, -1}, hi1[N] = {2, 12, 4, -5, 1};
+  /* Trial 2: the capacity, 10 N·m at frame 2, ±z·0.5. */
+  const double v2[N] = {2, 5, 10, NAN, 4};
+  const double lo2[N] = {1, 4, 10 - z * sd, NAN, 3}, hi2[N] = {3, 6, 10 + z * sd, NAN, 5};
+  AdReportModel m;
+  memset(&m, 0, sizeof m);
+  m.trials = g_ptr_array_new_with_free_func(trial_free);
+  g_ptr_array_add(m.trials, trial(v1, lo1, hi1, "markers,static"));
+  g_ptr_array_add(m.trials, trial(v2, lo2, hi2, "markers,static"));
+
+  double s = sd / 10.0; /* relative sd of the capacity */
+  AdReportControl c = band_of(&m, demand(5.0, 10.0));
+  AD_CHECK_REL(c.ratio_lo, 0.5 * exp(-z * s), 1e-9, 0);
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(z * s), 1e-9, 0);
+  AD_CHECK(!ad_report_control_borderline(&c));
+  g_autofree gchar *text = ad_report_control_band_text(&c);
+  AD_CHECK_MSG(text && strcmp(text, "(45–55)") == 0, "band text %s", text ? text : "(null)");
+
+  /* Near 100 %: the band holds it. */
+  c = band_of(&m, demand(9.8, 10.0));
+  AD_CHECK_REL(c.ratio_hi, 0.98 * exp(z * s), 1e-9, 0);
+  AD_CHECK(ad_report_control_borderline(&c));
+  c = band_of(&m, demand(8.0, 10.0));
+  AD_CHECK_MSG(!ad_report_control_borderline(&c), "0.8 with hi %g", c.ratio_hi);
+
+  /* A negative demand: the capacity is trial 1's −6 N·m, sd (7 − 5) / 2z. */
+  c = band_of(&m, demand(-3.0, 6.0));
+  double sn = (2.0 / (2.0 * z)) / 6.0;
+  AD_CHECK_REL(c.ratio_lo, 0.5 * exp(-z * sn), 1e-9, 0);
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(z * sn), 1e-9, 0);
+
+  /* A ratio that was never produced, or no stored band: no band. */
+  AdControlDemand never = demand(5.0, 10.0);
+  never.limiting_ratio = INFINITY;
+  c = band_of(&m, never);
+  AD_CHECK(isnan(c.ratio_lo) && isnan(c.ratio_hi));
+  AD_CHECK(ad_report_control_band_text(&c) == NULL);
+  g_ptr_array_unref(m.trials);
+  m.trials = g_ptr_array_new_with_free_func(trial_free);
+  const double nan5[N] = {NAN, NAN, NAN, NAN, NAN};
+  g_ptr_array_add(m.trials, trial(v2, nan5, nan5, ""));
+  c = band_of(&m, demand(5.0, 10.0));
+  AD_CHECK(isnan(c.ratio_lo) && isnan(c.ratio_hi));
+  g_ptr_array_unref(m.trials);
+}
+
+int main(int argc, char **argv)
+{
+  AD_TEST_RUN(test_band);
+  return ad_test_finish();
+}
