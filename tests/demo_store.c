@@ -93,15 +93,23 @@ static gboolean rewrite_paths(const char *path, const char *old, const char *new
  * build (see demo_store.h). */
 static gboolean demo_copy(const char *dir, const char *path, GError **error)
 {
-  /* $ARMDYN_DEMO_KEY, else the program: the link's target (what valgrind,
-   * too, says is running), not the link */
+  /* $ARMDYN_DEMO_KEY (files separated by ':'), else the program: the
+   * link's target (what valgrind, too, says is running), not the link */
   const char *key = g_getenv("ARMDYN_DEMO_KEY");
   g_autofree char *exe = key && *key ? g_strdup(key) : g_file_read_link("/proc/self/exe", NULL);
-  struct stat self;
-  if (!exe || stat(exe, &self) != 0)
+  if (!exe)
     return ad_db_create_demo(path, error);
-  g_autofree char *name = g_strdup_printf("demo-%lld-%lld", (long long)self.st_size,
-                                          (long long)self.st_mtime);
+  g_auto(GStrv) files = g_strsplit(exe, G_SEARCHPATH_SEPARATOR_S, -1);
+  g_autoptr(GString) stamp = g_string_new(NULL);
+  for (char **f = files; *f; f++) {
+    struct stat st;
+    if (stat(*f, &st) != 0) /* (a key not built yet: no template) */
+      return ad_db_create_demo(path, error);
+    g_string_append_printf(stamp, "%s %lld %lld.%09ld\n", *f, (long long)st.st_size,
+                           (long long)st.st_mtim.tv_sec, (long)st.st_mtim.tv_nsec);
+  }
+  g_autofree char *sum = g_compute_checksum_for_string(G_CHECKSUM_SHA1, stamp->str, -1);
+  g_autofree char *name = g_strdup_printf("demo-%.16s", sum);
   g_autofree char *tdir = g_build_filename(dir, name, NULL);
   g_autofree char *tdb = g_build_filename(tdir, "demo.db", NULL);
   if (!g_file_test(tdb, G_FILE_TEST_IS_REGULAR)) {

@@ -8,11 +8,16 @@ if conformance_dir != ''
 endif
 test_env.set('LC_ALL', 'C.UTF-8')
 # The demo store made once per build and copied (tests/demo_store.h: db-probe
-# demo, the db tests), one template for the db, UI, CLI and report tests;
-# keyed on armdyn-cli, which links the whole demo (the db library, the virtual
-# lab's renderer and the video writer): a rebuilt one makes a new template.
+# demo, the db and UI tests), one template for the db, UI, CLI and report
+# tests; keyed on what it is made from: armdyn-cli, which links the whole
+# demo (the db library, the virtual lab's renderer and the video writer),
+# and the sources that make and copy it (demo_store.c, db-probe.c): a
+# rebuilt or edited one makes a new template.
 demo_template_env = {'ARMDYN_DEMO_TEMPLATE_DIR': meson.current_build_dir() / 'demo-templates',
-                     'ARMDYN_DEMO_KEY': armdyn_cli.full_path()}
+                     'ARMDYN_DEMO_KEY': ':'.join([armdyn_cli.full_path(),
+                       meson.current_source_dir() / 'demo_store.c',
+                       meson.current_source_dir() / 'demo_store.h',
+                       meson.current_source_dir() / 'ui' / 'db-probe.c'])}
 
 subdir('core')
 subdir('db')

@@ -161,6 +161,7 @@ endif
 # report: the Report step in the window — preview, recommendations saved as
 # typed, GtkPrintOperation exported to a PDF, Export PDF… recorded.
 test_report_screen = executable('test-report-screen', 'test-report-screen.c', 'ui-test-util.c',
+  '../demo_store.c',
   include_directories: [config_inc, test_inc],
   dependencies: [ui_dep],
   install: false)
@@ -281,6 +282,7 @@ ui_lang_tests = {
 }
 foreach name, spec : ui_lang_tests
   exe = executable(spec[0], spec[0] + '.c', 'ui-test-util.c',
+    name == 'trials' ? ['../demo_store.c'] : [],  # (test-trials copies the demo store)
     include_directories: [config_inc, test_inc],
     dependencies: [ui_dep],
     install: false)

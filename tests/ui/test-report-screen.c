@@ -19,6 +19,7 @@
 #include "ad_test.h"
 #include "ui-test-util.h"
 #include "armdyn-db.h"
+#include "demo_store.h"
 
 #include <glib/gstdio.h>
 #include <gtk/gtk.h>
@@ -260,7 +261,7 @@ static void check_notification_place(AdWindow *win, AdSessionPage *page)
 static void test_report_screen(void)
 {
   g_autofree char *path = g_build_filename(tmp_dir, "report.db", NULL);
-  AD_CHECK(ad_db_create_demo(path, NULL));
+  AD_CHECK(ad_test_demo_store(path, NULL)); /* the build's template, copied */
   g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, NULL);
   AD_CHECK(db != NULL);
   if (!db)

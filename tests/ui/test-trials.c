@@ -16,6 +16,7 @@
 #include "ad_test.h"
 #include "ui-test-util.h"
 #include "armdyn-db.h"
+#include "demo_store.h"
 
 #include "armdyn/media.h"
 
@@ -289,7 +290,7 @@ static void test_trials(void)
   g_autofree char *tmp = g_dir_make_tmp("armdyn-trials-XXXXXX", NULL);
   g_autofree char *path = g_build_filename(tmp, "demo.db", NULL);
   GError *error = NULL;
-  AD_CHECK(ad_db_create_demo(path, &error));
+  AD_CHECK(ad_test_demo_store(path, &error)); /* the build's template, copied */
   g_autoptr(AdDb) db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
   AD_CHECK(db != NULL);
   if (!db)
