@@ -60,8 +60,13 @@ rm -rf "$top/build-logs/"*.json "$top/build-logs/"lane-*.log "$top/build-logs/"c
 # (asan_ready). The build is CPU-bound, the test stages are not always (the
 # UI tests wait for the window, a stage's last test runs alone): the build
 # fills those gaps instead of running before them.
+# The builds' CPU (their children's: the shell's `times`, as in
+# ci-background.sh) goes to build-logs/cpu-builds, printed at the end.
+mkdir -p "$top/build-logs/cpu-builds"
 built=1
-if ! "$top/scripts/build.sh" build -Dwerror=true || ! ninja -C build ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"} benchmarks; then
+if ! ( "$top/scripts/build.sh" build -Dwerror=true &&
+       ninja -C build ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"} benchmarks
+       rc=$?; { times; echo "build.sh build"; } >"$top/build-logs/cpu-builds/normal.txt"; exit $rc ); then
   echo "build failed"; status=1; built=0
 fi
 echo "normal tree built at $(( $(date +%s) - ci_t0 )) s"
@@ -73,7 +78,7 @@ rm -f "$top/build-logs/build-asan.rc"
 # variables' locations are dropped): 21 % less compile CPU than -g, measured
 # on 100 of its files (101.7 -> 80.8 s), about a sixth of the run's CPU.
 # (Set when the tree is configured: on a clean clone, as in CI.)
-( setsid -w "$low" "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
+( ARMDYN_CI_CPU_DIR=$top/build-logs/cpu-builds setsid -w "$low" "$top/scripts/build.sh" build-asan -Db_sanitize=address,undefined -Db_lundef=false -Dwerror=true \
     -Dc_args=-g1 \
     >"$top/build-logs/build-asan.log" 2>&1
   rc=$?  # (the build's status, before the echo below replaces $?)
@@ -100,20 +105,25 @@ export top
 # Lane 1: the ui suite of the normal tree (under Xvfb, a D-Bus session of
 # its own), the fuzzers, then the ui suite of the sanitizer tree. (xvfb-run is a dash script: dash drops exported
 # bash functions, so run_suite goes in the command itself.)
+# Each UI test is wrapped in ci-background.sh at its own priority
+# (ARMDYN_CI_NICE=0), for its CPU: the test's and its children's (the
+# window, db-probe, xdotool), not Xvfb's nor the buses'.
 lane_ui() {
   local rc=0 x=(dbus-run-session -- xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" bash -c)
+  local ui_wrap="--wrap '$low'"
+  export ARMDYN_CI_NICE=0
   if [ $built = 1 ]; then
-    "${x[@]}" "$(declare -f run_suite); run_suite ui-normal build --suite ui --num-processes 2" || rc=1
+    "${x[@]}" "$(declare -f run_suite); run_suite ui-normal build --suite ui --num-processes 2 $ui_wrap" || rc=1
   fi
   # formats (issue 15): the file readers fuzzed on the seed corpus, 8 s each
   # (libFuzzer, clang, ASan + UBSan; under a minute). The long run is
   # `scripts/fuzz.sh long`. (Before the sanitizer stage: it needs no
   # sanitizer tree.)
   echo "=== fuzz (from $(( $(date +%s) - ci_t0 )) s)"
-  "$top/scripts/fuzz.sh" ci 8 || rc=1
+  ARMDYN_CI_NICE=0 ARMDYN_CI_CPU_DIR=$top/build-logs/cpu-builds "$low" "$top/scripts/fuzz.sh" ci 8 || rc=1
   if asan_ready; then
     ASAN_OPTIONS=$asan_options \
-      "${x[@]}" "$(declare -f run_suite); run_suite ui-sanitizers build-asan --suite ui --num-processes 2" || rc=1
+      "${x[@]}" "$(declare -f run_suite); run_suite ui-sanitizers build-asan --suite ui --num-processes 2 $ui_wrap" || rc=1
   fi
   return $rc
 }
@@ -225,7 +235,7 @@ import pathlib, sys
 def secs(t):  # the shell's `times`: 1m2.500000s
     m, s = t.rstrip("s").split("m")
     return 60 * float(m) + float(s)
-for d in sorted(pathlib.Path(sys.argv[1]).glob("cpu-*")):
+for d in sorted(pathlib.Path(sys.argv[1]).glob("cpu-*"), key=lambda d: (d.name != "cpu-builds", d.name)):
     rows = []
     for f in d.glob("*.txt"):
         lines = f.read_text().splitlines()
@@ -233,12 +243,13 @@ for d in sorted(pathlib.Path(sys.argv[1]).glob("cpu-*")):
             continue
         user, system = (secs(t) for t in lines[1].split())
         words = [pathlib.Path(w).name for w in lines[2].split() if not w.startswith("-")]
-        name = " ".join(w for w in words if w not in ("valgrind", "python3", "sh", "bash"))
+        name = " ".join(w for w in words if w not in ("valgrind", "python3", "sh", "bash", "xvfb-run"))
         rows.append((user + system, name[:48]))
-    if not rows:  # (the UI stages: their tests are not wrapped)
+    if not rows:
         continue
     rows.sort(reverse=True)
-    print("CPU %s: %d tests, %.0f s; dearest: %s" % (d.name[4:], len(rows), sum(r[0] for r in rows),
+    print("CPU %s: %d %s, %.0f s; dearest: %s" % (d.name[4:], len(rows),
+          "trees" if d.name == "cpu-builds" else "tests", sum(r[0] for r in rows),
           ", ".join("%s %.1f" % (n, c) for c, n in rows[:12])))
 PY
 read -r ci_busy1 ci_total1 < <(cpu_jiffies)
