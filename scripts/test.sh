@@ -62,9 +62,13 @@ rm -rf "$top/build-logs/"*.json "$top/build-logs/"lane-*.log "$top/build-logs/"c
 # fills those gaps instead of running before them.
 # The builds' CPU (their children's: the shell's `times`, as in
 # ci-background.sh) goes to build-logs/cpu-builds, printed at the end.
+# The normal tree at -g1, as the sanitizer tree below, when this script
+# configures it (a clean clone, as in CI; a tree configured before keeps its
+# options): valgrind's reports keep file and line, the code is the same;
+# 14 % less compile CPU than -g (16 of its files: 11.2 -> 9.6 s).
 mkdir -p "$top/build-logs/cpu-builds"
 built=1
-if ! ( "$top/scripts/build.sh" build -Dwerror=true &&
+if ! ( "$top/scripts/build.sh" build -Dwerror=true -Dc_args=-g1 &&
        ninja -C build ${ARMDYN_JOBS:+-j "$ARMDYN_JOBS"} benchmarks
        rc=$?; { times; echo "build.sh build"; } >"$top/build-logs/cpu-builds/normal.txt"; exit $rc ); then
   echo "build failed"; status=1; built=0
