@@ -101,8 +101,9 @@ AdTrc *ad_trial_reconstruct_uv(AdDb *db, gint64 trial_id, const AdCalib *calib, 
     trc = ad_trc_new(nf, nm, t->frame_rate_hz);
     uv = g_try_new(double, nf * nm * nc * 2);
     if (!trc || !uv) {
-      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("trial %lld: out of memory."),
-                  (long long)trial_id);
+      g_autofree gchar *title = title_of(db, t);
+      /* Translators: the trial's title ("Static trial: standing") */
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("%s: out of memory."), title);
       ok = FALSE;
     }
   }
@@ -117,9 +118,10 @@ AdTrc *ad_trial_reconstruct_uv(AdDb *db, gint64 trial_id, const AdCalib *calib, 
       while (m < nm && g_array_index(p->markers, AdProtocolMarker, m).index != q->marker_index)
         m++;
       if (m == nm) {
+        g_autofree gchar *title = title_of(db, t);
+        /* Translators: the trial's title, a marker's number, the protocol's name */
         g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
-                    _("trial %lld: marker %d is not in protocol %s."), (long long)trial_id,
-                    q->marker_index, p->name);
+                    _("%s: marker %d is not in protocol %s."), title, q->marker_index, p->name);
         ok = FALSE;
       } else if (!q->occluded) {
         double *o = uv + (((size_t)q->frame * nm + m) * nc + c) * 2;

@@ -330,7 +330,7 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
       if (run > 2) {
         /* The least-squares line through the last 3 fits, at this frame:
          * (4 x₀ + x₋₁ − 2 x₋₂) / 3, the quaternions (on one sign) the same
-         * way, normalised. Its noise is 1.5 σ² against the line through
+         * way, normalised. Its noise is 21/9 ≈ 2.33 σ² against the line through
          * the last 2 fits' 5 σ² (σ²: one fit's), so the first step is
          * shorter: 2.71 → 2.47 iterations a frame on bench-kinematics's
          * trial (issue 9, eleventh round: doc/kinematics.md). */
