@@ -18,48 +18,25 @@
 
 enum { N = 5 };
 
-static AdSeries *series(const char *name, const double v[N])
-{
-  AdSeries *s = g_new0(AdSeries, 1);
-  s->name = g_strdup(name);
-  s->unit = g_strdup("N.m");
-  s->rate_hz = 60.0;
-  s->n_samples = N;
-  s->samples = g_memdup2(v, N * sizeof(double));
-  return s;
-}
-
-static void series_free(gpointer p)
-{
-  AdSeries *s = p;
-  g_free(s->name);
-  g_free(s->unit);
-  g_free(s->samples);
-  g_free(s);
-}
-
 /* A trial whose elbow flexion moment is v, banded [lo, hi], its analysis's
  * uncertainty sources `sources`. */
 static AdReportTrial *trial(const double v[N], const double lo[N], const double hi[N],
                             const char *sources)
 {
   AdReportTrial *t = g_new0(AdReportTrial, 1);
-  t->analysis = g_new0(AdAnalysisRecord, 1);
+  t->analysis = ad_analysis_record_new();
   t->analysis->parameters = g_strdup_printf("cutoff=6\nuncertainty-samples=200\n"
                                             "uncertainty-sources=%s\n", sources);
-  t->analysis->series = g_ptr_array_new_with_free_func(series_free);
-  g_ptr_array_add(t->analysis->series, series("elbow_flexion_moment", v));
-  g_ptr_array_add(t->analysis->series, series("elbow_flexion_moment_lo", lo));
-  g_ptr_array_add(t->analysis->series, series("elbow_flexion_moment_hi", hi));
+  ad_analysis_record_add_series(t->analysis, "elbow_flexion_moment", "N.m", 0.0, 60.0, v, N);
+  ad_analysis_record_add_series(t->analysis, "elbow_flexion_moment_lo", "N.m", 0.0, 60.0, lo, N);
+  ad_analysis_record_add_series(t->analysis, "elbow_flexion_moment_hi", "N.m", 0.0, 60.0, hi, N);
   return t;
 }
 
 static void trial_free(gpointer p)
 {
   AdReportTrial *t = p;
-  g_ptr_array_unref(t->analysis->series);
-  g_free(t->analysis->parameters);
-  g_free(t->analysis);
+  ad_analysis_record_free(t->analysis);
   g_free(t);
 }
 
