@@ -168,6 +168,12 @@ AdStatus ad_control_evaluate(AdControlDemand *out, const AdModel *m, const AdCon
 AdStatus ad_control_posture(double angle[AD_N_JOINT_ANGLES], double *error_m, const AdModel *m,
                             AdVec3 target, const AdControlOptions *opt);
 
+/* The load control c puts on the hand, in the subject model's frame (the
+ * opposite of what the hand applies; mirrored for a left arm, opt->side):
+ * what ad_control_evaluate hands to ad_control_static_demand. */
+void ad_control_hand_load(AdVec3 *force_N, AdVec3 *moment_Nm, const AdControl *c,
+                          const AdControlOptions *opt);
+
 /* Static demand at posture θ with load applied to the hand end (ground
  * = the model's frame): torque[7] (eq. 27) and clinical moments[7]. */
 AdStatus ad_control_static_demand(double torque[AD_NTORQUE], double moment[AD_N_MOMENTS],

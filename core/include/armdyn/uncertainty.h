@@ -225,8 +225,9 @@ AdStatus ad_unc_run_2d(AdUncResult **out, const AdAnalysis *nominal, const AdTrc
  * (hi − lo) / 2z of that peak's band, relative to the capacity used.
  * Demand: when r propagated the anthropometric source, n_draws seeded
  * draws of the segment parameters (ad_anthro_perturb_draw/apply on a copy
- * of m's bodies; lengths and axes kept) re-evaluate the control
- * (ad_control_evaluate), sd / |demand| over them; 0 otherwise. The static
+ * of m's bodies; lengths and axes kept, so d's posture holds) re-evaluate
+ * the control's static demand at d's posture (ad_control_static_demand with
+ * ad_control_hand_load), sd / |demand| over them; 0 otherwise. The static
  * trial's lengths in the demand are not varied here. Combined in log
  * space as independent (relative sds in quadrature; where a heavier arm
  * raises both the demand and the measured peaks this overstates the

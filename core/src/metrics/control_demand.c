@@ -38,6 +38,18 @@ void ad_capacity_add(AdCapacity *c, const double *moment, const unsigned char *v
   }
 }
 
+void ad_control_hand_load(AdVec3 *force_N, AdVec3 *moment_Nm, const AdControl *c,
+                          const AdControlOptions *opt)
+{
+  AdVec3 f = ad_v3_scale(c->force_N, -1.0), n = ad_v3_scale(c->moment_Nm, -1.0);
+  if (opt->side == AD_SIDE_LEFT) {
+    f.y = -f.y;
+    n = ad_v3(-n.x, n.y, -n.z);
+  }
+  *force_N = f;
+  *moment_Nm = n;
+}
+
 AdStatus ad_control_evaluate(AdControlDemand *out, const AdModel *m, const AdControl *c,
                              const AdControlOptions *opt, const AdHull *hull,
                              const AdCapacity *cap, const AdNormTable *norms, AdSex sex,
@@ -59,12 +71,10 @@ AdStatus ad_control_evaluate(AdControlDemand *out, const AdModel *m, const AdCon
     out->reachable = out->margin_mm >= 0.0;
   }
   /* The model's frame. */
-  AdVec3 f = ad_v3_scale(c->force_N, -1.0), n = ad_v3_scale(c->moment_Nm, -1.0);
-  if (left) {
+  AdVec3 f, n;
+  ad_control_hand_load(&f, &n, c, opt);
+  if (left)
     rel.y = -rel.y;
-    f.y = -f.y;
-    n = ad_v3(-n.x, n.y, -n.z);
-  }
   AdVec3 target = ad_v3_add(m->shoulder_centre, rel);
   memcpy(out->angle_rad, opt->comfort_rad, sizeof out->angle_rad);
   AdStatus pst = ad_control_posture(out->angle_rad, &out->posture_error_m, m, target, opt);

@@ -42,20 +42,22 @@ static AdStatus demand_spread(double rel_sd[AD_N_MOMENTS], int *n_used, const Ad
   AdRng rng;
   /* A stream of its own: not the samples' (seed, i) streams. */
   ad_rng_seed(&rng, uopt->seed ^ 0x636f6e74726f6cULL);
+  /* The draws keep the segment lengths, so the posture is d's: only the
+   * static demand at it is evaluated again (not the posture iteration). */
+  AdVec3 f, nm;
+  ad_control_hand_load(&f, &nm, c, opt);
   int used = 0;
   for (int i = 0; i < n; i++) {
     AdAnthroPerturb p;
     ad_anthro_perturb_draw(&p, &uopt->spread, &rng);
     AdModel pm;
-    AdControlDemand di;
-    if (perturbed_model(&pm, m, &p, NULL) != AD_OK)
-      continue;
-    AdStatus st = ad_control_evaluate(&di, &pm, c, opt, NULL, NULL, NULL, AD_SEX_MALE, 0.0, NULL);
-    if (st != AD_OK && st != AD_ERR_NO_CONVERGE)
+    double torque[AD_NTORQUE], dem[AD_N_MOMENTS];
+    if (perturbed_model(&pm, m, &p, NULL) != AD_OK ||
+        ad_control_static_demand(torque, dem, &pm, d->angle_rad, f, nm, NULL) != AD_OK)
       continue;
     for (int k = 0; k < AD_N_MOMENTS; k++) {
-      s1[k] += di.demand_Nm[k];
-      s2[k] += di.demand_Nm[k] * di.demand_Nm[k];
+      s1[k] += dem[k];
+      s2[k] += dem[k] * dem[k];
     }
     used++;
   }
