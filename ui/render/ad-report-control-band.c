@@ -27,16 +27,9 @@
 /* The sources of the trial's uncertainty run (0 when none was stored). */
 static unsigned stored_sources(const AdAnalysisRecord *a)
 {
-  static const char key[] = "uncertainty-sources=";
-  const char *p = a && a->parameters ? a->parameters : NULL;
-  for (const char *q = p ? strstr(p, key) : NULL; q; q = strstr(q + 1, key))
-    if (q == p || q[-1] == '\n') {
-      const char *v = q + strlen(key);
-      g_autofree gchar *list = g_strndup(v, strcspn(v, "\n"));
-      unsigned bits = 0;
-      return ad_unc_sources_parse(list, &bits, NULL) == AD_OK ? bits : 0u;
-    }
-  return 0u;
+  g_autofree gchar *list = ad_report_parameter(a ? a->parameters : NULL, "uncertainty-sources");
+  unsigned bits = 0;
+  return list && ad_unc_sources_parse(list, &bits, NULL) == AD_OK ? bits : 0u;
 }
 
 typedef struct {

@@ -42,16 +42,11 @@ gboolean ad_sensitivity_get(const AdAnalysisRecord *a, const char *name,
     share[s] = NAN;
   if (!a || !a->parameters)
     return FALSE;
-  g_autofree gchar *key = g_strdup_printf("uncertainty-share-%s=", name);
-  const char *p = a->parameters;
-  const char *line = NULL;
-  for (const char *q = strstr(p, key); q; q = strstr(q + 1, key))
-    if (q == p || q[-1] == '\n') {
-      line = q + strlen(key);
-      break;
-    }
-  if (!line)
+  g_autofree gchar *key = g_strdup_printf("uncertainty-share-%s", name);
+  g_autofree gchar *value = ad_report_parameter(a->parameters, key);
+  if (!value)
     return FALSE;
+  const char *line = value;
   gboolean any = FALSE;
   for (int s = 0; s < AD_SENSITIVITY_N_SOURCES; s++) {
     char *end = NULL;
