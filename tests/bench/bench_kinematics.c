@@ -26,9 +26,13 @@
 #include <string.h>
 #include <time.h>
 
-static double time_analysis(const AdTrc *st, const AdTrc *dy, AdKinPath path, int reps)
+/* anthro: 1 the paper's anthropometry (bs_options), 0 the default's. */
+static double time_analysis_with(const AdTrc *st, const AdTrc *dy, AdKinPath path, int anthro,
+                                 int reps)
 {
   AdAnalysisOptions o = bs_options(path);
+  if (!anthro)
+    o.anthropometry = ad_analysis_default_options().anthropometry;
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
     AdAnalysis *a = NULL;
@@ -44,6 +48,11 @@ static double time_analysis(const AdTrc *st, const AdTrc *dy, AdKinPath path, in
     best = fmin(best, t1 - t0);
   }
   return best;
+}
+
+static double time_analysis(const AdTrc *st, const AdTrc *dy, AdKinPath path, int reps)
+{
+  return time_analysis_with(st, dy, path, 1, reps);
 }
 
 /* The 27 marker coordinates of dy smoothed as the default does. */
@@ -79,17 +88,28 @@ static double time_marker_smoothing(const AdTrc *dy, int reps)
 int main(int argc, char **argv)
 {
   int profile = argc > 1 && strcmp(argv[1], "--profile") == 0;
-  AdVlabTrial *t;
-  AdTrc *st, *dy;
+  AdVlabTrial *t, *tn;
+  AdTrc *st, *dy, *stn, *dyn;
   if (!bs_trial(&t, &st, &dy))
     return 1;
+  if (!bs_trial_noisy(&tn, &stn, &dyn)) {
+    ad_trc_free(st);
+    ad_trc_free(dy);
+    ad_vlab_trial_free(t);
+    return 1;
+  }
   if (profile) {
     AdKinPath p = ad_analysis_default_options().path;
-    if (argc > 2)
-      p = strcmp(argv[2], "rts") == 0 ? AD_KIN_RTS
-          : strcmp(argv[2], "raw") == 0 ? AD_KIN_RAW
-                                        : AD_KIN_CONSISTENT;
-    time_analysis(st, dy, p, 20);
+    /* --profile noisy: the default analysis of the noisy trial (below). */
+    if (argc > 2 && strcmp(argv[2], "noisy") == 0)
+      time_analysis_with(stn, dyn, p, 0, 20);
+    else {
+      if (argc > 2)
+        p = strcmp(argv[2], "rts") == 0   ? AD_KIN_RTS
+            : strcmp(argv[2], "raw") == 0 ? AD_KIN_RAW
+                                          : AD_KIN_CONSISTENT;
+      time_analysis(st, dy, p, 20);
+    }
   } else {
     printf("# kinematics timing, 10 s at 60 Hz from 3D markers, CPU ms, best of 60\n");
     printf("default analysis (rts): %.3f ms (goal <= 2 ms)\n",
@@ -99,9 +119,24 @@ int main(int argc, char **argv)
     printf("  of which GCV smoothing of the 27 marker coordinates: %.3f ms\n",
            1e3 * time_marker_smoothing(dy, 60));
     printf("raw path analysis: %.3f ms\n", 1e3 * time_analysis(st, dy, AD_KIN_RAW, 60));
+    /* DESIGN §6's bar as a user meets it: the default options throughout
+     * (the default anthropometry too) on bench-uncertainty's trial, 1 mm of
+     * 3D marker noise on the static and dynamic markers. The lines above
+     * keep the paper's anthropometry and the 0.5 px trial, for comparison
+     * with earlier rounds. */
+    printf("default analysis, the paper's anthropometry, 1 mm trial: %.3f ms\n",
+           1e3 * time_analysis_with(stn, dyn, AD_KIN_RTS, 1, 60));
+    printf("default analysis, default options, 0.5 px trial: %.3f ms\n",
+           1e3 * time_analysis_with(st, dy, AD_KIN_RTS, 0, 60));
+    printf("default analysis, default options, 1 mm trial (DESIGN 6's figure): %.3f ms "
+           "(goal <= 2 ms)\n",
+           1e3 * time_analysis_with(stn, dyn, AD_KIN_RTS, 0, 60));
   }
   ad_trc_free(st);
   ad_trc_free(dy);
   ad_vlab_trial_free(t);
+  ad_trc_free(stn);
+  ad_trc_free(dyn);
+  ad_vlab_trial_free(tn);
   return 0;
 }

@@ -57,6 +57,37 @@ static inline int bs_trial(AdVlabTrial **t, AdTrc **st, AdTrc **dy)
   return 1;
 }
 
+/* The trial bench-uncertainty times (its 3D mode): the virtual lab's random
+ * motion of seed 7, 10 s at 60 Hz, the static and dynamic markers with
+ * 1 mm of isotropic Gaussian noise per coordinate (seed 5). DESIGN §6's
+ * bar is on realistic (noisy) input; 0 as bs_trial. */
+static inline int bs_trial_noisy(AdVlabTrial **t, AdTrc **st, AdTrc **dy)
+{
+  AdVlabSubject s;
+  ad_vlab_subject_default(&s, ad_v3(0.3, 0.5, 0.9));
+  AdMotion mo;
+  AdError err;
+  *t = NULL;
+  *st = *dy = NULL;
+  if (ad_motion_random(&mo, 7, 10.0, &err) != AD_OK ||
+      ad_vlab_trial_new(t, &s, &mo, 60.0, 600, 30, &err) != AD_OK) {
+    fprintf(stderr, "virtual trial: %s\n", err.message);
+    return 0;
+  }
+  AdRng rng;
+  ad_rng_seed(&rng, 5);
+  *st = ml_trc_3d((*t)->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
+  *dy = ml_trc_3d((*t)->markers, 600, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
+  if (!*st || !*dy) {
+    fprintf(stderr, "out of memory\n");
+    ad_trc_free(*st);
+    ad_trc_free(*dy);
+    ad_vlab_trial_free(*t);
+    return 0;
+  }
+  return 1;
+}
+
 static inline AdAnalysisOptions bs_options(AdKinPath path)
 {
   AdAnalysisOptions o = ad_analysis_default_options();
