@@ -22,6 +22,19 @@ static inline double bs_cpu_s(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* 1 when both TRC contents were made, else 0 with everything freed. */
+static inline int bs_trial_made(AdVlabTrial **t, AdTrc **st, AdTrc **dy)
+{
+  if (!*st || !*dy) {
+    fprintf(stderr, "out of memory\n");
+    ad_trc_free(*st);
+    ad_trc_free(*dy);
+    ad_vlab_trial_free(*t);
+    return 0;
+  }
+  return 1;
+}
+
 /* The trial and its static and dynamic TRC contents; 0 (message on
  * stderr, nothing to free) when it could not be made. */
 static inline int bs_trial(AdVlabTrial **t, AdTrc **st, AdTrc **dy)
@@ -47,14 +60,7 @@ static inline int bs_trial(AdVlabTrial **t, AdTrc **st, AdTrc **dy)
                        &rng, 60.0, NULL);
   *dy = ml_reconstruct((*t)->markers, (*t)->n_frames, 9, AD_MK_DYNAMIC, dlt, cams, 0.5, &rng,
                        60.0, NULL);
-  if (!*st || !*dy) {
-    fprintf(stderr, "out of memory\n");
-    ad_trc_free(*st);
-    ad_trc_free(*dy);
-    ad_vlab_trial_free(*t);
-    return 0;
-  }
-  return 1;
+  return bs_trial_made(t, st, dy);
 }
 
 /* The trial bench-uncertainty times (its 3D mode): the virtual lab's random
@@ -78,14 +84,7 @@ static inline int bs_trial_noisy(AdVlabTrial **t, AdTrc **st, AdTrc **dy)
   ad_rng_seed(&rng, 5);
   *st = ml_trc_3d((*t)->static_markers, 30, AD_MK_N_ROLES, 0, 1e-3, &rng, 60.0);
   *dy = ml_trc_3d((*t)->markers, 600, 9, AD_MK_DYNAMIC, 1e-3, &rng, 60.0);
-  if (!*st || !*dy) {
-    fprintf(stderr, "out of memory\n");
-    ad_trc_free(*st);
-    ad_trc_free(*dy);
-    ad_vlab_trial_free(*t);
-    return 0;
-  }
-  return 1;
+  return bs_trial_made(t, st, dy);
 }
 
 static inline AdAnalysisOptions bs_options(AdKinPath path)

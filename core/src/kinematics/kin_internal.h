@@ -83,7 +83,7 @@ void kin_markers(AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const KinPose *p, c
                  const AdStaticTrial *st);
 
 /* kin_pose, then kin_markers at that pose (the per-frame fit's evaluation,
- * rts_measure.c) in one call; wide: the version compiled for AVX2
+ * rts_fit.c) in one call; wide: the version compiled for AVX2
  * (rts_taylor.h, when rts_avx2(); without FMA: the same bits). */
 void kin_pose_markers(KinPose *p, AdVec3 pred[AD_N_DYN_MARKERS], double *jac, const AdModel *m,
                       const AdStaticTrial *st, AdQuat e1, const double th[4], int wide);

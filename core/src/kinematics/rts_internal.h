@@ -3,9 +3,10 @@
  * installed.
  *
  *  - rts_measure.c: per frame, the model fitted to the measured markers
- *    (the pseudo-measurement of the 7 joint coordinates) and its
- *    covariance per unit marker variance;
- *  - rts_noise.c: each coordinate's process noise by maximum likelihood,
+ *    (the pseudo-measurement of the 7 joint coordinates; the fit itself:
+ *    rts_fit.c) and its covariance per unit marker variance;
+ *  - rts_noise.c: each coordinate's process noise by maximum likelihood
+ *    (the scalar filters' likelihoods: rts_loglik.c),
  *    rts_local_noise.c: made to vary over the trial;
  *  - rts_filter_step.c: one frame of the coupled forward filter, and
  *    rts_filter.c: the filter over the trial and the backward pass
@@ -35,7 +36,7 @@
 enum { RTS_NZ = KIN_NV, RTS_NX = RTS_B * KIN_NV };
 
 /* RTS_UNROLL_ALL: rts_model's loops unrolled, so that where it is inlined
- * F and Q1 are constants (products by 1 gone; rts_noise.c and
+ * F and Q1 are constants (products by 1 gone; rts_loglik.c and
  * rts_local_noise.c: 2.2 M instructions less on a 10 s trial, the same
  * bits). */
 #if defined(__GNUC__)
@@ -112,6 +113,15 @@ typedef struct {
 long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
                  const AdStaticTrial *st, const AdMarkerTrial *mt);
 
+/* Gauss–Newton on the markers mk that are present (pr) from (e1, th), which
+ * it updates (rts_fit.c); 1 when it settles with every segment within
+ * AD_KIN_MAX_RESIDUAL_M. a: JᵀJ at the last pose where J was evaluated
+ * (full, symmetric), rss: Σ |residual|² at the pose returned (m², to first
+ * order). */
+int rts_fit(AdQuat *e1, double th[4], double a[KIN_NV * KIN_NV], double *rss, const AdModel *m,
+            const AdStaticTrial *st, const AdVec3 mk[AD_N_DYN_MARKERS],
+            const unsigned char pr[AD_N_DYN_MARKERS]);
+
 /* Left Jacobian of SO(3) at φ (3 × 3 row-major): Exp(φ + δ) ≈
  * Exp(J_l δ) Exp(φ), and ω = J_l(φ) φ̇ for R = Exp(φ) R_ref. Inline so
  * that the AVX2 versions of its callers (rts_measure.c's pseudo-covariance,
@@ -143,6 +153,13 @@ static inline void rts_left_jacobian(double jl[9], const double phi[3])
  * fixed_fc_hz > 0 skips the search and takes that cut-off. */
 void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const RtsMeas *z,
                   size_t n, double sigma2, double rate_hz, double fixed_fc_hz);
+
+/* The profiled log-likelihood ll[g] (−HUGE_VAL when its filter fails) and
+ * ŝ sv[g] of m lanes, lane g coordinate jl[g]'s scalar filter with λ lam[g]
+ * (rts_loglik.c); p0: the diffuse start's variance of the scaled rate per
+ * unit marker variance. Each lane's bits are as alone. */
+void rts_loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, const int *jl,
+                      const double *lam, int m, double p0);
 
 /* The coupled filter and backward pass over the n frames (rts_filter.c):
  * writes the smoothed state of frames *first..*last (the first and last

@@ -99,108 +99,8 @@ static double lambda_of(double fc_hz, double r_med, double rate_hz)
   return r_med * pow(2.0 * AD_PI * fc_hz / rate_hz, 2.0 * RTS_B) / (sqrt(2.0) - 1.0);
 }
 
-/* The scalar filter for G ≤ RTS_NG values of λ at once (one pass over the
- * frames; the innermost loops run over the λ values); writes each one's
- * profiled log-likelihood ll[g] (−HUGE_VAL when it fails) and ŝ s[g],
- * each value's arithmetic the same as alone (the same bits). On a 10 s
- * trial one value alone costs 0.31 M instructions; G values at once go as
- * SSE2 pairs: measured 2026-12-17 (instructions per value; CPU for the 7
- * coordinates' searches, bench-rts-speed): 2 at a time 0.16 M, 1.43 ms;
- * 4 at a time 0.15 M, 1.18 ms; 6 at a time 2.0 ms (registers spilled).
- * So the grid's 12 go 4 at a time (RTS_GRID_G), and the parabolic steps,
- * one after the other for a coordinate, go 4 coordinates at a time (each
- * lane its own coordinate), then 2, then 1. Every pass goes through
- * loglik_lanes, also compiled for AVX2 (RTS_AVX2: the 4 lanes one
- * register, the same bits): measured 2026-12-18, bench-rts-speed 8 pairs,
- * the search 0.649 → 0.502 ms (median), 8.08 → 4.93 M instructions per
- * 10 s trial. 8 lanes at a time (two coordinates' grid passes side by
- * side, or the parabolic steps' 7 in one pass) were slower with AVX2 too
- * (0.63 and 0.56 ms: registers spilled). */
-enum { RTS_NG = RTS_LANES, RTS_GRID_G = 4 };
-
-/* G ≤ RTS_NG values; always inlined, so that each caller's constant G
- * gives loops of known length. */
-static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n,
-                                            const int *jl, const double *lambda, double p0,
-                                            const int G)
-{
-  enum { B = RTS_B };
-  RtsTaylorModel tm; /* the state in Taylor units (rts_taylor.h) */
-  rts_taylor_model(&tm);
-  double x[B][RTS_NG] = {{0}}, P[B][B][RTS_NG] = {{{0}}}, sum_log[RTS_NG] = {0},
-         sum_q[RTS_NG] = {0}, prod[RTS_NG], lq[B][B][RTS_NG];
-  int bad[RTS_NG] = {0};
-  long n_meas = 0, n_used = 0;
-  for (int g = 0; g < G; g++)
-    prod[g] = 1.0;
-  for (int a = 0; a < B; a++) /* λ Q1, the same every frame */
-    for (int c = a; c < B; c++)
-      for (int g = 0; g < G; g++)
-        lq[a][c][g] = lambda[g] * tm.q1[a][c];
-  for (size_t f = 0; f < n; f++) {
-    if (n_meas) { /* x = F x, P = F P Fᵀ + λ Q1 (P: its upper triangle only, P[i][c], i ≤ c) */
-      rts_pascal_predict(x, P, lambda, tm.q1, lq, G);
-    }
-    if (!z[f].have)
-      continue;
-    double r[RTS_NG], zz[RTS_NG];
-    for (int g = 0; g < G; g++)
-      r[g] = z[f].r[jl[g] * RTS_NZ + jl[g]], zz[g] = z[f].z[jl[g]];
-    if (!n_meas) {
-      for (int a = 0; a < B; a++)
-        for (int g = 0; g < G; g++) {
-          x[a][g] = a ? 0.0 : zz[g];
-          for (int c = 0; c < B; c++)
-            P[a][c][g] = a != c ? 0.0 : a ? p0 / (rts_fact(a) * rts_fact(a)) : r[g];
-        }
-      n_meas = 1;
-      continue;
-    }
-    double nu[RTS_NG], inv[RTS_NG];
-    for (int g = 0; g < G; g++) {
-      double S = P[0][0][g] + r[g];
-      bad[g] |= !(S > 0.0);
-      S = S > 0.0 ? S : 1.0;
-      nu[g] = zz[g] - x[0][g];
-      inv[g] = 1.0 / S;
-      if (n_meas >= B) {
-        /* Σ log S as the log of products, 8 at a time (S stays within
-         * 1e-30..1e30 of 1 here). */
-        prod[g] *= S;
-        sum_q[g] += nu[g] * nu[g] * inv[g];
-      }
-    }
-    if (n_meas >= B && ++n_used % 8 == 0)
-      for (int g = 0; g < G; g++) {
-        sum_log[g] += log(prod[g]);
-        prod[g] = 1.0;
-      }
-    double k[B][RTS_NG], p0r[B][RTS_NG];
-    for (int a = 0; a < B; a++)
-      for (int g = 0; g < G; g++)
-        k[a][g] = P[0][a][g] * inv[g], p0r[a][g] = P[0][a][g];
-    RTS_UNROLL
-    for (int a = 0; a < B; a++) {
-      for (int g = 0; g < G; g++)
-        x[a][g] += k[a][g] * nu[g];
-      RTS_UNROLL
-      for (int c = a; c < B; c++)
-        for (int g = 0; g < G; g++)
-          P[a][c][g] = P[a][c][g] - k[a][g] * p0r[c][g];
-    }
-    n_meas++;
-  }
-  for (int g = 0; g < G; g++) {
-    sum_log[g] += log(prod[g]);
-    if (bad[g] || n_used < 1 || !(sum_q[g] > 0.0)) {
-      s[g] = 0.0;
-      ll[g] = -HUGE_VAL;
-      continue;
-    }
-    s[g] = sum_q[g] / (double)n_used;
-    ll[g] = -0.5 * ((double)n_used * log(s[g]) + sum_log[g]);
-  }
-}
+/* The grid goes 4 cut-offs a pass (rts_loglik.c's lanes). */
+enum { RTS_GRID_G = 4 };
 
 /* One coordinate's search: the best point so far and the three best
  * points of the parabolic steps (ordered by t = log fc). */
@@ -208,52 +108,6 @@ typedef struct {
   double r_med, best, best_fc, best_s, t[3], l3[3], s3[3], tv;
   int active;
 } Search;
-
-/* ll and ŝ of the lanes' (coordinate jl[g], λ lam[g]) for m lanes, 4 at a
- * time, then 2, then 1; 3 left (the parabolic steps' 7 coordinates) go as
- * 4, the 4th lane a copy of the 3rd, whose results are dropped: the lanes'
- * arithmetic is independent, so the same bits in one pass for two (issue
- * 9, 2026-12-18: 2 of 19 passes per 10 s trial, 4.75 → 4.45 M). */
-static RTS_ALWAYS_INLINE void loglik_lanes_body(double *ll, double *sv, const RtsMeas *z,
-                                                size_t n, const int *jl, const double *lam,
-                                                int m, double p0)
-{
-  int g = 0;
-  for (; g + 3 < m; g += 4)
-    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 4);
-  if (m - g == 3) {
-    int j4[4] = {jl[g], jl[g + 1], jl[g + 2], jl[g + 2]};
-    double l4[4] = {lam[g], lam[g + 1], lam[g + 2], lam[g + 2]}, ll4[4], sv4[4];
-    filter_loglik(ll4, sv4, z, n, j4, l4, p0, 4);
-    for (int k = 0; k < 3; k++)
-      ll[g + k] = ll4[k], sv[g + k] = sv4[k];
-    return;
-  }
-  for (; g + 1 < m; g += 2)
-    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2);
-  if (g < m)
-    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 1);
-}
-
-#if RTS_AVX2
-RTS_TARGET_AVX2 static void loglik_lanes_avx2(double *ll, double *sv, const RtsMeas *z, size_t n,
-                                              const int *jl, const double *lam, int m, double p0)
-{
-  loglik_lanes_body(ll, sv, z, n, jl, lam, m, p0);
-}
-#endif
-
-static void loglik_lanes(double *ll, double *sv, const RtsMeas *z, size_t n, const int *jl,
-                         const double *lam, int m, double p0)
-{
-#if RTS_AVX2
-  if (rts_avx2()) {
-    loglik_lanes_avx2(ll, sv, z, n, jl, lam, m, p0);
-    return;
-  }
-#endif
-  loglik_lanes_body(ll, sv, z, n, jl, lam, m, p0);
-}
 
 /* The grid's last 4 cut-offs (6.5–24 Hz at 60 Hz) are left out when the
  * first RTS_GRID_HEAD already passed the peak: their best is at most at
@@ -314,7 +168,7 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
     lam[j] = lambda_of(fixed_fc_hz, se[j].r_med, rate_hz);
   }
   if (fixed_fc_hz > 0.0) {
-    loglik_lanes(ll, sv, z, n, jl, lam, Z, p0);
+    rts_loglik_lanes(ll, sv, z, n, jl, lam, Z, p0);
     for (int j = 0; j < Z; j++)
       se[j].best = ll[j], se[j].best_s = sv[j];
   } else {
@@ -331,19 +185,19 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
       /* The middle 4 first; the low 4 only when the middle's best is at
        * its low end or not reached by a rise from there; the high 4 only
        * when the first 8 have not passed the peak. */
-      loglik_lanes(lg + RTS_GRID_G, sg + RTS_GRID_G, z, n, jj + RTS_GRID_G, lm + RTS_GRID_G,
+      rts_loglik_lanes(lg + RTS_GRID_G, sg + RTS_GRID_G, z, n, jj + RTS_GRID_G, lm + RTS_GRID_G,
                    RTS_GRID_G, p0);
       if (grid_rises_to_peak(lg)) {
         for (int k = 0; k < RTS_GRID_G; k++)
           lg[k] = -HUGE_VAL, sg[k] = 0.0;
       } else {
-        loglik_lanes(lg, sg, z, n, jj, lm, RTS_GRID_G, p0);
+        rts_loglik_lanes(lg, sg, z, n, jj, lm, RTS_GRID_G, p0);
       }
       if (grid_past_peak(lg)) {
         for (int k = RTS_GRID_HEAD; k < NG; k++)
           lg[k] = -HUGE_VAL, sg[k] = 0.0;
       } else {
-        loglik_lanes(lg + RTS_GRID_HEAD, sg + RTS_GRID_HEAD, z, n, jj + RTS_GRID_HEAD,
+        rts_loglik_lanes(lg + RTS_GRID_HEAD, sg + RTS_GRID_HEAD, z, n, jj + RTS_GRID_HEAD,
                      lm + RTS_GRID_HEAD, RTS_GRID_G, p0);
       }
       for (int i = 0; i < NG; i++)
@@ -377,7 +231,7 @@ void rts_ml_noise(double q[RTS_NZ], double s[RTS_NZ], double fc[RTS_NZ], const R
       }
       if (!m)
         break;
-      loglik_lanes(ll, sv, z, n, jl, lam, m, p0);
+      rts_loglik_lanes(ll, sv, z, n, jl, lam, m, p0);
       for (int g = 0; g < m; g++) {
         Search *c = &se[jl[g]];
         double lv = ll[g], svv = sv[g], tv = c->tv, *t = c->t, *l3 = c->l3, *s3 = c->s3;

@@ -1,6 +1,6 @@
 /* rts_taylor.h — private: the joint-space RTS kinematics' process model
  * in Taylor units, shared by the coupled filter (rts_filter.h) and the
- * per-coordinate scalar filters of the likelihood search (rts_noise.c) and
+ * per-coordinate scalar filters of the likelihood search (rts_loglik.c) and
  * the varying process noise (rts_local_noise.c). Not installed.
  */
 #ifndef ARMDYN_RTS_TAYLOR_H
@@ -20,7 +20,7 @@
  * start's rate variances RTS_P0_RATE / a!²; rts_filter.c converts the
  * smoothed states back. The same model: the results differ by rounding
  * only (bench-rts-check --compare: README, "Speed, fourth round"). The
- * scalar filters of rts_noise.c and rts_local_noise.c use the same units
+ * scalar filters of rts_loglik.c and rts_local_noise.c use the same units
  * since the fifth round (rts_pascal_predict below). */
 static inline double rts_fact(int a) /* a! */
 {
