@@ -2,5 +2,4 @@ core_sources += files(
   'status.c',
   'linalg.c',
   'simd.c',
-  'scratch.c',
 )

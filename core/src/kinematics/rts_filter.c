@@ -30,8 +30,6 @@
 #include "rts_filter.h"
 #include "rts_v2.h"
 
-#include "armdyn/scratch.h"
-
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,12 +67,12 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
   seg = n < seg ? n : seg;
   size_t nseg = n ? (n + seg - 1) / seg : 0;
   size_t nan = (seg + RTS_ANCHOR - 1) / RTS_ANCHOR; /* + 1: the start's */
-  FrameStore *fst = ad_scratch_get(AD_SCRATCH_RTS_FRAMES, sizeof *fst * (seg + 1));
-  Anchor *an = ad_scratch_get(AD_SCRATCH_RTS_ANCHORS, sizeof *an * (nan + 1));
+  FrameStore *fst = malloc(sizeof *fst * (seg + 1));
+  Anchor *an = malloc(sizeof *an * (nan + 1));
   FilterState *cp = malloc(sizeof *cp * (nseg > 1 ? nseg : 1)), fs;
   if (!fst || !an || !cp) {
-    ad_scratch_free(AD_SCRATCH_RTS_FRAMES, fst);
-    ad_scratch_free(AD_SCRATCH_RTS_ANCHORS, an);
+    free(fst);
+    free(an);
     free(cp);
     return 0;
   }
@@ -128,8 +126,8 @@ int rts_filter_smooth_tv(double *xs, size_t *first, size_t *last, const RtsMeas 
       }
     }
   }
-  ad_scratch_free(AD_SCRATCH_RTS_FRAMES, fst);
-  ad_scratch_free(AD_SCRATCH_RTS_ANCHORS, an);
+  free(fst);
+  free(an);
   free(cp);
   return 1;
 }

@@ -50,8 +50,6 @@
 #include "rts_internal.h"
 #include "rts_taylor.h"
 
-#include "armdyn/scratch.h"
-
 #include <math.h>
 #include <stdlib.h>
 
@@ -196,13 +194,6 @@ static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, con
   energies_body(u, st, z, n, q, s, qw);
 }
 
-static void release(double *u, double *cs, ScalarStore *st)
-{
-  ad_scratch_free(AD_SCRATCH_RTS_ENERGY, u);
-  ad_scratch_free(AD_SCRATCH_RTS_SUM, cs);
-  ad_scratch_free(AD_SCRATCH_RTS_LOCAL, st);
-}
-
 int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
                     const double s[RTS_NZ], double rate_hz)
 {
@@ -210,11 +201,10 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
   size_t half = (size_t)lround(RTS_LOCAL_HALF_S * rate_hz);
   for (size_t i = 0; i < n * Z; i++)
     qw[i] = 1.0;
-  double *u = ad_scratch_get(AD_SCRATCH_RTS_ENERGY, sizeof(double) * Z * (n + 1)),
-         *cs = ad_scratch_get(AD_SCRATCH_RTS_SUM, sizeof(double) * (n + 1));
-  ScalarStore *st = ad_scratch_get(AD_SCRATCH_RTS_LOCAL, sizeof *st * (n + 1));
+  double *u = malloc(sizeof(double) * Z * (n + 1)), *cs = malloc(sizeof(double) * (n + 1));
+  ScalarStore *st = malloc(sizeof *st * (n + 1));
   if (!u || !cs || !st) {
-    release(u, cs, st);
+    free(u), free(cs), free(st);
     return 0;
   }
   for (int it = 0; it < RTS_LOCAL_ITERS; it++) {
@@ -243,6 +233,6 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
       }
     }
   }
-  release(u, cs, st);
+  free(u), free(cs), free(st);
   return 1;
 }

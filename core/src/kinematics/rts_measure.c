@@ -28,7 +28,6 @@
 
 #include "armdyn/forward_kinematics.h"
 #include "armdyn/pose.h"
-#include "armdyn/scratch.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -144,11 +143,11 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
                  const AdStaticTrial *st, const AdMarkerTrial *mt)
 {
   size_t n = mt->n_frames;
-  AdQuat *e = ad_scratch_get(AD_SCRATCH_RTS_POSE, sizeof *e * (n + 1));
-  double(*jtj_f)[KIN_NV * KIN_NV] = ad_scratch_get(AD_SCRATCH_RTS_FIT, sizeof *jtj_f * (n + 1));
+  AdQuat *e = malloc(sizeof *e * (n + 1));
+  double(*jtj_f)[KIN_NV * KIN_NV] = malloc(sizeof *jtj_f * (n + 1));
   if (!e || !jtj_f) {
-    ad_scratch_free(AD_SCRATCH_RTS_POSE, e);
-    ad_scratch_free(AD_SCRATCH_RTS_FIT, jtj_f);
+    free(e);
+    free(jtj_f);
     return -1;
   }
   AdQuat e1 = ad_quat_identity(), e_last = e1, e_prev = e1, e_prev2 = e1, sum = ad_quat(0, 0, 0, 0);
@@ -261,7 +260,7 @@ long rts_measure(RtsMeas *z, AdQuat *e_ref, double *sigma2, const AdModel *m,
     if (!pseudo_cov(z[f].r, z[f].z, jtj_f[f]))
       z[f].have = 0;
   }
-  ad_scratch_free(AD_SCRATCH_RTS_POSE, e);
-  ad_scratch_free(AD_SCRATCH_RTS_FIT, jtj_f);
+  free(e);
+  free(jtj_f);
   return n_fit;
 }

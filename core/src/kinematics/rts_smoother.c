@@ -49,8 +49,6 @@
 #include "rts_internal.h"
 #include "rts_taylor.h"
 
-#include "armdyn/scratch.h"
-
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -141,7 +139,7 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
   enum { N = RTS_NX, Z = RTS_NZ };
   size_t n = mt->n_frames;
   double dt = 1.0 / mt->rate_hz;
-  RtsMeas *z = ad_scratch_get(AD_SCRATCH_RTS_MEAS, sizeof *z * (n + 1));
+  RtsMeas *z = malloc(sizeof *z * (n + 1));
   double *xs = NULL, *qw = NULL;
   if (!z)
     return ad_error_set(err, AD_ERR_NOMEM, "out of memory for %zu frames", n);
@@ -192,8 +190,8 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
     out->cutoff_max_hz = fmax(out->cutoff_max_hz, fc[j]);
   }
   /* Steps 3 and 4 (rts_filter.c). */
-  xs = ad_scratch_get(AD_SCRATCH_RTS_STATES, sizeof(double) * N * (n + 1));
-  qw = ad_scratch_get(AD_SCRATCH_RTS_QW, sizeof(double) * Z * (n + 1));
+  xs = malloc(sizeof(double) * N * (n + 1));
+  qw = malloc(sizeof(double) * Z * (n + 1));
   size_t first = n, last = 0;
   /* With a fixed cut-off (--cutoff) the noise stays one level. */
   int local = fixed == 0.0;
@@ -248,8 +246,8 @@ AdStatus ad_kinematics_rts(AdTrialKinematics *out, const AdModel *m, const AdSta
     }
   }
 done:
-  ad_scratch_free(AD_SCRATCH_RTS_MEAS, z);
-  ad_scratch_free(AD_SCRATCH_RTS_STATES, xs);
-  ad_scratch_free(AD_SCRATCH_RTS_QW, qw);
+  free(z);
+  free(xs);
+  free(qw);
   return status;
 }

@@ -100,11 +100,3 @@ test('core-motion-rts_measure',
     include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
-
-# issue 9: the working memory a thread keeps between analyses (scratch.h):
-# kept, bounded, per thread, freed at the thread's end; after malloc_trim a
-# second 10 s analysis takes at most 450 fresh pages (938 before; about 0.1 s).
-test('core-motion-rts_scratch',
-  executable('test-core-motion-rts_scratch', 'test_rts_scratch.c',
-    include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
-  suite: 'core', env: test_env)
