@@ -25,34 +25,77 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/resource.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
-/* anthro: 1 the paper's anthropometry (bs_options), 0 the default's. */
+/* Page faults of the process so far (fresh pages from the kernel). */
+static long page_faults(void)
+{
+  struct rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+/* The process' first analysis (cold: every page fresh), CPU s and faults. */
+static double first_s = -1.0;
+static long first_faults;
+/* The last time_analysis_with's page faults per analysis (median). */
+static long last_faults;
+
+static int cmp_long(const void *a, const void *b)
+{
+  long x = *(const long *)a, y = *(const long *)b;
+  return (x > y) - (x < y);
+}
+
+/* anthro: 1 the paper's anthropometry (bs_options), 0 the default's;
+ * trim: malloc_trim(0) before each analysis (glibc: the heap's free memory
+ * given back to the kernel, so the analysis' memory comes as fresh pages:
+ * the worst a long-running process meets). Best CPU time of reps. */
 static double time_analysis_with(const AdTrc *st, const AdTrc *dy, AdKinPath path, int anthro,
-                                 int reps)
+                                 int trim, int reps)
 {
   AdAnalysisOptions o = bs_options(path);
   if (!anthro)
     o.anthropometry = ad_analysis_default_options().anthropometry;
   double best = HUGE_VAL;
+  long *faults = malloc(sizeof(long) * (size_t)reps);
   for (int r = 0; r < reps; r++) {
     AdAnalysis *a = NULL;
     AdError err;
+#if defined(__GLIBC__)
+    if (trim)
+      malloc_trim(0);
+#endif
+    long f0 = page_faults();
     double t0 = bs_cpu_s();
     AdStatus s = ad_analysis_run(&a, st, dy, &o, &err);
     double t1 = bs_cpu_s();
+    if (faults)
+      faults[r] = page_faults() - f0;
     if (s != AD_OK) {
       fprintf(stderr, "analysis failed: %s\n", err.message);
+      free(faults);
       return NAN;
     }
     ad_analysis_free(a);
+    if (first_s < 0.0)
+      first_s = t1 - t0, first_faults = faults ? faults[r] : -1;
     best = fmin(best, t1 - t0);
   }
+  if (faults) {
+    qsort(faults, (size_t)reps, sizeof *faults, cmp_long);
+    last_faults = faults[reps / 2];
+  }
+  free(faults);
   return best;
 }
 
 static double time_analysis(const AdTrc *st, const AdTrc *dy, AdKinPath path, int reps)
 {
-  return time_analysis_with(st, dy, path, 1, reps);
+  return time_analysis_with(st, dy, path, 1, 0, reps);
 }
 
 /* The 27 marker coordinates of dy smoothed as the default does. */
@@ -102,7 +145,7 @@ int main(int argc, char **argv)
     AdKinPath p = ad_analysis_default_options().path;
     /* --profile noisy: the default analysis of the noisy trial (below). */
     if (argc > 2 && strcmp(argv[2], "noisy") == 0)
-      time_analysis_with(stn, dyn, p, 0, 20);
+      time_analysis_with(stn, dyn, p, 0, 0, 20);
     else {
       if (argc > 2)
         p = strcmp(argv[2], "rts") == 0   ? AD_KIN_RTS
@@ -111,26 +154,37 @@ int main(int argc, char **argv)
       time_analysis(st, dy, p, 20);
     }
   } else {
+    /* DESIGN §6's bar as a user meets it: the default options throughout
+     * (the default anthropometry too) on bench-uncertainty's trial, 1 mm of
+     * 3D marker noise on the static and dynamic markers; timed first, so
+     * that the process' first analysis is this one. The next lines keep
+     * the paper's anthropometry and the 0.5 px trial, for comparison with
+     * earlier rounds. */
+    double honest = time_analysis_with(stn, dyn, AD_KIN_RTS, 0, 0, 60);
+    long honest_faults = last_faults;
     printf("# kinematics timing, 10 s at 60 Hz from 3D markers, CPU ms, best of 60\n");
     printf("default analysis (rts): %.3f ms (goal <= 2 ms)\n",
            1e3 * time_analysis(st, dy, AD_KIN_RTS, 60));
-    printf("consistent path analysis: %.3f ms\n",
-           1e3 * time_analysis(st, dy, AD_KIN_CONSISTENT, 60));
+    double tc = time_analysis(st, dy, AD_KIN_CONSISTENT, 60);
+    printf("consistent path analysis: %.3f ms, %ld page faults (median)\n", 1e3 * tc,
+           last_faults);
     printf("  of which GCV smoothing of the 27 marker coordinates: %.3f ms\n",
            1e3 * time_marker_smoothing(dy, 60));
-    printf("raw path analysis: %.3f ms\n", 1e3 * time_analysis(st, dy, AD_KIN_RAW, 60));
-    /* DESIGN §6's bar as a user meets it: the default options throughout
-     * (the default anthropometry too) on bench-uncertainty's trial, 1 mm of
-     * 3D marker noise on the static and dynamic markers. The lines above
-     * keep the paper's anthropometry and the 0.5 px trial, for comparison
-     * with earlier rounds. */
+    double tr = time_analysis(st, dy, AD_KIN_RAW, 60);
+    printf("raw path analysis: %.3f ms, %ld page faults (median)\n", 1e3 * tr, last_faults);
     printf("default analysis, the paper's anthropometry, 1 mm trial: %.3f ms\n",
-           1e3 * time_analysis_with(stn, dyn, AD_KIN_RTS, 1, 60));
+           1e3 * time_analysis_with(stn, dyn, AD_KIN_RTS, 1, 0, 60));
     printf("default analysis, default options, 0.5 px trial: %.3f ms\n",
-           1e3 * time_analysis_with(st, dy, AD_KIN_RTS, 0, 60));
-    printf("default analysis, default options, 1 mm trial (DESIGN 6's figure): %.3f ms "
-           "(goal <= 2 ms)\n",
-           1e3 * time_analysis_with(stn, dyn, AD_KIN_RTS, 0, 60));
+           1e3 * time_analysis_with(st, dy, AD_KIN_RTS, 0, 0, 60));
+    printf("default analysis, default options, 1 mm trial (DESIGN 6's figure): %.3f ms, "
+           "%ld page faults (median) (goal <= 2 ms)\n",
+           1e3 * honest, honest_faults);
+    double trimmed = time_analysis_with(stn, dyn, AD_KIN_RTS, 0, 1, 20);
+    printf("  the same on fresh memory (malloc_trim before each, best of 20): %.3f ms, "
+           "%ld page faults (median)\n",
+           1e3 * trimmed, last_faults);
+    printf("  the process' first analysis (cold): %.3f ms, %ld page faults\n", 1e3 * first_s,
+           first_faults);
   }
   ad_trc_free(st);
   ad_trc_free(dy);

@@ -6,6 +6,7 @@
  */
 #include "armdyn/analysis.h"
 #include "armdyn/forward_kinematics.h"
+#include "armdyn/memory.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -289,6 +290,8 @@ AdStatus ad_analysis_run(AdAnalysis **out, const AdTrc *static_trc, const AdTrc 
 {
   AD_ASSERT(out && static_trc && dynamic_trc && opt);
   *out = NULL;
+  /* The memory this analysis frees kept for the next one (memory.h). */
+  ad_memory_keep();
   /* Lab axes and time window first (lab_axes.h): copies when they change anything. */
   AdMat3 R;
   AdStatus status = ad_lab_axes_rotation(&R, &opt->axes, err);

@@ -2,4 +2,5 @@ core_sources += files(
   'status.c',
   'linalg.c',
   'simd.c',
+  'memory.c',
 )

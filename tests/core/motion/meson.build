@@ -100,3 +100,11 @@ test('core-motion-rts_measure',
     include_directories: [test_inc, include_directories('../../../core/src/kinematics')],
     dependencies: core_dep, c_args: motion_test_args),
   suite: 'core', env: test_env)
+
+# issue 9: after an analysis the allocator keeps what it frees (memory.h):
+# 4 MB of 64 kB blocks taken a second time touch no fresh pages (961 before;
+# about 0.05 s).
+test('core-motion-memory_keep',
+  executable('test-core-motion-memory_keep', 'test_memory_keep.c',
+    include_directories: test_inc, dependencies: core_dep, c_args: motion_test_args),
+  suite: 'core', env: test_env)
