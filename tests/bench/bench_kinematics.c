@@ -9,11 +9,15 @@
  * reconstructed once; the timed part starts from the two TRC files'
  * contents (static and dynamic), as `armdyn-cli analyse` does after
  * reading them. CPU time of the process, best of 60 (the machine is
- * shared). `--profile [rts|consistent|raw]` runs only that analysis (the
+ * shared), and its page faults (the median over the runs); the DESIGN §6
+ * figure is the default analysis with the default options on
+ * bench-uncertainty's 1 mm trial, warm, then on fresh memory
+ * (malloc_trim before each) and the process' first (cold).
+ * `--profile [rts|consistent|raw|noisy]` runs only that analysis (the
  * default without a word) 20 times, for valgrind --tool=callgrind
  * (instruction counts are repeatable).
  * Not a test: it prints figures. Run: build/tests/bench/bench-kinematics
- * [--profile [rts|consistent|raw]]. */
+ * [--profile [rts|consistent|raw|noisy]] (noisy: the DESIGN §6 figure's). */
 #include "armdyn/analysis.h"
 #include "armdyn/smooth.h"
 #include "armdyn/vlab_trial.h"
