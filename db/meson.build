@@ -13,6 +13,7 @@ db_sources = files(
   'src/ad-schema.c',   # the schema of every version: steps 1-5, the list of all
   'src/ad-schema-v6-v9.c', # schema steps 6-9 (SQL kept verbatim)
   'src/ad-schema-v10.c',   # schema step 10: skipped calibration points
+  'src/ad-schema-v11.c',   # schema step 11: the bands of an analysis' scalars (issue 16)
   'src/ad-migrate.c',  # the migrations that run its steps
   'src/ad-text.c',     # search key folding, validation helpers
   'src/ad-patient.c',

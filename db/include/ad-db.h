@@ -39,7 +39,7 @@ typedef enum {
 } AdDbErrorCode;
 
 /* The schema version this code writes (PRAGMA user_version). */
-#define AD_DB_SCHEMA_VERSION 10
+#define AD_DB_SCHEMA_VERSION 11
 /* PRAGMA application_id of every ArmDyn file: 'ArmD' in ASCII. */
 #define AD_DB_APPLICATION_ID 0x41726d44
 

@@ -57,7 +57,8 @@ AdAnalysisRecord *ad_analysis_record_from_run(const AdAnalysis *a, gint64 trial_
  * clinical moment, joint angle and the hand speed of the record, the
  * series "<name>_lo" and "<name>_hi" of the 95 % band in u (same unit,
  * NaN where there is none), which the results screen and the report
- * shade. */
+ * shade; and the bands "max <name>", "min <name>" (u's peak_max, peak_min)
+ * and "workspace volume" (m3) where u has them (ad-analysis.h AdBand). */
 void ad_analysis_record_add_bands(AdAnalysisRecord *r, const AdAnalysis *a,
                                   const AdUncResult *u);
 /* Appends to r's parameters how the bands were made, as key=value lines:

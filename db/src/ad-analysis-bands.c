@@ -1,7 +1,10 @@
 /* ad-analysis-bands.c — an analysis' uncertainty bands (core
- * uncertainty.h) as series of its stored record: "<name>_lo" and
+ * uncertainty.h) in its stored record: the series "<name>_lo" and
  * "<name>_hi" beside each series "<name>" that ad_analysis_record_from_run
- * stores, in the same SI unit, for the results screen and the report.
+ * stores, in the same SI unit, and the bands of its scalars (schema 11):
+ * "max <name>", "min <name>" of each of those series and "workspace
+ * volume", for the results screen and the report; and which band a stored
+ * peak has.
  *
  * Pipeline position: the store, after `analyse --uncertainty`.
  */
@@ -9,6 +12,7 @@
 #include "ad-trial-analyse.h"
 
 #include <math.h>
+#include <string.h>
 
 /* The record's names of the uncertainty stage's 22 series, in its order
  * (the names of ad-trial-analyse.c; the test cli-analyse-uncertainty
@@ -48,6 +52,46 @@ void ad_analysis_record_add_bands(AdAnalysisRecord *r, const AdAnalysis *a,
   }
   g_free(lo);
   g_free(hi);
+  /* The scalars' bands: where the Monte Carlo gave one (NaN otherwise). */
+  for (int k = 0; k < AD_UNC_N_SERIES; k++)
+    for (int e = 0; e < 2; e++) {
+      const AdUncScalar *b = e == 0 ? &u->peak_max[k] : &u->peak_min[k];
+      if (!isfinite(b->value) || !isfinite(b->lo) || !isfinite(b->hi) || b->lo > b->hi)
+        continue;
+      g_autofree gchar *name = g_strdup_printf("%s %s", e == 0 ? "max" : "min", names[k]);
+      ad_analysis_record_add_band(r, name, unit(k), b->value, b->lo, b->hi);
+    }
+  const AdUncScalar *w = &u->workspace_volume;
+  if (isfinite(w->value) && isfinite(w->lo) && isfinite(w->hi) && w->lo <= w->hi)
+    ad_analysis_record_add_band(r, "workspace volume", "m3", w->value, w->lo, w->hi);
+}
+
+/* Whether a band's nominal is the figure shown (the same frames read). */
+static const AdBand *if_same(const AdBand *b, double value)
+{
+  return b && fabs(b->value - value) <= 1e-6 * MAX(1.0, fabs(value)) ? b : NULL;
+}
+
+const AdBand *ad_analysis_record_extreme_band(const AdAnalysisRecord *a, const char *series,
+                                              int sign, double value)
+{
+  if (!a || !series || !isfinite(value))
+    return NULL;
+  g_autofree gchar *name = g_strdup_printf("%s %s", sign >= 0 ? "max" : "min", series);
+  return if_same(ad_analysis_record_band(a, name), value);
+}
+
+const AdBand *ad_analysis_record_peak_band(const AdAnalysisRecord *a, const AdPeak *p)
+{
+  if (!a || !p || !p->name)
+    return NULL;
+  if (strcmp(p->name, "workspace volume") == 0)
+    return if_same(ad_analysis_record_band(a, p->name), p->value);
+  if (strcmp(p->name, "peak hand speed") == 0)
+    return ad_analysis_record_extreme_band(a, "hand_speed", p->value >= 0 ? 1 : -1, p->value);
+  if (g_str_has_prefix(p->name, "peak "))
+    return ad_analysis_record_extreme_band(a, p->name + 5, p->value >= 0 ? 1 : -1, p->value);
+  return NULL;
 }
 
 void ad_analysis_record_describe_bands(AdAnalysisRecord *r, const AdUncResult *u)

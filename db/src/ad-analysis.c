@@ -1,6 +1,7 @@
 /* ad-analysis.c — analyses and their results. A series is stored as one
  * BLOB of little-endian float64 samples (compact, read whole by the
- * plots); an analysis and all its results go in one transaction.
+ * plots); an analysis and all its results (series, peaks, the bands of
+ * its scalars) go in one transaction.
  */
 #include "ad-db-private.h"
 #include "ad-analysis.h"
@@ -24,12 +25,21 @@ static void peak_clear(gpointer data)
   g_free(p->unit);
 }
 
+static void band_clear(gpointer data)
+{
+  AdBand *b = data;
+  g_free(b->name);
+  g_free(b->unit);
+}
+
 AdAnalysisRecord *ad_analysis_record_new(void)
 {
   AdAnalysisRecord *a = g_new0(AdAnalysisRecord, 1);
   a->series = g_ptr_array_new_with_free_func(series_free);
   a->peaks = g_array_new(FALSE, TRUE, sizeof(AdPeak));
   g_array_set_clear_func(a->peaks, peak_clear);
+  a->bands = g_array_new(FALSE, TRUE, sizeof(AdBand));
+  g_array_set_clear_func(a->bands, band_clear);
   return a;
 }
 
@@ -42,6 +52,7 @@ void ad_analysis_record_free(AdAnalysisRecord *a)
   g_free(a->created_at);
   g_ptr_array_unref(a->series);
   g_array_unref(a->peaks);
+  g_array_unref(a->bands);
   g_free(a);
 }
 
@@ -63,6 +74,44 @@ void ad_analysis_record_add_peak(AdAnalysisRecord *a, const char *name, const ch
 {
   AdPeak p = {g_strdup(name), g_strdup(unit), value, at_s};
   g_array_append_val(a->peaks, p);
+}
+
+void ad_analysis_record_add_band(AdAnalysisRecord *a, const char *name, const char *unit,
+                                 double value, double lo, double hi)
+{
+  AdBand b = {g_strdup(name), g_strdup(unit), value, lo, hi};
+  g_array_append_val(a->bands, b);
+}
+
+const AdBand *ad_analysis_record_band(const AdAnalysisRecord *a, const char *name)
+{
+  for (guint i = 0; a && name && i < a->bands->len; i++)
+    if (strcmp(g_array_index(a->bands, AdBand, i).name, name) == 0)
+      return &g_array_index(a->bands, AdBand, i);
+  return NULL;
+}
+
+/* Names unique and non-empty, figures finite, lo ≤ hi. */
+static gboolean validate_bands(const AdAnalysisRecord *a, GHashTable *names, GError **error)
+{
+  gboolean ok = TRUE;
+  for (guint i = 0; ok && i < a->bands->len; i++) {
+    const AdBand *b = &g_array_index(a->bands, AdBand, i);
+    ok = ad_db_check_text(b->name, TRUE, _("Band name"), error) &&
+         ad_db_check_text(b->unit, TRUE, _("Band unit"), error);
+    if (ok && (!isfinite(b->value) || !isfinite(b->lo) || !isfinite(b->hi) || b->lo > b->hi)) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
+                  _("Band %s: the value and its limits must be finite numbers, the lower "
+                    "limit not above the upper."),
+                  b->name);
+      ok = FALSE;
+    }
+    if (ok && !g_hash_table_add(names, b->name)) {
+      g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID, _("Band %s appears twice."), b->name);
+      ok = FALSE;
+    }
+  }
+  return ok;
 }
 
 static gboolean validate(const AdAnalysisRecord *a, GError **error)
@@ -102,6 +151,8 @@ static gboolean validate(const AdAnalysisRecord *a, GError **error)
       ok = FALSE;
     }
   }
+  g_hash_table_remove_all(names);
+  ok = ok && validate_bands(a, names, error);
   g_hash_table_destroy(names);
   return ok;
 }
@@ -170,6 +221,21 @@ gint64 ad_analysis_add(AdDb *db, AdAnalysisRecord *a, GError **error)
       ok = ad_db_step_done(db, st, error, _("saving a peak value"));
     }
   }
+  for (guint i = 0; ok && i < a->bands->len; i++) {
+    const AdBand *b = &g_array_index(a->bands, AdBand, i);
+    st = ad_db_stmt(db, "INSERT INTO analysis_bands (analysis_id, name, unit, value, lo, hi)"
+                        " VALUES (?1, ?2, ?3, ?4, ?5, ?6)", error);
+    ok = st != NULL;
+    if (ok) {
+      sqlite3_bind_int64(st, 1, id);
+      ad_db_bind_text(st, 2, b->name);
+      ad_db_bind_text(st, 3, b->unit);
+      sqlite3_bind_double(st, 4, b->value);
+      sqlite3_bind_double(st, 5, b->lo);
+      sqlite3_bind_double(st, 6, b->hi);
+      ok = ad_db_step_done(db, st, error, _("saving a result's band"));
+    }
+  }
   if (ok)
     ok = ad_db_audit(db, "insert", "analysis", id, NULL, error);
   g_free(now);
@@ -232,6 +298,19 @@ static gboolean load_results(AdDb *db, AdAnalysisRecord *a, GError **error)
   sqlite3_reset(st);
   if (rc != SQLITE_DONE)
     return ad_db_fail(db, error, _("reading the peak values"));
+  st = ad_db_stmt(db, "SELECT name, unit, value, lo, hi FROM analysis_bands"
+                      " WHERE analysis_id = ?1 ORDER BY name", error);
+  if (!st)
+    return FALSE;
+  sqlite3_bind_int64(st, 1, a->id);
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW)
+    ad_analysis_record_add_band(a, (const char *)sqlite3_column_text(st, 0),
+                                (const char *)sqlite3_column_text(st, 1),
+                                sqlite3_column_double(st, 2), sqlite3_column_double(st, 3),
+                                sqlite3_column_double(st, 4));
+  sqlite3_reset(st);
+  if (rc != SQLITE_DONE)
+    return ad_db_fail(db, error, _("reading the results' bands"));
   return TRUE;
 }
 

@@ -13,4 +13,7 @@ extern const char *const ad_schema_step_v9[];
 /* ad-schema-v10.c */
 extern const char *const ad_schema_step_v10[];
 
+/* ad-schema-v11.c */
+extern const char *const ad_schema_step_v11[];
+
 #endif

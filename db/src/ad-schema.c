@@ -1,7 +1,7 @@
 /* ad-schema.c — the schema of the store, version by version: the SQL of
  * each step N-1 → N for versions 1 to 5, and the list of every step
- * (steps 6 to 9 are in ad-schema-v6-v9.c, 10 in ad-schema-v10.c; the migrations that run them
- * are in ad-migrate.c).
+ * (steps 6 to 9 are in ad-schema-v6-v9.c, 10 in ad-schema-v10.c, 11 in
+ * ad-schema-v11.c; the migrations that run them are in ad-migrate.c).
  *
  * Every old step is kept verbatim: a migration from version k runs the
  * steps k+1 … AD_DB_SCHEMA_VERSION in order, and the tests build a file of
@@ -265,6 +265,7 @@ const char *const *ad_db_schema_step(int version)
   case 8: return ad_schema_step_v8;
   case 9: return ad_schema_step_v9;
   case 10: return ad_schema_step_v10;
+  case 11: return ad_schema_step_v11;
   default: return NULL;
   }
 }

@@ -13,6 +13,7 @@ db_tests = {
   'comma-locale': files('test_comma_locale.c'),  # look5: numbers in the store's texts under it_IT.UTF-8
   'lab-checks': files('test_lab_checks.c'),  # look5: analyse's lab warnings kept for the window
   'calibration-skipped': files('test_calibration_skipped.c'),  # look5: schema 10, skipped points
+  'analysis-peak-bands': files('test_analysis_peak_bands.c'),  # issue 16: schema 11, scalar bands
 }
 # The tests that want a fresh demo store copy one made once per build
 # (tests/demo_store.h; the template of tests/meson.build).

@@ -13,6 +13,7 @@
 #include "armdyn-db.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 static const AdSeries *series(const AdAnalysisRecord *r, const char *name)
@@ -21,6 +22,39 @@ static const AdSeries *series(const AdAnalysisRecord *r, const char *name)
     if (strcmp(((AdSeries *)r->series->pdata[i])->name, name) == 0)
       return r->series->pdata[i];
   return NULL;
+}
+
+/* The stored bands of series v's largest and smallest value ("max <name>",
+ * "min <name>", schema 11): their nominal is that value over the analysed
+ * frames (those with a frame band: the hand speed's series keeps the
+ * others), and their band holds it. How much wider than the frame band at
+ * the peak's frame it is gets printed (the README's figure), not asserted:
+ * the Monte Carlo decides. */
+static void check_extreme_bands(const AdAnalysisRecord *r, const AdSeries *v, const AdSeries *lo,
+                                const AdSeries *hi)
+{
+  for (int sign = 1; sign >= -1; sign -= 2) {
+    double best = NAN;
+    gsize at = 0;
+    for (gsize i = 0; i < v->n_samples; i++)
+      if (isfinite(v->samples[i]) && isfinite(lo->samples[i]) &&
+          (isnan(best) || sign * v->samples[i] > sign * best)) {
+        best = v->samples[i];
+        at = i;
+      }
+    g_autofree gchar *name = g_strdup_printf("%s %s", sign > 0 ? "max" : "min", v->name);
+    const AdBand *b = ad_analysis_record_band(r, name);
+    AD_CHECK_MSG(b != NULL, "no band %s", name);
+    if (!b)
+      continue;
+    AD_CHECK_MSG(b->value == best, "%s: nominal %.17g, the series' %.17g", name, b->value, best);
+    AD_CHECK_MSG(b->lo <= b->value && b->value <= b->hi && b->hi > b->lo, "%s: [%g, %g] of %g",
+                 name, b->lo, b->hi, b->value);
+    AD_CHECK(strcmp(b->unit, v->unit) == 0);
+    printf("# %s: peak band %.4g wide, the frame's %.4g (x%.2f)\n", name, b->hi - b->lo,
+             hi->samples[at] - lo->samples[at],
+             (b->hi - b->lo) / (hi->samples[at] - lo->samples[at]));
+  }
 }
 
 /* One demo store for both tests (making it is most of their time); the
@@ -79,7 +113,21 @@ static void test_analyse_stores_bands(void)
     }
     AD_CHECK_MSG(n > 0 && holds && wide == n, "%s: %d frames, holds %d, wide %d", names[k], n,
                  holds, wide);
+    check_extreme_bands(rec, v, lo, hi);
   }
+  /* The peaks of the record have theirs (schema 11): every torque's,
+   * moment's and the hand speed's peak, and the workspace volume. */
+  int banded = 0;
+  for (guint i = 0; rec && i < rec->peaks->len; i++) {
+    const AdPeak *p = &g_array_index(rec->peaks, AdPeak, i);
+    gboolean wants = g_str_has_prefix(p->name, "peak ") || strcmp(p->name, "workspace volume") == 0;
+    const AdBand *b = ad_analysis_record_peak_band(rec, p);
+    AD_CHECK_MSG(!wants || (b && b->lo < p->value && p->value < b->hi && strcmp(b->unit, p->unit) == 0),
+                 "peak %s: no band holding it", p->name);
+    banded += b != NULL;
+  }
+  AD_CHECK_MSG(banded == 16, "%d peaks banded, not 7 torques + 7 moments + hand speed + volume",
+               banded);
   if (rec)
     ad_analysis_record_free(rec);
   ad_db_close(db);

@@ -160,7 +160,7 @@ static void test_migration_from_v9(void)
   g_clear_error(&err);
   if (!db)
     return;
-  AD_CHECK(ad_db_get_schema_version(db) == 10);
+  AD_CHECK(ad_db_get_schema_version(db) == AD_DB_SCHEMA_VERSION);
   g_autoptr(AdCalibration) k = ad_calibration_get(db, 4, NULL);
   AD_CHECK(k && k->points && k->points->len == 2 && k->skipped && k->skipped->len == 0);
   AD_CHECK(k && k->points && k->points->len == 2 &&

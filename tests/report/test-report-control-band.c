@@ -11,6 +11,7 @@
  * holds 100 %.
  */
 #include "ad-report-control-band.h"
+#include "ad-report-format.h"
 #include "ad_test.h"
 
 #include <math.h>
@@ -119,8 +120,97 @@ static void test_band(void)
   g_ptr_array_unref(m.trials);
 }
 
+/* An analysis that stored its peaks' bands (schema 11): the capacity's
+ * band is its peak's ("max <moment>", "min <moment>" of the trial that
+ * gave it), not the frame band there; an old analysis keeps the frame's;
+ * a stored band of another figure (its nominal not the capacity) is not
+ * used. Truth by hand as above, with the stored band's sd. */
+static void test_stored_peak_band(void)
+{
+  const double z = 1.959963984540054;
+  const double v1[N] = {1, 8, 3, -6, 0}, lo1[N] = {0, 4, 2, -7, -1}, hi1[N] = {2, 12, 4, -5, 1};
+  const double v2[N] = {2, 5, 10, NAN, 4};
+  const double lo2[N] = {1, 4, 10 - z * 0.5, NAN, 3}, hi2[N] = {3, 6, 10 + z * 0.5, NAN, 5};
+  AdReportModel m;
+  memset(&m, 0, sizeof m);
+  m.trials = g_ptr_array_new_with_free_func(trial_free);
+  AdReportTrial *t1 = trial(v1, lo1, hi1, "markers,static");
+  AdReportTrial *t2 = trial(v2, lo2, hi2, "markers,static");
+  /* the peaks' own bands: sd 1.0 at +10 N·m, 0.8 at −6 N·m; trial 1's
+   * max (8 N·m, sd 3) is not the capacity's */
+  ad_analysis_record_add_band(t2->analysis, "max elbow_flexion_moment", "N.m", 10, 10 - z,
+                              10 + z);
+  ad_analysis_record_add_band(t1->analysis, "min elbow_flexion_moment", "N.m", -6,
+                              -6 - z * 0.8, -6 + z * 0.8);
+  ad_analysis_record_add_band(t1->analysis, "max elbow_flexion_moment", "N.m", 8, 8 - 3 * z,
+                              8 + 3 * z);
+  g_ptr_array_add(m.trials, t1);
+  g_ptr_array_add(m.trials, t2);
+  AdReportControl c = band_of(&m, demand(5.0, 10.0));
+  AD_CHECK_REL(c.ratio_lo, 0.5 * exp(-z * 0.1), 1e-9, 0);
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(z * 0.1), 1e-9, 0);
+  g_autofree gchar *text = ad_report_control_band_text(&c);
+  AD_CHECK_MSG(text && strcmp(text, "(41–61)") == 0, "band text %s", text ? text : "(null)");
+  c = band_of(&m, demand(-3.0, 6.0));
+  AD_CHECK_REL(c.ratio_lo, 0.5 * exp(-z * 0.8 / 6.0), 1e-9, 0);
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(z * 0.8 / 6.0), 1e-9, 0);
+  /* A stored band whose nominal is another figure: the frame's band. */
+  g_array_set_size(t2->analysis->bands, 0);
+  ad_analysis_record_add_band(t2->analysis, "max elbow_flexion_moment", "N.m", 9.5, 9.5 - z,
+                              9.5 + z);
+  c = band_of(&m, demand(5.0, 10.0));
+  AD_CHECK_REL(c.ratio_lo, 0.5 * exp(-z * 0.05), 1e-9, 0);
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(z * 0.05), 1e-9, 0);
+  /* No frame band but the peak's: the peak's. */
+  g_ptr_array_unref(m.trials);
+  m.trials = g_ptr_array_new_with_free_func(trial_free);
+  const double nan5[N] = {NAN, NAN, NAN, NAN, NAN};
+  AdReportTrial *t3 = trial(v2, nan5, nan5, "markers");
+  ad_analysis_record_add_band(t3->analysis, "max elbow_flexion_moment", "N.m", 10, 10 - z,
+                              10 + z);
+  g_ptr_array_add(m.trials, t3);
+  c = band_of(&m, demand(5.0, 10.0));
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(z * 0.1), 1e-9, 0);
+  g_ptr_array_unref(m.trials);
+}
+
+/* A peak with its band as the report's tables print it (and the control
+ * table's band form): the value's unit and decimals for both limits. */
+static gchar *banded(const AdPeak *p, const AdBand *b)
+{
+  g_autofree gchar *v = ad_report_peak_value(p);
+  g_autofree gchar *band = ad_report_peak_band(p, b);
+  return band ? g_strdup_printf("%s %s", v, band) : g_strdup(v);
+}
+
+static void test_peak_text(void)
+{
+  AdPeak p = {"peak elbow_flexion_moment", "N.m", 12.34, 1.0};
+  AdBand b = {"max elbow_flexion_moment", "N.m", 12.34, 11.06, 13.52};
+  g_autofree gchar *t1 = banded(&p, &b);
+  AD_CHECK_MSG(strcmp(t1, "12.3 N·m (11.1–13.5)") == 0, "%s", t1);
+  g_autofree gchar *t0 = banded(&p, NULL);
+  AD_CHECK_MSG(strcmp(t0, "12.3 N·m") == 0, "%s", t0);
+  AdBand other = {"max hand_speed", "m/s", 12.34, 11.0, 13.0};
+  AD_CHECK(ad_report_peak_band(&p, &other) == NULL); /* another unit: not this peak's */
+  AdPeak n = {"peak T10x1", "N.m", -7.26, 0.5};
+  AdBand nb = {"min T10x1", "N.m", -7.26, -8.04, -6.46};
+  g_autofree gchar *t2 = banded(&n, &nb);
+  AD_CHECK_MSG(strcmp(t2, "−7.3 N·m (−8.0–−6.5)") == 0, "%s", t2);
+  AdPeak w = {"workspace volume", "m3", 0.0021344, NAN};
+  AdBand wb = {"workspace volume", "m3", 0.0021344, 0.00190004, 0.0023496};
+  g_autofree gchar *t3 = banded(&w, &wb);
+  AD_CHECK_MSG(strcmp(t3, "2134 cm³ (1900–2350)") == 0, "%s", t3);
+  AdPeak s = {"peak hand speed", "m/s", 0.804, 1.0};
+  AdBand sb = {"max hand_speed", "m/s", 0.804, 0.7449, 0.8631};
+  g_autofree gchar *t4 = banded(&s, &sb);
+  AD_CHECK_MSG(strcmp(t4, "0.80 m/s (0.74–0.86)") == 0, "%s", t4);
+}
+
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_band);
+  AD_TEST_RUN(test_stored_peak_band);
+  AD_TEST_RUN(test_peak_text);
   return ad_test_finish();
 }

@@ -104,6 +104,34 @@ value_col = next(c for c in cols if c.startswith("value"))
 peaks = con.execute(f"SELECT name, {unit_col}, {value_col} FROM analysis_peaks "
                     "WHERE analysis_id = ?", (aid,)).fetchall()
 check("the store holds peaks", len(peaks) >= 8, str(peaks))
+# The bands of the scalars (issue 16, schema 11): "max <series>",
+# "min <series>", "workspace volume" — which one a peak's is, by the rule
+# of db ad_analysis_record_peak_band (the largest |value|: the max when
+# positive), read here from the store itself.
+try:
+    stored_bands = {n: (v, lo, hi) for n, v, lo, hi in con.execute(
+        "SELECT name, value, lo, hi FROM analysis_bands WHERE analysis_id = ?", (aid,))}
+except sqlite3.OperationalError as e:
+    stored_bands = {}
+    check("the store has the table of the scalars' bands", False, str(e))
+
+
+def band_of_peak(name, value):
+    if name == "workspace volume":
+        key = name
+    elif name == "peak hand speed":
+        key = ("max " if value >= 0 else "min ") + "hand_speed"
+    elif name.startswith("peak "):
+        key = ("max " if value >= 0 else "min ") + name[5:]
+    else:
+        return None
+    b = stored_bands.get(key)
+    return b if b and abs(b[0] - value) <= 1e-6 * max(1.0, abs(value)) else None
+
+
+banded_peaks = [(n, u, v, band_of_peak(n, v)) for n, u, v in peaks if band_of_peak(n, v)]
+check("the peaks of the moments, torques, hand speed and workspace volume have bands",
+      len(banded_peaks) >= 16, str(len(banded_peaks)))
 patient = con.execute("SELECT name FROM patients WHERE id = 1").fetchone()[0]
 con.close()
 
@@ -126,6 +154,14 @@ def printed(name, unit, value, comma):
     if unit in ("1", ""):
         return fmt(value, 0 if name.endswith("peaks") else 2, comma)
     return f"{fmt(value, 2, comma)} {unit}"
+
+
+def printed_band(unit, band, comma):
+    """A peak's band as the report prints it after the value: "(lo–hi)"."""
+    rules = {"N.m": (1, 1), "m/s": (1, 2), "s": (1, 2), "%": (1, 0), "m3": (1e6, 0),
+             "m": (100, 1)}
+    scale, dec = rules.get(unit, (1, 2))
+    return f"({fmt(band[1] * scale, dec, comma)}–{fmt(band[2] * scale, dec, comma)})"
 
 
 def text_of(pdf, layout=False):
@@ -192,6 +228,12 @@ for lang in ("en", "it"):
     for name, unit, value in peaks:
         want = printed(name, unit, value, w["comma"])
         check(f"{lang}: peak {name} printed as '{want}'", want in text)
+    # Each banded peak with its band after it (a cell may wrap: white space
+    # made one space).
+    flat_text = " ".join(text.split())
+    for name, unit, value, band in banded_peaks:
+        want = printed(name, unit, value, w["comma"]) + " " + printed_band(unit, band, w["comma"])
+        check(f"{lang}: peak {name} printed with its band '{want}'", want in flat_text)
     if n_controls:
         # A verdict of two words may wrap inside its narrow cell: the text in
         # reading order with every run of white space made one space.

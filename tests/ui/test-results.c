@@ -797,6 +797,108 @@ static void check_bar_line(GtkWidget *win, GtkWidget *screen)
   write_png(win, "results-scrolled.png");
 }
 
+/* "v unit (lo–hi)" as the window prints a peak with its band. */
+static char *banded_text(double v, double lo, double hi, gboolean speed)
+{
+  int decimals = speed ? 2 : 1;
+  g_autofree char *n = shown(v, decimals), *l = shown(lo, decimals), *h = shown(hi, decimals);
+  g_autofree char *value = speed ? g_strdup_printf(_("%s m/s"), n) : g_strdup_printf(_("%s N·m"), n);
+  g_autofree char *band = g_strdup_printf(C_("report", "(%s–%s)"), l, h);
+  return g_strconcat(value, " ", band, NULL);
+}
+
+/* The first peak row (the shoulder flexion moment) shows the band that the
+ * store holds for that peak (the max's when the peak is positive, the
+ * min's otherwise; read here with the store's own reader and chosen by
+ * the series' largest |value|, computed here). */
+static void check_stored_peak_band(AdDb *db, gint64 trial, GtkWidget *peaks)
+{
+  g_autoptr(GPtrArray) list = ad_analysis_list(db, trial, NULL);
+  AD_CHECK(list && list->len >= 1);
+  if (!list || !list->len)
+    return;
+  g_autoptr(AdAnalysisRecord) r =
+      ad_analysis_get(db, ((AdAnalysisRecord *)list->pdata[0])->id, NULL);
+  const AdSeries *s = NULL;
+  for (guint i = 0; r && i < r->series->len; i++)
+    if (strcmp(((AdSeries *)r->series->pdata[i])->name, "shoulder_flexion_moment") == 0)
+      s = r->series->pdata[i];
+  AD_CHECK(s != NULL);
+  if (!s)
+    return;
+  double peak = 0;
+  for (gsize i = 0; i < s->n_samples; i++)
+    if (isfinite(s->samples[i]) && fabs(s->samples[i]) > fabs(peak))
+      peak = s->samples[i];
+  const AdBand *b =
+      ad_analysis_record_band(r, peak >= 0 ? "max shoulder_flexion_moment" : "min shoulder_flexion_moment");
+  AD_CHECK_MSG(b != NULL && b->value == peak, "no stored band of the peak %g", peak);
+  if (!b)
+    return;
+  g_autofree char *want = banded_text(peak, b->lo, b->hi, FALSE);
+  g_autofree char *q = cell(peaks, 0, 0), *v = cell(peaks, 0, 1);
+  AD_CHECK(g_strcmp0(q, C_("report", "Shoulder flexion moment")) == 0);
+  AD_CHECK_MSG(g_strcmp0(v, want) == 0, "peak row '%s', want '%s'", v, want);
+}
+
+/* The peak table prints each peak's stored band (schema 11) after it, in
+ * its unit and decimals: a positive peak the max's band, a negative one
+ * the min's, the hand speed its own; a band whose nominal is not the
+ * peak shown, or none (an old store), leaves the value alone. */
+static void test_peak_band(void)
+{
+  g_autoptr(AdAnalysisRecord) r = ad_analysis_record_new();
+  double v[N_FRAMES], w[N_FRAMES], h[N_FRAMES], e[N_FRAMES];
+  for (int i = 0; i < N_FRAMES; i++) {
+    double s = sin(G_PI * i / RATE / 2); /* 1 at 1 s */
+    v[i] = 12.5 * s;
+    w[i] = -4.0 * s;
+    h[i] = 0.8 * s;
+    e[i] = 3.0 * s;
+  }
+  ad_analysis_record_add_series(r, "shoulder_flexion_moment", "N.m", 0, RATE, v, N_FRAMES);
+  ad_analysis_record_add_series(r, "elbow_flexion_moment", "N.m", 0, RATE, w, N_FRAMES);
+  ad_analysis_record_add_series(r, "wrist_flexion_moment", "N.m", 0, RATE, e, N_FRAMES);
+  ad_analysis_record_add_series(r, "hand_speed", "m/s", 0, RATE, h, N_FRAMES);
+  ad_analysis_record_add_band(r, "max shoulder_flexion_moment", "N.m", 12.5, 11.06, 13.94);
+  ad_analysis_record_add_band(r, "min shoulder_flexion_moment", "N.m", -1.0, -2.0, 0.0);
+  ad_analysis_record_add_band(r, "max elbow_flexion_moment", "N.m", 0.5, 0.0, 1.0);
+  ad_analysis_record_add_band(r, "min elbow_flexion_moment", "N.m", -4.0, -4.62, -3.46);
+  ad_analysis_record_add_band(r, "max hand_speed", "m/s", 0.8, 0.7449, 0.8631);
+  ad_analysis_record_add_band(r, "max wrist_flexion_moment", "N.m", 3.1, 2.5, 3.7);
+  AdResultsTables t;
+  ad_results_tables_init(&t);
+  ad_results_tables_fill(&t, r, AD_SEX_FEMALE, 50);
+  g_autofree char *n3 = shown(3.0, 1);
+  const struct {
+    const char *quantity;
+    char *want;
+  } rows[] = {
+      {C_("report", "Shoulder flexion moment"), banded_text(12.5, 11.06, 13.94, FALSE)},
+      {C_("report", "Elbow flexion moment"), banded_text(-4.0, -4.62, -3.46, FALSE)},
+      {_("Hand speed"), banded_text(0.8, 0.7449, 0.8631, TRUE)},
+      {C_("report", "Wrist flexion moment"), g_strdup_printf(_("%s N·m"), n3)},
+  };
+  GtkTreeModel *m = GTK_TREE_MODEL(t.peaks);
+  for (size_t k = 0; k < G_N_ELEMENTS(rows); k++) {
+    gboolean found = FALSE;
+    GtkTreeIter it;
+    for (gboolean ok = gtk_tree_model_get_iter_first(m, &it); ok;
+         ok = gtk_tree_model_iter_next(m, &it)) {
+      g_autofree char *q = NULL, *val = NULL;
+      gtk_tree_model_get(m, &it, 0, &q, 1, &val, -1);
+      if (g_strcmp0(q, rows[k].quantity) != 0)
+        continue;
+      found = TRUE;
+      AD_CHECK_MSG(g_strcmp0(val, rows[k].want) == 0, "%s shown as '%s', want '%s'",
+                   rows[k].quantity, val, rows[k].want);
+    }
+    AD_CHECK_MSG(found, "no %s row", rows[k].quantity);
+    g_free(rows[k].want);
+  }
+  ad_results_tables_free(&t);
+}
+
 /* The CLI stores a real analysis (its subject model in the parameters):
  * the screen then shows the car controls with their demand, the % of
  * norm of the moments that have a norm, and the workspace from the
@@ -823,8 +925,10 @@ static void test_results_from_cli(void)
   g_autofree char *tid = g_strdup_printf("%" G_GINT64_FORMAT, reach);
   char *synth[] = {(char *)cli_path, "synth", "--motion", "reach", "--noise", "0",
                    "--out", lab, NULL};
+  /* with bands (8 samples: the stored peak bands, issue 16) */
   char *analyse[] = {(char *)cli_path, "--db", path, "analyse", "--markers", dyn, "--static", st,
-                     "--mass", "65", "--height", "1.74", "--out", csv, "--trial", tid, NULL};
+                     "--mass", "65", "--height", "1.74", "--out", csv, "--trial", tid,
+                     "--uncertainty", "8", NULL};
   if (!run_cli(synth) || !run_cli(analyse))
     return;
   db = ad_db_open(path, AD_DB_OPEN_DEFAULT, &error);
@@ -856,6 +960,8 @@ static void test_results_from_cli(void)
     with_norm += pct && g_str_has_suffix(pct, "%");
   }
   AD_CHECK_MSG(with_norm >= 2, "%d moments with a %% of norm", with_norm);
+  if (peaks)
+    check_stored_peak_band(db, reach, peaks);
   if (peaks)
     check_peak_columns_fit(peaks);
   AdPlotView *mom =
@@ -1034,6 +1140,7 @@ int main(int argc, char **argv)
   ad_application_load_style();
   AD_TEST_RUN(test_results);
   AD_TEST_RUN(test_negative_peak);
+  AD_TEST_RUN(test_peak_band);
   AD_TEST_RUN(test_spin_separator);
   if (cli_path)
     AD_TEST_RUN(test_results_from_cli);

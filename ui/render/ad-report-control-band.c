@@ -3,12 +3,13 @@
  * (control_band.c).
  *
  * The capacity is the largest moment the stored trials show in the
- * demand's direction; its band is the stored per-frame band
- * ("<moment>_lo", "<moment>_hi") at the frame that gave it. The store
- * keeps the frames' bands, not the Monte Carlo's band of each peak: the
- * band at the peak's frame leaves out that the peak may move to another
- * frame in a sample, which widens the peak's band a little (README). The
- * demand's spread comes from the anthropometric draws when that trial's
+ * demand's direction; its band is the Monte Carlo's band of that peak as
+ * the trial's analysis stored it ("max <moment>" or "min <moment>",
+ * schema 11: ad_analysis_record_extreme_band). An analysis stored before
+ * (no such band) gives the per-frame band ("<moment>_lo", "<moment>_hi")
+ * at the frame that gave the capacity: narrower, as it leaves out that
+ * the peak may move to another frame in a sample (README). The demand's
+ * spread comes from the anthropometric draws when that trial's
  * analysis propagated anthropometry ("uncertainty-sources=" line), with
  * the default level, seed and spread, so a report is reproducible.
  */
@@ -38,13 +39,15 @@ typedef struct {
 } CapacityFrame;
 
 /* The frame of the trials whose moment k is the largest in direction
- * sign (+1 or −1) with a finite band there; FALSE when none. */
+ * sign (+1 or −1), with the band of that peak (the stored peak band, else
+ * the frame's); FALSE when none. */
 static gboolean capacity_frame(CapacityFrame *out, const AdReportModel *m, const char *series,
                                int sign)
 {
   g_autofree gchar *nlo = g_strdup_printf("%s_lo", series);
   g_autofree gchar *nhi = g_strdup_printf("%s_hi", series);
   double best = -HUGE_VAL;
+  const AdAnalysisRecord *peak_of = NULL;
   for (guint i = 0; i < m->trials->len; i++) {
     const AdAnalysisRecord *a = ((const AdReportTrial *)m->trials->pdata[i])->analysis;
     const AdSeries *s = ad_report_find_series(a, series);
@@ -62,7 +65,14 @@ static gboolean capacity_frame(CapacityFrame *out, const AdReportModel *m, const
        * here, the report shows no band rather than another frame's. */
       *out = (CapacityFrame){v, banded ? lo->samples[f] : (double)NAN,
                              banded ? hi->samples[f] : (double)NAN, stored_sources(a)};
+      peak_of = a;
     }
+  }
+  /* The peak's own band when its analysis stored it. */
+  const AdBand *b = ad_analysis_record_extreme_band(peak_of, series, sign, out->value);
+  if (b) {
+    out->lo = b->lo;
+    out->hi = b->hi;
   }
   return best > -HUGE_VAL;
 }
@@ -117,6 +127,5 @@ gchar *ad_report_control_band_text(const AdReportControl *c)
     return NULL;
   g_autofree gchar *lo = percent_text(c->ratio_lo);
   g_autofree gchar *hi = percent_text(c->ratio_hi);
-  /* Translators: the 95 % band of a demand / capacity in %, "(30–40)" */
-  return g_strdup_printf(C_("report", "(%s–%s)"), lo, hi);
+  return ad_report_band_text(lo, hi);
 }

@@ -137,7 +137,15 @@ const char *ad_report_quantity_label(const char *name)
   return NULL;
 }
 
-gchar *ad_report_peak_value(const AdPeak *p)
+gchar *ad_report_band_text(const char *lo, const char *hi)
+{
+  /* Translators: the 95 % band of a figure, after it: "12.3 N·m (11.1–13.5)",
+   * a demand / capacity's in % "(30–40)" */
+  return g_strdup_printf(C_("report", "(%s–%s)"), lo, hi);
+}
+
+/* How a stored unit prints: its symbol, the scale to it, the decimals. */
+static const char *peak_rule(const AdPeak *p, double *scale, int *decimals)
 {
   const char *u = p->unit ? p->unit : "";
   struct {
@@ -146,13 +154,38 @@ gchar *ad_report_peak_value(const AdPeak *p)
     int decimals;
   } const rules[] = {{"N.m", "N·m", 1, 1}, {"m/s", "m/s", 1, 2}, {"s", "s", 1, 2},
                      {"%", "%", 1, 0},     {"m3", "cm³", 1e6, 0}, {"m", "cm", 100, 1}};
+  *scale = 1.0;
+  *decimals = 2;
   for (size_t i = 0; i < G_N_ELEMENTS(rules); i++)
     if (strcmp(u, rules[i].unit) == 0) {
-      g_autofree gchar *n = ad_report_number(p->value * rules[i].scale, rules[i].decimals);
-      return g_strdup_printf("%s %s", n, rules[i].shown);
+      *scale = rules[i].scale;
+      *decimals = rules[i].decimals;
+      return rules[i].shown;
     }
-  if (strcmp(u, "1") == 0 || !*u)
-    return ad_report_number(p->value, g_str_has_suffix(p->name, "peaks") ? 0 : 2);
-  g_autofree gchar *n = ad_report_number(p->value, 2);
-  return g_strdup_printf("%s %s", n, u);
+  if (strcmp(u, "1") == 0 || !*u) {
+    *decimals = p->name && g_str_has_suffix(p->name, "peaks") ? 0 : 2;
+    return "";
+  }
+  return u;
+}
+
+gchar *ad_report_peak_value(const AdPeak *p)
+{
+  double scale;
+  int decimals;
+  const char *shown = peak_rule(p, &scale, &decimals);
+  g_autofree gchar *n = ad_report_number(p->value * scale, decimals);
+  return *shown ? g_strdup_printf("%s %s", n, shown) : g_strdup(n);
+}
+
+gchar *ad_report_peak_band(const AdPeak *p, const AdBand *b)
+{
+  if (!b || (b->unit && g_strcmp0(b->unit, p->unit) != 0))
+    return NULL;
+  double scale;
+  int decimals;
+  peak_rule(p, &scale, &decimals);
+  g_autofree gchar *lo = ad_report_number(b->lo * scale, decimals);
+  g_autofree gchar *hi = ad_report_number(b->hi * scale, decimals);
+  return ad_report_band_text(lo, hi);
 }

@@ -36,6 +36,13 @@ const char *ad_report_unit(const char *unit);
  * cm with one decimal, counts ("… peaks", unit "1") whole, other
  * dimensionless values with two decimals. */
 gchar *ad_report_peak_value(const AdPeak *p);
+/* Its 95 % band b (its unit the peak's) in the same unit and decimals,
+ * "(11.1–13.5)", printed after the value ("12.3 N·m (11.1–13.5)"); NULL
+ * when b is NULL or of another unit. */
+gchar *ad_report_peak_band(const AdPeak *p, const AdBand *b);
+/* A 95 % band printed after its figure, "(lo–hi)", from the two numbers
+ * as printed: the one form of every band of the report and the window. */
+gchar *ad_report_band_text(const char *lo, const char *hi);
 
 /* The store's name of a peak without "peak " and with a metrics' "X
  * moment" as "X_moment" (the series' name). g_free. */

@@ -146,11 +146,12 @@ static GArray *peak_order(const AdAnalysisRecord *a)
 
 void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTrial *t)
 {
-  static const double w[] = {2.5, 0.9, 0.65, 0.8, 1.8};
+  /* the value's column holds "−12.3 N·m (−13.5–−11.1)" (issue 16) */
+  static const double w[] = {2.46, 1.43, 0.48, 0.58, 1.7};
   static const AdFlowAlign a[] = {AD_FLOW_ALIGN_LEFT, AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_RIGHT,
                                   AD_FLOW_ALIGN_RIGHT, AD_FLOW_ALIGN_LEFT};
-  static const double wt[] = {4.0, 1.0, 1.0, 1.15};
-  static const double wr[] = {3.3, 1.0, 2.85};
+  static const double wt[] = {3.4, 1.6, 1.0, 1.15};
+  static const double wr[] = {3.0, 1.5, 2.65};
   AdFlowTable *tb = ad_flow_table_new(5, w, a);
   AdFlowTable *tt = ad_flow_table_new(4, wt, a);
   AdFlowTable *tr = ad_flow_table_new(3, wr, a);
@@ -184,7 +185,12 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
     const char *label = ad_report_quantity_label(p->name);
     g_autofree gchar *name = g_markup_escape_text(label ? label : p->name, -1);
     g_autofree gchar *vn = ad_report_peak_value(p);
-    g_autofree gchar *value = g_strdup_printf("<b>%s</b>", vn);
+    /* its 95 % band after it when the analysis stored one (issue 16) */
+    g_autofree gchar *band = ad_report_peak_band(p, ad_analysis_record_peak_band(t->analysis, p));
+    /* the band whole on one line, after the value or under it */
+    g_autofree gchar *value =
+        band ? g_strdup_printf("<b>%s</b> <span allow_breaks=\"false\">%s</span>", vn, band)
+             : g_strdup_printf("<b>%s</b>", vn);
     g_autofree gchar *at = ad_report_number(p->at_s, 2);
     g_autofree gchar *key = ad_report_peak_key(p->name);
     if (key[0] == 'T' && strlen(key) == 5) {

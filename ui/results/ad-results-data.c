@@ -338,6 +338,16 @@ gboolean ad_results_series_peak(const AdAnalysisRecord *r, const char *name, dou
   return any;
 }
 
+/* p's band from the record (ad_analysis_record_extreme_band), in p's
+ * display unit (the series times scale). */
+static void peak_band(AdResultsPeak *p, const AdAnalysisRecord *r, double scale)
+{
+  double v = scale != 0.0 ? p->value / scale : (double)NAN;
+  const AdBand *b = ad_analysis_record_extreme_band(r, p->series, v >= 0 ? 1 : -1, v);
+  p->lo = b ? MIN(b->lo * scale, b->hi * scale) : (double)NAN;
+  p->hi = b ? MAX(b->lo * scale, b->hi * scale) : (double)NAN;
+}
+
 GArray *ad_results_peaks(const AdAnalysisRecord *r)
 {
   GArray *out = g_array_new(FALSE, TRUE, sizeof(AdResultsPeak));
@@ -358,6 +368,7 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r)
       const char *named = ad_report_quantity_label(q[i].series);
       p.quantity = g_strdup(named ? named : ad_arm_label(&q[i]));
       p.unit = kinds[j] == AD_ARM_PLOT_SPEED ? "m/s" : "N·m";
+      peak_band(&p, r, q[i].series_scale);
       g_array_append_val(out, p);
     }
   }
@@ -371,6 +382,7 @@ GArray *ad_results_peaks(const AdAnalysisRecord *r)
     p.series = q[i].series;
     p.quantity = g_strdup(ad_arm_label(&q[i]));
     p.unit = "°";
+    peak_band(&p, r, q[i].series_scale);
     g_array_append_val(out, p);
   }
   return out;

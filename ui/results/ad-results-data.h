@@ -74,6 +74,7 @@ typedef struct {
   double value;     /* display unit */
   double at_s;      /* s */
   const char *unit; /* display unit symbol, static */
+  double lo, hi;    /* its 95 % band, display unit; NaN when not stored (issue 16) */
   double percent_of_norm; /* NaN when no norm */
   char *norm_source;      /* NULL when no norm */
 } AdResultsPeak;

@@ -8,6 +8,7 @@
 
 #include "ad-format.h"
 #include "ad-report-control-band.h"
+#include "ad-report-format.h"
 #include "ad-report-norms.h"
 
 #include <glib/gi18n.h>
@@ -239,6 +240,22 @@ static char *format_value(double v, const char *unit)
   return g_strdup_printf(_("%s N·m"), n);
 }
 
+/* A peak's value with its 95 % band when it has one, "12.3 N·m
+ * (11.1–13.5)", in the band form of the report (ad_report_band_text). */
+static char *format_peak(const AdResultsPeak *p)
+{
+  char *value = format_value(p->value, p->unit);
+  if (!isfinite(p->lo) || !isfinite(p->hi))
+    return value;
+  int decimals = g_strcmp0(p->unit, "m/s") == 0 ? 2 : 1;
+  g_autofree char *lo = ad_format_number(p->lo, decimals);
+  g_autofree char *hi = ad_format_number(p->hi, decimals);
+  g_autofree char *band = ad_report_band_text(lo, hi);
+  char *out = g_strdup_printf("%s %s", value, band);
+  g_free(value);
+  return out;
+}
+
 static char *format_time(double t_s)
 {
   g_autofree char *n = ad_format_number(t_s, 2);
@@ -254,7 +271,7 @@ void ad_results_tables_fill(AdResultsTables *t, const AdAnalysisRecord *r, AdSex
   g_autoptr(GArray) peaks = ad_results_peaks(r);
   for (guint i = 0; i < peaks->len; i++) {
     const AdResultsPeak *p = &g_array_index(peaks, AdResultsPeak, i);
-    g_autofree char *value = format_value(p->value, p->unit);
+    g_autofree char *value = format_peak(p);
     g_autofree char *at = format_time(p->at_s);
     /* One reading of the norms for the window and the report: the same
      * reasons ("not a strength" for the hand speed), the same floor. */
