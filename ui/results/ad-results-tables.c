@@ -110,8 +110,13 @@ void ad_results_tables_init(AdResultsTables *t)
                                                   /* xgettext:no-c-format */
                                                   N_("% of norm"), N_("Norm (mean ± SD)"),
                                                   N_("Source of the norm")};
-  t->peak_widget = titled(
-      _("Peak values"), table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0x1E, 0, 0), FALSE);
+  GtkWidget *peaks = table(t->peaks, _("Peak values"), peak_titles, PEAK_N, 0x1E, 0, 0);
+  /* The quantity wraps past 220 px (the Italian names): the peaks' bands
+   * widened their column (issue 16). */
+  GtkTreeViewColumn *q = gtk_tree_view_get_column(GTK_TREE_VIEW(gtk_bin_get_child(GTK_BIN(peaks))), 0);
+  g_autoptr(GList) cells = gtk_cell_layout_get_cells(GTK_CELL_LAYOUT(q));
+  g_object_set(cells->data, "wrap-mode", PANGO_WRAP_WORD_CHAR, "wrap-width", 220, NULL);
+  t->peak_widget = titled(_("Peak values"), peaks, FALSE);
   g_object_unref(t->peaks);
 
   static const char *const ctl_titles[CTL_N] = {N_("Control"), N_("Reach"), N_("Margin"),
