@@ -7,8 +7,8 @@
  * the trial's analysis stored it ("max <moment>" or "min <moment>",
  * schema 11: ad_analysis_record_extreme_band). An analysis stored before
  * (no such band) gives the per-frame band ("<moment>_lo", "<moment>_hi")
- * at the frame that gave the capacity: narrower, as it leaves out that
- * the peak may move to another frame in a sample (README). The demand's
+ * at the frame that gave the capacity, which is not the peak's (on the
+ * demo the peak's is 0.10–1.38 × as wide, median 0.89: README). The demand's
  * spread comes from the anthropometric draws when that trial's
  * analysis propagated anthropometry ("uncertainty-sources=" line), with
  * the default level, seed and spread, so a report is reproducible.
