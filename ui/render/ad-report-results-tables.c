@@ -187,10 +187,8 @@ void ad_report_peaks_table(AdFlow *f, const AdReportModel *m, const AdReportTria
     g_autofree gchar *vn = ad_report_peak_value(p);
     /* its 95 % band after it when the analysis stored one (issue 16) */
     g_autofree gchar *band = ad_report_peak_band(p, ad_analysis_record_peak_band(t->analysis, p));
-    /* the band whole on one line, after the value or under it */
-    g_autofree gchar *value =
-        band ? g_strdup_printf("<b>%s</b> <span allow_breaks=\"false\">%s</span>", vn, band)
-             : g_strdup_printf("<b>%s</b>", vn);
+    g_autofree gchar *value = band ? g_strdup_printf("<b>%s</b> %s", vn, band)
+                                   : g_strdup_printf("<b>%s</b>", vn);
     g_autofree gchar *at = ad_report_number(p->at_s, 2);
     g_autofree gchar *key = ad_report_peak_key(p->name);
     if (key[0] == 'T' && strlen(key) == 5) {
