@@ -85,7 +85,7 @@ void ad_analysis_record_add_band(AdAnalysisRecord *a, const char *name, const ch
 
 const AdBand *ad_analysis_record_band(const AdAnalysisRecord *a, const char *name)
 {
-  for (guint i = 0; a && name && i < a->bands->len; i++)
+  for (guint i = 0; a && a->bands && name && i < a->bands->len; i++)
     if (strcmp(g_array_index(a->bands, AdBand, i).name, name) == 0)
       return &g_array_index(a->bands, AdBand, i);
   return NULL;
