@@ -352,6 +352,7 @@ AdStatus ad_tracker_step(AdTracker *t, const AdImage8 *frame, long frame_index,
   ad_trk_stereo_now(t, other_uv, out);
   ad_trk_next3d_record(t);
   ad_trk_reacquire(t, frame, other_uv, out);
+  ad_trk_contest(t, out);
   ad_trk_alone(t, out);
   ad_trk_rigid_record(t, out);
   return AD_OK;

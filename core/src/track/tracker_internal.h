@@ -72,6 +72,9 @@ typedef struct {
   double pj_vu, pj_vv;        /* px, the offset's change in the last of them */
   int pick_ok;                /* pick: the blob at it this frame */
   AdBlob pick;
+  int pick_contest;           /* that blob may be this mate's (index + 1; 0: none) */
+  int contest;                /* re-locked on such a blob, not confirmed since: reported
+                                 UNCERTAIN (tracker_reacquire.c, ad_trk_contest) */
   /* Stereo (tracker_stereo_rigid.c): its 3D point this frame (TRACKED
    * here and seen by the other camera), m, lab. */
   int X_ok;
@@ -284,14 +287,18 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
 /* Its stages (tracker_reacquire_predict.c, tracker_reacquire_pick.c): of
  * two places of the stereo prediction (uv: 2 × 2 px, ± s), the one with a
  * blob (1, moved to uv[0, 1]; 0 neither, -1 both); the one blob that may
- * be marker i's this frame at its prediction (qu, qv) ± qs (*pick, its
- * index among t->det; -1 none). */
+ * be marker i's this frame at its prediction (qu, qv) ± qs (*pick; ≥ 0
+ * when one, -1 none; t->det is overwritten). */
 int ad_trk_one_place(AdTracker *t, const AdImage8 *img, double *uv, double s);
 int ad_trk_pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
                      const AdTrackPoint *out, AdBlob *pick);
 /* Marker i found again on blob b (its last blob before at relock_u, relock_v
  * gives its velocity): TRACKED, RELOCKED in p, followed from here. */
 void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, AdTrackPoint *p);
+/* After the re-acquisition: a marker re-locked on a contested pick
+ * (tracker_reacquire_pick.c) stays UNCERTAIN (REACQUIRED) until it is lost
+ * or seeded again; its filter follows the blob. */
+void ad_trk_contest(AdTracker *t, AdTrackPoint *out);
 
 /* Both cameras (tracker_pair_joint.c): after both have stepped a frame, a
  * segment searching in both views found by blob pairs on each other's

@@ -187,11 +187,39 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
       m->relock_run = 1;
     if (m->relock_run >= t->o.relock_frames && m->relock_run > 1) {
       ad_trk_relock(t, i, b, other_uv ? other_uv + 2 * i : NULL, p);
+      m->contest = m->pick_contest;
       continue;
     }
     m->relock_step = t->step;
     m->relock_u = b->u_px, m->relock_v = b->v_px;
     m->relock_du = du, m->relock_dv = dv;
     m->relock_joint = m->joint_now;
+  }
+}
+
+/* A re-lock on a ball a mate's fresher prediction finds nearest
+ * (tracker_reacquire_pick.c: contested) is a guess between the two
+ * balls, which nothing in this view can settle: the marker's later frames
+ * follow the blob it took and are as likely a mate's. Its TRACKED
+ * positions are reported UNCERTAIN (REACQUIRED) until it is lost (LOST,
+ * SEARCHING) or seeded again, before the clean positions are recorded
+ * for the clusters (so that the mates' predictions do not lean on it);
+ * with the partner camera, the pair's confirmation (tracker_confirm.c)
+ * may still make a frame TRACKED where the two views' rays meet. */
+void ad_trk_contest(AdTracker *t, AdTrackPoint *out)
+{
+  for (size_t i = 0; i < t->n; i++) {
+    Marker *m = &t->m[i];
+    AdTrackPoint *p = &out[i];
+    if (!m->contest)
+      continue;
+    if (!m->active || p->state == AD_TRACK_LOST || (p->flags & AD_TRACK_FLAG_SEED)) {
+      m->contest = 0;
+      continue;
+    }
+    if (p->state == AD_TRACK_TRACKED) {
+      p->state = AD_TRACK_UNCERTAIN;
+      p->flags = (p->flags & ~(unsigned)AD_TRACK_FLAG_RELOCKED) | AD_TRACK_FLAG_REACQUIRED;
+    }
   }
 }

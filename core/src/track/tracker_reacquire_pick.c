@@ -30,7 +30,25 @@
  *     marker where that camera has it.
  * The gate g = clamp(2 σ, 1.5, 3) px × scale, σ the prediction's spread:
  * less than half the spacing of a segment's markers, so that an unseeded
- * or stopped mate's blob is not within it while this one's is. */
+ * or stopped mate's blob is not within it while this one's is.
+ *
+ * A pick is *contested* (m->pick_contest: the mate's index + 1; the
+ * re-lock it leads to is doubted, tracker_reacquire.c's ad_trk_contest)
+ * when it may be the ball of a dormant mate with a fresher prediction: a
+ * mate j of its segment, dormant, predicted with σ_j < σ (hidden for
+ * fewer frames), has it within 2 σ_j of its prediction and no blob
+ * nearer that may be j's (round, of j's size and contrast, no other
+ * marker's). A prediction made across a long loss is the offset learnt when
+ * the marker was last seen with its mates, the segment having turned
+ * since; it may land on a mate's ball, which the mate's fresher offset
+ * still finds nearest. Random lab, seed 15 (camera 1 forwards; camera 2
+ * saw none of the hand): HA2, hidden for 106 frames (σ = 129 px),
+ * re-locked 2.7 px from its prediction on HA1's ball, the nearest to
+ * HA1's 26-frame-old prediction (σ = 18 px, 6.3 px away), and was
+ * followed TRACKED 3.9–11.5 px off for 42 frames; its own ball lay 9.4 px
+ * from its prediction. The last frame it was seen with HA3 (frame 78) put
+ * it where HA1's ball was at frame 184: the shape of that view cannot
+ * tell the two apart, HA1's fresher offset can. */
 #include <math.h>
 
 #include "stereo_help.h"
@@ -113,10 +131,51 @@ static int fit_share(const AdTracker *t, size_t i, const AdImage8 *img, const Ad
   return 1;
 }
 
+/* Blob b is round and of marker m's size and contrast (the list above). */
+static int looks_like(const AdTracker *t, const Marker *m, const AdBlob *b)
+{
+  return b->quality >= t->o.min_quality &&
+         !(m->radius_avg > 0 && (b->radius_px > t->o.max_size_change * m->radius_avg ||
+                                 b->radius_px * t->o.max_size_change < m->radius_avg)) &&
+         !(m->contrast_avg > 0 && (b->contrast > 1.5 * fmax(m->contrast_avg, m->contrast_peak) ||
+                                   1.5 * b->contrast < m->contrast_avg));
+}
+
+/* Blob b (marker i's pick) is the nearest blob to the prediction of a
+ * dormant mate predicted more tightly, within 2 σ of it (detected again
+ * around that prediction: t->det is overwritten): that mate's index + 1,
+ * else 0. */
+static int contested(AdTracker *t, size_t i, const AdImage8 *img, const AdBlob *b)
+{
+  const Marker *m = &t->m[i];
+  for (size_t j = 0; j < t->n; j++) {
+    const Marker *mj = &t->m[j];
+    if (j == i || !mj->dormant || mj->cluster != m->cluster || !isfinite(mj->qu) ||
+        !(mj->qs < m->qs))
+      continue;
+    double dj = hypot(b->u_px - mj->qu, b->v_px - mj->qv);
+    if (dj > fmin(2.0 * mj->qs, t->o.max_search_px))
+      continue;
+    size_t nd = ad_blob_detect(t->det, MAX_DET, img, mj->qu, mj->qv, dj, &t->o.blob,
+                               &t->scratch);
+    int nearer = 0; /* another blob (not b found again) nearer to it that may be its ball */
+    for (size_t k = 0; k < nd && k < MAX_DET; k++) {
+      const AdBlob *o = &t->det[k];
+      nearer = nearer || (hypot(o->u_px - b->u_px, o->v_px - b->v_px) > b->radius_px &&
+                          hypot(o->u_px - mj->qu, o->v_px - mj->qv) < dj &&
+                          looks_like(t, mj, o) && ad_trk_blob_owner(t, o->u_px, o->v_px) < 0);
+    }
+    if (!nearer)
+      return (int)j + 1;
+  }
+  return 0;
+}
+
 int ad_trk_pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
                      const AdTrackPoint *out, AdBlob *pick)
 {
   Marker *m = &t->m[i];
+  m->pick_contest = 0;
   double g = gate_of(t, m), s = t->scale;
   double r_m = m->radius_avg > 0 ? m->radius_avg : 2.0 * s;
   double radius = fmin(3.0 * g + 3.0 * r_m, t->o.max_search_px);
@@ -154,11 +213,7 @@ int ad_trk_pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
                           t->o.epipolar_tolerance_px))
       return -1; /* a blob this marker could be instead */
   }
-  if (b->quality < t->o.min_quality ||
-      (m->radius_avg > 0 && (b->radius_px > t->o.max_size_change * m->radius_avg ||
-                             b->radius_px * t->o.max_size_change < m->radius_avg)) ||
-      (m->contrast_avg > 0 && (b->contrast > 1.5 * fmax(m->contrast_avg, m->contrast_peak) ||
-                               1.5 * b->contrast < m->contrast_avg)))
+  if (!looks_like(t, m, b))
     merged = 1;
   if (merged) {
     AdBlob f = *b;
@@ -185,5 +240,6 @@ int ad_trk_pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *
       return -1;
   }
   *pick = *b;
+  m->pick_contest = contested(t, i, img, pick);
   return k;
 }
