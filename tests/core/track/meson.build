@@ -1,5 +1,5 @@
 # core track tests: blobs, the tracker on rendered scenes, sync (suite core)
-foreach name : ['blob', 'blob_fit', 'tracker', 'tracker_merge', 'tracker_still', 'tracker_stereo', 'tracker_reacquire', 'tracker_alone', 'tracker_carry', 'tracker_look', 'tracker_joint_centre', 'tracker_doubt', 'tracker_lone', 'tracker_hand_flip', 'tracker_unplaced', 'sync']
+foreach name : ['blob', 'blob_fit', 'tracker', 'tracker_merge', 'tracker_still', 'tracker_stereo', 'tracker_reacquire', 'tracker_alone', 'tracker_carry', 'tracker_look', 'tracker_joint_centre', 'tracker_doubt', 'tracker_lone', 'tracker_hand_flip', 'tracker_unplaced', 'tracker_contest', 'sync']
   test('core-track-' + name,
     executable('test-core-track-' + name, 'test_' + name + '.c',
       include_directories: test_inc, dependencies: core_dep),
