@@ -78,23 +78,6 @@ static int distances_say_j(const AdTracker *t, size_t i, size_t j, AdVec3 X)
   return n_j > 0 && fits_j && !(n_i > 0 && fits_i);
 }
 
-/* Marker i with no position in the other view: its blob here meets the
- * ray of a mate j TRACKED there and not placed here, and the segment's
- * distances say the ball is j's. */
-static int on_unplaced_mate(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                            const AdTrackPoint *other)
-{
-  AdVec3 X;
-  for (int a = 0; a < AD_TRK_MAX_ANCHORS; a++) {
-    int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
-    if (j >= 0 && other[j].state == AD_TRACK_TRACKED && placed(&other[j]) && !placed(&out[j]) &&
-        ad_trk_ray_rms(t, &out[i], &other[j], &X) < CONFIRM_RAY_PX * t->scale &&
-        distances_say_j(t, i, (size_t)j, X))
-      return 1;
-  }
-  return 0;
-}
-
 /* Marker i of camera k (t its tracker, out its frame, other the other's). */
 static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
                    const AdTrackPoint *other)
@@ -104,8 +87,13 @@ static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
       !t->stereo || !t->mate)
     return 0;
   double ray = CONFIRM_RAY_PX * t->scale;
+  /* No position in the other view: its blob here meets the ray of a mate
+   * TRACKED there and not placed here, and the segment's distances say
+   * the ball is that mate's. */
   if (!placed(&other[i]))
-    return on_unplaced_mate(t, i, out, other);
+    return ad_trk_mate_ray_within(t, i, out, other, ray,
+                                  AD_TRK_MATE_UNPLACED_HERE | AD_TRK_MATE_TRACKED_THERE,
+                                  distances_say_j);
   AdVec3 X;
   double ri = ad_trk_ray_rms(t, p, &other[i], &X);
   if (p->flags & AD_TRACK_FLAG_CARRIED) {
@@ -126,17 +114,23 @@ static int doubted(const AdTracker *t, size_t i, const AdTrackPoint *out,
     return 0;
   }
   return isfinite(ri) && ri > ray &&
-         ad_trk_mate_ray_within(t, i, out, other, ri, 1);
+         ad_trk_mate_ray_within(t, i, out, other, ri, AD_TRK_MATE_UNTRACKED_HERE, NULL);
 }
 
 int ad_trk_mate_ray_within(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                           const AdTrackPoint *other, double bar, int untracked_here)
+                           const AdTrackPoint *other, double bar, unsigned filter,
+                           AdTrkMateCheck check)
 {
   AdVec3 X;
   for (int a = 0; t->mate && a < AD_TRK_MAX_ANCHORS; a++) {
     int j = t->mate[i * AD_TRK_MAX_ANCHORS + a];
-    if (j >= 0 && placed(&other[j]) && !(untracked_here && out[j].state == AD_TRACK_TRACKED) &&
-        ad_trk_ray_rms(t, &out[i], &other[j], &X) < bar)
+    if (j < 0 || !placed(&other[j]) ||
+        ((filter & AD_TRK_MATE_UNTRACKED_HERE) && out[j].state == AD_TRACK_TRACKED) ||
+        ((filter & AD_TRK_MATE_UNPLACED_HERE) && placed(&out[j])) ||
+        ((filter & AD_TRK_MATE_TRACKED_THERE) && other[j].state != AD_TRACK_TRACKED))
+      continue;
+    if (ad_trk_ray_rms(t, &out[i], &other[j], &X) < bar &&
+        (!check || check(t, i, (size_t)j, X)))
       return 1;
   }
   return 0;

@@ -354,11 +354,21 @@ double ad_trk_ray_rms(const AdTracker *t, const AdTrackPoint *here, const AdTrac
  * UNCERTAIN (flag SHARED) in out[k] only; scratch: 2 n bytes. */
 void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch);
 /* 1 when the ray of marker i's position here (out[i]) meets the other
- * view's position of a cluster mate j (one not TRACKED here when
- * untracked_here) with a reprojection RMS below bar px: the mate's ball,
- * not i's (tracker_doubt.c; tracker_lone.c's test (a) too). */
+ * view's position of a cluster mate j with a reprojection RMS below bar
+ * px: the mate's ball, not i's (tracker_doubt.c's doubts; tracker_lone.c's
+ * test (a)). The mates asked: those the filter (AD_TRK_MATE_*, or-ed)
+ * lets through and, with check, those for which check(t, i, j, X) holds
+ * at the two rays' point X (m, lab). */
+enum {
+  AD_TRK_MATE_ANY = 0,
+  AD_TRK_MATE_UNTRACKED_HERE = 1, /* not TRACKED here */
+  AD_TRK_MATE_UNPLACED_HERE = 2,  /* no position here */
+  AD_TRK_MATE_TRACKED_THERE = 4   /* TRACKED in the other view */
+};
+typedef int (*AdTrkMateCheck)(const AdTracker *t, size_t i, size_t j, AdVec3 X);
 int ad_trk_mate_ray_within(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                           const AdTrackPoint *other, double bar, int untracked_here);
+                           const AdTrackPoint *other, double bar, unsigned filter,
+                           AdTrkMateCheck check);
 
 /* Both cameras (tracker_carry.c): after the confirmation, a marker not
  * TRACKED in a view but TRACKED in the other, whose 3D point on that
@@ -378,10 +388,5 @@ void ad_trk_carry(AdTracker *const t[2], const AdImage8 *const img[2],
 void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
                  unsigned char *scratch);
 int ad_trk_is_lone(const AdTracker *t, size_t i);
-/* Marker i of camera t returns lone by this view's frame out alone (its
- * lone state not set yet: re-locked on the next segment's prediction,
- * some mate followed, none TRACKED here and not returning or lone):
- * not handed to the other camera in the frame it returns. */
-int ad_trk_lone_here(const AdTracker *t, const AdTrackPoint *out, size_t i);
 
 #endif

@@ -7,10 +7,11 @@
  * stages it changes the frame's outcome only (state and flags) and keeps
  * one number per marker (lone); filters, clusters and learnt distances
  * are left alone. tracker_pair.c does not hand a lone position to the
- * other camera, nor one returning lone in this very frame by its own view
- * (ad_trk_lone_here: before its lone state is set at the end of the
- * step): its epipolar line would lead that camera to the same wrong ball,
- * and the two would then agree.
+ * other camera (ad_trk_is_lone): its epipolar line would lead that camera
+ * to the same wrong ball, and the two would then agree. (In the frame of
+ * the return itself it is handed over: track19's ad_trk_lone_here, which
+ * held it back there too, changed no test and none of the 68 virtual-lab
+ * runs' tracks and was removed, track20; doc/tracking.md.)
  *
  * Why: on a virtual-lab run generated after the rules were tuned (random
  * motion, seed 11, camera 1 backwards) the forearm was lost in both
@@ -106,7 +107,8 @@ static int rays_meet(const AdTracker *t, size_t i, const AdTrackPoint *out,
     return 0;
   AdVec3 X;
   double ri = ad_trk_ray_rms(t, &out[i], &other[i], &X);
-  return ri <= CONFIRM_RAY_PX * t->scale && !ad_trk_mate_ray_within(t, i, out, other, ri, 0);
+  return ri <= CONFIRM_RAY_PX * t->scale &&
+         !ad_trk_mate_ray_within(t, i, out, other, ri, AD_TRK_MATE_ANY, NULL);
 }
 
 /* (b): its mates TRACKED in this view predict it where it is. */
@@ -174,21 +176,4 @@ void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int ha
 int ad_trk_is_lone(const AdTracker *t, size_t i)
 {
   return t->m[i].lone != 0;
-}
-
-int ad_trk_lone_here(const AdTracker *t, const AdTrackPoint *out, size_t i)
-{
-  const Marker *m = &t->m[i];
-  if (!t->clusters || m->cluster < 0 || !returns(m, &out[i]))
-    return 0;
-  int mates = 0;
-  for (size_t j = 0; j < t->n; j++) {
-    const Marker *o = &t->m[j];
-    if (j == i || o->cluster != m->cluster)
-      continue;
-    if (tracked(&out[j]) && !returns(o, &out[j]) && !o->lone)
-      return 0; /* anchored here */
-    mates += o->active || o->dormant;
-  }
-  return mates > 0;
 }

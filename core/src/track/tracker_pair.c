@@ -62,15 +62,13 @@ void ad_tracker_pair_free(AdTrackerPair *p)
 }
 
 /* The TRACKED positions of out (camera t's), NaN elsewhere and where t
- * waits for a lone return's confirmation (tracker_lone.c), also one
- * returning lone in this very frame (its lone state is set at the end of
- * the step: handed over, its epipolar line would lead the other camera's
- * search to the same wrong ball, and rule (a) would then confirm it). */
+ * waits for a lone return's confirmation (tracker_lone.c: handed over,
+ * its epipolar line would lead the other camera's search to the same
+ * wrong ball, and rule (a) would then confirm it). */
 static void sure_positions(const AdTrackerPair *p, const AdTracker *t, const AdTrackPoint *out)
 {
   for (size_t i = 0; i < p->n; i++) {
-    int sure = out[i].state == AD_TRACK_TRACKED && !ad_trk_is_lone(t, i) &&
-               !ad_trk_lone_here(t, out, i);
+    int sure = out[i].state == AD_TRACK_TRACKED && !ad_trk_is_lone(t, i);
     p->uv[2 * i] = sure ? out[i].u_px : (double)NAN;
     p->uv[2 * i + 1] = sure ? out[i].v_px : (double)NAN;
   }

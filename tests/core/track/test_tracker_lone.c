@@ -33,8 +33,20 @@
  * the code before the rule "not lone there too" (tracker_lone.c, test
  * (a)): the two views' lone returns confirm each other at once, TRACKED
  * 10.6 px (C) and 9.2 px (A) off in both cameras: both variant runs fail.
- * Cost: 8 runs of 60 frame pairs, 1.6 s CPU (load 13); ARMDYN_TRACK_QUICK=1: 1 run
- * (moved towards C), 5.4 s CPU under valgrind. */
+ * The views' order (review7, track20): every run is made again with the
+ * pair built the other way round (camera 2 first, so the pair's stages
+ * take the views in the other order) and every row of both cameras must
+ * be the same (state, flags, position). The lone stage reads, while it
+ * decides, only the frame's rows (changed in its last loop only) and the
+ * other view's lone flags, which its loops change from lone to
+ * "confirmed this frame" (1 → 2: both non-zero) and never the other way,
+ * so neither view's decision can see the other's of the same frame.
+ * Measured: all 8 runs the same. Two order-dependent mutations tried
+ * (a confirmed flag cleared at once; a mate returning in the other view
+ * counted as anchored) changed no row of these scenes, so the check
+ * guards the order, it does not prove it for every scene.
+ * Cost: 16 runs of 60 frame pairs, 2.0 s CPU (load 10); ARMDYN_TRACK_QUICK=1: 2 runs
+ * (moved towards C), ≈ 11 s CPU under valgrind. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
@@ -104,7 +116,14 @@ typedef struct {
   double worst_tracked; /* px */
 } Score;
 
-static Score run(int to, int both, int seed)
+/* The run's rows (camera, frame, ball) kept for the order check. */
+typedef struct {
+  AdTrackPoint p[2][N_FRAMES][NM];
+} Rows;
+
+/* swapped: the pair made with camera 2 first (ad_tracker_pair_new(t2,
+ * t1)), so that its stages take the views in the other order. */
+static Score run(int to, int both, int seed, int swapped, Rows *rows)
 {
   Score r = {0};
   Scene s = {.to = to, .both = both};
@@ -114,6 +133,13 @@ static Score run(int to, int both, int seed)
   if (!ok)
     return r;
   TpRig *rig = &tr.rig;
+  if (swapped) {
+    ad_tracker_pair_free(rig->pair);
+    rig->pair = ad_tracker_pair_new(rig->t[1], rig->t[0]);
+    AD_CHECK(rig->pair != NULL);
+    if (!rig->pair)
+      return tp_run_close(&tr), r;
+  }
   AdImage8 **img = tr.img;
   for (int f = 0; f < N_FRAMES; f++) {
     double uv[2][NM][2];
@@ -123,7 +149,17 @@ static Score run(int to, int both, int seed)
         AD_CHECK(ad_tracker_seed(rig->t[c], (size_t)k, uv[c][k][0], uv[c][k][1], NULL) == AD_OK);
     }
     AdTrackPoint p[2][NM];
-    AD_CHECK(tp_step(rig, img, f, p));
+    if (swapped) {
+      AdTrackPoint *out[2] = {p[1], p[0]};
+      const AdImage8 *frame[2] = {img[1], img[0]};
+      AD_CHECK(ad_tracker_pair_step(rig->pair, frame, (const long[2]){f, f}, out, NULL) ==
+               AD_OK);
+    } else {
+      AD_CHECK(tp_step(rig, img, f, p));
+    }
+    for (int c = 0; rows && c < 2; c++)
+      for (int k = 0; k < NM; k++)
+        rows->p[c][f][k] = p[c][k];
     for (int c = 0; f > 0 && c < 2; c++)
       for (int k = 0; k < NM; k++) {
         int good = tp_judge(&p[c][k], uv[c][k], f, c, k, &r.worst_tracked) == 1;
@@ -145,7 +181,28 @@ int main(void)
     for (int seed = 0; seed < 2; seed++) {
       if ((quick && (seed || a != 0)) || (boths[a] && seed))
         continue;
-      Score r = run(tos[a], boths[a], seed);
+      static Rows rows[2];
+      Score r = run(tos[a], boths[a], seed, 0, &rows[0]);
+      /* The same run with the pair made the other way round: the same
+       * rows (rule (a) and the lone stage do not depend on the views'
+       * order). */
+      run(tos[a], boths[a], seed, 1, &rows[1]);
+      int same = 1;
+      for (int c = 0; c < 2; c++)
+        for (int f = 0; f < N_FRAMES; f++)
+          for (int k = 0; k < NM; k++) {
+            const AdTrackPoint *x = &rows[0].p[c][f][k], *y = &rows[1].p[c][f][k];
+            int eq = x->state == y->state && x->flags == y->flags &&
+                     (x->state == AD_TRACK_LOST ||
+                      (x->u_px == y->u_px && x->v_px == y->v_px));
+            if (!eq && same)
+              printf("  swapped pair differs: camera %d frame %d ball %d: %s %#x (%.3f, %.3f) "
+                     "against %s %#x (%.3f, %.3f)\n", c + 1, f, k,
+                     ad_track_state_name(x->state), x->flags, x->u_px, x->v_px,
+                     ad_track_state_name(y->state), y->flags, y->u_px, y->v_px);
+            same = same && eq;
+          }
+      AD_CHECK(same);
       double upper = r.upper ? (double)r.upper_good / r.upper : 0.0;
       double tail = r.tail ? (double)r.tail_good / r.tail : 0.0;
       printf("%s%s, seed %d: upper segment %.1f %% TRACKED within 1 px; A, B, C in the last %d "
