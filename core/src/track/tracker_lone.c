@@ -10,8 +10,10 @@
  * other camera (ad_trk_is_lone): its epipolar line would lead that camera
  * to the same wrong ball, and the two would then agree. (In the frame of
  * the return itself it is handed over: track19's ad_trk_lone_here, which
- * held it back there too, changed no test and none of the 68 virtual-lab
- * runs' tracks and was removed, track20; doc/tracking.md.)
+ * held it back there too, had no test that failed without it, changed
+ * none of the 68 virtual-lab runs' tracks and was removed, track20; on
+ * the fresh random lab s17 its removal gave 9 more rows within 1 px and
+ * none wrong; doc/tracking.md.)
  *
  * Why: on a virtual-lab run generated after the rules were tuned (random
  * motion, seed 11, camera 1 backwards) the forearm was lost in both

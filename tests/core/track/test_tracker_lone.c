@@ -46,7 +46,7 @@
  * counted as anchored) changed no row of these scenes, so the check
  * guards the order, it does not prove it for every scene.
  * Cost: 16 runs of 60 frame pairs, 2.0 s CPU (load 10); ARMDYN_TRACK_QUICK=1: 2 runs
- * (moved towards C), ≈ 11 s CPU under valgrind. */
+ * (moved towards C), 9.8 s CPU under valgrind. */
 #include "ad_test.h"
 
 #include "armdyn/rng.h"
