@@ -72,6 +72,9 @@ typedef struct {
   double pj_vu, pj_vv;        /* px, the offset's change in the last of them */
   int pick_ok;                /* pick: the blob at it this frame */
   AdBlob pick;
+  int pick_contest;           /* that blob may be this mate's (index + 1; 0: none) */
+  int contest;                /* re-locked on such a blob, not confirmed since: reported
+                                 UNCERTAIN (tracker_reacquire.c, ad_trk_contest) */
   /* Stereo (tracker_stereo_rigid.c): its 3D point this frame (TRACKED
    * here and seen by the other camera), m, lab. */
   int X_ok;
@@ -284,14 +287,18 @@ void ad_trk_reacquire(AdTracker *t, const AdImage8 *img, const double *other_uv,
 /* Its stages (tracker_reacquire_predict.c, tracker_reacquire_pick.c): of
  * two places of the stereo prediction (uv: 2 × 2 px, ± s), the one with a
  * blob (1, moved to uv[0, 1]; 0 neither, -1 both); the one blob that may
- * be marker i's this frame at its prediction (qu, qv) ± qs (*pick, its
- * index among t->det; -1 none). */
+ * be marker i's this frame at its prediction (qu, qv) ± qs (*pick; ≥ 0
+ * when one, -1 none; t->det is overwritten). */
 int ad_trk_one_place(AdTracker *t, const AdImage8 *img, double *uv, double s);
 int ad_trk_pick_blob(AdTracker *t, size_t i, const AdImage8 *img, const double *ouv,
                      const AdTrackPoint *out, AdBlob *pick);
 /* Marker i found again on blob b (its last blob before at relock_u, relock_v
  * gives its velocity): TRACKED, RELOCKED in p, followed from here. */
 void ad_trk_relock(AdTracker *t, size_t i, const AdBlob *b, const double *ouv, AdTrackPoint *p);
+/* After the re-acquisition: a marker re-locked on a contested pick
+ * (tracker_reacquire_pick.c) stays UNCERTAIN (REACQUIRED) until it is lost
+ * or seeded again; its filter follows the blob. */
+void ad_trk_contest(AdTracker *t, AdTrackPoint *out);
 
 /* Both cameras (tracker_pair_joint.c): after both have stepped a frame, a
  * segment searching in both views found by blob pairs on each other's
@@ -347,11 +354,21 @@ double ad_trk_ray_rms(const AdTracker *t, const AdTrackPoint *here, const AdTrac
  * UNCERTAIN (flag SHARED) in out[k] only; scratch: 2 n bytes. */
 void ad_trk_doubt(AdTracker *const t[2], AdTrackPoint *const out[2], unsigned char *scratch);
 /* 1 when the ray of marker i's position here (out[i]) meets the other
- * view's position of a cluster mate j (one not TRACKED here when
- * untracked_here) with a reprojection RMS below bar px: the mate's ball,
- * not i's (tracker_doubt.c; tracker_lone.c's test (a) too). */
+ * view's position of a cluster mate j with a reprojection RMS below bar
+ * px: the mate's ball, not i's (tracker_doubt.c's doubts; tracker_lone.c's
+ * test (a)). The mates asked: those the filter (AD_TRK_MATE_*, or-ed)
+ * lets through and, with check, those for which check(t, i, j, X) holds
+ * at the two rays' point X (m, lab). */
+enum {
+  AD_TRK_MATE_ANY = 0,
+  AD_TRK_MATE_UNTRACKED_HERE = 1, /* not TRACKED here */
+  AD_TRK_MATE_UNPLACED_HERE = 2,  /* no position here */
+  AD_TRK_MATE_TRACKED_THERE = 4   /* TRACKED in the other view */
+};
+typedef int (*AdTrkMateCheck)(const AdTracker *t, size_t i, size_t j, AdVec3 X);
 int ad_trk_mate_ray_within(const AdTracker *t, size_t i, const AdTrackPoint *out,
-                           const AdTrackPoint *other, double bar, int untracked_here);
+                           const AdTrackPoint *other, double bar, unsigned filter,
+                           AdTrkMateCheck check);
 
 /* Both cameras (tracker_carry.c): after the confirmation, a marker not
  * TRACKED in a view but TRACKED in the other, whose 3D point on that
@@ -371,10 +388,5 @@ void ad_trk_carry(AdTracker *const t[2], const AdImage8 *const img[2],
 void ad_trk_lone(AdTracker *const t[2], AdTrackPoint *const out[2], const int have[2],
                  unsigned char *scratch);
 int ad_trk_is_lone(const AdTracker *t, size_t i);
-/* Marker i of camera t returns lone by this view's frame out alone (its
- * lone state not set yet: re-locked on the next segment's prediction,
- * some mate followed, none TRACKED here and not returning or lone):
- * not handed to the other camera in the frame it returns. */
-int ad_trk_lone_here(const AdTracker *t, const AdTrackPoint *out, size_t i);
 
 #endif
