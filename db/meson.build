@@ -24,6 +24,7 @@ db_sources = files(
   'src/ad-trial.c',    # trials and their videos
   'src/ad-trial-settings.c', # a trial's real-trial analysis settings (v7)
   'src/ad-points.c',   # digitised 2D points (the digitiser's hot path)
+  'src/ad-point-views.c', # the cameras seeing each marker in each frame (readiness, report)
   'src/ad-analysis.c', # analyses, result series and peaks
   'src/ad-trial-analyse.c', # store → 3D markers → stored analysis (CLI and GUI)
   'src/ad-trial-reconstruct.c', # a trial's digitised points → 3D markers

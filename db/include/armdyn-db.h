@@ -11,6 +11,7 @@
 #include "ad-calibration-draft.h"
 #include "ad-trial.h"
 #include "ad-points.h"
+#include "ad-point-views.h"
 #include "ad-analysis.h"
 #include "ad-analysis-exclusions.h"
 #include "ad-trial-analyse.h"

@@ -23,3 +23,12 @@ test_report_control_band = executable('test-report-control-band', 'test-report-c
   dependencies: [report_render_dep],
   install: false)
 test('report-control-band', test_report_control_band, env: test_env, suite: 'render', timeout: 30)
+
+# The cameras seeing each static marker, counted once in the store for the
+# readiness and the report's fewest frames of two views (look21): by hand on
+# a protocol whose marker indices are 3, 5, 9.
+test_report_points = executable('test-report-points', 'test-report-points.c',
+  include_directories: test_inc,
+  dependencies: [report_render_dep],
+  install: false)
+test('report-points', test_report_points, env: test_env, suite: 'render', timeout: 30)

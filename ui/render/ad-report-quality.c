@@ -212,17 +212,11 @@ gboolean ad_report_count_points(AdDb *db, AdReportTrial *t, const GPtrArray *cam
       t->n_markers++;
   }
   AdReportPointCounts *c = &t->points;
-  /* static trial: cameras seeing each marker in each frame (issue 9) */
-  gsize n_mk = protocol->markers->len, n_fr = (gsize)MAX(t->trial->frame_count, 0);
-  gboolean is_static = t->trial->kind == AD_TRIAL_STATIC;
-  g_autofree guint8 *seen = is_static ? g_new0(guint8, n_mk * n_fr + 1) : NULL;
   for (guint k = 0; k < cameras->len; k++) {
     const AdReportCamera *cam = cameras->pdata[k];
     g_autoptr(GArray) pts = ad_points_get(db, t->trial->id, cam->camera->id, error);
     if (!pts)
       return FALSE;
-    if (seen)
-      ad_point_views_add(seen, (int)n_mk, (int)n_fr, pts);
     for (guint i = 0; i < pts->len; i++) {
       const AdPoint *p = &g_array_index(pts, AdPoint, i);
       if (p->occluded)
@@ -235,13 +229,21 @@ gboolean ad_report_count_points(AdDb *db, AdReportTrial *t, const GPtrArray *cam
         c->predicted++;
     }
   }
-  /* the fewest frames of two views over the markers digitised at all (as the static trial's
-   * average counts them, static_trial.c) */
-  for (gsize m = 0; seen && m < n_mk; m++) {
-    gboolean any = FALSE;
-    int two = ad_point_views_in_two(seen, (int)n_fr, (int)m, &any);
-    if (any && (t->static_frames == 0 || two < t->static_frames))
-      t->static_frames = two;
+  /* static trial (issue 9): the fewest frames of two views over the markers digitised at
+   * all (as the static trial's average counts them, static_trial.c) */
+  if (t->trial->kind == AD_TRIAL_STATIC) {
+    guint nm = protocol->markers->len;
+    g_autofree gint64 *ids = g_new(gint64, cameras->len + 1);
+    for (guint k = 0; k < cameras->len; k++)
+      ids[k] = ((const AdReportCamera *)cameras->pdata[k])->camera->id;
+    g_autofree int *two = g_new(int, nm + 1);
+    g_autofree gboolean *any = g_new(gboolean, nm + 1);
+    if (!ad_point_views_count(db, t->trial->id, ids, cameras->len, protocol,
+                              t->trial->frame_count, two, any, error))
+      return FALSE;
+    for (guint m = 0; m < nm; m++)
+      if (any[m] && (t->static_frames == 0 || two[m] < t->static_frames))
+        t->static_frames = two[m];
   }
   c->expected = (gint64)t->trial->frame_count * t->n_markers * (gint64)cameras->len;
   gint64 have = c->manual + c->tracked + c->predicted + c->occluded;

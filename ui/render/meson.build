@@ -42,7 +42,6 @@ gdk_pixbuf_dep = dependency('gdk-pixbuf-2.0', version: '>= 2.42')
 report_render_lib = static_library('armdyn-report-render', files(
     'ad-report-model.c',    # the session's material, read from the store once
     'ad-report-quality.c',  # its counts and words about the measurement quality
-    'ad-point-views.c',     # the cameras seeing each marker in each frame
     'ad-report-settings.c', # the analysis' options in words
     'ad-report-warnings.c', # the static trial's warnings: short, lab checks
     'ad-report-format.c',   # numbers, dates and names as printed

@@ -133,21 +133,15 @@ static char *static_marker_missing(AdDb *db, const AdTrial *t)
                          : ad_marker_protocol_get_by_name(db, AD_DEFAULT_PROTOCOL_NAME, NULL);
   if (!p || p->markers->len == 0)
     return NULL;
-  int n_index = 0;
+  g_autofree gint64 *cams = g_new(gint64, t->videos->len);
+  for (guint v = 0; v < t->videos->len; v++)
+    cams[v] = g_array_index(t->videos, AdTrialVideo, v).camera_id;
+  g_autofree int *two = g_new(int, p->markers->len);
+  if (!ad_point_views_count(db, t->id, cams, t->videos->len, p, t->frame_count, two, NULL, NULL))
+    return NULL;
   for (guint i = 0; i < p->markers->len; i++)
-    n_index = MAX(n_index, g_array_index(p->markers, AdProtocolMarker, i).index + 1);
-  gsize fc = (gsize)t->frame_count;
-  g_autofree guint8 *views = g_new0(guint8, (gsize)n_index * fc); /* cameras per (marker, frame) */
-  for (guint v = 0; v < t->videos->len; v++) {
-    g_autoptr(GArray) pts =
-        ad_points_get(db, t->id, g_array_index(t->videos, AdTrialVideo, v).camera_id, NULL);
-    ad_point_views_add(views, n_index, (int)fc, pts);
-  }
-  for (guint i = 0; i < p->markers->len; i++) {
-    const AdProtocolMarker *m = &g_array_index(p->markers, AdProtocolMarker, i);
-    if (ad_point_views_in_two(views, (int)fc, m->index, NULL) == 0)
-      return g_strdup(m->label);
-  }
+    if (two[i] == 0)
+      return g_strdup(g_array_index(p->markers, AdProtocolMarker, i).label);
   return NULL;
 }
 
