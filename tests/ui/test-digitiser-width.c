@@ -120,6 +120,23 @@ static void check_rows_show(AdDigitiserScreen *dig, const char *what)
   ad_dig_set_marker(dig, 0);
 }
 
+/* At 1366 × 768 the video keeps most of the digitiser's height: each
+ * camera's view at least half of the screen's, the timeline at most a fifth
+ * (look21: the static trial's 16 strips of 14 px took 232 px and left the
+ * views 255 of the screen's 668). */
+static void check_video_height(AdDigitiserScreen *dig, const char *what)
+{
+  int hd = gtk_widget_get_allocated_height(GTK_WIDGET(dig));
+  int hv = gtk_widget_get_allocated_height(GTK_WIDGET(dig->view[0]));
+  int ht = gtk_widget_get_allocated_height(GTK_WIDGET(dig->timeline));
+  printf("%s (%s): at %d px of height the views are %d px, the timeline %d px (%d strips)\n",
+         what, italian ? "it" : "en", hd, hv, ht, dig->n_markers);
+  AD_CHECK_MSG(2 * hv >= hd, "%s (%s): the views are %d px of the digitiser's %d px", what,
+               italian ? "it" : "en", hv, hd);
+  AD_CHECK_MSG(5 * ht <= hd, "%s (%s): the timeline is %d px of the digitiser's %d px", what,
+               italian ? "it" : "en", ht, hd);
+}
+
 static gboolean is_stack(GtkWidget *w, gconstpointer unused)
 {
   (void)unused;
@@ -196,6 +213,7 @@ static void test_fits(void)
     ui_test_spin_for(0.3);
     check_trial_menu(GTK_WIDGET(dig), what);
     check_rows_show(dig, what);
+    check_video_height(dig, what);
     /* the keys' line under the views read whole (Italian: "… Ctrl+1/2: un…"),
      * in a window narrower than the screen by its frame: look16's real
      * window was 1336 px wide on the 1366 px screen, and the old line

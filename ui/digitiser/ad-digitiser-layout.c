@@ -339,6 +339,14 @@ void ad_dig_show_empty(AdDigitiserScreen *self, const char *title, const char *t
   gtk_stack_set_visible_child_name(self->stack, "empty");
 }
 
+/* The timeline's strips keep within a fifth of the screen's height: at
+ * 1366 × 768 the static trial's 16 strips took 232 px (look21). */
+static void on_allocate(GtkWidget *w, GdkRectangle *a, AdDigitiserScreen *self)
+{
+  (void)w;
+  ad_timeline_set_height_budget(self->timeline, a->height / 5);
+}
+
 void ad_dig_build(AdDigitiserScreen *self)
 {
   gtk_orientable_set_orientation(GTK_ORIENTABLE(self), GTK_ORIENTATION_VERTICAL);
@@ -389,6 +397,7 @@ void ad_dig_build(AdDigitiserScreen *self)
   gtk_stack_add_named(self->stack, work, "work");
   gtk_box_pack_start(GTK_BOX(self), GTK_WIDGET(self->stack), TRUE, TRUE, 0);
   g_signal_connect(self->marker_list, "row-selected", G_CALLBACK(on_row_selected), self);
+  g_signal_connect(self, "size-allocate", G_CALLBACK(on_allocate), self);
   ad_dig_actions_connect(self);
   gtk_widget_show_all(GTK_WIDGET(self));
   ad_dig_show_empty(self, "", "");

@@ -8,7 +8,8 @@
 #include <string.h>
 
 #define LABEL_W 44.0   /* px, the marker labels' column */
-#define STRIP_H 14.0   /* px, one marker's strip */
+#define STRIP_H 14.0   /* px, one marker's strip at most */
+#define STRIP_MIN_H 8.0 /* px, one marker's strip at least (a short window's, look21) */
 #define PAD 4.0        /* px, around the strips */
 #define SYMBOL_MIN_W 7.0 /* px per frame from which each frame gets its symbol */
 
@@ -19,6 +20,8 @@ struct _AdTimeline {
   gint8 *state;   /* n_markers × n_frames: AdMarkState or -1 */
   int frame, marker;
   gboolean dragging;
+  int budget_h;   /* px the strips may take in all (ad_timeline_set_height_budget); 0: none */
+  gboolean resize_queued;
 };
 
 G_DEFINE_FINAL_TYPE(AdTimeline, ad_timeline, GTK_TYPE_DRAWING_AREA)
@@ -29,6 +32,16 @@ static guint signals[N_SIGNALS];
 GtkWidget *ad_timeline_new(void)
 {
   return g_object_new(AD_TYPE_TIMELINE, NULL);
+}
+
+/* One strip's height in the timeline's allocation: the strips share it,
+ * between STRIP_MIN_H and STRIP_H. */
+static double strip_h(AdTimeline *self)
+{
+  if (self->n_markers <= 0)
+    return STRIP_H;
+  double h = (gtk_widget_get_allocated_height(GTK_WIDGET(self)) - 2 * PAD) / self->n_markers;
+  return CLAMP(floor(h), STRIP_MIN_H, STRIP_H);
 }
 
 static double strips_w(AdTimeline *self)
@@ -62,8 +75,49 @@ void ad_timeline_set_markers(AdTimeline *self, int n_markers, const char *const 
   self->n_frames = n_frames;
   self->state = g_new(gint8, (gsize)MAX(1, n_markers * n_frames));
   memset(self->state, -1, (gsize)MAX(1, n_markers * n_frames));
-  gtk_widget_set_size_request(GTK_WIDGET(self), 200, (int)(2 * PAD + n_markers * STRIP_H));
+  gtk_widget_queue_resize(GTK_WIDGET(self));
   gtk_widget_queue_draw(GTK_WIDGET(self));
+}
+
+static gboolean resize_later(gpointer data)
+{
+  AdTimeline *self = data;
+  self->resize_queued = FALSE;
+  gtk_widget_queue_resize(GTK_WIDGET(self));
+  return G_SOURCE_REMOVE;
+}
+
+/* (Called from a size allocation, where a resize queued at once is lost:
+ * the resize waits for the main loop.) */
+void ad_timeline_set_height_budget(AdTimeline *self, int height_px)
+{
+  g_return_if_fail(AD_IS_TIMELINE(self));
+  if (self->budget_h != height_px) {
+    self->budget_h = height_px;
+    if (!self->resize_queued) {
+      self->resize_queued = TRUE;
+      g_idle_add_full(G_PRIORITY_HIGH_IDLE, resize_later, g_object_ref(self), g_object_unref);
+    }
+  }
+}
+
+/* Minimum: every strip STRIP_MIN_H; natural: STRIP_H each, or what the
+ * budget gives each (at least STRIP_MIN_H). */
+static void ad_timeline_get_preferred_height(GtkWidget *w, int *min, int *nat)
+{
+  AdTimeline *self = AD_TIMELINE(w);
+  int n = self->n_markers;
+  double each = STRIP_H;
+  if (self->budget_h > 0 && n > 0)
+    each = CLAMP(floor((self->budget_h - 2 * PAD) / n), STRIP_MIN_H, STRIP_H);
+  *min = (int)(2 * PAD + n * STRIP_MIN_H);
+  *nat = (int)(2 * PAD + n * each);
+}
+
+static void ad_timeline_get_preferred_width(GtkWidget *w, int *min, int *nat)
+{
+  (void)w;
+  *min = *nat = 200;
 }
 
 void ad_timeline_set_state(AdTimeline *self, int marker, int frame, int state)
@@ -115,11 +169,11 @@ void ad_timeline_set_current_marker(AdTimeline *self, int marker)
 }
 
 /* A run of frames [x0, x1) of one state on the strip centred at yc. */
-static void draw_run(cairo_t *cr, int state, double x0, double x1, double yc)
+static void draw_run(cairo_t *cr, int state, double x0, double x1, double yc, double sh)
 {
   double rgb[3];
   ad_mark_state_rgb((AdMarkState)state, rgb);
-  double h = STRIP_H - 4.0;
+  double h = sh - 4.0;
   cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
   switch (state) {
   case AD_MARK_MANUAL:
@@ -136,7 +190,7 @@ static void draw_run(cairo_t *cr, int state, double x0, double x1, double yc)
     cairo_stroke(cr);
     break;
   default: { /* uncertain, occluded: symbols every few px along the run */
-    double step = 7.0, r = 2.6;
+    double step = 7.0, r = MIN(2.6, h / 2.0);
     int n = MAX(1, (int)floor((x1 - x0) / step));
     double gap = (x1 - x0) / n;
     for (int i = 0; i < n; i++)
@@ -154,20 +208,20 @@ static gboolean ad_timeline_draw(GtkWidget *w, cairo_t *cr)
   gtk_render_background(ctx, cr, 0, 0, width, height);
   GdkRGBA fg;
   gtk_style_context_get_color(ctx, gtk_style_context_get_state(ctx), &fg);
-  double fw = strips_w(self) / MAX(1, self->n_frames);
+  double fw = strips_w(self) / MAX(1, self->n_frames), sh = strip_h(self);
   PangoLayout *layout = gtk_widget_create_pango_layout(w, NULL);
-  PangoFontDescription *font = pango_font_description_from_string("Sans 8");
+  PangoFontDescription *font = pango_font_description_from_string(sh >= 12.0 ? "Sans 8" : "Sans 7");
   pango_layout_set_font_description(layout, font);
   pango_font_description_free(font);
   for (int k = 0; k < self->n_markers; k++) {
-    double y0 = PAD + k * STRIP_H, yc = y0 + STRIP_H / 2;
+    double y0 = PAD + k * sh, yc = y0 + sh / 2;
     if (k == self->marker) {
       cairo_set_source_rgba(cr, 0x56 / 255.0, 0xB4 / 255.0, 0xE9 / 255.0, 0.25);
-      cairo_rectangle(cr, 0, y0, width, STRIP_H);
+      cairo_rectangle(cr, 0, y0, width, sh);
       cairo_fill(cr);
     } else if (k % 2) {
       cairo_set_source_rgba(cr, fg.red, fg.green, fg.blue, 0.04);
-      cairo_rectangle(cr, PAD + LABEL_W, y0, strips_w(self), STRIP_H);
+      cairo_rectangle(cr, PAD + LABEL_W, y0, strips_w(self), sh);
       cairo_fill(cr);
     }
     pango_layout_set_text(layout, self->labels[k], -1);
@@ -186,9 +240,9 @@ static gboolean ad_timeline_draw(GtkWidget *w, cairo_t *cr)
         if (fw >= SYMBOL_MIN_W)
           for (int i = f; i < g; i++)
             ad_mark_state_draw(cr, (AdMarkState)row[f], PAD + LABEL_W + (i + 0.5) * fw, yc,
-                               MIN(fw, STRIP_H) * 0.3);
+                               MIN(fw, sh) * 0.3);
         else
-          draw_run(cr, row[f], x0, x1, yc);
+          draw_run(cr, row[f], x0, x1, yc, sh);
       }
       f = g;
     }
@@ -210,7 +264,7 @@ static void activate_at(AdTimeline *self, double x, double y)
   if (self->n_frames <= 0)
     return;
   int f = ad_timeline_x_to_frame(self, x);
-  int k = (int)floor((y - PAD) / STRIP_H);
+  int k = (int)floor((y - PAD) / strip_h(self));
   if (k < 0 || k >= self->n_markers)
     k = -1;
   g_signal_emit(self, signals[SIG_FRAME_ACTIVATED], 0, f, k);
@@ -256,6 +310,8 @@ static void ad_timeline_class_init(AdTimelineClass *klass)
   GtkWidgetClass *wc = GTK_WIDGET_CLASS(klass);
   oc->finalize = ad_timeline_finalize;
   wc->draw = ad_timeline_draw;
+  wc->get_preferred_height = ad_timeline_get_preferred_height;
+  wc->get_preferred_width = ad_timeline_get_preferred_width;
   wc->button_press_event = ad_timeline_button_press;
   wc->motion_notify_event = ad_timeline_motion;
   wc->button_release_event = ad_timeline_button_release;

@@ -11,7 +11,8 @@
  * of diamonds, occluded a row of crosses; wider frames get each state's
  * own symbol (ad_mark_state_draw).
  *
- * A click or drag on the strips emits "frame-activated" (int frame, int
+ * The strips are 14 px tall, 8 px where the window is short
+ * (ad_timeline_set_height_budget). A click or drag on the strips emits "frame-activated" (int frame, int
  * marker: the strip under the pointer, -1 over no strip). Main thread only.
  */
 #ifndef AD_TIMELINE_H
@@ -35,6 +36,12 @@ void ad_timeline_set_markers(AdTimeline *self, int n_markers, const char *const 
 /* Marker k's state in frame f: an AdMarkState, or -1 for nothing. */
 void ad_timeline_set_state(AdTimeline *self, int marker, int frame, int state);
 int ad_timeline_get_state(AdTimeline *self, int marker, int frame);
+/* The height (px, 0: none) the strips should keep within: each strip is
+ * 14 px, or less down to 8 px when n_markers of them would pass it (the
+ * digitiser gives a share of its height: at 1366 × 768 the static trial's
+ * 16 strips took 232 px of the video's, look21). The strips share
+ * whatever height the timeline is given, 8 to 14 px each. */
+void ad_timeline_set_height_budget(AdTimeline *self, int height_px);
 void ad_timeline_set_frame(AdTimeline *self, int frame);
 void ad_timeline_set_current_marker(AdTimeline *self, int marker);
 
