@@ -172,6 +172,16 @@ test('report-screen', test_report_screen,
   is_parallel: false,
   timeout: 60)
 
+# Export PDF…'s folder without the settings' schema (look21): the run's last
+# export folder, absolute; Documents before any.
+test('export-folder', executable('test-export-folder', 'test-export-folder.c', 'ui-test-util.c',
+    include_directories: [config_inc, test_inc],
+    dependencies: [ui_dep],
+    install: false),
+  env: ui_test_env,
+  suite: 'ui',
+  timeout: 60)
+
 # results: the Results screen on a store filled by the test, in English
 # and in Italian (screenshots results.png, results-it.png)
 test_results = executable('test-results', 'test-results.c', 'ui-test-util.c',
@@ -267,6 +277,17 @@ if system_python.found() and get_option('b_sanitize') == 'none'
     suite: 'ui',
     is_parallel: false,
     timeout: 600)
+  # The same walk in Italian (look21), on the it_IT.UTF-8 locale where it is
+  # generated: the window's words from the catalogue (e2e_words.py), its
+  # numbers with a decimal comma.
+  foreach lang : ui_italian_runs
+    test('e2e-whole-' + lang, system_python,
+      args: [files('e2e-whole.py'), armdyn_gui, armdyn_cli, db_probe, lang],
+      env: ui_test_env,
+      suite: 'ui',
+      is_parallel: false,
+      timeout: 600)
+  endforeach
 endif
 
 # Tests run in English (NAME) and in Italian (NAME-it, --italian): test

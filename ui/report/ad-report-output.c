@@ -135,7 +135,7 @@ gchar *ad_report_screen_export_folder(AdReportScreen *self)
   g_autoptr(GPtrArray) reports =
       self->db ? ad_report_list(self->db, self->session_id, NULL) : NULL;
   if (reports && reports->len > 0) {
-    const AdReport *r = reports->pdata[reports->len - 1];
+    const AdReport *r = reports->pdata[0]; /* the latest: the list is newest first */
     g_autofree gchar *dir = r->file_path ? g_path_get_dirname(r->file_path) : NULL;
     if (dir && g_path_is_absolute(dir) && g_file_test(dir, G_FILE_TEST_IS_DIR))
       return g_steal_pointer(&dir);
