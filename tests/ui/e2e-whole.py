@@ -41,7 +41,10 @@ window (on a screen that size: the walk of a laptop).
 E2E_WHOLE_DEBUG=1 prints every tracking run and every decision of the
 technician (each click's stored point, each review), so that two runs can
 be diffed (ARMDYN_DIG_DEBUG=1: the application prints each marker's stop).
-usage: e2e-whole.py ARMDYN ARMDYN_CLI DB_PROBE   (exit 77 = skipped)
+E2E_WHOLE_LANG=it (or a fourth argument it / it_IT) walks the window in
+Italian (it_IT: on the it_IT.UTF-8 locale too, its decimal comma), reading
+its words from the build's catalogue (e2e_words.py).
+usage: e2e-whole.py ARMDYN ARMDYN_CLI DB_PROBE [it|it_IT]   (exit 77 = skipped)
 """
 import os
 import sqlite3
@@ -54,6 +57,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_util import run, xdo  # noqa: E402
 import e2e_util as e2e  # noqa: E402
 import e2e_whole_steps as steps  # noqa: E402
+import e2e_words  # noqa: E402
 
 e2e.require_desktop()
 e2e.private_runtime("e2e-whole-run-")
@@ -61,6 +65,8 @@ tree = e2e.dogtail()
 e2e.timeout = 30
 
 app_path, cli, probe = sys.argv[1:4]
+lang = sys.argv[4] if len(sys.argv) > 4 else os.environ.get("E2E_WHOLE_LANG", "")
+e2e_words.use(lang)
 tmp = e2e.private_dirs()
 os.environ["XDG_CACHE_HOME"] = os.path.join(tmp, "cache")
 artefacts = os.environ.get("ARTEFACTS", tmp)
@@ -134,7 +140,12 @@ def kill_on_error(kind, value, tb):
 
 
 sys.excepthook = kill_on_error
-p = subprocess.Popen([app_path, "--db", db], env=dict(os.environ))
+app_env = dict(os.environ)  # the window's language: the application's only (db-probe, the CLI: C)
+if lang:
+    app_env["LANGUAGE"] = "it"
+if lang == "it_IT":
+    e2e.italian_locale(app_env)
+p = subprocess.Popen([app_path, "--db", db], env=app_env)
 e2e.procs.append(p)
 app = e2e.find_app(p.pid, 60)
 win = e2e.main_window(app)
@@ -151,8 +162,8 @@ steps.new_session(w)                                   # 0. the session
 steps.calibrate(w)                                     # 1. calibration
 steps.add_trials(w)                                    # 1b. the trials
 t_start = time.time()                                  # 2. digitising
-static_id = steps.digitise(w, "static", "Static trial", t_start + 240)
-dynamic_id = steps.digitise(w, "dynamic", "Dynamic trials", t_start + 600)
+static_id = steps.digitise(w, "static", e2e_words.T("Static trial"), t_start + 240)
+dynamic_id = steps.digitise(w, "dynamic", e2e_words.T("Dynamic trials"), t_start + 600)
 steps.analyse(w, dynamic_id)                           # 3. Analyse
 pdf = steps.export_report(w)                           # 4. the report
 steps.check_report(w, pdf)

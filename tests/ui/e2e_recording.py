@@ -16,6 +16,7 @@ import re
 import time
 
 import e2e_util as e2e
+from e2e_words import T, number, pattern
 from e2e_util import fail, run, wait_for, xdo
 
 TAKES = ("cube", "static", "dynamic")  # in each recording, in this order
@@ -109,8 +110,11 @@ def place_points(w, c, truth, frame):
     and clicked), S where the cube hides it. The first point must be stored
     on `frame`. Returns (rings accepted, of them undone and clicked, the
     seconds the card took to answer)."""
-    view = w.win.child(name="Camera %d cube frame" % c)
-    label = w.win.child(name="Camera %d next point" % c)
+    view = w.win.child(name=T("Camera %d cube frame") % c)
+    label = w.win.child(name=T("Camera %d next point") % c)
+    # "Next: point 12 — click it, or press Enter to accept the ring" (its ring offered)
+    next_point = T("Next: point %s").split("%s")[0]
+    ring = pattern("Next: point %s — click it, or press Enter to accept the ring")
     image = drafts(w)[c - 1][0]
     size = tuple(int(x) for x in
                  re.findall(r"\d+", run("ffprobe", "-v", "error", "-select_streams", "v:0",
@@ -120,11 +124,12 @@ def place_points(w, c, truth, frame):
     focused, rings, undone, waited = False, 0, 0, 0.0
     for k in range(40):
         text = label.queryText().getText(0, -1)
-        words = text.split()
-        if len(words) < 3 or words[1] != "point":
+        if not text.startswith(next_point):
             break
+        words = [None, None, text[len(next_point):].split()[0]]  # (the point's id third)
+        offered = ring.match(text) is not None
         u, v, seen = truth[words[2]]
-        if not seen or "Enter" in text:
+        if not seen or offered:
             if not focused:  # the keyboard to the card's view (Tab, counted as a key)
                 view.grabFocus()
                 w.counts["keys"] += 1
@@ -141,7 +146,7 @@ def place_points(w, c, truth, frame):
         if k == 0 and drafts(w)[c - 1][1] != frame:
             fail("camera %d's first point stored on frame %d, not the cube frame chosen (%d)"
                  % (c, drafts(w)[c - 1][1], frame))
-        if seen and "Enter" in text:
+        if seen and offered:
             # The ring accepted: undone and clicked when it was not on the ball.
             new = wait_for(lambda: [q for q in placed(w, c) if q not in before],
                            "the accepted ring of point %s in the store" % words[2], 5,
@@ -179,26 +184,28 @@ def add_trial(w, takes, kind, step, label_text):
     last = first + first_trial[1] - 1
     want_offset = first - (takes[1][kind] + starts[1])
     e2e.show_step(w.win, step)
-    title = "Add %s Trial" % kind.capitalize()
-    e2e.click_until(lambda: w.win.child(name="Add Trial…", roleName="push button", retry=False),
+    title = T("Add %s Trial" % kind.capitalize())
+    e2e.click_until(lambda: w.win.child(name=T("_Add Trial…"), roleName="push button",
+                                        retry=False),
                     "the Add Trial… button", lambda: e2e.x_windows("--name", "^%s$" % title),
                     "the Add Trial dialog")
     w.counts["clicks"] += 1
     dlg = wait_for(lambda: w.app.child(name=title, roleName="dialog", retry=False),
                    "the dialog on the bus")
     e2e.steady(dlg)
-    dlg.child(name="Label").grabFocus()
+    dlg.child(name=T("Label")).grabFocus()
     xdo("type", "--delay", "15", label_text)
     w.counts["keys"] += 1
     for c in (1, 2):
-        choose_file(w, lambda: dlg.child(name="Video of camera %d" % c, retry=False),
-                    "Video of camera %d" % c, "cam%d.mp4" % c, "dialog's camera %d" % c)
+        choose_file(w, lambda: dlg.child(name=T("Video of camera %d") % c, retry=False),
+                    T("Video of camera %d") % c, "cam%d.mp4" % c, "dialog's camera %d" % c)
+    frames_at = pattern("%d frames at %s Hz", whole=False)
     wait_for(lambda: len(dlg.findChildren(lambda n: n.roleName == "label" and
-                                          " frames at " in (n.name or ""))) == 2,
+                                          frames_at.search(n.name or ""))) == 2,
              "both recordings read", 30)
-    sound = dlg.child(name="Find from the Sound", roleName="push button")
+    sound = dlg.child(name=T("Find from the _Sound"), roleName="push button")
     wait_for(lambda: sound.sensitive, "Find from the Sound sensitive", 30)
-    offset = dlg.child(name="Camera 2 offset in frames")
+    offset = dlg.child(name=T("Camera 2 offset in frames"))
     e2e.click_until(lambda: sound, "Find from the Sound",
                     lambda: int(offset.queryValue().currentValue) != 0, "the offset found", 60)
     w.counts["clicks"] += 1
@@ -206,10 +213,10 @@ def add_trial(w, takes, kind, step, label_text):
     if got != want_offset:
         fail("%s trial: Find from the Sound on the recordings gives %d frames, the demo filmed "
              "camera 2 %d late" % (kind, got, want_offset))
-    frame = dlg.child(name="Camera 1 frame", roleName="spin button")
+    frame = dlg.child(name=T("Camera 1 frame"), roleName="spin button")
     wait_for(lambda: frame.sensitive, "the preview's frame number", 30)
-    for at, button, spin in ((first, "Set as First", "First frame"),
-                             (last, "Set as Last", "Last frame")):
+    for at, button, spin in ((first, T("Set as _First"), T("First frame")),
+                             (last, T("Set as _Last"), T("Last frame"))):
         frame.grabFocus()
         w.key("ctrl+a")
         xdo("type", "--delay", "15", str(at))
@@ -221,7 +228,7 @@ def add_trial(w, takes, kind, step, label_text):
                         button, lambda: int(dlg.child(name=spin).queryValue().currentValue) == at,
                         "%s = %d" % (spin, at))
         w.counts["clicks"] += 1
-    e2e.click_until(lambda: dlg.child(name="Add", roleName="push button", retry=False), "Add",
+    e2e.click_until(lambda: dlg.child(name=T("_Add"), roleName="push button", retry=False), "Add",
                     lambda: e2e.gone(dlg) or not e2e.x_windows("--name", "^%s$" % title),
                     "the dialog to close", seconds=60)
     w.counts["clicks"] += 1
@@ -231,7 +238,7 @@ def add_trial(w, takes, kind, step, label_text):
     if stored != {0: first, 1: first - want_offset}:
         fail("%s trial stored from frames %s; chosen camera 1's %d (camera 2's %d)"
              % (kind, stored, first, first - want_offset))
-    rows = "%d frames at 60.00 Hz" % first_trial[1]
+    rows = T("%d frames at %s Hz") % (first_trial[1], number("60.00"))
     wait_for(lambda: w.win.findChildren(lambda n: n.roleName == "label" and n.showing and
                                         (n.name or "").startswith(rows)),
              "the trial's row saying \"%s\"" % rows)

@@ -43,12 +43,21 @@ import time
 
 import e2e_util as e2e
 from e2e_util import fail, wait_for, xdo
+from e2e_words import T, pattern
 
 MAX_GAP = 10  # frames of a gap the smoothing fills (bench-digitiser.c)
 NEAR_PX = 1.5  # an offered position this close to the reference is accepted
 SNAPPED_PX = 1.5  # a click the snap moved farther is undone and Shift+clicked
-FRAME_RE = re.compile(r"^Frame ([0-9]+) of ([0-9]+)$")
-SAVED_RE = re.compile(r"^[0-9]+ points? saved$")
+
+
+def frame_re():
+    """The digitiser's "Frame 12 of 150" in the walk's language."""
+    return pattern("Frame %d of %d")
+
+
+def saved_re():
+    """Its "N points saved"."""
+    return pattern("%zu point saved", "%zu points saved")
 
 
 def hidden(r):
@@ -111,23 +120,30 @@ class Technician:
         self.win, self.db, self.trial, self.nf = win, db, trial, nf
         self.store = e2e.ProbeServer(probe, db)
         self.ref, self.size, self.counts, self.debug = ref, size, counts, debug
-        self.views = [wait_for(lambda c=c: win.child(name="Camera %d video" % c, retry=False),
+        self.frame_re = frame_re()
+        self.views = [wait_for(lambda c=c: win.child(name=T("Camera %d video") % c, retry=False),
                                "camera %d's view" % c) for c in (1, 2)]
         for v in self.views:
             e2e.steady(v)
         labels = win.findChildren(lambda n: n.roleName == "label" and n.showing)
-        self.frame_label = [n for n in labels if FRAME_RE.match(n.name or "")][0]
-        self.saved_label = [n for n in labels if SAVED_RE.match(n.name or "")][0]
-        self.track = win.child(name="Track Forward", roleName="push button")
+        self.frame_label = [n for n in labels if self.frame_re.match(n.name or "")][0]
+        self.saved_label = [n for n in labels if saved_re().match(n.name or "")][0]
+        self.track = win.child(name=T("_Track Forward"), roleName="push button")
         # Every row of the marker list shown, those scrolled out of sight too
         # (at 1366 × 768 the static trial's list shows 8 of its 16 rows: the
         # walk read only those and never placed SHO, look18).
-        marker_list = [n for n in win.findChildren(lambda n: n.name == "Markers" and
+        marker_list = [n for n in win.findChildren(lambda n: n.name == T("Markers") and
                                                    n.roleName == "list box" and n.showing)][0]
         self.rows = [n for n in marker_list.children if n.roleName == "list item" and
                      re.match(r"^\S+: .+ · ", n.name or "")]
         self.nm = len(self.rows)
         self.banner_label = None
+        # "Tracking finished: …", "Tracking cancelled: …"'s first word(s)
+        self.finished = T("Tracking finished: %zu point saved in all (%d by this run), %d positions "
+                          "left for review; frames to review: %u.",
+                          "Tracking finished: %zu points saved in all (%d by this run), %d "
+                          "positions left for review; frames to review: %u.", 2).split(":")[0]
+        self.tracking = os.path.commonprefix([self.finished, T("Tracking: saved up to frame %d")])
         self.runs = self.reviews = self.rereads = self.unsnapped = self.estimated = 0
         self.job_s = 0.0  # wall time from a key to the end of the job it started
 
@@ -151,7 +167,7 @@ class Technician:
 
     def frame(self):
         # (read again when AT-SPI answers nothing for a moment, on a loaded machine)
-        m = wait_for(lambda: FRAME_RE.match(self.frame_label.name or ""), "the frame label", 10)
+        m = wait_for(lambda: self.frame_re.match(self.frame_label.name or ""), "the frame label", 10)
         return int(m.group(1)) - 1
 
     def saved(self):
@@ -178,12 +194,12 @@ class Technician:
         if self.banner_label is None:
             found = [n for n in self.win.findChildren(lambda n: n.roleName == "label" and
                                                       n.showing)
-                     if (n.name or "").startswith("Tracking finished")]
+                     if (n.name or "").startswith(self.finished)]
             if not found:
                 return None
             self.banner_label = found[0]
         n = self.banner_label
-        return n.name if n.showing and (n.name or "").startswith("Tracking") else None
+        return n.name if n.showing and (n.name or "").startswith(self.tracking) else None
 
     def idle(self):
         return self.track.sensitive

@@ -18,6 +18,7 @@ import time
 
 import e2e_util as e2e
 from e2e_util import fail, run, wait_for, xdo
+from e2e_words import T, number
 import e2e_recording as recording
 import e2e_technician as technician
 
@@ -36,12 +37,13 @@ def new_session(w):
                                          retry=False), "the demo patient in the list")
     w.shot("00-patients")
     e2e.activate(patient)
-    wait_for(lambda: [r for r in e2e.list_items(win) if "2025-09-22" in (r.name or "")],
+    days = ("2025-09-22", "22/09/2025")  # (ISO; the Italian window's day)
+    wait_for(lambda: [r for r in e2e.list_items(win) if any(d in (r.name or "") for d in days)],
              "the patient's sessions")
     w.shot("00-patient")
     xdo("windowfocus", "--sync", w.wid)
     w.key("ctrl+shift+n")
-    wait_for(lambda: e2e.x_windows("--name", "^New Session$"), "the New Session dialog")
+    wait_for(lambda: e2e.x_windows("--name", "^%s$" % T("New Session")), "the New Session dialog")
     time.sleep(0.5)
     xdo("type", "--delay", "15", "whole session from one recording per camera")
     w.counts["keys"] += 1
@@ -49,7 +51,7 @@ def new_session(w):
     w.session = wait_for(lambda: [i for (i,) in w.store_rows("SELECT id FROM sessions")
                                   if i not in before], "the new session in the store")[0]
     wait_for(lambda: [r for r in e2e.list_items(win)
-                      if (r.name or "").startswith("Calibration:")],
+                      if (r.name or "").startswith(T("Calibration") + ":")],
              "the new session's steps")
     w.shot("01-session")
     w.step_done("new session", t0, c0, k0)
@@ -64,18 +66,19 @@ def calibrate(w):
     w.cal (db-probe calib's rows)."""
     win = w.win
     t0, c0, k0 = time.time(), w.counts["clicks"], w.counts["keys"]
-    e2e.show_step(win, "Calibration")
-    wait_for(lambda: win.child(name="Camera 1 cube frame", retry=False), "the calibration cards")
+    e2e.show_step(win, T("Calibration"))
+    wait_for(lambda: win.child(name=T("Camera %d cube frame") % 1, retry=False),
+             "the calibration cards")
     w.takes, w.truth = recording.recordings(w.videos)
     for c in (1, 2):
-        recording.choose_file(w, lambda: win.child(name="Choose the cube video of camera %d" % c,
+        recording.choose_file(w, lambda: win.child(name=T("Choose the cube video of camera %d") % c,
                                                    roleName="push button", retry=False),
-                              "Choose the Cube Video", "cam%d.mp4" % c, "camera %d's card" % c)
+                              T("Choose the Cube Video"), "cam%d.mp4" % c, "camera %d's card" % c)
         wait_for(lambda: c - 1 in recording.drafts(w) and
                  recording.drafts(w)[c - 1][0].endswith("/cam%d.mp4" % c),
                  "camera %d's recording in the store" % c)
         spin = wait_for(lambda: [n for n in win.findChildren(
-            lambda n: n.name == "Cube frame number" and n.showing)][c - 1],
+            lambda n: n.name == T("Cube frame number") and n.showing)][c - 1],
             "camera %d's cube frame number" % c)
         spin.grabFocus()
         w.key("ctrl+a")
@@ -116,8 +119,8 @@ def add_trials(w):
     trial of that kind has in its take, so that its points are the
     technician's reference. Sets w.trial_ids {kind: id}."""
     w.trial_ids = {}
-    for kind, step, label in (("static", "Static trial", "static, arm hanging"),
-                              ("dynamic", "Dynamic trials", "lift forward to horizontal")):
+    for kind, step, label in (("static", T("Static trial"), "static, arm hanging"),
+                              ("dynamic", T("Dynamic trials"), "lift forward to horizontal")):
         t0, c0, k0 = time.time(), w.counts["clicks"], w.counts["keys"]
         w.trial_ids[kind] = recording.add_trial(w, w.takes, kind, step, label)
         w.shot("04-%s-added" % kind)
@@ -136,12 +139,14 @@ def digitise(w, kind, step, deadline):
     first_trial = e2e.probe_trials(w.probe, w.db, kind, sessions=(1,))[1]
     ref = e2e.probe_points(w.probe, w.db, first_trial[0])
     trial, nf = w.trial_ids[kind], first_trial[1]
+    frame_re = technician.frame_re()
     e2e.show_step(win, step)
     e2e.click_until(lambda: [b for b in win.findChildren(
         lambda n: n.roleName == "push button" and n.showing)
-        if (b.name or "").startswith("Digitise ")][0], "the trial's Digitise button",
+        if (b.name or "").startswith(T("Digitise %s").split("%")[0])][0],
+        "the trial's Digitise button",
         lambda: [n for n in win.findChildren(lambda n: n.roleName == "label" and n.showing)
-                 if technician.FRAME_RE.match(n.name or "")], "the digitiser", seconds=40)
+                 if frame_re.match(n.name or "")], "the digitiser", seconds=40)
     w.counts["clicks"] += 1
     xdo("windowfocus", "--sync", w.wid)
     w.shot("05-%s-opened" % kind)
@@ -204,8 +209,8 @@ def analyse(w, dynamic_id):
     and the Analysis step shown."""
     win = w.win
     t0, c0, k0 = time.time(), w.counts["clicks"], w.counts["keys"]
-    e2e.show_step(win, "Dynamic trials")
-    button = wait_for(lambda: win.child(name="Analyse", roleName="push button", retry=False),
+    e2e.show_step(win, T("Dynamic trials"))
+    button = wait_for(lambda: win.child(name=T("_Analyse"), roleName="push button", retry=False),
                       "the Analyse button")
     wait_for(lambda: button.sensitive, "Analyse to become sensitive")
 
@@ -218,7 +223,7 @@ def analyse(w, dynamic_id):
     w.counts["clicks"] += 1
     wait_for(analysed, "the analysis in the store", 120)
     wait_for(lambda: [r for r in e2e.list_items(win)
-                      if (r.name or "").startswith("Analysis:") and r.selected],
+                      if (r.name or "").startswith(T("Analysis") + ":") and r.selected],
              "the Analysis step shown", 20)
     w.step_done("analyse", t0, c0, k0)
     xdo("mousemove", 1590, 990)
@@ -233,14 +238,14 @@ def export_report(w):
     the PDF's path."""
     win = w.win
     t0, c0, k0 = time.time(), w.counts["clicks"], w.counts["keys"]
-    e2e.show_step(win, "Report")
-    export = wait_for(lambda: win.child(name="Export the report as PDF", roleName="push button",
+    e2e.show_step(win, T("Report"))
+    export = wait_for(lambda: win.child(name=T("Export the report as PDF"), roleName="push button",
                                         retry=False), "the Report step's Export PDF… button")
     wait_for(lambda: export.sensitive, "the report's pages (Export PDF… sensitive)", 60)
     time.sleep(1.0)  # the step's cross-fade over (the screenshot caught the Results under the pages)
     e2e.shoot(os.path.join(w.artefacts, "whole-report.png"))
     w.shot("07-report")
-    title = "Export the Report"
+    title = T("Export the Report")
     e2e.click_until(lambda: export, "Export PDF…", lambda: e2e.x_windows("--name", title),
                     "the export dialog")
     w.counts["clicks"] += 1
@@ -253,8 +258,8 @@ def export_report(w):
     w.counts["keys"] += len(pdf) + 2
     wait_for(lambda: not e2e.x_windows("--name", title), "the export dialog to close", 30)
     wait_for(lambda: [n for n in win.findChildren(lambda n: n.roleName == "label" and n.showing)
-                      if (n.name or "") == "Report exported to report.pdf"],
-             "\"Report exported to report.pdf\"", 60)
+                      if (n.name or "") == T("Report exported to %s") % "report.pdf"],
+             "\"%s\"" % (T("Report exported to %s") % "report.pdf"), 60)
     w.step_done("report", t0, c0, k0)
     with open("/proc/%d/stat" % w.proc.pid) as f:  # utime, stime: fields 14, 15 after the name
         w.app_cpu = sum(int(x) for x in f.read().rsplit(")", 1)[1].split()[11:13]) / os.sysconf(
@@ -271,15 +276,19 @@ def check_report(w, pdf):
     info = run("pdfinfo", pdf)
     pages = int(re.search(r"^Pages:\s+([0-9]+)", info, re.M).group(1))
     text = " ".join(run("pdftotext", pdf, "-").split())
-    for want in ("Demo Giulia Ferrari", "Peak values", "Torque component",
-                 "Elbow flexion–extension torque (T12y1)"):
+    for want in ("Demo Giulia Ferrari", T("Peak values"), T("Torque component"),
+                 T("Elbow flexion–extension torque (T12y1)")):
         if want not in text:
             fail("the exported report (%d pages) does not say \"%s\"" % (pages, want))
     if pages < 1:
         fail("the exported report has no page")
-    if "the static trial is" in text:
+    short = re.split(r"%\S", T("%s: the static trial is %s s long (%d frames), under the %.0f s "
+                               "advised: its noise turns the arm's axes, which moves some of the "
+                               "abduction moment into shoulder flexion. Record the static posture "
+                               "for at least %.0f s."))[1].strip(" :")  # "the static trial is"
+    if short in text:
         fail("the exported report warns that the static trial is short (%d frames with every "
-             "marker): \"%s\"" % (w.static_full, text[text.find("the static trial is") - 40:][:160]))
+             "marker): \"%s\"" % (w.static_full, text[text.find(short) - 40:][:160]))
     print("report: %s, %d pages, with the patient's name and the torque table" % (pdf, pages))
     if w.shots:  # every page, to look at
         run("pdftoppm", "-png", "-r", "60", pdf, os.path.join(w.shots, "08-report-page"))
