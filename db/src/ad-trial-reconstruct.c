@@ -12,6 +12,7 @@
 #include "ad-camera.h"
 #include "ad-points.h"
 #include "ad-protocol.h"
+#include "ad-session.h"
 #include "ad-trial.h"
 
 #include "armdyn/reconstruct.h"
@@ -19,6 +20,14 @@
 #include <glib/gi18n.h>
 #include <math.h>
 #include <string.h>
+
+/* The session as its messages name it: its day (ISO, as the store and the
+ * command line write it), not the store's id ("session 7", look21). */
+static gchar *session_day(AdDb *db, gint64 session_id)
+{
+  g_autoptr(AdSession) s = ad_session_get(db, session_id, NULL);
+  return s && s->date ? g_strdup(s->date) : g_strdup_printf("%lld", (long long)session_id);
+}
 
 gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GError **error)
 {
@@ -30,8 +39,9 @@ gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GErr
     const AdCamera *cam = cams->pdata[c];
     g_autoptr(AdCalibration) k = ad_calibration_latest(db, cam->id, error);
     if (!k) {
-      g_prefix_error(error, _("camera %u of session %lld is not calibrated: "), c + 1,
-                     (long long)session_id);
+      g_autofree gchar *day = session_day(db, session_id);
+      /* Translators: a camera's number from 1, the session's day (YYYY-MM-DD) */
+      g_prefix_error(error, _("camera %u of the session of %s is not calibrated: "), c + 1, day);
       return FALSE;
     }
     memcpy(calib->cameras[c].L, k->dlt, sizeof calib->cameras[c].L);
@@ -41,9 +51,11 @@ gboolean ad_session_load_calib(AdDb *db, gint64 session_id, AdCalib *calib, GErr
     calib->n_cameras = c + 1;
   }
   if (calib->n_cameras < 2) {
+    g_autofree gchar *day = session_day(db, session_id);
+    /* Translators: the session's day (YYYY-MM-DD), its calibrated cameras */
     g_set_error(error, AD_DB_ERROR, AD_DB_ERROR_INVALID,
-                _("session %lld has %zu calibrated cameras; reconstruction needs two."),
-                (long long)session_id, calib->n_cameras);
+                _("the session of %s has %zu calibrated cameras; reconstruction needs two."), day,
+                calib->n_cameras);
     return FALSE;
   }
   return TRUE;

@@ -5,11 +5,13 @@
  * runs on them (as the window's Analyse does) and stores the same torques
  * ad_analysis_run gives on the files; with the conformance arm-trial those
  * torques match its truth within 0.01 % of their range; deleting the trial
- * takes its markers along; a damaged track is refused naming the trial.
+ * takes its markers along; a damaged track is refused naming the trial;
+ * reconstruction without calibrated cameras names the session by its day.
  */
 #include "db-test.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "ad-db-private.h"
 #include "armdyn/csv.h"
@@ -204,6 +206,31 @@ static void test_analyse_imported(void)
   g_free(t);
 }
 
+/* Reconstruction's calibration errors name the session by its day, as the
+ * trial errors name the trial by its title — not the store's id ("camera 1
+ * of session 1 is not calibrated", look21). */
+static void test_calib_errors_name_the_day(void)
+{
+  AdCalib calib;
+  GError *e = NULL;
+  g_autofree gchar *by_id = g_strdup_printf("session %lld", (long long)session_id);
+  AD_CHECK(!ad_session_load_calib(db, session_id, &calib, &e));
+  printf("no camera: %s\n", e ? e->message : "(no error)");
+  AD_CHECK_MSG(e && strstr(e->message, "2024-03-03") && !strstr(e->message, by_id), "%s",
+               e ? e->message : "no error");
+  g_clear_error(&e);
+  AdCamera *cam = ad_camera_new();
+  cam->session_id = session_id;
+  cam->camera_index = 0;
+  AD_CHECK(ad_camera_add(db, cam, NULL) > 0);
+  ad_camera_free(cam);
+  AD_CHECK(!ad_session_load_calib(db, session_id, &calib, &e));
+  printf("a camera not calibrated: %s\n", e ? e->message : "(no error)");
+  AD_CHECK_MSG(e && strstr(e->message, "camera 1 of the session of 2024-03-03") &&
+                   !strstr(e->message, by_id), "%s", e ? e->message : "no error");
+  g_clear_error(&e);
+}
+
 int main(void)
 {
   gchar *path = db_test_path("markers.db");
@@ -224,6 +251,7 @@ int main(void)
   ad_session_free(s);
   AD_TEST_RUN(test_round_trip_and_delete);
   AD_TEST_RUN(test_analyse_imported);
+  AD_TEST_RUN(test_calib_errors_name_the_day);
   ad_db_close(db);
   db_test_cleanup();
   return ad_test_finish();
