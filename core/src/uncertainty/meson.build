@@ -9,6 +9,7 @@ core_sources += files(
   'mc_samples.c',
   'model_base.c',
   'monte_carlo.c',
+  'peak_bands.c',
   'pronation_base.c',
   'rts_bias.c',
   'rts_levels.c',

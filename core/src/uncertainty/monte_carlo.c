@@ -284,14 +284,15 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
   for (int k = 0; k < NS; k++)
     lam[k] = 1.0;
   double *d1 = NULL, *nv = NULL, *rb2 = NULL;
+  AdUncPeakTerms pt = {NULL, NULL, &total, (double)NAN};
   if (uopt->sources & AD_UNC_MARKERS) {
     d1 = malloc(sizeof(double) * (nf * NS + 1));
-    nv = malloc(sizeof(double) * (nf * NS + 1));
+    nv = malloc(sizeof(double) * (nf * NS + 1)); /* then the bias term's variance */
     rb2 = model_base ? malloc(sizeof(double) * (nf * NS + 1)) : NULL;
     /* d1, the RTS base's bias term (rb2, below) and the hulls on all
      * threads (unc_fixed.c) */
     status = d1 && nv && (rb2 || !model_base)
-                 ? ad_unc_fixed_terms(d1, rb2, hulls, &proto, base, nf)
+                 ? ad_unc_fixed_terms(d1, &pt.base_volume, rb2, hulls, &proto, base, nf)
                  : AD_ERR_NOMEM;
     if (status == AD_OK && model_base)
       for (size_t i = 0; i < nf * NS; i++)
@@ -314,10 +315,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     int have2 = !model_base;
     if (have2)
       status = ad_unc_bias_gain(lam, &total, d1, proto, base2, n2, uopt->n_threads, nf);
-    /* The RTS base's samples show little of the smoother's bias where a
-     * movement starts or stops (rts_bias.c): a less-smoothed analysis of
-     * the data shows it, added in quadrature. */
-    /* (rb2 made above) */
+    /* (rb2, made above: the RTS base's bias term, rts_bias.c) */
     if (status != AD_OK) {
       free(d1);
       free(nv);
@@ -327,7 +325,7 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
     }
   }
   else
-    status = ad_unc_fixed_terms(NULL, NULL, hulls, &proto, base, nf);
+    status = ad_unc_fixed_terms(NULL, NULL, NULL, hulls, &proto, base, nf);
   if (status != AD_OK) {
     ad_error_set(err, status, "out of memory for the workspace hulls");
     goto fail;
@@ -349,9 +347,11 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
          * (bias_noise.c), then divided by λ². */
         double d = d1 && isfinite(d1[i]) ? d1[i] : 0.0;
         double b1 = total.s1[i] / total.n[f] - d;
-        s2 += fmax(b1 * b1 - s2mc / total.n[f] - nv[i], 0.0) / (lam[k] * lam[k]);
+        double bv = fmax(b1 * b1 - s2mc / total.n[f] - nv[i], 0.0) / (lam[k] * lam[k]);
         if (rb2 && isfinite(rb2[i]))
-          s2 += rb2[i];
+          bv += rb2[i];
+        s2 += bv;
+        nv[i] = bv;
       }
       double s = sqrt(s2);
       r->sd[i] = isfinite(v) ? s : (double)NAN;
@@ -361,13 +361,15 @@ AdStatus ad_unc_run_impl(AdUncResult **out, const AdAnalysis *nominal, const AdT
       if (k == AD_UNC_SERIES_HAND_SPEED && r->lo[i] < 0.0)
         r->lo[i] = 0.0;
     }
+  pt.d1 = d1;
+  pt.fbias = nv;
+  ad_unc_peak_bands(r, nominal, peaks, n_slots ? rts_ratio : NULL, uopt, hull_frames, &pt, z);
   free(d1);
   free(nv);
   free(rb2);
   free(linvar);
   linvar = NULL;
   ad_unc_sums_free(&other);
-  ad_unc_peak_bands(r, nominal, peaks, n_slots ? rts_ratio : NULL, uopt, hull_frames, z);
   ad_unc_sums_free(&total);
 
   /* Sensitivity: each source alone (unc_summary.c). */

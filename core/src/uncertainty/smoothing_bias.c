@@ -34,7 +34,8 @@ double *ad_unc_project_base(const AdUnc2DCtx *ctx, const AdTrc *t)
 /* d = A(base) − nominal per frame and series (NaN where either has no
  * value): the bootstrap world's truth, the analysis of the noise-free
  * base, against which its samples' mean shows the smoothing's bias. */
-AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base, size_t nf)
+AdStatus ad_unc_base_shift(double *d, double *volume, const AdUncBlock *proto, const AdTrc *base,
+                           size_t nf)
 {
   AdAnalysis *a = NULL;
   AdAnalysisOptions o = *proto->aopt;
@@ -48,6 +49,8 @@ AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base
                                   ? ad_unc_series_value(a, f, k) -
                                         ad_unc_series_value(proto->nominal, f, k)
                                   : (double)NAN;
+  if (volume)
+    *volume = st == AD_OK ? ad_unc_workspace_volume(a, proto->hull_frames) : (double)NAN;
   ad_analysis_free(a);
   return st == AD_ERR_NOMEM ? st : AD_OK;
 }
@@ -87,7 +90,7 @@ AdStatus ad_unc_bias_gain(double lam[NS], const AdUncSums *lvl1, const double *d
   proto.pron_add = proto.pron_add2;
   proto.sources = AD_UNC_MARKERS;
   proto.stream = 0x2545f4914f6cdd1dull;
-  AdStatus st = peaks2 && d2 ? ad_unc_base_shift(d2, &proto, base2, nf) : AD_ERR_NOMEM;
+  AdStatus st = peaks2 && d2 ? ad_unc_base_shift(d2, NULL, &proto, base2, nf) : AD_ERR_NOMEM;
   if (st == AD_OK)
     st = ad_unc_run_mc(&lvl2, peaks2, &done, &failed, proto, n2, n_threads);
   for (int k = 0; st == AD_OK && done >= 2 && k < NS; k++) {

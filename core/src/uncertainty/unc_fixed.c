@@ -56,7 +56,7 @@ int ad_unc_levels_join(AdUncLevelsJob *j)
 }
 
 typedef struct {
-  double *d;
+  double *d, *volume;
   const AdUncBlock *proto;
   const AdTrc *base;
   size_t nf;
@@ -71,15 +71,15 @@ static void shift_task(void *arg, int j)
   o.smooth.workspace = NULL; /* the pool's other tasks run meanwhile */
   AdUncBlock pb = *s->proto;
   pb.aopt = &o;
-  s->status = ad_unc_base_shift(s->d, &pb, s->base, s->nf);
+  s->status = ad_unc_base_shift(s->d, s->volume, &pb, s->base, s->nf);
 }
 
-AdStatus ad_unc_fixed_terms(double *d1, double *rb2, AdUncHulls *hulls, const AdUncBlock *proto,
-                            const AdTrc *base, size_t nf)
+AdStatus ad_unc_fixed_terms(double *d1, double *base_volume, double *rb2, AdUncHulls *hulls,
+                            const AdUncBlock *proto, const AdTrc *base, size_t nf)
 {
   AdUncTask t[2 + AD_UNC_RTS_DRAWS + AD_UNC_HULL_SAMPLES];
   int n = 0;
-  ShiftJob sj = {d1, proto, base, nf, AD_OK};
+  ShiftJob sj = {d1, base_volume, proto, base, nf, AD_OK};
   if (d1)
     t[n++] = (AdUncTask){shift_task, &sj, 0};
   AdUncRtsBias rb;

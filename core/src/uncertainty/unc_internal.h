@@ -185,8 +185,10 @@ unsigned char *ad_unc_hull_frames(const AdAnalysis *a, double depth_m);
  * NULL when out of memory). */
 double *ad_unc_project_base(const AdUnc2DCtx *ctx, const AdTrc *t);
 /* d = A(base) − nominal per frame and series (n_frames × NS; NaN where
- * either has no value). AD_ERR_NOMEM only. */
-AdStatus ad_unc_base_shift(double *d, const AdUncBlock *proto, const AdTrc *base, size_t nf);
+ * either has no value), and (volume not NULL) A(base)'s workspace volume
+ * at proto->hull_frames (NaN when it fails). AD_ERR_NOMEM only. */
+AdStatus ad_unc_base_shift(double *d, double *volume, const AdUncBlock *proto, const AdTrc *base,
+                           size_t nf);
 /* lam (NS values in [1/2, 1]): the gain with which the bootstrap shows the
  * smoothing's bias, from lvl1 (the band's samples) with d1 its base shift,
  * and a second level of n2 marker samples of base2 (the markers smoothed
@@ -323,11 +325,12 @@ void ad_unc_levels_start(AdUncLevelsJob *j, struct AdRtsLevels *lv, const AdTrc 
                          struct AdRtsGains *gains, int n_threads);
 int ad_unc_levels_join(AdUncLevelsJob *j);
 /* The terms after the band's samples, as one pool of tasks on
- * proto->uopt->n_threads threads: d1 (ad_unc_base_shift; NULL: not made),
- * rb2 (ad_unc_rts_bias; NULL: not made) and the hulls' volumes (hulls
- * NULL: none). AD_ERR_NOMEM only. */
-AdStatus ad_unc_fixed_terms(double *d1, double *rb2, AdUncHulls *hulls, const AdUncBlock *proto,
-                            const AdTrc *base, size_t nf);
+ * proto->uopt->n_threads threads: d1 and the base's workspace volume
+ * base_volume (ad_unc_base_shift; d1 NULL: not made, base_volume left
+ * as it is), rb2 (ad_unc_rts_bias; NULL: not made) and the hulls' volumes
+ * (hulls NULL: none). AD_ERR_NOMEM only. */
+AdStatus ad_unc_fixed_terms(double *d1, double *base_volume, double *rb2, AdUncHulls *hulls,
+                            const AdUncBlock *proto, const AdTrc *base, size_t nf);
 
 /* unc_options.c: z of the two-sided band of coverage level (Φ(z) =
  * (1 + level) / 2); σ_s, the pooled scatter of the static trial's protocol
@@ -337,16 +340,31 @@ double ad_unc_band_z(double level);
 double ad_unc_static_scatter(const AdTrc *t, const AdProtocol *p);
 AdStatus ad_unc_check_options(const AdUncOptions *u, int two_d, AdError *err);
 
-/* unc_summary.c: r's peak and workspace-volume bands from the band run's
+/* What the peak bands take from the per-frame bands (peak_bands.c): with
+ * the markers source, d1 = A(base) − nominal per frame and series (nf ×
+ * NS, the bootstrap world's truth), fbias the smoothing-bias variance that
+ * the per-frame band adds to its spread (nf × NS; read where r->sd is
+ * finite), sums the band's samples (their deviations from the nominal),
+ * base_volume A(base)'s workspace volume (m³); NULL / NaN without (no
+ * bias correction). */
+typedef struct {
+  const double *d1, *fbias;
+  const AdUncSums *sums;
+  double base_volume;
+} AdUncPeakTerms;
+
+/* peak_bands.c: r's peak and workspace-volume bands from the band run's
  * records peaks (AD_UNC_STRIDE per sample) at z, each series' peaks'
  * spread scaled by ratio[k] (linearised samples' variance ratio,
- * rts_levels.c; NULL: 1; the volume's is not scaled); r's sensitivity table
+ * rts_levels.c; NULL: 1; the volume's is not scaled), bias-corrected with
+ * pt (above). */
+void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *peaks,
+                       const double *ratio, const AdUncOptions *uopt,
+                       const unsigned char *hull_frames, const AdUncPeakTerms *pt, double z);
+/* unc_summary.c: r's sensitivity table
  * from n_sens samples of each of proto's sources alone (the markers' spread
  * scaled by ratio as the bands' when they run linearised; none below 2;
  * AD_ERR_NOMEM only). */
-void ad_unc_peak_bands(AdUncResult *r, const AdAnalysis *nominal, const double *peaks,
-                       const double *ratio, const AdUncOptions *uopt,
-                       const unsigned char *hull_frames, double z);
 AdStatus ad_unc_sensitivity(AdUncResult *r, AdUncBlock proto, double *peaks, int n_sens,
                             const double *ratio, AdError *err);
 

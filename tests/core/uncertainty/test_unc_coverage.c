@@ -39,7 +39,14 @@
 #include <string.h>
 
 static double all_cov[64 * 7];
-static int peak_in, peak_n, vol_in, vol_n;
+/* The peaks (torques, angles, the hand speed's largest) and the
+ * workspace volume, pooled, and the worst condition's torque peaks. */
+static UncPeakTally all_pk[4];
+static double worst_peak = 101.0;
+/* The peaks' and the volume's bars (test_coverage_matrix). */
+#define PEAK_POOLED 90.0
+#define PEAK_WORST 88.0
+#define VOL_POOLED 80.0
 static int n_cov;
 /* argv[1] "linear": the first-order method (linear_bands.c), else Monte Carlo. */
 static AdUncMethod method = AD_UNC_METHOD_MC;
@@ -63,14 +70,18 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   /* Coverage is a property over repeated measurements: the static
    * trial's error is one constant per trial, so one trial's frames are not
    * independent. Each condition pools n_rep noise realisations. */
-  int in[7] = {0}, n[7] = {0}, ina[7] = {0}, na[7] = {0}, pin = 0, pn = 0;
-  /* The true workspace: the hull of the true hand end, mid(MC2, MC5). */
-  double true_vol = NAN;
+  int in[7] = {0}, n[7] = {0}, ina[7] = {0}, na[7] = {0};
+  UncPeakTally pk[4];
+  memset(pk, 0, sizeof pk);
+  /* The true workspace: the hull of the true hand end, as the analysis
+   * defines it (the same point as mid(MC2, MC5) of the virtual lab), and
+   * the true hand speed's largest value. */
+  double true_vol = NAN, true_speed = 0.0;
   AdVec3 *hand = malloc(sizeof(AdVec3) * t->n_frames);
   for (size_t f = 0; hand && f < t->n_frames; f++) {
-    AdVec3 m16[AD_MK_N_ROLES];
-    ad_vlab_markers(m16, &s, t->angle + f * 7, NULL);
-    hand[f] = ad_v3_scale(ad_v3_add(m16[AD_MK_HAND_RAD], m16[AD_MK_HAND_ULN]), 0.5);
+    double v;
+    hand[f] = unc_true_hand(t, f, &v);
+    true_speed = fmax(true_speed, v);
   }
   AdHull *hull = NULL;
   if (hand && ad_hull_build(&hull, hand, NULL, t->n_frames, NULL) == AD_OK)
@@ -116,21 +127,21 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
           ecnt[i]++;
         }
       unc_coverage(ina, na, r, a, t->angle, AD_UNC_SERIES_ANGLE);
-      /* The true peaks (largest and smallest torque over the trial). */
-      for (int j = 0; j < 7; j++) {
+      /* The true peaks (largest and smallest torque and angle over the
+       * trial), the hand speed's largest and the workspace volume. */
+      for (int j = 0; j < 14; j++) {
+        const double *tr = j < 7 ? t->torque : t->angle;
+        int jj = j % 7, k = (j < 7 ? AD_UNC_SERIES_TORQUE : AD_UNC_SERIES_ANGLE) + jj;
         double tmax = -HUGE_VAL, tmin = HUGE_VAL;
         for (size_t f = 0; f < t->n_frames; f++) {
-          tmax = fmax(tmax, t->torque[f * 7 + (size_t)j]);
-          tmin = fmin(tmin, t->torque[f * 7 + (size_t)j]);
+          tmax = fmax(tmax, tr[f * 7 + (size_t)jj]);
+          tmin = fmin(tmin, tr[f * 7 + (size_t)jj]);
         }
-        pin += r->peak_max[j].lo <= tmax && tmax <= r->peak_max[j].hi;
-        pin += r->peak_min[j].lo <= tmin && tmin <= r->peak_min[j].hi;
-        pn += 2;
+        unc_peak_tally(&pk[j / 7], &r->peak_max[k], tmax, 1.0);
+        unc_peak_tally(&pk[j / 7], &r->peak_min[k], tmin, -1.0);
       }
-      if (isfinite(true_vol) && isfinite(r->workspace_volume.lo)) {
-        vol_in += r->workspace_volume.lo <= true_vol && true_vol <= r->workspace_volume.hi;
-        vol_n++;
-      }
+      unc_peak_tally(&pk[2], &r->peak_max[AD_UNC_SERIES_HAND_SPEED], true_speed, 1.0);
+      unc_peak_tally(&pk[3], &r->workspace_volume, true_vol, 1.0);
       est_max = fmax(est_max, r->marker_noise_m);
       est_min = fmin(est_min, r->marker_noise_m);
       ad_unc_free(r);
@@ -149,7 +160,12 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   printf(" | angles");
   for (int j = 0; j < 7; j++)
     printf(" %.1f", na[j] > 0 ? 100.0 * ina[j] / na[j] : 0.0);
-  printf(" | peaks %.1f\n", pn > 0 ? 100.0 * pin / pn : 0.0);
+  printf("\n%-10s sigma %.1f mm: peaks inside their bands:", label, sigma_m * 1e3);
+  unc_peak_print("torques", &pk[0]);
+  unc_peak_print("angles", &pk[1]);
+  unc_peak_print("hand speed", &pk[2]);
+  unc_peak_print("volume", &pk[3]);
+  printf("\n");
   /* The nominal's true bias (RMS over frames of the mean error over the
    * realisations, less that mean's own scatter), its RMS error and the
    * band's RMS SD, N·m: the band is calibrated when the last two agree. */
@@ -176,8 +192,10 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   free(e2sum);
   free(sd2sum);
   free(ecnt);
-  peak_in += pin;
-  peak_n += pn;
+  for (int q = 0; q < 4; q++)
+    unc_peak_add(&all_pk[q], &pk[q]);
+  if (pk[0].n > 0)
+    worst_peak = fmin(worst_peak, 100.0 * pk[0].in / pk[0].n);
   for (int j = 0; j < 7; j++) {
     all_cov[n_cov++] = cov[j];
     /* Never below the issue's 90 % (a band too narrow would let a report
@@ -282,9 +300,26 @@ static void test_coverage_matrix(void)
    * the lift's and reach's 14 were outside, down to 84.7 %). */
   int allowed = 1;
   AD_CHECK_MSG(quick || within >= n_cov - allowed, "only %d of %d within 90-98 %%", within, n_cov);
-  printf("true torque peaks (largest and smallest) inside their bands: %.1f %% of %d\n",
-         peak_n > 0 ? 100.0 * peak_in / peak_n : 0.0, peak_n);
-  printf("true workspace volume inside its band: %d of %d\n", vol_in, vol_n);
+  printf("true peaks (largest and smallest) inside their bands, pooled:");
+  unc_peak_print("torques", &all_pk[0]);
+  unc_peak_print("angles", &all_pk[1]);
+  unc_peak_print("hand speed", &all_pk[2]);
+  unc_peak_print("volume", &all_pk[3]);
+  printf("\nworst condition's torque peaks: %.1f %%\n", worst_peak);
+  /* The peaks' and the volume's bands (peak_bands.c): the true torque
+   * peaks inside in >= PEAK_POOLED % pooled and >= PEAK_WORST % on every
+   * condition, the true workspace volume in >= VOL_POOLED % of the trials
+   * (bars set on realisations 16-47, README "Uncertainty"; the bands about
+   * the nominal with the samples' mean shift in quadrature, before
+   * 2026-12-18, fail all three). */
+  double pk_pooled = all_pk[0].n > 0 ? 100.0 * all_pk[0].in / all_pk[0].n : 0.0;
+  double vol_pooled = all_pk[3].n > 0 ? 100.0 * all_pk[3].in / all_pk[3].n : 0.0;
+  AD_CHECK_MSG(quick || pk_pooled >= PEAK_POOLED, "torque peaks inside %.1f %% < %.0f %%",
+               pk_pooled, PEAK_POOLED);
+  AD_CHECK_MSG(quick || worst_peak >= PEAK_WORST, "torque peaks inside %.1f %% < %.0f %%",
+               worst_peak, PEAK_WORST);
+  AD_CHECK_MSG(quick || vol_pooled >= VOL_POOLED, "volumes inside %.1f %% < %.0f %%", vol_pooled,
+               VOL_POOLED);
   if (n_cov > 0)
     printf("torque coverage over %d condition-components: worst low %.1f %%, median %.1f %%, "
            "worst high %.1f %%\n",

@@ -9,6 +9,8 @@
 
 #include "ad_test.h"
 #include "armdyn/analysis.h"
+#include "armdyn/euler.h"
+#include "armdyn/model.h"
 #include "armdyn/uncertainty.h"
 #include "armdyn/vlab_trial.h"
 #include "motion_lab.h"
@@ -148,6 +150,69 @@ static inline int unc_2d_calibrate(AdUnc2D *u2, double clicks[2][2 * AD_VLAB_CUB
     u2->n_ctrl[c] = AD_VLAB_CUBE_POINTS;
   }
   return 1;
+}
+
+/* The true hand end at frame f of t, as the analysis defines it (hand CoM
+ * + A3 (−b3, 0, 0), analysis.c), from the exact q and qd: its position
+ * (the trial's frame, m) and speed (m/s). */
+static inline AdVec3 unc_true_hand(const AdVlabTrial *t, size_t f, double *speed)
+{
+  const double *q = t->q + f * 21, *qd = t->qd + f * 21;
+  AdQuat e3 = ad_q_eul(q, AD_BODY_HAND);
+  ad_quat_normalize(&e3);
+  AdVec3 lever =
+      ad_m3_mul_v(ad_quat_to_rot(e3), ad_v3(-t->subject.model.body[AD_BODY_HAND].b, 0, 0));
+  AdVec3 omega = ad_quat_omega_ground(e3, ad_q_eul(qd, AD_BODY_HAND));
+  *speed = ad_v3_norm(ad_v3_add(ad_q_pos(qd, AD_BODY_HAND), ad_v3_cross(omega, lever)));
+  return ad_v3_add(ad_q_pos(q, AD_BODY_HAND), lever);
+}
+
+/* The peaks' and the workspace volume's coverage: how often the truth lies
+ * in its band (in of n), and in units of the band's SD s = (hi − lo) / 2z
+ * (z of the default 95 %) the nominal's error outwards e = sign ×
+ * (value − truth) (sign +1 for a largest value, −1 for a smallest, so that
+ * e > 0 is a peak beyond the true one; sum e/s, sum (e/s)²) and the band
+ * centre's c = sign × ((lo + hi)/2 − truth) (sum c/s, sum (c/s)²): bias
+ * against spread. */
+typedef struct {
+  int in, n;
+  double e1, e2, c1, c2;
+} UncPeakTally;
+
+static inline void unc_peak_tally(UncPeakTally *t, const AdUncScalar *b, double truth,
+                                  double sign)
+{
+  if (!isfinite(truth) || !isfinite(b->lo) || !isfinite(b->hi))
+    return;
+  double s = (b->hi - b->lo) / (2.0 * 1.959964), e = sign * (b->value - truth);
+  double c = sign * (0.5 * (b->lo + b->hi) - truth);
+  t->in += b->lo <= truth && truth <= b->hi;
+  t->n++;
+  if (s > 0.0) {
+    t->e1 += e / s;
+    t->e2 += e * e / (s * s);
+    t->c1 += c / s;
+    t->c2 += c * c / (s * s);
+  }
+}
+
+/* Adds u's tally to t. */
+static inline void unc_peak_add(UncPeakTally *t, const UncPeakTally *u)
+{
+  t->in += u->in;
+  t->n += u->n;
+  t->e1 += u->e1;
+  t->e2 += u->e2;
+  t->c1 += u->c1;
+  t->c2 += u->c2;
+}
+
+/* Prints "name in% (mean and RMS of e/s, of c/s)". */
+static inline void unc_peak_print(const char *name, const UncPeakTally *t)
+{
+  int n = t->n > 0 ? t->n : 1;
+  printf(" %s %.1f %% of %d (e/s %+.2f rms %.2f, centre %+.2f rms %.2f)", name,
+         100.0 * t->in / n, t->n, t->e1 / n, sqrt(t->e2 / n), t->c1 / n, sqrt(t->c2 / n));
 }
 
 /* qsort's order of doubles, ascending. */
