@@ -73,16 +73,18 @@ static AdStatus demand_spread(double rel_sd[AD_N_MOMENTS], int *n_used, const Ad
   return AD_OK;
 }
 
-/* Band of ratio k: sc, sdem the capacity's and the demand's relative sds,
- * sd_cap the capacity's sd and cap_hi the upper end of the trial's peak in
- * the demand's direction, N·m. */
-static AdUncScalar ratio_band(const AdControlDemand *d, int k, double sc, double sdem,
-                              double sd_cap, double cap_hi, const AdControlOptions *opt,
-                              double z)
+/* Band of ratio k: sdem the demand's relative sd, cap_lo and cap_hi the
+ * ends of the trial's peak band in the demand's direction, N·m. The peak
+ * band need not be symmetric about the capacity (peak_bands.c): each side
+ * of the ratio's band takes the capacity's relative sd on its own side,
+ * (cap_hi − cap) / (z cap) for the lower end, (cap − cap_lo) / (z cap) for
+ * the upper (the same sd on both sides for a symmetric band, as before). */
+static AdUncScalar ratio_band(const AdControlDemand *d, int k, double sdem, double cap_lo,
+                              double cap_hi, const AdControlOptions *opt, double z)
 {
   double v = d->capacity_ratio[k], cap = d->capacity_Nm[k];
   AdUncScalar o = {v, (double)NAN, (double)NAN};
-  if (isnan(v) || !isfinite(sd_cap))
+  if (isnan(v) || !isfinite(cap_lo) || !isfinite(cap_hi))
     return o;
   if (isinf(v)) {
     /* Never produced: only the peak's upper end can bring it down. */
@@ -92,9 +94,9 @@ static AdUncScalar ratio_band(const AdControlDemand *d, int k, double sc, double
   }
   if (!isfinite(sdem))
     return o;
-  double s = hypot(sc, sdem);
-  o.lo = v * exp(-z * s);
-  o.hi = cap - z * sd_cap < opt->min_demand_Nm ? (double)INFINITY : v * exp(z * s);
+  double s_up = (cap_hi - cap) / (z * cap), s_dn = (cap - cap_lo) / (z * cap);
+  o.lo = v * exp(-z * hypot(s_up, sdem));
+  o.hi = cap_lo < opt->min_demand_Nm ? (double)INFINITY : v * exp(z * hypot(s_dn, sdem));
   return o;
 }
 
@@ -117,11 +119,11 @@ AdStatus ad_control_band(AdControlBand *out, const AdControlDemand *d, const AdM
     int pos = d->demand_Nm[k] >= 0;
     const AdUncScalar *peak = pos ? &r->peak_max[AD_UNC_SERIES_MOMENT + k]
                                   : &r->peak_min[AD_UNC_SERIES_MOMENT + k];
-    double cap_hi = pos ? peak->hi : -peak->lo; /* in the demand's direction */
+    /* the peak band's ends in the demand's direction */
+    double cap_hi = pos ? peak->hi : -peak->lo, cap_lo = pos ? peak->lo : -peak->hi;
     double sd = (peak->hi - peak->lo) / (2.0 * z), cap = d->capacity_Nm[k];
     out->capacity_rel_sd[k] = cap > 0.0 ? sd / cap : (double)NAN;
-    out->ratio[k] = ratio_band(d, k, out->capacity_rel_sd[k], out->demand_rel_sd[k], sd, cap_hi,
-                               opt, z);
+    out->ratio[k] = ratio_band(d, k, out->demand_rel_sd[k], cap_lo, cap_hi, opt, z);
   }
   out->limiting = (AdUncScalar){d->limiting_ratio, (double)NAN, (double)NAN};
   if (d->limiting >= 0)
