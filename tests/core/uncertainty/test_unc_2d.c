@@ -8,7 +8,11 @@
  * each condition pooled over noise-and-calibration realisations. Printed
  * per component; the bar as for 3D input (every component 90–99 %, ≥ 95 %
  * of them 90–98 %). Measured 90.9–98.1 % (median 95.7 %), 27 of 28 within
- * 90–98 % (lift 1 px T21x2 at 98.1 %). */
+ * 90–98 % (lift 1 px T21x2 at 98.1 %). Also printed per condition: each
+ * component's true bias, RMS error and band SD (N·m), and its coverage
+ * per 0.5 s (the lift's T10y1 at 1 px, 89.6 % over 60 realisations, is
+ * 68 and 74 % at 2.0–2.5 and 3.5–4.0 s, where the lift stops at and
+ * leaves its top; README "Uncertainty"). */
 #include "ad_test.h"
 #include "armdyn/reconstruct.h"
 #include "armdyn/uncertainty.h"
