@@ -40,14 +40,11 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
   ad_vlab_cube_points(cube, ids, 1.0);
   int in[7] = {0}, n[7] = {0};
   double spx = 0.0;
-  /* Per 0.5 s phase and component: frames inside, frames; per component
-   * and frame the nominal's error sums and the band's variance (the true
-   * bias against the band, as test_unc_coverage.c prints). */
+  /* Per 0.5 s phase and component: frames inside, frames; and the true
+   * bias against the band (unc_test.h). */
   int pin[12][7] = {{0}}, pn[12][7] = {{0}};
-  size_t nn = t->n_frames * 7;
-  double *es = calloc(nn + 1, sizeof(double)), *e2 = calloc(nn + 1, sizeof(double));
-  double *sd2 = calloc(nn + 1, sizeof(double));
-  int *ec = calloc(nn + 1, sizeof(int));
+  UncErrSums es;
+  unc_err_init(&es, t->n_frames);
   const char *r0 = getenv("ARMDYN_UNC_COVERAGE_REP0");
   int rep0 = r0 ? atoi(r0) : 0;
   for (int rep = rep0; rep < rep0 + n_rep; rep++) {
@@ -78,17 +75,14 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
     if (r) {
       spx = fmax(spx, fabs(r->sigma_px[0] - noise_px) / noise_px);
       unc_coverage(in, n, r, a, t->torque, AD_UNC_SERIES_TORQUE);
-      for (size_t f = 0; es && e2 && sd2 && ec && f < a->n_frames && f < t->n_frames; f++)
+      unc_err_add(&es, r, a, t->torque);
+      for (size_t f = 0; f < a->n_frames && f < t->n_frames; f++)
         for (int j = 0; a->valid[f] && j < 7; j++) {
-          size_t i = f * AD_UNC_N_SERIES + (size_t)j, q = f * 7 + (size_t)j;
-          double v = t->torque[q], e = a->torque[f * AD_NTORQUE + (size_t)j] - v;
+          size_t i = f * AD_UNC_N_SERIES + (size_t)j;
+          double v = t->torque[f * 7 + (size_t)j];
           int ph = (int)(f / 30) < 12 ? (int)(f / 30) : 11;
           pin[ph][j] += r->lo[i] <= v && v <= r->hi[i];
           pn[ph][j]++;
-          es[q] += e;
-          e2[q] += e * e;
-          sd2[q] += r->sd[i] * r->sd[i];
-          ec[q]++;
         }
       ad_unc_free(r);
     }
@@ -107,35 +101,15 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
     AD_CHECK_MSG(cov >= 90.0 && cov <= 99.0, "%s %.1f px: %s coverage %.1f %%", label, noise_px,
                  unc_tnames[j], cov);
   }
-  printf("\n%-10s %.1f px: true bias / RMS error / band SD (N.m)", label, noise_px);
-  for (int j = 0; es && e2 && sd2 && ec && j < 7; j++) {
-    double b2 = 0.0, mse = 0.0, v2 = 0.0;
-    int m = 0;
-    for (size_t f = 0; f < t->n_frames; f++) {
-      size_t q = f * 7 + (size_t)j;
-      if (ec[q] < 2)
-        continue;
-      double mu = es[q] / ec[q], var = (e2[q] - ec[q] * mu * mu) / (ec[q] - 1);
-      b2 += mu * mu - var / ec[q];
-      mse += e2[q] / ec[q];
-      v2 += sd2[q] / ec[q];
-      m++;
-    }
-    if (m > 0)
-      printf(" %s %.4f/%.4f/%.4f", unc_tnames[j], sqrt(fmax(b2 / m, 0.0)), sqrt(mse / m),
-             sqrt(v2 / m));
-  }
-  printf("\n%-10s %.1f px: coverage %% per 0.5 s", label, noise_px);
+  printf("\n%-10s %.1f px:", label, noise_px);
+  unc_err_print_free(&es);
+  printf("%-10s %.1f px: coverage %% per 0.5 s", label, noise_px);
   for (int j = 0; j < 7; j++) {
     printf("\n  %s", unc_tnames[j]);
     for (int ph = 0; ph < 12; ph++)
       printf(" %5.1f", pn[ph][j] > 0 ? 100.0 * pin[ph][j] / pn[ph][j] : 0.0);
   }
   printf("\n");
-  free(es);
-  free(e2);
-  free(sd2);
-  free(ec);
   /* σ_cal from 26 clicks (41 degrees of freedom): measured up to 41 %
    * off in 12 realisations; a gross error (a wrong p, px² for px) would
    * be far beyond 50 %. */

@@ -89,13 +89,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   ad_hull_free(hull);
   free(hand);
   double est_max = 0.0, est_min = HUGE_VAL;
-  /* Per frame and torque: the nominal's error (sum, sum of squares over
-   * the realisations) and the band's variance, for the true bias (the
-   * mean error) against the band's width. */
-  double *esum = calloc(t->n_frames * 7, sizeof(double));
-  double *e2sum = calloc(t->n_frames * 7, sizeof(double));
-  double *sd2sum = calloc(t->n_frames * 7, sizeof(double));
-  int *ecnt = calloc(t->n_frames * 7, sizeof(int));
+  UncErrSums es;
+  unc_err_init(&es, t->n_frames);
   for (int rep = rep0; rep < rep0 + n_rep; rep++) {
     AdRng rng;
     ad_rng_seed(&rng, 1000u + (unsigned)motion * 97u + (unsigned)(sigma_m * 1e4) * 13u +
@@ -116,16 +111,7 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
       AD_CHECK_MSG(ad_unc_run(&r, a, st, dy, &o, &u, &err) == AD_OK, "%s", err.message);
     if (r) {
       unc_coverage(in, n, r, a, t->torque, AD_UNC_SERIES_TORQUE);
-      for (size_t f = 0; esum && e2sum && sd2sum && ecnt && f < a->n_frames; f++)
-        for (int j = 0; a->valid[f] && j < 7; j++) {
-          size_t i = f * 7 + (size_t)j;
-          double e = a->torque[f * AD_NTORQUE + (size_t)j] - t->torque[i];
-          double sd = r->sd[f * AD_UNC_N_SERIES + (size_t)(AD_UNC_SERIES_TORQUE + j)];
-          esum[i] += e;
-          e2sum[i] += e * e;
-          sd2sum[i] += sd * sd;
-          ecnt[i]++;
-        }
+      unc_err_add(&es, r, a, t->torque);
       unc_coverage(ina, na, r, a, t->angle, AD_UNC_SERIES_ANGLE);
       /* The true peaks (largest and smallest torque and angle over the
        * trial), the hand speed's largest and the workspace volume. */
@@ -166,32 +152,8 @@ static void run_case(const char *label, int motion, double sigma_m, int n_rep, i
   unc_peak_print("hand speed", &pk[2]);
   unc_peak_print("volume", &pk[3]);
   printf("\n");
-  /* The nominal's true bias (RMS over frames of the mean error over the
-   * realisations, less that mean's own scatter), its RMS error and the
-   * band's RMS SD, N·m: the band is calibrated when the last two agree. */
-  printf("%-10s sigma %.1f mm: true bias / RMS error / band SD (N.m)", label, sigma_m * 1e3);
-  for (int j = 0; esum && e2sum && sd2sum && ecnt && j < 7; j++) {
-    double b2 = 0.0, mse = 0.0, sd2 = 0.0;
-    int nf = 0;
-    for (size_t f = 0; f < t->n_frames; f++) {
-      size_t i = f * 7 + (size_t)j;
-      if (ecnt[i] < 2)
-        continue;
-      double m = esum[i] / ecnt[i], var = (e2sum[i] - ecnt[i] * m * m) / (ecnt[i] - 1);
-      b2 += m * m - var / ecnt[i];
-      mse += e2sum[i] / ecnt[i];
-      sd2 += sd2sum[i] / ecnt[i];
-      nf++;
-    }
-    if (nf > 0)
-      printf(" %s %.4f/%.4f/%.4f", unc_tnames[j], sqrt(fmax(b2 / nf, 0.0)), sqrt(mse / nf),
-             sqrt(sd2 / nf));
-  }
-  printf("\n");
-  free(esum);
-  free(e2sum);
-  free(sd2sum);
-  free(ecnt);
+  printf("%-10s sigma %.1f mm:", label, sigma_m * 1e3);
+  unc_err_print_free(&es);
   for (int q = 0; q < 4; q++)
     unc_peak_add(&all_pk[q], &pk[q]);
   if (pk[0].n > 0)

@@ -17,6 +17,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -165,6 +166,73 @@ static inline AdVec3 unc_true_hand(const AdVlabTrial *t, size_t f, double *speed
   AdVec3 omega = ad_quat_omega_ground(e3, ad_q_eul(qd, AD_BODY_HAND));
   *speed = ad_v3_norm(ad_v3_add(ad_q_pos(qd, AD_BODY_HAND), ad_v3_cross(omega, lever)));
   return ad_v3_add(ad_q_pos(q, AD_BODY_HAND), lever);
+}
+
+/* Per frame and torque component, over a condition's realisations: the
+ * nominal's error (sum, sum of squares) and the band's variance, for the
+ * true bias (the mean error) against the band's width. */
+typedef struct {
+  double *e1, *e2, *sd2;
+  int *n;
+  size_t n_frames;
+} UncErrSums;
+
+/* 0 when out of memory (then every call below does nothing). */
+static inline int unc_err_init(UncErrSums *s, size_t n_frames)
+{
+  s->n_frames = n_frames;
+  s->e1 = calloc(n_frames * 7 + 1, sizeof(double));
+  s->e2 = calloc(n_frames * 7 + 1, sizeof(double));
+  s->sd2 = calloc(n_frames * 7 + 1, sizeof(double));
+  s->n = calloc(n_frames * 7 + 1, sizeof(int));
+  return s->e1 && s->e2 && s->sd2 && s->n;
+}
+
+/* Adds realisation a (its bands u) against the true torques truth. */
+static inline void unc_err_add(UncErrSums *s, const AdUncResult *u, const AdAnalysis *a,
+                               const double *truth)
+{
+  for (size_t f = 0; s->e1 && s->e2 && s->sd2 && s->n && f < a->n_frames && f < s->n_frames; f++)
+    for (int j = 0; a->valid[f] && j < 7; j++) {
+      size_t q = f * 7 + (size_t)j;
+      double e = a->torque[f * AD_NTORQUE + (size_t)j] - truth[q];
+      double sd = u->sd[f * AD_UNC_N_SERIES + (size_t)(AD_UNC_SERIES_TORQUE + j)];
+      s->e1[q] += e;
+      s->e2[q] += e * e;
+      s->sd2[q] += sd * sd;
+      s->n[q]++;
+    }
+}
+
+/* Prints per component the true bias (RMS over frames of the mean error,
+ * less that mean's own scatter), the RMS error and the band's RMS SD, N·m:
+ * the band is calibrated when the last two agree. Frees s. */
+static inline void unc_err_print_free(UncErrSums *s)
+{
+  printf(" true bias / RMS error / band SD (N.m)");
+  for (int j = 0; s->e1 && s->e2 && s->sd2 && s->n && j < 7; j++) {
+    double b2 = 0.0, mse = 0.0, v2 = 0.0;
+    int m = 0;
+    for (size_t f = 0; f < s->n_frames; f++) {
+      size_t q = f * 7 + (size_t)j;
+      int c = s->n[q];
+      if (c < 2)
+        continue;
+      double mu = s->e1[q] / c, var = (s->e2[q] - c * mu * mu) / (c - 1);
+      b2 += mu * mu - var / c;
+      mse += s->e2[q] / c;
+      v2 += s->sd2[q] / c;
+      m++;
+    }
+    if (m > 0)
+      printf(" %s %.4f/%.4f/%.4f", unc_tnames[j], sqrt(fmax(b2 / m, 0.0)), sqrt(mse / m),
+             sqrt(v2 / m));
+  }
+  printf("\n");
+  free(s->e1);
+  free(s->e2);
+  free(s->sd2);
+  free(s->n);
 }
 
 /* The peaks' and the workspace volume's coverage: how often the truth lies
