@@ -17,7 +17,8 @@
  * is then c σ, so the likelihood (rts_noise.c) chooses every coordinate's
  * cut-off higher by itself (per coordinate, with its local levels; lift at
  * 1 mm, c = 0.15: the highest 1.8 → 2.7–2.95 Hz, the lowest 0.2 → 0.2–0.34);
- * c is 0.05 (AD_UNC_RTS_SHRINK), or 0.15 mm / σ above 3 mm of noise (the
+ * c is 0.05 (AD_UNC_RTS_SHRINK; from video 0.02, AD_UNC_RTS_SHRINK_2D),
+ * or 0.15 mm / σ above 3 mm of noise (the
  * noise left at most AD_UNC_RTS_LEFT_M), and for
  * a smoother S_c of higher cut-off (S_c S ≈ S)
  *     d = (A(y_c) − A(y)) / c ≈ (S_c − S) y = (S_c − S) x + (S_c − S) e,
@@ -137,9 +138,10 @@ AdStatus ad_unc_rts_bias_begin(AdUncRtsBias *rb, const AdUncBlock *proto, const 
   rb->proto = proto;
   rb->base = base;
   rb->nf = nf;
-  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.05 up to 3 mm). */
-  rb->c = proto->sigma > AD_UNC_RTS_LEFT_M / AD_UNC_RTS_SHRINK ? AD_UNC_RTS_LEFT_M / proto->sigma
-                                                                : AD_UNC_RTS_SHRINK;
+  /* The noise left in y_c at most AD_UNC_RTS_LEFT_M (c = 0.05 up to 3 mm;
+   * from video 0.02, up to 7.5 mm). */
+  double shrink = proto->two_d ? AD_UNC_RTS_SHRINK_2D : AD_UNC_RTS_SHRINK;
+  rb->c = proto->sigma > AD_UNC_RTS_LEFT_M / shrink ? AD_UNC_RTS_LEFT_M / proto->sigma : shrink;
   rb->dall = malloc(sizeof(double) * ((size_t)AD_UNC_RTS_DRAWS * nf * NS + 1));
   rb->dd = malloc(sizeof(double) * (nf * NS + 1));
   if (!rb->dall || !rb->dd) {

@@ -263,6 +263,14 @@ int ad_unc_model_base(AdTrc *base, const AdAnalysis *nom, const double *theta, c
  * they were wide already (README "Uncertainty"). Before (lift at 1 mm, worst
  * component unpooled): 0.3 89.8 %, 0.15 91.3 %. */
 #define AD_UNC_RTS_SHRINK 0.05
+/* ... from video (ad_unc_run_2d) 0.02: the lift's shoulder flexion T10y1
+ * at 1 px covered 89.6 % over 60 realisations, its misses at the lift's
+ * stop at and start from its top (2.0–2.5 s 68 %, 3.5–4.0 s 74 %; 89–98 %
+ * elsewhere), a bias the less-smoothed analysis reads only in part; 0.02:
+ * 90.4 % (those two phases 71 and 77 %, the band SD of T10y1 about 9 %
+ * wider), all 21 lift components 90.4–97.1 %, random 7's list 93.3–97.9 %
+ * (93.1–98.0 % with 0.05); README "Uncertainty". */
+#define AD_UNC_RTS_SHRINK_2D 0.02
 /* ... and the noise left in the shrunken markers at most 0.15 mm: above
  * 3 mm of marker noise the shrink is 0.15 mm / σ, so the less-smoothed
  * analysis' cut-offs stay as high as at 3 mm (with a shrink of 0.15, from
