@@ -8,7 +8,11 @@
  * each condition pooled over noise-and-calibration realisations. Printed
  * per component; the bar as for 3D input (every component 90–99 %, ≥ 95 %
  * of them 90–98 %). Measured 90.9–98.1 % (median 95.7 %), 27 of 28 within
- * 90–98 % (lift 1 px T21x2 at 98.1 %). */
+ * 90–98 % (lift 1 px T21x2 at 98.1 %). Also printed per condition: each
+ * component's true bias, RMS error and band SD (N·m), and its coverage
+ * per 0.5 s (the lift's T10y1 at 1 px, 89.6 % over 60 realisations, is
+ * 68 and 74 % at 2.0–2.5 and 3.5–4.0 s, where the lift stops at and
+ * leaves its top; README "Uncertainty"). */
 #include "ad_test.h"
 #include "armdyn/reconstruct.h"
 #include "armdyn/uncertainty.h"
@@ -36,6 +40,11 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
   ad_vlab_cube_points(cube, ids, 1.0);
   int in[7] = {0}, n[7] = {0};
   double spx = 0.0;
+  /* Per 0.5 s phase and component: frames inside, frames; and the true
+   * bias against the band (unc_test.h). */
+  int pin[12][7] = {{0}}, pn[12][7] = {{0}};
+  UncErrSums es;
+  unc_err_init(&es, t->n_frames);
   const char *r0 = getenv("ARMDYN_UNC_COVERAGE_REP0");
   int rep0 = r0 ? atoi(r0) : 0;
   for (int rep = rep0; rep < rep0 + n_rep; rep++) {
@@ -66,6 +75,15 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
     if (r) {
       spx = fmax(spx, fabs(r->sigma_px[0] - noise_px) / noise_px);
       unc_coverage(in, n, r, a, t->torque, AD_UNC_SERIES_TORQUE);
+      unc_err_add(&es, r, a, t->torque);
+      for (size_t f = 0; f < a->n_frames && f < t->n_frames; f++)
+        for (int j = 0; a->valid[f] && j < 7; j++) {
+          size_t i = f * AD_UNC_N_SERIES + (size_t)j;
+          double v = t->torque[f * 7 + (size_t)j];
+          int ph = (int)(f / 30) < 12 ? (int)(f / 30) : 11;
+          pin[ph][j] += r->lo[i] <= v && v <= r->hi[i];
+          pn[ph][j]++;
+        }
       ad_unc_free(r);
     }
     ad_analysis_free(a);
@@ -82,6 +100,14 @@ static void run_case(const char *label, int motion, double noise_px, int n_rep, 
     all_cov[n_cov++] = cov;
     AD_CHECK_MSG(cov >= 90.0 && cov <= 99.0, "%s %.1f px: %s coverage %.1f %%", label, noise_px,
                  unc_tnames[j], cov);
+  }
+  printf("\n%-10s %.1f px:", label, noise_px);
+  unc_err_print_free(&es);
+  printf("%-10s %.1f px: coverage %% per 0.5 s", label, noise_px);
+  for (int j = 0; j < 7; j++) {
+    printf("\n  %s", unc_tnames[j]);
+    for (int ph = 0; ph < 12; ph++)
+      printf(" %5.1f", pn[ph][j] > 0 ? 100.0 * pin[ph][j] / pn[ph][j] : 0.0);
   }
   printf("\n");
   /* σ_cal from 26 clicks (41 degrees of freedom): measured up to 41 %
