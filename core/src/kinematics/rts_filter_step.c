@@ -278,10 +278,14 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
    * the diagonal that rows r + 2 and r + 3 get are below it, where the next
    * prediction reads nothing). */
   for (; wide && r + 4 <= NS; r += 4) {
-    double wr[4][Z];
+    V4 wr[4][Z]; /* W's entries of rows r … r + 3, each in all four lanes */
+    RTS_UNROLL
     for (int k = 0; k < Z; k++)
-      for (int i = 0; i < 4; i++)
-        wr[i][k] = w[k * NS + r + i];
+      RTS_UNROLL
+      for (int i = 0; i < 4; i++) {
+        double v = w[k * NS + r + i];
+        wr[i][k] = (V4){v, v, v, v};
+      }
     _Static_assert(NS % 4 == 0, "P - W'W takes 4 columns at a time");
     for (int c = r; c < NS; c += 4) {
       V4 s4[4] = {{0.0, 0.0, 0.0, 0.0}}; /* all four 0 */
