@@ -242,15 +242,21 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     e[i] = s * l[i * Z + i];
     int c = 0;
 #if RTS_AVX2
+    V4 li[Z]; /* L's row i, each entry in all four lanes (once, not at every c) */
+    RTS_UNROLL
+    for (int k = 0; k <= i; k++) {
+      double v = l[i * Z + k];
+      li[k] = (V4){v, v, v, v};
+    }
     for (; wide && c + 4 <= NS; c += 4) {
       V4 v, u;
       v4_ld(&v, pr + c);
       RTS_UNROLL
       for (int k = 0; k < i; k++) {
         v4_ld(&u, w + k * NS + c);
-        v = v - l[i * Z + k] * u;
+        v = v - li[k] * u;
       }
-      v = v * l[i * Z + i];
+      v = v * li[i];
       v4_st(w + i * NS + c, &v);
     }
 #endif
