@@ -44,10 +44,10 @@ static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas
   rts_taylor_model(&tm);
   double x[B][RTS_NG] = {{0}}, P[B][B][RTS_NG] = {{{0}}}, sum_log[RTS_NG] = {0},
          sum_q[RTS_NG] = {0}, prod[RTS_NG], lq[B][B][RTS_NG];
-  int bad[RTS_NG] = {0};
+  double ok[RTS_NG]; /* 1 while every S was > 0 (a double, so that the lanes go as one) */
   long n_meas = 0, n_used = 0;
   for (int g = 0; g < G; g++)
-    prod[g] = 1.0;
+    prod[g] = ok[g] = 1.0;
   for (int a = 0; a < B; a++) /* λ Q1, the same every frame */
     for (int c = a; c < B; c++)
       for (int g = 0; g < G; g++)
@@ -74,7 +74,7 @@ static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas
     double nu[RTS_NG], inv[RTS_NG];
     for (int g = 0; g < G; g++) {
       double S = P[0][0][g] + r[g];
-      bad[g] |= !(S > 0.0);
+      ok[g] = S > 0.0 ? ok[g] : 0.0;
       S = S > 0.0 ? S : 1.0;
       nu[g] = zz[g] - x[0][g];
       inv[g] = 1.0 / S;
@@ -107,7 +107,7 @@ static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas
   }
   for (int g = 0; g < G; g++) {
     sum_log[g] += log(prod[g]);
-    if (bad[g] || n_used < 1 || !(sum_q[g] > 0.0)) {
+    if (ok[g] != 1.0 || n_used < 1 || !(sum_q[g] > 0.0)) {
       s[g] = 0.0;
       ll[g] = -HUGE_VAL;
       continue;
