@@ -37,7 +37,7 @@ enum { RTS_NG = RTS_LANES };
  * gives loops of known length. */
 static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas *z, size_t n,
                                             const int *jl, const double *lambda, double p0,
-                                            const int G)
+                                            const int G, const int one)
 {
   enum { B = RTS_B };
   RtsTaylorModel tm; /* the state in Taylor units (rts_taylor.h) */
@@ -59,8 +59,10 @@ static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas
     if (!z[f].have)
       continue;
     double r[RTS_NG], zz[RTS_NG];
-    for (int g = 0; g < G; g++)
-      r[g] = z[f].r[jl[g] * RTS_NZ + jl[g]], zz[g] = z[f].z[jl[g]];
+    for (int g = 0; g < G; g++) {
+      int j = one ? jl[0] : jl[g]; /* one: every lane's coordinate jl[0] (a load, then a broadcast) */
+      r[g] = z[f].r[j * RTS_NZ + j], zz[g] = z[f].z[j];
+    }
     if (!n_meas) {
       for (int a = 0; a < B; a++)
         for (int g = 0; g < G; g++) {
@@ -127,20 +129,24 @@ static RTS_ALWAYS_INLINE void loglik_lanes_body(double *ll, double *sv, const Rt
                                                 int m, double p0)
 {
   int g = 0;
-  for (; g + 3 < m; g += 4)
-    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 4);
+  for (; g + 3 < m; g += 4) {
+    if (jl[g + 1] == jl[g] && jl[g + 2] == jl[g] && jl[g + 3] == jl[g]) /* the grid's passes */
+      filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 4, 1);
+    else
+      filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 4, 0);
+  }
   if (m - g == 3) {
     int j4[4] = {jl[g], jl[g + 1], jl[g + 2], jl[g + 2]};
     double l4[4] = {lam[g], lam[g + 1], lam[g + 2], lam[g + 2]}, ll4[4], sv4[4];
-    filter_loglik(ll4, sv4, z, n, j4, l4, p0, 4);
+    filter_loglik(ll4, sv4, z, n, j4, l4, p0, 4, 0);
     for (int k = 0; k < 3; k++)
       ll[g + k] = ll4[k], sv[g + k] = sv4[k];
     return;
   }
   for (; g + 1 < m; g += 2)
-    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2);
+    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 2, 0);
   if (g < m)
-    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 1);
+    filter_loglik(ll + g, sv + g, z, n, jl + g, lam + g, p0, 1, 1);
 }
 
 #if RTS_AVX2
