@@ -194,6 +194,14 @@ static void energies(double *u, ScalarStore *st, const RtsMeas *z, size_t n, con
   energies_body(u, st, z, n, q, s, qw);
 }
 
+/* fmin(fmax(x, lo), hi) for 0 < lo < hi without the calls (libm's, not
+ * inlined without -ffinite-math-only): a NaN x gives lo, as fmax's. */
+static inline double clamp(double x, double lo, double hi)
+{
+  x = x > lo ? x : lo;
+  return x < hi ? x : hi;
+}
+
 int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_NZ],
                     const double s[RTS_NZ], double rate_hz)
 {
@@ -228,8 +236,8 @@ int rts_local_noise(double *qw, const RtsMeas *z, size_t n, const double q[RTS_N
         size_t lo = f >= a + half ? f - half : a, hi = f + half <= b ? f + half : b;
         double k = (cs[hi + 1] - cs[lo]) / (double)(hi + 1 - lo) / mean;
         k = k < RTS_QW_DEAD && k > 1.0 / RTS_QW_DEAD ? 1.0 : k;
-        k = fmin(fmax(k, 1.0 / RTS_QW_STEP), RTS_QW_STEP);
-        qw[f * Z + j] = fmin(fmax(qw[f * Z + j] * k, 1.0 / RTS_QW_LIM), RTS_QW_LIM);
+        k = clamp(k, 1.0 / RTS_QW_STEP, RTS_QW_STEP);
+        qw[f * Z + j] = clamp(qw[f * Z + j] * k, 1.0 / RTS_QW_LIM, RTS_QW_LIM);
       }
     }
   }
