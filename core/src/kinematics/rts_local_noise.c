@@ -76,17 +76,20 @@ static RTS_ALWAYS_INLINE void scalar_energy(double *u, ScalarStore *st, const Rt
   size_t first = n, last = 0;
   for (size_t f = 0; f < n; f++) {
     ScalarStore *sf = st + f;
-    for (int g = 0; g < G; g++) {
-      u[f * Z + jl[g]] = sf->e[g] = 0.0;
-      for (int a = 0; a < B; a++)
-        sf->k[a][g] = 0.0;
-    }
+    for (int g = 0; g < G; g++)
+      u[f * Z + jl[g]] = 0.0;
     if (started) { /* x = F x, P = F P Fᵀ + q_f Q1 (P: its upper triangle only) */
       double qf[RTS_LANES];
       for (int g = 0; g < G; g++)
         qf[g] = q[g] * qw[f * Z + jl[g]];
       rts_pascal_predict(x, P, qf, tm.q1, NULL, G);
     }
+    if (!z[f].have || !started) /* no update: K and ν / S 0 (an update writes them all) */
+      for (int g = 0; g < G; g++) {
+        sf->e[g] = 0.0;
+        for (int a = 0; a < B; a++)
+          sf->k[a][g] = 0.0;
+      }
     if (!z[f].have)
       continue;
     double r[LN_G], zz[LN_G];
