@@ -93,6 +93,7 @@ static RTS_ALWAYS_INLINE void filter_loglik(double *ll, double *s, const RtsMeas
         prod[g] = 1.0;
       }
     double k[B][RTS_NG], p0r[B][RTS_NG];
+    RTS_UNROLL
     for (int a = 0; a < B; a++)
       for (int g = 0; g < G; g++)
         k[a][g] = P[0][a][g] * inv[g], p0r[a][g] = P[0][a][g];
