@@ -9,12 +9,17 @@
  *  - One level throughout: at least 80 % of the frames keep a multiplier
  *    within 0.5..2 (the truth 1), every coordinate.
  *  - Each coordinate alone (check_alone): the same multipliers, to the bit.
+ *  - Frames without a fit inside the run (have 0, frames 150..155): the
+ *    same multipliers, within 1e-9, as that trial with those frames'
+ *    measurements made 1e40 times less certain (an update that changes
+ *    nothing, to rounding: a different route through the filter); check_gap.
  *  - Several noise draws (seeds 1-3). About 0.05 s. */
 #include "ad_test.h"
 #include "armdyn/rng.h"
 #include "rts_internal.h"
 
 #include <lapacke.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -95,6 +100,38 @@ static void check_alone(const RtsMeas *z, const double *qw, const double q[Z])
   free(cw);
 }
 
+/* A gap of frames without a fit against the same frames measured with an
+ * infinite variance (1e40 × theirs): without a measurement the backward
+ * pass must take λ̃ = λ there (the frame's K and ν / S 0), as the huge
+ * variance gives to rounding. Fails when those frames' stores keep what a
+ * previous pass left in them (issue 9, thirteenth speed round). */
+static void check_gap(const RtsMeas *z, const double q[Z])
+{
+  RtsMeas *g = malloc(sizeof *g * NF), *h = malloc(sizeof *h * NF);
+  double *wg = malloc(sizeof(double) * NF * Z), *wh = malloc(sizeof(double) * NF * Z);
+  AD_CHECK(g && h && wg && wh);
+  if (g && h && wg && wh) {
+    memcpy(g, z, sizeof *g * NF);
+    memcpy(h, z, sizeof *h * NF);
+    for (size_t f = 150; f <= 155; f++) {
+      g[f].have = 0;
+      for (int k = 0; k < Z * Z; k++)
+        h[f].r[k] *= 1e40;
+    }
+    /* The trial itself first, then the gap: its working memory, taken again
+     * (the same sizes), holds the stores of frames 150..155 updated. */
+    AD_CHECK(rts_local_noise(wh, z, NF, q, s0, 60.0) == 1);
+    AD_CHECK(rts_local_noise(wg, g, NF, q, s0, 60.0) == 1);
+    AD_CHECK(rts_local_noise(wh, h, NF, q, s0, 60.0) == 1);
+    double worst = 0.0;
+    for (size_t i = 0; i < NF * Z; i++)
+      worst = fmax(worst, fabs(wg[i] - wh[i]) / wh[i]);
+    printf("gap of 6 frames without a fit against them at 1e40 x the variance: %.3g\n", worst);
+    AD_CHECK_MSG(worst <= 1e-9, "gap: multipliers differ by %.3g relative", worst);
+  }
+  free(g), free(h), free(wg), free(wh);
+}
+
 int main(void)
 {
   RtsMeas *z = malloc(sizeof *z * NF);
@@ -124,8 +161,10 @@ int main(void)
       AD_CHECK_MSG(ratio >= 4.0, "seed %d coordinate %d: burst/elsewhere %.2f < 4", (int)seed, j,
                    ratio);
     }
-    if (seed == 1)
+    if (seed == 1) {
       check_alone(z, qw, qm);
+      check_gap(z, qm);
+    }
     simulate(z, &rng, 0);
     AD_CHECK(rts_local_noise(qw, z, NF, q0, s0, 60.0) == 1);
     for (int j = 0; j < Z; j++) {
