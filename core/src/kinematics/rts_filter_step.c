@@ -242,15 +242,21 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
     e[i] = s * l[i * Z + i];
     int c = 0;
 #if RTS_AVX2
+    V4 li[Z]; /* L's row i, each entry in all four lanes (once, not at every c) */
+    RTS_UNROLL
+    for (int k = 0; k <= i; k++) {
+      double v = l[i * Z + k];
+      li[k] = (V4){v, v, v, v};
+    }
     for (; wide && c + 4 <= NS; c += 4) {
       V4 v, u;
       v4_ld(&v, pr + c);
       RTS_UNROLL
       for (int k = 0; k < i; k++) {
         v4_ld(&u, w + k * NS + c);
-        v = v - l[i * Z + k] * u;
+        v = v - li[k] * u;
       }
-      v = v * l[i * Z + i];
+      v = v * li[i];
       v4_st(w + i * NS + c, &v);
     }
 #endif
@@ -278,10 +284,14 @@ static RTS_ALWAYS_INLINE int update_body(FilterState *fs, FrameStore *st, const 
    * the diagonal that rows r + 2 and r + 3 get are below it, where the next
    * prediction reads nothing). */
   for (; wide && r + 4 <= NS; r += 4) {
-    double wr[4][Z];
+    V4 wr[4][Z]; /* W's entries of rows r … r + 3, each in all four lanes */
+    RTS_UNROLL
     for (int k = 0; k < Z; k++)
-      for (int i = 0; i < 4; i++)
-        wr[i][k] = w[k * NS + r + i];
+      RTS_UNROLL
+      for (int i = 0; i < 4; i++) {
+        double v = w[k * NS + r + i];
+        wr[i][k] = (V4){v, v, v, v};
+      }
     _Static_assert(NS % 4 == 0, "P - W'W takes 4 columns at a time");
     for (int c = r; c < NS; c += 4) {
       V4 s4[4] = {{0.0, 0.0, 0.0, 0.0}}; /* all four 0 */
