@@ -122,7 +122,7 @@ static void test_analyse_stores_bands(void)
     const AdPeak *p = &g_array_index(rec->peaks, AdPeak, i);
     gboolean wants = g_str_has_prefix(p->name, "peak ") || strcmp(p->name, "workspace volume") == 0;
     const AdBand *b = ad_analysis_record_peak_band(rec, p);
-    AD_CHECK_MSG(!wants || (b && b->lo < p->value && p->value < b->hi && strcmp(b->unit, p->unit) == 0),
+    AD_CHECK_MSG(!wants || (b && b->lo <= p->value && p->value <= b->hi && strcmp(b->unit, p->unit) == 0),
                  "peak %s: no band holding it", p->name);
     banded += b != NULL;
   }

@@ -120,6 +120,25 @@ static void test_band(void)
   g_ptr_array_unref(m.trials);
 }
 
+/* A band not symmetric about the capacity (peak_bands.c moves a peak's
+ * band for its outward bias): each end of the ratio's band takes the
+ * capacity's spread on its own side. Capacity 10 N·m banded 8–10.5, no
+ * anthropometry (the demand's sd 0): by hand, the ratio 0.5's lower end
+ * 0.5·exp(−0.5/10) (the capacity's upper side, 0.5 N·m = z·sd), the
+ * upper 0.5·exp(2/10). */
+static void test_asymmetric_band(void)
+{
+  const double v[N] = {2, 5, 10, 4, 3}, lo[N] = {1, 4, 8, 3, 2}, hi[N] = {3, 6, 10.5, 5, 4};
+  AdReportModel m;
+  memset(&m, 0, sizeof m);
+  m.trials = g_ptr_array_new_with_free_func(trial_free);
+  g_ptr_array_add(m.trials, trial(v, lo, hi, "markers,static"));
+  AdReportControl c = band_of(&m, demand(5.0, 10.0));
+  AD_CHECK_REL(c.ratio_lo, 0.5 * exp(-0.05), 1e-9, 0);
+  AD_CHECK_REL(c.ratio_hi, 0.5 * exp(0.2), 1e-9, 0);
+  g_ptr_array_unref(m.trials);
+}
+
 /* An analysis that stored its peaks' bands (schema 11): the capacity's
  * band is its peak's ("max <moment>", "min <moment>" of the trial that
  * gave it), not the frame band there; an old analysis keeps the frame's;
@@ -196,7 +215,15 @@ static void test_peak_text(void)
   AdPeak n = {"peak T10x1", "N.m", -7.26, 0.5};
   AdBand nb = {"min T10x1", "N.m", -7.26, -8.04, -6.46};
   g_autofree gchar *t2 = banded(&n, &nb);
-  AD_CHECK_MSG(strcmp(t2, "−7.3 N·m (−8.0–−6.5)") == 0, "%s", t2);
+  AD_CHECK_MSG(strcmp(t2, "−7.3 N·m (−8.0 to −6.5)") == 0, "%s", t2);
+  /* A band within the value's last digit: more decimals for the band. */
+  AdPeak sm = {"peak T10x1", "N.m", -0.104, 0.5};
+  AdBand smb = {"min T10x1", "N.m", -0.104, -0.1234, -0.0871};
+  g_autofree gchar *t5 = banded(&sm, &smb);
+  AD_CHECK_MSG(strcmp(t5, "−0.1 N·m (−0.12 to −0.09)") == 0, "%s", t5);
+  AdBand zb = {"min T10x1", "N.m", -0.104, -0.104, -0.104}; /* no spread: as printed */
+  g_autofree gchar *t6 = banded(&sm, &zb);
+  AD_CHECK_MSG(strcmp(t6, "−0.1 N·m (−0.1 to −0.1)") == 0, "%s", t6);
   AdPeak w = {"workspace volume", "m3", 0.0021344, NAN};
   AdBand wb = {"workspace volume", "m3", 0.0021344, 0.00190004, 0.0023496};
   g_autofree gchar *t3 = banded(&w, &wb);
@@ -210,6 +237,7 @@ static void test_peak_text(void)
 int main(int argc, char **argv)
 {
   AD_TEST_RUN(test_band);
+  AD_TEST_RUN(test_asymmetric_band);
   AD_TEST_RUN(test_stored_peak_band);
   AD_TEST_RUN(test_peak_text);
   return ad_test_finish();

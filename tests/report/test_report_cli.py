@@ -156,12 +156,22 @@ def printed(name, unit, value, comma):
     return f"{fmt(value, 2, comma)} {unit}"
 
 
-def printed_band(unit, band, comma):
-    """A peak's band as the report prints it after the value: "(lo–hi)"."""
+def printed_band(unit, band, comma, neg_form):
+    """A peak's band as the report prints it after the value: "(lo–hi)", or
+    neg_form ("({lo} to {hi})") when a limit is negative; up to two more
+    decimals (at most 3) where both limits would print as one number."""
     rules = {"N.m": (1, 1), "m/s": (1, 2), "s": (1, 2), "%": (1, 0), "m3": (1e6, 0),
              "m": (100, 1)}
     scale, dec = rules.get(unit, (1, 2))
-    return f"({fmt(band[1] * scale, dec, comma)}–{fmt(band[2] * scale, dec, comma)})"
+    lo, hi = band[1] * scale, band[2] * scale
+    a, b = fmt(lo, dec, comma), fmt(hi, dec, comma)
+    more = 1
+    while more <= 2 and dec + more <= 3 and a == b and lo < hi:
+        a, b = fmt(lo, dec + more, comma), fmt(hi, dec + more, comma)
+        more += 1
+    if a.startswith(("-", "\u2212")) or b.startswith(("-", "\u2212")):
+        return neg_form.format(lo=a, hi=b)
+    return f"({a}–{b})"
 
 
 def text_of(pdf, layout=False):
@@ -184,11 +194,11 @@ words = {
     "en": {"title": "Arm function report", "verdicts": ["out of reach", "can be used",
                                                          "too heavy", "within reach",
                                                          "not reached", "arm: not measured"],
-           "page": "Page {k} of {n}", "comma": False},
+           "page": "Page {k} of {n}", "comma": False, "band_neg": "({lo} to {hi})"},
     "it": {"title": "Referto sulla funzione del braccio",
            "verdicts": ["fuori portata", "utilizzabile", "troppo pesante", "a portata",
                         "non raggiunto", "braccio sinistro: non misurato"],
-           "page": "Pagina {k} di {n}", "comma": True},
+           "page": "Pagina {k} di {n}", "comma": True, "band_neg": "(da {lo} a {hi})"},
 }
 
 for lang in ("en", "it"):
@@ -232,7 +242,7 @@ for lang in ("en", "it"):
     # made one space).
     flat_text = " ".join(text.split())
     for name, unit, value, band in banded_peaks:
-        want = printed(name, unit, value, w["comma"]) + " " + printed_band(unit, band, w["comma"])
+        want = printed(name, unit, value, w["comma"]) + " " + printed_band(unit, band, w["comma"], w["band_neg"])
         check(f"{lang}: peak {name} printed with its band '{want}'", want in flat_text)
     if n_controls:
         # A verdict of two words may wrap inside its narrow cell: the text in

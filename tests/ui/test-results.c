@@ -797,13 +797,16 @@ static void check_bar_line(GtkWidget *win, GtkWidget *screen)
   write_png(win, "results-scrolled.png");
 }
 
-/* "v unit (lo–hi)" as the window prints a peak with its band. */
+/* "v unit (lo–hi)" as the window prints a peak with its band ("(lo to hi)"
+ * when a limit is negative). */
 static char *banded_text(double v, double lo, double hi, gboolean speed)
 {
   int decimals = speed ? 2 : 1;
   g_autofree char *n = shown(v, decimals), *l = shown(lo, decimals), *h = shown(hi, decimals);
   g_autofree char *value = speed ? g_strdup_printf(_("%s m/s"), n) : g_strdup_printf(_("%s N·m"), n);
-  g_autofree char *band = g_strdup_printf(C_("report", "(%s–%s)"), l, h);
+  /* a negative limit: words, not a dash ("(−4.6 to −3.5)") */
+  g_autofree char *band = lo < 0 || hi < 0 ? g_strdup_printf(C_("report", "(%s to %s)"), l, h)
+                                           : g_strdup_printf(C_("report", "(%s–%s)"), l, h);
   return g_strconcat(value, " ", band, NULL);
 }
 

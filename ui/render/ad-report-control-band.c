@@ -3,12 +3,12 @@
  * (control_band.c).
  *
  * The capacity is the largest moment the stored trials show in the
- * demand's direction; its band is the Monte Carlo's band of that peak as
+ * demand's direction; its band is the band of that true peak as
  * the trial's analysis stored it ("max <moment>" or "min <moment>",
  * schema 11: ad_analysis_record_extreme_band). An analysis stored before
  * (no such band) gives the per-frame band ("<moment>_lo", "<moment>_hi")
  * at the frame that gave the capacity, which is not the peak's (on the
- * demo the peak's is 0.10–1.38 × as wide, median 0.89: README). The demand's
+ * demo the peak's is 0.85–1.64 × as wide, median 1.07: README). The demand's
  * spread comes from the anthropometric draws when that trial's
  * analysis propagated anthropometry ("uncertainty-sources=" line), with
  * the default level, seed and spread, so a report is reproducible.

@@ -137,8 +137,20 @@ const char *ad_report_quantity_label(const char *name)
   return NULL;
 }
 
+/* TRUE when a number as ad_report_number prints it is negative. */
+static gboolean starts_negative(const char *s)
+{
+  return s && (s[0] == '-' || g_str_has_prefix(s, "\u2212"));
+}
+
 gchar *ad_report_band_text(const char *lo, const char *hi)
 {
+  /* A dash between signed limits reads as another minus ("−8.0–−6.5"):
+   * words there. */
+  if (starts_negative(lo) || starts_negative(hi))
+    /* Translators: the 95 % band of a figure when a limit is negative:
+     * "−7.3 N·m (−8.0 to −6.5)" */
+    return g_strdup_printf(C_("report", "(%s to %s)"), lo, hi);
   /* Translators: the 95 % band of a figure, after it: "12.3 N·m (11.1–13.5)",
    * a demand / capacity's in % "(30–40)" */
   return g_strdup_printf(C_("report", "(%s–%s)"), lo, hi);
@@ -185,7 +197,22 @@ gchar *ad_report_peak_band(const AdPeak *p, const AdBand *b)
   double scale;
   int decimals;
   peak_rule(p, &scale, &decimals);
-  g_autofree gchar *lo = ad_report_number(b->lo * scale, decimals);
-  g_autofree gchar *hi = ad_report_number(b->hi * scale, decimals);
-  return ad_report_band_text(lo, hi);
+  return ad_report_band_numbers(b->lo * scale, b->hi * scale, decimals, ad_report_number);
+}
+
+gchar *ad_report_band_numbers(double lo, double hi, int decimals, AdNumberText number)
+{
+  gchar *l = number(lo, decimals), *h = number(hi, decimals);
+  /* A band narrower than the value's last digit would print as one
+   * number twice ("(−0.1 to −0.1)"): up to two more decimals for it. */
+  for (int more = 1; more <= 2 && decimals + more <= 3 && strcmp(l, h) == 0 && lo < hi; more++) {
+    g_free(l);
+    g_free(h);
+    l = number(lo, decimals + more);
+    h = number(hi, decimals + more);
+  }
+  gchar *text = ad_report_band_text(l, h);
+  g_free(l);
+  g_free(h);
+  return text;
 }

@@ -37,12 +37,22 @@ const char *ad_report_unit(const char *unit);
  * dimensionless values with two decimals. */
 gchar *ad_report_peak_value(const AdPeak *p);
 /* Its 95 % band b (its unit the peak's) in the same unit and decimals,
- * "(11.1–13.5)", printed after the value ("12.3 N·m (11.1–13.5)"); NULL
+ * "(11.1–13.5)", printed after the value ("12.3 N·m (11.1–13.5)"), with
+ * up to two more decimals where the value's would print both limits as one
+ * number ("−0.1 N·m (−0.12 to −0.09)"); NULL
  * when b is NULL or of another unit. */
 gchar *ad_report_peak_band(const AdPeak *p, const AdBand *b);
 /* A 95 % band printed after its figure, "(lo–hi)", from the two numbers
- * as printed: the one form of every band of the report and the window. */
+ * as printed ("(lo to hi)" when a limit is negative: "(−8.0 to −6.5)"):
+ * the one form of every band of the report and the window. */
 gchar *ad_report_band_text(const char *lo, const char *hi);
+/* A number printed at that many decimals (ad_report_number, the window's
+ * ad_format_number). */
+typedef gchar *(*AdNumberText)(double value, int decimals);
+/* The band form of lo and hi printed by `number` at the value's decimals,
+ * with up to two more where those would print both limits as one number
+ * (at most 3): the rule of ad_report_peak_band, for the window too. */
+gchar *ad_report_band_numbers(double lo, double hi, int decimals, AdNumberText number);
 
 /* The store's name of a peak without "peak " and with a metrics' "X
  * moment" as "X_moment" (the series' name). g_free. */

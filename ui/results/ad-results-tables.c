@@ -231,9 +231,15 @@ static char *true_minus(char *s)
   return t;
 }
 
+/* The decimals a peak of that unit prints with. */
+static int unit_decimals(const char *unit)
+{
+  return g_strcmp0(unit, "m/s") == 0 ? 2 : 1;
+}
+
 static char *format_value(double v, const char *unit)
 {
-  g_autofree char *n = ad_format_number(v, g_strcmp0(unit, "m/s") == 0 ? 2 : 1);
+  g_autofree char *n = ad_format_number(v, unit_decimals(unit));
   if (g_strcmp0(unit, "m/s") == 0)
     /* TRANSLATORS: a speed in metres per second; %s is the number with
      * the language's decimal separator */
@@ -252,10 +258,8 @@ static char *format_peak(const AdResultsPeak *p)
   char *value = format_value(p->value, p->unit);
   if (!isfinite(p->lo) || !isfinite(p->hi))
     return value;
-  int decimals = g_strcmp0(p->unit, "m/s") == 0 ? 2 : 1;
-  g_autofree char *lo = ad_format_number(p->lo, decimals);
-  g_autofree char *hi = ad_format_number(p->hi, decimals);
-  g_autofree char *band = ad_report_band_text(lo, hi);
+  g_autofree char *band = ad_report_band_numbers(p->lo, p->hi, unit_decimals(p->unit),
+                                                 ad_format_number);
   char *out = g_strdup_printf("%s %s", value, band);
   g_free(value);
   return out;
