@@ -30,6 +30,9 @@
 #define RUNNING_ON_VALGRIND 0
 #endif
 
+/* glibc's allocator only (AddressSanitizer and other libcs have their own:
+ * the test skips there, and these would be unused). */
+#if !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
 static long fresh_pages(void)
 {
   struct rusage u;
@@ -56,6 +59,7 @@ static long blocks_pages(void)
   }
   return f;
 }
+#endif
 
 static void kept_after_analysis(void)
 {
